@@ -1,0 +1,104 @@
+/**
+ * Browser side of test/browser.test.ts: renders scene files on one canvas with the
+ * standard renderer and hands the pixels back to puppeteer. Pixels are RGBA8 in GL
+ * order (rows bottom to top), exactly as `GLDevice.readPixels` returns them in Node,
+ * so both backends' images compare without conversion.
+ */
+import { StandardRenderer, createBrowserDevice, loadScene, type Camera, type Scene } from '../../src/index.js';
+
+/** One rendered image as it crosses the puppeteer boundary. */
+export interface HarnessImage {
+  /** Base64 of the RGBA8 bytes, rows bottom to top. */
+  pixels: string;
+  width: number;
+  height: number;
+}
+
+/** What `contextLossRoundTrip` reports. */
+export interface ContextLossReport {
+  before: HarnessImage;
+  after: HarnessImage;
+  /** Live GPU objects after the first render, while lost, and after the render that followed the restore. */
+  resourcesBefore: number;
+  resourcesWhileLost: number;
+  resourcesAfter: number;
+  /** Whether `render` during the loss returned without throwing (it should draw nothing). */
+  renderWhileLostIsQuiet: boolean;
+  /** Device epoch before and after, to prove a restore actually happened. */
+  epochBefore: number;
+  epochAfter: number;
+}
+
+declare global {
+  interface Window {
+    renderSceneJSON(json: unknown, width: number, height: number): HarnessImage;
+    contextLossRoundTrip(json: unknown, width: number, height: number): Promise<ContextLossReport>;
+    /** Set once the functions above exist. */
+    harnessReady: boolean;
+  }
+}
+
+const canvas = document.getElementById('target') as HTMLCanvasElement;
+// Preserved so a read after the frame was composited (or a screenshot) still sees it.
+const device = createBrowserDevice(canvas, { preserveDrawingBuffer: true, antialias: false });
+const renderer = new StandardRenderer(device);
+
+function toBase64(bytes: Uint8Array): string {
+  let binary = '';
+  // Chunks keep String.fromCharCode's argument list below engine limits.
+  for (let i = 0; i < bytes.length; i += 0x8000) binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  return btoa(binary);
+}
+
+function renderAndRead(scene: Scene, camera: Camera, width: number, height: number): HarnessImage {
+  if (device.width !== width || device.height !== height) device.resize(width, height);
+  renderer.render(scene, camera);
+  return { pixels: toBase64(device.readPixels(0, 0, width, height)), width, height };
+}
+
+function waitFor(subscribe: (listener: () => void) => () => void, trigger: () => void, what: string): Promise<void> {
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => { off(); reject(new Error(`timed out after 5 s waiting for ${what}`)); }, 5000);
+    const off = subscribe(() => { clearTimeout(timer); off(); resolve(); });
+    trigger();
+  });
+}
+
+/** Loads a scene file that must bring its own camera (the harness has no other). */
+function load(json: unknown): { scene: Scene; camera: Camera } {
+  const { scene, camera } = loadScene(json);
+  if (!camera) throw new Error('the scene file has no "camera"; the test harness renders from the file\'s camera');
+  return { scene, camera };
+}
+
+window.renderSceneJSON = (json, width, height) => {
+  const { scene, camera } = load(json);
+  return renderAndRead(scene, camera, width, height);
+};
+
+window.contextLossRoundTrip = async (json, width, height) => {
+  const { scene, camera } = load(json);
+  const before = renderAndRead(scene, camera, width, height);
+  const resourcesBefore = device.resources.count();
+  const epochBefore = device.epoch;
+  // The browser reports the loss asynchronously; restoring before that event is an error.
+  await waitFor((l) => device.onLost(l), () => device.simulateContextLoss(), 'webglcontextlost');
+  // Chromium allows restoreContext only once the lost event's dispatch has finished (and
+  // seen preventDefault); called from a microtask inside the dispatch it is ignored.
+  await new Promise((resolve) => setTimeout(resolve, 0));
+  const resourcesWhileLost = device.resources.count();
+  let renderWhileLostIsQuiet = true;
+  try {
+    renderer.render(scene, camera);
+  } catch {
+    renderWhileLostIsQuiet = false;
+  }
+  await waitFor((l) => device.onRestored(l), () => device.simulateContextRestore(), 'webglcontextrestored');
+  const after = renderAndRead(scene, camera, width, height);
+  return {
+    before, after, resourcesBefore, resourcesWhileLost, resourcesAfter: device.resources.count(),
+    renderWhileLostIsQuiet, epochBefore, epochAfter: device.epoch,
+  };
+};
+
+window.harnessReady = true;

@@ -1,0 +1,24 @@
+#!/usr/bin/env node
+// Runs every test file with node's test runner, under Xvfb when no X display is
+// present (headless-gl needs one). `--update-golden` rewrites the golden images.
+import { spawnSync } from 'node:child_process';
+import { readdirSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+const args = process.argv.slice(2);
+const env = { ...process.env };
+if (args.includes('--update-golden')) env.UPDATE_GOLDEN = '1';
+const only = args.filter((a) => !a.startsWith('--'));
+const files = only.length > 0
+  ? only
+  : readdirSync(join(root, 'test')).filter((f) => f.endsWith('.test.ts')).sort().map((f) => join('test', f));
+
+const nodeArgs = ['--import', 'tsx', '--test', '--test-concurrency=2', ...files];
+const [cmd, cmdArgs] = env.DISPLAY
+  ? [process.execPath, nodeArgs]
+  : ['xvfb-run', ['-a', '-s', '-ac -screen 0 1280x1024x24', process.execPath, ...nodeArgs]];
+const result = spawnSync(cmd, cmdArgs, { cwd: root, env, stdio: 'inherit' });
+if (result.error) throw result.error;
+process.exit(result.status ?? 1);

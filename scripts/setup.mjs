@@ -1,0 +1,94 @@
+#!/usr/bin/env node
+// Installs what `npm start` and `npm test` need on a fresh Debian machine, and does
+// nothing when everything is present: apt packages (root only; otherwise prints the
+// command), npm dependencies, and headless-gl 9.0.0-rc.10 built from source with the
+// MRT fix (its drawBuffers enum override lacks a default return, ../shared/platform.md).
+import { execFileSync, spawnSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
+import { existsSync, readFileSync, writeFileSync, statSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+const quiet = process.argv.includes('--quiet');
+const log = (msg) => { if (!quiet) console.log(`[setup] ${msg}`); };
+
+const aptPackages = [
+  'build-essential', 'python3', 'pkg-config', 'libxi-dev', 'libglew-dev', 'xvfb', 'xauth',
+  'libgl1-mesa-dri', 'libegl1-mesa', 'chromium',
+];
+
+function missingAptPackages() {
+  const out = spawnSync('dpkg-query', ['-W', '-f=${Package} ${db:Status-Status}\n', ...aptPackages], { encoding: 'utf8' });
+  const installed = new Set(out.stdout.split('\n').filter((l) => l.endsWith(' installed')).map((l) => l.split(' ')[0]));
+  return aptPackages.filter((p) => !installed.has(p));
+}
+
+function run(cmd, args, options = {}) {
+  log(`$ ${cmd} ${args.join(' ')}`);
+  execFileSync(cmd, args, { stdio: quiet ? 'ignore' : 'inherit', cwd: root, ...options });
+}
+
+function ensureAptPackages() {
+  const missing = missingAptPackages();
+  if (missing.length === 0) return;
+  const command = `apt-get update && apt-get install -y ${missing.join(' ')}`;
+  if (process.getuid?.() !== 0) {
+    console.error(`[setup] missing system packages: ${missing.join(' ')}\n[setup] run as root: ${command}`);
+    process.exit(1);
+  }
+  const env = { ...process.env, DEBIAN_FRONTEND: 'noninteractive' };
+  run('apt-get', ['update', '-qq'], { env });
+  run('apt-get', ['install', '-y', '-qq', ...missing], { env });
+}
+
+// Native addons build against the distribution's Node headers, not a downloaded tarball.
+const nodeGypEnv = () => (existsSync('/usr/include/node/node.h') ? { npm_config_nodedir: '/usr' } : {});
+
+function ensureNpmDependencies() {
+  const lock = join(root, 'package-lock.json');
+  const installedLock = join(root, 'node_modules', '.package-lock.json');
+  const manifest = join(root, 'package.json');
+  const fresh = existsSync(installedLock)
+    && statSync(installedLock).mtimeMs >= statSync(manifest).mtimeMs
+    && (!existsSync(lock) || statSync(installedLock).mtimeMs >= statSync(lock).mtimeMs);
+  if (fresh) return;
+  // Scripts are skipped: the only native package is gl, built below with its fix;
+  // its own install script would first try a prebuilt download that cannot work here.
+  const args = existsSync(lock) ? ['ci', '--ignore-scripts'] : ['install', '--ignore-scripts'];
+  run('npm', [...args, '--no-audit', '--no-fund'], { env: { ...process.env, ...nodeGypEnv() } });
+}
+
+const glDir = join(root, 'node_modules', 'gl');
+const glSource = join(glDir, 'src', 'native', 'webgl.cc');
+const glBinary = join(glDir, 'build', 'Release', 'webgl.node');
+const glStamp = join(glDir, 'build', 'effectgraph-build.stamp');
+
+// The override maps BACK/DEPTH/STENCIL and falls off the end for COLOR_ATTACHMENTi,
+// so drawBuffers gets garbage. Adding the missing default return fixes MRT.
+function patchDrawBuffers(source) {
+  const head = 'GLenum OverrideDrawBufferEnum(GLenum buffer) {';
+  const start = source.indexOf(head);
+  if (start < 0) throw new Error('setup: gl source layout changed; OverrideDrawBufferEnum not found');
+  const end = source.indexOf('\n}\n', start);
+  const body = source.slice(start, end);
+  if (body.includes('return buffer;')) return source;
+  return `${source.slice(0, end)}\n  return buffer;${source.slice(end)}`;
+}
+
+function ensureHeadlessGl() {
+  if (!existsSync(glSource)) throw new Error('setup: node_modules/gl is missing after npm install');
+  const patched = patchDrawBuffers(readFileSync(glSource, 'utf8'));
+  const hash = createHash('sha256').update(patched).digest('hex');
+  if (existsSync(glBinary) && existsSync(glStamp) && readFileSync(glStamp, 'utf8') === hash) return;
+  writeFileSync(glSource, patched);
+  const nodeGyp = join(root, 'node_modules', 'node-gyp', 'bin', 'node-gyp.js');
+  const nodedir = existsSync('/usr/include/node/node.h') ? ['--nodedir=/usr'] : [];
+  run(process.execPath, [nodeGyp, 'rebuild', ...nodedir], { cwd: glDir });
+  writeFileSync(glStamp, hash);
+}
+
+ensureAptPackages();
+ensureNpmDependencies();
+ensureHeadlessGl();
+log('ready');

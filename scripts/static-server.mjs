@@ -1,0 +1,96 @@
+// A small static file server for the demos and the browser tests (node:http only, so
+// `npm start` and the tests need no server dependency).
+import { createReadStream } from 'node:fs';
+import { stat } from 'node:fs/promises';
+import { createServer } from 'node:http';
+import { extname, join, normalize, resolve, sep } from 'node:path';
+
+const mimeTypes = {
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript; charset=utf-8',
+  '.mjs': 'text/javascript; charset=utf-8',
+  '.css': 'text/css; charset=utf-8',
+  '.json': 'application/json; charset=utf-8',
+  '.map': 'application/json; charset=utf-8',
+  '.ts': 'text/plain; charset=utf-8',
+  '.txt': 'text/plain; charset=utf-8',
+  '.svg': 'image/svg+xml',
+  '.png': 'image/png',
+  '.jpg': 'image/jpeg',
+  '.jpeg': 'image/jpeg',
+  '.webp': 'image/webp',
+  '.ico': 'image/x-icon',
+  '.gltf': 'model/gltf+json',
+  '.glb': 'model/gltf-binary',
+  '.bin': 'application/octet-stream',
+  '.hdr': 'application/octet-stream',
+  '.wasm': 'application/wasm',
+};
+
+/** The MIME type for a file name; unknown extensions are served as bytes. */
+export function mimeType(path) {
+  return mimeTypes[extname(path).toLowerCase()] ?? 'application/octet-stream';
+}
+
+/**
+ * Starts serving `root` on 127.0.0.1. `port: 0` picks a free port (for tests).
+ * A directory request serves its index.html; a directory without a trailing slash is
+ * redirected so that the page's relative URLs resolve inside it.
+ * @param {{ port?: number, root: string, log?: (line: string) => void }} options
+ * @returns {Promise<{ url: string, port: number, close(): Promise<void> }>}
+ */
+export function startServer({ port = 8080, root, log }) {
+  const rootDir = resolve(root);
+  const server = createServer(async (req, res) => {
+    const send = (status, body, headers = {}) => {
+      res.writeHead(status, { 'content-type': 'text/plain; charset=utf-8', ...headers });
+      res.end(body);
+      log?.(`${status} ${req.method} ${req.url}`);
+    };
+    if (req.method !== 'GET' && req.method !== 'HEAD') return send(405, 'method not allowed\n', { allow: 'GET, HEAD' });
+    let pathname;
+    try {
+      pathname = decodeURIComponent(new URL(req.url ?? '/', 'http://localhost').pathname);
+    } catch {
+      return send(400, 'bad request\n');
+    }
+    // normalize() collapses "..", and the prefix check refuses whatever still escapes root.
+    let file = join(rootDir, normalize(pathname));
+    if (file !== rootDir && !file.startsWith(rootDir + sep)) return send(403, 'forbidden\n');
+    try {
+      let info = await stat(file);
+      if (info.isDirectory()) {
+        if (!pathname.endsWith('/')) return send(301, '', { location: `${pathname}/` });
+        file = join(file, 'index.html');
+        info = await stat(file);
+      }
+      res.writeHead(200, {
+        'content-type': mimeType(file),
+        'content-length': info.size,
+        // Demos are rebuilt while the server runs; never let the browser serve a stale bundle.
+        'cache-control': 'no-store',
+      });
+      log?.(`200 ${req.method} ${req.url}`);
+      if (req.method === 'HEAD') return res.end();
+      createReadStream(file).on('error', () => res.destroy()).pipe(res);
+    } catch {
+      send(404, `not found: ${pathname}\n`);
+    }
+  });
+  return new Promise((resolvePromise, reject) => {
+    server.once('error', reject);
+    server.listen(port, '127.0.0.1', () => {
+      server.off('error', reject);
+      const address = server.address();
+      const actualPort = typeof address === 'object' && address ? address.port : port;
+      resolvePromise({
+        url: `http://127.0.0.1:${actualPort}/`,
+        port: actualPort,
+        close: () => new Promise((done) => {
+          server.closeAllConnections();
+          server.close(() => done());
+        }),
+      });
+    });
+  });
+}

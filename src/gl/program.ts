@@ -1,0 +1,144 @@
+import { GLError, ShaderCompileError } from './errors.js';
+import { GpuResource, type ResourceOwner } from './resources.js';
+
+/** Vertex attribute locations shared by every program, so one VAO serves all passes. */
+export const AttributeLocation = { position: 0, normal: 1, uv: 2, tangent: 3 } as const;
+
+/** A uniform value: a number, a boolean, or a flat array of numbers (vectors, matrices, arrays). */
+export type UniformValue = number | boolean | ArrayLike<number>;
+
+interface UniformInfo { location: WebGLUniformLocation; type: GLenum; size: number }
+
+/** A linked GLSL ES 3.00 program with its active uniforms looked up once. */
+export class GpuProgram extends GpuResource {
+  readonly handle: WebGLProgram;
+  private readonly uniforms = new Map<string, UniformInfo>();
+  private readonly textureUnits = new Map<string, number>();
+
+  constructor(owner: ResourceOwner, readonly vertexSource: string, readonly fragmentSource: string, label = 'program') {
+    super(owner, 'program', label);
+    const { gl } = owner;
+    const vs = compile(gl, gl.VERTEX_SHADER, vertexSource, label);
+    let fs: WebGLShader;
+    try {
+      fs = compile(gl, gl.FRAGMENT_SHADER, fragmentSource, label);
+    } catch (error) {
+      gl.deleteShader(vs);
+      owner.resources.unregister(this);
+      throw error;
+    }
+    const program = gl.createProgram();
+    if (!program) throw new GLError(`could not create program "${label}"`);
+    gl.attachShader(program, vs);
+    gl.attachShader(program, fs);
+    for (const [name, location] of Object.entries(AttributeLocation)) gl.bindAttribLocation(program, location, name);
+    gl.linkProgram(program);
+    gl.deleteShader(vs);
+    gl.deleteShader(fs);
+    if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
+      const log = gl.getProgramInfoLog(program) ?? '';
+      gl.deleteProgram(program);
+      owner.resources.unregister(this);
+      throw new ShaderCompileError(`program "${label}" failed to link: ${log.trim()}`, log, '');
+    }
+    this.handle = program;
+    const count = Number(gl.getProgramParameter(program, gl.ACTIVE_UNIFORMS));
+    let unit = 0;
+    for (let i = 0; i < count; i++) {
+      const info = gl.getActiveUniform(program, i);
+      if (!info) continue;
+      const name = info.name.endsWith('[0]') ? info.name.slice(0, -3) : info.name;
+      const location = gl.getUniformLocation(program, info.name);
+      if (!location) continue;
+      this.uniforms.set(name, { location, type: info.type, size: info.size });
+      if (isSampler(gl, info.type)) this.textureUnits.set(name, unit++);
+    }
+    gl.useProgram(program);
+    for (const [name, u] of this.textureUnits) gl.uniform1i(this.uniforms.get(name)!.location, u);
+  }
+
+  /** Whether the program uses a uniform (the compiler drops unused ones). */
+  has(name: string): boolean {
+    return this.uniforms.has(name);
+  }
+
+  /** Binds the program. */
+  use(): void {
+    this.assertAlive();
+    this.owner.gl.useProgram(this.handle);
+  }
+
+  /**
+   * Sets uniforms by name; the GL call is chosen from the uniform's declared type.
+   * Names the program does not use are ignored (the compiler may have dropped them).
+   */
+  set(values: Record<string, UniformValue>): void {
+    const { gl } = this.owner;
+    for (const name in values) {
+      const u = this.uniforms.get(name);
+      if (u) setUniform(gl, u, values[name]!, name, this.label);
+    }
+  }
+
+  /** Binds a texture to the sampler uniform `name`. */
+  setTexture(name: string, texture: WebGLTexture, target: GLenum = this.owner.gl.TEXTURE_2D): void {
+    const unit = this.textureUnits.get(name);
+    if (unit === undefined) return;
+    const { gl } = this.owner;
+    gl.activeTexture(gl.TEXTURE0 + unit);
+    gl.bindTexture(target, texture);
+  }
+
+  protected release(gl: WebGL2RenderingContext): void {
+    gl.deleteProgram(this.handle);
+  }
+}
+
+function isSampler(gl: WebGL2RenderingContext, type: GLenum): boolean {
+  return type === gl.SAMPLER_2D || type === gl.SAMPLER_CUBE || type === gl.SAMPLER_2D_SHADOW || type === gl.SAMPLER_3D
+    || type === gl.SAMPLER_2D_ARRAY || type === gl.SAMPLER_CUBE_SHADOW || type === gl.INT_SAMPLER_2D || type === gl.UNSIGNED_INT_SAMPLER_2D;
+}
+
+function setUniform(gl: WebGL2RenderingContext, u: UniformInfo, value: UniformValue, name: string, label: string): void {
+  const v: ArrayLike<number> = typeof value === 'number' ? [value] : typeof value === 'boolean' ? [value ? 1 : 0] : value;
+  const f = v instanceof Float32Array ? v : Float32Array.from(v as ArrayLike<number>);
+  switch (u.type) {
+    case gl.FLOAT: gl.uniform1fv(u.location, f); break;
+    case gl.FLOAT_VEC2: gl.uniform2fv(u.location, f); break;
+    case gl.FLOAT_VEC3: gl.uniform3fv(u.location, f); break;
+    case gl.FLOAT_VEC4: gl.uniform4fv(u.location, f); break;
+    case gl.FLOAT_MAT3: gl.uniformMatrix3fv(u.location, false, f); break;
+    case gl.FLOAT_MAT4: gl.uniformMatrix4fv(u.location, false, f); break;
+    case gl.INT: case gl.BOOL: gl.uniform1iv(u.location, Int32Array.from(v as ArrayLike<number>)); break;
+    case gl.INT_VEC2: gl.uniform2iv(u.location, Int32Array.from(v as ArrayLike<number>)); break;
+    case gl.UNSIGNED_INT: gl.uniform1uiv(u.location, Uint32Array.from(v as ArrayLike<number>)); break;
+    default: throw new GLError(`program "${label}": uniform "${name}" has a type (0x${u.type.toString(16)}) that set() does not handle; bind samplers with setTexture()`);
+  }
+}
+
+function compile(gl: WebGL2RenderingContext, stage: GLenum, source: string, label: string): WebGLShader {
+  const shader = gl.createShader(stage);
+  if (!shader) throw new GLError(`could not create shader for program "${label}"`);
+  gl.shaderSource(shader, source);
+  gl.compileShader(shader);
+  if (gl.getShaderParameter(shader, gl.COMPILE_STATUS)) return shader;
+  const log = gl.getShaderInfoLog(shader) ?? '';
+  gl.deleteShader(shader);
+  const stageName = stage === gl.VERTEX_SHADER ? 'vertex' : 'fragment';
+  throw new ShaderCompileError(`${stageName} shader of program "${label}" failed to compile:\n${annotate(log, source)}`, log, source);
+}
+
+/** Quotes each line the log names, with two lines of context, numbered as the driver counts. */
+export function annotate(log: string, source: string): string {
+  const lines = source.split('\n');
+  const named = new Set<number>();
+  for (const m of log.matchAll(/(?:ERROR|WARNING):\s*\d+:(\d+)/g)) named.add(Number(m[1]));
+  const out: string[] = [log.trim()];
+  for (const n of [...named].sort((a, b) => a - b)) {
+    out.push(`--- line ${n} ---`);
+    for (let i = Math.max(1, n - 2); i <= Math.min(lines.length, n + 2); i++) {
+      out.push(`${i === n ? '>' : ' '}${String(i).padStart(5)} | ${lines[i - 1]}`);
+    }
+  }
+  return out.join('\n');
+}

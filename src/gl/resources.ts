@@ -1,0 +1,94 @@
+import { DisposedResourceError } from './errors.js';
+
+/** The kinds of GPU object the layer tracks. */
+export type ResourceKind = 'buffer' | 'texture' | 'framebuffer' | 'renderbuffer' | 'program' | 'vertex-array' | 'query';
+
+/** What a resource needs from its device: the live context and the registry. */
+export interface ResourceOwner {
+  readonly gl: WebGL2RenderingContext;
+  readonly resources: ResourceRegistry;
+  /** Incremented by every context restore; resources of an older epoch are dead. */
+  readonly epoch: number;
+}
+
+/**
+ * Counts live GPU objects per kind and their approximate memory, so tests can prove
+ * that disposal returns the count to zero and benchmarks can report GPU memory.
+ */
+export class ResourceRegistry {
+  private readonly live = new Set<GpuResource>();
+
+  /** @internal Called by every resource's constructor. */
+  register(resource: GpuResource): void {
+    this.live.add(resource);
+  }
+
+  /** @internal Called by `dispose()`. */
+  unregister(resource: GpuResource): void {
+    this.live.delete(resource);
+  }
+
+  /** Number of live resources, of one kind or of all. */
+  count(kind?: ResourceKind): number {
+    if (!kind) return this.live.size;
+    let n = 0;
+    for (const r of this.live) if (r.kind === kind) n++;
+    return n;
+  }
+
+  /** Approximate bytes of GPU memory held by live buffers, textures and renderbuffers. */
+  byteSize(): number {
+    let bytes = 0;
+    for (const r of this.live) bytes += r.byteSize;
+    return bytes;
+  }
+
+  /** @internal On context loss every handle is gone: forget them all. */
+  forgetAll(): void {
+    for (const r of this.live) r.markLost();
+    this.live.clear();
+  }
+}
+
+/**
+ * Base of every GPU object. `dispose()` frees it and may be called more than once;
+ * after a context loss the handle is dead and owners recreate from their CPU data.
+ */
+export abstract class GpuResource {
+  private state: 'live' | 'disposed' | 'lost' = 'live';
+  /** Bytes of GPU memory this object holds (0 where it holds none of note). */
+  byteSize = 0;
+  /** The context epoch this object belongs to. */
+  readonly epoch: number;
+
+  constructor(protected readonly owner: ResourceOwner, readonly kind: ResourceKind, readonly label: string) {
+    this.epoch = owner.epoch;
+    owner.resources.register(this);
+  }
+
+  /** True while the handle can be used. */
+  get alive(): boolean {
+    return this.state === 'live' && this.epoch === this.owner.epoch;
+  }
+
+  /** Frees the GPU object. Safe to call twice and after context loss. */
+  dispose(): void {
+    if (this.state === 'live' && this.epoch === this.owner.epoch) this.release(this.owner.gl);
+    if (this.state === 'live') this.owner.resources.unregister(this);
+    this.state = 'disposed';
+  }
+
+  /** @internal */
+  markLost(): void {
+    if (this.state === 'live') this.state = 'lost';
+  }
+
+  /** Throws a clear error when the object is used after dispose or context loss. */
+  protected assertAlive(): void {
+    if (!this.alive) {
+      throw new DisposedResourceError(`${this.kind} "${this.label}" was ${this.state === 'disposed' ? 'disposed' : 'lost with its context'} and cannot be used`);
+    }
+  }
+
+  protected abstract release(gl: WebGL2RenderingContext): void;
+}

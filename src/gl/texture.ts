@@ -1,0 +1,91 @@
+import { GLError } from './errors.js';
+import { GpuResource, type ResourceOwner } from './resources.js';
+
+/** Texel formats the layer creates. `srgba8` decodes sRGB to linear on sampling. */
+export type TextureFormat = 'rgba8' | 'srgba8' | 'rgba16f' | 'rgba32f' | 'r32f' | 'depth24' | 'depth24-stencil8' | 'depth32f';
+
+/** How a texture is created. */
+export interface TextureOptions {
+  width: number;
+  height: number;
+  format: TextureFormat;
+  /** Initial texels (tightly packed rows, bottom row first as GL expects), or an image source in a browser. */
+  data?: ArrayBufferView | TexImageSource | null;
+  filter?: 'linear' | 'nearest';
+  wrap?: 'repeat' | 'clamp' | 'mirror';
+  mipmaps?: boolean;
+  /** Depth formats: sample with hardware comparison (`sampler2DShadow`). */
+  compare?: boolean;
+  label?: string;
+}
+
+interface FormatInfo { internal: GLenum; format: GLenum; type: GLenum; bytes: number }
+
+function formatInfo(gl: WebGL2RenderingContext, f: TextureFormat): FormatInfo {
+  switch (f) {
+    case 'rgba8': return { internal: gl.RGBA8, format: gl.RGBA, type: gl.UNSIGNED_BYTE, bytes: 4 };
+    case 'srgba8': return { internal: gl.SRGB8_ALPHA8, format: gl.RGBA, type: gl.UNSIGNED_BYTE, bytes: 4 };
+    case 'rgba16f': return { internal: gl.RGBA16F, format: gl.RGBA, type: gl.HALF_FLOAT, bytes: 8 };
+    case 'rgba32f': return { internal: gl.RGBA32F, format: gl.RGBA, type: gl.FLOAT, bytes: 16 };
+    case 'r32f': return { internal: gl.R32F, format: gl.RED, type: gl.FLOAT, bytes: 4 };
+    case 'depth24': return { internal: gl.DEPTH_COMPONENT24, format: gl.DEPTH_COMPONENT, type: gl.UNSIGNED_INT, bytes: 4 };
+    case 'depth24-stencil8': return { internal: gl.DEPTH24_STENCIL8, format: gl.DEPTH_STENCIL, type: gl.UNSIGNED_INT_24_8, bytes: 4 };
+    case 'depth32f': return { internal: gl.DEPTH_COMPONENT32F, format: gl.DEPTH_COMPONENT, type: gl.FLOAT, bytes: 4 };
+  }
+}
+
+/** True for the formats that can be a depth attachment. */
+export function isDepthFormat(f: TextureFormat): boolean {
+  return f === 'depth24' || f === 'depth24-stencil8' || f === 'depth32f';
+}
+
+/** A 2D texture. */
+export class GpuTexture extends GpuResource {
+  readonly handle: WebGLTexture;
+  readonly width: number;
+  readonly height: number;
+  readonly format: TextureFormat;
+
+  constructor(owner: ResourceOwner, options: TextureOptions) {
+    super(owner, 'texture', options.label ?? `texture ${options.width}x${options.height}`);
+    const { gl } = owner;
+    const { width, height, format } = options;
+    if (!(width >= 1 && height >= 1 && Number.isInteger(width) && Number.isInteger(height))) {
+      throw new GLError(`texture "${this.label}": size must be positive integers, got ${width}x${height}`);
+    }
+    const handle = gl.createTexture();
+    if (!handle) throw new GLError(`could not create texture "${this.label}"`);
+    this.handle = handle;
+    this.width = width;
+    this.height = height;
+    this.format = format;
+    const info = formatInfo(gl, format);
+    gl.bindTexture(gl.TEXTURE_2D, handle);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    const data = options.data ?? null;
+    if (data === null || ArrayBuffer.isView(data)) {
+      gl.texImage2D(gl.TEXTURE_2D, 0, info.internal, width, height, 0, info.format, info.type, data as ArrayBufferView | null);
+    } else {
+      gl.texImage2D(gl.TEXTURE_2D, 0, info.internal, info.format, info.type, data);
+    }
+    const mipmaps = options.mipmaps ?? false;
+    const linear = (options.filter ?? 'linear') === 'linear';
+    if (mipmaps) gl.generateMipmap(gl.TEXTURE_2D);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, linear ? gl.LINEAR : gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER,
+      mipmaps ? (linear ? gl.LINEAR_MIPMAP_LINEAR : gl.NEAREST_MIPMAP_NEAREST) : (linear ? gl.LINEAR : gl.NEAREST));
+    const wrap = options.wrap === 'repeat' ? gl.REPEAT : options.wrap === 'mirror' ? gl.MIRRORED_REPEAT : gl.CLAMP_TO_EDGE;
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap);
+    if (options.compare) {
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_COMPARE_MODE, gl.COMPARE_REF_TO_TEXTURE);
+      gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_COMPARE_FUNC, gl.LEQUAL);
+    }
+    gl.bindTexture(gl.TEXTURE_2D, null);
+    this.byteSize = Math.round(width * height * info.bytes * (mipmaps ? 4 / 3 : 1));
+  }
+
+  protected release(gl: WebGL2RenderingContext): void {
+    gl.deleteTexture(this.handle);
+  }
+}

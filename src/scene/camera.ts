@@ -1,0 +1,301 @@
+/**
+ * Cameras. Not nodes: a scene is viewed by a camera, the same scene by several.
+ * Matrices follow OpenGL conventions: right-handed view space looking down −Z, clip
+ * space −1…1 in x, y and z.
+ */
+import { mat4, vec3, type ReadonlyVec3 } from 'gl-matrix';
+import { InvalidValueError } from './errors.js';
+import { booleanValue, finiteNumber, positiveNumber, stringValue, vector3, type Vector3 } from './validation.js';
+
+/** Placement options shared by all cameras. */
+export interface CameraOptions {
+  /** Eye position; default [0, 0, 5]. */
+  position?: Vector3;
+  /** Point looked at; default the origin. */
+  target?: Vector3;
+  /** Up direction; default +Y. Must not be parallel to the view direction. */
+  up?: Vector3;
+  /** Near clip distance > 0; default 0.1. */
+  near?: number;
+  /** Far clip distance > near; default 1000. */
+  far?: number;
+  /** A name for messages. */
+  name?: string;
+}
+
+/** What every camera offers the renderer. */
+export abstract class Camera {
+  /** A name for messages. */
+  readonly name: string;
+  #position: Vector3;
+  #target: Vector3;
+  #up: Vector3;
+  #near: number;
+  #far: number;
+  #version = 0;
+
+  constructor(options: CameraOptions) {
+    this.name = options.name === undefined ? '' : stringValue(this, 'name', options.name);
+    this.#position = vector3(this, 'position', options.position ?? [0, 0, 5]);
+    this.#target = vector3(this, 'target', options.target ?? [0, 0, 0]);
+    this.#up = vector3(this, 'up', options.up ?? [0, 1, 0]);
+    this.#near = positiveNumber(this, 'near', options.near ?? 0.1);
+    this.#far = this.#validateFar(options.far ?? 1000, this.#near);
+    this.#checkOrientation(this.#position, this.#target, this.#up);
+  }
+
+  /** `PerspectiveCamera` or `OrthographicCamera`. */
+  abstract get kind(): string;
+
+  /** Whether the projection is parallel (one view direction instead of an eye point). */
+  abstract get orthographic(): boolean;
+
+  /** The projection matrix for a viewport of the given width / height. */
+  abstract projectionMatrix(aspect: number): mat4;
+
+  /** `Kind "name"` or `Kind` when unnamed. */
+  label(): string {
+    return this.name ? `${this.kind} "${this.name}"` : this.kind;
+  }
+
+  /** Increases on every change. */
+  get version(): number {
+    return this.#version;
+  }
+
+  /** Eye position. */
+  get position(): Vector3 {
+    return this.#position;
+  }
+
+  set position(value: Vector3) {
+    const position = vector3(this, 'position', value);
+    this.#checkOrientation(position, this.#target, this.#up);
+    this.#position = position;
+    this.touch();
+  }
+
+  /** Point looked at. */
+  get target(): Vector3 {
+    return this.#target;
+  }
+
+  /** Up direction. */
+  get up(): Vector3 {
+    return this.#up;
+  }
+
+  set up(value: Vector3) {
+    const up = vector3(this, 'up', value);
+    this.#checkOrientation(this.#position, this.#target, up);
+    this.#up = up;
+    this.touch();
+  }
+
+  /** Near clip distance. */
+  get near(): number {
+    return this.#near;
+  }
+
+  /** Far clip distance. */
+  get far(): number {
+    return this.#far;
+  }
+
+  /** Sets both clip distances at once (setting them one by one could pass through near ≥ far). */
+  setClipRange(near: number, far: number): void {
+    const n = positiveNumber(this, 'near', near);
+    this.#far = this.#validateFar(far, n);
+    this.#near = n;
+    this.touch();
+  }
+
+  /** Turns the camera to look at `target`. */
+  lookAt(target: Vector3): void {
+    const t = vector3(this, 'target', target);
+    this.#checkOrientation(this.#position, t, this.#up);
+    this.#target = t;
+    this.touch();
+  }
+
+  /** World → view matrix. */
+  viewMatrix(): mat4 {
+    return mat4.lookAt(mat4.create(), this.#position, this.#target, this.#up);
+  }
+
+  /** Records a change. */
+  protected touch(): void {
+    this.#version++;
+  }
+
+  /** Validates an aspect ratio for `projectionMatrix`. */
+  protected validateAspect(aspect: number): number {
+    return positiveNumber(this, 'projectionMatrix(aspect)', aspect);
+  }
+
+  #validateFar(far: number, near: number): number {
+    if (typeof far !== 'number' || !Number.isFinite(far) || far <= near) {
+      throw new InvalidValueError(this.label(), 'far', `expected finite number > near (${near}), got ${String(far)}`);
+    }
+    return far;
+  }
+
+  #checkOrientation(position: ReadonlyVec3, target: ReadonlyVec3, up: ReadonlyVec3): void {
+    const view = vec3.subtract(vec3.create(), target, position);
+    if (vec3.length(view) === 0) {
+      throw new InvalidValueError(this.label(), 'target', 'expected a point different from position');
+    }
+    const side = vec3.cross(vec3.create(), view, up);
+    if (vec3.length(side) <= 1e-12 * vec3.length(view) * vec3.length(up)) {
+      throw new InvalidValueError(this.label(), 'up', 'expected a direction not parallel to the view direction (target − position)');
+    }
+  }
+}
+
+/** Options of a perspective camera. */
+export interface PerspectiveCameraOptions extends CameraOptions {
+  /** Vertical field of view in radians, in (0, π); default π/3 (60°). */
+  fovY?: number;
+}
+
+/** A pinhole camera. */
+export class PerspectiveCamera extends Camera {
+  #fovY: number;
+
+  constructor(options: PerspectiveCameraOptions = {}) {
+    super(options);
+    this.#fovY = this.#validateFov(options.fovY ?? Math.PI / 3);
+  }
+
+  /** @inheritdoc */
+  get kind(): string {
+    return 'PerspectiveCamera';
+  }
+
+  /** @inheritdoc */
+  get orthographic(): boolean {
+    return false;
+  }
+
+  /** Vertical field of view in radians. */
+  get fovY(): number {
+    return this.#fovY;
+  }
+
+  set fovY(value: number) {
+    this.#fovY = this.#validateFov(value);
+    this.touch();
+  }
+
+  /** Standard OpenGL perspective projection (clip z −1…1). */
+  projectionMatrix(aspect: number): mat4 {
+    return mat4.perspective(mat4.create(), this.#fovY, this.validateAspect(aspect), this.near, this.far);
+  }
+
+  #validateFov(value: unknown): number {
+    if (typeof value !== 'number' || !(value > 0 && value < Math.PI)) {
+      throw new InvalidValueError(this.label(), 'fovY', `expected angle in radians in (0, π), got ${String(value)}`);
+    }
+    return value;
+  }
+}
+
+/** Options of an orthographic camera. */
+export interface OrthographicCameraOptions extends CameraOptions {
+  /** View volume in view space; defaults −1, 1, −1, 1. */
+  left?: number;
+  right?: number;
+  bottom?: number;
+  top?: number;
+  /**
+   * Widen or narrow left/right about their centre so that the volume has the
+   * viewport's aspect ratio (top/bottom stay). Default false: the volume is used as
+   * given, and a viewport of another shape stretches the image.
+   */
+  adaptToAspect?: boolean;
+}
+
+/** A parallel projection. */
+export class OrthographicCamera extends Camera {
+  #left: number;
+  #right: number;
+  #bottom: number;
+  #top: number;
+  #adaptToAspect: boolean;
+
+  constructor(options: OrthographicCameraOptions = {}) {
+    super(options);
+    [this.#left, this.#right, this.#bottom, this.#top] = this.#validateVolume(
+      options.left ?? -1, options.right ?? 1, options.bottom ?? -1, options.top ?? 1,
+    );
+    this.#adaptToAspect = booleanValue(this, 'adaptToAspect', options.adaptToAspect ?? false);
+  }
+
+  /** @inheritdoc */
+  get kind(): string {
+    return 'OrthographicCamera';
+  }
+
+  /** @inheritdoc */
+  get orthographic(): boolean {
+    return true;
+  }
+
+  /** Left side of the view volume. */
+  get left(): number {
+    return this.#left;
+  }
+
+  /** Right side of the view volume. */
+  get right(): number {
+    return this.#right;
+  }
+
+  /** Bottom of the view volume. */
+  get bottom(): number {
+    return this.#bottom;
+  }
+
+  /** Top of the view volume. */
+  get top(): number {
+    return this.#top;
+  }
+
+  /** Whether the horizontal extent follows the viewport's aspect ratio. */
+  get adaptToAspect(): boolean {
+    return this.#adaptToAspect;
+  }
+
+  set adaptToAspect(value: boolean) {
+    this.#adaptToAspect = booleanValue(this, 'adaptToAspect', value);
+    this.touch();
+  }
+
+  /** Sets the view volume. */
+  setVolume(left: number, right: number, bottom: number, top: number): void {
+    [this.#left, this.#right, this.#bottom, this.#top] = this.#validateVolume(left, right, bottom, top);
+    this.touch();
+  }
+
+  /** OpenGL orthographic projection; see `adaptToAspect` for what `aspect` does. */
+  projectionMatrix(aspect: number): mat4 {
+    const a = this.validateAspect(aspect);
+    let left = this.#left, right = this.#right;
+    if (this.#adaptToAspect) {
+      const centre = (left + right) / 2, half = ((this.#top - this.#bottom) * a) / 2;
+      left = centre - half;
+      right = centre + half;
+    }
+    return mat4.ortho(mat4.create(), left, right, this.#bottom, this.#top, this.near, this.far);
+  }
+
+  #validateVolume(left: number, right: number, bottom: number, top: number): [number, number, number, number] {
+    finiteNumber(this, 'left', left);
+    finiteNumber(this, 'right', right);
+    finiteNumber(this, 'bottom', bottom);
+    finiteNumber(this, 'top', top);
+    if (!(right > left)) throw new InvalidValueError(this.label(), 'right', `expected a number > left (${left}), got ${right}`);
+    if (!(top > bottom)) throw new InvalidValueError(this.label(), 'top', `expected a number > bottom (${bottom}), got ${top}`);
+    return [left, right, bottom, top];
+  }
+}

@@ -1,0 +1,34 @@
+/** The scene description (DESIGN §1): nodes, attributes, geometry, cameras and the scene file. */
+export { SceneNode, type NodeOptions } from './node.js';
+export { Group } from './group.js';
+export { Switch, type SwitchOptions } from './switch.js';
+export { Transform, type TransformParts } from './transform.js';
+export { Scene, type SceneOptions } from './scene.js';
+export { Shape, type ShapeOptions } from './shape.js';
+export { Attribute, type AttributeCategory, type AttributeMultiplicity } from './attribute.js';
+export { Material, MATERIAL_DEFAULTS, type MaterialOptions } from './material.js';
+export {
+  Texture, isTexturePixels,
+  type TextureColorSpace, type TextureFilter, type TextureImage, type TextureOptions, type TexturePixels,
+  type TextureSource, type TextureWrap,
+} from './texture.js';
+export {
+  AmbientLight, DirectionalLight, Light, PlacedLight, PointLight, SpotLight, distanceAttenuation,
+  type DirectionalLightOptions, type LightOptions, type PlacedLightOptions, type PointLightOptions, type SpotLightOptions,
+} from './light.js';
+export {
+  Camera, OrthographicCamera, PerspectiveCamera,
+  type CameraOptions, type OrthographicCameraOptions, type PerspectiveCameraOptions,
+} from './camera.js';
+export { Mesh, type Bounds, type GeneratorRecipe, type MeshData, type MeshTopology } from './mesh.js';
+export { Facet, type Plane } from './facet.js';
+export {
+  box, cone, cylinder, plane, sphere, torus,
+  type BoxOptions, type ConeOptions, type CylinderOptions, type GeneratorOptions, type PlaneOptions,
+  type SphereOptions, type TorusOptions,
+} from './generators.js';
+export { linearToSrgb, srgbColorToLinear, srgbToLinear, type Color3, type Color4 } from './color.js';
+export type { Vector3 } from './validation.js';
+export { BeaconError, GeometryError, InvalidValueError, SceneCycleError, SceneError, SceneFileError } from './errors.js';
+export { loadScene, saveScene, type JsonObject, type JsonValue, type LoadedScene } from './scene-file.js';
+export * from './builder.js';

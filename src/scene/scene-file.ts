@@ -1,0 +1,486 @@
+/**
+ * The JSON scene file: the scene description's vocabulary written down, so scenes
+ * can be written by hand, loaded, rendered by the CLI and diffed (DESIGN §1).
+ * Errors name the JSON path of the first problem, e.g.
+ * `scene.children[3].material.alpha: expected number in [0,1], got "x"`; unknown
+ * keys are errors so that typos never pass silently.
+ */
+import { mat4, quat, vec3 } from 'gl-matrix';
+import { Attribute } from './attribute.js';
+import { Camera, OrthographicCamera, PerspectiveCamera } from './camera.js';
+import { GeometryError, InvalidValueError, SceneError, SceneFileError } from './errors.js';
+import { Facet } from './facet.js';
+import { box, cone, cylinder, plane, sphere, torus } from './generators.js';
+import { Group } from './group.js';
+import { AmbientLight, DirectionalLight, Light, PlacedLight, PointLight, SpotLight } from './light.js';
+import { Material } from './material.js';
+import { Mesh } from './mesh.js';
+import type { SceneNode } from './node.js';
+import { Scene } from './scene.js';
+import { Shape } from './shape.js';
+import { Switch } from './switch.js';
+import { Texture, isTexturePixels } from './texture.js';
+import { Transform } from './transform.js';
+import { describe, direction3, finiteNumber, finiteNumbers, vector3 } from './validation.js';
+
+/** A JSON value. */
+export type JsonValue = null | boolean | number | string | JsonValue[] | { [key: string]: JsonValue };
+
+/** A JSON object. */
+export type JsonObject = { [key: string]: JsonValue };
+
+/** What `loadScene` returns. */
+export interface LoadedScene {
+  readonly scene: Scene;
+  /** The file's camera, if it has one. */
+  readonly camera?: Camera;
+}
+
+const NODE_TYPES = [
+  'group', 'switch', 'transform', 'shape', 'material', 'texture',
+  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'use',
+] as const;
+const GEOMETRY_TYPES = ['box', 'sphere', 'cylinder', 'cone', 'torus', 'plane', 'mesh'] as const;
+const CAMERA_TYPES = ['perspective', 'orthographic'] as const;
+
+const NODE_KEYS = ['type', 'id', 'name'];
+const LIGHT_KEYS = [...NODE_KEYS, 'color', 'intensity'];
+const KEYS: Record<string, readonly string[]> = {
+  'group': [...NODE_KEYS, 'children'],
+  'switch': [...NODE_KEYS, 'children', 'active'],
+  'transform': [...NODE_KEYS, 'translate', 'rotate', 'scale', 'matrix'],
+  'shape': [...NODE_KEYS, 'geometry', 'material', 'attributes'],
+  'material': [...NODE_KEYS, 'diffuse', 'specular', 'shininess', 'emissive', 'alpha', 'doubleSided'],
+  'texture': [...NODE_KEYS, 'width', 'height', 'data', 'colorSpace', 'wrap', 'filter', 'mipmaps'],
+  'ambient-light': LIGHT_KEYS,
+  'directional-light': [...LIGHT_KEYS, 'direction', 'beacon'],
+  'point-light': [...LIGHT_KEYS, 'position', 'range', 'beacon'],
+  'spot-light': [...LIGHT_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra', 'beacon'],
+  'use': ['type', 'ref'],
+  'box': ['type', 'name', 'size', 'width', 'height', 'depth'],
+  'sphere': ['type', 'name', 'radius', 'widthSegments', 'heightSegments'],
+  'cylinder': ['type', 'name', 'radius', 'height', 'radialSegments', 'capped'],
+  'cone': ['type', 'name', 'radius', 'height', 'radialSegments'],
+  'torus': ['type', 'name', 'radius', 'tube', 'radialSegments', 'tubularSegments'],
+  'plane': ['type', 'name', 'width', 'height', 'widthSegments', 'heightSegments'],
+  'mesh': ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'indices', 'facet'],
+  'perspective': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
+  'orthographic': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'left', 'right', 'bottom', 'top', 'adaptToAspect'],
+  'scene': ['name', 'background', 'camera', 'children'],
+};
+
+type Fields = Record<string, unknown>;
+
+/** Takes the value as the constructor's option type; the constructor validates it. */
+const as = <T>(value: unknown): T => value as T;
+
+function object(value: unknown, path: string): Fields {
+  if (typeof value !== 'object' || value === null || Array.isArray(value)) {
+    throw new SceneFileError(path, `expected an object, got ${describe(value)}`);
+  }
+  return value as Fields;
+}
+
+function array(value: unknown, path: string): unknown[] {
+  if (!Array.isArray(value)) throw new SceneFileError(path, `expected an array, got ${describe(value)}`);
+  return value;
+}
+
+function checkKeys(fields: Fields, path: string, keys: readonly string[]): void {
+  for (const [key, value] of Object.entries(fields)) {
+    if (!keys.includes(key)) throw new SceneFileError(`${path}.${key}`, `unknown key; expected one of ${keys.join(', ')}`);
+    if (value === null) throw new SceneFileError(`${path}.${key}`, 'null is not a value here; leave the key out for the default');
+  }
+}
+
+function typeOf(fields: Fields, path: string, known: readonly string[], what: string): string {
+  const type = fields.type;
+  if (typeof type !== 'string' || !known.includes(type)) {
+    const given = type === undefined ? 'missing' : `unknown ${what} type ${describe(type)}`;
+    throw new SceneFileError(`${path}.type`, `${given}; known types: ${known.join(', ')}`);
+  }
+  return type;
+}
+
+/** Runs a constructor, re-targeting its validation errors at the JSON path. */
+function construct<T>(path: string, make: () => T): T {
+  try {
+    return make();
+  } catch (error) {
+    if (error instanceof InvalidValueError) throw new SceneFileError(`${path}.${error.property}`, error.detail);
+    if (error instanceof GeometryError) throw new SceneFileError(path, error.message);
+    throw error;
+  }
+}
+
+function numbers(value: unknown, path: string, integers: boolean): number[] {
+  const list = array(value, path);
+  list.forEach((n, i) => {
+    const ok = typeof n === 'number' && (integers ? Number.isInteger(n) && n >= 0 : Number.isFinite(n));
+    if (!ok) throw new SceneFileError(`${path}[${i}]`, `expected ${integers ? 'integer ≥ 0' : 'finite number'}, got ${describe(n)}`);
+  });
+  return list as number[];
+}
+
+/** Reads one file; all state of one load. */
+class SceneLoader {
+  readonly #ids = new Map<string, { json: Fields; path: string; impliedType: string | undefined }>();
+  readonly #built = new Map<Fields, SceneNode>();
+  readonly #building = new Set<Fields>();
+  readonly #beacons: { light: PlacedLight; ref: unknown; path: string }[] = [];
+
+  load(json: unknown): LoadedScene {
+    const root = object(json, 'scene');
+    checkKeys(root, 'scene', KEYS['scene']!);
+    const list = root.children === undefined ? [] : array(root.children, 'scene.children');
+    this.#collectIds(list, 'scene.children');
+    const children = list.map((child, i) => this.#node(child, `scene.children[${i}]`));
+    const scene = construct('scene', () => new Scene(children, { name: as(root.name), background: as(root.background) }));
+    for (const { light, ref, path } of this.#beacons) {
+      const node = this.#reference(ref, path);
+      light.beacon = node;
+    }
+    const camera = root.camera === undefined ? undefined : this.#camera(root.camera, 'scene.camera');
+    return camera ? { scene, camera } : { scene };
+  }
+
+  /** Finds every `id` first, so `use` and `beacon` may refer forwards. */
+  #collectIds(list: unknown, path: string): void {
+    if (!Array.isArray(list)) return;
+    list.forEach((item, i) => this.#collectId(item, `${path}[${i}]`));
+  }
+
+  #collectId(item: unknown, path: string, impliedType?: string): void {
+    if (typeof item !== 'object' || item === null || Array.isArray(item)) return;
+    const fields = item as Fields;
+    if (typeof fields.id === 'string') {
+      const earlier = this.#ids.get(fields.id);
+      if (earlier) throw new SceneFileError(`${path}.id`, `duplicate id ${describe(fields.id)} (first used at ${earlier.path})`);
+      this.#ids.set(fields.id, { json: fields, path, impliedType });
+    }
+    this.#collectIds(fields.children, `${path}.children`);
+    this.#collectIds(fields.attributes, `${path}.attributes`);
+    this.#collectId(fields.material, `${path}.material`, 'material');
+  }
+
+  #reference(ref: unknown, path: string): SceneNode {
+    if (typeof ref !== 'string') throw new SceneFileError(path, `expected the id of a node (a string), got ${describe(ref)}`);
+    const entry = this.#ids.get(ref);
+    if (!entry) {
+      const known = [...this.#ids.keys()].map((id) => JSON.stringify(id)).join(', ') || 'none';
+      throw new SceneFileError(path, `no node has id ${describe(ref)}; ids in this file: ${known}`);
+    }
+    if (this.#building.has(entry.json)) {
+      throw new SceneFileError(path, `${describe(ref)} (${entry.path}) contains this reference, so using it here would create a cycle`);
+    }
+    return this.#node(entry.json, entry.path, entry.impliedType);
+  }
+
+  /** `impliedType` is the type a shorthand may leave out (a shape's `material`). */
+  #node(json: unknown, path: string, impliedType?: string): SceneNode {
+    const fields = object(json, path);
+    const type = fields.type === undefined && impliedType ? impliedType : typeOf(fields, path, NODE_TYPES, 'node');
+    checkKeys(fields, path, KEYS[type]!);
+    if (type === 'use') return this.#reference(fields.ref, `${path}.ref`);
+    const built = this.#built.get(fields);
+    if (built) return built;
+    if (fields.id !== undefined && typeof fields.id !== 'string') {
+      throw new SceneFileError(`${path}.id`, `expected string, got ${describe(fields.id)}`);
+    }
+    this.#building.add(fields);
+    const node = this.#build(type, fields, path);
+    this.#building.delete(fields);
+    this.#built.set(fields, node);
+    return node;
+  }
+
+  #build(type: string, f: Fields, path: string): SceneNode {
+    const name = as<string | undefined>(f.name);
+    switch (type) {
+      case 'group':
+        return construct(path, () => new Group(this.#children(f, path), { name }));
+      case 'switch': {
+        const children = this.#children(f, path);
+        return construct(path, () => new Switch(children, { name, active: as(f.active) }));
+      }
+      case 'transform':
+        return construct(path, () => new Transform(transformMatrix(f), { name }));
+      case 'shape':
+        return this.#shape(f, path);
+      case 'material':
+        return construct(path, () => new Material({ ...f, type: undefined, id: undefined } as never));
+      case 'texture':
+        return this.#texture(f, path);
+      case 'ambient-light':
+        return construct(path, () => new AmbientLight({ name, color: as(f.color), intensity: as(f.intensity) }));
+      default:
+        return this.#placedLight(type, f, path);
+    }
+  }
+
+  #children(f: Fields, path: string): SceneNode[] {
+    if (f.children === undefined) return [];
+    return array(f.children, `${path}.children`).map((child, i) => this.#node(child, `${path}.children[${i}]`));
+  }
+
+  #shape(f: Fields, path: string): Shape {
+    if (f.geometry === undefined) throw new SceneFileError(`${path}.geometry`, 'missing; a shape needs a geometry');
+    const geometry = loadGeometry(f.geometry, `${path}.geometry`);
+    const attributes = f.attributes === undefined ? [] : array(f.attributes, `${path}.attributes`).map((a, i) => {
+      const node = this.#node(a, `${path}.attributes[${i}]`);
+      if (!(node instanceof Attribute)) throw new SceneFileError(`${path}.attributes[${i}]`, `expected an attribute, got ${node.label()}`);
+      return node;
+    });
+    if (f.material !== undefined) {
+      // The shorthand may leave out `"type": "material"`.
+      const material = this.#node(f.material, `${path}.material`, 'material');
+      if (!(material instanceof Material)) throw new SceneFileError(`${path}.material`, `expected a material, got ${material.label()}`);
+      attributes.push(material);
+    }
+    return construct(path, () => new Shape(geometry, { name: as(f.name), attributes }));
+  }
+
+  #texture(f: Fields, path: string): Texture {
+    const width = as<number>(f.width), height = as<number>(f.height);
+    const bytes = f.data === undefined ? undefined : array(f.data, `${path}.data`);
+    bytes?.forEach((b, i) => {
+      if (typeof b !== 'number' || !Number.isInteger(b) || b < 0 || b > 255) {
+        throw new SceneFileError(`${path}.data[${i}]`, `expected integer in [0,255], got ${describe(b)}`);
+      }
+    });
+    if (!bytes) throw new SceneFileError(`${path}.data`, 'missing; give width × height × 4 RGBA bytes');
+    const data = Uint8Array.from(bytes as number[]);
+    return construct(path, () => new Texture({ width, height, data }, {
+      name: as(f.name), colorSpace: as(f.colorSpace), wrap: as(f.wrap), filter: as(f.filter), mipmaps: as(f.mipmaps),
+    }));
+  }
+
+  #placedLight(type: string, f: Fields, path: string): PlacedLight {
+    const common = { name: as<string>(f.name), color: as<[number, number, number]>(f.color), intensity: as<number>(f.intensity) };
+    const light = construct(path, (): PlacedLight => {
+      if (type === 'directional-light') return new DirectionalLight({ ...common, direction: as(f.direction) });
+      if (type === 'point-light') return new PointLight({ ...common, position: as(f.position), range: as(f.range) });
+      return new SpotLight({
+        ...common, position: as(f.position), range: as(f.range), direction: as(f.direction),
+        angle: as(f.angle), penumbra: as(f.penumbra),
+      });
+    });
+    if (f.beacon !== undefined) this.#beacons.push({ light, ref: f.beacon, path: `${path}.beacon` });
+    return light;
+  }
+
+  #camera(json: unknown, path: string): Camera {
+    const f = object(json, path);
+    const type = typeOf(f, path, CAMERA_TYPES, 'camera');
+    checkKeys(f, path, KEYS[type]!);
+    const options = { ...f, type: undefined } as never;
+    return construct(path, () => (type === 'perspective' ? new PerspectiveCamera(options) : new OrthographicCamera(options)));
+  }
+}
+
+/** translate × rotate × scale, or a full matrix. */
+function transformMatrix(f: Fields): mat4 {
+  if (f.matrix !== undefined) {
+    const other = ['translate', 'rotate', 'scale'].find((k) => f[k] !== undefined);
+    if (other) throw new InvalidValueError('transform', 'matrix', `cannot be combined with "${other}"; give either a matrix or translate/rotate/scale`);
+    return mat4.clone(finiteNumbers('transform', 'matrix', f.matrix, 16) as unknown as mat4);
+  }
+  const t = f.translate === undefined ? vec3.create() : vec3.clone(vector3('transform', 'translate', f.translate));
+  const r = quat.create();
+  if (f.rotate !== undefined) {
+    const rotate = f.rotate;
+    if (typeof rotate !== 'object' || rotate === null || Array.isArray(rotate)) {
+      throw new InvalidValueError('transform', 'rotate', `expected {"angle": radians, "axis": [x, y, z]}, got ${describe(rotate)}`);
+    }
+    const fields = rotate as Fields;
+    const extra = Object.keys(fields).find((k) => k !== 'angle' && k !== 'axis');
+    if (extra) throw new InvalidValueError('transform', `rotate.${extra}`, 'unknown key; expected one of angle, axis');
+    quat.setAxisAngle(r, direction3('transform', 'rotate.axis', fields.axis), finiteNumber('transform', 'rotate.angle', fields.angle));
+  }
+  const s = f.scale === undefined
+    ? vec3.fromValues(1, 1, 1)
+    : typeof f.scale === 'number'
+      ? vec3.clone(vector3('transform', 'scale', [f.scale, f.scale, f.scale]))
+      : vec3.clone(vector3('transform', 'scale', f.scale));
+  return mat4.fromRotationTranslationScale(mat4.create(), r, t, s);
+}
+
+function loadGeometry(json: unknown, path: string): Mesh {
+  const f = object(json, path);
+  const type = typeOf(f, path, GEOMETRY_TYPES, 'geometry');
+  checkKeys(f, path, KEYS[type]!);
+  const o = { ...f, type: undefined } as never;
+  switch (type) {
+    case 'box': return construct(path, () => box(o));
+    case 'sphere': return construct(path, () => sphere(o));
+    case 'cylinder': return construct(path, () => cylinder(o));
+    case 'cone': return construct(path, () => cone(o));
+    case 'torus': return construct(path, () => torus(o));
+    case 'plane': return construct(path, () => plane(o));
+    default: {
+      if (f.positions === undefined) throw new SceneFileError(`${path}.positions`, 'missing; a mesh needs positions');
+      const read = (key: string): number[] | undefined => (f[key] === undefined ? undefined : numbers(f[key], `${path}.${key}`, false));
+      const data = {
+        name: as<string | undefined>(f.name),
+        positions: read('positions')!,
+        normals: read('normals'),
+        uvs: read('uvs'),
+        tangents: read('tangents'),
+        indices: f.indices === undefined ? undefined : numbers(f.indices, `${path}.indices`, true),
+      };
+      if (f.facet !== undefined && typeof f.facet !== 'boolean') {
+        throw new SceneFileError(`${path}.facet`, `expected boolean, got ${describe(f.facet)}`);
+      }
+      return construct(path, () => (f.facet ? new Facet(data) : new Mesh(data)));
+    }
+  }
+}
+
+/**
+ * Reads a scene file (parsed JSON). Throws `SceneFileError` naming the JSON path of
+ * the first problem.
+ */
+export function loadScene(json: unknown): LoadedScene {
+  return new SceneLoader().load(json);
+}
+
+/** Writes one scene; all state of one save. */
+class SceneWriter {
+  readonly #ids = new Map<SceneNode, string>();
+  readonly #written = new Set<SceneNode>();
+
+  constructor(scene: Scene) {
+    const seen = new Map<SceneNode, number>();
+    const beacons: SceneNode[] = [];
+    const count = (node: SceneNode): void => {
+      const n = (seen.get(node) ?? 0) + 1;
+      seen.set(node, n);
+      if (n > 1) return;
+      if (node instanceof Group) node.children.forEach(count);
+      if (node instanceof Shape) node.attributes.forEach(count);
+      if (node instanceof PlacedLight && node.beacon) beacons.push(node.beacon);
+    };
+    scene.children.forEach(count);
+    for (const beacon of beacons) {
+      if (!seen.has(beacon)) throw new SceneError(`cannot save: beacon ${beacon.label()} is not in the scene`);
+    }
+    // Ids follow traversal order, so saving a loaded file again gives the same text.
+    const used = new Set<string>();
+    for (const [node, n] of seen) {
+      if (n < 2 && !beacons.includes(node)) continue;
+      let id = node.name && !used.has(node.name) ? node.name : `${node.kind.toLowerCase()}-${used.size + 1}`;
+      while (used.has(id)) id += "'";
+      used.add(id);
+      this.#ids.set(node, id);
+    }
+  }
+
+  node(node: SceneNode): JsonObject {
+    const id = this.#ids.get(node);
+    if (id !== undefined && this.#written.has(node)) return { type: 'use', ref: id };
+    this.#written.add(node);
+    const head: JsonObject = { type: typeName(node) };
+    if (id !== undefined) head.id = id;
+    if (node.name) head.name = node.name;
+    return { ...head, ...this.#body(node) };
+  }
+
+  #body(node: SceneNode): JsonObject {
+    if (node instanceof Switch) return { active: node.active, children: node.children.map((c) => this.node(c)) };
+    if (node instanceof Group) return { children: node.children.map((c) => this.node(c)) };
+    if (node instanceof Transform) return { matrix: Array.from(node.matrix) };
+    if (node instanceof Shape) {
+      const body: JsonObject = { geometry: saveGeometry(node.geometry) };
+      if (node.attributes.length > 0) body.attributes = node.attributes.map((a) => this.node(a));
+      return body;
+    }
+    if (node instanceof Material) {
+      return {
+        diffuse: [...node.diffuse], specular: [...node.specular], shininess: node.shininess,
+        emissive: [...node.emissive], alpha: node.alpha, doubleSided: node.doubleSided,
+      };
+    }
+    if (node instanceof Texture) {
+      const source = node.source;
+      if (!isTexturePixels(source)) {
+        throw new SceneError(`cannot save ${node.label()}: its source is a browser image; the scene file holds RGBA8 pixels only`);
+      }
+      return {
+        width: source.width, height: source.height, data: Array.from(source.data),
+        colorSpace: node.colorSpace, wrap: node.wrap, filter: node.filter, mipmaps: node.mipmaps,
+      };
+    }
+    if (node instanceof Light) return this.#light(node);
+    throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
+  }
+
+  #light(light: Light): JsonObject {
+    const body: JsonObject = { color: [...light.color], intensity: light.intensity };
+    if (light instanceof PointLight) Object.assign(body, { position: [...light.position], range: light.range });
+    if (light instanceof DirectionalLight || light instanceof SpotLight) body.direction = [...light.direction];
+    if (light instanceof SpotLight) Object.assign(body, { angle: light.angle, penumbra: light.penumbra });
+    if (light instanceof PlacedLight && light.beacon) body.beacon = this.#ids.get(light.beacon)!;
+    return body;
+  }
+}
+
+function typeName(node: SceneNode): string {
+  if (node instanceof Switch) return 'switch';
+  if (node instanceof Group) return 'group';
+  if (node instanceof Transform) return 'transform';
+  if (node instanceof Shape) return 'shape';
+  if (node instanceof Material) return 'material';
+  if (node instanceof Texture) return 'texture';
+  if (node instanceof AmbientLight) return 'ambient-light';
+  if (node instanceof DirectionalLight) return 'directional-light';
+  if (node instanceof SpotLight) return 'spot-light';
+  if (node instanceof PointLight) return 'point-light';
+  throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
+}
+
+function saveGeometry(mesh: Mesh): JsonObject {
+  const recipe = mesh.generator;
+  if (recipe) {
+    const json: JsonObject = { type: recipe.type, ...recipe.options };
+    if (mesh.name !== recipe.type) json.name = mesh.name;
+    return json;
+  }
+  const json: JsonObject = { type: 'mesh' };
+  if (mesh.name) json.name = mesh.name;
+  json.positions = Array.from(mesh.positions);
+  if (mesh.normals) json.normals = Array.from(mesh.normals);
+  if (mesh.uvs) json.uvs = Array.from(mesh.uvs);
+  if (mesh.tangents) json.tangents = Array.from(mesh.tangents);
+  if (mesh.indices) json.indices = Array.from(mesh.indices);
+  if (mesh instanceof Facet) json.facet = true;
+  return json;
+}
+
+function saveCamera(camera: Camera): JsonObject {
+  const json: JsonObject = { type: camera.orthographic ? 'orthographic' : 'perspective' };
+  if (camera.name) json.name = camera.name;
+  Object.assign(json, {
+    position: [...camera.position], target: [...camera.target], up: [...camera.up], near: camera.near, far: camera.far,
+  });
+  if (camera instanceof PerspectiveCamera) json.fovY = camera.fovY;
+  if (camera instanceof OrthographicCamera) {
+    Object.assign(json, { left: camera.left, right: camera.right, bottom: camera.bottom, top: camera.top, adaptToAspect: camera.adaptToAspect });
+  }
+  return json;
+}
+
+/**
+ * Writes a scene (and camera) as a JSON object that `loadScene` reads back to an
+ * equivalent scene: shared nodes are written once with an `id` and then `use`d,
+ * beacons get ids, generated meshes are written as their generator call. Throws
+ * `SceneError` for what the format cannot hold (browser images, unknown node kinds).
+ */
+export function saveScene(scene: Scene, camera?: Camera): JsonObject {
+  const writer = new SceneWriter(scene);
+  const json: JsonObject = {};
+  if (scene.name) json.name = scene.name;
+  json.background = [...scene.background];
+  if (camera) json.camera = saveCamera(camera);
+  json.children = scene.children.map((c) => writer.node(c));
+  return json;
+}

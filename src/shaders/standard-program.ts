@@ -1,0 +1,39 @@
+import { blinnPhongChunk } from './chunks/blinn-phong.js';
+import { colorSpaceChunk } from './chunks/color-space.js';
+import { standardFragmentChunk } from './chunks/standard-fragment.js';
+import { standardVertexChunk } from './chunks/standard-vertex.js';
+import { composeProgram, type ComposedProgram } from './composer.js';
+
+/** The features of the standard surface program; each combination is one program. */
+export interface StandardFeatures {
+  readonly directionalLights: number;
+  readonly pointLights: number;
+  readonly spotLights: number;
+  readonly diffuseMap: boolean;
+  readonly doubleSided: boolean;
+  /** `srgb` when writing an 8-bit display target, `linear` for float targets. */
+  readonly output: 'srgb' | 'linear';
+}
+
+/** The cache key of a feature set. */
+export function standardFeatureKey(f: StandardFeatures): string {
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}`;
+}
+
+/** Composes the standard Blinn-Phong program for a feature set. */
+export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
+  const defines = {
+    NUM_DIRECTIONAL_LIGHTS: f.directionalLights,
+    NUM_POINT_LIGHTS: f.pointLights,
+    NUM_SPOT_LIGHTS: f.spotLights,
+    USE_UV: f.diffuseMap,
+    USE_DIFFUSE_MAP: f.diffuseMap,
+    DOUBLE_SIDED: f.doubleSided,
+    OUTPUT_SRGB: f.output === 'srgb',
+  };
+  return composeProgram(
+    standardFeatureKey(f),
+    { defines, chunks: [standardVertexChunk] },
+    { defines, chunks: [colorSpaceChunk, blinnPhongChunk, standardFragmentChunk] },
+  );
+}

@@ -1,0 +1,272 @@
+/**
+ * The library in a real browser (Chromium, WebGL2 on SwiftShader, via puppeteer):
+ * the demos render a lit scene, the browser and headless-gl agree on the same scene
+ * file, and a lost context comes back with the same image. Needs an X display for the
+ * headless-gl half: run under xvfb-run (scripts/run-tests.mjs does).
+ */
+import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join } from 'node:path';
+import { after, before, describe, test } from 'node:test';
+import { fileURLToPath } from 'node:url';
+import { PNG } from 'pngjs';
+import puppeteer, { type Browser, type Page } from 'puppeteer-core';
+import { startServer } from '../scripts/static-server.mjs';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { loadScene } from '../src/scene/scene-file.js';
+import { StandardRenderer } from '../src/techniques/standard-renderer.js';
+import { compareImages, flipRows, outputDir, writePng, type Image } from './helpers/image-compare.js';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+const chromium = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
+
+// A scene file exercising every light type, smooth and faceted shapes, specular
+// highlights and a floor, so that differences between the two GL stacks show up.
+const crossBackendScene = {
+  background: [0.1, 0.1, 0.14, 1],
+  camera: { type: 'perspective', fovY: 0.8, near: 0.1, far: 50, position: [3.2, 3, 5.5], target: [0, 0.4, 0] },
+  children: [
+    { type: 'ambient-light', color: [0.6, 0.65, 0.8], intensity: 0.1 },
+    { type: 'directional-light', color: [1, 0.95, 0.85], intensity: 0.8, direction: [-0.3, -1, -0.6] },
+    { type: 'point-light', color: [0.3, 0.55, 1], intensity: 8, position: [-2, 1.8, 1.5] },
+    { type: 'spot-light', color: [1, 0.5, 0.2], intensity: 30, position: [2.5, 4, 1], direction: [-0.5, -1, -0.2], angle: 0.55, penumbra: 0.3 },
+    { type: 'group', children: [
+      { type: 'transform', rotate: { angle: -Math.PI / 2, axis: [1, 0, 0] } },
+      { type: 'shape', geometry: { type: 'plane', width: 8, height: 8 }, material: { diffuse: [0.7, 0.7, 0.68], specular: [0.1, 0.1, 0.1] } },
+    ] },
+    { type: 'group', children: [
+      { type: 'transform', translate: [-1.3, 0.5, 0] },
+      { type: 'shape', geometry: { type: 'box', size: 1 }, material: { diffuse: [0.85, 0.2, 0.18] } },
+    ] },
+    { type: 'group', children: [
+      { type: 'transform', translate: [0.3, 0.6, 0.9] },
+      { type: 'shape', geometry: { type: 'sphere', radius: 0.6, widthSegments: 48, heightSegments: 24 }, material: { diffuse: [0.9, 0.9, 0.9], specular: [0.6, 0.6, 0.6], shininess: 80 } },
+    ] },
+    { type: 'group', children: [
+      { type: 'transform', translate: [1.2, 0.7, -0.9] },
+      { type: 'shape', geometry: { type: 'torus', radius: 0.5, tube: 0.2 }, material: { diffuse: [0.95, 0.75, 0.15], specular: [0.5, 0.45, 0.3], shininess: 48 } },
+    ] },
+  ],
+};
+
+/** Everything a page reported that would mean it is broken. */
+interface PageProblems { readonly list: string[] }
+
+let server: { url: string; close(): Promise<void> };
+let browser: Browser;
+let userDataDir: string;
+
+before(async () => {
+  // Bundles from the current sources, so running this file alone never tests a stale build.
+  const build = spawnSync(process.execPath, [join(root, 'scripts', 'build-demos.mjs')], { encoding: 'utf8' });
+  assert.equal(build.status, 0, `building the demos failed:\n${build.stdout}${build.stderr}`);
+  server = await startServer({ port: 0, root: join(root, 'demos') });
+  userDataDir = mkdtempSync(join(tmpdir(), 'effectgraph-chromium-'));
+  browser = await puppeteer.launch({
+    executablePath: chromium,
+    headless: true,
+    userDataDir,
+    args: [
+      '--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync',
+      '--no-first-run', '--disable-quic', '--use-gl=angle', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
+    ],
+  });
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.close();
+  if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
+});
+
+/** Opens `path` on the test server, recording page errors, console errors and failed requests. */
+async function open(path: string, viewport = { width: 800, height: 600 }): Promise<{ page: Page; problems: PageProblems }> {
+  const page = await browser.newPage();
+  await page.setViewport(viewport);
+  const problems: PageProblems = { list: [] };
+  page.on('pageerror', (error) => problems.list.push(`page error: ${(error as Error).message ?? String(error)}`));
+  page.on('console', (message) => {
+    if (message.type() === 'error') problems.list.push(`console error: ${message.text()}`);
+  });
+  page.on('requestfailed', (request) => problems.list.push(`request failed: ${request.url()} (${request.failure()?.errorText})`));
+  page.on('response', (response) => {
+    if (response.status() >= 400) problems.list.push(`HTTP ${response.status()}: ${response.url()}`);
+  });
+  const response = await page.goto(new URL(path, server.url).href, { waitUntil: 'load' });
+  assert.equal(response?.status(), 200, `GET ${path}`);
+  return { page, problems };
+}
+
+function assertNoProblems(problems: PageProblems): void {
+  assert.deepEqual(problems.list, [], `the page reported problems:\n  ${problems.list.join('\n  ')}`);
+}
+
+/** Waits until the demo has drawn `count` more frames. */
+async function waitForFrames(page: Page, count: number): Promise<void> {
+  await page.waitForFunction('window.effectgraphDemo !== undefined', { timeout: 10_000 });
+  const start = await page.evaluate(() => window.effectgraphDemo!.frames);
+  await page.waitForFunction((n: number) => window.effectgraphDemo!.frames >= n, { timeout: 20_000 }, start + count);
+}
+
+/** Screenshot of the canvas as composited by the browser (top row first, like a PNG). */
+async function canvasScreenshot(page: Page): Promise<PNG> {
+  const canvas = await page.$('canvas');
+  assert.ok(canvas, 'the page has a canvas');
+  const bytes = await canvas.screenshot({ type: 'png' });
+  return PNG.sync.read(Buffer.from(bytes));
+}
+
+/** What an image of a lit scene should show: how much is not background, and how many hues. */
+interface SceneFigures {
+  /** Fraction of pixels that differ from the background colour by more than 6/255 in some channel. */
+  coverage: number;
+  /** Hue sectors (of 12) that hold at least 0.3 % of the pixels as saturated, lit colour. */
+  hues: number;
+  /** Luminance spread (90th − 10th percentile) of the non-background pixels, 0..255: shading, not flat fill. */
+  shadingSpread: number;
+}
+
+function sceneFigures(data: Uint8Array | Uint8ClampedArray, background: readonly number[]): SceneFigures {
+  const pixels = data.length / 4;
+  const bg = background.slice(0, 3).map((c) => Math.round(c * 255));
+  const hueCounts = new Array<number>(12).fill(0);
+  const luminances: number[] = [];
+  for (let i = 0; i < data.length; i += 4) {
+    const r = data[i]!, g = data[i + 1]!, b = data[i + 2]!;
+    if (Math.abs(r - bg[0]!) <= 6 && Math.abs(g - bg[1]!) <= 6 && Math.abs(b - bg[2]!) <= 6) continue;
+    luminances.push(0.2126 * r + 0.7152 * g + 0.0722 * b);
+    const max = Math.max(r, g, b), min = Math.min(r, g, b);
+    // Saturated and not too dark: a lit, coloured surface rather than grey floor or shadow.
+    if (max < 40 || (max - min) / max < 0.3) continue;
+    const d = max - min;
+    const hue = max === r ? ((g - b) / d + 6) % 6 : max === g ? (b - r) / d + 2 : (r - g) / d + 4;
+    hueCounts[Math.floor(hue * 2) % 12]!++;
+  }
+  luminances.sort((a, b) => a - b);
+  const at = (q: number) => luminances[Math.floor(q * (luminances.length - 1))] ?? 0;
+  return {
+    coverage: luminances.length / pixels,
+    hues: hueCounts.filter((n) => n >= pixels * 0.003).length,
+    shadingSpread: at(0.9) - at(0.1),
+  };
+}
+
+function decode(image: { pixels: string; width: number; height: number }): Image {
+  return { width: image.width, height: image.height, data: new Uint8Array(Buffer.from(image.pixels, 'base64')) };
+}
+
+describe('demos in Chromium', () => {
+  test('the gallery lists the basic demo and links to it', { timeout: 30_000 }, async () => {
+    const { page, problems } = await open('/');
+    const links = await page.$$eval('ul.demos a', (as) => as.map((a) => ({ href: a.getAttribute('href'), title: a.querySelector('h2')?.textContent, text: a.querySelector('p')?.textContent })));
+    console.log(`gallery: ${links.map((l) => `${l.title} (${l.href})`).join(', ')}`);
+    assert.ok(links.some((l) => l.href === 'basic/' && l.title && l.text), 'the gallery links to basic/ with a title and a description');
+    await Promise.all([page.waitForNavigation({ waitUntil: 'load' }), page.click('a[href="basic/"]')]);
+    assert.equal(new URL(page.url()).pathname, '/basic/');
+    await waitForFrames(page, 3);
+    assertNoProblems(problems);
+    await page.close();
+  });
+
+  test('the basic demo renders a lit scene continuously at the canvas size × devicePixelRatio', { timeout: 60_000 }, async () => {
+    const { page, problems } = await open('/basic/', { width: 800, height: 600 });
+    await waitForFrames(page, 5);
+    const state = await page.evaluate(() => {
+      const demo = window.effectgraphDemo!;
+      const canvas = document.querySelector('canvas')!;
+      return {
+        buffer: [canvas.width, canvas.height], css: [canvas.clientWidth, canvas.clientHeight], dpr: devicePixelRatio,
+        background: [...demo.scene.background], info: document.getElementById('info')!.textContent,
+      };
+    });
+    assert.deepEqual(state.buffer, state.css.map((c) => Math.round(c * state.dpr)), 'drawing buffer = CSS size × devicePixelRatio');
+    const started = Date.now();
+    await waitForFrames(page, 10);
+    const fps = await page.evaluate(() => document.getElementById('info')!.textContent);
+    console.log(`basic demo: ${state.buffer.join('×')}, 10 frames in ${Date.now() - started} ms, info line "${fps}"`);
+    assert.match(fps ?? '', /\d+ fps/, 'the info line shows the frame rate');
+
+    const shot = await canvasScreenshot(page);
+    writePng(join(outputDir, 'basic-demo.png'), { width: shot.width, height: shot.height, data: flipRows(shot.data, shot.width, shot.height) });
+    const figures = sceneFigures(shot.data, state.background);
+    console.log(`basic demo: ${(figures.coverage * 100).toFixed(1)}% non-background, ${figures.hues} lit hues, luminance spread ${figures.shadingSpread.toFixed(0)}/255`);
+    assert.ok(figures.coverage > 0.3, `at least 30% of the canvas shows the scene (got ${(figures.coverage * 100).toFixed(1)}%)`);
+    assert.ok(figures.hues >= 4, `at least 4 distinct lit hues (got ${figures.hues})`);
+    assert.ok(figures.shadingSpread > 40, `surfaces are shaded, not flat (luminance spread ${figures.shadingSpread.toFixed(0)})`);
+    assertNoProblems(problems);
+    await page.close();
+  });
+
+  test('the basic demo keeps rendering after its context is lost and restored', { timeout: 60_000 }, async () => {
+    const { page, problems } = await open('/basic/');
+    await waitForFrames(page, 3);
+    await page.evaluate(() => new Promise<void>((resolve) => {
+      const { device } = window.effectgraphDemo!;
+      const offLost = device.onLost(() => { offLost(); setTimeout(() => device.simulateContextRestore(), 100); });
+      const offRestored = device.onRestored(() => { offRestored(); resolve(); });
+      device.simulateContextLoss();
+    }));
+    await waitForFrames(page, 5);
+    const shot = await canvasScreenshot(page);
+    const background = await page.evaluate(() => [...window.effectgraphDemo!.scene.background]);
+    const figures = sceneFigures(shot.data, background);
+    console.log(`basic demo after restore: ${(figures.coverage * 100).toFixed(1)}% non-background, ${figures.hues} lit hues`);
+    assert.ok(figures.coverage > 0.3 && figures.hues >= 4, 'the scene is drawn again after the restore');
+    assertNoProblems(problems);
+    await page.close();
+  });
+});
+
+describe('the browser and headless-gl agree', () => {
+  // 256² keeps the base64 round trip and both renders well under a second.
+  const width = 256, height = 256;
+
+  test('one scene file renders the same in Chromium (SwiftShader) and in Node (headless-gl, llvmpipe)', { timeout: 60_000 }, async () => {
+    const { page, problems } = await open('/test-harness/');
+    await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+    const browserImage = decode(await page.evaluate((json, w, h) => window.renderSceneJSON(json, w, h), crossBackendScene, width, height));
+
+    const device = createHeadlessDevice(width, height);
+    const renderer = new StandardRenderer(device);
+    try {
+      const { scene, camera } = loadScene(crossBackendScene);
+      assert.ok(camera, 'the scene file has a camera');
+      renderer.render(scene, camera);
+      const nodeImage: Image = { width, height, data: device.readPixels(0, 0, width, height) };
+      const figures = sceneFigures(nodeImage.data, crossBackendScene.background);
+      assert.ok(figures.coverage > 0.3, `the reference scene covers the view (got ${(figures.coverage * 100).toFixed(1)}%)`);
+      // Measured (256², this scene): 98.0 % of pixels identical, 1.9 % off by 1/255 (lighting
+      // rounding), 7 edge pixels off by > 16 (coverage differs between SwiftShader and
+      // llvmpipe); pixelmatch t=0.1 flags 0.009 %, RMSE 1.27, max 189. Allowed: 0.1 %
+      // (10× headroom) and RMSE 3 (2×); max error is not bounded, edges may flip fully.
+      compareImages(browserImage, nodeImage, { name: 'cross-backend', threshold: 0.1, maxMismatchFraction: 0.001, maxRmse: 3 });
+    } finally {
+      renderer.dispose();
+      device.dispose();
+    }
+    assertNoProblems(problems);
+    await page.close();
+  });
+});
+
+describe('context loss in the browser', () => {
+  test('after loseContext/restoreContext the harness draws the same image with the same resources', { timeout: 60_000 }, async () => {
+    const { page, problems } = await open('/test-harness/');
+    await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+    const report = await page.evaluate((json, w, h) => window.contextLossRoundTrip(json, w, h), crossBackendScene, 128, 128);
+    console.log(`context loss: resources ${report.resourcesBefore} before, ${report.resourcesWhileLost} while lost, ${report.resourcesAfter} after; epoch ${report.epochBefore} → ${report.epochAfter}`);
+    assert.equal(report.epochAfter, report.epochBefore + 1, 'the device saw one restore');
+    assert.equal(report.resourcesWhileLost, 0, 'a lost context holds no resources');
+    assert.equal(report.resourcesAfter, report.resourcesBefore, 'the renderer recreated exactly what it had');
+    assert.ok(report.renderWhileLostIsQuiet, 'render() during the loss does not throw');
+    const beforeImage = decode(report.before);
+    const afterImage = decode(report.after);
+    assert.ok(sceneFigures(afterImage.data, crossBackendScene.background).coverage > 0.3, 'the image after the restore shows the scene');
+    // The same GL stack renders the same commands: anything but a bit-exact match would be a bug.
+    compareImages(afterImage, beforeImage, { name: 'context-loss-browser', threshold: 0, maxMismatchFraction: 0, maxRmse: 0, includeAA: true });
+    assertNoProblems(problems);
+    await page.close();
+  });
+});

@@ -1,0 +1,131 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import {
+  DirectionalLight, Group, Material, PerspectiveCamera, SceneFileError, Shape, Switch, Texture, Transform,
+  loadScene, saveScene, type JsonObject,
+} from '../src/scene/index.js';
+import { inspect } from '../src/techniques/inspection.js';
+
+function fails(json: unknown, message: string): void {
+  assert.throws(() => loadScene(json), (error: unknown) => {
+    assert.ok(error instanceof SceneFileError, `not a SceneFileError: ${String(error)}`);
+    assert.equal(error.message, message);
+    assert.equal(error.path, message.slice(0, message.indexOf(': ')));
+    return true;
+  });
+}
+
+const cube = { type: 'shape', geometry: { type: 'box' } };
+
+test('a wrong material value is reported with its JSON path', () => {
+  fails({
+    children: [
+      { type: 'group' },
+      { type: 'transform', translate: [0, 1, 0] },
+      cube,
+      { type: 'shape', geometry: { type: 'sphere' }, material: { alpha: 'x' } },
+    ],
+  }, 'scene.children[3].material.alpha: expected number in [0,1], got "x"');
+});
+
+test('values deep inside are reported with their path', () => {
+  fails({ children: [{ type: 'group', children: [{ type: 'directional-light', color: [1, 2, 0] }] }] },
+    'scene.children[0].children[0].color: expected sRGB colour [r, g, b] with components in [0,1], got [1, 2, 0]');
+  fails({ children: [{ type: 'shape', geometry: { type: 'sphere', radius: -2 } }] },
+    'scene.children[0].geometry.radius: expected positive finite number, got -2');
+  fails({ children: [{ type: 'transform', rotate: { angle: 1, axis: [0, 0, 0] } }] },
+    'scene.children[0].rotate.axis: expected non-zero [x, y, z] of finite numbers, got [0, 0, 0]');
+  fails({ camera: { type: 'perspective', near: 0 } }, 'scene.camera.near: expected positive finite number, got 0');
+  fails({ children: [{ type: 'shape', geometry: { type: 'mesh', positions: [0, 0, 0, 1, 0, 0, 0, 'a', 0] } }] },
+    'scene.children[0].geometry.positions[7]: expected finite number, got "a"');
+  fails({ children: [{ type: 'shape', geometry: { type: 'mesh', name: 'tri', positions: [0, 0, 0, 1, 0, 0, 0, 1, 0], indices: [0, 1, 5] } }] },
+    'scene.children[0].geometry: mesh "tri": index 2 is 5, out of range for 3 vertices');
+  fails({ children: [{ type: 'texture', width: 1, height: 1, data: [0, 0, 0, 256] }] },
+    'scene.children[0].data[3]: expected integer in [0,255], got 256');
+  fails({ children: [{ type: 'switch', active: 3, children: [cube] }] },
+    'scene.children[0].active: expected integer in [-1,0], got 3');
+});
+
+test('an unknown type lists the known ones', () => {
+  fails({ children: [{ type: 'lite' }] },
+    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, use');
+  fails({ children: [{ type: 'shape', geometry: { type: 'teapot' } }] },
+    'scene.children[0].geometry.type: unknown geometry type "teapot"; known types: box, sphere, cylinder, cone, torus, plane, mesh');
+  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, use');
+});
+
+test('an unknown key is an error naming the key', () => {
+  fails({ children: [{ type: 'material', difuse: [1, 0, 0] }] },
+    'scene.children[0].difuse: unknown key; expected one of type, id, name, diffuse, specular, shininess, emissive, alpha, doubleSided');
+  fails({ backgroud: [0, 0, 0, 1] }, 'scene.backgroud: unknown key; expected one of name, background, camera, children');
+  fails({ children: [{ type: 'transform', matrix: new Array(16).fill(0), scale: 2 }] },
+    'scene.children[0].matrix: cannot be combined with "scale"; give either a matrix or translate/rotate/scale');
+});
+
+test('use shares a subgraph (a DAG) and beacons resolve, also forwards', () => {
+  const { scene } = loadScene({
+    children: [
+      { type: 'directional-light', name: 'sun', beacon: 'pivot', direction: [0, 0, -1] },
+      { type: 'group', id: 'lamp', children: [{ type: 'material', id: 'red', diffuse: [1, 0, 0] }, cube] },
+      { type: 'transform', id: 'pivot', rotate: { angle: Math.PI / 2, axis: [0, 1, 0] } },
+      { type: 'use', ref: 'lamp' },
+      { type: 'shape', geometry: { type: 'cone' }, attributes: [{ type: 'use', ref: 'red' }] },
+    ],
+  });
+  const [sun, lamp, pivot, again, coneShape] = scene.children;
+  assert.equal(again, lamp);
+  assert.ok(sun instanceof DirectionalLight && sun.beacon === pivot);
+  assert.ok(coneShape instanceof Shape && lamp instanceof Group && coneShape.attributes[0] === lamp.children[0]);
+  const light = inspect(scene).lights[0]!;
+  assert.ok(Math.abs(light.worldDirection![0] + 1) < 1e-6, `direction ${Array.from(light.worldDirection!)}`);
+});
+
+test('bad references are reported', () => {
+  fails({ children: [{ type: 'use', ref: 'nothing' }] }, 'scene.children[0].ref: no node has id "nothing"; ids in this file: none');
+  fails({ children: [{ type: 'group', id: 'g', children: [{ type: 'use', ref: 'g' }] }] },
+    'scene.children[0].children[0].ref: "g" (scene.children[0]) contains this reference, so using it here would create a cycle');
+  fails({ children: [{ type: 'group', id: 'g' }, { type: 'group', id: 'g' }] },
+    'scene.children[1].id: duplicate id "g" (first used at scene.children[0])');
+  fails({ children: [{ type: 'point-light', beacon: 'missing' }] },
+    'scene.children[0].beacon: no node has id "missing"; ids in this file: none');
+});
+
+test('save then load gives an equivalent scene', () => {
+  const json: JsonObject = {
+    name: 'demo',
+    background: [0.1, 0.2, 0.3, 1],
+    camera: { type: 'perspective', fovY: 0.8, near: 0.5, far: 50, position: [0, 2, 8], target: [0, 0, 0], up: [0, 1, 0] },
+    children: [
+      { type: 'ambient-light', color: [0.2, 0.2, 0.2], intensity: 0.5 },
+      { type: 'spot-light', name: 'spot', position: [0, 5, 0], direction: [0, -1, 0], angle: 0.4, penumbra: 0.3, range: 20, beacon: 'arm' },
+      { type: 'texture', width: 1, height: 2, data: [255, 0, 0, 255, 0, 255, 0, 255], wrap: 'clamp', colorSpace: 'linear' },
+      { type: 'group', id: 'arm', children: [
+        { type: 'transform', translate: [1, 2, 3], rotate: { angle: 0.5, axis: [1, 0, 0] }, scale: 2 },
+        { type: 'shape', name: 'ball', geometry: { type: 'sphere', radius: 0.7, widthSegments: 10 }, material: { alpha: 0.5, diffuse: [1, 0, 0] } },
+      ] },
+      { type: 'switch', active: 1, children: [{ type: 'use', ref: 'arm' }, { type: 'shape', geometry: { type: 'plane', width: 3 } }] },
+      { type: 'shape', geometry: { type: 'mesh', name: 'tri', positions: [0, 0, 0, 1, 0, 0, 0, 1, 0], indices: [0, 1, 2] } },
+    ],
+  };
+  const first = loadScene(json);
+  const saved = saveScene(first.scene, first.camera);
+  const second = loadScene(JSON.parse(JSON.stringify(saved)));
+  assert.deepEqual(saveScene(second.scene, second.camera), saved, 'save is a fixpoint after one round');
+
+  const s = second.scene;
+  assert.equal(s.name, 'demo');
+  assert.deepEqual(s.background, [0.1, 0.2, 0.3, 1]);
+  assert.ok(second.camera instanceof PerspectiveCamera && second.camera.fovY === 0.8 && second.camera.far === 50);
+  const [, spot, texture, arm, sw, tri] = s.children;
+  assert.ok(texture instanceof Texture && texture.wrap === 'clamp' && texture.colorSpace === 'linear' && texture.height === 2);
+  assert.ok(sw instanceof Switch && sw.active === 1 && sw.children[0] === arm, 'shared subgraph stays shared');
+  assert.ok(spot instanceof DirectionalLight === false && (spot as { beacon?: unknown }).beacon === arm);
+  const ball = (arm as Group).children[1] as Shape;
+  assert.equal(ball.material?.alpha, 0.5);
+  assert.deepEqual(ball.geometry.generator, { type: 'sphere', options: { radius: 0.7, widthSegments: 10, heightSegments: 16 } });
+  const t1 = ((first.scene.children[3] as Group).children[0] as Transform).matrix;
+  const t2 = ((arm as Group).children[0] as Transform).matrix;
+  assert.deepEqual(Array.from(t2), Array.from(t1));
+  assert.equal((tri as Shape).geometry.triangleCount, 1);
+  assert.ok(first.scene.children[3] instanceof Group && (first.scene.children[3].children[1] as Shape).material instanceof Material);
+});

@@ -1,0 +1,135 @@
+import assert from 'node:assert/strict';
+import { after, describe, test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { OrthographicCamera } from '../src/scene/camera.js';
+import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
+import { plane } from '../src/scene/generators.js';
+import { AmbientLight, DirectionalLight, PointLight, SpotLight } from '../src/scene/light.js';
+import { Material } from '../src/scene/material.js';
+import { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
+import { Texture } from '../src/scene/texture.js';
+import type { SceneNode } from '../src/scene/node.js';
+import { StandardRenderer } from '../src/techniques/standard-renderer.js';
+
+// A 16×16 orthographic view of a 4×4 floor plane in z = 0 facing +Z: pixel (i, j)
+// sees world point (x, y, 0) with x = -1 + (i + 0.5)/8, so every expected value
+// below is computed by hand from the Blinn-Phong formula, independently of GLSL.
+const size = 16;
+const device = createHeadlessDevice(size, size);
+const renderer = new StandardRenderer(device);
+after(() => { renderer.dispose(); device.dispose(); });
+const camera = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+
+const worldX = (i: number) => -1 + (i + 0.5) * (2 / size);
+const encode = (linear: number) => Math.round(255 * linearToSrgb(Math.min(1, Math.max(0, linear))));
+
+function renderFloor(material: Material, ...lights: SceneNode[]): Uint8Array {
+  const scene = new Scene([...lights, new Shape(plane({ width: 4, height: 4 }), { attributes: [material] })]);
+  renderer.render(scene, camera);
+  return device.readPixels();
+}
+
+/** Compares every pixel's RGB with `expected(x, y)` (linear), printing the worst error. */
+function expectPixels(name: string, pixels: Uint8Array, expected: (x: number, y: number) => [number, number, number], tolerance: number): void {
+  let worst = 0;
+  let where = '';
+  for (let j = 0; j < size; j++) {
+    for (let i = 0; i < size; i++) {
+      const want = expected(worldX(i), worldX(j)).map(encode);
+      for (let c = 0; c < 3; c++) {
+        const err = Math.abs(pixels[(j * size + i) * 4 + c]! - want[c]!);
+        if (err > worst) { worst = err; where = `pixel (${i}, ${j}) channel ${c}: got ${pixels[(j * size + i) * 4 + c]}, want ${want[c]}`; }
+      }
+    }
+  }
+  console.log(`${name}: max error ${worst}/255 over ${size * size} pixels${worst ? ` (${where})` : ''}`);
+  assert.ok(worst <= tolerance, `${name}: max error ${worst}/255 exceeds ${tolerance} at ${where}`);
+}
+
+const diffuse = [0.6, 0.4, 0.2] as const;
+const kd = diffuse.map(srgbToLinear);
+
+describe('standard Blinn-Phong lighting against hand-computed values', () => {
+  test('ambient + a directional light at 45°: kd × (ambient + cos 45°)', () => {
+    const pixels = renderFloor(
+      new Material({ diffuse, specular: [0, 0, 0] }),
+      new AmbientLight({ intensity: 0.1 }),
+      new DirectionalLight({ direction: [-1, 0, -1] }),
+    );
+    const k = 0.1 + Math.SQRT1_2;
+    expectPixels('directional 45°', pixels, () => [kd[0]! * k, kd[1]! * k, kd[2]! * k], 1);
+  });
+
+  test('a point light falls off with the inverse square of distance and the cosine', () => {
+    const pixels = renderFloor(
+      new Material({ diffuse: [1, 1, 1], specular: [0, 0, 0] }),
+      new PointLight({ position: [0, 0, 1], intensity: 0.8, color: [1, 0.5, 0.25] }),
+    );
+    const color = [1, 0.5, 0.25].map(srgbToLinear);
+    expectPixels('point light', pixels, (x, y) => {
+      const d2 = x * x + y * y + 1;
+      const e = 0.8 * (1 / Math.sqrt(d2)) / d2;
+      return [color[0]! * e, color[1]! * e, color[2]! * e];
+    }, 1);
+  });
+
+  test('specular: a light behind an orthographic viewer gives kd + ks (H = N)', () => {
+    const pixels = renderFloor(
+      new Material({ diffuse: [0.3, 0.3, 0.3], specular: [0.5, 0.5, 0.5], shininess: 8 }),
+      new DirectionalLight({ direction: [0, 0, -1], intensity: 0.6 }),
+    );
+    const v = 0.6 * (srgbToLinear(0.3) + srgbToLinear(0.5));
+    expectPixels('specular', pixels, () => [v, v, v], 1);
+  });
+
+  test('a spot light lights inside its cone only', () => {
+    // Spot 1 unit above the plane, half-angle 20°: radius tan 20° ≈ 0.364 on the plane.
+    const pixels = renderFloor(
+      new Material({ diffuse: [1, 1, 1], specular: [0, 0, 0] }),
+      new AmbientLight({ intensity: 0.05 }),
+      new SpotLight({ position: [0, 0, 1], direction: [0, 0, -1], angle: (20 * Math.PI) / 180, penumbra: 0, intensity: 0.5 }),
+    );
+    const radius = Math.tan((20 * Math.PI) / 180);
+    let inside = 0;
+    expectPixels('spot light', pixels, (x, y) => {
+      const r = Math.hypot(x, y);
+      // Pixels right at the cone's edge are skipped: the ramp there is 1e-4 wide in cos.
+      if (Math.abs(r - radius) < 0.02) return decodePixel(pixels, x, y);
+      const d2 = r * r + 1;
+      const e = 0.05 + (r < radius ? (0.5 / Math.sqrt(d2)) / d2 : 0);
+      if (r < radius) inside++;
+      return [e, e, e];
+    }, 1);
+    assert.ok(inside >= 4, `the cone covers ${inside} pixel centres`);
+  });
+
+  test('sRGB texels come out unchanged through linear shading (exact transfer functions)', () => {
+    // A 2×2 texture under ambient light 1 and a white material: output = texel.
+    const texels = [10, 60, 128, 255, 200, 30, 90, 255, 255, 255, 255, 255, 0, 1, 2, 255];
+    const texture = new Texture({ width: 2, height: 2, data: new Uint8Array(texels) }, { filter: 'nearest', mipmaps: false, wrap: 'clamp' });
+    const scene = new Scene([
+      new AmbientLight({ intensity: 1 }),
+      texture,
+      new Shape(plane({ width: 2, height: 2 }), { material: { diffuse: [1, 1, 1], specular: [0, 0, 0] } }),
+    ]);
+    renderer.render(scene, camera);
+    const pixels = device.readPixels();
+    let worst = 0;
+    for (let j = 0; j < size; j++) {
+      for (let i = 0; i < size; i++) {
+        const t = ((j < size / 2 ? 0 : 1) * 2 + (i < size / 2 ? 0 : 1)) * 4;
+        for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(pixels[(j * size + i) * 4 + c]! - texels[t + c]!));
+      }
+    }
+    console.log(`sRGB texture round trip: max error ${worst}/255`);
+    assert.ok(worst <= 1, `texels changed by up to ${worst}/255`);
+  });
+});
+
+function decodePixel(pixels: Uint8Array, x: number, y: number): [number, number, number] {
+  const i = Math.round((x + 1) * (size / 2) - 0.5);
+  const j = Math.round((y + 1) * (size / 2) - 0.5);
+  const p = (j * size + i) * 4;
+  return [srgbToLinear(pixels[p]! / 255), srgbToLinear(pixels[p + 1]! / 255), srgbToLinear(pixels[p + 2]! / 255)];
+}
