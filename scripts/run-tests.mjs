@@ -1,6 +1,7 @@
 #!/usr/bin/env node
-// Runs every test file with node's test runner, under Xvfb when no X display is
-// present (headless-gl needs one). `--update-golden` rewrites the golden images.
+// Builds the library (the CLI and README tests run dist/ as a user would), then runs
+// every test file with node's test runner, under Xvfb when no X display is present
+// (headless-gl needs one). `--update-golden` rewrites the golden images.
 import { spawnSync } from 'node:child_process';
 import { readdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
@@ -14,6 +15,9 @@ const only = args.filter((a) => !a.startsWith('--'));
 const files = only.length > 0
   ? only
   : readdirSync(join(root, 'test')).filter((f) => f.endsWith('.test.ts')).sort().map((f) => join('test', f));
+
+const build = spawnSync(process.execPath, [join(root, 'node_modules', 'typescript', 'bin', 'tsc'), '-p', 'tsconfig.json'], { cwd: root, stdio: 'inherit' });
+if (build.status !== 0) process.exit(build.status ?? 1);
 
 const nodeArgs = ['--import', 'tsx', '--test', '--test-concurrency=2', ...files];
 const [cmd, cmdArgs] = env.DISPLAY

@@ -13,12 +13,16 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const quiet = process.argv.includes('--quiet');
 const log = (msg) => { if (!quiet) console.log(`[setup] ${msg}`); };
 
-const aptPackages = [
+// `npm start` only bundles and serves the gallery: it needs npm packages, not the
+// headless-gl build, Xvfb or Chromium, which only the tests and benchmarks use.
+const forStart = process.argv.includes('--start');
+const aptPackages = forStart ? [] : [
   'build-essential', 'python3', 'pkg-config', 'libxi-dev', 'libglew-dev', 'xvfb', 'xauth',
-  'libgl1-mesa-dri', 'libegl1-mesa', 'chromium',
+  'libgl1-mesa-dri', 'libegl1', 'libegl-mesa0', 'chromium',
 ];
 
 function missingAptPackages() {
+  if (aptPackages.length === 0) return [];
   const out = spawnSync('dpkg-query', ['-W', '-f=${Package} ${db:Status-Status}\n', ...aptPackages], { encoding: 'utf8' });
   const installed = new Set(out.stdout.split('\n').filter((l) => l.endsWith(' installed')).map((l) => l.split(' ')[0]));
   return aptPackages.filter((p) => !installed.has(p));
@@ -42,8 +46,13 @@ function ensureAptPackages() {
   run('apt-get', ['install', '-y', '-qq', ...missing], { env });
 }
 
-// Native addons build against the distribution's Node headers, not a downloaded tarball.
-const nodeGypEnv = () => (existsSync('/usr/include/node/node.h') ? { npm_config_nodedir: '/usr' } : {});
+// Native addons build against the running Node's own headers: node-gyp would
+// otherwise download a header tarball, which a machine without network cannot.
+function nodeHeadersDir() {
+  const prefix = join(dirname(process.execPath), '..');
+  if (existsSync(join(prefix, 'include', 'node', 'node.h'))) return prefix;
+  throw new Error(`setup: no Node headers at ${join(prefix, 'include', 'node')}; use a Node ${process.version} installation that ships its headers in include/node, as the official packages and tarballs do`);
+}
 
 function ensureNpmDependencies() {
   const lock = join(root, 'package-lock.json');
@@ -56,7 +65,7 @@ function ensureNpmDependencies() {
   // Scripts are skipped: the only native package is gl, built below with its fix;
   // its own install script would first try a prebuilt download that cannot work here.
   const args = existsSync(lock) ? ['ci', '--ignore-scripts'] : ['install', '--ignore-scripts'];
-  run('npm', [...args, '--no-audit', '--no-fund'], { env: { ...process.env, ...nodeGypEnv() } });
+  run('npm', [...args, '--no-audit', '--no-fund']);
 }
 
 const glDir = join(root, 'node_modules', 'gl');
@@ -83,12 +92,11 @@ function ensureHeadlessGl() {
   if (existsSync(glBinary) && existsSync(glStamp) && readFileSync(glStamp, 'utf8') === hash) return;
   writeFileSync(glSource, patched);
   const nodeGyp = join(root, 'node_modules', 'node-gyp', 'bin', 'node-gyp.js');
-  const nodedir = existsSync('/usr/include/node/node.h') ? ['--nodedir=/usr'] : [];
-  run(process.execPath, [nodeGyp, 'rebuild', ...nodedir], { cwd: glDir });
+  run(process.execPath, [nodeGyp, 'rebuild', `--nodedir=${nodeHeadersDir()}`], { cwd: glDir });
   writeFileSync(glStamp, hash);
 }
 
 ensureAptPackages();
 ensureNpmDependencies();
-ensureHeadlessGl();
+if (!forStart) ensureHeadlessGl();
 log('ready');

@@ -6,13 +6,12 @@
  */
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 import { PNG } from 'pngjs';
-import puppeteer, { type Browser, type Page } from 'puppeteer-core';
+import type { Page } from 'puppeteer-core';
+import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/static-server.mjs';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadScene } from '../src/scene/scene-file.js';
@@ -20,7 +19,6 @@ import { StandardRenderer } from '../src/techniques/standard-renderer.js';
 import { compareImages, flipRows, outputDir, writePng, type Image } from './helpers/image-compare.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const chromium = process.env.CHROMIUM_PATH ?? '/usr/bin/chromium';
 
 // A scene file exercising every light type, smooth and faceted shapes, specular
 // highlights and a floor, so that differences between the two GL stacks show up.
@@ -55,35 +53,24 @@ const crossBackendScene = {
 interface PageProblems { readonly list: string[] }
 
 let server: { url: string; close(): Promise<void> };
-let browser: Browser;
-let userDataDir: string;
+let chromium: RunningChromium;
 
 before(async () => {
   // Bundles from the current sources, so running this file alone never tests a stale build.
   const build = spawnSync(process.execPath, [join(root, 'scripts', 'build-demos.mjs')], { encoding: 'utf8' });
   assert.equal(build.status, 0, `building the demos failed:\n${build.stdout}${build.stderr}`);
   server = await startServer({ port: 0, root: join(root, 'demos') });
-  userDataDir = mkdtempSync(join(tmpdir(), 'effectgraph-chromium-'));
-  browser = await puppeteer.launch({
-    executablePath: chromium,
-    headless: true,
-    userDataDir,
-    args: [
-      '--no-sandbox', '--disable-background-networking', '--disable-component-update', '--disable-sync',
-      '--no-first-run', '--disable-quic', '--use-gl=angle', '--use-angle=swiftshader', '--enable-unsafe-swiftshader',
-    ],
-  });
+  chromium = await launchChromium();
 });
 
 after(async () => {
-  await browser?.close();
+  await chromium?.close();
   await server?.close();
-  if (userDataDir) rmSync(userDataDir, { recursive: true, force: true });
 });
 
 /** Opens `path` on the test server, recording page errors, console errors and failed requests. */
 async function open(path: string, viewport = { width: 800, height: 600 }): Promise<{ page: Page; problems: PageProblems }> {
-  const page = await browser.newPage();
+  const page = await chromium.browser.newPage();
   await page.setViewport(viewport);
   const problems: PageProblems = { list: [] };
   page.on('pageerror', (error) => problems.list.push(`page error: ${(error as Error).message ?? String(error)}`));

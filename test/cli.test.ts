@@ -26,14 +26,14 @@ describe('effectgraph render (CLI)', () => {
     const image = readPng(out);
     assert.equal(image.width, 320);
     assert.equal(image.height, 240);
-    expectMatchesGolden(image, 'basic-scene', { threshold: 0.1, maxMismatchFraction: 0.001 });
+    expectMatchesGolden(image, 'basic-scene', { threshold: 0.1, maxMismatchFraction: 0.001, maxRmse: 1.5 });
 
     // The CLI is a thin shell: the library renders the same pixels in-process.
     const device = createHeadlessDevice(320, 240);
     const { scene, camera } = loadScene(JSON.parse(readFileSync(sceneFile, 'utf8')));
     const renderer = new StandardRenderer(device);
     renderer.render(scene, camera!);
-    compareImages({ width: 320, height: 240, data: device.readPixels() }, image, { name: 'cli-vs-library', threshold: 0 });
+    compareImages({ width: 320, height: 240, data: device.readPixels() }, image, { name: 'cli-vs-library', threshold: 0, includeAA: true, maxRmse: 0 });
     renderer.dispose();
     device.dispose();
   });

@@ -13,6 +13,17 @@ const closedGenerators = {
   'default torus': () => torus(),
 };
 
+// Tessellation makes the meshes a little smaller than the solids they approximate.
+const analyticVolume: Record<string, number> = {
+  box: 2 * 1 * 0.5,
+  sphere: (4 / 3) * Math.PI,
+  cylinder: Math.PI * 0.25 * 2,
+  cone: (Math.PI * 0.25 * 1) / 3,
+  torus: 2 * Math.PI * Math.PI * 1 * 0.25 * 0.25,
+  'default sphere': (4 / 3) * Math.PI * 0.5 ** 3,
+  'default torus': 2 * Math.PI * Math.PI * 0.35 * 0.15 * 0.15,
+};
+
 const vertex = (array: Float32Array, i: number, size = 3) => Array.from(array.subarray(size * i, size * i + 3)) as [number, number, number];
 
 for (const [name, make] of Object.entries(closedGenerators)) {
@@ -38,6 +49,21 @@ for (const [name, make] of Object.entries(closedGenerators)) {
       assert.ok(vec3.dot(face, average) > 0, `triangle ${t} winds clockwise seen from outside`);
     }
     assert.equal(mesh.topology().degenerateTriangles, 0);
+  });
+
+  test(`${name} encloses a positive volume (faces wind outwards), close to the analytic one`, () => {
+    // Divergence theorem: V = Σ (a · (b × c)) / 6 over CCW-outward triangles.
+    const mesh = make();
+    const p = mesh.positions;
+    let volume = 0;
+    for (let t = 0; t < mesh.triangleCount; t++) {
+      const [a, b, c] = [0, 1, 2].map((k) => vertex(p, mesh.vertexIndex(3 * t + k)));
+      volume += vec3.dot(a!, vec3.cross(vec3.create(), b!, c!)) / 6;
+    }
+    const expected = analyticVolume[name]!;
+    console.log(`${name}: mesh volume ${volume.toFixed(4)}, analytic ${expected.toFixed(4)}`);
+    assert.ok(volume > 0, `${name} is inside out (volume ${volume})`);
+    assert.ok(Math.abs(volume - expected) / expected < 0.25, `${name}: volume ${volume} is far from ${expected}`);
   });
 
   test(`${name} has unit normals and unit tangents orthogonal to them`, () => {

@@ -21,5 +21,5 @@ test('the README usage example runs and draws the scene it describes', () => {
   const run = spawnSync(process.execPath, ['example.mjs'], { cwd: dir, encoding: 'utf8' });
   assert.equal(run.status, 0, `the example failed:\n${run.stderr}`);
   const image = readPng(join(dir, 'out.png'));
-  expectMatchesGolden(image, 'readme-example', { threshold: 0.1, maxMismatchFraction: 0.001 });
+  expectMatchesGolden(image, 'readme-example', { threshold: 0.1, maxMismatchFraction: 0.001, maxRmse: 1.5 });
 });

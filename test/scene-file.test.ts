@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  DirectionalLight, Group, Material, PerspectiveCamera, SceneFileError, Shape, Switch, Texture, Transform,
+  DirectionalLight, Group, Material, Mesh, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
   loadScene, saveScene, type JsonObject,
 } from '../src/scene/index.js';
 import { inspect } from '../src/techniques/inspection.js';
@@ -128,4 +128,17 @@ test('save then load gives an equivalent scene', () => {
   assert.deepEqual(Array.from(t2), Array.from(t1));
   assert.equal((tri as Shape).geometry.triangleCount, 1);
   assert.ok(first.scene.children[3] instanceof Group && (first.scene.children[3].children[1] as Shape).material instanceof Material);
+});
+
+test('constructors refuse unknown options with a hint instead of silently using defaults', () => {
+  const cases: Array<[() => unknown, RegExp]> = [
+    [() => new Material({ color: [1, 0, 0] } as never), /Material #\d+\.color: is not an option; the base colour is "diffuse"/],
+    [() => new Material({ opacity: 0.5 } as never), /opacity: is not an option; use "alpha"/],
+    [() => new DirectionalLight({ position: [0, 5, 0] } as never), /DirectionalLight #\d+\.position: is not an option; a directional light has no position/],
+    [() => new PointLight({ distance: 4 } as never), /PointLight #\d+\.distance: is not an option; use "range"/],
+    [() => new SpotLight({ anlge: 0.3 } as never), /SpotLight #\d+\.anlge: is not an option \(known: .*angle/],
+    [() => new Shape(box(), { materal: {} } as never), /Shape #\d+\.materal: is not an option/],
+    [() => new Mesh(box() as never), /new Mesh\(\) takes vertex data, not a Mesh/],
+  ];
+  for (const [make, message] of cases) assert.throws(make, message);
 });

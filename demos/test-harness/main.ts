@@ -5,6 +5,8 @@
  * so both backends' images compare without conversion.
  */
 import { StandardRenderer, createBrowserDevice, loadScene, type Camera, type Scene } from '../../src/index.js';
+import { depthConventionNames, supportsDepthConvention } from '../../src/techniques/depth-convention.js';
+import { zFightCamera, zFightFraction, zFightRatios, zFightScene, zFightSeparations } from '../../test/helpers/depth-precision.js';
 
 /** One rendered image as it crosses the puppeteer boundary. */
 export interface HarnessImage {
@@ -29,8 +31,21 @@ export interface ContextLossReport {
   epochAfter: number;
 }
 
+/** What `depthPrecisionTable` reports: the z-fighting measurement of test/extreme-cases.test.ts, in the browser. */
+export interface DepthPrecisionReport {
+  /** The convention the renderer chose here, and its `explain()` text. */
+  chosen: string;
+  explain: string;
+  ratios: number[];
+  /** Fraction of wrong-surface pixels per ratio, for each convention and separation. */
+  rows: { convention: string; separation: number; fractions: number[]; covered: number[] }[];
+}
+
 declare global {
   interface Window {
+    depthPrecisionTable(width: number, height: number): DepthPrecisionReport;
+    /** Median ms per frame (render + 1-pixel read) of a scene file under each supported depth convention. */
+    frameTimeByConvention(json: unknown, width: number, height: number, frames: number): Record<string, number>;
     renderSceneJSON(json: unknown, width: number, height: number): HarnessImage;
     contextLossRoundTrip(json: unknown, width: number, height: number): Promise<ContextLossReport>;
     /** Set once the functions above exist. */
@@ -99,6 +114,50 @@ window.contextLossRoundTrip = async (json, width, height) => {
     before, after, resourcesBefore, resourcesWhileLost, resourcesAfter: device.resources.count(),
     renderWhileLostIsQuiet, epochBefore, epochAfter: device.epoch,
   };
+};
+
+window.depthPrecisionTable = (width, height) => {
+  if (device.width !== width || device.height !== height) device.resize(width, height);
+  const rows: DepthPrecisionReport['rows'] = [];
+  for (const separation of zFightSeparations) {
+    for (const convention of depthConventionNames.filter((n) => supportsDepthConvention(n, device.capabilities))) {
+      const r = new StandardRenderer(device, { depthConvention: convention });
+      try {
+        const figures = zFightRatios.map((ratio) => {
+          r.render(zFightScene(separation), zFightCamera(ratio));
+          return zFightFraction(device.readPixels(0, 0, width, height));
+        });
+        rows.push({ convention, separation, fractions: figures.map((f) => f.fraction), covered: figures.map((f) => f.covered) });
+      } finally {
+        r.dispose();
+      }
+    }
+  }
+  return { chosen: renderer.depthConvention.name, explain: renderer.explain(), ratios: [...zFightRatios], rows };
+};
+
+window.frameTimeByConvention = (json, width, height, frames) => {
+  const { scene, camera } = load(json);
+  if (device.width !== width || device.height !== height) device.resize(width, height);
+  const result: Record<string, number> = {};
+  for (const convention of depthConventionNames.filter((n) => supportsDepthConvention(n, device.capabilities))) {
+    const r = new StandardRenderer(device, { depthConvention: convention });
+    try {
+      const times: number[] = [];
+      for (let i = 0; i <= frames; i++) {
+        const started = performance.now();
+        r.render(scene, camera);
+        // gl.finish() does not block in Chrome; a 1-pixel read does (shared/platform.md).
+        device.readPixels(0, 0, 1, 1);
+        if (i > 0) times.push(performance.now() - started);
+      }
+      times.sort((a, b) => a - b);
+      result[convention] = times[Math.floor(times.length / 2)]!;
+    } finally {
+      r.dispose();
+    }
+  }
+  return result;
 };
 
 window.harnessReady = true;

@@ -2,6 +2,14 @@ import { FramebufferIncompleteError, GLError } from './errors.js';
 import { GpuResource, type ResourceOwner } from './resources.js';
 import { GpuTexture, isDepthFormat, type TextureFormat } from './texture.js';
 
+/** Depth (and stencil) attachment formats. */
+export type DepthFormat = 'depth24' | 'depth24-stencil8' | 'depth32f' | 'depth32f-stencil8';
+
+/** Whether a depth format carries an 8-bit stencil too. */
+export function hasStencil(format: DepthFormat): boolean {
+  return format === 'depth24-stencil8' || format === 'depth32f-stencil8';
+}
+
 /** How a render target is created. */
 export interface RenderTargetOptions {
   width: number;
@@ -9,7 +17,7 @@ export interface RenderTargetOptions {
   /** One texture per colour attachment (MRT); an empty list makes a depth-only target. */
   color?: TextureFormat[];
   /** Depth (and stencil) attachment: a sampleable texture or a renderbuffer. */
-  depth?: { format: 'depth24' | 'depth24-stencil8' | 'depth32f'; sampled?: boolean; compare?: boolean } | null;
+  depth?: { format: DepthFormat; sampled?: boolean; compare?: boolean } | null;
   label?: string;
 }
 
@@ -42,7 +50,7 @@ export class RenderTarget extends GpuResource {
     const depth = options.depth === undefined ? { format: 'depth24-stencil8' as const } : options.depth;
     this.depthTexture = null;
     if (depth) {
-      const attachment = depth.format === 'depth24-stencil8' ? gl.DEPTH_STENCIL_ATTACHMENT : gl.DEPTH_ATTACHMENT;
+      const attachment = hasStencil(depth.format) ? gl.DEPTH_STENCIL_ATTACHMENT : gl.DEPTH_ATTACHMENT;
       if (depth.sampled) {
         this.depthTexture = new GpuTexture(owner, {
           width, height, format: depth.format, filter: 'nearest', compare: depth.compare ?? false, label: `${label} depth`,
@@ -51,12 +59,12 @@ export class RenderTarget extends GpuResource {
       } else {
         this.depthRenderbuffer = gl.createRenderbuffer();
         gl.bindRenderbuffer(gl.RENDERBUFFER, this.depthRenderbuffer);
-        const internal = depth.format === 'depth24' ? gl.DEPTH_COMPONENT24
-          : depth.format === 'depth32f' ? gl.DEPTH_COMPONENT32F : gl.DEPTH24_STENCIL8;
+        const internal = { 'depth24': gl.DEPTH_COMPONENT24, 'depth32f': gl.DEPTH_COMPONENT32F,
+          'depth24-stencil8': gl.DEPTH24_STENCIL8, 'depth32f-stencil8': gl.DEPTH32F_STENCIL8 }[depth.format];
         gl.renderbufferStorage(gl.RENDERBUFFER, internal, width, height);
         gl.framebufferRenderbuffer(gl.FRAMEBUFFER, attachment, gl.RENDERBUFFER, this.depthRenderbuffer);
         gl.bindRenderbuffer(gl.RENDERBUFFER, null);
-        this.byteSize = width * height * 4;
+        this.byteSize = width * height * (depth.format === 'depth32f-stencil8' ? 8 : 4);
       }
     }
     const buffers = this.colorTextures.map((_, i) => gl.COLOR_ATTACHMENT0 + i);

@@ -7,6 +7,9 @@
 /** Depth and stencil comparison functions. */
 export type CompareFunc = 'never' | 'less' | 'equal' | 'lequal' | 'greater' | 'notequal' | 'gequal' | 'always';
 
+/** Clip-space depth range: OpenGL's default −1…1 or Direct3D's 0…1 (`EXT_clip_control`). */
+export type ClipDepth = 'negative-one-to-one' | 'zero-to-one';
+
 /** Stencil operations. */
 export type StencilOp = 'keep' | 'zero' | 'replace' | 'incr' | 'incr-wrap' | 'decr' | 'decr-wrap' | 'invert';
 
@@ -34,6 +37,12 @@ export interface RenderState {
     readonly func: CompareFunc;
     readonly write: boolean;
     readonly range: readonly [number, number];
+    /**
+     * Clip-space depth range (`EXT_clip_control`): `zero-to-one` is what reversed-Z
+     * needs for full float precision; only contexts with the extension accept it.
+     * Absent means `negative-one-to-one`, the WebGL default.
+     */
+    readonly clip?: ClipDepth;
   };
   readonly stencil: {
     readonly test: boolean;
@@ -84,7 +93,7 @@ export interface RenderStateChange {
 /** The WebGL defaults; the viewport is the drawing buffer's size. */
 export function defaultRenderState(width: number, height: number): RenderState {
   return {
-    depth: { test: false, func: 'less', write: true, range: [0, 1] },
+    depth: { test: false, func: 'less', write: true, range: [0, 1], clip: 'negative-one-to-one' },
     stencil: {
       test: false,
       funcFront: ['always', 0, 0xff], funcBack: ['always', 0, 0xff],

@@ -1,6 +1,7 @@
+import { GLError } from './errors.js';
 import {
   defaultRenderState, mergeRenderState, RenderStateStackError,
-  type BlendEquation, type BlendFactor, type CompareFunc, type RenderState, type RenderStateChange,
+  type BlendEquation, type BlendFactor, type ClipDepth, type CompareFunc, type RenderState, type RenderStateChange,
   type RenderStateStack, type StencilOp,
 } from './render-state.js';
 
@@ -13,6 +14,7 @@ export class StateCache implements RenderStateStack {
   private readonly stack: RenderState[] = [];
   private applied: RenderState;
   private top: RenderState;
+  private clipControl: ClipControlExtension | null | undefined;
 
   constructor(private gl: WebGL2RenderingContext, width: number, height: number) {
     this.top = defaultRenderState(width, height);
@@ -60,6 +62,7 @@ export class StateCache implements RenderStateStack {
   /** After context restore: a new GL context has WebGL defaults, send everything again. */
   rebind(gl: WebGL2RenderingContext): void {
     this.gl = gl;
+    this.clipControl = undefined;
     this.sendAll(this.top);
   }
 
@@ -69,6 +72,8 @@ export class StateCache implements RenderStateStack {
     gl.depthFunc(compare(gl, state.depth.func));
     gl.depthMask(state.depth.write);
     gl.depthRange(state.depth.range[0], state.depth.range[1]);
+    const clip = state.depth.clip ?? 'negative-one-to-one';
+    if (clip !== 'negative-one-to-one' || this.clipExtension()) this.sendClip(clip);
     setCap(gl, gl.STENCIL_TEST, state.stencil.test);
     this.sendStencil(state);
     gl.colorMask(...state.colorMask);
@@ -92,6 +97,8 @@ export class StateCache implements RenderStateStack {
       if (next.depth.func !== prev.depth.func) gl.depthFunc(compare(gl, next.depth.func));
       if (next.depth.write !== prev.depth.write) gl.depthMask(next.depth.write);
       if (!same(next.depth.range, prev.depth.range)) gl.depthRange(next.depth.range[0], next.depth.range[1]);
+      const clip = next.depth.clip ?? 'negative-one-to-one';
+      if (clip !== (prev.depth.clip ?? 'negative-one-to-one')) this.sendClip(clip);
     }
     if (next.stencil !== prev.stencil) {
       if (next.stencil.test !== prev.stencil.test) setCap(gl, gl.STENCIL_TEST, next.stencil.test);
@@ -117,6 +124,19 @@ export class StateCache implements RenderStateStack {
     this.applied = next;
   }
 
+  private clipExtension(): ClipControlExtension | null {
+    if (this.clipControl === undefined) this.clipControl = this.gl.getExtension('EXT_clip_control') as ClipControlExtension | null;
+    return this.clipControl;
+  }
+
+  private sendClip(clip: ClipDepth): void {
+    const ext = this.clipExtension();
+    if (!ext) {
+      throw new GLError(`depth.clip "${clip}" needs EXT_clip_control, which this context lacks; choose the depth convention from device.capabilities`);
+    }
+    ext.clipControlEXT(ext.LOWER_LEFT_EXT, clip === 'zero-to-one' ? ext.ZERO_TO_ONE_EXT : ext.NEGATIVE_ONE_TO_ONE_EXT);
+  }
+
   private sendStencil(next: RenderState, prev?: RenderState): void {
     const { gl } = this;
     const s = next.stencil;
@@ -140,6 +160,14 @@ export class StateCache implements RenderStateStack {
     }
     if (!p || !same(b.color, p.color)) gl.blendColor(...b.color);
   }
+}
+
+/** The part of `EXT_clip_control` the cache uses (not in TypeScript's DOM library yet). */
+interface ClipControlExtension {
+  readonly LOWER_LEFT_EXT: GLenum;
+  readonly NEGATIVE_ONE_TO_ONE_EXT: GLenum;
+  readonly ZERO_TO_ONE_EXT: GLenum;
+  clipControlEXT(origin: GLenum, depth: GLenum): void;
 }
 
 function same(a: readonly unknown[], b: readonly unknown[]): boolean {

@@ -2,7 +2,7 @@ import { GLError } from './errors.js';
 import { GpuResource, type ResourceOwner } from './resources.js';
 
 /** Texel formats the layer creates. `srgba8` decodes sRGB to linear on sampling. */
-export type TextureFormat = 'rgba8' | 'srgba8' | 'rgba16f' | 'rgba32f' | 'r32f' | 'depth24' | 'depth24-stencil8' | 'depth32f';
+export type TextureFormat = 'rgba8' | 'srgba8' | 'rgba16f' | 'rgba32f' | 'r32f' | 'depth24' | 'depth24-stencil8' | 'depth32f' | 'depth32f-stencil8';
 
 /** How a texture is created. */
 export interface TextureOptions {
@@ -31,12 +31,13 @@ function formatInfo(gl: WebGL2RenderingContext, f: TextureFormat): FormatInfo {
     case 'depth24': return { internal: gl.DEPTH_COMPONENT24, format: gl.DEPTH_COMPONENT, type: gl.UNSIGNED_INT, bytes: 4 };
     case 'depth24-stencil8': return { internal: gl.DEPTH24_STENCIL8, format: gl.DEPTH_STENCIL, type: gl.UNSIGNED_INT_24_8, bytes: 4 };
     case 'depth32f': return { internal: gl.DEPTH_COMPONENT32F, format: gl.DEPTH_COMPONENT, type: gl.FLOAT, bytes: 4 };
+    case 'depth32f-stencil8': return { internal: gl.DEPTH32F_STENCIL8, format: gl.DEPTH_STENCIL, type: gl.FLOAT_32_UNSIGNED_INT_24_8_REV, bytes: 8 };
   }
 }
 
 /** True for the formats that can be a depth attachment. */
 export function isDepthFormat(f: TextureFormat): boolean {
-  return f === 'depth24' || f === 'depth24-stencil8' || f === 'depth32f';
+  return f === 'depth24' || f === 'depth24-stencil8' || f === 'depth32f' || f === 'depth32f-stencil8';
 }
 
 /** A 2D texture. */

@@ -1,11 +1,28 @@
 /**
  * Cameras. Not nodes: a scene is viewed by a camera, the same scene by several.
- * Matrices follow OpenGL conventions: right-handed view space looking down −Z, clip
- * space −1…1 in x, y and z.
+ * View space is right-handed, looking down −Z. Matrices are float64 so that the
+ * renderer can subtract the eye position before anything is rounded to float32
+ * (DESIGN §5). The projection's depth mapping is chosen by the renderer's depth
+ * convention; by default it is OpenGL's (near → −1, far → +1).
  */
 import { mat4, vec3, type ReadonlyVec3 } from 'gl-matrix';
 import { InvalidValueError } from './errors.js';
 import { booleanValue, finiteNumber, positiveNumber, stringValue, vector3, type Vector3 } from './validation.js';
+
+/**
+ * Where a projection puts the near and far planes in normalised device depth:
+ * OpenGL's default is `{ near: -1, far: 1 }`; reversed-Z with clip control is
+ * `{ near: 1, far: 0 }`. `infiniteFar` drops the far plane of a perspective
+ * projection (depth then tends to `far` at infinity); orthographic ones ignore it.
+ */
+export interface DepthMapping {
+  readonly near: number;
+  readonly far: number;
+  readonly infiniteFar?: boolean;
+}
+
+/** OpenGL's depth mapping: near → −1, far → +1. */
+export const openGLDepth: DepthMapping = Object.freeze({ near: -1, far: 1 });
 
 /** Placement options shared by all cameras. */
 export interface CameraOptions {
@@ -50,8 +67,8 @@ export abstract class Camera {
   /** Whether the projection is parallel (one view direction instead of an eye point). */
   abstract get orthographic(): boolean;
 
-  /** The projection matrix for a viewport of the given width / height. */
-  abstract projectionMatrix(aspect: number): mat4;
+  /** The projection matrix (float64) for a viewport of width / height `aspect`, with the given depth mapping. */
+  abstract projectionMatrix(aspect: number, depth?: DepthMapping): mat4;
 
   /** `Kind "name"` or `Kind` when unnamed. */
   label(): string {
@@ -118,9 +135,9 @@ export abstract class Camera {
     this.touch();
   }
 
-  /** World → view matrix. */
+  /** World → view matrix, float64 (its translation is large when the eye is far from the origin). */
   viewMatrix(): mat4 {
-    return mat4.lookAt(mat4.create(), this.#position, this.#target, this.#up);
+    return mat4.lookAt(new Float64Array(16), this.#position, this.#target, this.#up);
   }
 
   /** Records a change. */
@@ -187,9 +204,16 @@ export class PerspectiveCamera extends Camera {
     this.touch();
   }
 
-  /** Standard OpenGL perspective projection (clip z −1…1). */
-  projectionMatrix(aspect: number): mat4 {
-    return mat4.perspective(mat4.create(), this.#fovY, this.validateAspect(aspect), this.near, this.far);
+  /** Perspective projection; clip w is the distance in front of the eye, depth follows `depth`. */
+  projectionMatrix(aspect: number, depth: DepthMapping = openGLDepth): mat4 {
+    const out = mat4.perspective(new Float64Array(16), this.#fovY, this.validateAspect(aspect), this.near, this.far);
+    // z_clip = a·z_view + b with w_clip = −z_view, so NDC depth = −a + b/distance;
+    // a and b solve NDC(near) = depth.near and NDC(far) = depth.far (far → ∞ if infinite).
+    const n = this.near, f = this.far;
+    const b = depth.infiniteFar ? (depth.near - depth.far) * n : ((depth.near - depth.far) * n * f) / (f - n);
+    out[10] = b / n - depth.near;
+    out[14] = b;
+    return out;
   }
 
   #validateFov(value: unknown): number {
@@ -277,8 +301,8 @@ export class OrthographicCamera extends Camera {
     this.touch();
   }
 
-  /** OpenGL orthographic projection; see `adaptToAspect` for what `aspect` does. */
-  projectionMatrix(aspect: number): mat4 {
+  /** Orthographic projection; see `adaptToAspect` for what `aspect` does. Depth is linear in distance. */
+  projectionMatrix(aspect: number, depth: DepthMapping = openGLDepth): mat4 {
     const a = this.validateAspect(aspect);
     let left = this.#left, right = this.#right;
     if (this.#adaptToAspect) {
@@ -286,7 +310,12 @@ export class OrthographicCamera extends Camera {
       left = centre - half;
       right = centre + half;
     }
-    return mat4.ortho(mat4.create(), left, right, this.#bottom, this.#top, this.near, this.far);
+    const out = mat4.ortho(new Float64Array(16), left, right, this.#bottom, this.#top, this.near, this.far);
+    // NDC depth = −a·distance + b, through depth.near at near and depth.far at far.
+    const slope = (depth.near - depth.far) / (this.far - this.near);
+    out[10] = slope;
+    out[14] = depth.near + slope * this.near;
+    return out;
   }
 
   #validateVolume(left: number, right: number, bottom: number, top: number): [number, number, number, number] {

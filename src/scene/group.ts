@@ -6,7 +6,7 @@
 import { dependents } from './change-tracking.js';
 import { SceneCycleError } from './errors.js';
 import { SceneNode, type NodeOptions } from './node.js';
-import { integerInRange, invalid } from './validation.js';
+import { integerInRange, invalid, knownOptions } from './validation.js';
 
 /** A hierarchical node whose children are evaluated in order. */
 export class Group extends SceneNode {
@@ -14,6 +14,7 @@ export class Group extends SceneNode {
 
   constructor(children: readonly SceneNode[] = [], options: NodeOptions = {}) {
     super(options);
+    if (new.target === Group) knownOptions(this, options, ['name']);
     this.#attach(children);
   }
 

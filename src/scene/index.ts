@@ -17,8 +17,8 @@ export {
   type DirectionalLightOptions, type LightOptions, type PlacedLightOptions, type PointLightOptions, type SpotLightOptions,
 } from './light.js';
 export {
-  Camera, OrthographicCamera, PerspectiveCamera,
-  type CameraOptions, type OrthographicCameraOptions, type PerspectiveCameraOptions,
+  Camera, OrthographicCamera, PerspectiveCamera, openGLDepth,
+  type CameraOptions, type DepthMapping, type OrthographicCameraOptions, type PerspectiveCameraOptions,
 } from './camera.js';
 export { Mesh, type Bounds, type GeneratorRecipe, type MeshData, type MeshTopology } from './mesh.js';
 export { Facet, type Plane } from './facet.js';
@@ -32,3 +32,5 @@ export type { Vector3 } from './validation.js';
 export { BeaconError, GeometryError, InvalidValueError, SceneCycleError, SceneError, SceneFileError } from './errors.js';
 export { loadScene, saveScene, type JsonObject, type JsonValue, type LoadedScene } from './scene-file.js';
 export * from './builder.js';
+export { Silhouette, type SilhouetteOptions } from './silhouette.js';
+export { ColorFilter, GlobalEffect, GreyscaleFilter, SepiaFilter, type ColorFilterOptions } from './global-effects.js';

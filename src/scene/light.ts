@@ -9,7 +9,7 @@ import { dependents } from './change-tracking.js';
 import { Attribute } from './attribute.js';
 import { color3, type Color3 } from './color.js';
 import { SceneNode, type NodeOptions } from './node.js';
-import { direction3, invalid, nonNegativeNumber, numberInRange, vector3, type Vector3 } from './validation.js';
+import { direction3, invalid, knownOptions, nonNegativeNumber, numberInRange, vector3, type Vector3 } from './validation.js';
 
 /** Options every light takes. */
 export interface LightOptions extends NodeOptions {
@@ -24,6 +24,9 @@ export interface PlacedLightOptions extends LightOptions {
   /** Node whose world frame `position`/`direction` are given in. */
   beacon?: SceneNode;
 }
+
+const LIGHT_KEYS = ['name', 'color', 'intensity'];
+const PLACED_KEYS = [...LIGHT_KEYS, 'beacon'];
 
 /** The common part of all lights. */
 export abstract class Light extends Attribute {
@@ -67,6 +70,7 @@ export abstract class Light extends Attribute {
 export class AmbientLight extends Light {
   constructor(options: LightOptions = {}) {
     super(options);
+    knownOptions(this, options, LIGHT_KEYS);
   }
 
   /** @inheritdoc */
@@ -117,6 +121,7 @@ export class DirectionalLight extends PlacedLight {
 
   constructor(options: DirectionalLightOptions = {}) {
     super(options);
+    knownOptions(this, options, [...PLACED_KEYS, 'direction'], { position: 'a directional light has no position; it shines along "direction"', target: 'give "direction"' });
     this.#direction = direction3(this, 'direction', options.direction ?? [0, -1, 0]);
   }
 
@@ -164,6 +169,7 @@ export class PointLight extends PlacedLight {
 
   constructor(options: PointLightOptions = {}) {
     super(options);
+    if (new.target === PointLight) knownOptions(this, options, [...PLACED_KEYS, 'position', 'range'], { distance: 'use "range"', decay: 'falloff is inverse-square, windowed by "range"' });
     this.#position = vector3(this, 'position', options.position ?? [0, 0, 0]);
     this.#range = nonNegativeNumber(this, 'range', options.range ?? 0);
   }
@@ -212,6 +218,7 @@ export class SpotLight extends PointLight {
 
   constructor(options: SpotLightOptions = {}) {
     super(options);
+    knownOptions(this, options, [...PLACED_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra'], { distance: 'use "range"', target: 'give "direction"' });
     this.#direction = direction3(this, 'direction', options.direction ?? [0, -1, 0]);
     this.#angle = this.#validateAngle(options.angle ?? Math.PI / 6);
     this.#penumbra = numberInRange(this, 'penumbra', options.penumbra ?? 0.1, 0, 1);

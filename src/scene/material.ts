@@ -5,7 +5,7 @@
 import { Attribute } from './attribute.js';
 import { color3, srgbColorToLinear, type Color3 } from './color.js';
 import type { NodeOptions } from './node.js';
-import { booleanValue, nonNegativeNumber, numberInRange } from './validation.js';
+import { booleanValue, knownOptions, nonNegativeNumber, numberInRange } from './validation.js';
 
 /** Material parameters; every one is optional. */
 export interface MaterialOptions extends NodeOptions {
@@ -50,6 +50,10 @@ export class Material extends Attribute {
 
   constructor(options: MaterialOptions = {}) {
     super(options);
+    knownOptions(this, options, ['name', 'diffuse', 'specular', 'shininess', 'emissive', 'alpha', 'doubleSided'], {
+      color: 'the base colour is "diffuse" (sRGB)', opacity: 'use "alpha"', transparent: 'set "alpha" below 1',
+      map: 'textures are attributes: put a Texture before the shape', side: 'use "doubleSided: true"',
+    });
     const d = MATERIAL_DEFAULTS;
     this.#diffuse = color3(this, 'diffuse', options.diffuse ?? d.diffuse);
     this.#specular = color3(this, 'specular', options.specular ?? d.specular);

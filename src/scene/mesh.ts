@@ -6,7 +6,7 @@
 import { vec3, type ReadonlyVec3 } from 'gl-matrix';
 import { Dependents, dependents, nextStamp } from './change-tracking.js';
 import { GeometryError } from './errors.js';
-import { stringValue } from './validation.js';
+import { knownOptions, stringValue } from './validation.js';
 
 /** The arrays a mesh is made of; plain number arrays are copied into typed arrays. */
 export interface MeshData {
@@ -86,6 +86,8 @@ export class Mesh {
   #topology: { version: number; value: MeshTopology } | undefined;
 
   constructor(data: MeshData) {
+    if (data instanceof Mesh) throw new GeometryError('new Mesh() takes vertex data, not a Mesh; a shape that draws a mesh is new Shape(mesh, options)');
+    knownOptions('mesh', data, ['name', 'positions', 'normals', 'uvs', 'tangents', 'indices'], { position: 'use "positions"', index: 'use "indices"' });
     this.name = data.name === undefined ? '' : stringValue('mesh', 'name', data.name);
     if (data.positions === undefined) throw new GeometryError(`${this.label()}: positions are missing`);
     this.#positions = toFloat32(data.positions)!;

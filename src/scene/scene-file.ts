@@ -5,7 +5,7 @@
  * `scene.children[3].material.alpha: expected number in [0,1], got "x"`; unknown
  * keys are errors so that typos never pass silently.
  */
-import { mat4, quat, vec3 } from 'gl-matrix';
+import { mat4, quat } from 'gl-matrix';
 import { Attribute } from './attribute.js';
 import { Camera, OrthographicCamera, PerspectiveCamera } from './camera.js';
 import { GeometryError, InvalidValueError, SceneError, SceneFileError } from './errors.js';
@@ -20,7 +20,7 @@ import { Scene } from './scene.js';
 import { Shape } from './shape.js';
 import { Switch } from './switch.js';
 import { Texture, isTexturePixels } from './texture.js';
-import { Transform } from './transform.js';
+import { Transform, matrix64 } from './transform.js';
 import { describe, direction3, finiteNumber, finiteNumbers, vector3 } from './validation.js';
 
 /** A JSON value. */
@@ -283,9 +283,9 @@ function transformMatrix(f: Fields): mat4 {
   if (f.matrix !== undefined) {
     const other = ['translate', 'rotate', 'scale'].find((k) => f[k] !== undefined);
     if (other) throw new InvalidValueError('transform', 'matrix', `cannot be combined with "${other}"; give either a matrix or translate/rotate/scale`);
-    return mat4.clone(finiteNumbers('transform', 'matrix', f.matrix, 16) as unknown as mat4);
+    return Float64Array.from(finiteNumbers('transform', 'matrix', f.matrix, 16));
   }
-  const t = f.translate === undefined ? vec3.create() : vec3.clone(vector3('transform', 'translate', f.translate));
+  const t = f.translate === undefined ? [0, 0, 0] : [...vector3('transform', 'translate', f.translate)];
   const r = quat.create();
   if (f.rotate !== undefined) {
     const rotate = f.rotate;
@@ -298,11 +298,11 @@ function transformMatrix(f: Fields): mat4 {
     quat.setAxisAngle(r, direction3('transform', 'rotate.axis', fields.axis), finiteNumber('transform', 'rotate.angle', fields.angle));
   }
   const s = f.scale === undefined
-    ? vec3.fromValues(1, 1, 1)
+    ? [1, 1, 1]
     : typeof f.scale === 'number'
-      ? vec3.clone(vector3('transform', 'scale', [f.scale, f.scale, f.scale]))
-      : vec3.clone(vector3('transform', 'scale', f.scale));
-  return mat4.fromRotationTranslationScale(mat4.create(), r, t, s);
+      ? [...vector3('transform', 'scale', [f.scale, f.scale, f.scale])]
+      : [...vector3('transform', 'scale', f.scale)];
+  return mat4.fromRotationTranslationScale(matrix64(), r, t, s);
 }
 
 function loadGeometry(json: unknown, path: string): Mesh {

@@ -4,10 +4,11 @@
  */
 import { dependents } from './change-tracking.js';
 import { Attribute } from './attribute.js';
+import { InvalidValueError } from './errors.js';
 import { Material, type MaterialOptions } from './material.js';
 import { Mesh } from './mesh.js';
 import { SceneNode, type NodeOptions } from './node.js';
-import { invalid } from './validation.js';
+import { invalid, knownOptions } from './validation.js';
 
 /** Options of a shape. */
 export interface ShapeOptions extends NodeOptions {
@@ -24,6 +25,10 @@ export class Shape extends SceneNode {
 
   constructor(geometry: Mesh, options: ShapeOptions = {}) {
     super(options);
+    knownOptions(this, options, ['name', 'attributes', 'material']);
+    if (arguments.length > 2) {
+      throw new InvalidValueError(this.label(), 'arguments', 'takes (geometry, options); give a material as { material: {...} } or as an attribute before the shape');
+    }
     this.#geometry = this.#validateGeometry(geometry);
     const attributes = [...(options.attributes ?? [])];
     if (options.material !== undefined) {

@@ -1,7 +1,7 @@
 /** Switch (§4.3): a group of which exactly one child, or none, is evaluated. */
 import { Group } from './group.js';
 import type { SceneNode, NodeOptions } from './node.js';
-import { integerInRange } from './validation.js';
+import { integerInRange, knownOptions } from './validation.js';
 
 /** Options of a `Switch`. */
 export interface SwitchOptions extends NodeOptions {
@@ -18,6 +18,7 @@ export class Switch extends Group {
 
   constructor(children: readonly SceneNode[] = [], options: SwitchOptions = {}) {
     super(children, options);
+    knownOptions(this, options, ['name', 'active']);
     this.#active = this.#validate(options.active ?? (children.length > 0 ? 0 : -1));
   }
 

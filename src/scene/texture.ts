@@ -5,7 +5,7 @@
 import { Attribute } from './attribute.js';
 import { InvalidValueError } from './errors.js';
 import type { NodeOptions } from './node.js';
-import { booleanValue, integerInRange, invalid, oneOf } from './validation.js';
+import { booleanValue, integerInRange, invalid, knownOptions, oneOf } from './validation.js';
 
 /** Raw RGBA8 pixels, row by row from the first row of the image (uv v = 0). */
 export interface TexturePixels {
@@ -66,6 +66,7 @@ export class Texture extends Attribute {
 
   constructor(source: TextureSource, options: TextureOptions = {}) {
     super(options);
+    knownOptions(this, options, ['name', 'colorSpace', 'wrap', 'filter', 'mipmaps'], { flipY: 'images are uploaded upright; raw pixels are given bottom row first' });
     this.#source = this.#validate(source);
     this.#colorSpace = oneOf(this, 'colorSpace', options.colorSpace ?? 'srgb', COLOR_SPACES);
     this.#wrap = oneOf(this, 'wrap', options.wrap ?? 'repeat', WRAPS);

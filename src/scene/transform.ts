@@ -15,33 +15,42 @@ export interface TransformParts {
   scale?: Vector3 | number;
 }
 
-/** A node holding a column-major 4×4 matrix (gl-matrix `mat4`). */
+/**
+ * A fresh float64 matrix. Transforms are kept in double precision so that a scene far
+ * from the origin keeps its small offsets exact until the renderer subtracts the
+ * camera position (DESIGN §5, camera-relative rendering).
+ */
+export function matrix64(): mat4 {
+  return new Float64Array(16);
+}
+
+/** A node holding a column-major 4×4 matrix (gl-matrix `mat4`, float64). */
 export class Transform extends SceneNode {
   #matrix: mat4;
 
   /** Creates a transform from a matrix (16 numbers, column-major); identity by default. */
   constructor(matrix?: ReadonlyMat4 | readonly number[], options: NodeOptions = {}) {
     super(options);
-    this.#matrix = matrix === undefined ? mat4.create() : this.#validate(matrix);
+    this.#matrix = matrix === undefined ? mat4.identity(matrix64()) : this.#validate(matrix);
   }
 
   /** A translation by `(x, y, z)`. */
   static translate(x: number, y: number, z: number, options?: NodeOptions): Transform {
     const t = vector3('Transform.translate', 'offset', [x, y, z]);
-    return new Transform(mat4.fromTranslation(mat4.create(), t), options);
+    return new Transform(mat4.fromTranslation(matrix64(), t), options);
   }
 
   /** A rotation by `angle` radians about `axis` (any non-zero length), right-handed. */
   static rotate(angle: number, axis: Vector3, options?: NodeOptions): Transform {
     finiteNumber('Transform.rotate', 'angle', angle);
     const unit = direction3('Transform.rotate', 'axis', axis);
-    return new Transform(mat4.fromRotation(mat4.create(), angle, unit), options);
+    return new Transform(mat4.fromRotation(matrix64(), angle, unit), options);
   }
 
   /** A scale by `(x, y, z)`; `scale(s)` scales uniformly. */
   static scale(x: number, y: number = x, z: number = x, options?: NodeOptions): Transform {
     const s = vector3('Transform.scale', 'factors', [x, y, z]);
-    return new Transform(mat4.fromScaling(mat4.create(), s), options);
+    return new Transform(mat4.fromScaling(matrix64(), s), options);
   }
 
   /** translation × rotation × scale, the order in which glTF and three.js compose. */
@@ -58,7 +67,7 @@ export class Transform extends SceneNode {
       : typeof parts.scale === 'number'
         ? vector3('Transform.compose', 'scale', [parts.scale, parts.scale, parts.scale])
         : vector3('Transform.compose', 'scale', parts.scale);
-    return new Transform(mat4.fromRotationTranslationScale(mat4.create(), r, t as vec3, s as vec3), options);
+    return new Transform(mat4.fromRotationTranslationScale(matrix64(), r, t as vec3, s as vec3), options);
   }
 
   /** @inheritdoc */
@@ -77,6 +86,6 @@ export class Transform extends SceneNode {
   }
 
   #validate(value: ReadonlyMat4 | readonly number[]): mat4 {
-    return mat4.clone(finiteNumbers(this, 'matrix', value, 16) as unknown as mat4);
+    return Float64Array.from(finiteNumbers(this, 'matrix', value, 16));
   }
 }

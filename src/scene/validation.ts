@@ -124,3 +124,19 @@ export function direction3(subject: Subject, property: string, value: unknown): 
   if (!v || !(length > 0) || !Number.isFinite(length)) invalid(subject, property, 'non-zero [x, y, z] of finite numbers', value);
   return Object.freeze([v[0] / length, v[1] / length, v[2] / length] as const);
 }
+
+/**
+ * Rejects option keys a constructor does not know, so that a typo or a three.js
+ * habit (`color` for a material's `diffuse`, `fov` in degrees) fails loudly instead
+ * of silently giving defaults. `hints` maps a common wrong key to advice.
+ */
+export function knownOptions(subject: Subject, options: unknown, keys: readonly string[], hints: Readonly<Record<string, string>> = {}): void {
+  if (options === undefined) return;
+  if (typeof options !== 'object' || options === null || Array.isArray(options)) invalid(subject, 'options', 'an options object', options);
+  for (const [key, value] of Object.entries(options)) {
+    // An option set to undefined is an option not given, as in the constructors' defaults.
+    if (keys.includes(key) || value === undefined) continue;
+    const hint = hints[key];
+    fail(subject, key, `is not an option${hint ? `; ${hint}` : ''} (known: ${keys.join(', ')})`);
+  }
+}

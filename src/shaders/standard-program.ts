@@ -1,5 +1,6 @@
 import { blinnPhongChunk } from './chunks/blinn-phong.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
+import { fragmentDepthChunk } from './chunks/fragment-depth.js';
 import { standardFragmentChunk } from './chunks/standard-fragment.js';
 import { standardVertexChunk } from './chunks/standard-vertex.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
@@ -13,11 +14,13 @@ export interface StandardFeatures {
   readonly doubleSided: boolean;
   /** `srgb` when writing an 8-bit display target, `linear` for float targets. */
   readonly output: 'srgb' | 'linear';
+  /** What the fragment stage writes to gl_FragDepth (the depth convention's choice, perspective only). */
+  readonly fragmentDepth: 'none' | 'linear-in-w' | 'logarithmic';
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set. */
@@ -30,10 +33,12 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     USE_DIFFUSE_MAP: f.diffuseMap,
     DOUBLE_SIDED: f.doubleSided,
     OUTPUT_SRGB: f.output === 'srgb',
+    FRAGMENT_DEPTH_LINEAR_IN_W: f.fragmentDepth === 'linear-in-w',
+    FRAGMENT_DEPTH_LOGARITHMIC: f.fragmentDepth === 'logarithmic',
   };
   return composeProgram(
     standardFeatureKey(f),
     { defines, chunks: [standardVertexChunk] },
-    { defines, chunks: [colorSpaceChunk, blinnPhongChunk, standardFragmentChunk] },
+    { defines, chunks: [colorSpaceChunk, fragmentDepthChunk, blinnPhongChunk, standardFragmentChunk] },
   );
 }

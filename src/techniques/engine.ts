@@ -14,7 +14,7 @@ import type { SceneNode } from '../scene/node.js';
 import { Shape } from '../scene/shape.js';
 import { Switch } from '../scene/switch.js';
 import { Texture } from '../scene/texture.js';
-import { Transform } from '../scene/transform.js';
+import { Transform, matrix64 } from '../scene/transform.js';
 
 /** An attribute in effect, with the transform that was current where the traversal met it. */
 export interface ActiveAttribute {
@@ -47,7 +47,7 @@ type Undo =
   | { readonly kind: 'attribute'; readonly list: ActiveAttribute[] }
   | { readonly kind: 'transform'; readonly previous: ReadonlyMat4 };
 
-const IDENTITY: ReadonlyMat4 = mat4.create();
+const IDENTITY: ReadonlyMat4 = mat4.identity(matrix64());
 
 /** Evaluation context for traversals of a scene graph. */
 export class Engine {
@@ -215,8 +215,9 @@ export class Engine {
 
   #applyTransform(transform: Transform): void {
     this.#undo.push({ kind: 'transform', previous: this.#world });
-    // A new matrix each time: ActiveAttribute and callers may keep references.
-    this.#world = mat4.multiply(mat4.create(), this.#world, transform.matrix);
+    // A new matrix each time: ActiveAttribute and callers may keep references. Float64,
+    // so world matrices far from the origin keep their small offsets (DESIGN §5).
+    this.#world = mat4.multiply(matrix64(), this.#world, transform.matrix);
   }
 
   #applyAttribute(attribute: Attribute): void {

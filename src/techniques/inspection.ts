@@ -5,6 +5,7 @@
  */
 import { mat4, vec3, type ReadonlyMat4, type ReadonlyVec3 } from 'gl-matrix';
 import { BeaconError } from '../scene/errors.js';
+import { matrix64 } from '../scene/transform.js';
 import { DirectionalLight, Light, PlacedLight, PointLight, SpotLight } from '../scene/light.js';
 import type { Bounds } from '../scene/mesh.js';
 import type { SceneNode } from '../scene/node.js';
@@ -70,7 +71,7 @@ export class Inspection {
 
   /** The frame a light's position and direction are in, for a light met where `where` is current. */
   lightFrame(light: Light, where: ReadonlyMat4): mat4 {
-    return mat4.clone(this.beaconFrame(light) ?? where);
+    return mat4.copy(matrix64(), this.beaconFrame(light) ?? where);
   }
 }
 

@@ -1,25 +1,33 @@
 import { mat4, vec3 } from 'gl-matrix';
 import { srgbToLinear } from '../scene/color.js';
 import { AmbientLight, DirectionalLight, PointLight, SpotLight, type Light } from '../scene/light.js';
+import { float32Vector } from './float32-range.js';
 
-/** A light resolved to world space with linear radiance (colour × intensity). */
-export type WorldLight =
+/**
+ * A light resolved to view space with linear radiance (colour × intensity). View
+ * space keeps light positions small however far from the origin the scene is.
+ */
+export type ViewLight =
   | { kind: 'ambient'; light: Light; radiance: vec3 }
   | { kind: 'directional'; light: Light; radiance: vec3; direction: vec3 }
   | { kind: 'point'; light: Light; radiance: vec3; position: vec3; range: number }
   | { kind: 'spot'; light: Light; radiance: vec3; position: vec3; direction: vec3; range: number; cosOuter: number; cosInner: number };
 
 /**
- * Resolves a light to world space. `frame` is the world matrix of the light's beacon
- * when it has one, else the transform current where the light was traversed (§5.5.1).
+ * Resolves a light to view space. `frame` is the world matrix of the light's beacon
+ * when it has one, else the transform current where the light was traversed (§5.5.1);
+ * `view` is the camera's world → view matrix. Both are float64 and are multiplied
+ * before anything is rounded, so a light 1e6 units from the origin next to the camera
+ * lands at its exact small offset. Throws `InvalidValueError` naming the light when a
+ * value does not fit in float32.
  */
-export function worldLight(light: Light, frame: mat4): WorldLight {
+export function viewLight(light: Light, frame: mat4, view: mat4): ViewLight {
   const c = light.color;
-  const radiance = vec3.fromValues(srgbToLinear(c[0]), srgbToLinear(c[1]), srgbToLinear(c[2]));
-  vec3.scale(radiance, radiance, light.intensity);
+  const radiance = float32Vector(light, 'intensity', [srgbToLinear(c[0]), srgbToLinear(c[1]), srgbToLinear(c[2])].map((x) => x * light.intensity));
+  const frameView = mat4.multiply(new Float64Array(16), view, frame);
   if (light instanceof AmbientLight) return { kind: 'ambient', light, radiance };
   if (light instanceof DirectionalLight) {
-    return { kind: 'directional', light, radiance, direction: transformDirection(frame, light.direction) };
+    return { kind: 'directional', light, radiance, direction: transformDirection(frameView, light.direction, light) };
   }
   if (light instanceof SpotLight) {
     const cosOuter = Math.cos(light.angle);
@@ -27,44 +35,48 @@ export function worldLight(light: Light, frame: mat4): WorldLight {
     const cosInner = Math.max(Math.cos(light.angle * (1 - light.penumbra)), cosOuter + 1e-4);
     return {
       kind: 'spot', light, radiance,
-      position: vec3.transformMat4(vec3.create(), light.position as vec3, frame),
-      direction: transformDirection(frame, light.direction), range: light.range, cosOuter, cosInner,
+      position: transformPoint(frameView, light.position, light),
+      direction: transformDirection(frameView, light.direction, light), range: light.range, cosOuter, cosInner,
     };
   }
   if (light instanceof PointLight) {
-    return { kind: 'point', light, radiance, position: vec3.transformMat4(vec3.create(), light.position as vec3, frame), range: light.range };
+    return { kind: 'point', light, radiance, position: transformPoint(frameView, light.position, light), range: light.range };
   }
   throw new TypeError(`unknown light type ${(light as Light).constructor.name}`);
 }
 
-function transformDirection(m: mat4, d: ArrayLike<number>): vec3 {
-  const out = vec3.fromValues(
+function transformPoint(m: mat4, p: ArrayLike<number>, light: Light): vec3 {
+  return float32Vector(light, 'position', vec3.transformMat4(new Float64Array(3), p as vec3, m));
+}
+
+function transformDirection(m: mat4, d: ArrayLike<number>, light: Light): vec3 {
+  const out = new Float64Array([
     m[0]! * d[0]! + m[4]! * d[1]! + m[8]! * d[2]!,
     m[1]! * d[0]! + m[5]! * d[1]! + m[9]! * d[2]!,
     m[2]! * d[0]! + m[6]! * d[1]! + m[10]! * d[2]!,
-  );
-  return vec3.normalize(out, out);
+  ]);
+  return float32Vector(light, 'direction', vec3.normalize(out, out));
 }
 
-/** Uniform values for a set of world lights, grouped as the standard program expects. */
+/** Uniform values for a set of view lights, grouped as the standard program expects. */
 export interface LightUniforms {
   counts: { directional: number; point: number; spot: number };
   values: Record<string, Float32Array>;
 }
 
-/** Packs world lights into the standard program's uniform arrays. */
-export function packLights(lights: readonly WorldLight[]): LightUniforms {
+/** Packs view lights into the standard program's uniform arrays. */
+export function packLights(lights: readonly ViewLight[]): LightUniforms {
   const ambient = new Float32Array(3);
-  const dir: WorldLight[] = [];
-  const point: WorldLight[] = [];
-  const spot: WorldLight[] = [];
+  const dir: ViewLight[] = [];
+  const point: ViewLight[] = [];
+  const spot: ViewLight[] = [];
   for (const l of lights) {
     if (l.kind === 'ambient') { ambient[0]! += l.radiance[0]!; ambient[1]! += l.radiance[1]!; ambient[2]! += l.radiance[2]!; }
     else if (l.kind === 'directional') dir.push(l);
     else if (l.kind === 'point') point.push(l);
     else spot.push(l);
   }
-  const flat = (items: WorldLight[], pick: (l: any) => ArrayLike<number> | number) => {
+  const flat = (items: ViewLight[], pick: (l: any) => ArrayLike<number> | number) => {
     const parts = items.map(pick);
     const size = parts.reduce<number>((n, p) => n + (typeof p === 'number' ? 1 : p.length), 0);
     const out = new Float32Array(size);

@@ -1,18 +1,23 @@
-import { mat3, mat4, vec3, vec4 } from 'gl-matrix';
+import { mat3, mat4, vec3 } from 'gl-matrix';
 import type { GLDevice } from '../gl/device.js';
 import type { RenderTarget } from '../gl/framebuffer.js';
 import type { Camera } from '../scene/camera.js';
 import { srgbToLinear } from '../scene/color.js';
+import { InvalidValueError } from '../scene/errors.js';
 import type { Light } from '../scene/light.js';
 import { Material } from '../scene/material.js';
 import type { Scene } from '../scene/scene.js';
 import type { Shape } from '../scene/shape.js';
 import { Texture } from '../scene/texture.js';
+import { Transform } from '../scene/transform.js';
 import { ProgramCache } from '../shaders/program-cache.js';
 import { composeStandardProgram } from '../shaders/standard-program.js';
+import { chooseDepthConvention, depthConvention, type DepthConvention, type DepthConventionName } from './depth-convention.js';
 import { Engine } from './engine.js';
+import { fitsFloat32, float32Vector, largestMagnitude } from './float32-range.js';
+import { FrameTarget } from './frame-target.js';
 import { inspect, type Inspection } from './inspection.js';
-import { packLights, worldLight, type WorldLight } from './light-uniforms.js';
+import { packLights, viewLight, type ViewLight } from './light-uniforms.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { TextureCache } from './texture-cache.js';
 
@@ -22,12 +27,24 @@ const defaultMaterial = new Material({ name: 'default' });
 /** One shape instance as the main pass draws it. */
 export interface DrawItem {
   readonly shape: Shape;
+  /** Object → world, float64. */
   readonly worldMatrix: mat4;
+  /** Object → view, float64: the camera translation is subtracted before anything is rounded. */
+  readonly modelView: mat4;
   readonly material: Material;
   readonly texture: Texture | null;
-  readonly lights: readonly WorldLight[];
+  readonly lights: readonly ViewLight[];
   /** View-space depth of the bounds' centre, for back-to-front transparency. */
   readonly viewDepth: number;
+}
+
+/** Options of a renderer. */
+export interface StandardRendererOptions {
+  /**
+   * Use this depth convention instead of the best one the context supports (for
+   * measurements and comparisons; see `chooseDepthConvention`).
+   */
+  depthConvention?: DepthConventionName;
 }
 
 /** What the last frame did. */
@@ -50,47 +67,77 @@ export interface RenderOptions {
  * lights, diffuse textures and exact sRGB output. Opaque shapes are drawn first,
  * then shapes with alpha < 1 back to front with blending and no depth writes. The
  * TechniqueProcessor's main pass builds on this.
+ *
+ * Precision (DESIGN §5): model-view matrices and lights are computed in float64
+ * relative to the camera and rounded once, so a scene 1e6 units from the origin
+ * renders like the same scene at the origin; depth follows the most precise
+ * `DepthConvention` the context supports, drawing into an offscreen float depth
+ * buffer and blitting to the canvas where that convention needs one.
  */
 export class StandardRenderer {
   private readonly programs: ProgramCache;
   private readonly meshes: MeshBufferCache;
   private readonly textures: TextureCache;
+  private readonly requestedDepth: DepthConventionName | undefined;
+  private convention: { epoch: number; value: DepthConvention; frame: FrameTarget | null } | undefined;
   /** Figures of the last frame. */
   readonly stats: RenderStats = { drawCalls: 0, triangles: 0, programs: 0, passes: 0 };
 
-  constructor(readonly device: GLDevice) {
+  constructor(readonly device: GLDevice, options: StandardRendererOptions = {}) {
     this.programs = new ProgramCache(device);
     this.meshes = new MeshBufferCache(device);
     this.textures = new TextureCache(device);
+    this.requestedDepth = options.depthConvention;
   }
 
-  /** Renders `scene` as seen by `camera`. Does nothing while the context is lost. */
+  /** The depth convention in use on the current context (re-chosen after a context restore). */
+  get depthConvention(): DepthConvention {
+    return this.conventionState().value;
+  }
+
+  /** How this renderer draws on this context, one fact per line (depth convention, targets). */
+  explain(): string {
+    const { value, frame } = this.conventionState();
+    const where = frame
+      ? (frame.canPresent() ? `offscreen rgba8 + ${value.depthFormat}, blitted to the canvas` : 'the multisampled canvas directly (its 24-bit depth)')
+      : 'the canvas directly';
+    return [`depth: ${value.describe()}`, `main pass draws into ${where}`].join('\n');
+  }
+
+  /**
+   * Renders `scene` as seen by `camera`. Does nothing while the context is lost.
+   * Throws `InvalidValueError` naming the node and property, before touching any GL
+   * state, when a transform, light or the camera yields values beyond float32.
+   */
   render(scene: Scene, camera: Camera, options: RenderOptions = {}): void {
     const { device } = this;
     if (device.lost) return;
     const gl = device.gl;
+    const { value: convention, frame } = this.conventionState();
     const target = options.target ?? null;
     const width = target ? target.width : device.width;
     const height = target ? target.height : device.height;
     const view = camera.viewMatrix();
-    const viewProjection = mat4.multiply(mat4.create(), camera.projectionMatrix(width / height), view);
-    const eye = mat4.invert(mat4.create(), view) ?? mat4.create();
-    // Orthographic views have one view direction (the eye's +Z axis) instead of a position.
-    const cameraUniform = camera.orthographic
-      ? vec4.fromValues(eye[8]!, eye[9]!, eye[10]!, 0)
-      : vec4.fromValues(eye[12]!, eye[13]!, eye[14]!, 1);
+    const projection = float32Vector(camera, 'projectionMatrix', convention.projection(camera, width / height));
+    const fragmentDepth = camera.orthographic ? 'none' : convention.fragmentDepth;
+    const frameUniforms = {
+      uProjection: projection,
+      uOrthographic: camera.orthographic,
+      uFragmentDepth: convention.fragmentDepthCoefficients(camera),
+    };
+    const items = this.collect(scene, camera, view, inspect(scene));
 
-    const items = this.collect(scene, view, inspect(scene));
-
-    gl.bindFramebuffer(gl.FRAMEBUFFER, target ? target.handle : null);
-    device.state.push({ viewport: [0, 0, width, height], depth: { test: true, func: 'less', write: true } });
+    const offscreen = target === null && frame !== null && frame.canPresent();
+    if (offscreen) frame.bind();
+    else gl.bindFramebuffer(gl.FRAMEBUFFER, target ? target.handle : null);
+    device.state.push({ ...convention.state, viewport: [0, 0, width, height] });
     try {
       const bg = scene.background;
       // The clear colour is written as is: sRGB for the display target, linear for float ones.
       const floatTarget = target !== null && target.colorTextures[0]?.format !== 'rgba8';
       const toTarget = (c: number) => (floatTarget ? srgbToLinear(c) : c);
       gl.clearColor(toTarget(bg[0]), toTarget(bg[1]), toTarget(bg[2]), bg[3]);
-      gl.clearDepth(1);
+      gl.clearDepth(convention.clearDepth);
       gl.clearStencil(0);
       gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
       this.stats.drawCalls = 0;
@@ -98,16 +145,19 @@ export class StandardRenderer {
       const output = floatTarget ? 'linear' : 'srgb';
       const opaque = items.filter((i) => i.material.alpha >= 1);
       const transparent = items.filter((i) => i.material.alpha < 1).sort((a, b) => a.viewDepth - b.viewDepth);
-      for (const item of opaque) this.draw(item, viewProjection, cameraUniform, output);
+      for (const item of opaque) this.draw(item, frameUniforms, output, fragmentDepth);
       device.state.push({
         depth: { write: false },
         blend: { enabled: true, func: ['src-alpha', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
       });
       try {
-        for (const item of transparent) this.draw(item, viewProjection, cameraUniform, output);
+        for (const item of transparent) this.draw(item, frameUniforms, output, fragmentDepth);
       } finally {
         device.state.pop();
       }
+      // Blit while the convention's clip state is still set: in Chromium (ANGLE) a blit
+      // right after switching clip control back cost ~25 ms a frame (measured, 512²).
+      if (offscreen) frame.present();
     } finally {
       device.state.pop();
     }
@@ -120,32 +170,68 @@ export class StandardRenderer {
     this.programs.dispose();
     this.meshes.dispose();
     this.textures.dispose();
+    this.convention?.frame?.dispose();
+    this.convention = undefined;
   }
 
-  private collect(scene: Scene, view: mat4, inspection: Inspection): DrawItem[] {
+  private conventionState(): { value: DepthConvention; frame: FrameTarget | null } {
+    const { device } = this;
+    if (this.convention?.epoch !== device.epoch) {
+      this.convention?.frame?.dispose();
+      const caps = device.capabilities;
+      const value = this.requestedDepth ? depthConvention(this.requestedDepth, caps) : chooseDepthConvention(caps);
+      this.convention = { epoch: device.epoch, value, frame: value.offscreen ? new FrameTarget(device, value.depthFormat) : null };
+    }
+    return this.convention;
+  }
+
+  private collect(scene: Scene, camera: Camera, view: mat4, inspection: Inspection): DrawItem[] {
     const items: DrawItem[] = [];
     const engine = new Engine();
     const centre = vec3.create();
     engine.traverse(scene, {
+      leave: (node, e) => {
+        // Blame the transform where the world matrix leaves float32, not a shape after it.
+        if (node instanceof Transform && !fitsFloat32(e.worldMatrix)) {
+          throw new InvalidValueError(node.label(), 'matrix',
+            `makes the world transform reach ${largestMagnitude(e.worldMatrix)}, beyond float32 (±3.4e38); nothing after it can be drawn`);
+        }
+      },
       shape: (shape, e) => {
         const material = (e.mono('material')?.attribute as Material | undefined) ?? defaultMaterial;
         const texture = (e.mono('texture')?.attribute as Texture | undefined) ?? null;
+        const worldMatrix = mat4.copy(new Float64Array(16), e.worldMatrix);
+        const modelView = mat4.multiply(new Float64Array(16), view, worldMatrix);
+        if (!fitsFloat32(modelView)) {
+          throw new InvalidValueError(camera.label(), 'position',
+            `is so far from ${shape.label()} that its camera-relative transform reaches ${largestMagnitude(modelView)}, beyond float32 (±3.4e38)`);
+        }
+        const { min, max } = shape.geometry.bounds;
+        for (const corner of [min, max]) {
+          const v = vec3.transformMat4(new Float64Array(3), corner, modelView);
+          if (!fitsFloat32(v)) {
+            throw new InvalidValueError(shape.label(), 'geometry',
+              `reaches ${largestMagnitude(v)} in view space under its transform, beyond float32 (±3.4e38)`);
+          }
+        }
         const lights = e.poly('light').map((a) => {
           const light = a.attribute as Light;
-          return worldLight(light, inspection.lightFrame(light, a.worldMatrix));
+          return viewLight(light, inspection.lightFrame(light, a.worldMatrix), view);
         });
-        const worldMatrix = mat4.clone(e.worldMatrix);
-        const { min, max } = shape.geometry.bounds;
         vec3.lerp(centre, min as vec3, max as vec3, 0.5);
-        vec3.transformMat4(centre, centre, worldMatrix);
-        vec3.transformMat4(centre, centre, view);
-        items.push({ shape, worldMatrix, material, texture, lights, viewDepth: centre[2]! });
+        const viewCentre = vec3.transformMat4(new Float64Array(3), centre, modelView);
+        items.push({ shape, worldMatrix, modelView, material, texture, lights, viewDepth: viewCentre[2]! });
       },
     });
     return items;
   }
 
-  private draw(item: DrawItem, viewProjection: mat4, cameraUniform: vec4, output: 'srgb' | 'linear'): void {
+  private draw(
+    item: DrawItem,
+    frameUniforms: Record<string, Float32Array | boolean | number[]>,
+    output: 'srgb' | 'linear',
+    fragmentDepth: DepthConvention['fragmentDepth'],
+  ): void {
     const { material, texture } = item;
     const packed = packLights(item.lights);
     const program = this.programs.get(composeStandardProgram({
@@ -155,15 +241,15 @@ export class StandardRenderer {
       diffuseMap: texture !== null && item.shape.geometry.uvs !== undefined,
       doubleSided: material.doubleSided,
       output,
+      fragmentDepth,
     }));
     program.use();
-    const normalMatrix = mat3.normalFromMat4(mat3.create(), item.worldMatrix) ?? mat3.create();
+    const normalMatrix = mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create();
     program.set({
       ...packed.values,
-      uModel: item.worldMatrix,
-      uNormalMatrix: normalMatrix,
-      uViewProjection: viewProjection,
-      uCamera: cameraUniform,
+      ...frameUniforms,
+      uModelView: Float32Array.from(item.modelView),
+      uNormalMatrix: Float32Array.from(normalMatrix),
       uDiffuse: material.diffuse.map(srgbToLinear),
       uSpecular: material.specular.map(srgbToLinear),
       uShininess: material.shininess,

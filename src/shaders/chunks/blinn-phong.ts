@@ -1,12 +1,13 @@
 /**
- * Per-fragment Blinn-Phong in linear light. Light colours arrive premultiplied by
+ * Per-fragment Blinn-Phong in linear light, in view space: the eye is at the origin,
+ * so positions and light positions stay small wherever the scene is (DESIGN §5). Light colours arrive premultiplied by
  * intensity and converted from sRGB on the CPU. Point and spot lights fall off with
  * the inverse square of distance, windowed to zero at `range` when range > 0 (the
  * convention of glTF's KHR_lights_punctual).
  */
 export const blinnPhongChunk = /* glsl */ `
-// xyz = eye position (w = 1, perspective) or the direction towards the viewer (w = 0, orthographic).
-uniform vec4 uCamera;
+// An orthographic viewer looks along −Z everywhere; a perspective one from the origin.
+uniform bool uOrthographic;
 uniform vec3 uAmbient;
 uniform vec3 uDiffuse;
 uniform vec3 uSpecular;
@@ -46,7 +47,7 @@ vec3 blinnPhongTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 diffuse) {
 }
 
 vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 diffuse) {
-  vec3 v = uCamera.w > 0.5 ? normalize(uCamera.xyz - p) : uCamera.xyz;
+  vec3 v = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p);
   vec3 color = uEmissive + uAmbient * diffuse;
 #if NUM_DIRECTIONAL_LIGHTS > 0
   for (int i = 0; i < NUM_DIRECTIONAL_LIGHTS; i++) {

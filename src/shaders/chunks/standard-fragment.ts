@@ -1,7 +1,7 @@
-/** The standard surface: material (times diffuse map) lit by Blinn-Phong, encoded for the target. */
+/** The standard surface: material (times diffuse map) lit by Blinn-Phong in view space, encoded for the target. */
 export const standardFragmentChunk = /* glsl */ `
-in vec3 vWorldPosition;
-in vec3 vWorldNormal;
+in vec3 vViewPosition;
+in vec3 vViewNormal;
 #ifdef USE_UV
 in vec2 vUv;
 #endif
@@ -11,7 +11,8 @@ uniform sampler2D uDiffuseMap;
 out vec4 fragColor;
 
 void main() {
-  vec3 n = normalize(vWorldNormal);
+  writeFragmentDepth();
+  vec3 n = normalize(vViewNormal);
 #ifdef DOUBLE_SIDED
   if (!gl_FrontFacing) n = -n;
 #endif
@@ -22,7 +23,7 @@ void main() {
   diffuse *= texel.rgb;
   alpha *= texel.a;
 #endif
-  vec3 color = shadeBlinnPhong(vWorldPosition, n, diffuse);
+  vec3 color = shadeBlinnPhong(vViewPosition, n, diffuse);
 #ifdef OUTPUT_SRGB
   fragColor = vec4(linearToSrgb(color), alpha);
 #else

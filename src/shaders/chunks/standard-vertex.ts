@@ -1,4 +1,9 @@
-/** Transforms positions and normals to world space; the fragment stage lights in world space. */
+/**
+ * Transforms positions and normals to view space. The model-view matrix arrives
+ * camera-relative (computed in float64 on the CPU), so nothing large is ever rounded
+ * to float32 here (DESIGN §5). `invariant` makes every program that shares this chunk
+ * produce bit-identical depth, which later depth-EQUAL passes rely on.
+ */
 export const standardVertexChunk = /* glsl */ `
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
@@ -6,19 +11,20 @@ layout(location = 1) in vec3 normal;
 layout(location = 2) in vec2 uv;
 out vec2 vUv;
 #endif
-uniform mat4 uModel;
+uniform mat4 uModelView;
 uniform mat3 uNormalMatrix;
-uniform mat4 uViewProjection;
-out vec3 vWorldPosition;
-out vec3 vWorldNormal;
+uniform mat4 uProjection;
+out vec3 vViewPosition;
+out vec3 vViewNormal;
+invariant gl_Position;
 
 void main() {
-  vec4 world = uModel * vec4(position, 1.0);
-  vWorldPosition = world.xyz;
-  vWorldNormal = uNormalMatrix * normal;
+  vec4 view = uModelView * vec4(position, 1.0);
+  vViewPosition = view.xyz;
+  vViewNormal = uNormalMatrix * normal;
 #ifdef USE_UV
   vUv = uv;
 #endif
-  gl_Position = uViewProjection * world;
+  gl_Position = uProjection * view;
 }
 `;

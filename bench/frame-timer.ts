@@ -1,0 +1,56 @@
+/**
+ * Frame timing shared by the Node and the browser side. A frame counts as done when a
+ * 1-pixel readPixels returns: `gl.finish()` does not block in Chrome, a readback does,
+ * on every backend (platform.md).
+ */
+
+/** Median, 90th percentile and minimum of a set of frame times, ms. */
+export interface TimeSummary {
+  readonly frames: number;
+  readonly median: number;
+  readonly p90: number;
+  readonly min: number;
+}
+
+/** Nearest-rank quantile `q` (0..1) of ascending `sorted`. */
+function quantile(sorted: readonly number[], q: number): number {
+  if (sorted.length === 0) return Number.NaN;
+  return sorted[Math.min(sorted.length - 1, Math.max(0, Math.ceil(q * sorted.length) - 1))]!;
+}
+
+/** Summarises frame times (any order). */
+export function summarize(samples: readonly number[]): TimeSummary {
+  const sorted = [...samples].sort((a, b) => a - b);
+  return { frames: sorted.length, median: quantile(sorted, 0.5), p90: quantile(sorted, 0.9), min: sorted[0] ?? Number.NaN };
+}
+
+/** Something that draws one frame and then waits for it with a 1-pixel readback. */
+export type TimedFrame = () => void;
+
+/** Draws `count` frames and returns how long each took, ms. */
+export function timeFrames(frame: TimedFrame, count: number): number[] {
+  const samples: number[] = [];
+  for (let i = 0; i < count; i++) {
+    const start = performance.now();
+    frame();
+    samples.push(performance.now() - start);
+  }
+  return samples;
+}
+
+/**
+ * Times several renderers side by side: after `warmup` untimed frames each, `rounds`
+ * rounds in which every renderer draws `framesPerRound` timed frames in turn, so that
+ * a slow phase of a shared machine hits all of them alike and their ratio holds.
+ */
+export function timeInterleaved<K extends string>(
+  frames: Readonly<Record<K, TimedFrame>>, options: { warmup: number; rounds: number; framesPerRound: number },
+): Record<K, number[]> {
+  const keys = Object.keys(frames) as K[];
+  const samples = Object.fromEntries(keys.map((k) => [k, [] as number[]])) as Record<K, number[]>;
+  for (const k of keys) timeFrames(frames[k], options.warmup);
+  for (let r = 0; r < options.rounds; r++) {
+    for (const k of keys) samples[k].push(...timeFrames(frames[k], options.framesPerRound));
+  }
+  return samples;
+}

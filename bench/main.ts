@@ -1,0 +1,182 @@
+/**
+ * `npm run bench` (issue 3): times every benchmark scene on headless-gl and in
+ * Chromium, effectgraph side by side with three.js in Chromium, runs the quality
+ * knobs against a reference image, and writes bench/results/latest.{json,md} and
+ * error-vs-time.svg. Started by bench/run.mjs, which provides the X display.
+ *
+ * Flags: --quick (fewer frames), --scene NAME, --backend node|chromium.
+ */
+import { mkdirSync, writeFileSync } from 'node:fs';
+import { availableParallelism, cpus } from 'node:os';
+import { dirname, join, relative } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { parseArgs } from 'node:util';
+import { measureDifference, writePng } from '../test/helpers/image-compare.js';
+import { colorError } from '../test/reference/metrics.js';
+import type { BenchBackend } from './backend.js';
+import { openChromiumBackend } from './chromium-backend.js';
+import { summarize } from './frame-timer.js';
+import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQuality } from './knobs.js';
+import { openNodeBackend } from './node-backend.js';
+import { errorVsTimeSvg } from './plot.js';
+import type { Backend, BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from './records.js';
+import { markdownReport, peerRatios, type BenchResults, type RunSettings } from './report.js';
+import { benchScene, benchScenes } from './scenes.js';
+
+const resultsDir = join(dirname(fileURLToPath(import.meta.url)), 'results');
+const backendNames: readonly Backend[] = ['node', 'chromium'];
+
+const { values: flags } = parseArgs({
+  options: {
+    quick: { type: 'boolean', default: false },
+    scene: { type: 'string', multiple: true },
+    backend: { type: 'string', multiple: true },
+  },
+  strict: true,
+});
+
+const scenes = flags.scene ?? [...benchScenes.keys()];
+for (const s of scenes) {
+  if (!benchScenes.has(s)) throw new Error(`unknown --scene "${s}"; known: ${[...benchScenes.keys()].join(', ')}`);
+}
+const backends = (flags.backend ?? backendNames) as Backend[];
+for (const b of backends) {
+  if (!backendNames.includes(b)) throw new Error(`unknown --backend "${b}"; use node or chromium`);
+}
+
+// Full: 30 timed frames per renderer and scene, 10 per knob value; the whole run stays
+// under ~3 minutes on 2 cores. Quick is a smoke run.
+const settings: RunSettings = {
+  quick: flags.quick,
+  width: 512,
+  height: 512,
+  warmup: flags.quick ? 2 : 5,
+  rounds: flags.quick ? 2 : 6,
+  framesPerRound: flags.quick ? 3 : 5,
+  knobScene: scenes.includes('grid-25') ? 'grid-25' : scenes[0]!,
+  knobWarmup: flags.quick ? 1 : 2,
+  knobFrames: flags.quick ? 3 : 10,
+  errorReference: 'the highest-quality setting on the same backend (4× supersampling, box-filtered), with the ' +
+    'colour metrics of test/reference/metrics.ts; the ray-traced reference image is not wired in yet',
+};
+
+const log = (line: string) => console.log(`[bench] ${line}`);
+const sameSetup = (a: FrameSetup, b: FrameSetup) => a.antialias === b.antialias && a.supersample === b.supersample;
+
+/**
+ * Fraction of pixels that differ from the background by more than 4/255: a renderer
+ * that fails silently draws nothing very fast, and its time must not be reported.
+ */
+function coverage(data: Uint8Array, background: readonly number[]): number {
+  const bg = background.map((c) => Math.round(c * 255));
+  let covered = 0;
+  for (let i = 0; i < data.length; i += 4) {
+    if ([0, 1, 2].some((c) => Math.abs(data[i + c]! - bg[c]!) > 4)) covered++;
+  }
+  return covered / (data.length / 4);
+}
+
+async function timeScenes(backend: BenchBackend): Promise<SceneRun[]> {
+  const runs: SceneRun[] = [];
+  for (const scene of scenes) {
+    const timings = await backend.timeScene({ scene, width: settings.width, height: settings.height,
+      warmup: settings.warmup, rounds: settings.rounds, framesPerRound: settings.framesPerRound, renderers: backend.renderers });
+    const images = new Map(timings.map((t) => [t.renderer, new Uint8Array(Buffer.from(t.image, 'base64'))]));
+    for (const [renderer, data] of images) {
+      writePng(join(resultsDir, 'images', `${backend.info.backend}-${scene}-${renderer}.png`), { width: settings.width, height: settings.height, data });
+      const covered = coverage(data, benchScene(scene).background);
+      if (covered < 0.05) throw new Error(`${renderer} drew almost nothing of ${scene} on ${backend.info.backend} (${(covered * 100).toFixed(1)} % of the pixels); its times would be meaningless`);
+    }
+    const eg = images.get('effectgraph'), three = images.get('three');
+    if (eg && three) {
+      const d = measureDifference({ width: settings.width, height: settings.height, data: eg }, { width: settings.width, height: settings.height, data: three });
+      log(`${backend.info.backend} ${scene}: effectgraph vs three.js image RMSE ${d.rmse.toFixed(1)}/255 (same geometry and lights; specular terms differ)`);
+    }
+    for (const t of timings) {
+      const run: SceneRun = { scene, backend: backend.info.backend, renderer: t.renderer, width: settings.width, height: settings.height,
+        ...summarize(t.samples), ...t.figures };
+      log(`${backend.info.backend} ${scene} ${t.renderer}: median ${run.median.toFixed(1)} ms, p90 ${run.p90.toFixed(1)} ms, ${run.drawCalls} draws, ${run.triangles} triangles`);
+      runs.push(run);
+    }
+  }
+  return runs;
+}
+
+const skipped: SkippedKnobValue[] = [];
+
+/** Why `backend` cannot render `setup`, or null when it can. */
+function unsupported(backend: BenchBackend, setup: FrameSetup): string | null {
+  if (setup.antialias && !backend.info.multisample) return 'a context asked for antialias gets no multisampled drawing buffer here';
+  return null;
+}
+
+async function runKnobs(backend: BenchBackend, quality: TechniqueQuality): Promise<KnobRun[]> {
+  const request = (setup: FrameSetup) => ({ scene: settings.knobScene, width: settings.width, height: settings.height, setup,
+    warmup: settings.knobWarmup, frames: settings.knobFrames });
+  const measured = [];
+  for (const knob of quality.knobs) {
+    for (const value of knob.values) {
+      const setup = setupOf(quality, value);
+      const reason = unsupported(backend, setup);
+      if (reason) {
+        skipped.push({ technique: quality.technique, knob: knob.name, value: value.label, backend: backend.info.backend, reason });
+        log(`${backend.info.backend} ${quality.technique} ${knob.name}=${value.label}: skipped, ${reason}`);
+        continue;
+      }
+      measured.push({ knob: knob.name, value: value.label, setup, timing: await backend.timeKnob(request(setup)) });
+    }
+  }
+  const reference = measured.find((m) => sameSetup(m.setup, quality.reference))?.timing.pixels
+    ?? (await backend.timeKnob({ ...request(quality.reference), warmup: 0, frames: 1 })).pixels;
+  const referenceImage = { width: settings.width, height: settings.height, data: reference };
+  return measured.map((m) => {
+    const image = { width: settings.width, height: settings.height, data: m.timing.pixels };
+    // Kept for looking at: the error figures alone do not show what kind of error it is.
+    writePng(join(resultsDir, 'images', `${backend.info.backend}-${quality.technique}-${m.knob}-${m.value.replace('×', 'x')}.png`), image);
+    const d = colorError(image, referenceImage, 0.1);
+    const run: KnobRun = { technique: quality.technique, knob: m.knob, value: m.value, setup: m.setup, backend: backend.info.backend,
+      scene: settings.knobScene, width: settings.width, height: settings.height, ...summarize(m.timing.samples),
+      rmse: d.rmse, meanDeltaE: d.meanDeltaE, mismatchFraction: d.fraction };
+    log(`${backend.info.backend} ${quality.technique} ${m.knob}=${m.value}: median ${run.median.toFixed(1)} ms, RMSE ${run.rmse.toFixed(2)}, mean ΔE ${run.meanDeltaE.toFixed(3)}`);
+    return run;
+  });
+}
+
+const opener: Record<Backend, () => Promise<BenchBackend>> = { node: openNodeBackend, chromium: openChromiumBackend };
+
+const started = performance.now();
+const runs: SceneRun[] = [];
+const knobs: KnobRun[] = [];
+const infos: BackendInfo[] = [];
+for (const name of backends) {
+  const backend = await opener[name]();
+  try {
+    log(`${name}: ${backend.info.renderer}`);
+    infos.push(backend.info);
+    runs.push(...await timeScenes(backend));
+    knobs.push(...await runKnobs(backend, standardRendererQuality));
+  } finally {
+    await backend.close();
+  }
+}
+
+const results: BenchResults = {
+  date: new Date().toISOString(),
+  durationSeconds: (performance.now() - started) / 1000,
+  machine: { cpus: availableParallelism(), cpuModel: cpus()[0]?.model ?? 'unknown', node: process.version,
+    platform: `${process.platform} ${process.arch}`, backends: infos },
+  settings,
+  runs,
+  ratios: peerRatios(runs),
+  knobs,
+  skipped,
+};
+mkdirSync(resultsDir, { recursive: true });
+const written = [
+  ['latest.json', `${JSON.stringify(results, null, 2)}\n`],
+  ['latest.md', `${markdownReport(results)}\n`],
+  ['error-vs-time.svg', errorVsTimeSvg(knobs, `standard renderer, ${settings.knobScene} at ${settings.width}×${settings.height}: error vs frame time`)],
+] as const;
+for (const [file, text] of written) writeFileSync(join(resultsDir, file), text);
+for (const r of results.ratios) log(`ratio effectgraph/three ${r.scene}: ${r.medianRatio.toFixed(2)}× (median), ${r.p90Ratio.toFixed(2)}× (p90)`);
+log(`done in ${results.durationSeconds.toFixed(0)} s; wrote ${written.map(([f]) => relative(process.cwd(), join(resultsDir, f))).join(', ')}`);

@@ -1,0 +1,18 @@
+/**
+ * Depth written by the fragment stage, for depth conventions that cannot get their
+ * precision from the rasteriser (see src/techniques/depth-convention.ts). The value is
+ * a function of gl_FragCoord.w = 1/w_clip, which is exact per pixel, so a fragment
+ * writes the depth a zero-to-one reversed-Z rasteriser would have produced.
+ */
+export const fragmentDepthChunk = /* glsl */ `
+#if defined(FRAGMENT_DEPTH_LINEAR_IN_W) || defined(FRAGMENT_DEPTH_LOGARITHMIC)
+uniform vec2 uFragmentDepth;
+#endif
+void writeFragmentDepth() {
+#if defined(FRAGMENT_DEPTH_LINEAR_IN_W)
+  gl_FragDepth = uFragmentDepth.x * gl_FragCoord.w + uFragmentDepth.y;
+#elif defined(FRAGMENT_DEPTH_LOGARITHMIC)
+  gl_FragDepth = -log2(uFragmentDepth.x * gl_FragCoord.w) * uFragmentDepth.y;
+#endif
+}
+`;

@@ -1,0 +1,114 @@
+/**
+ * Reference CSG visibility (DESIGN §5, §7): per pixel, the front-most surface point
+ * of a CSG result over closed primitives. All hits along the camera ray are
+ * collected; whether a point is inside a primitive follows from the parity of that
+ * primitive's surface crossings between the point and infinity (so a primitive cut
+ * by the near plane or containing the eye is still counted right).
+ */
+import type { Camera } from '../../src/scene/camera.js';
+import { CameraRays } from './camera-rays.js';
+import type { RayHit, ReferenceRayTracer } from './ray-tracer.js';
+
+/** A CSG tree over shape instances (by depth-first number). */
+export type CsgExpression =
+  | { readonly instance: number }
+  | { readonly operation: 'union' | 'intersection' | 'subtraction'; readonly operands: readonly CsgExpression[] };
+
+/** A primitive of one partial product (OpenCSG's form, DESIGN §4). */
+export interface CsgPrimitive {
+  readonly instance: number;
+  readonly operation: 'intersection' | 'subtraction';
+}
+
+/** The visible CSG surface per pixel, rows bottom to top. */
+export interface CsgImage {
+  readonly width: number;
+  readonly height: number;
+  /** Instance whose surface is visible, −1 where the result is not seen. */
+  readonly ids: Int32Array;
+  /** Distance along the view axis; Infinity where nothing is seen. */
+  readonly viewDepth: Float64Array;
+  /** Window depth in [0, 1]; 1 where nothing is seen. */
+  readonly windowDepth: Float64Array;
+}
+
+/** The partial product ⋂ intersections − ⋃ subtractions as a tree. */
+export function partialProduct(primitives: readonly CsgPrimitive[]): CsgExpression {
+  const intersected = primitives.filter((p) => p.operation === 'intersection').map((p) => ({ instance: p.instance }));
+  const subtracted = primitives.filter((p) => p.operation === 'subtraction').map((p) => ({ instance: p.instance }));
+  if (intersected.length === 0) throw new Error('a partial product needs at least one intersected primitive');
+  return { operation: 'subtraction', operands: [{ operation: 'intersection', operands: intersected }, ...subtracted] };
+}
+
+/** Traces the CSG result of `expression` (or of a partial product) at every pixel centre of `camera`. */
+export function csgVisibility(
+  tracer: ReferenceRayTracer, camera: Camera, width: number, height: number,
+  expression: CsgExpression | readonly CsgPrimitive[],
+): CsgImage {
+  const tree = Array.isArray(expression) ? partialProduct(expression as readonly CsgPrimitive[]) : expression as CsgExpression;
+  const members = new Set<number>();
+  collectInstances(tree, members);
+  const rays = new CameraRays(camera, width, height);
+  const ids = new Int32Array(width * height).fill(-1);
+  const viewDepth = new Float64Array(width * height).fill(Infinity);
+  const windowDepth = new Float64Array(width * height).fill(1);
+  for (let j = 0; j < height; j++) {
+    for (let i = 0; i < width; i++) {
+      const ray = rays.pixel(i, j);
+      const hits = crossings(tracer.traceAll(ray.origin, ray.direction).filter((h) => members.has(h.instance)), tracer.epsilon);
+      const surface = frontMostEntry(tree, hits);
+      if (!surface || surface.distance > ray.length) continue;
+      const p = j * width + i;
+      const point = ray.origin.map((o, k) => o + surface.distance * ray.direction[k]!) as [number, number, number];
+      ids[p] = surface.instance;
+      viewDepth[p] = rays.viewDepth(point);
+      windowDepth[p] = rays.windowDepth(point);
+    }
+  }
+  return { width, height, ids, viewDepth, windowDepth };
+}
+
+/**
+ * The first crossing where the ray enters the result: outside just before it,
+ * inside just after. Inside-ness of each primitive is the parity of its crossings
+ * beyond the point.
+ */
+function frontMostEntry(tree: CsgExpression, hits: readonly RayHit[]): RayHit | null {
+  const beyond = new Map<number, number>();
+  for (const h of hits) beyond.set(h.instance, (beyond.get(h.instance) ?? 0) + 1);
+  const inside = (instance: number) => ((beyond.get(instance) ?? 0) & 1) === 1;
+  let before = evaluate(tree, inside);
+  for (const hit of hits) {
+    beyond.set(hit.instance, beyond.get(hit.instance)! - 1);
+    const after = evaluate(tree, inside);
+    if (!before && after) return hit;
+    before = after;
+  }
+  return null;
+}
+
+/** Merges hits of one instance that are one crossing counted twice (a ray through a shared edge or vertex). */
+function crossings(hits: readonly RayHit[], epsilon: number): RayHit[] {
+  const out: RayHit[] = [];
+  for (const hit of hits) {
+    const twin = out.some((h) => h.instance === hit.instance && h.frontFacing === hit.frontFacing
+      && Math.abs(h.distance - hit.distance) <= epsilon * (1 + hit.distance));
+    if (!twin) out.push(hit);
+  }
+  return out;
+}
+
+function evaluate(tree: CsgExpression, inside: (instance: number) => boolean): boolean {
+  if ('instance' in tree) return inside(tree.instance);
+  const values = tree.operands.map((e) => evaluate(e, inside));
+  switch (tree.operation) {
+    case 'union': return values.some(Boolean);
+    case 'intersection': return values.every(Boolean);
+    case 'subtraction': return values[0] === true && !values.slice(1).some(Boolean);
+  }
+}
+
+function collectInstances(tree: CsgExpression, into: Set<number>): void {
+  if ('instance' in tree) into.add(tree.instance);
+  else for (const e of tree.operands) collectInstances(e, into);
+}
