@@ -3,7 +3,7 @@
  * 1-pixel readback so the time covers the GPU work. Also renders a knob value's image
  * at output size.
  */
-import { StandardRenderer, type GLDevice } from '../src/index.js';
+import { Renderer, type GLDevice } from '../src/index.js';
 import { boxDownsample } from './downsample.js';
 import { timeFrames, type TimedFrame } from './frame-timer.js';
 import type { FrameFigures } from './records.js';
@@ -21,7 +21,7 @@ export interface EffectgraphFrame {
 
 /** Prepares `spec` for timing on `device`. */
 export function effectgraphFrame(device: GLDevice, spec: BenchScene): EffectgraphFrame {
-  const renderer = new StandardRenderer(device);
+  const renderer = new Renderer(device);
   const { scene, camera } = effectgraphScene(spec);
   return {
     frame: () => {

@@ -8,7 +8,7 @@ import { createHeadlessDevice } from './gl/headless-context.js';
 import { encodePng } from './png.js';
 import { PerspectiveCamera } from './scene/camera.js';
 import { loadScene } from './scene/scene-file.js';
-import { StandardRenderer } from './techniques/standard-renderer.js';
+import { Renderer } from './techniques/renderer.js';
 
 const usage = `usage: effectgraph render <scene.json> [-o out.png] [--size WxH]
 
@@ -59,11 +59,12 @@ function render(args: RenderArgs): void {
   const { scene, camera } = loadScene(json);
   const device = createHeadlessDevice(args.width, args.height);
   try {
-    const renderer = new StandardRenderer(device);
+    const renderer = new Renderer(device);
     const view = camera ?? new PerspectiveCamera({ position: [0, 0, 5], target: [0, 0, 0] });
     renderer.render(scene, view);
     writeFileSync(args.output, encodePng(device.readPixels(), args.width, args.height));
-    console.log(`wrote ${args.output} (${args.width}x${args.height}, ${renderer.stats.drawCalls} draw calls)`);
+    const { passes, globalPasses, drawCalls } = renderer.stats;
+    console.log(`wrote ${args.output} (${args.width}x${args.height}, ${passes + globalPasses} passes, ${drawCalls} draw calls)`);
     renderer.dispose();
   } finally {
     device.dispose();

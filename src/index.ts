@@ -6,7 +6,21 @@
 export * from './scene/index.js';
 export { Engine, type ActiveAttribute, type EngineOptions, type TraversalVisitor } from './techniques/engine.js';
 export { inspect, type Inspection } from './techniques/inspection.js';
-export { StandardRenderer, type DrawItem, type RenderOptions, type RenderStats, type StandardRendererOptions } from './techniques/standard-renderer.js';
+export { Renderer, type RenderOptions, type RenderStats, type RendererOptions, type TechniqueFactory } from './techniques/renderer.js';
+export type { FrameServices } from './techniques/frame-services.js';
+export type { PassView, ColorOutput } from './techniques/pass-view.js';
+export { StandardShader, type ShadingOptions } from './techniques/standard-shader.js';
+export type { DrawItemCollector } from './techniques/draw-item.js';
+export type { DrawItem } from './techniques/draw-item.js';
+export { Technique, type ActivePass, type TechniqueFrame } from './techniques/technique.js';
+export { TechniqueProcessor, type FrameReport, type PassReport, type ProcessorTarget } from './techniques/technique-processor.js';
+/** Resource declarations for passes: `passResources.texture('shadow:sun')`, `passResources.color('add')`, … */
+export * as passResources from './techniques/pass-declaration.js';
+export type { ColorMode, PassDeclaration, PassResource, PassType } from './techniques/pass-declaration.js';
+export {
+  MissingResourceError, PassCycleError, PassPlanningError, StencilBudgetError, planPasses,
+  type PassPlan, type PassRequest, type StencilAllocation,
+} from './techniques/pass-planner.js';
 export {
   chooseDepthConvention, depthConvention, depthConventionNames, supportsDepthConvention,
   type DepthConvention, type DepthConventionName, type FragmentDepth,
@@ -26,6 +40,7 @@ export {
 export { StateCache } from './gl/state-cache.js';
 export { GpuResource, ResourceRegistry, type ResourceKind, type ResourceOwner } from './gl/resources.js';
 export { GpuBuffer } from './gl/buffer.js';
+export { GpuRenderbuffer, type RenderbufferFormat } from './gl/renderbuffer.js';
 export { GpuTexture, type TextureFormat, type TextureOptions as GpuTextureOptions } from './gl/texture.js';
 export { RenderTarget, hasStencil, type DepthFormat, type RenderTargetOptions } from './gl/framebuffer.js';
 export { GpuProgram, AttributeLocation, type UniformValue } from './gl/program.js';
@@ -33,4 +48,4 @@ export { GpuVertexArray } from './gl/vertex-array.js';
 export {
   ContextLostError, DisposedResourceError, FramebufferIncompleteError, GLError, ShaderCompileError, WebGL2UnavailableError,
 } from './gl/errors.js';
-export { composeProgram, type ComposedProgram, type StageSource } from './shaders/composer.js';
+export { chunkOfLine, composeProgram, type ChunkLines, type ComposedProgram, type ShaderChunk, type StageSource } from './shaders/composer.js';

@@ -15,7 +15,7 @@ import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/static-server.mjs';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadScene } from '../src/scene/scene-file.js';
-import { StandardRenderer } from '../src/techniques/standard-renderer.js';
+import { Renderer } from '../src/techniques/renderer.js';
 import { compareImages, flipRows, outputDir, writePng, type Image } from './helpers/image-compare.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
@@ -216,7 +216,7 @@ describe('the browser and headless-gl agree', () => {
     const browserImage = decode(await page.evaluate((json, w, h) => window.renderSceneJSON(json, w, h), crossBackendScene, width, height));
 
     const device = createHeadlessDevice(width, height);
-    const renderer = new StandardRenderer(device);
+    const renderer = new Renderer(device);
     try {
       const { scene, camera } = loadScene(crossBackendScene);
       assert.ok(camera, 'the scene file has a camera');
@@ -256,4 +256,31 @@ describe('context loss in the browser', () => {
     assertNoProblems(problems);
     await page.close();
   });
+});
+
+describe('effect demos in Chromium', () => {
+  const pages = [
+    { path: '/transparency/', passes: ['main', 'transparency'], shows: /transparency \[full-shading\] by TransparencyTechnique/ },
+    { path: '/silhouette/', passes: ['main', 'silhouette:mark', 'silhouette:outline'], shows: /stencil: "silhouette" bits/ },
+    { path: '/post-processing/', passes: ['main'], shows: /G1\. filter:SepiaFilter/ },
+  ];
+  for (const { path, passes, shows } of pages) {
+    test(`${path} renders and explains its pass plan on the page`, { timeout: 60_000 }, async () => {
+      const { page, problems } = await open(path, { width: 640, height: 480 });
+      await waitForFrames(page, 5);
+      const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
+      const ran = [...explain.matchAll(/^\d+\. (\S+) /gm)].map((m) => m[1]);
+      console.log(`${path}: passes ${ran.join(', ')}`);
+      assert.deepEqual(ran, passes);
+      assert.match(explain, shows);
+      const background = await page.evaluate(() => [...window.effectgraphDemo!.scene.background]);
+      const shot = await canvasScreenshot(page);
+      const figures = sceneFigures(shot.data, background);
+      console.log(`${path}: ${(100 * figures.coverage).toFixed(1)} % non-background, ${figures.hues} hues, spread ${figures.shadingSpread.toFixed(0)}`);
+      assert.ok(figures.coverage > 0.3, 'the scene fills the view');
+      writePng(join(outputDir, `demo${path.replaceAll('/', '-').replace(/-$/, '')}.png`), { width: shot.width, height: shot.height, data: flipRows(shot.data, shot.width, shot.height) });
+      assertNoProblems(problems);
+      await page.close();
+    });
+  }
 });

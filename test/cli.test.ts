@@ -5,7 +5,7 @@ import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadScene } from '../src/scene/scene-file.js';
-import { StandardRenderer } from '../src/techniques/standard-renderer.js';
+import { Renderer } from '../src/techniques/renderer.js';
 import { compareImages, expectMatchesGolden, outputDir, readPng } from './helpers/image-compare.js';
 
 const root = join(import.meta.dirname, '..');
@@ -22,7 +22,7 @@ describe('effectgraph render (CLI)', () => {
     const out = join(outputDir, 'cli-basic.png');
     const run = runCli('render', sceneFile, '-o', out, '--size', '320x240');
     assert.equal(run.status, 0, run.stderr);
-    assert.match(run.stdout, /wrote .*cli-basic\.png \(320x240, 6 draw calls\)/);
+    assert.match(run.stdout, /wrote .*cli-basic\.png \(320x240, 2 passes, 7 draw calls\)/);
     const image = readPng(out);
     assert.equal(image.width, 320);
     assert.equal(image.height, 240);
@@ -31,7 +31,7 @@ describe('effectgraph render (CLI)', () => {
     // The CLI is a thin shell: the library renders the same pixels in-process.
     const device = createHeadlessDevice(320, 240);
     const { scene, camera } = loadScene(JSON.parse(readFileSync(sceneFile, 'utf8')));
-    const renderer = new StandardRenderer(device);
+    const renderer = new Renderer(device);
     renderer.render(scene, camera!);
     compareImages({ width: 320, height: 240, data: device.readPixels() }, image, { name: 'cli-vs-library', threshold: 0, includeAA: true, maxRmse: 0 });
     renderer.dispose();

@@ -9,7 +9,7 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
-import { StandardRenderer } from '../src/techniques/standard-renderer.js';
+import { Renderer } from '../src/techniques/renderer.js';
 
 function testScene(): Scene {
   const checker = new Uint8Array(4 * 4 * 4).map((_, i) => ((((i >> 2) % 4) + ((i >> 4) % 4)) % 2 ? 230 : 40));
@@ -34,7 +34,7 @@ function differingPixels(a: Uint8Array, b: Uint8Array): number {
 describe('context loss and restore', () => {
   test('after a lost and restored context the renderer recreates its resources and draws the same image', () => {
     const device = createHeadlessDevice(64, 64);
-    const renderer = new StandardRenderer(device);
+    const renderer = new Renderer(device);
     const scene = testScene();
     renderer.render(scene, camera);
     const before = device.readPixels();

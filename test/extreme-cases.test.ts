@@ -20,7 +20,7 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { depthConventionNames, supportsDepthConvention, type DepthConventionName } from '../src/techniques/depth-convention.js';
-import { StandardRenderer } from '../src/techniques/standard-renderer.js';
+import { Renderer } from '../src/techniques/renderer.js';
 import { zFightCamera, zFightFraction, zFightRatios, zFightScene, zFightSeparations } from './helpers/depth-precision.js';
 import { measureDifference, type Image } from './helpers/image-compare.js';
 
@@ -46,10 +46,10 @@ interface ExtremeCase {
 
 const size = 128;
 const device = createHeadlessDevice(size, size);
-const renderer = new StandardRenderer(device);
+const renderer = new Renderer(device);
 after(() => { renderer.dispose(); device.dispose(); });
 
-function render(scene: Scene, camera: Camera, on: { device: GLDevice; renderer: StandardRenderer } = { device, renderer }): Image {
+function render(scene: Scene, camera: Camera, on: { device: GLDevice; renderer: Renderer } = { device, renderer }): Image {
   on.renderer.render(scene, camera);
   return { width: on.device.width, height: on.device.height, data: on.device.readPixels() };
 }
@@ -72,7 +72,7 @@ function zFightingTable(): Measurement {
   let chosenWorst = 0;
   for (const separation of zFightSeparations) {
     for (const name of conventionsHere()) {
-      const r = new StandardRenderer(device, { depthConvention: name });
+      const r = new Renderer(device, { depthConvention: name });
       try {
         const fractions = zFightRatios.map((ratio) => zFightFraction(render(zFightScene(separation), zFightCamera(ratio), { device, renderer: r }).data));
         for (const f of fractions) assert.ok(f.covered > 1000, `${name}: the planes cover ${f.covered} pixels`);
@@ -130,7 +130,7 @@ function grazingFloor(name: DepthConventionName): { holes: number; sparkles: num
   const scene = new Scene([floor(-0.001, [1, 0, 0]), floor(0, [0.5, 0.5, 0.5])], { background: [0, 0, 1, 1] });
   const fovY = 0.8;
   const camera = new PerspectiveCamera({ fovY, near: 0.1, far: 2000, position: [0, 1, 0], target: [0, 1, -1] });
-  const r = new StandardRenderer(device, { depthConvention: name });
+  const r = new Renderer(device, { depthConvention: name });
   const image = (() => { try { return render(scene, camera, { device, renderer: r }); } finally { r.dispose(); } })();
   const t = Math.tan(fovY / 2);
   // The view ray through window point (px, py); the camera looks down −Z with +Y up.
@@ -245,7 +245,7 @@ function hugeTriangles(): Measurement {
 
 function viewport(side: number): Measurement {
   const d = createHeadlessDevice(side, side);
-  const r = new StandardRenderer(d);
+  const r = new Renderer(d);
   try {
     const scene = new Scene([new Shape(plane({ width: 4, height: 4 }), { material: unlit([0.2, 0.4, 0.8]) })], { background: [0, 0, 0, 1] });
     const camera = new OrthographicCamera({ near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });

@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  DirectionalLight, Group, Material, Mesh, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
+  DirectionalLight, GreyscaleFilter, Group, Material, Mesh, Silhouette, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
   loadScene, saveScene, type JsonObject,
 } from '../src/scene/index.js';
 import { inspect } from '../src/techniques/inspection.js';
@@ -48,16 +48,16 @@ test('values deep inside are reported with their path', () => {
 
 test('an unknown type lists the known ones', () => {
   fails({ children: [{ type: 'lite' }] },
-    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, use');
+    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, use');
   fails({ children: [{ type: 'shape', geometry: { type: 'teapot' } }] },
     'scene.children[0].geometry.type: unknown geometry type "teapot"; known types: box, sphere, cylinder, cone, torus, plane, mesh');
-  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, use');
+  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, use');
 });
 
 test('an unknown key is an error naming the key', () => {
   fails({ children: [{ type: 'material', difuse: [1, 0, 0] }] },
     'scene.children[0].difuse: unknown key; expected one of type, id, name, diffuse, specular, shininess, emissive, alpha, doubleSided');
-  fails({ backgroud: [0, 0, 0, 1] }, 'scene.backgroud: unknown key; expected one of name, background, camera, children');
+  fails({ backgroud: [0, 0, 0, 1] }, 'scene.backgroud: unknown key; expected one of name, background, camera, effects, children');
   fails({ children: [{ type: 'transform', matrix: new Array(16).fill(0), scale: 2 }] },
     'scene.children[0].matrix: cannot be combined with "scale"; give either a matrix or translate/rotate/scale');
 });
@@ -95,8 +95,10 @@ test('save then load gives an equivalent scene', () => {
     name: 'demo',
     background: [0.1, 0.2, 0.3, 1],
     camera: { type: 'perspective', fovY: 0.8, near: 0.5, far: 50, position: [0, 2, 8], target: [0, 0, 0], up: [0, 1, 0] },
+    effects: [{ type: 'greyscale', amount: 0.5 }, { type: 'sepia' }],
     children: [
       { type: 'ambient-light', color: [0.2, 0.2, 0.2], intensity: 0.5 },
+      { type: 'silhouette', color: [1, 0.5, 0], width: 4 },
       { type: 'spot-light', name: 'spot', position: [0, 5, 0], direction: [0, -1, 0], angle: 0.4, penumbra: 0.3, range: 20, beacon: 'arm' },
       { type: 'texture', width: 1, height: 2, data: [255, 0, 0, 255, 0, 255, 0, 255], wrap: 'clamp', colorSpace: 'linear' },
       { type: 'group', id: 'arm', children: [
@@ -116,18 +118,20 @@ test('save then load gives an equivalent scene', () => {
   assert.equal(s.name, 'demo');
   assert.deepEqual(s.background, [0.1, 0.2, 0.3, 1]);
   assert.ok(second.camera instanceof PerspectiveCamera && second.camera.fovY === 0.8 && second.camera.far === 50);
-  const [, spot, texture, arm, sw, tri] = s.children;
+  assert.deepEqual(s.effects.map((e) => [e.kind, (e as GreyscaleFilter).amount]), [['GreyscaleFilter', 0.5], ['SepiaFilter', 1]]);
+  const [, silhouette, spot, texture, arm, sw, tri] = s.children;
+  assert.ok(silhouette instanceof Silhouette && silhouette.width === 4);
   assert.ok(texture instanceof Texture && texture.wrap === 'clamp' && texture.colorSpace === 'linear' && texture.height === 2);
   assert.ok(sw instanceof Switch && sw.active === 1 && sw.children[0] === arm, 'shared subgraph stays shared');
   assert.ok(spot instanceof DirectionalLight === false && (spot as { beacon?: unknown }).beacon === arm);
   const ball = (arm as Group).children[1] as Shape;
   assert.equal(ball.material?.alpha, 0.5);
   assert.deepEqual(ball.geometry.generator, { type: 'sphere', options: { radius: 0.7, widthSegments: 10, heightSegments: 16 } });
-  const t1 = ((first.scene.children[3] as Group).children[0] as Transform).matrix;
+  const t1 = ((first.scene.children[4] as Group).children[0] as Transform).matrix;
   const t2 = ((arm as Group).children[0] as Transform).matrix;
   assert.deepEqual(Array.from(t2), Array.from(t1));
   assert.equal((tri as Shape).geometry.triangleCount, 1);
-  assert.ok(first.scene.children[3] instanceof Group && (first.scene.children[3].children[1] as Shape).material instanceof Material);
+  assert.ok(first.scene.children[4] instanceof Group && (first.scene.children[4].children[1] as Shape).material instanceof Material);
 });
 
 test('constructors refuse unknown options with a hint instead of silently using defaults', () => {
@@ -141,4 +145,9 @@ test('constructors refuse unknown options with a hint instead of silently using 
     [() => new Mesh(box() as never), /new Mesh\(\) takes vertex data, not a Mesh/],
   ];
   for (const [make, message] of cases) assert.throws(make, message);
+});
+
+test('an unknown global effect names its path and the known types', () => {
+  assert.throws(() => loadScene({ effects: [{ type: 'blur' }] }),
+    (e: Error) => e instanceof SceneFileError && e.message === 'scene.effects[0].type: unknown global effect "blur"; known types: greyscale, sepia');
 });

@@ -10,14 +10,14 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Texture } from '../src/scene/texture.js';
 import type { SceneNode } from '../src/scene/node.js';
-import { StandardRenderer } from '../src/techniques/standard-renderer.js';
+import { Renderer } from '../src/techniques/renderer.js';
 
 // A 16×16 orthographic view of a 4×4 floor plane in z = 0 facing +Z: pixel (i, j)
 // sees world point (x, y, 0) with x = -1 + (i + 0.5)/8, so every expected value
 // below is computed by hand from the Blinn-Phong formula, independently of GLSL.
 const size = 16;
 const device = createHeadlessDevice(size, size);
-const renderer = new StandardRenderer(device);
+const renderer = new Renderer(device);
 after(() => { renderer.dispose(); device.dispose(); });
 const camera = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
 

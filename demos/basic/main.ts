@@ -5,27 +5,16 @@
  */
 import {
   AmbientLight, DirectionalLight, Group, PerspectiveCamera, PointLight, Scene, Shape, SpotLight,
-  StandardRenderer, Transform, box, cone, createBrowserDevice, cylinder, plane, sphere, torus,
-  type GLDevice, type MaterialOptions, type Mesh,
+  Renderer, Transform, box, cone, cylinder, plane, sphere, torus,
+  type MaterialOptions, type Mesh,
 } from '../../src/index.js';
+import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { OrbitCamera } from '../shared/orbit-camera.js';
 import { startRenderLoop } from '../shared/render-loop.js';
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;
 
-/** Creates the device; without WebGL2 says so on the page, not only in the console. */
-function createDeviceOrExplain(target: HTMLCanvasElement): GLDevice {
-  try {
-    return createBrowserDevice(target, { antialias: true });
-  } catch (error) {
-    const message = document.createElement('div');
-    message.className = 'error';
-    message.textContent = `This demo needs WebGL2: ${(error as Error).message}`;
-    document.body.append(message);
-    throw error;
-  }
-}
 
 /** A shape standing on the floor at (x, z), moved up by `lift` so its base touches y = 0. */
 function placed(mesh: Mesh, x: number, z: number, lift: number, material: MaterialOptions, spin?: Transform): Group {
@@ -63,8 +52,8 @@ const scene = new Scene([
 
 const camera = new PerspectiveCamera({ fovY: (45 * Math.PI) / 180, near: 0.1, far: 100, position: [0, 5, 10], target: [0, 0.5, 0] });
 
-const device = createDeviceOrExplain(canvas);
-const renderer = new StandardRenderer(device);
+const device = createDeviceOrExplain(canvas, { antialias: true });
+const renderer = new Renderer(device);
 const orbit = new OrbitCamera(camera, canvas, { target: [0, 0.5, 0], distance: 9.5, azimuth: 0.35, elevation: 0.45, minDistance: 2, maxDistance: 40 });
 
 const started = performance.now();
@@ -83,18 +72,5 @@ const loop = startRenderLoop(canvas, {
   },
 });
 
-declare global {
-  interface Window {
-    /** The demo's objects, for tests and for poking at in the console. */
-    effectgraphDemo?: {
-      device: GLDevice;
-      renderer: StandardRenderer;
-      scene: Scene;
-      camera: PerspectiveCamera;
-      orbit: OrbitCamera;
-      readonly frames: number;
-    };
-  }
-}
 
 window.effectgraphDemo = { device, renderer, scene, camera, orbit, get frames() { return loop.frames; } };

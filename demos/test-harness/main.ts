@@ -4,7 +4,7 @@
  * order (rows bottom to top), exactly as `GLDevice.readPixels` returns them in Node,
  * so both backends' images compare without conversion.
  */
-import { StandardRenderer, createBrowserDevice, loadScene, type Camera, type Scene } from '../../src/index.js';
+import { Renderer, createBrowserDevice, loadScene, type Camera, type Scene } from '../../src/index.js';
 import { depthConventionNames, supportsDepthConvention } from '../../src/techniques/depth-convention.js';
 import { zFightCamera, zFightFraction, zFightRatios, zFightScene, zFightSeparations } from '../../test/helpers/depth-precision.js';
 
@@ -56,7 +56,7 @@ declare global {
 const canvas = document.getElementById('target') as HTMLCanvasElement;
 // Preserved so a read after the frame was composited (or a screenshot) still sees it.
 const device = createBrowserDevice(canvas, { preserveDrawingBuffer: true, antialias: false });
-const renderer = new StandardRenderer(device);
+const renderer = new Renderer(device);
 
 function toBase64(bytes: Uint8Array): string {
   let binary = '';
@@ -121,7 +121,7 @@ window.depthPrecisionTable = (width, height) => {
   const rows: DepthPrecisionReport['rows'] = [];
   for (const separation of zFightSeparations) {
     for (const convention of depthConventionNames.filter((n) => supportsDepthConvention(n, device.capabilities))) {
-      const r = new StandardRenderer(device, { depthConvention: convention });
+      const r = new Renderer(device, { depthConvention: convention });
       try {
         const figures = zFightRatios.map((ratio) => {
           r.render(zFightScene(separation), zFightCamera(ratio));
@@ -141,7 +141,7 @@ window.frameTimeByConvention = (json, width, height, frames) => {
   if (device.width !== width || device.height !== height) device.resize(width, height);
   const result: Record<string, number> = {};
   for (const convention of depthConventionNames.filter((n) => supportsDepthConvention(n, device.capabilities))) {
-    const r = new StandardRenderer(device, { depthConvention: convention });
+    const r = new Renderer(device, { depthConvention: convention });
     try {
       const times: number[] = [];
       for (let i = 0; i <= frames; i++) {

@@ -45,21 +45,29 @@ export function createHeadlessDevice(width: number, height: number, options: Hea
     return gl;
   };
   let gl = make();
+  // A destroyed headless context throws on every call, so the host remembers it.
+  let alive = true;
+  const destroy = () => {
+    if (alive) (gl.getExtension('STACKGL_destroy_context') as StackGLDestroy | null)?.destroy();
+    alive = false;
+  };
   const host: ContextHost = {
     size: () => size,
     resize: (w, h) => {
       size = [w, h];
-      (gl.getExtension('STACKGL_resize_drawingbuffer') as StackGLResize | null)?.resize(w, h);
+      if (alive) (gl.getExtension('STACKGL_resize_drawingbuffer') as StackGLResize | null)?.resize(w, h);
     },
     loseContext: () => {
-      (gl.getExtension('STACKGL_destroy_context') as StackGLDestroy | null)?.destroy();
+      destroy();
       device.handleContextLost();
     },
     restoreContext: () => {
+      if (alive) return;
       gl = make();
+      alive = true;
       device.handleContextRestored(gl);
     },
-    destroy: () => (gl.getExtension('STACKGL_destroy_context') as StackGLDestroy | null)?.destroy(),
+    destroy,
   };
   const device = new GLDevice(gl, host);
   return device;

@@ -18,28 +18,27 @@ export class GpuProgram extends GpuResource {
   constructor(owner: ResourceOwner, readonly vertexSource: string, readonly fragmentSource: string, label = 'program') {
     super(owner, 'program', label);
     const { gl } = owner;
-    const vs = compile(gl, gl.VERTEX_SHADER, vertexSource, label);
-    let fs: WebGLShader;
+    const shaders: WebGLShader[] = [];
+    let program: WebGLProgram | null = null;
     try {
-      fs = compile(gl, gl.FRAGMENT_SHADER, fragmentSource, label);
+      shaders.push(compile(gl, gl.VERTEX_SHADER, vertexSource, label));
+      shaders.push(compile(gl, gl.FRAGMENT_SHADER, fragmentSource, label));
+      program = gl.createProgram();
+      if (!program) throw new GLError(`could not create program "${label}"`);
+      for (const shader of shaders) gl.attachShader(program, shader);
+      for (const [name, location] of Object.entries(AttributeLocation)) gl.bindAttribLocation(program, location, name);
+      gl.linkProgram(program);
+      if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
+        const log = gl.getProgramInfoLog(program) ?? '';
+        throw new ShaderCompileError(`program "${label}" failed to link: ${log.trim()}`, log, '');
+      }
     } catch (error) {
-      gl.deleteShader(vs);
-      owner.resources.unregister(this);
+      if (program) gl.deleteProgram(program);
+      this.abandon();
       throw error;
-    }
-    const program = gl.createProgram();
-    if (!program) throw new GLError(`could not create program "${label}"`);
-    gl.attachShader(program, vs);
-    gl.attachShader(program, fs);
-    for (const [name, location] of Object.entries(AttributeLocation)) gl.bindAttribLocation(program, location, name);
-    gl.linkProgram(program);
-    gl.deleteShader(vs);
-    gl.deleteShader(fs);
-    if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
-      const log = gl.getProgramInfoLog(program) ?? '';
-      gl.deleteProgram(program);
-      owner.resources.unregister(this);
-      throw new ShaderCompileError(`program "${label}" failed to link: ${log.trim()}`, log, '');
+    } finally {
+      // Linked programs keep their code; the shader objects are not needed either way.
+      for (const shader of shaders) gl.deleteShader(shader);
     }
     this.handle = program;
     const count = Number(gl.getProgramParameter(program, gl.ACTIVE_UNIFORMS));
@@ -55,6 +54,7 @@ export class GpuProgram extends GpuResource {
     }
     gl.useProgram(program);
     for (const [name, u] of this.textureUnits) gl.uniform1i(this.uniforms.get(name)!.location, u);
+    gl.useProgram(null);
   }
 
   /** Whether the program uses a uniform (the compiler drops unused ones). */

@@ -78,6 +78,15 @@ export abstract class GpuResource {
     this.state = 'disposed';
   }
 
+  /**
+   * For constructors that fail after registering: forgets the resource without
+   * releasing a handle it may not have. The constructor frees what it did create.
+   */
+  protected abandon(): void {
+    if (this.state === 'live') this.owner.resources.unregister(this);
+    this.state = 'disposed';
+  }
+
   /** @internal */
   markLost(): void {
     if (this.state === 'live') this.state = 'lost';

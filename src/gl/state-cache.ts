@@ -15,6 +15,8 @@ export class StateCache implements RenderStateStack {
   private applied: RenderState;
   private top: RenderState;
   private clipControl: ClipControlExtension | null | undefined;
+  /** Fields of the render state sent to GL since the counter was last reset (frame statistics). */
+  changes = 0;
 
   constructor(private gl: WebGL2RenderingContext, width: number, height: number) {
     this.top = defaultRenderState(width, height);
@@ -92,6 +94,7 @@ export class StateCache implements RenderStateStack {
   private send(next: RenderState): void {
     const { gl } = this;
     const prev = this.applied;
+    this.changes += differingFields(prev, next);
     if (next.depth !== prev.depth) {
       if (next.depth.test !== prev.depth.test) setCap(gl, gl.DEPTH_TEST, next.depth.test);
       if (next.depth.func !== prev.depth.func) gl.depthFunc(compare(gl, next.depth.func));
@@ -168,6 +171,16 @@ interface ClipControlExtension {
   readonly NEGATIVE_ONE_TO_ONE_EXT: GLenum;
   readonly ZERO_TO_ONE_EXT: GLenum;
   clipControlEXT(origin: GLenum, depth: GLenum): void;
+}
+
+// Counts leaf fields that differ; unchanged groups share their object and cost nothing.
+function differingFields(a: unknown, b: unknown): number {
+  if (a === b) return 0;
+  if (typeof a !== 'object' || typeof b !== 'object' || a === null || b === null) return 1;
+  let n = 0;
+  const keys = new Set([...Object.keys(a), ...Object.keys(b)]);
+  for (const k of keys) n += differingFields((a as Record<string, unknown>)[k], (b as Record<string, unknown>)[k]);
+  return n;
 }
 
 function same(a: readonly unknown[], b: readonly unknown[]): boolean {

@@ -6,16 +6,25 @@ export type TextureFormat = 'rgba8' | 'srgba8' | 'rgba16f' | 'rgba32f' | 'r32f' 
 
 /** How a texture is created. */
 export interface TextureOptions {
+  /** Width in texels. */
   width: number;
+  /** Height in texels. */
   height: number;
+  /** Texel format. */
   format: TextureFormat;
   /** Initial texels (tightly packed rows, bottom row first as GL expects), or an image source in a browser. */
   data?: ArrayBufferView | TexImageSource | null;
+  /** Magnification and minification filter; default linear. */
   filter?: 'linear' | 'nearest';
+  /** Addressing outside [0, 1]; default clamp. */
   wrap?: 'repeat' | 'clamp' | 'mirror';
+  /** Build mipmaps and sample them; default false. */
   mipmaps?: boolean;
+  /** Anisotropic filtering of mipmapped textures (1 = off); capped by `capabilities.maxAnisotropy`. */
+  anisotropy?: number;
   /** Depth formats: sample with hardware comparison (`sampler2DShadow`). */
   compare?: boolean;
+  /** Names the texture in errors and resource listings. */
   label?: string;
 }
 
@@ -51,24 +60,36 @@ export class GpuTexture extends GpuResource {
     super(owner, 'texture', options.label ?? `texture ${options.width}x${options.height}`);
     const { gl } = owner;
     const { width, height, format } = options;
-    if (!(width >= 1 && height >= 1 && Number.isInteger(width) && Number.isInteger(height))) {
-      throw new GLError(`texture "${this.label}": size must be positive integers, got ${width}x${height}`);
+    const validSize = width >= 1 && height >= 1 && Number.isInteger(width) && Number.isInteger(height);
+    const handle = validSize ? gl.createTexture() : null;
+    if (!handle) {
+      this.abandon();
+      throw new GLError(validSize
+        ? `could not create texture "${this.label}"`
+        : `texture "${this.label}": size must be positive integers, got ${width}x${height}`);
     }
-    const handle = gl.createTexture();
-    if (!handle) throw new GLError(`could not create texture "${this.label}"`);
     this.handle = handle;
     this.width = width;
     this.height = height;
     this.format = format;
     const info = formatInfo(gl, format);
     gl.bindTexture(gl.TEXTURE_2D, handle);
-    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
     const data = options.data ?? null;
+    // Unpack state is global: set for this upload, then back to the WebGL defaults.
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
     if (data === null || ArrayBuffer.isView(data)) {
       gl.texImage2D(gl.TEXTURE_2D, 0, info.internal, width, height, 0, info.format, info.type, data as ArrayBufferView | null);
     } else {
+      // Images list their top row first, GL's v = 0 is the bottom row: flip so pictures
+      // stand upright (three.js's flipY default), and keep the bytes exactly as stored.
+      gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, true);
+      gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
+      gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
       gl.texImage2D(gl.TEXTURE_2D, 0, info.internal, info.format, info.type, data);
+      gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
+      gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.BROWSER_DEFAULT_WEBGL);
     }
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
     const mipmaps = options.mipmaps ?? false;
     const linear = (options.filter ?? 'linear') === 'linear';
     if (mipmaps) gl.generateMipmap(gl.TEXTURE_2D);
@@ -78,6 +99,10 @@ export class GpuTexture extends GpuResource {
     const wrap = options.wrap === 'repeat' ? gl.REPEAT : options.wrap === 'mirror' ? gl.MIRRORED_REPEAT : gl.CLAMP_TO_EDGE;
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap);
+    if (mipmaps && (options.anisotropy ?? 1) > 1) {
+      const ext = gl.getExtension('EXT_texture_filter_anisotropic');
+      if (ext) gl.texParameterf(gl.TEXTURE_2D, ext.TEXTURE_MAX_ANISOTROPY_EXT, options.anisotropy!);
+    }
     if (options.compare) {
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_COMPARE_MODE, gl.COMPARE_REF_TO_TEXTURE);
       gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_COMPARE_FUNC, gl.LEQUAL);

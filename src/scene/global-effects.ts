@@ -1,7 +1,8 @@
 /**
  * Scene-configuration attributes (§5.6): global effects that apply to the whole image
- * rather than to geometry. A scene holds an ordered list of them; the renderer
- * evaluates them in order, each wrapping the ones after it (VRS allowed only one).
+ * rather than to geometry. A scene holds an ordered list of them, read like a filter
+ * chain: the first works on the rendered scene, each later one on the result of those
+ * before it (VRS allowed only one).
  */
 import { SceneNode, type NodeOptions } from './node.js';
 import { knownOptions, numberInRange } from './validation.js';

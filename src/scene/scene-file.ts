@@ -11,6 +11,7 @@ import { Camera, OrthographicCamera, PerspectiveCamera } from './camera.js';
 import { GeometryError, InvalidValueError, SceneError, SceneFileError } from './errors.js';
 import { Facet } from './facet.js';
 import { box, cone, cylinder, plane, sphere, torus } from './generators.js';
+import { ColorFilter, GreyscaleFilter, SepiaFilter, type GlobalEffect } from './global-effects.js';
 import { Group } from './group.js';
 import { AmbientLight, DirectionalLight, Light, PlacedLight, PointLight, SpotLight } from './light.js';
 import { Material } from './material.js';
@@ -18,6 +19,7 @@ import { Mesh } from './mesh.js';
 import type { SceneNode } from './node.js';
 import { Scene } from './scene.js';
 import { Shape } from './shape.js';
+import { Silhouette } from './silhouette.js';
 import { Switch } from './switch.js';
 import { Texture, isTexturePixels } from './texture.js';
 import { Transform, matrix64 } from './transform.js';
@@ -38,8 +40,9 @@ export interface LoadedScene {
 
 const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
-  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'use',
+  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'use',
 ] as const;
+const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
 const GEOMETRY_TYPES = ['box', 'sphere', 'cylinder', 'cone', 'torus', 'plane', 'mesh'] as const;
 const CAMERA_TYPES = ['perspective', 'orthographic'] as const;
 
@@ -56,6 +59,9 @@ const KEYS: Record<string, readonly string[]> = {
   'directional-light': [...LIGHT_KEYS, 'direction', 'beacon'],
   'point-light': [...LIGHT_KEYS, 'position', 'range', 'beacon'],
   'spot-light': [...LIGHT_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra', 'beacon'],
+  'silhouette': [...NODE_KEYS, 'color', 'width'],
+  'greyscale': ['type', 'name', 'amount'],
+  'sepia': ['type', 'name', 'amount'],
   'use': ['type', 'ref'],
   'box': ['type', 'name', 'size', 'width', 'height', 'depth'],
   'sphere': ['type', 'name', 'radius', 'widthSegments', 'heightSegments'],
@@ -66,7 +72,7 @@ const KEYS: Record<string, readonly string[]> = {
   'mesh': ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'indices', 'facet'],
   'perspective': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
   'orthographic': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'left', 'right', 'bottom', 'top', 'adaptToAspect'],
-  'scene': ['name', 'background', 'camera', 'children'],
+  'scene': ['name', 'background', 'camera', 'effects', 'children'],
 };
 
 type Fields = Record<string, unknown>;
@@ -135,13 +141,25 @@ class SceneLoader {
     const list = root.children === undefined ? [] : array(root.children, 'scene.children');
     this.#collectIds(list, 'scene.children');
     const children = list.map((child, i) => this.#node(child, `scene.children[${i}]`));
-    const scene = construct('scene', () => new Scene(children, { name: as(root.name), background: as(root.background) }));
+    const effects = root.effects === undefined ? [] : array(root.effects, 'scene.effects').map((e, i) => this.#effect(e, `scene.effects[${i}]`));
+    const scene = construct('scene', () => new Scene(children, { name: as(root.name), background: as(root.background), effects }));
     for (const { light, ref, path } of this.#beacons) {
       const node = this.#reference(ref, path);
       light.beacon = node;
     }
     const camera = root.camera === undefined ? undefined : this.#camera(root.camera, 'scene.camera');
     return camera ? { scene, camera } : { scene };
+  }
+
+  #effect(json: unknown, path: string): GlobalEffect {
+    const f = object(json, path);
+    const type = f.type;
+    if (typeof type !== 'string' || !(EFFECT_TYPES as readonly string[]).includes(type)) {
+      throw new SceneFileError(`${path}.type`, `${type === undefined ? 'missing' : `unknown global effect ${describe(type)}`}; known types: ${EFFECT_TYPES.join(', ')}`);
+    }
+    checkKeys(f, path, KEYS[type]!);
+    const options = { name: as<string>(f.name), amount: as<number>(f.amount) };
+    return construct(path, () => (type === 'greyscale' ? new GreyscaleFilter(options) : new SepiaFilter(options)));
   }
 
   /** Finds every `id` first, so `use` and `beacon` may refer forwards. */
@@ -213,6 +231,8 @@ class SceneLoader {
         return this.#texture(f, path);
       case 'ambient-light':
         return construct(path, () => new AmbientLight({ name, color: as(f.color), intensity: as(f.intensity) }));
+      case 'silhouette':
+        return construct(path, () => new Silhouette({ name, color: as(f.color), width: as(f.width) }));
       default:
         return this.#placedLight(type, f, path);
     }
@@ -411,6 +431,7 @@ class SceneWriter {
       };
     }
     if (node instanceof Light) return this.#light(node);
+    if (node instanceof Silhouette) return { color: [...node.color], width: node.width };
     throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
   }
 
@@ -432,10 +453,19 @@ function typeName(node: SceneNode): string {
   if (node instanceof Material) return 'material';
   if (node instanceof Texture) return 'texture';
   if (node instanceof AmbientLight) return 'ambient-light';
+  if (node instanceof Silhouette) return 'silhouette';
   if (node instanceof DirectionalLight) return 'directional-light';
   if (node instanceof SpotLight) return 'spot-light';
   if (node instanceof PointLight) return 'point-light';
   throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
+}
+
+function saveEffect(effect: GlobalEffect): JsonObject {
+  const json: JsonObject = { type: effect instanceof GreyscaleFilter ? 'greyscale' : effect instanceof SepiaFilter ? 'sepia' : '' };
+  if (!json.type) throw new SceneError(`cannot save ${effect.label()}: the scene file has no type for ${effect.kind}`);
+  if (effect.name) json.name = effect.name;
+  if (effect instanceof ColorFilter) json.amount = effect.amount;
+  return json;
 }
 
 function saveGeometry(mesh: Mesh): JsonObject {
@@ -481,6 +511,7 @@ export function saveScene(scene: Scene, camera?: Camera): JsonObject {
   if (scene.name) json.name = scene.name;
   json.background = [...scene.background];
   if (camera) json.camera = saveCamera(camera);
+  if (scene.effects.length > 0) json.effects = scene.effects.map(saveEffect);
   json.children = scene.children.map((c) => writer.node(c));
   return json;
 }

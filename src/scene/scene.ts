@@ -26,7 +26,7 @@ export class Scene extends Group {
     this.#setEffects(options.effects ?? []);
   }
 
-  /** Global effects in evaluation order; the first wraps all that follow it. */
+  /** Global effects in order: the first works on the rendered scene, each later one on the result before it. */
   get effects(): readonly GlobalEffect[] {
     return this.#effects;
   }

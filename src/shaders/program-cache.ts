@@ -1,24 +1,32 @@
 import type { GLDevice } from '../gl/device.js';
+import { ShaderCompileError } from '../gl/errors.js';
 import { GpuProgram } from '../gl/program.js';
-import type { ComposedProgram } from './composer.js';
+import { chunkOfLine, type ComposedProgram } from './composer.js';
 
-/** Compiled programs of one device by feature key; recompiled after a context restore. */
+/**
+ * Compiled programs of one device by feature key. A program is composed only on a
+ * cache miss (composing builds the whole GLSL text), and compiled again after a
+ * context restore.
+ */
 export class ProgramCache {
   private readonly programs = new Map<string, GpuProgram>();
 
   constructor(private readonly device: GLDevice) {}
 
-  /** Number of compiled programs. */
+  /** Number of programs compiled and alive on the current context. */
   get size(): number {
-    return this.programs.size;
+    let n = 0;
+    for (const p of this.programs.values()) if (p.alive) n++;
+    return n;
   }
 
-  /** The program for `composed.key`, compiling it the first time. */
-  get(composed: ComposedProgram): GpuProgram {
-    const cached = this.programs.get(composed.key);
+  /** The program for `key`, composing and compiling it the first time. */
+  get(key: string, compose: () => ComposedProgram): GpuProgram {
+    const cached = this.programs.get(key);
     if (cached?.alive) return cached;
-    const program = new GpuProgram(this.device, composed.vertex, composed.fragment, composed.key);
-    this.programs.set(composed.key, program);
+    const composed = compose();
+    const program = compileComposed(this.device, composed);
+    this.programs.set(key, program);
     return program;
   }
 
@@ -26,5 +34,18 @@ export class ProgramCache {
   dispose(): void {
     for (const p of this.programs.values()) p.dispose();
     this.programs.clear();
+  }
+}
+
+/** Compiles a composed program; a compile error names the chunk of each offending line. */
+export function compileComposed(device: GLDevice, composed: ComposedProgram): GpuProgram {
+  try {
+    return new GpuProgram(device, composed.vertex, composed.fragment, composed.key);
+  } catch (error) {
+    if (!(error instanceof ShaderCompileError) || !error.source) throw error;
+    const chunks = error.source === composed.vertex ? composed.vertexChunks : composed.fragmentChunks;
+    const lines = [...new Set([...error.infoLog.matchAll(/(?:ERROR|WARNING):\s*\d+:(\d+)/g)].map((m) => Number(m[1])))];
+    const where = lines.map((n) => `line ${n} is ${chunkOfLine(chunks, n)}`).join('; ');
+    throw new ShaderCompileError(`${error.message}${where ? `\n(${where})` : ''}`, error.infoLog, error.source);
   }
 }

@@ -16,11 +16,13 @@ export interface StandardFeatures {
   readonly output: 'srgb' | 'linear';
   /** What the fragment stage writes to gl_FragDepth (the depth convention's choice, perspective only). */
   readonly fragmentDepth: 'none' | 'linear-in-w' | 'logarithmic';
+  /** Opaque passes write alpha 1, so a texture's alpha never punches holes in the canvas. */
+  readonly opaque: boolean;
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set. */
@@ -35,10 +37,19 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     OUTPUT_SRGB: f.output === 'srgb',
     FRAGMENT_DEPTH_LINEAR_IN_W: f.fragmentDepth === 'linear-in-w',
     FRAGMENT_DEPTH_LOGARITHMIC: f.fragmentDepth === 'logarithmic',
+    OPAQUE: f.opaque,
   };
   return composeProgram(
     standardFeatureKey(f),
-    { defines, chunks: [standardVertexChunk] },
-    { defines, chunks: [colorSpaceChunk, fragmentDepthChunk, blinnPhongChunk, standardFragmentChunk] },
+    { defines, chunks: [{ name: 'standard-vertex', source: standardVertexChunk }] },
+    {
+      defines,
+      chunks: [
+        { name: 'color-space', source: colorSpaceChunk },
+        { name: 'fragment-depth', source: fragmentDepthChunk },
+        { name: 'blinn-phong', source: blinnPhongChunk },
+        { name: 'standard-fragment', source: standardFragmentChunk },
+      ],
+    },
   );
 }

@@ -67,40 +67,39 @@ export interface LightUniforms {
 /** Packs view lights into the standard program's uniform arrays. */
 export function packLights(lights: readonly ViewLight[]): LightUniforms {
   const ambient = new Float32Array(3);
-  const dir: ViewLight[] = [];
-  const point: ViewLight[] = [];
-  const spot: ViewLight[] = [];
+  const dir: Extract<ViewLight, { kind: 'directional' }>[] = [];
+  const point: Extract<ViewLight, { kind: 'point' }>[] = [];
+  const spot: Extract<ViewLight, { kind: 'spot' }>[] = [];
   for (const l of lights) {
-    if (l.kind === 'ambient') { ambient[0]! += l.radiance[0]!; ambient[1]! += l.radiance[1]!; ambient[2]! += l.radiance[2]!; }
+    if (l.kind === 'ambient') for (let c = 0; c < 3; c++) ambient[c]! += l.radiance[c]!;
     else if (l.kind === 'directional') dir.push(l);
     else if (l.kind === 'point') point.push(l);
     else spot.push(l);
   }
-  const flat = (items: ViewLight[], pick: (l: any) => ArrayLike<number> | number) => {
-    const parts = items.map(pick);
-    const size = parts.reduce<number>((n, p) => n + (typeof p === 'number' ? 1 : p.length), 0);
-    const out = new Float32Array(size);
-    let i = 0;
-    for (const p of parts) {
-      if (typeof p === 'number') out[i++] = p;
-      else { out.set(p, i); i += p.length; }
-    }
-    return out;
-  };
   return {
     counts: { directional: dir.length, point: point.length, spot: spot.length },
     values: {
       uAmbient: ambient,
-      uDirectionalDirection: flat(dir, (l) => l.direction),
-      uDirectionalColor: flat(dir, (l) => l.radiance),
-      uPointPosition: flat(point, (l) => l.position),
-      uPointColor: flat(point, (l) => l.radiance),
-      uPointRange: flat(point, (l) => l.range),
-      uSpotPosition: flat(spot, (l) => l.position),
-      uSpotDirection: flat(spot, (l) => l.direction),
-      uSpotColor: flat(spot, (l) => l.radiance),
-      uSpotRange: flat(spot, (l) => l.range),
-      uSpotCone: flat(spot, (l) => [l.cosOuter, l.cosInner]),
+      uDirectionalDirection: flatten(dir.map((l) => l.direction)),
+      uDirectionalColor: flatten(dir.map((l) => l.radiance)),
+      uPointPosition: flatten(point.map((l) => l.position)),
+      uPointColor: flatten(point.map((l) => l.radiance)),
+      uPointRange: flatten(point.map((l) => [l.range])),
+      uSpotPosition: flatten(spot.map((l) => l.position)),
+      uSpotDirection: flatten(spot.map((l) => l.direction)),
+      uSpotColor: flatten(spot.map((l) => l.radiance)),
+      uSpotRange: flatten(spot.map((l) => [l.range])),
+      uSpotCone: flatten(spot.map((l) => [l.cosOuter, l.cosInner])),
     },
   };
+}
+
+function flatten(parts: readonly ArrayLike<number>[]): Float32Array {
+  const out = new Float32Array(parts.reduce((n, p) => n + p.length, 0));
+  let i = 0;
+  for (const p of parts) {
+    out.set(p, i);
+    i += p.length;
+  }
+  return out;
 }

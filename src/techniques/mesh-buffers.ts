@@ -14,6 +14,55 @@ export interface MeshBuffers {
   readonly version: number;
 }
 
+/** The vertex streams to upload beside the positions. */
+export interface MeshStreams {
+  readonly normals?: Float32Array | undefined;
+  readonly uvs?: Float32Array | undefined;
+  readonly tangents?: Float32Array | undefined;
+}
+
+/** Uploads `mesh`'s positions, the given streams and its indices under one VAO. */
+export function uploadMesh(device: GLDevice, mesh: Mesh, streams: MeshStreams, label: string): MeshBuffers {
+  const { gl } = device;
+  const vao = new GpuVertexArray(device, label);
+  vao.bind();
+  const buffers: GpuBuffer[] = [];
+  const stream = (data: Float32Array | undefined, location: number, size: number, name: string) => {
+    if (!data) return;
+    buffers.push(new GpuBuffer(device, 'vertex', data, `${label} ${name}`));
+    gl.enableVertexAttribArray(location);
+    gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
+  };
+  stream(mesh.positions, AttributeLocation.position, 3, 'positions');
+  stream(streams.normals, AttributeLocation.normal, 3, 'normals');
+  stream(streams.uvs, AttributeLocation.uv, 2, 'uvs');
+  stream(streams.tangents, AttributeLocation.tangent, 4, 'tangents');
+  let indexType: GLenum | null = null;
+  let count = mesh.vertexCount;
+  if (mesh.indices) {
+    buffers.push(new GpuBuffer(device, 'index', mesh.indices, `${label} indices`));
+    indexType = mesh.indices instanceof Uint32Array ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT;
+    count = mesh.indices.length;
+  }
+  gl.bindVertexArray(null);
+  return { vao, buffers, count, indexType, epoch: device.epoch, version: mesh.version };
+}
+
+/** Binds the VAO and issues the draw call. */
+export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers): void {
+  const { gl } = device;
+  entry.vao.bind();
+  if (entry.indexType !== null) gl.drawElements(gl.TRIANGLES, entry.count, entry.indexType, 0);
+  else gl.drawArrays(gl.TRIANGLES, 0, entry.count);
+  gl.bindVertexArray(null);
+}
+
+/** Frees the VAO and buffers. */
+export function releaseMeshBuffers(entry: MeshBuffers): void {
+  entry.vao.dispose();
+  for (const b of entry.buffers) b.dispose();
+}
+
 /**
  * Uploads meshes on first use and again when their version changes or the context
  * was restored. Only the streams a mesh has are uploaded; programs that need fewer
@@ -28,58 +77,20 @@ export class MeshBufferCache {
   get(mesh: Mesh): MeshBuffers {
     const cached = this.entries.get(mesh);
     if (cached && cached.epoch === this.device.epoch && cached.version === mesh.version && cached.vao.alive) return cached;
-    if (cached) release(cached);
-    const entry = this.upload(mesh);
+    if (cached) releaseMeshBuffers(cached);
+    const entry = uploadMesh(this.device, mesh, mesh, mesh.name || 'mesh');
     this.entries.set(mesh, entry);
     return entry;
   }
 
   /** Binds the mesh's VAO and issues its draw call. */
   draw(mesh: Mesh): void {
-    const entry = this.get(mesh);
-    const { gl } = this.device;
-    entry.vao.bind();
-    if (entry.indexType !== null) gl.drawElements(gl.TRIANGLES, entry.count, entry.indexType, 0);
-    else gl.drawArrays(gl.TRIANGLES, 0, entry.count);
-    gl.bindVertexArray(null);
+    drawMeshBuffers(this.device, this.get(mesh));
   }
 
   /** Frees every uploaded mesh. */
   dispose(): void {
-    for (const e of this.entries.values()) release(e);
+    for (const e of this.entries.values()) releaseMeshBuffers(e);
     this.entries.clear();
   }
-
-  private upload(mesh: Mesh): MeshBuffers {
-    const { gl } = this.device;
-    const label = mesh.name || 'mesh';
-    const vao = new GpuVertexArray(this.device, label);
-    vao.bind();
-    const buffers: GpuBuffer[] = [];
-    const stream = (data: Float32Array | undefined, location: number, size: number, name: string) => {
-      if (!data) return;
-      const buffer = new GpuBuffer(this.device, 'vertex', data, `${label} ${name}`);
-      gl.enableVertexAttribArray(location);
-      gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
-      buffers.push(buffer);
-    };
-    stream(mesh.positions, AttributeLocation.position, 3, 'positions');
-    stream(mesh.normals, AttributeLocation.normal, 3, 'normals');
-    stream(mesh.uvs, AttributeLocation.uv, 2, 'uvs');
-    stream(mesh.tangents, AttributeLocation.tangent, 4, 'tangents');
-    let indexType: GLenum | null = null;
-    let count = mesh.vertexCount;
-    if (mesh.indices) {
-      buffers.push(new GpuBuffer(this.device, 'index', mesh.indices, `${label} indices`));
-      indexType = mesh.indices instanceof Uint32Array ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT;
-      count = mesh.indices.length;
-    }
-    gl.bindVertexArray(null);
-    return { vao, buffers, count, indexType, epoch: this.device.epoch, version: mesh.version };
-  }
-}
-
-function release(entry: MeshBuffers): void {
-  entry.vao.dispose();
-  for (const b of entry.buffers) b.dispose();
 }

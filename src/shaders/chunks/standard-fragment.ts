@@ -24,6 +24,9 @@ void main() {
   alpha *= texel.a;
 #endif
   vec3 color = shadeBlinnPhong(vViewPosition, n, diffuse);
+#ifdef OPAQUE
+  alpha = 1.0;
+#endif
 #ifdef OUTPUT_SRGB
   fragColor = vec4(linearToSrgb(color), alpha);
 #else

@@ -1,0 +1,30 @@
+/** What every demo page shares: creating its device, and the objects it exposes for tests. */
+import { createBrowserDevice, type BrowserDeviceOptions, type GLDevice, type PerspectiveCamera, type Renderer, type Scene } from '../../src/index.js';
+import type { OrbitCamera } from './orbit-camera.js';
+
+declare global {
+  interface Window {
+    /** A scene-graph demo's objects, for tests and for poking at in the console. */
+    effectgraphDemo?: {
+      device: GLDevice;
+      renderer: Renderer;
+      scene: Scene;
+      camera: PerspectiveCamera;
+      orbit: OrbitCamera;
+      readonly frames: number;
+    };
+  }
+}
+
+/** Creates the device; without WebGL2 says so on the page, not only in the console. */
+export function createDeviceOrExplain(canvas: HTMLCanvasElement, options: BrowserDeviceOptions = {}): GLDevice {
+  try {
+    return createBrowserDevice(canvas, options);
+  } catch (error) {
+    const message = document.createElement('div');
+    message.className = 'error';
+    message.textContent = `This demo needs WebGL2: ${(error as Error).message}`;
+    document.body.append(message);
+    throw error;
+  }
+}

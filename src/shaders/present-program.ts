@@ -1,0 +1,55 @@
+/**
+ * Full-screen copy of a frame texture to the next target, through an optional colour
+ * matrix (the post-processing filters, §3.6). The source is sRGB-encoded and sampled
+ * as such, so the matrix works in linear light; the result is encoded for the target.
+ */
+import { colorSpaceChunk } from './chunks/color-space.js';
+import { composeProgram, type ComposedProgram } from './composer.js';
+
+// One triangle covering the viewport, from gl_VertexID alone: no vertex buffer.
+const vertex = /* glsl */ `
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
+}
+`;
+
+const fragment = /* glsl */ `
+uniform sampler2D uSource;
+uniform mat3 uColorMatrix;
+uniform float uAmount;
+out vec4 fragColor;
+
+void main() {
+  vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
+  vec3 rgb = mix(c.rgb, clamp(uColorMatrix * c.rgb, 0.0, 1.0), uAmount);
+#ifdef OUTPUT_SRGB
+  rgb = linearToSrgb(rgb);
+#endif
+#ifdef PREMULTIPLY
+  rgb *= c.a;
+#endif
+  fragColor = vec4(rgb, c.a);
+}
+`;
+
+/** Output of a present pass: how it encodes, and whether the target wants premultiplied alpha (a canvas). */
+export interface PresentFeatures {
+  readonly output: 'srgb' | 'linear';
+  readonly premultiply: boolean;
+}
+
+/** The cache key of a present program. */
+export function presentProgramKey(f: PresentFeatures): string {
+  return `present:${f.output}:${f.premultiply ? 'premultiplied' : 'straight'}`;
+}
+
+/** Composes the present program. */
+export function composePresentProgram(f: PresentFeatures): ComposedProgram {
+  const defines = { OUTPUT_SRGB: f.output === 'srgb', PREMULTIPLY: f.premultiply };
+  return composeProgram(
+    presentProgramKey(f),
+    { defines, chunks: [{ name: 'fullscreen-triangle', source: vertex }] },
+    { defines, chunks: [{ name: 'color-space', source: colorSpaceChunk }, { name: 'present-fragment', source: fragment }] },
+  );
+}

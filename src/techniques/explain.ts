@@ -1,0 +1,35 @@
+/**
+ * `explain()`: the frame's pass plan in words — each pass, its technique, why it
+ * runs, what it reads and writes, how many shapes it drew, and which effects were
+ * left out and why — so a user can see how a declared scene was evaluated.
+ */
+import { describeResource } from './pass-declaration.js';
+import type { FrameReport } from './technique-processor.js';
+
+/** A line about something the frame did not do, and why. */
+export interface OmissionNote {
+  readonly what: string;
+  readonly why: string;
+}
+
+/** Renders a frame report (and notes on what was left out) as numbered lines. */
+export function explainFrame(report: FrameReport, omissions: readonly OmissionNote[] = [], header: readonly string[] = []): string {
+  const lines: string[] = [...header];
+  report.passes.forEach((p, i) => {
+    const reads = (p.reads ?? []).map(describeResource).join(', ') || 'nothing';
+    const writes = (p.writes ?? []).map(describeResource).join(', ') || 'nothing';
+    const joined = p.joined.length > 0 ? ` with ${p.joined.join(', ')}` : '';
+    const shapes = `${p.shapesDrawn} shape${p.shapesDrawn === 1 ? '' : 's'}`;
+    const drew = p.traversed
+      ? `drew ${shapes}${p.shapesFiltered > 0 ? `, filtered ${p.shapesFiltered}` : ''}`
+      : p.shapesDrawn > 0 ? `drew ${shapes} from its own list (no traversal)` : 'no traversal';
+    lines.push(`${i + 1}. ${p.name} [${p.type}] by ${p.technique}${joined}${p.reason ? `: ${p.reason}` : ''}`);
+    lines.push(`   reads ${reads}; writes ${writes}; ${drew}`);
+  });
+  if (report.stencil.size > 0) {
+    const layout = [...report.stencil.values()].map((s) => `"${s.name}" bits 0x${s.mask.toString(16).padStart(2, '0')}`);
+    lines.push(`stencil: ${layout.join(', ')}`);
+  }
+  for (const o of omissions) lines.push(`left out: ${o.what} (${o.why})`);
+  return lines.join('\n');
+}

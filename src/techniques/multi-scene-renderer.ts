@@ -1,0 +1,128 @@
+/**
+ * The MultiSceneRenderer (§6.2): evaluates the scene as often as the global effects
+ * need and combines the results. The effects form a chain in list order — the first
+ * works on the rendered scene, each later one on the result of those before it — so
+ * several global effects combine, where VRS allowed only one. Each effect renders
+ * what lies before it into a target it gets from the pool, then draws its own pass.
+ */
+import type { GLDevice } from '../gl/device.js';
+import { RenderTarget, type DepthFormat } from '../gl/framebuffer.js';
+import { ColorFilter, GreyscaleFilter, SepiaFilter, type GlobalEffect } from '../scene/global-effects.js';
+import { drawPresentPass, type ColorMatrix } from './present-pass.js';
+import type { RenderResources } from './render-resources.js';
+
+/** One pass a global effect ran, for `explain()`. */
+export interface GlobalPassReport {
+  readonly name: string;
+  readonly effect: string;
+  readonly reads: string;
+  readonly writes: string;
+}
+
+// W3C Filter Effects matrices (grayscale(1), sepia(1)), applied here in linear light.
+const greyscaleMatrix: ColorMatrix = [0.2126, 0.2126, 0.2126, 0.7152, 0.7152, 0.7152, 0.0722, 0.0722, 0.0722];
+const sepiaMatrix: ColorMatrix = [0.393, 0.349, 0.272, 0.769, 0.686, 0.534, 0.189, 0.168, 0.131];
+
+/** The colour matrix of a filter, column-major. */
+export function colorFilterMatrix(filter: ColorFilter): ColorMatrix {
+  if (filter instanceof GreyscaleFilter) return greyscaleMatrix;
+  if (filter instanceof SepiaFilter) return sepiaMatrix;
+  throw new TypeError(`${filter.label()}: no technique evaluates this filter`);
+}
+
+/** Device-sized sRGB colour + depth targets, handed out and taken back within a frame. */
+export class TargetPool {
+  private readonly free: RenderTarget[] = [];
+  private readonly all: RenderTarget[] = [];
+
+  constructor(private readonly device: GLDevice) {}
+
+  /** A target of the current drawing-buffer size with the given depth format. */
+  acquire(depthFormat: DepthFormat): RenderTarget {
+    const { width, height } = this.device;
+    const index = this.free.findIndex((t) => t.alive && t.width === width && t.height === height && t.depthFormat === depthFormat);
+    if (index >= 0) return this.free.splice(index, 1)[0]!;
+    const target = new RenderTarget(this.device, { width, height, color: ['srgba8'], depth: { format: depthFormat }, label: `frame ${this.all.length}` });
+    this.all.push(target);
+    return target;
+  }
+
+  /** Returns a target for reuse. */
+  release(target: RenderTarget): void {
+    this.free.push(target);
+  }
+
+  /** Frees targets of another size or a lost context, keeping the ones still usable. */
+  trim(): void {
+    const { width, height } = this.device;
+    for (const t of [...this.all]) {
+      if (!t.alive || t.width !== width || t.height !== height) {
+        t.dispose();
+        this.all.splice(this.all.indexOf(t), 1);
+        const f = this.free.indexOf(t);
+        if (f >= 0) this.free.splice(f, 1);
+      }
+    }
+  }
+
+  /** Frees every target. */
+  dispose(): void {
+    for (const t of this.all) t.dispose();
+    this.all.length = 0;
+    this.free.length = 0;
+  }
+}
+
+/** Where a chain step writes: a render target, or the canvas (default framebuffer). */
+export type ChainOutput = { readonly kind: 'target'; readonly target: RenderTarget } | { readonly kind: 'canvas' };
+
+/** Runs a chain of global effects around the scene. */
+export class MultiSceneRenderer {
+  constructor(private readonly resources: RenderResources, private readonly pool: TargetPool) {}
+
+  /**
+   * Renders `effects` applied to the scene into `output`. `renderScene` draws the scene
+   * into an sRGB target it is given; `depthFormat` is the depth the scene passes need.
+   */
+  evaluate(
+    effects: readonly GlobalEffect[], output: ChainOutput, depthFormat: DepthFormat,
+    renderScene: (into: RenderTarget) => void,
+  ): GlobalPassReport[] {
+    const reports: GlobalPassReport[] = [];
+    const run = (count: number, into: RenderTarget): void => {
+      if (count === 0) return renderScene(into);
+      const effect = effects[count - 1]!;
+      if (!(effect instanceof ColorFilter)) throw new TypeError(`${effect.label()}: no technique evaluates this global effect`);
+      const before = this.pool.acquire(depthFormat);
+      try {
+        run(count - 1, before);
+        this.bind({ kind: 'target', target: into });
+        drawPresentPass(this.resources, before.colorTextures[0]!, { output: 'linear', premultiply: false }, colorFilterMatrix(effect), effect.amount);
+        reports.push({ name: `filter:${effect.kind}`, effect: effect.label(), reads: 'the image before it', writes: 'colour' });
+      } finally {
+        this.pool.release(before);
+      }
+    };
+    if (output.kind === 'target' && output.target.colorTextures[0]?.format === 'srgba8') {
+      run(effects.length, output.target);
+      return reports;
+    }
+    // The canvas (and a plain RGBA8 target) cannot blend in linear light: the frame is
+    // made in an sRGB target and copied over with the encoding done in the shader.
+    const frame = this.pool.acquire(depthFormat);
+    try {
+      run(effects.length, frame);
+      this.bind(output);
+      drawPresentPass(this.resources, frame.colorTextures[0]!, { output: 'srgb', premultiply: output.kind === 'canvas' });
+      reports.push({ name: 'present', effect: 'MultiSceneRenderer', reads: 'the sRGB frame', writes: output.kind === 'canvas' ? 'the canvas' : 'the target' });
+    } finally {
+      this.pool.release(frame);
+    }
+    return reports;
+  }
+
+  private bind(output: ChainOutput): void {
+    const { gl } = this.resources.device;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, output.kind === 'target' ? output.target.handle : null);
+  }
+}

@@ -1,0 +1,74 @@
+/**
+ * What a pass says about itself (Filament's frame graph idea, answering the
+ * dissertation's open question of automatic pass ordering, §6.3.5, §8): the kind of
+ * pass, and which resources it reads and writes. The planner orders passes and
+ * allocates stencil bits from these declarations alone; nobody numbers passes.
+ */
+import type { Light } from '../scene/light.js';
+
+/** How a shader decides whether it applies in a pass (§6.4). */
+export type PassType = 'full-shading' | 'single-light' | 'geometry-only' | 'non-shading';
+
+/**
+ * How a pass writes colour. The modes are ordered, and that order is the composition
+ * rule of a frame: `replace` (the main pass lays down opaque colour) before `add`
+ * (light passes add radiance, in any order among themselves) before `over`
+ * (transparency blends over the finished opaque image) before `overlay`
+ * (highlighting is drawn on top of everything, §6.3.5).
+ */
+export type ColorMode = 'replace' | 'add' | 'over' | 'overlay';
+
+/** The order of colour modes within a frame. */
+export const colorModeOrder: Readonly<Record<ColorMode, number>> = { replace: 0, add: 1, over: 2, overlay: 3 };
+
+/** A resource a pass reads or writes. */
+export type PassResource =
+  | { readonly kind: 'color'; readonly mode: ColorMode }
+  | { readonly kind: 'depth' }
+  /** `bits` stencil bits under a name; the planner decides which bits. */
+  | { readonly kind: 'stencil'; readonly name: string; readonly bits: number }
+  /** A named texture (shadow map, mirror image, …) that one pass makes and others sample. */
+  | { readonly kind: 'texture'; readonly name: string };
+
+/** Colour written in a composition mode. */
+export function color(mode: ColorMode = 'replace'): PassResource {
+  return { kind: 'color', mode };
+}
+
+/** The depth buffer. */
+export function depth(): PassResource {
+  return { kind: 'depth' };
+}
+
+/** `bits` stencil bits known as `name` (default one bit). */
+export function stencil(name: string, bits = 1): PassResource {
+  return { kind: 'stencil', name, bits };
+}
+
+/** A named texture. */
+export function texture(name: string): PassResource {
+  return { kind: 'texture', name };
+}
+
+/** A pass as a technique requests it. */
+export interface PassDeclaration {
+  /** The light of a single-light pass. */
+  readonly light?: Light;
+  /** Unique within the frame, e.g. `shadow-map:light#3`. */
+  readonly name: string;
+  readonly type: PassType;
+  readonly reads?: readonly PassResource[];
+  readonly writes?: readonly PassResource[];
+  /** Why the pass runs, in words, for `explain()`. */
+  readonly reason?: string;
+}
+
+/** Describes a resource in the words `explain()` uses. */
+export function describeResource(r: PassResource): string {
+  switch (r.kind) {
+    case 'color': return `colour (${r.mode})`;
+    case 'depth': return 'depth';
+    case 'stencil': return `stencil "${r.name}" (${r.bits} bit${r.bits === 1 ? '' : 's'})`;
+    case 'texture': return `texture "${r.name}"`;
+  }
+}

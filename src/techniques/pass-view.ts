@@ -1,0 +1,47 @@
+/**
+ * The view a pass renders: camera matrices under the frame's depth convention, the
+ * target's size and how colour is encoded. Techniques derive other views from it
+ * (a mirror's reflected camera, a light's frustum) and hand them to the shader.
+ */
+import type { mat4 } from 'gl-matrix';
+import type { Camera } from '../scene/camera.js';
+import type { DepthConvention, FragmentDepth } from './depth-convention.js';
+import { float32Vector } from './float32-range.js';
+
+/** How the pass's colour target takes values. */
+export type ColorOutput =
+  /** The shader encodes sRGB itself (a plain RGBA8 target or the canvas drawn directly). */
+  | 'srgb'
+  /** The shader writes linear values; an sRGB or float target stores and blends them in linear light. */
+  | 'linear';
+
+/** Everything a shader needs to know about where and how a pass draws. */
+export interface PassView {
+  readonly camera: Camera;
+  /** World → view, float64. */
+  readonly view: mat4;
+  /** View → clip under the depth convention, float32. */
+  readonly projection: Float32Array;
+  readonly width: number;
+  readonly height: number;
+  readonly output: ColorOutput;
+  readonly convention: DepthConvention;
+  /** What the fragment stage writes to gl_FragDepth for this camera. */
+  readonly fragmentDepth: FragmentDepth;
+  readonly fragmentDepthCoefficients: readonly [number, number];
+}
+
+/** The view of `camera` on a `width`×`height` target. */
+export function passView(camera: Camera, convention: DepthConvention, width: number, height: number, output: ColorOutput): PassView {
+  return {
+    camera,
+    view: camera.viewMatrix(),
+    projection: float32Vector(camera, 'projectionMatrix', convention.projection(camera, width / height)),
+    width,
+    height,
+    output,
+    convention,
+    fragmentDepth: camera.orthographic ? 'none' : convention.fragmentDepth,
+    fragmentDepthCoefficients: convention.fragmentDepthCoefficients(camera),
+  };
+}

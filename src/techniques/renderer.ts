@@ -1,0 +1,298 @@
+/**
+ * The renderer: evaluates a scene's declared effects with cooperating techniques
+ * (DESIGN §2). Per frame it inspects the scene (§6.3.1) to find which techniques the
+ * declared attributes need — and leaves out every technique, pass and program the
+ * scene does not need — lets the TechniqueProcessor plan and run their passes, and
+ * wraps that in the global effects of the scene (MultiSceneRenderer, §6.2).
+ *
+ * Colour: the frame is drawn into an sRGB target, so shading, blending and additive
+ * light passes happen in linear light, and is then copied to the canvas. Precision
+ * (DESIGN §5): model-view matrices and lights are float64 relative to the camera and
+ * rounded once; depth follows the most precise `DepthConvention` of the context.
+ */
+import type { GLDevice } from '../gl/device.js';
+import type { RenderTarget } from '../gl/framebuffer.js';
+import type { Camera } from '../scene/camera.js';
+import { srgbToLinear } from '../scene/color.js';
+import { InvalidValueError } from '../scene/errors.js';
+import type { Material } from '../scene/material.js';
+import type { Scene } from '../scene/scene.js';
+import type { Shape } from '../scene/shape.js';
+import { Transform } from '../scene/transform.js';
+import { chooseDepthConvention, depthConvention, type DepthConvention, type DepthConventionName } from './depth-convention.js';
+import { DrawItemCollector } from './draw-item.js';
+import { Engine } from './engine.js';
+import { explainFrame, type OmissionNote } from './explain.js';
+import { fitsFloat32, largestMagnitude } from './float32-range.js';
+import type { FrameServices } from './frame-services.js';
+import { inspect } from './inspection.js';
+import { MainTechnique } from './main-technique.js';
+import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport } from './multi-scene-renderer.js';
+import { colorModeOrder } from './pass-declaration.js';
+import { OutlineGeometryCache } from './outline-geometry.js';
+import { passView, type ColorOutput } from './pass-view.js';
+import { RenderResources } from './render-resources.js';
+import { SilhouetteTechnique } from './silhouette-technique.js';
+import { StandardShader } from './standard-shader.js';
+import type { ActivePass, Technique } from './technique.js';
+import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
+import { TransparencyTechnique } from './transparency-technique.js';
+
+/** Options of a renderer. */
+export interface RendererOptions {
+  /**
+   * Use this depth convention instead of the best one the context supports (for
+   * measurements and comparisons; see `chooseDepthConvention`).
+   */
+  depthConvention?: DepthConventionName;
+  /**
+   * Techniques of your own, made for each frame from the frame's services (return
+   * null to take no part). They join the frame's plan like the built-in ones.
+   */
+  techniques?: readonly TechniqueFactory[];
+}
+
+/** Makes a technique for one frame, or null when the frame does not need it. */
+export type TechniqueFactory = (services: FrameServices) => Technique | null;
+
+/** Options of one `render` call. */
+export interface RenderOptions {
+  /**
+   * Draw into this target instead of the canvas. An `srgba8` or float colour target
+   * receives linear light and blends correctly; an `rgba8` one receives sRGB values.
+   */
+  target?: RenderTarget | null;
+}
+
+/** What the last frame did. */
+export interface RenderStats {
+  /** Passes of the scene the TechniqueProcessor ran. */
+  passes: number;
+  /** Full-screen passes of the global effects and the copy to the canvas. */
+  globalPasses: number;
+  drawCalls: number;
+  triangles: number;
+  /** Render-state fields sent to GL during the frame. */
+  stateChanges: number;
+  /** Programs compiled and alive on this device. */
+  programs: number;
+  /** Live textures and render targets on the device, and the GPU bytes they and all buffers hold. */
+  textures: number;
+  renderTargets: number;
+  gpuBytes: number;
+}
+
+/** What the pre-inspection found the scene to declare. */
+interface DeclaredEffects {
+  transparentShapes: number;
+  highlightedShapes: number;
+}
+
+/** Renders scenes on one device. */
+export class Renderer {
+  private readonly resources: RenderResources;
+  private readonly shader: StandardShader;
+  private readonly outlines: OutlineGeometryCache;
+  private readonly pool: TargetPool;
+  private readonly multiScene: MultiSceneRenderer;
+  private readonly requestedDepth: DepthConventionName | undefined;
+  private readonly customTechniques: readonly TechniqueFactory[];
+  private convention: { epoch: number; value: DepthConvention } | undefined;
+  private lastExplanation = 'no frame rendered yet';
+  /** Figures of the last frame. */
+  readonly stats: RenderStats = {
+    passes: 0, globalPasses: 0, drawCalls: 0, triangles: 0, stateChanges: 0, programs: 0, textures: 0, renderTargets: 0, gpuBytes: 0,
+  };
+
+  constructor(readonly device: GLDevice, options: RendererOptions = {}) {
+    this.resources = new RenderResources(device);
+    this.shader = new StandardShader(this.resources);
+    this.outlines = new OutlineGeometryCache(device);
+    this.pool = new TargetPool(device);
+    this.multiScene = new MultiSceneRenderer(this.resources, this.pool);
+    this.requestedDepth = options.depthConvention;
+    this.customTechniques = options.techniques ?? [];
+  }
+
+  /** The depth convention in use on the current context (chosen again after a context restore). */
+  get depthConvention(): DepthConvention {
+    if (this.convention?.epoch !== this.device.epoch) {
+      const caps = this.device.capabilities;
+      const value = this.requestedDepth ? depthConvention(this.requestedDepth, caps) : chooseDepthConvention(caps);
+      this.convention = { epoch: this.device.epoch, value };
+    }
+    return this.convention.value;
+  }
+
+  /**
+   * The last frame in words: the depth convention, each pass with its technique, why
+   * it ran, what it read and wrote and how many shapes it drew, and what was left out.
+   */
+  explain(): string {
+    return this.lastExplanation;
+  }
+
+  /**
+   * Renders `scene` as seen by `camera`. Does nothing while the context is lost.
+   * Throws `InvalidValueError` naming the node and property, before drawing, when a
+   * transform, light or the camera yields values beyond float32, and a
+   * `PassPlanningError` naming both effects when declared effects cannot be combined.
+   */
+  render(scene: Scene, camera: Camera, options: RenderOptions = {}): void {
+    const { device } = this;
+    if (device.lost) return;
+    const convention = this.depthConvention;
+    const target = options.target ?? null;
+    const declared = this.inspectEffects(scene);
+    const inspection = inspect(scene);
+    this.pool.trim();
+    this.resources.counters.drawCalls = 0;
+    this.resources.counters.triangles = 0;
+    device.state.changes = 0;
+
+    let report: FrameReport | undefined;
+    let outputNote = '';
+    const renderScene = (into: RenderTarget | null, output: ColorOutput) => {
+      const width = into ? into.width : device.width;
+      const height = into ? into.height : device.height;
+      const view = passView(camera, convention, width, height, output);
+      const services: FrameServices = {
+        resources: this.resources, shader: this.shader, view,
+        items: new DrawItemCollector(view, inspection), claimedLights: new Set(),
+      };
+      const { gl } = device;
+      gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
+      device.state.push({ ...convention.state, viewport: [0, 0, width, height] });
+      try {
+        const bg = scene.background;
+        const encode = output === 'linear' ? srgbToLinear : (c: number) => c;
+        gl.clearColor(encode(bg[0]), encode(bg[1]), encode(bg[2]), bg[3]);
+        gl.clearDepth(convention.clearDepth);
+        gl.clearStencil(0);
+        gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
+        report = new TechniqueProcessor(this.techniques(declared, services)).run({
+          root: scene,
+          engine: new Engine(),
+          stencilBits: device.capabilities.stencilBits,
+          drawShape: (shape, engine, pass) => this.drawShape(services, shape, engine, pass),
+        });
+      } finally {
+        device.state.pop();
+      }
+    };
+
+    let globalPasses: GlobalPassReport[] = [];
+    if (target) {
+      const format = target.colorTextures[0]?.format;
+      if (scene.effects.length === 0 || format === 'srgba8') {
+        // A target that stores linear light gets it directly; a plain rgba8 one gets sRGB.
+        const output: ColorOutput = format === 'rgba8' ? 'srgb' : 'linear';
+        if (scene.effects.length === 0) renderScene(target, output);
+        else globalPasses = this.multiScene.evaluate(scene.effects, { kind: 'target', target }, convention.depthFormat, (into) => renderScene(into, 'linear'));
+        outputNote = `draws into the target "${target.label}" (${format}, ${output === 'linear' ? 'linear light' : 'sRGB values'})`;
+      } else {
+        globalPasses = this.multiScene.evaluate(scene.effects, { kind: 'target', target }, convention.depthFormat, (into) => renderScene(into, 'linear'));
+        outputNote = `draws into an sRGB frame target, then into "${target.label}"`;
+      }
+    } else if (this.canvasMultisampled() && scene.effects.length === 0) {
+      // WebGL2 cannot resolve our single-sample frame into an antialiased canvas without
+      // losing its samples, so the scene is drawn into the canvas itself.
+      renderScene(null, 'srgb');
+      outputNote = 'draws into the multisampled canvas directly (its 24-bit depth; blending in sRGB values)';
+    } else {
+      const output: ChainOutput = { kind: 'canvas' };
+      globalPasses = this.multiScene.evaluate(scene.effects, output, convention.depthFormat, (into) => renderScene(into, 'linear'));
+      outputNote = `draws into an sRGB frame target (${convention.depthFormat} depth), then copies it to the canvas`;
+    }
+    device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
+    this.finishStats(report!, globalPasses.length);
+    this.lastExplanation = this.describe(report!, globalPasses, declared, scene, convention, outputNote);
+  }
+
+  /** Frees every GPU object the renderer made. */
+  dispose(): void {
+    this.resources.dispose();
+    this.outlines.dispose();
+    this.pool.dispose();
+  }
+
+  private canvasMultisampled(): boolean {
+    const { gl } = this.device;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    return Number(gl.getParameter(gl.SAMPLES)) > 0;
+  }
+
+  /** The techniques the declared effects need, and nothing else. */
+  private techniques(declared: DeclaredEffects, services: FrameServices): Technique[] {
+    const techniques: Technique[] = [new MainTechnique()];
+    if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
+    if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.outlines, declared.highlightedShapes));
+    for (const make of this.customTechniques) {
+      const technique = make(services);
+      if (technique) techniques.push(technique);
+    }
+    return techniques;
+  }
+
+  /** The default drawing of a shape in a pass: the standard shader for shading passes. */
+  private drawShape(services: FrameServices, shape: Shape, engine: Engine, pass: ActivePass): void {
+    const item = services.items.collect(shape, engine);
+    const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
+    const opaque = !colorWrite || colorWrite.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
+    if (pass.type === 'full-shading') {
+      services.shader.draw(item, services.view, { opaque, excludedLights: services.claimedLights });
+    } else if (pass.type === 'single-light' && pass.declaration.light) {
+      services.shader.draw(item, services.view, { opaque, singleLight: pass.declaration.light });
+    } else {
+      throw new TypeError(`${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`);
+    }
+  }
+
+  /**
+   * The pre-inspection for techniques (§6.3.1): which declared effects occur, and a
+   * check of every transform, so an overflow is blamed on the node that causes it.
+   */
+  private inspectEffects(scene: Scene): DeclaredEffects {
+    const found: DeclaredEffects = { transparentShapes: 0, highlightedShapes: 0 };
+    new Engine().traverse(scene, {
+      leave: (node, e) => {
+        if (node instanceof Transform && !fitsFloat32(e.worldMatrix)) {
+          throw new InvalidValueError(node.label(), 'matrix',
+            `makes the world transform reach ${largestMagnitude(e.worldMatrix)}, beyond float32 (±3.4e38); nothing after it can be drawn`);
+        }
+      },
+      shape: (_shape, e) => {
+        const material = e.mono('material')?.attribute as Material | undefined;
+        if (material && material.alpha < 1) found.transparentShapes++;
+        if (e.mono('silhouette')) found.highlightedShapes++;
+      },
+    });
+    return found;
+  }
+
+  private finishStats(report: FrameReport, globalPasses: number): void {
+    const { device, resources, stats } = this;
+    stats.passes = report.passes.length;
+    stats.globalPasses = globalPasses;
+    stats.drawCalls = resources.counters.drawCalls;
+    stats.triangles = resources.counters.triangles;
+    stats.stateChanges = device.state.changes;
+    stats.programs = resources.programs.size;
+    stats.textures = device.resources.count('texture');
+    stats.renderTargets = device.resources.count('framebuffer');
+    stats.gpuBytes = device.resources.byteSize();
+  }
+
+  private describe(
+    report: FrameReport, globalPasses: readonly GlobalPassReport[], declared: DeclaredEffects, scene: Scene,
+    convention: DepthConvention, outputNote: string,
+  ): string {
+    const omissions: OmissionNote[] = [];
+    if (declared.transparentShapes === 0) omissions.push({ what: 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
+    if (declared.highlightedShapes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
+    if (scene.effects.length === 0) omissions.push({ what: 'global effects', why: 'the scene declares none' });
+    const text = explainFrame(report, omissions, [`depth: ${convention.describe()}`, `frame: ${outputNote}`]);
+    const global = globalPasses.map((g, i) => `G${i + 1}. ${g.name} by ${g.effect}: reads ${g.reads}; writes ${g.writes}`);
+    return [text, ...global].join('\n');
+  }
+}

@@ -1,0 +1,91 @@
+/**
+ * The StandardShader (§6.4): the local technique every shape gets when no other
+ * shader is responsible for it. It draws full-shading passes (all lights in effect,
+ * ambient and emissive) and single-light passes (one light's contribution only, to
+ * be added onto the frame), with per-fragment Blinn-Phong.
+ */
+import { mat3, mat4 } from 'gl-matrix';
+import type { Light } from '../scene/light.js';
+import { composeStandardProgram, standardFeatureKey, type StandardFeatures } from '../shaders/standard-program.js';
+import type { DrawItem } from './draw-item.js';
+import { packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
+import type { PassView } from './pass-view.js';
+import type { RenderResources } from './render-resources.js';
+
+/** How one draw shades. */
+export interface ShadingOptions {
+  /** Single-light pass: only this light's contribution, without ambient and emissive light. */
+  readonly singleLight?: Light;
+  /** Lights left out (the main pass leaves out lights that techniques add in single-light passes). */
+  readonly excludedLights?: ReadonlySet<Light>;
+  /** Write alpha 1 (opaque passes) instead of the material's alpha (blended passes). */
+  readonly opaque: boolean;
+}
+
+const noLight = new Float32Array(3);
+
+/** Draws draw items with the standard Blinn-Phong program for their feature set. */
+export class StandardShader {
+  private readonly packed = new WeakMap<readonly ViewLight[], LightUniforms>();
+
+  constructor(private readonly resources: RenderResources) {}
+
+  /** Draws `item` as seen in `view`. */
+  draw(item: DrawItem, view: PassView, options: ShadingOptions): void {
+    const { material, texture, shape } = item;
+    const lights = this.lightsFor(item.lights, options);
+    const features: StandardFeatures = {
+      directionalLights: lights.counts.directional,
+      pointLights: lights.counts.point,
+      spotLights: lights.counts.spot,
+      diffuseMap: texture !== null && shape.geometry.uvs !== undefined,
+      doubleSided: material.doubleSided,
+      output: view.output,
+      fragmentDepth: view.fragmentDepth,
+      opaque: options.opaque,
+    };
+    const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features));
+    program.use();
+    const normalMatrix = mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create();
+    const single = options.singleLight !== undefined;
+    program.set({
+      ...lights.values,
+      uProjection: view.projection,
+      uOrthographic: view.camera.orthographic,
+      uFragmentDepth: view.fragmentDepthCoefficients,
+      uModelView: Float32Array.from(item.modelView),
+      uNormalMatrix: Float32Array.from(normalMatrix),
+      uDiffuse: material.linearDiffuse(),
+      uSpecular: material.linearSpecular(),
+      uShininess: material.shininess,
+      uEmissive: single ? noLight : material.linearEmissive(),
+      uAlpha: material.alpha,
+    });
+    if (features.diffuseMap) program.setTexture('uDiffuseMap', this.resources.textures.get(texture!).handle);
+    // A mirroring transform (negative determinant) flips the winding of front faces.
+    const mirrored = mat4.determinant(item.worldMatrix) < 0;
+    const { device } = this.resources;
+    device.state.push({ cull: { enabled: !material.doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
+    try {
+      this.resources.meshes.draw(shape.geometry);
+    } finally {
+      device.state.pop();
+    }
+    this.resources.countDraw(shape.geometry.triangleCount);
+  }
+
+  private lightsFor(lights: readonly ViewLight[], options: ShadingOptions): LightUniforms {
+    const { singleLight, excludedLights } = options;
+    if (singleLight) {
+      const uniforms = packLights(lights.filter((l) => l.light === singleLight && l.kind !== 'ambient'));
+      uniforms.values.uAmbient = noLight;
+      return uniforms;
+    }
+    if (excludedLights && excludedLights.size > 0 && lights.some((l) => excludedLights.has(l.light))) {
+      return packLights(lights.filter((l) => !excludedLights.has(l.light)));
+    }
+    let uniforms = this.packed.get(lights);
+    if (!uniforms) this.packed.set(lights, (uniforms = packLights(lights)));
+    return uniforms;
+  }
+}

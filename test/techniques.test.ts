@@ -1,0 +1,281 @@
+import assert from 'node:assert/strict';
+import { after, describe, test } from 'node:test';
+import { ShaderCompileError } from '../src/gl/errors.js';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
+import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
+import { box, plane, sphere } from '../src/scene/generators.js';
+import { GreyscaleFilter, SepiaFilter } from '../src/scene/global-effects.js';
+import { Group } from '../src/scene/group.js';
+import { AmbientLight, DirectionalLight, PointLight, type Light } from '../src/scene/light.js';
+import { Material } from '../src/scene/material.js';
+import { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
+import { Silhouette } from '../src/scene/silhouette.js';
+import { Transform } from '../src/scene/transform.js';
+import { composeProgram } from '../src/shaders/composer.js';
+import { compileComposed } from '../src/shaders/program-cache.js';
+import { color, depth } from '../src/techniques/pass-declaration.js';
+import { Renderer } from '../src/techniques/renderer.js';
+import { Technique, type TechniqueFrame } from '../src/techniques/technique.js';
+import { compareImages } from './helpers/image-compare.js';
+import { ReferenceRayTracer } from './reference/ray-tracer.js';
+
+const size = 64;
+const device = createHeadlessDevice(size, size);
+after(() => device.dispose());
+const ortho = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+const encode = (linear: number) => Math.round(255 * linearToSrgb(Math.min(1, Math.max(0, linear))));
+const pixel = (pixels: Uint8Array, i: number, j: number) => [...pixels.subarray((j * size + i) * 4, (j * size + i) * 4 + 3)];
+
+/** An unlit quad in z = `z` of linear colour `emissive` (sRGB given) and `alpha`. */
+function quad(z: number, emissive: [number, number, number], alpha = 1, width = 1.2): Group {
+  return new Group([
+    Transform.translate(0, 0, z),
+    new Shape(plane({ width, height: width }), { material: { diffuse: [0, 0, 0], specular: [0, 0, 0], emissive, alpha } }),
+  ]);
+}
+
+function litScene(extra: Array<Scene['children'][number]> = []): Scene {
+  return new Scene([
+    new AmbientLight({ intensity: 0.1 }),
+    new DirectionalLight({ name: 'sun', direction: [-0.5, -1, -0.6], intensity: 1.1 }),
+    new PointLight({ name: 'lamp', position: [1.5, 1.5, 2], intensity: 4, color: [0.5, 0.7, 1] }),
+    new Shape(sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }), { material: { diffuse: [0.8, 0.3, 0.2], shininess: 40 } }),
+    Transform.translate(0.9, -0.4, 0.2),
+    new Shape(box({ size: 0.5 }), { material: { diffuse: [0.2, 0.6, 0.9] } }),
+    new Shape(box({ size: 0.3 }), { material: new Material({ diffuse: [0.3, 0.8, 0.3], doubleSided: true }) }),
+    ...extra,
+  ], { background: [0.05, 0.05, 0.08, 1] });
+}
+
+describe('leaving out what the scene does not need', () => {
+  test('a scene without effect attributes runs exactly one main pass and one program per material feature set', () => {
+    const renderer = new Renderer(device);
+    renderer.render(litScene(), ortho);
+    console.log(renderer.explain());
+    assert.equal(renderer.stats.passes, 1, 'only the main pass');
+    assert.equal(renderer.stats.globalPasses, 1, 'and the copy of the sRGB frame to the canvas');
+    // Two standard feature sets (single- and double-sided) and the copy to the canvas.
+    assert.equal(renderer.stats.programs, 3);
+    assert.equal(renderer.stats.drawCalls, 3 + 1);
+    assert.match(renderer.explain(), /^1\. main \[full-shading\] by MainTechnique/m);
+    assert.match(renderer.explain(), /left out: TransparencyTechnique \(no shape has material alpha < 1\)/);
+    assert.match(renderer.explain(), /left out: SilhouetteTechnique/);
+    renderer.dispose();
+    assert.equal(device.resources.count(), 0, 'dispose frees every program, buffer and target');
+  });
+
+  test('adding a Silhouette adds exactly its two passes and one program', () => {
+    const renderer = new Renderer(device);
+    renderer.render(litScene([new Silhouette({ color: [1, 0.5, 0] }), new Shape(box({ size: 0.2 }))]), ortho);
+    const names = [...renderer.explain().matchAll(/^\d+\. (\S+) /gm)].map((m) => m[1]);
+    assert.deepEqual(names, ['main', 'silhouette:mark', 'silhouette:outline']);
+    assert.equal(renderer.stats.passes, 3);
+    assert.equal(renderer.stats.programs, 4, 'the outline program joins the two standard ones and the copy');
+    renderer.dispose();
+  });
+});
+
+describe('sorted transparency (§3.3.1)', () => {
+  test('transparent quads blend back to front in linear light, whatever their order in the scene', () => {
+    const renderer = new Renderer(device);
+    const red: [number, number, number] = [0.9, 0.1, 0.1];
+    const green: [number, number, number] = [0.1, 0.8, 0.2];
+    const blue: [number, number, number] = [0.2, 0.3, 0.9];
+    // Near quad listed first: drawing in scene order would blend it under the far one.
+    const scene = new Scene([quad(2, blue, 0.5), quad(1, green, 0.4), quad(0, red, 1, 2.5)], { background: [0, 0, 0, 1] });
+    renderer.render(scene, ortho);
+    const pixels = device.readPixels();
+    const expected = [0, 1, 2].map((c) => {
+      let v = srgbToLinear(red[c]!);
+      v = 0.4 * srgbToLinear(green[c]!) + 0.6 * v;
+      v = 0.5 * srgbToLinear(blue[c]!) + 0.5 * v;
+      return encode(v);
+    });
+    const got = pixel(pixels, size / 2, size / 2);
+    console.log(`transparency: centre ${got.join(',')}, expected ${expected.join(',')}`);
+    for (let c = 0; c < 3; c++) assert.ok(Math.abs(got[c]! - expected[c]!) <= 1, `channel ${c}: ${got[c]} vs ${expected[c]}`);
+    assert.match(renderer.explain(), /transparency \[full-shading\] by TransparencyTechnique for Material alpha < 1: 2 shape instances have material alpha < 1/);
+    assert.match(renderer.explain(), /1\. main .*\n.*drew 1 shape, filtered 2/);
+    renderer.dispose();
+  });
+});
+
+describe('silhouette highlighting (§5.3)', () => {
+  test('the outline covers the band of its width around the ray-traced silhouette', () => {
+    const width = 3;
+    const scene = new Scene([
+      new AmbientLight({ intensity: 0.3 }),
+      new Silhouette({ color: [1, 0.5, 0], width }),
+      new Shape(sphere({ radius: 0.45, widthSegments: 64, heightSegments: 32 }), { material: { diffuse: [0.2, 0.2, 0.8] } }),
+    ], { background: [0, 0, 0, 1] });
+    const renderer = new Renderer(device);
+    renderer.render(scene, ortho);
+    const pixels = device.readPixels();
+    const ids = new ReferenceRayTracer(scene).render(ortho, size, size).ids;
+    const covered: Array<[number, number]> = [];
+    for (let j = 0; j < size; j++) for (let i = 0; i < size; i++) if (ids[j * size + i]! >= 0) covered.push([i, j]);
+    let outlinePixels = 0, mismatched = 0, band = 0;
+    for (let j = 0; j < size; j++) {
+      for (let i = 0; i < size; i++) {
+        let d = Infinity;
+        for (const [x, y] of covered) d = Math.min(d, Math.hypot(x - i, y - j));
+        const expected = d > 0 && d <= width;
+        const [r, g, b] = pixel(pixels, i, j);
+        const isOutline = r! > 200 && g! > 100 && g! < 220 && b! < 40;
+        if (isOutline) outlinePixels++;
+        // Rasterised and ray-traced edges may differ by a pixel on both sides of the band.
+        if (d <= 1.5 || Math.abs(d - width) <= 1) { band++; continue; }
+        if (expected !== isOutline) mismatched++;
+      }
+    }
+    const fraction = mismatched / (size * size - band);
+    console.log(`silhouette: ${outlinePixels} outline pixels; ${mismatched} mismatched outside a ±1 px band (${(100 * fraction).toFixed(2)} % of ${size * size - band})`);
+    assert.ok(outlinePixels > 2 * Math.PI * 14 * (width - 1), 'an outline of about the expected area is drawn');
+    assert.ok(fraction <= 0.005, `outline mismatch ${(100 * fraction).toFixed(2)} %`);
+    renderer.dispose();
+  });
+});
+
+describe('post-processing filters (§3.6)', () => {
+  const renderer = new Renderer(device);
+  after(() => renderer.dispose());
+
+  for (const [Filter, matrix] of [
+    [GreyscaleFilter, [[0.2126, 0.7152, 0.0722], [0.2126, 0.7152, 0.0722], [0.2126, 0.7152, 0.0722]]],
+    [SepiaFilter, [[0.393, 0.769, 0.189], [0.349, 0.686, 0.168], [0.272, 0.534, 0.131]]],
+  ] as const) {
+    test(`${Filter.name} equals its colour matrix applied to the unfiltered frame in linear light`, () => {
+      const scene = litScene();
+      renderer.render(scene, ortho);
+      const plain = device.readPixels();
+      scene.effects = [new Filter({ amount: 0.8 })];
+      renderer.render(scene, ortho);
+      const filtered = device.readPixels();
+      const expected = new Uint8Array(plain.length);
+      for (let p = 0; p < plain.length; p += 4) {
+        const lin = [0, 1, 2].map((c) => srgbToLinear(plain[p + c]! / 255));
+        for (let c = 0; c < 3; c++) {
+          const m = matrix[c]!;
+          const f = Math.min(1, m[0]! * lin[0]! + m[1]! * lin[1]! + m[2]! * lin[2]!);
+          expected[p + c] = encode(lin[c]! + 0.8 * (f - lin[c]!));
+        }
+        expected[p + 3] = 255;
+      }
+      compareImages({ width: size, height: size, data: filtered }, { width: size, height: size, data: expected },
+        { name: `${Filter.name}-vs-cpu`, threshold: 0.02, includeAA: true, maxRmse: 0.6 });
+      assert.equal(renderer.stats.globalPasses, 2, 'the filter and the copy to the canvas');
+    });
+  }
+});
+
+describe('effects combine', () => {
+  test('transparency + silhouette + grey-scale: the plan, and the image against its references', () => {
+    const renderer = new Renderer(device);
+    const scene = new Scene([
+      new AmbientLight({ intensity: 0.2 }),
+      new DirectionalLight({ direction: [0, 0, -1] }),
+      quad(-1, [0.9, 0.2, 0.1], 1, 2.5),
+      new Group([new Silhouette({ color: [0, 1, 0], width: 2 }), Transform.translate(-0.4, 0.3, 0), new Shape(sphere({ radius: 0.3 }))]),
+      quad(1, [0.1, 0.2, 0.9], 0.5, 0.8),
+    ], { background: [0, 0, 0, 1] });
+    renderer.render(scene, ortho);
+    const coloured = device.readPixels();
+    scene.effects = [new GreyscaleFilter()];
+    renderer.render(scene, ortho);
+    const grey = device.readPixels();
+    const explain = renderer.explain();
+    console.log(explain);
+    const lines = explain.split('\n').filter((l) => /^(\d+|G\d+)\. /.test(l)).map((l) => l.replace(/:.*$/, ''));
+    assert.deepEqual(lines, [
+      '1. main [full-shading] by MainTechnique with TransparencyTechnique for Material alpha < 1',
+      '2. transparency [full-shading] by TransparencyTechnique for Material alpha < 1',
+      '3. silhouette',
+      '4. silhouette',
+      'G1. filter',
+      'G2. present by MultiSceneRenderer',
+    ].map((l) => l.replace(/:.*$/, '')));
+    assert.match(explain, /^3\. silhouette:mark \[non-shading\] by SilhouetteTechnique for Silhouette: marks 1 shape instance under a Silhouette$/m);
+    assert.match(explain, /^4\. silhouette:outline \[non-shading\] by SilhouetteTechnique for Silhouette: outlines/m);
+    assert.match(explain, /^stencil: "silhouette" bits 0x01$/m);
+    // The outline is drawn over the blended quad (overlay comes last): pure green in the coloured frame.
+    let outline = 0;
+    for (let p = 0; p < coloured.length; p += 4) if (coloured[p + 1]! > 250 && coloured[p]! < 5 && coloured[p + 2]! < 5) outline++;
+    assert.ok(outline > 40, `outline pixels over everything: ${outline}`);
+    // Grey-scale of the combined frame equals the CPU grey-scale of the coloured one.
+    const expected = new Uint8Array(coloured.length);
+    for (let p = 0; p < coloured.length; p += 4) {
+      const y = 0.2126 * srgbToLinear(coloured[p]! / 255) + 0.7152 * srgbToLinear(coloured[p + 1]! / 255) + 0.0722 * srgbToLinear(coloured[p + 2]! / 255);
+      expected.fill(encode(y), p, p + 3);
+      expected[p + 3] = 255;
+    }
+    compareImages({ width: size, height: size, data: grey }, { width: size, height: size, data: expected },
+      { name: 'combined-greyscale-vs-cpu', threshold: 0.02, includeAA: true, maxRmse: 0.6 });
+    renderer.dispose();
+  });
+});
+
+describe('single-light passes', () => {
+  test('a light taken out of the main pass and added in its own pass gives the same image', () => {
+    const scene = litScene();
+    const plain = new Renderer(device);
+    plain.render(scene, ortho);
+    const reference = device.readPixels();
+    plain.dispose();
+    let lamp: Light | undefined;
+    for (const node of scene.children) if (node instanceof PointLight) lamp = node;
+    /** Claims the lamp, as a shadow technique will, and adds its light additively. */
+    class LampPass extends Technique {
+      constructor(private readonly claimed: Set<Light>) { super(); }
+      get label() { return 'LampPass for PointLight "lamp"'; }
+      override start(frame: TechniqueFrame) {
+        this.claimed.add(lamp!);
+        frame.requestPass({ name: 'light:lamp', type: 'single-light', light: lamp!, reads: [depth()], writes: [color('add')], reason: 'adds the lamp' });
+      }
+      override preparePass() {
+        device.state.push({ blend: { enabled: true, func: ['one', 'one', 'one', 'one'] }, depth: { func: 'equal', write: false } });
+        return true;
+      }
+      override finishPass() { device.state.pop(); }
+    }
+    const split = new Renderer(device, { techniques: [(services) => new LampPass(services.claimedLights)] });
+    split.render(scene, ortho);
+    const image = device.readPixels();
+    console.log(split.explain());
+    assert.equal(split.stats.passes, 2);
+    compareImages({ width: size, height: size, data: image }, { width: size, height: size, data: reference },
+      { name: 'single-light-split', threshold: 0.02, includeAA: true, maxRmse: 0.6 });
+    split.dispose();
+  });
+});
+
+describe('shader composition', () => {
+  test('a compile error names the chunk and its line', () => {
+    const composed = composeProgram('broken',
+      { chunks: [{ name: 'fullscreen', source: 'void main() { gl_Position = vec4(0.0); }' }] },
+      { chunks: [{ name: 'good', source: 'out vec4 c;' }, { name: 'bad', source: 'void main() {\n  c = vec4(undefinedThing);\n}' }] });
+    const programsBefore = device.resources.count('program');
+    assert.throws(() => compileComposed(device, composed), (e: Error) => {
+      console.log(e.message);
+      return e instanceof ShaderCompileError && /line 7 is chunk "bad" line 2/.test(e.message);
+    });
+    assert.equal(device.resources.count('program'), programsBefore, 'the failed program leaves nothing behind');
+  });
+});
+
+describe('frame statistics', () => {
+  test('the renderer reports passes, draw calls, state changes, programs, targets and bytes', () => {
+    const own = createHeadlessDevice(size, size);
+    const renderer = new Renderer(own);
+    renderer.render(litScene(), new PerspectiveCamera({ position: [0, 1, 4], target: [0, 0, 0] }));
+    const s = renderer.stats;
+    console.log(`stats: ${JSON.stringify(s)}`);
+    assert.equal(s.triangles, sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }).triangleCount + 24 + 1);
+    assert.ok(s.stateChanges > 0);
+    assert.equal(s.renderTargets, 1, 'one frame target');
+    assert.ok(s.gpuBytes >= size * size * (4 + 8), 'the frame target colour and depth are counted');
+    renderer.dispose();
+    own.dispose();
+  });
+});
