@@ -1,0 +1,240 @@
+import type { Capabilities } from '../gl/capabilities.js';
+import { RenderTarget } from '../gl/framebuffer.js';
+import type { GpuProgram } from '../gl/program.js';
+import type { RenderStateChange, RenderStateStack } from '../gl/render-state.js';
+import type { ResourceOwner } from '../gl/resources.js';
+import { GpuVertexArray } from '../gl/vertex-array.js';
+import type { CSGPrograms } from './csg-programs.js';
+import { DEPTH_CLAMP_EXT } from './gl-state-snapshot.js';
+import type { Primitive } from './primitive.js';
+import type { ScreenBounds } from './screen-bounds.js';
+
+/**
+ * How depth outside the near/far planes is handled: not at all, by EXT_depth_clamp,
+ * or by the fragment-depth emulation in the library's programs (§7.1.3).
+ */
+export type DepthClampMode = 'off' | 'native' | 'emulated';
+
+/** One colour channel of the ID texture as a colour mask (RGBA visibility bits, §7.2.1). */
+export function channelMask(channel: number): readonly [boolean, boolean, boolean, boolean] {
+  return [channel === 0, channel === 1, channel === 2, channel === 3];
+}
+
+/** A primitive's ID in the ID texture: index + 1 as 24 bits over R, G, B bytes (0 = nothing), so more than 255 primitives fit. */
+export function primitiveId(index: number): [number, number, number, number] {
+  const id = index + 1;
+  return [id & 0xff, (id >> 8) & 0xff, (id >> 16) & 0xff, 0];
+}
+
+/** Potentially visible faces (§7.1.1): front faces of intersected, back faces of subtracted primitives. */
+export function potentiallyVisibleCull(p: Primitive): RenderStateChange['cull'] {
+  return { enabled: true, face: p.operation === 'intersection' ? 'back' : 'front' };
+}
+
+interface Workspace { target: RenderTarget; maxTarget?: RenderTarget; blockTarget?: RenderTarget }
+
+const workspaces = new WeakMap<ResourceOwner, Workspace>();
+const quadVaos = new WeakMap<ResourceOwner, GpuVertexArray>();
+
+/** An empty vertex array for attribute-less screen passes, one per context. */
+export function screenPassVertexArray(owner: ResourceOwner): GpuVertexArray {
+  let vao = quadVaos.get(owner);
+  if (!vao?.alive) {
+    vao = new GpuVertexArray(owner, 'csg screen pass');
+    quadVaos.set(owner, vao);
+  }
+  return vao;
+}
+
+/**
+ * Everything one renderCSG call works with: the context, its state stack, the
+ * offscreen target holding the CSG depth buffer, parity stencil and ID texture, and
+ * the caller's framebuffer to transfer visibility into. The offscreen target is
+ * kept per context and grows to the largest viewport seen.
+ */
+export class CSGFrame {
+  readonly gl: WebGL2RenderingContext;
+  readonly target: RenderTarget;
+  private readonly emptyVao: GpuVertexArray;
+  private readonly workspace: Workspace;
+  /** GL draw calls issued (primitive draws and screen quads). */
+  draws = 0;
+  /** Occlusion queries issued. */
+  queries = 0;
+
+  constructor(
+    readonly owner: ResourceOwner,
+    readonly state: RenderStateStack,
+    readonly capabilities: Capabilities,
+    readonly programs: CSGPrograms,
+    /** Programs without depth-clamp emulation: the transfer's exact pass. */
+    readonly exactPrograms: CSGPrograms,
+    /** The caller's framebuffer (null: the canvas). */
+    readonly mainFramebuffer: WebGLFramebuffer | null,
+    /** The caller's viewport: the CSG area and the ID texture's origin. */
+    readonly viewport: readonly [number, number, number, number],
+    readonly clamp: DepthClampMode,
+    /** Per-primitive footprints, in the order of the primitives. */
+    readonly bounds: ReadonlyMap<Primitive, ScreenBounds>,
+  ) {
+    this.gl = owner.gl;
+    const [, , w, h] = viewport;
+    let ws = workspaces.get(owner);
+    if (!ws || !ws.target.alive || ws.target.width < w || ws.target.height < h) {
+      ws?.target.dispose();
+      const width = Math.max(w, ws?.target.alive ? ws.target.width : 0);
+      const height = Math.max(h, ws?.target.alive ? ws.target.height : 0);
+      const target = new RenderTarget(owner, { width, height, color: ['rgba8'], depth: { format: 'depth24-stencil8', sampled: true }, label: 'csg offscreen' });
+      ws = { target };
+      workspaces.set(owner, ws);
+    }
+    this.target = ws.target;
+    this.emptyVao = screenPassVertexArray(owner);
+    this.workspace = ws;
+  }
+
+  /** The 1×1 target a depth-complexity maximum is reduced into. */
+  get maxTarget(): RenderTarget {
+    const ws = this.workspace;
+    if (!ws.maxTarget?.alive) ws.maxTarget = new RenderTarget(this.owner, { width: 1, height: 1, color: ['rgba8'], depth: { format: 'depth24-stencil8' }, label: 'csg depth-complexity maximum' });
+    return ws.maxTarget;
+  }
+
+  /** A colour target of at least `width` × `height` for block maxima, kept per context. */
+  blockTarget(width: number, height: number): RenderTarget {
+    const ws = this.workspace;
+    if (!ws.blockTarget?.alive || ws.blockTarget.width < width || ws.blockTarget.height < height) {
+      ws.blockTarget?.dispose();
+      ws.blockTarget = new RenderTarget(this.owner, { width, height, color: ['rgba8'], depth: null, label: 'csg depth-complexity blocks' });
+    }
+    return ws.blockTarget;
+  }
+
+  /** Draws `count` points with the bound program and the empty vertex array. */
+  drawPoints(count: number): void {
+    const { gl } = this;
+    this.emptyVao.bind();
+    gl.drawArrays(gl.POINTS, 0, count);
+    gl.bindVertexArray(null);
+    this.draws++;
+  }
+
+  /** Binds the offscreen target; depth clamping applies to all offscreen work. */
+  bindOffscreen(): void {
+    const { gl } = this;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, this.target.handle);
+    this.setNativeClamp(this.clamp === 'native');
+  }
+
+  /** Binds the caller's framebuffer for a visibility transfer. */
+  bindMain(): void {
+    const { gl } = this;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, this.mainFramebuffer);
+    this.setNativeClamp(this.clamp === 'native');
+  }
+
+  private setNativeClamp(on: boolean): void {
+    if (!this.capabilities.depthClamp) return;
+    if (on) this.gl.enable(DEPTH_CLAMP_EXT);
+    else this.gl.disable(DEPTH_CLAMP_EXT);
+  }
+
+  /** Draws `p` with the flat-colour program under the current state. */
+  drawSurface(p: Primitive, color: readonly [number, number, number, number]): void {
+    const { surface } = this.programs;
+    surface.use();
+    surface.set({ uTransform: p.transform, uColor: color, uDepthRange: this.state.current.depth.range });
+    p.draw(this.gl);
+    this.draws++;
+  }
+
+  /** Draws a screen-filling triangle at NDC depth `depth` (depth test usually off). */
+  drawQuad(color: readonly [number, number, number, number], depth = 0): void {
+    const { quad } = this.programs;
+    quad.use();
+    quad.set({ uColor: color, uDepth: depth });
+    this.drawQuadWithBoundProgram();
+  }
+
+  /** Draws a screen-filling triangle (vertices from gl_VertexID) with the program in use. */
+  drawQuadWithBoundProgram(): void {
+    const { gl } = this;
+    this.emptyVao.bind();
+    gl.drawArrays(gl.TRIANGLES, 0, 3);
+    gl.bindVertexArray(null);
+    this.draws++;
+  }
+
+  /** Clears depth and stencil of the bound target inside the current scissor box. */
+  clearDepthStencil(depth: number, stencil: number): void {
+    this.state.push({ depth: { write: true }, stencil: { writeMask: 0xff } });
+    this.gl.clearBufferfi(this.gl.DEPTH_STENCIL, 0, depth, stencil);
+    this.state.pop();
+  }
+
+  /** Clears the stencil bits of the bound target inside the current scissor box. */
+  clearStencil(): void {
+    this.state.push({ stencil: { writeMask: 0xff } });
+    this.gl.clearBufferiv(this.gl.STENCIL, 0, new Int32Array([0]));
+    this.state.pop();
+  }
+
+  /** Clears the ID texture to "nothing visible" inside the current scissor box. */
+  clearIds(): void {
+    this.state.push({ colorMask: [true, true, true, true] });
+    this.gl.clearBufferfv(this.gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
+    this.state.pop();
+  }
+
+  /** State for offscreen work inside `rect` (viewport-relative pixels). */
+  offscreenState(rect: readonly [number, number, number, number]): RenderStateChange {
+    const [, , w, h] = this.viewport;
+    return {
+      viewport: [0, 0, w, h],
+      scissor: { enabled: true, box: rect },
+      blend: { enabled: false },
+    };
+  }
+
+  /**
+   * Visibility transfer (§7.2.1): draws the potentially visible faces of each listed
+   * primitive into the caller's framebuffer with a less-than depth test, keeping
+   * only fragments whose ID-texture texel matches, so the existing depth is honoured
+   * and the written depth is exactly what the caller's own rasterisation gives.
+   * Under clamp emulation a primitive cut by the near/far plane is drawn twice:
+   * unclamped (bit-exact depth inside the frustum, so EQUAL shading matches) and
+   * clamped for the clipped-away rest only (the near-plane caps).
+   */
+  transfer(items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[], matchLayerDepth = false): void {
+    if (items.length === 0) return;
+    const { gl } = this;
+    this.bindMain();
+    this.state.push({ depth: { test: true, func: 'less', write: true }, colorMask: [false, false, false, false], stencil: { test: false }, blend: { enabled: false } });
+    const cut = (p: Primitive) => { const b = this.bounds.get(p)!; return b.crossesNear || b.crossesFar; };
+    const passes: { program: GpuProgram; items: typeof items; clampedOnly: boolean }[] = [{ program: this.exactPrograms.transfer, items, clampedOnly: false }];
+    if (this.clamp === 'emulated') passes.push({ program: this.programs.transfer, items: items.filter((i) => cut(i.primitive)), clampedOnly: true });
+    for (const pass of passes) {
+      const { program } = pass;
+      program.use();
+      program.setTexture('uIds', this.target.colorTextures[0]!.handle);
+      program.setTexture('uLayerDepth', this.target.depthTexture!.handle);
+      // 2^-20: above 24-bit quantisation, far below the gap between two faces of one primitive.
+      program.set({
+        uOrigin: [this.viewport[0], this.viewport[1]], uDepthRange: this.state.current.depth.range,
+        uDepthTolerance: matchLayerDepth ? 2 ** -20 : 0, uClampedOnly: pass.clampedOnly,
+      });
+      for (const { primitive, mask, match } of pass.items) {
+        this.state.push({ cull: potentiallyVisibleCull(primitive) });
+        program.set({ uTransform: primitive.transform, uMask: mask, uMatch: match });
+        primitive.draw(gl);
+        this.draws++;
+        this.state.pop();
+      }
+    }
+    this.state.pop();
+    for (const unit of [0, 1]) {
+      gl.activeTexture(gl.TEXTURE0 + unit);
+      gl.bindTexture(gl.TEXTURE_2D, null);
+    }
+  }
+}

@@ -1,0 +1,170 @@
+import { GpuProgram } from '../gl/program.js';
+import type { ResourceOwner } from '../gl/resources.js';
+import { composeProgram } from '../shaders/composer.js';
+
+/**
+ * The library's three programs. Primitives are drawn with `surface` (a flat colour:
+ * an ID, a visibility bit or nothing), screen-wide passes with `quad`, and the
+ * visibility transfer with `transfer`, which discards where the ID texture does not
+ * name the primitive (§7.2.1).
+ *
+ * With `clampDepth` the vertex stage keeps every vertex inside the near/far planes
+ * and the fragment stage writes the true depth clamped to the depth range: the
+ * emulation of EXT_depth_clamp, so primitives cut by the near or far plane stay
+ * closed for parity counting (§7.1.3).
+ */
+export interface CSGPrograms {
+  readonly surface: GpuProgram;
+  readonly quad: GpuProgram;
+  readonly transfer: GpuProgram;
+  /** Max-reduces a counts texture into one pixel by depth test (depth complexity, §7.2.2). */
+  readonly reduce: GpuProgram;
+  /** Max over 16×16 texel blocks, so the point reduction draws 256× fewer points. */
+  readonly blockMax: GpuProgram;
+}
+
+const transformedPosition = `
+layout(location = 0) in vec4 position;
+uniform mat4 uTransform;
+#ifdef CLAMP_DEPTH
+out vec2 vClipZW;
+#endif
+void transformPosition() {
+  vec4 clip = uTransform * vec4(position.xyz, 1.0);
+#ifdef CLAMP_DEPTH
+  // z = 0 is inside the clip volume for any w > 0; the side planes still clip w <= 0.
+  vClipZW = clip.zw;
+  clip.z = 0.0;
+#endif
+  gl_Position = clip;
+}`;
+
+const clampedDepth = `
+#ifdef CLAMP_DEPTH
+in vec2 vClipZW;
+uniform vec2 uDepthRange;
+float fragmentDepth() {
+  float ndc = clamp(vClipZW.x / vClipZW.y, -1.0, 1.0);
+  return mix(uDepthRange.x, uDepthRange.y, ndc * 0.5 + 0.5);
+}
+void writeClampedDepth() { gl_FragDepth = fragmentDepth(); }
+#else
+float fragmentDepth() { return gl_FragCoord.z; }
+void writeClampedDepth() {}
+#endif`;
+
+function surfaceSources(clamp: boolean) {
+  return composeProgram(`csg-surface${clamp ? '-clamp' : ''}`,
+    { defines: { CLAMP_DEPTH: clamp }, chunks: [transformedPosition, 'void main() { transformPosition(); }'] },
+    { defines: { CLAMP_DEPTH: clamp }, chunks: [clampedDepth, `
+uniform vec4 uColor;
+out vec4 fragColor;
+void main() { writeClampedDepth(); fragColor = uColor; }`] });
+}
+
+function transferSources(clamp: boolean) {
+  return composeProgram(`csg-transfer${clamp ? '-clamp' : ''}`,
+    { defines: { CLAMP_DEPTH: clamp }, chunks: [transformedPosition, 'void main() { transformPosition(); }'] },
+    { defines: { CLAMP_DEPTH: clamp }, chunks: [clampedDepth, `
+uniform sampler2D uIds;
+uniform vec2 uOrigin;
+uniform vec4 uMask;
+uniform vec4 uMatch;
+uniform sampler2D uLayerDepth;
+uniform float uDepthTolerance;
+#ifdef CLAMP_DEPTH
+uniform bool uClampedOnly;
+#endif
+out vec4 fragColor;
+void main() {
+#ifdef CLAMP_DEPTH
+  // Second pass for a cut primitive: only what the near/far plane would have clipped.
+  if (uClampedOnly && abs(vClipZW.x) <= vClipZW.y) discard;
+#endif
+  ivec2 texel = ivec2(gl_FragCoord.xy - uOrigin);
+  vec4 id = texelFetch(uIds, texel, 0) * 255.0;
+  if (any(greaterThan(abs(id - uMatch) * uMask, vec4(0.5)))) discard;
+  // Layered transfer: of a concave primitive's several faces at this pixel, keep the tested layer's.
+  if (uDepthTolerance > 0.0 && abs(fragmentDepth() - texelFetch(uLayerDepth, texel, 0).r) > uDepthTolerance) discard;
+  writeClampedDepth();
+  fragColor = vec4(0.0);
+}`] });
+}
+
+const quadSources = composeProgram('csg-quad',
+  { chunks: [`
+uniform float uDepth;
+void main() {
+  vec2 corner = vec2(float((gl_VertexID & 1) << 2), float((gl_VertexID & 2) << 1)) - 1.0;
+  gl_Position = vec4(corner, uDepth, 1.0);
+}`] },
+  { chunks: [`
+uniform vec4 uColor;
+out vec4 fragColor;
+void main() { fragColor = uColor; }`] });
+
+// One point per texel of the counted rectangle, all landing on the one pixel of a 1×1
+// target at depth 1 − count: the less-than depth test keeps the maximum.
+const reduceSources = composeProgram('csg-reduce',
+  { chunks: [`
+uniform sampler2D uCounts;
+uniform vec4 uRect;
+out float vCount;
+void main() {
+  ivec4 rect = ivec4(uRect);
+  ivec2 texel = rect.xy + ivec2(gl_VertexID % rect.z, gl_VertexID / rect.z);
+  vCount = texelFetch(uCounts, texel, 0).r;
+  gl_Position = vec4(0.0, 0.0, 1.0 - 2.0 * vCount, 1.0);
+  gl_PointSize = 1.0;
+}`] },
+  { chunks: [`
+in float vCount;
+out vec4 fragColor;
+void main() { fragColor = vec4(vCount, 0.0, 0.0, 1.0); }`] });
+
+/** Side of the blocks {@link CSGPrograms.blockMax} reduces. */
+export const reductionBlock = 16;
+
+const blockMaxSources = composeProgram('csg-block-max',
+  { chunks: [`
+void main() {
+  gl_Position = vec4(vec2(float((gl_VertexID & 1) << 2), float((gl_VertexID & 2) << 1)) - 1.0, 0.0, 1.0);
+}`] },
+  { chunks: [`
+uniform sampler2D uCounts;
+uniform vec4 uRect;
+out vec4 fragColor;
+void main() {
+  ivec4 rect = ivec4(uRect);
+  ivec2 origin = rect.xy + ivec2(gl_FragCoord.xy) * ${reductionBlock};
+  ivec2 end = min(origin + ${reductionBlock}, rect.xy + rect.zw);
+  float m = 0.0;
+  for (int y = origin.y; y < end.y; y++)
+    for (int x = origin.x; x < end.x; x++) m = max(m, texelFetch(uCounts, ivec2(x, y), 0).r);
+  fragColor = vec4(m, 0.0, 0.0, 1.0);
+}`] });
+
+const cache = new WeakMap<ResourceOwner, { epoch: number; byClamp: Map<boolean, CSGPrograms> }>();
+
+/** The programs for `owner`, compiled once per context and clamp mode. */
+export function csgPrograms(owner: ResourceOwner, clampDepth: boolean): CSGPrograms {
+  let entry = cache.get(owner);
+  if (!entry || entry.epoch !== owner.epoch) {
+    entry = { epoch: owner.epoch, byClamp: new Map() };
+    cache.set(owner, entry);
+  }
+  let programs = entry.byClamp.get(clampDepth);
+  if (!programs || !programs.surface.alive) {
+    const s = surfaceSources(clampDepth);
+    const t = transferSources(clampDepth);
+    programs = {
+      surface: new GpuProgram(owner, s.vertex, s.fragment, s.key),
+      quad: new GpuProgram(owner, quadSources.vertex, quadSources.fragment, quadSources.key),
+      transfer: new GpuProgram(owner, t.vertex, t.fragment, t.key),
+      reduce: new GpuProgram(owner, reduceSources.vertex, reduceSources.fragment, reduceSources.key),
+      blockMax: new GpuProgram(owner, blockMaxSources.vertex, blockMaxSources.fragment, blockMaxSources.key),
+    };
+    entry.byClamp.set(clampDepth, programs);
+  }
+  return programs;
+}

@@ -1,0 +1,11 @@
+/**
+ * effectgraph/csg: image-based CSG rendering of partial products (§7), standalone
+ * like OpenCSG — it depends on the WebGL2 layer only, not on the scene graph. Three
+ * nouns: {@link Primitive}, {@link renderCSG} and its options, {@link shadeCSG}.
+ */
+export { renderCSG, chooseAlgorithm, type CSGAlgorithm, type CSGOptions, type CSGReport, type DepthComplexityStrategy } from './render-csg.js';
+export { shadeCSG, shadeNearCaps } from './shading-pass.js';
+export { validatePrimitives, type BoundingBox, type CSGOperation, type Primitive } from './primitive.js';
+export type { CSGTarget } from './csg-context.js';
+export type { DepthClampMode } from './csg-frame.js';
+export { CSGError } from './errors.js';

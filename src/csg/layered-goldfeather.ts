@@ -1,0 +1,88 @@
+import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.js';
+import type { FragmentProbe } from './occlusion-probe.js';
+import type { Primitive } from './primitive.js';
+import { intersectRects, rectsOverlap } from './screen-bounds.js';
+
+/** What one layered Goldfeather run did. */
+export interface LayeredGoldfeatherStats {
+  /** Depth layers tested. */
+  readonly layers: number;
+  /** Parity passes (one primitive draw each). */
+  readonly parityPasses: number;
+  /** Visibility transfers (one per layer). */
+  readonly transfers: number;
+}
+
+const parityBits = 8;
+
+/**
+ * Layered Goldfeather (§7.1.1, "Ausnutzung der Tiefenkomplexität"): instead of one
+ * primitive at a time, the l-th fragment of all potentially visible faces at each
+ * pixel (stencil-counted, in drawing order — layers need not be sorted) is tested at
+ * once, so k layers cost O(n·k) draws instead of O(n²). The ID texture records which
+ * primitive each layer fragment came from; parity behind the surface, against every
+ * primitive including its own, decides visibility as in {@link renderGoldfeather}.
+ *
+ * `layers` is the depth complexity (from stencil counting); with a probe the loop
+ * instead runs until a layer has no fragments, capped at `layers`.
+ */
+export function renderLayeredGoldfeather(frame: CSGFrame, primitives: readonly Primitive[], layers: number, probe?: FragmentProbe): LayeredGoldfeatherStats {
+  const intersected = primitives.filter((p) => p.operation === 'intersection');
+  const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
+  const productRect = intersectRects(intersected.map(rectOf), frame.viewport[2], frame.viewport[3]);
+  const stats = { layers: 0, parityPasses: 0, transfers: 0 };
+  if (intersected.length === 0 || productRect[2] === 0 || productRect[3] === 0) return stats;
+  const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
+  const idOf = (p: Primitive) => primitiveId(primitives.indexOf(p));
+
+  for (let layer = 0; layer < layers; layer++) {
+    frame.bindOffscreen();
+    frame.state.push(frame.offscreenState(productRect));
+    frame.clearIds();
+    frame.clearDepthStencil(1, 0);
+    // The layer: the fragment that finds the stencil count equal to `layer` wins.
+    frame.state.push({
+      depth: { test: true, func: 'always', write: true }, colorMask: [true, true, true, true],
+      stencil: { test: true, func: ['equal', layer, 0xff], op: ['incr', 'incr', 'incr'], writeMask: 0xff },
+    });
+    let empty = false;
+    const extract = () => {
+      for (const p of candidates) {
+        frame.state.push({ cull: potentiallyVisibleCull(p) });
+        frame.drawSurface(p, idOf(p).map((b) => b / 255) as [number, number, number, number]);
+        frame.state.pop();
+      }
+    };
+    if (probe) empty = probe(extract) === false;
+    else extract();
+    frame.state.pop();
+    if (empty) { frame.state.pop(); break; }
+    stats.layers++;
+
+    for (let batch = 0; batch < primitives.length; batch += parityBits) {
+      const qs = primitives.slice(batch, batch + parityBits);
+      frame.clearStencil();
+      let expected = 0;
+      qs.forEach((q, bit) => {
+        frame.state.push({
+          depth: { test: true, func: 'greater', write: false }, colorMask: [false, false, false, false], cull: { enabled: false },
+          stencil: { test: true, func: ['always', 0, 0xff], op: ['keep', 'keep', 'invert'], writeMask: 1 << bit },
+        });
+        frame.drawSurface(q, [0, 0, 0, 0]);
+        frame.state.pop();
+        stats.parityPasses++;
+        if (q.operation === 'intersection') expected |= 1 << bit;
+      });
+      frame.state.push({
+        depth: { test: false }, colorMask: [true, true, true, true], cull: { enabled: false },
+        stencil: { test: true, func: ['notequal', expected, (1 << qs.length) - 1], op: ['keep', 'keep', 'keep'] },
+      });
+      frame.drawQuad([0, 0, 0, 0]);
+      frame.state.pop();
+    }
+    frame.state.pop();
+    frame.transfer(candidates.map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })), true);
+    stats.transfers++;
+  }
+  return stats;
+}

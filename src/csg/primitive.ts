@@ -1,0 +1,61 @@
+import { CSGError } from './errors.js';
+
+/**
+ * How a primitive joins the partial product (§7.1): intersected primitives bound the
+ * product, subtracted ones carve it. `x − y` is `x ∩ complement(y)`.
+ */
+export type CSGOperation = 'intersection' | 'subtraction';
+
+/** An axis-aligned box in the primitive's own (object) coordinates. */
+export interface BoundingBox {
+  readonly min: readonly [number, number, number];
+  readonly max: readonly [number, number, number];
+}
+
+/**
+ * One CSG primitive of a partial product: a closed, consistently wound solid (front
+ * faces counter-clockwise on screen) that the application draws itself, as in
+ * OpenCSG's `Primitive` (§7.3.2).
+ */
+export interface Primitive {
+  /** Intersected with, or subtracted from, the partial product. */
+  readonly operation: CSGOperation;
+  /**
+   * The most front faces any ray meets: 1 for convex solids, 2 for a torus seen
+   * edge-on, and so on. Goldfeather tests that many layers; SCS needs 1.
+   */
+  readonly convexity: number;
+  /** Bounds of the positions `draw` sends, in the same (object) coordinates. */
+  readonly bounds: BoundingBox;
+  /** Clip-from-object matrix (projection × view × model), column-major 4×4. */
+  readonly transform: ArrayLike<number>;
+  /**
+   * Draws the solid's triangles with positions in attribute location 0 (vec3 or
+   * vec4) and nothing else: no program, state or framebuffer changes. The library
+   * binds its own program before calling and restores the caller's VAO afterwards.
+   */
+  draw(gl: WebGL2RenderingContext): void;
+}
+
+/** Rejects what would render garbage silently: NaN/∞ matrices and bounds, bad convexity, empty boxes. */
+export function validatePrimitives(primitives: readonly Primitive[]): void {
+  primitives.forEach((p, i) => {
+    const name = `primitive ${i}`;
+    if (p.operation !== 'intersection' && p.operation !== 'subtraction') {
+      throw new CSGError(`${name}: operation must be 'intersection' or 'subtraction', got ${String(p.operation)}`);
+    }
+    if (!Number.isInteger(p.convexity) || p.convexity < 1) {
+      throw new CSGError(`${name}: convexity must be an integer ≥ 1 (1 for convex solids), got ${p.convexity}`);
+    }
+    if (p.transform.length !== 16 || !Array.from(p.transform).every(Number.isFinite)) {
+      throw new CSGError(`${name}: transform must be 16 finite numbers (a column-major clip-from-object matrix)`);
+    }
+    const { min, max } = p.bounds;
+    for (let a = 0; a < 3; a++) {
+      if (!Number.isFinite(min[a]!) || !Number.isFinite(max[a]!) || min[a]! > max[a]!) {
+        throw new CSGError(`${name}: bounds must be finite with min ≤ max on every axis, got min ${min.join(',')} max ${max.join(',')}`);
+      }
+    }
+    if (typeof p.draw !== 'function') throw new CSGError(`${name}: draw must be a function`);
+  });
+}

@@ -1,0 +1,48 @@
+import { resolveContext, type CSGTarget } from './csg-context.js';
+import { screenPassVertexArray } from './csg-frame.js';
+import { csgPrograms } from './csg-programs.js';
+import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
+
+/**
+ * The shading pass after {@link renderCSG} (§7.3.4): runs `shade` with the depth test
+ * EQUAL and depth writes off, so the caller's own shaders colour exactly the
+ * surfaces renderCSG left in the depth buffer. Draw each primitive with its usual
+ * program and the same transform; everything else about the pass (programs,
+ * blending, stencil) is the caller's. The depth state is restored afterwards.
+ */
+export function shadeCSG(target: CSGTarget, shade: (gl: WebGL2RenderingContext) => void): void {
+  const context = resolveContext(target);
+  if (!context) return;
+  const { owner, state } = context;
+  state.push({ depth: { test: true, func: 'equal', write: false } });
+  try {
+    shade(owner.gl);
+  } finally {
+    state.pop();
+  }
+}
+
+/**
+ * Shades the near-plane caps in a flat colour: where renderCSG left depth exactly at
+ * the near plane, the solid was cut by it (or surrounds the camera), and no
+ * primitive's own triangles reach those pixels in the EQUAL pass, because the
+ * rasteriser clips them there. Call after {@link shadeCSG}; restores what it changes.
+ */
+export function shadeNearCaps(target: CSGTarget, color: readonly [number, number, number, number]): void {
+  const context = resolveContext(target);
+  if (!context) return;
+  const { owner, state, capabilities } = context;
+  const { gl } = owner;
+  const bindings = captureBindings(gl, capabilities.depthClamp);
+  state.push({ depth: { test: true, func: 'equal', write: false }, cull: { enabled: false }, stencil: { test: false } });
+  try {
+    const { quad } = csgPrograms(owner, false);
+    quad.use();
+    quad.set({ uColor: color, uDepth: -1 });
+    screenPassVertexArray(owner).bind();
+    gl.drawArrays(gl.TRIANGLES, 0, 3);
+  } finally {
+    state.pop();
+    restoreBindings(gl, bindings, capabilities.depthClamp);
+  }
+}
