@@ -6,11 +6,15 @@
 export * from './scene/index.js';
 export { Engine, type ActiveAttribute, type EngineOptions, type TraversalVisitor } from './techniques/engine.js';
 export { inspect, type Inspection } from './techniques/inspection.js';
-export { Renderer, type RenderOptions, type RenderStats, type RendererOptions, type TechniqueFactory } from './techniques/renderer.js';
+export { Renderer, type RenderOptions, type RenderStats, type RendererOptions, type ShaderFactory, type TechniqueFactory } from './techniques/renderer.js';
 export type { FrameServices } from './techniques/frame-services.js';
 export type { PassView, ColorOutput } from './techniques/pass-view.js';
-export { StandardShader, type ShadingOptions } from './techniques/standard-shader.js';
+export { StandardShader } from './techniques/standard-shader.js';
+export { Shader } from './techniques/shader.js';
+export type { ShadingOptions } from './techniques/shading-options.js';
+export { ToonShader } from './techniques/toon-shader.js';
 export type { DrawItemCollector } from './techniques/draw-item.js';
+export type { RenderResources, FrameCounters } from './techniques/render-resources.js';
 export type { DrawItem } from './techniques/draw-item.js';
 export { Technique, type ActivePass, type TechniqueFrame } from './techniques/technique.js';
 export { TechniqueProcessor, type FrameReport, type PassReport, type ProcessorTarget } from './techniques/technique-processor.js';

@@ -263,6 +263,7 @@ describe('effect demos in Chromium', () => {
     { path: '/transparency/', passes: ['main', 'transparency'], shows: /transparency \[full-shading\] by TransparencyTechnique/ },
     { path: '/silhouette/', passes: ['main', 'silhouette:mark', 'silhouette:outline'], shows: /stencil: "silhouette" bits/ },
     { path: '/post-processing/', passes: ['main'], shows: /G1\. filter:SepiaFilter/ },
+    { path: '/toon/', passes: ['main'], shows: /note: ToonShader draws 2 shape instances/ },
   ];
   for (const { path, passes, shows } of pages) {
     test(`${path} renders and explains its pass plan on the page`, { timeout: 60_000 }, async () => {

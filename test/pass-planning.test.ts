@@ -77,6 +77,8 @@ describe('pass planning from declarations', () => {
     console.log(`stencil layout: mirror 0x${m.mask.toString(16)}, shadow 0x${s.mask.toString(16)}, outline 0x${o.mask.toString(16)}`);
     assert.equal(m.mask & s.mask, 0, 'mirror and shadow bits are live together and must not overlap');
     assert.equal(o.mask, 0xff, 'the outline uses all bits once the others are done');
+    assert.deepEqual(plan.stencilClears.get('outline'), ['outline'], 'reused bits are cleared before their new first use');
+    assert.equal(plan.stencilClears.get('mark'), undefined, 'first users find the cleared frame stencil');
   });
 
   test('over-subscribing the stencil buffer names both effects', () => {
@@ -133,7 +135,7 @@ describe('TechniqueProcessor', () => {
     const mirror = new RecordingTechnique('mirror', calls, { passes: [{ name: 'mirrored', type: 'full-shading', writes: [color('add')] }], traverse: false, filter: () => true });
     const highlight = new RecordingTechnique('highlight', calls, { join: 'mirrored', traverse: true, filter: (s) => s === 'b' });
     const report = new TechniqueProcessor([mirror, highlight]).run({
-      root: scene, engine: new Engine(), stencilBits: 8,
+      root: scene, engine: new Engine(), stencilBits: 8, clearStencil: () => {}, stateDepth: () => 0,
       drawShape: (shape, _e, pass) => drawn.push(`${pass.name}:${shape.name}`),
     });
     assert.deepEqual(drawn, ['mirrored:b'], 'one true preparePass traverses; one false prepareEval filters');
@@ -158,7 +160,63 @@ describe('TechniqueProcessor', () => {
       ],
       more: { name: 'reflect:floor', type: 'full-shading', reads: [depth()], writes: [color('add')] },
     });
-    new TechniqueProcessor([t]).run({ root: scene, engine: new Engine(), stencilBits: 8, drawShape: (_s, _e, pass) => { if (!order.includes(pass.name)) order.push(pass.name); } });
+    new TechniqueProcessor([t]).run({
+      root: scene, engine: new Engine(), stencilBits: 8, clearStencil: () => {}, stateDepth: () => 0,
+      drawShape: (_s, _e, pass) => { if (!order.includes(pass.name)) order.push(pass.name); },
+    });
     assert.deepEqual(order, ['main', 'reflect:floor', 'blend'], 'the added pass runs before the later over-pass');
+  });
+});
+
+describe('TechniqueProcessor refuses misuse', () => {
+  const scene = new Scene([new Shape(box(), { name: 'a' })]);
+  const target = { root: scene, engine: new Engine(), stencilBits: 8, clearStencil: () => {}, stateDepth: () => 0, drawShape: () => {} };
+
+  test('requesting a pass while a pass runs is an error, not a pass that silently never runs', () => {
+    class Late extends Technique {
+      get label() { return 'Late'; }
+      override start(frame: TechniqueFrame) { frame.requestPass({ name: 'p', type: 'full-shading', writes: [color('replace')] }); }
+      override preparePass(_pass: ActivePass, frame: TechniqueFrame) {
+        frame.requestPass({ name: 'q', type: 'full-shading', writes: [color('add')] });
+        return true;
+      }
+    }
+    assert.throws(() => new TechniqueProcessor([new Late()]).run(target), /Late requested pass "q" while a pass runs; request passes in start\(\) or nextPass\(\)/);
+  });
+
+  test('joining a pass nobody requested names the joiner and the pass', () => {
+    class Joiner extends Technique {
+      get label() { return 'Joiner'; }
+      override start(frame: TechniqueFrame) { frame.joinPass('mian'); }
+    }
+    assert.throws(() => new TechniqueProcessor([new Joiner()]).run(target), /Joiner joined pass "mian", which no technique of this frame requested/);
+  });
+
+  test('a pass that leaves render state pushed is named', () => {
+    let depth = 0;
+    class Leaky extends Technique {
+      get label() { return 'Leaky'; }
+      override start(frame: TechniqueFrame) { frame.requestPass({ name: 'leak', type: 'full-shading', writes: [color('replace')] }); }
+      override preparePass() { depth++; return false; }
+    }
+    assert.throws(() => new TechniqueProcessor([new Leaky()]).run({ ...target, stateDepth: () => depth }),
+      /pass "leak" of Leaky left 1 render state\(s\) pushed/);
+  });
+
+  test('when preparePass throws, only the techniques that prepared are finished', () => {
+    const finished: string[] = [];
+    class Ok extends Technique {
+      get label() { return 'Ok'; }
+      override start(frame: TechniqueFrame) { frame.requestPass({ name: 'p', type: 'full-shading', writes: [color('replace')] }); }
+      override finishPass() { finished.push('Ok'); }
+    }
+    class Broken extends Technique {
+      get label() { return 'Broken'; }
+      override start(frame: TechniqueFrame) { frame.joinPass('p'); }
+      override preparePass(): boolean { throw new Error('boom'); }
+      override finishPass() { finished.push('Broken'); }
+    }
+    assert.throws(() => new TechniqueProcessor([new Ok(), new Broken()]).run(target), /boom/);
+    assert.deepEqual(finished, ['Ok']);
   });
 });

@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  DirectionalLight, GreyscaleFilter, Group, Material, Mesh, Silhouette, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
+  DirectionalLight, GreyscaleFilter, Group, Material, Mesh, Silhouette, ToonShading, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
   loadScene, saveScene, type JsonObject,
 } from '../src/scene/index.js';
 import { inspect } from '../src/techniques/inspection.js';
@@ -48,10 +48,10 @@ test('values deep inside are reported with their path', () => {
 
 test('an unknown type lists the known ones', () => {
   fails({ children: [{ type: 'lite' }] },
-    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, use');
+    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, use');
   fails({ children: [{ type: 'shape', geometry: { type: 'teapot' } }] },
     'scene.children[0].geometry.type: unknown geometry type "teapot"; known types: box, sphere, cylinder, cone, torus, plane, mesh');
-  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, use');
+  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, use');
 });
 
 test('an unknown key is an error naming the key', () => {
@@ -99,6 +99,7 @@ test('save then load gives an equivalent scene', () => {
     children: [
       { type: 'ambient-light', color: [0.2, 0.2, 0.2], intensity: 0.5 },
       { type: 'silhouette', color: [1, 0.5, 0], width: 4 },
+      { type: 'toon-shading', bands: 4 },
       { type: 'spot-light', name: 'spot', position: [0, 5, 0], direction: [0, -1, 0], angle: 0.4, penumbra: 0.3, range: 20, beacon: 'arm' },
       { type: 'texture', width: 1, height: 2, data: [255, 0, 0, 255, 0, 255, 0, 255], wrap: 'clamp', colorSpace: 'linear' },
       { type: 'group', id: 'arm', children: [
@@ -119,19 +120,20 @@ test('save then load gives an equivalent scene', () => {
   assert.deepEqual(s.background, [0.1, 0.2, 0.3, 1]);
   assert.ok(second.camera instanceof PerspectiveCamera && second.camera.fovY === 0.8 && second.camera.far === 50);
   assert.deepEqual(s.effects.map((e) => [e.kind, (e as GreyscaleFilter).amount]), [['GreyscaleFilter', 0.5], ['SepiaFilter', 1]]);
-  const [, silhouette, spot, texture, arm, sw, tri] = s.children;
+  const [, silhouette, toon, spot, texture, arm, sw, tri] = s.children;
   assert.ok(silhouette instanceof Silhouette && silhouette.width === 4);
+  assert.ok(toon instanceof ToonShading && toon.bands === 4);
   assert.ok(texture instanceof Texture && texture.wrap === 'clamp' && texture.colorSpace === 'linear' && texture.height === 2);
   assert.ok(sw instanceof Switch && sw.active === 1 && sw.children[0] === arm, 'shared subgraph stays shared');
   assert.ok(spot instanceof DirectionalLight === false && (spot as { beacon?: unknown }).beacon === arm);
   const ball = (arm as Group).children[1] as Shape;
   assert.equal(ball.material?.alpha, 0.5);
   assert.deepEqual(ball.geometry.generator, { type: 'sphere', options: { radius: 0.7, widthSegments: 10, heightSegments: 16 } });
-  const t1 = ((first.scene.children[4] as Group).children[0] as Transform).matrix;
+  const t1 = ((first.scene.children[5] as Group).children[0] as Transform).matrix;
   const t2 = ((arm as Group).children[0] as Transform).matrix;
   assert.deepEqual(Array.from(t2), Array.from(t1));
   assert.equal((tri as Shape).geometry.triangleCount, 1);
-  assert.ok(first.scene.children[4] instanceof Group && (first.scene.children[4].children[1] as Shape).material instanceof Material);
+  assert.ok(first.scene.children[5] instanceof Group && (first.scene.children[5].children[1] as Shape).material instanceof Material);
 });
 
 test('constructors refuse unknown options with a hint instead of silently using defaults', () => {

@@ -16,7 +16,9 @@ import { Transform } from '../src/scene/transform.js';
 import { composeProgram } from '../src/shaders/composer.js';
 import { compileComposed } from '../src/shaders/program-cache.js';
 import { color, depth } from '../src/techniques/pass-declaration.js';
+import { StencilBudgetError } from '../src/techniques/pass-planner.js';
 import { Renderer } from '../src/techniques/renderer.js';
+import { RenderTarget } from '../src/gl/framebuffer.js';
 import { Technique, type TechniqueFrame } from '../src/techniques/technique.js';
 import { compareImages } from './helpers/image-compare.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
@@ -102,38 +104,66 @@ describe('sorted transparency (§3.3.1)', () => {
   });
 });
 
-describe('silhouette highlighting (§5.3)', () => {
-  test('the outline covers the band of its width around the ray-traced silhouette', () => {
-    const width = 3;
-    const scene = new Scene([
-      new AmbientLight({ intensity: 0.3 }),
-      new Silhouette({ color: [1, 0.5, 0], width }),
-      new Shape(sphere({ radius: 0.45, widthSegments: 64, heightSegments: 32 }), { material: { diffuse: [0.2, 0.2, 0.8] } }),
-    ], { background: [0, 0, 0, 1] });
-    const renderer = new Renderer(device);
-    renderer.render(scene, ortho);
-    const pixels = device.readPixels();
-    const ids = new ReferenceRayTracer(scene).render(ortho, size, size).ids;
-    const covered: Array<[number, number]> = [];
-    for (let j = 0; j < size; j++) for (let i = 0; i < size; i++) if (ids[j * size + i]! >= 0) covered.push([i, j]);
-    let outlinePixels = 0, mismatched = 0, band = 0;
-    for (let j = 0; j < size; j++) {
-      for (let i = 0; i < size; i++) {
-        let d = Infinity;
-        for (const [x, y] of covered) d = Math.min(d, Math.hypot(x - i, y - j));
-        const expected = d > 0 && d <= width;
-        const [r, g, b] = pixel(pixels, i, j);
-        const isOutline = r! > 200 && g! > 100 && g! < 220 && b! < 40;
-        if (isOutline) outlinePixels++;
-        // Rasterised and ray-traced edges may differ by a pixel on both sides of the band.
-        if (d <= 1.5 || Math.abs(d - width) <= 1) { band++; continue; }
-        if (expected !== isOutline) mismatched++;
-      }
+/** Renders `scene`, then compares the outline-coloured pixels with the band of `width` px around the ray-traced silhouette. */
+function outlineAgainstReference(name: string, scene: Scene, camera: OrthographicCamera | PerspectiveCamera, width: number): void {
+  const renderer = new Renderer(device);
+  renderer.render(scene, camera);
+  const pixels = device.readPixels();
+  const ids = new ReferenceRayTracer(scene).render(camera, size, size).ids;
+  const covered: Array<[number, number]> = [];
+  for (let j = 0; j < size; j++) for (let i = 0; i < size; i++) if (ids[j * size + i]! >= 0) covered.push([i, j]);
+  let outlinePixels = 0, expectedPixels = 0, mismatched = 0, band = 0;
+  for (let j = 0; j < size; j++) {
+    for (let i = 0; i < size; i++) {
+      let d = Infinity;
+      for (const [x, y] of covered) d = Math.min(d, Math.hypot(x - i, y - j));
+      const expected = d > 0 && d <= width;
+      const [r, g, b] = pixel(pixels, i, j);
+      const isOutline = r! > 200 && g! > 100 && g! < 220 && b! < 40;
+      if (isOutline) outlinePixels++;
+      if (expected) expectedPixels++;
+      // Rasterised and ray-traced edges may differ by a pixel on both sides of the band.
+      if (d <= 1.5 || Math.abs(d - width) <= 1) { band++; continue; }
+      if (expected !== isOutline) mismatched++;
     }
-    const fraction = mismatched / (size * size - band);
-    console.log(`silhouette: ${outlinePixels} outline pixels; ${mismatched} mismatched outside a ±1 px band (${(100 * fraction).toFixed(2)} % of ${size * size - band})`);
-    assert.ok(outlinePixels > 2 * Math.PI * 14 * (width - 1), 'an outline of about the expected area is drawn');
-    assert.ok(fraction <= 0.005, `outline mismatch ${(100 * fraction).toFixed(2)} %`);
+  }
+  const fraction = mismatched / (size * size - band);
+  console.log(`${name}: ${outlinePixels} outline pixels (${expectedPixels} expected); ${mismatched} mismatched outside a ±1 px band (${(100 * fraction).toFixed(2)} % of ${size * size - band})`);
+  assert.ok(outlinePixels > 0.6 * expectedPixels, 'an outline of about the expected area is drawn');
+  assert.ok(fraction <= 0.005, `outline mismatch ${(100 * fraction).toFixed(2)} %`);
+  renderer.dispose();
+}
+
+describe('silhouette highlighting (§5.3)', () => {
+  const outlined = (mesh: Shape['geometry'], width: number, ...place: Transform[]) => new Scene([
+    new AmbientLight({ intensity: 0.3 }),
+    new Silhouette({ color: [1, 0.5, 0], width }),
+    ...place,
+    new Shape(mesh, { material: { diffuse: [0.2, 0.2, 0.8], doubleSided: true } }),
+  ], { background: [0, 0, 0, 1] });
+
+  test('a sphere: the outline covers the band of its width around the ray-traced silhouette', () => {
+    outlineAgainstReference('silhouette sphere', outlined(sphere({ radius: 0.45, widthSegments: 64, heightSegments: 32 }), 3), ortho, 3);
+  });
+
+  test('a flat facet facing the camera, in perspective: the outline still surrounds it', () => {
+    const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.5, far: 20, position: [0, 0, 3], target: [0, 0, 0] });
+    outlineAgainstReference('silhouette facet', outlined(plane({ width: 1.2, height: 0.8 }), 2.5), camera, 2.5);
+  });
+
+  test('a box seen at an angle, in perspective', () => {
+    const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.5, far: 20, position: [1.5, 1.2, 3], target: [0, 0, 0] });
+    outlineAgainstReference('silhouette box', outlined(box({ size: 0.9 }), 2), camera, 2);
+  });
+
+  test('into a target without stencil the Silhouette is refused, naming it, not drawn wrong', () => {
+    const renderer = new Renderer(device);
+    const target = new RenderTarget(device, { width: size, height: size, color: ['srgba8'], depth: { format: 'depth32f' } });
+    assert.throws(() => renderer.render(outlined(box(), 2), ortho, { target }),
+      (e: Error) => e instanceof StencilBudgetError && /SilhouetteTechnique for Silhouette needs 1 stencil bit/.test(e.message));
+    assert.equal(device.state.depth, 0, 'the refusal leaves no render state pushed');
+    renderer.render(litScene(), ortho, { target });
+    target.dispose();
     renderer.dispose();
   });
 });
@@ -168,6 +198,51 @@ describe('post-processing filters (§3.6)', () => {
       assert.equal(renderer.stats.globalPasses, 2, 'the filter and the copy to the canvas');
     });
   }
+});
+
+describe('global effects into offscreen targets', () => {
+  test('a filter into a target of another size fills the whole target', () => {
+    const renderer = new Renderer(device);
+    const target = new RenderTarget(device, { width: 2 * size, height: size / 2, color: ['srgba8'] });
+    const scene = litScene();
+    scene.background = [0.4, 0.2, 0.1, 1];
+    scene.effects = [new GreyscaleFilter()];
+    renderer.render(scene, ortho, { target });
+    const { gl } = device;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, target.handle);
+    const corner = new Uint8Array(4);
+    gl.readPixels(2 * size - 1, size / 2 - 1, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, corner);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    const grey = encode(0.2126 * srgbToLinear(0.4) + 0.7152 * srgbToLinear(0.2) + 0.0722 * srgbToLinear(0.1));
+    console.log(`far corner of a ${2 * size}x${size / 2} target: ${[...corner].join(',')}, expected grey ${grey}`);
+    assert.ok([0, 1, 2].every((c) => Math.abs(corner[c]! - grey) <= 1), 'the far corner holds the grey background');
+    target.dispose();
+    renderer.dispose();
+  });
+
+  test('a float target keeps linear light with and without a filter', () => {
+    const renderer = new Renderer(device);
+    const target = new RenderTarget(device, { width: size, height: size, color: ['rgba16f'] });
+    const read = () => {
+      const { gl } = device;
+      gl.bindFramebuffer(gl.FRAMEBUFFER, target.handle);
+      const out = new Float32Array(4);
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.FLOAT, out);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      return out[0]!;
+    };
+    const scene = new Scene([], { background: [0.5, 0.5, 0.5, 1] });
+    renderer.render(scene, ortho, { target });
+    const plain = read();
+    scene.effects = [new GreyscaleFilter({ amount: 0 })];
+    renderer.render(scene, ortho, { target });
+    const filtered = read();
+    console.log(`float target: ${plain.toFixed(4)} plain, ${filtered.toFixed(4)} through a filter, linear(0.5) = ${srgbToLinear(0.5).toFixed(4)}`);
+    assert.ok(Math.abs(plain - srgbToLinear(0.5)) < 2e-3);
+    assert.ok(Math.abs(filtered - srgbToLinear(0.5)) < 4e-3, 'the filter chain ends in linear light too');
+    target.dispose();
+    renderer.dispose();
+  });
 });
 
 describe('effects combine', () => {

@@ -20,7 +20,7 @@ export interface TextureOptions {
   wrap?: 'repeat' | 'clamp' | 'mirror';
   /** Build mipmaps and sample them; default false. */
   mipmaps?: boolean;
-  /** Anisotropic filtering of mipmapped textures (1 = off); capped by `capabilities.maxAnisotropy`. */
+  /** Anisotropic filtering of mipmapped textures (1 = off); give at most `capabilities.maxAnisotropy`. */
   anisotropy?: number;
   /** Depth formats: sample with hardware comparison (`sampler2DShadow`). */
   compare?: boolean;

@@ -34,3 +34,4 @@ export { loadScene, saveScene, type JsonObject, type JsonValue, type LoadedScene
 export * from './builder.js';
 export { Silhouette, type SilhouetteOptions } from './silhouette.js';
 export { ColorFilter, GlobalEffect, GreyscaleFilter, SepiaFilter, type ColorFilterOptions } from './global-effects.js';
+export { SurfaceShading, ToonShading, type ToonShadingOptions } from './surface-shading.js';

@@ -20,6 +20,7 @@ import type { SceneNode } from './node.js';
 import { Scene } from './scene.js';
 import { Shape } from './shape.js';
 import { Silhouette } from './silhouette.js';
+import { ToonShading } from './surface-shading.js';
 import { Switch } from './switch.js';
 import { Texture, isTexturePixels } from './texture.js';
 import { Transform, matrix64 } from './transform.js';
@@ -40,7 +41,7 @@ export interface LoadedScene {
 
 const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
-  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'use',
+  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading', 'use',
 ] as const;
 const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
 const GEOMETRY_TYPES = ['box', 'sphere', 'cylinder', 'cone', 'torus', 'plane', 'mesh'] as const;
@@ -60,6 +61,7 @@ const KEYS: Record<string, readonly string[]> = {
   'point-light': [...LIGHT_KEYS, 'position', 'range', 'beacon'],
   'spot-light': [...LIGHT_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra', 'beacon'],
   'silhouette': [...NODE_KEYS, 'color', 'width'],
+  'toon-shading': [...NODE_KEYS, 'bands'],
   'greyscale': ['type', 'name', 'amount'],
   'sepia': ['type', 'name', 'amount'],
   'use': ['type', 'ref'],
@@ -233,6 +235,8 @@ class SceneLoader {
         return construct(path, () => new AmbientLight({ name, color: as(f.color), intensity: as(f.intensity) }));
       case 'silhouette':
         return construct(path, () => new Silhouette({ name, color: as(f.color), width: as(f.width) }));
+      case 'toon-shading':
+        return construct(path, () => new ToonShading({ name, bands: as(f.bands) }));
       default:
         return this.#placedLight(type, f, path);
     }
@@ -432,6 +436,7 @@ class SceneWriter {
     }
     if (node instanceof Light) return this.#light(node);
     if (node instanceof Silhouette) return { color: [...node.color], width: node.width };
+    if (node instanceof ToonShading) return { bands: node.bands };
     throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
   }
 
@@ -454,6 +459,7 @@ function typeName(node: SceneNode): string {
   if (node instanceof Texture) return 'texture';
   if (node instanceof AmbientLight) return 'ambient-light';
   if (node instanceof Silhouette) return 'silhouette';
+  if (node instanceof ToonShading) return 'toon-shading';
   if (node instanceof DirectionalLight) return 'directional-light';
   if (node instanceof SpotLight) return 'spot-light';
   if (node instanceof PointLight) return 'point-light';

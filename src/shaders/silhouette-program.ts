@@ -13,16 +13,32 @@ layout(location = 1) in vec3 normal;
 uniform mat4 uModelView;
 uniform mat3 uNormalMatrix;
 uniform mat4 uProjection;
+uniform bool uOrthographic;
 uniform vec2 uViewport;
 uniform float uWidth;
+// View-space centre of the shape's bounds.
+uniform vec3 uCentre;
+invariant gl_Position;
+
+vec2 toPixels(vec4 clip) {
+  return clip.xy / clip.w * uViewport * 0.5;
+}
 
 void main() {
   vec4 view = uModelView * vec4(position, 1.0);
   vec4 clip = uProjection * view;
-  vec2 direction = (uProjection * vec4(uNormalMatrix * normal, 0.0)).xy;
-  float len = length(direction);
-  // Offsetting in clip space by w keeps the width constant in pixels at any distance.
-  if (len > 1e-8 && uWidth > 0.0) clip.xy += direction / len * uWidth * 2.0 / uViewport * clip.w;
+  if (uWidth > 0.0) {
+    vec3 n = normalize(uNormalMatrix * normal);
+    vec3 viewDirection = uOrthographic ? vec3(0.0, 0.0, -1.0) : normalize(view.xyz);
+    // On the silhouette the normal lies across the view and points outwards; where a
+    // face is turned to the viewer (a flat facet, an open edge) the shape grows away
+    // from its centre instead.
+    vec3 outwards = abs(dot(n, viewDirection)) < 0.5 ? n : view.xyz - uCentre;
+    float step = 1e-3 * max(length(view.xyz), 1e-6);
+    vec2 direction = toPixels(uProjection * vec4(view.xyz + normalize(outwards) * step, 1.0)) - toPixels(clip);
+    // Measured in pixels, so the band has the same width across and along the screen.
+    if (length(direction) > 1e-6) clip.xy += normalize(direction) * uWidth * 2.0 / uViewport * clip.w;
+  }
   gl_Position = clip;
 }
 `;

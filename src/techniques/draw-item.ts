@@ -4,6 +4,7 @@
  * traversal order (sorted transparency) keep these and draw them later.
  */
 import { mat4, vec3 } from 'gl-matrix';
+import type { Attribute } from '../scene/attribute.js';
 import { InvalidValueError } from '../scene/errors.js';
 import type { Light } from '../scene/light.js';
 import { Material } from '../scene/material.js';
@@ -31,6 +32,8 @@ export interface DrawItem {
   readonly lights: readonly ViewLight[];
   /** View-space depth of the bounds' centre (negative in front of the camera). */
   readonly viewDepth: number;
+  /** The surface-shading attributes in effect, outermost first; the last is responsible (§6.4). */
+  readonly shading: readonly Attribute[];
 }
 
 /**
@@ -63,7 +66,10 @@ export class DrawItemCollector {
     }
     const centre = vec3.lerp(new Float64Array(3), min as vec3, max as vec3, 0.5);
     const viewCentre = vec3.transformMat4(centre, centre, modelView);
-    return { shape, worldMatrix, modelView, material, texture, lights: this.lights(engine.poly('light')), viewDepth: viewCentre[2]! };
+    return {
+      shape, worldMatrix, modelView, material, texture, lights: this.lights(engine.poly('light')), viewDepth: viewCentre[2]!,
+      shading: engine.monoStack('surface-shader').map((a) => a.attribute),
+    };
   }
 
   private lights(active: readonly ActiveAttribute[]): readonly ViewLight[] {

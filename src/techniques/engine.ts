@@ -61,6 +61,8 @@ export class Engine {
   #world: ReadonlyMat4 = IDENTITY;
   #normal: { world: ReadonlyMat4; value: mat3 } | undefined;
   #pushedStates = 0;
+  /** Undo-stack positions of attributes pushed by techniques, innermost last. */
+  readonly #pushedAttributes: number[] = [];
 
   constructor(options: EngineOptions = {}) {
     this.#stateStack = options.stateStack;
@@ -99,6 +101,11 @@ export class Engine {
   mono(attributeType: string): ActiveAttribute | undefined {
     const stack = this.#mono.get(attributeType);
     return stack?.[stack.length - 1];
+  }
+
+  /** Every attribute of this mono type on its stack, outermost first; the last one is in effect. */
+  monoStack(attributeType: string): readonly ActiveAttribute[] {
+    return this.#mono.get(attributeType)?.slice() ?? [];
   }
 
   /** The attributes of this poly type in effect, each instance once, in the order met. */
@@ -148,6 +155,23 @@ export class Engine {
   /** Nodes from the traversal root to the current node; tells instances of a shared subgraph apart. */
   get path(): readonly SceneNode[] {
     return this.#path.slice();
+  }
+
+  /**
+   * Puts an attribute in effect as if the traversal had met it here (a technique's
+   * extra attribute for a pass or a shape, §6.3.2), until the matching
+   * `popAttribute` or the end of the current scope, whichever comes first.
+   */
+  pushAttribute(attribute: Attribute): void {
+    this.#pushedAttributes.push(this.#undo.length);
+    this.#applyAttribute(attribute);
+  }
+
+  /** Takes back the attribute of the matching `pushAttribute`. */
+  popAttribute(): void {
+    const mark = this.#pushedAttributes.pop();
+    if (mark === undefined) throw new RenderStateStackError('Engine.popAttribute without a matching pushAttribute');
+    this.#unwind(mark);
   }
 
   /** Applies a render-state change until the matching `popState`. */

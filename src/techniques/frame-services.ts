@@ -1,14 +1,16 @@
 /** What the renderer offers the techniques of one frame. */
 import type { Light } from '../scene/light.js';
-import type { DrawItemCollector } from './draw-item.js';
+import type { DrawItem, DrawItemCollector } from './draw-item.js';
 import type { PassView } from './pass-view.js';
 import type { RenderResources } from './render-resources.js';
-import type { StandardShader } from './standard-shader.js';
+import type { ShadingOptions } from './shading-options.js';
+import type { ActivePass } from './technique.js';
 
-/** The frame's shared services: caches, the standard shader, the camera's view. */
+/** The frame's shared services: caches, shading, the camera's view. */
 export interface FrameServices {
   readonly resources: RenderResources;
-  readonly shader: StandardShader;
+  /** Draws an item in a pass with the local technique responsible for it (§6.4). */
+  shade(item: DrawItem, pass: ActivePass, options: ShadingOptions): void;
   /** The camera's view of the frame target. */
   readonly view: PassView;
   /** Draw items for the camera's view. */

@@ -34,16 +34,18 @@ export function colorFilterMatrix(filter: ColorFilter): ColorMatrix {
 export class TargetPool {
   private readonly free: RenderTarget[] = [];
   private readonly all: RenderTarget[] = [];
+  private readonly used = new Set<RenderTarget>();
 
   constructor(private readonly device: GLDevice) {}
 
-  /** A target of the current drawing-buffer size with the given depth format. */
-  acquire(depthFormat: DepthFormat): RenderTarget {
-    const { width, height } = this.device;
+  /** A `width`×`height` target with the given depth format. */
+  acquire(width: number, height: number, depthFormat: DepthFormat): RenderTarget {
     const index = this.free.findIndex((t) => t.alive && t.width === width && t.height === height && t.depthFormat === depthFormat);
-    if (index >= 0) return this.free.splice(index, 1)[0]!;
-    const target = new RenderTarget(this.device, { width, height, color: ['srgba8'], depth: { format: depthFormat }, label: `frame ${this.all.length}` });
-    this.all.push(target);
+    const target = index >= 0
+      ? this.free.splice(index, 1)[0]!
+      : new RenderTarget(this.device, { width, height, color: ['srgba8'], depth: { format: depthFormat }, label: `frame ${this.all.length}` });
+    if (index < 0) this.all.push(target);
+    this.used.add(target);
     return target;
   }
 
@@ -52,17 +54,17 @@ export class TargetPool {
     this.free.push(target);
   }
 
-  /** Frees targets of another size or a lost context, keeping the ones still usable. */
+  /** Frees targets of a lost context and those not handed out since the last trim. */
   trim(): void {
-    const { width, height } = this.device;
     for (const t of [...this.all]) {
-      if (!t.alive || t.width !== width || t.height !== height) {
+      if (!t.alive || !this.used.has(t)) {
         t.dispose();
         this.all.splice(this.all.indexOf(t), 1);
         const f = this.free.indexOf(t);
         if (f >= 0) this.free.splice(f, 1);
       }
     }
+    this.used.clear();
   }
 
   /** Frees every target. */
@@ -89,11 +91,13 @@ export class MultiSceneRenderer {
     renderScene: (into: RenderTarget) => void,
   ): GlobalPassReport[] {
     const reports: GlobalPassReport[] = [];
+    const { device } = this.resources;
+    const [width, height] = output.kind === 'target' ? [output.target.width, output.target.height] : [device.width, device.height];
     const run = (count: number, into: RenderTarget): void => {
       if (count === 0) return renderScene(into);
       const effect = effects[count - 1]!;
       if (!(effect instanceof ColorFilter)) throw new TypeError(`${effect.label()}: no technique evaluates this global effect`);
-      const before = this.pool.acquire(depthFormat);
+      const before = this.pool.acquire(width, height, depthFormat);
       try {
         run(count - 1, before);
         this.bind({ kind: 'target', target: into });
@@ -107,13 +111,15 @@ export class MultiSceneRenderer {
       run(effects.length, output.target);
       return reports;
     }
-    // The canvas (and a plain RGBA8 target) cannot blend in linear light: the frame is
-    // made in an sRGB target and copied over with the encoding done in the shader.
-    const frame = this.pool.acquire(depthFormat);
+    // The canvas, a plain RGBA8 target and a float target are made in an sRGB frame
+    // first; the copy encodes sRGB for the first two and keeps linear light for floats.
+    const frame = this.pool.acquire(width, height, depthFormat);
+    const format = output.kind === 'target' ? output.target.colorTextures[0]?.format : undefined;
+    const linear = format !== undefined && format !== 'rgba8';
     try {
       run(effects.length, frame);
       this.bind(output);
-      drawPresentPass(this.resources, frame.colorTextures[0]!, { output: 'srgb', premultiply: output.kind === 'canvas' });
+      drawPresentPass(this.resources, frame.colorTextures[0]!, { output: linear ? 'linear' : 'srgb', premultiply: output.kind === 'canvas' });
       reports.push({ name: 'present', effect: 'MultiSceneRenderer', reads: 'the sRGB frame', writes: output.kind === 'canvas' ? 'the canvas' : 'the target' });
     } finally {
       this.pool.release(frame);

@@ -4,6 +4,7 @@
  * pass, and which resources it reads and writes. The planner orders passes and
  * allocates stencil bits from these declarations alone; nobody numbers passes.
  */
+import type { Attribute } from '../scene/attribute.js';
 import type { Light } from '../scene/light.js';
 
 /** How a shader decides whether it applies in a pass (§6.4). */
@@ -56,11 +57,22 @@ export interface PassDeclaration {
   readonly light?: Light;
   /** Unique within the frame, e.g. `shadow-map:light#3`. */
   readonly name: string;
+  /** Tells shaders whether they apply (§6.4). */
   readonly type: PassType;
+  /** What the pass needs others to have made. */
   readonly reads?: readonly PassResource[];
+  /** What the pass makes or changes. */
   readonly writes?: readonly PassResource[];
   /** Why the pass runs, in words, for `explain()`. */
   readonly reason?: string;
+  /** Attributes the pass puts in effect at the root, before the scene's (§6.3.2 extra attributes). */
+  readonly attributes?: readonly Attribute[];
+  /**
+   * Attribute types the scene may not set in this pass (§6.3.2 attribute filtering):
+   * with an extra attribute of the same type, a technique's own texture or material
+   * cannot be replaced by one in the scene.
+   */
+  readonly ignoredAttributeTypes?: readonly string[];
 }
 
 /** Describes a resource in the words `explain()` uses. */

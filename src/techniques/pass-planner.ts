@@ -30,6 +30,11 @@ export interface StencilAllocation {
 export interface PassPlan<Owner extends { readonly label: string } = { readonly label: string }> {
   readonly passes: readonly PassRequest<Owner>[];
   readonly stencil: ReadonlyMap<string, StencilAllocation>;
+  /**
+   * Stencil names to clear before a pass (by pass name): bits that another name used
+   * earlier in the frame, so the new user starts from zero as the first one did.
+   */
+  readonly stencilClears: ReadonlyMap<string, readonly string[]>;
 }
 
 /** Base of the errors that refuse a combination of effects. */
@@ -70,7 +75,7 @@ export function planPasses<Owner extends { readonly label: string }>(
   const edges = dependencyEdges(requests);
   const order = stableTopologicalOrder(requests, edges);
   const passes = order.map((i) => requests[i]!);
-  return { passes, stencil: allocateStencil(passes, stencilBits) };
+  return { passes, ...allocateStencil(passes, stencilBits) };
 }
 
 function dependencyEdges(requests: readonly PassRequest[]): Map<number, Set<number>> {
@@ -139,7 +144,7 @@ function stableTopologicalOrder(requests: readonly PassRequest[], edges: Map<num
   return order;
 }
 
-function allocateStencil(passes: readonly PassRequest[], stencilBits: number): Map<string, StencilAllocation> {
+function allocateStencil(passes: readonly PassRequest[], stencilBits: number): Pick<PassPlan, 'stencil' | 'stencilClears'> {
   interface Lifetime { name: string; bits: number; first: number; last: number; owners: Set<string> }
   const lifetimes = new Map<string, Lifetime>();
   passes.forEach((p, index) => {
@@ -156,6 +161,7 @@ function allocateStencil(passes: readonly PassRequest[], stencilBits: number): M
     }
   });
   const result = new Map<string, StencilAllocation>();
+  const clears = new Map<string, string[]>();
   const placed: Array<Lifetime & { shift: number }> = [];
   for (const life of [...lifetimes.values()].sort((a, b) => a.first - b.first)) {
     const overlapping = placed.filter((p) => p.first <= life.last && life.first <= p.last);
@@ -173,8 +179,13 @@ function allocateStencil(passes: readonly PassRequest[], stencilBits: number): M
         + 'remove one of these effects or give one of them fewer bits',
       );
     }
+    const mask = ((1 << life.bits) - 1) << shift;
+    if (placed.some((p) => p.last < life.first && ((((1 << p.bits) - 1) << p.shift) & mask) !== 0)) {
+      const first = passes[life.first]!.declaration.name;
+      clears.set(first, [...(clears.get(first) ?? []), life.name]);
+    }
     placed.push({ ...life, shift });
-    result.set(life.name, { name: life.name, bits: life.bits, shift, mask: ((1 << life.bits) - 1) << shift });
+    result.set(life.name, { name: life.name, bits: life.bits, shift, mask });
   }
-  return result;
+  return { stencil: result, stencilClears: clears };
 }

@@ -11,13 +11,15 @@
  * rounded once; depth follows the most precise `DepthConvention` of the context.
  */
 import type { GLDevice } from '../gl/device.js';
-import type { RenderTarget } from '../gl/framebuffer.js';
+import { hasStencil, type RenderTarget } from '../gl/framebuffer.js';
+import type { Attribute } from '../scene/attribute.js';
 import type { Camera } from '../scene/camera.js';
 import { srgbToLinear } from '../scene/color.js';
 import { InvalidValueError } from '../scene/errors.js';
 import type { Material } from '../scene/material.js';
 import type { Scene } from '../scene/scene.js';
 import type { Shape } from '../scene/shape.js';
+import { ToonShading } from '../scene/surface-shading.js';
 import { Transform } from '../scene/transform.js';
 import { chooseDepthConvention, depthConvention, type DepthConvention, type DepthConventionName } from './depth-convention.js';
 import { DrawItemCollector } from './draw-item.js';
@@ -33,9 +35,12 @@ import { OutlineGeometryCache } from './outline-geometry.js';
 import { passView, type ColorOutput } from './pass-view.js';
 import { RenderResources } from './render-resources.js';
 import { SilhouetteTechnique } from './silhouette-technique.js';
+import type { Shader } from './shader.js';
+import { ShaderScheduler } from './shader-scheduler.js';
 import { StandardShader } from './standard-shader.js';
 import type { ActivePass, Technique } from './technique.js';
 import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
+import { ToonShader } from './toon-shader.js';
 import { TransparencyTechnique } from './transparency-technique.js';
 
 /** Options of a renderer. */
@@ -50,7 +55,15 @@ export interface RendererOptions {
    * null to take no part). They join the frame's plan like the built-in ones.
    */
   techniques?: readonly TechniqueFactory[];
+  /**
+   * Local techniques of your own (§6.4): given a surface-shading attribute, return the
+   * shader that evaluates it, or null to leave it to the built-in ones.
+   */
+  shaders?: readonly ShaderFactory[];
 }
+
+/** Makes the local technique for a surface-shading attribute, or null if it is not this factory's. */
+export type ShaderFactory = (attribute: Attribute, resources: RenderResources) => Shader | null;
 
 /** Makes a technique for one frame, or null when the frame does not need it. */
 export type TechniqueFactory = (services: FrameServices) => Technique | null;
@@ -70,15 +83,19 @@ export interface RenderStats {
   passes: number;
   /** Full-screen passes of the global effects and the copy to the canvas. */
   globalPasses: number;
+  /** Draw calls of every pass, full-screen ones included. */
   drawCalls: number;
+  /** Triangles those draw calls sent. */
   triangles: number;
   /** Render-state fields sent to GL during the frame. */
   stateChanges: number;
-  /** Programs compiled and alive on this device. */
+  /** Programs this renderer has compiled and alive on the current context. */
   programs: number;
-  /** Live textures and render targets on the device, and the GPU bytes they and all buffers hold. */
+  /** Live textures on the device. */
   textures: number;
+  /** Live render targets on the device. */
   renderTargets: number;
+  /** GPU bytes held by the device's live buffers, textures and renderbuffers. */
   gpuBytes: number;
 }
 
@@ -86,6 +103,8 @@ export interface RenderStats {
 interface DeclaredEffects {
   transparentShapes: number;
   highlightedShapes: number;
+  /** Shape instances under toon shading (an NPR shader that ignores shadows). */
+  toonShapes: number;
 }
 
 /** Renders scenes on one device. */
@@ -97,6 +116,7 @@ export class Renderer {
   private readonly multiScene: MultiSceneRenderer;
   private readonly requestedDepth: DepthConventionName | undefined;
   private readonly customTechniques: readonly TechniqueFactory[];
+  private readonly customShaders: readonly ShaderFactory[];
   private convention: { epoch: number; value: DepthConvention } | undefined;
   private lastExplanation = 'no frame rendered yet';
   /** Figures of the last frame. */
@@ -104,6 +124,7 @@ export class Renderer {
     passes: 0, globalPasses: 0, drawCalls: 0, triangles: 0, stateChanges: 0, programs: 0, textures: 0, renderTargets: 0, gpuBytes: 0,
   };
 
+  /** A renderer for `device`; it makes its GPU objects on first use and after a context restore. */
   constructor(readonly device: GLDevice, options: RendererOptions = {}) {
     this.resources = new RenderResources(device);
     this.shader = new StandardShader(this.resources);
@@ -112,6 +133,7 @@ export class Renderer {
     this.multiScene = new MultiSceneRenderer(this.resources, this.pool);
     this.requestedDepth = options.depthConvention;
     this.customTechniques = options.techniques ?? [];
+    this.customShaders = options.shaders ?? [];
   }
 
   /** The depth convention in use on the current context (chosen again after a context restore). */
@@ -156,8 +178,10 @@ export class Renderer {
       const width = into ? into.width : device.width;
       const height = into ? into.height : device.height;
       const view = passView(camera, convention, width, height, output);
+      const shaders = new ShaderScheduler(this.shader, (attribute) => this.makeShader(attribute));
       const services: FrameServices = {
-        resources: this.resources, shader: this.shader, view,
+        resources: this.resources, view,
+        shade: (item, pass, shading) => shaders.shade(item, view, pass, shading),
         items: new DrawItemCollector(view, inspection), claimedLights: new Set(),
       };
       const { gl } = device;
@@ -170,11 +194,23 @@ export class Renderer {
         gl.clearDepth(convention.clearDepth);
         gl.clearStencil(0);
         gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
+        // The stencil the passes can use is the bound target's, which may have none.
+        const stencilBits = into ? (into.depthFormat && hasStencil(into.depthFormat) ? 8 : 0) : device.capabilities.stencilBits;
         report = new TechniqueProcessor(this.techniques(declared, services)).run({
           root: scene,
-          engine: new Engine(),
-          stencilBits: device.capabilities.stencilBits,
+          engine: new Engine({ stateStack: device.state }),
+          stencilBits,
           drawShape: (shape, engine, pass) => this.drawShape(services, shape, engine, pass),
+          endPass: () => shaders.endPass(),
+          clearStencil: (mask) => {
+            device.state.push({ stencil: { writeMask: mask }, scissor: { enabled: false } });
+            try {
+              gl.clear(gl.STENCIL_BUFFER_BIT);
+            } finally {
+              device.state.pop();
+            }
+          },
+          stateDepth: () => device.state.depth,
         });
       } finally {
         device.state.pop();
@@ -234,15 +270,25 @@ export class Renderer {
     return techniques;
   }
 
-  /** The default drawing of a shape in a pass: the standard shader for shading passes. */
+  /** The local technique of a surface-shading attribute (§6.4), or null for the standard one. */
+  private makeShader(attribute: Attribute): Shader | null {
+    for (const make of this.customShaders) {
+      const shader = make(attribute, this.resources);
+      if (shader) return shader;
+    }
+    if (attribute instanceof ToonShading) return new ToonShader(this.resources, attribute);
+    return null;
+  }
+
+  /** The default drawing of a shape in a pass: its local technique for shading passes. */
   private drawShape(services: FrameServices, shape: Shape, engine: Engine, pass: ActivePass): void {
     const item = services.items.collect(shape, engine);
     const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
     const opaque = !colorWrite || colorWrite.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
     if (pass.type === 'full-shading') {
-      services.shader.draw(item, services.view, { opaque, excludedLights: services.claimedLights });
+      services.shade(item, pass, { opaque, excludedLights: services.claimedLights });
     } else if (pass.type === 'single-light' && pass.declaration.light) {
-      services.shader.draw(item, services.view, { opaque, singleLight: pass.declaration.light });
+      services.shade(item, pass, { opaque, singleLight: pass.declaration.light });
     } else {
       throw new TypeError(`${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`);
     }
@@ -253,7 +299,7 @@ export class Renderer {
    * check of every transform, so an overflow is blamed on the node that causes it.
    */
   private inspectEffects(scene: Scene): DeclaredEffects {
-    const found: DeclaredEffects = { transparentShapes: 0, highlightedShapes: 0 };
+    const found: DeclaredEffects = { transparentShapes: 0, highlightedShapes: 0, toonShapes: 0 };
     new Engine().traverse(scene, {
       leave: (node, e) => {
         if (node instanceof Transform && !fitsFloat32(e.worldMatrix)) {
@@ -265,6 +311,7 @@ export class Renderer {
         const material = e.mono('material')?.attribute as Material | undefined;
         if (material && material.alpha < 1) found.transparentShapes++;
         if (e.mono('silhouette')) found.highlightedShapes++;
+        if (e.mono('surface-shader')?.attribute instanceof ToonShading) found.toonShapes++;
       },
     });
     return found;
@@ -291,7 +338,11 @@ export class Renderer {
     if (declared.transparentShapes === 0) omissions.push({ what: 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
     if (declared.highlightedShapes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
     if (scene.effects.length === 0) omissions.push({ what: 'global effects', why: 'the scene declares none' });
-    const text = explainFrame(report, omissions, [`depth: ${convention.describe()}`, `frame: ${outputNote}`]);
+    const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`];
+    if (declared.toonShapes > 0) {
+      header.push(`note: ToonShader draws ${declared.toonShapes} shape instance${declared.toonShapes === 1 ? '' : 's'}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
+    }
+    const text = explainFrame(report, omissions, header);
     const global = globalPasses.map((g, i) => `G${i + 1}. ${g.name} by ${g.effect}: reads ${g.reads}; writes ${g.writes}`);
     return [text, ...global].join('\n');
   }

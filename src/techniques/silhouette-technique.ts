@@ -5,7 +5,7 @@
  * signal colour. Highlighting is unlit, unshadowed and drawn over everything (also
  * where the shape is hidden), as a selection should be.
  */
-import { mat3, mat4 } from 'gl-matrix';
+import { mat3, mat4, vec3 } from 'gl-matrix';
 import { srgbColorToLinear } from '../scene/color.js';
 import type { Shape } from '../scene/shape.js';
 import type { Silhouette } from '../scene/silhouette.js';
@@ -73,7 +73,11 @@ export class SilhouetteTechnique extends Technique {
     const program = resources.programs.get(silhouetteProgramKey(view.output), () => composeSilhouetteProgram(view.output));
     program.use();
     const modelView = mat4.multiply(new Float64Array(16), view.view, engine.worldMatrix);
+    const { min, max } = shape.geometry.bounds;
+    const centre = vec3.transformMat4(new Float64Array(3), vec3.lerp(new Float64Array(3), min as vec3, max as vec3, 0.5), modelView);
     program.set({
+      uCentre: Float32Array.from(centre),
+      uOrthographic: view.camera.orthographic,
       uModelView: Float32Array.from(modelView),
       uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView) ?? mat3.create()),
       uProjection: view.projection,

@@ -1,37 +1,40 @@
 /**
  * The StandardShader (§6.4): the local technique every shape gets when no other
- * shader is responsible for it. It draws full-shading passes (all lights in effect,
+ * shader is responsible for it, or where the responsible one does not apply. It draws full-shading passes (all lights in effect,
  * ambient and emissive) and single-light passes (one light's contribution only, to
  * be added onto the frame), with per-fragment Blinn-Phong.
  */
 import { mat3, mat4 } from 'gl-matrix';
-import type { Light } from '../scene/light.js';
 import { composeStandardProgram, standardFeatureKey, type StandardFeatures } from '../shaders/standard-program.js';
 import type { DrawItem } from './draw-item.js';
 import { packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
 import type { PassView } from './pass-view.js';
 import type { RenderResources } from './render-resources.js';
-
-/** How one draw shades. */
-export interface ShadingOptions {
-  /** Single-light pass: only this light's contribution, without ambient and emissive light. */
-  readonly singleLight?: Light;
-  /** Lights left out (the main pass leaves out lights that techniques add in single-light passes). */
-  readonly excludedLights?: ReadonlySet<Light>;
-  /** Write alpha 1 (opaque passes) instead of the material's alpha (blended passes). */
-  readonly opaque: boolean;
-}
+import { Shader } from './shader.js';
+import type { ShadingOptions } from './shading-options.js';
 
 const noLight = new Float32Array(3);
 
-/** Draws draw items with the standard Blinn-Phong program for their feature set. */
-export class StandardShader {
+/** Draws draw items with the standard program for their feature set. */
+export class StandardShader extends Shader {
   private readonly packed = new WeakMap<readonly ViewLight[], LightUniforms>();
 
-  constructor(private readonly resources: RenderResources) {}
+  constructor(private readonly resources: RenderResources, private readonly lighting: StandardFeatures['lighting'] = 'blinn-phong') {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'StandardShader';
+  }
 
   /** Draws `item` as seen in `view`. */
-  draw(item: DrawItem, view: PassView, options: ShadingOptions): void {
+  eval(item: DrawItem, view: PassView, options: ShadingOptions): void {
+    this.draw(item, view, options, {});
+  }
+
+  /** Draws `item` with extra uniforms (for shaders built on the standard program). */
+  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, number>): void {
     const { material, texture, shape } = item;
     const lights = this.lightsFor(item.lights, options);
     const features: StandardFeatures = {
@@ -43,6 +46,7 @@ export class StandardShader {
       output: view.output,
       fragmentDepth: view.fragmentDepth,
       opaque: options.opaque,
+      lighting: this.lighting,
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features));
     program.use();
@@ -60,6 +64,7 @@ export class StandardShader {
       uShininess: material.shininess,
       uEmissive: single ? noLight : material.linearEmissive(),
       uAlpha: material.alpha,
+      ...uniforms,
     });
     if (features.diffuseMap) program.setTexture('uDiffuseMap', this.resources.textures.get(texture!).handle);
     // A mirroring transform (negative determinant) flips the winding of front faces.

@@ -6,10 +6,12 @@
  * skips it), drawn, and finished in reverse order; then the techniques may request
  * further passes, which are planned into the rest of the frame.
  */
+import { Attribute } from '../scene/attribute.js';
 import type { SceneNode } from '../scene/node.js';
 import type { Shape } from '../scene/shape.js';
 import type { Engine } from './engine.js';
 import type { PassDeclaration } from './pass-declaration.js';
+import { RenderStateStackError } from '../gl/render-state.js';
 import { PassPlanningError, planPasses, type PassRequest, type StencilAllocation } from './pass-planner.js';
 import type { ActivePass, Technique, TechniqueFrame } from './technique.js';
 
@@ -23,26 +25,43 @@ export interface ProcessorTarget {
   readonly stencilBits: number;
   /** Draws one shape with the engine's current state in `pass`. */
   drawShape(shape: Shape, engine: Engine, pass: ActivePass): void;
+  /** Called when a pass has drawn everything, before its techniques finish it. */
+  endPass?(pass: ActivePass): void;
+  /** Clears the stencil bits of `mask` (bits another name used earlier in the frame). */
+  clearStencil(mask: number): void;
+  /** Depth of the render-state stack, to prove every pass pops what it pushed. */
+  stateDepth(): number;
 }
 
 /** What one pass of a frame did, for `explain()` and the frame statistics. */
 export interface PassReport {
+  /** The pass's name. */
   readonly name: string;
+  /** Label of the technique that requested it. */
   readonly technique: string;
+  /** Its pass type. */
   readonly type: PassDeclaration['type'];
+  /** Why it ran, as its technique said. */
   readonly reason: string;
+  /** What it read. */
   readonly reads: PassDeclaration['reads'];
+  /** What it wrote. */
   readonly writes: PassDeclaration['writes'];
+  /** Labels of the techniques that joined it. */
   readonly joined: readonly string[];
   /** False when every participant's `preparePass` declined the traversal. */
   readonly traversed: boolean;
+  /** Shapes drawn, by the traversal or from a technique's own list. */
   readonly shapesDrawn: number;
+  /** Shapes some participant's prepareEval filtered out. */
   readonly shapesFiltered: number;
 }
 
 /** A frame as the processor ran it. */
 export interface FrameReport {
+  /** The passes in the order they ran. */
   readonly passes: readonly PassReport[];
+  /** Where each stencil name's bits were. */
   readonly stencil: ReadonlyMap<string, StencilAllocation>;
 }
 
@@ -50,30 +69,48 @@ type Request = PassRequest<Technique>;
 
 /** Runs the techniques of one frame. */
 export class TechniqueProcessor {
+  /** A processor for one frame of these techniques. */
   constructor(private readonly techniques: readonly Technique[]) {}
 
   /** Evaluates the frame: start, then pass after pass, then stop. */
   run(target: ProcessorTarget): FrameReport {
     const requests: Request[] = [];
     const joins = new Map<string, Technique[]>();
-    const frameFor = (technique: Technique, into: Request[]): TechniqueFrame => ({
-      requestPass: (declaration) => into.push({ declaration, owner: technique }),
-      joinPass: (passName) => joins.set(passName, [...(joins.get(passName) ?? []), technique]),
+    const filters: Technique[] = [];
+    // Passes can be requested while the plan is open: in start() and in nextPass().
+    const frameFor = (technique: Technique, into: Request[] | null): TechniqueFrame => ({
+      requestPass: (declaration) => {
+        if (!into) {
+          throw new PassPlanningError(`${technique.label} requested pass "${declaration.name}" while a pass runs; request passes in start() or nextPass()`);
+        }
+        into.push({ declaration, owner: technique });
+      },
+      joinPass: (passName) => {
+        if (!into) throw new PassPlanningError(`${technique.label} joined pass "${passName}" while a pass runs; join in start() or nextPass()`);
+        joins.set(passName, [...(joins.get(passName) ?? []), technique]);
+      },
+      filterEveryPass: () => {
+        if (!into) throw new PassPlanningError(`${technique.label} asked to filter every pass while a pass runs; ask in start()`);
+        if (!filters.includes(technique)) filters.push(technique);
+      },
     });
     for (const t of this.techniques) t.start(frameFor(t, requests));
     let plan = planPasses(requests, target.stencilBits);
+    this.checkJoins(joins, requests);
     const reports: PassReport[] = [];
     try {
       for (let index = 0; index < plan.passes.length; index++) {
         const request = plan.passes[index]!;
         const participants = [request.owner, ...(joins.get(request.declaration.name) ?? [])];
-        const report = this.runPass(request, participants, plan.stencil, target, (t) => frameFor(t, requests));
+        const evaluators = [...participants, ...filters.filter((t) => !participants.includes(t))];
+        const report = this.runPass(request, participants, evaluators, plan.stencil, plan.stencilClears.get(request.declaration.name) ?? [], target, (t) => frameFor(t, null));
         reports.push(report.report);
         const more: Request[] = [];
         for (const t of participants) t.nextPass(report.active, frameFor(t, more));
         if (more.length > 0) {
           requests.push(...more);
           plan = this.replan(requests, plan.passes.slice(0, index + 1), plan.stencil, target.stencilBits);
+          this.checkJoins(joins, requests);
         }
       }
     } finally {
@@ -82,9 +119,17 @@ export class TechniqueProcessor {
     return { passes: reports, stencil: plan.stencil };
   }
 
+  private checkJoins(joins: ReadonlyMap<string, readonly Technique[]>, requests: readonly Request[]): void {
+    for (const [name, techniques] of joins) {
+      if (!requests.some((r) => r.declaration.name === name)) {
+        throw new PassPlanningError(`${techniques.map((t) => t.label).join(', ')} joined pass "${name}", which no technique of this frame requested`);
+      }
+    }
+  }
+
   private runPass(
-    request: Request, participants: readonly Technique[], stencil: ReadonlyMap<string, StencilAllocation>,
-    target: ProcessorTarget, frameFor: (t: Technique) => TechniqueFrame,
+    request: Request, participants: readonly Technique[], evaluators: readonly Technique[],
+    stencil: ReadonlyMap<string, StencilAllocation>, clears: readonly string[], target: ProcessorTarget, frameFor: (t: Technique) => TechniqueFrame,
   ): { active: ActivePass; report: PassReport } {
     const { declaration } = request;
     let shapesDrawn = 0;
@@ -96,35 +141,56 @@ export class TechniqueProcessor {
       owner: request.owner,
       joined: participants.slice(1),
       stencil: (name) => {
-        const allocation = stencil.get(name);
-        if (!allocation) throw new PassPlanningError(`pass "${declaration.name}" uses stencil "${name}" without declaring it`);
+        const declared = [...(declaration.reads ?? []), ...(declaration.writes ?? [])].some((r) => r.kind === 'stencil' && r.name === name);
+        const allocation = declared ? stencil.get(name) : undefined;
+        if (!allocation) throw new PassPlanningError(`pass "${declaration.name}" uses stencil "${name}" without declaring it in its reads or writes`);
         return allocation;
       },
       get shapesDrawn() { return shapesDrawn; },
       noteDrawn: (count) => { shapesDrawn += count; },
     };
+    for (const name of clears) target.clearStencil(stencil.get(name)!.mask);
+    const stateDepth = target.stateDepth();
     let traverse = false;
-    for (const t of participants) traverse = t.preparePass(active, frameFor(t)) || traverse;
+    const prepared: Technique[] = [];
     try {
+      for (const t of participants) {
+        traverse = t.preparePass(active, frameFor(t)) || traverse;
+        prepared.push(t);
+      }
       if (traverse) {
-        target.engine.traverse(target.root, {
-          shape: (shape, engine) => {
-            const prepared: Technique[] = [];
-            try {
-              for (const t of participants) {
-                if (!t.prepareEval(active, shape, engine)) { shapesFiltered++; return; }
-                prepared.push(t);
+        const { engine } = target;
+        const ignored = declaration.ignoredAttributeTypes ?? [];
+        const extra = declaration.attributes ?? [];
+        for (const a of extra) engine.pushAttribute(a);
+        try {
+          engine.traverse(target.root, {
+            enter: (node) => (node instanceof Attribute && ignored.includes(node.attributeType) ? false : undefined),
+            shape: (shape, e) => {
+              const evaluated: Technique[] = [];
+              try {
+                for (const t of evaluators) {
+                  if (!t.prepareEval(active, shape, e)) { shapesFiltered++; return; }
+                  evaluated.push(t);
+                }
+                if (!participants.some((t) => t.render(active, shape, e))) target.drawShape(shape, e, active);
+                shapesDrawn++;
+              } finally {
+                for (const t of evaluated.reverse()) t.finishEval(active, shape, e);
               }
-              if (!participants.some((t) => t.render(active, shape, engine))) target.drawShape(shape, engine, active);
-              shapesDrawn++;
-            } finally {
-              for (const t of prepared.reverse()) t.finishEval(active, shape, engine);
-            }
-          },
-        });
+            },
+          });
+        } finally {
+          for (let i = extra.length; i > 0; i--) engine.popAttribute();
+        }
       }
     } finally {
-      for (const t of [...participants].reverse()) t.finishPass(active, frameFor(t));
+      target.endPass?.(active);
+      for (const t of prepared.reverse()) t.finishPass(active, frameFor(t));
+    }
+    const leaked = target.stateDepth() - stateDepth;
+    if (leaked !== 0) {
+      throw new RenderStateStackError(`pass "${declaration.name}" of ${request.owner.label} left ${leaked > 0 ? `${leaked} render state(s) pushed` : `${-leaked} render state(s) popped too many`}; pop in finishPass/finishEval what preparePass/prepareEval pushed`);
     }
     return {
       active,

@@ -12,9 +12,13 @@ import type { StencilAllocation } from './pass-planner.js';
 
 /** A pass while it runs: its declaration, its owner and where its stencil bits are. */
 export interface ActivePass {
+  /** The declaration the pass was requested with. */
   readonly declaration: PassDeclaration;
+  /** `declaration.name`. */
   readonly name: string;
+  /** `declaration.type`. */
   readonly type: PassType;
+  /** The technique that requested the pass. */
   readonly owner: Technique;
   /** Other techniques taking part in this pass (combined passes, §6.3.2). */
   readonly joined: readonly Technique[];
@@ -32,6 +36,11 @@ export interface TechniqueFrame {
   requestPass(declaration: PassDeclaration): void;
   /** Lets this technique take part in another technique's pass (e.g. highlighting in a mirrored pass). */
   joinPass(passName: string): void;
+  /**
+   * Calls this technique's `prepareEval`/`finishEval` for every shape of every pass of
+   * the frame, as a filter (its other hooks run only in its own and joined passes).
+   */
+  filterEveryPass(): void;
 }
 
 /** Base of all global techniques. Every hook has a neutral default. */

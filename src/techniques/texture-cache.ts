@@ -26,6 +26,8 @@ export class TextureCache {
       filter: texture.filter,
       wrap: texture.wrap,
       mipmaps: texture.mipmaps,
+      // Oblique views of mipmapped textures stay sharp; 8 taps is where the gain levels off.
+      anisotropy: Math.min(8, this.device.capabilities.maxAnisotropy),
       label: texture.name || 'texture',
     });
     this.entries.set(texture, { texture: gpu, version: texture.version });

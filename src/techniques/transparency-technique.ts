@@ -29,25 +29,30 @@ export class TransparencyTechnique extends Technique {
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     frame.joinPass('main');
+    frame.filterEveryPass();
     frame.requestPass({
       name: 'transparency', type: 'full-shading', reads: [depth()], writes: [color('over')],
       reason: `${this.transparentShapes} shape instance${this.transparentShapes === 1 ? ' has' : 's have'} material alpha < 1; drawn back to front`,
     });
   }
 
-  /** In the main pass: keeps transparent shapes out of it and remembers them. */
+  /**
+   * Keeps transparent shapes out of every other shading pass (they take no shadows or
+   * extra light passes, §6.3.5) and remembers them from the main pass. Non-shading and
+   * geometry-only passes keep them: they are highlighted and cast shadows as if opaque.
+   */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
-    if (pass.name !== 'main') return true;
+    if (pass.name === 'transparency' || (pass.type !== 'full-shading' && pass.type !== 'single-light')) return true;
     const material = engine.mono('material')?.attribute as Material | undefined;
     if (!material || material.alpha >= 1) return true;
-    this.items.push(this.services.items.collect(shape, engine));
+    if (pass.name === 'main') this.items.push(this.services.items.collect(shape, engine));
     return false;
   }
 
   /** The transparency pass draws the remembered shapes itself, so it needs no traversal. */
   override preparePass(pass: ActivePass): boolean {
     if (pass.name !== 'transparency') return false;
-    const { shader, view, resources } = this.services;
+    const { resources } = this.services;
     // Farthest first: view-space depth is negative in front of the camera.
     const sorted = [...this.items].sort((a, b) => a.viewDepth - b.viewDepth);
     resources.device.state.push({
@@ -55,7 +60,7 @@ export class TransparencyTechnique extends Technique {
       blend: { enabled: true, equation: ['add', 'add'], func: ['src-alpha', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
     });
     try {
-      for (const item of sorted) shader.draw(item, view, { opaque: false });
+      for (const item of sorted) this.services.shade(item, pass, { opaque: false });
     } finally {
       resources.device.state.pop();
     }

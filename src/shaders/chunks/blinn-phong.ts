@@ -38,11 +38,20 @@ float rangeWindow(float d, float range) {
   return w * w;
 }
 
+#ifdef TOON_LIGHTING
+uniform float uToonBands;
+#endif
+
 vec3 blinnPhongTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 diffuse) {
   float nl = dot(n, l);
   if (nl <= 0.0) return vec3(0.0);
   vec3 h = normalize(l + v);
   float spec = pow(max(dot(n, h), 0.0), uShininess);
+#ifdef TOON_LIGHTING
+  // Cel shading: the cosine in flat bands, the highlight as a hard-edged spot.
+  nl = ceil(nl * uToonBands) / uToonBands;
+  spec = step(0.5, spec);
+#endif
   return radiance * (diffuse * nl + uSpecular * spec);
 }
 

@@ -1,0 +1,12 @@
+/** How one draw of the standard shading shades. */
+import type { Light } from '../scene/light.js';
+
+/** Options of one shading draw. */
+export interface ShadingOptions {
+  /** Single-light pass: only this light's contribution, without ambient and emissive light. */
+  readonly singleLight?: Light;
+  /** Lights left out (the main pass leaves out lights that techniques add in single-light passes). */
+  readonly excludedLights?: ReadonlySet<Light>;
+  /** Write alpha 1 (opaque passes) instead of the material's alpha (blended passes). */
+  readonly opaque: boolean;
+}
