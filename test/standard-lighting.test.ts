@@ -1,11 +1,12 @@
 import assert from 'node:assert/strict';
 import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { OrthographicCamera } from '../src/scene/camera.js';
+import { OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { plane } from '../src/scene/generators.js';
-import { AmbientLight, DirectionalLight, PointLight, SpotLight } from '../src/scene/light.js';
+import { AmbientLight, DirectionalLight, PointLight, SpotLight, distanceAttenuation } from '../src/scene/light.js';
 import { Material } from '../src/scene/material.js';
+import { Mesh } from '../src/scene/mesh.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Texture } from '../src/scene/texture.js';
@@ -133,3 +134,53 @@ function decodePixel(pixels: Uint8Array, x: number, y: number): [number, number,
   const p = (j * size + i) * 4;
   return [srgbToLinear(pixels[p]! / 255), srgbToLinear(pixels[p + 1]! / 255), srgbToLinear(pixels[p + 2]! / 255)];
 }
+
+describe('more lighting cases against hand-computed values', () => {
+  test('a mesh without normals is lit with its flat face normal, not left black', () => {
+    const quad = new Mesh({ positions: [-2, -2, 0, 2, -2, 0, 2, 2, 0, -2, 2, 0], indices: [0, 1, 2, 0, 2, 3] });
+    const scene = new Scene([
+      new AmbientLight({ intensity: 0.1 }),
+      new DirectionalLight({ direction: [-1, 0, -1] }),
+      new Shape(quad, { material: { diffuse, specular: [0, 0, 0] } }),
+    ]);
+    renderer.render(scene, camera);
+    const k = 0.1 + Math.SQRT1_2;
+    expectPixels('flat-lit quad without normals', device.readPixels(), () => [kd[0]! * k, kd[1]! * k, kd[2]! * k], 1);
+  });
+
+  test('a point light with a range fades by the (1 − (d/r)⁴)² window', () => {
+    const pixels = renderFloor(
+      new Material({ diffuse: [1, 1, 1], specular: [0, 0, 0] }),
+      new PointLight({ position: [0, 0, 1], intensity: 1.5, range: 2 }),
+    );
+    expectPixels('point light with range', pixels, (x, y) => {
+      const d2 = x * x + y * y + 1;
+      const e = 1.5 * distanceAttenuation(Math.sqrt(d2), 2) / Math.sqrt(d2);
+      return [e, e, e];
+    }, 1);
+  });
+
+  test('specular in perspective uses the direction to the eye at each pixel', () => {
+    // The eye at (0, 0, 2) over the plane, a light along −Z: H = normalize(L + V) varies per pixel.
+    const eye = new PerspectiveCamera({ fovY: Math.PI / 2, near: 0.5, far: 10, position: [0, 0, 2], target: [0, 0, 0] });
+    const scene = new Scene([
+      new DirectionalLight({ direction: [0, 0, -1], intensity: 0.8 }),
+      new Shape(plane({ width: 8, height: 8 }), { material: { diffuse: [0, 0, 0], specular: [1, 1, 1], shininess: 16 } }),
+    ]);
+    renderer.render(scene, eye);
+    const pixels = device.readPixels();
+    let worst = 0;
+    for (let j = 0; j < size; j++) {
+      for (let i = 0; i < size; i++) {
+        // Pixel centre → point on the plane: tan(45°) = 1 at the image edge, at distance 2.
+        const x = 2 * (-1 + (i + 0.5) * (2 / size)), y = 2 * (-1 + (j + 0.5) * (2 / size));
+        const v = [-x, -y, 2].map((c) => c / Math.hypot(x, y, 2));
+        const h = [v[0]!, v[1]!, v[2]! + 1];
+        const spec = Math.pow(h[2]! / Math.hypot(h[0]!, h[1]!, h[2]!), 16);
+        worst = Math.max(worst, Math.abs(pixels[(j * size + i) * 4]! - encode(0.8 * spec)));
+      }
+    }
+    console.log(`perspective specular: max error ${worst}/255`);
+    assert.ok(worst <= 1, `max error ${worst}`);
+  });
+});

@@ -354,3 +354,24 @@ describe('frame statistics', () => {
     own.dispose();
   });
 });
+
+describe('GPU caches', () => {
+  test('a mesh no frame has drawn for 120 frames is freed; one still drawn stays', () => {
+    const own = createHeadlessDevice(8, 8);
+    const renderer = new Renderer(own);
+    const kept = new Shape(box({ size: 0.5 }));
+    const dropped = new Shape(sphere({ radius: 0.3 }));
+    const scene = new Scene([new AmbientLight(), kept, dropped]);
+    renderer.render(scene, ortho);
+    const buffersWithBoth = own.resources.count('buffer');
+    scene.remove(dropped);
+    for (let i = 0; i < 120; i++) renderer.render(scene, ortho);
+    assert.equal(own.resources.count('buffer'), buffersWithBoth, 'kept until the age limit');
+    renderer.render(scene, ortho);
+    const after = own.resources.count('buffer');
+    console.log(`vertex/index buffers: ${buffersWithBoth} with both shapes, ${after} after 121 frames without the sphere`);
+    assert.equal(after, buffersWithBoth - 5, "the sphere's positions, normals, uvs, tangents and indices are gone");
+    renderer.dispose();
+    own.dispose();
+  });
+});

@@ -60,9 +60,9 @@ export class SceneFileError extends SceneError {
 }
 
 /**
- * Raised when a light's world frame is ambiguous: its beacon is reached zero or
- * several times, or a light without beacon is reached along paths with different
- * transforms (§5.5.1).
+ * Raised when a light's world frame is missing or ambiguous: its beacon is reached
+ * zero times or several times (§5.5.1). A light without a beacon that is reached
+ * along several paths is several light instances, one per path.
  */
 export class BeaconError extends SceneError {
   constructor(message: string) {

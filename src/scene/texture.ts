@@ -89,16 +89,20 @@ export class Texture extends Attribute {
     this.touch();
   }
 
-  /** Width in texels (a video's intrinsic width). */
+  /** Width in texels: a video's or image's intrinsic width (0 until it has loaded). */
   get width(): number {
     const s = this.#source;
-    return typeof HTMLVideoElement !== 'undefined' && s instanceof HTMLVideoElement ? s.videoWidth : s.width;
+    if (typeof HTMLVideoElement !== 'undefined' && s instanceof HTMLVideoElement) return s.videoWidth;
+    if (typeof HTMLImageElement !== 'undefined' && s instanceof HTMLImageElement) return s.naturalWidth;
+    return s.width;
   }
 
-  /** Height in texels (a video's intrinsic height). */
+  /** Height in texels: a video's or image's intrinsic height (0 until it has loaded). */
   get height(): number {
     const s = this.#source;
-    return typeof HTMLVideoElement !== 'undefined' && s instanceof HTMLVideoElement ? s.videoHeight : s.height;
+    if (typeof HTMLVideoElement !== 'undefined' && s instanceof HTMLVideoElement) return s.videoHeight;
+    if (typeof HTMLImageElement !== 'undefined' && s instanceof HTMLImageElement) return s.naturalHeight;
+    return s.height;
   }
 
   /** How the texels are encoded. */

@@ -18,13 +18,15 @@ export interface StandardFeatures {
   readonly fragmentDepth: 'none' | 'linear-in-w' | 'logarithmic';
   /** Opaque passes write alpha 1, so a texture's alpha never punches holes in the canvas. */
   readonly opaque: boolean;
+  /** Whether the mesh has vertex normals; without them it is lit with flat face normals. */
+  readonly normals: boolean;
   /** Blinn-Phong, or its toon variant (flat diffuse bands, hard highlight). */
   readonly lighting: 'blinn-phong' | 'toon';
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set. */
@@ -41,6 +43,7 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     FRAGMENT_DEPTH_LOGARITHMIC: f.fragmentDepth === 'logarithmic',
     OPAQUE: f.opaque,
     TOON_LIGHTING: f.lighting === 'toon',
+    USE_NORMALS: f.normals,
   };
   return composeProgram(
     standardFeatureKey(f),

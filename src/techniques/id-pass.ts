@@ -82,7 +82,7 @@ export class IdPass {
 
   constructor(device: GLDevice) {
     this.#device = device;
-    this.#meshes = new MeshBufferCache(device);
+    this.#meshes = new MeshBufferCache(device, { frame: 0 });
   }
 
   /**

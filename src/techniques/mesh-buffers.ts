@@ -69,18 +69,37 @@ export function releaseMeshBuffers(entry: MeshBuffers): void {
  * (depth passes read positions only) simply leave the others unread.
  */
 export class MeshBufferCache {
-  private readonly entries = new Map<Mesh, MeshBuffers>();
+  private readonly entries = new Map<Mesh, { buffers: MeshBuffers; lastUsed: number }>();
 
-  constructor(private readonly device: GLDevice) {}
+  /** `streams` picks the vertex streams of a mesh (the outline cache swaps in welded normals). */
+  constructor(
+    private readonly device: GLDevice,
+    private readonly clock: { readonly frame: number },
+    private readonly streams: (mesh: Mesh) => MeshStreams = (mesh) => mesh,
+    private readonly suffix = '',
+  ) {}
 
   /** Buffers for `mesh`, uploading when missing or stale. */
   get(mesh: Mesh): MeshBuffers {
     const cached = this.entries.get(mesh);
-    if (cached && cached.epoch === this.device.epoch && cached.version === mesh.version && cached.vao.alive) return cached;
-    if (cached) releaseMeshBuffers(cached);
-    const entry = uploadMesh(this.device, mesh, mesh, mesh.name || 'mesh');
-    this.entries.set(mesh, entry);
-    return entry;
+    if (cached && cached.buffers.epoch === this.device.epoch && cached.buffers.version === mesh.version && cached.buffers.vao.alive) {
+      cached.lastUsed = this.clock.frame;
+      return cached.buffers;
+    }
+    if (cached) releaseMeshBuffers(cached.buffers);
+    const buffers = uploadMesh(this.device, mesh, this.streams(mesh), `${mesh.name || 'mesh'}${this.suffix}`);
+    this.entries.set(mesh, { buffers, lastUsed: this.clock.frame });
+    return buffers;
+  }
+
+  /** Frees meshes no frame has used since `frame` (shapes removed from the scene, say). */
+  evictUnusedSince(frame: number): void {
+    for (const [mesh, entry] of this.entries) {
+      if (entry.lastUsed < frame) {
+        releaseMeshBuffers(entry.buffers);
+        this.entries.delete(mesh);
+      }
+    }
   }
 
   /** Binds the mesh's VAO and issues its draw call. */
@@ -90,7 +109,7 @@ export class MeshBufferCache {
 
   /** Frees every uploaded mesh. */
   dispose(): void {
-    for (const e of this.entries.values()) releaseMeshBuffers(e);
+    for (const e of this.entries.values()) releaseMeshBuffers(e.buffers);
     this.entries.clear();
   }
 }

@@ -5,29 +5,12 @@
  */
 import type { GLDevice } from '../gl/device.js';
 import type { Mesh } from '../scene/mesh.js';
-import { drawMeshBuffers, releaseMeshBuffers, uploadMesh, type MeshBuffers } from './mesh-buffers.js';
+import { MeshBufferCache } from './mesh-buffers.js';
 
 /** Welded-normal vertex arrays of highlighted meshes. */
-export class OutlineGeometryCache {
-  private readonly entries = new Map<Mesh, MeshBuffers>();
-
-  constructor(private readonly device: GLDevice) {}
-
-  /** Draws `mesh` with its welded normals bound as the normal stream. */
-  draw(mesh: Mesh): void {
-    let entry = this.entries.get(mesh);
-    if (!entry || entry.version !== mesh.version || !entry.vao.alive) {
-      if (entry) releaseMeshBuffers(entry);
-      entry = uploadMesh(this.device, mesh, { normals: weldedNormals(mesh) }, `${mesh.name || 'mesh'} outline`);
-      this.entries.set(mesh, entry);
-    }
-    drawMeshBuffers(this.device, entry);
-  }
-
-  /** Frees everything. */
-  dispose(): void {
-    for (const e of this.entries.values()) releaseMeshBuffers(e);
-    this.entries.clear();
+export class OutlineGeometryCache extends MeshBufferCache {
+  constructor(device: GLDevice, clock: { readonly frame: number }) {
+    super(device, clock, (mesh) => ({ normals: weldedNormals(mesh) }), ' outline');
   }
 }
 

@@ -5,6 +5,7 @@
 import type { GLDevice } from '../gl/device.js';
 import { ProgramCache } from '../shaders/program-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
+import { OutlineGeometryCache } from './outline-geometry.js';
 import { TextureCache } from './texture-cache.js';
 
 /** Counters of one frame. */
@@ -13,17 +14,33 @@ export interface FrameCounters {
   triangles: number;
 }
 
+/** Frames a mesh or texture may go unused before its GPU copy is freed (about 2 s at 60 Hz). */
+const EVICT_AFTER_FRAMES = 120;
+
 /** The caches and counters of one renderer. */
 export class RenderResources {
   readonly programs: ProgramCache;
   readonly meshes: MeshBufferCache;
+  readonly outlines: OutlineGeometryCache;
   readonly textures: TextureCache;
   readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
+  /** Frames rendered so far; caches stamp what each frame uses. */
+  readonly clock = { frame: 0 };
 
   constructor(readonly device: GLDevice) {
     this.programs = new ProgramCache(device);
-    this.meshes = new MeshBufferCache(device);
-    this.textures = new TextureCache(device);
+    this.meshes = new MeshBufferCache(device, this.clock);
+    this.outlines = new OutlineGeometryCache(device, this.clock);
+    this.textures = new TextureCache(device, this.clock);
+  }
+
+  /** Ends a frame: frees meshes and textures that no frame used for a while. */
+  endFrame(): void {
+    const since = this.clock.frame - EVICT_AFTER_FRAMES;
+    this.meshes.evictUnusedSince(since);
+    this.outlines.evictUnusedSince(since);
+    this.textures.evictUnusedSince(since);
+    this.clock.frame++;
   }
 
   /** Counts one draw call of `triangles` triangles. */
@@ -36,6 +53,7 @@ export class RenderResources {
   dispose(): void {
     this.programs.dispose();
     this.meshes.dispose();
+    this.outlines.dispose();
     this.textures.dispose();
   }
 }

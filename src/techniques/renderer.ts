@@ -31,7 +31,6 @@ import { inspect } from './inspection.js';
 import { MainTechnique } from './main-technique.js';
 import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport } from './multi-scene-renderer.js';
 import { colorModeOrder } from './pass-declaration.js';
-import { OutlineGeometryCache } from './outline-geometry.js';
 import { passView, type ColorOutput } from './pass-view.js';
 import { RenderResources } from './render-resources.js';
 import { SilhouetteTechnique } from './silhouette-technique.js';
@@ -111,7 +110,6 @@ interface DeclaredEffects {
 export class Renderer {
   private readonly resources: RenderResources;
   private readonly shader: StandardShader;
-  private readonly outlines: OutlineGeometryCache;
   private readonly pool: TargetPool;
   private readonly multiScene: MultiSceneRenderer;
   private readonly requestedDepth: DepthConventionName | undefined;
@@ -128,7 +126,6 @@ export class Renderer {
   constructor(readonly device: GLDevice, options: RendererOptions = {}) {
     this.resources = new RenderResources(device);
     this.shader = new StandardShader(this.resources);
-    this.outlines = new OutlineGeometryCache(device);
     this.pool = new TargetPool(device);
     this.multiScene = new MultiSceneRenderer(this.resources, this.pool);
     this.requestedDepth = options.depthConvention;
@@ -241,6 +238,7 @@ export class Renderer {
       outputNote = `draws into an sRGB frame target (${convention.depthFormat} depth), then copies it to the canvas`;
     }
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
+    this.resources.endFrame();
     this.finishStats(report!, globalPasses.length);
     this.lastExplanation = this.describe(report!, globalPasses, declared, scene, convention, outputNote);
   }
@@ -248,7 +246,6 @@ export class Renderer {
   /** Frees every GPU object the renderer made. */
   dispose(): void {
     this.resources.dispose();
-    this.outlines.dispose();
     this.pool.dispose();
   }
 
@@ -262,7 +259,7 @@ export class Renderer {
   private techniques(declared: DeclaredEffects, services: FrameServices): Technique[] {
     const techniques: Technique[] = [new MainTechnique()];
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
-    if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.outlines, declared.highlightedShapes));
+    if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
     for (const make of this.customTechniques) {
       const technique = make(services);
       if (technique) techniques.push(technique);

@@ -35,18 +35,21 @@ export class StandardShader extends Shader {
 
   /** Draws `item` with extra uniforms (for shaders built on the standard program). */
   protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, number>): void {
-    const { material, texture, shape } = item;
+    const { material, shape } = item;
     const lights = this.lightsFor(item.lights, options);
+    // An image still loading has no GPU texture yet: the shape is drawn without it.
+    const texture = item.texture && shape.geometry.uvs ? this.resources.textures.get(item.texture) : null;
     const features: StandardFeatures = {
       directionalLights: lights.counts.directional,
       pointLights: lights.counts.point,
       spotLights: lights.counts.spot,
-      diffuseMap: texture !== null && shape.geometry.uvs !== undefined,
+      diffuseMap: texture !== null,
       doubleSided: material.doubleSided,
       output: view.output,
       fragmentDepth: view.fragmentDepth,
       opaque: options.opaque,
       lighting: this.lighting,
+      normals: shape.geometry.normals !== undefined,
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features));
     program.use();
@@ -66,7 +69,7 @@ export class StandardShader extends Shader {
       uAlpha: material.alpha,
       ...uniforms,
     });
-    if (features.diffuseMap) program.setTexture('uDiffuseMap', this.resources.textures.get(texture!).handle);
+    if (texture) program.setTexture('uDiffuseMap', texture.handle);
     // A mirroring transform (negative determinant) flips the winding of front faces.
     const mirrored = mat4.determinant(item.worldMatrix) < 0;
     const { device } = this.resources;

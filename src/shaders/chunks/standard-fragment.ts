@@ -1,7 +1,9 @@
 /** The standard surface: material (times diffuse map) lit by Blinn-Phong in view space, encoded for the target. */
 export const standardFragmentChunk = /* glsl */ `
 in vec3 vViewPosition;
+#ifdef USE_NORMALS
 in vec3 vViewNormal;
+#endif
 #ifdef USE_UV
 in vec2 vUv;
 #endif
@@ -12,9 +14,15 @@ out vec4 fragColor;
 
 void main() {
   writeFragmentDepth();
+#ifdef USE_NORMALS
   vec3 n = normalize(vViewNormal);
 #ifdef DOUBLE_SIDED
   if (!gl_FrontFacing) n = -n;
+#endif
+#else
+  // A mesh without normals is lit flat: the face normal from the screen-space
+  // derivatives of the position, which always faces the viewer.
+  vec3 n = normalize(cross(dFdx(vViewPosition), dFdy(vViewPosition)));
 #endif
   vec3 diffuse = uDiffuse;
   float alpha = uAlpha;

@@ -6,7 +6,9 @@
  */
 export const standardVertexChunk = /* glsl */ `
 layout(location = 0) in vec3 position;
+#ifdef USE_NORMALS
 layout(location = 1) in vec3 normal;
+#endif
 #ifdef USE_UV
 layout(location = 2) in vec2 uv;
 out vec2 vUv;
@@ -15,13 +17,17 @@ uniform mat4 uModelView;
 uniform mat3 uNormalMatrix;
 uniform mat4 uProjection;
 out vec3 vViewPosition;
+#ifdef USE_NORMALS
 out vec3 vViewNormal;
+#endif
 invariant gl_Position;
 
 void main() {
   vec4 view = uModelView * vec4(position, 1.0);
   vViewPosition = view.xyz;
+#ifdef USE_NORMALS
   vViewNormal = uNormalMatrix * normal;
+#endif
 #ifdef USE_UV
   vUv = uv;
 #endif
