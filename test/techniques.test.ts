@@ -134,6 +134,20 @@ function outlineAgainstReference(name: string, scene: Scene, camera: Orthographi
   renderer.dispose();
 }
 
+describe('alpha against a transparent background', () => {
+  test('a half-transparent quad over a clear background gives premultiplied canvas pixels', () => {
+    const renderer = new Renderer(device);
+    const red: [number, number, number] = [0.9, 0.2, 0.1];
+    renderer.render(new Scene([quad(0, red, 0.5, 2.5)], { background: [0, 0, 0, 0] }), ortho);
+    const p = [...device.readPixels().subarray(0, 4)];
+    // The canvas takes premultiplied sRGB: the encoded colour times its alpha.
+    const expected = [...red.map((c) => Math.round(255 * c * 0.5)), 128];
+    console.log(`premultiplied: ${p.join(',')} expected ${expected.join(',')}`);
+    for (let c = 0; c < 4; c++) assert.ok(Math.abs(p[c]! - expected[c]!) <= 1, `channel ${c}: ${p[c]} vs ${expected[c]}`);
+    renderer.dispose();
+  });
+});
+
 describe('silhouette highlighting (§5.3)', () => {
   const outlined = (mesh: Shape['geometry'], width: number, ...place: Transform[]) => new Scene([
     new AmbientLight({ intensity: 0.3 }),

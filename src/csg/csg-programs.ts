@@ -23,9 +23,13 @@ export interface CSGPrograms {
   readonly blockMax: GpuProgram;
 }
 
+// invariant: the transfer's depth must be bit-identical to the caller's own EQUAL pass
+// over the same transform; without it SwiftShader's depths differ (Chromium: 2–6 % of
+// the pixels failed the EQUAL test).
 const transformedPosition = `
 layout(location = 0) in vec4 position;
 uniform mat4 uTransform;
+invariant gl_Position;
 #ifdef CLAMP_DEPTH
 out vec2 vClipZW;
 #endif

@@ -7,7 +7,13 @@ export const AttributeLocation = { position: 0, normal: 1, uv: 2, tangent: 3 } a
 /** A uniform value: a number, a boolean, or a flat array of numbers (vectors, matrices, arrays). */
 export type UniformValue = number | boolean | ArrayLike<number>;
 
-interface UniformInfo { location: WebGLUniformLocation; type: GLenum; size: number }
+interface UniformInfo {
+  location: WebGLUniformLocation;
+  type: GLenum;
+  size: number;
+  /** The value last sent; a program keeps its uniforms, so an equal value is not sent again. */
+  last?: Float64Array;
+}
 
 /** A linked GLSL ES 3.00 program with its active uniforms looked up once. */
 export class GpuProgram extends GpuResource {
@@ -76,7 +82,12 @@ export class GpuProgram extends GpuResource {
     const { gl } = this.owner;
     for (const name in values) {
       const u = this.uniforms.get(name);
-      if (u) setUniform(gl, u, values[name]!, name, this.label);
+      if (!u) continue;
+      const value = values[name]!;
+      const v: ArrayLike<number> = typeof value === 'number' ? [value] : typeof value === 'boolean' ? [value ? 1 : 0] : value;
+      if (u.last && sameValues(u.last, v)) continue;
+      u.last = Float64Array.from(v);
+      setUniform(gl, u, v, name, this.label);
     }
   }
 
@@ -99,8 +110,13 @@ function isSampler(gl: WebGL2RenderingContext, type: GLenum): boolean {
     || type === gl.SAMPLER_2D_ARRAY || type === gl.SAMPLER_CUBE_SHADOW || type === gl.INT_SAMPLER_2D || type === gl.UNSIGNED_INT_SAMPLER_2D;
 }
 
-function setUniform(gl: WebGL2RenderingContext, u: UniformInfo, value: UniformValue, name: string, label: string): void {
-  const v: ArrayLike<number> = typeof value === 'number' ? [value] : typeof value === 'boolean' ? [value ? 1 : 0] : value;
+function sameValues(a: Float64Array, b: ArrayLike<number>): boolean {
+  if (a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
+}
+
+function setUniform(gl: WebGL2RenderingContext, u: UniformInfo, v: ArrayLike<number>, name: string, label: string): void {
   const f = v instanceof Float32Array ? v : Float32Array.from(v as ArrayLike<number>);
   switch (u.type) {
     case gl.FLOAT: gl.uniform1fv(u.location, f); break;

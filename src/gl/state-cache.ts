@@ -177,9 +177,9 @@ interface ClipControlExtension {
 function differingFields(a: unknown, b: unknown): number {
   if (a === b) return 0;
   if (typeof a !== 'object' || typeof b !== 'object' || a === null || b === null) return 1;
+  // Both sides are render states (or parts of them): they have the same keys.
   let n = 0;
-  const keys = new Set([...Object.keys(a), ...Object.keys(b)]);
-  for (const k of keys) n += differingFields((a as Record<string, unknown>)[k], (b as Record<string, unknown>)[k]);
+  for (const k in a) n += differingFields((a as Record<string, unknown>)[k], (b as Record<string, unknown>)[k]);
   return n;
 }
 

@@ -21,32 +21,30 @@ uniform float uAmount;
 out vec4 fragColor;
 
 void main() {
+  // Frames hold linear colour premultiplied by alpha; a premultiplied colour never exceeds its alpha.
   vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
-  vec3 rgb = mix(c.rgb, clamp(uColorMatrix * c.rgb, 0.0, 1.0), uAmount);
+  vec3 rgb = mix(c.rgb, clamp(uColorMatrix * c.rgb, 0.0, c.a), uAmount);
 #ifdef OUTPUT_SRGB
-  rgb = linearToSrgb(rgb);
-#endif
-#ifdef PREMULTIPLY
-  rgb *= c.a;
+  // sRGB encodes the colour itself, not its product with alpha.
+  rgb = c.a > 0.0 ? linearToSrgb(rgb / c.a) * c.a : vec3(0.0);
 #endif
   fragColor = vec4(rgb, c.a);
 }
 `;
 
-/** Output of a present pass: how it encodes, and whether the target wants premultiplied alpha (a canvas). */
+/** Output of a present pass: how it encodes (colour stays premultiplied by alpha either way). */
 export interface PresentFeatures {
   readonly output: 'srgb' | 'linear';
-  readonly premultiply: boolean;
 }
 
 /** The cache key of a present program. */
 export function presentProgramKey(f: PresentFeatures): string {
-  return `present:${f.output}:${f.premultiply ? 'premultiplied' : 'straight'}`;
+  return `present:${f.output}`;
 }
 
 /** Composes the present program. */
 export function composePresentProgram(f: PresentFeatures): ComposedProgram {
-  const defines = { OUTPUT_SRGB: f.output === 'srgb', PREMULTIPLY: f.premultiply };
+  const defines = { OUTPUT_SRGB: f.output === 'srgb' };
   return composeProgram(
     presentProgramKey(f),
     { defines, chunks: [{ name: 'fullscreen-triangle', source: vertex }] },

@@ -10,7 +10,7 @@ import { DirectionalLight, Light, PlacedLight, PointLight, SpotLight } from '../
 import type { Bounds } from '../scene/mesh.js';
 import type { SceneNode } from '../scene/node.js';
 import type { Shape } from '../scene/shape.js';
-import { Engine } from './engine.js';
+import { Engine, type TraversalVisitor } from './engine.js';
 
 /** One place where a shape is reached. */
 export interface ShapeInstance {
@@ -77,9 +77,10 @@ export class Inspection {
 
 /**
  * Inspects the graph below `root`. Throws `BeaconError` if a light's beacon is not
- * reached exactly once, since its frame would then be missing or ambiguous.
+ * reached exactly once, since its frame would then be missing or ambiguous. `also`
+ * runs in the same traversal, so a caller's own pre-inspection costs no second one.
  */
-export function inspect(root: SceneNode): Inspection {
+export function inspect(root: SceneNode, also: Pick<TraversalVisitor, 'leave' | 'shape'> = {}): Inspection {
   const worldMatrices = new Map<SceneNode, ReadonlyMat4[]>();
   const reached: { light: Light; worldMatrix: ReadonlyMat4; path: readonly SceneNode[] }[] = [];
   const shapes: ShapeInstance[] = [];
@@ -90,10 +91,12 @@ export function inspect(root: SceneNode): Inspection {
       if (list) list.push(engine.worldMatrix);
       else worldMatrices.set(node, [engine.worldMatrix]);
       if (node instanceof Light) reached.push({ light: node, worldMatrix: engine.worldMatrix, path: engine.path });
+      also.leave?.(node, engine);
     },
     shape(shape, engine) {
       const worldMatrix = engine.worldMatrix;
       shapes.push({ shape, worldMatrix, bounds: transformBounds(shape.geometry.bounds, worldMatrix), path: engine.path });
+      also.shape?.(shape, engine);
     },
   });
   const lights = reached.map(({ light, worldMatrix, path }): LightInstance => {

@@ -101,7 +101,7 @@ export class MultiSceneRenderer {
       try {
         run(count - 1, before);
         this.bind({ kind: 'target', target: into });
-        drawPresentPass(this.resources, before.colorTextures[0]!, { output: 'linear', premultiply: false }, colorFilterMatrix(effect), effect.amount);
+        drawPresentPass(this.resources, before.colorTextures[0]!, { output: 'linear' }, colorFilterMatrix(effect), effect.amount);
         reports.push({ name: `filter:${effect.kind}`, effect: effect.label(), reads: 'the image before it', writes: 'colour' });
       } finally {
         this.pool.release(before);
@@ -119,7 +119,7 @@ export class MultiSceneRenderer {
     try {
       run(effects.length, frame);
       this.bind(output);
-      drawPresentPass(this.resources, frame.colorTextures[0]!, { output: linear ? 'linear' : 'srgb', premultiply: output.kind === 'canvas' });
+      drawPresentPass(this.resources, frame.colorTextures[0]!, { output: linear ? 'linear' : 'srgb' });
       reports.push({ name: 'present', effect: 'MultiSceneRenderer', reads: 'the sRGB frame', writes: output.kind === 'canvas' ? 'the canvas' : 'the target' });
     } finally {
       this.pool.release(frame);

@@ -27,7 +27,7 @@ import { Engine } from './engine.js';
 import { explainFrame, type OmissionNote } from './explain.js';
 import { fitsFloat32, largestMagnitude } from './float32-range.js';
 import type { FrameServices } from './frame-services.js';
-import { inspect } from './inspection.js';
+import { inspect, type Inspection } from './inspection.js';
 import { MainTechnique } from './main-technique.js';
 import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport } from './multi-scene-renderer.js';
 import { colorModeOrder } from './pass-declaration.js';
@@ -72,6 +72,7 @@ export interface RenderOptions {
   /**
    * Draw into this target instead of the canvas. An `srgba8` or float colour target
    * receives linear light and blends correctly; an `rgba8` one receives sRGB values.
+   * Colour is premultiplied by alpha, as the canvas expects it.
    */
   target?: RenderTarget | null;
 }
@@ -162,8 +163,7 @@ export class Renderer {
     if (device.lost) return;
     const convention = this.depthConvention;
     const target = options.target ?? null;
-    const declared = this.inspectEffects(scene);
-    const inspection = inspect(scene);
+    const { declared, inspection } = this.inspectScene(scene);
     this.pool.trim();
     this.resources.counters.drawCalls = 0;
     this.resources.counters.triangles = 0;
@@ -185,9 +185,10 @@ export class Renderer {
       gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
       device.state.push({ ...convention.state, viewport: [0, 0, width, height] });
       try {
+        // Premultiplied by alpha, like every colour the passes write.
         const bg = scene.background;
         const encode = output === 'linear' ? srgbToLinear : (c: number) => c;
-        gl.clearColor(encode(bg[0]), encode(bg[1]), encode(bg[2]), bg[3]);
+        gl.clearColor(encode(bg[0]) * bg[3], encode(bg[1]) * bg[3], encode(bg[2]) * bg[3], bg[3]);
         gl.clearDepth(convention.clearDepth);
         gl.clearStencil(0);
         gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
@@ -292,12 +293,13 @@ export class Renderer {
   }
 
   /**
-   * The pre-inspection for techniques (§6.3.1): which declared effects occur, and a
-   * check of every transform, so an overflow is blamed on the node that causes it.
+   * The pre-inspection (§6.3.1), in one traversal: world matrices, lights and bounds;
+   * which declared effects occur; and a check of every transform, so an overflow is
+   * blamed on the node that causes it.
    */
-  private inspectEffects(scene: Scene): DeclaredEffects {
-    const found: DeclaredEffects = { transparentShapes: 0, highlightedShapes: 0, toonShapes: 0 };
-    new Engine().traverse(scene, {
+  private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
+    const declared: DeclaredEffects = { transparentShapes: 0, highlightedShapes: 0, toonShapes: 0 };
+    const inspection = inspect(scene, {
       leave: (node, e) => {
         if (node instanceof Transform && !fitsFloat32(e.worldMatrix)) {
           throw new InvalidValueError(node.label(), 'matrix',
@@ -306,12 +308,12 @@ export class Renderer {
       },
       shape: (_shape, e) => {
         const material = e.mono('material')?.attribute as Material | undefined;
-        if (material && material.alpha < 1) found.transparentShapes++;
-        if (e.mono('silhouette')) found.highlightedShapes++;
-        if (e.mono('surface-shader')?.attribute instanceof ToonShading) found.toonShapes++;
+        if (material && material.alpha < 1) declared.transparentShapes++;
+        if (e.mono('silhouette')) declared.highlightedShapes++;
+        if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
       },
     });
-    return found;
+    return { declared, inspection };
   }
 
   private finishStats(report: FrameReport, globalPasses: number): void {

@@ -57,7 +57,7 @@ export class TransparencyTechnique extends Technique {
     const sorted = [...this.items].sort((a, b) => a.viewDepth - b.viewDepth);
     resources.device.state.push({
       depth: { write: false },
-      blend: { enabled: true, equation: ['add', 'add'], func: ['src-alpha', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
+      blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
     });
     try {
       for (const item of sorted) this.services.shade(item, pass, { opaque: false });

@@ -35,10 +35,12 @@ void main() {
 #ifdef OPAQUE
   alpha = 1.0;
 #endif
+// Colour leaves premultiplied by alpha, so blending over a transparent background and
+// the canvas's compositing both come out right.
 #ifdef OUTPUT_SRGB
-  fragColor = vec4(linearToSrgb(color), alpha);
+  fragColor = vec4(linearToSrgb(color) * alpha, alpha);
 #else
-  fragColor = vec4(color, alpha);
+  fragColor = vec4(color * alpha, alpha);
 #endif
 }
 `;
