@@ -288,6 +288,11 @@ describe('effects combine', () => {
     assert.match(explain, /^3\. silhouette:mark \[non-shading\] by SilhouetteTechnique for Silhouette: marks 1 shape instance under a Silhouette$/m);
     assert.match(explain, /^4\. silhouette:outline \[non-shading\] by SilhouetteTechnique for Silhouette: outlines/m);
     assert.match(explain, /^stencil: "silhouette" bits 0x01$/m);
+    // The coloured frame against hand values: at the centre the half-transparent blue quad over the unlit red one.
+    const centre = pixel(coloured, size / 2, size / 2);
+    const blend = [0, 1, 2].map((c) => encode(0.5 * srgbToLinear([0.1, 0.2, 0.9][c]!) + 0.5 * srgbToLinear([0.9, 0.2, 0.1][c]!)));
+    console.log(`combined centre: ${centre.join(',')}, expected ${blend.join(',')}`);
+    for (let c = 0; c < 3; c++) assert.ok(Math.abs(centre[c]! - blend[c]!) <= 1, `centre channel ${c}`);
     // The outline is drawn over the blended quad (overlay comes last): pure green in the coloured frame.
     let outline = 0;
     for (let p = 0; p < coloured.length; p += 4) if (coloured[p + 1]! > 250 && coloured[p]! < 5 && coloured[p + 2]! < 5) outline++;
