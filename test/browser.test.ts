@@ -21,7 +21,8 @@ import { compareImages, flipRows, outputDir, writePng, type Image } from './help
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 
 // A scene file exercising every light type, smooth and faceted shapes, specular
-// highlights and a floor, so that differences between the two GL stacks show up.
+// highlights, a texture, a transparent shape, a silhouette and a filter, so that
+// differences between the two GL stacks show up.
 const crossBackendScene = {
   background: [0.1, 0.1, 0.14, 1],
   camera: { type: 'perspective', fovY: 0.8, near: 0.1, far: 50, position: [3.2, 3, 5.5], target: [0, 0.4, 0] },
@@ -45,6 +46,16 @@ const crossBackendScene = {
     { type: 'group', children: [
       { type: 'transform', translate: [1.2, 0.7, -0.9] },
       { type: 'shape', geometry: { type: 'torus', radius: 0.5, tube: 0.2 }, material: { diffuse: [0.95, 0.75, 0.15], specular: [0.5, 0.45, 0.3], shininess: 48 } },
+    ] },
+    { type: 'group', children: [
+      { type: 'texture', width: 2, height: 2, data: [230, 40, 40, 255, 40, 200, 60, 255, 40, 60, 220, 255, 240, 240, 240, 255], filter: 'nearest', mipmaps: false },
+      { type: 'transform', translate: [-0.2, 0.35, -1.6] },
+      { type: 'shape', geometry: { type: 'box', size: 0.7 }, material: { diffuse: [1, 1, 1] } },
+    ] },
+    { type: 'group', children: [
+      { type: 'silhouette', color: [1, 0.55, 0], width: 2 },
+      { type: 'transform', translate: [1.6, 0.35, 1.2] },
+      { type: 'shape', geometry: { type: 'sphere', radius: 0.35 }, material: { diffuse: [0.3, 0.5, 0.9], alpha: 0.5 } },
     ] },
   ],
 };
