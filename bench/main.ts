@@ -4,7 +4,8 @@
  * knobs against a reference image, and writes bench/results/latest.{json,md} and
  * error-vs-time.svg. Started by bench/run.mjs, which provides the X display.
  *
- * Flags: --quick (fewer frames), --scene NAME, --backend node|chromium.
+ * Flags: --quick (fewer frames), --scene NAME, --backend node|chromium; --csg runs only
+ * the CSG benchmark (bench/csg-bench.ts) and writes bench/results/csg.{json,md}, csg-scaling.svg.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -15,6 +16,7 @@ import { measureDifference, writePng } from '../test/helpers/image-compare.js';
 import { colorError } from '../test/reference/metrics.js';
 import type { BenchBackend } from './backend.js';
 import { openChromiumBackend } from './chromium-backend.js';
+import { writeCsgBench } from './csg-bench.js';
 import { summarize } from './frame-timer.js';
 import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQuality } from './knobs.js';
 import { openNodeBackend } from './node-backend.js';
@@ -31,10 +33,12 @@ const { values: flags } = parseArgs({
     quick: { type: 'boolean', default: false },
     scene: { type: 'string', multiple: true },
     backend: { type: 'string', multiple: true },
+    csg: { type: 'boolean', default: false },
   },
   strict: true,
 });
 
+const log = (line: string) => console.log(`[bench] ${line}`);
 const scenes = flags.scene ?? [...benchScenes.keys()];
 for (const s of scenes) {
   if (!benchScenes.has(s)) throw new Error(`unknown --scene "${s}"; known: ${[...benchScenes.keys()].join(', ')}`);
@@ -42,6 +46,13 @@ for (const s of scenes) {
 const backends = (flags.backend ?? backendNames) as Backend[];
 for (const b of backends) {
   if (!backendNames.includes(b)) throw new Error(`unknown --backend "${b}"; use node or chromium`);
+}
+
+// The CSG benchmark alone (bench/csg-bench.ts): ~80 s on headless-gl only, too long to join the default run.
+if (flags.csg) {
+  const files = await writeCsgBench(resultsDir, { quick: flags.quick, backends, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
 }
 
 // Full: 30 timed frames per renderer and scene, 10 per knob value; the whole run stays
@@ -60,7 +71,6 @@ const settings: RunSettings = {
     'colour metrics of test/reference/metrics.ts; the ray-traced reference image is not wired in yet',
 };
 
-const log = (line: string) => console.log(`[bench] ${line}`);
 const sameSetup = (a: FrameSetup, b: FrameSetup) => a.antialias === b.antialias && a.supersample === b.supersample;
 
 /**

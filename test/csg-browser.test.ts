@@ -2,16 +2,21 @@
  * The CSG library in Chromium (WebGL2 on SwiftShader, via puppeteer), through the
  * demos/csg page: there EXT_depth_clamp exists (native clamping instead of the
  * emulation) and occlusion queries answer frames late (the query strategy falls back
- * to stencil counting and says so).
+ * to stencil counting and says so). And through test/csg-browser-page.ts: the
+ * browser's depth image by image against the CPU reference computed here in Node.
  */
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
+import { mkdirSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
+import * as esbuild from 'esbuild';
 import type { Page } from 'puppeteer-core';
 import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/static-server.mjs';
+import type { BrowserCase, BrowserResult } from './csg-browser-page.js';
+import { basicScene, camera, compare, referenceDepth, widgetScene } from './csg-fixtures.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 let server: { url: string; close(): Promise<void> };
@@ -75,4 +80,63 @@ describe('CSG in Chromium', () => {
     assert.equal(r.depthClamp, 'native');
     assert.deepEqual(problems, []);
   });
+});
+
+describe('CSG in Chromium against the CPU reference', () => {
+  const pageDir = join(root, 'test', 'output', 'csg-browser-page');
+  let referencePage: Page;
+  let pageServer: { url: string; close(): Promise<void> };
+  const pageProblems: string[] = [];
+  before(async () => {
+    mkdirSync(pageDir, { recursive: true });
+    await esbuild.build({ entryPoints: [join(root, 'test', 'csg-browser-page.ts')], outfile: join(pageDir, 'main.js'), bundle: true,
+      format: 'esm', platform: 'browser', target: 'es2022', logLevel: 'warning' });
+    writeFileSync(join(pageDir, 'index.html'), '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n');
+    pageServer = await startServer({ port: 0, root: pageDir });
+    referencePage = await chromium.browser.newPage();
+    referencePage.on('pageerror', (e) => pageProblems.push(String(e)));
+    referencePage.on('console', (m) => { if (m.type() === 'error') pageProblems.push(m.text()); });
+    await referencePage.goto(new URL('index.html', pageServer.url.endsWith('/') ? pageServer.url : `${pageServer.url}/`).href);
+    await referencePage.waitForFunction(() => window.csgReference !== undefined, { timeout: 20000 });
+  });
+  after(async () => { await pageServer?.close(); });
+
+  const scenes = { basic: basicScene, widget: widgetScene };
+  const overview = { eye: [2.2, 1.8, 3.6] as [number, number, number], near: 1, far: 20 };
+  const nearCut = { eye: [0.4, 0.3, 3.2] as [number, number, number], near: 2.3, far: 10 };
+  const convexSettings = [
+    { algorithm: 'goldfeather', depthComplexity: 'none' }, { algorithm: 'goldfeather', depthComplexity: 'stencil' },
+    { algorithm: 'scs', depthComplexity: 'none' }, { algorithm: 'scs', depthComplexity: 'stencil' },
+  ] as const;
+  const cases: [string, BrowserCase][] = [
+    ...convexSettings.map((options): [string, BrowserCase] => ['basic', { scene: 'basic', ...overview, options }]),
+    ...convexSettings.map((options): [string, BrowserCase] => ['widget', { scene: 'widget', ...overview, options }]),
+    ...convexSettings.map((options): [string, BrowserCase] => ['near cut', { scene: 'widget', ...nearCut, options }]),
+  ];
+  for (const [name, c] of cases) {
+    test(`${name}, ${c.options.algorithm} + ${c.options.depthComplexity}: depth attachment and EQUAL shading match the ray caster`, async () => {
+      const result: BrowserResult = JSON.parse(await referencePage.evaluate((bc) => JSON.stringify(window.csgReference.render(bc)), c)) as BrowserResult;
+      const size = await referencePage.evaluate(() => window.csgReference.size);
+      const ref = referenceDepth(scenes[c.scene](), camera(c.eye, 1, c.near, c.far), size, size);
+      const depth = compare(new Uint8Array(Buffer.from(result.depth, 'base64')), ref);
+      const shaded = compare(new Uint8Array(Buffer.from(result.shaded, 'base64')), ref);
+      const caps = ref.depth.filter((d) => d === 0).length;
+      console.log(`chromium ${name} [${result.report.algorithm}, ${result.report.depthComplexity}, clamp ${result.report.depthClamp}, k=${result.report.measuredDepthComplexity ?? '-'}]: ` +
+        `depth attachment mismatch ${(depth.mismatch * 100).toFixed(3)} % (${depth.mismatchPixels} px of ${depth.covered} covered, ${caps} cap px), ` +
+        `max depth error ${depth.maxDepthError.toExponential(2)} (${depth.maxSlopeError.toFixed(3)} px of slope) rms ${depth.rmsDepthError.toExponential(2)}; EQUAL shading mismatch ${(shaded.mismatch * 100).toFixed(3)} %, ` +
+        `max depth error ${shaded.maxDepthError.toExponential(2)} (${shaded.maxSlopeError.toFixed(3)} px)`);
+      assert.equal(result.error, 0, 'no GL error');
+      assert.equal(result.report.algorithm, c.options.algorithm);
+      assert.equal(result.report.depthClamp, name === 'near cut' ? 'native' : 'off');
+      assert.ok(depth.covered > size * size * 0.1, 'the scene covers a good part of the image');
+      for (const [what, m] of [['depth attachment', depth], ['EQUAL shading', shaded]] as const) {
+        assert.ok(m.mismatch <= 0.005, `${what}: coverage mismatch ${(m.mismatch * 100).toFixed(3)} % exceeds 0.5 %`);
+        // SwiftShader snaps vertices to a coarser subpixel grid than llvmpipe: at grazing faces that is a depth error
+        // of ~1e-4 (headless-gl: < 1e-6), so the bound is a fraction of a pixel of the local depth slope.
+        assert.ok(m.maxSlopeError < 0.125, `${what}: max depth error ${m.maxDepthError} is ${m.maxSlopeError} px of the local depth slope`);
+      }
+      if (name === 'near cut') assert.ok(caps > 500, 'the view has a sizeable cap');
+      assert.deepEqual(pageProblems, []);
+    });
+  }
 });

@@ -124,6 +124,114 @@ export function manyHolesScene(columns: number, rows: number): ScenePrimitive[] 
   return [{ name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.25]), operation: 'intersection' }, ...holes];
 }
 
+/** OpenCSG's "Grid2D": a slab minus a 5 × 5 grid of spheres that punch through it; neighbours overlap a little. */
+export function grid2DScene(): ScenePrimitive[] {
+  const sphere = sphereMesh(16, 10);
+  const holes: ScenePrimitive[] = [];
+  for (let j = 0; j < 5; j++) {
+    for (let i = 0; i < 5; i++) {
+      holes.push({ name: `hole ${i},${j}`, mesh: sphere, model: modelMatrix([-1 + 0.5 * i, -1 + 0.5 * j, 0], [0.3, 0.3, 0.3]), operation: 'subtraction' });
+    }
+  }
+  return [{ name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.22]), operation: 'intersection' }, ...holes];
+}
+
+/**
+ * A cube minus an m × m × m lattice of spheres on its corners, edges, faces and
+ * inside: m = 3 is OpenCSG's "Grid3D" (27 spheres), m = 7 its "Cuberack" (343).
+ * Neighbouring spheres overlap, so the holes open into each other.
+ */
+export function cubeLatticeScene(m: number): ScenePrimitive[] {
+  const sphere = m > 3 ? sphereMesh(8, 6) : sphereMesh(16, 10);
+  const spacing = 2 / (m - 1), radius = 0.6 * spacing;
+  const holes: ScenePrimitive[] = [];
+  for (let k = 0; k < m; k++) {
+    for (let j = 0; j < m; j++) {
+      for (let i = 0; i < m; i++) {
+        holes.push({ name: `sphere ${i},${j},${k}`, mesh: sphere, model: modelMatrix([-1 + spacing * i, -1 + spacing * j, -1 + spacing * k], [radius, radius, radius]), operation: 'subtraction' });
+      }
+    }
+  }
+  return [{ name: 'cube', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1, 1, 1]), operation: 'intersection' }, ...holes];
+}
+
+/**
+ * A pipe junction as a union of three partial products: tubes along x, y and z, each
+ * an outer cylinder minus a longer inner one, so every tube is open at both ends and
+ * the other tubes' walls show through the openings.
+ */
+export function pipeProducts(): ScenePrimitive[][] {
+  const cylinder = cylinderMesh();
+  const axes: { name: string; rotate?: { axis: [number, number, number]; angle: number } }[] = [
+    { name: 'y' }, { name: 'x', rotate: { axis: [0, 0, 1], angle: Math.PI / 2 } }, { name: 'z', rotate: { axis: [1, 0, 0], angle: Math.PI / 2 } },
+  ];
+  return axes.map(({ name, rotate }, i) => {
+    const length = 1.1 - 0.15 * i;
+    return [
+      { name: `tube ${name}`, mesh: cylinder, model: modelMatrix([0, 0, 0], [0.42, length, 0.42], rotate), operation: 'intersection' as const },
+      { name: `bore ${name}`, mesh: cylinder, model: modelMatrix([0, 0, 0], [0.32, length + 0.2, 0.32], rotate), operation: 'subtraction' as const },
+    ];
+  });
+}
+
+/**
+ * A slab minus n spheres in `depth`-deep stacks along z, the stacks on a square grid
+ * seen from +z: n grows the primitive count at a fixed depth complexity, `depth` the
+ * depth complexity at a fixed n (for the scaling benchmark).
+ */
+export function stackedHolesScene(n: number, depth: number): ScenePrimitive[] {
+  const sphere = sphereMesh(12, 8);
+  const stacks = Math.ceil(n / depth), side = Math.ceil(Math.sqrt(stacks));
+  const spacing = 2.4 / side, radius = 0.42 * spacing;
+  const holes: ScenePrimitive[] = [];
+  for (let s = 0; s < n; s++) {
+    const stack = Math.floor(s / depth), layer = s % depth;
+    const x = -1.2 + spacing * ((stack % side) + 0.5), y = -1.2 + spacing * (Math.floor(stack / side) + 0.5);
+    // A chain into the slab: each sphere opens into the next one, as in chainScene.
+    holes.push({ name: `hole ${s}`, mesh: sphere, model: modelMatrix([x, y, 0.3 - 0.8 * radius * layer], [radius, radius, radius]), operation: 'subtraction' });
+  }
+  return [{ name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.3]), operation: 'intersection' }, ...holes];
+}
+
+/**
+ * A slab minus n parallel diagonal rods grooving its front face: the rods never
+ * overlap on screen (depth complexity 1), but every rod's screen bounding box covers
+ * most of the others', so bounding-box culling cannot spare per-primitive Goldfeather
+ * its O(n²) parity draws (for the scaling benchmark).
+ */
+export function groovesScene(n: number): ScenePrimitive[] {
+  const cylinder = cylinderMesh(12);
+  const spacing = 3.2 / n;
+  const rods: ScenePrimitive[] = [];
+  for (let i = 0; i < n; i++) {
+    // Offsets across the rods' direction (−1, 1, 0)/√2, i.e. along (1, 1, 0)/√2.
+    const t = -1.6 + spacing * (i + 0.5);
+    rods.push({ name: `rod ${i}`, mesh: cylinder, model: modelMatrix([t / Math.SQRT2, t / Math.SQRT2, 0.3], [0.35 * spacing, 1.9, 0.35 * spacing], { axis: [0, 0, 1], angle: Math.PI / 4 }), operation: 'subtraction' });
+  }
+  return [{ name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.3]), operation: 'intersection' }, ...rods];
+}
+
+/**
+ * The reference of a union of partial products: per pixel the nearest of the
+ * products' surfaces (the union's visible surface is the nearest one of any product).
+ * Primitive indices run through the products in order, so seams between products
+ * count as edges for {@link compare}'s band.
+ */
+export function unionReference(products: readonly (readonly ScenePrimitive[])[], cam: Camera, width: number, height: number): ReferenceImage {
+  const images = products.map((p) => referenceDepth(p, cam, width, height));
+  const depth = new Float64Array(width * height).fill(NaN);
+  const primitive = new Int32Array(width * height).fill(-1);
+  let offset = 0;
+  images.forEach((image, p) => {
+    for (let i = 0; i < depth.length; i++) {
+      const d = image.depth[i]!;
+      if (!Number.isNaN(d) && !(d >= depth[i]!)) { depth[i] = d; primitive[i] = offset + image.primitive[i]!; }
+    }
+    offset += products[p]!.length + 1;
+  });
+  return { depth, primitive, width, height, ms: images.reduce((sum, image) => sum + image.ms, 0) };
+}
+
 /** Torus ∩ slab − sphere: a concave primitive (convexity 2) for layered Goldfeather. */
 export function concaveScene(): ScenePrimitive[] {
   return [
@@ -143,7 +251,7 @@ export function camera(eye: [number, number, number], aspect: number, near = 1, 
 }
 
 /** Uploads the scene and wraps it as library primitives (positions only, attribute 0). */
-export function gpuPrimitives(device: GLDevice, scene: readonly ScenePrimitive[], cam: Camera): Primitive[] {
+export function gpuPrimitives(device: Pick<GLDevice, 'gl'>, scene: readonly ScenePrimitive[], cam: Camera): Primitive[] {
   const { gl } = device;
   return scene.map((s) => {
     const vao = gl.createVertexArray()!;
@@ -291,12 +399,19 @@ export interface Comparison {
   /** Max and RMS window-depth error over pixels covered in both, outside the band. */
   maxDepthError: number;
   rmsDepthError: number;
+  /**
+   * Max depth error in pixels of the local depth slope (the error divided by the
+   * largest depth step to a 4-neighbour in the reference): a rasteriser that snaps
+   * vertices to a coarser subpixel grid errs by a fraction of a pixel, which at
+   * grazing faces is a large depth error.
+   */
+  maxSlopeError: number;
   covered: number;
 }
 
 export function compare(pixels: Uint8Array, ref: ReferenceImage): Comparison {
   const { width, height } = ref;
-  let mismatchPixels = 0, maxErr = 0, sumSq = 0, n = 0, covered = 0;
+  let mismatchPixels = 0, maxErr = 0, sumSq = 0, n = 0, covered = 0, maxSlopeError = 0;
   for (let y = 0; y < height; y++) {
     for (let x = 0; x < width; x++) {
       const i = y * width + x;
@@ -318,11 +433,18 @@ export function compare(pixels: Uint8Array, ref: ReferenceImage): Comparison {
       const d = ((pixels[i * 4]! << 16) | (pixels[i * 4 + 1]! << 8) | pixels[i * 4 + 2]!) / 16777215;
       const err = Math.abs(d - ref.depth[i]!);
       maxErr = Math.max(maxErr, err);
+      let slope = 0;
+      for (const [dx, dy] of [[1, 0], [-1, 0], [0, 1], [0, -1]] as const) {
+        const xx = x + dx, yy = y + dy;
+        if (xx >= 0 && yy >= 0 && xx < width && yy < height) slope = Math.max(slope, Math.abs(ref.depth[yy * width + xx]! - ref.depth[i]!));
+      }
+      // Flat regions (slope below the 24-bit quantum) count in quanta instead.
+      maxSlopeError = Math.max(maxSlopeError, err / Math.max(slope, 2 ** -24));
       sumSq += err * err;
       n++;
     }
   }
-  return { mismatch: mismatchPixels / (width * height), mismatchPixels, maxDepthError: maxErr, rmsDepthError: Math.sqrt(sumSq / Math.max(1, n)), covered };
+  return { mismatch: mismatchPixels / (width * height), mismatchPixels, maxDepthError: maxErr, rmsDepthError: Math.sqrt(sumSq / Math.max(1, n)), maxSlopeError, covered };
 }
 
 /** Torus about the y axis: ring radius 1, tube radius `tube`; convexity 2 (a ray meets up to 2 front faces). */
@@ -348,6 +470,16 @@ export function torusMesh(tube = 0.35, segments = 48, sides = 24): Mesh {
  * (finished) and its report.
  */
 export function renderProduct(device: GLDevice, depthProgram: GpuProgram, primitives: readonly Primitive[], options: CSGOptions, prepare?: () => void): { pixels: Uint8Array; ms: number; report: CSGReport } {
+  const { pixels, ms, reports } = renderUnion(device, depthProgram, [primitives], options, prepare);
+  return { pixels, ms, report: reports[0]! };
+}
+
+/**
+ * {@link renderProduct} for a union: one renderCSG call per partial product into the
+ * same depth buffer (each honours the depth of the ones before), one shading pass
+ * over all primitives.
+ */
+export function renderUnion(device: GLDevice, depthProgram: GpuProgram, products: readonly (readonly Primitive[])[], options: CSGOptions, prepare?: () => void): { pixels: Uint8Array; ms: number; reports: CSGReport[] } {
   const { gl } = device;
   gl.clearColor(0, 0, 0, 0);
   gl.clearDepth(1);
@@ -356,12 +488,12 @@ export function renderProduct(device: GLDevice, depthProgram: GpuProgram, primit
   device.state.pop();
   prepare?.();
   const start = performance.now();
-  const report = renderCSG(device, primitives, options);
+  const reports = products.map((primitives) => renderCSG(device, primitives, options));
   gl.finish();
   const ms = performance.now() - start;
   shadeCSG(device, () => {
     depthProgram.use();
-    for (const p of primitives) { depthProgram.set({ uTransform: p.transform }); p.draw(gl); }
+    for (const p of products.flat()) { depthProgram.set({ uTransform: p.transform }); p.draw(gl); }
   });
-  return { pixels: device.readPixels(), ms, report };
+  return { pixels: device.readPixels(), ms, reports };
 }

@@ -23,13 +23,9 @@ export interface CSGPrograms {
   readonly blockMax: GpuProgram;
 }
 
-// invariant: the transfer's depth must be bit-identical to the caller's own EQUAL pass
-// over the same transform; without it SwiftShader's depths differ (Chromium: 2–6 % of
-// the pixels failed the EQUAL test).
 const transformedPosition = `
 layout(location = 0) in vec4 position;
 uniform mat4 uTransform;
-invariant gl_Position;
 #ifdef CLAMP_DEPTH
 out vec2 vClipZW;
 #endif
@@ -44,9 +40,9 @@ void transformPosition() {
 }`;
 
 const clampedDepth = `
+uniform vec2 uDepthRange;
 #ifdef CLAMP_DEPTH
 in vec2 vClipZW;
-uniform vec2 uDepthRange;
 float fragmentDepth() {
   float ndc = clamp(vClipZW.x / vClipZW.y, -1.0, 1.0);
   return mix(uDepthRange.x, uDepthRange.y, ndc * 0.5 + 0.5);
@@ -81,6 +77,8 @@ uniform bool uClampedOnly;
 #endif
 out vec4 fragColor;
 void main() {
+  // Before any discard: derivatives are undefined in non-uniform control flow.
+  float depthStep = fwidth(fragmentDepth());
 #ifdef CLAMP_DEPTH
   // Second pass for a cut primitive: only what the near/far plane would have clipped.
   if (uClampedOnly && abs(vClipZW.x) <= vClipZW.y) discard;
@@ -89,7 +87,13 @@ void main() {
   vec4 id = texelFetch(uIds, texel, 0) * 255.0;
   if (any(greaterThan(abs(id - uMatch) * uMask, vec4(0.5)))) discard;
   // Layered transfer: of a concave primitive's several faces at this pixel, keep the tested layer's.
-  if (uDepthTolerance > 0.0 && abs(fragmentDepth() - texelFetch(uLayerDepth, texel, 0).r) > uDepthTolerance) discard;
+  // The layer was recorded by the clamping program, this pass may be the exact one whose
+  // geometry the near plane clipped: at grazing faces the two depths differ by far more
+  // than 2^-20, so the tolerance grows with the face's depth step per pixel.
+  // Clamped to the depth range: under native EXT_depth_clamp (Chromium) gl_FragCoord.z in
+  // front of the near plane is not clamped, while the recorded layer depth is.
+  float depth = clamp(fragmentDepth(), min(uDepthRange.x, uDepthRange.y), max(uDepthRange.x, uDepthRange.y));
+  if (uDepthTolerance > 0.0 && abs(depth - texelFetch(uLayerDepth, texel, 0).r) > uDepthTolerance + depthStep) discard;
   writeClampedDepth();
   fragColor = vec4(0.0);
 }`] });

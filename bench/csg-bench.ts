@@ -1,0 +1,237 @@
+/**
+ * The CSG benchmark (`node bench/run.mjs --csg`, issue 8): ms/frame medians of every
+ * scene × algorithm × depth-complexity setting on headless-gl with the error of the
+ * timed image against the CPU ray caster (test/csg-fixtures.ts), and scaling sweeps
+ * over the primitive count n and the depth complexity k. A frame is clear +
+ * renderCSG + the depth-encoding EQUAL shading pass + a 1-pixel readPixels, which is
+ * what OpenCSG's peer figures in platform.md time (clear + CSG + EQUAL shading).
+ */
+import { mkdirSync, writeFileSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import * as esbuild from 'esbuild';
+import { launchChromium } from '../scripts/chromium.mjs';
+import { startServer } from '../scripts/static-server.mjs';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { camera, compare, gpuPrimitives, groovesScene, stackedHolesScene, unionReference, type ReferenceImage } from '../test/csg-fixtures.js';
+import type { CsgPageRequest, CsgPageResult } from './csg-page.js';
+import { csgScalingSvg } from './csg-plot.js';
+import { csgFrame, csgScenes, csgSettings, type CsgFrameFigures, type CsgSetting } from './csg-scenes.js';
+import type { Backend } from './records.js';
+import { summarize, timeFrames } from './frame-timer.js';
+
+/** One timed scene × setting. */
+export interface CsgRun {
+  readonly backend: Backend;
+  readonly scene: string;
+  readonly setting: string;
+  readonly median: number;
+  readonly p90: number;
+  readonly frames: number;
+  /** Coverage mismatch against the ray caster outside the 1-px band, fraction of all pixels. */
+  readonly mismatch: number;
+  readonly maxDepthError: number;
+  readonly k?: number;
+  readonly layers?: number;
+  readonly passes: number;
+  readonly draws: number;
+}
+
+/** n: disjoint holes (k = 1); n-overlap: rods whose screen boxes overlap (k = 1); k: n = 32 in k-deep chains. */
+export type CsgSweep = 'n' | 'n-overlap' | 'k';
+
+/** One point of a scaling sweep. */
+export interface CsgScalingPoint { readonly sweep: CsgSweep; readonly n: number; readonly k: number; readonly setting: string; readonly median: number; readonly draws: number }
+
+/** The slope of log(ms) over log(n or k) between the last three points of a curve. */
+export interface CsgExponent { readonly sweep: CsgSweep; readonly setting: string; readonly exponent: number; readonly drawsExponent: number; readonly from: number; readonly to: number }
+
+/** Everything one CSG run measured. */
+export interface CsgResults {
+  readonly size: number;
+  readonly scalingSize: number;
+  readonly frames: number;
+  readonly renderers: Partial<Record<Backend, string>>;
+  readonly runs: CsgRun[];
+  readonly skipped: { scene: string; setting: string; reason: string }[];
+  readonly scaling: CsgScalingPoint[];
+  readonly exponents: CsgExponent[];
+  readonly seconds: number;
+}
+
+/** ln-ln slope over the last three points of `points` (x, ms). */
+function exponent(points: readonly [number, number][]): { exponent: number; from: number; to: number } {
+  const tail = points.slice(-3);
+  const xs = tail.map(([x]) => Math.log(x)), ys = tail.map(([, y]) => Math.log(y));
+  const mx = xs.reduce((a, b) => a + b, 0) / xs.length, my = ys.reduce((a, b) => a + b, 0) / ys.length;
+  const slope = xs.reduce((s, x, i) => s + (x - mx) * (ys[i]! - my), 0) / xs.reduce((s, x) => s + (x - mx) ** 2, 0);
+  return { exponent: slope, from: tail[0]![0], to: tail[tail.length - 1]![0] };
+}
+
+/** A timed scene × setting before its image is compared. */
+interface Timed { samples: number[]; image: Uint8Array; figures: CsgFrameFigures }
+
+function toRun(backend: Backend, scene: string, s: CsgSetting, t: Timed, ref: ReferenceImage, log: (line: string) => void): CsgRun {
+  const sum = summarize(t.samples);
+  const c = compare(t.image, ref);
+  const { k, layers, passes, draws } = t.figures;
+  const run: CsgRun = { backend, scene, setting: s.label, median: sum.median, p90: sum.p90, frames: sum.frames, mismatch: c.mismatch,
+    maxDepthError: c.maxDepthError, ...(k !== undefined ? { k } : {}), ...(layers !== undefined ? { layers } : {}), passes, draws };
+  log(`csg ${backend} ${scene} ${s.label}: median ${run.median.toFixed(1)} ms, mismatch ${(run.mismatch * 100).toFixed(3)} %, ` +
+    `depth error ${run.maxDepthError.toExponential(1)}, k=${k ?? '-'}, layers ${layers ?? '-'}, ${draws} draws`);
+  return run;
+}
+
+const benchDir = dirname(fileURLToPath(import.meta.url));
+
+/** Times every scene × setting in Chromium (bench/csg-page.ts), `frames` frames each. */
+async function timeInChromium(size: number, warmup: number, frames: number, each: (scene: number, s: CsgSetting, t: Timed) => void): Promise<string> {
+  const dir = join(benchDir, 'results', 'csg-page');
+  await esbuild.build({ entryPoints: [join(benchDir, 'csg-page.ts')], outfile: join(dir, 'main.js'), bundle: true, format: 'esm',
+    platform: 'browser', target: 'es2022', logLevel: 'warning' });
+  writeFileSync(join(dir, 'index.html'), '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n');
+  const server = await startServer({ port: 0, root: dir });
+  const chromium = await launchChromium({ protocolTimeout: 600_000 });
+  try {
+    const page = await chromium.browser.newPage();
+    const problems: string[] = [];
+    page.on('pageerror', (e) => problems.push(String(e)));
+    await page.goto(new URL('index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
+    await page.waitForFunction(() => window.csgBench !== undefined, { timeout: 20_000 });
+    const renderer = await page.evaluate((n) => window.csgBench.open(n), size);
+    for (let scene = 0; scene < csgScenes.length; scene++) {
+      for (const s of csgSettings) {
+        if (csgScenes[scene]!.skip?.(s)) continue;
+        const request: CsgPageRequest = { scene, setting: s.label, warmup, frames };
+        const r: CsgPageResult = JSON.parse(await page.evaluate((q) => JSON.stringify(window.csgBench.time(q)), request)) as CsgPageResult;
+        each(scene, s, { samples: r.samples, image: new Uint8Array(Buffer.from(r.image, 'base64')), figures: r.figures });
+      }
+    }
+    if (problems.length > 0) throw new Error(`the CSG bench page reported: ${problems.join('; ')}`);
+    return `${renderer}; ${await chromium.browser.version()}`;
+  } finally {
+    await chromium.close();
+    await server.close();
+  }
+}
+
+/** Runs the CSG benchmark on headless-gl and, unless `node` only, in Chromium. */
+export async function runCsgBench(options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void }): Promise<CsgResults> {
+  const started = performance.now();
+  const { log } = options;
+  const size = 512, scalingSize = 256;
+  const warmup = options.quick ? 1 : 2, frames = options.quick ? 3 : 9;
+  const runs: CsgRun[] = [];
+  const skipped: CsgResults['skipped'] = [];
+  const scaling: CsgScalingPoint[] = [];
+  const renderers: CsgResults['renderers'] = {};
+  const refs = csgScenes.map((scene) => unionReference(scene.products, scene.camera, size, size));
+  for (const scene of csgScenes) {
+    for (const s of csgSettings) {
+      const reason = scene.skip?.(s);
+      if (reason) skipped.push({ scene: scene.name, setting: s.label, reason });
+    }
+  }
+  if (options.backends.includes('node')) {
+    const device = createHeadlessDevice(size, size);
+    renderers.node = `${String(device.gl.getParameter(device.gl.RENDERER))} (headless-gl, Xvfb)`;
+    try {
+      const prepare = csgFrame(device);
+      csgScenes.forEach((scene, i) => {
+        const gpu = scene.products.map((p) => gpuPrimitives(device, p, scene.camera));
+        for (const s of csgSettings) {
+          if (scene.skip?.(s)) continue;
+          const { frame, figures } = prepare(gpu, s.options);
+          timeFrames(frame, warmup);
+          const samples = timeFrames(frame, frames);
+          // The last timed frame's image, read in full after the timing.
+          runs.push(toRun('node', scene.name, s, { samples, image: device.readPixels(), figures: figures() }, refs[i]!, log));
+        }
+      });
+    } finally {
+      device.dispose();
+    }
+  }
+  if (options.backends.includes('chromium')) {
+    // Fewer frames: SwiftShader's slowest settings take about a second each.
+    renderers.chromium = await timeInChromium(size, 1, Math.max(3, Math.ceil(frames / 2)),
+      (i, s, t) => runs.push(toRun('chromium', csgScenes[i]!.name, s, t, refs[i]!, log)));
+  }
+
+  // Sweeps at 256²: slab − n spheres in k-deep chains. SCS without depth complexity runs n(n−1)+1 subtractions, so it stops at n = 64.
+  const sweepDevice = createHeadlessDevice(scalingSize, scalingSize);
+  try {
+    const prepare = csgFrame(sweepDevice);
+    const front = camera([0.3, 0.4, 6], 1, 2, 12);
+    const sweepSettings = [csgSettings[0]!, csgSettings[1]!, csgSettings[3]!, csgSettings[4]!];
+    const point = (sweep: CsgSweep, n: number, k: number, s: CsgSetting) => {
+      const { frame, figures } = prepare([gpuPrimitives(sweepDevice, sweep === 'n-overlap' ? groovesScene(n) : stackedHolesScene(n, k), front)], s.options);
+      timeFrames(frame, warmup);
+      const median = summarize(timeFrames(frame, Math.max(3, frames - 4))).median;
+      const draws = figures().draws;
+      log(`csg sweep ${sweep}: n=${n} k=${k} ${s.label}: ${median.toFixed(1)} ms, ${draws} draws`);
+      scaling.push({ sweep, n, k, setting: s.label, median, draws });
+    };
+    for (const sweep of ['n', 'n-overlap'] as const) {
+      for (const n of [4, 8, 16, 32, 64, 128]) for (const s of sweepSettings) if (!(s.label === 'SCS' && n > 64)) point(sweep, n, 1, s);
+    }
+    for (const k of [1, 2, 4, 8, 16]) for (const s of sweepSettings) point('k', 32, k, s);
+  } finally {
+    sweepDevice.dispose();
+  }
+  const exponents: CsgExponent[] = [];
+  for (const sweep of ['n', 'n-overlap', 'k'] as const) {
+    for (const label of new Set(scaling.filter((p) => p.sweep === sweep).map((p) => p.setting))) {
+      const curve = scaling.filter((p) => p.sweep === sweep && p.setting === label);
+      const x = (p: CsgScalingPoint) => (sweep === 'k' ? p.k : p.n);
+      const e = exponent(curve.map((p): [number, number] => [x(p), p.median]));
+      const drawsExponent = exponent(curve.map((p): [number, number] => [x(p), p.draws])).exponent;
+      exponents.push({ sweep, setting: label, ...e, drawsExponent });
+      log(`csg exponent over ${sweep} (${e.from}…${e.to}) ${label}: time ${e.exponent.toFixed(2)}, draws ${drawsExponent.toFixed(2)}`);
+    }
+  }
+  return { size, scalingSize, frames, renderers, runs, skipped, scaling, exponents, seconds: (performance.now() - started) / 1000 };
+}
+
+/** The results as Markdown: the scene × setting table (median ms, mismatch, depth error) and the exponents. */
+export function csgMarkdown(results: CsgResults): string {
+  const lines: string[] = [];
+  for (const backend of ['node', 'chromium'] as const) {
+    const runs = results.runs.filter((r) => r.backend === backend);
+    if (runs.length === 0) continue;
+    lines.push(`CSG on ${results.renderers[backend] ?? backend}, ${results.size}², median of ${runs[0]!.frames} frames (clear + renderCSG + EQUAL shading ` +
+      '+ near caps + 1-px readback), ms; in brackets: coverage mismatch vs the CPU ray caster (outside the 1-px band) / max depth error. — = not run (see below).',
+    '', `| scene | ${csgSettings.map((s) => s.label).join(' | ')} |`, `|---|${csgSettings.map(() => '---|').join('')}`);
+    for (const scene of [...new Set(runs.map((r) => r.scene).concat(results.skipped.map((s) => s.scene)))]) {
+      const cells = csgSettings.map((s) => {
+        const r = runs.find((x) => x.scene === scene && x.setting === s.label);
+        return r ? `${r.median.toFixed(1)} (${(r.mismatch * 100).toFixed(2)} % / ${r.maxDepthError.toExponential(0)})` : '—';
+      });
+      lines.push(`| ${scene} | ${cells.join(' | ')} |`);
+    }
+    lines.push('');
+  }
+  lines.push('Not run:', '');
+  const reasons = new Map<string, string[]>();
+  for (const s of results.skipped) reasons.set(`${s.scene}: ${s.reason}`, [...(reasons.get(`${s.scene}: ${s.reason}`) ?? []), s.setting]);
+  for (const [reason, labels] of reasons) lines.push(`- ${labels.join(', ')} — ${reason}`);
+  lines.push('', `Scaling on headless-gl at ${results.scalingSize}² (n: slab − n disjoint spheres; n-overlap: slab − n diagonal rods whose screen boxes overlap; k: slab − 32 spheres in k-deep chains): exponent = slope of ln(ms), and of ln(draws), ` +
+    'over ln(n or k) across the last three points:', '');
+  lines.push('| sweep | setting | range | time exponent | draws exponent |', '|---|---|---|---|---|');
+  for (const e of results.exponents) lines.push(`| ${e.sweep} | ${e.setting} | ${e.from}…${e.to} | ${e.exponent.toFixed(2)} | ${e.drawsExponent.toFixed(2)} |`);
+  return lines.join('\n');
+}
+
+/** Runs the CSG benchmark and writes csg.json, csg.md and csg-scaling.svg into `dir`; returns the files written. */
+export async function writeCsgBench(dir: string, options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void }): Promise<string[]> {
+  const results = await runCsgBench(options);
+  mkdirSync(dir, { recursive: true });
+  const files: [string, string][] = [
+    ['csg.json', `${JSON.stringify(results, null, 2)}\n`],
+    ['csg.md', `${csgMarkdown(results)}\n`],
+    ['csg-scaling.svg', csgScalingSvg(results.scaling, results.exponents, `CSG scaling on headless-gl, ${results.scalingSize}², median ms/frame`)],
+  ];
+  for (const [file, text] of files) writeFileSync(join(dir, file), text);
+  options.log(`csg: done in ${results.seconds.toFixed(0)} s`);
+  return files.map(([file]) => join(dir, file));
+}
