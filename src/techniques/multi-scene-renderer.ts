@@ -38,12 +38,14 @@ export class TargetPool {
 
   constructor(private readonly device: GLDevice) {}
 
-  /** A `width`×`height` target with the given depth format. */
-  acquire(width: number, height: number, depthFormat: DepthFormat): RenderTarget {
+  /** A `width`×`height` target with the given depth format, or none for images that are only copied. */
+  acquire(width: number, height: number, depthFormat: DepthFormat | null): RenderTarget {
     const index = this.free.findIndex((t) => t.alive && t.width === width && t.height === height && t.depthFormat === depthFormat);
     const target = index >= 0
       ? this.free.splice(index, 1)[0]!
-      : new RenderTarget(this.device, { width, height, color: ['srgba8'], depth: { format: depthFormat }, label: `frame ${this.all.length}` });
+      : new RenderTarget(this.device, {
+        width, height, color: ['srgba8'], depth: depthFormat ? { format: depthFormat } : null, label: `frame ${this.all.length}`,
+      });
     if (index < 0) this.all.push(target);
     this.used.add(target);
     return target;
@@ -97,7 +99,8 @@ export class MultiSceneRenderer {
       if (count === 0) return renderScene(into);
       const effect = effects[count - 1]!;
       if (!(effect instanceof ColorFilter)) throw new TypeError(`${effect.label()}: no technique evaluates this global effect`);
-      const before = this.pool.acquire(width, height, depthFormat);
+      // Only the scene needs depth and stencil; a filter's input is an image.
+      const before = this.pool.acquire(width, height, count === 1 ? depthFormat : null);
       try {
         run(count - 1, before);
         this.bind({ kind: 'target', target: into });
@@ -113,7 +116,7 @@ export class MultiSceneRenderer {
     }
     // The canvas, a plain RGBA8 target and a float target are made in an sRGB frame
     // first; the copy encodes sRGB for the first two and keeps linear light for floats.
-    const frame = this.pool.acquire(width, height, depthFormat);
+    const frame = this.pool.acquire(width, height, effects.length === 0 ? depthFormat : null);
     const format = output.kind === 'target' ? output.target.colorTextures[0]?.format : undefined;
     const linear = format !== undefined && format !== 'rgba8';
     try {

@@ -117,7 +117,9 @@ export class Renderer {
   private readonly customTechniques: readonly TechniqueFactory[];
   private readonly customShaders: readonly ShaderFactory[];
   private convention: { epoch: number; value: DepthConvention } | undefined;
-  private lastExplanation = 'no frame rendered yet';
+  /** Formats the last frame's explanation when asked: most frames are never explained. */
+  private lastExplanation: () => string = () => 'no frame rendered yet';
+  private multisampled: { epoch: number; value: boolean } | undefined;
   /** Figures of the last frame. */
   readonly stats: RenderStats = {
     passes: 0, globalPasses: 0, drawCalls: 0, triangles: 0, stateChanges: 0, programs: 0, textures: 0, renderTargets: 0, gpuBytes: 0,
@@ -149,7 +151,7 @@ export class Renderer {
    * it ran, what it read and wrote and how many shapes it drew, and what was left out.
    */
   explain(): string {
-    return this.lastExplanation;
+    return this.lastExplanation();
   }
 
   /**
@@ -241,7 +243,9 @@ export class Renderer {
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
     this.resources.endFrame();
     this.finishStats(report!, globalPasses.length);
-    this.lastExplanation = this.describe(report!, globalPasses, declared, scene, convention, outputNote);
+    const frame = report!;
+    let text: string | undefined;
+    this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, outputNote));
   }
 
   /** Frees every GPU object the renderer made. */
@@ -250,10 +254,14 @@ export class Renderer {
     this.pool.dispose();
   }
 
+  // A context's canvas keeps its sample count; asking GL every frame would stall a browser.
   private canvasMultisampled(): boolean {
-    const { gl } = this.device;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-    return Number(gl.getParameter(gl.SAMPLES)) > 0;
+    if (this.multisampled?.epoch !== this.device.epoch) {
+      const { gl } = this.device;
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      this.multisampled = { epoch: this.device.epoch, value: Number(gl.getParameter(gl.SAMPLES)) > 0 };
+    }
+    return this.multisampled.value;
   }
 
   /** The techniques the declared effects need, and nothing else. */
