@@ -134,6 +134,38 @@ function outlineAgainstReference(name: string, scene: Scene, camera: Orthographi
   renderer.dispose();
 }
 
+describe('double-sided transparency', () => {
+  test('a double-sided transparent shape shows its back faces through its front faces', () => {
+    const renderer = new Renderer(device);
+    const glass: [number, number, number] = [0.2, 0.3, 0.9];
+    const kd: [number, number, number] = [0.9, 0.8, 0.1];
+    // A lamp at the sphere's centre lights the inside: at the image centre the back face
+    // (normal turned to the viewer, facing the lamp) is lit, the front face is not. So
+    // back-then-front and front-then-back give different colours.
+    const scene = new Scene([
+      new PointLight({ position: [0, 0, 0], intensity: 0.64 }),
+      quad(-2, [0.9, 0.1, 0.1], 1, 2.5),
+      // Turned so that its triangles at the image centre come front first: drawing both
+      // faces in one go would blend them in the wrong order here.
+      Transform.rotate(Math.PI, [0, 1, 0]),
+      new Shape(sphere({ radius: 0.8, widthSegments: 48, heightSegments: 24 }), {
+        material: { diffuse: kd, specular: [0, 0, 0], emissive: glass, alpha: 0.4, doubleSided: true },
+      }),
+    ], { background: [0, 0, 0, 1] });
+    renderer.render(scene, ortho);
+    const centre = pixel(device.readPixels(), size / 2, size / 2);
+    const over = (front: number[], behind: number[]) => front.map((f, c) => 0.4 * f + 0.6 * behind[c]!);
+    const bg = [0.9, 0.1, 0.1].map(srgbToLinear);
+    const front = glass.map(srgbToLinear);
+    const back = glass.map((g, c) => srgbToLinear(g) + srgbToLinear(kd[c]!));
+    const expected = over(front, over(back, bg)).map(encode);
+    const wrongOrder = over(back, over(front, bg)).map(encode);
+    console.log(`double-sided glass: centre ${centre.join(',')}, expected ${expected.join(',')} (back then front; front then back would give ${wrongOrder.join(',')})`);
+    for (let c = 0; c < 3; c++) assert.ok(Math.abs(centre[c]! - expected[c]!) <= 1, `channel ${c}`);
+    renderer.dispose();
+  });
+});
+
 describe('alpha against a transparent background', () => {
   test('a half-transparent quad over a clear background gives premultiplied canvas pixels', () => {
     const renderer = new Renderer(device);

@@ -9,4 +9,9 @@ export interface ShadingOptions {
   readonly excludedLights?: ReadonlySet<Light>;
   /** Write alpha 1 (opaque passes) instead of the material's alpha (blended passes). */
   readonly opaque: boolean;
+  /**
+   * Which faces of a double-sided material to draw (single-sided ones always draw
+   * their front); default both. Sorted transparency draws the back, then the front.
+   */
+  readonly faces?: 'both' | 'front' | 'back';
 }

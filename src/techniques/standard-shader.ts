@@ -73,7 +73,8 @@ export class StandardShader extends Shader {
     // A mirroring transform (negative determinant) flips the winding of front faces.
     const mirrored = mat4.determinant(item.worldMatrix) < 0;
     const { device } = this.resources;
-    device.state.push({ cull: { enabled: !material.doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
+    const faces = material.doubleSided ? options.faces ?? 'both' : 'front';
+    device.state.push({ cull: { enabled: faces !== 'both', face: faces === 'back' ? 'front' : 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
     try {
       this.resources.meshes.draw(shape.geometry);
     } finally {

@@ -60,7 +60,15 @@ export class TransparencyTechnique extends Technique {
       blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
     });
     try {
-      for (const item of sorted) this.services.shade(item, pass, { opaque: false });
+      for (const item of sorted) {
+        // A double-sided shape's far side shows through its near side: back faces first.
+        if (item.material.doubleSided) {
+          this.services.shade(item, pass, { opaque: false, faces: 'back' });
+          this.services.shade(item, pass, { opaque: false, faces: 'front' });
+        } else {
+          this.services.shade(item, pass, { opaque: false });
+        }
+      }
     } finally {
       resources.device.state.pop();
     }
