@@ -1,4 +1,5 @@
 import { channelMask, potentiallyVisibleCull, type CSGFrame } from './csg-frame.js';
+import { countParity, parityBits } from './parity.js';
 import type { Primitive } from './primitive.js';
 import { intersectRects, rectsOverlap } from './screen-bounds.js';
 
@@ -11,9 +12,6 @@ export interface GoldfeatherStats {
   /** Visibility transfers into the caller's framebuffer (one per four primitives). */
   readonly transfers: number;
 }
-
-// The stencil buffer holds eight parities at once; more need an intermediate kill (§7.1.1).
-const parityBits = 8;
 
 /**
  * Goldfeather's algorithm for convex primitives (§7.1.1): each primitive's potentially
@@ -74,19 +72,7 @@ function testVisibility(
   for (let batch = 0; batch < others.length; batch += parityBits) {
     const qs = others.slice(batch, batch + parityBits);
     if (batch > 0) frame.clearStencil();
-    let expected = 0;
-    qs.forEach((q, bit) => {
-      frame.state.push({
-        depth: { test: true, func: 'greater', write: false }, colorMask: [false, false, false, false], cull: { enabled: false },
-        stencil: { test: true, func: ['always', 0, 0xff], op: ['keep', 'keep', 'invert'], writeMask: 1 << bit },
-      });
-      frame.drawSurface(q, [0, 0, 0, 0]);
-      frame.state.pop();
-      stats.parityPasses++;
-      // Odd parity behind the surface = inside q: required for intersected, forbidden for subtracted q.
-      if (q.operation === 'intersection') expected |= 1 << bit;
-    });
-    const used = (1 << qs.length) - 1;
+    const { expected, used } = countParity(frame, qs, stats);
     frame.state.push({
       depth: { test: false }, colorMask: channelMask(channel), cull: { enabled: false },
       stencil: { test: true, func: ['notequal', expected, used], op: ['keep', 'keep', 'keep'] },

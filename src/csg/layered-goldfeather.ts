@@ -1,5 +1,6 @@
 import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.js';
 import type { FragmentProbe } from './occlusion-probe.js';
+import { countParity, parityBits } from './parity.js';
 import type { Primitive } from './primitive.js';
 import { intersectRects, rectsOverlap } from './screen-bounds.js';
 
@@ -12,8 +13,6 @@ export interface LayeredGoldfeatherStats {
   /** Visibility transfers (one per layer). */
   readonly transfers: number;
 }
-
-const parityBits = 8;
 
 /**
  * Layered Goldfeather (§7.1.1, "Ausnutzung der Tiefenkomplexität"): instead of one
@@ -62,20 +61,10 @@ export function renderLayeredGoldfeather(frame: CSGFrame, primitives: readonly P
     for (let batch = 0; batch < primitives.length; batch += parityBits) {
       const qs = primitives.slice(batch, batch + parityBits);
       frame.clearStencil();
-      let expected = 0;
-      qs.forEach((q, bit) => {
-        frame.state.push({
-          depth: { test: true, func: 'greater', write: false }, colorMask: [false, false, false, false], cull: { enabled: false },
-          stencil: { test: true, func: ['always', 0, 0xff], op: ['keep', 'keep', 'invert'], writeMask: 1 << bit },
-        });
-        frame.drawSurface(q, [0, 0, 0, 0]);
-        frame.state.pop();
-        stats.parityPasses++;
-        if (q.operation === 'intersection') expected |= 1 << bit;
-      });
+      const { expected, used } = countParity(frame, qs, stats);
       frame.state.push({
         depth: { test: false }, colorMask: [true, true, true, true], cull: { enabled: false },
-        stencil: { test: true, func: ['notequal', expected, (1 << qs.length) - 1], op: ['keep', 'keep', 'keep'] },
+        stencil: { test: true, func: ['notequal', expected, used], op: ['keep', 'keep', 'keep'] },
       });
       frame.drawQuad([0, 0, 0, 0]);
       frame.state.pop();
