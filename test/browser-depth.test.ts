@@ -5,35 +5,22 @@
  * for every convention the browser supports. Needs Chromium (scripts/chromium.mjs).
  */
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
-import { after, before, test } from 'node:test';
+import { test } from 'node:test';
 import { fileURLToPath } from 'node:url';
-import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
-import { startServer } from '../scripts/static-server.mjs';
+
+import { useGallerySession } from './helpers/gallery-session.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-let server: { url: string; close(): Promise<void> };
-let chromium: RunningChromium;
 
-before(async () => {
-  const build = spawnSync(process.execPath, [join(root, 'scripts', 'build-demos.mjs')], { encoding: 'utf8' });
-  assert.equal(build.status, 0, `building the demos failed:\n${build.stdout}${build.stderr}`);
-  server = await startServer({ port: 0, root: join(root, 'demos') });
-  chromium = await launchChromium();
-});
-
-after(async () => {
-  await chromium?.close();
-  await server?.close();
-});
+const session = useGallerySession();
 
 test('in Chromium the renderer uses reversed-Z with clip control, and no surface z-fights from far/near 1e3 to 1e9', { timeout: 60_000 }, async () => {
-  const page = await chromium.browser.newPage();
+  const page = await session.chromium.browser.newPage();
   const errors: string[] = [];
   page.on('pageerror', (error) => errors.push(String(error)));
-  await page.goto(new URL('/test-harness/', server.url).href, { waitUntil: 'load' });
+  await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
   await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
   const report = await page.evaluate(() => window.depthPrecisionTable(128, 128));
   console.log(report.explain);
@@ -53,8 +40,8 @@ test('in Chromium the renderer uses reversed-Z with clip control, and no surface
 });
 
 test('frame time per depth convention in Chromium (printed, not judged: timing belongs in bench/)', { timeout: 90_000 }, async () => {
-  const page = await chromium.browser.newPage();
-  await page.goto(new URL('/test-harness/', server.url).href, { waitUntil: 'load' });
+  const page = await session.chromium.browser.newPage();
+  await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
   await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
   const scene = JSON.parse(readFileSync(join(root, 'demos', 'scenes', 'basic.json'), 'utf8')) as unknown;
   const times = await page.evaluate((json) => window.frameTimeByConvention(json, 512, 512, 9), scene);

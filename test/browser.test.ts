@@ -5,20 +5,16 @@
  * headless-gl half: run under xvfb-run (scripts/run-tests.mjs does).
  */
 import assert from 'node:assert/strict';
-import { spawnSync } from 'node:child_process';
-import { dirname, join } from 'node:path';
-import { after, before, describe, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
+import { join } from 'node:path';
+import { describe, test } from 'node:test';
 import { PNG } from 'pngjs';
 import type { Page } from 'puppeteer-core';
-import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
-import { startServer } from '../scripts/static-server.mjs';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadScene } from '../src/scene/scene-file.js';
 import { Renderer } from '../src/techniques/renderer.js';
+import { useGallerySession } from './helpers/gallery-session.js';
 import { compareImages, flipRows, outputDir, writePng, type Image } from './helpers/image-compare.js';
 
-const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 
 // A scene file exercising every light type, smooth and faceted shapes, specular
 // highlights, a texture, a transparent shape, a silhouette and a filter, so that
@@ -63,25 +59,12 @@ const crossBackendScene = {
 /** Everything a page reported that would mean it is broken. */
 interface PageProblems { readonly list: string[] }
 
-let server: { url: string; close(): Promise<void> };
-let chromium: RunningChromium;
 
-before(async () => {
-  // Bundles from the current sources, so running this file alone never tests a stale build.
-  const build = spawnSync(process.execPath, [join(root, 'scripts', 'build-demos.mjs')], { encoding: 'utf8' });
-  assert.equal(build.status, 0, `building the demos failed:\n${build.stdout}${build.stderr}`);
-  server = await startServer({ port: 0, root: join(root, 'demos') });
-  chromium = await launchChromium();
-});
-
-after(async () => {
-  await chromium?.close();
-  await server?.close();
-});
+const session = useGallerySession();
 
 /** Opens `path` on the test server, recording page errors, console errors and failed requests. */
 async function open(path: string, viewport = { width: 800, height: 600 }): Promise<{ page: Page; problems: PageProblems }> {
-  const page = await chromium.browser.newPage();
+  const page = await session.chromium.browser.newPage();
   await page.setViewport(viewport);
   const problems: PageProblems = { list: [] };
   page.on('pageerror', (error) => problems.list.push(`page error: ${(error as Error).message ?? String(error)}`));
@@ -92,7 +75,7 @@ async function open(path: string, viewport = { width: 800, height: 600 }): Promi
   page.on('response', (response) => {
     if (response.status() >= 400) problems.list.push(`HTTP ${response.status()}: ${response.url()}`);
   });
-  const response = await page.goto(new URL(path, server.url).href, { waitUntil: 'load' });
+  const response = await page.goto(new URL(path, session.server.url).href, { waitUntil: 'load' });
   assert.equal(response?.status(), 200, `GET ${path}`);
   return { page, problems };
 }
