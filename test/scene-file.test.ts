@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  DirectionalLight, GreyscaleFilter, Group, Material, Mesh, Silhouette, ToonShading, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
+  AmbientLight, DirectionalLight, GreyscaleFilter, ShadowCasting, Shadowed, Group, Material, Mesh, Silhouette, ToonShading, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
   loadScene, saveScene, type JsonObject,
 } from '../src/scene/index.js';
 import { inspect } from '../src/techniques/inspection.js';
@@ -48,10 +48,10 @@ test('values deep inside are reported with their path', () => {
 
 test('an unknown type lists the known ones', () => {
   fails({ children: [{ type: 'lite' }] },
-    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, use');
+    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, use');
   fails({ children: [{ type: 'shape', geometry: { type: 'teapot' } }] },
     'scene.children[0].geometry.type: unknown geometry type "teapot"; known types: box, sphere, cylinder, cone, torus, plane, mesh');
-  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, use');
+  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, use');
 });
 
 test('an unknown key is an error naming the key', () => {
@@ -152,4 +152,28 @@ test('constructors refuse unknown options with a hint instead of silently using 
 test('an unknown global effect names its path and the known types', () => {
   assert.throws(() => loadScene({ effects: [{ type: 'blur' }] }),
     (e: Error) => e instanceof SceneFileError && e.message === 'scene.effects[0].type: unknown global effect "blur"; known types: greyscale, sepia');
+});
+
+test('shadow roles name their light by id; the light keeps its shadow settings through save and load', () => {
+  const json = {
+    children: [
+      { type: 'shadow-casting', light: 'sun' },
+      { type: 'directional-light', id: 'sun', direction: [0, -1, 0], shadow: { technique: 'shadow-map', mapSize: 1024, filterTaps: 4 } },
+      { type: 'shape', geometry: { type: 'box' }, attributes: [{ type: 'shadowed', light: 'sun' }] },
+    ],
+  };
+  const { scene } = loadScene(json);
+  const [casting, sun, shape] = scene.children;
+  assert.ok(casting instanceof ShadowCasting && sun instanceof DirectionalLight && casting.light === sun);
+  assert.deepEqual({ ...sun.shadow }, { technique: 'shadow-map', mapSize: 1024, filterTaps: 4, slopeBias: 1.5, normalBias: 1, lightSize: 0.2 });
+  const receiver = (shape as Shape).attributes[0];
+  assert.ok(receiver instanceof Shadowed && receiver.light === sun);
+  const saved = saveScene(scene);
+  assert.deepEqual(saveScene(loadScene(saved).scene), saved);
+
+  fails({ children: [{ type: 'shadowed' }] }, 'scene.children[0].light: missing; give the id of the light whose shadow is meant');
+  fails({ children: [{ type: 'group', id: 'g', name: 'g' }, { type: 'shadowed', light: 'g' }] }, 'scene.children[1].light: expected a directional, point or spot light, got Group "g"');
+  fails({ children: [{ type: 'point-light', shadow: { size: 512 } }] }, 'scene.children[0].shadow.size: is not an option; use "mapSize" (texels per side) (known: technique, mapSize, filterTaps, slopeBias, normalBias, lightSize)');
+  fails({ children: [{ type: 'point-light', shadow: { mapSize: 1000 } }] }, 'scene.children[0].shadow.mapSize: expected a power of two in [256,8192], got 1000');
+  assert.throws(() => new Shadowed({ light: new AmbientLight() as never }), /Shadowed #\d+\.light: expected a directional, point or spot light \(ambient light casts no shadow\), got "AmbientLight #\d+"/);
 });

@@ -57,6 +57,8 @@ export class RenderTarget extends GpuResource {
         : `could not create framebuffer "${label}"`);
     }
     this.handle = handle;
+    // Targets may be made mid-frame (a shadow map on first use): the frame's binding must survive.
+    const bound = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     const made: GpuResource[] = [];
     try {
       gl.bindFramebuffer(gl.FRAMEBUFFER, handle);
@@ -71,8 +73,10 @@ export class RenderTarget extends GpuResource {
       if (depth) {
         const attachment = hasStencil(depth.format) ? gl.DEPTH_STENCIL_ATTACHMENT : gl.DEPTH_ATTACHMENT;
         if (depth.sampled) {
+          // A comparing depth texture filters its comparisons bilinearly (hardware PCF); a
+          // plain one is read as values, which filtering would blend across edges.
           this.depthTexture = new GpuTexture(owner, {
-            width, height, format: depth.format, filter: 'nearest', compare: depth.compare ?? false, label: `${label} depth`,
+            width, height, format: depth.format, filter: depth.compare ? 'linear' : 'nearest', compare: depth.compare ?? false, label: `${label} depth`,
           });
           made.push(this.depthTexture);
           gl.framebufferTexture2D(gl.FRAMEBUFFER, attachment, gl.TEXTURE_2D, this.depthTexture.handle, 0);
@@ -95,7 +99,7 @@ export class RenderTarget extends GpuResource {
       this.abandon();
       throw error;
     } finally {
-      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, bound);
     }
   }
 

@@ -35,3 +35,5 @@ export * from './builder.js';
 export { Silhouette, type SilhouetteOptions } from './silhouette.js';
 export { ColorFilter, GlobalEffect, GreyscaleFilter, SepiaFilter, type ColorFilterOptions } from './global-effects.js';
 export { SurfaceShading, ToonShading, type ToonShadingOptions } from './surface-shading.js';
+export { ShadowCasting, Shadowed, ShadowRole, type ShadowRoleOptions } from './shadow.js';
+export { defaultShadowSettings, shadowFilterTaps, shadowTechniqueNames, type ShadowSettings, type ShadowTechniqueName } from './shadow-settings.js';

@@ -9,6 +9,7 @@ import { dependents } from './change-tracking.js';
 import { Attribute } from './attribute.js';
 import { color3, type Color3 } from './color.js';
 import { SceneNode, type NodeOptions } from './node.js';
+import { shadowSettings, type ShadowSettings } from './shadow-settings.js';
 import { direction3, invalid, knownOptions, nonNegativeNumber, numberInRange, vector3, type Vector3 } from './validation.js';
 
 /** Options every light takes. */
@@ -23,10 +24,12 @@ export interface LightOptions extends NodeOptions {
 export interface PlacedLightOptions extends LightOptions {
   /** Node whose world frame `position`/`direction` are given in. */
   beacon?: SceneNode;
+  /** How its shadow is computed, where `ShadowCasting`/`Shadowed` name it; default `{ technique: 'auto', … }`. */
+  shadow?: Partial<ShadowSettings>;
 }
 
 const LIGHT_KEYS = ['name', 'color', 'intensity'];
-const PLACED_KEYS = [...LIGHT_KEYS, 'beacon'];
+const PLACED_KEYS = [...LIGHT_KEYS, 'beacon', 'shadow'];
 
 /** The common part of all lights. */
 export abstract class Light extends Attribute {
@@ -82,11 +85,24 @@ export class AmbientLight extends Light {
 /** A light that stands somewhere and may take its frame from a beacon. */
 export abstract class PlacedLight extends Light {
   #beacon: SceneNode | undefined;
+  #shadow: ShadowSettings;
 
   constructor(options: PlacedLightOptions) {
     super(options);
     this.#beacon = this.#validateBeacon(options.beacon);
     this.#beacon?.[dependents].add(this);
+    this.#shadow = shadowSettings(this, options.shadow);
+  }
+
+  /** How this light's shadow is computed (used only where ShadowCasting/Shadowed name the light). */
+  get shadow(): ShadowSettings {
+    return this.#shadow;
+  }
+
+  /** Changes some settings; the others keep their values. */
+  set shadow(value: Partial<ShadowSettings>) {
+    this.#shadow = shadowSettings(this, value, this.#shadow);
+    this.touch();
   }
 
   /** Node whose world frame gives this light's position and direction, if any. */

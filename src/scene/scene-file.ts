@@ -19,6 +19,8 @@ import { Mesh } from './mesh.js';
 import type { SceneNode } from './node.js';
 import { Scene } from './scene.js';
 import { Shape } from './shape.js';
+import { ShadowCasting, Shadowed, ShadowRole } from './shadow.js';
+import { defaultShadowSettings, type ShadowSettings } from './shadow-settings.js';
 import { Silhouette } from './silhouette.js';
 import { ToonShading } from './surface-shading.js';
 import { Switch } from './switch.js';
@@ -41,7 +43,8 @@ export interface LoadedScene {
 
 const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
-  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading', 'use',
+  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading',
+  'shadow-casting', 'shadowed', 'use',
 ] as const;
 const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
 const GEOMETRY_TYPES = ['box', 'sphere', 'cylinder', 'cone', 'torus', 'plane', 'mesh'] as const;
@@ -57,9 +60,11 @@ const KEYS: Record<string, readonly string[]> = {
   'material': [...NODE_KEYS, 'diffuse', 'specular', 'shininess', 'emissive', 'alpha', 'doubleSided'],
   'texture': [...NODE_KEYS, 'width', 'height', 'data', 'colorSpace', 'wrap', 'filter', 'mipmaps'],
   'ambient-light': LIGHT_KEYS,
-  'directional-light': [...LIGHT_KEYS, 'direction', 'beacon'],
-  'point-light': [...LIGHT_KEYS, 'position', 'range', 'beacon'],
-  'spot-light': [...LIGHT_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra', 'beacon'],
+  'directional-light': [...LIGHT_KEYS, 'direction', 'beacon', 'shadow'],
+  'point-light': [...LIGHT_KEYS, 'position', 'range', 'beacon', 'shadow'],
+  'spot-light': [...LIGHT_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra', 'beacon', 'shadow'],
+  'shadow-casting': [...NODE_KEYS, 'light'],
+  'shadowed': [...NODE_KEYS, 'light'],
   'silhouette': [...NODE_KEYS, 'color', 'width'],
   'toon-shading': [...NODE_KEYS, 'bands'],
   'greyscale': ['type', 'name', 'amount'],
@@ -237,6 +242,13 @@ class SceneLoader {
         return construct(path, () => new Silhouette({ name, color: as(f.color), width: as(f.width) }));
       case 'toon-shading':
         return construct(path, () => new ToonShading({ name, bands: as(f.bands) }));
+      case 'shadow-casting':
+      case 'shadowed': {
+        if (f.light === undefined) throw new SceneFileError(`${path}.light`, 'missing; give the id of the light whose shadow is meant');
+        const light = this.#reference(f.light, `${path}.light`);
+        if (!(light instanceof PlacedLight)) throw new SceneFileError(`${path}.light`, `expected a directional, point or spot light, got ${light.label()}`);
+        return construct(path, () => (type === 'shadowed' ? new Shadowed({ name, light }) : new ShadowCasting({ name, light })));
+      }
       default:
         return this.#placedLight(type, f, path);
     }
@@ -280,7 +292,9 @@ class SceneLoader {
   }
 
   #placedLight(type: string, f: Fields, path: string): PlacedLight {
-    const common = { name: as<string>(f.name), color: as<[number, number, number]>(f.color), intensity: as<number>(f.intensity) };
+    const common = {
+      name: as<string>(f.name), color: as<[number, number, number]>(f.color), intensity: as<number>(f.intensity), shadow: as<Partial<ShadowSettings>>(f.shadow),
+    };
     const light = construct(path, (): PlacedLight => {
       if (type === 'directional-light') return new DirectionalLight({ ...common, direction: as(f.direction) });
       if (type === 'point-light') return new PointLight({ ...common, position: as(f.position), range: as(f.range) });
@@ -376,6 +390,7 @@ class SceneWriter {
   constructor(scene: Scene) {
     const seen = new Map<SceneNode, number>();
     const beacons: SceneNode[] = [];
+    const referenced: SceneNode[] = [];
     const count = (node: SceneNode): void => {
       const n = (seen.get(node) ?? 0) + 1;
       seen.set(node, n);
@@ -383,15 +398,19 @@ class SceneWriter {
       if (node instanceof Group) node.children.forEach(count);
       if (node instanceof Shape) node.attributes.forEach(count);
       if (node instanceof PlacedLight && node.beacon) beacons.push(node.beacon);
+      if (node instanceof ShadowRole) referenced.push(node.light);
     };
     scene.children.forEach(count);
     for (const beacon of beacons) {
       if (!seen.has(beacon)) throw new SceneError(`cannot save: beacon ${beacon.label()} is not in the scene`);
     }
+    for (const light of referenced) {
+      if (!seen.has(light)) throw new SceneError(`cannot save: ${light.label()}, named by a ShadowCasting or Shadowed, is not in the scene`);
+    }
     // Ids follow traversal order, so saving a loaded file again gives the same text.
     const used = new Set<string>();
     for (const [node, n] of seen) {
-      if (n < 2 && !beacons.includes(node)) continue;
+      if (n < 2 && !beacons.includes(node) && !referenced.includes(node)) continue;
       let id = node.name && !used.has(node.name) ? node.name : `${node.kind.toLowerCase()}-${used.size + 1}`;
       while (used.has(id)) id += "'";
       used.add(id);
@@ -437,6 +456,7 @@ class SceneWriter {
     if (node instanceof Light) return this.#light(node);
     if (node instanceof Silhouette) return { color: [...node.color], width: node.width };
     if (node instanceof ToonShading) return { bands: node.bands };
+    if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
   }
 
@@ -446,6 +466,7 @@ class SceneWriter {
     if (light instanceof DirectionalLight || light instanceof SpotLight) body.direction = [...light.direction];
     if (light instanceof SpotLight) Object.assign(body, { angle: light.angle, penumbra: light.penumbra });
     if (light instanceof PlacedLight && light.beacon) body.beacon = this.#ids.get(light.beacon)!;
+    if (light instanceof PlacedLight && light.shadow !== defaultShadowSettings) body.shadow = { ...light.shadow };
     return body;
   }
 }
@@ -460,6 +481,8 @@ function typeName(node: SceneNode): string {
   if (node instanceof AmbientLight) return 'ambient-light';
   if (node instanceof Silhouette) return 'silhouette';
   if (node instanceof ToonShading) return 'toon-shading';
+  if (node instanceof ShadowCasting) return 'shadow-casting';
+  if (node instanceof Shadowed) return 'shadowed';
   if (node instanceof DirectionalLight) return 'directional-light';
   if (node instanceof SpotLight) return 'spot-light';
   if (node instanceof PointLight) return 'point-light';

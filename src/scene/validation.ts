@@ -128,15 +128,18 @@ export function direction3(subject: Subject, property: string, value: unknown): 
 /**
  * Rejects option keys a constructor does not know, so that a typo or a three.js
  * habit (`color` for a material's `diffuse`, `fov` in degrees) fails loudly instead
- * of silently giving defaults. `hints` maps a common wrong key to advice.
+ * of silently giving defaults. `hints` maps a common wrong key to advice; `property`
+ * names a nested options object (`shadow` makes errors say `shadow.size`).
  */
-export function knownOptions(subject: Subject, options: unknown, keys: readonly string[], hints: Readonly<Record<string, string>> = {}): void {
+export function knownOptions(
+  subject: Subject, options: unknown, keys: readonly string[], hints: Readonly<Record<string, string>> = {}, property = '',
+): void {
   if (options === undefined) return;
-  if (typeof options !== 'object' || options === null || Array.isArray(options)) invalid(subject, 'options', 'an options object', options);
+  if (typeof options !== 'object' || options === null || Array.isArray(options)) invalid(subject, property || 'options', 'an options object', options);
   for (const [key, value] of Object.entries(options)) {
     // An option set to undefined is an option not given, as in the constructors' defaults.
     if (keys.includes(key) || value === undefined) continue;
     const hint = hints[key];
-    fail(subject, key, `is not an option${hint ? `; ${hint}` : ''} (known: ${keys.join(', ')})`);
+    fail(subject, property ? `${property}.${key}` : key, `is not an option${hint ? `; ${hint}` : ''} (known: ${keys.join(', ')})`);
   }
 }

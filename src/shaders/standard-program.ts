@@ -1,5 +1,6 @@
 import { blinnPhongChunk } from './chunks/blinn-phong.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
+import { shadowLookupChunk } from './chunks/shadow-lookup.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
 import { standardFragmentChunk } from './chunks/standard-fragment.js';
 import { standardVertexChunk } from './chunks/standard-vertex.js';
@@ -22,11 +23,15 @@ export interface StandardFeatures {
   readonly normals: boolean;
   /** Blinn-Phong, or its toon variant (flat diffuse bands, hard highlight). */
   readonly lighting: 'blinn-phong' | 'toon';
+  /** Shadow-map lookup for the single light of a light pass: none, a 2D map, or a cube map (point lights). */
+  readonly shadowMap: 'none' | '2d' | 'cube';
+  /** PCF taps per side of the square filter grid (1–5). */
+  readonly shadowTapsPerSide: number;
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set. */
@@ -44,6 +49,9 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     OPAQUE: f.opaque,
     TOON_LIGHTING: f.lighting === 'toon',
     USE_NORMALS: f.normals,
+    SHADOW_MAP_2D: f.shadowMap === '2d',
+    SHADOW_MAP_CUBE: f.shadowMap === 'cube',
+    SHADOW_TAPS_PER_SIDE: f.shadowTapsPerSide,
   };
   return composeProgram(
     standardFeatureKey(f),
@@ -54,6 +62,7 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
         { name: 'color-space', source: colorSpaceChunk },
         { name: 'fragment-depth', source: fragmentDepthChunk },
         { name: 'blinn-phong', source: blinnPhongChunk },
+        ...(f.shadowMap === 'none' ? [] : [{ name: 'shadow-lookup', source: shadowLookupChunk }]),
         { name: 'standard-fragment', source: standardFragmentChunk },
       ],
     },

@@ -8,6 +8,7 @@ import type { Attribute } from '../scene/attribute.js';
 import { InvalidValueError } from '../scene/errors.js';
 import type { Light } from '../scene/light.js';
 import { Material } from '../scene/material.js';
+import type { ShadowRole } from '../scene/shadow.js';
 import type { Shape } from '../scene/shape.js';
 import type { Texture } from '../scene/texture.js';
 import type { ActiveAttribute, Engine } from './engine.js';
@@ -34,6 +35,8 @@ export interface DrawItem {
   readonly viewDepth: number;
   /** The surface-shading attributes in effect, outermost first; the last is responsible (§6.4). */
   readonly shading: readonly Attribute[];
+  /** Lights whose shadow the shape receives (`Shadowed`). */
+  readonly shadowedBy: readonly Light[];
 }
 
 /**
@@ -69,6 +72,7 @@ export class DrawItemCollector {
     return {
       shape, worldMatrix, modelView, material, texture, lights: this.lights(engine.poly('light')), viewDepth: viewCentre[2]!,
       shading: engine.monoStack('surface-shader').map((a) => a.attribute),
+      shadowedBy: engine.poly('shadowed').map((a) => (a.attribute as ShadowRole).light),
     };
   }
 

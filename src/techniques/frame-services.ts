@@ -3,6 +3,7 @@ import type { Light } from '../scene/light.js';
 import type { DrawItem, DrawItemCollector } from './draw-item.js';
 import type { PassView } from './pass-view.js';
 import type { RenderResources } from './render-resources.js';
+import type { ShadowMapLookup } from './shadow-lookup.js';
 import type { ShadingOptions } from './shading-options.js';
 import type { ActivePass } from './technique.js';
 
@@ -20,4 +21,6 @@ export interface FrameServices {
    * §6.3.1); the main pass leaves them out.
    */
   readonly claimedLights: Set<Light>;
+  /** Shadow maps of this frame by light, applied in the light's single-light pass to the shapes it shadows. */
+  readonly shadowLookups: Map<Light, ShadowMapLookup>;
 }

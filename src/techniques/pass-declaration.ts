@@ -26,8 +26,12 @@ export const colorModeOrder: Readonly<Record<ColorMode, number>> = { replace: 0,
 export type PassResource =
   | { readonly kind: 'color'; readonly mode: ColorMode }
   | { readonly kind: 'depth' }
-  /** `bits` stencil bits under a name; the planner decides which bits. */
-  | { readonly kind: 'stencil'; readonly name: string; readonly bits: number }
+  /**
+   * `bits` stencil bits under a name; the planner decides which bits. A `counter`
+   * counts with increment/decrement (shadow volumes), which carries across bits, so it
+   * gets the lowest bits of the buffer.
+   */
+  | { readonly kind: 'stencil'; readonly name: string; readonly bits: number; readonly counter?: boolean }
   /** A named texture (shadow map, mirror image, …) that one pass makes and others sample. */
   | { readonly kind: 'texture'; readonly name: string };
 
@@ -41,9 +45,9 @@ export function depth(): PassResource {
   return { kind: 'depth' };
 }
 
-/** `bits` stencil bits known as `name` (default one bit). */
-export function stencil(name: string, bits = 1): PassResource {
-  return { kind: 'stencil', name, bits };
+/** `bits` stencil bits known as `name` (default one bit); `counter` for increment/decrement counting. */
+export function stencil(name: string, bits = 1, options: { counter?: boolean } = {}): PassResource {
+  return options.counter ? { kind: 'stencil', name, bits, counter: true } : { kind: 'stencil', name, bits };
 }
 
 /** A named texture. */

@@ -145,47 +145,53 @@ function stableTopologicalOrder(requests: readonly PassRequest[], edges: Map<num
 }
 
 function allocateStencil(passes: readonly PassRequest[], stencilBits: number): Pick<PassPlan, 'stencil' | 'stencilClears'> {
-  interface Lifetime { name: string; bits: number; first: number; last: number; owners: Set<string> }
+  interface Lifetime { name: string; bits: number; counter: boolean; first: number; last: number; owners: Set<string> }
   const lifetimes = new Map<string, Lifetime>();
   passes.forEach((p, index) => {
     for (const r of [...(p.declaration.reads ?? []), ...(p.declaration.writes ?? [])]) {
       if (r.kind !== 'stencil') continue;
       if (!(Number.isInteger(r.bits) && r.bits >= 1)) throw new PassPlanningError(`${passLabel(p)} asks for ${r.bits} stencil bits for "${r.name}"; ask for a positive whole number`);
       const life = lifetimes.get(r.name);
-      if (!life) lifetimes.set(r.name, { name: r.name, bits: r.bits, first: index, last: index, owners: new Set([p.owner.label]) });
+      if (!life) lifetimes.set(r.name, { name: r.name, bits: r.bits, counter: r.counter ?? false, first: index, last: index, owners: new Set([p.owner.label]) });
       else {
         if (life.bits !== r.bits) throw new PassPlanningError(`stencil "${r.name}" is declared with ${life.bits} and with ${r.bits} bits (${passLabel(p)})`);
         life.last = index;
+        life.counter ||= r.counter ?? false;
         life.owners.add(p.owner.label);
       }
     }
   });
   const result = new Map<string, StencilAllocation>();
-  const clears = new Map<string, string[]>();
   const placed: Array<Lifetime & { shift: number }> = [];
-  for (const life of [...lifetimes.values()].sort((a, b) => a.first - b.first)) {
+  const label = (p: Lifetime) => `"${p.name}" (${p.bits} bit${p.bits === 1 ? '' : 's'}, ${[...p.owners].join(', ')})`;
+  // Counters first: increments carry upwards from bit 0, so a counter must own the lowest bits.
+  const order = [...lifetimes.values()].sort((a, b) => Number(b.counter) - Number(a.counter) || a.first - b.first);
+  for (const life of order) {
     const overlapping = placed.filter((p) => p.first <= life.last && life.first <= p.last);
     let used = 0;
     for (const p of overlapping) used |= ((1 << p.bits) - 1) << p.shift;
     let shift = -1;
-    for (let s = 0; s + life.bits <= stencilBits; s++) {
+    for (let s = 0; s + life.bits <= stencilBits && (s === 0 || !life.counter); s++) {
       if ((used & (((1 << life.bits) - 1) << s)) === 0) { shift = s; break; }
     }
     if (shift < 0) {
-      const holders = overlapping.map((p) => `"${p.name}" (${p.bits} bit${p.bits === 1 ? '' : 's'}, ${[...p.owners].join(', ')})`);
-      throw new StencilBudgetError(
-        `${[...life.owners].join(', ')} needs ${life.bits} stencil bit${life.bits === 1 ? '' : 's'} for "${life.name}" while `
-        + `${holders.join(' and ')} hold${overlapping.length === 1 ? 's' : ''} bits of the ${stencilBits}-bit stencil buffer; `
-        + 'remove one of these effects or give one of them fewer bits',
-      );
+      const needs = `${[...life.owners].join(', ')} needs ${life.bits} stencil bit${life.bits === 1 ? '' : 's'} for "${life.name}"`;
+      throw new StencilBudgetError(life.counter && life.bits <= stencilBits
+        ? `${needs} as a counter (the lowest bits) while ${overlapping.filter((p) => p.shift === 0).map(label).join(' and ')} counts in them too; remove one of these effects`
+        : `${needs} while ${overlapping.map(label).join(' and ')} hold${overlapping.length === 1 ? 's' : ''} bits of the ${stencilBits}-bit stencil buffer; `
+          + 'remove one of these effects or give one of them fewer bits');
     }
-    const mask = ((1 << life.bits) - 1) << shift;
-    if (placed.some((p) => p.last < life.first && ((((1 << p.bits) - 1) << p.shift) & mask) !== 0)) {
+    placed.push({ ...life, shift });
+    result.set(life.name, { name: life.name, bits: life.bits, shift, mask: ((1 << life.bits) - 1) << shift });
+  }
+  // A name starts from zero bits: clear them where another name used them earlier in the frame.
+  const clears = new Map<string, string[]>();
+  for (const life of [...placed].sort((a, b) => a.first - b.first)) {
+    const mask = result.get(life.name)!.mask;
+    if (placed.some((p) => p !== life && p.last < life.first && (result.get(p.name)!.mask & mask) !== 0)) {
       const first = passes[life.first]!.declaration.name;
       clears.set(first, [...(clears.get(first) ?? []), life.name]);
     }
-    placed.push({ ...life, shift });
-    result.set(life.name, { name: life.name, bits: life.bits, shift, mask });
   }
   return { stencil: result, stencilClears: clears };
 }

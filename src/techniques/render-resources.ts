@@ -6,6 +6,7 @@ import type { GLDevice } from '../gl/device.js';
 import { ProgramCache } from '../shaders/program-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
+import { ShadowMapCache } from './shadow-map-cache.js';
 import { TextureCache } from './texture-cache.js';
 
 /** Counters of one frame. */
@@ -14,7 +15,7 @@ export interface FrameCounters {
   triangles: number;
 }
 
-/** Frames a mesh or texture may go unused before its GPU copy is freed (about 2 s at 60 Hz). */
+/** Frames a mesh, texture or shadow map may go unused before its GPU copy is freed (about 2 s at 60 Hz). */
 const EVICT_AFTER_FRAMES = 120;
 
 /** The caches and counters of one renderer. */
@@ -23,6 +24,7 @@ export class RenderResources {
   readonly meshes: MeshBufferCache;
   readonly outlines: OutlineGeometryCache;
   readonly textures: TextureCache;
+  readonly shadowMaps: ShadowMapCache;
   readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
   /** Frames rendered so far; caches stamp what each frame uses. */
   readonly clock = { frame: 0 };
@@ -32,6 +34,7 @@ export class RenderResources {
     this.meshes = new MeshBufferCache(device, this.clock);
     this.outlines = new OutlineGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);
+    this.shadowMaps = new ShadowMapCache(device, this.clock);
   }
 
   /** Ends a frame: frees meshes and textures that no frame used for a while. */
@@ -40,6 +43,7 @@ export class RenderResources {
     this.meshes.evictUnusedSince(since);
     this.outlines.evictUnusedSince(since);
     this.textures.evictUnusedSince(since);
+    this.shadowMaps.evictUnusedSince(since);
     this.clock.frame++;
   }
 
@@ -55,5 +59,6 @@ export class RenderResources {
     this.meshes.dispose();
     this.outlines.dispose();
     this.textures.dispose();
+    this.shadowMaps.dispose();
   }
 }

@@ -33,6 +33,8 @@ import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport
 import { colorModeOrder } from './pass-declaration.js';
 import { passView, type ColorOutput } from './pass-view.js';
 import { RenderResources } from './render-resources.js';
+import { ShadowDeclarations, type ShadowedLight, type SkippedShadow } from './shadow-declarations.js';
+import { ShadowMapTechnique } from './shadow-map-technique.js';
 import { SilhouetteTechnique } from './silhouette-technique.js';
 import type { Shader } from './shader.js';
 import { ShaderScheduler } from './shader-scheduler.js';
@@ -105,6 +107,8 @@ interface DeclaredEffects {
   highlightedShapes: number;
   /** Shape instances under toon shading (an NPR shader that ignores shadows). */
   toonShapes: number;
+  /** The lights whose shadows are drawn, and those named by shadow attributes that are not (with why). */
+  shadows: { lights: ShadowedLight[]; skipped: SkippedShadow[] };
 }
 
 /** Renders scenes on one device. */
@@ -181,7 +185,7 @@ export class Renderer {
       const services: FrameServices = {
         resources: this.resources, view,
         shade: (item, pass, shading) => shaders.shade(item, view, pass, shading),
-        items: new DrawItemCollector(view, inspection), claimedLights: new Set(),
+        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(),
       };
       const { gl } = device;
       gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
@@ -267,6 +271,7 @@ export class Renderer {
   /** The techniques the declared effects need, and nothing else. */
   private techniques(declared: DeclaredEffects, services: FrameServices): Technique[] {
     const techniques: Technique[] = [new MainTechnique()];
+    for (const shadow of declared.shadows.lights) techniques.push(new ShadowMapTechnique(services, shadow, 'chosen by the light\'s shadow settings'));
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
     for (const make of this.customTechniques) {
@@ -294,7 +299,9 @@ export class Renderer {
     if (pass.type === 'full-shading') {
       services.shade(item, pass, { opaque, excludedLights: services.claimedLights });
     } else if (pass.type === 'single-light' && pass.declaration.light) {
-      services.shade(item, pass, { opaque, singleLight: pass.declaration.light });
+      const light = pass.declaration.light;
+      const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
+      services.shade(item, pass, shadow ? { opaque, singleLight: light, shadow } : { opaque, singleLight: light });
     } else {
       throw new TypeError(`${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`);
     }
@@ -306,7 +313,8 @@ export class Renderer {
    * blamed on the node that causes it.
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
-    const declared: DeclaredEffects = { transparentShapes: 0, highlightedShapes: 0, toonShapes: 0 };
+    const declared: DeclaredEffects = { transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] } };
+    const shadows = new ShadowDeclarations();
     const inspection = inspect(scene, {
       leave: (node, e) => {
         if (node instanceof Transform && !fitsFloat32(e.worldMatrix)) {
@@ -314,13 +322,15 @@ export class Renderer {
             `makes the world transform reach ${largestMagnitude(e.worldMatrix)}, beyond float32 (±3.4e38); nothing after it can be drawn`);
         }
       },
-      shape: (_shape, e) => {
+      shape: (shape, e) => {
         const material = e.mono('material')?.attribute as Material | undefined;
         if (material && material.alpha < 1) declared.transparentShapes++;
         if (e.mono('silhouette')) declared.highlightedShapes++;
         if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
+        shadows.collect(shape, e);
       },
     });
+    if (!shadows.empty) declared.shadows = shadows.resolve(inspection);
     return { declared, inspection };
   }
 

@@ -1,5 +1,6 @@
 /** How one draw of the standard shading shades. */
 import type { Light } from '../scene/light.js';
+import type { ShadowMapLookup } from './shadow-lookup.js';
 
 /** Options of one shading draw. */
 export interface ShadingOptions {
@@ -14,4 +15,6 @@ export interface ShadingOptions {
    * their front); default both. Sorted transparency draws the back, then the front.
    */
   readonly faces?: 'both' | 'front' | 'back';
+  /** Single-light passes: the light's shadow map, for a shape that receives its shadow. */
+  readonly shadow?: ShadowMapLookup;
 }

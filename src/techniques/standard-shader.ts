@@ -50,6 +50,8 @@ export class StandardShader extends Shader {
       opaque: options.opaque,
       lighting: this.lighting,
       normals: shape.geometry.normals !== undefined,
+      shadowMap: options.shadow?.kind ?? 'none',
+      shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features));
     program.use();
@@ -67,9 +69,14 @@ export class StandardShader extends Shader {
       uShininess: material.shininess,
       uEmissive: single ? noLight : material.linearEmissive(),
       uAlpha: material.alpha,
+      ...(options.shadow ? options.shadow.uniforms(view) : {}),
       ...uniforms,
     });
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
+    if (options.shadow) {
+      const { gl } = this.resources.device;
+      program.setTexture('uShadowMap', options.shadow.texture, options.shadow.kind === 'cube' ? gl.TEXTURE_CUBE_MAP : gl.TEXTURE_2D);
+    }
     // A mirroring transform (negative determinant) flips the winding of front faces.
     const mirrored = mat4.determinant(item.worldMatrix) < 0;
     const { device } = this.resources;

@@ -32,6 +32,10 @@ void main() {
   alpha *= texel.a;
 #endif
   vec3 color = shadeBlinnPhong(vViewPosition, n, diffuse);
+#if defined(SHADOW_MAP_2D) || defined(SHADOW_MAP_CUBE)
+  // Single-light passes only: all of the colour is the one light's.
+  color *= shadowVisibility(vViewPosition, n);
+#endif
 #ifdef OPAQUE
   alpha = 1.0;
 #endif

@@ -1,0 +1,67 @@
+/**
+ * Shadow-map lookup for the one light of a single-light pass (§3.4.2, §6.3.1). The
+ * map stores conventional window depth (near 0, far 1) of the casters as the light
+ * sees them; the comparison is the hardware's (`sampler2DShadow` / `samplerCubeShadow`,
+ * each tap a bilinear-filtered 2×2 comparison), filtered further over a square grid of
+ * `SHADOW_TAPS_PER_SIDE²` taps (percentage-closer filtering). Acne is kept away by the
+ * slope-scaled polygon offset of the map pass and by moving the looked-up point along
+ * the surface normal by `uShadowNormalOffset` (world units per map texel at the point).
+ * Points outside the map are lit: the frustum is fitted to the casters, so nothing
+ * outside it can be in their shadow.
+ */
+export const shadowLookupChunk = /* glsl */ `
+#if defined(SHADOW_MAP_2D)
+uniform highp sampler2DShadow uShadowMap;
+// View space → shadow-map texture coordinates and window depth (homogeneous).
+uniform mat4 uShadowMatrix;
+#elif defined(SHADOW_MAP_CUBE)
+uniform highp samplerCubeShadow uShadowMap;
+// View space → the cube's (world-aligned) frame around the light.
+uniform mat3 uShadowViewToCube;
+// The faces' projection: window depth = x − y / (distance along the major axis).
+uniform vec2 uShadowDepthFromDistance;
+#endif
+// World units covered by one map texel: at unit distance from the light (perspective maps) or everywhere (orthographic).
+uniform float uShadowTexel;
+uniform bool uShadowPerspective;
+uniform float uShadowNormalOffset;
+// View-space position of a point or spot light.
+uniform vec3 uShadowLightPosition;
+uniform float uShadowMapSize;
+
+float shadowVisibility(vec3 p, vec3 n) {
+  // How large a texel is where p is: the normal offset and the filter scale with it.
+  float distanceToLight = uShadowPerspective ? length(p - uShadowLightPosition) : 1.0;
+  float texel = uShadowTexel * distanceToLight;
+  vec3 q = p + n * (uShadowNormalOffset * texel);
+  float lit = 0.0;
+  float half_ = 0.5 * float(SHADOW_TAPS_PER_SIDE - 1);
+#if defined(SHADOW_MAP_2D)
+  vec4 s = uShadowMatrix * vec4(q, 1.0);
+  vec3 c = s.xyz / s.w;
+  if (s.w <= 0.0 || c.x < 0.0 || c.x > 1.0 || c.y < 0.0 || c.y > 1.0 || c.z > 1.0) return 1.0;
+  for (int j = 0; j < SHADOW_TAPS_PER_SIDE; j++) {
+    for (int i = 0; i < SHADOW_TAPS_PER_SIDE; i++) {
+      vec2 offset = (vec2(float(i), float(j)) - half_) / uShadowMapSize;
+      lit += texture(uShadowMap, vec3(c.xy + offset, c.z));
+    }
+  }
+#elif defined(SHADOW_MAP_CUBE)
+  vec3 d = uShadowViewToCube * (q - uShadowLightPosition);
+  vec3 a = abs(d);
+  float major = max(a.x, max(a.y, a.z));
+  float reference = uShadowDepthFromDistance.x - uShadowDepthFromDistance.y / major;
+  // Two directions across the lookup direction; one texel of a face at distance major is 2·major/size.
+  vec3 u = normalize(cross(d, abs(d.y) < 0.9 * length(d) ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
+  vec3 v = cross(normalize(d), u);
+  float step_ = 2.0 * major / uShadowMapSize;
+  for (int j = 0; j < SHADOW_TAPS_PER_SIDE; j++) {
+    for (int i = 0; i < SHADOW_TAPS_PER_SIDE; i++) {
+      vec2 o = (vec2(float(i), float(j)) - half_) * step_;
+      lit += texture(uShadowMap, vec4(d + u * o.x + v * o.y, reference));
+    }
+  }
+#endif
+  return lit / float(SHADOW_TAPS_PER_SIDE * SHADOW_TAPS_PER_SIDE);
+}
+`;

@@ -1,0 +1,20 @@
+/**
+ * What a shader needs to look a light's shadow up in a shadow map: the map, its kind
+ * and the uniforms that take a view-space point into it. Shadow-map techniques make
+ * one per light and frame; the standard shading applies it in that light's pass to
+ * the shapes that are `Shadowed` by the light.
+ */
+import type { UniformValue } from '../gl/program.js';
+import type { PassView } from './pass-view.js';
+
+/** A light's shadow map, ready to be sampled. */
+export interface ShadowMapLookup {
+  /** A 2D map (directional and spot lights) or a cube map (point lights). */
+  readonly kind: '2d' | 'cube';
+  /** The depth texture, with hardware comparison enabled. */
+  readonly texture: WebGLTexture;
+  /** PCF taps per side of the filter grid. */
+  readonly tapsPerSide: number;
+  /** The lookup's uniforms for points given in `view`'s view space. */
+  uniforms(view: PassView): Record<string, UniformValue>;
+}

@@ -1,0 +1,80 @@
+/**
+ * Shadow maps kept between frames (§6.5: dynamic textures are reused while nothing
+ * they depend on changed; VRS needed a manual call, here it follows from node
+ * versions). Each map remembers the signature it was rendered for — the light's
+ * frustum and every caster's mesh, mesh version and world matrix — and a frame whose
+ * signature is equal samples the map without rendering it again.
+ */
+import { CubeDepthTarget } from '../gl/cube-depth-target.js';
+import type { GLDevice } from '../gl/device.js';
+import { RenderTarget } from '../gl/framebuffer.js';
+import type { Light } from '../scene/light.js';
+
+/** A light's map on the GPU. */
+export type ShadowMapStorage = RenderTarget | CubeDepthTarget;
+
+interface Entry {
+  storage: ShadowMapStorage;
+  /** What the map shows; null until it is rendered. */
+  signature: readonly unknown[] | null;
+  lastUsed: number;
+}
+
+function sameSignature(a: readonly unknown[] | null, b: readonly unknown[]): boolean {
+  if (!a || a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
+}
+
+/** The shadow maps of one renderer, by light. */
+export class ShadowMapCache {
+  private readonly entries = new Map<Light, Entry>();
+  /** Maps rendered since the renderer was made (a static walkthrough adds none). */
+  renders = 0;
+
+  constructor(private readonly device: GLDevice, private readonly clock: { readonly frame: number }) {}
+
+  /**
+   * The map of `light` in the wanted kind and size, and whether its content is that of
+   * `signature` (then it need not be rendered).
+   */
+  acquire(light: Light, kind: '2d' | 'cube', size: number, signature: readonly unknown[]): { storage: ShadowMapStorage; current: boolean } {
+    let entry = this.entries.get(light);
+    const fits = entry && entry.storage.alive && (kind === 'cube' ? entry.storage instanceof CubeDepthTarget && entry.storage.size === size
+      : entry.storage instanceof RenderTarget && entry.storage.width === size);
+    if (!entry || !fits) {
+      entry?.storage.dispose();
+      const label = `shadow map of ${light.label()}`;
+      const storage = kind === 'cube'
+        ? new CubeDepthTarget(this.device, size, label)
+        : new RenderTarget(this.device, { width: size, height: size, color: [], depth: { format: 'depth24', sampled: true, compare: true }, label });
+      entry = { storage, signature: null, lastUsed: this.clock.frame };
+      this.entries.set(light, entry);
+    }
+    entry.lastUsed = this.clock.frame;
+    return { storage: entry.storage, current: sameSignature(entry.signature, signature) };
+  }
+
+  /** Records that `light`'s map now shows `signature`. */
+  rendered(light: Light, signature: readonly unknown[]): void {
+    const entry = this.entries.get(light);
+    if (entry) entry.signature = signature;
+    this.renders++;
+  }
+
+  /** Frees maps no frame has used since `frame`. */
+  evictUnusedSince(frame: number): void {
+    for (const [light, entry] of this.entries) {
+      if (entry.lastUsed < frame) {
+        entry.storage.dispose();
+        this.entries.delete(light);
+      }
+    }
+  }
+
+  /** Frees every map. */
+  dispose(): void {
+    for (const e of this.entries.values()) e.storage.dispose();
+    this.entries.clear();
+  }
+}
