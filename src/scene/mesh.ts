@@ -84,6 +84,7 @@ export class Mesh {
   #recipe: GeneratorRecipe | undefined;
   #bounds: { version: number; value: Bounds } | undefined;
   #topology: { version: number; value: MeshTopology } | undefined;
+  #welded: { version: number; value: Uint32Array } | undefined;
 
   constructor(data: MeshData) {
     if (data instanceof Mesh) throw new GeometryError('new Mesh() takes vertex data, not a Mesh; a shape that draws a mesh is new Shape(mesh, options)');
@@ -198,6 +199,15 @@ export class Mesh {
       this.#topology = { version: this.#version, value: this.#computeTopology() };
     }
     return this.#topology.value;
+  }
+
+  /**
+   * For every vertex, the index of its welded position (the welding `topology()` uses):
+   * vertices that differ only in normals or uvs share one. Cached until the next change.
+   */
+  weldedIndices(): Uint32Array {
+    if (this.#welded?.version !== this.#version) this.#welded = { version: this.#version, value: Uint32Array.from(this.#weld()) };
+    return this.#welded.value;
   }
 
   /** Replaces the normals by area-weighted vertex normals; a vertex on no proper triangle gets +Z. */
@@ -343,7 +353,7 @@ export class Mesh {
   }
 
   #computeTopology(): MeshTopology {
-    const weld = this.#weld();
+    const weld = this.weldedIndices();
     let welded = 0;
     for (const w of weld) if (w + 1 > welded) welded = w + 1;
     const forward = new Map<number, number>();

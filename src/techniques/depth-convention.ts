@@ -55,10 +55,13 @@ export interface DepthConvention {
   readonly fragmentDepth: FragmentDepth;
   /** Render state of a depth-tested, depth-writing pass under this convention. */
   readonly state: RenderStateChange;
-  /** The camera's projection with this convention's depth mapping. */
-  projection(camera: Camera, aspect: number): mat4;
-  /** The `k` of `fragmentDepth` for `camera` (zeros when nothing is written). */
-  fragmentDepthCoefficients(camera: Camera): [number, number];
+  /**
+   * The camera's projection with this convention's depth mapping; `infiniteFar` drops
+   * the far plane (shadow volumes reach infinity and must not be clipped).
+   */
+  projection(camera: Camera, aspect: number, infiniteFar?: boolean): mat4;
+  /** The `k` of `fragmentDepth` for `camera` (zeros when nothing is written), for the same projection. */
+  fragmentDepthCoefficients(camera: Camera, infiniteFar?: boolean): [number, number];
   /** One line for logs and `explain`-style reports. */
   describe(): string;
 }
@@ -123,14 +126,14 @@ export function depthConvention(name: DepthConventionName, capabilities: Capabil
     offscreen: recipe.depthFormat !== 'depth24-stencil8',
     fragmentDepth,
     state: { depth: { test: true, write: true, func: depthFunc, clip: recipe.clip } },
-    projection: (camera, aspect) => camera.projectionMatrix(aspect, recipe.mapping),
-    fragmentDepthCoefficients(camera) {
+    projection: (camera, aspect, infiniteFar = false) => camera.projectionMatrix(aspect, infiniteFar ? { ...recipe.mapping, infiniteFar } : recipe.mapping),
+    fragmentDepthCoefficients(camera, infiniteFar = false) {
       if (fragmentDepth === 'none' || camera.orthographic) return [0, 0];
       const n = camera.near, f = camera.far;
       if (fragmentDepth === 'logarithmic') return [n, 1 / Math.log2(f / n)];
       // The projection's own window depth as a function of 1/w, evaluated in float64:
       // window = ½·NDC + ½ with NDC = −P[10] + P[14]·(1/w) (only −1…1 recipes write it).
-      const p = camera.projectionMatrix(1, recipe.mapping);
+      const p = camera.projectionMatrix(1, infiniteFar ? { ...recipe.mapping, infiniteFar } : recipe.mapping);
       return [0.5 * p[14]!, 0.5 * (1 - p[10]!)];
     },
     describe: () => `${name}: ${recipe.summary}, depth func ${depthFunc}, clear ${recipe.reversed ? 0 : 1}`,

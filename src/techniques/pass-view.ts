@@ -29,19 +29,23 @@ export interface PassView {
   /** What the fragment stage writes to gl_FragDepth for this camera. */
   readonly fragmentDepth: FragmentDepth;
   readonly fragmentDepthCoefficients: readonly [number, number];
+  /** The projection has no far plane (a frame with shadow volumes). */
+  readonly infiniteFar: boolean;
 }
 
-/** The view of `camera` on a `width`×`height` target. */
-export function passView(camera: Camera, convention: DepthConvention, width: number, height: number, output: ColorOutput): PassView {
+/** The view of `camera` on a `width`×`height` target; `infiniteFar` drops a perspective camera's far plane. */
+export function passView(camera: Camera, convention: DepthConvention, width: number, height: number, output: ColorOutput, infiniteFar = false): PassView {
+  const infinite = infiniteFar && !camera.orthographic;
   return {
     camera,
     view: camera.viewMatrix(),
-    projection: float32Vector(camera, 'projectionMatrix', convention.projection(camera, width / height)),
+    projection: float32Vector(camera, 'projectionMatrix', convention.projection(camera, width / height, infinite)),
     width,
     height,
     output,
     convention,
     fragmentDepth: camera.orthographic ? 'none' : convention.fragmentDepth,
-    fragmentDepthCoefficients: convention.fragmentDepthCoefficients(camera),
+    fragmentDepthCoefficients: convention.fragmentDepthCoefficients(camera, infinite),
+    infiniteFar: infinite,
   };
 }

@@ -7,6 +7,7 @@ import { ProgramCache } from '../shaders/program-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
 import { ShadowMapCache } from './shadow-map-cache.js';
+import { ShadowVolumeCache } from './shadow-volume-cache.js';
 import { TextureCache } from './texture-cache.js';
 
 /** Counters of one frame. */
@@ -25,6 +26,7 @@ export class RenderResources {
   readonly outlines: OutlineGeometryCache;
   readonly textures: TextureCache;
   readonly shadowMaps: ShadowMapCache;
+  readonly shadowVolumes: ShadowVolumeCache;
   readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
   /** Frames rendered so far; caches stamp what each frame uses. */
   readonly clock = { frame: 0 };
@@ -35,6 +37,7 @@ export class RenderResources {
     this.outlines = new OutlineGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);
     this.shadowMaps = new ShadowMapCache(device, this.clock);
+    this.shadowVolumes = new ShadowVolumeCache(device, this.clock);
   }
 
   /** Ends a frame: frees meshes and textures that no frame used for a while. */
@@ -44,6 +47,8 @@ export class RenderResources {
     this.outlines.evictUnusedSince(since);
     this.textures.evictUnusedSince(since);
     this.shadowMaps.evictUnusedSince(since);
+    // A volume is for one light position: one that a frame did not use is stale.
+    this.shadowVolumes.evictUnusedSince(this.clock.frame - 1);
     this.clock.frame++;
   }
 
@@ -60,5 +65,6 @@ export class RenderResources {
     this.outlines.dispose();
     this.textures.dispose();
     this.shadowMaps.dispose();
+    this.shadowVolumes.dispose();
   }
 }

@@ -35,6 +35,8 @@ import { passView, type ColorOutput } from './pass-view.js';
 import { RenderResources } from './render-resources.js';
 import { ShadowDeclarations, type ShadowedLight, type SkippedShadow } from './shadow-declarations.js';
 import { ShadowMapTechnique } from './shadow-map-technique.js';
+import { chooseShadowTechnique, type ShadowChoice } from './shadow-technique-choice.js';
+import { ShadowVolumeTechnique } from './shadow-volume-technique.js';
 import { SilhouetteTechnique } from './silhouette-technique.js';
 import type { Shader } from './shader.js';
 import { ShaderScheduler } from './shader-scheduler.js';
@@ -176,11 +178,16 @@ export class Renderer {
     device.state.changes = 0;
 
     let report: FrameReport | undefined;
+    let shadowChoices: readonly { shadow: ShadowedLight; choice: ShadowChoice }[] = [];
     let outputNote = '';
     const renderScene = (into: RenderTarget | null, output: ColorOutput) => {
       const width = into ? into.width : device.width;
       const height = into ? into.height : device.height;
-      const view = passView(camera, convention, width, height, output);
+      // The stencil the passes can use is the bound target's, which may have none.
+      const stencilBits = into ? (into.depthFormat && hasStencil(into.depthFormat) ? 8 : 0) : device.capabilities.stencilBits;
+      const shadows = declared.shadows.lights.map((shadow) => ({ shadow, choice: chooseShadowTechnique(shadow, camera, stencilBits) }));
+      shadowChoices = shadows;
+      const view = passView(camera, convention, width, height, output, shadows.some((s) => s.choice.technique === 'shadow-volume'));
       const shaders = new ShaderScheduler(this.shader, (attribute) => this.makeShader(attribute));
       const services: FrameServices = {
         resources: this.resources, view,
@@ -198,9 +205,7 @@ export class Renderer {
         gl.clearDepth(convention.clearDepth);
         gl.clearStencil(0);
         gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
-        // The stencil the passes can use is the bound target's, which may have none.
-        const stencilBits = into ? (into.depthFormat && hasStencil(into.depthFormat) ? 8 : 0) : device.capabilities.stencilBits;
-        report = new TechniqueProcessor(this.techniques(declared, services)).run({
+        report = new TechniqueProcessor(this.techniques(declared, shadows, services)).run({
           root: scene,
           engine: new Engine({ stateStack: device.state }),
           stencilBits,
@@ -249,7 +254,10 @@ export class Renderer {
     this.finishStats(report!, globalPasses.length);
     const frame = report!;
     let text: string | undefined;
-    this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, outputNote));
+    const shadowLines = shadowChoices.some((c) => c.choice.technique === 'shadow-volume') && !camera.orthographic
+      ? ['projection: no far plane (shadow volumes reach infinity)'] : [];
+    shadowLines.push(...shadowChoices.map(({ shadow, choice }) => `shadow: ${shadow.light.label()} by ${choice.technique === 'shadow-volume' ? 'ShadowVolumeTechnique' : 'ShadowMapTechnique'} (${choice.why})`));
+    this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, [outputNote, ...shadowLines]));
   }
 
   /** Frees every GPU object the renderer made. */
@@ -269,9 +277,13 @@ export class Renderer {
   }
 
   /** The techniques the declared effects need, and nothing else. */
-  private techniques(declared: DeclaredEffects, services: FrameServices): Technique[] {
+  private techniques(declared: DeclaredEffects, shadows: readonly { shadow: ShadowedLight; choice: ShadowChoice }[], services: FrameServices): Technique[] {
     const techniques: Technique[] = [new MainTechnique()];
-    for (const shadow of declared.shadows.lights) techniques.push(new ShadowMapTechnique(services, shadow, 'chosen by the light\'s shadow settings'));
+    for (const { shadow, choice } of shadows) {
+      techniques.push(choice.technique === 'shadow-volume'
+        ? new ShadowVolumeTechnique(services, shadow, choice.why)
+        : new ShadowMapTechnique(services, shadow, choice.why));
+    }
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
     for (const make of this.customTechniques) {
@@ -349,13 +361,17 @@ export class Renderer {
 
   private describe(
     report: FrameReport, globalPasses: readonly GlobalPassReport[], declared: DeclaredEffects, scene: Scene,
-    convention: DepthConvention, outputNote: string,
+    convention: DepthConvention, [outputNote, ...shadowLines]: readonly string[],
   ): string {
     const omissions: OmissionNote[] = [];
     if (declared.transparentShapes === 0) omissions.push({ what: 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
     if (declared.highlightedShapes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
     if (scene.effects.length === 0) omissions.push({ what: 'global effects', why: 'the scene declares none' });
-    const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`];
+    if (declared.shadows.lights.length === 0 && declared.shadows.skipped.length === 0) {
+      omissions.push({ what: 'shadow techniques', why: 'no ShadowCasting or Shadowed in the scene' });
+    }
+    for (const { light, why } of declared.shadows.skipped) omissions.push({ what: `the shadow of ${light.label()}`, why });
+    const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`, ...shadowLines];
     if (declared.toonShapes > 0) {
       header.push(`note: ToonShader draws ${declared.toonShapes} shape instance${declared.toonShapes === 1 ? '' : 's'}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
     }

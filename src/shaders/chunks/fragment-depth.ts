@@ -8,11 +8,15 @@ export const fragmentDepthChunk = /* glsl */ `
 #if defined(FRAGMENT_DEPTH_LINEAR_IN_W) || defined(FRAGMENT_DEPTH_LOGARITHMIC)
 uniform vec2 uFragmentDepth;
 #endif
-void writeFragmentDepth() {
+// invW is 1 / w_clip of the fragment's point: gl_FragCoord.w for ordinary geometry.
+void writeFragmentDepthAt(float invW) {
 #if defined(FRAGMENT_DEPTH_LINEAR_IN_W)
-  gl_FragDepth = uFragmentDepth.x * gl_FragCoord.w + uFragmentDepth.y;
+  gl_FragDepth = uFragmentDepth.x * invW + uFragmentDepth.y;
 #elif defined(FRAGMENT_DEPTH_LOGARITHMIC)
-  gl_FragDepth = -log2(uFragmentDepth.x * gl_FragCoord.w) * uFragmentDepth.y;
+  gl_FragDepth = -log2(uFragmentDepth.x * invW) * uFragmentDepth.y;
 #endif
+}
+void writeFragmentDepth() {
+  writeFragmentDepthAt(gl_FragCoord.w);
 }
 `;
