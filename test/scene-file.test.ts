@@ -165,7 +165,7 @@ test('shadow roles name their light by id; the light keeps its shadow settings t
   const { scene } = loadScene(json);
   const [casting, sun, shape] = scene.children;
   assert.ok(casting instanceof ShadowCasting && sun instanceof DirectionalLight && casting.light === sun);
-  assert.deepEqual({ ...sun.shadow }, { technique: 'shadow-map', mapSize: 1024, filterTaps: 4, slopeBias: 1.5, normalBias: 1, lightSize: 0.2 });
+  assert.deepEqual({ ...sun.shadow }, { technique: 'shadow-map', mapSize: 1024, filterTaps: 4, slopeBias: 1.5, normalBias: 1, lightSize: 0.1 });
   const receiver = (shape as Shape).attributes[0];
   assert.ok(receiver instanceof Shadowed && receiver.light === sun);
   const saved = saveScene(scene);

@@ -26,13 +26,18 @@ export interface ShadowSettings {
   readonly slopeBias: number;
   /** Normal-offset bias: the lookup moves this many shadow-map texels along the surface normal; default 1. */
   readonly normalBias: number;
-  /** Size of the light (world units) for `soft-shadow-map`: the penumbra grows with it and with caster distance; default 0.2. */
+  /**
+   * Size of the light for `soft-shadow-map`: the penumbra grows with it and with the
+   * distance from caster to receiver. World units (the lamp's diameter) for spot
+   * lights; for directional lights the angular diameter in radians (the sun ≈ 0.01).
+   * Default 0.1.
+   */
   readonly lightSize: number;
 }
 
 /** The settings of a light that was given none. */
 export const defaultShadowSettings: ShadowSettings = Object.freeze({
-  technique: 'auto', mapSize: 2048, filterTaps: 9, slopeBias: 1.5, normalBias: 1, lightSize: 0.2,
+  technique: 'auto', mapSize: 2048, filterTaps: 9, slopeBias: 1.5, normalBias: 1, lightSize: 0.1,
 });
 
 const KEYS = ['technique', 'mapSize', 'filterTaps', 'slopeBias', 'normalBias', 'lightSize'];

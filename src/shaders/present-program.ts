@@ -4,15 +4,8 @@
  * as such, so the matrix works in linear light; the result is encoded for the target.
  */
 import { colorSpaceChunk } from './chunks/color-space.js';
+import { fullscreenTriangleChunk } from './chunks/fullscreen-triangle.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
-
-// One triangle covering the viewport, from gl_VertexID alone: no vertex buffer.
-const vertex = /* glsl */ `
-void main() {
-  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
-  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-}
-`;
 
 const fragment = /* glsl */ `
 uniform sampler2D uSource;
@@ -47,7 +40,7 @@ export function composePresentProgram(f: PresentFeatures): ComposedProgram {
   const defines = { OUTPUT_SRGB: f.output === 'srgb' };
   return composeProgram(
     presentProgramKey(f),
-    { defines, chunks: [{ name: 'fullscreen-triangle', source: vertex }] },
+    { defines, chunks: [{ name: 'fullscreen-triangle', source: fullscreenTriangleChunk }] },
     { defines, chunks: [{ name: 'color-space', source: colorSpaceChunk }, { name: 'present-fragment', source: fragment }] },
   );
 }

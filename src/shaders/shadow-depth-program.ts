@@ -1,27 +1,53 @@
 /**
- * The depth-only program of shadow-map passes: positions only, no colour output
- * (§6.5, adaptive vertex data). The light's model-view-projection arrives composed in
- * float64 on the CPU and rounded once.
+ * The program of shadow-map passes: positions only (§6.5, adaptive vertex data). The
+ * light's model-view-projection arrives composed in float64 on the CPU and rounded
+ * once. Hard shadow maps write depth only; the soft-shadow variant also writes each
+ * caster texel's distance from the light (along the light's axis for orthographic
+ * maps), from which the penumbra is scaled (§3.4.3).
  */
 import { composeProgram, type ComposedProgram } from './composer.js';
 
 const vertex = /* glsl */ `
 layout(location = 0) in vec3 position;
 uniform mat4 uLightModelViewProjection;
+#ifdef WRITE_DISTANCE
+uniform mat4 uLightModelView;
+out vec3 vLightView;
+#endif
 
 void main() {
+#ifdef WRITE_DISTANCE
+  vLightView = (uLightModelView * vec4(position, 1.0)).xyz;
+#endif
   gl_Position = uLightModelViewProjection * vec4(position, 1.0);
 }
 `;
 
 const fragment = /* glsl */ `
-void main() {}
+#ifdef WRITE_DISTANCE
+uniform bool uPerspective;
+in vec3 vLightView;
+out vec4 fragColor;
+#endif
+
+void main() {
+#ifdef WRITE_DISTANCE
+  fragColor = vec4(uPerspective ? length(vLightView) : -vLightView.z, 0.0, 0.0, 1.0);
+#endif
+}
 `;
 
-/** The cache key of the shadow depth program. */
-export const shadowDepthProgramKey = 'shadow-depth';
+/** The cache key of the depth-only or the depth-and-distance program. */
+export function shadowDepthProgramKey(writeDistance: boolean): string {
+  return writeDistance ? 'shadow-depth:distance' : 'shadow-depth';
+}
 
-/** Composes the shadow depth program. */
-export function composeShadowDepthProgram(): ComposedProgram {
-  return composeProgram(shadowDepthProgramKey, { chunks: [{ name: 'shadow-depth-vertex', source: vertex }] }, { chunks: [{ name: 'shadow-depth-fragment', source: fragment }] });
+/** Composes the shadow-map program. */
+export function composeShadowDepthProgram(writeDistance: boolean): ComposedProgram {
+  const defines = { WRITE_DISTANCE: writeDistance };
+  return composeProgram(
+    shadowDepthProgramKey(writeDistance),
+    { defines, chunks: [{ name: 'shadow-depth-vertex', source: vertex }] },
+    { defines, chunks: [{ name: 'shadow-depth-fragment', source: fragment }] },
+  );
 }

@@ -23,8 +23,8 @@ export interface StandardFeatures {
   readonly normals: boolean;
   /** Blinn-Phong, or its toon variant (flat diffuse bands, hard highlight). */
   readonly lighting: 'blinn-phong' | 'toon';
-  /** Shadow-map lookup for the single light of a light pass: none, a 2D map, or a cube map (point lights). */
-  readonly shadowMap: 'none' | '2d' | 'cube';
+  /** Shadow-map lookup for the single light of a light pass: none, a 2D map, a cube map (point lights) or a soft shadow (§3.4.3). */
+  readonly shadowMap: 'none' | '2d' | 'cube' | 'soft';
   /** PCF taps per side of the square filter grid (1–5). */
   readonly shadowTapsPerSide: number;
 }
@@ -51,6 +51,7 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     USE_NORMALS: f.normals,
     SHADOW_MAP_2D: f.shadowMap === '2d',
     SHADOW_MAP_CUBE: f.shadowMap === 'cube',
+    SHADOW_MAP_SOFT: f.shadowMap === 'soft',
     SHADOW_TAPS_PER_SIDE: f.shadowTapsPerSide,
   };
   return composeProgram(

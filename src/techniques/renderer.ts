@@ -46,6 +46,10 @@ import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
 import { ToonShader } from './toon-shader.js';
 import { TransparencyTechnique } from './transparency-technique.js';
 
+const techniqueClassNames: Record<ShadowChoice['technique'], string> = {
+  'shadow-map': 'ShadowMapTechnique', 'shadow-volume': 'ShadowVolumeTechnique', 'soft-shadow-map': 'SoftShadowMapTechnique',
+};
+
 /** Options of a renderer. */
 export interface RendererOptions {
   /**
@@ -256,7 +260,7 @@ export class Renderer {
     let text: string | undefined;
     const shadowLines = shadowChoices.some((c) => c.choice.technique === 'shadow-volume') && !camera.orthographic
       ? ['projection: no far plane (shadow volumes reach infinity)'] : [];
-    shadowLines.push(...shadowChoices.map(({ shadow, choice }) => `shadow: ${shadow.light.label()} by ${choice.technique === 'shadow-volume' ? 'ShadowVolumeTechnique' : 'ShadowMapTechnique'} (${choice.why})`));
+    shadowLines.push(...shadowChoices.map(({ shadow, choice }) => `shadow: ${shadow.light.label()} by ${techniqueClassNames[choice.technique]} (${choice.why})`));
     this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, [outputNote, ...shadowLines]));
   }
 
@@ -282,7 +286,7 @@ export class Renderer {
     for (const { shadow, choice } of shadows) {
       techniques.push(choice.technique === 'shadow-volume'
         ? new ShadowVolumeTechnique(services, shadow, choice.why)
-        : new ShadowMapTechnique(services, shadow, choice.why));
+        : new ShadowMapTechnique(services, shadow, choice.why, choice.technique === 'soft-shadow-map'));
     }
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));

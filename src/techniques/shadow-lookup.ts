@@ -9,10 +9,12 @@ import type { PassView } from './pass-view.js';
 
 /** A light's shadow map, ready to be sampled. */
 export interface ShadowMapLookup {
-  /** A 2D map (directional and spot lights) or a cube map (point lights). */
-  readonly kind: '2d' | 'cube';
+  /** A 2D map (directional and spot lights), a cube map (point lights) or a soft shadow's maps. */
+  readonly kind: '2d' | 'cube' | 'soft';
   /** The depth texture, with hardware comparison enabled. */
   readonly texture: WebGLTexture;
+  /** Soft shadows: the caster-distance and shadow-width textures. */
+  readonly soft?: { readonly casterDistance: WebGLTexture; readonly width: WebGLTexture };
   /** PCF taps per side of the filter grid. */
   readonly tapsPerSide: number;
   /** The lookup's uniforms for points given in `view`'s view space. */

@@ -9,9 +9,49 @@ import { CubeDepthTarget } from '../gl/cube-depth-target.js';
 import type { GLDevice } from '../gl/device.js';
 import { RenderTarget } from '../gl/framebuffer.js';
 import type { Light } from '../scene/light.js';
+import { ShadowWidthMap } from './shadow-width-map.js';
 
-/** A light's map on the GPU. */
-export type ShadowMapStorage = RenderTarget | CubeDepthTarget;
+/** A soft shadow's map: depth to compare plus caster distance, and its width map (§3.4.3). */
+export class SoftShadowStorage {
+  constructor(readonly map: RenderTarget, readonly width: ShadowWidthMap) {}
+
+  /** True while every part lives. */
+  get alive(): boolean {
+    return this.map.alive && this.width.alive;
+  }
+
+  /** Frees every part. */
+  dispose(): void {
+    this.map.dispose();
+    this.width.dispose();
+  }
+}
+
+/** A light's map on the GPU: 2D (directional, spot), cube (point) or soft (2D with a width map). */
+export type ShadowMapStorage = RenderTarget | CubeDepthTarget | SoftShadowStorage;
+
+/** Which storage a technique needs. */
+export type ShadowMapKind = '2d' | 'cube' | 'soft';
+
+function storageFits(storage: ShadowMapStorage, kind: ShadowMapKind, size: number): boolean {
+  if (!storage.alive) return false;
+  if (kind === 'cube') return storage instanceof CubeDepthTarget && storage.size === size;
+  if (kind === 'soft') return storage instanceof SoftShadowStorage && storage.map.width === size;
+  return storage instanceof RenderTarget && storage.width === size;
+}
+
+function makeStorage(device: GLDevice, kind: ShadowMapKind, size: number, label: string): ShadowMapStorage {
+  if (kind === 'cube') return new CubeDepthTarget(device, size, label);
+  const depth = { format: 'depth24' as const, sampled: true, compare: true };
+  if (kind === '2d') return new RenderTarget(device, { width: size, height: size, color: [], depth, label });
+  const map = new RenderTarget(device, { width: size, height: size, color: ['r32f'], depth, label });
+  try {
+    return new SoftShadowStorage(map, new ShadowWidthMap(device, size, label));
+  } catch (error) {
+    map.dispose();
+    throw error;
+  }
+}
 
 interface Entry {
   storage: ShadowMapStorage;
@@ -38,16 +78,11 @@ export class ShadowMapCache {
    * The map of `light` in the wanted kind and size, and whether its content is that of
    * `signature` (then it need not be rendered).
    */
-  acquire(light: Light, kind: '2d' | 'cube', size: number, signature: readonly unknown[]): { storage: ShadowMapStorage; current: boolean } {
+  acquire(light: Light, kind: ShadowMapKind, size: number, signature: readonly unknown[]): { storage: ShadowMapStorage; current: boolean } {
     let entry = this.entries.get(light);
-    const fits = entry && entry.storage.alive && (kind === 'cube' ? entry.storage instanceof CubeDepthTarget && entry.storage.size === size
-      : entry.storage instanceof RenderTarget && entry.storage.width === size);
-    if (!entry || !fits) {
+    if (!entry || !storageFits(entry.storage, kind, size)) {
       entry?.storage.dispose();
-      const label = `shadow map of ${light.label()}`;
-      const storage = kind === 'cube'
-        ? new CubeDepthTarget(this.device, size, label)
-        : new RenderTarget(this.device, { width: size, height: size, color: [], depth: { format: 'depth24', sampled: true, compare: true }, label });
+      const storage = makeStorage(this.device, kind, size, `shadow map of ${light.label()}`);
       entry = { storage, signature: null, lastUsed: this.clock.frame };
       this.entries.set(light, entry);
     }

@@ -6,10 +6,15 @@
  * filtered comparison for shapes that are `Shadowed` by the light — other shapes in
  * the light get it unshadowed. Depth passes send positions only; the map is reused
  * while the light, its frustum and its casters are unchanged.
+ *
+ * Soft shadows (§3.4.3, single-sample soft shadows) are the same technique with two
+ * additions: the map pass also writes each caster texel's distance from the light,
+ * and a width pass turns the caster coverage into a shadow-width map on the GPU. The
+ * lookup darkens a point in the hard shadow by how deep inside it lies relative to
+ * the penumbra an area light of `lightSize` would cast there.
  */
 import { mat3, mat4, vec3 } from 'gl-matrix';
 import { cubeFaces, CubeDepthTarget } from '../gl/cube-depth-target.js';
-import type { RenderTarget } from '../gl/framebuffer.js';
 import type { Light } from '../scene/light.js';
 import type { ShadowRole } from '../scene/shadow.js';
 import type { Shape } from '../scene/shape.js';
@@ -21,7 +26,8 @@ import { color, depth, texture } from './pass-declaration.js';
 import type { PassView } from './pass-view.js';
 import type { ShadowedLight } from './shadow-declarations.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
-import type { ShadowMapStorage } from './shadow-map-cache.js';
+import { SoftShadowStorage, type ShadowMapStorage } from './shadow-map-cache.js';
+import { SHADOW_WIDTH_MAX_TEXELS } from './shadow-width-map.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
 
 /** Texture coordinates and window depth from clip space: ×½ + ½ on every axis. */
@@ -38,14 +44,18 @@ export class ShadowMapTechnique extends Technique {
   private restore: { framebuffer: WebGLFramebuffer | null; clearDepth: number } | null = null;
   private pushed = false;
 
-  /** `why` says why this technique was chosen for the light, for `explain()`. */
-  constructor(private readonly services: FrameServices, private readonly shadow: ShadowedLight, private readonly why: string) {
+  private widthPass = '';
+
+  /** `why` says why this technique was chosen for the light, for `explain()`; `soft` adds the width map. */
+  constructor(
+    private readonly services: FrameServices, private readonly shadow: ShadowedLight, private readonly why: string, private readonly soft = false,
+  ) {
     super();
   }
 
   /** @inheritdoc */
   get label(): string {
-    return `ShadowMapTechnique for ${this.shadow.light.label()}`;
+    return `${this.soft ? 'SoftShadowMapTechnique' : 'ShadowMapTechnique'} for ${this.shadow.light.label()}`;
   }
 
   /** The light this technique shadows. */
@@ -62,11 +72,12 @@ export class ShadowMapTechnique extends Technique {
     // No receiver lies where a caster could shadow it: the light stays in the main pass.
     if (!frustum) return;
     this.frustum = frustum;
+    const kind = frustum.kind === 'cube' ? 'cube' : this.soft ? 'soft' : '2d';
     this.signature = [
-      frustum.kind, mapSize, slopeBias, ...(frustum.kind === 'cube' ? [...frustum.position, frustum.near, frustum.far] : [...frustum.view, ...frustum.projection]),
+      kind, mapSize, slopeBias, ...(frustum.kind === 'cube' ? [...frustum.position, frustum.near, frustum.far] : [...frustum.view, ...frustum.projection]),
       ...casters.flatMap((c) => [c.shape.geometry, c.shape.geometry.version, ...c.worldMatrix]),
     ];
-    const acquired = this.services.resources.shadowMaps.acquire(light, frustum.kind, mapSize, this.signature);
+    const acquired = this.services.resources.shadowMaps.acquire(light, kind, mapSize, this.signature);
     this.storage = acquired.storage;
     this.current = acquired.current;
     this.services.claimedLights.add(light);
@@ -86,10 +97,21 @@ export class ShadowMapTechnique extends Technique {
           : `renders the depth of ${casterCount} into a ${mapSize}² ${frustum.kind === 'cube' ? 'cube face' : 'map'} (${describeFrustum(frustum)})`,
       });
     });
+    const reads = [depth(), map];
+    if (kind === 'soft') {
+      const width = texture(`shadow-width:${name}`);
+      this.widthPass = `shadow-width:${name}`;
+      frame.requestPass({
+        name: this.widthPass, type: 'non-shading', reads: [map], writes: [width],
+        reason: this.current ? 'reused with its map' : `turns the caster coverage into a shadow-width map on the GPU (distance transform up to ${SHADOW_WIDTH_MAX_TEXELS} texels)`,
+      });
+      reads.push(width);
+    }
     this.lightPass = `shadow-light:${name}`;
+    const filter = kind === 'soft' ? `soft, light size ${light.shadow.lightSize}` : `${filterTaps}-tap PCF`;
     frame.requestPass({
-      name: this.lightPass, type: 'single-light', light, reads: [depth(), map], writes: [color('add')],
-      reason: `adds ${name}, shadowed on ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} by ${casterCount} (${filterTaps}-tap PCF; ${this.why})`,
+      name: this.lightPass, type: 'single-light', light, reads, writes: [color('add')],
+      reason: `adds ${name}, shadowed on ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} by ${casterCount} (${filter}; ${this.why})`,
     });
   }
 
@@ -101,21 +123,33 @@ export class ShadowMapTechnique extends Technique {
     if (face !== undefined) {
       if (this.current) return false;
       const storage = this.storage!;
-      const size = storage instanceof CubeDepthTarget ? storage.size : storage.width;
+      const target = storage instanceof SoftShadowStorage ? storage.map : storage;
+      const size = target instanceof CubeDepthTarget ? target.size : target.width;
       this.restore = { framebuffer: gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null, clearDepth: gl.getParameter(gl.DEPTH_CLEAR_VALUE) as number };
-      gl.bindFramebuffer(gl.FRAMEBUFFER, storage instanceof CubeDepthTarget ? storage.faces[face]! : (storage as RenderTarget).handle);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, target instanceof CubeDepthTarget ? target.faces[face]! : target.handle);
+      const soft = storage instanceof SoftShadowStorage;
       device.state.push({
         viewport: [0, 0, size, size], scissor: { enabled: false },
         depth: { test: true, write: true, func: 'less', clip: 'negative-one-to-one' },
-        colorMask: [false, false, false, false], blend: { enabled: false }, stencil: { test: false },
+        colorMask: soft ? [true, false, false, false] : [false, false, false, false], blend: { enabled: false }, stencil: { test: false },
         // Both faces: open meshes and single planes cast too. The slope-scaled offset keeps receivers from shadowing themselves.
         cull: { enabled: false },
         polygonOffset: { enabled: true, factor: this.shadow.light.shadow.slopeBias, units: 2 },
       });
       this.pushed = true;
       gl.clearDepth(1);
+      if (soft) {
+        // Texels no caster covers are infinitely far: the width passes read that as "lit".
+        // (A typed array: headless-gl crashes on a plain one.)
+        gl.clearBufferfv(gl.COLOR, 0, new Float32Array([1e30, 0, 0, 0]));
+      }
       gl.clear(gl.DEPTH_BUFFER_BIT);
       return true;
+    }
+    if (pass.name === this.widthPass) {
+      const storage = this.storage as SoftShadowStorage;
+      if (!this.current) storage.width.compute(this.services.resources, storage.map.colorTextures[0]!);
+      return false;
     }
     if (pass.name === this.lightPass) {
       device.state.push({
@@ -142,10 +176,17 @@ export class ShadowMapTechnique extends Technique {
     if (face === undefined) return false;
     const { resources } = this.services;
     const frustum = this.frustum!;
-    const program = resources.programs.get(shadowDepthProgramKey, composeShadowDepthProgram);
+    const soft = this.storage instanceof SoftShadowStorage;
+    const program = resources.programs.get(shadowDepthProgramKey(soft), () => composeShadowDepthProgram(soft));
     program.use();
     const view = frustum.kind === 'cube' ? frustum.faceViews[face]! : frustum.view;
     program.set({ uLightModelViewProjection: Float32Array.from(lightModelViewProjection(frustum, view, engine.worldMatrix)) });
+    if (soft && frustum.kind === '2d') {
+      program.set({
+        uLightModelView: Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, view, engine.worldMatrix)),
+        uPerspective: frustum.perspective,
+      });
+    }
     resources.meshes.draw(shape.geometry);
     resources.countDraw(shape.geometry.triangleCount);
     return true;
@@ -169,11 +210,15 @@ export class ShadowMapTechnique extends Technique {
     const { light } = this.shadow;
     const { mapSize, normalBias } = light.shadow;
     const storage = this.storage!;
-    const handle = storage instanceof CubeDepthTarget ? storage.handle : storage.depthTexture!.handle;
+    const handle = storage instanceof CubeDepthTarget ? storage.handle : (storage instanceof SoftShadowStorage ? storage.map : storage).depthTexture!.handle;
+    const soft = storage instanceof SoftShadowStorage
+      ? { casterDistance: storage.map.colorTextures[0]!.handle, width: storage.width.result.handle }
+      : undefined;
     const cache = new WeakMap<PassView, ReturnType<ShadowMapLookup['uniforms']>>();
     return {
-      kind: frustum.kind,
+      kind: soft ? 'soft' : frustum.kind,
       texture: handle,
+      ...(soft ? { soft } : {}),
       tapsPerSide,
       uniforms(view) {
         const cached = cache.get(view);
@@ -196,13 +241,26 @@ export class ShadowMapTechnique extends Technique {
           const m = mat4.multiply(new Float64Array(16) as unknown as mat4, frustum.view, viewToWorld);
           mat4.multiply(m, frustum.projection, m);
           mat4.multiply(m, clipToTexture, m);
-          uniforms = { ...common, uShadowMatrix: Float32Array.from(m) };
+          uniforms = soft
+            ? {
+                ...common, uShadowMatrix: Float32Array.from(m), uShadowMaxWidth: SHADOW_WIDTH_MAX_TEXELS, uShadowLightSize: light.shadow.lightSize,
+                uShadowDepthRange: orthographicRange(frustum.projection),
+              }
+            : { ...common, uShadowMatrix: Float32Array.from(m) };
         }
         cache.set(view, uniforms);
         return uniforms;
       },
     };
   }
+}
+
+/** Near and far distances of an OpenGL orthographic projection. */
+function orthographicRange(p: mat4): [number, number] {
+  // p[10] = −2/(f−n), p[14] = −(f+n)/(f−n).
+  const span = -2 / p[10]!;
+  const sum = -p[14]! * span;
+  return [(sum - span) / 2, (sum + span) / 2];
 }
 
 function describeFrustum(frustum: LightFrustum): string {

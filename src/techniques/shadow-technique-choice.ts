@@ -8,12 +8,13 @@
  * is refused with an error naming the light and the shape or camera at fault.
  */
 import type { Camera } from '../scene/camera.js';
+import { PointLight, SpotLight } from '../scene/light.js';
 import { PassPlanningError } from './pass-planner.js';
 import type { ShadowedLight } from './shadow-declarations.js';
 import { SHADOW_VOLUME_COUNT_BITS } from './shadow-volume-technique.js';
 
 /** The techniques a light's shadow can be drawn with. */
-export type ShadowTechniqueKind = 'shadow-map' | 'shadow-volume';
+export type ShadowTechniqueKind = 'shadow-map' | 'shadow-volume' | 'soft-shadow-map';
 
 /** A light's technique and why. */
 export interface ShadowChoice {
@@ -31,7 +32,12 @@ export const AUTO_VOLUME_TRIANGLE_LIMIT = 20000;
 export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, stencilBits: number): ShadowChoice {
   const { light, casters } = shadow;
   const requested = light.shadow.technique;
-  if (requested === 'shadow-map' || requested === 'soft-shadow-map') return { technique: 'shadow-map', why: `${requested} requested by its shadow settings` };
+  if (requested === 'shadow-map') return { technique: 'shadow-map', why: 'shadow-map requested by its shadow settings' };
+  if (requested === 'soft-shadow-map') {
+    return light instanceof PointLight && !(light instanceof SpotLight)
+      ? { technique: 'shadow-map', why: 'soft-shadow-map requested, but a point light\'s cube map has no width map: hard PCF shadow' }
+      : { technique: 'soft-shadow-map', why: 'soft-shadow-map requested by its shadow settings' };
+  }
   const open = casters.find((c) => !c.shape.geometry.topology().closed);
   const problem = open
     ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`

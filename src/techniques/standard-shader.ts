@@ -76,6 +76,10 @@ export class StandardShader extends Shader {
     if (options.shadow) {
       const { gl } = this.resources.device;
       program.setTexture('uShadowMap', options.shadow.texture, options.shadow.kind === 'cube' ? gl.TEXTURE_CUBE_MAP : gl.TEXTURE_2D);
+      if (options.shadow.soft) {
+        program.setTexture('uShadowCasterDistance', options.shadow.soft.casterDistance);
+        program.setTexture('uShadowWidth', options.shadow.soft.width);
+      }
     }
     // A mirroring transform (negative determinant) flips the winding of front faces.
     const mirrored = mat4.determinant(item.worldMatrix) < 0;

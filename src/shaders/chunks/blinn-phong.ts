@@ -6,7 +6,7 @@
  * convention of glTF's KHR_lights_punctual).
  */
 export const blinnPhongChunk = /* glsl */ `
-// An orthographic viewer looks along −Z everywhere; a perspective one from the origin.
+// An orthographic viewer looks along -Z everywhere; a perspective one from the origin.
 uniform bool uOrthographic;
 uniform vec3 uAmbient;
 uniform vec3 uDiffuse;

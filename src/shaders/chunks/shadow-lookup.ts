@@ -10,15 +10,24 @@
  * outside it can be in their shadow.
  */
 export const shadowLookupChunk = /* glsl */ `
-#if defined(SHADOW_MAP_2D)
+#if defined(SHADOW_MAP_2D) || defined(SHADOW_MAP_SOFT)
 uniform highp sampler2DShadow uShadowMap;
-// View space → shadow-map texture coordinates and window depth (homogeneous).
+// View space -> shadow-map texture coordinates and window depth (homogeneous).
 uniform mat4 uShadowMatrix;
+#endif
+#if defined(SHADOW_MAP_SOFT)
+// Each caster texel's distance from the light, and the shadow-width map (section 3.4.3).
+uniform highp sampler2D uShadowCasterDistance;
+uniform highp sampler2D uShadowWidth;
+uniform float uShadowMaxWidth;
+uniform float uShadowLightSize;
+// Near and far of an orthographic map, to turn its window depth into distance along the light.
+uniform vec2 uShadowDepthRange;
 #elif defined(SHADOW_MAP_CUBE)
 uniform highp samplerCubeShadow uShadowMap;
-// View space → the cube's (world-aligned) frame around the light.
+// View space -> the cube's (world-aligned) frame around the light.
 uniform mat3 uShadowViewToCube;
-// The faces' projection: window depth = x − y / (distance along the major axis).
+// The faces' projection: window depth = x - y / (distance along the major axis).
 uniform vec2 uShadowDepthFromDistance;
 #endif
 // World units covered by one map texel: at unit distance from the light (perspective maps) or everywhere (orthographic).
@@ -51,7 +60,7 @@ float shadowVisibility(vec3 p, vec3 n) {
   vec3 a = abs(d);
   float major = max(a.x, max(a.y, a.z));
   float reference = uShadowDepthFromDistance.x - uShadowDepthFromDistance.y / major;
-  // Two directions across the lookup direction; one texel of a face at distance major is 2·major/size.
+  // Two directions across the lookup direction; one texel of a face at distance major is 2*major/size.
   vec3 u = normalize(cross(d, abs(d.y) < 0.9 * length(d) ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
   vec3 v = cross(normalize(d), u);
   float step_ = 2.0 * major / uShadowMapSize;
@@ -61,7 +70,23 @@ float shadowVisibility(vec3 p, vec3 n) {
       lit += texture(uShadowMap, vec4(d + u * o.x + v * o.y, reference));
     }
   }
+#elif defined(SHADOW_MAP_SOFT)
+  vec4 s = uShadowMatrix * vec4(q, 1.0);
+  vec3 c = s.xyz / s.w;
+  if (s.w <= 0.0 || c.x < 0.0 || c.x > 1.0 || c.y < 0.0 || c.y > 1.0 || c.z > 1.0) return 1.0;
+  float hard = texture(uShadowMap, c);
+  // Lit in the map means lit: single-sample soft shadows only soften inwards.
+  if (hard >= 1.0) return 1.0;
+  float caster = texture(uShadowCasterDistance, c.xy).r;
+  float receiver = uShadowPerspective ? distanceToLight : mix(uShadowDepthRange.x, uShadowDepthRange.y, c.z);
+  // How far inside the shadow the point is, and how wide the penumbra of an area light would be there.
+  float inside = texture(uShadowWidth, c.xy).r * uShadowMaxWidth * texel;
+  float penumbra = uShadowLightSize * max(receiver - caster, 0.0) / (uShadowPerspective ? max(caster, 1e-6) : 1.0);
+  float darkness = penumbra > 0.0 ? clamp(inside / penumbra, 0.0, 1.0) : 1.0;
+  return 1.0 - (1.0 - hard) * darkness;
 #endif
+#if defined(SHADOW_MAP_2D) || defined(SHADOW_MAP_CUBE)
   return lit / float(SHADOW_TAPS_PER_SIDE * SHADOW_TAPS_PER_SIDE);
+#endif
 }
 `;

@@ -32,7 +32,7 @@ void main() {
   alpha *= texel.a;
 #endif
   vec3 color = shadeBlinnPhong(vViewPosition, n, diffuse);
-#if defined(SHADOW_MAP_2D) || defined(SHADOW_MAP_CUBE)
+#if defined(SHADOW_MAP_2D) || defined(SHADOW_MAP_CUBE) || defined(SHADOW_MAP_SOFT)
   // Single-light passes only: all of the colour is the one light's.
   color *= shadowVisibility(vViewPosition, n);
 #endif
