@@ -1,6 +1,7 @@
 import { blinnPhongChunk } from './chunks/blinn-phong.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
 import { shadowLookupChunk } from './chunks/shadow-lookup.js';
+import { shadowedLightsChunk, shadowedLightsKey, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
 import { standardFragmentChunk } from './chunks/standard-fragment.js';
 import { standardVertexChunk } from './chunks/standard-vertex.js';
@@ -27,11 +28,13 @@ export interface StandardFeatures {
   readonly shadowMap: 'none' | '2d' | 'cube' | 'soft';
   /** PCF taps per side of the square filter grid (1–5). */
   readonly shadowTapsPerSide: number;
+  /** Full-shading passes: shadowed lights whose lookup is merged into this program (§6.5), in uniform order. */
+  readonly shadowedLights: readonly ShadowedLightFeature[];
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set. */
@@ -52,7 +55,8 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     SHADOW_MAP_2D: f.shadowMap === '2d',
     SHADOW_MAP_CUBE: f.shadowMap === 'cube',
     SHADOW_MAP_SOFT: f.shadowMap === 'soft',
-    SHADOW_TAPS_PER_SIDE: f.shadowTapsPerSide,
+    SHADOW_TAPS_PER_SIDE: f.shadowMap === 'none' ? false : f.shadowTapsPerSide,
+    SHADOWED_LIGHTS: f.shadowedLights.length > 0,
   };
   return composeProgram(
     standardFeatureKey(f),
@@ -64,6 +68,7 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
         { name: 'fragment-depth', source: fragmentDepthChunk },
         { name: 'blinn-phong', source: blinnPhongChunk },
         ...(f.shadowMap === 'none' ? [] : [{ name: 'shadow-lookup', source: shadowLookupChunk }]),
+        ...(f.shadowedLights.length === 0 ? [] : [{ name: 'shadowed-lights', source: shadowedLightsChunk(f.shadowedLights) }]),
         { name: 'standard-fragment', source: standardFragmentChunk },
       ],
     },

@@ -23,4 +23,6 @@ export interface FrameServices {
   readonly claimedLights: Set<Light>;
   /** Shadow maps of this frame by light, applied in the light's single-light pass to the shapes it shadows. */
   readonly shadowLookups: Map<Light, ShadowMapLookup>;
+  /** Shadow maps whose lookup the full-shading passes apply themselves (§6.5): these lights are not claimed. */
+  readonly mergedShadows: Map<Light, ShadowMapLookup>;
 }

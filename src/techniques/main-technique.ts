@@ -2,11 +2,16 @@
  * The main technique (§6.3.2): implicit in every frame, it draws the scene once with
  * the standard shading and every light no other technique claims.
  */
-import { color, depth } from './pass-declaration.js';
+import { color, depth, type PassResource } from './pass-declaration.js';
 import { Technique, type TechniqueFrame } from './technique.js';
 
 /** Requests the frame's main pass. */
 export class MainTechnique extends Technique {
+  /** `reads`: textures the main pass samples (shadow maps merged into its shading, §6.5). */
+  constructor(private readonly reads: readonly PassResource[] = []) {
+    super();
+  }
+
   /** @inheritdoc */
   get label(): string {
     return 'MainTechnique';
@@ -15,8 +20,10 @@ export class MainTechnique extends Technique {
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     frame.requestPass({
-      name: 'main', type: 'full-shading', writes: [color('replace'), depth()],
-      reason: 'draws the scene with the standard shading',
+      name: 'main', type: 'full-shading', reads: this.reads, writes: [color('replace'), depth()],
+      reason: this.reads.length === 0
+        ? 'draws the scene with the standard shading'
+        : `draws the scene with the standard shading, applying ${this.reads.filter((r) => r.kind === 'texture' && r.name.startsWith('shadow-map:')).length} merged shadow map(s) itself (§6.5)`,
     });
   }
 }

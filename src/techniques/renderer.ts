@@ -16,13 +16,15 @@ import type { Attribute } from '../scene/attribute.js';
 import type { Camera } from '../scene/camera.js';
 import { srgbToLinear } from '../scene/color.js';
 import { InvalidValueError } from '../scene/errors.js';
+import type { Light } from '../scene/light.js';
 import type { Material } from '../scene/material.js';
 import type { Scene } from '../scene/scene.js';
 import type { Shape } from '../scene/shape.js';
 import { ToonShading } from '../scene/surface-shading.js';
 import { Transform } from '../scene/transform.js';
 import { chooseDepthConvention, depthConvention, type DepthConvention, type DepthConventionName } from './depth-convention.js';
-import { DrawItemCollector } from './draw-item.js';
+import { DrawItemCollector, type DrawItem } from './draw-item.js';
+import type { ShadowMapLookup } from './shadow-lookup.js';
 import { Engine } from './engine.js';
 import { explainFrame, type OmissionNote } from './explain.js';
 import { fitsFloat32, largestMagnitude } from './float32-range.js';
@@ -30,7 +32,7 @@ import type { FrameServices } from './frame-services.js';
 import { inspect, type Inspection } from './inspection.js';
 import { MainTechnique } from './main-technique.js';
 import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport } from './multi-scene-renderer.js';
-import { colorModeOrder } from './pass-declaration.js';
+import { colorModeOrder, type PassResource } from './pass-declaration.js';
 import { passView, type ColorOutput } from './pass-view.js';
 import { RenderResources } from './render-resources.js';
 import { ShadowDeclarations, type ShadowedLight, type SkippedShadow } from './shadow-declarations.js';
@@ -67,7 +69,16 @@ export interface RendererOptions {
    * shader that evaluates it, or null to leave it to the built-in ones.
    */
   shaders?: readonly ShaderFactory[];
+  /**
+   * Apply shadow maps in the main pass's shading instead of a light pass per shadowed
+   * light (§6.5); default true. Up to four lights per frame are merged; shadow volumes
+   * always need their own light pass. Off only to measure the difference.
+   */
+  mergeShadowLookups?: boolean;
 }
+
+/** Most shadow maps merged into one shading program: each takes up to three texture units. */
+const MAX_MERGED_SHADOWS = 4;
 
 /** Makes the local technique for a surface-shading attribute, or null if it is not this factory's. */
 export type ShaderFactory = (attribute: Attribute, resources: RenderResources) => Shader | null;
@@ -126,6 +137,7 @@ export class Renderer {
   private readonly requestedDepth: DepthConventionName | undefined;
   private readonly customTechniques: readonly TechniqueFactory[];
   private readonly customShaders: readonly ShaderFactory[];
+  private readonly mergeShadows: boolean;
   private convention: { epoch: number; value: DepthConvention } | undefined;
   /** Formats the last frame's explanation when asked: most frames are never explained. */
   private lastExplanation: () => string = () => 'no frame rendered yet';
@@ -144,6 +156,7 @@ export class Renderer {
     this.requestedDepth = options.depthConvention;
     this.customTechniques = options.techniques ?? [];
     this.customShaders = options.shaders ?? [];
+    this.mergeShadows = options.mergeShadowLookups ?? true;
   }
 
   /** The depth convention in use on the current context (chosen again after a context restore). */
@@ -196,7 +209,7 @@ export class Renderer {
       const services: FrameServices = {
         resources: this.resources, view,
         shade: (item, pass, shading) => shaders.shade(item, view, pass, shading),
-        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(),
+        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(),
       };
       const { gl } = device;
       gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
@@ -231,9 +244,14 @@ export class Renderer {
     };
 
     let globalPasses: GlobalPassReport[] = [];
+    // Light passes add radiance, which is only right in linear light: not into sRGB values.
+    const lightPasses = declared.shadows.lights.length > 0;
     if (target) {
       const format = target.colorTextures[0]?.format;
-      if (scene.effects.length === 0 || format === 'srgba8') {
+      // rgba32f blends only with EXT_float_blend; without it blended passes go through the frame target.
+      const blends = lightPasses || declared.transparentShapes > 0;
+      const blendable = !(format === 'rgba8' && lightPasses) && !(format === 'rgba32f' && blends && !device.capabilities.floatBlend);
+      if ((scene.effects.length === 0 && blendable) || format === 'srgba8') {
         // A target that stores linear light gets it directly; a plain rgba8 one gets sRGB.
         const output: ColorOutput = format === 'rgba8' ? 'srgb' : 'linear';
         if (scene.effects.length === 0) renderScene(target, output);
@@ -243,7 +261,7 @@ export class Renderer {
         globalPasses = this.multiScene.evaluate(scene.effects, { kind: 'target', target }, convention.depthFormat, (into) => renderScene(into, 'linear'));
         outputNote = `draws into an sRGB frame target, then into "${target.label}"`;
       }
-    } else if (this.canvasMultisampled() && scene.effects.length === 0) {
+    } else if (this.canvasMultisampled() && scene.effects.length === 0 && !lightPasses) {
       // WebGL2 cannot resolve our single-sample frame into an antialiased canvas without
       // losing its samples, so the scene is drawn into the canvas itself.
       renderScene(null, 'srgb');
@@ -252,6 +270,7 @@ export class Renderer {
       const output: ChainOutput = { kind: 'canvas' };
       globalPasses = this.multiScene.evaluate(scene.effects, output, convention.depthFormat, (into) => renderScene(into, 'linear'));
       outputNote = `draws into an sRGB frame target (${convention.depthFormat} depth), then copies it to the canvas`;
+      if (lightPasses && this.canvasMultisampled()) outputNote += ' (single-sampled: shadowed lights add light passes, which need linear blending)';
     }
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
     this.resources.endFrame();
@@ -282,12 +301,23 @@ export class Renderer {
 
   /** The techniques the declared effects need, and nothing else. */
   private techniques(declared: DeclaredEffects, shadows: readonly { shadow: ShadowedLight; choice: ShadowChoice }[], services: FrameServices): Technique[] {
-    const techniques: Technique[] = [new MainTechnique()];
+    const shadowTechniques: Technique[] = [];
+    const mainReads: PassResource[] = [];
+    let mergedCount = 0;
     for (const { shadow, choice } of shadows) {
-      techniques.push(choice.technique === 'shadow-volume'
-        ? new ShadowVolumeTechnique(services, shadow, choice.why)
-        : new ShadowMapTechnique(services, shadow, choice.why, choice.technique === 'soft-shadow-map'));
+      if (choice.technique === 'shadow-volume') {
+        shadowTechniques.push(new ShadowVolumeTechnique(services, shadow, choice.why));
+        continue;
+      }
+      const soft = choice.technique === 'soft-shadow-map';
+      const merged = this.mergeShadows && mergedCount < MAX_MERGED_SHADOWS;
+      if (merged) {
+        mergedCount++;
+        mainReads.push(...ShadowMapTechnique.textures(shadow.light, soft));
+      }
+      shadowTechniques.push(new ShadowMapTechnique(services, shadow, choice.why, { soft, merged }));
     }
+    const techniques: Technique[] = [new MainTechnique(mainReads), ...shadowTechniques];
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
     for (const make of this.customTechniques) {
@@ -313,7 +343,8 @@ export class Renderer {
     const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
     const opaque = !colorWrite || colorWrite.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
     if (pass.type === 'full-shading') {
-      services.shade(item, pass, { opaque, excludedLights: services.claimedLights });
+      const merged = services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined;
+      services.shade(item, pass, merged ? { opaque, excludedLights: services.claimedLights, shadowedLights: merged } : { opaque, excludedLights: services.claimedLights });
     } else if (pass.type === 'single-light' && pass.declaration.light) {
       const light = pass.declaration.light;
       const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
@@ -321,6 +352,16 @@ export class Renderer {
     } else {
       throw new TypeError(`${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`);
     }
+  }
+
+  /** The merged shadow maps of the lights whose shadow `item` receives, or undefined for none. */
+  private mergedShadowsOf(item: DrawItem, services: FrameServices): Map<Light, ShadowMapLookup> | undefined {
+    let result: Map<Light, ShadowMapLookup> | undefined;
+    for (const light of item.shadowedBy) {
+      const lookup = services.mergedShadows.get(light);
+      if (lookup) (result ??= new Map()).set(light, lookup);
+    }
+    return result;
   }
 
   /**

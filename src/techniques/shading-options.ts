@@ -17,4 +17,9 @@ export interface ShadingOptions {
   readonly faces?: 'both' | 'front' | 'back';
   /** Single-light passes: the light's shadow map, for a shape that receives its shadow. */
   readonly shadow?: ShadowMapLookup;
+  /**
+   * Full-shading passes: lights whose shadow lookup is merged into this pass (§6.5),
+   * with their maps — only lights whose shadow the shape receives.
+   */
+  readonly shadowedLights?: ReadonlyMap<Light, ShadowMapLookup>;
 }

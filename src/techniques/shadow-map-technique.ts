@@ -22,7 +22,7 @@ import { composeShadowDepthProgram, shadowDepthProgramKey } from '../shaders/sha
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
 import { fitLightFrustum, lightModelViewProjection, type LightFrustum } from './light-frustum.js';
-import { color, depth, texture } from './pass-declaration.js';
+import { color, depth, texture, type PassResource } from './pass-declaration.js';
 import type { PassView } from './pass-view.js';
 import type { ShadowedLight } from './shadow-declarations.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
@@ -46,11 +46,24 @@ export class ShadowMapTechnique extends Technique {
 
   private widthPass = '';
 
-  /** `why` says why this technique was chosen for the light, for `explain()`; `soft` adds the width map. */
-  constructor(
-    private readonly services: FrameServices, private readonly shadow: ShadowedLight, private readonly why: string, private readonly soft = false,
-  ) {
+  private readonly soft: boolean;
+  private readonly merged: boolean;
+
+  /**
+   * `why` says why this technique was chosen for the light, for `explain()`; `soft`
+   * adds the width map; `merged` leaves the light in the main pass, which applies the
+   * lookup itself (§6.5), instead of adding it in a light pass of its own.
+   */
+  constructor(private readonly services: FrameServices, private readonly shadow: ShadowedLight, private readonly why: string, options: { soft?: boolean; merged?: boolean } = {}) {
     super();
+    this.soft = options.soft ?? false;
+    this.merged = options.merged ?? false;
+  }
+
+  /** The textures this technique's light pass reads, which a merged main pass must read instead. */
+  static textures(light: Light, soft: boolean): PassResource[] {
+    const name = light.label();
+    return soft ? [texture(`shadow-map:${name}`), texture(`shadow-width:${name}`)] : [texture(`shadow-map:${name}`)];
   }
 
   /** @inheritdoc */
@@ -69,8 +82,16 @@ export class ShadowMapTechnique extends Technique {
     const { mapSize, filterTaps, slopeBias } = light.shadow;
     const tapsPerSide = Math.sqrt(filterTaps);
     const frustum = fitLightFrustum(instance, casters.map((c) => c.bounds), receivers.map((r) => r.bounds), mapSize, tapsPerSide);
-    // No receiver lies where a caster could shadow it: the light stays in the main pass.
-    if (!frustum) return;
+    // No receiver lies where a caster could shadow it: the light stays in the main pass,
+    // and a merged main pass, which reads the map, gets it declared but not drawn.
+    if (!frustum) {
+      if (this.merged) {
+        for (const t of ShadowMapTechnique.textures(light, this.soft)) {
+          frame.requestPass({ name: `${t.kind === 'texture' ? t.name : ''}:empty`, type: 'geometry-only', writes: [t], reason: 'no receiver lies where a caster could shadow it: nothing to draw' });
+        }
+      }
+      return;
+    }
     this.frustum = frustum;
     const kind = frustum.kind === 'cube' ? 'cube' : this.soft ? 'soft' : '2d';
     this.signature = [
@@ -80,8 +101,12 @@ export class ShadowMapTechnique extends Technique {
     const acquired = this.services.resources.shadowMaps.acquire(light, kind, mapSize, this.signature);
     this.storage = acquired.storage;
     this.current = acquired.current;
-    this.services.claimedLights.add(light);
-    this.services.shadowLookups.set(light, this.lookup(frustum, tapsPerSide));
+    if (this.merged) {
+      this.services.mergedShadows.set(light, this.lookup(frustum, tapsPerSide));
+    } else {
+      this.services.claimedLights.add(light);
+      this.services.shadowLookups.set(light, this.lookup(frustum, tapsPerSide));
+    }
 
     const name = light.label();
     const map = texture(`shadow-map:${name}`);
@@ -94,7 +119,8 @@ export class ShadowMapTechnique extends Technique {
         name: passName, type: 'geometry-only', writes: [map],
         reason: this.current
           ? 'reused: the light, its frustum and its casters are unchanged since the map was rendered'
-          : `renders the depth of ${casterCount} into a ${mapSize}² ${frustum.kind === 'cube' ? 'cube face' : 'map'} (${describeFrustum(frustum)})`,
+          : `renders the depth of ${casterCount} into a ${mapSize}² ${frustum.kind === 'cube' ? 'cube face' : 'map'} (${describeFrustum(frustum)})`
+            + (this.merged && index === faces.length - 1 ? `; the main pass applies it to ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} itself (merged, §6.5; ${this.why})` : ''),
       });
     });
     const reads = [depth(), map];
@@ -107,6 +133,7 @@ export class ShadowMapTechnique extends Technique {
       });
       reads.push(width);
     }
+    if (this.merged) return;
     this.lightPass = `shadow-light:${name}`;
     const filter = kind === 'soft' ? `soft, light size ${light.shadow.lightSize}` : `${filterTaps}-tap PCF`;
     frame.requestPass({

@@ -6,7 +6,9 @@
  */
 import { mat3, mat4 } from 'gl-matrix';
 import { composeStandardProgram, standardFeatureKey, type StandardFeatures } from '../shaders/standard-program.js';
+import type { GpuProgram, UniformValue } from '../gl/program.js';
 import type { DrawItem } from './draw-item.js';
+import type { ShadowMapLookup } from './shadow-lookup.js';
 import { packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
 import type { PassView } from './pass-view.js';
 import type { RenderResources } from './render-resources.js';
@@ -14,6 +16,24 @@ import { Shader } from './shader.js';
 import type { ShadingOptions } from './shading-options.js';
 
 const noLight = new Float32Array(3);
+
+/** A light of the item whose shadow lookup is merged into the full-shading program. */
+interface ShadowedViewLight {
+  readonly light: ViewLight;
+  readonly lookup: ShadowMapLookup;
+}
+
+/** The suffixed light uniforms of merged light `j` (see shaders/chunks/shadowed-lights.ts). */
+function shadowedLightUniforms({ light }: ShadowedViewLight, j: number): Record<string, UniformValue> {
+  const values: Record<string, UniformValue> = { [`uShadowedColor_${j}`]: light.radiance };
+  if (light.kind === 'directional' || light.kind === 'spot') values[`uShadowedDirection_${j}`] = light.direction;
+  if (light.kind === 'point' || light.kind === 'spot') {
+    values[`uShadowedPosition_${j}`] = light.position;
+    values[`uShadowedRange_${j}`] = light.range;
+  }
+  if (light.kind === 'spot') values[`uShadowedCone_${j}`] = [light.cosOuter, light.cosInner];
+  return values;
+}
 
 /** Draws draw items with the standard program for their feature set. */
 export class StandardShader extends Shader {
@@ -36,7 +56,7 @@ export class StandardShader extends Shader {
   /** Draws `item` with extra uniforms (for shaders built on the standard program). */
   protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, number>): void {
     const { material, shape } = item;
-    const lights = this.lightsFor(item.lights, options);
+    const { lights, shadowed } = this.split(item.lights, options);
     // An image still loading has no GPU texture yet: the shape is drawn without it.
     const texture = item.texture && shape.geometry.uvs ? this.resources.textures.get(item.texture) : null;
     const features: StandardFeatures = {
@@ -52,6 +72,7 @@ export class StandardShader extends Shader {
       normals: shape.geometry.normals !== undefined,
       shadowMap: options.shadow?.kind ?? 'none',
       shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
+      shadowedLights: shadowed.map(({ light, lookup }) => ({ light: light.kind as 'directional' | 'point' | 'spot', map: lookup.kind, tapsPerSide: lookup.tapsPerSide })),
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features));
     program.use();
@@ -69,18 +90,14 @@ export class StandardShader extends Shader {
       uShininess: material.shininess,
       uEmissive: single ? noLight : material.linearEmissive(),
       uAlpha: material.alpha,
-      ...(options.shadow ? options.shadow.uniforms(view) : {}),
       ...uniforms,
     });
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
-    if (options.shadow) {
-      const { gl } = this.resources.device;
-      program.setTexture('uShadowMap', options.shadow.texture, options.shadow.kind === 'cube' ? gl.TEXTURE_CUBE_MAP : gl.TEXTURE_2D);
-      if (options.shadow.soft) {
-        program.setTexture('uShadowCasterDistance', options.shadow.soft.casterDistance);
-        program.setTexture('uShadowWidth', options.shadow.soft.width);
-      }
-    }
+    if (options.shadow) this.bindShadow(program, options.shadow, view, '');
+    shadowed.forEach((entry, j) => {
+      this.bindShadow(program, entry.lookup, view, `_${j}`);
+      program.set(shadowedLightUniforms(entry, j));
+    });
     // A mirroring transform (negative determinant) flips the winding of front faces.
     const mirrored = mat4.determinant(item.worldMatrix) < 0;
     const { device } = this.resources;
@@ -92,6 +109,33 @@ export class StandardShader extends Shader {
       device.state.pop();
     }
     this.resources.countDraw(shape.geometry.triangleCount);
+  }
+
+  private bindShadow(program: GpuProgram, lookup: ShadowMapLookup, view: PassView, suffix: string): void {
+    const values = lookup.uniforms(view);
+    if (suffix === '') program.set(values);
+    else for (const name in values) program.set({ [`${name}${suffix}`]: values[name]! });
+    const { gl } = this.resources.device;
+    program.setTexture(`uShadowMap${suffix}`, lookup.texture, lookup.kind === 'cube' ? gl.TEXTURE_CUBE_MAP : gl.TEXTURE_2D);
+    if (lookup.soft) {
+      program.setTexture(`uShadowCasterDistance${suffix}`, lookup.soft.casterDistance);
+      program.setTexture(`uShadowWidth${suffix}`, lookup.soft.width);
+    }
+  }
+
+  /** The lights packed into the program's arrays, and the merged shadowed ones apart (§6.5). */
+  private split(lights: readonly ViewLight[], options: ShadingOptions): { lights: LightUniforms; shadowed: readonly ShadowedViewLight[] } {
+    const merged = options.shadowedLights;
+    if (!merged || merged.size === 0 || options.singleLight) return { lights: this.lightsFor(lights, options), shadowed: [] };
+    const shadowed: ShadowedViewLight[] = [];
+    const rest: ViewLight[] = [];
+    for (const l of lights) {
+      const lookup = l.kind === 'ambient' ? undefined : merged.get(l.light);
+      if (lookup) shadowed.push({ light: l, lookup });
+      else rest.push(l);
+    }
+    if (shadowed.length === 0) return { lights: this.lightsFor(lights, options), shadowed };
+    return { lights: this.lightsFor(rest, options), shadowed };
   }
 
   private lightsFor(lights: readonly ViewLight[], options: ShadingOptions): LightUniforms {

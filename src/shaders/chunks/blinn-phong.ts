@@ -55,31 +55,50 @@ vec3 blinnPhongTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 diffuse) {
   return radiance * (diffuse * nl + uSpecular * spec);
 }
 
+vec3 directionalTerm(vec3 n, vec3 v, vec3 direction, vec3 radiance, vec3 diffuse) {
+  return blinnPhongTerm(n, v, -direction, radiance, diffuse);
+}
+
+vec3 pointTerm(vec3 p, vec3 n, vec3 v, vec3 position, vec3 radiance, float range, vec3 diffuse) {
+  vec3 d = position - p;
+  float dist = length(d);
+  float atten = rangeWindow(dist, range) / max(dist * dist, 1e-8);
+  return blinnPhongTerm(n, v, d / dist, radiance * atten, diffuse);
+}
+
+vec3 spotTerm(vec3 p, vec3 n, vec3 v, vec3 position, vec3 direction, vec3 radiance, float range, vec2 cone, vec3 diffuse) {
+  vec3 d = position - p;
+  float dist = length(d);
+  vec3 l = d / dist;
+  float atten = smoothstep(cone.x, cone.y, dot(-l, direction)) * rangeWindow(dist, range) / max(dist * dist, 1e-8);
+  return blinnPhongTerm(n, v, l, radiance * atten, diffuse);
+}
+
+#ifdef SHADOWED_LIGHTS
+// Lights whose shadow lookup is merged into this pass (section 6.5), each with its own map; defined after the lookups.
+vec3 shadowedLights(vec3 p, vec3 n, vec3 v, vec3 diffuse);
+#endif
+
 vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 diffuse) {
   vec3 v = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p);
   vec3 color = uEmissive + uAmbient * diffuse;
 #if NUM_DIRECTIONAL_LIGHTS > 0
   for (int i = 0; i < NUM_DIRECTIONAL_LIGHTS; i++) {
-    color += blinnPhongTerm(n, v, -uDirectionalDirection[i], uDirectionalColor[i], diffuse);
+    color += directionalTerm(n, v, uDirectionalDirection[i], uDirectionalColor[i], diffuse);
   }
 #endif
 #if NUM_POINT_LIGHTS > 0
   for (int i = 0; i < NUM_POINT_LIGHTS; i++) {
-    vec3 d = uPointPosition[i] - p;
-    float dist = length(d);
-    float atten = rangeWindow(dist, uPointRange[i]) / max(dist * dist, 1e-8);
-    color += blinnPhongTerm(n, v, d / dist, uPointColor[i] * atten, diffuse);
+    color += pointTerm(p, n, v, uPointPosition[i], uPointColor[i], uPointRange[i], diffuse);
   }
 #endif
 #if NUM_SPOT_LIGHTS > 0
   for (int i = 0; i < NUM_SPOT_LIGHTS; i++) {
-    vec3 d = uSpotPosition[i] - p;
-    float dist = length(d);
-    vec3 l = d / dist;
-    float cone = smoothstep(uSpotCone[i].x, uSpotCone[i].y, dot(-l, uSpotDirection[i]));
-    float atten = cone * rangeWindow(dist, uSpotRange[i]) / max(dist * dist, 1e-8);
-    color += blinnPhongTerm(n, v, l, uSpotColor[i] * atten, diffuse);
+    color += spotTerm(p, n, v, uSpotPosition[i], uSpotDirection[i], uSpotColor[i], uSpotRange[i], uSpotCone[i], diffuse);
   }
+#endif
+#ifdef SHADOWED_LIGHTS
+  color += shadowedLights(p, n, v, diffuse);
 #endif
   return color;
 }

@@ -1,0 +1,52 @@
+/**
+ * Shadow lookups merged into the shading pass (§6.5): instead of a single-light pass
+ * per shadowed light, the full-shading program adds each shadowed light itself, times
+ * its own shadow lookup. GLSL ES 3.00 indexes sampler arrays only with constant
+ * expressions, so every shadowed light gets its own uniforms and lookup function:
+ * the shadow-lookup chunk instantiated with suffixed names and its own defines.
+ */
+import { shadowLookupChunk } from './shadow-lookup.js';
+
+/** One merged shadowed light as the program sees it. */
+export interface ShadowedLightFeature {
+  readonly light: 'directional' | 'point' | 'spot';
+  readonly map: '2d' | 'cube' | 'soft';
+  readonly tapsPerSide: number;
+}
+
+/** The key part of a list of merged lights, e.g. `d2d3,ssoft1`. */
+export function shadowedLightsKey(lights: readonly ShadowedLightFeature[]): string {
+  return lights.map((l) => `${l.light[0]}${l.map}${l.tapsPerSide}`).join(',');
+}
+
+const mapDefine = { '2d': 'SHADOW_MAP_2D', cube: 'SHADOW_MAP_CUBE', soft: 'SHADOW_MAP_SOFT' } as const;
+
+/** The uniform of merged light `index` that the lookup chunk calls `name` (e.g. `uShadowMap` → `uShadowMap_0`). */
+export function shadowedUniform(name: string, index: number): string {
+  return `${name}_${index}`;
+}
+
+/** GLSL for the merged lights: per light its uniforms and lookup, then `shadowedLights()`. */
+export function shadowedLightsChunk(lights: readonly ShadowedLightFeature[]): string {
+  const parts: string[] = [];
+  const terms: string[] = [];
+  lights.forEach((l, j) => {
+    const define = mapDefine[l.map];
+    const lookup = shadowLookupChunk
+      .replace(/\b(uShadow\w*)\b/g, (name) => shadowedUniform(name, j))
+      .replace(/\bshadowVisibility\b/g, `shadowVisibility_${j}`);
+    parts.push(`#define ${define}`, `#define SHADOW_TAPS_PER_SIDE ${l.tapsPerSide}`, lookup, `#undef ${define}`, '#undef SHADOW_TAPS_PER_SIDE');
+    const u = (name: string) => shadowedUniform(name, j);
+    parts.push(`uniform vec3 ${u('uShadowedColor')};`);
+    if (l.light !== 'point') parts.push(`uniform vec3 ${u('uShadowedDirection')};`);
+    if (l.light !== 'directional') parts.push(`uniform vec3 ${u('uShadowedPosition')};`, `uniform float ${u('uShadowedRange')};`);
+    if (l.light === 'spot') parts.push(`uniform vec2 ${u('uShadowedCone')};`);
+    const term = l.light === 'directional'
+      ? `directionalTerm(n, v, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, diffuse)`
+      : l.light === 'point'
+        ? `pointTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedColor')}, ${u('uShadowedRange')}, diffuse)`
+        : `spotTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, ${u('uShadowedRange')}, ${u('uShadowedCone')}, diffuse)`;
+    terms.push(`  color += ${term} * shadowVisibility_${j}(p, n);`);
+  });
+  return [...parts, 'vec3 shadowedLights(vec3 p, vec3 n, vec3 v, vec3 diffuse) {', '  vec3 color = vec3(0.0);', ...terms, '  return color;', '}', ''].join('\n');
+}
