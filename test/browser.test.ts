@@ -1,12 +1,14 @@
 /**
  * The library in a real browser (Chromium, WebGL2 on SwiftShader, via puppeteer):
- * the demos render a lit scene, the browser and headless-gl agree on the same scene
- * file, and a lost context comes back with the same image. Needs an X display for the
- * headless-gl half: run under xvfb-run (scripts/run-tests.mjs does).
+ * the demos render a lit scene, the shadows page darkens the floor where a caster hides
+ * the sun, the browser and headless-gl agree on the same scene file, and a lost context
+ * comes back with the same image. Needs an X display for the headless-gl half: run
+ * under xvfb-run (scripts/run-tests.mjs does).
  */
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
+import { mat4, vec4 } from 'gl-matrix';
 import { PNG } from 'pngjs';
 import type { Page } from 'puppeteer-core';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
@@ -278,4 +280,160 @@ describe('effect demos in Chromium', () => {
       await page.close();
     });
   }
+});
+
+describe('the shadows demo in Chromium', () => {
+  const viewport = { width: 640, height: 480 };
+  const bare = '.bare .overlay, .bare .controls, .bare pre.explain { visibility: hidden; }';
+
+  /** Opens the page with the animation stopped at t = 0, so every measured frame shows the same scene. */
+  async function openStill(): Promise<{ page: Page; problems: PageProblems }> {
+    const opened = await open('/shadows/', viewport);
+    await waitForFrames(opened.page, 2);
+    await opened.page.click('input[name="animate"]');
+    await opened.page.evaluate(() => { window.effectgraphShadowsDemo!.seconds = 0; });
+    await opened.page.addStyleTag({ content: bare });
+    await waitForFrames(opened.page, 2);
+    return opened;
+  }
+
+  /**
+   * Where, in canvas pixels (top row first), the sun's shadow of the rook's top-face centre
+   * falls on the floor (y = 0), and a control point of open, sunlit floor beside it:
+   * the shadow point moved 1.5 units across the sun's direction, away from the pieces.
+   */
+  async function floorPoints(page: Page): Promise<{ shadow: [number, number]; control: [number, number] }> {
+    const s = await page.evaluate(() => {
+      const { camera, device } = window.effectgraphDemo!;
+      const { sun, rook } = window.effectgraphShadowsDemo!;
+      return {
+        view: Array.from(camera.viewMatrix()), projection: Array.from(camera.projectionMatrix(device.width / device.height)),
+        width: device.width, height: device.height, direction: [...sun.direction], top: [...rook.top],
+      };
+    });
+    const [dx, dy, dz] = s.direction as [number, number, number];
+    const [tx, ty, tz] = s.top as [number, number, number];
+    const t = ty / -dy;
+    const shadow = [tx + t * dx, 0, tz + t * dz] as const;
+    const across = Math.hypot(dx, dz);
+    const control = [shadow[0] + (1.5 * dz) / across, 0, shadow[2] - (1.5 * dx) / across] as const;
+    const viewProjection = mat4.multiply(mat4.create(), s.projection as unknown as mat4, s.view as unknown as mat4);
+    const toPixel = (p: readonly number[]): [number, number] => {
+      const clip = vec4.transformMat4(vec4.create(), [p[0]!, p[1]!, p[2]!, 1], viewProjection);
+      const [x, y] = [clip[0]! / clip[3]!, clip[1]! / clip[3]!];
+      assert.ok(Math.abs(x) < 0.9 && Math.abs(y) < 0.9, `floor point (${p.map((c) => c.toFixed(2)).join(', ')}) is inside the view (NDC ${x.toFixed(2)}, ${y.toFixed(2)})`);
+      return [Math.round(((x + 1) / 2) * s.width), Math.round(((1 - y) / 2) * s.height)];
+    };
+    return { shadow: toPixel(shadow), control: toPixel(control) };
+  }
+
+  /** Mean luminance (Rec. 709 weights on the 8-bit values) of the 9×9 pixels around `at`, overlays hidden. */
+  async function brightness(page: Page, at: readonly [number, number][]): Promise<number[]> {
+    await page.evaluate(() => document.body.classList.add('bare'));
+    const shot = await canvasScreenshot(page);
+    await page.evaluate(() => document.body.classList.remove('bare'));
+    return at.map(([cx, cy]) => {
+      let sum = 0;
+      for (let y = cy - 4; y <= cy + 4; y++) {
+        for (let x = cx - 4; x <= cx + 4; x++) {
+          const i = (y * shot.width + x) * 4;
+          sum += 0.2126 * shot.data[i]! + 0.7152 * shot.data[i + 1]! + 0.0722 * shot.data[i + 2]!;
+        }
+      }
+      return sum / 81;
+    });
+  }
+
+  /** Toggles a control of the page's form and waits until frames show the change. */
+  async function choose(page: Page, selector: string): Promise<void> {
+    await page.click(selector);
+    await waitForFrames(page, 2);
+  }
+
+  test('/shadows/ shadows both lights, names the technique of each, shows fps, ms and draws, and passes the map settings on', { timeout: 90_000 }, async () => {
+    // Wider than the other checks, so the page's screenshot shows the scene around the controls.
+    const { page, problems } = await open('/shadows/', { width: 1024, height: 680 });
+    await waitForFrames(page, 5);
+    await page.screenshot({ path: join(outputDir, 'shadows-page.png') });
+    const lights = ['SpotLight "spot"', 'DirectionalLight "sun"'];
+    const auto = await page.$eval('#explain', (e) => e.textContent ?? '');
+    for (const light of lights) {
+      const by = new RegExp(`^\\d+\\. shadow-light:${light} \\[single-light\\] by (\\S+)`, 'm').exec(auto)?.[1];
+      console.log(`/shadows/ (auto): ${light}'s shadow drawn by ${by}`);
+      assert.ok(by, `the explanation names the technique that adds ${light} with its shadow`);
+    }
+    await page.waitForFunction(() => /\d+ fps · [\d.]+ ms · .* \d+ draws/.test(document.getElementById('info')!.textContent ?? ''), { timeout: 20_000 });
+    console.log(`/shadows/: info line "${await page.$eval('#info', (e) => e.textContent)}"`);
+
+    await page.click('input[name="technique"][value="shadow-map"]');
+    await waitForFrames(page, 2);
+    const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
+    const ran = [...explain.matchAll(/^\d+\. (\S+ ?\S*) \[/gm)].map((m) => m[1]);
+    console.log(`/shadows/ (shadow-map): passes ${ran.join(', ')}`);
+    for (const light of lights) {
+      assert.match(explain, new RegExp(`shadow-map:${light} \\[geometry-only\\] by ShadowMapTechnique`), `a shadow-map pass for ${light}`);
+      assert.match(explain, new RegExp(`${light}.*into a 2048² map`), `${light}'s map has the default size`);
+      assert.match(explain, new RegExp(`${light}.*(applies it|shadowed on).*9-tap PCF`), `${light}'s lookup filters with the default taps`);
+    }
+
+    await page.select('select[name="mapSize"]', '1024');
+    await page.select('select[name="filterTaps"]', '25');
+    await waitForFrames(page, 2);
+    const changed = await page.$eval('#explain', (e) => e.textContent ?? '');
+    assert.match(changed, /DirectionalLight "sun".*into a 1024² map/, 'the map size reaches the sun');
+    assert.match(changed, /DirectionalLight "sun".*(applies it|shadowed on).*25-tap PCF/, 'the filter size reaches the sun');
+
+    const background = await page.evaluate(() => [...window.effectgraphDemo!.scene.background]);
+    const figures = sceneFigures((await canvasScreenshot(page)).data, background);
+    console.log(`/shadows/: ${(100 * figures.coverage).toFixed(1)} % non-background, ${figures.hues} hues, spread ${figures.shadingSpread.toFixed(0)}`);
+    assert.ok(figures.coverage > 0.3, 'the scene fills the view');
+    assertNoProblems(problems);
+    await page.close();
+  });
+
+  test('the floor behind the rook, away from the sun, is darker with the sun\'s shadow than without it', { timeout: 90_000 }, async () => {
+    const { page, problems } = await openStill();
+    const points = await floorPoints(page);
+    const [shadowOn, controlOn] = await brightness(page, [points.shadow, points.control]);
+    await choose(page, 'input[name="sunShadow"]');
+    const without = await page.$eval('#explain', (e) => e.textContent ?? '');
+    assert.doesNotMatch(without, /shadow-map:DirectionalLight "sun"/, 'without its roles the sun has no shadow pass');
+    const [shadowOff, controlOff] = await brightness(page, [points.shadow, points.control]);
+    console.log(`sun shadow at pixel ${points.shadow.join(',')}: luminance ${shadowOn!.toFixed(1)} with, ${shadowOff!.toFixed(1)} without (ratio ${(shadowOn! / shadowOff!).toFixed(3)}); ` +
+      `sunlit control at ${points.control.join(',')}: ${controlOn!.toFixed(1)} with, ${controlOff!.toFixed(1)} without`);
+    assert.ok(shadowOn! < 0.75 * shadowOff!, `the shadowed floor is darker than 75 % of the unshadowed floor (${shadowOn!.toFixed(1)} vs ${shadowOff!.toFixed(1)})`);
+    assert.ok(Math.abs(controlOn! - controlOff!) <= 0.03 * controlOff!, `the sunlit floor beside it keeps its brightness within 3 % (${controlOn!.toFixed(1)} vs ${controlOff!.toFixed(1)})`);
+    assertNoProblems(problems);
+    await page.close();
+  });
+
+  test('each technique either draws the sun\'s shadow or says on the page why not, and the page recovers', { timeout: 120_000 }, async () => {
+    const { page, problems } = await openStill();
+    const points = await floorPoints(page);
+    await choose(page, 'input[name="sunShadow"]');
+    const [unshadowed] = await brightness(page, [points.shadow]);
+    await choose(page, 'input[name="sunShadow"]');
+    for (const technique of ['shadow-map', 'shadow-volume', 'soft-shadow-map', 'auto', 'shadow-map']) {
+      await choose(page, `input[name="technique"][value="${technique}"]`);
+      const state = await page.evaluate(() => ({
+        error: window.effectgraphShadowsDemo!.renderError,
+        explain: document.getElementById('explain')!.textContent ?? '',
+        failedShown: document.getElementById('explain')!.classList.contains('failed'),
+      }));
+      if (state.error !== null) {
+        console.log(`technique ${technique}: render failed, shown on the page: ${state.error}`);
+        assert.ok(state.failedShown && state.explain.includes(state.error), 'the error is shown in the explanation box');
+        assert.notEqual(technique, 'shadow-map', 'the shadow map renders');
+        continue;
+      }
+      const [shadowed] = await brightness(page, [points.shadow]);
+      const by = /shadow-light:DirectionalLight "sun" \[[^\]]+\] by (\S+)/.exec(state.explain)?.[1] ?? /by (\S+) for DirectionalLight "sun"/.exec(state.explain)?.[1] ?? '(no technique named)';
+      const choice = /^shadow: DirectionalLight "sun" .*$/m.exec(state.explain)?.[0];
+      console.log(`technique ${technique}: sun's shadow drawn by ${by}${choice ? ` (explain: "${choice}")` : ''}; luminance ${shadowed!.toFixed(1)} vs ${unshadowed!.toFixed(1)} unshadowed (ratio ${(shadowed! / unshadowed!).toFixed(3)})`);
+      assert.ok(!state.failedShown, 'no stale error is shown after a frame that rendered');
+      assert.ok(shadowed! < 0.75 * unshadowed!, `with ${technique} the floor behind the rook is in shadow (${shadowed!.toFixed(1)} vs ${unshadowed!.toFixed(1)})`);
+    }
+    assertNoProblems(problems);
+    await page.close();
+  });
 });

@@ -17,9 +17,12 @@ export function stage(): SceneNode[] {
   ];
 }
 
-/** A shape standing on the floor at (x, z), raised by `lift`; `extra` nodes (attributes) apply to it alone. */
+/**
+ * A shape standing on the floor at (x, z), raised by `lift`; `extra` nodes (attributes,
+ * or a transform that turns it in place) apply to it alone, after the placement.
+ */
 export function standing(mesh: Mesh, x: number, z: number, lift: number, material: MaterialOptions, ...extra: SceneNode[]): Group {
-  return new Group([...extra, Transform.translate(x, lift, z), new Shape(mesh, { material })]);
+  return new Group([Transform.translate(x, lift, z), ...extra, new Shape(mesh, { material })]);
 }
 
 /** The showcase's meshes. */

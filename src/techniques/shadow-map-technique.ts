@@ -111,6 +111,7 @@ export class ShadowMapTechnique extends Technique {
     const name = light.label();
     const map = texture(`shadow-map:${name}`);
     const casterCount = `${casters.length} caster instance${casters.length === 1 ? '' : 's'}`;
+    const filter = kind === 'soft' ? `soft, light size ${light.shadow.lightSize}` : `${filterTaps}-tap PCF`;
     const faces = frustum.kind === 'cube' ? cubeFaces.map((f) => `:${f}`) : [''];
     faces.forEach((face, index) => {
       const passName = `shadow-map:${name}${face}`;
@@ -120,7 +121,7 @@ export class ShadowMapTechnique extends Technique {
         reason: this.current
           ? 'reused: the light, its frustum and its casters are unchanged since the map was rendered'
           : `renders the depth of ${casterCount} into a ${mapSize}² ${frustum.kind === 'cube' ? 'cube face' : 'map'} (${describeFrustum(frustum)})`
-            + (this.merged && index === faces.length - 1 ? `; the main pass applies it to ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} itself (merged, §6.5; ${this.why})` : ''),
+            + (this.merged && index === faces.length - 1 ? `; the main pass applies it to ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} itself (${filter}; merged, §6.5; ${this.why})` : ''),
       });
     });
     const reads = [depth(), map];
@@ -135,7 +136,6 @@ export class ShadowMapTechnique extends Technique {
     }
     if (this.merged) return;
     this.lightPass = `shadow-light:${name}`;
-    const filter = kind === 'soft' ? `soft, light size ${light.shadow.lightSize}` : `${filterTaps}-tap PCF`;
     frame.requestPass({
       name: this.lightPass, type: 'single-light', light, reads, writes: [color('add')],
       reason: `adds ${name}, shadowed on ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} by ${casterCount} (${filter}; ${this.why})`,
