@@ -10,12 +10,14 @@ import type { ActivePass } from './technique.js';
 /** The frame's shared services: caches, shading, the camera's view. */
 export interface FrameServices {
   readonly resources: RenderResources;
-  /** Draws an item in a pass with the local technique responsible for it (§6.4). */
+  /** Draws an item in a pass with the local technique responsible for it (§6.4), in the pass's view. */
   shade(item: DrawItem, pass: ActivePass, options: ShadingOptions): void;
   /** The camera's view of the frame target. */
   readonly view: PassView;
   /** Draw items for the camera's view. */
   readonly items: DrawItemCollector;
+  /** Draw items for another view of the frame (a reflected camera), one collector per view. */
+  itemsFor(view: PassView): DrawItemCollector;
   /**
    * Lights that techniques add in single-light passes of their own (shadowed lights,
    * §6.3.1); the main pass leaves them out.

@@ -6,6 +6,7 @@
  */
 import type { Attribute } from '../scene/attribute.js';
 import type { Light } from '../scene/light.js';
+import type { PassView } from './pass-view.js';
 
 /** How a shader decides whether it applies in a pass (§6.4). */
 export type PassType = 'full-shading' | 'single-light' | 'geometry-only' | 'non-shading';
@@ -69,6 +70,8 @@ export interface PassDeclaration {
   readonly writes?: readonly PassResource[];
   /** Why the pass runs, in words, for `explain()`. */
   readonly reason?: string;
+  /** The view the pass renders (a mirror's reflected camera); default the frame's camera. */
+  readonly view?: PassView;
   /** Attributes the pass puts in effect at the root, before the scene's (§6.3.2 extra attributes). */
   readonly attributes?: readonly Attribute[];
   /**

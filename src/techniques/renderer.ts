@@ -22,6 +22,11 @@ import type { Scene } from '../scene/scene.js';
 import type { Shape } from '../scene/shape.js';
 import { ToonShading } from '../scene/surface-shading.js';
 import { Transform } from '../scene/transform.js';
+import { Facet } from '../scene/facet.js';
+import type { PlanarMirror } from '../scene/mirror.js';
+import type { Color4 } from '../scene/color.js';
+import { mat4 } from 'gl-matrix';
+import { mirrorStencil, StencilMirrorTechnique, type MirrorInstance } from './stencil-mirror-technique.js';
 import { chooseDepthConvention, depthConvention, type DepthConvention, type DepthConventionName } from './depth-convention.js';
 import { DrawItemCollector, type DrawItem } from './draw-item.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
@@ -33,7 +38,7 @@ import { inspect, type Inspection } from './inspection.js';
 import { MainTechnique } from './main-technique.js';
 import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport } from './multi-scene-renderer.js';
 import { colorModeOrder, type PassResource } from './pass-declaration.js';
-import { passView, type ColorOutput } from './pass-view.js';
+import { passView, type ColorOutput, type PassView } from './pass-view.js';
 import { RenderResources } from './render-resources.js';
 import { ShadowDeclarations, type ShadowedLight, type SkippedShadow } from './shadow-declarations.js';
 import { ShadowMapTechnique } from './shadow-map-technique.js';
@@ -126,6 +131,9 @@ interface DeclaredEffects {
   toonShapes: number;
   /** The lights whose shadows are drawn, and those named by shadow attributes that are not (with why). */
   shadows: { lights: ShadowedLight[]; skipped: SkippedShadow[] };
+  /** Facet shapes under a PlanarMirror, and shapes under one that cannot mirror (not planar). */
+  mirrors: MirrorInstance[];
+  ignoredMirrors: Shape[];
 }
 
 /** Renders scenes on one device. */
@@ -202,15 +210,21 @@ export class Renderer {
       const height = into ? into.height : device.height;
       // The stencil the passes can use is the bound target's, which may have none.
       const stencilBits = into ? (into.depthFormat && hasStencil(into.depthFormat) ? 8 : 0) : device.capabilities.stencilBits;
-      const shadows = declared.shadows.lights.map((shadow) => ({ shadow, choice: chooseShadowTechnique(shadow, camera, stencilBits) }));
+      const shadows = declared.shadows.lights.map((shadow) => ({ shadow, choice: chooseShadowTechnique(shadow, camera, stencilBits, declared.mirrors) }));
       shadowChoices = shadows;
       const view = passView(camera, convention, width, height, output, shadows.some((s) => s.choice.technique === 'shadow-volume'));
       const shaders = new ShaderScheduler(this.shader, (attribute) => this.makeShader(attribute));
       const services: FrameServices = {
         resources: this.resources, view,
-        shade: (item, pass, shading) => shaders.shade(item, view, pass, shading),
+        shade: (item, pass, shading) => shaders.shade(item, pass.declaration.view ?? view, pass, shading),
         items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(),
+        itemsFor: (other) => {
+          let collector = collectors.get(other);
+          if (!collector) collectors.set(other, (collector = new DrawItemCollector(other, inspection)));
+          return collector;
+        },
       };
+      const collectors = new Map<PassView, DrawItemCollector>([[view, services.items]]);
       const { gl } = device;
       gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
       device.state.push({ ...convention.state, viewport: [0, 0, width, height] });
@@ -222,7 +236,7 @@ export class Renderer {
         gl.clearDepth(convention.clearDepth);
         gl.clearStencil(0);
         gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
-        report = new TechniqueProcessor(this.techniques(declared, shadows, services)).run({
+        report = new TechniqueProcessor(this.techniques(declared, shadows, services, scene.background)).run({
           root: scene,
           engine: new Engine({ stateStack: device.state }),
           stencilBits,
@@ -300,7 +314,9 @@ export class Renderer {
   }
 
   /** The techniques the declared effects need, and nothing else. */
-  private techniques(declared: DeclaredEffects, shadows: readonly { shadow: ShadowedLight; choice: ShadowChoice }[], services: FrameServices): Technique[] {
+  private techniques(
+    declared: DeclaredEffects, shadows: readonly { shadow: ShadowedLight; choice: ShadowChoice }[], services: FrameServices, background: Color4,
+  ): Technique[] {
     const shadowTechniques: Technique[] = [];
     const mainReads: PassResource[] = [];
     let mergedCount = 0;
@@ -317,7 +333,9 @@ export class Renderer {
       }
       shadowTechniques.push(new ShadowMapTechnique(services, shadow, choice.why, { soft, merged }));
     }
-    const techniques: Technique[] = [new MainTechnique(mainReads), ...shadowTechniques];
+    const mainWrites = declared.mirrors.length > 0 ? [mirrorStencil(declared.mirrors.length)] : [];
+    const techniques: Technique[] = [new MainTechnique(mainReads, mainWrites), ...shadowTechniques];
+    if (declared.mirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, declared.mirrors, background));
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
     for (const make of this.customTechniques) {
@@ -339,12 +357,15 @@ export class Renderer {
 
   /** The default drawing of a shape in a pass: its local technique for shading passes. */
   private drawShape(services: FrameServices, shape: Shape, engine: Engine, pass: ActivePass): void {
-    const item = services.items.collect(shape, engine);
+    const passView = pass.declaration.view;
+    const item = (passView ? services.itemsFor(passView) : services.items).collect(shape, engine);
     const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
     const opaque = !colorWrite || colorWrite.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
     if (pass.type === 'full-shading') {
       const merged = services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined;
-      services.shade(item, pass, merged ? { opaque, excludedLights: services.claimedLights, shadowedLights: merged } : { opaque, excludedLights: services.claimedLights });
+      // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them.
+      const excludedLights = passView ? undefined : services.claimedLights;
+      services.shade(item, pass, { opaque, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}) });
     } else if (pass.type === 'single-light' && pass.declaration.light) {
       const light = pass.declaration.light;
       const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
@@ -370,7 +391,9 @@ export class Renderer {
    * blamed on the node that causes it.
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
-    const declared: DeclaredEffects = { transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] } };
+    const declared: DeclaredEffects = {
+      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [],
+    };
     const shadows = new ShadowDeclarations();
     const inspection = inspect(scene, {
       leave: (node, e) => {
@@ -385,6 +408,11 @@ export class Renderer {
         if (e.mono('silhouette')) declared.highlightedShapes++;
         if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
         shadows.collect(shape, e);
+        const mirror = e.mono('mirror')?.attribute as PlanarMirror | undefined;
+        if (mirror) {
+          if (shape.geometry instanceof Facet) declared.mirrors.push({ attribute: mirror, shape, worldMatrix: Float64Array.from(e.worldMatrix) as unknown as mat4 });
+          else declared.ignoredMirrors.push(shape);
+        }
       },
     });
     if (!shadows.empty) declared.shadows = shadows.resolve(inspection);
@@ -416,6 +444,8 @@ export class Renderer {
       omissions.push({ what: 'shadow techniques', why: 'no ShadowCasting or Shadowed in the scene' });
     }
     for (const { light, why } of declared.shadows.skipped) omissions.push({ what: `the shadow of ${light.label()}`, why });
+    if (declared.mirrors.length === 0) omissions.push({ what: 'StencilMirrorTechnique', why: 'no facet shape is under a PlanarMirror' });
+    for (const shape of declared.ignoredMirrors) omissions.push({ what: `the mirror ${shape.label()}`, why: 'a PlanarMirror reflects only on Facet geometry (one plane); this shape is drawn as a surface' });
     const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`, ...shadowLines];
     if (declared.toonShapes > 0) {
       header.push(`note: ToonShader draws ${declared.toonShapes} shape instance${declared.toonShapes === 1 ? '' : 's'}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);

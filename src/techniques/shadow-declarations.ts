@@ -54,7 +54,7 @@ export class ShadowDeclarations {
     const casting = engine.poly('shadow-casting');
     const shadowed = engine.poly('shadowed');
     if (casting.length === 0 && shadowed.length === 0) return;
-    const worldMatrix = mat4.clone(engine.worldMatrix);
+    const worldMatrix = Float64Array.from(engine.worldMatrix) as unknown as mat4;
     const participant: ShadowParticipant = { shape, worldMatrix, bounds: transformBounds(shape.geometry.bounds, worldMatrix) };
     for (const [entries, role] of [[casting, 'casters'], [shadowed, 'receivers']] as const) {
       for (const entry of entries) {

@@ -11,6 +11,7 @@ import type { Camera } from '../scene/camera.js';
 import { PointLight, SpotLight } from '../scene/light.js';
 import { PassPlanningError } from './pass-planner.js';
 import type { ShadowedLight } from './shadow-declarations.js';
+import type { MirrorInstance } from './stencil-mirror-technique.js';
 import { SHADOW_VOLUME_COUNT_BITS } from './shadow-volume-technique.js';
 
 /** The techniques a light's shadow can be drawn with. */
@@ -28,8 +29,12 @@ export class ShadowTechniqueError extends PassPlanningError {}
 /** Above this many caster triangles `auto` prefers shadow maps: volume fill grows with silhouette complexity. */
 export const AUTO_VOLUME_TRIANGLE_LIMIT = 20000;
 
-/** Chooses the technique for `shadow` seen by `camera` in a frame whose target has `stencilBits` bits. */
-export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, stencilBits: number): ShadowChoice {
+/**
+ * Chooses the technique for `shadow` seen by `camera` in a frame whose target has
+ * `stencilBits` bits and which has `mirrors` (reflections are drawn with other views,
+ * which shadow maps serve and shadow volumes, built for the camera's view, do not).
+ */
+export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, stencilBits: number, mirrors: readonly MirrorInstance[] = []): ShadowChoice {
   const { light, casters } = shadow;
   const requested = light.shadow.technique;
   if (requested === 'shadow-map') return { technique: 'shadow-map', why: 'shadow-map requested by its shadow settings' };
@@ -45,7 +50,9 @@ export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, ste
       ? `${camera.label()} is orthographic, and shadow volumes need a perspective projection with an infinite far plane`
       : stencilBits < SHADOW_VOLUME_COUNT_BITS
         ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
-        : undefined;
+        : mirrors.length > 0
+          ? `the StencilMirrorTechnique draws reflections of ${mirrors[0]!.shape.label()} with a reflected camera, and shadow volumes are built for the camera's view only`
+          : undefined;
   if (requested === 'shadow-volume') {
     if (problem) throw new ShadowTechniqueError(`${light.label()} asks for shadow volumes, but ${problem}; use technique "shadow-map" or "auto" for this light`);
     return { technique: 'shadow-volume', why: 'shadow-volume requested by its shadow settings' };

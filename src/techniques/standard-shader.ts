@@ -98,8 +98,9 @@ export class StandardShader extends Shader {
       this.bindShadow(program, entry.lookup, view, `_${j}`);
       program.set(shadowedLightUniforms(entry, j));
     });
-    // A mirroring transform (negative determinant) flips the winding of front faces.
-    const mirrored = mat4.determinant(item.worldMatrix) < 0;
+    // A mirroring transform (negative determinant) flips the winding of front faces,
+    // also a reflected camera's (a mirror pass's view).
+    const mirrored = mat4.determinant(item.modelView) < 0;
     const { device } = this.resources;
     const faces = material.doubleSided ? options.faces ?? 'both' : 'front';
     device.state.push({ cull: { enabled: faces !== 'both', face: faces === 'back' ? 'front' : 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
