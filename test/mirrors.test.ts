@@ -14,7 +14,7 @@ import { box, cylinder, plane, sphere, torus } from '../src/scene/generators.js'
 import { Group } from '../src/scene/group.js';
 import { Material } from '../src/scene/material.js';
 import type { Mesh } from '../src/scene/mesh.js';
-import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
+import { EnvironmentMirror, Mirrored, PlanarMirror, type Mirror } from '../src/scene/mirror.js';
 import type { SceneNode } from '../src/scene/node.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
@@ -24,6 +24,7 @@ import { outputDir, writePng } from './helpers/image-compare.js';
 import { compareLabels, formatLabelMismatch } from './reference/metrics.js';
 import { mirrorImage, NOT_A_MIRROR } from './reference/mirror-image.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
+import type { Vec3 } from './reference/camera-rays.js';
 import { join } from 'node:path';
 
 const size = 256;
@@ -175,3 +176,124 @@ describe('stencil mirrors against the ray-traced reflection', () => {
     });
   }
 });
+
+/**
+ * Environment mirrors, measured twice. Against the *cube-map model* — each reflected ray
+ * traced from the reflector's centre, which is what a cube map rendered there holds —
+ * the technique must agree up to the cube's resolution (≤ 1 %). Against the *exact*
+ * reflection — the ray traced from the surface point — a point at distance D is
+ * misplaced by up to r/D radians (r the reflector's radius): the parallax every cube
+ * map has. That figure is printed and held at ≤ 10 % for this scene (r = 0.35, the
+ * pieces 1–6 units away), so a regression shows, but it measures the method.
+ */
+const MAX_CUBE_MODEL_MISMATCH = 0.01;
+const MAX_PARALLAX_MISMATCH = 0.1;
+
+describe('environment mirrors against the ray-traced reflection', () => {
+  test(`a chrome ball among the pieces: ≤ ${MAX_CUBE_MODEL_MISMATCH * 100} % off the cube-map model, ≤ ${MAX_PARALLAX_MISMATCH * 100} % off the exact reflection`, () => {
+    const chrome = new EnvironmentMirror({ brightness: 1, size: 512 });
+    const scene = new Scene([
+      new Mirrored({ mirror: chrome }), ...pieces(),
+      new Group([Transform.translate(0.2, 1.6, 1.4), chrome, piece(sphere({ radius: 0.35, widthSegments: 64, heightSegments: 32 }), 'chrome mirror')]),
+    ], { background: [...BACKGROUND] });
+    const camera = new PerspectiveCamera({ fovY: 0.22, near: 0.1, far: 50, position: [0.9, 2.2, 4.6], target: [0.2, 1.6, 1.4] });
+    const { region, exact, cubeModel, seen, explain } = compareMirrors(scene, camera, []);
+    console.log(`chrome ball: ${region} mirror px; ${(cubeModel * 100).toFixed(3)}% differ from the cube-map model, ${(exact * 100).toFixed(3)}% from the exact reflection (parallax), outside the band; shows ${seen} instances`);
+    assert.match(explain, /EnvironmentMirrorTechnique/);
+    assert.ok(region > 5000 && seen >= 3, `the ball covers ${region} px and shows ${seen} instances; the case proves little`);
+    assert.ok(cubeModel <= MAX_CUBE_MODEL_MISMATCH, `${(cubeModel * 100).toFixed(3)}% of the ball's pixels differ from the cube-map model`);
+    assert.ok(exact <= MAX_PARALLAX_MISMATCH, `${(exact * 100).toFixed(3)}% of the ball's pixels differ from the exact reflection`);
+  });
+
+  test('a walkthrough renders the cube once; changing the scene renders it again', () => {
+    const chrome = new EnvironmentMirror({ size: 64 });
+    const ballPlace = Transform.translate(1.5, 1.2, 1);
+    const scene = new Scene([
+      new Mirrored({ mirror: chrome }), piece(box(), 'box', ballPlace),
+      new Group([chrome, piece(sphere({ radius: 0.5 }), 'chrome mirror')]),
+    ]);
+    const renderer = new Renderer(device);
+    const cubes = (renderer as unknown as { resources: { environmentMaps: { renders: number } } }).resources.environmentMaps;
+    const walk = new PerspectiveCamera({ position: [3, 2, 5], target: [0, 0, 0] });
+    for (let i = 0; i < 6; i++) {
+      walk.position = [3 * Math.cos(i * 0.4), 2, 5 * Math.sin(i * 0.4) + 2];
+      walk.lookAt([0, 0, 0]);
+      renderer.render(scene, walk);
+    }
+    const walked = cubes.renders;
+    ballPlace.matrix = Transform.translate(1.2, 1.2, 1).matrix;
+    renderer.render(scene, walk);
+    console.log(`environment cube renders: ${walked} over a 6-frame walkthrough, ${cubes.renders - walked} after moving the box`);
+    assert.equal(walked, 1);
+    assert.equal(cubes.renders - walked, 1);
+    assert.match(renderer.explain(), /environment-map:Shape "chrome mirror"#1:\+x/);
+    renderer.dispose();
+  });
+});
+
+/** Renders `scene`, colours decoded to instance ids, and compares every mirror pixel with the reference. */
+function compareMirrors(scene: Scene, camera: PerspectiveCamera, unmirrored: readonly string[]) {
+  const tracer = new ReferenceRayTracer(scene);
+  for (const instance of tracer.triangles.instances) {
+    const material = instance.shape.attributes.find((a): a is Material => a instanceof Material)!;
+    material.emissive = paletteColor(instance.id).map((v) => v / 255) as [number, number, number];
+  }
+  const renderer = new Renderer(device);
+  renderer.render(scene, camera);
+  const glIds = decode(device.readPixels(), tracer.instanceCount);
+  const image = tracer.render(camera, size, size);
+  const kinds = new Map<number, 'planar' | 'environment'>();
+  for (const i of tracer.triangles.instances) {
+    if (!i.shape.name.endsWith('mirror')) continue;
+    kinds.set(i.id, scene.children.some((n) => isEnvironmentGroup(n, i.shape)) ? 'environment' : 'planar');
+  }
+  const reference = mirrorImage(tracer, image, {
+    isMirror: (i) => kinds.get(i) ?? false,
+    visibleInMirror: (i, m) => i !== m && !unmirrored.includes(tracer.triangles.instances[i]!.shape.name),
+  });
+  // The cube-map model: the same reflected rays, traced from the reflector's centre.
+  const cubeModel = Int32Array.from(reference);
+  image.hits.forEach((hit, p) => {
+    if (!hit || kinds.get(hit.instance) !== 'environment') return;
+    const instance = tracer.triangles.instances[hit.instance]!;
+    const b = instance.shape.geometry.bounds;
+    const w = instance.worldMatrix;
+    const local = [(b.min[0] + b.max[0]) / 2, (b.min[1] + b.max[1]) / 2, (b.min[2] + b.max[2]) / 2];
+    const centre: Vec3 = [0, 1, 2].map((r) => w[r]! * local[0]! + w[4 + r]! * local[1]! + w[8 + r]! * local[2]! + w[12 + r]!) as Vec3;
+    const d = image.rays.pixel(p % size, Math.floor(p / size)).direction;
+    const n = hit.normal;
+    const k = 2 * (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]);
+    const seen = tracer.traceFirst(centre, [d[0] - k * n[0], d[1] - k * n[1], d[2] - k * n[2]], {
+      accept: (i) => i !== hit.instance && !unmirrored.includes(tracer.triangles.instances[i]!.shape.name),
+    });
+    cubeModel[p] = seen ? seen.instance : -1;
+  });
+  tracer.dispose();
+  const actual = Int32Array.from(glIds, (id, p) => (reference[p] !== NOT_A_MIRROR ? id : NOT_A_MIRROR));
+  const paint = (ids: Int32Array) => {
+    const data = new Uint8Array(size * size * 4);
+    ids.forEach((id, p) => {
+      const c = id >= 0 ? paletteColor(id) : id === NOT_A_MIRROR ? [0, 0, 0] : [255, 255, 255];
+      data.set([c[0]!, c[1]!, c[2]!, 255], 4 * p);
+    });
+    return { width: size, height: size, data };
+  };
+  writePng(join(outputDir, 'mirrors', 'environment-gl.png'), paint(actual));
+  writePng(join(outputDir, 'mirrors', 'environment-reference.png'), paint(reference));
+  const region = reference.filter((v) => v !== NOT_A_MIRROR).length;
+  const exact = compareLabels(actual, reference, size, size, 1);
+  const model = compareLabels(actual, cubeModel, size, size, 1);
+  const explain = renderer.explain();
+  renderer.dispose();
+  return {
+    region, exact: exact.outside.mismatched / Math.max(1, region), cubeModel: model.outside.mismatched / Math.max(1, region),
+    seen: new Set(reference.filter((v) => v >= 0)).size, explain,
+  };
+}
+
+/** Whether `node` is a group that puts `shape` under an EnvironmentMirror. */
+function isEnvironmentGroup(node: SceneNode, shape: Shape): boolean {
+  if (!(node instanceof Group)) return false;
+  const mirror = node.children.find((c): c is Mirror => c instanceof EnvironmentMirror);
+  return mirror !== undefined && node.children.some((c) => c instanceof Group && c.children.includes(shape));
+}

@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  AmbientLight, DirectionalLight, GreyscaleFilter, ShadowCasting, Shadowed, Group, Material, Mesh, Silhouette, ToonShading, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
+  AmbientLight, DirectionalLight, GreyscaleFilter, Mirrored, PlanarMirror, ShadowCasting, Shadowed, Group, Material, Mesh, Silhouette, ToonShading, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
   loadScene, saveScene, type JsonObject,
 } from '../src/scene/index.js';
 import { inspect } from '../src/techniques/inspection.js';
@@ -48,10 +48,10 @@ test('values deep inside are reported with their path', () => {
 
 test('an unknown type lists the known ones', () => {
   fails({ children: [{ type: 'lite' }] },
-    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, use');
+    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
   fails({ children: [{ type: 'shape', geometry: { type: 'teapot' } }] },
     'scene.children[0].geometry.type: unknown geometry type "teapot"; known types: box, sphere, cylinder, cone, torus, plane, mesh');
-  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, use');
+  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
 });
 
 test('an unknown key is an error naming the key', () => {
@@ -176,4 +176,26 @@ test('shadow roles name their light by id; the light keeps its shadow settings t
   fails({ children: [{ type: 'point-light', shadow: { size: 512 } }] }, 'scene.children[0].shadow.size: is not an option; use "mapSize" (texels per side) (known: technique, mapSize, filterTaps, slopeBias, normalBias, lightSize)');
   fails({ children: [{ type: 'point-light', shadow: { mapSize: 1000 } }] }, 'scene.children[0].shadow.mapSize: expected a power of two in [256,8192], got 1000');
   assert.throws(() => new Shadowed({ light: new AmbientLight() as never }), /Shadowed #\d+\.light: expected a directional, point or spot light \(ambient light casts no shadow\), got "AmbientLight #\d+"/);
+});
+
+test('mirrored names its planar mirror by id, and both survive save and load', () => {
+  const json = {
+    children: [
+      { type: 'mirrored', mirror: 'wall' },
+      { type: 'shape', geometry: { type: 'box' } },
+      { type: 'planar-mirror', id: 'wall', brightness: 0.7, background: [0, 0, 0.2, 1] },
+      { type: 'shape', geometry: { type: 'plane' } },
+      { type: 'mirrored', mirror: 'chrome' },
+      { type: 'environment-mirror', id: 'chrome', size: 128 },
+      { type: 'shape', geometry: { type: 'sphere' } },
+    ],
+  };
+  const { scene } = loadScene(json);
+  const [mirrored, , wall] = scene.children;
+  assert.ok(mirrored instanceof Mirrored && wall instanceof PlanarMirror && mirrored.mirror === wall);
+  assert.equal(wall.brightness, 0.7);
+  const saved = saveScene(scene);
+  assert.deepEqual(saveScene(loadScene(saved).scene), saved);
+  fails({ children: [{ type: 'mirrored' }] }, 'scene.children[0].mirror: missing; give the id of the planar-mirror or environment-mirror whose reflection is meant');
+  fails({ children: [{ type: 'planar-mirror', brightness: 2 }] }, 'scene.children[0].brightness: expected number in [0,1], got 2');
 });

@@ -126,11 +126,9 @@ export class CSGFrame {
     this.setNativeClamp(this.clamp === 'native');
   }
 
-  /** Binds the caller's framebuffer for a visibility transfer. */
+  /** Binds the caller's framebuffer for a visibility transfer (depth clamping per transfer pass). */
   bindMain(): void {
-    const { gl } = this;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, this.mainFramebuffer);
-    this.setNativeClamp(this.clamp === 'native');
+    this.gl.bindFramebuffer(this.gl.FRAMEBUFFER, this.mainFramebuffer);
   }
 
   private setNativeClamp(on: boolean): void {
@@ -201,20 +199,23 @@ export class CSGFrame {
    * primitive into the caller's framebuffer with a less-than depth test, keeping
    * only fragments whose ID-texture texel matches, so the existing depth is honoured
    * and the written depth is exactly what the caller's own rasterisation gives.
-   * Under clamp emulation a primitive cut by the near/far plane is drawn twice:
-   * unclamped (bit-exact depth inside the frustum, so EQUAL shading matches) and
-   * clamped for the clipped-away rest only (the near-plane caps).
+   * A primitive cut by the near/far plane is drawn twice: first unclamped (so its
+   * depth inside the frustum is bit-identical to the caller's clipped rasterisation
+   * and EQUAL shading matches), then clamped — emulated, or by EXT_depth_clamp —
+   * for the clipped-away rest only (the near-plane caps).
    */
   transfer(items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[], matchLayerDepth = false): void {
     if (items.length === 0) return;
     const { gl } = this;
     this.bindMain();
     this.state.push({ depth: { test: true, func: 'less', write: true }, colorMask: [false, false, false, false], stencil: { test: false }, blend: { enabled: false } });
-    const cut = (p: Primitive) => { const b = this.bounds.get(p)!; return b.crossesNear || b.crossesFar; };
-    const passes: { program: GpuProgram; items: typeof items; clampedOnly: boolean }[] = [{ program: this.exactPrograms.transfer, items, clampedOnly: false }];
-    if (this.clamp === 'emulated') passes.push({ program: this.programs.transfer, items: items.filter((i) => cut(i.primitive)), clampedOnly: true });
+    const cut = items.filter((i) => { const b = this.bounds.get(i.primitive)!; return b.crossesNear || b.crossesFar; });
+    const passes: { program: GpuProgram; items: typeof items; clampedOnly: boolean; nativeClamp: boolean }[] = [{ program: this.exactPrograms.transfer, items, clampedOnly: false, nativeClamp: false }];
+    if (cut.length > 0 && this.clamp === 'emulated') passes.push({ program: this.programs.transfer, items: cut, clampedOnly: true, nativeClamp: false });
+    if (cut.length > 0 && this.clamp === 'native') passes.push({ program: this.exactPrograms.transferOutside, items: cut, clampedOnly: true, nativeClamp: true });
     for (const pass of passes) {
       const { program } = pass;
+      this.setNativeClamp(pass.nativeClamp);
       program.use();
       program.setTexture('uIds', this.target.colorTextures[0]!.handle);
       program.setTexture('uLayerDepth', this.target.depthTexture!.handle);

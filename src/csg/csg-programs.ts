@@ -3,7 +3,7 @@ import type { ResourceOwner } from '../gl/resources.js';
 import { composeProgram } from '../shaders/composer.js';
 
 /**
- * The library's three programs. Primitives are drawn with `surface` (a flat colour:
+ * The library's programs. Primitives are drawn with `surface` (a flat colour:
  * an ID, a visibility bit or nothing), screen-wide passes with `quad`, and the
  * visibility transfer with `transfer`, which discards where the ID texture does not
  * name the primitive (§7.2.1).
@@ -17,6 +17,12 @@ export interface CSGPrograms {
   readonly surface: GpuProgram;
   readonly quad: GpuProgram;
   readonly transfer: GpuProgram;
+  /**
+   * The transfer's second pass under native EXT_depth_clamp: unclamped geometry, but
+   * only fragments the near/far plane would have clipped (the caps), so the first,
+   * unclamped pass's depth stays bit-identical to the caller's own rasterisation.
+   */
+  readonly transferOutside: GpuProgram;
   /** Max-reduces a counts texture into one pixel by depth test (depth complexity, §7.2.2). */
   readonly reduce: GpuProgram;
   /** Max over 16×16 texel blocks, so the point reduction draws 256× fewer points. */
@@ -26,14 +32,16 @@ export interface CSGPrograms {
 const transformedPosition = `
 layout(location = 0) in vec4 position;
 uniform mat4 uTransform;
-#ifdef CLAMP_DEPTH
+#if defined(CLAMP_DEPTH) || defined(CLIP_TEST)
 out vec2 vClipZW;
 #endif
 void transformPosition() {
   vec4 clip = uTransform * vec4(position.xyz, 1.0);
+#if defined(CLAMP_DEPTH) || defined(CLIP_TEST)
+  vClipZW = clip.zw;
+#endif
 #ifdef CLAMP_DEPTH
   // z = 0 is inside the clip volume for any w > 0; the side planes still clip w <= 0.
-  vClipZW = clip.zw;
   clip.z = 0.0;
 #endif
   gl_Position = clip;
@@ -49,6 +57,9 @@ float fragmentDepth() {
 }
 void writeClampedDepth() { gl_FragDepth = fragmentDepth(); }
 #else
+#ifdef CLIP_TEST
+in vec2 vClipZW;
+#endif
 float fragmentDepth() { return gl_FragCoord.z; }
 void writeClampedDepth() {}
 #endif`;
@@ -62,24 +73,25 @@ out vec4 fragColor;
 void main() { writeClampedDepth(); fragColor = uColor; }`] });
 }
 
-function transferSources(clamp: boolean) {
-  return composeProgram(`csg-transfer${clamp ? '-clamp' : ''}`,
-    { defines: { CLAMP_DEPTH: clamp }, chunks: [transformedPosition, 'void main() { transformPosition(); }'] },
-    { defines: { CLAMP_DEPTH: clamp }, chunks: [clampedDepth, `
+function transferSources(clamp: boolean, clipTest = false) {
+  const defines = { CLAMP_DEPTH: clamp, CLIP_TEST: clipTest };
+  return composeProgram(`csg-transfer${clamp ? '-clamp' : ''}${clipTest ? '-outside' : ''}`,
+    { defines, chunks: [transformedPosition, 'void main() { transformPosition(); }'] },
+    { defines, chunks: [clampedDepth, `
 uniform sampler2D uIds;
 uniform vec2 uOrigin;
 uniform vec4 uMask;
 uniform vec4 uMatch;
 uniform sampler2D uLayerDepth;
 uniform float uDepthTolerance;
-#ifdef CLAMP_DEPTH
+#if defined(CLAMP_DEPTH) || defined(CLIP_TEST)
 uniform bool uClampedOnly;
 #endif
 out vec4 fragColor;
 void main() {
   // Before any discard: derivatives are undefined in non-uniform control flow.
   float depthStep = fwidth(fragmentDepth());
-#ifdef CLAMP_DEPTH
+#if defined(CLAMP_DEPTH) || defined(CLIP_TEST)
   // Second pass for a cut primitive: only what the near/far plane would have clipped.
   if (uClampedOnly && abs(vClipZW.x) <= vClipZW.y) discard;
 #endif
@@ -165,10 +177,19 @@ export function csgPrograms(owner: ResourceOwner, clampDepth: boolean): CSGProgr
   if (!programs || !programs.surface.alive) {
     const s = surfaceSources(clampDepth);
     const t = transferSources(clampDepth);
+    let outside: GpuProgram | undefined;
     programs = {
       surface: new GpuProgram(owner, s.vertex, s.fragment, s.key),
       quad: new GpuProgram(owner, quadSources.vertex, quadSources.fragment, quadSources.key),
       transfer: new GpuProgram(owner, t.vertex, t.fragment, t.key),
+      // Compiled on first use: only contexts with EXT_depth_clamp that see a cut primitive need it.
+      get transferOutside() {
+        if (!outside?.alive) {
+          const o = transferSources(false, true);
+          outside = new GpuProgram(owner, o.vertex, o.fragment, o.key);
+        }
+        return outside;
+      },
       reduce: new GpuProgram(owner, reduceSources.vertex, reduceSources.fragment, reduceSources.key),
       blockMax: new GpuProgram(owner, blockMaxSources.vertex, blockMaxSources.fragment, blockMaxSources.key),
     };

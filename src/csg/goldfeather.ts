@@ -1,15 +1,18 @@
 import { channelMask, potentiallyVisibleCull, type CSGFrame } from './csg-frame.js';
 import { countParity, parityBits } from './parity.js';
+import { primitiveBatches, type PrimitiveBatch } from './primitive-batches.js';
 import type { Primitive } from './primitive.js';
-import { intersectRects, rectsOverlap } from './screen-bounds.js';
+import { intersectRects, rectsOverlap, type Rect } from './screen-bounds.js';
 
 /** What one Goldfeather run did. */
 export interface GoldfeatherStats {
   /** Primitives whose visibility was tested. */
   readonly tested: number;
+  /** Primitive batches tested (§7.2.3): primitives with disjoint footprints are tested together. */
+  readonly batches: number;
   /** Parity passes (one draw of another primitive each). */
   readonly parityPasses: number;
-  /** Visibility transfers into the caller's framebuffer (one per four primitives). */
+  /** Visibility transfers into the caller's framebuffer (one per four batches). */
   readonly transfers: number;
 }
 
@@ -21,57 +24,60 @@ export interface GoldfeatherStats {
  * bit is cleared. Counting behind the surface instead of in front makes parity
  * independent of the near plane and of a camera inside a primitive: a ray from the
  * surface to infinity crosses a closed solid an odd number of times exactly when the
- * surface point is inside it. Four primitives share one RGBA ID texture, one
- * channel each, so one transfer serves four (§7.2.1).
+ * surface point is inside it.
+ *
+ * Primitives whose footprints do not overlap are tested as one batch (§7.2.3): none
+ * can hide another, so their parities against each other are not needed, and the
+ * others' parities are counted once for the whole batch. Four batches share one RGBA
+ * ID texture, one channel each, so one transfer serves four (§7.2.1).
  */
 export function renderGoldfeather(frame: CSGFrame, primitives: readonly Primitive[]): GoldfeatherStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
   // Visible parts lie where all intersected primitives overlap on screen (§7.2.3).
   const productRect = intersectRects(intersected.map(rectOf), frame.viewport[2], frame.viewport[3]);
-  const stats = { tested: 0, parityPasses: 0, transfers: 0 };
+  const stats = { tested: 0, batches: 0, parityPasses: 0, transfers: 0 };
   if (intersected.length === 0 || productRect[2] === 0 || productRect[3] === 0) return stats;
 
-  const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
-  for (let start = 0; start < candidates.length; start += 4) {
-    const group = candidates.slice(start, start + 4);
+  const batches = primitiveBatches(primitives, rectOf, productRect);
+  for (let start = 0; start < batches.length; start += 4) {
+    const group = batches.slice(start, start + 4);
     frame.bindOffscreen();
     frame.state.push(frame.offscreenState(productRect));
     frame.clearIds();
-    group.forEach((p, channel) => {
-      testVisibility(frame, p, channel, primitives, productRect, stats);
-      stats.tested++;
+    group.forEach((batch, channel) => {
+      testVisibility(frame, batch, channel, primitives, stats);
+      stats.tested += batch.members.length;
+      stats.batches++;
     });
     frame.state.pop();
-    frame.transfer(group.map((primitive, channel) => ({
+    frame.transfer(group.flatMap((batch, channel) => batch.members.map((primitive) => ({
       primitive,
       mask: channelMask(channel).map(Number),
       match: channelMask(channel).map((on) => (on ? 255 : 0)),
-    })));
+    }))));
     stats.transfers++;
   }
   return stats;
 }
 
-function testVisibility(
-  frame: CSGFrame, p: Primitive, channel: number, primitives: readonly Primitive[],
-  productRect: readonly [number, number, number, number], stats: { parityPasses: number },
-): void {
-  const pRect = intersectRects([frame.bounds.get(p)!.rect, productRect], frame.viewport[2], frame.viewport[3]);
-  frame.state.push({ scissor: { box: pRect } });
+function testVisibility(frame: CSGFrame, batch: PrimitiveBatch, channel: number, primitives: readonly Primitive[], stats: { parityPasses: number }): void {
+  // Parity only where the batch's faces are (§7.2.3, "Paritätsberechnung auf Primitivgruppe einschränken").
+  frame.state.push({ scissor: { box: batch.rect } });
   frame.clearDepthStencil(1, 0);
-  frame.state.push({
-    depth: { test: true, func: 'less', write: true }, colorMask: channelMask(channel),
-    cull: potentiallyVisibleCull(p), stencil: { test: false },
-  });
-  frame.drawSurface(p, [1, 1, 1, 1]);
-  frame.state.pop();
+  for (const p of batch.members) {
+    frame.state.push({ depth: { test: true, func: 'less', write: true }, colorMask: channelMask(channel), cull: potentiallyVisibleCull(p), stencil: { test: false } });
+    frame.drawSurface(p, [1, 1, 1, 1]);
+    frame.state.pop();
+  }
 
-  // Disjoint footprints (§7.2.3): a subtracted primitive elsewhere cannot hide p.
-  const others = primitives.filter((q) => q !== p && (q.operation === 'intersection' || rectsOverlap(frame.bounds.get(q)!.rect, pRect)));
-  for (let batch = 0; batch < others.length; batch += parityBits) {
-    const qs = others.slice(batch, batch + parityBits);
-    if (batch > 0) frame.clearStencil();
+  // Disjoint footprints (§7.2.3): a subtracted primitive away from every member cannot hide the batch.
+  const members = new Set(batch.members);
+  const touches = (q: Primitive) => batch.rects.some((r: Rect) => rectsOverlap(frame.bounds.get(q)!.rect, r));
+  const others = primitives.filter((q) => !members.has(q) && (q.operation === 'intersection' || touches(q)));
+  for (let start = 0; start < others.length; start += parityBits) {
+    const qs = others.slice(start, start + parityBits);
+    if (start > 0) frame.clearStencil();
     const { expected, used } = countParity(frame, qs, stats);
     frame.state.push({
       depth: { test: false }, colorMask: channelMask(channel), cull: { enabled: false },

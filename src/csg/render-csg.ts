@@ -2,14 +2,17 @@ import { resolveContext, type CSGTarget } from './csg-context.js';
 import { CSGFrame, type DepthClampMode } from './csg-frame.js';
 import { csgPrograms } from './csg-programs.js';
 import { CSGError } from './errors.js';
-import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
+import { goldfeatherDraws, layeredDraws, scsDraws } from './cost-model.js';
 import { measureDepthComplexity } from './depth-complexity.js';
+import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
 import { renderGoldfeather } from './goldfeather.js';
+import { laggedKey, laggedSchedule, recordingProbe, type LaggedPlan } from './lagged-queries.js';
 import { renderLayeredGoldfeather } from './layered-goldfeather.js';
-import { occlusionProbe } from './occlusion-probe.js';
+import { occlusionProbe, type FragmentProbe } from './occlusion-probe.js';
+import { footprintDepth, primitiveBatches } from './primitive-batches.js';
 import { validatePrimitives, type Primitive } from './primitive.js';
-import { renderSCS } from './scs.js';
-import { intersectRects, screenBounds, type ScreenBounds } from './screen-bounds.js';
+import { renderSCS, scsBatches } from './scs.js';
+import { intersectRects, rectsOverlap, screenBounds, type ScreenBounds } from './screen-bounds.js';
 
 /** Which image-based CSG algorithm renders the partial product (§7.1). */
 export type CSGAlgorithm = 'auto' | 'goldfeather' | 'scs';
@@ -19,7 +22,7 @@ export type DepthComplexityStrategy = 'none' | 'stencil' | 'occlusion-query';
 
 /** Options of {@link renderCSG}. */
 export interface CSGOptions {
-  /** Default 'auto': SCS when every primitive is convex, else Goldfeather. */
+  /** Default 'auto': Goldfeather for concave products, else whichever of SCS and Goldfeather needs fewer draws (see {@link CSGReport.estimates}). */
   algorithm?: CSGAlgorithm;
   /** Default 'none'. */
   depthComplexity?: DepthComplexityStrategy;
@@ -31,14 +34,24 @@ export interface CSGReport {
   readonly algorithm: 'goldfeather' | 'scs' | 'none';
   /** Why: the `auto` choice, or why nothing was drawn. */
   readonly reason: string;
-  /** The strategy that ran: 'occlusion-query' falls back to 'stencil' where queries answer frames late. */
+  /**
+   * The strategy that ran. Where queries answer frames late (browsers),
+   * 'occlusion-query' runs as 'stencil' until queries on identical input have
+   * answered, then as 'occlusion-query' with their schedule ({@link queryResults}).
+   */
   readonly depthComplexity: DepthComplexityStrategy;
+  /** Where the occlusion-query answers came from: this call, an earlier call on identical input, or none yet (stencil this time, queries in flight). */
+  readonly queryResults?: 'same-frame' | 'earlier-frame' | 'pending';
   /** Depth complexity measured by stencil counting, when it was. */
   readonly measuredDepthComplexity?: number;
-  /** Goldfeather: 'per-primitive' (convex, no depth complexity) or 'layered' (O(n·k), also concave). */
+  /** Goldfeather: 'per-primitive' (convex) or 'layered' (O(n·k), also concave). */
   readonly variant?: 'per-primitive' | 'layered';
   /** Layered Goldfeather: depth layers tested. */
   readonly layers?: number;
+  /** Per-primitive Goldfeather: primitive batches tested; SCS: batches of subtracted primitives (§7.2.3). */
+  readonly batches?: number;
+  /** Draw estimates from the footprints that the choice weighed (`auto`, and Goldfeather's variant). */
+  readonly estimates?: { readonly goldfeather?: number; readonly layered?: number; readonly scs?: number };
   /** Occlusion queries issued. */
   readonly queries: number;
   /** How near/far clipping was kept from breaking parity. */
@@ -68,11 +81,13 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   if (!['none', 'stencil', 'occlusion-query'].includes(requestedComplexity)) {
     throw new CSGError(`depthComplexity must be 'none', 'stencil' or 'occlusion-query', got ${String(requestedComplexity)}`);
   }
+  const requested = options.algorithm ?? 'auto';
+  if (!['auto', 'goldfeather', 'scs'].includes(requested)) throw new CSGError(`algorithm must be 'auto', 'goldfeather' or 'scs', got ${String(requested)}`);
   const nothing = (reason: string): CSGReport => ({ algorithm: 'none', reason, depthComplexity: requestedComplexity, depthClamp: 'off', draws: 0, transfers: 0, passes: 0, queries: 0 });
   const context = resolveContext(target);
   if (!context) return nothing('the WebGL context is lost');
   if (primitives.length === 0) return nothing('no primitives');
-  const { algorithm, reason } = chooseAlgorithm(primitives, options.algorithm ?? 'auto');
+  chooseAlgorithm(primitives, requested); // rejects SCS for concave primitives before anything is drawn
 
   const { owner, state, capabilities } = context;
   const { gl } = owner;
@@ -85,32 +100,50 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   const stackDepth = state.depth;
   try {
     const frame = new CSGFrame(owner, state, capabilities, csgPrograms(owner, clamp === 'emulated'), csgPrograms(owner, false), bindings.drawFramebuffer, viewport, clamp, bounds);
-    // Same-frame queries only where results are ready in the same task (§7.2.2); elsewhere count layers by stencil.
-    const depthComplexity: DepthComplexityStrategy = requestedComplexity === 'occlusion-query' && !capabilities.synchronousOcclusionQueries ? 'stencil' : requestedComplexity;
-    const fallback = depthComplexity !== requestedComplexity ? '; occlusion queries answer frames late here, counted by stencil instead' : '';
-    const probe = depthComplexity === 'occlusion-query' ? occlusionProbe(frame) : undefined;
     const productRect = intersectRects(primitives.filter((p) => p.operation === 'intersection').map((p) => bounds.get(p)!.rect), viewport[2], viewport[3]);
-    const base = { algorithm, reason: reason + fallback, depthComplexity, depthClamp: clamp };
-    if (algorithm === 'scs') {
-      // k for SCS: how many subtracted primitives overlap at a pixel (their front faces, convexity 1).
-      const k = depthComplexity === 'stencil'
-        ? measureDepthComplexity(frame, primitives.filter((p) => p.operation === 'subtraction').map((primitive) => ({ primitive, cull: 'back' as const })), productRect)
-        : undefined;
-      const stats = renderSCS(frame, primitives, k, probe);
-      return { ...base, measuredDepthComplexity: k, draws: frame.draws, transfers: stats.transfers, passes: stats.subtractions, queries: frame.queries };
+    const run = (plan: LaggedPlan & { k?: number; depthComplexity: DepthComplexityStrategy; queryResults?: CSGReport['queryResults']; estimates?: CSGReport['estimates'] },
+      probe?: FragmentProbe, steps?: number): CSGReport => {
+      const base = {
+        algorithm: plan.algorithm, reason: plan.reason, depthComplexity: plan.depthComplexity, depthClamp: clamp,
+        ...(plan.queryResults ? { queryResults: plan.queryResults } : {}), ...(plan.estimates ? { estimates: plan.estimates } : {}),
+        ...(plan.k !== undefined ? { measuredDepthComplexity: plan.k } : {}),
+      };
+      if (plan.algorithm === 'scs') {
+        const stats = renderSCS(frame, primitives, plan.planned, probe, steps);
+        return { ...base, batches: stats.batches, draws: frame.draws, transfers: stats.transfers, passes: stats.subtractions, queries: frame.queries };
+      }
+      if (plan.variant === 'per-primitive') {
+        const stats = renderGoldfeather(frame, primitives);
+        return { ...base, variant: 'per-primitive', batches: stats.batches, draws: frame.draws, transfers: stats.transfers, passes: stats.parityPasses, queries: frame.queries };
+      }
+      const stats = renderLayeredGoldfeather(frame, primitives, steps ?? plan.planned, probe);
+      return { ...base, variant: 'layered', layers: stats.layers, draws: frame.draws, transfers: stats.transfers, passes: stats.parityPasses, queries: frame.queries };
+    };
+
+    // Same-frame queries only where results are ready in the same task (§7.2.2); elsewhere frame-lagged.
+    const lagged = requestedComplexity === 'occlusion-query' && !capabilities.synchronousOcclusionQueries;
+    const key = lagged ? laggedKey(primitives, viewport, state.current.depth.range, `${requested}`) : '';
+    let recorder: ReturnType<typeof recordingProbe> | undefined;
+    let queryResults: CSGReport['queryResults'];
+    if (lagged) {
+      const schedule = laggedSchedule(owner, key);
+      if ('steps' in schedule) {
+        const what = schedule.plan.algorithm === 'scs' ? `${schedule.steps} subtractions` : `${schedule.steps} layers`;
+        return run({ ...schedule.plan, depthComplexity: 'occlusion-query', queryResults: 'earlier-frame',
+          reason: `${schedule.plan.reason}; occlusion queries on identical input ${schedule.age} call(s) ago: ${what}` }, undefined, schedule.steps);
+      }
+      // No answers for this input yet: count by stencil now, and query this run unless queries for it are in flight.
+      queryResults = 'pending';
+      if (!schedule.pending) recorder = recordingProbe(frame);
     }
-    const convex = primitives.every((p) => p.convexity === 1);
-    if (depthComplexity === 'none' && convex) {
-      const stats = renderGoldfeather(frame, primitives);
-      return { ...base, variant: 'per-primitive', draws: frame.draws, transfers: stats.transfers, passes: stats.parityPasses, queries: frame.queries };
-    }
-    // Layers of potentially visible faces: at most the sum of convexities, exactly the stencil count.
-    const bound = Math.min(255, primitives.reduce((sum, p) => sum + p.convexity, 0));
-    const k = depthComplexity === 'stencil'
-      ? measureDepthComplexity(frame, primitives.map((primitive) => ({ primitive, cull: primitive.operation === 'intersection' ? 'back' as const : 'front' as const })), productRect)
-      : undefined;
-    const stats = renderLayeredGoldfeather(frame, primitives, k ?? bound, probe);
-    return { ...base, measuredDepthComplexity: k, variant: 'layered', layers: stats.layers, draws: frame.draws, transfers: stats.transfers, passes: stats.parityPasses, queries: frame.queries };
+    const strategy: DepthComplexityStrategy = lagged ? 'stencil' : requestedComplexity;
+    const lagNote = lagged ? `; occlusion-query answers arrive frames late here: counted by stencil this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}` : '';
+    const probe = strategy === 'occlusion-query' ? occlusionProbe(frame) : recorder?.probe;
+    const plan = planProduct(frame, primitives, requested, strategy, productRect);
+    const report = run({ ...plan, reason: plan.reason + lagNote, ...(queryResults ? { queryResults } : {}) }, probe);
+    // Per-primitive Goldfeather issued no queries: its plan alone is filed, so identical calls skip the counting.
+    recorder?.file(key, { algorithm: plan.algorithm, ...(plan.variant ? { variant: plan.variant } : {}), planned: report.layers ?? plan.planned, reason: plan.reason });
+    return report;
   } finally {
     restoreBindings(gl, bindings, capabilities.depthClamp);
     // Only an exception thrown mid-pass (e.g. by a draw callback) leaves pushes behind.
@@ -118,7 +151,75 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   }
 }
 
-/** The algorithm `requested` resolves to, with the reason `auto` reports. */
+/**
+ * What runs for a product: the algorithm (and Goldfeather's variant), the depth
+ * complexity the schedule is planned for, and why. Draws are estimated from the
+ * footprints (`cost-model.ts`): SCS's sequence over batches of subtracted primitives
+ * for depth complexity k, per-primitive Goldfeather's parity passes per batch, layered
+ * Goldfeather's k layers. k is the stencil-counted value where that strategy runs;
+ * else the most footprints over one pixel, an upper bound known before drawing.
+ * `auto` (convex): SCS unless per-primitive Goldfeather needs fewer draws; with
+ * 'stencil' it counts k only if that can change the choice. Goldfeather (convex):
+ * layered when k layers need fewer draws than per-primitive.
+ */
+function planProduct(frame: CSGFrame, primitives: readonly Primitive[], requested: CSGAlgorithm, strategy: DepthComplexityStrategy, productRect: readonly [number, number, number, number]): LaggedPlan & { k?: number; depthComplexity: DepthComplexityStrategy; estimates?: CSGReport['estimates'] } {
+  const { algorithm, reason } = chooseAlgorithm(primitives, requested);
+  const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
+  const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
+  const convex = primitives.every((p) => p.convexity === 1);
+  // Layers of potentially visible faces: at most the sum of convexities, exactly the stencil count.
+  const countLayers = () => measureDepthComplexity(frame, primitives.map((primitive) => ({ primitive, cull: primitive.operation === 'intersection' ? 'back' as const : 'front' as const })), productRect);
+  const countSubtracted = () => measureDepthComplexity(frame, primitives.filter((p) => p.operation === 'subtraction').map((primitive) => ({ primitive, cull: 'back' as const })), productRect);
+  if (!convex) {
+    const bound = Math.min(255, primitives.reduce((sum, p) => sum + p.convexity, 0));
+    const k = strategy === 'stencil' ? countLayers() : undefined;
+    return { algorithm: 'goldfeather', variant: 'layered', planned: k ?? bound, reason, depthComplexity: strategy, ...(k !== undefined ? { k } : {}) };
+  }
+  const gfBatches = primitiveBatches(primitives, rectOf, productRect);
+  const gf = goldfeatherDraws(primitives, gfBatches, rectOf);
+  const intersected = primitives.filter((p) => p.operation === 'intersection').length;
+  const { batches, footprintDepth: scsBound } = scsBatches(frame, primitives);
+  const scs = (k: number) => scsDraws(intersected, batches, k);
+  const layerBound = footprintDepth(candidates.map((p) => rectOf(p)));
+  const layered = (k: number) => layeredDraws(primitives.length, candidates.length, k);
+
+  if (algorithm === 'scs' && requested === 'scs') {
+    const k = strategy === 'stencil' ? countSubtracted() : undefined;
+    return { algorithm, planned: Math.min(k ?? scsBound, scsBound), reason, depthComplexity: strategy, estimates: { scs: scs(k ?? scsBound) }, ...(k !== undefined ? { k } : {}) };
+  }
+  if (requested === 'goldfeather') {
+    if (strategy === 'none') return { algorithm, variant: 'per-primitive', planned: 0, reason, depthComplexity: strategy, estimates: { goldfeather: gf } };
+    const k = strategy === 'stencil' ? countLayers() : undefined;
+    const layers = k ?? layerBound;
+    const variant = layered(layers) < gf ? 'layered' : 'per-primitive';
+    const why = `${reason}; ${variant}: ${k !== undefined ? `k = ${k}` : `at most ${layers}`} layers × ${primitives.length} primitives ≈ ${layered(layers)} draws ${variant === 'layered' ? '<' : '≥'} ${gf} per-primitive in ${gfBatches.length} batches`;
+    return { algorithm, variant, planned: layers, reason: why, depthComplexity: strategy, estimates: { goldfeather: gf, layered: layered(layers) }, ...(k !== undefined ? { k } : {}) };
+  }
+  // auto, all convex: SCS unless per-primitive Goldfeather needs fewer draws.
+  const scsBest = scs(Math.min(1, scsBound));
+  const decide = (k: number, measured: boolean) => {
+    const chosen = gf < scs(k) ? 'goldfeather' as const : 'scs' as const;
+    const kText = measured ? `k = ${k}` : `k ≤ ${k} (footprints)`;
+    const why = `${chosen}: ${primitives.length} convex primitives; ${chosen === 'scs' ? `SCS ≈ ${scs(k)} draws (${batches.length} batches of subtracted, ${kText}) ≤ Goldfeather ≈ ${gf}` : `Goldfeather ≈ ${gf} draws (${gfBatches.length} batches) < SCS ≈ ${scs(k)} (${kText})`}`;
+    return chosen === 'scs'
+      ? { algorithm: chosen, planned: Math.min(k, scsBound), reason: why }
+      : { algorithm: chosen, variant: 'per-primitive' as const, planned: 0, reason: why };
+  };
+  if (strategy === 'stencil') {
+    if (gf < scsBest) {
+      return { ...decide(1, true), reason: `goldfeather: ${primitives.length} convex primitives; Goldfeather ≈ ${gf} draws (${gfBatches.length} batches) < SCS even with k = 1 (≈ ${scsBest}), so k was not counted`, depthComplexity: 'none', estimates: { goldfeather: gf, scs: scsBest } };
+    }
+    // Counting can only shorten SCS's sequence below the footprints' bound.
+    if (scsBound <= 1) return { ...decide(scsBound, false), depthComplexity: 'none', estimates: { goldfeather: gf, scs: scs(scsBound) } };
+    const k = countSubtracted();
+    return { ...decide(k, true), depthComplexity: 'stencil', k, estimates: { goldfeather: gf, scs: scs(k) } };
+  }
+  // 'none' plans with the footprints' bound; same-frame queries stop SCS after about k rounds, so SCS is weighed at that bound too.
+  const d = decide(scsBound, false);
+  return { ...d, depthComplexity: d.algorithm === 'scs' ? strategy : 'none', estimates: { goldfeather: gf, scs: scs(scsBound) } };
+}
+
+/** The algorithm `requested` resolves to before footprints are weighed: SCS is impossible for concave primitives. */
 export function chooseAlgorithm(primitives: readonly Primitive[], requested: CSGAlgorithm): { algorithm: 'goldfeather' | 'scs'; reason: string } {
   const concave = primitives.filter((p) => p.convexity > 1).length;
   if (requested === 'scs') {
@@ -127,5 +228,5 @@ export function chooseAlgorithm(primitives: readonly Primitive[], requested: CSG
   }
   if (requested === 'goldfeather') return { algorithm: 'goldfeather', reason: 'requested' };
   if (concave > 0) return { algorithm: 'goldfeather', reason: `goldfeather: ${concave} of ${primitives.length} primitives are concave, which SCS cannot render` };
-  return { algorithm: 'scs', reason: `scs: all ${primitives.length} primitives are convex, and SCS needs one transfer instead of one per four primitives` };
+  return { algorithm: 'scs', reason: `scs or goldfeather: all ${primitives.length} primitives are convex; renderCSG weighs their draws from the footprints` };
 }

@@ -1,9 +1,12 @@
 import type { Primitive } from './primitive.js';
 
+/** A pixel rectangle `[x, y, width, height]` relative to the CSG viewport. */
+export type Rect = readonly [number, number, number, number];
+
 /** A primitive's footprint in the CSG viewport, from its bounding box (§7.2.3). */
 export interface ScreenBounds {
   /** Pixel rectangle `[x, y, width, height]` relative to the viewport; may be empty. */
-  readonly rect: readonly [number, number, number, number];
+  readonly rect: Rect;
   /** Some of the box lies in front of the near plane (or behind the eye). */
   readonly crossesNear: boolean;
   /** Some of the box lies beyond the far plane. */
@@ -43,7 +46,7 @@ export function screenBounds(p: Primitive, width: number, height: number): Scree
 }
 
 /** The common area of rectangles (where an intersection can be visible at all, §7.2.3). */
-export function intersectRects(rects: readonly (readonly [number, number, number, number])[], width: number, height: number): [number, number, number, number] {
+export function intersectRects(rects: readonly Rect[], width: number, height: number): [number, number, number, number] {
   let x0 = 0, y0 = 0, x1 = width, y1 = height;
   for (const [x, y, w, h] of rects) {
     x0 = Math.max(x0, x); y0 = Math.max(y0, y);
@@ -53,6 +56,6 @@ export function intersectRects(rects: readonly (readonly [number, number, number
 }
 
 /** Whether two pixel rectangles share a pixel. */
-export function rectsOverlap(a: readonly [number, number, number, number], b: readonly [number, number, number, number]): boolean {
+export function rectsOverlap(a: Rect, b: Rect): boolean {
   return a[0] < b[0] + b[2] && b[0] < a[0] + a[2] && a[1] < b[1] + b[3] && b[1] < a[1] + a[3];
 }

@@ -1,14 +1,19 @@
 import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.js';
 import type { FragmentProbe } from './occlusion-probe.js';
+import { footprintDepth, primitiveBatches, type PrimitiveBatch } from './primitive-batches.js';
 import type { Primitive } from './primitive.js';
-import { intersectRects, rectsOverlap } from './screen-bounds.js';
+import { intersectRects } from './screen-bounds.js';
 
 /** What one SCS run did. */
 export interface SCSStats {
-  /** Subtractions performed (length of the subtraction sequence actually run). */
+  /** Subtractions performed (length of the subtraction sequence actually run; one batch each). */
   readonly subtractions: number;
   /** Length of the planned subtraction sequence. */
   readonly sequenceLength: number;
+  /** Batches of subtracted primitives with disjoint footprints (§7.2.3). */
+  readonly batches: number;
+  /** The depth complexity the sequence was planned for: measured, or the footprints' bound. */
+  readonly plannedDepthComplexity: number;
   /** Visibility transfers (always 1: one ID texture holds the whole product). */
   readonly transfers: number;
 }
@@ -34,6 +39,20 @@ export function subtractionSequence<T>(subtracted: readonly T[], depthComplexity
 const countLimit = 255;
 
 /**
+ * The subtracted primitives of a product as SCS sees them: batches of disjoint
+ * footprints inside the product's area (§7.2.3) and the depth complexity bound of
+ * the footprints, known before drawing anything.
+ */
+export function scsBatches(frame: CSGFrame, primitives: readonly Primitive[]): { batches: PrimitiveBatch[]; footprintDepth: number; productRect: readonly [number, number, number, number] } {
+  const intersected = primitives.filter((p) => p.operation === 'intersection');
+  const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
+  const productRect = intersectRects(intersected.map(rectOf), frame.viewport[2], frame.viewport[3]);
+  if (intersected.length === 0) return { batches: [], footprintDepth: 0, productRect: [0, 0, 0, 0] };
+  const batches = primitiveBatches(primitives.filter((p) => p.operation === 'subtraction'), rectOf, productRect);
+  return { batches, footprintDepth: footprintDepth(batches.flatMap((b) => b.rects)), productRect };
+}
+
+/**
  * The SCS algorithm for convex primitives (§7.1.2) on the offscreen target:
  * (a) the farthest front face of the intersected primitives, (b) the subtraction
  * sequence, (c) a count of intersected back faces behind the result, which must
@@ -44,13 +63,24 @@ const countLimit = 255;
  * number of P's faces farther away) rather than by "front face in front, back face
  * behind", so a subtracted primitive around the camera, whose front faces are
  * behind the eye, still subtracts.
+ *
+ * The sequence runs over batches of subtracted primitives with disjoint footprints
+ * (§7.2.3): at any pixel at most one member of a batch is present, so a batch
+ * subtracts like one primitive, and the sequence has b(b − 1) + 1 entries for b
+ * batches instead of n(n − 1) + 1. Its repetitions are bounded by the depth
+ * complexity: the measured one, else the most footprints over one pixel (a
+ * convex primitive covers a pixel only inside its footprint, with one front face).
+ * `prefix`, when given, is the number of subtractions to run (a schedule measured by
+ * occlusion queries on identical input in an earlier frame).
  */
-export function renderSCS(frame: CSGFrame, primitives: readonly Primitive[], depthComplexity: number | undefined, probe?: FragmentProbe): SCSStats {
+export function renderSCS(frame: CSGFrame, primitives: readonly Primitive[], depthComplexity: number | undefined, probe?: FragmentProbe, prefix?: number): SCSStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
-  const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
-  const productRect = intersectRects(intersected.map(rectOf), frame.viewport[2], frame.viewport[3]);
-  if (intersected.length === 0 || productRect[2] === 0 || productRect[3] === 0) return { subtractions: 0, sequenceLength: 0, transfers: 0 };
-  const subtracted = primitives.filter((p) => p.operation === 'subtraction' && rectsOverlap(rectOf(p), productRect));
+  const { batches, footprintDepth: bound, productRect } = scsBatches(frame, primitives);
+  const planned = Math.min(depthComplexity ?? bound, bound);
+  if (intersected.length === 0 || productRect[2] === 0 || productRect[3] === 0) {
+    return { subtractions: 0, sequenceLength: 0, batches: 0, plannedDepthComplexity: 0, transfers: 0 };
+  }
+  const subtracted = batches.flatMap((b) => b.members);
   const idOf = new Map(primitives.map((p, i) => [p, primitiveId(i).map((b) => b / 255) as [number, number, number, number]]));
 
   frame.bindOffscreen();
@@ -64,14 +94,15 @@ export function renderSCS(frame: CSGFrame, primitives: readonly Primitive[], dep
   for (const q of intersected) frame.drawSurface(q, idOf.get(q)!);
   frame.state.pop();
 
-  // (b) Subtraction sequence; a probe may end it after n unchanged subtractions in a row.
-  const sequence = subtractionSequence(subtracted, depthComplexity);
+  // (b) Subtraction sequence; a probe may end it after b unchanged subtractions in a row.
+  const sequence = subtractionSequence(batches, planned);
+  const run = prefix === undefined ? sequence : sequence.slice(0, prefix);
   let subtractions = 0;
   let unchanged = 0;
-  for (const p of sequence) {
-    subtract(frame, p, idOf.get(p)!, probe, (changed) => { unchanged = changed === false ? unchanged + 1 : 0; });
+  for (const batch of run) {
+    subtract(frame, batch, idOf, probe, (changed) => { unchanged = changed === false ? unchanged + 1 : 0; });
     subtractions++;
-    if (probe && unchanged >= subtracted.length) break;
+    if (probe && unchanged >= batches.length) break;
   }
 
   // (c) Clip to the back faces: every intersected primitive must have its back face behind.
@@ -94,24 +125,30 @@ export function renderSCS(frame: CSGFrame, primitives: readonly Primitive[], dep
   frame.transfer([...intersected, ...subtracted].map((primitive) => ({
     primitive, mask: [1, 1, 1, 0], match: primitiveId(primitives.indexOf(primitive)),
   })));
-  return { subtractions, sequenceLength: sequence.length, transfers: 1 };
+  return { subtractions, sequenceLength: sequence.length, batches: batches.length, plannedDepthComplexity: planned, transfers: 1 };
 }
 
-function subtract(frame: CSGFrame, p: Primitive, id: readonly [number, number, number, number], probe: FragmentProbe | undefined, report: (changed: boolean | undefined) => void): void {
+function subtract(frame: CSGFrame, batch: PrimitiveBatch, idOf: ReadonlyMap<Primitive, readonly [number, number, number, number]>, probe: FragmentProbe | undefined, report: (changed: boolean | undefined) => void): void {
+  frame.state.push({ scissor: { box: batch.rect } });
   frame.clearStencil();
-  // Parity of p's faces behind the current surface: odd = the surface is inside p.
+  // Parity of each member's faces behind the current surface: odd = the surface is inside it (members never share a pixel).
   frame.state.push({
     depth: { test: true, func: 'greater', write: false }, colorMask: [false, false, false, false], cull: { enabled: false },
     stencil: { test: true, func: ['always', 0, 0xff], op: ['keep', 'keep', 'invert'], writeMask: 1 },
   });
-  frame.drawSurface(p, [0, 0, 0, 0]);
+  for (const p of batch.members) frame.drawSurface(p, [0, 0, 0, 0]);
   frame.state.pop();
-  // Push the surface back to p's back face there.
-  frame.state.push({
-    depth: { test: true, func: 'greater', write: true }, colorMask: [true, true, true, true], cull: potentiallyVisibleCull(p),
-    stencil: { test: true, func: ['equal', 1, 1], op: ['keep', 'keep', 'keep'] },
-  });
-  const draw = () => frame.drawSurface(p, id);
+  // Push the surface back to the member's back face there.
+  const draw = () => {
+    for (const p of batch.members) {
+      frame.state.push({
+        depth: { test: true, func: 'greater', write: true }, colorMask: [true, true, true, true], cull: potentiallyVisibleCull(p),
+        stencil: { test: true, func: ['equal', 1, 1], op: ['keep', 'keep', 'keep'] },
+      });
+      frame.drawSurface(p, idOf.get(p)!);
+      frame.state.pop();
+    }
+  };
   if (probe) report(probe(draw));
   else draw();
   frame.state.pop();

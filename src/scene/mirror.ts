@@ -1,8 +1,10 @@
 /**
  * Mirrors as cause and effect (§3.4.1, §5.5.3): `PlanarMirror` makes the facet shapes
- * that follow reflect, `Mirrored(mirror)` makes the shapes that follow appear in that
+ * that follow reflect, `EnvironmentMirror` makes any shapes that follow reflect their
+ * surroundings, and `Mirrored(mirror)` makes the shapes that follow appear in that
  * mirror. A shape shows in a mirror only where a `Mirrored` naming it is in effect, so
- * an application decides what each mirror reflects (a mirror never shows itself).
+ * an application decides what each mirror reflects (a mirror never shows itself). Both
+ * mirror kinds are one mono attribute type: the innermost decides how a shape mirrors.
  */
 import { Attribute } from './attribute.js';
 import { color4, type Color4 } from './color.js';
@@ -17,8 +19,8 @@ export interface PlanarMirrorOptions extends NodeOptions {
   background?: Color4;
 }
 
-/** The facet shapes that follow reflect the shapes that are `Mirrored` in this mirror. */
-export class PlanarMirror extends Attribute {
+/** Base of the mirror attributes: what they share is the share of the reflection. */
+export abstract class Mirror extends Attribute {
   /** @inheritdoc */
   readonly multiplicity = 'mono';
   /** @inheritdoc */
@@ -26,21 +28,13 @@ export class PlanarMirror extends Attribute {
   /** @inheritdoc */
   readonly attributeType = 'mirror';
   #brightness: number;
-  #background: Color4 | undefined;
 
-  constructor(options: PlanarMirrorOptions = {}) {
+  constructor(options: { name?: string; brightness?: number }) {
     super(options);
-    knownOptions(this, options, ['name', 'brightness', 'background'], { reflectivity: 'use "brightness" (0–1)', color: 'a mirror shows its reflection; its own colour is its Material' });
     this.#brightness = numberInRange(this, 'brightness', options.brightness ?? 0.9, 0, 1);
-    this.#background = options.background === undefined ? undefined : color4(this, 'background', options.background);
   }
 
-  /** @inheritdoc */
-  get kind(): string {
-    return 'PlanarMirror';
-  }
-
-  /** Share of the reflection in the mirror's colour. */
+  /** Share of the reflection in the mirror's colour; the rest is its own shaded surface. */
   get brightness(): number {
     return this.#brightness;
   }
@@ -48,6 +42,24 @@ export class PlanarMirror extends Attribute {
   set brightness(value: number) {
     this.#brightness = numberInRange(this, 'brightness', value, 0, 1);
     this.touch();
+  }
+}
+
+const MIRROR_HINTS = { reflectivity: 'use "brightness" (0–1)', color: 'a mirror shows its reflection; its own colour is its Material' };
+
+/** The facet shapes that follow reflect the shapes that are `Mirrored` in this mirror. */
+export class PlanarMirror extends Mirror {
+  #background: Color4 | undefined;
+
+  constructor(options: PlanarMirrorOptions = {}) {
+    super(options);
+    knownOptions(this, options, ['name', 'brightness', 'background'], MIRROR_HINTS);
+    this.#background = options.background === undefined ? undefined : color4(this, 'background', options.background);
+  }
+
+  /** @inheritdoc */
+  get kind(): string {
+    return 'PlanarMirror';
   }
 
   /** What the mirror shows where its reflection meets nothing; undefined = the scene's background. */
@@ -61,15 +73,60 @@ export class PlanarMirror extends Attribute {
   }
 }
 
+/** Options of an environment mirror. */
+export interface EnvironmentMirrorOptions extends NodeOptions {
+  /** Share of the reflection in the colour, 0–1; default 0.9. */
+  brightness?: number;
+  /** Texels per side of each face of its dynamic cube map (a power of two, 16–2048); default 256. */
+  size?: number;
+}
+
+/**
+ * The shapes that follow — curved or not — reflect the shapes `Mirrored` in this
+ * mirror through a dynamic environment (cube) map rendered from each reflector's
+ * centre. Exact for distant surroundings; near ones show the parallax of a cube map.
+ */
+export class EnvironmentMirror extends Mirror {
+  #size: number;
+
+  constructor(options: EnvironmentMirrorOptions = {}) {
+    super(options);
+    knownOptions(this, options, ['name', 'brightness', 'size'], { ...MIRROR_HINTS, resolution: 'use "size" (texels per cube face)' });
+    this.#size = cubeSize(this, options.size ?? 256);
+  }
+
+  /** @inheritdoc */
+  get kind(): string {
+    return 'EnvironmentMirror';
+  }
+
+  /** Texels per side of each cube face. */
+  get size(): number {
+    return this.#size;
+  }
+
+  set size(value: number) {
+    this.#size = cubeSize(this, value);
+    this.touch();
+  }
+}
+
+function cubeSize(subject: Subject, value: unknown): number {
+  if (typeof value !== 'number' || !Number.isInteger(value) || value < 16 || value > 2048 || (value & (value - 1)) !== 0) {
+    invalid(subject, 'size', 'a power of two in [16,2048]', value);
+  }
+  return value;
+}
+
 /** Options of Mirrored. */
 export interface MirroredOptions extends NodeOptions {
   /** The mirror the shapes that follow appear in. */
-  mirror: PlanarMirror;
+  mirror: Mirror;
 }
 
-function mirrorOf(subject: Subject, value: unknown): PlanarMirror {
-  if (value instanceof PlanarMirror) return value;
-  return invalid(subject, 'mirror', 'a PlanarMirror', value);
+function mirrorOf(subject: Subject, value: unknown): Mirror {
+  if (value instanceof Mirror) return value;
+  return invalid(subject, 'mirror', 'a PlanarMirror or EnvironmentMirror', value);
 }
 
 /** The shapes that follow appear in `mirror`. */
@@ -80,7 +137,7 @@ export class Mirrored extends Attribute {
   readonly category = 'abstract';
   /** @inheritdoc */
   readonly attributeType = 'mirrored';
-  #mirror: PlanarMirror;
+  #mirror: Mirror;
 
   constructor(options: MirroredOptions) {
     super(options);
@@ -94,11 +151,11 @@ export class Mirrored extends Attribute {
   }
 
   /** The mirror meant. */
-  get mirror(): PlanarMirror {
+  get mirror(): Mirror {
     return this.#mirror;
   }
 
-  set mirror(value: PlanarMirror) {
+  set mirror(value: Mirror) {
     this.#mirror = mirrorOf(this, value);
     this.touch();
   }

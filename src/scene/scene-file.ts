@@ -19,6 +19,7 @@ import { Mesh } from './mesh.js';
 import type { SceneNode } from './node.js';
 import { Scene } from './scene.js';
 import { Shape } from './shape.js';
+import { EnvironmentMirror, Mirror, Mirrored, PlanarMirror } from './mirror.js';
 import { ShadowCasting, Shadowed, ShadowRole } from './shadow.js';
 import { defaultShadowSettings, type ShadowSettings } from './shadow-settings.js';
 import { Silhouette } from './silhouette.js';
@@ -44,7 +45,7 @@ export interface LoadedScene {
 const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
   'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading',
-  'shadow-casting', 'shadowed', 'use',
+  'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'use',
 ] as const;
 const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
 const GEOMETRY_TYPES = ['box', 'sphere', 'cylinder', 'cone', 'torus', 'plane', 'mesh'] as const;
@@ -65,6 +66,9 @@ const KEYS: Record<string, readonly string[]> = {
   'spot-light': [...LIGHT_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra', 'beacon', 'shadow'],
   'shadow-casting': [...NODE_KEYS, 'light'],
   'shadowed': [...NODE_KEYS, 'light'],
+  'planar-mirror': [...NODE_KEYS, 'brightness', 'background'],
+  'environment-mirror': [...NODE_KEYS, 'brightness', 'size'],
+  'mirrored': [...NODE_KEYS, 'mirror'],
   'silhouette': [...NODE_KEYS, 'color', 'width'],
   'toon-shading': [...NODE_KEYS, 'bands'],
   'greyscale': ['type', 'name', 'amount'],
@@ -249,6 +253,16 @@ class SceneLoader {
         if (!(light instanceof PlacedLight)) throw new SceneFileError(`${path}.light`, `expected a directional, point or spot light, got ${light.label()}`);
         return construct(path, () => (type === 'shadowed' ? new Shadowed({ name, light }) : new ShadowCasting({ name, light })));
       }
+      case 'planar-mirror':
+        return construct(path, () => new PlanarMirror({ name, brightness: as(f.brightness), background: as(f.background) }));
+      case 'environment-mirror':
+        return construct(path, () => new EnvironmentMirror({ name, brightness: as(f.brightness), size: as(f.size) }));
+      case 'mirrored': {
+        if (f.mirror === undefined) throw new SceneFileError(`${path}.mirror`, 'missing; give the id of the planar-mirror or environment-mirror whose reflection is meant');
+        const mirror = this.#reference(f.mirror, `${path}.mirror`);
+        if (!(mirror instanceof Mirror)) throw new SceneFileError(`${path}.mirror`, `expected a planar-mirror or environment-mirror, got ${mirror.label()}`);
+        return construct(path, () => new Mirrored({ name, mirror }));
+      }
       default:
         return this.#placedLight(type, f, path);
     }
@@ -399,13 +413,14 @@ class SceneWriter {
       if (node instanceof Shape) node.attributes.forEach(count);
       if (node instanceof PlacedLight && node.beacon) beacons.push(node.beacon);
       if (node instanceof ShadowRole) referenced.push(node.light);
+      if (node instanceof Mirrored) referenced.push(node.mirror);
     };
     scene.children.forEach(count);
     for (const beacon of beacons) {
       if (!seen.has(beacon)) throw new SceneError(`cannot save: beacon ${beacon.label()} is not in the scene`);
     }
     for (const light of referenced) {
-      if (!seen.has(light)) throw new SceneError(`cannot save: ${light.label()}, named by a ShadowCasting or Shadowed, is not in the scene`);
+      if (!seen.has(light)) throw new SceneError(`cannot save: ${light.label()}, named by a ShadowCasting, Shadowed or Mirrored, is not in the scene`);
     }
     // Ids follow traversal order, so saving a loaded file again gives the same text.
     const used = new Set<string>();
@@ -457,6 +472,9 @@ class SceneWriter {
     if (node instanceof Silhouette) return { color: [...node.color], width: node.width };
     if (node instanceof ToonShading) return { bands: node.bands };
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
+    if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
+    if (node instanceof EnvironmentMirror) return { brightness: node.brightness, size: node.size };
+    if (node instanceof PlanarMirror) return node.background ? { brightness: node.brightness, background: [...node.background] } : { brightness: node.brightness };
     throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
   }
 
@@ -483,6 +501,9 @@ function typeName(node: SceneNode): string {
   if (node instanceof ToonShading) return 'toon-shading';
   if (node instanceof ShadowCasting) return 'shadow-casting';
   if (node instanceof Shadowed) return 'shadowed';
+  if (node instanceof PlanarMirror) return 'planar-mirror';
+  if (node instanceof EnvironmentMirror) return 'environment-mirror';
+  if (node instanceof Mirrored) return 'mirrored';
   if (node instanceof DirectionalLight) return 'directional-light';
   if (node instanceof SpotLight) return 'spot-light';
   if (node instanceof PointLight) return 'point-light';

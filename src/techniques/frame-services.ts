@@ -1,5 +1,8 @@
 /** What the renderer offers the techniques of one frame. */
+import type { ReadonlyMat4 } from 'gl-matrix';
 import type { Light } from '../scene/light.js';
+import type { Shape } from '../scene/shape.js';
+import type { EnvironmentLookup } from './environment-mirror-technique.js';
 import type { DrawItem, DrawItemCollector } from './draw-item.js';
 import type { PassView } from './pass-view.js';
 import type { RenderResources } from './render-resources.js';
@@ -27,4 +30,6 @@ export interface FrameServices {
   readonly shadowLookups: Map<Light, ShadowMapLookup>;
   /** Shadow maps whose lookup the full-shading passes apply themselves (§6.5): these lights are not claimed. */
   readonly mergedShadows: Map<Light, ShadowMapLookup>;
+  /** Environment-mirror cubes of this frame, by reflector shape and instance (world matrix). */
+  readonly environmentLookups: Map<Shape, { readonly worldMatrix: ReadonlyMat4; readonly lookup: EnvironmentLookup }[]>;
 }

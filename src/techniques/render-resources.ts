@@ -4,6 +4,7 @@
  */
 import type { GLDevice } from '../gl/device.js';
 import { ProgramCache } from '../shaders/program-cache.js';
+import { EnvironmentMapCache } from './environment-map-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
 import { ShadowMapCache } from './shadow-map-cache.js';
@@ -27,6 +28,7 @@ export class RenderResources {
   readonly textures: TextureCache;
   readonly shadowMaps: ShadowMapCache;
   readonly shadowVolumes: ShadowVolumeCache;
+  readonly environmentMaps: EnvironmentMapCache;
   readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
   /** Frames rendered so far; caches stamp what each frame uses. */
   readonly clock = { frame: 0 };
@@ -38,6 +40,7 @@ export class RenderResources {
     this.textures = new TextureCache(device, this.clock);
     this.shadowMaps = new ShadowMapCache(device, this.clock);
     this.shadowVolumes = new ShadowVolumeCache(device, this.clock);
+    this.environmentMaps = new EnvironmentMapCache(device, this.clock);
   }
 
   /** Ends a frame: frees meshes and textures that no frame used for a while. */
@@ -47,6 +50,7 @@ export class RenderResources {
     this.outlines.evictUnusedSince(since);
     this.textures.evictUnusedSince(since);
     this.shadowMaps.evictUnusedSince(since);
+    this.environmentMaps.evictUnusedSince(since);
     // A volume is for one light position: one that a frame did not use is stale.
     this.shadowVolumes.evictUnusedSince(this.clock.frame - 1);
     this.clock.frame++;
@@ -66,5 +70,6 @@ export class RenderResources {
     this.textures.dispose();
     this.shadowMaps.dispose();
     this.shadowVolumes.dispose();
+    this.environmentMaps.dispose();
   }
 }

@@ -23,10 +23,10 @@ import type { Shape } from '../scene/shape.js';
 import { ToonShading } from '../scene/surface-shading.js';
 import { Transform } from '../scene/transform.js';
 import { Facet } from '../scene/facet.js';
-import type { PlanarMirror } from '../scene/mirror.js';
-import type { Color4 } from '../scene/color.js';
+import { EnvironmentMirror, PlanarMirror } from '../scene/mirror.js';
 import { mat4 } from 'gl-matrix';
 import { mirrorStencil, StencilMirrorTechnique, type MirrorInstance } from './stencil-mirror-technique.js';
+import { environmentTexture, EnvironmentMirrorTechnique, type EnvironmentLookup, type EnvironmentReflector } from './environment-mirror-technique.js';
 import { chooseDepthConvention, depthConvention, type DepthConvention, type DepthConventionName } from './depth-convention.js';
 import { DrawItemCollector, type DrawItem } from './draw-item.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
@@ -134,6 +134,8 @@ interface DeclaredEffects {
   /** Facet shapes under a PlanarMirror, and shapes under one that cannot mirror (not planar). */
   mirrors: MirrorInstance[];
   ignoredMirrors: Shape[];
+  /** Shape instances under an EnvironmentMirror. */
+  reflectors: EnvironmentReflector[];
 }
 
 /** Renders scenes on one device. */
@@ -210,14 +212,14 @@ export class Renderer {
       const height = into ? into.height : device.height;
       // The stencil the passes can use is the bound target's, which may have none.
       const stencilBits = into ? (into.depthFormat && hasStencil(into.depthFormat) ? 8 : 0) : device.capabilities.stencilBits;
-      const shadows = declared.shadows.lights.map((shadow) => ({ shadow, choice: chooseShadowTechnique(shadow, camera, stencilBits, declared.mirrors) }));
+      const shadows = declared.shadows.lights.map((shadow) => ({ shadow, choice: chooseShadowTechnique(shadow, camera, stencilBits, [...declared.mirrors, ...declared.reflectors]) }));
       shadowChoices = shadows;
       const view = passView(camera, convention, width, height, output, shadows.some((s) => s.choice.technique === 'shadow-volume'));
       const shaders = new ShaderScheduler(this.shader, (attribute) => this.makeShader(attribute));
       const services: FrameServices = {
         resources: this.resources, view,
         shade: (item, pass, shading) => shaders.shade(item, pass.declaration.view ?? view, pass, shading),
-        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(),
+        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(), environmentLookups: new Map(),
         itemsFor: (other) => {
           let collector = collectors.get(other);
           if (!collector) collectors.set(other, (collector = new DrawItemCollector(other, inspection)));
@@ -236,7 +238,7 @@ export class Renderer {
         gl.clearDepth(convention.clearDepth);
         gl.clearStencil(0);
         gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
-        report = new TechniqueProcessor(this.techniques(declared, shadows, services, scene.background)).run({
+        report = new TechniqueProcessor(this.techniques(declared, shadows, services, scene, inspection)).run({
           root: scene,
           engine: new Engine({ stateStack: device.state }),
           stencilBits,
@@ -315,8 +317,10 @@ export class Renderer {
 
   /** The techniques the declared effects need, and nothing else. */
   private techniques(
-    declared: DeclaredEffects, shadows: readonly { shadow: ShadowedLight; choice: ShadowChoice }[], services: FrameServices, background: Color4,
+    declared: DeclaredEffects, shadows: readonly { shadow: ShadowedLight; choice: ShadowChoice }[], services: FrameServices,
+    scene: Scene, inspection: Inspection,
   ): Technique[] {
+    const background = scene.background;
     const shadowTechniques: Technique[] = [];
     const mainReads: PassResource[] = [];
     let mergedCount = 0;
@@ -334,8 +338,10 @@ export class Renderer {
       shadowTechniques.push(new ShadowMapTechnique(services, shadow, choice.why, { soft, merged }));
     }
     const mainWrites = declared.mirrors.length > 0 ? [mirrorStencil(declared.mirrors.length)] : [];
+    declared.reflectors.forEach((r, i) => mainReads.push(environmentTexture(r, i)));
     const techniques: Technique[] = [new MainTechnique(mainReads, mainWrites), ...shadowTechniques];
     if (declared.mirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, declared.mirrors, background));
+    if (declared.reflectors.length > 0) techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
     for (const make of this.customTechniques) {
@@ -361,18 +367,27 @@ export class Renderer {
     const item = (passView ? services.itemsFor(passView) : services.items).collect(shape, engine);
     const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
     const opaque = !colorWrite || colorWrite.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
+    const environment = services.environmentLookups.size > 0 ? this.environmentOf(item, services) : undefined;
     if (pass.type === 'full-shading') {
       const merged = services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined;
       // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them.
       const excludedLights = passView ? undefined : services.claimedLights;
-      services.shade(item, pass, { opaque, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}) });
+      services.shade(item, pass, { opaque, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}), ...(environment ? { environment } : {}) });
     } else if (pass.type === 'single-light' && pass.declaration.light) {
       const light = pass.declaration.light;
       const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
-      services.shade(item, pass, shadow ? { opaque, singleLight: light, shadow } : { opaque, singleLight: light });
+      services.shade(item, pass, { opaque, singleLight: light, ...(shadow ? { shadow } : {}), ...(environment ? { environment } : {}) });
     } else {
       throw new TypeError(`${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`);
     }
+  }
+
+  /** The environment cube of `item` when it is a reflector under an EnvironmentMirror. */
+  private environmentOf(item: DrawItem, services: FrameServices): EnvironmentLookup | undefined {
+    const candidates = services.environmentLookups.get(item.shape);
+    if (!candidates) return undefined;
+    const world = item.worldMatrix;
+    return candidates.find((c) => { for (let i = 0; i < 16; i++) if (c.worldMatrix[i] !== world[i]) return false; return true; })?.lookup;
   }
 
   /** The merged shadow maps of the lights whose shadow `item` receives, or undefined for none. */
@@ -392,7 +407,7 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [],
+      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
     const inspection = inspect(scene, {
@@ -408,9 +423,11 @@ export class Renderer {
         if (e.mono('silhouette')) declared.highlightedShapes++;
         if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
         shadows.collect(shape, e);
-        const mirror = e.mono('mirror')?.attribute as PlanarMirror | undefined;
-        if (mirror) {
-          if (shape.geometry instanceof Facet) declared.mirrors.push({ attribute: mirror, shape, worldMatrix: Float64Array.from(e.worldMatrix) as unknown as mat4 });
+        const mirror = e.mono('mirror')?.attribute;
+        const worldMatrix = () => Float64Array.from(e.worldMatrix) as unknown as mat4;
+        if (mirror instanceof EnvironmentMirror) declared.reflectors.push({ attribute: mirror, shape, worldMatrix: worldMatrix() });
+        else if (mirror instanceof PlanarMirror) {
+          if (shape.geometry instanceof Facet) declared.mirrors.push({ attribute: mirror, shape, worldMatrix: worldMatrix() });
           else declared.ignoredMirrors.push(shape);
         }
       },

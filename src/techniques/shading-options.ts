@@ -1,6 +1,7 @@
 /** How one draw of the standard shading shades. */
 import type { Light } from '../scene/light.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
+import type { EnvironmentLookup } from './environment-mirror-technique.js';
 
 /** Options of one shading draw. */
 export interface ShadingOptions {
@@ -22,4 +23,10 @@ export interface ShadingOptions {
    * with their maps — only lights whose shadow the shape receives.
    */
   readonly shadowedLights?: ReadonlyMap<Light, ShadowMapLookup>;
+  /**
+   * The shape is an environment mirror: full-shading passes mix its colour with the
+   * reflection from this cube by the mirror's brightness; single-light passes scale
+   * its light by 1 − brightness.
+   */
+  readonly environment?: EnvironmentLookup;
 }

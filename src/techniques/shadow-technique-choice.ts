@@ -11,7 +11,7 @@ import type { Camera } from '../scene/camera.js';
 import { PointLight, SpotLight } from '../scene/light.js';
 import { PassPlanningError } from './pass-planner.js';
 import type { ShadowedLight } from './shadow-declarations.js';
-import type { MirrorInstance } from './stencil-mirror-technique.js';
+import type { Shape } from '../scene/shape.js';
 import { SHADOW_VOLUME_COUNT_BITS } from './shadow-volume-technique.js';
 
 /** The techniques a light's shadow can be drawn with. */
@@ -34,7 +34,7 @@ export const AUTO_VOLUME_TRIANGLE_LIMIT = 20000;
  * `stencilBits` bits and which has `mirrors` (reflections are drawn with other views,
  * which shadow maps serve and shadow volumes, built for the camera's view, do not).
  */
-export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, stencilBits: number, mirrors: readonly MirrorInstance[] = []): ShadowChoice {
+export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, stencilBits: number, mirrors: readonly { readonly shape: Shape }[] = []): ShadowChoice {
   const { light, casters } = shadow;
   const requested = light.shadow.technique;
   if (requested === 'shadow-map') return { technique: 'shadow-map', why: 'shadow-map requested by its shadow settings' };
@@ -51,7 +51,7 @@ export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, ste
       : stencilBits < SHADOW_VOLUME_COUNT_BITS
         ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
         : mirrors.length > 0
-          ? `the StencilMirrorTechnique draws reflections of ${mirrors[0]!.shape.label()} with a reflected camera, and shadow volumes are built for the camera's view only`
+          ? `mirror ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
           : undefined;
   if (requested === 'shadow-volume') {
     if (problem) throw new ShadowTechniqueError(`${light.label()} asks for shadow volumes, but ${problem}; use technique "shadow-map" or "auto" for this light`);

@@ -9,6 +9,7 @@ import { composeStandardProgram, standardFeatureKey, type StandardFeatures } fro
 import type { GpuProgram, UniformValue } from '../gl/program.js';
 import type { DrawItem } from './draw-item.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
+import { viewToWorldRotation } from './environment-mirror-technique.js';
 import { packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
 import type { PassView } from './pass-view.js';
 import type { RenderResources } from './render-resources.js';
@@ -72,6 +73,7 @@ export class StandardShader extends Shader {
       normals: shape.geometry.normals !== undefined,
       shadowMap: options.shadow?.kind ?? 'none',
       shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
+      environment: options.environment ? (options.singleLight ? 'surface' : 'reflect') : 'none',
       shadowedLights: shadowed.map(({ light, lookup }) => ({ light: light.kind as 'directional' | 'point' | 'spot', map: lookup.kind, tapsPerSide: lookup.tapsPerSide })),
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features));
@@ -94,6 +96,13 @@ export class StandardShader extends Shader {
     });
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
     if (options.shadow) this.bindShadow(program, options.shadow, view, '');
+    if (options.environment) {
+      program.set({ uEnvironmentBrightness: options.environment.brightness });
+      if (!options.singleLight) {
+        program.set({ uViewToWorld: viewToWorldRotation(view) });
+        program.setTexture('uEnvironmentMap', options.environment.texture, this.resources.device.gl.TEXTURE_CUBE_MAP);
+      }
+    }
     shadowed.forEach((entry, j) => {
       this.bindShadow(program, entry.lookup, view, `_${j}`);
       program.set(shadowedLightUniforms(entry, j));

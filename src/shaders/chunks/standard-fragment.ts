@@ -10,6 +10,14 @@ in vec2 vUv;
 #ifdef USE_DIFFUSE_MAP
 uniform sampler2D uDiffuseMap;
 #endif
+#if defined(ENVIRONMENT_REFLECT) || defined(ENVIRONMENT_SURFACE)
+uniform float uEnvironmentBrightness;
+#endif
+#ifdef ENVIRONMENT_REFLECT
+// The reflector's cube (linear colour) and view-space directions -> the cube's world axes.
+uniform samplerCube uEnvironmentMap;
+uniform mat3 uViewToWorld;
+#endif
 out vec4 fragColor;
 
 void main() {
@@ -35,6 +43,13 @@ void main() {
 #if defined(SHADOW_MAP_2D) || defined(SHADOW_MAP_CUBE) || defined(SHADOW_MAP_SOFT)
   // Single-light passes only: all of the colour is the one light's.
   color *= shadowVisibility(vViewPosition, n);
+#endif
+#ifdef ENVIRONMENT_REFLECT
+  vec3 toEye = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vViewPosition);
+  vec3 reflected = uViewToWorld * reflect(-toEye, n);
+  color = mix(color, texture(uEnvironmentMap, reflected).rgb, uEnvironmentBrightness);
+#elif defined(ENVIRONMENT_SURFACE)
+  color *= 1.0 - uEnvironmentBrightness;
 #endif
 #ifdef OPAQUE
   alpha = 1.0;
