@@ -31,8 +31,8 @@ const size = 256;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
 
-/** The issue's figure for stencil mirrors: id mismatch in the mirrors outside a 1-pixel band. */
-const MAX_MISMATCH = 0.005;
+/** The issue's figures: id mismatch in the mirrors outside a 1-pixel band, stencil and texture mirrors. */
+const MAX_MISMATCH = { stencil: 0.005, texture: 0.02 } as const;
 const BACKGROUND = [0.02, 0.02, 0.02, 1] as const;
 
 /** Distinct sRGB byte colours, far apart so that 8-bit rounding cannot confuse them. */
@@ -123,10 +123,10 @@ const cases: MirrorCase[] = [
   },
 ];
 
-describe('stencil mirrors against the ray-traced reflection', () => {
-  for (const c of cases) {
-    test(`${c.name}: mirror-region id mismatch ≤ ${MAX_MISMATCH * 100} % outside a 1-px band`, () => {
-      const mirrors = Array.from({ length: c.mirrors }, () => new PlanarMirror({ brightness: 1 }));
+describe('planar mirrors against the ray-traced reflection', () => {
+  for (const technique of ['stencil', 'texture'] as const) for (const c of cases) {
+    test(`${technique}: ${c.name}: mirror-region id mismatch ≤ ${MAX_MISMATCH[technique] * 100} % outside a 1-px band`, () => {
+      const mirrors = Array.from({ length: c.mirrors }, () => new PlanarMirror({ brightness: 1, technique }));
       const scene = new Scene(c.nodes(mirrors), { background: [...BACKGROUND] });
       const tracer = new ReferenceRayTracer(scene);
       const count = tracer.instanceCount;
@@ -157,9 +157,9 @@ describe('stencil mirrors against the ray-traced reflection', () => {
       const m = compareLabels(actual, reference, size, size, 1);
       const mismatchInRegion = m.outside.mismatched / Math.max(1, region);
       const seen = new Set(reference.filter((v) => v >= 0));
-      console.log(`${c.name}: ${formatLabelMismatch('mirror ids', m)}; ${region} mirror px, ${(mismatchInRegion * 100).toFixed(3)}% of them differ outside the band; the mirrors show ${seen.size} instances`);
+      console.log(`${technique}: ${c.name}: ${formatLabelMismatch('mirror ids', m)}; ${region} mirror px, ${(mismatchInRegion * 100).toFixed(3)}% of them differ outside the band; the mirrors show ${seen.size} instances`);
       const dir = join(outputDir, 'mirrors');
-      writePng(join(dir, `${c.name.replace(/[^a-z0-9]+/gi, '-')}.png`), { width: size, height: size, data: pixels });
+      writePng(join(dir, `${technique}-${c.name.replace(/[^a-z0-9]+/gi, '-')}.png`), { width: size, height: size, data: pixels });
       if (hiddenBox !== undefined) {
         const leaked = actual.filter((id) => id === hiddenBox).length;
         console.log(`${c.name}: the box behind the mirror shows at ${leaked} mirror px`);
@@ -170,8 +170,8 @@ describe('stencil mirrors against the ray-traced reflection', () => {
         assert.equal(actual.filter((v) => v === id).length, 0, `${name} is not Mirrored but shows in the mirror`);
       }
       assert.ok(region > 2000 && seen.size >= 3, `${c.name}: the mirrors cover ${region} px and show ${seen.size} instances; the case proves little`);
-      assert.match(renderer.explain(), /StencilMirrorTechnique/);
-      assert.ok(mismatchInRegion <= MAX_MISMATCH, `${c.name}: ${(mismatchInRegion * 100).toFixed(3)}% of mirror pixels differ`);
+      assert.match(renderer.explain(), technique === 'stencil' ? /StencilMirrorTechnique/ : /TextureMirrorTechnique/);
+      assert.ok(mismatchInRegion <= MAX_MISMATCH[technique], `${c.name}: ${(mismatchInRegion * 100).toFixed(3)}% of mirror pixels differ`);
       renderer.dispose();
     });
   }

@@ -46,15 +46,19 @@ export function boundingRect(rects: readonly Rect[]): Rect {
 }
 
 /**
- * The most footprints covering one pixel: an upper bound of the depth complexity of
- * convex primitives (each covers a pixel with one front face at most, and only
- * inside its footprint), known before any drawing. Sweep over left edges.
+ * The most footprints covering one pixel, each counted `weight` times (default 1): an
+ * upper bound of the depth complexity, known before any drawing — a primitive of
+ * convexity c has at most c potentially visible faces over a pixel, and only inside
+ * its footprint. Sweep over left edges.
  */
-export function footprintDepth(rects: readonly Rect[]): number {
+export function footprintDepth(rects: readonly Rect[], weights?: readonly number[]): number {
   let best = 0;
   for (const [x] of rects) {
-    const spans = rects.filter((r) => r[0] <= x && x < r[0] + r[2] && r[2] > 0 && r[3] > 0);
-    const events = spans.flatMap((r) => [[r[1], 1], [r[1] + r[3], -1]] as const).sort((a, b) => a[0] - b[0] || a[1] - b[1]);
+    const events: [number, number][] = [];
+    rects.forEach((r, i) => {
+      if (r[0] <= x && x < r[0] + r[2] && r[2] > 0 && r[3] > 0) events.push([r[1], weights?.[i] ?? 1], [r[1] + r[3], -(weights?.[i] ?? 1)]);
+    });
+    events.sort((a, b) => a[0] - b[0] || a[1] - b[1]);
     let depth = 0;
     for (const [, d] of events) { depth += d; best = Math.max(best, depth); }
   }

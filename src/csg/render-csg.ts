@@ -26,6 +26,13 @@ export interface CSGOptions {
   algorithm?: CSGAlgorithm;
   /** Default 'none'. */
   depthComplexity?: DepthComplexityStrategy;
+  /**
+   * Goldfeather's variant: per primitive batch (convex products only; O(n²) draws
+   * where footprints overlap) or per depth layer (O(n·k)). Default 'auto': layered for
+   * concave products, else whichever needs fewer draws for the depth complexity k —
+   * measured where a strategy runs, else bounded by the footprints.
+   */
+  goldfeatherVariant?: 'auto' | 'per-primitive' | 'layered';
 }
 
 /** What {@link renderCSG} did, for logs, benchmarks and `auto`'s explanation. */
@@ -83,6 +90,9 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   }
   const requested = options.algorithm ?? 'auto';
   if (!['auto', 'goldfeather', 'scs'].includes(requested)) throw new CSGError(`algorithm must be 'auto', 'goldfeather' or 'scs', got ${String(requested)}`);
+  if (!['auto', 'per-primitive', 'layered'].includes(options.goldfeatherVariant ?? 'auto')) {
+    throw new CSGError(`goldfeatherVariant must be 'auto', 'per-primitive' or 'layered', got ${String(options.goldfeatherVariant)}`);
+  }
   const nothing = (reason: string): CSGReport => ({ algorithm: 'none', reason, depthComplexity: requestedComplexity, depthClamp: 'off', draws: 0, transfers: 0, passes: 0, queries: 0 });
   const context = resolveContext(target);
   if (!context) return nothing('the WebGL context is lost');
@@ -122,7 +132,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
 
     // Same-frame queries only where results are ready in the same task (§7.2.2); elsewhere frame-lagged.
     const lagged = requestedComplexity === 'occlusion-query' && !capabilities.synchronousOcclusionQueries;
-    const key = lagged ? laggedKey(primitives, viewport, state.current.depth.range, `${requested}`) : '';
+    const key = lagged ? laggedKey(primitives, viewport, state.current.depth.range, `${requested}/${options.goldfeatherVariant ?? 'auto'}`) : '';
     let recorder: ReturnType<typeof recordingProbe> | undefined;
     let queryResults: CSGReport['queryResults'];
     if (lagged) {
@@ -139,7 +149,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
     const strategy: DepthComplexityStrategy = lagged ? 'stencil' : requestedComplexity;
     const lagNote = lagged ? `; occlusion-query answers arrive frames late here: counted by stencil this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}` : '';
     const probe = strategy === 'occlusion-query' ? occlusionProbe(frame) : recorder?.probe;
-    const plan = planProduct(frame, primitives, requested, strategy, productRect);
+    const plan = planProduct(frame, primitives, requested, options, strategy, productRect);
     const report = run({ ...plan, reason: plan.reason + lagNote, ...(queryResults ? { queryResults } : {}) }, probe);
     // Per-primitive Goldfeather issued no queries: its plan alone is filed, so identical calls skip the counting.
     recorder?.file(key, { algorithm: plan.algorithm, ...(plan.variant ? { variant: plan.variant } : {}), planned: report.layers ?? plan.planned, reason: plan.reason });
@@ -162,38 +172,47 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
  * 'stencil' it counts k only if that can change the choice. Goldfeather (convex):
  * layered when k layers need fewer draws than per-primitive.
  */
-function planProduct(frame: CSGFrame, primitives: readonly Primitive[], requested: CSGAlgorithm, strategy: DepthComplexityStrategy, productRect: readonly [number, number, number, number]): LaggedPlan & { k?: number; depthComplexity: DepthComplexityStrategy; estimates?: CSGReport['estimates'] } {
+function planProduct(frame: CSGFrame, primitives: readonly Primitive[], requested: CSGAlgorithm, options: CSGOptions, strategy: DepthComplexityStrategy, productRect: readonly [number, number, number, number]): LaggedPlan & { k?: number; depthComplexity: DepthComplexityStrategy; estimates?: CSGReport['estimates'] } {
   const { algorithm, reason } = chooseAlgorithm(primitives, requested);
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
   const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
   const convex = primitives.every((p) => p.convexity === 1);
-  // Layers of potentially visible faces: at most the sum of convexities, exactly the stencil count.
   const countLayers = () => measureDepthComplexity(frame, primitives.map((primitive) => ({ primitive, cull: primitive.operation === 'intersection' ? 'back' as const : 'front' as const })), productRect);
   const countSubtracted = () => measureDepthComplexity(frame, primitives.filter((p) => p.operation === 'subtraction').map((primitive) => ({ primitive, cull: 'back' as const })), productRect);
-  if (!convex) {
-    const bound = Math.min(255, primitives.reduce((sum, p) => sum + p.convexity, 0));
+  const variantOption = options.goldfeatherVariant ?? 'auto';
+  if (!convex && variantOption === 'per-primitive') throw new CSGError("goldfeatherVariant 'per-primitive' needs convex primitives; concave ones need 'layered' (or 'auto')");
+  // Layers of potentially visible faces: at most the footprints' bound weighted by convexity, exactly the stencil count.
+  const layerBound = Math.min(255, footprintDepth(candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])), candidates.map((p) => p.convexity)));
+  const layeredPlan = (why: string) => {
     const k = strategy === 'stencil' ? countLayers() : undefined;
-    return { algorithm: 'goldfeather', variant: 'layered', planned: k ?? bound, reason, depthComplexity: strategy, ...(k !== undefined ? { k } : {}) };
-  }
+    return { algorithm: 'goldfeather' as const, variant: 'layered' as const, planned: k ?? layerBound, reason: why, depthComplexity: strategy, ...(k !== undefined ? { k } : {}) };
+  };
+  if (!convex) return layeredPlan(reason);
+  if (requested === 'goldfeather' && variantOption === 'layered') return layeredPlan(`${reason} (layered)`);
   const gfBatches = primitiveBatches(primitives, rectOf, productRect);
   const gf = goldfeatherDraws(primitives, gfBatches, rectOf);
   const intersected = primitives.filter((p) => p.operation === 'intersection').length;
   const { batches, footprintDepth: scsBound } = scsBatches(frame, primitives);
   const scs = (k: number) => scsDraws(intersected, batches, k);
-  const layerBound = footprintDepth(candidates.map((p) => rectOf(p)));
   const layered = (k: number) => layeredDraws(primitives.length, candidates.length, k);
 
   if (algorithm === 'scs' && requested === 'scs') {
+    // Counting can only shorten the sequence below the footprints' bound.
+    if (strategy === 'stencil' && scsBound <= 1) {
+      return { algorithm, planned: scsBound, reason: `${reason}; k ≤ ${scsBound} from the footprints, not counted`, depthComplexity: 'none', estimates: { scs: scs(scsBound) } };
+    }
     const k = strategy === 'stencil' ? countSubtracted() : undefined;
     return { algorithm, planned: Math.min(k ?? scsBound, scsBound), reason, depthComplexity: strategy, estimates: { scs: scs(k ?? scsBound) }, ...(k !== undefined ? { k } : {}) };
   }
   if (requested === 'goldfeather') {
-    if (strategy === 'none') return { algorithm, variant: 'per-primitive', planned: 0, reason, depthComplexity: strategy, estimates: { goldfeather: gf } };
+    const perPrimitive = { algorithm, variant: 'per-primitive' as const, planned: 0, estimates: { goldfeather: gf } };
+    if (variantOption === 'per-primitive') return { ...perPrimitive, reason: `${reason} (per-primitive, ${gfBatches.length} batches)`, depthComplexity: 'none' };
+    if (strategy === 'none') return { ...perPrimitive, reason: `${reason}; per-primitive without depth complexity (${gfBatches.length} batches)`, depthComplexity: strategy };
     const k = strategy === 'stencil' ? countLayers() : undefined;
     const layers = k ?? layerBound;
     const variant = layered(layers) < gf ? 'layered' : 'per-primitive';
     const why = `${reason}; ${variant}: ${k !== undefined ? `k = ${k}` : `at most ${layers}`} layers × ${primitives.length} primitives ≈ ${layered(layers)} draws ${variant === 'layered' ? '<' : '≥'} ${gf} per-primitive in ${gfBatches.length} batches`;
-    return { algorithm, variant, planned: layers, reason: why, depthComplexity: strategy, estimates: { goldfeather: gf, layered: layered(layers) }, ...(k !== undefined ? { k } : {}) };
+    return { algorithm, variant, planned: variant === 'layered' ? layers : 0, reason: why, depthComplexity: strategy, estimates: { goldfeather: gf, layered: layered(layers) }, ...(k !== undefined ? { k } : {}) };
   }
   // auto, all convex: SCS unless per-primitive Goldfeather needs fewer draws.
   const scsBest = scs(Math.min(1, scsBound));

@@ -37,4 +37,4 @@ export { ColorFilter, GlobalEffect, GreyscaleFilter, SepiaFilter, type ColorFilt
 export { SurfaceShading, ToonShading, type ToonShadingOptions } from './surface-shading.js';
 export { ShadowCasting, Shadowed, ShadowRole, type ShadowRoleOptions } from './shadow.js';
 export { defaultShadowSettings, shadowFilterTaps, shadowTechniqueNames, type ShadowSettings, type ShadowTechniqueName } from './shadow-settings.js';
-export { EnvironmentMirror, Mirror, Mirrored, PlanarMirror, type EnvironmentMirrorOptions, type MirroredOptions, type PlanarMirrorOptions } from './mirror.js';
+export { EnvironmentMirror, Mirror, Mirrored, PlanarMirror, type EnvironmentMirrorOptions, type MirroredOptions, type PlanarMirrorOptions, type PlanarMirrorTechnique } from './mirror.js';

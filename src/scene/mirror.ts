@@ -9,7 +9,7 @@
 import { Attribute } from './attribute.js';
 import { color4, type Color4 } from './color.js';
 import type { NodeOptions } from './node.js';
-import { invalid, knownOptions, numberInRange, type Subject } from './validation.js';
+import { invalid, knownOptions, numberInRange, oneOf, type Subject } from './validation.js';
 
 /** Options of a planar mirror. */
 export interface PlanarMirrorOptions extends NodeOptions {
@@ -17,7 +17,16 @@ export interface PlanarMirrorOptions extends NodeOptions {
   brightness?: number;
   /** sRGB colour (with alpha) the mirror shows where its reflection meets no geometry; default the scene's background. */
   background?: Color4;
+  /**
+   * `stencil` draws the reflection into the frame inside the mirror's stencil region;
+   * `texture` renders it into a texture first and projects that onto the mirror; `auto`
+   * (default) takes the stencil where the target has stencil bits.
+   */
+  technique?: PlanarMirrorTechnique;
 }
+
+/** How a planar mirror's reflection is drawn. */
+export type PlanarMirrorTechnique = 'auto' | 'stencil' | 'texture';
 
 /** Base of the mirror attributes: what they share is the share of the reflection. */
 export abstract class Mirror extends Attribute {
@@ -50,11 +59,23 @@ const MIRROR_HINTS = { reflectivity: 'use "brightness" (0–1)', color: 'a mirro
 /** The facet shapes that follow reflect the shapes that are `Mirrored` in this mirror. */
 export class PlanarMirror extends Mirror {
   #background: Color4 | undefined;
+  #technique: PlanarMirrorTechnique;
 
   constructor(options: PlanarMirrorOptions = {}) {
     super(options);
-    knownOptions(this, options, ['name', 'brightness', 'background'], MIRROR_HINTS);
+    knownOptions(this, options, ['name', 'brightness', 'background', 'technique'], MIRROR_HINTS);
     this.#background = options.background === undefined ? undefined : color4(this, 'background', options.background);
+    this.#technique = oneOf(this, 'technique', options.technique ?? 'auto', ['auto', 'stencil', 'texture']);
+  }
+
+  /** How its reflection is drawn. */
+  get technique(): PlanarMirrorTechnique {
+    return this.#technique;
+  }
+
+  set technique(value: PlanarMirrorTechnique) {
+    this.#technique = oneOf(this, 'technique', value, ['auto', 'stencil', 'texture']);
+    this.touch();
   }
 
   /** @inheritdoc */

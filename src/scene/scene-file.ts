@@ -66,7 +66,7 @@ const KEYS: Record<string, readonly string[]> = {
   'spot-light': [...LIGHT_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra', 'beacon', 'shadow'],
   'shadow-casting': [...NODE_KEYS, 'light'],
   'shadowed': [...NODE_KEYS, 'light'],
-  'planar-mirror': [...NODE_KEYS, 'brightness', 'background'],
+  'planar-mirror': [...NODE_KEYS, 'brightness', 'background', 'technique'],
   'environment-mirror': [...NODE_KEYS, 'brightness', 'size'],
   'mirrored': [...NODE_KEYS, 'mirror'],
   'silhouette': [...NODE_KEYS, 'color', 'width'],
@@ -254,7 +254,7 @@ class SceneLoader {
         return construct(path, () => (type === 'shadowed' ? new Shadowed({ name, light }) : new ShadowCasting({ name, light })));
       }
       case 'planar-mirror':
-        return construct(path, () => new PlanarMirror({ name, brightness: as(f.brightness), background: as(f.background) }));
+        return construct(path, () => new PlanarMirror({ name, brightness: as(f.brightness), background: as(f.background), technique: as(f.technique) }));
       case 'environment-mirror':
         return construct(path, () => new EnvironmentMirror({ name, brightness: as(f.brightness), size: as(f.size) }));
       case 'mirrored': {
@@ -474,7 +474,11 @@ class SceneWriter {
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
     if (node instanceof EnvironmentMirror) return { brightness: node.brightness, size: node.size };
-    if (node instanceof PlanarMirror) return node.background ? { brightness: node.brightness, background: [...node.background] } : { brightness: node.brightness };
+    if (node instanceof PlanarMirror) {
+      return node.background
+        ? { brightness: node.brightness, background: [...node.background], technique: node.technique }
+        : { brightness: node.brightness, technique: node.technique };
+    }
     throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
   }
 

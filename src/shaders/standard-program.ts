@@ -29,17 +29,18 @@ export interface StandardFeatures {
   /** PCF taps per side of the square filter grid (1–5). */
   readonly shadowTapsPerSide: number;
   /**
-   * Environment mirror: `reflect` mixes the shaded colour with the cube's reflection
-   * (full-shading passes), `surface` only scales the colour by 1 − brightness (light passes).
+   * A mirror's reflection from a texture, mixed into the colour by brightness: `cube`
+   * along the reflected ray (environment mirrors), `screen` at the fragment's screen
+   * position (texture mirrors); `surface` only scales the colour by 1 − brightness (light passes).
    */
-  readonly environment: 'none' | 'reflect' | 'surface';
+  readonly reflection: 'none' | 'cube' | 'screen' | 'surface';
   /** Full-shading passes: shadowed lights whose lookup is merged into this program (§6.5), in uniform order. */
   readonly shadowedLights: readonly ShadowedLightFeature[];
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.environment === 'none' ? '' : `:env-${f.environment}`}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set. */
@@ -62,8 +63,9 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     SHADOW_MAP_SOFT: f.shadowMap === 'soft',
     SHADOW_TAPS_PER_SIDE: f.shadowMap === 'none' ? false : f.shadowTapsPerSide,
     SHADOWED_LIGHTS: f.shadowedLights.length > 0,
-    ENVIRONMENT_REFLECT: f.environment === 'reflect',
-    ENVIRONMENT_SURFACE: f.environment === 'surface',
+    REFLECTION_CUBE: f.reflection === 'cube',
+    REFLECTION_SCREEN: f.reflection === 'screen',
+    REFLECTION_SURFACE: f.reflection === 'surface',
   };
   return composeProgram(
     standardFeatureKey(f),

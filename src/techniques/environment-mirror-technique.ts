@@ -20,6 +20,7 @@ import type { FrameServices } from './frame-services.js';
 import { transformBounds, type Inspection } from './inspection.js';
 import { texture, type PassResource } from './pass-declaration.js';
 import { passView, type PassView } from './pass-view.js';
+import { isPlacedAt } from './reflected-view.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
 
 /** One reflector instance under an EnvironmentMirror. */
@@ -29,8 +30,10 @@ export interface EnvironmentReflector {
   readonly worldMatrix: ReadonlyMat4;
 }
 
-/** What a shading pass needs to reflect through a reflector's cube. */
-export interface EnvironmentLookup {
+/** What a shading pass needs to mix a mirror's reflection into its colour. */
+export interface ReflectionLookup {
+  /** `cube`: along the reflected ray (environment mirrors); `screen`: at the fragment's screen position (texture mirrors). */
+  readonly kind: 'cube' | 'screen';
   readonly texture: WebGLTexture;
   readonly brightness: number;
 }
@@ -43,11 +46,6 @@ const faceAxes: ReadonlyArray<readonly [readonly [number, number, number], reado
 
 function instanceKey(worldMatrix: ReadonlyMat4): string {
   return Array.prototype.join.call(worldMatrix, ',');
-}
-
-function sameMatrix(a: ReadonlyMat4, b: ReadonlyMat4): boolean {
-  for (let i = 0; i < 16; i++) if (a[i] !== b[i]) return false;
-  return true;
 }
 
 /** The texture a reflector's cube is declared as. */
@@ -105,9 +103,9 @@ export class EnvironmentMirrorTechnique extends Technique {
       const { size, brightness } = reflector.attribute;
       const signature = [version, ...centre, size, near, far, ...(this.background)];
       const { target, current } = resources.environmentMaps.acquire(reflector.shape, instanceKey(reflector.worldMatrix), size, view.convention.depthFormat, signature);
-      let lookups = this.services.environmentLookups.get(reflector.shape);
-      if (!lookups) this.services.environmentLookups.set(reflector.shape, (lookups = []));
-      lookups.push({ worldMatrix: reflector.worldMatrix, lookup: { texture: target.handle, brightness } });
+      let lookups = this.services.reflections.get(reflector.shape);
+      if (!lookups) this.services.reflections.set(reflector.shape, (lookups = []));
+      lookups.push({ worldMatrix: reflector.worldMatrix, lookup: { kind: 'cube', texture: target.handle, brightness } });
       const declared = environmentTexture(reflector, index);
       cubeFaces.forEach((face, f) => {
         const [axis, up] = faceAxes[f]!;
@@ -150,7 +148,7 @@ export class EnvironmentMirrorTechnique extends Technique {
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     const entry = this.faces.get(pass.name);
     if (!entry) return true;
-    if (shape === entry.reflector.shape && sameMatrix(engine.worldMatrix, entry.reflector.worldMatrix)) return false;
+    if (isPlacedAt(entry.reflector, shape, engine.worldMatrix)) return false;
     return engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === entry.reflector.attribute);
   }
 

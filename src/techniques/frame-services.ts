@@ -2,7 +2,8 @@
 import type { ReadonlyMat4 } from 'gl-matrix';
 import type { Light } from '../scene/light.js';
 import type { Shape } from '../scene/shape.js';
-import type { EnvironmentLookup } from './environment-mirror-technique.js';
+import type { ReflectionLookup } from './environment-mirror-technique.js';
+import type { TargetPool } from './multi-scene-renderer.js';
 import type { DrawItem, DrawItemCollector } from './draw-item.js';
 import type { PassView } from './pass-view.js';
 import type { RenderResources } from './render-resources.js';
@@ -30,6 +31,11 @@ export interface FrameServices {
   readonly shadowLookups: Map<Light, ShadowMapLookup>;
   /** Shadow maps whose lookup the full-shading passes apply themselves (§6.5): these lights are not claimed. */
   readonly mergedShadows: Map<Light, ShadowMapLookup>;
-  /** Environment-mirror cubes of this frame, by reflector shape and instance (world matrix). */
-  readonly environmentLookups: Map<Shape, { readonly worldMatrix: ReadonlyMat4; readonly lookup: EnvironmentLookup }[]>;
+  /**
+   * Reflections rendered into textures this frame (environment cubes, texture mirrors),
+   * by mirror shape and instance (world matrix).
+   */
+  readonly reflections: Map<Shape, { readonly worldMatrix: ReadonlyMat4; readonly lookup: ReflectionLookup }[]>;
+  /** Device-sized sRGB colour + depth targets for the frame's offscreen passes (released in `stop()`). */
+  readonly targets: TargetPool;
 }

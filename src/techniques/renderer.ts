@@ -25,8 +25,10 @@ import { Transform } from '../scene/transform.js';
 import { Facet } from '../scene/facet.js';
 import { EnvironmentMirror, PlanarMirror } from '../scene/mirror.js';
 import { mat4 } from 'gl-matrix';
-import { mirrorStencil, StencilMirrorTechnique, type MirrorInstance } from './stencil-mirror-technique.js';
-import { environmentTexture, EnvironmentMirrorTechnique, type EnvironmentLookup, type EnvironmentReflector } from './environment-mirror-technique.js';
+import { mirrorStencil, mirrorStencilBits, StencilMirrorTechnique, type MirrorInstance } from './stencil-mirror-technique.js';
+import { isPlacedAt } from './reflected-view.js';
+import { mirrorTexture, TextureMirrorTechnique } from './texture-mirror-technique.js';
+import { environmentTexture, EnvironmentMirrorTechnique, type EnvironmentReflector, type ReflectionLookup } from './environment-mirror-technique.js';
 import { chooseDepthConvention, depthConvention, type DepthConvention, type DepthConventionName } from './depth-convention.js';
 import { DrawItemCollector, type DrawItem } from './draw-item.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
@@ -50,12 +52,31 @@ import { ShaderScheduler } from './shader-scheduler.js';
 import { StandardShader } from './standard-shader.js';
 import type { ActivePass, Technique } from './technique.js';
 import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
+import { PassPlanningError } from './pass-planner.js';
 import { ToonShader } from './toon-shader.js';
 import { TransparencyTechnique } from './transparency-technique.js';
 
 const techniqueClassNames: Record<ShadowChoice['technique'], string> = {
   'shadow-map': 'ShadowMapTechnique', 'shadow-volume': 'ShadowVolumeTechnique', 'soft-shadow-map': 'SoftShadowMapTechnique',
 };
+
+/**
+ * Which planar mirrors the stencil draws and which a texture (§3.4.1): as each mirror
+ * asks, `auto` taking the stencil where the target has the bits for all of them.
+ * Throws when a mirror asks for the stencil and the target has none.
+ */
+function splitMirrors(mirrors: readonly MirrorInstance[], stencilBits: number): { stencilMirrors: MirrorInstance[]; textureMirrors: MirrorInstance[]; why: string } {
+  const wantsStencil = mirrors.filter((m) => m.attribute.technique !== 'texture');
+  const fits = mirrorStencilBits(wantsStencil.length) <= stencilBits;
+  const forced = mirrors.find((m) => m.attribute.technique === 'stencil');
+  if (forced && !fits) {
+    throw new PassPlanningError(`${forced.attribute.label()} asks for the stencil technique, but the target has ${stencilBits} stencil bits and ${wantsStencil.length} stencil mirror(s) need ${mirrorStencilBits(wantsStencil.length)}; use technique "texture" or "auto"`);
+  }
+  const stencilMirrors = fits ? mirrors.filter((m) => m.attribute.technique !== 'texture') : [];
+  const textureMirrors = mirrors.filter((m) => !stencilMirrors.includes(m));
+  const why = textureMirrors.some((m) => m.attribute.technique === 'texture') ? 'texture requested by the mirror' : `auto: the target has ${stencilBits} stencil bits`;
+  return { stencilMirrors, textureMirrors, why };
+}
 
 /** Options of a renderer. */
 export interface RendererOptions {
@@ -219,7 +240,7 @@ export class Renderer {
       const services: FrameServices = {
         resources: this.resources, view,
         shade: (item, pass, shading) => shaders.shade(item, pass.declaration.view ?? view, pass, shading),
-        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(), environmentLookups: new Map(),
+        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(), reflections: new Map(), targets: this.pool,
         itemsFor: (other) => {
           let collector = collectors.get(other);
           if (!collector) collectors.set(other, (collector = new DrawItemCollector(other, inspection)));
@@ -238,7 +259,7 @@ export class Renderer {
         gl.clearDepth(convention.clearDepth);
         gl.clearStencil(0);
         gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
-        report = new TechniqueProcessor(this.techniques(declared, shadows, services, scene, inspection)).run({
+        report = new TechniqueProcessor(this.techniques(declared, shadows, services, scene, inspection, stencilBits)).run({
           root: scene,
           engine: new Engine({ stateStack: device.state }),
           stencilBits,
@@ -318,7 +339,7 @@ export class Renderer {
   /** The techniques the declared effects need, and nothing else. */
   private techniques(
     declared: DeclaredEffects, shadows: readonly { shadow: ShadowedLight; choice: ShadowChoice }[], services: FrameServices,
-    scene: Scene, inspection: Inspection,
+    scene: Scene, inspection: Inspection, stencilBits: number,
   ): Technique[] {
     const background = scene.background;
     const shadowTechniques: Technique[] = [];
@@ -337,10 +358,13 @@ export class Renderer {
       }
       shadowTechniques.push(new ShadowMapTechnique(services, shadow, choice.why, { soft, merged }));
     }
-    const mainWrites = declared.mirrors.length > 0 ? [mirrorStencil(declared.mirrors.length)] : [];
+    const { stencilMirrors, textureMirrors, why } = splitMirrors(declared.mirrors, stencilBits);
+    const mainWrites = stencilMirrors.length > 0 ? [mirrorStencil(stencilMirrors.length)] : [];
     declared.reflectors.forEach((r, i) => mainReads.push(environmentTexture(r, i)));
+    textureMirrors.forEach((m, i) => mainReads.push(mirrorTexture(m, i)));
     const techniques: Technique[] = [new MainTechnique(mainReads, mainWrites), ...shadowTechniques];
-    if (declared.mirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, declared.mirrors, background));
+    if (stencilMirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, stencilMirrors, background));
+    if (textureMirrors.length > 0) techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
     if (declared.reflectors.length > 0) techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
@@ -367,27 +391,31 @@ export class Renderer {
     const item = (passView ? services.itemsFor(passView) : services.items).collect(shape, engine);
     const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
     const opaque = !colorWrite || colorWrite.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
-    const environment = services.environmentLookups.size > 0 ? this.environmentOf(item, services) : undefined;
+    const reflection = services.reflections.size > 0 ? this.reflectionOf(item, services, passView !== undefined) : undefined;
     if (pass.type === 'full-shading') {
       const merged = services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined;
       // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them.
       const excludedLights = passView ? undefined : services.claimedLights;
-      services.shade(item, pass, { opaque, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}), ...(environment ? { environment } : {}) });
+      services.shade(item, pass, { opaque, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}), ...(reflection ? { reflection } : {}) });
     } else if (pass.type === 'single-light' && pass.declaration.light) {
       const light = pass.declaration.light;
       const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
-      services.shade(item, pass, { opaque, singleLight: light, ...(shadow ? { shadow } : {}), ...(environment ? { environment } : {}) });
+      services.shade(item, pass, { opaque, singleLight: light, ...(shadow ? { shadow } : {}), ...(reflection ? { reflection } : {}) });
     } else {
       throw new TypeError(`${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`);
     }
   }
 
-  /** The environment cube of `item` when it is a reflector under an EnvironmentMirror. */
-  private environmentOf(item: DrawItem, services: FrameServices): EnvironmentLookup | undefined {
-    const candidates = services.environmentLookups.get(item.shape);
+  /**
+   * The reflection texture of `item` when it is a mirror drawn that way. A texture
+   * mirror's image is aligned with the camera's screen, so other views (a reflection,
+   * a cube face) show it as a plain surface.
+   */
+  private reflectionOf(item: DrawItem, services: FrameServices, otherView: boolean): ReflectionLookup | undefined {
+    const candidates = services.reflections.get(item.shape);
     if (!candidates) return undefined;
-    const world = item.worldMatrix;
-    return candidates.find((c) => { for (let i = 0; i < 16; i++) if (c.worldMatrix[i] !== world[i]) return false; return true; })?.lookup;
+    const found = candidates.find((c) => isPlacedAt({ shape: item.shape, worldMatrix: c.worldMatrix }, item.shape, item.worldMatrix))?.lookup;
+    return found && (found.kind === 'cube' || !otherView) ? found : undefined;
   }
 
   /** The merged shadow maps of the lights whose shadow `item` receives, or undefined for none. */

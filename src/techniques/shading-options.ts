@@ -1,7 +1,7 @@
 /** How one draw of the standard shading shades. */
 import type { Light } from '../scene/light.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
-import type { EnvironmentLookup } from './environment-mirror-technique.js';
+import type { ReflectionLookup } from './environment-mirror-technique.js';
 
 /** Options of one shading draw. */
 export interface ShadingOptions {
@@ -24,9 +24,11 @@ export interface ShadingOptions {
    */
   readonly shadowedLights?: ReadonlyMap<Light, ShadowMapLookup>;
   /**
-   * The shape is an environment mirror: full-shading passes mix its colour with the
-   * reflection from this cube by the mirror's brightness; single-light passes scale
-   * its light by 1 − brightness.
+   * The shape is a mirror whose reflection is a texture: full-shading passes mix its
+   * colour with the reflection by the mirror's brightness — looked up in a cube along
+   * the reflected ray (environment mirrors) or at the fragment's screen position (a
+   * planar mirror's reflected view) — and single-light passes scale its light by
+   * 1 − brightness.
    */
-  readonly environment?: EnvironmentLookup;
+  readonly reflection?: ReflectionLookup;
 }

@@ -73,7 +73,7 @@ export class StandardShader extends Shader {
       normals: shape.geometry.normals !== undefined,
       shadowMap: options.shadow?.kind ?? 'none',
       shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
-      environment: options.environment ? (options.singleLight ? 'surface' : 'reflect') : 'none',
+      reflection: options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none',
       shadowedLights: shadowed.map(({ light, lookup }) => ({ light: light.kind as 'directional' | 'point' | 'spot', map: lookup.kind, tapsPerSide: lookup.tapsPerSide })),
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features));
@@ -96,11 +96,15 @@ export class StandardShader extends Shader {
     });
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
     if (options.shadow) this.bindShadow(program, options.shadow, view, '');
-    if (options.environment) {
-      program.set({ uEnvironmentBrightness: options.environment.brightness });
-      if (!options.singleLight) {
+    const reflection = options.reflection;
+    if (reflection) {
+      program.set({ uReflectionBrightness: reflection.brightness });
+      if (!options.singleLight && reflection.kind === 'cube') {
         program.set({ uViewToWorld: viewToWorldRotation(view) });
-        program.setTexture('uEnvironmentMap', options.environment.texture, this.resources.device.gl.TEXTURE_CUBE_MAP);
+        program.setTexture('uEnvironmentMap', reflection.texture, this.resources.device.gl.TEXTURE_CUBE_MAP);
+      } else if (!options.singleLight) {
+        program.set({ uViewportSize: [view.width, view.height] });
+        program.setTexture('uMirrorTexture', reflection.texture);
       }
     }
     shadowed.forEach((entry, j) => {

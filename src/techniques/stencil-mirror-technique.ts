@@ -9,19 +9,16 @@
  * surface is drawn over the reflection, weighted by 1 − brightness, restoring its
  * depth for the passes that follow. One bounce: mirrors seen in a mirror are surfaces.
  */
-import { mat4, vec3, vec4, type ReadonlyMat4 } from 'gl-matrix';
+import { mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
 import { srgbToLinear } from '../scene/color.js';
 import type { Color4 } from '../scene/color.js';
-import type { Facet } from '../scene/facet.js';
 import type { Mirrored, PlanarMirror } from '../scene/mirror.js';
 import type { Shape } from '../scene/shape.js';
 import { composeRegionClearProgram, regionClearProgramKey } from '../shaders/region-clear-program.js';
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
-import { float32Vector } from './float32-range.js';
-import { obliqueNearPlane } from './oblique-projection.js';
+import { facesEye, isPlacedAt, mirrorPlane, reflectedView } from './reflected-view.js';
 import { color, depth, stencil, type PassResource } from './pass-declaration.js';
-import type { PassView } from './pass-view.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
 
 /** One mirror shape instance of the frame. */
@@ -41,32 +38,6 @@ export function mirrorStencilBits(count: number): number {
 /** The stencil resource the main pass writes when the frame has mirrors. */
 export function mirrorStencil(count: number): PassResource {
   return stencil(STENCIL, mirrorStencilBits(count));
-}
-
-function sameMatrix(a: ReadonlyMat4, b: ReadonlyMat4): boolean {
-  for (let i = 0; i < 16; i++) if (a[i] !== b[i]) return false;
-  return true;
-}
-
-/** The world-space plane of a mirror instance, its normal on the front side. */
-export function mirrorPlane(mirror: MirrorInstance): vec4 {
-  const [a, b, c, d] = (mirror.shape.geometry as Facet).plane;
-  const inverse = mat4.invert(new Float64Array(16) as unknown as mat4, mirror.worldMatrix)!;
-  const transposed = mat4.transpose(inverse, inverse);
-  const plane = vec4.transformMat4(new Float64Array(4) as unknown as vec4, [a, b, c, d] as unknown as vec4, transposed);
-  const length = Math.hypot(plane[0], plane[1], plane[2]);
-  return vec4.scale(plane, plane, 1 / length);
-}
-
-/** The reflection about a plane with unit normal (float64). */
-export function reflectionMatrix(plane: vec4): mat4 {
-  const [nx, ny, nz, d] = plane;
-  const n = [nx, ny, nz];
-  const m = new Float64Array(16) as unknown as mat4;
-  for (let col = 0; col < 3; col++) for (let row = 0; row < 3; row++) m[4 * col + row] = (row === col ? 1 : 0) - 2 * n[row]! * n[col]!;
-  for (let row = 0; row < 3; row++) m[12 + row] = -2 * d * n[row]!;
-  m[15] = 1;
-  return m;
 }
 
 /** Draws the frame's planar mirrors. */
@@ -93,10 +64,9 @@ export class StencilMirrorTechnique extends Technique {
     this.mirrors.forEach((mirror, index) => {
       const id = index + 1;
       const plane = mirrorPlane(mirror);
-      const side = plane[0] * eye[0] + plane[1] * eye[1] + plane[2] * eye[2] + plane[3];
       // Seen from behind, a mirror reflects nothing: it is drawn as a surface only.
-      if (!(side > 0)) return;
-      const reflected = this.reflectedView(plane);
+      if (!facesEye(plane, eye)) return;
+      const reflected = reflectedView(this.services.view, plane);
       if (!reflected) return;
       const name = `${mirror.shape.label()}#${id}`;
       this.passes.set(`mirror:${name}`, { mirror, id, role: 'reflection' });
@@ -110,21 +80,6 @@ export class StencilMirrorTechnique extends Technique {
         reason: `draws the mirror's own surface over its reflection (brightness ${mirror.attribute.brightness}) and restores its depth`,
       });
     });
-  }
-
-  /** The camera's view reflected in `plane`, its near plane on the mirror. */
-  private reflectedView(plane: vec4): PassView | null {
-    const { view } = this.services;
-    const reflectedView = mat4.multiply(new Float64Array(16) as unknown as mat4, view.view, reflectionMatrix(plane));
-    // The kept side is behind the mirror as the camera sees it: the plane turned away from the eye, in view space.
-    const inverseView = mat4.invert(new Float64Array(16) as unknown as mat4, view.view)!;
-    const viewPlane = vec4.transformMat4(new Float64Array(4) as unknown as vec4, vec4.negate(vec4.create(), plane), mat4.transpose(inverseView, inverseView));
-    const convention = view.convention;
-    const projection = convention.projection(view.camera, view.width / view.height, view.infiniteFar);
-    const mapping = { ...(convention.mapping), ...(view.infiniteFar ? { infiniteFar: true } : {}) };
-    const oblique = obliqueNearPlane(projection, viewPlane, mapping);
-    if (!oblique) return null;
-    return { ...view, view: reflectedView, projection: float32Vector(view.camera, 'projectionMatrix', oblique) };
   }
 
   /** @inheritdoc */
@@ -209,6 +164,6 @@ export class StencilMirrorTechnique extends Technique {
   }
 
   private isInstance(mirror: MirrorInstance, shape: Shape, engine: Engine): boolean {
-    return mirror.shape === shape && sameMatrix(mirror.worldMatrix, engine.worldMatrix);
+    return isPlacedAt(mirror, shape, engine.worldMatrix);
   }
 }

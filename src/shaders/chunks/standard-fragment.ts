@@ -10,13 +10,18 @@ in vec2 vUv;
 #ifdef USE_DIFFUSE_MAP
 uniform sampler2D uDiffuseMap;
 #endif
-#if defined(ENVIRONMENT_REFLECT) || defined(ENVIRONMENT_SURFACE)
-uniform float uEnvironmentBrightness;
+#if defined(REFLECTION_CUBE) || defined(REFLECTION_SCREEN) || defined(REFLECTION_SURFACE)
+uniform float uReflectionBrightness;
 #endif
-#ifdef ENVIRONMENT_REFLECT
+#ifdef REFLECTION_CUBE
 // The reflector's cube (linear colour) and view-space directions -> the cube's world axes.
 uniform samplerCube uEnvironmentMap;
 uniform mat3 uViewToWorld;
+#endif
+#ifdef REFLECTION_SCREEN
+// The mirror's reflected view, rendered from this camera: aligned with the screen.
+uniform sampler2D uMirrorTexture;
+uniform vec2 uViewportSize;
 #endif
 out vec4 fragColor;
 
@@ -44,12 +49,14 @@ void main() {
   // Single-light passes only: all of the colour is the one light's.
   color *= shadowVisibility(vViewPosition, n);
 #endif
-#ifdef ENVIRONMENT_REFLECT
+#if defined(REFLECTION_CUBE)
   vec3 toEye = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vViewPosition);
   vec3 reflected = uViewToWorld * reflect(-toEye, n);
-  color = mix(color, texture(uEnvironmentMap, reflected).rgb, uEnvironmentBrightness);
-#elif defined(ENVIRONMENT_SURFACE)
-  color *= 1.0 - uEnvironmentBrightness;
+  color = mix(color, texture(uEnvironmentMap, reflected).rgb, uReflectionBrightness);
+#elif defined(REFLECTION_SCREEN)
+  color = mix(color, texture(uMirrorTexture, gl_FragCoord.xy / uViewportSize).rgb, uReflectionBrightness);
+#elif defined(REFLECTION_SURFACE)
+  color *= 1.0 - uReflectionBrightness;
 #endif
 #ifdef OPAQUE
   alpha = 1.0;
