@@ -1,6 +1,8 @@
 /** What the renderer offers the techniques of one frame. */
 import type { ReadonlyMat4 } from 'gl-matrix';
 import type { Light } from '../scene/light.js';
+import type { Mirror } from '../scene/mirror.js';
+import type { PassResource } from './pass-declaration.js';
 import type { Shape } from '../scene/shape.js';
 import type { ReflectionLookup } from './environment-mirror-technique.js';
 import type { TargetPool } from './multi-scene-renderer.js';
@@ -10,6 +12,22 @@ import type { RenderResources } from './render-resources.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
 import type { ShadingOptions } from './shading-options.js';
 import type { ActivePass } from './technique.js';
+
+/** A stencil mirror's reflected view, as other techniques may use it. */
+export interface MirrorView {
+  /** Names the mirror in pass names, e.g. `Shape "wall"#1`. */
+  readonly name: string;
+  readonly view: PassView;
+  /** The mirror whose `Mirrored` shapes the view shows. */
+  readonly mirror: Mirror;
+  /** The stencil the mirror's region is marked in, and its value there. */
+  readonly region: PassResource;
+  readonly regionName: string;
+  readonly id: number;
+  /** The mirror's own shape instance, never shown in its view. */
+  readonly shape: Shape;
+  readonly worldMatrix: ReadonlyMat4;
+}
 
 /** The frame's shared services: caches, shading, the camera's view. */
 export interface FrameServices {
@@ -36,6 +54,11 @@ export interface FrameServices {
    * by mirror shape and instance (world matrix).
    */
   readonly reflections: Map<Shape, { readonly worldMatrix: ReadonlyMat4; readonly lookup: ReflectionLookup }[]>;
+  /**
+   * The stencil mirrors' reflected views of this frame, so highlighting can draw in
+   * them too (§6.3.5, Abb. 28): each with its pass view, stencil region and mirror.
+   */
+  readonly mirrorViews: MirrorView[];
   /** Device-sized sRGB colour + depth targets for the frame's offscreen passes (released in `stop()`). */
   readonly targets: TargetPool;
 }

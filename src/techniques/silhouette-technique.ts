@@ -10,8 +10,10 @@ import { srgbColorToLinear } from '../scene/color.js';
 import type { Shape } from '../scene/shape.js';
 import type { Silhouette } from '../scene/silhouette.js';
 import { composeSilhouetteProgram, silhouetteProgramKey } from '../shaders/silhouette-program.js';
+import type { Mirrored } from '../scene/mirror.js';
 import type { Engine } from './engine.js';
-import type { FrameServices } from './frame-services.js';
+import type { FrameServices, MirrorView } from './frame-services.js';
+import { isPlacedAt } from './reflected-view.js';
 import type { OutlineGeometryCache } from './outline-geometry.js';
 import { color, stencil } from './pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
@@ -19,8 +21,18 @@ import { Technique, type ActivePass, type TechniqueFrame } from './technique.js'
 const MARK = 'silhouette:mark';
 const OUTLINE = 'silhouette:outline';
 
+/** The passes of one view: the camera's, or a stencil mirror's reflection. */
+interface HighlightView {
+  readonly mark: string;
+  readonly outline: string;
+  readonly bit: string;
+  readonly mirror?: MirrorView;
+}
+
 /** Outlines the shapes that carry a Silhouette. */
 export class SilhouetteTechnique extends Technique {
+  private readonly views = new Map<string, HighlightView>();
+
   constructor(
     private readonly services: FrameServices,
     private readonly outlines: OutlineGeometryCache,
@@ -37,39 +49,60 @@ export class SilhouetteTechnique extends Technique {
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     const shapes = `${this.highlightedShapes} shape instance${this.highlightedShapes === 1 ? '' : 's'} under a Silhouette`;
-    frame.requestPass({ name: MARK, type: 'non-shading', writes: [stencil('silhouette')], reason: `marks ${shapes}` });
-    frame.requestPass({
-      name: OUTLINE, type: 'non-shading', reads: [stencil('silhouette')], writes: [color('overlay')],
-      reason: `outlines ${shapes} outside the marked pixels`,
-    });
+    const main: HighlightView = { mark: MARK, outline: OUTLINE, bit: 'silhouette' };
+    const views = [main, ...this.services.mirrorViews.map((mirror): HighlightView => ({
+      mark: `${MARK}:${mirror.name}`, outline: `${OUTLINE}:${mirror.name}`, bit: `silhouette:${mirror.name}`, mirror,
+    }))];
+    for (const v of views) {
+      this.views.set(v.mark, v);
+      this.views.set(v.outline, v);
+      const where = v.mirror ? ` in the reflection of ${v.mirror.name} (stencil = ${v.mirror.id})` : '';
+      const region = v.mirror ? [v.mirror.region] : [];
+      frame.requestPass({ name: v.mark, type: 'non-shading', ...(v.mirror ? { view: v.mirror.view } : {}), reads: region, writes: [stencil(v.bit)], reason: `marks ${shapes}${where}` });
+      frame.requestPass({
+        name: v.outline, type: 'non-shading', ...(v.mirror ? { view: v.mirror.view } : {}), reads: [...region, stencil(v.bit)], writes: [color('overlay')],
+        reason: `outlines ${shapes} outside the marked pixels${where}`,
+      });
+    }
   }
 
   /** @inheritdoc */
   override preparePass(pass: ActivePass): boolean {
-    if (pass.name !== MARK && pass.name !== OUTLINE) return false;
-    const { mask } = pass.stencil('silhouette');
-    this.services.resources.device.state.push(pass.name === MARK
+    const v = this.views.get(pass.name);
+    if (!v) return false;
+    const { mask } = pass.stencil(v.bit);
+    const region = v.mirror ? pass.stencil(v.mirror.regionName).mask : 0;
+    const id = v.mirror?.id ?? 0;
+    // In a reflection both tests hold at once: the mirror's region, and the mark (or not).
+    this.services.resources.device.state.push(pass.name === v.mark
       ? {
-          stencil: { test: true, func: ['always', mask, mask], op: ['keep', 'replace', 'replace'], writeMask: mask },
+          stencil: { test: true, func: ['equal', id | mask, region], op: ['keep', 'replace', 'replace'], writeMask: mask },
           colorMask: [false, false, false, false], depth: { test: false, write: false }, cull: { enabled: false },
         }
       : {
-          stencil: { test: true, func: ['notequal', mask, mask], op: ['keep', 'keep', 'keep'], writeMask: 0 },
+          stencil: { test: true, func: v.mirror ? ['equal', id, region | mask] : ['notequal', mask, mask], op: ['keep', 'keep', 'keep'], writeMask: 0 },
           depth: { test: false, write: false }, cull: { enabled: false }, blend: { enabled: false },
         });
     return true;
   }
 
-  /** Only shapes under a Silhouette take part. */
-  override prepareEval(pass: ActivePass, _shape: Shape, engine: Engine): boolean {
-    return (pass.name !== MARK && pass.name !== OUTLINE) || engine.mono('silhouette') !== undefined;
+  /** Only shapes under a Silhouette take part; in a reflection, only those Mirrored in it. */
+  override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const v = this.views.get(pass.name);
+    if (!v) return true;
+    if (engine.mono('silhouette') === undefined) return false;
+    if (!v.mirror) return true;
+    if (isPlacedAt(v.mirror, shape, engine.worldMatrix)) return false;
+    return engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === v.mirror!.mirror);
   }
 
   /** @inheritdoc */
   override render(pass: ActivePass, shape: Shape, engine: Engine): boolean {
-    if (pass.name !== MARK && pass.name !== OUTLINE) return false;
+    const v = this.views.get(pass.name);
+    if (!v) return false;
     const silhouette = engine.mono('silhouette')!.attribute as Silhouette;
-    const { resources, view } = this.services;
+    const { resources } = this.services;
+    const view = pass.declaration.view ?? this.services.view;
     const program = resources.programs.get(silhouetteProgramKey(view.output), () => composeSilhouetteProgram(view.output));
     program.use();
     const modelView = mat4.multiply(new Float64Array(16), view.view, engine.worldMatrix);
@@ -82,7 +115,7 @@ export class SilhouetteTechnique extends Technique {
       uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView) ?? mat3.create()),
       uProjection: view.projection,
       uViewport: [view.width, view.height],
-      uWidth: pass.name === OUTLINE ? silhouette.width : 0,
+      uWidth: pass.name === v.outline ? silhouette.width : 0,
       uColor: srgbColorToLinear(silhouette.color),
     });
     this.outlines.draw(shape.geometry);
@@ -92,6 +125,6 @@ export class SilhouetteTechnique extends Technique {
 
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
-    if (pass.name === MARK || pass.name === OUTLINE) this.services.resources.device.state.pop();
+    if (this.views.has(pass.name)) this.services.resources.device.state.pop();
   }
 }

@@ -70,6 +70,9 @@ export class StencilMirrorTechnique extends Technique {
       if (!reflected) return;
       const name = `${mirror.shape.label()}#${id}`;
       this.passes.set(`mirror:${name}`, { mirror, id, role: 'reflection' });
+      this.services.mirrorViews.push({
+        name, view: reflected, mirror: mirror.attribute, region, regionName: STENCIL, id, shape: mirror.shape, worldMatrix: mirror.worldMatrix,
+      });
       this.passes.set(`mirror-surface:${name}`, { mirror, id, role: 'surface' });
       frame.requestPass({
         name: `mirror:${name}`, type: 'full-shading', view: reflected, reads: [region], writes: [color('replace'), depth()],
