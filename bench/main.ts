@@ -5,7 +5,9 @@
  * error-vs-time.svg. Started by bench/run.mjs, which provides the X display.
  *
  * Flags: --quick (fewer frames), --scene NAME, --backend node|chromium; --csg runs only
- * the CSG benchmark (bench/csg-bench.ts) and writes bench/results/csg.{json,md}, csg-scaling.svg.
+ * the CSG benchmark (bench/csg-bench.ts) and writes bench/results/csg.{json,md}, csg-scaling.svg;
+ * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
+ * bench/results/shadows.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -24,6 +26,7 @@ import { errorVsTimeSvg } from './plot.js';
 import type { Backend, BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from './records.js';
 import { markdownReport, peerRatios, type BenchResults, type RunSettings } from './report.js';
 import { benchScene, benchScenes } from './scenes.js';
+import { writeShadowBench } from './shadow-bench.js';
 
 const resultsDir = join(dirname(fileURLToPath(import.meta.url)), 'results');
 const backendNames: readonly Backend[] = ['node', 'chromium'];
@@ -34,6 +37,7 @@ const { values: flags } = parseArgs({
     scene: { type: 'string', multiple: true },
     backend: { type: 'string', multiple: true },
     csg: { type: 'boolean', default: false },
+    shadows: { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -51,6 +55,13 @@ for (const b of backends) {
 // The CSG benchmark alone (bench/csg-bench.ts): ~80 s on headless-gl only, too long to join the default run.
 if (flags.csg) {
   const files = await writeCsgBench(resultsDir, { quick: flags.quick, backends, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The shadow benchmark alone (bench/shadow-bench.ts): 5–10 min with soft shadow maps, too long to join the default run.
+if (flags.shadows) {
+  const files = await writeShadowBench(resultsDir, { quick: flags.quick, backends, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }

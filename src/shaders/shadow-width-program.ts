@@ -2,7 +2,8 @@
  * The shadow-width map of single-sample soft shadows (§3.4.3, after the seed's
  * hardware variant): for every map texel covered by a caster, its distance to the
  * nearest uncovered texel, as a fraction of `uMaxWidth` texels. The first pass marks
- * coverage (0 outside, 1 inside); each further pass takes the minimum of the texel
+ * coverage (0 outside, 1 inside), sampling the map at the width map's own, possibly
+ * coarser, resolution; each further pass takes the minimum of the texel
  * and its eight neighbours `uStep` texels away plus `uStep / uMaxWidth`, doubling the
  * step until it reaches the maximum width — a distance transform in log₂(width) passes.
  */
@@ -12,6 +13,8 @@ import { composeProgram, type ComposedProgram } from './composer.js';
 const fragment = /* glsl */ `
 uniform highp sampler2D uSource;
 uniform int uStep;
+// Shadow-map texels per width-map texel (the width map may be coarser than the map).
+uniform int uScale;
 uniform float uMaxWidth;
 out vec4 fragColor;
 
@@ -19,7 +22,7 @@ void main() {
   ivec2 texel = ivec2(gl_FragCoord.xy);
 #ifdef SHADOW_WIDTH_INIT
   // The caster-distance map holds a huge value where no caster was drawn.
-  fragColor = vec4(texelFetch(uSource, texel, 0).r < 1e29 ? 1.0 : 0.0, 0.0, 0.0, 1.0);
+  fragColor = vec4(texelFetch(uSource, texel * uScale + uScale / 2, 0).r < 1e29 ? 1.0 : 0.0, 0.0, 0.0, 1.0);
 #else
   ivec2 size = textureSize(uSource, 0);
   float step_ = float(uStep) / uMaxWidth;

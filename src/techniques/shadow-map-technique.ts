@@ -27,7 +27,7 @@ import type { PassView } from './pass-view.js';
 import type { ShadowedLight } from './shadow-declarations.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
 import { SoftShadowStorage, type ShadowMapStorage } from './shadow-map-cache.js';
-import { SHADOW_WIDTH_MAX_TEXELS } from './shadow-width-map.js';
+import { SHADOW_WIDTH_MAP_LIMIT, SHADOW_WIDTH_MAX_TEXELS } from './shadow-width-map.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
 
 /** Texture coordinates and window depth from clip space: ×½ + ½ on every axis. */
@@ -130,7 +130,7 @@ export class ShadowMapTechnique extends Technique {
       this.widthPass = `shadow-width:${name}`;
       frame.requestPass({
         name: this.widthPass, type: 'non-shading', reads: [map], writes: [width],
-        reason: this.current ? 'reused with its map' : `turns the caster coverage into a shadow-width map on the GPU (distance transform up to ${SHADOW_WIDTH_MAX_TEXELS} texels)`,
+        reason: this.current ? 'reused with its map' : `turns the caster coverage into a ${Math.min(mapSize, SHADOW_WIDTH_MAP_LIMIT)}² shadow-width map on the GPU (distance transform up to ${SHADOW_WIDTH_MAX_TEXELS} of its texels)`,
       });
       reads.push(width);
     }
@@ -270,7 +270,8 @@ export class ShadowMapTechnique extends Technique {
           mat4.multiply(m, clipToTexture, m);
           uniforms = soft
             ? {
-                ...common, uShadowMatrix: Float32Array.from(m), uShadowMaxWidth: SHADOW_WIDTH_MAX_TEXELS, uShadowLightSize: light.shadow.lightSize,
+                // In shadow-map texels: the width map may be coarser than the map.
+                ...common, uShadowMatrix: Float32Array.from(m), uShadowMaxWidth: SHADOW_WIDTH_MAX_TEXELS * (storage as SoftShadowStorage).width.scale, uShadowLightSize: light.shadow.lightSize,
                 uShadowDepthRange: orthographicRange(frustum.projection),
               }
             : { ...common, uShadowMatrix: Float32Array.from(m) };

@@ -9,8 +9,15 @@ import type { GpuTexture } from '../gl/texture.js';
 import { composeShadowWidthProgram, shadowWidthProgramKey } from '../shaders/shadow-width-program.js';
 import type { RenderResources } from './render-resources.js';
 
-/** Largest penumbra, in shadow-map texels, that the width map can tell apart: 2⁷. */
+/** Largest penumbra, in width-map texels, that the width map can tell apart: 2⁷. */
 export const SHADOW_WIDTH_MAX_TEXELS = 128;
+
+/**
+ * Width maps are at most this many texels per side: the passes cost per texel, and a
+ * penumbra needs no finer steps than a 512² map gives (measured: a 4096² soft map took
+ * seconds per re-render at full resolution).
+ */
+export const SHADOW_WIDTH_MAP_LIMIT = 512;
 
 /** The coverage pass and one pass per step 1, 2, 4, …, SHADOW_WIDTH_MAX_TEXELS. */
 const PASSES = 2 + Math.log2(SHADOW_WIDTH_MAX_TEXELS);
@@ -18,8 +25,17 @@ const PASSES = 2 + Math.log2(SHADOW_WIDTH_MAX_TEXELS);
 /** Ping-pong targets of one light's width map. */
 export class ShadowWidthMap {
   private readonly targets: readonly [RenderTarget, RenderTarget];
+  /** Texels per side. */
+  readonly size: number;
 
-  constructor(device: GLDevice, readonly size: number, label: string) {
+  /** Shadow-map texels per width-map texel. */
+  readonly scale: number;
+
+  /** The width map of a `mapSize`² shadow map. */
+  constructor(device: GLDevice, mapSize: number, label: string) {
+    const size = Math.min(mapSize, SHADOW_WIDTH_MAP_LIMIT);
+    this.size = size;
+    this.scale = mapSize / size;
     const make = (i: number) => new RenderTarget(device, { width: size, height: size, color: ['rgba16f'], depth: null, label: `${label} width ${i}` });
     const first = make(0);
     try {
@@ -56,7 +72,7 @@ export class ShadowWidthMap {
         const target = this.targets[pass % 2]!;
         const program = resources.programs.get(shadowWidthProgramKey(step === 0), () => composeShadowWidthProgram(step === 0));
         program.use();
-        program.set({ uStep: step, uMaxWidth: SHADOW_WIDTH_MAX_TEXELS });
+        program.set({ uStep: step, uMaxWidth: SHADOW_WIDTH_MAX_TEXELS, uScale: this.scale });
         program.setTexture('uSource', source.handle);
         gl.bindFramebuffer(gl.FRAMEBUFFER, target.handle);
         gl.bindVertexArray(null);
