@@ -1,8 +1,9 @@
 /**
  * The library in a real browser (Chromium, WebGL2 on SwiftShader, via puppeteer):
  * the demos render a lit scene, the shadows page darkens the floor where a caster hides
- * the sun, the browser and headless-gl agree on the same scene file, and a lost context
- * comes back with the same image. Needs an X display for the headless-gl half: run
+ * the sun, the mirrors page shows a piece where its reflection must be and not without
+ * its Mirrored, the browser and headless-gl agree on the same scene file, and a lost
+ * context comes back with the same image. Needs an X display for the headless-gl half: run
  * under xvfb-run (scripts/run-tests.mjs does).
  */
 import assert from 'node:assert/strict';
@@ -433,6 +434,169 @@ describe('the shadows demo in Chromium', () => {
       assert.ok(!state.failedShown, 'no stale error is shown after a frame that rendered');
       assert.ok(shadowed! < 0.75 * unshadowed!, `with ${technique} the floor behind the rook is in shadow (${shadowed!.toFixed(1)} vs ${unshadowed!.toFixed(1)})`);
     }
+    assertNoProblems(problems);
+    await page.close();
+  });
+});
+
+describe('the mirrors demo in Chromium', () => {
+  const viewport = { width: 640, height: 480 };
+  const bare = '.bare .overlay, .bare .controls, .bare pre.explain { visibility: hidden; }';
+
+  /**
+   * Opens the page and waits for its first frame, which compiles every program and may take
+   * longer than waitForFrames allows on a loaded machine (SwiftShader compiles on the CPU).
+   */
+  async function openMirrors(size: { width: number; height: number }): Promise<{ page: Page; problems: PageProblems }> {
+    const opened = await open('/mirrors/', size);
+    await opened.page.waitForFunction(() => (window.effectgraphDemo?.frames ?? 0) >= 1, { timeout: 60_000 });
+    return opened;
+  }
+
+  /** Opens the page with the animation stopped at t = 0, so every measured frame shows the same scene. */
+  async function openStill(): Promise<{ page: Page; problems: PageProblems }> {
+    const opened = await openMirrors(viewport);
+    await waitForFrames(opened.page, 2);
+    await opened.page.click('input[name="animate"]');
+    // No outline anywhere near the measured pixels: what is measured is the reflection alone.
+    await opened.page.select('select[name="highlight"]', '');
+    await opened.page.evaluate(() => { window.effectgraphMirrorsDemo!.seconds = 0; });
+    await opened.page.addStyleTag({ content: bare });
+    await waitForFrames(opened.page, 2);
+    return opened;
+  }
+
+  /** Toggles a control of the page's form and waits until frames show the change. */
+  async function choose(page: Page, selector: string): Promise<void> {
+    await page.click(selector);
+    await waitForFrames(page, 2);
+  }
+
+  /** A point on the king's axis, where it shows directly, and where its reflection in the wall mirror must show. */
+  interface Landmark { point: number[]; direct: [number, number]; reflected: [number, number]; glass: [number, number] }
+
+  /**
+   * Reflects points on the red king's axis in the wall mirror's plane and projects them with
+   * the page's camera: each must be seen through the glass (the ray from the eye to the
+   * reflected point crosses the plane inside the glass, 0.1 from its edges), away from the
+   * king itself, and inside the view.
+   */
+  async function kingInWallMirror(page: Page): Promise<Landmark[]> {
+    const s = await page.evaluate(() => {
+      const { camera, device } = window.effectgraphDemo!;
+      const { mirrors, king } = window.effectgraphMirrorsDemo!;
+      const wall = mirrors.find((m) => m.name === 'wall mirror')!;
+      return {
+        view: Array.from(camera.viewMatrix()), projection: Array.from(camera.projectionMatrix(device.width / device.height)),
+        eye: [...camera.position], width: device.width, height: device.height,
+        corners: wall.corners.map((c) => [...c]), normal: [...wall.normal], axis: king.axis.map((p) => [...p]),
+      };
+    });
+    const dot = (a: readonly number[], b: readonly number[]) => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
+    const sub = (a: readonly number[], b: readonly number[]) => [a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!];
+    const [origin, right, , up] = [s.corners[0]!, sub(s.corners[1]!, s.corners[0]!), null, sub(s.corners[3]!, s.corners[0]!)];
+    const viewProjection = mat4.multiply(mat4.create(), s.projection as unknown as mat4, s.view as unknown as mat4);
+    const toPixel = (p: readonly number[]): [number, number] => {
+      const clip = vec4.transformMat4(vec4.create(), [p[0]!, p[1]!, p[2]!, 1], viewProjection);
+      const [x, y] = [clip[0]! / clip[3]!, clip[1]! / clip[3]!];
+      assert.ok(Math.abs(x) < 0.95 && Math.abs(y) < 0.95, `(${p.map((c) => c.toFixed(2)).join(', ')}) is inside the view (NDC ${x.toFixed(2)}, ${y.toFixed(2)})`);
+      return [Math.round(((x + 1) / 2) * s.width), Math.round(((1 - y) / 2) * s.height)];
+    };
+    return s.axis.map((point) => {
+      const distance = dot(sub(point, origin), s.normal);
+      const reflected = point.map((c, i) => c - 2 * distance * s.normal[i]!);
+      // Where the eye's ray to the reflected point crosses the mirror plane, in the glass's own units.
+      const t = dot(sub(origin, s.eye), s.normal) / dot(sub(reflected, s.eye), s.normal);
+      const hit = s.eye.map((c, i) => c + t * (reflected[i]! - c));
+      const u = dot(sub(hit, origin), right) / Math.hypot(...right), v = dot(sub(hit, origin), up) / Math.hypot(...up);
+      const [w, h] = [Math.hypot(...right), Math.hypot(...up)];
+      assert.ok(t > 0 && t < 1 && u > 0.1 && u < w - 0.1 && v > 0.1 && v < h - 0.1,
+        `the reflection of (${point.map((c) => c.toFixed(2)).join(', ')}) is seen through the wall mirror (at ${u.toFixed(2)}, ${v.toFixed(2)} on ${w} × ${h})`);
+      const landmark = { point, direct: toPixel(point), reflected: toPixel(reflected), glass: [u, v] as [number, number] };
+      assert.ok(Math.hypot(landmark.direct[0] - landmark.reflected[0], landmark.direct[1] - landmark.reflected[1]) > 20, 'the reflection lies apart from the king itself');
+      return landmark;
+    });
+  }
+
+  /** Mean 8-bit sRGB colour of the 5×5 pixels around each point, overlays hidden. */
+  async function colours(page: Page, at: readonly [number, number][]): Promise<[number, number, number][]> {
+    await page.evaluate(() => document.body.classList.add('bare'));
+    const shot = await canvasScreenshot(page);
+    await page.evaluate(() => document.body.classList.remove('bare'));
+    return at.map(([cx, cy]) => {
+      const sum = [0, 0, 0];
+      for (let y = cy - 2; y <= cy + 2; y++) {
+        for (let x = cx - 2; x <= cx + 2; x++) for (let c = 0; c < 3; c++) sum[c] += shot.data[(y * shot.width + x) * 4 + c]!;
+      }
+      return sum.map((v) => v / 25) as [number, number, number];
+    });
+  }
+
+  /** Red-dominant: the red channel more than twice the green and the blue, and not black. */
+  const reddish = ([r, g, b]: readonly number[]) => r! > 40 && r! > 2 * Math.max(g!, b!);
+  const show = (c: readonly number[]) => `(${c.map((v) => v.toFixed(0)).join(', ')})`;
+
+  test('/mirrors/ renders frames without errors, shows fps, ms, passes and draws, and explains the StencilMirrorTechnique\'s passes', { timeout: 90_000 }, async () => {
+    // Wider than the other checks, so the page's screenshot shows the scene around the controls.
+    const { page, problems } = await openMirrors({ width: 1024, height: 680 });
+    await waitForFrames(page, 5);
+    await page.waitForFunction(() => /\d+ fps · [\d.]+ ms · \d+ passes .* \d+ draws/.test(document.getElementById('info')!.textContent ?? ''), { timeout: 20_000 });
+    await page.screenshot({ path: join(outputDir, 'mirrors-page.png') });
+    console.log(`/mirrors/: info line "${await page.$eval('#info', (e) => e.textContent)}"`);
+    const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
+    const ran = [...explain.matchAll(/^\d+\. (\S+(?: "[^"]+"#\d)?) \[/gm)].map((m) => m[1]);
+    console.log(`/mirrors/: passes ${ran.join(', ')}`);
+    for (const mirror of ['wall mirror', 'side mirror']) {
+      assert.match(explain, new RegExp(`^\\d+\\. mirror:Shape "${mirror}"#\\d \\[full-shading\\] by StencilMirrorTechnique.*reflected camera`, 'm'), `a reflection pass for the ${mirror}`);
+      assert.match(explain, new RegExp(`^\\d+\\. mirror-surface:Shape "${mirror}"#\\d \\[full-shading\\] by StencilMirrorTechnique`, 'm'), `a surface pass for the ${mirror}`);
+    }
+    assert.match(explain, /shadow-map:DirectionalLight "sun" \[geometry-only\] by ShadowMapTechnique/, 'the sun\'s shadow is a shadow map, so it appears in the reflections');
+    console.log(`/mirrors/: ${/^shadow: DirectionalLight "sun" .*$/m.exec(explain)?.[0]}`);
+    assert.match(explain, /^shadow: DirectionalLight "sun" by ShadowMapTechnique \(auto: .*mirror/m, 'auto chose the shadow map because of the mirrors');
+    assert.match(explain, /silhouette:outline .* outlines \d+ shape instances/, 'the highlighted piece is outlined');
+
+    await choose(page, 'input[name="sideMirror"]');
+    const oneMirror = await page.$eval('#explain', (e) => e.textContent ?? '');
+    assert.match(oneMirror, /mirror:Shape "wall mirror"/);
+    assert.doesNotMatch(oneMirror, /mirror:Shape "side mirror"/, 'the hidden side mirror has no passes');
+    await page.select('select[name="highlight"]', '');
+    await waitForFrames(page, 2);
+    assert.doesNotMatch(await page.$eval('#explain', (e) => e.textContent ?? ''), /silhouette:/, 'no highlight, no silhouette passes');
+    const state = await page.evaluate(() => ({ error: window.effectgraphMirrorsDemo!.renderError, failed: document.getElementById('explain')!.classList.contains('failed') }));
+    assert.deepEqual(state, { error: null, failed: false }, 'every frame rendered');
+    const background = await page.evaluate(() => [...window.effectgraphDemo!.scene.background]);
+    const figures = sceneFigures((await canvasScreenshot(page)).data, background);
+    console.log(`/mirrors/: ${(100 * figures.coverage).toFixed(1)} % non-background, ${figures.hues} hues, spread ${figures.shadingSpread.toFixed(0)}`);
+    assert.ok(figures.coverage > 0.5, 'the scene fills the view');
+    assertNoProblems(problems);
+    await page.close();
+  });
+
+  test('the red king appears in the wall mirror where its reflection must be, and not without its Mirrored or with brightness 0', { timeout: 90_000 }, async () => {
+    const { page, problems } = await openStill();
+    const landmarks = await kingInWallMirror(page);
+    const reflected = landmarks.map((l) => l.reflected);
+    const direct = await colours(page, landmarks.map((l) => l.direct));
+    const withKing = await colours(page, reflected);
+    await choose(page, 'input[name="kingMirrored"]');
+    const withoutKing = await colours(page, reflected);
+    await choose(page, 'input[name="kingMirrored"]');
+    await page.$eval('input[name="brightness"]', (input) => {
+      (input as HTMLInputElement).value = '0';
+      input.dispatchEvent(new Event('input', { bubbles: true }));
+    });
+    await waitForFrames(page, 2);
+    const dull = await colours(page, reflected);
+    landmarks.forEach((l, i) => {
+      console.log(`king axis point (${l.point.map((c) => c.toFixed(2)).join(', ')}): direct at ${l.direct.join(',')} ${show(direct[i]!)}; ` +
+        `reflection at ${l.reflected.join(',')} (glass ${l.glass.map((c) => c.toFixed(2)).join(', ')}): ${show(withKing[i]!)} Mirrored, ${show(withoutKing[i]!)} without, ${show(dull[i]!)} at brightness 0`);
+    });
+    landmarks.forEach((_, i) => {
+      assert.ok(reddish(direct[i]!), `the king itself is red at ${landmarks[i]!.direct.join(',')} ${show(direct[i]!)}`);
+      assert.ok(reddish(withKing[i]!), `the king's reflection is red-dominant at ${reflected[i]!.join(',')} ${show(withKing[i]!)}`);
+      assert.ok(!reddish(withoutKing[i]!), `without its Mirrored the king is not in the mirror at ${reflected[i]!.join(',')} ${show(withoutKing[i]!)}`);
+      assert.ok(!reddish(dull[i]!), `at brightness 0 the mirror shows only its own surface at ${reflected[i]!.join(',')} ${show(dull[i]!)}`);
+    });
     assertNoProblems(problems);
     await page.close();
   });

@@ -24,6 +24,8 @@ export interface MirrorView {
   readonly region: PassResource;
   readonly regionName: string;
   readonly id: number;
+  /** Share of the reflection in the mirror's colour. */
+  readonly brightness: number;
   /** The mirror's own shape instance, never shown in its view. */
   readonly shape: Shape;
   readonly worldMatrix: ReadonlyMat4;

@@ -152,7 +152,9 @@ export class ShadowMapTechnique extends Technique {
       const storage = this.storage!;
       const target = storage instanceof SoftShadowStorage ? storage.map : storage;
       const size = target instanceof CubeDepthTarget ? target.size : target.width;
-      this.restore = { framebuffer: gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null, clearDepth: gl.getParameter(gl.DEPTH_CLEAR_VALUE) as number };
+      // The binding is answered from the client side; DEPTH_CLEAR_VALUE would wait for the GPU
+      // in Chrome, so the frame's clear depth comes from its convention instead.
+      this.restore = { framebuffer: gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null, clearDepth: this.services.view.convention.clearDepth };
       gl.bindFramebuffer(gl.FRAMEBUFFER, target instanceof CubeDepthTarget ? target.faces[face]! : target.handle);
       const soft = storage instanceof SoftShadowStorage;
       device.state.push({

@@ -70,6 +70,8 @@ export class SilhouetteTechnique extends Technique {
   override preparePass(pass: ActivePass): boolean {
     const v = this.views.get(pass.name);
     if (!v) return false;
+    // A mirror of brightness 0 shows no reflection, so nothing in it is outlined.
+    if (v.mirror && v.mirror.brightness === 0) return false;
     const { mask } = pass.stencil(v.bit);
     const region = v.mirror ? pass.stencil(v.mirror.regionName).mask : 0;
     const id = v.mirror?.id ?? 0;
@@ -81,7 +83,11 @@ export class SilhouetteTechnique extends Technique {
         }
       : {
           stencil: { test: true, func: v.mirror ? ['equal', id, region | mask] : ['notequal', mask, mask], op: ['keep', 'keep', 'keep'], writeMask: 0 },
-          depth: { test: false, write: false }, cull: { enabled: false }, blend: { enabled: false },
+          depth: { test: false, write: false }, cull: { enabled: false },
+          // In a reflection the outline is seen as the reflection is: weighted by the mirror's brightness.
+          blend: v.mirror
+            ? { enabled: true, equation: ['add', 'add'], func: ['constant-alpha', 'one-minus-constant-alpha', 'zero', 'one'], color: [0, 0, 0, v.mirror.brightness] }
+            : { enabled: false },
         });
     return true;
   }

@@ -71,7 +71,7 @@ export class StencilMirrorTechnique extends Technique {
       const name = `${mirror.shape.label()}#${id}`;
       this.passes.set(`mirror:${name}`, { mirror, id, role: 'reflection' });
       this.services.mirrorViews.push({
-        name, view: reflected, mirror: mirror.attribute, region, regionName: STENCIL, id, shape: mirror.shape, worldMatrix: mirror.worldMatrix,
+        name, view: reflected, mirror: mirror.attribute, region, regionName: STENCIL, id, brightness: mirror.attribute.brightness, shape: mirror.shape, worldMatrix: mirror.worldMatrix,
       });
       this.passes.set(`mirror-surface:${name}`, { mirror, id, role: 'surface' });
       frame.requestPass({
