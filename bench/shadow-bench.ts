@@ -204,7 +204,7 @@ export async function runShadowBench(options: { quick: boolean; backends: readon
         const threeErrors = new Map<number, ShadowError>();
         for (const entry of shadowTechniques) {
           for (const setting of settingsFor(scene, entry, quick)) {
-            const request: ShadowFrameRequest = { scene, technique: entry.technique, settings: setting.settings };
+            const request: ShadowFrameRequest = { scene, technique: entry.technique, settings: setting.settings, ...(setting.renderer ? { renderer: setting.renderer } : {}) };
             const tag = `${backendName} ${scene} ${entry.technique} ${setting.label}`;
             // Probe: the mask frames show whether the renderer draws this technique at all.
             let masks: ShadowMaskFrames | undefined;

@@ -18,6 +18,8 @@ export interface ShadowKnobSetting {
   readonly settings: Partial<ShadowSettings>;
   /** Map size three.js is given for the side-by-side frame. */
   readonly threeMapSize: number;
+  /** Renderer options of this row (`mergeShadowLookups: false`: a light pass instead of the merged lookup, §6.5). */
+  readonly renderer?: { readonly mergeShadowLookups?: boolean };
 }
 
 /** A shadow technique the bench runs, and how to tell that the renderer really used it. */
@@ -39,6 +41,8 @@ const pcfSetting = (mapSize: number, filterTaps: ShadowSettings['filterTaps'], k
 export const pcfKnobs: readonly ShadowKnobSetting[] = [
   ...[512, 1024, 2048, 4096].map((s) => pcfSetting(s, 9, 'mapSize')),
   ...([1, 25] as const).map((t) => pcfSetting(2048, t, 'filterTaps')),
+  // The gain of merging the lookup into the main pass (§6.5): the same map, added in a light pass of its own.
+  { ...pcfSetting(2048, 9, 'merge'), label: '2048² · 9 taps · separate light pass', renderer: { mergeShadowLookups: false } },
 ];
 
 const softSetting = (mapSize: number, lightSize: number, knob: string): ShadowKnobSetting =>
@@ -71,6 +75,7 @@ export interface ShadowFrameRequest {
   readonly scene: string;
   readonly technique: ShadowTechniqueBench['technique'];
   readonly settings: Partial<ShadowSettings>;
+  readonly renderer?: ShadowKnobSetting['renderer'];
 }
 
 /** Figures of the last frame. */
@@ -91,7 +96,7 @@ export interface EffectgraphShadowFrame {
 
 /** Prepares `spec` with `request`'s shadow settings for static or dynamic timing on `device`. */
 export function effectgraphShadowFrame(device: GLDevice, spec: ShadowBenchScene, request: ShadowFrameRequest, motion: 'static' | 'dynamic'): EffectgraphShadowFrame {
-  const renderer = new Renderer(device);
+  const renderer = new Renderer(device, request.renderer ?? {});
   const { scene, camera, mover } = effectgraphShadowScene(spec, { shadow: { ...request.settings, technique: request.technique }, shadowed: true, mask: false });
   let n = 0;
   return {
