@@ -7,7 +7,8 @@
  * Flags: --quick (fewer frames), --scene NAME, --backend node|chromium; --csg runs only
  * the CSG benchmark (bench/csg-bench.ts) and writes bench/results/csg.{json,md}, csg-scaling.svg;
  * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
- * bench/results/shadows.{json,md}.
+ * bench/results/shadows.{json,md}; --mirrors runs only the mirror benchmark (bench/mirror-bench.ts) and
+ * writes bench/results/mirrors.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -19,6 +20,7 @@ import { colorError } from '../test/reference/metrics.js';
 import type { BenchBackend } from './backend.js';
 import { openChromiumBackend } from './chromium-backend.js';
 import { writeCsgBench } from './csg-bench.js';
+import { writeMirrorBench } from './mirror-bench.js';
 import { summarize } from './frame-timer.js';
 import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQuality } from './knobs.js';
 import { openNodeBackend } from './node-backend.js';
@@ -38,6 +40,7 @@ const { values: flags } = parseArgs({
     backend: { type: 'string', multiple: true },
     csg: { type: 'boolean', default: false },
     shadows: { type: 'boolean', default: false },
+    mirrors: { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -62,6 +65,13 @@ if (flags.csg) {
 // The shadow benchmark alone (bench/shadow-bench.ts): 5–10 min with soft shadow maps, too long to join the default run.
 if (flags.shadows) {
   const files = await writeShadowBench(resultsDir, { quick: flags.quick, backends, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The mirror benchmark alone (bench/mirror-bench.ts): 1–2 min, kept out of the default run like --shadows.
+if (flags.mirrors) {
+  const files = await writeMirrorBench(resultsDir, { quick: flags.quick, backends, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }
