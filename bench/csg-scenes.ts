@@ -7,24 +7,12 @@ import type { CSGOptions, CSGReport, Primitive } from '../src/csg/index.js';
 import { renderCSG, shadeCSG, shadeNearCaps } from '../src/csg/index.js';
 import type { GLDevice } from '../src/gl/device.js';
 import { GpuProgram } from '../src/gl/program.js';
-import {
-  basicScene, camera, concaveScene, cubeLatticeScene, depthEncodingShaders, grid2DScene, pipeProducts, widgetScene,
-  type Camera, type ScenePrimitive,
-} from '../test/csg-fixtures.js';
+import { csgSettings, opencsgCases, settingApplies, stackedHolesScene, views, type Camera, type CSGSetting, type OpenCSGCaseName, type ScenePrimitive } from '../test/csg-fixtures.js';
+import { depthEncodingShaders } from '../test/csg-harness.js';
 
-/** One setting of renderCSG, as the tables name it. */
-export interface CsgSetting { readonly label: string; readonly options: CSGOptions }
-
-const setting = (algorithm: 'goldfeather' | 'scs', depthComplexity: 'none' | 'stencil' | 'occlusion-query'): CsgSetting => ({
-  label: `${algorithm === 'goldfeather' ? 'GF' : 'SCS'}${depthComplexity === 'none' ? '' : depthComplexity === 'stencil' ? '+stencil' : '+OQ'}`,
-  options: { algorithm, depthComplexity },
-});
-
-/** Every setting, in table column order. */
-export const csgSettings: readonly CsgSetting[] = [
-  setting('goldfeather', 'none'), setting('goldfeather', 'stencil'), setting('goldfeather', 'occlusion-query'),
-  setting('scs', 'none'), setting('scs', 'stencil'), setting('scs', 'occlusion-query'),
-];
+/** One setting of renderCSG, as the tables name it (test/csg-fixtures.ts's matrix). */
+export type CsgSetting = CSGSetting;
+export { csgSettings };
 
 /** A benchmark scene: partial products, camera, and the settings left out with the reason. */
 export interface CsgScene {
@@ -34,27 +22,38 @@ export interface CsgScene {
   readonly skip?: (s: CsgSetting) => string | null;
 }
 
-const overview = camera([2.2, 1.8, 3.6], 1);
-const concave = (s: CsgSetting) => (s.options.algorithm === 'scs' ? 'SCS cannot render concave primitives' : null);
+const scene = (name: string, key: OpenCSGCaseName, skip?: (s: CsgSetting) => string | null): CsgScene => ({
+  name, products: opencsgCases[key].products(), camera: opencsgCases[key].camera(),
+  skip: (s) => (settingApplies(opencsgCases[key], s) ? skip?.(s) ?? null : 'needs convex primitives (SCS, per-primitive Goldfeather)'),
+});
 
 /** Every benchmark scene, in table row order. */
 export const csgScenes: readonly CsgScene[] = [
-  { name: 'basic', products: [basicScene()], camera: overview },
-  { name: 'widget', products: [widgetScene()], camera: overview },
-  { name: 'grid2d (slab − 25 spheres)', products: [grid2DScene()], camera: camera([1.2, 1.6, 3.8], 1) },
-  { name: 'grid3d (cube − 27 spheres)', products: [cubeLatticeScene(3)], camera: overview },
-  { name: 'pipe (3 products)', products: pipeProducts(), camera: overview },
-  { name: 'concave (torus ∩ slab − sphere)', products: [concaveScene()], camera: camera([0.5, 2.6, 3.4], 1), skip: concave },
-  { name: 'near cut (widget; clamp emulated on node, native in Chromium)', products: [widgetScene()], camera: camera([0.4, 0.3, 3.2], 1, 2.3, 10) },
-  {
-    name: 'cuberack (cube − 343 spheres)', products: [cubeLatticeScene(7)], camera: overview,
-    // Without k, SCS runs 343·342 + 1 subtractions and per-primitive GF 344² parity draws; layered GF tests every layer against all 344.
-    skip: (s) => (s.label === 'SCS+stencil' || s.label === 'SCS+OQ' ? null : 'O(n²) draws, or every layer against all 344 primitives'),
-  },
+  scene('basic', 'basic'),
+  scene('widget', 'widget'),
+  scene('grid2d (slab − 25 spheres)', 'grid2d'),
+  scene('grid3d (cube − 27 spheres)', 'grid3d'),
+  scene('pipe (3 products)', 'pipe'),
+  scene('concave (torus ∩ slab − sphere)', 'concave'),
+  scene('near cut (widget; clamp emulated on node, native in Chromium)', 'near cut'),
+  // Layered Goldfeather without k plans for the footprints' bound of 41 layers: 44 075 draws, ~1.4 s per frame already at 128² (tested there).
+  scene('cuberack (cube − 343 spheres)', 'cuberack', (s) => (s.label === 'GF layered' ? '41 layers (the footprints\' bound) × 344 primitives ≈ 44 000 draws per frame; correct in the 128² tests' : null)),
 ];
 
-/** What one frame function reports after its frames. */
-export interface CsgFrameFigures { k?: number; layers?: number; passes: number; draws: number }
+/** The scenes and settings whose footprint-optimisation gain is measured (both backends). */
+export const csgGainCases: { name: string; products: ScenePrimitive[][]; camera: Camera; settings: string[] }[] = [
+  { name: 'grid2d', products: csgScenes[2]!.products, camera: csgScenes[2]!.camera, settings: ['GF', 'SCS', 'SCS+stencil'] },
+  { name: 'grid3d', products: csgScenes[3]!.products, camera: csgScenes[3]!.camera, settings: ['GF', 'SCS', 'SCS+stencil'] },
+  { name: 'cuberack', products: csgScenes[7]!.products, camera: csgScenes[7]!.camera, settings: ['GF', 'SCS+stencil', 'SCS+OQ'] },
+  { name: 'slab − 128 disjoint spheres', products: [stackedHolesScene(128, 1)], camera: views.front(), settings: ['GF', 'SCS', 'SCS+stencil'] },
+  { name: 'slab − 32 spheres in 4-deep chains', products: [stackedHolesScene(32, 4)], camera: views.front(), settings: ['GF', 'SCS', 'SCS+stencil'] },
+];
+
+/** What one frame function reports after its frames: the first product's report figures, summed draws and passes. */
+export interface CsgFrameFigures {
+  k?: number; layers?: number; batches?: number; passes: number; draws: number;
+  algorithm: string; variant?: string; depthComplexity: string; estimates?: CSGReport['estimates']; reason: string;
+}
 
 /**
  * Prepares `device` for timing: returns a function that binds a set of partial
@@ -80,11 +79,16 @@ export function csgFrame(device: GLDevice) {
       if (reports.some((r) => r.depthClamp !== 'off')) shadeNearCaps(device, [0, 0, 0, 1]);
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
     };
-    const figures = (): CsgFrameFigures => ({
-      ...(reports[0]!.measuredDepthComplexity !== undefined ? { k: reports[0]!.measuredDepthComplexity } : {}),
-      ...(reports[0]!.layers !== undefined ? { layers: reports[0]!.layers } : {}),
-      passes: reports.reduce((a, x) => a + x.passes, 0), draws: reports.reduce((a, x) => a + x.draws, 0),
-    });
+    const figures = (): CsgFrameFigures => {
+      const r = reports[0]!;
+      return {
+        ...(r.measuredDepthComplexity !== undefined ? { k: r.measuredDepthComplexity } : {}),
+        ...(r.layers !== undefined ? { layers: r.layers } : {}), ...(r.batches !== undefined ? { batches: r.batches } : {}),
+        passes: reports.reduce((a, x) => a + x.passes, 0), draws: reports.reduce((a, x) => a + x.draws, 0),
+        algorithm: r.algorithm, ...(r.variant ? { variant: r.variant } : {}), depthComplexity: r.depthComplexity,
+        ...(r.estimates ? { estimates: r.estimates } : {}), reason: r.reason,
+      };
+    };
     return { frame, figures };
   };
 }

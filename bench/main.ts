@@ -55,7 +55,7 @@ for (const b of backends) {
   if (!backendNames.includes(b)) throw new Error(`unknown --backend "${b}"; use node or chromium`);
 }
 
-// The CSG benchmark alone (bench/csg-bench.ts): ~80 s on headless-gl only, too long to join the default run.
+// The CSG benchmark alone (bench/csg-bench.ts): 430-730 s on both backends, too long to join the default run.
 if (flags.csg) {
   const files = await writeCsgBench(resultsDir, { quick: flags.quick, backends, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);

@@ -15,8 +15,10 @@ import * as esbuild from 'esbuild';
 import type { Page } from 'puppeteer-core';
 import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/static-server.mjs';
+import type { CSGReport } from '../src/csg/index.js';
 import type { BrowserCase, BrowserResult } from './csg-browser-page.js';
-import { basicScene, camera, compare, referenceDepth, widgetScene } from './csg-fixtures.js';
+import { csgSettings, matrixSize, opencsgCases, settingApplies, turned, type OpenCSGCaseName } from './csg-fixtures.js';
+import { assertCheck, compare, compareIds, describeCheck, unionReference, unshadedPixels, type ReferenceImage } from './csg-reference.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 let server: { url: string; close(): Promise<void> };
@@ -24,7 +26,7 @@ let chromium: RunningChromium;
 let page: Page;
 const problems: string[] = [];
 
-interface DemoReport { algorithm: string; reason: string; depthComplexity: string; depthClamp: string; variant?: string; measuredDepthComplexity?: number }
+interface DemoReport { algorithm: string; reason: string; depthComplexity: string; depthClamp: string; variant?: string; measuredDepthComplexity?: number; queryResults?: string }
 
 before(async () => {
   const build = spawnSync(process.execPath, [join(root, 'scripts', 'build-demos.mjs')], { encoding: 'utf8' });
@@ -67,12 +69,16 @@ describe('CSG in Chromium', () => {
     assert.match(r.reason, /convex/);
     assert.deepEqual(problems, []);
   });
-  test('occlusion queries arrive frames late: the strategy falls back to stencil counting and reports it', async () => {
-    const r = await show('widget', 'goldfeather', 'occlusion-query');
-    console.log(`chromium widget GF+OQ: ${JSON.stringify(r)}`);
-    assert.equal(r.depthComplexity, 'stencil');
-    assert.equal(r.measuredDepthComplexity, 5);
-    assert.match(r.reason, /frames late/);
+  test('occlusion queries arrive frames late: the first frames count by stencil, later frames of the still view reuse the queries\' answers', async () => {
+    const first = await show('widget', 'goldfeather', 'occlusion-query');
+    console.log(`chromium widget GF+OQ, first frames: ${JSON.stringify(first)}`);
+    // The demo renders every animation frame; the view is still, so the input repeats exactly.
+    await page.waitForFunction(() => window.effectgraphCsgDemo!.report?.queryResults === 'earlier-frame', { timeout: 10000 });
+    const later = JSON.parse(await page.evaluate(() => JSON.stringify(window.effectgraphCsgDemo!.report))) as DemoReport;
+    console.log(`chromium widget GF+OQ, later: ${JSON.stringify(later)}`);
+    assert.equal(later.depthComplexity, 'occlusion-query');
+    assert.match(later.reason, /occlusion queries on identical input \d+ call\(s\) ago/);
+    assert.deepEqual(problems, []);
   });
   test('the near plane cutting the widget uses native EXT_depth_clamp', async () => {
     const r = await show('widget', 'scs', 'none', 1.4);
@@ -101,42 +107,64 @@ describe('CSG in Chromium against the CPU reference', () => {
   });
   after(async () => { await pageServer?.close(); });
 
-  const scenes = { basic: basicScene, widget: widgetScene };
-  const overview = { eye: [2.2, 1.8, 3.6] as [number, number, number], near: 1, far: 20 };
-  const nearCut = { eye: [0.4, 0.3, 3.2] as [number, number, number], near: 2.3, far: 10 };
-  const convexSettings = [
-    { algorithm: 'goldfeather', depthComplexity: 'none' }, { algorithm: 'goldfeather', depthComplexity: 'stencil' },
-    { algorithm: 'scs', depthComplexity: 'none' }, { algorithm: 'scs', depthComplexity: 'stencil' },
-  ] as const;
-  const cases: [string, BrowserCase][] = [
-    ...convexSettings.map((options): [string, BrowserCase] => ['basic', { scene: 'basic', ...overview, options }]),
-    ...convexSettings.map((options): [string, BrowserCase] => ['widget', { scene: 'widget', ...overview, options }]),
-    ...convexSettings.map((options): [string, BrowserCase] => ['near cut', { scene: 'widget', ...nearCut, options }]),
-  ];
-  for (const [name, c] of cases) {
-    test(`${name}, ${c.options.algorithm} + ${c.options.depthComplexity}: depth attachment and EQUAL shading match the ray caster`, async () => {
-      const result: BrowserResult = JSON.parse(await referencePage.evaluate((bc) => JSON.stringify(window.csgReference.render(bc)), c)) as BrowserResult;
-      const size = await referencePage.evaluate(() => window.csgReference.size);
-      const ref = referenceDepth(scenes[c.scene](), camera(c.eye, 1, c.near, c.far), size, size);
-      const depth = compare(new Uint8Array(Buffer.from(result.depth, 'base64')), ref);
-      const shaded = compare(new Uint8Array(Buffer.from(result.shaded, 'base64')), ref);
-      const caps = ref.depth.filter((d) => d === 0).length;
-      console.log(`chromium ${name} [${result.report.algorithm}, ${result.report.depthComplexity}, clamp ${result.report.depthClamp}, k=${result.report.measuredDepthComplexity ?? '-'}]: ` +
-        `depth attachment mismatch ${(depth.mismatch * 100).toFixed(3)} % (${depth.mismatchPixels} px of ${depth.covered} covered, ${caps} cap px), ` +
-        `max depth error ${depth.maxDepthError.toExponential(2)} (${depth.maxSlopeError.toFixed(3)} px of slope) rms ${depth.rmsDepthError.toExponential(2)}; EQUAL shading mismatch ${(shaded.mismatch * 100).toFixed(3)} %, ` +
-        `max depth error ${shaded.maxDepthError.toExponential(2)} (${shaded.maxSlopeError.toFixed(3)} px)`);
-      assert.equal(result.error, 0, 'no GL error');
-      assert.equal(result.report.algorithm, c.options.algorithm);
-      assert.equal(result.report.depthClamp, name === 'near cut' ? 'native' : 'off');
-      assert.ok(depth.covered > size * size * 0.1, 'the scene covers a good part of the image');
-      for (const [what, m] of [['depth attachment', depth], ['EQUAL shading', shaded]] as const) {
-        assert.ok(m.mismatch <= 0.005, `${what}: coverage mismatch ${(m.mismatch * 100).toFixed(3)} % exceeds 0.5 %`);
+  const references = new Map<string, ReferenceImage>();
+  /** The reference of frame `f` of a case, computed once per scene, view and size. */
+  const referenceOf = (c: BrowserCase, f: number): ReferenceImage => {
+    const size = c.size ?? 160, angle = f * (c.turn ?? 0);
+    const key = `${c.scene}@${angle}@${size}`;
+    let ref = references.get(key);
+    if (!ref) references.set(key, ref = unionReference(opencsgCases[c.scene].products(), turned(opencsgCases[c.scene].camera(), angle), size, size));
+    return ref;
+  };
+
+  /** Renders a case in the page and checks every frame against the reference; returns the frames' reports. */
+  async function run(name: string, c: BrowserCase): Promise<CSGReport[][]> {
+    const result = JSON.parse(await referencePage.evaluate(async (bc) => JSON.stringify(await window.csgReference.render(bc)), c)) as BrowserResult;
+    assert.equal(result.error, 0, 'no GL error');
+    result.frames.forEach((frame, f) => {
+      const ref = referenceOf(c, f);
+      const depth = compare(new Uint8Array(Buffer.from(frame.depth, 'base64')), ref);
+      const shadedPixels = new Uint8Array(Buffer.from(frame.shaded, 'base64'));
+      const shaded = compare(shadedPixels, ref);
+      const ids = compareIds(new Uint8Array(Buffer.from(frame.ids, 'base64')), ref);
+      const figures = { reports: frame.reports, depth, shaded, ids, unshaded: unshadedPixels(shadedPixels, new Uint8Array(Buffer.from(frame.depth, 'base64')), ref), ms: frame.ms, ref };
+      console.log(describeCheck(`chromium ${name}${result.frames.length > 1 ? ` frame ${f}` : ''}`, figures));
+      assertCheck(figures, {
+        maxMismatch: 0.005, minCoverage: 0.05,
         // SwiftShader snaps vertices to a coarser subpixel grid than llvmpipe: at grazing faces that is a depth error
         // of ~1e-4 (headless-gl: < 1e-6), so the bound is a fraction of a pixel of the local depth slope.
-        assert.ok(m.maxSlopeError < 0.125, `${what}: max depth error ${m.maxDepthError} is ${m.maxSlopeError} px of the local depth slope`);
+        depthOk: (m) => (m.maxSlopeError < 0.125 ? null : `max depth error ${m.maxDepthError} is ${m.maxSlopeError.toFixed(3)} px of the local depth slope`),
+      });
+      for (const r of frame.reports) {
+        if (c.options.algorithm !== 'auto') assert.equal(r.algorithm, c.options.algorithm);
+        assert.equal(r.depthClamp, opencsgCases[c.scene].nearCut ? 'native' : 'off');
       }
-      if (name === 'near cut') assert.ok(caps > 500, 'the view has a sizeable cap');
-      assert.deepEqual(pageProblems, []);
     });
+    assert.deepEqual(pageProblems, []);
+    return result.frames.map((frame) => frame.reports);
   }
+
+  // Occlusion-query settings render several still frames: the first count by stencil (answers arrive frames late),
+  // later ones reuse the answers of the identical earlier frame; every frame must match the reference.
+  const stillFrames = 4;
+  for (const scene of Object.keys(opencsgCases) as OpenCSGCaseName[]) {
+    for (const s of csgSettings.filter((x) => settingApplies(opencsgCases[scene], x))) {
+      const oq = s.options.depthComplexity === 'occlusion-query';
+      test(`${scene}, ${s.label}: depth attachment and EQUAL shading match the ray tracer${oq ? ` in ${stillFrames} still frames` : ''}`, async () => {
+        const reports = await run(`${scene} ${s.label}`, { scene, options: s.options, size: matrixSize(scene), ...(oq ? { frames: stillFrames } : {}) });
+        if (oq) {
+          assert.equal(reports[0]![0]!.queryResults, 'pending', 'no answers in the first frame');
+          assert.notEqual(reports[0]![0]!.depthComplexity, 'occlusion-query');
+          const last = reports[reports.length - 1]!;
+          assert.ok(last.every((r) => r.queryResults === 'earlier-frame' && r.depthComplexity === 'occlusion-query'), `frame ${stillFrames - 1} reuses earlier answers: ${last.map((r) => r.reason).join(' | ')}`);
+        }
+      });
+    }
+  }
+  test('widget, SCS+OQ, a view turning every frame: no answers ever match the input, every frame counts by stencil and is right', async () => {
+    const reports = await run('widget SCS+OQ turning', { scene: 'widget', options: { algorithm: 'scs', depthComplexity: 'occlusion-query' }, frames: 4, turn: 0.15 });
+    // Frame 0 repeats the still test's view (it may reuse that test's answers); the others are new views.
+    for (const frame of reports.slice(1)) assert.equal(frame[0]!.depthComplexity, 'stencil');
+  });
 });
+

@@ -1,16 +1,14 @@
 /**
- * Shared scenes and the CPU reference for the CSG tests. The reference is this
- * project's own (test/reference had no CSG visibility function when these tests
- * were written): exact ray–triangle intersection over the very triangles the GPU
- * draws, and interval membership along the ray (front-to-back toggling of inside
- * flags) — a different method from the GPU's parity counting behind the surface.
+ * The CSG tests' scenes, shared by the headless-gl tests, the Chromium page
+ * (test/csg-browser-page.ts) and the benchmark: meshes, the OpenCSG example scenes,
+ * the cameras they are looked at with, and their upload as library primitives.
+ * Browser-safe; the CPU reference is in test/csg-reference.ts, the render-and-read
+ * procedure in test/csg-harness.ts.
  */
-import { mat4, vec3, vec4 } from 'gl-matrix';
-import type { GLDevice } from '../src/gl/device.js';
+import { mat4 } from 'gl-matrix';
+import type { CSGOptions } from '../src/csg/render-csg.js';
 import type { Primitive, CSGOperation } from '../src/csg/primitive.js';
-import { renderCSG, type CSGOptions, type CSGReport } from '../src/csg/render-csg.js';
-import { shadeCSG } from '../src/csg/shading-pass.js';
-import type { GpuProgram } from '../src/gl/program.js';
+import { PerspectiveCamera } from '../src/scene/camera.js';
 
 /** A closed triangle mesh in object space, counter-clockwise from outside. */
 export interface Mesh { positions: Float32Array }
@@ -211,27 +209,6 @@ export function groovesScene(n: number): ScenePrimitive[] {
   return [{ name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.3]), operation: 'intersection' }, ...rods];
 }
 
-/**
- * The reference of a union of partial products: per pixel the nearest of the
- * products' surfaces (the union's visible surface is the nearest one of any product).
- * Primitive indices run through the products in order, so seams between products
- * count as edges for {@link compare}'s band.
- */
-export function unionReference(products: readonly (readonly ScenePrimitive[])[], cam: Camera, width: number, height: number): ReferenceImage {
-  const images = products.map((p) => referenceDepth(p, cam, width, height));
-  const depth = new Float64Array(width * height).fill(NaN);
-  const primitive = new Int32Array(width * height).fill(-1);
-  let offset = 0;
-  images.forEach((image, p) => {
-    for (let i = 0; i < depth.length; i++) {
-      const d = image.depth[i]!;
-      if (!Number.isNaN(d) && !(d >= depth[i]!)) { depth[i] = d; primitive[i] = offset + image.primitive[i]!; }
-    }
-    offset += products[p]!.length + 1;
-  });
-  return { depth, primitive, width, height, ms: images.reduce((sum, image) => sum + image.ms, 0) };
-}
-
 /** Torus ∩ slab − sphere: a concave primitive (convexity 2) for layered Goldfeather. */
 export function concaveScene(): ScenePrimitive[] {
   return [
@@ -239,212 +216,6 @@ export function concaveScene(): ScenePrimitive[] {
     { name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.5, 0.25, 1.5]), operation: 'intersection' },
     { name: 'sphere', mesh: sphereMesh(), model: modelMatrix([0.9, 0, 0.3], [0.45, 0.45, 0.45]), operation: 'subtraction' },
   ];
-}
-
-/** A perspective camera; `viewProjection` maps world to clip space. */
-export interface Camera { eye: vec3; viewProjection: mat4; near: number; far: number }
-
-export function camera(eye: [number, number, number], aspect: number, near = 1, far = 20, target: [number, number, number] = [0, 0, 0]): Camera {
-  const view = mat4.lookAt(mat4.create(), eye, target, [0, 1, 0]);
-  const proj = mat4.perspective(mat4.create(), Math.PI / 4, aspect, near, far);
-  return { eye: vec3.fromValues(...eye), viewProjection: mat4.multiply(mat4.create(), proj, view), near, far };
-}
-
-/** Uploads the scene and wraps it as library primitives (positions only, attribute 0). */
-export function gpuPrimitives(device: Pick<GLDevice, 'gl'>, scene: readonly ScenePrimitive[], cam: Camera): Primitive[] {
-  const { gl } = device;
-  return scene.map((s) => {
-    const vao = gl.createVertexArray()!;
-    const buffer = gl.createBuffer()!;
-    gl.bindVertexArray(vao);
-    gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
-    gl.bufferData(gl.ARRAY_BUFFER, s.mesh.positions, gl.STATIC_DRAW);
-    gl.enableVertexAttribArray(0);
-    gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
-    gl.bindVertexArray(null);
-    gl.bindBuffer(gl.ARRAY_BUFFER, null);
-    const count = s.mesh.positions.length / 3;
-    return {
-      operation: s.operation,
-      convexity: s.convexity ?? 1,
-      bounds: meshBounds(s.mesh),
-      transform: new Float32Array(mat4.multiply(mat4.create(), cam.viewProjection, s.model)),
-      draw: (g: WebGL2RenderingContext) => { g.bindVertexArray(vao); g.drawArrays(g.TRIANGLES, 0, count); },
-    } satisfies Primitive;
-  });
-}
-
-function meshBounds(mesh: Mesh): { min: [number, number, number]; max: [number, number, number] } {
-  const min: [number, number, number] = [Infinity, Infinity, Infinity], max: [number, number, number] = [-Infinity, -Infinity, -Infinity];
-  for (let i = 0; i < mesh.positions.length; i++) {
-    min[i % 3] = Math.min(min[i % 3]!, mesh.positions[i]!);
-    max[i % 3] = Math.max(max[i % 3]!, mesh.positions[i]!);
-  }
-  return { min, max };
-}
-
-/** Per pixel (rows bottom to top, as GL): window depth of the product's visible surface, or NaN; and the primitive index seen. */
-export interface ReferenceImage { depth: Float64Array; primitive: Int32Array; width: number; height: number; ms: number }
-
-/**
- * Ray-casts the partial product through every pixel centre. Rays start at the near
- * plane, so a solid the near plane cuts shows its near-plane cap at depth 0.
- */
-export function referenceDepth(scene: readonly ScenePrimitive[], cam: Camera, width: number, height: number): ReferenceImage {
-  const start = performance.now();
-  const worldTriangles = scene.map((s) => {
-    const t = new Float64Array(s.mesh.positions.length);
-    const v = vec3.create();
-    for (let i = 0; i < t.length; i += 3) {
-      vec3.transformMat4(v, [s.mesh.positions[i]!, s.mesh.positions[i + 1]!, s.mesh.positions[i + 2]!], s.model);
-      t[i] = v[0]; t[i + 1] = v[1]; t[i + 2] = v[2];
-    }
-    return t;
-  });
-  // Bounding spheres let a ray skip primitives it cannot hit (scenes with hundreds of primitives).
-  const spheres = worldTriangles.map((t) => {
-    let cx = 0, cy = 0, cz = 0;
-    const n = t.length / 3;
-    for (let i = 0; i < t.length; i += 3) { cx += t[i]!; cy += t[i + 1]!; cz += t[i + 2]!; }
-    cx /= n; cy /= n; cz /= n;
-    let r2 = 0;
-    for (let i = 0; i < t.length; i += 3) r2 = Math.max(r2, (t[i]! - cx) ** 2 + (t[i + 1]! - cy) ** 2 + (t[i + 2]! - cz) ** 2);
-    return { c: [cx, cy, cz] as const, r2: r2 * (1 + 1e-9) };
-  });
-  const missesSphere = (prim: number, o: vec3, d: vec3) => {
-    const { c, r2 } = spheres[prim]!;
-    const ox = o[0] - c[0], oy = o[1] - c[1], oz = o[2] - c[2];
-    const a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    const b = ox * d[0] + oy * d[1] + oz * d[2];
-    const cc = ox * ox + oy * oy + oz * oz - r2;
-    return b * b - a * cc < 0;
-  };
-  const inv = mat4.invert(mat4.create(), cam.viewProjection)!;
-  const depth = new Float64Array(width * height).fill(NaN);
-  const primitive = new Int32Array(width * height).fill(-1);
-  const unproject = (x: number, y: number, z: number) => {
-    const p = vec4.transformMat4(vec4.create(), [x, y, z, 1], inv);
-    return vec3.fromValues(p[0] / p[3], p[1] / p[3], p[2] / p[3]);
-  };
-  const hits: { t: number; prim: number }[] = [];
-  for (let py = 0; py < height; py++) {
-    for (let px = 0; px < width; px++) {
-      const nx = ((px + 0.5) / width) * 2 - 1, ny = ((py + 0.5) / height) * 2 - 1;
-      const origin = unproject(nx, ny, -1);
-      const dir = vec3.sub(vec3.create(), unproject(nx, ny, 1), origin);
-      hits.length = 0;
-      worldTriangles.forEach((tris, prim) => { if (!missesSphere(prim, origin, dir)) intersectAll(tris, origin, dir, prim, hits); });
-      hits.sort((a, b) => a.t - b.t);
-      // Membership at the ray start: the near-plane point is inside a solid when its later hits are odd in number.
-      const inside = scene.map((_, q) => hits.filter((h) => h.prim === q).length % 2 === 1);
-      const member = () => scene.every((s, q) => (s.operation === 'intersection') === inside[q]);
-      const i = py * width + px;
-      if (member()) { depth[i] = 0; primitive[i] = scene.length; continue; }
-      for (const h of hits) {
-        inside[h.prim] = !inside[h.prim];
-        if (member()) {
-          const p = vec3.scaleAndAdd(vec3.create(), origin, dir, h.t);
-          const clip = vec4.transformMat4(vec4.create(), [p[0], p[1], p[2], 1], cam.viewProjection);
-          depth[i] = 0.5 * (clip[2] / clip[3]) + 0.5;
-          primitive[i] = h.prim;
-          break;
-        }
-      }
-    }
-  }
-  return { depth, primitive, width, height, ms: performance.now() - start };
-}
-
-// Möller–Trumbore in float64; t is the ray parameter from the near plane (0) to the far plane (1).
-function intersectAll(tris: Float64Array, o: vec3, d: vec3, prim: number, out: { t: number; prim: number }[]): void {
-  for (let i = 0; i < tris.length; i += 9) {
-    const ax = tris[i]!, ay = tris[i + 1]!, az = tris[i + 2]!;
-    const e1x = tris[i + 3]! - ax, e1y = tris[i + 4]! - ay, e1z = tris[i + 5]! - az;
-    const e2x = tris[i + 6]! - ax, e2y = tris[i + 7]! - ay, e2z = tris[i + 8]! - az;
-    const px = d[1] * e2z - d[2] * e2y, py = d[2] * e2x - d[0] * e2z, pz = d[0] * e2y - d[1] * e2x;
-    const det = e1x * px + e1y * py + e1z * pz;
-    if (Math.abs(det) < 1e-14) continue;
-    const invDet = 1 / det;
-    const tx = o[0] - ax, ty = o[1] - ay, tz = o[2] - az;
-    const u = (tx * px + ty * py + tz * pz) * invDet;
-    if (u < 0 || u > 1) continue;
-    const qx = ty * e1z - tz * e1y, qy = tz * e1x - tx * e1z, qz = tx * e1y - ty * e1x;
-    const v = (d[0] * qx + d[1] * qy + d[2] * qz) * invDet;
-    if (v < 0 || u + v > 1) continue;
-    const t = (e2x * qx + e2y * qy + e2z * qz) * invDet;
-    if (t >= 0 && t <= 1) out.push({ t, prim });
-  }
-}
-
-/** Shading pass of the tests: writes the fragment's window depth as 24 bits in RGB, alpha 1. */
-export const depthEncodingShaders = {
-  vertex: `#version 300 es
-layout(location = 0) in vec4 position;
-uniform mat4 uTransform;
-void main() { gl_Position = uTransform * vec4(position.xyz, 1.0); }`,
-  fragment: `#version 300 es
-precision highp float;
-out vec4 fragColor;
-void main() {
-  uint d = uint(gl_FragCoord.z * 16777215.0 + 0.5);
-  fragColor = vec4(float((d >> 16) & 255u), float((d >> 8) & 255u), float(d & 255u), 255.0) / 255.0;
-}`,
-};
-
-/** Coverage and depth of a read-back depth-encoded image against the reference. */
-export interface Comparison {
-  /** Pixels whose coverage differs outside a 1-pixel band around reference edges, as a fraction of all pixels. */
-  mismatch: number;
-  mismatchPixels: number;
-  /** Max and RMS window-depth error over pixels covered in both, outside the band. */
-  maxDepthError: number;
-  rmsDepthError: number;
-  /**
-   * Max depth error in pixels of the local depth slope (the error divided by the
-   * largest depth step to a 4-neighbour in the reference): a rasteriser that snaps
-   * vertices to a coarser subpixel grid errs by a fraction of a pixel, which at
-   * grazing faces is a large depth error.
-   */
-  maxSlopeError: number;
-  covered: number;
-}
-
-export function compare(pixels: Uint8Array, ref: ReferenceImage): Comparison {
-  const { width, height } = ref;
-  let mismatchPixels = 0, maxErr = 0, sumSq = 0, n = 0, covered = 0, maxSlopeError = 0;
-  for (let y = 0; y < height; y++) {
-    for (let x = 0; x < width; x++) {
-      const i = y * width + x;
-      const refCovered = !Number.isNaN(ref.depth[i]!);
-      if (refCovered) covered++;
-      // The band: any neighbour seeing a different primitive (silhouettes and CSG seams).
-      let band = false;
-      for (let dy = -1; dy <= 1 && !band; dy++) {
-        for (let dx = -1; dx <= 1; dx++) {
-          const xx = x + dx, yy = y + dy;
-          if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
-          if (ref.primitive[yy * width + xx] !== ref.primitive[i]) { band = true; break; }
-        }
-      }
-      if (band) continue;
-      const gpuCovered = pixels[i * 4 + 3]! > 0;
-      if (gpuCovered !== refCovered) { mismatchPixels++; continue; }
-      if (!gpuCovered) continue;
-      const d = ((pixels[i * 4]! << 16) | (pixels[i * 4 + 1]! << 8) | pixels[i * 4 + 2]!) / 16777215;
-      const err = Math.abs(d - ref.depth[i]!);
-      maxErr = Math.max(maxErr, err);
-      let slope = 0;
-      for (const [dx, dy] of [[1, 0], [-1, 0], [0, 1], [0, -1]] as const) {
-        const xx = x + dx, yy = y + dy;
-        if (xx >= 0 && yy >= 0 && xx < width && yy < height) slope = Math.max(slope, Math.abs(ref.depth[yy * width + xx]! - ref.depth[i]!));
-      }
-      // Flat regions (slope below the 24-bit quantum) count in quanta instead.
-      maxSlopeError = Math.max(maxSlopeError, err / Math.max(slope, 2 ** -24));
-      sumSq += err * err;
-      n++;
-    }
-  }
-  return { mismatch: mismatchPixels / (width * height), mismatchPixels, maxDepthError: maxErr, rmsDepthError: Math.sqrt(sumSq / Math.max(1, n)), maxSlopeError, covered };
 }
 
 /** Torus about the y axis: ring radius 1, tube radius `tube`; convexity 2 (a ray meets up to 2 front faces). */
@@ -464,36 +235,135 @@ export function torusMesh(tube = 0.35, segments = 48, sides = 24): Mesh {
   return { positions: new Float32Array(out) };
 }
 
-/**
- * Clears colour and depth, runs renderCSG, then the EQUAL shading pass writing each
- * fragment's depth as colour; returns the read-back, the time of renderCSG alone
- * (finished) and its report.
- */
-export function renderProduct(device: GLDevice, depthProgram: GpuProgram, primitives: readonly Primitive[], options: CSGOptions, prepare?: () => void): { pixels: Uint8Array; ms: number; report: CSGReport } {
-  const { pixels, ms, reports } = renderUnion(device, depthProgram, [primitives], options, prepare);
-  return { pixels, ms, report: reports[0]! };
+
+/** A perspective camera of a square viewport: the scene-graph camera the reference traces with, and its float64 view-projection. */
+export interface Camera { readonly view: PerspectiveCamera; readonly viewProjection: Float64Array; readonly near: number; readonly far: number }
+
+/** Looks from `eye` at `target`, 45° vertical field of view, square viewport. */
+export function camera(eye: [number, number, number], near = 1, far = 20, target: [number, number, number] = [0, 0, 0]): Camera {
+  const view = new PerspectiveCamera({ position: eye, target, near, far, fovY: Math.PI / 4 });
+  const viewProjection = mat4.multiply(new Float64Array(16), view.projectionMatrix(1), view.viewMatrix()) as Float64Array;
+  return { view, viewProjection, near, far };
 }
 
+/** `cam` with its eye turned by `angle` radians about the vertical through its target (a moving view, frame by frame). */
+export function turned(cam: Camera, angle: number): Camera {
+  const [ex, ey, ez] = cam.view.position, [tx, ty, tz] = cam.view.target;
+  const c = Math.cos(angle), s = Math.sin(angle), dx = ex - tx, dz = ez - tz;
+  return camera([tx + c * dx + s * dz, ey, tz - s * dx + c * dz], cam.near, cam.far, [tx, ty, tz]);
+}
+
+/** The views the tests and the benchmark look at the scenes with. */
+export const views = {
+  /** Three-quarter view of the unit-sized scenes. */
+  overview: () => camera([2.2, 1.8, 3.6]),
+  /** Straight at the slab scenes' front face. */
+  front: () => camera([0.3, 0.4, 6], 2, 12),
+  grid2d: () => camera([1.2, 1.6, 3.8]),
+  concave: () => camera([0.5, 2.6, 3.4]),
+  /** The near plane slices the widget: a sizeable cap, bore walls grazing the near plane. */
+  nearCut: () => camera([0.4, 0.3, 3.2], 2.3, 10),
+  /** Inside the widget's sphere and its subtracted y cylinder, looking down the hole. */
+  inside: () => camera([0.05, 0.02, 1.2], 0.05, 10, [0.3, 0.2, 0]),
+};
+
+/** One scene of the comparisons: a union of partial products and the view. */
+export interface CSGCase {
+  readonly products: () => ScenePrimitive[][];
+  readonly camera: () => Camera;
+  /** Some primitive has convexity > 1: SCS cannot render it. */
+  readonly concave?: boolean;
+  /** The view cuts primitives with the near plane. */
+  readonly nearCut?: boolean;
+}
+
+/** A name of {@link opencsgCases}. */
+export type OpenCSGCaseName = 'basic' | 'widget' | 'grid2d' | 'grid3d' | 'cuberack' | 'pipe' | 'concave' | 'near cut';
+
+/** OpenCSG's example scenes (issue 8's list) plus the near-plane cut, by name. */
+export const opencsgCases: Readonly<Record<OpenCSGCaseName, CSGCase>> = {
+  basic: { products: () => [basicScene()], camera: views.overview },
+  widget: { products: () => [widgetScene()], camera: views.overview },
+  grid2d: { products: () => [grid2DScene()], camera: views.grid2d },
+  grid3d: { products: () => [cubeLatticeScene(3)], camera: views.overview },
+  cuberack: { products: () => [cubeLatticeScene(7)], camera: views.overview },
+  pipe: { products: pipeProducts, camera: views.overview },
+  concave: { products: () => [concaveScene()], camera: views.concave, concave: true },
+  'near cut': { products: () => [widgetScene()], camera: views.nearCut, nearCut: true },
+};
+
+/** One setting of renderCSG, as tables and test names call it. */
+export interface CSGSetting { readonly label: string; readonly options: CSGOptions }
+
 /**
- * {@link renderProduct} for a union: one renderCSG call per partial product into the
- * same depth buffer (each honours the depth of the ones before), one shading pass
- * over all primitives.
+ * Every algorithm × variant × depth-complexity setting the comparisons run: per-primitive
+ * Goldfeather (which uses no depth complexity), layered Goldfeather and SCS with each
+ * strategy, and `auto` without and with stencil counting.
  */
-export function renderUnion(device: GLDevice, depthProgram: GpuProgram, products: readonly (readonly Primitive[])[], options: CSGOptions, prepare?: () => void): { pixels: Uint8Array; ms: number; reports: CSGReport[] } {
+export const csgSettings: readonly CSGSetting[] = [
+  { label: 'GF', options: { algorithm: 'goldfeather', goldfeatherVariant: 'per-primitive' } },
+  { label: 'GF layered', options: { algorithm: 'goldfeather', goldfeatherVariant: 'layered' } },
+  { label: 'GF layered+stencil', options: { algorithm: 'goldfeather', goldfeatherVariant: 'layered', depthComplexity: 'stencil' } },
+  { label: 'GF layered+OQ', options: { algorithm: 'goldfeather', goldfeatherVariant: 'layered', depthComplexity: 'occlusion-query' } },
+  { label: 'SCS', options: { algorithm: 'scs' } },
+  { label: 'SCS+stencil', options: { algorithm: 'scs', depthComplexity: 'stencil' } },
+  { label: 'SCS+OQ', options: { algorithm: 'scs', depthComplexity: 'occlusion-query' } },
+  { label: 'auto', options: { algorithm: 'auto' } },
+  { label: 'auto+stencil', options: { algorithm: 'auto', depthComplexity: 'stencil' } },
+];
+
+/** Viewport side of the scene × setting matrix: Cuberack's 344 primitives are drawn up to ~40 000 times in some settings, so it runs smaller. */
+export const matrixSize = (scene: OpenCSGCaseName): number => (scene === 'cuberack' ? 128 : 160);
+
+/** Whether `s` can render `c` at all: SCS and per-primitive Goldfeather need convex primitives. */
+export function settingApplies(c: CSGCase, s: CSGSetting): boolean {
+  return !c.concave || (s.options.algorithm !== 'scs' && s.options.goldfeatherVariant !== 'per-primitive');
+}
+
+const uploads = new WeakMap<Primitive, { vao: WebGLVertexArrayObject; buffer: WebGLBuffer }>();
+
+/** Uploads the scene and wraps it as library primitives (positions only, attribute 0). */
+export function gpuPrimitives(device: { readonly gl: WebGL2RenderingContext }, scene: readonly ScenePrimitive[], cam: Camera): Primitive[] {
   const { gl } = device;
-  gl.clearColor(0, 0, 0, 0);
-  gl.clearDepth(1);
-  device.state.push({ depth: { write: true }, colorMask: [true, true, true, true], stencil: { writeMask: 0xff } });
-  gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
-  device.state.pop();
-  prepare?.();
-  const start = performance.now();
-  const reports = products.map((primitives) => renderCSG(device, primitives, options));
-  gl.finish();
-  const ms = performance.now() - start;
-  shadeCSG(device, () => {
-    depthProgram.use();
-    for (const p of products.flat()) { depthProgram.set({ uTransform: p.transform }); p.draw(gl); }
+  return scene.map((s) => {
+    const vao = gl.createVertexArray()!;
+    const buffer = gl.createBuffer()!;
+    gl.bindVertexArray(vao);
+    gl.bindBuffer(gl.ARRAY_BUFFER, buffer);
+    gl.bufferData(gl.ARRAY_BUFFER, s.mesh.positions, gl.STATIC_DRAW);
+    gl.enableVertexAttribArray(0);
+    gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
+    gl.bindVertexArray(null);
+    gl.bindBuffer(gl.ARRAY_BUFFER, null);
+    const count = s.mesh.positions.length / 3;
+    const primitive = {
+      operation: s.operation,
+      convexity: s.convexity ?? 1,
+      bounds: meshBounds(s.mesh),
+      transform: new Float32Array(mat4.multiply(new Float64Array(16), cam.viewProjection, s.model)),
+      draw: (g: WebGL2RenderingContext) => { g.bindVertexArray(vao); g.drawArrays(g.TRIANGLES, 0, count); },
+    } satisfies Primitive;
+    uploads.set(primitive, { vao, buffer });
+    return primitive;
   });
-  return { pixels: device.readPixels(), ms, reports };
+}
+
+/** Frees what {@link gpuPrimitives} uploaded. */
+export function releasePrimitives(gl: WebGL2RenderingContext, primitives: readonly Primitive[]): void {
+  for (const p of primitives) {
+    const u = uploads.get(p);
+    if (!u) continue;
+    gl.deleteVertexArray(u.vao);
+    gl.deleteBuffer(u.buffer);
+    uploads.delete(p);
+  }
+}
+
+function meshBounds(mesh: Mesh): { min: [number, number, number]; max: [number, number, number] } {
+  const min: [number, number, number] = [Infinity, Infinity, Infinity], max: [number, number, number] = [-Infinity, -Infinity, -Infinity];
+  for (let i = 0; i < mesh.positions.length; i++) {
+    min[i % 3] = Math.min(min[i % 3]!, mesh.positions[i]!);
+    max[i % 3] = Math.max(max[i % 3]!, mesh.positions[i]!);
+  }
+  return { min, max };
 }

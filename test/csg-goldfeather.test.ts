@@ -1,45 +1,25 @@
 import assert from 'node:assert/strict';
-import { after, describe, test } from 'node:test';
-import { renderCSG, type CSGAlgorithm } from '../src/csg/render-csg.js';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { GpuProgram } from '../src/gl/program.js';
-import {
-  basicScene, camera, compare, depthEncodingShaders, gpuPrimitives, referenceDepth, renderProduct, widgetScene,
-  type Camera, type ScenePrimitive,
-} from './csg-fixtures.js';
+import { describe, test } from 'node:test';
+import { renderCSG } from '../src/csg/render-csg.js';
+import { checkProduct, rig } from './csg-check.js';
+import { basicScene, gpuPrimitives, views, widgetScene } from './csg-fixtures.js';
+import { compileProgram, depthEncodingShaders } from './csg-harness.js';
 
 const size = 160;
-const device = createHeadlessDevice(size, size);
-after(() => device.dispose());
-const depthProgram = new GpuProgram(device, depthEncodingShaders.vertex, depthEncodingShaders.fragment, 'test depth encoding');
-
-function checkScene(name: string, scene: ScenePrimitive[], cam: Camera, algorithm: CSGAlgorithm): void {
-  const primitives = gpuPrimitives(device, scene, cam);
-  const ref = referenceDepth(scene, cam, size, size);
-  renderProduct(device, depthProgram, primitives, { algorithm }); // warm-up: programs compile on first use
-  const { pixels, ms, report } = renderProduct(device, depthProgram, primitives, { algorithm });
-  const c = compare(pixels, ref);
-  console.log(`${name} [${report.algorithm}]: mismatch ${(c.mismatch * 100).toFixed(3)} % (${c.mismatchPixels} px of ${c.covered} covered), ` +
-    `depth error max ${c.maxDepthError.toExponential(2)} rms ${c.rmsDepthError.toExponential(2)}, renderCSG ${ms.toFixed(1)} ms ` +
-    `(${report.draws} draws, ${report.transfers} transfers), reference ${ref.ms.toFixed(0)} ms`);
-  assert.equal(report.algorithm, algorithm);
-  assert.ok(c.covered > size * size * 0.1, 'the scene covers a good part of the image');
-  assert.ok(c.mismatch <= 0.005, `coverage mismatch ${(c.mismatch * 100).toFixed(3)} % exceeds 0.5 %`);
-  assert.ok(c.maxDepthError < 1e-4, `max depth error ${c.maxDepthError}`);
-}
+const { device } = rig(size);
+const identity = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]);
 
 describe('Goldfeather (convex primitives, stencil parity)', () => {
-  const cam = camera([2.2, 1.8, 3.6], 1);
   test('basic: two spheres intersected minus an ellipsoid matches the ray-cast reference', () => {
-    checkScene('basic', basicScene(), cam, 'goldfeather');
+    assert.equal(checkProduct('basic', basicScene(), views.overview(), { algorithm: 'goldfeather' }).reports[0]!.algorithm, 'goldfeather');
   });
   test('widget: sphere ∩ cube − 3 cylinders matches the ray-cast reference', () => {
-    checkScene('widget', widgetScene(), cam, 'goldfeather');
+    assert.equal(checkProduct('widget', widgetScene(), views.overview(), { algorithm: 'goldfeather' }).reports[0]!.algorithm, 'goldfeather');
   });
 });
 
 describe('renderCSG leaves the context as it found it', () => {
-  const cam = camera([2.2, 1.8, 3.6], 1);
+  const cam = views.overview();
   const glParameters = (gl: WebGL2RenderingContext): Record<string, unknown> => {
     const names = [
       'DEPTH_TEST', 'DEPTH_FUNC', 'DEPTH_WRITEMASK', 'DEPTH_RANGE', 'STENCIL_TEST', 'STENCIL_FUNC', 'STENCIL_REF', 'STENCIL_VALUE_MASK',
@@ -69,7 +49,9 @@ describe('renderCSG leaves the context as it found it', () => {
       const { gl } = device;
       const primitives = gpuPrimitives(device, widgetScene(), cam);
       // A caller's own, non-default state, set behind the library's back on a bare context.
-      const userProgram = depthProgram.handle;
+      const userProgram = compileProgram(gl, depthEncodingShaders.vertex, depthEncodingShaders.fragment);
+      gl.useProgram(userProgram);
+      gl.uniformMatrix4fv(gl.getUniformLocation(userProgram, 'uTransform'), false, identity);
       const userVao = gl.createVertexArray();
       const userTexture = gl.createTexture();
       gl.clearColor(0.2, 0.4, 0.6, 1);
@@ -108,8 +90,7 @@ describe('renderCSG leaves the context as it found it', () => {
       gl.disable(gl.BLEND); gl.disable(gl.CULL_FACE); gl.disable(gl.DEPTH_TEST);
       gl.enable(gl.STENCIL_TEST); gl.stencilFunc(gl.EQUAL, 0x5a, 0xff); gl.stencilMask(0);
       gl.clearColor(0, 0, 0, 0); gl.clear(gl.COLOR_BUFFER_BIT);
-      gl.useProgram(depthProgram.handle);
-      depthProgram.set({ uTransform: new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]) });
+      gl.useProgram(userProgram);
       const quadVao = gl.createVertexArray();
       gl.bindVertexArray(quadVao);
       const buf = gl.createBuffer();

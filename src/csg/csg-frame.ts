@@ -7,7 +7,7 @@ import { GpuVertexArray } from '../gl/vertex-array.js';
 import type { CSGPrograms } from './csg-programs.js';
 import { DEPTH_CLAMP_EXT } from './gl-state-snapshot.js';
 import type { Primitive } from './primitive.js';
-import type { ScreenBounds } from './screen-bounds.js';
+import { intersectRects, type Rect, type ScreenBounds } from './screen-bounds.js';
 
 /**
  * How depth outside the near/far planes is handled: not at all, by EXT_depth_clamp,
@@ -76,6 +76,12 @@ export class CSGFrame {
     readonly clamp: DepthClampMode,
     /** Per-primitive footprints, in the order of the primitives. */
     readonly bounds: ReadonlyMap<Primitive, ScreenBounds>,
+    /**
+     * Where the product can be visible (the intersected footprints' common area,
+     * viewport-relative): all offscreen work is scissored to it, so the offscreen
+     * target holds stale data of earlier calls outside it, and transfers stay inside.
+     */
+    readonly area: Rect,
   ) {
     this.gl = owner.gl;
     const [, , w, h] = viewport;
@@ -208,7 +214,15 @@ export class CSGFrame {
     if (items.length === 0) return;
     const { gl } = this;
     this.bindMain();
-    this.state.push({ depth: { test: true, func: 'less', write: true }, colorMask: [false, false, false, false], stencil: { test: false }, blend: { enabled: false } });
+    // Inside the product's area only: outside it the ID texture still holds an earlier call's IDs. Within the caller's scissor box, if any.
+    const [vx, vy] = this.viewport;
+    const area: Rect = [this.area[0] + vx, this.area[1] + vy, this.area[2], this.area[3]];
+    const caller = this.state.current.scissor;
+    const box = caller.enabled ? intersectRects([area, caller.box], Number.MAX_SAFE_INTEGER, Number.MAX_SAFE_INTEGER) : area;
+    this.state.push({
+      depth: { test: true, func: 'less', write: true }, colorMask: [false, false, false, false], stencil: { test: false }, blend: { enabled: false },
+      scissor: { enabled: true, box },
+    });
     const cut = items.filter((i) => { const b = this.bounds.get(i.primitive)!; return b.crossesNear || b.crossesFar; });
     const passes: { program: GpuProgram; items: typeof items; clampedOnly: boolean; nativeClamp: boolean }[] = [{ program: this.exactPrograms.transfer, items, clampedOnly: false, nativeClamp: false }];
     if (cut.length > 0 && this.clamp === 'emulated') passes.push({ program: this.programs.transfer, items: cut, clampedOnly: true, nativeClamp: false });

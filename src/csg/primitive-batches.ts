@@ -17,6 +17,13 @@ export interface PrimitiveBatch {
 }
 
 /**
+ * The footprint optimisations of §7.2.3 that change schedules: primitive batches and
+ * the footprints' depth-complexity bound. Always on; switched off only by
+ * bench/csg-bench.ts to measure what they gain.
+ */
+export const footprintOptimisations = { batches: true, depthBound: true };
+
+/**
  * Groups `primitives` into batches of non-overlapping footprints inside `area`:
  * first fit, largest footprint first (large footprints constrain most). Primitives
  * whose footprint misses the area are left out.
@@ -28,7 +35,7 @@ export function primitiveBatches(primitives: readonly Primitive[], footprint: (p
     .sort((a, b) => b.rect[2] * b.rect[3] - a.rect[2] * a.rect[3] || a.order - b.order);
   const batches: { members: Primitive[]; rects: Rect[] }[] = [];
   for (const item of items) {
-    const batch = batches.find((b) => !b.rects.some((r) => rectsOverlap(r, item.rect)));
+    const batch = footprintOptimisations.batches ? batches.find((b) => !b.rects.some((r) => rectsOverlap(r, item.rect))) : undefined;
     if (batch) { batch.members.push(item.p); batch.rects.push(item.rect); }
     else batches.push({ members: [item.p], rects: [item.rect] });
   }
@@ -52,6 +59,7 @@ export function boundingRect(rects: readonly Rect[]): Rect {
  * its footprint. Sweep over left edges.
  */
 export function footprintDepth(rects: readonly Rect[], weights?: readonly number[]): number {
+  if (!footprintOptimisations.depthBound) return rects.reduce((n, _, i) => n + (weights?.[i] ?? 1), 0);
   let best = 0;
   for (const [x] of rects) {
     const events: [number, number][] = [];

@@ -9,7 +9,7 @@ import { renderGoldfeather } from './goldfeather.js';
 import { laggedKey, laggedSchedule, recordingProbe, type LaggedPlan } from './lagged-queries.js';
 import { renderLayeredGoldfeather } from './layered-goldfeather.js';
 import { occlusionProbe, type FragmentProbe } from './occlusion-probe.js';
-import { footprintDepth, primitiveBatches } from './primitive-batches.js';
+import { footprintDepth, footprintOptimisations, primitiveBatches } from './primitive-batches.js';
 import { validatePrimitives, type Primitive } from './primitive.js';
 import { renderSCS, scsBatches } from './scs.js';
 import { intersectRects, rectsOverlap, screenBounds, type ScreenBounds } from './screen-bounds.js';
@@ -109,8 +109,8 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   const bindings = captureBindings(gl, capabilities.depthClamp);
   const stackDepth = state.depth;
   try {
-    const frame = new CSGFrame(owner, state, capabilities, csgPrograms(owner, clamp === 'emulated'), csgPrograms(owner, false), bindings.drawFramebuffer, viewport, clamp, bounds);
     const productRect = intersectRects(primitives.filter((p) => p.operation === 'intersection').map((p) => bounds.get(p)!.rect), viewport[2], viewport[3]);
+    const frame = new CSGFrame(owner, state, capabilities, csgPrograms(owner, clamp === 'emulated'), csgPrograms(owner, false), bindings.drawFramebuffer, viewport, clamp, bounds, productRect);
     const run = (plan: LaggedPlan & { k?: number; depthComplexity: DepthComplexityStrategy; queryResults?: CSGReport['queryResults']; estimates?: CSGReport['estimates'] },
       probe?: FragmentProbe, steps?: number): CSGReport => {
       const base = {
@@ -132,13 +132,14 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
 
     // Same-frame queries only where results are ready in the same task (§7.2.2); elsewhere frame-lagged.
     const lagged = requestedComplexity === 'occlusion-query' && !capabilities.synchronousOcclusionQueries;
-    const key = lagged ? laggedKey(primitives, viewport, state.current.depth.range, `${requested}/${options.goldfeatherVariant ?? 'auto'}`) : '';
+    const key = lagged ? laggedKey(primitives, viewport, state.current.depth.range, `${requested}/${options.goldfeatherVariant ?? 'auto'}/${footprintOptimisations.batches}/${footprintOptimisations.depthBound}`) : '';
     let recorder: ReturnType<typeof recordingProbe> | undefined;
     let queryResults: CSGReport['queryResults'];
     if (lagged) {
       const schedule = laggedSchedule(owner, key);
       if ('steps' in schedule) {
-        const what = schedule.plan.algorithm === 'scs' ? `${schedule.steps} subtractions` : `${schedule.steps} layers`;
+        const what = schedule.plan.algorithm === 'scs' ? `${schedule.steps} subtractions needed`
+          : schedule.plan.variant === 'layered' ? `${schedule.steps} layers had fragments` : 'its plan reused (per-primitive Goldfeather needs no queries)';
         return run({ ...schedule.plan, depthComplexity: 'occlusion-query', queryResults: 'earlier-frame',
           reason: `${schedule.plan.reason}; occlusion queries on identical input ${schedule.age} call(s) ago: ${what}` }, undefined, schedule.steps);
       }
@@ -238,7 +239,13 @@ function planProduct(frame: CSGFrame, primitives: readonly Primitive[], requeste
   return { ...d, depthComplexity: d.algorithm === 'scs' ? strategy : 'none', estimates: { goldfeather: gf, scs: scs(scsBound) } };
 }
 
-/** The algorithm `requested` resolves to before footprints are weighed: SCS is impossible for concave primitives. */
+/**
+ * The algorithm `requested` resolves to before any footprint is weighed: Goldfeather
+ * for concave products (SCS cannot render them; asking for SCS throws). For an
+ * all-convex product under 'auto' the 'scs' returned is provisional: renderCSG weighs
+ * the draw estimates of SCS and Goldfeather and reports the final choice and both
+ * estimates in {@link CSGReport}.
+ */
 export function chooseAlgorithm(primitives: readonly Primitive[], requested: CSGAlgorithm): { algorithm: 'goldfeather' | 'scs'; reason: string } {
   const concave = primitives.filter((p) => p.convexity > 1).length;
   if (requested === 'scs') {

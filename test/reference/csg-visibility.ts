@@ -3,7 +3,10 @@
  * of a CSG result over closed primitives. All hits along the camera ray are
  * collected; whether a point is inside a primitive follows from the parity of that
  * primitive's surface crossings between the point and infinity (so a primitive cut
- * by the near plane or containing the eye is still counted right).
+ * by the near plane or containing the eye is still counted right). Rays start at the
+ * near plane: where the result contains the ray's start, the near plane cuts it, and
+ * with `nearCaps` that pixel shows the cap (id {@link NEAR_PLANE_CAP}, window depth 0).
+ * The CSG library's tests (test/csg-reference.ts) use this with the scenes' own triangles.
  */
 import type { Camera } from '../../src/scene/camera.js';
 import { CameraRays } from './camera-rays.js';
@@ -32,6 +35,15 @@ export interface CsgImage {
   readonly windowDepth: Float64Array;
 }
 
+/** The id of a pixel whose visible surface is the near plane's cut through the result. */
+export const NEAR_PLANE_CAP = -2;
+
+/** Options of {@link csgVisibility}. */
+export interface CsgVisibilityOptions {
+  /** Report where the near plane cuts the result (id {@link NEAR_PLANE_CAP}) instead of looking behind the cut; default false. */
+  readonly nearCaps?: boolean;
+}
+
 /** The partial product ⋂ intersections − ⋃ subtractions as a tree. */
 export function partialProduct(primitives: readonly CsgPrimitive[]): CsgExpression {
   const intersected = primitives.filter((p) => p.operation === 'intersection').map((p) => ({ instance: p.instance }));
@@ -43,11 +55,12 @@ export function partialProduct(primitives: readonly CsgPrimitive[]): CsgExpressi
 /** Traces the CSG result of `expression` (or of a partial product) at every pixel centre of `camera`. */
 export function csgVisibility(
   tracer: ReferenceRayTracer, camera: Camera, width: number, height: number,
-  expression: CsgExpression | readonly CsgPrimitive[],
+  expression: CsgExpression | readonly CsgPrimitive[], options: CsgVisibilityOptions = {},
 ): CsgImage {
   const tree = Array.isArray(expression) ? partialProduct(expression as readonly CsgPrimitive[]) : expression as CsgExpression;
   const members = new Set<number>();
   collectInstances(tree, members);
+  const membership = membershipOf(tree);
   const rays = new CameraRays(camera, width, height);
   const ids = new Int32Array(width * height).fill(-1);
   const viewDepth = new Float64Array(width * height).fill(Infinity);
@@ -56,9 +69,15 @@ export function csgVisibility(
     for (let i = 0; i < width; i++) {
       const ray = rays.pixel(i, j);
       const hits = crossings(tracer.traceAll(ray.origin, ray.direction).filter((h) => members.has(h.instance)), tracer.epsilon);
-      const surface = frontMostEntry(tree, hits);
+      const surface = frontMostEntry(membership, hits, options.nearCaps ?? false);
       if (!surface || surface.distance > ray.length) continue;
       const p = j * width + i;
+      if (surface === cap) {
+        ids[p] = NEAR_PLANE_CAP;
+        viewDepth[p] = rays.viewDepth(ray.origin);
+        windowDepth[p] = 0;
+        continue;
+      }
       const point = ray.origin.map((o, k) => o + surface.distance * ray.direction[k]!) as [number, number, number];
       ids[p] = surface.instance;
       viewDepth[p] = rays.viewDepth(point);
@@ -68,19 +87,85 @@ export function csgVisibility(
   return { width, height, ids, viewDepth, windowDepth };
 }
 
+const cap: RayHit = { instance: NEAR_PLANE_CAP, triangle: -1, distance: 0, frontFacing: true };
+
+/**
+ * Whether points are in the result, as instances' inside-ness changes one at a time.
+ * A partial product is kept as a count of members on the wrong side, touching only
+ * the instances a ray meets (O(1) per crossing: products of hundreds of primitives);
+ * other trees are evaluated whole.
+ */
+interface Membership {
+  /** Starts a ray: every instance outside except those listed, which are inside. */
+  reset(insideAtStart: Iterable<number>): void;
+  toggle(instance: number): void;
+  readonly value: boolean;
+}
+
+function membershipOf(tree: CsgExpression): Membership {
+  const product = asPartialProduct(tree);
+  const inside = new Set<number>();
+  if (product) {
+    let intersected = 0;
+    for (const required of product.values()) if (required) intersected++;
+    let wrong = intersected;
+    return {
+      reset(insideAtStart) {
+        inside.clear();
+        wrong = intersected;
+        for (const instance of insideAtStart) this.toggle(instance);
+      },
+      toggle(instance) {
+        const required = product.get(instance);
+        if (required === undefined) return;
+        const now = !inside.has(instance);
+        if (now) inside.add(instance); else inside.delete(instance);
+        wrong += now === required ? -1 : 1;
+      },
+      get value() { return wrong === 0; },
+    };
+  }
+  let value = false;
+  const get = (instance: number) => inside.has(instance);
+  return {
+    reset(insideAtStart) {
+      inside.clear();
+      for (const instance of insideAtStart) inside.add(instance);
+      value = evaluate(tree, get);
+    },
+    toggle(instance) {
+      if (inside.has(instance)) inside.delete(instance); else inside.add(instance);
+      value = evaluate(tree, get);
+    },
+    get value() { return value; },
+  };
+}
+
+/** instance → must be inside (intersected) or outside (subtracted), if `tree` is a partial product of instances. */
+function asPartialProduct(tree: CsgExpression): Map<number, boolean> | null {
+  if ('instance' in tree || tree.operation !== 'subtraction') return null;
+  const [first, ...rest] = tree.operands;
+  if (!first || 'instance' in first || first.operation !== 'intersection') return null;
+  const out = new Map<number, boolean>();
+  for (const e of first.operands) { if (!('instance' in e) || out.has(e.instance)) return null; out.set(e.instance, true); }
+  for (const e of rest) { if (!('instance' in e) || out.has(e.instance)) return null; out.set(e.instance, false); }
+  return out;
+}
+
 /**
  * The first crossing where the ray enters the result: outside just before it,
  * inside just after. Inside-ness of each primitive is the parity of its crossings
- * beyond the point.
+ * beyond the point. With `nearCaps`, a ray starting inside the result meets the cap.
  */
-function frontMostEntry(tree: CsgExpression, hits: readonly RayHit[]): RayHit | null {
+function frontMostEntry(membership: Membership, hits: readonly RayHit[], nearCaps: boolean): RayHit | null {
   const beyond = new Map<number, number>();
   for (const h of hits) beyond.set(h.instance, (beyond.get(h.instance) ?? 0) + 1);
-  const inside = (instance: number) => ((beyond.get(instance) ?? 0) & 1) === 1;
-  let before = evaluate(tree, inside);
+  membership.reset([...beyond].filter(([, n]) => (n & 1) === 1).map(([instance]) => instance));
+  let before = membership.value;
+  if (before && nearCaps) return cap;
   for (const hit of hits) {
-    beyond.set(hit.instance, beyond.get(hit.instance)! - 1);
-    const after = evaluate(tree, inside);
+    membership.toggle(hit.instance);
+    const after = membership.value;
     if (!before && after) return hit;
     before = after;
   }
