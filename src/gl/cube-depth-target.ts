@@ -9,6 +9,17 @@ import { GpuResource, type ResourceOwner } from './resources.js';
 /** The six faces in GL order: +X, −X, +Y, −Y, +Z, −Z. */
 export const cubeFaces = ['+x', '-x', '+y', '-y', '+z', '-z'] as const;
 
+/**
+ * Per face, in `cubeFaces` order, the direction a camera rendering it looks along and
+ * its up vector: GL's cube faces have their t axis flipped, and these views match the
+ * layout that sampling by direction expects.
+ */
+export const cubeFaceAxes: ReadonlyArray<readonly [readonly [number, number, number], readonly [number, number, number]]> = [
+  [[1, 0, 0], [0, -1, 0]], [[-1, 0, 0], [0, -1, 0]],
+  [[0, 1, 0], [0, 0, 1]], [[0, -1, 0], [0, 0, -1]],
+  [[0, 0, 1], [0, -1, 0]], [[0, 0, -1], [0, -1, 0]],
+];
+
 /** A comparing depth cube map that can be rendered face by face. */
 export class CubeDepthTarget extends GpuResource {
   readonly handle: WebGLTexture;

@@ -8,10 +8,10 @@
  * the scene is unchanged (its deep version), however the camera moves.
  */
 import { mat3, mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
-import { cubeFaces } from '../gl/cube-depth-target.js';
+import { cubeFaceAxes, cubeFaces } from '../gl/cube-depth-target.js';
 import type { CubeColorTarget } from '../gl/cube-color-target.js';
 import { PerspectiveCamera } from '../scene/camera.js';
-import { srgbToLinear, type Color4 } from '../scene/color.js';
+import type { Color4 } from '../scene/color.js';
 import type { EnvironmentMirror, Mirrored } from '../scene/mirror.js';
 import type { Scene } from '../scene/scene.js';
 import type { Shape } from '../scene/shape.js';
@@ -19,7 +19,7 @@ import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
 import { transformBounds, type Inspection } from './inspection.js';
 import { texture, type PassResource } from './pass-declaration.js';
-import { passView, type PassView } from './pass-view.js';
+import { passView, premultipliedColor, type PassView } from './pass-view.js';
 import { isPlacedAt } from './reflected-view.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
 
@@ -37,12 +37,6 @@ export interface ReflectionLookup {
   readonly texture: WebGLTexture;
   readonly brightness: number;
 }
-
-const faceAxes: ReadonlyArray<readonly [readonly [number, number, number], readonly [number, number, number]]> = [
-  [[1, 0, 0], [0, -1, 0]], [[-1, 0, 0], [0, -1, 0]],
-  [[0, 1, 0], [0, 0, 1]], [[0, -1, 0], [0, 0, -1]],
-  [[0, 0, 1], [0, -1, 0]], [[0, 0, -1], [0, -1, 0]],
-];
 
 function instanceKey(worldMatrix: ReadonlyMat4): string {
   return Array.prototype.join.call(worldMatrix, ',');
@@ -108,7 +102,7 @@ export class EnvironmentMirrorTechnique extends Technique {
       lookups.push({ worldMatrix: reflector.worldMatrix, lookup: { kind: 'cube', texture: target.handle, brightness } });
       const declared = environmentTexture(reflector, index);
       cubeFaces.forEach((face, f) => {
-        const [axis, up] = faceAxes[f]!;
+        const [axis, up] = cubeFaceAxes[f]!;
         const camera = new PerspectiveCamera({
           name: `${reflector.shape.label()} ${face}`, fovY: Math.PI / 2, near, far,
           position: [centre[0], centre[1], centre[2]], target: [centre[0] + axis[0], centre[1] + axis[1], centre[2] + axis[2]], up: [...up],
@@ -137,9 +131,8 @@ export class EnvironmentMirrorTechnique extends Technique {
     gl.bindFramebuffer(gl.FRAMEBUFFER, entry.target.faces[entry.face]!);
     resources.device.state.push({ viewport: [0, 0, entry.target.size, entry.target.size], scissor: { enabled: false }, stencil: { test: false } });
     this.pushed = true;
-    const bg = this.background;
-    // The frame's clear colour is set again at the start of every frame.
-    gl.clearColor(srgbToLinear(bg[0]) * bg[3], srgbToLinear(bg[1]) * bg[3], srgbToLinear(bg[2]) * bg[3], bg[3]);
+    // Linear light, as these passes write; the frame's clear colour is set again at the start of every frame.
+    gl.clearColor(...premultipliedColor(this.background, 'linear'));
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
     return true;
   }

@@ -9,6 +9,7 @@
  * Maps store conventional window depth (near 0, far 1) under OpenGL's −1…1 clip depth.
  */
 import { mat4, vec3, type ReadonlyMat4, type ReadonlyVec3 } from 'gl-matrix';
+import { cubeFaceAxes } from '../gl/cube-depth-target.js';
 import { DirectionalLight, SpotLight } from '../scene/light.js';
 import type { Bounds } from '../scene/mesh.js';
 import type { LightInstance } from './inspection.js';
@@ -142,12 +143,6 @@ function fitSpot(
   return { kind: '2d', view, projection, perspective: true, texelPerUnit: (2 * halfTan) / size, position };
 }
 
-const faceAxes: ReadonlyArray<readonly [ReadonlyVec3, ReadonlyVec3]> = [
-  [[1, 0, 0], [0, -1, 0]], [[-1, 0, 0], [0, -1, 0]],
-  [[0, 1, 0], [0, 0, 1]], [[0, -1, 0], [0, 0, -1]],
-  [[0, 0, 1], [0, -1, 0]], [[0, 0, -1], [0, -1, 0]],
-];
-
 function boxDistance(point: ReadonlyVec3, b: Bounds): number {
   let sum = 0;
   for (let k = 0; k < 3; k++) {
@@ -164,10 +159,9 @@ function fitCube(position: ReadonlyVec3, casters: readonly Bounds[], receivers: 
   if (far <= 0) return null;
   far *= 1.01;
   const near = Math.max(nearest * 0.5, far * 1e-4);
-  // GL's cube faces look down their axis with the t axis flipped: these views match its face layout.
-  const faceViews = faceAxes.map(([axis, up]) => {
-    const target = vec3.add(vec3.create(), position, axis);
-    return mat4.lookAt(new Float64Array(16) as unknown as mat4, position, target, up);
+  const faceViews = cubeFaceAxes.map(([axis, up]) => {
+    const target = vec3.add(vec3.create(), position, axis as vec3);
+    return mat4.lookAt(new Float64Array(16) as unknown as mat4, position, target, up as vec3);
   });
   const projection = mat4.perspective(new Float64Array(16) as unknown as mat4, Math.PI / 2, 1, near, far);
   return { kind: 'cube', position, near, far, faceViews, projection, texelPerUnit: 2 / size };

@@ -6,6 +6,7 @@
 import type { mat4 } from 'gl-matrix';
 import type { Camera } from '../scene/camera.js';
 import type { DepthConvention, FragmentDepth } from './depth-convention.js';
+import { srgbToLinear, type Color4 } from '../scene/color.js';
 import { float32Vector } from './float32-range.js';
 
 /** How the pass's colour target takes values. */
@@ -48,4 +49,14 @@ export function passView(camera: Camera, convention: DepthConvention, width: num
     fragmentDepthCoefficients: convention.fragmentDepthCoefficients(camera, infinite),
     infiniteFar: infinite,
   };
+}
+
+/**
+ * An sRGB colour with alpha as a target of `output` stores it: linear or sRGB values,
+ * premultiplied by alpha like every colour the passes write (clears and region fills).
+ */
+export function premultipliedColor(color: Color4, output: ColorOutput): [number, number, number, number] {
+  const encode = output === 'linear' ? srgbToLinear : (c: number) => c;
+  const a = color[3];
+  return [encode(color[0]) * a, encode(color[1]) * a, encode(color[2]) * a, a];
 }

@@ -14,7 +14,6 @@ import type { GLDevice } from '../gl/device.js';
 import { hasStencil, type RenderTarget } from '../gl/framebuffer.js';
 import type { Attribute } from '../scene/attribute.js';
 import type { Camera } from '../scene/camera.js';
-import { srgbToLinear } from '../scene/color.js';
 import { InvalidValueError } from '../scene/errors.js';
 import type { Light } from '../scene/light.js';
 import type { Material } from '../scene/material.js';
@@ -40,7 +39,7 @@ import { inspect, type Inspection } from './inspection.js';
 import { MainTechnique } from './main-technique.js';
 import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport } from './multi-scene-renderer.js';
 import { colorModeOrder, type PassResource } from './pass-declaration.js';
-import { passView, type ColorOutput, type PassView } from './pass-view.js';
+import { passView, premultipliedColor, type ColorOutput, type PassView } from './pass-view.js';
 import { RenderResources } from './render-resources.js';
 import { ShadowDeclarations, type ShadowedLight, type SkippedShadow } from './shadow-declarations.js';
 import { ShadowMapTechnique } from './shadow-map-technique.js';
@@ -253,9 +252,7 @@ export class Renderer {
       device.state.push({ ...convention.state, viewport: [0, 0, width, height] });
       try {
         // Premultiplied by alpha, like every colour the passes write.
-        const bg = scene.background;
-        const encode = output === 'linear' ? srgbToLinear : (c: number) => c;
-        gl.clearColor(encode(bg[0]) * bg[3], encode(bg[1]) * bg[3], encode(bg[2]) * bg[3], bg[3]);
+        gl.clearColor(...premultipliedColor(scene.background, output));
         gl.clearDepth(convention.clearDepth);
         gl.clearStencil(0);
         gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);

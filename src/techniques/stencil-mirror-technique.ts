@@ -10,13 +10,13 @@
  * depth for the passes that follow. One bounce: mirrors seen in a mirror are surfaces.
  */
 import { mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
-import { srgbToLinear } from '../scene/color.js';
 import type { Color4 } from '../scene/color.js';
 import type { Mirrored, PlanarMirror } from '../scene/mirror.js';
 import type { Shape } from '../scene/shape.js';
 import { composeRegionClearProgram, regionClearProgramKey } from '../shaders/region-clear-program.js';
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
+import { premultipliedColor } from './pass-view.js';
 import { facesEye, isPlacedAt, mirrorPlane, reflectedView } from './reflected-view.js';
 import { color, depth, stencil, type PassResource } from './pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
@@ -110,13 +110,12 @@ export class StencilMirrorTechnique extends Technique {
   private clearRegion(mirror: MirrorInstance): void {
     const { resources, view } = this.services;
     const { device } = resources;
-    const bg = mirror.attribute.background ?? this.background;
-    const encode = view.output === 'linear' ? srgbToLinear : (c: number) => c;
+
     const program = resources.programs.get(regionClearProgramKey, composeRegionClearProgram);
     device.state.push({ depth: { test: true, func: 'always', write: true }, blend: { enabled: false }, cull: { enabled: false } });
     try {
       program.use();
-      program.set({ uColor: [encode(bg[0]) * bg[3], encode(bg[1]) * bg[3], encode(bg[2]) * bg[3], bg[3]], uDepth: view.convention.clearDepth });
+      program.set({ uColor: premultipliedColor(mirror.attribute.background ?? this.background, view.output), uDepth: view.convention.clearDepth });
       device.gl.bindVertexArray(null);
       device.gl.drawArrays(device.gl.TRIANGLES, 0, 3);
       resources.countDraw(1);

@@ -10,12 +10,13 @@
  */
 import { mat4, vec3 } from 'gl-matrix';
 import type { RenderTarget } from '../gl/framebuffer.js';
-import { srgbToLinear, type Color4 } from '../scene/color.js';
+import type { Color4 } from '../scene/color.js';
 import type { Mirrored } from '../scene/mirror.js';
 import type { Shape } from '../scene/shape.js';
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
 import { texture, type PassResource } from './pass-declaration.js';
+import { premultipliedColor } from './pass-view.js';
 import { facesEye, isPlacedAt, mirrorPlane, reflectedView } from './reflected-view.js';
 import type { MirrorInstance } from './stencil-mirror-technique.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
@@ -79,9 +80,8 @@ export class TextureMirrorTechnique extends Technique {
     gl.bindFramebuffer(gl.FRAMEBUFFER, entry.target.handle);
     device.state.push({ stencil: { test: false }, scissor: { enabled: false } });
     this.pushed = true;
-    const bg = entry.mirror.attribute.background ?? this.background;
-    // The frame's clear colour is set again at the start of every frame.
-    gl.clearColor(srgbToLinear(bg[0]) * bg[3], srgbToLinear(bg[1]) * bg[3], srgbToLinear(bg[2]) * bg[3], bg[3]);
+    // Linear light, as these passes write; the frame's clear colour is set again at the start of every frame.
+    gl.clearColor(...premultipliedColor(entry.mirror.attribute.background ?? this.background, 'linear'));
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
     return true;
   }
