@@ -13,6 +13,8 @@ export { StandardShader } from './techniques/standard-shader.js';
 export { Shader } from './techniques/shader.js';
 export type { ShadingOptions } from './techniques/shading-options.js';
 export { ToonShader } from './techniques/toon-shader.js';
+export { BumpShader } from './techniques/bump-shader.js';
+export type { SurfaceNormalMap } from './techniques/standard-shader.js';
 export type { DrawItemCollector } from './techniques/draw-item.js';
 export type { RenderResources, FrameCounters } from './techniques/render-resources.js';
 export type { DrawItem } from './techniques/draw-item.js';

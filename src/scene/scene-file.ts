@@ -23,7 +23,7 @@ import { EnvironmentMirror, Mirror, Mirrored, PlanarMirror } from './mirror.js';
 import { ShadowCasting, Shadowed, ShadowRole } from './shadow.js';
 import { defaultShadowSettings, type ShadowSettings } from './shadow-settings.js';
 import { Silhouette } from './silhouette.js';
-import { ToonShading } from './surface-shading.js';
+import { Bumpmap, ToonShading } from './surface-shading.js';
 import { Switch } from './switch.js';
 import { Texture, isTexturePixels } from './texture.js';
 import { Transform, matrix64 } from './transform.js';
@@ -44,7 +44,7 @@ export interface LoadedScene {
 
 const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
-  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading',
+  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading', 'bumpmap',
   'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'use',
 ] as const;
 const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
@@ -71,6 +71,7 @@ const KEYS: Record<string, readonly string[]> = {
   'mirrored': [...NODE_KEYS, 'mirror'],
   'silhouette': [...NODE_KEYS, 'color', 'width'],
   'toon-shading': [...NODE_KEYS, 'bands'],
+  'bumpmap': [...NODE_KEYS, 'normalMap', 'strength'],
   'greyscale': ['type', 'name', 'amount'],
   'sepia': ['type', 'name', 'amount'],
   'use': ['type', 'ref'],
@@ -246,6 +247,13 @@ class SceneLoader {
         return construct(path, () => new Silhouette({ name, color: as(f.color), width: as(f.width) }));
       case 'toon-shading':
         return construct(path, () => new ToonShading({ name, bands: as(f.bands) }));
+      case 'bumpmap': {
+        if (f.normalMap === undefined) throw new SceneFileError(`${path}.normalMap`, 'missing; give a texture (colorSpace "linear") holding the tangent-space normals');
+        // The shorthand may leave out `"type": "texture"`.
+        const normalMap = this.#node(f.normalMap, `${path}.normalMap`, 'texture');
+        if (!(normalMap instanceof Texture)) throw new SceneFileError(`${path}.normalMap`, `expected a texture, got ${normalMap.label()}`);
+        return construct(path, () => new Bumpmap({ name, normalMap, strength: as(f.strength) }));
+      }
       case 'shadow-casting':
       case 'shadowed': {
         if (f.light === undefined) throw new SceneFileError(`${path}.light`, 'missing; give the id of the light whose shadow is meant');
@@ -471,6 +479,7 @@ class SceneWriter {
     if (node instanceof Light) return this.#light(node);
     if (node instanceof Silhouette) return { color: [...node.color], width: node.width };
     if (node instanceof ToonShading) return { bands: node.bands };
+    if (node instanceof Bumpmap) return { normalMap: this.node(node.normalMap), strength: node.strength };
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
     if (node instanceof EnvironmentMirror) return { brightness: node.brightness, size: node.size };
@@ -503,6 +512,7 @@ function typeName(node: SceneNode): string {
   if (node instanceof AmbientLight) return 'ambient-light';
   if (node instanceof Silhouette) return 'silhouette';
   if (node instanceof ToonShading) return 'toon-shading';
+  if (node instanceof Bumpmap) return 'bumpmap';
   if (node instanceof ShadowCasting) return 'shadow-casting';
   if (node instanceof Shadowed) return 'shadowed';
   if (node instanceof PlanarMirror) return 'planar-mirror';

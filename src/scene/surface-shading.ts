@@ -4,8 +4,11 @@
  * technique (a Shader, §6.4); without one, the standard Blinn-Phong shading applies.
  */
 import { Attribute } from './attribute.js';
+import { dependents } from './change-tracking.js';
+import { InvalidValueError } from './errors.js';
 import type { NodeOptions } from './node.js';
-import { integerInRange, knownOptions } from './validation.js';
+import { Texture } from './texture.js';
+import { integerInRange, invalid, knownOptions, numberInRange } from './validation.js';
 
 /** Base of the surface shading attributes. */
 export abstract class SurfaceShading extends Attribute {
@@ -50,5 +53,74 @@ export class ToonShading extends SurfaceShading {
   set bands(value: number) {
     this.#bands = integerInRange(this, 'bands', value, 2, 8);
     this.touch();
+  }
+}
+
+/** Options of bump mapping. */
+export interface BumpmapOptions extends NodeOptions {
+  /**
+   * Tangent-space normal map: RGB = (normal + 1) / 2, +Z out of the surface, +X along
+   * increasing u, +Y along increasing v (the OpenGL / glTF convention). Must be a
+   * `linear` texture: normals are data, not colours.
+   */
+  normalMap: Texture;
+  /** Scales the bump's tilt (the normal's tangential part), 0–8; default 1. */
+  strength?: number;
+}
+
+/**
+ * Bump (normal) mapping (§3.1, §6.4.4): per-fragment normals from a tangent-space
+ * normal map, a photorealistic shading that every light in scope uses, shadowed
+ * lights included — its shader draws the full-shading and the single-light passes, so
+ * shadows fall on the bumps. Needs uvs; tangents are generated when the mesh has none.
+ * Mirrors that carry it reflect along the bumped normal (texture and environment mirrors).
+ */
+export class Bumpmap extends SurfaceShading {
+  #normalMap: Texture;
+  #strength: number;
+
+  constructor(options: BumpmapOptions) {
+    super(options);
+    knownOptions(this, options, ['name', 'normalMap', 'strength'], { texture: 'use "normalMap"', map: 'use "normalMap"', scale: 'use "strength"' });
+    this.#normalMap = this.#validateMap(options?.normalMap);
+    this.#normalMap[dependents].add(this);
+    this.#strength = numberInRange(this, 'strength', options.strength ?? 1, 0, 8);
+  }
+
+  /** @inheritdoc */
+  get kind(): string {
+    return 'Bumpmap';
+  }
+
+  /** The tangent-space normal map. */
+  get normalMap(): Texture {
+    return this.#normalMap;
+  }
+
+  set normalMap(value: Texture) {
+    const map = this.#validateMap(value);
+    this.#normalMap[dependents].delete(this);
+    this.#normalMap = map;
+    // New pixels in the map change what this attribute draws.
+    this.#normalMap[dependents].add(this);
+    this.touch();
+  }
+
+  /** Tilt scale. */
+  get strength(): number {
+    return this.#strength;
+  }
+
+  set strength(value: number) {
+    this.#strength = numberInRange(this, 'strength', value, 0, 8);
+    this.touch();
+  }
+
+  #validateMap(value: unknown): Texture {
+    if (!(value instanceof Texture)) return invalid(this, 'normalMap', 'a Texture (colorSpace "linear")', value);
+    if (value.colorSpace !== 'linear') {
+      throw new InvalidValueError(this.label(), 'normalMap', `${value.label()} has colorSpace "${value.colorSpace}"; a normal map holds data, give it colorSpace "linear"`);
+    }
+    return value;
   }
 }

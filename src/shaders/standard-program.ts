@@ -34,13 +34,18 @@ export interface StandardFeatures {
    * position (texture mirrors); `surface` only scales the colour by 1 − brightness (light passes).
    */
   readonly reflection: 'none' | 'cube' | 'screen' | 'surface';
+  /**
+   * Tangent-space normal map (Bumpmap): needs uvs, normals and the tangent stream;
+   * lighting and reflection use the bumped normal, shadow biasing the geometric one.
+   */
+  readonly normalMap: boolean;
   /** Full-shading passes: shadowed lights whose lookup is merged into this program (§6.5), in uniform order. */
   readonly shadowedLights: readonly ShadowedLightFeature[];
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set. */
@@ -49,7 +54,8 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     NUM_DIRECTIONAL_LIGHTS: f.directionalLights,
     NUM_POINT_LIGHTS: f.pointLights,
     NUM_SPOT_LIGHTS: f.spotLights,
-    USE_UV: f.diffuseMap,
+    USE_UV: f.diffuseMap || f.normalMap,
+    USE_NORMAL_MAP: f.normalMap,
     USE_DIFFUSE_MAP: f.diffuseMap,
     DOUBLE_SIDED: f.doubleSided,
     OUTPUT_SRGB: f.output === 'srgb',

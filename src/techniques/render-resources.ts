@@ -9,6 +9,7 @@ import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
 import { ShadowMapCache } from './shadow-map-cache.js';
 import { ShadowVolumeCache } from './shadow-volume-cache.js';
+import { tangentStreams } from './tangent-streams.js';
 import { TextureCache } from './texture-cache.js';
 
 /** Counters of one frame. */
@@ -24,6 +25,8 @@ const EVICT_AFTER_FRAMES = 120;
 export class RenderResources {
   readonly programs: ProgramCache;
   readonly meshes: MeshBufferCache;
+  /** Bump-mapped meshes that came without tangents, uploaded with generated ones. */
+  readonly tangentMeshes: MeshBufferCache;
   readonly outlines: OutlineGeometryCache;
   readonly textures: TextureCache;
   readonly shadowMaps: ShadowMapCache;
@@ -36,6 +39,7 @@ export class RenderResources {
   constructor(readonly device: GLDevice) {
     this.programs = new ProgramCache(device);
     this.meshes = new MeshBufferCache(device, this.clock);
+    this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');
     this.outlines = new OutlineGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);
     this.shadowMaps = new ShadowMapCache(device, this.clock);
@@ -47,6 +51,7 @@ export class RenderResources {
   endFrame(): void {
     const since = this.clock.frame - EVICT_AFTER_FRAMES;
     this.meshes.evictUnusedSince(since);
+    this.tangentMeshes.evictUnusedSince(since);
     this.outlines.evictUnusedSince(since);
     this.textures.evictUnusedSince(since);
     this.shadowMaps.evictUnusedSince(since);
@@ -66,6 +71,7 @@ export class RenderResources {
   dispose(): void {
     this.programs.dispose();
     this.meshes.dispose();
+    this.tangentMeshes.dispose();
     this.outlines.dispose();
     this.textures.dispose();
     this.shadowMaps.dispose();

@@ -19,7 +19,7 @@ import type { Light } from '../scene/light.js';
 import type { Material } from '../scene/material.js';
 import type { Scene } from '../scene/scene.js';
 import type { Shape } from '../scene/shape.js';
-import { ToonShading } from '../scene/surface-shading.js';
+import { Bumpmap, ToonShading } from '../scene/surface-shading.js';
 import { Transform } from '../scene/transform.js';
 import { Facet } from '../scene/facet.js';
 import { EnvironmentMirror, PlanarMirror } from '../scene/mirror.js';
@@ -52,6 +52,7 @@ import { StandardShader } from './standard-shader.js';
 import type { ActivePass, Technique } from './technique.js';
 import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
 import { PassPlanningError } from './pass-planner.js';
+import { BumpShader } from './bump-shader.js';
 import { ToonShader } from './toon-shader.js';
 import { TransparencyTechnique } from './transparency-technique.js';
 
@@ -65,16 +66,22 @@ const techniqueClassNames: Record<ShadowChoice['technique'], string> = {
  * Throws when a mirror asks for the stencil and the target has none.
  */
 function splitMirrors(mirrors: readonly MirrorInstance[], stencilBits: number): { stencilMirrors: MirrorInstance[]; textureMirrors: MirrorInstance[]; why: string } {
-  const wantsStencil = mirrors.filter((m) => m.attribute.technique !== 'texture');
+  const bumpedStencil = mirrors.find((m) => m.bumpmap && m.attribute.technique === 'stencil');
+  if (bumpedStencil) {
+    throw new PassPlanningError(`${bumpedStencil.attribute.label()} asks for the stencil technique, but ${bumpedStencil.shape.label()} is under ${bumpedStencil.bumpmap!.label()}: a stencil reflection cannot follow bumped normals; use technique "texture" or "auto"`);
+  }
+  // A bumped mirror reflects through a texture, which the bumped normals can displace.
+  const wantsStencil = mirrors.filter((m) => m.attribute.technique !== 'texture' && !m.bumpmap);
   const fits = mirrorStencilBits(wantsStencil.length) <= stencilBits;
   const forced = mirrors.find((m) => m.attribute.technique === 'stencil');
   if (forced && !fits) {
     throw new PassPlanningError(`${forced.attribute.label()} asks for the stencil technique, but the target has ${stencilBits} stencil bits and ${wantsStencil.length} stencil mirror(s) need ${mirrorStencilBits(wantsStencil.length)}; use technique "texture" or "auto"`);
   }
-  const stencilMirrors = fits ? mirrors.filter((m) => m.attribute.technique !== 'texture') : [];
+  const stencilMirrors = fits ? wantsStencil : [];
   const textureMirrors = mirrors.filter((m) => !stencilMirrors.includes(m));
-  const why = textureMirrors.some((m) => m.attribute.technique === 'texture') ? 'texture requested by the mirror' : `auto: the target has ${stencilBits} stencil bits`;
-  return { stencilMirrors, textureMirrors, why };
+  const reasons = new Set(textureMirrors.map((m) => (m.attribute.technique === 'texture' ? 'texture requested by the mirror'
+    : m.bumpmap ? `auto: ${m.shape.label()} is bump-mapped, and only a texture reflection follows bumped normals` : `auto: the target has ${stencilBits} stencil bits`)));
+  return { stencilMirrors, textureMirrors, why: [...reasons].join('; ') };
 }
 
 /** Options of a renderer. */
@@ -149,6 +156,8 @@ interface DeclaredEffects {
   highlightedShapes: number;
   /** Shape instances under toon shading (an NPR shader that ignores shadows). */
   toonShapes: number;
+  /** Shape instances under a Bumpmap. */
+  bumpedShapes: number;
   /** The lights whose shadows are drawn, and those named by shadow attributes that are not (with why). */
   shadows: { lights: ShadowedLight[]; skipped: SkippedShadow[] };
   /** Facet shapes under a PlanarMirror, and shapes under one that cannot mirror (not planar). */
@@ -379,6 +388,7 @@ export class Renderer {
       if (shader) return shader;
     }
     if (attribute instanceof ToonShading) return new ToonShader(this.resources, attribute);
+    if (attribute instanceof Bumpmap) return new BumpShader(this.resources, attribute);
     return null;
   }
 
@@ -432,7 +442,7 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, bumpedShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
     const inspection = inspect(scene, {
@@ -448,11 +458,17 @@ export class Renderer {
         if (e.mono('silhouette')) declared.highlightedShapes++;
         if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
         shadows.collect(shape, e);
+        const shading = e.mono('surface-shader')?.attribute;
+        const bumpmap = shading instanceof Bumpmap ? shading : undefined;
+        if (bumpmap && !shape.geometry.uvs) {
+          throw new InvalidValueError(shape.label(), 'geometry', `is under ${bumpmap.label()}, which needs texture coordinates to place its normal map; give the mesh uvs`);
+        }
+        if (bumpmap) declared.bumpedShapes++;
         const mirror = e.mono('mirror')?.attribute;
         const worldMatrix = () => Float64Array.from(e.worldMatrix) as unknown as mat4;
         if (mirror instanceof EnvironmentMirror) declared.reflectors.push({ attribute: mirror, shape, worldMatrix: worldMatrix() });
         else if (mirror instanceof PlanarMirror) {
-          if (shape.geometry instanceof Facet) declared.mirrors.push({ attribute: mirror, shape, worldMatrix: worldMatrix() });
+          if (shape.geometry instanceof Facet) declared.mirrors.push({ attribute: mirror, shape, worldMatrix: worldMatrix(), ...(bumpmap ? { bumpmap } : {}) });
           else declared.ignoredMirrors.push(shape);
         }
       },
@@ -491,6 +507,9 @@ export class Renderer {
     const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`, ...shadowLines];
     if (declared.toonShapes > 0) {
       header.push(`note: ToonShader draws ${declared.toonShapes} shape instance${declared.toonShapes === 1 ? '' : 's'}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
+    }
+    if (declared.bumpedShapes > 0) {
+      header.push(`note: BumpShader for Bumpmap draws ${declared.bumpedShapes} shape instance${declared.bumpedShapes === 1 ? '' : 's'} with bumped normals in every shading pass: all lights, their shadows, reflections`);
     }
     const text = explainFrame(report, omissions, header);
     const global = globalPasses.map((g, i) => `G${i + 1}. ${g.name} by ${g.effect}: reads ${g.reads}; writes ${g.writes}`);

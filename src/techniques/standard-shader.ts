@@ -15,6 +15,7 @@ import type { PassView } from './pass-view.js';
 import type { RenderResources } from './render-resources.js';
 import { Shader } from './shader.js';
 import type { ShadingOptions } from './shading-options.js';
+import type { Texture } from '../scene/texture.js';
 
 const noLight = new Float32Array(3);
 
@@ -36,6 +37,12 @@ function shadowedLightUniforms({ light }: ShadowedViewLight, j: number): Record<
   return values;
 }
 
+/** A tangent-space normal map applied by a shader built on the standard program (Bumpmap). */
+export interface SurfaceNormalMap {
+  readonly texture: Texture;
+  readonly strength: number;
+}
+
 /** Draws draw items with the standard program for their feature set. */
 export class StandardShader extends Shader {
   private readonly packed = new WeakMap<readonly ViewLight[], LightUniforms>();
@@ -55,11 +62,15 @@ export class StandardShader extends Shader {
   }
 
   /** Draws `item` with extra uniforms (for shaders built on the standard program). */
-  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, number>): void {
+  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, number>, normalMap?: SurfaceNormalMap): void {
     const { material, shape } = item;
+    const { geometry } = shape;
     const { lights, shadowed } = this.split(item.lights, options);
     // An image still loading has no GPU texture yet: the shape is drawn without it.
-    const texture = item.texture && shape.geometry.uvs ? this.resources.textures.get(item.texture) : null;
+    const texture = item.texture && geometry.uvs ? this.resources.textures.get(item.texture) : null;
+    const bump = normalMap && geometry.uvs ? this.resources.textures.get(normalMap.texture) : null;
+    // Tangents come from the mesh or are generated (with normals where it has none).
+    const meshes = bump && !geometry.tangents ? this.resources.tangentMeshes : this.resources.meshes;
     const features: StandardFeatures = {
       directionalLights: lights.counts.directional,
       pointLights: lights.counts.point,
@@ -70,7 +81,8 @@ export class StandardShader extends Shader {
       fragmentDepth: view.fragmentDepth,
       opaque: options.opaque,
       lighting: this.lighting,
-      normals: shape.geometry.normals !== undefined,
+      normals: geometry.normals !== undefined || meshes === this.resources.tangentMeshes,
+      normalMap: bump !== null,
       shadowMap: options.shadow?.kind ?? 'none',
       shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
       reflection: options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none',
@@ -94,7 +106,14 @@ export class StandardShader extends Shader {
       uAlpha: material.alpha,
       ...uniforms,
     });
+    // A mirroring transform (negative determinant) flips the winding of front faces,
+    // also a reflected camera's (a mirror pass's view), and the sense of n x t.
+    const mirrored = mat4.determinant(item.modelView) < 0;
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
+    if (bump) {
+      program.set({ uBumpStrength: normalMap!.strength, uBitangentSign: mirrored ? -1 : 1 });
+      program.setTexture('uNormalMap', bump.handle);
+    }
     if (options.shadow) this.bindShadow(program, options.shadow, view, '');
     const reflection = options.reflection;
     if (reflection) {
@@ -111,18 +130,15 @@ export class StandardShader extends Shader {
       this.bindShadow(program, entry.lookup, view, `_${j}`);
       program.set(shadowedLightUniforms(entry, j));
     });
-    // A mirroring transform (negative determinant) flips the winding of front faces,
-    // also a reflected camera's (a mirror pass's view).
-    const mirrored = mat4.determinant(item.modelView) < 0;
     const { device } = this.resources;
     const faces = material.doubleSided ? options.faces ?? 'both' : 'front';
     device.state.push({ cull: { enabled: faces !== 'both', face: faces === 'back' ? 'front' : 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
     try {
-      this.resources.meshes.draw(shape.geometry);
+      meshes.draw(geometry);
     } finally {
       device.state.pop();
     }
-    this.resources.countDraw(shape.geometry.triangleCount);
+    this.resources.countDraw(geometry.triangleCount);
   }
 
   private bindShadow(program: GpuProgram, lookup: ShadowMapLookup, view: PassView, suffix: string): void {

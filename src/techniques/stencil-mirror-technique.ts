@@ -13,6 +13,7 @@ import { mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
 import type { Color4 } from '../scene/color.js';
 import type { Mirrored, PlanarMirror } from '../scene/mirror.js';
 import type { Shape } from '../scene/shape.js';
+import type { Bumpmap } from '../scene/surface-shading.js';
 import { composeRegionClearProgram, regionClearProgramKey } from '../shaders/region-clear-program.js';
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
@@ -26,6 +27,8 @@ export interface MirrorInstance {
   readonly attribute: PlanarMirror;
   readonly shape: Shape;
   readonly worldMatrix: ReadonlyMat4;
+  /** The mirror's Bumpmap, if it has one: only a texture reflection can follow bumped normals. */
+  readonly bumpmap?: Bumpmap;
 }
 
 const STENCIL = 'mirror';

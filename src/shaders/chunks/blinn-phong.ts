@@ -76,10 +76,11 @@ vec3 spotTerm(vec3 p, vec3 n, vec3 v, vec3 position, vec3 direction, vec3 radian
 
 #ifdef SHADOWED_LIGHTS
 // Lights whose shadow lookup is merged into this pass (section 6.5), each with its own map; defined after the lookups.
-vec3 shadowedLights(vec3 p, vec3 n, vec3 v, vec3 diffuse);
+// ng, the geometric normal, offsets the lookups; n (bumped, perhaps) shades.
+vec3 shadowedLights(vec3 p, vec3 n, vec3 ng, vec3 v, vec3 diffuse);
 #endif
 
-vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 diffuse) {
+vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 ng, vec3 diffuse) {
   vec3 v = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p);
   vec3 color = uEmissive + uAmbient * diffuse;
 #if NUM_DIRECTIONAL_LIGHTS > 0
@@ -98,7 +99,7 @@ vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 diffuse) {
   }
 #endif
 #ifdef SHADOWED_LIGHTS
-  color += shadowedLights(p, n, v, diffuse);
+  color += shadowedLights(p, n, ng, v, diffuse);
 #endif
   return color;
 }

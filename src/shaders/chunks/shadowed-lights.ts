@@ -46,7 +46,7 @@ export function shadowedLightsChunk(lights: readonly ShadowedLightFeature[]): st
       : l.light === 'point'
         ? `pointTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedColor')}, ${u('uShadowedRange')}, diffuse)`
         : `spotTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, ${u('uShadowedRange')}, ${u('uShadowedCone')}, diffuse)`;
-    terms.push(`  color += ${term} * shadowVisibility_${j}(p, n);`);
+    terms.push(`  color += ${term} * shadowVisibility_${j}(p, ng);`);
   });
-  return [...parts, 'vec3 shadowedLights(vec3 p, vec3 n, vec3 v, vec3 diffuse) {', '  vec3 color = vec3(0.0);', ...terms, '  return color;', '}', ''].join('\n');
+  return [...parts, 'vec3 shadowedLights(vec3 p, vec3 n, vec3 ng, vec3 v, vec3 diffuse) {', '  vec3 color = vec3(0.0);', ...terms, '  return color;', '}', ''].join('\n');
 }

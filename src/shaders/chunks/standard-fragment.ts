@@ -10,6 +10,13 @@ in vec2 vUv;
 #ifdef USE_DIFFUSE_MAP
 uniform sampler2D uDiffuseMap;
 #endif
+#ifdef USE_NORMAL_MAP
+in vec4 vViewTangent;
+uniform sampler2D uNormalMap;
+uniform float uBumpStrength;
+// -1 where the model-view matrix mirrors (a reflected view): it flips n x t against the bitangent.
+uniform float uBitangentSign;
+#endif
 #if defined(REFLECTION_CUBE) || defined(REFLECTION_SCREEN) || defined(REFLECTION_SURFACE)
 uniform float uReflectionBrightness;
 #endif
@@ -22,20 +29,46 @@ uniform mat3 uViewToWorld;
 // The mirror's reflected view, rendered from this camera: aligned with the screen.
 uniform sampler2D uMirrorTexture;
 uniform vec2 uViewportSize;
+#ifdef USE_NORMAL_MAP
+uniform mat4 uProjection;
+#endif
 #endif
 out vec4 fragColor;
+
+#ifdef USE_NORMAL_MAP
+// The normal map's normal in the surface's tangent frame (front side).
+vec3 bumpedNormal(vec3 n) {
+  vec3 t = vViewTangent.xyz - n * dot(n, vViewTangent.xyz);
+  t = dot(t, t) > 0.0 ? normalize(t) : vec3(0.0);
+  vec3 b = cross(n, t) * (vViewTangent.w * uBitangentSign);
+  vec3 m = texture(uNormalMap, vUv).xyz * 2.0 - 1.0;
+  m.xy *= uBumpStrength;
+  vec3 bumped = t * m.x + b * m.y + n * m.z;
+  return dot(bumped, bumped) > 0.0 ? normalize(bumped) : n;
+}
+#endif
 
 void main() {
   writeFragmentDepth();
 #ifdef USE_NORMALS
   vec3 n = normalize(vViewNormal);
+#ifdef USE_NORMAL_MAP
+  vec3 shadingNormal = bumpedNormal(n);
+#else
+  vec3 shadingNormal = n;
+#endif
 #ifdef DOUBLE_SIDED
-  if (!gl_FrontFacing) n = -n;
+  // The back of a bumped surface has the same bumps, seen from the other side.
+  if (!gl_FrontFacing) {
+    n = -n;
+    shadingNormal = -shadingNormal;
+  }
 #endif
 #else
   // A mesh without normals is lit flat: the face normal from the screen-space
   // derivatives of the position, which always faces the viewer.
   vec3 n = normalize(cross(dFdx(vViewPosition), dFdy(vViewPosition)));
+  vec3 shadingNormal = n;
 #endif
   vec3 diffuse = uDiffuse;
   float alpha = uAlpha;
@@ -44,17 +77,28 @@ void main() {
   diffuse *= texel.rgb;
   alpha *= texel.a;
 #endif
-  vec3 color = shadeBlinnPhong(vViewPosition, n, diffuse);
+  vec3 color = shadeBlinnPhong(vViewPosition, shadingNormal, n, diffuse);
 #if defined(SHADOW_MAP_2D) || defined(SHADOW_MAP_CUBE) || defined(SHADOW_MAP_SOFT)
   // Single-light passes only: all of the colour is the one light's.
   color *= shadowVisibility(vViewPosition, n);
 #endif
 #if defined(REFLECTION_CUBE)
   vec3 toEye = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vViewPosition);
-  vec3 reflected = uViewToWorld * reflect(-toEye, n);
+  vec3 reflected = uViewToWorld * reflect(-toEye, shadingNormal);
   color = mix(color, texture(uEnvironmentMap, reflected).rgb, uReflectionBrightness);
 #elif defined(REFLECTION_SCREEN)
-  color = mix(color, texture(uMirrorTexture, gl_FragCoord.xy / uViewportSize).rgb, uReflectionBrightness);
+#ifdef USE_NORMAL_MAP
+  // The texture holds what the flat mirror reflects. A bumped ray is followed as far
+  // behind the mirror as the eye is in front of it, mirrored back into the texture's
+  // view and projected: exact for a flat normal map, an estimate of depth otherwise.
+  vec3 toEye = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vViewPosition);
+  vec3 virtualPoint = vViewPosition + reflect(reflect(-toEye, shadingNormal), n) * length(vViewPosition);
+  vec4 clip = uProjection * vec4(virtualPoint, 1.0);
+  vec2 mirrorUv = clamp(clip.xy / clip.w * 0.5 + 0.5, 0.0, 1.0);
+#else
+  vec2 mirrorUv = gl_FragCoord.xy / uViewportSize;
+#endif
+  color = mix(color, texture(uMirrorTexture, mirrorUv).rgb, uReflectionBrightness);
 #elif defined(REFLECTION_SURFACE)
   color *= 1.0 - uReflectionBrightness;
 #endif

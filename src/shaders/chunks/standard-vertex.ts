@@ -1,7 +1,7 @@
 /**
  * Transforms positions and normals to view space. The model-view matrix arrives
  * camera-relative (computed in float64 on the CPU), so nothing large is ever rounded
- * to float32 here (DESIGN §5). `invariant` makes every program that shares this chunk
+ * to float32 here (DESIGN §5). Bump-mapped surfaces also carry the tangent frame. `invariant` makes every program that shares this chunk
  * produce bit-identical depth, which later depth-EQUAL passes rely on.
  */
 export const standardVertexChunk = /* glsl */ `
@@ -12,6 +12,11 @@ layout(location = 1) in vec3 normal;
 #ifdef USE_UV
 layout(location = 2) in vec2 uv;
 out vec2 vUv;
+#endif
+#ifdef USE_NORMAL_MAP
+// xyz along increasing u, w the handedness of the bitangent w * (n x t).
+layout(location = 3) in vec4 tangent;
+out vec4 vViewTangent;
 #endif
 uniform mat4 uModelView;
 uniform mat3 uNormalMatrix;
@@ -30,6 +35,10 @@ void main() {
 #endif
 #ifdef USE_UV
   vUv = uv;
+#endif
+#ifdef USE_NORMAL_MAP
+  // A tangent follows the surface like a position difference: the model-view matrix, not the normal matrix.
+  vViewTangent = vec4(mat3(uModelView) * tangent.xyz, tangent.w);
 #endif
   gl_Position = uProjection * view;
 }
