@@ -110,6 +110,7 @@ export class EnvironmentMirrorTechnique extends Technique {
         const faceView = passView(camera, view.convention, size, size, 'linear');
         const name = `${declared.kind === 'texture' ? declared.name : ''}:${face}`;
         this.faces.set(name, { reflector, face: f, target, signature, current, last: f === 5 });
+        this.services.reflectionPasses.push(name);
         frame.requestPass({
           name, type: 'full-shading', view: faceView, writes: [declared],
           reason: current

@@ -61,6 +61,14 @@ export interface FrameServices {
    * them too (§6.3.5, Abb. 28): each with its pass view, stencil region and mirror.
    */
   readonly mirrorViews: MirrorView[];
+  /**
+   * Full-shading passes of this frame that render a reflected view (stencil and texture
+   * mirrors, cube faces), named by the mirror techniques in `start`: techniques that
+   * draw after the traversal (sorted transparency) join them to be reflected too.
+   */
+  readonly reflectionPasses: string[];
+  /** The merged shadow maps (§6.5) of the lights whose shadow `item` receives, for techniques that shade outside the traversal. */
+  mergedShadowsOf(item: DrawItem): ReadonlyMap<Light, ShadowMapLookup> | undefined;
   /** Device-sized sRGB colour + depth targets for the frame's offscreen passes (released in `stop()`). */
   readonly targets: TargetPool;
 }

@@ -248,7 +248,8 @@ export class Renderer {
       const services: FrameServices = {
         resources: this.resources, view,
         shade: (item, pass, shading) => shaders.shade(item, pass.declaration.view ?? view, pass, shading),
-        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(), reflections: new Map(), targets: this.pool, mirrorViews: [],
+        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(), reflections: new Map(), targets: this.pool, mirrorViews: [], reflectionPasses: [],
+        mergedShadowsOf: (item) => (services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined),
         itemsFor: (other) => {
           let collector = collectors.get(other);
           if (!collector) collectors.set(other, (collector = new DrawItemCollector(other, inspection)));

@@ -77,6 +77,7 @@ export class StencilMirrorTechnique extends Technique {
         name, view: reflected, mirror: mirror.attribute, region, regionName: STENCIL, id, brightness: mirror.attribute.brightness, shape: mirror.shape, worldMatrix: mirror.worldMatrix,
       });
       this.passes.set(`mirror-surface:${name}`, { mirror, id, role: 'surface' });
+      this.services.reflectionPasses.push(`mirror:${name}`);
       frame.requestPass({
         name: `mirror:${name}`, type: 'full-shading', view: reflected, reads: [region], writes: [color('replace'), depth()],
         reason: `draws the shapes Mirrored in ${mirror.attribute.label()} with the reflected camera where stencil = ${id}, with an oblique near plane on the mirror`,

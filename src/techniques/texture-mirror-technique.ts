@@ -63,6 +63,7 @@ export class TextureMirrorTechnique extends Technique {
       const list = this.services.reflections.get(mirror.shape) ?? [];
       list.push({ worldMatrix: mirror.worldMatrix, lookup: { kind: 'screen', texture: target.colorTextures[0]!.handle, brightness: mirror.attribute.brightness } });
       this.services.reflections.set(mirror.shape, list);
+      this.services.reflectionPasses.push(name);
       frame.requestPass({
         name, type: 'full-shading', view: reflected, writes: [declared],
         reason: `renders the shapes Mirrored in ${mirror.attribute.label()} with the reflected camera into a ${view.width}×${view.height} texture, oblique near plane on the mirror (${this.why})`,
