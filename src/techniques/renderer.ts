@@ -158,6 +158,8 @@ interface DeclaredEffects {
   toonShapes: number;
   /** Shape instances under a Bumpmap. */
   bumpedShapes: number;
+  /** Shape instances under more than one surface shading: the innermost draws them (§3.8.1). */
+  overriddenShadings: { count: number; example?: { shape: Shape; inner: Attribute; outer: Attribute } };
   /** The lights whose shadows are drawn, and those named by shadow attributes that are not (with why). */
   shadows: { lights: ShadowedLight[]; skipped: SkippedShadow[] };
   /** Facet shapes under a PlanarMirror, and shapes under one that cannot mirror (not planar). */
@@ -443,7 +445,7 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, bumpedShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
     const inspection = inspect(scene, {
@@ -459,6 +461,11 @@ export class Renderer {
         if (e.mono('silhouette')) declared.highlightedShapes++;
         if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
         shadows.collect(shape, e);
+        const shadings = e.monoStack('surface-shader');
+        if (shadings.length > 1) {
+          declared.overriddenShadings.count++;
+          declared.overriddenShadings.example ??= { shape, inner: shadings[shadings.length - 1]!.attribute, outer: shadings[shadings.length - 2]!.attribute };
+        }
         const shading = e.mono('surface-shader')?.attribute;
         const bumpmap = shading instanceof Bumpmap ? shading : undefined;
         if (bumpmap && !shape.geometry.uvs) {
@@ -508,6 +515,10 @@ export class Renderer {
     const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`, ...shadowLines];
     if (declared.toonShapes > 0) {
       header.push(`note: ToonShader draws ${declared.toonShapes} shape instance${declared.toonShapes === 1 ? '' : 's'}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
+    }
+    const { count: overridden, example } = declared.overriddenShadings;
+    if (example) {
+      header.push(`note: one surface shading per shape (§3.8.1): ${overridden} shape instance${overridden === 1 ? ' is' : 's are'} under several, and the innermost draws ${overridden === 1 ? 'it' : 'them'} (${example.shape.label()}: ${example.inner.label()}; ${example.outer.label()} further out does not apply)`);
     }
     if (declared.bumpedShapes > 0) {
       header.push(`note: BumpShader for Bumpmap draws ${declared.bumpedShapes} shape instance${declared.bumpedShapes === 1 ? '' : 's'} with bumped normals in every shading pass: all lights, their shadows, reflections`);

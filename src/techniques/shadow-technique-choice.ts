@@ -7,6 +7,7 @@
  * The reason is part of `explain()`. Asking for shadow volumes where they cannot work
  * is refused with an error naming the light and the shape or camera at fault.
  */
+import type { Attribute } from '../scene/attribute.js';
 import type { Camera } from '../scene/camera.js';
 import { PointLight, SpotLight } from '../scene/light.js';
 import { PassPlanningError } from './pass-planner.js';
@@ -34,7 +35,7 @@ export const AUTO_VOLUME_TRIANGLE_LIMIT = 20000;
  * `stencilBits` bits and which has `mirrors` (reflections are drawn with other views,
  * which shadow maps serve and shadow volumes, built for the camera's view, do not).
  */
-export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, stencilBits: number, mirrors: readonly { readonly shape: Shape }[] = []): ShadowChoice {
+export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, stencilBits: number, mirrors: readonly { readonly shape: Shape; readonly attribute: Attribute }[] = []): ShadowChoice {
   const { light, casters } = shadow;
   const requested = light.shadow.technique;
   if (requested === 'shadow-map') return { technique: 'shadow-map', why: 'shadow-map requested by its shadow settings' };
@@ -51,7 +52,7 @@ export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, ste
       : stencilBits < SHADOW_VOLUME_COUNT_BITS
         ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
         : mirrors.length > 0
-          ? `mirror ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
+          ? `${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
           : undefined;
   if (requested === 'shadow-volume') {
     if (problem) throw new ShadowTechniqueError(`${light.label()} asks for shadow volumes, but ${problem}; use technique "shadow-map" or "auto" for this light`);
