@@ -14,6 +14,7 @@ export { Shader } from './techniques/shader.js';
 export type { ShadingOptions } from './techniques/shading-options.js';
 export { ToonShader } from './techniques/toon-shader.js';
 export { BumpShader } from './techniques/bump-shader.js';
+export { CSGTechnique, type CSGFrameSummary } from './techniques/csg-technique.js';
 export type { SurfaceNormalMap } from './techniques/standard-shader.js';
 export type { DrawItemCollector } from './techniques/draw-item.js';
 export type { RenderResources, FrameCounters } from './techniques/render-resources.js';

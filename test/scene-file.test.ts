@@ -48,10 +48,10 @@ test('values deep inside are reported with their path', () => {
 
 test('an unknown type lists the known ones', () => {
   fails({ children: [{ type: 'lite' }] },
-    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, bumpmap, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
+    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, bumpmap, csg-union, csg-intersection, csg-subtraction, csg-primitive, csg-partial-product, csg-complement, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
   fails({ children: [{ type: 'shape', geometry: { type: 'teapot' } }] },
     'scene.children[0].geometry.type: unknown geometry type "teapot"; known types: box, sphere, cylinder, cone, torus, plane, mesh');
-  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, bumpmap, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
+  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, bumpmap, csg-union, csg-intersection, csg-subtraction, csg-primitive, csg-partial-product, csg-complement, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
 });
 
 test('an unknown key is an error naming the key', () => {

@@ -38,3 +38,8 @@ export { Bumpmap, SurfaceShading, ToonShading, type BumpmapOptions, type ToonSha
 export { ShadowCasting, Shadowed, ShadowRole, type ShadowRoleOptions } from './shadow.js';
 export { defaultShadowSettings, shadowFilterTaps, shadowTechniqueNames, type ShadowSettings, type ShadowTechniqueName } from './shadow-settings.js';
 export { EnvironmentMirror, Mirror, Mirrored, PlanarMirror, type EnvironmentMirrorOptions, type MirroredOptions, type PlanarMirrorOptions, type PlanarMirrorTechnique } from './mirror.js';
+export {
+  CSGComplement, CSGIntersection, CSGOperation, CSGPartialProduct, CSGPrimitive, CSGSubtraction, CSGUnion,
+  type CSGComplementOptions, type CSGOperand, type CSGOperator, type CSGPrimitiveOptions,
+} from './csg.js';
+export { csgNormalForm, type CSGLiteral, type CSGProduct } from './csg-normal-form.js';

@@ -24,6 +24,7 @@ import { ShadowCasting, Shadowed, ShadowRole } from './shadow.js';
 import { defaultShadowSettings, type ShadowSettings } from './shadow-settings.js';
 import { Silhouette } from './silhouette.js';
 import { Bumpmap, ToonShading } from './surface-shading.js';
+import { CSGComplement, CSGIntersection, CSGOperation, CSGPartialProduct, CSGPrimitive, CSGSubtraction, CSGUnion, type CSGOperand } from './csg.js';
 import { Switch } from './switch.js';
 import { Texture, isTexturePixels } from './texture.js';
 import { Transform, matrix64 } from './transform.js';
@@ -45,6 +46,7 @@ export interface LoadedScene {
 const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
   'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading', 'bumpmap',
+  'csg-union', 'csg-intersection', 'csg-subtraction', 'csg-primitive', 'csg-partial-product', 'csg-complement',
   'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'use',
 ] as const;
 const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
@@ -72,6 +74,12 @@ const KEYS: Record<string, readonly string[]> = {
   'silhouette': [...NODE_KEYS, 'color', 'width'],
   'toon-shading': [...NODE_KEYS, 'bands'],
   'bumpmap': [...NODE_KEYS, 'normalMap', 'strength'],
+  'csg-union': [...NODE_KEYS, 'left', 'right'],
+  'csg-intersection': [...NODE_KEYS, 'left', 'right'],
+  'csg-subtraction': [...NODE_KEYS, 'left', 'right'],
+  'csg-primitive': [...NODE_KEYS, 'children', 'convexity'],
+  'csg-partial-product': NODE_KEYS,
+  'csg-complement': [...NODE_KEYS, 'operation', 'convexity'],
   'greyscale': ['type', 'name', 'amount'],
   'sepia': ['type', 'name', 'amount'],
   'use': ['type', 'ref'],
@@ -247,6 +255,26 @@ class SceneLoader {
         return construct(path, () => new Silhouette({ name, color: as(f.color), width: as(f.width) }));
       case 'toon-shading':
         return construct(path, () => new ToonShading({ name, bands: as(f.bands) }));
+      case 'csg-union':
+      case 'csg-intersection':
+      case 'csg-subtraction': {
+        const operand = (side: 'left' | 'right'): CSGOperand => {
+          if (f[side] === undefined) throw new SceneFileError(`${path}.${side}`, 'missing; a CSG operation has two operands: left and right');
+          const node = this.#node(f[side], `${path}.${side}`);
+          if (!(node instanceof CSGOperation) && !(node instanceof CSGPrimitive)) throw new SceneFileError(`${path}.${side}`, `expected a csg-primitive or a CSG operation, got ${node.label()}`);
+          return node;
+        };
+        const left = operand('left'), right = operand('right');
+        return construct(path, () => (type === 'csg-union' ? new CSGUnion(left, right, { name }) : type === 'csg-intersection' ? new CSGIntersection(left, right, { name }) : new CSGSubtraction(left, right, { name })));
+      }
+      case 'csg-primitive': {
+        const children = this.#children(f, path);
+        return construct(path, () => new CSGPrimitive(children, { name, convexity: as(f.convexity) }));
+      }
+      case 'csg-partial-product':
+        return construct(path, () => new CSGPartialProduct({ name }));
+      case 'csg-complement':
+        return construct(path, () => new CSGComplement({ name, operation: as(f.operation), convexity: as(f.convexity) }));
       case 'bumpmap': {
         if (f.normalMap === undefined) throw new SceneFileError(`${path}.normalMap`, 'missing; give a texture (colorSpace "linear") holding the tangent-space normals');
         // The shorthand may leave out `"type": "texture"`.
@@ -453,6 +481,8 @@ class SceneWriter {
 
   #body(node: SceneNode): JsonObject {
     if (node instanceof Switch) return { active: node.active, children: node.children.map((c) => this.node(c)) };
+    if (node instanceof CSGOperation) return { left: this.node(node.left), right: this.node(node.right) };
+    if (node instanceof CSGPrimitive) return { convexity: node.convexity, children: node.children.map((c) => this.node(c)) };
     if (node instanceof Group) return { children: node.children.map((c) => this.node(c)) };
     if (node instanceof Transform) return { matrix: Array.from(node.matrix) };
     if (node instanceof Shape) {
@@ -479,6 +509,8 @@ class SceneWriter {
     if (node instanceof Light) return this.#light(node);
     if (node instanceof Silhouette) return { color: [...node.color], width: node.width };
     if (node instanceof ToonShading) return { bands: node.bands };
+    if (node instanceof CSGPartialProduct) return {};
+    if (node instanceof CSGComplement) return { operation: node.operation, convexity: node.convexity };
     if (node instanceof Bumpmap) return { normalMap: this.node(node.normalMap), strength: node.strength };
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
@@ -504,6 +536,12 @@ class SceneWriter {
 
 function typeName(node: SceneNode): string {
   if (node instanceof Switch) return 'switch';
+  if (node instanceof CSGUnion) return 'csg-union';
+  if (node instanceof CSGIntersection) return 'csg-intersection';
+  if (node instanceof CSGSubtraction) return 'csg-subtraction';
+  if (node instanceof CSGPrimitive) return 'csg-primitive';
+  if (node instanceof CSGPartialProduct) return 'csg-partial-product';
+  if (node instanceof CSGComplement) return 'csg-complement';
   if (node instanceof Group) return 'group';
   if (node instanceof Transform) return 'transform';
   if (node instanceof Shape) return 'shape';

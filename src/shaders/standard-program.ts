@@ -39,13 +39,18 @@ export interface StandardFeatures {
    * lighting and reflection use the bumped normal, shadow biasing the geometric one.
    */
   readonly normalMap: boolean;
+  /**
+   * CSG shading (§7.3.4): the clip position is `uClipFromObject · position`, the very
+   * expression the CSG library rasterises, so the depth test EQUAL finds its depth.
+   */
+  readonly clipFromObject: boolean;
   /** Full-shading passes: shadowed lights whose lookup is merged into this program (§6.5), in uniform order. */
   readonly shadowedLights: readonly ShadowedLightFeature[];
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set. */
@@ -56,6 +61,7 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     NUM_SPOT_LIGHTS: f.spotLights,
     USE_UV: f.diffuseMap || f.normalMap,
     USE_NORMAL_MAP: f.normalMap,
+    CLIP_FROM_OBJECT: f.clipFromObject,
     USE_DIFFUSE_MAP: f.diffuseMap,
     DOUBLE_SIDED: f.doubleSided,
     OUTPUT_SRGB: f.output === 'srgb',

@@ -53,6 +53,8 @@ import type { ActivePass, Technique } from './technique.js';
 import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
 import { PassPlanningError } from './pass-planner.js';
 import { BumpShader } from './bump-shader.js';
+import { CSGTechnique } from './csg-technique.js';
+import { csgMembership, refuseWithCSG } from './csg-membership.js';
 import { ToonShader } from './toon-shader.js';
 import { TransparencyTechnique } from './transparency-technique.js';
 
@@ -156,6 +158,8 @@ interface DeclaredEffects {
   highlightedShapes: number;
   /** Shape instances under toon shading (an NPR shader that ignores shadows). */
   toonShapes: number;
+  /** Shape instances that are part of CSG solids (trees or partial products). */
+  csgShapes: number;
   /** Shape instances under a Bumpmap. */
   bumpedShapes: number;
   /** Shape instances under more than one surface shading: the innermost draws them (§3.8.1). */
@@ -180,6 +184,9 @@ export class Renderer {
   private readonly customShaders: readonly ShaderFactory[];
   private readonly mergeShadows: boolean;
   private convention: { epoch: number; value: DepthConvention } | undefined;
+  private csgConvention: { epoch: number; value: DepthConvention } | undefined;
+  /** The last frame's CSG technique, for explain(). */
+  private lastCSG: CSGTechnique | null = null;
   /** Formats the last frame's explanation when asked: most frames are never explained. */
   private lastExplanation: () => string = () => 'no frame rendered yet';
   private multisampled: { epoch: number; value: boolean } | undefined;
@@ -227,9 +234,10 @@ export class Renderer {
   render(scene: Scene, camera: Camera, options: RenderOptions = {}): void {
     const { device } = this;
     if (device.lost) return;
-    const convention = this.depthConvention;
     const target = options.target ?? null;
     const { declared, inspection } = this.inspectScene(scene);
+    // The CSG library tests less-than on rasterised depth: frames with CSG use the conventional convention.
+    const convention = declared.csgShapes > 0 ? this.csgDepthConvention : this.depthConvention;
     this.pool.trim();
     this.resources.counters.drawCalls = 0;
     this.resources.counters.triangles = 0;
@@ -345,6 +353,14 @@ export class Renderer {
     return this.multisampled.value;
   }
 
+  /** The depth convention of frames with CSG (the CSG library's less-than on rasterised depth). */
+  private get csgDepthConvention(): DepthConvention {
+    if (this.csgConvention?.epoch !== this.device.epoch) {
+      this.csgConvention = { epoch: this.device.epoch, value: depthConvention('conventional', this.device.capabilities) };
+    }
+    return this.csgConvention.value;
+  }
+
   /** The techniques the declared effects need, and nothing else. */
   private techniques(
     declared: DeclaredEffects, shadows: readonly { shadow: ShadowedLight; choice: ShadowChoice }[], services: FrameServices,
@@ -371,7 +387,9 @@ export class Renderer {
     const mainWrites = stencilMirrors.length > 0 ? [mirrorStencil(stencilMirrors.length)] : [];
     declared.reflectors.forEach((r, i) => mainReads.push(environmentTexture(r, i)));
     textureMirrors.forEach((m, i) => mainReads.push(mirrorTexture(m, i)));
-    const techniques: Technique[] = [new MainTechnique(mainReads, mainWrites), ...shadowTechniques];
+    // Before the main pass: the CSG library's stencil use ends before anyone else's begins.
+    this.lastCSG = declared.csgShapes > 0 ? new CSGTechnique(services, declared.csgShapes, mainReads) : null;
+    const techniques: Technique[] = [...(this.lastCSG ? [this.lastCSG] : []), new MainTechnique(mainReads, mainWrites), ...shadowTechniques];
     if (stencilMirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, stencilMirrors, background));
     if (textureMirrors.length > 0) techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
     if (declared.reflectors.length > 0) techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
@@ -445,7 +463,7 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
     const inspection = inspect(scene, {
@@ -461,6 +479,10 @@ export class Renderer {
         if (e.mono('silhouette')) declared.highlightedShapes++;
         if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
         shadows.collect(shape, e);
+        if (csgMembership(shape, e)) {
+          declared.csgShapes++;
+          refuseWithCSG(shape, e);
+        }
         const shadings = e.monoStack('surface-shader');
         if (shadings.length > 1) {
           declared.overriddenShadings.count++;
@@ -515,6 +537,11 @@ export class Renderer {
     const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`, ...shadowLines];
     if (declared.toonShapes > 0) {
       header.push(`note: ToonShader draws ${declared.toonShapes} shape instance${declared.toonShapes === 1 ? '' : 's'}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
+    }
+    if (declared.csgShapes > 0 && this.lastCSG) {
+      const { solids, products, pruned, algorithms } = this.lastCSG.lastSummary;
+      const ran = [...algorithms].map(([name, n]) => `${name} ×${n}`).join(', ') || 'none';
+      header.push(`note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`);
     }
     const { count: overridden, example } = declared.overriddenShadings;
     if (example) {

@@ -31,4 +31,10 @@ export interface ShadingOptions {
    * 1 − brightness.
    */
   readonly reflection?: ReflectionLookup;
+  /**
+   * CSG shading (§7.3.4): draw with this clip-from-object matrix (the one the CSG
+   * library rasterised with), both faces lit two-sided — a subtracted primitive shows
+   * its back faces — and no face culling.
+   */
+  readonly csg?: { readonly clipFromObject: Float32Array };
 }

@@ -76,13 +76,14 @@ export class StandardShader extends Shader {
       pointLights: lights.counts.point,
       spotLights: lights.counts.spot,
       diffuseMap: texture !== null,
-      doubleSided: material.doubleSided,
+      doubleSided: material.doubleSided || options.csg !== undefined,
       output: view.output,
       fragmentDepth: view.fragmentDepth,
       opaque: options.opaque,
       lighting: this.lighting,
       normals: geometry.normals !== undefined || meshes === this.resources.tangentMeshes,
       normalMap: bump !== null,
+      clipFromObject: options.csg !== undefined,
       shadowMap: options.shadow?.kind ?? 'none',
       shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
       reflection: options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none',
@@ -109,6 +110,7 @@ export class StandardShader extends Shader {
     // A mirroring transform (negative determinant) flips the winding of front faces,
     // also a reflected camera's (a mirror pass's view), and the sense of n x t.
     const mirrored = mat4.determinant(item.modelView) < 0;
+    if (options.csg) program.set({ uClipFromObject: options.csg.clipFromObject });
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
     if (bump) {
       program.set({ uBumpStrength: normalMap!.strength, uBitangentSign: mirrored ? -1 : 1 });
@@ -131,7 +133,7 @@ export class StandardShader extends Shader {
       program.set(shadowedLightUniforms(entry, j));
     });
     const { device } = this.resources;
-    const faces = material.doubleSided ? options.faces ?? 'both' : 'front';
+    const faces = material.doubleSided || options.csg ? options.faces ?? 'both' : 'front';
     device.state.push({ cull: { enabled: faces !== 'both', face: faces === 'back' ? 'front' : 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
     try {
       meshes.draw(geometry);

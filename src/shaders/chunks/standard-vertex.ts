@@ -21,6 +21,9 @@ out vec4 vViewTangent;
 uniform mat4 uModelView;
 uniform mat3 uNormalMatrix;
 uniform mat4 uProjection;
+#ifdef CLIP_FROM_OBJECT
+uniform mat4 uClipFromObject;
+#endif
 out vec3 vViewPosition;
 #ifdef USE_NORMALS
 out vec3 vViewNormal;
@@ -40,6 +43,10 @@ void main() {
   // A tangent follows the surface like a position difference: the model-view matrix, not the normal matrix.
   vViewTangent = vec4(mat3(uModelView) * tangent.xyz, tangent.w);
 #endif
+#ifdef CLIP_FROM_OBJECT
+  gl_Position = uClipFromObject * vec4(position.xyz, 1.0);
+#else
   gl_Position = uProjection * view;
+#endif
 }
 `;

@@ -1,0 +1,68 @@
+/**
+ * Which CSG solid a shape belongs to, read from the traversal (§7.4.1): below a CSG
+ * tree the shape is part of the leaf (`CSGPrimitive`) around it; under a
+ * `CSGPartialProduct` it is a primitive of that product on its own.
+ */
+import { CSGComplement, CSGOperation, CSGPrimitive, type CSGOperand } from '../scene/csg.js';
+import { SceneError } from '../scene/errors.js';
+import type { Shape } from '../scene/shape.js';
+import type { ActiveAttribute, Engine } from './engine.js';
+import { PassPlanningError } from './pass-planner.js';
+
+/** A shape's place in the frame's CSG, or undefined for ordinary shapes. */
+export type CSGMembership =
+  | {
+    readonly form: 'tree';
+    /** The outermost CSG node above the shape. */
+    readonly root: CSGOperand;
+    /** Tells instances of a shared CSG tree apart: the ids on the path to its root. */
+    readonly instance: string;
+    readonly leaf: CSGPrimitive;
+  }
+  | {
+    readonly form: 'attributes';
+    /** The product's attribute as the traversal met it (one per instance). */
+    readonly product: ActiveAttribute;
+    readonly operation: 'intersection' | 'subtraction';
+    readonly convexity: number;
+  };
+
+/** The CSG membership of `shape` at the engine's current place; throws for trees nested inside a leaf. */
+export function csgMembership(shape: Shape, engine: Engine): CSGMembership | undefined {
+  const path = engine.path;
+  const rootIndex = path.findIndex((n) => n instanceof CSGOperation || n instanceof CSGPrimitive);
+  if (rootIndex >= 0) {
+    const leafIndex = path.findIndex((n, i) => i >= rootIndex && n instanceof CSGPrimitive);
+    const nested = path.find((n, i) => i > leafIndex && (n instanceof CSGOperation || n instanceof CSGPrimitive));
+    if (nested) {
+      throw new SceneError(`${nested.label()} is inside the CSG leaf ${path[leafIndex]!.label()}: a leaf holds the shapes of one solid; put the tree into the CSG operation above instead`);
+    }
+    if (engine.mono('csg-product')) {
+      throw new SceneError(`${shape.label()} is in the CSG tree ${path[rootIndex]!.label()} and under ${engine.mono('csg-product')!.attribute.label()}: use one form of CSG declaration for a shape`);
+    }
+    return { form: 'tree', root: path[rootIndex] as CSGOperand, instance: path.slice(0, rootIndex + 1).map((n) => n.id).join('/'), leaf: path[leafIndex] as CSGPrimitive };
+  }
+  const product = engine.mono('csg-product');
+  if (!product) return undefined;
+  const complement = engine.mono('csg-complement')?.attribute as CSGComplement | undefined;
+  return { form: 'attributes', product, operation: complement?.operation ?? 'intersection', convexity: complement?.convexity ?? 1 };
+}
+
+/**
+ * Effects that do not yet reach CSG shapes — their techniques draw shapes in passes
+ * the CSG pass does not evaluate (shadow maps, reflected views, highlighting, blended
+ * transparency) — are refused, naming the shape's CSG solid and the effect, rather
+ * than drawing the plain primitives there.
+ */
+export function refuseWithCSG(shape: Shape, engine: Engine): void {
+  const membership = csgMembership(shape, engine);
+  if (!membership) return;
+  const solid = membership.form === 'tree' ? membership.root.label() : membership.product.attribute.label();
+  const material = engine.mono('material')?.attribute as { alpha?: number; label(): string } | undefined;
+  const conflict = engine.poly('shadow-casting')[0] ?? engine.poly('shadowed')[0] ?? engine.poly('mirrored')[0]
+    ?? engine.mono('mirror') ?? engine.mono('silhouette');
+  const what = conflict?.attribute.label() ?? (material && (material.alpha ?? 1) < 1 ? `${material.label()} (alpha < 1, transparent CSG)` : undefined);
+  if (what) {
+    throw new PassPlanningError(`${shape.label()} is part of the CSG solid ${solid} and under ${what}: CSG is evaluated in the camera's shading pass only so far; its shadows, reflections, highlighting and transparency are not built yet`);
+  }
+}

@@ -1,0 +1,234 @@
+/**
+ * CSG in the scene graph (§7.4): the normal form (§7.1) against the tree it came from,
+ * point by point on random trees; rendered CSG trees against the ray tracer's own
+ * evaluation of the *tree* (interval classification along each ray, independent of the
+ * normal form and of the GPU's parity counting); the attribute form against the node
+ * form; bounding-box pruning; and refusals.
+ */
+import assert from 'node:assert/strict';
+import { join } from 'node:path';
+import { after, describe, test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { PerspectiveCamera } from '../src/scene/camera.js';
+import { csgNormalForm } from '../src/scene/csg-normal-form.js';
+import { CSGComplement, CSGIntersection, CSGPartialProduct, CSGPrimitive, CSGSubtraction, CSGUnion, type CSGOperand } from '../src/scene/csg.js';
+import { SceneError } from '../src/scene/errors.js';
+import { box, sphere } from '../src/scene/generators.js';
+import { Group } from '../src/scene/group.js';
+import { DirectionalLight } from '../src/scene/light.js';
+import { Material } from '../src/scene/material.js';
+import { Scene } from '../src/scene/scene.js';
+import { ShadowCasting } from '../src/scene/shadow.js';
+import { Shape } from '../src/scene/shape.js';
+import { Transform } from '../src/scene/transform.js';
+import { loadScene, saveScene } from '../src/scene/scene-file.js';
+import { PassPlanningError } from '../src/techniques/pass-planner.js';
+import { Renderer } from '../src/techniques/renderer.js';
+import { outputDir, writePng } from './helpers/image-compare.js';
+import { csgVisibility, type CsgExpression } from './reference/csg-visibility.js';
+import { compareLabels, formatLabelMismatch } from './reference/metrics.js';
+import { ReferenceRayTracer } from './reference/ray-tracer.js';
+
+/** A small deterministic generator (mulberry32), so every run tests the same trees. */
+function random(seed: number): () => number {
+  let a = seed >>> 0;
+  return () => {
+    a = (a + 0x6d2b79f5) >>> 0;
+    let t = a;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+type Vec3 = [number, number, number];
+interface Solid { leaf: CSGPrimitive; inside: (p: Vec3) => boolean }
+
+/** A sphere or box leaf at a random place, with its exact inside test. */
+function randomSolid(next: () => number, id: number): Solid {
+  const c: Vec3 = [next() * 2 - 1, next() * 2 - 1, next() * 2 - 1];
+  const material = new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: paletteColor(id).map((v) => v / 255) as Vec3 });
+  if (next() < 0.5) {
+    const r = 0.35 + next() * 0.5;
+    const leaf = new CSGPrimitive([Transform.translate(...c), new Shape(sphere({ radius: r, widthSegments: 48, heightSegments: 24 }), { name: `sphere ${id}`, attributes: [material] })], { name: `leaf ${id}` });
+    return { leaf, inside: (p) => Math.hypot(p[0] - c[0], p[1] - c[1], p[2] - c[2]) < r };
+  }
+  const s: Vec3 = [0.5 + next(), 0.5 + next(), 0.5 + next()];
+  const leaf = new CSGPrimitive([Transform.translate(...c), new Shape(box({ width: s[0], height: s[1], depth: s[2] }), { name: `box ${id}`, attributes: [material] })], { name: `leaf ${id}` });
+  return { leaf, inside: (p) => Math.abs(p[0] - c[0]) < s[0] / 2 && Math.abs(p[1] - c[1]) < s[1] / 2 && Math.abs(p[2] - c[2]) < s[2] / 2 };
+}
+
+function randomTree(next: () => number, leaves: Solid[]): CSGOperand {
+  if (leaves.length === 1) return leaves[0]!.leaf;
+  const split = 1 + Math.floor(next() * (leaves.length - 1));
+  const left = randomTree(next, leaves.slice(0, split)), right = randomTree(next, leaves.slice(split));
+  const r = next();
+  return r < 0.34 ? new CSGUnion(left, right) : r < 0.67 ? new CSGIntersection(left, right) : new CSGSubtraction(left, right);
+}
+
+function treeInside(node: CSGOperand, inside: Map<CSGPrimitive, (p: Vec3) => boolean>, p: Vec3): boolean {
+  if (node instanceof CSGPrimitive) return inside.get(node)!(p);
+  const op = node as CSGUnion | CSGIntersection | CSGSubtraction;
+  const a = treeInside(op.left, inside, p), b = treeInside(op.right, inside, p);
+  return op.operator === 'union' ? a || b : op.operator === 'intersection' ? a && b : a && !b;
+}
+
+function paletteColor(id: number): Vec3 {
+  return [40 + 70 * (id % 3), 40 + 70 * (Math.floor(id / 3) % 3), 40 + 70 * (Math.floor(id / 9) % 3)];
+}
+
+describe('normal form (§7.1)', () => {
+  test('on 300 random trees of 2–7 primitives, the union of products contains exactly the points the tree does', () => {
+    const next = random(7);
+    let points = 0, products = 0, worstProducts = 0;
+    for (let t = 0; t < 300; t++) {
+      const solids = Array.from({ length: 2 + Math.floor(next() * 6) }, (_, i) => randomSolid(next, i));
+      const tree = randomTree(next, solids);
+      const inside = new Map(solids.map((s) => [s.leaf, s.inside]));
+      const form = csgNormalForm(tree);
+      products += form.length;
+      worstProducts = Math.max(worstProducts, form.length);
+      for (const product of form) assert.ok(product.some((l) => !l.complemented), 'a product without an uncomplemented primitive is unbounded');
+      for (let k = 0; k < 400; k++) {
+        const p: Vec3 = [next() * 4 - 2, next() * 4 - 2, next() * 4 - 2];
+        const byForm = form.some((product) => product.every((l) => inside.get(l.primitive)!(p) !== l.complemented));
+        assert.equal(byForm, treeInside(tree, inside, p), `tree ${t}, point ${p.join(', ')}`);
+        points++;
+      }
+    }
+    console.log(`normal form: ${points} points in 300 random trees classified alike; ${products} products in all, at most ${worstProducts} for one tree`);
+  });
+
+  test('a CSG operation keeps exactly two operands', () => {
+    const a = new CSGPrimitive([]), b = new CSGPrimitive([]);
+    const u = new CSGUnion(a, b, { name: 'u' });
+    assert.throws(() => u.add(new CSGPrimitive([])), (e: unknown) => e instanceof SceneError && /CSGUnion "u" has exactly two operands/.test(e.message));
+    assert.throws(() => new CSGSubtraction(a, new Group([]) as never), /right: expected a CSGPrimitive or another CSG operation/);
+    const c = new CSGPrimitive([]);
+    u.right = c;
+    assert.deepEqual(u.children, [a, c]);
+  });
+});
+
+describe('rendered CSG trees against the ray-traced tree', () => {
+  const size = 160;
+  const device = createHeadlessDevice(size, size);
+  after(() => device.dispose());
+  const camera = new PerspectiveCamera({ fovY: 0.7, near: 1, far: 30, position: [3.2, 2.6, 5.5], target: [0, 0, 0] });
+
+  function expression(node: CSGOperand, ids: Map<CSGPrimitive, number>): CsgExpression {
+    if (node instanceof CSGPrimitive) return { instance: ids.get(node)! };
+    const op = node as CSGUnion;
+    return { operation: op.operator, operands: [expression(op.left, ids), expression(op.right, ids)] };
+  }
+
+  function decode(pixels: Uint8Array, count: number): Int32Array {
+    return Int32Array.from({ length: size * size }, (_, p) => {
+      let best = -1, bestDistance = 40;
+      for (let i = 0; i < count; i++) {
+        const c = paletteColor(i);
+        const d = Math.hypot(pixels[4 * p]! - c[0], pixels[4 * p + 1]! - c[1], pixels[4 * p + 2]! - c[2]);
+        if (d < bestDistance) { bestDistance = d; best = i; }
+      }
+      return best;
+    });
+  }
+
+  // Random trees, kept when their solid covers at least 1 500 px (a tree of random
+  // intersections is often empty, which proves nothing); the same seeds every run.
+  const cases: { seed: number; solids: Solid[]; tree: CSGOperand; scene: Scene; reference: Int32Array; covered: number }[] = [];
+  for (let seed = 1; cases.length < 6 && seed < 200; seed++) {
+    const next = random(100 + seed);
+    const solids = Array.from({ length: 3 + (seed % 3) }, (_, i) => randomSolid(next, i));
+    const tree = randomTree(next, solids);
+    const scene = new Scene([tree], { background: [0, 0, 0, 1] });
+    const tracer = new ReferenceRayTracer(scene);
+    const ids = new Map<CSGPrimitive, number>();
+    for (const instance of tracer.triangles.instances) ids.set(solids.find((s) => s.leaf.children.includes(instance.shape))!.leaf, instance.id);
+    const reference = csgVisibility(tracer, camera, size, size, expression(tree, ids), { nearCaps: true }).ids;
+    tracer.dispose();
+    const covered = reference.filter((id) => id >= 0).length;
+    if (covered >= 1500) cases.push({ seed, solids, tree, scene, reference, covered });
+  }
+
+  for (const c of cases) {
+    test(`random tree ${c.seed}: id mismatch ≤ 0.5 % of the solid's pixels outside a 1-px band`, () => {
+      const renderer = new Renderer(device);
+      renderer.render(c.scene, camera);
+      const pixels = device.readPixels();
+      const explain = renderer.explain();
+      renderer.dispose();
+      writePng(join(outputDir, 'csg-scene', `tree-${c.seed}.png`), { width: size, height: size, data: pixels });
+      const actual = decode(pixels, c.solids.length);
+      const m = compareLabels(actual, c.reference, size, size, 1);
+      const products = csgNormalForm(c.tree).length;
+      console.log(`tree ${c.seed} (${c.solids.length} primitives, ${products} products): ${formatLabelMismatch('ids', m)}; the solid covers ${c.covered} px; ${explain.split('\n').find((l) => l.startsWith('note: CSG'))}`);
+      assert.match(explain, /csg \[full-shading\] by CSGTechnique/);
+      assert.ok(m.outside.mismatched <= c.covered * 0.005, `${m.outside.mismatched} px differ`);
+    });
+  }
+
+  test('six random trees were found that cover enough of the image', () => {
+    assert.equal(cases.length, 6);
+  });
+
+  test('the attribute form draws what the equivalent tree draws; pruning drops a product whose boxes cannot meet', () => {
+    const mat = (id: number) => new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: paletteColor(id).map((v) => v / 255) as Vec3 });
+    const block = () => new Shape(box({ size: 1.6 }), { name: 'block', attributes: [mat(1)] });
+    const ball = () => new Shape(sphere({ radius: 1, widthSegments: 48, heightSegments: 24 }), { name: 'ball', attributes: [mat(2)] });
+    const attributeForm = new Scene([new CSGPartialProduct(), block(), new Group([Transform.translate(0.5, 0.5, 0.5), new CSGComplement(), ball()])], { background: [0, 0, 0, 1] });
+    const far = new CSGPrimitive([Transform.translate(8, 0, 0), new Shape(box(), { attributes: [mat(3)] })]);
+    const treeForm = new Scene([new CSGUnion(
+      new CSGSubtraction(new CSGPrimitive([block()]), new CSGPrimitive([Transform.translate(0.5, 0.5, 0.5), ball()])),
+      // Intersected with a box far away: this product is empty, and its bounding boxes say so.
+      new CSGIntersection(new CSGPrimitive([ball()]), far),
+    )], { background: [0, 0, 0, 1] });
+    const renderer = new Renderer(device);
+    renderer.render(attributeForm, camera);
+    const a = device.readPixels();
+    renderer.render(treeForm, camera);
+    const b = device.readPixels();
+    const explain = renderer.explain();
+    renderer.dispose();
+    let differ = 0, carved = 0;
+    for (let p = 0; p < size * size; p++) {
+      if (a[4 * p] !== b[4 * p] || a[4 * p + 1] !== b[4 * p + 1] || a[4 * p + 2] !== b[4 * p + 2]) differ++;
+      const c = paletteColor(2);
+      if (Math.abs(a[4 * p]! - c[0]) + Math.abs(a[4 * p + 1]! - c[1]) + Math.abs(a[4 * p + 2]! - c[2]) < 10) carved++;
+    }
+    console.log(`attribute vs node form: ${differ} px differ; the carved ball surface shows at ${carved} px; ${explain.split('\n').find((l) => l.startsWith('note: CSG'))}`);
+    assert.equal(differ, 0);
+    assert.ok(carved > 200, 'the subtraction carved nothing visible');
+    assert.match(explain, /1 solid as 1 partial product \(1 dropped/);
+  });
+
+  test('CSG with effects not built for it is refused by name, and the renderer stays usable', () => {
+    const light = new DirectionalLight({ direction: [0, -1, 0] });
+    const solid = new CSGPrimitive([new ShadowCasting({ light }), new Shape(box(), { name: 'brick' })], { name: 'brick solid' });
+    const renderer = new Renderer(device);
+    assert.throws(() => renderer.render(new Scene([light, solid]), camera),
+      (e: unknown) => e instanceof PassPlanningError && /Shape "brick" is part of the CSG solid CSGPrimitive "brick solid" and under ShadowCasting/.test(e.message));
+    renderer.render(new Scene([light, new CSGPrimitive([new Shape(box(), { attributes: [new Material({ emissive: [1, 1, 1] })] })])]), camera);
+    const pixels = device.readPixels();
+    assert.ok(pixels.some((v, i) => i % 4 === 0 && v > 200), 'the next frame drew nothing');
+    renderer.dispose();
+  });
+});
+
+test('scene file: CSG trees and the attribute form save and load to the same scene', () => {
+  const json = {
+    children: [
+      { type: 'csg-subtraction', name: 'drilled', left: { type: 'csg-primitive', children: [{ type: 'shape', geometry: { type: 'box', size: 2 } }] },
+        right: { type: 'csg-union', left: { type: 'csg-primitive', convexity: 2, children: [{ type: 'shape', geometry: { type: 'torus' } }] },
+          right: { type: 'csg-primitive', children: [{ type: 'transform', translate: [0, 1, 0] }, { type: 'shape', geometry: { type: 'sphere' } }] } } },
+      { type: 'group', children: [{ type: 'csg-partial-product' }, { type: 'shape', geometry: { type: 'box' } }, { type: 'csg-complement', convexity: 1 }, { type: 'shape', geometry: { type: 'sphere' } }] },
+    ],
+  };
+  const first = loadScene(json);
+  const saved = saveScene(first.scene);
+  assert.deepEqual(saveScene(loadScene(JSON.parse(JSON.stringify(saved))).scene), saved);
+  const tree = first.scene.children[0] as CSGSubtraction;
+  assert.ok(tree instanceof CSGSubtraction && tree.right instanceof CSGUnion && (tree.right.left as CSGPrimitive).convexity === 2);
+  assert.equal(csgNormalForm(tree).length, 1, 'a − (b ∪ c) is one product: a ∩ ¬b ∩ ¬c');
+  assert.throws(() => loadScene({ children: [{ type: 'csg-union', left: { type: 'csg-primitive' } }] }), /scene\.children\[0\]\.right: missing/);
+});
