@@ -9,17 +9,18 @@ import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { PerspectiveCamera } from '../src/scene/camera.js';
+import { OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
 import { csgNormalForm } from '../src/scene/csg-normal-form.js';
 import { CSGComplement, CSGIntersection, CSGPartialProduct, CSGPrimitive, CSGSubtraction, CSGUnion, type CSGOperand } from '../src/scene/csg.js';
 import { SceneError } from '../src/scene/errors.js';
-import { box, sphere } from '../src/scene/generators.js';
+import { box, cylinder, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { DirectionalLight } from '../src/scene/light.js';
 import { Material } from '../src/scene/material.js';
 import { Scene } from '../src/scene/scene.js';
-import { ShadowCasting } from '../src/scene/shadow.js';
+import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
+import { Silhouette } from '../src/scene/silhouette.js';
 import { Transform } from '../src/scene/transform.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { PassPlanningError } from '../src/techniques/pass-planner.js';
@@ -204,10 +205,10 @@ describe('rendered CSG trees against the ray-traced tree', () => {
 
   test('CSG with effects not built for it is refused by name, and the renderer stays usable', () => {
     const light = new DirectionalLight({ direction: [0, -1, 0] });
-    const solid = new CSGPrimitive([new ShadowCasting({ light }), new Shape(box(), { name: 'brick' })], { name: 'brick solid' });
+    const solid = new CSGPrimitive([new Silhouette(), new Shape(box(), { name: 'brick' })], { name: 'brick solid' });
     const renderer = new Renderer(device);
     assert.throws(() => renderer.render(new Scene([light, solid]), camera),
-      (e: unknown) => e instanceof PassPlanningError && /Shape "brick" is part of the CSG solid CSGPrimitive "brick solid" and under ShadowCasting/.test(e.message));
+      (e: unknown) => e instanceof PassPlanningError && /Shape "brick" is part of the CSG solid CSGPrimitive "brick solid" and under Silhouette/.test(e.message));
     renderer.render(new Scene([light, new CSGPrimitive([new Shape(box(), { attributes: [new Material({ emissive: [1, 1, 1] })] })])]), camera);
     const pixels = device.readPixels();
     assert.ok(pixels.some((v, i) => i % 4 === 0 && v > 200), 'the next frame drew nothing');
@@ -231,4 +232,88 @@ test('scene file: CSG trees and the attribute form save and load to the same sce
   assert.ok(tree instanceof CSGSubtraction && tree.right instanceof CSGUnion && (tree.right.left as CSGPrimitive).convexity === 2);
   assert.equal(csgNormalForm(tree).length, 1, 'a − (b ∪ c) is one product: a ∩ ¬b ∩ ¬c');
   assert.throws(() => loadScene({ children: [{ type: 'csg-union', left: { type: 'csg-primitive' } }] }), /scene\.children\[0\]\.right: missing/);
+});
+
+describe('CSG casts and receives shadows (§7.4.3)', () => {
+  // A box drilled along the sun's direction (seed Abb. 46: the hole shows in the
+  // shadow). The reference classifies each floor point by marching the exact solid —
+  // inside the box and outside the drill's cylinder — along the ray to the sun.
+  const n = 128;
+  const device = createHeadlessDevice(n, n);
+  after(() => device.dispose());
+  const sun: Vec3 = [0.8, -1, 0];
+  const toSun = ((l) => [-sun[0] / l, -sun[1] / l, -sun[2] / l] as Vec3)(Math.hypot(...sun));
+  const centre: Vec3 = [0, 2.1, 0];
+  const half = 0.6, radius = 0.3;
+  const drillAngle = Math.atan2(0.8, 1);
+  const solidAt = (p: Vec3) => {
+    const q: Vec3 = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
+    if (Math.abs(q[0]) >= half || Math.abs(q[1]) >= half || Math.abs(q[2]) >= half) return false;
+    // Distance from the drill's axis, which runs along the sun's direction through the centre.
+    const along = q[0] * toSun[0] + q[1] * toSun[1] + q[2] * toSun[2];
+    return Math.hypot(q[0] - along * toSun[0], q[1] - along * toSun[1], q[2] - along * toSun[2]) >= radius;
+  };
+  const occluded = (p: Vec3) => {
+    for (let t = 0.5; t < 4; t += 0.004) if (solidAt([p[0] + t * toSun[0], p[1] + t * toSun[1], p[2] + t * toSun[2]])) return true;
+    return false;
+  };
+  // The floor seen straight from above: pixel (i, j) sees (x, 0, z).
+  const extent = 3;
+  const worldOf = (k: number) => -extent + (k + 0.5) * (2 * extent / n);
+
+  for (const merge of [true, false]) {
+    test(`shadow map ${merge ? 'merged into the CSG and main passes' : 'in a light pass'}: the floor's shadow matches the solid's, drill hole included`, () => {
+      const light = new DirectionalLight({ direction: sun, shadow: { technique: 'auto', mapSize: 2048 } });
+      const white = () => new Material({ diffuse: [1, 1, 1], specular: [0, 0, 0] });
+      const drilled = new CSGSubtraction(
+        new CSGPrimitive([new Shape(box({ size: 2 * half }), { name: 'block', attributes: [white()] })]),
+        new CSGPrimitive([Transform.rotate(drillAngle, [0, 0, 1]), new Shape(cylinder({ radius, height: 3, radialSegments: 96 }), { name: 'drill', attributes: [white()] })]),
+        { name: 'drilled block' },
+      );
+      const scene = new Scene([
+        light,
+        new Group([new Shadowed({ light }), Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 2 * extent, height: 2 * extent }), { name: 'floor', attributes: [white()] })]),
+        new Group([Transform.translate(...centre), new ShadowCasting({ light }), new Shadowed({ light }), drilled]),
+      ], { background: [0, 0, 0, 1] });
+      const top = new OrthographicCamera({ left: -extent, right: extent, bottom: -extent, top: extent, near: 1, far: 20, position: [0, 10, 0], target: [0, 0, 0], up: [0, 0, -1] });
+      const renderer = new Renderer(device, { mergeShadowLookups: merge });
+      renderer.render(scene, top);
+      const pixels = device.readPixels();
+      const explain = renderer.explain();
+      renderer.dispose();
+      writePng(join(outputDir, 'csg-scene', `shadow-${merge ? 'merged' : 'separate'}.png`), { width: n, height: n, data: pixels });
+      // GL rows run bottom to top; with up = -z the bottom row sees z = +extent.
+      const expected = new Int8Array(n * n), actual = new Int8Array(n * n);
+      for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) {
+        const x = worldOf(i), z = -worldOf(j);
+        const p = j * n + i;
+        // Where the camera sees the solid itself, the floor is hidden: -1 for both.
+        let seesSolid = false;
+        for (let y = centre[1] - half; y < centre[1] + half && !seesSolid; y += 0.004) seesSolid = solidAt([x, y, z]);
+        expected[p] = seesSolid ? -1 : occluded([x, 0, z]) ? 1 : 0;
+        actual[p] = seesSolid ? -1 : pixels[4 * p]! < 60 ? 1 : 0;
+      }
+      const m = compareLabels(Int32Array.from(actual), Int32Array.from(expected), n, n, 2);
+      const shadowed = expected.filter((v) => v === 1).length;
+      let hole = 0;
+      for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) if (expected[j * n + i] === 0 && worldOf(i) > 1.6 && worldOf(i) < 2.6 && Math.abs(worldOf(j)) < 0.2) hole++;
+      console.log(`CSG shadow (${merge ? 'merged' : 'light pass'}): ${formatLabelMismatch('shadow mask', m)}; ${shadowed} shadowed floor px, ${hole} lit px of the drill hole inside the shadow`);
+      assert.match(explain, /shadow-map:DirectionalLight/);
+      assert.ok(shadowed > 600 && hole > 10, 'the scene proves little: too little shadow or no hole in it');
+      assert.ok(m.outside.mismatched <= shadowed * 0.01, `${m.outside.mismatched} floor px classified differently outside the 2-px band`);
+    });
+  }
+
+  test('CSG casters refuse shadow volumes by name (§3.8.2); auto takes a shadow map', () => {
+    const light = new DirectionalLight({ name: 'sun', direction: sun, shadow: { technique: 'shadow-volume' } });
+    const floor = new Group([new Shadowed({ light }), Transform.translate(0, -1, 0), new Shape(box({ width: 6, height: 0.2, depth: 6 }))]);
+    const scene = new Scene([light, floor, new Group([new ShadowCasting({ light }), new CSGPrimitive([new Shape(box(), { name: 'brick' })], { name: 'brick solid' })])]);
+    const renderer = new Renderer(device);
+    const camera = new PerspectiveCamera({ position: [3, 3, 3], target: [0, 0, 0] });
+    assert.throws(() => renderer.render(scene, camera), /DirectionalLight "sun" asks for shadow volumes, but caster Shape "brick" is part of the CSG solid CSGPrimitive "brick solid"/);
+    light.shadow = { technique: 'auto' };
+    renderer.render(scene, camera);
+    assert.match(renderer.explain(), /auto: shadow map because caster Shape "brick" is part of the CSG solid/);
+    renderer.dispose();
+  });
 });

@@ -2,36 +2,23 @@
  * CSG in the scene graph (§7.4.2): the shapes of CSG trees and partial products are
  * drawn by image-based CSG, not as themselves. One pass, planned before the main pass,
  * collects them during its traversal (the analysis pass of the seed's CSGShader), then
- * per solid normalises the tree into partial products (§7.1), drops products and
- * subtrahends whose world bounding boxes cannot meet (§7.2.3), and per product lets
- * `renderCSG` lay down its depth and shades its primitives with depth test EQUAL — with
- * the surface shading each primitive is under, so CSG looks bump-mapped or toon-shaded
- * as its shapes declare (§7.4.4). Everything else in the frame then depth-tests against
- * the CSG as against any opaque geometry. Every other pass leaves CSG shapes out.
+ * per product lets `renderCSG` lay down its depth and shades its primitives with depth
+ * test EQUAL — with the surface shading each primitive is under, so CSG looks
+ * bump-mapped or toon-shaded as its shapes declare (§7.4.4), and with the shadows it
+ * receives. Everything else in the frame then depth-tests against the CSG as against
+ * any opaque geometry. Light passes draw CSG shapes with depth EQUAL too (the CSG depth
+ * is in the buffer by then), and shadow-map passes evaluate the solids from the light
+ * themselves; every other pass leaves CSG shapes out (§7.4.3).
  */
-import { mat4, vec3 } from 'gl-matrix';
-import { renderCSG, shadeCSG, type CSGReport, type Primitive } from '../csg/index.js';
-import { csgNormalForm } from '../scene/csg-normal-form.js';
-import type { CSGPrimitive } from '../scene/csg.js';
+import { renderCSG, shadeCSG, type CSGReport } from '../csg/index.js';
 import type { Shape } from '../scene/shape.js';
-import { PassPlanningError } from './pass-planner.js';
-import { csgMembership, type CSGMembership } from './csg-membership.js';
+import { csgMembership } from './csg-membership.js';
+import { clipFromObject, csgPrimitive, CSGSolids } from './csg-solids.js';
 import type { DrawItem } from './draw-item.js';
-import type { ActiveAttribute, Engine } from './engine.js';
+import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
 import { color, depth, stencil, type PassResource } from './pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
-
-/** A primitive's draw items with the clip-from-object matrix both the CSG and the shading pass use. */
-interface PrimitiveItems {
-  readonly items: readonly { readonly item: DrawItem; readonly clipFromObject: Float32Array }[];
-  readonly operation: 'intersection' | 'subtraction';
-  readonly convexity: number;
-  readonly label: string;
-}
-
-/** A world-space axis-aligned box. */
-interface Box { min: [number, number, number]; max: [number, number, number] }
 
 /** What the CSG pass did, for `explain()`. */
 export interface CSGFrameSummary {
@@ -43,10 +30,9 @@ export interface CSGFrameSummary {
 
 const PASS = 'csg';
 
-/** Evaluates the frame's CSG solids. */
+/** Evaluates the frame's CSG solids in the camera's view. */
 export class CSGTechnique extends Technique {
-  private readonly trees = new Map<string, { root: CSGMembership & { form: 'tree' }; leaves: Map<CSGPrimitive, DrawItem[]> }>();
-  private readonly products = new Map<ActiveAttribute, { membership: CSGMembership & { form: 'attributes' }; item: DrawItem }[]>();
+  private readonly solids = new CSGSolids<DrawItem>();
   private summary: CSGFrameSummary = { solids: 0, products: 0, pruned: 0, algorithms: new Map() };
 
   constructor(private readonly services: FrameServices, private readonly shapes: number, private readonly reads: readonly PassResource[]) {
@@ -72,23 +58,15 @@ export class CSGTechnique extends Technique {
     });
   }
 
-  /** CSG shapes are collected in the CSG pass and left out of every pass (they are not themselves). */
+  /**
+   * CSG shapes are collected in the CSG pass; light passes and shadow-map passes draw
+   * them in their own way; every other pass leaves them out (they are not themselves).
+   */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     const membership = csgMembership(shape, engine);
-    if (pass.name !== PASS) return membership === undefined;
+    if (pass.name !== PASS) return membership === undefined || pass.type === 'single-light' || pass.type === 'geometry-only';
     if (!membership) return false;
-    const item = this.services.items.collect(shape, engine);
-    if (membership.form === 'tree') {
-      let tree = this.trees.get(membership.instance);
-      if (!tree) this.trees.set(membership.instance, (tree = { root: membership, leaves: new Map() }));
-      const list = tree.leaves.get(membership.leaf) ?? [];
-      list.push(item);
-      tree.leaves.set(membership.leaf, list);
-    } else {
-      const list = this.products.get(membership.product) ?? [];
-      list.push({ membership, item });
-      this.products.set(membership.product, list);
-    }
+    this.solids.add(membership, { shape, worldMatrix: engine.worldMatrix, value: this.services.items.collect(shape, engine) });
     return false;
   }
 
@@ -100,103 +78,26 @@ export class CSGTechnique extends Technique {
   /** After the traversal: every solid's products, rendered and shaded. */
   override finishPass(pass: ActivePass): void {
     if (pass.name !== PASS) return;
+    const { device } = this.services.resources;
+    const { view, claimedLights } = this.services;
     const algorithms = new Map<CSGReport['algorithm'], number>();
-    let products = 0, pruned = 0;
-    const solids: PrimitiveItems[][][] = [];
-    for (const { root, leaves } of this.trees.values()) {
-      solids.push(csgNormalForm(root.root).map((product) => product.flatMap((literal): PrimitiveItems[] => {
-        const items = leaves.get(literal.primitive) ?? [];
-        return [{ items: items.map((item) => this.withClip(item)), operation: literal.complemented ? 'subtraction' : 'intersection', convexity: literal.primitive.convexity, label: literal.primitive.label() }];
-      })));
-    }
-    for (const entries of this.products.values()) {
-      solids.push([entries.map(({ membership, item }) => ({ items: [this.withClip(item)], operation: membership.operation, convexity: membership.convexity, label: item.shape.label() }))]);
-    }
-    for (const solid of solids) {
-      for (const product of solid) {
-        const kept = prune(product);
-        if (!kept) { pruned++; continue; }
-        products++;
-        const report = renderCSG(this.services.resources.device, kept.map((p) => this.primitive(p)));
-        algorithms.set(report.algorithm, (algorithms.get(report.algorithm) ?? 0) + 1);
-        shadeCSG(this.services.resources.device, () => {
-          for (const p of kept) for (const { item, clipFromObject } of p.items) this.services.shade(item, pass, { opaque: true, csg: { clipFromObject } });
-        });
-        pass.noteDrawn(kept.reduce((n, p) => n + p.items.length, 0));
-      }
-    }
-    this.summary = { solids: solids.length, products, pruned, algorithms };
-    this.trees.clear();
-    this.products.clear();
-  }
-
-  private withClip(item: DrawItem): { item: DrawItem; clipFromObject: Float32Array } {
-    const projection = Float64Array.from(this.services.view.projection) as unknown as mat4;
-    return { item, clipFromObject: Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, projection, item.modelView)) };
-  }
-
-  private primitive(p: PrimitiveItems): Primitive {
-    const [first] = p.items;
-    // One primitive is drawn with one transform: its shapes must share their placement.
-    if (p.items.some(({ item }) => !mat4.exactEquals(item.worldMatrix, first!.item.worldMatrix))) {
-      throw new PassPlanningError(`the shapes of ${p.label} have different transforms; a CSG leaf is drawn with one: put the transforms outside the CSGPrimitive`);
-    }
-    const boxes = p.items.map(({ item }) => item.shape.geometry.bounds);
-    const { resources } = this.services;
-    return {
-      operation: p.operation, convexity: p.convexity, transform: first!.clipFromObject,
-      bounds: {
-        min: [Math.min(...boxes.map((b) => b.min[0])), Math.min(...boxes.map((b) => b.min[1])), Math.min(...boxes.map((b) => b.min[2]))],
-        max: [Math.max(...boxes.map((b) => b.max[0])), Math.max(...boxes.map((b) => b.max[1])), Math.max(...boxes.map((b) => b.max[2]))],
-      },
-      draw: () => {
-        for (const { item } of p.items) {
-          resources.meshes.draw(item.shape.geometry);
-          resources.countDraw(item.shape.geometry.triangleCount);
+    const { solids, products, dropped } = this.solids.take();
+    for (const product of products) {
+      const clip = new Map<DrawItem, Float32Array>();
+      for (const p of product) for (const { value } of p.entries) clip.set(value, clipFromObject(view, value));
+      const report = renderCSG(device, product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, this.services.resources)));
+      algorithms.set(report.algorithm, (algorithms.get(report.algorithm) ?? 0) + 1);
+      shadeCSG(device, () => {
+        for (const p of product) {
+          for (const { value: item } of p.entries) {
+            const merged = this.services.mergedShadowsOf(item);
+            // As the main pass: lights that light passes add are left out here.
+            this.services.shade(item, pass, { opaque: true, csg: { clipFromObject: clip.get(item)! }, excludedLights: claimedLights, ...(merged ? { shadowedLights: merged } : {}) });
+          }
         }
-      },
-    };
-  }
-}
-
-/**
- * §7.2.3 on world bounding boxes: a product whose intersected primitives' boxes do not
- * overlap is empty, and a subtracted primitive outside that overlap carves nothing.
- * A leaf with no shapes in this frame (a Switch hid them) is the empty solid.
- */
-function prune(product: readonly PrimitiveItems[]): PrimitiveItems[] | null {
-  const intersected = product.filter((p) => p.operation === 'intersection');
-  if (intersected.some((p) => p.items.length === 0)) return null;
-  let overlap: Box | null = null;
-  for (const p of intersected) {
-    const box = worldBox(p);
-    overlap = overlap ? intersect(overlap, box) : box;
-    if (!overlap) return null;
-  }
-  if (!overlap) return null;
-  const within = overlap;
-  return [...intersected, ...product.filter((p) => p.operation === 'subtraction' && p.items.length > 0 && intersect(within, worldBox(p)) !== null)];
-}
-
-function worldBox(p: PrimitiveItems): Box {
-  const box: Box = { min: [Infinity, Infinity, Infinity], max: [-Infinity, -Infinity, -Infinity] };
-  const corner = vec3.create();
-  for (const { item } of p.items) {
-    const { min, max } = item.shape.geometry.bounds;
-    for (let c = 0; c < 8; c++) {
-      vec3.set(corner, c & 1 ? max[0] : min[0], c & 2 ? max[1] : min[1], c & 4 ? max[2] : min[2]);
-      vec3.transformMat4(corner, corner, item.worldMatrix);
-      for (let a = 0; a < 3; a++) {
-        box.min[a] = Math.min(box.min[a]!, corner[a]!);
-        box.max[a] = Math.max(box.max[a]!, corner[a]!);
-      }
+      });
+      pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
     }
+    this.summary = { solids, products: products.length, pruned: dropped, algorithms };
   }
-  return box;
-}
-
-function intersect(a: Box, b: Box): Box | null {
-  const min: [number, number, number] = [Math.max(a.min[0], b.min[0]), Math.max(a.min[1], b.min[1]), Math.max(a.min[2], b.min[2])];
-  const max: [number, number, number] = [Math.min(a.max[0], b.max[0]), Math.min(a.max[1], b.max[1]), Math.min(a.max[2], b.max[2])];
-  return min.every((v, i) => v <= max[i]!) ? { min, max } : null;
 }

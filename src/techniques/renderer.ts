@@ -55,6 +55,7 @@ import { PassPlanningError } from './pass-planner.js';
 import { BumpShader } from './bump-shader.js';
 import { CSGTechnique } from './csg-technique.js';
 import { csgMembership, refuseWithCSG } from './csg-membership.js';
+import { clipFromObject } from './csg-solids.js';
 import { ToonShader } from './toon-shader.js';
 import { TransparencyTechnique } from './transparency-technique.js';
 
@@ -428,7 +429,9 @@ export class Renderer {
     } else if (pass.type === 'single-light' && pass.declaration.light) {
       const light = pass.declaration.light;
       const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
-      services.shade(item, pass, { opaque, singleLight: light, ...(shadow ? { shadow } : {}), ...(reflection ? { reflection } : {}) });
+      // A CSG shape's surface is in the depth buffer already: drawn as the CSG pass drew it, depth EQUAL keeps just that.
+      const csg = csgMembership(shape, engine) ? { clipFromObject: clipFromObject(passView ?? services.view, item) } : undefined;
+      services.shade(item, pass, { opaque, singleLight: light, ...(shadow ? { shadow } : {}), ...(reflection ? { reflection } : {}), ...(csg ? { csg } : {}) });
     } else {
       throw new TypeError(`${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`);
     }

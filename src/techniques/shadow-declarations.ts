@@ -5,6 +5,7 @@
  * from the casters; the renderer creates a shadow technique only for a light that has
  * both (a light without casters shadows nothing, one without receivers shows nothing).
  */
+import { csgMembership } from './csg-membership.js';
 import { mat4, type ReadonlyMat4 } from 'gl-matrix';
 import { InvalidValueError } from '../scene/errors.js';
 import type { PlacedLight } from '../scene/light.js';
@@ -20,6 +21,8 @@ export interface ShadowParticipant {
   readonly worldMatrix: ReadonlyMat4;
   /** World-space bounds of the instance. */
   readonly bounds: Bounds;
+  /** The CSG solid the shape is part of, if it is (its label): it casts as part of the solid. */
+  readonly csg?: string;
 }
 
 /** One light's shadow as the scene declares it. */
@@ -55,7 +58,9 @@ export class ShadowDeclarations {
     const shadowed = engine.poly('shadowed');
     if (casting.length === 0 && shadowed.length === 0) return;
     const worldMatrix = Float64Array.from(engine.worldMatrix) as unknown as mat4;
-    const participant: ShadowParticipant = { shape, worldMatrix, bounds: transformBounds(shape.geometry.bounds, worldMatrix) };
+    const membership = csgMembership(shape, engine);
+    const csg = membership && (membership.form === 'tree' ? membership.root.label() : membership.product.attribute.label());
+    const participant: ShadowParticipant = { shape, worldMatrix, bounds: transformBounds(shape.geometry.bounds, worldMatrix), ...(csg ? { csg } : {}) };
     for (const [entries, role] of [[casting, 'casters'], [shadowed, 'receivers']] as const) {
       for (const entry of entries) {
         const light = (entry.attribute as ShadowRole).light;

@@ -13,6 +13,9 @@
  * lookup darkens a point in the hard shadow by how deep inside it lies relative to
  * the penumbra an area light of `lightSize` would cast there.
  */
+import { renderCSG } from '../csg/index.js';
+import { csgMembership } from './csg-membership.js';
+import { csgPrimitive, CSGSolids } from './csg-solids.js';
 import { mat3, mat4, vec3 } from 'gl-matrix';
 import { cubeFaces, CubeDepthTarget } from '../gl/cube-depth-target.js';
 import type { Light } from '../scene/light.js';
@@ -45,6 +48,8 @@ export class ShadowMapTechnique extends Technique {
   private pushed = false;
 
   private widthPass = '';
+  /** CSG casters met in the current map pass. */
+  private readonly csg = new CSGSolids<null>();
 
   private readonly soft: boolean;
   private readonly merged: boolean;
@@ -98,7 +103,7 @@ export class ShadowMapTechnique extends Technique {
       kind, mapSize, slopeBias, ...(frustum.kind === 'cube' ? [...frustum.position, frustum.near, frustum.far] : [...frustum.view, ...frustum.projection]),
       ...casters.flatMap((c) => [c.shape.geometry, c.shape.geometry.version, ...c.worldMatrix]),
     ];
-    const acquired = this.services.resources.shadowMaps.acquire(light, kind, mapSize, this.signature);
+    const acquired = this.services.resources.shadowMaps.acquire(light, kind, mapSize, this.signature, casters.some((c) => c.csg));
     this.storage = acquired.storage;
     this.current = acquired.current;
     if (this.merged) {
@@ -205,6 +210,12 @@ export class ShadowMapTechnique extends Technique {
     if (face === undefined) return false;
     const { resources } = this.services;
     const frustum = this.frustum!;
+    const membership = csgMembership(shape, engine);
+    if (membership) {
+      // Part of a CSG solid: drawn as the solid when the pass ends.
+      this.csg.add(membership, { shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4, value: null });
+      return true;
+    }
     const soft = this.storage instanceof SoftShadowStorage;
     const program = resources.programs.get(shadowDepthProgramKey(soft), () => composeShadowDepthProgram(soft));
     program.use();
@@ -223,16 +234,27 @@ export class ShadowMapTechnique extends Technique {
 
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
+    const face = this.mapPasses.get(pass.name);
+    if (face !== undefined && this.pushed && !this.csg.empty) this.drawCSG(face);
     if (!this.pushed) return;
     this.pushed = false;
     const { device } = this.services.resources;
     device.state.pop();
-    const face = this.mapPasses.get(pass.name);
     if (face === undefined || !this.restore) return;
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, this.restore.framebuffer);
     device.gl.clearDepth(this.restore.clearDepth);
     this.restore = null;
     if (face === this.mapPasses.size - 1) this.services.resources.shadowMaps.rendered(this.shadow.light, this.signature);
+  }
+
+  /** The CSG casters of a map pass, as solids seen from the light (§7.4.3): their depth is the map's. */
+  private drawCSG(face: number): void {
+    const { resources } = this.services;
+    const frustum = this.frustum!;
+    const view = frustum.kind === 'cube' ? frustum.faceViews[face]! : frustum.view;
+    for (const product of this.csg.take().products) {
+      renderCSG(resources.device, product.map((p) => csgPrimitive(p, Float32Array.from(lightModelViewProjection(frustum, view, p.entries[0]!.worldMatrix)), resources)));
+    }
   }
 
   private lookup(frustum: LightFrustum, tapsPerSide: number): ShadowMapLookup {

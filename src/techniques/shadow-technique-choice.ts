@@ -38,6 +38,11 @@ export const AUTO_VOLUME_TRIANGLE_LIMIT = 20000;
 export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, stencilBits: number, mirrors: readonly { readonly shape: Shape; readonly attribute: Attribute }[] = []): ShadowChoice {
   const { light, casters } = shadow;
   const requested = light.shadow.technique;
+  const csg = casters.find((c) => c.csg);
+  const cube = light instanceof PointLight && !(light instanceof SpotLight);
+  if (csg && (cube || requested === 'soft-shadow-map')) {
+    throw new ShadowTechniqueError(`${light.label()} would cast the shadow of the CSG solid ${csg.csg} (${csg.shape.label()}) ${cube ? 'into a point light\'s cube map' : 'as a soft shadow'}, which is not built for CSG yet; use a directional or spot light with technique "shadow-map" or "auto"`);
+  }
   if (requested === 'shadow-map') return { technique: 'shadow-map', why: 'shadow-map requested by its shadow settings' };
   if (requested === 'soft-shadow-map') {
     return light instanceof PointLight && !(light instanceof SpotLight)
@@ -45,7 +50,9 @@ export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, ste
       : { technique: 'soft-shadow-map', why: 'soft-shadow-map requested by its shadow settings' };
   }
   const open = casters.find((c) => !c.shape.geometry.topology().closed);
-  const problem = open
+  const problem = csg
+    ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry (§3.8.2)`
+    : open
     ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`
     : camera.orthographic
       ? `${camera.label()} is orthographic, and shadow volumes need a perspective projection with an infinite far plane`
