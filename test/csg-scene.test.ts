@@ -16,6 +16,7 @@ import { SceneError } from '../src/scene/errors.js';
 import { box, cylinder, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { DirectionalLight } from '../src/scene/light.js';
+import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import { Material } from '../src/scene/material.js';
 import { Scene } from '../src/scene/scene.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
@@ -26,7 +27,8 @@ import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { PassPlanningError } from '../src/techniques/pass-planner.js';
 import { Renderer } from '../src/techniques/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
-import { csgVisibility, type CsgExpression } from './reference/csg-visibility.js';
+import { csgRayEntry, csgVisibility, type CsgExpression } from './reference/csg-visibility.js';
+import { CameraRays } from './reference/camera-rays.js';
 import { compareLabels, formatLabelMismatch } from './reference/metrics.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 
@@ -316,4 +318,74 @@ describe('CSG casts and receives shadows (§7.4.3)', () => {
     assert.match(renderer.explain(), /auto: shadow map because caster Shape "brick" is part of the CSG solid/);
     renderer.dispose();
   });
+});
+
+describe('CSG in mirrors (§7.4.3): stencil mirrors need the solid drawn apart', () => {
+  // A drilled, carved block Mirrored in a wall mirror, seen past its side. The reference
+  // follows each mirror pixel's reflected ray into the CSG tree (interval classification).
+  const n = 160;
+  const device = createHeadlessDevice(n, n);
+  after(() => device.dispose());
+  const camera = new PerspectiveCamera({ fovY: 0.6, near: 0.1, far: 40, position: [2.2, 1.5, 2.6], target: [-0.9, 1.2, -2] });
+  const flat = (id: number) => new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: paletteColor(id).map((v) => v / 255) as Vec3 });
+  const background = [0.02, 0.02, 0.02, 1] as const;
+
+  for (const technique of ['stencil', 'texture'] as const) {
+    test(`${technique} mirror: the reflected solid's ids match the ray-traced tree within 0.5 % outside a 1-px band`, () => {
+      const mirror = new PlanarMirror({ brightness: 1, technique });
+      const block = new CSGPrimitive([new Shape(box({ size: 1.2 }), { name: 'block', attributes: [flat(1)] })]);
+      const ball = new CSGPrimitive([Transform.translate(0.45, 0.45, 0.45), new Shape(sphere({ radius: 0.6, widthSegments: 64, heightSegments: 32 }), { name: 'ball', attributes: [flat(2)] })]);
+      const drill = new CSGPrimitive([Transform.rotate(Math.PI / 2, [1, 0, 0]), new Shape(cylinder({ radius: 0.28, height: 2, radialSegments: 64 }), { name: 'drill', attributes: [flat(3)] })]);
+      const solid = new CSGSubtraction(new CSGSubtraction(block, ball), drill);
+      const scene = new Scene([
+        new Mirrored({ mirror }),
+        new Group([Transform.translate(-1.1, 1.1, -1), Transform.rotate(0.5, [0, 1, 0]), solid]),
+        new Group([Transform.translate(0, 1.5, -2), mirror, new Shape(plane({ width: 6, height: 3 }), { name: 'mirror', attributes: [flat(0)] })]),
+      ], { background: [...background] });
+      const tracer = new ReferenceRayTracer(scene);
+      const idOf = (name: string) => tracer.triangles.instances.find((i) => i.shape.name === name)!.id;
+      const tree: CsgExpression = { operation: 'subtraction', operands: [{ operation: 'subtraction', operands: [{ instance: idOf('block') }, { instance: idOf('ball') }] }, { instance: idOf('drill') }] };
+      const paletteOf = new Map([[idOf('block'), 1], [idOf('ball'), 2], [idOf('drill'), 3]]);
+      const mirrorId = idOf('mirror');
+      const rays = new CameraRays(camera, n, n);
+      const reference = new Int32Array(n * n).fill(-2);
+      let region = 0;
+      for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) {
+        const ray = rays.pixel(i, j);
+        const direct = tracer.traceFirst(ray.origin, ray.direction, { accept: (k) => k === mirrorId });
+        const solidHit = csgRayEntry(tracer, tree, ray.origin, ray.direction);
+        if (!direct || (solidHit && solidHit.distance < direct.distance)) continue;
+        const d = ray.direction, nrm = direct.faceNormal;
+        const k = 2 * (d[0] * nrm[0] + d[1] * nrm[1] + d[2] * nrm[2]);
+        const reflected: Vec3 = [d[0] - k * nrm[0], d[1] - k * nrm[1], d[2] - k * nrm[2]];
+        const seen = csgRayEntry(tracer, tree, direct.point as Vec3, reflected);
+        reference[j * n + i] = seen ? paletteOf.get(seen.instance)! : -1;
+        region++;
+      }
+      tracer.dispose();
+      const renderer = new Renderer(device);
+      renderer.render(scene, camera);
+      const pixels = device.readPixels();
+      const explain = renderer.explain();
+      renderer.dispose();
+      writePng(join(outputDir, 'csg-scene', `mirror-${technique}.png`), { width: n, height: n, data: pixels });
+      const actual = Int32Array.from({ length: n * n }, (_, p) => {
+        if (reference[p] === -2) return -2;
+        let best = -1, bestDistance = Math.hypot(pixels[4 * p]! - background[0] * 255, pixels[4 * p + 1]! - background[1] * 255, pixels[4 * p + 2]! - background[2] * 255);
+        for (const id of [1, 2, 3]) {
+          const c = paletteColor(id);
+          const dist = Math.hypot(pixels[4 * p]! - c[0], pixels[4 * p + 1]! - c[1], pixels[4 * p + 2]! - c[2]);
+          if (dist < bestDistance) { bestDistance = dist; best = id; }
+        }
+        return best;
+      });
+      const m = compareLabels(actual, reference, n, n, 1);
+      const solidInMirror = reference.filter((v) => v > 0).length;
+      const carved = reference.filter((v) => v === 2 || v === 3).length;
+      console.log(`${technique} mirror: ${formatLabelMismatch('mirror ids', m)}; ${region} mirror px, the solid shows at ${solidInMirror} (carved surfaces at ${carved})`);
+      assert.match(explain, /CSGTechnique for CSG in reflections/);
+      assert.ok(solidInMirror > 1500 && carved > 150, 'the reflection shows too little of the solid');
+      assert.ok(m.outside.mismatched <= region * 0.005, `${m.outside.mismatched} mirror px differ`);
+    });
+  }
 });

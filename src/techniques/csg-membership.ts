@@ -50,8 +50,8 @@ export function csgMembership(shape: Shape, engine: Engine): CSGMembership | und
 
 /**
  * Effects that do not yet reach CSG shapes — their techniques draw shapes in passes
- * the CSG pass does not evaluate (reflected views, highlighting, blended transparency)
- * — are refused, naming the shape's CSG solid and the effect, rather
+ * the CSG pass does not evaluate (highlighting, blended transparency), and CSG shapes
+ * that would be mirrors themselves — are refused, naming the shape's CSG solid and the effect, rather
  * than drawing the plain primitives there.
  */
 export function refuseWithCSG(shape: Shape, engine: Engine): void {
@@ -59,9 +59,9 @@ export function refuseWithCSG(shape: Shape, engine: Engine): void {
   if (!membership) return;
   const solid = membership.form === 'tree' ? membership.root.label() : membership.product.attribute.label();
   const material = engine.mono('material')?.attribute as { alpha?: number; label(): string } | undefined;
-  const conflict = engine.poly('mirrored')[0] ?? engine.mono('mirror') ?? engine.mono('silhouette');
+  const conflict = engine.mono('mirror') ?? engine.mono('silhouette');
   const what = conflict?.attribute.label() ?? (material && (material.alpha ?? 1) < 1 ? `${material.label()} (alpha < 1, transparent CSG)` : undefined);
   if (what) {
-    throw new PassPlanningError(`${shape.label()} is part of the CSG solid ${solid} and under ${what}: CSG is evaluated in the camera's view and in shadow maps so far; its reflections, highlighting and transparency are not built yet`);
+    throw new PassPlanningError(`${shape.label()} is part of the CSG solid ${solid} and under ${what}: CSG is evaluated in the camera's view, shadow maps and reflections so far; CSG mirrors, highlighting and transparency are not built yet`);
   }
 }

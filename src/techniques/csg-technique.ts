@@ -10,13 +10,17 @@
  * is in the buffer by then), and shadow-map passes evaluate the solids from the light
  * themselves; every other pass leaves CSG shapes out (§7.4.3).
  */
+import { mat4 } from 'gl-matrix';
 import { renderCSG, shadeCSG, type CSGReport } from '../csg/index.js';
+import { composeDepthCompositeProgram, depthCompositeProgramKey } from '../shaders/depth-composite-program.js';
 import type { Shape } from '../scene/shape.js';
 import { csgMembership } from './csg-membership.js';
-import { clipFromObject, csgPrimitive, CSGSolids } from './csg-solids.js';
+import { clipFromObject, csgPrimitive, CSGSolids, type CSGPrimitiveGroup } from './csg-solids.js';
+import type { Light } from '../scene/light.js';
 import type { DrawItem } from './draw-item.js';
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
+import type { PassView } from './pass-view.js';
 import { color, depth, stencil, type PassResource } from './pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
 
@@ -78,26 +82,123 @@ export class CSGTechnique extends Technique {
   /** After the traversal: every solid's products, rendered and shaded. */
   override finishPass(pass: ActivePass): void {
     if (pass.name !== PASS) return;
-    const { device } = this.services.resources;
-    const { view, claimedLights } = this.services;
     const algorithms = new Map<CSGReport['algorithm'], number>();
     const { solids, products, dropped } = this.solids.take();
-    for (const product of products) {
-      const clip = new Map<DrawItem, Float32Array>();
-      for (const p of product) for (const { value } of p.entries) clip.set(value, clipFromObject(view, value));
-      const report = renderCSG(device, product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, this.services.resources)));
-      algorithms.set(report.algorithm, (algorithms.get(report.algorithm) ?? 0) + 1);
-      shadeCSG(device, () => {
-        for (const p of product) {
-          for (const { value: item } of p.entries) {
-            const merged = this.services.mergedShadowsOf(item);
-            // As the main pass: lights that light passes add are left out here.
-            this.services.shade(item, pass, { opaque: true, csg: { clipFromObject: clip.get(item)! }, excludedLights: claimedLights, ...(merged ? { shadowedLights: merged } : {}) });
-          }
-        }
-      });
-      pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
-    }
+    // As the main pass: lights that light passes add are left out here.
+    drawProducts(this.services, pass, this.services.view, products, algorithms, this.services.claimedLights);
     this.summary = { solids, products: products.length, pruned: dropped, algorithms };
+  }
+}
+
+/**
+ * CSG in reflected views (§7.4.3): joins every pass that renders a reflection (stencil
+ * and texture mirrors, cube faces) and draws the Mirrored CSG solids there at the
+ * pass's end. The CSG library counts in the stencil, where stencil mirrors keep their
+ * regions — the resource conflict the dissertation left open — so the solids are drawn
+ * apart, into an offscreen target of their own, and copied in with their depth under
+ * the pass's own stencil and depth tests.
+ */
+export class CSGReflectionTechnique extends Technique {
+  private readonly solids = new Map<string, CSGSolids<DrawItem>>();
+
+  constructor(private readonly services: FrameServices) {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'CSGTechnique for CSG in reflections';
+  }
+
+  /** @inheritdoc */
+  override start(frame: TechniqueFrame): void {
+    for (const name of this.services.reflectionPasses) {
+      frame.joinPass(name);
+      this.solids.set(name, new CSGSolids());
+    }
+  }
+
+  /** CSG shapes Mirrored in a reflected view are collected there (the owner's filter has let them through). */
+  override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const solids = this.solids.get(pass.name);
+    const membership = solids && pass.declaration.view ? csgMembership(shape, engine) : undefined;
+    if (!membership) return true;
+    solids!.add(membership, { shape, worldMatrix: engine.worldMatrix, value: this.services.itemsFor(pass.declaration.view!).collect(shape, engine) });
+    return false;
+  }
+
+  /** A pass that did not traverse (a reused cube face) met no solids and draws none. */
+  override finishPass(pass: ActivePass): void {
+    const solids = this.solids.get(pass.name);
+    const view = pass.declaration.view;
+    if (!solids || solids.empty || !view) return;
+    const { products } = solids.take();
+    const { resources, targets } = this.services;
+    const { device } = resources;
+    const { gl } = device;
+    const restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+    const apart = targets.acquire(view.width, view.height, view.convention.depthFormat, true);
+    try {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, apart.handle);
+      device.state.push({
+        viewport: [0, 0, view.width, view.height], scissor: { enabled: false }, stencil: { test: false },
+        depth: { test: true, write: true, func: view.convention.depthFunc }, blend: { enabled: false }, colorMask: [true, true, true, true],
+      });
+      try {
+        // Typed arrays: headless-gl crashes on plain ones.
+        gl.clearBufferfv(gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
+        gl.clearBufferfi(gl.DEPTH_STENCIL, 0, view.convention.clearDepth, 0);
+        drawProducts(this.services, pass, view, products, new Map());
+      } finally {
+        device.state.pop();
+      }
+      gl.bindFramebuffer(gl.FRAMEBUFFER, restore);
+      const program = resources.programs.get(depthCompositeProgramKey, composeDepthCompositeProgram);
+      device.state.push({ depth: { test: true, write: true, func: view.convention.depthFunc }, blend: { enabled: false }, cull: { enabled: false } });
+      try {
+        program.use();
+        program.set({ uClearDepth: view.convention.clearDepth });
+        program.setTexture('uColor', apart.colorTextures[0]!.handle);
+        program.setTexture('uDepth', apart.depthTexture!.handle);
+        gl.bindVertexArray(null);
+        gl.drawArrays(gl.TRIANGLES, 0, 3);
+        resources.countDraw(1);
+      } finally {
+        device.state.pop();
+      }
+    } finally {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, restore);
+      targets.release(apart);
+    }
+  }
+}
+
+/** Per product: renderCSG lays down its depth, then its primitives are shaded with depth EQUAL in `view`. */
+function drawProducts(
+  services: FrameServices, pass: ActivePass, view: PassView, products: readonly CSGPrimitiveGroup<DrawItem>[][],
+  algorithms: Map<CSGReport['algorithm'], number>, excludedLights?: ReadonlySet<Light>,
+): void {
+  const { device } = services.resources;
+  for (const product of products) {
+    const clip = new Map<DrawItem, Float32Array>();
+    for (const p of product) for (const { value } of p.entries) clip.set(value, clipFromObject(view, value));
+    // A reflected camera mirrors the winding of front faces, which the library's culling relies on.
+    device.state.push({ cull: { frontFace: mat4.determinant(view.view as mat4) < 0 ? 'cw' : 'ccw' } });
+    let report: CSGReport;
+    try {
+      report = renderCSG(device, product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources)));
+    } finally {
+      device.state.pop();
+    }
+    algorithms.set(report.algorithm, (algorithms.get(report.algorithm) ?? 0) + 1);
+    shadeCSG(device, () => {
+      for (const p of product) {
+        for (const { value: item } of p.entries) {
+          const merged = services.mergedShadowsOf(item);
+          services.shade(item, pass, { opaque: true, csg: { clipFromObject: clip.get(item)! }, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}) });
+        }
+      }
+    });
+    pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
   }
 }

@@ -38,13 +38,17 @@ export class TargetPool {
 
   constructor(private readonly device: GLDevice) {}
 
-  /** A `width`×`height` target with the given depth format, or none for images that are only copied. */
-  acquire(width: number, height: number, depthFormat: DepthFormat | null): RenderTarget {
-    const index = this.free.findIndex((t) => t.alive && t.width === width && t.height === height && t.depthFormat === depthFormat);
+  /**
+   * A `width`×`height` target with the given depth format, or none for images that are
+   * only copied; `sampledDepth` makes the depth a texture others can read.
+   */
+  acquire(width: number, height: number, depthFormat: DepthFormat | null, sampledDepth = false): RenderTarget {
+    const index = this.free.findIndex((t) => t.alive && t.width === width && t.height === height && t.depthFormat === depthFormat
+      && (t.depthTexture !== null) === sampledDepth);
     const target = index >= 0
       ? this.free.splice(index, 1)[0]!
       : new RenderTarget(this.device, {
-        width, height, color: ['srgba8'], depth: depthFormat ? { format: depthFormat } : null, label: `frame ${this.all.length}`,
+        width, height, color: ['srgba8'], depth: depthFormat ? { format: depthFormat, sampled: sampledDepth } : null, label: `frame ${this.all.length}`,
       });
     if (index < 0) this.all.push(target);
     this.used.add(target);

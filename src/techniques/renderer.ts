@@ -53,7 +53,7 @@ import type { ActivePass, Technique } from './technique.js';
 import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
 import { PassPlanningError } from './pass-planner.js';
 import { BumpShader } from './bump-shader.js';
-import { CSGTechnique } from './csg-technique.js';
+import { CSGReflectionTechnique, CSGTechnique } from './csg-technique.js';
 import { csgMembership, refuseWithCSG } from './csg-membership.js';
 import { clipFromObject } from './csg-solids.js';
 import { ToonShader } from './toon-shader.js';
@@ -395,6 +395,10 @@ export class Renderer {
     if (textureMirrors.length > 0) techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
     if (declared.reflectors.length > 0) techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
+    // After transparency, which joins the same reflection passes: CSG ends a reflection pass before glass does.
+    if (declared.csgShapes > 0 && this.lastCSG && (stencilMirrors.length > 0 || textureMirrors.length > 0 || declared.reflectors.length > 0)) {
+      techniques.push(new CSGReflectionTechnique(services));
+    }
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
     for (const make of this.customTechniques) {
       const technique = make(services);

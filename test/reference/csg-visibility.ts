@@ -197,3 +197,14 @@ function collectInstances(tree: CsgExpression, into: Set<number>): void {
   if ('instance' in tree) into.add(tree.instance);
   else for (const e of tree.operands) collectInstances(e, into);
 }
+
+/**
+ * Where a ray from `origin` along `direction` first enters the result of `tree` (no
+ * near plane: the origin is a surface point, a mirror's, outside the solid), or null.
+ */
+export function csgRayEntry(tracer: ReferenceRayTracer, tree: CsgExpression, origin: readonly [number, number, number], direction: readonly [number, number, number]): RayHit | null {
+  const members = new Set<number>();
+  collectInstances(tree, members);
+  const hits = crossings(tracer.traceAll([...origin], [...direction]).filter((h) => members.has(h.instance) && h.distance > tracer.epsilon * 1e3), tracer.epsilon);
+  return frontMostEntry(membershipOf(tree), hits, false);
+}
