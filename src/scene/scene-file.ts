@@ -23,6 +23,8 @@ import { EnvironmentMirror, Mirror, Mirrored, PlanarMirror } from './mirror.js';
 import { ShadowCasting, Shadowed, ShadowRole } from './shadow.js';
 import { defaultShadowSettings, type ShadowSettings } from './shadow-settings.js';
 import { Silhouette } from './silhouette.js';
+import { Alternative } from './alternative.js';
+import { defaultTransparencySettings } from './transparency-settings.js';
 import { ToonShading } from './surface-shading.js';
 import { Switch } from './switch.js';
 import { Texture, isTexturePixels } from './texture.js';
@@ -45,7 +47,7 @@ export interface LoadedScene {
 const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
   'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading',
-  'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'use',
+  'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'alternative', 'use',
 ] as const;
 const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
 const GEOMETRY_TYPES = ['box', 'sphere', 'cylinder', 'cone', 'torus', 'plane', 'mesh'] as const;
@@ -70,6 +72,7 @@ const KEYS: Record<string, readonly string[]> = {
   'environment-mirror': [...NODE_KEYS, 'brightness', 'size'],
   'mirrored': [...NODE_KEYS, 'mirror'],
   'silhouette': [...NODE_KEYS, 'color', 'width'],
+  'alternative': [...NODE_KEYS, 'alternative', 'alpha'],
   'toon-shading': [...NODE_KEYS, 'bands'],
   'greyscale': ['type', 'name', 'amount'],
   'sepia': ['type', 'name', 'amount'],
@@ -83,7 +86,7 @@ const KEYS: Record<string, readonly string[]> = {
   'mesh': ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'indices', 'facet'],
   'perspective': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
   'orthographic': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'left', 'right', 'bottom', 'top', 'adaptToAspect'],
-  'scene': ['name', 'background', 'camera', 'effects', 'children'],
+  'scene': ['name', 'background', 'camera', 'effects', 'transparency', 'children'],
 };
 
 type Fields = Record<string, unknown>;
@@ -153,7 +156,7 @@ class SceneLoader {
     this.#collectIds(list, 'scene.children');
     const children = list.map((child, i) => this.#node(child, `scene.children[${i}]`));
     const effects = root.effects === undefined ? [] : array(root.effects, 'scene.effects').map((e, i) => this.#effect(e, `scene.effects[${i}]`));
-    const scene = construct('scene', () => new Scene(children, { name: as(root.name), background: as(root.background), effects }));
+    const scene = construct('scene', () => new Scene(children, { name: as(root.name), background: as(root.background), effects, transparency: as(root.transparency) }));
     for (const { light, ref, path } of this.#beacons) {
       const node = this.#reference(ref, path);
       light.beacon = node;
@@ -246,6 +249,8 @@ class SceneLoader {
         return construct(path, () => new Silhouette({ name, color: as(f.color), width: as(f.width) }));
       case 'toon-shading':
         return construct(path, () => new ToonShading({ name, bands: as(f.bands) }));
+      case 'alternative':
+        return construct(path, () => new Alternative({ name, id: as(f.alternative), alpha: as(f.alpha) }));
       case 'shadow-casting':
       case 'shadowed': {
         if (f.light === undefined) throw new SceneFileError(`${path}.light`, 'missing; give the id of the light whose shadow is meant');
@@ -471,6 +476,7 @@ class SceneWriter {
     if (node instanceof Light) return this.#light(node);
     if (node instanceof Silhouette) return { color: [...node.color], width: node.width };
     if (node instanceof ToonShading) return { bands: node.bands };
+    if (node instanceof Alternative) return { alternative: node.alternativeId, alpha: node.alpha };
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
     if (node instanceof EnvironmentMirror) return { brightness: node.brightness, size: node.size };
@@ -503,6 +509,7 @@ function typeName(node: SceneNode): string {
   if (node instanceof AmbientLight) return 'ambient-light';
   if (node instanceof Silhouette) return 'silhouette';
   if (node instanceof ToonShading) return 'toon-shading';
+  if (node instanceof Alternative) return 'alternative';
   if (node instanceof ShadowCasting) return 'shadow-casting';
   if (node instanceof Shadowed) return 'shadowed';
   if (node instanceof PlanarMirror) return 'planar-mirror';
@@ -566,6 +573,7 @@ export function saveScene(scene: Scene, camera?: Camera): JsonObject {
   json.background = [...scene.background];
   if (camera) json.camera = saveCamera(camera);
   if (scene.effects.length > 0) json.effects = scene.effects.map(saveEffect);
+  if (scene.transparency !== defaultTransparencySettings) json.transparency = { ...scene.transparency };
   json.children = scene.children.map((c) => writer.node(c));
   return json;
 }

@@ -5,6 +5,7 @@ import { GlobalEffect } from './global-effects.js';
 import { Group } from './group.js';
 import type { NodeOptions, SceneNode } from './node.js';
 import { invalid, knownOptions } from './validation.js';
+import { transparencySettings, type TransparencySettings } from './transparency-settings.js';
 
 /** Options of a scene. */
 export interface SceneOptions extends NodeOptions {
@@ -12,18 +13,33 @@ export interface SceneOptions extends NodeOptions {
   background?: Color4;
   /** Global effects in evaluation order (post-processing filters, …), §5.6. */
   effects?: readonly GlobalEffect[];
+  /** How shapes with material alpha < 1 are drawn (§3.3); default sorted. */
+  transparency?: Partial<TransparencySettings>;
 }
 
 /** The root of a scene graph. */
 export class Scene extends Group {
   #background: Color4;
   #effects: readonly GlobalEffect[] = [];
+  #transparency: TransparencySettings;
 
   constructor(children: readonly SceneNode[] = [], options: SceneOptions = {}) {
     super(children, options);
-    knownOptions(this, options, ['name', 'background', 'effects']);
+    knownOptions(this, options, ['name', 'background', 'effects', 'transparency'], { useOrderIndependentTransparency: 'use transparency: { technique: "depth-peeling" }' });
     this.#background = color4(this, 'background', options.background ?? [0, 0, 0, 1]);
     this.#setEffects(options.effects ?? []);
+    this.#transparency = transparencySettings(this, options.transparency);
+  }
+
+  /** How shapes with material alpha < 1 are drawn: sorted (default) or depth peeling (§3.3.2). */
+  get transparency(): TransparencySettings {
+    return this.#transparency;
+  }
+
+  /** Takes a partial settings object; what it leaves out keeps the default. */
+  set transparency(value: Partial<TransparencySettings>) {
+    this.#transparency = transparencySettings(this, value);
+    this.touch();
   }
 
   /** Global effects in order: the first works on the rendered scene, each later one on the result before it. */

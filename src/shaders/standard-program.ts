@@ -3,6 +3,7 @@ import { colorSpaceChunk } from './chunks/color-space.js';
 import { shadowLookupChunk } from './chunks/shadow-lookup.js';
 import { shadowedLightsChunk, shadowedLightsKey, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
+import { depthPeelChunk } from './chunks/depth-peel.js';
 import { standardFragmentChunk } from './chunks/standard-fragment.js';
 import { standardVertexChunk } from './chunks/standard-vertex.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
@@ -36,11 +37,13 @@ export interface StandardFeatures {
   readonly reflection: 'none' | 'cube' | 'screen' | 'surface';
   /** Full-shading passes: shadowed lights whose lookup is merged into this program (§6.5), in uniform order. */
   readonly shadowedLights: readonly ShadowedLightFeature[];
+  /** Depth peeling (§3.3.2): discard fragments not behind the previous layer's depth. Absent means false. */
+  readonly depthPeel?: boolean;
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.depthPeel ? ':peel' : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set. */
@@ -66,6 +69,7 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     REFLECTION_CUBE: f.reflection === 'cube',
     REFLECTION_SCREEN: f.reflection === 'screen',
     REFLECTION_SURFACE: f.reflection === 'surface',
+    DEPTH_PEEL: f.depthPeel ?? false,
   };
   return composeProgram(
     standardFeatureKey(f),
@@ -75,6 +79,7 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
       chunks: [
         { name: 'color-space', source: colorSpaceChunk },
         { name: 'fragment-depth', source: fragmentDepthChunk },
+        ...(f.depthPeel ? [{ name: 'depth-peel', source: depthPeelChunk }] : []),
         { name: 'blinn-phong', source: blinnPhongChunk },
         ...(f.shadowMap === 'none' ? [] : [{ name: 'shadow-lookup', source: shadowLookupChunk }]),
         ...(f.shadowedLights.length === 0 ? [] : [{ name: 'shadowed-lights', source: shadowedLightsChunk(f.shadowedLights) }]),

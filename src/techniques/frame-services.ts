@@ -1,5 +1,6 @@
 /** What the renderer offers the techniques of one frame. */
 import type { ReadonlyMat4 } from 'gl-matrix';
+import type { RenderTarget } from '../gl/framebuffer.js';
 import type { Light } from '../scene/light.js';
 import type { Mirror } from '../scene/mirror.js';
 import type { PassResource } from './pass-declaration.js';
@@ -61,6 +62,8 @@ export interface FrameServices {
    * them too (§6.3.5, Abb. 28): each with its pass view, stencil region and mirror.
    */
   readonly mirrorViews: MirrorView[];
+  /** The target the frame is drawn into; null for the canvas. Techniques that copy the frame's depth read it here. */
+  readonly frame: RenderTarget | null;
   /** Device-sized sRGB colour + depth targets for the frame's offscreen passes (released in `stop()`). */
   readonly targets: TargetPool;
 }

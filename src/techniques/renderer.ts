@@ -54,6 +54,9 @@ import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
 import { PassPlanningError } from './pass-planner.js';
 import { ToonShader } from './toon-shader.js';
 import { TransparencyTechnique } from './transparency-technique.js';
+import { DepthPeelingTechnique } from './depth-peeling-technique.js';
+import { AlternativeDeclarations, AlternativeTechnique, type AlternativeGroup } from './alternative-technique.js';
+import { Alternative } from '../scene/alternative.js';
 
 const techniqueClassNames: Record<ShadowChoice['technique'], string> = {
   'shadow-map': 'ShadowMapTechnique', 'shadow-volume': 'ShadowVolumeTechnique', 'soft-shadow-map': 'SoftShadowMapTechnique',
@@ -145,7 +148,10 @@ export interface RenderStats {
 
 /** What the pre-inspection found the scene to declare. */
 interface DeclaredEffects {
+  /** Shape instances with material alpha < 1 that are not under an Alternative. */
   transparentShapes: number;
+  /** The Alternatives by id (§3.3.3), in the order met. */
+  alternatives: AlternativeGroup[];
   highlightedShapes: number;
   /** Shape instances under toon shading (an NPR shader that ignores shadows). */
   toonShapes: number;
@@ -239,7 +245,7 @@ export class Renderer {
       const services: FrameServices = {
         resources: this.resources, view,
         shade: (item, pass, shading) => shaders.shade(item, pass.declaration.view ?? view, pass, shading),
-        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(), reflections: new Map(), targets: this.pool, mirrorViews: [],
+        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(), reflections: new Map(), targets: this.pool, mirrorViews: [], frame: into,
         itemsFor: (other) => {
           let collector = collectors.get(other);
           if (!collector) collectors.set(other, (collector = new DrawItemCollector(other, inspection)));
@@ -278,12 +284,14 @@ export class Renderer {
     };
 
     let globalPasses: GlobalPassReport[] = [];
+    // Depth peeling and alternatives copy the frame's depth into textures: not from a multisampled canvas.
+    const copiesDepth = declared.alternatives.length > 0 || (declared.transparentShapes > 0 && scene.transparency.technique === 'depth-peeling');
     // Light passes add radiance, which is only right in linear light: not into sRGB values.
     const lightPasses = declared.shadows.lights.length > 0;
     if (target) {
       const format = target.colorTextures[0]?.format;
       // rgba32f blends only with EXT_float_blend; without it blended passes go through the frame target.
-      const blends = lightPasses || declared.transparentShapes > 0;
+      const blends = lightPasses || declared.transparentShapes > 0 || declared.alternatives.length > 0;
       const blendable = !(format === 'rgba8' && lightPasses) && !(format === 'rgba32f' && blends && !device.capabilities.floatBlend);
       if ((scene.effects.length === 0 && blendable) || format === 'srgba8') {
         // A target that stores linear light gets it directly; a plain rgba8 one gets sRGB.
@@ -295,7 +303,7 @@ export class Renderer {
         globalPasses = this.multiScene.evaluate(scene.effects, { kind: 'target', target }, convention.depthFormat, (into) => renderScene(into, 'linear'));
         outputNote = `draws into an sRGB frame target, then into "${target.label}"`;
       }
-    } else if (this.canvasMultisampled() && scene.effects.length === 0 && !lightPasses) {
+    } else if (this.canvasMultisampled() && scene.effects.length === 0 && !lightPasses && !copiesDepth) {
       // WebGL2 cannot resolve our single-sample frame into an antialiased canvas without
       // losing its samples, so the scene is drawn into the canvas itself.
       renderScene(null, 'srgb');
@@ -363,7 +371,12 @@ export class Renderer {
     if (stencilMirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, stencilMirrors, background));
     if (textureMirrors.length > 0) techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
     if (declared.reflectors.length > 0) techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
-    if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
+    if (declared.alternatives.length > 0) techniques.push(new AlternativeTechnique(services, declared.alternatives, stencilBits));
+    if (declared.transparentShapes > 0) {
+      techniques.push(scene.transparency.technique === 'depth-peeling'
+        ? new DepthPeelingTechnique(services, declared.transparentShapes, scene.transparency, scene)
+        : new TransparencyTechnique(services, declared.transparentShapes));
+    }
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
     for (const make of this.customTechniques) {
       const technique = make(services);
@@ -432,9 +445,10 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, alternatives: [], highlightedShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
+    const alternatives = new AlternativeDeclarations();
     const inspection = inspect(scene, {
       leave: (node, e) => {
         if (node instanceof Transform && !fitsFloat32(e.worldMatrix)) {
@@ -444,7 +458,9 @@ export class Renderer {
       },
       shape: (shape, e) => {
         const material = e.mono('material')?.attribute as Material | undefined;
-        if (material && material.alpha < 1) declared.transparentShapes++;
+        const alternative = e.mono('alternative')?.attribute;
+        if (alternative instanceof Alternative) alternatives.collect(alternative);
+        else if (material && material.alpha < 1) declared.transparentShapes++;
         if (e.mono('silhouette')) declared.highlightedShapes++;
         if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
         shadows.collect(shape, e);
@@ -458,6 +474,7 @@ export class Renderer {
       },
     });
     if (!shadows.empty) declared.shadows = shadows.resolve(inspection);
+    declared.alternatives = alternatives.list;
     return { declared, inspection };
   }
 
@@ -479,7 +496,9 @@ export class Renderer {
     convention: DepthConvention, [outputNote, ...shadowLines]: readonly string[],
   ): string {
     const omissions: OmissionNote[] = [];
-    if (declared.transparentShapes === 0) omissions.push({ what: 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
+    const peeling = scene.transparency.technique === 'depth-peeling';
+    if (declared.transparentShapes === 0) omissions.push({ what: peeling ? 'DepthPeelingTechnique' : 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
+    if (declared.alternatives.length === 0) omissions.push({ what: 'AlternativeTechnique', why: 'no shape is under an Alternative' });
     if (declared.highlightedShapes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
     if (scene.effects.length === 0) omissions.push({ what: 'global effects', why: 'the scene declares none' });
     if (declared.shadows.lights.length === 0 && declared.shadows.skipped.length === 0) {

@@ -31,4 +31,10 @@ export interface ShadingOptions {
    * 1 − brightness.
    */
   readonly reflection?: ReflectionLookup;
+  /**
+   * Depth peeling (§3.3.2): only fragments behind this depth texture (the previous
+   * layer, the frame's depth format) are drawn; `farther` is +1 when larger depth is
+   * farther, −1 under reversed-Z; `epsilon` absorbs fixed-point rounding.
+   */
+  readonly peel?: { readonly depth: WebGLTexture; readonly farther: 1 | -1; readonly epsilon: number };
 }

@@ -75,6 +75,7 @@ export class StandardShader extends Shader {
       shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
       reflection: options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none',
       shadowedLights: shadowed.map(({ light, lookup }) => ({ light: light.kind as 'directional' | 'point' | 'spot', map: lookup.kind, tapsPerSide: lookup.tapsPerSide })),
+      ...(options.peel ? { depthPeel: true } : {}),
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features));
     program.use();
@@ -95,6 +96,10 @@ export class StandardShader extends Shader {
       ...uniforms,
     });
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
+    if (options.peel) {
+      program.set({ uPeelFarther: options.peel.farther, uPeelEpsilon: options.peel.epsilon });
+      program.setTexture('uPeelDepth', options.peel.depth);
+    }
     if (options.shadow) this.bindShadow(program, options.shadow, view, '');
     const reflection = options.reflection;
     if (reflection) {

@@ -43,6 +43,8 @@ export class TransparencyTechnique extends Technique {
    */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     if (pass.name === 'transparency' || (pass.type !== 'full-shading' && pass.type !== 'single-light')) return true;
+    // Alternatives are drawn by their own technique (§3.3.3), whatever their material alpha.
+    if (engine.mono('alternative')) return true;
     const material = engine.mono('material')?.attribute as Material | undefined;
     if (!material || material.alpha >= 1) return true;
     if (pass.name === 'main') this.items.push(this.services.items.collect(shape, engine));

@@ -26,6 +26,9 @@ uniform vec2 uViewportSize;
 out vec4 fragColor;
 
 void main() {
+#ifdef DEPTH_PEEL
+  peelDepthTest();
+#endif
   writeFragmentDepth();
 #ifdef USE_NORMALS
   vec3 n = normalize(vViewNormal);

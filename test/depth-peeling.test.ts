@@ -1,0 +1,150 @@
+import assert from 'node:assert/strict';
+import { after, describe, test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
+import { InvalidValueError } from '../src/scene/errors.js';
+import { box, plane, sphere } from '../src/scene/generators.js';
+import { Group } from '../src/scene/group.js';
+import { Scene } from '../src/scene/scene.js';
+import { loadScene, saveScene } from '../src/scene/scene-file.js';
+import { Shape } from '../src/scene/shape.js';
+import { Transform } from '../src/scene/transform.js';
+import type { TransparencySettings } from '../src/scene/transparency-settings.js';
+import { Renderer } from '../src/techniques/renderer.js';
+import { colorError, composite, traceLayers, type SurfaceOf } from './helpers/transparency-reference.js';
+
+const size = 80;
+const device = createHeadlessDevice(size, size);
+after(() => device.dispose());
+
+type Rgb = [number, number, number];
+/** Unlit: only the emissive colour shows, so shading cannot differ from the reference. */
+const unlit = (emissive: Rgb, alpha: number, doubleSided = true) => ({ diffuse: [0, 0, 0] as Rgb, specular: [0, 0, 0] as Rgb, emissive, alpha, doubleSided });
+const surfaceOf: SurfaceOf = (shape) => {
+  const m = shape.material!;
+  return { color: m.emissive, alpha: m.alpha };
+};
+
+/**
+ * A transparent sphere, a box through it and a plane through both, in front of an
+ * opaque wall: depth complexity 5, and no order of whole shapes is right.
+ */
+function interpenetrating(transparency: Partial<TransparencySettings>): Scene {
+  return new Scene([
+    new Group([Transform.translate(0, 0, -1.5), new Shape(plane({ width: 6, height: 6 }), { material: unlit([0.55, 0.5, 0.45], 1, false) })]),
+    new Shape(sphere({ radius: 0.8, widthSegments: 48, heightSegments: 24 }), { material: unlit([0.9, 0.15, 0.1], 0.4) }),
+    new Group([Transform.rotate(0.6, [0.3, 1, 0.2]), new Shape(box({ size: 1.1 }), { material: unlit([0.1, 0.8, 0.2], 0.45) })]),
+    new Group([Transform.rotate(-0.9, [1, 0.2, 0]), new Shape(plane({ width: 2.2, height: 2.2 }), { material: unlit([0.15, 0.3, 0.95], 0.35) })]),
+  ], { transparency });
+}
+const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.5, far: 20, position: [0.4, 0.6, 4], target: [0, 0, 0] });
+
+function render(scene: Scene, cam = camera): { pixels: Uint8Array; explain: string; renderer: Renderer } {
+  const renderer = new Renderer(device);
+  renderer.render(scene, cam);
+  return { pixels: device.readPixels(), explain: renderer.explain(), renderer };
+}
+
+describe('depth peeling (§3.3.2) against a ray-traced per-pixel sort', () => {
+  const reference = traceLayers(interpenetrating({}), camera, size, size, surfaceOf);
+  const complexity = Math.max(...reference.map((p) => p.layers.length));
+  const exact = reference.map((p) => composite(p));
+
+  test('the error falls with the layer count and vanishes once the layers cover the depth complexity', () => {
+    assert.equal(complexity, 5, 'the scene has depth complexity 5 (sphere 2, box 2, plane 1)');
+    const errors: number[] = [];
+    for (let layers = 1; layers <= 8; layers++) {
+      const { pixels, renderer } = render(interpenetrating({ technique: 'depth-peeling', layers }));
+      renderer.dispose();
+      const full = colorError(pixels, exact);
+      // n layers peeled exactly are the reference cut after its n nearest layers.
+      const truncated = colorError(pixels, reference.map((p) => composite(p, layers)));
+      console.log(`depth peeling, ${layers} layer(s): against all layers mean ${full.mean.toFixed(3)} max ${full.max.toFixed(0)} (${(100 * full.over8).toFixed(2)} % > 8); against the nearest ${layers} mean ${truncated.mean.toFixed(3)} (${(100 * truncated.over8).toFixed(2)} % > 8)`);
+      assert.ok(truncated.mean < 0.6 && truncated.over8 < 0.01, `layer ${layers}: the peeled layers are the ${layers} nearest ones`);
+      errors.push(full.mean);
+    }
+    for (let i = 1; i < errors.length; i++) assert.ok(errors[i]! <= errors[i - 1]! + 0.02, `error does not grow from ${i} to ${i + 1} layers`);
+    assert.ok(errors[0]! > 10 * errors[complexity - 1]!, 'one layer is far off, five are right');
+    for (let layers = complexity; layers <= 8; layers++) assert.ok(errors[layers - 1]! < 0.6, `${layers} layers: mean error ${errors[layers - 1]} < 0.6`);
+  });
+
+  test('interpenetrating transparent shapes: sorted transparency is measurably wrong, depth peeling right', () => {
+    const sorted = render(interpenetrating({ technique: 'sorted' }));
+    sorted.renderer.dispose();
+    const peeled = render(interpenetrating({ technique: 'depth-peeling', layers: 6 }));
+    peeled.renderer.dispose();
+    const s = colorError(sorted.pixels, exact), p = colorError(peeled.pixels, exact);
+    console.log(`interpenetrating: sorted mean ${s.mean.toFixed(3)} max ${s.max.toFixed(0)} (${(100 * s.over8).toFixed(1)} % > 8); depth peeling mean ${p.mean.toFixed(3)} max ${p.max.toFixed(0)} (${(100 * p.over8).toFixed(2)} % > 8)`);
+    assert.ok(s.over8 > 0.05, 'sorting whole shapes gets many pixels wrong');
+    assert.ok(s.mean > 5 * p.mean, 'depth peeling is several times closer');
+    assert.ok(p.over8 < 0.01);
+  });
+
+  test('adaptive mode stops at the first empty layer: the count used is the depth complexity', () => {
+    const { pixels, explain, renderer } = render(interpenetrating({ technique: 'depth-peeling', layers: 'adaptive', maxLayers: 8 }));
+    renderer.dispose();
+    console.log(explain.split('\n').filter((l) => l.includes('depth-peeling:composite')).join('\n'));
+    assert.match(explain, new RegExp(`${complexity} depth layers used of ${complexity + 1} peeled \\(adaptive, synchronous occlusion queries: layer ${complexity + 1} came out empty\\)`));
+    assert.equal([...explain.matchAll(/^\d+\. depth-peeling:layer-\d+ /gm)].length, complexity + 1, 'the empty layer is the last one peeled');
+    const e = colorError(pixels, exact);
+    console.log(`adaptive: mean ${e.mean.toFixed(3)}`);
+    assert.ok(e.mean < 0.6);
+  });
+
+  test('adaptive mode counts stacked quads exactly and honours maxLayers', () => {
+    const ortho = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+    const quads = (transparency: Partial<TransparencySettings>) => new Scene([0, 1, 2, 3, 4].map((z) => new Group([
+      Transform.translate(0, 0, z * 0.5), new Shape(plane({ width: 1.5 - 0.2 * z, height: 1.5 - 0.2 * z }), { material: unlit([0.2 * z, 0.5, 1 - 0.2 * z], z === 0 ? 1 : 0.4, false) }),
+    ])), { transparency });
+    const all = render(quads({ technique: 'depth-peeling', layers: 'adaptive' }), ortho);
+    all.renderer.dispose();
+    assert.match(all.explain, /4 depth layers used of 5 peeled \(adaptive, synchronous occlusion queries: layer 5 came out empty\)/);
+    const capped = render(quads({ technique: 'depth-peeling', layers: 'adaptive', maxLayers: 2 }), ortho);
+    capped.renderer.dispose();
+    assert.match(capped.explain, /2 depth layers used of 2 peeled \(adaptive, synchronous occlusion queries: maxLayers 2 reached\)/);
+  });
+});
+
+describe('depth peeling is declared per scene and left out where not needed', () => {
+  test('without transparent shapes a depth-peeling scene makes no pass, target or program for it', () => {
+    const opaque = (transparency: Partial<TransparencySettings>) => new Scene([new Shape(box({ size: 1 }), { material: unlit([0.5, 0.5, 0.5], 1) })], { transparency });
+    const a = render(opaque({ technique: 'depth-peeling', layers: 8 }));
+    const stats = { ...a.renderer.stats };
+    a.renderer.dispose();
+    const b = render(opaque({}));
+    assert.equal(stats.passes, 1);
+    assert.equal(stats.programs, b.renderer.stats.programs);
+    assert.equal(stats.renderTargets, b.renderer.stats.renderTargets);
+    assert.match(a.explain, /left out: DepthPeelingTechnique \(no shape has material alpha < 1\)/);
+    b.renderer.dispose();
+  });
+
+  test('sorted (the default) makes no peeling pass; depth peeling adds its layer targets only while asked', () => {
+    const sorted = render(interpenetrating({}));
+    assert.doesNotMatch(sorted.explain, /depth-peeling/);
+    const targetsSorted = sorted.renderer.stats.renderTargets;
+    sorted.renderer.dispose();
+    const renderer = new Renderer(device);
+    const scene = interpenetrating({ technique: 'depth-peeling', layers: 3 });
+    renderer.render(scene, camera);
+    const targetsPeeling = renderer.stats.renderTargets;
+    scene.transparency = { technique: 'sorted' };
+    renderer.render(scene, camera);
+    renderer.render(scene, camera);
+    console.log(`render targets: sorted ${targetsSorted}, depth peeling ${targetsPeeling}, back to sorted ${renderer.stats.renderTargets}`);
+    assert.equal(targetsPeeling, targetsSorted + 3, 'two layer targets (ping-pong) and one accumulation target');
+    assert.equal(renderer.stats.renderTargets, targetsSorted, 'freed once the scene no longer asks for peeling');
+    renderer.dispose();
+  });
+
+  test('bad settings are refused with the property named; the scene file keeps the setting', () => {
+    assert.throws(() => new Scene([], { transparency: { layers: 0 } }), (e: unknown) => e instanceof InvalidValueError && /transparency\.layers: expected an integer in \[1,16\] or "adaptive", got 0/.test(e.message));
+    assert.throws(() => new Scene([], { transparency: { technique: 'peeling' as never } }), /transparency\.technique: expected one of "sorted", "depth-peeling"/);
+    assert.throws(() => new Scene([], { transparency: { passes: 4 } as never }), /transparency\.passes: is not an option; use "layers"/);
+    assert.throws(() => new Scene([], { useOrderIndependentTransparency: true } as never), /use transparency: \{ technique: "depth-peeling" \}/);
+    const scene = new Scene([], { transparency: { technique: 'depth-peeling', layers: 'adaptive', maxLayers: 6 } });
+    const loaded = loadScene(JSON.parse(JSON.stringify(saveScene(scene)))).scene;
+    assert.deepEqual(loaded.transparency, { technique: 'depth-peeling', layers: 'adaptive', maxLayers: 6 });
+    assert.throws(() => loadScene({ transparency: { layers: 99 }, children: [] }), /scene\.transparency\.layers: expected an integer in \[1,16\]/);
+  });
+});
