@@ -8,7 +8,8 @@
  * the CSG benchmark (bench/csg-bench.ts) and writes bench/results/csg.{json,md}, csg-scaling.svg;
  * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
  * bench/results/shadows.{json,md}; --mirrors runs only the mirror benchmark (bench/mirror-bench.ts) and
- * writes bench/results/mirrors.{json,md}.
+ * writes bench/results/mirrors.{json,md}; --transparency runs only the transparency benchmark
+ * (bench/transparency-bench.ts, headless-gl) and writes bench/results/transparency.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -29,6 +30,7 @@ import type { Backend, BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from '
 import { markdownReport, peerRatios, type BenchResults, type RunSettings } from './report.js';
 import { benchScene, benchScenes } from './scenes.js';
 import { writeShadowBench } from './shadow-bench.js';
+import { writeTransparencyBench } from './transparency-bench.js';
 
 const resultsDir = join(dirname(fileURLToPath(import.meta.url)), 'results');
 const backendNames: readonly Backend[] = ['node', 'chromium'];
@@ -41,6 +43,7 @@ const { values: flags } = parseArgs({
     csg: { type: 'boolean', default: false },
     shadows: { type: 'boolean', default: false },
     mirrors: { type: 'boolean', default: false },
+    transparency: { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -72,6 +75,13 @@ if (flags.shadows) {
 // The mirror benchmark alone (bench/mirror-bench.ts): 1–2 min, kept out of the default run like --shadows.
 if (flags.mirrors) {
   const files = await writeMirrorBench(resultsDir, { quick: flags.quick, backends, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The transparency benchmark alone (bench/transparency-bench.ts): under a minute, headless-gl only.
+if (flags.transparency) {
+  const files = await writeTransparencyBench(resultsDir, { quick: flags.quick, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }

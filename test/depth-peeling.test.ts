@@ -1,7 +1,7 @@
 import assert from 'node:assert/strict';
 import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
+import { OrthographicCamera, PerspectiveCamera, type Camera } from '../src/scene/camera.js';
 import { InvalidValueError } from '../src/scene/errors.js';
 import { box, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
@@ -39,7 +39,7 @@ function interpenetrating(transparency: Partial<TransparencySettings>): Scene {
 }
 const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.5, far: 20, position: [0.4, 0.6, 4], target: [0, 0, 0] });
 
-function render(scene: Scene, cam = camera): { pixels: Uint8Array; explain: string; renderer: Renderer } {
+function render(scene: Scene, cam: Camera = camera): { pixels: Uint8Array; explain: string; renderer: Renderer } {
   const renderer = new Renderer(device);
   renderer.render(scene, cam);
   return { pixels: device.readPixels(), explain: renderer.explain(), renderer };
@@ -66,6 +66,17 @@ describe('depth peeling (§3.3.2) against a ray-traced per-pixel sort', () => {
     for (let i = 1; i < errors.length; i++) assert.ok(errors[i]! <= errors[i - 1]! + 0.02, `error does not grow from ${i} to ${i + 1} layers`);
     assert.ok(errors[0]! > 10 * errors[complexity - 1]!, 'one layer is far off, five are right');
     for (let layers = complexity; layers <= 8; layers++) assert.ok(errors[layers - 1]! < 0.6, `${layers} layers: mean error ${errors[layers - 1]} < 0.6`);
+  });
+
+  test('every depth convention peels the same layers', () => {
+    for (const convention of ['conventional', 'reversed-float', 'reversed-fragment-depth', 'logarithmic'] as const) {
+      const renderer = new Renderer(device, { depthConvention: convention });
+      renderer.render(interpenetrating({ technique: 'depth-peeling', layers: 6 }), camera);
+      const e = colorError(device.readPixels(), exact);
+      renderer.dispose();
+      console.log(`depth peeling, 6 layers, ${convention}: mean ${e.mean.toFixed(3)} (${(100 * e.over8).toFixed(2)} % > 8)`);
+      assert.ok(e.mean < 0.6 && e.over8 < 0.01, convention);
+    }
   });
 
   test('interpenetrating transparent shapes: sorted transparency is measurably wrong, depth peeling right', () => {

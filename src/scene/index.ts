@@ -38,3 +38,7 @@ export { SurfaceShading, ToonShading, type ToonShadingOptions } from './surface-
 export { ShadowCasting, Shadowed, ShadowRole, type ShadowRoleOptions } from './shadow.js';
 export { defaultShadowSettings, shadowFilterTaps, shadowTechniqueNames, type ShadowSettings, type ShadowTechniqueName } from './shadow-settings.js';
 export { EnvironmentMirror, Mirror, Mirrored, PlanarMirror, type EnvironmentMirrorOptions, type MirroredOptions, type PlanarMirrorOptions, type PlanarMirrorTechnique } from './mirror.js';
+export { Alternative, type AlternativeOptions } from './alternative.js';
+export {
+  MAX_PEEL_LAYERS, defaultTransparencySettings, transparencyTechniqueNames, type TransparencySettings, type TransparencyTechniqueName,
+} from './transparency-settings.js';

@@ -66,6 +66,8 @@ export class DepthPeelingTechnique extends Technique {
   private readonly planned: number;
   private readonly queries: WebGLQuery[] = [];
   private readonly history: LaggedLayers | null;
+  /** Lagged mode: whether this frame issues queries (only when none are in flight, so none is deleted unanswered). */
+  private readonly recording: boolean = false;
 
   constructor(
     private readonly services: FrameServices,
@@ -92,6 +94,7 @@ export class DepthPeelingTechnique extends Technique {
       this.adaptive = 'lagged';
       this.history = laggedLayers(services.resources, scene);
       this.readLaggedAnswers();
+      this.recording = this.history.queries === null;
       const known = this.history.known;
       this.planned = known === undefined ? settings.maxLayers : Math.min(settings.maxLayers, known + 1);
     }
@@ -168,12 +171,14 @@ export class DepthPeelingTechnique extends Technique {
   }
 
   private compositeReason(): string {
-    const used = `${this.nonEmpty} depth layer${this.nonEmpty === 1 ? '' : 's'} used of ${this.peeled} peeled`;
-    const how = this.adaptive === 'off'
-      ? `layers fixed at ${this.planned}`
-      : this.adaptive === 'synchronous'
-        ? `adaptive, synchronous occlusion queries: ${this.stopReason}`
-        : `adaptive, frame-lagged occlusion queries: ${this.history?.known === undefined ? 'no answer yet, peeled maxLayers' : `the last answer had ${this.history.known} non-empty`}`;
+    if (this.adaptive === 'off') {
+      return `blends the accumulated layers (front to back, under-blended in ${this.colorFormat}) over the opaque frame: ${this.peeled} depth layer${this.peeled === 1 ? '' : 's'} peeled (fixed; layers "adaptive" stops at the first empty one)`;
+    }
+    const layers = (n: number) => `${n} depth layer${n === 1 ? '' : 's'}`;
+    const used = this.adaptive === 'synchronous' ? `${layers(this.nonEmpty)} used of ${this.peeled} peeled` : `${layers(this.peeled)} peeled`;
+    const how = this.adaptive === 'synchronous'
+      ? `adaptive, synchronous occlusion queries: ${this.stopReason}`
+      : `adaptive, frame-lagged occlusion queries: ${this.history?.known === undefined ? 'no answer yet, peeled maxLayers' : `the last answer had ${layers(this.history.known)} with fragments, one more is peeled to notice growth`}`;
     return `blends the accumulated layers (front to back, under-blended in ${this.colorFormat}) over the opaque frame: ${used} (${how})`;
   }
 
@@ -205,7 +210,7 @@ export class DepthPeelingTechnique extends Technique {
       const peel = k > 1
         ? { depth: previous.depthTexture!.handle, farther: convention.depthFunc === 'less' ? 1 as const : -1 as const, epsilon: depthFormat.startsWith('depth24') ? 2 ** -23 : 0 }
         : undefined;
-      const query = this.adaptive === 'off' ? null : gl.createQuery();
+      const query = this.adaptive === 'synchronous' || this.recording ? gl.createQuery() : null;
       if (query) gl.beginQuery(gl.ANY_SAMPLES_PASSED, query);
       device.state.push({ depth: { test: true, write: true, func: convention.depthFunc }, blend: { enabled: false }, stencil: { test: false } });
       try {
