@@ -102,9 +102,9 @@ function markdown(r: { date: string; seconds: number; size: number; complexity: 
   const lines = [
     `Transparency benchmark, ${r.date}, ${r.seconds.toFixed(0)} s, ${r.renderer}, ${r.size}×${r.size}, depth complexity ${r.complexity}, load ${r.machine.load.map((l) => l.toFixed(2)).join(' → ')}`,
     '',
-    '| setting | layers used | median ms | p90 ms | × sorted | draws | RMSE (0–255) | mean ΔE | pixels differ |',
-    '|---|---|---|---|---|---|---|---|---|',
-    ...r.runs.map((x) => `| ${x.knob === 'sorted' ? 'sorted' : `depth peeling ${x.setting}`} | ${x.layersUsed ?? '–'} | ${x.median.toFixed(1)} | ${x.p90.toFixed(1)} | ${(x.median / sorted.median).toFixed(2)} | ${x.drawCalls} | ${x.rmse.toFixed(2)} | ${x.meanDeltaE.toFixed(3)} | ${(100 * x.mismatchFraction).toFixed(2)} % |`),
+    '| setting | layers used | median ms | p90 ms | min ms | median × sorted | min × sorted | draws | RMSE (0–255) | mean ΔE | pixels differ |',
+    '|---|---|---|---|---|---|---|---|---|---|---|',
+    ...r.runs.map((x) => `| ${x.knob === 'sorted' ? 'sorted' : `depth peeling ${x.setting}`} | ${x.layersUsed ?? '–'} | ${x.median.toFixed(1)} | ${x.p90.toFixed(1)} | ${x.min.toFixed(1)} | ${(x.median / sorted.median).toFixed(2)} | ${(x.min / sorted.min).toFixed(2)} | ${x.drawCalls} | ${x.rmse.toFixed(2)} | ${x.meanDeltaE.toFixed(3)} | ${(100 * x.mismatchFraction).toFixed(2)} % |`),
   ];
   return lines.join('\n');
 }

@@ -313,6 +313,7 @@ export class Renderer {
       globalPasses = this.multiScene.evaluate(scene.effects, output, convention.depthFormat, (into) => renderScene(into, 'linear'));
       outputNote = `draws into an sRGB frame target (${convention.depthFormat} depth), then copies it to the canvas`;
       if (lightPasses && this.canvasMultisampled()) outputNote += ' (single-sampled: shadowed lights add light passes, which need linear blending)';
+      else if (copiesDepth && this.canvasMultisampled()) outputNote += ' (single-sampled: depth peeling and alternatives copy the frame\'s depth)';
     }
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
     this.resources.endFrame();
