@@ -48,16 +48,16 @@ test('values deep inside are reported with their path', () => {
 
 test('an unknown type lists the known ones', () => {
   fails({ children: [{ type: 'lite' }] },
-    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
+    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, alternative, use');
   fails({ children: [{ type: 'shape', geometry: { type: 'teapot' } }] },
     'scene.children[0].geometry.type: unknown geometry type "teapot"; known types: box, sphere, cylinder, cone, torus, plane, mesh');
-  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
+  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, alternative, use');
 });
 
 test('an unknown key is an error naming the key', () => {
   fails({ children: [{ type: 'material', difuse: [1, 0, 0] }] },
     'scene.children[0].difuse: unknown key; expected one of type, id, name, diffuse, specular, shininess, emissive, alpha, doubleSided');
-  fails({ backgroud: [0, 0, 0, 1] }, 'scene.backgroud: unknown key; expected one of name, background, camera, effects, children');
+  fails({ backgroud: [0, 0, 0, 1] }, 'scene.backgroud: unknown key; expected one of name, background, camera, effects, transparency, children');
   fails({ children: [{ type: 'transform', matrix: new Array(16).fill(0), scale: 2 }] },
     'scene.children[0].matrix: cannot be combined with "scale"; give either a matrix or translate/rotate/scale');
 });
