@@ -1,9 +1,9 @@
 import assert from 'node:assert/strict';
 import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { OrthographicCamera, PerspectiveCamera, type Camera } from '../src/scene/camera.js';
+import { OrthographicCamera, type Camera } from '../src/scene/camera.js';
 import { InvalidValueError } from '../src/scene/errors.js';
-import { box, plane, sphere } from '../src/scene/generators.js';
+import { box, plane } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { Scene } from '../src/scene/scene.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
@@ -11,33 +11,16 @@ import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import type { TransparencySettings } from '../src/scene/transparency-settings.js';
 import { Renderer } from '../src/techniques/renderer.js';
-import { colorError, composite, traceLayers, type SurfaceOf } from './helpers/transparency-reference.js';
+import { colorError, composite, traceLayers } from './helpers/transparency-reference.js';
+import { interpenetratingCamera, interpenetratingScene, materialSurface, unlit } from './helpers/transparency-scenes.js';
 
 const size = 80;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
 
-type Rgb = [number, number, number];
-/** Unlit: only the emissive colour shows, so shading cannot differ from the reference. */
-const unlit = (emissive: Rgb, alpha: number, doubleSided = true) => ({ diffuse: [0, 0, 0] as Rgb, specular: [0, 0, 0] as Rgb, emissive, alpha, doubleSided });
-const surfaceOf: SurfaceOf = (shape) => {
-  const m = shape.material!;
-  return { color: m.emissive, alpha: m.alpha };
-};
-
-/**
- * A transparent sphere, a box through it and a plane through both, in front of an
- * opaque wall: depth complexity 5, and no order of whole shapes is right.
- */
-function interpenetrating(transparency: Partial<TransparencySettings>): Scene {
-  return new Scene([
-    new Group([Transform.translate(0, 0, -1.5), new Shape(plane({ width: 6, height: 6 }), { material: unlit([0.55, 0.5, 0.45], 1, false) })]),
-    new Shape(sphere({ radius: 0.8, widthSegments: 48, heightSegments: 24 }), { material: unlit([0.9, 0.15, 0.1], 0.4) }),
-    new Group([Transform.rotate(0.6, [0.3, 1, 0.2]), new Shape(box({ size: 1.1 }), { material: unlit([0.1, 0.8, 0.2], 0.45) })]),
-    new Group([Transform.rotate(-0.9, [1, 0.2, 0]), new Shape(plane({ width: 2.2, height: 2.2 }), { material: unlit([0.15, 0.3, 0.95], 0.35) })]),
-  ], { transparency });
-}
-const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.5, far: 20, position: [0.4, 0.6, 4], target: [0, 0, 0] });
+const surfaceOf = materialSurface;
+const interpenetrating = interpenetratingScene;
+const camera = interpenetratingCamera;
 
 function render(scene: Scene, cam: Camera = camera): { pixels: Uint8Array; explain: string; renderer: Renderer } {
   const renderer = new Renderer(device);

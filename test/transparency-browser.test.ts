@@ -12,6 +12,9 @@ import { PNG } from 'pngjs';
 import type { Page } from 'puppeteer-core';
 import { useGallerySession } from './helpers/gallery-session.js';
 import { flipRows, outputDir, writePng } from './helpers/image-compare.js';
+import { saveScene } from '../src/scene/scene-file.js';
+import { colorError, composite, traceLayers } from './helpers/transparency-reference.js';
+import { interpenetratingCamera, interpenetratingScene, materialSurface } from './helpers/transparency-scenes.js';
 
 const session = useGallerySession();
 
@@ -90,6 +93,27 @@ describe('the transparency comparison page in Chromium', () => {
     assert.ok(ab.fraction > 0.03, 'the two designs look different');
     assert.ok(ah.fraction > 0.02 && hb.fraction > 0.02, 'half-way is neither design');
     assert.deepEqual(problems, []);
+    await page.close();
+  });
+});
+
+describe('depth peeling in Chromium against the ray-traced per-pixel sort', () => {
+  test('reversed-Z with clip control (gl_FragCoord.z compared in the shader) peels the right layers', { timeout: 90_000 }, async () => {
+    const size = 128;
+    const page = await session.chromium.browser.newPage();
+    await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
+    await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+    const exact = traceLayers(interpenetratingScene({}), interpenetratingCamera, size, size, materialSurface).map((p) => composite(p));
+    const errors: string[] = [];
+    for (const layers of [2, 6] as const) {
+      const json = JSON.parse(JSON.stringify(saveScene(interpenetratingScene({ technique: 'depth-peeling', layers }), interpenetratingCamera)));
+      const image = await page.evaluate((j, w) => window.renderSceneJSON(j, w, w), json, size);
+      const e = colorError(new Uint8Array(Buffer.from(image.pixels, 'base64')), exact);
+      errors.push(`${layers} layers: mean ${e.mean.toFixed(3)} (${(100 * e.over8).toFixed(2)} % > 8)`);
+      if (layers === 6) assert.ok(e.mean < 0.6 && e.over8 < 0.01, `6 layers cover depth complexity 5: mean ${e.mean}`);
+      else assert.ok(e.mean > 1.5, 'two layers leave the farther ones out');
+    }
+    console.log(`Chromium depth peeling against the reference: ${errors.join('; ')}`);
     await page.close();
   });
 });
