@@ -9,7 +9,7 @@
  * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
  * bench/results/shadows.{json,md}; --mirrors runs only the mirror benchmark (bench/mirror-bench.ts) and
  * writes bench/results/mirrors.{json,md}; --transparency runs only the transparency benchmark
- * (bench/transparency-bench.ts, headless-gl) and writes bench/results/transparency.{json,md}.
+ * (bench/transparency-bench.ts) and writes bench/results/transparency.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -79,9 +79,9 @@ if (flags.mirrors) {
   process.exit(0);
 }
 
-// The transparency benchmark alone (bench/transparency-bench.ts): under a minute, headless-gl only.
+// The transparency benchmark alone (bench/transparency-bench.ts): 1–2 min on both backends.
 if (flags.transparency) {
-  const files = await writeTransparencyBench(resultsDir, { quick: flags.quick, log });
+  const files = await writeTransparencyBench(resultsDir, { quick: flags.quick, backends, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }

@@ -1,29 +1,36 @@
 /**
  * The transparency benchmark (`npm run bench -- --transparency`): error against frame
  * time for depth peeling at 1–8 layers and adaptive, beside sorted transparency, on
- * headless-gl, all timed interleaved in one run (the ratios hold on a shared machine).
- * The error is measured against the ray-traced per-pixel sort of every surface along
- * each pixel's ray (test/helpers/transparency-reference.ts), encoded as 8-bit sRGB.
+ * headless-gl and in Chromium, each backend's settings timed interleaved in one run
+ * (so their ratios hold on a shared machine). The error is measured against the
+ * ray-traced per-pixel sort of every surface along each pixel's ray
+ * (test/helpers/transparency-reference.ts), encoded as 8-bit sRGB.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus, loadavg } from 'node:os';
-import { join } from 'node:path';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import * as esbuild from 'esbuild';
+import { launchChromium } from '../scripts/chromium.mjs';
+import { startServer } from '../scripts/static-server.mjs';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { linearToSrgb } from '../src/scene/color.js';
-import { Renderer } from '../src/techniques/renderer.js';
 import { writePng } from '../test/helpers/image-compare.js';
 import { composite, traceLayers } from '../test/helpers/transparency-reference.js';
 import { colorError } from '../test/reference/metrics.js';
-import { summarize, timeInterleaved, type TimeSummary } from './frame-timer.js';
+import { summarize, type TimeSummary } from './frame-timer.js';
 import { errorVsTimeSvg } from './plot.js';
-import type { KnobRun } from './records.js';
+import type { Backend, KnobRun } from './records.js';
+import { timeTransparencySettings, type TransparencyFrames, type TransparencyTiming } from './transparency-frame.js';
 import { transparencyBenchCamera, transparencyBenchScene, transparencySettingsMeasured } from './transparency-scenes.js';
 
-/** One setting's figures. */
+/** One setting's figures on one backend. */
 export interface TransparencyRun extends TimeSummary {
+  readonly backend: Backend;
   readonly setting: string;
   readonly knob: string;
-  /** Depth layers the frame used (adaptive: the count the occlusion queries gave). */
+  /** Depth layers the last frame peeled, and (adaptive, synchronous) those that had fragments. */
+  readonly layersPeeled?: number;
   readonly layersUsed?: number;
   readonly drawCalls: number;
   readonly rmse: number;
@@ -31,11 +38,43 @@ export interface TransparencyRun extends TimeSummary {
   readonly mismatchFraction: number;
 }
 
+const benchDir = dirname(fileURLToPath(import.meta.url));
+
+async function chromiumFrames(size: number, timing: TransparencyTiming): Promise<{ frames: TransparencyFrames; renderer: string }> {
+  const dir = join(benchDir, 'results', 'transparency-page');
+  await esbuild.build({ entryPoints: [join(benchDir, 'transparency-page.ts')], outfile: join(dir, 'main.js'), bundle: true, format: 'esm',
+    platform: 'browser', target: 'es2022', logLevel: 'warning' });
+  writeFileSync(join(dir, 'index.html'), '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n');
+  const server = await startServer({ port: 0, root: dir });
+  try {
+    const chromium = await launchChromium({ protocolTimeout: 600_000 });
+    try {
+      const page = await chromium.browser.newPage();
+      const problems: string[] = [];
+      page.on('pageerror', (e) => problems.push(String(e)));
+      await page.goto(new URL('index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
+      await page.waitForFunction(() => window.transparencyBench !== undefined, { timeout: 20_000 }).catch(() => {
+        throw new Error(`the transparency bench page did not start: ${problems.join('; ') || 'no error reported'}`);
+      });
+      const renderer = `${await page.evaluate(() => window.transparencyBench.info())}; ${await chromium.browser.version()}`;
+      const r = await page.evaluate((q) => window.transparencyBench.time(q), { ...timing, width: size, height: size });
+      const images = Object.fromEntries(Object.entries(r.images).map(([k, v]) => [k, new Uint8Array(Buffer.from(v, 'base64'))]));
+      return { frames: { ...r, images }, renderer };
+    } finally {
+      await chromium.close();
+    }
+  } finally {
+    await server.close();
+  }
+}
+
 /** Runs the benchmark and writes bench/results/transparency.{json,md} and transparency-error-vs-time.svg. */
-export async function writeTransparencyBench(resultsDir: string, options: { quick: boolean; log: (line: string) => void }): Promise<string[]> {
+export async function writeTransparencyBench(
+  resultsDir: string, options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void },
+): Promise<string[]> {
   const { log } = options;
   const size = options.quick ? 256 : 512;
-  const timing = options.quick ? { warmup: 1, rounds: 2, framesPerRound: 2 } : { warmup: 2, rounds: 4, framesPerRound: 3 };
+  const timing: TransparencyTiming = options.quick ? { warmup: 2, rounds: 2, framesPerRound: 2 } : { warmup: 3, rounds: 4, framesPerRound: 3 };
   const started = performance.now();
   const load0 = loadavg()[0]!;
   const t0 = performance.now();
@@ -49,62 +88,71 @@ export async function writeTransparencyBench(resultsDir: string, options: { quic
   });
   const referenceSeconds = (performance.now() - t0) / 1000;
   log(`transparency: ray-traced reference ${size}×${size} in ${referenceSeconds.toFixed(1)} s, depth complexity ${complexity}`);
-  mkdirSync(join(resultsDir, 'transparency-images'), { recursive: true });
-  writePng(join(resultsDir, 'transparency-images', 'reference.png'), referenceImage);
+  const imageDir = join(resultsDir, 'transparency-images');
+  mkdirSync(imageDir, { recursive: true });
+  writePng(join(imageDir, 'reference.png'), referenceImage);
 
-  const device = createHeadlessDevice(size, size);
-  const renderers = transparencySettingsMeasured.map((m) => ({ ...m, renderer: new Renderer(device), scene: transparencyBenchScene(m.settings) }));
-  const pixel = new Uint8Array(4);
-  try {
-    const frames = Object.fromEntries(renderers.map((r) => [r.label, () => {
-      r.renderer.render(r.scene, transparencyBenchCamera);
-      device.gl.readPixels(0, 0, 1, 1, device.gl.RGBA, device.gl.UNSIGNED_BYTE, pixel);
-    }]));
-    const samples = timeInterleaved(frames, timing);
-    const runs: TransparencyRun[] = renderers.map((r) => {
-      r.renderer.render(r.scene, transparencyBenchCamera);
-      const image = { width: size, height: size, data: device.readPixels() };
-      writePng(join(resultsDir, 'transparency-images', `${r.label}.png`), image);
+  const runs: TransparencyRun[] = [];
+  const renderers: Partial<Record<Backend, string>> = {};
+  for (const backend of options.backends) {
+    let frames: TransparencyFrames;
+    if (backend === 'node') {
+      const device = createHeadlessDevice(size, size);
+      try {
+        renderers.node = `headless-gl, ${device.capabilities.renderer}`;
+        frames = await timeTransparencySettings(device, timing);
+      } finally {
+        device.dispose();
+      }
+    } else {
+      const result = await chromiumFrames(size, timing);
+      renderers.chromium = result.renderer;
+      frames = result.frames;
+    }
+    for (const m of transparencySettingsMeasured) {
+      const image = { width: size, height: size, data: frames.images[m.label]! };
+      writePng(join(imageDir, `${backend}-${m.label}.png`), image);
       const e = colorError(image, referenceImage, 0.1);
-      const used = /(\d+) depth layers? used/.exec(r.renderer.explain())?.[1];
+      const explain = frames.explanations[m.label]!;
+      const peeled = /: (\d+) depth layers? (?:used of (\d+) )?peeled/.exec(explain);
       const run: TransparencyRun = {
-        setting: r.label, knob: r.knob, ...summarize(samples[r.label]!), drawCalls: r.renderer.stats.drawCalls,
-        ...(used ? { layersUsed: Number(used) } : {}), rmse: e.rmse, meanDeltaE: e.meanDeltaE, mismatchFraction: e.fraction,
+        backend, setting: m.label, knob: m.knob, ...summarize(frames.samples[m.label]!), drawCalls: frames.drawCalls[m.label]!,
+        ...(peeled ? { layersPeeled: Number(peeled[2] ?? peeled[1]), ...(peeled[2] ? { layersUsed: Number(peeled[1]) } : {}) } : {}),
+        rmse: e.rmse, meanDeltaE: e.meanDeltaE, mismatchFraction: e.fraction,
       };
-      log(`transparency ${r.knob} ${r.label}: median ${run.median.toFixed(1)} ms, RMSE ${run.rmse.toFixed(2)}, mean ΔE ${run.meanDeltaE.toFixed(3)}, ${(100 * run.mismatchFraction).toFixed(2)} % differ${used ? `, ${used} layers used` : ''}`);
-      return run;
-    });
-    const seconds = (performance.now() - started) / 1000;
-    const machine = { cpus: availableParallelism(), cpuModel: cpus()[0]?.model ?? 'unknown', node: process.version, load: [load0, loadavg()[0]!] };
-    const results = { date: new Date().toISOString(), seconds, quick: options.quick, machine, renderer: `headless-gl, ${device.capabilities.renderer}`,
-      size, timing, complexity, referenceSeconds, runs };
-    mkdirSync(resultsDir, { recursive: true });
-    const knobs: KnobRun[] = runs.map((r) => ({
-      technique: 'transparency', knob: r.knob === 'depth-peeling adaptive' ? 'depth-peeling layers' : r.knob, value: r.setting,
-      setup: { antialias: false, supersample: 1 }, backend: 'node', scene: 'transparency-grid', width: size, height: size,
-      frames: r.frames, median: r.median, p90: r.p90, min: r.min, rmse: r.rmse, meanDeltaE: r.meanDeltaE, mismatchFraction: r.mismatchFraction,
-    }));
-    const files = [
-      ['transparency.json', `${JSON.stringify(results, null, 2)}\n`],
-      ['transparency.md', `${markdown(results)}\n`],
-      ['transparency-error-vs-time.svg', errorVsTimeSvg(knobs, `transparency, 3×3 interpenetrating clusters at ${size}×${size}: error vs frame time (headless-gl)`)],
-    ] as const;
-    for (const [file, text] of files) writeFileSync(join(resultsDir, file), text);
-    return files.map(([f]) => join(resultsDir, f));
-  } finally {
-    for (const r of renderers) r.renderer.dispose();
-    device.dispose();
+      log(`transparency ${backend} ${m.knob} ${m.label}: median ${run.median.toFixed(1)} ms, min ${run.min.toFixed(1)} ms, RMSE ${run.rmse.toFixed(2)}, mean ΔE ${run.meanDeltaE.toFixed(3)}${peeled ? `, ${run.layersPeeled} peeled` : ''}`);
+      runs.push(run);
+    }
   }
+  const seconds = (performance.now() - started) / 1000;
+  const machine = { cpus: availableParallelism(), cpuModel: cpus()[0]?.model ?? 'unknown', node: process.version, load: [load0, loadavg()[0]!] };
+  const results = { date: new Date().toISOString(), seconds, quick: options.quick, machine, renderers, size, timing, complexity, referenceSeconds, runs };
+  const knobs: KnobRun[] = runs.map((r) => ({
+    technique: 'transparency', knob: r.knob === 'sorted' ? 'sorted' : 'depth peeling', value: r.setting === 'adaptive' ? 'adapt.' : r.setting,
+    setup: { antialias: false, supersample: 1 }, backend: r.backend, scene: 'transparency-grid', width: size, height: size,
+    frames: r.frames, median: r.median, p90: r.p90, min: r.min, rmse: r.rmse, meanDeltaE: r.meanDeltaE, mismatchFraction: r.mismatchFraction,
+  }));
+  const files = [
+    ['transparency.json', `${JSON.stringify(results, null, 2)}\n`],
+    ['transparency.md', `${markdown(results)}\n`],
+    ['transparency-error-vs-time.svg', errorVsTimeSvg(knobs, `transparency, 3×3 interpenetrating clusters at ${size}×${size}: error vs frame time`)],
+  ] as const;
+  for (const [file, text] of files) writeFileSync(join(resultsDir, file), text);
+  return files.map(([f]) => join(resultsDir, f));
 }
 
-function markdown(r: { date: string; seconds: number; size: number; complexity: number; renderer: string; machine: { load: number[] }; runs: readonly TransparencyRun[] }): string {
-  const sorted = r.runs.find((x) => x.setting === 'sorted')!;
+function markdown(r: { date: string; seconds: number; size: number; complexity: number; renderers: Partial<Record<Backend, string>>; machine: { load: number[] }; runs: readonly TransparencyRun[] }): string {
   const lines = [
-    `Transparency benchmark, ${r.date}, ${r.seconds.toFixed(0)} s, ${r.renderer}, ${r.size}×${r.size}, depth complexity ${r.complexity}, load ${r.machine.load.map((l) => l.toFixed(2)).join(' → ')}`,
+    `Transparency benchmark, ${r.date}, ${r.seconds.toFixed(0)} s, ${r.size}×${r.size}, depth complexity ${r.complexity}, load ${r.machine.load.map((l) => l.toFixed(2)).join(' → ')}`,
+    ...Object.entries(r.renderers).map(([b, name]) => `- ${b}: ${name}`),
     '',
-    '| setting | layers used | median ms | p90 ms | min ms | median × sorted | min × sorted | draws | RMSE (0–255) | mean ΔE | pixels differ |',
-    '|---|---|---|---|---|---|---|---|---|---|---|',
-    ...r.runs.map((x) => `| ${x.knob === 'sorted' ? 'sorted' : `depth peeling ${x.setting}`} | ${x.layersUsed ?? '–'} | ${x.median.toFixed(1)} | ${x.p90.toFixed(1)} | ${x.min.toFixed(1)} | ${(x.median / sorted.median).toFixed(2)} | ${(x.min / sorted.min).toFixed(2)} | ${x.drawCalls} | ${x.rmse.toFixed(2)} | ${x.meanDeltaE.toFixed(3)} | ${(100 * x.mismatchFraction).toFixed(2)} % |`),
+    '| backend | setting | layers peeled (used) | median ms | p90 ms | min ms | median × sorted | min × sorted | draws | RMSE (0–255) | mean ΔE | pixels differ |',
+    '|---|---|---|---|---|---|---|---|---|---|---|---|',
   ];
+  for (const x of r.runs) {
+    const sorted = r.runs.find((y) => y.backend === x.backend && y.setting === 'sorted')!;
+    const layers = x.layersPeeled === undefined ? '–' : `${x.layersPeeled}${x.layersUsed === undefined ? '' : ` (${x.layersUsed})`}`;
+    lines.push(`| ${x.backend} | ${x.knob === 'sorted' ? 'sorted' : `depth peeling ${x.setting}`} | ${layers} | ${x.median.toFixed(1)} | ${x.p90.toFixed(1)} | ${x.min.toFixed(1)} | ${(x.median / sorted.median).toFixed(2)} | ${(x.min / sorted.min).toFixed(2)} | ${x.drawCalls} | ${x.rmse.toFixed(2)} | ${x.meanDeltaE.toFixed(3)} | ${(100 * x.mismatchFraction).toFixed(2)} % |`);
+  }
   return lines.join('\n');
 }
