@@ -152,6 +152,7 @@ describe('alternatives (§3.3.3): only the front layer of each alternative shows
     assert.ok(back instanceof Alternative);
     assert.equal(back.alternativeId, 'tower');
     assert.equal(back.alpha, 0.25);
+    assert.throws(() => loadScene({ children: [{ type: 'alternative', alpha: 0.5 }] }), /scene\.children\[0\]\.alternative: expected a non-empty string naming the alternative, got undefined/);
     attribute.alpha = 0.75;
     assert.equal(attribute.alpha, 0.75);
   });

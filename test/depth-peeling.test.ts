@@ -123,6 +123,7 @@ describe('depth peeling is declared per scene and left out where not needed', ()
     renderer.render(scene, camera);
     const targetsPeeling = renderer.stats.renderTargets;
     scene.transparency = { technique: 'sorted' };
+    assert.equal(scene.transparency.layers, 3, 'a partial setting keeps the rest');
     renderer.render(scene, camera);
     renderer.render(scene, camera);
     console.log(`render targets: sorted ${targetsSorted}, depth peeling ${targetsPeeling}, back to sorted ${renderer.stats.renderTargets}`);

@@ -250,7 +250,13 @@ class SceneLoader {
       case 'toon-shading':
         return construct(path, () => new ToonShading({ name, bands: as(f.bands) }));
       case 'alternative':
-        return construct(path, () => new Alternative({ name, id: as(f.alternative), alpha: as(f.alpha) }));
+        // The file's key is "alternative" ("id" names nodes for "use"), so errors about the option "id" point there.
+        try {
+          return new Alternative({ name, id: as(f.alternative), alpha: as(f.alpha) });
+        } catch (error) {
+          if (error instanceof InvalidValueError) throw new SceneFileError(`${path}.${error.property === 'id' ? 'alternative' : error.property}`, error.detail);
+          throw error;
+        }
       case 'shadow-casting':
       case 'shadowed': {
         if (f.light === undefined) throw new SceneFileError(`${path}.light`, 'missing; give the id of the light whose shadow is meant');

@@ -36,9 +36,9 @@ export class Scene extends Group {
     return this.#transparency;
   }
 
-  /** Takes a partial settings object; what it leaves out keeps the default. */
+  /** Takes a partial settings object; what it leaves out keeps its current value (like `light.shadow`). */
   set transparency(value: Partial<TransparencySettings>) {
-    this.#transparency = transparencySettings(this, value);
+    this.#transparency = transparencySettings(this, value, this.#transparency);
     this.touch();
   }
 
