@@ -11,6 +11,10 @@ import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import type { TransparencySettings } from '../src/scene/transparency-settings.js';
 import { Renderer } from '../src/techniques/renderer.js';
+import { RenderTarget } from '../src/gl/framebuffer.js';
+import { GreyscaleFilter } from '../src/scene/global-effects.js';
+import { DirectionalLight } from '../src/scene/light.js';
+import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { colorError, composite, traceLayers } from './helpers/transparency-reference.js';
 import { interpenetratingCamera, interpenetratingScene, materialSurface, unlit } from './helpers/transparency-scenes.js';
 
@@ -96,6 +100,39 @@ describe('depth peeling (§3.3.2) against a ray-traced per-pixel sort', () => {
     const capped = render(quads({ technique: 'depth-peeling', layers: 'adaptive', maxLayers: 2 }), ortho);
     capped.renderer.dispose();
     assert.match(capped.explain, /2 depth layers used of 2 peeled \(adaptive, synchronous occlusion queries: maxLayers 2 reached\)/);
+  });
+});
+
+describe('depth peeling composes with the frame around it', () => {
+  test('into an rgba8 target (sRGB values, its own depth24-stencil8), under a global filter, beside a shadowed light', () => {
+    const reference = traceLayers(interpenetrating({}), camera, size, size, surfaceOf).map((p) => composite(p));
+    const scene = interpenetrating({ technique: 'depth-peeling', layers: 6 });
+    const renderer = new Renderer(device);
+    // A user target receiving sRGB values: the frame is that target, with its own depth format.
+    const target = new RenderTarget(device, { width: size, height: size, color: ['rgba8'] });
+    renderer.render(scene, camera, { target });
+    device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, target.handle);
+    const intoTarget = device.readPixels();
+    device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
+    target.dispose();
+    // A filter of amount 0 changes nothing but routes the frame through the MultiSceneRenderer's targets.
+    scene.effects = [new GreyscaleFilter({ amount: 0 })];
+    renderer.render(scene, camera);
+    const filtered = device.readPixels();
+    // A shadowed light adds a light pass and a shadow map; black diffuse keeps the unlit colours.
+    const sun = new DirectionalLight({ direction: [-0.3, -1, -0.5] });
+    const lit = interpenetrating({ technique: 'depth-peeling', layers: 6 });
+    [sun, new ShadowCasting({ light: sun }), new Shadowed({ light: sun })].forEach((node, i) => lit.insert(i, node));
+    renderer.render(lit, camera);
+    const shadowed = device.readPixels();
+    assert.match(renderer.explain(), /shadow-map/);
+    renderer.dispose();
+    const t = colorError(intoTarget, reference), f = colorError(filtered, reference), l = colorError(shadowed, reference);
+    console.log(`depth peeling into an rgba8 target: mean ${t.mean.toFixed(3)} (${(100 * t.over8).toFixed(2)} % > 8); under a filter: mean ${f.mean.toFixed(3)}; beside a shadowed light: mean ${l.mean.toFixed(3)}`);
+    assert.ok(l.mean < 0.6 && l.over8 < 0.01, 'beside a shadow map and its light pass: exact');
+    // Blending sRGB values instead of linear light is what an rgba8 target asks for: close, not exact.
+    assert.ok(t.mean < 4 && t.over8 < 0.2, 'sRGB-value blending stays near the linear reference');
+    assert.ok(f.mean < 0.6 && f.over8 < 0.01, 'through the filter chain: exact');
   });
 });
 
