@@ -61,7 +61,7 @@ function planningScene(): Scene {
   ], { name: 'planning', background: [0.55, 0.68, 0.85, 1] });
 }
 
-interface View { readonly device: GLDevice; readonly renderer: Renderer; readonly scene: Scene; readonly frames: number; ms: number }
+interface View { readonly device: GLDevice; readonly renderer: Renderer; readonly scene: Scene; readonly frames: number }
 
 const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 50, position: [3.5, 3.2, 5], target: [0, 0.5, 0] });
 const planningCamera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 60, position: [6, 5, 8], target: [0, 1, 0] });
@@ -75,7 +75,7 @@ function startView(name: string, scene: Scene, viewCamera: PerspectiveCamera): v
   const renderer = new Renderer(device);
   let shown = '';
   const view: View = {
-    device, renderer, scene, ms: 0,
+    device, renderer, scene,
     get frames() { return loop.frames; },
   };
   const loop = startRenderLoop(canvas, {
@@ -90,9 +90,9 @@ function startView(name: string, scene: Scene, viewCamera: PerspectiveCamera): v
       const plan = renderer.explain();
       if (plan !== shown) explain.textContent = shown = plan;
     },
-    stats: (_fps, ms) => {
-      view.ms = ms;
-      info.textContent = Object.entries(views).map(([n, v]) => `${n} ${v.ms.toFixed(0)} ms`).join(' · ');
+    // The five views share one animation frame: one figure for the page.
+    stats: (fps, ms) => {
+      info.textContent = `${fps.toFixed(0)} fps · ${ms.toFixed(0)} ms per frame of all five views`;
     },
   });
   views[name] = view;
