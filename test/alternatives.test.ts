@@ -95,6 +95,7 @@ describe('alternatives (§3.3.3): only the front layer of each alternative shows
     assert.ok(overlap > 300, 'the alternatives overlap on screen');
     assert.ok(e.mean < 0.6 && e.over8 < 0.01);
     assert.match(explain, /stencil: "alternative:a" bits 0x01, "alternative:b" bits 0x02/);
+    assert.equal(device.resources.count(), 0, 'dispose frees the saved-depth target and the restore program');
   });
 
   test('the opaque depth is restored: a transparent quad behind the alternative still shows through it', () => {

@@ -167,6 +167,7 @@ describe('depth peeling is declared per scene and left out where not needed', ()
     assert.equal(targetsPeeling, targetsSorted + 3, 'two layer targets (ping-pong) and one accumulation target');
     assert.equal(renderer.stats.renderTargets, targetsSorted, 'freed once the scene no longer asks for peeling');
     renderer.dispose();
+    assert.equal(device.resources.count(), 0, 'dispose frees every target, texture and program');
   });
 
   test('bad settings are refused with the property named; the scene file keeps the setting', () => {

@@ -14,7 +14,13 @@ import { useGallerySession } from './helpers/gallery-session.js';
 import { flipRows, outputDir, writePng } from './helpers/image-compare.js';
 import { saveScene } from '../src/scene/scene-file.js';
 import { colorError, composite, traceLayers } from './helpers/transparency-reference.js';
-import { interpenetratingCamera, interpenetratingScene, materialSurface } from './helpers/transparency-scenes.js';
+import { interpenetratingCamera, interpenetratingScene, materialSurface, unlit } from './helpers/transparency-scenes.js';
+import { Alternative } from '../src/scene/alternative.js';
+import { box, plane } from '../src/scene/generators.js';
+import { Group } from '../src/scene/group.js';
+import { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
+import { Transform } from '../src/scene/transform.js';
 
 const session = useGallerySession();
 
@@ -97,8 +103,8 @@ describe('the transparency comparison page in Chromium', () => {
   });
 });
 
-describe('depth peeling in Chromium against the ray-traced per-pixel sort', () => {
-  test('reversed-Z with clip control (gl_FragCoord.z compared in the shader) peels the right layers', { timeout: 90_000 }, async () => {
+describe('depth peeling and alternatives in Chromium against the ray-traced references', () => {
+  test('reversed-Z with clip control (rasterised depth): peeling finds the right layers, an alternative its front layer', { timeout: 90_000 }, async () => {
     const size = 128;
     const page = await session.chromium.browser.newPage();
     await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
@@ -114,6 +120,24 @@ describe('depth peeling in Chromium against the ray-traced per-pixel sort', () =
       else assert.ok(e.mean > 1.5, 'two layers leave the farther ones out');
     }
     console.log(`Chromium depth peeling against the reference: ${errors.join('; ')}`);
+    // Alternatives: depth EQUAL on the rasterised depth (no depth written by the shader here).
+    const membership = new Map<Shape, string>();
+    const box1 = new Shape(box({ size: 1.2 }), { material: unlit([0.1, 0.35, 0.95]) });
+    membership.set(box1, 'a');
+    const scene = new Scene([
+      new Group([Transform.translate(0, 0, -1.5), new Shape(plane({ width: 6, height: 6 }), { material: unlit([0.5, 0.48, 0.45], 1, false) })]),
+      new Group([new Alternative({ id: 'a', alpha: 0.5 }), Transform.rotate(0.5, [0.3, 1, 0.1]), box1]),
+    ]);
+    const json = JSON.parse(JSON.stringify(saveScene(scene, interpenetratingCamera)));
+    const image = await page.evaluate((j, w) => window.renderSceneJSON(j, w, w), json, size);
+    const front = traceLayers(scene, interpenetratingCamera, size, size, (shape) => ({ color: shape.material!.emissive, alpha: membership.has(shape) ? 0.5 : 1, ...(membership.has(shape) ? { group: 'a' } : {}) }))
+      .map((p) => {
+        const layer = p.layers[0];
+        return layer ? p.opaque.map((v, k) => 0.5 * v + 0.5 * layer.color[k]!) : p.opaque;
+      });
+    const e = colorError(new Uint8Array(Buffer.from(image.pixels, 'base64')), front);
+    console.log(`Chromium alternative (closed double-sided box, front layer only): mean ${e.mean.toFixed(3)} (${(100 * e.over8).toFixed(2)} % > 8)`);
+    assert.ok(e.mean < 0.6 && e.over8 < 0.01, 'the front layer, blended by alpha');
     await page.close();
   });
 });
