@@ -14,7 +14,7 @@ import { Silhouette } from '../src/scene/silhouette.js';
 import { Transform } from '../src/scene/transform.js';
 import { StencilBudgetError } from '../src/techniques/pass-planner.js';
 import { Renderer } from '../src/techniques/renderer.js';
-import { colorError, composite, traceLayers, type Layer, type ReferencePixel } from './helpers/transparency-reference.js';
+import { colorError, composite, traceLayers, type ReferencePixel } from './helpers/transparency-reference.js';
 
 const size = 80;
 const device = createHeadlessDevice(size, size);
@@ -163,6 +163,3 @@ describe('alternatives (§3.3.3): only the front layer of each alternative shows
     assert.throws(() => render(scene), /Alternative.* and Alternative.* both name alternative "x" but give alpha 0.3 and 0.6/);
   });
 });
-
-// Layer is part of the helper's vocabulary; keep the import honest for readers.
-export type { Layer };

@@ -11,6 +11,7 @@ import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import type { TransparencySettings } from '../src/scene/transparency-settings.js';
 import { Renderer } from '../src/techniques/renderer.js';
+import { Alternative } from '../src/scene/alternative.js';
 import { RenderTarget } from '../src/gl/framebuffer.js';
 import { GreyscaleFilter } from '../src/scene/global-effects.js';
 import { DirectionalLight } from '../src/scene/light.js';
@@ -133,6 +134,29 @@ describe('depth peeling composes with the frame around it', () => {
     // Blending sRGB values instead of linear light is what an rgba8 target asks for: close, not exact.
     assert.ok(t.mean < 4 && t.over8 < 0.2, 'sRGB-value blending stays near the linear reference');
     assert.ok(f.mean < 0.6 && f.over8 < 0.01, 'through the filter chain: exact');
+  });
+});
+
+describe('depth peeling and alternatives after a lost context', () => {
+  test('a restored context draws the same image with as many resources', () => {
+    const scene = interpenetrating({ technique: 'depth-peeling', layers: 'adaptive' });
+    scene.add(new Group([new Alternative({ id: 'a', alpha: 0.5 }), Transform.translate(1.2, 0.8, 0), new Shape(box({ size: 0.5 }), { material: unlit([0.9, 0.9, 0.2]) })]));
+    const renderer = new Renderer(device);
+    renderer.render(scene, camera);
+    const before = device.readPixels();
+    const live = device.resources.count();
+    device.simulateContextLoss();
+    renderer.render(scene, camera);
+    device.simulateContextRestore();
+    renderer.render(scene, camera);
+    const after = device.readPixels();
+    let differing = 0;
+    for (let i = 0; i < before.length; i += 4) if (before[i] !== after[i] || before[i + 1] !== after[i + 1] || before[i + 2] !== after[i + 2]) differing++;
+    console.log(`after a context restore: ${differing} pixels differ; resources ${live} before, ${device.resources.count()} after`);
+    assert.equal(differing, 0);
+    assert.equal(device.resources.count(), live);
+    assert.match(renderer.explain(), /5 depth layers used of 6 peeled/);
+    renderer.dispose();
   });
 });
 
