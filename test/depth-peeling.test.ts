@@ -42,8 +42,10 @@ describe('depth peeling (§3.3.2) against a ray-traced per-pixel sort', () => {
     assert.equal(complexity, 5, 'the scene has depth complexity 5 (sphere 2, box 2, plane 1)');
     const errors: number[] = [];
     for (let layers = 1; layers <= 8; layers++) {
-      const { pixels, renderer } = render(interpenetrating({ technique: 'depth-peeling', layers }));
+      const { pixels, renderer, explain } = render(interpenetrating({ technique: 'depth-peeling', layers }));
       renderer.dispose();
+      assert.equal([...explain.matchAll(/^\d+\. depth-peeling:layer-\d+ /gm)].length, layers, `${layers} layer passes`);
+      assert.match(explain, new RegExp(`: ${layers} depth layers? peeled \\(fixed;`));
       const full = colorError(pixels, exact);
       // n layers peeled exactly are the reference cut after its n nearest layers.
       const truncated = colorError(pixels, reference.map((p) => composite(p, layers)));
