@@ -43,3 +43,7 @@ export {
   type CSGComplementOptions, type CSGOperand, type CSGOperator, type CSGPrimitiveOptions,
 } from './csg.js';
 export { csgNormalForm, type CSGLiteral, type CSGProduct } from './csg-normal-form.js';
+export { Alternative, type AlternativeOptions } from './alternative.js';
+export {
+  MAX_PEEL_LAYERS, defaultTransparencySettings, transparencyTechniqueNames, type TransparencySettings, type TransparencyTechniqueName,
+} from './transparency-settings.js';

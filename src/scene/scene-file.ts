@@ -25,6 +25,8 @@ import { defaultShadowSettings, type ShadowSettings } from './shadow-settings.js
 import { Silhouette } from './silhouette.js';
 import { Bumpmap, ToonShading } from './surface-shading.js';
 import { CSGComplement, CSGIntersection, CSGOperation, CSGPartialProduct, CSGPrimitive, CSGSubtraction, CSGUnion, type CSGOperand } from './csg.js';
+import { Alternative } from './alternative.js';
+import { defaultTransparencySettings } from './transparency-settings.js';
 import { Switch } from './switch.js';
 import { Texture, isTexturePixels } from './texture.js';
 import { Transform, matrix64 } from './transform.js';
@@ -47,7 +49,7 @@ const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
   'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading', 'bumpmap',
   'csg-union', 'csg-intersection', 'csg-subtraction', 'csg-primitive', 'csg-partial-product', 'csg-complement',
-  'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'use',
+  'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'alternative', 'use',
 ] as const;
 const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
 const GEOMETRY_TYPES = ['box', 'sphere', 'cylinder', 'cone', 'torus', 'plane', 'mesh'] as const;
@@ -72,6 +74,7 @@ const KEYS: Record<string, readonly string[]> = {
   'environment-mirror': [...NODE_KEYS, 'brightness', 'size'],
   'mirrored': [...NODE_KEYS, 'mirror'],
   'silhouette': [...NODE_KEYS, 'color', 'width'],
+  'alternative': [...NODE_KEYS, 'alternative', 'alpha'],
   'toon-shading': [...NODE_KEYS, 'bands'],
   'bumpmap': [...NODE_KEYS, 'normalMap', 'strength'],
   'csg-union': [...NODE_KEYS, 'left', 'right'],
@@ -92,7 +95,7 @@ const KEYS: Record<string, readonly string[]> = {
   'mesh': ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'indices', 'facet'],
   'perspective': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
   'orthographic': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'left', 'right', 'bottom', 'top', 'adaptToAspect'],
-  'scene': ['name', 'background', 'camera', 'effects', 'children'],
+  'scene': ['name', 'background', 'camera', 'effects', 'transparency', 'children'],
 };
 
 type Fields = Record<string, unknown>;
@@ -162,7 +165,7 @@ class SceneLoader {
     this.#collectIds(list, 'scene.children');
     const children = list.map((child, i) => this.#node(child, `scene.children[${i}]`));
     const effects = root.effects === undefined ? [] : array(root.effects, 'scene.effects').map((e, i) => this.#effect(e, `scene.effects[${i}]`));
-    const scene = construct('scene', () => new Scene(children, { name: as(root.name), background: as(root.background), effects }));
+    const scene = construct('scene', () => new Scene(children, { name: as(root.name), background: as(root.background), effects, transparency: as(root.transparency) }));
     for (const { light, ref, path } of this.#beacons) {
       const node = this.#reference(ref, path);
       light.beacon = node;
@@ -282,6 +285,14 @@ class SceneLoader {
         if (!(normalMap instanceof Texture)) throw new SceneFileError(`${path}.normalMap`, `expected a texture, got ${normalMap.label()}`);
         return construct(path, () => new Bumpmap({ name, normalMap, strength: as(f.strength) }));
       }
+      case 'alternative':
+        // The file's key is "alternative" ("id" names nodes for "use"), so errors about the option "id" point there.
+        try {
+          return new Alternative({ name, id: as(f.alternative), alpha: as(f.alpha) });
+        } catch (error) {
+          if (error instanceof InvalidValueError) throw new SceneFileError(`${path}.${error.property === 'id' ? 'alternative' : error.property}`, error.detail);
+          throw error;
+        }
       case 'shadow-casting':
       case 'shadowed': {
         if (f.light === undefined) throw new SceneFileError(`${path}.light`, 'missing; give the id of the light whose shadow is meant');
@@ -512,6 +523,7 @@ class SceneWriter {
     if (node instanceof CSGPartialProduct) return {};
     if (node instanceof CSGComplement) return { operation: node.operation, convexity: node.convexity };
     if (node instanceof Bumpmap) return { normalMap: this.node(node.normalMap), strength: node.strength };
+    if (node instanceof Alternative) return { alternative: node.alternativeId, alpha: node.alpha };
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
     if (node instanceof EnvironmentMirror) return { brightness: node.brightness, size: node.size };
@@ -551,6 +563,7 @@ function typeName(node: SceneNode): string {
   if (node instanceof Silhouette) return 'silhouette';
   if (node instanceof ToonShading) return 'toon-shading';
   if (node instanceof Bumpmap) return 'bumpmap';
+  if (node instanceof Alternative) return 'alternative';
   if (node instanceof ShadowCasting) return 'shadow-casting';
   if (node instanceof Shadowed) return 'shadowed';
   if (node instanceof PlanarMirror) return 'planar-mirror';
@@ -614,6 +627,7 @@ export function saveScene(scene: Scene, camera?: Camera): JsonObject {
   json.background = [...scene.background];
   if (camera) json.camera = saveCamera(camera);
   if (scene.effects.length > 0) json.effects = scene.effects.map(saveEffect);
+  if (scene.transparency !== defaultTransparencySettings) json.transparency = { ...scene.transparency };
   json.children = scene.children.map((c) => writer.node(c));
   return json;
 }

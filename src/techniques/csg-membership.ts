@@ -59,7 +59,7 @@ export function refuseWithCSG(shape: Shape, engine: Engine): void {
   if (!membership) return;
   const solid = membership.form === 'tree' ? membership.root.label() : membership.product.attribute.label();
   const material = engine.mono('material')?.attribute as { alpha?: number; label(): string } | undefined;
-  const conflict = engine.mono('mirror') ?? engine.mono('silhouette');
+  const conflict = engine.mono('mirror') ?? engine.mono('silhouette') ?? engine.mono('alternative');
   const what = conflict?.attribute.label() ?? (material && (material.alpha ?? 1) < 1 ? `${material.label()} (alpha < 1, transparent CSG)` : undefined);
   if (what) {
     throw new PassPlanningError(`${shape.label()} is part of the CSG solid ${solid} and under ${what}: CSG is evaluated in the camera's view, shadow maps and reflections so far; CSG mirrors, highlighting and transparency are not built yet`);

@@ -137,7 +137,7 @@ export class CSGReflectionTechnique extends Technique {
     const { device } = resources;
     const { gl } = device;
     const restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-    const apart = targets.acquire(view.width, view.height, view.convention.depthFormat, true);
+    const apart = targets.acquire(view.width, view.height, view.convention.depthFormat, { sampledDepth: true });
     try {
       gl.bindFramebuffer(gl.FRAMEBUFFER, apart.handle);
       device.state.push({

@@ -1,5 +1,6 @@
 /** What the renderer offers the techniques of one frame. */
 import type { ReadonlyMat4 } from 'gl-matrix';
+import type { RenderTarget } from '../gl/framebuffer.js';
 import type { Light } from '../scene/light.js';
 import type { Mirror } from '../scene/mirror.js';
 import type { PassResource } from './pass-declaration.js';
@@ -69,6 +70,8 @@ export interface FrameServices {
   readonly reflectionPasses: string[];
   /** The merged shadow maps (§6.5) of the lights whose shadow `item` receives, for techniques that shade outside the traversal. */
   mergedShadowsOf(item: DrawItem): ReadonlyMap<Light, ShadowMapLookup> | undefined;
+  /** The target the frame is drawn into; null for the canvas. Techniques that copy the frame's depth read it here. */
+  readonly frame: RenderTarget | null;
   /** Device-sized sRGB colour + depth targets for the frame's offscreen passes (released in `stop()`). */
   readonly targets: TargetPool;
 }

@@ -37,4 +37,10 @@ export interface ShadingOptions {
    * its back faces — and no face culling.
    */
   readonly csg?: { readonly clipFromObject: Float32Array };
+  /**
+   * Depth peeling (§3.3.2): only fragments behind this depth texture (the previous
+   * layer, the frame's depth format) are drawn; `farther` is +1 when larger depth is
+   * farther, −1 under reversed-Z; `epsilon` absorbs fixed-point rounding.
+   */
+  readonly peel?: { readonly depth: WebGLTexture; readonly farther: 1 | -1; readonly epsilon: number };
 }

@@ -49,6 +49,9 @@ vec3 bumpedNormal(vec3 n) {
 #endif
 
 void main() {
+#ifdef DEPTH_PEEL
+  peelDepthTest();
+#endif
   writeFragmentDepth();
 #ifdef USE_NORMALS
   vec3 n = normalize(vViewNormal);
