@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  AmbientLight, DirectionalLight, GreyscaleFilter, Mirrored, PlanarMirror, ShadowCasting, Shadowed, Group, Material, Mesh, Silhouette, ToonShading, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
+  AmbientLight, DirectionalLight, GreyscaleFilter, Mirrored, PlanarMirror, ShadowCasting, Shadowed, Group, Material, Mesh, Silhouette, ToonShading, GoochShading, HatchingShading, EdgeEnhancement, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
   loadScene, saveScene, type JsonObject,
 } from '../src/scene/index.js';
 import { inspect } from '../src/techniques/inspection.js';
@@ -48,10 +48,10 @@ test('values deep inside are reported with their path', () => {
 
 test('an unknown type lists the known ones', () => {
   fails({ children: [{ type: 'lite' }] },
-    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
+    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, gooch-shading, hatching-shading, edge-enhancement, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
   fails({ children: [{ type: 'shape', geometry: { type: 'teapot' } }] },
     'scene.children[0].geometry.type: unknown geometry type "teapot"; known types: box, sphere, cylinder, cone, torus, plane, mesh');
-  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
+  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, gooch-shading, hatching-shading, edge-enhancement, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
 });
 
 test('an unknown key is an error naming the key', () => {
@@ -134,6 +134,32 @@ test('save then load gives an equivalent scene', () => {
   assert.deepEqual(Array.from(t2), Array.from(t1));
   assert.equal((tri as Shape).geometry.triangleCount, 1);
   assert.ok(first.scene.children[5] instanceof Group && (first.scene.children[5].children[1] as Shape).material instanceof Material);
+});
+
+test('NPR surface shadings save and load with every option', () => {
+  const json: JsonObject = {
+    children: [
+      { type: 'gooch-shading', name: 'tones', warm: [0.7, 0.6, 0.1], cool: [0.1, 0.2, 0.7], alpha: 0.3, beta: 0.5 },
+      { type: 'hatching-shading', ink: [0.1, 0, 0.2], paper: [1, 0.9, 0.8], spacing: 9 },
+      { type: 'edge-enhancement', color: [0.2, 0.1, 0], width: 3, depthThreshold: 0.05, normalThreshold: 25 },
+      { type: 'shape', geometry: { type: 'box' } },
+    ],
+  };
+  const first = loadScene(json);
+  const saved = saveScene(first.scene);
+  assert.deepEqual(saveScene(loadScene(JSON.parse(JSON.stringify(saved))).scene), saved, 'save is a fixpoint');
+  const [gooch, hatching, edges] = loadScene(saved).scene.children;
+  assert.ok(gooch instanceof GoochShading && gooch.name === 'tones');
+  assert.deepEqual([gooch.warm, gooch.cool, gooch.alpha, gooch.beta], [[0.7, 0.6, 0.1], [0.1, 0.2, 0.7], 0.3, 0.5]);
+  assert.ok(hatching instanceof HatchingShading);
+  assert.deepEqual([hatching.ink, hatching.paper, hatching.spacing], [[0.1, 0, 0.2], [1, 0.9, 0.8], 9]);
+  assert.ok(edges instanceof EdgeEnhancement);
+  assert.deepEqual([edges.color, edges.width, edges.depthThreshold, edges.normalThreshold], [[0.2, 0.1, 0], 3, 0.05, 25]);
+
+  fails({ children: [{ type: 'edge-enhancement', width: 7 }] }, 'scene.children[0].width: expected integer in [1,4], got 7');
+  fails({ children: [{ type: 'gooch-shading', alpha: 2 }] }, 'scene.children[0].alpha: expected number in [0,1], got 2');
+  fails({ children: [{ type: 'hatching-shading', density: 3 }] },
+    'scene.children[0].density: unknown key; expected one of type, id, name, ink, paper, spacing');
 });
 
 test('constructors refuse unknown options with a hint instead of silently using defaults', () => {

@@ -35,6 +35,9 @@ export * from './builder.js';
 export { Silhouette, type SilhouetteOptions } from './silhouette.js';
 export { ColorFilter, GlobalEffect, GreyscaleFilter, SepiaFilter, type ColorFilterOptions } from './global-effects.js';
 export { SurfaceShading, ToonShading, type ToonShadingOptions } from './surface-shading.js';
+export {
+  EdgeEnhancement, GoochShading, HatchingShading, type EdgeEnhancementOptions, type GoochShadingOptions, type HatchingShadingOptions,
+} from './npr-shading.js';
 export { ShadowCasting, Shadowed, ShadowRole, type ShadowRoleOptions } from './shadow.js';
 export { defaultShadowSettings, shadowFilterTaps, shadowTechniqueNames, type ShadowSettings, type ShadowTechniqueName } from './shadow-settings.js';
 export { EnvironmentMirror, Mirror, Mirrored, PlanarMirror, type EnvironmentMirrorOptions, type MirroredOptions, type PlanarMirrorOptions, type PlanarMirrorTechnique } from './mirror.js';

@@ -24,6 +24,7 @@ import { ShadowCasting, Shadowed, ShadowRole } from './shadow.js';
 import { defaultShadowSettings, type ShadowSettings } from './shadow-settings.js';
 import { Silhouette } from './silhouette.js';
 import { ToonShading } from './surface-shading.js';
+import { EdgeEnhancement, GoochShading, HatchingShading } from './npr-shading.js';
 import { Switch } from './switch.js';
 import { Texture, isTexturePixels } from './texture.js';
 import { Transform, matrix64 } from './transform.js';
@@ -45,6 +46,7 @@ export interface LoadedScene {
 const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
   'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading',
+  'gooch-shading', 'hatching-shading', 'edge-enhancement',
   'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'use',
 ] as const;
 const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
@@ -71,6 +73,9 @@ const KEYS: Record<string, readonly string[]> = {
   'mirrored': [...NODE_KEYS, 'mirror'],
   'silhouette': [...NODE_KEYS, 'color', 'width'],
   'toon-shading': [...NODE_KEYS, 'bands'],
+  'gooch-shading': [...NODE_KEYS, 'warm', 'cool', 'alpha', 'beta'],
+  'hatching-shading': [...NODE_KEYS, 'ink', 'paper', 'spacing'],
+  'edge-enhancement': [...NODE_KEYS, 'color', 'width', 'depthThreshold', 'normalThreshold'],
   'greyscale': ['type', 'name', 'amount'],
   'sepia': ['type', 'name', 'amount'],
   'use': ['type', 'ref'],
@@ -246,6 +251,14 @@ class SceneLoader {
         return construct(path, () => new Silhouette({ name, color: as(f.color), width: as(f.width) }));
       case 'toon-shading':
         return construct(path, () => new ToonShading({ name, bands: as(f.bands) }));
+      case 'gooch-shading':
+        return construct(path, () => new GoochShading({ name, warm: as(f.warm), cool: as(f.cool), alpha: as(f.alpha), beta: as(f.beta) }));
+      case 'hatching-shading':
+        return construct(path, () => new HatchingShading({ name, ink: as(f.ink), paper: as(f.paper), spacing: as(f.spacing) }));
+      case 'edge-enhancement':
+        return construct(path, () => new EdgeEnhancement({
+          name, color: as(f.color), width: as(f.width), depthThreshold: as(f.depthThreshold), normalThreshold: as(f.normalThreshold),
+        }));
       case 'shadow-casting':
       case 'shadowed': {
         if (f.light === undefined) throw new SceneFileError(`${path}.light`, 'missing; give the id of the light whose shadow is meant');
@@ -471,6 +484,11 @@ class SceneWriter {
     if (node instanceof Light) return this.#light(node);
     if (node instanceof Silhouette) return { color: [...node.color], width: node.width };
     if (node instanceof ToonShading) return { bands: node.bands };
+    if (node instanceof GoochShading) return { warm: [...node.warm], cool: [...node.cool], alpha: node.alpha, beta: node.beta };
+    if (node instanceof HatchingShading) return { ink: [...node.ink], paper: [...node.paper], spacing: node.spacing };
+    if (node instanceof EdgeEnhancement) {
+      return { color: [...node.color], width: node.width, depthThreshold: node.depthThreshold, normalThreshold: node.normalThreshold };
+    }
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
     if (node instanceof EnvironmentMirror) return { brightness: node.brightness, size: node.size };
@@ -503,6 +521,9 @@ function typeName(node: SceneNode): string {
   if (node instanceof AmbientLight) return 'ambient-light';
   if (node instanceof Silhouette) return 'silhouette';
   if (node instanceof ToonShading) return 'toon-shading';
+  if (node instanceof GoochShading) return 'gooch-shading';
+  if (node instanceof HatchingShading) return 'hatching-shading';
+  if (node instanceof EdgeEnhancement) return 'edge-enhancement';
   if (node instanceof ShadowCasting) return 'shadow-casting';
   if (node instanceof Shadowed) return 'shadowed';
   if (node instanceof PlanarMirror) return 'planar-mirror';

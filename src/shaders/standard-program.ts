@@ -3,6 +3,7 @@ import { colorSpaceChunk } from './chunks/color-space.js';
 import { shadowLookupChunk } from './chunks/shadow-lookup.js';
 import { shadowedLightsChunk, shadowedLightsKey, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
+import { nprLightingChunk } from './chunks/npr-lighting.js';
 import { standardFragmentChunk } from './chunks/standard-fragment.js';
 import { standardVertexChunk } from './chunks/standard-vertex.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
@@ -22,8 +23,8 @@ export interface StandardFeatures {
   readonly opaque: boolean;
   /** Whether the mesh has vertex normals; without them it is lit with flat face normals. */
   readonly normals: boolean;
-  /** Blinn-Phong, or its toon variant (flat diffuse bands, hard highlight). */
-  readonly lighting: 'blinn-phong' | 'toon';
+  /** Blinn-Phong, its toon variant (flat diffuse bands, hard highlight), or an NPR model of chunks/npr-lighting.ts. */
+  readonly lighting: 'blinn-phong' | 'toon' | 'gooch' | 'hatching';
   /** Shadow-map lookup for the single light of a light pass: none, a 2D map, a cube map (point lights) or a soft shadow (§3.4.3). */
   readonly shadowMap: 'none' | '2d' | 'cube' | 'soft';
   /** PCF taps per side of the square filter grid (1–5). */
@@ -57,6 +58,9 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
     FRAGMENT_DEPTH_LOGARITHMIC: f.fragmentDepth === 'logarithmic',
     OPAQUE: f.opaque,
     TOON_LIGHTING: f.lighting === 'toon',
+    GOOCH_LIGHTING: f.lighting === 'gooch',
+    HATCHING_LIGHTING: f.lighting === 'hatching',
+    NPR_LIGHTING: f.lighting === 'gooch' || f.lighting === 'hatching',
     USE_NORMALS: f.normals,
     SHADOW_MAP_2D: f.shadowMap === '2d',
     SHADOW_MAP_CUBE: f.shadowMap === 'cube',
@@ -76,6 +80,7 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
         { name: 'color-space', source: colorSpaceChunk },
         { name: 'fragment-depth', source: fragmentDepthChunk },
         { name: 'blinn-phong', source: blinnPhongChunk },
+        ...(f.lighting === 'gooch' || f.lighting === 'hatching' ? [{ name: 'npr-lighting', source: nprLightingChunk }] : []),
         ...(f.shadowMap === 'none' ? [] : [{ name: 'shadow-lookup', source: shadowLookupChunk }]),
         ...(f.shadowedLights.length === 0 ? [] : [{ name: 'shadowed-lights', source: shadowedLightsChunk(f.shadowedLights) }]),
         { name: 'standard-fragment', source: standardFragmentChunk },

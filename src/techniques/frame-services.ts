@@ -61,6 +61,6 @@ export interface FrameServices {
    * them too (§6.3.5, Abb. 28): each with its pass view, stencil region and mirror.
    */
   readonly mirrorViews: MirrorView[];
-  /** Device-sized sRGB colour + depth targets for the frame's offscreen passes (released in `stop()`). */
+  /** Device-sized colour (sRGB unless asked otherwise) + depth targets for the frame's offscreen passes (released in `stop()`). */
   readonly targets: TargetPool;
 }

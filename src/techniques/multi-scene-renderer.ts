@@ -7,6 +7,7 @@
  */
 import type { GLDevice } from '../gl/device.js';
 import { RenderTarget, type DepthFormat } from '../gl/framebuffer.js';
+import type { TextureFormat } from '../gl/texture.js';
 import { ColorFilter, GreyscaleFilter, SepiaFilter, type GlobalEffect } from '../scene/global-effects.js';
 import { drawPresentPass, type ColorMatrix } from './present-pass.js';
 import type { RenderResources } from './render-resources.js';
@@ -38,13 +39,13 @@ export class TargetPool {
 
   constructor(private readonly device: GLDevice) {}
 
-  /** A `width`×`height` target with the given depth format, or none for images that are only copied. */
-  acquire(width: number, height: number, depthFormat: DepthFormat | null): RenderTarget {
-    const index = this.free.findIndex((t) => t.alive && t.width === width && t.height === height && t.depthFormat === depthFormat);
+  /** A `width`×`height` target with the given depth format (or none for images that are only copied) and colour format. */
+  acquire(width: number, height: number, depthFormat: DepthFormat | null, colorFormat: TextureFormat = 'srgba8'): RenderTarget {
+    const index = this.free.findIndex((t) => t.alive && t.width === width && t.height === height && t.depthFormat === depthFormat && t.colorTextures[0]?.format === colorFormat);
     const target = index >= 0
       ? this.free.splice(index, 1)[0]!
       : new RenderTarget(this.device, {
-        width, height, color: ['srgba8'], depth: depthFormat ? { format: depthFormat } : null, label: `frame ${this.all.length}`,
+        width, height, color: [colorFormat], depth: depthFormat ? { format: depthFormat } : null, label: `frame ${this.all.length}`,
       });
     if (index < 0) this.all.push(target);
     this.used.add(target);

@@ -19,7 +19,7 @@ import type { Light } from '../scene/light.js';
 import type { Material } from '../scene/material.js';
 import type { Scene } from '../scene/scene.js';
 import type { Shape } from '../scene/shape.js';
-import { ToonShading } from '../scene/surface-shading.js';
+import { EdgeEnhancement } from '../scene/npr-shading.js';
 import { Transform } from '../scene/transform.js';
 import { Facet } from '../scene/facet.js';
 import { EnvironmentMirror, PlanarMirror } from '../scene/mirror.js';
@@ -52,7 +52,8 @@ import { StandardShader } from './standard-shader.js';
 import type { ActivePass, Technique } from './technique.js';
 import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
 import { PassPlanningError } from './pass-planner.js';
-import { ToonShader } from './toon-shader.js';
+import { makeNprShader, nprShaderName } from './npr-shaders.js';
+import { EdgeEnhancementTechnique } from './edge-enhancement-technique.js';
 import { TransparencyTechnique } from './transparency-technique.js';
 
 const techniqueClassNames: Record<ShadowChoice['technique'], string> = {
@@ -147,8 +148,11 @@ export interface RenderStats {
 interface DeclaredEffects {
   transparentShapes: number;
   highlightedShapes: number;
-  /** Shape instances under toon shading (an NPR shader that ignores shadows). */
-  toonShapes: number;
+  /** Shape instances by the NPR shader that draws them (NPR shaders ignore shadows). */
+  nprShapes: Map<string, number>;
+  /** The EdgeEnhancement attributes in effect, and how many shape instances they cover. */
+  edgeEnhancements: EdgeEnhancement[];
+  edgeEnhancedShapes: number;
   /** The lights whose shadows are drawn, and those named by shadow attributes that are not (with why). */
   shadows: { lights: ShadowedLight[]; skipped: SkippedShadow[] };
   /** Facet shapes under a PlanarMirror, and shapes under one that cannot mirror (not planar). */
@@ -363,6 +367,8 @@ export class Renderer {
     if (stencilMirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, stencilMirrors, background));
     if (textureMirrors.length > 0) techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
     if (declared.reflectors.length > 0) techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
+    // Before transparency: the lines belong to the opaque image, which transparency blends over.
+    if (declared.edgeEnhancedShapes > 0) techniques.push(new EdgeEnhancementTechnique(services, declared.edgeEnhancements, declared.edgeEnhancedShapes));
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
     for (const make of this.customTechniques) {
@@ -378,8 +384,7 @@ export class Renderer {
       const shader = make(attribute, this.resources);
       if (shader) return shader;
     }
-    if (attribute instanceof ToonShading) return new ToonShader(this.resources, attribute);
-    return null;
+    return makeNprShader(attribute, this.resources);
   }
 
   /** The default drawing of a shape in a pass: its local technique for shading passes. */
@@ -432,7 +437,7 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
     const inspection = inspect(scene, {
@@ -446,7 +451,13 @@ export class Renderer {
         const material = e.mono('material')?.attribute as Material | undefined;
         if (material && material.alpha < 1) declared.transparentShapes++;
         if (e.mono('silhouette')) declared.highlightedShapes++;
-        if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
+        const shading = e.mono('surface-shader')?.attribute;
+        const npr = nprShaderName(shading);
+        if (npr) declared.nprShapes.set(npr, (declared.nprShapes.get(npr) ?? 0) + 1);
+        if (shading instanceof EdgeEnhancement) {
+          declared.edgeEnhancedShapes++;
+          if (!declared.edgeEnhancements.includes(shading)) declared.edgeEnhancements.push(shading);
+        }
         shadows.collect(shape, e);
         const mirror = e.mono('mirror')?.attribute;
         const worldMatrix = () => Float64Array.from(e.worldMatrix) as unknown as mat4;
@@ -481,6 +492,7 @@ export class Renderer {
     const omissions: OmissionNote[] = [];
     if (declared.transparentShapes === 0) omissions.push({ what: 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
     if (declared.highlightedShapes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
+    if (declared.edgeEnhancedShapes === 0) omissions.push({ what: 'EdgeEnhancementTechnique', why: 'no shape is under an EdgeEnhancement' });
     if (scene.effects.length === 0) omissions.push({ what: 'global effects', why: 'the scene declares none' });
     if (declared.shadows.lights.length === 0 && declared.shadows.skipped.length === 0) {
       omissions.push({ what: 'shadow techniques', why: 'no ShadowCasting or Shadowed in the scene' });
@@ -489,8 +501,9 @@ export class Renderer {
     if (declared.mirrors.length === 0) omissions.push({ what: 'StencilMirrorTechnique', why: 'no facet shape is under a PlanarMirror' });
     for (const shape of declared.ignoredMirrors) omissions.push({ what: `the mirror ${shape.label()}`, why: 'a PlanarMirror reflects only on Facet geometry (one plane); this shape is drawn as a surface' });
     const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`, ...shadowLines];
-    if (declared.toonShapes > 0) {
-      header.push(`note: ToonShader draws ${declared.toonShapes} shape instance${declared.toonShapes === 1 ? '' : 's'}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
+    if (declared.nprShapes.size > 0) {
+      const drawn = [...declared.nprShapes].map(([shader, n]) => `${shader} draws ${n} shape instance${n === 1 ? '' : 's'}`);
+      header.push(`note: ${drawn.join(', ')}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
     }
     const text = explainFrame(report, omissions, header);
     const global = globalPasses.map((g, i) => `G${i + 1}. ${g.name} by ${g.effect}: reads ${g.reads}; writes ${g.writes}`);

@@ -55,7 +55,7 @@ export class StandardShader extends Shader {
   }
 
   /** Draws `item` with extra uniforms (for shaders built on the standard program). */
-  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, number>): void {
+  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, UniformValue>): void {
     const { material, shape } = item;
     const { lights, shadowed } = this.split(item.lights, options);
     // An image still loading has no GPU texture yet: the shape is drawn without it.

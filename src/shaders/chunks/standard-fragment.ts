@@ -44,7 +44,11 @@ void main() {
   diffuse *= texel.rgb;
   alpha *= texel.a;
 #endif
+#ifdef NPR_LIGHTING
+  vec3 color = shadeNpr(vViewPosition, n, diffuse);
+#else
   vec3 color = shadeBlinnPhong(vViewPosition, n, diffuse);
+#endif
 #if defined(SHADOW_MAP_2D) || defined(SHADOW_MAP_CUBE) || defined(SHADOW_MAP_SOFT)
   // Single-light passes only: all of the colour is the one light's.
   color *= shadowVisibility(vViewPosition, n);

@@ -1,0 +1,36 @@
+/**
+ * The base of the NPR shaders (§5.2): each draws with a lighting variant of the
+ * standard program in full-shading passes, with every light in effect. NPR shading
+ * ignores shadows (§3.8.1), so it draws nothing in the single-light passes that add
+ * shadowed light, lights claimed by them still shine on it, and merged shadow lookups
+ * and excluded lights are dropped for the same reason.
+ */
+import type { UniformValue } from '../gl/program.js';
+import type { StandardFeatures } from '../shaders/standard-program.js';
+import type { DrawItem } from './draw-item.js';
+import type { PassType } from './pass-declaration.js';
+import type { PassView } from './pass-view.js';
+import type { RenderResources } from './render-resources.js';
+import type { ShadingOptions } from './shading-options.js';
+import { StandardShader } from './standard-shader.js';
+
+/** A local technique that shades with an NPR lighting variant and ignores shadows. */
+export abstract class NprShader extends StandardShader {
+  constructor(resources: RenderResources, lighting: StandardFeatures['lighting']) {
+    super(resources, lighting);
+  }
+
+  /** Applies in full-shading passes and, drawing nothing, in single-light ones (shadows are ignored). */
+  override isApplicable(passType: PassType): boolean {
+    return passType === 'full-shading' || passType === 'single-light';
+  }
+
+  /** @inheritdoc */
+  override eval(item: DrawItem, view: PassView, options: ShadingOptions): void {
+    if (options.singleLight) return;
+    this.draw(item, view, { opaque: options.opaque, ...(options.faces ? { faces: options.faces } : {}) }, this.uniforms(item, view));
+  }
+
+  /** The variant's own uniforms for `item` in `view`. */
+  protected abstract uniforms(item: DrawItem, view: PassView): Record<string, UniformValue>;
+}

@@ -1,0 +1,319 @@
+import assert from 'node:assert/strict';
+import { after, describe, test } from 'node:test';
+import { mat4, vec3, vec4 } from 'gl-matrix';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { OrthographicCamera, PerspectiveCamera, type Camera } from '../src/scene/camera.js';
+import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
+import { box, plane, sphere } from '../src/scene/generators.js';
+import { Group } from '../src/scene/group.js';
+import { DirectionalLight } from '../src/scene/light.js';
+import type { SceneNode } from '../src/scene/node.js';
+import { EdgeEnhancement, GoochShading, HatchingShading } from '../src/scene/npr-shading.js';
+import { Scene } from '../src/scene/scene.js';
+import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
+import { Shape } from '../src/scene/shape.js';
+import { ToonShading, type SurfaceShading } from '../src/scene/surface-shading.js';
+import { Transform } from '../src/scene/transform.js';
+import { Renderer } from '../src/techniques/renderer.js';
+import { compareImages } from './helpers/image-compare.js';
+
+const device = createHeadlessDevice(64, 64);
+after(() => device.dispose());
+
+const encode = (linear: number) => 255 * linearToSrgb(Math.min(1, Math.max(0, linear)));
+const lin = (c: readonly number[]) => c.map(srgbToLinear);
+
+function render(scene: Scene, camera: Camera, size: number, renderer = new Renderer(device)): { pixels: Uint8Array; explain: string; renderer: Renderer } {
+  device.resize(size, size);
+  renderer.render(scene, camera);
+  return { pixels: device.readPixels(), explain: renderer.explain(), renderer };
+}
+
+describe('GoochShading', () => {
+  test('a sphere matches the Gooch model evaluated per pixel from the analytic normal', () => {
+    const size = 64, radius = 0.8;
+    const camera = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+    const gooch = new GoochShading({ warm: [0.66, 0.66, 0], cool: [0, 0, 0.66], alpha: 0.25, beta: 0.5 });
+    const material = { diffuse: [0.8, 0.3, 0.2] as const, specular: [0.3, 0.3, 0.3] as const, shininess: 32 };
+    // From the right and a little behind: the visible half has lit and unlit parts.
+    const direction = vec3.normalize(vec3.create(), [-1, -0.3, 0.4]);
+    const scene = new Scene([
+      new DirectionalLight({ direction: [direction[0], direction[1], direction[2]] }),
+      gooch,
+      new Shape(sphere({ radius, widthSegments: 96, heightSegments: 48 }), { material }),
+    ]);
+    const { pixels, renderer } = render(scene, camera, size);
+    renderer.dispose();
+    const l = vec3.negate(vec3.create(), direction);
+    const h = vec3.normalize(vec3.create(), vec3.add(vec3.create(), l, [0, 0, 1]));
+    const kd = lin(material.diffuse), ks = lin(material.specular);
+    const warm = lin(gooch.warm).map((c, i) => c + gooch.beta * kd[i]!);
+    const cool = lin(gooch.cool).map((c, i) => c + gooch.alpha * kd[i]!);
+    let max = 0, sum = 0, count = 0;
+    let litWarm = 0, unlitCool = 0, lit = 0, unlit = 0;
+    const pixelSize = 2 / size;
+    for (let y = 0; y < size; y++) {
+      for (let x = 0; x < size; x++) {
+        const px = -1 + (x + 0.5) * pixelSize, py = -1 + (y + 0.5) * pixelSize;
+        const r = Math.hypot(px, py);
+        // The tessellated rim differs from the analytic one; compare 2 pixels inside it.
+        if (r > radius - 2 * pixelSize) continue;
+        const n = [px / radius, py / radius, Math.sqrt(radius * radius - r * r) / radius];
+        const nl = n[0]! * l[0] + n[1]! * l[1] + n[2]! * l[2];
+        const t = (1 + nl) / 2;
+        const spec = nl > 0 ? Math.max(0, n[0]! * h[0] + n[1]! * h[1] + n[2]! * h[2]) ** material.shininess : 0;
+        const at = (y * size + x) * 4;
+        for (let c = 0; c < 3; c++) {
+          const expected = encode(cool[c]! + t * (warm[c]! - cool[c]!) + ks[c]! * spec);
+          const e = Math.abs(pixels[at + c]! - expected);
+          max = Math.max(max, e);
+          sum += e;
+          count++;
+        }
+        // Warm: red and green above blue; cool: blue above red and green.
+        const [R, G, B] = [pixels[at]!, pixels[at + 1]!, pixels[at + 2]!];
+        if (nl > 0.5) { lit++; if (R > B && G > B) litWarm++; }
+        if (nl < -0.5) { unlit++; if (B > R && B > G) unlitCool++; }
+      }
+    }
+    const mean = sum / count;
+    console.log(`Gooch sphere vs analytic: max ${max.toFixed(2)}, mean ${mean.toFixed(3)} (8-bit levels, ${count / 3} pixels); warm where lit ${litWarm}/${lit}, cool where unlit ${unlitCool}/${unlit}`);
+    // Tolerance: the mesh's interpolated normals against the exact sphere's, plus rounding.
+    assert.ok(max <= 2, `max error ${max} > 2 levels`);
+    assert.ok(mean <= 0.5, `mean error ${mean} > 0.5 levels`);
+    assert.ok(lit > 50 && litWarm === lit, 'warm where the light falls');
+    assert.ok(unlit > 50 && unlitCool === unlit, 'cool where it does not');
+  });
+
+  test('bad options are refused naming the attribute and property', () => {
+    assert.throws(() => new GoochShading({ alpha: 1.5 }), /GoochShading #\d+\.alpha: expected number in \[0,1\], got 1\.5/);
+    assert.throws(() => new GoochShading({ warm: [2, 0, 0] }), /GoochShading #\d+\.warm: expected sRGB colour/);
+    assert.throws(() => new GoochShading({ b: 0.4 } as never), /GoochShading #\d+\.b: is not an option; use "cool"/);
+    const g = new GoochShading();
+    assert.throws(() => { g.beta = -1; }, /beta: expected number in \[0,1\]/);
+    assert.equal(g.beta, 0.6, 'a refused value leaves the attribute as it was');
+  });
+});
+
+describe('HatchingShading', () => {
+  const size = 64;
+  const camera = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+  const ink = [0, 0, 0] as const, paper = [1, 1, 1] as const;
+  const wall = (intensity: number, shift = 0) => new Scene([
+    new DirectionalLight({ direction: [0, 0, -1], intensity }),
+    new HatchingShading({ ink, paper, spacing: 6 }),
+    Transform.translate(shift, 0, 0),
+    new Shape(plane({ width: 6, height: 6 }), { material: { diffuse: [1, 1, 1], specular: [0, 0, 0] } }),
+  ]);
+  const inkMask = (pixels: Uint8Array) => Array.from({ length: size * size }, (_, i) => pixels[i * 4]! < 128);
+
+  test('stroke coverage rises as the light dims, from bare paper in full light', () => {
+    const renderer = new Renderer(device);
+    const levels = [1, 0.8, 0.6, 0.4, 0.25, 0.12, 0.05, 0];
+    const coverage = levels.map((intensity) => {
+      const mask = inkMask(render(wall(intensity), camera, size, renderer).pixels);
+      return mask.filter(Boolean).length / mask.length;
+    });
+    renderer.dispose();
+    console.log(`hatching coverage by light intensity: ${levels.map((l, i) => `${l}: ${(coverage[i]! * 100).toFixed(1)}%`).join(', ')}`);
+    assert.ok(coverage[0]! < 0.005, 'full light is bare paper');
+    for (let i = 1; i < levels.length; i++) assert.ok(coverage[i]! >= coverage[i - 1]!, `coverage falls from ${levels[i - 1]} to ${levels[i]}`);
+    assert.ok(coverage[levels.length - 1]! > 0.6, 'no light is mostly ink');
+    assert.ok(coverage[levels.length - 1]! - coverage[1]! > 0.4);
+  });
+
+  test('light hatching has one stroke direction; dark hatching crosses it', () => {
+    const renderer = new Renderer(device);
+    // Strokes of the first layer run along (1, -1): a pixel equals its neighbour one step along it.
+    const alongFirst = (mask: boolean[]) => {
+      let same = 0, total = 0;
+      for (let y = 1; y < size; y++) for (let x = 0; x < size - 1; x++) { total++; if (mask[y * size + x] === mask[(y - 1) * size + x + 1]) same++; }
+      return same / total;
+    };
+    const light = alongFirst(inkMask(render(wall(0.55), camera, size, renderer).pixels));
+    const dark = alongFirst(inkMask(render(wall(0.02), camera, size, renderer).pixels));
+    renderer.dispose();
+    console.log(`hatching: share of pixels equal along the first stroke direction: light ${(light * 100).toFixed(1)}%, dark ${(dark * 100).toFixed(1)}%`);
+    assert.ok(light > 0.99, 'one direction only');
+    assert.ok(dark < 0.9, 'crossing strokes');
+  });
+
+  test('strokes move with the shape across the screen', () => {
+    const renderer = new Renderer(device);
+    const still = inkMask(render(wall(0.3), camera, size, renderer).pixels);
+    // 4 pixels to the right: 4 × 2/64 units.
+    const moved = inkMask(render(wall(0.3, 0.125), camera, size, renderer).pixels);
+    renderer.dispose();
+    let differ = 0;
+    for (let y = 0; y < size; y++) for (let x = 0; x < size - 4; x++) if (still[y * size + x] !== moved[y * size + x + 4]) differ++;
+    console.log(`hatching: pixels differing after a 4-pixel shift, compared shifted: ${differ}`);
+    assert.equal(differ, 0);
+    assert.throws(() => new HatchingShading({ spacing: 2 }), /HatchingShading #\d+\.spacing: expected number in \[3,64\], got 2/);
+  });
+});
+
+/** Per pixel (rows bottom to top): -1 for background, else the face (0–5) of the box the ray meets first. */
+function boxFaces(camera: Camera, size: number, world: mat4, half: number): Int8Array {
+  const viewProjection = mat4.multiply(mat4.create(), camera.projectionMatrix(1), camera.viewMatrix());
+  const toObject = mat4.invert(mat4.create(), mat4.multiply(mat4.create(), viewProjection, world))!;
+  const faces = new Int8Array(size * size).fill(-1);
+  const unproject = (x: number, y: number, z: number) => {
+    const p = vec4.transformMat4(vec4.create(), [x, y, z, 1], toObject);
+    return [p[0] / p[3], p[1] / p[3], p[2] / p[3]];
+  };
+  for (let y = 0; y < size; y++) {
+    for (let x = 0; x < size; x++) {
+      const nx = ((x + 0.5) / size) * 2 - 1, ny = ((y + 0.5) / size) * 2 - 1;
+      const a = unproject(nx, ny, -1), b = unproject(nx, ny, 1);
+      let enter = -Infinity, exit = Infinity, face = -1;
+      for (let axis = 0; axis < 3; axis++) {
+        const o = a[axis]!, d = b[axis]! - a[axis]!;
+        if (Math.abs(d) < 1e-12) { if (Math.abs(o) > half) exit = -Infinity; continue; }
+        let t0 = (-half - o) / d, t1 = (half - o) / d;
+        let f = axis * 2;
+        if (t0 > t1) { [t0, t1] = [t1, t0]; f = axis * 2 + 1; }
+        if (t0 > enter) { enter = t0; face = f; }
+        exit = Math.min(exit, t1);
+      }
+      if (enter <= exit && exit > 0) faces[y * size + x] = face;
+    }
+  }
+  return faces;
+}
+
+/** Distance in pixels (Chebyshev) from each pixel to the nearest pixel where `marked` holds, up to `limit`. */
+function distanceTo(marked: (i: number) => boolean, size: number, limit: number): Uint8Array {
+  const d = new Uint8Array(size * size).fill(limit + 1);
+  for (let y = 0; y < size; y++) for (let x = 0; x < size; x++) {
+    if (!marked(y * size + x)) continue;
+    for (let dy = -limit; dy <= limit; dy++) for (let dx = -limit; dx <= limit; dx++) {
+      const X = x + dx, Y = y + dy;
+      if (X < 0 || Y < 0 || X >= size || Y >= size) continue;
+      const i = Y * size + X;
+      d[i] = Math.min(d[i]!, Math.max(Math.abs(dx), Math.abs(dy)));
+    }
+  }
+  return d;
+}
+
+describe('EdgeEnhancement', () => {
+  const size = 96;
+  const camera = new PerspectiveCamera({ fovY: 0.7, near: 0.5, far: 50, position: [2.2, 1.8, 3], target: [0, 0, 0] });
+  const green = [0, 1, 0] as const;
+  const world = mat4.fromYRotation(mat4.create(), 0.3);
+  const enhancedBox = () => new Group([
+    new EdgeEnhancement({ color: green, width: 2 }),
+    new Transform(world),
+    new Shape(box({ size: 1 }), { material: { diffuse: [0.5, 0.5, 0.6] } }),
+  ]);
+  const isLine = (pixels: Uint8Array, i: number) => pixels[i * 4 + 1]! > 200 && pixels[i * 4]! < 60 && pixels[i * 4 + 2]! < 60;
+
+  test('lines lie on the analytic silhouette and crease edges of a box, none in flat interiors', () => {
+    const { pixels, explain, renderer } = render(new Scene([new DirectionalLight({ direction: [-0.5, -1, -0.8] }), enhancedBox()]), camera, size);
+    renderer.dispose();
+    const faces = boxFaces(camera, size, world, 0.5);
+    // An analytic edge pixel: its face differs from a 4-neighbour's (background counts).
+    const edge = (i: number) => {
+      const x = i % size, y = (i - x) / size;
+      return [[1, 0], [-1, 0], [0, 1], [0, -1]].some(([dx, dy]) => {
+        const X = x + dx!, Y = y + dy!;
+        return X >= 0 && Y >= 0 && X < size && Y < size && faces[Y * size + X] !== faces[i];
+      });
+    };
+    const toEdge = distanceTo(edge, size, 4);
+    const toLine = distanceTo((i) => isLine(pixels, i), size, 4);
+    let lines = 0, strayLines = 0, edges = 0, missedEdges = 0, interior = 0, interiorLines = 0;
+    for (let i = 0; i < size * size; i++) {
+      if (isLine(pixels, i)) { lines++; if (toEdge[i]! > 2) strayLines++; }
+      if (edge(i)) { edges++; if (toLine[i]! > 1) missedEdges++; }
+      if (toEdge[i]! > 3 && faces[i]! >= 0) { interior++; if (isLine(pixels, i)) interiorLines++; }
+    }
+    console.log(`edge enhancement on a box: ${lines} line pixels, ${(100 * strayLines / lines).toFixed(2)}% farther than 2 px from an analytic edge; ${edges} edge pixels, ${(100 * missedEdges / edges).toFixed(2)}% farther than 1 px from a line; ${interiorLines} of ${interior} interior pixels drawn`);
+    assert.ok(lines > 200);
+    assert.ok(strayLines / lines <= 0.01, 'lines only at edges');
+    assert.ok(missedEdges / edges <= 0.02, 'every edge, creases included, gets a line');
+    assert.equal(interiorLines, 0, 'no line in a flat interior');
+    assert.match(explain, /edge-enhancement:geometry \[non-shading\] by EdgeEnhancementTechnique/);
+    assert.match(explain, /edge-enhancement:lines#1 \[non-shading\].*\n\s+reads texture "edge-enhancement:geometry"; writes colour \(over\)/);
+  });
+
+  test('an occluded enhanced shape shows no lines where it is hidden; the occluder gets none of its own', () => {
+    const occluder = new Group([Transform.translate(0.45, 0.3, 1.2), new Shape(box({ size: 0.9 }), { material: { diffuse: [0.6, 0.3, 0.3] } })]);
+    const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
+    const renderer = new Renderer(device);
+    const hidden = render(new Scene([light, enhancedBox(), occluder]), camera, size, renderer).pixels;
+    const open = render(new Scene([light, enhancedBox()]), camera, size, renderer).pixels;
+    const alone = render(new Scene([light, occluder]), camera, size, renderer).pixels;
+    renderer.dispose();
+    // The occluder's pixels, from the image of it alone (the background there is black).
+    const covered = (i: number) => alone[i * 4]! + alone[i * 4 + 1]! + alone[i * 4 + 2]! > 0;
+    const outside = distanceTo((i) => !covered(i), size, 4);
+    let inner = 0, hiddenLines = 0, openLines = 0;
+    for (let i = 0; i < size * size; i++) {
+      if (outside[i]! <= 3) continue;
+      inner++;
+      if (isLine(hidden, i)) hiddenLines++;
+      if (isLine(open, i)) openLines++;
+    }
+    // The occluder's own outline gets lines only where it meets the enhanced box's visible pixels.
+    const faces = boxFaces(camera, size, world, 0.5);
+    const toVisibleBox = distanceTo((i) => faces[i]! >= 0 && !covered(i), size, 4);
+    let lines = 0, farLines = 0;
+    for (let i = 0; i < size * size; i++) if (isLine(hidden, i)) { lines++; if (toVisibleBox[i]! > 2) farLines++; }
+    console.log(`occlusion: ${inner} pixels inside the occluder; lines there ${hiddenLines} (without the occluder: ${openLines}); ${farLines} of ${lines} line pixels farther than 2 px from the visible enhanced box`);
+    assert.ok(openLines > 20, 'the test region does hold edges of the enhanced box');
+    assert.equal(hiddenLines, 0);
+    assert.equal(farLines, 0);
+  });
+
+  test('without an EdgeEnhancement there is no edge pass, target or program', () => {
+    const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
+    const renderer = new Renderer(device);
+    const plain = render(new Scene([light, new GoochShading(), new Shape(box())]), camera, size, renderer);
+    const programs = renderer.stats.programs, targets = renderer.stats.renderTargets;
+    assert.doesNotMatch(plain.explain, /edge-enhancement/);
+    assert.match(plain.explain, /left out: EdgeEnhancementTechnique \(no shape is under an EdgeEnhancement\)/);
+    const edges = render(new Scene([light, new EdgeEnhancement(), new Shape(box())]), camera, size, renderer);
+    assert.match(edges.explain, /edge-enhancement:geometry/);
+    console.log(`programs ${programs} → ${renderer.stats.programs}, render targets ${targets} → ${renderer.stats.renderTargets}`);
+    assert.equal(renderer.stats.renderTargets, targets + 1, 'one rgba16f target for the geometry texture');
+    assert.ok(renderer.stats.programs >= programs + 2, 'the geometry and lines programs');
+    renderer.dispose();
+    assert.throws(() => new EdgeEnhancement({ width: 5 }), /EdgeEnhancement #\d+\.width: expected integer in \[1,4\], got 5/);
+    assert.throws(() => new EdgeEnhancement({ normalThreshold: 0 }), /normalThreshold: expected number in \[1,179\], got 0/);
+    assert.throws(() => new EdgeEnhancement({ threshold: 0.1 } as never), /threshold: is not an option; use "depthThreshold" and "normalThreshold"/);
+  });
+});
+
+describe('NPR shading ignores shadows (§3.8.1)', () => {
+  const size = 48;
+  const camera = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+  // The caster is outside the view; its shadow falls on the middle of the receiver.
+  const scene = (shading: SurfaceShading | null, withCaster: boolean) => {
+    const sun = new DirectionalLight({ name: 'sun', direction: [-1, 0, -1], shadow: { technique: 'shadow-map' } });
+    const nodes: SceneNode[] = [sun];
+    if (withCaster) nodes.push(new Group([new ShadowCasting({ light: sun }), Transform.translate(3, 0, 3), new Shape(box({ size: 1 }))]));
+    nodes.push(new Shadowed({ light: sun }), ...(shading ? [shading] : []),
+      new Shape(plane({ width: 4, height: 4 }), { material: { diffuse: [0.8, 0.8, 0.8], specular: [0, 0, 0] } }));
+    return new Scene(nodes);
+  };
+  for (const merge of [true, false]) {
+    test(`a Shadowed NPR shape renders the same with and without the caster (${merge ? 'merged lookups' : 'light passes'})`, () => {
+      const renderer = new Renderer(device, { mergeShadowLookups: merge });
+      const standardWith = render(scene(null, true), camera, size, renderer).pixels;
+      const standardWithout = render(scene(null, false), camera, size, renderer).pixels;
+      const image = (data: Uint8Array) => ({ width: size, height: size, data });
+      const control = compareImages(image(standardWith), image(standardWithout), { name: 'standard-shadow-control', threshold: 0, includeAA: true, maxMismatchFraction: 1 });
+      assert.ok(control.fraction > 0.05, 'the standard shading does show the shadow');
+      const shadings = [() => new ToonShading(), () => new GoochShading(), () => new HatchingShading(), () => new EdgeEnhancement()];
+      for (const make of shadings) {
+        const withCaster = render(scene(make(), true), camera, size, renderer);
+        const without = render(scene(make(), false), camera, size, renderer).pixels;
+        const name = make().kind;
+        compareImages(image(withCaster.pixels), image(without), { name: `${name}-ignores-shadow-${merge ? 'merged' : 'passes'}`, threshold: 0, includeAA: true, maxRmse: 0 });
+        assert.match(withCaster.explain, /Shader draws 1 shape instance; NPR shading ignores shadows \(§3\.8\.1\)/, name);
+      }
+      renderer.dispose();
+    });
+  }
+});
