@@ -266,6 +266,97 @@ describe('EdgeEnhancement', () => {
     assert.equal(farLines, 0);
   });
 
+  test('the line width follows the option, 1 to 4 pixels', () => {
+    const renderer = new Renderer(device);
+    const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
+    const counts = [1, 2, 3, 4].map((width) => {
+      const scene = new Scene([light, new EdgeEnhancement({ color: green, width }), new Transform(world), new Shape(box({ size: 1 }), { material: { diffuse: [0.5, 0.5, 0.6] } })]);
+      const { pixels } = render(scene, camera, size, renderer);
+      let n = 0;
+      for (let i = 0; i < size * size; i++) if (isLine(pixels, i)) n++;
+      return n;
+    });
+    renderer.dispose();
+    const ratios = counts.map((n) => n / counts[0]!);
+    console.log(`line pixels by width 1-4: ${counts.join(', ')} (ratios ${ratios.map((r) => r.toFixed(2)).join(', ')})`);
+    // Corners and the ends of lines make the band a little more than proportional.
+    ratios.forEach((r, i) => assert.ok(Math.abs(r - (i + 1)) <= 0.25 * (i + 1), `width ${i + 1}: ${r.toFixed(2)}× the 1-pixel line`));
+  });
+
+  test('the depth threshold is relative to the depth; the normal threshold is the crease angle', () => {
+    const renderer = new Renderer(device);
+    const ortho = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+    const light = new DirectionalLight({ direction: [0, 0, -1] });
+    // A tile 0.5 in front of a wall 10 away: a jump of 0.5 / 9.5 = 5.3 % of the depth, with equal normals.
+    const lines = (edge: EdgeEnhancement) => {
+      const { pixels } = render(new Scene([
+        light, new Shape(plane({ width: 4, height: 4 }), { material: { diffuse: [0.5, 0.5, 0.5] } }),
+        edge, Transform.translate(0, 0, 0.5), new Shape(plane({ width: 1, height: 1 }), { material: { diffuse: [0.8, 0.8, 0.8] } }),
+      ]), ortho, 64, renderer);
+      let n = 0;
+      for (let i = 0; i < 64 * 64; i++) if (isLine(pixels, i)) n++;
+      return n;
+    };
+    const below = lines(new EdgeEnhancement({ color: green, width: 1, depthThreshold: 0.04 }));
+    const above = lines(new EdgeEnhancement({ color: green, width: 1, depthThreshold: 0.07 }));
+    // Creases of the box: 90°; a threshold above that leaves the silhouette only.
+    const boxLines = (normalThreshold: number) => {
+      const { pixels } = render(new Scene([light, new EdgeEnhancement({ color: green, width: 1, normalThreshold }), new Transform(world), new Shape(box({ size: 1 }))]), camera, size, renderer);
+      const faces = boxFaces(camera, size, world, 0.5);
+      const silhouette = distanceTo((i) => faces[i]! < 0, size, 4);
+      let crease = 0, outline = 0;
+      for (let i = 0; i < size * size; i++) if (isLine(pixels, i)) { if (silhouette[i]! > 2) crease++; else outline++; }
+      return { crease, outline };
+    };
+    const sharp = boxLines(80), blunt = boxLines(100);
+    renderer.dispose();
+    console.log(`tile 5.3 % in front of a wall: ${below} line pixels at threshold 4 %, ${above} at 7 %; box creases (90°): ${sharp.crease} line pixels at threshold 80°, ${blunt.crease} at 100° (outline ${sharp.outline}, ${blunt.outline})`);
+    assert.ok(below >= 4 * 30, 'the tile is outlined when its jump exceeds the threshold');
+    assert.equal(above, 0, 'and not when it does not');
+    assert.ok(sharp.crease > 50);
+    // What remains is next to the face seen at a grazing angle, where one pixel spans a
+    // depth step beyond the depth threshold (see docs/surface-shading.md).
+    assert.ok(blunt.crease * 4 <= sharp.crease, 'creases below the angle threshold are mostly not drawn');
+    assert.ok(blunt.outline > 100, 'the silhouette stays');
+  });
+
+  test('a plane at a grazing angle has no lines inside; two attributes draw their own colours', () => {
+    const renderer = new Renderer(device);
+    const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
+    const low = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 100, position: [0, 0.3, 6], target: [0, 0, 0] });
+    const { pixels: floorPixels } = render(new Scene([
+      light, new EdgeEnhancement({ color: green, width: 2 }),
+      Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 40, height: 40 }), { material: { diffuse: [0.6, 0.6, 0.6] } }),
+    ]), low, size, renderer);
+    // The plane fills the lower half up to its far edge, well above the middle row.
+    let floorLines = 0, floorRows = 0;
+    for (let y = 0; y < size / 2 - 4; y++) {
+      floorRows++;
+      for (let x = 0; x < size; x++) if (isLine(floorPixels, y * size + x)) floorLines++;
+    }
+    const red = [1, 0, 0] as const;
+    const { pixels } = render(new Scene([
+      light,
+      new Group([new EdgeEnhancement({ color: green, width: 2 }), Transform.translate(-0.8, 0, 0), new Shape(box({ size: 0.7 }))]),
+      new Group([new EdgeEnhancement({ color: red, width: 2 }), Transform.translate(0.8, 0, 0), new Shape(box({ size: 0.7 }))]),
+    ]), camera, size, renderer);
+    const explain = renderer.explain();
+    renderer.dispose();
+    let greenLeft = 0, greenRight = 0, redLeft = 0, redRight = 0;
+    for (let y = 0; y < size; y++) for (let x = 0; x < size; x++) {
+      const i = y * size + x, at = i * 4;
+      const isRed = pixels[at]! > 200 && pixels[at + 1]! < 60 && pixels[at + 2]! < 60;
+      const left = x < size / 2;
+      if (isLine(pixels, i)) left ? greenLeft++ : greenRight++;
+      if (isRed) left ? redLeft++ : redRight++;
+    }
+    console.log(`grazing plane: ${floorLines} line pixels in ${floorRows} rows of it; two attributes: green ${greenLeft} left / ${greenRight} right, red ${redLeft} left / ${redRight} right`);
+    assert.equal(floorLines, 0);
+    assert.ok(greenLeft > 100 && redRight > 100);
+    assert.ok(greenRight === 0 && redLeft === 0, 'each attribute outlines only its shapes');
+    assert.match(explain, /edge-enhancement:lines#1 .*\n.*\n\d\. edge-enhancement:lines#2 /);
+  });
+
   test('without an EdgeEnhancement there is no edge pass, target or program', () => {
     const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
     const renderer = new Renderer(device);
