@@ -357,6 +357,30 @@ describe('EdgeEnhancement', () => {
     assert.match(explain, /edge-enhancement:lines#1 .*\n.*\n\d\. edge-enhancement:lines#2 /);
   });
 
+  test('lines belong to the opaque image: transparency blends over them and hides none', () => {
+    const renderer = new Renderer(device);
+    const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
+    const shapes = (glass: boolean, lines: boolean) => new Scene([
+      light, ...(lines ? [new EdgeEnhancement({ color: green, width: 2 })] : []), new Transform(world), new Shape(box({ size: 1 })),
+      ...(glass ? [Transform.translate(0, 0, 1.2), new Shape(box({ size: 1.6 }), { material: { diffuse: [1, 0, 0], alpha: 0.5 } })] : []),
+    ]);
+    // Pixels the lines change, by more than 30 levels in a channel.
+    const changed = (glass: boolean) => {
+      const a = render(shapes(glass, true), camera, size, renderer);
+      const b = render(shapes(glass, false), camera, size, renderer).pixels;
+      let n = 0;
+      for (let i = 0; i < size * size; i++) if ([0, 1, 2].some((c) => Math.abs(a.pixels[i * 4 + c]! - b[i * 4 + c]!) > 30)) n++;
+      return { n, explain: a.explain };
+    };
+    const open = changed(false).n;
+    const behindGlass = changed(true);
+    const passes = [...behindGlass.explain.matchAll(/^\d+\. (\S+) /gm)].map((m) => m[1]);
+    renderer.dispose();
+    console.log(`pixels the lines change: ${open} in the open, ${behindGlass.n} behind glass; passes ${passes.join(', ')}`);
+    assert.ok(passes.indexOf('edge-enhancement:lines#1') < passes.indexOf('transparency'));
+    assert.ok(behindGlass.n >= open * 0.9, 'the glass hides no line');
+  });
+
   test('without an EdgeEnhancement there is no edge pass, target or program', () => {
     const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
     const renderer = new Renderer(device);
