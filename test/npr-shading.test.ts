@@ -234,7 +234,8 @@ describe('EdgeEnhancement', () => {
     assert.ok(missedEdges / edges <= 0.02, 'every edge, creases included, gets a line');
     assert.equal(interiorLines, 0, 'no line in a flat interior');
     assert.match(explain, /edge-enhancement:geometry \[non-shading\] by EdgeEnhancementTechnique/);
-    assert.match(explain, /edge-enhancement:lines#1 \[non-shading\].*\n\s+reads texture "edge-enhancement:geometry"; writes colour \(over\)/);
+    assert.match(explain, /edge-enhancement:detect \[non-shading\].*\n\s+reads texture "edge-enhancement:geometry"; writes texture "edge-enhancement:edges"/);
+    assert.match(explain, /edge-enhancement:lines \[non-shading\].*\n\s+reads texture "edge-enhancement:edges"; writes colour \(over\)/);
   });
 
   test('an occluded enhanced shape shows no lines where it is hidden; the occluder gets none of its own', () => {
@@ -354,7 +355,7 @@ describe('EdgeEnhancement', () => {
     assert.equal(floorLines, 0);
     assert.ok(greenLeft > 100 && redRight > 100);
     assert.ok(greenRight === 0 && redLeft === 0, 'each attribute outlines only its shapes');
-    assert.match(explain, /edge-enhancement:lines#1 .*\n.*\n\d\. edge-enhancement:lines#2 /);
+    assert.match(explain, /edge-enhancement:lines .*: widens the marks into lines \(2 px, 2 px\) of 2 edge styles/);
   });
 
   test('lines belong to the opaque image: transparency blends over them and hides none', () => {
@@ -377,7 +378,7 @@ describe('EdgeEnhancement', () => {
     const passes = [...behindGlass.explain.matchAll(/^\d+\. (\S+) /gm)].map((m) => m[1]);
     renderer.dispose();
     console.log(`pixels the lines change: ${open} in the open, ${behindGlass.n} behind glass; passes ${passes.join(', ')}`);
-    assert.ok(passes.indexOf('edge-enhancement:lines#1') < passes.indexOf('transparency'));
+    assert.ok(passes.indexOf('edge-enhancement:lines') < passes.indexOf('transparency'));
     assert.ok(behindGlass.n >= open * 0.9, 'the glass hides no line');
   });
 
@@ -391,8 +392,8 @@ describe('EdgeEnhancement', () => {
     const edges = render(new Scene([light, new EdgeEnhancement(), new Shape(box())]), camera, size, renderer);
     assert.match(edges.explain, /edge-enhancement:geometry/);
     console.log(`programs ${programs} → ${renderer.stats.programs}, render targets ${targets} → ${renderer.stats.renderTargets}`);
-    assert.equal(renderer.stats.renderTargets, targets + 1, 'one rgba16f target for the geometry texture');
-    assert.ok(renderer.stats.programs >= programs + 2, 'the geometry and lines programs');
+    assert.equal(renderer.stats.renderTargets, targets + 2, 'an rgba16f target for the geometry, an rgba8 one for the marks');
+    assert.ok(renderer.stats.programs >= programs + 3, 'the geometry, detection and lines programs');
     renderer.dispose();
     assert.throws(() => new EdgeEnhancement({ width: 5 }), /EdgeEnhancement #\d+\.width: expected integer in \[1,4\], got 5/);
     assert.throws(() => new EdgeEnhancement({ normalThreshold: 0 }), /normalThreshold: expected number in \[1,179\], got 0/);

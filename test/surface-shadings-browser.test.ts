@@ -124,7 +124,7 @@ describe('the surface-shadings page in Chromium', () => {
     for (const f of [gooch, hatching]) assert.ok(meanDifference(f.on, f.off) > 10, `${f.on.label} differs from Blinn-Phong`);
     assert.doesNotMatch(plainExplain, /edge-enhancement|NPR/, 'without the attributes, no NPR shader and no edge pass');
     const ran = [...explain.matchAll(/^\d+\. (\S+) /gm)].map((m) => m[1]);
-    assert.deepEqual(ran, ['main', 'edge-enhancement:geometry', 'edge-enhancement:lines#1']);
+    assert.deepEqual(ran, ['main', 'edge-enhancement:geometry', 'edge-enhancement:detect', 'edge-enhancement:lines']);
     assert.match(explain, /ToonShader draws 3 shape instances, GoochShader draws 3 shape instances, HatchingShader draws 3 shape instances, EdgeEnhancementShader draws 3 shape instances; NPR shading ignores shadows/);
     assert.deepEqual(problems, []);
     await page.close();

@@ -1,12 +1,12 @@
 /**
- * The programs of image-based edge enhancement (Saito and Takahashi 1990): one writes
- * each pixel's view normal and depth into a float texture, the other finds the
- * discontinuities in it and draws the line colour there.
+ * The programs of image-based edge enhancement (Saito and Takahashi 1990): the first
+ * writes each pixel's view normal and depth into a float texture, the second marks
+ * the discontinuities in it, the third widens the marks into lines of their colour.
  *
  * The geometry texture holds rgb = view normal × (1 + k), a = view depth (0 for the
- * background), where k is the 1-based index of the pixel's EdgeEnhancement attribute
- * (0 for other shapes): the normal's length carries the attribute, so one rgba16f
- * texture holds all the lines pass needs.
+ * background), where k is the 1-based edge style of the pixel's EdgeEnhancement
+ * (0 for other shapes): the normal's length carries the style, so one rgba16f texture
+ * holds all the detection needs. The marks texture (rgba8) holds k / 255 in red.
  */
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
 import { fullscreenTriangleChunk } from './chunks/fullscreen-triangle.js';
@@ -25,7 +25,7 @@ in vec3 vViewPosition;
 #ifdef USE_NORMALS
 in vec3 vViewNormal;
 #endif
-uniform float uEdgeIndex;
+uniform float uEdgeStyle;
 out vec4 outGeometry;
 
 void main() {
@@ -38,7 +38,7 @@ void main() {
 #else
   vec3 n = normalize(cross(dFdx(vViewPosition), dFdy(vViewPosition)));
 #endif
-  outGeometry = vec4(n * (1.0 + uEdgeIndex), -vViewPosition.z);
+  outGeometry = vec4(n * (1.0 + uEdgeStyle), -vViewPosition.z);
 }
 `;
 
@@ -62,33 +62,31 @@ export function composeEdgeGeometryProgram(f: EdgeGeometryFeatures): ComposedPro
   );
 }
 
-const linesFragment = /* glsl */ `
+const detectFragment = /* glsl */ `
 uniform highp sampler2D uGeometry;
-// This attribute's index k; its line colour, encoded for the target; width in pixels.
-uniform float uEdgeIndex;
-uniform vec3 uColor;
-uniform int uWidth;
-uniform float uDepthThreshold;
-uniform float uCosNormalThreshold;
+// Per edge style k (1-based, index k - 1): the depth threshold and the cosine of the crease angle.
+uniform float uDepthThreshold[NUM_STYLES];
+uniform float uCosNormalThreshold[NUM_STYLES];
 // View position from screen position and depth d, from the projection's entries:
 // x = d (ndc.x + P[2][0]) / P[0][0] in perspective, x = (ndc.x - P[3][0]) / P[0][0] orthographic.
 uniform bool uOrthographic;
 uniform vec2 uProjectionScale;
 uniform vec2 uProjectionOffset;
-out vec4 fragColor;
+out vec4 outEdge;
 
 struct Texel {
   vec3 n;
   vec3 p;
-  float index;
+  // -1 background, 0 a shape without edge enhancement, k its style.
+  int style;
 };
 
 Texel fetchTexel(ivec2 c, ivec2 size) {
-  c = clamp(c, ivec2(0), size - 1);
+  c = min(c, size - 1);
   vec4 g = texelFetch(uGeometry, c, 0);
   Texel t;
   float len = length(g.rgb);
-  t.index = g.a > 0.0 ? floor(len + 0.5) - 1.0 : -1.0;
+  t.style = g.a > 0.0 ? int(len + 0.5) - 1 : -1;
   t.n = len > 0.0 ? g.rgb / len : vec3(0.0);
   vec2 ndc = (vec2(c) + 0.5) / vec2(size) * 2.0 - 1.0;
   vec2 xy = uOrthographic ? (ndc - uProjectionOffset) / uProjectionScale : g.a * (ndc + uProjectionOffset) / uProjectionScale;
@@ -96,46 +94,91 @@ Texel fetchTexel(ivec2 c, ivec2 size) {
   return t;
 }
 
-// A discontinuity between two pixels next to one of this attribute's shapes: shape
-// against background, a crease (normals apart), or a depth jump: one pixel lies off
-// the other's tangent plane by more than the threshold times the depth. Planes give
-// exactly zero there at any slope, which a plain depth difference would not.
-bool discontinuous(Texel a, Texel b) {
-  if (a.index != uEdgeIndex && b.index != uEdgeIndex) return false;
-  if (a.index < 0.0 || b.index < 0.0) return true;
-  if (dot(a.n, b.n) < uCosNormalThreshold) return true;
+// The style of a discontinuity between two pixels, 0 for none. It needs an enhanced
+// shape on one side (the centre's style first) and there: shape against background,
+// a crease (normals apart), or a depth jump: one pixel lies off the other's tangent
+// plane by more than the threshold times the depth. Planes give exactly zero there at
+// any slope, which a plain depth difference would not.
+int discontinuity(Texel a, Texel b) {
+  int style = a.style > 0 ? a.style : b.style;
+  if (style <= 0) return 0;
+  if (a.style < 0 || b.style < 0) return style;
+  if (dot(a.n, b.n) < uCosNormalThreshold[style - 1]) return style;
   float off = max(abs(dot(a.n, b.p - a.p)), abs(dot(b.n, a.p - b.p)));
-  return off > uDepthThreshold * min(-a.p.z, -b.p.z);
+  return off > uDepthThreshold[style - 1] * min(-a.p.z, -b.p.z) ? style : 0;
 }
 
+// Marks pixel c when it differs from its right or upper neighbour: the edge lies
+// between them, and the lines pass widens it.
 void main() {
   ivec2 size = textureSize(uGeometry, 0);
   ivec2 c = ivec2(gl_FragCoord.xy);
   Texel centre = fetchTexel(c, size);
-  // Pairs with offsets in [-floor(w/2), ceil(w/2)]^2 mark a band w pixels wide across each edge.
-  int lo = -(uWidth / 2);
-  int hi = (uWidth + 1) / 2;
-  for (int y = lo; y <= hi; y++) {
-    for (int x = lo; x <= hi; x++) {
-      if (x == 0 && y == 0) continue;
-      if (discontinuous(centre, fetchTexel(c + ivec2(x, y), size))) {
-        fragColor = vec4(uColor, 1.0);
-        return;
-      }
-    }
-  }
-  discard;
+  // At the border the clamped neighbour is the pixel itself: no discontinuity.
+  int right = discontinuity(centre, fetchTexel(c + ivec2(1, 0), size));
+  int up = discontinuity(centre, fetchTexel(c + ivec2(0, 1), size));
+  int style = right > 0 ? right : up;
+  outEdge = vec4(float(style) / 255.0, 0.0, 0.0, 1.0);
 }
 `;
 
-/** The cache key of the lines program. */
-export const edgeLinesProgramKey = 'edge-lines';
+/** The cache key of the detection program for `styles` edge styles. */
+export function edgeDetectProgramKey(styles: number): string {
+  return `edge-detect:${styles}`;
+}
 
-/** Composes the full-screen program that draws the lines. */
-export function composeEdgeLinesProgram(): ComposedProgram {
+/** Composes the full-screen program that marks discontinuities in the geometry texture with their style. */
+export function composeEdgeDetectProgram(styles: number): ComposedProgram {
   return composeProgram(
-    edgeLinesProgramKey,
+    edgeDetectProgramKey(styles),
     { chunks: [{ name: 'fullscreen-triangle', source: fullscreenTriangleChunk }] },
-    { chunks: [{ name: 'edge-lines-fragment', source: linesFragment }] },
+    { defines: { NUM_STYLES: styles }, chunks: [{ name: 'edge-detect-fragment', source: detectFragment }] },
+  );
+}
+
+const linesFragment = /* glsl */ `
+uniform highp sampler2D uEdges;
+// Per style: line colour (encoded for the target) and width in pixels. MAX_WIDTH, the
+// widest, is a constant so that the compiler unrolls the window.
+uniform vec3 uColor[NUM_STYLES];
+uniform int uWidth[NUM_STYLES];
+out vec4 fragColor;
+
+// An edge marked at pixel e lies between e and e + 1; a line w pixels wide covers
+// e - floor((w - 1) / 2) ... e + floor(w / 2), so a pixel looks at marks within that
+// window behind and ahead of it. No early exit: branching out of the unrolled window
+// costs more than finishing it.
+void main() {
+  ivec2 last = textureSize(uEdges, 0) - 1;
+  ivec2 c = ivec2(gl_FragCoord.xy);
+  int found = 0;
+  for (int y = -(MAX_WIDTH / 2); y <= (MAX_WIDTH - 1) / 2; y++) {
+    for (int x = -(MAX_WIDTH / 2); x <= (MAX_WIDTH - 1) / 2; x++) {
+      int style = int(texelFetch(uEdges, clamp(c + ivec2(x, y), ivec2(0), last), 0).r * 255.0 + 0.5);
+#if NUM_STYLES == 1
+      int w = uWidth[0];
+#else
+      int w = style > 0 ? uWidth[style - 1] : 0;
+#endif
+      bool inside = -x <= w / 2 && -y <= w / 2 && x <= (w - 1) / 2 && y <= (w - 1) / 2;
+      if (found == 0 && style > 0 && inside) found = style;
+    }
+  }
+  if (found == 0) discard;
+  fragColor = vec4(uColor[found - 1], 1.0);
+}
+`;
+
+/** The cache key of the lines program for `styles` edge styles, the widest `maxWidth` pixels. */
+export function edgeLinesProgramKey(styles: number, maxWidth: number): string {
+  return `edge-lines:${styles}:w${maxWidth}`;
+}
+
+/** Composes the full-screen program that draws the lines: the marks, widened by their style's width. */
+export function composeEdgeLinesProgram(styles: number, maxWidth: number): ComposedProgram {
+  return composeProgram(
+    edgeLinesProgramKey(styles, maxWidth),
+    { chunks: [{ name: 'fullscreen-triangle', source: fullscreenTriangleChunk }] },
+    { defines: { NUM_STYLES: styles, MAX_WIDTH: maxWidth }, chunks: [{ name: 'edge-lines-fragment', source: linesFragment }] },
   );
 }
