@@ -405,16 +405,16 @@ describe('NPR shading ignores shadows (§3.8.1)', () => {
   const size = 48;
   const camera = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
   // The caster is outside the view; its shadow falls on the middle of the receiver.
-  const scene = (shading: SurfaceShading | null, withCaster: boolean) => {
+  const scene = (shading: SurfaceShading | null, withCaster: boolean, casterShading: SurfaceShading | null = null) => {
     const sun = new DirectionalLight({ name: 'sun', direction: [-1, 0, -1], shadow: { technique: 'shadow-map' } });
     const nodes: SceneNode[] = [sun];
-    if (withCaster) nodes.push(new Group([new ShadowCasting({ light: sun }), Transform.translate(3, 0, 3), new Shape(box({ size: 1 }))]));
+    if (withCaster) nodes.push(new Group([new ShadowCasting({ light: sun }), ...(casterShading ? [casterShading] : []), Transform.translate(3, 0, 3), new Shape(box({ size: 1 }))]));
     nodes.push(new Shadowed({ light: sun }), ...(shading ? [shading] : []),
       new Shape(plane({ width: 4, height: 4 }), { material: { diffuse: [0.8, 0.8, 0.8], specular: [0, 0, 0] } }));
     return new Scene(nodes);
   };
   for (const merge of [true, false]) {
-    test(`a Shadowed NPR shape renders the same with and without the caster (${merge ? 'merged lookups' : 'light passes'})`, () => {
+    test(`a Shadowed NPR shape renders the same with and without the caster; an NPR caster still casts (${merge ? 'merged lookups' : 'light passes'})`, () => {
       const renderer = new Renderer(device, { mergeShadowLookups: merge });
       const standardWith = render(scene(null, true), camera, size, renderer).pixels;
       const standardWithout = render(scene(null, false), camera, size, renderer).pixels;
@@ -428,6 +428,10 @@ describe('NPR shading ignores shadows (§3.8.1)', () => {
         const name = make().kind;
         compareImages(image(withCaster.pixels), image(without), { name: `${name}-ignores-shadow-${merge ? 'merged' : 'passes'}`, threshold: 0, includeAA: true, maxRmse: 0 });
         assert.match(withCaster.explain, /Shader draws 1 shape instance; NPR shading ignores shadows \(§3\.8\.1\)/, name);
+        // Cause and effect stay apart: an NPR caster still shadows a standard receiver.
+        const npCaster = render(scene(null, true, make()), camera, size, renderer).pixels;
+        const cast = compareImages(image(npCaster), image(standardWithout), { name: `${name}-caster-${merge ? 'merged' : 'passes'}`, threshold: 0, includeAA: true, maxMismatchFraction: 1 });
+        assert.ok(Math.abs(cast.fraction - control.fraction) < 0.01, `a ${name} caster casts the same shadow`);
       }
       renderer.dispose();
     });
