@@ -7,6 +7,7 @@ import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { box, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { DirectionalLight } from '../src/scene/light.js';
+import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import type { SceneNode } from '../src/scene/node.js';
 import { EdgeEnhancement, GoochShading, HatchingShading } from '../src/scene/npr-shading.js';
 import { Scene } from '../src/scene/scene.js';
@@ -84,6 +85,59 @@ describe('GoochShading', () => {
     assert.ok(lit > 50 && litWarm === lit, 'warm where the light falls');
     assert.ok(unlit > 50 && unlitCool === unlit, 'cool where it does not');
   });
+
+  test('a transparent Gooch material blends like a standard one: half its opaque colour over black', () => {
+    const size = 32;
+    const camera = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+    const ball = (alpha: number) => new Scene([
+      new DirectionalLight({ direction: [-1, -0.3, 0.4] }), new GoochShading(),
+      new Shape(sphere({ radius: 0.8, widthSegments: 64, heightSegments: 32 }), { material: { diffuse: [0.8, 0.3, 0.2], alpha } }),
+    ]);
+    const renderer = new Renderer(device);
+    const opaque = render(ball(1), camera, size, renderer).pixels;
+    const glass = render(ball(0.5), camera, size, renderer);
+    renderer.dispose();
+    let max = 0, covered = 0;
+    for (let i = 0; i < size * size; i++) {
+      if (opaque[i * 4]! + opaque[i * 4 + 1]! + opaque[i * 4 + 2]! === 0) continue;
+      covered++;
+      for (let c = 0; c < 3; c++) max = Math.max(max, Math.abs(glass.pixels[i * 4 + c]! - encode(0.5 * srgbToLinear(opaque[i * 4 + c]! / 255))));
+    }
+    console.log(`transparent Gooch sphere vs half its opaque colour (linear): max ${max.toFixed(2)} levels over ${covered} pixels`);
+    assert.ok(covered > 300);
+    // Tolerance: the opaque image's 8-bit rounding, halved and re-encoded, plus the blend's own.
+    assert.ok(max <= 1.5, `max ${max}`);
+    assert.match(glass.explain, /transparency \[full-shading\]/);
+  });
+
+  for (const technique of ['stencil', 'texture'] as const) {
+    test(`a planar mirror (${technique}) shows a Gooch shape with its cool tones`, () => {
+      const size = 64;
+      const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.1, far: 50, position: [0, 1.6, 5], target: [0, 0.2, 0] });
+      const bluish = (shading: SurfaceShading | null) => {
+        const mirror = new PlanarMirror({ brightness: 0.9, technique });
+        const { pixels, explain, renderer } = render(new Scene([
+          new DirectionalLight({ direction: [-1, -0.3, 0.2] }),
+          new Group([Transform.rotate(-Math.PI / 2, [1, 0, 0]), mirror, new Shape(plane({ width: 8, height: 8 }), { material: { diffuse: [0.5, 0.5, 0.5] } })]),
+          new Mirrored({ mirror }), ...(shading ? [shading] : []),
+          Transform.translate(0, 1, 0), new Shape(sphere({ radius: 0.6 }), { material: { diffuse: [0.8, 0.3, 0.2] } }),
+        ]), camera, size);
+        renderer.dispose();
+        // Rows below the sphere's lowest point show the floor: the mirror and what it reflects.
+        let n = 0;
+        for (let y = 0; y < size * 0.45; y++) for (let x = 0; x < size; x++) {
+          const at = (y * size + x) * 4;
+          if (pixels[at + 2]! > pixels[at]! + 20) n++;
+        }
+        return { n, explain };
+      };
+      const gooch = bluish(new GoochShading()), standard = bluish(null);
+      console.log(`mirror (${technique}): ${gooch.n} bluish reflection pixels of a Gooch sphere, ${standard.n} of a standard one`);
+      assert.match(gooch.explain, technique === 'stencil' ? /StencilMirrorTechnique/ : /TextureMirrorTechnique/);
+      assert.ok(gooch.n > 20, 'the reflection is Gooch-shaded');
+      assert.equal(standard.n, 0);
+    });
+  }
 
   test('bad options are refused naming the attribute and property', () => {
     assert.throws(() => new GoochShading({ alpha: 1.5 }), /GoochShading #\d+\.alpha: expected number in \[0,1\], got 1\.5/);
