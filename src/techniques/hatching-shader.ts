@@ -36,10 +36,14 @@ export class HatchingShader extends NprShader {
   }
 }
 
+/** Where anchors may lie, in pixels: far enough for any view, small enough for float32 to keep sub-pixel steps. */
+const ORIGIN_LIMIT = 1e5;
+
 /** The pixel position of the shape's origin in `view`; the viewport's corner when it is behind the eye. */
 function screenOrigin(item: DrawItem, view: PassView): [number, number] {
   const eye = vec4.transformMat4(new Float64Array(4) as unknown as vec4, [0, 0, 0, 1], item.modelView);
   const clip = vec4.transformMat4(new Float64Array(4) as unknown as vec4, eye, view.projection);
   if (!(clip[3] > 0)) return [0, 0];
-  return [((clip[0] / clip[3]) * 0.5 + 0.5) * view.width, ((clip[1] / clip[3]) * 0.5 + 0.5) * view.height];
+  const clamp = (v: number) => Math.max(-ORIGIN_LIMIT, Math.min(ORIGIN_LIMIT, v));
+  return [clamp(((clip[0] / clip[3]) * 0.5 + 0.5) * view.width), clamp(((clip[1] / clip[3]) * 0.5 + 0.5) * view.height)];
 }
