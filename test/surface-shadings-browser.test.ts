@@ -4,14 +4,18 @@
  * and with the page's switch set to the standard shading, and must differ in the way
  * its shading defines: toon in few flat bands, Gooch towards blue, hatching in two
  * tones, edge enhancement with the same fill but dark lines along the silhouette.
+ * And one scene file with every NPR shading renders alike in Chromium and headless-gl.
  */
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { mat4, vec4 } from 'gl-matrix';
 import { PNG } from 'pngjs';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { loadScene } from '../src/scene/scene-file.js';
+import { Renderer } from '../src/techniques/renderer.js';
 import { useGallerySession } from './helpers/gallery-session.js';
-import { flipRows, outputDir, writePng } from './helpers/image-compare.js';
+import { compareImages, flipRows, outputDir, writePng } from './helpers/image-compare.js';
 
 const session = useGallerySession();
 
@@ -128,5 +132,62 @@ describe('the surface-shadings page in Chromium', () => {
     assert.match(explain, /ToonShader draws 3 shape instances, GoochShader draws 3 shape instances, HatchingShader draws 3 shape instances, EdgeEnhancementShader draws 3 shape instances; NPR shading ignores shadows/);
     assert.deepEqual(problems, []);
     await page.close();
+  });
+});
+
+// Every NPR shading in one scene file, with a light that leaves part of each shape unlit.
+const nprScene = {
+  background: [0.85, 0.86, 0.88, 1],
+  camera: { type: 'perspective', fovY: 0.8, near: 0.1, far: 50, position: [0.5, 2.2, 5.5], target: [0, 0.5, 0] },
+  children: [
+    { type: 'ambient-light', intensity: 0.15 },
+    { type: 'directional-light', direction: [-0.9, -0.5, -0.2] },
+    { type: 'group', children: [
+      { type: 'transform', rotate: { angle: -Math.PI / 2, axis: [1, 0, 0] } },
+      { type: 'shape', geometry: { type: 'plane', width: 8, height: 8 }, material: { diffuse: [0.6, 0.6, 0.62] } },
+    ] },
+    { type: 'group', children: [
+      { type: 'toon-shading', bands: 3 }, { type: 'transform', translate: [-1.6, 0.6, 0] },
+      { type: 'shape', geometry: { type: 'sphere', radius: 0.55, widthSegments: 48, heightSegments: 24 }, material: { diffuse: [0.9, 0.4, 0.2] } },
+    ] },
+    { type: 'group', children: [
+      { type: 'gooch-shading' }, { type: 'transform', translate: [-0.5, 0.6, 0] },
+      { type: 'shape', geometry: { type: 'sphere', radius: 0.55, widthSegments: 48, heightSegments: 24 }, material: { diffuse: [0.9, 0.4, 0.2] } },
+    ] },
+    { type: 'group', children: [
+      { type: 'hatching-shading', spacing: 6 }, { type: 'transform', translate: [0.6, 0.6, 0] },
+      { type: 'shape', geometry: { type: 'sphere', radius: 0.55, widthSegments: 48, heightSegments: 24 }, material: { diffuse: [0.9, 0.9, 0.9] } },
+    ] },
+    { type: 'group', children: [
+      { type: 'edge-enhancement', width: 2 }, { type: 'transform', translate: [1.7, 0.5, 0], rotate: { angle: 0.5, axis: [0, 1, 0] } },
+      { type: 'shape', geometry: { type: 'box', size: 0.9 }, material: { diffuse: [0.3, 0.5, 0.9] } },
+    ] },
+  ],
+};
+
+describe('NPR shadings on both backends', () => {
+  test('one scene file with every NPR shading renders the same in Chromium and in headless-gl', { timeout: 60_000 }, async () => {
+    const width = 256, height = 192;
+    const page = await session.chromium.browser.newPage();
+    await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
+    await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+    const shot = await page.evaluate((json, w, h) => window.renderSceneJSON(json, w, h), nprScene, width, height);
+    await page.close();
+    const browserImage = { width, height, data: new Uint8Array(Buffer.from(shot.pixels, 'base64')) };
+    const device = createHeadlessDevice(width, height);
+    const renderer = new Renderer(device);
+    try {
+      const { scene, camera } = loadScene(nprScene);
+      renderer.render(scene, camera!);
+      assert.match(renderer.explain(), /edge-enhancement:lines/);
+      const nodeImage = { width, height, data: device.readPixels(0, 0, width, height) };
+      // Hatching strokes and edge lines are hard-edged: a pixel that flips between the
+      // rasterisers flips fully, so the share of differing pixels is what is bounded.
+      const figures = compareImages(browserImage, nodeImage, { name: 'npr-cross-backend', threshold: 0.1, maxMismatchFraction: 0.005, maxRmse: 6 });
+      console.log(`NPR scene, Chromium vs headless-gl: ${(figures.fraction * 100).toFixed(3)} % pixels differ, RMSE ${figures.rmse.toFixed(2)}`);
+    } finally {
+      renderer.dispose();
+      device.dispose();
+    }
   });
 });
