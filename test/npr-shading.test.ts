@@ -436,6 +436,23 @@ describe('EdgeEnhancement', () => {
     assert.ok(behindGlass.n >= open * 0.9, 'the glass hides no line');
   });
 
+  test('a context without float render targets refuses EdgeEnhancement by name and stays usable', () => {
+    const renderer = new Renderer(device);
+    const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
+    const real = Object.getOwnPropertyDescriptor(Object.getPrototypeOf(device), 'capabilities')!;
+    Object.defineProperty(device, 'capabilities', { configurable: true, get: () => ({ ...real.get!.call(device), floatRenderTargets: false }) });
+    try {
+      const edges = new EdgeEnhancement({ name: 'outline' });
+      assert.throws(() => render(new Scene([light, edges, new Shape(box())]), camera, size, renderer),
+        /EdgeEnhancement "outline" needs float render targets \(EXT_color_buffer_float\)/);
+      const { pixels } = render(new Scene([light, new GoochShading(), new Shape(box())]), camera, size, renderer);
+      assert.ok(pixels.some((v, i) => i % 4 !== 3 && v > 0), 'the next frame renders');
+    } finally {
+      delete (device as { capabilities?: unknown }).capabilities;
+      renderer.dispose();
+    }
+  });
+
   test('without an EdgeEnhancement there is no edge pass, target or program', () => {
     const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
     const renderer = new Renderer(device);
