@@ -436,6 +436,21 @@ describe('EdgeEnhancement', () => {
     assert.ok(behindGlass.n >= open * 0.9, 'the glass hides no line');
   });
 
+  test('attributes with equal settings share an edge style; more than 64 distinct ones are refused', () => {
+    const renderer = new Renderer(device);
+    const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
+    const row = (make: (i: number) => EdgeEnhancement, n: number) => new Scene([light,
+      ...Array.from({ length: n }, (_, i) => new Group([make(i), Transform.translate((i % 8) * 0.3 - 1, Math.floor(i / 8) * 0.3 - 1, 0), new Shape(box({ size: 0.2 }))]))]);
+    const same = render(row(() => new EdgeEnhancement({ width: 2 }), 25), camera, size, renderer).explain;
+    assert.match(same, /of 1 edge style\b/);
+    assert.match(same, /marking the 25 shape instances under EdgeEnhancement/);
+    assert.throws(() => render(row((i) => new EdgeEnhancement({ normalThreshold: 10 + i }), 65), camera, size, renderer),
+      /EdgeEnhancement #\d+: a frame takes at most 64 EdgeEnhancement attributes with distinct settings/);
+    const { pixels } = render(row(() => new EdgeEnhancement(), 4), camera, size, renderer);
+    assert.ok(pixels.some((v, i) => i % 4 !== 3 && v > 0), 'the renderer draws the next frame');
+    renderer.dispose();
+  });
+
   test('a context without float render targets refuses EdgeEnhancement by name and stays usable', () => {
     const renderer = new Renderer(device);
     const light = new DirectionalLight({ direction: [-0.5, -1, -0.8] });
