@@ -27,6 +27,7 @@ import { Bumpmap, ToonShading } from './surface-shading.js';
 import { CSGComplement, CSGIntersection, CSGOperation, CSGPartialProduct, CSGPrimitive, CSGSubtraction, CSGUnion, type CSGOperand } from './csg.js';
 import { Alternative } from './alternative.js';
 import { defaultTransparencySettings } from './transparency-settings.js';
+import { EdgeEnhancement, GoochShading, HatchingShading } from './npr-shading.js';
 import { Switch } from './switch.js';
 import { Texture, isTexturePixels } from './texture.js';
 import { Transform, matrix64 } from './transform.js';
@@ -47,7 +48,8 @@ export interface LoadedScene {
 
 const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
-  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading', 'bumpmap',
+  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading',
+  'gooch-shading', 'hatching-shading', 'edge-enhancement', 'bumpmap',
   'csg-union', 'csg-intersection', 'csg-subtraction', 'csg-primitive', 'csg-partial-product', 'csg-complement',
   'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'alternative', 'use',
 ] as const;
@@ -83,6 +85,9 @@ const KEYS: Record<string, readonly string[]> = {
   'csg-primitive': [...NODE_KEYS, 'children', 'convexity'],
   'csg-partial-product': NODE_KEYS,
   'csg-complement': [...NODE_KEYS, 'operation', 'convexity'],
+  'gooch-shading': [...NODE_KEYS, 'warm', 'cool', 'alpha', 'beta'],
+  'hatching-shading': [...NODE_KEYS, 'ink', 'paper', 'spacing'],
+  'edge-enhancement': [...NODE_KEYS, 'color', 'width', 'depthThreshold', 'normalThreshold'],
   'greyscale': ['type', 'name', 'amount'],
   'sepia': ['type', 'name', 'amount'],
   'use': ['type', 'ref'],
@@ -293,6 +298,14 @@ class SceneLoader {
           if (error instanceof InvalidValueError) throw new SceneFileError(`${path}.${error.property === 'id' ? 'alternative' : error.property}`, error.detail);
           throw error;
         }
+      case 'gooch-shading':
+        return construct(path, () => new GoochShading({ name, warm: as(f.warm), cool: as(f.cool), alpha: as(f.alpha), beta: as(f.beta) }));
+      case 'hatching-shading':
+        return construct(path, () => new HatchingShading({ name, ink: as(f.ink), paper: as(f.paper), spacing: as(f.spacing) }));
+      case 'edge-enhancement':
+        return construct(path, () => new EdgeEnhancement({
+          name, color: as(f.color), width: as(f.width), depthThreshold: as(f.depthThreshold), normalThreshold: as(f.normalThreshold),
+        }));
       case 'shadow-casting':
       case 'shadowed': {
         if (f.light === undefined) throw new SceneFileError(`${path}.light`, 'missing; give the id of the light whose shadow is meant');
@@ -524,6 +537,11 @@ class SceneWriter {
     if (node instanceof CSGComplement) return { operation: node.operation, convexity: node.convexity };
     if (node instanceof Bumpmap) return { normalMap: this.node(node.normalMap), strength: node.strength };
     if (node instanceof Alternative) return { alternative: node.alternativeId, alpha: node.alpha };
+    if (node instanceof GoochShading) return { warm: [...node.warm], cool: [...node.cool], alpha: node.alpha, beta: node.beta };
+    if (node instanceof HatchingShading) return { ink: [...node.ink], paper: [...node.paper], spacing: node.spacing };
+    if (node instanceof EdgeEnhancement) {
+      return { color: [...node.color], width: node.width, depthThreshold: node.depthThreshold, normalThreshold: node.normalThreshold };
+    }
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
     if (node instanceof EnvironmentMirror) return { brightness: node.brightness, size: node.size };
@@ -564,6 +582,9 @@ function typeName(node: SceneNode): string {
   if (node instanceof ToonShading) return 'toon-shading';
   if (node instanceof Bumpmap) return 'bumpmap';
   if (node instanceof Alternative) return 'alternative';
+  if (node instanceof GoochShading) return 'gooch-shading';
+  if (node instanceof HatchingShading) return 'hatching-shading';
+  if (node instanceof EdgeEnhancement) return 'edge-enhancement';
   if (node instanceof ShadowCasting) return 'shadow-casting';
   if (node instanceof Shadowed) return 'shadowed';
   if (node instanceof PlanarMirror) return 'planar-mirror';

@@ -72,6 +72,6 @@ export interface FrameServices {
   mergedShadowsOf(item: DrawItem): ReadonlyMap<Light, ShadowMapLookup> | undefined;
   /** The target the frame is drawn into; null for the canvas. Techniques that copy the frame's depth read it here. */
   readonly frame: RenderTarget | null;
-  /** Device-sized sRGB colour + depth targets for the frame's offscreen passes (released in `stop()`). */
+  /** Device-sized colour (sRGB unless asked otherwise) + depth targets for the frame's offscreen passes (released in `stop()`). */
   readonly targets: TargetPool;
 }

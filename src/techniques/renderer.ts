@@ -19,7 +19,8 @@ import type { Light } from '../scene/light.js';
 import type { Material } from '../scene/material.js';
 import type { Scene } from '../scene/scene.js';
 import type { Shape } from '../scene/shape.js';
-import { Bumpmap, ToonShading } from '../scene/surface-shading.js';
+import { Bumpmap } from '../scene/surface-shading.js';
+import { EdgeEnhancement } from '../scene/npr-shading.js';
 import { Transform } from '../scene/transform.js';
 import { Facet } from '../scene/facet.js';
 import { EnvironmentMirror, PlanarMirror } from '../scene/mirror.js';
@@ -56,7 +57,8 @@ import { BumpShader } from './bump-shader.js';
 import { CSGReflectionTechnique, CSGTechnique } from './csg-technique.js';
 import { csgMembership, refuseWithCSG } from './csg-membership.js';
 import { clipFromObject } from './csg-solids.js';
-import { ToonShader } from './toon-shader.js';
+import { makeNprShader, nprShaderName } from './npr-shaders.js';
+import { EdgeEnhancementTechnique } from './edge-enhancement-technique.js';
 import { TransparencyTechnique } from './transparency-technique.js';
 import { DepthPeelingTechnique } from './depth-peeling-technique.js';
 import { AlternativeDeclarations, AlternativeTechnique, type AlternativeGroup } from './alternative-technique.js';
@@ -163,14 +165,17 @@ interface DeclaredEffects {
   /** The Alternatives by id (§3.3.3), in the order met. */
   alternatives: AlternativeGroup[];
   highlightedShapes: number;
-  /** Shape instances under toon shading (an NPR shader that ignores shadows). */
-  toonShapes: number;
   /** Shape instances that are part of CSG solids (trees or partial products). */
   csgShapes: number;
   /** Shape instances under a Bumpmap. */
   bumpedShapes: number;
   /** Shape instances under more than one surface shading: the innermost draws them (§3.8.1). */
   overriddenShadings: { count: number; example?: { shape: Shape; inner: Attribute; outer: Attribute } };
+  /** Shape instances by the NPR shader that draws them (NPR shaders ignore shadows). */
+  nprShapes: Map<string, number>;
+  /** The EdgeEnhancement attributes in effect, and how many shape instances they cover. */
+  edgeEnhancements: EdgeEnhancement[];
+  edgeEnhancedShapes: number;
   /** The lights whose shadows are drawn, and those named by shadow attributes that are not (with why). */
   shadows: { lights: ShadowedLight[]; skipped: SkippedShadow[] };
   /** Facet shapes under a PlanarMirror, and shapes under one that cannot mirror (not planar). */
@@ -403,6 +408,8 @@ export class Renderer {
     if (stencilMirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, stencilMirrors, background));
     if (textureMirrors.length > 0) techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
     if (declared.reflectors.length > 0) techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
+    // Before alternatives and transparency: the lines belong to the opaque image, which they blend over.
+    if (declared.edgeEnhancedShapes > 0) techniques.push(new EdgeEnhancementTechnique(services, declared.edgeEnhancements, declared.edgeEnhancedShapes));
     if (declared.alternatives.length > 0) techniques.push(new AlternativeTechnique(services, declared.alternatives, stencilBits));
     if (declared.transparentShapes > 0) {
       techniques.push(scene.transparency.technique === 'depth-peeling'
@@ -427,9 +434,8 @@ export class Renderer {
       const shader = make(attribute, this.resources);
       if (shader) return shader;
     }
-    if (attribute instanceof ToonShading) return new ToonShader(this.resources, attribute);
     if (attribute instanceof Bumpmap) return new BumpShader(this.resources, attribute);
-    return null;
+    return makeNprShader(attribute, this.resources);
   }
 
   /** The default drawing of a shape in a pass: its local technique for shading passes. */
@@ -484,7 +490,7 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, alternatives: [], highlightedShapes: 0, toonShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
     const alternatives = new AlternativeDeclarations();
@@ -501,7 +507,13 @@ export class Renderer {
         if (alternative instanceof Alternative) alternatives.collect(alternative);
         else if (material && material.alpha < 1) declared.transparentShapes++;
         if (e.mono('silhouette')) declared.highlightedShapes++;
-        if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
+        const shading = e.mono('surface-shader')?.attribute;
+        const npr = nprShaderName(shading);
+        if (npr) declared.nprShapes.set(npr, (declared.nprShapes.get(npr) ?? 0) + 1);
+        if (shading instanceof EdgeEnhancement) {
+          declared.edgeEnhancedShapes++;
+          if (!declared.edgeEnhancements.includes(shading)) declared.edgeEnhancements.push(shading);
+        }
         shadows.collect(shape, e);
         if (csgMembership(shape, e)) {
           declared.csgShapes++;
@@ -512,7 +524,6 @@ export class Renderer {
           declared.overriddenShadings.count++;
           declared.overriddenShadings.example ??= { shape, inner: shadings[shadings.length - 1]!.attribute, outer: shadings[shadings.length - 2]!.attribute };
         }
-        const shading = e.mono('surface-shader')?.attribute;
         const bumpmap = shading instanceof Bumpmap ? shading : undefined;
         if (bumpmap && !shape.geometry.uvs) {
           throw new InvalidValueError(shape.label(), 'geometry', `is under ${bumpmap.label()}, which needs texture coordinates to place its normal map; give the mesh uvs`);
@@ -554,6 +565,7 @@ export class Renderer {
     if (declared.transparentShapes === 0) omissions.push({ what: peeling ? 'DepthPeelingTechnique' : 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
     if (declared.alternatives.length === 0) omissions.push({ what: 'AlternativeTechnique', why: 'no shape is under an Alternative' });
     if (declared.highlightedShapes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
+    if (declared.edgeEnhancedShapes === 0) omissions.push({ what: 'EdgeEnhancementTechnique', why: 'no shape is under an EdgeEnhancement' });
     if (scene.effects.length === 0) omissions.push({ what: 'global effects', why: 'the scene declares none' });
     if (declared.shadows.lights.length === 0 && declared.shadows.skipped.length === 0) {
       omissions.push({ what: 'shadow techniques', why: 'no ShadowCasting or Shadowed in the scene' });
@@ -562,8 +574,9 @@ export class Renderer {
     if (declared.mirrors.length === 0) omissions.push({ what: 'StencilMirrorTechnique', why: 'no facet shape is under a PlanarMirror' });
     for (const shape of declared.ignoredMirrors) omissions.push({ what: `the mirror ${shape.label()}`, why: 'a PlanarMirror reflects only on Facet geometry (one plane); this shape is drawn as a surface' });
     const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`, ...shadowLines];
-    if (declared.toonShapes > 0) {
-      header.push(`note: ToonShader draws ${declared.toonShapes} shape instance${declared.toonShapes === 1 ? '' : 's'}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
+    if (declared.nprShapes.size > 0) {
+      const drawn = [...declared.nprShapes].map(([shader, n]) => `${shader} draws ${n} shape instance${n === 1 ? '' : 's'}`);
+      header.push(`note: ${drawn.join(', ')}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
     }
     if (declared.csgShapes > 0 && this.lastCSG) {
       const { solids, products, pruned, algorithms } = this.lastCSG.lastSummary;

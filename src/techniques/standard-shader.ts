@@ -62,7 +62,7 @@ export class StandardShader extends Shader {
   }
 
   /** Draws `item` with extra uniforms (for shaders built on the standard program). */
-  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, number>, normalMap?: SurfaceNormalMap): void {
+  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, UniformValue>, normalMap?: SurfaceNormalMap): void {
     const { material, shape } = item;
     const { geometry } = shape;
     const { lights, shadowed } = this.split(item.lights, options);
