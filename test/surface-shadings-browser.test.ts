@@ -32,6 +32,8 @@ interface ColumnFigures {
   readonly twoTone: number;
   /** Share of the shaft's rows with a dark pixel (luma < 40) within 3 px of both silhouettes. */
   readonly rimLines: number;
+  /** Mean luma change from one pixel to the next across the shaft: relief (flutes) makes it ripple. */
+  readonly ripple: number;
 }
 
 describe('the surface-shadings page in Chromium', () => {
@@ -85,7 +87,7 @@ describe('the surface-shadings page in Chromium', () => {
       const [, yBottom] = toPixel(col.x, col.shaftBottom + 0.25, 0);
       const sum = [0, 0, 0];
       const colours = new Set<number>();
-      let pixels = 0, twoTone = 0, cool = 0, rows = 0, rimRows = 0;
+      let pixels = 0, twoTone = 0, cool = 0, rows = 0, rimRows = 0, steps = 0, change = 0;
       for (let y = Math.ceil(yTop); y <= yBottom; y++) {
         const world = col.shaftBottom + 0.25 + ((yBottom - y) / (yBottom - yTop)) * (col.shaftTop - col.shaftBottom - 0.5);
         const [left] = toPixel(col.x - col.shaftRadius, world, 0);
@@ -97,6 +99,7 @@ describe('the surface-shadings page in Chromium', () => {
           colours.add(((c[0] >> 4) << 8) | ((c[1] >> 4) << 4) | (c[2] >> 4));
           if (near(c, ink) || near(c, paper)) twoTone++;
           if (c[2] > c[0]) cool++;
+          if (x > Math.ceil(left + 0.2 * w)) { change += Math.abs(luma(c) - luma(at(x - 1, y))); steps++; }
           pixels++;
         }
         const dark = (edge: number) => {
@@ -107,10 +110,10 @@ describe('the surface-shadings page in Chromium', () => {
         if (dark(left) && dark(right)) rimRows++;
       }
       const mean = sum.map((v) => v / pixels) as unknown as [number, number, number];
-      return { label: col.label, mean, distinct: colours.size, cool: cool / pixels, twoTone: twoTone / pixels, rimLines: rimRows / rows };
+      return { label: col.label, mean, distinct: colours.size, cool: cool / pixels, twoTone: twoTone / pixels, rimLines: rimRows / rows, ripple: change / steps };
     };
     const describeFigures = (f: ColumnFigures) =>
-      `mean ${f.mean.map((v) => v.toFixed(0)).join(',')}, ${f.distinct} colours, bluer than red ${(100 * f.cool).toFixed(0)}%, two-tone ${(100 * f.twoTone).toFixed(0)}%, rim lines ${(100 * f.rimLines).toFixed(0)}% of rows`;
+      `mean ${f.mean.map((v) => v.toFixed(0)).join(',')}, ${f.distinct} colours, bluer than red ${(100 * f.cool).toFixed(0)}%, two-tone ${(100 * f.twoTone).toFixed(0)}%, rim lines ${(100 * f.rimLines).toFixed(0)}% of rows, ripple ${f.ripple.toFixed(2)}`;
     const meanDifference = (a: ColumnFigures, b: ColumnFigures) => Math.max(...a.mean.map((v, k) => Math.abs(v - b.mean[k]!)));
     const figures = new Map(s.columns.map((col) => {
       const on = measure(shaded, col), off = measure(plain, col);
@@ -118,9 +121,10 @@ describe('the surface-shadings page in Chromium', () => {
       return [col.label, { on, off }] as const;
     }));
     const standard = figures.get('Blinn-Phong')!, toon = figures.get('toon')!, gooch = figures.get('Gooch')!;
-    const hatching = figures.get('hatching')!, edges = figures.get('edge enhancement')!;
+    const hatching = figures.get('hatching')!, edges = figures.get('edge enhancement')!, bump = figures.get('bump mapping')!;
     assert.ok(meanDifference(standard.on, standard.off) < 1, 'the standard column is the same either way');
     assert.ok(toon.on.distinct * 2 <= toon.off.distinct, 'toon shading has few flat bands');
+    assert.ok(bump.on.ripple > 3 * bump.off.ripple && bump.on.ripple > 2, 'the flutes of the bump map ripple the shading across the shaft');
     assert.ok(gooch.on.cool > 0.15 && gooch.off.cool === 0, 'Gooch shading turns blue away from the light');
     assert.ok(hatching.on.twoTone > 0.6 && hatching.off.twoTone < 0.1, 'hatching is ink on paper');
     assert.ok(edges.on.rimLines > 0.8 && edges.off.rimLines < 0.2, 'edge enhancement draws the silhouette');
@@ -129,6 +133,7 @@ describe('the surface-shadings page in Chromium', () => {
     assert.doesNotMatch(plainExplain, /edge-enhancement|NPR/, 'without the attributes, no NPR shader and no edge pass');
     const ran = [...explain.matchAll(/^\d+\. (\S+) /gm)].map((m) => m[1]);
     assert.deepEqual(ran, ['main', 'edge-enhancement:geometry', 'edge-enhancement:detect', 'edge-enhancement:lines']);
+    assert.match(explain, /BumpShader for Bumpmap draws 3 shape instances/);
     assert.match(explain, /ToonShader draws 3 shape instances, GoochShader draws 3 shape instances, HatchingShader draws 3 shape instances, EdgeEnhancementShader draws 3 shape instances; NPR shading ignores shadows/);
     assert.deepEqual(problems, []);
     await page.close();

@@ -1,12 +1,12 @@
 /**
  * Surface shadings side by side (the seed's Abb. 5): the same column model under each
- * surface-shading attribute — none (standard Blinn-Phong), ToonShading, GoochShading,
- * HatchingShading, EdgeEnhancement. Each column's shading is one entry of `columns`;
+ * surface-shading attribute — none (standard Blinn-Phong), Bumpmap (fluted), ToonShading,
+ * GoochShading, HatchingShading, EdgeEnhancement. Each column's shading is one entry of `columns`;
  * the row is laid out from that list. A checkbox takes every shading out, to compare
  * each column with the standard shading at the same place.
  */
 import {
-  AmbientLight, DirectionalLight, EdgeEnhancement, GoochShading, Group, HatchingShading, Scene, Shape, ToonShading, Transform,
+  AmbientLight, Bumpmap, DirectionalLight, EdgeEnhancement, GoochShading, Group, HatchingShading, Scene, Shape, Texture, ToonShading, Transform,
   box, cylinder, plane, type SurfaceShading,
 } from '../../src/index.js';
 import { onToggle, runEffectDemo } from '../shared/effect-demo.js';
@@ -17,8 +17,20 @@ interface Column {
   readonly shading: SurfaceShading | null;
 }
 
+/** Twelve vertical flutes around the shaft (u runs around it): the normal tilts across each flute. */
+function flutes(): Texture {
+  const width = 96, height = 4, data = new Uint8Array(width * height * 4);
+  for (let i = 0; i < width; i++) {
+    const tilt = 0.55 * Math.sin((2 * Math.PI * 12 * (i + 0.5)) / width);
+    const l = Math.hypot(tilt, 1);
+    for (let j = 0; j < height; j++) data.set([Math.round((tilt / l + 1) * 127.5), 128, Math.round((1 / l + 1) * 127.5), 255], (j * width + i) * 4);
+  }
+  return new Texture({ width, height, data }, { name: 'flutes', colorSpace: 'linear' });
+}
+
 const columns: readonly Column[] = [
   { label: 'Blinn-Phong', shading: null },
+  { label: 'bump mapping', shading: new Bumpmap({ normalMap: flutes() }) },
   { label: 'toon', shading: new ToonShading({ bands: 3 }) },
   { label: 'Gooch', shading: new GoochShading() },
   { label: 'hatching', shading: new HatchingShading({ spacing: 5 }) },
