@@ -70,3 +70,19 @@ export class BeaconError extends SceneError {
     this.name = 'BeaconError';
   }
 }
+
+/**
+ * Raised when a logical `Highlight` names a style the scene's style sheet does not
+ * define (§5.3): the message names the Highlight node and the style, and lists the
+ * styles the sheet has.
+ */
+export class HighlightStyleError extends SceneError {
+  /** The undefined style. */
+  readonly style: string;
+
+  constructor(message: string, style: string) {
+    super(message);
+    this.name = 'HighlightStyleError';
+    this.style = style;
+  }
+}

@@ -29,10 +29,13 @@ export {
 } from './generators.js';
 export { linearToSrgb, srgbColorToLinear, srgbToLinear, type Color3, type Color4 } from './color.js';
 export type { Vector3 } from './validation.js';
-export { BeaconError, GeometryError, InvalidValueError, SceneCycleError, SceneError, SceneFileError } from './errors.js';
+export { BeaconError, GeometryError, HighlightStyleError, InvalidValueError, SceneCycleError, SceneError, SceneFileError } from './errors.js';
 export { loadScene, saveScene, type JsonObject, type JsonValue, type LoadedScene } from './scene-file.js';
 export * from './builder.js';
 export { Silhouette, type SilhouetteOptions } from './silhouette.js';
+export { Halo, type HaloOptions } from './halo.js';
+export { TextureEdges, strokePatterns, type StrokePattern, type TextureEdgesOptions } from './texture-edges.js';
+export { Highlight, HighlightStyles, physicalHighlightTypes, type HighlightOptions, type HighlightStylesOptions, type PhysicalHighlight } from './highlight.js';
 export { ColorFilter, GlobalEffect, GreyscaleFilter, SepiaFilter, type ColorFilterOptions } from './global-effects.js';
 export { SurfaceShading, ToonShading, type ToonShadingOptions } from './surface-shading.js';
 export { ShadowCasting, Shadowed, ShadowRole, type ShadowRoleOptions } from './shadow.js';

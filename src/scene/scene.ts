@@ -3,6 +3,7 @@ import { dependents } from './change-tracking.js';
 import { color4, type Color4 } from './color.js';
 import { GlobalEffect } from './global-effects.js';
 import { Group } from './group.js';
+import { HighlightStyles } from './highlight.js';
 import type { NodeOptions, SceneNode } from './node.js';
 import { invalid, knownOptions } from './validation.js';
 
@@ -12,18 +13,39 @@ export interface SceneOptions extends NodeOptions {
   background?: Color4;
   /** Global effects in evaluation order (post-processing filters, …), §5.6. */
   effects?: readonly GlobalEffect[];
+  /** How logical `Highlight` styles look (§5.3); default `HighlightStyles.defaults()`. */
+  highlightStyles?: HighlightStyles;
 }
 
 /** The root of a scene graph. */
 export class Scene extends Group {
   #background: Color4;
   #effects: readonly GlobalEffect[] = [];
+  #highlightStyles: HighlightStyles | undefined;
 
   constructor(children: readonly SceneNode[] = [], options: SceneOptions = {}) {
     super(children, options);
-    knownOptions(this, options, ['name', 'background', 'effects']);
+    knownOptions(this, options, ['name', 'background', 'effects', 'highlightStyles']);
     this.#background = color4(this, 'background', options.background ?? [0, 0, 0, 1]);
     this.#setEffects(options.effects ?? []);
+    this.#setHighlightStyles(options.highlightStyles ?? HighlightStyles.defaults());
+  }
+
+  /** The style sheet of the scene's logical highlights; replacing it restyles the scene. */
+  get highlightStyles(): HighlightStyles {
+    return this.#highlightStyles!;
+  }
+
+  set highlightStyles(sheet: HighlightStyles) {
+    this.#setHighlightStyles(sheet);
+    this.touch();
+  }
+
+  #setHighlightStyles(sheet: HighlightStyles): void {
+    if (!(sheet instanceof HighlightStyles)) invalid(this, 'highlightStyles', 'a HighlightStyles sheet', sheet);
+    this.#highlightStyles?.[dependents].delete(this);
+    this.#highlightStyles = sheet;
+    sheet[dependents].add(this);
   }
 
   /** Global effects in order: the first works on the rendered scene, each later one on the result before it. */

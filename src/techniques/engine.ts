@@ -9,8 +9,10 @@ import { RenderStateStackError, type RenderStateChange, type RenderStateStack } 
 import { Attribute } from '../scene/attribute.js';
 import { SceneCycleError } from '../scene/errors.js';
 import { Group } from '../scene/group.js';
+import { Highlight, HighlightStyles } from '../scene/highlight.js';
 import { Material } from '../scene/material.js';
 import type { SceneNode } from '../scene/node.js';
+import { Scene } from '../scene/scene.js';
 import { Shape } from '../scene/shape.js';
 import { Switch } from '../scene/switch.js';
 import { Texture } from '../scene/texture.js';
@@ -40,6 +42,11 @@ export interface TraversalVisitor {
 export interface EngineOptions {
   /** Where `pushState`/`popState` go; without one they throw. */
   stateStack?: RenderStateStack;
+  /**
+   * The style sheet logical `Highlight`s resolve against (§5.3); default the
+   * traversed Scene's, or `HighlightStyles.defaults()` below a root that is no Scene.
+   */
+  highlightStyles?: HighlightStyles;
 }
 
 /** How to undo one change when a scope closes. */
@@ -52,6 +59,8 @@ const IDENTITY: ReadonlyMat4 = mat4.identity(matrix64());
 /** Evaluation context for traversals of a scene graph. */
 export class Engine {
   readonly #stateStack: RenderStateStack | undefined;
+  readonly #givenStyles: HighlightStyles | undefined;
+  #styles: HighlightStyles | undefined;
   readonly #mono = new Map<string, ActiveAttribute[]>();
   readonly #poly = new Map<string, ActiveAttribute[]>();
   readonly #undo: Undo[] = [];
@@ -66,6 +75,7 @@ export class Engine {
 
   constructor(options: EngineOptions = {}) {
     this.#stateStack = options.stateStack;
+    this.#givenStyles = options.highlightStyles;
   }
 
   /**
@@ -80,12 +90,16 @@ export class Engine {
     const pathLength = this.#path.length;
     const states = this.#pushedStates;
     const reentered = pathLength > 0 && this.#path[pathLength - 1] === root;
+    const styles = this.#styles;
+    // The outermost traversal picks the sheet; nested ones (local techniques, §6.4) keep it.
+    if (pathLength === 0) this.#styles = this.#givenStyles ?? (root instanceof Scene ? root.highlightStyles : undefined);
     let completed = false;
     try {
       this.#visit(root, visitor, !reentered);
       completed = true;
     } finally {
       this.#unwind(mark);
+      this.#styles = styles;
       this.#path.length = pathLength;
       const leaked = this.#pushedStates - states;
       while (this.#pushedStates > states) this.popState();
@@ -252,6 +266,10 @@ export class Engine {
     if (attribute.multiplicity === 'poly' && list.some((a) => a.attribute === attribute)) return;
     list.push({ attribute, worldMatrix: this.#world });
     this.#undo.push({ kind: 'attribute', list });
+    // A logical highlight puts its style's physical attributes in effect right here (§5.3).
+    if (attribute instanceof Highlight) {
+      for (const physical of (this.#styles ??= HighlightStyles.defaults()).resolve(attribute)) this.#applyAttribute(physical);
+    }
   }
 
   #unwind(mark: number): void {

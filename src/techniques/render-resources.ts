@@ -4,6 +4,7 @@
  */
 import type { GLDevice } from '../gl/device.js';
 import { ProgramCache } from '../shaders/program-cache.js';
+import { EdgeGeometryCache } from './edge-geometry.js';
 import { EnvironmentMapCache } from './environment-map-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
@@ -25,6 +26,8 @@ export class RenderResources {
   readonly programs: ProgramCache;
   readonly meshes: MeshBufferCache;
   readonly outlines: OutlineGeometryCache;
+  /** Edge instance buffers for TextureEdges and Halo; empty until a shape declares one. */
+  readonly edges: EdgeGeometryCache;
   readonly textures: TextureCache;
   readonly shadowMaps: ShadowMapCache;
   readonly shadowVolumes: ShadowVolumeCache;
@@ -37,6 +40,7 @@ export class RenderResources {
     this.programs = new ProgramCache(device);
     this.meshes = new MeshBufferCache(device, this.clock);
     this.outlines = new OutlineGeometryCache(device, this.clock);
+    this.edges = new EdgeGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);
     this.shadowMaps = new ShadowMapCache(device, this.clock);
     this.shadowVolumes = new ShadowVolumeCache(device, this.clock);
@@ -48,6 +52,7 @@ export class RenderResources {
     const since = this.clock.frame - EVICT_AFTER_FRAMES;
     this.meshes.evictUnusedSince(since);
     this.outlines.evictUnusedSince(since);
+    this.edges.evictUnusedSince(since);
     this.textures.evictUnusedSince(since);
     this.shadowMaps.evictUnusedSince(since);
     this.environmentMaps.evictUnusedSince(since);
@@ -67,6 +72,7 @@ export class RenderResources {
     this.programs.dispose();
     this.meshes.dispose();
     this.outlines.dispose();
+    this.edges.dispose();
     this.textures.dispose();
     this.shadowMaps.dispose();
     this.shadowVolumes.dispose();

@@ -46,6 +46,8 @@ import { ShadowMapTechnique } from './shadow-map-technique.js';
 import { chooseShadowTechnique, type ShadowChoice } from './shadow-technique-choice.js';
 import { ShadowVolumeTechnique } from './shadow-volume-technique.js';
 import { SilhouetteTechnique } from './silhouette-technique.js';
+import { HaloTechnique } from './halo-technique.js';
+import { TextureEdgesTechnique } from './texture-edges-technique.js';
 import type { Shader } from './shader.js';
 import { ShaderScheduler } from './shader-scheduler.js';
 import { StandardShader } from './standard-shader.js';
@@ -147,6 +149,9 @@ export interface RenderStats {
 interface DeclaredEffects {
   transparentShapes: number;
   highlightedShapes: number;
+  /** Shape instances under a Halo, and under TextureEdges (declared, or by a Highlight's style). */
+  haloShapes: number;
+  edgeShapes: number;
   /** Shape instances under toon shading (an NPR shader that ignores shadows). */
   toonShapes: number;
   /** The lights whose shadows are drawn, and those named by shadow attributes that are not (with why). */
@@ -364,7 +369,10 @@ export class Renderer {
     if (textureMirrors.length > 0) techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
     if (declared.reflectors.length > 0) techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
     if (declared.transparentShapes > 0) techniques.push(new TransparencyTechnique(services, declared.transparentShapes));
+    // The glow goes under the outline, the strokes over both.
+    if (declared.haloShapes > 0) techniques.push(new HaloTechnique(services, this.resources.outlines, this.resources.edges, declared.haloShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
+    if (declared.edgeShapes > 0) techniques.push(new TextureEdgesTechnique(services, this.resources.edges, declared.edgeShapes));
     for (const make of this.customTechniques) {
       const technique = make(services);
       if (technique) techniques.push(technique);
@@ -432,7 +440,7 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, highlightedShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, highlightedShapes: 0, haloShapes: 0, edgeShapes: 0, toonShapes: 0, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
     const inspection = inspect(scene, {
@@ -446,6 +454,8 @@ export class Renderer {
         const material = e.mono('material')?.attribute as Material | undefined;
         if (material && material.alpha < 1) declared.transparentShapes++;
         if (e.mono('silhouette')) declared.highlightedShapes++;
+        if (e.mono('halo')) declared.haloShapes++;
+        if (e.mono('texture-edges')) declared.edgeShapes++;
         if (e.mono('surface-shader')?.attribute instanceof ToonShading) declared.toonShapes++;
         shadows.collect(shape, e);
         const mirror = e.mono('mirror')?.attribute;
@@ -481,6 +491,8 @@ export class Renderer {
     const omissions: OmissionNote[] = [];
     if (declared.transparentShapes === 0) omissions.push({ what: 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
     if (declared.highlightedShapes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
+    if (declared.haloShapes === 0) omissions.push({ what: 'HaloTechnique', why: 'no shape is under a Halo' });
+    if (declared.edgeShapes === 0) omissions.push({ what: 'TextureEdgesTechnique', why: 'no shape is under TextureEdges' });
     if (scene.effects.length === 0) omissions.push({ what: 'global effects', why: 'the scene declares none' });
     if (declared.shadows.lights.length === 0 && declared.shadows.skipped.length === 0) {
       omissions.push({ what: 'shadow techniques', why: 'no ShadowCasting or Shadowed in the scene' });

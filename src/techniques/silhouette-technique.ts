@@ -6,13 +6,14 @@
  * where the shape is hidden), as a selection should be.
  */
 import { mat3, mat4, vec3 } from 'gl-matrix';
-import { srgbColorToLinear } from '../scene/color.js';
+import { srgbColorToLinear, type Color3 } from '../scene/color.js';
 import type { Shape } from '../scene/shape.js';
 import type { Silhouette } from '../scene/silhouette.js';
 import { composeSilhouetteProgram, silhouetteProgramKey } from '../shaders/silhouette-program.js';
 import type { Mirrored } from '../scene/mirror.js';
 import type { Engine } from './engine.js';
 import type { FrameServices, MirrorView } from './frame-services.js';
+import type { PassView } from './pass-view.js';
 import { isPlacedAt } from './reflected-view.js';
 import type { OutlineGeometryCache } from './outline-geometry.js';
 import { color, stencil } from './pass-declaration.js';
@@ -27,6 +28,33 @@ interface HighlightView {
   readonly outline: string;
   readonly bit: string;
   readonly mirror?: MirrorView;
+}
+
+/**
+ * Draws `shape` in a flat colour with the outline program, pushed outwards by `width`
+ * pixels; width 0 draws the shape itself, which is how highlights mark it in a stencil bit.
+ */
+export function drawExpandedShape(
+  services: FrameServices, outlines: OutlineGeometryCache, view: PassView, shape: Shape, engine: Engine, width: number, colour: Color3,
+): void {
+  const { resources } = services;
+  const program = resources.programs.get(silhouetteProgramKey(view.output), () => composeSilhouetteProgram(view.output));
+  program.use();
+  const modelView = mat4.multiply(new Float64Array(16), view.view, engine.worldMatrix);
+  const { min, max } = shape.geometry.bounds;
+  const centre = vec3.transformMat4(new Float64Array(3), vec3.lerp(new Float64Array(3), min as vec3, max as vec3, 0.5), modelView);
+  program.set({
+    uCentre: Float32Array.from(centre),
+    uOrthographic: view.camera.orthographic,
+    uModelView: Float32Array.from(modelView),
+    uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView) ?? mat3.create()),
+    uProjection: view.projection,
+    uViewport: [view.width, view.height],
+    uWidth: width,
+    uColor: srgbColorToLinear(colour),
+  });
+  outlines.draw(shape.geometry);
+  resources.countDraw(shape.geometry.triangleCount);
 }
 
 /** Outlines the shapes that carry a Silhouette. */
@@ -107,25 +135,7 @@ export class SilhouetteTechnique extends Technique {
     const v = this.views.get(pass.name);
     if (!v) return false;
     const silhouette = engine.mono('silhouette')!.attribute as Silhouette;
-    const { resources } = this.services;
-    const view = pass.declaration.view ?? this.services.view;
-    const program = resources.programs.get(silhouetteProgramKey(view.output), () => composeSilhouetteProgram(view.output));
-    program.use();
-    const modelView = mat4.multiply(new Float64Array(16), view.view, engine.worldMatrix);
-    const { min, max } = shape.geometry.bounds;
-    const centre = vec3.transformMat4(new Float64Array(3), vec3.lerp(new Float64Array(3), min as vec3, max as vec3, 0.5), modelView);
-    program.set({
-      uCentre: Float32Array.from(centre),
-      uOrthographic: view.camera.orthographic,
-      uModelView: Float32Array.from(modelView),
-      uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView) ?? mat3.create()),
-      uProjection: view.projection,
-      uViewport: [view.width, view.height],
-      uWidth: pass.name === v.outline ? silhouette.width : 0,
-      uColor: srgbColorToLinear(silhouette.color),
-    });
-    this.outlines.draw(shape.geometry);
-    resources.countDraw(shape.geometry.triangleCount);
+    drawExpandedShape(this.services, this.outlines, pass.declaration.view ?? this.services.view, shape, engine, pass.name === v.outline ? silhouette.width : 0, silhouette.color);
     return true;
   }
 

@@ -1,0 +1,102 @@
+/**
+ * Texture edges (§3.2, §5.3; stroke textures after seed [19]): one pass draws the
+ * edges of every shape under `TextureEdges` as stroke quads of constant screen width.
+ * Per edge the vertex program decides, from both face normals, whether it is a crease
+ * (dihedral angle above the threshold), an open border, or a silhouette this frame;
+ * other edges collapse. The quads are depth-tested against the finished frame, pulled
+ * towards the eye by a bias of a few pixels so they win against their own faces, so
+ * hidden edges are not drawn. Unlit and unshadowed, like every highlight.
+ */
+import { mat3, mat4 } from 'gl-matrix';
+import { srgbColorToLinear } from '../scene/color.js';
+import type { Shape } from '../scene/shape.js';
+import { Texture } from '../scene/texture.js';
+import type { TextureEdges } from '../scene/texture-edges.js';
+import { composeTextureEdgesProgram, textureEdgesProgramKey } from '../shaders/texture-edges-program.js';
+import type { EdgeGeometryCache } from './edge-geometry.js';
+import type { Engine } from './engine.js';
+import type { FrameServices } from './frame-services.js';
+import { color, depth } from './pass-declaration.js';
+import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
+
+const PASS = 'texture-edges';
+
+/**
+ * The depth bias in pixels for a stroke of `width` pixels: its half width (plus the
+ * anti-aliasing pixel) times 3, so a face inclined up to 70 degrees to the screen
+ * (tan 70 = 2.7) beside its edge does not hide the stroke.
+ */
+export function edgeDepthBias(width: number): number {
+  return 3 * (width / 2 + 1);
+}
+
+/** Draws the stroke-textured edges of the shapes that carry TextureEdges. */
+export class TextureEdgesTechnique extends Technique {
+  constructor(private readonly services: FrameServices, private readonly edges: EdgeGeometryCache, private readonly edgeShapes: number) {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'TextureEdgesTechnique for TextureEdges';
+  }
+
+  /** @inheritdoc */
+  override start(frame: TechniqueFrame): void {
+    const shapes = `${this.edgeShapes} shape instance${this.edgeShapes === 1 ? '' : 's'} under TextureEdges`;
+    frame.requestPass({
+      name: PASS, type: 'non-shading', reads: [depth()], writes: [color('overlay')],
+      reason: `draws the crease, border and silhouette edges of ${shapes} as stroke quads, depth-tested against the frame`,
+    });
+  }
+
+  /** @inheritdoc */
+  override preparePass(pass: ActivePass): boolean {
+    if (pass.name !== PASS) return false;
+    this.services.resources.device.state.push({
+      stencil: { test: false }, depth: { test: true, write: false }, cull: { enabled: false },
+      blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
+    });
+    return true;
+  }
+
+  /** Only shapes under TextureEdges take part. */
+  override prepareEval(pass: ActivePass, _shape: Shape, engine: Engine): boolean {
+    return pass.name !== PASS || engine.mono('texture-edges') !== undefined;
+  }
+
+  /** @inheritdoc */
+  override render(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    if (pass.name !== PASS) return false;
+    const edges = engine.mono('texture-edges')!.attribute as TextureEdges;
+    const { resources, view } = this.services;
+    // A stroke texture still loading draws solid strokes meanwhile.
+    const strokeTexture = edges.stroke instanceof Texture ? resources.textures.get(edges.stroke) : null;
+    const stroke = edges.stroke instanceof Texture ? (strokeTexture ? 'texture' : 'solid') : edges.stroke;
+    const features = { stroke, output: view.output } as const;
+    const program = resources.programs.get(textureEdgesProgramKey(features), () => composeTextureEdgesProgram(features));
+    program.use();
+    if (strokeTexture) program.setTexture('uStroke', strokeTexture.handle);
+    const modelView = mat4.multiply(new Float64Array(16), view.view, engine.worldMatrix);
+    program.set({
+      uModelView: Float32Array.from(modelView),
+      uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView) ?? mat3.create()),
+      uProjection: view.projection,
+      uOrthographic: view.camera.orthographic,
+      uViewport: [view.width, view.height],
+      // Quads reach past the ends by half the width, so strokes meeting at a corner join.
+      uAcross: edges.width / 2 + 1, uAlong: edges.width / 2,
+      uCreaseCos: Math.cos((edges.creaseAngle * Math.PI) / 180), uCreases: true, uSilhouettes: edges.silhouettes,
+      uDepthBias: edgeDepthBias(edges.width),
+      uColor: srgbColorToLinear(edges.color), uHalfWidth: edges.width / 2, uPeriod: edges.period,
+    });
+    const count = this.edges.draw(shape.geometry);
+    resources.countDraw(2 * count);
+    return true;
+  }
+
+  /** @inheritdoc */
+  override finishPass(pass: ActivePass): void {
+    if (pass.name === PASS) this.services.resources.device.state.pop();
+  }
+}
