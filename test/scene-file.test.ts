@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  AmbientLight, DirectionalLight, GreyscaleFilter, Mirrored, PlanarMirror, ShadowCasting, Shadowed, Group, Material, Mesh, Silhouette, ToonShading, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
+  AmbientLight, DirectionalLight, GreyscaleFilter, Halo, Highlight, HighlightStyles, TextureEdges, Mirrored, PlanarMirror, ShadowCasting, Shadowed, Group, Material, Mesh, Silhouette, ToonShading, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
   loadScene, saveScene, type JsonObject,
 } from '../src/scene/index.js';
 import { inspect } from '../src/techniques/inspection.js';
@@ -48,16 +48,16 @@ test('values deep inside are reported with their path', () => {
 
 test('an unknown type lists the known ones', () => {
   fails({ children: [{ type: 'lite' }] },
-    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
+    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, halo, texture-edges, highlight, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
   fails({ children: [{ type: 'shape', geometry: { type: 'teapot' } }] },
     'scene.children[0].geometry.type: unknown geometry type "teapot"; known types: box, sphere, cylinder, cone, torus, plane, mesh');
-  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
+  fails({ children: [{ name: 'no type' }] }, 'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, halo, texture-edges, highlight, toon-shading, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, use');
 });
 
 test('an unknown key is an error naming the key', () => {
   fails({ children: [{ type: 'material', difuse: [1, 0, 0] }] },
     'scene.children[0].difuse: unknown key; expected one of type, id, name, diffuse, specular, shininess, emissive, alpha, doubleSided');
-  fails({ backgroud: [0, 0, 0, 1] }, 'scene.backgroud: unknown key; expected one of name, background, camera, effects, children');
+  fails({ backgroud: [0, 0, 0, 1] }, 'scene.backgroud: unknown key; expected one of name, background, camera, effects, children, highlightStyles');
   fails({ children: [{ type: 'transform', matrix: new Array(16).fill(0), scale: 2 }] },
     'scene.children[0].matrix: cannot be combined with "scale"; give either a matrix or translate/rotate/scale');
 });
@@ -198,4 +198,45 @@ test('mirrored names its planar mirror by id, and both survive save and load', (
   assert.deepEqual(saveScene(loadScene(saved).scene), saved);
   fails({ children: [{ type: 'mirrored' }] }, 'scene.children[0].mirror: missing; give the id of the planar-mirror or environment-mirror whose reflection is meant');
   fails({ children: [{ type: 'planar-mirror', brightness: 2 }] }, 'scene.children[0].brightness: expected number in [0,1], got 2');
+});
+
+test('halo, texture-edges, highlight and the highlightStyles sheet survive save and load', () => {
+  const json = {
+    children: [
+      { type: 'halo', color: [1, 0.8, 0.2], width: 9, opacity: 0.5 },
+      { type: 'texture-edges', stroke: 'dashed', color: [0, 0, 1], width: 3, period: 10, creaseAngle: 45, silhouettes: false },
+      { type: 'texture-edges', stroke: { width: 2, height: 1, data: [0, 0, 0, 255, 0, 0, 0, 0] } },
+      { type: 'shape', geometry: { type: 'box' }, attributes: [{ type: 'highlight', style: 'selected' }, { type: 'highlight', style: 'draft' }] },
+    ],
+    highlightStyles: {
+      selected: [{ type: 'silhouette', color: [1, 0, 0], width: 2 }, { type: 'halo', id: 'glow', width: 20 }],
+      draft: [{ type: 'texture-edges', stroke: 'ink', width: 4 }],
+    },
+  };
+  const { scene } = loadScene(json);
+  const saved = saveScene(scene);
+  const again = loadScene(JSON.parse(JSON.stringify(saved))).scene;
+  assert.deepEqual(saveScene(again), saved, 'save is a fixpoint after one round');
+  const [halo, dashed, textured, shape] = again.children;
+  assert.ok(halo instanceof Halo && halo.width === 9 && halo.opacity === 0.5 && halo.color[1] === 0.8);
+  assert.ok(dashed instanceof TextureEdges && dashed.stroke === 'dashed' && dashed.period === 10 && dashed.creaseAngle === 45 && !dashed.silhouettes);
+  assert.ok(textured instanceof TextureEdges && textured.stroke instanceof Texture && textured.stroke.width === 2);
+  const highlights = (shape as Shape).attributes;
+  assert.deepEqual(highlights.map((h) => h instanceof Highlight && h.style), ['selected', 'draft']);
+  assert.deepEqual(again.highlightStyles.styles, ['selected', 'draft']);
+  const [outline, glow] = again.highlightStyles.get('selected')!;
+  assert.ok(outline instanceof Silhouette && outline.width === 2 && glow instanceof Halo && glow.width === 20);
+  assert.ok(again.highlightStyles.get('draft')![0] instanceof TextureEdges);
+
+  // A scene with the default sheet writes no section, and loads the defaults back.
+  const plain = saveScene(loadScene({ children: [cube] }).scene);
+  assert.equal(plain.highlightStyles, undefined);
+  assert.deepEqual(loadScene(plain).scene.highlightStyles.styles, HighlightStyles.defaults().styles);
+
+  assert.throws(() => loadScene({ highlightStyles: { selected: [{ type: 'toon-shading' }] } }),
+    /^SceneFileError: scene\.highlightStyles\.selected\[0\]: expected a silhouette, halo or texture-edges, got ToonShading #\d+$/);
+  fails({ children: [{ type: 'texture-edges', stroke: 'chalk' }] },
+    'scene.children[0].stroke: expected one of "solid", "pencil", "dashed", "ink", got "chalk"');
+  fails({ children: [{ type: 'halo', width: 0 }] }, 'scene.children[0].width: expected number in [1,64], got 0');
+  fails({ children: [{ type: 'highlight' }] }, 'scene.children[0].style: expected string, got undefined');
 });

@@ -22,7 +22,10 @@ import { Shape } from './shape.js';
 import { EnvironmentMirror, Mirror, Mirrored, PlanarMirror } from './mirror.js';
 import { ShadowCasting, Shadowed, ShadowRole } from './shadow.js';
 import { defaultShadowSettings, type ShadowSettings } from './shadow-settings.js';
+import { Halo } from './halo.js';
+import { Highlight, HighlightStyles, type PhysicalHighlight } from './highlight.js';
 import { Silhouette } from './silhouette.js';
+import { TextureEdges } from './texture-edges.js';
 import { ToonShading } from './surface-shading.js';
 import { Switch } from './switch.js';
 import { Texture, isTexturePixels } from './texture.js';
@@ -44,7 +47,7 @@ export interface LoadedScene {
 
 const NODE_TYPES = [
   'group', 'switch', 'transform', 'shape', 'material', 'texture',
-  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading',
+  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'halo', 'texture-edges', 'highlight', 'toon-shading',
   'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'use',
 ] as const;
 const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
@@ -70,6 +73,9 @@ const KEYS: Record<string, readonly string[]> = {
   'environment-mirror': [...NODE_KEYS, 'brightness', 'size'],
   'mirrored': [...NODE_KEYS, 'mirror'],
   'silhouette': [...NODE_KEYS, 'color', 'width'],
+  'halo': [...NODE_KEYS, 'color', 'width', 'opacity'],
+  'texture-edges': [...NODE_KEYS, 'stroke', 'color', 'width', 'period', 'creaseAngle', 'silhouettes'],
+  'highlight': [...NODE_KEYS, 'style'],
   'toon-shading': [...NODE_KEYS, 'bands'],
   'greyscale': ['type', 'name', 'amount'],
   'sepia': ['type', 'name', 'amount'],
@@ -83,7 +89,7 @@ const KEYS: Record<string, readonly string[]> = {
   'mesh': ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'indices', 'facet'],
   'perspective': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
   'orthographic': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'left', 'right', 'bottom', 'top', 'adaptToAspect'],
-  'scene': ['name', 'background', 'camera', 'effects', 'children'],
+  'scene': ['name', 'background', 'camera', 'effects', 'children', 'highlightStyles'],
 };
 
 type Fields = Record<string, unknown>;
@@ -151,9 +157,13 @@ class SceneLoader {
     checkKeys(root, 'scene', KEYS['scene']!);
     const list = root.children === undefined ? [] : array(root.children, 'scene.children');
     this.#collectIds(list, 'scene.children');
+    if (typeof root.highlightStyles === 'object' && root.highlightStyles !== null) {
+      for (const [style, styleList] of Object.entries(root.highlightStyles)) this.#collectIds(styleList, `scene.highlightStyles.${style}`);
+    }
     const children = list.map((child, i) => this.#node(child, `scene.children[${i}]`));
     const effects = root.effects === undefined ? [] : array(root.effects, 'scene.effects').map((e, i) => this.#effect(e, `scene.effects[${i}]`));
-    const scene = construct('scene', () => new Scene(children, { name: as(root.name), background: as(root.background), effects }));
+    const highlightStyles = root.highlightStyles === undefined ? undefined : this.#highlightStyles(root.highlightStyles, 'scene.highlightStyles');
+    const scene = construct('scene', () => new Scene(children, { name: as(root.name), background: as(root.background), effects, ...(highlightStyles ? { highlightStyles } : {}) }));
     for (const { light, ref, path } of this.#beacons) {
       const node = this.#reference(ref, path);
       light.beacon = node;
@@ -173,6 +183,22 @@ class SceneLoader {
     return construct(path, () => (type === 'greyscale' ? new GreyscaleFilter(options) : new SepiaFilter(options)));
   }
 
+  /** A style sheet: style name → list of silhouette, halo and texture-edges nodes. */
+  #highlightStyles(json: unknown, path: string): HighlightStyles {
+    const f = object(json, path);
+    const styles: Record<string, PhysicalHighlight[]> = {};
+    for (const [style, list] of Object.entries(f)) {
+      styles[style] = array(list, `${path}.${style}`).map((a, i) => {
+        const node = this.#node(a, `${path}.${style}[${i}]`);
+        if (!(node instanceof Silhouette || node instanceof Halo || node instanceof TextureEdges)) {
+          throw new SceneFileError(`${path}.${style}[${i}]`, `expected a silhouette, halo or texture-edges, got ${node.label()}`);
+        }
+        return node;
+      });
+    }
+    return construct(path, () => new HighlightStyles(styles));
+  }
+
   /** Finds every `id` first, so `use` and `beacon` may refer forwards. */
   #collectIds(list: unknown, path: string): void {
     if (!Array.isArray(list)) return;
@@ -190,6 +216,7 @@ class SceneLoader {
     this.#collectIds(fields.children, `${path}.children`);
     this.#collectIds(fields.attributes, `${path}.attributes`);
     this.#collectId(fields.material, `${path}.material`, 'material');
+    this.#collectId(fields.stroke, `${path}.stroke`, 'texture');
   }
 
   #reference(ref: unknown, path: string): SceneNode {
@@ -244,6 +271,18 @@ class SceneLoader {
         return construct(path, () => new AmbientLight({ name, color: as(f.color), intensity: as(f.intensity) }));
       case 'silhouette':
         return construct(path, () => new Silhouette({ name, color: as(f.color), width: as(f.width) }));
+      case 'halo':
+        return construct(path, () => new Halo({ name, color: as(f.color), width: as(f.width), opacity: as(f.opacity) }));
+      case 'texture-edges': {
+        // A pattern name, or a texture node (inline, where "type" may be left out, or a "use").
+        const stroke = typeof f.stroke === 'object' && f.stroke !== null ? this.#node(f.stroke, `${path}.stroke`, 'texture') : f.stroke;
+        if (typeof stroke === 'object' && !(stroke instanceof Texture)) throw new SceneFileError(`${path}.stroke`, `expected a pattern name or a texture, got ${(stroke as SceneNode).label()}`);
+        return construct(path, () => new TextureEdges({
+          name, stroke: as(stroke), color: as(f.color), width: as(f.width), period: as(f.period), creaseAngle: as(f.creaseAngle), silhouettes: as(f.silhouettes),
+        }));
+      }
+      case 'highlight':
+        return construct(path, () => new Highlight({ name, style: as(f.style) }));
       case 'toon-shading':
         return construct(path, () => new ToonShading({ name, bands: as(f.bands) }));
       case 'shadow-casting':
@@ -414,8 +453,10 @@ class SceneWriter {
       if (node instanceof PlacedLight && node.beacon) beacons.push(node.beacon);
       if (node instanceof ShadowRole) referenced.push(node.light);
       if (node instanceof Mirrored) referenced.push(node.mirror);
+      if (node instanceof TextureEdges && node.stroke instanceof Texture) count(node.stroke);
     };
     scene.children.forEach(count);
+    for (const style of scene.highlightStyles.styles) scene.highlightStyles.get(style)!.forEach(count);
     for (const beacon of beacons) {
       if (!seen.has(beacon)) throw new SceneError(`cannot save: beacon ${beacon.label()} is not in the scene`);
     }
@@ -470,6 +511,14 @@ class SceneWriter {
     }
     if (node instanceof Light) return this.#light(node);
     if (node instanceof Silhouette) return { color: [...node.color], width: node.width };
+    if (node instanceof Halo) return { color: [...node.color], width: node.width, opacity: node.opacity };
+    if (node instanceof TextureEdges) {
+      return {
+        stroke: node.stroke instanceof Texture ? this.node(node.stroke) : node.stroke, color: [...node.color], width: node.width,
+        period: node.period, creaseAngle: node.creaseAngle, silhouettes: node.silhouettes,
+      };
+    }
+    if (node instanceof Highlight) return { style: node.style };
     if (node instanceof ToonShading) return { bands: node.bands };
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
@@ -480,6 +529,12 @@ class SceneWriter {
         : { brightness: node.brightness, technique: node.technique };
     }
     throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
+  }
+
+  highlightStyles(sheet: HighlightStyles): JsonObject {
+    const json: JsonObject = {};
+    for (const style of sheet.styles) json[style] = sheet.get(style)!.map((a) => this.node(a));
+    return json;
   }
 
   #light(light: Light): JsonObject {
@@ -502,6 +557,9 @@ function typeName(node: SceneNode): string {
   if (node instanceof Texture) return 'texture';
   if (node instanceof AmbientLight) return 'ambient-light';
   if (node instanceof Silhouette) return 'silhouette';
+  if (node instanceof Halo) return 'halo';
+  if (node instanceof TextureEdges) return 'texture-edges';
+  if (node instanceof Highlight) return 'highlight';
   if (node instanceof ToonShading) return 'toon-shading';
   if (node instanceof ShadowCasting) return 'shadow-casting';
   if (node instanceof Shadowed) return 'shadowed';
@@ -567,5 +625,8 @@ export function saveScene(scene: Scene, camera?: Camera): JsonObject {
   if (camera) json.camera = saveCamera(camera);
   if (scene.effects.length > 0) json.effects = scene.effects.map(saveEffect);
   json.children = scene.children.map((c) => writer.node(c));
+  // After the children, as the loader reads it; a sheet equal to the defaults is left out.
+  const styles = writer.highlightStyles(scene.highlightStyles);
+  if (JSON.stringify(styles) !== JSON.stringify(new SceneWriter(new Scene()).highlightStyles(HighlightStyles.defaults()))) json.highlightStyles = styles;
   return json;
 }

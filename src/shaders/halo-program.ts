@@ -1,10 +1,11 @@
 /**
  * The halo programs (§3.2): `accumulate` draws the silhouette and border edges of a
  * shape as quads reaching `width` pixels past each edge, each fragment taking the
- * glow of its distance to the edge; blended with MAX into an offscreen target, every
- * pixel keeps the glow of its distance to the nearest edge, which outside the shape is
- * its distance to the outline. `composite` lays that target over the frame where the
- * shape's stencil mark is not set.
+ * glow of its distance to the edge and writing that distance (over the width) as its
+ * depth; with the depth test LESS in an offscreen target every pixel keeps the glow of
+ * its nearest edge, which outside the shape is its distance to the outline. (MAX
+ * blending would do the same, but headless-gl rejects GL_MAX.) `composite` lays that
+ * target over the frame where the shape's stencil mark is not set.
  */
 import { colorSpaceChunk } from './chunks/color-space.js';
 import { edgeFragmentChunk, edgeQuadChunk } from './chunks/edge-quad.js';
@@ -26,6 +27,8 @@ out vec4 fragColor;
 void main() {
   float t = edgePoint().distance / uWidth;
   if (t > 1.0) discard;
+  // The nearest edge wins the depth test.
+  gl_FragDepth = t;
   // Quadratic fall-off: full strength at the outline, none at the width.
   float alpha = uOpacity * (1.0 - t) * (1.0 - t);
   fragColor = vec4(uColor * alpha, alpha);

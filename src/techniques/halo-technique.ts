@@ -2,8 +2,8 @@
  * Halo highlighting (§3.2, §5.3; Kilgard's stenciled halo, seed [41]): per view, the
  * shapes under a `Halo` are marked in a stencil bit (`mark`); their silhouette and
  * border edges are drawn as quads reaching `width` pixels out, each fragment taking
- * the glow of its distance to its edge, blended with MAX into an offscreen target so
- * every pixel keeps the glow of the nearest edge (`glow`); the target is then laid over
+ * the glow of its distance to its edge, into an offscreen target whose depth test keeps
+ * at every pixel the fragment of the nearest edge (`glow`); the target is then laid over
  * the frame outside the mark (`composite`). Outside the shape the distance to the
  * nearest silhouette edge is the distance to the outline, so the glow fades exactly
  * with the distance from the silhouette. Unlit, unshadowed, over everything, as the
@@ -63,7 +63,7 @@ export class HaloTechnique extends Technique {
     const main = viewPasses('halo');
     const views = [main, ...this.services.mirrorViews.map((mirror) => viewPasses(`halo:${mirror.name}`, mirror))];
     const { view } = this.services;
-    this.target = this.services.targets.acquire(view.width, view.height, null);
+    this.target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
     for (const v of views) {
       for (const name of [v.mark, v.glow, v.composite]) this.views.set(name, v);
       const where = v.mirror ? ` in the reflection of ${v.mirror.name} (stencil = ${v.mirror.id})` : '';
@@ -72,7 +72,7 @@ export class HaloTechnique extends Technique {
       frame.requestPass({ name: v.mark, type: 'non-shading', ...inView, reads: region, writes: [stencil(v.bit)], reason: `marks ${shapes}${where}` });
       frame.requestPass({
         name: v.glow, type: 'non-shading', ...inView, writes: [texture(v.texture)],
-        reason: `draws the silhouette edges of ${shapes} as glow quads into a ${view.width}×${view.height} texture (MAX blending: each pixel keeps its nearest edge)${where}`,
+        reason: `draws the silhouette edges of ${shapes} as glow quads into a ${view.width}×${view.height} texture (depth = distance: each pixel keeps its nearest edge)${where}`,
       });
       frame.requestPass({
         name: v.composite, type: 'non-shading', reads: [...region, stencil(v.bit), texture(v.texture)], writes: [color('overlay')],
@@ -89,6 +89,21 @@ export class HaloTechnique extends Technique {
     if (v.mirror && v.mirror.brightness === 0) return false;
     const { device } = this.services.resources;
     const { gl } = device;
+    if (pass.name === v.glow) {
+      this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+      gl.bindFramebuffer(gl.FRAMEBUFFER, this.target!.handle);
+      device.state.push({
+        stencil: { test: false }, depth: { test: true, func: 'less', write: true }, cull: { enabled: false }, scissor: { enabled: false },
+        colorMask: [true, true, true, true], blend: { enabled: false },
+      });
+      this.pushed = true;
+      gl.clearColor(0, 0, 0, 0);
+      // Distances are 0..1 in depth: clear to 1, then give the frame's convention its clear value back.
+      gl.clearDepth(1);
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+      gl.clearDepth(this.services.view.convention.clearDepth);
+      return true;
+    }
     const id = v.mirror?.id ?? 0;
     const region = v.mirror ? pass.stencil(v.mirror.regionName).mask : 0;
     if (pass.name === v.mark) {
@@ -97,18 +112,6 @@ export class HaloTechnique extends Technique {
         colorMask: [false, false, false, false], depth: { test: false, write: false }, cull: { enabled: false }, blend: { enabled: false },
       });
       this.pushed = true;
-      return true;
-    }
-    if (pass.name === v.glow) {
-      this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-      gl.bindFramebuffer(gl.FRAMEBUFFER, this.target!.handle);
-      device.state.push({
-        stencil: { test: false }, depth: { test: false, write: false }, cull: { enabled: false }, scissor: { enabled: false }, colorMask: [true, true, true, true],
-        blend: { enabled: true, equation: ['max', 'max'], func: ['one', 'one', 'one', 'one'] },
-      });
-      this.pushed = true;
-      gl.clearColor(0, 0, 0, 0);
-      gl.clear(gl.COLOR_BUFFER_BIT);
       return true;
     }
     const mask = pass.stencil(v.bit).mask;
