@@ -601,3 +601,103 @@ describe('the mirrors demo in Chromium', () => {
     await page.close();
   });
 });
+
+describe('the highlighting demo in Chromium', () => {
+  const viewport = { width: 640, height: 480 };
+  const bare = '.bare .overlay, .bare .controls, .bare pre.explain { visibility: hidden; }';
+
+  /** The page with the board still (t = 0) and the overlays hidden, under the style sheet `sheet`. */
+  async function openStill(): Promise<{ page: Page; problems: PageProblems }> {
+    const opened = await open('/highlighting/', viewport);
+    // The first frame compiles every program; SwiftShader compiles on the CPU.
+    await opened.page.waitForFunction(() => (window.effectgraphDemo?.frames ?? 0) >= 1, { timeout: 60_000 });
+    await opened.page.click('input[name="animate"]');
+    await opened.page.evaluate(() => { window.effectgraphHighlightingDemo!.seconds = 0; });
+    await opened.page.addStyleTag({ content: bare });
+    await opened.page.evaluate(() => document.body.classList.add('bare'));
+    await waitForFrames(opened.page, 2);
+    return opened;
+  }
+
+  /** Pixel boxes (±32 px) around the highlighted pieces and around one piece without a Highlight. */
+  async function regions(page: Page): Promise<Record<string, [number, number, number, number]>> {
+    const s = await page.evaluate(() => {
+      const { camera, device } = window.effectgraphDemo!;
+      return {
+        viewProjection: Array.from(mat4Multiply(camera.projectionMatrix(device.width / device.height), camera.viewMatrix())),
+        width: device.width, height: device.height, pieces: window.effectgraphHighlightingDemo!.pieces.map((p) => ({ style: p.style, axis: p.axis.map((a) => [...a]) })),
+      };
+      function mat4Multiply(a: ArrayLike<number>, b: ArrayLike<number>): number[] {
+        const out: number[] = [];
+        for (let c = 0; c < 4; c++) for (let r = 0; r < 4; r++) { let v = 0; for (let k = 0; k < 4; k++) v += a[k * 4 + r]! * b[c * 4 + k]!; out.push(v); }
+        return out;
+      }
+    });
+    const toPixel = (p: readonly number[]): [number, number] => {
+      const clip = vec4.transformMat4(vec4.create(), [p[0]!, p[1]!, p[2]!, 1], s.viewProjection as unknown as mat4);
+      return [Math.round(((clip[0]! / clip[3]! + 1) / 2) * s.width), Math.round(((1 - clip[1]! / clip[3]!) / 2) * s.height)];
+    };
+    const around = (points: readonly number[][]): [number, number, number, number] => {
+      const px = points.map(toPixel);
+      return [Math.min(...px.map((p) => p[0])) - 32, Math.min(...px.map((p) => p[1])) - 32, Math.max(...px.map((p) => p[0])) + 32, Math.max(...px.map((p) => p[1])) + 32];
+    };
+    const result: Record<string, [number, number, number, number]> = {};
+    for (const p of s.pieces) result[p.style] = around(p.axis);
+    // The white king on g1 carries no Highlight: no sheet may change it.
+    result.plain = around([[1.25, 0.4, 1.75], [1.25, 1.1, 1.75]]);
+    return result;
+  }
+
+  const count = (shot: PNG, box: readonly number[], is: (r: number, g: number, b: number) => boolean) => {
+    let n = 0;
+    for (let y = Math.max(0, box[1]!); y < Math.min(shot.height, box[3]!); y++) {
+      for (let x = Math.max(0, box[0]!); x < Math.min(shot.width, box[2]!); x++) {
+        const o = (y * shot.width + x) * 4;
+        if (is(shot.data[o]!, shot.data[o + 1]!, shot.data[o + 2]!)) n++;
+      }
+    }
+    return n;
+  };
+  /** Pixels in `box` whose colour changed by more than 24/255 in some channel. */
+  const difference = (a: PNG, b: PNG, box: readonly number[]) => {
+    let n = 0;
+    for (let y = Math.max(0, box[1]!); y < Math.min(a.height, box[3]!); y++) {
+      for (let x = Math.max(0, box[0]!); x < Math.min(a.width, box[2]!); x++) {
+        const o = (y * a.width + x) * 4;
+        if (Math.max(Math.abs(a.data[o]! - b.data[o]!), Math.abs(a.data[o + 1]! - b.data[o + 1]!), Math.abs(a.data[o + 2]! - b.data[o + 2]!)) > 24) n++;
+      }
+    }
+    return n;
+  };
+  const orange = (r: number, g: number, b: number) => r > 230 && g > 110 && g < 170 && b < 50;
+  const cyan = (r: number, g: number, b: number) => b > 170 && g > 150 && r < 120 && b - r > 80;
+
+  test('/highlighting/ draws the three logical styles through the sheet, and switching the sheet restyles only the highlighted pieces', { timeout: 120_000 }, async () => {
+    const { page, problems } = await openStill();
+    const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
+    const ran = [...explain.matchAll(/^\d+\. (\S+) \[/gm)].map((m) => m[1]);
+    console.log(`/highlighting/: passes ${ran.join(', ')}`);
+    for (const pass of ['halo:composite', 'silhouette:outline', 'texture-edges']) assert.ok(ran.includes(pass), `the seed's sheet runs ${pass}`);
+    const boxes = await regions(page);
+    const seed = await canvasScreenshot(page);
+    writePng(join(outputDir, 'demo-highlighting-seed.png'), { width: seed.width, height: seed.height, data: flipRows(seed.data, seed.width, seed.height) });
+    await page.select('select[name="sheet"]', 'blueprint');
+    await waitForFrames(page, 2);
+    const blueprint = await canvasScreenshot(page);
+    writePng(join(outputDir, 'demo-highlighting-blueprint.png'), { width: blueprint.width, height: blueprint.height, data: flipRows(blueprint.data, blueprint.width, blueprint.height) });
+    const figures = {
+      orangeAtKnight: [count(seed, boxes.selected!, orange), count(blueprint, boxes.selected!, orange)],
+      cyanAtKnight: [count(seed, boxes.selected!, cyan), count(blueprint, boxes.selected!, cyan)],
+      changed: Object.fromEntries(Object.entries(boxes).map(([k, b]) => [k, difference(seed, blueprint, b)])),
+    };
+    console.log(`/highlighting/: knight (selected) orange px seed/blueprint ${figures.orangeAtKnight.join('/')}, cyan px ${figures.cyanAtKnight.join('/')}; pixels changed by the switch: ${JSON.stringify(figures.changed)}`);
+    assert.ok(figures.orangeAtKnight[0]! > 30 && figures.orangeAtKnight[1] === 0, 'seed sheet: the selected knight is outlined in orange; blueprint: not');
+    assert.ok(figures.cyanAtKnight[1]! > 30 && figures.cyanAtKnight[0] === 0, 'blueprint sheet: the selected knight glows cyan; seed: not');
+    for (const style of ['planned', 'selected', 'emphasised']) assert.ok(figures.changed[style]! > 40, `the ${style} piece is restyled`);
+    assert.equal(figures.changed.plain, 0, 'a piece without a Highlight looks the same under both sheets');
+    const error = await page.evaluate(() => window.effectgraphHighlightingDemo!.renderError);
+    assert.equal(error, null);
+    assertNoProblems(problems);
+    await page.close();
+  });
+});
