@@ -28,12 +28,14 @@ export function meshEdges(mesh: Mesh): { data: Float32Array; count: number; open
     const e1 = [p[3 * b]! - p[3 * a]!, p[3 * b + 1]! - p[3 * a + 1]!, p[3 * b + 2]! - p[3 * a + 2]!];
     const e2 = [p[3 * c]! - p[3 * a]!, p[3 * c + 1]! - p[3 * a + 1]!, p[3 * c + 2]! - p[3 * a + 2]!];
     const n = [e1[1]! * e2[2]! - e1[2]! * e2[1]!, e1[2]! * e2[0]! - e1[0]! * e2[2]!, e1[0]! * e2[1]! - e1[1]! * e2[0]!];
-    const length = Math.hypot(n[0]!, n[1]!, n[2]!) || 1;
-    for (let k = 0; k < 3; k++) faces[3 * t + k] = n[k]! / length;
+    const length = Math.hypot(n[0]!, n[1]!, n[2]!);
+    // A triangle without area (a pole of a UV sphere) has no facing: it takes no part in the adjacency.
+    for (let k = 0; k < 3; k++) faces[3 * t + k] = length > 0 ? n[k]! / length : NaN;
   }
   // Per welded edge: its first vertex pair and the triangles that share it.
   const edges = new Map<string, { from: number; to: number; triangles: number[] }>();
   for (let t = 0; t < mesh.triangleCount; t++) {
+    if (Number.isNaN(faces[3 * t]!)) continue;
     for (let k = 0; k < 3; k++) {
       const from = mesh.vertexIndex(3 * t + k), to = mesh.vertexIndex(3 * t + ((k + 1) % 3));
       const a = weld[from]!, b = weld[to]!;

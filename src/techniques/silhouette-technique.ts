@@ -60,6 +60,8 @@ export function drawExpandedShape(
 /** Outlines the shapes that carry a Silhouette. */
 export class SilhouetteTechnique extends Technique {
   private readonly views = new Map<string, HighlightView>();
+  /** Whether `preparePass` pushed a state for `finishPass` to pop (not for a mirror of brightness 0). */
+  private pushed = false;
 
   constructor(
     private readonly services: FrameServices,
@@ -104,6 +106,7 @@ export class SilhouetteTechnique extends Technique {
     const region = v.mirror ? pass.stencil(v.mirror.regionName).mask : 0;
     const id = v.mirror?.id ?? 0;
     // In a reflection both tests hold at once: the mirror's region, and the mark (or not).
+    this.pushed = true;
     this.services.resources.device.state.push(pass.name === v.mark
       ? {
           stencil: { test: true, func: ['equal', id | mask, region], op: ['keep', 'replace', 'replace'], writeMask: mask },
@@ -141,6 +144,8 @@ export class SilhouetteTechnique extends Technique {
 
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
-    if (this.views.has(pass.name)) this.services.resources.device.state.pop();
+    if (!this.views.has(pass.name) || !this.pushed) return;
+    this.pushed = false;
+    this.services.resources.device.state.pop();
   }
 }
