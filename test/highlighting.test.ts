@@ -65,6 +65,30 @@ function distanceToObject(ids: Int32Array): Float64Array {
   return d;
 }
 
+/** Chebyshev distance in pixels from each pixel to the nearest reference edge pixel (instance change or normal turn). */
+function distanceToEdges(ids: Int32Array, normals: Float32Array): Float64Array {
+  const edge: number[] = [];
+  for (let j = 0; j < size; j++) {
+    for (let i = 0; i < size; i++) {
+      const k = j * size + i;
+      for (const n of [i + 1 < size ? k + 1 : -1, j + 1 < size ? k + size : -1]) {
+        if (n < 0) continue;
+        const turn = ids[k]! >= 0 && ids[n]! >= 0
+          && normals[3 * k]! * normals[3 * n]! + normals[3 * k + 1]! * normals[3 * n + 1]! + normals[3 * k + 2]! * normals[3 * n + 2]! < 0.9;
+        if (ids[k] !== ids[n] || turn) edge.push(k, n);
+      }
+    }
+  }
+  const d = new Float64Array(size * size).fill(Infinity);
+  for (const e of edge) {
+    const ei = e % size, ej = Math.floor(e / size);
+    for (let j = Math.max(0, ej - 4); j <= Math.min(size - 1, ej + 4); j++) {
+      for (let i = Math.max(0, ei - 4); i <= Math.min(size - 1, ei + 4); i++) d[j * size + i] = Math.min(d[j * size + i]!, Math.max(Math.abs(i - ei), Math.abs(j - ej)));
+    }
+  }
+  return d;
+}
+
 const ortho = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
 /** An unlit dark-blue material, so highlight colours stand out against it and the black background. */
 const dark = { diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: [0, 0, 0.3] } as const;
@@ -131,6 +155,27 @@ describe('Halo', () => {
     const programs = renderer.stats.programs;
     render(haloScene(true), ortho, renderer);
     assert.equal(renderer.stats.programs, programs + 3, 'a Halo adds its mark, glow and composite programs');
+    renderer.dispose();
+  });
+
+  test('a transparent shape glows as if it were opaque (§5.3): the same halo as at alpha 1', () => {
+    const renderer = new Renderer(device);
+    const glow = (alpha: number) => {
+      const scene = new Scene([new Halo({ color: [0, 1, 0], width: 10, opacity: 0.8 }), new Shape(sphere({ radius: 0.5, widthSegments: 64, heightSegments: 32 }), { material: { ...dark, alpha } })], { background: [0, 0, 0, 1] });
+      const { pixels, explain } = render(scene, ortho, renderer);
+      const outside: number[] = [];
+      for (let j = 0; j < size; j++) {
+        for (let i = 0; i < size; i++) if (Math.hypot(i + 0.5 - size / 2, j + 0.5 - size / 2) > size / 4 + 1) outside.push(pixels[(j * size + i) * 4 + 1]!);
+      }
+      return { outside, explain };
+    };
+    const opaque = glow(1), glass = glow(0.4);
+    let differing = 0, lit = 0;
+    opaque.outside.forEach((g, k) => { if (g !== glass.outside[k]) differing++; if (g > 0) lit++; });
+    console.log(`transparent halo: ${lit} glowing pixels outside the sphere, ${differing} differ from the opaque sphere's`);
+    assert.match(glass.explain, /transparency \[full-shading\]/);
+    assert.ok(lit > 1000);
+    assert.equal(differing, 0);
     renderer.dispose();
   });
 
@@ -221,6 +266,34 @@ describe('TextureEdges', () => {
       for (let dy = -1; dy <= 1; dy++) for (let dx = -1; dx <= 1; dx++) if (isStroke(rgb(pixels, Math.floor(x) + dx, Math.floor(y) + dy))) found++;
       console.log(`hidden edge midpoint (${mid.join(', ')}) at (${x.toFixed(1)}, ${y.toFixed(1)}): ${found} stroke pixels around it`);
       assert.equal(found, 0, `hidden edge through (${mid.join(', ')}) is not drawn`);
+    }
+    renderer.dispose();
+  });
+
+  test('every built-in pattern strokes only true edges; pencil, dashed and ink leave gaps solid does not', () => {
+    const renderer = new Renderer(device);
+    const scene = (stroke: 'solid' | 'pencil' | 'dashed' | 'ink') => new Scene([
+      new TextureEdges({ stroke, color: [...red], width: 3 }),
+      new Shape(box({ size: 1 }), { material: { diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: [0, 0, 0.2] } }),
+    ], { background: [0, 0, 0, 1] });
+    const reference = new ReferenceRayTracer(scene('solid')).render(camera, size, size);
+    const edgeDistance = distanceToEdges(reference.ids, reference.normals);
+    const counts: Record<string, number> = {};
+    for (const stroke of ['solid', 'pencil', 'dashed', 'ink'] as const) {
+      const { pixels } = render(scene(stroke), camera, renderer);
+      save(`edges-${stroke}`, pixels);
+      let n = 0, off = 0;
+      for (let k = 0; k < size * size; k++) {
+        if (!isStroke(rgb(pixels, k % size, Math.floor(k / size)))) continue;
+        n++;
+        if (edgeDistance[k]! > 3) off++;
+      }
+      counts[stroke] = n;
+      console.log(`${stroke}: ${n} stroke pixels, ${off} more than 3 px from a true edge`);
+      assert.equal(off, 0, `${stroke} strokes only true edges`);
+    }
+    for (const stroke of ['pencil', 'dashed', 'ink']) {
+      assert.ok(counts[stroke]! > 0.25 * counts.solid! && counts[stroke]! < 0.9 * counts.solid!, `${stroke}: ${counts[stroke]} of ${counts.solid} solid pixels`);
     }
     renderer.dispose();
   });
