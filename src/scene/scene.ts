@@ -28,11 +28,15 @@ export class Scene extends Group {
     knownOptions(this, options, ['name', 'background', 'effects', 'highlightStyles']);
     this.#background = color4(this, 'background', options.background ?? [0, 0, 0, 1]);
     this.#setEffects(options.effects ?? []);
-    this.#setHighlightStyles(options.highlightStyles ?? HighlightStyles.defaults());
+    if (options.highlightStyles !== undefined) this.#setHighlightStyles(options.highlightStyles);
   }
 
-  /** The style sheet of the scene's logical highlights; replacing it restyles the scene. */
+  /**
+   * The style sheet of the scene's logical highlights; replacing it restyles the scene.
+   * Until one is given, `HighlightStyles.defaults()`, made when first asked for.
+   */
   get highlightStyles(): HighlightStyles {
+    if (!this.#highlightStyles) this.#setHighlightStyles(HighlightStyles.defaults());
     return this.#highlightStyles!;
   }
 

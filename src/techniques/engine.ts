@@ -60,7 +60,9 @@ const IDENTITY: ReadonlyMat4 = mat4.identity(matrix64());
 export class Engine {
   readonly #stateStack: RenderStateStack | undefined;
   readonly #givenStyles: HighlightStyles | undefined;
-  #styles: HighlightStyles | undefined;
+  /** Where the current traversal's sheet comes from; asked only when a Highlight is met. */
+  #styles: (() => HighlightStyles) | undefined;
+  #defaultStyles: HighlightStyles | undefined;
   readonly #mono = new Map<string, ActiveAttribute[]>();
   readonly #poly = new Map<string, ActiveAttribute[]>();
   readonly #undo: Undo[] = [];
@@ -92,7 +94,10 @@ export class Engine {
     const reentered = pathLength > 0 && this.#path[pathLength - 1] === root;
     const styles = this.#styles;
     // The outermost traversal picks the sheet; nested ones (local techniques, §6.4) keep it.
-    if (pathLength === 0) this.#styles = this.#givenStyles ?? (root instanceof Scene ? root.highlightStyles : undefined);
+    if (pathLength === 0) {
+      const given = this.#givenStyles;
+      this.#styles = given ? () => given : root instanceof Scene ? () => root.highlightStyles : undefined;
+    }
     let completed = false;
     try {
       this.#visit(root, visitor, !reentered);
@@ -268,7 +273,8 @@ export class Engine {
     this.#undo.push({ kind: 'attribute', list });
     // A logical highlight puts its style's physical attributes in effect right here (§5.3).
     if (attribute instanceof Highlight) {
-      for (const physical of (this.#styles ??= HighlightStyles.defaults()).resolve(attribute)) this.#applyAttribute(physical);
+      const sheet = this.#styles?.() ?? (this.#defaultStyles ??= HighlightStyles.defaults());
+      for (const physical of sheet.resolve(attribute)) this.#applyAttribute(physical);
     }
   }
 
