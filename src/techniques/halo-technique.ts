@@ -34,12 +34,14 @@ interface HaloView {
   readonly bit: string;
   readonly texture: string;
   readonly mirror?: MirrorView;
+  /** The view's own glow target: the planner may run one view's glow pass before another's composite. */
+  target?: RenderTarget;
 }
 
 /** Draws a glow around the shapes that carry a Halo. */
 export class HaloTechnique extends Technique {
   private readonly views = new Map<string, HaloView>();
-  private target: RenderTarget | undefined;
+  private readonly acquired: RenderTarget[] = [];
   private restore: WebGLFramebuffer | null = null;
   private pushed = false;
 
@@ -60,11 +62,11 @@ export class HaloTechnique extends Technique {
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     const shapes = `${this.haloShapes} shape instance${this.haloShapes === 1 ? '' : 's'} under a Halo`;
-    const main = viewPasses('halo');
-    const views = [main, ...this.services.mirrorViews.map((mirror) => viewPasses(`halo:${mirror.name}`, mirror))];
+    const views = [viewPasses(), ...this.services.mirrorViews.map((mirror) => viewPasses(mirror))];
     const { view } = this.services;
-    this.target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
     for (const v of views) {
+      v.target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
+      this.acquired.push(v.target);
       for (const name of [v.mark, v.glow, v.composite]) this.views.set(name, v);
       const where = v.mirror ? ` in the reflection of ${v.mirror.name} (stencil = ${v.mirror.id})` : '';
       const region = v.mirror ? [v.mirror.region] : [];
@@ -91,7 +93,7 @@ export class HaloTechnique extends Technique {
     const { gl } = device;
     if (pass.name === v.glow) {
       this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-      gl.bindFramebuffer(gl.FRAMEBUFFER, this.target!.handle);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, v.target!.handle);
       device.state.push({
         stencil: { test: false }, depth: { test: true, func: 'less', write: true }, cull: { enabled: false }, scissor: { enabled: false },
         colorMask: [true, true, true, true], blend: { enabled: false },
@@ -124,7 +126,7 @@ export class HaloTechnique extends Technique {
       const output = this.services.view.output;
       const program = this.services.resources.programs.get(haloCompositeProgramKey(output), () => composeHaloCompositeProgram(output));
       program.use();
-      program.setTexture('uGlow', this.target!.colorTextures[0]!.handle);
+      program.setTexture('uGlow', v.target!.colorTextures[0]!.handle);
       program.set({ uStrength: v.mirror ? v.mirror.brightness : 1 });
       gl.bindVertexArray(null);
       gl.drawArrays(gl.TRIANGLES, 0, 3);
@@ -169,8 +171,8 @@ export class HaloTechnique extends Technique {
 
   /** @inheritdoc */
   override stop(): void {
-    if (this.target) this.services.targets.release(this.target);
-    this.target = undefined;
+    for (const target of this.acquired) this.services.targets.release(target);
+    this.acquired.length = 0;
   }
 
   private drawGlow(view: PassView, shape: Shape, engine: Engine, halo: Halo): void {
@@ -194,10 +196,9 @@ export class HaloTechnique extends Technique {
   }
 }
 
-function viewPasses(prefix: string, mirror?: MirrorView): HaloView {
-  const base = { mark: `${prefix}:mark`, glow: `${prefix}:glow`, composite: `${prefix}:composite`, bit: prefix, texture: `${prefix}:glow` };
-  if (!mirror) return base;
-  // Pass names keep the silhouette's pattern: `halo:mark:<mirror>`.
-  const suffix = prefix.slice('halo:'.length);
-  return { mark: `halo:mark:${suffix}`, glow: `halo:glow:${suffix}`, composite: `halo:composite:${suffix}`, bit: prefix, texture: `halo:glow:${suffix}`, mirror };
+/** Pass, stencil and texture names of a view, after the silhouette's pattern: `halo:mark`, `halo:mark:<mirror>`. */
+function viewPasses(mirror?: MirrorView): HaloView {
+  const suffix = mirror ? `:${mirror.name}` : '';
+  const names = { mark: `halo:mark${suffix}`, glow: `halo:glow${suffix}`, composite: `halo:composite${suffix}`, bit: `halo${suffix}`, texture: `halo:glow${suffix}` };
+  return mirror ? { ...names, mirror } : names;
 }
