@@ -24,6 +24,7 @@ import { ToonShading } from '../src/scene/surface-shading.js';
 import { TextureEdges } from '../src/scene/texture-edges.js';
 import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
+import { depthConventionNames, supportsDepthConvention } from '../src/techniques/depth-convention.js';
 import { meshEdges } from '../src/techniques/edge-geometry.js';
 import { Renderer } from '../src/techniques/renderer.js';
 import { join } from 'node:path';
@@ -296,6 +297,31 @@ describe('TextureEdges', () => {
       assert.ok(counts[stroke]! > 0.25 * counts.solid! && counts[stroke]! < 0.9 * counts.solid!, `${stroke}: ${counts[stroke]} of ${counts.solid} solid pixels`);
     }
     renderer.dispose();
+  });
+
+  test('hidden edges stay hidden and visible ones drawn under every depth convention the context supports', () => {
+    const scene = new Scene([
+      new TextureEdges({ stroke: 'solid', color: [...red], width: 2 }),
+      new Shape(box({ size: 1 }), { material: { diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: [0, 0, 0.2] } }),
+    ], { background: [0, 0, 0, 1] });
+    const reference = new ReferenceRayTracer(scene).render(camera, size, size);
+    const edgeDistance = distanceToEdges(reference.ids, reference.normals);
+    let edgePixels = 0;
+    for (const d of edgeDistance) if (d === 0) edgePixels++;
+    for (const name of depthConventionNames.filter((n) => supportsDepthConvention(n, device.capabilities))) {
+      const renderer = new Renderer(device, { depthConvention: name });
+      const { pixels } = render(scene, camera, renderer);
+      let strokes = 0, off = 0, covered = 0;
+      for (let k = 0; k < size * size; k++) {
+        const stroke = isStroke(rgb(pixels, k % size, Math.floor(k / size)));
+        if (stroke) { strokes++; if (edgeDistance[k]! > 2) off++; }
+        if (stroke && edgeDistance[k] === 0) covered++;
+      }
+      console.log(`${name}: ${strokes} stroke pixels, ${off} more than 2 px off a true edge, ${covered}/${edgePixels} reference edge pixels stroked`);
+      assert.equal(off, 0, `${name}: no stroke off the visible edges (hidden edges stay hidden)`);
+      assert.ok(covered > 0.95 * edgePixels, `${name}: the visible edges are drawn`);
+      renderer.dispose();
+    }
   });
 
   test('on a smooth sphere only the silhouette is stroked, found per frame from the face normals', () => {

@@ -6,8 +6,10 @@
  * uses. Output is premultiplied for blending over the frame.
  */
 import type { StrokePattern } from '../scene/texture-edges.js';
+import type { FragmentDepth } from '../techniques/depth-convention.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
 import { edgeFragmentChunk, edgeQuadChunk } from './chunks/edge-quad.js';
+import { fragmentDepthChunk } from './chunks/fragment-depth.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
 
 const vertex = /* glsl */ `
@@ -61,6 +63,8 @@ void main() {
   alpha *= s.a;
 #endif
   if (alpha <= 0.002) discard;
+  // The depth convention's own depth, so strokes compare with the surfaces they lie on.
+  writeFragmentDepth();
 #ifdef OUTPUT_SRGB
   fragColor = vec4(linearToSrgb(colour) * alpha, alpha);
 #else
@@ -73,22 +77,25 @@ void main() {
 export interface TextureEdgesProgramFeatures {
   readonly stroke: StrokePattern | 'texture';
   readonly output: 'srgb' | 'linear';
+  /** How the frame's depth convention writes depth (depth-tested strokes must write it the same way). */
+  readonly fragmentDepth: FragmentDepth;
 }
 
 /** The cache key of a texture-edges program. */
 export function textureEdgesProgramKey(f: TextureEdgesProgramFeatures): string {
-  return `texture-edges:${f.stroke}:${f.output}`;
+  return `texture-edges:${f.stroke}:${f.output}:fd-${f.fragmentDepth}`;
 }
 
 /** Composes a texture-edges program. */
 export function composeTextureEdgesProgram(f: TextureEdgesProgramFeatures): ComposedProgram {
   const defines = {
     OUTPUT_SRGB: f.output === 'srgb',
+    FRAGMENT_DEPTH_LINEAR_IN_W: f.fragmentDepth === 'linear-in-w', FRAGMENT_DEPTH_LOGARITHMIC: f.fragmentDepth === 'logarithmic',
     STROKE_INK: f.stroke === 'ink', STROKE_PENCIL: f.stroke === 'pencil', STROKE_DASHED: f.stroke === 'dashed', STROKE_TEXTURE: f.stroke === 'texture',
   };
   return composeProgram(
     textureEdgesProgramKey(f),
     { chunks: [{ name: 'edge-quad', source: edgeQuadChunk }, { name: 'texture-edges-vertex', source: vertex }] },
-    { defines, chunks: [{ name: 'color-space', source: colorSpaceChunk }, { name: 'edge-fragment', source: edgeFragmentChunk }, { name: 'texture-edges-fragment', source: fragment }] },
+    { defines, chunks: [{ name: 'color-space', source: colorSpaceChunk }, { name: 'fragment-depth', source: fragmentDepthChunk }, { name: 'edge-fragment', source: edgeFragmentChunk }, { name: 'texture-edges-fragment', source: fragment }] },
   );
 }

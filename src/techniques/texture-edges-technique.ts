@@ -73,7 +73,7 @@ export class TextureEdgesTechnique extends Technique {
     // A stroke texture still loading draws solid strokes meanwhile.
     const strokeTexture = edges.stroke instanceof Texture ? resources.textures.get(edges.stroke) : null;
     const stroke = edges.stroke instanceof Texture ? (strokeTexture ? 'texture' : 'solid') : edges.stroke;
-    const features = { stroke, output: view.output } as const;
+    const features = { stroke, output: view.output, fragmentDepth: view.fragmentDepth } as const;
     const program = resources.programs.get(textureEdgesProgramKey(features), () => composeTextureEdgesProgram(features));
     program.use();
     if (strokeTexture) program.setTexture('uStroke', strokeTexture.handle);
@@ -88,6 +88,7 @@ export class TextureEdgesTechnique extends Technique {
       uAcross: edges.width / 2 + 1, uAlong: edges.width / 2,
       uCreaseCos: Math.cos((edges.creaseAngle * Math.PI) / 180), uCreases: true, uSilhouettes: edges.silhouettes,
       uDepthBias: edgeDepthBias(edges.width),
+      uFragmentDepth: view.fragmentDepthCoefficients,
       uColor: srgbColorToLinear(edges.color), uHalfWidth: edges.width / 2, uPeriod: edges.period,
     });
     const count = this.edges.draw(shape.geometry);
