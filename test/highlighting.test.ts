@@ -665,15 +665,19 @@ describe('highlights in a stencil mirror (§6.3.5, Abb. 28)', () => {
     renderer.dispose();
   });
 
-  test('a mirror of brightness 0 shows no highlight in its reflection, and the frame renders (Silhouette and Halo)', () => {
+  test('each highlight type shows in the reflection, and none in a mirror of brightness 0', () => {
     const renderer = new Renderer(device);
-    for (const style of [[new Halo({ color: [0, 1, 1], width: 10, opacity: 0.8 })], [new Silhouette({ color: [0, 1, 1], width: 3 })]]) {
+    for (const style of [[new Halo({ color: [0, 1, 1], width: 10, opacity: 0.8 })], [new Silhouette({ color: [0, 1, 1], width: 3 })], [new TextureEdges({ stroke: 'solid', color: [0, 1, 1], width: 2.5 })]]) {
       const [bright, dark] = [0.9, 0].map((brightness) => [true, false].map((inMirror) => {
         const scene = mirrorScene(inMirror);
         scene.highlightStyles = new HighlightStyles({ selected: style });
         const wall = (scene.children[3] as Group).children[1] as PlanarMirror;
         wall.brightness = brightness;
-        return cyan(render(scene, camera, renderer).pixels);
+        const { pixels, explain } = render(scene, camera, renderer);
+        if (style[0] instanceof TextureEdges && brightness > 0 && inMirror) {
+          assert.match(explain, /^\d+\. mirror:[^[]+ \[full-shading\] by StencilMirrorTechnique for PlanarMirror with TextureEdgesTechnique for TextureEdges/m, 'the strokes join the reflection pass');
+        }
+        return cyan(pixels);
       }));
       console.log(`${style[0]!.kind} in a mirror: cyan px with/without the piece in the mirror: ${bright!.join('/')} at brightness 0.9, ${dark!.join('/')} at brightness 0`);
       assert.ok(bright![0]! > bright![1]! + 20, 'reflected at brightness 0.9');

@@ -6,17 +6,27 @@
  * other edges collapse. The quads are depth-tested against the finished frame, pulled
  * towards the eye by a bias of a few pixels so they win against their own faces, so
  * hidden edges are not drawn. Unlit and unshadowed, like every highlight.
+ *
+ * In a stencil mirror the technique joins the mirror's reflection pass (§6.3.5: a
+ * highlighting technique takes part in the reflection technique's pass): it notes the
+ * shapes drawn there and, at the end of the pass, while the reflection's depth is in
+ * the buffer and the mirror's stencil test holds, strokes their reflected edges. The
+ * mirror's surface, drawn over the reflection afterwards, dims them with the rest of
+ * the reflection.
  */
-import { mat3, mat4 } from 'gl-matrix';
+import { mat3, mat4, type ReadonlyMat4 } from 'gl-matrix';
 import { srgbColorToLinear } from '../scene/color.js';
+import type { Mirrored } from '../scene/mirror.js';
 import type { Shape } from '../scene/shape.js';
 import { Texture } from '../scene/texture.js';
 import type { TextureEdges } from '../scene/texture-edges.js';
 import { composeTextureEdgesProgram, textureEdgesProgramKey } from '../shaders/texture-edges-program.js';
 import type { EdgeGeometryCache } from './edge-geometry.js';
 import type { Engine } from './engine.js';
-import type { FrameServices } from './frame-services.js';
+import type { FrameServices, MirrorView } from './frame-services.js';
 import { color, depth } from './pass-declaration.js';
+import type { PassView } from './pass-view.js';
+import { isPlacedAt } from './reflected-view.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
 
 const PASS = 'texture-edges';
@@ -30,8 +40,18 @@ export function edgeDepthBias(width: number): number {
   return 3 * (width / 2 + 1);
 }
 
+/** A shape drawn in a reflection, whose edges are stroked at the end of the pass. */
+interface ReflectedShape {
+  readonly shape: Shape;
+  readonly worldMatrix: ReadonlyMat4;
+  readonly edges: TextureEdges;
+}
+
 /** Draws the stroke-textured edges of the shapes that carry TextureEdges. */
 export class TextureEdgesTechnique extends Technique {
+  /** The reflection passes joined, by pass name, with the shapes noted in the running one. */
+  private readonly reflections = new Map<string, { mirror: MirrorView; shapes: ReflectedShape[] }>();
+
   constructor(private readonly services: FrameServices, private readonly edges: EdgeGeometryCache, private readonly edgeShapes: number) {
     super();
   }
@@ -48,28 +68,75 @@ export class TextureEdgesTechnique extends Technique {
       name: PASS, type: 'non-shading', reads: [depth()], writes: [color('overlay')],
       reason: `draws the crease, border and silhouette edges of ${shapes} as stroke quads, depth-tested against the frame`,
     });
+    for (const mirror of this.services.mirrorViews) {
+      const name = `mirror:${mirror.name}`;
+      this.reflections.set(name, { mirror, shapes: [] });
+      frame.joinPass(name);
+    }
   }
 
   /** @inheritdoc */
   override preparePass(pass: ActivePass): boolean {
+    const reflection = this.reflections.get(pass.name);
+    if (reflection) {
+      reflection.shapes.length = 0;
+      // The reflection technique traverses; this one only watches.
+      return false;
+    }
     if (pass.name !== PASS) return false;
-    this.services.resources.device.state.push({
-      stencil: { test: false }, depth: { test: true, write: false }, cull: { enabled: false },
-      blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
-    });
+    this.pushStrokeState();
     return true;
   }
 
-  /** Only shapes under TextureEdges take part. */
+  /** Only shapes under TextureEdges take part in the technique's own pass. */
   override prepareEval(pass: ActivePass, _shape: Shape, engine: Engine): boolean {
     return pass.name !== PASS || engine.mono('texture-edges') !== undefined;
   }
 
-  /** @inheritdoc */
+  /** Strokes a shape's edges in the own pass; in a reflection, notes the shape and lets the shading draw it. */
   override render(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const reflection = this.reflections.get(pass.name);
+    if (reflection) {
+      const edges = engine.mono('texture-edges')?.attribute as TextureEdges | undefined;
+      const { mirror } = reflection;
+      if (edges && !isPlacedAt(mirror, shape, engine.worldMatrix) && engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === mirror.mirror)) {
+        reflection.shapes.push({ shape, worldMatrix: engine.worldMatrix, edges });
+      }
+      return false;
+    }
     if (pass.name !== PASS) return false;
-    const edges = engine.mono('texture-edges')!.attribute as TextureEdges;
-    const { resources, view } = this.services;
+    this.draw(this.services.view, shape, engine.worldMatrix, engine.mono('texture-edges')!.attribute as TextureEdges);
+    return true;
+  }
+
+  /** @inheritdoc */
+  override finishPass(pass: ActivePass): void {
+    const reflection = this.reflections.get(pass.name);
+    if (reflection && reflection.shapes.length > 0) {
+      // The reflection's state (its stencil region) is still pushed: strokes stay inside the mirror.
+      const view = pass.declaration.view!;
+      this.pushStrokeState(true);
+      try {
+        for (const s of reflection.shapes) this.draw(view, s.shape, s.worldMatrix, s.edges);
+      } finally {
+        this.services.resources.device.state.pop();
+      }
+      return;
+    }
+    if (pass.name === PASS) this.services.resources.device.state.pop();
+  }
+
+  /** Depth-tested, not written; premultiplied blending; the stencil as it is in a reflection. */
+  private pushStrokeState(keepStencil = false): void {
+    this.services.resources.device.state.push({
+      ...(keepStencil ? {} : { stencil: { test: false } }), depth: { test: true, write: false }, cull: { enabled: false },
+      colorMask: [true, true, true, true],
+      blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
+    });
+  }
+
+  private draw(view: PassView, shape: Shape, worldMatrix: ReadonlyMat4, edges: TextureEdges): void {
+    const { resources } = this.services;
     // A stroke texture still loading draws solid strokes meanwhile.
     const strokeTexture = edges.stroke instanceof Texture ? resources.textures.get(edges.stroke) : null;
     const stroke = edges.stroke instanceof Texture ? (strokeTexture ? 'texture' : 'solid') : edges.stroke;
@@ -77,7 +144,7 @@ export class TextureEdgesTechnique extends Technique {
     const program = resources.programs.get(textureEdgesProgramKey(features), () => composeTextureEdgesProgram(features));
     program.use();
     if (strokeTexture) program.setTexture('uStroke', strokeTexture.handle);
-    const modelView = mat4.multiply(new Float64Array(16), view.view, engine.worldMatrix);
+    const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
     program.set({
       uModelView: Float32Array.from(modelView),
       uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView) ?? mat3.create()),
@@ -93,11 +160,5 @@ export class TextureEdgesTechnique extends Technique {
     });
     const count = this.edges.draw(shape.geometry);
     resources.countDraw(2 * count);
-    return true;
-  }
-
-  /** @inheritdoc */
-  override finishPass(pass: ActivePass): void {
-    if (pass.name === PASS) this.services.resources.device.state.pop();
   }
 }
