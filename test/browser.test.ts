@@ -695,6 +695,17 @@ describe('the highlighting demo in Chromium', () => {
     assert.ok(figures.cyanAtKnight[1]! > 30 && figures.cyanAtKnight[0] === 0, 'blueprint sheet: the selected knight glows cyan; seed: not');
     for (const style of ['planned', 'selected', 'emphasised']) assert.ok(figures.changed[style]! > 40, `the ${style} piece is restyled`);
     assert.equal(figures.changed.plain, 0, 'a piece without a Highlight looks the same under both sheets');
+    // With the wall mirror, every highlight shows in the reflection too (Abb. 28).
+    await page.select('select[name="sheet"]', 'as in the seed (Abb. 6)');
+    // The controls are hidden for the screenshots: click the checkbox from the page.
+    await page.evaluate(() => (document.querySelector('input[name="mirror"]') as HTMLInputElement).click());
+    await waitForFrames(page, 2);
+    const mirrored = await page.$eval('#explain', (e) => e.textContent ?? '');
+    const shot = await canvasScreenshot(page);
+    writePng(join(outputDir, 'demo-highlighting-mirror.png'), { width: shot.width, height: shot.height, data: flipRows(shot.data, shot.width, shot.height) });
+    for (const pass of [/^\d+\. halo:composite:Shape "wall mirror"#1 /m, /^\d+\. silhouette:outline:Shape "wall mirror"#1 /m, /^\d+\. mirror:Shape "wall mirror"#1 \[full-shading\] by StencilMirrorTechnique for PlanarMirror with TextureEdgesTechnique/m]) {
+      assert.match(mirrored, pass, 'the highlights are drawn in the reflection');
+    }
     const error = await page.evaluate(() => window.effectgraphHighlightingDemo!.renderError);
     assert.equal(error, null);
     assertNoProblems(problems);

@@ -4,11 +4,12 @@
  * take her ("selected": outlined in a signal colour) and the white rook mates next
  * ("emphasised": a halo). The pieces carry only logical `Highlight`s; the style sheet
  * on the scene decides how they look, so switching the sheet restyles the scene
- * without touching its graph.
+ * without touching its graph. With the wall mirror on, the highlights show in the
+ * reflection too (Abb. 28).
  */
 import {
-  AmbientLight, DirectionalLight, Group, Halo, Highlight, HighlightStyles, PerspectiveCamera, Renderer, Scene, Shape, Silhouette,
-  TextureEdges, ToonShading, Transform, box, cone, cylinder, sphere,
+  AmbientLight, DirectionalLight, Group, Halo, Highlight, HighlightStyles, Mirrored, PerspectiveCamera, PlanarMirror, Renderer, Scene, Shape,
+  Silhouette, TextureEdges, ToonShading, Transform, box, cone, cylinder, plane, sphere,
   type MaterialOptions, type Mesh, type Vector3,
 } from '../../src/index.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
@@ -97,6 +98,15 @@ const sheets: Record<string, HighlightStyles> = {
 };
 
 const toon = new ToonShading({ name: 'toon', bands: 3 });
+// A wall mirror behind the board; the game is Mirrored in it, highlights included (§6.3.5).
+const wallMirror = new PlanarMirror({ name: 'wall mirror', brightness: 0.85 });
+const inMirror = new Mirrored({ name: 'in the wall mirror', mirror: wallMirror });
+const wall = new Group([
+  Transform.translate(0, 1.3, -2.6),
+  new Group([Transform.translate(0, 0, -0.06), new Shape(box({ width: 5.2, height: 2.8, depth: 0.1 }), { name: 'mirror frame', material: { diffuse: [0.25, 0.16, 0.1] } })]),
+  wallMirror,
+  new Shape(plane({ width: 5, height: 2.6 }), { name: 'wall mirror', material: { diffuse: [0.55, 0.6, 0.66], specular: [0.8, 0.8, 0.8], shininess: 120 } }),
+], { name: 'wall' });
 const turn = new Transform(undefined, { name: 'board turn' });
 const game = new Group([turn, ...squares, ...[queen, knight, rook, ...others].map((p) => p.group)], { name: 'game' });
 const scene = new Scene([
@@ -117,6 +127,15 @@ function applyControls(): void {
   const hasToon = game.children.includes(toon);
   if (form.has('toon') && !hasToon) game.insert(1, toon);
   if (!form.has('toon') && hasToon) game.remove(toon);
+  const hasMirror = scene.children.includes(wall);
+  if (form.has('mirror') && !hasMirror) {
+    scene.add(wall);
+    game.insert(0, inMirror);
+  }
+  if (!form.has('mirror') && hasMirror) {
+    scene.remove(wall);
+    game.remove(inMirror);
+  }
   animating = form.has('animate');
 }
 controls.addEventListener('input', applyControls);
