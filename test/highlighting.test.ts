@@ -685,4 +685,48 @@ describe('highlights in a stencil mirror (§6.3.5, Abb. 28)', () => {
     }
     renderer.dispose();
   });
+
+  test('strokes in the reflection lie on the edges of the box seen through the mirror (ray-traced virtual image)', () => {
+    // A box turned so its reflection shows creases; the mirror at full brightness so strokes keep their colour.
+    const wall = new PlanarMirror({ name: 'wall', brightness: 1 });
+    const place = [Transform.translate(0, 0.6, 0), Transform.rotate(0.6, [0, 1, 0])];
+    const boxMaterial = { diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: [0, 0.15, 0] } as const;
+    const mirrorAt = Transform.translate(0, 1.2, -1.5);
+    const scene = new Scene([
+      new AmbientLight({ intensity: 0.3 }),
+      new Group([new Mirrored({ mirror: wall }), ...place, new TextureEdges({ stroke: 'solid', color: [1, 0, 0], width: 2 }), new Shape(box({ size: 0.8 }), { material: boxMaterial })]),
+      new Group([mirrorAt, wall, new Shape(plane({ width: 5, height: 2.4 }), { name: 'glass', material: { diffuse: [0, 0, 0], specular: [0, 0, 0] } })]),
+    ], { background: [0, 0, 0, 1] });
+    const renderer = new Renderer(device);
+    const { pixels } = render(scene, camera, renderer);
+    save('mirror-edges', pixels);
+    // Where the camera sees the glass: the mirror region.
+    const direct = new ReferenceRayTracer(scene).render(camera, size, size);
+    // Instances are numbered depth-first: the box is 0, the glass 1.
+    const glass = 1;
+    // The mirror image is the box reflected about the glass plane z = -1.5, seen directly (double-sided: the reflection flips its winding).
+    const virtual = new Scene([
+      new Group([Transform.translate(0, 0, -3), Transform.scale(1, 1, -1), ...place, new Shape(box({ size: 0.8 }), { material: { ...boxMaterial, doubleSided: true } })]),
+    ]);
+    const reflected = new ReferenceRayTracer(virtual).render(camera, size, size);
+    const edges = distanceToEdges(reflected.ids, reflected.normals);
+    // Away from the glass's border and from the box itself, whose own strokes reach a pixel or two onto the glass.
+    const border = distanceToEdges(direct.ids, direct.normals);
+    let strokes = 0, off = 0, edgePixels = 0, covered = 0;
+    for (let k = 0; k < size * size; k++) {
+      if (direct.ids[k] !== glass || border[k]! <= 3) continue;
+      const [r, g, b] = rgb(pixels, k % size, Math.floor(k / size));
+      const stroke = r > 150 && g < 60 && b < 60;
+      if (stroke) { strokes++; if (edges[k]! > 2) off++; }
+      if (edges[k] === 0 && reflected.ids[k]! >= 0) {
+        edgePixels++;
+        if (stroke) covered++;
+      }
+    }
+    console.log(`reflected strokes: ${strokes} in the mirror (instance ${glass}), ${off} more than 2 px off the virtual box's edges; ${covered}/${edgePixels} reference edge pixels stroked`);
+    assert.ok(strokes > 100, 'the reflection has strokes');
+    assert.equal(off, 0, 'every stroke in the mirror lies on a reflected edge');
+    assert.ok(covered / edgePixels > 0.9, 'the reflected edges are stroked');
+    renderer.dispose();
+  });
 });
