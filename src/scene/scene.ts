@@ -3,6 +3,7 @@ import { dependents } from './change-tracking.js';
 import { color4, type Color4 } from './color.js';
 import { GlobalEffect } from './global-effects.js';
 import { Group } from './group.js';
+import { HighlightStyles } from './highlight.js';
 import type { NodeOptions, SceneNode } from './node.js';
 import { invalid, knownOptions } from './validation.js';
 import { transparencySettings, type TransparencySettings } from './transparency-settings.js';
@@ -15,6 +16,8 @@ export interface SceneOptions extends NodeOptions {
   effects?: readonly GlobalEffect[];
   /** How shapes with material alpha < 1 are drawn (§3.3); default sorted. */
   transparency?: Partial<TransparencySettings>;
+  /** How logical `Highlight` styles look (§5.3); default `HighlightStyles.defaults()`. */
+  highlightStyles?: HighlightStyles;
 }
 
 /** The root of a scene graph. */
@@ -22,13 +25,15 @@ export class Scene extends Group {
   #background: Color4;
   #effects: readonly GlobalEffect[] = [];
   #transparency: TransparencySettings;
+  #highlightStyles: HighlightStyles | undefined;
 
   constructor(children: readonly SceneNode[] = [], options: SceneOptions = {}) {
     super(children, options);
-    knownOptions(this, options, ['name', 'background', 'effects', 'transparency'], { useOrderIndependentTransparency: 'use transparency: { technique: "depth-peeling" }' });
+    knownOptions(this, options, ['name', 'background', 'effects', 'transparency', 'highlightStyles'], { useOrderIndependentTransparency: 'use transparency: { technique: "depth-peeling" }' });
     this.#background = color4(this, 'background', options.background ?? [0, 0, 0, 1]);
     this.#setEffects(options.effects ?? []);
     this.#transparency = transparencySettings(this, options.transparency);
+    if (options.highlightStyles !== undefined) this.#setHighlightStyles(options.highlightStyles);
   }
 
   /** How shapes with material alpha < 1 are drawn: sorted (default) or depth peeling (§3.3.2). */
@@ -40,6 +45,26 @@ export class Scene extends Group {
   set transparency(value: Partial<TransparencySettings>) {
     this.#transparency = transparencySettings(this, value, this.#transparency);
     this.touch();
+  }
+  /**
+   * The style sheet of the scene's logical highlights; replacing it restyles the scene.
+   * Until one is given, `HighlightStyles.defaults()`, made when first asked for.
+   */
+  get highlightStyles(): HighlightStyles {
+    if (!this.#highlightStyles) this.#setHighlightStyles(HighlightStyles.defaults());
+    return this.#highlightStyles!;
+  }
+
+  set highlightStyles(sheet: HighlightStyles) {
+    this.#setHighlightStyles(sheet);
+    this.touch();
+  }
+
+  #setHighlightStyles(sheet: HighlightStyles): void {
+    if (!(sheet instanceof HighlightStyles)) invalid(this, 'highlightStyles', 'a HighlightStyles sheet', sheet);
+    this.#highlightStyles?.[dependents].delete(this);
+    this.#highlightStyles = sheet;
+    sheet[dependents].add(this);
   }
 
   /** Global effects in order: the first works on the rendered scene, each later one on the result before it. */

@@ -9,8 +9,10 @@ import { RenderStateStackError, type RenderStateChange, type RenderStateStack } 
 import { Attribute } from '../scene/attribute.js';
 import { SceneCycleError } from '../scene/errors.js';
 import { Group } from '../scene/group.js';
+import { Highlight, HighlightStyles } from '../scene/highlight.js';
 import { Material } from '../scene/material.js';
 import type { SceneNode } from '../scene/node.js';
+import { Scene } from '../scene/scene.js';
 import { Shape } from '../scene/shape.js';
 import { Switch } from '../scene/switch.js';
 import { Texture } from '../scene/texture.js';
@@ -40,6 +42,11 @@ export interface TraversalVisitor {
 export interface EngineOptions {
   /** Where `pushState`/`popState` go; without one they throw. */
   stateStack?: RenderStateStack;
+  /**
+   * The style sheet logical `Highlight`s resolve against (§5.3); default the
+   * traversed Scene's, or `HighlightStyles.defaults()` below a root that is no Scene.
+   */
+  highlightStyles?: HighlightStyles;
 }
 
 /** How to undo one change when a scope closes. */
@@ -52,6 +59,10 @@ const IDENTITY: ReadonlyMat4 = mat4.identity(matrix64());
 /** Evaluation context for traversals of a scene graph. */
 export class Engine {
   readonly #stateStack: RenderStateStack | undefined;
+  readonly #givenStyles: HighlightStyles | undefined;
+  /** Where the current traversal's sheet comes from; asked only when a Highlight is met. */
+  #styles: (() => HighlightStyles) | undefined;
+  #defaultStyles: HighlightStyles | undefined;
   readonly #mono = new Map<string, ActiveAttribute[]>();
   readonly #poly = new Map<string, ActiveAttribute[]>();
   readonly #undo: Undo[] = [];
@@ -66,6 +77,7 @@ export class Engine {
 
   constructor(options: EngineOptions = {}) {
     this.#stateStack = options.stateStack;
+    this.#givenStyles = options.highlightStyles;
   }
 
   /**
@@ -80,12 +92,19 @@ export class Engine {
     const pathLength = this.#path.length;
     const states = this.#pushedStates;
     const reentered = pathLength > 0 && this.#path[pathLength - 1] === root;
+    const styles = this.#styles;
+    // The outermost traversal picks the sheet; nested ones (local techniques, §6.4) keep it.
+    if (pathLength === 0) {
+      const given = this.#givenStyles;
+      this.#styles = given ? () => given : root instanceof Scene ? () => root.highlightStyles : undefined;
+    }
     let completed = false;
     try {
       this.#visit(root, visitor, !reentered);
       completed = true;
     } finally {
       this.#unwind(mark);
+      this.#styles = styles;
       this.#path.length = pathLength;
       const leaked = this.#pushedStates - states;
       while (this.#pushedStates > states) this.popState();
@@ -252,6 +271,11 @@ export class Engine {
     if (attribute.multiplicity === 'poly' && list.some((a) => a.attribute === attribute)) return;
     list.push({ attribute, worldMatrix: this.#world });
     this.#undo.push({ kind: 'attribute', list });
+    // A logical highlight puts its style's physical attributes in effect right here (§5.3).
+    if (attribute instanceof Highlight) {
+      const sheet = this.#styles?.() ?? (this.#defaultStyles ??= HighlightStyles.defaults());
+      for (const physical of sheet.resolve(attribute)) this.#applyAttribute(physical);
+    }
   }
 
   #unwind(mark: number): void {

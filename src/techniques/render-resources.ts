@@ -4,6 +4,7 @@
  */
 import type { GLDevice } from '../gl/device.js';
 import { ProgramCache } from '../shaders/program-cache.js';
+import { EdgeGeometryCache } from './edge-geometry.js';
 import { EnvironmentMapCache } from './environment-map-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
@@ -28,6 +29,8 @@ export class RenderResources {
   /** Bump-mapped meshes that came without tangents, uploaded with generated ones. */
   readonly tangentMeshes: MeshBufferCache;
   readonly outlines: OutlineGeometryCache;
+  /** Edge instance buffers for TextureEdges and Halo; empty until a shape declares one. */
+  readonly edges: EdgeGeometryCache;
   readonly textures: TextureCache;
   readonly shadowMaps: ShadowMapCache;
   readonly shadowVolumes: ShadowVolumeCache;
@@ -41,6 +44,7 @@ export class RenderResources {
     this.meshes = new MeshBufferCache(device, this.clock);
     this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');
     this.outlines = new OutlineGeometryCache(device, this.clock);
+    this.edges = new EdgeGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);
     this.shadowMaps = new ShadowMapCache(device, this.clock);
     this.shadowVolumes = new ShadowVolumeCache(device, this.clock);
@@ -53,6 +57,7 @@ export class RenderResources {
     this.meshes.evictUnusedSince(since);
     this.tangentMeshes.evictUnusedSince(since);
     this.outlines.evictUnusedSince(since);
+    this.edges.evictUnusedSince(since);
     this.textures.evictUnusedSince(since);
     this.shadowMaps.evictUnusedSince(since);
     this.environmentMaps.evictUnusedSince(since);
@@ -73,6 +78,7 @@ export class RenderResources {
     this.meshes.dispose();
     this.tangentMeshes.dispose();
     this.outlines.dispose();
+    this.edges.dispose();
     this.textures.dispose();
     this.shadowMaps.dispose();
     this.shadowVolumes.dispose();

@@ -47,6 +47,8 @@ import { ShadowMapTechnique } from './shadow-map-technique.js';
 import { chooseShadowTechnique, type ShadowChoice } from './shadow-technique-choice.js';
 import { ShadowVolumeTechnique } from './shadow-volume-technique.js';
 import { SilhouetteTechnique } from './silhouette-technique.js';
+import { HaloTechnique } from './halo-technique.js';
+import { TextureEdgesTechnique } from './texture-edges-technique.js';
 import type { Shader } from './shader.js';
 import { ShaderScheduler } from './shader-scheduler.js';
 import { StandardShader } from './standard-shader.js';
@@ -176,6 +178,9 @@ interface DeclaredEffects {
   /** The EdgeEnhancement attributes in effect, and how many shape instances they cover. */
   edgeEnhancements: EdgeEnhancement[];
   edgeEnhancedShapes: number;
+  /** Shape instances under a Halo, and under TextureEdges (declared, or by a Highlight's style). */
+  haloShapes: number;
+  edgeShapes: number;
   /** The lights whose shadows are drawn, and those named by shadow attributes that are not (with why). */
   shadows: { lights: ShadowedLight[]; skipped: SkippedShadow[] };
   /** Facet shapes under a PlanarMirror, and shapes under one that cannot mirror (not planar). */
@@ -420,7 +425,10 @@ export class Renderer {
     if (declared.csgShapes > 0 && this.lastCSG && (stencilMirrors.length > 0 || textureMirrors.length > 0 || declared.reflectors.length > 0)) {
       techniques.push(new CSGReflectionTechnique(services));
     }
+    // The glow goes under the outline, the strokes over both.
+    if (declared.haloShapes > 0) techniques.push(new HaloTechnique(services, this.resources.outlines, this.resources.edges, declared.haloShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
+    if (declared.edgeShapes > 0) techniques.push(new TextureEdgesTechnique(services, this.resources.edges, declared.edgeShapes));
     for (const make of this.customTechniques) {
       const technique = make(services);
       if (technique) techniques.push(technique);
@@ -490,7 +498,7 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, haloShapes: 0, edgeShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
     const alternatives = new AlternativeDeclarations();
@@ -514,6 +522,8 @@ export class Renderer {
           declared.edgeEnhancedShapes++;
           if (!declared.edgeEnhancements.includes(shading)) declared.edgeEnhancements.push(shading);
         }
+        if (e.mono('halo')) declared.haloShapes++;
+        if (e.mono('texture-edges')) declared.edgeShapes++;
         shadows.collect(shape, e);
         if (csgMembership(shape, e)) {
           declared.csgShapes++;
@@ -566,6 +576,8 @@ export class Renderer {
     if (declared.alternatives.length === 0) omissions.push({ what: 'AlternativeTechnique', why: 'no shape is under an Alternative' });
     if (declared.highlightedShapes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
     if (declared.edgeEnhancedShapes === 0) omissions.push({ what: 'EdgeEnhancementTechnique', why: 'no shape is under an EdgeEnhancement' });
+    if (declared.haloShapes === 0) omissions.push({ what: 'HaloTechnique', why: 'no shape is under a Halo' });
+    if (declared.edgeShapes === 0) omissions.push({ what: 'TextureEdgesTechnique', why: 'no shape is under TextureEdges' });
     if (scene.effects.length === 0) omissions.push({ what: 'global effects', why: 'the scene declares none' });
     if (declared.shadows.lights.length === 0 && declared.shadows.skipped.length === 0) {
       omissions.push({ what: 'shadow techniques', why: 'no ShadowCasting or Shadowed in the scene' });
