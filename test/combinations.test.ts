@@ -29,6 +29,11 @@ import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { Bumpmap, ToonShading } from '../src/scene/surface-shading.js';
+import { EdgeEnhancement, GoochShading, HatchingShading } from '../src/scene/npr-shading.js';
+import { Halo } from '../src/scene/halo.js';
+import { TextureEdges } from '../src/scene/texture-edges.js';
+import { Alternative } from '../src/scene/alternative.js';
+import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
 import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/techniques/renderer.js';
@@ -51,12 +56,16 @@ interface Declaration {
   readonly head: Attribute[];
   alpha: number;
   readonly effects: GlobalEffect[];
+  /** The scene's transparency technique. */
+  transparency: 'sorted' | 'depth-peeling';
+  /** Build the subject as a CSG solid: the ball with a box carved out of it. */
+  csg: boolean;
 }
 
 /** One effect of the matrix: its row, what it declares, and how errors name it. */
 interface Effect {
   readonly name: string;
-  readonly category: 'PR surface' | 'NPR surface' | 'highlighting' | 'transparency' | 'shadows' | 'reflection' | 'post-processing';
+  readonly category: 'PR surface' | 'NPR surface' | 'highlighting' | 'transparency' | 'shadows' | 'reflection' | 'post-processing' | 'CSG';
   readonly declare: (d: Declaration) => void;
   /** Matches this effect in an error message or an explain() note. */
   readonly named: RegExp;
@@ -89,10 +98,17 @@ function shadowEffect(name: string, technique: ShadowTechniqueName, direction: [
 }
 
 const effects: Effect[] = [
-  { name: 'Bumpmap', category: 'PR surface', named: /Bumpmap/, declare: (d) => { d.subject.push(new Bumpmap({ normalMap: normalMap() })); } },
-  { name: 'ToonShading', category: 'NPR surface', named: /ToonShading|NPR/, declare: (d) => { d.subject.push(new ToonShading({ bands: 3 })); } },
-  { name: 'Silhouette', category: 'highlighting', named: /Silhouette/, declare: (d) => { d.subject.push(new Silhouette({ color: [0.1, 1, 0.2], width: 3 })); } },
+  { name: 'Bumpmap', category: 'PR surface', named: /Bumpmap/, declare: (d) => { d.subject.push(new Bumpmap({ name: 'bumps', normalMap: normalMap() })); } },
+  { name: 'ToonShading', category: 'NPR surface', named: /ToonShading|NPR/, declare: (d) => { d.subject.push(new ToonShading({ name: 'toon', bands: 3 })); } },
+  { name: 'GoochShading', category: 'NPR surface', named: /GoochShading|NPR/, declare: (d) => { d.subject.push(new GoochShading({ name: 'gooch' })); } },
+  { name: 'HatchingShading', category: 'NPR surface', named: /HatchingShading|NPR/, declare: (d) => { d.subject.push(new HatchingShading({ name: 'hatching', spacing: 4 })); } },
+  { name: 'EdgeEnhancement', category: 'NPR surface', named: /EdgeEnhancement/, declare: (d) => { d.subject.push(new EdgeEnhancement({ name: 'edges', width: 2 })); } },
+  { name: 'Silhouette', category: 'highlighting', named: /Silhouette/, declare: (d) => { d.subject.push(new Silhouette({ name: 'outline', color: [0.1, 1, 0.2], width: 3 })); } },
+  { name: 'Halo', category: 'highlighting', named: /Halo/, declare: (d) => { d.subject.push(new Halo({ name: 'glow', color: [1, 0.2, 0.9], width: 10, opacity: 0.8 })); } },
+  { name: 'TextureEdges', category: 'highlighting', named: /TextureEdges/, declare: (d) => { d.subject.push(new TextureEdges({ name: 'strokes', stroke: 'ink', color: [0.1, 0.1, 0.9], width: 3 })); } },
   { name: 'sorted transparency', category: 'transparency', named: /alpha|Transparency/, declare: (d) => { d.alpha = 0.5; } },
+  { name: 'depth peeling', category: 'transparency', named: /alpha|DepthPeeling|transparen/, declare: (d) => { d.alpha = 0.5; d.transparency = 'depth-peeling'; } },
+  { name: 'Alternative', category: 'transparency', named: /Alternative/, declare: (d) => { d.subject.push(new Alternative({ name: 'design', id: 'design', alpha: 0.5 })); } },
   shadowEffect('shadow map', 'shadow-map', [0.5, -1, -0.4]),
   shadowEffect('shadow volume', 'shadow-volume', [-0.5, -1, -0.3]),
   shadowEffect('soft shadow map', 'soft-shadow-map', [0.2, -1, 0.5]),
@@ -122,14 +138,24 @@ const effects: Effect[] = [
     },
   },
   { name: 'GreyscaleFilter', category: 'post-processing', named: /Greyscale/, declare: (d) => { d.effects.push(new GreyscaleFilter()); } },
+  { name: 'CSG', category: 'CSG', named: /CSG/, declare: (d) => { d.csg = true; } },
 ];
 
+/**
+ * Pairs that are one effect's techniques rather than two effects: the scene has one
+ * transparency technique, and an Alternative's alpha replaces the material's.
+ */
+const alternativesOfOneEffect = (a: Effect, b: Effect) => a.category === 'transparency' && b.category === 'transparency';
+
 function sceneOf(chosen: readonly Effect[]): Scene {
-  const d: Declaration = { subject: [], nodes: [], floor: [], head: [], alpha: 1, effects: [] };
+  const d: Declaration = { subject: [], nodes: [], floor: [], head: [], alpha: 1, effects: [], transparency: 'sorted', csg: false };
   for (const e of chosen) e.declare(d);
-  const subject = new Shape(sphere({ radius: 0.7, widthSegments: 32, heightSegments: 16 }), {
-    name: 'subject', attributes: [new Material({ diffuse: [0.9, 0.45, 0.15], specular: [0.3, 0.3, 0.3], shininess: 24, alpha: d.alpha })],
-  });
+  const material = () => new Material({ name: 'paint', diffuse: [0.9, 0.45, 0.15], specular: [0.3, 0.3, 0.3], shininess: 24, alpha: d.alpha });
+  const ball = new Shape(sphere({ radius: 0.7, widthSegments: 32, heightSegments: 16 }), { name: 'subject', attributes: [material()] });
+  const subject: SceneNode = d.csg
+    ? new CSGSubtraction(new CSGPrimitive([ball], { name: 'subject solid' }),
+      new CSGPrimitive([Transform.translate(0.45, 0.45, 0.45), new Shape(box({ size: 0.9 }), { name: 'carved', attributes: [material()] })]), { name: 'carved ball' })
+    : ball;
   return new Scene([
     ...d.head,
     new AmbientLight({ intensity: 0.15 }),
@@ -137,10 +163,11 @@ function sceneOf(chosen: readonly Effect[]): Scene {
     ...d.nodes,
     new Group([...d.floor, Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 10, height: 10 }), { name: 'floor', attributes: [new Material({ diffuse: [0.7, 0.7, 0.7] })] })]),
     new Group([Transform.translate(0, 0.9, 0), ...d.subject, subject]),
-  ], { background: [0.15, 0.2, 0.3, 1], effects: d.effects });
+  ], { background: [0.15, 0.2, 0.3, 1], effects: d.effects, transparency: { technique: d.transparency } });
 }
 
-type Outcome = { kind: 'renders'; marks: string[] } | { kind: 'refused'; message: string } | { kind: 'ignored'; which: Effect; why: string };
+type Outcome = { kind: 'renders'; marks: string[] } | { kind: 'refused'; message: string } | { kind: 'ignored'; which: Effect; why: string }
+  | { kind: 'wrong'; problem: string };
 
 const renderer = new Renderer(device);
 after(() => renderer.dispose());
@@ -169,18 +196,20 @@ function changed(a: Uint8Array, b: Uint8Array): number {
 const surfaces = ['PR surface', 'NPR surface'];
 const excuses: readonly { mark: string; why: string; note: RegExp; applies: (a: Effect, b: Effect) => boolean }[] = [
   { mark: 's', why: 'one surface shading per shape: the inner one draws', note: /one surface shading per shape/, applies: (a, b) => surfaces.includes(a.category) && surfaces.includes(b.category) },
+  { mark: 't', why: 'EdgeEnhancement draws no lines on transparent shapes', note: /draws no lines on \d+ transparent shape/, applies: (a, b) => [a.name, b.name].includes('EdgeEnhancement') && [a.category, b.category].includes('transparency') },
   { mark: 'n', why: 'NPR shading ignores shadows: the NPR shape takes none, its own shadow falls on the others', note: /NPR shading ignores shadows/, applies: (a, b) => [a.category, b.category].includes('NPR surface') && [a.category, b.category].includes('shadows') },
 ];
 
 const VISIBLE = 40;
 
-function measure(a: Effect, b: Effect): Outcome {
+function measure(a: Effect, b: Effect): Outcome | null {
+  if (alternativesOfOneEffect(a, b)) return null;
   let both: { pixels: Uint8Array; explain: string };
   try {
     both = render([a, b]);
   } catch (error) {
     const message = (error as Error).message;
-    assert.ok(a.named.test(message) && b.named.test(message), `${a.name} + ${b.name} refused without naming both: ${message}`);
+    if (!(a.named.test(message) && b.named.test(message))) return { kind: 'wrong', problem: `refused without naming both: ${message}` };
     // The renderer stays usable after a refusal.
     render([a]);
     return { kind: 'refused', message };
@@ -190,15 +219,17 @@ function measure(a: Effect, b: Effect): Outcome {
   const said = excuses.filter((x) => x.applies(a, b) && x.note.test(both.explain));
   for (const [effect, seen] of [[a, seenA], [b, seenB]] as const) {
     if (seen >= VISIBLE) continue;
-    assert.ok(said[0], `${a.name} + ${b.name}: ${effect.name} changes only ${seen} px and explain() does not say why:\n${both.explain}`);
+    if (!said[0]) return { kind: 'wrong', problem: `${effect.name} changes only ${seen} px and explain() does not say why` };
     return { kind: 'ignored', which: effect, why: said[0].why };
   }
   return { kind: 'renders', marks: said.map((x) => x.mark) };
 }
 
-function cell(o: Outcome): string {
+function cell(o: Outcome | null): string {
+  if (!o) return 'one of';
   if (o.kind === 'renders') return o.marks.length > 0 ? `+ (${o.marks.join(', ')})` : '+';
   if (o.kind === 'refused') return 'refused';
+  if (o.kind === 'wrong') return 'WRONG';
   return `${o.which.name} ignored`;
 }
 
@@ -210,6 +241,7 @@ test('every pair of effects on one subject renders, or is refused or ignored wit
   const rows: string[] = [];
   const notes: string[] = [];
   const marks = new Set<string>();
+  const failures: string[] = [];
   const header = `| | ${effects.map((e) => e.name).join(' | ')} |`;
   rows.push(header, `|---|${effects.map(() => '---').join('|')}|`);
   for (let i = 0; i < effects.length; i++) {
@@ -219,15 +251,19 @@ test('every pair of effects on one subject renders, or is refused or ignored wit
       if (j === i) { cells.push('·'); continue; }
       const o = measure(effects[i]!, effects[j]!);
       cells.push(cell(o));
+      if (!o) continue;
+      if (o.kind === 'wrong') failures.push(`${effects[i]!.name} + ${effects[j]!.name}: ${o.problem}`);
       if (o.kind === 'refused') notes.push(`- ${effects[i]!.name} + ${effects[j]!.name}: refused — "${o.message}"`);
       if (o.kind === 'renders') for (const m of o.marks) marks.add(m);
       if (o.kind === 'ignored') notes.push(`- ${effects[i]!.name} + ${effects[j]!.name}: ${o.which.name} makes no difference — ${o.why} (said in \`explain()\`)`);
     }
     rows.push(`| **${effects[i]!.name}** | ${cells.join(' | ')} |`);
   }
+  notes.push('- "one of": techniques of one effect on one subject (the scene has one transparency technique; an Alternative\'s alpha replaces the material\'s), not a combination of two effects');
   for (const x of excuses) if (marks.has(x.mark)) notes.push(`- (${x.mark}) both effects show; ${x.why} (said in \`explain()\`)`);
   const measured = [BEGIN, '', ...rows, '', ...notes, '', END].join('\n');
   console.log(measured);
+  assert.deepEqual(failures, [], 'pairs where an effect is lost silently or refused without naming both');
   const doc = readFileSync(docPath, 'utf8');
   const start = doc.indexOf(BEGIN), end = doc.indexOf(END);
   assert.ok(start >= 0 && end > start, `docs/combinations.md lacks the markers ${BEGIN} … ${END}`);

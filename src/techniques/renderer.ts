@@ -167,8 +167,9 @@ interface DeclaredEffects {
   /** The Alternatives by id (§3.3.3), in the order met. */
   alternatives: AlternativeGroup[];
   highlightedShapes: number;
-  /** Shape instances that are part of CSG solids (trees or partial products). */
+  /** Shape instances that are part of CSG solids (trees or partial products), and one solid's name. */
   csgShapes: number;
+  csgSolid?: string;
   /** Shape instances under a Bumpmap. */
   bumpedShapes: number;
   /** Shape instances under more than one surface shading: the innermost draws them (§3.8.1). */
@@ -178,6 +179,8 @@ interface DeclaredEffects {
   /** The EdgeEnhancement attributes in effect, and how many shape instances they cover. */
   edgeEnhancements: EdgeEnhancement[];
   edgeEnhancedShapes: number;
+  /** Of those, the transparent ones, which get no lines: the lines belong to the opaque image. */
+  edgeEnhancedGlass: number;
   /** Shape instances under a Halo, and under TextureEdges (declared, or by a Highlight's style). */
   haloShapes: number;
   edgeShapes: number;
@@ -498,7 +501,7 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, haloShapes: 0, edgeShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, edgeEnhancedGlass: 0, haloShapes: 0, edgeShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
     const alternatives = new AlternativeDeclarations();
@@ -520,13 +523,16 @@ export class Renderer {
         if (npr) declared.nprShapes.set(npr, (declared.nprShapes.get(npr) ?? 0) + 1);
         if (shading instanceof EdgeEnhancement) {
           declared.edgeEnhancedShapes++;
+          if ((material && material.alpha < 1) && !(alternative instanceof Alternative)) declared.edgeEnhancedGlass++;
           if (!declared.edgeEnhancements.includes(shading)) declared.edgeEnhancements.push(shading);
         }
         if (e.mono('halo')) declared.haloShapes++;
         if (e.mono('texture-edges')) declared.edgeShapes++;
         shadows.collect(shape, e);
-        if (csgMembership(shape, e)) {
+        const membership = csgMembership(shape, e);
+        if (membership) {
           declared.csgShapes++;
+          declared.csgSolid ??= membership.form === 'tree' ? membership.root.label() : membership.product.attribute.label();
           refuseWithCSG(shape, e);
         }
         const shadings = e.monoStack('surface-shader');
@@ -550,6 +556,10 @@ export class Renderer {
     });
     if (!shadows.empty) declared.shadows = shadows.resolve(inspection);
     declared.alternatives = alternatives.list;
+    if (declared.csgSolid && declared.edgeEnhancements.length > 0) {
+      // Its normal-and-depth pass draws every opaque shape as itself, which a CSG solid is not.
+      throw new PassPlanningError(`${declared.edgeEnhancements[0]!.label()} and the CSG solid ${declared.csgSolid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`);
+    }
     return { declared, inspection };
   }
 
@@ -594,6 +604,9 @@ export class Renderer {
       const { solids, products, pruned, algorithms } = this.lastCSG.lastSummary;
       const ran = [...algorithms].map(([name, n]) => `${name} ×${n}`).join(', ') || 'none';
       header.push(`note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`);
+    }
+    if (declared.edgeEnhancedGlass > 0) {
+      header.push(`note: EdgeEnhancement draws no lines on ${declared.edgeEnhancedGlass} transparent shape instance${declared.edgeEnhancedGlass === 1 ? '' : 's'}: its lines belong to the opaque image, which transparency blends over`);
     }
     const { count: overridden, example } = declared.overriddenShadings;
     if (example) {
