@@ -15,6 +15,7 @@ import { box, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { AmbientLight, DirectionalLight, PointLight, SpotLight } from '../src/scene/light.js';
 import { Material } from '../src/scene/material.js';
+import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import { Mesh } from '../src/scene/mesh.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
@@ -349,6 +350,44 @@ function nonManifold(): Measurement {
   };
 }
 
+/**
+ * A wall mirror seen ever more edge-on (§3.4.1): the reflected camera's oblique near
+ * plane lies in the mirror, so a Mirrored box *behind* the mirror must never show,
+ * while the box in front keeps its reflection — stencil and texture mirrors.
+ */
+function grazingMirror(): Measurement {
+  const lines: string[] = [];
+  let pass = true;
+  const hidden = [0.9, 0.1, 0.9] as const, front = [0.1, 0.9, 0.2] as const;
+  const count = (image: Image, c: readonly [number, number, number]) => {
+    let n = 0;
+    // Material colours are sRGB: the frame encodes them back to these bytes.
+    const want = c.map((v) => Math.round(v * 255));
+    for (let p = 0; p < image.width * image.height; p++) {
+      if (Math.abs(image.data[4 * p]! - want[0]!) + Math.abs(image.data[4 * p + 1]! - want[1]!) + Math.abs(image.data[4 * p + 2]! - want[2]!) < 30) n++;
+    }
+    return n;
+  };
+  for (const technique of ['stencil', 'texture'] as const) {
+    for (const degrees of [80, 85, 88, 89, 89.5]) {
+      const mirror = new PlanarMirror({ brightness: 1, technique });
+      const scene = new Scene([
+        new Mirrored({ mirror }),
+        new Group([Transform.translate(-1.5, 1, 1.2), new Shape(box({ size: 0.8 }), { material: unlit(front) })]),
+        new Group([Transform.translate(0, 1, -1.5), new Shape(box({ size: 1.2 }), { material: unlit(hidden) })]),
+        new Group([Transform.translate(0, 1, 0), mirror, new Shape(plane({ width: 24, height: 8 }), { material: unlit([0.05, 0.05, 0.05]) })]),
+      ], { background: [0, 0, 0, 1] });
+      const a = (degrees * Math.PI) / 180;
+      const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.05, far: 60, position: [6 * Math.sin(a), 1.2, 6 * Math.cos(a)], target: [-1, 1, 0] });
+      const image = render(scene, camera);
+      const leaked = count(image, hidden), reflected = count(image, front);
+      lines.push(`${technique} mirror at ${degrees}° from its normal: hidden box ${leaked} px, front box and its reflection ${reflected} px`);
+      if (leaked > 0 || reflected === 0) pass = false;
+    }
+  }
+  return { figure: pass ? 'no leak at any angle' : 'a leak or a lost reflection', pass, table: lines };
+}
+
 const cases: readonly ExtremeCase[] = [
   {
     name: 'near/far ratios from 1e3 to 1e9', scene: 'two parallel planes 0.05 and 0.001 apart at ~100 units, tilted 70°, far plane drawn first',
@@ -385,6 +424,11 @@ const cases: readonly ExtremeCase[] = [
   {
     name: 'NaN and Infinity in inputs', scene: 'a lit sphere; bad values in transforms, vertices, camera, lights, material; float32 overflow',
     measures: 'error message per input; image after the rejection', threshold: 'message names node and property; next render bit-identical', run: rejections,
+  },
+  {
+    name: 'mirror at grazing angles', scene: 'a wall mirror seen 80°–89.5° from its normal; a Mirrored box in front of it and one behind it',
+    measures: 'pixels of the box behind the mirror (the oblique near plane must cut it away), per technique and angle', threshold: '0 at every angle, the front box still seen',
+    run: grazingMirror,
   },
   {
     name: 'non-manifold mesh', scene: 'three triangles on one edge; a box; a plane', measures: 'topology()', threshold: 'book non-manifold, box closed, plane open',
