@@ -9,6 +9,7 @@ export { inspect, type Inspection } from './techniques/inspection.js';
 export { Renderer, type RenderOptions, type RenderStats, type RendererOptions, type ShaderFactory, type TechniqueFactory } from './techniques/renderer.js';
 export type { FrameServices } from './techniques/frame-services.js';
 export type { PassView, ColorOutput } from './techniques/pass-view.js';
+export { OffsetCamera, type CameraOffset } from './techniques/offset-camera.js';
 export { StandardShader } from './techniques/standard-shader.js';
 export { Shader } from './techniques/shader.js';
 export type { ShadingOptions } from './techniques/shading-options.js';

@@ -150,8 +150,8 @@ test('constructors refuse unknown options with a hint instead of silently using 
 });
 
 test('an unknown global effect names its path and the known types', () => {
-  assert.throws(() => loadScene({ effects: [{ type: 'blur' }] }),
-    (e: Error) => e instanceof SceneFileError && e.message === 'scene.effects[0].type: unknown global effect "blur"; known types: greyscale, sepia');
+  assert.throws(() => loadScene({ effects: [{ type: 'bokeh' }] }),
+    (e: Error) => e instanceof SceneFileError && e.message === 'scene.effects[0].type: unknown global effect "bokeh"; known types: greyscale, sepia, depth-of-field, supersampling, stereo, motion-blur, blur, sharpen, depth-edges, tone-mapping');
 });
 
 test('shadow roles name their light by id; the light keeps its shadow settings through save and load', () => {

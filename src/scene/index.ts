@@ -34,6 +34,15 @@ export { loadScene, saveScene, type JsonObject, type JsonValue, type LoadedScene
 export * from './builder.js';
 export { Silhouette, type SilhouetteOptions } from './silhouette.js';
 export { ColorFilter, GlobalEffect, GreyscaleFilter, SepiaFilter, type ColorFilterOptions } from './global-effects.js';
+export {
+  AccumulationEffect, DepthOfField, MAX_SAMPLES, MotionBlur, Stereo, Supersampling,
+  type AccumulationOptions, type DepthOfFieldMode, type DepthOfFieldOptions, type MotionBlurOptions, type PoseAtTime,
+  type StereoMode, type StereoOptions, type SupersamplingOptions,
+} from './accumulation-effects.js';
+export {
+  BlurFilter, DepthEdgesFilter, SharpenFilter, ToneMapping,
+  type BlurFilterOptions, type DepthEdgesFilterOptions, type SharpenFilterOptions, type ToneMappingOperator, type ToneMappingOptions,
+} from './image-filters.js';
 export { Bumpmap, SurfaceShading, ToonShading, type BumpmapOptions, type ToonShadingOptions } from './surface-shading.js';
 export { ShadowCasting, Shadowed, ShadowRole, type ShadowRoleOptions } from './shadow.js';
 export { defaultShadowSettings, shadowFilterTaps, shadowTechniqueNames, type ShadowSettings, type ShadowTechniqueName } from './shadow-settings.js';

@@ -11,7 +11,8 @@ import { Camera, OrthographicCamera, PerspectiveCamera } from './camera.js';
 import { GeometryError, InvalidValueError, SceneError, SceneFileError } from './errors.js';
 import { Facet } from './facet.js';
 import { box, cone, cylinder, plane, sphere, torus } from './generators.js';
-import { ColorFilter, GreyscaleFilter, SepiaFilter, type GlobalEffect } from './global-effects.js';
+import type { GlobalEffect } from './global-effects.js';
+import { effectFileTypes } from './global-effect-file-types.js';
 import { Group } from './group.js';
 import { AmbientLight, DirectionalLight, Light, PlacedLight, PointLight, SpotLight } from './light.js';
 import { Material } from './material.js';
@@ -47,7 +48,7 @@ const NODE_TYPES = [
   'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'toon-shading', 'bumpmap',
   'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'use',
 ] as const;
-const EFFECT_TYPES = ['greyscale', 'sepia'] as const;
+const EFFECT_TYPES = Object.keys(effectFileTypes);
 const GEOMETRY_TYPES = ['box', 'sphere', 'cylinder', 'cone', 'torus', 'plane', 'mesh'] as const;
 const CAMERA_TYPES = ['perspective', 'orthographic'] as const;
 
@@ -72,8 +73,6 @@ const KEYS: Record<string, readonly string[]> = {
   'silhouette': [...NODE_KEYS, 'color', 'width'],
   'toon-shading': [...NODE_KEYS, 'bands'],
   'bumpmap': [...NODE_KEYS, 'normalMap', 'strength'],
-  'greyscale': ['type', 'name', 'amount'],
-  'sepia': ['type', 'name', 'amount'],
   'use': ['type', 'ref'],
   'box': ['type', 'name', 'size', 'width', 'height', 'depth'],
   'sphere': ['type', 'name', 'radius', 'widthSegments', 'heightSegments'],
@@ -166,12 +165,12 @@ class SceneLoader {
   #effect(json: unknown, path: string): GlobalEffect {
     const f = object(json, path);
     const type = f.type;
-    if (typeof type !== 'string' || !(EFFECT_TYPES as readonly string[]).includes(type)) {
+    const fileType = typeof type === 'string' ? effectFileTypes[type] : undefined;
+    if (!fileType) {
       throw new SceneFileError(`${path}.type`, `${type === undefined ? 'missing' : `unknown global effect ${describe(type)}`}; known types: ${EFFECT_TYPES.join(', ')}`);
     }
-    checkKeys(f, path, KEYS[type]!);
-    const options = { name: as<string>(f.name), amount: as<number>(f.amount) };
-    return construct(path, () => (type === 'greyscale' ? new GreyscaleFilter(options) : new SepiaFilter(options)));
+    checkKeys(f, path, ['type', 'name', ...fileType.keys]);
+    return construct(path, () => fileType.make(f));
   }
 
   /** Finds every `id` first, so `use` and `beacon` may refer forwards. */
@@ -525,11 +524,9 @@ function typeName(node: SceneNode): string {
 }
 
 function saveEffect(effect: GlobalEffect): JsonObject {
-  const json: JsonObject = { type: effect instanceof GreyscaleFilter ? 'greyscale' : effect instanceof SepiaFilter ? 'sepia' : '' };
-  if (!json.type) throw new SceneError(`cannot save ${effect.label()}: the scene file has no type for ${effect.kind}`);
-  if (effect.name) json.name = effect.name;
-  if (effect instanceof ColorFilter) json.amount = effect.amount;
-  return json;
+  const entry = Object.entries(effectFileTypes).find(([, t]) => t.is(effect));
+  if (!entry) throw new SceneError(`cannot save ${effect.label()}: the scene file has no type for ${effect.kind}`);
+  return { type: entry[0], ...(effect.name ? { name: effect.name } : {}), ...entry[1].save(effect) };
 }
 
 function saveGeometry(mesh: Mesh): JsonObject {

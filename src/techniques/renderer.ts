@@ -37,7 +37,7 @@ import { fitsFloat32, largestMagnitude } from './float32-range.js';
 import type { FrameServices } from './frame-services.js';
 import { inspect, type Inspection } from './inspection.js';
 import { MainTechnique } from './main-technique.js';
-import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport } from './multi-scene-renderer.js';
+import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport, type SceneEvaluation } from './multi-scene-renderer.js';
 import { colorModeOrder, type PassResource } from './pass-declaration.js';
 import { passView, premultipliedColor, type ColorOutput, type PassView } from './pass-view.js';
 import { RenderResources } from './render-resources.js';
@@ -148,6 +148,12 @@ export interface RenderStats {
   renderTargets: number;
   /** GPU bytes held by the device's live buffers, textures and renderbuffers. */
   gpuBytes: number;
+  /** Times the scene was evaluated (sub-frames of depth of field, stereo eyes, …; 1 without global effects). */
+  sceneEvaluations: number;
+  /** Sub-frames in the image of the outermost accumulating effect (progressive ones grow over frames); 0 without one. */
+  accumulatedSamples: number;
+  /** Shadow maps and environment cubes rendered during the frame (cached ones are not rendered again). */
+  dynamicTextureRenders: number;
 }
 
 /** What the pre-inspection found the scene to declare. */
@@ -184,6 +190,7 @@ export class Renderer {
   /** Figures of the last frame. */
   readonly stats: RenderStats = {
     passes: 0, globalPasses: 0, drawCalls: 0, triangles: 0, stateChanges: 0, programs: 0, textures: 0, renderTargets: 0, gpuBytes: 0,
+    sceneEvaluations: 0, accumulatedSamples: 0, dynamicTextureRenders: 0,
   };
 
   /** A renderer for `device`; it makes its GPU objects on first use and after a context restore. */
@@ -227,7 +234,11 @@ export class Renderer {
     if (device.lost) return;
     const convention = this.depthConvention;
     const target = options.target ?? null;
-    const { declared, inspection } = this.inspectScene(scene);
+    let { declared, inspection } = this.inspectScene(scene);
+    // Motion blur poses the scene between sub-frames: each pose is inspected anew.
+    let inspected = scene.deepVersion();
+    const dynamicRendersBefore = this.resources.shadowMaps.renders + this.resources.environmentMaps.renders;
+    let sceneEvaluations = 0;
     this.pool.trim();
     this.resources.counters.drawCalls = 0;
     this.resources.counters.triangles = 0;
@@ -236,14 +247,19 @@ export class Renderer {
     let report: FrameReport | undefined;
     let shadowChoices: readonly { shadow: ShadowedLight; choice: ShadowChoice }[] = [];
     let outputNote = '';
-    const renderScene = (into: RenderTarget | null, output: ColorOutput) => {
+    const renderScene = (into: RenderTarget | null, output: ColorOutput, viewCamera: Camera = camera) => {
+      if (scene.deepVersion() !== inspected) {
+        ({ declared, inspection } = this.inspectScene(scene));
+        inspected = scene.deepVersion();
+      }
+      sceneEvaluations++;
       const width = into ? into.width : device.width;
       const height = into ? into.height : device.height;
       // The stencil the passes can use is the bound target's, which may have none.
       const stencilBits = into ? (into.depthFormat && hasStencil(into.depthFormat) ? 8 : 0) : device.capabilities.stencilBits;
-      const shadows = declared.shadows.lights.map((shadow) => ({ shadow, choice: chooseShadowTechnique(shadow, camera, stencilBits, [...declared.mirrors, ...declared.reflectors]) }));
+      const shadows = declared.shadows.lights.map((shadow) => ({ shadow, choice: chooseShadowTechnique(shadow, viewCamera, stencilBits, [...declared.mirrors, ...declared.reflectors]) }));
       shadowChoices = shadows;
-      const view = passView(camera, convention, width, height, output, shadows.some((s) => s.choice.technique === 'shadow-volume'));
+      const view = passView(viewCamera, convention, width, height, output, shadows.some((s) => s.choice.technique === 'shadow-volume'));
       const shaders = new ShaderScheduler(this.shader, (attribute) => this.makeShader(attribute));
       const services: FrameServices = {
         resources: this.resources, view,
@@ -287,6 +303,10 @@ export class Renderer {
     };
 
     let globalPasses: GlobalPassReport[] = [];
+    const evaluation: SceneEvaluation = {
+      depthFormat: convention.depthFormat, convention, camera, stamp: () => scene.deepVersion(),
+      renderScene: (into, view) => renderScene(into, 'linear', view),
+    };
     // Light passes add radiance, which is only right in linear light: not into sRGB values.
     const lightPasses = declared.shadows.lights.length > 0;
     if (target) {
@@ -298,10 +318,10 @@ export class Renderer {
         // A target that stores linear light gets it directly; a plain rgba8 one gets sRGB.
         const output: ColorOutput = format === 'rgba8' ? 'srgb' : 'linear';
         if (scene.effects.length === 0) renderScene(target, output);
-        else globalPasses = this.multiScene.evaluate(scene.effects, { kind: 'target', target }, convention.depthFormat, (into) => renderScene(into, 'linear'));
+        else globalPasses = this.multiScene.evaluate(scene.effects, { kind: 'target', target }, evaluation);
         outputNote = `draws into the target "${target.label}" (${format}, ${output === 'linear' ? 'linear light' : 'sRGB values'})`;
       } else {
-        globalPasses = this.multiScene.evaluate(scene.effects, { kind: 'target', target }, convention.depthFormat, (into) => renderScene(into, 'linear'));
+        globalPasses = this.multiScene.evaluate(scene.effects, { kind: 'target', target }, evaluation);
         outputNote = `draws into an sRGB frame target, then into "${target.label}"`;
       }
     } else if (this.canvasMultisampled() && scene.effects.length === 0 && !lightPasses) {
@@ -311,14 +331,18 @@ export class Renderer {
       outputNote = 'draws into the multisampled canvas directly (its 24-bit depth; blending in sRGB values)';
     } else {
       const output: ChainOutput = { kind: 'canvas' };
-      globalPasses = this.multiScene.evaluate(scene.effects, output, convention.depthFormat, (into) => renderScene(into, 'linear'));
+      globalPasses = this.multiScene.evaluate(scene.effects, output, evaluation);
       outputNote = `draws into an sRGB frame target (${convention.depthFormat} depth), then copies it to the canvas`;
       if (lightPasses && this.canvasMultisampled()) outputNote += ' (single-sampled: shadowed lights add light passes, which need linear blending)';
     }
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
     this.resources.endFrame();
-    this.finishStats(report!, globalPasses.length);
-    const frame = report!;
+    // A finished progressive accumulation shows its image without evaluating the scene.
+    const frame: FrameReport = report ?? { passes: [], stencil: new Map() };
+    this.finishStats(frame, globalPasses.length);
+    this.stats.sceneEvaluations = sceneEvaluations;
+    this.stats.accumulatedSamples = this.multiScene.accumulatedSamples;
+    this.stats.dynamicTextureRenders = this.resources.shadowMaps.renders + this.resources.environmentMaps.renders - dynamicRendersBefore;
     let text: string | undefined;
     const shadowLines = shadowChoices.some((c) => c.choice.technique === 'shadow-volume') && !camera.orthographic
       ? ['projection: no far plane (shadow volumes reach infinity)'] : [];
@@ -330,6 +354,7 @@ export class Renderer {
   dispose(): void {
     this.resources.dispose();
     this.pool.dispose();
+    this.multiScene.dispose();
   }
 
   // A context's canvas keeps its sample count; asking GL every frame would stall a browser.

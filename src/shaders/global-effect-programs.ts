@@ -1,0 +1,217 @@
+/**
+ * Full-screen programs of the global effects (§3.5, §3.6): the running mean of the
+ * accumulating effects, copies into part of a target (side-by-side stereo), the
+ * anaglyph, and the post filters. Every image holds linear colour premultiplied by
+ * alpha; every program reads texels with texelFetch (float targets need no filtering).
+ */
+import { fullscreenTriangleChunk } from './chunks/fullscreen-triangle.js';
+import { composeProgram, type ComposedProgram } from './composer.js';
+
+/** The global-effect programs by name. */
+export type GlobalEffectProgram = 'accumulate' | 'copy' | 'anaglyph' | 'blur' | 'sharpen' | 'depth-edges' | 'tone-map-aces' | 'tone-map-reinhard' | 'depth-of-field';
+
+/** Most taps of the image-based depth of field. */
+export const DOF_TAPS = 48;
+
+const fetchClamped = /* glsl */ `
+vec4 fetchClamped(sampler2D image, ivec2 p) {
+  return texelFetch(image, clamp(p, ivec2(0), textureSize(image, 0) - 1), 0);
+}
+`;
+
+// Distance from the eye of a stored depth under a reversed convention (near -> 1, far -> 0):
+// v = n(f - d) / (d(f - n)) for perspective, (f - d) / (f - n) for parallel projections.
+const depthDistance = /* glsl */ `
+uniform sampler2D uDepth;
+uniform vec2 uClip;
+uniform bool uOrthographic;
+uniform bool uReversed;
+
+float distanceAt(ivec2 p) {
+  float v = texelFetch(uDepth, clamp(p, ivec2(0), textureSize(uDepth, 0) - 1), 0).r;
+  if (!uReversed) v = 1.0 - v;
+  float n = uClip.x, f = uClip.y;
+  return uOrthographic ? f - v * (f - n) : n * f / (n + v * (f - n));
+}
+`;
+
+const sources: Record<GlobalEffectProgram, string> = {
+  'accumulate': /* glsl */ `
+uniform sampler2D uMean;
+uniform sampler2D uSample;
+uniform float uWeight;
+uniform bool uFirst;
+out vec4 fragColor;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec4 s = texelFetch(uSample, p, 0);
+  // A running mean: exact for equal samples, and the first one is taken as it is.
+  fragColor = uFirst ? s : texelFetch(uMean, p, 0) + (s - texelFetch(uMean, p, 0)) * uWeight;
+}
+`,
+  'copy': /* glsl */ `
+uniform sampler2D uSource;
+uniform ivec2 uOffset;
+out vec4 fragColor;
+void main() {
+  fragColor = texelFetch(uSource, ivec2(gl_FragCoord.xy) - uOffset, 0);
+}
+`,
+  'anaglyph': /* glsl */ `
+uniform sampler2D uLeft;
+uniform sampler2D uRight;
+out vec4 fragColor;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec4 l = texelFetch(uLeft, p, 0), r = texelFetch(uRight, p, 0);
+  // Colour anaglyph for red/cyan glasses: red from the left eye, green and blue from the right.
+  fragColor = vec4(l.r, r.g, r.b, max(l.a, r.a));
+}
+`,
+  'blur': /* glsl */ `
+uniform sampler2D uSource;
+uniform ivec2 uDirection;
+uniform int uRadius;
+uniform float uSigma;
+out vec4 fragColor;
+${fetchClamped}
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec4 sum = vec4(0.0);
+  float total = 0.0;
+  for (int i = -32; i <= 32; i++) {
+    if (i < -uRadius || i > uRadius) continue;
+    float w = exp(-float(i * i) / (2.0 * uSigma * uSigma));
+    sum += w * fetchClamped(uSource, p + i * uDirection);
+    total += w;
+  }
+  fragColor = sum / total;
+}
+`,
+  'sharpen': /* glsl */ `
+uniform sampler2D uSource;
+uniform float uAmount;
+out vec4 fragColor;
+${fetchClamped}
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec4 c = fetchClamped(uSource, p);
+  vec4 b = 4.0 * c;
+  b += 2.0 * (fetchClamped(uSource, p + ivec2(1, 0)) + fetchClamped(uSource, p - ivec2(1, 0)) + fetchClamped(uSource, p + ivec2(0, 1)) + fetchClamped(uSource, p - ivec2(0, 1)));
+  b += fetchClamped(uSource, p + ivec2(1, 1)) + fetchClamped(uSource, p - ivec2(1, 1)) + fetchClamped(uSource, p + ivec2(1, -1)) + fetchClamped(uSource, p - ivec2(1, -1));
+  b /= 16.0;
+  vec4 s = c + uAmount * (c - b);
+  fragColor = vec4(max(s.rgb, vec3(0.0)), c.a);
+}
+`,
+  'depth-edges': /* glsl */ `
+uniform sampler2D uSource;
+uniform vec4 uEdgeColor;
+uniform float uThreshold;
+out vec4 fragColor;
+${depthDistance}
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  float d = distanceAt(p);
+  // Only the nearer side of a jump is marked, so an edge is one pixel wide.
+  float jump = 0.0;
+  for (int i = 0; i < 4; i++) {
+    ivec2 o = i == 0 ? ivec2(1, 0) : i == 1 ? ivec2(-1, 0) : i == 2 ? ivec2(0, 1) : ivec2(0, -1);
+    jump = max(jump, (distanceAt(p + o) - d) / d);
+  }
+  vec4 c = texelFetch(uSource, p, 0);
+  float edge = jump > uThreshold ? 1.0 : 0.0;
+  fragColor = mix(c, uEdgeColor, edge * uEdgeColor.a);
+}
+`,
+  'tone-map-aces': /* glsl */ `
+uniform sampler2D uSource;
+uniform float uExposure;
+out vec4 fragColor;
+void main() {
+  vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
+  vec3 x = c.a > 0.0 ? c.rgb / c.a * uExposure : vec3(0.0);
+  // Narkowicz's fit of the ACES reference rendering transform.
+  vec3 y = clamp(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
+  fragColor = vec4(y * c.a, c.a);
+}
+`,
+  'tone-map-reinhard': /* glsl */ `
+uniform sampler2D uSource;
+uniform float uExposure;
+out vec4 fragColor;
+void main() {
+  vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
+  vec3 x = c.a > 0.0 ? c.rgb / c.a * uExposure : vec3(0.0);
+  fragColor = vec4(x / (1.0 + x) * c.a, c.a);
+}
+`,
+  'depth-of-field': /* glsl */ `
+uniform sampler2D uSource;
+uniform float uFocus;
+uniform float uLensRadius;
+uniform float uPixelScale;
+uniform float uMaxRadius;
+uniform vec2 uTaps[${DOF_TAPS}];
+out vec4 fragColor;
+${depthDistance}
+// Radius in pixels of the circle of confusion of a point at distance d: the shift a lens
+// offset e gives it is e * |1/F - 1/d| (perspective) or e * |d/F - 1| (parallel) in view
+// units on the focus plane, scaled to pixels.
+float coc(float d) {
+  float k = uOrthographic ? abs(d / uFocus - 1.0) : abs(1.0 / uFocus - 1.0 / d);
+  return min(uLensRadius * k * uPixelScale, uMaxRadius);
+}
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  ivec2 last = textureSize(uSource, 0) - 1;
+  float d = distanceAt(p);
+  float r = coc(d);
+  // The pixel's own blur: samples within its circle that are not nearer than it, so a
+  // sharp foreground does not bleed over the blurred background behind it.
+  vec4 own = texelFetch(uSource, p, 0);
+  float ownWeight = 1.0;
+  if (r >= 0.5) {
+    for (int i = 0; i < ${DOF_TAPS}; i++) {
+      ivec2 q = clamp(p + ivec2(round(uTaps[i] * r)), ivec2(0), last);
+      if (distanceAt(q) < d * 0.999) continue;
+      own += texelFetch(uSource, q, 0);
+      ownWeight += 1.0;
+    }
+  }
+  own /= ownWeight;
+  // A blurred foreground spreads over what is behind it: nearer samples whose circle of
+  // confusion reaches this pixel, each covering its tap's share of the search disc
+  // spread over its own circle (coverage = tap area / circle area).
+  vec4 front = vec4(0.0);
+  float coverage = 0.0;
+  float tapArea = uMaxRadius * uMaxRadius / float(${DOF_TAPS});
+  for (int i = 0; i < ${DOF_TAPS}; i++) {
+    vec2 o = uTaps[i] * uMaxRadius;
+    ivec2 q = clamp(p + ivec2(round(o)), ivec2(0), last);
+    float ds = distanceAt(q);
+    if (ds >= d * 0.999) continue;
+    float cs = coc(ds);
+    if (cs < length(o)) continue;
+    float w = tapArea / max(cs * cs, tapArea);
+    front += w * texelFetch(uSource, q, 0);
+    coverage += w;
+  }
+  fragColor = coverage > 0.0 ? mix(own, front / coverage, min(coverage, 1.0)) : own;
+}
+`,
+};
+
+/** The cache key of a global-effect program. */
+export function globalEffectProgramKey(name: GlobalEffectProgram): string {
+  return `global:${name}`;
+}
+
+/** Composes one global-effect program. */
+export function composeGlobalEffectProgram(name: GlobalEffectProgram): ComposedProgram {
+  return composeProgram(
+    globalEffectProgramKey(name),
+    { chunks: [{ name: 'fullscreen-triangle', source: fullscreenTriangleChunk }] },
+    { chunks: [{ name: name, source: sources[name] }] },
+  );
+}
