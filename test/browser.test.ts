@@ -283,6 +283,37 @@ describe('effect demos in Chromium', () => {
   }
 });
 
+describe('the depth-of-field demo in Chromium', () => {
+  test('the focus series refines while still, restarts when the focus moves, and switches to the depth-buffer blur', { timeout: 90_000 }, async () => {
+    const { page, problems } = await open('/depth-of-field/', { width: 640, height: 480 });
+    await waitForFrames(page, 4);
+    const samples = () => page.evaluate(() => window.effectgraphDemo!.renderer.stats.accumulatedSamples);
+    const first = await samples();
+    await waitForFrames(page, 4);
+    const later = await samples();
+    const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
+    console.log(`depth-of-field: ${first} then ${later} accumulated samples`);
+    assert.match(explain, /accumulate:DepthOfField by DepthOfField "lens": reads what is before it 2 times/);
+    assert.ok(later > first, 'a still view keeps refining');
+    const shot = await canvasScreenshot(page);
+    writePng(join(outputDir, 'demo-depth-of-field.png'), { width: shot.width, height: shot.height, data: flipRows(shot.data, shot.width, shot.height) });
+    await page.evaluate(() => {
+      const focus = document.getElementById('focus') as HTMLInputElement;
+      focus.value = '12';
+      focus.dispatchEvent(new Event('input'));
+    });
+    await waitForFrames(page, 1);
+    const restarted = await samples();
+    console.log(`depth-of-field: ${restarted} samples right after the focus moved`);
+    assert.ok(restarted <= 4, 'moving the focus restarts the accumulation');
+    await page.click('input[name="mode"][value="image"]');
+    await waitForFrames(page, 2);
+    assert.match(await page.$eval('#explain', (e) => e.textContent ?? ''), /filter:DepthOfField by DepthOfField "lens": reads the image before it and the scene's depth/);
+    assertNoProblems(problems);
+    await page.close();
+  });
+});
+
 describe('the shadows demo in Chromium', () => {
   const viewport = { width: 640, height: 480 };
   const bare = '.bare .overlay, .bare .controls, .bare pre.explain { visibility: hidden; }';

@@ -49,7 +49,7 @@ export function runEffectDemo(demo: EffectDemo): void {
       const s = renderer.stats;
       info.textContent = device.lost
         ? 'context lost — waiting for restore'
-        : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws`;
+        : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws${s.accumulatedSamples > 0 ? ` · ${s.accumulatedSamples} samples` : ''}`;
     },
   });
   window.effectgraphDemo = { device, renderer, scene: demo.scene, camera, orbit, get frames() { return loop.frames; } };
