@@ -8,7 +8,9 @@
  * the CSG benchmark (bench/csg-bench.ts) and writes bench/results/csg.{json,md}, csg-scaling.svg;
  * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
  * bench/results/shadows.{json,md}; --mirrors runs only the mirror benchmark (bench/mirror-bench.ts) and
- * writes bench/results/mirrors.{json,md}.
+ * writes bench/results/mirrors.{json,md}; --global runs only the global-effect benchmark
+ * (bench/global-bench.ts: depth of field and supersampling, error against time) and writes
+ * bench/results/global.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -21,6 +23,7 @@ import type { BenchBackend } from './backend.js';
 import { openChromiumBackend } from './chromium-backend.js';
 import { writeCsgBench } from './csg-bench.js';
 import { writeMirrorBench } from './mirror-bench.js';
+import { writeGlobalBench } from './global-bench.js';
 import { summarize } from './frame-timer.js';
 import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQuality } from './knobs.js';
 import { openNodeBackend } from './node-backend.js';
@@ -41,6 +44,7 @@ const { values: flags } = parseArgs({
     csg: { type: 'boolean', default: false },
     shadows: { type: 'boolean', default: false },
     mirrors: { type: 'boolean', default: false },
+    global: { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -72,6 +76,13 @@ if (flags.shadows) {
 // The mirror benchmark alone (bench/mirror-bench.ts): 1–2 min, kept out of the default run like --shadows.
 if (flags.mirrors) {
   const files = await writeMirrorBench(resultsDir, { quick: flags.quick, backends, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The global-effect benchmark alone (bench/global-bench.ts): about a minute, headless-gl only.
+if (flags.global) {
+  const files = await writeGlobalBench(resultsDir, { quick: flags.quick, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }

@@ -10,7 +10,7 @@ import { AmbientLight, DepthOfField, DirectionalLight, Group, Scene, Shape, Tran
 import { onSlider, onToggle, runEffectDemo } from '../shared/effect-demo.js';
 import { skullModel } from '../shared/skull-model.js';
 
-// 20k triangles a skull: SwiftShader on two cores renders a sub-frame of all five in about 50 ms.
+// A coarser skull (20k triangles instead of 46k): every sub-frame draws five of them.
 const skull = skullModel({ around: 128, down: 80 });
 const bone = { diffuse: [0.86, 0.81, 0.7] as [number, number, number], specular: [0.25, 0.24, 0.22] as [number, number, number], shininess: 24 };
 const skulls = [0, 1, 2, 3, 4].map((i) => new Group([
