@@ -24,6 +24,7 @@ import { Scene } from '../src/scene/scene.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
+import { Silhouette } from '../src/scene/silhouette.js';
 import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
 import { PassPlanningError } from '../src/techniques/pass-planner.js';
@@ -475,6 +476,61 @@ test('progressive depth of field refines while nothing changes and restarts on a
   const direct = render(new Renderer(device), scene.effects ? scene : scene, view, [new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 12 })]);
   console.log(`progressive 3×4 samples vs 12 at once: max ${maxDiff(complete, direct)}/255`);
   assert.ok(maxDiff(complete, direct) <= 1, 'progressive refinement must end at the 12-sample image');
+});
+
+test('with zero aperture, separation and no posing, every sub-frame path reproduces the plain frame exactly, whatever the techniques', () => {
+  const renderer = new Renderer(device);
+  const sun = new DirectionalLight({ name: 'sun', direction: [-0.4, -1, -0.6] });
+  const wall = new PlanarMirror({ name: 'wall', brightness: 0.85 });
+  const chrome = new EnvironmentMirror({ name: 'chrome', size: 32 });
+  const scene = new Scene([
+    new AmbientLight({ intensity: 0.2 }), sun, new Shadowed({ light: sun }), new Mirrored({ mirror: wall }), new Mirrored({ mirror: chrome }),
+    new Group([Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 10, height: 10 }), { name: 'floor' })]),
+    new ShadowCasting({ light: sun }),
+    new Group([Transform.translate(-0.3, 0.6, 0), new Silhouette({ color: [1, 0.5, 0], width: 3 }), new Shape(cylinder({ radius: 0.35, height: 1.2 }), { name: 'piece' })]),
+    new Group([Transform.translate(0.6, 0.6, 1.6), new Shape(sphere({ radius: 0.5 }), { name: 'glass', material: { diffuse: [0.6, 0.8, 1], alpha: 0.4 } })]),
+    new Group([Transform.translate(-1.6, 0.6, 1), chrome, new Shape(sphere({ radius: 0.6 }), { name: 'chrome ball' })]),
+    new Group([Transform.translate(0, 1.5, -2), wall, new Shape(plane({ width: 6, height: 3 }), { name: 'wall mirror' })]),
+  ], { background: [0.1, 0.1, 0.12, 1] });
+  const view = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 50, position: [2.5, 2.8, 6], target: [0, 1, 0] });
+  const plain = render(renderer, scene, view, []);
+  const passes = renderer.explain().split('\n').filter((l) => /^\d+\. /.test(l)).length;
+  const variants: [string, GlobalEffect[]][] = [
+    ['DepthOfField aperture 0', [new DepthOfField({ aperture: 0, samples: 3 })]],
+    ['Stereo separation 0', [new Stereo({ eyeSeparation: 0 })]],
+    ['MotionBlur without at', [new MotionBlur({ samples: 4 })]],
+    ['nested', [new DepthOfField({ aperture: 0, samples: 2 }), new Stereo({ eyeSeparation: 0 })]],
+  ];
+  for (const [name, effects] of variants) {
+    const image = render(renderer, scene, view, effects);
+    const ran = renderer.explain().split('\n').filter((l) => /^\d+\. /.test(l)).length;
+    console.log(`${name}: max ${maxDiff(image, plain)}/255 against the plain frame of ${passes} passes (${ran} in the last sub-frame)`);
+    assert.equal(maxDiff(image, plain), 0, name);
+    assert.equal(ran, passes, `${name}: the sub-frame runs the same passes`);
+  }
+});
+
+test('an accumulation survives a context loss: the next frame after the restore starts again', () => {
+  const lossy = createHeadlessDevice(size, size);
+  try {
+    const renderer = new Renderer(lossy);
+    const scene = focusScene();
+    scene.effects = [new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 4, progressive: true, maxSamples: 16 })];
+    renderer.render(scene, camera);
+    renderer.render(scene, camera);
+    assert.equal(renderer.stats.accumulatedSamples, 8);
+    lossy.simulateContextLoss();
+    renderer.render(scene, camera);
+    lossy.simulateContextRestore();
+    renderer.render(scene, camera);
+    assert.equal(renderer.stats.accumulatedSamples, 4, 'the lost mean is not used');
+    const after = { width: size, height: size, data: lossy.readPixels() };
+    const fresh = render(new Renderer(device), scene, camera, [new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 4 })]);
+    console.log(`after the restore: max ${maxDiff(after, fresh)}/255 against a fresh 4-sample render`);
+    assert.ok(maxDiff(after, fresh) <= 1, 'the restored context renders the same image');
+  } finally {
+    lossy.dispose();
+  }
 });
 
 test('depth of field with a shadow and a planar mirror matches its reviewed golden image', () => {
