@@ -27,6 +27,7 @@ import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
+import { OffsetCamera } from '../src/techniques/offset-camera.js';
 import { PassPlanningError } from '../src/techniques/pass-planner.js';
 import { Renderer } from '../src/techniques/renderer.js';
 import { expectMatchesGolden, type Image } from './helpers/image-compare.js';
@@ -177,6 +178,22 @@ test('a 16-sample depth of field renders each shadow map and environment cube on
   assert.equal(renderer.stats.dynamicTextureRenders, 2, 'one shadow map and one environment cube');
   renderer.render(scene, view);
   assert.equal(renderer.stats.dynamicTextureRenders, 0, 'an unchanged scene renders no dynamic texture');
+});
+
+test('an OffsetCamera shift of 2/width in device coordinates moves the image by exactly one pixel', () => {
+  const renderer = new Renderer(device);
+  const scene = focusScene();
+  const plain = render(renderer, scene, camera, []);
+  const shifted = render(renderer, scene, new OffsetCamera(camera, { shift: [2 / size, 0] }), []);
+  let worst = 0;
+  for (let y = 0; y < size; y++) {
+    for (let x = 1; x < size; x++) {
+      for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(shifted.data[4 * (y * size + x) + c]! - plain.data[4 * (y * size + x - 1) + c]!));
+    }
+  }
+  console.log(`one-pixel shift: max ${worst}/255 against the plain image moved right by one column`);
+  assert.ok(worst <= 2, 'the shifted image is the plain one moved by a pixel');
+  assert.ok(rmse(shifted, plain) > 3, 'and it did move');
 });
 
 /** The same camera at a 4× larger image, averaged down in linear light: the supersampling reference. */
