@@ -527,6 +527,31 @@ test('with zero aperture, separation and no posing, every sub-frame path reprodu
   }
 });
 
+test('a frame without global effects keeps no accumulation buffers', () => {
+  const framebuffers = (effects: readonly GlobalEffect[][]) => {
+    const small = createHeadlessDevice(32, 32);
+    try {
+      const renderer = new Renderer(small);
+      const scene = focusScene();
+      for (const list of effects) {
+        scene.effects = list;
+        renderer.render(scene, camera);
+      }
+      return { framebuffers: small.resources.count('framebuffer'), accumulated: renderer.stats.accumulatedSamples };
+    } finally {
+      small.dispose();
+    }
+  };
+  const dof = () => [new DepthOfField({ samples: 2, progressive: true })];
+  const plainOnly = framebuffers([[], [], []]);
+  const afterDof = framebuffers([dof(), [], []]);
+  const withDof = framebuffers([dof(), dof()]);
+  console.log(`framebuffers: plain ${plainOnly.framebuffers}, DOF then plain ${afterDof.framebuffers}, DOF ${withDof.framebuffers}`);
+  assert.equal(afterDof.framebuffers, plainOnly.framebuffers, 'the accumulation targets are freed');
+  assert.equal(afterDof.accumulated, 0);
+  assert.ok(withDof.framebuffers >= plainOnly.framebuffers + 2, 'while the effect is there it holds two float targets');
+});
+
 test('an accumulation survives a context loss: the next frame after the restore starts again', () => {
   const lossy = createHeadlessDevice(size, size);
   try {

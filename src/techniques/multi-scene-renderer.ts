@@ -134,6 +134,11 @@ interface ChainFrame {
 
 const noImage: ChainImage = { depth: null, release: () => {} };
 
+/** Whether `effect` averages sub-frames (depth of field from the depth buffer is a filter). */
+function accumulates(effect: GlobalEffect): effect is AccumulationEffect {
+  return effect instanceof AccumulationEffect && !(effect instanceof DepthOfField && effect.mode === 'image');
+}
+
 /** Filters that leave the scene's depth valid for the filters after them. */
 function passesDepth(effect: GlobalEffect): boolean {
   return effect instanceof ColorFilter || isImageFilter(effect);
@@ -163,7 +168,8 @@ export class MultiSceneRenderer {
     this.accumulatedSamples = 0;
     // Accumulators of levels this chain no longer has would hold stale sub-frames.
     for (const [level, acc] of this.accumulators) {
-      if (!(effects[level - 1] instanceof AccumulationEffect)) {
+      const effect = effects[level - 1];
+      if (!effect || !accumulates(effect)) {
         acc.dispose();
         this.accumulators.delete(level);
       }
@@ -190,8 +196,8 @@ export class MultiSceneRenderer {
     return reports;
   }
 
-  /** Frees the accumulation buffers. */
-  dispose(): void {
+  /** Frees the accumulation buffers (they are made again when an accumulating effect needs them). */
+  releaseAccumulators(): void {
     for (const acc of this.accumulators.values()) acc.dispose();
     this.accumulators.clear();
   }
@@ -218,7 +224,7 @@ export class MultiSceneRenderer {
       return { depth: into.depthTexture, release: () => {} };
     }
     const effect = effects[level - 1]!;
-    if (effect instanceof AccumulationEffect && !(effect instanceof DepthOfField && effect.mode === 'image')) {
+    if (accumulates(effect)) {
       this.accumulate(level, effect, into, camera, frame);
       return noImage;
     }

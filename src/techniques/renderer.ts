@@ -341,7 +341,9 @@ export class Renderer {
     const frame: FrameReport = report ?? { passes: [], stencil: new Map() };
     this.finishStats(frame, globalPasses.length);
     this.stats.sceneEvaluations = sceneEvaluations;
-    this.stats.accumulatedSamples = this.multiScene.accumulatedSamples;
+    // Every frame with global effects goes through the chain; one without keeps no accumulation buffers.
+    this.stats.accumulatedSamples = scene.effects.length > 0 ? this.multiScene.accumulatedSamples : 0;
+    if (scene.effects.length === 0) this.multiScene.releaseAccumulators();
     this.stats.dynamicTextureRenders = this.resources.shadowMaps.renders + this.resources.environmentMaps.renders - dynamicRendersBefore;
     let text: string | undefined;
     const shadowLines = shadowChoices.some((c) => c.choice.technique === 'shadow-volume') && !camera.orthographic
@@ -354,7 +356,7 @@ export class Renderer {
   dispose(): void {
     this.resources.dispose();
     this.pool.dispose();
-    this.multiScene.dispose();
+    this.multiScene.releaseAccumulators();
   }
 
   // A context's canvas keeps its sample count; asking GL every frame would stall a browser.
