@@ -5,7 +5,8 @@
  * reference of depth of field is the same accumulation with 256 lens samples, that of
  * supersampling the plain image rendered at 4× the size and averaged down in linear
  * light. Per setting: the median ms of a frame (a 1-pixel readback ends it) and the
- * RMSE in 8-bit units against the reference. Writes bench/results/global.{json,md}.
+ * RMSE in 8-bit units against the reference. Writes bench/results/global.{json,md} and
+ * global-error-vs-time.svg.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus, loadavg } from 'node:os';
@@ -18,6 +19,8 @@ import {
 import { srgbToLinear } from '../src/scene/color.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { summarize, timeInterleaved, type TimeSummary } from './frame-timer.js';
+import { errorVsTimeSvg } from './plot.js';
+import type { KnobRun } from './records.js';
 
 /** One measured setting. */
 export interface GlobalRun {
@@ -63,7 +66,7 @@ export async function writeGlobalBench(resultsDir: string, options: { quick: boo
   const { quick, log } = options;
   const width = quick ? 160 : 320, height = quick ? 120 : 240;
   // Settings take turns, round by round, so a busy phase of the shared machine hits them alike.
-  const timing = { warmup: 1, rounds: quick ? 1 : 3, framesPerRound: quick ? 1 : 2 };
+  const timing = { warmup: 1, rounds: quick ? 1 : 4, framesPerRound: quick ? 1 : 2 };
   const frames = timing.rounds * timing.framesPerRound;
   const loadStart = loadavg()[0]!;
   const device = createHeadlessDevice(width, height);
@@ -136,14 +139,21 @@ export async function writeGlobalBench(resultsDir: string, options: { quick: boo
   const md = [
     `Global effects on headless-gl, ${width}×${height}, median of ${frames} frames (${results.date}, load ${results.machine.load[0].toFixed(1)} → ${results.machine.load[1].toFixed(1)} on ${results.machine.cpus} cores)`,
     '',
-    '| effect | setting | scene evaluations | median ms | RMSE /255 |',
-    '|---|---|---:|---:|---:|',
-    ...runs.map((r) => `| ${r.effect} | ${r.setting} | ${r.samples} | ${r.time.median.toFixed(1)} | ${r.rmse.toFixed(2)} |`),
+    '| effect | setting | scene evaluations | median ms | min ms | RMSE /255 |',
+    '|---|---|---:|---:|---:|---:|',
+    ...runs.map((r) => `| ${r.effect} | ${r.setting} | ${r.samples} | ${r.time.median.toFixed(1)} | ${r.time.min.toFixed(1)} | ${r.rmse.toFixed(2)} |`),
     '',
   ].join('\n');
   mkdirSync(resultsDir, { recursive: true });
-  const files = [join(resultsDir, 'global.json'), join(resultsDir, 'global.md')];
+  // The shared plot draws one curve per knob: here per effect, each point a setting.
+  const points: KnobRun[] = runs.map((r) => ({
+    ...r.time, technique: r.effect, knob: r.effect === 'depth-of-field' && r.setting.startsWith('image') ? 'depth of field, image' : r.effect.replaceAll('-', ' '),
+    value: r.setting.startsWith('image') ? 'image' : String(r.samples), setup: { antialias: false, supersample: 1 }, backend: 'node',
+    scene: 'focus series', width, height, rmse: r.rmse, meanDeltaE: Number.NaN, mismatchFraction: Number.NaN,
+  }));
+  const files = [join(resultsDir, 'global.json'), join(resultsDir, 'global.md'), join(resultsDir, 'global-error-vs-time.svg')];
   writeFileSync(files[0]!, JSON.stringify(results, null, 2));
   writeFileSync(files[1]!, md);
+  writeFileSync(files[2]!, errorVsTimeSvg(points, `Global effects, headless-gl, ${width}x${height}: RMSE against the reference vs median frame time`));
   return files;
 }
