@@ -235,6 +235,41 @@ describe('the browser and headless-gl agree', () => {
   });
 });
 
+describe('global effects agree between the browser and headless-gl', () => {
+  // The chain reads depth under reversed-z with clip control in Chromium and under
+  // reversed fragment depth in Node: both store the same value, so the depth-reading
+  // filters must agree as well as the accumulation.
+  const width = 192, height = 192;
+  const variants = [
+    { name: 'depth of field, 8 lens samples', effects: [{ type: 'depth-of-field', aperture: 0.3, focusDistance: 6, samples: 8 }] },
+    { name: 'depth edges, then depth of field from the depth buffer', effects: [{ type: 'depth-edges', color: [1, 0.2, 0, 1] }, { type: 'depth-of-field', aperture: 0.3, focusDistance: 6, mode: 'image' }] },
+    { name: 'side-by-side stereo, then tone mapping', effects: [{ type: 'stereo', mode: 'side-by-side', eyeSeparation: 0.3, convergence: 6 }, { type: 'tone-mapping', operator: 'reinhard', exposure: 1.5 }] },
+  ];
+  for (const { name, effects } of variants) {
+    test(`${name}: Chromium (SwiftShader) and Node (llvmpipe) draw the same image`, { timeout: 60_000 }, async () => {
+      const json = { ...crossBackendScene, effects };
+      const { page, problems } = await open('/test-harness/');
+      await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+      const browserImage = decode(await page.evaluate((j, w, h) => window.renderSceneJSON(j, w, h), json, width, height));
+      const device = createHeadlessDevice(width, height);
+      const renderer = new Renderer(device);
+      try {
+        const { scene, camera } = loadScene(json);
+        renderer.render(scene, camera!);
+        const nodeImage: Image = { width, height, data: device.readPixels(0, 0, width, height) };
+        // Measured (192²): 0.01 / 0.05 / 0.02 % of pixels flagged, RMSE 1.1 / 2.6 / 2.3 — edge coverage differs
+        // between SwiftShader and llvmpipe, and the edge filter and blurs widen those pixels; allowed 0.2 % and RMSE 3.
+        compareImages(browserImage, nodeImage, { name: `cross-backend ${name}`, threshold: 0.1, maxMismatchFraction: 0.002, maxRmse: 3 });
+      } finally {
+        renderer.dispose();
+        device.dispose();
+      }
+      assertNoProblems(problems);
+      await page.close();
+    });
+  }
+});
+
 describe('context loss in the browser', () => {
   test('after loseContext/restoreContext the harness draws the same image with the same resources', { timeout: 60_000 }, async () => {
     const { page, problems } = await open('/test-harness/');
