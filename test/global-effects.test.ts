@@ -450,6 +450,29 @@ test('motion blur averages the scene posed at the shutter times, and leaves it p
   assert.match(renderer.explain(), /once: no at\(t\) callback poses the scene/);
 });
 
+test('two-pass motion blur: one evaluation and stretched trails come closer to the accumulated blur than the still frame', () => {
+  const renderer = new Renderer(device);
+  const mover = Transform.translate(-0.8, 0, 0);
+  const scene = new Scene([new AmbientLight({ intensity: 0.4 }), new DirectionalLight({ direction: [0, -0.5, -1] }),
+    new Group([Transform.translate(0, 0, -3), new Shape(plane({ width: 20, height: 20 }), { name: 'backdrop', material: { diffuse: [0.2, 0.25, 0.35] } })]),
+    new Group([mover, new Shape(box({ size: 0.8 }), { name: 'mover', material: { diffuse: [0.95, 0.8, 0.2] } })])]);
+  const pose = (t: number) => { mover.matrix = mat4.fromTranslation(new Float64Array(16) as unknown as mat4, [-0.8 + 3 * t, 0, 0]); };
+  pose(0);
+  const still = render(renderer, scene, camera, []);
+  const reference = render(renderer, scene, camera, [new MotionBlur({ samples: 32, shutter: 0.5, at: pose })]);
+  const trails = render(renderer, scene, camera, [new MotionBlur({ mode: 'geometry', shutter: 0.5, at: pose })]);
+  assert.equal(renderer.stats.sceneEvaluations, 1);
+  assert.match(renderer.explain(), /motion-trails:MotionBlur by MotionBlur #\d+: reads the scene once at t = 0 and the poses at t = 0\.5: 1 shape instance moved/);
+  assert.equal(mover.matrix[12], -0.8, 'the pose of the frame is restored');
+  const stillError = rmse(still, reference), trailError = rmse(trails, reference);
+  console.log(`two-pass motion blur: RMSE ${trailError.toFixed(2)}/255 against 32 accumulated time samples (the still frame: ${stillError.toFixed(2)})`);
+  assert.ok(trailError < 0.8 * stillError, 'the trails must approach the accumulated blur');
+  const nothingMoves = render(renderer, scene, camera, [new MotionBlur({ mode: 'geometry' })]);
+  assert.equal(maxDiff(nothingMoves, still), 0, 'without at(t) nothing moves and the frame is the still one');
+  scene.effects = [new GreyscaleFilter({ name: 'grey' }), new MotionBlur({ name: 'trails', mode: 'geometry', at: pose })];
+  assert.throws(() => renderer.render(scene, camera), /MotionBlur "trails" in geometry mode draws its trails into the scene's image and depth, but GreyscaleFilter "grey" stands before it/);
+});
+
 test('accumulating effects nest, and a filter after one works on its result', () => {
   const renderer = new Renderer(device);
   const scene = focusScene();
@@ -633,7 +656,7 @@ test('the scene file carries every global effect and round-trips it', () => {
       { type: 'depth-of-field', name: 'lens', aperture: 0.2, focusDistance: 4, samples: 12, mode: 'image' },
       { type: 'supersampling', samples: 6, progressive: true, maxSamples: 60 },
       { type: 'stereo', mode: 'side-by-side', eyeSeparation: 0.1, convergence: 3 },
-      { type: 'motion-blur', samples: 5, shutter: 0.25 },
+      { type: 'motion-blur', samples: 5, shutter: 0.25, mode: 'geometry' },
       { type: 'blur', radius: 3 },
       { type: 'sharpen', amount: 0.5 },
       { type: 'depth-edges', color: [1, 0, 0, 1], threshold: 0.1 },
@@ -648,7 +671,7 @@ test('the scene file carries every global effect and round-trips it', () => {
   assert.deepEqual([lens.name, lens.aperture, lens.focusDistance, lens.samples, lens.mode], ['lens', 0.2, 4, 12, 'image']);
   assert.deepEqual([ss.samples, ss.progressive, ss.maxSamples], [6, true, 60]);
   assert.deepEqual([stereo.mode, stereo.eyeSeparation, stereo.convergence], ['side-by-side', 0.1, 3]);
-  assert.deepEqual([motion.samples, motion.shutter, motion.at], [5, 0.25, undefined]);
+  assert.deepEqual([motion.samples, motion.shutter, motion.at, motion.mode], [5, 0.25, undefined, 'geometry']);
   assert.deepEqual([blur.radius, sharpen.amount, edges.color, edges.threshold, tone.operator, tone.exposure], [3, 0.5, [1, 0, 0, 1], 0.1, 'reinhard', 2]);
   const saved = saveScene(scene);
   assert.deepEqual(saveScene(loadScene(JSON.parse(JSON.stringify(saved))).scene), saved, 'save is a fixpoint');
@@ -656,7 +679,7 @@ test('the scene file carries every global effect and round-trips it', () => {
     { type: 'depth-of-field', name: 'lens', aperture: 0.2, focusDistance: 4, samples: 12, mode: 'image' },
     { type: 'supersampling', samples: 6, progressive: true, maxSamples: 60 },
     { type: 'stereo', mode: 'side-by-side', eyeSeparation: 0.1, convergence: 3 },
-    { type: 'motion-blur', samples: 5, shutter: 0.25 },
+    { type: 'motion-blur', samples: 5, shutter: 0.25, mode: 'geometry' },
     { type: 'blur', radius: 3 },
     { type: 'sharpen', amount: 0.5 },
     { type: 'depth-edges', color: [1, 0, 0, 1], threshold: 0.1 },

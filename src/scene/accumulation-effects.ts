@@ -149,8 +149,20 @@ export class Supersampling extends AccumulationEffect {
  */
 export type PoseAtTime = (t: number) => void;
 
+/** How motion blur is made. */
+export type MotionBlurMode = 'accumulation' | 'geometry';
+
 /** Options of `MotionBlur`. */
 export interface MotionBlurOptions extends AccumulationOptions {
+  /**
+   * `accumulation` (default): the scene rendered at `samples` times over the shutter and
+   * averaged (exact, §3.5). `geometry`: the two-pass variant of the seed — the scene
+   * rendered once at t = 0, then each moving shape drawn again as translucent geometry
+   * stretched by a vertex program from its pose at t = 0 to its pose at t = shutter,
+   * carrying its own colour and fading along the motion (one scene evaluation;
+   * `samples` is not used). It must be the first effect of the list.
+   */
+  mode?: MotionBlurMode;
   /** Fraction of the frame the shutter is open, in (0, 1]; default 0.5. */
   shutter?: number;
   /**
@@ -163,11 +175,13 @@ export interface MotionBlurOptions extends AccumulationOptions {
 /** Motion blur by accumulation over time (§3.5): sub-frames at times spread over the shutter. */
 export class MotionBlur extends AccumulationEffect {
   readonly #shutter: number;
+  readonly #mode: MotionBlurMode;
   readonly #at: PoseAtTime | undefined;
 
   constructor(options: MotionBlurOptions = {}) {
     super(options, 8);
-    knownOptions(this, options, [...accumulationKeys, 'shutter', 'at']);
+    knownOptions(this, options, [...accumulationKeys, 'shutter', 'at', 'mode']);
+    this.#mode = oneOf(this, 'mode', options.mode ?? 'accumulation', ['accumulation', 'geometry']);
     if (this.progressive) invalid(this, 'progressive', 'false: posing the scene changes it, so refinement would restart every frame', true);
     const shutter = options.shutter ?? 0.5;
     if (typeof shutter !== 'number' || !(shutter > 0 && shutter <= 1)) invalid(this, 'shutter', 'number in (0,1]', shutter);
@@ -184,6 +198,11 @@ export class MotionBlur extends AccumulationEffect {
   /** Fraction of the frame the shutter is open. */
   get shutter(): number {
     return this.#shutter;
+  }
+
+  /** How the blur is made. */
+  get mode(): MotionBlurMode {
+    return this.#mode;
   }
 
   /** The application's posing callback, if any. */

@@ -59,8 +59,8 @@ export const effectFileTypes: Readonly<Record<string, EffectFileType>> = {
     },
   },
   'motion-blur': {
-    keys: ['samples', 'shutter'], make: (f) => new MotionBlur(options(f)), is: (e) => e instanceof MotionBlur,
-    save: (e) => ({ samples: (e as MotionBlur).samples, shutter: (e as MotionBlur).shutter }),
+    keys: ['samples', 'shutter', 'mode'], make: (f) => new MotionBlur(options(f)), is: (e) => e instanceof MotionBlur,
+    save: (e) => ({ samples: (e as MotionBlur).samples, shutter: (e as MotionBlur).shutter, mode: (e as MotionBlur).mode }),
   },
   'blur': {
     keys: ['radius'], make: (f) => new BlurFilter(options(f)), is: (e) => e instanceof BlurFilter,

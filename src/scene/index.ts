@@ -36,7 +36,7 @@ export { Silhouette, type SilhouetteOptions } from './silhouette.js';
 export { ColorFilter, GlobalEffect, GreyscaleFilter, SepiaFilter, type ColorFilterOptions } from './global-effects.js';
 export {
   AccumulationEffect, DepthOfField, MAX_SAMPLES, MotionBlur, Stereo, Supersampling,
-  type AccumulationOptions, type DepthOfFieldMode, type DepthOfFieldOptions, type MotionBlurOptions, type PoseAtTime,
+  type AccumulationOptions, type DepthOfFieldMode, type DepthOfFieldOptions, type MotionBlurMode, type MotionBlurOptions, type PoseAtTime,
   type StereoMode, type StereoOptions, type SupersamplingOptions,
 } from './accumulation-effects.js';
 export {

@@ -207,6 +207,55 @@ export function globalEffectProgramKey(name: GlobalEffectProgram): string {
   return `global:${name}`;
 }
 
+const motionTrailVertex = /* glsl */ `
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+uniform mat4 uModelView0;
+uniform mat4 uModelView1;
+uniform mat3 uNormalMatrix0;
+uniform mat4 uProjection;
+out vec2 vSource;
+out float vLead;
+out float vDistance;
+void main() {
+  vec4 p0 = uModelView0 * vec4(position, 1.0);
+  vec4 p1 = uModelView1 * vec4(position, 1.0);
+  // Vertices facing the motion move to where the shape is at the end of the shutter; the
+  // others stay, so the hull stretches over the swept volume.
+  float lead = dot(normalize(uNormalMatrix0 * normal), p1.xyz - p0.xyz) > 0.0 ? 1.0 : 0.0;
+  vec4 p = mix(p0, p1, lead);
+  vec4 c0 = uProjection * p0;
+  // Where this point of the shape is in the image at t = 0: the trail carries that colour.
+  vSource = c0.xy / c0.w * 0.5 + 0.5;
+  vLead = lead;
+  vDistance = -p.z;
+  gl_Position = uProjection * p;
+}
+`;
+
+const motionTrailFragment = /* glsl */ `
+uniform sampler2D uImage;
+uniform float uOpacity;
+in vec2 vSource;
+in float vLead;
+in float vDistance;
+out vec4 fragColor;
+${depthDistance}
+void main() {
+  // The depth test by hand, against the scene's depth: the trail is hidden behind what is nearer.
+  if (vDistance > distanceAt(ivec2(gl_FragCoord.xy)) * 1.001) discard;
+  fragColor = texture(uImage, vSource) * (uOpacity * (1.0 - vLead));
+}
+`;
+
+/** The cache key of the motion-trail program (the two-pass motion blur's second pass). */
+export const motionTrailProgramKey = 'global:motion-trail';
+
+/** Composes the motion-trail program. */
+export function composeMotionTrailProgram(): ComposedProgram {
+  return composeProgram(motionTrailProgramKey, { chunks: [{ name: 'motion-trail-vertex', source: motionTrailVertex }] }, { chunks: [{ name: 'motion-trail-fragment', source: motionTrailFragment }] });
+}
+
 /** Composes one global-effect program. */
 export function composeGlobalEffectProgram(name: GlobalEffectProgram): ComposedProgram {
   return composeProgram(

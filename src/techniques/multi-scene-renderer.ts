@@ -11,14 +11,17 @@
 import type { GLDevice } from '../gl/device.js';
 import { RenderTarget, type DepthFormat } from '../gl/framebuffer.js';
 import type { GpuTexture } from '../gl/texture.js';
-import { AccumulationEffect, DepthOfField, Stereo } from '../scene/accumulation-effects.js';
+import { AccumulationEffect, DepthOfField, MotionBlur, Stereo } from '../scene/accumulation-effects.js';
 import type { Camera } from '../scene/camera.js';
+import type { SceneNode } from '../scene/node.js';
 import { ColorFilter, GreyscaleFilter, SepiaFilter, type GlobalEffect } from '../scene/global-effects.js';
 import { ToneMapping } from '../scene/image-filters.js';
 import { Accumulator } from './accumulator.js';
 import type { DepthConvention } from './depth-convention.js';
 import { drawEffectPass } from './global-effect-pass.js';
 import { applyImageFilter, isImageFilter, readsDepth } from './image-filter-passes.js';
+import { inspect } from './inspection.js';
+import { drawMotionTrails } from './motion-trails.js';
 import { OffsetCamera } from './offset-camera.js';
 import { PassPlanningError } from './pass-planner.js';
 import { drawPresentPass, type ColorMatrix } from './present-pass.js';
@@ -111,6 +114,8 @@ export interface SceneEvaluation {
   readonly camera: Camera;
   /** The scene's deep version now: progressive accumulation restarts when it changes. */
   readonly stamp: () => number;
+  /** The scene: motion blur's geometry mode inspects its poses. */
+  readonly scene: SceneNode;
   /** Draws the scene as `camera` sees it into `into` (linear light). */
   readonly renderScene: (into: RenderTarget, camera: Camera) => void;
 }
@@ -136,7 +141,8 @@ const noImage: ChainImage = { depth: null, release: () => {} };
 
 /** Whether `effect` averages sub-frames (depth of field from the depth buffer is a filter). */
 function accumulates(effect: GlobalEffect): effect is AccumulationEffect {
-  return effect instanceof AccumulationEffect && !(effect instanceof DepthOfField && effect.mode === 'image');
+  return effect instanceof AccumulationEffect && !(effect instanceof DepthOfField && effect.mode === 'image')
+    && !(effect instanceof MotionBlur && effect.mode === 'geometry');
 }
 
 /** Filters that leave the scene's depth valid for the filters after them. */
@@ -205,6 +211,9 @@ export class MultiSceneRenderer {
   /** Refuses chains no technique can evaluate, before anything is drawn. */
   private validate(effects: readonly GlobalEffect[], convention: DepthConvention): void {
     effects.forEach((effect, i) => {
+      if (effect instanceof MotionBlur && effect.mode === 'geometry' && i > 0) {
+        throw new PassPlanningError(`${effect.label()} in geometry mode draws its trails into the scene's image and depth, but ${effects[i - 1]!.label()} stands before it; put the MotionBlur first in scene.effects`);
+      }
       if (!readsDepth(effect)) return;
       if (convention.name === 'logarithmic') {
         throw new PassPlanningError(`${effect.label()} reads the depth buffer, which the logarithmic depth convention stores in a form it cannot read; use another depth convention`);
@@ -230,6 +239,10 @@ export class MultiSceneRenderer {
     }
     if (effect instanceof Stereo) {
       this.stereo(level, effect, into, camera, frame);
+      return noImage;
+    }
+    if (effect instanceof MotionBlur) {
+      this.motionTrails(level, effect, into, camera, frame);
       return noImage;
     }
     if (!(effect instanceof ColorFilter) && !isImageFilter(effect)) throw new TypeError(`${effect.label()}: no technique evaluates this global effect`);
@@ -303,6 +316,35 @@ export class MultiSceneRenderer {
       name: `accumulate:${effect.kind}`, effect: effect.label(),
       reads: `what is before it ${subFrames.count === 1 ? 'once' : `${progressive ? end - start : subFrames.count} times`}: ${subFrames.description}${progress}`,
       writes: 'colour (running mean in two rgba32f targets, then copied)',
+    });
+  }
+
+  /** The two-pass motion blur (§3.5): the scene at t = 0, then trails of what moves by t = shutter. */
+  private motionTrails(level: number, effect: MotionBlur, into: RenderTarget, camera: Camera, frame: ChainFrame): void {
+    const { at, shutter } = effect;
+    const root = frame.evaluation.scene;
+    let end: ReturnType<typeof inspect>['shapes'] = [];
+    if (at) {
+      at(shutter);
+      try {
+        end = inspect(root).shapes;
+      } finally {
+        at(0);
+      }
+    }
+    const start = inspect(root).shapes;
+    const image = this.acquireInput(level, into, frame, true);
+    let moved = 0;
+    try {
+      this.run(level - 1, image, camera, frame).release();
+      moved = drawMotionTrails(this.resources, { image, camera, convention: frame.evaluation.convention, start, end: at ? end : start }, into);
+    } finally {
+      this.pool.release(image);
+    }
+    this.record(frame, level, {
+      name: 'motion-trails:MotionBlur', effect: effect.label(),
+      reads: at ? `the scene once at t = 0 and the poses at t = ${shutter}: ${moved} shape instance${moved === 1 ? '' : 's'} moved` : 'the scene once: no at(t) callback poses it, so nothing moves',
+      writes: 'colour (the image, then each moving shape stretched along its motion, translucent, fading to the leading edge)',
     });
   }
 

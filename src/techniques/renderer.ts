@@ -304,7 +304,7 @@ export class Renderer {
 
     let globalPasses: GlobalPassReport[] = [];
     const evaluation: SceneEvaluation = {
-      depthFormat: convention.depthFormat, convention, camera, stamp: () => scene.deepVersion(),
+      depthFormat: convention.depthFormat, convention, camera, scene, stamp: () => scene.deepVersion(),
       renderScene: (into, view) => renderScene(into, 'linear', view),
     };
     // Light passes add radiance, which is only right in linear light: not into sRGB values.
