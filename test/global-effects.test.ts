@@ -234,7 +234,8 @@ test('supersampling approaches the image rendered at 4x the resolution and avera
   const errors = [4, 16].map((samples) => rmse(render(renderer, scene, view, [new Supersampling({ samples })]), reference));
   console.log(`against 4x4 downsampling: plain RMSE ${rmse(plain, reference).toFixed(2)}, 4 samples ${errors[0]!.toFixed(2)}, 16 samples ${errors[1]!.toFixed(2)}`);
   assert.ok(errors[1]! < errors[0]! && errors[0]! < rmse(plain, reference), 'error must fall with samples');
-  assert.ok(errors[1]! < 0.5 * rmse(plain, reference), 'supersampling must halve the aliasing error at least');
+  // Measured: 2.40 plain, 1.11 at 4 samples, 0.46 at 16 (the sample pattern centred on the pixel).
+  assert.ok(errors[0]! < 0.6 * rmse(plain, reference) && errors[1]! < 0.3 * rmse(plain, reference), 'supersampling must cut the aliasing error');
 });
 
 /**

@@ -23,6 +23,24 @@ export interface SubFrames {
   readonly description: string;
 }
 
+/**
+ * The mean of the first `n` samples (none for n = 0). A short prefix of a Halton sequence
+ * is off-centre — 4 pixel samples average (−0.09, −0.11) px — which would shift the whole
+ * image; a fixed count of pixel samples is therefore centred (4 samples: RMSE against
+ * 4x4 downsampling 2.37 -> 1.11). Progressive refinement keeps the plain sequence, whose
+ * mean tends to the centre as it grows. Lens samples are not centred: measured, that
+ * made depth of field slightly worse (4 samples 4.52 -> 4.75 against 256).
+ */
+function centre(sample: (i: number) => [number, number], n: number): [number, number] {
+  let x = 0, y = 0;
+  for (let i = 0; i < n; i++) {
+    const [sx, sy] = sample(i);
+    x += sx / n;
+    y += sy / n;
+  }
+  return [x, y];
+}
+
 /** The sub-frames of `effect` seen by `camera` on a `width`×`height` image. */
 export function subFramesOf(effect: AccumulationEffect, camera: Camera, width: number, height: number): SubFrames {
   const none = () => {};
@@ -38,13 +56,15 @@ export function subFramesOf(effect: AccumulationEffect, camera: Camera, width: n
     };
   }
   if (effect instanceof Supersampling) {
+    const n = effect.progressive ? 0 : effect.samples;
+    const [cx, cy] = centre(pixelSample, n);
     return {
       count: effect.samples, pose: none, finish: none,
       camera: (i) => {
         const [x, y] = pixelSample(i);
-        return new OffsetCamera(camera, { shift: [(2 * x) / width, (2 * y) / height] });
+        return new OffsetCamera(camera, { shift: [(2 * (x - cx)) / width, (2 * (y - cy)) / height] });
       },
-      description: 'the image shifted by sub-pixel offsets (Halton samples in the pixel)',
+      description: `the image shifted by sub-pixel offsets (Halton samples in the pixel${n > 0 ? ', centred' : ''})`,
     };
   }
   if (effect instanceof MotionBlur) {
