@@ -9,7 +9,9 @@
  * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
  * bench/results/shadows.{json,md}; --mirrors runs only the mirror benchmark (bench/mirror-bench.ts) and
  * writes bench/results/mirrors.{json,md}; --transparency runs only the transparency benchmark
- * (bench/transparency-bench.ts) and writes bench/results/transparency.{json,md}.
+ * (bench/transparency-bench.ts) and writes bench/results/transparency.{json,md}; --global runs only
+ * the global-effect benchmark (bench/global-bench.ts: depth of field and supersampling, error
+ * against time) and writes bench/results/global.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -22,6 +24,7 @@ import type { BenchBackend } from './backend.js';
 import { openChromiumBackend } from './chromium-backend.js';
 import { writeCsgBench } from './csg-bench.js';
 import { writeMirrorBench } from './mirror-bench.js';
+import { writeGlobalBench } from './global-bench.js';
 import { summarize } from './frame-timer.js';
 import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQuality } from './knobs.js';
 import { openNodeBackend } from './node-backend.js';
@@ -44,6 +47,7 @@ const { values: flags } = parseArgs({
     shadows: { type: 'boolean', default: false },
     mirrors: { type: 'boolean', default: false },
     transparency: { type: 'boolean', default: false },
+    global: { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -82,6 +86,13 @@ if (flags.mirrors) {
 // The transparency benchmark alone (bench/transparency-bench.ts): 1–2 min on both backends.
 if (flags.transparency) {
   const files = await writeTransparencyBench(resultsDir, { quick: flags.quick, backends, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The global-effect benchmark alone (bench/global-bench.ts): about a minute, headless-gl only.
+if (flags.global) {
+  const files = await writeGlobalBench(resultsDir, { quick: flags.quick, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }

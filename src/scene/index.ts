@@ -37,6 +37,15 @@ export { Halo, type HaloOptions } from './halo.js';
 export { TextureEdges, strokePatterns, type StrokePattern, type TextureEdgesOptions } from './texture-edges.js';
 export { Highlight, HighlightStyles, physicalHighlightTypes, type HighlightOptions, type HighlightStylesOptions, type PhysicalHighlight } from './highlight.js';
 export { ColorFilter, GlobalEffect, GreyscaleFilter, SepiaFilter, type ColorFilterOptions } from './global-effects.js';
+export {
+  AccumulationEffect, DepthOfField, MAX_SAMPLES, MotionBlur, Stereo, Supersampling,
+  type AccumulationOptions, type DepthOfFieldMode, type DepthOfFieldOptions, type MotionBlurMode, type MotionBlurOptions, type PoseAtTime,
+  type StereoMode, type StereoOptions, type SupersamplingOptions,
+} from './accumulation-effects.js';
+export {
+  BlurFilter, DepthEdgesFilter, SharpenFilter, ToneMapping,
+  type BlurFilterOptions, type DepthEdgesFilterOptions, type SharpenFilterOptions, type ToneMappingOperator, type ToneMappingOptions,
+} from './image-filters.js';
 export { Bumpmap, SurfaceShading, ToonShading, type BumpmapOptions, type ToonShadingOptions } from './surface-shading.js';
 export {
   EdgeEnhancement, GoochShading, HatchingShading, type EdgeEnhancementOptions, type GoochShadingOptions, type HatchingShadingOptions,
