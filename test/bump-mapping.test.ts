@@ -142,6 +142,12 @@ describe('Bumpmap on a flat plane against the analytic bumped shading', () => {
     const bump = () => new Bumpmap({ normalMap: map.texture });
     const a = render([new DirectionalLight({ direction: lightDirection }), new Shape(own, { attributes: [material(), bump()] })]);
     const b = render([new DirectionalLight({ direction: lightDirection }), new Shape(bare, { attributes: [material(), bump()] })]);
+    // Tangents but no normals: the normals are generated, the mesh's tangents kept.
+    const noNormals = new Mesh({ positions: own.positions, uvs: own.uvs, tangents: own.tangents, indices: own.indices });
+    const c = render([new DirectionalLight({ direction: lightDirection }), new Shape(noNormals, { attributes: [material(), bump()] })]);
+    let worstNoNormals = 0;
+    for (let k = 0; k < a.length; k++) worstNoNormals = Math.max(worstNoNormals, Math.abs(a[k]! - c[k]!));
+    assert.ok(worstNoNormals <= 1, `a mesh with tangents and no normals is off by ${worstNoNormals}/255`);
     let worst = 0;
     for (let k = 0; k < a.length; k++) worst = Math.max(worst, Math.abs(a[k]! - b[k]!));
     console.log(`generated vs. given tangents: max difference ${worst}/255; the application's mesh still has ${bare.tangents ? 'tangents' : 'no tangents'}`);

@@ -23,6 +23,8 @@ import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { Transform } from '../src/scene/transform.js';
+import { Bumpmap } from '../src/scene/surface-shading.js';
+import { Texture } from '../src/scene/texture.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { PassPlanningError } from '../src/techniques/pass-planner.js';
 import { Renderer } from '../src/techniques/renderer.js';
@@ -388,4 +390,47 @@ describe('CSG in mirrors (§7.4.3): stencil mirrors need the solid drawn apart',
       assert.ok(m.outside.mismatched <= region * 0.005, `${m.outside.mismatched} mirror px differ`);
     });
   }
+});
+
+test('scene file: ids inside CSG trees and shared normal maps survive a round trip', () => {
+  const red = new Material({ name: 'red', diffuse: [1, 0, 0] });
+  const stone = new Texture({ width: 1, height: 1, data: new Uint8Array([128, 128, 255, 255]) }, { colorSpace: 'linear', name: 'stone' });
+  const scene = new Scene([
+    new CSGSubtraction(new CSGPrimitive([new Bumpmap({ normalMap: stone }), new Shape(box(), { attributes: [red] })]), new CSGPrimitive([new Shape(sphere(), { attributes: [red] })])),
+    new Bumpmap({ normalMap: stone }), new Shape(box(), { attributes: [red] }),
+  ]);
+  const saved = saveScene(scene);
+  const loaded = loadScene(JSON.parse(JSON.stringify(saved))).scene;
+  assert.deepEqual(saveScene(loaded), saved);
+  const tree = loaded.children[0] as CSGSubtraction;
+  const [bump] = (tree.left as CSGPrimitive).children as [Bumpmap];
+  assert.equal(bump.normalMap, (loaded.children[1] as Bumpmap).normalMap, 'the shared normal map stays one texture');
+  const inTree = ((tree.right as CSGPrimitive).children[0] as Shape).attributes[0];
+  assert.equal(inTree, (loaded.children[2] as Shape).attributes[0], 'the shared material stays one node');
+  assert.equal(scene.givenHighlightStyles, undefined, 'saving does not give the scene a style sheet');
+});
+
+test('a CSG caster\'s shadow map is rendered again when only the solid changes, and reused otherwise', () => {
+  const device = createHeadlessDevice(64, 64);
+  const light = new DirectionalLight({ direction: [0.3, -1, 0.2], shadow: { technique: 'shadow-map', mapSize: 256 } });
+  const tree = new CSGSubtraction(new CSGPrimitive([new Shape(box({ size: 1.2 }))]), new CSGPrimitive([new Shape(sphere({ radius: 0.8 }))]));
+  const floor = new Group([new Shadowed({ light }), Transform.translate(0, -1, 0), new Shape(box({ width: 6, height: 0.2, depth: 6 }))]);
+  const scene = new Scene([light, floor, new Group([new ShadowCasting({ light }), tree])]);
+  const renderer = new Renderer(device);
+  const maps = (renderer as unknown as { resources: { shadowMaps: { renders: number } } }).resources.shadowMaps;
+  const camera = new PerspectiveCamera({ position: [3, 3, 4], target: [0, 0, 0] });
+  renderer.render(scene, camera);
+  const first = maps.renders;
+  renderer.render(scene, camera);
+  const reused = maps.renders - first;
+  // The same two leaves, now intersected: the casters' meshes and matrices are unchanged.
+  scene.remove(scene.children[2]!);
+  scene.add(new Group([new ShadowCasting({ light }), new CSGIntersection(tree.left, tree.right)]));
+  renderer.render(scene, camera);
+  const changed = maps.renders - first - reused;
+  console.log(`CSG shadow map: ${first} render(s) first, ${reused} when nothing changed, ${changed} after the subtraction became an intersection`);
+  renderer.dispose();
+  device.dispose();
+  assert.equal(reused, 0);
+  assert.equal(changed, 1);
 });

@@ -22,8 +22,10 @@ export interface CSGPrimitiveOptions extends NodeOptions {
 }
 
 /**
- * A leaf of a CSG tree: the shapes inside it (with their transforms and attributes)
- * together form one closed solid, e.g. a tube and its two caps.
+ * A leaf of a CSG tree: the shapes inside it (with their attributes) together form one
+ * closed solid, e.g. a tube and its two caps. They must share one placement: the CSG
+ * library draws a primitive with one matrix, so transforms go before the leaf's shapes
+ * as a whole, not between them.
  */
 export class CSGPrimitive extends Group {
   #convexity: number;

@@ -233,6 +233,9 @@ class SceneLoader {
     this.#collectIds(fields.attributes, `${path}.attributes`);
     this.#collectId(fields.material, `${path}.material`, 'material');
     this.#collectId(fields.stroke, `${path}.stroke`, 'texture');
+    this.#collectId(fields.normalMap, `${path}.normalMap`, 'texture');
+    this.#collectId(fields.left, `${path}.left`);
+    this.#collectId(fields.right, `${path}.right`);
   }
 
   #reference(ref: unknown, path: string): SceneNode {
@@ -513,9 +516,11 @@ class SceneWriter {
       if (node instanceof ShadowRole) referenced.push(node.light);
       if (node instanceof Mirrored) referenced.push(node.mirror);
       if (node instanceof TextureEdges && node.stroke instanceof Texture) count(node.stroke);
+      if (node instanceof Bumpmap) count(node.normalMap);
     };
     scene.children.forEach(count);
-    for (const style of scene.highlightStyles.styles) scene.highlightStyles.get(style)!.forEach(count);
+    const sheet = scene.givenHighlightStyles;
+    if (sheet) for (const style of sheet.styles) sheet.get(style)!.forEach(count);
     for (const beacon of beacons) {
       if (!seen.has(beacon)) throw new SceneError(`cannot save: beacon ${beacon.label()} is not in the scene`);
     }
@@ -705,8 +710,9 @@ export function saveScene(scene: Scene, camera?: Camera): JsonObject {
   if (scene.effects.length > 0) json.effects = scene.effects.map(saveEffect);
   if (scene.transparency !== defaultTransparencySettings) json.transparency = { ...scene.transparency };
   json.children = scene.children.map((c) => writer.node(c));
-  // After the children, as the loader reads it; a sheet equal to the defaults is left out.
-  const styles = writer.highlightStyles(scene.highlightStyles);
-  if (JSON.stringify(styles) !== JSON.stringify(new SceneWriter(new Scene()).highlightStyles(HighlightStyles.defaults()))) json.highlightStyles = styles;
+  // After the children, as the loader reads it; a scene that was given no sheet uses the defaults, and saving leaves it so.
+  const sheet = scene.givenHighlightStyles;
+  const styles = sheet && writer.highlightStyles(sheet);
+  if (styles && JSON.stringify(styles) !== JSON.stringify(new SceneWriter(new Scene()).highlightStyles(HighlightStyles.defaults()))) json.highlightStyles = styles;
   return json;
 }

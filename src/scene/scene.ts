@@ -55,6 +55,11 @@ export class Scene extends Group {
     return this.#highlightStyles!;
   }
 
+  /** The sheet this scene was given, or undefined while it uses the defaults (reading `highlightStyles` makes them). */
+  get givenHighlightStyles(): HighlightStyles | undefined {
+    return this.#highlightStyles;
+  }
+
   set highlightStyles(sheet: HighlightStyles) {
     this.#setHighlightStyles(sheet);
     this.touch();

@@ -235,7 +235,10 @@ export class AlternativeTechnique extends Technique {
    */
   private shadeAll(a: AlternativeGroup, pass: ActivePass): number {
     const items = this.items.get(a.id) ?? [];
-    for (const item of items) this.services.shade(item, pass, { opaque: true });
+    for (const item of items) {
+      const merged = this.services.mergedShadowsOf(item);
+      this.services.shade(item, pass, { opaque: true, ...(merged ? { shadowedLights: merged } : {}) });
+    }
     return items.length;
   }
 }

@@ -214,7 +214,11 @@ export class DepthPeelingTechnique extends Technique {
       if (query) gl.beginQuery(gl.ANY_SAMPLES_PASSED, query);
       device.state.push({ depth: { test: true, write: true, func: convention.depthFunc }, blend: { enabled: false }, stencil: { test: false } });
       try {
-        for (const item of this.items) this.services.shade(item, pass, { opaque: false, faces: 'both', ...(peel ? { peel } : {}) });
+        for (const item of this.items) {
+          // Glass receives the merged shadow maps, as sorted transparency does.
+          const merged = this.services.mergedShadowsOf(item);
+          this.services.shade(item, pass, { opaque: false, faces: 'both', ...(peel ? { peel } : {}), ...(merged ? { shadowedLights: merged } : {}) });
+        }
       } finally {
         device.state.pop();
         if (query) gl.endQuery(gl.ANY_SAMPLES_PASSED);

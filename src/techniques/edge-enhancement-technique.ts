@@ -164,7 +164,7 @@ export class EdgeEnhancementTechnique extends Technique {
     gl.bindFramebuffer(gl.FRAMEBUFFER, this.geometry.handle);
     device.state.push({
       stencil: { test: false }, scissor: { enabled: false }, blend: { enabled: false }, colorMask: [true, true, true, true],
-      depth: { test: true, write: true },
+      depth: { test: true, write: true, func: view.convention.depthFunc },
     });
     gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
     gl.clearDepth(view.convention.clearDepth);

@@ -65,8 +65,6 @@ export class HaloTechnique extends Technique {
     const views = [viewPasses(), ...this.services.mirrorViews.map((mirror) => viewPasses(mirror))];
     const { view } = this.services;
     for (const v of views) {
-      v.target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
-      this.acquired.push(v.target);
       for (const name of [v.mark, v.glow, v.composite]) this.views.set(name, v);
       const where = v.mirror ? ` in the reflection of ${v.mirror.name} (stencil = ${v.mirror.id})` : '';
       const region = v.mirror ? [v.mirror.region] : [];
@@ -92,18 +90,23 @@ export class HaloTechnique extends Technique {
     const { device } = this.services.resources;
     const { gl } = device;
     if (pass.name === v.glow) {
+      // Taken only for a view that glows: a dark mirror's never does.
+      if (!v.target) {
+        const { view } = this.services;
+        v.target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
+        this.acquired.push(v.target);
+      }
       this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-      gl.bindFramebuffer(gl.FRAMEBUFFER, v.target!.handle);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, v.target.handle);
       device.state.push({
         stencil: { test: false }, depth: { test: true, func: 'less', write: true }, cull: { enabled: false }, scissor: { enabled: false },
         colorMask: [true, true, true, true], blend: { enabled: false },
       });
       this.pushed = true;
-      gl.clearColor(0, 0, 0, 0);
-      // Distances are 0..1 in depth: clear to 1, then give the frame's convention its clear value back.
-      gl.clearDepth(1);
-      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
-      gl.clearDepth(this.services.view.convention.clearDepth);
+      // Distances are 0..1 in depth: cleared to 1, without touching the frame's clear values.
+      // (Typed arrays: headless-gl crashes on plain ones.)
+      gl.clearBufferfv(gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
+      gl.clearBufferfv(gl.DEPTH, 0, new Float32Array([1]));
       return true;
     }
     const id = v.mirror?.id ?? 0;

@@ -632,6 +632,11 @@ export class Renderer {
       const ran = [...algorithms].map(([name, n]) => `${name} ×${n}`).join(', ') || 'none';
       header.push(`note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`);
     }
+    const reflected = declared.mirrors.length > 0 || declared.reflectors.length > 0;
+    const cameraOnly = [peeling && declared.transparentShapes > 0 ? 'peeled glass' : '', declared.alternatives.length > 0 ? 'alternatives' : ''].filter(Boolean);
+    if (reflected && cameraOnly.length > 0) {
+      header.push(`note: ${cameraOnly.join(' and ')} ${cameraOnly.join() === 'peeled glass' ? 'is' : 'are'} drawn in the camera's view only, not in reflections (sorted transparency is reflected)`);
+    }
     if (declared.edgeEnhancedGlass > 0) {
       header.push(`note: EdgeEnhancement draws no lines on ${declared.edgeEnhancedGlass} transparent shape instance${declared.edgeEnhancedGlass === 1 ? '' : 's'}: its lines belong to the opaque image, which transparency blends over`);
     }

@@ -23,6 +23,8 @@ export interface ShadowParticipant {
   readonly bounds: Bounds;
   /** The CSG solid the shape is part of, if it is (its label): it casts as part of the solid. */
   readonly csg?: string;
+  /** What the solid's declaration is now (its tree, or its product and complement attributes, with versions). */
+  readonly csgKey?: readonly unknown[];
 }
 
 /** One light's shadow as the scene declares it. */
@@ -60,7 +62,12 @@ export class ShadowDeclarations {
     const worldMatrix = Float64Array.from(engine.worldMatrix) as unknown as mat4;
     const membership = csgMembership(shape, engine);
     const csg = membership && (membership.form === 'tree' ? membership.root.label() : membership.product.attribute.label());
-    const participant: ShadowParticipant = { shape, worldMatrix, bounds: transformBounds(shape.geometry.bounds, worldMatrix), ...(csg ? { csg } : {}) };
+    // A solid's shape can stay as it is while the solid changes around it (another operation, a complement more).
+    const complement = engine.mono('csg-complement')?.attribute;
+    const csgKey = membership && (membership.form === 'tree'
+      ? [membership.root, membership.root.deepVersion()]
+      : [membership.product.attribute, membership.product.attribute.version, complement ?? null, complement?.version ?? -1]);
+    const participant: ShadowParticipant = { shape, worldMatrix, bounds: transformBounds(shape.geometry.bounds, worldMatrix), ...(csg && csgKey ? { csg, csgKey } : {}) };
     for (const [entries, role] of [[casting, 'casters'], [shadowed, 'receivers']] as const) {
       for (const entry of entries) {
         const light = (entry.attribute as ShadowRole).light;

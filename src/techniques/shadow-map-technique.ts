@@ -101,7 +101,7 @@ export class ShadowMapTechnique extends Technique {
     const kind = frustum.kind === 'cube' ? 'cube' : this.soft ? 'soft' : '2d';
     this.signature = [
       kind, mapSize, slopeBias, ...(frustum.kind === 'cube' ? [...frustum.position, frustum.near, frustum.far] : [...frustum.view, ...frustum.projection]),
-      ...casters.flatMap((c) => [c.shape.geometry, c.shape.geometry.version, ...c.worldMatrix]),
+      ...casters.flatMap((c) => [c.shape.geometry, c.shape.geometry.version, ...c.worldMatrix, ...(c.csgKey ?? [])]),
     ];
     const acquired = this.services.resources.shadowMaps.acquire(light, kind, mapSize, this.signature, casters.some((c) => c.csg));
     this.storage = acquired.storage;

@@ -69,8 +69,8 @@ export class StandardShader extends Shader {
     // An image still loading has no GPU texture yet: the shape is drawn without it.
     const texture = item.texture && geometry.uvs ? this.resources.textures.get(item.texture) : null;
     const bump = normalMap && geometry.uvs ? this.resources.textures.get(normalMap.texture) : null;
-    // Tangents come from the mesh or are generated (with normals where it has none).
-    const meshes = bump && !geometry.tangents ? this.resources.tangentMeshes : this.resources.meshes;
+    // Tangents and normals come from the mesh, or are generated where it has none.
+    const meshes = bump && (!geometry.tangents || !geometry.normals) ? this.resources.tangentMeshes : this.resources.meshes;
     const features: StandardFeatures = {
       directionalLights: lights.counts.directional,
       pointLights: lights.counts.point,

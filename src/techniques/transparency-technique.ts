@@ -47,9 +47,9 @@ export class TransparencyTechnique extends Technique {
   }
 
   /**
-   * Keeps transparent shapes out of every other shading pass (they take no shadows or
-   * extra light passes, §6.3.5) and remembers them from the main pass and the reflected
-   * views. Non-shading and geometry-only passes keep them: they are highlighted and
+   * Keeps transparent shapes out of every other shading pass (no light passes: those add
+   * onto opaque colour, §6.3.5) and remembers them from the main pass and the reflected
+   * views; their own pass applies the merged shadow maps. Non-shading and geometry-only passes keep them: they are highlighted and
    * cast shadows as if opaque.
    */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
