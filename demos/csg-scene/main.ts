@@ -135,10 +135,9 @@ onToggle('mirror', (on) => {
   if (on && !wall.children.includes(mirror)) { wall.insert(2, mirror); mirrored.insert(0, inMirror); }
   if (!on && wall.children.includes(mirror)) { wall.remove(mirror); mirrored.remove(inMirror); }
 });
-const ball = { x: 0.5, y: 0.5, z: 0.5 };
+// The ball's centre moves along the block's diagonal: at 0 it would hollow the block, towards 1 it only nicks the corner.
 onSlider('ball', (value) => {
-  ball.x = ball.z = ball.y = value;
-  ballPlace.matrix = Transform.translate(ball.x, ball.y, ball.z).matrix;
+  ballPlace.matrix = Transform.translate(value, value, value).matrix;
   (document.getElementById('ball-value') as HTMLOutputElement).value = value.toFixed(2);
 });
 
