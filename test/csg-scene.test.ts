@@ -15,7 +15,7 @@ import { CSGComplement, CSGIntersection, CSGPartialProduct, CSGPrimitive, CSGSub
 import { SceneError } from '../src/scene/errors.js';
 import { box, cylinder, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
-import { DirectionalLight } from '../src/scene/light.js';
+import { DirectionalLight, PointLight } from '../src/scene/light.js';
 import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import { Material } from '../src/scene/material.js';
 import { Scene } from '../src/scene/scene.js';
@@ -307,6 +307,48 @@ describe('CSG casts and receives shadows (§7.4.3)', () => {
       assert.ok(m.outside.mismatched <= shadowed * 0.01, `${m.outside.mismatched} floor px classified differently outside the 2-px band`);
     });
   }
+
+  test('a point light casts the drilled block into its cube map: the floor shadow matches the solid', () => {
+    const lamp: Vec3 = [0.9, 4.6, 0.4];
+    const light = new PointLight({ position: lamp, intensity: 30, shadow: { technique: 'shadow-map', mapSize: 1024 } });
+    const white = () => new Material({ diffuse: [1, 1, 1], specular: [0, 0, 0] });
+    const drilled = new CSGSubtraction(
+      new CSGPrimitive([new Shape(box({ size: 2 * half }), { attributes: [white()] })]),
+      new CSGPrimitive([Transform.rotate(drillAngle, [0, 0, 1]), new Shape(cylinder({ radius, height: 3, radialSegments: 96 }), { attributes: [white()] })]),
+    );
+    const scene = new Scene([
+      light,
+      new Group([new Shadowed({ light }), Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 2 * extent, height: 2 * extent }), { attributes: [white()] })]),
+      new Group([Transform.translate(...centre), new ShadowCasting({ light }), drilled]),
+    ], { background: [0, 0, 0, 1] });
+    const top = new OrthographicCamera({ left: -extent, right: extent, bottom: -extent, top: extent, near: 1, far: 20, position: [0, 10, 0], target: [0, 0, 0], up: [0, 0, -1] });
+    const renderer = new Renderer(device);
+    renderer.render(scene, top);
+    const pixels = device.readPixels();
+    const explain = renderer.explain();
+    renderer.dispose();
+    writePng(join(outputDir, 'csg-scene', 'shadow-point.png'), { width: n, height: n, data: pixels });
+    const expected = new Int8Array(n * n), actual = new Int8Array(n * n);
+    for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) {
+      const x = worldOf(i), z = -worldOf(j), p = j * n + i;
+      let seesSolid = false;
+      for (let y = centre[1] - half; y < centre[1] + half && !seesSolid; y += 0.004) seesSolid = solidAt([x, y, z]);
+      // March from the floor point towards the lamp, up to it.
+      const d: Vec3 = [lamp[0] - x, lamp[1], lamp[2] - z];
+      const l = Math.hypot(...d);
+      let hit = false;
+      for (let t = 0.01; t < l && !hit; t += 0.004) hit = solidAt([x + (t / l) * d[0], (t / l) * d[1], z + (t / l) * d[2]]);
+      expected[p] = seesSolid ? -1 : hit ? 1 : 0;
+      // Lit floor falls off with distance but stays far above the unlit black.
+      actual[p] = seesSolid ? -1 : pixels[4 * p]! < 25 ? 1 : 0;
+    }
+    const m = compareLabels(Int32Array.from(actual), Int32Array.from(expected), n, n, 2);
+    const shadowed = expected.filter((v) => v === 1).length;
+    console.log(`CSG point-light shadow: ${formatLabelMismatch('shadow mask', m)}; ${shadowed} shadowed floor px`);
+    assert.match(explain, /shadow-map:PointLight[^\n]*:\+y/);
+    assert.ok(shadowed > 400, 'too little shadow to prove anything');
+    assert.ok(m.outside.mismatched <= shadowed * 0.01, `${m.outside.mismatched} floor px classified differently outside the 2-px band`);
+  });
 
   test('CSG casters refuse shadow volumes by name (§3.8.2); auto takes a shadow map', () => {
     const light = new DirectionalLight({ name: 'sun', direction: sun, shadow: { technique: 'shadow-volume' } });

@@ -26,8 +26,8 @@ export class CubeDepthTarget extends GpuResource {
   /** Framebuffers of the faces, in `cubeFaces` order. */
   readonly faces: readonly WebGLFramebuffer[];
 
-  /** A `size`² per face cube of 24-bit depth. */
-  constructor(owner: ResourceOwner, readonly size: number, label = `depth cube ${size}`) {
+  /** A `size`² per face cube of 24-bit depth, with an 8-bit stencil when `stencil` (for CSG drawn into it). */
+  constructor(owner: ResourceOwner, readonly size: number, label = `depth cube ${size}`, readonly stencil = false) {
     super(owner, 'texture', label);
     const { gl } = owner;
     const handle = Number.isInteger(size) && size >= 1 ? gl.createTexture() : null;
@@ -37,7 +37,7 @@ export class CubeDepthTarget extends GpuResource {
     }
     this.handle = handle;
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, handle);
-    gl.texStorage2D(gl.TEXTURE_CUBE_MAP, 1, gl.DEPTH_COMPONENT24, size, size);
+    gl.texStorage2D(gl.TEXTURE_CUBE_MAP, 1, stencil ? gl.DEPTH24_STENCIL8 : gl.DEPTH_COMPONENT24, size, size);
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
     for (const wrap of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R]) gl.texParameteri(gl.TEXTURE_CUBE_MAP, wrap, gl.CLAMP_TO_EDGE);
@@ -53,7 +53,7 @@ export class CubeDepthTarget extends GpuResource {
         if (!fb) throw new GLError(`could not create framebuffer for face ${cubeFaces[i]} of "${label}"`);
         faces.push(fb);
         gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
-        gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.DEPTH_ATTACHMENT, gl.TEXTURE_CUBE_MAP_POSITIVE_X + i, handle, 0);
+        gl.framebufferTexture2D(gl.FRAMEBUFFER, stencil ? gl.DEPTH_STENCIL_ATTACHMENT : gl.DEPTH_ATTACHMENT, gl.TEXTURE_CUBE_MAP_POSITIVE_X + i, handle, 0);
         gl.drawBuffers([gl.NONE]);
         gl.readBuffer(gl.NONE);
         const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);

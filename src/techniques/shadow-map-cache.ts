@@ -35,13 +35,13 @@ export type ShadowMapKind = '2d' | 'cube' | 'soft';
 
 function storageFits(storage: ShadowMapStorage, kind: ShadowMapKind, size: number, stencil: boolean): boolean {
   if (!storage.alive) return false;
-  if (kind === 'cube') return storage instanceof CubeDepthTarget && storage.size === size;
+  if (kind === 'cube') return storage instanceof CubeDepthTarget && storage.size === size && storage.stencil === stencil;
   if (kind === 'soft') return storage instanceof SoftShadowStorage && storage.map.width === size;
   return storage instanceof RenderTarget && storage.width === size && (storage.depthFormat === 'depth24-stencil8') === stencil;
 }
 
 function makeStorage(device: GLDevice, kind: ShadowMapKind, size: number, label: string, stencil: boolean): ShadowMapStorage {
-  if (kind === 'cube') return new CubeDepthTarget(device, size, label);
+  if (kind === 'cube') return new CubeDepthTarget(device, size, label, stencil);
   // CSG casters are drawn into the map by the CSG library, which counts in the stencil.
   const depth = { format: stencil ? 'depth24-stencil8' as const : 'depth24' as const, sampled: true, compare: true };
   if (kind === '2d') return new RenderTarget(device, { width: size, height: size, color: [], depth, label });
@@ -76,8 +76,7 @@ export class ShadowMapCache {
   constructor(private readonly device: GLDevice, private readonly clock: { readonly frame: number }) {}
 
   /**
-   * The map of `light` in the wanted kind and size (2D maps with a stencil when
-   * `stencil`), and whether its content is that of `signature` (then it need not be rendered).
+   * The map of `light` in the wanted kind and size (with a stencil when `stencil`), and whether its content is that of `signature` (then it need not be rendered).
    */
   acquire(light: Light, kind: ShadowMapKind, size: number, signature: readonly unknown[], stencil = false): { storage: ShadowMapStorage; current: boolean } {
     let entry = this.entries.get(light);

@@ -40,8 +40,9 @@ export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, ste
   const requested = light.shadow.technique;
   const csg = casters.find((c) => c.csg);
   const cube = light instanceof PointLight && !(light instanceof SpotLight);
-  if (csg && (cube || requested === 'soft-shadow-map')) {
-    throw new ShadowTechniqueError(`${light.label()} would cast the shadow of the CSG solid ${csg.csg} (${csg.shape.label()}) ${cube ? 'into a point light\'s cube map' : 'as a soft shadow'}, which is not built for CSG yet; use a directional or spot light with technique "shadow-map" or "auto"`);
+  // A point light's soft request falls back to hard PCF below, which CSG casts.
+  if (csg && requested === 'soft-shadow-map' && !cube) {
+    throw new ShadowTechniqueError(`${light.label()} would cast the shadow of the CSG solid ${csg.csg} (${csg.shape.label()}) as a soft shadow, whose caster-distance map is not built for CSG yet; use technique "shadow-map" or "auto"`);
   }
   if (requested === 'shadow-map') return { technique: 'shadow-map', why: 'shadow-map requested by its shadow settings' };
   if (requested === 'soft-shadow-map') {
