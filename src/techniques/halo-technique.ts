@@ -157,7 +157,7 @@ export class HaloTechnique extends Technique {
     if (!v) return false;
     const halo = engine.mono('halo')!.attribute as Halo;
     const view = pass.declaration.view ?? this.services.view;
-    if (pass.name === v.mark) drawExpandedShape(this.services, this.outlines, view, shape, engine, 0, halo.color);
+    if (pass.name === v.mark) drawExpandedShape(this.services, this.outlines, view, shape, engine.worldMatrix, 0, halo.color);
     else this.drawGlow(view, shape, engine, halo);
     return true;
   }

@@ -5,7 +5,7 @@
  * signal colour. Highlighting is unlit, unshadowed and drawn over everything (also
  * where the shape is hidden), as a selection should be.
  */
-import { mat3, mat4, vec3 } from 'gl-matrix';
+import { mat3, mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
 import { srgbColorToLinear, type Color3 } from '../scene/color.js';
 import type { Shape } from '../scene/shape.js';
 import type { Silhouette } from '../scene/silhouette.js';
@@ -35,12 +35,12 @@ interface HighlightView {
  * pixels; width 0 draws the shape itself, which is how highlights mark it in a stencil bit.
  */
 export function drawExpandedShape(
-  services: FrameServices, outlines: OutlineGeometryCache, view: PassView, shape: Shape, engine: Engine, width: number, colour: Color3,
+  services: FrameServices, outlines: OutlineGeometryCache, view: PassView, shape: Shape, worldMatrix: ReadonlyMat4, width: number, colour: Color3,
 ): void {
   const { resources } = services;
   const program = resources.programs.get(silhouetteProgramKey(view.output), () => composeSilhouetteProgram(view.output));
   program.use();
-  const modelView = mat4.multiply(new Float64Array(16), view.view, engine.worldMatrix);
+  const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
   const { min, max } = shape.geometry.bounds;
   const centre = vec3.transformMat4(new Float64Array(3), vec3.lerp(new Float64Array(3), min as vec3, max as vec3, 0.5), modelView);
   program.set({
@@ -60,6 +60,8 @@ export function drawExpandedShape(
 /** Outlines the shapes that carry a Silhouette. */
 export class SilhouetteTechnique extends Technique {
   private readonly views = new Map<string, HighlightView>();
+  /** Highlighted shapes met in the passes of texture mirrors and cube faces, outlined when each pass ends. */
+  private readonly reflected = new Map<string, { shape: Shape; worldMatrix: ReadonlyMat4; silhouette: Silhouette }[]>();
   /** Whether `preparePass` pushed a state for `finishPass` to pop (not for a mirror of brightness 0). */
   private pushed = false;
 
@@ -94,6 +96,14 @@ export class SilhouetteTechnique extends Technique {
         reason: `outlines ${shapes} outside the marked pixels${where}`,
       });
     }
+    // Texture mirrors and cube faces render their reflection into a target of their own:
+    // the outlines join those passes and are drawn there, into the reflection.
+    const stencilViews = new Set(this.services.mirrorViews.map((m) => `mirror:${m.name}`));
+    for (const name of this.services.reflectionPasses) {
+      if (stencilViews.has(name)) continue;
+      frame.joinPass(name);
+      this.reflected.set(name, []);
+    }
   }
 
   /** @inheritdoc */
@@ -125,6 +135,10 @@ export class SilhouetteTechnique extends Technique {
 
   /** Only shapes under a Silhouette take part; in a reflection, only those Mirrored in it. */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const reflected = this.reflected.get(pass.name);
+    const silhouette = engine.mono('silhouette')?.attribute as Silhouette | undefined;
+    // The owner of a reflected pass has kept only what its mirror shows.
+    if (reflected && silhouette) reflected.push({ shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as ReadonlyMat4, silhouette });
     const v = this.views.get(pass.name);
     if (!v) return true;
     if (engine.mono('silhouette') === undefined) return false;
@@ -138,14 +152,53 @@ export class SilhouetteTechnique extends Technique {
     const v = this.views.get(pass.name);
     if (!v) return false;
     const silhouette = engine.mono('silhouette')!.attribute as Silhouette;
-    drawExpandedShape(this.services, this.outlines, pass.declaration.view ?? this.services.view, shape, engine, pass.name === v.outline ? silhouette.width : 0, silhouette.color);
+    drawExpandedShape(this.services, this.outlines, pass.declaration.view ?? this.services.view, shape, engine.worldMatrix, pass.name === v.outline ? silhouette.width : 0, silhouette.color);
     return true;
   }
 
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
+    const reflected = this.reflected.get(pass.name);
+    if (reflected && reflected.length > 0 && pass.declaration.view) this.outlineReflected(reflected, pass.declaration.view);
     if (!this.views.has(pass.name) || !this.pushed) return;
     this.pushed = false;
     this.services.resources.device.state.pop();
+  }
+
+  /**
+   * Mark, then outline, in the target of a texture mirror's or cube face's pass, which
+   * is still bound: its stencil is the pass's own, so it is cleared first. The mirror's
+   * brightness weighs the outline with the rest of the reflection when it is looked up.
+   */
+  private outlineReflected(list: { shape: Shape; worldMatrix: ReadonlyMat4; silhouette: Silhouette }[], view: PassView): void {
+    const { device } = this.services.resources;
+    device.state.push({ stencil: { writeMask: 0xff }, scissor: { enabled: false } });
+    try {
+      device.gl.clear(device.gl.STENCIL_BUFFER_BIT);
+    } finally {
+      device.state.pop();
+    }
+    const draw = (width: (s: Silhouette) => number) => {
+      for (const { shape, worldMatrix, silhouette } of list) drawExpandedShape(this.services, this.outlines, view, shape, worldMatrix, width(silhouette), silhouette.color);
+    };
+    device.state.push({
+      stencil: { test: true, func: ['always', 1, 0xff], op: ['keep', 'replace', 'replace'], writeMask: 0xff },
+      colorMask: [false, false, false, false], depth: { test: false, write: false }, cull: { enabled: false },
+    });
+    try {
+      draw(() => 0);
+    } finally {
+      device.state.pop();
+    }
+    device.state.push({
+      stencil: { test: true, func: ['notequal', 1, 0xff], op: ['keep', 'keep', 'keep'], writeMask: 0 },
+      depth: { test: false, write: false }, cull: { enabled: false }, blend: { enabled: false },
+    });
+    try {
+      draw((s) => s.width);
+    } finally {
+      device.state.pop();
+    }
+    list.length = 0;
   }
 }
