@@ -49,8 +49,11 @@ interface ReflectedShape {
 
 /** Draws the stroke-textured edges of the shapes that carry TextureEdges. */
 export class TextureEdgesTechnique extends Technique {
-  /** The reflection passes joined, by pass name, with the shapes noted in the running one. */
-  private readonly reflections = new Map<string, { mirror: MirrorView; shapes: ReflectedShape[] }>();
+  /**
+   * The reflection passes joined, by pass name, with the shapes noted in the running one:
+   * stencil mirrors (with their mirror), texture mirrors and cube faces.
+   */
+  private readonly reflections = new Map<string, { mirror?: MirrorView; shapes: ReflectedShape[] }>();
 
   constructor(private readonly services: FrameServices, private readonly edges: EdgeGeometryCache, private readonly edgeShapes: number) {
     super();
@@ -71,6 +74,12 @@ export class TextureEdgesTechnique extends Technique {
     for (const mirror of this.services.mirrorViews) {
       const name = `mirror:${mirror.name}`;
       this.reflections.set(name, { mirror, shapes: [] });
+      frame.joinPass(name);
+    }
+    // Texture mirrors and cube faces: their owners keep only what the mirror shows.
+    for (const name of this.services.reflectionPasses) {
+      if (this.reflections.has(name)) continue;
+      this.reflections.set(name, { shapes: [] });
       frame.joinPass(name);
     }
   }
@@ -99,7 +108,7 @@ export class TextureEdgesTechnique extends Technique {
     if (reflection) {
       const edges = engine.mono('texture-edges')?.attribute as TextureEdges | undefined;
       const { mirror } = reflection;
-      if (edges && !isPlacedAt(mirror, shape, engine.worldMatrix) && engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === mirror.mirror)) {
+      if (edges && (!mirror || (!isPlacedAt(mirror, shape, engine.worldMatrix) && engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === mirror.mirror)))) {
         reflection.shapes.push({ shape, worldMatrix: engine.worldMatrix, edges });
       }
       return false;
@@ -113,7 +122,7 @@ export class TextureEdgesTechnique extends Technique {
   override finishPass(pass: ActivePass): void {
     const reflection = this.reflections.get(pass.name);
     if (reflection && reflection.shapes.length > 0) {
-      // The reflection's state (its stencil region) is still pushed: strokes stay inside the mirror.
+      // The reflection's state (a stencil mirror's region, or another target) is still in place: strokes stay inside it.
       const view = pass.declaration.view!;
       this.pushStrokeState(true);
       try {
