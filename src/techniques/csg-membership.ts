@@ -27,6 +27,11 @@ export type CSGMembership =
     readonly convexity: number;
   };
 
+/** How messages name the solid of a membership: its tree's root, or its product attribute. */
+export function csgSolidLabel(membership: CSGMembership): string {
+  return membership.form === 'tree' ? membership.root.label() : membership.product.attribute.label();
+}
+
 /** The CSG membership of `shape` at the engine's current place; throws for trees nested inside a leaf. */
 export function csgMembership(shape: Shape, engine: Engine): CSGMembership | undefined {
   const path = engine.path;
@@ -54,10 +59,8 @@ export function csgMembership(shape: Shape, engine: Engine): CSGMembership | und
  * that would be mirrors themselves — are refused, naming the shape's CSG solid and the effect, rather
  * than drawing the plain primitives there.
  */
-export function refuseWithCSG(shape: Shape, engine: Engine): void {
-  const membership = csgMembership(shape, engine);
-  if (!membership) return;
-  const solid = membership.form === 'tree' ? membership.root.label() : membership.product.attribute.label();
+export function refuseWithCSG(shape: Shape, engine: Engine, membership: CSGMembership): void {
+  const solid = csgSolidLabel(membership);
   const material = engine.mono('material')?.attribute as { alpha?: number; label(): string } | undefined;
   const conflict = engine.mono('mirror') ?? engine.mono('silhouette') ?? engine.mono('halo') ?? engine.mono('texture-edges') ?? engine.mono('alternative');
   const what = conflict?.attribute.label() ?? (material && (material.alpha ?? 1) < 1 ? `${material.label()} (alpha < 1, transparent CSG)` : undefined);

@@ -57,7 +57,7 @@ import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
 import { PassPlanningError } from './pass-planner.js';
 import { BumpShader } from './bump-shader.js';
 import { CSGReflectionTechnique, CSGTechnique } from './csg-technique.js';
-import { csgMembership, refuseWithCSG } from './csg-membership.js';
+import { csgMembership, csgSolidLabel, refuseWithCSG } from './csg-membership.js';
 import { clipFromObject } from './csg-solids.js';
 import { makeNprShader, nprShaderName } from './npr-shaders.js';
 import { EdgeEnhancementTechnique } from './edge-enhancement-technique.js';
@@ -492,7 +492,7 @@ export class Renderer {
       const light = pass.declaration.light;
       const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
       // A CSG shape's surface is in the depth buffer already: drawn as the CSG pass drew it, depth EQUAL keeps just that.
-      const csg = csgMembership(shape, engine) ? { clipFromObject: clipFromObject(passView ?? services.view, item) } : undefined;
+      const csg = this.lastCSG && csgMembership(shape, engine) ? { clipFromObject: clipFromObject(passView ?? services.view, item) } : undefined;
       services.shade(item, pass, { opaque, singleLight: light, ...(shadow ? { shadow } : {}), ...(reflection ? { reflection } : {}), ...(csg ? { csg } : {}) });
     } else {
       throw new TypeError(`${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`);
@@ -559,8 +559,8 @@ export class Renderer {
         const membership = csgMembership(shape, e);
         if (membership) {
           declared.csgShapes++;
-          declared.csgSolid ??= membership.form === 'tree' ? membership.root.label() : membership.product.attribute.label();
-          refuseWithCSG(shape, e);
+          declared.csgSolid ??= csgSolidLabel(membership);
+          refuseWithCSG(shape, e, membership);
         }
         const shadings = e.monoStack('surface-shader');
         if (shadings.length > 1) {

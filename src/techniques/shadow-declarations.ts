@@ -5,7 +5,7 @@
  * from the casters; the renderer creates a shadow technique only for a light that has
  * both (a light without casters shadows nothing, one without receivers shows nothing).
  */
-import { csgMembership } from './csg-membership.js';
+import { csgMembership, csgSolidLabel } from './csg-membership.js';
 import { mat4, type ReadonlyMat4 } from 'gl-matrix';
 import { InvalidValueError } from '../scene/errors.js';
 import type { PlacedLight } from '../scene/light.js';
@@ -61,7 +61,7 @@ export class ShadowDeclarations {
     if (casting.length === 0 && shadowed.length === 0) return;
     const worldMatrix = Float64Array.from(engine.worldMatrix) as unknown as mat4;
     const membership = csgMembership(shape, engine);
-    const csg = membership && (membership.form === 'tree' ? membership.root.label() : membership.product.attribute.label());
+    const csg = membership && csgSolidLabel(membership);
     // A solid's shape can stay as it is while the solid changes around it (another operation, a complement more).
     const complement = engine.mono('csg-complement')?.attribute;
     const csgKey = membership && (membership.form === 'tree'

@@ -53,6 +53,8 @@ export class ShadowMapTechnique extends Technique {
 
   private readonly soft: boolean;
   private readonly merged: boolean;
+  /** Whether some casters are parts of CSG solids: only then do map passes look for them. */
+  private readonly csgCasters: boolean;
 
   /**
    * `why` says why this technique was chosen for the light, for `explain()`; `soft`
@@ -63,6 +65,7 @@ export class ShadowMapTechnique extends Technique {
     super();
     this.soft = options.soft ?? false;
     this.merged = options.merged ?? false;
+    this.csgCasters = shadow.casters.some((c) => c.csg);
   }
 
   /** The textures this technique's light pass reads, which a merged main pass must read instead. */
@@ -103,7 +106,7 @@ export class ShadowMapTechnique extends Technique {
       kind, mapSize, slopeBias, ...(frustum.kind === 'cube' ? [...frustum.position, frustum.near, frustum.far] : [...frustum.view, ...frustum.projection]),
       ...casters.flatMap((c) => [c.shape.geometry, c.shape.geometry.version, ...c.worldMatrix, ...(c.csgKey ?? [])]),
     ];
-    const acquired = this.services.resources.shadowMaps.acquire(light, kind, mapSize, this.signature, casters.some((c) => c.csg));
+    const acquired = this.services.resources.shadowMaps.acquire(light, kind, mapSize, this.signature, this.csgCasters);
     this.storage = acquired.storage;
     this.current = acquired.current;
     if (this.merged) {
@@ -210,7 +213,7 @@ export class ShadowMapTechnique extends Technique {
     if (face === undefined) return false;
     const { resources } = this.services;
     const frustum = this.frustum!;
-    const membership = csgMembership(shape, engine);
+    const membership = this.csgCasters ? csgMembership(shape, engine) : undefined;
     if (membership) {
       // Part of a CSG solid: drawn as the solid when the pass ends.
       this.csg.add(membership, { shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4, value: null });
