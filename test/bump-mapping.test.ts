@@ -29,6 +29,7 @@ import { PassPlanningError } from '../src/techniques/pass-planner.js';
 import { SceneFileError } from '../src/scene/errors.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Renderer } from '../src/techniques/renderer.js';
+import { decodePaletteIds, paletteColor } from './helpers/id-palette.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { compareLabels } from './reference/metrics.js';
 import { mirrorImage, NOT_A_MIRROR } from './reference/mirror-image.js';
@@ -247,17 +248,7 @@ describe('mirrors reflect along the bumped normal', () => {
   const mirrorDevice = createHeadlessDevice(mirrorSize, mirrorSize);
   after(() => mirrorDevice.dispose());
   const background = [0.02, 0.02, 0.02, 1] as const;
-  const paletteColor = (id: number): Vec3 => [40 + 70 * (id % 3), 40 + 70 * (Math.floor(id / 3) % 3), 40 + 70 * (Math.floor(id / 9) % 3)];
-  const decode = (pixels: Uint8Array, count: number): Int32Array => Int32Array.from({ length: mirrorSize * mirrorSize }, (_, p) => {
-    const r = pixels[4 * p]!, g = pixels[4 * p + 1]!, b = pixels[4 * p + 2]!;
-    let best = -1, bestDistance = Math.hypot(r - background[0] * 255, g - background[1] * 255, b - background[2] * 255);
-    for (let i = 0; i < count; i++) {
-      const c = paletteColor(i);
-      const d = Math.hypot(r - c[0], g - c[1], b - c[2]);
-      if (d < bestDistance) { bestDistance = d; best = i; }
-    }
-    return best;
-  });
+  const decode = (pixels: Uint8Array, count: number): Int32Array => decodePaletteIds(pixels, count, background);
   const piece = (mesh: Mesh, name: string, ...place: SceneNode[]) => new Group([...place, new Shape(mesh, { name, attributes: [new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] })] })]);
   const pieces = () => [
     piece(plane({ width: 12, height: 12 }), 'floor', Transform.rotate(-Math.PI / 2, [1, 0, 0])),

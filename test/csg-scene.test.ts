@@ -28,6 +28,7 @@ import { Texture } from '../src/scene/texture.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { PassPlanningError } from '../src/techniques/pass-planner.js';
 import { Renderer } from '../src/techniques/renderer.js';
+import { decodePaletteIds, paletteColor } from './helpers/id-palette.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { csgRayEntry, csgVisibility, type CsgExpression } from './reference/csg-visibility.js';
 import { CameraRays } from './reference/camera-rays.js';
@@ -78,9 +79,6 @@ function treeInside(node: CSGOperand, inside: Map<CSGPrimitive, (p: Vec3) => boo
   return op.operator === 'union' ? a || b : op.operator === 'intersection' ? a && b : a && !b;
 }
 
-function paletteColor(id: number): Vec3 {
-  return [40 + 70 * (id % 3), 40 + 70 * (Math.floor(id / 3) % 3), 40 + 70 * (Math.floor(id / 9) % 3)];
-}
 
 describe('normal form (§7.1)', () => {
   test('on 300 random trees of 2–7 primitives, the union of products contains exactly the points the tree does', () => {
@@ -127,17 +125,7 @@ describe('rendered CSG trees against the ray-traced tree', () => {
     return { operation: op.operator, operands: [expression(op.left, ids), expression(op.right, ids)] };
   }
 
-  function decode(pixels: Uint8Array, count: number): Int32Array {
-    return Int32Array.from({ length: size * size }, (_, p) => {
-      let best = -1, bestDistance = 40;
-      for (let i = 0; i < count; i++) {
-        const c = paletteColor(i);
-        const d = Math.hypot(pixels[4 * p]! - c[0], pixels[4 * p + 1]! - c[1], pixels[4 * p + 2]! - c[2]);
-        if (d < bestDistance) { bestDistance = d; best = i; }
-      }
-      return best;
-    });
-  }
+  const decode = (pixels: Uint8Array, count: number): Int32Array => decodePaletteIds(pixels, count, 40);
 
   // Random trees, kept when their solid covers at least 1 500 px (a tree of random
   // intersections is often empty, which proves nothing); the same seeds every run.

@@ -20,6 +20,7 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/techniques/renderer.js';
+import { decodePaletteIds, paletteColor } from './helpers/id-palette.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { compareLabels, formatLabelMismatch } from './reference/metrics.js';
 import { mirrorImage, NOT_A_MIRROR } from './reference/mirror-image.js';
@@ -35,25 +36,7 @@ after(() => device.dispose());
 const MAX_MISMATCH = { stencil: 0.005, texture: 0.02 } as const;
 const BACKGROUND = [0.02, 0.02, 0.02, 1] as const;
 
-/** Distinct sRGB byte colours, far apart so that 8-bit rounding cannot confuse them. */
-function paletteColor(id: number): [number, number, number] {
-  return [40 + 70 * (id % 3), 40 + 70 * (Math.floor(id / 3) % 3), 40 + 70 * (Math.floor(id / 9) % 3)];
-}
-
-function decode(pixels: Uint8Array, count: number): Int32Array {
-  const ids = new Int32Array(size * size);
-  const palette = Array.from({ length: count }, (_, i) => paletteColor(i));
-  for (let p = 0; p < ids.length; p++) {
-    const r = pixels[4 * p]!, g = pixels[4 * p + 1]!, b = pixels[4 * p + 2]!;
-    let best = -1, bestDistance = Math.hypot(r - BACKGROUND[0] * 255, g - BACKGROUND[1] * 255, b - BACKGROUND[2] * 255);
-    palette.forEach((c, i) => {
-      const d = Math.hypot(r - c[0], g - c[1], b - c[2]);
-      if (d < bestDistance) { bestDistance = d; best = i; }
-    });
-    ids[p] = best;
-  }
-  return ids;
-}
+const decode = (pixels: Uint8Array, count: number): Int32Array => decodePaletteIds(pixels, count, BACKGROUND);
 
 interface MirrorCase {
   readonly name: string;
