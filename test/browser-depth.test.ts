@@ -21,7 +21,8 @@ test('in Chromium the renderer uses reversed-Z with clip control, and no surface
   const errors: string[] = [];
   page.on('pageerror', (error) => errors.push(String(error)));
   await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
-  await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+  // Loading the harness bundle in SwiftShader can take long while other browser tests share the cores.
+  await page.waitForFunction('window.harnessReady === true', { timeout: 45_000 });
   const report = await page.evaluate(() => window.depthPrecisionTable(128, 128));
   console.log(report.explain);
   console.log(`far/near ratio:${report.ratios.map((r) => r.toExponential(0).padStart(9)).join('')}   (Chromium, wrong-surface pixels, 128²)`);
@@ -42,7 +43,8 @@ test('in Chromium the renderer uses reversed-Z with clip control, and no surface
 test('frame time per depth convention in Chromium (printed, not judged: timing belongs in bench/)', { timeout: 90_000 }, async () => {
   const page = await session.chromium.browser.newPage();
   await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
-  await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+  // Loading the harness bundle in SwiftShader can take long while other browser tests share the cores.
+  await page.waitForFunction('window.harnessReady === true', { timeout: 45_000 });
   const scene = JSON.parse(readFileSync(join(root, 'demos', 'scenes', 'basic.json'), 'utf8')) as unknown;
   const times = await page.evaluate((json) => window.frameTimeByConvention(json, 512, 512, 9), scene);
   const base = times.conventional!;

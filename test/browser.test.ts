@@ -89,7 +89,7 @@ function assertNoProblems(problems: PageProblems): void {
 
 /** Waits until the demo has drawn `count` more frames. */
 async function waitForFrames(page: Page, count: number): Promise<void> {
-  await page.waitForFunction('window.effectgraphDemo !== undefined', { timeout: 10_000 });
+  await page.waitForFunction('window.effectgraphDemo !== undefined', { timeout: 30_000 });
   const start = await page.evaluate(() => window.effectgraphDemo!.frames);
   await page.waitForFunction((n: number) => window.effectgraphDemo!.frames >= n, { timeout: 20_000 }, start + count);
 }
