@@ -18,6 +18,7 @@ import type { Attribute } from '../src/scene/attribute.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { box, plane, sphere } from '../src/scene/generators.js';
 import { GreyscaleFilter, type GlobalEffect } from '../src/scene/global-effects.js';
+import { DepthOfField } from '../src/scene/accumulation-effects.js';
 import { Group } from '../src/scene/group.js';
 import { AmbientLight, DirectionalLight } from '../src/scene/light.js';
 import { Material } from '../src/scene/material.js';
@@ -137,6 +138,8 @@ const effects: Effect[] = [
       d.nodes.push(new Group([Transform.translate(1.3, 0.5, 1.1), mirror, new Shape(sphere({ radius: 0.5 }), { name: 'chrome ball', attributes: [new Material({ diffuse: [0.1, 0.1, 0.1] })] })]));
     },
   },
+  // Accumulated over the lens (§3.5), focused on the subject: the floor's near and far parts blur (Abb. 14's "Tiefenunschärfe (Akkum)").
+  { name: 'DepthOfField', category: 'post-processing', named: /DepthOfField/, declare: (d) => { d.effects.push(new DepthOfField({ name: 'lens', aperture: 0.5, focusDistance: 6.2, samples: 8 })); } },
   { name: 'GreyscaleFilter', category: 'post-processing', named: /Greyscale/, declare: (d) => { d.effects.push(new GreyscaleFilter()); } },
   { name: 'CSG', category: 'CSG', named: /CSG/, declare: (d) => { d.csg = true; } },
 ];

@@ -27,7 +27,7 @@ async function settle(page: Page): Promise<void> {
 }
 
 describe('the CSG-in-the-scene page in Chromium', () => {
-  test('holes through the key and through the slab\'s shadow are there with CSG and gone without', { timeout: 120_000 }, async () => {
+  test('holes through the key and through the slab\'s shadow are there with CSG and gone without', { timeout: 300_000 }, async () => {
     const page = await session.chromium.browser.newPage();
     const problems: string[] = [];
     page.on('pageerror', (error) => problems.push(`page error: ${(error as Error).message ?? String(error)}`));
@@ -145,6 +145,19 @@ describe('the CSG-in-the-scene page in Chromium', () => {
     assert.ok(changed > 300, 'moving the carving ball changes the carved block');
     assert.match(movedExplain, /csg \[full-shading\] by CSGTechnique/);
     assert.doesNotMatch(movedExplain, /^\d+\. mirror|CSG in reflections|Error:/m, 'without the mirror, no mirror pass');
+
+    // Abb. 50b: the key see-through, peeled (§7.5); what lies behind the plate shows, the holes stay open.
+    await page.$eval('#transparent', (e) => (e as HTMLInputElement).click());
+    await settle(page);
+    const seeThrough = await screenshot();
+    const seeThroughExplain = await page.$eval('#explain', (e) => e.textContent ?? '');
+    writePng(join(outputDir, 'demo-csg-scene-transparent-key.png'), { width, height, data: flipRows(seeThrough.data, width, height) });
+    const plateThen = warmthOf(moved, between), plateNow = warmthOf(seeThrough, between), holesNow = warmthOf(seeThrough, holes);
+    console.log(`transparent key: plate (red - blue) / red opaque ${show(plateThen, 2)} | transparent ${show(plateNow, 2)}; holes ${show(holesNow, 2)}`);
+    for (let k = 0; k < plateNow.length; k++) assert.ok(plateNow[k]! < 0.8 * plateThen[k]!, `plate point ${k + 1}: the grey behind shows through the transparent brass`);
+    for (const v of holesNow) assert.ok(v < 0.15, 'the transparent key\'s holes stay open');
+    assert.match(seeThroughExplain, /note: transparent CSG \(§7\.5\): 11 shape instances in 1 partial product/);
+    assert.match(seeThroughExplain, /depth-peeling:layer-1 /);
 
     assert.match(explain, /csg \[full-shading\] by CSGTechnique/);
     assert.match(explain, /CSGTechnique for CSG in reflections/);

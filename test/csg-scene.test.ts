@@ -165,6 +165,35 @@ describe('rendered CSG trees against the ray-traced tree', () => {
     assert.equal(cases.length, 6);
   });
 
+  test('two solids in one frame (Abb. 14, CSG × CSG) against the ray-traced union of both trees', () => {
+    const mat = (id: number) => new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: paletteColor(id).map((v) => v / 255) as Vec3 });
+    const leaf = (id: number, place: Vec3, shape: Shape) => new CSGPrimitive([Transform.translate(...place), new Shape(shape.geometry, { name: shape.name, attributes: [mat(id)] })], { name: `leaf ${id}` });
+    // Interpenetrating: where one solid's surface lies inside the other, the other's is seen.
+    const first = new CSGSubtraction(leaf(0, [-0.6, 0, 0], new Shape(box({ size: 1.4 }), { name: 'box' })), leaf(1, [-0.2, 0.4, 0.5], new Shape(sphere({ radius: 0.6, widthSegments: 48, heightSegments: 24 }), { name: 'bite' })), { name: 'bitten box' });
+    const second = new CSGSubtraction(leaf(2, [0.6, 0.1, -0.2], new Shape(sphere({ radius: 0.9, widthSegments: 48, heightSegments: 24 }), { name: 'ball' })), leaf(3, [1.1, 0.4, 0.3], new Shape(box({ size: 0.9 }), { name: 'notch' })), { name: 'notched ball' });
+    const scene = new Scene([first, second], { background: [0, 0, 0, 1] });
+    const tracer = new ReferenceRayTracer(scene);
+    const ids = new Map<CSGPrimitive, number>();
+    for (const instance of tracer.triangles.instances) {
+      for (const solid of [first, second]) for (const l of solid.children as CSGPrimitive[]) if (l.children.includes(instance.shape)) ids.set(l, instance.id);
+    }
+    const reference = csgVisibility(tracer, camera, size, size, { operation: 'union', operands: [expression(first, ids), expression(second, ids)] }, { nearCaps: true }).ids;
+    tracer.dispose();
+    const renderer = new Renderer(device);
+    renderer.render(scene, camera);
+    const pixels = device.readPixels();
+    const explain = renderer.explain();
+    renderer.dispose();
+    writePng(join(outputDir, 'csg-scene', 'two-solids.png'), { width: size, height: size, data: pixels });
+    const m = compareLabels(decode(pixels, 4), reference, size, size, 1);
+    const covered = reference.filter((id) => id >= 0).length;
+    const seen = new Set(reference.filter((id) => id >= 0));
+    console.log(`two solids in one frame: ${formatLabelMismatch('ids', m)}; they cover ${covered} px, ${seen.size} primitives seen; ${explain.split('\n').find((l) => l.startsWith('note: CSG'))}`);
+    assert.equal(seen.size, 4, 'every primitive shows somewhere, so a lost solid or subtraction fails');
+    assert.match(explain, /2 solids as 2 partial products/);
+    assert.ok(m.outside.mismatched <= covered * 0.005, `${m.outside.mismatched} px differ`);
+  });
+
   test('the attribute form draws what the equivalent tree draws; pruning drops a product whose boxes cannot meet', () => {
     const mat = (id: number) => new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: paletteColor(id).map((v) => v / 255) as Vec3 });
     const block = () => new Shape(box({ size: 1.6 }), { name: 'block', attributes: [mat(1)] });

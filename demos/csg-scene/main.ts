@@ -4,7 +4,9 @@
  * "key" of Abb. 50, a plate drilled ten times; and a bump-mapped block with a ball
  * carved out under two shadowing lights (Abb. 48). A wall mirror (a stencil mirror)
  * reflects all three. The checkboxes put each solid's plain primitives in place of
- * its CSG tree, and take the mirror away; the slider moves the carving ball.
+ * its CSG tree, make the key transparent (Abb. 50b: depth-peeled CSG, §7.5; the
+ * mirror then leaves the key out, as peeled transparency is drawn in the camera's
+ * view only), and take the mirror away; the slider moves the carving ball.
  */
 import {
   AmbientLight, Bumpmap, CSGPrimitive, CSGSubtraction, CSGUnion, DirectionalLight, Group, Mirrored, PlanarMirror, Scene,
@@ -77,6 +79,11 @@ const keyExhibit = exhibit('key', [Transform.translate(...key.centre)],
     new Shape(cylinder({ radius: key.holeRadius, height: 3 * key.thickness, radialSegments: 48 }), { name: `drill ${i + 1}`, material: bore }),
   ])));
 
+/** The key's shapes, whose materials the "transparent key" checkbox makes see-through (Abb. 50b, §7.5). */
+const keyShapes = (): Shape[] => [keyExhibit.solid, keyExhibit.plain].flatMap(function shapes(n: SceneNode): Shape[] {
+  return n instanceof Shape ? [n] : n instanceof Group ? n.children.flatMap(shapes) : [];
+});
+
 // Abb. 48: a hammered block, a ball carved from its top corner (the slider moves it), drilled through.
 const block = { centre: [3.6, 0.65, 0.2] as Vector3, size: 1.3 };
 const ballPlace = new Transform();
@@ -129,6 +136,10 @@ onToggle('csg', (on) => {
     if (e.holder.children.includes(from)) e.holder.remove(from);
     if (!e.holder.children.includes(to)) e.holder.add(to);
   }
+});
+// Abb. 50b: the plate and its drills' walls see-through, peeled layer by layer (§7.5).
+onToggle('transparent', (on) => {
+  for (const shape of keyShapes()) shape.material!.alpha = on ? (shape.name === 'plate' ? 0.45 : 0.7) : 1;
 });
 onToggle('mirror', (on) => {
   // Without the attribute the glass is a grey plane, and Mirrored names a mirror that is not there: it goes too.

@@ -152,6 +152,21 @@ export class CSGFrame {
     this.draws++;
   }
 
+  /**
+   * Draws `p` like {@link drawSurface}, keeping only fragments behind the depth texture
+   * `behind` (the caller's previous depth layer, in the caller's pixels, §7.5).
+   */
+  drawSurfaceBehind(p: Primitive, color: readonly [number, number, number, number], behind: WebGLTexture): void {
+    const program = this.programs.surfaceBehind;
+    program.use();
+    program.setTexture('uBehind', behind);
+    // Four 24-bit steps: the stored layer is quantised, the fragment's depth is not; surfaces
+    // nearer than that behind the layer are lost, as are faces meeting at its silhouette.
+    program.set({ uTransform: p.transform, uColor: color, uDepthRange: this.state.current.depth.range, uOrigin: [this.viewport[0], this.viewport[1]], uBehindTolerance: 2 ** -22 });
+    p.draw(this.gl);
+    this.draws++;
+  }
+
   /** Draws a screen-filling triangle at NDC depth `depth` (depth test usually off). */
   drawQuad(color: readonly [number, number, number, number], depth = 0): void {
     const { quad } = this.programs;
@@ -208,9 +223,13 @@ export class CSGFrame {
    * A primitive cut by the near/far plane is drawn twice: first unclamped (so its
    * depth inside the frustum is bit-identical to the caller's clipped rasterisation
    * and EQUAL shading matches), then clamped — emulated, or by EXT_depth_clamp —
-   * for the clipped-away rest only (the near-plane caps).
+   * for the clipped-away rest only (the near-plane caps). `cull` picks the faces
+   * drawn: by default the potentially visible ones; inner layers (§7.5) pass others.
    */
-  transfer(items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[], matchLayerDepth = false): void {
+  transfer(
+    items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[], matchLayerDepth = false,
+    cull: (p: Primitive) => RenderStateChange['cull'] = potentiallyVisibleCull,
+  ): void {
     if (items.length === 0) return;
     const { gl } = this;
     this.bindMain();
@@ -239,7 +258,7 @@ export class CSGFrame {
         uDepthTolerance: matchLayerDepth ? 2 ** -20 : 0, uClampedOnly: pass.clampedOnly,
       });
       for (const { primitive, mask, match } of pass.items) {
-        this.state.push({ cull: potentiallyVisibleCull(primitive) });
+        this.state.push({ cull: cull(primitive) });
         program.set({ uTransform: primitive.transform, uMask: mask, uMatch: match });
         primitive.draw(gl);
         this.draws++;

@@ -23,6 +23,11 @@ export interface CSGPrograms {
    * unclamped pass's depth stays bit-identical to the caller's own rasterisation.
    */
   readonly transferOutside: GpuProgram;
+  /**
+   * `surface` for inner depth layers (§7.5): discards fragments not behind the depth
+   * texture `uBehind` (the previous layer), so only surfaces behind it are candidates.
+   */
+  readonly surfaceBehind: GpuProgram;
   /** Max-reduces a counts texture into one pixel by depth test (depth complexity, §7.2.2). */
   readonly reduce: GpuProgram;
   /** Max over 16×16 texel blocks, so the point reduction draws 256× fewer points. */
@@ -64,13 +69,35 @@ float fragmentDepth() { return gl_FragCoord.z; }
 void writeClampedDepth() {}
 #endif`;
 
-function surfaceSources(clamp: boolean) {
-  return composeProgram(`csg-surface${clamp ? '-clamp' : ''}`,
-    { defines: { CLAMP_DEPTH: clamp }, chunks: [transformedPosition, 'void main() { transformPosition(); }'] },
-    { defines: { CLAMP_DEPTH: clamp }, chunks: [clampedDepth, `
+function surfaceSources(clamp: boolean, behind = false) {
+  const defines = { CLAMP_DEPTH: clamp, BEHIND: behind };
+  return composeProgram(`csg-surface${clamp ? '-clamp' : ''}${behind ? '-behind' : ''}`,
+    { defines, chunks: [transformedPosition, 'void main() { transformPosition(); }'] },
+    { defines, chunks: [clampedDepth, `
 uniform vec4 uColor;
+#ifdef BEHIND
+uniform highp sampler2D uBehind;
+// The caller's pixel of offscreen pixel (0, 0): the previous layer is in the caller's pixels.
+uniform vec2 uOrigin;
+uniform float uBehindTolerance;
+#endif
 out vec4 fragColor;
-void main() { writeClampedDepth(); fragColor = uColor; }`] });
+void main() {
+#ifdef BEHIND
+  float previous = texelFetch(uBehind, ivec2(gl_FragCoord.xy + uOrigin), 0).r;
+  // The previous layer's own face, rasterised again, lies within the tolerance of it (its
+  // stored depth is quantised). Where depth clamping is emulated the recorded depth came
+  // from the other, exact program: there the face's depth step per pixel is allowed too.
+#ifdef CLAMP_DEPTH
+  float tolerance = uBehindTolerance + fwidth(fragmentDepth());
+#else
+  float tolerance = uBehindTolerance;
+#endif
+  if (fragmentDepth() <= previous + tolerance) discard;
+#endif
+  writeClampedDepth();
+  fragColor = uColor;
+}`] });
 }
 
 function transferSources(clamp: boolean, clipTest = false) {
@@ -178,6 +205,7 @@ export function csgPrograms(owner: ResourceOwner, clampDepth: boolean): CSGProgr
     const s = surfaceSources(clampDepth);
     const t = transferSources(clampDepth);
     let outside: GpuProgram | undefined;
+    let behind: GpuProgram | undefined;
     programs = {
       surface: new GpuProgram(owner, s.vertex, s.fragment, s.key),
       quad: new GpuProgram(owner, quadSources.vertex, quadSources.fragment, quadSources.key),
@@ -189,6 +217,14 @@ export function csgPrograms(owner: ResourceOwner, clampDepth: boolean): CSGProgr
           outside = new GpuProgram(owner, o.vertex, o.fragment, o.key);
         }
         return outside;
+      },
+      // Compiled on first use: only transparent CSG peels inner layers.
+      get surfaceBehind() {
+        if (!behind?.alive) {
+          const b = surfaceSources(clampDepth, true);
+          behind = new GpuProgram(owner, b.vertex, b.fragment, b.key);
+        }
+        return behind;
       },
       reduce: new GpuProgram(owner, reduceSources.vertex, reduceSources.fragment, reduceSources.key),
       blockMax: new GpuProgram(owner, blockMaxSources.vertex, blockMaxSources.fragment, blockMaxSources.key),

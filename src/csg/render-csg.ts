@@ -8,6 +8,7 @@ import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
 import { renderGoldfeather } from './goldfeather.js';
 import { laggedKey, laggedSchedule, recordingProbe, type LaggedPlan } from './lagged-queries.js';
 import { renderLayeredGoldfeather } from './layered-goldfeather.js';
+import { renderPeeledGoldfeather, type LayerSurfaces } from './peeled-goldfeather.js';
 import { occlusionProbe, type FragmentProbe } from './occlusion-probe.js';
 import { footprintDepth, footprintOptimisations, primitiveBatches } from './primitive-batches.js';
 import { validatePrimitives, type Primitive } from './primitive.js';
@@ -33,6 +34,28 @@ export interface CSGOptions {
    * measured where a strategy runs, else bounded by the footprints.
    */
   goldfeatherVariant?: 'auto' | 'per-primitive' | 'layered';
+  /**
+   * An inner depth layer (transparent CSG, §7.5): only surfaces behind this layer
+   * count, and the nearest visible one behind it is written. Always layered
+   * Goldfeather (the algorithm options other than 'auto'/'goldfeather' are refused).
+   */
+  behind?: CSGLayerBehind;
+}
+
+/** The previous depth layer an inner layer lies behind (§7.5). */
+export interface CSGLayerBehind {
+  /**
+   * A depth texture the size of the caller's framebuffer (sampled with texelFetch in
+   * the caller's pixels, conventional depth: larger is farther), e.g. the previous
+   * layer's depth attachment. Not the framebuffer being drawn into.
+   */
+  readonly depth: WebGLTexture;
+  /**
+   * Which faces can form the layer (default 'all'). A partial product peeled on its
+   * own may pass 'leaving' for even and 'entering' for odd inner layers: it
+   * alternates along every ray, so half the faces need testing.
+   */
+  readonly surfaces?: LayerSurfaces;
 }
 
 /** What {@link renderCSG} did, for logs, benchmarks and `auto`'s explanation. */
@@ -93,6 +116,14 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   if (!['auto', 'per-primitive', 'layered'].includes(options.goldfeatherVariant ?? 'auto')) {
     throw new CSGError(`goldfeatherVariant must be 'auto', 'per-primitive' or 'layered', got ${String(options.goldfeatherVariant)}`);
   }
+  const behind = options.behind;
+  if (behind) {
+    if (requested === 'scs') throw new CSGError("behind: inner depth layers are found by layered Goldfeather; algorithm 'scs' cannot peel them");
+    if (options.goldfeatherVariant === 'per-primitive') throw new CSGError("behind: inner depth layers are found by layered Goldfeather; goldfeatherVariant 'per-primitive' cannot peel them");
+    if (behind.surfaces !== undefined && !['all', 'entering', 'leaving'].includes(behind.surfaces)) {
+      throw new CSGError(`behind.surfaces must be 'all', 'entering' or 'leaving', got ${String(behind.surfaces)}`);
+    }
+  }
   const nothing = (reason: string): CSGReport => ({ algorithm: 'none', reason, depthComplexity: requestedComplexity, depthClamp: 'off', draws: 0, transfers: 0, passes: 0, queries: 0 });
   const context = resolveContext(target);
   if (!context) return nothing('the WebGL context is lost');
@@ -111,6 +142,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   try {
     const productRect = intersectRects(primitives.filter((p) => p.operation === 'intersection').map((p) => bounds.get(p)!.rect), viewport[2], viewport[3]);
     const frame = new CSGFrame(owner, state, capabilities, csgPrograms(owner, clamp === 'emulated'), csgPrograms(owner, false), bindings.drawFramebuffer, viewport, clamp, bounds, productRect);
+    if (behind) return renderBehind(frame, primitives, behind, productRect);
     const run = (plan: LaggedPlan & { k?: number; depthComplexity: DepthComplexityStrategy; queryResults?: CSGReport['queryResults']; estimates?: CSGReport['estimates'] },
       probe?: FragmentProbe, steps?: number): CSGReport => {
       const base = {
@@ -160,6 +192,28 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
     // Only an exception thrown mid-pass (e.g. by a draw callback) leaves pushes behind.
     while (state.depth > stackDepth) state.pop();
   }
+}
+
+/**
+ * An inner depth layer (§7.5): layered Goldfeather over the faces behind the previous
+ * layer, as many fragment layers as the footprints allow (each face kind counted per
+ * unit of convexity) — stopped at the first empty one where occlusion queries answer
+ * at once.
+ */
+function renderBehind(frame: CSGFrame, primitives: readonly Primitive[], behind: CSGLayerBehind, productRect: readonly [number, number, number, number]): CSGReport {
+  const surfaces = behind.surfaces ?? 'all';
+  const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
+  const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
+  const faceKinds = surfaces === 'all' ? 2 : 1;
+  const bound = Math.min(255, footprintDepth(candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])), candidates.map((p) => faceKinds * p.convexity)));
+  const probe = frame.capabilities.synchronousOcclusionQueries ? occlusionProbe(frame) : undefined;
+  const stats = renderPeeledGoldfeather(frame, primitives, behind.depth, surfaces, bound, probe);
+  return {
+    algorithm: 'goldfeather', variant: 'layered', layers: stats.layers,
+    reason: `inner depth layer (§7.5): layered Goldfeather over the ${surfaces === 'all' ? 'faces' : `${surfaces} faces`} behind the previous layer, at most ${bound} fragment layers${probe ? ', stopped at the first empty one by occlusion queries' : ''}`,
+    depthComplexity: probe ? 'occlusion-query' : 'none', ...(probe ? { queryResults: 'same-frame' as const } : {}),
+    depthClamp: frame.clamp, draws: frame.draws, transfers: stats.transfers, passes: stats.parityPasses, queries: frame.queries,
+  };
 }
 
 /**

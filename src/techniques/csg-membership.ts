@@ -55,16 +55,14 @@ export function csgMembership(shape: Shape, engine: Engine): CSGMembership | und
 
 /**
  * Effects that do not yet reach CSG shapes — their techniques draw shapes in passes
- * the CSG pass does not evaluate (highlighting, blended transparency), and CSG shapes
+ * the CSG pass does not evaluate (highlighting, alternatives), and CSG shapes
  * that would be mirrors themselves — are refused, naming the shape's CSG solid and the effect, rather
  * than drawing the plain primitives there.
  */
 export function refuseWithCSG(shape: Shape, engine: Engine, membership: CSGMembership): void {
   const solid = csgSolidLabel(membership);
-  const material = engine.mono('material')?.attribute as { alpha?: number; label(): string } | undefined;
   const conflict = engine.mono('mirror') ?? engine.mono('silhouette') ?? engine.mono('halo') ?? engine.mono('texture-edges') ?? engine.mono('alternative');
-  const what = conflict?.attribute.label() ?? (material && (material.alpha ?? 1) < 1 ? `${material.label()} (alpha < 1, transparent CSG)` : undefined);
-  if (what) {
-    throw new PassPlanningError(`${shape.label()} is part of the CSG solid ${solid} and under ${what}: CSG is evaluated in the camera's view, shadow maps and reflections so far; CSG mirrors, highlighting and transparency are not built yet`);
+  if (conflict) {
+    throw new PassPlanningError(`${shape.label()} is part of the CSG solid ${solid} and under ${conflict.attribute.label()}: CSG is evaluated in the camera's view, shadow maps, reflections and depth-peeled transparency so far; CSG mirrors, highlighting and alternatives are not built yet`);
   }
 }

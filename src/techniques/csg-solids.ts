@@ -59,28 +59,39 @@ export class CSGSolids<T> {
     }
   }
 
-  /** The products to draw, per solid, and how many were dropped; forgets the solids. */
-  take(): { solids: number; products: CSGPrimitiveGroup<T>[][]; dropped: number } {
+  /**
+   * The products to draw, the solid each came from (an index, parallel to
+   * `products`), and how many were dropped; forgets the solids.
+   */
+  take(): { solids: number; products: CSGPrimitiveGroup<T>[][]; solidOf: number[]; labels: string[]; dropped: number } {
     const solids: CSGPrimitiveGroup<T>[][][] = [];
+    const labels: string[] = [];
     for (const { root, leaves } of this.trees.values()) {
+      labels.push(root.root.label());
       solids.push(csgNormalForm(root.root).map((product) => product.map((literal) => ({
         entries: leaves.get(literal.primitive) ?? [], operation: literal.complemented ? 'subtraction' as const : 'intersection' as const,
         convexity: literal.primitive.convexity, label: literal.primitive.label(),
       }))));
     }
-    for (const list of this.products.values()) {
+    for (const [product, list] of this.products) {
+      labels.push(product.attribute.label());
       solids.push([list.map(({ membership, entry }) => ({ entries: [entry], operation: membership.operation, convexity: membership.convexity, label: entry.shape.label() }))]);
     }
     this.trees.clear();
     this.products.clear();
     const products: CSGPrimitiveGroup<T>[][] = [];
+    const solidOf: number[] = [];
     let dropped = 0;
-    for (const product of solids.flat()) {
-      const kept = prune(product);
-      if (kept) products.push(kept);
-      else dropped++;
-    }
-    return { solids: solids.length, products, dropped };
+    solids.forEach((solid, index) => {
+      for (const product of solid) {
+        const kept = prune(product);
+        if (kept) {
+          products.push(kept);
+          solidOf.push(index);
+        } else dropped++;
+      }
+    });
+    return { solids: solids.length, products, solidOf, labels, dropped };
   }
 }
 
@@ -130,6 +141,14 @@ function prune<T>(product: readonly CSGPrimitiveGroup<T>[]): CSGPrimitiveGroup<T
   }
   const within = overlap!;
   return [...intersected, ...product.filter((p) => p.operation === 'subtraction' && p.entries.length > 0 && intersect(within, worldBox(p)) !== null)];
+}
+
+/** Whether the world boxes of two products (their intersected primitives' common box) meet. */
+export function productsMeet<T>(a: readonly CSGPrimitiveGroup<T>[], b: readonly CSGPrimitiveGroup<T>[]): boolean {
+  const box = (product: readonly CSGPrimitiveGroup<T>[]) => product.filter((p) => p.operation === 'intersection')
+    .reduce<Box | null>((acc, p) => (acc ? intersect(acc, worldBox(p)) : null), { min: [-Infinity, -Infinity, -Infinity], max: [Infinity, Infinity, Infinity] });
+  const boxA = box(a), boxB = box(b);
+  return boxA !== null && boxB !== null && intersect(boxA, boxB) !== null;
 }
 
 function worldBox<T>(p: CSGPrimitiveGroup<T>): Box {

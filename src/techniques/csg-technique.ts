@@ -15,7 +15,8 @@ import { renderCSG, shadeCSG, type CSGReport } from '../csg/index.js';
 import { composeDepthCompositeProgram, depthCompositeProgramKey } from '../shaders/depth-composite-program.js';
 import type { Shape } from '../scene/shape.js';
 import { csgMembership } from './csg-membership.js';
-import { clipFromObject, csgPrimitive, CSGSolids, type CSGPrimitiveGroup } from './csg-solids.js';
+import { clipFromObject, csgPrimitive, CSGSolids, productsMeet, type CSGPrimitiveGroup } from './csg-solids.js';
+import { PassPlanningError } from './pass-planner.js';
 import type { Light } from '../scene/light.js';
 import type { DrawItem } from './draw-item.js';
 import type { Engine } from './engine.js';
@@ -23,6 +24,7 @@ import type { FrameServices } from './frame-services.js';
 import type { PassView } from './pass-view.js';
 import { color, depth, stencil, type PassResource } from './pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
+import type { PeeledSolids } from './depth-peeling-technique.js';
 
 /** What the CSG pass did, for `explain()`. */
 export interface CSGFrameSummary {
@@ -34,10 +36,22 @@ export interface CSGFrameSummary {
 
 const PASS = 'csg';
 
-/** Evaluates the frame's CSG solids in the camera's view. */
-export class CSGTechnique extends Technique {
+/** A product is transparent when any of its shapes' materials has alpha < 1: it is peeled, not drawn opaque. */
+function transparent(product: readonly CSGPrimitiveGroup<DrawItem>[]): boolean {
+  return product.some((p) => p.entries.some((e) => e.value.material.alpha < 1));
+}
+
+/**
+ * Evaluates the frame's CSG solids in the camera's view: opaque products in its own
+ * pass, transparent ones (§7.5) layer by layer in the depth-peeling passes, which
+ * call it as their {@link PeeledSolids}.
+ */
+export class CSGTechnique extends Technique implements PeeledSolids {
   private readonly solids = new CSGSolids<DrawItem>();
   private summary: CSGFrameSummary = { solids: 0, products: 0, pruned: 0, algorithms: new Map() };
+  /** The transparent products of this frame, with the matrices they are rasterised with. */
+  private peeled: { product: CSGPrimitiveGroup<DrawItem>[]; clip: Map<DrawItem, Float32Array> }[] = [];
+  private readonly peelAlgorithms = new Map<string, number>();
 
   constructor(private readonly services: FrameServices, private readonly shapes: number, private readonly reads: readonly PassResource[]) {
     super();
@@ -83,11 +97,85 @@ export class CSGTechnique extends Technique {
   override finishPass(pass: ActivePass): void {
     if (pass.name !== PASS) return;
     const algorithms = new Map<CSGReport['algorithm'], number>();
-    const { solids, products, dropped } = this.solids.take();
+    const { solids, products, solidOf, labels, dropped } = this.solids.take();
+    const opaque = products.filter((p) => !transparent(p));
+    const peeled = products.map((product, i) => ({ product, solid: solidOf[i]! })).filter(({ product }) => transparent(product));
+    refuseOverlappingProducts(peeled, labels);
+    this.peeled = peeled.map(({ product }) => ({ product, clip: clipMatrices(this.services.view, product) }));
     // As the main pass: lights that light passes add are left out here.
-    drawProducts(this.services, pass, this.services.view, products, algorithms, this.services.claimedLights);
+    drawProducts(this.services, pass, this.services.view, opaque, algorithms, this.services.claimedLights);
     this.summary = { solids, products: products.length, pruned: dropped, algorithms };
   }
+
+  /** @inheritdoc */
+  get peeledProducts(): number {
+    return this.peeled.length;
+  }
+
+  /** How the inner layers were found, for `explain()`: the variant and surfaces per call. */
+  get peelSummary(): ReadonlyMap<string, number> {
+    return this.peelAlgorithms;
+  }
+
+  /**
+   * Layer 1 is each product's nearest surface, as for opaque CSG; layer k > 1 the
+   * nearest behind layer k − 1. A lone product alternates between the faces where rays
+   * enter and leave it, so only those are tested (§7.5); with other peeled geometry
+   * every face is a candidate.
+   */
+  peelDepth(k: number, previous: WebGLTexture | undefined, alone: boolean): void {
+    const { device } = this.services.resources;
+    const surfaces = alone && this.peeled.length === 1 ? (k % 2 === 0 ? 'leaving' as const : 'entering' as const) : 'all' as const;
+    for (const { product, clip } of this.peeled) {
+      const primitives = product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, this.services.resources));
+      const report = renderCSG(device, primitives, previous ? { behind: { depth: previous, surfaces } } : {});
+      const key = previous ? `inner layers by layered Goldfeather over ${surfaces === 'all' ? 'all faces' : 'entering or leaving faces (one product alone)'}` : `layer 1 by ${report.algorithm}`;
+      this.peelAlgorithms.set(key, (this.peelAlgorithms.get(key) ?? 0) + 1);
+    }
+  }
+
+  /** @inheritdoc */
+  claims(shape: Shape, engine: Engine): boolean {
+    return csgMembership(shape, engine) !== undefined;
+  }
+
+  /** Shades the surfaces {@link peelDepth} laid down, with depth EQUAL, as glass is shaded. */
+  peelShade(pass: ActivePass): void {
+    for (const { product, clip } of this.peeled) {
+      shadeCSG(this.services.resources.device, () => {
+        for (const p of product) {
+          for (const { value: item } of p.entries) {
+            const merged = this.services.mergedShadowsOf(item);
+            this.services.shade(item, pass, { opaque: false, csg: { clipFromObject: clip.get(item)! }, ...(merged ? { shadowedLights: merged } : {}) });
+          }
+        }
+      });
+      pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
+    }
+  }
+}
+
+/**
+ * A union's products that overlap share inner surfaces where they meet, which peeling
+ * product by product would show as layers of their own: such a transparent solid is
+ * refused, naming it (opaque CSG hides those surfaces, so it has no such limit).
+ */
+function refuseOverlappingProducts(peeled: readonly { product: CSGPrimitiveGroup<DrawItem>[]; solid: number }[], labels: readonly string[]): void {
+  for (let i = 0; i < peeled.length; i++) {
+    for (let j = i + 1; j < peeled.length; j++) {
+      const a = peeled[i]!, b = peeled[j]!;
+      if (a.solid === b.solid && productsMeet(a.product, b.product)) {
+        throw new PassPlanningError(`the transparent CSG solid ${labels[a.solid]} is a union of partial products whose bounding boxes overlap: peeled product by product, the surfaces inside the union would show as layers of their own; depth-peeled CSG (§7.5) takes solids of one product or of products apart — make it opaque (alpha 1) or keep its united parts apart`);
+      }
+    }
+  }
+}
+
+/** Each shape's clip-from-object matrix in `view`. */
+function clipMatrices(view: PassView, product: readonly CSGPrimitiveGroup<DrawItem>[]): Map<DrawItem, Float32Array> {
+  const clip = new Map<DrawItem, Float32Array>();
+  for (const p of product) for (const { value } of p.entries) clip.set(value, clipFromObject(view, value));
+  return clip;
 }
 
 /**
@@ -132,7 +220,9 @@ export class CSGReflectionTechnique extends Technique {
     const solids = this.solids.get(pass.name);
     const view = pass.declaration.view;
     if (!solids || solids.empty || !view) return;
-    const { products } = solids.take();
+    // Transparent solids are peeled in the camera's view only, as peeled glass is.
+    const products = solids.take().products.filter((p) => !transparent(p));
+    if (products.length === 0) return;
     const { resources, targets } = this.services;
     const { device } = resources;
     const { gl } = device;
@@ -180,8 +270,7 @@ function drawProducts(
 ): void {
   const { device } = services.resources;
   for (const product of products) {
-    const clip = new Map<DrawItem, Float32Array>();
-    for (const p of product) for (const { value } of p.entries) clip.set(value, clipFromObject(view, value));
+    const clip = clipMatrices(view, product);
     // A reflected camera mirrors the winding of front faces, which the library's culling relies on.
     device.state.push({ cull: { frontFace: mat4.determinant(view.view as mat4) < 0 ? 'cw' : 'ccw' } });
     let report: CSGReport;

@@ -51,6 +51,25 @@ function laggedLayers(resources: RenderResources, scene: Scene): LaggedLayers {
   return entry;
 }
 
+/**
+ * Transparent geometry that is not drawn as itself — transparent CSG (§7.5) — peeled
+ * along with the transparent shapes: per layer its depth first, then its shading.
+ */
+export interface PeeledSolids {
+  /** Partial products to peel this frame (known once the passes before the layers ran). */
+  readonly peeledProducts: number;
+  /**
+   * Writes layer `k`'s depth into the bound layer target where it is nearer than what
+   * is there: the nearest surfaces for k = 1, else those behind `previous` (the
+   * layer k − 1 depth texture). `alone`: nothing else is peeled in this frame.
+   */
+  peelDepth(k: number, previous: WebGLTexture | undefined, alone: boolean): void;
+  /** Shades, with depth EQUAL, what {@link peelDepth} wrote and nothing nearer covered. */
+  peelShade(pass: ActivePass): void;
+  /** Whether `shape` at the engine's place is part of these solids, not a shape to peel as itself. */
+  claims(shape: Shape, engine: Engine): boolean;
+}
+
 /** Draws the transparent shapes of a frame by depth peeling. */
 export class DepthPeelingTechnique extends Technique {
   private readonly items: DrawItem[] = [];
@@ -74,6 +93,8 @@ export class DepthPeelingTechnique extends Technique {
     private readonly transparentShapes: number,
     private readonly settings: TransparencySettings,
     scene: Scene,
+    /** Transparent CSG peeled with the shapes, or null. */
+    private readonly solids: PeeledSolids | null = null,
   ) {
     super();
     const { capabilities } = services.resources.device;
@@ -138,6 +159,8 @@ export class DepthPeelingTechnique extends Technique {
     if (pass.name.startsWith(PREFIX) || (pass.type !== 'full-shading' && pass.type !== 'single-light')) return true;
     if (engine.mono('alternative')) return true;
     const material = engine.mono('material')?.attribute as Material | undefined;
+    // The solids' own technique decides where their shapes are drawn.
+    if (material && material.alpha < 1 && this.solids?.claims(shape, engine)) return true;
     if (!material || material.alpha >= 1) return true;
     if (pass.name === 'main') this.items.push(this.services.items.collect(shape, engine));
     return false;
@@ -165,7 +188,7 @@ export class DepthPeelingTechnique extends Technique {
       reads: [depth(), ...(k > 1 ? [texture(layerName(k - 1))] : [])],
       writes: [texture(layerName(k)), texture(ACCUMULATION)],
       reason: k === 1
-        ? `${this.transparentShapes} shape instance${this.transparentShapes === 1 ? ' has' : 's have'} material alpha < 1; peels the nearest layer in front of the opaque depth (${limit})`
+        ? `${this.transparentShapes} shape instance${this.transparentShapes === 1 ? ' has' : 's have'} material alpha < 1${this.solids ? ' (with transparent CSG, evaluated per layer by Goldfeather behind the previous layer, §7.5)' : ''}; peels the nearest layer in front of the opaque depth (${limit})`
         : `peels depth layer ${k}: fragments behind layer ${k - 1} and in front of the opaque depth (${limit})`,
     };
   }
@@ -210,10 +233,16 @@ export class DepthPeelingTechnique extends Technique {
       const peel = k > 1
         ? { depth: previous.depthTexture!.handle, farther: convention.depthFunc === 'less' ? 1 as const : -1 as const, epsilon: depthFormat.startsWith('depth24') ? 2 ** -23 : 0 }
         : undefined;
-      const query = this.adaptive === 'synchronous' || this.recording ? gl.createQuery() : null;
-      if (query) gl.beginQuery(gl.ANY_SAMPLES_PASSED, query);
       device.state.push({ depth: { test: true, write: true, func: convention.depthFunc }, blend: { enabled: false }, stencil: { test: false } });
+      // The solids' depth first, outside the layer's query (the CSG library runs queries of its own):
+      // the shapes then depth-test against it, and where they are nearer they overwrite the solids' colour.
+      const solids = this.solids && this.solids.peeledProducts > 0 ? this.solids : null;
+      let query: WebGLQuery | null = null;
       try {
+        solids?.peelDepth(k, peel?.depth, this.items.length === 0);
+        query = this.adaptive === 'synchronous' || this.recording ? gl.createQuery() : null;
+        if (query) gl.beginQuery(gl.ANY_SAMPLES_PASSED, query);
+        solids?.peelShade(pass);
         for (const item of this.items) {
           // Glass receives the merged shadow maps, as sorted transparency does.
           const merged = this.services.mergedShadowsOf(item);

@@ -168,8 +168,10 @@ export interface RenderStats {
 
 /** What the pre-inspection found the scene to declare. */
 interface DeclaredEffects {
-  /** Shape instances with material alpha < 1 that are not under an Alternative. */
+  /** Shape instances with material alpha < 1 that are not under an Alternative (CSG shapes apart). */
   transparentShapes: number;
+  /** CSG shape instances with material alpha < 1: transparent CSG, peeled (§7.5). */
+  transparentCSGShapes: number;
   /** The Alternatives by id (§3.3.3), in the order met. */
   alternatives: AlternativeGroup[];
   highlightedShapes: number;
@@ -335,7 +337,7 @@ export class Renderer {
 
     let globalPasses: GlobalPassReport[] = [];
     // Depth peeling and alternatives copy the frame's depth into textures: not from a multisampled canvas.
-    const copiesDepth = declared.alternatives.length > 0 || (declared.transparentShapes > 0 && scene.transparency.technique === 'depth-peeling');
+    const copiesDepth = declared.alternatives.length > 0 || declared.transparentCSGShapes > 0 || (declared.transparentShapes > 0 && scene.transparency.technique === 'depth-peeling');
     const evaluation: SceneEvaluation = {
       depthFormat: convention.depthFormat, convention, camera, scene, stamp: () => scene.deepVersion(),
       renderScene: (into, view) => renderScene(into, 'linear', view),
@@ -345,7 +347,7 @@ export class Renderer {
     if (target) {
       const format = target.colorTextures[0]?.format;
       // rgba32f blends only with EXT_float_blend; without it blended passes go through the frame target.
-      const blends = lightPasses || declared.transparentShapes > 0 || declared.alternatives.length > 0;
+      const blends = lightPasses || declared.transparentShapes > 0 || declared.transparentCSGShapes > 0 || declared.alternatives.length > 0;
       const blendable = !(format === 'rgba8' && lightPasses) && !(format === 'rgba32f' && blends && !device.capabilities.floatBlend);
       if ((scene.effects.length === 0 && blendable) || format === 'srgba8') {
         // A target that stores linear light gets it directly; a plain rgba8 one gets sRGB.
@@ -446,7 +448,10 @@ export class Renderer {
     // Before alternatives and transparency: the lines belong to the opaque image, which they blend over.
     if (declared.edgeEnhancedShapes > 0) techniques.push(new EdgeEnhancementTechnique(services, declared.edgeEnhancements, declared.edgeEnhancedShapes));
     if (declared.alternatives.length > 0) techniques.push(new AlternativeTechnique(services, declared.alternatives, stencilBits));
-    if (declared.transparentShapes > 0) {
+    if (declared.transparentCSGShapes > 0) {
+      // Transparent CSG exists per pixel only, so the whole frame's transparency is peeled with it (§7.5).
+      techniques.push(new DepthPeelingTechnique(services, declared.transparentShapes, scene.transparency, scene, this.lastCSG));
+    } else if (declared.transparentShapes > 0) {
       techniques.push(scene.transparency.technique === 'depth-peeling'
         ? new DepthPeelingTechnique(services, declared.transparentShapes, scene.transparency, scene)
         : new TransparencyTechnique(services, declared.transparentShapes));
@@ -528,7 +533,7 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, edgeEnhancedGlass: 0, haloShapes: 0, edgeShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, transparentCSGShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, edgeEnhancedGlass: 0, haloShapes: 0, edgeShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
     const shadows = new ShadowDeclarations();
     const alternatives = new AlternativeDeclarations();
@@ -542,8 +547,12 @@ export class Renderer {
       shape: (shape, e) => {
         const material = e.mono('material')?.attribute as Material | undefined;
         const alternative = e.mono('alternative')?.attribute;
+        const membership = csgMembership(shape, e);
         if (alternative instanceof Alternative) alternatives.collect(alternative);
-        else if (material && material.alpha < 1) declared.transparentShapes++;
+        else if (material && material.alpha < 1) {
+          if (membership) declared.transparentCSGShapes++;
+          else declared.transparentShapes++;
+        }
         if (e.mono('silhouette')) declared.highlightedShapes++;
         const shading = e.mono('surface-shader')?.attribute;
         const npr = nprShaderName(shading);
@@ -556,7 +565,6 @@ export class Renderer {
         if (e.mono('halo')) declared.haloShapes++;
         if (e.mono('texture-edges')) declared.edgeShapes++;
         shadows.collect(shape, e);
-        const membership = csgMembership(shape, e);
         if (membership) {
           declared.csgShapes++;
           declared.csgSolid ??= csgSolidLabel(membership);
@@ -608,8 +616,8 @@ export class Renderer {
     convention: DepthConvention, [outputNote, ...shadowLines]: readonly string[],
   ): string {
     const omissions: OmissionNote[] = [];
-    const peeling = scene.transparency.technique === 'depth-peeling';
-    if (declared.transparentShapes === 0) omissions.push({ what: peeling ? 'DepthPeelingTechnique' : 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
+    const peeling = scene.transparency.technique === 'depth-peeling' || declared.transparentCSGShapes > 0;
+    if (declared.transparentShapes === 0 && declared.transparentCSGShapes === 0) omissions.push({ what: peeling ? 'DepthPeelingTechnique' : 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
     if (declared.alternatives.length === 0) omissions.push({ what: 'AlternativeTechnique', why: 'no shape is under an Alternative' });
     if (declared.highlightedShapes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
     if (declared.edgeEnhancedShapes === 0) omissions.push({ what: 'EdgeEnhancementTechnique', why: 'no shape is under an EdgeEnhancement' });
@@ -633,9 +641,14 @@ export class Renderer {
       header.push(`note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`);
     }
     const reflected = declared.mirrors.length > 0 || declared.reflectors.length > 0;
-    const cameraOnly = [peeling && declared.transparentShapes > 0 ? 'peeled glass' : '', declared.alternatives.length > 0 ? 'alternatives' : ''].filter(Boolean);
+    const cameraOnly = [peeling && declared.transparentShapes > 0 ? 'peeled glass' : '', declared.transparentCSGShapes > 0 ? 'transparent CSG' : '', declared.alternatives.length > 0 ? 'alternatives' : ''].filter(Boolean);
     if (reflected && cameraOnly.length > 0) {
-      header.push(`note: ${cameraOnly.join(' and ')} ${cameraOnly.join() === 'peeled glass' ? 'is' : 'are'} drawn in the camera's view only, not in reflections (sorted transparency is reflected)`);
+      header.push(`note: ${cameraOnly.join(' and ')} ${cameraOnly.length === 1 && cameraOnly[0] !== 'alternatives' ? 'is' : 'are'} drawn in the camera's view only, not in reflections (sorted transparency is reflected)`);
+    }
+    if (declared.transparentCSGShapes > 0 && this.lastCSG) {
+      const asked = scene.transparency.technique === 'sorted' && declared.transparentShapes > 0 ? '; the scene asks for sorted transparency, but transparent CSG exists per pixel only, so all its transparent shapes are peeled with it' : '';
+      const how = [...this.lastCSG.peelSummary].map(([what, n]) => `${what} ×${n}`).join(', ') || 'nothing peeled';
+      header.push(`note: transparent CSG (§7.5): ${declared.transparentCSGShapes} shape instance${declared.transparentCSGShapes === 1 ? '' : 's'} in ${this.lastCSG.peeledProducts} partial product${this.lastCSG.peeledProducts === 1 ? '' : 's'}, peeled by depth layers: ${how}${asked}`);
     }
     if (declared.edgeEnhancedGlass > 0) {
       header.push(`note: EdgeEnhancement draws no lines on ${declared.edgeEnhancedGlass} transparent shape instance${declared.edgeEnhancedGlass === 1 ? '' : 's'}: its lines belong to the opaque image, which transparency blends over`);

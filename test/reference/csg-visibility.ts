@@ -208,3 +208,46 @@ export function csgRayEntry(tracer: ReferenceRayTracer, tree: CsgExpression, ori
   const hits = crossings(tracer.traceAll([...origin], [...direction]).filter((h) => members.has(h.instance) && h.distance > tracer.epsilon * 1e3), tracer.epsilon);
   return frontMostEntry(membershipOf(tree), hits, false);
 }
+
+/** One place where a ray crosses the boundary of a CSG result. */
+export interface CsgCrossing {
+  /** The instance whose surface it is. */
+  readonly instance: number;
+  /** Distance along the ray from its start at the near plane. */
+  readonly distance: number;
+  /** Whether the ray enters the result there (else it leaves). */
+  readonly entering: boolean;
+}
+
+/**
+ * Every boundary crossing of `expression`'s result along each pixel's ray, nearest
+ * first (rows bottom to top): the depth layers transparent CSG shows (§7.5). A hit
+ * is a crossing where the result's membership changes across it; surfaces inside or
+ * outside the result (a subtracted primitive's faces away from the material) are not.
+ */
+export function csgCrossings(tracer: ReferenceRayTracer, camera: Camera, width: number, height: number, expression: CsgExpression): CsgCrossing[][] {
+  const members = new Set<number>();
+  collectInstances(expression, members);
+  const membership = membershipOf(expression);
+  const rays = new CameraRays(camera, width, height);
+  const out: CsgCrossing[][] = [];
+  for (let j = 0; j < height; j++) {
+    for (let i = 0; i < width; i++) {
+      const ray = rays.pixel(i, j);
+      const hits = crossings(tracer.traceAll(ray.origin, ray.direction).filter((h) => members.has(h.instance)), tracer.epsilon);
+      const beyond = new Map<number, number>();
+      for (const h of hits) beyond.set(h.instance, (beyond.get(h.instance) ?? 0) + 1);
+      membership.reset([...beyond].filter(([, n]) => (n & 1) === 1).map(([instance]) => instance));
+      let before = membership.value;
+      const list: CsgCrossing[] = [];
+      for (const hit of hits) {
+        membership.toggle(hit.instance);
+        const after = membership.value;
+        if (after !== before && hit.distance <= ray.length) list.push({ instance: hit.instance, distance: hit.distance, entering: after });
+        before = after;
+      }
+      out.push(list);
+    }
+  }
+  return out;
+}
