@@ -6,7 +6,15 @@
 export * from './scene/index.js';
 export { Engine, type ActiveAttribute, type EngineOptions, type TraversalVisitor } from './techniques/engine.js';
 export { inspect, type Inspection } from './techniques/inspection.js';
-export { Renderer, type RenderOptions, type RenderStats, type RendererOptions, type ShaderFactory, type TechniqueFactory } from './techniques/renderer.js';
+export {
+  CoreRenderer, Renderer, type CoreRendererOptions, type RenderOptions, type RenderStats, type RendererOptions, type ShaderFactory, type TechniqueFactory,
+} from './techniques/renderer.js';
+export {
+  MissingEffectModuleError, type CoreDeclarations, type EffectDeclarations, type EffectEvaluation, type EffectExplanation, type EffectModule,
+  type EffectModuleName, type EvaluationContext, type TechniqueSlots,
+} from './techniques/effect-module.js';
+export { shadowEffects, shadowEffectsWith, type ShadowEffectsOptions } from './techniques/shadow-effects.js';
+export { csgEffects } from './techniques/csg-effects.js';
 export type { FrameServices } from './techniques/frame-services.js';
 export type { PassView, ColorOutput } from './techniques/pass-view.js';
 export { OffsetCamera, type CameraOffset } from './techniques/offset-camera.js';
@@ -23,7 +31,7 @@ export { GoochShader } from './techniques/gooch-shader.js';
 export { HatchingShader } from './techniques/hatching-shader.js';
 export { EdgeEnhancementTechnique } from './techniques/edge-enhancement-technique.js';
 export type { DrawItemCollector } from './techniques/draw-item.js';
-export type { RenderResources, FrameCounters } from './techniques/render-resources.js';
+export type { RenderResources, FrameCounters, ModuleCache, ModuleCaches } from './techniques/render-resources.js';
 export type { DrawItem } from './techniques/draw-item.js';
 export { Technique, type ActivePass, type TechniqueFrame } from './techniques/technique.js';
 export { TechniqueProcessor, type FrameReport, type PassReport, type ProcessorTarget } from './techniques/technique-processor.js';

@@ -1,7 +1,6 @@
 import { blinnPhongChunk } from './chunks/blinn-phong.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
-import { shadowLookupChunk } from './chunks/shadow-lookup.js';
-import { shadowedLightsChunk, shadowedLightsKey, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
+import { shadowedLightsKey, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
 import { depthPeelChunk } from './chunks/depth-peel.js';
 import { nprLightingChunk } from './chunks/npr-lighting.js';
@@ -52,13 +51,27 @@ export interface StandardFeatures {
   readonly depthPeel?: boolean;
 }
 
+/**
+ * The GLSL of shadow lookups. The shadow module hands it over with its lookups
+ * (`ShadowMapLookup.chunks`), so a bundle without shadows carries none of it.
+ */
+export interface ShadowChunks {
+  /** `shadowVisibility()` of the single light of a light pass (chunks/shadow-lookup.ts). */
+  readonly lookup: string;
+  /** The merged lookups of `lights` and `shadowedLights()` (chunks/shadowed-lights.ts, §6.5). */
+  shadowedLights(lights: readonly ShadowedLightFeature[]): string;
+}
+
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
   return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}`;
 }
 
-/** Composes the standard Blinn-Phong program for a feature set. */
-export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
+/** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
+export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunks): ComposedProgram {
+  if (!shadow && (f.shadowMap !== 'none' || f.shadowedLights.length > 0)) {
+    throw new TypeError(`composeStandardProgram: features ${standardFeatureKey(f)} look shadows up, but no shadow chunks were given`);
+  }
   const defines = {
     NUM_DIRECTIONAL_LIGHTS: f.directionalLights,
     NUM_POINT_LIGHTS: f.pointLights,
@@ -98,8 +111,8 @@ export function composeStandardProgram(f: StandardFeatures): ComposedProgram {
         ...(f.depthPeel ? [{ name: 'depth-peel', source: depthPeelChunk }] : []),
         { name: 'blinn-phong', source: blinnPhongChunk },
         ...(f.lighting === 'gooch' || f.lighting === 'hatching' ? [{ name: 'npr-lighting', source: nprLightingChunk }] : []),
-        ...(f.shadowMap === 'none' ? [] : [{ name: 'shadow-lookup', source: shadowLookupChunk }]),
-        ...(f.shadowedLights.length === 0 ? [] : [{ name: 'shadowed-lights', source: shadowedLightsChunk(f.shadowedLights) }]),
+        ...(f.shadowMap === 'none' ? [] : [{ name: 'shadow-lookup', source: shadow!.lookup }]),
+        ...(f.shadowedLights.length === 0 ? [] : [{ name: 'shadowed-lights', source: shadow!.shadowedLights(f.shadowedLights) }]),
         { name: 'standard-fragment', source: standardFragmentChunk },
       ],
     },

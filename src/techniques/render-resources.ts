@@ -8,8 +8,8 @@ import { EdgeGeometryCache } from './edge-geometry.js';
 import { EnvironmentMapCache } from './environment-map-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
-import { ShadowMapCache } from './shadow-map-cache.js';
-import { ShadowVolumeCache } from './shadow-volume-cache.js';
+import type { ShadowMapCache } from './shadow-map-cache.js';
+import type { ShadowVolumeCache } from './shadow-volume-cache.js';
 import { tangentStreams } from './tangent-streams.js';
 import { TextureCache } from './texture-cache.js';
 
@@ -17,6 +17,21 @@ import { TextureCache } from './texture-cache.js';
 export interface FrameCounters {
   drawCalls: number;
   triangles: number;
+}
+
+/** A cache an effect module adds to a renderer's resources (see effect-module.ts). */
+export interface ModuleCache {
+  /** Frees the GPU copies that no frame used since `frame`. */
+  evictUnusedSince(frame: number): void;
+  dispose(): void;
+  /** Dynamic textures rendered so far, if the cache holds such (shadow maps). */
+  readonly renders?: number;
+}
+
+/** The caches effect modules add, by name. */
+export interface ModuleCaches {
+  readonly shadowMaps: ShadowMapCache;
+  readonly shadowVolumes: ShadowVolumeCache;
 }
 
 /** Frames a mesh, texture or shadow map may go unused before its GPU copy is freed (about 2 s at 60 Hz). */
@@ -32,12 +47,12 @@ export class RenderResources {
   /** Edge instance buffers for TextureEdges and Halo; empty until a shape declares one. */
   readonly edges: EdgeGeometryCache;
   readonly textures: TextureCache;
-  readonly shadowMaps: ShadowMapCache;
-  readonly shadowVolumes: ShadowVolumeCache;
   readonly environmentMaps: EnvironmentMapCache;
   readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
   /** Frames rendered so far; caches stamp what each frame uses. */
   readonly clock = { frame: 0 };
+  /** The effect modules' caches with the frames they keep an unused entry. */
+  private readonly moduleCaches = new Map<keyof ModuleCaches, { cache: ModuleCache; keepFrames: number }>();
 
   constructor(readonly device: GLDevice) {
     this.programs = new ProgramCache(device);
@@ -46,9 +61,36 @@ export class RenderResources {
     this.outlines = new OutlineGeometryCache(device, this.clock);
     this.edges = new EdgeGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);
-    this.shadowMaps = new ShadowMapCache(device, this.clock);
-    this.shadowVolumes = new ShadowVolumeCache(device, this.clock);
     this.environmentMaps = new EnvironmentMapCache(device, this.clock);
+  }
+
+  /** Adds an effect module's cache, freed with the others; an entry unused for `keepFrames` frames is evicted. */
+  addCache<K extends keyof ModuleCaches>(name: K, cache: ModuleCaches[K], keepFrames = EVICT_AFTER_FRAMES): void {
+    this.moduleCaches.set(name, { cache, keepFrames });
+  }
+
+  /** A cache an effect module added; throws naming it when the renderer has no such module. */
+  cache<K extends keyof ModuleCaches>(name: K): ModuleCaches[K] {
+    const entry = this.moduleCaches.get(name);
+    if (!entry) throw new Error(`RenderResources: no ${name} cache; the renderer was made without the effect module that adds it`);
+    return entry.cache as ModuleCaches[K];
+  }
+
+  /** Shadow maps by light (added by shadowEffects). */
+  get shadowMaps(): ShadowMapCache {
+    return this.cache('shadowMaps');
+  }
+
+  /** Shadow volumes by mesh and light position (added by shadowEffects). */
+  get shadowVolumes(): ShadowVolumeCache {
+    return this.cache('shadowVolumes');
+  }
+
+  /** Dynamic textures (shadow maps, environment cubes) rendered so far; cached ones are not rendered again. */
+  get dynamicTextureRenders(): number {
+    let renders = this.environmentMaps.renders;
+    for (const { cache } of this.moduleCaches.values()) renders += cache.renders ?? 0;
+    return renders;
   }
 
   /** Ends a frame: frees meshes and textures that no frame used for a while. */
@@ -59,10 +101,8 @@ export class RenderResources {
     this.outlines.evictUnusedSince(since);
     this.edges.evictUnusedSince(since);
     this.textures.evictUnusedSince(since);
-    this.shadowMaps.evictUnusedSince(since);
     this.environmentMaps.evictUnusedSince(since);
-    // A volume is for one light position: one that a frame did not use is stale.
-    this.shadowVolumes.evictUnusedSince(this.clock.frame - 1);
+    for (const { cache, keepFrames } of this.moduleCaches.values()) cache.evictUnusedSince(this.clock.frame - keepFrames);
     this.clock.frame++;
   }
 
@@ -80,8 +120,7 @@ export class RenderResources {
     this.outlines.dispose();
     this.edges.dispose();
     this.textures.dispose();
-    this.shadowMaps.dispose();
-    this.shadowVolumes.dispose();
     this.environmentMaps.dispose();
+    for (const { cache } of this.moduleCaches.values()) cache.dispose();
   }
 }

@@ -9,6 +9,10 @@
  * light passes happen in linear light, and is then copied to the canvas. Precision
  * (DESIGN §5): model-view matrices and lights are float64 relative to the camera and
  * rounded once; depth follows the most precise `DepthConvention` of the context.
+ *
+ * Shadows and CSG come as effect modules (effect-module.ts): `CoreRenderer` holds only
+ * the modules it is given, so a bundle using it alone leaves their code out;
+ * `Renderer` is the core with every module.
  */
 import type { GLDevice } from '../gl/device.js';
 import { hasStencil, type RenderTarget } from '../gl/framebuffer.js';
@@ -32,6 +36,7 @@ import { environmentTexture, EnvironmentMirrorTechnique, type EnvironmentReflect
 import { chooseDepthConvention, depthConvention, type DepthConvention, type DepthConventionName } from './depth-convention.js';
 import { DrawItemCollector, type DrawItem } from './draw-item.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
+import { MissingEffectModuleError, type CoreDeclarations, type EffectDeclarations, type EffectEvaluation, type EffectModule, type EffectModuleName, type TechniqueSlots } from './effect-module.js';
 import { Engine } from './engine.js';
 import { explainFrame, type OmissionNote } from './explain.js';
 import { fitsFloat32, largestMagnitude } from './float32-range.js';
@@ -39,26 +44,23 @@ import type { FrameServices } from './frame-services.js';
 import { inspect, type Inspection } from './inspection.js';
 import { MainTechnique } from './main-technique.js';
 import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport, type SceneEvaluation } from './multi-scene-renderer.js';
-import { colorModeOrder, type PassResource } from './pass-declaration.js';
+import { colorModeOrder } from './pass-declaration.js';
 import { passView, premultipliedColor, type ColorOutput, type PassView } from './pass-view.js';
 import { RenderResources } from './render-resources.js';
-import { ShadowDeclarations, type ShadowedLight, type SkippedShadow } from './shadow-declarations.js';
-import { ShadowMapTechnique } from './shadow-map-technique.js';
-import { chooseShadowTechnique, type ShadowChoice } from './shadow-technique-choice.js';
-import { ShadowVolumeTechnique } from './shadow-volume-technique.js';
 import { SilhouetteTechnique } from './silhouette-technique.js';
 import { HaloTechnique } from './halo-technique.js';
 import { TextureEdgesTechnique } from './texture-edges-technique.js';
 import type { Shader } from './shader.js';
+import type { ShadingOptions } from './shading-options.js';
 import { ShaderScheduler } from './shader-scheduler.js';
 import { StandardShader } from './standard-shader.js';
 import type { ActivePass, Technique } from './technique.js';
 import { TechniqueProcessor, type FrameReport } from './technique-processor.js';
 import { PassPlanningError } from './pass-planner.js';
 import { BumpShader } from './bump-shader.js';
-import { CSGReflectionTechnique, CSGTechnique } from './csg-technique.js';
-import { csgMembership, csgSolidLabel, refuseWithCSG } from './csg-membership.js';
-import { clipFromObject } from './csg-solids.js';
+import { CSGOperation, CSGPrimitive } from '../scene/csg.js';
+import { shadowEffectsWith } from './shadow-effects.js';
+import { csgEffects } from './csg-effects.js';
 import { makeNprShader, nprShaderName } from './npr-shaders.js';
 import { EdgeEnhancementTechnique } from './edge-enhancement-technique.js';
 import { TransparencyTechnique } from './transparency-technique.js';
@@ -66,9 +68,17 @@ import { DepthPeelingTechnique } from './depth-peeling-technique.js';
 import { AlternativeDeclarations, AlternativeTechnique, type AlternativeGroup } from './alternative-technique.js';
 import { Alternative } from '../scene/alternative.js';
 
-const techniqueClassNames: Record<ShadowChoice['technique'], string> = {
-  'shadow-map': 'ShadowMapTechnique', 'shadow-volume': 'ShadowVolumeTechnique', 'soft-shadow-map': 'SoftShadowMapTechnique',
-};
+/**
+ * Effects whose techniques come in modules, and how the core finds their declarations
+ * on a shape: a scene that declares one is refused by a renderer without the module.
+ */
+const moduleEffects: readonly { module: EffectModuleName; what: string; find: (engine: Engine) => string | undefined }[] = [
+  { module: 'shadowEffects', what: 'shadows', find: (e) => (e.poly('shadow-casting')[0] ?? e.poly('shadowed')[0])?.attribute.label() },
+  {
+    module: 'csgEffects', what: 'a CSG solid',
+    find: (e) => e.path.find((n) => n instanceof CSGOperation || n instanceof CSGPrimitive)?.label() ?? e.mono('csg-product')?.attribute.label(),
+  },
+];
 
 /**
  * Which planar mirrors the stencil draws and which a texture (§3.4.1): as each mirror
@@ -119,8 +129,11 @@ export interface RendererOptions {
   mergeShadowLookups?: boolean;
 }
 
-/** Most shadow maps merged into one shading program: each takes up to three texture units. */
-const MAX_MERGED_SHADOWS = 4;
+/** Options of a `CoreRenderer`: a `Renderer`'s, with the effect modules to use instead of the shadow module's option. */
+export interface CoreRendererOptions extends Omit<RendererOptions, 'mergeShadowLookups'> {
+  /** The effect modules the renderer evaluates besides the core's effects (none by default), e.g. `[shadowEffects, csgEffects]`. */
+  effects?: readonly EffectModule[];
+}
 
 /** Makes the local technique for a surface-shading attribute, or null if it is not this factory's. */
 export type ShaderFactory = (attribute: Attribute, resources: RenderResources) => Shader | null;
@@ -173,9 +186,6 @@ interface DeclaredEffects {
   /** The Alternatives by id (§3.3.3), in the order met. */
   alternatives: AlternativeGroup[];
   highlightedShapes: number;
-  /** Shape instances that are part of CSG solids (trees or partial products), and one solid's name. */
-  csgShapes: number;
-  csgSolid?: string;
   /** Shape instances under a Bumpmap. */
   bumpedShapes: number;
   /** Shape instances under more than one surface shading: the innermost draws them (§3.8.1). */
@@ -190,17 +200,22 @@ interface DeclaredEffects {
   /** Shape instances under a Halo, and under TextureEdges (declared, or by a Highlight's style). */
   haloShapes: number;
   edgeShapes: number;
-  /** The lights whose shadows are drawn, and those named by shadow attributes that are not (with why). */
-  shadows: { lights: ShadowedLight[]; skipped: SkippedShadow[] };
   /** Facet shapes under a PlanarMirror, and shapes under one that cannot mirror (not planar). */
   mirrors: MirrorInstance[];
   ignoredMirrors: Shape[];
   /** Shape instances under an EnvironmentMirror. */
   reflectors: EnvironmentReflector[];
+  /** What each effect module found, in module order. */
+  modules: EffectDeclarations[];
 }
 
-/** Renders scenes on one device. */
-export class Renderer {
+/**
+ * Renders scenes on one device with the core's effects (standard and NPR shading,
+ * bump mapping, mirrors, transparency, highlighting, global effects) and the effect
+ * modules it is given. A scene declaring an effect of a module it lacks is refused
+ * with a `MissingEffectModuleError`.
+ */
+export class CoreRenderer {
   private readonly resources: RenderResources;
   private readonly shader: StandardShader;
   private readonly pool: TargetPool;
@@ -208,11 +223,11 @@ export class Renderer {
   private readonly requestedDepth: DepthConventionName | undefined;
   private readonly customTechniques: readonly TechniqueFactory[];
   private readonly customShaders: readonly ShaderFactory[];
-  private readonly mergeShadows: boolean;
+  private readonly modules: readonly EffectModule[];
+  /** Effects of modules this renderer lacks: refused when a scene declares them. */
+  private readonly missingModules: typeof moduleEffects;
   private convention: { epoch: number; value: DepthConvention } | undefined;
   private csgConvention: { epoch: number; value: DepthConvention } | undefined;
-  /** The last frame's CSG technique, for explain(). */
-  private lastCSG: CSGTechnique | null = null;
   /** Formats the last frame's explanation when asked: most frames are never explained. */
   private lastExplanation: () => string = () => 'no frame rendered yet';
   private multisampled: { epoch: number; value: boolean } | undefined;
@@ -223,7 +238,7 @@ export class Renderer {
   };
 
   /** A renderer for `device`; it makes its GPU objects on first use and after a context restore. */
-  constructor(readonly device: GLDevice, options: RendererOptions = {}) {
+  constructor(readonly device: GLDevice, options: CoreRendererOptions = {}) {
     this.resources = new RenderResources(device);
     this.shader = new StandardShader(this.resources);
     this.pool = new TargetPool(device);
@@ -231,7 +246,11 @@ export class Renderer {
     this.requestedDepth = options.depthConvention;
     this.customTechniques = options.techniques ?? [];
     this.customShaders = options.shaders ?? [];
-    this.mergeShadows = options.mergeShadowLookups ?? true;
+    this.modules = options.effects ?? [];
+    const twice = this.modules.find((m, i) => this.modules.findIndex((other) => other.name === m.name) !== i);
+    if (twice) throw new TypeError(`CoreRenderer: effects lists ${twice.name} twice; give each module once`);
+    for (const module of this.modules) module.install(this.resources);
+    this.missingModules = moduleEffects.filter((m) => !this.modules.some((given) => given.name === m.module));
   }
 
   /** The depth convention in use on the current context (chosen again after a context restore). */
@@ -265,17 +284,16 @@ export class Renderer {
     let { declared, inspection } = this.inspectScene(scene);
     // Motion blur poses the scene between sub-frames: each pose is inspected anew.
     let inspected = scene.deepVersion();
-    const dynamicRendersBefore = this.resources.shadowMaps.renders + this.resources.environmentMaps.renders;
+    const dynamicRendersBefore = this.resources.dynamicTextureRenders;
     let sceneEvaluations = 0;
-    // The CSG library tests less-than on rasterised depth: frames with CSG use the conventional convention.
-    const convention = declared.csgShapes > 0 ? this.csgDepthConvention : this.depthConvention;
+    // A module may need another convention (the CSG library tests less-than on rasterised depth).
+    const convention = declared.modules.some((m) => m.depthConvention === 'conventional') ? this.csgDepthConvention : this.depthConvention;
     this.pool.trim();
     this.resources.counters.drawCalls = 0;
     this.resources.counters.triangles = 0;
     device.state.changes = 0;
 
     let report: FrameReport | undefined;
-    let shadowChoices: readonly { shadow: ShadowedLight; choice: ShadowChoice }[] = [];
     let outputNote = '';
     const renderScene = (into: RenderTarget | null, output: ColorOutput, viewCamera: Camera = camera) => {
       if (scene.deepVersion() !== inspected) {
@@ -287,9 +305,9 @@ export class Renderer {
       const height = into ? into.height : device.height;
       // The stencil the passes can use is the bound target's, which may have none.
       const stencilBits = into ? (into.depthFormat && hasStencil(into.depthFormat) ? 8 : 0) : device.capabilities.stencilBits;
-      const shadows = declared.shadows.lights.map((shadow) => ({ shadow, choice: chooseShadowTechnique(shadow, viewCamera, stencilBits, [...declared.mirrors, ...declared.reflectors]) }));
-      shadowChoices = shadows;
-      const view = passView(viewCamera, convention, width, height, output, shadows.some((s) => s.choice.technique === 'shadow-volume'));
+      const core: CoreDeclarations = declared;
+      const evaluations = declared.modules.map((m) => m.evaluate({ camera: viewCamera, stencilBits, core })).filter((e): e is EffectEvaluation => e !== null);
+      const view = passView(viewCamera, convention, width, height, output, evaluations.some((e) => e.infiniteFar));
       const shaders = new ShaderScheduler(this.shader, (attribute) => this.makeShader(attribute));
       const services: FrameServices = {
         resources: this.resources, view,
@@ -312,11 +330,11 @@ export class Renderer {
         gl.clearDepth(convention.clearDepth);
         gl.clearStencil(0);
         gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
-        report = new TechniqueProcessor(this.techniques(declared, shadows, services, scene, inspection, stencilBits)).run({
+        report = new TechniqueProcessor(this.techniques(declared, evaluations, services, scene, inspection, stencilBits)).run({
           root: scene,
           engine: new Engine({ stateStack: device.state }),
           stencilBits,
-          drawShape: (shape, engine, pass) => this.drawShape(services, shape, engine, pass),
+          drawShape: (shape, engine, pass) => this.drawShape(services, evaluations, shape, engine, pass),
           endPass: () => shaders.endPass(),
           clearStencil: (mask) => {
             device.state.push({ stencil: { writeMask: mask }, scissor: { enabled: false } });
@@ -341,7 +359,7 @@ export class Renderer {
       renderScene: (into, view) => renderScene(into, 'linear', view),
     };
     // Light passes add radiance, which is only right in linear light: not into sRGB values.
-    const lightPasses = declared.shadows.lights.length > 0;
+    const lightPasses = declared.modules.some((m) => m.lightPasses);
     if (target) {
       const format = target.colorTextures[0]?.format;
       // rgba32f blends only with EXT_float_blend; without it blended passes go through the frame target.
@@ -378,12 +396,9 @@ export class Renderer {
     // Every frame with global effects goes through the chain; one without keeps no accumulation buffers.
     this.stats.accumulatedSamples = scene.effects.length > 0 ? this.multiScene.accumulatedSamples : 0;
     if (scene.effects.length === 0) this.multiScene.releaseAccumulators();
-    this.stats.dynamicTextureRenders = this.resources.shadowMaps.renders + this.resources.environmentMaps.renders - dynamicRendersBefore;
+    this.stats.dynamicTextureRenders = this.resources.dynamicTextureRenders - dynamicRendersBefore;
     let text: string | undefined;
-    const shadowLines = shadowChoices.some((c) => c.choice.technique === 'shadow-volume') && !camera.orthographic
-      ? ['projection: no far plane (shadow volumes reach infinity)'] : [];
-    shadowLines.push(...shadowChoices.map(({ shadow, choice }) => `shadow: ${shadow.light.label()} by ${techniqueClassNames[choice.technique]} (${choice.why})`));
-    this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, [outputNote, ...shadowLines]));
+    this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, camera, outputNote));
   }
 
   /** Frees every GPU object the renderer made. */
@@ -413,33 +428,21 @@ export class Renderer {
 
   /** The techniques the declared effects need, and nothing else. */
   private techniques(
-    declared: DeclaredEffects, shadows: readonly { shadow: ShadowedLight; choice: ShadowChoice }[], services: FrameServices,
+    declared: DeclaredEffects, evaluations: readonly EffectEvaluation[], services: FrameServices,
     scene: Scene, inspection: Inspection, stencilBits: number,
   ): Technique[] {
     const background = scene.background;
-    const shadowTechniques: Technique[] = [];
-    const mainReads: PassResource[] = [];
-    let mergedCount = 0;
-    for (const { shadow, choice } of shadows) {
-      if (choice.technique === 'shadow-volume') {
-        shadowTechniques.push(new ShadowVolumeTechnique(services, shadow, choice.why));
-        continue;
-      }
-      const soft = choice.technique === 'soft-shadow-map';
-      const merged = this.mergeShadows && mergedCount < MAX_MERGED_SHADOWS;
-      if (merged) {
-        mergedCount++;
-        mainReads.push(...ShadowMapTechnique.textures(shadow.light, soft));
-      }
-      shadowTechniques.push(new ShadowMapTechnique(services, shadow, choice.why, { soft, merged }));
-    }
     const { stencilMirrors, textureMirrors, why } = splitMirrors(declared.mirrors, stencilBits);
+    const slots: TechniqueSlots = {
+      mainReads: [], beforeMain: [], afterMain: [], afterTransparency: [],
+      reflected: stencilMirrors.length > 0 || textureMirrors.length > 0 || declared.reflectors.length > 0,
+    };
+    for (const evaluation of evaluations) evaluation.techniques(services, slots);
+    const { mainReads } = slots;
     const mainWrites = stencilMirrors.length > 0 ? [mirrorStencil(stencilMirrors.length)] : [];
     declared.reflectors.forEach((r, i) => mainReads.push(environmentTexture(r, i)));
     textureMirrors.forEach((m, i) => mainReads.push(mirrorTexture(m, i)));
-    // Before the main pass: the CSG library's stencil use ends before anyone else's begins.
-    this.lastCSG = declared.csgShapes > 0 ? new CSGTechnique(services, declared.csgShapes, mainReads) : null;
-    const techniques: Technique[] = [...(this.lastCSG ? [this.lastCSG] : []), new MainTechnique(mainReads, mainWrites), ...shadowTechniques];
+    const techniques: Technique[] = [...slots.beforeMain, new MainTechnique(mainReads, mainWrites), ...slots.afterMain];
     if (stencilMirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, stencilMirrors, background));
     if (textureMirrors.length > 0) techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
     if (declared.reflectors.length > 0) techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
@@ -451,10 +454,7 @@ export class Renderer {
         ? new DepthPeelingTechnique(services, declared.transparentShapes, scene.transparency, scene)
         : new TransparencyTechnique(services, declared.transparentShapes));
     }
-    // After transparency, which joins the same reflection passes: CSG ends a reflection pass before glass does.
-    if (declared.csgShapes > 0 && this.lastCSG && (stencilMirrors.length > 0 || textureMirrors.length > 0 || declared.reflectors.length > 0)) {
-      techniques.push(new CSGReflectionTechnique(services));
-    }
+    techniques.push(...slots.afterTransparency);
     // The glow goes under the outline, the strokes over both.
     if (declared.haloShapes > 0) techniques.push(new HaloTechnique(services, this.resources.outlines, this.resources.edges, declared.haloShapes));
     if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
@@ -477,7 +477,7 @@ export class Renderer {
   }
 
   /** The default drawing of a shape in a pass: its local technique for shading passes. */
-  private drawShape(services: FrameServices, shape: Shape, engine: Engine, pass: ActivePass): void {
+  private drawShape(services: FrameServices, evaluations: readonly EffectEvaluation[], shape: Shape, engine: Engine, pass: ActivePass): void {
     const passView = pass.declaration.view;
     const item = (passView ? services.itemsFor(passView) : services.items).collect(shape, engine);
     const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
@@ -491,9 +491,9 @@ export class Renderer {
     } else if (pass.type === 'single-light' && pass.declaration.light) {
       const light = pass.declaration.light;
       const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
-      // A CSG shape's surface is in the depth buffer already: drawn as the CSG pass drew it, depth EQUAL keeps just that.
-      const csg = this.lastCSG && csgMembership(shape, engine) ? { clipFromObject: clipFromObject(passView ?? services.view, item) } : undefined;
-      services.shade(item, pass, { opaque, singleLight: light, ...(shadow ? { shadow } : {}), ...(reflection ? { reflection } : {}), ...(csg ? { csg } : {}) });
+      let extra: Partial<ShadingOptions> = {};
+      for (const evaluation of evaluations) extra = { ...extra, ...evaluation.singleLightShading(item, shape, engine, pass, passView ?? services.view) };
+      services.shade(item, pass, { opaque, singleLight: light, ...(shadow ? { shadow } : {}), ...(reflection ? { reflection } : {}), ...extra });
     } else {
       throw new TypeError(`${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`);
     }
@@ -528,9 +528,9 @@ export class Renderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const declared: DeclaredEffects = {
-      transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, edgeEnhancedGlass: 0, haloShapes: 0, edgeShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, edgeEnhancedGlass: 0, haloShapes: 0, edgeShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, mirrors: [], ignoredMirrors: [], reflectors: [],
+      modules: this.modules.map((m) => m.inspect()),
     };
-    const shadows = new ShadowDeclarations();
     const alternatives = new AlternativeDeclarations();
     const inspection = inspect(scene, {
       leave: (node, e) => {
@@ -555,12 +555,10 @@ export class Renderer {
         }
         if (e.mono('halo')) declared.haloShapes++;
         if (e.mono('texture-edges')) declared.edgeShapes++;
-        shadows.collect(shape, e);
-        const membership = csgMembership(shape, e);
-        if (membership) {
-          declared.csgShapes++;
-          declared.csgSolid ??= csgSolidLabel(membership);
-          refuseWithCSG(shape, e, membership);
+        for (const module of declared.modules) module.shape(shape, e);
+        for (const { module, what, find } of this.missingModules) {
+          const declaration = find(e);
+          if (declaration) throw new MissingEffectModuleError(`${declaration} (for ${shape.label()})`, module, what);
         }
         const shadings = e.monoStack('surface-shader');
         if (shadings.length > 1) {
@@ -581,12 +579,8 @@ export class Renderer {
         }
       },
     });
-    if (!shadows.empty) declared.shadows = shadows.resolve(inspection);
     declared.alternatives = alternatives.list;
-    if (declared.csgSolid && declared.edgeEnhancements.length > 0) {
-      // Its normal-and-depth pass draws every opaque shape as itself, which a CSG solid is not.
-      throw new PassPlanningError(`${declared.edgeEnhancements[0]!.label()} and the CSG solid ${declared.csgSolid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`);
-    }
+    for (const module of declared.modules) module.finish(inspection, declared);
     return { declared, inspection };
   }
 
@@ -605,8 +599,9 @@ export class Renderer {
 
   private describe(
     report: FrameReport, globalPasses: readonly GlobalPassReport[], declared: DeclaredEffects, scene: Scene,
-    convention: DepthConvention, [outputNote, ...shadowLines]: readonly string[],
+    convention: DepthConvention, camera: Camera, outputNote: string,
   ): string {
+    const modules = declared.modules.map((m) => m.explain(camera));
     const omissions: OmissionNote[] = [];
     const peeling = scene.transparency.technique === 'depth-peeling';
     if (declared.transparentShapes === 0) omissions.push({ what: peeling ? 'DepthPeelingTechnique' : 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
@@ -616,22 +611,16 @@ export class Renderer {
     if (declared.haloShapes === 0) omissions.push({ what: 'HaloTechnique', why: 'no shape is under a Halo' });
     if (declared.edgeShapes === 0) omissions.push({ what: 'TextureEdgesTechnique', why: 'no shape is under TextureEdges' });
     if (scene.effects.length === 0) omissions.push({ what: 'global effects', why: 'the scene declares none' });
-    if (declared.shadows.lights.length === 0 && declared.shadows.skipped.length === 0) {
-      omissions.push({ what: 'shadow techniques', why: 'no ShadowCasting or Shadowed in the scene' });
-    }
-    for (const { light, why } of declared.shadows.skipped) omissions.push({ what: `the shadow of ${light.label()}`, why });
+    for (const m of modules) omissions.push(...m.omissions);
+    for (const { module } of this.missingModules) omissions.push({ what: module, why: 'this renderer was made without that effect module' });
     if (declared.mirrors.length === 0) omissions.push({ what: 'StencilMirrorTechnique', why: 'no facet shape is under a PlanarMirror' });
     for (const shape of declared.ignoredMirrors) omissions.push({ what: `the mirror ${shape.label()}`, why: 'a PlanarMirror reflects only on Facet geometry (one plane); this shape is drawn as a surface' });
-    const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`, ...shadowLines];
+    const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`, ...modules.flatMap((m) => m.header)];
     if (declared.nprShapes.size > 0) {
       const drawn = [...declared.nprShapes].map(([shader, n]) => `${shader} draws ${n} shape instance${n === 1 ? '' : 's'}`);
       header.push(`note: ${drawn.join(', ')}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
     }
-    if (declared.csgShapes > 0 && this.lastCSG) {
-      const { solids, products, pruned, algorithms } = this.lastCSG.lastSummary;
-      const ran = [...algorithms].map(([name, n]) => `${name} ×${n}`).join(', ') || 'none';
-      header.push(`note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`);
-    }
+    header.push(...modules.flatMap((m) => m.notes));
     const reflected = declared.mirrors.length > 0 || declared.reflectors.length > 0;
     const cameraOnly = [peeling && declared.transparentShapes > 0 ? 'peeled glass' : '', declared.alternatives.length > 0 ? 'alternatives' : ''].filter(Boolean);
     if (reflected && cameraOnly.length > 0) {
@@ -650,5 +639,17 @@ export class Renderer {
     const text = explainFrame(report, omissions, header);
     const global = globalPasses.map((g, i) => `G${i + 1}. ${g.name} by ${g.effect}: reads ${g.reads}; writes ${g.writes}`);
     return [text, ...global].join('\n');
+  }
+}
+
+/**
+ * Renders scenes on one device with every effect: the core's and the shadow and CSG
+ * modules. Bundles that need neither can use `CoreRenderer` and leave their code out.
+ */
+export class Renderer extends CoreRenderer {
+  /** A renderer for `device`; it makes its GPU objects on first use and after a context restore. */
+  constructor(device: GLDevice, options: RendererOptions = {}) {
+    const { mergeShadowLookups, ...core } = options;
+    super(device, { ...core, effects: [shadowEffectsWith({ mergeShadowLookups: mergeShadowLookups ?? true }), csgEffects] });
   }
 }

@@ -5,6 +5,7 @@
  * the shapes that are `Shadowed` by the light.
  */
 import type { UniformValue } from '../gl/program.js';
+import type { ShadowChunks } from '../shaders/standard-program.js';
 import type { PassView } from './pass-view.js';
 
 /** A light's shadow map, ready to be sampled. */
@@ -17,6 +18,8 @@ export interface ShadowMapLookup {
   readonly soft?: { readonly casterDistance: WebGLTexture; readonly width: WebGLTexture };
   /** PCF taps per side of the filter grid. */
   readonly tapsPerSide: number;
+  /** The GLSL that samples it (given with the lookup, so programs without shadows need none). */
+  readonly chunks: ShadowChunks;
   /** The lookup's uniforms for points given in `view`'s view space. */
   uniforms(view: PassView): Record<string, UniformValue>;
 }

@@ -22,6 +22,7 @@ import type { Light } from '../scene/light.js';
 import type { ShadowRole } from '../scene/shadow.js';
 import type { Shape } from '../scene/shape.js';
 import { composeShadowDepthProgram, shadowDepthProgramKey } from '../shaders/shadow-depth-program.js';
+import { shadowChunks } from '../shaders/chunks/shadowed-lights.js';
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
 import { fitLightFrustum, lightModelViewProjection, type LightFrustum } from './light-frustum.js';
@@ -274,6 +275,7 @@ export class ShadowMapTechnique extends Technique {
       texture: handle,
       ...(soft ? { soft } : {}),
       tapsPerSide,
+      chunks: shadowChunks,
       uniforms(view) {
         const cached = cache.get(view);
         if (cached) return cached;

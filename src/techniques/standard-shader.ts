@@ -90,7 +90,7 @@ export class StandardShader extends Shader {
       shadowedLights: shadowed.map(({ light, lookup }) => ({ light: light.kind as 'directional' | 'point' | 'spot', map: lookup.kind, tapsPerSide: lookup.tapsPerSide })),
       ...(options.peel ? { depthPeel: true } : {}),
     };
-    const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features));
+    const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features, options.shadow?.chunks ?? shadowed[0]?.lookup.chunks));
     program.use();
     const normalMatrix = mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create();
     const single = options.singleLight !== undefined;

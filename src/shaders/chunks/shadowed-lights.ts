@@ -5,6 +5,7 @@
  * expressions, so every shadowed light gets its own uniforms and lookup function:
  * the shadow-lookup chunk instantiated with suffixed names and its own defines.
  */
+import type { ShadowChunks } from '../standard-program.js';
 import { shadowLookupChunk } from './shadow-lookup.js';
 
 /** One merged shadowed light as the program sees it. */
@@ -50,3 +51,6 @@ export function shadowedLightsChunk(lights: readonly ShadowedLightFeature[]): st
   });
   return [...parts, 'vec3 shadowedLights(vec3 p, vec3 n, vec3 ng, vec3 v, vec3 diffuse) {', '  vec3 color = vec3(0.0);', ...terms, '  return color;', '}', ''].join('\n');
 }
+
+/** The shadow GLSL the shadow module gives the standard program with its lookups. */
+export const shadowChunks: ShadowChunks = { lookup: shadowLookupChunk, shadowedLights: shadowedLightsChunk };

@@ -1,0 +1,87 @@
+/**
+ * The CSG module (§7.4): CSG trees and partial products found by the pre-inspection,
+ * the CSG pass before the main pass (the image-based CSG library of src/csg), CSG in
+ * reflections, the CSG clip matrix in light passes, the conventional depth convention
+ * of frames with CSG, and the CSG note of `explain()`. Give it to a `CoreRenderer` —
+ * `Renderer` has it already.
+ */
+import type { Shape } from '../scene/shape.js';
+import { csgMembership, csgSolidLabel, refuseWithCSG } from './csg-membership.js';
+import { clipFromObject } from './csg-solids.js';
+import { CSGReflectionTechnique, CSGTechnique } from './csg-technique.js';
+import type { CoreDeclarations, EffectDeclarations, EffectEvaluation, EffectExplanation, EffectModule, TechniqueSlots } from './effect-module.js';
+import type { DrawItem } from './draw-item.js';
+import type { Engine } from './engine.js';
+import type { ActivePass } from './technique.js';
+import type { FrameServices } from './frame-services.js';
+import type { Inspection } from './inspection.js';
+import { PassPlanningError } from './pass-planner.js';
+import type { PassView } from './pass-view.js';
+
+/** CSG trees (`CSGUnion`, `CSGIntersection`, `CSGSubtraction` of `CSGPrimitive`s) and `CSGPartialProduct`s, by image-based CSG. */
+export const csgEffects: EffectModule = {
+  name: 'csgEffects',
+  install(): void {},
+  inspect: () => new CSGDeclarations(),
+};
+
+/** The CSG solids one pre-inspection found. */
+class CSGDeclarations implements EffectDeclarations {
+  /** Shape instances that are part of CSG solids (trees or partial products). */
+  private shapes = 0;
+  /** One solid's name, for messages. */
+  private solid: string | undefined;
+  /** The last evaluation's CSG technique, for explain(). */
+  private technique: CSGTechnique | null = null;
+
+  shape(shape: Shape, engine: Engine): void {
+    const membership = csgMembership(shape, engine);
+    if (!membership) return;
+    this.shapes++;
+    this.solid ??= csgSolidLabel(membership);
+    refuseWithCSG(shape, engine, membership);
+  }
+
+  finish(_inspection: Inspection, core: CoreDeclarations): void {
+    if (this.solid && core.edgeEnhancements.length > 0) {
+      // Its normal-and-depth pass draws every opaque shape as itself, which a CSG solid is not.
+      throw new PassPlanningError(`${core.edgeEnhancements[0]!.label()} and the CSG solid ${this.solid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`);
+    }
+  }
+
+  /** The CSG library tests less-than on rasterised depth: frames with CSG use the conventional convention. */
+  get depthConvention(): 'conventional' | undefined {
+    return this.shapes > 0 ? 'conventional' : undefined;
+  }
+
+  readonly lightPasses = false;
+
+  evaluate(): EffectEvaluation | null {
+    if (this.shapes === 0) return null;
+    return {
+      infiniteFar: false,
+      techniques: (services: FrameServices, slots: TechniqueSlots) => {
+        // Before the main pass: the CSG library's stencil use ends before anyone else's begins.
+        this.technique = new CSGTechnique(services, this.shapes, slots.mainReads);
+        slots.beforeMain.push(this.technique);
+        // After transparency, which joins the same reflection passes: CSG ends a reflection pass before glass does.
+        if (slots.reflected) slots.afterTransparency.push(new CSGReflectionTechnique(services));
+      },
+      singleLightShading(item: DrawItem, shape: Shape, engine: Engine, _pass: ActivePass, view: PassView) {
+        // A CSG shape's surface is in the depth buffer already: drawn as the CSG pass drew it, depth EQUAL keeps just that.
+        return csgMembership(shape, engine) ? { csg: { clipFromObject: clipFromObject(view, item) } } : undefined;
+      },
+    };
+  }
+
+  explain(): EffectExplanation {
+    if (this.shapes === 0 || !this.technique) return { header: [], notes: [], omissions: [] };
+    const { solids, products, pruned, algorithms } = this.technique.lastSummary;
+    const ran = [...algorithms].map(([name, n]) => `${name} ×${n}`).join(', ') || 'none';
+    return {
+      header: [],
+      notes: [`note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`],
+      omissions: [],
+    };
+  }
+}
