@@ -15,6 +15,7 @@ import { CSGComplement, CSGIntersection, CSGPartialProduct, CSGPrimitive, CSGSub
 import { SceneError } from '../src/scene/errors.js';
 import { box, cylinder, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
+import type { SceneNode } from '../src/scene/node.js';
 import { DirectionalLight, PointLight } from '../src/scene/light.js';
 import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import { Material } from '../src/scene/material.js';
@@ -365,6 +366,53 @@ describe('CSG casts and receives shadows (§7.4.3)', () => {
     assert.match(explain, /shadow-map:PointLight[^\n]*:\+y/);
     assert.ok(shadowed > 400, 'too little shadow to prove anything');
     assert.ok(m.outside.mismatched <= shadowed * 0.01, `${m.outside.mismatched} floor px classified differently outside the 2-px band`);
+  });
+
+  test('soft shadows of CSG casters (§3.4.3): the caster distances come from the solid, the drill hole lets light through', () => {
+    const white = () => new Material({ diffuse: [1, 1, 1], specular: [0, 0, 0] });
+    const top = new OrthographicCamera({ left: -extent, right: extent, bottom: -extent, top: extent, near: 1, far: 20, position: [0, 10, 0], target: [0, 0, 0], up: [0, 0, -1] });
+    const shoot = (caster: SceneNode) => {
+      const light = new DirectionalLight({ direction: sun, shadow: { technique: 'soft-shadow-map', mapSize: 1024, lightSize: 0.15 } });
+      const scene = new Scene([
+        light,
+        new Group([new Shadowed({ light }), Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 2 * extent, height: 2 * extent }), { attributes: [white()] })]),
+        new Group([Transform.translate(...centre), new ShadowCasting({ light }), caster]),
+      ], { background: [0, 0, 0, 1] });
+      const renderer = new Renderer(device);
+      try {
+        renderer.render(scene, top);
+        return { pixels: device.readPixels(), explain: renderer.explain() };
+      } finally {
+        renderer.dispose();
+      }
+    };
+    // A box with a ball hollowed out inside it looks like the box from outside, and its
+    // bounds are the box's (the light's frustum is fitted to them): its soft shadow must be the plain box's.
+    const plain = shoot(new Shape(box({ size: 2 * half }), { attributes: [white()] }));
+    const trimmed = shoot(new CSGSubtraction(new CSGPrimitive([new Shape(box({ size: 2 * half }), { attributes: [white()] })]), new CSGPrimitive([new Shape(sphere({ radius: 0.3 }), { attributes: [white()] })])));
+    let worst = 0, sum = 0, penumbra = 0;
+    for (let p = 0; p < n * n; p++) {
+      const d = Math.abs(plain.pixels[4 * p]! - trimmed.pixels[4 * p]!);
+      worst = Math.max(worst, d);
+      sum += d;
+      if (plain.pixels[4 * p]! > 20 && plain.pixels[4 * p]! < 200) penumbra++;
+    }
+    const drilled = shoot(new CSGSubtraction(
+      new CSGPrimitive([new Shape(box({ size: 2 * half }), { attributes: [white()] })]),
+      new CSGPrimitive([Transform.rotate(drillAngle, [0, 0, 1]), new Shape(cylinder({ radius, height: 3, radialSegments: 96 }), { attributes: [white()] })]),
+    ));
+    writePng(join(outputDir, 'csg-scene', 'soft-shadow-drilled.png'), { width: n, height: n, data: drilled.pixels });
+    writePng(join(outputDir, 'csg-scene', 'soft-shadow-plain.png'), { width: n, height: n, data: plain.pixels });
+    writePng(join(outputDir, 'csg-scene', 'soft-shadow-trimmed.png'), { width: n, height: n, data: trimmed.pixels });
+    // The drill hole's light on the floor: brighter than the shadow's core beside it.
+    const at = (x: number, z: number) => drilled.pixels[4 * (Math.round((-z + extent) * n / (2 * extent) - 0.5) * n + Math.round((x + extent) * n / (2 * extent) - 0.5))]!;
+    const holeCentre: [number, number] = [centre[1] * (-sun[0] / sun[1]), 0];
+    const holeLight = at(...holeCentre), core = at(holeCentre[0] + 0.45, 0.4);
+    console.log(`CSG soft shadow: hollowed box vs the plain box: max ${worst}/255, mean ${(sum / (n * n)).toFixed(3)} over ${n * n} px (${penumbra} penumbra px); drilled block: floor under the hole ${holeLight}, shadow core ${core}`);
+    assert.match(trimmed.explain, /SoftShadowMapTechnique/);
+    assert.ok(penumbra > 100, 'the light is large enough to make a penumbra');
+    assert.ok(worst <= 2, `the solid's soft shadow is the plain box's (max ${worst}/255)`);
+    assert.ok(holeLight > core + 60, `light passes the drill hole (${holeLight} vs ${core} in the shadow)`);
   });
 
   test('CSG casters refuse shadow volumes by name (§3.8.2); auto takes a shadow map', () => {

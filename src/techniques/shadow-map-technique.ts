@@ -13,7 +13,7 @@
  * lookup darkens a point in the hard shadow by how deep inside it lies relative to
  * the penumbra an area light of `lightSize` would cast there.
  */
-import { renderCSG } from '../csg/index.js';
+import { renderCSG, shadeCSG } from '../csg/index.js';
 import { csgMembership } from './csg-membership.js';
 import { csgPrimitive, CSGSolids } from './csg-solids.js';
 import { mat3, mat4, vec3 } from 'gl-matrix';
@@ -251,13 +251,36 @@ export class ShadowMapTechnique extends Technique {
     if (face === this.mapPasses.size - 1) this.services.resources.shadowMaps.rendered(this.shadow.light, this.signature);
   }
 
-  /** The CSG casters of a map pass, as solids seen from the light (§7.4.3): their depth is the map's. */
+  /**
+   * The CSG casters of a map pass, as solids seen from the light (§7.4.3): their depth
+   * is the map's. A soft map also needs each texel's caster distance: the solid's
+   * primitives write it with depth EQUAL on the depth renderCSG laid down, through the
+   * distance program, which rasterises the same matrix.
+   */
   private drawCSG(face: number): void {
     const { resources } = this.services;
     const frustum = this.frustum!;
     const view = frustum.kind === 'cube' ? frustum.faceViews[face]! : frustum.view;
+    const soft = this.storage instanceof SoftShadowStorage && frustum.kind === '2d';
     for (const product of this.csg.take().products) {
-      renderCSG(resources.device, product.map((p) => csgPrimitive(p, Float32Array.from(lightModelViewProjection(frustum, view, p.entries[0]!.worldMatrix)), resources)));
+      const matrices = product.map((p) => Float32Array.from(lightModelViewProjection(frustum, view, p.entries[0]!.worldMatrix)));
+      renderCSG(resources.device, product.map((p, i) => csgPrimitive(p, matrices[i]!, resources)));
+      if (!soft) continue;
+      const program = resources.programs.get(shadowDepthProgramKey(true), () => composeShadowDepthProgram(true));
+      shadeCSG(resources.device, () => {
+        program.use();
+        product.forEach((p, i) => {
+          const worldMatrix = p.entries[0]!.worldMatrix;
+          program.set({
+            uLightModelViewProjection: matrices[i]!, uPerspective: frustum.perspective,
+            uLightModelView: Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, view, worldMatrix)),
+          });
+          for (const { shape } of p.entries) {
+            resources.meshes.draw(shape.geometry);
+            resources.countDraw(shape.geometry.triangleCount);
+          }
+        });
+      });
     }
   }
 

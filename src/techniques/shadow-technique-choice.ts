@@ -39,11 +39,6 @@ export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, ste
   const { light, casters } = shadow;
   const requested = light.shadow.technique;
   const csg = casters.find((c) => c.csg);
-  const cube = light instanceof PointLight && !(light instanceof SpotLight);
-  // A point light's soft request falls back to hard PCF below, which CSG casts.
-  if (csg && requested === 'soft-shadow-map' && !cube) {
-    throw new ShadowTechniqueError(`${light.label()} would cast the shadow of the CSG solid ${csg.csg} (${csg.shape.label()}) as a soft shadow, whose caster-distance map is not built for CSG yet; use technique "shadow-map" or "auto"`);
-  }
   if (requested === 'shadow-map') return { technique: 'shadow-map', why: 'shadow-map requested by its shadow settings' };
   if (requested === 'soft-shadow-map') {
     return light instanceof PointLight && !(light instanceof SpotLight)
