@@ -1,0 +1,122 @@
+/**
+ * glTF mesh primitives as effectgraph meshes: positions, normals, one uv set and
+ * tangents read through the accessors (any component type, normalised integers
+ * decoded, sparse accessors resolved by the reader), indices of any index type.
+ * Only triangle lists: strips, fans, lines and points are refused by name.
+ */
+import type { Accessor, Primitive } from '@gltf-transform/core';
+import { GeometryError } from './errors.js';
+import { GLTFImportError } from './gltf-errors.js';
+import { Mesh } from './mesh.js';
+
+/** How normals are made for a primitive that has none. */
+export type MissingNormals = 'flat' | 'smooth';
+
+/** glTF primitive modes by number, for messages. */
+const MODE_NAMES = ['POINTS', 'LINES', 'LINE_LOOP', 'LINE_STRIP', 'TRIANGLES', 'TRIANGLE_STRIP', 'TRIANGLE_FAN'];
+const TRIANGLES = 4;
+
+/** What the importer needs to make one primitive's mesh. */
+export interface PrimitiveSource {
+  readonly primitive: Primitive;
+  /** `meshes[2] "wheel" primitives[1]`: where the primitive is in the file. */
+  readonly subject: string;
+  /** The effectgraph mesh's name. */
+  readonly name: string;
+  /** The TEXCOORD_n set the primitive's textures use; undefined when it has no textures. */
+  readonly uvSet: number | undefined;
+  readonly missingNormals: MissingNormals;
+}
+
+/** Reads an accessor into floats, `size` per element (normalised integers come out in [0, 1] or [−1, 1]). */
+function floats(accessor: Accessor, size: number, subject: string, semantic: string): Float32Array {
+  if (accessor.getElementSize() !== size) {
+    throw new GLTFImportError(subject, `attribute ${semantic} has ${accessor.getType()} elements; expected ${size} components`);
+  }
+  const count = accessor.getCount();
+  const out = new Float32Array(count * size);
+  const element: number[] = new Array(size).fill(0);
+  for (let i = 0; i < count; i++) out.set(accessor.getElement(i, element), i * size);
+  return out;
+}
+
+/** Reads index data of any glTF index type into 16- or 32-bit indices. */
+function indexArray(accessor: Accessor, subject: string): Uint16Array | Uint32Array {
+  const array = accessor.getArray();
+  if (!array || accessor.getElementSize() !== 1 || !(array instanceof Uint8Array || array instanceof Uint16Array || array instanceof Uint32Array)) {
+    throw new GLTFImportError(subject, 'indices must be a SCALAR accessor of unsigned bytes, shorts or ints');
+  }
+  if (array instanceof Uint32Array) return Uint32Array.from(array);
+  return Uint16Array.from(array);
+}
+
+/** The mesh of one triangle-list primitive. Throws `GLTFImportError` naming the primitive. */
+export function primitiveMesh(source: PrimitiveSource, warn: (message: string) => void): Mesh {
+  const { primitive, subject, name, uvSet } = source;
+  const mode = primitive.getMode();
+  if (mode !== TRIANGLES) {
+    throw new GLTFImportError(subject, `has mode ${mode} (${MODE_NAMES[mode] ?? 'unknown'}); effectgraph draws triangle lists only (mode 4, TRIANGLES): export the mesh triangulated`);
+  }
+  const position = primitive.getAttribute('POSITION');
+  if (!position) throw new GLTFImportError(subject, 'has no POSITION attribute');
+  const positions = floats(position, 3, subject, 'POSITION');
+  const normal = primitive.getAttribute('NORMAL');
+  const tangent = primitive.getAttribute('TANGENT');
+  const uv = uvSet === undefined ? null : primitive.getAttribute(`TEXCOORD_${uvSet}`);
+  let uvs: Float32Array | undefined;
+  if (uv) {
+    uvs = floats(uv, 2, subject, `TEXCOORD_${uvSet}`);
+    // glTF's v runs down the image, effectgraph's up (see gltf-images.ts).
+    for (let i = 1; i < uvs.length; i += 2) uvs[i] = 1 - uvs[i]!;
+  }
+  let tangents: Float32Array | undefined;
+  if (tangent && normal && uvs) {
+    tangents = floats(tangent, 4, subject, 'TANGENT');
+    // w is ±1 by the specification; quantised or rounded files may say 0.99998.
+    for (let i = 3; i < tangents.length; i += 4) tangents[i] = tangents[i]! < 0 ? -1 : 1;
+  }
+  const ignored = primitive.listSemantics().filter((s) => s.startsWith('COLOR_') || s.startsWith('JOINTS_') || s.startsWith('WEIGHTS_'));
+  if (ignored.length > 0) warn(`${subject}: attributes ${ignored.join(', ')} are not imported (no vertex colours or skinning in effectgraph)`);
+  if (primitive.listTargets().length > 0) warn(`${subject}: ${primitive.listTargets().length} morph targets are not imported; the base shape is used`);
+  const indexAccessor = primitive.getIndices();
+  let indices = indexAccessor ? indexArray(indexAccessor, subject) : undefined;
+  let normals = normal ? floats(normal, 3, subject, 'NORMAL') : undefined;
+  let data = { positions, normals, uvs, tangents, indices };
+  // glTF asks for flat normals where a primitive has none: one vertex per corner.
+  if (!normals && source.missingNormals === 'flat' && indices) data = unindexed(data, indices);
+  ({ normals, indices } = data);
+  try {
+    const mesh = new Mesh({ name, positions: data.positions, normals, uvs: data.uvs, tangents: data.tangents, indices });
+    return normals ? mesh : mesh.computeNormals();
+  } catch (error) {
+    if (error instanceof GeometryError) throw new GLTFImportError(subject, error.message);
+    throw error;
+  }
+}
+
+interface VertexArrays {
+  positions: Float32Array;
+  normals: Float32Array | undefined;
+  uvs: Float32Array | undefined;
+  tangents: Float32Array | undefined;
+  indices: Uint16Array | Uint32Array | undefined;
+}
+
+/**
+ * The same triangles with every corner its own vertex (so computed normals are per
+ * face); malformed indices are left as they are for Mesh validation, which names them.
+ */
+function unindexed(data: VertexArrays, indices: Uint16Array | Uint32Array): VertexArrays {
+  const vertexCount = data.positions.length / 3;
+  const spread = (array: Float32Array | undefined, size: number): Float32Array | undefined => {
+    if (!array) return undefined;
+    const out = new Float32Array(indices.length * size);
+    indices.forEach((v, corner) => out.set(array.subarray(v * size, v * size + size), corner * size));
+    return out;
+  };
+  if (indices.length % 3 !== 0) return data;
+  for (let i = 0; i < indices.length; i++) {
+    if (indices[i]! >= vertexCount) return data;
+  }
+  return { positions: spread(data.positions, 3)!, normals: undefined, uvs: spread(data.uvs, 2), tangents: spread(data.tangents, 4), indices: undefined };
+}

@@ -1,0 +1,248 @@
+/**
+ * glTF's metallic-roughness materials mapped onto effectgraph's Blinn-Phong
+ * `Material`, a `Texture` for the base colour and a `Bumpmap` for the normal map.
+ * glTF factors are linear, effectgraph colours sRGB: every colour is encoded on the
+ * way. The mapping (documented in docs/gltf.md):
+ * - diffuse = baseColor × (1 − metallic); specular = mix(0.04, baseColor, metallic),
+ *   the reflectance at normal incidence of a dielectric and of a metal;
+ * - shininess = 2 / α² − 2 with α = roughness², the Blinn-Phong exponent whose lobe
+ *   matches a Beckmann lobe of that roughness (Walter et al. 2007), kept in [1, 2048];
+ * - emissive = emissiveFactor × KHR_materials_emissive_strength, clamped to [0, 1];
+ *   an emissive texture enters by its mean colour;
+ * - BLEND: alpha = baseColor alpha; MASK: the cutoff decided per texel, baked into the
+ *   texture's alpha as 0 or 1; OPAQUE: alpha 1.
+ */
+import type { Material as GLTFMaterial, Texture as GLTFTexture, TextureInfo } from '@gltf-transform/core';
+import type { Attribute } from './attribute.js';
+import { linearToSrgb, srgbToLinear, type Color3 } from './color.js';
+import { Material } from './material.js';
+import { Bumpmap } from './surface-shading.js';
+import { Texture, type TextureColorSpace, type TexturePixels, type TextureWrap } from './texture.js';
+
+/** Where a material's textures take their uvs from. */
+export interface MaterialUvs {
+  /** The TEXCOORD_n set the imported textures use; undefined when the material has none. */
+  readonly uvSet: number | undefined;
+}
+
+/** The parts of a material's JSON the mapping reads besides what the reader gives. */
+export interface RawMaterial {
+  readonly extensions?: Readonly<Record<string, unknown>>;
+  readonly pbrMetallicRoughness?: { readonly baseColorTexture?: RawTextureInfo };
+  readonly normalTexture?: RawTextureInfo;
+}
+
+/** A texture reference's JSON, for its extensions. */
+export interface RawTextureInfo {
+  readonly extensions?: Readonly<Record<string, unknown>>;
+}
+
+/** glTF sampler constants (WebGL enums). */
+const NEAREST = 9728;
+const CLAMP_TO_EDGE = 33071;
+const MIRRORED_REPEAT = 33648;
+const LINEAR_MIPMAP_FIRST = 9984;
+/** The largest Blinn-Phong exponent the mapping gives: roughness ≈ 0.18 and below. */
+const MAX_SHININESS = 2048;
+/**
+ * Alpha given to a BLEND or MASK material whose factor is 1 but whose texture has
+ * translucent texels, so that a transparency technique draws it and the texels'
+ * alpha applies (an opaque material ignores texture alpha). 1/1024 less than 1
+ * changes a blended colour by under half an 8-bit step.
+ */
+const TEXTURE_ALPHA_ONLY = 1 - 1 / 1024;
+/** What the Bumpmap attribute accepts as strength. */
+const MAX_NORMAL_STRENGTH = 8;
+
+/** Decoded image pixels (bottom row first) of a glTF texture. */
+export type TexturePixelSource = (texture: GLTFTexture) => TexturePixels;
+
+/** Maps glTF materials, sharing the effectgraph attributes between the primitives that use one material. */
+export class GLTFMaterialMapper {
+  readonly #pixels: TexturePixelSource;
+  readonly #warn: (message: string) => void;
+  readonly #subjects: ReadonlyMap<GLTFMaterial, string>;
+  readonly #raw: ReadonlyMap<GLTFMaterial, RawMaterial>;
+  readonly #attributes = new Map<string, Attribute[]>();
+  readonly #textures = new Map<string, Texture>();
+  readonly #warned = new Set<string>();
+  /** Every material made, in order. */
+  readonly materials: Material[] = [];
+
+  /**
+   * `subjects` name each material for messages (`materials[1] "paint"`), `raw` holds
+   * each one's JSON, whose extensions the reader drops unless they are registered.
+   */
+  constructor(pixels: TexturePixelSource, subjects: ReadonlyMap<GLTFMaterial, string>, raw: ReadonlyMap<GLTFMaterial, RawMaterial>, warn: (message: string) => void) {
+    this.#pixels = pixels;
+    this.#subjects = subjects;
+    this.#raw = raw;
+    this.#warn = warn;
+  }
+
+  /** The uv set the material's imported textures read (the base colour's, else the normal map's). */
+  uvsOf(material: GLTFMaterial | null): MaterialUvs {
+    if (!material) return { uvSet: undefined };
+    const base = material.getBaseColorTexture() ? material.getBaseColorTextureInfo() : null;
+    const normal = material.getNormalTexture() ? material.getNormalTextureInfo() : null;
+    return { uvSet: (base ?? normal)?.getTexCoord() };
+  }
+
+  /**
+   * The attributes of a primitive with `material` (null = glTF's default material),
+   * given whether its mesh has the uvs the textures need.
+   */
+  attributesFor(material: GLTFMaterial | null, hasUvs: boolean): Attribute[] {
+    const key = `${material ? this.#subjects.get(material) : 'default'}|${hasUvs}`;
+    let list = this.#attributes.get(key);
+    if (!list) {
+      list = this.#map(material, hasUvs);
+      this.#attributes.set(key, list);
+    }
+    return list;
+  }
+
+  #map(material: GLTFMaterial | null, hasUvs: boolean): Attribute[] {
+    if (!material) return [this.#material({ name: 'glTF default material', base: [1, 1, 1, 1], metallic: 1, roughness: 1, emissive: [0, 0, 0], alpha: 1, doubleSided: false })];
+    const subject = this.#subjects.get(material)!;
+    const name = material.getName() || subject;
+    const raw = this.#raw.get(material) ?? {};
+    const extensions = raw.extensions ?? {};
+    for (const extension of Object.keys(extensions)) {
+      if (extension !== 'KHR_materials_emissive_strength') this.#once(`${subject}: extension ${extension} is not imported; the core metallic-roughness parameters are used`);
+    }
+    if (material.getMetallicRoughnessTexture()) this.#once(`${subject}: the metallicRoughnessTexture is not imported (Blinn-Phong has no per-texel roughness); its factors are used`);
+    if (material.getOcclusionTexture()) this.#once(`${subject}: the occlusionTexture is not imported`);
+    const base = material.getBaseColorFactor();
+    const mode = material.getAlphaMode();
+    const attributes: Attribute[] = [];
+    let alpha = mode === 'BLEND' ? base[3] : mode === 'MASK' ? (base[3] >= material.getAlphaCutoff() ? 1 : 0) : 1;
+    const baseTexture = material.getBaseColorTexture();
+    const baseInfo = material.getBaseColorTextureInfo();
+    const uvSet = this.uvsOf(material).uvSet;
+    if (baseTexture && baseInfo && !hasUvs) this.#once(`${subject}: its baseColorTexture needs TEXCOORD_${baseInfo.getTexCoord()}, which a primitive using it lacks; that primitive gets the factor only`);
+    if (baseTexture && baseInfo && hasUvs) {
+      this.#checkTransform(raw.pbrMetallicRoughness?.baseColorTexture, subject, 'baseColorTexture');
+      const texture = this.#texture(baseTexture, baseInfo, 'srgb', mode === 'MASK' ? { cutoff: material.getAlphaCutoff(), factor: base[3] } : undefined);
+      attributes.push(texture);
+      if (mode !== 'OPAQUE' && alpha === 1 && hasTranslucentTexels(texture.source as TexturePixels)) alpha = TEXTURE_ALPHA_ONLY;
+      // Under MASK the factor is part of the baked cutoff, which decided every texel.
+      if (mode === 'MASK' && alpha === 0) alpha = 1;
+    }
+    const normalTexture = material.getNormalTexture();
+    const normalInfo = material.getNormalTextureInfo();
+    if (normalTexture && normalInfo) {
+      if (!hasUvs) this.#once(`${subject}: its normalTexture needs TEXCOORD_${normalInfo.getTexCoord()}, which a primitive using it lacks; that primitive is not bump mapped`);
+      else if (normalInfo.getTexCoord() !== uvSet) this.#once(`${subject}: its normalTexture reads TEXCOORD_${normalInfo.getTexCoord()} and its baseColorTexture TEXCOORD_${uvSet}; effectgraph meshes have one uv set, so the normal map is left out`);
+      else {
+        this.#checkTransform(raw.normalTexture, subject, 'normalTexture');
+        const scale = material.getNormalScale();
+        const strength = Math.min(MAX_NORMAL_STRENGTH, Math.max(0, scale));
+        if (strength !== scale) this.#once(`${subject}: normalTexture scale ${scale} is outside the Bumpmap strength range [0, ${MAX_NORMAL_STRENGTH}]; ${strength} is used`);
+        attributes.push(new Bumpmap({ name: `${name} normal map`, normalMap: this.#texture(normalTexture, normalInfo, 'linear'), strength }));
+      }
+    }
+    const strength = emissiveStrength(extensions);
+    let emissive = material.getEmissiveFactor().map((c) => c * strength) as [number, number, number];
+    const emissiveTexture = material.getEmissiveTexture();
+    if (emissiveTexture && emissive.some((c) => c > 0)) {
+      const mean = meanLinearColor(this.#pixels(emissiveTexture));
+      emissive = [emissive[0] * mean[0], emissive[1] * mean[1], emissive[2] * mean[2]];
+      this.#once(`${subject}: the emissiveTexture enters by its mean colour (Material has one emissive colour)`);
+    }
+    if (emissive.some((c) => c > 1)) this.#once(`${subject}: emissive ${emissive.map((c) => c.toFixed(3)).join(', ')} is clamped to [0, 1]`);
+    attributes.push(this.#material({
+      name, base: [base[0], base[1], base[2], base[3]], metallic: material.getMetallicFactor(), roughness: material.getRoughnessFactor(),
+      emissive, alpha, doubleSided: material.getDoubleSided(),
+    }));
+    return attributes;
+  }
+
+  #material(p: { name: string; base: readonly number[]; metallic: number; roughness: number; emissive: readonly number[]; alpha: number; doubleSided: boolean }): Material {
+    const m = clamp01(p.metallic), r = clamp01(p.roughness);
+    const encode = (c: readonly number[]): Color3 => [linearToSrgb(clamp01(c[0]!)), linearToSrgb(clamp01(c[1]!)), linearToSrgb(clamp01(c[2]!))];
+    const diffuse = p.base.slice(0, 3).map((c) => c * (1 - m));
+    const specular = p.base.slice(0, 3).map((c) => 0.04 * (1 - m) + c * m);
+    const a = r * r;
+    const shininess = a === 0 ? MAX_SHININESS : Math.min(MAX_SHININESS, Math.max(1, 2 / (a * a) - 2));
+    const material = new Material({
+      name: p.name, diffuse: encode(diffuse), specular: encode(specular), shininess, emissive: encode(p.emissive),
+      alpha: clamp01(p.alpha), doubleSided: p.doubleSided,
+    });
+    this.materials.push(material);
+    return material;
+  }
+
+  #texture(source: GLTFTexture, info: TextureInfo, colorSpace: TextureColorSpace, mask?: { cutoff: number; factor: number }): Texture {
+    const key = [source.getName(), source.getURI(), this.#index(source), info.getWrapS(), info.getWrapT(), info.getMagFilter(), info.getMinFilter(), colorSpace, mask?.cutoff, mask?.factor].join('|');
+    let texture = this.#textures.get(key);
+    if (!texture) {
+      let pixels = this.#pixels(source);
+      if (mask) pixels = thresholdAlpha(pixels, mask.cutoff, mask.factor);
+      const wrapS = wrapOf(info.getWrapS()), wrapT = wrapOf(info.getWrapT());
+      if (wrapS !== wrapT) this.#once(`textures "${source.getName() || source.getURI()}": wrapS and wrapT differ; effectgraph textures wrap alike in both, wrapS (${wrapS}) is used`);
+      const min = info.getMinFilter();
+      texture = new Texture(pixels, {
+        name: source.getName() || source.getURI() || 'glTF texture', colorSpace, wrap: wrapS,
+        filter: info.getMagFilter() === NEAREST ? 'nearest' : 'linear',
+        mipmaps: min === null || min >= LINEAR_MIPMAP_FIRST,
+      });
+      this.#textures.set(key, texture);
+    }
+    return texture;
+  }
+
+  /** A stable number for a texture object within this import. */
+  #index(texture: GLTFTexture): number {
+    const seen = this.#textureIds;
+    if (!seen.has(texture)) seen.set(texture, seen.size);
+    return seen.get(texture)!;
+  }
+  readonly #textureIds = new Map<GLTFTexture, number>();
+
+  /** KHR_texture_transform is dropped by the reader unless registered; say so rather than misplace the texture. */
+  #checkTransform(raw: RawTextureInfo | undefined, subject: string, slot: string): void {
+    for (const extension of Object.keys(raw?.extensions ?? {})) {
+      this.#once(`${subject}: ${slot} extension ${extension} is not imported; the texture is placed by its plain uvs`);
+    }
+  }
+
+  #once(message: string): void {
+    if (this.#warned.has(message)) return;
+    this.#warned.add(message);
+    this.#warn(message);
+  }
+}
+
+function clamp01(x: number): number {
+  return Math.min(1, Math.max(0, x));
+}
+
+function wrapOf(mode: number): TextureWrap {
+  return mode === CLAMP_TO_EDGE ? 'clamp' : mode === MIRRORED_REPEAT ? 'mirror' : 'repeat';
+}
+
+function emissiveStrength(extensions: Readonly<Record<string, unknown>>): number {
+  const ext = extensions.KHR_materials_emissive_strength as { emissiveStrength?: unknown } | undefined;
+  const value = ext?.emissiveStrength;
+  return typeof value === 'number' && Number.isFinite(value) && value >= 0 ? value : 1;
+}
+
+function hasTranslucentTexels(pixels: TexturePixels): boolean {
+  for (let i = 3; i < pixels.data.length; i += 4) if (pixels.data[i]! < 255) return true;
+  return false;
+}
+
+/** MASK: a texel is opaque where factor × its alpha reaches the cutoff, else fully transparent. */
+function thresholdAlpha(pixels: TexturePixels, cutoff: number, factor: number): TexturePixels {
+  const data = Uint8Array.from(pixels.data);
+  for (let i = 3; i < data.length; i += 4) data[i] = (factor * data[i]!) / 255 >= cutoff ? 255 : 0;
+  return { width: pixels.width, height: pixels.height, data };
+}
+
+function meanLinearColor(pixels: TexturePixels): [number, number, number] {
+  const sum = [0, 0, 0];
+  const count = pixels.width * pixels.height;
+  for (let p = 0; p < count; p++) for (let c = 0; c < 3; c++) sum[c] += srgbToLinear(pixels.data[p * 4 + c]! / 255);
+  return [sum[0]! / count, sum[1]! / count, sum[2]! / count];
+}

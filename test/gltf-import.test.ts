@@ -1,0 +1,388 @@
+/**
+ * glTF 2.0 / GLB import (issue 11). The files are made in the test with
+ * @gltf-transform/core's Document API and written as GLB (or .gltf JSON), then read by
+ * `loadGLTF`. Each behaviour is checked against an independent expectation: world
+ * matrices against gltf-transform's own, rendered colours against the linear → sRGB
+ * value of the factor, texture placement against glTF's uv convention, the bunny's
+ * geometry against the `bunny` package and its image against the ray tracer of the
+ * source mesh, and every error message for the name of what is at fault.
+ */
+import assert from 'node:assert/strict';
+import { after, describe, test } from 'node:test';
+import { Document, WebIO, type Node as GLTFNode } from '@gltf-transform/core';
+import { positions as bunnyPositions, cells as bunnyCells } from 'bunny';
+import { PNG } from 'pngjs';
+import { GLTFImportError, loadGLTF } from '../src/gltf-node.js';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
+import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
+import { AmbientLight, SpotLight } from '../src/scene/light.js';
+import { Scene } from '../src/scene/scene.js';
+import { Bumpmap } from '../src/scene/surface-shading.js';
+import { Texture } from '../src/scene/texture.js';
+import { inspect } from '../src/techniques/inspection.js';
+import { IdPass } from '../src/techniques/id-pass.js';
+import { Renderer } from '../src/techniques/renderer.js';
+import { bunnyModel } from '../demos/shared/bunny-model.js';
+import { compareLabels, depthError, formatDepthError, formatLabelMismatch, silhouetteBand } from './reference/metrics.js';
+import { ReferenceRayTracer } from './reference/ray-tracer.js';
+
+const size = 64;
+const device = createHeadlessDevice(size, size);
+after(() => device.dispose());
+const io = new WebIO();
+
+/** A unit quad in z = 0 facing +Z, uv (0, 0) at its top-left corner as glTF lays images out. */
+function quad(doc: Document, name: string, options: { uvs?: boolean; normals?: boolean } = {}) {
+  const buffer = doc.getRoot().listBuffers()[0] ?? doc.createBuffer();
+  const prim = doc.createPrimitive()
+    .setAttribute('POSITION', doc.createAccessor().setType('VEC3').setBuffer(buffer).setArray(new Float32Array([-1, 1, 0, 1, 1, 0, 1, -1, 0, -1, -1, 0])))
+    .setIndices(doc.createAccessor().setType('SCALAR').setBuffer(buffer).setArray(new Uint16Array([0, 3, 2, 0, 2, 1])));
+  if (options.normals ?? true) prim.setAttribute('NORMAL', doc.createAccessor().setType('VEC3').setBuffer(buffer).setArray(new Float32Array([0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1])));
+  if (options.uvs) prim.setAttribute('TEXCOORD_0', doc.createAccessor().setType('VEC2').setBuffer(buffer).setArray(new Float32Array([0, 0, 1, 0, 1, 1, 0, 1])));
+  return { mesh: doc.createMesh(name).addPrimitive(prim), prim };
+}
+
+function singleNodeDoc(name: string, configure: (doc: Document, node: GLTFNode) => void): Document {
+  const doc = new Document();
+  doc.createBuffer();
+  const node = doc.createNode(name);
+  configure(doc, node);
+  doc.createScene('scene').addChild(node);
+  return doc;
+}
+
+function png(width: number, height: number, rgba: readonly number[]): Uint8Array {
+  const image = new PNG({ width, height });
+  image.data.set(rgba);
+  return new Uint8Array(PNG.sync.write(image));
+}
+
+/** Renders `root` lit by ambient light only (so a pixel is diffuse × ambient + emissive), seen straight on. */
+function renderFlat(root: import('../src/scene/group.js').Group, background: [number, number, number, number] = [0, 0, 0, 1]): Uint8Array {
+  const scene = new Scene([new AmbientLight({ intensity: 1 }), root], { background });
+  const camera = new OrthographicCamera({ left: -1.25, right: 1.25, bottom: -1.25, top: 1.25, position: [0, 0, 5], target: [0, 0, 0], near: 1, far: 10 });
+  const renderer = new Renderer(device);
+  try {
+    renderer.render(scene, camera);
+    return device.readPixels();
+  } finally {
+    renderer.dispose();
+  }
+}
+
+/** The RGB at normalised window coordinates (x right, y up, 0…1). */
+function pixelAt(pixels: Uint8Array, x: number, y: number): [number, number, number] {
+  const p = (Math.floor(y * size) * size + Math.floor(x * size)) * 4;
+  return [pixels[p]!, pixels[p + 1]!, pixels[p + 2]!];
+}
+
+const srgb8 = (linear: number) => Math.round(255 * linearToSrgb(linear));
+
+function expectColor(name: string, got: readonly number[], want: readonly number[], tolerance: number): void {
+  const error = Math.max(...got.map((g, i) => Math.abs(g - want[i]!)));
+  console.log(`${name}: rendered ${got.join(', ')}, expected ${want.join(', ')}; max error ${error} (tolerance ${tolerance})`);
+  assert.ok(error <= tolerance, `${name}: rendered ${got.join(', ')}, expected ${want.join(', ')}`);
+}
+
+describe('glTF import: hierarchy and transforms', () => {
+  test('nodes become named groups whose shapes have the world matrices gltf-transform computes (TRS and matrix)', async () => {
+    const doc = new Document();
+    doc.createBuffer();
+    const { mesh } = quad(doc, 'panel');
+    const parent = doc.createNode('arm').setTranslation([1, 2, -3]).setRotation([0, Math.sin(0.3), 0, Math.cos(0.3)]).setScale([2, 2, 2]);
+    const child = doc.createNode('hand').setMatrix([0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0.5, 0, 0, 1]).setMesh(mesh);
+    const grandchild = doc.createNode('finger').setTranslation([0, 0, 1]).setScale([1, 0.5, 1]).setMesh(mesh);
+    const unnamed = doc.createNode().setTranslation([4, 0, 0]).setMesh(mesh);
+    parent.addChild(child);
+    child.addChild(grandchild);
+    doc.createScene('rig').addChild(parent).addChild(unnamed);
+    const model = await loadGLTF(await io.writeBinary(doc));
+    assert.equal(model.root.name, 'rig');
+    assert.deepEqual(model.shapes.map((s) => s.name), ['hand', 'finger', 'nodes[3]']);
+    assert.equal(model.meshes.length, 1, 'one glTF mesh drawn by three nodes is one mesh');
+    const inspection = inspect(model.root);
+    let worst = 0;
+    for (const [shape, node] of [[model.shapes[0]!, child], [model.shapes[1]!, grandchild], [model.shapes[2]!, unnamed]] as const) {
+      const got = inspection.shapes.find((s) => s.shape === shape)!.worldMatrix;
+      const want = node.getWorldMatrix();
+      for (let i = 0; i < 16; i++) worst = Math.max(worst, Math.abs(got[i]! - want[i]!));
+    }
+    console.log(`world matrices of 3 shapes against gltf-transform's getWorldMatrix: max difference ${worst.toExponential(2)}`);
+    assert.ok(worst < 1e-6, `world matrices differ by ${worst}`);
+    assert.equal(model.nodes[0]?.name, 'arm');
+  });
+
+  test('cameras are placed at their node looking down −Z; punctual lights shine from their node as beacons', async () => {
+    const doc = singleNodeDoc('rig', (d, node) => {
+      node.setTranslation([0, 0, 4]);
+      node.setCamera(d.createCamera('eye').setType('perspective').setYFov(0.7).setZNear(0.5).setZFar(50).setAspectRatio(1.5));
+    });
+    const { json, resources } = await io.writeJSON(doc);
+    // KHR_lights_punctual written by hand: the core package has no extension classes.
+    json.extensionsUsed = ['KHR_lights_punctual'];
+    json.extensions = { KHR_lights_punctual: { lights: [{ name: 'lamp', type: 'spot', color: [1, 0.5, 0.25], intensity: 3, spot: { innerConeAngle: 0.2, outerConeAngle: 0.4 } }] } };
+    json.nodes![0]!.extensions = { KHR_lights_punctual: { light: 0 } };
+    const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources });
+    const camera = model.cameras[0]!;
+    assert.equal(camera.name, 'eye');
+    assert.ok(camera.camera instanceof PerspectiveCamera);
+    assert.deepEqual([...camera.camera.position], [0, 0, 4]);
+    assert.deepEqual([...camera.camera.target], [0, 0, 3]);
+    assert.equal(camera.camera.fovY, 0.7);
+    assert.equal(camera.aspectRatio, 1.5);
+    const light = model.lights[0]!;
+    assert.ok(light instanceof SpotLight);
+    assert.equal(light.name, 'lamp');
+    assert.equal(light.angle, 0.4);
+    assert.ok(Math.abs(light.penumbra - 0.5) < 1e-12);
+    assert.deepEqual(light.color.map((c) => Number(srgbToLinear(c).toFixed(6))), [1, 0.5, 0.25]);
+    const placed = inspect(model.root).lights[0]!;
+    assert.deepEqual([...placed.worldPosition!], [0, 0, 4]);
+    assert.deepEqual([...placed.worldDirection!], [0, 0, -1]);
+    assert.equal(model.root.children[0], light, 'the light stands first in the root group, so it lights the whole model');
+  });
+});
+
+describe('glTF import: materials', () => {
+  test('baseColorFactor renders as its linear → sRGB value; metallic takes its share out of the diffuse colour', async () => {
+    const base = [0.2, 0.5, 0.8] as const;
+    for (const metallic of [0, 0.5]) {
+      const doc = singleNodeDoc('panel', (d, node) => {
+        const { mesh, prim } = quad(d, 'quad');
+        prim.setMaterial(d.createMaterial('paint').setBaseColorFactor([...base, 1]).setMetallicFactor(metallic).setRoughnessFactor(1));
+        node.setMesh(mesh);
+      });
+      const model = await loadGLTF(await io.writeBinary(doc));
+      const got = pixelAt(renderFlat(model.root), 0.5, 0.5);
+      expectColor(`baseColorFactor ${base.join(', ')} metallic ${metallic}`, got, base.map((c) => srgb8(c * (1 - metallic))), 1);
+    }
+  });
+
+  test('emissiveFactor adds its light; a textured material puts the image where glTF uvs put it', async () => {
+    // 2 × 2 image, top row red, green; bottom row blue, white.
+    const image = png(2, 2, [255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255]);
+    const doc = singleNodeDoc('poster', (d, node) => {
+      const { mesh, prim } = quad(d, 'quad', { uvs: true });
+      const texture = d.createTexture('checker').setImage(image).setMimeType('image/png');
+      const material = d.createMaterial('print').setBaseColorTexture(texture).setMetallicFactor(0).setEmissiveFactor([0.1, 0.1, 0.1]);
+      material.getBaseColorTextureInfo()!.setMagFilter(9728).setMinFilter(9728);
+      prim.setMaterial(material);
+      node.setMesh(mesh);
+    });
+    const model = await loadGLTF(await io.writeBinary(doc));
+    assert.ok(model.shapes[0]!.attributes.some((a) => a instanceof Texture));
+    const pixels = renderFlat(model.root);
+    const texels: [string, number, number, number[]][] = [
+      ['top left (image top left)', 0.3, 0.7, [1, 0, 0]], ['top right', 0.7, 0.7, [0, 1, 0]],
+      ['bottom left', 0.3, 0.3, [0, 0, 1]], ['bottom right', 0.7, 0.3, [1, 1, 1]],
+    ];
+    for (const [where, x, y, texel] of texels) {
+      expectColor(`texel ${where} + emissive 0.1`, pixelAt(pixels, x, y), texel.map((c) => srgb8(Math.min(1, c + 0.1))), 1);
+    }
+  });
+
+  test('alphaMode BLEND draws the shape transparent, blended in linear light over what is behind it', async () => {
+    const doc = singleNodeDoc('glass', (d, node) => {
+      const { mesh, prim } = quad(d, 'quad');
+      prim.setMaterial(d.createMaterial('tinted').setBaseColorFactor([1, 0, 0, 0.25]).setAlphaMode('BLEND').setMetallicFactor(0));
+      node.setMesh(mesh);
+    });
+    const model = await loadGLTF(await io.writeBinary(doc));
+    assert.equal(model.materials[0]!.alpha, 0.25);
+    const bg = 0.5;
+    const got = pixelAt(renderFlat(model.root, [bg, bg, bg, 1]), 0.5, 0.5);
+    const behind = srgbToLinear(bg);
+    expectColor('BLEND alpha 0.25 red over grey', got, [srgb8(0.25 + 0.75 * behind), srgb8(0.75 * behind), srgb8(0.75 * behind)], 2);
+  });
+
+  test('alphaMode MASK cuts the texture at alphaCutoff: texels below it show what is behind', async () => {
+    // Left column alpha 0.3, right column 0.8; cutoff 0.5.
+    const image = png(2, 1, [255, 255, 255, 77, 255, 255, 255, 204]);
+    const doc = singleNodeDoc('leaf', (d, node) => {
+      const { mesh, prim } = quad(d, 'quad', { uvs: true });
+      const texture = d.createTexture('mask').setImage(image).setMimeType('image/png');
+      const material = d.createMaterial('cutout').setBaseColorTexture(texture).setAlphaMode('MASK').setAlphaCutoff(0.5).setMetallicFactor(0);
+      material.getBaseColorTextureInfo()!.setMagFilter(9728).setMinFilter(9728);
+      prim.setMaterial(material);
+      node.setMesh(mesh);
+    });
+    const model = await loadGLTF(await io.writeBinary(doc));
+    const pixels = renderFlat(model.root, [0, 0, 1, 1]);
+    expectColor('MASK texel alpha 0.3 < cutoff: background', pixelAt(pixels, 0.3, 0.5), [0, 0, 255], 1);
+    expectColor('MASK texel alpha 0.8 ≥ cutoff: opaque white', pixelAt(pixels, 0.7, 0.5), [255, 255, 255], 1);
+  });
+
+  test('normalTexture becomes a Bumpmap with a linear normal map and the scale as strength', async () => {
+    const image = png(1, 1, [128, 128, 255, 255]);
+    const doc = singleNodeDoc('wall', (d, node) => {
+      const { mesh, prim } = quad(d, 'quad', { uvs: true });
+      prim.setMaterial(d.createMaterial('bricks').setNormalTexture(d.createTexture('bumps').setImage(image).setMimeType('image/png')).setNormalScale(0.7));
+      node.setMesh(mesh);
+    });
+    const model = await loadGLTF(await io.writeBinary(doc));
+    const bump = model.shapes[0]!.attributes.find((a) => a instanceof Bumpmap) as Bumpmap | undefined;
+    assert.ok(bump, 'no Bumpmap');
+    assert.equal(bump.normalMap.colorSpace, 'linear');
+    assert.equal(bump.strength, 0.7);
+  });
+});
+
+describe('glTF import: geometry', () => {
+  test('indices of every component type and non-indexed primitives give the same triangles', async () => {
+    const corners = new Float32Array([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0]);
+    const order = [0, 1, 2, 0, 2, 3];
+    const variants: [string, ArrayLike<number> | null][] = [['UNSIGNED_BYTE', new Uint8Array(order)], ['UNSIGNED_SHORT', new Uint16Array(order)], ['UNSIGNED_INT', new Uint32Array(order)], ['none', null]];
+    for (const [type, indices] of variants) {
+      const doc = singleNodeDoc('tile', (d, node) => {
+        const buffer = d.getRoot().listBuffers()[0]!;
+        const positions = indices ? corners : Float32Array.from(order.flatMap((i) => [...corners.subarray(3 * i, 3 * i + 3)]));
+        const prim = d.createPrimitive().setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(positions));
+        if (indices) prim.setIndices(d.createAccessor().setType('SCALAR').setBuffer(buffer).setArray(indices as Uint8Array));
+        node.setMesh(d.createMesh('tile').addPrimitive(prim));
+      });
+      const mesh = (await loadGLTF(await io.writeBinary(doc), { missingNormals: 'smooth' })).meshes[0]!;
+      const triangles: number[][] = [];
+      for (let t = 0; t < mesh.triangleCount; t++) {
+        triangles.push([0, 1, 2].flatMap((k) => [...mesh.positions.subarray(3 * mesh.vertexIndex(3 * t + k), 3 * mesh.vertexIndex(3 * t + k) + 3)]));
+      }
+      assert.deepEqual(triangles, [[0, 0, 0, 1, 0, 0, 1, 1, 0], [0, 0, 0, 1, 1, 0, 0, 1, 0]], `indices ${type}`);
+    }
+  });
+
+  test('a primitive without normals gets flat normals (glTF\'s rule), or smooth ones on request', async () => {
+    // A roof: two faces meeting at a ridge, sharing the ridge vertices.
+    const doc = singleNodeDoc('roof', (d, node) => {
+      const buffer = d.getRoot().listBuffers()[0]!;
+      const prim = d.createPrimitive()
+        .setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(new Float32Array([-1, 0, 1, 0, 1, 1, 0, 1, -1, -1, 0, -1, 1, 0, 1, 1, 0, -1])))
+        .setIndices(d.createAccessor().setType('SCALAR').setBuffer(buffer).setArray(new Uint16Array([0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2])));
+      node.setMesh(d.createMesh('roof').addPrimitive(prim));
+    });
+    const glb = await io.writeBinary(doc);
+    const flat = (await loadGLTF(glb)).meshes[0]!;
+    const smooth = (await loadGLTF(glb, { missingNormals: 'smooth' })).meshes[0]!;
+    const s = Math.SQRT1_2;
+    assert.equal(flat.vertexCount, 12);
+    for (let v = 0; v < 12; v++) {
+      const want = v < 6 ? [-s, s, 0] : [s, s, 0];
+      const got = [...flat.normals!.subarray(3 * v, 3 * v + 3)];
+      assert.ok(got.every((c, k) => Math.abs(c - want[k]!) < 1e-6), `flat normal ${v}: ${got}`);
+    }
+    assert.equal(smooth.vertexCount, 6);
+    // The ridge vertex 1 is in one triangle of the left face and two of the right: area-weighted, (−s, s) + 2 (s, s).
+    const ridge = [...smooth.normals!.subarray(3, 6)];
+    const want = [1 / Math.sqrt(10), 3 / Math.sqrt(10), 0];
+    assert.ok(ridge.every((c, k) => Math.abs(c - want[k]!) < 1e-6), `smooth ridge normal ${ridge}, expected ${want}`);
+  });
+});
+
+describe('glTF import: bad input is refused by name', () => {
+  async function refused(source: Parameters<typeof loadGLTF>[0], expected: RegExp, options?: Parameters<typeof loadGLTF>[1]): Promise<void> {
+    await assert.rejects(loadGLTF(source, options), (error: unknown) => {
+      assert.ok(error instanceof GLTFImportError, `not a GLTFImportError: ${String(error)}`);
+      console.log(`refused: ${error.message}`);
+      assert.match(error.message, expected);
+      return true;
+    });
+  }
+  const lineDoc = () => singleNodeDoc('wire', (d, node) => {
+    const { mesh, prim } = quad(d, 'fence');
+    prim.setMode(1);
+    node.setMesh(mesh);
+  });
+
+  test('a truncated GLB, a file that is not glTF, and a GLB of another version', async () => {
+    const glb = await io.writeBinary(singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh)));
+    await refused(glb.slice(0, glb.byteLength - 10), /^GLB header: declares \d+ bytes, the file has \d+: it is truncated/);
+    await refused(new TextEncoder().encode('PK\u0003\u0004 not a model'), /^file: is neither a GLB/);
+    const v1 = glb.slice();
+    new DataView(v1.buffer).setUint32(4, 1, true);
+    await refused(v1, /GLB header: container version 1/);
+    const badJson = glb.slice();
+    badJson[20] = 0x20; badJson[21] = 0x5d;
+    await refused(badJson, /GLB chunk 0: is not valid JSON/);
+  });
+
+  test('a .gltf whose buffer file was not given names the buffer and its uri', async () => {
+    const doc = singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh));
+    doc.getRoot().listBuffers()[0]!.setName('geometry').setURI('model.bin');
+    const { json } = await io.writeJSON(doc);
+    await refused(json as unknown as Record<string, unknown>, /^buffers\[0\] "geometry": refers to "model\.bin", which was not given: pass its bytes as options\.resources\["model\.bin"\]/);
+  });
+
+  test('an unsupported required extension is named', async () => {
+    const { json, resources } = await io.writeJSON(singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh)));
+    json.extensionsUsed = json.extensionsRequired = ['KHR_draco_mesh_compression'];
+    await refused(json as unknown as Record<string, unknown>, /^extension "KHR_draco_mesh_compression": is required by the file and not supported/, { resources });
+  });
+
+  test('a line primitive names the mesh and primitive; an index out of range too', async () => {
+    await refused(await io.writeBinary(lineDoc()), /^meshes\[0\] "fence" primitives\[0\]: has mode 1 \(LINES\); effectgraph draws triangle lists only/);
+    const doc = singleNodeDoc('n', (d, node) => {
+      const { mesh, prim } = quad(d, 'broken');
+      prim.getIndices()!.setArray(new Uint16Array([0, 1, 9]));
+      node.setMesh(mesh);
+    });
+    await refused(await io.writeBinary(doc), /^meshes\[0\] "broken" primitives\[0\]: .*index 2 is 9, out of range for 4 vertices/);
+  });
+
+  test('a missing scene is named with the scenes the file has', async () => {
+    await refused(await io.writeBinary(lineDoc()), /^scenes: has no scene "other" \(the file has 1: scenes\[0\] "scene"\)/, { scene: 'other' });
+  });
+});
+
+/** The `bunny` package's mesh (positions and triangles as published) with smooth normals, as a GLB. */
+async function bunnyGLB(): Promise<{ glb: Uint8Array; source: ReturnType<typeof bunnyModel> }> {
+  const source = bunnyModel(1);
+  const doc = singleNodeDoc('bunny', (d, node) => {
+    const buffer = d.getRoot().listBuffers()[0]!;
+    const prim = d.createPrimitive()
+      .setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(source.positions))
+      .setAttribute('NORMAL', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(source.normals!))
+      .setIndices(d.createAccessor().setType('SCALAR').setBuffer(buffer).setArray(source.indices as Uint32Array))
+      .setMaterial(d.createMaterial('fur').setBaseColorFactor([0.8, 0.7, 0.6, 1]).setMetallicFactor(0).setRoughnessFactor(0.6));
+    node.setMesh(d.createMesh('Stanford bunny').addPrimitive(prim));
+  });
+  return { glb: await io.writeBinary(doc), source };
+}
+
+describe('glTF import: the Stanford bunny', () => {
+  test('round-trips the bunny package\'s geometry: vertex and triangle counts, bounds, every position', async () => {
+    const { glb, source } = await bunnyGLB();
+    const model = await loadGLTF(glb);
+    const mesh = model.meshes[0]!;
+    console.log(`bunny: ${bunnyPositions.length} vertices, ${bunnyCells.length} triangles in the package; GLB ${glb.byteLength} bytes; imported ${mesh.vertexCount} vertices, ${mesh.triangleCount} triangles`);
+    assert.equal(mesh.vertexCount, bunnyPositions.length);
+    assert.equal(mesh.triangleCount, bunnyCells.length);
+    assert.deepEqual([...mesh.bounds.min, ...mesh.bounds.max], [...source.bounds.min, ...source.bounds.max]);
+    assert.deepEqual(mesh.positions, source.positions);
+    assert.deepEqual(mesh.indices, source.indices);
+    assert.equal(model.shapes[0]!.name, 'bunny');
+  });
+
+  test('renders what the ray tracer sees of the source mesh: coverage and depth', async () => {
+    const { glb, source } = await bunnyGLB();
+    const model = await loadGLTF(glb);
+    const camera = new PerspectiveCamera({ fovY: 0.6, position: [1.2, 0.9, 2.2], target: [0, 0.45, 0], near: 0.1, far: 10 });
+    const n = 160;
+    const idPass = new IdPass(device);
+    try {
+      const gl = idPass.render(new Scene([model.root]), camera, { width: n, height: n });
+      const tracer = new ReferenceRayTracer(new Scene([new (await import('../src/scene/shape.js')).Shape(source)]));
+      const reference = tracer.render(camera, n, n);
+      tracer.dispose();
+      const covered = reference.ids.filter((id) => id >= 0).length;
+      assert.ok(covered > n * n * 0.15, `the bunny covers only ${covered} pixels`);
+      const ids = compareLabels(gl.ids, reference.ids, n, n, 1);
+      console.log(formatLabelMismatch('imported bunny coverage vs ray-traced source', ids));
+      const band = silhouetteBand(reference.ids, n, n, 1);
+      const depth = depthError(gl.viewDepth, reference.viewDepth, (p) => !band[p] && gl.ids[p] === reference.ids[p] && reference.ids[p]! >= 0);
+      console.log(formatDepthError('imported bunny view depth vs ray-traced source', depth, 'units (bunny 1 unit tall)'));
+      assert.ok(ids.outside.fraction <= 0.001, `coverage differs outside the 1-px band at ${(ids.outside.fraction * 100).toFixed(3)}% of pixels (tolerance 0.1%)`);
+      assert.ok(depth.max <= 1e-4, `view depth error ${depth.max} > 1e-4`);
+    } finally {
+      idPass.dispose();
+    }
+  });
+});
