@@ -16,7 +16,7 @@ import { GLTFImportError, loadGLTF } from '../src/gltf-node.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
-import { AmbientLight, SpotLight } from '../src/scene/light.js';
+import { AmbientLight, DirectionalLight, SpotLight } from '../src/scene/light.js';
 import { Scene } from '../src/scene/scene.js';
 import { Bumpmap } from '../src/scene/surface-shading.js';
 import { Texture } from '../src/scene/texture.js';
@@ -228,6 +228,49 @@ describe('glTF import: materials', () => {
   });
 });
 
+describe('glTF import: normal maps', () => {
+  /**
+   * A quad facing the camera (+Z) whose normal map tilts every normal towards the top
+   * of the image, n = (0, 0.6, 0.8) in tangent space. glTF's image top is the quad's
+   * top (+Y), so a light from above-front must light it more than one from below-front.
+   * Expected: light 0.6 × (white diffuse × n·l plus the 0.04 specular of a dielectric × n·h (shininess
+   * 1 at roughness 1)), with n decoded from the 8-bit texel.
+   */
+  for (const tangents of [false, true]) {
+    test(`green points up the image${tangents ? ' (with TANGENT)' : ' (generated tangents)'}: lit from above brighter than from below, as computed`, async () => {
+      const texel = [128, 204, 230];
+      const doc = singleNodeDoc('wall', (d, node) => {
+        const { mesh, prim } = quad(d, 'quad', { uvs: true });
+        if (tangents) prim.setAttribute('TANGENT', d.createAccessor().setType('VEC4').setBuffer(d.getRoot().listBuffers()[0]!).setArray(new Float32Array([1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1])));
+        const map = d.createTexture('tilt up').setImage(png(1, 1, [...texel, 255])).setMimeType('image/png');
+        prim.setMaterial(d.createMaterial('bumpy').setNormalTexture(map).setMetallicFactor(0).setRoughnessFactor(1));
+        node.setMesh(mesh);
+      });
+      const model = await loadGLTF(await io.writeBinary(doc));
+      const decoded = texel.map((c) => (c / 255) * 2 - 1);
+      const length = Math.hypot(...decoded);
+      const n = [decoded[0]! / length, decoded[1]! / length, decoded[2]! / length];
+      for (const [from, toLight] of [['above', [0, 1, 1]], ['below', [0, -1, 1]]] as const) {
+        const l = toLight.map((c) => c / Math.SQRT2);
+        const h = [l[0]!, l[1]!, l[2]! + 1].map((c, _, a) => c / Math.hypot(...a));
+        const dot = (a: readonly number[], b: readonly number[]) => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
+        const intensity = 0.6;
+        const expected = srgb8(intensity * (Math.max(0, dot(n, l)) + 0.04 * Math.max(0, dot(n, h))));
+        const scene = new Scene([new DirectionalLight({ direction: [-l[0]!, -l[1]!, -l[2]!], intensity }), model.root]);
+        const camera = new OrthographicCamera({ left: -1.25, right: 1.25, bottom: -1.25, top: 1.25, position: [0, 0, 5], target: [0, 0, 0], near: 1, far: 10 });
+        const renderer = new Renderer(device);
+        try {
+          renderer.render(scene, camera);
+          const got = pixelAt(device.readPixels(), 0.5, 0.5);
+          expectColor(`normal map tilted up, light from ${from}`, got, [expected, expected, expected], 2);
+        } finally {
+          renderer.dispose();
+        }
+      }
+    });
+  }
+});
+
 describe('glTF import: geometry', () => {
   test('indices of every component type and non-indexed primitives give the same triangles', async () => {
     const corners = new Float32Array([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0]);
@@ -274,6 +317,37 @@ describe('glTF import: geometry', () => {
     const ridge = [...smooth.normals!.subarray(3, 6)];
     const want = [1 / Math.sqrt(10), 3 / Math.sqrt(10), 0];
     assert.ok(ridge.every((c, k) => Math.abs(c - want[k]!) < 1e-6), `smooth ridge normal ${ridge}, expected ${want}`);
+  });
+  test('KHR_mesh_quantization: normalised 16-bit positions and 8-bit normals are decoded', async () => {
+    const doc = singleNodeDoc('chip', (d, node) => {
+      const buffer = d.getRoot().listBuffers()[0]!;
+      const prim = d.createPrimitive()
+        .setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setNormalized(true).setArray(new Int16Array([0, 0, 0, 32767, 0, 0, 0, -16384, 0])))
+        .setAttribute('NORMAL', d.createAccessor().setType('VEC3').setBuffer(buffer).setNormalized(true).setArray(new Int8Array([0, 0, 127, 0, 0, 127, 0, 0, 127])));
+      node.setScale([2, 2, 2]).setMesh(d.createMesh('chip').addPrimitive(prim));
+    });
+    const { json, resources } = await io.writeJSON(doc);
+    json.extensionsUsed = json.extensionsRequired = ['KHR_mesh_quantization'];
+    const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources });
+    const mesh = model.meshes[0]!;
+    assert.deepEqual([...mesh.positions], [0, 0, 0, 1, 0, 0, 0, Math.fround(Math.max(-16384 / 32767, -1)), 0]);
+    assert.deepEqual([...mesh.normals!], [0, 0, 1, 0, 0, 1, 0, 0, 1]);
+  });
+
+  test('what is not imported is listed in warnings, naming the material and primitive', async () => {
+    const image = png(1, 1, [255, 255, 255, 255]);
+    const doc = singleNodeDoc('statue', (d, node) => {
+      const { mesh, prim } = quad(d, 'marble');
+      prim.setAttribute('COLOR_0', d.createAccessor().setType('VEC4').setBuffer(d.getRoot().listBuffers()[0]!).setArray(new Float32Array(16).fill(1)));
+      prim.setMaterial(d.createMaterial('stone').setOcclusionTexture(d.createTexture('ao').setImage(image).setMimeType('image/png'))
+        .setBaseColorTexture(d.createTexture('albedo').setImage(image).setMimeType('image/png')));
+      node.setMesh(mesh);
+    });
+    const model = await loadGLTF(await io.writeBinary(doc));
+    console.log(model.warnings.join('\n'));
+    assert.ok(model.warnings.some((w) => /^meshes\[0\] "marble" primitives\[0\]: attributes COLOR_0 are not imported/.test(w)));
+    assert.ok(model.warnings.some((w) => /^materials\[0\] "stone": the occlusionTexture is not imported/.test(w)));
+    assert.ok(model.warnings.some((w) => /^materials\[0\] "stone": its baseColorTexture needs TEXCOORD_0/.test(w)));
   });
 });
 
