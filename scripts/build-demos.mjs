@@ -5,6 +5,7 @@ import { existsSync, readdirSync } from 'node:fs';
 import { dirname, join, relative } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import * as esbuild from 'esbuild';
+import { writeSampleGLB } from './sample-gltf.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const demosDir = join(root, 'demos');
@@ -34,6 +35,8 @@ try {
     sourcemap: true,
     minify: false,
     metafile: true,
+    // @gltf-transform/core's NodeIO (unused in the browser) imports these dynamically.
+    external: ['node:fs', 'node:path'],
     logLevel: 'warning',
   });
   const ms = Math.round(performance.now() - started);
@@ -47,3 +50,7 @@ try {
   console.error('[build-demos] failed');
   process.exit(1);
 }
+
+// The glTF page's sample model, made from the bunny package (no binary in the repository).
+const sampleGLB = join(outdir, 'models', 'bunny.glb');
+console.log(`[build-demos] ${relative(root, sampleGLB)}  ${((await writeSampleGLB(sampleGLB)) / 1024).toFixed(1)} KiB`);
