@@ -213,6 +213,24 @@ describe('glTF import: materials', () => {
     expectColor('MASK texel alpha 0.8 ≥ cutoff: opaque white', pixelAt(pixels, 0.7, 0.5), [255, 255, 255], 1);
   });
 
+  test('KHR_materials_emissive_strength scales the emissive factor; metallicRoughness maps onto specular and shininess', async () => {
+    const doc = singleNodeDoc('lamp', (d, node) => {
+      const { mesh, prim } = quad(d, 'quad');
+      prim.setMaterial(d.createMaterial('glow').setBaseColorFactor([0.5, 0.25, 1, 1]).setEmissiveFactor([0.25, 0.1, 0]).setMetallicFactor(0.5).setRoughnessFactor(0.5));
+      node.setMesh(mesh);
+    });
+    const { json, resources } = await io.writeJSON(doc);
+    json.extensionsUsed = ['KHR_materials_emissive_strength'];
+    json.materials![0]!.extensions = { KHR_materials_emissive_strength: { emissiveStrength: 2 } };
+    const m = (await loadGLTF(json as unknown as Record<string, unknown>, { resources })).materials[0]!;
+    const close = (got: readonly number[], want: readonly number[]) => got.every((g, k) => Math.abs(g - want[k]!) < 1e-9);
+    assert.ok(close(m.linearEmissive(), [0.5, 0.2, 0]), `emissive ${m.linearEmissive()}`);
+    assert.ok(close(m.linearDiffuse(), [0.25, 0.125, 0.5]), `diffuse ${m.linearDiffuse()}`);
+    // F0 = mix(0.04, base, metallic); shininess 2/α² − 2 at α = roughness² = 0.25.
+    assert.ok(close(m.linearSpecular(), [0.27, 0.145, 0.52]), `specular ${m.linearSpecular()}`);
+    assert.equal(m.shininess, 30);
+  });
+
   test('normalTexture becomes a Bumpmap with a linear normal map and the scale as strength', async () => {
     const image = png(1, 1, [128, 128, 255, 255]);
     const doc = singleNodeDoc('wall', (d, node) => {

@@ -65,6 +65,8 @@ export class GLTFMaterialMapper {
   readonly #raw: ReadonlyMap<GLTFMaterial, RawMaterial>;
   readonly #attributes = new Map<string, Attribute[]>();
   readonly #textures = new Map<string, Texture>();
+  /** A number per glTF texture, for the keys of `#textures`. */
+  readonly #textureIds = new Map<GLTFTexture, number>();
   readonly #warned = new Set<string>();
   /** Every material made, in order. */
   readonly materials: Material[] = [];
@@ -125,9 +127,10 @@ export class GLTFMaterialMapper {
       this.#checkTransform(raw.pbrMetallicRoughness?.baseColorTexture, subject, 'baseColorTexture');
       const texture = this.#texture(baseTexture, baseInfo, 'srgb', mode === 'MASK' ? { cutoff: material.getAlphaCutoff(), factor: base[3] } : undefined);
       attributes.push(texture);
-      if (mode !== 'OPAQUE' && alpha === 1 && hasTranslucentTexels(texture.source as TexturePixels)) alpha = TEXTURE_ALPHA_ONLY;
-      // Under MASK the factor is part of the baked cutoff, which decided every texel.
-      if (mode === 'MASK' && alpha === 0) alpha = 1;
+      const translucent = hasTranslucentTexels(texture.source as TexturePixels);
+      // Under MASK the baked texture has decided every texel, the factor included.
+      if (mode === 'MASK') alpha = translucent ? TEXTURE_ALPHA_ONLY : 1;
+      else if (mode === 'BLEND' && alpha === 1 && translucent) alpha = TEXTURE_ALPHA_ONLY;
     }
     const normalTexture = material.getNormalTexture();
     const normalInfo = material.getNormalTextureInfo();
@@ -174,7 +177,8 @@ export class GLTFMaterialMapper {
   }
 
   #texture(source: GLTFTexture, info: TextureInfo, colorSpace: TextureColorSpace, mask?: { cutoff: number; factor: number }): Texture {
-    const key = [source.getName(), source.getURI(), this.#index(source), info.getWrapS(), info.getWrapT(), info.getMagFilter(), info.getMinFilter(), colorSpace, mask?.cutoff, mask?.factor].join('|');
+    if (!this.#textureIds.has(source)) this.#textureIds.set(source, this.#textureIds.size);
+    const key = [this.#textureIds.get(source), info.getWrapS(), info.getWrapT(), info.getMagFilter(), info.getMinFilter(), colorSpace, mask?.cutoff, mask?.factor].join('|');
     let texture = this.#textures.get(key);
     if (!texture) {
       let pixels = this.#pixels(source);
@@ -191,14 +195,6 @@ export class GLTFMaterialMapper {
     }
     return texture;
   }
-
-  /** A stable number for a texture object within this import. */
-  #index(texture: GLTFTexture): number {
-    const seen = this.#textureIds;
-    if (!seen.has(texture)) seen.set(texture, seen.size);
-    return seen.get(texture)!;
-  }
-  readonly #textureIds = new Map<GLTFTexture, number>();
 
   /** KHR_texture_transform is dropped by the reader unless registered; say so rather than misplace the texture. */
   #checkTransform(raw: RawTextureInfo | undefined, subject: string, slot: string): void {
