@@ -53,6 +53,7 @@ export interface GLTFImportOptions {
 export interface GLTFCamera {
   /** The glTF camera's name, else its node's. */
   readonly name: string;
+  /** Placed in world space; effectgraph cameras are not nodes, so it does not follow later changes of the node. */
   readonly camera: Camera;
   /** The file's width / height, if it gives one (the renderer uses the viewport's). */
   readonly aspectRatio: number | undefined;
@@ -70,7 +71,9 @@ export interface GLTFImport {
   readonly shapes: readonly Shape[];
   /** Every distinct mesh (a glTF mesh drawn by several nodes is one mesh, several shapes). */
   readonly meshes: readonly Mesh[];
+  /** Every material made (one per glTF material in use; a material used with and without uvs gives two). */
   readonly materials: readonly Material[];
+  /** The scene's cameras, in traversal order. */
   readonly cameras: readonly GLTFCamera[];
   /** KHR_lights_punctual lights, at the start of `root`. */
   readonly lights: readonly PlacedLight[];
