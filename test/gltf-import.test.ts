@@ -403,6 +403,16 @@ describe('glTF import: bad input is refused by name', () => {
     await refused(json as unknown as Record<string, unknown>, /^buffers\[0\] "geometry": refers to "model\.bin", which was not given: pass its bytes as options\.resources\["model\.bin"\]/);
   });
 
+  test('a buffer view past its buffer and an accessor past its view are named', async () => {
+    const write = async () => io.writeJSON(singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh)));
+    const tooLong = await write();
+    tooLong.json.bufferViews![0]!.byteLength! += 400;
+    await refused(tooLong.json as unknown as Record<string, unknown>, /^bufferViews\[0\]: bytes 0…\d+ lie outside buffers\[0\] \(\d+ bytes\)/, { resources: tooLong.resources });
+    const tooMany = await write();
+    tooMany.json.accessors![0]!.count = 1000;
+    await refused(tooMany.json as unknown as Record<string, unknown>, /^accessors\[0\]: 1000 VEC3 elements need \d+ bytes of bufferViews\[\d\], which has \d+/, { resources: tooMany.resources });
+  });
+
   test('an unsupported required extension is named', async () => {
     const { json, resources } = await io.writeJSON(singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh)));
     json.extensionsUsed = json.extensionsRequired = ['KHR_draco_mesh_compression'];

@@ -88,6 +88,9 @@ const GLB_MAGIC = 0x46546c67;
 const CHUNK_JSON = 0x4e4f534a;
 const CHUNK_BIN = 0x004e4942;
 const GLB_BUFFER = '@glb.bin';
+/** Components per element and bytes per component of glTF accessors. */
+const ACCESSOR_COMPONENTS: Readonly<Record<string, number>> = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
+const COMPONENT_BYTES: Readonly<Record<number, number>> = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
 /** A camera without zfar gets this many times its znear (effectgraph cameras have a far plane; depth precision keeps it cheap). */
 const DEFAULT_FAR_RATIO = 1e6;
 
@@ -214,13 +217,28 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
     if (!(declared <= data.byteLength)) throw new GLTFImportError(subject, `declares ${buffer.byteLength} bytes, the data has ${data.byteLength}`);
     return data.byteLength;
   });
-  list(json, 'bufferViews').forEach((view, i) => {
+  const views = list(json, 'bufferViews');
+  views.forEach((view, i) => {
     const subject = subjectOf('bufferViews', i, view.name);
     const buffer = view.buffer;
     if (typeof buffer !== 'number' || bufferBytes[buffer] === undefined) throw new GLTFImportError(subject, `refers to buffer ${String(buffer)}, which does not exist`);
     const offset = typeof view.byteOffset === 'number' ? view.byteOffset : 0;
     const length = typeof view.byteLength === 'number' ? view.byteLength : NaN;
     if (!(offset + length <= bufferBytes[buffer]!)) throw new GLTFImportError(subject, `bytes ${offset}…${offset + length} lie outside ${subjectOf('buffers', buffer, undefined)} (${bufferBytes[buffer]} bytes)`);
+  });
+  list(json, 'accessors').forEach((accessor, i) => {
+    if (accessor.bufferView === undefined) return;
+    const subject = subjectOf('accessors', i, accessor.name);
+    const view = typeof accessor.bufferView === 'number' ? views[accessor.bufferView] : undefined;
+    if (!view) throw new GLTFImportError(subject, `refers to bufferView ${String(accessor.bufferView)}, which does not exist`);
+    const components = ACCESSOR_COMPONENTS[String(accessor.type)], bytes = COMPONENT_BYTES[Number(accessor.componentType)];
+    if (!components || !bytes) throw new GLTFImportError(subject, `has type ${String(accessor.type)} / componentType ${String(accessor.componentType)}, which glTF does not define`);
+    const count = Number(accessor.count), element = components * bytes;
+    const stride = typeof view.byteStride === 'number' ? view.byteStride : element;
+    const end = (typeof accessor.byteOffset === 'number' ? accessor.byteOffset : 0) + (count > 0 ? (count - 1) * stride + element : 0);
+    if (!(Number.isInteger(count) && count >= 0 && end <= Number(view.byteLength))) {
+      throw new GLTFImportError(subject, `${accessor.count} ${accessor.type} elements need ${end} bytes of ${subjectOf('bufferViews', accessor.bufferView as number, view.name)}, which has ${String(view.byteLength)}`);
+    }
   });
   list(json, 'images').forEach((image, i) => {
     const uri = image.uri;
