@@ -311,6 +311,27 @@ describe('glTF import: geometry', () => {
     }
   });
 
+  test('a mesh of two primitives is two shapes with their own materials; sparse accessors are resolved', async () => {
+    const doc = singleNodeDoc('robot', (d, node) => {
+      const buffer = d.getRoot().listBuffers()[0]!;
+      // Sparse: mostly zeros, two moved vertices, stored as a sparse accessor by the writer.
+      const sparse = new Float32Array(3 * 60);
+      sparse.set([1, 0, 0], 3 * 1);
+      sparse.set([0, 1, 0], 3 * 2);
+      const first = d.createPrimitive().setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(sparse).setSparse(true))
+        .setMaterial(d.createMaterial('red').setBaseColorFactor([1, 0, 0, 1]));
+      const second = quad(d, 'unused').prim.setMaterial(d.createMaterial('blue').setBaseColorFactor([0, 0, 1, 1]));
+      node.setMesh(d.createMesh('body').addPrimitive(first).addPrimitive(second));
+    });
+    const { json } = await io.writeJSON(doc);
+    assert.ok(json.accessors!.some((a) => a.sparse), 'the writer stored a sparse accessor');
+    const model = await loadGLTF(await io.writeBinary(doc), { missingNormals: 'smooth' });
+    assert.deepEqual(model.shapes.map((s) => s.name), ['robot', 'robot primitives[1]'], 'the first primitive takes the node\'s name, so messages name the node');
+    assert.deepEqual(model.meshes.map((m) => m.name), ['body primitives[0]', 'body primitives[1]']);
+    assert.deepEqual(model.shapes.map((s) => s.material?.name), ['red', 'blue']);
+    assert.deepEqual([...model.meshes[0]!.positions.subarray(0, 9)], [0, 0, 0, 1, 0, 0, 0, 1, 0]);
+  });
+
   test('a primitive without normals gets flat normals (glTF\'s rule), or smooth ones on request', async () => {
     // A roof: two faces meeting at a ridge, sharing the ridge vertices.
     const doc = singleNodeDoc('roof', (d, node) => {
@@ -411,6 +432,19 @@ describe('glTF import: bad input is refused by name', () => {
     const tooMany = await write();
     tooMany.json.accessors![0]!.count = 1000;
     await refused(tooMany.json as unknown as Record<string, unknown>, /^accessors\[0\]: 1000 VEC3 elements need \d+ bytes of bufferViews\[\d\], which has \d+/, { resources: tooMany.resources });
+  });
+
+  test('an image that was not given, and a JPEG under Node without a decoder, are named', async () => {
+    // The writer takes the mime type from the uri's extension.
+    const make = (mimeType: string, uri: string) => singleNodeDoc('n', (d, node) => {
+      const { mesh, prim } = quad(d, 'q', { uvs: true });
+      prim.setMaterial(d.createMaterial('m').setBaseColorTexture(d.createTexture('albedo').setImage(png(1, 1, [1, 2, 3, 255])).setMimeType(mimeType).setURI(uri)));
+      node.setMesh(mesh);
+    });
+    const { json, resources } = await io.writeJSON(make('image/png', 'albedo.png'));
+    delete resources['albedo.png'];
+    await refused(json as unknown as Record<string, unknown>, /^images\[0\] "albedo": refers to "albedo\.png", which was not given/, { resources });
+    await refused(await io.writeBinary(make('image/jpeg', 'albedo.jpg')), /^images\[0\] "albedo": is image\/jpeg; under Node only PNG is decoded built-in, give options\.decodeImage/);
   });
 
   test('an unsupported required extension is named', async () => {

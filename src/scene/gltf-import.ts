@@ -343,7 +343,7 @@ export async function importGLTF(source: GLTFSource, options: GLTFImportOptions 
         meshes.set(key, geometry);
       }
       const shape = new Shape(geometry, {
-        name: primitives.length === 1 ? nodeName : `${nodeName} primitives[${p}]`,
+        name: p === 0 ? nodeName : `${nodeName} primitives[${p}]`,
         attributes: materials.attributesFor(material, geometry.uvs !== undefined),
       });
       shapes.push(shape);
