@@ -4,8 +4,9 @@
  * mirror floor. Where the model's world bounds project, the page with the model differs
  * from the page without it; the pixels the shadow darkens lie where the bounds' shadow
  * falls and are darker than the same floor unshadowed; the mirror shows the model below
- * the floor. A user's file picked in the file input replaces the model, and a corrupt
- * one is refused on the page with the importer's message. Figures are printed.
+ * the floor. A user's file picked in the file input replaces the model (its texture
+ * decoded by the browser, byte for byte), and a corrupt one is refused on the page with
+ * the importer's message. Figures are printed.
  */
 import assert from 'node:assert/strict';
 import { mkdirSync, writeFileSync } from 'node:fs';
@@ -119,32 +120,53 @@ describe('the glTF page in Chromium', () => {
     assert.ok(floorShadowLuma <= 0.7 * floorLitLuma, 'the shadow is not clearly darker than the lit floor');
     assert.ok(reflectionChanged >= 200, `the mirror floor shows only ${reflectionChanged} pixels of the model`);
 
-    // A user's file: a crate, written here, picked in the file input.
+    // A user's file, written here and picked in the file input: a tile with a 2 × 2 PNG
+    // (top row red, green; bottom row blue, white), decoded by the browser's decoder.
     const dir = join(outputDir, 'gltf');
     mkdirSync(dir, { recursive: true });
     const doc = new Document();
     const buffer = doc.createBuffer();
+    const image = new PNG({ width: 2, height: 2 });
+    image.data.set([255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255]);
     const prim = doc.createPrimitive()
-      .setAttribute('POSITION', doc.createAccessor().setType('VEC3').setBuffer(buffer).setArray(new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0])));
-    doc.createScene('user scene').addChild(doc.createNode('crate').setMesh(doc.createMesh('crate').addPrimitive(prim)));
-    const userFile = join(dir, 'crate.glb');
+      .setAttribute('POSITION', doc.createAccessor().setType('VEC3').setBuffer(buffer).setArray(new Float32Array([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0])))
+      .setAttribute('TEXCOORD_0', doc.createAccessor().setType('VEC2').setBuffer(buffer).setArray(new Float32Array([0, 1, 1, 1, 1, 0, 0, 0])))
+      .setIndices(doc.createAccessor().setType('SCALAR').setBuffer(buffer).setArray(new Uint16Array([0, 1, 2, 0, 2, 3])))
+      .setMaterial(doc.createMaterial('tiles').setBaseColorTexture(doc.createTexture('colours').setImage(new Uint8Array(PNG.sync.write(image))).setMimeType('image/png')));
+    doc.createScene('user scene').addChild(doc.createNode('tile').setMesh(doc.createMesh('tile').addPrimitive(prim)));
+    const userFile = join(dir, 'tile.glb');
     writeFileSync(userFile, await new WebIO().writeBinary(doc));
     const corruptFile = join(dir, 'corrupt.glb');
     writeFileSync(corruptFile, (await new WebIO().writeBinary(doc)).slice(0, 40));
     const input = (await page.$('input#file'))! as import('puppeteer-core').ElementHandle<HTMLInputElement>;
     await input.uploadFile(userFile);
     await page.waitForFunction('window.effectgraphGltfDemo.loads >= 2', { timeout: 30_000 });
-    const picked = await page.evaluate(() => window.effectgraphGltfDemo!.model);
-    console.log(`picked file: ${picked?.name}, ${picked?.shapes} shape, ${picked?.triangles} triangle`);
-    assert.equal(picked?.name, 'crate.glb');
-    assert.equal(picked?.triangles, 1);
+    const picked = await page.evaluate(() => {
+      // The texture's pixels as the page's scene holds them, found by walking the graph.
+      type Walked = { children?: Walked[]; attributes?: { source?: { width: number; data?: ArrayLike<number> } }[] };
+      // A stack, not a named recursive function: tsx would wrap that in a helper the page lacks.
+      const pending: Walked[] = [window.effectgraphDemo!.scene as unknown as Walked];
+      let texels: number[] | undefined;
+      while (pending.length > 0 && !texels) {
+        const node = pending.shift()!;
+        const texture = node.attributes?.find((a) => a.source?.data);
+        if (texture) texels = Array.from(texture.source!.data!);
+        pending.push(...(node.children ?? []));
+      }
+      return { model: window.effectgraphGltfDemo!.model, texels };
+    });
+    console.log(`picked file: ${picked.model?.name}, ${picked.model?.shapes} shape, ${picked.model?.triangles} triangles; texture bytes as decoded in the browser: ${picked.texels?.join(',')}`);
+    assert.equal(picked.model?.name, 'tile.glb');
+    assert.equal(picked.model?.triangles, 2);
+    // Bottom row first (effectgraph's v = 0), exactly the PNG's bytes: no flip, premultiplication or colour conversion.
+    assert.deepEqual(picked.texels, [0, 0, 255, 255, 255, 255, 255, 255, 255, 0, 0, 255, 0, 255, 0, 255]);
     await input.uploadFile(corruptFile);
     await page.waitForFunction('window.effectgraphGltfDemo.loads >= 3', { timeout: 30_000 });
     const refused = await page.evaluate(() => ({ error: window.effectgraphGltfDemo!.error, shown: document.getElementById('model-error')!.textContent, model: window.effectgraphGltfDemo!.model?.name }));
     console.log(`corrupt file: ${refused.shown}`);
     assert.match(refused.error ?? '', /^GLTFImportError: GLB header: declares \d+ bytes, the file has 40: it is truncated/);
     assert.match(refused.shown ?? '', /^corrupt\.glb was refused/);
-    assert.equal(refused.model, 'crate.glb', 'a refused file leaves the model shown');
+    assert.equal(refused.model, 'tile.glb', 'a refused file leaves the model shown');
     await afterFrames();
     assert.deepEqual(problems, []);
     await page.close();
