@@ -417,6 +417,21 @@ describe('glTF import: bad input is refused by name', () => {
     await refused(badJson, /GLB chunk 0: is not valid JSON/);
   });
 
+  test('a .gltf finds its files under their percent-decoded names and without folders, as a drop gives them', async () => {
+    const doc = singleNodeDoc('n', (d, node) => {
+      const { mesh, prim } = quad(d, 'q', { uvs: true });
+      prim.setMaterial(d.createMaterial('m').setBaseColorTexture(d.createTexture('bark').setImage(png(1, 1, [10, 20, 30, 255])).setMimeType('image/png').setURI('textures/my%20bark.png')));
+      node.setMesh(mesh);
+    });
+    doc.getRoot().listBuffers()[0]!.setURI('model.bin');
+    const { json, resources } = await io.writeJSON(doc);
+    json.buffers![0]!.uri = 'model%20data.bin';
+    const dropped = { 'my bark.png': resources['textures/my%20bark.png']!, 'model data.bin': resources['model.bin']! };
+    const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources: dropped });
+    const texture = model.shapes[0]!.attributes.find((a) => a instanceof Texture) as Texture;
+    assert.deepEqual([...(texture.source as { data: Uint8Array }).data], [10, 20, 30, 255]);
+  });
+
   test('a .gltf whose buffer file was not given names the buffer and its uri', async () => {
     const doc = singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh));
     doc.getRoot().listBuffers()[0]!.setName('geometry').setURI('model.bin');

@@ -141,7 +141,7 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
       doc.resources[`__buffer${i}`] = decoded;
       buffer.uri = `__buffer${i}`;
     } else {
-      data = doc.resources[uri];
+      data = resolveResource(doc, uri);
       if (!data) throw new GLTFImportError(subject, `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`);
     }
     const declared = typeof buffer.byteLength === 'number' ? buffer.byteLength : NaN;
@@ -173,10 +173,29 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
   });
   list(json, 'images').forEach((image, i) => {
     const uri = image.uri;
-    if (typeof uri === 'string' && !uri.startsWith('data:') && !doc.resources[uri]) {
+    if (typeof uri === 'string' && !uri.startsWith('data:') && !resolveResource(doc, uri)) {
       throw new GLTFImportError(subjectOf('images', i, image.name), `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`);
     }
   });
+}
+
+/**
+ * The bytes given for `uri`: under the URI as written, else its percent-decoded form
+ * (URIs in glTF are encoded: `my%20bark.png`), else its last path segment (files
+ * dropped on a page come without their folders). Found under another key, they are
+ * filed under the URI too, where the reader looks.
+ */
+function resolveResource(doc: JSONDocument, uri: string): Uint8Array | undefined {
+  if (doc.resources[uri]) return doc.resources[uri];
+  let decoded = uri;
+  try {
+    decoded = decodeURIComponent(uri);
+  } catch {
+    // A malformed escape: the URI is only looked up as written.
+  }
+  const found = doc.resources[decoded] ?? doc.resources[decoded.slice(decoded.lastIndexOf('/') + 1)];
+  if (found) doc.resources[uri] = found;
+  return found;
 }
 
 function decodeDataUri(uri: string, subject: string): Uint8Array<ArrayBuffer> {
