@@ -18,6 +18,7 @@ import { OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { AmbientLight, DirectionalLight, SpotLight } from '../src/scene/light.js';
 import { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
 import { Bumpmap } from '../src/scene/surface-shading.js';
 import { Texture } from '../src/scene/texture.js';
 import { inspect } from '../src/techniques/inspection.js';
@@ -520,16 +521,16 @@ describe('glTF import: the Stanford bunny', () => {
     const idPass = new IdPass(device);
     try {
       const gl = idPass.render(new Scene([model.root]), camera, { width: n, height: n });
-      const tracer = new ReferenceRayTracer(new Scene([new (await import('../src/scene/shape.js')).Shape(source)]));
+      const tracer = new ReferenceRayTracer(new Scene([new Shape(source)]));
       const reference = tracer.render(camera, n, n);
       tracer.dispose();
       const covered = reference.ids.filter((id) => id >= 0).length;
       assert.ok(covered > n * n * 0.15, `the bunny covers only ${covered} pixels`);
       const ids = compareLabels(gl.ids, reference.ids, n, n, 1);
-      console.log(formatLabelMismatch('imported bunny coverage vs ray-traced source', ids));
+      console.log(`${formatLabelMismatch('imported bunny coverage vs ray-traced source', ids)} (tolerance 0.1% outside the band)`);
       const band = silhouetteBand(reference.ids, n, n, 1);
       const depth = depthError(gl.viewDepth, reference.viewDepth, (p) => !band[p] && gl.ids[p] === reference.ids[p] && reference.ids[p]! >= 0);
-      console.log(formatDepthError('imported bunny view depth vs ray-traced source', depth, 'units (bunny 1 unit tall)'));
+      console.log(`${formatDepthError('imported bunny view depth vs ray-traced source', depth, 'units, the bunny 1 unit tall')} (tolerance 1e-4, float32 vertices against float64 rays)`);
       assert.ok(ids.outside.fraction <= 0.001, `coverage differs outside the 1-px band at ${(ids.outside.fraction * 100).toFixed(3)}% of pixels (tolerance 0.1%)`);
       assert.ok(depth.max <= 1e-4, `view depth error ${depth.max} > 1e-4`);
     } finally {
