@@ -511,6 +511,12 @@ describe('glTF import: the Stanford bunny', () => {
     assert.deepEqual(mesh.positions, source.positions);
     assert.deepEqual(mesh.indices, source.indices);
     assert.equal(model.shapes[0]!.name, 'bunny');
+    // The same file as an ArrayBuffer (what fetch gives) and as a view at an odd offset (inside a larger buffer).
+    const padded = new Uint8Array(glb.byteLength + 1);
+    padded.set(glb, 1);
+    for (const source of [glb.slice().buffer, padded.subarray(1)]) {
+      assert.deepEqual((await loadGLTF(source)).meshes[0]!.positions, mesh.positions);
+    }
   });
 
   test('renders what the ray tracer sees of the source mesh: coverage and depth', async () => {
