@@ -1,0 +1,212 @@
+/**
+ * glTF 2.0 / GLB import (DESIGN §1, "import of real models via a well-kept library"):
+ * @gltf-transform/core reads the file (checked first by gltf-file.ts); this file turns
+ * the chosen scene into effectgraph nodes. Each glTF node becomes a Group named like
+ * the node, holding a Transform with the node's local matrix, one Shape per mesh
+ * primitive, and the child nodes' groups (attributes and transforms act on the siblings
+ * that follow, §6.1, so the children inherit the node's frame). Cameras are returned
+ * placed in the world; KHR_lights_punctual lights stand at the start of the root group
+ * and take their frame from their node's Transform as a beacon (§5.5.1), so they light
+ * the whole model as glTF lights do.
+ */
+import { Logger, WebIO, type Document, type Mesh as GLTFMesh, type Node as GLTFNode, type Texture as GLTFTexture } from '@gltf-transform/core';
+import { mat4, quat, type ReadonlyMat4 } from 'gl-matrix';
+import { SceneError } from './errors.js';
+import { makeLight, placeCamera, readLightDefinitions, type GLTFCamera } from './gltf-cameras-lights.js';
+import { GLTFImportError } from './gltf-errors.js';
+import { isObject, list, readGLTFFile, subjectOf, type GLTFSource, type Json } from './gltf-file.js';
+import { primitiveMesh, type MissingNormals } from './gltf-geometry.js';
+import { bottomRowFirst, type GLTFImageDecoder } from './gltf-images.js';
+import { GLTFMaterialMapper, type RawMaterial } from './gltf-materials.js';
+import { Group } from './group.js';
+import type { PlacedLight } from './light.js';
+import type { Material } from './material.js';
+import type { Mesh } from './mesh.js';
+import type { SceneNode } from './node.js';
+import { Shape } from './shape.js';
+import type { TexturePixels } from './texture.js';
+import { matrix64, Transform } from './transform.js';
+
+export type { GLTFCamera } from './gltf-cameras-lights.js';
+export { SUPPORTED_GLTF_EXTENSIONS, type GLTFSource } from './gltf-file.js';
+
+/** Options of `loadGLTF`. */
+export interface GLTFImportOptions {
+  /**
+   * The files a .gltf refers to by relative URI (buffers, images), by URI as written
+   * in the file: `{ 'scene.bin': bytes }`. GLB files and data: URIs need none.
+   */
+  resources?: Readonly<Record<string, Uint8Array>>;
+  /** Decodes an image to RGBA8 pixels; the entry point gives a default for the platform. */
+  decodeImage?: GLTFImageDecoder;
+  /** The scene to import, by index or name; default the file's `scene`, else the first. */
+  scene?: number | string;
+  /** Normals for primitives without: `flat` (glTF's rule, the default) or `smooth` (area-weighted). */
+  missingNormals?: MissingNormals;
+  /** Import KHR_lights_punctual lights; default true. */
+  lights?: boolean;
+  /** Name of the root group; default the glTF scene's name, else `glTF`. */
+  name?: string;
+}
+
+/** What `loadGLTF` made. */
+export interface GLTFImport {
+  /** The scene's node hierarchy, ready to add to a `Scene`. */
+  readonly root: Group;
+  /** The group of each glTF node by its index in the file's `nodes`; undefined where a node is not in the imported scene. */
+  readonly nodes: readonly (Group | undefined)[];
+  /** Every shape, in traversal order. */
+  readonly shapes: readonly Shape[];
+  /** Every distinct mesh (a glTF mesh drawn by several nodes is one mesh, several shapes). */
+  readonly meshes: readonly Mesh[];
+  /** Every material made (one per glTF material in use; a material used with and without uvs gives two). */
+  readonly materials: readonly Material[];
+  /** The scene's cameras, in traversal order. */
+  readonly cameras: readonly GLTFCamera[];
+  /** KHR_lights_punctual lights, at the start of `root`. */
+  readonly lights: readonly PlacedLight[];
+  /** What the file has that was not imported or was approximated, one line each. */
+  readonly warnings: readonly string[];
+}
+
+/**
+ * Imports a glTF 2.0 file (GLB, or .gltf JSON with its resources) as effectgraph
+ * nodes. Asynchronous because images are decoded asynchronously in the browser.
+ * Throws `GLTFImportError` naming the node, mesh, buffer or extension at fault; the
+ * `decodeImage` option is required here (the `effectgraph/gltf` entry supplies one).
+ */
+export async function importGLTF(source: GLTFSource, options: GLTFImportOptions & { decodeImage: GLTFImageDecoder }): Promise<GLTFImport> {
+  const warnings: string[] = [];
+  const warn = (message: string) => warnings.push(message);
+  const jsonDoc = readGLTFFile(source, options.resources ?? {}, warn);
+  const json = jsonDoc.json as unknown as Json;
+  let document: Document;
+  try {
+    // The reader's warnings (unregistered extensions) are ours to give, in `warnings`.
+    document = await new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR)).readJSON(jsonDoc);
+  } catch (error) {
+    throw new GLTFImportError('file', `could not be read: ${(error as Error).message}`);
+  }
+  const root = document.getRoot();
+  const gltfNodes = root.listNodes();
+  const rawNodes = list(json, 'nodes');
+  const nodeIndex = new Map(gltfNodes.map((n, i) => [n, i] as const));
+  const meshIndex = new Map(root.listMeshes().map((m, i) => [m, i] as const));
+  const rawMaterials = list(json, 'materials');
+  const materialSubjects = new Map(root.listMaterials().map((m, i) => [m, subjectOf('materials', i, m.getName())] as const));
+  const materialJson = new Map(root.listMaterials().map((m, i) => [m, (rawMaterials[i] ?? {}) as RawMaterial] as const));
+  const textureSubjects = new Map(root.listTextures().map((t, i) => [t, subjectOf('images', i, t.getName() || t.getURI())] as const));
+
+  if (root.listAnimations().length > 0) warn(`${root.listAnimations().length} animations are not imported; the scene is in its rest pose`);
+  if (root.listSkins().length > 0) warn(`${root.listSkins().length} skins are not imported; skinned meshes are drawn in their bind pose`);
+
+  // Decode every image a material uses, up front (decoders may be asynchronous).
+  const used = new Set<GLTFTexture>();
+  for (const m of root.listMaterials()) for (const t of [m.getBaseColorTexture(), m.getNormalTexture(), m.getEmissiveTexture()]) if (t) used.add(t);
+  const pixels = new Map<GLTFTexture, TexturePixels>();
+  for (const texture of used) {
+    const subject = textureSubjects.get(texture)!;
+    const image = texture.getImage();
+    if (!image) throw new GLTFImportError(subject, 'has no image data');
+    const decoded = await options.decodeImage(image, texture.getMimeType(), subject);
+    if (!(decoded.width > 0 && decoded.height > 0 && decoded.data.length === decoded.width * decoded.height * 4)) {
+      throw new GLTFImportError(subject, `the decoder returned ${decoded.width}×${decoded.height} with ${decoded.data.length} bytes; expected RGBA8`);
+    }
+    pixels.set(texture, bottomRowFirst(decoded));
+  }
+  const materials = new GLTFMaterialMapper((t) => pixels.get(t)!, materialSubjects, materialJson, warn);
+
+  const scenes = root.listScenes();
+  let scene: (typeof scenes)[number] | undefined = scenes[0];
+  if (options.scene !== undefined) {
+    scene = typeof options.scene === 'number' ? scenes[options.scene] : scenes.find((s) => s.getName() === options.scene);
+    if (!scene) throw new GLTFImportError('scenes', `has no scene ${JSON.stringify(options.scene)} (the file has ${scenes.length}: ${scenes.map((s, i) => subjectOf('scenes', i, s.getName())).join(', ')})`);
+  } else if (json.scene !== undefined) {
+    scene = typeof json.scene === 'number' ? scenes[json.scene] : undefined;
+    if (!scene) throw new GLTFImportError('scene', `is ${JSON.stringify(json.scene)}, but the file has ${scenes.length} scenes`);
+  }
+  if (!scene) warn('the file has no scene: nothing to import (a glTF library file?)');
+  const rootGroup = new Group([], { name: options.name ?? (scene?.getName() || 'glTF') });
+  const groups: (Group | undefined)[] = new Array(gltfNodes.length).fill(undefined);
+  const shapes: Shape[] = [];
+  const meshes = new Map<string, Mesh>();
+  const cameras: GLTFCamera[] = [];
+  const lights: PlacedLight[] = [];
+  const lightDefs = readLightDefinitions(json);
+  const wantLights = options.lights ?? true;
+  const ancestors = new Set<GLTFNode>();
+
+  const meshShapes = (mesh: GLTFMesh, nodeName: string): Shape[] => {
+    const index = meshIndex.get(mesh)!;
+    const primitives = mesh.listPrimitives();
+    return primitives.map((primitive, p) => {
+      const meshName = mesh.getName() || `meshes[${index}]`;
+      const subject = `${subjectOf('meshes', index, mesh.getName())} primitives[${p}]`;
+      const material = primitive.getMaterial();
+      const { uvSet } = materials.uvsOf(material);
+      const key = `${index}/${p}/${uvSet}`;
+      let geometry = meshes.get(key);
+      if (!geometry) {
+        geometry = primitiveMesh({
+          primitive, subject, uvSet, missingNormals: options.missingNormals ?? 'flat',
+          name: primitives.length === 1 ? meshName : `${meshName} primitives[${p}]`,
+        }, warn);
+        meshes.set(key, geometry);
+      }
+      const shape = new Shape(geometry, {
+        name: p === 0 ? nodeName : `${nodeName} primitives[${p}]`,
+        attributes: materials.attributesFor(material, geometry.uvs !== undefined),
+      });
+      shapes.push(shape);
+      return shape;
+    });
+  };
+
+  const build = (node: GLTFNode, parentWorld: ReadonlyMat4): Group => {
+    const index = nodeIndex.get(node)!;
+    const raw = rawNodes[index] ?? {};
+    const subject = subjectOf('nodes', index, node.getName());
+    if (ancestors.has(node)) throw new GLTFImportError(subject, 'is its own ancestor: the node hierarchy has a cycle');
+    if (groups[index]) throw new GLTFImportError(subject, 'has two parents; glTF node hierarchies are trees');
+    const name = node.getName() || `nodes[${index}]`;
+    const local = localMatrix(node, raw, subject);
+    const world = mat4.multiply(matrix64(), parentWorld, local);
+    const transform = new Transform(local, { name });
+    const group = new Group([transform], { name });
+    groups[index] = group;
+    ancestors.add(node);
+    const mesh = node.getMesh();
+    if (mesh) group.add(...meshShapes(mesh, name));
+    const camera = node.getCamera();
+    if (camera) cameras.push(placeCamera(camera, name, world, group, subject));
+    const lightRef = isObject(raw.extensions) && isObject(raw.extensions.KHR_lights_punctual) ? raw.extensions.KHR_lights_punctual.light : undefined;
+    if (lightRef !== undefined && wantLights) {
+      const def = typeof lightRef === 'number' ? lightDefs[lightRef] : undefined;
+      if (!def) throw new GLTFImportError(subject, `refers to KHR_lights_punctual light ${String(lightRef)}, which does not exist`);
+      lights.push(makeLight(def.json, def.subject, name, transform));
+    }
+    for (const child of node.listChildren()) group.add(build(child, world));
+    ancestors.delete(node);
+    return group;
+  };
+
+  const children: SceneNode[] = [];
+  for (const node of scene?.listChildren() ?? []) children.push(build(node, mat4.identity(matrix64())));
+  rootGroup.add(...lights, ...children);
+  return { root: rootGroup, nodes: groups, shapes, meshes: [...new Set(meshes.values())], materials: materials.materials, cameras, lights, warnings };
+}
+
+/** The node's local matrix: its JSON `matrix` when it has one (exact, even with shear), else T × R × S. */
+function localMatrix(node: GLTFNode, raw: Json, subject: string): mat4 {
+  const wrap = <T>(make: () => T): T => {
+    try {
+      return make();
+    } catch (error) {
+      if (error instanceof SceneError) throw new GLTFImportError(subject, error.message);
+      throw error;
+    }
+  };
+  if (Array.isArray(raw.matrix)) return wrap(() => Float64Array.from(new Transform(raw.matrix as number[]).matrix));
+  const t = node.getTranslation(), r = node.getRotation(), s = node.getScale();
+  return wrap(() => Float64Array.from(Transform.compose({ translation: [t[0], t[1], t[2]], rotation: quat.fromValues(r[0], r[1], r[2], r[3]), scale: [s[0], s[1], s[2]] }).matrix));
+}
