@@ -24,6 +24,12 @@ export function summarize(samples: readonly number[]): TimeSummary {
   return { frames: sorted.length, median: quantile(sorted, 0.5), p90: quantile(sorted, 0.9), min: sorted[0] ?? Number.NaN };
 }
 
+/** First quartile, median and third quartile of a set of frame times (any order), ms: the interquartile range is q3 - q1. */
+export function quartiles(samples: readonly number[]): { q1: number; median: number; q3: number } {
+  const sorted = [...samples].sort((a, b) => a - b);
+  return { q1: quantile(sorted, 0.25), median: quantile(sorted, 0.5), q3: quantile(sorted, 0.75) };
+}
+
 /** Something that draws one frame and then waits for it with a 1-pixel readback. */
 export type TimedFrame = () => void;
 

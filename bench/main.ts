@@ -11,7 +11,8 @@
  * writes bench/results/mirrors.{json,md}; --transparency runs only the transparency benchmark
  * (bench/transparency-bench.ts) and writes bench/results/transparency.{json,md}; --global runs only
  * the global-effect benchmark (bench/global-bench.ts: depth of field and supersampling, error
- * against time) and writes bench/results/global.{json,md}.
+ * against time) and writes bench/results/global.{json,md}; --combo runs only the combo benchmark (bench/combo-bench.ts:
+ * shadows + mirror + highlight + transparency against three.js in Chromium) and writes bench/results/combo.{json,md}, combo-subsets.svg.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -22,6 +23,7 @@ import { measureDifference, writePng } from '../test/helpers/image-compare.js';
 import { colorError } from '../test/reference/metrics.js';
 import type { BenchBackend } from './backend.js';
 import { openChromiumBackend } from './chromium-backend.js';
+import { writeComboBench } from './combo-bench.js';
 import { writeCsgBench } from './csg-bench.js';
 import { writeMirrorBench } from './mirror-bench.js';
 import { writeGlobalBench } from './global-bench.js';
@@ -48,6 +50,7 @@ const { values: flags } = parseArgs({
     mirrors: { type: 'boolean', default: false },
     transparency: { type: 'boolean', default: false },
     global: { type: 'boolean', default: false },
+    combo: { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -93,6 +96,13 @@ if (flags.transparency) {
 // The global-effect benchmark alone (bench/global-bench.ts): about a minute, headless-gl only.
 if (flags.global) {
   const files = await writeGlobalBench(resultsDir, { quick: flags.quick, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The combo benchmark alone (bench/combo-bench.ts): 2–4 min, Chromium only (three.js runs there).
+if (flags.combo) {
+  const files = await writeComboBench(resultsDir, { quick: flags.quick, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }
