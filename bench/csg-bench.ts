@@ -10,15 +10,12 @@
  * peer figures in platform.md time (clear + CSG + EQUAL shading).
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
-import { dirname, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import * as esbuild from 'esbuild';
-import { launchChromium } from '../scripts/chromium.mjs';
-import { startServer } from '../scripts/static-server.mjs';
+import { join } from 'node:path';
 import { footprintOptimisations } from '../src/csg/primitive-batches.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { gpuPrimitives, groovesScene, releasePrimitives, stackedHolesScene, views } from '../test/csg-fixtures.js';
 import { compare, unionReference, type ReferenceImage } from '../test/csg-reference.js';
+import { openBenchPage } from './bench-page.js';
 import type { CsgGainRequest, CsgGainResult, CsgPageRequest, CsgPageResult } from './csg-page.js';
 import { csgScalingSvg } from './csg-plot.js';
 import { csgFrame, csgGainCases, csgScenes, csgSettings, type CsgFrameFigures, type CsgSetting } from './csg-scenes.js';
@@ -108,22 +105,10 @@ function toRun(backend: Backend, scene: string, s: CsgSetting, t: Timed, ref: Re
   return run;
 }
 
-const benchDir = dirname(fileURLToPath(import.meta.url));
-
 /** Times every scene × setting in Chromium (bench/csg-page.ts), `frames` frames each. */
 async function timeInChromium(size: number, warmup: number, frames: number, each: (scene: number, s: CsgSetting, t: Timed) => void, gains: CsgGain[], log: (line: string) => void): Promise<string> {
-  const dir = join(benchDir, 'results', 'csg-page');
-  await esbuild.build({ entryPoints: [join(benchDir, 'csg-page.ts')], outfile: join(dir, 'main.js'), bundle: true, format: 'esm',
-    platform: 'browser', target: 'es2022', logLevel: 'warning' });
-  writeFileSync(join(dir, 'index.html'), '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n');
-  const server = await startServer({ port: 0, root: dir });
-  const chromium = await launchChromium({ protocolTimeout: 600_000 });
+  const { page, version, problems, close } = await openBenchPage('csg-page', 'csgBench');
   try {
-    const page = await chromium.browser.newPage();
-    const problems: string[] = [];
-    page.on('pageerror', (e) => problems.push(String(e)));
-    await page.goto(new URL('index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
-    await page.waitForFunction(() => window.csgBench !== undefined, { timeout: 20_000 });
     const renderer = await page.evaluate((n) => window.csgBench.open(n), size);
     for (let scene = 0; scene < csgScenes.length; scene++) {
       for (const s of csgSettings) {
@@ -141,10 +126,9 @@ async function timeInChromium(size: number, warmup: number, frames: number, each
       }
     }
     if (problems.length > 0) throw new Error(`the CSG bench page reported: ${problems.join('; ')}`);
-    return `${renderer}; ${await chromium.browser.version()}`;
+    return `${renderer}; ${version}`;
   } finally {
-    await chromium.close();
-    await server.close();
+    await close();
   }
 }
 

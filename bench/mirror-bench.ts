@@ -14,11 +14,9 @@ import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus, loadavg } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import * as esbuild from 'esbuild';
-import { launchChromium } from '../scripts/chromium.mjs';
-import { startServer } from '../scripts/static-server.mjs';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { writePng } from '../test/helpers/image-compare.js';
+import { openBenchPage } from './bench-page.js';
 import { summarize, type TimeSummary } from './frame-timer.js';
 import { decodeIds, mirrorError, mirrorReference, paintIds, type MirrorError, type MirrorReference } from './mirror-error.js';
 import { effectgraphMirrorFrame, effectgraphMirrorIds, type MirrorFrameFigures, type MirrorIdFrame } from './mirror-frame.js';
@@ -118,28 +116,9 @@ async function openNode(): Promise<MirrorBackend> {
 }
 
 async function openChromium(): Promise<MirrorBackend> {
-  const dir = join(benchDir, 'results', 'mirror-page');
-  await esbuild.build({ entryPoints: [join(benchDir, 'mirror-page.ts')], outfile: join(dir, 'main.js'), bundle: true, format: 'esm',
-    platform: 'browser', target: 'es2022', logLevel: 'warning' });
-  writeFileSync(join(dir, 'index.html'), '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n');
-  const server = await startServer({ port: 0, root: dir });
-  const chromium = await launchChromium({ protocolTimeout: 600_000 }).catch(async (error: unknown) => {
-    await server.close();
-    throw error;
-  });
-  const close = async () => {
-    await chromium.close();
-    await server.close();
-  };
+  const { page, version, close } = await openBenchPage('mirror-page', 'mirrorBench');
   try {
-    const page = await chromium.browser.newPage();
-    const problems: string[] = [];
-    page.on('pageerror', (e) => problems.push(String(e)));
-    await page.goto(new URL('index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
-    await page.waitForFunction(() => window.mirrorBench !== undefined, { timeout: 20_000 }).catch(() => {
-      throw new Error(`the mirror bench page did not start: ${problems.join('; ') || 'no error reported'}`);
-    });
-    const renderer = `${await page.evaluate(() => window.mirrorBench.info())}; ${await chromium.browser.version()}`;
+    const renderer = `${await page.evaluate(() => window.mirrorBench.info())}; ${version}`;
     return {
       name: 'chromium', renderer,
       ids: async (setting) => {

@@ -11,6 +11,7 @@ import type { TimedFrame } from './frame-timer.js';
 import { effectgraphMirrorFrame, effectgraphMirrorIds, type MirrorFrameFigures } from './mirror-frame.js';
 import { mirrorBenchScene, type MirrorSetting } from './mirror-scenes.js';
 import { threeMirrorScene } from './mirror-three-scene.js';
+import { canvas, toBase64, webglRenderer } from './page-helpers.js';
 import { timeWithinBudget, type ShadowTiming } from './shadow-frame.js';
 
 /** Who draws the timed frames: effectgraph with the scene still or moving, three.js (reflection rendered every frame, the ball moving). */
@@ -41,20 +42,6 @@ declare global {
       threeIds(request: { setting: MirrorSetting; width: number; height: number }): { pixels: string; techniques: readonly string[] };
     };
   }
-}
-
-function canvas(width: number, height: number): HTMLCanvasElement {
-  const c = document.createElement('canvas');
-  c.width = width;
-  c.height = height;
-  return c;
-}
-
-function toBase64(bytes: Uint8Array): string {
-  let binary = '';
-  // Chunks keep String.fromCharCode's argument list below engine limits.
-  for (let i = 0; i < bytes.length; i += 0x8000) binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  return btoa(binary);
 }
 
 interface Prepared {
@@ -102,14 +89,7 @@ function prepareThree(request: MirrorTimeRequest): Prepared {
 }
 
 window.mirrorBench = {
-  info() {
-    const gl = canvas(1, 1).getContext('webgl2');
-    if (!gl) throw new Error('this Chromium offers no WebGL2 context');
-    const debug = gl.getExtension('WEBGL_debug_renderer_info');
-    const renderer = String(gl.getParameter(debug ? debug.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
-    gl.getExtension('WEBGL_lose_context')?.loseContext();
-    return renderer;
-  },
+  info: webglRenderer,
 
   time(request) {
     const prepared = request.renderers.map((r) => [r, r === 'three' ? prepareThree(request) : prepareEffectgraph(request, r)] as const);

@@ -13,11 +13,9 @@ import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus, loadavg } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import * as esbuild from 'esbuild';
-import { launchChromium } from '../scripts/chromium.mjs';
-import { startServer } from '../scripts/static-server.mjs';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { writePng } from '../test/helpers/image-compare.js';
+import { openBenchPage } from './bench-page.js';
 import { summarize, type TimeSummary } from './frame-timer.js';
 import { openNodeBackend } from './node-backend.js';
 import type { Backend } from './records.js';
@@ -128,29 +126,9 @@ const fromWire = (w: ShadowMasksWire): ShadowMaskFrames => ({
 });
 
 async function openChromium(): Promise<ShadowBackend> {
-  const dir = join(benchDir, 'results', 'shadow-page');
-  await esbuild.build({ entryPoints: [join(benchDir, 'shadow-page.ts')], outfile: join(dir, 'main.js'), bundle: true, format: 'esm',
-    platform: 'browser', target: 'es2022', logLevel: 'warning' });
-  writeFileSync(join(dir, 'index.html'), '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n');
-  const server = await startServer({ port: 0, root: dir });
-  // 4096² maps on SwiftShader: one evaluate may take a while on a loaded machine.
-  const chromium = await launchChromium({ protocolTimeout: 600_000 }).catch(async (error: unknown) => {
-    await server.close();
-    throw error;
-  });
-  const close = async () => {
-    await chromium.close();
-    await server.close();
-  };
+  const { page, version, close } = await openBenchPage('shadow-page', 'shadowBench');
   try {
-    const page = await chromium.browser.newPage();
-    const problems: string[] = [];
-    page.on('pageerror', (e) => problems.push(String(e)));
-    await page.goto(new URL('index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
-    await page.waitForFunction(() => window.shadowBench !== undefined, { timeout: 20_000 }).catch(() => {
-      throw new Error(`the shadow bench page did not start: ${problems.join('; ') || 'no error reported'}`);
-    });
-    const renderer = `${await page.evaluate(() => window.shadowBench.info())}; ${await chromium.browser.version()}`;
+    const renderer = `${await page.evaluate(() => window.shadowBench.info())}; ${version}`;
     return {
       name: 'chromium', renderer,
       masks: async (request) => fromWire(await page.evaluate((r) => window.shadowBench.masks(r), { ...request, width: size, height: size })),

@@ -9,6 +9,7 @@ import * as THREE from 'three';
 import { createBrowserDevice } from '../src/gl/browser-context.js';
 import type { GLDevice } from '../src/gl/device.js';
 import type { TimedFrame } from './frame-timer.js';
+import { canvas, toBase64, webglRenderer } from './page-helpers.js';
 import {
   effectgraphShadowFrame, effectgraphShadowMasks, timeWithinBudget, type ShadowFrameFigures, type ShadowFrameRequest, type ShadowTiming,
 } from './shadow-frame.js';
@@ -50,20 +51,6 @@ declare global {
   }
 }
 
-function canvas(width: number, height: number): HTMLCanvasElement {
-  const c = document.createElement('canvas');
-  c.width = width;
-  c.height = height;
-  return c;
-}
-
-function toBase64(bytes: Uint8Array): string {
-  let binary = '';
-  // Chunks keep String.fromCharCode's argument list below engine limits.
-  for (let i = 0; i < bytes.length; i += 0x8000) binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  return btoa(binary);
-}
-
 interface Prepared {
   frame: TimedFrame;
   figures(): ShadowFrameFigures;
@@ -103,14 +90,7 @@ function prepareThree(request: ShadowTimeRequest): Prepared {
 }
 
 window.shadowBench = {
-  info() {
-    const gl = canvas(1, 1).getContext('webgl2');
-    if (!gl) throw new Error('this Chromium offers no WebGL2 context');
-    const debug = gl.getExtension('WEBGL_debug_renderer_info');
-    const renderer = String(gl.getParameter(debug ? debug.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
-    gl.getExtension('WEBGL_lose_context')?.loseContext();
-    return renderer;
-  },
+  info: webglRenderer,
 
   time(request) {
     const prepared = request.renderers.map((r) => [r, r === 'three' ? prepareThree(request) : prepareEffectgraph(request, r)] as const);

@@ -8,16 +8,13 @@
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus, loadavg } from 'node:os';
-import { dirname, join } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import * as esbuild from 'esbuild';
-import { launchChromium } from '../scripts/chromium.mjs';
-import { startServer } from '../scripts/static-server.mjs';
+import { join } from 'node:path';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { linearToSrgb } from '../src/scene/color.js';
 import { writePng } from '../test/helpers/image-compare.js';
 import { composite, traceLayers } from '../test/helpers/transparency-reference.js';
 import { colorError } from '../test/reference/metrics.js';
+import { openBenchPage } from './bench-page.js';
 import { summarize, type TimeSummary } from './frame-timer.js';
 import { errorVsTimeSvg } from './plot.js';
 import type { Backend, KnobRun } from './records.js';
@@ -38,33 +35,15 @@ export interface TransparencyRun extends TimeSummary {
   readonly mismatchFraction: number;
 }
 
-const benchDir = dirname(fileURLToPath(import.meta.url));
-
 async function chromiumFrames(size: number, timing: TransparencyTiming): Promise<{ frames: TransparencyFrames; renderer: string }> {
-  const dir = join(benchDir, 'results', 'transparency-page');
-  await esbuild.build({ entryPoints: [join(benchDir, 'transparency-page.ts')], outfile: join(dir, 'main.js'), bundle: true, format: 'esm',
-    platform: 'browser', target: 'es2022', logLevel: 'warning' });
-  writeFileSync(join(dir, 'index.html'), '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n');
-  const server = await startServer({ port: 0, root: dir });
+  const { page, version, close } = await openBenchPage('transparency-page', 'transparencyBench');
   try {
-    const chromium = await launchChromium({ protocolTimeout: 600_000 });
-    try {
-      const page = await chromium.browser.newPage();
-      const problems: string[] = [];
-      page.on('pageerror', (e) => problems.push(String(e)));
-      await page.goto(new URL('index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
-      await page.waitForFunction(() => window.transparencyBench !== undefined, { timeout: 20_000 }).catch(() => {
-        throw new Error(`the transparency bench page did not start: ${problems.join('; ') || 'no error reported'}`);
-      });
-      const renderer = `${await page.evaluate(() => window.transparencyBench.info())}; ${await chromium.browser.version()}`;
-      const r = await page.evaluate((q) => window.transparencyBench.time(q), { ...timing, width: size, height: size });
-      const images = Object.fromEntries(Object.entries(r.images).map(([k, v]) => [k, new Uint8Array(Buffer.from(v, 'base64'))]));
-      return { frames: { ...r, images }, renderer };
-    } finally {
-      await chromium.close();
-    }
+    const renderer = `${await page.evaluate(() => window.transparencyBench.info())}; ${version}`;
+    const r = await page.evaluate((q) => window.transparencyBench.time(q), { ...timing, width: size, height: size });
+    const images = Object.fromEntries(Object.entries(r.images).map(([k, v]) => [k, new Uint8Array(Buffer.from(v, 'base64'))]));
+    return { frames: { ...r, images }, renderer };
   } finally {
-    await server.close();
+    await close();
   }
 }
 

@@ -6,6 +6,7 @@
  */
 import { createBrowserDevice } from '../src/gl/browser-context.js';
 import { timeTransparencySettings, type TransparencyTiming } from './transparency-frame.js';
+import { toBase64 } from './page-helpers.js';
 
 declare global {
   interface Window {
@@ -17,13 +18,6 @@ declare global {
       }>;
     };
   }
-}
-
-function toBase64(bytes: Uint8Array): string {
-  let binary = '';
-  // Chunks keep String.fromCharCode's argument list below engine limits.
-  for (let i = 0; i < bytes.length; i += 0x8000) binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-  return btoa(binary);
 }
 
 const canvas = document.createElement('canvas');
