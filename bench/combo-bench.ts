@@ -206,7 +206,7 @@ export function comboMarkdown(results: ComboResults): string {
     `- effectgraph's planar mirror: technique \`auto\`, which chose ${results.mirrorTechnique}`,
     '',
     `${s.width}×${s.height}; ${s.warmup} warm-up frames per subset and renderer, then ${s.rounds} rounds in which every subset and renderer draws ` +
-      `${s.framesPerRound} frames in turn (median and IQR of ${s.rounds * s.framesPerRound}); each frame ends with a 1-pixel readPixels. ` +
+      `${s.framesPerRound} frames in turn, each round starting one later (median and IQR of ${s.rounds * s.framesPerRound}); each frame ends with a 1-pixel readPixels. ` +
       'Every frame the camera swings on and the centre ball moves, so both renderers render every shadow map and the reflection every frame. ' +
       'Draw calls and triangles count every pass of a frame (shadow maps and reflection included).',
     '',

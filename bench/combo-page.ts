@@ -8,7 +8,7 @@ import type * as THREE from 'three';
 import { createBrowserDevice } from '../src/gl/browser-context.js';
 import { Renderer } from '../src/index.js';
 import { timeInterleaved, type TimedFrame } from './frame-timer.js';
-import { comboBenchScene, comboRenderers, comboSubset, effectgraphComboScene, type ComboRenderer } from './combo-scenes.js';
+import { castingLights, comboBenchScene, comboRenderers, comboSubset, effectgraphComboScene, type ComboRenderer } from './combo-scenes.js';
 import { threeComboRenderer, threeComboScene, type ThreeHighlight } from './combo-three-scene.js';
 import { canvas, toBase64, webglRenderer } from './page-helpers.js';
 import { techniquesOf } from './shadow-frame.js';
@@ -86,14 +86,15 @@ function prepareEffectgraph(subset: string, width: number, height: number): Prep
 
 function prepareThree(subset: string, width: number, height: number, highlight: ThreeHighlight): Prepared {
   const effects = comboSubset(subset).effects;
+  const spec = comboBenchScene();
   const renderer: THREE.WebGLRenderer = threeComboRenderer(canvas(width, height), effects);
   // Shadow maps and the reflection render inside render(): count every draw of the frame.
   renderer.info.autoReset = false;
-  const twin = threeComboScene(comboBenchScene(), effects, width, height, highlight);
+  const twin = threeComboScene(spec, effects, width, height, highlight);
   const gl = renderer.getContext();
   let calls = 0, triangles = 0;
   const used = [
-    ...(effects.shadows ? ['PCFShadowMap (directional, point cube)'] : []), ...(effects.mirror ? ['Reflector'] : []),
+    ...(effects.shadows ? [`PCFShadowMap (${castingLights(spec, effects).map((i) => spec.base.lights[i]!.type).join(', ')})`] : []), ...(effects.mirror ? ['Reflector'] : []),
     ...(effects.highlight ? [highlight === 'stencil' ? 'stencil outline' : 'OutlinePass'] : []), ...(effects.transparency ? ['sorted transparent materials'] : []),
   ];
   return {
@@ -124,8 +125,9 @@ window.comboBench = {
       return { subset, renderer, prepared, frame };
     }));
     try {
-      // Every subset and renderer in one interleaved loop: a slow phase of the shared machine hits all of them alike.
-      const samples = timeInterleaved(Object.fromEntries(runs.map((r, i) => [String(i), r.frame])), request);
+      // Every subset and renderer in one interleaved loop: a slow phase of the shared machine hits all of them alike;
+      // rotated, so that no renderer always runs at the same place in a round.
+      const samples = timeInterleaved(Object.fromEntries(runs.map((r, i) => [String(i), r.frame])), { ...request, rotate: true });
       return runs.map((r, i) => ({
         subset: r.subset, renderer: r.renderer, samples: samples[String(i)]!, figures: r.prepared.figures(),
         ...(r.prepared.explanation ? { explanation: r.prepared.explanation() } : {}),

@@ -6,7 +6,7 @@
  */
 import type { ComboComparison, ComboRun } from './combo-bench.js';
 
-const width = 760, height = 420;
+const width = 900, height = 420;
 const margin = { left: 70, right: 170, top: 44, bottom: 60 };
 const colours = { effectgraph: '#1f77b4', three: '#ff7f0e', 'three-outlinepass': '#fdbf6f' } as const;
 const renderers = ['effectgraph', 'three', 'three-outlinepass'] as const;
@@ -39,7 +39,7 @@ export function comboSubsetsSvg(runs: readonly ComboRun[], comparisons: readonly
   }
   parts.push(`<rect x="${margin.left}" y="${margin.top}" width="${plotW}" height="${plotH}" fill="none" stroke="#333"/>`);
   parts.push(`<text transform="translate(18 ${margin.top + plotH / 2}) rotate(-90)" text-anchor="middle">frame time, median ms (whisker: IQR)</text>`);
-  parts.push(`<text x="${margin.left + plotW / 2}" y="${height - 12}" text-anchor="middle">effect subset (each adds one effect to the one on its left)</text>`);
+  parts.push(`<text x="${margin.left + plotW / 2}" y="${height - 12}" text-anchor="middle">effect subset (up to "+ transparency" each adds one effect to the one on its left)</text>`);
   comparisons.forEach((c, i) => {
     const centre = margin.left + group * (i + 0.5);
     const drawn = renderers.filter((renderer) => runs.some((run) => run.subset === c.subset && run.renderer === renderer));

@@ -20,6 +20,8 @@ import { benchScene, type BenchObject, type BenchScene } from './scenes.js';
 /** Which effects a frame draws. */
 export interface ComboEffects {
   readonly shadows: boolean;
+  /** With shadows: which of the scene's shadowLights cast (indices into its base.lights); default all of them. */
+  readonly shadowLights?: readonly number[];
   readonly mirror: boolean;
   readonly highlight: boolean;
   readonly transparency: boolean;
@@ -31,14 +33,27 @@ export interface ComboSubset {
   readonly effects: ComboEffects;
 }
 
-/** The subsets the bench times, each adding one effect to the one before: where the cost is. */
+const none: ComboEffects = { shadows: false, mirror: false, highlight: false, transparency: false };
+
+/**
+ * The subsets the bench times, from plain to "+ transparency" each adding one effect
+ * to the one before (where the cost is), then each shadowing light alone (which
+ * shadow costs it).
+ */
 export const comboSubsets: readonly ComboSubset[] = [
-  { name: 'plain', effects: { shadows: false, mirror: false, highlight: false, transparency: false } },
-  { name: 'shadows', effects: { shadows: true, mirror: false, highlight: false, transparency: false } },
-  { name: '+ mirror', effects: { shadows: true, mirror: true, highlight: false, transparency: false } },
-  { name: '+ highlight', effects: { shadows: true, mirror: true, highlight: true, transparency: false } },
+  { name: 'plain', effects: none },
+  { name: 'shadows', effects: { ...none, shadows: true } },
+  { name: '+ mirror', effects: { ...none, shadows: true, mirror: true } },
+  { name: '+ highlight', effects: { ...none, shadows: true, mirror: true, highlight: true } },
   { name: '+ transparency', effects: { shadows: true, mirror: true, highlight: true, transparency: true } },
+  { name: 'directional shadow only', effects: { ...none, shadows: true, shadowLights: [1] } },
+  { name: 'point shadow only', effects: { ...none, shadows: true, shadowLights: [2] } },
 ];
+
+/** The lights of `spec` that cast with `effects` (indices into its base.lights). */
+export function castingLights(spec: ComboBenchScene, effects: ComboEffects): readonly number[] {
+  return effects.shadows ? (effects.shadowLights ?? spec.shadowLights) : [];
+}
 
 /** A subset by name; throws listing the known names otherwise. */
 export function comboSubset(name: string): ComboSubset {
@@ -155,9 +170,10 @@ const materialOf = (o: BenchObject, alpha = 1) => ({ diffuse: o.diffuse, specula
  */
 export function effectgraphComboScene(spec: ComboBenchScene, effects: ComboEffects): EffectgraphComboScene {
   const lights: PlacedLight[] = [];
+  const casting = castingLights(spec, effects);
   const children: SceneNode[] = spec.base.lights.map((l, i) => {
-    const s = spec.shadowLights.indexOf(i);
-    const shadow = s >= 0 && effects.shadows ? { shadow: { technique: 'shadow-map' as const, mapSize: spec.mapSizes[s]! } } : {};
+    const s = casting.includes(i) ? spec.shadowLights.indexOf(i) : -1;
+    const shadow = s >= 0 ? { shadow: { technique: 'shadow-map' as const, mapSize: spec.mapSizes[s]! } } : {};
     let light: SceneNode;
     switch (l.type) {
       case 'ambient': return new AmbientLight({ color: l.color, intensity: l.intensity });
@@ -168,12 +184,12 @@ export function effectgraphComboScene(spec: ComboBenchScene, effects: ComboEffec
     return light;
   });
   const mirror = new PlanarMirror({ brightness: spec.mirrorBrightness });
-  if (effects.shadows) children.push(...lights.map((light) => new Shadowed({ light })));
+  children.push(...lights.map((light) => new Shadowed({ light })));
   if (effects.mirror) children.push(new Mirrored({ mirror }));
   const [floor, ...casters] = spec.base.objects;
   children.push(new Group([new Transform(floor!.matrix), new Shape(floor!.mesh, { name: 'floor', material: materialOf(floor!) })]));
   let mover: Transform | undefined;
-  const grid: SceneNode[] = effects.shadows ? lights.map((light) => new ShadowCasting({ light })) : [];
+  const grid: SceneNode[] = lights.map((light) => new ShadowCasting({ light }));
   casters.forEach((o, k) => {
     const i = k + 1;
     const transform = new Transform(o.matrix);

@@ -23,7 +23,7 @@ import { EffectComposer } from 'three/examples/jsm/postprocessing/EffectComposer
 import { OutlinePass } from 'three/examples/jsm/postprocessing/OutlinePass.js';
 import { OutputPass } from 'three/examples/jsm/postprocessing/OutputPass.js';
 import { RenderPass } from 'three/examples/jsm/postprocessing/RenderPass.js';
-import { comboCameraPosition, comboMoverMatrix, type ComboBenchScene, type ComboEffects } from './combo-scenes.js';
+import { castingLights, comboCameraPosition, comboMoverMatrix, type ComboBenchScene, type ComboEffects } from './combo-scenes.js';
 import { threeScene } from './three-scene.js';
 
 const srgb = (c: readonly number[]): THREE.Color => new THREE.Color().setRGB(c[0]!, c[1]!, c[2]!, THREE.SRGBColorSpace);
@@ -223,7 +223,9 @@ export function threeComboScene(spec: ComboBenchScene, effects: ComboEffects, wi
     high.updateMatrixWorld(true);
     const casterCorners = corners([...casters, high]);
     const receiverCorners = corners(meshes);
+    const casting = castingLights(spec, effects);
     spec.shadowLights.forEach((index, s) => {
+      if (!casting.includes(index)) return;
       const light = lights[index - 1]!;
       light.castShadow = true;
       if (light instanceof THREE.DirectionalLight) {

@@ -48,15 +48,18 @@ export function timeFrames(frame: TimedFrame, count: number): number[] {
  * Times several renderers side by side: after `warmup` untimed frames each, `rounds`
  * rounds in which every renderer draws `framesPerRound` timed frames in turn, so that
  * a slow phase of a shared machine hits all of them alike and their ratio holds.
+ * With `rotate`, each round starts one renderer later, so that no renderer always
+ * runs at the same place in the round (after the same neighbour, or last).
  */
 export function timeInterleaved<K extends string>(
-  frames: Readonly<Record<K, TimedFrame>>, options: { warmup: number; rounds: number; framesPerRound: number },
+  frames: Readonly<Record<K, TimedFrame>>, options: { warmup: number; rounds: number; framesPerRound: number; rotate?: boolean },
 ): Record<K, number[]> {
   const keys = Object.keys(frames) as K[];
   const samples = Object.fromEntries(keys.map((k) => [k, [] as number[]])) as Record<K, number[]>;
   for (const k of keys) timeFrames(frames[k], options.warmup);
   for (let r = 0; r < options.rounds; r++) {
-    for (const k of keys) samples[k].push(...timeFrames(frames[k], options.framesPerRound));
+    const start = options.rotate ? r % keys.length : 0;
+    for (const k of [...keys.slice(start), ...keys.slice(0, start)]) samples[k].push(...timeFrames(frames[k], options.framesPerRound));
   }
   return samples;
 }
