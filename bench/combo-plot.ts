@@ -39,7 +39,7 @@ export function comboSubsetsSvg(runs: readonly ComboRun[], comparisons: readonly
   }
   parts.push(`<rect x="${margin.left}" y="${margin.top}" width="${plotW}" height="${plotH}" fill="none" stroke="#333"/>`);
   parts.push(`<text transform="translate(18 ${margin.top + plotH / 2}) rotate(-90)" text-anchor="middle">frame time, median ms (whisker: IQR)</text>`);
-  parts.push(`<text x="${margin.left + plotW / 2}" y="${height - 12}" text-anchor="middle">effect subset (up to "+ transparency" each adds one effect to the one on its left)</text>`);
+  parts.push(`<text x="${margin.left + plotW / 2}" y="${height - 8}" text-anchor="middle">effect subset (up to "+ transparency" each adds one effect to the one on its left)</text>`);
   comparisons.forEach((c, i) => {
     const centre = margin.left + group * (i + 0.5);
     const drawn = renderers.filter((renderer) => runs.some((run) => run.subset === c.subset && run.renderer === renderer));
@@ -53,7 +53,13 @@ export function comboSubsetsSvg(runs: readonly ComboRun[], comparisons: readonly
     });
     const highest = Math.max(...runs.filter((r) => r.subset === c.subset).map((r) => r.q3));
     parts.push(`<text x="${fixed(centre)}" y="${fixed(y(highest) - 8)}" text-anchor="middle" font-weight="bold">${c.ratio.toFixed(2)}×</text>`);
-    parts.push(`<text x="${fixed(centre)}" y="${margin.top + plotH + 18}" text-anchor="middle">${escape(c.subset)}</text>`);
+    // Long names on two lines, split at the space nearest the middle, so that neighbours do not overprint.
+    const words = c.subset.split(' ');
+    const split = c.subset.length <= 14 ? words.length
+      : words.reduce((best, _, i) => (Math.abs(words.slice(0, i).join(' ').length - c.subset.length / 2) < Math.abs(words.slice(0, best).join(' ').length - c.subset.length / 2) ? i : best), 1);
+    [words.slice(0, split).join(' '), words.slice(split).join(' ')].filter((l) => l).forEach((line, k) => {
+      parts.push(`<text x="${fixed(centre)}" y="${margin.top + plotH + 18 + k * 14}" text-anchor="middle">${escape(line)}</text>`);
+    });
   });
   renderers.forEach((renderer, i) => {
     const ly = margin.top + 14 + i * 22;

@@ -49,7 +49,7 @@ export function timeFrames(frame: TimedFrame, count: number): number[] {
  * rounds in which every renderer draws `framesPerRound` timed frames in turn, so that
  * a slow phase of a shared machine hits all of them alike and their ratio holds.
  * With `rotate`, each round starts one renderer later, so that no renderer always
- * runs at the same place in the round (after the same neighbour, or last).
+ * runs at the same place in the round (say, always last).
  */
 export function timeInterleaved<K extends string>(
   frames: Readonly<Record<K, TimedFrame>>, options: { warmup: number; rounds: number; framesPerRound: number; rotate?: boolean },
