@@ -24,6 +24,12 @@ export function summarize(samples: readonly number[]): TimeSummary {
   return { frames: sorted.length, median: quantile(sorted, 0.5), p90: quantile(sorted, 0.9), min: sorted[0] ?? Number.NaN };
 }
 
+/** First quartile, median and third quartile of a set of frame times (any order), ms: the interquartile range is q3 - q1. */
+export function quartiles(samples: readonly number[]): { q1: number; median: number; q3: number } {
+  const sorted = [...samples].sort((a, b) => a - b);
+  return { q1: quantile(sorted, 0.25), median: quantile(sorted, 0.5), q3: quantile(sorted, 0.75) };
+}
+
 /** Something that draws one frame and then waits for it with a 1-pixel readback. */
 export type TimedFrame = () => void;
 
@@ -42,15 +48,18 @@ export function timeFrames(frame: TimedFrame, count: number): number[] {
  * Times several renderers side by side: after `warmup` untimed frames each, `rounds`
  * rounds in which every renderer draws `framesPerRound` timed frames in turn, so that
  * a slow phase of a shared machine hits all of them alike and their ratio holds.
+ * With `rotate`, each round starts one renderer later, so that no renderer always
+ * runs at the same place in the round (say, always last).
  */
 export function timeInterleaved<K extends string>(
-  frames: Readonly<Record<K, TimedFrame>>, options: { warmup: number; rounds: number; framesPerRound: number },
+  frames: Readonly<Record<K, TimedFrame>>, options: { warmup: number; rounds: number; framesPerRound: number; rotate?: boolean },
 ): Record<K, number[]> {
   const keys = Object.keys(frames) as K[];
   const samples = Object.fromEntries(keys.map((k) => [k, [] as number[]])) as Record<K, number[]>;
   for (const k of keys) timeFrames(frames[k], options.warmup);
   for (let r = 0; r < options.rounds; r++) {
-    for (const k of keys) samples[k].push(...timeFrames(frames[k], options.framesPerRound));
+    const start = options.rotate ? r % keys.length : 0;
+    for (const k of [...keys.slice(start), ...keys.slice(0, start)]) samples[k].push(...timeFrames(frames[k], options.framesPerRound));
   }
   return samples;
 }
