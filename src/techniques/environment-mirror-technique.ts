@@ -61,7 +61,7 @@ export function viewToWorldRotation(view: PassView): Float32Array {
 
 /** Renders and provides the frame's environment maps. */
 export class EnvironmentMirrorTechnique extends Technique {
-  private readonly faces = new Map<string, { reflector: EnvironmentReflector; face: number; target: CubeColorTarget; signature: unknown[]; current: boolean; last: boolean }>();
+  private readonly faces = new Map<string, { reflector: EnvironmentReflector; face: number; target: CubeColorTarget; signature: unknown[]; current: boolean; last: boolean; unseen: boolean }>();
   private restore: WebGLFramebuffer | null = null;
   private pushed = false;
 
@@ -82,8 +82,11 @@ export class EnvironmentMirrorTechnique extends Technique {
     const { resources, view } = this.services;
     const sceneBounds = this.inspection.bounds;
     const version = this.scene.deepVersion();
+    // A cube is looked up by every view that shows its reflector: it may be skipped only where the camera's is the only view.
+    const onlyView = this.services.reflectionPasses.length === 0 && this.reflectors.length === 1;
     this.reflectors.forEach((reflector, index) => {
       const bounds = transformBounds(reflector.shape.geometry.bounds, reflector.worldMatrix);
+      const unseen = onlyView && !this.services.culling.sees(bounds);
       const centre = vec3.lerp(vec3.create(), bounds.min, bounds.max, 0.5);
       const radius = 0.5 * vec3.distance(bounds.min, bounds.max);
       let far = radius * 2;
@@ -109,8 +112,8 @@ export class EnvironmentMirrorTechnique extends Technique {
         });
         const faceView = passView(camera, view.convention, size, size, 'linear');
         const name = `${declared.kind === 'texture' ? declared.name : ''}:${face}`;
-        this.faces.set(name, { reflector, face: f, target, signature, current, last: f === 5 });
-        this.services.reflectionPasses.push(name);
+        this.faces.set(name, { reflector, face: f, target, signature, current, last: f === 5, unseen });
+        if (!unseen) this.services.reflectionPasses.push(name);
         frame.requestPass({
           name, type: 'full-shading', view: faceView, writes: [declared],
           reason: current
@@ -126,6 +129,11 @@ export class EnvironmentMirrorTechnique extends Technique {
     const entry = this.faces.get(pass.name);
     if (!entry) return false;
     if (entry.current) return false;
+    if (entry.unseen) {
+      // Not rendered, and not recorded as rendered: the cube is rendered once its reflector comes into view.
+      pass.skip('the reflector lies outside the camera\'s view, and no other view shows it (§6.5)');
+      return false;
+    }
     const { resources } = this.services;
     const { gl } = resources.device;
     this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;

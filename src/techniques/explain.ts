@@ -20,9 +20,13 @@ export function explainFrame(report: FrameReport, omissions: readonly OmissionNo
     const writes = (p.writes ?? []).map(describeResource).join(', ') || 'nothing';
     const joined = p.joined.length > 0 ? ` with ${p.joined.join(', ')}` : '';
     const shapes = `${p.shapesDrawn} shape${p.shapesDrawn === 1 ? '' : 's'}`;
+    const met = p.shapesDrawn + p.shapesFiltered + p.shapesCulled;
+    const culled = p.shapesCulled > 0 ? `, culled ${p.shapesCulled} outside ${p.culling ?? 'its view'}` : '';
     const drew = p.traversed
-      ? `drew ${shapes}${p.shapesFiltered > 0 ? `, filtered ${p.shapesFiltered}` : ''}`
-      : p.shapesDrawn > 0 ? `drew ${shapes} from its own list (no traversal)` : 'no traversal';
+      ? p.shapesCulled > 0
+        ? `drew ${p.shapesDrawn} of ${met} shapes${culled}${p.shapesFiltered > 0 ? `, filtered ${p.shapesFiltered}` : ''}`
+        : `drew ${shapes}${p.shapesFiltered > 0 ? `, filtered ${p.shapesFiltered}` : ''}${p.culling?.startsWith('none: ') ? `; culls nothing (${p.culling.slice(6)})` : ''}`
+      : p.shapesDrawn > 0 ? `drew ${shapes} from its own list (no traversal)` : p.skipped ? `skipped: ${p.skipped}` : 'no traversal';
     lines.push(`${i + 1}. ${p.name} [${p.type}] by ${p.technique}${joined}${p.reason ? `: ${p.reason}` : ''}`);
     lines.push(`   reads ${reads}; writes ${writes}; ${drew}`);
   });

@@ -8,6 +8,7 @@ import type { Shape } from '../scene/shape.js';
 import type { ReflectionLookup } from './environment-mirror-technique.js';
 import type { TargetPool } from './multi-scene-renderer.js';
 import type { DrawItem, DrawItemCollector } from './draw-item.js';
+import type { FrameCulling } from './pass-culling.js';
 import type { PassView } from './pass-view.js';
 import type { RenderResources } from './render-resources.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
@@ -39,6 +40,8 @@ export interface FrameServices {
   shade(item: DrawItem, pass: ActivePass, options: ShadingOptions): void;
   /** The camera's view of the frame target. */
   readonly view: PassView;
+  /** What the frame's views see (§6.5): techniques skip passes whose effect lies outside them. */
+  readonly culling: FrameCulling;
   /** Draw items for the camera's view. */
   readonly items: DrawItemCollector;
   /** Draw items for another view of the frame (a reflected camera), one collector per view. */

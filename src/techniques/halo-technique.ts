@@ -68,14 +68,15 @@ export class HaloTechnique extends Technique {
       for (const name of [v.mark, v.glow, v.composite]) this.views.set(name, v);
       const where = v.mirror ? ` in the reflection of ${v.mirror.name} (stencil = ${v.mirror.id})` : '';
       const region = v.mirror ? [v.mirror.region] : [];
-      const inView = v.mirror ? { view: v.mirror.view } : {};
+      // The glow reaches past the silhouette in screen space: a shape just outside the view still glows into it.
+      const inView = { ...(v.mirror ? { view: v.mirror.view } : {}), culling: { kind: 'none', why: 'the glow reaches past the shapes\' silhouettes in screen space' } as const };
       frame.requestPass({ name: v.mark, type: 'non-shading', ...inView, reads: region, writes: [stencil(v.bit)], reason: `marks ${shapes}${where}` });
       frame.requestPass({
         name: v.glow, type: 'non-shading', ...inView, writes: [texture(v.texture)],
         reason: `draws the silhouette edges of ${shapes} as glow quads into a ${view.width}×${view.height} texture (depth = distance: each pixel keeps its nearest edge)${where}`,
       });
       frame.requestPass({
-        name: v.composite, type: 'non-shading', reads: [...region, stencil(v.bit), texture(v.texture)], writes: [color('overlay')],
+        name: v.composite, type: 'non-shading', ...inView, reads: [...region, stencil(v.bit), texture(v.texture)], writes: [color('overlay')],
         reason: `lays the glow over the frame outside the marked pixels${v.mirror ? `, weighted by the mirror's brightness ${v.mirror.brightness}` : ''}${where}`,
       });
     }

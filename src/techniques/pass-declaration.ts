@@ -4,6 +4,7 @@
  * pass, and which resources it reads and writes. The planner orders passes and
  * allocates stencil bits from these declarations alone; nobody numbers passes.
  */
+import type { ReadonlyMat4 } from 'gl-matrix';
 import type { Attribute } from '../scene/attribute.js';
 import type { Light } from '../scene/light.js';
 import type { PassView } from './pass-view.js';
@@ -56,6 +57,18 @@ export function texture(name: string): PassResource {
   return { kind: 'texture', name };
 }
 
+/**
+ * What a pass may leave out (§6.5 view-frustum culling per pass). By default the
+ * shapes outside its `view` (or the camera's); a pass that draws with other matrices
+ * declares the clip volume it draws in; a pass that draws beyond the shapes' bounds
+ * (extruded shadow volumes, outlines widened in screen space) culls nothing.
+ */
+export type PassCulling =
+  | { readonly kind: 'view' }
+  /** World → clip of what the pass draws in (a light's frustum), and its name for explain(). */
+  | { readonly kind: 'clip'; readonly clip: ReadonlyMat4; readonly what: string }
+  | { readonly kind: 'none'; readonly why: string };
+
 /** A pass as a technique requests it. */
 export interface PassDeclaration {
   /** The light of a single-light pass. */
@@ -80,6 +93,8 @@ export interface PassDeclaration {
    * cannot be replaced by one in the scene.
    */
   readonly ignoredAttributeTypes?: readonly string[];
+  /** What the pass culls by; default its view (see `PassCulling`). */
+  readonly culling?: PassCulling;
 }
 
 /** Describes a resource in the words `explain()` uses. */

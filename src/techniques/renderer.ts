@@ -37,6 +37,7 @@ import { explainFrame, type OmissionNote } from './explain.js';
 import { fitsFloat32, largestMagnitude } from './float32-range.js';
 import type { FrameServices } from './frame-services.js';
 import { inspect, type Inspection } from './inspection.js';
+import { CullingIndex, FrameCulling, type CullingMode } from './pass-culling.js';
 import { MainTechnique } from './main-technique.js';
 import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport, type SceneEvaluation } from './multi-scene-renderer.js';
 import { colorModeOrder, type PassResource } from './pass-declaration.js';
@@ -117,6 +118,13 @@ export interface RendererOptions {
    * always need their own light pass. Off only to measure the difference.
    */
   mergeShadowLookups?: boolean;
+  /**
+   * View-frustum culling per pass (§6.5, docs/culling.md); default true: a bounding
+   * volume hierarchy over the shapes' world bounds answers each pass's view.
+   * `'brute-force'` tests every shape's box instead, false culls nothing; both only to
+   * measure the difference (the images are the same).
+   */
+  culling?: boolean | 'brute-force';
 }
 
 /** Most shadow maps merged into one shading program: each takes up to three texture units. */
@@ -164,6 +172,8 @@ export interface RenderStats {
   accumulatedSamples: number;
   /** Shadow maps and environment cubes rendered during the frame (cached ones are not rendered again). */
   dynamicTextureRenders: number;
+  /** Shape instances the frame's passes left out because they lay outside the pass's view (summed over passes). */
+  culledShapes: number;
 }
 
 /** What the pre-inspection found the scene to declare. */
@@ -219,8 +229,12 @@ export class Renderer {
   /** Figures of the last frame. */
   readonly stats: RenderStats = {
     passes: 0, globalPasses: 0, drawCalls: 0, triangles: 0, stateChanges: 0, programs: 0, textures: 0, renderTargets: 0, gpuBytes: 0,
-    sceneEvaluations: 0, accumulatedSamples: 0, dynamicTextureRenders: 0,
+    sceneEvaluations: 0, accumulatedSamples: 0, dynamicTextureRenders: 0, culledShapes: 0,
   };
+  private readonly cullingMode: CullingMode;
+  private readonly cullingIndex = new CullingIndex();
+  /** The last pre-inspection, reused while the scene's deep version stands still (a walkthrough). */
+  private lastInspection: { scene: Scene; version: number; value: { declared: DeclaredEffects; inspection: Inspection } } | undefined;
 
   /** A renderer for `device`; it makes its GPU objects on first use and after a context restore. */
   constructor(readonly device: GLDevice, options: RendererOptions = {}) {
@@ -232,6 +246,7 @@ export class Renderer {
     this.customTechniques = options.techniques ?? [];
     this.customShaders = options.shaders ?? [];
     this.mergeShadows = options.mergeShadowLookups ?? true;
+    this.cullingMode = options.culling === false ? 'off' : options.culling === 'brute-force' ? 'brute-force' : 'hierarchy';
   }
 
   /** The depth convention in use on the current context (chosen again after a context restore). */
@@ -291,8 +306,9 @@ export class Renderer {
       shadowChoices = shadows;
       const view = passView(viewCamera, convention, width, height, output, shadows.some((s) => s.choice.technique === 'shadow-volume'));
       const shaders = new ShaderScheduler(this.shader, (attribute) => this.makeShader(attribute));
+      const culling = this.frameCulling(inspection, view, declared.csgShapes > 0);
       const services: FrameServices = {
-        resources: this.resources, view,
+        resources: this.resources, view, culling,
         shade: (item, pass, shading) => shaders.shade(item, pass.declaration.view ?? view, pass, shading),
         items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(), reflections: new Map(), targets: this.pool, mirrorViews: [], reflectionPasses: [], frame: into,
         mergedShadowsOf: (item) => (services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined),
@@ -317,6 +333,7 @@ export class Renderer {
           engine: new Engine({ stateStack: device.state }),
           stencilBits,
           drawShape: (shape, engine, pass) => this.drawShape(services, shape, engine, pass),
+          ...(culling.enabled ? { cullerFor: (declaration, keep) => culling.forPass(declaration, keep) } : {}),
           endPass: () => shaders.endPass(),
           clearStencil: (mask) => {
             device.state.push({ stencil: { writeMask: mask }, scissor: { enabled: false } });
@@ -384,6 +401,12 @@ export class Renderer {
       ? ['projection: no far plane (shadow volumes reach infinity)'] : [];
     shadowLines.push(...shadowChoices.map(({ shadow, choice }) => `shadow: ${shadow.light.label()} by ${techniqueClassNames[choice.technique]} (${choice.why})`));
     this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, [outputNote, ...shadowLines]));
+  }
+
+  /** The culling of one evaluation of the scene; CSG primitives are never culled (docs/culling.md). */
+  private frameCulling(inspection: Inspection, view: PassView, csg: boolean): FrameCulling {
+    this.cullingIndex.update(inspection, this.cullingMode);
+    return new FrameCulling(this.cullingIndex, view, this.cullingMode, csg ? (shape, engine) => csgMembership(shape, engine) !== undefined : undefined);
   }
 
   /** Frees every GPU object the renderer made. */
@@ -527,6 +550,8 @@ export class Renderer {
    * blamed on the node that causes it.
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
+    const version = scene.deepVersion();
+    if (this.lastInspection?.scene === scene && this.lastInspection.version === version) return this.lastInspection.value;
     const declared: DeclaredEffects = {
       transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, edgeEnhancedGlass: 0, haloShapes: 0, edgeShapes: 0, csgShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, shadows: { lights: [], skipped: [] }, mirrors: [], ignoredMirrors: [], reflectors: [],
     };
@@ -587,6 +612,7 @@ export class Renderer {
       // Its normal-and-depth pass draws every opaque shape as itself, which a CSG solid is not.
       throw new PassPlanningError(`${declared.edgeEnhancements[0]!.label()} and the CSG solid ${declared.csgSolid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`);
     }
+    this.lastInspection = { scene, version, value: { declared, inspection } };
     return { declared, inspection };
   }
 
@@ -601,6 +627,7 @@ export class Renderer {
     stats.textures = device.resources.count('texture');
     stats.renderTargets = device.resources.count('framebuffer');
     stats.gpuBytes = device.resources.byteSize();
+    stats.culledShapes = report.passes.reduce((n, p) => n + p.shapesCulled, 0);
   }
 
   private describe(

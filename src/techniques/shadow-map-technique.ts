@@ -25,6 +25,7 @@ import { composeShadowDepthProgram, shadowDepthProgramKey } from '../shaders/sha
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
 import { fitLightFrustum, lightModelViewProjection, type LightFrustum } from './light-frustum.js';
+import { clipVolume } from './pass-culling.js';
 import { color, depth, texture, type PassResource } from './pass-declaration.js';
 import type { PassView } from './pass-view.js';
 import type { ShadowedLight } from './shadow-declarations.js';
@@ -41,6 +42,8 @@ export class ShadowMapTechnique extends Technique {
   private frustum: LightFrustum | null = null;
   private storage: ShadowMapStorage | null = null;
   private current = false;
+  /** No receiver is seen this frame: the map is not rendered (§6.5 extended culling); decided at the first map pass. */
+  private unseen: boolean | undefined;
   private signature: unknown[] = [];
   private readonly mapPasses = new Map<string, number>();
   private lightPass = '';
@@ -89,7 +92,9 @@ export class ShadowMapTechnique extends Technique {
     const { light, casters, receivers, instance } = this.shadow;
     const { mapSize, filterTaps, slopeBias } = light.shadow;
     const tapsPerSide = Math.sqrt(filterTaps);
-    const frustum = fitLightFrustum(instance, casters.map((c) => c.bounds), receivers.map((r) => r.bounds), mapSize, tapsPerSide);
+    const kindWanted = this.soft ? 'soft' : '2d';
+    const fit = fitted(this.shadow, kindWanted, [mapSize, tapsPerSide, slopeBias], () => fitLightFrustum(instance, casters.map((c) => c.bounds), receivers.map((r) => r.bounds), mapSize, tapsPerSide));
+    const { frustum } = fit;
     // No receiver lies where a caster could shadow it: the light stays in the main pass,
     // and a merged main pass, which reads the map, gets it declared but not drawn.
     if (!frustum) {
@@ -102,7 +107,7 @@ export class ShadowMapTechnique extends Technique {
     }
     this.frustum = frustum;
     const kind = frustum.kind === 'cube' ? 'cube' : this.soft ? 'soft' : '2d';
-    this.signature = [
+    this.signature = fit.signature ??= [
       kind, mapSize, slopeBias, ...(frustum.kind === 'cube' ? [...frustum.position, frustum.near, frustum.far] : [...frustum.view, ...frustum.projection]),
       ...casters.flatMap((c) => [c.shape.geometry, c.shape.geometry.version, ...c.worldMatrix, ...(c.csgKey ?? [])]),
     ];
@@ -124,8 +129,11 @@ export class ShadowMapTechnique extends Technique {
     faces.forEach((face, index) => {
       const passName = `shadow-map:${name}${face}`;
       this.mapPasses.set(passName, index);
+      // Casters are culled by the volume the map is drawn in: a fitted frustum holds every caster that can shadow a receiver.
+      const faceView = frustum.kind === 'cube' ? frustum.faceViews[index]! : frustum.view;
       frame.requestPass({
         name: passName, type: 'geometry-only', writes: [map],
+        culling: { kind: 'clip', clip: clipVolume(frustum.projection, faceView), what: frustum.kind === 'cube' ? `the ${face.slice(1)} face of the light's cube` : 'the light\'s frustum' },
         reason: this.current
           ? 'reused: the light, its frustum and its casters are unchanged since the map was rendered'
           : `renders the depth of ${casterCount} into a ${mapSize}² ${frustum.kind === 'cube' ? 'cube face' : 'map'} (${describeFrustum(frustum)})`
@@ -157,6 +165,10 @@ export class ShadowMapTechnique extends Technique {
     const face = this.mapPasses.get(pass.name);
     if (face !== undefined) {
       if (this.current) return false;
+      if (this.receiversUnseen()) {
+        pass.skip(`none of the ${this.shadow.receivers.length} receiver instance(s) is in the camera's view, and no reflection is drawn: the map is not rendered (§6.5)`);
+        return false;
+      }
       const storage = this.storage!;
       const target = storage instanceof SoftShadowStorage ? storage.map : storage;
       const size = target instanceof CubeDepthTarget ? target.size : target.width;
@@ -185,7 +197,7 @@ export class ShadowMapTechnique extends Technique {
     }
     if (pass.name === this.widthPass) {
       const storage = this.storage as SoftShadowStorage;
-      if (!this.current) storage.width.compute(this.services.resources, storage.map.colorTextures[0]!);
+      if (!this.current && !this.receiversUnseen()) storage.width.compute(this.services.resources, storage.map.colorTextures[0]!);
       return false;
     }
     if (pass.name === this.lightPass) {
@@ -197,6 +209,17 @@ export class ShadowMapTechnique extends Technique {
       return true;
     }
     return false;
+  }
+
+  /**
+   * Whether no receiver can show the shadow this frame: none in the camera's view, and
+   * no reflection pass (whose views are not checked) in the frame. Asked in the map
+   * passes, when every technique has started and named its reflection passes.
+   */
+  private receiversUnseen(): boolean {
+    const { culling, reflectionPasses } = this.services;
+    this.unseen ??= reflectionPasses.length === 0 && !this.shadow.receivers.some((r) => culling.sees(r.bounds));
+    return this.unseen;
   }
 
   /** Map passes draw the light's casters; the light pass draws what the light reaches. */
@@ -308,6 +331,29 @@ export class ShadowMapTechnique extends Technique {
       },
     };
   }
+}
+
+/** A light's fitted frustum and map signature, for one pre-inspection's shadow declaration and settings. */
+interface Fit {
+  readonly settings: readonly unknown[];
+  readonly frustum: LightFrustum | null;
+  signature?: unknown[];
+}
+
+/**
+ * Fits are kept per declared shadow: the renderer reuses its pre-inspection while the
+ * scene stands still, so a walkthrough fits each frustum and builds each signature
+ * once, not once a frame (10 000 casters: some 60 ms a frame).
+ */
+const fits = new WeakMap<ShadowedLight, Fit>();
+
+function fitted(shadow: ShadowedLight, kind: string, settings: readonly unknown[], fit: () => LightFrustum | null): Fit {
+  const key = [kind, ...settings];
+  const known = fits.get(shadow);
+  if (known && known.settings.length === key.length && known.settings.every((v, i) => v === key[i])) return known;
+  const entry: Fit = { settings: key, frustum: fit() };
+  fits.set(shadow, entry);
+  return entry;
 }
 
 /** Near and far distances of an OpenGL orthographic projection. */

@@ -55,6 +55,8 @@ export class ShadowVolumeTechnique extends Technique {
     const casterCount = `${casters.length} caster instance${casters.length === 1 ? '' : 's'}`;
     frame.requestPass({
       name: this.volumePass, type: 'non-shading', reads: [depth()], writes: [count],
+      // A caster outside the view casts into it: its volume reaches to infinity.
+      culling: { kind: 'none', why: 'shadow volumes reach from their casters to infinity, into the view from outside it' },
       reason: `counts the volumes of ${casterCount} behind the visible surface (z-fail, both faces in one pass, infinite far plane)`,
     });
     frame.requestPass({

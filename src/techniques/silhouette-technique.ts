@@ -22,6 +22,9 @@ import { Technique, type ActivePass, type TechniqueFrame } from './technique.js'
 const MARK = 'silhouette:mark';
 const OUTLINE = 'silhouette:outline';
 
+/** Why outline passes cull nothing. */
+const OUTLINES_REACH_OUT = { kind: 'none', why: 'outlines are widened in screen space, past the shapes\' bounds' } as const;
+
 /** The passes of one view: the camera's, or a stencil mirror's reflection. */
 interface HighlightView {
   readonly mark: string;
@@ -90,9 +93,11 @@ export class SilhouetteTechnique extends Technique {
       this.views.set(v.outline, v);
       const where = v.mirror ? ` in the reflection of ${v.mirror.name} (stencil = ${v.mirror.id})` : '';
       const region = v.mirror ? [v.mirror.region] : [];
-      frame.requestPass({ name: v.mark, type: 'non-shading', ...(v.mirror ? { view: v.mirror.view } : {}), reads: region, writes: [stencil(v.bit)], reason: `marks ${shapes}${where}` });
+      // The outline is widened in screen space: a shape just outside the view still outlines into it.
+      const inView = { ...(v.mirror ? { view: v.mirror.view } : {}), culling: OUTLINES_REACH_OUT };
+      frame.requestPass({ name: v.mark, type: 'non-shading', ...inView, reads: region, writes: [stencil(v.bit)], reason: `marks ${shapes}${where}` });
       frame.requestPass({
-        name: v.outline, type: 'non-shading', ...(v.mirror ? { view: v.mirror.view } : {}), reads: [...region, stencil(v.bit)], writes: [color('overlay')],
+        name: v.outline, type: 'non-shading', ...inView, reads: [...region, stencil(v.bit)], writes: [color('overlay')],
         reason: `outlines ${shapes} outside the marked pixels${where}`,
       });
     }
@@ -131,6 +136,11 @@ export class SilhouetteTechnique extends Technique {
             : { enabled: false },
         });
     return true;
+  }
+
+  /** In the reflection passes it joined, outlined shapes just outside the view still outline into it. */
+  override cullingExemption(pass: ActivePass): ((shape: Shape, engine: Engine) => boolean) | null {
+    return this.reflected.has(pass.name) ? (_shape, engine) => engine.mono('silhouette') !== undefined : null;
   }
 
   /** Only shapes under a Silhouette take part; in a reflection, only those Mirrored in it. */

@@ -18,6 +18,8 @@ import { composeRegionClearProgram, regionClearProgramKey } from '../shaders/reg
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
 import { premultipliedColor } from './pass-view.js';
+import { transformBounds } from './inspection.js';
+import { reflectionCulling } from './mirror-culling.js';
 import { facesEye, isPlacedAt, mirrorPlane, reflectedView } from './reflected-view.js';
 import { color, depth, stencil, type PassResource } from './pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
@@ -46,6 +48,8 @@ export function mirrorStencil(count: number): PassResource {
 /** Draws the frame's planar mirrors. */
 export class StencilMirrorTechnique extends Technique {
   private readonly passes = new Map<string, { mirror: MirrorInstance; id: number; role: 'reflection' | 'surface' }>();
+  /** Reflection passes of mirrors outside the camera's view (§6.5 extended culling). */
+  private readonly unseen = new Set<string>();
   private pushed = 0;
 
   constructor(private readonly services: FrameServices, private readonly mirrors: readonly MirrorInstance[], private readonly background: Color4) {
@@ -72,6 +76,13 @@ export class StencilMirrorTechnique extends Technique {
       const reflected = reflectedView(this.services.view, plane);
       if (!reflected) return;
       const name = `${mirror.shape.label()}#${id}`;
+      const bounds = transformBounds(mirror.shape.geometry.bounds, mirror.worldMatrix);
+      // A mirror outside the view marks no stencil: its reflection would be drawn nowhere.
+      if (!this.services.culling.sees(bounds)) {
+        this.unseen.add(`mirror:${name}`);
+        frame.requestPass({ name: `mirror:${name}`, type: 'full-shading', reads: [region], writes: [color('replace'), depth()], reason: `would draw the shapes Mirrored in ${mirror.attribute.label()}` });
+        return;
+      }
       this.passes.set(`mirror:${name}`, { mirror, id, role: 'reflection' });
       this.services.mirrorViews.push({
         name, view: reflected, mirror: mirror.attribute, region, regionName: STENCIL, id, brightness: mirror.attribute.brightness, shape: mirror.shape, worldMatrix: mirror.worldMatrix,
@@ -80,6 +91,7 @@ export class StencilMirrorTechnique extends Technique {
       this.services.reflectionPasses.push(`mirror:${name}`);
       frame.requestPass({
         name: `mirror:${name}`, type: 'full-shading', view: reflected, reads: [region], writes: [color('replace'), depth()],
+        culling: reflectionCulling(view, reflected, bounds),
         reason: `draws the shapes Mirrored in ${mirror.attribute.label()} with the reflected camera where stencil = ${id}, with an oblique near plane on the mirror`,
       });
       frame.requestPass({
@@ -91,6 +103,10 @@ export class StencilMirrorTechnique extends Technique {
 
   /** @inheritdoc */
   override preparePass(pass: ActivePass): boolean {
+    if (this.unseen.has(pass.name)) {
+      pass.skip('the mirror lies outside the camera\'s view, so its reflection would be seen nowhere (§6.5)');
+      return false;
+    }
     const entry = this.passes.get(pass.name);
     if (!entry) return pass.name === 'main';
     const { device } = this.services.resources;

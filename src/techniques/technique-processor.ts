@@ -7,9 +7,11 @@
  * further passes, which are planned into the rest of the frame.
  */
 import { Attribute } from '../scene/attribute.js';
+import { Group } from '../scene/group.js';
 import type { SceneNode } from '../scene/node.js';
 import type { Shape } from '../scene/shape.js';
 import type { Engine } from './engine.js';
+import type { PassCuller } from './pass-culling.js';
 import type { PassDeclaration } from './pass-declaration.js';
 import { RenderStateStackError } from '../gl/render-state.js';
 import { PassPlanningError, planPasses, type PassRequest, type StencilAllocation } from './pass-planner.js';
@@ -25,6 +27,11 @@ export interface ProcessorTarget {
   readonly stencilBits: number;
   /** Draws one shape with the engine's current state in `pass`. */
   drawShape(shape: Shape, engine: Engine, pass: ActivePass): void;
+  /**
+   * The culler of a pass (§6.5), given what its evaluators keep from culling; null or
+   * absent: the pass culls nothing.
+   */
+  cullerFor?(declaration: PassDeclaration, keep: readonly ((shape: Shape, engine: Engine) => boolean)[]): PassCuller | null;
   /** Called when a pass has drawn everything, before its techniques finish it. */
   endPass?(pass: ActivePass): void;
   /** Clears the stencil bits of `mask` (bits another name used earlier in the frame). */
@@ -55,6 +62,12 @@ export interface PassReport {
   readonly shapesDrawn: number;
   /** Shapes some participant's prepareEval filtered out. */
   readonly shapesFiltered: number;
+  /** Shapes left out because they lie outside the pass's view (never given to prepareEval). */
+  readonly shapesCulled: number;
+  /** What the pass culled by ("the camera's view", a light frustum), or why it culled nothing; undefined with culling off. */
+  readonly culling?: string;
+  /** Why a technique skipped the pass, when it did. */
+  readonly skipped?: string;
 }
 
 /** A frame as the processor ran it. */
@@ -134,6 +147,7 @@ export class TechniqueProcessor {
     const { declaration } = request;
     let shapesDrawn = 0;
     let shapesFiltered = 0;
+    let skipped: string | undefined;
     const active: ActivePass = {
       declaration,
       name: declaration.name,
@@ -148,10 +162,12 @@ export class TechniqueProcessor {
       },
       get shapesDrawn() { return shapesDrawn; },
       noteDrawn: (count) => { shapesDrawn += count; },
+      skip: (why) => { skipped = why; },
     };
     for (const name of clears) target.clearStencil(stencil.get(name)!.mask);
     const stateDepth = target.stateDepth();
     let traverse = false;
+    let culler: PassCuller | null = null;
     const prepared: Technique[] = [];
     try {
       for (const t of participants) {
@@ -162,11 +178,19 @@ export class TechniqueProcessor {
         const { engine } = target;
         const ignored = declaration.ignoredAttributeTypes ?? [];
         const extra = declaration.attributes ?? [];
+        const keep = evaluators.map((t) => t.cullingExemption(active)).filter((k) => k !== null);
+        culler = target.cullerFor?.(declaration, keep) ?? null;
+        const cull = culler;
         for (const a of extra) engine.pushAttribute(a);
         try {
           engine.traverse(target.root, {
-            enter: (node) => (node instanceof Attribute && ignored.includes(node.attributeType) ? false : undefined),
+            enter: (node) => {
+              if (node instanceof Attribute && ignored.includes(node.attributeType)) return false;
+              if (cull && node instanceof Group && !cull.enterGroup(node)) return false;
+              return undefined;
+            },
             shape: (shape, e) => {
+              if (cull && !cull.shape(shape, e)) return;
               const evaluated: Technique[] = [];
               try {
                 for (const t of evaluators) {
@@ -205,6 +229,9 @@ export class TechniqueProcessor {
         traversed: traverse,
         shapesDrawn,
         shapesFiltered,
+        shapesCulled: culler?.culled ?? 0,
+        ...(skipped !== undefined ? { skipped } : {}),
+        ...(culler ? { culling: culler.volume } : target.cullerFor && declaration.culling?.kind === 'none' ? { culling: `none: ${declaration.culling.why}` } : {}),
       },
     };
   }

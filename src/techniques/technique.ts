@@ -28,6 +28,8 @@ export interface ActivePass {
   readonly shapesDrawn: number;
   /** Counts shapes a technique drew outside the traversal (a sorted list, say). */
   noteDrawn(count: number): void;
+  /** Says why the pass does nothing this frame (its effect lies outside every view, §6.5), for explain(). */
+  skip(why: string): void;
 }
 
 /** What a technique can do with the frame while it runs. */
@@ -67,6 +69,15 @@ export abstract class Technique {
    */
   render(_pass: ActivePass, _shape: Shape, _engine: Engine): boolean {
     return false;
+  }
+
+  /**
+   * Shapes this technique needs in `pass` even when they lie outside the pass's view
+   * (it draws beyond their bounds: an outline widened in screen space), or null when
+   * culling may leave out anything. Asked once per pass, before its traversal.
+   */
+  cullingExemption(_pass: ActivePass): ((shape: Shape, engine: Engine) => boolean) | null {
+    return null;
   }
 
   /** Undoes what `prepareEval` changed for the shape. */

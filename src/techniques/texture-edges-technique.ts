@@ -69,6 +69,7 @@ export class TextureEdgesTechnique extends Technique {
     const shapes = `${this.edgeShapes} shape instance${this.edgeShapes === 1 ? '' : 's'} under TextureEdges`;
     frame.requestPass({
       name: PASS, type: 'non-shading', reads: [depth()], writes: [color('overlay')],
+      culling: { kind: 'none', why: 'strokes are widened in screen space, past the shapes\' bounds' },
       reason: `draws the crease, border and silhouette edges of ${shapes} as stroke quads, depth-tested against the frame`,
     });
     for (const mirror of this.services.mirrorViews) {
@@ -95,6 +96,11 @@ export class TextureEdgesTechnique extends Technique {
     if (pass.name !== PASS) return false;
     this.pushStrokeState();
     return true;
+  }
+
+  /** In the reflection passes it joined, stroked shapes just outside the view still stroke into it. */
+  override cullingExemption(pass: ActivePass): ((shape: Shape, engine: Engine) => boolean) | null {
+    return this.reflections.has(pass.name) ? (_shape, engine) => engine.mono('texture-edges') !== undefined : null;
   }
 
   /** Only shapes under TextureEdges take part in the technique's own pass. */

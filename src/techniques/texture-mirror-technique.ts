@@ -17,6 +17,8 @@ import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
 import { texture, type PassResource } from './pass-declaration.js';
 import { premultipliedColor } from './pass-view.js';
+import { transformBounds } from './inspection.js';
+import { reflectionCulling } from './mirror-culling.js';
 import { facesEye, isPlacedAt, mirrorPlane, reflectedView } from './reflected-view.js';
 import type { MirrorInstance } from './stencil-mirror-technique.js';
 import { Technique, type ActivePass, type TechniqueFrame } from './technique.js';
@@ -30,6 +32,8 @@ export function mirrorTexture(mirror: MirrorInstance, index: number): PassResour
 export class TextureMirrorTechnique extends Technique {
   private readonly passes = new Map<string, { mirror: MirrorInstance; target: RenderTarget }>();
   private readonly acquired: RenderTarget[] = [];
+  /** Passes of mirrors outside the camera's view (§6.5 extended culling). */
+  private readonly unseen = new Set<string>();
   private restore: WebGLFramebuffer | null = null;
   private pushed = false;
 
@@ -57,6 +61,13 @@ export class TextureMirrorTechnique extends Technique {
         frame.requestPass({ name, type: 'non-shading', writes: [declared], reason: 'the mirror is seen from behind: no reflection' });
         return;
       }
+      // Nothing samples the reflection of a mirror outside the view (other views show it as a plain surface).
+      const bounds = transformBounds(mirror.shape.geometry.bounds, mirror.worldMatrix);
+      if (!this.services.culling.sees(bounds)) {
+        this.unseen.add(name);
+        frame.requestPass({ name, type: 'non-shading', writes: [declared], reason: `would render the shapes Mirrored in ${mirror.attribute.label()} into a texture` });
+        return;
+      }
       const target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
       this.acquired.push(target);
       this.passes.set(name, { mirror, target });
@@ -66,6 +77,8 @@ export class TextureMirrorTechnique extends Technique {
       this.services.reflectionPasses.push(name);
       frame.requestPass({
         name, type: 'full-shading', view: reflected, writes: [declared],
+        // Bumped normals look the texture up off the mirror's own pixels: those mirrors cull by the whole reflected view.
+        ...(mirror.bumpmap ? {} : { culling: reflectionCulling(view, reflected, bounds) }),
         reason: `renders the shapes Mirrored in ${mirror.attribute.label()} with the reflected camera into a ${view.width}×${view.height} texture, oblique near plane on the mirror (${this.why})`,
       });
     });
@@ -73,6 +86,7 @@ export class TextureMirrorTechnique extends Technique {
 
   /** @inheritdoc */
   override preparePass(pass: ActivePass): boolean {
+    if (this.unseen.has(pass.name)) pass.skip('the mirror lies outside the camera\'s view, so nothing samples its reflection (§6.5)');
     const entry = this.passes.get(pass.name);
     if (!entry) return false;
     const { device } = this.services.resources;
