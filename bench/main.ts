@@ -11,7 +11,9 @@
  * writes bench/results/mirrors.{json,md}; --transparency runs only the transparency benchmark
  * (bench/transparency-bench.ts) and writes bench/results/transparency.{json,md}; --global runs only
  * the global-effect benchmark (bench/global-bench.ts: depth of field and supersampling, error
- * against time) and writes bench/results/global.{json,md}.
+ * against time) and writes bench/results/global.{json,md}; --culling runs only the culling benchmark
+ * (bench/culling-bench.ts: a 10 000-object walkthrough with culling off, on, and on with the bounds
+ * hierarchy) and writes bench/results/culling.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -25,6 +27,7 @@ import { openChromiumBackend } from './chromium-backend.js';
 import { writeCsgBench } from './csg-bench.js';
 import { writeMirrorBench } from './mirror-bench.js';
 import { writeGlobalBench } from './global-bench.js';
+import { writeCullingBench } from './culling-bench.js';
 import { summarize } from './frame-timer.js';
 import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQuality } from './knobs.js';
 import { openNodeBackend } from './node-backend.js';
@@ -48,6 +51,7 @@ const { values: flags } = parseArgs({
     mirrors: { type: 'boolean', default: false },
     transparency: { type: 'boolean', default: false },
     global: { type: 'boolean', default: false },
+    culling: { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -93,6 +97,13 @@ if (flags.transparency) {
 // The global-effect benchmark alone (bench/global-bench.ts): about a minute, headless-gl only.
 if (flags.global) {
   const files = await writeGlobalBench(resultsDir, { quick: flags.quick, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The culling benchmark alone (bench/culling-bench.ts): about a minute, headless-gl only.
+if (flags.culling) {
+  const files = await writeCullingBench(resultsDir, { quick: flags.quick, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }

@@ -5,7 +5,8 @@
  * differ, printed) while the passes did cull (counted). The culled counts are checked
  * against an independent CPU test of every instance's box corners in clip space, the
  * hierarchy against testing every box, and the extended culling (§6.5) by passes that
- * are skipped and dynamic textures that are not rendered. A static walkthrough renders
+ * are skipped and dynamic textures that are not rendered. State sorting of the main
+ * pass must not change the images either. A static walkthrough renders
  * its shadow maps and environment cube once.
  */
 import assert from 'node:assert/strict';
@@ -62,6 +63,11 @@ function sameWithAndWithout(name: string, scene: Scene, camera: PerspectiveCamer
   console.log(`${name}: ${differ} of ${width * height} pixels differ with culling on vs off; ${on.renderer.stats.culledShapes} shape instances culled over ${on.renderer.stats.passes} passes, draw calls ${on.renderer.stats.drawCalls} vs ${off.renderer.stats.drawCalls}`);
   assert.equal(differ, 0, `${name}: culling changed ${differ} pixels`);
   assert.equal(off.renderer.stats.culledShapes, 0);
+  // State sorting of the main pass's opaque shapes (no coplanar faces here): the same image too.
+  const sorted = render(scene, camera, { stateSorting: true });
+  const sortedDiffer = differingPixels(sorted.pixels, off.pixels);
+  console.log(`  with state sorting: ${sortedDiffer} pixels differ; state changes ${sorted.renderer.stats.stateChanges} vs ${on.renderer.stats.stateChanges}`);
+  assert.equal(sortedDiffer, 0, `${name}: state sorting changed ${sortedDiffer} pixels`);
   return on.renderer;
 }
 

@@ -38,6 +38,7 @@ import { fitsFloat32, largestMagnitude } from './float32-range.js';
 import type { FrameServices } from './frame-services.js';
 import { inspect, type Inspection } from './inspection.js';
 import { CullingIndex, FrameCulling, type CullingMode } from './pass-culling.js';
+import { OpaqueSorter } from './state-sorting.js';
 import { MainTechnique } from './main-technique.js';
 import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport, type SceneEvaluation } from './multi-scene-renderer.js';
 import { colorModeOrder, type PassResource } from './pass-declaration.js';
@@ -125,6 +126,12 @@ export interface RendererOptions {
    * measure the difference (the images are the same).
    */
   culling?: boolean | 'brute-force';
+  /**
+   * Draw the main pass's opaque standard-shaded shapes grouped by lights, texture,
+   * material and mesh instead of in traversal order (src/techniques/state-sorting.ts);
+   * default false. Exactly coplanar faces may then resolve the other way.
+   */
+  stateSorting?: boolean;
 }
 
 /** Most shadow maps merged into one shading program: each takes up to three texture units. */
@@ -232,6 +239,7 @@ export class Renderer {
     sceneEvaluations: 0, accumulatedSamples: 0, dynamicTextureRenders: 0, culledShapes: 0,
   };
   private readonly cullingMode: CullingMode;
+  private readonly stateSorting: boolean;
   private readonly cullingIndex = new CullingIndex();
   /** The last pre-inspection, reused while the scene's deep version stands still (a walkthrough). */
   private lastInspection: { scene: Scene; version: number; value: { declared: DeclaredEffects; inspection: Inspection } } | undefined;
@@ -246,6 +254,7 @@ export class Renderer {
     this.customTechniques = options.techniques ?? [];
     this.customShaders = options.shaders ?? [];
     this.mergeShadows = options.mergeShadowLookups ?? true;
+    this.stateSorting = options.stateSorting ?? false;
     this.cullingMode = options.culling === false ? 'off' : options.culling === 'brute-force' ? 'brute-force' : 'hierarchy';
   }
 
@@ -319,6 +328,7 @@ export class Renderer {
         },
       };
       const collectors = new Map<PassView, DrawItemCollector>([[view, services.items]]);
+      const sorter = this.stateSorting ? new OpaqueSorter(device.state, (item, pass, shading) => services.shade(item, pass, shading)) : undefined;
       const { gl } = device;
       gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
       device.state.push({ ...convention.state, viewport: [0, 0, width, height] });
@@ -332,9 +342,12 @@ export class Renderer {
           root: scene,
           engine: new Engine({ stateStack: device.state }),
           stencilBits,
-          drawShape: (shape, engine, pass) => this.drawShape(services, shape, engine, pass),
+          drawShape: (shape, engine, pass) => this.drawShape(services, shape, engine, pass, sorter),
           ...(culling.enabled ? { cullerFor: (declaration, keep) => culling.forPass(declaration, keep) } : {}),
-          endPass: () => shaders.endPass(),
+          endPass: () => {
+            sorter?.flush();
+            shaders.endPass();
+          },
           clearStencil: (mask) => {
             device.state.push({ stencil: { writeMask: mask }, scissor: { enabled: false } });
             try {
@@ -500,7 +513,7 @@ export class Renderer {
   }
 
   /** The default drawing of a shape in a pass: its local technique for shading passes. */
-  private drawShape(services: FrameServices, shape: Shape, engine: Engine, pass: ActivePass): void {
+  private drawShape(services: FrameServices, shape: Shape, engine: Engine, pass: ActivePass, sorter?: OpaqueSorter): void {
     const passView = pass.declaration.view;
     const item = (passView ? services.itemsFor(passView) : services.items).collect(shape, engine);
     const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
@@ -510,7 +523,9 @@ export class Renderer {
       const merged = services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined;
       // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them.
       const excludedLights = passView ? undefined : services.claimedLights;
-      services.shade(item, pass, { opaque, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}), ...(reflection ? { reflection } : {}) });
+      const shading = { opaque, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}), ...(reflection ? { reflection } : {}) };
+      if (sorter?.accepts(item, pass, shading)) sorter.add(item, pass, shading);
+      else services.shade(item, pass, shading);
     } else if (pass.type === 'single-light' && pass.declaration.light) {
       const light = pass.declaration.light;
       const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;

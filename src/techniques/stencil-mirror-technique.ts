@@ -51,6 +51,8 @@ export class StencilMirrorTechnique extends Technique {
   /** Reflection passes of mirrors outside the camera's view (§6.5 extended culling). */
   private readonly unseen = new Set<string>();
   private pushed = 0;
+  /** Per shape of the main pass, whether prepareEval pushed its mirror's stencil value (innermost last). */
+  private readonly marks: boolean[] = [];
 
   constructor(private readonly services: FrameServices, private readonly mirrors: readonly MirrorInstance[], private readonly background: Color4) {
     super();
@@ -108,8 +110,15 @@ export class StencilMirrorTechnique extends Technique {
       return false;
     }
     const entry = this.passes.get(pass.name);
-    if (!entry) return pass.name === 'main';
     const { device } = this.services.resources;
+    if (!entry) {
+      if (pass.name !== 'main') return false;
+      // Every shape writes 0 where it wins the depth test; mirrors change just the value, shape by shape.
+      const { mask } = pass.stencil(STENCIL);
+      device.state.push({ stencil: { test: true, func: ['always', 0, mask], op: ['keep', 'keep', 'replace'], writeMask: mask } });
+      this.pushed++;
+      return true;
+    }
     const { mask } = pass.stencil(STENCIL);
     const inRegion = { test: true, func: ['equal', entry.id, mask] as const, op: ['keep', 'keep', 'keep'] as const, writeMask: 0 };
     if (entry.role === 'reflection') {
@@ -154,10 +163,8 @@ export class StencilMirrorTechnique extends Technique {
     const entry = this.passes.get(pass.name);
     if (pass.name === 'main') {
       const mirror = this.mirrorAt(shape, engine);
-      const { mask } = pass.stencil(STENCIL);
-      this.services.resources.device.state.push({
-        stencil: { test: true, func: ['always', mirror ? this.mirrors.indexOf(mirror) + 1 : 0, mask], op: ['keep', 'keep', 'replace'], writeMask: mask },
-      });
+      if (mirror) this.services.resources.device.state.push({ stencil: { func: ['always', this.mirrors.indexOf(mirror) + 1, pass.stencil(STENCIL).mask] } });
+      this.marks.push(mirror !== undefined);
       return true;
     }
     if (!entry) return pass.type !== 'single-light' || !this.mirrorAt(shape, engine);
@@ -169,12 +176,12 @@ export class StencilMirrorTechnique extends Technique {
 
   /** @inheritdoc */
   override finishEval(pass: ActivePass): void {
-    if (pass.name === 'main') this.services.resources.device.state.pop();
+    if (pass.name === 'main' && this.marks.pop()) this.services.resources.device.state.pop();
   }
 
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
-    if (this.passes.has(pass.name) && this.pushed > 0) {
+    if ((this.passes.has(pass.name) || pass.name === 'main') && this.pushed > 0) {
       this.pushed--;
       this.services.resources.device.state.pop();
     }
