@@ -26,6 +26,7 @@ import type { SceneNode } from '../src/scene/node.js';
 import { Scene } from '../src/scene/scene.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
+import { Switch } from '../src/scene/switch.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { TextureEdges } from '../src/scene/texture-edges.js';
 import { Transform } from '../src/scene/transform.js';
@@ -239,6 +240,27 @@ describe('culled counts', () => {
       assert.match(renderer.explain(), new RegExp(`drew ${inspection.shapes.length - expected} of ${inspection.shapes.length} shapes, culled ${expected} outside the camera's view`));
     }
     assert.ok(expected > 100 && expected < inspection.shapes.length - 50, `the view sees part of the grid (${expected} outside)`);
+  });
+
+  test('shared subgraphs and switches: each instance is culled on its own', () => {
+    // One group of 8 shapes reached three times (two places out of view), inside a switch whose other child is out of view too.
+    const cluster = new Group(Array.from({ length: 8 }, (_, i) => new Group([Transform.translate(i % 4 - 1.5, 0.3, Math.floor(i / 4) - 0.5), new Shape(box({ size: 0.5 }), { material: matte(0.2 + i / 10, 0.5, 0.6) })])));
+    const scene = new Scene([
+      new AmbientLight({ intensity: 0.3 }), new DirectionalLight({ direction: [-0.3, -1, -0.5] }),
+      new Group([Transform.translate(0, 0, -3), cluster]),
+      new Group([Transform.translate(0, 0, 12), cluster]),
+      new Switch([new Group([Transform.translate(-30, 0, 0), cluster]), new Group([Transform.translate(3, 0, -4), cluster])], { active: 1 }),
+      new Group([Transform.translate(30, 0, 0), cluster]),
+    ], { background: [0.3, 0.4, 0.6, 1] });
+    const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 30, position: [0, 2, 3], target: [0, 0, -3] });
+    const renderer = sameWithAndWithout('shared', scene, camera);
+    const inspection = inspect(scene);
+    const view = passView(camera, renderer.depthConvention, width, height, 'linear');
+    const expected = outsideByCorners(inspection.shapes.map((x) => x.bounds), mat4.multiply(mat4.create(), Float64Array.from(view.projection) as unknown as mat4, view.view));
+    console.log(`  ${inspection.shapes.length} instances, ${renderer.stats.culledShapes} culled, corner test ${expected}`);
+    assert.equal(inspection.shapes.length, 32);
+    assert.equal(renderer.stats.culledShapes, expected);
+    assert.ok(expected >= 16 && expected < 24, `the two clusters behind the camera and far to the side, and little of the others (${expected})`);
   });
 
   test('the hierarchy answers like testing every box, for random boxes and views', () => {
