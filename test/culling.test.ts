@@ -17,6 +17,7 @@ import { PerspectiveCamera } from '../src/scene/camera.js';
 import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
 import { box, cylinder, plane, sphere, torus } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
+import { DepthOfField } from '../src/scene/accumulation-effects.js';
 import { Halo } from '../src/scene/halo.js';
 import { AmbientLight, DirectionalLight, PointLight } from '../src/scene/light.js';
 import { Material } from '../src/scene/material.js';
@@ -181,6 +182,19 @@ describe('culling changes no pixel', () => {
     const camera = new PerspectiveCamera({ fovY: 0.7, near: 0.1, far: 40, position: [0, 2.5, 3.5], target: [0, 0, -1] });
     const renderer = sameWithAndWithout('shadow-volumes', scene, camera);
     assert.match(renderer.explain(), /culls nothing \(shadow volumes reach/);
+    assert.ok(renderer.stats.culledShapes > 0);
+  });
+
+  test('depth of field: every lens sample culls by its own camera', () => {
+    const scene = new Scene([
+      new AmbientLight({ intensity: 0.3 }), new DirectionalLight({ direction: [-0.3, -1, -0.5] }),
+      new Group([Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 30, height: 30 }), { name: 'floor', material: matte(0.6, 0.6, 0.55) })]),
+      ring(30, 3), ring(20, 7),
+    ], { background: [0.3, 0.4, 0.6, 1] });
+    scene.effects = [new DepthOfField({ aperture: 0.4, focusDistance: 3, samples: 6 })];
+    const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 30, position: [0, 1.2, 0], target: [0, 0.6, -3] });
+    const renderer = sameWithAndWithout('depth-of-field', scene, camera);
+    assert.equal(renderer.stats.sceneEvaluations, 6);
     assert.ok(renderer.stats.culledShapes > 0);
   });
 

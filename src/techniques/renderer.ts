@@ -179,7 +179,7 @@ export interface RenderStats {
   accumulatedSamples: number;
   /** Shadow maps and environment cubes rendered during the frame (cached ones are not rendered again). */
   dynamicTextureRenders: number;
-  /** Shape instances the frame's passes left out because they lay outside the pass's view (summed over passes). */
+  /** Shape instances the passes left out because they lay outside the pass's view, summed over the passes counted in `passes` (the last scene evaluation). */
   culledShapes: number;
 }
 
