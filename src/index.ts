@@ -29,7 +29,7 @@ export { Technique, type ActivePass, type TechniqueFrame } from './techniques/te
 export { TechniqueProcessor, type FrameReport, type PassReport, type ProcessorTarget } from './techniques/technique-processor.js';
 /** Resource declarations for passes: `passResources.texture('shadow:sun')`, `passResources.color('add')`, … */
 export * as passResources from './techniques/pass-declaration.js';
-export type { ColorMode, PassDeclaration, PassResource, PassType } from './techniques/pass-declaration.js';
+export type { ColorMode, PassCulling, PassDeclaration, PassResource, PassType } from './techniques/pass-declaration.js';
 export {
   MissingResourceError, PassCycleError, PassPlanningError, StencilBudgetError, planPasses,
   type PassPlan, type PassRequest, type StencilAllocation,
