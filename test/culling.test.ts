@@ -19,7 +19,7 @@ import { box, cylinder, plane, sphere, torus } from '../src/scene/generators.js'
 import { Group } from '../src/scene/group.js';
 import { DepthOfField } from '../src/scene/accumulation-effects.js';
 import { Halo } from '../src/scene/halo.js';
-import { AmbientLight, DirectionalLight, PointLight } from '../src/scene/light.js';
+import { AmbientLight, DirectionalLight, PointLight, SpotLight } from '../src/scene/light.js';
 import { Material } from '../src/scene/material.js';
 import type { Bounds } from '../src/scene/mesh.js';
 import { EnvironmentMirror, Mirrored, PlanarMirror } from '../src/scene/mirror.js';
@@ -167,6 +167,24 @@ describe('culling changes no pixel', () => {
     }
     console.log(`  outline pixels along the left edge, of a box outside the view: ${orange}`);
     assert.ok(orange > 0);
+  });
+
+  test('a spot light\'s shadow map culls casters outside its cone, and a caster behind the camera still casts', () => {
+    const spot = new SpotLight({ name: 'spot', position: [0, 5, 5], direction: [0, -1, -1], angle: 0.5, intensity: 30, range: 40 });
+    spot.shadow = { technique: 'shadow-map', mapSize: 512 };
+    const roles = [new ShadowCasting({ light: spot }), new Shadowed({ light: spot })];
+    const scene = new Scene([
+      new AmbientLight({ intensity: 0.2 }), spot,
+      new Group([...roles, Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 30, height: 30 }), { name: 'floor', material: matte(0.7, 0.7, 0.7) })]),
+      // Between the light and the floor, behind and above the camera: outside the view, inside the cone.
+      new Group([...roles, Transform.translate(0, 3.6, 3.2), new Shape(box({ size: 0.8 }), { name: 'overhead', material: matte(0.8, 0.3, 0.3) })]),
+      ring(24, 5, ...roles),
+    ], { background: [0.3, 0.4, 0.6, 1] });
+    const camera = new PerspectiveCamera({ fovY: 0.7, near: 0.1, far: 40, position: [0, 2.2, 3], target: [0, 0, -1] });
+    const renderer = sameWithAndWithout('spot-shadow', scene, camera);
+    const map = renderer.explain().split('\n').find((l) => l.includes('drew') && l.includes('light\'s frustum'));
+    console.log(`  shadow map: ${map?.trim()}`);
+    assert.match(map ?? '', /culled \d+ outside the light's frustum/);
   });
 
   test('shadow volumes: a caster outside the view casts into it', () => {
