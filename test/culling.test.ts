@@ -381,13 +381,36 @@ describe('extended culling (§6.5)', () => {
     const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 30, position: [0, 1.2, 0.5], target: [0, 0.8, -4] });
     const renderer = sameWithAndWithout('shadow-unseen', scene, camera);
     assert.equal(renderer.stats.dynamicTextureRenders, 0);
-    assert.match(renderer.explain(), /skipped: none of the 1 receiver instance\(s\) is in the camera's view/);
+    assert.match(renderer.explain(), /skipped: none of the 1 receiver instance\(s\) is in the camera's view or a mirror's/);
     assert.equal(render(scene, camera, { culling: false }).renderer.stats.dynamicTextureRenders, 1);
     // Turning round: the receiver comes into view and the map is rendered then.
     const back = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 30, position: [0, 3, 2], target: [0, 0, 8] });
     renderer.render(scene, back);
     assert.equal(renderer.stats.dynamicTextureRenders, 1);
   });
+});
+
+test('a shadow map whose receivers are seen only in a stencil mirror is rendered; one whose receivers nobody sees is not', () => {
+  const sun = new DirectionalLight({ name: 'sun', direction: [-0.3, -1, 0.4] });
+  sun.shadow = { technique: 'shadow-map', mapSize: 256 };
+  const wall = new PlanarMirror({ name: 'wall', technique: 'stencil' });
+  const patio = (x: number, z: number) => new Group([Transform.translate(x, 0, z), new Mirrored({ mirror: wall }), new ShadowCasting({ light: sun }), new Shape(box(), { name: 'caster' }),
+    new Shadowed({ light: sun }), Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 6, height: 6 }), { name: 'patio' })]);
+  const scene = (x: number, z: number) => new Scene([
+    new AmbientLight({ intensity: 0.3 }), sun, ring(12, 3),
+    // A mirror ahead of the camera, facing it: it shows what is behind the camera.
+    new Group([Transform.translate(0, 1.5, -6), wall, new Shape(plane({ width: 8, height: 3 }), { name: 'wall', material: matte(0.5, 0.5, 0.5) })]),
+    patio(x, z),
+  ], { background: [0.3, 0.4, 0.6, 1] });
+  const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 40, position: [0, 1.5, 0.5], target: [0, 1.2, -6] });
+  // Behind the camera, in the mirror: rendered, and the same image as without culling.
+  const seen = sameWithAndWithout('shadow-in-mirror', scene(0, 6), camera);
+  assert.equal(seen.stats.dynamicTextureRenders, 1);
+  const patioBounds = transformBounds(plane({ width: 6, height: 6 }).bounds, mat4.rotateX(mat4.create(), mat4.fromTranslation(mat4.create(), [0, 0, 6]), -Math.PI / 2));
+  assert.equal(ViewFrustum.ofView(passView(camera, seen.depthConvention, width, height, 'linear')).intersects(patioBounds), false, 'the camera itself does not see the patio');
+  // Far to the side: neither the camera nor the mirror sees it.
+  const unseen = sameWithAndWithout('shadow-nowhere', scene(60, 0), camera);
+  assert.equal(unseen.stats.dynamicTextureRenders, 0);
 });
 
 test('a static walkthrough renders its shadow maps and environment cube once (§6.5)', () => {

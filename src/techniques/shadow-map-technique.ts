@@ -166,7 +166,7 @@ export class ShadowMapTechnique extends Technique {
     if (face !== undefined) {
       if (this.current) return false;
       if (this.receiversUnseen()) {
-        pass.skip(`none of the ${this.shadow.receivers.length} receiver instance(s) is in the camera's view, and no reflection is drawn: the map is not rendered (§6.5)`);
+        pass.skip(`none of the ${this.shadow.receivers.length} receiver instance(s) is in the camera's view or a mirror's: the map is not rendered (§6.5)`);
         return false;
       }
       const storage = this.storage!;
@@ -212,13 +212,17 @@ export class ShadowMapTechnique extends Technique {
   }
 
   /**
-   * Whether no receiver can show the shadow this frame: none in the camera's view, and
-   * no reflection pass (whose views are not checked) in the frame. Asked in the map
-   * passes, when every technique has started and named its reflection passes.
+   * Whether no receiver can show the shadow this frame: none in the camera's view nor
+   * in a stencil mirror's reflected view, and no other reflection pass (texture mirrors,
+   * cube faces, whose views are not checked) in the frame. Asked in the map passes, when
+   * every technique has started and named its reflection passes.
    */
   private receiversUnseen(): boolean {
-    const { culling, reflectionPasses } = this.services;
-    this.unseen ??= reflectionPasses.length === 0 && !this.shadow.receivers.some((r) => culling.sees(r.bounds));
+    if (this.unseen !== undefined) return this.unseen;
+    const { culling, reflectionPasses, mirrorViews } = this.services;
+    const checked = reflectionPasses.every((name) => mirrorViews.some((m) => name === `mirror:${m.name}`));
+    const views = [undefined, ...mirrorViews.map((m) => m.view)];
+    this.unseen = checked && !this.shadow.receivers.some((r) => views.some((v) => culling.sees(r.bounds, v)));
     return this.unseen;
   }
 
