@@ -12,7 +12,9 @@
  * (bench/transparency-bench.ts) and writes bench/results/transparency.{json,md}; --global runs only
  * the global-effect benchmark (bench/global-bench.ts: depth of field and supersampling, error
  * against time) and writes bench/results/global.{json,md}; --combo runs only the combo benchmark (bench/combo-bench.ts:
- * shadows + mirror + highlight + transparency against three.js in Chromium) and writes bench/results/combo.{json,md}, combo-subsets.svg.
+ * shadows + mirror + highlight + transparency against three.js in Chromium) and writes bench/results/combo.{json,md}, combo-subsets.svg; --culling runs only the culling benchmark
+ * (bench/culling-bench.ts: a 10 000-object walkthrough with culling off, on, and on with the bounds
+ * hierarchy) and writes bench/results/culling.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -27,6 +29,7 @@ import { writeComboBench } from './combo-bench.js';
 import { writeCsgBench } from './csg-bench.js';
 import { writeMirrorBench } from './mirror-bench.js';
 import { writeGlobalBench } from './global-bench.js';
+import { writeCullingBench } from './culling-bench.js';
 import { summarize } from './frame-timer.js';
 import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQuality } from './knobs.js';
 import { openNodeBackend } from './node-backend.js';
@@ -51,6 +54,7 @@ const { values: flags } = parseArgs({
     transparency: { type: 'boolean', default: false },
     global: { type: 'boolean', default: false },
     combo: { type: 'boolean', default: false },
+    culling: { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -103,6 +107,13 @@ if (flags.global) {
 // The combo benchmark alone (bench/combo-bench.ts): 2–4 min, Chromium only (three.js runs there).
 if (flags.combo) {
   const files = await writeComboBench(resultsDir, { quick: flags.quick, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The culling benchmark alone (bench/culling-bench.ts): about a minute, headless-gl only.
+if (flags.culling) {
+  const files = await writeCullingBench(resultsDir, { quick: flags.quick, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }

@@ -72,6 +72,7 @@ class CSGDeclarations implements EffectDeclarations {
     if (this.shapes === 0) return null;
     return {
       infiniteFar: false,
+      neverCulled: (shape: Shape, engine: Engine) => csgMembership(shape, engine) !== undefined,
       techniques: (services: FrameServices, slots: TechniqueSlots) => {
         // Before the main pass: the CSG library's stencil use ends before anyone else's begins.
         this.technique = new CSGTechnique(services, this.shapes, slots.mainReads);

@@ -42,6 +42,8 @@ import { explainFrame, type OmissionNote } from './explain.js';
 import { fitsFloat32, largestMagnitude } from './float32-range.js';
 import type { FrameServices } from './frame-services.js';
 import { inspect, type Inspection } from './inspection.js';
+import { CullingIndex, FrameCulling, type CullingMode } from './pass-culling.js';
+import { OpaqueSorter } from './state-sorting.js';
 import { MainTechnique } from './main-technique.js';
 import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport, type SceneEvaluation } from './multi-scene-renderer.js';
 import { colorModeOrder } from './pass-declaration.js';
@@ -127,6 +129,19 @@ export interface RendererOptions {
    * always need their own light pass. Off only to measure the difference.
    */
   mergeShadowLookups?: boolean;
+  /**
+   * View-frustum culling per pass (§6.5, docs/culling.md); default true: a bounding
+   * volume hierarchy over the shapes' world bounds answers each pass's view.
+   * `'brute-force'` tests every shape's box instead, false culls nothing; both only to
+   * measure the difference (the images are the same).
+   */
+  culling?: boolean | 'brute-force';
+  /**
+   * Draw the main pass's opaque standard-shaded shapes grouped by lights, texture,
+   * material and mesh instead of in traversal order (src/techniques/state-sorting.ts);
+   * default false. Exactly coplanar faces may then resolve the other way.
+   */
+  stateSorting?: boolean;
 }
 
 /** Options of a `CoreRenderer`: a `Renderer`'s, with the effect modules to use instead of the shadow module's option. */
@@ -177,6 +192,8 @@ export interface RenderStats {
   accumulatedSamples: number;
   /** Shadow maps and environment cubes rendered during the frame (cached ones are not rendered again). */
   dynamicTextureRenders: number;
+  /** Shape instances the passes left out because they lay outside the pass's view, summed over the passes counted in `passes` (the last scene evaluation). */
+  culledShapes: number;
 }
 
 /** What the pre-inspection found the scene to declare. */
@@ -238,8 +255,13 @@ export class CoreRenderer {
   /** Figures of the last frame. */
   readonly stats: RenderStats = {
     passes: 0, globalPasses: 0, drawCalls: 0, triangles: 0, stateChanges: 0, programs: 0, textures: 0, renderTargets: 0, gpuBytes: 0,
-    sceneEvaluations: 0, accumulatedSamples: 0, dynamicTextureRenders: 0,
+    sceneEvaluations: 0, accumulatedSamples: 0, dynamicTextureRenders: 0, culledShapes: 0,
   };
+  private readonly cullingMode: CullingMode;
+  private readonly stateSorting: boolean;
+  private readonly cullingIndex = new CullingIndex();
+  /** The last pre-inspection, reused while the scene's deep version stands still (a walkthrough). */
+  private lastInspection: { scene: Scene; version: number; value: { declared: DeclaredEffects; inspection: Inspection } } | undefined;
 
   /** A renderer for `device`; it makes its GPU objects on first use and after a context restore. */
   constructor(readonly device: GLDevice, options: CoreRendererOptions = {}) {
@@ -255,6 +277,8 @@ export class CoreRenderer {
     if (twice) throw new TypeError(`CoreRenderer: effects lists ${twice.name} twice; give each module once`);
     for (const module of this.modules) module.install(this.resources);
     this.missingModules = moduleEffects.filter((m) => !this.modules.some((given) => given.name === m.module));
+    this.stateSorting = options.stateSorting ?? false;
+    this.cullingMode = options.culling === false ? 'off' : options.culling === 'brute-force' ? 'brute-force' : 'hierarchy';
   }
 
   /** The depth convention in use on the current context (chosen again after a context restore). */
@@ -313,8 +337,9 @@ export class CoreRenderer {
       const evaluations = declared.modules.map((m) => m.evaluate({ camera: viewCamera, stencilBits, core })).filter((e): e is EffectEvaluation => e !== null);
       const view = passView(viewCamera, convention, width, height, output, evaluations.some((e) => e.infiniteFar));
       const shaders = new ShaderScheduler(this.shader, (attribute) => this.makeShader(attribute));
+      const culling = this.frameCulling(inspection, view, evaluations);
       const services: FrameServices = {
-        resources: this.resources, view,
+        resources: this.resources, view, culling,
         shade: (item, pass, shading) => shaders.shade(item, pass.declaration.view ?? view, pass, shading),
         items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(), reflections: new Map(), targets: this.pool, mirrorViews: [], reflectionPasses: [], frame: into,
         mergedShadowsOf: (item) => (services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined),
@@ -325,6 +350,7 @@ export class CoreRenderer {
         },
       };
       const collectors = new Map<PassView, DrawItemCollector>([[view, services.items]]);
+      const sorter = this.stateSorting ? new OpaqueSorter(device.state, (item, pass, shading) => services.shade(item, pass, shading)) : undefined;
       const { gl } = device;
       gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
       device.state.push({ ...convention.state, viewport: [0, 0, width, height] });
@@ -338,8 +364,12 @@ export class CoreRenderer {
           root: scene,
           engine: new Engine({ stateStack: device.state }),
           stencilBits,
-          drawShape: (shape, engine, pass) => this.drawShape(services, evaluations, shape, engine, pass),
-          endPass: () => shaders.endPass(),
+          drawShape: (shape, engine, pass) => this.drawShape(services, evaluations, shape, engine, pass, sorter),
+          ...(culling.enabled ? { cullerFor: (declaration, keep) => culling.forPass(declaration, keep) } : {}),
+          endPass: () => {
+            sorter?.flush();
+            shaders.endPass();
+          },
           clearStencil: (mask) => {
             device.state.push({ stencil: { writeMask: mask }, scissor: { enabled: false } });
             try {
@@ -403,6 +433,13 @@ export class CoreRenderer {
     this.stats.dynamicTextureRenders = this.resources.dynamicTextureRenders - dynamicRendersBefore;
     let text: string | undefined;
     this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, camera, outputNote));
+  }
+
+  /** The culling of one evaluation of the scene; shapes a module keeps (CSG primitives) are never culled (docs/culling.md). */
+  private frameCulling(inspection: Inspection, view: PassView, evaluations: readonly EffectEvaluation[]): FrameCulling {
+    this.cullingIndex.update(inspection, this.cullingMode);
+    const keepers = evaluations.flatMap((e) => (e.neverCulled ? [e.neverCulled] : []));
+    return new FrameCulling(this.cullingIndex, view, this.cullingMode, keepers.length > 0 ? (shape, engine) => keepers.some((keep) => keep(shape, engine)) : undefined);
   }
 
   /** Frees every GPU object the renderer made. */
@@ -484,7 +521,7 @@ export class CoreRenderer {
   }
 
   /** The default drawing of a shape in a pass: its local technique for shading passes. */
-  private drawShape(services: FrameServices, evaluations: readonly EffectEvaluation[], shape: Shape, engine: Engine, pass: ActivePass): void {
+  private drawShape(services: FrameServices, evaluations: readonly EffectEvaluation[], shape: Shape, engine: Engine, pass: ActivePass, sorter?: OpaqueSorter): void {
     const passView = pass.declaration.view;
     const item = (passView ? services.itemsFor(passView) : services.items).collect(shape, engine);
     const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
@@ -494,7 +531,9 @@ export class CoreRenderer {
       const merged = services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined;
       // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them.
       const excludedLights = passView ? undefined : services.claimedLights;
-      services.shade(item, pass, { opaque, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}), ...(reflection ? { reflection } : {}) });
+      const shading = { opaque, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}), ...(reflection ? { reflection } : {}) };
+      if (sorter?.accepts(item, pass, shading)) sorter.add(item, pass, shading);
+      else services.shade(item, pass, shading);
     } else if (pass.type === 'single-light' && pass.declaration.light) {
       const light = pass.declaration.light;
       const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
@@ -534,6 +573,8 @@ export class CoreRenderer {
    * blamed on the node that causes it.
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
+    const version = scene.deepVersion();
+    if (this.lastInspection?.scene === scene && this.lastInspection.version === version) return this.lastInspection.value;
     const declared: DeclaredEffects = {
       transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, edgeEnhancedGlass: 0, haloShapes: 0, edgeShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, mirrors: [], ignoredMirrors: [], reflectors: [],
       modules: this.modules.map((m) => m.inspect()), transparency: scene.transparency.technique, peeledByModule: false,
@@ -590,6 +631,7 @@ export class CoreRenderer {
     declared.alternatives = alternatives.list;
     for (const module of declared.modules) module.finish(inspection, declared);
     declared.peeledByModule = declared.modules.some((m) => m.peelsTransparency);
+    this.lastInspection = { scene, version, value: { declared, inspection } };
     return { declared, inspection };
   }
 
@@ -604,6 +646,7 @@ export class CoreRenderer {
     stats.textures = device.resources.count('texture');
     stats.renderTargets = device.resources.count('framebuffer');
     stats.gpuBytes = device.resources.byteSize();
+    stats.culledShapes = report.passes.reduce((n, p) => n + p.shapesCulled, 0);
   }
 
   private describe(
