@@ -1,0 +1,157 @@
+import assert from 'node:assert/strict';
+import { spawnSync, type SpawnSyncReturns } from 'node:child_process';
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, realpathSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
+import { builtinModules } from 'node:module';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { after, before, describe, test, type TestContext } from 'node:test';
+import { build } from 'esbuild';
+import { expectMatchesGolden, readPng } from './helpers/image-compare.js';
+
+// The newcomer's path: `npm pack` the built package, install the tarball into an empty
+// project from the registry as a user would, and use it from Node, a bundler and
+// TypeScript there. The optional peer `gl` (headless-gl, built from source in about
+// 20 s with a patch of ours) is not installed: the repository's built copy is linked
+// into the fresh project instead.
+
+const root = join(import.meta.dirname, '..');
+const npm = process.platform === 'win32' ? 'npm.cmd' : 'npm';
+const tsc = join(root, 'node_modules', 'typescript', 'bin', 'tsc');
+const work = mkdtempSync(join(tmpdir(), 'effectgraph-pack-'));
+const project = join(work, 'project');
+after(() => rmSync(work, { recursive: true, force: true }));
+
+function run(command: string, args: readonly string[], cwd: string, timeout = 180_000): SpawnSyncReturns<string> {
+  return spawnSync(command, args, { cwd, encoding: 'utf8', timeout, env: { ...process.env, npm_config_update_notifier: 'false' } });
+}
+
+/** The README's marked usage example, exactly as the README shows it. */
+function readmeExample(): string {
+  const match = /<!-- readme-example[^>]*-->\s*```js\n([\s\S]*?)```/.exec(readFileSync(join(root, 'README.md'), 'utf8'));
+  assert.ok(match, 'README.md has a marked usage example');
+  return match[1]!;
+}
+
+interface Installed {
+  /** Set when the registry cannot be reached: the tests skip with it. */
+  readonly unreachable?: string;
+}
+
+let installed: Installed = {};
+let packedFiles: string[] = [];
+
+describe('the npm package installs into a fresh project and works there', () => {
+  before(() => {
+    const pack = run(npm, ['pack', '--ignore-scripts', '--json', '--pack-destination', work], root);
+    assert.equal(pack.status, 0, `npm pack failed:\n${pack.stderr}`);
+    const [info] = JSON.parse(pack.stdout) as { filename: string; size: number; unpackedSize: number; entryCount: number; files: { path: string }[] }[];
+    packedFiles = info!.files.map((f) => f.path);
+    console.log(`tarball ${info!.filename}: ${info!.size} bytes packed, ${info!.unpackedSize} unpacked, ${info!.entryCount} files`);
+    mkdirSync(project);
+    writeFileSync(join(project, 'package.json'), JSON.stringify({ name: 'fresh-project', private: true, type: 'module' }, null, 2));
+    const started = Date.now();
+    const install = run(npm, ['install', join(work, info!.filename), '--no-audit', '--no-fund', '--prefer-offline'], project);
+    if (install.status !== 0) {
+      const ping = run(npm, ['ping'], project, 30_000);
+      if (ping.status !== 0) {
+        installed = { unreachable: `the npm registry is unreachable (npm ping: ${(ping.stderr || ping.error?.message || '').trim().split('\n').pop()}), so the tarball's dependencies cannot be installed` };
+        return;
+      }
+      assert.fail(`npm install of the tarball failed although the registry answers:\n${install.stderr}`);
+    }
+    console.log(`npm install of the tarball into an empty project: ${((Date.now() - started) / 1000).toFixed(1)} s`);
+    // The optional peer, as built by scripts/setup.mjs, and Node's types for the TypeScript check.
+    symlinkSync(realpathSync(join(root, 'node_modules', 'gl')), join(project, 'node_modules', 'gl'), 'dir');
+    mkdirSync(join(project, 'node_modules', '@types'), { recursive: true });
+    symlinkSync(realpathSync(join(root, 'node_modules', '@types', 'node')), join(project, 'node_modules', '@types', 'node'), 'dir');
+  });
+
+  const ready = (t: TestContext): boolean => {
+    if (installed.unreachable) t.skip(installed.unreachable);
+    return !installed.unreachable;
+  };
+
+  test('the tarball holds the build, the CLI, README and LICENSE, and nothing else', () => {
+    const outside = packedFiles.filter((f) => !/^(dist\/.+\.(js|d\.ts)|bin\/effectgraph\.js|README\.md|LICENSE|package\.json)$/.test(f));
+    assert.deepEqual(outside, [], 'no tests, demos, sources or source maps (their sources are not shipped)');
+    // Every built file comes from a current source: a stale dist would ship deleted modules.
+    const stale = packedFiles.filter((f) => f.startsWith('dist/') && !existsSync(join(root, 'src', f.slice(5).replace(/\.d\.ts$|\.js$/, '.ts'))));
+    assert.deepEqual(stale, [], 'no built file without its source');
+    for (const entry of ['dist/index.js', 'dist/index.d.ts', 'dist/node.js', 'dist/node.d.ts', 'dist/cli.js', 'bin/effectgraph.js', 'LICENSE']) {
+      assert.ok(packedFiles.includes(entry), `the tarball has ${entry}`);
+    }
+  });
+
+  test('Node: the README example, unchanged, renders its golden image from the installed package', (t) => {
+    if (!ready(t)) return;
+    writeFileSync(join(project, 'example.mjs'), readmeExample());
+    const example = run(process.execPath, ['example.mjs'], project, 60_000);
+    assert.equal(example.status, 0, `the README example failed in the fresh project:\n${example.stderr}`);
+    const resolved = run(process.execPath, ['-e', 'console.log(import.meta.resolve("effectgraph/node"))', '--input-type=module'], project);
+    assert.match(resolved.stdout, /node_modules\/effectgraph\/dist\/node\.js/, 'the example used the installed package');
+    expectMatchesGolden(readPng(join(project, 'out.png')), 'readme-example', { threshold: 0.1, maxMismatchFraction: 0.001, maxRmse: 1.5 });
+  });
+
+  test('bundler: esbuild bundles a browser entry importing effectgraph from the installed package, with no Node built-in', async (t) => {
+    if (!ready(t)) return;
+    writeFileSync(join(project, 'browser.js'), `
+import { AmbientLight, DirectionalLight, PerspectiveCamera, Renderer, Scene, Shape, box, createBrowserDevice } from 'effectgraph';
+const device = createBrowserDevice(document.querySelector('canvas'));
+new Renderer(device).render(new Scene([new AmbientLight({ intensity: 0.1 }), new DirectionalLight({ direction: [-1, -2, -1] }), new Shape(box())]),
+  new PerspectiveCamera({ position: [2, 2, 5], target: [0, 0, 0] }));
+`);
+    const result = await build({
+      entryPoints: [join(project, 'browser.js')], absWorkingDir: project, bundle: true, minify: true, format: 'esm', platform: 'browser',
+      write: false, metafile: true, logLevel: 'silent',
+    });
+    const inputs = Object.keys(result.metafile.inputs);
+    const bytes = result.outputFiles[0]!.contents.length;
+    console.log(`browser bundle from the installed package: ${bytes} bytes, ${inputs.length} inputs, ${result.warnings.length} warnings`);
+    assert.deepEqual(result.errors, []);
+    assert.ok(inputs.some((f) => f.startsWith('node_modules/effectgraph/dist/')), 'the bundle is made from the installed package');
+    const builtins = new Set([...builtinModules, ...builtinModules.map((m) => `node:${m}`)]);
+    const nodeOnly = inputs.filter((f) => builtins.has(f) || /node_modules\/(gl|pngjs)\//.test(f));
+    assert.deepEqual(nodeOnly, [], 'no Node built-in, headless-gl or PNG encoder in a browser bundle');
+    const imports = Object.values(result.metafile.outputs)[0]!.imports.map((i) => i.path);
+    assert.deepEqual(imports, [], 'the bundle imports nothing at run time');
+  });
+
+  test('types: tsc checks code using the public API against the package\'s .d.ts, and rejects wrong use', (t) => {
+    if (!ready(t)) return;
+    const compilerOptions = { target: 'ES2022', module: 'NodeNext', moduleResolution: 'NodeNext', strict: true, noEmit: true, skipLibCheck: false, lib: ['ES2022', 'DOM'] };
+    writeFileSync(join(project, 'browser.ts'), `
+import { CoreRenderer, DirectionalLight, MissingEffectModuleError, PerspectiveCamera, Renderer, Scene, Shape, box, createBrowserDevice, csgEffects, shadowEffects, type RenderStats } from 'effectgraph';
+const device = createBrowserDevice(document.createElement('canvas'));
+const core = new CoreRenderer(device, { effects: [shadowEffects, csgEffects] });
+core.render(new Scene([new DirectionalLight({ direction: [0, -1, 0] }), new Shape(box())]), new PerspectiveCamera({ position: [0, 0, 5], target: [0, 0, 0] }));
+const stats: RenderStats = core.stats;
+export const passes: number = stats.passes;
+export const full = new Renderer(device, { mergeShadowLookups: false });
+export const refused = (e: unknown): boolean => e instanceof MissingEffectModuleError;
+`);
+    writeFileSync(join(project, 'headless.ts'), `
+import { writeFileSync } from 'node:fs';
+import { Renderer, Scene, PerspectiveCamera, createHeadlessDevice, encodePng } from 'effectgraph/node';
+const device = createHeadlessDevice(8, 8);
+new Renderer(device).render(new Scene([]), new PerspectiveCamera({ position: [0, 0, 5], target: [0, 0, 0] }));
+writeFileSync('tiny.png', encodePng(device.readPixels(), 8, 8));
+`);
+    writeFileSync(join(project, 'wrong.ts'), `
+import { Renderer, createBrowserDevice } from 'effectgraph';
+export const r = new Renderer(createBrowserDevice(document.createElement('canvas')), { depthConvention: 'sideways' });
+`);
+    const check = (name: string, files: string[], types: string[]) => {
+      writeFileSync(join(project, `tsconfig.${name}.json`), JSON.stringify({ compilerOptions: { ...compilerOptions, types }, files }));
+      return run(process.execPath, [tsc, '-p', `tsconfig.${name}.json`], project, 120_000);
+    };
+    // The browser entry's types need nothing of Node's.
+    const browser = check('browser', ['browser.ts'], []);
+    assert.equal(browser.status, 0, `tsc on browser.ts:\n${browser.stdout}${browser.stderr}`);
+    const headless = check('headless', ['headless.ts'], ['node']);
+    assert.equal(headless.status, 0, `tsc on headless.ts:\n${headless.stdout}${headless.stderr}`);
+    const wrong = check('wrong', ['wrong.ts'], []);
+    console.log(`tsc on code using the wrong depth convention: ${wrong.stdout.trim().split('\n')[0]}`);
+    assert.notEqual(wrong.status, 0, 'a wrong option is a type error: the types are real, not any');
+    assert.match(wrong.stdout, /wrong\.ts.*error TS2322.*"sideways"/);
+  });
+});
