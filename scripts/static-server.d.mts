@@ -6,6 +6,8 @@ export interface StartServerOptions {
   port?: number;
   /** Folder to serve. */
   root: string;
+  /** Other folders served under URL prefixes ending in `/`, e.g. `{ '/api/': 'docs/api' }`. */
+  mounts?: Record<string, string>;
   /** Receives one line per request when given. */
   log?: (line: string) => void;
 }

@@ -35,12 +35,13 @@ export function mimeType(path) {
 /**
  * Starts serving `root` on 127.0.0.1. `port: 0` picks a free port (for tests).
  * A directory request serves its index.html; a directory without a trailing slash is
- * redirected so that the page's relative URLs resolve inside it.
- * @param {{ port?: number, root: string, log?: (line: string) => void }} options
+ * redirected so that the page's relative URLs resolve inside it. `mounts` serves other
+ * folders under URL prefixes, e.g. `{ '/api/': 'docs/api' }`.
+ * @param {{ port?: number, root: string, mounts?: Record<string, string>, log?: (line: string) => void }} options
  * @returns {Promise<{ url: string, port: number, close(): Promise<void> }>}
  */
-export function startServer({ port = 8080, root, log }) {
-  const rootDir = resolve(root);
+export function startServer({ port = 8080, root, mounts = {}, log }) {
+  const mounted = Object.entries(mounts).map(([prefix, dir]) => [prefix, resolve(dir)]);
   const server = createServer(async (req, res) => {
     const send = (status, body, headers = {}) => {
       res.writeHead(status, { 'content-type': 'text/plain; charset=utf-8', ...headers });
@@ -54,8 +55,10 @@ export function startServer({ port = 8080, root, log }) {
     } catch {
       return send(400, 'bad request\n');
     }
+    if (mounted.some(([p]) => `${pathname}/` === p)) return send(301, '', { location: `${pathname}/` });
+    const [prefix, rootDir] = mounted.find(([p]) => pathname.startsWith(p)) ?? ['/', resolve(root)];
     // normalize() collapses "..", and the prefix check refuses whatever still escapes root.
-    let file = join(rootDir, normalize(pathname));
+    let file = join(rootDir, normalize(pathname.slice(prefix.length - 1)));
     if (file !== rootDir && !file.startsWith(rootDir + sep)) return send(403, 'forbidden\n');
     try {
       let info = await stat(file);

@@ -39,7 +39,7 @@ export { TechniqueProcessor, type FrameReport, type PassReport, type ProcessorTa
 export * as passResources from './techniques/pass-declaration.js';
 export type { ColorMode, PassDeclaration, PassResource, PassType } from './techniques/pass-declaration.js';
 export {
-  MissingResourceError, PassCycleError, PassPlanningError, StencilBudgetError, planPasses,
+  MissingResourceError, PassCycleError, PassPlanningError, StencilBudgetError, planPasses, type PassOwner,
   type PassPlan, type PassRequest, type StencilAllocation,
 } from './techniques/pass-planner.js';
 export {
@@ -70,3 +70,13 @@ export {
   ContextLostError, DisposedResourceError, FramebufferIncompleteError, GLError, ShaderCompileError, WebGL2UnavailableError,
 } from './gl/errors.js';
 export { chunkOfLine, composeProgram, type ChunkLines, type ComposedProgram, type ShaderChunk, type StageSource } from './shaders/composer.js';
+export type { ChangeListener } from './scene/change-tracking.js';
+export type { MirrorInstance } from './techniques/stencil-mirror-technique.js';
+export type { EnvironmentReflector, ReflectionLookup } from './techniques/environment-mirror-technique.js';
+export type { ViewLight, ViewLightBase } from './techniques/light-uniforms.js';
+export type { OmissionNote } from './techniques/explain.js';
+export type { ShadowMapLookup } from './techniques/shadow-lookup.js';
+export type { ShadowChunks } from './shaders/standard-program.js';
+export type { MirrorView } from './techniques/frame-services.js';
+export type { TargetPool } from './techniques/multi-scene-renderer.js';
+export type { LightInstance, ShapeInstance } from './techniques/inspection.js';

@@ -3,9 +3,11 @@ import { WebGL2UnavailableError } from './errors.js';
 
 /** Options for a canvas context. */
 export interface BrowserDeviceOptions {
+  /** A multisampled canvas; default false. The renderer draws into such a canvas directly (its 24-bit depth, blending in sRGB values). */
   antialias?: boolean;
   /** Keep the drawing buffer after compositing, needed to read pixels back later. */
   preserveDrawingBuffer?: boolean;
+  /** A canvas with alpha, composited over the page; default true. */
   alpha?: boolean;
 }
 

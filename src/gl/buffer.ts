@@ -3,7 +3,9 @@ import { GpuResource, type ResourceOwner } from './resources.js';
 
 /** A vertex or index buffer. */
 export class GpuBuffer extends GpuResource {
+  /** The GL buffer. */
   readonly handle: WebGLBuffer;
+  /** `ARRAY_BUFFER` or `ELEMENT_ARRAY_BUFFER`. */
   readonly target: GLenum;
 
   constructor(owner: ResourceOwner, target: 'vertex' | 'index', data: ArrayBufferView, label: string = target) {

@@ -21,10 +21,15 @@ export interface Capabilities {
    * True on headless-gl; false in browsers, where results arrive 1–2 frames later.
    */
   readonly synchronousOcclusionQueries: boolean;
+  /** `MAX_TEXTURE_SIZE`: the largest texture or target side. */
   readonly maxTextureSize: number;
+  /** `MAX_DRAW_BUFFERS`: colour attachments one pass can write. */
   readonly maxDrawBuffers: number;
+  /** `MAX_SAMPLES` of multisampled renderbuffers. */
   readonly maxSamples: number;
+  /** Stencil bits of the default framebuffer (the canvas). */
   readonly stencilBits: number;
+  /** Depth bits of the default framebuffer (the canvas). */
   readonly depthBits: number;
   /** The unmasked renderer string where the browser exposes it, else `RENDERER`. */
   readonly renderer: string;

@@ -45,7 +45,11 @@ export class GLDevice implements ResourceOwner {
   readonly state: StateCache;
   private caps: Capabilities;
 
-  constructor(gl: WebGL2RenderingContext, readonly host: ContextHost) {
+  constructor(
+    gl: WebGL2RenderingContext,
+    /** Makes and loses the context: the canvas, or headless-gl. */
+    readonly host: ContextHost,
+  ) {
     assertWebGL2(gl);
     this.context = gl;
     this.caps = detectCapabilities(gl);

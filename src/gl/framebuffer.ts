@@ -20,7 +20,14 @@ export interface RenderTargetOptions {
   /** One texture per colour attachment (MRT); an empty list makes a depth-only target. */
   color?: TextureFormat[];
   /** Depth (and stencil) attachment: a sampleable texture or a renderbuffer. */
-  depth?: { format: DepthFormat; sampled?: boolean; compare?: boolean } | null;
+  depth?: {
+    /** The attachment's format. */
+    format: DepthFormat;
+    /** A texture that later passes can sample, instead of a renderbuffer. */
+    sampled?: boolean;
+    /** Sampled with hardware depth comparison (shadow lookups). */
+    compare?: boolean;
+  } | null;
   /** Names the target in errors and resource listings. */
   label?: string;
 }
@@ -29,10 +36,15 @@ const floatFormats: readonly TextureFormat[] = ['rgba16f', 'rgba32f', 'r32f'];
 
 /** An offscreen framebuffer with its attachments; disposing it disposes them. */
 export class RenderTarget extends GpuResource {
+  /** The GL framebuffer. */
   readonly handle: WebGLFramebuffer;
+  /** Width in pixels. */
   readonly width: number;
+  /** Height in pixels. */
   readonly height: number;
+  /** The colour attachments, in attachment order. */
   readonly colorTextures: readonly GpuTexture[];
+  /** The depth attachment when it is a sampled texture, else null. */
   readonly depthTexture: GpuTexture | null = null;
   /** The depth attachment's format, or null without one. */
   readonly depthFormat: DepthFormat | null;

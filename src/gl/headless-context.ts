@@ -21,6 +21,7 @@ function loadHeadlessGL(): CreateGL {
 
 /** Options for a headless context. */
 export interface HeadlessDeviceOptions {
+  /** A multisampled default framebuffer; default false. */
   antialias?: boolean;
 }
 

@@ -2,7 +2,16 @@ import { GLError, ShaderCompileError } from './errors.js';
 import { GpuResource, type ResourceOwner } from './resources.js';
 
 /** Vertex attribute locations shared by every program, so one VAO serves all passes. */
-export const AttributeLocation = { position: 0, normal: 1, uv: 2, tangent: 3 } as const;
+export const AttributeLocation = {
+  /** `aPosition`, the one stream depth passes send. */
+  position: 0,
+  /** `aNormal`. */
+  normal: 1,
+  /** `aUv`. */
+  uv: 2,
+  /** `aTangent` (bump mapping). */
+  tangent: 3,
+} as const;
 
 /** A uniform value: a number, a boolean, or a flat array of numbers (vectors, matrices, arrays). */
 export type UniformValue = number | boolean | ArrayLike<number>;
@@ -17,11 +26,19 @@ interface UniformInfo {
 
 /** A linked GLSL ES 3.00 program with its active uniforms looked up once. */
 export class GpuProgram extends GpuResource {
+  /** The linked GL program. */
   readonly handle: WebGLProgram;
   private readonly uniforms = new Map<string, UniformInfo>();
   private readonly textureUnits = new Map<string, number>();
 
-  constructor(owner: ResourceOwner, readonly vertexSource: string, readonly fragmentSource: string, label = 'program') {
+  constructor(
+    owner: ResourceOwner,
+    /** The vertex shader's GLSL. */
+    readonly vertexSource: string,
+    /** The fragment shader's GLSL. */
+    readonly fragmentSource: string,
+    label = 'program',
+  ) {
     super(owner, 'program', label);
     const { gl } = owner;
     const shaders: WebGLShader[] = [];

@@ -32,10 +32,15 @@ export type StencilOps = readonly [StencilOp, StencilOp, StencilOp];
 
 /** The complete state the cache tracks. Every field has a defined value. */
 export interface RenderState {
+  /** The depth test and depth writes. */
   readonly depth: {
+    /** Whether fragments are tested against the depth buffer. */
     readonly test: boolean;
+    /** The test's comparison (the convention's: `less`, or `greater` under reversed-Z). */
     readonly func: CompareFunc;
+    /** Whether passing fragments write their depth. */
     readonly write: boolean;
+    /** `gl.depthRange` as `[near, far]` in window depth. */
     readonly range: readonly [number, number];
     /**
      * Clip-space depth range (`EXT_clip_control`): `zero-to-one` is what reversed-Z
@@ -44,30 +49,62 @@ export interface RenderState {
      */
     readonly clip?: ClipDepth;
   };
+  /** The stencil test and its operations, per face. */
   readonly stencil: {
+    /** Whether the stencil test is on. */
     readonly test: boolean;
+    /** The front faces' function. */
     readonly funcFront: StencilFunc;
+    /** The back faces' function. */
     readonly funcBack: StencilFunc;
+    /** The front faces' operations. */
     readonly opFront: StencilOps;
+    /** The back faces' operations. */
     readonly opBack: StencilOps;
+    /** The bits front faces may write. */
     readonly writeMaskFront: number;
+    /** The bits back faces may write. */
     readonly writeMaskBack: number;
   };
+  /** Which of red, green, blue, alpha are written. */
   readonly colorMask: readonly [boolean, boolean, boolean, boolean];
+  /** Blending of fragments with the target's colour. */
   readonly blend: {
+    /** Whether blending is on. */
     readonly enabled: boolean;
+    /** `[rgb, alpha]` equations. */
     readonly equation: readonly [BlendEquation, BlendEquation];
     /** `[srcRGB, dstRGB, srcAlpha, dstAlpha]`. */
     readonly func: readonly [BlendFactor, BlendFactor, BlendFactor, BlendFactor];
+    /** The constant colour of the `constant-*` factors. */
     readonly color: readonly [number, number, number, number];
   };
+  /** Face culling. */
   readonly cull: {
+    /** Whether culling is on. */
     readonly enabled: boolean;
+    /** Which faces are culled. */
     readonly face: 'back' | 'front' | 'front-and-back';
+    /** The winding of front faces. */
     readonly frontFace: 'ccw' | 'cw';
   };
-  readonly polygonOffset: { readonly enabled: boolean; readonly factor: number; readonly units: number };
-  readonly scissor: { readonly enabled: boolean; readonly box: readonly [number, number, number, number] };
+  /** Depth offset of polygons (`gl.polygonOffset`); no effect where the shader writes depth. */
+  readonly polygonOffset: {
+    /** Whether the offset is applied. */
+    readonly enabled: boolean;
+    /** Scales the polygon's depth slope. */
+    readonly factor: number;
+    /** Multiples of the smallest resolvable depth difference. */
+    readonly units: number;
+  };
+  /** The scissor test. */
+  readonly scissor: {
+    /** Whether the scissor test is on. */
+    readonly enabled: boolean;
+    /** `[x, y, width, height]` in pixels. */
+    readonly box: readonly [number, number, number, number];
+  };
+  /** `[x, y, width, height]` in pixels. */
   readonly viewport: readonly [number, number, number, number];
 }
 
@@ -76,17 +113,28 @@ export interface RenderState {
  * stencil shorthands `func`, `op` and `writeMask` set both faces.
  */
 export interface RenderStateChange {
+  /** Changes to the depth test. */
   depth?: Partial<RenderState['depth']>;
+  /** Changes to the stencil test, per face or for both. */
   stencil?: Partial<RenderState['stencil']> & {
+    /** Both faces' function. */
     func?: StencilFunc;
+    /** Both faces' operations. */
     op?: StencilOps;
+    /** Both faces' write mask. */
     writeMask?: number;
   };
+  /** The new colour mask. */
   colorMask?: RenderState['colorMask'];
+  /** Changes to blending. */
   blend?: Partial<RenderState['blend']>;
+  /** Changes to face culling. */
   cull?: Partial<RenderState['cull']>;
+  /** Changes to the polygon offset. */
   polygonOffset?: Partial<RenderState['polygonOffset']>;
+  /** Changes to the scissor test. */
   scissor?: Partial<RenderState['scissor']>;
+  /** The new viewport. */
   viewport?: RenderState['viewport'];
 }
 

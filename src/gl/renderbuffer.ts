@@ -6,6 +6,7 @@ export type RenderbufferFormat = 'depth24' | 'depth24-stencil8' | 'depth32f' | '
 
 /** A renderbuffer: attachment storage that is drawn into but never sampled. */
 export class GpuRenderbuffer extends GpuResource {
+  /** The GL renderbuffer. */
   readonly handle: WebGLRenderbuffer;
 
   constructor(owner: ResourceOwner, format: RenderbufferFormat, width: number, height: number, label = 'renderbuffer') {

@@ -5,7 +5,9 @@ export type ResourceKind = 'buffer' | 'texture' | 'framebuffer' | 'renderbuffer'
 
 /** What a resource needs from its device: the live context and the registry. */
 export interface ResourceOwner {
+  /** The context the resource lives in. */
   readonly gl: WebGL2RenderingContext;
+  /** The registry that counts live resources. */
   readonly resources: ResourceRegistry;
   /** Incremented by every context restore; resources of an older epoch are dead. */
   readonly epoch: number;
@@ -61,7 +63,14 @@ export abstract class GpuResource {
   /** The context epoch this object belongs to. */
   readonly epoch: number;
 
-  constructor(protected readonly owner: ResourceOwner, readonly kind: ResourceKind, readonly label: string) {
+  constructor(
+    /** The device (or anything with its context and registry) that owns the resource. */
+    protected readonly owner: ResourceOwner,
+    /** What kind of GPU object this is. */
+    readonly kind: ResourceKind,
+    /** Names the object in errors and resource listings. */
+    readonly label: string,
+  ) {
     this.epoch = owner.epoch;
     owner.resources.register(this);
   }
@@ -99,5 +108,6 @@ export abstract class GpuResource {
     }
   }
 
+  /** Deletes the GL object; called once by `dispose()` while the context lives. */
   protected abstract release(gl: WebGL2RenderingContext): void;
 }

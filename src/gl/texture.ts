@@ -51,9 +51,13 @@ export function isDepthFormat(f: TextureFormat): boolean {
 
 /** A 2D texture. */
 export class GpuTexture extends GpuResource {
+  /** The GL texture. */
   readonly handle: WebGLTexture;
+  /** Width in texels. */
   readonly width: number;
+  /** Height in texels. */
   readonly height: number;
+  /** The texel format. */
   readonly format: TextureFormat;
 
   constructor(owner: ResourceOwner, options: TextureOptions) {

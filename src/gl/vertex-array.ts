@@ -3,6 +3,7 @@ import { GpuResource, type ResourceOwner } from './resources.js';
 
 /** A vertex array object. */
 export class GpuVertexArray extends GpuResource {
+  /** The GL vertex array object. */
   readonly handle: WebGLVertexArrayObject;
 
   constructor(owner: ResourceOwner, label = 'vertex array') {

@@ -16,8 +16,11 @@ import { booleanValue, finiteNumber, positiveNumber, stringValue, vector3, type 
  * projection (depth then tends to `far` at infinity); orthographic ones ignore it.
  */
 export interface DepthMapping {
+  /** Clip depth at the near plane. */
   readonly near: number;
+  /** Clip depth at the far plane. */
   readonly far: number;
+  /** Drop the far plane of a perspective projection. */
   readonly infiniteFar?: boolean;
 }
 
@@ -226,10 +229,13 @@ export class PerspectiveCamera extends Camera {
 
 /** Options of an orthographic camera. */
 export interface OrthographicCameraOptions extends CameraOptions {
-  /** View volume in view space; defaults −1, 1, −1, 1. */
+  /** Left side of the view volume in view space; default −1. */
   left?: number;
+  /** Right side; default 1. */
   right?: number;
+  /** Bottom side; default −1. */
   bottom?: number;
+  /** Top side; default 1. */
   top?: number;
   /**
    * Widen or narrow left/right about their centre so that the volume has the

@@ -21,6 +21,7 @@ export const dependents = Symbol('dependents');
 
 /** Something that contains parts and must learn when one of them changes. */
 export interface ChangeListener {
+  /** Called by a part when it changed, with the stamp of the change. */
   [partChanged](stamp: number): void;
 }
 

@@ -11,7 +11,9 @@ import { CSGOperation, type CSGOperand, type CSGPrimitive } from './csg.js';
 
 /** One primitive of a partial product, and whether it is complemented (subtracted). */
 export interface CSGLiteral {
+  /** The CSG leaf. */
   readonly primitive: CSGPrimitive;
+  /** Whether the product subtracts it. */
   readonly complemented: boolean;
 }
 

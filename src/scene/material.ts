@@ -25,11 +25,17 @@ export interface MaterialOptions extends NodeOptions {
 
 /** The default material parameters. */
 export const MATERIAL_DEFAULTS = Object.freeze({
+  /** Light grey (sRGB). */
   diffuse: Object.freeze([0.8, 0.8, 0.8] as const),
+  /** A faint highlight (sRGB). */
   specular: Object.freeze([0.25, 0.25, 0.25] as const),
+  /** The Blinn-Phong exponent. */
   shininess: 32,
+  /** No light of its own. */
   emissive: Object.freeze([0, 0, 0] as const),
+  /** Opaque. */
   alpha: 1,
+  /** Front faces only. */
   doubleSided: false,
 });
 

@@ -26,7 +26,9 @@ export interface MeshData {
 
 /** An axis-aligned box. */
 export interface Bounds {
+  /** The smallest x, y and z. */
   readonly min: ReadonlyVec3;
+  /** The largest x, y and z. */
   readonly max: ReadonlyVec3;
 }
 
@@ -48,7 +50,9 @@ export interface MeshTopology {
 
 /** How a generator made a mesh, so the scene file can write `{"type": "box", …}` back. */
 export interface GeneratorRecipe {
+  /** The generator's name, e.g. `box`. */
   readonly type: string;
+  /** The options it was called with. */
   readonly options: Readonly<Record<string, number | boolean>>;
 }
 

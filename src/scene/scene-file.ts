@@ -45,6 +45,7 @@ export type JsonObject = { [key: string]: JsonValue };
 
 /** What `loadScene` returns. */
 export interface LoadedScene {
+  /** The scene the file describes. */
   readonly scene: Scene;
   /** The file's camera, if it has one. */
   readonly camera?: Camera;

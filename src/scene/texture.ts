@@ -9,7 +9,9 @@ import { booleanValue, integerInRange, invalid, knownOptions, oneOf } from './va
 
 /** Raw RGBA8 pixels, row by row from the first row of the image (uv v = 0). */
 export interface TexturePixels {
+  /** Width in pixels. */
   readonly width: number;
+  /** Height in pixels. */
   readonly height: number;
   /** `width × height × 4` bytes. */
   readonly data: Uint8Array | Uint8ClampedArray;

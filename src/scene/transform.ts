@@ -8,6 +8,7 @@ import { direction3, finiteNumber, finiteNumbers, invalid, vector3, type Vector3
 
 /** The parts of `Transform.compose`, applied as translation × rotation × scale. */
 export interface TransformParts {
+  /** A translation `[x, y, z]`. */
   translation?: Vector3;
   /** A unit quaternion `[x, y, z, w]`; normalised if it is not. */
   rotation?: ReadonlyQuat;

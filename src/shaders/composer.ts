@@ -7,29 +7,41 @@
 
 /** A piece of GLSL with a name for error messages. */
 export interface ShaderChunk {
+  /** Names the chunk in compile errors. */
   readonly name: string;
+  /** Its GLSL. */
   readonly source: string;
 }
 
 /** One stage's ingredients: `#define`s, then chunks in order. */
 export interface StageSource {
+  /** `#define`s put before the chunks; `false` leaves one out, `true` defines it empty. */
   defines?: Record<string, string | number | boolean>;
+  /** The chunks in order; a plain string is an unnamed chunk. */
   chunks: readonly (ShaderChunk | string)[];
 }
 
 /** Where a chunk's lines are in a composed stage (1-based, as drivers count). */
 export interface ChunkLines {
+  /** The chunk's name. */
   readonly name: string;
+  /** Its first line in the stage's source (1-based). */
   readonly firstLine: number;
+  /** Its number of lines. */
   readonly lineCount: number;
 }
 
 /** A composed program: both stages, the key it is cached under, and the chunk layout. */
 export interface ComposedProgram {
+  /** The cache key it was composed for. */
   readonly key: string;
+  /** The vertex stage's complete source. */
   readonly vertex: string;
+  /** The fragment stage's complete source. */
   readonly fragment: string;
+  /** Where each chunk sits in the vertex source. */
   readonly vertexChunks: readonly ChunkLines[];
+  /** Where each chunk sits in the fragment source. */
   readonly fragmentChunks: readonly ChunkLines[];
 }
 

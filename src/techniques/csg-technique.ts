@@ -26,9 +26,13 @@ import { Technique, type ActivePass, type TechniqueFrame } from './technique.js'
 
 /** What the CSG pass did, for `explain()`. */
 export interface CSGFrameSummary {
+  /** CSG solids in the frame. */
   readonly solids: number;
+  /** Partial products they normalised into (§7.1). */
   readonly products: number;
+  /** Products dropped because their bounding boxes cannot meet. */
   readonly pruned: number;
+  /** How often `renderCSG` ran each algorithm. */
   readonly algorithms: ReadonlyMap<CSGReport['algorithm'], number>;
 }
 

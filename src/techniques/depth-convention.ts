@@ -34,6 +34,7 @@ export type FragmentDepth = 'none' | 'linear-in-w' | 'logarithmic';
 
 /** One depth convention: everything a pass needs to draw into, test against and clear depth. */
 export interface DepthConvention {
+  /** Which convention this is. */
   readonly name: DepthConventionName;
   /** Where the projection puts near and far in NDC depth. */
   readonly mapping: DepthMapping;

@@ -22,12 +22,15 @@ const defaultMaterial = new Material({ name: 'default' });
 
 /** One shape instance, ready to draw. */
 export interface DrawItem {
+  /** The shape drawn. */
   readonly shape: Shape;
   /** Object → world, float64. */
   readonly worldMatrix: mat4;
   /** Object → view, float64: the camera translation is subtracted before anything is rounded. */
   readonly modelView: mat4;
+  /** The material in effect (a default one where none is). */
   readonly material: Material;
+  /** The texture in effect, or null. */
   readonly texture: Texture | null;
   /** The lights in effect for the shape, in view space. */
   readonly lights: readonly ViewLight[];

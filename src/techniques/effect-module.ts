@@ -29,7 +29,13 @@ export type EffectModuleName = 'shadowEffects' | 'csgEffects';
 
 /** A scene declares an effect whose module the renderer was made without. */
 export class MissingEffectModuleError extends PassPlanningError {
-  constructor(readonly declaration: string, readonly module: EffectModuleName, what: string) {
+  constructor(
+    /** The attribute or node that declares the effect, and its shape. */
+    readonly declaration: string,
+    /** The module to add. */
+    readonly module: EffectModuleName,
+    what: string,
+  ) {
     super(`${declaration} declares ${what}, but this renderer was made without ${module}: `
       + `create it with new CoreRenderer(device, { effects: [${module}] }) or use Renderer, which has every effect`);
   }
@@ -37,6 +43,7 @@ export class MissingEffectModuleError extends PassPlanningError {
 
 /** A set of effects a renderer can be given: one object, shared by every renderer that uses it. */
 export interface EffectModule {
+  /** Names the module in messages and `explain()`. */
   readonly name: EffectModuleName;
   /** Adds the module's caches to a renderer's resources, once, when the renderer is made. */
   install(resources: RenderResources): void;
@@ -80,6 +87,7 @@ export interface EvaluationContext {
   readonly camera: Camera;
   /** Stencil bits of the bound target. */
   readonly stencilBits: number;
+  /** What the core found in the scene. */
   readonly core: CoreDeclarations;
 }
 

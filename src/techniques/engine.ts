@@ -20,7 +20,9 @@ import { Transform, matrix64 } from '../scene/transform.js';
 
 /** An attribute in effect, with the transform that was current where the traversal met it. */
 export interface ActiveAttribute {
+  /** The attribute. */
   readonly attribute: Attribute;
+  /** Object → world where the traversal met it, float64. */
   readonly worldMatrix: ReadonlyMat4;
 }
 

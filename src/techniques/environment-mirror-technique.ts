@@ -25,8 +25,11 @@ import { Technique, type ActivePass, type TechniqueFrame } from './technique.js'
 
 /** One reflector instance under an EnvironmentMirror. */
 export interface EnvironmentReflector {
+  /** The EnvironmentMirror in effect. */
   readonly attribute: EnvironmentMirror;
+  /** The shape that reflects. */
   readonly shape: Shape;
+  /** Its object → world, float64. */
   readonly worldMatrix: ReadonlyMat4;
 }
 
@@ -34,7 +37,9 @@ export interface EnvironmentReflector {
 export interface ReflectionLookup {
   /** `cube`: along the reflected ray (environment mirrors); `screen`: at the fragment's screen position (texture mirrors). */
   readonly kind: 'cube' | 'screen';
+  /** The reflection image. */
   readonly texture: WebGLTexture;
+  /** Share of the reflection in the mirror's colour. */
   readonly brightness: number;
 }
 

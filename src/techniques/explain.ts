@@ -8,7 +8,9 @@ import type { FrameReport } from './technique-processor.js';
 
 /** A line about something the frame did not do, and why. */
 export interface OmissionNote {
+  /** What was left out (a technique, a shadow, a mirror). */
   readonly what: string;
+  /** Why. */
   readonly why: string;
 }
 

@@ -18,22 +18,27 @@ import type { ActivePass } from './technique.js';
 export interface MirrorView {
   /** Names the mirror in pass names, e.g. `Shape "wall"#1`. */
   readonly name: string;
+  /** The reflected camera's view. */
   readonly view: PassView;
   /** The mirror whose `Mirrored` shapes the view shows. */
   readonly mirror: Mirror;
   /** The stencil the mirror's region is marked in, and its value there. */
   readonly region: PassResource;
+  /** The stencil name of `region`. */
   readonly regionName: string;
+  /** The mirror's stencil value. */
   readonly id: number;
   /** Share of the reflection in the mirror's colour. */
   readonly brightness: number;
   /** The mirror's own shape instance, never shown in its view. */
   readonly shape: Shape;
+  /** The mirror instance's object → world. */
   readonly worldMatrix: ReadonlyMat4;
 }
 
 /** The frame's shared services: caches, shading, the camera's view. */
 export interface FrameServices {
+  /** The renderer's caches and counters. */
   readonly resources: RenderResources;
   /** Draws an item in a pass with the local technique responsible for it (§6.4), in the pass's view. */
   shade(item: DrawItem, pass: ActivePass, options: ShadingOptions): void;
@@ -56,7 +61,12 @@ export interface FrameServices {
    * Reflections rendered into textures this frame (environment cubes, texture mirrors),
    * by mirror shape and instance (world matrix).
    */
-  readonly reflections: Map<Shape, { readonly worldMatrix: ReadonlyMat4; readonly lookup: ReflectionLookup }[]>;
+  readonly reflections: Map<Shape, {
+    /** The mirror instance's object → world. */
+    readonly worldMatrix: ReadonlyMat4;
+    /** Its reflection texture. */
+    readonly lookup: ReflectionLookup;
+  }[]>;
   /**
    * The stencil mirrors' reflected views of this frame, so highlighting can draw in
    * them too (§6.3.5, Abb. 28): each with its pass view, stencil region and mirror.

@@ -18,7 +18,9 @@ import { MeshBufferCache } from './mesh-buffers.js';
 
 /** What one id pass read back; arrays are per pixel, rows bottom to top (readPixels order). */
 export interface IdBuffer {
+  /** Width in pixels. */
   readonly width: number;
+  /** Height in pixels. */
   readonly height: number;
   /** Depth-first number of the visible shape instance, −1 for background. */
   readonly ids: Int32Array;
@@ -28,8 +30,9 @@ export interface IdBuffer {
 
 /** Options of an id pass. */
 export interface IdPassOptions {
-  /** Size of the id image; default the device's drawing buffer. */
+  /** Width of the id image; default the device's drawing buffer's. */
   width?: number;
+  /** Height of the id image; default the device's drawing buffer's. */
   height?: number;
 }
 

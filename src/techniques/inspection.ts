@@ -14,7 +14,9 @@ import { Engine, type TraversalVisitor } from './engine.js';
 
 /** One place where a shape is reached. */
 export interface ShapeInstance {
+  /** The shape. */
   readonly shape: Shape;
+  /** Its object → world, float64. */
   readonly worldMatrix: ReadonlyMat4;
   /** World-space axis-aligned bounds of this instance. */
   readonly bounds: Bounds;
@@ -24,6 +26,7 @@ export interface ShapeInstance {
 
 /** One place where a light is reached. */
 export interface LightInstance {
+  /** The light. */
   readonly light: Light;
   /** The transform where the light stands: its scope. */
   readonly worldMatrix: ReadonlyMat4;

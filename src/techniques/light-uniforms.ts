@@ -8,10 +8,48 @@ import { float32Vector } from './float32-range.js';
  * space keeps light positions small however far from the origin the scene is.
  */
 export type ViewLight =
-  | { kind: 'ambient'; light: Light; radiance: vec3 }
-  | { kind: 'directional'; light: Light; radiance: vec3; direction: vec3 }
-  | { kind: 'point'; light: Light; radiance: vec3; position: vec3; range: number }
-  | { kind: 'spot'; light: Light; radiance: vec3; position: vec3; direction: vec3; range: number; cosOuter: number; cosInner: number };
+  | ViewLightBase & {
+    /** Light from everywhere. */
+    kind: 'ambient';
+  }
+  | ViewLightBase & {
+    /** Parallel light from one direction. */
+    kind: 'directional';
+    /** Unit direction the light travels, in view space. */
+    direction: vec3;
+  }
+  | ViewLightBase & {
+    /** Light from a point in all directions. */
+    kind: 'point';
+    /** Position in view space. */
+    position: vec3;
+    /** Distance where the light's window reaches zero; 0 for none. */
+    range: number;
+  }
+  | ViewLightBase & {
+    /** Light from a point within a cone. */
+    kind: 'spot';
+    /** Position in view space. */
+    position: vec3;
+    /** Unit direction of the cone's axis in view space. */
+    direction: vec3;
+    /** Distance where the light's window reaches zero; 0 for none. */
+    range: number;
+    /** Cosine of the cone's outer half angle (no light beyond). */
+    cosOuter: number;
+    /** Cosine of the inner half angle (full light within). */
+    cosInner: number;
+  };
+
+/** What every light in view space has. */
+export interface ViewLightBase {
+  /** Which kind of light. */
+  kind: 'ambient' | 'directional' | 'point' | 'spot';
+  /** The scene's light. */
+  light: Light;
+  /** Colour times intensity, linear light. */
+  radiance: vec3;
+}
 
 /**
  * Resolves a light to view space. `frame` is the world matrix of the light's beacon

@@ -30,7 +30,11 @@ export class OffsetCamera extends Camera {
   readonly #focus: number;
   readonly #shift: readonly [number, number];
 
-  constructor(readonly base: Camera, offset: CameraOffset) {
+  constructor(
+    /** The camera the offset applies to. */
+    readonly base: Camera,
+    offset: CameraOffset,
+  ) {
     const eye = offset.eye ?? [0, 0];
     const view = base.viewMatrix();
     // The view matrix's rows are the camera's axes in world space.

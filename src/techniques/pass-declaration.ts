@@ -25,16 +25,38 @@ export const colorModeOrder: Readonly<Record<ColorMode, number>> = { replace: 0,
 
 /** A resource a pass reads or writes. */
 export type PassResource =
-  | { readonly kind: 'color'; readonly mode: ColorMode }
-  | { readonly kind: 'depth' }
+  | {
+    /** Colour of the bound target. */
+    readonly kind: 'color';
+    /** How the pass composes with what is there (§6.3.5 order). */
+    readonly mode: ColorMode;
+  }
+  | {
+    /** The bound target's depth. */
+    readonly kind: 'depth';
+  }
   /**
    * `bits` stencil bits under a name; the planner decides which bits. A `counter`
    * counts with increment/decrement (shadow volumes), which carries across bits, so it
    * gets the lowest bits of the buffer.
    */
-  | { readonly kind: 'stencil'; readonly name: string; readonly bits: number; readonly counter?: boolean }
+  | {
+    /** Stencil bits. */
+    readonly kind: 'stencil';
+    /** The name passes share the bits by. */
+    readonly name: string;
+    /** How many bits. */
+    readonly bits: number;
+    /** Counted with increment/decrement. */
+    readonly counter?: boolean;
+  }
   /** A named texture (shadow map, mirror image, …) that one pass makes and others sample. */
-  | { readonly kind: 'texture'; readonly name: string };
+  | {
+    /** A texture. */
+    readonly kind: 'texture';
+    /** The name passes share it by. */
+    readonly name: string;
+  };
 
 /** Colour written in a composition mode. */
 export function color(mode: ColorMode = 'replace'): PassResource {

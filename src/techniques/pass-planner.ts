@@ -12,23 +12,37 @@
  */
 import { colorModeOrder, describeResource, type PassDeclaration, type PassResource } from './pass-declaration.js';
 
+/** Who requests passes (a technique), named for plans and errors. */
+export interface PassOwner {
+  /** Names the owner and the attribute it evaluates. */
+  readonly label: string;
+}
+
 /** A pass request with who made it (a technique, named after the attribute it evaluates). */
-export interface PassRequest<Owner extends { readonly label: string } = { readonly label: string }> {
+export interface PassRequest<Owner extends PassOwner = PassOwner> {
+  /** What the pass is, reads and writes. */
   readonly declaration: PassDeclaration;
+  /** The technique that requested it. */
   readonly owner: Owner;
 }
 
 /** Where a stencil name's bits are: `mask` selects them, `shift` is the lowest bit. */
 export interface StencilAllocation {
+  /** The stencil name passes declared. */
   readonly name: string;
+  /** How many bits it has. */
   readonly bits: number;
+  /** Its lowest bit. */
   readonly shift: number;
+  /** Its bits as a mask. */
   readonly mask: number;
 }
 
 /** The planner's result: passes in execution order and the stencil layout. */
-export interface PassPlan<Owner extends { readonly label: string } = { readonly label: string }> {
+export interface PassPlan<Owner extends PassOwner = PassOwner> {
+  /** The passes in execution order. */
   readonly passes: readonly PassRequest<Owner>[];
+  /** Where each stencil name's bits are. */
   readonly stencil: ReadonlyMap<string, StencilAllocation>;
   /**
    * Stencil names to clear before a pass (by pass name): bits that another name used
@@ -63,7 +77,7 @@ function passLabel(p: PassRequest): string {
 }
 
 /** Orders `requests` and allocates `stencilBits` bits among their stencil names. */
-export function planPasses<Owner extends { readonly label: string }>(
+export function planPasses<Owner extends PassOwner>(
   requests: readonly PassRequest<Owner>[],
   stencilBits: number,
 ): PassPlan<Owner> {

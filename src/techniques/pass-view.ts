@@ -18,17 +18,23 @@ export type ColorOutput =
 
 /** Everything a shader needs to know about where and how a pass draws. */
 export interface PassView {
+  /** The camera (or a reflected or offset one) the pass sees with. */
   readonly camera: Camera;
   /** World → view, float64. */
   readonly view: mat4;
   /** View → clip under the depth convention, float32. */
   readonly projection: Float32Array;
+  /** Width of the target in pixels. */
   readonly width: number;
+  /** Height of the target in pixels. */
   readonly height: number;
+  /** Whether the target receives linear light or sRGB values. */
   readonly output: ColorOutput;
+  /** The frame's depth convention. */
   readonly convention: DepthConvention;
   /** What the fragment stage writes to gl_FragDepth for this camera. */
   readonly fragmentDepth: FragmentDepth;
+  /** The `k₀, k₁` of that depth: `k₀·gl_FragCoord.w + k₁`. */
   readonly fragmentDepthCoefficients: readonly [number, number];
   /** The projection has no far plane (a frame with shadow volumes). */
   readonly infiniteFar: boolean;

@@ -18,7 +18,9 @@ import { transformBounds } from './inspection.js';
 
 /** A world-space ray; `direction` need not be unit length. */
 export interface RayPickQuery {
+  /** World-space start of the ray. */
   readonly origin: Vec3;
+  /** World-space direction (need not be unit length). */
   readonly direction: Vec3;
 }
 
@@ -28,9 +30,13 @@ export interface RayPickQuery {
  * from the near to the far plane of `camera`.
  */
 export interface ScreenPickQuery {
+  /** `[x, y]` in pixels, y down from the top edge. */
   readonly screen: readonly [number, number];
+  /** The camera the pixel is seen with. */
   readonly camera: Camera;
+  /** Width of the viewport in pixels. */
   readonly width: number;
+  /** Height of the viewport in pixels. */
   readonly height: number;
 }
 
@@ -50,6 +56,7 @@ export interface PickOptions {
 
 /** The first hit of a pick. */
 export interface PickResult {
+  /** The shape hit. */
   readonly shape: Shape;
   /** Depth-first number of the instance (the numbering of the id pass). */
   readonly instance: number;
@@ -64,7 +71,12 @@ export interface PickResult {
   /** Index of the triangle hit in the shape's mesh. */
   readonly triangle: number;
   /** The world ray used (unit direction); for screen queries, it starts on the near plane. */
-  readonly ray: { readonly origin: Vec3; readonly direction: Vec3 };
+  readonly ray: {
+    /** World-space start. */
+    readonly origin: Vec3;
+    /** World-space unit direction. */
+    readonly direction: Vec3;
+  };
 }
 
 /** Raised for a query that does not describe a ray. */

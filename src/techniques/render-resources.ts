@@ -15,7 +15,9 @@ import { TextureCache } from './texture-cache.js';
 
 /** Counters of one frame. */
 export interface FrameCounters {
+  /** Draw calls so far. */
   drawCalls: number;
+  /** Triangles they sent. */
   triangles: number;
 }
 
@@ -23,6 +25,7 @@ export interface FrameCounters {
 export interface ModuleCache {
   /** Frees the GPU copies that no frame used since `frame`. */
   evictUnusedSince(frame: number): void;
+  /** Frees every GPU object of the cache. */
   dispose(): void;
   /** Dynamic textures rendered so far, if the cache holds such (shadow maps). */
   readonly renders?: number;
@@ -30,7 +33,9 @@ export interface ModuleCache {
 
 /** The caches effect modules add, by name. */
 export interface ModuleCaches {
+  /** Shadow maps by light. */
   readonly shadowMaps: ShadowMapCache;
+  /** Shadow volumes by mesh and light position. */
   readonly shadowVolumes: ShadowVolumeCache;
 }
 
@@ -39,22 +44,34 @@ const EVICT_AFTER_FRAMES = 120;
 
 /** The caches and counters of one renderer. */
 export class RenderResources {
+  /** Compiled programs by feature key. */
   readonly programs: ProgramCache;
+  /** Vertex and index buffers of meshes. */
   readonly meshes: MeshBufferCache;
   /** Bump-mapped meshes that came without tangents, uploaded with generated ones. */
   readonly tangentMeshes: MeshBufferCache;
+  /** Smoothed outline normals for Silhouette. */
   readonly outlines: OutlineGeometryCache;
   /** Edge instance buffers for TextureEdges and Halo; empty until a shape declares one. */
   readonly edges: EdgeGeometryCache;
+  /** GPU copies of scene textures. */
   readonly textures: TextureCache;
+  /** Dynamic cube maps of environment mirrors. */
   readonly environmentMaps: EnvironmentMapCache;
+  /** Draw calls and triangles of the current frame. */
   readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
   /** Frames rendered so far; caches stamp what each frame uses. */
-  readonly clock = { frame: 0 };
+  readonly clock = {
+    /** The current frame's number. */
+    frame: 0,
+  };
   /** The effect modules' caches with the frames they keep an unused entry. */
   private readonly moduleCaches = new Map<keyof ModuleCaches, { cache: ModuleCache; keepFrames: number }>();
 
-  constructor(readonly device: GLDevice) {
+  constructor(
+    /** The device the resources live on. */
+    readonly device: GLDevice,
+  ) {
     this.programs = new ProgramCache(device);
     this.meshes = new MeshBufferCache(device, this.clock);
     this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');

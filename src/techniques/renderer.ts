@@ -238,7 +238,11 @@ export class CoreRenderer {
   };
 
   /** A renderer for `device`; it makes its GPU objects on first use and after a context restore. */
-  constructor(readonly device: GLDevice, options: CoreRendererOptions = {}) {
+  constructor(
+    /** The device the renderer draws on. */
+    readonly device: GLDevice,
+    options: CoreRendererOptions = {},
+  ) {
     this.resources = new RenderResources(device);
     this.shader = new StandardShader(this.resources);
     this.pool = new TargetPool(device);

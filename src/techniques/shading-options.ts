@@ -36,11 +36,21 @@ export interface ShadingOptions {
    * library rasterised with), both faces lit two-sided — a subtracted primitive shows
    * its back faces — and no face culling.
    */
-  readonly csg?: { readonly clipFromObject: Float32Array };
+  readonly csg?: {
+    /** Object → clip, float32, exactly as the CSG library drew the primitive. */
+    readonly clipFromObject: Float32Array;
+  };
   /**
    * Depth peeling (§3.3.2): only fragments behind this depth texture (the previous
    * layer, the frame's depth format) are drawn; `farther` is +1 when larger depth is
    * farther, −1 under reversed-Z; `epsilon` absorbs fixed-point rounding.
    */
-  readonly peel?: { readonly depth: WebGLTexture; readonly farther: 1 | -1; readonly epsilon: number };
+  readonly peel?: {
+    /** The previous layer's depth. */
+    readonly depth: WebGLTexture;
+    /** +1 when larger depth is farther, −1 under reversed-Z. */
+    readonly farther: 1 | -1;
+    /** Depth difference still counted as the same layer. */
+    readonly epsilon: number;
+  };
 }

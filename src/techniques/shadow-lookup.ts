@@ -15,7 +15,12 @@ export interface ShadowMapLookup {
   /** The depth texture, with hardware comparison enabled. */
   readonly texture: WebGLTexture;
   /** Soft shadows: the caster-distance and shadow-width textures. */
-  readonly soft?: { readonly casterDistance: WebGLTexture; readonly width: WebGLTexture };
+  readonly soft?: {
+    /** Distance from the light to the nearest caster, per texel. */
+    readonly casterDistance: WebGLTexture;
+    /** The shadow-width map (§3.4.3). */
+    readonly width: WebGLTexture;
+  };
   /** PCF taps per side of the filter grid. */
   readonly tapsPerSide: number;
   /** The GLSL that samples it (given with the lookup, so programs without shadows need none). */

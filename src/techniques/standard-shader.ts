@@ -39,7 +39,9 @@ function shadowedLightUniforms({ light }: ShadowedViewLight, j: number): Record<
 
 /** A tangent-space normal map applied by a shader built on the standard program (Bumpmap). */
 export interface SurfaceNormalMap {
+  /** The `linear` tangent-space normal map. */
   readonly texture: Texture;
+  /** Scales the bump's tilt: 0 is flat, 1 the map as it is. */
   readonly strength: number;
 }
 

@@ -24,8 +24,11 @@ import { Technique, type ActivePass, type TechniqueFrame } from './technique.js'
 
 /** One mirror shape instance of the frame. */
 export interface MirrorInstance {
+  /** The PlanarMirror in effect. */
   readonly attribute: PlanarMirror;
+  /** The Facet shape that mirrors. */
   readonly shape: Shape;
+  /** Its object → world, float64. */
   readonly worldMatrix: ReadonlyMat4;
   /** The mirror's Bumpmap, if it has one: only a texture reflection can follow bumped normals. */
   readonly bumpmap?: Bumpmap;
