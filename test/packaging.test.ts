@@ -92,6 +92,19 @@ describe('the npm package installs into a fresh project and works there', () => 
     expectMatchesGolden(readPng(join(project, 'out.png')), 'readme-example', { threshold: 0.1, maxMismatchFraction: 0.001, maxRmse: 1.5 });
   });
 
+  test('CLI: npx effectgraph renders a scene file in the fresh project', (t) => {
+    if (!ready(t)) return;
+    const scene = join(root, 'demos', 'scenes', 'basic.json');
+    const cli = run(npm, ['exec', '--offline', '--', 'effectgraph', 'render', scene, '-o', 'cli.png', '--size', '64x48'], project, 60_000);
+    assert.equal(cli.status, 0, `effectgraph render failed:\n${cli.stderr}`);
+    const image = readPng(join(project, 'cli.png'));
+    let lit = 0;
+    for (let i = 0; i < image.data.length; i += 4) if (image.data[i]! + image.data[i + 1]! + image.data[i + 2]! > 120) lit++;
+    console.log(`CLI: ${image.width}x${image.height} image, ${lit} pixels brighter than 40/255 on average`);
+    assert.deepEqual([image.width, image.height], [64, 48]);
+    assert.ok(lit > 300, 'the scene is drawn, not just the background');
+  });
+
   test('bundler: esbuild bundles a browser entry importing effectgraph from the installed package, with no Node built-in', async (t) => {
     if (!ready(t)) return;
     writeFileSync(join(project, 'browser.js'), `

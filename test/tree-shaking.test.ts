@@ -99,8 +99,15 @@ describe('CoreRenderer: the core with the modules it is given', () => {
 
   test('the README scene drawn by CoreRenderer is pixel for pixel the one Renderer draws', () => {
     const scene = readmeScene();
-    const core = draw(new CoreRenderer(device), scene);
-    const full = draw(new Renderer(device), scene);
+    const coreRenderer = new CoreRenderer(device);
+    const fullRenderer = new Renderer(device);
+    const core = draw(coreRenderer, scene);
+    const full = draw(fullRenderer, scene);
+    // explain() says what the core renderer lacks; Renderer says why it drew no shadow.
+    assert.match(coreRenderer.explain(), /left out: shadowEffects \(this renderer was made without that effect module\)/);
+    assert.match(coreRenderer.explain(), /left out: csgEffects/);
+    assert.match(fullRenderer.explain(), /left out: shadow techniques \(no ShadowCasting or Shadowed in the scene\)/);
+    assert.doesNotMatch(fullRenderer.explain(), /Effects \(this renderer/);
     const lit = core.filter((v, i) => i % 4 === 0 && v > 40).length;
     const differ = differing(core, full);
     console.log(`README scene ${size}²: ${differ} of ${size * size} pixels differ between CoreRenderer and Renderer; ${lit} pixels lit`);
