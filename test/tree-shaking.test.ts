@@ -67,6 +67,12 @@ describe('tree-shaking: a bundle of the core renderer leaves the shadow and CSG 
     assert.ok(moduleInputs.length >= 20, `the full bundle holds the modules (${moduleInputs.length} files), so the check above means something`);
     const saved = full.bytes - core.bytes;
     assert.ok(saved >= moduleBytes, `the core bundle is smaller by ${saved} bytes, at least the modules' ${moduleBytes}`);
+    // The rest of the core does not pull the modules in either: scene files (which name ShadowCasting and CSG nodes), picking, the id pass.
+    const wider = await bundle(`import { CoreRenderer, IdPass, Picker, inspect, loadScene } from ${JSON.stringify(dist)};
+export const run = (device, json) => { const { scene, camera } = loadScene(json); new CoreRenderer(device).render(scene, camera); return [IdPass, Picker, inspect]; };`);
+    const widerKept = Object.keys(wider.inputs).filter((file) => moduleFile.test(file));
+    console.log(`CoreRenderer + loadScene + Picker + IdPass + inspect: ${wider.bytes} bytes, ${widerKept.length} shadow/CSG module files`);
+    assert.deepEqual(widerKept, []);
     // Strings minification keeps: class labels for messages and GLSL identifiers.
     for (const marker of ['ShadowVolumeTechnique', 'SoftShadowMapTechnique', 'CSGTechnique', 'renderCSG', 'uShadowViewToCube', 'uLayerDepth']) {
       assert.ok(full.text.includes(marker), `the Renderer bundle contains "${marker}"`);
