@@ -77,6 +77,7 @@ export type { ViewLight, ViewLightBase } from './techniques/light-uniforms.js';
 export type { OmissionNote } from './techniques/explain.js';
 export type { ShadowMapLookup } from './techniques/shadow-lookup.js';
 export type { ShadowChunks } from './shaders/standard-program.js';
+export type { CasterSolids } from './techniques/caster-solids.js';
 export type { MirrorView } from './techniques/frame-services.js';
 export type { TargetPool } from './techniques/multi-scene-renderer.js';
 export type { LightInstance, ShapeInstance } from './techniques/inspection.js';

@@ -67,6 +67,14 @@ describe('tree-shaking: a bundle of the core renderer leaves the shadow and CSG 
     assert.ok(moduleInputs.length >= 20, `the full bundle holds the modules (${moduleInputs.length} files), so the check above means something`);
     const saved = full.bytes - core.bytes;
     assert.ok(saved >= moduleBytes, `the core bundle is smaller by ${saved} bytes, at least the modules' ${moduleBytes}`);
+    // Shadows without CSG: the CSG library comes only with csgEffects (CSG casters of shadow maps are drawn through it).
+    const shadowsOnly = await bundle(sceneEntry('CoreRenderer').replace(', CoreRenderer }', ', CoreRenderer, shadowEffects }')
+      .replace('new CoreRenderer(createBrowserDevice(document.querySelector(\'canvas\')))', 'new CoreRenderer(createBrowserDevice(document.querySelector(\'canvas\')), { effects: [shadowEffects] })'));
+    const csgKept = Object.keys(shadowsOnly.inputs).filter((file) => /^dist\/(csg\/|techniques\/csg-(technique|solids|effects)|scene\/csg-normal-form)/.test(file));
+    const shadowFiles = Object.keys(shadowsOnly.inputs).filter((file) => /^dist\/techniques\/shadow-map-technique/.test(file));
+    console.log(`CoreRenderer + shadowEffects: ${shadowsOnly.bytes} bytes, ${csgKept.length} CSG files`);
+    assert.equal(shadowFiles.length, 1, 'the shadow module is in that bundle');
+    assert.deepEqual(csgKept, [], 'no CSG library, CSG technique or normal form in a bundle with shadows only');
     // The rest of the core does not pull the modules in either: scene files (which name ShadowCasting and CSG nodes), picking, the id pass.
     const wider = await bundle(`import { CoreRenderer, IdPass, Picker, inspect, loadScene } from ${JSON.stringify(dist)};
 export const run = (device, json) => { const { scene, camera } = loadScene(json); new CoreRenderer(device).render(scene, camera); return [IdPass, Picker, inspect]; };`);

@@ -5,9 +5,12 @@
  * of frames with CSG, and the CSG note of `explain()`. Give it to a `CoreRenderer` —
  * `Renderer` has it already.
  */
+import type { mat4, ReadonlyMat4 } from 'gl-matrix';
+import { renderCSG } from '../csg/index.js';
 import type { Shape } from '../scene/shape.js';
+import type { CasterSolids } from './caster-solids.js';
 import { csgMembership, csgSolidLabel, refuseWithCSG } from './csg-membership.js';
-import { clipFromObject } from './csg-solids.js';
+import { clipFromObject, csgPrimitive, CSGSolids } from './csg-solids.js';
 import { CSGReflectionTechnique, CSGTechnique } from './csg-technique.js';
 import type { CoreDeclarations, EffectDeclarations, EffectEvaluation, EffectExplanation, EffectModule, TechniqueSlots } from './effect-module.js';
 import type { DrawItem } from './draw-item.js';
@@ -17,11 +20,14 @@ import type { FrameServices } from './frame-services.js';
 import type { Inspection } from './inspection.js';
 import { PassPlanningError } from './pass-planner.js';
 import type { PassView } from './pass-view.js';
+import type { RenderResources } from './render-resources.js';
 
 /** CSG trees (`CSGUnion`, `CSGIntersection`, `CSGSubtraction` of `CSGPrimitive`s) and `CSGPartialProduct`s, by image-based CSG. */
 export const csgEffects: EffectModule = {
   name: 'csgEffects',
-  install(): void {},
+  install(resources: RenderResources): void {
+    resources.installCasterSolids(() => new CSGCasterSolids(resources));
+  },
   inspect: () => new CSGDeclarations(),
 };
 
@@ -83,5 +89,29 @@ class CSGDeclarations implements EffectDeclarations {
       notes: [`note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`],
       omissions: [],
     };
+  }
+}
+
+/** CSG shadow casters, drawn from the light as solids (§7.4.3): their depth is the map's. */
+class CSGCasterSolids implements CasterSolids {
+  private readonly solids = new CSGSolids<null>();
+
+  constructor(private readonly resources: RenderResources) {}
+
+  get empty(): boolean {
+    return this.solids.empty;
+  }
+
+  add(shape: Shape, engine: Engine): boolean {
+    const membership = csgMembership(shape, engine);
+    if (!membership) return false;
+    this.solids.add(membership, { shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4, value: null });
+    return true;
+  }
+
+  draw(transform: (worldMatrix: ReadonlyMat4) => Float32Array): void {
+    for (const product of this.solids.take().products) {
+      renderCSG(this.resources.device, product.map((p) => csgPrimitive(p, transform(p.entries[0]!.worldMatrix), this.resources)));
+    }
   }
 }

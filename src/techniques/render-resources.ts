@@ -8,6 +8,7 @@ import { EdgeGeometryCache } from './edge-geometry.js';
 import { EnvironmentMapCache } from './environment-map-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
+import type { CasterSolids } from './caster-solids.js';
 import type { ShadowMapCache } from './shadow-map-cache.js';
 import type { ShadowVolumeCache } from './shadow-volume-cache.js';
 import { tangentStreams } from './tangent-streams.js';
@@ -67,6 +68,8 @@ export class RenderResources {
   };
   /** The effect modules' caches with the frames they keep an unused entry. */
   private readonly moduleCaches = new Map<keyof ModuleCaches, { cache: ModuleCache; keepFrames: number }>();
+  /** Makes collectors of CSG shadow casters; installed by csgEffects. */
+  private casterSolidsFactory: (() => CasterSolids) | undefined;
 
   constructor(
     /** The device the resources live on. */
@@ -91,6 +94,17 @@ export class RenderResources {
     const entry = this.moduleCaches.get(name);
     if (!entry) throw new Error(`RenderResources: no ${name} cache; the renderer was made without the effect module that adds it`);
     return entry.cache as ModuleCaches[K];
+  }
+
+  /** Installs how CSG shadow casters are collected and drawn (csgEffects does, once). */
+  installCasterSolids(make: () => CasterSolids): void {
+    this.casterSolidsFactory = make;
+  }
+
+  /** A collector of CSG shadow casters; throws when the renderer has no CSG module (then no caster is CSG). */
+  makeCasterSolids(): CasterSolids {
+    if (!this.casterSolidsFactory) throw new Error('RenderResources: CSG shadow casters need csgEffects, which this renderer was made without');
+    return this.casterSolidsFactory();
   }
 
   /** Shadow maps by light (added by shadowEffects). */

@@ -13,9 +13,6 @@
  * lookup darkens a point in the hard shadow by how deep inside it lies relative to
  * the penumbra an area light of `lightSize` would cast there.
  */
-import { renderCSG } from '../csg/index.js';
-import { csgMembership } from './csg-membership.js';
-import { csgPrimitive, CSGSolids } from './csg-solids.js';
 import { mat3, mat4, vec3 } from 'gl-matrix';
 import { cubeFaces, CubeDepthTarget } from '../gl/cube-depth-target.js';
 import type { Light } from '../scene/light.js';
@@ -23,6 +20,7 @@ import type { ShadowRole } from '../scene/shadow.js';
 import type { Shape } from '../scene/shape.js';
 import { composeShadowDepthProgram, shadowDepthProgramKey } from '../shaders/shadow-depth-program.js';
 import { shadowChunks } from '../shaders/chunks/shadowed-lights.js';
+import type { CasterSolids } from './caster-solids.js';
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
 import { fitLightFrustum, lightModelViewProjection, type LightFrustum } from './light-frustum.js';
@@ -49,8 +47,8 @@ export class ShadowMapTechnique extends Technique {
   private pushed = false;
 
   private widthPass = '';
-  /** CSG casters met in the current map pass. */
-  private readonly csg = new CSGSolids<null>();
+  /** CSG casters met in the current map pass (made by csgEffects), or null when no caster is part of a CSG solid. */
+  private readonly csg: CasterSolids | null;
 
   private readonly soft: boolean;
   private readonly merged: boolean;
@@ -67,6 +65,7 @@ export class ShadowMapTechnique extends Technique {
     this.soft = options.soft ?? false;
     this.merged = options.merged ?? false;
     this.csgCasters = shadow.casters.some((c) => c.csg);
+    this.csg = this.csgCasters ? services.resources.makeCasterSolids() : null;
   }
 
   /** The textures this technique's light pass reads, which a merged main pass must read instead. */
@@ -214,12 +213,8 @@ export class ShadowMapTechnique extends Technique {
     if (face === undefined) return false;
     const { resources } = this.services;
     const frustum = this.frustum!;
-    const membership = this.csgCasters ? csgMembership(shape, engine) : undefined;
-    if (membership) {
-      // Part of a CSG solid: drawn as the solid when the pass ends.
-      this.csg.add(membership, { shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4, value: null });
-      return true;
-    }
+    // Part of a CSG solid: drawn as the solid when the pass ends.
+    if (this.csg?.add(shape, engine)) return true;
     const soft = this.storage instanceof SoftShadowStorage;
     const program = resources.programs.get(shadowDepthProgramKey(soft), () => composeShadowDepthProgram(soft));
     program.use();
@@ -239,7 +234,7 @@ export class ShadowMapTechnique extends Technique {
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
     const face = this.mapPasses.get(pass.name);
-    if (face !== undefined && this.pushed && !this.csg.empty) this.drawCSG(face);
+    if (face !== undefined && this.pushed && this.csg && !this.csg.empty) this.drawCSG(face, this.csg);
     if (!this.pushed) return;
     this.pushed = false;
     const { device } = this.services.resources;
@@ -252,13 +247,10 @@ export class ShadowMapTechnique extends Technique {
   }
 
   /** The CSG casters of a map pass, as solids seen from the light (§7.4.3): their depth is the map's. */
-  private drawCSG(face: number): void {
-    const { resources } = this.services;
+  private drawCSG(face: number, solids: CasterSolids): void {
     const frustum = this.frustum!;
     const view = frustum.kind === 'cube' ? frustum.faceViews[face]! : frustum.view;
-    for (const product of this.csg.take().products) {
-      renderCSG(resources.device, product.map((p) => csgPrimitive(p, Float32Array.from(lightModelViewProjection(frustum, view, p.entries[0]!.worldMatrix)), resources)));
-    }
+    solids.draw((worldMatrix) => Float32Array.from(lightModelViewProjection(frustum, view, worldMatrix)));
   }
 
   private lookup(frustum: LightFrustum, tapsPerSide: number): ShadowMapLookup {
