@@ -67,6 +67,20 @@ describe('tree-shaking: a bundle of the core renderer leaves the shadow and CSG 
     assert.ok(moduleInputs.length >= 20, `the full bundle holds the modules (${moduleInputs.length} files), so the check above means something`);
     const saved = full.bytes - core.bytes;
     assert.ok(saved >= moduleBytes, `the core bundle is smaller by ${saved} bytes, at least the modules' ${moduleBytes}`);
+    // Shadows without CSG: the CSG library comes only with csgEffects (CSG casters of shadow maps are drawn through it).
+    const shadowsOnly = await bundle(sceneEntry('CoreRenderer').replace(', CoreRenderer }', ', CoreRenderer, shadowEffects }')
+      .replace('new CoreRenderer(createBrowserDevice(document.querySelector(\'canvas\')))', 'new CoreRenderer(createBrowserDevice(document.querySelector(\'canvas\')), { effects: [shadowEffects] })'));
+    const csgKept = Object.keys(shadowsOnly.inputs).filter((file) => /^dist\/(csg\/|techniques\/csg-(technique|solids|effects)|scene\/csg-normal-form)/.test(file));
+    const shadowFiles = Object.keys(shadowsOnly.inputs).filter((file) => /^dist\/techniques\/shadow-map-technique/.test(file));
+    console.log(`CoreRenderer + shadowEffects: ${shadowsOnly.bytes} bytes, ${csgKept.length} CSG files`);
+    assert.equal(shadowFiles.length, 1, 'the shadow module is in that bundle');
+    assert.deepEqual(csgKept, [], 'no CSG library, CSG technique or normal form in a bundle with shadows only');
+    // The rest of the core does not pull the modules in either: scene files (which name ShadowCasting and CSG nodes), picking, the id pass.
+    const wider = await bundle(`import { CoreRenderer, IdPass, Picker, inspect, loadScene } from ${JSON.stringify(dist)};
+export const run = (device, json) => { const { scene, camera } = loadScene(json); new CoreRenderer(device).render(scene, camera); return [IdPass, Picker, inspect]; };`);
+    const widerKept = Object.keys(wider.inputs).filter((file) => moduleFile.test(file));
+    console.log(`CoreRenderer + loadScene + Picker + IdPass + inspect: ${wider.bytes} bytes, ${widerKept.length} shadow/CSG module files`);
+    assert.deepEqual(widerKept, []);
     // Strings minification keeps: class labels for messages and GLSL identifiers.
     for (const marker of ['ShadowVolumeTechnique', 'SoftShadowMapTechnique', 'CSGTechnique', 'renderCSG', 'uShadowViewToCube', 'uLayerDepth']) {
       assert.ok(full.text.includes(marker), `the Renderer bundle contains "${marker}"`);
@@ -99,8 +113,15 @@ describe('CoreRenderer: the core with the modules it is given', () => {
 
   test('the README scene drawn by CoreRenderer is pixel for pixel the one Renderer draws', () => {
     const scene = readmeScene();
-    const core = draw(new CoreRenderer(device), scene);
-    const full = draw(new Renderer(device), scene);
+    const coreRenderer = new CoreRenderer(device);
+    const fullRenderer = new Renderer(device);
+    const core = draw(coreRenderer, scene);
+    const full = draw(fullRenderer, scene);
+    // explain() says what the core renderer lacks; Renderer says why it drew no shadow.
+    assert.match(coreRenderer.explain(), /left out: shadowEffects \(this renderer was made without that effect module\)/);
+    assert.match(coreRenderer.explain(), /left out: csgEffects/);
+    assert.match(fullRenderer.explain(), /left out: shadow techniques \(no ShadowCasting or Shadowed in the scene\)/);
+    assert.doesNotMatch(fullRenderer.explain(), /Effects \(this renderer/);
     const lit = core.filter((v, i) => i % 4 === 0 && v > 40).length;
     const differ = differing(core, full);
     console.log(`README scene ${size}²: ${differ} of ${size * size} pixels differ between CoreRenderer and Renderer; ${lit} pixels lit`);

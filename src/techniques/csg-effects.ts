@@ -5,10 +5,13 @@
  * of frames with CSG, and the CSG note of `explain()`. Give it to a `CoreRenderer` —
  * `Renderer` has it already.
  */
+import type { mat4, ReadonlyMat4 } from 'gl-matrix';
+import { renderCSG, shadeCSG } from '../csg/index.js';
 import type { Material } from '../scene/material.js';
 import type { Shape } from '../scene/shape.js';
+import type { CasterSolids } from './caster-solids.js';
 import { csgMembership, csgSolidLabel, refuseWithCSG } from './csg-membership.js';
-import { clipFromObject } from './csg-solids.js';
+import { clipFromObject, csgPrimitive, CSGSolids } from './csg-solids.js';
 import { CSGReflectionTechnique, CSGTechnique } from './csg-technique.js';
 import type { CoreDeclarations, EffectDeclarations, EffectEvaluation, EffectExplanation, EffectModule, TechniqueSlots } from './effect-module.js';
 import type { DrawItem } from './draw-item.js';
@@ -18,11 +21,14 @@ import type { FrameServices } from './frame-services.js';
 import type { Inspection } from './inspection.js';
 import { PassPlanningError } from './pass-planner.js';
 import type { PassView } from './pass-view.js';
+import type { RenderResources } from './render-resources.js';
 
 /** CSG trees (`CSGUnion`, `CSGIntersection`, `CSGSubtraction` of `CSGPrimitive`s) and `CSGPartialProduct`s, by image-based CSG. */
 export const csgEffects: EffectModule = {
   name: 'csgEffects',
-  install(): void {},
+  install(resources: RenderResources): void {
+    resources.installCasterSolids(() => new CSGCasterSolids(resources));
+  },
   inspect: () => new CSGDeclarations(),
 };
 
@@ -103,5 +109,30 @@ class CSGDeclarations implements EffectDeclarations {
       notes.push(`note: transparent CSG (§7.5): ${n} shape instance${n === 1 ? '' : 's'} in ${peeled} partial product${peeled === 1 ? '' : 's'}, peeled by depth layers: ${how}${asked}${reflected}`);
     }
     return { header: [], notes, omissions: [] };
+  }
+}
+
+/** CSG shadow casters, drawn from the light as solids (§7.4.3): their depth is the map's. */
+class CSGCasterSolids implements CasterSolids {
+  private readonly solids = new CSGSolids<null>();
+
+  constructor(private readonly resources: RenderResources) {}
+
+  get empty(): boolean {
+    return this.solids.empty;
+  }
+
+  add(shape: Shape, engine: Engine): boolean {
+    const membership = csgMembership(shape, engine);
+    if (!membership) return false;
+    this.solids.add(membership, { shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4, value: null });
+    return true;
+  }
+
+  draw(transform: (worldMatrix: ReadonlyMat4) => Float32Array, shadeEqual?: (worldMatrix: ReadonlyMat4, shapes: readonly Shape[]) => void): void {
+    for (const product of this.solids.take().products) {
+      renderCSG(this.resources.device, product.map((p) => csgPrimitive(p, transform(p.entries[0]!.worldMatrix), this.resources)));
+      if (shadeEqual) shadeCSG(this.resources.device, () => { for (const p of product) shadeEqual(p.entries[0]!.worldMatrix, p.entries.map((e) => e.shape)); });
+    }
   }
 }

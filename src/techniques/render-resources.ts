@@ -8,6 +8,7 @@ import { EdgeGeometryCache } from './edge-geometry.js';
 import { EnvironmentMapCache } from './environment-map-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
+import type { CasterSolids } from './caster-solids.js';
 import type { ShadowMapCache } from './shadow-map-cache.js';
 import type { ShadowVolumeCache } from './shadow-volume-cache.js';
 import { tangentStreams } from './tangent-streams.js';
@@ -15,7 +16,9 @@ import { TextureCache } from './texture-cache.js';
 
 /** Counters of one frame. */
 export interface FrameCounters {
+  /** Draw calls so far. */
   drawCalls: number;
+  /** Triangles they sent. */
   triangles: number;
 }
 
@@ -23,6 +26,7 @@ export interface FrameCounters {
 export interface ModuleCache {
   /** Frees the GPU copies that no frame used since `frame`. */
   evictUnusedSince(frame: number): void;
+  /** Frees every GPU object of the cache. */
   dispose(): void;
   /** Dynamic textures rendered so far, if the cache holds such (shadow maps). */
   readonly renders?: number;
@@ -30,7 +34,9 @@ export interface ModuleCache {
 
 /** The caches effect modules add, by name. */
 export interface ModuleCaches {
+  /** Shadow maps by light. */
   readonly shadowMaps: ShadowMapCache;
+  /** Shadow volumes by mesh and light position. */
   readonly shadowVolumes: ShadowVolumeCache;
 }
 
@@ -39,22 +45,36 @@ const EVICT_AFTER_FRAMES = 120;
 
 /** The caches and counters of one renderer. */
 export class RenderResources {
+  /** Compiled programs by feature key. */
   readonly programs: ProgramCache;
+  /** Vertex and index buffers of meshes. */
   readonly meshes: MeshBufferCache;
   /** Bump-mapped meshes that came without tangents, uploaded with generated ones. */
   readonly tangentMeshes: MeshBufferCache;
+  /** Smoothed outline normals for Silhouette. */
   readonly outlines: OutlineGeometryCache;
   /** Edge instance buffers for TextureEdges and Halo; empty until a shape declares one. */
   readonly edges: EdgeGeometryCache;
+  /** GPU copies of scene textures. */
   readonly textures: TextureCache;
+  /** Dynamic cube maps of environment mirrors. */
   readonly environmentMaps: EnvironmentMapCache;
+  /** Draw calls and triangles of the current frame. */
   readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
   /** Frames rendered so far; caches stamp what each frame uses. */
-  readonly clock = { frame: 0 };
+  readonly clock = {
+    /** The current frame's number. */
+    frame: 0,
+  };
   /** The effect modules' caches with the frames they keep an unused entry. */
   private readonly moduleCaches = new Map<keyof ModuleCaches, { cache: ModuleCache; keepFrames: number }>();
+  /** Makes collectors of CSG shadow casters; installed by csgEffects. */
+  private casterSolidsFactory: (() => CasterSolids) | undefined;
 
-  constructor(readonly device: GLDevice) {
+  constructor(
+    /** The device the resources live on. */
+    readonly device: GLDevice,
+  ) {
     this.programs = new ProgramCache(device);
     this.meshes = new MeshBufferCache(device, this.clock);
     this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');
@@ -74,6 +94,17 @@ export class RenderResources {
     const entry = this.moduleCaches.get(name);
     if (!entry) throw new Error(`RenderResources: no ${name} cache; the renderer was made without the effect module that adds it`);
     return entry.cache as ModuleCaches[K];
+  }
+
+  /** Installs how CSG shadow casters are collected and drawn (csgEffects does, once). */
+  installCasterSolids(make: () => CasterSolids): void {
+    this.casterSolidsFactory = make;
+  }
+
+  /** A collector of CSG shadow casters; throws when the renderer has no CSG module (then no caster is CSG). */
+  makeCasterSolids(): CasterSolids {
+    if (!this.casterSolidsFactory) throw new Error('RenderResources: CSG shadow casters need csgEffects, which this renderer was made without');
+    return this.casterSolidsFactory();
   }
 
   /** Shadow maps by light (added by shadowEffects). */
