@@ -70,6 +70,10 @@ function sameWithAndWithout(name: string, scene: Scene, camera: PerspectiveCamer
   const sortedDiffer = differingPixels(sorted.pixels, off.pixels);
   console.log(`  with state sorting: ${sortedDiffer} pixels differ; state changes ${sorted.renderer.stats.stateChanges} vs ${on.renderer.stats.stateChanges}`);
   assert.equal(sortedDiffer, 0, `${name}: state sorting changed ${sortedDiffer} pixels`);
+  const instanced = render(scene, camera, { instancing: true });
+  const instancedDiffer = differingPixels(instanced.pixels, off.pixels);
+  console.log(`  with instancing: ${instancedDiffer} pixels differ; draw calls ${instanced.renderer.stats.drawCalls} vs ${sorted.renderer.stats.drawCalls} sorted`);
+  assert.equal(instancedDiffer, 0, `${name}: instancing changed ${instancedDiffer} pixels`);
   return on.renderer;
 }
 
@@ -445,4 +449,37 @@ test('a static walkthrough renders its shadow maps and environment cube once (§
   renderer.render(scene, camera);
   console.log(`after a caster moved: ${renderer.stats.dynamicTextureRenders}`);
   assert.equal(renderer.stats.dynamicTextureRenders, 3);
+});
+
+describe('instancing (state sorting\'s runs of one mesh and material in one draw)', () => {
+  test('a grid of boxes sharing mesh and material: one instanced draw per run, the same image with merged shadows, a light pass and a stencil mirror', () => {
+    const cube = box({ size: 0.5 });
+    const paint = new Material({ name: 'shared paint', diffuse: [0.8, 0.5, 0.3], specular: [0.4, 0.4, 0.4], shininess: 30 });
+    for (const merge of [true, false]) {
+      const sun = new DirectionalLight({ name: 'sun', direction: [-0.4, -1, -0.3], intensity: 0.8, shadow: { technique: 'shadow-map', mapSize: 512 } });
+      const wall = new PlanarMirror({ name: 'wall', technique: 'stencil', brightness: 0.7 });
+      const roles = [new ShadowCasting({ light: sun }), new Shadowed({ light: sun }), new Mirrored({ mirror: wall })];
+      const boxes: SceneNode[] = [];
+      for (let i = 0; i < 15; i++) for (let j = 0; j < 15; j++) {
+        // Every third box mirrored (negative determinant): its own run, since its winding flips.
+        const flip = (i + j) % 3 === 0 ? [Transform.scale(-1, 1, 1)] : [];
+        boxes.push(new Group([Transform.translate(i - 7, 0.3 + 0.2 * ((i * j) % 3), -j - 1), ...flip, new Shape(cube, { name: `box ${i},${j}`, material: paint })]));
+      }
+      const scene = new Scene([
+        new AmbientLight({ intensity: 0.2 }), sun,
+        new Group([...roles, Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 40, height: 40 }), { name: 'floor', material: matte(0.6, 0.6, 0.55) })]),
+        new Group([...roles, ...boxes]),
+        new Group([Transform.translate(0, 1.5, -17), wall, new Shape(plane({ width: 16, height: 3 }), { name: 'wall', material: matte(0.5, 0.5, 0.5) })]),
+      ], { background: [0.3, 0.4, 0.6, 1] });
+      const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.1, far: 60, position: [0, 3, 4], target: [0, 0.5, -8] });
+      const plain = render(scene, camera, { mergeShadowLookups: merge });
+      const instanced = render(scene, camera, { mergeShadowLookups: merge, instancing: true });
+      const differ = differingPixels(plain.pixels, instanced.pixels);
+      writePng(join(outputDir, `instancing-${merge ? 'merged' : 'light-pass'}.png`), { width, height, data: instanced.pixels });
+      console.log(`instancing (${merge ? 'merged shadow' : 'light pass'}): ${differ} of ${width * height} px differ; draw calls ${instanced.renderer.stats.drawCalls} vs ${plain.renderer.stats.drawCalls}, triangles ${instanced.renderer.stats.triangles} vs ${plain.renderer.stats.triangles}`);
+      assert.equal(differ, 0, 'instanced draws give the image of one draw per shape');
+      assert.equal(instanced.renderer.stats.triangles, plain.renderer.stats.triangles, 'the same triangles are drawn');
+      assert.ok(instanced.renderer.stats.drawCalls < plain.renderer.stats.drawCalls - 100, 'the main pass draws the boxes in a few instanced draws');
+    }
+  });
 });

@@ -49,6 +49,8 @@ export interface StandardFeatures {
   readonly shadowedLights: readonly ShadowedLightFeature[];
   /** Depth peeling (§3.3.2): discard fragments not behind the previous layer's depth. Absent means false. */
   readonly depthPeel?: boolean;
+  /** One draw for many shapes of one mesh and material: model-view and normal matrices per instance. Absent means false. */
+  readonly instanced?: boolean;
 }
 
 /**
@@ -64,7 +66,7 @@ export interface ShadowChunks {
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
@@ -79,6 +81,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     USE_UV: f.diffuseMap || f.normalMap,
     USE_NORMAL_MAP: f.normalMap,
     CLIP_FROM_OBJECT: f.clipFromObject,
+    INSTANCED: f.instanced ?? false,
     USE_DIFFUSE_MAP: f.diffuseMap,
     DOUBLE_SIDED: f.doubleSided,
     OUTPUT_SRGB: f.output === 'srgb',

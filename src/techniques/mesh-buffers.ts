@@ -63,6 +63,9 @@ export function releaseMeshBuffers(entry: MeshBuffers): void {
   for (const b of entry.buffers) b.dispose();
 }
 
+/** Floats per instance of an instanced draw: a model-view matrix and a normal matrix. */
+export const INSTANCE_FLOATS = 25;
+
 /**
  * Uploads meshes on first use and again when their version changes or the context
  * was restored. Only the streams a mesh has are uploaded; programs that need fewer
@@ -70,6 +73,8 @@ export function releaseMeshBuffers(entry: MeshBuffers): void {
  */
 export class MeshBufferCache {
   private readonly entries = new Map<Mesh, { buffers: MeshBuffers; lastUsed: number }>();
+  /** The per-instance matrices of instanced draws, refilled for each. */
+  private instances: GpuBuffer | undefined;
 
   /** `streams` picks the vertex streams of a mesh (the outline cache swaps in welded normals). */
   constructor(
@@ -107,9 +112,40 @@ export class MeshBufferCache {
     drawMeshBuffers(this.device, this.get(mesh));
   }
 
+  /**
+   * One draw of `count` instances of `mesh`: `matrices` holds per instance a model-view
+   * matrix (16 floats) and a normal matrix (9), read at locations 4–7 and 8–10. The
+   * instance streams are switched off again afterwards, so other programs see the
+   * mesh's VAO as before.
+   */
+  drawInstanced(mesh: Mesh, matrices: Float32Array, count: number): void {
+    const { gl } = this.device;
+    const entry = this.get(mesh);
+    if (!this.instances?.alive) this.instances = new GpuBuffer(this.device, 'vertex', matrices, `instance matrices${this.suffix}`);
+    else this.instances.upload(matrices);
+    entry.vao.bind();
+    gl.bindBuffer(gl.ARRAY_BUFFER, this.instances.handle);
+    const stride = INSTANCE_FLOATS * 4;
+    const columns: [number, number, number][] = [[4, 4, 0], [5, 4, 16], [6, 4, 32], [7, 4, 48], [8, 3, 64], [9, 3, 76], [10, 3, 88]];
+    for (const [location, size, offset] of columns) {
+      gl.enableVertexAttribArray(location);
+      gl.vertexAttribPointer(location, size, gl.FLOAT, false, stride, offset);
+      gl.vertexAttribDivisor(location, 1);
+    }
+    if (entry.indexType !== null) gl.drawElementsInstanced(gl.TRIANGLES, entry.count, entry.indexType, 0, count);
+    else gl.drawArraysInstanced(gl.TRIANGLES, 0, entry.count, count);
+    for (const [location] of columns) {
+      gl.vertexAttribDivisor(location, 0);
+      gl.disableVertexAttribArray(location);
+    }
+    gl.bindVertexArray(null);
+  }
+
   /** Frees every uploaded mesh. */
   dispose(): void {
     for (const e of this.entries.values()) releaseMeshBuffers(e.buffers);
     this.entries.clear();
+    this.instances?.dispose();
+    this.instances = undefined;
   }
 }

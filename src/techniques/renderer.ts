@@ -142,6 +142,12 @@ export interface RendererOptions {
    * default false. Exactly coplanar faces may then resolve the other way.
    */
   stateSorting?: boolean;
+  /**
+   * With state sorting, draw each run of sorted shapes that share mesh, material,
+   * texture, lights and shading options as one instanced draw, each instance with its
+   * own model-view matrix; default false. Implies `stateSorting`.
+   */
+  instancing?: boolean;
 }
 
 /** Options of a `CoreRenderer`: a `Renderer`'s, with the effect modules to use instead of the shadow module's option. */
@@ -259,6 +265,7 @@ export class CoreRenderer {
   };
   private readonly cullingMode: CullingMode;
   private readonly stateSorting: boolean;
+  private readonly instancing: boolean;
   private readonly cullingIndex = new CullingIndex();
   /** The last pre-inspection, reused while the scene's deep version stands still (a walkthrough). */
   private lastInspection: { scene: Scene; version: number; value: { declared: DeclaredEffects; inspection: Inspection } } | undefined;
@@ -277,7 +284,8 @@ export class CoreRenderer {
     if (twice) throw new TypeError(`CoreRenderer: effects lists ${twice.name} twice; give each module once`);
     for (const module of this.modules) module.install(this.resources);
     this.missingModules = moduleEffects.filter((m) => !this.modules.some((given) => given.name === m.module));
-    this.stateSorting = options.stateSorting ?? false;
+    this.instancing = options.instancing ?? false;
+    this.stateSorting = (options.stateSorting ?? false) || this.instancing;
     this.cullingMode = options.culling === false ? 'off' : options.culling === 'brute-force' ? 'brute-force' : 'hierarchy';
   }
 
@@ -350,7 +358,10 @@ export class CoreRenderer {
         },
       };
       const collectors = new Map<PassView, DrawItemCollector>([[view, services.items]]);
-      const sorter = this.stateSorting ? new OpaqueSorter(device.state, (item, pass, shading) => services.shade(item, pass, shading)) : undefined;
+      const sorter = this.stateSorting
+        ? new OpaqueSorter(device.state, (item, pass, shading) => services.shade(item, pass, shading),
+          this.instancing ? (items, pass, shading) => this.shader.evalInstanced(items, pass.declaration.view ?? view, shading) : undefined)
+        : undefined;
       const { gl } = device;
       gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
       device.state.push({ ...convention.state, viewport: [0, 0, width, height] });

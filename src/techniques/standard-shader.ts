@@ -15,6 +15,7 @@ import type { PassView } from './pass-view.js';
 import type { RenderResources } from './render-resources.js';
 import { Shader } from './shader.js';
 import type { ShadingOptions } from './shading-options.js';
+import { INSTANCE_FLOATS } from './mesh-buffers.js';
 import type { Texture } from '../scene/texture.js';
 
 const noLight = new Float32Array(3);
@@ -61,8 +62,26 @@ export class StandardShader extends Shader {
     this.draw(item, view, options, {});
   }
 
-  /** Draws `item` with extra uniforms (for shaders built on the standard program). */
-  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, UniformValue>, normalMap?: SurfaceNormalMap): void {
+  /**
+   * Draws `items` — shapes of one mesh, material, texture, light set and handedness,
+   * with the same options — in one instanced draw call, each with its own model-view
+   * matrix; the image is the one `eval` would draw item by item.
+   */
+  evalInstanced(items: readonly DrawItem[], view: PassView, options: ShadingOptions): void {
+    if (items.length === 1) {
+      this.draw(items[0]!, view, options, {});
+      return;
+    }
+    const matrices = new Float32Array(items.length * INSTANCE_FLOATS);
+    items.forEach((item, i) => {
+      matrices.set(item.modelView as ArrayLike<number>, i * INSTANCE_FLOATS);
+      matrices.set(mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create(), i * INSTANCE_FLOATS + 16);
+    });
+    this.draw(items[0]!, view, options, {}, undefined, { matrices, count: items.length });
+  }
+
+  /** Draws `item` with extra uniforms (for shaders built on the standard program); with `instances`, as many shapes at once. */
+  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, UniformValue>, normalMap?: SurfaceNormalMap, instances?: { matrices: Float32Array; count: number }): void {
     const { material, shape } = item;
     const { geometry } = shape;
     const { lights, shadowed } = this.split(item.lights, options);
@@ -89,18 +108,20 @@ export class StandardShader extends Shader {
       reflection: options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none',
       shadowedLights: shadowed.map(({ light, lookup }) => ({ light: light.kind as 'directional' | 'point' | 'spot', map: lookup.kind, tapsPerSide: lookup.tapsPerSide })),
       ...(options.peel ? { depthPeel: true } : {}),
+      ...(instances ? { instanced: true } : {}),
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features, options.shadow?.chunks ?? shadowed[0]?.lookup.chunks));
     program.use();
-    const normalMatrix = mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create();
     const single = options.singleLight !== undefined;
+    if (!instances) {
+      const normalMatrix = mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create();
+      program.set({ uModelView: Float32Array.from(item.modelView), uNormalMatrix: Float32Array.from(normalMatrix) });
+    }
     program.set({
       ...lights.values,
       uProjection: view.projection,
       uOrthographic: view.camera.orthographic,
       uFragmentDepth: view.fragmentDepthCoefficients,
-      uModelView: Float32Array.from(item.modelView),
-      uNormalMatrix: Float32Array.from(normalMatrix),
       uDiffuse: material.linearDiffuse(),
       uSpecular: material.linearSpecular(),
       uShininess: material.shininess,
@@ -141,11 +162,12 @@ export class StandardShader extends Shader {
     const faces = material.doubleSided || options.csg ? options.faces ?? 'both' : 'front';
     device.state.push({ cull: { enabled: faces !== 'both', face: faces === 'back' ? 'front' : 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
     try {
-      meshes.draw(geometry);
+      if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count);
+      else meshes.draw(geometry);
     } finally {
       device.state.pop();
     }
-    this.resources.countDraw(geometry.triangleCount);
+    this.resources.countDraw(geometry.triangleCount * (instances?.count ?? 1));
   }
 
   private bindShadow(program: GpuProgram, lookup: ShadowMapLookup, view: PassView, suffix: string): void {

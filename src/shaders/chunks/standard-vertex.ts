@@ -1,7 +1,8 @@
 /**
  * Transforms positions and normals to view space. The model-view matrix arrives
  * camera-relative (computed in float64 on the CPU), so nothing large is ever rounded
- * to float32 here (DESIGN §5). Bump-mapped surfaces also carry the tangent frame. `invariant` makes every program that shares this chunk
+ * to float32 here (DESIGN §5); instanced draws take it per instance from an
+ * attribute stream instead. Bump-mapped surfaces also carry the tangent frame. `invariant` makes every program that shares this chunk
  * produce bit-identical depth, which later depth-EQUAL passes rely on.
  */
 export const standardVertexChunk = /* glsl */ `
@@ -18,8 +19,18 @@ out vec2 vUv;
 layout(location = 3) in vec4 tangent;
 out vec4 vViewTangent;
 #endif
+#ifdef INSTANCED
+// Instancing: each instance's matrices arrive as attributes (locations 4-7 and 8-10).
+layout(location = 4) in mat4 aInstanceModelView;
+layout(location = 8) in mat3 aInstanceNormalMatrix;
+#define MODEL_VIEW aInstanceModelView
+#define NORMAL_MATRIX aInstanceNormalMatrix
+#else
 uniform mat4 uModelView;
 uniform mat3 uNormalMatrix;
+#define MODEL_VIEW uModelView
+#define NORMAL_MATRIX uNormalMatrix
+#endif
 uniform mat4 uProjection;
 #ifdef CLIP_FROM_OBJECT
 uniform mat4 uClipFromObject;
@@ -31,17 +42,17 @@ out vec3 vViewNormal;
 invariant gl_Position;
 
 void main() {
-  vec4 view = uModelView * vec4(position, 1.0);
+  vec4 view = MODEL_VIEW * vec4(position, 1.0);
   vViewPosition = view.xyz;
 #ifdef USE_NORMALS
-  vViewNormal = uNormalMatrix * normal;
+  vViewNormal = NORMAL_MATRIX * normal;
 #endif
 #ifdef USE_UV
   vUv = uv;
 #endif
 #ifdef USE_NORMAL_MAP
   // A tangent follows the surface like a position difference: the model-view matrix, not the normal matrix.
-  vViewTangent = vec4(mat3(uModelView) * tangent.xyz, tangent.w);
+  vViewTangent = vec4(mat3(MODEL_VIEW) * tangent.xyz, tangent.w);
 #endif
 #ifdef CLIP_FROM_OBJECT
   gl_Position = uClipFromObject * vec4(position.xyz, 1.0);
