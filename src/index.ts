@@ -24,6 +24,7 @@ export type { ShadingOptions } from './techniques/shading-options.js';
 export { ToonShader } from './techniques/toon-shader.js';
 export { BumpShader } from './techniques/bump-shader.js';
 export { CSGTechnique, type CSGFrameSummary } from './techniques/csg-technique.js';
+export type { PeeledSolids } from './techniques/depth-peeling-technique.js';
 export type { SurfaceNormalMap } from './techniques/standard-shader.js';
 export { NprShader } from './techniques/npr-shader.js';
 export { EdgeEnhancementShader } from './techniques/edge-enhancement-shader.js';

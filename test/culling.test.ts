@@ -14,7 +14,7 @@ import { after, describe, test } from 'node:test';
 import { mat4, vec4 } from 'gl-matrix';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
-import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
+import { CSGPrimitive, CSGIntersection, CSGSubtraction } from '../src/scene/csg.js';
 import { box, cylinder, plane, sphere, torus } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { DepthOfField } from '../src/scene/accumulation-effects.js';
@@ -141,6 +141,25 @@ describe('culling changes no pixel', () => {
     const camera = new PerspectiveCamera({ fovY: 0.7, near: 0.1, far: 30, position: [0.5, 2.2, 4], target: [0, 0.7, 0] });
     const renderer = sameWithAndWithout('csg', scene, camera);
     assert.ok(renderer.stats.culledShapes > 0, 'the ring around the camera is partly culled');
+  });
+
+  test('CSG: an intersected primitive wholly outside the view still bounds the product (culling it would draw the other one)', () => {
+    const beam = new Shape(box({ width: 14, height: 0.8, depth: 0.8 }), { name: 'beam', material: new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: [1, 0, 0] }) });
+    const knot = new Shape(box({ size: 1 }), { name: 'knot', material: new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: [0, 1, 0] }) });
+    const scene = new Scene([
+      // The beam runs from x = -1 far out to the right; the knot, out of the view, cuts its far end: the product lies off-screen.
+      new Group([Transform.translate(0, 0.5, 0), new CSGIntersection(
+        new CSGPrimitive([Transform.translate(6, 0, 0), beam]),
+        new CSGPrimitive([Transform.translate(11, 0, 0), knot]),
+      )]),
+    ], { background: [0, 0, 0, 1] });
+    const camera = new PerspectiveCamera({ fovY: 0.7, near: 0.1, far: 30, position: [0, 1, 4], target: [0, 0.5, 0] });
+    const { pixels } = render(scene, camera);
+    let red = 0;
+    for (let i = 0; i < pixels.length; i += 4) if (pixels[i]! > 100) red++;
+    console.log(`CSG intersection with its bounding primitive off-screen: ${red} px of the beam drawn (0 expected)`);
+    assert.equal(red, 0, 'the beam alone must not be drawn: its intersection with the knot is off-screen');
+    sameWithAndWithout('csg-intersection', scene, camera);
   });
 
   test('highlighting: outlines, glows and strokes of shapes just outside the view spill into it, also in a texture mirror', () => {

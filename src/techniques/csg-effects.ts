@@ -11,7 +11,7 @@ import type { Material } from '../scene/material.js';
 import type { Shape } from '../scene/shape.js';
 import type { CasterSolids } from './caster-solids.js';
 import { csgMembership, csgSolidLabel, refuseWithCSG } from './csg-membership.js';
-import { clipFromObject, csgPrimitive, CSGSolids } from './csg-solids.js';
+import { clipFromObject, csgPrimitive, CSGSolids, refuseOverlappingTransparentProducts } from './csg-solids.js';
 import { CSGReflectionTechnique, CSGTechnique } from './csg-technique.js';
 import type { CoreDeclarations, EffectDeclarations, EffectEvaluation, EffectExplanation, EffectModule, TechniqueSlots } from './effect-module.js';
 import type { DrawItem } from './draw-item.js';
@@ -44,14 +44,18 @@ class CSGDeclarations implements EffectDeclarations {
   private technique: CSGTechnique | null = null;
   private core: CoreDeclarations | null = null;
 
+  /** The solids as the pre-inspection met them, with each shape's alpha: transparent unions are checked before any frame. */
+  private readonly solids = new CSGSolids<number>();
+
   shape(shape: Shape, engine: Engine): boolean {
     const membership = csgMembership(shape, engine);
     if (!membership) return false;
     this.shapes++;
     this.solid ??= csgSolidLabel(membership);
     refuseWithCSG(shape, engine, membership);
-    const material = engine.mono('material')?.attribute as Material | undefined;
-    if (material && material.alpha < 1) this.transparentShapes++;
+    const alpha = (engine.mono('material')?.attribute as Material | undefined)?.alpha ?? 1;
+    if (alpha < 1) this.transparentShapes++;
+    this.solids.add(membership, { shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4, value: alpha });
     return true;
   }
 
@@ -61,6 +65,8 @@ class CSGDeclarations implements EffectDeclarations {
 
   finish(_inspection: Inspection, core: CoreDeclarations): void {
     this.core = core;
+    const { products, solidOf, labels } = this.solids.take();
+    if (this.transparentShapes > 0) refuseOverlappingTransparentProducts(products, solidOf, labels, (product) => product.some((p) => p.entries.some((e) => e.value < 1)));
     if (this.solid && core.edgeEnhancements.length > 0) {
       // Its normal-and-depth pass draws every opaque shape as itself, which a CSG solid is not.
       throw new PassPlanningError(`${core.edgeEnhancements[0]!.label()} and the CSG solid ${this.solid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`);

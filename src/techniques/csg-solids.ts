@@ -173,3 +173,23 @@ function intersect(a: Box, b: Box): Box | null {
   const max: [number, number, number] = [Math.min(a.max[0], b.max[0]), Math.min(a.max[1], b.max[1]), Math.min(a.max[2], b.max[2])];
   return min.every((v, i) => v <= max[i]!) ? { min, max } : null;
 }
+
+/**
+ * Refuses a transparent solid that is a union of products whose world boxes overlap:
+ * where they meet, its inner surfaces would be peeled as layers of their own (§7.5);
+ * opaque CSG hides them, so only transparency has this limit. `transparent` tells a
+ * transparent product; `solidOf` and `labels` come from {@link CSGSolids.take}.
+ */
+export function refuseOverlappingTransparentProducts<T>(
+  products: readonly CSGPrimitiveGroup<T>[][], solidOf: readonly number[], labels: readonly string[], transparent: (product: readonly CSGPrimitiveGroup<T>[]) => boolean,
+): void {
+  const peeled = products.map((product, i) => ({ product, solid: solidOf[i]! })).filter(({ product }) => transparent(product));
+  for (let i = 0; i < peeled.length; i++) {
+    for (let j = i + 1; j < peeled.length; j++) {
+      const a = peeled[i]!, b = peeled[j]!;
+      if (a.solid === b.solid && productsMeet(a.product, b.product)) {
+        throw new PassPlanningError(`the transparent CSG solid ${labels[a.solid]} is a union of partial products whose bounding boxes overlap: peeled product by product, the surfaces inside the union would show as layers of their own; depth-peeled CSG (§7.5) takes solids of one product or of products apart — make it opaque (alpha 1) or keep its united parts apart`);
+      }
+    }
+  }
+}

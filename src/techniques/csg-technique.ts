@@ -13,10 +13,10 @@
 import { mat4 } from 'gl-matrix';
 import { renderCSG, shadeCSG, type CSGReport } from '../csg/index.js';
 import { composeDepthCompositeProgram, depthCompositeProgramKey } from '../shaders/depth-composite-program.js';
+import type { Material } from '../scene/material.js';
 import type { Shape } from '../scene/shape.js';
 import { csgMembership } from './csg-membership.js';
-import { clipFromObject, csgPrimitive, CSGSolids, productsMeet, type CSGPrimitiveGroup } from './csg-solids.js';
-import { PassPlanningError } from './pass-planner.js';
+import { clipFromObject, csgPrimitive, CSGSolids, type CSGPrimitiveGroup } from './csg-solids.js';
 import type { Light } from '../scene/light.js';
 import type { DrawItem } from './draw-item.js';
 import type { Engine } from './engine.js';
@@ -86,7 +86,12 @@ export class CSGTechnique extends Technique implements PeeledSolids {
    */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     const membership = csgMembership(shape, engine);
-    if (pass.name !== PASS) return membership === undefined || pass.type === 'single-light' || pass.type === 'geometry-only';
+    if (pass.name !== PASS) {
+      if (membership === undefined || pass.type === 'geometry-only') return true;
+      // Light passes draw CSG with depth EQUAL on the opaque depth, where transparent solids are not.
+      const material = engine.mono('material')?.attribute as Material | undefined;
+      return pass.type === 'single-light' && !(material && material.alpha < 1);
+    }
     if (!membership) return false;
     this.solids.add(membership, { shape, worldMatrix: engine.worldMatrix, value: this.services.items.collect(shape, engine) });
     return false;
@@ -101,11 +106,10 @@ export class CSGTechnique extends Technique implements PeeledSolids {
   override finishPass(pass: ActivePass): void {
     if (pass.name !== PASS) return;
     const algorithms = new Map<CSGReport['algorithm'], number>();
-    const { solids, products, solidOf, labels, dropped } = this.solids.take();
+    const { solids, products, dropped } = this.solids.take();
     const opaque = products.filter((p) => !transparent(p));
-    const peeled = products.map((product, i) => ({ product, solid: solidOf[i]! })).filter(({ product }) => transparent(product));
-    refuseOverlappingProducts(peeled, labels);
-    this.peeled = peeled.map(({ product }) => ({ product, clip: clipMatrices(this.services.view, product) }));
+    // (A transparent union of overlapping products was refused by the pre-inspection.)
+    this.peeled = products.filter(transparent).map((product) => ({ product, clip: clipMatrices(this.services.view, product) }));
     // As the main pass: lights that light passes add are left out here.
     drawProducts(this.services, pass, this.services.view, opaque, algorithms, this.services.claimedLights);
     this.summary = { solids, products: products.length, pruned: dropped, algorithms };
@@ -155,22 +159,6 @@ export class CSGTechnique extends Technique implements PeeledSolids {
         }
       });
       pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
-    }
-  }
-}
-
-/**
- * A union's products that overlap share inner surfaces where they meet, which peeling
- * product by product would show as layers of their own: such a transparent solid is
- * refused, naming it (opaque CSG hides those surfaces, so it has no such limit).
- */
-function refuseOverlappingProducts(peeled: readonly { product: CSGPrimitiveGroup<DrawItem>[]; solid: number }[], labels: readonly string[]): void {
-  for (let i = 0; i < peeled.length; i++) {
-    for (let j = i + 1; j < peeled.length; j++) {
-      const a = peeled[i]!, b = peeled[j]!;
-      if (a.solid === b.solid && productsMeet(a.product, b.product)) {
-        throw new PassPlanningError(`the transparent CSG solid ${labels[a.solid]} is a union of partial products whose bounding boxes overlap: peeled product by product, the surfaces inside the union would show as layers of their own; depth-peeled CSG (§7.5) takes solids of one product or of products apart — make it opaque (alpha 1) or keep its united parts apart`);
-      }
     }
   }
 }

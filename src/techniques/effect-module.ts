@@ -132,8 +132,8 @@ export interface EffectEvaluation {
   /** Makes the module's techniques for the frame and puts them into their slots. */
   techniques(services: FrameServices, slots: TechniqueSlots): void;
   /**
-   * Shapes no pass may cull by their own bounds (CSG primitives: a subtracted one off
-   * screen still carves what is on it), or undefined when the module has none.
+   * Shapes no pass may cull by their own bounds (CSG primitives: an intersected one off
+   * screen still bounds what is on it), or undefined when the module has none.
    */
   readonly neverCulled?: (shape: Shape, engine: Engine) => boolean;
   /** Extra shading options of a shape in a single-light pass (CSG: the clip matrix its depth was drawn with). */

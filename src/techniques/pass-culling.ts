@@ -10,8 +10,9 @@
  *
  * Culling leaves out only what the GPU would clip away: a pass draws with exactly the
  * clip matrix it is culled by, so an image with culling is the image without it.
- * What is never culled: CSG primitives (a product is decided per pixel with depth
- * clamping, and a primitive off-screen still subtracts from one on-screen), and the
+ * What is never culled: CSG primitives (a product is decided per pixel: an intersected
+ * primitive wholly off-screen still bounds the product, which culling it would draw as
+ * the other primitives), and the
  * shapes a technique keeps (`Technique.cullingExemption`).
  *
  * The instances' bounds come from the pre-inspection (§6.3.1); above a few dozen
@@ -76,6 +77,13 @@ export class CullingIndex {
       this.hierarchy = BoundsHierarchy.build(this.bounds);
       this.counters.builds++;
     }
+  }
+
+  /** Lets go of the last inspection and hierarchy (the renderer is disposed). */
+  clear(): void {
+    this.inspection = null;
+    this.hierarchy = null;
+    this.bounds = [];
   }
 
   /** The inspection the index is at. */

@@ -86,10 +86,24 @@ export function texture(name: string): PassResource {
  * (extruded shadow volumes, outlines widened in screen space) culls nothing.
  */
 export type PassCulling =
-  | { readonly kind: 'view' }
-  /** World → clip of what the pass draws in (a light's frustum), and its name for explain(). */
-  | { readonly kind: 'clip'; readonly clip: ReadonlyMat4; readonly what: string }
-  | { readonly kind: 'none'; readonly why: string };
+  | {
+    /** Cull by the pass's view (the camera's, or the pass's own `view`). */
+    readonly kind: 'view';
+  }
+  | {
+    /** Cull by a clip volume of the pass's own (a light's frustum). */
+    readonly kind: 'clip';
+    /** World → clip of what the pass draws in. */
+    readonly clip: ReadonlyMat4;
+    /** Its name for explain(). */
+    readonly what: string;
+  }
+  | {
+    /** Cull nothing. */
+    readonly kind: 'none';
+    /** Why, for explain(). */
+    readonly why: string;
+  };
 
 /** A pass as a technique requests it. */
 export interface PassDeclaration {

@@ -36,7 +36,7 @@ import { environmentTexture, EnvironmentMirrorTechnique, type EnvironmentReflect
 import { chooseDepthConvention, depthConvention, type DepthConvention, type DepthConventionName } from './depth-convention.js';
 import { DrawItemCollector, type DrawItem } from './draw-item.js';
 import type { ShadowMapLookup } from './shadow-lookup.js';
-import { MissingEffectModuleError, type CoreDeclarations, type EffectDeclarations, type EffectEvaluation, type EffectModule, type EffectModuleName, type TechniqueSlots } from './effect-module.js';
+import { MissingEffectModuleError, type CoreDeclarations, type EffectDeclarations, type EffectEvaluation, type EffectExplanation, type EffectModule, type EffectModuleName, type TechniqueSlots } from './effect-module.js';
 import { Engine } from './engine.js';
 import { explainFrame, type OmissionNote } from './explain.js';
 import { fitsFloat32, largestMagnitude } from './float32-range.js';
@@ -447,7 +447,9 @@ export class CoreRenderer {
     if (scene.effects.length === 0) this.multiScene.releaseAccumulators();
     this.stats.dynamicTextureRenders = this.resources.dynamicTextureRenders - dynamicRendersBefore;
     let text: string | undefined;
-    this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, camera, outputNote));
+    // The modules' lines now: their declarations outlive this frame (the pre-inspection is cached), and a failed later frame must not rewrite this one's.
+    const modules = declared.modules.map((m) => m.explain(camera));
+    this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, modules, outputNote));
   }
 
   /** The culling of one evaluation of the scene; shapes a module keeps (CSG primitives) are never culled (docs/culling.md). */
@@ -462,6 +464,9 @@ export class CoreRenderer {
     this.resources.dispose();
     this.pool.dispose();
     this.multiScene.releaseAccumulators();
+    // The cached pre-inspection and culling index refer to the last scene graph.
+    this.lastInspection = undefined;
+    this.cullingIndex.clear();
   }
 
   // A context's canvas keeps its sample count; asking GL every frame would stall a browser.
@@ -666,9 +671,8 @@ export class CoreRenderer {
 
   private describe(
     report: FrameReport, globalPasses: readonly GlobalPassReport[], declared: DeclaredEffects, scene: Scene,
-    convention: DepthConvention, camera: Camera, outputNote: string,
+    convention: DepthConvention, modules: readonly EffectExplanation[], outputNote: string,
   ): string {
-    const modules = declared.modules.map((m) => m.explain(camera));
     const omissions: OmissionNote[] = [];
     const peeling = scene.transparency.technique === 'depth-peeling' || declared.peeledByModule;
     if (declared.transparentShapes === 0 && !declared.peeledByModule) omissions.push({ what: peeling ? 'DepthPeelingTechnique' : 'TransparencyTechnique', why: 'no shape has material alpha < 1' });

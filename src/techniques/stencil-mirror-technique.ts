@@ -166,7 +166,11 @@ export class StencilMirrorTechnique extends Technique {
     const entry = this.passes.get(pass.name);
     if (pass.name === 'main') {
       const mirror = this.mirrorAt(shape, engine);
-      if (mirror) this.services.resources.device.state.push({ stencil: { func: ['always', this.mirrors.indexOf(mirror) + 1, pass.stencil(STENCIL).mask] } });
+      if (mirror) {
+        // The whole stencil state, not just the value: another participant may have pushed its own since preparePass.
+        const { mask } = pass.stencil(STENCIL);
+        this.services.resources.device.state.push({ stencil: { test: true, func: ['always', this.mirrors.indexOf(mirror) + 1, mask], op: ['keep', 'keep', 'replace'], writeMask: mask } });
+      }
       this.marks.push(mirror !== undefined);
       return true;
     }
