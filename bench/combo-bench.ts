@@ -147,7 +147,8 @@ export async function runComboBench(options: { quick: boolean; log: (line: strin
         mirrorCovered: { effectgraph: differingShare(frames.effectgraph, mirror, background), three: differingShare(frames.three, mirror, background) },
       };
       checks.set(subset.name, check);
-      explanation = frames.explanation;
+      // The combo scene's explanation: the subset with every effect on.
+      if (subset.effects.transparency && subset.effects.mirror && subset.effects.highlight && !subset.effects.shadowLights) explanation = frames.explanation;
       log(`combo ${subset.name}: frame 0 effectgraph vs three.js RMSE ${d.rmse.toFixed(1)}/255; outline pixels ${check.outlinePixels.effectgraph} / ${check.outlinePixels.three}; ` +
         `draws ${frames.figures.effectgraph!.drawCalls} / ${frames.figures.three!.drawCalls}, triangles ${frames.figures.effectgraph!.triangles} / ${frames.figures.three!.triangles}`);
     }
@@ -169,7 +170,9 @@ export async function runComboBench(options: { quick: boolean; log: (line: strin
       log(`combo ${c.subset}: effectgraph / three.js ${c.ratio.toFixed(2)}× (per round ${c.roundRatios.min.toFixed(2)}–${c.roundRatios.max.toFixed(2)}×)` +
         `${c.outlinePassRatio === undefined ? '' : `; effectgraph / three.js with OutlinePass ${c.outlinePassRatio.toFixed(2)}×`}`);
     }
-    const full = runs.find((r) => r.renderer === 'effectgraph' && r.subset === comboSubsets.at(-1)!.name)!;
+    // The combo scene is the subset with every effect on (the per-light subsets come after it).
+    const complete = comboSubsets.find((c) => c.effects.shadows && c.effects.mirror && c.effects.highlight && c.effects.transparency && !c.effects.shadowLights)!;
+    const full = runs.find((r) => r.renderer === 'effectgraph' && r.subset === complete.name)!;
     return {
       date: new Date().toISOString(), seconds: (performance.now() - started) / 1000, quick,
       machine: { cpus: availableParallelism(), cpuModel: cpus()[0]?.model ?? 'unknown', node: process.version, platform: `${process.platform} ${process.arch}`, load: [loadAtStart, loadavg()[0]!] },
