@@ -383,9 +383,11 @@ describe('extended culling (§6.5)', () => {
     test(`a ${technique} mirror behind the camera: its reflection is skipped, the image is the same`, () => {
       const { scene, camera } = behindScene(technique);
       const renderer = sameWithAndWithout(`behind-${technique}`, scene, camera);
-      const skipped = renderer.explain().split('\n').filter((l) => l.includes('skipped: the '));
+      const lines = renderer.explain().split('\n');
+      // The skip note follows the pass line it belongs to: that pass must be the rear mirror's.
+      const skipped = lines.flatMap((l, i) => (l.includes('skipped: the ') ? [`${lines[i - 1] ?? ''} ${l}`] : []));
       console.log(`  ${skipped.length} pass(es) skipped: ${skipped[0]?.trim()}`);
-      assert.ok(skipped.length >= 1, renderer.explain());
+      assert.ok(skipped.some((l) => l.includes('Shape "rear"')), renderer.explain());
       if (technique === 'environment') assert.equal(renderer.stats.dynamicTextureRenders, 0, 'the cube is not rendered');
       else assert.ok(renderer.stats.drawCalls < render(scene, camera, { culling: false }).renderer.stats.drawCalls);
     });

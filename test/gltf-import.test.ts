@@ -431,6 +431,8 @@ describe('glTF import: bad input is refused by name', () => {
     const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources: dropped });
     const texture = model.shapes[0]!.attributes.find((a) => a instanceof Texture) as Texture;
     assert.deepEqual([...(texture.source as { data: Uint8Array }).data], [10, 20, 30, 255]);
+    // Found without its folder: the import says which file it took (another folder's file of that name would look the same).
+    assert.ok(model.warnings.some((w) => w.includes('"textures/my%20bark.png" was not given; the resource named "my bark.png" was used')), model.warnings.join('; '));
   });
 
   test('a .gltf whose buffer file was not given names the buffer and its uri', async () => {

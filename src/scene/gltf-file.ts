@@ -141,7 +141,7 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
       doc.resources[`__buffer${i}`] = decoded;
       buffer.uri = `__buffer${i}`;
     } else {
-      data = resolveResource(doc, uri);
+      data = resolveResource(doc, uri, warn);
       if (!data) throw new GLTFImportError(subject, `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`);
     }
     const declared = typeof buffer.byteLength === 'number' ? buffer.byteLength : NaN;
@@ -173,7 +173,7 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
   });
   list(json, 'images').forEach((image, i) => {
     const uri = image.uri;
-    if (typeof uri === 'string' && !uri.startsWith('data:') && !resolveResource(doc, uri)) {
+    if (typeof uri === 'string' && !uri.startsWith('data:') && !resolveResource(doc, uri, warn)) {
       throw new GLTFImportError(subjectOf('images', i, image.name), `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`);
     }
   });
@@ -185,7 +185,7 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
  * dropped on a page come without their folders). Found under another key, they are
  * filed under the URI too, where the reader looks.
  */
-function resolveResource(doc: JSONDocument, uri: string): Uint8Array | undefined {
+function resolveResource(doc: JSONDocument, uri: string, warn: (message: string) => void): Uint8Array | undefined {
   if (doc.resources[uri]) return doc.resources[uri];
   let decoded = uri;
   try {
@@ -193,7 +193,13 @@ function resolveResource(doc: JSONDocument, uri: string): Uint8Array | undefined
   } catch {
     // A malformed escape: the URI is only looked up as written.
   }
-  const found = doc.resources[decoded] ?? doc.resources[decoded.slice(decoded.lastIndexOf('/') + 1)];
+  const segment = decoded.slice(decoded.lastIndexOf('/') + 1);
+  let found = doc.resources[decoded];
+  if (!found && segment !== decoded && doc.resources[segment]) {
+    found = doc.resources[segment];
+    // Another folder's file of the same name would be taken as silently: say which was used.
+    warn(`"${uri}" was not given; the resource named "${segment}" was used for it`);
+  }
   if (found) doc.resources[uri] = found;
   return found;
 }

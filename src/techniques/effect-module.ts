@@ -42,7 +42,11 @@ export class MissingEffectModuleError extends PassPlanningError {
   }
 }
 
-/** A set of effects a renderer can be given: one object, shared by every renderer that uses it. */
+/**
+ * A set of effects a renderer can be given. A module keeps no state of one renderer:
+ * `install` adds its caches to that renderer's resources, so one module object may be
+ * given to several renderers.
+ */
 export interface EffectModule {
   /** Names the module in messages and `explain()`. */
   readonly name: EffectModuleName;

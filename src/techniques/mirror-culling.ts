@@ -10,14 +10,11 @@ import { mat4, vec4 } from 'gl-matrix';
 import type { Bounds } from '../scene/mesh.js';
 import type { PassCulling } from './pass-declaration.js';
 import type { PassView } from './pass-view.js';
+import { worldToClip } from './view-frustum.js';
 
 /** Clip w (eye distance) below which a point counts as behind the eye. */
 const MIN_W = 1e-6;
 
-/** World → clip of a view, float64. */
-function clipOf(view: PassView): mat4 {
-  return mat4.multiply(new Float64Array(16) as unknown as mat4, Float64Array.from(view.projection) as unknown as mat4, view.view);
-}
 
 /**
  * The culling of the pass that draws `reflected` for a mirror with world `bounds` seen
@@ -25,7 +22,7 @@ function clipOf(view: PassView): mat4 {
  * the plain reflected view when the mirror reaches behind the camera (no rectangle).
  */
 export function reflectionCulling(camera: PassView, reflected: PassView, bounds: Bounds): PassCulling {
-  const clip = clipOf(camera);
+  const clip = worldToClip(camera);
   const corners: vec4[] = [];
   for (let i = 0; i < 8; i++) {
     const p = vec4.fromValues(i & 1 ? bounds.max[0]! : bounds.min[0]!, i & 2 ? bounds.max[1]! : bounds.min[1]!, i & 4 ? bounds.max[2]! : bounds.min[2]!, 1);
@@ -58,5 +55,5 @@ export function reflectionCulling(camera: PassView, reflected: PassView, bounds:
   const narrow = mat4.identity(new Float64Array(16) as unknown as mat4);
   narrow[0] = 2 / (x1 - x0); narrow[12] = -(x0 + x1) / (x1 - x0);
   narrow[5] = 2 / (y1 - y0); narrow[13] = -(y0 + y1) / (y1 - y0);
-  return { kind: 'clip', clip: mat4.multiply(narrow, narrow, clipOf(reflected)), what: 'the reflected view through the mirror\'s area on screen' };
+  return { kind: 'clip', clip: mat4.multiply(narrow, narrow, worldToClip(reflected)), what: 'the reflected view through the mirror\'s area on screen' };
 }

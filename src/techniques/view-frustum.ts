@@ -43,8 +43,7 @@ export class ViewFrustum {
 
   /** The volume a pass view's camera sees (its projection as uploaded, times its float64 view). */
   static ofView(view: PassView): ViewFrustum {
-    const clip = mat4.multiply(new Float64Array(16) as unknown as mat4, Float64Array.from(view.projection) as unknown as mat4, view.view);
-    return ViewFrustum.fromClip(clip);
+    return ViewFrustum.fromClip(worldToClip(view));
   }
 
   /** False only when the box lies wholly outside one plane. */
@@ -82,3 +81,8 @@ export class ViewFrustum {
 
 /** What `ViewFrustum.test` returns for a box outside. */
 export const OUTSIDE = -1;
+
+/** World → clip of a pass view in float64: its projection as uploaded, times its view. */
+export function worldToClip(view: PassView): mat4 {
+  return mat4.multiply(new Float64Array(16) as unknown as mat4, Float64Array.from(view.projection) as unknown as mat4, view.view);
+}
