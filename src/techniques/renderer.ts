@@ -381,8 +381,9 @@ export class CoreRenderer {
           stencilBits,
           drawShape: (shape, engine, pass) => this.drawShape(services, evaluations, shape, engine, pass, sorter),
           ...(culling.enabled ? { cullerFor: (declaration, keep) => culling.forPass(declaration, keep) } : {}),
-          endPass: () => {
-            sorter?.flush();
+          endPass: (_pass, aborted) => {
+            if (aborted) sorter?.discard();
+            else sorter?.flush();
             shaders.endPass();
           },
           clearStencil: (mask) => {

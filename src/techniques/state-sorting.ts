@@ -55,6 +55,11 @@ export class OpaqueSorter {
     this.deferred.push({ item, pass, options, state: this.state.current, key });
   }
 
+  /** Forgets what was kept, undrawn (the pass ended by an exception). */
+  discard(): void {
+    this.deferred.length = 0;
+  }
+
   /** Draws what was kept, sorted; call when the pass has traversed, before its shaders stop. */
   flush(): void {
     if (this.deferred.length === 0) return;

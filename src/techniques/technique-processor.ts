@@ -32,8 +32,11 @@ export interface ProcessorTarget {
    * absent: the pass culls nothing.
    */
   cullerFor?(declaration: PassDeclaration, keep: readonly ((shape: Shape, engine: Engine) => boolean)[]): PassCuller | null;
-  /** Called when a pass has drawn everything, before its techniques finish it. */
-  endPass?(pass: ActivePass): void;
+  /**
+   * Called when a pass has drawn everything, before its techniques finish it; `aborted`
+   * when it ends by an exception, so deferred drawing is dropped, not done.
+   */
+  endPass?(pass: ActivePass, aborted: boolean): void;
   /** Clears the stencil bits of `mask` (bits another name used earlier in the frame). */
   clearStencil(mask: number): void;
   /** Depth of the render-state stack, to prove every pass pops what it pushed. */
@@ -169,6 +172,7 @@ export class TechniqueProcessor {
     let traverse = false;
     let culler: PassCuller | null = null;
     const prepared: Technique[] = [];
+    let completed = false;
     try {
       for (const t of participants) {
         traverse = t.preparePass(active, frameFor(t)) || traverse;
@@ -208,8 +212,9 @@ export class TechniqueProcessor {
           for (let i = extra.length; i > 0; i--) engine.popAttribute();
         }
       }
+      completed = true;
     } finally {
-      target.endPass?.(active);
+      target.endPass?.(active, !completed);
       for (const t of prepared.reverse()) t.finishPass(active, frameFor(t));
     }
     const leaked = target.stateDepth() - stateDepth;
