@@ -332,13 +332,17 @@ describe('the depth-of-field demo in Chromium', () => {
     assert.ok(later > first, 'a still view keeps refining');
     const shot = await canvasScreenshot(page);
     writePng(join(outputDir, 'demo-depth-of-field.png'), { width: shot.width, height: shot.height, data: flipRows(shot.data, shot.width, shot.height) });
-    await page.evaluate(() => {
-      const focus = document.getElementById('focus') as HTMLInputElement;
+    // Moved and read back in the page, one frame later: a test runner polling from outside may see several frames pass.
+    // (A string, not a function: the test's transpiler would name the inner function with a helper the page lacks.)
+    const restarted = await page.evaluate(`new Promise((resolve) => {
+      const demo = window.effectgraphDemo;
+      const focus = document.getElementById('focus');
       focus.value = '12';
       focus.dispatchEvent(new Event('input'));
-    });
-    await waitForFrames(page, 1);
-    const restarted = await samples();
+      const start = demo.frames;
+      const tick = () => (demo.frames > start ? resolve(demo.renderer.stats.accumulatedSamples) : requestAnimationFrame(tick));
+      requestAnimationFrame(tick);
+    })`) as number;
     console.log(`depth-of-field: ${restarted} samples right after the focus moved`);
     assert.ok(restarted <= 4, 'moving the focus restarts the accumulation');
     await page.click('input[name="mode"][value="image"]');
