@@ -4,7 +4,7 @@
  * nouns: {@link Primitive}, {@link renderCSG} and its options, {@link shadeCSG}.
  */
 export { renderCSG, chooseAlgorithm, type CSGAlgorithm, type CSGLayerBehind, type CSGOptions, type CSGReport, type DepthComplexityStrategy } from './render-csg.js';
-export type { LayerSurfaces } from './peeled-goldfeather.js';
+export type { LayerSurfaces } from './layer-surfaces.js';
 export { shadeCSG, shadeNearCaps } from './shading-pass.js';
 export { validatePrimitives, type BoundingBox, type CSGOperation, type Primitive } from './primitive.js';
 export type { CSGTarget } from './csg-context.js';

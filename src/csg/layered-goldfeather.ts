@@ -1,6 +1,7 @@
 import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.js';
 import type { FragmentProbe } from './occlusion-probe.js';
-import { countParity, parityBits } from './parity.js';
+import { countParity, countParityOnSurfaces, parityBits } from './parity.js';
+import { layerCull, type LayerSurfaces } from './layer-surfaces.js';
 import type { Primitive } from './primitive.js';
 import { intersectRects, rectsOverlap } from './screen-bounds.js';
 
@@ -24,8 +25,16 @@ export interface LayeredGoldfeatherStats {
  *
  * `layers` is the depth complexity (from stencil counting); with a probe the loop
  * instead runs until a layer has no fragments, capped at `layers`.
+ *
+ * With `behind`, the nearest surface behind the depth texture `behind.depth` (an inner
+ * depth layer, §7.5): the candidates are the faces `behind.surfaces` picks that lie
+ * behind it, and parity counts a point's own face where it must
+ * ({@link countParityOnSurfaces}); the transfer with its less-than test keeps the nearest.
  */
-export function renderLayeredGoldfeather(frame: CSGFrame, primitives: readonly Primitive[], layers: number, probe?: FragmentProbe): LayeredGoldfeatherStats {
+export function renderLayeredGoldfeather(
+  frame: CSGFrame, primitives: readonly Primitive[], layers: number, probe?: FragmentProbe,
+  behind?: { readonly depth: WebGLTexture; readonly surfaces: LayerSurfaces },
+): LayeredGoldfeatherStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
   const productRect = intersectRects(intersected.map(rectOf), frame.viewport[2], frame.viewport[3]);
@@ -33,6 +42,8 @@ export function renderLayeredGoldfeather(frame: CSGFrame, primitives: readonly P
   if (intersected.length === 0 || productRect[2] === 0 || productRect[3] === 0) return stats;
   const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
   const idOf = (p: Primitive) => primitiveId(primitives.indexOf(p));
+  const cull = behind ? layerCull(behind.surfaces) : potentiallyVisibleCull;
+  const parity = behind ? countParityOnSurfaces : countParity;
 
   for (let layer = 0; layer < layers; layer++) {
     frame.bindOffscreen();
@@ -47,8 +58,10 @@ export function renderLayeredGoldfeather(frame: CSGFrame, primitives: readonly P
     let empty = false;
     const extract = () => {
       for (const p of candidates) {
-        frame.state.push({ cull: potentiallyVisibleCull(p) });
-        frame.drawSurface(p, idOf(p).map((b) => b / 255) as [number, number, number, number]);
+        const id = idOf(p).map((b) => b / 255) as [number, number, number, number];
+        frame.state.push({ cull: cull(p) });
+        if (behind) frame.drawSurfaceBehind(p, id, behind.depth);
+        else frame.drawSurface(p, id);
         frame.state.pop();
       }
     };
@@ -61,7 +74,7 @@ export function renderLayeredGoldfeather(frame: CSGFrame, primitives: readonly P
     for (let batch = 0; batch < primitives.length; batch += parityBits) {
       const qs = primitives.slice(batch, batch + parityBits);
       frame.clearStencil();
-      const { expected, used } = countParity(frame, qs, stats);
+      const { expected, used } = parity(frame, qs, stats);
       frame.state.push({
         depth: { test: false }, colorMask: [true, true, true, true], cull: { enabled: false },
         stencil: { test: true, func: ['notequal', expected, used], op: ['keep', 'keep', 'keep'] },
@@ -70,7 +83,7 @@ export function renderLayeredGoldfeather(frame: CSGFrame, primitives: readonly P
       frame.state.pop();
     }
     frame.state.pop();
-    frame.transfer(candidates.map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })), true);
+    frame.transfer(candidates.map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })), true, cull);
     stats.transfers++;
   }
   return stats;

@@ -8,7 +8,7 @@ import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
 import { renderGoldfeather } from './goldfeather.js';
 import { laggedKey, laggedSchedule, recordingProbe, type LaggedPlan } from './lagged-queries.js';
 import { renderLayeredGoldfeather } from './layered-goldfeather.js';
-import { renderPeeledGoldfeather, type LayerSurfaces } from './peeled-goldfeather.js';
+import type { LayerSurfaces } from './layer-surfaces.js';
 import { occlusionProbe, type FragmentProbe } from './occlusion-probe.js';
 import { footprintDepth, footprintOptimisations, primitiveBatches } from './primitive-batches.js';
 import { validatePrimitives, type Primitive } from './primitive.js';
@@ -207,7 +207,7 @@ function renderBehind(frame: CSGFrame, primitives: readonly Primitive[], behind:
   const faceKinds = surfaces === 'all' ? 2 : 1;
   const bound = Math.min(255, footprintDepth(candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])), candidates.map((p) => faceKinds * p.convexity)));
   const probe = frame.capabilities.synchronousOcclusionQueries ? occlusionProbe(frame) : undefined;
-  const stats = renderPeeledGoldfeather(frame, primitives, behind.depth, surfaces, bound, probe);
+  const stats = renderLayeredGoldfeather(frame, primitives, bound, probe, { depth: behind.depth, surfaces });
   return {
     algorithm: 'goldfeather', variant: 'layered', layers: stats.layers,
     reason: `inner depth layer (§7.5): layered Goldfeather over the ${surfaces === 'all' ? 'faces' : `${surfaces} faces`} behind the previous layer, at most ${bound} fragment layers${probe ? ', stopped at the first empty one by occlusion queries' : ''}`,
