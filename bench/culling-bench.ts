@@ -12,10 +12,10 @@ import { availableParallelism, cpus, loadavg } from 'node:os';
 import { join } from 'node:path';
 import { Renderer, type RendererOptions } from '../src/index.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { BoundsHierarchy } from '../src/techniques/bounds-hierarchy.js';
-import { inspect } from '../src/techniques/inspection.js';
-import { passView } from '../src/techniques/pass-view.js';
-import { ViewFrustum } from '../src/techniques/view-frustum.js';
+import { BoundsHierarchy } from '../src/techniques/culling/bounds-hierarchy.js';
+import { inspect } from '../src/techniques/core/inspection.js';
+import { passView } from '../src/techniques/core/pass-view.js';
+import { ViewFrustum } from '../src/techniques/culling/view-frustum.js';
 import { cullingScene } from './culling-scenes.js';
 import { summarize, timeInterleaved, type TimeSummary } from './frame-timer.js';
 

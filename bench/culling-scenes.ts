@@ -5,10 +5,8 @@
  * Mirrored, walked through at eye height. Eight materials alternate, so that the
  * traversal order changes program state often and state sorting has work to do.
  */
-import {
-  AmbientLight, DirectionalLight, Group, Material, Mirrored, PerspectiveCamera, PlanarMirror, Scene, ShadowCasting, Shadowed, Shape,
-  Transform, box, plane, sphere, type SceneNode,
-} from '../src/index.js';
+import { AmbientLight, DirectionalLight, Group, Material, Mirrored, PerspectiveCamera, PlanarMirror, Scene, ShadowCasting, Shadowed, Shape, Transform, box, plane, sphere } from '../src/index.js';
+import { type SceneNode } from '../src/extend.js';
 
 /** The benchmark scene and its walkthrough. */
 export interface CullingScene {

@@ -3,7 +3,8 @@
  * 1-pixel readback so the time covers the GPU work. Also renders a knob value's image
  * at output size.
  */
-import { Renderer, type GLDevice } from '../src/index.js';
+import { Renderer } from '../src/index.js';
+import { type GLDevice } from '../src/extend.js';
 import { boxDownsample } from './downsample.js';
 import { timeFrames, type TimedFrame } from './frame-timer.js';
 import type { FrameFigures } from './records.js';

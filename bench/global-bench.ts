@@ -12,10 +12,8 @@ import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus, loadavg } from 'node:os';
 import { join } from 'node:path';
 import { skullModel } from '../demos/shared/skull-model.js';
-import {
-  AmbientLight, DepthOfField, DirectionalLight, Group, PerspectiveCamera, Renderer, Scene, Shape, Supersampling, Transform, plane,
-  type GlobalEffect,
-} from '../src/index.js';
+import { AmbientLight, DepthOfField, DirectionalLight, Group, PerspectiveCamera, Renderer, Scene, Shape, Supersampling, Transform, plane } from '../src/index.js';
+import { type GlobalEffect } from '../src/extend.js';
 import { srgbToLinear } from '../src/scene/color.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { summarize, timeInterleaved, type TimeSummary } from './frame-timer.js';

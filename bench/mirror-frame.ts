@@ -5,7 +5,8 @@
  * in (every shape flat-coloured by its instance id, the mirror at brightness 1, as
  * test/mirrors.test.ts does).
  */
-import { Renderer, type GLDevice } from '../src/index.js';
+import { Renderer } from '../src/index.js';
+import { type GLDevice } from '../src/extend.js';
 import type { TimedFrame } from './frame-timer.js';
 import { effectgraphMirrorScene, mirrorBenchScene, moverMatrix, type MirrorSetting } from './mirror-scenes.js';
 import { techniquesOf } from './shadow-frame.js';

@@ -6,10 +6,8 @@
  * triangles, 3 lights), plus a draw-call-bound and a vertex-bound extreme.
  */
 import { mat4 } from 'gl-matrix';
-import {
-  AmbientLight, DirectionalLight, Group, PerspectiveCamera, PointLight, Scene, Shape, Transform,
-  box, plane, sphere, torus, type Color3, type Mesh, type SceneNode, type Vector3,
-} from '../src/index.js';
+import { AmbientLight, DirectionalLight, Group, PerspectiveCamera, PointLight, Scene, Shape, Transform, box, plane, sphere, torus, type Color3, type Mesh, type Vector3 } from '../src/index.js';
+import { type SceneNode } from '../src/extend.js';
 
 /** One object of a scene: a mesh (shared between objects where the scene shares it), where it stands and what it looks like. */
 export interface BenchObject {

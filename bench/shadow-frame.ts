@@ -5,7 +5,8 @@
  * "static" (nothing changes, so a shadow map is reused) or "dynamic" (one caster
  * moves every frame, so the map is rendered again every frame).
  */
-import { defaultShadowSettings, Renderer, type GLDevice, type ShadowSettings, type ShadowTechniqueName } from '../src/index.js';
+import { defaultShadowSettings, type GLDevice } from '../src/extend.js';
+import { Renderer, type ShadowSettings, type ShadowTechniqueName } from '../src/index.js';
 import { timeFrames, timeInterleaved, type TimedFrame } from './frame-timer.js';
 import { effectgraphShadowScene, moverMatrix, type ShadowBenchScene } from './shadow-scenes.js';
 

@@ -1,84 +1,92 @@
 /**
  * effectgraph: a WebGL2 scene graph in which rendering effects are declared as
- * attributes and evaluated by cooperating multipass techniques. This entry point
- * is browser-safe; `effectgraph/node` adds headless rendering under Node.
+ * attributes and evaluated by cooperating multipass techniques. This entry holds what an
+ * application uses: scene nodes, attributes, geometry, lights, cameras, renderers, the
+ * browser device, scene files, picking and the errors they throw. It is browser-safe;
+ * `effectgraph/node` adds headless rendering under Node, `effectgraph/extend` the API
+ * for techniques and shaders of one's own.
  */
-export * from './scene/index.js';
-export { Engine, type ActiveAttribute, type EngineOptions, type TraversalVisitor } from './techniques/engine.js';
-export { inspect, type Inspection } from './techniques/inspection.js';
+export { type BrowserDeviceOptions, createBrowserDevice } from './gl/browser-context.js';
+export { type Capabilities } from './gl/capabilities.js';
+export { type GLDevice } from './gl/device.js';
+export { ContextLostError, GLError, ShaderCompileError, WebGL2UnavailableError } from './gl/errors.js';
 export {
-  CoreRenderer, Renderer, type CoreRendererOptions, type RenderOptions, type RenderStats, type RendererOptions, type ShaderFactory, type TechniqueFactory,
-} from './techniques/renderer.js';
+  type AccumulationEffect, type AccumulationOptions, DepthOfField, type DepthOfFieldMode, type DepthOfFieldOptions,
+  MotionBlur, type MotionBlurMode, type MotionBlurOptions, type PoseAtTime, Stereo, type StereoMode,
+  type StereoOptions, Supersampling, type SupersamplingOptions,
+} from './scene/accumulation-effects.js';
+export { Alternative, type AlternativeOptions } from './scene/alternative.js';
+export { type Attribute } from './scene/attribute.js';
 export {
-  MissingEffectModuleError, type CoreDeclarations, type EffectDeclarations, type EffectEvaluation, type EffectExplanation, type EffectModule,
-  type EffectModuleName, type EvaluationContext, type TechniqueSlots,
-} from './techniques/effect-module.js';
-export { shadowEffects, shadowEffectsWith, type ShadowEffectsOptions } from './techniques/shadow-effects.js';
-export { csgEffects } from './techniques/csg-effects.js';
-export type { FrameServices } from './techniques/frame-services.js';
-export type { PassView, ColorOutput } from './techniques/pass-view.js';
-export { OffsetCamera, type CameraOffset } from './techniques/offset-camera.js';
-export { StandardShader } from './techniques/standard-shader.js';
-export { Shader } from './techniques/shader.js';
-export type { ShadingOptions } from './techniques/shading-options.js';
-export { ToonShader } from './techniques/toon-shader.js';
-export { BumpShader } from './techniques/bump-shader.js';
-export { CSGTechnique, type CSGFrameSummary } from './techniques/csg-technique.js';
-export type { PeeledSolids } from './techniques/depth-peeling-technique.js';
-export type { SurfaceNormalMap } from './techniques/standard-shader.js';
-export { NprShader } from './techniques/npr-shader.js';
-export { EdgeEnhancementShader } from './techniques/edge-enhancement-shader.js';
-export { GoochShader } from './techniques/gooch-shader.js';
-export { HatchingShader } from './techniques/hatching-shader.js';
-export { EdgeEnhancementTechnique } from './techniques/edge-enhancement-technique.js';
-export type { DrawItemCollector } from './techniques/draw-item.js';
-export type { RenderResources, FrameCounters, ModuleCache, ModuleCaches } from './techniques/render-resources.js';
-export type { DrawItem } from './techniques/draw-item.js';
-export { Technique, type ActivePass, type TechniqueFrame } from './techniques/technique.js';
-export { TechniqueProcessor, type FrameReport, type PassReport, type ProcessorTarget } from './techniques/technique-processor.js';
-/** Resource declarations for passes: `passResources.texture('shadow:sun')`, `passResources.color('add')`, … */
-export * as passResources from './techniques/pass-declaration.js';
-export type { ColorMode, PassCulling, PassDeclaration, PassResource, PassType } from './techniques/pass-declaration.js';
+  type Camera, type CameraOptions, type DepthMapping, OrthographicCamera, type OrthographicCameraOptions,
+  PerspectiveCamera, type PerspectiveCameraOptions,
+} from './scene/camera.js';
+export { type ChangeListener } from './scene/change-tracking.js';
+export { type Color3, type Color4, linearToSrgb, srgbToLinear } from './scene/color.js';
 export {
-  MissingResourceError, PassCycleError, PassPlanningError, StencilBudgetError, planPasses, type PassOwner,
-  type PassPlan, type PassRequest, type StencilAllocation,
-} from './techniques/pass-planner.js';
+  CSGComplement, type CSGComplementOptions, CSGIntersection, type CSGOperand, type CSGOperation, CSGPartialProduct,
+  CSGPrimitive, type CSGPrimitiveOptions, CSGSubtraction, CSGUnion,
+} from './scene/csg.js';
 export {
-  chooseDepthConvention, depthConvention, depthConventionNames, supportsDepthConvention,
-  type DepthConvention, type DepthConventionName, type FragmentDepth,
-} from './techniques/depth-convention.js';
-export { IdPass, IdPassError, renderIdBuffer, type IdBuffer, type IdPassOptions } from './techniques/id-pass.js';
+  GeometryError, HighlightStyleError, InvalidValueError, SceneCycleError, SceneError, SceneFileError,
+} from './scene/errors.js';
+export { Facet, type Plane } from './scene/facet.js';
 export {
-  Picker, PickQueryError, type PickOptions, type PickQuery, type PickResult, type RayPickQuery, type ScreenPickQuery,
-} from './techniques/picking.js';
-export { GLDevice, assertWebGL2, type ContextHost } from './gl/device.js';
-export { createBrowserDevice, type BrowserDeviceOptions } from './gl/browser-context.js';
-export type { Capabilities } from './gl/capabilities.js';
+  type BoxOptions, type ConeOptions, type CylinderOptions, type GeneratorOptions, type PlaneOptions,
+  type SphereOptions, type TorusOptions, box, cone, cylinder, plane, sphere, torus,
+} from './scene/generators.js';
 export {
-  defaultRenderState, mergeRenderState, RenderStateStackError,
-  type BlendEquation, type BlendFactor, type ClipDepth, type CompareFunc, type RenderState, type RenderStateChange,
-  type RenderStateStack, type StencilFunc, type StencilOp, type StencilOps,
-} from './gl/render-state.js';
-export { StateCache } from './gl/state-cache.js';
-export { GpuResource, ResourceRegistry, type ResourceKind, type ResourceOwner } from './gl/resources.js';
-export { GpuBuffer } from './gl/buffer.js';
-export { GpuRenderbuffer, type RenderbufferFormat } from './gl/renderbuffer.js';
-export { GpuTexture, type TextureFormat, type TextureOptions as GpuTextureOptions } from './gl/texture.js';
-export { RenderTarget, hasStencil, type DepthFormat, type RenderTargetOptions } from './gl/framebuffer.js';
-export { GpuProgram, AttributeLocation, type UniformValue } from './gl/program.js';
-export { GpuVertexArray } from './gl/vertex-array.js';
+  ColorFilter, type ColorFilterOptions, type GlobalEffect, GreyscaleFilter, SepiaFilter,
+} from './scene/global-effects.js';
+export { Group } from './scene/group.js';
+export { Halo, type HaloOptions } from './scene/halo.js';
 export {
-  ContextLostError, DisposedResourceError, FramebufferIncompleteError, GLError, ShaderCompileError, WebGL2UnavailableError,
-} from './gl/errors.js';
-export { chunkOfLine, composeProgram, type ChunkLines, type ComposedProgram, type ShaderChunk, type StageSource } from './shaders/composer.js';
-export type { ChangeListener } from './scene/change-tracking.js';
-export type { MirrorInstance } from './techniques/stencil-mirror-technique.js';
-export type { EnvironmentReflector, ReflectionLookup } from './techniques/environment-mirror-technique.js';
-export type { ViewLight, ViewLightBase } from './techniques/light-uniforms.js';
-export type { OmissionNote } from './techniques/explain.js';
-export type { ShadowMapLookup } from './techniques/shadow-lookup.js';
-export type { ShadowChunks } from './shaders/standard-program.js';
-export type { CasterSolids } from './techniques/caster-solids.js';
-export type { MirrorView } from './techniques/frame-services.js';
-export type { TargetPool } from './techniques/multi-scene-renderer.js';
-export type { LightInstance, ShapeInstance } from './techniques/inspection.js';
+  Highlight, type HighlightOptions, HighlightStyles, type HighlightStylesOptions, type PhysicalHighlight,
+} from './scene/highlight.js';
+export {
+  BlurFilter, type BlurFilterOptions, DepthEdgesFilter, type DepthEdgesFilterOptions, SharpenFilter,
+  type SharpenFilterOptions, ToneMapping, type ToneMappingOperator, type ToneMappingOptions,
+} from './scene/image-filters.js';
+export {
+  AmbientLight, DirectionalLight, type DirectionalLightOptions, type Light, type LightOptions, type PlacedLight,
+  type PlacedLightOptions, PointLight, type PointLightOptions, SpotLight, type SpotLightOptions,
+} from './scene/light.js';
+export { Material, type MaterialOptions } from './scene/material.js';
+export { type Bounds, type GeneratorRecipe, Mesh, type MeshData, type MeshTopology } from './scene/mesh.js';
+export {
+  EnvironmentMirror, type EnvironmentMirrorOptions, type Mirror, Mirrored, type MirroredOptions, PlanarMirror,
+  type PlanarMirrorOptions, type PlanarMirrorTechnique,
+} from './scene/mirror.js';
+export { type NodeOptions, type SceneNode } from './scene/node.js';
+export {
+  EdgeEnhancement, type EdgeEnhancementOptions, GoochShading, type GoochShadingOptions, HatchingShading,
+  type HatchingShadingOptions,
+} from './scene/npr-shading.js';
+export { type JsonObject, type JsonValue, type LoadedScene, loadScene, saveScene } from './scene/scene-file.js';
+export { Scene, type SceneOptions } from './scene/scene.js';
+export { type ShadowSettings, type ShadowTechniqueName } from './scene/shadow-settings.js';
+export { ShadowCasting, type ShadowRole, type ShadowRoleOptions, Shadowed } from './scene/shadow.js';
+export { Shape, type ShapeOptions } from './scene/shape.js';
+export { Silhouette, type SilhouetteOptions } from './scene/silhouette.js';
+export {
+  Bumpmap, type BumpmapOptions, type SurfaceShading, ToonShading, type ToonShadingOptions,
+} from './scene/surface-shading.js';
+export { Switch, type SwitchOptions } from './scene/switch.js';
+export { type StrokePattern, TextureEdges, type TextureEdgesOptions } from './scene/texture-edges.js';
+export {
+  Texture, type TextureColorSpace, type TextureFilter, type TextureImage, type TextureOptions, type TexturePixels,
+  type TextureSource, type TextureWrap,
+} from './scene/texture.js';
+export { Transform, type TransformParts } from './scene/transform.js';
+export { type TransparencySettings, type TransparencyTechniqueName } from './scene/transparency-settings.js';
+export { type Vector3 } from './scene/validation.js';
+export { type EffectModule, type EffectModuleName, MissingEffectModuleError } from './techniques/core/effect-module.js';
+export { PassPlanningError, StencilBudgetError } from './techniques/core/pass-planner.js';
+export {
+  CoreRenderer, type CoreRendererOptions, type RenderOptions, type RenderStats, Renderer, type RendererOptions,
+} from './techniques/core/renderer.js';
+export { csgEffects } from './techniques/csg/effects.js';
+export {
+  type PickOptions, type PickQuery, PickQueryError, type PickResult, Picker, type RayPickQuery, type ScreenPickQuery,
+} from './techniques/picking/picking.js';
+export { shadowEffects } from './techniques/shadows/effects.js';

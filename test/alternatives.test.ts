@@ -12,8 +12,8 @@ import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { Transform } from '../src/scene/transform.js';
-import { StencilBudgetError } from '../src/techniques/pass-planner.js';
-import { Renderer } from '../src/techniques/renderer.js';
+import { StencilBudgetError } from '../src/techniques/core/pass-planner.js';
+import { Renderer } from '../src/techniques/core/renderer.js';
 import { colorError, composite, traceLayers, type ReferencePixel } from './helpers/transparency-reference.js';
 
 const size = 80;

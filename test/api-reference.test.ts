@@ -12,7 +12,7 @@ after(() => rmSync(out, { recursive: true, force: true }));
 test('the API reference builds from TSDoc with every export documented (typedoc, warnings are errors)', () => {
   const config = JSON.parse(readFileSync(join(root, 'typedoc.json'), 'utf8')) as { validation?: { notDocumented?: boolean }; entryPoints?: string[] };
   assert.equal(config.validation?.notDocumented, true, 'typedoc.json asks for a comment on every exported symbol');
-  assert.deepEqual(config.entryPoints, ['src/index.ts', 'src/node.ts'], 'both entry points of the package are documented');
+  assert.deepEqual(config.entryPoints, ['src/index.ts', 'src/node.ts', 'src/extend.ts', 'src/builder.ts'], 'every entry point of the package is documented');
   const started = Date.now();
   const run = spawnSync(process.execPath, [join(root, 'node_modules', 'typedoc', 'bin', 'typedoc'), '--treatWarningsAsErrors', '--out', out],
     { cwd: root, encoding: 'utf8', timeout: 300_000 });

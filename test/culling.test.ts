@@ -31,12 +31,12 @@ import { Switch } from '../src/scene/switch.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { TextureEdges } from '../src/scene/texture-edges.js';
 import { Transform } from '../src/scene/transform.js';
-import { BoundsHierarchy } from '../src/techniques/bounds-hierarchy.js';
-import { inspect, transformBounds } from '../src/techniques/inspection.js';
-import { CullingIndex } from '../src/techniques/pass-culling.js';
-import { passView } from '../src/techniques/pass-view.js';
-import { Renderer, type RendererOptions } from '../src/techniques/renderer.js';
-import { ViewFrustum } from '../src/techniques/view-frustum.js';
+import { BoundsHierarchy } from '../src/techniques/culling/bounds-hierarchy.js';
+import { inspect, transformBounds } from '../src/techniques/core/inspection.js';
+import { CullingIndex } from '../src/techniques/culling/pass-culling.js';
+import { passView } from '../src/techniques/core/pass-view.js';
+import { Renderer, type RendererOptions } from '../src/techniques/core/renderer.js';
+import { ViewFrustum } from '../src/techniques/culling/view-frustum.js';
 import { join } from 'node:path';
 import { outputDir, writePng } from './helpers/image-compare.js';
 

@@ -20,8 +20,8 @@ import { Mesh } from '../src/scene/mesh.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { depthConventionNames, supportsDepthConvention, type DepthConventionName } from '../src/techniques/depth-convention.js';
-import { Renderer } from '../src/techniques/renderer.js';
+import { depthConventionNames, supportsDepthConvention, type DepthConventionName } from '../src/techniques/core/depth-convention.js';
+import { Renderer } from '../src/techniques/core/renderer.js';
 import { zFightCamera, zFightFraction, zFightRatios, zFightScene, zFightSeparations } from './helpers/depth-precision.js';
 import { measureDifference, type Image } from './helpers/image-compare.js';
 

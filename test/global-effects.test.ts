@@ -27,9 +27,9 @@ import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
-import { OffsetCamera } from '../src/techniques/offset-camera.js';
-import { PassPlanningError } from '../src/techniques/pass-planner.js';
-import { Renderer } from '../src/techniques/renderer.js';
+import { OffsetCamera } from '../src/techniques/global/offset-camera.js';
+import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
+import { Renderer } from '../src/techniques/core/renderer.js';
 import { expectMatchesGolden, type Image } from './helpers/image-compare.js';
 
 const size = 128;

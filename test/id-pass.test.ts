@@ -7,7 +7,7 @@ import { Group } from '../src/scene/group.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { renderIdBuffer } from '../src/techniques/id-pass.js';
+import { renderIdBuffer } from '../src/techniques/picking/id-pass.js';
 
 const device = createHeadlessDevice(64, 64);
 after(() => device.dispose());

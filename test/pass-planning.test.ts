@@ -3,11 +3,11 @@ import { describe, test } from 'node:test';
 import { box } from '../src/scene/generators.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
-import { Engine } from '../src/techniques/engine.js';
-import { color, depth, stencil, texture, type PassDeclaration } from '../src/techniques/pass-declaration.js';
-import { MissingResourceError, PassCycleError, StencilBudgetError, planPasses, type PassRequest } from '../src/techniques/pass-planner.js';
-import { Technique, type ActivePass, type TechniqueFrame } from '../src/techniques/technique.js';
-import { TechniqueProcessor } from '../src/techniques/technique-processor.js';
+import { Engine } from '../src/techniques/core/engine.js';
+import { color, depth, stencil, texture, type PassDeclaration } from '../src/techniques/core/pass-declaration.js';
+import { MissingResourceError, PassCycleError, StencilBudgetError, planPasses, type PassRequest } from '../src/techniques/core/pass-planner.js';
+import { Technique, type ActivePass, type TechniqueFrame } from '../src/techniques/core/technique.js';
+import { TechniqueProcessor } from '../src/techniques/core/technique-processor.js';
 
 const owner = (label: string) => ({ label });
 const req = (label: string, declaration: PassDeclaration): PassRequest => ({ declaration, owner: owner(label) });

@@ -5,7 +5,7 @@ import { box, plane } from '../src/scene/generators.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { PickQueryError, Picker } from '../src/techniques/picking.js';
+import { PickQueryError, Picker } from '../src/techniques/picking/picking.js';
 import { CameraRays, type Vec3 } from './reference/camera-rays.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 import { basicScene, traversalScene } from './reference/standard-scenes.js';

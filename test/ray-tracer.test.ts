@@ -7,7 +7,7 @@ import { Group } from '../src/scene/group.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { IdPass } from '../src/techniques/id-pass.js';
+import { IdPass } from '../src/techniques/picking/id-pass.js';
 import type { Vec3 } from './reference/camera-rays.js';
 import { csgVisibility } from './reference/csg-visibility.js';
 import { compareLabels, depthError, formatDepthError, formatLabelMismatch, silhouetteBand } from './reference/metrics.js';

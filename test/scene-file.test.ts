@@ -4,7 +4,7 @@ import {
   AmbientLight, DirectionalLight, GreyscaleFilter, Mirrored, PlanarMirror, ShadowCasting, Shadowed, Group, Material, Mesh, Halo, Highlight, HighlightStyles, TextureEdges, Silhouette, ToonShading, GoochShading, HatchingShading, EdgeEnhancement, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
   loadScene, saveScene, type JsonObject,
 } from '../src/scene/index.js';
-import { inspect } from '../src/techniques/inspection.js';
+import { inspect } from '../src/techniques/core/inspection.js';
 
 function fails(json: unknown, message: string): void {
   assert.throws(() => loadScene(json), (error: unknown) => {

@@ -19,8 +19,8 @@ import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import type { ShadowSettings } from '../src/scene/shadow-settings.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/techniques/renderer.js';
-import { ShadowTechniqueError } from '../src/techniques/shadow-technique-choice.js';
+import { Renderer } from '../src/techniques/core/renderer.js';
+import { ShadowTechniqueError } from '../src/techniques/shadows/technique-choice.js';
 
 const size = 160;
 const device = createHeadlessDevice(size, size);

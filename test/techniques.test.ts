@@ -15,11 +15,11 @@ import { Silhouette } from '../src/scene/silhouette.js';
 import { Transform } from '../src/scene/transform.js';
 import { composeProgram } from '../src/shaders/composer.js';
 import { compileComposed } from '../src/shaders/program-cache.js';
-import { color, depth } from '../src/techniques/pass-declaration.js';
-import { StencilBudgetError } from '../src/techniques/pass-planner.js';
-import { Renderer } from '../src/techniques/renderer.js';
+import { color, depth } from '../src/techniques/core/pass-declaration.js';
+import { StencilBudgetError } from '../src/techniques/core/pass-planner.js';
+import { Renderer } from '../src/techniques/core/renderer.js';
 import { RenderTarget } from '../src/gl/framebuffer.js';
-import { Technique, type TechniqueFrame } from '../src/techniques/technique.js';
+import { Technique, type TechniqueFrame } from '../src/techniques/core/technique.js';
 import { compareImages } from './helpers/image-compare.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 

@@ -5,8 +5,8 @@ import {
   BeaconError, DirectionalLight, Group, Material, PointLight, SceneCycleError, Shape, Switch, Transform, box,
   type SceneNode,
 } from '../src/scene/index.js';
-import { Engine, type ActiveAttribute } from '../src/techniques/engine.js';
-import { inspect } from '../src/techniques/inspection.js';
+import { Engine, type ActiveAttribute } from '../src/techniques/core/engine.js';
+import { inspect } from '../src/techniques/core/inspection.js';
 import type { RenderState, RenderStateChange, RenderStateStack } from '../src/gl/render-state.js';
 import { RenderStateStackError } from '../src/gl/render-state.js';
 

@@ -12,18 +12,18 @@ import { Scene } from '../src/scene/scene.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { csgEffects } from '../src/techniques/csg-effects.js';
-import { MissingEffectModuleError } from '../src/techniques/effect-module.js';
-import { PassPlanningError } from '../src/techniques/pass-planner.js';
-import { CoreRenderer, Renderer } from '../src/techniques/renderer.js';
-import { shadowEffects } from '../src/techniques/shadow-effects.js';
+import { csgEffects } from '../src/techniques/csg/effects.js';
+import { MissingEffectModuleError } from '../src/techniques/core/effect-module.js';
+import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
+import { CoreRenderer, Renderer } from '../src/techniques/core/renderer.js';
+import { shadowEffects } from '../src/techniques/shadows/effects.js';
 
 const root = join(import.meta.dirname, '..');
 // The built package, as a user's bundler sees it (package.json says sideEffects: false).
 const dist = join(root, 'dist', 'index.js');
 
 /** The files of the shadow and CSG modules in dist: none may reach a bundle that uses only the core. */
-const moduleFile = /^dist\/(csg\/|techniques\/(csg-|shadow-|light-frustum)|shaders\/(shadow-|chunks\/shadow-lookup)|scene\/csg-normal-form)/;
+const moduleFile = /^dist\/(csg\/|techniques\/(csg|shadows)\/|shaders\/(shadow-|chunks\/shadow-lookup)|scene\/csg-normal-form)/;
 
 async function bundle(entry: string): Promise<{ bytes: number; text: string; inputs: Metafile['outputs'][string]['inputs'] }> {
   const result = await build({
@@ -70,8 +70,8 @@ describe('tree-shaking: a bundle of the core renderer leaves the shadow and CSG 
     // Shadows without CSG: the CSG library comes only with csgEffects (CSG casters of shadow maps are drawn through it).
     const shadowsOnly = await bundle(sceneEntry('CoreRenderer').replace(', CoreRenderer }', ', CoreRenderer, shadowEffects }')
       .replace('new CoreRenderer(createBrowserDevice(document.querySelector(\'canvas\')))', 'new CoreRenderer(createBrowserDevice(document.querySelector(\'canvas\')), { effects: [shadowEffects] })'));
-    const csgKept = Object.keys(shadowsOnly.inputs).filter((file) => /^dist\/(csg\/|techniques\/csg-(technique|solids|effects)|scene\/csg-normal-form)/.test(file));
-    const shadowFiles = Object.keys(shadowsOnly.inputs).filter((file) => /^dist\/techniques\/shadow-map-technique/.test(file));
+    const csgKept = Object.keys(shadowsOnly.inputs).filter((file) => /^dist\/(csg\/|techniques\/csg\/|scene\/csg-normal-form)/.test(file));
+    const shadowFiles = Object.keys(shadowsOnly.inputs).filter((file) => /^dist\/techniques\/shadows\/map-technique/.test(file));
     console.log(`CoreRenderer + shadowEffects: ${shadowsOnly.bytes} bytes, ${csgKept.length} CSG files`);
     assert.equal(shadowFiles.length, 1, 'the shadow module is in that bundle');
     assert.deepEqual(csgKept, [], 'no CSG library, CSG technique or normal form in a bundle with shadows only');

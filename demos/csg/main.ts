@@ -6,9 +6,8 @@
  */
 import { mat4 } from 'gl-matrix';
 import { renderCSG, shadeCSG, shadeNearCaps, type CSGOptions, type CSGReport, type Primitive } from '../../src/csg/index.js';
-import {
-  GpuProgram, PerspectiveCamera, box, cylinder, sphere, torus, type GLDevice, type Mesh,
-} from '../../src/index.js';
+import { GpuProgram, type GLDevice } from '../../src/extend.js';
+import { PerspectiveCamera, box, cylinder, sphere, torus, type Mesh } from '../../src/index.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { OrbitCamera } from '../shared/orbit-camera.js';
 import { startRenderLoop } from '../shared/render-loop.js';

@@ -7,9 +7,8 @@
  * the shadow and appear in the mirror; an open mesh gets a shadow map, a closed one
  * may get shadow volumes (the `auto` choice, see the explain panel).
  */
-import {
-  AmbientLight, DirectionalLight, Group, Mirrored, PlanarMirror, Scene, ShadowCasting, Shadowed, Shape, Transform, inspect, plane, type SceneNode,
-} from '../../src/index.js';
+import { AmbientLight, DirectionalLight, Group, Mirrored, PlanarMirror, Scene, ShadowCasting, Shadowed, Shape, Transform, plane } from '../../src/index.js';
+import { inspect, type SceneNode } from '../../src/extend.js';
 import { GLTFImportError, loadGLTF, type GLTFImport } from '../../src/gltf.js';
 import { onToggle, runEffectDemo } from '../shared/effect-demo.js';
 

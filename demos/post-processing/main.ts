@@ -3,7 +3,8 @@
  * attributes (§5.6) in `scene.effects`, applied in list order by the
  * MultiSceneRenderer; their matrices work in linear light.
  */
-import { GreyscaleFilter, Scene, SepiaFilter, Transform, type GlobalEffect } from '../../src/index.js';
+import { GreyscaleFilter, Scene, SepiaFilter, Transform } from '../../src/index.js';
+import { type GlobalEffect } from '../../src/extend.js';
 import { onSlider, onToggle, runEffectDemo } from '../shared/effect-demo.js';
 import { meshes, stage, standing } from '../shared/showcase-scene.js';
 

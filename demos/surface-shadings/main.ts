@@ -5,10 +5,8 @@
  * the row is laid out from that list. A checkbox takes every shading out, to compare
  * each column with the standard shading at the same place.
  */
-import {
-  AmbientLight, Bumpmap, DirectionalLight, EdgeEnhancement, GoochShading, Group, HatchingShading, Scene, Shape, Texture, ToonShading, Transform,
-  box, cylinder, plane, type SurfaceShading,
-} from '../../src/index.js';
+import { AmbientLight, Bumpmap, DirectionalLight, EdgeEnhancement, GoochShading, Group, HatchingShading, Scene, Shape, Texture, ToonShading, Transform, box, cylinder, plane } from '../../src/index.js';
+import { type SurfaceShading } from '../../src/extend.js';
 import { onToggle, runEffectDemo } from '../shared/effect-demo.js';
 
 /** One column of the row: its label and its surface shading (null for the standard one). */

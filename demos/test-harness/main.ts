@@ -4,8 +4,9 @@
  * order (rows bottom to top), exactly as `GLDevice.readPixels` returns them in Node,
  * so both backends' images compare without conversion.
  */
-import { Renderer, createBrowserDevice, loadScene, type Camera, type Scene } from '../../src/index.js';
-import { depthConventionNames, supportsDepthConvention } from '../../src/techniques/depth-convention.js';
+import { Renderer, createBrowserDevice, loadScene, type Scene } from '../../src/index.js';
+import { type Camera } from '../../src/extend.js';
+import { depthConventionNames, supportsDepthConvention } from '../../src/techniques/core/depth-convention.js';
 import { zFightCamera, zFightFraction, zFightRatios, zFightScene, zFightSeparations } from '../../test/helpers/depth-precision.js';
 
 /** One rendered image as it crosses the puppeteer boundary. */

@@ -5,10 +5,8 @@
  * alternatives, side by side; and a city-planning view that cross-fades two building
  * designs at one site with two Alternatives of alpha t and 1 − t.
  */
-import {
-  AmbientLight, Alternative, DirectionalLight, Group, PerspectiveCamera, Renderer, Scene, Shape, Transform,
-  box, cylinder, plane, sphere, torus, type GLDevice, type MaterialOptions, type SceneNode, type TransparencySettings,
-} from '../../src/index.js';
+import { AmbientLight, Alternative, DirectionalLight, Group, PerspectiveCamera, Renderer, Scene, Shape, Transform, box, cylinder, plane, sphere, torus, type MaterialOptions, type TransparencySettings } from '../../src/index.js';
+import { type GLDevice, type SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { onSlider } from '../shared/effect-demo.js';
 import { OrbitCamera } from '../shared/orbit-camera.js';

@@ -1,6 +1,6 @@
 import { blinnPhongChunk } from './chunks/blinn-phong.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
-import { shadowedLightsKey, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
+import { shadowedLightsKey, type ShadowChunks, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
 import { depthPeelChunk } from './chunks/depth-peel.js';
 import { nprLightingChunk } from './chunks/npr-lighting.js';
@@ -51,17 +51,6 @@ export interface StandardFeatures {
   readonly depthPeel?: boolean;
   /** One draw for many shapes of one mesh and material: model-view and normal matrices per instance. Absent means false. */
   readonly instanced?: boolean;
-}
-
-/**
- * The GLSL of shadow lookups. The shadow module hands it over with its lookups
- * (`ShadowMapLookup.chunks`), so a bundle without shadows carries none of it.
- */
-export interface ShadowChunks {
-  /** `shadowVisibility()` of the single light of a light pass (chunks/shadow-lookup.ts). */
-  readonly lookup: string;
-  /** The merged lookups of `lights` and `shadowedLights()` (chunks/shadowed-lights.ts, §6.5). */
-  shadowedLights(lights: readonly ShadowedLightFeature[]): string;
 }
 
 /** The cache key of a feature set. */

@@ -6,7 +6,7 @@
  * uses. Output is premultiplied for blending over the frame.
  */
 import type { StrokePattern } from '../scene/texture-edges.js';
-import type { FragmentDepth } from '../techniques/depth-convention.js';
+import type { FragmentDepth } from '../techniques/core/depth-convention.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
 import { edgeFragmentChunk, edgeQuadChunk } from './chunks/edge-quad.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';

@@ -1,6 +1,6 @@
 /**
  * Depth written by the fragment stage, for depth conventions that cannot get their
- * precision from the rasteriser (see src/techniques/depth-convention.ts). The value is
+ * precision from the rasteriser (see src/techniques/core/depth-convention.ts). The value is
  * a function of gl_FragCoord.w = 1/w_clip, which is exact per pixel, so a fragment
  * writes the depth a zero-to-one reversed-Z rasteriser would have produced.
  */

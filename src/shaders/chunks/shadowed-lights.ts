@@ -5,8 +5,18 @@
  * expressions, so every shadowed light gets its own uniforms and lookup function:
  * the shadow-lookup chunk instantiated with suffixed names and its own defines.
  */
-import type { ShadowChunks } from '../standard-program.js';
 import { shadowLookupChunk } from './shadow-lookup.js';
+
+/**
+ * The GLSL of shadow lookups. The shadow module hands it over with its lookups
+ * (`ShadowMapLookup.chunks`), so a bundle without shadows carries none of it.
+ */
+export interface ShadowChunks {
+  /** `shadowVisibility()` of the single light of a light pass (shadow-lookup.ts). */
+  readonly lookup: string;
+  /** The merged lookups of `lights` and `shadowedLights()` (this file, §6.5). */
+  shadowedLights(lights: readonly ShadowedLightFeature[]): string;
+}
 
 /** One merged shadowed light as the program sees it. */
 export interface ShadowedLightFeature {

@@ -1,0 +1,90 @@
+/** What the renderer offers the techniques of one frame. */
+import type { ReadonlyMat4 } from 'gl-matrix';
+import type { RenderTarget } from '../../gl/framebuffer.js';
+import type { Light } from '../../scene/light.js';
+import type { Mirror } from '../../scene/mirror.js';
+import type { PassResource } from './pass-declaration.js';
+import type { Shape } from '../../scene/shape.js';
+import type { ReflectionLookup } from '../mirrors/reflection-lookup.js';
+import type { TargetPool } from '../global/multi-scene-renderer.js';
+import type { DrawItem, DrawItemCollector } from './draw-item.js';
+import type { FrameCulling } from '../culling/pass-culling.js';
+import type { PassView } from './pass-view.js';
+import type { RenderResources } from './render-resources.js';
+import type { ShadowMapLookup } from '../shadows/lookup.js';
+import type { ShadingOptions } from '../shading/options.js';
+import type { ActivePass } from './technique.js';
+
+/** A stencil mirror's reflected view, as other techniques may use it. */
+export interface MirrorView {
+  /** Names the mirror in pass names, e.g. `Shape "wall"#1`. */
+  readonly name: string;
+  /** The reflected camera's view. */
+  readonly view: PassView;
+  /** The mirror whose `Mirrored` shapes the view shows. */
+  readonly mirror: Mirror;
+  /** The stencil the mirror's region is marked in, and its value there. */
+  readonly region: PassResource;
+  /** The stencil name of `region`. */
+  readonly regionName: string;
+  /** The mirror's stencil value. */
+  readonly id: number;
+  /** Share of the reflection in the mirror's colour. */
+  readonly brightness: number;
+  /** The mirror's own shape instance, never shown in its view. */
+  readonly shape: Shape;
+  /** The mirror instance's object → world. */
+  readonly worldMatrix: ReadonlyMat4;
+}
+
+/** The frame's shared services: caches, shading, the camera's view. */
+export interface FrameServices {
+  /** The renderer's caches and counters. */
+  readonly resources: RenderResources;
+  /** Draws an item in a pass with the local technique responsible for it (§6.4), in the pass's view. */
+  shade(item: DrawItem, pass: ActivePass, options: ShadingOptions): void;
+  /** The camera's view of the frame target. */
+  readonly view: PassView;
+  /** What the frame's views see (§6.5): techniques skip passes whose effect lies outside them. */
+  readonly culling: FrameCulling;
+  /** Draw items for the camera's view. */
+  readonly items: DrawItemCollector;
+  /** Draw items for another view of the frame (a reflected camera), one collector per view. */
+  itemsFor(view: PassView): DrawItemCollector;
+  /**
+   * Lights that techniques add in single-light passes of their own (shadowed lights,
+   * §6.3.1); the main pass leaves them out.
+   */
+  readonly claimedLights: Set<Light>;
+  /** Shadow maps of this frame by light, applied in the light's single-light pass to the shapes it shadows. */
+  readonly shadowLookups: Map<Light, ShadowMapLookup>;
+  /** Shadow maps whose lookup the full-shading passes apply themselves (§6.5): these lights are not claimed. */
+  readonly mergedShadows: Map<Light, ShadowMapLookup>;
+  /**
+   * Reflections rendered into textures this frame (environment cubes, texture mirrors),
+   * by mirror shape and instance (world matrix).
+   */
+  readonly reflections: Map<Shape, {
+    /** The mirror instance's object → world. */
+    readonly worldMatrix: ReadonlyMat4;
+    /** Its reflection texture. */
+    readonly lookup: ReflectionLookup;
+  }[]>;
+  /**
+   * The stencil mirrors' reflected views of this frame, so highlighting can draw in
+   * them too (§6.3.5, Abb. 28): each with its pass view, stencil region and mirror.
+   */
+  readonly mirrorViews: MirrorView[];
+  /**
+   * Full-shading passes of this frame that render a reflected view (stencil and texture
+   * mirrors, cube faces), named by the mirror techniques in `start`: techniques that
+   * draw after the traversal (sorted transparency) join them to be reflected too.
+   */
+  readonly reflectionPasses: string[];
+  /** The merged shadow maps (§6.5) of the lights whose shadow `item` receives, for techniques that shade outside the traversal. */
+  mergedShadowsOf(item: DrawItem): ReadonlyMap<Light, ShadowMapLookup> | undefined;
+  /** The target the frame is drawn into; null for the canvas. Techniques that copy the frame's depth read it here. */
+  readonly frame: RenderTarget | null;
+  /** Device-sized colour (sRGB unless asked otherwise) + depth targets for the frame's offscreen passes (released in `stop()`). */
+  readonly targets: TargetPool;
+}

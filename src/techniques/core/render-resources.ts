@@ -1,0 +1,157 @@
+/**
+ * GPU objects shared by the shaders and techniques of one renderer, and the frame's
+ * counters. Everything here is recreated from scene data after a context restore.
+ */
+import type { GLDevice } from '../../gl/device.js';
+import { ProgramCache } from '../../shaders/program-cache.js';
+import { EdgeGeometryCache } from '../highlighting/edge-geometry.js';
+import { EnvironmentMapCache } from '../mirrors/environment-map-cache.js';
+import { MeshBufferCache } from './mesh-buffers.js';
+import { OutlineGeometryCache } from '../highlighting/outline-geometry.js';
+import type { CasterSolids } from '../shadows/caster-solids.js';
+import type { ShadowMapCache } from '../shadows/map-cache.js';
+import type { ShadowVolumeCache } from '../shadows/volume-cache.js';
+import { tangentStreams } from '../shading/tangent-streams.js';
+import { TextureCache } from './texture-cache.js';
+
+/** Counters of one frame. */
+export interface FrameCounters {
+  /** Draw calls so far. */
+  drawCalls: number;
+  /** Triangles they sent. */
+  triangles: number;
+}
+
+/** A cache an effect module adds to a renderer's resources (see effect-module.ts). */
+export interface ModuleCache {
+  /** Frees the GPU copies that no frame used since `frame`. */
+  evictUnusedSince(frame: number): void;
+  /** Frees every GPU object of the cache. */
+  dispose(): void;
+  /** Dynamic textures rendered so far, if the cache holds such (shadow maps). */
+  readonly renders?: number;
+}
+
+/** The caches effect modules add, by name. */
+export interface ModuleCaches {
+  /** Shadow maps by light. */
+  readonly shadowMaps: ShadowMapCache;
+  /** Shadow volumes by mesh and light position. */
+  readonly shadowVolumes: ShadowVolumeCache;
+}
+
+/** Frames a mesh, texture or shadow map may go unused before its GPU copy is freed (about 2 s at 60 Hz). */
+const EVICT_AFTER_FRAMES = 120;
+
+/** The caches and counters of one renderer. */
+export class RenderResources {
+  /** Compiled programs by feature key. */
+  readonly programs: ProgramCache;
+  /** Vertex and index buffers of meshes. */
+  readonly meshes: MeshBufferCache;
+  /** Bump-mapped meshes that came without tangents, uploaded with generated ones. */
+  readonly tangentMeshes: MeshBufferCache;
+  /** Smoothed outline normals for Silhouette. */
+  readonly outlines: OutlineGeometryCache;
+  /** Edge instance buffers for TextureEdges and Halo; empty until a shape declares one. */
+  readonly edges: EdgeGeometryCache;
+  /** GPU copies of scene textures. */
+  readonly textures: TextureCache;
+  /** Dynamic cube maps of environment mirrors. */
+  readonly environmentMaps: EnvironmentMapCache;
+  /** Draw calls and triangles of the current frame. */
+  readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
+  /** Frames rendered so far; caches stamp what each frame uses. */
+  readonly clock = {
+    /** The current frame's number. */
+    frame: 0,
+  };
+  /** The effect modules' caches with the frames they keep an unused entry. */
+  private readonly moduleCaches = new Map<keyof ModuleCaches, { cache: ModuleCache; keepFrames: number }>();
+  /** Makes collectors of CSG shadow casters; installed by csgEffects. */
+  private casterSolidsFactory: (() => CasterSolids) | undefined;
+
+  constructor(
+    /** The device the resources live on. */
+    readonly device: GLDevice,
+  ) {
+    this.programs = new ProgramCache(device);
+    this.meshes = new MeshBufferCache(device, this.clock);
+    this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');
+    this.outlines = new OutlineGeometryCache(device, this.clock);
+    this.edges = new EdgeGeometryCache(device, this.clock);
+    this.textures = new TextureCache(device, this.clock);
+    this.environmentMaps = new EnvironmentMapCache(device, this.clock);
+  }
+
+  /** Adds an effect module's cache, freed with the others; an entry unused for `keepFrames` frames is evicted. */
+  addCache<K extends keyof ModuleCaches>(name: K, cache: ModuleCaches[K], keepFrames = EVICT_AFTER_FRAMES): void {
+    this.moduleCaches.set(name, { cache, keepFrames });
+  }
+
+  /** A cache an effect module added; throws naming it when the renderer has no such module. */
+  cache<K extends keyof ModuleCaches>(name: K): ModuleCaches[K] {
+    const entry = this.moduleCaches.get(name);
+    if (!entry) throw new Error(`RenderResources: no ${name} cache; the renderer was made without the effect module that adds it`);
+    return entry.cache as ModuleCaches[K];
+  }
+
+  /** Installs how CSG shadow casters are collected and drawn (csgEffects does, once). */
+  installCasterSolids(make: () => CasterSolids): void {
+    this.casterSolidsFactory = make;
+  }
+
+  /** A collector of CSG shadow casters; throws when the renderer has no CSG module (then no caster is CSG). */
+  makeCasterSolids(): CasterSolids {
+    if (!this.casterSolidsFactory) throw new Error('RenderResources: CSG shadow casters need csgEffects, which this renderer was made without');
+    return this.casterSolidsFactory();
+  }
+
+  /** Shadow maps by light (added by shadowEffects). */
+  get shadowMaps(): ShadowMapCache {
+    return this.cache('shadowMaps');
+  }
+
+  /** Shadow volumes by mesh and light position (added by shadowEffects). */
+  get shadowVolumes(): ShadowVolumeCache {
+    return this.cache('shadowVolumes');
+  }
+
+  /** Dynamic textures (shadow maps, environment cubes) rendered so far; cached ones are not rendered again. */
+  get dynamicTextureRenders(): number {
+    let renders = this.environmentMaps.renders;
+    for (const { cache } of this.moduleCaches.values()) renders += cache.renders ?? 0;
+    return renders;
+  }
+
+  /** Ends a frame: frees meshes and textures that no frame used for a while. */
+  endFrame(): void {
+    const since = this.clock.frame - EVICT_AFTER_FRAMES;
+    this.meshes.evictUnusedSince(since);
+    this.tangentMeshes.evictUnusedSince(since);
+    this.outlines.evictUnusedSince(since);
+    this.edges.evictUnusedSince(since);
+    this.textures.evictUnusedSince(since);
+    this.environmentMaps.evictUnusedSince(since);
+    for (const { cache, keepFrames } of this.moduleCaches.values()) cache.evictUnusedSince(this.clock.frame - keepFrames);
+    this.clock.frame++;
+  }
+
+  /** Counts one draw call of `triangles` triangles. */
+  countDraw(triangles: number): void {
+    this.counters.drawCalls++;
+    this.counters.triangles += triangles;
+  }
+
+  /** Frees every cached GPU object. */
+  dispose(): void {
+    this.programs.dispose();
+    this.meshes.dispose();
+    this.tangentMeshes.dispose();
+    this.outlines.dispose();
+    this.edges.dispose();
+    this.textures.dispose();
+    this.environmentMaps.dispose();
+    for (const { cache } of this.moduleCaches.values()) cache.dispose();
+  }
+}

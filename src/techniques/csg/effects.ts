@@ -1,0 +1,144 @@
+/**
+ * The CSG module (§7.4): CSG trees and partial products found by the pre-inspection,
+ * the CSG pass before the main pass (the image-based CSG library of src/csg), CSG in
+ * reflections, the CSG clip matrix in light passes, the conventional depth convention
+ * of frames with CSG, and the CSG note of `explain()`. Give it to a `CoreRenderer` —
+ * `Renderer` has it already.
+ */
+import type { mat4, ReadonlyMat4 } from 'gl-matrix';
+import { renderCSG, shadeCSG } from '../../csg/index.js';
+import type { Material } from '../../scene/material.js';
+import type { Shape } from '../../scene/shape.js';
+import type { CasterSolids } from '../shadows/caster-solids.js';
+import { csgMembership, csgSolidLabel, refuseWithCSG } from './membership.js';
+import { clipFromObject, csgPrimitive, CSGSolids, refuseOverlappingTransparentProducts } from './solids.js';
+import { CSGReflectionTechnique, CSGTechnique } from './technique.js';
+import type { CoreDeclarations, EffectDeclarations, EffectEvaluation, EffectExplanation, EffectModule, TechniqueSlots } from '../core/effect-module.js';
+import type { DrawItem } from '../core/draw-item.js';
+import type { Engine } from '../core/engine.js';
+import type { ActivePass } from '../core/technique.js';
+import type { FrameServices } from '../core/frame-services.js';
+import type { Inspection } from '../core/inspection.js';
+import { PassPlanningError } from '../core/pass-planner.js';
+import type { PassView } from '../core/pass-view.js';
+import type { RenderResources } from '../core/render-resources.js';
+
+/** CSG trees (`CSGUnion`, `CSGIntersection`, `CSGSubtraction` of `CSGPrimitive`s) and `CSGPartialProduct`s, by image-based CSG. */
+export const csgEffects: EffectModule = {
+  name: 'csgEffects',
+  install(resources: RenderResources): void {
+    resources.installCasterSolids(() => new CSGCasterSolids(resources));
+  },
+  inspect: () => new CSGDeclarations(),
+};
+
+/** The CSG solids one pre-inspection found. */
+class CSGDeclarations implements EffectDeclarations {
+  /** Shape instances that are part of CSG solids (trees or partial products). */
+  private shapes = 0;
+  /** One solid's name, for messages. */
+  private solid: string | undefined;
+  /** Of those, the ones whose material has alpha < 1 (transparent CSG, §7.5). */
+  private transparentShapes = 0;
+  /** The last evaluation's CSG technique, for explain(). */
+  private technique: CSGTechnique | null = null;
+  private core: CoreDeclarations | null = null;
+
+  /** The solids as the pre-inspection met them, with each shape's alpha: transparent unions are checked before any frame. */
+  private readonly solids = new CSGSolids<number>();
+
+  shape(shape: Shape, engine: Engine): boolean {
+    const membership = csgMembership(shape, engine);
+    if (!membership) return false;
+    this.shapes++;
+    this.solid ??= csgSolidLabel(membership);
+    refuseWithCSG(shape, engine, membership);
+    const alpha = (engine.mono('material')?.attribute as Material | undefined)?.alpha ?? 1;
+    if (alpha < 1) this.transparentShapes++;
+    this.solids.add(membership, { shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4, value: alpha });
+    return true;
+  }
+
+  get peelsTransparency(): boolean {
+    return this.transparentShapes > 0;
+  }
+
+  finish(_inspection: Inspection, core: CoreDeclarations): void {
+    this.core = core;
+    const { products, solidOf, labels } = this.solids.take();
+    if (this.transparentShapes > 0) refuseOverlappingTransparentProducts(products, solidOf, labels, (product) => product.some((p) => p.entries.some((e) => e.value < 1)));
+    if (this.solid && core.edgeEnhancements.length > 0) {
+      // Its normal-and-depth pass draws every opaque shape as itself, which a CSG solid is not.
+      throw new PassPlanningError(`${core.edgeEnhancements[0]!.label()} and the CSG solid ${this.solid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`);
+    }
+  }
+
+  /** The CSG library tests less-than on rasterised depth: frames with CSG use the conventional convention. */
+  get depthConvention(): 'conventional' | undefined {
+    return this.shapes > 0 ? 'conventional' : undefined;
+  }
+
+  readonly lightPasses = false;
+
+  evaluate(): EffectEvaluation | null {
+    if (this.shapes === 0) return null;
+    return {
+      infiniteFar: false,
+      neverCulled: (shape: Shape, engine: Engine) => csgMembership(shape, engine) !== undefined,
+      techniques: (services: FrameServices, slots: TechniqueSlots) => {
+        // Before the main pass: the CSG library's stencil use ends before anyone else's begins.
+        this.technique = new CSGTechnique(services, this.shapes, slots.mainReads);
+        slots.beforeMain.push(this.technique);
+        if (this.transparentShapes > 0) slots.peeled = this.technique;
+        // After transparency, which joins the same reflection passes: CSG ends a reflection pass before glass does.
+        if (slots.reflected) slots.afterTransparency.push(new CSGReflectionTechnique(services));
+      },
+      singleLightShading(item: DrawItem, shape: Shape, engine: Engine, _pass: ActivePass, view: PassView) {
+        // A CSG shape's surface is in the depth buffer already: drawn as the CSG pass drew it, depth EQUAL keeps just that.
+        return csgMembership(shape, engine) ? { csg: { clipFromObject: clipFromObject(view, item) } } : undefined;
+      },
+    };
+  }
+
+  explain(): EffectExplanation {
+    if (this.shapes === 0 || !this.technique) return { header: [], notes: [], omissions: [] };
+    const { solids, products, pruned, algorithms } = this.technique.lastSummary;
+    const ran = [...algorithms].map(([name, n]) => `${name} ×${n}`).join(', ') || 'none';
+    const notes = [`note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`];
+    if (this.transparentShapes > 0) {
+      const peeled = this.technique.peeledProducts;
+      const how = [...this.technique.peelSummary].map(([what, n]) => `${what} ×${n}`).join(', ') || 'nothing peeled';
+      const asked = this.core && this.core.transparency === 'sorted' && this.core.transparentShapes > 0
+        ? '; the scene asks for sorted transparency, but transparent CSG exists per pixel only, so all its transparent shapes are peeled with it' : '';
+      const reflected = this.core && (this.core.mirrors.length > 0 || this.core.reflectors.length > 0) ? '; drawn in the camera\'s view only, not in reflections (like peeled glass)' : '';
+      const n = this.transparentShapes;
+      notes.push(`note: transparent CSG (§7.5): ${n} shape instance${n === 1 ? '' : 's'} in ${peeled} partial product${peeled === 1 ? '' : 's'}, peeled by depth layers: ${how}${asked}${reflected}`);
+    }
+    return { header: [], notes, omissions: [] };
+  }
+}
+
+/** CSG shadow casters, drawn from the light as solids (§7.4.3): their depth is the map's. */
+class CSGCasterSolids implements CasterSolids {
+  private readonly solids = new CSGSolids<null>();
+
+  constructor(private readonly resources: RenderResources) {}
+
+  get empty(): boolean {
+    return this.solids.empty;
+  }
+
+  add(shape: Shape, engine: Engine): boolean {
+    const membership = csgMembership(shape, engine);
+    if (!membership) return false;
+    this.solids.add(membership, { shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4, value: null });
+    return true;
+  }
+
+  draw(transform: (worldMatrix: ReadonlyMat4) => Float32Array, shadeEqual?: (worldMatrix: ReadonlyMat4, shapes: readonly Shape[]) => void): void {
+    for (const product of this.solids.take().products) {
+      renderCSG(this.resources.device, product.map((p) => csgPrimitive(p, transform(p.entries[0]!.worldMatrix), this.resources)));
+      if (shadeEqual) shadeCSG(this.resources.device, () => { for (const p of product) shadeEqual(p.entries[0]!.worldMatrix, p.entries.map((e) => e.shape)); });
+    }
+  }
+}

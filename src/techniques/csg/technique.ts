@@ -1,0 +1,285 @@
+/**
+ * CSG in the scene graph (§7.4.2): the shapes of CSG trees and partial products are
+ * drawn by image-based CSG, not as themselves. One pass, planned before the main pass,
+ * collects them during its traversal (the analysis pass of the seed's CSGShader), then
+ * per product lets `renderCSG` lay down its depth and shades its primitives with depth
+ * test EQUAL — with the surface shading each primitive is under, so CSG looks
+ * bump-mapped or toon-shaded as its shapes declare (§7.4.4), and with the shadows it
+ * receives. Everything else in the frame then depth-tests against the CSG as against
+ * any opaque geometry. Light passes draw CSG shapes with depth EQUAL too (the CSG depth
+ * is in the buffer by then), and shadow-map passes evaluate the solids from the light
+ * themselves; every other pass leaves CSG shapes out (§7.4.3).
+ */
+import { mat4 } from 'gl-matrix';
+import { renderCSG, shadeCSG, type CSGReport } from '../../csg/index.js';
+import { composeDepthCompositeProgram, depthCompositeProgramKey } from '../../shaders/depth-composite-program.js';
+import type { Material } from '../../scene/material.js';
+import type { Shape } from '../../scene/shape.js';
+import { csgMembership } from './membership.js';
+import { clipFromObject, csgPrimitive, CSGSolids, type CSGPrimitiveGroup } from './solids.js';
+import type { Light } from '../../scene/light.js';
+import type { DrawItem } from '../core/draw-item.js';
+import type { Engine } from '../core/engine.js';
+import type { FrameServices } from '../core/frame-services.js';
+import type { PassView } from '../core/pass-view.js';
+import { color, depth, stencil, type PassResource } from '../core/pass-declaration.js';
+import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
+import type { PeeledSolids } from '../transparency/depth-peeling-technique.js';
+
+/** What the CSG pass did, for `explain()`. */
+export interface CSGFrameSummary {
+  /** CSG solids in the frame. */
+  readonly solids: number;
+  /** Partial products they normalised into (§7.1). */
+  readonly products: number;
+  /** Products dropped because their bounding boxes cannot meet. */
+  readonly pruned: number;
+  /** How often `renderCSG` ran each algorithm. */
+  readonly algorithms: ReadonlyMap<CSGReport['algorithm'], number>;
+}
+
+const PASS = 'csg';
+
+/** A product is transparent when any of its shapes' materials has alpha < 1: it is peeled, not drawn opaque. */
+function transparent(product: readonly CSGPrimitiveGroup<DrawItem>[]): boolean {
+  return product.some((p) => p.entries.some((e) => e.value.material.alpha < 1));
+}
+
+/**
+ * Evaluates the frame's CSG solids in the camera's view: opaque products in its own
+ * pass, transparent ones (§7.5) layer by layer in the depth-peeling passes, which
+ * call it as their {@link PeeledSolids}.
+ */
+export class CSGTechnique extends Technique implements PeeledSolids {
+  private readonly solids = new CSGSolids<DrawItem>();
+  private summary: CSGFrameSummary = { solids: 0, products: 0, pruned: 0, algorithms: new Map() };
+  /** The transparent products of this frame, with the matrices they are rasterised with. */
+  private peeled: { product: CSGPrimitiveGroup<DrawItem>[]; clip: Map<DrawItem, Float32Array> }[] = [];
+  private readonly peelAlgorithms = new Map<string, number>();
+
+  constructor(private readonly services: FrameServices, private readonly shapes: number, private readonly reads: readonly PassResource[]) {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'CSGTechnique for CSG nodes and CSGPartialProduct';
+  }
+
+  /** What the last CSG pass drew. */
+  get lastSummary(): CSGFrameSummary {
+    return this.summary;
+  }
+
+  /** @inheritdoc */
+  override start(frame: TechniqueFrame): void {
+    frame.filterEveryPass();
+    frame.requestPass({
+      name: PASS, type: 'full-shading', reads: [...this.reads], writes: [color('replace'), depth(), stencil(PASS, 8)],
+      reason: `${this.shapes} shape instance${this.shapes === 1 ? ' is' : 's are'} part of CSG solids: normalised into partial products, each rendered into depth by renderCSG and shaded with depth EQUAL`,
+    });
+  }
+
+  /**
+   * CSG shapes are collected in the CSG pass; light passes and shadow-map passes draw
+   * them in their own way; every other pass leaves them out (they are not themselves).
+   */
+  override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const membership = csgMembership(shape, engine);
+    if (pass.name !== PASS) {
+      if (membership === undefined || pass.type === 'geometry-only') return true;
+      // Light passes draw CSG with depth EQUAL on the opaque depth, where transparent solids are not.
+      const material = engine.mono('material')?.attribute as Material | undefined;
+      return pass.type === 'single-light' && !(material && material.alpha < 1);
+    }
+    if (!membership) return false;
+    this.solids.add(membership, { shape, worldMatrix: engine.worldMatrix, value: this.services.items.collect(shape, engine) });
+    return false;
+  }
+
+  /** @inheritdoc */
+  override preparePass(pass: ActivePass): boolean {
+    return pass.name === PASS;
+  }
+
+  /** After the traversal: every solid's products, rendered and shaded. */
+  override finishPass(pass: ActivePass): void {
+    if (pass.name !== PASS) return;
+    const algorithms = new Map<CSGReport['algorithm'], number>();
+    const { solids, products, dropped } = this.solids.take();
+    const opaque = products.filter((p) => !transparent(p));
+    // (A transparent union of overlapping products was refused by the pre-inspection.)
+    this.peeled = products.filter(transparent).map((product) => ({ product, clip: clipMatrices(this.services.view, product) }));
+    // As the main pass: lights that light passes add are left out here.
+    drawProducts(this.services, pass, this.services.view, opaque, algorithms, this.services.claimedLights);
+    this.summary = { solids, products: products.length, pruned: dropped, algorithms };
+  }
+
+  /** @inheritdoc */
+  get peeledProducts(): number {
+    return this.peeled.length;
+  }
+
+  /** How the inner layers were found, for `explain()`: the variant and surfaces per call. */
+  get peelSummary(): ReadonlyMap<string, number> {
+    return this.peelAlgorithms;
+  }
+
+  /**
+   * Layer 1 is each product's nearest surface, as for opaque CSG; layer k > 1 the
+   * nearest behind layer k − 1. A lone product alternates between the faces where rays
+   * enter and leave it, so only those are tested (§7.5); with other peeled geometry
+   * every face is a candidate.
+   */
+  peelDepth(k: number, previous: WebGLTexture | undefined, alone: boolean): void {
+    const { device } = this.services.resources;
+    const surfaces = alone && this.peeled.length === 1 ? (k % 2 === 0 ? 'leaving' as const : 'entering' as const) : 'all' as const;
+    for (const { product, clip } of this.peeled) {
+      const primitives = product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, this.services.resources));
+      const report = renderCSG(device, primitives, previous ? { behind: { depth: previous, surfaces } } : {});
+      const key = previous ? `inner layers by layered Goldfeather over ${surfaces === 'all' ? 'all faces' : 'entering or leaving faces (one product alone)'}` : `layer 1 by ${report.algorithm}`;
+      this.peelAlgorithms.set(key, (this.peelAlgorithms.get(key) ?? 0) + 1);
+    }
+  }
+
+  /** @inheritdoc */
+  claims(shape: Shape, engine: Engine): boolean {
+    return csgMembership(shape, engine) !== undefined;
+  }
+
+  /** Shades the surfaces {@link peelDepth} laid down, with depth EQUAL, as glass is shaded. */
+  peelShade(pass: ActivePass): void {
+    for (const { product, clip } of this.peeled) {
+      shadeCSG(this.services.resources.device, () => {
+        for (const p of product) {
+          for (const { value: item } of p.entries) {
+            const merged = this.services.mergedShadowsOf(item);
+            this.services.shade(item, pass, { opaque: false, csg: { clipFromObject: clip.get(item)! }, ...(merged ? { shadowedLights: merged } : {}) });
+          }
+        }
+      });
+      pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
+    }
+  }
+}
+
+/** Each shape's clip-from-object matrix in `view`. */
+function clipMatrices(view: PassView, product: readonly CSGPrimitiveGroup<DrawItem>[]): Map<DrawItem, Float32Array> {
+  const clip = new Map<DrawItem, Float32Array>();
+  for (const p of product) for (const { value } of p.entries) clip.set(value, clipFromObject(view, value));
+  return clip;
+}
+
+/**
+ * CSG in reflected views (§7.4.3): joins every pass that renders a reflection (stencil
+ * and texture mirrors, cube faces) and draws the Mirrored CSG solids there at the
+ * pass's end. The CSG library counts in the stencil, where stencil mirrors keep their
+ * regions — the resource conflict the dissertation left open — so the solids are drawn
+ * apart, into an offscreen target of their own, and copied in with their depth under
+ * the pass's own stencil and depth tests.
+ */
+export class CSGReflectionTechnique extends Technique {
+  private readonly solids = new Map<string, CSGSolids<DrawItem>>();
+
+  constructor(private readonly services: FrameServices) {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'CSGTechnique for CSG in reflections';
+  }
+
+  /** @inheritdoc */
+  override start(frame: TechniqueFrame): void {
+    for (const name of this.services.reflectionPasses) {
+      frame.joinPass(name);
+      this.solids.set(name, new CSGSolids());
+    }
+  }
+
+  /** CSG shapes Mirrored in a reflected view are collected there (the owner's filter has let them through). */
+  override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const solids = this.solids.get(pass.name);
+    const membership = solids && pass.declaration.view ? csgMembership(shape, engine) : undefined;
+    if (!membership) return true;
+    solids!.add(membership, { shape, worldMatrix: engine.worldMatrix, value: this.services.itemsFor(pass.declaration.view!).collect(shape, engine) });
+    return false;
+  }
+
+  /** A pass that did not traverse (a reused cube face) met no solids and draws none. */
+  override finishPass(pass: ActivePass): void {
+    const solids = this.solids.get(pass.name);
+    const view = pass.declaration.view;
+    if (!solids || solids.empty || !view) return;
+    // Transparent solids are peeled in the camera's view only, as peeled glass is.
+    const products = solids.take().products.filter((p) => !transparent(p));
+    if (products.length === 0) return;
+    const { resources, targets } = this.services;
+    const { device } = resources;
+    const { gl } = device;
+    const restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+    const apart = targets.acquire(view.width, view.height, view.convention.depthFormat, { sampledDepth: true });
+    try {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, apart.handle);
+      device.state.push({
+        viewport: [0, 0, view.width, view.height], scissor: { enabled: false }, stencil: { test: false },
+        depth: { test: true, write: true, func: view.convention.depthFunc }, blend: { enabled: false }, colorMask: [true, true, true, true],
+      });
+      try {
+        // Typed arrays: headless-gl crashes on plain ones.
+        gl.clearBufferfv(gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
+        gl.clearBufferfi(gl.DEPTH_STENCIL, 0, view.convention.clearDepth, 0);
+        drawProducts(this.services, pass, view, products, new Map());
+      } finally {
+        device.state.pop();
+      }
+      gl.bindFramebuffer(gl.FRAMEBUFFER, restore);
+      const program = resources.programs.get(depthCompositeProgramKey, composeDepthCompositeProgram);
+      device.state.push({ depth: { test: true, write: true, func: view.convention.depthFunc }, blend: { enabled: false }, cull: { enabled: false } });
+      try {
+        program.use();
+        program.set({ uClearDepth: view.convention.clearDepth });
+        program.setTexture('uColor', apart.colorTextures[0]!.handle);
+        program.setTexture('uDepth', apart.depthTexture!.handle);
+        gl.bindVertexArray(null);
+        gl.drawArrays(gl.TRIANGLES, 0, 3);
+        resources.countDraw(1);
+      } finally {
+        device.state.pop();
+      }
+    } finally {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, restore);
+      targets.release(apart);
+    }
+  }
+}
+
+/** Per product: renderCSG lays down its depth, then its primitives are shaded with depth EQUAL in `view`. */
+function drawProducts(
+  services: FrameServices, pass: ActivePass, view: PassView, products: readonly CSGPrimitiveGroup<DrawItem>[][],
+  algorithms: Map<CSGReport['algorithm'], number>, excludedLights?: ReadonlySet<Light>,
+): void {
+  const { device } = services.resources;
+  for (const product of products) {
+    const clip = clipMatrices(view, product);
+    // A reflected camera mirrors the winding of front faces, which the library's culling relies on.
+    device.state.push({ cull: { frontFace: mat4.determinant(view.view as mat4) < 0 ? 'cw' : 'ccw' } });
+    let report: CSGReport;
+    try {
+      report = renderCSG(device, product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources)));
+    } finally {
+      device.state.pop();
+    }
+    algorithms.set(report.algorithm, (algorithms.get(report.algorithm) ?? 0) + 1);
+    shadeCSG(device, () => {
+      for (const p of product) {
+        for (const { value: item } of p.entries) {
+          const merged = services.mergedShadowsOf(item);
+          services.shade(item, pass, { opaque: true, csg: { clipFromObject: clip.get(item)! }, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}) });
+        }
+      }
+    });
+    pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
+  }
+}

@@ -1,0 +1,208 @@
+/**
+ * Halo highlighting (§3.2, §5.3; Kilgard's stenciled halo, seed [41]): per view, the
+ * shapes under a `Halo` are marked in a stencil bit (`mark`); their silhouette and
+ * border edges are drawn as quads reaching `width` pixels out, each fragment taking
+ * the glow of its distance to its edge, into an offscreen target whose depth test keeps
+ * at every pixel the fragment of the nearest edge (`glow`); the target is then laid over
+ * the frame outside the mark (`composite`). Outside the shape the distance to the
+ * nearest silhouette edge is the distance to the outline, so the glow fades exactly
+ * with the distance from the silhouette. Unlit, unshadowed, over everything, as the
+ * Silhouette is; also in every stencil mirror's reflection, weighted by its brightness.
+ */
+import { mat3, mat4 } from 'gl-matrix';
+import type { RenderTarget } from '../../gl/framebuffer.js';
+import { srgbColorToLinear } from '../../scene/color.js';
+import type { Halo } from '../../scene/halo.js';
+import type { Mirrored } from '../../scene/mirror.js';
+import type { Shape } from '../../scene/shape.js';
+import { composeHaloAccumulateProgram, composeHaloCompositeProgram, haloAccumulateProgramKey, haloCompositeProgramKey } from '../../shaders/halo-program.js';
+import type { EdgeGeometryCache } from './edge-geometry.js';
+import type { Engine } from '../core/engine.js';
+import type { FrameServices, MirrorView } from '../core/frame-services.js';
+import type { OutlineGeometryCache } from './outline-geometry.js';
+import { color, stencil, texture } from '../core/pass-declaration.js';
+import type { PassView } from '../core/pass-view.js';
+import { isPlacedAt } from '../mirrors/reflected-view.js';
+import { drawExpandedShape } from './silhouette-technique.js';
+import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
+
+/** The passes of one view: the camera's, or a stencil mirror's reflection. */
+interface HaloView {
+  readonly mark: string;
+  readonly glow: string;
+  readonly composite: string;
+  readonly bit: string;
+  readonly texture: string;
+  readonly mirror?: MirrorView;
+  /** The view's own glow target: the planner may run one view's glow pass before another's composite. */
+  target?: RenderTarget;
+}
+
+/** Draws a glow around the shapes that carry a Halo. */
+export class HaloTechnique extends Technique {
+  private readonly views = new Map<string, HaloView>();
+  private readonly acquired: RenderTarget[] = [];
+  private restore: WebGLFramebuffer | null = null;
+  private pushed = false;
+
+  constructor(
+    private readonly services: FrameServices,
+    private readonly outlines: OutlineGeometryCache,
+    private readonly edges: EdgeGeometryCache,
+    private readonly haloShapes: number,
+  ) {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'HaloTechnique for Halo';
+  }
+
+  /** @inheritdoc */
+  override start(frame: TechniqueFrame): void {
+    const shapes = `${this.haloShapes} shape instance${this.haloShapes === 1 ? '' : 's'} under a Halo`;
+    const views = [viewPasses(), ...this.services.mirrorViews.map((mirror) => viewPasses(mirror))];
+    const { view } = this.services;
+    for (const v of views) {
+      for (const name of [v.mark, v.glow, v.composite]) this.views.set(name, v);
+      const where = v.mirror ? ` in the reflection of ${v.mirror.name} (stencil = ${v.mirror.id})` : '';
+      const region = v.mirror ? [v.mirror.region] : [];
+      // The glow reaches past the silhouette in screen space: a shape just outside the view still glows into it.
+      const inView = { ...(v.mirror ? { view: v.mirror.view } : {}), culling: { kind: 'none', why: 'the glow reaches past the shapes\' silhouettes in screen space' } as const };
+      frame.requestPass({ name: v.mark, type: 'non-shading', ...inView, reads: region, writes: [stencil(v.bit)], reason: `marks ${shapes}${where}` });
+      frame.requestPass({
+        name: v.glow, type: 'non-shading', ...inView, writes: [texture(v.texture)],
+        reason: `draws the silhouette edges of ${shapes} as glow quads into a ${view.width}×${view.height} texture (depth = distance: each pixel keeps its nearest edge)${where}`,
+      });
+      frame.requestPass({
+        name: v.composite, type: 'non-shading', ...inView, reads: [...region, stencil(v.bit), texture(v.texture)], writes: [color('overlay')],
+        reason: `lays the glow over the frame outside the marked pixels${v.mirror ? `, weighted by the mirror's brightness ${v.mirror.brightness}` : ''}${where}`,
+      });
+    }
+  }
+
+  /** @inheritdoc */
+  override preparePass(pass: ActivePass): boolean {
+    const v = this.views.get(pass.name);
+    if (!v) return false;
+    // A mirror of brightness 0 shows no reflection, so nothing in it glows.
+    if (v.mirror && v.mirror.brightness === 0) return false;
+    const { device } = this.services.resources;
+    const { gl } = device;
+    if (pass.name === v.glow) {
+      // Taken only for a view that glows: a dark mirror's never does.
+      if (!v.target) {
+        const { view } = this.services;
+        v.target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
+        this.acquired.push(v.target);
+      }
+      this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+      gl.bindFramebuffer(gl.FRAMEBUFFER, v.target.handle);
+      device.state.push({
+        stencil: { test: false }, depth: { test: true, func: 'less', write: true }, cull: { enabled: false }, scissor: { enabled: false },
+        colorMask: [true, true, true, true], blend: { enabled: false },
+      });
+      this.pushed = true;
+      // Distances are 0..1 in depth: cleared to 1, without touching the frame's clear values.
+      // (Typed arrays: headless-gl crashes on plain ones.)
+      gl.clearBufferfv(gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
+      gl.clearBufferfv(gl.DEPTH, 0, new Float32Array([1]));
+      return true;
+    }
+    const id = v.mirror?.id ?? 0;
+    const region = v.mirror ? pass.stencil(v.mirror.regionName).mask : 0;
+    if (pass.name === v.mark) {
+      device.state.push({
+        stencil: { test: true, func: ['equal', id | pass.stencil(v.bit).mask, region], op: ['keep', 'replace', 'replace'], writeMask: pass.stencil(v.bit).mask },
+        colorMask: [false, false, false, false], depth: { test: false, write: false }, cull: { enabled: false }, blend: { enabled: false },
+      });
+      this.pushed = true;
+      return true;
+    }
+    const mask = pass.stencil(v.bit).mask;
+    device.state.push({
+      stencil: { test: true, func: v.mirror ? ['equal', id, region | mask] : ['notequal', mask, mask], op: ['keep', 'keep', 'keep'], writeMask: 0 },
+      depth: { test: false, write: false }, cull: { enabled: false },
+      blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
+    });
+    try {
+      const output = this.services.view.output;
+      const program = this.services.resources.programs.get(haloCompositeProgramKey(output), () => composeHaloCompositeProgram(output));
+      program.use();
+      program.setTexture('uGlow', v.target!.colorTextures[0]!.handle);
+      program.set({ uStrength: v.mirror ? v.mirror.brightness : 1 });
+      gl.bindVertexArray(null);
+      gl.drawArrays(gl.TRIANGLES, 0, 3);
+      this.services.resources.countDraw(1);
+    } finally {
+      device.state.pop();
+    }
+    // Drawn without a traversal: the composite is one full-screen triangle.
+    return false;
+  }
+
+  /** Only shapes under a Halo take part; in a reflection, only those Mirrored in it. */
+  override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const v = this.views.get(pass.name);
+    if (!v) return true;
+    if (engine.mono('halo') === undefined) return false;
+    if (!v.mirror) return true;
+    if (isPlacedAt(v.mirror, shape, engine.worldMatrix)) return false;
+    return engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === v.mirror!.mirror);
+  }
+
+  /** @inheritdoc */
+  override render(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const v = this.views.get(pass.name);
+    if (!v) return false;
+    const halo = engine.mono('halo')!.attribute as Halo;
+    const view = pass.declaration.view ?? this.services.view;
+    if (pass.name === v.mark) drawExpandedShape(this.services, this.outlines, view, shape, engine.worldMatrix, 0, halo.color);
+    else this.drawGlow(view, shape, engine, halo);
+    return true;
+  }
+
+  /** @inheritdoc */
+  override finishPass(pass: ActivePass): void {
+    const v = this.views.get(pass.name);
+    if (!v || !this.pushed) return;
+    this.pushed = false;
+    const { device } = this.services.resources;
+    device.state.pop();
+    if (pass.name === v.glow) device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, this.restore);
+  }
+
+  /** @inheritdoc */
+  override stop(): void {
+    for (const target of this.acquired) this.services.targets.release(target);
+    this.acquired.length = 0;
+  }
+
+  private drawGlow(view: PassView, shape: Shape, engine: Engine, halo: Halo): void {
+    const { resources } = this.services;
+    const program = resources.programs.get(haloAccumulateProgramKey, composeHaloAccumulateProgram);
+    program.use();
+    const modelView = mat4.multiply(new Float64Array(16), view.view, engine.worldMatrix);
+    program.set({
+      uModelView: Float32Array.from(modelView),
+      uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView) ?? mat3.create()),
+      uProjection: view.projection,
+      uOrthographic: view.camera.orthographic,
+      uViewport: [view.width, view.height],
+      // Quads reach a pixel past the width, so the fall-off to 0 at the width is not cut short.
+      uAcross: halo.width + 1, uAlong: halo.width + 1,
+      uCreaseCos: -2, uCreases: false, uSilhouettes: true, uDepthBias: 0,
+      uColor: srgbColorToLinear(halo.color), uOpacity: halo.opacity, uWidth: halo.width,
+    });
+    const edges = this.edges.draw(shape.geometry);
+    resources.countDraw(2 * edges);
+  }
+}
+
+/** Pass, stencil and texture names of a view, after the silhouette's pattern: `halo:mark`, `halo:mark:<mirror>`. */
+function viewPasses(mirror?: MirrorView): HaloView {
+  const suffix = mirror ? `:${mirror.name}` : '';
+  const names = { mark: `halo:mark${suffix}`, glow: `halo:glow${suffix}`, composite: `halo:composite${suffix}`, bit: `halo${suffix}`, texture: `halo:glow${suffix}` };
+  return mirror ? { ...names, mirror } : names;
+}

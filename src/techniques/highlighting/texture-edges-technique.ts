@@ -1,0 +1,179 @@
+/**
+ * Texture edges (§3.2, §5.3; stroke textures after seed [19]): one pass draws the
+ * edges of every shape under `TextureEdges` as stroke quads of constant screen width.
+ * Per edge the vertex program decides, from both face normals, whether it is a crease
+ * (dihedral angle above the threshold), an open border, or a silhouette this frame;
+ * other edges collapse. The quads are depth-tested against the finished frame, pulled
+ * towards the eye by a bias of a few pixels so they win against their own faces, so
+ * hidden edges are not drawn. Unlit and unshadowed, like every highlight.
+ *
+ * In a stencil mirror the technique joins the mirror's reflection pass (§6.3.5: a
+ * highlighting technique takes part in the reflection technique's pass): it notes the
+ * shapes drawn there and, at the end of the pass, while the reflection's depth is in
+ * the buffer and the mirror's stencil test holds, strokes their reflected edges. The
+ * mirror's surface, drawn over the reflection afterwards, dims them with the rest of
+ * the reflection.
+ */
+import { mat3, mat4, type ReadonlyMat4 } from 'gl-matrix';
+import { srgbColorToLinear } from '../../scene/color.js';
+import type { Mirrored } from '../../scene/mirror.js';
+import type { Shape } from '../../scene/shape.js';
+import { Texture } from '../../scene/texture.js';
+import type { TextureEdges } from '../../scene/texture-edges.js';
+import { composeTextureEdgesProgram, textureEdgesProgramKey } from '../../shaders/texture-edges-program.js';
+import type { EdgeGeometryCache } from './edge-geometry.js';
+import type { Engine } from '../core/engine.js';
+import type { FrameServices, MirrorView } from '../core/frame-services.js';
+import { color, depth } from '../core/pass-declaration.js';
+import type { PassView } from '../core/pass-view.js';
+import { isPlacedAt } from '../mirrors/reflected-view.js';
+import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
+
+const PASS = 'texture-edges';
+
+/**
+ * The depth bias in pixels for a stroke of `width` pixels: its half width (plus the
+ * anti-aliasing pixel) times 3, so a face inclined up to 70 degrees to the screen
+ * (tan 70 = 2.7) beside its edge does not hide the stroke.
+ */
+export function edgeDepthBias(width: number): number {
+  return 3 * (width / 2 + 1);
+}
+
+/** A shape drawn in a reflection, whose edges are stroked at the end of the pass. */
+interface ReflectedShape {
+  readonly shape: Shape;
+  readonly worldMatrix: ReadonlyMat4;
+  readonly edges: TextureEdges;
+}
+
+/** Draws the stroke-textured edges of the shapes that carry TextureEdges. */
+export class TextureEdgesTechnique extends Technique {
+  /**
+   * The reflection passes joined, by pass name, with the shapes noted in the running one:
+   * stencil mirrors (with their mirror), texture mirrors and cube faces.
+   */
+  private readonly reflections = new Map<string, { mirror?: MirrorView; shapes: ReflectedShape[] }>();
+
+  constructor(private readonly services: FrameServices, private readonly edges: EdgeGeometryCache, private readonly edgeShapes: number) {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'TextureEdgesTechnique for TextureEdges';
+  }
+
+  /** @inheritdoc */
+  override start(frame: TechniqueFrame): void {
+    const shapes = `${this.edgeShapes} shape instance${this.edgeShapes === 1 ? '' : 's'} under TextureEdges`;
+    frame.requestPass({
+      name: PASS, type: 'non-shading', reads: [depth()], writes: [color('overlay')],
+      culling: { kind: 'none', why: 'strokes are widened in screen space, past the shapes\' bounds' },
+      reason: `draws the crease, border and silhouette edges of ${shapes} as stroke quads, depth-tested against the frame`,
+    });
+    for (const mirror of this.services.mirrorViews) {
+      const name = `mirror:${mirror.name}`;
+      this.reflections.set(name, { mirror, shapes: [] });
+      frame.joinPass(name);
+    }
+    // Texture mirrors and cube faces: their owners keep only what the mirror shows.
+    for (const name of this.services.reflectionPasses) {
+      if (this.reflections.has(name)) continue;
+      this.reflections.set(name, { shapes: [] });
+      frame.joinPass(name);
+    }
+  }
+
+  /** @inheritdoc */
+  override preparePass(pass: ActivePass): boolean {
+    const reflection = this.reflections.get(pass.name);
+    if (reflection) {
+      reflection.shapes.length = 0;
+      // The reflection technique traverses; this one only watches.
+      return false;
+    }
+    if (pass.name !== PASS) return false;
+    this.pushStrokeState();
+    return true;
+  }
+
+  /** In the reflection passes it joined, stroked shapes just outside the view still stroke into it. */
+  override cullingExemption(pass: ActivePass): ((shape: Shape, engine: Engine) => boolean) | null {
+    return this.reflections.has(pass.name) ? (_shape, engine) => engine.mono('texture-edges') !== undefined : null;
+  }
+
+  /** Only shapes under TextureEdges take part in the technique's own pass. */
+  override prepareEval(pass: ActivePass, _shape: Shape, engine: Engine): boolean {
+    return pass.name !== PASS || engine.mono('texture-edges') !== undefined;
+  }
+
+  /** Strokes a shape's edges in the own pass; in a reflection, notes the shape and lets the shading draw it. */
+  override render(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const reflection = this.reflections.get(pass.name);
+    if (reflection) {
+      const edges = engine.mono('texture-edges')?.attribute as TextureEdges | undefined;
+      const { mirror } = reflection;
+      if (edges && (!mirror || (!isPlacedAt(mirror, shape, engine.worldMatrix) && engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === mirror.mirror)))) {
+        reflection.shapes.push({ shape, worldMatrix: engine.worldMatrix, edges });
+      }
+      return false;
+    }
+    if (pass.name !== PASS) return false;
+    this.draw(this.services.view, shape, engine.worldMatrix, engine.mono('texture-edges')!.attribute as TextureEdges);
+    return true;
+  }
+
+  /** @inheritdoc */
+  override finishPass(pass: ActivePass): void {
+    const reflection = this.reflections.get(pass.name);
+    if (reflection && reflection.shapes.length > 0) {
+      // The reflection's state (a stencil mirror's region, or another target) is still in place: strokes stay inside it.
+      const view = pass.declaration.view!;
+      this.pushStrokeState(true);
+      try {
+        for (const s of reflection.shapes) this.draw(view, s.shape, s.worldMatrix, s.edges);
+      } finally {
+        this.services.resources.device.state.pop();
+      }
+      return;
+    }
+    if (pass.name === PASS) this.services.resources.device.state.pop();
+  }
+
+  /** Depth-tested, not written; premultiplied blending; the stencil as it is in a reflection. */
+  private pushStrokeState(keepStencil = false): void {
+    this.services.resources.device.state.push({
+      ...(keepStencil ? {} : { stencil: { test: false } }), depth: { test: true, write: false }, cull: { enabled: false },
+      colorMask: [true, true, true, true],
+      blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
+    });
+  }
+
+  private draw(view: PassView, shape: Shape, worldMatrix: ReadonlyMat4, edges: TextureEdges): void {
+    const { resources } = this.services;
+    // A stroke texture still loading draws solid strokes meanwhile.
+    const strokeTexture = edges.stroke instanceof Texture ? resources.textures.get(edges.stroke) : null;
+    const stroke = edges.stroke instanceof Texture ? (strokeTexture ? 'texture' : 'solid') : edges.stroke;
+    const features = { stroke, output: view.output, fragmentDepth: view.fragmentDepth } as const;
+    const program = resources.programs.get(textureEdgesProgramKey(features), () => composeTextureEdgesProgram(features));
+    program.use();
+    if (strokeTexture) program.setTexture('uStroke', strokeTexture.handle);
+    const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
+    program.set({
+      uModelView: Float32Array.from(modelView),
+      uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView) ?? mat3.create()),
+      uProjection: view.projection,
+      uOrthographic: view.camera.orthographic,
+      uViewport: [view.width, view.height],
+      // Quads reach past the ends by half the width, so strokes meeting at a corner join.
+      uAcross: edges.width / 2 + 1, uAlong: edges.width / 2,
+      uCreaseCos: Math.cos((edges.creaseAngle * Math.PI) / 180), uCreases: true, uSilhouettes: edges.silhouettes,
+      uDepthBias: edgeDepthBias(edges.width),
+      uFragmentDepth: view.fragmentDepthCoefficients,
+      uColor: srgbColorToLinear(edges.color), uHalfWidth: edges.width / 2, uPeriod: edges.period,
+    });
+    const count = this.edges.draw(shape.geometry);
+    resources.countDraw(2 * count);
+  }
+}

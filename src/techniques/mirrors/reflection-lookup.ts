@@ -1,0 +1,13 @@
+/**
+ * What the shading of a mirror's surface reads of its reflection. It lives apart from the
+ * mirror techniques so the shading options and frame services can name it without them.
+ */
+/** What a shading pass needs to mix a mirror's reflection into its colour. */
+export interface ReflectionLookup {
+  /** `cube`: along the reflected ray (environment mirrors); `screen`: at the fragment's screen position (texture mirrors). */
+  readonly kind: 'cube' | 'screen';
+  /** The reflection image. */
+  readonly texture: WebGLTexture;
+  /** Share of the reflection in the mirror's colour. */
+  readonly brightness: number;
+}

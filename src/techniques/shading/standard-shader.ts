@@ -1,0 +1,216 @@
+/**
+ * The StandardShader (§6.4): the local technique every shape gets when no other
+ * shader is responsible for it, or where the responsible one does not apply. It draws full-shading passes (all lights in effect,
+ * ambient and emissive) and single-light passes (one light's contribution only, to
+ * be added onto the frame), with per-fragment Blinn-Phong.
+ */
+import { mat3, mat4 } from 'gl-matrix';
+import { composeStandardProgram, standardFeatureKey, type StandardFeatures } from '../../shaders/standard-program.js';
+import type { GpuProgram, UniformValue } from '../../gl/program.js';
+import type { DrawItem } from '../core/draw-item.js';
+import type { ShadowMapLookup } from '../shadows/lookup.js';
+import { viewToWorldRotation } from '../mirrors/environment-technique.js';
+import { packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
+import type { PassView } from '../core/pass-view.js';
+import type { RenderResources } from '../core/render-resources.js';
+import { Shader } from './shader.js';
+import type { ShadingOptions } from './options.js';
+import { INSTANCE_FLOATS } from '../core/mesh-buffers.js';
+import type { Texture } from '../../scene/texture.js';
+
+const noLight = new Float32Array(3);
+
+/** A light of the item whose shadow lookup is merged into the full-shading program. */
+interface ShadowedViewLight {
+  readonly light: ViewLight;
+  readonly lookup: ShadowMapLookup;
+}
+
+/** The suffixed light uniforms of merged light `j` (see shaders/chunks/shadowed-lights.ts). */
+function shadowedLightUniforms({ light }: ShadowedViewLight, j: number): Record<string, UniformValue> {
+  const values: Record<string, UniformValue> = { [`uShadowedColor_${j}`]: light.radiance };
+  if (light.kind === 'directional' || light.kind === 'spot') values[`uShadowedDirection_${j}`] = light.direction;
+  if (light.kind === 'point' || light.kind === 'spot') {
+    values[`uShadowedPosition_${j}`] = light.position;
+    values[`uShadowedRange_${j}`] = light.range;
+  }
+  if (light.kind === 'spot') values[`uShadowedCone_${j}`] = [light.cosOuter, light.cosInner];
+  return values;
+}
+
+/** A tangent-space normal map applied by a shader built on the standard program (Bumpmap). */
+export interface SurfaceNormalMap {
+  /** The `linear` tangent-space normal map. */
+  readonly texture: Texture;
+  /** Scales the bump's tilt: 0 is flat, 1 the map as it is. */
+  readonly strength: number;
+}
+
+/** Draws draw items with the standard program for their feature set. */
+export class StandardShader extends Shader {
+  private readonly packed = new WeakMap<readonly ViewLight[], LightUniforms>();
+
+  constructor(private readonly resources: RenderResources, private readonly lighting: StandardFeatures['lighting'] = 'blinn-phong') {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'StandardShader';
+  }
+
+  /** Draws `item` as seen in `view`. */
+  eval(item: DrawItem, view: PassView, options: ShadingOptions): void {
+    this.draw(item, view, options, {});
+  }
+
+  /**
+   * Draws `items` — shapes of one mesh, material, texture, light set and handedness,
+   * with the same options — in one instanced draw call, each with its own model-view
+   * matrix; the image is the one `eval` would draw item by item.
+   */
+  evalInstanced(items: readonly DrawItem[], view: PassView, options: ShadingOptions): void {
+    if (items.length === 1) {
+      this.draw(items[0]!, view, options, {});
+      return;
+    }
+    const matrices = new Float32Array(items.length * INSTANCE_FLOATS);
+    items.forEach((item, i) => {
+      matrices.set(item.modelView as ArrayLike<number>, i * INSTANCE_FLOATS);
+      matrices.set(mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create(), i * INSTANCE_FLOATS + 16);
+    });
+    this.draw(items[0]!, view, options, {}, undefined, { matrices, count: items.length });
+  }
+
+  /** Draws `item` with extra uniforms (for shaders built on the standard program); with `instances`, as many shapes at once. */
+  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, UniformValue>, normalMap?: SurfaceNormalMap, instances?: { matrices: Float32Array; count: number }): void {
+    const { material, shape } = item;
+    const { geometry } = shape;
+    const { lights, shadowed } = this.split(item.lights, options);
+    // An image still loading has no GPU texture yet: the shape is drawn without it.
+    const texture = item.texture && geometry.uvs ? this.resources.textures.get(item.texture) : null;
+    const bump = normalMap && geometry.uvs ? this.resources.textures.get(normalMap.texture) : null;
+    // Tangents and normals come from the mesh, or are generated where it has none.
+    const meshes = bump && (!geometry.tangents || !geometry.normals) ? this.resources.tangentMeshes : this.resources.meshes;
+    const features: StandardFeatures = {
+      directionalLights: lights.counts.directional,
+      pointLights: lights.counts.point,
+      spotLights: lights.counts.spot,
+      diffuseMap: texture !== null,
+      doubleSided: material.doubleSided || options.csg !== undefined,
+      output: view.output,
+      fragmentDepth: view.fragmentDepth,
+      opaque: options.opaque,
+      lighting: this.lighting,
+      normals: geometry.normals !== undefined || meshes === this.resources.tangentMeshes,
+      normalMap: bump !== null,
+      clipFromObject: options.csg !== undefined,
+      shadowMap: options.shadow?.kind ?? 'none',
+      shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
+      reflection: options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none',
+      shadowedLights: shadowed.map(({ light, lookup }) => ({ light: light.kind as 'directional' | 'point' | 'spot', map: lookup.kind, tapsPerSide: lookup.tapsPerSide })),
+      ...(options.peel ? { depthPeel: true } : {}),
+      ...(instances ? { instanced: true } : {}),
+    };
+    const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features, options.shadow?.chunks ?? shadowed[0]?.lookup.chunks));
+    program.use();
+    const single = options.singleLight !== undefined;
+    if (!instances) {
+      const normalMatrix = mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create();
+      program.set({ uModelView: Float32Array.from(item.modelView), uNormalMatrix: Float32Array.from(normalMatrix) });
+    }
+    program.set({
+      ...lights.values,
+      uProjection: view.projection,
+      uOrthographic: view.camera.orthographic,
+      uFragmentDepth: view.fragmentDepthCoefficients,
+      uDiffuse: material.linearDiffuse(),
+      uSpecular: material.linearSpecular(),
+      uShininess: material.shininess,
+      uEmissive: single ? noLight : material.linearEmissive(),
+      uAlpha: material.alpha,
+      ...uniforms,
+    });
+    // A mirroring transform (negative determinant) flips the winding of front faces,
+    // also a reflected camera's (a mirror pass's view), and the sense of n x t.
+    const mirrored = mat4.determinant(item.modelView) < 0;
+    if (options.csg) program.set({ uClipFromObject: options.csg.clipFromObject });
+    if (texture) program.setTexture('uDiffuseMap', texture.handle);
+    if (bump) {
+      program.set({ uBumpStrength: normalMap!.strength, uBitangentSign: mirrored ? -1 : 1 });
+      program.setTexture('uNormalMap', bump.handle);
+    }
+    if (options.peel) {
+      program.set({ uPeelFarther: options.peel.farther, uPeelEpsilon: options.peel.epsilon });
+      program.setTexture('uPeelDepth', options.peel.depth);
+    }
+    if (options.shadow) this.bindShadow(program, options.shadow, view, '');
+    const reflection = options.reflection;
+    if (reflection) {
+      program.set({ uReflectionBrightness: reflection.brightness });
+      if (!options.singleLight && reflection.kind === 'cube') {
+        program.set({ uViewToWorld: viewToWorldRotation(view) });
+        program.setTexture('uEnvironmentMap', reflection.texture, this.resources.device.gl.TEXTURE_CUBE_MAP);
+      } else if (!options.singleLight) {
+        program.set({ uViewportSize: [view.width, view.height] });
+        program.setTexture('uMirrorTexture', reflection.texture);
+      }
+    }
+    shadowed.forEach((entry, j) => {
+      this.bindShadow(program, entry.lookup, view, `_${j}`);
+      program.set(shadowedLightUniforms(entry, j));
+    });
+    const { device } = this.resources;
+    const faces = material.doubleSided || options.csg ? options.faces ?? 'both' : 'front';
+    device.state.push({ cull: { enabled: faces !== 'both', face: faces === 'back' ? 'front' : 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
+    try {
+      if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count);
+      else meshes.draw(geometry);
+    } finally {
+      device.state.pop();
+    }
+    this.resources.countDraw(geometry.triangleCount * (instances?.count ?? 1));
+  }
+
+  private bindShadow(program: GpuProgram, lookup: ShadowMapLookup, view: PassView, suffix: string): void {
+    const values = lookup.uniforms(view);
+    if (suffix === '') program.set(values);
+    else for (const name in values) program.set({ [`${name}${suffix}`]: values[name]! });
+    const { gl } = this.resources.device;
+    program.setTexture(`uShadowMap${suffix}`, lookup.texture, lookup.kind === 'cube' ? gl.TEXTURE_CUBE_MAP : gl.TEXTURE_2D);
+    if (lookup.soft) {
+      program.setTexture(`uShadowCasterDistance${suffix}`, lookup.soft.casterDistance);
+      program.setTexture(`uShadowWidth${suffix}`, lookup.soft.width);
+    }
+  }
+
+  /** The lights packed into the program's arrays, and the merged shadowed ones apart (§6.5). */
+  private split(lights: readonly ViewLight[], options: ShadingOptions): { lights: LightUniforms; shadowed: readonly ShadowedViewLight[] } {
+    const merged = options.shadowedLights;
+    if (!merged || merged.size === 0 || options.singleLight) return { lights: this.lightsFor(lights, options), shadowed: [] };
+    const shadowed: ShadowedViewLight[] = [];
+    const rest: ViewLight[] = [];
+    for (const l of lights) {
+      const lookup = l.kind === 'ambient' ? undefined : merged.get(l.light);
+      if (lookup) shadowed.push({ light: l, lookup });
+      else rest.push(l);
+    }
+    if (shadowed.length === 0) return { lights: this.lightsFor(lights, options), shadowed };
+    return { lights: this.lightsFor(rest, options), shadowed };
+  }
+
+  private lightsFor(lights: readonly ViewLight[], options: ShadingOptions): LightUniforms {
+    const { singleLight, excludedLights } = options;
+    if (singleLight) {
+      const uniforms = packLights(lights.filter((l) => l.light === singleLight && l.kind !== 'ambient'));
+      uniforms.values.uAmbient = noLight;
+      return uniforms;
+    }
+    if (excludedLights && excludedLights.size > 0 && lights.some((l) => excludedLights.has(l.light))) {
+      return packLights(lights.filter((l) => !excludedLights.has(l.light)));
+    }
+    let uniforms = this.packed.get(lights);
+    if (!uniforms) this.packed.set(lights, (uniforms = packLights(lights)));
+    return uniforms;
+  }
+}

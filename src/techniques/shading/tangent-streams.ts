@@ -1,0 +1,15 @@
+/**
+ * Vertex streams for bump mapping a mesh that lacks tangents or normals (§6.4.4):
+ * derived on a copy, so the application's mesh keeps exactly the streams it was given.
+ */
+import { Mesh } from '../../scene/mesh.js';
+import type { MeshStreams } from '../core/mesh-buffers.js';
+
+/** Normals (the mesh's own, or area-weighted ones), uvs and tangents (the mesh's own, or generated). */
+export function tangentStreams(mesh: Mesh): MeshStreams {
+  if (!mesh.uvs) throw new TypeError(`${mesh.name || 'mesh'}: tangents need uvs`);
+  const copy = new Mesh({ positions: mesh.positions, uvs: mesh.uvs, ...(mesh.normals ? { normals: mesh.normals } : {}), ...(mesh.indices ? { indices: mesh.indices } : {}) });
+  if (!mesh.tangents) copy.computeTangents();
+  else copy.computeNormals();
+  return { normals: copy.normals, uvs: copy.uvs, tangents: mesh.tangents ?? copy.tangents };
+}

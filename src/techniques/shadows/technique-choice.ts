@@ -1,0 +1,78 @@
+/**
+ * Which technique draws a light's shadow (the `ShadowTechnique` of DESIGN §2): the
+ * light's `shadow.technique` when it names one, otherwise shadow volumes where they
+ * are exact and affordable — every caster closed, a perspective camera (the volumes
+ * need an infinite far plane), stencil bits to count in, and few enough caster
+ * triangles that the volumes' fill stays cheap — and shadow maps everywhere else.
+ * The reason is part of `explain()`. Asking for shadow volumes where they cannot work
+ * is refused with an error naming the light and the shape or camera at fault.
+ */
+import type { Attribute } from '../../scene/attribute.js';
+import type { Camera } from '../../scene/camera.js';
+import { PointLight, SpotLight } from '../../scene/light.js';
+import { PassPlanningError } from '../core/pass-planner.js';
+import type { ShadowedLight } from './declarations.js';
+import type { Shape } from '../../scene/shape.js';
+import { SHADOW_VOLUME_COUNT_BITS } from './volume-technique.js';
+
+/** The techniques a light's shadow can be drawn with. */
+export type ShadowTechniqueKind = 'shadow-map' | 'shadow-volume' | 'soft-shadow-map';
+
+/** A light's technique and why. */
+export interface ShadowChoice {
+  readonly technique: ShadowTechniqueKind;
+  readonly why: string;
+}
+
+/** A light asks for a shadow technique that cannot draw its shadow here. */
+export class ShadowTechniqueError extends PassPlanningError {}
+
+/** Above this many caster triangles `auto` prefers shadow maps: volume fill grows with silhouette complexity. */
+export const AUTO_VOLUME_TRIANGLE_LIMIT = 20000;
+
+/**
+ * Chooses the technique for `shadow` seen by `camera` in a frame whose target has
+ * `stencilBits` bits and which has `mirrors` (reflections are drawn with other views,
+ * which shadow maps serve and shadow volumes, built for the camera's view, do not).
+ */
+export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, stencilBits: number, mirrors: readonly { readonly shape: Shape; readonly attribute: Attribute }[] = []): ShadowChoice {
+  const { light, casters } = shadow;
+  const requested = light.shadow.technique;
+  const csg = casters.find((c) => c.csg);
+  if (requested === 'shadow-map') return { technique: 'shadow-map', why: 'shadow-map requested by its shadow settings' };
+  if (requested === 'soft-shadow-map') {
+    return light instanceof PointLight && !(light instanceof SpotLight)
+      ? { technique: 'shadow-map', why: 'soft-shadow-map requested, but a point light\'s cube map has no width map: hard PCF shadow' }
+      : { technique: 'soft-shadow-map', why: 'soft-shadow-map requested by its shadow settings' };
+  }
+  const open = casters.find((c) => !c.shape.geometry.topology().closed);
+  const problem = csg
+    ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry (§3.8.2)`
+    : open
+    ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`
+    : camera.orthographic
+      ? `${camera.label()} is orthographic, and shadow volumes need a perspective projection with an infinite far plane`
+      : stencilBits < SHADOW_VOLUME_COUNT_BITS
+        ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
+        : mirrors.length > 0
+          ? `${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
+          : undefined;
+  if (requested === 'shadow-volume') {
+    if (problem) throw new ShadowTechniqueError(`${light.label()} asks for shadow volumes, but ${problem}; use technique "shadow-map" or "auto" for this light`);
+    return { technique: 'shadow-volume', why: 'shadow-volume requested by its shadow settings' };
+  }
+  if (problem) return { technique: 'shadow-map', why: `auto: shadow map because ${problem}` };
+  const triangles = casters.reduce((sum, c) => sum + c.shape.geometry.triangleCount, 0);
+  if (triangles > AUTO_VOLUME_TRIANGLE_LIMIT) {
+    return { technique: 'shadow-map', why: `auto: shadow map because the casters have ${triangles} triangles (> ${AUTO_VOLUME_TRIANGLE_LIMIT}), too many for cheap volumes` };
+  }
+  return { technique: 'shadow-volume', why: `auto: exact shadow volumes, the ${casters.length} caster instance${casters.length === 1 ? ' is' : 's are'} closed (${triangles} triangles)` };
+}
+
+function describeOpenness(t: { openEdges: number; nonManifoldEdges: number; inconsistentEdges: number }): string {
+  const parts = [];
+  if (t.openEdges) parts.push(`${t.openEdges} open edge${t.openEdges === 1 ? '' : 's'}`);
+  if (t.nonManifoldEdges) parts.push(`${t.nonManifoldEdges} non-manifold edge${t.nonManifoldEdges === 1 ? '' : 's'}`);
+  if (t.inconsistentEdges) parts.push(`${t.inconsistentEdges} edge${t.inconsistentEdges === 1 ? '' : 's'} with flipped winding`);
+  return parts.join(', ') || 'no edges';
+}
