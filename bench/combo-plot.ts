@@ -12,7 +12,7 @@ const colours = { effectgraph: '#1f77b4', three: '#ff7f0e', 'three-outlinepass':
 const renderers = ['effectgraph', 'three', 'three-outlinepass'] as const;
 const names = { effectgraph: 'effectgraph', three: 'three.js r187', 'three-outlinepass': 'three.js, OutlinePass' } as const;
 const fixed = (n: number): string => n.toFixed(1);
-const escape = (s: string): string => s.replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
+const escapeXml = (s: string): string => s.replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
 
 /** A round step giving about five intervals up to `max`. */
 function step(max: number): number {
@@ -31,7 +31,7 @@ export function comboSubsetsSvg(runs: readonly ComboRun[], comparisons: readonly
   const parts: string[] = [
     `<svg xmlns="http://www.w3.org/2000/svg" width="${width}" height="${height}" viewBox="0 0 ${width} ${height}" font-family="sans-serif" font-size="12">`,
     `<rect width="${width}" height="${height}" fill="#fff"/>`,
-    `<text x="${margin.left}" y="22" font-size="14" font-weight="bold">${escape(title)}</text>`,
+    `<text x="${margin.left}" y="22" font-size="14" font-weight="bold">${escapeXml(title)}</text>`,
   ];
   for (let v = 0; v <= yHi + 1e-9; v += yStep) {
     parts.push(`<line x1="${margin.left}" y1="${fixed(y(v))}" x2="${margin.left + plotW}" y2="${fixed(y(v))}" stroke="#e4e4e4"/>`);
@@ -58,7 +58,7 @@ export function comboSubsetsSvg(runs: readonly ComboRun[], comparisons: readonly
     const split = c.subset.length <= 14 ? words.length
       : words.reduce((best, _, i) => (Math.abs(words.slice(0, i).join(' ').length - c.subset.length / 2) < Math.abs(words.slice(0, best).join(' ').length - c.subset.length / 2) ? i : best), 1);
     [words.slice(0, split).join(' '), words.slice(split).join(' ')].filter((l) => l).forEach((line, k) => {
-      parts.push(`<text x="${fixed(centre)}" y="${margin.top + plotH + 18 + k * 14}" text-anchor="middle">${escape(line)}</text>`);
+      parts.push(`<text x="${fixed(centre)}" y="${margin.top + plotH + 18 + k * 14}" text-anchor="middle">${escapeXml(line)}</text>`);
     });
   });
   renderers.forEach((renderer, i) => {

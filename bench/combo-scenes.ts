@@ -12,7 +12,7 @@
  */
 import { mat4, vec3 } from 'gl-matrix';
 import { AmbientLight, DirectionalLight, Group, Mirrored, PerspectiveCamera, PlanarMirror, PointLight, Scene, ShadowCasting, Shadowed, Shape, Silhouette, Transform, box, plane, sphere, type Color3, type Mesh, type Vector3 } from '../src/index.js';
-import { type PlacedLight, type SceneNode } from '../src/extend.js';
+import type { PlacedLight, SceneNode } from '../src/extend.js';
 import { benchScene, type BenchObject, type BenchScene } from './scenes.js';
 
 /** Which effects a frame draws. */

@@ -197,7 +197,7 @@ export async function runCsgBench(options: { quick: boolean; backends: readonly 
             }
           }
           footprintOptimisations.batches = footprintOptimisations.depthBound = true;
-          gains.push(toGain('node', g.name, label, samples, figs['false']!, figs['true']!, log));
+          gains.push(toGain('node', g.name, label, samples, figs.false!, figs.true!, log));
         }
         for (const p of gpu) releasePrimitives(device.gl, p);
       }

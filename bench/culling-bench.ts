@@ -45,7 +45,6 @@ function countCalls(gl: WebGL2RenderingContext): { programSwitches: number; unif
   };
   const names = new Set<string>();
   for (let o: object | null = gl; o && o !== Object.prototype; o = Object.getPrototypeOf(o)) for (const name of Object.getOwnPropertyNames(o)) names.add(name);
-  {
     for (const name of names) {
       if (!/^uniform(Matrix)?[1-4]/.test(name) || typeof target[name] !== 'function') continue;
       const call = target[name]!.bind(gl);
@@ -54,7 +53,6 @@ function countCalls(gl: WebGL2RenderingContext): { programSwitches: number; unif
         return call(...args);
       };
     }
-  }
   return counts;
 }
 

@@ -6,7 +6,7 @@
  * traversal order changes program state often and state sorting has work to do.
  */
 import { AmbientLight, DirectionalLight, Group, Material, Mirrored, PerspectiveCamera, PlanarMirror, Scene, ShadowCasting, Shadowed, Shape, Transform, box, plane, sphere } from '../src/index.js';
-import { type SceneNode } from '../src/extend.js';
+import type { SceneNode } from '../src/extend.js';
 
 /** The benchmark scene and its walkthrough. */
 export interface CullingScene {

@@ -4,7 +4,7 @@
  * at output size.
  */
 import { Renderer } from '../src/index.js';
-import { type GLDevice } from '../src/extend.js';
+import type { GLDevice } from '../src/extend.js';
 import { boxDownsample } from './downsample.js';
 import { timeFrames, type TimedFrame } from './frame-timer.js';
 import type { FrameFigures } from './records.js';

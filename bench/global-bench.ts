@@ -13,7 +13,7 @@ import { availableParallelism, cpus, loadavg } from 'node:os';
 import { join } from 'node:path';
 import { skullModel } from '../demos/shared/skull-model.js';
 import { AmbientLight, DepthOfField, DirectionalLight, Group, PerspectiveCamera, Renderer, Scene, Shape, Supersampling, Transform, plane } from '../src/index.js';
-import { type GlobalEffect } from '../src/extend.js';
+import type { GlobalEffect } from '../src/extend.js';
 import { srgbToLinear } from '../src/scene/color.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { summarize, timeInterleaved, type TimeSummary } from './frame-timer.js';

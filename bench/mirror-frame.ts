@@ -6,7 +6,7 @@
  * test/mirrors.test.ts does).
  */
 import { Renderer } from '../src/index.js';
-import { type GLDevice } from '../src/extend.js';
+import type { GLDevice } from '../src/extend.js';
 import type { TimedFrame } from './frame-timer.js';
 import { effectgraphMirrorScene, mirrorBenchScene, moverMatrix, type MirrorSetting } from './mirror-scenes.js';
 import { techniquesOf } from './shadow-frame.js';

@@ -9,8 +9,8 @@
  * while nothing changes must be rendered again every frame.
  */
 import { mat4 } from 'gl-matrix';
-import { EnvironmentMirror, Group, Material, Mirrored, PerspectiveCamera, PlanarMirror, Scene, Shape, Transform, plane, sphere, type Color3, type Mesh } from '../src/index.js';
-import { type SceneNode } from '../src/extend.js';
+import { EnvironmentMirror, Group, Material, Mirrored, type PerspectiveCamera, PlanarMirror, Scene, Shape, Transform, plane, sphere, type Color3, type Mesh } from '../src/index.js';
+import type { SceneNode } from '../src/extend.js';
 import { benchScene, effectgraphScene, type BenchObject, type BenchScene } from './scenes.js';
 
 /** Which mirror a scene has. */

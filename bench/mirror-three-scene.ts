@@ -38,7 +38,9 @@ export function threeMirrorScene(spec: MirrorBenchScene, setting: MirrorSetting,
   const meshes = scene.children.filter((c): c is THREE.Mesh => c instanceof THREE.Mesh);
   const idColor = (i: number) => new THREE.Color().setRGB(...(paletteColor(i).map((v) => v / 255) as [number, number, number]), THREE.SRGBColorSpace);
   if (ids) {
-    scene.children.filter((c) => c instanceof THREE.Light).forEach((l) => scene.remove(l));
+    scene.children.filter((c) => c instanceof THREE.Light).forEach((l) => {
+    scene.remove(l);
+  });
     meshes.forEach((m, i) => { m.material = new THREE.MeshBasicMaterial({ color: idColor(i) }); });
     scene.background = new THREE.Color().setRGB(...idBackground, THREE.SRGBColorSpace);
   }

@@ -9,7 +9,7 @@ const width = 780, height = 440;
 const margin = { left: 70, right: 210, top: 40, bottom: 56 };
 const colours = ['#1f77b4', '#d62728', '#2ca02c', '#ff7f0e', '#9467bd', '#8c564b'];
 
-const escape = (s: string): string => s.replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
+const escapeXml = (s: string): string => s.replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
 const fixed = (n: number): string => n.toFixed(1);
 
 /** 1-2-5 steps covering [lo, hi], for log-scale ticks. */
@@ -46,7 +46,7 @@ export function errorVsTimeSvg(runs: readonly KnobRun[], title: string): string 
   const parts: string[] = [
     `<svg xmlns="http://www.w3.org/2000/svg" width="${width}" height="${height}" viewBox="0 0 ${width} ${height}" font-family="sans-serif" font-size="12">`,
     `<rect width="${width}" height="${height}" fill="#fff"/>`,
-    `<text x="${margin.left}" y="22" font-size="14" font-weight="bold">${escape(title)}</text>`,
+    `<text x="${margin.left}" y="22" font-size="14" font-weight="bold">${escapeXml(title)}</text>`,
   ];
   for (const t of logTicks(xLo, xHi)) {
     parts.push(`<line x1="${fixed(x(t))}" y1="${margin.top}" x2="${fixed(x(t))}" y2="${margin.top + plotH}" stroke="#e4e4e4"/>`);
@@ -70,11 +70,11 @@ export function errorVsTimeSvg(runs: readonly KnobRun[], title: string): string 
     for (const p of sorted) {
       parts.push(`<circle cx="${fixed(x(p.median))}" cy="${fixed(y(p.rmse))}" r="4" fill="${colour}"/>`);
       const dy = y(p.rmse) + 16 > margin.top + plotH ? -7 : labelDy;
-      parts.push(`<text x="${fixed(x(p.median) + 6)}" y="${fixed(y(p.rmse) + dy)}" fill="${colour}">${escape(p.value)}</text>`);
+      parts.push(`<text x="${fixed(x(p.median) + 6)}" y="${fixed(y(p.rmse) + dy)}" fill="${colour}">${escapeXml(p.value)}</text>`);
     }
     const ly = margin.top + 12 + i * 20;
     parts.push(`<line x1="${margin.left + plotW + 14}" y1="${ly}" x2="${margin.left + plotW + 38}" y2="${ly}" stroke="${colour}" stroke-width="2"/>`);
-    parts.push(`<text x="${margin.left + plotW + 44}" y="${ly + 4}">${escape(key)}</text>`);
+    parts.push(`<text x="${margin.left + plotW + 44}" y="${ly + 4}">${escapeXml(key)}</text>`);
   });
   parts.push('</svg>');
   return `${parts.join('\n')}\n`;

@@ -7,7 +7,7 @@
  */
 import { mat4 } from 'gl-matrix';
 import { AmbientLight, DirectionalLight, Group, PerspectiveCamera, PointLight, Scene, Shape, Transform, box, plane, sphere, torus, type Color3, type Mesh, type Vector3 } from '../src/index.js';
-import { type SceneNode } from '../src/extend.js';
+import type { SceneNode } from '../src/extend.js';
 
 /** One object of a scene: a mesh (shared between objects where the scene shares it), where it stands and what it looks like. */
 export interface BenchObject {
@@ -132,7 +132,7 @@ export function effectgraphScene(spec: BenchScene): { scene: Scene; camera: Pers
     switch (l.type) {
       case 'ambient': return new AmbientLight({ color: l.color, intensity: l.intensity });
       case 'directional': return new DirectionalLight({ color: l.color, intensity: l.intensity, direction: l.direction });
-      case 'point': return new PointLight({ color: l.color, intensity: l.intensity, position: l.position });
+      default: return new PointLight({ color: l.color, intensity: l.intensity, position: l.position });
     }
   });
   for (const o of spec.objects) {

@@ -9,7 +9,7 @@
  */
 import { mat4 } from 'gl-matrix';
 import { AmbientLight, DirectionalLight, Group, PerspectiveCamera, Scene, ShadowCasting, Shadowed, Shape, SpotLight, Transform, type Color3, type ShadowSettings, type Vector3 } from '../src/index.js';
-import { type PlacedLight, type SceneNode } from '../src/extend.js';
+import type { PlacedLight, SceneNode } from '../src/extend.js';
 import { benchScene, type BenchObject, type BenchScene } from './scenes.js';
 
 /** The light whose shadow is measured, in effectgraph's units (radiance `color × intensity`, over distance² for the spot). */

@@ -23,6 +23,7 @@ const aptPackages = forStart ? [] : [
 
 function missingAptPackages() {
   if (aptPackages.length === 0) return [];
+ // biome-ignore lint/suspicious/noTemplateCurlyInString: dpkg-query's own format syntax
   const out = spawnSync('dpkg-query', ['-W', '-f=${Package} ${db:Status-Status}\n', ...aptPackages], { encoding: 'utf8' });
   const installed = new Set(out.stdout.split('\n').filter((l) => l.endsWith(' installed')).map((l) => l.split(' ')[0]));
   return aptPackages.filter((p) => !installed.has(p));

@@ -5,19 +5,19 @@
  * nodes and attributes. Applications that only declare effects need none of it.
  */
 export { type ContextHost, GLDevice } from './gl/device.js';
-export { type DepthFormat, type RenderTargetOptions } from './gl/framebuffer.js';
+export type { DepthFormat, RenderTargetOptions } from './gl/framebuffer.js';
 export { GpuProgram, type UniformValue } from './gl/program.js';
-export {
-  type BlendEquation, type BlendFactor, type ClipDepth, type CompareFunc, type RenderState, type RenderStateChange,
-  type RenderStateStack, type StencilFunc, type StencilOp, type StencilOps,
+export type {
+  BlendEquation, BlendFactor, ClipDepth, CompareFunc, RenderState, RenderStateChange,
+  RenderStateStack, StencilFunc, StencilOp, StencilOps,
 } from './gl/render-state.js';
-export { type RenderbufferFormat } from './gl/renderbuffer.js';
-export { type ResourceKind, type ResourceOwner } from './gl/resources.js';
+export type { RenderbufferFormat } from './gl/renderbuffer.js';
+export type { ResourceKind, ResourceOwner } from './gl/resources.js';
 export { GpuTexture, type TextureOptions as GpuTextureOptions, type TextureFormat } from './gl/texture.js';
 export { AccumulationEffect, MAX_SAMPLES } from './scene/accumulation-effects.js';
 export { Attribute, type AttributeCategory, type AttributeMultiplicity } from './scene/attribute.js';
 export { Camera } from './scene/camera.js';
-export { type CSGLiteral, type CSGProduct } from './scene/csg-normal-form.js';
+export type { CSGLiteral, CSGProduct } from './scene/csg-normal-form.js';
 export { CSGOperation, type CSGOperator } from './scene/csg.js';
 export { BeaconError } from './scene/errors.js';
 export { GlobalEffect } from './scene/global-effects.js';
@@ -30,7 +30,7 @@ export { SurfaceShading } from './scene/surface-shading.js';
 export {
   MAX_PEEL_LAYERS, defaultTransparencySettings, transparencyTechniqueNames,
 } from './scene/transparency-settings.js';
-export { type ShadowChunks } from './shaders/chunks/shadowed-lights.js';
+export type { ShadowChunks } from './shaders/chunks/shadowed-lights.js';
 export {
   type ChunkLines, type ComposedProgram, type ShaderChunk, type StageSource, composeProgram,
 } from './shaders/composer.js';
@@ -39,41 +39,41 @@ export {
   depthConventionNames, supportsDepthConvention,
 } from './techniques/core/depth-convention.js';
 export { type DrawItem, DrawItemCollector } from './techniques/core/draw-item.js';
-export {
-  type CoreDeclarations, type EffectDeclarations, type EffectEvaluation, type EffectExplanation,
-  type EvaluationContext, type TechniqueSlots,
+export type {
+  CoreDeclarations, EffectDeclarations, EffectEvaluation, EffectExplanation,
+  EvaluationContext, TechniqueSlots,
 } from './techniques/core/effect-module.js';
 export { type ActiveAttribute, Engine, type EngineOptions, type TraversalVisitor } from './techniques/core/engine.js';
-export { type OmissionNote } from './techniques/core/explain.js';
-export { type FrameServices, type MirrorView } from './techniques/core/frame-services.js';
+export type { OmissionNote } from './techniques/core/explain.js';
+export type { FrameServices, MirrorView } from './techniques/core/frame-services.js';
 export { Inspection, type LightInstance, type ShapeInstance, inspect } from './techniques/core/inspection.js';
 export * as passResources from './techniques/core/pass-declaration.js';
-export {
-  type ColorMode, type PassCulling, type PassDeclaration, type PassResource, type PassType,
+export type {
+  ColorMode, PassCulling, PassDeclaration, PassResource, PassType,
 } from './techniques/core/pass-declaration.js';
 export {
   MissingResourceError, PassCycleError, type PassOwner, type PassPlan, type PassRequest, type StencilAllocation,
 } from './techniques/core/pass-planner.js';
-export { type ColorOutput, type PassView } from './techniques/core/pass-view.js';
+export type { ColorOutput, PassView } from './techniques/core/pass-view.js';
 export {
   type FrameCounters, type ModuleCache, type ModuleCaches, RenderResources,
 } from './techniques/core/render-resources.js';
-export { type ShaderFactory, type TechniqueFactory } from './techniques/core/renderer.js';
-export { type FrameReport, type PassReport, type ProcessorTarget } from './techniques/core/technique-processor.js';
+export type { ShaderFactory, TechniqueFactory } from './techniques/core/renderer.js';
+export type { FrameReport, PassReport, ProcessorTarget } from './techniques/core/technique-processor.js';
 export { type ActivePass, Technique, type TechniqueFrame } from './techniques/core/technique.js';
-export { type CSGFrameSummary } from './techniques/csg/technique.js';
+export type { CSGFrameSummary } from './techniques/csg/technique.js';
 export { TargetPool } from './techniques/global/multi-scene-renderer.js';
 export { type CameraOffset, OffsetCamera } from './techniques/global/offset-camera.js';
-export { type EnvironmentReflector } from './techniques/mirrors/environment-technique.js';
-export { type ReflectionLookup } from './techniques/mirrors/reflection-lookup.js';
-export { type MirrorInstance } from './techniques/mirrors/stencil-technique.js';
+export type { EnvironmentReflector } from './techniques/mirrors/environment-technique.js';
+export type { ReflectionLookup } from './techniques/mirrors/reflection-lookup.js';
+export type { MirrorInstance } from './techniques/mirrors/stencil-technique.js';
 export { type IdBuffer, IdPass, type IdPassOptions } from './techniques/picking/id-pass.js';
-export { type ViewLight, type ViewLightBase } from './techniques/shading/light-uniforms.js';
+export type { ViewLight, ViewLightBase } from './techniques/shading/light-uniforms.js';
 export { NprShader } from './techniques/shading/npr-shader.js';
-export { type ShadingOptions } from './techniques/shading/options.js';
+export type { ShadingOptions } from './techniques/shading/options.js';
 export { Shader } from './techniques/shading/shader.js';
 export { StandardShader, type SurfaceNormalMap } from './techniques/shading/standard-shader.js';
-export { type CasterSolids } from './techniques/shadows/caster-solids.js';
+export type { CasterSolids } from './techniques/shadows/caster-solids.js';
 export { type ShadowEffectsOptions, shadowEffectsWith } from './techniques/shadows/effects.js';
-export { type ShadowMapLookup } from './techniques/shadows/lookup.js';
-export { type PeeledSolids } from './techniques/transparency/depth-peeling-technique.js';
+export type { ShadowMapLookup } from './techniques/shadows/lookup.js';
+export type { PeeledSolids } from './techniques/transparency/depth-peeling-technique.js';

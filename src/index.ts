@@ -7,8 +7,8 @@
  * for techniques and shaders of one's own.
  */
 export { type BrowserDeviceOptions, createBrowserDevice } from './gl/browser-context.js';
-export { type Capabilities } from './gl/capabilities.js';
-export { type GLDevice } from './gl/device.js';
+export type { Capabilities } from './gl/capabilities.js';
+export type { GLDevice } from './gl/device.js';
 export { ContextLostError, GLError, ShaderCompileError, WebGL2UnavailableError } from './gl/errors.js';
 export {
   type AccumulationEffect, type AccumulationOptions, DepthOfField, type DepthOfFieldMode, type DepthOfFieldOptions,
@@ -16,12 +16,12 @@ export {
   type StereoOptions, Supersampling, type SupersamplingOptions,
 } from './scene/accumulation-effects.js';
 export { Alternative, type AlternativeOptions } from './scene/alternative.js';
-export { type Attribute } from './scene/attribute.js';
+export type { Attribute } from './scene/attribute.js';
 export {
   type Camera, type CameraOptions, type DepthMapping, OrthographicCamera, type OrthographicCameraOptions,
   PerspectiveCamera, type PerspectiveCameraOptions,
 } from './scene/camera.js';
-export { type ChangeListener } from './scene/change-tracking.js';
+export type { ChangeListener } from './scene/change-tracking.js';
 export { type Color3, type Color4, linearToSrgb, srgbToLinear } from './scene/color.js';
 export {
   CSGComplement, type CSGComplementOptions, CSGIntersection, type CSGOperand, type CSGOperation, CSGPartialProduct,
@@ -57,14 +57,14 @@ export {
   EnvironmentMirror, type EnvironmentMirrorOptions, type Mirror, Mirrored, type MirroredOptions, PlanarMirror,
   type PlanarMirrorOptions, type PlanarMirrorTechnique,
 } from './scene/mirror.js';
-export { type NodeOptions, type SceneNode } from './scene/node.js';
+export type { NodeOptions, SceneNode } from './scene/node.js';
 export {
   EdgeEnhancement, type EdgeEnhancementOptions, GoochShading, type GoochShadingOptions, HatchingShading,
   type HatchingShadingOptions,
 } from './scene/npr-shading.js';
 export { type JsonObject, type JsonValue, type LoadedScene, loadScene, saveScene } from './scene/scene-file.js';
 export { Scene, type SceneOptions } from './scene/scene.js';
-export { type ShadowSettings, type ShadowTechniqueName } from './scene/shadow-settings.js';
+export type { ShadowSettings, ShadowTechniqueName } from './scene/shadow-settings.js';
 export { ShadowCasting, type ShadowRole, type ShadowRoleOptions, Shadowed } from './scene/shadow.js';
 export { Shape, type ShapeOptions } from './scene/shape.js';
 export { Silhouette, type SilhouetteOptions } from './scene/silhouette.js';
@@ -78,8 +78,8 @@ export {
   type TextureSource, type TextureWrap,
 } from './scene/texture.js';
 export { Transform, type TransformParts } from './scene/transform.js';
-export { type TransparencySettings, type TransparencyTechniqueName } from './scene/transparency-settings.js';
-export { type Vector3 } from './scene/validation.js';
+export type { TransparencySettings, TransparencyTechniqueName } from './scene/transparency-settings.js';
+export type { Vector3 } from './scene/validation.js';
 export { type EffectModule, type EffectModuleName, MissingEffectModuleError } from './techniques/core/effect-module.js';
 export { PassPlanningError, StencilBudgetError } from './techniques/core/pass-planner.js';
 export {

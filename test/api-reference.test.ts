@@ -16,7 +16,7 @@ test('the API reference builds from TSDoc with every export documented (typedoc,
   const started = Date.now();
   const run = spawnSync(process.execPath, [join(root, 'node_modules', 'typedoc', 'bin', 'typedoc'), '--treatWarningsAsErrors', '--out', out],
     { cwd: root, encoding: 'utf8', timeout: 300_000 });
-  // eslint-disable-next-line no-control-regex
+  // biome-ignore lint/suspicious/noControlCharactersInRegex: strips typedoc's colour escapes
   const log = `${run.stdout}${run.stderr}`.replace(/\x1b\[[0-9;]*m/g, '');
   const warnings = log.split('\n').filter((l) => /\[(warning|error)\]/.test(l));
   console.log(`typedoc: exit ${run.status} in ${((Date.now() - started) / 1000).toFixed(1)} s, ${warnings.length} warnings or errors${warnings.length ? `:\n${warnings.slice(0, 20).join('\n')}` : ''}`);

@@ -125,7 +125,9 @@ describe('depth peeling composes with the frame around it', () => {
     // A shadowed light adds a light pass and a shadow map; black diffuse keeps the unlit colours.
     const sun = new DirectionalLight({ direction: [-0.3, -1, -0.5] });
     const lit = interpenetrating({ technique: 'depth-peeling', layers: 6 });
-    [sun, new ShadowCasting({ light: sun }), new Shadowed({ light: sun })].forEach((node, i) => lit.insert(i, node));
+    [sun, new ShadowCasting({ light: sun }), new Shadowed({ light: sun })].forEach((node, i) => {
+      lit.insert(i, node);
+    });
     renderer.render(lit, camera);
     const shadowed = device.readPixels();
     assert.match(renderer.explain(), /shadow-map/);

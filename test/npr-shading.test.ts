@@ -335,7 +335,7 @@ describe('EdgeEnhancement', () => {
     const ratios = counts.map((n) => n / counts[0]!);
     console.log(`line pixels by width 1-4: ${counts.join(', ')} (ratios ${ratios.map((r) => r.toFixed(2)).join(', ')})`);
     // Corners and the ends of lines make the band a little more than proportional.
-    ratios.forEach((r, i) => assert.ok(Math.abs(r - (i + 1)) <= 0.25 * (i + 1), `width ${i + 1}: ${r.toFixed(2)}× the 1-pixel line`));
+    for (const [i, r] of ratios.entries()) assert.ok(Math.abs(r - (i + 1)) <= 0.25 * (i + 1), `width ${i + 1}: ${r.toFixed(2)}× the 1-pixel line`);
   });
 
   test('the depth threshold is relative to the depth; the normal threshold is the crease angle', () => {

@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  AmbientLight, DirectionalLight, GreyscaleFilter, Mirrored, PlanarMirror, ShadowCasting, Shadowed, Group, Material, Mesh, Halo, Highlight, HighlightStyles, TextureEdges, Silhouette, ToonShading, GoochShading, HatchingShading, EdgeEnhancement, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, Transform,
+  AmbientLight, DirectionalLight, type GreyscaleFilter, Mirrored, PlanarMirror, ShadowCasting, Shadowed, Group, Material, Mesh, Halo, Highlight, HighlightStyles, TextureEdges, Silhouette, ToonShading, GoochShading, HatchingShading, EdgeEnhancement, PerspectiveCamera, PointLight, SpotLight, box, SceneFileError, Shape, Switch, Texture, type Transform,
   loadScene, saveScene, type JsonObject,
 } from '../src/scene/index.js';
 import { inspect } from '../src/techniques/core/inspection.js';

@@ -269,8 +269,8 @@ function expectCubeFaces(spec: ShadowSceneSpec, c: MaskComparison, technique: Ha
   const used = faces.filter((f) => f.shadowed >= MIN_FACE_SHADOW_PIXELS).length;
   assert.ok(used >= MIN_CUBE_FACES, `${c.name}: shadows are seen through only ${used} cube faces`);
   // Per face only where the face shows enough for a percentage to mean something.
-  faces.forEach((f, i) => assert.ok(f.compared < 1000 || f.mismatched <= MAX_MISMATCH[technique] * f.compared,
-    `${c.name}: cube face ${cubeFaceNames[i]}: ${f.mismatched} of ${f.compared} compared pixels differ`));
+  for (const [i, f] of faces.entries()) assert.ok(f.compared < 1000 || f.mismatched <= MAX_MISMATCH[technique] * f.compared,
+    `${c.name}: cube face ${cubeFaceNames[i]}: ${f.mismatched} of ${f.compared} compared pixels differ`);
 }
 
 // ---- the acceptance scenes -------------------------------------------------------------------------------------

@@ -176,7 +176,7 @@ describe('more lighting cases against hand-computed values', () => {
         const x = 2 * (-1 + (i + 0.5) * (2 / size)), y = 2 * (-1 + (j + 0.5) * (2 / size));
         const v = [-x, -y, 2].map((c) => c / Math.hypot(x, y, 2));
         const h = [v[0]!, v[1]!, v[2]! + 1];
-        const spec = Math.pow(h[2]! / Math.hypot(h[0]!, h[1]!, h[2]!), 16);
+        const spec = (h[2]! / Math.hypot(h[0]!, h[1]!, h[2]!)) ** 16;
         worst = Math.max(worst, Math.abs(pixels[(j * size + i) * 4]! - encode(0.8 * spec)));
       }
     }

@@ -9,7 +9,7 @@
  * view only), and take the mirror away; the slider moves the carving ball.
  */
 import { AmbientLight, Bumpmap, CSGPrimitive, CSGSubtraction, CSGUnion, DirectionalLight, Group, Mirrored, PlanarMirror, Scene, ShadowCasting, Shadowed, Shape, SpotLight, Texture, Transform, box, cylinder, plane, sphere, type CSGOperand, type MaterialOptions, type Vector3 } from '../../src/index.js';
-import { type SceneNode } from '../../src/extend.js';
+import type { SceneNode } from '../../src/extend.js';
 import { onSlider, onToggle, runEffectDemo } from '../shared/effect-demo.js';
 
 /** Domes in a 6x6 grid (linear normal map): the normal tilts away from each dome's centre. */

@@ -6,7 +6,7 @@
  * The sun's shadows are shadow maps, so they appear in the reflections too.
  */
 import { AmbientLight, DirectionalLight, Group, Mirrored, PerspectiveCamera, PlanarMirror, Renderer, Scene, ShadowCasting, Shadowed, Mesh, Shape, Silhouette, Transform, box, cone, cylinder, plane, sphere, type MaterialOptions, type Vector3 } from '../../src/index.js';
-import { type SceneNode } from '../../src/extend.js';
+import type { SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { OrbitCamera } from '../shared/orbit-camera.js';
 import { startRenderLoop } from '../shared/render-loop.js';

@@ -4,7 +4,7 @@
  * MultiSceneRenderer; their matrices work in linear light.
  */
 import { GreyscaleFilter, Scene, SepiaFilter, Transform } from '../../src/index.js';
-import { type GlobalEffect } from '../../src/extend.js';
+import type { GlobalEffect } from '../../src/extend.js';
 import { onSlider, onToggle, runEffectDemo } from '../shared/effect-demo.js';
 import { meshes, stage, standing } from '../shared/showcase-scene.js';
 

@@ -5,7 +5,7 @@
  * explain() below shows which technique ran for each light, and why.
  */
 import { AmbientLight, DirectionalLight, Group, PerspectiveCamera, Renderer, Scene, ShadowCasting, Shadowed, Shape, SpotLight, Transform, box, cylinder, plane, sphere, torus, type ShadowSettings, type ShadowTechniqueName, type Vector3 } from '../../src/index.js';
-import { type PlacedLight, type SceneNode } from '../../src/extend.js';
+import type { PlacedLight, SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { OrbitCamera } from '../shared/orbit-camera.js';
 import { startRenderLoop } from '../shared/render-loop.js';

@@ -15,6 +15,6 @@ export function bunnyModel(height = 1): Mesh {
   }
   const s = height / maxY, cx = (minX + maxX) / 2, cz = (minZ + maxZ) / 2;
   const flat = new Float32Array(positions.length * 3);
-  positions.forEach(([x, y, z], i) => flat.set([(x - cx) * s, y * s, (z - cz) * s], 3 * i));
+  for (const [i, [x, y, z]] of positions.entries()) flat.set([(x - cx) * s, y * s, (z - cz) * s], 3 * i);
   return new Mesh({ name: 'Stanford bunny', positions: flat, indices: Uint32Array.from(cells.flat()) }).computeNormals();
 }

@@ -1,6 +1,6 @@
 /** The floor, lights and shapes the effect demos share; each demo adds its attributes. */
 import { AmbientLight, DirectionalLight, Group, PointLight, Shape, Transform, box, cylinder, plane, sphere, torus, type MaterialOptions, type Mesh } from '../../src/index.js';
-import { type SceneNode } from '../../src/extend.js';
+import type { SceneNode } from '../../src/extend.js';
 
 /** The lights and the floor. */
 export function stage(): SceneNode[] {

@@ -6,7 +6,7 @@
  * each column with the standard shading at the same place.
  */
 import { AmbientLight, Bumpmap, DirectionalLight, EdgeEnhancement, GoochShading, Group, HatchingShading, Scene, Shape, Texture, ToonShading, Transform, box, cylinder, plane } from '../../src/index.js';
-import { type SurfaceShading } from '../../src/extend.js';
+import type { SurfaceShading } from '../../src/extend.js';
 import { onToggle, runEffectDemo } from '../shared/effect-demo.js';
 
 /** One column of the row: its label and its surface shading (null for the standard one). */

@@ -5,7 +5,7 @@
  * so both backends' images compare without conversion.
  */
 import { Renderer, createBrowserDevice, loadScene, type Scene } from '../../src/index.js';
-import { type Camera } from '../../src/extend.js';
+import type { Camera } from '../../src/extend.js';
 import { depthConventionNames, supportsDepthConvention } from '../../src/techniques/core/depth-convention.js';
 import { zFightCamera, zFightFraction, zFightRatios, zFightScene, zFightSeparations } from '../../test/helpers/depth-precision.js';
 

@@ -6,7 +6,7 @@
  * designs at one site with two Alternatives of alpha t and 1 − t.
  */
 import { AmbientLight, Alternative, DirectionalLight, Group, PerspectiveCamera, Renderer, Scene, Shape, Transform, box, cylinder, plane, sphere, torus, type MaterialOptions, type TransparencySettings } from '../../src/index.js';
-import { type GLDevice, type SceneNode } from '../../src/extend.js';
+import type { GLDevice, SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { onSlider } from '../shared/effect-demo.js';
 import { OrbitCamera } from '../shared/orbit-camera.js';

@@ -86,7 +86,7 @@ export class CSGFrame {
     this.gl = owner.gl;
     const [, , w, h] = viewport;
     let ws = workspaces.get(owner);
-    if (!ws || !ws.target.alive || ws.target.width < w || ws.target.height < h) {
+    if (!ws?.target.alive || ws.target.width < w || ws.target.height < h) {
       ws?.target.dispose();
       const width = Math.max(w, ws?.target.alive ? ws.target.width : 0);
       const height = Math.max(h, ws?.target.alive ? ws.target.height : 0);

@@ -201,7 +201,7 @@ export function csgPrograms(owner: ResourceOwner, clampDepth: boolean): CSGProgr
     cache.set(owner, entry);
   }
   let programs = entry.byClamp.get(clampDepth);
-  if (!programs || !programs.surface.alive) {
+  if (!programs?.surface.alive) {
     const s = surfaceSources(clampDepth);
     const t = transferSources(clampDepth);
     let outside: GpuProgram | undefined;

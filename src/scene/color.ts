@@ -13,12 +13,12 @@ export type Color4 = readonly [number, number, number, number];
 
 /** Decodes one sRGB component in [0, 1] to linear light. */
 export function srgbToLinear(c: number): number {
-  return c <= 0.04045 ? c / 12.92 : Math.pow((c + 0.055) / 1.055, 2.4);
+  return c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4;
 }
 
 /** Encodes one linear component in [0, 1] to sRGB. */
 export function linearToSrgb(c: number): number {
-  return c <= 0.0031308 ? c * 12.92 : 1.055 * Math.pow(c, 1 / 2.4) - 0.055;
+  return c <= 0.0031308 ? c * 12.92 : 1.055 * c ** (1 / 2.4) - 0.055;
 }
 
 /** Decodes an sRGB triple to linear light. */

@@ -111,7 +111,7 @@ function unindexed(data: VertexArrays, indices: Uint16Array | Uint32Array): Vert
   const spread = (array: Float32Array | undefined, size: number): Float32Array | undefined => {
     if (!array) return undefined;
     const out = new Float32Array(indices.length * size);
-    indices.forEach((v, corner) => out.set(array.subarray(v * size, v * size + size), corner * size));
+    for (const [corner, v] of indices.entries()) out.set(array.subarray(v * size, v * size + size), corner * size);
     return out;
   };
   if (indices.length % 3 !== 0) return data;

@@ -7,7 +7,7 @@
  */
 import { mat4, quat } from 'gl-matrix';
 import { Attribute } from './attribute.js';
-import { Camera, OrthographicCamera, PerspectiveCamera } from './camera.js';
+import { type Camera, OrthographicCamera, PerspectiveCamera } from './camera.js';
 import { GeometryError, InvalidValueError, SceneError, SceneFileError } from './errors.js';
 import { Facet } from './facet.js';
 import { box, cone, cylinder, plane, sphere, torus } from './generators.js';
@@ -171,7 +171,7 @@ class SceneLoader {
 
   load(json: unknown): LoadedScene {
     const root = object(json, 'scene');
-    checkKeys(root, 'scene', KEYS['scene']!);
+    checkKeys(root, 'scene', KEYS.scene!);
     const list = root.children === undefined ? [] : array(root.children, 'scene.children');
     this.#collectIds(list, 'scene.children');
     if (typeof root.highlightStyles === 'object' && root.highlightStyles !== null) {
@@ -219,7 +219,7 @@ class SceneLoader {
   /** Finds every `id` first, so `use` and `beacon` may refer forwards. */
   #collectIds(list: unknown, path: string): void {
     if (!Array.isArray(list)) return;
-    list.forEach((item, i) => this.#collectId(item, `${path}[${i}]`));
+    for (const [i, item] of list.entries()) this.#collectId(item, `${path}[${i}]`);
   }
 
   #collectId(item: unknown, path: string, impliedType?: string): void {

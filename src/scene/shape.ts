@@ -23,10 +23,10 @@ export class Shape extends SceneNode {
   #geometry: Mesh;
   #attributes: Attribute[];
 
-  constructor(geometry: Mesh, options: ShapeOptions = {}) {
+  constructor(geometry: Mesh, options: ShapeOptions = {}, ...extra: unknown[]) {
     super(options);
     knownOptions(this, options, ['name', 'attributes', 'material']);
-    if (arguments.length > 2) {
+    if (extra.length > 0) {
       throw new InvalidValueError(this.label(), 'arguments', 'takes (geometry, options); give a material as { material: {...} } or as an attribute before the shape');
     }
     this.#geometry = this.#validateGeometry(geometry);

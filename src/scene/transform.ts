@@ -2,7 +2,7 @@
  * Transform (§4.3): a 4×4 matrix that composes with the current transform for the
  * siblings that follow it (current = current × matrix), inside its group only.
  */
-import { mat4, quat, vec3, type ReadonlyMat4, type ReadonlyQuat } from 'gl-matrix';
+import { mat4, quat, type vec3, type ReadonlyMat4, type ReadonlyQuat } from 'gl-matrix';
 import { SceneNode, type NodeOptions } from './node.js';
 import { direction3, finiteNumber, finiteNumbers, invalid, vector3, type Vector3 } from './validation.js';
 

@@ -33,7 +33,7 @@ export interface TraversalVisitor {
    * is not visited, an attribute or transform is not applied, a shape is not drawn,
    * and `leave` is not called for it.
    */
-  enter?(node: SceneNode, engine: Engine): void | false;
+  enter?(node: SceneNode, engine: Engine): undefined | false;
   /** Called after a node took effect (for a group: after its changes were undone). */
   leave?(node: SceneNode, engine: Engine): void;
   /** Called for each shape, with its local attributes in effect. */
@@ -110,7 +110,9 @@ export class Engine {
       this.#path.length = pathLength;
       const leaked = this.#pushedStates - states;
       while (this.#pushedStates > states) this.popState();
+      // A completed traversal's leak is the caller's error; a failed one keeps its own exception.
       if (completed && leaked !== 0) {
+        // biome-ignore lint/correctness/noUnsafeFinally: thrown only when the try block completed
         throw new RenderStateStackError(leaked > 0
           ? `traversal of ${root.label()} ended with ${leaked} render state(s) still pushed; pair every pushState with a popState (try/finally)`
           : `traversal of ${root.label()} popped ${-leaked} render state(s) it had not pushed`);

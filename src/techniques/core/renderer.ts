@@ -28,7 +28,7 @@ import { EdgeEnhancement } from '../../scene/npr-shading.js';
 import { Transform } from '../../scene/transform.js';
 import { Facet } from '../../scene/facet.js';
 import { EnvironmentMirror, PlanarMirror } from '../../scene/mirror.js';
-import { mat4 } from 'gl-matrix';
+import type { mat4 } from 'gl-matrix';
 import { mirrorStencil, mirrorStencilBits, StencilMirrorTechnique, type MirrorInstance } from '../mirrors/stencil-technique.js';
 import { isPlacedAt } from '../mirrors/reflected-view.js';
 import { mirrorTexture, TextureMirrorTechnique } from '../mirrors/texture-technique.js';
@@ -503,8 +503,8 @@ export class CoreRenderer {
     for (const evaluation of evaluations) evaluation.techniques(services, slots);
     const { mainReads } = slots;
     const mainWrites = stencilMirrors.length > 0 ? [mirrorStencil(stencilMirrors.length)] : [];
-    declared.reflectors.forEach((r, i) => mainReads.push(environmentTexture(r, i)));
-    textureMirrors.forEach((m, i) => mainReads.push(mirrorTexture(m, i)));
+    for (const [i, r] of declared.reflectors.entries()) mainReads.push(environmentTexture(r, i));
+    for (const [i, m] of textureMirrors.entries()) mainReads.push(mirrorTexture(m, i));
     const techniques: Technique[] = [...slots.beforeMain, new MainTechnique(mainReads, mainWrites), ...slots.afterMain];
     if (stencilMirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, stencilMirrors, background));
     if (textureMirrors.length > 0) techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
@@ -547,7 +547,7 @@ export class CoreRenderer {
     const passView = pass.declaration.view;
     const item = (passView ? services.itemsFor(passView) : services.items).collect(shape, engine);
     const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
-    const opaque = !colorWrite || colorWrite.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
+    const opaque = colorWrite?.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
     const reflection = services.reflections.size > 0 ? this.reflectionOf(item, services, passView !== undefined) : undefined;
     if (pass.type === 'full-shading') {
       const merged = services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined;

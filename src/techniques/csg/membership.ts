@@ -3,7 +3,7 @@
  * tree the shape is part of the leaf (`CSGPrimitive`) around it; under a
  * `CSGPartialProduct` it is a primitive of that product on its own.
  */
-import { CSGComplement, CSGOperation, CSGPrimitive, type CSGOperand } from '../../scene/csg.js';
+import { type CSGComplement, CSGOperation, CSGPrimitive, type CSGOperand } from '../../scene/csg.js';
 import { SceneError } from '../../scene/errors.js';
 import type { Shape } from '../../scene/shape.js';
 import type { ActiveAttribute, Engine } from '../core/engine.js';

@@ -29,14 +29,14 @@ export class Accumulator {
   /** Whether the mean holds sub-frames accumulated for `key`. */
   matches(key: AccumulationKey): boolean {
     const k = this.key;
-    return k !== null && this.count > 0 && this.targets !== null && this.targets[0].alive
+    return k !== null && this.count > 0 && this.targets?.[0].alive === true
       && k.length === key.length && k.every((v, i) => v === key[i]);
   }
 
   /** Empties the mean and sizes it for `width`×`height`; `key` says what it will hold. */
   reset(width: number, height: number, key: AccumulationKey): void {
     const t = this.targets;
-    if (!t || !t[0].alive || !t[1].alive || t[0].width !== width || t[0].height !== height) {
+    if (!t?.[0].alive || !t[1].alive || t[0].width !== width || t[0].height !== height) {
       this.dispose();
       const make = (i: number) => new RenderTarget(this.device, { width, height, color: ['rgba32f'], depth: null, label: `${this.label} ${i}` });
       const first = make(0);

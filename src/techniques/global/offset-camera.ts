@@ -6,7 +6,7 @@
  * lens, stereo by half the eye separation, supersampling shifts the image. Offset
  * cameras nest: one made from another adds its offsets to the other's.
  */
-import { mat4, vec3 } from 'gl-matrix';
+import { type mat4, vec3 } from 'gl-matrix';
 import { Camera, type DepthMapping } from '../../scene/camera.js';
 import type { Vector3 } from '../../scene/validation.js';
 

@@ -28,7 +28,7 @@ export class EnvironmentMapCache {
     let byInstance = this.entries.get(shape);
     if (!byInstance) this.entries.set(shape, (byInstance = new Map()));
     let entry = byInstance.get(instance);
-    if (!entry || !entry.target.alive || entry.target.size !== size) {
+    if (!entry?.target.alive || entry.target.size !== size) {
       entry?.target.dispose();
       entry = { target: new CubeColorTarget(this.device, size, depthFormat, `environment map of ${shape.label()}`), signature: null, lastUsed: this.clock.frame };
       byInstance.set(instance, entry);

@@ -3,7 +3,7 @@
  * reflection about it, and the camera's view reflected in it with an oblique near
  * plane on the mirror — shared by the stencil and the texture mirror techniques.
  */
-import { mat4, vec3, vec4, type ReadonlyMat4 } from 'gl-matrix';
+import { mat4, type vec3, vec4, type ReadonlyMat4 } from 'gl-matrix';
 import type { Facet } from '../../scene/facet.js';
 import type { Shape } from '../../scene/shape.js';
 import { float32Vector } from '../core/float32-range.js';

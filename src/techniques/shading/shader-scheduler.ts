@@ -55,7 +55,7 @@ export class ShaderScheduler {
     }
     const attribute = chain[chain.length - 1];
     const shader = attribute ? this.shaderOf(attribute) : null;
-    if (!attribute || !shader || !shader.isApplicable(pass.type)) return this.standard;
+    if (!attribute || !shader?.isApplicable(pass.type)) return this.standard;
     const top = this.running[this.running.length - 1];
     if (top?.attribute === attribute) {
       if (top.paused) {

@@ -6,7 +6,7 @@
  * both (a light without casters shadows nothing, one without receivers shows nothing).
  */
 import { csgMembership, csgSolidLabel } from '../csg/membership.js';
-import { mat4, type ReadonlyMat4 } from 'gl-matrix';
+import type { mat4, ReadonlyMat4 } from 'gl-matrix';
 import { InvalidValueError } from '../../scene/errors.js';
 import type { PlacedLight } from '../../scene/light.js';
 import type { Bounds } from '../../scene/mesh.js';

@@ -326,7 +326,7 @@ export class ShadowMapTechnique extends Technique {
           uShadowTexel: frustum.texelPerUnit, uShadowPerspective: frustum.kind === 'cube' || frustum.perspective,
           uShadowNormalOffset: normalBias, uShadowLightPosition: Float32Array.from(lightPosition), uShadowMapSize: mapSize,
         };
-        let uniforms;
+        let uniforms: ReturnType<ShadowMapLookup['uniforms']>;
         if (frustum.kind === 'cube') {
           const { near: n, far: f } = frustum;
           uniforms = {

@@ -304,7 +304,7 @@ export class DepthPeelingTechnique extends Technique {
     const history = this.history!;
     const { gl } = this.services.resources.device;
     const queries = history.queries;
-    if (!queries || !queries.every((q) => gl.getQueryParameter(q, gl.QUERY_RESULT_AVAILABLE))) return;
+    if (!queries?.every((q) => gl.getQueryParameter(q, gl.QUERY_RESULT_AVAILABLE))) return;
     const firstEmpty = queries.findIndex((q) => !gl.getQueryParameter(q, gl.QUERY_RESULT));
     history.known = firstEmpty < 0 ? queries.length : firstEmpty;
     for (const q of queries) gl.deleteQuery(q);
