@@ -30,9 +30,19 @@ export interface BenchPage {
  */
 export async function openBenchPage(entry: string, global: string): Promise<BenchPage> {
   const dir = join(benchDir, 'results', entry);
-  await esbuild.build({ entryPoints: [join(benchDir, `${entry}.ts`)], outfile: join(dir, 'main.js'), bundle: true, format: 'esm',
-    platform: 'browser', target: 'es2022', logLevel: 'warning' });
-  writeFileSync(join(dir, 'index.html'), '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n');
+  await esbuild.build({
+    entryPoints: [join(benchDir, `${entry}.ts`)],
+    outfile: join(dir, 'main.js'),
+    bundle: true,
+    format: 'esm',
+    platform: 'browser',
+    target: 'es2022',
+    logLevel: 'warning',
+  });
+  writeFileSync(
+    join(dir, 'index.html'),
+    '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n',
+  );
   const server = await startServer({ port: 0, root: dir });
   // Frames of several hundred ms on SwiftShader: one evaluate may take minutes on a loaded machine.
   const chromium = await launchChromium({ protocolTimeout: 600_000 }).catch(async (error: unknown) => {
@@ -48,9 +58,15 @@ export async function openBenchPage(entry: string, global: string): Promise<Benc
     const problems: string[] = [];
     page.on('pageerror', (e) => problems.push(String(e)));
     await page.goto(new URL('index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
-    await page.waitForFunction((name: string) => (window as unknown as Record<string, unknown>)[name] !== undefined, { timeout: 30_000 }, global).catch(() => {
-      throw new Error(`the bench page ${entry} did not start: ${problems.join('; ') || 'no error reported'}`);
-    });
+    await page
+      .waitForFunction(
+        (name: string) => (window as unknown as Record<string, unknown>)[name] !== undefined,
+        { timeout: 30_000 },
+        global,
+      )
+      .catch(() => {
+        throw new Error(`the bench page ${entry} did not start: ${problems.join('; ') || 'no error reported'}`);
+      });
     return { page, version: await chromium.browser.version(), problems, close };
   } catch (error) {
     await close();

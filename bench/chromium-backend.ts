@@ -57,7 +57,8 @@ export async function openChromiumBackend(): Promise<BenchBackend> {
     return {
       info,
       renderers: ['effectgraph', 'three'],
-      timeScene: (request: SceneRequest): Promise<RendererTiming[]> => page.evaluate((r) => window.bench.timeScene(r), request),
+      timeScene: (request: SceneRequest): Promise<RendererTiming[]> =>
+        page.evaluate((r) => window.bench.timeScene(r), request),
       timeKnob: async (request: KnobRequest) => {
         const wire: KnobTimingWire = await page.evaluate((r) => window.bench.timeKnob(r), request);
         return { samples: wire.samples, pixels: new Uint8Array(Buffer.from(wire.pixels, 'base64')) };

@@ -54,12 +54,19 @@ export interface ComboResults {
   readonly seconds: number;
   readonly quick: boolean;
   readonly machine: {
-    readonly cpus: number; readonly cpuModel: string; readonly node: string; readonly platform: string;
+    readonly cpus: number;
+    readonly cpuModel: string;
+    readonly node: string;
+    readonly platform: string;
     /** 1-minute load average at the start and the end: how busy the shared machine was. */
     readonly load: readonly [number, number];
   };
   readonly renderer: string;
-  readonly scene: { readonly description: string; readonly trianglesPerView: number; readonly mapSizes: readonly number[] };
+  readonly scene: {
+    readonly description: string;
+    readonly trianglesPerView: number;
+    readonly mapSizes: readonly number[];
+  };
   readonly settings: Omit<ComboTimeRequest, 'subsets'>;
   readonly runs: readonly ComboRun[];
   readonly comparisons: readonly ComboComparison[];
@@ -102,9 +109,11 @@ export async function openComboPage(): Promise<ComboPage> {
       const w: ComboImages = await page.evaluate((r) => window.comboBench.images(r), { subset, width, height });
       const bytes = (s: string) => new Uint8Array(Buffer.from(s, 'base64'));
       return {
-        effectgraph: bytes(w.pixels.effectgraph!), three: bytes(w.pixels.three!),
+        effectgraph: bytes(w.pixels.effectgraph!),
+        three: bytes(w.pixels.three!),
         ...(w.pixels['three-outlinepass'] ? { threeOutlinePass: bytes(w.pixels['three-outlinepass']) } : {}),
-        figures: w.figures, explanation: w.explanation,
+        figures: w.figures,
+        explanation: w.explanation,
       };
     },
     close: opened.close,
@@ -114,7 +123,8 @@ export async function openComboPage(): Promise<ComboPage> {
 /** Medians of consecutive chunks of `framesPerRound` samples: one per round. */
 function roundMedians(samples: readonly number[], framesPerRound: number): number[] {
   const out: number[] = [];
-  for (let i = 0; i < samples.length; i += framesPerRound) out.push(quartiles(samples.slice(i, i + framesPerRound)).median);
+  for (let i = 0; i < samples.length; i += framesPerRound)
+    out.push(quartiles(samples.slice(i, i + framesPerRound)).median);
   return out;
 }
 
@@ -138,19 +148,40 @@ export async function runComboBench(options: { quick: boolean; log: (line: strin
     for (const subset of comboSubsets) {
       const frames = await page.images(subset.name, size, size);
       const file = subset.name.replace(/[^\w]+/g, '');
-      for (const r of ['effectgraph', 'three'] as const) writePng(join(imageDir, `${file}-${r}.png`), { width: size, height: size, data: frames[r] });
-      if (frames.threeOutlinePass) writePng(join(imageDir, `${file}-three-outlinepass.png`), { width: size, height: size, data: frames.threeOutlinePass });
-      const d = measureDifference({ width: size, height: size, data: frames.effectgraph }, { width: size, height: size, data: frames.three });
+      for (const r of ['effectgraph', 'three'] as const)
+        writePng(join(imageDir, `${file}-${r}.png`), { width: size, height: size, data: frames[r] });
+      if (frames.threeOutlinePass)
+        writePng(join(imageDir, `${file}-three-outlinepass.png`), {
+          width: size,
+          height: size,
+          data: frames.threeOutlinePass,
+        });
+      const d = measureDifference(
+        { width: size, height: size, data: frames.effectgraph },
+        { width: size, height: size, data: frames.three },
+      );
       const check = {
-        subset: subset.name, rmse: d.rmse,
+        subset: subset.name,
+        rmse: d.rmse,
         outlinePixels: { effectgraph: outlinePixelCount(frames.effectgraph), three: outlinePixelCount(frames.three) },
-        mirrorCovered: { effectgraph: differingShare(frames.effectgraph, mirror, background), three: differingShare(frames.three, mirror, background) },
+        mirrorCovered: {
+          effectgraph: differingShare(frames.effectgraph, mirror, background),
+          three: differingShare(frames.three, mirror, background),
+        },
       };
       checks.set(subset.name, check);
       // The combo scene's explanation: the subset with every effect on.
-      if (subset.effects.transparency && subset.effects.mirror && subset.effects.highlight && !subset.effects.shadowLights) explanation = frames.explanation;
-      log(`combo ${subset.name}: frame 0 effectgraph vs three.js RMSE ${d.rmse.toFixed(1)}/255; outline pixels ${check.outlinePixels.effectgraph} / ${check.outlinePixels.three}; ` +
-        `draws ${frames.figures.effectgraph!.drawCalls} / ${frames.figures.three!.drawCalls}, triangles ${frames.figures.effectgraph!.triangles} / ${frames.figures.three!.triangles}`);
+      if (
+        subset.effects.transparency &&
+        subset.effects.mirror &&
+        subset.effects.highlight &&
+        !subset.effects.shadowLights
+      )
+        explanation = frames.explanation;
+      log(
+        `combo ${subset.name}: frame 0 effectgraph vs three.js RMSE ${d.rmse.toFixed(1)}/255; outline pixels ${check.outlinePixels.effectgraph} / ${check.outlinePixels.three}; ` +
+          `draws ${frames.figures.effectgraph!.drawCalls} / ${frames.figures.three!.drawCalls}, triangles ${frames.figures.effectgraph!.triangles} / ${frames.figures.three!.triangles}`,
+      );
     }
     const timed = await page.time({ ...settings, subsets: comboSubsets.map((s) => s.name) });
     const runs: ComboRun[] = timed.map((t) => {
@@ -158,27 +189,60 @@ export async function runComboBench(options: { quick: boolean; log: (line: strin
       return { subset: t.subset, renderer: t.renderer, ...summarize(t.samples), q1: q.q1, q3: q.q3, ...t.figures };
     });
     const comparisons = comboSubsets.map((s): ComboComparison => {
-      const [eg, three] = (['effectgraph', 'three'] as const).map((r) => timed.find((t) => t.subset === s.name && t.renderer === r)!);
-      const a = roundMedians(eg!.samples, settings.framesPerRound), b = roundMedians(three!.samples, settings.framesPerRound);
+      const [eg, three] = (['effectgraph', 'three'] as const).map(
+        (r) => timed.find((t) => t.subset === s.name && t.renderer === r)!,
+      );
+      const a = roundMedians(eg!.samples, settings.framesPerRound),
+        b = roundMedians(three!.samples, settings.framesPerRound);
       const perRound = a.map((m, i) => m / b[i]!);
-      const median = (r: ComboRenderer) => quartiles(timed.find((t) => t.subset === s.name && t.renderer === r)!.samples).median;
-      const outlinePass = timed.some((t) => t.subset === s.name && t.renderer === 'three-outlinepass') ? { outlinePassRatio: median('effectgraph') / median('three-outlinepass') } : {};
-      return { ...checks.get(s.name)!, ratio: median('effectgraph') / median('three'), roundRatios: { min: Math.min(...perRound), max: Math.max(...perRound) }, ...outlinePass };
+      const median = (r: ComboRenderer) =>
+        quartiles(timed.find((t) => t.subset === s.name && t.renderer === r)!.samples).median;
+      const outlinePass = timed.some((t) => t.subset === s.name && t.renderer === 'three-outlinepass')
+        ? { outlinePassRatio: median('effectgraph') / median('three-outlinepass') }
+        : {};
+      return {
+        ...checks.get(s.name)!,
+        ratio: median('effectgraph') / median('three'),
+        roundRatios: { min: Math.min(...perRound), max: Math.max(...perRound) },
+        ...outlinePass,
+      };
     });
-    for (const r of runs) log(`combo ${r.subset} ${r.renderer}: median ${r.median.toFixed(1)} ms (IQR ${r.q1.toFixed(1)}–${r.q3.toFixed(1)}), ${r.drawCalls} draws, ${r.triangles} triangles`);
+    for (const r of runs)
+      log(
+        `combo ${r.subset} ${r.renderer}: median ${r.median.toFixed(1)} ms (IQR ${r.q1.toFixed(1)}–${r.q3.toFixed(1)}), ${r.drawCalls} draws, ${r.triangles} triangles`,
+      );
     for (const c of comparisons) {
-      log(`combo ${c.subset}: effectgraph / three.js ${c.ratio.toFixed(2)}× (per round ${c.roundRatios.min.toFixed(2)}–${c.roundRatios.max.toFixed(2)}×)` +
-        `${c.outlinePassRatio === undefined ? '' : `; effectgraph / three.js with OutlinePass ${c.outlinePassRatio.toFixed(2)}×`}`);
+      log(
+        `combo ${c.subset}: effectgraph / three.js ${c.ratio.toFixed(2)}× (per round ${c.roundRatios.min.toFixed(2)}–${c.roundRatios.max.toFixed(2)}×)` +
+          `${c.outlinePassRatio === undefined ? '' : `; effectgraph / three.js with OutlinePass ${c.outlinePassRatio.toFixed(2)}×`}`,
+      );
     }
     // The combo scene is the subset with every effect on (the per-light subsets come after it).
-    const complete = comboSubsets.find((c) => c.effects.shadows && c.effects.mirror && c.effects.highlight && c.effects.transparency && !c.effects.shadowLights)!;
+    const complete = comboSubsets.find(
+      (c) =>
+        c.effects.shadows &&
+        c.effects.mirror &&
+        c.effects.highlight &&
+        c.effects.transparency &&
+        !c.effects.shadowLights,
+    )!;
     const full = runs.find((r) => r.renderer === 'effectgraph' && r.subset === complete.name)!;
     return {
-      date: new Date().toISOString(), seconds: (performance.now() - started) / 1000, quick,
-      machine: { cpus: availableParallelism(), cpuModel: cpus()[0]?.model ?? 'unknown', node: process.version, platform: `${process.platform} ${process.arch}`, load: [loadAtStart, loadavg()[0]!] },
+      date: new Date().toISOString(),
+      seconds: (performance.now() - started) / 1000,
+      quick,
+      machine: {
+        cpus: availableParallelism(),
+        cpuModel: cpus()[0]?.model ?? 'unknown',
+        node: process.version,
+        platform: `${process.platform} ${process.arch}`,
+        load: [loadAtStart, loadavg()[0]!],
+      },
       renderer: page.renderer,
       scene: { description: spec.description, trianglesPerView: comboTriangles(spec), mapSizes: spec.mapSizes },
-      settings, runs, comparisons,
+      settings,
+      runs,
+      comparisons,
       mirrorTechnique: full.techniques.find((t) => /MirrorTechnique/.test(t)) ?? 'none',
       explanation,
     };
@@ -197,7 +261,8 @@ function table(header: readonly string[], rows: readonly (readonly string[])[]):
 /** The results as Markdown: the machine, one table of subsets × renderers, the image checks. */
 export function comboMarkdown(results: ComboResults): string {
   const s = results.settings;
-  const run = (subset: string, renderer: ComboRenderer) => results.runs.find((r) => r.subset === subset && r.renderer === renderer);
+  const run = (subset: string, renderer: ComboRenderer) =>
+    results.runs.find((r) => r.subset === subset && r.renderer === renderer);
   const timeOf = (r: ComboRun | undefined) => (r ? `${ms(r.median)} (${ms(r.q1)}–${ms(r.q3)})` : '—');
   return [
     `Measured ${results.date} in ${results.seconds.toFixed(0)} s${results.quick ? ' (--quick)' : ''}; ${results.machine.cpus} CPUs ` +
@@ -214,33 +279,69 @@ export function comboMarkdown(results: ComboResults): string {
       'Draw calls and triangles count every pass of a frame (shadow maps and reflection included).',
     '',
     table(
-      ['subset', 'effectgraph median ms (IQR)', 'three.js median ms (IQR)', 'effectgraph / three.js', 'per round', 'draws (eg / three)', 'triangles (eg / three)', 'frame 0 RMSE',
-        'three.js with OutlinePass, median ms (IQR)', 'effectgraph / three.js with OutlinePass'],
+      [
+        'subset',
+        'effectgraph median ms (IQR)',
+        'three.js median ms (IQR)',
+        'effectgraph / three.js',
+        'per round',
+        'draws (eg / three)',
+        'triangles (eg / three)',
+        'frame 0 RMSE',
+        'three.js with OutlinePass, median ms (IQR)',
+        'effectgraph / three.js with OutlinePass',
+      ],
       results.comparisons.map((c) => {
-        const eg = run(c.subset, 'effectgraph')!, three = run(c.subset, 'three')!;
+        const eg = run(c.subset, 'effectgraph')!,
+          three = run(c.subset, 'three')!;
         return [
-          c.subset, timeOf(eg), timeOf(three), `**${c.ratio.toFixed(2)}×**`,
-          `${c.roundRatios.min.toFixed(2)}–${c.roundRatios.max.toFixed(2)}×`, `${eg.drawCalls} / ${three.drawCalls}`, `${eg.triangles} / ${three.triangles}`, `${c.rmse.toFixed(1)}/255`,
-          timeOf(run(c.subset, 'three-outlinepass')), c.outlinePassRatio === undefined ? '—' : `${c.outlinePassRatio.toFixed(2)}×`,
+          c.subset,
+          timeOf(eg),
+          timeOf(three),
+          `**${c.ratio.toFixed(2)}×**`,
+          `${c.roundRatios.min.toFixed(2)}–${c.roundRatios.max.toFixed(2)}×`,
+          `${eg.drawCalls} / ${three.drawCalls}`,
+          `${eg.triangles} / ${three.triangles}`,
+          `${c.rmse.toFixed(1)}/255`,
+          timeOf(run(c.subset, 'three-outlinepass')),
+          c.outlinePassRatio === undefined ? '—' : `${c.outlinePassRatio.toFixed(2)}×`,
         ];
       }),
     ),
     '',
     'Image checks of frame 0 (bench/results/combo-images/): outline-coloured pixels (effectgraph / three.js) ' +
-      results.comparisons.map((c) => `${c.subset} ${c.outlinePixels.effectgraph} / ${c.outlinePixels.three}`).join(', ') +
-      '; share of the mirror\'s pixels not background ' +
-      results.comparisons.map((c) => `${c.subset} ${(c.mirrorCovered.effectgraph * 100).toFixed(0)} % / ${(c.mirrorCovered.three * 100).toFixed(0)} %`).join(', ') + '.',
+      results.comparisons
+        .map((c) => `${c.subset} ${c.outlinePixels.effectgraph} / ${c.outlinePixels.three}`)
+        .join(', ') +
+      "; share of the mirror's pixels not background " +
+      results.comparisons
+        .map(
+          (c) =>
+            `${c.subset} ${(c.mirrorCovered.effectgraph * 100).toFixed(0)} % / ${(c.mirrorCovered.three * 100).toFixed(0)} %`,
+        )
+        .join(', ') +
+      '.',
   ].join('\n');
 }
 
 /** Runs the combo benchmark and writes bench/results/combo.{json,md} and combo-subsets.svg; returns the paths. */
-export async function writeComboBench(resultsDir: string, options: { quick: boolean; log: (line: string) => void }): Promise<string[]> {
+export async function writeComboBench(
+  resultsDir: string,
+  options: { quick: boolean; log: (line: string) => void },
+): Promise<string[]> {
   const results = await runComboBench(options);
   mkdirSync(resultsDir, { recursive: true });
   const files = [
     ['combo.json', `${JSON.stringify(results, null, 2)}\n`],
     ['combo.md', `${comboMarkdown(results)}\n`],
-    ['combo-subsets.svg', comboSubsetsSvg(results.runs, results.comparisons, `combo scene, ${size}×${size}, Chromium (SwiftShader): frame time per effect subset`)],
+    [
+      'combo-subsets.svg',
+      comboSubsetsSvg(
+        results.runs,
+        results.comparisons,
+        `combo scene, ${size}×${size}, Chromium (SwiftShader): frame time per effect subset`,
+      ),
+    ],
   ] as const;
   for (const [file, text] of files) writeFileSync(join(resultsDir, file), text);
   return files.map(([file]) => join(resultsDir, file));

@@ -8,11 +8,17 @@ import type * as THREE from 'three';
 import { createBrowserDevice } from '../src/gl/browser-context.js';
 import { Renderer } from '../src/index.js';
 import { timeInterleaved, type TimedFrame } from './frame-timer.js';
-import { castingLights, comboBenchScene, comboRenderers, comboSubset, effectgraphComboScene, type ComboRenderer } from './combo-scenes.js';
+import {
+  castingLights,
+  comboBenchScene,
+  comboRenderers,
+  comboSubset,
+  effectgraphComboScene,
+  type ComboRenderer,
+} from './combo-scenes.js';
 import { threeComboRenderer, threeComboScene, type ThreeHighlight } from './combo-three-scene.js';
 import { canvas, toBase64, webglRenderer } from './page-helpers.js';
 import { techniquesOf } from './shadow-frame.js';
-
 
 /** Figures of one renderer's last frame: every pass, shadow maps and reflection included. */
 export interface ComboFigures {
@@ -78,9 +84,16 @@ function prepareEffectgraph(subset: string, width: number, height: number): Prep
       renderer.render(scene, camera);
       pixels.set(device.readPixels(0, 0, w, h));
     },
-    figures: () => ({ drawCalls: renderer.stats.drawCalls, triangles: renderer.stats.triangles, techniques: techniquesOf(renderer.explain()) }),
+    figures: () => ({
+      drawCalls: renderer.stats.drawCalls,
+      triangles: renderer.stats.triangles,
+      techniques: techniquesOf(renderer.explain()),
+    }),
     explanation: () => renderer.explain(),
-    dispose: () => { renderer.dispose(); device.dispose(); },
+    dispose: () => {
+      renderer.dispose();
+      device.dispose();
+    },
   };
 }
 
@@ -92,10 +105,19 @@ function prepareThree(subset: string, width: number, height: number, highlight: 
   renderer.info.autoReset = false;
   const twin = threeComboScene(spec, effects, width, height, highlight);
   const gl = renderer.getContext();
-  let calls = 0, triangles = 0;
+  let calls = 0,
+    triangles = 0;
   const used = [
-    ...(effects.shadows ? [`PCFShadowMap (${castingLights(spec, effects).map((i) => spec.base.lights[i]!.type).join(', ')})`] : []), ...(effects.mirror ? ['Reflector'] : []),
-    ...(effects.highlight ? [highlight === 'stencil' ? 'stencil outline' : 'OutlinePass'] : []), ...(effects.transparency ? ['sorted transparent materials'] : []),
+    ...(effects.shadows
+      ? [
+          `PCFShadowMap (${castingLights(spec, effects)
+            .map((i) => spec.base.lights[i]!.type)
+            .join(', ')})`,
+        ]
+      : []),
+    ...(effects.mirror ? ['Reflector'] : []),
+    ...(effects.highlight ? [highlight === 'stencil' ? 'stencil outline' : 'OutlinePass'] : []),
+    ...(effects.transparency ? ['sorted transparent materials'] : []),
   ];
   return {
     draw: (n, pixels, w, h) => {
@@ -106,30 +128,44 @@ function prepareThree(subset: string, width: number, height: number, highlight: 
       gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
     },
     figures: () => ({ drawCalls: calls, triangles, techniques: used }),
-    dispose: () => { twin.dispose(); renderer.dispose(); renderer.forceContextLoss(); },
+    dispose: () => {
+      twin.dispose();
+      renderer.dispose();
+      renderer.forceContextLoss();
+    },
   };
 }
 
 const prepare = (renderer: ComboRenderer, subset: string, width: number, height: number): Prepared =>
-  renderer === 'effectgraph' ? prepareEffectgraph(subset, width, height) : prepareThree(subset, width, height, renderer === 'three' ? 'stencil' : 'outline-pass');
+  renderer === 'effectgraph'
+    ? prepareEffectgraph(subset, width, height)
+    : prepareThree(subset, width, height, renderer === 'three' ? 'stencil' : 'outline-pass');
 
 window.comboBench = {
   info: webglRenderer,
 
   time(request) {
-    const runs = request.subsets.flatMap((subset) => comboRenderers(subset).map((renderer) => {
-      const prepared = prepare(renderer, subset, request.width, request.height);
-      const pixel = new Uint8Array(4);
-      let n = 0;
-      const frame: TimedFrame = () => prepared.draw(++n, pixel, 1, 1);
-      return { subset, renderer, prepared, frame };
-    }));
+    const runs = request.subsets.flatMap((subset) =>
+      comboRenderers(subset).map((renderer) => {
+        const prepared = prepare(renderer, subset, request.width, request.height);
+        const pixel = new Uint8Array(4);
+        let n = 0;
+        const frame: TimedFrame = () => prepared.draw(++n, pixel, 1, 1);
+        return { subset, renderer, prepared, frame };
+      }),
+    );
     try {
       // Every subset and renderer in one interleaved loop: a slow phase of the shared machine hits all of them alike;
       // rotated, so that no renderer always runs at the same place in a round.
-      const samples = timeInterleaved(Object.fromEntries(runs.map((r, i) => [String(i), r.frame])), { ...request, rotate: true });
+      const samples = timeInterleaved(Object.fromEntries(runs.map((r, i) => [String(i), r.frame])), {
+        ...request,
+        rotate: true,
+      });
       return runs.map((r, i) => ({
-        subset: r.subset, renderer: r.renderer, samples: samples[String(i)]!, figures: r.prepared.figures(),
+        subset: r.subset,
+        renderer: r.renderer,
+        samples: samples[String(i)]!,
+        figures: r.prepared.figures(),
         ...(r.prepared.explanation ? { explanation: r.prepared.explanation() } : {}),
       }));
     } finally {
@@ -147,7 +183,8 @@ window.comboBench = {
         return [r, toBase64(pixels), p.figures()] as const;
       });
       return {
-        pixels: Object.fromEntries(drawn.map(([r, pixels]) => [r, pixels])), figures: Object.fromEntries(drawn.map(([r, , f]) => [r, f])),
+        pixels: Object.fromEntries(drawn.map(([r, pixels]) => [r, pixels])),
+        figures: Object.fromEntries(drawn.map(([r, , f]) => [r, f])),
         explanation: prepared[0]![1].explanation!(),
       };
     } finally {

@@ -11,7 +11,27 @@
  * so both renderers render their shadow maps and reflection every frame.
  */
 import { mat4, vec3 } from 'gl-matrix';
-import { AmbientLight, DirectionalLight, Group, Mirrored, PerspectiveCamera, PlanarMirror, PointLight, Scene, ShadowCasting, Shadowed, Shape, Silhouette, Transform, box, plane, sphere, type Color3, type Mesh, type Vector3 } from '../src/index.js';
+import {
+  AmbientLight,
+  DirectionalLight,
+  Group,
+  Mirrored,
+  PerspectiveCamera,
+  PlanarMirror,
+  PointLight,
+  Scene,
+  ShadowCasting,
+  Shadowed,
+  Shape,
+  Silhouette,
+  Transform,
+  box,
+  plane,
+  sphere,
+  type Color3,
+  type Mesh,
+  type Vector3,
+} from '../src/index.js';
 import type { PlacedLight, SceneNode } from '../src/extend.js';
 import { benchScene, type BenchObject, type BenchScene } from './scenes.js';
 
@@ -65,7 +85,9 @@ export type ComboRenderer = 'effectgraph' | 'three' | 'three-outlinepass';
 
 /** The renderers a subset is timed with: the OutlinePass variant only where there is a highlight. */
 export function comboRenderers(subset: string): ComboRenderer[] {
-  return comboSubset(subset).effects.highlight ? ['effectgraph', 'three', 'three-outlinepass'] : ['effectgraph', 'three'];
+  return comboSubset(subset).effects.highlight
+    ? ['effectgraph', 'three', 'three-outlinepass']
+    : ['effectgraph', 'three'];
 }
 
 /** A glass object: drawn with `alpha` when transparency is on, opaque otherwise. */
@@ -95,8 +117,9 @@ export interface ComboBenchScene {
   readonly mirrorBrightness: number;
 }
 
-const at = (x: number, y: number, z: number, s = 1): number[] =>
-  [...mat4.fromRotationTranslationScale(mat4.create(), [0, 0, 0, 1], [x, y, z], [s, s, s])];
+const at = (x: number, y: number, z: number, s = 1): number[] => [
+  ...mat4.fromRotationTranslationScale(mat4.create(), [0, 0, 0, 1], [x, y, z], [s, s, s]),
+];
 
 /** The combo scene. */
 export function comboBenchScene(): ComboBenchScene {
@@ -106,26 +129,42 @@ export function comboBenchScene(): ComboBenchScene {
   // 992 triangles per ball (32 × 16 segments), 12 per box.
   const ball = sphere({ radius: 0.34, widthSegments: 32, heightSegments: 16, name: 'glass ball' });
   const cube = box(0.5);
-  const tints: Color3[] = [[0.55, 0.8, 1], [1, 0.7, 0.6], [0.7, 1, 0.7]];
+  const tints: Color3[] = [
+    [0.55, 0.8, 1],
+    [1, 0.7, 0.6],
+    [0.7, 1, 0.7],
+  ];
   const glass: GlassObject[] = [];
   for (let i = 0; i < 6; i++) {
     glass.push({
-      mesh: i % 2 === 0 ? ball : cube, matrix: at(-2.6 + i * 1.04, 0.36, 3.05),
-      diffuse: tints[i % 3]!, specular: [0.6, 0.6, 0.6], shininess: 64, alpha: 0.4,
+      mesh: i % 2 === 0 ? ball : cube,
+      matrix: at(-2.6 + i * 1.04, 0.36, 3.05),
+      diffuse: tints[i % 3]!,
+      specular: [0.6, 0.6, 0.6],
+      shininess: 64,
+      alpha: 0.4,
     });
   }
   return {
-    description: 'grid-25 (25 spheres and tori, ≈ 50k triangles) on its floor, ambient + a directional and a point light casting PCF shadows ' +
+    description:
+      'grid-25 (25 spheres and tori, ≈ 50k triangles) on its floor, ambient + a directional and a point light casting PCF shadows ' +
       '+ one unshadowed point light, a 7 × 2.6 wall mirror behind the grid, one highlighted ball, 6 glass objects in front (α 0.4)',
-    base, glass,
+    base,
+    glass,
     mirror: {
-      mesh: plane({ width: 7, height: 2.6, name: 'wall mirror' }), matrix: at(0, 1.3, -3.2),
-      diffuse: [0.8, 0.8, 0.82], specular: [0.9, 0.9, 0.9], shininess: 96,
+      mesh: plane({ width: 7, height: 2.6, name: 'wall mirror' }),
+      matrix: at(0, 1.3, -3.2),
+      diffuse: [0.8, 0.8, 0.82],
+      specular: [0.9, 0.9, 0.9],
+      shininess: 96,
     },
-    shadowLights: [1, 2], mapSizes: [1024, 512],
+    shadowLights: [1, 2],
+    mapSizes: [1024, 512],
     // The ball at x = -1.1 in the grid's fourth row: in front, and seen in the mirror.
-    highlighted: 17, outline: { color: [1, 0.55, 0], width: 3 },
-    mover: 13, mirrorBrightness: 0.85,
+    highlighted: 17,
+    outline: { color: [1, 0.55, 0], width: 3 },
+    mover: 13,
+    mirrorBrightness: 0.85,
   };
 }
 
@@ -158,7 +197,12 @@ export interface EffectgraphComboScene {
   setFrame(n: number): void;
 }
 
-const materialOf = (o: BenchObject, alpha = 1) => ({ diffuse: o.diffuse, specular: o.specular, shininess: o.shininess, alpha });
+const materialOf = (o: BenchObject, alpha = 1) => ({
+  diffuse: o.diffuse,
+  specular: o.specular,
+  shininess: o.shininess,
+  alpha,
+});
 
 /**
  * The effectgraph scene graph of `spec` with `effects`: lights first, Shadowed and
@@ -174,9 +218,14 @@ export function effectgraphComboScene(spec: ComboBenchScene, effects: ComboEffec
     const shadow = s >= 0 ? { shadow: { technique: 'shadow-map' as const, mapSize: spec.mapSizes[s]! } } : {};
     let light: SceneNode;
     switch (l.type) {
-      case 'ambient': return new AmbientLight({ color: l.color, intensity: l.intensity });
-      case 'directional': light = new DirectionalLight({ color: l.color, intensity: l.intensity, direction: l.direction, ...shadow }); break;
-      case 'point': light = new PointLight({ color: l.color, intensity: l.intensity, position: l.position, ...shadow }); break;
+      case 'ambient':
+        return new AmbientLight({ color: l.color, intensity: l.intensity });
+      case 'directional':
+        light = new DirectionalLight({ color: l.color, intensity: l.intensity, direction: l.direction, ...shadow });
+        break;
+      case 'point':
+        light = new PointLight({ color: l.color, intensity: l.intensity, position: l.position, ...shadow });
+        break;
     }
     if (s >= 0) lights.push(light as PlacedLight);
     return light;
@@ -185,29 +234,43 @@ export function effectgraphComboScene(spec: ComboBenchScene, effects: ComboEffec
   children.push(...lights.map((light) => new Shadowed({ light })));
   if (effects.mirror) children.push(new Mirrored({ mirror }));
   const [floor, ...casters] = spec.base.objects;
-  children.push(new Group([new Transform(floor!.matrix), new Shape(floor!.mesh, { name: 'floor', material: materialOf(floor!) })]));
+  children.push(
+    new Group([new Transform(floor!.matrix), new Shape(floor!.mesh, { name: 'floor', material: materialOf(floor!) })]),
+  );
   let mover: Transform | undefined;
   const grid: SceneNode[] = lights.map((light) => new ShadowCasting({ light }));
   casters.forEach((o, k) => {
     const i = k + 1;
     const transform = new Transform(o.matrix);
     if (i === spec.mover) mover = transform;
-    const highlight = effects.highlight && i === spec.highlighted ? [new Silhouette({ color: spec.outline.color, width: spec.outline.width })] : [];
+    const highlight =
+      effects.highlight && i === spec.highlighted
+        ? [new Silhouette({ color: spec.outline.color, width: spec.outline.width })]
+        : [];
     grid.push(new Group([transform, ...highlight, new Shape(o.mesh, { material: materialOf(o) })]));
   });
   children.push(new Group(grid));
   spec.glass.forEach((g, i) => {
-    children.push(new Group([new Transform(g.matrix), new Shape(g.mesh, { name: `glass ${i}`, material: materialOf(g, effects.transparency ? g.alpha : 1) })]));
+    children.push(
+      new Group([
+        new Transform(g.matrix),
+        new Shape(g.mesh, { name: `glass ${i}`, material: materialOf(g, effects.transparency ? g.alpha : 1) }),
+      ]),
+    );
   });
-  children.push(new Group([
-    new Transform(spec.mirror.matrix), ...(effects.mirror ? [mirror] : []),
-    new Shape(spec.mirror.mesh, { name: spec.mirror.mesh.name, material: materialOf(spec.mirror) }),
-  ]));
+  children.push(
+    new Group([
+      new Transform(spec.mirror.matrix),
+      ...(effects.mirror ? [mirror] : []),
+      new Shape(spec.mirror.mesh, { name: spec.mirror.mesh.name, material: materialOf(spec.mirror) }),
+    ]),
+  );
   const scene = new Scene(children, { background: [...spec.base.background, 1] });
   const { target, fovY, near, far } = spec.base.camera;
   const camera = new PerspectiveCamera({ position: comboCameraPosition(spec, 0), target, fovY, near, far });
   return {
-    scene, camera,
+    scene,
+    camera,
     setFrame: (n) => {
       camera.position = comboCameraPosition(spec, n);
       mover!.matrix = comboMoverMatrix(spec, n);

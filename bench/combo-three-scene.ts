@@ -23,7 +23,13 @@ import { EffectComposer } from 'three/examples/jsm/postprocessing/EffectComposer
 import { OutlinePass } from 'three/examples/jsm/postprocessing/OutlinePass.js';
 import { OutputPass } from 'three/examples/jsm/postprocessing/OutputPass.js';
 import { RenderPass } from 'three/examples/jsm/postprocessing/RenderPass.js';
-import { castingLights, comboCameraPosition, comboMoverMatrix, type ComboBenchScene, type ComboEffects } from './combo-scenes.js';
+import {
+  castingLights,
+  comboCameraPosition,
+  comboMoverMatrix,
+  type ComboBenchScene,
+  type ComboEffects,
+} from './combo-scenes.js';
 import { threeScene } from './three-scene.js';
 
 const srgb = (c: readonly number[]): THREE.Color => new THREE.Color().setRGB(c[0]!, c[1]!, c[2]!, THREE.SRGBColorSpace);
@@ -71,7 +77,11 @@ function corners(meshes: readonly THREE.Mesh[]): THREE.Vector3[] {
     mesh.geometry.computeBoundingBox();
     const { min, max } = mesh.geometry.boundingBox!;
     for (let i = 0; i < 8; i++) {
-      points.push(new THREE.Vector3(i & 1 ? max.x : min.x, i & 2 ? max.y : min.y, i & 4 ? max.z : min.z).applyMatrix4(mesh.matrixWorld));
+      points.push(
+        new THREE.Vector3(i & 1 ? max.x : min.x, i & 2 ? max.y : min.y, i & 4 ? max.z : min.z).applyMatrix4(
+          mesh.matrixWorld,
+        ),
+      );
     }
   }
   return points;
@@ -82,7 +92,12 @@ function corners(meshes: readonly THREE.Mesh[]): THREE.Vector3[] {
  * mover's whole path) and in depth to the receivers, and gives it a normal offset of
  * one texel, as effectgraph's default.
  */
-function fitDirectionalShadow(light: THREE.DirectionalLight, casters: THREE.Vector3[], receivers: THREE.Vector3[], mapSize: number): void {
+function fitDirectionalShadow(
+  light: THREE.DirectionalLight,
+  casters: THREE.Vector3[],
+  receivers: THREE.Vector3[],
+  mapSize: number,
+): void {
   const centre = new THREE.Box3().setFromPoints(casters).getCenter(new THREE.Vector3());
   const direction = light.position.clone().negate().normalize();
   light.position.copy(centre).addScaledVector(direction, -20);
@@ -97,8 +112,10 @@ function fitDirectionalShadow(light: THREE.DirectionalLight, casters: THREE.Vect
   const r = new THREE.Box3().setFromPoints(receivers.map((p) => p.clone().applyMatrix4(toLight)));
   const pad = (Math.max(c.max.x - c.min.x, c.max.y - c.min.y) * 3) / mapSize;
   const camera = light.shadow.camera;
-  camera.left = c.min.x - pad; camera.right = c.max.x + pad;
-  camera.bottom = c.min.y - pad; camera.top = c.max.y + pad;
+  camera.left = c.min.x - pad;
+  camera.right = c.max.x + pad;
+  camera.bottom = c.min.y - pad;
+  camera.top = c.max.y + pad;
   camera.near = -c.max.z * 0.99;
   camera.far = -r.min.z * 1.01;
   camera.updateProjectionMatrix();
@@ -136,17 +153,31 @@ void main() {
  */
 function addOutline(target: THREE.Mesh, spec: ComboBenchScene, width: number, height: number): THREE.Material[] {
   const mark = new THREE.MeshBasicMaterial({
-    colorWrite: false, depthTest: false, depthWrite: false, transparent: true,
-    stencilWrite: true, stencilRef: 1, stencilFunc: THREE.AlwaysStencilFunc, stencilZPass: THREE.ReplaceStencilOp,
+    colorWrite: false,
+    depthTest: false,
+    depthWrite: false,
+    transparent: true,
+    stencilWrite: true,
+    stencilRef: 1,
+    stencilFunc: THREE.AlwaysStencilFunc,
+    stencilZPass: THREE.ReplaceStencilOp,
   });
   const outline = new THREE.ShaderMaterial({
-    vertexShader: outlineVertex, fragmentShader: outlineFragment,
+    vertexShader: outlineVertex,
+    fragmentShader: outlineFragment,
     uniforms: {
-      uViewport: { value: new THREE.Vector2(width, height) }, uWidth: { value: spec.outline.width },
+      uViewport: { value: new THREE.Vector2(width, height) },
+      uWidth: { value: spec.outline.width },
       uColor: { value: srgb(spec.outline.color) },
     },
-    depthTest: false, depthWrite: false, transparent: true, blending: THREE.NoBlending,
-    stencilWrite: true, stencilRef: 1, stencilFunc: THREE.NotEqualStencilFunc, stencilWriteMask: 0,
+    depthTest: false,
+    depthWrite: false,
+    transparent: true,
+    blending: THREE.NoBlending,
+    stencilWrite: true,
+    stencilRef: 1,
+    stencilFunc: THREE.NotEqualStencilFunc,
+    stencilWriteMask: 0,
   });
   const markMesh = new THREE.Mesh(target.geometry, mark);
   const outlineMesh = new THREE.Mesh(target.geometry, outline);
@@ -161,7 +192,15 @@ function addOutline(target: THREE.Mesh, spec: ComboBenchScene, width: number, he
  * colour for visible and hidden parts alike; width, strength, no glow or pulse at the
  * defaults), then the sRGB OutputPass.
  */
-function outlineComposer(renderer: THREE.WebGLRenderer, scene: THREE.Scene, camera: THREE.Camera, selected: THREE.Object3D, spec: ComboBenchScene, width: number, height: number): EffectComposer {
+function outlineComposer(
+  renderer: THREE.WebGLRenderer,
+  scene: THREE.Scene,
+  camera: THREE.Camera,
+  selected: THREE.Object3D,
+  spec: ComboBenchScene,
+  width: number,
+  height: number,
+): EffectComposer {
   const composer = new EffectComposer(renderer);
   composer.setPixelRatio(1);
   composer.setSize(width, height);
@@ -175,15 +214,25 @@ function outlineComposer(renderer: THREE.WebGLRenderer, scene: THREE.Scene, came
 }
 
 /** The three.js twin of `spec` with `effects`, for a `width` × `height` frame; `highlight` says how it outlines when `effects.highlight`. */
-export function threeComboScene(spec: ComboBenchScene, effects: ComboEffects, width: number, height: number, highlight: ThreeHighlight = 'stencil'): ThreeComboScene {
+export function threeComboScene(
+  spec: ComboBenchScene,
+  effects: ComboEffects,
+  width: number,
+  height: number,
+  highlight: ThreeHighlight = 'stencil',
+): ThreeComboScene {
   const { scene, camera } = threeScene(spec.base, width / height);
   const meshes = scene.children.filter((c): c is THREE.Mesh => c instanceof THREE.Mesh);
-  const lights = scene.children.filter((c): c is THREE.Light => c instanceof THREE.Light && !(c instanceof THREE.AmbientLight));
+  const lights = scene.children.filter(
+    (c): c is THREE.Light => c instanceof THREE.Light && !(c instanceof THREE.AmbientLight),
+  );
   const disposables: { dispose(): void }[] = [];
   for (const g of spec.glass) {
     const geometry = geometryOf(g.mesh);
     const material = new THREE.MeshPhongMaterial({
-      color: srgb(g.diffuse), specular: srgb(g.specular), shininess: g.shininess,
+      color: srgb(g.diffuse),
+      specular: srgb(g.specular),
+      shininess: g.shininess,
       ...(effects.transparency ? { transparent: true, opacity: g.alpha } : {}),
     });
     const mesh = new THREE.Mesh(geometry, material);
@@ -196,14 +245,23 @@ export function threeComboScene(spec: ComboBenchScene, effects: ComboEffects, wi
   disposables.push(mirrorGeometry);
   if (effects.mirror) {
     // The Reflector shows only the reflection, overlay-blended with `color`: 0.5 (linear) leaves it unchanged.
-    const reflector = new Reflector(mirrorGeometry, { textureWidth: width, textureHeight: height, color: new THREE.Color().setRGB(0.5, 0.5, 0.5), multisample: 0 });
+    const reflector = new Reflector(mirrorGeometry, {
+      textureWidth: width,
+      textureHeight: height,
+      color: new THREE.Color().setRGB(0.5, 0.5, 0.5),
+      multisample: 0,
+    });
     // A stencil buffer in the reflection's target, so that the outline is drawn there as in the frame.
     reflector.getRenderTarget().stencilBuffer = true;
     placed(reflector, spec.mirror.matrix);
     scene.add(reflector);
     disposables.push(reflector);
   } else {
-    const material = new THREE.MeshPhongMaterial({ color: srgb(spec.mirror.diffuse), specular: srgb(spec.mirror.specular), shininess: spec.mirror.shininess });
+    const material = new THREE.MeshPhongMaterial({
+      color: srgb(spec.mirror.diffuse),
+      specular: srgb(spec.mirror.specular),
+      shininess: spec.mirror.shininess,
+    });
     const wall = new THREE.Mesh(mirrorGeometry, material);
     placed(wall, spec.mirror.matrix);
     scene.add(wall);
@@ -240,7 +298,8 @@ export function threeComboScene(spec: ComboBenchScene, effects: ComboEffects, wi
       }
     });
   }
-  if (effects.highlight && highlight === 'stencil') disposables.push(...addOutline(meshes[spec.highlighted]!, spec, width, height));
+  if (effects.highlight && highlight === 'stencil')
+    disposables.push(...addOutline(meshes[spec.highlighted]!, spec, width, height));
   let composer: EffectComposer | undefined;
   scene.updateMatrixWorld(true);
   const mover = meshes[spec.mover]!;
@@ -253,7 +312,8 @@ export function threeComboScene(spec: ComboBenchScene, effects: ComboEffects, wi
   };
   setFrame(0);
   return {
-    scene, camera,
+    scene,
+    camera,
     render: (renderer, n) => {
       setFrame(n);
       if (effects.highlight && highlight === 'outline-pass') {

@@ -15,20 +15,44 @@ import { footprintOptimisations } from '../src/csg/primitive-batches.js';
 import { csgFrame, csgGainCases, csgScenes, csgSettings, type CsgFrameFigures } from './csg-scenes.js';
 
 /** One scene (index into csgScenes) × setting (label) to time. */
-export interface CsgPageRequest { scene: number; setting: string; warmup: number; frames: number }
+export interface CsgPageRequest {
+  scene: number;
+  setting: string;
+  warmup: number;
+  frames: number;
+}
 
 /** Frame times, the last frame's RGBA image (base64, rows bottom up) and its figures. */
-export interface CsgPageResult { samples: number[]; image: string; figures: CsgFrameFigures; acrossFrames: boolean }
+export interface CsgPageResult {
+  samples: number[];
+  image: string;
+  figures: CsgFrameFigures;
+  acrossFrames: boolean;
+}
 
 /** One footprint-gain case (index into csgGainCases) × setting, timed off and on in alternating blocks. */
-export interface CsgGainRequest { gainCase: number; setting: string; warmup: number; frames: number; blocks: number }
+export interface CsgGainRequest {
+  gainCase: number;
+  setting: string;
+  warmup: number;
+  frames: number;
+  blocks: number;
+}
 
 /** Frame times with the footprint optimisations off and on, and the figures of each. */
-export interface CsgGainResult { samples: { off: number[]; on: number[] }; off: CsgFrameFigures; on: CsgFrameFigures }
+export interface CsgGainResult {
+  samples: { off: number[]; on: number[] };
+  off: CsgFrameFigures;
+  on: CsgFrameFigures;
+}
 
 declare global {
   interface Window {
-    csgBench: { open(size: number): string; time(request: CsgPageRequest): Promise<CsgPageResult>; gain(request: CsgGainRequest): Promise<CsgGainResult> };
+    csgBench: {
+      open(size: number): string;
+      time(request: CsgPageRequest): Promise<CsgPageResult>;
+      gain(request: CsgGainRequest): Promise<CsgGainResult>;
+    };
   }
 }
 
@@ -57,9 +81,15 @@ window.csgBench = {
     let samples: number[];
     if (acrossFrames) {
       // Two extra warm-up frames: the first issues the queries, their answers arrive one or two frames later.
-      for (let i = 0; i < request.warmup + 2; i++) { await nextFrame(); frame(); }
+      for (let i = 0; i < request.warmup + 2; i++) {
+        await nextFrame();
+        frame();
+      }
       samples = [];
-      for (let i = 0; i < request.frames; i++) { await nextFrame(); samples.push(...timeFrames(frame, 1)); }
+      for (let i = 0; i < request.frames; i++) {
+        await nextFrame();
+        samples.push(...timeFrames(frame, 1));
+      }
     } else {
       timeFrames(frame, request.warmup);
       samples = timeFrames(frame, request.frames);
@@ -85,8 +115,14 @@ window.csgBench = {
           const key = on ? 'on' : 'off';
           if (acrossFrames) {
             // Answers are per input; switching changes the schedule, so each block re-warms across frames.
-            for (let i = 0; i < 3; i++) { await nextFrame(); frame(); }
-            for (let i = 0; i < request.frames; i++) { await nextFrame(); samples[key].push(...timeFrames(frame, 1)); }
+            for (let i = 0; i < 3; i++) {
+              await nextFrame();
+              frame();
+            }
+            for (let i = 0; i < request.frames; i++) {
+              await nextFrame();
+              samples[key].push(...timeFrames(frame, 1));
+            }
           } else {
             timeFrames(frame, block === 0 ? request.warmup : 0);
             samples[key].push(...timeFrames(frame, request.frames));

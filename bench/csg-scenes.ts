@@ -7,7 +7,17 @@ import type { CSGOptions, CSGReport, Primitive } from '../src/csg/index.js';
 import { renderCSG, shadeCSG, shadeNearCaps } from '../src/csg/index.js';
 import type { GLDevice } from '../src/gl/device.js';
 import { GpuProgram } from '../src/gl/program.js';
-import { csgSettings, opencsgCases, settingApplies, stackedHolesScene, views, type Camera, type CSGSetting, type OpenCSGCaseName, type ScenePrimitive } from '../test/csg-fixtures.js';
+import {
+  csgSettings,
+  opencsgCases,
+  settingApplies,
+  stackedHolesScene,
+  views,
+  type Camera,
+  type CSGSetting,
+  type OpenCSGCaseName,
+  type ScenePrimitive,
+} from '../test/csg-fixtures.js';
 import { depthEncodingShaders } from '../test/csg-harness.js';
 
 /** One setting of renderCSG, as the tables name it (test/csg-fixtures.ts's matrix). */
@@ -23,8 +33,13 @@ export interface CsgScene {
 }
 
 const scene = (name: string, key: OpenCSGCaseName, skip?: (s: CsgSetting) => string | null): CsgScene => ({
-  name, products: opencsgCases[key].products(), camera: opencsgCases[key].camera(),
-  skip: (s) => (settingApplies(opencsgCases[key], s) ? skip?.(s) ?? null : 'needs convex primitives (SCS, per-primitive Goldfeather)'),
+  name,
+  products: opencsgCases[key].products(),
+  camera: opencsgCases[key].camera(),
+  skip: (s) =>
+    settingApplies(opencsgCases[key], s)
+      ? (skip?.(s) ?? null)
+      : 'needs convex primitives (SCS, per-primitive Goldfeather)',
 });
 
 /** Every benchmark scene, in table row order. */
@@ -37,22 +52,59 @@ export const csgScenes: readonly CsgScene[] = [
   scene('concave (torus ∩ slab − sphere)', 'concave'),
   scene('near cut (widget; clamp emulated on node, native in Chromium)', 'near cut'),
   // Layered Goldfeather without k plans for the footprints' bound of 41 layers: 44 075 draws, ~1.4 s per frame already at 128² (tested there).
-  scene('cuberack (cube − 343 spheres)', 'cuberack', (s) => (s.label === 'GF layered' ? '41 layers (the footprints\' bound) × 344 primitives ≈ 44 000 draws per frame; correct in the 128² tests' : null)),
+  scene('cuberack (cube − 343 spheres)', 'cuberack', (s) =>
+    s.label === 'GF layered'
+      ? "41 layers (the footprints' bound) × 344 primitives ≈ 44 000 draws per frame; correct in the 128² tests"
+      : null,
+  ),
 ];
 
 /** The scenes and settings whose footprint-optimisation gain is measured (both backends). */
 export const csgGainCases: { name: string; products: ScenePrimitive[][]; camera: Camera; settings: string[] }[] = [
-  { name: 'grid2d', products: csgScenes[2]!.products, camera: csgScenes[2]!.camera, settings: ['GF', 'SCS', 'SCS+stencil'] },
-  { name: 'grid3d', products: csgScenes[3]!.products, camera: csgScenes[3]!.camera, settings: ['GF', 'SCS', 'SCS+stencil'] },
-  { name: 'cuberack', products: csgScenes[7]!.products, camera: csgScenes[7]!.camera, settings: ['GF', 'SCS+stencil', 'SCS+OQ'] },
-  { name: 'slab − 128 disjoint spheres', products: [stackedHolesScene(128, 1)], camera: views.front(), settings: ['GF', 'SCS', 'SCS+stencil'] },
-  { name: 'slab − 32 spheres in 4-deep chains', products: [stackedHolesScene(32, 4)], camera: views.front(), settings: ['GF', 'SCS', 'SCS+stencil'] },
+  {
+    name: 'grid2d',
+    products: csgScenes[2]!.products,
+    camera: csgScenes[2]!.camera,
+    settings: ['GF', 'SCS', 'SCS+stencil'],
+  },
+  {
+    name: 'grid3d',
+    products: csgScenes[3]!.products,
+    camera: csgScenes[3]!.camera,
+    settings: ['GF', 'SCS', 'SCS+stencil'],
+  },
+  {
+    name: 'cuberack',
+    products: csgScenes[7]!.products,
+    camera: csgScenes[7]!.camera,
+    settings: ['GF', 'SCS+stencil', 'SCS+OQ'],
+  },
+  {
+    name: 'slab − 128 disjoint spheres',
+    products: [stackedHolesScene(128, 1)],
+    camera: views.front(),
+    settings: ['GF', 'SCS', 'SCS+stencil'],
+  },
+  {
+    name: 'slab − 32 spheres in 4-deep chains',
+    products: [stackedHolesScene(32, 4)],
+    camera: views.front(),
+    settings: ['GF', 'SCS', 'SCS+stencil'],
+  },
 ];
 
 /** What one frame function reports after its frames: the first product's report figures, summed draws and passes. */
 export interface CsgFrameFigures {
-  k?: number; layers?: number; batches?: number; passes: number; draws: number;
-  algorithm: string; variant?: string; depthComplexity: string; estimates?: CSGReport['estimates']; reason: string;
+  k?: number;
+  layers?: number;
+  batches?: number;
+  passes: number;
+  draws: number;
+  algorithm: string;
+  variant?: string;
+  depthComplexity: string;
+  estimates?: CSGReport['estimates'];
+  reason: string;
 }
 
 /**
@@ -60,7 +112,12 @@ export interface CsgFrameFigures {
  * products and a setting to a timed frame and the figures of its last run.
  */
 export function csgFrame(device: GLDevice) {
-  const shading = new GpuProgram(device, depthEncodingShaders.vertex, depthEncodingShaders.fragment, 'bench depth encoding');
+  const shading = new GpuProgram(
+    device,
+    depthEncodingShaders.vertex,
+    depthEncodingShaders.fragment,
+    'bench depth encoding',
+  );
   const { gl } = device;
   const pixel = new Uint8Array(4);
   return (products: readonly (readonly Primitive[])[], options: CSGOptions) => {
@@ -73,7 +130,10 @@ export function csgFrame(device: GLDevice) {
       reports = products.map((p) => renderCSG(device, p, options));
       shadeCSG(device, () => {
         shading.use();
-        for (const p of products.flat()) { shading.set({ uTransform: p.transform }); p.draw(gl); }
+        for (const p of products.flat()) {
+          shading.set({ uTransform: p.transform });
+          p.draw(gl);
+        }
       });
       // The caps at the near plane, which no EQUAL pass reaches; (0, 0, 0, 1) is the depth encoding of depth 0.
       if (reports.some((r) => r.depthClamp !== 'off')) shadeNearCaps(device, [0, 0, 0, 1]);
@@ -83,13 +143,17 @@ export function csgFrame(device: GLDevice) {
       const r = reports[0]!;
       return {
         ...(r.measuredDepthComplexity !== undefined ? { k: r.measuredDepthComplexity } : {}),
-        ...(r.layers !== undefined ? { layers: r.layers } : {}), ...(r.batches !== undefined ? { batches: r.batches } : {}),
-        passes: reports.reduce((a, x) => a + x.passes, 0), draws: reports.reduce((a, x) => a + x.draws, 0),
-        algorithm: r.algorithm, ...(r.variant ? { variant: r.variant } : {}), depthComplexity: r.depthComplexity,
-        ...(r.estimates ? { estimates: r.estimates } : {}), reason: r.reason,
+        ...(r.layers !== undefined ? { layers: r.layers } : {}),
+        ...(r.batches !== undefined ? { batches: r.batches } : {}),
+        passes: reports.reduce((a, x) => a + x.passes, 0),
+        draws: reports.reduce((a, x) => a + x.draws, 0),
+        algorithm: r.algorithm,
+        ...(r.variant ? { variant: r.variant } : {}),
+        depthComplexity: r.depthComplexity,
+        ...(r.estimates ? { estimates: r.estimates } : {}),
+        reason: r.reason,
       };
     };
     return { frame, figures };
   };
 }
-

@@ -44,15 +44,16 @@ function countCalls(gl: WebGL2RenderingContext): { programSwitches: number; unif
     return use(program);
   };
   const names = new Set<string>();
-  for (let o: object | null = gl; o && o !== Object.prototype; o = Object.getPrototypeOf(o)) for (const name of Object.getOwnPropertyNames(o)) names.add(name);
-    for (const name of names) {
-      if (!/^uniform(Matrix)?[1-4]/.test(name) || typeof target[name] !== 'function') continue;
-      const call = target[name]!.bind(gl);
-      target[name] = (...args: unknown[]) => {
-        counts.uniformUploads++;
-        return call(...args);
-      };
-    }
+  for (let o: object | null = gl; o && o !== Object.prototype; o = Object.getPrototypeOf(o))
+    for (const name of Object.getOwnPropertyNames(o)) names.add(name);
+  for (const name of names) {
+    if (!/^uniform(Matrix)?[1-4]/.test(name) || typeof target[name] !== 'function') continue;
+    const call = target[name]!.bind(gl);
+    target[name] = (...args: unknown[]) => {
+      counts.uniformUploads++;
+      return call(...args);
+    };
+  }
   return counts;
 }
 
@@ -66,29 +67,49 @@ export interface CullingResults {
   readonly machine: { readonly cpus: number; readonly cpuModel: string; readonly load: readonly [number, number] };
   readonly runs: readonly CullingRun[];
   /** Median µs of the culling queries of one frame's views: every box tested, and the hierarchy. */
-  readonly queries: { readonly bruteForceUs: number; readonly hierarchyUs: number; readonly buildMs: number; readonly refitMs: number; readonly boxTests: { readonly bruteForce: number; readonly hierarchy: number } };
+  readonly queries: {
+    readonly bruteForceUs: number;
+    readonly hierarchyUs: number;
+    readonly buildMs: number;
+    readonly refitMs: number;
+    readonly boxTests: { readonly bruteForce: number; readonly hierarchy: number };
+  };
 }
 
 const median = (values: number[]) => summarize(values).median;
 
 /** Runs the benchmark and writes its files; returns their paths. */
-export async function writeCullingBench(resultsDir: string, options: { quick: boolean; log: (line: string) => void }): Promise<string[]> {
+export async function writeCullingBench(
+  resultsDir: string,
+  options: { quick: boolean; log: (line: string) => void },
+): Promise<string[]> {
   const { quick, log } = options;
-  const width = 320, height = 240;
+  const width = 320,
+    height = 240;
   const side = quick ? 40 : 100;
   const loadStart = loadavg()[0]!;
   const spec = cullingScene({ side });
   const device = createHeadlessDevice(width, height);
-  const settings: [string, RendererOptions][] = [['culling off', { culling: false }], ['culling, every box tested', { culling: 'brute-force' }], ['culling, bounds hierarchy', {}], ['hierarchy + state sorting', { stateSorting: true }]];
+  const settings: [string, RendererOptions][] = [
+    ['culling off', { culling: false }],
+    ['culling, every box tested', { culling: 'brute-force' }],
+    ['culling, bounds hierarchy', {}],
+    ['hierarchy + state sorting', { stateSorting: true }],
+  ];
   const renderers = settings.map(([, o]) => new Renderer(device, o));
   const runs: CullingRun[] = [];
   let pose = 0;
   try {
-    const frames = Object.fromEntries(settings.map(([name], i) => [name, () => {
-      spec.pose(pose++ % spec.steps);
-      renderers[i]!.render(spec.scene, spec.camera);
-      device.readPixels(0, 0, 1, 1);
-    }]));
+    const frames = Object.fromEntries(
+      settings.map(([name], i) => [
+        name,
+        () => {
+          spec.pose(pose++ % spec.steps);
+          renderers[i]!.render(spec.scene, spec.camera);
+          device.readPixels(0, 0, 1, 1);
+        },
+      ]),
+    );
     // Walkthrough frames only: each renderer's first frame renders the shadow map and builds its caches.
     const times = timeInterleaved(frames, { warmup: 1, rounds: quick ? 1 : 3, framesPerRound: quick ? 2 : 3 });
     const calls = countCalls(device.gl);
@@ -99,9 +120,19 @@ export async function writeCullingBench(resultsDir: string, options: { quick: bo
       calls.uniformUploads = 0;
       renderer.render(spec.scene, spec.camera);
       const { drawCalls, culledShapes, stateChanges, triangles } = renderer.stats;
-      const run: CullingRun = { setting, time: summarize(times[setting]!), drawCalls, culledShapes, stateChanges, triangles, ...calls };
+      const run: CullingRun = {
+        setting,
+        time: summarize(times[setting]!),
+        drawCalls,
+        culledShapes,
+        stateChanges,
+        triangles,
+        ...calls,
+      };
       runs.push(run);
-      log(`${setting}: ${run.time.median.toFixed(1)} ms, ${drawCalls} draw calls, ${culledShapes} culled, ${stateChanges} state changes, ${calls.programSwitches} program switches, ${calls.uniformUploads} uniform uploads`);
+      log(
+        `${setting}: ${run.time.median.toFixed(1)} ms, ${drawCalls} draw calls, ${culledShapes} culled, ${stateChanges} state changes, ${calls.programSwitches} program switches, ${calls.uniformUploads} uniform uploads`,
+      );
     });
   } finally {
     for (const r of renderers) r.dispose();
@@ -116,7 +147,10 @@ export async function writeCullingBench(resultsDir: string, options: { quick: bo
     return ViewFrustum.ofView(passView(spec.camera, convention, width, height, 'linear'));
   });
   const visible = new Uint8Array(bounds.length);
-  const buildTimes: number[] = [], refitTimes: number[] = [], bruteTimes: number[] = [], hierarchyTimes: number[] = [];
+  const buildTimes: number[] = [],
+    refitTimes: number[] = [],
+    bruteTimes: number[] = [],
+    hierarchyTimes: number[] = [];
   let hierarchy = BoundsHierarchy.build(bounds);
   const boxTests = { bruteForce: bounds.length, hierarchy: 0 };
   for (let repeat = 0; repeat < (quick ? 3 : 10); repeat++) {
@@ -139,14 +173,28 @@ export async function writeCullingBench(resultsDir: string, options: { quick: bo
   }
   device.dispose();
   const queries = {
-    bruteForceUs: median(bruteTimes), hierarchyUs: median(hierarchyTimes), buildMs: median(buildTimes), refitMs: median(refitTimes),
+    bruteForceUs: median(bruteTimes),
+    hierarchyUs: median(hierarchyTimes),
+    buildMs: median(buildTimes),
+    refitMs: median(refitTimes),
     boxTests: { bruteForce: boxTests.bruteForce, hierarchy: Math.round(boxTests.hierarchy) },
   };
-  log(`queries: every box ${queries.bruteForceUs.toFixed(0)} µs, hierarchy ${queries.hierarchyUs.toFixed(0)} µs (build ${queries.buildMs.toFixed(1)} ms, refit ${queries.refitMs.toFixed(2)} ms)`);
+  log(
+    `queries: every box ${queries.bruteForceUs.toFixed(0)} µs, hierarchy ${queries.hierarchyUs.toFixed(0)} µs (build ${queries.buildMs.toFixed(1)} ms, refit ${queries.refitMs.toFixed(2)} ms)`,
+  );
   const results: CullingResults = {
-    date: new Date().toISOString(), quick, width, height, shapes: spec.shapes,
-    machine: { cpus: availableParallelism(), cpuModel: cpus()[0]?.model ?? 'unknown', load: [loadStart, loadavg()[0]!] },
-    runs, queries,
+    date: new Date().toISOString(),
+    quick,
+    width,
+    height,
+    shapes: spec.shapes,
+    machine: {
+      cpus: availableParallelism(),
+      cpuModel: cpus()[0]?.model ?? 'unknown',
+      load: [loadStart, loadavg()[0]!],
+    },
+    runs,
+    queries,
   };
   const base = runs[0]!.time.median;
   const md = [
@@ -154,7 +202,10 @@ export async function writeCullingBench(resultsDir: string, options: { quick: bo
     '',
     '| setting | median ms | × of off | draw calls | culled shapes | state changes | program switches | uniform uploads | triangles |',
     '|---|---:|---:|---:|---:|---:|---:|---:|---:|',
-    ...runs.map((r) => `| ${r.setting} | ${r.time.median.toFixed(1)} | ${(r.time.median / base).toFixed(2)} | ${r.drawCalls} | ${r.culledShapes} | ${r.stateChanges} | ${r.programSwitches} | ${r.uniformUploads} | ${r.triangles} |`),
+    ...runs.map(
+      (r) =>
+        `| ${r.setting} | ${r.time.median.toFixed(1)} | ${(r.time.median / base).toFixed(2)} | ${r.drawCalls} | ${r.culledShapes} | ${r.stateChanges} | ${r.programSwitches} | ${r.uniformUploads} | ${r.triangles} |`,
+    ),
     '',
     `Culling queries alone (the camera's frustum at each pose, ${bounds.length} boxes): every box tested ${queries.bruteForceUs.toFixed(0)} µs, bounds hierarchy ${queries.hierarchyUs.toFixed(0)} µs (×${(queries.hierarchyUs / queries.bruteForceUs).toFixed(2)}; ${queries.boxTests.hierarchy} box-plane tests instead of ${queries.boxTests.bruteForce}); building the hierarchy ${queries.buildMs.toFixed(1)} ms, refitting it ${queries.refitMs.toFixed(2)} ms.`,
     '',

@@ -7,8 +7,10 @@
 /** Averages each `factor × factor` block of `data` (width × height RGBA8) into one pixel. */
 export function boxDownsample(data: Uint8Array, width: number, height: number, factor: number): Uint8Array {
   if (factor === 1) return data;
-  if (width % factor !== 0 || height % factor !== 0) throw new RangeError(`${width}×${height} is not a multiple of the factor ${factor}`);
-  const w = width / factor, h = height / factor;
+  if (width % factor !== 0 || height % factor !== 0)
+    throw new RangeError(`${width}×${height} is not a multiple of the factor ${factor}`);
+  const w = width / factor,
+    h = height / factor;
   const out = new Uint8Array(w * h * 4);
   const area = factor * factor;
   for (let y = 0; y < h; y++) {

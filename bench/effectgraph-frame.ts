@@ -40,13 +40,21 @@ export function effectgraphFrame(device: GLDevice, spec: BenchScene): Effectgrap
  * then reads the whole image and filters it down to output size.
  */
 export function timeKnobValue(
-  device: GLDevice, spec: BenchScene, supersample: number, options: { warmup: number; frames: number },
+  device: GLDevice,
+  spec: BenchScene,
+  supersample: number,
+  options: { warmup: number; frames: number },
 ): { samples: number[]; pixels: Uint8Array } {
   const run = effectgraphFrame(device, spec);
   try {
     timeFrames(run.frame, options.warmup);
     const samples = timeFrames(run.frame, options.frames);
-    const pixels = boxDownsample(device.readPixels(0, 0, device.width, device.height), device.width, device.height, supersample);
+    const pixels = boxDownsample(
+      device.readPixels(0, 0, device.width, device.height),
+      device.width,
+      device.height,
+      supersample,
+    );
     return { samples, pixels };
   } finally {
     run.dispose();

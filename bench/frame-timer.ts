@@ -21,7 +21,12 @@ function quantile(sorted: readonly number[], q: number): number {
 /** Summarises frame times (any order). */
 export function summarize(samples: readonly number[]): TimeSummary {
   const sorted = [...samples].sort((a, b) => a - b);
-  return { frames: sorted.length, median: quantile(sorted, 0.5), p90: quantile(sorted, 0.9), min: sorted[0] ?? Number.NaN };
+  return {
+    frames: sorted.length,
+    median: quantile(sorted, 0.5),
+    p90: quantile(sorted, 0.9),
+    min: sorted[0] ?? Number.NaN,
+  };
 }
 
 /** First quartile, median and third quartile of a set of frame times (any order), ms: the interquartile range is q3 - q1. */
@@ -52,14 +57,16 @@ export function timeFrames(frame: TimedFrame, count: number): number[] {
  * runs at the same place in the round (say, always last).
  */
 export function timeInterleaved<K extends string>(
-  frames: Readonly<Record<K, TimedFrame>>, options: { warmup: number; rounds: number; framesPerRound: number; rotate?: boolean },
+  frames: Readonly<Record<K, TimedFrame>>,
+  options: { warmup: number; rounds: number; framesPerRound: number; rotate?: boolean },
 ): Record<K, number[]> {
   const keys = Object.keys(frames) as K[];
   const samples = Object.fromEntries(keys.map((k) => [k, [] as number[]])) as Record<K, number[]>;
   for (const k of keys) timeFrames(frames[k], options.warmup);
   for (let r = 0; r < options.rounds; r++) {
     const start = options.rotate ? r % keys.length : 0;
-    for (const k of [...keys.slice(start), ...keys.slice(0, start)]) samples[k].push(...timeFrames(frames[k], options.framesPerRound));
+    for (const k of [...keys.slice(start), ...keys.slice(0, start)])
+      samples[k].push(...timeFrames(frames[k], options.framesPerRound));
   }
   return samples;
 }

@@ -47,7 +47,13 @@ export const standardRendererQuality: TechniqueQuality = {
   baseline: { antialias: false, supersample: 1 },
   reference: { antialias: false, supersample: 4 },
   knobs: [
-    { name: 'msaa', values: [{ label: 'off', setup: { antialias: false } }, { label: 'on', setup: { antialias: true } }] },
+    {
+      name: 'msaa',
+      values: [
+        { label: 'off', setup: { antialias: false } },
+        { label: 'on', setup: { antialias: true } },
+      ],
+    },
     {
       name: 'supersample',
       values: [1, 2, 3, 4].map((f) => ({ label: `${f}×`, setup: { supersample: f } })),

@@ -130,7 +130,8 @@ const settings: RunSettings = {
   knobScene: scenes.includes('grid-25') ? 'grid-25' : scenes[0]!,
   knobWarmup: flags.quick ? 1 : 2,
   knobFrames: flags.quick ? 3 : 10,
-  errorReference: 'the highest-quality setting on the same backend (4× supersampling, box-filtered), with the ' +
+  errorReference:
+    'the highest-quality setting on the same backend (4× supersampling, box-filtered), with the ' +
     'colour metrics of test/reference/metrics.ts; the ray-traced reference image is not wired in yet',
 };
 
@@ -152,23 +153,52 @@ function coverage(data: Uint8Array, background: readonly number[]): number {
 async function timeScenes(backend: BenchBackend): Promise<SceneRun[]> {
   const runs: SceneRun[] = [];
   for (const scene of scenes) {
-    const timings = await backend.timeScene({ scene, width: settings.width, height: settings.height,
-      warmup: settings.warmup, rounds: settings.rounds, framesPerRound: settings.framesPerRound, renderers: backend.renderers });
+    const timings = await backend.timeScene({
+      scene,
+      width: settings.width,
+      height: settings.height,
+      warmup: settings.warmup,
+      rounds: settings.rounds,
+      framesPerRound: settings.framesPerRound,
+      renderers: backend.renderers,
+    });
     const images = new Map(timings.map((t) => [t.renderer, new Uint8Array(Buffer.from(t.image, 'base64'))]));
     for (const [renderer, data] of images) {
-      writePng(join(resultsDir, 'images', `${backend.info.backend}-${scene}-${renderer}.png`), { width: settings.width, height: settings.height, data });
+      writePng(join(resultsDir, 'images', `${backend.info.backend}-${scene}-${renderer}.png`), {
+        width: settings.width,
+        height: settings.height,
+        data,
+      });
       const covered = coverage(data, benchScene(scene).background);
-      if (covered < 0.05) throw new Error(`${renderer} drew almost nothing of ${scene} on ${backend.info.backend} (${(covered * 100).toFixed(1)} % of the pixels); its times would be meaningless`);
+      if (covered < 0.05)
+        throw new Error(
+          `${renderer} drew almost nothing of ${scene} on ${backend.info.backend} (${(covered * 100).toFixed(1)} % of the pixels); its times would be meaningless`,
+        );
     }
-    const eg = images.get('effectgraph'), three = images.get('three');
+    const eg = images.get('effectgraph'),
+      three = images.get('three');
     if (eg && three) {
-      const d = measureDifference({ width: settings.width, height: settings.height, data: eg }, { width: settings.width, height: settings.height, data: three });
-      log(`${backend.info.backend} ${scene}: effectgraph vs three.js image RMSE ${d.rmse.toFixed(1)}/255 (same geometry and lights; specular terms differ)`);
+      const d = measureDifference(
+        { width: settings.width, height: settings.height, data: eg },
+        { width: settings.width, height: settings.height, data: three },
+      );
+      log(
+        `${backend.info.backend} ${scene}: effectgraph vs three.js image RMSE ${d.rmse.toFixed(1)}/255 (same geometry and lights; specular terms differ)`,
+      );
     }
     for (const t of timings) {
-      const run: SceneRun = { scene, backend: backend.info.backend, renderer: t.renderer, width: settings.width, height: settings.height,
-        ...summarize(t.samples), ...t.figures };
-      log(`${backend.info.backend} ${scene} ${t.renderer}: median ${run.median.toFixed(1)} ms, p90 ${run.p90.toFixed(1)} ms, ${run.drawCalls} draws, ${run.triangles} triangles`);
+      const run: SceneRun = {
+        scene,
+        backend: backend.info.backend,
+        renderer: t.renderer,
+        width: settings.width,
+        height: settings.height,
+        ...summarize(t.samples),
+        ...t.figures,
+      };
+      log(
+        `${backend.info.backend} ${scene} ${t.renderer}: median ${run.median.toFixed(1)} ms, p90 ${run.p90.toFixed(1)} ms, ${run.drawCalls} draws, ${run.triangles} triangles`,
+      );
       runs.push(run);
     }
   }
@@ -179,38 +209,72 @@ const skipped: SkippedKnobValue[] = [];
 
 /** Why `backend` cannot render `setup`, or null when it can. */
 function unsupported(backend: BenchBackend, setup: FrameSetup): string | null {
-  if (setup.antialias && !backend.info.multisample) return 'a context asked for antialias gets no multisampled drawing buffer here';
+  if (setup.antialias && !backend.info.multisample)
+    return 'a context asked for antialias gets no multisampled drawing buffer here';
   return null;
 }
 
 async function runKnobs(backend: BenchBackend, quality: TechniqueQuality): Promise<KnobRun[]> {
-  const request = (setup: FrameSetup) => ({ scene: settings.knobScene, width: settings.width, height: settings.height, setup,
-    warmup: settings.knobWarmup, frames: settings.knobFrames });
+  const request = (setup: FrameSetup) => ({
+    scene: settings.knobScene,
+    width: settings.width,
+    height: settings.height,
+    setup,
+    warmup: settings.knobWarmup,
+    frames: settings.knobFrames,
+  });
   const measured = [];
   for (const knob of quality.knobs) {
     for (const value of knob.values) {
       const setup = setupOf(quality, value);
       const reason = unsupported(backend, setup);
       if (reason) {
-        skipped.push({ technique: quality.technique, knob: knob.name, value: value.label, backend: backend.info.backend, reason });
+        skipped.push({
+          technique: quality.technique,
+          knob: knob.name,
+          value: value.label,
+          backend: backend.info.backend,
+          reason,
+        });
         log(`${backend.info.backend} ${quality.technique} ${knob.name}=${value.label}: skipped, ${reason}`);
         continue;
       }
       measured.push({ knob: knob.name, value: value.label, setup, timing: await backend.timeKnob(request(setup)) });
     }
   }
-  const reference = measured.find((m) => sameSetup(m.setup, quality.reference))?.timing.pixels
-    ?? (await backend.timeKnob({ ...request(quality.reference), warmup: 0, frames: 1 })).pixels;
+  const reference =
+    measured.find((m) => sameSetup(m.setup, quality.reference))?.timing.pixels ??
+    (await backend.timeKnob({ ...request(quality.reference), warmup: 0, frames: 1 })).pixels;
   const referenceImage = { width: settings.width, height: settings.height, data: reference };
   return measured.map((m) => {
     const image = { width: settings.width, height: settings.height, data: m.timing.pixels };
     // Kept for looking at: the error figures alone do not show what kind of error it is.
-    writePng(join(resultsDir, 'images', `${backend.info.backend}-${quality.technique}-${m.knob}-${m.value.replace('×', 'x')}.png`), image);
+    writePng(
+      join(
+        resultsDir,
+        'images',
+        `${backend.info.backend}-${quality.technique}-${m.knob}-${m.value.replace('×', 'x')}.png`,
+      ),
+      image,
+    );
     const d = colorError(image, referenceImage, 0.1);
-    const run: KnobRun = { technique: quality.technique, knob: m.knob, value: m.value, setup: m.setup, backend: backend.info.backend,
-      scene: settings.knobScene, width: settings.width, height: settings.height, ...summarize(m.timing.samples),
-      rmse: d.rmse, meanDeltaE: d.meanDeltaE, mismatchFraction: d.fraction };
-    log(`${backend.info.backend} ${quality.technique} ${m.knob}=${m.value}: median ${run.median.toFixed(1)} ms, RMSE ${run.rmse.toFixed(2)}, mean ΔE ${run.meanDeltaE.toFixed(3)}`);
+    const run: KnobRun = {
+      technique: quality.technique,
+      knob: m.knob,
+      value: m.value,
+      setup: m.setup,
+      backend: backend.info.backend,
+      scene: settings.knobScene,
+      width: settings.width,
+      height: settings.height,
+      ...summarize(m.timing.samples),
+      rmse: d.rmse,
+      meanDeltaE: d.meanDeltaE,
+      mismatchFraction: d.fraction,
+    };
+    log(
+      `${backend.info.backend} ${quality.technique} ${m.knob}=${m.value}: median ${run.median.toFixed(1)} ms, RMSE ${run.rmse.toFixed(2)}, mean ΔE ${run.meanDeltaE.toFixed(3)}`,
+    );
     return run;
   });
 }
@@ -226,8 +290,8 @@ for (const name of backends) {
   try {
     log(`${name}: ${backend.info.renderer}`);
     infos.push(backend.info);
-    runs.push(...await timeScenes(backend));
-    knobs.push(...await runKnobs(backend, standardRendererQuality));
+    runs.push(...(await timeScenes(backend)));
+    knobs.push(...(await runKnobs(backend, standardRendererQuality)));
   } finally {
     await backend.close();
   }
@@ -236,8 +300,13 @@ for (const name of backends) {
 const results: BenchResults = {
   date: new Date().toISOString(),
   durationSeconds: (performance.now() - started) / 1000,
-  machine: { cpus: availableParallelism(), cpuModel: cpus()[0]?.model ?? 'unknown', node: process.version,
-    platform: `${process.platform} ${process.arch}`, backends: infos },
+  machine: {
+    cpus: availableParallelism(),
+    cpuModel: cpus()[0]?.model ?? 'unknown',
+    node: process.version,
+    platform: `${process.platform} ${process.arch}`,
+    backends: infos,
+  },
   settings,
   runs,
   ratios: peerRatios(runs),
@@ -248,8 +317,17 @@ mkdirSync(resultsDir, { recursive: true });
 const written = [
   ['latest.json', `${JSON.stringify(results, null, 2)}\n`],
   ['latest.md', `${markdownReport(results)}\n`],
-  ['error-vs-time.svg', errorVsTimeSvg(knobs, `standard renderer, ${settings.knobScene} at ${settings.width}×${settings.height}: error vs frame time`)],
+  [
+    'error-vs-time.svg',
+    errorVsTimeSvg(
+      knobs,
+      `standard renderer, ${settings.knobScene} at ${settings.width}×${settings.height}: error vs frame time`,
+    ),
+  ],
 ] as const;
 for (const [file, text] of written) writeFileSync(join(resultsDir, file), text);
-for (const r of results.ratios) log(`ratio effectgraph/three ${r.scene}: ${r.medianRatio.toFixed(2)}× (median), ${r.p90Ratio.toFixed(2)}× (p90)`);
-log(`done in ${results.durationSeconds.toFixed(0)} s; wrote ${written.map(([f]) => relative(process.cwd(), join(resultsDir, f))).join(', ')}`);
+for (const r of results.ratios)
+  log(`ratio effectgraph/three ${r.scene}: ${r.medianRatio.toFixed(2)}× (median), ${r.p90Ratio.toFixed(2)}× (p90)`);
+log(
+  `done in ${results.durationSeconds.toFixed(0)} s; wrote ${written.map(([f]) => relative(process.cwd(), join(resultsDir, f))).join(', ')}`,
+);

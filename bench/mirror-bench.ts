@@ -18,10 +18,29 @@ import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { writePng } from '../test/helpers/image-compare.js';
 import { openBenchPage } from './bench-page.js';
 import { summarize, type TimeSummary } from './frame-timer.js';
-import { decodeIds, mirrorError, mirrorReference, paintIds, type MirrorError, type MirrorReference } from './mirror-error.js';
-import { effectgraphMirrorFrame, effectgraphMirrorIds, type MirrorFrameFigures, type MirrorIdFrame } from './mirror-frame.js';
+import {
+  decodeIds,
+  mirrorError,
+  mirrorReference,
+  paintIds,
+  type MirrorError,
+  type MirrorReference,
+} from './mirror-error.js';
+import {
+  effectgraphMirrorFrame,
+  effectgraphMirrorIds,
+  type MirrorFrameFigures,
+  type MirrorIdFrame,
+} from './mirror-frame.js';
 import type { MirrorRenderer, MirrorTimeRequest, MirrorTimeResult } from './mirror-page.js';
-import { drawnBy, mirrorBenchScene, mirrorSettings, settingLabel, type MirrorKind, type MirrorSetting } from './mirror-scenes.js';
+import {
+  drawnBy,
+  mirrorBenchScene,
+  mirrorSettings,
+  settingLabel,
+  type MirrorKind,
+  type MirrorSetting,
+} from './mirror-scenes.js';
 import { openNodeBackend } from './node-backend.js';
 import type { Backend } from './records.js';
 import { timeWithinBudget, type ShadowTiming } from './shadow-frame.js';
@@ -58,13 +77,22 @@ export interface MirrorResults {
   readonly seconds: number;
   readonly quick: boolean;
   readonly machine: {
-    readonly cpus: number; readonly cpuModel: string; readonly node: string; readonly platform: string;
+    readonly cpus: number;
+    readonly cpuModel: string;
+    readonly node: string;
+    readonly platform: string;
     /** 1-minute load average at the start and the end: how busy the shared machine was. */
     readonly load: readonly [number, number];
   };
   readonly renderers: Partial<Record<Backend, string>>;
   readonly settings: { readonly width: number; readonly height: number } & ShadowTiming;
-  readonly scenes: readonly { readonly name: MirrorKind; readonly description: string; readonly referenceSeconds: number; readonly mirrorPixels: number; readonly instancesSeen: number }[];
+  readonly scenes: readonly {
+    readonly name: MirrorKind;
+    readonly description: string;
+    readonly referenceSeconds: number;
+    readonly mirrorPixels: number;
+    readonly instancesSeen: number;
+  }[];
   readonly runs: readonly MirrorRun[];
   readonly unavailable: readonly MirrorUnavailable[];
 }
@@ -87,7 +115,8 @@ async function openNode(): Promise<MirrorBackend> {
   const { info, close } = await openNodeBackend();
   await close();
   return {
-    name: 'node', renderer: `${info.renderer}, ${info.version}`,
+    name: 'node',
+    renderer: `${info.renderer}, ${info.version}`,
     ids: async (setting) => {
       const device = createHeadlessDevice(size, size);
       try {
@@ -97,13 +126,25 @@ async function openNode(): Promise<MirrorBackend> {
       }
     },
     time: async (request) => {
-      const runs = request.renderers.filter((r) => r !== 'three').map((motion) => {
-        const device = createHeadlessDevice(request.width, request.height);
-        return [motion, device, effectgraphMirrorFrame(device, request.setting, motion as 'static' | 'dynamic')] as const;
-      });
+      const runs = request.renderers
+        .filter((r) => r !== 'three')
+        .map((motion) => {
+          const device = createHeadlessDevice(request.width, request.height);
+          return [
+            motion,
+            device,
+            effectgraphMirrorFrame(device, request.setting, motion as 'static' | 'dynamic'),
+          ] as const;
+        });
       try {
         const samples = timeWithinBudget(Object.fromEntries(runs.map(([m, , run]) => [m, run.frame])), request);
-        return { samples, figures: Object.fromEntries(runs.map(([m, , run]) => [m, run.figures()])) as Record<string, MirrorFrameFigures> };
+        return {
+          samples,
+          figures: Object.fromEntries(runs.map(([m, , run]) => [m, run.figures()])) as Record<
+            string,
+            MirrorFrameFigures
+          >,
+        };
       } finally {
         for (const [, device, run] of runs) {
           run.dispose();
@@ -120,7 +161,8 @@ async function openChromium(): Promise<MirrorBackend> {
   try {
     const renderer = `${await page.evaluate(() => window.mirrorBench.info())}; ${version}`;
     return {
-      name: 'chromium', renderer,
+      name: 'chromium',
+      renderer,
       ids: async (setting) => {
         const w = await page.evaluate((r) => window.mirrorBench.ids(r), { setting, width: size, height: size });
         return { pixels: new Uint8Array(Buffer.from(w.pixels, 'base64')), techniques: w.techniques };
@@ -138,10 +180,15 @@ async function openChromium(): Promise<MirrorBackend> {
   }
 }
 
-const pct = (f: number | undefined): string => (f === undefined || Number.isNaN(f) ? '—' : `${(f * 100).toFixed(f < 0.001 ? 3 : 2)} %`);
+const pct = (f: number | undefined): string =>
+  f === undefined || Number.isNaN(f) ? '—' : `${(f * 100).toFixed(f < 0.001 ? 3 : 2)} %`;
 
 /** Runs the mirror benchmark on the given backends. */
-export async function runMirrorBench(options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void }): Promise<MirrorResults> {
+export async function runMirrorBench(options: {
+  quick: boolean;
+  backends: readonly Backend[];
+  log: (line: string) => void;
+}): Promise<MirrorResults> {
   const started = performance.now();
   const loadAtStart = loadavg()[0]!;
   const { log, quick } = options;
@@ -152,11 +199,14 @@ export async function runMirrorBench(options: { quick: boolean; backends: readon
   for (const kind of ['wall', 'sphere'] as const) {
     const ref = mirrorReference(mirrorBenchScene(kind), size, size);
     references.set(kind, ref);
-    log(`mirrors ${kind}: ray-traced reference in ${ref.seconds.toFixed(1)} s, ${ref.region} mirror px showing ${ref.seen} instances`);
+    log(
+      `mirrors ${kind}: ray-traced reference in ${ref.seconds.toFixed(1)} s, ${ref.region} mirror px showing ${ref.seen} instances`,
+    );
   }
   const imageDir = join(benchDir, 'results', 'mirror-images');
   mkdirSync(imageDir, { recursive: true });
-  const image = (file: string, data: Uint8Array) => writePng(join(imageDir, `${file.replace(/[^\w.-]+/g, '-')}.png`), { width: size, height: size, data });
+  const image = (file: string, data: Uint8Array) =>
+    writePng(join(imageDir, `${file.replace(/[^\w.-]+/g, '-')}.png`), { width: size, height: size, data });
   for (const [kind, ref] of references) {
     image(`reference ${kind}`, paintIds(ref.exact));
     if (ref.cubeModel) image(`reference ${kind} cube-model`, paintIds(ref.cubeModel));
@@ -178,7 +228,8 @@ export async function runMirrorBench(options: { quick: boolean; backends: readon
         let reason = '';
         try {
           ids = await backend.ids(setting);
-          if (!ids.techniques.some((t) => drawnBy(setting).test(t))) reason = `the renderer drew it with ${ids.techniques.filter((t) => t !== 'MainTechnique').join(', ') || 'no mirror technique'}`;
+          if (!ids.techniques.some((t) => drawnBy(setting).test(t)))
+            reason = `the renderer drew it with ${ids.techniques.filter((t) => t !== 'MainTechnique').join(', ') || 'no mirror technique'}`;
         } catch (error) {
           reason = `rendering throws ${(error instanceof Error ? `${error.name}: ${error.message}` : String(error)).split('\n')[0]}`;
         }
@@ -197,32 +248,62 @@ export async function runMirrorBench(options: { quick: boolean; backends: readon
           image(`${backendName} three ${label} ids`, three.pixels);
         }
         const withThree = backendName === 'chromium';
-        const result = await backend.time({ setting, width: size, height: size, ...timing, renderers: withThree ? ['static', 'dynamic', 'three'] : ['static', 'dynamic'] });
+        const result = await backend.time({
+          setting,
+          width: size,
+          height: size,
+          ...timing,
+          renderers: withThree ? ['static', 'dynamic', 'three'] : ['static', 'dynamic'],
+        });
         const summary = (r: MirrorRenderer) => summarize(result.samples[r]!);
         const run: MirrorRun = {
-          backend: backendName, scene: setting.kind, setting: label, static: summary('static'), dynamic: summary('dynamic'),
+          backend: backendName,
+          scene: setting.kind,
+          setting: label,
+          static: summary('static'),
+          dynamic: summary('dynamic'),
           ...(withThree ? { three: summary('three') } : {}),
           draws: Object.fromEntries(Object.entries(result.figures).map(([r, f]) => [r, f!.drawCalls])),
-          techniques: result.figures.static!.techniques, error, ...(threeError ? { threeError } : {}),
+          techniques: result.figures.static!.techniques,
+          error,
+          ...(threeError ? { threeError } : {}),
         };
         runs.push(run);
         const three = run.three
           ? `, three.js ${run.three.median.toFixed(1)} ms (static/three ${(run.static.median / run.three.median).toFixed(2)}×, dynamic/three ${(run.dynamic.median / run.three.median).toFixed(2)}×)`
           : '';
-        log(`mirrors ${tag}: static ${run.static.median.toFixed(1)} ms, dynamic ${run.dynamic.median.toFixed(1)} ms${three}; error ${pct(error.fraction)}` +
-          `${error.cubeModel === undefined ? '' : ` (cube model ${pct(error.cubeModel)})`}` +
-          `${threeError ? `; three.js error ${pct(threeError.fraction)}${threeError.cubeModel === undefined ? '' : ` (cube model ${pct(threeError.cubeModel)})`}` : ''}; draws ${JSON.stringify(run.draws)}`);
+        log(
+          `mirrors ${tag}: static ${run.static.median.toFixed(1)} ms, dynamic ${run.dynamic.median.toFixed(1)} ms${three}; error ${pct(error.fraction)}` +
+            `${error.cubeModel === undefined ? '' : ` (cube model ${pct(error.cubeModel)})`}` +
+            `${threeError ? `; three.js error ${pct(threeError.fraction)}${threeError.cubeModel === undefined ? '' : ` (cube model ${pct(threeError.cubeModel)})`}` : ''}; draws ${JSON.stringify(run.draws)}`,
+        );
       }
     } finally {
       await backend.close();
     }
   }
   return {
-    date: new Date().toISOString(), seconds: (performance.now() - started) / 1000, quick,
-    machine: { cpus: availableParallelism(), cpuModel: cpus()[0]?.model ?? 'unknown', node: process.version, platform: `${process.platform} ${process.arch}`, load: [loadAtStart, loadavg()[0]!] },
-    renderers, settings: { width: size, height: size, ...timing },
-    scenes: [...references].map(([name, r]) => ({ name, description: mirrorBenchScene(name).description, referenceSeconds: r.seconds, mirrorPixels: r.region, instancesSeen: r.seen })),
-    runs, unavailable,
+    date: new Date().toISOString(),
+    seconds: (performance.now() - started) / 1000,
+    quick,
+    machine: {
+      cpus: availableParallelism(),
+      cpuModel: cpus()[0]?.model ?? 'unknown',
+      node: process.version,
+      platform: `${process.platform} ${process.arch}`,
+      load: [loadAtStart, loadavg()[0]!],
+    },
+    renderers,
+    settings: { width: size, height: size, ...timing },
+    scenes: [...references].map(([name, r]) => ({
+      name,
+      description: mirrorBenchScene(name).description,
+      referenceSeconds: r.seconds,
+      mirrorPixels: r.region,
+      instancesSeen: r.seen,
+    })),
+    runs,
+    unavailable,
   };
 }
 
@@ -242,50 +323,75 @@ export function mirrorMarkdown(results: MirrorResults): string {
       'Absolute times are noisy (shared machine): read the ratios, measured side by side.',
     '',
     ...Object.entries(results.renderers).map(([b, r]) => `- **${b}**: ${r}`),
-    ...results.scenes.map((sc) => `- scene **${sc.name}**: ${sc.description}; ${sc.mirrorPixels} mirror px showing ${sc.instancesSeen} instances (reference ray-traced in ${sc.referenceSeconds.toFixed(1)} s)`),
+    ...results.scenes.map(
+      (sc) =>
+        `- scene **${sc.name}**: ${sc.description}; ${sc.mirrorPixels} mirror px showing ${sc.instancesSeen} instances (reference ray-traced in ${sc.referenceSeconds.toFixed(1)} s)`,
+    ),
     '',
     `${s.width}×${s.height}; per setting ${s.warmup} warm-up frames, then ${s.rounds} rounds × ${s.framesPerRound} frames per renderer, interleaved ` +
       `(median of ${s.rounds * s.framesPerRound}; fewer where the warm-up frames say the setting would take over ${s.budgetMs / 1000} s: see "frames"); ` +
       'each frame ends with a 1-pixel readPixels. static: nothing changes, effectgraph reuses a cube map; dynamic: the centre ball moves every frame; ' +
       'three.js renders its reflection every frame (Reflector; CubeCamera.update), with the same ball moving. ' +
-      'Error: share of the mirror\'s pixels whose instance id (flat-coloured id frame, brightness 1) differs from the ray-traced one-bounce reflection ' +
-      'outside a 1-px band; for the environment mirror also against the cube-map model (rays from the ball\'s centre). ' +
-      'three.js error: its twin\'s id frame (MeshBasicMaterial in the same colours, the reflection unblended) measured the same way.',
+      "Error: share of the mirror's pixels whose instance id (flat-coloured id frame, brightness 1) differs from the ray-traced one-bounce reflection " +
+      "outside a 1-px band; for the environment mirror also against the cube-map model (rays from the ball's centre). " +
+      "three.js error: its twin's id frame (MeshBasicMaterial in the same colours, the reflection unblended) measured the same way.",
     '',
   ];
   const labels = [...new Set(results.runs.map((r) => r.setting))];
   const both = (a: string | undefined, b: string | undefined) => `${a ?? '—'} / ${b ?? '—'}`;
-  out.push(table(
-    ['setting', 'node static / dynamic ms', 'chromium static / dynamic ms', 'three.js ms', 'static / three', 'dynamic / three',
-      'error node / chromium', 'cube-model error node / chromium', 'three.js error (cube model)', 'frames node / chromium', 'draws static / dynamic / three'],
-    labels.map((label) => {
-      const node = results.runs.find((r) => r.backend === 'node' && r.setting === label);
-      const web = results.runs.find((r) => r.backend === 'chromium' && r.setting === label);
-      const any = (web ?? node)!;
-      return [
-        label,
-        node ? `${ms(node.static.median)} / ${ms(node.dynamic.median)}` : '—',
-        web ? `${ms(web.static.median)} / ${ms(web.dynamic.median)}` : '—',
-        web?.three ? `${ms(web.three.median)} (${any.scene === 'wall' ? 'Reflector' : 'CubeCamera'})` : '—',
-        web?.three ? `${(web.static.median / web.three.median).toFixed(2)}×` : '—',
-        web?.three ? `**${(web.dynamic.median / web.three.median).toFixed(2)}×**` : '—',
-        both(node && pct(node.error.fraction), web && pct(web.error.fraction)),
-        any.scene === 'sphere' ? both(node && pct(node.error.cubeModel), web && pct(web.error.cubeModel)) : '—',
-        web?.threeError ? `${pct(web.threeError.fraction)}${web.threeError.cubeModel === undefined ? '' : ` (${pct(web.threeError.cubeModel)})`}` : '—',
-        both(node && String(node.static.frames), web && String(web.static.frames)),
-        [any.draws.static, any.draws.dynamic, web?.draws.three].map((d) => d ?? '—').join(' / '),
-      ];
-    }),
-  ), '');
+  out.push(
+    table(
+      [
+        'setting',
+        'node static / dynamic ms',
+        'chromium static / dynamic ms',
+        'three.js ms',
+        'static / three',
+        'dynamic / three',
+        'error node / chromium',
+        'cube-model error node / chromium',
+        'three.js error (cube model)',
+        'frames node / chromium',
+        'draws static / dynamic / three',
+      ],
+      labels.map((label) => {
+        const node = results.runs.find((r) => r.backend === 'node' && r.setting === label);
+        const web = results.runs.find((r) => r.backend === 'chromium' && r.setting === label);
+        const any = (web ?? node)!;
+        return [
+          label,
+          node ? `${ms(node.static.median)} / ${ms(node.dynamic.median)}` : '—',
+          web ? `${ms(web.static.median)} / ${ms(web.dynamic.median)}` : '—',
+          web?.three ? `${ms(web.three.median)} (${any.scene === 'wall' ? 'Reflector' : 'CubeCamera'})` : '—',
+          web?.three ? `${(web.static.median / web.three.median).toFixed(2)}×` : '—',
+          web?.three ? `**${(web.dynamic.median / web.three.median).toFixed(2)}×**` : '—',
+          both(node && pct(node.error.fraction), web && pct(web.error.fraction)),
+          any.scene === 'sphere' ? both(node && pct(node.error.cubeModel), web && pct(web.error.cubeModel)) : '—',
+          web?.threeError
+            ? `${pct(web.threeError.fraction)}${web.threeError.cubeModel === undefined ? '' : ` (${pct(web.threeError.cubeModel)})`}`
+            : '—',
+          both(node && String(node.static.frames), web && String(web.static.frames)),
+          [any.draws.static, any.draws.dynamic, web?.draws.three].map((d) => d ?? '—').join(' / '),
+        ];
+      }),
+    ),
+    '',
+  );
   for (const u of results.unavailable) out.push(`- not available: ${u.setting} on ${u.backend} — ${u.reason}`);
   return out.join('\n');
 }
 
 /** Runs the mirror benchmark and writes mirrors.json and mirrors.md into `dir`; returns the files written. */
-export async function writeMirrorBench(dir: string, options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void }): Promise<string[]> {
+export async function writeMirrorBench(
+  dir: string,
+  options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void },
+): Promise<string[]> {
   const results = await runMirrorBench(options);
   mkdirSync(dir, { recursive: true });
-  const files: [string, string][] = [['mirrors.json', `${JSON.stringify(results, null, 2)}\n`], ['mirrors.md', `${mirrorMarkdown(results)}\n`]];
+  const files: [string, string][] = [
+    ['mirrors.json', `${JSON.stringify(results, null, 2)}\n`],
+    ['mirrors.md', `${mirrorMarkdown(results)}\n`],
+  ];
   for (const [file, text] of files) writeFileSync(join(dir, file), text);
   options.log(`mirrors: done in ${results.seconds.toFixed(0)} s`);
   return files.map(([file]) => join(dir, file));

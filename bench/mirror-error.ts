@@ -44,19 +44,28 @@ export interface MirrorError {
 /** Ray-traces the scene's mirror ids at `width`×`height` (once per scene). */
 export function mirrorReference(spec: MirrorBenchScene, width: number, height: number): MirrorReference {
   const started = performance.now();
-  const setting = spec.name === 'wall' ? { kind: 'wall', technique: 'stencil' } as const : { kind: 'sphere', size: 64 } as const;
+  const setting =
+    spec.name === 'wall' ? ({ kind: 'wall', technique: 'stencil' } as const) : ({ kind: 'sphere', size: 64 } as const);
   const { scene, camera, materials } = effectgraphMirrorScene(spec, { setting, ids: true });
   const tracer = new ReferenceRayTracer(scene);
   try {
     const instances = tracer.triangles.instances;
     // bench/mirror-frame.ts colours shapes by their order; that must be the tracer's instance order.
-    if (instances.length !== materials.length || instances.some((inst, i) => !inst.shape.attributes.includes(materials[i]!))) {
-      throw new Error(`the ray tracer orders the ${instances.length} instances differently from the scene's ${materials.length} shapes; the id colours would not match`);
+    if (
+      instances.length !== materials.length ||
+      instances.some((inst, i) => !inst.shape.attributes.includes(materials[i]!))
+    ) {
+      throw new Error(
+        `the ray tracer orders the ${instances.length} instances differently from the scene's ${materials.length} shapes; the id colours would not match`,
+      );
     }
     const mirror = instances.length - 1;
     const kind = spec.name === 'wall' ? 'planar' : 'environment';
     const image = tracer.render(camera, width, height);
-    const exact = mirrorImage(tracer, image, { isMirror: (i) => (i === mirror ? kind : false), visibleInMirror: (i, m) => i !== m });
+    const exact = mirrorImage(tracer, image, {
+      isMirror: (i) => (i === mirror ? kind : false),
+      visibleInMirror: (i, m) => i !== m,
+    });
     let cubeModel: Int32Array | undefined;
     if (kind === 'environment') {
       cubeModel = Int32Array.from(exact);
@@ -66,13 +75,20 @@ export function mirrorReference(spec: MirrorBenchScene, width: number, height: n
         const d = image.rays.pixel(p % width, Math.floor(p / width)).direction;
         const n = hit.normal;
         const k = 2 * (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]);
-        const seen = tracer.traceFirst(centre, [d[0] - k * n[0], d[1] - k * n[1], d[2] - k * n[2]], { accept: (i) => i !== mirror });
+        const seen = tracer.traceFirst(centre, [d[0] - k * n[0], d[1] - k * n[1], d[2] - k * n[2]], {
+          accept: (i) => i !== mirror,
+        });
         cubeModel![p] = seen ? seen.instance : -1;
       });
     }
     return {
-      width, height, instances: instances.length, exact, ...(cubeModel ? { cubeModel } : {}),
-      region: exact.filter((v) => v !== NOT_A_MIRROR).length, seen: new Set(exact.filter((v) => v >= 0)).size,
+      width,
+      height,
+      instances: instances.length,
+      exact,
+      ...(cubeModel ? { cubeModel } : {}),
+      region: exact.filter((v) => v !== NOT_A_MIRROR).length,
+      seen: new Set(exact.filter((v) => v >= 0)).size,
       seconds: (performance.now() - started) / 1000,
     };
   } finally {
@@ -86,11 +102,17 @@ export function decodeIds(pixels: Uint8Array, instances: number): Int32Array {
   const palette = Array.from({ length: instances }, (_, i) => paletteColor(i));
   const bg = idBackground.map((c) => c * 255);
   for (let p = 0; p < ids.length; p++) {
-    const r = pixels[4 * p]!, g = pixels[4 * p + 1]!, b = pixels[4 * p + 2]!;
-    let best = -1, bestDistance = Math.hypot(r - bg[0]!, g - bg[1]!, b - bg[2]!);
+    const r = pixels[4 * p]!,
+      g = pixels[4 * p + 1]!,
+      b = pixels[4 * p + 2]!;
+    let best = -1,
+      bestDistance = Math.hypot(r - bg[0]!, g - bg[1]!, b - bg[2]!);
     palette.forEach((c, i) => {
       const d = Math.hypot(r - c[0], g - c[1], b - c[2]);
-      if (d < bestDistance) { bestDistance = d; best = i; }
+      if (d < bestDistance) {
+        bestDistance = d;
+        best = i;
+      }
     });
     ids[p] = best;
   }
@@ -102,10 +124,12 @@ export function mirrorError(pixels: Uint8Array, reference: MirrorReference): Mir
   const { width, height, exact } = reference;
   const gl = decodeIds(pixels, reference.instances);
   const actual = Int32Array.from(gl, (id, p) => (exact[p] !== NOT_A_MIRROR ? id : NOT_A_MIRROR));
-  const share = (expected: Int32Array) => compareLabels(actual, expected, width, height, 1).outside.mismatched / Math.max(1, reference.region);
+  const share = (expected: Int32Array) =>
+    compareLabels(actual, expected, width, height, 1).outside.mismatched / Math.max(1, reference.region);
   const m = compareLabels(actual, exact, width, height, 1);
   return {
-    fraction: share(exact), ...(reference.cubeModel ? { cubeModel: share(reference.cubeModel) } : {}),
+    fraction: share(exact),
+    ...(reference.cubeModel ? { cubeModel: share(reference.cubeModel) } : {}),
     band: m.band.pixels === 0 ? 0 : m.band.mismatched / m.band.pixels,
   };
 }

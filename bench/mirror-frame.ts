@@ -36,7 +36,11 @@ export interface EffectgraphMirrorFrame {
 }
 
 /** Prepares the setting's shaded scene for static or dynamic timing on `device`. */
-export function effectgraphMirrorFrame(device: GLDevice, setting: MirrorSetting, motion: 'static' | 'dynamic'): EffectgraphMirrorFrame {
+export function effectgraphMirrorFrame(
+  device: GLDevice,
+  setting: MirrorSetting,
+  motion: 'static' | 'dynamic',
+): EffectgraphMirrorFrame {
   const spec = mirrorBenchScene(setting.kind);
   const renderer = new Renderer(device);
   const { scene, camera, mover } = effectgraphMirrorScene(spec, { setting, ids: false });
@@ -47,7 +51,12 @@ export function effectgraphMirrorFrame(device: GLDevice, setting: MirrorSetting,
       renderer.render(scene, camera);
       device.readPixels(0, 0, 1, 1);
     },
-    figures: () => ({ passes: renderer.stats.passes, drawCalls: renderer.stats.drawCalls, triangles: renderer.stats.triangles, techniques: techniquesOf(renderer.explain()) }),
+    figures: () => ({
+      passes: renderer.stats.passes,
+      drawCalls: renderer.stats.drawCalls,
+      triangles: renderer.stats.triangles,
+      techniques: techniquesOf(renderer.explain()),
+    }),
     dispose: () => renderer.dispose(),
   };
 }
@@ -65,7 +74,9 @@ export interface MirrorIdFrame {
  */
 export function effectgraphMirrorIds(device: GLDevice, setting: MirrorSetting): MirrorIdFrame {
   const { scene, camera, materials } = effectgraphMirrorScene(mirrorBenchScene(setting.kind), { setting, ids: true });
-  materials.forEach((m, i) => { m.emissive = paletteColor(i).map((v) => v / 255) as [number, number, number]; });
+  materials.forEach((m, i) => {
+    m.emissive = paletteColor(i).map((v) => v / 255) as [number, number, number];
+  });
   const renderer = new Renderer(device);
   try {
     renderer.render(scene, camera);

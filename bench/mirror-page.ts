@@ -37,9 +37,15 @@ declare global {
       info(): string;
       time(request: MirrorTimeRequest): MirrorTimeResult;
       /** The id frame, base64 RGBA8 in GL row order. */
-      ids(request: { setting: MirrorSetting; width: number; height: number }): { pixels: string; techniques: readonly string[] };
+      ids(request: { setting: MirrorSetting; width: number; height: number }): {
+        pixels: string;
+        techniques: readonly string[];
+      };
       /** The three.js twin's id frame, likewise. */
-      threeIds(request: { setting: MirrorSetting; width: number; height: number }): { pixels: string; techniques: readonly string[] };
+      threeIds(request: { setting: MirrorSetting; width: number; height: number }): {
+        pixels: string;
+        techniques: readonly string[];
+      };
     };
   }
 }
@@ -53,7 +59,13 @@ interface Prepared {
 function prepareEffectgraph(request: MirrorTimeRequest, motion: 'static' | 'dynamic'): Prepared {
   const device = createBrowserDevice(canvas(request.width, request.height), { antialias: false });
   const run = effectgraphMirrorFrame(device, request.setting, motion);
-  return { ...run, dispose: () => { run.dispose(); device.dispose(); } };
+  return {
+    ...run,
+    dispose: () => {
+      run.dispose();
+      device.dispose();
+    },
+  };
 }
 
 function threeRenderer(width: number, height: number): THREE.WebGLRenderer {
@@ -71,7 +83,9 @@ function prepareThree(request: MirrorTimeRequest): Prepared {
   const twin = threeMirrorScene(mirrorBenchScene(request.setting.kind), request.setting, request.width, request.height);
   const gl = renderer.getContext();
   const pixel = new Uint8Array(4);
-  let n = 0, calls = 0, triangles = 0;
+  let n = 0,
+    calls = 0,
+    triangles = 0;
   return {
     frame: () => {
       renderer.info.reset();
@@ -81,10 +95,16 @@ function prepareThree(request: MirrorTimeRequest): Prepared {
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
     },
     figures: () => ({
-      passes: request.setting.kind === 'wall' ? 2 : 7, drawCalls: calls, triangles,
+      passes: request.setting.kind === 'wall' ? 2 : 7,
+      drawCalls: calls,
+      triangles,
       techniques: [request.setting.kind === 'wall' ? 'three.js Reflector' : 'three.js CubeCamera'],
     }),
-    dispose: () => { twin.dispose(); renderer.dispose(); renderer.forceContextLoss(); },
+    dispose: () => {
+      twin.dispose();
+      renderer.dispose();
+      renderer.forceContextLoss();
+    },
   };
 }
 
@@ -92,7 +112,9 @@ window.mirrorBench = {
   info: webglRenderer,
 
   time(request) {
-    const prepared = request.renderers.map((r) => [r, r === 'three' ? prepareThree(request) : prepareEffectgraph(request, r)] as const);
+    const prepared = request.renderers.map(
+      (r) => [r, r === 'three' ? prepareThree(request) : prepareEffectgraph(request, r)] as const,
+    );
     try {
       const frames = Object.fromEntries(prepared.map(([r, p]) => [r, p.frame])) as Record<MirrorRenderer, TimedFrame>;
       const samples = timeWithinBudget(frames, request);
@@ -114,13 +136,22 @@ window.mirrorBench = {
 
   threeIds(request) {
     const renderer = threeRenderer(request.width, request.height);
-    const twin = threeMirrorScene(mirrorBenchScene(request.setting.kind), request.setting, request.width, request.height, true);
+    const twin = threeMirrorScene(
+      mirrorBenchScene(request.setting.kind),
+      request.setting,
+      request.width,
+      request.height,
+      true,
+    );
     try {
       twin.render(renderer, 0);
       const gl = renderer.getContext();
       const pixels = new Uint8Array(request.width * request.height * 4);
       gl.readPixels(0, 0, request.width, request.height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
-      return { pixels: toBase64(pixels), techniques: [request.setting.kind === 'wall' ? 'three.js Reflector' : 'three.js CubeCamera'] };
+      return {
+        pixels: toBase64(pixels),
+        techniques: [request.setting.kind === 'wall' ? 'three.js Reflector' : 'three.js CubeCamera'],
+      };
     } finally {
       twin.dispose();
       renderer.dispose();

@@ -9,7 +9,21 @@
  * while nothing changes must be rendered again every frame.
  */
 import { mat4 } from 'gl-matrix';
-import { EnvironmentMirror, Group, Material, Mirrored, type PerspectiveCamera, PlanarMirror, Scene, Shape, Transform, plane, sphere, type Color3, type Mesh } from '../src/index.js';
+import {
+  EnvironmentMirror,
+  Group,
+  Material,
+  Mirrored,
+  type PerspectiveCamera,
+  PlanarMirror,
+  Scene,
+  Shape,
+  Transform,
+  plane,
+  sphere,
+  type Color3,
+  type Mesh,
+} from '../src/index.js';
 import type { SceneNode } from '../src/extend.js';
 import { benchScene, effectgraphScene, type BenchObject, type BenchScene } from './scenes.js';
 
@@ -23,7 +37,11 @@ export interface MirrorBenchScene {
   /** grid-25's lights, camera (aimed a little higher, at the mirror) and background. */
   readonly base: BenchScene;
   /** The mirror's shape: a plane (facing +z) or a sphere, and where it stands. */
-  readonly mirror: { readonly mesh: Mesh; readonly matrix: readonly number[]; readonly centre: readonly [number, number, number] };
+  readonly mirror: {
+    readonly mesh: Mesh;
+    readonly matrix: readonly number[];
+    readonly centre: readonly [number, number, number];
+  };
   /** Index into `base.objects` of the object that moves in dynamic frames. */
   readonly mover: number;
 }
@@ -36,15 +54,28 @@ export function mirrorBenchScene(kind: MirrorKind): MirrorBenchScene {
   const base: BenchScene = { ...grid, camera: { ...grid.camera, position: [3.2, 3.9, 7.8], target: [0, 0.9, -0.9] } };
   if (kind === 'wall') {
     return {
-      name: kind, base, mover: 13,
-      description: 'grid-25 (25 spheres and tori, ≈ 50k triangles, 3 lights) on its floor, a 7 × 2.6 wall mirror (plane) behind it',
-      mirror: { mesh: plane({ width: 7, height: 2.6, name: 'wall mirror' }), matrix: at(0, 1.3, -3.2), centre: [0, 1.3, -3.2] },
+      name: kind,
+      base,
+      mover: 13,
+      description:
+        'grid-25 (25 spheres and tori, ≈ 50k triangles, 3 lights) on its floor, a 7 × 2.6 wall mirror (plane) behind it',
+      mirror: {
+        mesh: plane({ width: 7, height: 2.6, name: 'wall mirror' }),
+        matrix: at(0, 1.3, -3.2),
+        centre: [0, 1.3, -3.2],
+      },
     };
   }
   return {
-    name: kind, base, mover: 13,
+    name: kind,
+    base,
+    mover: 13,
     description: 'the same grid with a chrome ball (r = 0.7, 4k triangles) floating above its centre',
-    mirror: { mesh: sphere({ radius: 0.7, widthSegments: 64, heightSegments: 32, name: 'chrome mirror' }), matrix: at(0, 1.85, 0), centre: [0, 1.85, 0] },
+    mirror: {
+      mesh: sphere({ radius: 0.7, widthSegments: 64, heightSegments: 32, name: 'chrome mirror' }),
+      matrix: at(0, 1.85, 0),
+      centre: [0, 1.85, 0],
+    },
   };
 }
 
@@ -80,12 +111,17 @@ export interface EffectgraphMirrorScene {
 export function effectgraphMirrorScene(spec: MirrorBenchScene, options: MirrorSceneOptions): EffectgraphMirrorScene {
   const s = options.setting;
   const brightness = options.ids ? 1 : 0.85;
-  const mirror = s.kind === 'wall' ? new PlanarMirror({ brightness, technique: s.technique }) : new EnvironmentMirror({ brightness, size: s.size });
+  const mirror =
+    s.kind === 'wall'
+      ? new PlanarMirror({ brightness, technique: s.technique })
+      : new EnvironmentMirror({ brightness, size: s.size });
   const { scene: lit, camera } = effectgraphScene(spec.base);
   const lights = options.ids ? [] : lit.children.filter((c) => !(c instanceof Group));
   const materials: Material[] = [];
   const material = (o: Pick<BenchObject, 'diffuse' | 'specular' | 'shininess'>): Material => {
-    const m = options.ids ? new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] }) : new Material({ diffuse: o.diffuse, specular: o.specular, shininess: o.shininess });
+    const m = options.ids
+      ? new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] })
+      : new Material({ diffuse: o.diffuse, specular: o.specular, shininess: o.shininess });
     materials.push(m);
     return m;
   };
@@ -97,11 +133,20 @@ export function effectgraphMirrorScene(spec: MirrorBenchScene, options: MirrorSc
   });
   const chrome: Color3 = [0.8, 0.8, 0.82];
   const mirrorGroup = new Group([
-    new Transform(spec.mirror.matrix), mirror,
-    new Shape(spec.mirror.mesh, { name: spec.mirror.mesh.name, attributes: [material({ diffuse: chrome, specular: [0.9, 0.9, 0.9], shininess: 96 })] }),
+    new Transform(spec.mirror.matrix),
+    mirror,
+    new Shape(spec.mirror.mesh, {
+      name: spec.mirror.mesh.name,
+      attributes: [material({ diffuse: chrome, specular: [0.9, 0.9, 0.9], shininess: 96 })],
+    }),
   ]);
   // The id frame's background: dark, and no palette colour.
-  const background = [...(options.ids ? [0.02, 0.02, 0.02] : spec.base.background), 1] as [number, number, number, number];
+  const background = [...(options.ids ? [0.02, 0.02, 0.02] : spec.base.background), 1] as [
+    number,
+    number,
+    number,
+    number,
+  ];
   const scene = new Scene([...lights, new Mirrored({ mirror }), ...objects, mirrorGroup], { background });
   return { scene, camera, mover: mover!, materials };
 }
@@ -120,5 +165,9 @@ export function settingLabel(s: MirrorSetting): string {
 
 /** The technique class that must draw the setting, as `explain()` names it. */
 export function drawnBy(s: MirrorSetting): RegExp {
-  return s.kind === 'sphere' ? /EnvironmentMirrorTechnique/ : s.technique === 'stencil' ? /StencilMirrorTechnique/ : /TextureMirrorTechnique/;
+  return s.kind === 'sphere'
+    ? /EnvironmentMirrorTechnique/
+    : s.technique === 'stencil'
+      ? /StencilMirrorTechnique/
+      : /TextureMirrorTechnique/;
 }

@@ -33,15 +33,29 @@ function geometryOf(mesh: MirrorBenchScene['mirror']['mesh']): THREE.BufferGeome
 }
 
 /** The twin of `spec` with `setting`'s mirror (the technique of a wall setting does not apply: three.js has one). */
-export function threeMirrorScene(spec: MirrorBenchScene, setting: MirrorSetting, width: number, height: number, ids = false): ThreeMirrorScene {
+export function threeMirrorScene(
+  spec: MirrorBenchScene,
+  setting: MirrorSetting,
+  width: number,
+  height: number,
+  ids = false,
+): ThreeMirrorScene {
   const { scene, camera } = threeScene(spec.base, width / height);
   const meshes = scene.children.filter((c): c is THREE.Mesh => c instanceof THREE.Mesh);
-  const idColor = (i: number) => new THREE.Color().setRGB(...(paletteColor(i).map((v) => v / 255) as [number, number, number]), THREE.SRGBColorSpace);
+  const idColor = (i: number) =>
+    new THREE.Color().setRGB(
+      ...(paletteColor(i).map((v) => v / 255) as [number, number, number]),
+      THREE.SRGBColorSpace,
+    );
   if (ids) {
-    scene.children.filter((c) => c instanceof THREE.Light).forEach((l) => {
-    scene.remove(l);
-  });
-    meshes.forEach((m, i) => { m.material = new THREE.MeshBasicMaterial({ color: idColor(i) }); });
+    scene.children
+      .filter((c) => c instanceof THREE.Light)
+      .forEach((l) => {
+        scene.remove(l);
+      });
+    meshes.forEach((m, i) => {
+      m.material = new THREE.MeshBasicMaterial({ color: idColor(i) });
+    });
     scene.background = new THREE.Color().setRGB(...idBackground, THREE.SRGBColorSpace);
   }
   const mover = meshes[spec.mover]!;
@@ -53,31 +67,51 @@ export function threeMirrorScene(spec: MirrorBenchScene, setting: MirrorSetting,
   if (setting.kind === 'wall') {
     // The Reflector shows only the reflection, overlay-blended with `color`: 0.5 (linear) leaves it unchanged.
     // multisample 0: effectgraph's frame is not antialiased either.
-    const reflector = new Reflector(geometry, { textureWidth: width, textureHeight: height, color: new THREE.Color().setRGB(0.5, 0.5, 0.5), multisample: 0 });
+    const reflector = new Reflector(geometry, {
+      textureWidth: width,
+      textureHeight: height,
+      color: new THREE.Color().setRGB(0.5, 0.5, 0.5),
+      multisample: 0,
+    });
     reflector.matrixAutoUpdate = false;
     reflector.matrix.fromArray(spec.mirror.matrix);
     scene.add(reflector);
     scene.updateMatrixWorld(true);
     return {
-      scene, camera,
-      render: (renderer, n) => { move(n); renderer.render(scene, camera); },
-      dispose: () => { reflector.dispose(); geometry.dispose(); },
+      scene,
+      camera,
+      render: (renderer, n) => {
+        move(n);
+        renderer.render(scene, camera);
+      },
+      dispose: () => {
+        reflector.dispose();
+        geometry.dispose();
+      },
     };
   }
   const target = new THREE.WebGLCubeRenderTarget(setting.size);
   const cubeCamera = new THREE.CubeCamera(spec.base.camera.near, spec.base.camera.far, target);
   cubeCamera.position.set(...spec.mirror.centre);
-  const ball = new THREE.Mesh(geometry, ids
-    ? new THREE.MeshBasicMaterial({ envMap: target.texture, reflectivity: 1 })
-    : new THREE.MeshPhongMaterial({
-      color: new THREE.Color().setRGB(0.8, 0.8, 0.82, THREE.SRGBColorSpace), specular: 0xe6e6e6, shininess: 96, envMap: target.texture, reflectivity: 0.85,
-    }));
+  const ball = new THREE.Mesh(
+    geometry,
+    ids
+      ? new THREE.MeshBasicMaterial({ envMap: target.texture, reflectivity: 1 })
+      : new THREE.MeshPhongMaterial({
+          color: new THREE.Color().setRGB(0.8, 0.8, 0.82, THREE.SRGBColorSpace),
+          specular: 0xe6e6e6,
+          shininess: 96,
+          envMap: target.texture,
+          reflectivity: 0.85,
+        }),
+  );
   ball.matrixAutoUpdate = false;
   ball.matrix.fromArray(spec.mirror.matrix);
   scene.add(ball, cubeCamera);
   scene.updateMatrixWorld(true);
   return {
-    scene, camera,
+    scene,
+    camera,
     render: (renderer, n) => {
       move(n);
       ball.visible = false;
@@ -85,6 +119,9 @@ export function threeMirrorScene(spec: MirrorBenchScene, setting: MirrorSetting,
       ball.visible = true;
       renderer.render(scene, camera);
     },
-    dispose: () => { target.dispose(); geometry.dispose(); },
+    dispose: () => {
+      target.dispose();
+      geometry.dispose();
+    },
   };
 }

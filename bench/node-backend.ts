@@ -31,7 +31,14 @@ export function openNodeBackend(): Promise<BenchBackend> {
       const run = effectgraphFrame(device, benchScene(request.scene));
       try {
         const samples = timeInterleaved({ effectgraph: run.frame }, request);
-        return [{ renderer: 'effectgraph', samples: samples.effectgraph, figures: run.figures(), image: Buffer.from(run.image()).toString('base64') }];
+        return [
+          {
+            renderer: 'effectgraph',
+            samples: samples.effectgraph,
+            figures: run.figures(),
+            image: Buffer.from(run.image()).toString('base64'),
+          },
+        ];
       } finally {
         run.dispose();
         device.dispose();

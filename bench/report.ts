@@ -52,7 +52,13 @@ export function peerRatios(runs: readonly SceneRun[]): PeerRatio[] {
   for (const eg of runs.filter((r) => r.backend === 'chromium' && r.renderer === 'effectgraph')) {
     const three = runs.find((r) => r.backend === 'chromium' && r.renderer === 'three' && r.scene === eg.scene);
     if (!three) continue;
-    ratios.push({ scene: eg.scene, effectgraphMedian: eg.median, threeMedian: three.median, medianRatio: eg.median / three.median, p90Ratio: eg.p90 / three.p90 });
+    ratios.push({
+      scene: eg.scene,
+      effectgraphMedian: eg.median,
+      threeMedian: three.median,
+      medianRatio: eg.median / three.median,
+      p90Ratio: eg.p90 / three.p90,
+    });
   }
   return ratios;
 }
@@ -80,10 +86,29 @@ export function markdownReport(results: BenchResults): string {
     '### Frame time per scene',
     '',
     table(
-      ['scene', 'backend', 'renderer', 'median ms', 'p90 ms', 'passes', 'draw calls', 'programs', 'GPU memory', 'triangles'],
+      [
+        'scene',
+        'backend',
+        'renderer',
+        'median ms',
+        'p90 ms',
+        'passes',
+        'draw calls',
+        'programs',
+        'GPU memory',
+        'triangles',
+      ],
       results.runs.map((r) => [
-        r.scene, r.backend, r.renderer, ms(r.median), ms(r.p90), String(r.passes), String(r.drawCalls), String(r.programs),
-        `${kib(r.gpuBytes)}${r.renderer === 'three' ? ' ¹' : ''}`, String(r.triangles),
+        r.scene,
+        r.backend,
+        r.renderer,
+        ms(r.median),
+        ms(r.p90),
+        String(r.passes),
+        String(r.drawCalls),
+        String(r.programs),
+        `${kib(r.gpuBytes)}${r.renderer === 'three' ? ' ¹' : ''}`,
+        String(r.triangles),
       ]),
     ),
     '',
@@ -96,7 +121,13 @@ export function markdownReport(results: BenchResults): string {
       '',
       table(
         ['scene', 'effectgraph median ms', 'three.js median ms', 'ratio (median)', 'ratio (p90)'],
-        results.ratios.map((r) => [r.scene, ms(r.effectgraphMedian), ms(r.threeMedian), `${r.medianRatio.toFixed(2)}×`, `${r.p90Ratio.toFixed(2)}×`]),
+        results.ratios.map((r) => [
+          r.scene,
+          ms(r.effectgraphMedian),
+          ms(r.threeMedian),
+          `${r.medianRatio.toFixed(2)}×`,
+          `${r.p90Ratio.toFixed(2)}×`,
+        ]),
       ),
       '',
     );
@@ -108,9 +139,26 @@ export function markdownReport(results: BenchResults): string {
       `Error against ${settings.errorReference}.`,
       '',
       table(
-        ['technique', 'knob', 'value', 'backend', 'median ms', 'p90 ms', 'RMSE (0–255)', 'mean ΔE', 'pixels differing ²'],
+        [
+          'technique',
+          'knob',
+          'value',
+          'backend',
+          'median ms',
+          'p90 ms',
+          'RMSE (0–255)',
+          'mean ΔE',
+          'pixels differing ²',
+        ],
         results.knobs.map((k) => [
-          k.technique, k.knob, k.value, k.backend, ms(k.median), ms(k.p90), k.rmse.toFixed(2), k.meanDeltaE.toFixed(3),
+          k.technique,
+          k.knob,
+          k.value,
+          k.backend,
+          ms(k.median),
+          ms(k.p90),
+          k.rmse.toFixed(2),
+          k.meanDeltaE.toFixed(3),
           `${(k.mismatchFraction * 100).toFixed(2)} %`,
         ]),
       ),

@@ -6,7 +6,23 @@
  * triangles, 3 lights), plus a draw-call-bound and a vertex-bound extreme.
  */
 import { mat4 } from 'gl-matrix';
-import { AmbientLight, DirectionalLight, Group, PerspectiveCamera, PointLight, Scene, Shape, Transform, box, plane, sphere, torus, type Color3, type Mesh, type Vector3 } from '../src/index.js';
+import {
+  AmbientLight,
+  DirectionalLight,
+  Group,
+  PerspectiveCamera,
+  PointLight,
+  Scene,
+  Shape,
+  Transform,
+  box,
+  plane,
+  sphere,
+  torus,
+  type Color3,
+  type Mesh,
+  type Vector3,
+} from '../src/index.js';
 import type { SceneNode } from '../src/extend.js';
 
 /** One object of a scene: a mesh (shared between objects where the scene shares it), where it stands and what it looks like. */
@@ -31,7 +47,13 @@ export interface BenchScene {
   readonly description: string;
   readonly objects: readonly BenchObject[];
   readonly lights: readonly BenchLight[];
-  readonly camera: { readonly position: Vector3; readonly target: Vector3; readonly fovY: number; readonly near: number; readonly far: number };
+  readonly camera: {
+    readonly position: Vector3;
+    readonly target: Vector3;
+    readonly fovY: number;
+    readonly near: number;
+    readonly far: number;
+  };
   readonly background: readonly [number, number, number];
 }
 
@@ -45,12 +67,16 @@ const lights: readonly BenchLight[] = [
 
 const floorMatrix = [...mat4.fromRotation(mat4.create(), -Math.PI / 2, [1, 0, 0])];
 const floor = (size: number): BenchObject => ({
-  mesh: plane({ width: size, height: size, name: 'floor' }), matrix: floorMatrix,
-  diffuse: [0.7, 0.7, 0.68], specular: [0.1, 0.1, 0.1], shininess: 16,
+  mesh: plane({ width: size, height: size, name: 'floor' }),
+  matrix: floorMatrix,
+  diffuse: [0.7, 0.7, 0.68],
+  specular: [0.1, 0.1, 0.1],
+  shininess: 16,
 });
 
-const at = (x: number, y: number, z: number, s = 1): number[] =>
-  [...mat4.fromRotationTranslationScale(mat4.create(), [0, 0, 0, 1], [x, y, z], [s, s, s])];
+const at = (x: number, y: number, z: number, s = 1): number[] => [
+  ...mat4.fromRotationTranslationScale(mat4.create(), [0, 0, 0, 1], [x, y, z], [s, s, s]),
+];
 
 /** A repeatable hue per index, so that both renderers get the same colours. */
 const palette = (i: number): Color3 => {
@@ -65,16 +91,23 @@ function grid25(): BenchScene {
   const ring = torus({ radius: 0.32, tube: 0.13, radialSegments: 24, tubularSegments: 42 });
   const objects: BenchObject[] = [floor(7)];
   for (let i = 0; i < 25; i++) {
-    const x = (i % 5) - 2, z = Math.floor(i / 5) - 2;
+    const x = (i % 5) - 2,
+      z = Math.floor(i / 5) - 2;
     const isBall = i % 2 === 0;
     objects.push({
-      mesh: isBall ? ball : ring, matrix: at(x * 1.1, isBall ? 0.4 : 0.13, z * 1.1),
-      diffuse: palette(i), specular: [0.5, 0.5, 0.5], shininess: 48,
+      mesh: isBall ? ball : ring,
+      matrix: at(x * 1.1, isBall ? 0.4 : 0.13, z * 1.1),
+      diffuse: palette(i),
+      specular: [0.5, 0.5, 0.5],
+      shininess: 48,
     });
   }
   return {
-    name: 'grid-25', description: '25 spheres and tori on a floor, ≈ 50k triangles, 3 lights',
-    objects, lights, camera: { position: [5.2, 4.8, 7.4], target: [0, 0.1, 0], fovY: 0.75, near: 0.1, far: 50 },
+    name: 'grid-25',
+    description: '25 spheres and tori on a floor, ≈ 50k triangles, 3 lights',
+    objects,
+    lights,
+    camera: { position: [5.2, 4.8, 7.4], target: [0, 0.1, 0], fovY: 0.75, near: 0.1, far: 50 },
     background: [0.1, 0.1, 0.14],
   };
 }
@@ -83,15 +116,22 @@ function manySmall(): BenchScene {
   const cube = box(0.3);
   const objects: BenchObject[] = [floor(12)];
   for (let i = 0; i < 1000; i++) {
-    const x = (i % 40) - 19.5, z = Math.floor(i / 40) - 12;
+    const x = (i % 40) - 19.5,
+      z = Math.floor(i / 40) - 12;
     objects.push({
-      mesh: cube, matrix: at(x * 0.27, 0.15 + (i % 7) * 0.12, z * 0.4, 0.8),
-      diffuse: palette(i), specular: [0.3, 0.3, 0.3], shininess: 32,
+      mesh: cube,
+      matrix: at(x * 0.27, 0.15 + (i % 7) * 0.12, z * 0.4, 0.8),
+      diffuse: palette(i),
+      specular: [0.3, 0.3, 0.3],
+      shininess: 32,
     });
   }
   return {
-    name: 'many-small', description: '1000 boxes (12 triangles each) on a floor: one draw call each, 3 lights',
-    objects, lights, camera: { position: [0, 11, 13.5], target: [0, 0, 0.3], fovY: 0.8, near: 0.1, far: 60 },
+    name: 'many-small',
+    description: '1000 boxes (12 triangles each) on a floor: one draw call each, 3 lights',
+    objects,
+    lights,
+    camera: { position: [0, 11, 13.5], target: [0, 0, 0.3], fovY: 0.8, near: 0.1, far: 60 },
     background: [0.1, 0.1, 0.14],
   };
 }
@@ -100,9 +140,14 @@ function highPoly(): BenchScene {
   // 2·256·196 = 100 352 triangles.
   const ball = sphere({ radius: 1.2, widthSegments: 256, heightSegments: 197, name: 'high-poly sphere' });
   return {
-    name: 'high-poly', description: 'one sphere of 100k triangles on a floor, 3 lights',
-    objects: [floor(8), { mesh: ball, matrix: at(0, 1.2, 0), diffuse: [0.85, 0.85, 0.9], specular: [0.6, 0.6, 0.6], shininess: 80 }],
-    lights, camera: { position: [3, 3, 4.5], target: [0, 0.9, 0], fovY: 0.8, near: 0.1, far: 50 },
+    name: 'high-poly',
+    description: 'one sphere of 100k triangles on a floor, 3 lights',
+    objects: [
+      floor(8),
+      { mesh: ball, matrix: at(0, 1.2, 0), diffuse: [0.85, 0.85, 0.9], specular: [0.6, 0.6, 0.6], shininess: 80 },
+    ],
+    lights,
+    camera: { position: [3, 3, 4.5], target: [0, 0.9, 0], fovY: 0.8, near: 0.1, far: 50 },
     background: [0.1, 0.1, 0.14],
   };
 }
@@ -130,16 +175,21 @@ export function triangleCount(scene: BenchScene): number {
 export function effectgraphScene(spec: BenchScene): { scene: Scene; camera: PerspectiveCamera } {
   const children: SceneNode[] = spec.lights.map((l) => {
     switch (l.type) {
-      case 'ambient': return new AmbientLight({ color: l.color, intensity: l.intensity });
-      case 'directional': return new DirectionalLight({ color: l.color, intensity: l.intensity, direction: l.direction });
-      default: return new PointLight({ color: l.color, intensity: l.intensity, position: l.position });
+      case 'ambient':
+        return new AmbientLight({ color: l.color, intensity: l.intensity });
+      case 'directional':
+        return new DirectionalLight({ color: l.color, intensity: l.intensity, direction: l.direction });
+      default:
+        return new PointLight({ color: l.color, intensity: l.intensity, position: l.position });
     }
   });
   for (const o of spec.objects) {
-    children.push(new Group([
-      new Transform(o.matrix),
-      new Shape(o.mesh, { material: { diffuse: o.diffuse, specular: o.specular, shininess: o.shininess } }),
-    ]));
+    children.push(
+      new Group([
+        new Transform(o.matrix),
+        new Shape(o.mesh, { material: { diffuse: o.diffuse, specular: o.specular, shininess: o.shininess } }),
+      ]),
+    );
   }
   const scene = new Scene(children, { background: [...spec.background, 1] });
   const { position, target, fovY, near, far } = spec.camera;

@@ -19,10 +19,25 @@ import { openBenchPage } from './bench-page.js';
 import { summarize, type TimeSummary } from './frame-timer.js';
 import { openNodeBackend } from './node-backend.js';
 import type { Backend } from './records.js';
-import { glShadowMask, shadowError, shadowErrorImage, shadowReference, type ShadowError, type ShadowReference } from './shadow-error.js';
 import {
-  effectgraphShadowFrame, effectgraphShadowMasks, shadowTechniques, timeWithinBudget,
-  type ShadowFrameFigures, type ShadowFrameRequest, type ShadowKnobSetting, type ShadowMaskFrames, type ShadowTechniqueBench, type ShadowTiming,
+  glShadowMask,
+  shadowError,
+  shadowErrorImage,
+  shadowReference,
+  type ShadowError,
+  type ShadowReference,
+} from './shadow-error.js';
+import {
+  effectgraphShadowFrame,
+  effectgraphShadowMasks,
+  shadowTechniques,
+  timeWithinBudget,
+  type ShadowFrameFigures,
+  type ShadowFrameRequest,
+  type ShadowKnobSetting,
+  type ShadowMaskFrames,
+  type ShadowTechniqueBench,
+  type ShadowTiming,
 } from './shadow-frame.js';
 import type { ShadowMasksWire, ShadowRenderer, ShadowTimeRequest, ShadowTimeResult } from './shadow-page.js';
 import { shadowBenchScene, shadowBenchScenes } from './shadow-scenes.js';
@@ -62,13 +77,20 @@ export interface ShadowResults {
   readonly seconds: number;
   readonly quick: boolean;
   readonly machine: {
-    readonly cpus: number; readonly cpuModel: string; readonly node: string; readonly platform: string;
+    readonly cpus: number;
+    readonly cpuModel: string;
+    readonly node: string;
+    readonly platform: string;
     /** 1-minute load average at the start and the end: how busy the shared machine was. */
     readonly load: readonly [number, number];
   };
   readonly renderers: Partial<Record<Backend, string>>;
   readonly settings: { readonly width: number; readonly height: number } & ShadowTiming;
-  readonly scenes: readonly { readonly name: string; readonly description: string; readonly referenceSeconds: number }[];
+  readonly scenes: readonly {
+    readonly name: string;
+    readonly description: string;
+    readonly referenceSeconds: number;
+  }[];
   readonly runs: readonly ShadowRun[];
   readonly unavailable: readonly ShadowUnavailable[];
 }
@@ -93,7 +115,8 @@ async function openNode(): Promise<ShadowBackend> {
   await close();
   const renderer = `${info.renderer}, ${info.version}`;
   return {
-    name: 'node', renderer,
+    name: 'node',
+    renderer,
     masks: async (request) => {
       const device = createHeadlessDevice(size, size);
       try {
@@ -103,13 +126,25 @@ async function openNode(): Promise<ShadowBackend> {
       }
     },
     time: async (request) => {
-      const runs = request.renderers.filter((r) => r !== 'three').map((motion) => {
-        const device = createHeadlessDevice(request.width, request.height);
-        return [motion, device, effectgraphShadowFrame(device, shadowBenchScene(request.scene), request, motion)] as const;
-      });
+      const runs = request.renderers
+        .filter((r) => r !== 'three')
+        .map((motion) => {
+          const device = createHeadlessDevice(request.width, request.height);
+          return [
+            motion,
+            device,
+            effectgraphShadowFrame(device, shadowBenchScene(request.scene), request, motion),
+          ] as const;
+        });
       try {
         const samples = timeWithinBudget(Object.fromEntries(runs.map(([m, , run]) => [m, run.frame])), request);
-        return { samples, figures: Object.fromEntries(runs.map(([m, , run]) => [m, run.figures()])) as Record<string, ShadowFrameFigures> };
+        return {
+          samples,
+          figures: Object.fromEntries(runs.map(([m, , run]) => [m, run.figures()])) as Record<
+            string,
+            ShadowFrameFigures
+          >,
+        };
       } finally {
         for (const [, device, run] of runs) {
           run.dispose();
@@ -122,7 +157,9 @@ async function openNode(): Promise<ShadowBackend> {
 }
 
 const fromWire = (w: ShadowMasksWire): ShadowMaskFrames => ({
-  shadowed: new Uint8Array(Buffer.from(w.shadowed, 'base64')), unshadowed: new Uint8Array(Buffer.from(w.unshadowed, 'base64')), techniques: w.techniques,
+  shadowed: new Uint8Array(Buffer.from(w.shadowed, 'base64')),
+  unshadowed: new Uint8Array(Buffer.from(w.unshadowed, 'base64')),
+  techniques: w.techniques,
 });
 
 async function openChromium(): Promise<ShadowBackend> {
@@ -130,9 +167,14 @@ async function openChromium(): Promise<ShadowBackend> {
   try {
     const renderer = `${await page.evaluate(() => window.shadowBench.info())}; ${version}`;
     return {
-      name: 'chromium', renderer,
-      masks: async (request) => fromWire(await page.evaluate((r) => window.shadowBench.masks(r), { ...request, width: size, height: size })),
-      threeMasks: async (scene, mapSize) => fromWire(await page.evaluate((r) => window.shadowBench.threeMasks(r), { scene, mapSize, width: size, height: size })),
+      name: 'chromium',
+      renderer,
+      masks: async (request) =>
+        fromWire(await page.evaluate((r) => window.shadowBench.masks(r), { ...request, width: size, height: size })),
+      threeMasks: async (scene, mapSize) =>
+        fromWire(
+          await page.evaluate((r) => window.shadowBench.threeMasks(r), { scene, mapSize, width: size, height: size }),
+        ),
       time: (request) => page.evaluate((r) => window.shadowBench.time(r), request),
       close,
     };
@@ -142,7 +184,8 @@ async function openChromium(): Promise<ShadowBackend> {
   }
 }
 
-const pct = (f: number | undefined): string => (f === undefined || Number.isNaN(f) ? '—' : `${(f * 100).toFixed(f < 0.001 ? 3 : 2)} %`);
+const pct = (f: number | undefined): string =>
+  f === undefined || Number.isNaN(f) ? '—' : `${(f * 100).toFixed(f < 0.001 ? 3 : 2)} %`;
 
 /** The settings a scene runs: all on the directional scene; the spot scene takes 1024² and 2048², --quick its technique's quick list (one on the spot scene). */
 function settingsFor(scene: string, entry: ShadowTechniqueBench, quick: boolean): readonly ShadowKnobSetting[] {
@@ -153,7 +196,11 @@ function settingsFor(scene: string, entry: ShadowTechniqueBench, quick: boolean)
 }
 
 /** Runs the shadow benchmark on the given backends. */
-export async function runShadowBench(options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void }): Promise<ShadowResults> {
+export async function runShadowBench(options: {
+  quick: boolean;
+  backends: readonly Backend[];
+  log: (line: string) => void;
+}): Promise<ShadowResults> {
   const started = performance.now();
   const loadAtStart = loadavg()[0]!;
   const { log, quick } = options;
@@ -168,7 +215,8 @@ export async function runShadowBench(options: { quick: boolean; backends: readon
   }
   const imageDir = join(benchDir, 'results', 'shadow-images');
   mkdirSync(imageDir, { recursive: true });
-  const image = (file: string, data: Uint8Array) => writePng(join(imageDir, `${file.replace(/[^\w.-]+/g, '-')}.png`), { width: size, height: size, data });
+  const image = (file: string, data: Uint8Array) =>
+    writePng(join(imageDir, `${file.replace(/[^\w.-]+/g, '-')}.png`), { width: size, height: size, data });
 
   const runs: ShadowRun[] = [];
   const unavailable: ShadowUnavailable[] = [];
@@ -182,14 +230,20 @@ export async function runShadowBench(options: { quick: boolean; backends: readon
         const threeErrors = new Map<number, ShadowError>();
         for (const entry of shadowTechniques) {
           for (const setting of settingsFor(scene, entry, quick)) {
-            const request: ShadowFrameRequest = { scene, technique: entry.technique, settings: setting.settings, ...(setting.renderer ? { renderer: setting.renderer } : {}) };
+            const request: ShadowFrameRequest = {
+              scene,
+              technique: entry.technique,
+              settings: setting.settings,
+              ...(setting.renderer ? { renderer: setting.renderer } : {}),
+            };
             const tag = `${backendName} ${scene} ${entry.technique} ${setting.label}`;
             // Probe: the mask frames show whether the renderer draws this technique at all.
             let masks: ShadowMaskFrames | undefined;
             let reason = '';
             try {
               masks = await backend.masks(request);
-              if (!masks.techniques.some((t) => entry.drawnBy.test(t))) reason = `the renderer drew it with ${masks.techniques.filter((t) => t !== 'MainTechnique').join(', ') || 'no shadow technique'}`;
+              if (!masks.techniques.some((t) => entry.drawnBy.test(t)))
+                reason = `the renderer drew it with ${masks.techniques.filter((t) => t !== 'MainTechnique').join(', ') || 'no shadow technique'}`;
             } catch (error) {
               // The first line: a shader compile error goes on with the whole listing.
               reason = `rendering throws ${(error instanceof Error ? `${error.name}: ${error.message}` : String(error)).split('\n')[0]}`;
@@ -211,27 +265,45 @@ export async function runShadowBench(options: { quick: boolean; backends: readon
                 const threeMask = glShadowMask(m.shadowed, m.unshadowed);
                 threeError = shadowError(threeMask, reference);
                 threeErrors.set(setting.threeMapSize, threeError);
-                image(`${backendName} ${scene} three ${setting.threeMapSize} error`, shadowErrorImage(threeMask, reference));
+                image(
+                  `${backendName} ${scene} three ${setting.threeMapSize} error`,
+                  shadowErrorImage(threeMask, reference),
+                );
                 image(`${backendName} ${scene} three ${setting.threeMapSize} mask-frame`, m.shadowed);
               }
             }
             const withThree = backendName === 'chromium';
             const result = await backend.time({
-              ...request, width: size, height: size, threeMapSize: setting.threeMapSize, ...timing,
+              ...request,
+              width: size,
+              height: size,
+              threeMapSize: setting.threeMapSize,
+              ...timing,
               renderers: withThree ? ['static', 'dynamic', 'three'] : ['static', 'dynamic'],
             });
             const summary = (r: ShadowRenderer) => summarize(result.samples[r]!);
             const run: ShadowRun = {
-              backend: backendName, scene, technique: entry.technique, knob: setting.knob, setting: setting.label,
-              static: summary('static'), dynamic: summary('dynamic'),
+              backend: backendName,
+              scene,
+              technique: entry.technique,
+              knob: setting.knob,
+              setting: setting.label,
+              static: summary('static'),
+              dynamic: summary('dynamic'),
               ...(withThree ? { three: summary('three'), threeMapSize: setting.threeMapSize } : {}),
               draws: Object.fromEntries(Object.entries(result.figures).map(([r, f]) => [r, f!.drawCalls])),
-              techniques: result.figures.static!.techniques, error, ...(threeError ? { threeError } : {}),
+              techniques: result.figures.static!.techniques,
+              error,
+              ...(threeError ? { threeError } : {}),
             };
             runs.push(run);
-            const three = run.three ? `, three.js ${run.three.median.toFixed(1)} ms (dynamic/three ${(run.dynamic.median / run.three.median).toFixed(2)}×), three error ${pct(threeError?.fraction)}` : '';
-            log(`shadows ${tag}: static ${run.static.median.toFixed(1)} ms, dynamic ${run.dynamic.median.toFixed(1)} ms${three}; error ${pct(error.fraction)} ` +
-              `(band ${pct(error.band.fraction)}); draws ${JSON.stringify(run.draws)}`);
+            const three = run.three
+              ? `, three.js ${run.three.median.toFixed(1)} ms (dynamic/three ${(run.dynamic.median / run.three.median).toFixed(2)}×), three error ${pct(threeError?.fraction)}`
+              : '';
+            log(
+              `shadows ${tag}: static ${run.static.median.toFixed(1)} ms, dynamic ${run.dynamic.median.toFixed(1)} ms${three}; error ${pct(error.fraction)} ` +
+                `(band ${pct(error.band.fraction)}); draws ${JSON.stringify(run.draws)}`,
+            );
           }
         }
       }
@@ -240,11 +312,25 @@ export async function runShadowBench(options: { quick: boolean; backends: readon
     }
   }
   return {
-    date: new Date().toISOString(), seconds: (performance.now() - started) / 1000, quick,
-    machine: { cpus: availableParallelism(), cpuModel: cpus()[0]?.model ?? 'unknown', node: process.version, platform: `${process.platform} ${process.arch}`, load: [loadAtStart, loadavg()[0]!] },
-    renderers, settings: { width: size, height: size, ...timing },
-    scenes: sceneNames.map((name) => ({ name, description: shadowBenchScene(name).description, referenceSeconds: references.get(name)!.seconds })),
-    runs, unavailable,
+    date: new Date().toISOString(),
+    seconds: (performance.now() - started) / 1000,
+    quick,
+    machine: {
+      cpus: availableParallelism(),
+      cpuModel: cpus()[0]?.model ?? 'unknown',
+      node: process.version,
+      platform: `${process.platform} ${process.arch}`,
+      load: [loadAtStart, loadavg()[0]!],
+    },
+    renderers,
+    settings: { width: size, height: size, ...timing },
+    scenes: sceneNames.map((name) => ({
+      name,
+      description: shadowBenchScene(name).description,
+      referenceSeconds: references.get(name)!.seconds,
+    })),
+    runs,
+    unavailable,
   };
 }
 
@@ -278,28 +364,44 @@ export function shadowMarkdown(results: ShadowResults): string {
     const rows = results.runs.filter((r) => r.scene === scene.name);
     const keys = [...new Map(rows.map((r) => [`${r.technique}\n${r.setting}`, r])).values()];
     out.push(`### ${scene.name}: ${scene.description}`, '');
-    out.push(table(
-      ['technique', 'setting', 'node static / dynamic ms', 'chromium static / dynamic ms', 'three.js ms (map)', 'dynamic / three', 'static / three',
-        'error node / chromium', 'band node / chromium', 'three.js error (band)', 'frames node / chromium', 'draws static / dynamic / three'],
-      keys.map(({ technique, setting }) => {
-        const node = rows.find((r) => r.backend === 'node' && r.technique === technique && r.setting === setting);
-        const web = rows.find((r) => r.backend === 'chromium' && r.technique === technique && r.setting === setting);
-        const any = (web ?? node)!;
-        return [
-          technique, setting,
-          node ? `${ms(node.static.median)} / ${ms(node.dynamic.median)}` : '—',
-          web ? `${ms(web.static.median)} / ${ms(web.dynamic.median)}` : '—',
-          web?.three ? `${ms(web.three.median)} (${web.threeMapSize}²)` : '—',
-          web?.three ? `**${(web.dynamic.median / web.three.median).toFixed(2)}×**` : '—',
-          web?.three ? `${(web.static.median / web.three.median).toFixed(2)}×` : '—',
-          both(node && pct(node.error.fraction), web && pct(web.error.fraction)),
-          both(node && pct(node.error.band.fraction), web && pct(web.error.band.fraction)),
-          web?.threeError ? `${pct(web.threeError.fraction)} (${pct(web.threeError.band.fraction)})` : '—',
-          both(node && String(node.static.frames), web && String(web.static.frames)),
-          [any.draws.static, any.draws.dynamic, web?.draws.three].map((d) => d ?? '—').join(' / '),
-        ];
-      }),
-    ), '');
+    out.push(
+      table(
+        [
+          'technique',
+          'setting',
+          'node static / dynamic ms',
+          'chromium static / dynamic ms',
+          'three.js ms (map)',
+          'dynamic / three',
+          'static / three',
+          'error node / chromium',
+          'band node / chromium',
+          'three.js error (band)',
+          'frames node / chromium',
+          'draws static / dynamic / three',
+        ],
+        keys.map(({ technique, setting }) => {
+          const node = rows.find((r) => r.backend === 'node' && r.technique === technique && r.setting === setting);
+          const web = rows.find((r) => r.backend === 'chromium' && r.technique === technique && r.setting === setting);
+          const any = (web ?? node)!;
+          return [
+            technique,
+            setting,
+            node ? `${ms(node.static.median)} / ${ms(node.dynamic.median)}` : '—',
+            web ? `${ms(web.static.median)} / ${ms(web.dynamic.median)}` : '—',
+            web?.three ? `${ms(web.three.median)} (${web.threeMapSize}²)` : '—',
+            web?.three ? `**${(web.dynamic.median / web.three.median).toFixed(2)}×**` : '—',
+            web?.three ? `${(web.static.median / web.three.median).toFixed(2)}×` : '—',
+            both(node && pct(node.error.fraction), web && pct(web.error.fraction)),
+            both(node && pct(node.error.band.fraction), web && pct(web.error.band.fraction)),
+            web?.threeError ? `${pct(web.threeError.fraction)} (${pct(web.threeError.band.fraction)})` : '—',
+            both(node && String(node.static.frames), web && String(web.static.frames)),
+            [any.draws.static, any.draws.dynamic, web?.draws.three].map((d) => d ?? '—').join(' / '),
+          ];
+        }),
+      ),
+      '',
+    );
     const missing = results.unavailable.filter((u) => u.scene === scene.name);
     for (const u of missing) out.push(`- not available: ${u.technique} on ${u.backend} — ${u.reason}`);
     if (missing.length > 0) out.push('');
@@ -308,10 +410,16 @@ export function shadowMarkdown(results: ShadowResults): string {
 }
 
 /** Runs the shadow benchmark and writes shadows.json and shadows.md into `dir`; returns the files written. */
-export async function writeShadowBench(dir: string, options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void }): Promise<string[]> {
+export async function writeShadowBench(
+  dir: string,
+  options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void },
+): Promise<string[]> {
   const results = await runShadowBench(options);
   mkdirSync(dir, { recursive: true });
-  const files: [string, string][] = [['shadows.json', `${JSON.stringify(results, null, 2)}\n`], ['shadows.md', `${shadowMarkdown(results)}\n`]];
+  const files: [string, string][] = [
+    ['shadows.json', `${JSON.stringify(results, null, 2)}\n`],
+    ['shadows.md', `${shadowMarkdown(results)}\n`],
+  ];
   for (const [file, text] of files) writeFileSync(join(dir, file), text);
   options.log(`shadows: done in ${results.seconds.toFixed(0)} s`);
   return files.map(([file]) => join(dir, file));

@@ -61,7 +61,8 @@ export function shadowReference(spec: ShadowBenchScene, width: number, height: n
   try {
     const image: ReferenceImage = tracer.render(camera, width, height);
     const l = spec.maskLight;
-    const light: ReferenceLight = l.type === 'directional' ? { direction: [...l.direction] } : { position: [...l.position] };
+    const light: ReferenceLight =
+      l.type === 'directional' ? { direction: [...l.direction] } : { position: [...l.position] };
     // objects[0], the floor, is instance 0 and receives only; every instance receives.
     const mask = shadowMask(tracer, image, light, { casts: (i) => i > 0, receives: () => true });
     const band = silhouetteBand(mask, width, height, bandRadius);
@@ -91,7 +92,8 @@ export function glShadowMask(shadowed: Uint8Array, unshadowed: Uint8Array): Uint
   const mask = new Uint8Array(shadowed.length / 4);
   for (let p = 0; p < mask.length; p++) {
     // The green channel: the light is white, so all three carry the same ratio.
-    const lit = linear[unshadowed[4 * p + 1]!]!, seen = linear[shadowed[4 * p + 1]!]!;
+    const lit = linear[unshadowed[4 * p + 1]!]!,
+      seen = linear[shadowed[4 * p + 1]!]!;
     mask[p] = lit < 0.02 ? 255 : seen / lit < 0.5 ? 1 : 0;
   }
   return mask;
@@ -99,7 +101,12 @@ export function glShadowMask(shadowed: Uint8Array, unshadowed: Uint8Array): Uint
 
 /** Compares a GL mask with the reference over the facing pixels the light reaches. */
 export function shadowError(gl: Uint8Array, reference: ShadowReference): ShadowError {
-  let compared = 0, falseShadow = 0, missedShadow = 0, referenceShadowed = 0, bandCompared = 0, bandWrong = 0;
+  let compared = 0,
+    falseShadow = 0,
+    missedShadow = 0,
+    referenceShadowed = 0,
+    bandCompared = 0,
+    bandWrong = 0;
   for (let p = 0; p < gl.length; p++) {
     if (!reference.facing[p] || gl[p] === 255) continue;
     const expected = reference.mask[p]!;
@@ -115,8 +122,12 @@ export function shadowError(gl: Uint8Array, reference: ShadowReference): ShadowE
   }
   const share = (n: number, of = compared) => (of === 0 ? Number.NaN : n / of);
   return {
-    compared, fraction: share(falseShadow + missedShadow), falseShadow: share(falseShadow), missedShadow: share(missedShadow),
-    referenceShadowed: share(referenceShadowed), band: { compared: bandCompared, fraction: share(bandWrong, bandCompared) },
+    compared,
+    fraction: share(falseShadow + missedShadow),
+    falseShadow: share(falseShadow),
+    missedShadow: share(missedShadow),
+    referenceShadowed: share(referenceShadowed),
+    band: { compared: bandCompared, fraction: share(bandWrong, bandCompared) },
   };
 }
 

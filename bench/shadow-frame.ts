@@ -35,19 +35,31 @@ export interface ShadowTechniqueBench {
 
 const taps = (n: number) => `${n} tap${n === 1 ? '' : 's'}`;
 
-const pcfSetting = (mapSize: number, filterTaps: ShadowSettings['filterTaps'], knob: string): ShadowKnobSetting =>
-  ({ label: `${mapSize}² · ${taps(filterTaps)}`, knob, settings: { mapSize, filterTaps }, threeMapSize: mapSize });
+const pcfSetting = (mapSize: number, filterTaps: ShadowSettings['filterTaps'], knob: string): ShadowKnobSetting => ({
+  label: `${mapSize}² · ${taps(filterTaps)}`,
+  knob,
+  settings: { mapSize, filterTaps },
+  threeMapSize: mapSize,
+});
 
 /** PCF shadow maps: map sizes 512–4096 at 9 taps, then 1 and 25 taps at 2048 (2048² · 9 taps is in the first list). */
 export const pcfKnobs: readonly ShadowKnobSetting[] = [
   ...[512, 1024, 2048, 4096].map((s) => pcfSetting(s, 9, 'mapSize')),
   ...([1, 25] as const).map((t) => pcfSetting(2048, t, 'filterTaps')),
   // The gain of merging the lookup into the main pass (§6.5): the same map, added in a light pass of its own.
-  { ...pcfSetting(2048, 9, 'merge'), label: '2048² · 9 taps · separate light pass', renderer: { mergeShadowLookups: false } },
+  {
+    ...pcfSetting(2048, 9, 'merge'),
+    label: '2048² · 9 taps · separate light pass',
+    renderer: { mergeShadowLookups: false },
+  },
 ];
 
-const softSetting = (mapSize: number, lightSize: number, knob: string): ShadowKnobSetting =>
-  ({ label: `${mapSize}² · light size ${lightSize}`, knob, settings: { mapSize, lightSize }, threeMapSize: mapSize });
+const softSetting = (mapSize: number, lightSize: number, knob: string): ShadowKnobSetting => ({
+  label: `${mapSize}² · light size ${lightSize}`,
+  knob,
+  settings: { mapSize, lightSize },
+  threeMapSize: mapSize,
+});
 
 /**
  * Soft shadow maps take one sample (filterTaps does not apply): map sizes at the
@@ -61,9 +73,24 @@ export const softKnobs: readonly ShadowKnobSetting[] = [
 
 /** Every technique the bench runs, with its settings and its --quick ones; one the renderer does not offer is reported as not available. */
 export const shadowTechniques: readonly ShadowTechniqueBench[] = [
-  { technique: 'shadow-map', drawnBy: /^ShadowMapTechnique\b/, settings: pcfKnobs, quick: [pcfSetting(1024, 9, 'mapSize'), pcfSetting(2048, 25, 'filterTaps')] },
-  { technique: 'soft-shadow-map', drawnBy: /Soft/i, settings: softKnobs, quick: [softSetting(1024, defaultShadowSettings.lightSize, 'mapSize')] },
-  { technique: 'shadow-volume', drawnBy: /Volume/i, settings: [{ label: 'exact (stencil)', knob: '-', settings: {}, threeMapSize: 2048 }], quick: [] },
+  {
+    technique: 'shadow-map',
+    drawnBy: /^ShadowMapTechnique\b/,
+    settings: pcfKnobs,
+    quick: [pcfSetting(1024, 9, 'mapSize'), pcfSetting(2048, 25, 'filterTaps')],
+  },
+  {
+    technique: 'soft-shadow-map',
+    drawnBy: /Soft/i,
+    settings: softKnobs,
+    quick: [softSetting(1024, defaultShadowSettings.lightSize, 'mapSize')],
+  },
+  {
+    technique: 'shadow-volume',
+    drawnBy: /Volume/i,
+    settings: [{ label: 'exact (stencil)', knob: '-', settings: {}, threeMapSize: 2048 }],
+    quick: [],
+  },
 ];
 
 /** The techniques `explain()` names as drawing passes of the last frame. */
@@ -96,9 +123,18 @@ export interface EffectgraphShadowFrame {
 }
 
 /** Prepares `spec` with `request`'s shadow settings for static or dynamic timing on `device`. */
-export function effectgraphShadowFrame(device: GLDevice, spec: ShadowBenchScene, request: ShadowFrameRequest, motion: 'static' | 'dynamic'): EffectgraphShadowFrame {
+export function effectgraphShadowFrame(
+  device: GLDevice,
+  spec: ShadowBenchScene,
+  request: ShadowFrameRequest,
+  motion: 'static' | 'dynamic',
+): EffectgraphShadowFrame {
   const renderer = new Renderer(device, request.renderer ?? {});
-  const { scene, camera, mover } = effectgraphShadowScene(spec, { shadow: { ...request.settings, technique: request.technique }, shadowed: true, mask: false });
+  const { scene, camera, mover } = effectgraphShadowScene(spec, {
+    shadow: { ...request.settings, technique: request.technique },
+    shadowed: true,
+    mask: false,
+  });
   let n = 0;
   return {
     frame: () => {
@@ -106,7 +142,12 @@ export function effectgraphShadowFrame(device: GLDevice, spec: ShadowBenchScene,
       renderer.render(scene, camera);
       device.readPixels(0, 0, 1, 1);
     },
-    figures: () => ({ passes: renderer.stats.passes, drawCalls: renderer.stats.drawCalls, triangles: renderer.stats.triangles, techniques: techniquesOf(renderer.explain()) }),
+    figures: () => ({
+      passes: renderer.stats.passes,
+      drawCalls: renderer.stats.drawCalls,
+      triangles: renderer.stats.triangles,
+      techniques: techniquesOf(renderer.explain()),
+    }),
     dispose: () => renderer.dispose(),
   };
 }
@@ -122,7 +163,11 @@ export interface ShadowMaskFrames {
  * Renders the mask scene (white light only, white diffuse) with and without
  * `Shadowed`, at the movers' resting place: their ratio is the light's visibility.
  */
-export function effectgraphShadowMasks(device: GLDevice, spec: ShadowBenchScene, request: ShadowFrameRequest): ShadowMaskFrames {
+export function effectgraphShadowMasks(
+  device: GLDevice,
+  spec: ShadowBenchScene,
+  request: ShadowFrameRequest,
+): ShadowMaskFrames {
   const shadow = { ...request.settings, technique: request.technique };
   const render = (shadowed: boolean) => {
     const renderer = new Renderer(device);
@@ -156,7 +201,10 @@ export interface ShadowTiming {
  * the second is a frame like the timed ones, and when one round of second frames
  * already exceeds the budget, they are the samples.
  */
-export function timeWithinBudget<K extends string>(frames: Readonly<Record<K, TimedFrame>>, timing: ShadowTiming): Record<K, number[]> {
+export function timeWithinBudget<K extends string>(
+  frames: Readonly<Record<K, TimedFrame>>,
+  timing: ShadowTiming,
+): Record<K, number[]> {
   const keys = Object.keys(frames) as K[];
   for (const k of keys) timeFrames(frames[k], 1);
   const second = Object.fromEntries(keys.map((k) => [k, timeFrames(frames[k], 1)])) as Record<K, number[]>;

@@ -16,12 +16,29 @@ const device = createHeadlessDevice(512, 512);
 const spec = shadowBenchScene('directional');
 const settings = { mapSize: 2048, filterTaps: 9 as const };
 for (const motion of ['static', 'dynamic'] as const) {
-  const merged = effectgraphShadowFrame(device, spec, { scene: 'directional', technique: 'shadow-map', settings }, motion);
-  const separate = effectgraphShadowFrame(device, spec, { scene: 'directional', technique: 'shadow-map', settings, renderer: { mergeShadowLookups: false } }, motion);
-  const times = timeInterleaved({ merged: merged.frame, separate: separate.frame }, { warmup: 3, rounds: 5, framesPerRound: 6 });
-  const m = summarize(times.merged), s = summarize(times.separate);
-  const fm = merged.figures(), fs = separate.figures();
-  console.log(`${motion}: merged ${m.median.toFixed(1)} ms (${fm.passes} passes, ${fm.drawCalls} draws), separate light pass ${s.median.toFixed(1)} ms (${fs.passes} passes, ${fs.drawCalls} draws): separate/merged ${(s.median / m.median).toFixed(2)}x over ${m.frames} frames each`);
+  const merged = effectgraphShadowFrame(
+    device,
+    spec,
+    { scene: 'directional', technique: 'shadow-map', settings },
+    motion,
+  );
+  const separate = effectgraphShadowFrame(
+    device,
+    spec,
+    { scene: 'directional', technique: 'shadow-map', settings, renderer: { mergeShadowLookups: false } },
+    motion,
+  );
+  const times = timeInterleaved(
+    { merged: merged.frame, separate: separate.frame },
+    { warmup: 3, rounds: 5, framesPerRound: 6 },
+  );
+  const m = summarize(times.merged),
+    s = summarize(times.separate);
+  const fm = merged.figures(),
+    fs = separate.figures();
+  console.log(
+    `${motion}: merged ${m.median.toFixed(1)} ms (${fm.passes} passes, ${fm.drawCalls} draws), separate light pass ${s.median.toFixed(1)} ms (${fs.passes} passes, ${fs.drawCalls} draws): separate/merged ${(s.median / m.median).toFixed(2)}x over ${m.frames} frames each`,
+  );
   merged.dispose();
   separate.dispose();
 }

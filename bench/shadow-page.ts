@@ -11,7 +11,12 @@ import type { GLDevice } from '../src/gl/device.js';
 import type { TimedFrame } from './frame-timer.js';
 import { canvas, toBase64, webglRenderer } from './page-helpers.js';
 import {
-  effectgraphShadowFrame, effectgraphShadowMasks, timeWithinBudget, type ShadowFrameFigures, type ShadowFrameRequest, type ShadowTiming,
+  effectgraphShadowFrame,
+  effectgraphShadowMasks,
+  timeWithinBudget,
+  type ShadowFrameFigures,
+  type ShadowFrameRequest,
+  type ShadowTiming,
 } from './shadow-frame.js';
 import { shadowBenchScene } from './shadow-scenes.js';
 import { enableThreeShadows, threeShadowScene } from './shadow-three-scene.js';
@@ -60,7 +65,13 @@ interface Prepared {
 function prepareEffectgraph(request: ShadowTimeRequest, motion: 'static' | 'dynamic'): Prepared {
   const device: GLDevice = createBrowserDevice(canvas(request.width, request.height), { antialias: false });
   const run = effectgraphShadowFrame(device, shadowBenchScene(request.scene), request, motion);
-  return { ...run, dispose: () => { run.dispose(); device.dispose(); } };
+  return {
+    ...run,
+    dispose: () => {
+      run.dispose();
+      device.dispose();
+    },
+  };
 }
 
 function threeRenderer(width: number, height: number): THREE.WebGLRenderer {
@@ -73,7 +84,11 @@ function threeRenderer(width: number, height: number): THREE.WebGLRenderer {
 
 function prepareThree(request: ShadowTimeRequest): Prepared {
   const renderer = threeRenderer(request.width, request.height);
-  const twin = threeShadowScene(shadowBenchScene(request.scene), request.width / request.height, { mapSize: request.threeMapSize, receive: true, mask: false });
+  const twin = threeShadowScene(shadowBenchScene(request.scene), request.width / request.height, {
+    mapSize: request.threeMapSize,
+    receive: true,
+    mask: false,
+  });
   const gl = renderer.getContext();
   const pixel = new Uint8Array(4);
   let n = 0;
@@ -84,8 +99,16 @@ function prepareThree(request: ShadowTimeRequest): Prepared {
       renderer.render(twin.scene, twin.camera);
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
     },
-    figures: () => ({ passes: 2, drawCalls: renderer.info.render.calls, triangles: renderer.info.render.triangles, techniques: ['three.js PCFShadowMap'] }),
-    dispose: () => { renderer.dispose(); renderer.forceContextLoss(); },
+    figures: () => ({
+      passes: 2,
+      drawCalls: renderer.info.render.calls,
+      triangles: renderer.info.render.triangles,
+      techniques: ['three.js PCFShadowMap'],
+    }),
+    dispose: () => {
+      renderer.dispose();
+      renderer.forceContextLoss();
+    },
   };
 }
 
@@ -93,7 +116,9 @@ window.shadowBench = {
   info: webglRenderer,
 
   time(request) {
-    const prepared = request.renderers.map((r) => [r, r === 'three' ? prepareThree(request) : prepareEffectgraph(request, r)] as const);
+    const prepared = request.renderers.map(
+      (r) => [r, r === 'three' ? prepareThree(request) : prepareEffectgraph(request, r)] as const,
+    );
     try {
       const frames = Object.fromEntries(prepared.map(([r, p]) => [r, p.frame])) as Record<ShadowRenderer, TimedFrame>;
       const samples = timeWithinBudget(frames, request);
@@ -118,7 +143,11 @@ window.shadowBench = {
     const gl = renderer.getContext();
     try {
       const frame = (receive: boolean) => {
-        const twin = threeShadowScene(shadowBenchScene(request.scene), request.width / request.height, { mapSize: request.mapSize, receive, mask: true });
+        const twin = threeShadowScene(shadowBenchScene(request.scene), request.width / request.height, {
+          mapSize: request.mapSize,
+          receive,
+          mask: true,
+        });
         renderer.render(twin.scene, twin.camera);
         const pixels = new Uint8Array(request.width * request.height * 4);
         gl.readPixels(0, 0, request.width, request.height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);

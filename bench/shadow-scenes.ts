@@ -8,7 +8,21 @@
  * must be rendered again every frame.
  */
 import { mat4 } from 'gl-matrix';
-import { AmbientLight, DirectionalLight, Group, PerspectiveCamera, Scene, ShadowCasting, Shadowed, Shape, SpotLight, Transform, type Color3, type ShadowSettings, type Vector3 } from '../src/index.js';
+import {
+  AmbientLight,
+  DirectionalLight,
+  Group,
+  PerspectiveCamera,
+  Scene,
+  ShadowCasting,
+  Shadowed,
+  Shape,
+  SpotLight,
+  Transform,
+  type Color3,
+  type ShadowSettings,
+  type Vector3,
+} from '../src/index.js';
 import type { PlacedLight, SceneNode } from '../src/extend.js';
 import { benchScene, type BenchObject, type BenchScene } from './scenes.js';
 
@@ -16,9 +30,14 @@ import { benchScene, type BenchObject, type BenchScene } from './scenes.js';
 export type ShadowBenchLight =
   | { readonly type: 'directional'; readonly color: Color3; readonly intensity: number; readonly direction: Vector3 }
   | {
-    readonly type: 'spot'; readonly color: Color3; readonly intensity: number; readonly position: Vector3; readonly direction: Vector3;
-    readonly angle: number; readonly penumbra: number;
-  };
+      readonly type: 'spot';
+      readonly color: Color3;
+      readonly intensity: number;
+      readonly position: Vector3;
+      readonly direction: Vector3;
+      readonly angle: number;
+      readonly penumbra: number;
+    };
 
 /** A shadow benchmark scene. */
 export interface ShadowBenchScene {
@@ -58,16 +77,24 @@ function shadowScene(light: 'directional' | 'spot'): ShadowBenchScene {
   };
   if (light === 'directional') {
     return {
-      ...common, name: 'grid-25 directional',
-      description: 'grid-25 (25 spheres and tori, ≈ 50k triangles) on its floor, ambient + one directional light casting',
+      ...common,
+      name: 'grid-25 directional',
+      description:
+        'grid-25 (25 spheres and tori, ≈ 50k triangles) on its floor, ambient + one directional light casting',
       light: { type: 'directional', color: [1, 0.95, 0.85], intensity: 1, direction },
       maskLight: { type: 'directional', color: [1, 1, 1], intensity: 1, direction },
     };
   }
   const position: Vector3 = [-4.2, 4.2, 2.6];
-  const spot = { position, direction: [-position[0], -position[1], -position[2]] as Vector3, angle: 0.62, penumbra: 0.1 };
+  const spot = {
+    position,
+    direction: [-position[0], -position[1], -position[2]] as Vector3,
+    angle: 0.62,
+    penumbra: 0.1,
+  };
   return {
-    ...common, name: 'grid-25 spot',
+    ...common,
+    name: 'grid-25 spot',
     description: 'the same objects, ambient + one spot light casting (perspective shadow map)',
     // ≈ 1 at the nearest receivers (about 5.5 from the light), like the directional light.
     light: { type: 'spot', color: [1, 0.95, 0.85], intensity: 40, ...spot },
@@ -109,9 +136,18 @@ export interface EffectgraphShadowScene {
 /** The effectgraph scene graph of a shadow benchmark scene. */
 export function effectgraphShadowScene(spec: ShadowBenchScene, options: ShadowSceneOptions): EffectgraphShadowScene {
   const l = options.mask ? spec.maskLight : spec.light;
-  const light: PlacedLight = l.type === 'directional'
-    ? new DirectionalLight({ color: l.color, intensity: l.intensity, direction: l.direction, shadow: options.shadow })
-    : new SpotLight({ color: l.color, intensity: l.intensity, position: l.position, direction: l.direction, angle: l.angle, penumbra: l.penumbra, shadow: options.shadow });
+  const light: PlacedLight =
+    l.type === 'directional'
+      ? new DirectionalLight({ color: l.color, intensity: l.intensity, direction: l.direction, shadow: options.shadow })
+      : new SpotLight({
+          color: l.color,
+          intensity: l.intensity,
+          position: l.position,
+          direction: l.direction,
+          angle: l.angle,
+          penumbra: l.penumbra,
+          shadow: options.shadow,
+        });
   const children: SceneNode[] = [light];
   if (!options.mask) children.push(new AmbientLight({ color: spec.ambient.color, intensity: spec.ambient.intensity }));
   let mover: Transform | undefined;
@@ -121,12 +157,14 @@ export function effectgraphShadowScene(spec: ShadowBenchScene, options: ShadowSc
     const material = options.mask
       ? { diffuse: [1, 1, 1] as Color3, specular: [0, 0, 0] as Color3, shininess: 1 }
       : { diffuse: o.diffuse, specular: o.specular, shininess: o.shininess };
-    children.push(new Group([
-      transform,
-      ...(i > 0 ? [new ShadowCasting({ light })] : []),
-      ...(options.shadowed ? [new Shadowed({ light })] : []),
-      new Shape(o.mesh, { material }),
-    ]));
+    children.push(
+      new Group([
+        transform,
+        ...(i > 0 ? [new ShadowCasting({ light })] : []),
+        ...(options.shadowed ? [new Shadowed({ light })] : []),
+        new Shape(o.mesh, { material }),
+      ]),
+    );
   });
   const background = options.mask ? [0, 0, 0, 1] : [...spec.background, 1];
   const scene = new Scene(children, { background: background as [number, number, number, number] });

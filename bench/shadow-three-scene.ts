@@ -37,12 +37,21 @@ function corners(geometry: THREE.BufferGeometry, matrix: THREE.Matrix4): THREE.V
   geometry.computeBoundingBox();
   const { min, max } = geometry.boundingBox!;
   const list: THREE.Vector3[] = [];
-  for (let i = 0; i < 8; i++) list.push(new THREE.Vector3(i & 1 ? max.x : min.x, i & 2 ? max.y : min.y, i & 4 ? max.z : min.z).applyMatrix4(matrix));
+  for (let i = 0; i < 8; i++)
+    list.push(
+      new THREE.Vector3(i & 1 ? max.x : min.x, i & 2 ? max.y : min.y, i & 4 ? max.z : min.z).applyMatrix4(matrix),
+    );
   return list;
 }
 
 /** Adds the shadowing light, with its shadow camera fitted around `casters` and `receivers` (world corners). */
-function shadowLight(scene: THREE.Scene, l: ShadowBenchLight, mapSize: number, casters: THREE.Vector3[], receivers: THREE.Vector3[]): void {
+function shadowLight(
+  scene: THREE.Scene,
+  l: ShadowBenchLight,
+  mapSize: number,
+  casters: THREE.Vector3[],
+  receivers: THREE.Vector3[],
+): void {
   const centre = new THREE.Box3().setFromPoints(casters).getCenter(new THREE.Vector3());
   const direction = new THREE.Vector3(...l.direction).normalize();
   // The shadow camera's view, as three.js sets it (from the light's position, looking at its target).
@@ -59,12 +68,15 @@ function shadowLight(scene: THREE.Scene, l: ShadowBenchLight, mapSize: number, c
     directional.position.copy(centre).addScaledVector(direction, -20);
     directional.target.position.copy(centre);
     const toLight = view(directional.position, centre);
-    const c = casters.map((p) => p.clone().applyMatrix4(toLight)), r = receivers.map((p) => p.clone().applyMatrix4(toLight));
+    const c = casters.map((p) => p.clone().applyMatrix4(toLight)),
+      r = receivers.map((p) => p.clone().applyMatrix4(toLight));
     const box = new THREE.Box3().setFromPoints(c);
     const pad = (Math.max(box.max.x - box.min.x, box.max.y - box.min.y) * 3) / mapSize;
     const camera = directional.shadow.camera;
-    camera.left = box.min.x - pad; camera.right = box.max.x + pad;
-    camera.bottom = box.min.y - pad; camera.top = box.max.y + pad;
+    camera.left = box.min.x - pad;
+    camera.right = box.max.x + pad;
+    camera.bottom = box.min.y - pad;
+    camera.top = box.max.y + pad;
     camera.near = -box.max.z * 0.99;
     camera.far = Math.max(...r.map((p) => -p.z)) * 1.01;
     // effectgraph's default normal offset: one texel.
@@ -75,7 +87,8 @@ function shadowLight(scene: THREE.Scene, l: ShadowBenchLight, mapSize: number, c
     spot.position.set(...l.position);
     spot.target.position.copy(spot.position).add(direction);
     const toLight = view(spot.position, spot.target.position);
-    const c = casters.map((p) => p.clone().applyMatrix4(toLight)), r = receivers.map((p) => p.clone().applyMatrix4(toLight));
+    const c = casters.map((p) => p.clone().applyMatrix4(toLight)),
+      r = receivers.map((p) => p.clone().applyMatrix4(toLight));
     const spread = Math.max(...c.map((p) => Math.atan(Math.max(Math.abs(p.x), Math.abs(p.y)) / -p.z)));
     // three.js's shadow camera spans 2 · angle · focus: focus narrows it to the casters, as effectgraph fits it.
     spot.shadow.focus = Math.min(1, (spread * 1.02) / l.angle);
@@ -91,12 +104,18 @@ function shadowLight(scene: THREE.Scene, l: ShadowBenchLight, mapSize: number, c
 }
 
 /** The three.js scene and camera of `spec` for a viewport of aspect `aspect`. */
-export function threeShadowScene(spec: ShadowBenchScene, aspect: number, options: ThreeShadowOptions): ThreeShadowScene {
+export function threeShadowScene(
+  spec: ShadowBenchScene,
+  aspect: number,
+  options: ThreeShadowOptions,
+): ThreeShadowScene {
   const scene = new THREE.Scene();
   scene.background = srgb(options.mask ? [0, 0, 0] : spec.background);
-  if (!options.mask) scene.add(new THREE.AmbientLight(srgb(spec.ambient.color), spec.ambient.intensity * intensityScale));
+  if (!options.mask)
+    scene.add(new THREE.AmbientLight(srgb(spec.ambient.color), spec.ambient.intensity * intensityScale));
   const geometries = new Map<ShadowBenchScene['objects'][number]['mesh'], THREE.BufferGeometry>();
-  const casters: THREE.Vector3[] = [], receivers: THREE.Vector3[] = [];
+  const casters: THREE.Vector3[] = [],
+    receivers: THREE.Vector3[] = [];
   let mover: THREE.Mesh | undefined;
   spec.objects.forEach((o, i) => {
     let geometry = geometries.get(o.mesh);
@@ -128,7 +147,9 @@ export function threeShadowScene(spec: ShadowBenchScene, aspect: number, options
   camera.lookAt(...target);
   const moving = mover!;
   return {
-    scene, camera, mover: moving,
+    scene,
+    camera,
+    mover: moving,
     move: (n) => {
       moving.matrix.fromArray(moverMatrix(spec, n));
       moving.matrixWorldNeedsUpdate = true;

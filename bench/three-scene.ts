@@ -46,7 +46,11 @@ export function threeScene(spec: BenchScene, aspect: number): { scene: THREE.Sce
       if (o.mesh.indices) geometry.setIndex(new THREE.BufferAttribute(o.mesh.indices, 1));
       geometries.set(o.mesh, geometry);
     }
-    const material = new THREE.MeshPhongMaterial({ color: srgb(o.diffuse), specular: srgb(o.specular), shininess: o.shininess });
+    const material = new THREE.MeshPhongMaterial({
+      color: srgb(o.diffuse),
+      specular: srgb(o.specular),
+      shininess: o.shininess,
+    });
     const mesh = new THREE.Mesh(geometry, material);
     mesh.matrixAutoUpdate = false;
     mesh.matrix.fromArray(o.matrix);

@@ -19,7 +19,11 @@ import { summarize, type TimeSummary } from './frame-timer.js';
 import { errorVsTimeSvg } from './plot.js';
 import type { Backend, KnobRun } from './records.js';
 import { timeTransparencySettings, type TransparencyFrames, type TransparencyTiming } from './transparency-frame.js';
-import { transparencyBenchCamera, transparencyBenchScene, transparencySettingsMeasured } from './transparency-scenes.js';
+import {
+  transparencyBenchCamera,
+  transparencyBenchScene,
+  transparencySettingsMeasured,
+} from './transparency-scenes.js';
 
 /** One setting's figures on one backend. */
 export interface TransparencyRun extends TimeSummary {
@@ -35,12 +39,17 @@ export interface TransparencyRun extends TimeSummary {
   readonly mismatchFraction: number;
 }
 
-async function chromiumFrames(size: number, timing: TransparencyTiming): Promise<{ frames: TransparencyFrames; renderer: string }> {
+async function chromiumFrames(
+  size: number,
+  timing: TransparencyTiming,
+): Promise<{ frames: TransparencyFrames; renderer: string }> {
   const { page, version, close } = await openBenchPage('transparency-page', 'transparencyBench');
   try {
     const renderer = `${await page.evaluate(() => window.transparencyBench.info())}; ${version}`;
     const r = await page.evaluate((q) => window.transparencyBench.time(q), { ...timing, width: size, height: size });
-    const images = Object.fromEntries(Object.entries(r.images).map(([k, v]) => [k, new Uint8Array(Buffer.from(v, 'base64'))]));
+    const images = Object.fromEntries(
+      Object.entries(r.images).map(([k, v]) => [k, new Uint8Array(Buffer.from(v, 'base64'))]),
+    );
     return { frames: { ...r, images }, renderer };
   } finally {
     await close();
@@ -49,15 +58,21 @@ async function chromiumFrames(size: number, timing: TransparencyTiming): Promise
 
 /** Runs the benchmark and writes bench/results/transparency.{json,md} and transparency-error-vs-time.svg. */
 export async function writeTransparencyBench(
-  resultsDir: string, options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void },
+  resultsDir: string,
+  options: { quick: boolean; backends: readonly Backend[]; log: (line: string) => void },
 ): Promise<string[]> {
   const { log } = options;
   const size = options.quick ? 256 : 512;
-  const timing: TransparencyTiming = options.quick ? { warmup: 2, rounds: 2, framesPerRound: 2 } : { warmup: 3, rounds: 4, framesPerRound: 3 };
+  const timing: TransparencyTiming = options.quick
+    ? { warmup: 2, rounds: 2, framesPerRound: 2 }
+    : { warmup: 3, rounds: 4, framesPerRound: 3 };
   const started = performance.now();
   const load0 = loadavg()[0]!;
   const t0 = performance.now();
-  const reference = traceLayers(transparencyBenchScene({}), transparencyBenchCamera, size, size, (shape) => ({ color: shape.material!.emissive, alpha: shape.material!.alpha }));
+  const reference = traceLayers(transparencyBenchScene({}), transparencyBenchCamera, size, size, (shape) => ({
+    color: shape.material!.emissive,
+    alpha: shape.material!.alpha,
+  }));
   const complexity = reference.reduce((m, p) => Math.max(m, p.layers.length), 0);
   const referenceImage = { width: size, height: size, data: new Uint8Array(size * size * 4) };
   reference.forEach((p, i) => {
@@ -66,7 +81,9 @@ export async function writeTransparencyBench(
     referenceImage.data[i * 4 + 3] = 255;
   });
   const referenceSeconds = (performance.now() - t0) / 1000;
-  log(`transparency: ray-traced reference ${size}×${size} in ${referenceSeconds.toFixed(1)} s, depth complexity ${complexity}`);
+  log(
+    `transparency: ray-traced reference ${size}×${size} in ${referenceSeconds.toFixed(1)} s, depth complexity ${complexity}`,
+  );
   const imageDir = join(resultsDir, 'transparency-images');
   mkdirSync(imageDir, { recursive: true });
   writePng(join(imageDir, 'reference.png'), referenceImage);
@@ -95,32 +112,81 @@ export async function writeTransparencyBench(
       const explain = frames.explanations[m.label]!;
       const peeled = /: (\d+) depth layers? (?:used of (\d+) )?peeled/.exec(explain);
       const run: TransparencyRun = {
-        backend, setting: m.label, knob: m.knob, ...summarize(frames.samples[m.label]!), drawCalls: frames.drawCalls[m.label]!,
-        ...(peeled ? { layersPeeled: Number(peeled[2] ?? peeled[1]), ...(peeled[2] ? { layersUsed: Number(peeled[1]) } : {}) } : {}),
-        rmse: e.rmse, meanDeltaE: e.meanDeltaE, mismatchFraction: e.fraction,
+        backend,
+        setting: m.label,
+        knob: m.knob,
+        ...summarize(frames.samples[m.label]!),
+        drawCalls: frames.drawCalls[m.label]!,
+        ...(peeled
+          ? { layersPeeled: Number(peeled[2] ?? peeled[1]), ...(peeled[2] ? { layersUsed: Number(peeled[1]) } : {}) }
+          : {}),
+        rmse: e.rmse,
+        meanDeltaE: e.meanDeltaE,
+        mismatchFraction: e.fraction,
       };
-      log(`transparency ${backend} ${m.knob} ${m.label}: median ${run.median.toFixed(1)} ms, min ${run.min.toFixed(1)} ms, RMSE ${run.rmse.toFixed(2)}, mean ΔE ${run.meanDeltaE.toFixed(3)}${peeled ? `, ${run.layersPeeled} peeled` : ''}`);
+      log(
+        `transparency ${backend} ${m.knob} ${m.label}: median ${run.median.toFixed(1)} ms, min ${run.min.toFixed(1)} ms, RMSE ${run.rmse.toFixed(2)}, mean ΔE ${run.meanDeltaE.toFixed(3)}${peeled ? `, ${run.layersPeeled} peeled` : ''}`,
+      );
       runs.push(run);
     }
   }
   const seconds = (performance.now() - started) / 1000;
-  const machine = { cpus: availableParallelism(), cpuModel: cpus()[0]?.model ?? 'unknown', node: process.version, load: [load0, loadavg()[0]!] };
-  const results = { date: new Date().toISOString(), seconds, quick: options.quick, machine, renderers, size, timing, complexity, referenceSeconds, runs };
+  const machine = {
+    cpus: availableParallelism(),
+    cpuModel: cpus()[0]?.model ?? 'unknown',
+    node: process.version,
+    load: [load0, loadavg()[0]!],
+  };
+  const results = {
+    date: new Date().toISOString(),
+    seconds,
+    quick: options.quick,
+    machine,
+    renderers,
+    size,
+    timing,
+    complexity,
+    referenceSeconds,
+    runs,
+  };
   const knobs: KnobRun[] = runs.map((r) => ({
-    technique: 'transparency', knob: r.knob === 'sorted' ? 'sorted' : 'depth peeling', value: r.setting === 'adaptive' ? 'adapt.' : r.setting,
-    setup: { antialias: false, supersample: 1 }, backend: r.backend, scene: 'transparency-grid', width: size, height: size,
-    frames: r.frames, median: r.median, p90: r.p90, min: r.min, rmse: r.rmse, meanDeltaE: r.meanDeltaE, mismatchFraction: r.mismatchFraction,
+    technique: 'transparency',
+    knob: r.knob === 'sorted' ? 'sorted' : 'depth peeling',
+    value: r.setting === 'adaptive' ? 'adapt.' : r.setting,
+    setup: { antialias: false, supersample: 1 },
+    backend: r.backend,
+    scene: 'transparency-grid',
+    width: size,
+    height: size,
+    frames: r.frames,
+    median: r.median,
+    p90: r.p90,
+    min: r.min,
+    rmse: r.rmse,
+    meanDeltaE: r.meanDeltaE,
+    mismatchFraction: r.mismatchFraction,
   }));
   const files = [
     ['transparency.json', `${JSON.stringify(results, null, 2)}\n`],
     ['transparency.md', `${markdown(results)}\n`],
-    ['transparency-error-vs-time.svg', errorVsTimeSvg(knobs, `transparency, 3×3 interpenetrating clusters at ${size}×${size}: error vs frame time`)],
+    [
+      'transparency-error-vs-time.svg',
+      errorVsTimeSvg(knobs, `transparency, 3×3 interpenetrating clusters at ${size}×${size}: error vs frame time`),
+    ],
   ] as const;
   for (const [file, text] of files) writeFileSync(join(resultsDir, file), text);
   return files.map(([f]) => join(resultsDir, f));
 }
 
-function markdown(r: { date: string; seconds: number; size: number; complexity: number; renderers: Partial<Record<Backend, string>>; machine: { load: number[] }; runs: readonly TransparencyRun[] }): string {
+function markdown(r: {
+  date: string;
+  seconds: number;
+  size: number;
+  complexity: number;
+  renderers: Partial<Record<Backend, string>>;
+  machine: { load: number[] };
+  runs: readonly TransparencyRun[];
+}): string {
   const lines = [
     `Transparency benchmark, ${r.date}, ${r.seconds.toFixed(0)} s, ${r.size}×${r.size}, depth complexity ${r.complexity}, load ${r.machine.load.map((l) => l.toFixed(2)).join(' → ')}`,
     ...Object.entries(r.renderers).map(([b, name]) => `- ${b}: ${name}`),
@@ -130,8 +196,11 @@ function markdown(r: { date: string; seconds: number; size: number; complexity: 
   ];
   for (const x of r.runs) {
     const sorted = r.runs.find((y) => y.backend === x.backend && y.setting === 'sorted')!;
-    const layers = x.layersPeeled === undefined ? '–' : `${x.layersPeeled}${x.layersUsed === undefined ? '' : ` (${x.layersUsed})`}`;
-    lines.push(`| ${x.backend} | ${x.knob === 'sorted' ? 'sorted' : `depth peeling ${x.setting}`} | ${layers} | ${x.median.toFixed(1)} | ${x.p90.toFixed(1)} | ${x.min.toFixed(1)} | ${(x.median / sorted.median).toFixed(2)} | ${(x.min / sorted.min).toFixed(2)} | ${x.drawCalls} | ${x.rmse.toFixed(2)} | ${x.meanDeltaE.toFixed(3)} | ${(100 * x.mismatchFraction).toFixed(2)} % |`);
+    const layers =
+      x.layersPeeled === undefined ? '–' : `${x.layersPeeled}${x.layersUsed === undefined ? '' : ` (${x.layersUsed})`}`;
+    lines.push(
+      `| ${x.backend} | ${x.knob === 'sorted' ? 'sorted' : `depth peeling ${x.setting}`} | ${layers} | ${x.median.toFixed(1)} | ${x.p90.toFixed(1)} | ${x.min.toFixed(1)} | ${(x.median / sorted.median).toFixed(2)} | ${(x.min / sorted.min).toFixed(2)} | ${x.drawCalls} | ${x.rmse.toFixed(2)} | ${x.meanDeltaE.toFixed(3)} | ${(100 * x.mismatchFraction).toFixed(2)} % |`,
+    );
   }
   return lines.join('\n');
 }

@@ -6,7 +6,11 @@
 import type { GLDevice } from '../src/gl/device.js';
 import { Renderer } from '../src/techniques/core/renderer.js';
 import { timeInterleaved } from './frame-timer.js';
-import { transparencyBenchCamera, transparencyBenchScene, transparencySettingsMeasured } from './transparency-scenes.js';
+import {
+  transparencyBenchCamera,
+  transparencyBenchScene,
+  transparencySettingsMeasured,
+} from './transparency-scenes.js';
 
 /** How many frames to time. */
 export interface TransparencyTiming {
@@ -30,8 +34,16 @@ export interface TransparencyFrames {
  * later task, so it is rendered frame by frame until they have (at most 60 frames)
  * before the timed frames, which then show its steady state.
  */
-export async function timeTransparencySettings(device: GLDevice, timing: TransparencyTiming, nextFrame?: () => Promise<void>): Promise<TransparencyFrames> {
-  const runs = transparencySettingsMeasured.map((m) => ({ ...m, renderer: new Renderer(device), scene: transparencyBenchScene(m.settings) }));
+export async function timeTransparencySettings(
+  device: GLDevice,
+  timing: TransparencyTiming,
+  nextFrame?: () => Promise<void>,
+): Promise<TransparencyFrames> {
+  const runs = transparencySettingsMeasured.map((m) => ({
+    ...m,
+    renderer: new Renderer(device),
+    scene: transparencyBenchScene(m.settings),
+  }));
   const pixel = new Uint8Array(4);
   try {
     if (nextFrame) {
@@ -43,12 +55,19 @@ export async function timeTransparencySettings(device: GLDevice, timing: Transpa
         }
       }
     }
-    const frames = Object.fromEntries(runs.map((r) => [r.label, () => {
-      r.renderer.render(r.scene, transparencyBenchCamera);
-      device.gl.readPixels(0, 0, 1, 1, device.gl.RGBA, device.gl.UNSIGNED_BYTE, pixel);
-    }]));
+    const frames = Object.fromEntries(
+      runs.map((r) => [
+        r.label,
+        () => {
+          r.renderer.render(r.scene, transparencyBenchCamera);
+          device.gl.readPixels(0, 0, 1, 1, device.gl.RGBA, device.gl.UNSIGNED_BYTE, pixel);
+        },
+      ]),
+    );
     const samples = timeInterleaved(frames, timing);
-    const images: Record<string, Uint8Array> = {}, explanations: Record<string, string> = {}, drawCalls: Record<string, number> = {};
+    const images: Record<string, Uint8Array> = {},
+      explanations: Record<string, string> = {},
+      drawCalls: Record<string, number> = {};
     for (const r of runs) {
       r.renderer.render(r.scene, transparencyBenchCamera);
       images[r.label] = device.readPixels();

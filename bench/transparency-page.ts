@@ -14,7 +14,10 @@ declare global {
       info(): string;
       /** Frame times per setting, and each setting's last image (base64 RGBA8, GL row order) and explanation. */
       time(request: TransparencyTiming & { width: number; height: number }): Promise<{
-        samples: Record<string, number[]>; images: Record<string, string>; explanations: Record<string, string>; drawCalls: Record<string, number>;
+        samples: Record<string, number[]>;
+        images: Record<string, string>;
+        explanations: Record<string, string>;
+        drawCalls: Record<string, number>;
       }>;
     };
   }
@@ -28,7 +31,11 @@ window.transparencyBench = {
   info: () => device.capabilities.renderer,
   time: async (request) => {
     device.resize(request.width, request.height);
-    const frames = await timeTransparencySettings(device, request, () => new Promise((resolve) => requestAnimationFrame(() => resolve())));
+    const frames = await timeTransparencySettings(
+      device,
+      request,
+      () => new Promise((resolve) => requestAnimationFrame(() => resolve())),
+    );
     return { ...frames, images: Object.fromEntries(Object.entries(frames.images).map(([k, v]) => [k, toBase64(v)])) };
   },
 };

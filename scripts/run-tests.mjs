@@ -12,11 +12,19 @@ const args = process.argv.slice(2);
 const env = { ...process.env };
 if (args.includes('--update-golden')) env.UPDATE_GOLDEN = '1';
 const only = args.filter((a) => !a.startsWith('--'));
-const files = only.length > 0
-  ? only
-  : readdirSync(join(root, 'test')).filter((f) => f.endsWith('.test.ts')).sort().map((f) => join('test', f));
+const files =
+  only.length > 0
+    ? only
+    : readdirSync(join(root, 'test'))
+        .filter((f) => f.endsWith('.test.ts'))
+        .sort()
+        .map((f) => join('test', f));
 
-const build = spawnSync(process.execPath, [join(root, 'node_modules', 'typescript', 'bin', 'tsc'), '-p', 'tsconfig.json'], { cwd: root, stdio: 'inherit' });
+const build = spawnSync(
+  process.execPath,
+  [join(root, 'node_modules', 'typescript', 'bin', 'tsc'), '-p', 'tsconfig.json'],
+  { cwd: root, stdio: 'inherit' },
+);
 if (build.status !== 0) process.exit(build.status ?? 1);
 
 const nodeArgs = ['--import', 'tsx', '--test', '--test-concurrency=2', ...files];

@@ -13,7 +13,8 @@ function vertexNormals(positions, cells) {
   const n = new Float32Array(positions.length * 3);
   for (const [a, b, c] of cells) {
     const [pa, pb, pc] = [positions[a], positions[b], positions[c]];
-    const u = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]], v = [pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2]];
+    const u = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]],
+      v = [pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2]];
     const f = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
     for (const i of [a, b, c]) for (let k = 0; k < 3; k++) n[3 * i + k] += f[k];
   }
@@ -38,14 +39,53 @@ function checker() {
 
 /** A box from (−w/2, 0, −d/2) to (w/2, h, d/2) with per-face normals, uvs one unit per `tile` on every face. */
 function box(w, h, d, tile) {
-  const positions = [], normals = [], uvs = [], indices = [];
+  const positions = [],
+    normals = [],
+    uvs = [],
+    indices = [];
   const faces = [
-    [[0, 1, 0], [-1, 1, 1], [1, 1, 1], [1, 1, -1], [-1, 1, -1]],
-    [[0, -1, 0], [-1, 0, -1], [1, 0, -1], [1, 0, 1], [-1, 0, 1]],
-    [[0, 0, 1], [-1, 0, 1], [1, 0, 1], [1, 1, 1], [-1, 1, 1]],
-    [[0, 0, -1], [1, 0, -1], [-1, 0, -1], [-1, 1, -1], [1, 1, -1]],
-    [[1, 0, 0], [1, 0, 1], [1, 0, -1], [1, 1, -1], [1, 1, 1]],
-    [[-1, 0, 0], [-1, 0, -1], [-1, 0, 1], [-1, 1, 1], [-1, 1, -1]],
+    [
+      [0, 1, 0],
+      [-1, 1, 1],
+      [1, 1, 1],
+      [1, 1, -1],
+      [-1, 1, -1],
+    ],
+    [
+      [0, -1, 0],
+      [-1, 0, -1],
+      [1, 0, -1],
+      [1, 0, 1],
+      [-1, 0, 1],
+    ],
+    [
+      [0, 0, 1],
+      [-1, 0, 1],
+      [1, 0, 1],
+      [1, 1, 1],
+      [-1, 1, 1],
+    ],
+    [
+      [0, 0, -1],
+      [1, 0, -1],
+      [-1, 0, -1],
+      [-1, 1, -1],
+      [1, 1, -1],
+    ],
+    [
+      [1, 0, 0],
+      [1, 0, 1],
+      [1, 0, -1],
+      [1, 1, -1],
+      [1, 1, 1],
+    ],
+    [
+      [-1, 0, 0],
+      [-1, 0, -1],
+      [-1, 0, 1],
+      [-1, 1, 1],
+      [-1, 1, -1],
+    ],
   ];
   for (const [normal, ...corners] of faces) {
     const base = positions.length / 3;
@@ -59,7 +99,12 @@ function box(w, h, d, tile) {
     });
     indices.push(base, base + 1, base + 2, base, base + 2, base + 3);
   }
-  return { positions: new Float32Array(positions), normals: new Float32Array(normals), uvs: new Float32Array(uvs), indices: new Uint16Array(indices) };
+  return {
+    positions: new Float32Array(positions),
+    normals: new Float32Array(normals),
+    uvs: new Float32Array(uvs),
+    indices: new Uint16Array(indices),
+  };
 }
 
 /** Writes the sample GLB to `path`; returns its size in bytes. */
@@ -69,21 +114,40 @@ export async function writeSampleGLB(path) {
   const buffer = doc.createBuffer();
   const accessor = (type, array) => doc.createAccessor().setType(type).setArray(array).setBuffer(buffer);
   const positions = Float32Array.from(bunny.positions.flat());
-  const fur = doc.createMaterial('fur').setBaseColorFactor([0.78, 0.6, 0.42, 1]).setMetallicFactor(0).setRoughnessFactor(0.55);
-  const bunnyMesh = doc.createMesh('Stanford bunny').addPrimitive(doc.createPrimitive()
-    .setAttribute('POSITION', accessor('VEC3', positions))
-    .setAttribute('NORMAL', accessor('VEC3', vertexNormals(bunny.positions, bunny.cells)))
-    .setIndices(accessor('SCALAR', Uint16Array.from(bunny.cells.flat())))
-    .setMaterial(fur));
+  const fur = doc
+    .createMaterial('fur')
+    .setBaseColorFactor([0.78, 0.6, 0.42, 1])
+    .setMetallicFactor(0)
+    .setRoughnessFactor(0.55);
+  const bunnyMesh = doc.createMesh('Stanford bunny').addPrimitive(
+    doc
+      .createPrimitive()
+      .setAttribute('POSITION', accessor('VEC3', positions))
+      .setAttribute('NORMAL', accessor('VEC3', vertexNormals(bunny.positions, bunny.cells)))
+      .setIndices(accessor('SCALAR', Uint16Array.from(bunny.cells.flat())))
+      .setMaterial(fur),
+  );
   const plinth = box(14, 1.2, 9, 7);
   const tiles = doc.createTexture('checker').setImage(checker()).setMimeType('image/png');
-  const stone = doc.createMaterial('checker stone').setBaseColorTexture(tiles).setMetallicFactor(0).setRoughnessFactor(0.8);
-  const plinthMesh = doc.createMesh('plinth').addPrimitive(doc.createPrimitive()
-    .setAttribute('POSITION', accessor('VEC3', plinth.positions)).setAttribute('NORMAL', accessor('VEC3', plinth.normals))
-    .setAttribute('TEXCOORD_0', accessor('VEC2', plinth.uvs)).setIndices(accessor('SCALAR', plinth.indices))
-    .setMaterial(stone));
+  const stone = doc
+    .createMaterial('checker stone')
+    .setBaseColorTexture(tiles)
+    .setMetallicFactor(0)
+    .setRoughnessFactor(0.8);
+  const plinthMesh = doc
+    .createMesh('plinth')
+    .addPrimitive(
+      doc
+        .createPrimitive()
+        .setAttribute('POSITION', accessor('VEC3', plinth.positions))
+        .setAttribute('NORMAL', accessor('VEC3', plinth.normals))
+        .setAttribute('TEXCOORD_0', accessor('VEC2', plinth.uvs))
+        .setIndices(accessor('SCALAR', plinth.indices))
+        .setMaterial(stone),
+    );
   // The package's bunny is about 9.7 units tall with its base near y = 0; it stands on the plinth.
-  const root = doc.createNode('exhibit')
+  const root = doc
+    .createNode('exhibit')
     .addChild(doc.createNode('plinth').setMesh(plinthMesh))
     .addChild(doc.createNode('bunny').setTranslation([0, 1.2, 0]).setMesh(bunnyMesh));
   doc.createScene('bunny on a plinth').addChild(root);

@@ -15,12 +15,23 @@ if (!Number.isInteger(port) || port < 0 || port > 65535) {
 }
 
 try {
-  const { url } = await startServer({ port, root, mounts: { '/api/': api }, log: process.argv.includes('--verbose') ? console.log : undefined });
+  const { url } = await startServer({
+    port,
+    root,
+    mounts: { '/api/': api },
+    log: process.argv.includes('--verbose') ? console.log : undefined,
+  });
   console.log(`[serve] demos at ${url}  (Ctrl-C to stop)`);
-  console.log(existsSync(join(api, 'index.html')) ? `[serve] API reference at ${url}api/` : '[serve] no API reference yet: `npm run docs` makes it, served at /api/');
+  console.log(
+    existsSync(join(api, 'index.html'))
+      ? `[serve] API reference at ${url}api/`
+      : '[serve] no API reference yet: `npm run docs` makes it, served at /api/',
+  );
 } catch (error) {
   if (error.code === 'EADDRINUSE') {
-    console.error(`[serve] port ${port} on 127.0.0.1 is already in use; stop the other server or pick another port: PORT=8081 npm start`);
+    console.error(
+      `[serve] port ${port} on 127.0.0.1 is already in use; stop the other server or pick another port: PORT=8081 npm start`,
+    );
   } else {
     console.error(`[serve] cannot listen on 127.0.0.1:${port}: ${error.message}`);
   }

@@ -11,21 +11,41 @@ import { fileURLToPath } from 'node:url';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const quiet = process.argv.includes('--quiet');
-const log = (msg) => { if (!quiet) console.log(`[setup] ${msg}`); };
+const log = (msg) => {
+  if (!quiet) console.log(`[setup] ${msg}`);
+};
 
 // `npm start` only bundles and serves the gallery: it needs npm packages, not the
 // headless-gl build, Xvfb or Chromium, which only the tests and benchmarks use.
 const forStart = process.argv.includes('--start');
-const aptPackages = forStart ? [] : [
-  'build-essential', 'python3', 'pkg-config', 'libxi-dev', 'libglew-dev', 'xvfb', 'xauth',
-  'libgl1-mesa-dri', 'libegl1', 'libegl-mesa0', 'chromium',
-];
+const aptPackages = forStart
+  ? []
+  : [
+      'build-essential',
+      'python3',
+      'pkg-config',
+      'libxi-dev',
+      'libglew-dev',
+      'xvfb',
+      'xauth',
+      'libgl1-mesa-dri',
+      'libegl1',
+      'libegl-mesa0',
+      'chromium',
+    ];
 
 function missingAptPackages() {
   if (aptPackages.length === 0) return [];
- // biome-ignore lint/suspicious/noTemplateCurlyInString: dpkg-query's own format syntax
-  const out = spawnSync('dpkg-query', ['-W', '-f=${Package} ${db:Status-Status}\n', ...aptPackages], { encoding: 'utf8' });
-  const installed = new Set(out.stdout.split('\n').filter((l) => l.endsWith(' installed')).map((l) => l.split(' ')[0]));
+  // biome-ignore lint/suspicious/noTemplateCurlyInString: dpkg-query's own format syntax
+  const out = spawnSync('dpkg-query', ['-W', '-f=${Package} ${db:Status-Status}\n', ...aptPackages], {
+    encoding: 'utf8',
+  });
+  const installed = new Set(
+    out.stdout
+      .split('\n')
+      .filter((l) => l.endsWith(' installed'))
+      .map((l) => l.split(' ')[0]),
+  );
   return aptPackages.filter((p) => !installed.has(p));
 }
 
@@ -52,16 +72,19 @@ function ensureAptPackages() {
 function nodeHeadersDir() {
   const prefix = join(dirname(process.execPath), '..');
   if (existsSync(join(prefix, 'include', 'node', 'node.h'))) return prefix;
-  throw new Error(`setup: no Node headers at ${join(prefix, 'include', 'node')}; use a Node ${process.version} installation that ships its headers in include/node, as the official packages and tarballs do`);
+  throw new Error(
+    `setup: no Node headers at ${join(prefix, 'include', 'node')}; use a Node ${process.version} installation that ships its headers in include/node, as the official packages and tarballs do`,
+  );
 }
 
 function ensureNpmDependencies() {
   const lock = join(root, 'package-lock.json');
   const installedLock = join(root, 'node_modules', '.package-lock.json');
   const manifest = join(root, 'package.json');
-  const fresh = existsSync(installedLock)
-    && statSync(installedLock).mtimeMs >= statSync(manifest).mtimeMs
-    && (!existsSync(lock) || statSync(installedLock).mtimeMs >= statSync(lock).mtimeMs);
+  const fresh =
+    existsSync(installedLock) &&
+    statSync(installedLock).mtimeMs >= statSync(manifest).mtimeMs &&
+    (!existsSync(lock) || statSync(installedLock).mtimeMs >= statSync(lock).mtimeMs);
   if (fresh) return;
   // Scripts are skipped: the only native package is gl, built below with its fix;
   // its own install script would first try a prebuilt download that cannot work here.

@@ -75,7 +75,9 @@ export function startServer({ port = 8080, root, mounts = {}, log }) {
       });
       log?.(`200 ${req.method} ${req.url}`);
       if (req.method === 'HEAD') return res.end();
-      createReadStream(file).on('error', () => res.destroy()).pipe(res);
+      createReadStream(file)
+        .on('error', () => res.destroy())
+        .pipe(res);
     } catch {
       send(404, `not found: ${pathname}\n`);
     }
@@ -89,10 +91,11 @@ export function startServer({ port = 8080, root, mounts = {}, log }) {
       resolvePromise({
         url: `http://127.0.0.1:${actualPort}/`,
         port: actualPort,
-        close: () => new Promise((done) => {
-          server.closeAllConnections();
-          server.close(() => done());
-        }),
+        close: () =>
+          new Promise((done) => {
+            server.closeAllConnections();
+            server.close(() => done());
+          }),
       });
     });
   });

@@ -4,6 +4,21 @@
  * Thin functions over the main entry's constructors.
  */
 export {
-  ambientLight, directionalLight, group, material, named, orthographicCamera, perspectiveCamera, pointLight, rotate,
-  scale, scene, shape, spotLight, switchNode, texture, transform, translate,
+  ambientLight,
+  directionalLight,
+  group,
+  material,
+  named,
+  orthographicCamera,
+  perspectiveCamera,
+  pointLight,
+  rotate,
+  scale,
+  scene,
+  shape,
+  spotLight,
+  switchNode,
+  texture,
+  transform,
+  translate,
 } from './scene/builder.js';

@@ -15,7 +15,12 @@ const usage = `usage: effectgraph render <scene.json> [-o out.png] [--size WxH]
   -o, --output   PNG file to write (default: out.png)
   --size         image size in pixels (default: 512x512)`;
 
-interface RenderArgs { scene: string; output: string; width: number; height: number }
+interface RenderArgs {
+  scene: string;
+  output: string;
+  width: number;
+  height: number;
+}
 
 function parseArgs(argv: string[]): RenderArgs {
   const [command, ...rest] = argv;
@@ -34,7 +39,8 @@ function parseArgs(argv: string[]): RenderArgs {
       if (!m) throw new UsageError('--size expects WxH, e.g. 512x512');
       width = Number(m[1]);
       height = Number(m[2]);
-      if (width < 1 || height < 1 || width > 8192 || height > 8192) throw new UsageError('--size must be between 1x1 and 8192x8192');
+      if (width < 1 || height < 1 || width > 8192 || height > 8192)
+        throw new UsageError('--size must be between 1x1 and 8192x8192');
     } else if (arg.startsWith('-')) {
       throw new UsageError(`unknown option "${arg}"`);
     } else if (scene === undefined) {
@@ -64,7 +70,9 @@ function render(args: RenderArgs): void {
     renderer.render(scene, view);
     writeFileSync(args.output, encodePng(device.readPixels(), args.width, args.height));
     const { passes, globalPasses, drawCalls } = renderer.stats;
-    console.log(`wrote ${args.output} (${args.width}x${args.height}, ${passes + globalPasses} passes, ${drawCalls} draw calls)`);
+    console.log(
+      `wrote ${args.output} (${args.width}x${args.height}, ${passes + globalPasses} passes, ${drawCalls} draw calls)`,
+    );
     renderer.dispose();
   } finally {
     device.dispose();
@@ -74,9 +82,14 @@ function render(args: RenderArgs): void {
 /** Runs the CLI; returns the process exit code. */
 export function main(argv: string[]): number {
   if (!process.env.DISPLAY && !process.env.EFFECTGRAPH_NO_XVFB) {
-    const rerun = spawnSync('xvfb-run', ['-a', '-s', '-ac -screen 0 1280x1024x24', process.execPath, ...process.execArgv, process.argv[1]!, ...argv], {
-      stdio: 'inherit', env: { ...process.env, EFFECTGRAPH_NO_XVFB: '1' },
-    });
+    const rerun = spawnSync(
+      'xvfb-run',
+      ['-a', '-s', '-ac -screen 0 1280x1024x24', process.execPath, ...process.execArgv, process.argv[1]!, ...argv],
+      {
+        stdio: 'inherit',
+        env: { ...process.env, EFFECTGRAPH_NO_XVFB: '1' },
+      },
+    );
     if (!rerun.error) return rerun.status ?? 1;
     console.error('effectgraph: no X display and xvfb-run is not installed (apt-get install xvfb xauth)');
     return 1;

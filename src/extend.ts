@@ -8,8 +8,16 @@ export { type ContextHost, GLDevice } from './gl/device.js';
 export type { DepthFormat, RenderTargetOptions } from './gl/framebuffer.js';
 export { GpuProgram, type UniformValue } from './gl/program.js';
 export type {
-  BlendEquation, BlendFactor, ClipDepth, CompareFunc, RenderState, RenderStateChange,
-  RenderStateStack, StencilFunc, StencilOp, StencilOps,
+  BlendEquation,
+  BlendFactor,
+  ClipDepth,
+  CompareFunc,
+  RenderState,
+  RenderStateChange,
+  RenderStateStack,
+  StencilFunc,
+  StencilOp,
+  StencilOps,
 } from './gl/render-state.js';
 export type { RenderbufferFormat } from './gl/renderbuffer.js';
 export type { ResourceKind, ResourceOwner } from './gl/resources.js';
@@ -28,20 +36,35 @@ export { defaultShadowSettings, shadowTechniqueNames } from './scene/shadow-sett
 export { ShadowRole } from './scene/shadow.js';
 export { SurfaceShading } from './scene/surface-shading.js';
 export {
-  MAX_PEEL_LAYERS, defaultTransparencySettings, transparencyTechniqueNames,
+  MAX_PEEL_LAYERS,
+  defaultTransparencySettings,
+  transparencyTechniqueNames,
 } from './scene/transparency-settings.js';
 export type { ShadowChunks } from './shaders/chunks/shadowed-lights.js';
 export {
-  type ChunkLines, type ComposedProgram, type ShaderChunk, type StageSource, composeProgram,
+  type ChunkLines,
+  type ComposedProgram,
+  type ShaderChunk,
+  type StageSource,
+  composeProgram,
 } from './shaders/composer.js';
 export {
-  type DepthConvention, type DepthConventionName, type FragmentDepth, chooseDepthConvention, depthConvention,
-  depthConventionNames, supportsDepthConvention,
+  type DepthConvention,
+  type DepthConventionName,
+  type FragmentDepth,
+  chooseDepthConvention,
+  depthConvention,
+  depthConventionNames,
+  supportsDepthConvention,
 } from './techniques/core/depth-convention.js';
 export { type DrawItem, DrawItemCollector } from './techniques/core/draw-item.js';
 export type {
-  CoreDeclarations, EffectDeclarations, EffectEvaluation, EffectExplanation,
-  EvaluationContext, TechniqueSlots,
+  CoreDeclarations,
+  EffectDeclarations,
+  EffectEvaluation,
+  EffectExplanation,
+  EvaluationContext,
+  TechniqueSlots,
 } from './techniques/core/effect-module.js';
 export { type ActiveAttribute, Engine, type EngineOptions, type TraversalVisitor } from './techniques/core/engine.js';
 export type { OmissionNote } from './techniques/core/explain.js';
@@ -49,14 +72,26 @@ export type { FrameServices, MirrorView } from './techniques/core/frame-services
 export { Inspection, type LightInstance, type ShapeInstance, inspect } from './techniques/core/inspection.js';
 export * as passResources from './techniques/core/pass-declaration.js';
 export type {
-  ColorMode, PassCulling, PassDeclaration, PassResource, PassType,
+  ColorMode,
+  PassCulling,
+  PassDeclaration,
+  PassResource,
+  PassType,
 } from './techniques/core/pass-declaration.js';
 export {
-  MissingResourceError, PassCycleError, type PassOwner, type PassPlan, type PassRequest, type StencilAllocation,
+  MissingResourceError,
+  PassCycleError,
+  type PassOwner,
+  type PassPlan,
+  type PassRequest,
+  type StencilAllocation,
 } from './techniques/core/pass-planner.js';
 export type { ColorOutput, PassView } from './techniques/core/pass-view.js';
 export {
-  type FrameCounters, type ModuleCache, type ModuleCaches, RenderResources,
+  type FrameCounters,
+  type ModuleCache,
+  type ModuleCaches,
+  RenderResources,
 } from './techniques/core/render-resources.js';
 export type { ShaderFactory, TechniqueFactory } from './techniques/core/renderer.js';
 export type { FrameReport, PassReport, ProcessorTarget } from './techniques/core/technique-processor.js';

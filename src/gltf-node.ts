@@ -8,7 +8,13 @@ import { importGLTF, type GLTFImport, type GLTFImportOptions, type GLTFSource } 
 export { GLTFImportError } from './scene/gltf-errors.js';
 export { decodeImageInBrowser, type GLTFImageDecoder } from './scene/gltf-images.js';
 export type { MissingNormals } from './scene/gltf-geometry.js';
-export { SUPPORTED_GLTF_EXTENSIONS, type GLTFCamera, type GLTFImport, type GLTFImportOptions, type GLTFSource } from './scene/gltf-import.js';
+export {
+  SUPPORTED_GLTF_EXTENSIONS,
+  type GLTFCamera,
+  type GLTFImport,
+  type GLTFImportOptions,
+  type GLTFSource,
+} from './scene/gltf-import.js';
 export { decodePngImage } from './png-decode.js';
 
 /**

@@ -10,7 +10,13 @@ import { importGLTF, type GLTFImport, type GLTFImportOptions, type GLTFSource } 
 export { GLTFImportError } from './scene/gltf-errors.js';
 export { decodeImageInBrowser, type GLTFImageDecoder } from './scene/gltf-images.js';
 export type { MissingNormals } from './scene/gltf-geometry.js';
-export { SUPPORTED_GLTF_EXTENSIONS, type GLTFCamera, type GLTFImport, type GLTFImportOptions, type GLTFSource } from './scene/gltf-import.js';
+export {
+  SUPPORTED_GLTF_EXTENSIONS,
+  type GLTFCamera,
+  type GLTFImport,
+  type GLTFImportOptions,
+  type GLTFSource,
+} from './scene/gltf-import.js';
 
 /**
  * Imports a glTF 2.0 file — GLB bytes, .gltf bytes or text, or the parsed JSON (with

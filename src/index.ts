@@ -11,55 +11,129 @@ export type { Capabilities } from './gl/capabilities.js';
 export type { GLDevice } from './gl/device.js';
 export { ContextLostError, GLError, ShaderCompileError, WebGL2UnavailableError } from './gl/errors.js';
 export {
-  type AccumulationEffect, type AccumulationOptions, DepthOfField, type DepthOfFieldMode, type DepthOfFieldOptions,
-  MotionBlur, type MotionBlurMode, type MotionBlurOptions, type PoseAtTime, Stereo, type StereoMode,
-  type StereoOptions, Supersampling, type SupersamplingOptions,
+  type AccumulationEffect,
+  type AccumulationOptions,
+  DepthOfField,
+  type DepthOfFieldMode,
+  type DepthOfFieldOptions,
+  MotionBlur,
+  type MotionBlurMode,
+  type MotionBlurOptions,
+  type PoseAtTime,
+  Stereo,
+  type StereoMode,
+  type StereoOptions,
+  Supersampling,
+  type SupersamplingOptions,
 } from './scene/accumulation-effects.js';
 export { Alternative, type AlternativeOptions } from './scene/alternative.js';
 export type { Attribute } from './scene/attribute.js';
 export {
-  type Camera, type CameraOptions, type DepthMapping, OrthographicCamera, type OrthographicCameraOptions,
-  PerspectiveCamera, type PerspectiveCameraOptions,
+  type Camera,
+  type CameraOptions,
+  type DepthMapping,
+  OrthographicCamera,
+  type OrthographicCameraOptions,
+  PerspectiveCamera,
+  type PerspectiveCameraOptions,
 } from './scene/camera.js';
 export type { ChangeListener } from './scene/change-tracking.js';
 export { type Color3, type Color4, linearToSrgb, srgbToLinear } from './scene/color.js';
 export {
-  CSGComplement, type CSGComplementOptions, CSGIntersection, type CSGOperand, type CSGOperation, CSGPartialProduct,
-  CSGPrimitive, type CSGPrimitiveOptions, CSGSubtraction, CSGUnion,
+  CSGComplement,
+  type CSGComplementOptions,
+  CSGIntersection,
+  type CSGOperand,
+  type CSGOperation,
+  CSGPartialProduct,
+  CSGPrimitive,
+  type CSGPrimitiveOptions,
+  CSGSubtraction,
+  CSGUnion,
 } from './scene/csg.js';
 export {
-  GeometryError, HighlightStyleError, InvalidValueError, SceneCycleError, SceneError, SceneFileError,
+  GeometryError,
+  HighlightStyleError,
+  InvalidValueError,
+  SceneCycleError,
+  SceneError,
+  SceneFileError,
 } from './scene/errors.js';
 export { Facet, type Plane } from './scene/facet.js';
 export {
-  type BoxOptions, type ConeOptions, type CylinderOptions, type GeneratorOptions, type PlaneOptions,
-  type SphereOptions, type TorusOptions, box, cone, cylinder, plane, sphere, torus,
+  type BoxOptions,
+  type ConeOptions,
+  type CylinderOptions,
+  type GeneratorOptions,
+  type PlaneOptions,
+  type SphereOptions,
+  type TorusOptions,
+  box,
+  cone,
+  cylinder,
+  plane,
+  sphere,
+  torus,
 } from './scene/generators.js';
 export {
-  ColorFilter, type ColorFilterOptions, type GlobalEffect, GreyscaleFilter, SepiaFilter,
+  ColorFilter,
+  type ColorFilterOptions,
+  type GlobalEffect,
+  GreyscaleFilter,
+  SepiaFilter,
 } from './scene/global-effects.js';
 export { Group } from './scene/group.js';
 export { Halo, type HaloOptions } from './scene/halo.js';
 export {
-  Highlight, type HighlightOptions, HighlightStyles, type HighlightStylesOptions, type PhysicalHighlight,
+  Highlight,
+  type HighlightOptions,
+  HighlightStyles,
+  type HighlightStylesOptions,
+  type PhysicalHighlight,
 } from './scene/highlight.js';
 export {
-  BlurFilter, type BlurFilterOptions, DepthEdgesFilter, type DepthEdgesFilterOptions, SharpenFilter,
-  type SharpenFilterOptions, ToneMapping, type ToneMappingOperator, type ToneMappingOptions,
+  BlurFilter,
+  type BlurFilterOptions,
+  DepthEdgesFilter,
+  type DepthEdgesFilterOptions,
+  SharpenFilter,
+  type SharpenFilterOptions,
+  ToneMapping,
+  type ToneMappingOperator,
+  type ToneMappingOptions,
 } from './scene/image-filters.js';
 export {
-  AmbientLight, DirectionalLight, type DirectionalLightOptions, type Light, type LightOptions, type PlacedLight,
-  type PlacedLightOptions, PointLight, type PointLightOptions, SpotLight, type SpotLightOptions,
+  AmbientLight,
+  DirectionalLight,
+  type DirectionalLightOptions,
+  type Light,
+  type LightOptions,
+  type PlacedLight,
+  type PlacedLightOptions,
+  PointLight,
+  type PointLightOptions,
+  SpotLight,
+  type SpotLightOptions,
 } from './scene/light.js';
 export { Material, type MaterialOptions } from './scene/material.js';
 export { type Bounds, type GeneratorRecipe, Mesh, type MeshData, type MeshTopology } from './scene/mesh.js';
 export {
-  EnvironmentMirror, type EnvironmentMirrorOptions, type Mirror, Mirrored, type MirroredOptions, PlanarMirror,
-  type PlanarMirrorOptions, type PlanarMirrorTechnique,
+  EnvironmentMirror,
+  type EnvironmentMirrorOptions,
+  type Mirror,
+  Mirrored,
+  type MirroredOptions,
+  PlanarMirror,
+  type PlanarMirrorOptions,
+  type PlanarMirrorTechnique,
 } from './scene/mirror.js';
 export type { NodeOptions, SceneNode } from './scene/node.js';
 export {
-  EdgeEnhancement, type EdgeEnhancementOptions, GoochShading, type GoochShadingOptions, HatchingShading,
+  EdgeEnhancement,
+  type EdgeEnhancementOptions,
+  GoochShading,
+  type GoochShadingOptions,
+  HatchingShading,
   type HatchingShadingOptions,
 } from './scene/npr-shading.js';
 export { type JsonObject, type JsonValue, type LoadedScene, loadScene, saveScene } from './scene/scene-file.js';
@@ -69,13 +143,23 @@ export { ShadowCasting, type ShadowRole, type ShadowRoleOptions, Shadowed } from
 export { Shape, type ShapeOptions } from './scene/shape.js';
 export { Silhouette, type SilhouetteOptions } from './scene/silhouette.js';
 export {
-  Bumpmap, type BumpmapOptions, type SurfaceShading, ToonShading, type ToonShadingOptions,
+  Bumpmap,
+  type BumpmapOptions,
+  type SurfaceShading,
+  ToonShading,
+  type ToonShadingOptions,
 } from './scene/surface-shading.js';
 export { Switch, type SwitchOptions } from './scene/switch.js';
 export { type StrokePattern, TextureEdges, type TextureEdgesOptions } from './scene/texture-edges.js';
 export {
-  Texture, type TextureColorSpace, type TextureFilter, type TextureImage, type TextureOptions, type TexturePixels,
-  type TextureSource, type TextureWrap,
+  Texture,
+  type TextureColorSpace,
+  type TextureFilter,
+  type TextureImage,
+  type TextureOptions,
+  type TexturePixels,
+  type TextureSource,
+  type TextureWrap,
 } from './scene/texture.js';
 export { Transform, type TransformParts } from './scene/transform.js';
 export type { TransparencySettings, TransparencyTechniqueName } from './scene/transparency-settings.js';
@@ -83,10 +167,21 @@ export type { Vector3 } from './scene/validation.js';
 export { type EffectModule, type EffectModuleName, MissingEffectModuleError } from './techniques/core/effect-module.js';
 export { PassPlanningError, StencilBudgetError } from './techniques/core/pass-planner.js';
 export {
-  CoreRenderer, type CoreRendererOptions, type RenderOptions, type RenderStats, Renderer, type RendererOptions,
+  CoreRenderer,
+  type CoreRendererOptions,
+  type RenderOptions,
+  type RenderStats,
+  Renderer,
+  type RendererOptions,
 } from './techniques/core/renderer.js';
 export { csgEffects } from './techniques/csg/effects.js';
 export {
-  type PickOptions, type PickQuery, PickQueryError, type PickResult, Picker, type RayPickQuery, type ScreenPickQuery,
+  type PickOptions,
+  type PickQuery,
+  PickQueryError,
+  type PickResult,
+  Picker,
+  type RayPickQuery,
+  type ScreenPickQuery,
 } from './techniques/picking/picking.js';
 export { shadowEffects } from './techniques/shadows/effects.js';

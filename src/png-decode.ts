@@ -9,11 +9,18 @@ import type { TexturePixels } from './scene/texture.js';
  */
 export function decodePngImage(bytes: Uint8Array, mimeType: string, subject: string): TexturePixels {
   if (mimeType !== 'image/png') {
-    throw new GLTFImportError(subject, `is ${mimeType || 'of unknown type'}; under Node only PNG is decoded built-in, give options.decodeImage for other formats`);
+    throw new GLTFImportError(
+      subject,
+      `is ${mimeType || 'of unknown type'}; under Node only PNG is decoded built-in, give options.decodeImage for other formats`,
+    );
   }
   try {
     const png = PNG.sync.read(Buffer.from(bytes.buffer, bytes.byteOffset, bytes.byteLength));
-    return { width: png.width, height: png.height, data: new Uint8Array(png.data.buffer, png.data.byteOffset, png.data.byteLength) };
+    return {
+      width: png.width,
+      height: png.height,
+      data: new Uint8Array(png.data.buffer, png.data.byteOffset, png.data.byteLength),
+    };
   } catch (error) {
     throw new GLTFImportError(subject, `is not a readable PNG (${(error as Error).message})`);
   }

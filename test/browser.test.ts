@@ -18,7 +18,6 @@ import { Renderer } from '../src/techniques/core/renderer.js';
 import { useGallerySession } from './helpers/gallery-session.js';
 import { compareImages, flipRows, outputDir, writePng, type Image } from './helpers/image-compare.js';
 
-
 // A scene file exercising every light type, smooth and faceted shapes, specular
 // highlights, a texture, a transparent shape, a silhouette and a filter, so that
 // differences between the two GL stacks show up.
@@ -29,44 +28,97 @@ const crossBackendScene = {
     { type: 'ambient-light', color: [0.6, 0.65, 0.8], intensity: 0.1 },
     { type: 'directional-light', color: [1, 0.95, 0.85], intensity: 0.8, direction: [-0.3, -1, -0.6] },
     { type: 'point-light', color: [0.3, 0.55, 1], intensity: 8, position: [-2, 1.8, 1.5] },
-    { type: 'spot-light', color: [1, 0.5, 0.2], intensity: 30, position: [2.5, 4, 1], direction: [-0.5, -1, -0.2], angle: 0.55, penumbra: 0.3 },
-    { type: 'group', children: [
-      { type: 'transform', rotate: { angle: -Math.PI / 2, axis: [1, 0, 0] } },
-      { type: 'shape', geometry: { type: 'plane', width: 8, height: 8 }, material: { diffuse: [0.7, 0.7, 0.68], specular: [0.1, 0.1, 0.1] } },
-    ] },
-    { type: 'group', children: [
-      { type: 'transform', translate: [-1.3, 0.5, 0] },
-      { type: 'shape', geometry: { type: 'box', size: 1 }, material: { diffuse: [0.85, 0.2, 0.18] } },
-    ] },
-    { type: 'group', children: [
-      { type: 'transform', translate: [0.3, 0.6, 0.9] },
-      { type: 'shape', geometry: { type: 'sphere', radius: 0.6, widthSegments: 48, heightSegments: 24 }, material: { diffuse: [0.9, 0.9, 0.9], specular: [0.6, 0.6, 0.6], shininess: 80 } },
-    ] },
-    { type: 'group', children: [
-      { type: 'transform', translate: [1.2, 0.7, -0.9] },
-      { type: 'shape', geometry: { type: 'torus', radius: 0.5, tube: 0.2 }, material: { diffuse: [0.95, 0.75, 0.15], specular: [0.5, 0.45, 0.3], shininess: 48 } },
-    ] },
-    { type: 'group', children: [
-      { type: 'texture', width: 2, height: 2, data: [230, 40, 40, 255, 40, 200, 60, 255, 40, 60, 220, 255, 240, 240, 240, 255], filter: 'nearest', mipmaps: false },
-      { type: 'transform', translate: [-0.2, 0.35, -1.6] },
-      { type: 'shape', geometry: { type: 'box', size: 0.7 }, material: { diffuse: [1, 1, 1] } },
-    ] },
-    { type: 'group', children: [
-      { type: 'silhouette', color: [1, 0.55, 0], width: 2 },
-      { type: 'transform', translate: [1.6, 0.35, 1.2] },
-      { type: 'shape', geometry: { type: 'sphere', radius: 0.35 }, material: { diffuse: [0.3, 0.5, 0.9], alpha: 0.5 } },
-    ] },
+    {
+      type: 'spot-light',
+      color: [1, 0.5, 0.2],
+      intensity: 30,
+      position: [2.5, 4, 1],
+      direction: [-0.5, -1, -0.2],
+      angle: 0.55,
+      penumbra: 0.3,
+    },
+    {
+      type: 'group',
+      children: [
+        { type: 'transform', rotate: { angle: -Math.PI / 2, axis: [1, 0, 0] } },
+        {
+          type: 'shape',
+          geometry: { type: 'plane', width: 8, height: 8 },
+          material: { diffuse: [0.7, 0.7, 0.68], specular: [0.1, 0.1, 0.1] },
+        },
+      ],
+    },
+    {
+      type: 'group',
+      children: [
+        { type: 'transform', translate: [-1.3, 0.5, 0] },
+        { type: 'shape', geometry: { type: 'box', size: 1 }, material: { diffuse: [0.85, 0.2, 0.18] } },
+      ],
+    },
+    {
+      type: 'group',
+      children: [
+        { type: 'transform', translate: [0.3, 0.6, 0.9] },
+        {
+          type: 'shape',
+          geometry: { type: 'sphere', radius: 0.6, widthSegments: 48, heightSegments: 24 },
+          material: { diffuse: [0.9, 0.9, 0.9], specular: [0.6, 0.6, 0.6], shininess: 80 },
+        },
+      ],
+    },
+    {
+      type: 'group',
+      children: [
+        { type: 'transform', translate: [1.2, 0.7, -0.9] },
+        {
+          type: 'shape',
+          geometry: { type: 'torus', radius: 0.5, tube: 0.2 },
+          material: { diffuse: [0.95, 0.75, 0.15], specular: [0.5, 0.45, 0.3], shininess: 48 },
+        },
+      ],
+    },
+    {
+      type: 'group',
+      children: [
+        {
+          type: 'texture',
+          width: 2,
+          height: 2,
+          data: [230, 40, 40, 255, 40, 200, 60, 255, 40, 60, 220, 255, 240, 240, 240, 255],
+          filter: 'nearest',
+          mipmaps: false,
+        },
+        { type: 'transform', translate: [-0.2, 0.35, -1.6] },
+        { type: 'shape', geometry: { type: 'box', size: 0.7 }, material: { diffuse: [1, 1, 1] } },
+      ],
+    },
+    {
+      type: 'group',
+      children: [
+        { type: 'silhouette', color: [1, 0.55, 0], width: 2 },
+        { type: 'transform', translate: [1.6, 0.35, 1.2] },
+        {
+          type: 'shape',
+          geometry: { type: 'sphere', radius: 0.35 },
+          material: { diffuse: [0.3, 0.5, 0.9], alpha: 0.5 },
+        },
+      ],
+    },
   ],
 };
 
 /** Everything a page reported that would mean it is broken. */
-interface PageProblems { readonly list: string[] }
-
+interface PageProblems {
+  readonly list: string[];
+}
 
 const session = useGallerySession();
 
 /** Opens `path` on the test server, recording page errors, console errors and failed requests. */
-async function open(path: string, viewport = { width: 800, height: 600 }): Promise<{ page: Page; problems: PageProblems }> {
+async function open(
+  path: string,
+  viewport = { width: 800, height: 600 },
+): Promise<{ page: Page; problems: PageProblems }> {
   const page = await session.chromium.browser.newPage();
   await page.setViewport(viewport);
   const problems: PageProblems = { list: [] };
@@ -74,7 +126,9 @@ async function open(path: string, viewport = { width: 800, height: 600 }): Promi
   page.on('console', (message) => {
     if (message.type() === 'error') problems.list.push(`console error: ${message.text()}`);
   });
-  page.on('requestfailed', (request) => problems.list.push(`request failed: ${request.url()} (${request.failure()?.errorText})`));
+  page.on('requestfailed', (request) =>
+    problems.list.push(`request failed: ${request.url()} (${request.failure()?.errorText})`),
+  );
   page.on('response', (response) => {
     if (response.status() >= 400) problems.list.push(`HTTP ${response.status()}: ${response.url()}`);
   });
@@ -118,10 +172,13 @@ function sceneFigures(data: Uint8Array | Uint8ClampedArray, background: readonly
   const hueCounts = new Array<number>(12).fill(0);
   const luminances: number[] = [];
   for (let i = 0; i < data.length; i += 4) {
-    const r = data[i]!, g = data[i + 1]!, b = data[i + 2]!;
+    const r = data[i]!,
+      g = data[i + 1]!,
+      b = data[i + 2]!;
     if (Math.abs(r - bg[0]!) <= 6 && Math.abs(g - bg[1]!) <= 6 && Math.abs(b - bg[2]!) <= 6) continue;
     luminances.push(0.2126 * r + 0.7152 * g + 0.0722 * b);
-    const max = Math.max(r, g, b), min = Math.min(r, g, b);
+    const max = Math.max(r, g, b),
+      min = Math.min(r, g, b);
     // Saturated and not too dark: a lit, coloured surface rather than grey floor or shadow.
     if (max < 40 || (max - min) / max < 0.3) continue;
     const d = max - min;
@@ -144,9 +201,18 @@ function decode(image: { pixels: string; width: number; height: number }): Image
 describe('demos in Chromium', () => {
   test('the gallery lists the basic demo and links to it', { timeout: 30_000 }, async () => {
     const { page, problems } = await open('/');
-    const links = await page.$$eval('ul.demos a', (as) => as.map((a) => ({ href: a.getAttribute('href'), title: a.querySelector('h2')?.textContent, text: a.querySelector('p')?.textContent })));
+    const links = await page.$$eval('ul.demos a', (as) =>
+      as.map((a) => ({
+        href: a.getAttribute('href'),
+        title: a.querySelector('h2')?.textContent,
+        text: a.querySelector('p')?.textContent,
+      })),
+    );
     console.log(`gallery: ${links.map((l) => `${l.title} (${l.href})`).join(', ')}`);
-    assert.ok(links.some((l) => l.href === 'basic/' && l.title && l.text), 'the gallery links to basic/ with a title and a description');
+    assert.ok(
+      links.some((l) => l.href === 'basic/' && l.title && l.text),
+      'the gallery links to basic/ with a title and a description',
+    );
     await Promise.all([page.waitForNavigation({ waitUntil: 'load' }), page.click('a[href="basic/"]')]);
     assert.equal(new URL(page.url()).pathname, '/basic/');
     await waitForFrames(page, 3);
@@ -154,18 +220,27 @@ describe('demos in Chromium', () => {
     await page.close();
   });
 
-  test('the basic demo renders a lit scene continuously at the canvas size × devicePixelRatio', { timeout: 60_000 }, async () => {
+  test('the basic demo renders a lit scene continuously at the canvas size × devicePixelRatio', {
+    timeout: 60_000,
+  }, async () => {
     const { page, problems } = await open('/basic/', { width: 800, height: 600 });
     await waitForFrames(page, 5);
     const state = await page.evaluate(() => {
       const demo = window.effectgraphDemo!;
       const canvas = document.querySelector('canvas')!;
       return {
-        buffer: [canvas.width, canvas.height], css: [canvas.clientWidth, canvas.clientHeight], dpr: devicePixelRatio,
-        background: [...demo.scene.background], info: document.getElementById('info')!.textContent,
+        buffer: [canvas.width, canvas.height],
+        css: [canvas.clientWidth, canvas.clientHeight],
+        dpr: devicePixelRatio,
+        background: [...demo.scene.background],
+        info: document.getElementById('info')!.textContent,
       };
     });
-    assert.deepEqual(state.buffer, state.css.map((c) => Math.round(c * state.dpr)), 'drawing buffer = CSS size × devicePixelRatio');
+    assert.deepEqual(
+      state.buffer,
+      state.css.map((c) => Math.round(c * state.dpr)),
+      'drawing buffer = CSS size × devicePixelRatio',
+    );
     const started = Date.now();
     await waitForFrames(page, 10);
     const fps = await page.evaluate(() => document.getElementById('info')!.textContent);
@@ -173,12 +248,24 @@ describe('demos in Chromium', () => {
     assert.match(fps ?? '', /\d+ fps/, 'the info line shows the frame rate');
 
     const shot = await canvasScreenshot(page);
-    writePng(join(outputDir, 'basic-demo.png'), { width: shot.width, height: shot.height, data: flipRows(shot.data, shot.width, shot.height) });
+    writePng(join(outputDir, 'basic-demo.png'), {
+      width: shot.width,
+      height: shot.height,
+      data: flipRows(shot.data, shot.width, shot.height),
+    });
     const figures = sceneFigures(shot.data, state.background);
-    console.log(`basic demo: ${(figures.coverage * 100).toFixed(1)}% non-background, ${figures.hues} lit hues, luminance spread ${figures.shadingSpread.toFixed(0)}/255`);
-    assert.ok(figures.coverage > 0.3, `at least 30% of the canvas shows the scene (got ${(figures.coverage * 100).toFixed(1)}%)`);
+    console.log(
+      `basic demo: ${(figures.coverage * 100).toFixed(1)}% non-background, ${figures.hues} lit hues, luminance spread ${figures.shadingSpread.toFixed(0)}/255`,
+    );
+    assert.ok(
+      figures.coverage > 0.3,
+      `at least 30% of the canvas shows the scene (got ${(figures.coverage * 100).toFixed(1)}%)`,
+    );
     assert.ok(figures.hues >= 4, `at least 4 distinct lit hues (got ${figures.hues})`);
-    assert.ok(figures.shadingSpread > 40, `surfaces are shaded, not flat (luminance spread ${figures.shadingSpread.toFixed(0)})`);
+    assert.ok(
+      figures.shadingSpread > 40,
+      `surfaces are shaded, not flat (luminance spread ${figures.shadingSpread.toFixed(0)})`,
+    );
     assertNoProblems(problems);
     await page.close();
   });
@@ -186,17 +273,28 @@ describe('demos in Chromium', () => {
   test('the basic demo keeps rendering after its context is lost and restored', { timeout: 60_000 }, async () => {
     const { page, problems } = await open('/basic/');
     await waitForFrames(page, 3);
-    await page.evaluate(() => new Promise<void>((resolve) => {
-      const { device } = window.effectgraphDemo!;
-      const offLost = device.onLost(() => { offLost(); setTimeout(() => device.simulateContextRestore(), 100); });
-      const offRestored = device.onRestored(() => { offRestored(); resolve(); });
-      device.simulateContextLoss();
-    }));
+    await page.evaluate(
+      () =>
+        new Promise<void>((resolve) => {
+          const { device } = window.effectgraphDemo!;
+          const offLost = device.onLost(() => {
+            offLost();
+            setTimeout(() => device.simulateContextRestore(), 100);
+          });
+          const offRestored = device.onRestored(() => {
+            offRestored();
+            resolve();
+          });
+          device.simulateContextLoss();
+        }),
+    );
     await waitForFrames(page, 5);
     const shot = await canvasScreenshot(page);
     const background = await page.evaluate(() => [...window.effectgraphDemo!.scene.background]);
     const figures = sceneFigures(shot.data, background);
-    console.log(`basic demo after restore: ${(figures.coverage * 100).toFixed(1)}% non-background, ${figures.hues} lit hues`);
+    console.log(
+      `basic demo after restore: ${(figures.coverage * 100).toFixed(1)}% non-background, ${figures.hues} lit hues`,
+    );
     assert.ok(figures.coverage > 0.3 && figures.hues >= 4, 'the scene is drawn again after the restore');
     assertNoProblems(problems);
     await page.close();
@@ -205,12 +303,17 @@ describe('demos in Chromium', () => {
 
 describe('the browser and headless-gl agree', () => {
   // 256² keeps the base64 round trip and both renders well under a second.
-  const width = 256, height = 256;
+  const width = 256,
+    height = 256;
 
-  test('one scene file renders the same in Chromium (SwiftShader) and in Node (headless-gl, llvmpipe)', { timeout: 60_000 }, async () => {
+  test('one scene file renders the same in Chromium (SwiftShader) and in Node (headless-gl, llvmpipe)', {
+    timeout: 60_000,
+  }, async () => {
     const { page, problems } = await open('/test-harness/');
     await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
-    const browserImage = decode(await page.evaluate((json, w, h) => window.renderSceneJSON(json, w, h), crossBackendScene, width, height));
+    const browserImage = decode(
+      await page.evaluate((json, w, h) => window.renderSceneJSON(json, w, h), crossBackendScene, width, height),
+    );
 
     const device = createHeadlessDevice(width, height);
     const renderer = new Renderer(device);
@@ -220,12 +323,20 @@ describe('the browser and headless-gl agree', () => {
       renderer.render(scene, camera);
       const nodeImage: Image = { width, height, data: device.readPixels(0, 0, width, height) };
       const figures = sceneFigures(nodeImage.data, crossBackendScene.background);
-      assert.ok(figures.coverage > 0.3, `the reference scene covers the view (got ${(figures.coverage * 100).toFixed(1)}%)`);
+      assert.ok(
+        figures.coverage > 0.3,
+        `the reference scene covers the view (got ${(figures.coverage * 100).toFixed(1)}%)`,
+      );
       // Measured (256², this scene): 98.0 % of pixels identical, 1.9 % off by 1/255 (lighting
       // rounding), 7 edge pixels off by > 16 (coverage differs between SwiftShader and
       // llvmpipe); pixelmatch t=0.1 flags 0.009 %, RMSE 1.27, max 189. Allowed: 0.1 %
       // (10× headroom) and RMSE 3 (2×); max error is not bounded, edges may flip fully.
-      compareImages(browserImage, nodeImage, { name: 'cross-backend', threshold: 0.1, maxMismatchFraction: 0.001, maxRmse: 3 });
+      compareImages(browserImage, nodeImage, {
+        name: 'cross-backend',
+        threshold: 0.1,
+        maxMismatchFraction: 0.001,
+        maxRmse: 3,
+      });
     } finally {
       renderer.dispose();
       device.dispose();
@@ -239,18 +350,36 @@ describe('global effects agree between the browser and headless-gl', () => {
   // The chain reads depth under reversed-z with clip control in Chromium and under
   // reversed fragment depth in Node: both store the same value, so the depth-reading
   // filters must agree as well as the accumulation.
-  const width = 192, height = 192;
+  const width = 192,
+    height = 192;
   const variants = [
-    { name: 'depth of field, 8 lens samples', effects: [{ type: 'depth-of-field', aperture: 0.3, focusDistance: 6, samples: 8 }] },
-    { name: 'depth edges, then depth of field from the depth buffer', effects: [{ type: 'depth-edges', color: [1, 0.2, 0, 1] }, { type: 'depth-of-field', aperture: 0.3, focusDistance: 6, mode: 'image' }] },
-    { name: 'side-by-side stereo, then tone mapping', effects: [{ type: 'stereo', mode: 'side-by-side', eyeSeparation: 0.3, convergence: 6 }, { type: 'tone-mapping', operator: 'reinhard', exposure: 1.5 }] },
+    {
+      name: 'depth of field, 8 lens samples',
+      effects: [{ type: 'depth-of-field', aperture: 0.3, focusDistance: 6, samples: 8 }],
+    },
+    {
+      name: 'depth edges, then depth of field from the depth buffer',
+      effects: [
+        { type: 'depth-edges', color: [1, 0.2, 0, 1] },
+        { type: 'depth-of-field', aperture: 0.3, focusDistance: 6, mode: 'image' },
+      ],
+    },
+    {
+      name: 'side-by-side stereo, then tone mapping',
+      effects: [
+        { type: 'stereo', mode: 'side-by-side', eyeSeparation: 0.3, convergence: 6 },
+        { type: 'tone-mapping', operator: 'reinhard', exposure: 1.5 },
+      ],
+    },
   ];
   for (const { name, effects } of variants) {
     test(`${name}: Chromium (SwiftShader) and Node (llvmpipe) draw the same image`, { timeout: 60_000 }, async () => {
       const json = { ...crossBackendScene, effects };
       const { page, problems } = await open('/test-harness/');
       await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
-      const browserImage = decode(await page.evaluate((j, w, h) => window.renderSceneJSON(j, w, h), json, width, height));
+      const browserImage = decode(
+        await page.evaluate((j, w, h) => window.renderSceneJSON(j, w, h), json, width, height),
+      );
       const device = createHeadlessDevice(width, height);
       const renderer = new Renderer(device);
       try {
@@ -259,7 +388,12 @@ describe('global effects agree between the browser and headless-gl', () => {
         const nodeImage: Image = { width, height, data: device.readPixels(0, 0, width, height) };
         // Measured (192²): 0.01 / 0.05 / 0.02 % of pixels flagged, RMSE 1.1 / 2.6 / 2.3 — edge coverage differs
         // between SwiftShader and llvmpipe, and the edge filter and blurs widen those pixels; allowed 0.2 % and RMSE 3.
-        compareImages(browserImage, nodeImage, { name: `cross-backend ${name}`, threshold: 0.1, maxMismatchFraction: 0.002, maxRmse: 3 });
+        compareImages(browserImage, nodeImage, {
+          name: `cross-backend ${name}`,
+          threshold: 0.1,
+          maxMismatchFraction: 0.002,
+          maxRmse: 3,
+        });
       } finally {
         renderer.dispose();
         device.dispose();
@@ -271,20 +405,38 @@ describe('global effects agree between the browser and headless-gl', () => {
 });
 
 describe('context loss in the browser', () => {
-  test('after loseContext/restoreContext the harness draws the same image with the same resources', { timeout: 60_000 }, async () => {
+  test('after loseContext/restoreContext the harness draws the same image with the same resources', {
+    timeout: 60_000,
+  }, async () => {
     const { page, problems } = await open('/test-harness/');
     await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
-    const report = await page.evaluate((json, w, h) => window.contextLossRoundTrip(json, w, h), crossBackendScene, 128, 128);
-    console.log(`context loss: resources ${report.resourcesBefore} before, ${report.resourcesWhileLost} while lost, ${report.resourcesAfter} after; epoch ${report.epochBefore} → ${report.epochAfter}`);
+    const report = await page.evaluate(
+      (json, w, h) => window.contextLossRoundTrip(json, w, h),
+      crossBackendScene,
+      128,
+      128,
+    );
+    console.log(
+      `context loss: resources ${report.resourcesBefore} before, ${report.resourcesWhileLost} while lost, ${report.resourcesAfter} after; epoch ${report.epochBefore} → ${report.epochAfter}`,
+    );
     assert.equal(report.epochAfter, report.epochBefore + 1, 'the device saw one restore');
     assert.equal(report.resourcesWhileLost, 0, 'a lost context holds no resources');
     assert.equal(report.resourcesAfter, report.resourcesBefore, 'the renderer recreated exactly what it had');
     assert.ok(report.renderWhileLostIsQuiet, 'render() during the loss does not throw');
     const beforeImage = decode(report.before);
     const afterImage = decode(report.after);
-    assert.ok(sceneFigures(afterImage.data, crossBackendScene.background).coverage > 0.3, 'the image after the restore shows the scene');
+    assert.ok(
+      sceneFigures(afterImage.data, crossBackendScene.background).coverage > 0.3,
+      'the image after the restore shows the scene',
+    );
     // The same GL stack renders the same commands: anything but a bit-exact match would be a bug.
-    compareImages(afterImage, beforeImage, { name: 'context-loss-browser', threshold: 0, maxMismatchFraction: 0, maxRmse: 0, includeAA: true });
+    compareImages(afterImage, beforeImage, {
+      name: 'context-loss-browser',
+      threshold: 0,
+      maxMismatchFraction: 0,
+      maxRmse: 0,
+      includeAA: true,
+    });
     assertNoProblems(problems);
     await page.close();
   });
@@ -292,8 +444,16 @@ describe('context loss in the browser', () => {
 
 describe('effect demos in Chromium', () => {
   const pages = [
-    { path: '/transparency/', passes: ['main', 'transparency'], shows: /transparency \[full-shading\] by TransparencyTechnique/ },
-    { path: '/silhouette/', passes: ['main', 'silhouette:mark', 'silhouette:outline'], shows: /stencil: "silhouette" bits/ },
+    {
+      path: '/transparency/',
+      passes: ['main', 'transparency'],
+      shows: /transparency \[full-shading\] by TransparencyTechnique/,
+    },
+    {
+      path: '/silhouette/',
+      passes: ['main', 'silhouette:mark', 'silhouette:outline'],
+      shows: /stencil: "silhouette" bits/,
+    },
     { path: '/post-processing/', passes: ['main'], shows: /G1\. filter:SepiaFilter/ },
     { path: '/toon/', passes: ['main'], shows: /note: ToonShader draws 2 shape instances/ },
   ];
@@ -309,9 +469,15 @@ describe('effect demos in Chromium', () => {
       const background = await page.evaluate(() => [...window.effectgraphDemo!.scene.background]);
       const shot = await canvasScreenshot(page);
       const figures = sceneFigures(shot.data, background);
-      console.log(`${path}: ${(100 * figures.coverage).toFixed(1)} % non-background, ${figures.hues} hues, spread ${figures.shadingSpread.toFixed(0)}`);
+      console.log(
+        `${path}: ${(100 * figures.coverage).toFixed(1)} % non-background, ${figures.hues} hues, spread ${figures.shadingSpread.toFixed(0)}`,
+      );
       assert.ok(figures.coverage > 0.3, 'the scene fills the view');
-      writePng(join(outputDir, `demo${path.replaceAll('/', '-').replace(/-$/, '')}.png`), { width: shot.width, height: shot.height, data: flipRows(shot.data, shot.width, shot.height) });
+      writePng(join(outputDir, `demo${path.replaceAll('/', '-').replace(/-$/, '')}.png`), {
+        width: shot.width,
+        height: shot.height,
+        data: flipRows(shot.data, shot.width, shot.height),
+      });
       assertNoProblems(problems);
       await page.close();
     });
@@ -319,7 +485,9 @@ describe('effect demos in Chromium', () => {
 });
 
 describe('the depth-of-field demo in Chromium', () => {
-  test('the focus series refines while still, restarts when the focus moves, and switches to the depth-buffer blur', { timeout: 90_000 }, async () => {
+  test('the focus series refines while still, restarts when the focus moves, and switches to the depth-buffer blur', {
+    timeout: 90_000,
+  }, async () => {
     const { page, problems } = await open('/depth-of-field/', { width: 640, height: 480 });
     await waitForFrames(page, 4);
     const samples = () => page.evaluate(() => window.effectgraphDemo!.renderer.stats.accumulatedSamples);
@@ -331,10 +499,14 @@ describe('the depth-of-field demo in Chromium', () => {
     assert.match(explain, /accumulate:DepthOfField by DepthOfField "lens": reads what is before it 2 times/);
     assert.ok(later > first, 'a still view keeps refining');
     const shot = await canvasScreenshot(page);
-    writePng(join(outputDir, 'demo-depth-of-field.png'), { width: shot.width, height: shot.height, data: flipRows(shot.data, shot.width, shot.height) });
+    writePng(join(outputDir, 'demo-depth-of-field.png'), {
+      width: shot.width,
+      height: shot.height,
+      data: flipRows(shot.data, shot.width, shot.height),
+    });
     // Moved and read back in the page, one frame later: a test runner polling from outside may see several frames pass.
     // (A string, not a function: the test's transpiler would name the inner function with a helper the page lacks.)
-    const restarted = await page.evaluate(`new Promise((resolve) => {
+    const restarted = (await page.evaluate(`new Promise((resolve) => {
       const demo = window.effectgraphDemo;
       const focus = document.getElementById('focus');
       focus.value = '12';
@@ -342,12 +514,15 @@ describe('the depth-of-field demo in Chromium', () => {
       const start = demo.frames;
       const tick = () => (demo.frames > start ? resolve(demo.renderer.stats.accumulatedSamples) : requestAnimationFrame(tick));
       requestAnimationFrame(tick);
-    })`) as number;
+    })`)) as number;
     console.log(`depth-of-field: ${restarted} samples right after the focus moved`);
     assert.ok(restarted <= 4, 'moving the focus restarts the accumulation');
     await page.click('input[name="mode"][value="image"]');
     await waitForFrames(page, 2);
-    assert.match(await page.$eval('#explain', (e) => e.textContent ?? ''), /filter:DepthOfField by DepthOfField "lens": reads the image before it and the scene's depth/);
+    assert.match(
+      await page.$eval('#explain', (e) => e.textContent ?? ''),
+      /filter:DepthOfField by DepthOfField "lens": reads the image before it and the scene's depth/,
+    );
     assertNoProblems(problems);
     await page.close();
   });
@@ -362,7 +537,9 @@ describe('the shadows demo in Chromium', () => {
     const opened = await open('/shadows/', viewport);
     await waitForFrames(opened.page, 2);
     await opened.page.click('input[name="animate"]');
-    await opened.page.evaluate(() => { window.effectgraphShadowsDemo!.seconds = 0; });
+    await opened.page.evaluate(() => {
+      window.effectgraphShadowsDemo!.seconds = 0;
+    });
     await opened.page.addStyleTag({ content: bare });
     await waitForFrames(opened.page, 2);
     return opened;
@@ -378,8 +555,12 @@ describe('the shadows demo in Chromium', () => {
       const { camera, device } = window.effectgraphDemo!;
       const { sun, rook } = window.effectgraphShadowsDemo!;
       return {
-        view: Array.from(camera.viewMatrix()), projection: Array.from(camera.projectionMatrix(device.width / device.height)),
-        width: device.width, height: device.height, direction: [...sun.direction], top: [...rook.top],
+        view: Array.from(camera.viewMatrix()),
+        projection: Array.from(camera.projectionMatrix(device.width / device.height)),
+        width: device.width,
+        height: device.height,
+        direction: [...sun.direction],
+        top: [...rook.top],
       };
     });
     const [dx, dy, dz] = s.direction as [number, number, number];
@@ -392,7 +573,10 @@ describe('the shadows demo in Chromium', () => {
     const toPixel = (p: readonly number[]): [number, number] => {
       const clip = vec4.transformMat4(vec4.create(), [p[0]!, p[1]!, p[2]!, 1], viewProjection);
       const [x, y] = [clip[0]! / clip[3]!, clip[1]! / clip[3]!];
-      assert.ok(Math.abs(x) < 0.9 && Math.abs(y) < 0.9, `floor point (${p.map((c) => c.toFixed(2)).join(', ')}) is inside the view (NDC ${x.toFixed(2)}, ${y.toFixed(2)})`);
+      assert.ok(
+        Math.abs(x) < 0.9 && Math.abs(y) < 0.9,
+        `floor point (${p.map((c) => c.toFixed(2)).join(', ')}) is inside the view (NDC ${x.toFixed(2)}, ${y.toFixed(2)})`,
+      );
       return [Math.round(((x + 1) / 2) * s.width), Math.round(((1 - y) / 2) * s.height)];
     };
     return { shadow: toPixel(shadow), control: toPixel(control) };
@@ -421,7 +605,9 @@ describe('the shadows demo in Chromium', () => {
     await waitForFrames(page, 2);
   }
 
-  test('/shadows/ shadows both lights, names the technique of each, shows fps, ms and draws, and passes the map settings on', { timeout: 90_000 }, async () => {
+  test('/shadows/ shadows both lights, names the technique of each, shows fps, ms and draws, and passes the map settings on', {
+    timeout: 90_000,
+  }, async () => {
     // Wider than the other checks, so the page's screenshot shows the scene around the controls.
     const { page, problems } = await open('/shadows/', { width: 1024, height: 680 });
     await waitForFrames(page, 5);
@@ -433,7 +619,10 @@ describe('the shadows demo in Chromium', () => {
       console.log(`/shadows/ (auto): ${light}'s shadow drawn by ${by}`);
       assert.ok(by, `the explanation names the technique that adds ${light} with its shadow`);
     }
-    await page.waitForFunction(() => /\d+ fps · [\d.]+ ms · .* \d+ draws/.test(document.getElementById('info')!.textContent ?? ''), { timeout: 20_000 });
+    await page.waitForFunction(
+      () => /\d+ fps · [\d.]+ ms · .* \d+ draws/.test(document.getElementById('info')!.textContent ?? ''),
+      { timeout: 20_000 },
+    );
     console.log(`/shadows/: info line "${await page.$eval('#info', (e) => e.textContent)}"`);
 
     await page.click('input[name="technique"][value="shadow-map"]');
@@ -442,9 +631,17 @@ describe('the shadows demo in Chromium', () => {
     const ran = [...explain.matchAll(/^\d+\. (\S+ ?\S*) \[/gm)].map((m) => m[1]);
     console.log(`/shadows/ (shadow-map): passes ${ran.join(', ')}`);
     for (const light of lights) {
-      assert.match(explain, new RegExp(`shadow-map:${light} \\[geometry-only\\] by ShadowMapTechnique`), `a shadow-map pass for ${light}`);
+      assert.match(
+        explain,
+        new RegExp(`shadow-map:${light} \\[geometry-only\\] by ShadowMapTechnique`),
+        `a shadow-map pass for ${light}`,
+      );
       assert.match(explain, new RegExp(`${light}.*into a 2048² map`), `${light}'s map has the default size`);
-      assert.match(explain, new RegExp(`${light}.*(applies it|shadowed on).*9-tap PCF`), `${light}'s lookup filters with the default taps`);
+      assert.match(
+        explain,
+        new RegExp(`${light}.*(applies it|shadowed on).*9-tap PCF`),
+        `${light}'s lookup filters with the default taps`,
+      );
     }
 
     await page.select('select[name="mapSize"]', '1024');
@@ -452,17 +649,25 @@ describe('the shadows demo in Chromium', () => {
     await waitForFrames(page, 2);
     const changed = await page.$eval('#explain', (e) => e.textContent ?? '');
     assert.match(changed, /DirectionalLight "sun".*into a 1024² map/, 'the map size reaches the sun');
-    assert.match(changed, /DirectionalLight "sun".*(applies it|shadowed on).*25-tap PCF/, 'the filter size reaches the sun');
+    assert.match(
+      changed,
+      /DirectionalLight "sun".*(applies it|shadowed on).*25-tap PCF/,
+      'the filter size reaches the sun',
+    );
 
     const background = await page.evaluate(() => [...window.effectgraphDemo!.scene.background]);
     const figures = sceneFigures((await canvasScreenshot(page)).data, background);
-    console.log(`/shadows/: ${(100 * figures.coverage).toFixed(1)} % non-background, ${figures.hues} hues, spread ${figures.shadingSpread.toFixed(0)}`);
+    console.log(
+      `/shadows/: ${(100 * figures.coverage).toFixed(1)} % non-background, ${figures.hues} hues, spread ${figures.shadingSpread.toFixed(0)}`,
+    );
     assert.ok(figures.coverage > 0.3, 'the scene fills the view');
     assertNoProblems(problems);
     await page.close();
   });
 
-  test('the floor behind the rook, away from the sun, is darker with the sun\'s shadow than without it', { timeout: 90_000 }, async () => {
+  test("the floor behind the rook, away from the sun, is darker with the sun's shadow than without it", {
+    timeout: 90_000,
+  }, async () => {
     const { page, problems } = await openStill();
     const points = await floorPoints(page);
     const [shadowOn, controlOn] = await brightness(page, [points.shadow, points.control]);
@@ -470,15 +675,25 @@ describe('the shadows demo in Chromium', () => {
     const without = await page.$eval('#explain', (e) => e.textContent ?? '');
     assert.doesNotMatch(without, /shadow-map:DirectionalLight "sun"/, 'without its roles the sun has no shadow pass');
     const [shadowOff, controlOff] = await brightness(page, [points.shadow, points.control]);
-    console.log(`sun shadow at pixel ${points.shadow.join(',')}: luminance ${shadowOn!.toFixed(1)} with, ${shadowOff!.toFixed(1)} without (ratio ${(shadowOn! / shadowOff!).toFixed(3)}); ` +
-      `sunlit control at ${points.control.join(',')}: ${controlOn!.toFixed(1)} with, ${controlOff!.toFixed(1)} without`);
-    assert.ok(shadowOn! < 0.75 * shadowOff!, `the shadowed floor is darker than 75 % of the unshadowed floor (${shadowOn!.toFixed(1)} vs ${shadowOff!.toFixed(1)})`);
-    assert.ok(Math.abs(controlOn! - controlOff!) <= 0.03 * controlOff!, `the sunlit floor beside it keeps its brightness within 3 % (${controlOn!.toFixed(1)} vs ${controlOff!.toFixed(1)})`);
+    console.log(
+      `sun shadow at pixel ${points.shadow.join(',')}: luminance ${shadowOn!.toFixed(1)} with, ${shadowOff!.toFixed(1)} without (ratio ${(shadowOn! / shadowOff!).toFixed(3)}); ` +
+        `sunlit control at ${points.control.join(',')}: ${controlOn!.toFixed(1)} with, ${controlOff!.toFixed(1)} without`,
+    );
+    assert.ok(
+      shadowOn! < 0.75 * shadowOff!,
+      `the shadowed floor is darker than 75 % of the unshadowed floor (${shadowOn!.toFixed(1)} vs ${shadowOff!.toFixed(1)})`,
+    );
+    assert.ok(
+      Math.abs(controlOn! - controlOff!) <= 0.03 * controlOff!,
+      `the sunlit floor beside it keeps its brightness within 3 % (${controlOn!.toFixed(1)} vs ${controlOff!.toFixed(1)})`,
+    );
     assertNoProblems(problems);
     await page.close();
   });
 
-  test('each technique either draws the sun\'s shadow or says on the page why not, and the page recovers', { timeout: 120_000 }, async () => {
+  test("each technique either draws the sun's shadow or says on the page why not, and the page recovers", {
+    timeout: 120_000,
+  }, async () => {
     const { page, problems } = await openStill();
     const points = await floorPoints(page);
     await choose(page, 'input[name="sunShadow"]');
@@ -493,16 +708,27 @@ describe('the shadows demo in Chromium', () => {
       }));
       if (state.error !== null) {
         console.log(`technique ${technique}: render failed, shown on the page: ${state.error}`);
-        assert.ok(state.failedShown && state.explain.includes(state.error), 'the error is shown in the explanation box');
+        assert.ok(
+          state.failedShown && state.explain.includes(state.error),
+          'the error is shown in the explanation box',
+        );
         assert.notEqual(technique, 'shadow-map', 'the shadow map renders');
         continue;
       }
       const [shadowed] = await brightness(page, [points.shadow]);
-      const by = /shadow-light:DirectionalLight "sun" \[[^\]]+\] by (\S+)/.exec(state.explain)?.[1] ?? /by (\S+) for DirectionalLight "sun"/.exec(state.explain)?.[1] ?? '(no technique named)';
+      const by =
+        /shadow-light:DirectionalLight "sun" \[[^\]]+\] by (\S+)/.exec(state.explain)?.[1] ??
+        /by (\S+) for DirectionalLight "sun"/.exec(state.explain)?.[1] ??
+        '(no technique named)';
       const choice = /^shadow: DirectionalLight "sun" .*$/m.exec(state.explain)?.[0];
-      console.log(`technique ${technique}: sun's shadow drawn by ${by}${choice ? ` (explain: "${choice}")` : ''}; luminance ${shadowed!.toFixed(1)} vs ${unshadowed!.toFixed(1)} unshadowed (ratio ${(shadowed! / unshadowed!).toFixed(3)})`);
+      console.log(
+        `technique ${technique}: sun's shadow drawn by ${by}${choice ? ` (explain: "${choice}")` : ''}; luminance ${shadowed!.toFixed(1)} vs ${unshadowed!.toFixed(1)} unshadowed (ratio ${(shadowed! / unshadowed!).toFixed(3)})`,
+      );
       assert.ok(!state.failedShown, 'no stale error is shown after a frame that rendered');
-      assert.ok(shadowed! < 0.75 * unshadowed!, `with ${technique} the floor behind the rook is in shadow (${shadowed!.toFixed(1)} vs ${unshadowed!.toFixed(1)})`);
+      assert.ok(
+        shadowed! < 0.75 * unshadowed!,
+        `with ${technique} the floor behind the rook is in shadow (${shadowed!.toFixed(1)} vs ${unshadowed!.toFixed(1)})`,
+      );
     }
     assertNoProblems(problems);
     await page.close();
@@ -530,7 +756,9 @@ describe('the mirrors demo in Chromium', () => {
     await opened.page.click('input[name="animate"]');
     // No outline anywhere near the measured pixels: what is measured is the reflection alone.
     await opened.page.select('select[name="highlight"]', '');
-    await opened.page.evaluate(() => { window.effectgraphMirrorsDemo!.seconds = 0; });
+    await opened.page.evaluate(() => {
+      window.effectgraphMirrorsDemo!.seconds = 0;
+    });
     await opened.page.addStyleTag({ content: bare });
     await waitForFrames(opened.page, 2);
     return opened;
@@ -543,7 +771,12 @@ describe('the mirrors demo in Chromium', () => {
   }
 
   /** A point on the king's axis, where it shows directly, and where its reflection in the wall mirror must show. */
-  interface Landmark { point: number[]; direct: [number, number]; reflected: [number, number]; glass: [number, number] }
+  interface Landmark {
+    point: number[];
+    direct: [number, number];
+    reflected: [number, number];
+    glass: [number, number];
+  }
 
   /**
    * Reflects points on the red king's axis in the wall mirror's plane and projects them with
@@ -557,19 +790,32 @@ describe('the mirrors demo in Chromium', () => {
       const { mirrors, king } = window.effectgraphMirrorsDemo!;
       const wall = mirrors.find((m) => m.name === 'wall mirror')!;
       return {
-        view: Array.from(camera.viewMatrix()), projection: Array.from(camera.projectionMatrix(device.width / device.height)),
-        eye: [...camera.position], width: device.width, height: device.height,
-        corners: wall.corners.map((c) => [...c]), normal: [...wall.normal], axis: king.axis.map((p) => [...p]),
+        view: Array.from(camera.viewMatrix()),
+        projection: Array.from(camera.projectionMatrix(device.width / device.height)),
+        eye: [...camera.position],
+        width: device.width,
+        height: device.height,
+        corners: wall.corners.map((c) => [...c]),
+        normal: [...wall.normal],
+        axis: king.axis.map((p) => [...p]),
       };
     });
     const dot = (a: readonly number[], b: readonly number[]) => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
     const sub = (a: readonly number[], b: readonly number[]) => [a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!];
-    const [origin, right, , up] = [s.corners[0]!, sub(s.corners[1]!, s.corners[0]!), null, sub(s.corners[3]!, s.corners[0]!)];
+    const [origin, right, , up] = [
+      s.corners[0]!,
+      sub(s.corners[1]!, s.corners[0]!),
+      null,
+      sub(s.corners[3]!, s.corners[0]!),
+    ];
     const viewProjection = mat4.multiply(mat4.create(), s.projection as unknown as mat4, s.view as unknown as mat4);
     const toPixel = (p: readonly number[]): [number, number] => {
       const clip = vec4.transformMat4(vec4.create(), [p[0]!, p[1]!, p[2]!, 1], viewProjection);
       const [x, y] = [clip[0]! / clip[3]!, clip[1]! / clip[3]!];
-      assert.ok(Math.abs(x) < 0.95 && Math.abs(y) < 0.95, `(${p.map((c) => c.toFixed(2)).join(', ')}) is inside the view (NDC ${x.toFixed(2)}, ${y.toFixed(2)})`);
+      assert.ok(
+        Math.abs(x) < 0.95 && Math.abs(y) < 0.95,
+        `(${p.map((c) => c.toFixed(2)).join(', ')}) is inside the view (NDC ${x.toFixed(2)}, ${y.toFixed(2)})`,
+      );
       return [Math.round(((x + 1) / 2) * s.width), Math.round(((1 - y) / 2) * s.height)];
     };
     return s.axis.map((point) => {
@@ -578,12 +824,23 @@ describe('the mirrors demo in Chromium', () => {
       // Where the eye's ray to the reflected point crosses the mirror plane, in the glass's own units.
       const t = dot(sub(origin, s.eye), s.normal) / dot(sub(reflected, s.eye), s.normal);
       const hit = s.eye.map((c, i) => c + t * (reflected[i]! - c));
-      const u = dot(sub(hit, origin), right) / Math.hypot(...right), v = dot(sub(hit, origin), up) / Math.hypot(...up);
+      const u = dot(sub(hit, origin), right) / Math.hypot(...right),
+        v = dot(sub(hit, origin), up) / Math.hypot(...up);
       const [w, h] = [Math.hypot(...right), Math.hypot(...up)];
-      assert.ok(t > 0 && t < 1 && u > 0.1 && u < w - 0.1 && v > 0.1 && v < h - 0.1,
-        `the reflection of (${point.map((c) => c.toFixed(2)).join(', ')}) is seen through the wall mirror (at ${u.toFixed(2)}, ${v.toFixed(2)} on ${w} × ${h})`);
-      const landmark = { point, direct: toPixel(point), reflected: toPixel(reflected), glass: [u, v] as [number, number] };
-      assert.ok(Math.hypot(landmark.direct[0] - landmark.reflected[0], landmark.direct[1] - landmark.reflected[1]) > 20, 'the reflection lies apart from the king itself');
+      assert.ok(
+        t > 0 && t < 1 && u > 0.1 && u < w - 0.1 && v > 0.1 && v < h - 0.1,
+        `the reflection of (${point.map((c) => c.toFixed(2)).join(', ')}) is seen through the wall mirror (at ${u.toFixed(2)}, ${v.toFixed(2)} on ${w} × ${h})`,
+      );
+      const landmark = {
+        point,
+        direct: toPixel(point),
+        reflected: toPixel(reflected),
+        glass: [u, v] as [number, number],
+      };
+      assert.ok(
+        Math.hypot(landmark.direct[0] - landmark.reflected[0], landmark.direct[1] - landmark.reflected[1]) > 20,
+        'the reflection lies apart from the king itself',
+      );
       return landmark;
     });
   }
@@ -596,7 +853,8 @@ describe('the mirrors demo in Chromium', () => {
     return at.map(([cx, cy]) => {
       const sum = [0, 0, 0];
       for (let y = cy - 2; y <= cy + 2; y++) {
-        for (let x = cx - 2; x <= cx + 2; x++) for (let c = 0; c < 3; c++) sum[c] += shot.data[(y * shot.width + x) * 4 + c]!;
+        for (let x = cx - 2; x <= cx + 2; x++)
+          for (let c = 0; c < 3; c++) sum[c] += shot.data[(y * shot.width + x) * 4 + c]!;
       }
       return sum.map((v) => v / 25) as [number, number, number];
     });
@@ -606,23 +864,47 @@ describe('the mirrors demo in Chromium', () => {
   const reddish = ([r, g, b]: readonly number[]) => r! > 40 && r! > 2 * Math.max(g!, b!);
   const show = (c: readonly number[]) => `(${c.map((v) => v.toFixed(0)).join(', ')})`;
 
-  test('/mirrors/ renders frames without errors, shows fps, ms, passes and draws, and explains the StencilMirrorTechnique\'s passes', { timeout: 90_000 }, async () => {
+  test("/mirrors/ renders frames without errors, shows fps, ms, passes and draws, and explains the StencilMirrorTechnique's passes", {
+    timeout: 90_000,
+  }, async () => {
     // Wider than the other checks, so the page's screenshot shows the scene around the controls.
     const { page, problems } = await openMirrors({ width: 1024, height: 680 });
     await waitForFrames(page, 5);
-    await page.waitForFunction(() => /\d+ fps · [\d.]+ ms · \d+ passes .* \d+ draws/.test(document.getElementById('info')!.textContent ?? ''), { timeout: 20_000 });
+    await page.waitForFunction(
+      () => /\d+ fps · [\d.]+ ms · \d+ passes .* \d+ draws/.test(document.getElementById('info')!.textContent ?? ''),
+      { timeout: 20_000 },
+    );
     await page.screenshot({ path: join(outputDir, 'mirrors-page.png') });
     console.log(`/mirrors/: info line "${await page.$eval('#info', (e) => e.textContent)}"`);
     const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
     const ran = [...explain.matchAll(/^\d+\. (\S+(?: "[^"]+"#\d)?) \[/gm)].map((m) => m[1]);
     console.log(`/mirrors/: passes ${ran.join(', ')}`);
     for (const mirror of ['wall mirror', 'side mirror']) {
-      assert.match(explain, new RegExp(`^\\d+\\. mirror:Shape "${mirror}"#\\d \\[full-shading\\] by StencilMirrorTechnique.*reflected camera`, 'm'), `a reflection pass for the ${mirror}`);
-      assert.match(explain, new RegExp(`^\\d+\\. mirror-surface:Shape "${mirror}"#\\d \\[full-shading\\] by StencilMirrorTechnique`, 'm'), `a surface pass for the ${mirror}`);
+      assert.match(
+        explain,
+        new RegExp(
+          `^\\d+\\. mirror:Shape "${mirror}"#\\d \\[full-shading\\] by StencilMirrorTechnique.*reflected camera`,
+          'm',
+        ),
+        `a reflection pass for the ${mirror}`,
+      );
+      assert.match(
+        explain,
+        new RegExp(`^\\d+\\. mirror-surface:Shape "${mirror}"#\\d \\[full-shading\\] by StencilMirrorTechnique`, 'm'),
+        `a surface pass for the ${mirror}`,
+      );
     }
-    assert.match(explain, /shadow-map:DirectionalLight "sun" \[geometry-only\] by ShadowMapTechnique/, 'the sun\'s shadow is a shadow map, so it appears in the reflections');
+    assert.match(
+      explain,
+      /shadow-map:DirectionalLight "sun" \[geometry-only\] by ShadowMapTechnique/,
+      "the sun's shadow is a shadow map, so it appears in the reflections",
+    );
     console.log(`/mirrors/: ${/^shadow: DirectionalLight "sun" .*$/m.exec(explain)?.[0]}`);
-    assert.match(explain, /^shadow: DirectionalLight "sun" by ShadowMapTechnique \(auto: .*mirror/m, 'auto chose the shadow map because of the mirrors');
+    assert.match(
+      explain,
+      /^shadow: DirectionalLight "sun" by ShadowMapTechnique \(auto: .*mirror/m,
+      'auto chose the shadow map because of the mirrors',
+    );
     assert.match(explain, /silhouette:outline .* outlines \d+ shape instances/, 'the highlighted piece is outlined');
 
     await choose(page, 'input[name="sideMirror"]');
@@ -631,22 +913,36 @@ describe('the mirrors demo in Chromium', () => {
     assert.doesNotMatch(oneMirror, /mirror:Shape "side mirror"/, 'the hidden side mirror has no passes');
     await page.select('select[name="highlight"]', '');
     await waitForFrames(page, 2);
-    assert.doesNotMatch(await page.$eval('#explain', (e) => e.textContent ?? ''), /silhouette:/, 'no highlight, no silhouette passes');
-    const state = await page.evaluate(() => ({ error: window.effectgraphMirrorsDemo!.renderError, failed: document.getElementById('explain')!.classList.contains('failed') }));
+    assert.doesNotMatch(
+      await page.$eval('#explain', (e) => e.textContent ?? ''),
+      /silhouette:/,
+      'no highlight, no silhouette passes',
+    );
+    const state = await page.evaluate(() => ({
+      error: window.effectgraphMirrorsDemo!.renderError,
+      failed: document.getElementById('explain')!.classList.contains('failed'),
+    }));
     assert.deepEqual(state, { error: null, failed: false }, 'every frame rendered');
     const background = await page.evaluate(() => [...window.effectgraphDemo!.scene.background]);
     const figures = sceneFigures((await canvasScreenshot(page)).data, background);
-    console.log(`/mirrors/: ${(100 * figures.coverage).toFixed(1)} % non-background, ${figures.hues} hues, spread ${figures.shadingSpread.toFixed(0)}`);
+    console.log(
+      `/mirrors/: ${(100 * figures.coverage).toFixed(1)} % non-background, ${figures.hues} hues, spread ${figures.shadingSpread.toFixed(0)}`,
+    );
     assert.ok(figures.coverage > 0.5, 'the scene fills the view');
     assertNoProblems(problems);
     await page.close();
   });
 
-  test('the red king appears in the wall mirror where its reflection must be, and not without its Mirrored or with brightness 0', { timeout: 90_000 }, async () => {
+  test('the red king appears in the wall mirror where its reflection must be, and not without its Mirrored or with brightness 0', {
+    timeout: 90_000,
+  }, async () => {
     const { page, problems } = await openStill();
     const landmarks = await kingInWallMirror(page);
     const reflected = landmarks.map((l) => l.reflected);
-    const direct = await colours(page, landmarks.map((l) => l.direct));
+    const direct = await colours(
+      page,
+      landmarks.map((l) => l.direct),
+    );
     const withKing = await colours(page, reflected);
     await choose(page, 'input[name="kingMirrored"]');
     const withoutKing = await colours(page, reflected);
@@ -658,14 +954,25 @@ describe('the mirrors demo in Chromium', () => {
     await waitForFrames(page, 2);
     const dull = await colours(page, reflected);
     landmarks.forEach((l, i) => {
-      console.log(`king axis point (${l.point.map((c) => c.toFixed(2)).join(', ')}): direct at ${l.direct.join(',')} ${show(direct[i]!)}; ` +
-        `reflection at ${l.reflected.join(',')} (glass ${l.glass.map((c) => c.toFixed(2)).join(', ')}): ${show(withKing[i]!)} Mirrored, ${show(withoutKing[i]!)} without, ${show(dull[i]!)} at brightness 0`);
+      console.log(
+        `king axis point (${l.point.map((c) => c.toFixed(2)).join(', ')}): direct at ${l.direct.join(',')} ${show(direct[i]!)}; ` +
+          `reflection at ${l.reflected.join(',')} (glass ${l.glass.map((c) => c.toFixed(2)).join(', ')}): ${show(withKing[i]!)} Mirrored, ${show(withoutKing[i]!)} without, ${show(dull[i]!)} at brightness 0`,
+      );
     });
     landmarks.forEach((_, i) => {
       assert.ok(reddish(direct[i]!), `the king itself is red at ${landmarks[i]!.direct.join(',')} ${show(direct[i]!)}`);
-      assert.ok(reddish(withKing[i]!), `the king's reflection is red-dominant at ${reflected[i]!.join(',')} ${show(withKing[i]!)}`);
-      assert.ok(!reddish(withoutKing[i]!), `without its Mirrored the king is not in the mirror at ${reflected[i]!.join(',')} ${show(withoutKing[i]!)}`);
-      assert.ok(!reddish(dull[i]!), `at brightness 0 the mirror shows only its own surface at ${reflected[i]!.join(',')} ${show(dull[i]!)}`);
+      assert.ok(
+        reddish(withKing[i]!),
+        `the king's reflection is red-dominant at ${reflected[i]!.join(',')} ${show(withKing[i]!)}`,
+      );
+      assert.ok(
+        !reddish(withoutKing[i]!),
+        `without its Mirrored the king is not in the mirror at ${reflected[i]!.join(',')} ${show(withoutKing[i]!)}`,
+      );
+      assert.ok(
+        !reddish(dull[i]!),
+        `at brightness 0 the mirror shows only its own surface at ${reflected[i]!.join(',')} ${show(dull[i]!)}`,
+      );
     });
     assertNoProblems(problems);
     await page.close();
@@ -682,7 +989,9 @@ describe('the highlighting demo in Chromium', () => {
     // The first frame compiles every program; SwiftShader compiles on the CPU.
     await opened.page.waitForFunction(() => (window.effectgraphDemo?.frames ?? 0) >= 1, { timeout: 60_000 });
     await opened.page.click('input[name="animate"]');
-    await opened.page.evaluate(() => { window.effectgraphHighlightingDemo!.seconds = 0; });
+    await opened.page.evaluate(() => {
+      window.effectgraphHighlightingDemo!.seconds = 0;
+    });
     await opened.page.addStyleTag({ content: bare });
     await opened.page.evaluate(() => document.body.classList.add('bare'));
     await waitForFrames(opened.page, 2);
@@ -694,27 +1003,50 @@ describe('the highlighting demo in Chromium', () => {
     const s = await page.evaluate(() => {
       const { camera, device } = window.effectgraphDemo!;
       return {
-        viewProjection: Array.from(mat4Multiply(camera.projectionMatrix(device.width / device.height), camera.viewMatrix())),
-        width: device.width, height: device.height, pieces: window.effectgraphHighlightingDemo!.pieces.map((p) => ({ style: p.style, axis: p.axis.map((a) => [...a]) })),
+        viewProjection: Array.from(
+          mat4Multiply(camera.projectionMatrix(device.width / device.height), camera.viewMatrix()),
+        ),
+        width: device.width,
+        height: device.height,
+        pieces: window.effectgraphHighlightingDemo!.pieces.map((p) => ({
+          style: p.style,
+          axis: p.axis.map((a) => [...a]),
+        })),
       };
       function mat4Multiply(a: ArrayLike<number>, b: ArrayLike<number>): number[] {
         const out: number[] = [];
-        for (let c = 0; c < 4; c++) for (let r = 0; r < 4; r++) { let v = 0; for (let k = 0; k < 4; k++) v += a[k * 4 + r]! * b[c * 4 + k]!; out.push(v); }
+        for (let c = 0; c < 4; c++)
+          for (let r = 0; r < 4; r++) {
+            let v = 0;
+            for (let k = 0; k < 4; k++) v += a[k * 4 + r]! * b[c * 4 + k]!;
+            out.push(v);
+          }
         return out;
       }
     });
     const toPixel = (p: readonly number[]): [number, number] => {
       const clip = vec4.transformMat4(vec4.create(), [p[0]!, p[1]!, p[2]!, 1], s.viewProjection as unknown as mat4);
-      return [Math.round(((clip[0]! / clip[3]! + 1) / 2) * s.width), Math.round(((1 - clip[1]! / clip[3]!) / 2) * s.height)];
+      return [
+        Math.round(((clip[0]! / clip[3]! + 1) / 2) * s.width),
+        Math.round(((1 - clip[1]! / clip[3]!) / 2) * s.height),
+      ];
     };
     const around = (points: readonly number[][]): [number, number, number, number] => {
       const px = points.map(toPixel);
-      return [Math.min(...px.map((p) => p[0])) - 32, Math.min(...px.map((p) => p[1])) - 32, Math.max(...px.map((p) => p[0])) + 32, Math.max(...px.map((p) => p[1])) + 32];
+      return [
+        Math.min(...px.map((p) => p[0])) - 32,
+        Math.min(...px.map((p) => p[1])) - 32,
+        Math.max(...px.map((p) => p[0])) + 32,
+        Math.max(...px.map((p) => p[1])) + 32,
+      ];
     };
     const result: Record<string, [number, number, number, number]> = {};
     for (const p of s.pieces) result[p.style] = around(p.axis);
     // The white king on g1 carries no Highlight: no sheet may change it.
-    result.plain = around([[1.25, 0.4, 1.75], [1.25, 1.1, 1.75]]);
+    result.plain = around([
+      [1.25, 0.4, 1.75],
+      [1.25, 1.1, 1.75],
+    ]);
     return result;
   }
 
@@ -734,7 +1066,14 @@ describe('the highlighting demo in Chromium', () => {
     for (let y = Math.max(0, box[1]!); y < Math.min(a.height, box[3]!); y++) {
       for (let x = Math.max(0, box[0]!); x < Math.min(a.width, box[2]!); x++) {
         const o = (y * a.width + x) * 4;
-        if (Math.max(Math.abs(a.data[o]! - b.data[o]!), Math.abs(a.data[o + 1]! - b.data[o + 1]!), Math.abs(a.data[o + 2]! - b.data[o + 2]!)) > 24) n++;
+        if (
+          Math.max(
+            Math.abs(a.data[o]! - b.data[o]!),
+            Math.abs(a.data[o + 1]! - b.data[o + 1]!),
+            Math.abs(a.data[o + 2]! - b.data[o + 2]!),
+          ) > 24
+        )
+          n++;
       }
     }
     return n;
@@ -742,28 +1081,48 @@ describe('the highlighting demo in Chromium', () => {
   const orange = (r: number, g: number, b: number) => r > 230 && g > 110 && g < 170 && b < 50;
   const cyan = (r: number, g: number, b: number) => b > 170 && g > 150 && r < 120 && b - r > 80;
 
-  test('/highlighting/ draws the three logical styles through the sheet, and switching the sheet restyles only the highlighted pieces', { timeout: 120_000 }, async () => {
+  test('/highlighting/ draws the three logical styles through the sheet, and switching the sheet restyles only the highlighted pieces', {
+    timeout: 120_000,
+  }, async () => {
     const { page, problems } = await openStill();
     const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
     const ran = [...explain.matchAll(/^\d+\. (\S+) \[/gm)].map((m) => m[1]);
     console.log(`/highlighting/: passes ${ran.join(', ')}`);
-    for (const pass of ['halo:composite', 'silhouette:outline', 'texture-edges']) assert.ok(ran.includes(pass), `the seed's sheet runs ${pass}`);
+    for (const pass of ['halo:composite', 'silhouette:outline', 'texture-edges'])
+      assert.ok(ran.includes(pass), `the seed's sheet runs ${pass}`);
     const boxes = await regions(page);
     const seed = await canvasScreenshot(page);
-    writePng(join(outputDir, 'demo-highlighting-seed.png'), { width: seed.width, height: seed.height, data: flipRows(seed.data, seed.width, seed.height) });
+    writePng(join(outputDir, 'demo-highlighting-seed.png'), {
+      width: seed.width,
+      height: seed.height,
+      data: flipRows(seed.data, seed.width, seed.height),
+    });
     await page.select('select[name="sheet"]', 'blueprint');
     await waitForFrames(page, 2);
     const blueprint = await canvasScreenshot(page);
-    writePng(join(outputDir, 'demo-highlighting-blueprint.png'), { width: blueprint.width, height: blueprint.height, data: flipRows(blueprint.data, blueprint.width, blueprint.height) });
+    writePng(join(outputDir, 'demo-highlighting-blueprint.png'), {
+      width: blueprint.width,
+      height: blueprint.height,
+      data: flipRows(blueprint.data, blueprint.width, blueprint.height),
+    });
     const figures = {
       orangeAtKnight: [count(seed, boxes.selected!, orange), count(blueprint, boxes.selected!, orange)],
       cyanAtKnight: [count(seed, boxes.selected!, cyan), count(blueprint, boxes.selected!, cyan)],
       changed: Object.fromEntries(Object.entries(boxes).map(([k, b]) => [k, difference(seed, blueprint, b)])),
     };
-    console.log(`/highlighting/: knight (selected) orange px seed/blueprint ${figures.orangeAtKnight.join('/')}, cyan px ${figures.cyanAtKnight.join('/')}; pixels changed by the switch: ${JSON.stringify(figures.changed)}`);
-    assert.ok(figures.orangeAtKnight[0]! > 30 && figures.orangeAtKnight[1] === 0, 'seed sheet: the selected knight is outlined in orange; blueprint: not');
-    assert.ok(figures.cyanAtKnight[1]! > 30 && figures.cyanAtKnight[0] === 0, 'blueprint sheet: the selected knight glows cyan; seed: not');
-    for (const style of ['planned', 'selected', 'emphasised']) assert.ok(figures.changed[style]! > 40, `the ${style} piece is restyled`);
+    console.log(
+      `/highlighting/: knight (selected) orange px seed/blueprint ${figures.orangeAtKnight.join('/')}, cyan px ${figures.cyanAtKnight.join('/')}; pixels changed by the switch: ${JSON.stringify(figures.changed)}`,
+    );
+    assert.ok(
+      figures.orangeAtKnight[0]! > 30 && figures.orangeAtKnight[1] === 0,
+      'seed sheet: the selected knight is outlined in orange; blueprint: not',
+    );
+    assert.ok(
+      figures.cyanAtKnight[1]! > 30 && figures.cyanAtKnight[0] === 0,
+      'blueprint sheet: the selected knight glows cyan; seed: not',
+    );
+    for (const style of ['planned', 'selected', 'emphasised'])
+      assert.ok(figures.changed[style]! > 40, `the ${style} piece is restyled`);
     assert.equal(figures.changed.plain, 0, 'a piece without a Highlight looks the same under both sheets');
     // With the wall mirror, every highlight shows in the reflection too (Abb. 28).
     await page.select('select[name="sheet"]', 'as in the seed (Abb. 6)');
@@ -772,8 +1131,16 @@ describe('the highlighting demo in Chromium', () => {
     await waitForFrames(page, 2);
     const mirrored = await page.$eval('#explain', (e) => e.textContent ?? '');
     const shot = await canvasScreenshot(page);
-    writePng(join(outputDir, 'demo-highlighting-mirror.png'), { width: shot.width, height: shot.height, data: flipRows(shot.data, shot.width, shot.height) });
-    for (const pass of [/^\d+\. halo:composite:Shape "wall mirror"#1 /m, /^\d+\. silhouette:outline:Shape "wall mirror"#1 /m, /^\d+\. mirror:Shape "wall mirror"#1 \[full-shading\] by StencilMirrorTechnique for PlanarMirror with TextureEdgesTechnique/m]) {
+    writePng(join(outputDir, 'demo-highlighting-mirror.png'), {
+      width: shot.width,
+      height: shot.height,
+      data: flipRows(shot.data, shot.width, shot.height),
+    });
+    for (const pass of [
+      /^\d+\. halo:composite:Shape "wall mirror"#1 /m,
+      /^\d+\. silhouette:outline:Shape "wall mirror"#1 /m,
+      /^\d+\. mirror:Shape "wall mirror"#1 \[full-shading\] by StencilMirrorTechnique for PlanarMirror with TextureEdgesTechnique/m,
+    ]) {
       assert.match(mirrored, pass, 'the highlights are drawn in the reflection');
     }
     const error = await page.evaluate(() => window.effectgraphHighlightingDemo!.renderError);

@@ -40,12 +40,27 @@ type Vec3 = [number, number, number];
 const size = 32;
 const device = createHeadlessDevice(size, size);
 const renderer = new Renderer(device);
-after(() => { renderer.dispose(); device.dispose(); });
-const camera = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+after(() => {
+  renderer.dispose();
+  device.dispose();
+});
+const camera = new OrthographicCamera({
+  left: -1,
+  right: 1,
+  bottom: -1,
+  top: 1,
+  near: 1,
+  far: 20,
+  position: [0, 0, 10],
+  target: [0, 0, 0],
+});
 const dir = join(outputDir, 'bump-mapping');
 
 const encode = (linear: number) => Math.round(255 * linearToSrgb(Math.min(1, Math.max(0, linear))));
-const normalize = (v: Vec3): Vec3 => { const l = Math.hypot(...v); return [v[0] / l, v[1] / l, v[2] / l]; };
+const normalize = (v: Vec3): Vec3 => {
+  const l = Math.hypot(...v);
+  return [v[0] / l, v[1] / l, v[2] / l];
+};
 const dot = (a: Vec3, b: Vec3) => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 
 /** A bumpy tangent-space normal at texel (i, j): ridges along both axes. */
@@ -54,23 +69,32 @@ function bumpNormal(i: number, j: number): Vec3 {
 }
 
 /** The 8-bit normal map of `normal` (row j = v at (j + 0.5) / size) and the normals its bytes decode to. */
-function normalMap(normal: (i: number, j: number) => Vec3): { texture: Texture; decoded: (i: number, j: number) => Vec3 } {
+function normalMap(normal: (i: number, j: number) => Vec3): {
+  texture: Texture;
+  decoded: (i: number, j: number) => Vec3;
+} {
   const data = new Uint8Array(size * size * 4);
-  for (let j = 0; j < size; j++) for (let i = 0; i < size; i++) {
-    const n = normal(i, j);
-    data.set([...n.map((c) => Math.round(((c + 1) / 2) * 255)), 255], (j * size + i) * 4);
-  }
-  const texture = new Texture({ width: size, height: size, data }, { colorSpace: 'linear', filter: 'nearest', mipmaps: false, wrap: 'clamp' });
+  for (let j = 0; j < size; j++)
+    for (let i = 0; i < size; i++) {
+      const n = normal(i, j);
+      data.set([...n.map((c) => Math.round(((c + 1) / 2) * 255)), 255], (j * size + i) * 4);
+    }
+  const texture = new Texture(
+    { width: size, height: size, data },
+    { colorSpace: 'linear', filter: 'nearest', mipmaps: false, wrap: 'clamp' },
+  );
   const decoded = (i: number, j: number): Vec3 => {
     const o = (j * size + i) * 4;
-    return [data[o]! / 255 * 2 - 1, data[o + 1]! / 255 * 2 - 1, data[o + 2]! / 255 * 2 - 1];
+    return [(data[o]! / 255) * 2 - 1, (data[o + 1]! / 255) * 2 - 1, (data[o + 2]! / 255) * 2 - 1];
   };
   return { texture, decoded };
 }
 
 /** The shaded normal for a decoded map value in the frame (t, b, n), strength s. */
 function shadedNormal(m: Vec3, s: number, t: Vec3, b: Vec3, n: Vec3): Vec3 {
-  const x = m[0] * s, y = m[1] * s, z = m[2];
+  const x = m[0] * s,
+    y = m[1] * s,
+    z = m[2];
   return normalize([t[0] * x + b[0] * y + n[0] * z, t[1] * x + b[1] * y + n[1] * z, t[2] * x + b[2] * y + n[2] * z]);
 }
 
@@ -85,32 +109,59 @@ function render(nodes: SceneNode[]): Uint8Array {
 }
 
 /** Worst byte error of the red channel against `expected(i, j)` (linear), over the pixels `include` accepts. */
-function worstError(pixels: Uint8Array, expected: (i: number, j: number) => number, include: (i: number, j: number) => boolean = () => true): { worst: number; where: string; count: number } {
-  let worst = 0, where = '', count = 0;
-  for (let j = 0; j < size; j++) for (let i = 0; i < size; i++) {
-    if (!include(i, j)) continue;
-    count++;
-    const got = pixels[(j * size + i) * 4]!, want = encode(expected(i, j));
-    if (Math.abs(got - want) > worst) { worst = Math.abs(got - want); where = `pixel (${i}, ${j}): got ${got}, want ${want}`; }
-  }
+function worstError(
+  pixels: Uint8Array,
+  expected: (i: number, j: number) => number,
+  include: (i: number, j: number) => boolean = () => true,
+): { worst: number; where: string; count: number } {
+  let worst = 0,
+    where = '',
+    count = 0;
+  for (let j = 0; j < size; j++)
+    for (let i = 0; i < size; i++) {
+      if (!include(i, j)) continue;
+      count++;
+      const got = pixels[(j * size + i) * 4]!,
+        want = encode(expected(i, j));
+      if (Math.abs(got - want) > worst) {
+        worst = Math.abs(got - want);
+        where = `pixel (${i}, ${j}): got ${got}, want ${want}`;
+      }
+    }
   return { worst, where, count };
 }
 
 /** The plane's own frame: tangent +x (u), bitangent +y (v), normal +z. */
-const X: Vec3 = [1, 0, 0], Y: Vec3 = [0, 1, 0], Z: Vec3 = [0, 0, 1];
+const X: Vec3 = [1, 0, 0],
+  Y: Vec3 = [0, 1, 0],
+  Z: Vec3 = [0, 0, 1];
 
 describe('Bumpmap on a flat plane against the analytic bumped shading', () => {
   const map = normalMap(bumpNormal);
 
   for (const strength of [1, 2]) {
     test(`strength ${strength}: every pixel is kd · max(0, n_bumped · l) within 2/255`, () => {
-      const pixels = render([new DirectionalLight({ direction: lightDirection }), new Shape(plane({ width: 2, height: 2 }), { attributes: [material(), new Bumpmap({ normalMap: map.texture, strength })] })]);
+      const pixels = render([
+        new DirectionalLight({ direction: lightDirection }),
+        new Shape(plane({ width: 2, height: 2 }), {
+          attributes: [material(), new Bumpmap({ normalMap: map.texture, strength })],
+        }),
+      ]);
       writePng(join(dir, `analytic-strength-${strength}.png`), { width: size, height: size, data: pixels });
-      const expected = (i: number, j: number) => kd * Math.max(0, dot(shadedNormal(map.decoded(i, j), strength, X, Y, Z), toLight));
+      const expected = (i: number, j: number) =>
+        kd * Math.max(0, dot(shadedNormal(map.decoded(i, j), strength, X, Y, Z), toLight));
       const e = worstError(pixels, expected);
       assert.match(renderer.explain(), /BumpShader for Bumpmap/);
-      const flat = worstError(render([new DirectionalLight({ direction: lightDirection }), new Shape(plane({ width: 2, height: 2 }), { attributes: [material()] })]), expected);
-      console.log(`bump strength ${strength}: max error ${e.worst}/255 over ${e.count} px${e.worst ? ` (${e.where})` : ''}; the unbumped plane is off by ${flat.worst}/255`);
+      const flat = worstError(
+        render([
+          new DirectionalLight({ direction: lightDirection }),
+          new Shape(plane({ width: 2, height: 2 }), { attributes: [material()] }),
+        ]),
+        expected,
+      );
+      console.log(
+        `bump strength ${strength}: max error ${e.worst}/255 over ${e.count} px${e.worst ? ` (${e.where})` : ''}; the unbumped plane is off by ${flat.worst}/255`,
+      );
       assert.ok(flat.worst > 20, 'the bump pattern is too weak to tell bumped from flat');
       assert.ok(e.worst <= 2, `max error ${e.worst}/255 at ${e.where}`);
     });
@@ -124,36 +175,75 @@ describe('Bumpmap on a flat plane against the analytic bumped shading', () => {
       for (let p = 0; p < size * size; p++) sum += srgbToLinear(pixels[4 * p]! / 255);
       return sum / (size * size);
     };
-    const flat = mean(render([new DirectionalLight({ direction }), new Shape(plane({ width: 2, height: 2 }), { attributes: [material()] })]));
+    const flat = mean(
+      render([
+        new DirectionalLight({ direction }),
+        new Shape(plane({ width: 2, height: 2 }), { attributes: [material()] }),
+      ]),
+    );
     for (const strength of [0.5, 1]) {
-      const bumped = mean(render([new DirectionalLight({ direction }), new Shape(plane({ width: 2, height: 2 }), { attributes: [material(), new Bumpmap({ normalMap: map.texture, strength })] })]));
+      const bumped = mean(
+        render([
+          new DirectionalLight({ direction }),
+          new Shape(plane({ width: 2, height: 2 }), {
+            attributes: [material(), new Bumpmap({ normalMap: map.texture, strength })],
+          }),
+        ]),
+      );
       // What the normals themselves predict: tilted normals see the light at other angles, and lose some on average.
       let predicted = 0;
-      for (let j = 0; j < size; j++) for (let i = 0; i < size; i++) predicted += kd * Math.max(0, dot(shadedNormal(map.decoded(i, j), strength, X, Y, Z), l));
+      for (let j = 0; j < size; j++)
+        for (let i = 0; i < size; i++)
+          predicted += kd * Math.max(0, dot(shadedNormal(map.decoded(i, j), strength, X, Y, Z), l));
       predicted /= size * size;
-      console.log(`strength ${strength}: mean linear brightness ${bumped.toFixed(4)}, predicted by the normals ${predicted.toFixed(4)}, flat ${flat.toFixed(4)} (bumped / flat ${(bumped / flat).toFixed(4)})`);
-      assert.ok(Math.abs(bumped / predicted - 1) <= 0.01, `the shading adds ${((bumped / predicted - 1) * 100).toFixed(2)} % to what the normals predict`);
-      if (strength === 0.5) assert.ok(Math.abs(bumped / flat - 1) <= 0.05, `the bumped surface is ${((bumped / flat - 1) * 100).toFixed(2)} % off the flat one`);
+      console.log(
+        `strength ${strength}: mean linear brightness ${bumped.toFixed(4)}, predicted by the normals ${predicted.toFixed(4)}, flat ${flat.toFixed(4)} (bumped / flat ${(bumped / flat).toFixed(4)})`,
+      );
+      assert.ok(
+        Math.abs(bumped / predicted - 1) <= 0.01,
+        `the shading adds ${((bumped / predicted - 1) * 100).toFixed(2)} % to what the normals predict`,
+      );
+      if (strength === 0.5)
+        assert.ok(
+          Math.abs(bumped / flat - 1) <= 0.05,
+          `the bumped surface is ${((bumped / flat - 1) * 100).toFixed(2)} % off the flat one`,
+        );
     }
   });
 
-  test('a mesh without tangents gets generated ones: the same image as with the mesh\'s own', () => {
+  test("a mesh without tangents gets generated ones: the same image as with the mesh's own", () => {
     const own = plane({ width: 2, height: 2 });
     const bare = new Mesh({ positions: own.positions, normals: own.normals, uvs: own.uvs, indices: own.indices });
     const bump = () => new Bumpmap({ normalMap: map.texture });
-    const a = render([new DirectionalLight({ direction: lightDirection }), new Shape(own, { attributes: [material(), bump()] })]);
-    const b = render([new DirectionalLight({ direction: lightDirection }), new Shape(bare, { attributes: [material(), bump()] })]);
+    const a = render([
+      new DirectionalLight({ direction: lightDirection }),
+      new Shape(own, { attributes: [material(), bump()] }),
+    ]);
+    const b = render([
+      new DirectionalLight({ direction: lightDirection }),
+      new Shape(bare, { attributes: [material(), bump()] }),
+    ]);
     // Tangents but no normals: the normals are generated, the mesh's tangents kept.
-    const noNormals = new Mesh({ positions: own.positions, uvs: own.uvs, tangents: own.tangents, indices: own.indices });
-    const c = render([new DirectionalLight({ direction: lightDirection }), new Shape(noNormals, { attributes: [material(), bump()] })]);
+    const noNormals = new Mesh({
+      positions: own.positions,
+      uvs: own.uvs,
+      tangents: own.tangents,
+      indices: own.indices,
+    });
+    const c = render([
+      new DirectionalLight({ direction: lightDirection }),
+      new Shape(noNormals, { attributes: [material(), bump()] }),
+    ]);
     let worstNoNormals = 0;
     for (let k = 0; k < a.length; k++) worstNoNormals = Math.max(worstNoNormals, Math.abs(a[k]! - c[k]!));
     assert.ok(worstNoNormals <= 1, `a mesh with tangents and no normals is off by ${worstNoNormals}/255`);
     let worst = 0;
     for (let k = 0; k < a.length; k++) worst = Math.max(worst, Math.abs(a[k]! - b[k]!));
-    console.log(`generated vs. given tangents: max difference ${worst}/255; the application's mesh still has ${bare.tangents ? 'tangents' : 'no tangents'}`);
+    console.log(
+      `generated vs. given tangents: max difference ${worst}/255; the application's mesh still has ${bare.tangents ? 'tangents' : 'no tangents'}`,
+    );
     assert.ok(worst <= 1);
-    assert.equal(bare.tangents, undefined, 'the renderer must not add streams to the application\'s mesh');
+    assert.equal(bare.tangents, undefined, "the renderer must not add streams to the application's mesh");
   });
 
   test('generated tangents follow the uvs: a quarter-turned uv layout turns the bump frame with it', () => {
@@ -161,25 +251,42 @@ describe('Bumpmap on a flat plane against the analytic bumped shading', () => {
     // u runs along +y and v along -x: the tangent is +y, the bitangent -x.
     const uvs = new Float32Array(own.vertexCount * 2);
     for (let v = 0; v < own.vertexCount; v++) {
-      const x = own.positions[3 * v]!, y = own.positions[3 * v + 1]!;
+      const x = own.positions[3 * v]!,
+        y = own.positions[3 * v + 1]!;
       uvs.set([(y + 1) / 2, 1 - (x + 1) / 2], 2 * v);
     }
     const turned = new Mesh({ positions: own.positions, normals: own.normals, uvs, indices: own.indices });
-    const pixels = render([new DirectionalLight({ direction: lightDirection }), new Shape(turned, { attributes: [material(), new Bumpmap({ normalMap: map.texture })] })]);
+    const pixels = render([
+      new DirectionalLight({ direction: lightDirection }),
+      new Shape(turned, { attributes: [material(), new Bumpmap({ normalMap: map.texture })] }),
+    ]);
     // Pixel (i, j) samples texel (j, size - 1 - i).
-    const e = worstError(pixels, (i, j) => kd * Math.max(0, dot(shadedNormal(map.decoded(j, size - 1 - i), 1, Y, [-1, 0, 0], Z), toLight)));
+    const e = worstError(
+      pixels,
+      (i, j) => kd * Math.max(0, dot(shadedNormal(map.decoded(j, size - 1 - i), 1, Y, [-1, 0, 0], Z), toLight)),
+    );
     console.log(`quarter-turned uvs: max error ${e.worst}/255${e.worst ? ` (${e.where})` : ''}`);
     assert.ok(e.worst <= 2, `max error ${e.worst}/255 at ${e.where}`);
   });
 
   test('bad input: an sRGB normal map and a mesh without uvs are refused by name; the renderer stays usable', () => {
     const srgb = new Texture({ width: 1, height: 1, data: new Uint8Array([128, 128, 255, 255]) }, { name: 'photo' });
-    assert.throws(() => new Bumpmap({ normalMap: srgb }), (e: unknown) => e instanceof InvalidValueError && /normalMap: Texture "photo" has colorSpace "srgb"/.test(e.message));
+    assert.throws(
+      () => new Bumpmap({ normalMap: srgb }),
+      (e: unknown) =>
+        e instanceof InvalidValueError && /normalMap: Texture "photo" has colorSpace "srgb"/.test(e.message),
+    );
     const own = plane({ width: 2, height: 2 });
     const noUvs = new Mesh({ positions: own.positions, normals: own.normals, indices: own.indices, name: 'bare' });
     const shape = new Shape(noUvs, { name: 'wall', attributes: [material(), new Bumpmap({ normalMap: map.texture })] });
-    assert.throws(() => render([new DirectionalLight({ direction: lightDirection }), shape]), (e: unknown) => e instanceof InvalidValueError && /Shape "wall"\.geometry: is under Bumpmap/.test(e.message));
-    const pixels = render([new DirectionalLight({ direction: lightDirection }), new Shape(plane({ width: 2, height: 2 }), { attributes: [material(), new Bumpmap({ normalMap: map.texture })] })]);
+    assert.throws(
+      () => render([new DirectionalLight({ direction: lightDirection }), shape]),
+      (e: unknown) => e instanceof InvalidValueError && /Shape "wall"\.geometry: is under Bumpmap/.test(e.message),
+    );
+    const pixels = render([
+      new DirectionalLight({ direction: lightDirection }),
+      new Shape(plane({ width: 2, height: 2 }), { attributes: [material(), new Bumpmap({ normalMap: map.texture })] }),
+    ]);
     const e = worstError(pixels, (i, j) => kd * Math.max(0, dot(shadedNormal(map.decoded(i, j), 1, X, Y, Z), toLight)));
     assert.ok(e.worst <= 2, `after the refusal the next frame is off by ${e.worst}/255`);
   });
@@ -187,19 +294,33 @@ describe('Bumpmap on a flat plane against the analytic bumped shading', () => {
 
 test('scene file: a bumpmap with its normal map saves and loads to the same scene, and a missing map is named', () => {
   const json = {
-    children: [{
-      type: 'shape', geometry: { type: 'plane', width: 2 }, attributes: [
-        { type: 'bumpmap', strength: 1.5, normalMap: { width: 1, height: 1, data: [128, 200, 230, 255], colorSpace: 'linear', filter: 'nearest' } },
-      ],
-    }],
+    children: [
+      {
+        type: 'shape',
+        geometry: { type: 'plane', width: 2 },
+        attributes: [
+          {
+            type: 'bumpmap',
+            strength: 1.5,
+            normalMap: { width: 1, height: 1, data: [128, 200, 230, 255], colorSpace: 'linear', filter: 'nearest' },
+          },
+        ],
+      },
+    ],
   };
   const first = loadScene(json);
   const saved = saveScene(first.scene);
   assert.deepEqual(saveScene(loadScene(JSON.parse(JSON.stringify(saved))).scene), saved);
   const bump = (first.scene.children[0] as Shape).attributes[0];
   assert.ok(bump instanceof Bumpmap && bump.strength === 1.5 && bump.normalMap.colorSpace === 'linear');
-  assert.throws(() => loadScene({ children: [{ type: 'bumpmap' }] }), (e: unknown) => e instanceof SceneFileError && /scene\.children\[0\]\.normalMap: missing/.test(e.message));
-  assert.throws(() => loadScene({ children: [{ type: 'bumpmap', normalMap: { width: 1, height: 1, data: [1, 2, 3, 4] } }] }), /colorSpace "srgb"; a normal map holds data/);
+  assert.throws(
+    () => loadScene({ children: [{ type: 'bumpmap' }] }),
+    (e: unknown) => e instanceof SceneFileError && /scene\.children\[0\]\.normalMap: missing/.test(e.message),
+  );
+  assert.throws(
+    () => loadScene({ children: [{ type: 'bumpmap', normalMap: { width: 1, height: 1, data: [1, 2, 3, 4] } }] }),
+    /colorSpace "srgb"; a normal map holds data/,
+  );
 });
 
 describe('shadows fall on bump-mapped geometry', () => {
@@ -210,8 +331,10 @@ describe('shadows fall on bump-mapped geometry', () => {
   const sun: Vec3 = [1, 0, -1];
   const worldOf = (k: number) => -1 + (k + 0.5) * (2 / size);
   const px = 2 / size;
-  const inShadow = (x: number, y: number, margin: number) => x > -0.4 + margin && x < 0.2 - margin && Math.abs(y) < 0.4 - margin;
-  const onSlab = (x: number, y: number, margin: number) => x > -0.9 - margin && x < -0.4 + margin && Math.abs(y) < 0.4 + margin;
+  const inShadow = (x: number, y: number, margin: number) =>
+    x > -0.4 + margin && x < 0.2 - margin && Math.abs(y) < 0.4 - margin;
+  const onSlab = (x: number, y: number, margin: number) =>
+    x > -0.9 - margin && x < -0.4 + margin && Math.abs(y) < 0.4 + margin;
   const cases = [
     { name: 'shadow map merged into the main pass', technique: 'shadow-map' as const, merge: true },
     { name: 'shadow map in a single-light pass', technique: 'shadow-map' as const, merge: false },
@@ -221,19 +344,54 @@ describe('shadows fall on bump-mapped geometry', () => {
     test(`${c.name}: dark in the shadow, bumped light outside it`, () => {
       const light = new DirectionalLight({ direction: sun, shadow: { technique: c.technique, mapSize: 1024 } });
       const r = new Renderer(device, { mergeShadowLookups: c.merge });
-      const slab = new Group([Transform.translate(-0.65, 0, 0.55), new ShadowCasting({ light }), new Shape(box({ width: 0.5, height: 0.8, depth: 0.1 }), { attributes: [new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] })] })]);
-      const floor = new Group([new Shadowed({ light }), new Shape(plane({ width: 2, height: 2 }), { attributes: [material(), new Bumpmap({ normalMap: map.texture })] })]);
-      const perspective = new PerspectiveCamera({ fovY: 2 * Math.atan(1 / 10), near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
-      r.render(new Scene([new AmbientLight({ intensity: 0.1 }), light, slab, floor]), c.technique === 'shadow-volume' ? perspective : camera);
+      const slab = new Group([
+        Transform.translate(-0.65, 0, 0.55),
+        new ShadowCasting({ light }),
+        new Shape(box({ width: 0.5, height: 0.8, depth: 0.1 }), {
+          attributes: [new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] })],
+        }),
+      ]);
+      const floor = new Group([
+        new Shadowed({ light }),
+        new Shape(plane({ width: 2, height: 2 }), {
+          attributes: [material(), new Bumpmap({ normalMap: map.texture })],
+        }),
+      ]);
+      const perspective = new PerspectiveCamera({
+        fovY: 2 * Math.atan(1 / 10),
+        near: 1,
+        far: 20,
+        position: [0, 0, 10],
+        target: [0, 0, 0],
+      });
+      r.render(
+        new Scene([new AmbientLight({ intensity: 0.1 }), light, slab, floor]),
+        c.technique === 'shadow-volume' ? perspective : camera,
+      );
       const pixels = device.readPixels();
-      writePng(join(dir, `shadow-${c.technique}-${c.merge ? 'merged' : 'separate'}.png`), { width: size, height: size, data: pixels });
+      writePng(join(dir, `shadow-${c.technique}-${c.merge ? 'merged' : 'separate'}.png`), {
+        width: size,
+        height: size,
+        data: pixels,
+      });
       const l = normalize([-sun[0], -sun[1], -sun[2]]);
-      const shade = (i: number, j: number) => kd * (0.1 + Math.max(0, dot(shadedNormal(map.decoded(i, j), 1, X, Y, Z), l)));
+      const shade = (i: number, j: number) =>
+        kd * (0.1 + Math.max(0, dot(shadedNormal(map.decoded(i, j), 1, X, Y, Z), l)));
       // The slab looks a little larger in perspective: 3 px of margin around it there.
       const slabMargin = (c.technique === 'shadow-volume' ? 3 : 2) * px;
-      const lit = worstError(pixels, shade, (i, j) => !inShadow(worldOf(i), worldOf(j), -2 * px) && !onSlab(worldOf(i), worldOf(j), slabMargin));
-      const shadowed = worstError(pixels, () => kd * 0.1, (i, j) => inShadow(worldOf(i), worldOf(j), 2 * px) && !onSlab(worldOf(i), worldOf(j), slabMargin));
-      console.log(`${c.name}: shadowed ${shadowed.count} px off by ≤ ${shadowed.worst}/255; lit ${lit.count} px off the bumped shading by ≤ ${lit.worst}/255`);
+      const lit = worstError(
+        pixels,
+        shade,
+        (i, j) => !inShadow(worldOf(i), worldOf(j), -2 * px) && !onSlab(worldOf(i), worldOf(j), slabMargin),
+      );
+      const shadowed = worstError(
+        pixels,
+        () => kd * 0.1,
+        (i, j) => inShadow(worldOf(i), worldOf(j), 2 * px) && !onSlab(worldOf(i), worldOf(j), slabMargin),
+      );
+      console.log(
+        `${c.name}: shadowed ${shadowed.count} px off by ≤ ${shadowed.worst}/255; lit ${lit.count} px off the bumped shading by ≤ ${lit.worst}/255`,
+      );
       assert.ok(shadowed.count >= 30, 'the shadow covers too few pixels to prove anything');
       assert.ok(shadowed.worst <= 2, `in the shadow: ${shadowed.where}`);
       assert.ok(lit.count > 300 && lit.worst <= 2, `outside the shadow: ${lit.where}`);
@@ -249,7 +407,11 @@ describe('mirrors reflect along the bumped normal', () => {
   after(() => mirrorDevice.dispose());
   const background = [0.02, 0.02, 0.02, 1] as const;
   const decode = (pixels: Uint8Array, count: number): Int32Array => decodePaletteIds(pixels, count, background);
-  const piece = (mesh: Mesh, name: string, ...place: SceneNode[]) => new Group([...place, new Shape(mesh, { name, attributes: [new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] })] })]);
+  const piece = (mesh: Mesh, name: string, ...place: SceneNode[]) =>
+    new Group([
+      ...place,
+      new Shape(mesh, { name, attributes: [new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] })] }),
+    ]);
   const pieces = () => [
     piece(plane({ width: 12, height: 12 }), 'floor', Transform.rotate(-Math.PI / 2, [1, 0, 0])),
     piece(box(), 'box', Transform.translate(0, 0.5, 0)),
@@ -262,9 +424,29 @@ describe('mirrors reflect along the bumped normal', () => {
   const uniformMap = (n: Vec3) => normalMap(() => n).texture;
 
   /** Renders the wall mirror (flat, bumped or really tilted) and returns its ids with the scene's tracer. */
-  function mirrorScene(extra: SceneNode[], mirrorPlace: SceneNode[], technique: 'auto' | 'stencil' | 'texture' | 'environment'): { ids: Int32Array; scene: Scene; explain: string; pixels: Uint8Array } {
-    const mirror = technique === 'environment' ? new EnvironmentMirror({ brightness: 1, size: 256 }) : new PlanarMirror({ brightness: 1, technique });
-    const scene = new Scene([new Mirrored({ mirror }), ...pieces(), new Group([Transform.translate(0, 1.5, -2), ...mirrorPlace, mirror, ...extra, piece(plane({ width: 6, height: 3 }), 'mirror')])], { background: [...background] });
+  function mirrorScene(
+    extra: SceneNode[],
+    mirrorPlace: SceneNode[],
+    technique: 'auto' | 'stencil' | 'texture' | 'environment',
+  ): { ids: Int32Array; scene: Scene; explain: string; pixels: Uint8Array } {
+    const mirror =
+      technique === 'environment'
+        ? new EnvironmentMirror({ brightness: 1, size: 256 })
+        : new PlanarMirror({ brightness: 1, technique });
+    const scene = new Scene(
+      [
+        new Mirrored({ mirror }),
+        ...pieces(),
+        new Group([
+          Transform.translate(0, 1.5, -2),
+          ...mirrorPlace,
+          mirror,
+          ...extra,
+          piece(plane({ width: 6, height: 3 }), 'mirror'),
+        ]),
+      ],
+      { background: [...background] },
+    );
     const tracer = new ReferenceRayTracer(scene);
     for (const instance of tracer.triangles.instances) {
       const m = instance.shape.attributes.find((a): a is Material => a instanceof Material)!;
@@ -283,7 +465,10 @@ describe('mirrors reflect along the bumped normal', () => {
   function reference(scene: Scene): Int32Array {
     const tracer = new ReferenceRayTracer(scene);
     const mirrorId = tracer.triangles.instances.find((i) => i.shape.name === 'mirror')!.id;
-    const ids = mirrorImage(tracer, tracer.render(view, mirrorSize, mirrorSize), { isMirror: (i) => (i === mirrorId ? 'planar' : false), visibleInMirror: (i) => i !== mirrorId });
+    const ids = mirrorImage(tracer, tracer.render(view, mirrorSize, mirrorSize), {
+      isMirror: (i) => (i === mirrorId ? 'planar' : false),
+      visibleInMirror: (i) => i !== mirrorId,
+    });
     tracer.dispose();
     return ids;
   }
@@ -294,7 +479,9 @@ describe('mirrors reflect along the bumped normal', () => {
     const zero = mirrorScene([new Bumpmap({ normalMap: map, strength: 0 })], [], 'auto');
     let differ = 0;
     for (let p = 0; p < flat.ids.length; p++) if (flat.ids[p] !== zero.ids[p]) differ++;
-    console.log(`bumped mirror, strength 0: ${differ} of ${flat.ids.length} px differ from the unbumped texture mirror`);
+    console.log(
+      `bumped mirror, strength 0: ${differ} of ${flat.ids.length} px differ from the unbumped texture mirror`,
+    );
     assert.match(zero.explain, /TextureMirrorTechnique/);
     assert.match(zero.explain, /bump-mapped, and only a texture reflection follows bumped normals/);
     assert.ok(differ <= flat.ids.length * 0.001, `${differ} px differ`);
@@ -317,9 +504,11 @@ describe('mirrors reflect along the bumped normal', () => {
     const region = target.filter((v) => v !== NOT_A_MIRROR).length;
     const bumpedOff = compareLabels(only(bumped.ids), target, mirrorSize, mirrorSize, 1).outside.mismatched / region;
     const flatOff = compareLabels(only(flat.ids), target, mirrorSize, mirrorSize, 1).outside.mismatched / region;
-    console.log(`against the really tilted mirror (${region} px): bumped flat mirror ${(bumpedOff * 100).toFixed(2)} % differ, unbumped ${(flatOff * 100).toFixed(2)} %`);
+    console.log(
+      `against the really tilted mirror (${region} px): bumped flat mirror ${(bumpedOff * 100).toFixed(2)} % differ, unbumped ${(flatOff * 100).toFixed(2)} %`,
+    );
     assert.ok(flatOff > 0.05, 'the tilt is too small to tell');
-    assert.ok(bumpedOff < flatOff * 0.5, 'the bumped reflection does not move towards the tilted mirror\'s');
+    assert.ok(bumpedOff < flatOff * 0.5, "the bumped reflection does not move towards the tilted mirror's");
   });
 
   test('an environment mirror looks its cube up along the bumped normal: a tilted map matches a tilted reflector', () => {
@@ -328,23 +517,34 @@ describe('mirrors reflect along the bumped normal', () => {
     const bumped = mirrorScene([new Bumpmap({ normalMap: map })], [], 'environment');
     const flat = mirrorScene([], [], 'environment');
     // Compared where both the flat and the tilted reflector are seen (ray-traced outlines).
-    const truth = reference(tilted.scene), flatTruth = reference(flat.scene);
-    let region = 0, bumpedOff = 0, flatOff = 0;
+    const truth = reference(tilted.scene),
+      flatTruth = reference(flat.scene);
+    let region = 0,
+      bumpedOff = 0,
+      flatOff = 0;
     for (let p = 0; p < truth.length; p++) {
       if (truth[p] === NOT_A_MIRROR || flatTruth[p] === NOT_A_MIRROR) continue;
       region++;
       if (bumped.ids[p] !== tilted.ids[p]) bumpedOff++;
       if (flat.ids[p] !== tilted.ids[p]) flatOff++;
     }
-    console.log(`environment mirror vs. the tilted reflector (${region} px): bumped ${(100 * bumpedOff / region).toFixed(2)} % differ, unbumped ${(100 * flatOff / region).toFixed(2)} %`);
+    console.log(
+      `environment mirror vs. the tilted reflector (${region} px): bumped ${((100 * bumpedOff) / region).toFixed(2)} % differ, unbumped ${((100 * flatOff) / region).toFixed(2)} %`,
+    );
     assert.match(bumped.explain, /EnvironmentMirrorTechnique/);
     assert.ok(flatOff / region > 0.05, 'the tilt is too small to tell');
-    assert.ok(bumpedOff / region < 0.03, `${(100 * bumpedOff / region).toFixed(2)} % of the reflector's pixels differ from the tilted one`);
+    assert.ok(
+      bumpedOff / region < 0.03,
+      `${((100 * bumpedOff) / region).toFixed(2)} % of the reflector's pixels differ from the tilted one`,
+    );
   });
 
   test('a stencil mirror asked to follow bumped normals is refused, naming both attributes', () => {
     const map = uniformMap([0, 0, 1]);
-    assert.throws(() => mirrorScene([new Bumpmap({ normalMap: map })], [], 'stencil'),
-      (e: unknown) => e instanceof PassPlanningError && /PlanarMirror.*stencil technique.*under Bumpmap/.test(e.message));
+    assert.throws(
+      () => mirrorScene([new Bumpmap({ normalMap: map })], [], 'stencil'),
+      (e: unknown) =>
+        e instanceof PassPlanningError && /PlanarMirror.*stencil technique.*under Bumpmap/.test(e.message),
+    );
   });
 });

@@ -33,7 +33,12 @@ describe('effectgraph render (CLI)', () => {
     const { scene, camera } = loadScene(JSON.parse(readFileSync(sceneFile, 'utf8')));
     const renderer = new Renderer(device);
     renderer.render(scene, camera!);
-    compareImages({ width: 320, height: 240, data: device.readPixels() }, image, { name: 'cli-vs-library', threshold: 0, includeAA: true, maxRmse: 0 });
+    compareImages({ width: 320, height: 240, data: device.readPixels() }, image, {
+      name: 'cli-vs-library',
+      threshold: 0,
+      includeAA: true,
+      maxRmse: 0,
+    });
     renderer.dispose();
     device.dispose();
   });

@@ -13,17 +13,26 @@ import { Renderer } from '../src/techniques/core/renderer.js';
 
 function testScene(): Scene {
   const checker = new Uint8Array(4 * 4 * 4).map((_, i) => ((((i >> 2) % 4) + ((i >> 4) % 4)) % 2 ? 230 : 40));
-  return new Scene([
-    new DirectionalLight({ direction: [-0.3, -1, -0.5], color: [1, 0.9, 0.8] }),
-    new PointLight({ position: [2, 2, 2], intensity: 6, color: [0.4, 0.6, 1] }),
-    new Texture({ width: 4, height: 4, data: checker }, { filter: 'nearest' }),
-    new Shape(box({ width: 1.5, height: 1.5, depth: 1.5 }), { material: { diffuse: [0.9, 0.3, 0.2] } }),
-    Transform.translate(1.4, 0.2, 0),
-    new Shape(sphere({ radius: 0.6 }), { material: { diffuse: [0.2, 0.8, 0.3], specular: [0.5, 0.5, 0.5] } }),
-  ], { background: [0.1, 0.1, 0.15, 1] });
+  return new Scene(
+    [
+      new DirectionalLight({ direction: [-0.3, -1, -0.5], color: [1, 0.9, 0.8] }),
+      new PointLight({ position: [2, 2, 2], intensity: 6, color: [0.4, 0.6, 1] }),
+      new Texture({ width: 4, height: 4, data: checker }, { filter: 'nearest' }),
+      new Shape(box({ width: 1.5, height: 1.5, depth: 1.5 }), { material: { diffuse: [0.9, 0.3, 0.2] } }),
+      Transform.translate(1.4, 0.2, 0),
+      new Shape(sphere({ radius: 0.6 }), { material: { diffuse: [0.2, 0.8, 0.3], specular: [0.5, 0.5, 0.5] } }),
+    ],
+    { background: [0.1, 0.1, 0.15, 1] },
+  );
 }
 
-const camera = new PerspectiveCamera({ fovY: Math.PI / 3, near: 0.1, far: 50, position: [2, 2.5, 5], target: [0.5, 0, 0] });
+const camera = new PerspectiveCamera({
+  fovY: Math.PI / 3,
+  near: 0.1,
+  far: 50,
+  position: [2, 2.5, 5],
+  target: [0.5, 0, 0],
+});
 
 function differingPixels(a: Uint8Array, b: Uint8Array): number {
   let n = 0;
@@ -57,7 +66,9 @@ describe('context loss and restore', () => {
     renderer.render(scene, camera);
     const after = device.readPixels();
     const differing = differingPixels(before, after);
-    console.log(`context restore: ${differing} of ${64 * 64} pixels differ; live resources ${liveBefore} before, ${device.resources.count()} after`);
+    console.log(
+      `context restore: ${differing} of ${64 * 64} pixels differ; live resources ${liveBefore} before, ${device.resources.count()} after`,
+    );
     assert.equal(differing, 0);
     assert.equal(device.resources.count(), liveBefore, 'the same resources exist again');
     renderer.dispose();

@@ -13,29 +13,60 @@ import { checkCSG, checkProduct, rig } from './csg-check.js';
 import { gridScene, groovesScene, opencsgCases, views } from './csg-fixtures.js';
 
 const fake = (operation: Primitive['operation']): Primitive => ({
-  operation, convexity: 1, bounds: { min: [0, 0, 0], max: [1, 1, 1] }, transform: new Float32Array(16), draw: () => {},
+  operation,
+  convexity: 1,
+  bounds: { min: [0, 0, 0], max: [1, 1, 1] },
+  transform: new Float32Array(16),
+  draw: () => {},
 });
 
 describe('primitive batches and the footprints’ depth bound (§7.2.3)', () => {
   test('primitives with disjoint footprints share a batch, overlapping ones do not, an intersected one (covering the area) is alone', () => {
-    const slab = fake('intersection'), a = fake('subtraction'), b = fake('subtraction'), c = fake('subtraction');
-    const rects = new Map<Primitive, Rect>([[slab, [0, 0, 100, 100]], [a, [0, 0, 10, 10]], [b, [20, 0, 10, 10]], [c, [5, 5, 10, 10]]]);
+    const slab = fake('intersection'),
+      a = fake('subtraction'),
+      b = fake('subtraction'),
+      c = fake('subtraction');
+    const rects = new Map<Primitive, Rect>([
+      [slab, [0, 0, 100, 100]],
+      [a, [0, 0, 10, 10]],
+      [b, [20, 0, 10, 10]],
+      [c, [5, 5, 10, 10]],
+    ]);
     const batches = primitiveBatches([slab, a, b, c], (p) => rects.get(p)!, [0, 0, 100, 100]);
-    assert.deepEqual(batches.map((x) => x.members), [[slab], [a, b], [c]]);
-    assert.deepEqual(batches[1]!.rect, [0, 0, 30, 10], 'the scissor of a batch is its members\' bounding rectangle');
+    assert.deepEqual(
+      batches.map((x) => x.members),
+      [[slab], [a, b], [c]],
+    );
+    assert.deepEqual(batches[1]!.rect, [0, 0, 30, 10], "the scissor of a batch is its members' bounding rectangle");
   });
   test('footprints clipped to the area: overlap outside it does not separate primitives', () => {
-    const a = fake('subtraction'), b = fake('subtraction');
-    const rects = new Map<Primitive, Rect>([[a, [0, 0, 60, 10]], [b, [40, 0, 60, 10]]]);
+    const a = fake('subtraction'),
+      b = fake('subtraction');
+    const rects = new Map<Primitive, Rect>([
+      [a, [0, 0, 60, 10]],
+      [b, [40, 0, 60, 10]],
+    ]);
     assert.equal(primitiveBatches([a, b], (p) => rects.get(p)!, [0, 0, 50, 100]).length, 2);
     assert.equal(primitiveBatches([a, b], (p) => rects.get(p)!, [0, 0, 45, 100]).length, 2);
     assert.equal(primitiveBatches([a, b], (p) => rects.get(p)!, [0, 0, 40, 100]).length, 1);
   });
   test('the depth bound is the most footprints over one pixel, weighted by convexity', () => {
-    const rects: Rect[] = [[0, 0, 10, 10], [5, 5, 10, 10], [8, 8, 10, 10], [30, 30, 5, 5]];
+    const rects: Rect[] = [
+      [0, 0, 10, 10],
+      [5, 5, 10, 10],
+      [8, 8, 10, 10],
+      [30, 30, 5, 5],
+    ];
     assert.equal(footprintDepth(rects), 3);
     assert.equal(footprintDepth(rects, [1, 1, 1, 4]), 4);
-    assert.equal(footprintDepth([[0, 0, 10, 10], [10, 0, 10, 10]]), 1, 'touching edges do not overlap');
+    assert.equal(
+      footprintDepth([
+        [0, 0, 10, 10],
+        [10, 0, 10, 10],
+      ]),
+      1,
+      'touching edges do not overlap',
+    );
     assert.equal(footprintDepth([]), 0);
   });
 });
@@ -43,7 +74,10 @@ describe('primitive batches and the footprints’ depth bound (§7.2.3)', () => 
 describe('batches in the algorithms', () => {
   const front = views.front();
   test('Goldfeather tests the slab alone and its four disjoint holes as one batch: one transfer, 5 parity passes instead of 8', () => {
-    const r = checkProduct('grid GF', gridScene(), front, { algorithm: 'goldfeather', goldfeatherVariant: 'per-primitive' }).reports[0]!;
+    const r = checkProduct('grid GF', gridScene(), front, {
+      algorithm: 'goldfeather',
+      goldfeatherVariant: 'per-primitive',
+    }).reports[0]!;
     assert.equal(r.batches, 2);
     assert.equal(r.transfers, 1);
     assert.equal(r.passes, 5, 'the slab against 4 holes, the hole batch against the slab');
@@ -55,12 +89,15 @@ describe('batches in the algorithms', () => {
   });
 });
 
-describe("auto weighs SCS against Goldfeather by draw estimates and reports them", () => {
+describe('auto weighs SCS against Goldfeather by draw estimates and reports them', () => {
   for (const name of ['widget', 'grid2d', 'grid3d', 'pipe'] as const) {
     for (const depthComplexity of ['none', 'stencil'] as const) {
       test(`${name}, auto + ${depthComplexity}: the algorithm with the smaller estimate runs, and the reason names both`, () => {
         const c = opencsgCases[name];
-        const r = checkProduct(`${name} auto+${depthComplexity}`, c.products()[0]!, c.camera(), { algorithm: 'auto', depthComplexity }).reports[0]!;
+        const r = checkProduct(`${name} auto+${depthComplexity}`, c.products()[0]!, c.camera(), {
+          algorithm: 'auto',
+          depthComplexity,
+        }).reports[0]!;
         const { goldfeather, scs } = r.estimates ?? {};
         assert.ok(goldfeather !== undefined && scs !== undefined, 'both estimates reported');
         assert.equal(r.algorithm, goldfeather < scs ? 'goldfeather' : 'scs');

@@ -23,13 +23,24 @@ export interface BrowserCase {
 }
 
 /** One frame: the three images (RGBA, rows bottom up, base64) and the reports. */
-export interface BrowserFrame { shaded: string; depth: string; ids: string; reports: CSGReport[]; ms: number }
+export interface BrowserFrame {
+  shaded: string;
+  depth: string;
+  ids: string;
+  reports: CSGReport[];
+  ms: number;
+}
 
 /** What the page returns for a case. */
-export interface BrowserResult { frames: BrowserFrame[]; error: number }
+export interface BrowserResult {
+  frames: BrowserFrame[];
+  error: number;
+}
 
 declare global {
-  interface Window { csgReference: { render(c: BrowserCase): Promise<BrowserResult> } }
+  interface Window {
+    csgReference: { render(c: BrowserCase): Promise<BrowserResult> };
+  }
 }
 
 const harnesses = new Map<number, CSGHarness>();
@@ -38,8 +49,13 @@ function harness(size: number): CSGHarness {
   if (!h) {
     const canvas = document.createElement('canvas');
     canvas.width = canvas.height = size;
-    const gl = canvas.getContext('webgl2', { antialias: false, depth: true, stencil: true, preserveDrawingBuffer: true })!;
-    harnesses.set(size, h = new CSGHarness(gl, size));
+    const gl = canvas.getContext('webgl2', {
+      antialias: false,
+      depth: true,
+      stencil: true,
+      preserveDrawingBuffer: true,
+    })!;
+    harnesses.set(size, (h = new CSGHarness(gl, size)));
   }
   return h;
 }
@@ -58,7 +74,13 @@ window.csgReference = {
       const gpu = products.map((p) => gpuPrimitives(h, p, cam));
       const images = h.render(gpu, c.options);
       for (const p of gpu) releasePrimitives(h.gl, p);
-      frames.push({ shaded: toBase64(images.shaded), depth: toBase64(images.depth), ids: toBase64(images.ids), reports: images.reports, ms: images.ms });
+      frames.push({
+        shaded: toBase64(images.shaded),
+        depth: toBase64(images.depth),
+        ids: toBase64(images.ids),
+        reports: images.reports,
+        ms: images.ms,
+      });
     }
     return { frames, error: h.gl.getError() };
   },

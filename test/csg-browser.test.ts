@@ -18,7 +18,15 @@ import { startServer } from '../scripts/static-server.mjs';
 import type { CSGReport } from '../src/csg/index.js';
 import type { BrowserCase, BrowserResult } from './csg-browser-page.js';
 import { csgSettings, matrixSize, opencsgCases, settingApplies, turned, type OpenCSGCaseName } from './csg-fixtures.js';
-import { assertCheck, compare, compareIds, describeCheck, unionReference, unshadedPixels, type ReferenceImage } from './csg-reference.js';
+import {
+  assertCheck,
+  compare,
+  compareIds,
+  describeCheck,
+  unionReference,
+  unshadedPixels,
+  type ReferenceImage,
+} from './csg-reference.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 let server: { url: string; close(): Promise<void> };
@@ -26,7 +34,15 @@ let chromium: RunningChromium;
 let page: Page;
 const problems: string[] = [];
 
-interface DemoReport { algorithm: string; reason: string; depthComplexity: string; depthClamp: string; variant?: string; measuredDepthComplexity?: number; queryResults?: string }
+interface DemoReport {
+  algorithm: string;
+  reason: string;
+  depthComplexity: string;
+  depthClamp: string;
+  variant?: string;
+  measuredDepthComplexity?: number;
+  queryResults?: string;
+}
 
 before(async () => {
   const build = spawnSync(process.execPath, [join(root, 'scripts', 'build-demos.mjs')], { encoding: 'utf8' });
@@ -36,7 +52,9 @@ before(async () => {
   page = await chromium.browser.newPage();
   await page.setViewport({ width: 400, height: 400 });
   page.on('pageerror', (e) => problems.push(String(e)));
-  page.on('console', (m) => { if (m.type() === 'error') problems.push(m.text()); });
+  page.on('console', (m) => {
+    if (m.type() === 'error') problems.push(m.text());
+  });
   await page.goto(new URL('csg/index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
   await page.waitForFunction(() => (window.effectgraphCsgDemo?.frames ?? 0) > 2, { timeout: 20000 });
 });
@@ -48,14 +66,23 @@ after(async () => {
 
 /** Selects the page's options and returns the report of a frame rendered with them. */
 async function show(scene: string, algorithm: string, depthComplexity: string, distance?: number): Promise<DemoReport> {
-  await page.evaluate((s, a, d, dist) => {
-    const form = document.getElementById('controls') as HTMLFormElement;
-    (form.elements.namedItem('scene') as HTMLSelectElement).value = s;
-    (form.elements.namedItem('algorithm') as HTMLSelectElement).value = a;
-    (form.elements.namedItem('depthComplexity') as HTMLSelectElement).value = d;
-    const demo = window.effectgraphCsgDemo!;
-    if (dist !== undefined) { demo.orbit.distance = dist; demo.orbit.apply(); }
-  }, scene, algorithm, depthComplexity, distance);
+  await page.evaluate(
+    (s, a, d, dist) => {
+      const form = document.getElementById('controls') as HTMLFormElement;
+      (form.elements.namedItem('scene') as HTMLSelectElement).value = s;
+      (form.elements.namedItem('algorithm') as HTMLSelectElement).value = a;
+      (form.elements.namedItem('depthComplexity') as HTMLSelectElement).value = d;
+      const demo = window.effectgraphCsgDemo!;
+      if (dist !== undefined) {
+        demo.orbit.distance = dist;
+        demo.orbit.apply();
+      }
+    },
+    scene,
+    algorithm,
+    depthComplexity,
+    distance,
+  );
   const start = await page.evaluate(() => window.effectgraphCsgDemo!.frames);
   await page.waitForFunction((f) => window.effectgraphCsgDemo!.frames > f + 1, { timeout: 20000 }, start);
   return JSON.parse(await page.evaluate(() => JSON.stringify(window.effectgraphCsgDemo!.report))) as DemoReport;
@@ -69,12 +96,16 @@ describe('CSG in Chromium', () => {
     assert.match(r.reason, /convex/);
     assert.deepEqual(problems, []);
   });
-  test('occlusion queries arrive frames late: the first frames count by stencil, later frames of the still view reuse the queries\' answers', async () => {
+  test("occlusion queries arrive frames late: the first frames count by stencil, later frames of the still view reuse the queries' answers", async () => {
     const first = await show('widget', 'goldfeather', 'occlusion-query');
     console.log(`chromium widget GF+OQ, first frames: ${JSON.stringify(first)}`);
     // The demo renders every animation frame; the view is still, so the input repeats exactly.
-    await page.waitForFunction(() => window.effectgraphCsgDemo!.report?.queryResults === 'earlier-frame', { timeout: 10000 });
-    const later = JSON.parse(await page.evaluate(() => JSON.stringify(window.effectgraphCsgDemo!.report))) as DemoReport;
+    await page.waitForFunction(() => window.effectgraphCsgDemo!.report?.queryResults === 'earlier-frame', {
+      timeout: 10000,
+    });
+    const later = JSON.parse(
+      await page.evaluate(() => JSON.stringify(window.effectgraphCsgDemo!.report)),
+    ) as DemoReport;
     console.log(`chromium widget GF+OQ, later: ${JSON.stringify(later)}`);
     assert.equal(later.depthComplexity, 'occlusion-query');
     assert.match(later.reason, /occlusion queries on identical input \d+ call\(s\) ago/);
@@ -95,31 +126,59 @@ describe('CSG in Chromium against the CPU reference', () => {
   const pageProblems: string[] = [];
   before(async () => {
     mkdirSync(pageDir, { recursive: true });
-    await esbuild.build({ entryPoints: [join(root, 'test', 'csg-browser-page.ts')], outfile: join(pageDir, 'main.js'), bundle: true,
-      format: 'esm', platform: 'browser', target: 'es2022', logLevel: 'warning' });
-    writeFileSync(join(pageDir, 'index.html'), '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n');
+    await esbuild.build({
+      entryPoints: [join(root, 'test', 'csg-browser-page.ts')],
+      outfile: join(pageDir, 'main.js'),
+      bundle: true,
+      format: 'esm',
+      platform: 'browser',
+      target: 'es2022',
+      logLevel: 'warning',
+    });
+    writeFileSync(
+      join(pageDir, 'index.html'),
+      '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n',
+    );
     pageServer = await startServer({ port: 0, root: pageDir });
     referencePage = await chromium.browser.newPage();
     referencePage.on('pageerror', (e) => pageProblems.push(String(e)));
-    referencePage.on('console', (m) => { if (m.type() === 'error') pageProblems.push(m.text()); });
-    await referencePage.goto(new URL('index.html', pageServer.url.endsWith('/') ? pageServer.url : `${pageServer.url}/`).href);
+    referencePage.on('console', (m) => {
+      if (m.type() === 'error') pageProblems.push(m.text());
+    });
+    await referencePage.goto(
+      new URL('index.html', pageServer.url.endsWith('/') ? pageServer.url : `${pageServer.url}/`).href,
+    );
     await referencePage.waitForFunction(() => window.csgReference !== undefined, { timeout: 20000 });
   });
-  after(async () => { await pageServer?.close(); });
+  after(async () => {
+    await pageServer?.close();
+  });
 
   const references = new Map<string, ReferenceImage>();
   /** The reference of frame `f` of a case, computed once per scene, view and size. */
   const referenceOf = (c: BrowserCase, f: number): ReferenceImage => {
-    const size = c.size ?? 160, angle = f * (c.turn ?? 0);
+    const size = c.size ?? 160,
+      angle = f * (c.turn ?? 0);
     const key = `${c.scene}@${angle}@${size}`;
     let ref = references.get(key);
-    if (!ref) references.set(key, ref = unionReference(opencsgCases[c.scene].products(), turned(opencsgCases[c.scene].camera(), angle), size, size));
+    if (!ref)
+      references.set(
+        key,
+        (ref = unionReference(
+          opencsgCases[c.scene].products(),
+          turned(opencsgCases[c.scene].camera(), angle),
+          size,
+          size,
+        )),
+      );
     return ref;
   };
 
   /** Renders a case in the page and checks every frame against the reference; returns the frames' reports. */
   async function run(name: string, c: BrowserCase): Promise<CSGReport[][]> {
-    const result = JSON.parse(await referencePage.evaluate(async (bc) => JSON.stringify(await window.csgReference.render(bc)), c)) as BrowserResult;
+    const result = JSON.parse(
+      await referencePage.evaluate(async (bc) => JSON.stringify(await window.csgReference.render(bc)), c),
+    ) as BrowserResult;
     assert.equal(result.error, 0, 'no GL error');
     result.frames.forEach((frame, f) => {
       const ref = referenceOf(c, f);
@@ -127,13 +186,25 @@ describe('CSG in Chromium against the CPU reference', () => {
       const shadedPixels = new Uint8Array(Buffer.from(frame.shaded, 'base64'));
       const shaded = compare(shadedPixels, ref);
       const ids = compareIds(new Uint8Array(Buffer.from(frame.ids, 'base64')), ref);
-      const figures = { reports: frame.reports, depth, shaded, ids, unshaded: unshadedPixels(shadedPixels, new Uint8Array(Buffer.from(frame.depth, 'base64')), ref), ms: frame.ms, ref };
+      const figures = {
+        reports: frame.reports,
+        depth,
+        shaded,
+        ids,
+        unshaded: unshadedPixels(shadedPixels, new Uint8Array(Buffer.from(frame.depth, 'base64')), ref),
+        ms: frame.ms,
+        ref,
+      };
       console.log(describeCheck(`chromium ${name}${result.frames.length > 1 ? ` frame ${f}` : ''}`, figures));
       assertCheck(figures, {
-        maxMismatch: 0.005, minCoverage: 0.05,
+        maxMismatch: 0.005,
+        minCoverage: 0.05,
         // SwiftShader snaps vertices to a coarser subpixel grid than llvmpipe: at grazing faces that is a depth error
         // of ~1e-4 (headless-gl: < 1e-6), so the bound is a fraction of a pixel of the local depth slope.
-        depthOk: (m) => (m.maxSlopeError < 0.125 ? null : `max depth error ${m.maxDepthError} is ${m.maxSlopeError.toFixed(3)} px of the local depth slope`),
+        depthOk: (m) =>
+          m.maxSlopeError < 0.125
+            ? null
+            : `max depth error ${m.maxDepthError} is ${m.maxSlopeError.toFixed(3)} px of the local depth slope`,
       });
       for (const r of frame.reports) {
         if (c.options.algorithm !== 'auto') assert.equal(r.algorithm, c.options.algorithm);
@@ -151,20 +222,32 @@ describe('CSG in Chromium against the CPU reference', () => {
     for (const s of csgSettings.filter((x) => settingApplies(opencsgCases[scene], x))) {
       const oq = s.options.depthComplexity === 'occlusion-query';
       test(`${scene}, ${s.label}: depth attachment and EQUAL shading match the ray tracer${oq ? ` in ${stillFrames} still frames` : ''}`, async () => {
-        const reports = await run(`${scene} ${s.label}`, { scene, options: s.options, size: matrixSize(scene), ...(oq ? { frames: stillFrames } : {}) });
+        const reports = await run(`${scene} ${s.label}`, {
+          scene,
+          options: s.options,
+          size: matrixSize(scene),
+          ...(oq ? { frames: stillFrames } : {}),
+        });
         if (oq) {
           assert.equal(reports[0]![0]!.queryResults, 'pending', 'no answers in the first frame');
           assert.notEqual(reports[0]![0]!.depthComplexity, 'occlusion-query');
           const last = reports[reports.length - 1]!;
-          assert.ok(last.every((r) => r.queryResults === 'earlier-frame' && r.depthComplexity === 'occlusion-query'), `frame ${stillFrames - 1} reuses earlier answers: ${last.map((r) => r.reason).join(' | ')}`);
+          assert.ok(
+            last.every((r) => r.queryResults === 'earlier-frame' && r.depthComplexity === 'occlusion-query'),
+            `frame ${stillFrames - 1} reuses earlier answers: ${last.map((r) => r.reason).join(' | ')}`,
+          );
         }
       });
     }
   }
   test('widget, SCS+OQ, a view turning every frame: no answers ever match the input, every frame counts by stencil and is right', async () => {
-    const reports = await run('widget SCS+OQ turning', { scene: 'widget', options: { algorithm: 'scs', depthComplexity: 'occlusion-query' }, frames: 4, turn: 0.15 });
+    const reports = await run('widget SCS+OQ turning', {
+      scene: 'widget',
+      options: { algorithm: 'scs', depthComplexity: 'occlusion-query' },
+      frames: 4,
+      turn: 0.15,
+    });
     // Frame 0 repeats the still test's view (it may reuse that test's answers); the others are new views.
     for (const frame of reports.slice(1)) assert.equal(frame[0]!.depthComplexity, 'stencil');
   });
 });
-

@@ -11,13 +11,34 @@ import type { GLDevice } from '../src/gl/device.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { gpuPrimitives, releasePrimitives, type Camera, type ScenePrimitive } from './csg-fixtures.js';
 import { CSGHarness } from './csg-harness.js';
-import { assertCheck, compare, compareIds, describeCheck, unionReference, unshadedPixels, type Comparison, type IdComparison, type ReferenceImage } from './csg-reference.js';
+import {
+  assertCheck,
+  compare,
+  compareIds,
+  describeCheck,
+  unionReference,
+  unshadedPixels,
+  type Comparison,
+  type IdComparison,
+  type ReferenceImage,
+} from './csg-reference.js';
 
 /** A headless device of one size with its harness, made on first use and disposed after the file's tests. */
-export interface Rig { readonly device: GLDevice; readonly harness: CSGHarness; readonly size: number; warm: boolean }
+export interface Rig {
+  readonly device: GLDevice;
+  readonly harness: CSGHarness;
+  readonly size: number;
+  warm: boolean;
+}
 
 const rigs = new Map<number, Rig>();
-after(() => { for (const r of rigs.values()) { r.harness.dispose(); r.device.dispose(); } rigs.clear(); });
+after(() => {
+  for (const r of rigs.values()) {
+    r.harness.dispose();
+    r.device.dispose();
+  }
+  rigs.clear();
+});
 
 export function rig(size = 160): Rig {
   let r = rigs.get(size);
@@ -35,10 +56,10 @@ const references = new WeakMap<object, Map<string, ReferenceImage>>();
 /** The reference of `products` seen by `cam` at `size`², computed once per scene (its first product array), camera and size. */
 export function reference(products: readonly (readonly ScenePrimitive[])[], cam: Camera, size: number): ReferenceImage {
   let byCamera = references.get(products[0]!);
-  if (!byCamera) references.set(products[0]!, byCamera = new Map());
+  if (!byCamera) references.set(products[0]!, (byCamera = new Map()));
   const key = `${products.length}:${Array.from(cam.viewProjection).join(',')}@${size}`;
   let ref = byCamera.get(key);
-  if (!ref) byCamera.set(key, ref = unionReference(products, cam, size, size));
+  if (!ref) byCamera.set(key, (ref = unionReference(products, cam, size, size)));
   return ref;
 }
 
@@ -74,7 +95,13 @@ export interface CheckOptions {
  * Renders the union of `products` seen by `cam` with `options` (after a warm-up
  * render on a fresh context), compares, prints and asserts.
  */
-export function checkCSG(name: string, products: readonly (readonly ScenePrimitive[])[], cam: Camera, options: CSGOptions, o: CheckOptions = {}): CheckResult {
+export function checkCSG(
+  name: string,
+  products: readonly (readonly ScenePrimitive[])[],
+  cam: Camera,
+  options: CSGOptions,
+  o: CheckOptions = {},
+): CheckResult {
   const size = o.size ?? 160;
   const r = rig(size);
   const { device, harness } = r;
@@ -82,17 +109,27 @@ export function checkCSG(name: string, products: readonly (readonly ScenePrimiti
   const gpu = products.map((p) => gpuPrimitives(device, p, cam));
   try {
     // Warm-up on a fresh context: programs compile on first use.
-    if (!r.warm) { harness.render(gpu, options, o.prepare); r.warm = true; }
+    if (!r.warm) {
+      harness.render(gpu, options, o.prepare);
+      r.warm = true;
+    }
     const images = harness.render(gpu, options, o.prepare);
     const result: CheckResult = {
-      reports: images.reports, depth: compare(images.depth, ref), shaded: compare(images.shaded, ref), ids: compareIds(images.ids, ref),
-      unshaded: unshadedPixels(images.shaded, images.depth, ref), ms: images.ms, ref,
+      reports: images.reports,
+      depth: compare(images.depth, ref),
+      shaded: compare(images.shaded, ref),
+      ids: compareIds(images.ids, ref),
+      unshaded: unshadedPixels(images.shaded, images.depth, ref),
+      ms: images.ms,
+      ref,
     };
     console.log(describeCheck(name, result));
     const maxDepthError = o.maxDepthError ?? 1e-4;
     assertCheck(result, {
-      maxMismatch: o.maxMismatch ?? 0.005, minCoverage: o.minCoverage ?? 0.05,
-      depthOk: (c) => (c.maxDepthError < maxDepthError ? null : `max depth error ${c.maxDepthError} ≥ ${maxDepthError}`),
+      maxMismatch: o.maxMismatch ?? 0.005,
+      minCoverage: o.minCoverage ?? 0.05,
+      depthOk: (c) =>
+        c.maxDepthError < maxDepthError ? null : `max depth error ${c.maxDepthError} ≥ ${maxDepthError}`,
     });
     return result;
   } finally {
@@ -101,6 +138,12 @@ export function checkCSG(name: string, products: readonly (readonly ScenePrimiti
 }
 
 /** {@link checkCSG} for a single partial product. */
-export function checkProduct(name: string, scene: readonly ScenePrimitive[], cam: Camera, options: CSGOptions, o: CheckOptions = {}): CheckResult {
+export function checkProduct(
+  name: string,
+  scene: readonly ScenePrimitive[],
+  cam: Camera,
+  options: CSGOptions,
+  o: CheckOptions = {},
+): CheckResult {
   return checkCSG(name, [scene], cam, options, o);
 }

@@ -23,7 +23,13 @@ describe('primitives cut by the near plane, camera inside primitives (§7.1.3)',
     }
     test(`${algorithm} + stencil at 512²: the bore walls graze the near plane, where the clamped and the exact pass disagree most`, () => {
       // Layered Goldfeather matched the layer's depth within 2^-20 only: 115 px outside the band showed the farther wall (error 0.45).
-      checkProduct('near cut 512', widgetScene(), views.nearCut(), { algorithm, depthComplexity: 'stencil' }, { size: 512 });
+      checkProduct(
+        'near cut 512',
+        widgetScene(),
+        views.nearCut(),
+        { algorithm, depthComplexity: 'stencil' },
+        { size: 512 },
+      );
     });
     test(`${algorithm}: camera inside the sphere and a subtracted cylinder looks down the hole`, () => {
       const r = checkProduct('inside', widgetScene(), views.inside(), { algorithm });

@@ -2,10 +2,21 @@ import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 import type { CSGOptions } from '../src/csg/render-csg.js';
 import { checkProduct, rig } from './csg-check.js';
-import { basicScene, chainScene, concaveScene, gridScene, manyHolesScene, views, widgetScene, type Camera, type ScenePrimitive } from './csg-fixtures.js';
+import {
+  basicScene,
+  chainScene,
+  concaveScene,
+  gridScene,
+  manyHolesScene,
+  views,
+  widgetScene,
+  type Camera,
+  type ScenePrimitive,
+} from './csg-fixtures.js';
 
 const { device } = rig(160);
-const check = (name: string, scene: ScenePrimitive[], cam: Camera, options: CSGOptions) => checkProduct(name, scene, cam, options).reports[0]!;
+const check = (name: string, scene: ScenePrimitive[], cam: Camera, options: CSGOptions) =>
+  checkProduct(name, scene, cam, options).reports[0]!;
 
 const cam = views.overview();
 const front = views.front();
@@ -24,8 +35,16 @@ describe('depth complexity by stencil counting (1-pixel GPU readback)', () => {
     assert.equal(grid.passes, 1, 'k = 1 and one batch: one subtraction pass instead of 13');
   });
   test('layered Goldfeather: as many layers as the stencil count', () => {
-    for (const [name, scene, c] of [['basic', basicScene(), cam], ['widget', widgetScene(), cam], ['chain', chainScene(), front]] as const) {
-      const r = check(name, scene, c, { algorithm: 'goldfeather', depthComplexity: 'stencil', goldfeatherVariant: 'layered' });
+    for (const [name, scene, c] of [
+      ['basic', basicScene(), cam],
+      ['widget', widgetScene(), cam],
+      ['chain', chainScene(), front],
+    ] as const) {
+      const r = check(name, scene, c, {
+        algorithm: 'goldfeather',
+        depthComplexity: 'stencil',
+        goldfeatherVariant: 'layered',
+      });
       assert.equal(r.variant, 'layered');
       assert.equal(r.layers, r.measuredDepthComplexity);
     }
@@ -46,7 +65,11 @@ describe('depth complexity by occlusion queries (synchronous on headless-gl)', (
     const scs = check('chain', chainScene(), front, { algorithm: 'scs', depthComplexity: 'occlusion-query' });
     assert.equal(scs.depthComplexity, 'occlusion-query');
     assert.ok(scs.queries > 0 && scs.passes <= 7);
-    const gf = check('widget', widgetScene(), cam, { algorithm: 'goldfeather', depthComplexity: 'occlusion-query', goldfeatherVariant: 'layered' });
+    const gf = check('widget', widgetScene(), cam, {
+      algorithm: 'goldfeather',
+      depthComplexity: 'occlusion-query',
+      goldfeatherVariant: 'layered',
+    });
     assert.equal(gf.variant, 'layered');
     // Through the centre: sphere and cube front faces and three cylinder back faces.
     assert.equal(gf.layers, 5);
@@ -65,7 +88,11 @@ describe('more than 255 primitives', () => {
     // Neighbouring footprints (with their 1-pixel margin) touch, so the 300 holes form a few batches; k = 1: each subtracted once.
     assert.ok(scs.batches! < 20, `${scs.batches} batches`);
     assert.equal(scs.passes, scs.batches);
-    const gf = check('300 holes', scene, front, { algorithm: 'goldfeather', depthComplexity: 'stencil', goldfeatherVariant: 'layered' });
-    assert.equal(gf.layers, 2, 'slab front face and a hole\'s back face');
+    const gf = check('300 holes', scene, front, {
+      algorithm: 'goldfeather',
+      depthComplexity: 'stencil',
+      goldfeatherVariant: 'layered',
+    });
+    assert.equal(gf.layers, 2, "slab front face and a hole's back face");
   });
 });

@@ -11,7 +11,9 @@ import type { Primitive, CSGOperation } from '../src/csg/primitive.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 
 /** A closed triangle mesh in object space, counter-clockwise from outside. */
-export interface Mesh { positions: Float32Array }
+export interface Mesh {
+  positions: Float32Array;
+}
 
 export function sphereMesh(segments = 32, rings = 16): Mesh {
   const p = (i: number, j: number): [number, number, number] => {
@@ -22,7 +24,10 @@ export function sphereMesh(segments = 32, rings = 16): Mesh {
   const out: number[] = [];
   for (let j = 0; j < rings; j++) {
     for (let i = 0; i < segments; i++) {
-      const a = p(i, j), b = p(i, j + 1), c = p(i + 1, j + 1), d = p(i + 1, j);
+      const a = p(i, j),
+        b = p(i, j + 1),
+        c = p(i + 1, j + 1),
+        d = p(i + 1, j);
       if (j > 0) out.push(...a, ...b, ...d);
       if (j < rings - 1) out.push(...b, ...c, ...d);
     }
@@ -35,9 +40,19 @@ export function cubeMesh(): Mesh {
   // Each face: axis a, sign s; corners ordered counter-clockwise seen from outside.
   for (let a = 0; a < 3; a++) {
     for (const s of [1, -1]) {
-      const u = (a + 1) % 3, v = (a + 2) % 3;
-      const corner = (cu: number, cv: number) => { const q = [0, 0, 0]; q[a] = s; q[u] = cu; q[v] = cv; return q; };
-      const quad = s > 0 ? [corner(-1, -1), corner(1, -1), corner(1, 1), corner(-1, 1)] : [corner(-1, -1), corner(-1, 1), corner(1, 1), corner(1, -1)];
+      const u = (a + 1) % 3,
+        v = (a + 2) % 3;
+      const corner = (cu: number, cv: number) => {
+        const q = [0, 0, 0];
+        q[a] = s;
+        q[u] = cu;
+        q[v] = cv;
+        return q;
+      };
+      const quad =
+        s > 0
+          ? [corner(-1, -1), corner(1, -1), corner(1, 1), corner(-1, 1)]
+          : [corner(-1, -1), corner(-1, 1), corner(1, 1), corner(1, -1)];
       out.push(...quad[0]!, ...quad[1]!, ...quad[2]!, ...quad[0]!, ...quad[2]!, ...quad[3]!);
     }
   }
@@ -47,9 +62,13 @@ export function cubeMesh(): Mesh {
 /** Unit-radius cylinder along y from −1 to 1, with caps. */
 export function cylinderMesh(segments = 32): Mesh {
   const out: number[] = [];
-  const ring = (i: number): [number, number] => [Math.cos((i / segments) * 2 * Math.PI), -Math.sin((i / segments) * 2 * Math.PI)];
+  const ring = (i: number): [number, number] => [
+    Math.cos((i / segments) * 2 * Math.PI),
+    -Math.sin((i / segments) * 2 * Math.PI),
+  ];
   for (let i = 0; i < segments; i++) {
-    const [x0, z0] = ring(i), [x1, z1] = ring(i + 1);
+    const [x0, z0] = ring(i),
+      [x1, z1] = ring(i + 1);
     out.push(x0, -1, z0, x1, -1, z1, x1, 1, z1, x0, -1, z0, x1, 1, z1, x0, 1, z0);
     out.push(0, 1, 0, x0, 1, z0, x1, 1, z1);
     out.push(0, -1, 0, x1, -1, z1, x0, -1, z0);
@@ -58,9 +77,19 @@ export function cylinderMesh(segments = 32): Mesh {
 }
 
 /** A primitive of a test scene: mesh, model matrix, operation. */
-export interface ScenePrimitive { name: string; mesh: Mesh; model: mat4; operation: CSGOperation; convexity?: number }
+export interface ScenePrimitive {
+  name: string;
+  mesh: Mesh;
+  model: mat4;
+  operation: CSGOperation;
+  convexity?: number;
+}
 
-export function modelMatrix(translate: [number, number, number], scale: [number, number, number], rotate?: { axis: [number, number, number]; angle: number }): mat4 {
+export function modelMatrix(
+  translate: [number, number, number],
+  scale: [number, number, number],
+  rotate?: { axis: [number, number, number]; angle: number },
+): mat4 {
   const m = mat4.create();
   mat4.translate(m, m, translate);
   if (rotate) mat4.rotate(m, m, rotate.angle, rotate.axis);
@@ -85,8 +114,18 @@ export function widgetScene(): ScenePrimitive[] {
     { name: 'sphere', mesh: sphereMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 1.3]), operation: 'intersection' },
     { name: 'cube', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1, 1, 1]), operation: 'intersection' },
     { name: 'cylinder y', mesh: cylinder, model: modelMatrix([0, 0, 0], [0.5, 1.6, 0.5]), operation: 'subtraction' },
-    { name: 'cylinder x', mesh: cylinder, model: modelMatrix([0, 0, 0], [0.5, 1.6, 0.5], { axis: [0, 0, 1], angle: Math.PI / 2 }), operation: 'subtraction' },
-    { name: 'cylinder z', mesh: cylinder, model: modelMatrix([0, 0, 0], [0.5, 1.6, 0.5], { axis: [1, 0, 0], angle: Math.PI / 2 }), operation: 'subtraction' },
+    {
+      name: 'cylinder x',
+      mesh: cylinder,
+      model: modelMatrix([0, 0, 0], [0.5, 1.6, 0.5], { axis: [0, 0, 1], angle: Math.PI / 2 }),
+      operation: 'subtraction',
+    },
+    {
+      name: 'cylinder z',
+      mesh: cylinder,
+      model: modelMatrix([0, 0, 0], [0.5, 1.6, 0.5], { axis: [1, 0, 0], angle: Math.PI / 2 }),
+      operation: 'subtraction',
+    },
   ];
 }
 
@@ -104,9 +143,21 @@ export function chainScene(): ScenePrimitive[] {
 /** A slab minus a 2×2 grid of spheres that do not overlap on screen from +z: depth complexity 1 of the subtracted primitives. */
 export function gridScene(): ScenePrimitive[] {
   const sphere = sphereMesh();
-  const holes: ScenePrimitive[] = [[-0.6, -0.6], [0.6, -0.6], [-0.6, 0.6], [0.6, 0.6]].map(([x, y], i) => (
-    { name: `hole ${i}`, mesh: sphere, model: modelMatrix([x!, y!, 0.4], [0.45, 0.45, 0.45]), operation: 'subtraction' }));
-  return [{ name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.5]), operation: 'intersection' }, ...holes];
+  const holes: ScenePrimitive[] = [
+    [-0.6, -0.6],
+    [0.6, -0.6],
+    [-0.6, 0.6],
+    [0.6, 0.6],
+  ].map(([x, y], i) => ({
+    name: `hole ${i}`,
+    mesh: sphere,
+    model: modelMatrix([x!, y!, 0.4], [0.45, 0.45, 0.45]),
+    operation: 'subtraction',
+  }));
+  return [
+    { name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.5]), operation: 'intersection' },
+    ...holes,
+  ];
 }
 
 /** A slab minus a `columns` × `rows` grid of small low-poly spheres: more primitives than 8 stencil bits or 255 IDs of one byte. */
@@ -115,11 +166,20 @@ export function manyHolesScene(columns: number, rows: number): ScenePrimitive[] 
   const holes: ScenePrimitive[] = [];
   for (let j = 0; j < rows; j++) {
     for (let i = 0; i < columns; i++) {
-      const x = -1.2 + (2.4 * (i + 0.5)) / columns, y = -1.2 + (2.4 * (j + 0.5)) / rows;
-      holes.push({ name: `hole ${i},${j}`, mesh: sphere, model: modelMatrix([x, y, 0.25], [0.05, 0.05, 0.05]), operation: 'subtraction' });
+      const x = -1.2 + (2.4 * (i + 0.5)) / columns,
+        y = -1.2 + (2.4 * (j + 0.5)) / rows;
+      holes.push({
+        name: `hole ${i},${j}`,
+        mesh: sphere,
+        model: modelMatrix([x, y, 0.25], [0.05, 0.05, 0.05]),
+        operation: 'subtraction',
+      });
     }
   }
-  return [{ name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.25]), operation: 'intersection' }, ...holes];
+  return [
+    { name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.25]), operation: 'intersection' },
+    ...holes,
+  ];
 }
 
 /** OpenCSG's "Grid2D": a slab minus a 5 × 5 grid of spheres that punch through it; neighbours overlap a little. */
@@ -128,10 +188,18 @@ export function grid2DScene(): ScenePrimitive[] {
   const holes: ScenePrimitive[] = [];
   for (let j = 0; j < 5; j++) {
     for (let i = 0; i < 5; i++) {
-      holes.push({ name: `hole ${i},${j}`, mesh: sphere, model: modelMatrix([-1 + 0.5 * i, -1 + 0.5 * j, 0], [0.3, 0.3, 0.3]), operation: 'subtraction' });
+      holes.push({
+        name: `hole ${i},${j}`,
+        mesh: sphere,
+        model: modelMatrix([-1 + 0.5 * i, -1 + 0.5 * j, 0], [0.3, 0.3, 0.3]),
+        operation: 'subtraction',
+      });
     }
   }
-  return [{ name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.22]), operation: 'intersection' }, ...holes];
+  return [
+    { name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.22]), operation: 'intersection' },
+    ...holes,
+  ];
 }
 
 /**
@@ -141,16 +209,25 @@ export function grid2DScene(): ScenePrimitive[] {
  */
 export function cubeLatticeScene(m: number): ScenePrimitive[] {
   const sphere = m > 3 ? sphereMesh(8, 6) : sphereMesh(16, 10);
-  const spacing = 2 / (m - 1), radius = 0.6 * spacing;
+  const spacing = 2 / (m - 1),
+    radius = 0.6 * spacing;
   const holes: ScenePrimitive[] = [];
   for (let k = 0; k < m; k++) {
     for (let j = 0; j < m; j++) {
       for (let i = 0; i < m; i++) {
-        holes.push({ name: `sphere ${i},${j},${k}`, mesh: sphere, model: modelMatrix([-1 + spacing * i, -1 + spacing * j, -1 + spacing * k], [radius, radius, radius]), operation: 'subtraction' });
+        holes.push({
+          name: `sphere ${i},${j},${k}`,
+          mesh: sphere,
+          model: modelMatrix([-1 + spacing * i, -1 + spacing * j, -1 + spacing * k], [radius, radius, radius]),
+          operation: 'subtraction',
+        });
       }
     }
   }
-  return [{ name: 'cube', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1, 1, 1]), operation: 'intersection' }, ...holes];
+  return [
+    { name: 'cube', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1, 1, 1]), operation: 'intersection' },
+    ...holes,
+  ];
 }
 
 /**
@@ -161,13 +238,25 @@ export function cubeLatticeScene(m: number): ScenePrimitive[] {
 export function pipeProducts(): ScenePrimitive[][] {
   const cylinder = cylinderMesh();
   const axes: { name: string; rotate?: { axis: [number, number, number]; angle: number } }[] = [
-    { name: 'y' }, { name: 'x', rotate: { axis: [0, 0, 1], angle: Math.PI / 2 } }, { name: 'z', rotate: { axis: [1, 0, 0], angle: Math.PI / 2 } },
+    { name: 'y' },
+    { name: 'x', rotate: { axis: [0, 0, 1], angle: Math.PI / 2 } },
+    { name: 'z', rotate: { axis: [1, 0, 0], angle: Math.PI / 2 } },
   ];
   return axes.map(({ name, rotate }, i) => {
     const length = 1.1 - 0.15 * i;
     return [
-      { name: `tube ${name}`, mesh: cylinder, model: modelMatrix([0, 0, 0], [0.42, length, 0.42], rotate), operation: 'intersection' as const },
-      { name: `bore ${name}`, mesh: cylinder, model: modelMatrix([0, 0, 0], [0.32, length + 0.2, 0.32], rotate), operation: 'subtraction' as const },
+      {
+        name: `tube ${name}`,
+        mesh: cylinder,
+        model: modelMatrix([0, 0, 0], [0.42, length, 0.42], rotate),
+        operation: 'intersection' as const,
+      },
+      {
+        name: `bore ${name}`,
+        mesh: cylinder,
+        model: modelMatrix([0, 0, 0], [0.32, length + 0.2, 0.32], rotate),
+        operation: 'subtraction' as const,
+      },
     ];
   });
 }
@@ -179,16 +268,28 @@ export function pipeProducts(): ScenePrimitive[][] {
  */
 export function stackedHolesScene(n: number, depth: number): ScenePrimitive[] {
   const sphere = sphereMesh(12, 8);
-  const stacks = Math.ceil(n / depth), side = Math.ceil(Math.sqrt(stacks));
-  const spacing = 2.4 / side, radius = 0.42 * spacing;
+  const stacks = Math.ceil(n / depth),
+    side = Math.ceil(Math.sqrt(stacks));
+  const spacing = 2.4 / side,
+    radius = 0.42 * spacing;
   const holes: ScenePrimitive[] = [];
   for (let s = 0; s < n; s++) {
-    const stack = Math.floor(s / depth), layer = s % depth;
-    const x = -1.2 + spacing * ((stack % side) + 0.5), y = -1.2 + spacing * (Math.floor(stack / side) + 0.5);
+    const stack = Math.floor(s / depth),
+      layer = s % depth;
+    const x = -1.2 + spacing * ((stack % side) + 0.5),
+      y = -1.2 + spacing * (Math.floor(stack / side) + 0.5);
     // A chain into the slab: each sphere opens into the next one, as in chainScene.
-    holes.push({ name: `hole ${s}`, mesh: sphere, model: modelMatrix([x, y, 0.3 - 0.8 * radius * layer], [radius, radius, radius]), operation: 'subtraction' });
+    holes.push({
+      name: `hole ${s}`,
+      mesh: sphere,
+      model: modelMatrix([x, y, 0.3 - 0.8 * radius * layer], [radius, radius, radius]),
+      operation: 'subtraction',
+    });
   }
-  return [{ name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.3]), operation: 'intersection' }, ...holes];
+  return [
+    { name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.3]), operation: 'intersection' },
+    ...holes,
+  ];
 }
 
 /**
@@ -204,17 +305,39 @@ export function groovesScene(n: number): ScenePrimitive[] {
   for (let i = 0; i < n; i++) {
     // Offsets across the rods' direction (−1, 1, 0)/√2, i.e. along (1, 1, 0)/√2.
     const t = -1.6 + spacing * (i + 0.5);
-    rods.push({ name: `rod ${i}`, mesh: cylinder, model: modelMatrix([t / Math.SQRT2, t / Math.SQRT2, 0.3], [0.35 * spacing, 1.9, 0.35 * spacing], { axis: [0, 0, 1], angle: Math.PI / 4 }), operation: 'subtraction' });
+    rods.push({
+      name: `rod ${i}`,
+      mesh: cylinder,
+      model: modelMatrix([t / Math.SQRT2, t / Math.SQRT2, 0.3], [0.35 * spacing, 1.9, 0.35 * spacing], {
+        axis: [0, 0, 1],
+        angle: Math.PI / 4,
+      }),
+      operation: 'subtraction',
+    });
   }
-  return [{ name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.3]), operation: 'intersection' }, ...rods];
+  return [
+    { name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.3, 1.3, 0.3]), operation: 'intersection' },
+    ...rods,
+  ];
 }
 
 /** Torus ∩ slab − sphere: a concave primitive (convexity 2) for layered Goldfeather. */
 export function concaveScene(): ScenePrimitive[] {
   return [
-    { name: 'torus', mesh: torusMesh(), model: modelMatrix([0, 0, 0], [1, 1, 1], { axis: [1, 0, 0], angle: 0.5 }), operation: 'intersection', convexity: 2 },
+    {
+      name: 'torus',
+      mesh: torusMesh(),
+      model: modelMatrix([0, 0, 0], [1, 1, 1], { axis: [1, 0, 0], angle: 0.5 }),
+      operation: 'intersection',
+      convexity: 2,
+    },
     { name: 'slab', mesh: cubeMesh(), model: modelMatrix([0, 0, 0], [1.5, 0.25, 1.5]), operation: 'intersection' },
-    { name: 'sphere', mesh: sphereMesh(), model: modelMatrix([0.9, 0, 0.3], [0.45, 0.45, 0.45]), operation: 'subtraction' },
+    {
+      name: 'sphere',
+      mesh: sphereMesh(),
+      model: modelMatrix([0.9, 0, 0.3], [0.45, 0.45, 0.45]),
+      operation: 'subtraction',
+    },
   ];
 }
 
@@ -222,34 +345,55 @@ export function concaveScene(): ScenePrimitive[] {
 export function torusMesh(tube = 0.35, segments = 48, sides = 24): Mesh {
   const out: number[] = [];
   const p = (i: number, j: number): [number, number, number] => {
-    const u = (i / segments) * 2 * Math.PI, v = (j / sides) * 2 * Math.PI;
+    const u = (i / segments) * 2 * Math.PI,
+      v = (j / sides) * 2 * Math.PI;
     const r = 1 + tube * Math.cos(v);
     return [r * Math.cos(u), tube * Math.sin(v), -r * Math.sin(u)];
   };
   for (let i = 0; i < segments; i++) {
     for (let j = 0; j < sides; j++) {
-      const a = p(i, j), b = p(i + 1, j), c = p(i + 1, j + 1), d = p(i, j + 1);
+      const a = p(i, j),
+        b = p(i + 1, j),
+        c = p(i + 1, j + 1),
+        d = p(i, j + 1);
       out.push(...a, ...b, ...c, ...a, ...c, ...d);
     }
   }
   return { positions: new Float32Array(out) };
 }
 
-
 /** A perspective camera of a square viewport: the scene-graph camera the reference traces with, and its float64 view-projection. */
-export interface Camera { readonly view: PerspectiveCamera; readonly viewProjection: Float64Array; readonly near: number; readonly far: number }
+export interface Camera {
+  readonly view: PerspectiveCamera;
+  readonly viewProjection: Float64Array;
+  readonly near: number;
+  readonly far: number;
+}
 
 /** Looks from `eye` at `target`, 45° vertical field of view, square viewport. */
-export function camera(eye: [number, number, number], near = 1, far = 20, target: [number, number, number] = [0, 0, 0]): Camera {
+export function camera(
+  eye: [number, number, number],
+  near = 1,
+  far = 20,
+  target: [number, number, number] = [0, 0, 0],
+): Camera {
   const view = new PerspectiveCamera({ position: eye, target, near, far, fovY: Math.PI / 4 });
-  const viewProjection = mat4.multiply(new Float64Array(16), view.projectionMatrix(1), view.viewMatrix()) as Float64Array;
+  const viewProjection = mat4.multiply(
+    new Float64Array(16),
+    view.projectionMatrix(1),
+    view.viewMatrix(),
+  ) as Float64Array;
   return { view, viewProjection, near, far };
 }
 
 /** `cam` with its eye turned by `angle` radians about the vertical through its target (a moving view, frame by frame). */
 export function turned(cam: Camera, angle: number): Camera {
-  const [ex, ey, ez] = cam.view.position, [tx, ty, tz] = cam.view.target;
-  const c = Math.cos(angle), s = Math.sin(angle), dx = ex - tx, dz = ez - tz;
+  const [ex, ey, ez] = cam.view.position,
+    [tx, ty, tz] = cam.view.target;
+  const c = Math.cos(angle),
+    s = Math.sin(angle),
+    dx = ex - tx,
+    dz = ez - tz;
   return camera([tx + c * dx + s * dz, ey, tz - s * dx + c * dz], cam.near, cam.far, [tx, ty, tz]);
 }
 
@@ -293,7 +437,10 @@ export const opencsgCases: Readonly<Record<OpenCSGCaseName, CSGCase>> = {
 };
 
 /** One setting of renderCSG, as tables and test names call it. */
-export interface CSGSetting { readonly label: string; readonly options: CSGOptions }
+export interface CSGSetting {
+  readonly label: string;
+  readonly options: CSGOptions;
+}
 
 /**
  * Every algorithm × variant × depth-complexity setting the comparisons run: per-primitive
@@ -303,8 +450,14 @@ export interface CSGSetting { readonly label: string; readonly options: CSGOptio
 export const csgSettings: readonly CSGSetting[] = [
   { label: 'GF', options: { algorithm: 'goldfeather', goldfeatherVariant: 'per-primitive' } },
   { label: 'GF layered', options: { algorithm: 'goldfeather', goldfeatherVariant: 'layered' } },
-  { label: 'GF layered+stencil', options: { algorithm: 'goldfeather', goldfeatherVariant: 'layered', depthComplexity: 'stencil' } },
-  { label: 'GF layered+OQ', options: { algorithm: 'goldfeather', goldfeatherVariant: 'layered', depthComplexity: 'occlusion-query' } },
+  {
+    label: 'GF layered+stencil',
+    options: { algorithm: 'goldfeather', goldfeatherVariant: 'layered', depthComplexity: 'stencil' },
+  },
+  {
+    label: 'GF layered+OQ',
+    options: { algorithm: 'goldfeather', goldfeatherVariant: 'layered', depthComplexity: 'occlusion-query' },
+  },
   { label: 'SCS', options: { algorithm: 'scs' } },
   { label: 'SCS+stencil', options: { algorithm: 'scs', depthComplexity: 'stencil' } },
   { label: 'SCS+OQ', options: { algorithm: 'scs', depthComplexity: 'occlusion-query' } },
@@ -323,7 +476,11 @@ export function settingApplies(c: CSGCase, s: CSGSetting): boolean {
 const uploads = new WeakMap<Primitive, { vao: WebGLVertexArrayObject; buffer: WebGLBuffer }>();
 
 /** Uploads the scene and wraps it as library primitives (positions only, attribute 0). */
-export function gpuPrimitives(device: { readonly gl: WebGL2RenderingContext }, scene: readonly ScenePrimitive[], cam: Camera): Primitive[] {
+export function gpuPrimitives(
+  device: { readonly gl: WebGL2RenderingContext },
+  scene: readonly ScenePrimitive[],
+  cam: Camera,
+): Primitive[] {
   const { gl } = device;
   return scene.map((s) => {
     const vao = gl.createVertexArray()!;
@@ -341,7 +498,10 @@ export function gpuPrimitives(device: { readonly gl: WebGL2RenderingContext }, s
       convexity: s.convexity ?? 1,
       bounds: meshBounds(s.mesh),
       transform: new Float32Array(mat4.multiply(new Float64Array(16), cam.viewProjection, s.model)),
-      draw: (g: WebGL2RenderingContext) => { g.bindVertexArray(vao); g.drawArrays(g.TRIANGLES, 0, count); },
+      draw: (g: WebGL2RenderingContext) => {
+        g.bindVertexArray(vao);
+        g.drawArrays(g.TRIANGLES, 0, count);
+      },
     } satisfies Primitive;
     uploads.set(primitive, { vao, buffer });
     return primitive;
@@ -360,7 +520,8 @@ export function releasePrimitives(gl: WebGL2RenderingContext, primitives: readon
 }
 
 function meshBounds(mesh: Mesh): { min: [number, number, number]; max: [number, number, number] } {
-  const min: [number, number, number] = [Infinity, Infinity, Infinity], max: [number, number, number] = [-Infinity, -Infinity, -Infinity];
+  const min: [number, number, number] = [Infinity, Infinity, Infinity],
+    max: [number, number, number] = [-Infinity, -Infinity, -Infinity];
   for (let i = 0; i < mesh.positions.length; i++) {
     min[i % 3] = Math.min(min[i % 3]!, mesh.positions[i]!);
     max[i % 3] = Math.max(max[i % 3]!, mesh.positions[i]!);

@@ -11,10 +11,16 @@ const identity = new Float32Array([1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 
 
 describe('Goldfeather (convex primitives, stencil parity)', () => {
   test('basic: two spheres intersected minus an ellipsoid matches the ray-cast reference', () => {
-    assert.equal(checkProduct('basic', basicScene(), views.overview(), { algorithm: 'goldfeather' }).reports[0]!.algorithm, 'goldfeather');
+    assert.equal(
+      checkProduct('basic', basicScene(), views.overview(), { algorithm: 'goldfeather' }).reports[0]!.algorithm,
+      'goldfeather',
+    );
   });
   test('widget: sphere ∩ cube − 3 cylinders matches the ray-cast reference', () => {
-    assert.equal(checkProduct('widget', widgetScene(), views.overview(), { algorithm: 'goldfeather' }).reports[0]!.algorithm, 'goldfeather');
+    assert.equal(
+      checkProduct('widget', widgetScene(), views.overview(), { algorithm: 'goldfeather' }).reports[0]!.algorithm,
+      'goldfeather',
+    );
   });
 });
 
@@ -22,14 +28,55 @@ describe('renderCSG leaves the context as it found it', () => {
   const cam = views.overview();
   const glParameters = (gl: WebGL2RenderingContext): Record<string, unknown> => {
     const names = [
-      'DEPTH_TEST', 'DEPTH_FUNC', 'DEPTH_WRITEMASK', 'DEPTH_RANGE', 'STENCIL_TEST', 'STENCIL_FUNC', 'STENCIL_REF', 'STENCIL_VALUE_MASK',
-      'STENCIL_FAIL', 'STENCIL_PASS_DEPTH_FAIL', 'STENCIL_PASS_DEPTH_PASS', 'STENCIL_BACK_FUNC', 'STENCIL_BACK_REF', 'STENCIL_BACK_VALUE_MASK',
-      'STENCIL_BACK_FAIL', 'STENCIL_BACK_PASS_DEPTH_FAIL', 'STENCIL_BACK_PASS_DEPTH_PASS', 'STENCIL_WRITEMASK', 'STENCIL_BACK_WRITEMASK',
-      'COLOR_WRITEMASK', 'BLEND', 'BLEND_EQUATION_RGB', 'BLEND_EQUATION_ALPHA', 'BLEND_SRC_RGB', 'BLEND_DST_RGB', 'BLEND_SRC_ALPHA',
-      'BLEND_DST_ALPHA', 'BLEND_COLOR', 'CULL_FACE', 'CULL_FACE_MODE', 'FRONT_FACE', 'POLYGON_OFFSET_FILL', 'POLYGON_OFFSET_FACTOR',
-      'POLYGON_OFFSET_UNITS', 'SCISSOR_TEST', 'SCISSOR_BOX', 'VIEWPORT', 'FRAMEBUFFER_BINDING', 'READ_FRAMEBUFFER_BINDING', 'CURRENT_PROGRAM',
-      'VERTEX_ARRAY_BINDING', 'ARRAY_BUFFER_BINDING', 'RENDERBUFFER_BINDING', 'ACTIVE_TEXTURE', 'TEXTURE_BINDING_2D', 'COLOR_CLEAR_VALUE',
-      'DEPTH_CLEAR_VALUE', 'STENCIL_CLEAR_VALUE', 'UNPACK_ALIGNMENT',
+      'DEPTH_TEST',
+      'DEPTH_FUNC',
+      'DEPTH_WRITEMASK',
+      'DEPTH_RANGE',
+      'STENCIL_TEST',
+      'STENCIL_FUNC',
+      'STENCIL_REF',
+      'STENCIL_VALUE_MASK',
+      'STENCIL_FAIL',
+      'STENCIL_PASS_DEPTH_FAIL',
+      'STENCIL_PASS_DEPTH_PASS',
+      'STENCIL_BACK_FUNC',
+      'STENCIL_BACK_REF',
+      'STENCIL_BACK_VALUE_MASK',
+      'STENCIL_BACK_FAIL',
+      'STENCIL_BACK_PASS_DEPTH_FAIL',
+      'STENCIL_BACK_PASS_DEPTH_PASS',
+      'STENCIL_WRITEMASK',
+      'STENCIL_BACK_WRITEMASK',
+      'COLOR_WRITEMASK',
+      'BLEND',
+      'BLEND_EQUATION_RGB',
+      'BLEND_EQUATION_ALPHA',
+      'BLEND_SRC_RGB',
+      'BLEND_DST_RGB',
+      'BLEND_SRC_ALPHA',
+      'BLEND_DST_ALPHA',
+      'BLEND_COLOR',
+      'CULL_FACE',
+      'CULL_FACE_MODE',
+      'FRONT_FACE',
+      'POLYGON_OFFSET_FILL',
+      'POLYGON_OFFSET_FACTOR',
+      'POLYGON_OFFSET_UNITS',
+      'SCISSOR_TEST',
+      'SCISSOR_BOX',
+      'VIEWPORT',
+      'FRAMEBUFFER_BINDING',
+      'READ_FRAMEBUFFER_BINDING',
+      'CURRENT_PROGRAM',
+      'VERTEX_ARRAY_BINDING',
+      'ARRAY_BUFFER_BINDING',
+      'RENDERBUFFER_BINDING',
+      'ACTIVE_TEXTURE',
+      'TEXTURE_BINDING_2D',
+      'COLOR_CLEAR_VALUE',
+      'DEPTH_CLEAR_VALUE',
+      'STENCIL_CLEAR_VALUE',
+      'UNPACK_ALIGNMENT',
     ] as const;
     const out: Record<string, unknown> = {};
     for (const n of names) {
@@ -44,7 +91,12 @@ describe('renderCSG leaves the context as it found it', () => {
     return out;
   };
 
-  for (const [algorithm, depthComplexity] of [['goldfeather', 'none'], ['scs', 'none'], ['goldfeather', 'stencil'], ['scs', 'occlusion-query']] as const) {
+  for (const [algorithm, depthComplexity] of [
+    ['goldfeather', 'none'],
+    ['scs', 'none'],
+    ['goldfeather', 'stencil'],
+    ['scs', 'occlusion-query'],
+  ] as const) {
     test(`${algorithm} + ${depthComplexity} depth complexity: every GL parameter is restored, and colour and stencil are untouched (bare context)`, () => {
       const { gl } = device;
       const primitives = gpuPrimitives(device, widgetScene(), cam);
@@ -67,11 +119,17 @@ describe('renderCSG leaves the context as it found it', () => {
       gl.bindTexture(gl.TEXTURE_2D, userTexture);
       gl.activeTexture(gl.TEXTURE3);
       gl.bindTexture(gl.TEXTURE_2D, userTexture);
-      gl.enable(gl.BLEND); gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
-      gl.enable(gl.CULL_FACE); gl.cullFace(gl.FRONT);
-      gl.enable(gl.DEPTH_TEST); gl.depthFunc(gl.LEQUAL);
-      gl.stencilFunc(gl.GEQUAL, 3, 0x0f); gl.stencilMask(0x3c);
-      gl.clearColor(0.9, 0.1, 0.3, 0.5); gl.clearDepth(0.25); gl.clearStencil(7);
+      gl.enable(gl.BLEND);
+      gl.blendFunc(gl.SRC_ALPHA, gl.ONE_MINUS_SRC_ALPHA);
+      gl.enable(gl.CULL_FACE);
+      gl.cullFace(gl.FRONT);
+      gl.enable(gl.DEPTH_TEST);
+      gl.depthFunc(gl.LEQUAL);
+      gl.stencilFunc(gl.GEQUAL, 3, 0x0f);
+      gl.stencilMask(0x3c);
+      gl.clearColor(0.9, 0.1, 0.3, 0.5);
+      gl.clearDepth(0.25);
+      gl.clearStencil(7);
       gl.pixelStorei(gl.UNPACK_ALIGNMENT, 8);
       const before = glParameters(gl);
       const colourBefore = device.readPixels();
@@ -80,16 +138,24 @@ describe('renderCSG leaves the context as it found it', () => {
       const colourAfter = device.readPixels();
       assert.equal(gl.getError(), gl.NO_ERROR, 'no GL error');
       // headless-gl reports the VAO binding as a raw id that cannot be bound again (documented limit).
-      assert.equal(afterward.VERTEX_ARRAY_BINDING, typeof before.VERTEX_ARRAY_BINDING === 'number' ? 0 : before.VERTEX_ARRAY_BINDING);
+      assert.equal(
+        afterward.VERTEX_ARRAY_BINDING,
+        typeof before.VERTEX_ARRAY_BINDING === 'number' ? 0 : before.VERTEX_ARRAY_BINDING,
+      );
       delete afterward.VERTEX_ARRAY_BINDING;
       delete before.VERTEX_ARRAY_BINDING;
       assert.deepEqual(afterward, before);
       assert.ok(report.draws > 0);
       assert.deepEqual(colourAfter, colourBefore, 'colour untouched');
       // Stencil untouched: count pixels with stencil == 0x5a by a stencil-tested draw.
-      gl.disable(gl.BLEND); gl.disable(gl.CULL_FACE); gl.disable(gl.DEPTH_TEST);
-      gl.enable(gl.STENCIL_TEST); gl.stencilFunc(gl.EQUAL, 0x5a, 0xff); gl.stencilMask(0);
-      gl.clearColor(0, 0, 0, 0); gl.clear(gl.COLOR_BUFFER_BIT);
+      gl.disable(gl.BLEND);
+      gl.disable(gl.CULL_FACE);
+      gl.disable(gl.DEPTH_TEST);
+      gl.enable(gl.STENCIL_TEST);
+      gl.stencilFunc(gl.EQUAL, 0x5a, 0xff);
+      gl.stencilMask(0);
+      gl.clearColor(0, 0, 0, 0);
+      gl.clear(gl.COLOR_BUFFER_BIT);
       gl.useProgram(userProgram);
       const quadVao = gl.createVertexArray();
       gl.bindVertexArray(quadVao);
@@ -105,10 +171,20 @@ describe('renderCSG leaves the context as it found it', () => {
       console.log(`${algorithm}: ${kept} of ${size * size} pixels kept stencil 0x5a; ${report.draws} draws`);
       assert.equal(kept, size * size, 'stencil untouched');
       // Back to the device's known state for the other tests.
-      gl.disable(gl.STENCIL_TEST); gl.stencilFunc(gl.ALWAYS, 0, 0xff); gl.stencilMask(0xff); gl.cullFace(gl.BACK); gl.depthFunc(gl.LESS);
-      gl.blendFunc(gl.ONE, gl.ZERO); gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4); gl.clearDepth(1); gl.clearStencil(0);
+      gl.disable(gl.STENCIL_TEST);
+      gl.stencilFunc(gl.ALWAYS, 0, 0xff);
+      gl.stencilMask(0xff);
+      gl.cullFace(gl.BACK);
+      gl.depthFunc(gl.LESS);
+      gl.blendFunc(gl.ONE, gl.ZERO);
+      gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
+      gl.clearDepth(1);
+      gl.clearStencil(0);
       gl.bindVertexArray(null);
-      for (const unit of [3, 1]) { gl.activeTexture(gl.TEXTURE0 + unit); gl.bindTexture(gl.TEXTURE_2D, null); }
+      for (const unit of [3, 1]) {
+        gl.activeTexture(gl.TEXTURE0 + unit);
+        gl.bindTexture(gl.TEXTURE_2D, null);
+      }
       gl.activeTexture(gl.TEXTURE0);
     });
   }

@@ -7,7 +7,15 @@
  * near-plane caps no shading pass reaches). Browser-safe; raw GL only, so it serves
  * an effectgraph device and a bare context alike.
  */
-import { renderCSG, shadeCSG, shadeNearCaps, type CSGOptions, type CSGReport, type CSGTarget, type Primitive } from '../src/csg/index.js';
+import {
+  renderCSG,
+  shadeCSG,
+  shadeNearCaps,
+  type CSGOptions,
+  type CSGReport,
+  type CSGTarget,
+  type Primitive,
+} from '../src/csg/index.js';
 
 /** Shading pass of the tests: writes the fragment's window depth as 24 bits in RGB, alpha 1. */
 export const depthEncodingShaders = {
@@ -64,12 +72,18 @@ export interface CSGImages {
 }
 
 /** An effectgraph device, told apart from a bare context by its state stack. */
-interface DeviceLike { readonly gl: WebGL2RenderingContext; readonly state: { push(change: object): void; pop(): void } }
+interface DeviceLike {
+  readonly gl: WebGL2RenderingContext;
+  readonly state: { push(change: object): void; pop(): void };
+}
 
 /** Compiles and links a program on a bare context; throws with the info log. */
 export function compileProgram(gl: WebGL2RenderingContext, vertex: string, fragment: string): WebGLProgram {
   const p = gl.createProgram()!;
-  for (const [type, source] of [[gl.VERTEX_SHADER, vertex], [gl.FRAGMENT_SHADER, fragment]] as const) {
+  for (const [type, source] of [
+    [gl.VERTEX_SHADER, vertex],
+    [gl.FRAGMENT_SHADER, fragment],
+  ] as const) {
     const s = gl.createShader(type)!;
     gl.shaderSource(s, source);
     gl.compileShader(s);
@@ -101,8 +115,11 @@ export class CSGHarness {
   private readonly uIdTransform: WebGLUniformLocation | null;
   private readonly uId: WebGLUniformLocation | null;
 
-  constructor(readonly target: CSGTarget, readonly size: number) {
-    const gl = this.gl = 'state' in target ? (target as DeviceLike).gl : target as WebGL2RenderingContext;
+  constructor(
+    readonly target: CSGTarget,
+    readonly size: number,
+  ) {
+    const gl = (this.gl = 'state' in target ? (target as DeviceLike).gl : (target as WebGL2RenderingContext));
     this.shading = compileProgram(gl, depthEncodingShaders.vertex, depthEncodingShaders.fragment);
     this.depthCopy = compileProgram(gl, depthCopyShaders.vertex, depthCopyShaders.fragment);
     this.idProgram = compileProgram(gl, idShaders.vertex, idShaders.fragment);
@@ -134,7 +151,7 @@ export class CSGHarness {
   }
 
   private get device(): DeviceLike | null {
-    return 'state' in this.target ? this.target as DeviceLike : null;
+    return 'state' in this.target ? (this.target as DeviceLike) : null;
   }
 
   /** Runs `fn` with `change` applied: through the device's state stack, or raw on a bare context. */
@@ -142,10 +159,18 @@ export class CSGHarness {
     const { gl, device } = this;
     if (device) {
       device.state.push({
-        colorMask: [true, true, true, true], stencil: { writeMask: 0xff },
-        depth: { ...(change.depthWrite !== undefined ? { write: change.depthWrite } : {}), ...(change.depthTest !== undefined ? { test: change.depthTest } : {}) },
+        colorMask: [true, true, true, true],
+        stencil: { writeMask: 0xff },
+        depth: {
+          ...(change.depthWrite !== undefined ? { write: change.depthWrite } : {}),
+          ...(change.depthTest !== undefined ? { test: change.depthTest } : {}),
+        },
       });
-      try { fn(); } finally { device.state.pop(); }
+      try {
+        fn();
+      } finally {
+        device.state.pop();
+      }
       return;
     }
     gl.colorMask(true, true, true, true);
@@ -175,18 +200,24 @@ export class CSGHarness {
     const ms = performance.now() - start;
     shadeCSG(this.target, () => {
       gl.useProgram(this.shading);
-      for (const p of products.flat()) { gl.uniformMatrix4fv(this.uTransform, false, Float32Array.from(p.transform)); p.draw(gl); }
+      for (const p of products.flat()) {
+        gl.uniformMatrix4fv(this.uTransform, false, Float32Array.from(p.transform));
+        p.draw(gl);
+      }
     });
     // Colour (0, 0, 0, 1) is what the depth encoding writes for depth 0, where the caps lie.
     shadeNearCaps(this.target, [0, 0, 0, 1]);
     const shaded = this.read();
     // The same EQUAL pass once more, writing which primitive each pixel shows.
-    this.with({}, () => { gl.clearColor(0, 0, 0, 0); gl.clear(gl.COLOR_BUFFER_BIT); });
+    this.with({}, () => {
+      gl.clearColor(0, 0, 0, 0);
+      gl.clear(gl.COLOR_BUFFER_BIT);
+    });
     shadeCSG(this.target, () => {
       gl.useProgram(this.idProgram);
       products.flat().forEach((p, i) => {
         gl.uniformMatrix4fv(this.uIdTransform, false, Float32Array.from(p.transform));
-        gl.uniform4f(this.uId, ((i + 1) >> 16 & 255) / 255, ((i + 1) >> 8 & 255) / 255, ((i + 1) & 255) / 255, 1);
+        gl.uniform4f(this.uId, (((i + 1) >> 16) & 255) / 255, (((i + 1) >> 8) & 255) / 255, ((i + 1) & 255) / 255, 1);
         p.draw(gl);
       });
     });

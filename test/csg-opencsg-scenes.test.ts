@@ -9,16 +9,29 @@
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 import { checkCSG } from './csg-check.js';
-import { csgSettings, groovesScene, matrixSize, opencsgCases, settingApplies, stackedHolesScene, views, type OpenCSGCaseName } from './csg-fixtures.js';
+import {
+  csgSettings,
+  groovesScene,
+  matrixSize,
+  opencsgCases,
+  settingApplies,
+  stackedHolesScene,
+  views,
+  type OpenCSGCaseName,
+} from './csg-fixtures.js';
 
 describe("OpenCSG's example scenes × every setting against the ray-traced reference", () => {
   for (const name of Object.keys(opencsgCases) as OpenCSGCaseName[]) {
     const c = opencsgCases[name];
     const settings = csgSettings.filter((s) => settingApplies(c, s));
     test(`${name}: ${settings.map((s) => s.label).join(', ')}`, () => {
-      const products = c.products(), cam = c.camera();
+      const products = c.products(),
+        cam = c.camera();
       for (const s of settings) {
-        const { reports } = checkCSG(`${name} ${s.label}`, products, cam, s.options, { size: matrixSize(name), minCoverage: 0.1 });
+        const { reports } = checkCSG(`${name} ${s.label}`, products, cam, s.options, {
+          size: matrixSize(name),
+          minCoverage: 0.1,
+        });
         if (s.options.algorithm !== 'auto') assert.equal(reports[0]!.algorithm, s.options.algorithm);
         if (s.options.goldfeatherVariant) assert.equal(reports[0]!.variant, s.options.goldfeatherVariant);
       }

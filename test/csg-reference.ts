@@ -38,33 +38,67 @@ export { NEAR_PLANE_CAP };
  * numbered through the products in order, so seams between products count as edges
  * for {@link compare}'s band.
  */
-export function unionReference(products: readonly (readonly ScenePrimitive[])[], cam: Camera, width: number, height: number): ReferenceImage {
+export function unionReference(
+  products: readonly (readonly ScenePrimitive[])[],
+  cam: Camera,
+  width: number,
+  height: number,
+): ReferenceImage {
   const start = performance.now();
   const meshes = new Map<ScenePrimitive['mesh'], SceneMesh>();
-  const sceneMesh = (m: ScenePrimitive['mesh']) => meshes.get(m) ?? meshes.set(m, new SceneMesh({ positions: m.positions })).get(m)!;
-  const root = new Group(products.flat().map((p) => new Group([new Transform(Array.from(p.model)), new Shape(sceneMesh(p.mesh), { name: p.name })])));
+  const sceneMesh = (m: ScenePrimitive['mesh']) =>
+    meshes.get(m) ?? meshes.set(m, new SceneMesh({ positions: m.positions })).get(m)!;
+  const root = new Group(
+    products
+      .flat()
+      .map((p) => new Group([new Transform(Array.from(p.model)), new Shape(sceneMesh(p.mesh), { name: p.name })])),
+  );
   let instance = 0;
   const tree: CsgExpression = {
     operation: 'union',
     operands: products.map((product) => {
-      const intersected: CsgExpression[] = [], subtracted: CsgExpression[] = [];
-      for (const p of product) (p.operation === 'intersection' ? intersected : subtracted).push({ instance: instance++ });
-      return { operation: 'subtraction', operands: [{ operation: 'intersection', operands: intersected }, ...subtracted] };
+      const intersected: CsgExpression[] = [],
+        subtracted: CsgExpression[] = [];
+      for (const p of product)
+        (p.operation === 'intersection' ? intersected : subtracted).push({ instance: instance++ });
+      return {
+        operation: 'subtraction',
+        operands: [{ operation: 'intersection', operands: intersected }, ...subtracted],
+      };
     }),
   };
   const tracer = new ReferenceRayTracer(root);
   try {
-    const image = csgVisibility(tracer, cam.view, width, height, products.length === 1 ? tree.operands[0]! : tree, { nearCaps: true });
-    let caps = 0, covered = 0;
-    for (const id of image.ids) { if (id === NEAR_PLANE_CAP) caps++; if (id !== -1) covered++; }
-    return { ids: image.ids, windowDepth: image.windowDepth, width, height, ms: performance.now() - start, caps, covered };
+    const image = csgVisibility(tracer, cam.view, width, height, products.length === 1 ? tree.operands[0]! : tree, {
+      nearCaps: true,
+    });
+    let caps = 0,
+      covered = 0;
+    for (const id of image.ids) {
+      if (id === NEAR_PLANE_CAP) caps++;
+      if (id !== -1) covered++;
+    }
+    return {
+      ids: image.ids,
+      windowDepth: image.windowDepth,
+      width,
+      height,
+      ms: performance.now() - start,
+      caps,
+      covered,
+    };
   } finally {
     tracer.dispose();
   }
 }
 
 /** The reference of one partial product. */
-export function referenceDepth(scene: readonly ScenePrimitive[], cam: Camera, width: number, height: number): ReferenceImage {
+export function referenceDepth(
+  scene: readonly ScenePrimitive[],
+  cam: Camera,
+  width: number,
+  height: number,
+): ReferenceImage {
   return unionReference([scene], cam, width, height);
 }
 
@@ -97,7 +131,12 @@ export function encodedDepth(pixels: Uint8Array, i: number): number {
 /** Compares a depth-encoded image (alpha > 0 = covered) with the reference, outside the band where any 8-neighbour sees another id. */
 export function compare(pixels: Uint8Array, ref: ReferenceImage): Comparison {
   const { width, height, ids } = ref;
-  let mismatchPixels = 0, maxErr = 0, sumSq = 0, n = 0, maxSlopeError = 0, capsCovered = 0;
+  let mismatchPixels = 0,
+    maxErr = 0,
+    sumSq = 0,
+    n = 0,
+    maxSlopeError = 0,
+    capsCovered = 0;
   for (let y = 0; y < height; y++) {
     for (let x = 0; x < width; x++) {
       const i = y * width + x;
@@ -108,20 +147,34 @@ export function compare(pixels: Uint8Array, ref: ReferenceImage): Comparison {
       let band = false;
       for (let dy = -1; dy <= 1 && !band; dy++) {
         for (let dx = -1; dx <= 1; dx++) {
-          const xx = x + dx, yy = y + dy;
+          const xx = x + dx,
+            yy = y + dy;
           if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
-          if (ids[yy * width + xx] !== ids[i]) { band = true; break; }
+          if (ids[yy * width + xx] !== ids[i]) {
+            band = true;
+            break;
+          }
         }
       }
       if (band) continue;
-      if (gpuCovered !== refCovered) { mismatchPixels++; continue; }
+      if (gpuCovered !== refCovered) {
+        mismatchPixels++;
+        continue;
+      }
       if (!gpuCovered) continue;
       const err = Math.abs(encodedDepth(pixels, i) - ref.windowDepth[i]!);
       maxErr = Math.max(maxErr, err);
       let slope = 0;
-      for (const [dx, dy] of [[1, 0], [-1, 0], [0, 1], [0, -1]] as const) {
-        const xx = x + dx, yy = y + dy;
-        if (xx >= 0 && yy >= 0 && xx < width && yy < height) slope = Math.max(slope, Math.abs(ref.windowDepth[yy * width + xx]! - ref.windowDepth[i]!));
+      for (const [dx, dy] of [
+        [1, 0],
+        [-1, 0],
+        [0, 1],
+        [0, -1],
+      ] as const) {
+        const xx = x + dx,
+          yy = y + dy;
+        if (xx >= 0 && yy >= 0 && xx < width && yy < height)
+          slope = Math.max(slope, Math.abs(ref.windowDepth[yy * width + xx]! - ref.windowDepth[i]!));
       }
       // Flat regions (slope below the 24-bit quantum) count in quanta instead.
       maxSlopeError = Math.max(maxSlopeError, err / Math.max(slope, 2 ** -24));
@@ -130,8 +183,13 @@ export function compare(pixels: Uint8Array, ref: ReferenceImage): Comparison {
     }
   }
   return {
-    mismatch: mismatchPixels / (width * height), mismatchPixels, maxDepthError: maxErr, rmsDepthError: Math.sqrt(sumSq / Math.max(1, n)),
-    maxSlopeError, covered: ref.covered, capsCovered,
+    mismatch: mismatchPixels / (width * height),
+    mismatchPixels,
+    maxDepthError: maxErr,
+    rmsDepthError: Math.sqrt(sumSq / Math.max(1, n)),
+    maxSlopeError,
+    covered: ref.covered,
+    capsCovered,
   };
 }
 
@@ -159,8 +217,12 @@ export function compareIds(pixels: Uint8Array, ref: ReferenceImage): IdCompariso
       let band = false;
       for (let dy = -1; dy <= 1 && !band; dy++) {
         for (let dx = -1; dx <= 1; dx++) {
-          const xx = x + dx, yy = y + dy;
-          if (xx >= 0 && yy >= 0 && xx < width && yy < height && ids[yy * width + xx] !== ids[i]) { band = true; break; }
+          const xx = x + dx,
+            yy = y + dy;
+          if (xx >= 0 && yy >= 0 && xx < width && yy < height && ids[yy * width + xx] !== ids[i]) {
+            band = true;
+            break;
+          }
         }
       }
       if (!band && decodedId(pixels, i) !== ids[i]) mismatchPixels++;
@@ -173,34 +235,62 @@ export function compareIds(pixels: Uint8Array, ref: ReferenceImage): IdCompariso
 export function unshadedPixels(shaded: Uint8Array, depth: Uint8Array, ref: ReferenceImage): number {
   let unshaded = 0;
   for (let i = 0; i < ref.width * ref.height; i++) {
-    if (ref.ids[i] !== -1 && ref.ids[i] !== NEAR_PLANE_CAP && depth[i * 4 + 3]! > 0 && shaded[i * 4 + 3] === 0) unshaded++;
+    if (ref.ids[i] !== -1 && ref.ids[i] !== NEAR_PLANE_CAP && depth[i * 4 + 3]! > 0 && shaded[i * 4 + 3] === 0)
+      unshaded++;
   }
   return unshaded;
 }
 
 /** One line of figures of a render against the reference (headless-gl and Chromium tests). */
-export function describeCheck(name: string, r: { reports: readonly CSGReport[]; depth: Comparison; shaded: Comparison; ids: IdComparison; unshaded: number; ms: number; ref: ReferenceImage }): string {
+export function describeCheck(
+  name: string,
+  r: {
+    reports: readonly CSGReport[];
+    depth: Comparison;
+    shaded: Comparison;
+    ids: IdComparison;
+    unshaded: number;
+    ms: number;
+    ref: ReferenceImage;
+  },
+): string {
   const first = r.reports[0]!;
   const many = (f: (x: CSGReport) => unknown) => r.reports.map((x) => f(x) ?? '-').join('/');
-  return `${name} [${first.algorithm}${first.variant ? `/${first.variant}` : ''}, ${first.depthComplexity}, clamp ${first.depthClamp}]: ` +
+  return (
+    `${name} [${first.algorithm}${first.variant ? `/${first.variant}` : ''}, ${first.depthComplexity}, clamp ${first.depthClamp}]: ` +
     `mismatch ${(r.depth.mismatch * 100).toFixed(3)} % (${r.depth.mismatchPixels} px of ${r.ref.covered} covered, ${r.ref.caps} cap px), ` +
     `depth error max ${r.depth.maxDepthError.toExponential(2)} (${r.depth.maxSlopeError.toFixed(3)} px of slope) rms ${r.depth.rmsDepthError.toExponential(2)}; ` +
     `EQUAL shading mismatch ${(r.shaded.mismatch * 100).toFixed(3)} %, id mismatch ${(r.ids.mismatch * 100).toFixed(3)} % (${r.ids.mismatchPixels} px), ${r.unshaded} non-cap px missed, caps filled ${r.shaded.capsCovered}/${r.ref.caps}; ` +
     `${r.ms.toFixed(1)} ms, k=${many((x) => x.measuredDepthComplexity)}, layers ${many((x) => x.layers)}, passes ${many((x) => x.passes)}, ` +
-    `${r.reports.reduce((s, x) => s + x.draws, 0)} draws, ${r.reports.reduce((s, x) => s + x.queries, 0)} queries, reference ${r.ref.ms.toFixed(0)} ms; ${first.reason}`;
+    `${r.reports.reduce((s, x) => s + x.draws, 0)} draws, ${r.reports.reduce((s, x) => s + x.queries, 0)} queries, reference ${r.ref.ms.toFixed(0)} ms; ${first.reason}`
+  );
 }
 
 /** Asserts the figures of a render: coverage of both images, their depth error, the EQUAL pass and the caps. */
-export function assertCheck(r: { depth: Comparison; shaded: Comparison; ids: IdComparison; unshaded: number; ref: ReferenceImage }, bounds: { maxMismatch: number; minCoverage: number; depthOk: (c: Comparison) => string | null }): void {
+export function assertCheck(
+  r: { depth: Comparison; shaded: Comparison; ids: IdComparison; unshaded: number; ref: ReferenceImage },
+  bounds: { maxMismatch: number; minCoverage: number; depthOk: (c: Comparison) => string | null },
+): void {
   const { ref } = r;
   assert.ok(ref.covered > ref.width * ref.height * bounds.minCoverage, 'the scene covers a good part of the image');
-  for (const [what, c] of [['depth attachment', r.depth], ['EQUAL shading', r.shaded]] as const) {
-    assert.ok(c.mismatch <= bounds.maxMismatch, `${what}: coverage mismatch ${(c.mismatch * 100).toFixed(3)} % exceeds ${(bounds.maxMismatch * 100).toFixed(1)} %`);
+  for (const [what, c] of [
+    ['depth attachment', r.depth],
+    ['EQUAL shading', r.shaded],
+  ] as const) {
+    assert.ok(
+      c.mismatch <= bounds.maxMismatch,
+      `${what}: coverage mismatch ${(c.mismatch * 100).toFixed(3)} % exceeds ${(bounds.maxMismatch * 100).toFixed(1)} %`,
+    );
     const depthProblem = bounds.depthOk(c);
     assert.equal(depthProblem, null, `${what}: ${depthProblem}`);
   }
-  assert.ok(r.ids.mismatch <= bounds.maxMismatch, `primitive ids: ${(r.ids.mismatch * 100).toFixed(3)} % of the pixels show another primitive than the reference`);
+  assert.ok(
+    r.ids.mismatch <= bounds.maxMismatch,
+    `primitive ids: ${(r.ids.mismatch * 100).toFixed(3)} % of the pixels show another primitive than the reference`,
+  );
   assert.ok(r.unshaded <= ref.covered * 0.002, `${r.unshaded} pixels fail the EQUAL shading pass`);
-  assert.ok(ref.caps - r.shaded.capsCovered <= ref.caps * 0.02, `${ref.caps - r.shaded.capsCovered} cap pixels left unshaded`);
+  assert.ok(
+    ref.caps - r.shaded.capsCovered <= ref.caps * 0.02,
+    `${ref.caps - r.shaded.capsCovered} cap pixels left unshaded`,
+  );
 }
-

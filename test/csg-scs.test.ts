@@ -4,12 +4,22 @@ import { chooseAlgorithm, renderCSG, type CSGAlgorithm } from '../src/csg/render
 import { subtractionSequence } from '../src/csg/scs.js';
 import { checkProduct, rig } from './csg-check.js';
 import { encodedDepth } from './csg-reference.js';
-import { basicScene, chainScene, gpuPrimitives, releasePrimitives, views, widgetScene, type Camera, type ScenePrimitive } from './csg-fixtures.js';
+import {
+  basicScene,
+  chainScene,
+  gpuPrimitives,
+  releasePrimitives,
+  views,
+  widgetScene,
+  type Camera,
+  type ScenePrimitive,
+} from './csg-fixtures.js';
 
 const size = 160;
 const { device, harness } = rig(size);
 
-const check = (name: string, scene: ScenePrimitive[], cam: Camera, algorithm: CSGAlgorithm) => checkProduct(name, scene, cam, { algorithm }).reports[0]!;
+const check = (name: string, scene: ScenePrimitive[], cam: Camera, algorithm: CSGAlgorithm) =>
+  checkProduct(name, scene, cam, { algorithm }).reports[0]!;
 
 describe('SCS (convex primitives, subtraction sequence)', () => {
   const cam = views.overview();
@@ -43,11 +53,15 @@ describe('renderCSG contract', () => {
     assert.equal(convex.algorithm, 'scs');
     assert.equal(concave.algorithm, 'goldfeather');
     assert.match(concave.reason, /concave/);
-    assert.throws(() => renderCSG(device, [{ ...prims[0]!, convexity: 2 }], { algorithm: 'scs' }), /convex primitives only/);
+    assert.throws(
+      () => renderCSG(device, [{ ...prims[0]!, convexity: 2 }], { algorithm: 'scs' }),
+      /convex primitives only/,
+    );
   });
   test('NaN in a transform is rejected with a clear error', () => {
     const prims = gpuPrimitives(device, basicScene(), cam);
-    const bad = new Float32Array(prims[0]!.transform); bad[5] = NaN;
+    const bad = new Float32Array(prims[0]!.transform);
+    bad[5] = NaN;
     assert.throws(() => renderCSG(device, [{ ...prims[0]!, transform: bad }]), /finite/);
   });
   for (const algorithm of ['goldfeather', 'scs'] as const) {
@@ -58,22 +72,35 @@ describe('renderCSG contract', () => {
       // Nearer depth on the left half: a scissored clear to depth 0.
       const blocked = harness.render([prims], { algorithm }, () => {
         device.state.push({ scissor: { enabled: true, box: [0, 0, size / 2, size] }, depth: { write: true } });
-        gl.clearDepth(0); gl.clear(gl.DEPTH_BUFFER_BIT); gl.clearDepth(1);
+        gl.clearDepth(0);
+        gl.clear(gl.DEPTH_BUFFER_BIT);
+        gl.clearDepth(1);
         device.state.pop();
       }).shaded;
       releasePrimitives(gl, prims);
       // Shaded = covered at a depth above 0: shadeNearCaps fills the cleared-to-0 half like a near-plane cap.
       const shadedAt = (image: Uint8Array, i: number) => image[i * 4 + 3]! > 0 && encodedDepth(image, i) > 0;
-      let leftFree = 0, leftBlocked = 0, rightSame = 0, rightFree = 0;
-      for (let y = 0; y < size; y++) for (let x = 0; x < size; x++) {
-        const i = y * size + x;
-        if (x < size / 2) { if (shadedAt(free, i)) leftFree++; if (shadedAt(blocked, i)) leftBlocked++; }
-        else { if (shadedAt(free, i)) rightFree++; if (shadedAt(free, i) === shadedAt(blocked, i)) rightSame++; }
-      }
-      console.log(`${algorithm}: left half ${leftFree} px covered without, ${leftBlocked} with nearer depth; right half ${rightFree} px unchanged`);
+      let leftFree = 0,
+        leftBlocked = 0,
+        rightSame = 0,
+        rightFree = 0;
+      for (let y = 0; y < size; y++)
+        for (let x = 0; x < size; x++) {
+          const i = y * size + x;
+          if (x < size / 2) {
+            if (shadedAt(free, i)) leftFree++;
+            if (shadedAt(blocked, i)) leftBlocked++;
+          } else {
+            if (shadedAt(free, i)) rightFree++;
+            if (shadedAt(free, i) === shadedAt(blocked, i)) rightSame++;
+          }
+        }
+      console.log(
+        `${algorithm}: left half ${leftFree} px covered without, ${leftBlocked} with nearer depth; right half ${rightFree} px unchanged`,
+      );
       assert.ok(leftFree > 100);
       assert.equal(leftBlocked, 0);
-      assert.equal(rightSame, size * size / 2);
+      assert.equal(rightSame, (size * size) / 2);
     });
   }
 });

@@ -33,21 +33,57 @@ const size = 96;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
 
-const unlit = (name: string, emissive: Rgb, alpha: number) => new Material({ name, diffuse: [0, 0, 0], specular: [0, 0, 0], emissive, alpha });
+const unlit = (name: string, emissive: Rgb, alpha: number) =>
+  new Material({ name, diffuse: [0, 0, 0], specular: [0, 0, 0], emissive, alpha });
 const camera = new PerspectiveCamera({ fovY: 0.75, near: 0.5, far: 20, position: [1.6, 1.3, 3.6], target: [0, 0, 0] });
 const wallColor: Rgb = [0.5, 0.48, 0.42];
-const wall = () => new Group([Transform.translate(0, 0, -2.2), new Shape(plane({ width: 12, height: 12 }), { name: 'wall', attributes: [unlit('wall paint', wallColor, 1)] })]);
+const wall = () =>
+  new Group([
+    Transform.translate(0, 0, -2.2),
+    new Shape(plane({ width: 12, height: 12 }), { name: 'wall', attributes: [unlit('wall paint', wallColor, 1)] }),
+  ]);
 
 /** A slab with three round holes and a ball carved out of its corner: one partial product of a box and four subtracted primitives. */
 function holedSlab(slabAlpha = 0.45, wallAlpha = 0.55): CSGOperand {
-  const slab = new CSGPrimitive([new Shape(box({ width: 2.4, height: 1.2, depth: 0.6 }), { name: 'slab', attributes: [unlit('slab glass', [0.15, 0.35, 0.95], slabAlpha)] })], { name: 'slab leaf' });
-  const hole = (x: number, y: number, r: number, i: number) => new CSGPrimitive([
-    Transform.translate(x, y, 0), Transform.rotate(Math.PI / 2, [1, 0, 0]),
-    new Shape(cylinder({ radius: r, height: 1.4, radialSegments: 40 }), { name: `hole ${i}`, attributes: [unlit(`hole paint ${i}`, [0.95, 0.25, 0.1], wallAlpha)] }),
-  ], { name: `hole leaf ${i}` });
-  const ball = new CSGPrimitive([Transform.translate(1.2, 0.6, 0.3), new Shape(sphere({ radius: 0.45, widthSegments: 40, heightSegments: 20 }), { name: 'ball', attributes: [unlit('ball paint', [0.2, 0.85, 0.25], wallAlpha)] })], { name: 'ball leaf' });
+  const slab = new CSGPrimitive(
+    [
+      new Shape(box({ width: 2.4, height: 1.2, depth: 0.6 }), {
+        name: 'slab',
+        attributes: [unlit('slab glass', [0.15, 0.35, 0.95], slabAlpha)],
+      }),
+    ],
+    { name: 'slab leaf' },
+  );
+  const hole = (x: number, y: number, r: number, i: number) =>
+    new CSGPrimitive(
+      [
+        Transform.translate(x, y, 0),
+        Transform.rotate(Math.PI / 2, [1, 0, 0]),
+        new Shape(cylinder({ radius: r, height: 1.4, radialSegments: 40 }), {
+          name: `hole ${i}`,
+          attributes: [unlit(`hole paint ${i}`, [0.95, 0.25, 0.1], wallAlpha)],
+        }),
+      ],
+      { name: `hole leaf ${i}` },
+    );
+  const ball = new CSGPrimitive(
+    [
+      Transform.translate(1.2, 0.6, 0.3),
+      new Shape(sphere({ radius: 0.45, widthSegments: 40, heightSegments: 20 }), {
+        name: 'ball',
+        attributes: [unlit('ball paint', [0.2, 0.85, 0.25], wallAlpha)],
+      }),
+    ],
+    { name: 'ball leaf' },
+  );
   let tree: CSGOperand = slab;
-  [[-0.75, 0.1, 0.28], [0, -0.15, 0.22], [0.7, 0.05, 0.25]].forEach(([x, y, r], i) => { tree = new CSGSubtraction(tree, hole(x!, y!, r!, i)); });
+  [
+    [-0.75, 0.1, 0.28],
+    [0, -0.15, 0.22],
+    [0.7, 0.05, 0.25],
+  ].forEach(([x, y, r], i) => {
+    tree = new CSGSubtraction(tree, hole(x!, y!, r!, i));
+  });
   return new CSGSubtraction(tree, ball, { name: 'holed slab' });
 }
 
@@ -80,7 +116,9 @@ function reference(scene: Scene, solids: readonly CSGOperand[], cam: Camera): Re
     const pixels: ReferencePixel[] = [];
     for (let p = 0; p < size * size; p++) {
       const ray = rays.pixel(p % size, Math.floor(p / size));
-      const events: { distance: number; shape: Shape }[] = perSolid.flatMap((img) => img[p]!.map((c) => ({ distance: c.distance, shape: tracer.triangles.instances[c.instance]!.shape })));
+      const events: { distance: number; shape: Shape }[] = perSolid.flatMap((img) =>
+        img[p]!.map((c) => ({ distance: c.distance, shape: tracer.triangles.instances[c.instance]!.shape })),
+      );
       let last: { instance: number; distance: number } | null = null;
       for (const hit of tracer.traceAll(ray.origin, ray.direction, ray.length)) {
         const instance = tracer.triangles.instances[hit.instance]!;
@@ -95,7 +133,10 @@ function reference(scene: Scene, solids: readonly CSGOperand[], cam: Camera): Re
       for (const e of events) {
         const m = e.shape.material!;
         const color = m.emissive.map(srgbToLinear) as Rgb;
-        if (m.alpha >= 1) { opaque = color; break; }
+        if (m.alpha >= 1) {
+          opaque = color;
+          break;
+        }
         layers.push({ color, alpha: m.alpha });
       }
       pixels.push({ opaque, layers });
@@ -107,7 +148,12 @@ function reference(scene: Scene, solids: readonly CSGOperand[], cam: Camera): Re
 }
 
 function isCSG(shape: Shape, solids: readonly CSGOperand[]): boolean {
-  const walk = (n: { children: readonly unknown[] }): boolean => n.children.some((c) => c === shape || (typeof c === 'object' && c !== null && 'children' in c && walk(c as { children: readonly unknown[] })));
+  const walk = (n: { children: readonly unknown[] }): boolean =>
+    n.children.some(
+      (c) =>
+        c === shape ||
+        (typeof c === 'object' && c !== null && 'children' in c && walk(c as { children: readonly unknown[] })),
+    );
   return solids.some((s) => walk(s));
 }
 
@@ -128,7 +174,8 @@ function render(scene: Scene, cam: Camera = camera): { pixels: Uint8Array; expla
  */
 function silhouetteBand(ref: readonly ReferencePixel[]): boolean[] {
   return ref.map((p, i) => {
-    const x = i % size, y = Math.floor(i / size);
+    const x = i % size,
+      y = Math.floor(i / size);
     for (let dy = -1; dy <= 1; dy++) {
       for (let dx = -1; dx <= 1; dx++) {
         const q = ref[(y + dy) * size + x + dx];
@@ -140,12 +187,25 @@ function silhouetteBand(ref: readonly ReferencePixel[]): boolean[] {
 }
 
 /** The error outside the band, and in all pixels. */
-function bandedError(pixels: Uint8Array, expected: readonly (readonly number[])[], band: readonly boolean[]): { inner: ReturnType<typeof colorError>; all: ReturnType<typeof colorError>; band: number } {
+function bandedError(
+  pixels: Uint8Array,
+  expected: readonly (readonly number[])[],
+  band: readonly boolean[],
+): { inner: ReturnType<typeof colorError>; all: ReturnType<typeof colorError>; band: number } {
   const keep = band.map((b) => !b);
   const inner = new Uint8Array(keep.filter(Boolean).length * 4);
   let j = 0;
-  keep.forEach((k, i) => { if (k) inner.set(pixels.subarray(i * 4, i * 4 + 4), 4 * j++); });
-  return { inner: colorError(inner, expected.filter((_, i) => keep[i])), all: colorError(pixels, expected), band: band.filter(Boolean).length };
+  keep.forEach((k, i) => {
+    if (k) inner.set(pixels.subarray(i * 4, i * 4 + 4), 4 * j++);
+  });
+  return {
+    inner: colorError(
+      inner,
+      expected.filter((_, i) => keep[i]),
+    ),
+    all: colorError(pixels, expected),
+    band: band.filter(Boolean).length,
+  };
 }
 
 /** Writes the rendered image and the reference composite beside it, for a reviewer's eyes. */
@@ -159,7 +219,11 @@ function save(name: string, pixels: Uint8Array, expected: readonly (readonly num
   writePng(join(outputDir, `${name}-reference.png`), { width: size, height: size, data: ref });
 }
 
-const peeling = (layers: TransparencySettings['layers']): Partial<TransparencySettings> => ({ technique: 'depth-peeling', layers, maxLayers: 10 });
+const peeling = (layers: TransparencySettings['layers']): Partial<TransparencySettings> => ({
+  technique: 'depth-peeling',
+  layers,
+  maxLayers: 10,
+});
 
 describe('transparent CSG (§7.5) against the ray-traced boundary crossings of the tree', () => {
   const solid = holedSlab();
@@ -171,12 +235,27 @@ describe('transparent CSG (§7.5) against the ray-traced boundary crossings of t
   test('peeled layer by layer, each count of layers matches the reference cut after as many crossings', () => {
     assert.ok(complexity >= 4, `the slab's holes and ball give rays with ${complexity} ≥ 4 crossings`);
     for (let layers = 1; layers <= complexity; layers++) {
-      const { pixels, explain } = render(new Scene([wall(), solid], { background: [0, 0, 0, 1], transparency: peeling(layers) }));
-      if (layers === 1) assert.match(explain, /note: transparent CSG \(§7\.5\): 5 shape instances in 1 partial product/);
-      const truncated = colorError(pixels, ref.map((p) => composite(p, layers)));
-      save(`csg-transparent-slab-${layers}-layers`, pixels, ref.map((p) => composite(p, layers)));
-      console.log(`transparent CSG, ${layers} layer(s) peeled: against the nearest ${layers} crossings mean ${truncated.mean.toFixed(3)} max ${truncated.max.toFixed(0)} (${(100 * truncated.over8).toFixed(2)} % of px > 8 steps)`);
-      assert.ok(truncated.mean < 1 && truncated.over8 < 0.02, `layer ${layers}: the peeled layers are the ${layers} nearest crossings (mean ${truncated.mean.toFixed(3)}, ${(100 * truncated.over8).toFixed(2)} % > 8)`);
+      const { pixels, explain } = render(
+        new Scene([wall(), solid], { background: [0, 0, 0, 1], transparency: peeling(layers) }),
+      );
+      if (layers === 1)
+        assert.match(explain, /note: transparent CSG \(§7\.5\): 5 shape instances in 1 partial product/);
+      const truncated = colorError(
+        pixels,
+        ref.map((p) => composite(p, layers)),
+      );
+      save(
+        `csg-transparent-slab-${layers}-layers`,
+        pixels,
+        ref.map((p) => composite(p, layers)),
+      );
+      console.log(
+        `transparent CSG, ${layers} layer(s) peeled: against the nearest ${layers} crossings mean ${truncated.mean.toFixed(3)} max ${truncated.max.toFixed(0)} (${(100 * truncated.over8).toFixed(2)} % of px > 8 steps)`,
+      );
+      assert.ok(
+        truncated.mean < 1 && truncated.over8 < 0.02,
+        `layer ${layers}: the peeled layers are the ${layers} nearest crossings (mean ${truncated.mean.toFixed(3)}, ${(100 * truncated.over8).toFixed(2)} % > 8)`,
+      );
     }
   });
 
@@ -186,7 +265,9 @@ describe('transparent CSG (§7.5) against the ray-traced boundary crossings of t
     const e = colorError(pixels, exact);
     const opaque = render(new Scene([wall(), holedSlab(1, 1)], { background: [0, 0, 0, 1] }));
     const o = colorError(opaque.pixels, exact);
-    console.log(`transparent CSG, adaptive: mean ${e.mean.toFixed(3)} max ${e.max.toFixed(0)} (${(100 * e.over8).toFixed(2)} % > 8); the opaque solid against it: mean ${o.mean.toFixed(2)} (${(100 * o.over8).toFixed(1)} % > 8)`);
+    console.log(
+      `transparent CSG, adaptive: mean ${e.mean.toFixed(3)} max ${e.max.toFixed(0)} (${(100 * e.over8).toFixed(2)} % > 8); the opaque solid against it: mean ${o.mean.toFixed(2)} (${(100 * o.over8).toFixed(1)} % > 8)`,
+    );
     assert.ok(e.mean < 1 && e.over8 < 0.02, 'the full composite');
     assert.ok(o.over8 > 0.1, 'the opaque solid is far from it, so the comparison can fail');
     const used = Number(/: (\d+) depth layers? used of \d+ peeled/.exec(explain)?.[1]);
@@ -195,14 +276,32 @@ describe('transparent CSG (§7.5) against the ray-traced boundary crossings of t
   });
 
   test('with glass beside it every face is a candidate, and solid and glass interleave per pixel', () => {
-    const glass = new Group([Transform.translate(0.2, 0, 0), Transform.rotate(0.5, [0, 1, 0.3]), new Shape(plane({ width: 1.6, height: 1.6 }), { name: 'pane', attributes: [new Material({ name: 'pane glass', diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: [0.9, 0.85, 0.2], alpha: 0.35, doubleSided: true })] })]);
+    const glass = new Group([
+      Transform.translate(0.2, 0, 0),
+      Transform.rotate(0.5, [0, 1, 0.3]),
+      new Shape(plane({ width: 1.6, height: 1.6 }), {
+        name: 'pane',
+        attributes: [
+          new Material({
+            name: 'pane glass',
+            diffuse: [0, 0, 0],
+            specular: [0, 0, 0],
+            emissive: [0.9, 0.85, 0.2],
+            alpha: 0.35,
+            doubleSided: true,
+          }),
+        ],
+      }),
+    ]);
     const mixed = new Scene([wall(), solid, glass], { background: [0, 0, 0, 1], transparency: peeling('adaptive') });
     const traced = reference(mixed, [solid], camera);
     const mixedRef = traced.map((p) => composite(p));
     const { pixels, explain } = render(mixed);
     save('csg-transparent-with-glass', pixels, mixedRef);
     const { inner, all, band } = bandedError(pixels, mixedRef, silhouetteBand(traced));
-    console.log(`transparent CSG through a glass pane: outside the ${band}-px silhouette band mean ${inner.mean.toFixed(3)} max ${inner.max.toFixed(0)} (${(100 * inner.over8).toFixed(2)} % > 8); all px mean ${all.mean.toFixed(3)} (${(100 * all.over8).toFixed(2)} % > 8)`);
+    console.log(
+      `transparent CSG through a glass pane: outside the ${band}-px silhouette band mean ${inner.mean.toFixed(3)} max ${inner.max.toFixed(0)} (${(100 * inner.over8).toFixed(2)} % > 8); all px mean ${all.mean.toFixed(3)} (${(100 * all.over8).toFixed(2)} % > 8)`,
+    );
     assert.ok(inner.mean < 1 && inner.over8 < 0.005, 'glass and solid layers interleave as the reference sorts them');
     assert.ok(all.over8 < 0.03, 'the silhouette band is the only place of larger error');
     assert.match(explain, /inner layers by layered Goldfeather over all faces/);
@@ -210,7 +309,13 @@ describe('transparent CSG (§7.5) against the ray-traced boundary crossings of t
 
   test('the single-product speed-up (entering or leaving faces per layer) draws the image of the general path with fewer draws', () => {
     // A bead hidden behind the wall changes nothing in the image but makes the frame peel glass too: every face becomes a candidate.
-    const bead = new Group([Transform.translate(0, 0, -3), new Shape(sphere({ radius: 0.2 }), { name: 'hidden bead', attributes: [unlit('bead glass', [0.9, 0.9, 0.2], 0.5)] })]);
+    const bead = new Group([
+      Transform.translate(0, 0, -3),
+      new Shape(sphere({ radius: 0.2 }), {
+        name: 'hidden bead',
+        attributes: [unlit('bead glass', [0.9, 0.9, 0.2], 0.5)],
+      }),
+    ]);
     const measure = (nodes: Scene['children']) => {
       const renderer = new Renderer(device);
       try {
@@ -225,20 +330,30 @@ describe('transparent CSG (§7.5) against the ray-traced boundary crossings of t
     assert.match(alone.explain, /entering or leaving faces \(one product alone\) ×3/);
     assert.match(general.explain, /over all faces ×3/);
     const band = silhouetteBand(ref);
-    let differing = 0, inBand = 0, worst = 0;
+    let differing = 0,
+      inBand = 0,
+      worst = 0;
     for (let p = 0; p < size * size; p++) {
       let d = 0;
       for (let k = 0; k < 3; k++) d = Math.max(d, Math.abs(alone.pixels[4 * p + k]! - general.pixels[4 * p + k]!));
       if (d > 1 && band[p]) inBand++;
-      else if (d > 1) { differing++; worst = Math.max(worst, d); }
+      else if (d > 1) {
+        differing++;
+        worst = Math.max(worst, d);
+      }
     }
-    console.log(`single-product speed-up: ${alone.draws} draw calls vs ${general.draws} for every face (${(alone.draws / general.draws).toFixed(2)}×); outside the silhouette band ${differing} px differ by more than 1 step (largest ${worst}), in it ${inBand}`);
+    console.log(
+      `single-product speed-up: ${alone.draws} draw calls vs ${general.draws} for every face (${(alone.draws / general.draws).toFixed(2)}×); outside the silhouette band ${differing} px differ by more than 1 step (largest ${worst}), in it ${inBand}`,
+    );
     assert.equal(differing, 0, 'the speed-up draws the same image outside the silhouette band');
     assert.ok(alone.draws < general.draws * 0.8, 'and needs clearly fewer draws');
   });
 
   test('sorted transparency asked for: transparent CSG peels the frame anyway, and says so', () => {
-    const glass = new Group([Transform.translate(-1.5, 0.8, 0.6), new Shape(sphere({ radius: 0.3 }), { name: 'bead', attributes: [unlit('bead glass', [0.9, 0.9, 0.2], 0.5)] })]);
+    const glass = new Group([
+      Transform.translate(-1.5, 0.8, 0.6),
+      new Shape(sphere({ radius: 0.3 }), { name: 'bead', attributes: [unlit('bead glass', [0.9, 0.9, 0.2], 0.5)] }),
+    ]);
     const { explain } = render(new Scene([wall(), solid, glass], { background: [0, 0, 0, 1] }));
     assert.match(explain, /the scene asks for sorted transparency, but transparent CSG exists per pixel only/);
     assert.match(explain, /depth-peeling:layer-1 /);
@@ -246,21 +361,44 @@ describe('transparent CSG (§7.5) against the ray-traced boundary crossings of t
 });
 
 describe('several transparent solids, and what is refused', () => {
-  test('two solids and a union of parts apart: every solid\'s crossings, interleaved', () => {
-    const ring = (x: number, name: string, color: Rgb): CSGOperand => new CSGSubtraction(
-      new CSGPrimitive([Transform.translate(x, 0, 0), new Shape(sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }), { name: `${name} ball`, attributes: [unlit(`${name} paint`, color, 0.5)] })]),
-      new CSGPrimitive([Transform.translate(x, 0, 0), Transform.rotate(Math.PI / 2, [1, 0, 0]), new Shape(cylinder({ radius: 0.3, height: 2, radialSegments: 40 }), { name: `${name} bore`, attributes: [unlit(`${name} bore paint`, [0.9, 0.9, 0.9], 0.4)] })]),
-      { name },
-    );
+  test("two solids and a union of parts apart: every solid's crossings, interleaved", () => {
+    const ring = (x: number, name: string, color: Rgb): CSGOperand =>
+      new CSGSubtraction(
+        new CSGPrimitive([
+          Transform.translate(x, 0, 0),
+          new Shape(sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }), {
+            name: `${name} ball`,
+            attributes: [unlit(`${name} paint`, color, 0.5)],
+          }),
+        ]),
+        new CSGPrimitive([
+          Transform.translate(x, 0, 0),
+          Transform.rotate(Math.PI / 2, [1, 0, 0]),
+          new Shape(cylinder({ radius: 0.3, height: 2, radialSegments: 40 }), {
+            name: `${name} bore`,
+            attributes: [unlit(`${name} bore paint`, [0.9, 0.9, 0.9], 0.4)],
+          }),
+        ]),
+        { name },
+      );
     const a = ring(-0.45, 'left ring', [0.9, 0.2, 0.2]);
-    const pair = new CSGUnion(ring(0.9, 'right ring', [0.2, 0.8, 0.3]), new CSGPrimitive([Transform.translate(0.9, 1.1, 0), new Shape(box({ size: 0.4 }), { name: 'cap', attributes: [unlit('cap paint', [0.2, 0.3, 0.9], 0.5)] })]), { name: 'ring and cap' });
+    const pair = new CSGUnion(
+      ring(0.9, 'right ring', [0.2, 0.8, 0.3]),
+      new CSGPrimitive([
+        Transform.translate(0.9, 1.1, 0),
+        new Shape(box({ size: 0.4 }), { name: 'cap', attributes: [unlit('cap paint', [0.2, 0.3, 0.9], 0.5)] }),
+      ]),
+      { name: 'ring and cap' },
+    );
     const scene = new Scene([wall(), a, pair], { background: [0, 0, 0, 1], transparency: peeling('adaptive') });
     const traced = reference(scene, [a, pair], camera);
     const ref = traced.map((p) => composite(p));
     const { pixels, explain } = render(scene);
     save('csg-transparent-two-solids', pixels, ref);
     const { inner, all, band } = bandedError(pixels, ref, silhouetteBand(traced));
-    console.log(`two transparent solids (one a union of parts apart): outside the ${band}-px silhouette band mean ${inner.mean.toFixed(3)} max ${inner.max.toFixed(0)} (${(100 * inner.over8).toFixed(2)} % > 8); all px mean ${all.mean.toFixed(3)} (${(100 * all.over8).toFixed(2)} % > 8)`);
+    console.log(
+      `two transparent solids (one a union of parts apart): outside the ${band}-px silhouette band mean ${inner.mean.toFixed(3)} max ${inner.max.toFixed(0)} (${(100 * inner.over8).toFixed(2)} % > 8); all px mean ${all.mean.toFixed(3)} (${(100 * all.over8).toFixed(2)} % > 8)`,
+    );
     assert.ok(inner.mean < 1 && inner.over8 < 0.005, 'both solids peeled');
     assert.ok(all.over8 < 0.03, 'the silhouette band is the only place of larger error');
     assert.match(explain, /in 3 partial products/);
@@ -268,18 +406,32 @@ describe('several transparent solids, and what is refused', () => {
 
   test('a transparent union whose products overlap is refused, naming the solid', () => {
     const u = new CSGUnion(
-      new CSGPrimitive([new Shape(box({ size: 1 }), { name: 'left block', attributes: [unlit('block glass', [0.5, 0.5, 0.9], 0.5)] })]),
-      new CSGPrimitive([Transform.translate(0.5, 0.3, 0), new Shape(sphere({ radius: 0.6 }), { name: 'overlapping ball', attributes: [unlit('ball glass', [0.9, 0.5, 0.5], 0.5)] })]),
+      new CSGPrimitive([
+        new Shape(box({ size: 1 }), { name: 'left block', attributes: [unlit('block glass', [0.5, 0.5, 0.9], 0.5)] }),
+      ]),
+      new CSGPrimitive([
+        Transform.translate(0.5, 0.3, 0),
+        new Shape(sphere({ radius: 0.6 }), {
+          name: 'overlapping ball',
+          attributes: [unlit('ball glass', [0.9, 0.5, 0.5], 0.5)],
+        }),
+      ]),
       { name: 'blob' },
     );
     const renderer = new Renderer(device);
     try {
-      assert.throws(() => renderer.render(new Scene([wall(), u], { transparency: peeling(4) }), camera),
-        (e: unknown) => e instanceof PassPlanningError && /transparent CSG solid CSGUnion "blob" is a union of partial products whose bounding boxes overlap/.test(e.message));
+      assert.throws(
+        () => renderer.render(new Scene([wall(), u], { transparency: peeling(4) }), camera),
+        (e: unknown) =>
+          e instanceof PassPlanningError &&
+          /transparent CSG solid CSGUnion "blob" is a union of partial products whose bounding boxes overlap/.test(
+            e.message,
+          ),
+      );
       // The renderer and context stay usable.
       renderer.render(new Scene([wall()]), camera);
       const px = device.readPixels();
-      assert.ok(px[(size * size / 2) * 4]! > 100, 'the wall renders after the refusal');
+      assert.ok(px[((size * size) / 2) * 4]! > 100, 'the wall renders after the refusal');
     } finally {
       renderer.dispose();
     }

@@ -17,7 +17,12 @@ import { GreyscaleFilter } from '../src/scene/global-effects.js';
 import { DirectionalLight } from '../src/scene/light.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { colorError, composite, traceLayers } from './helpers/transparency-reference.js';
-import { interpenetratingCamera, interpenetratingScene, materialSurface, unlit } from './helpers/transparency-scenes.js';
+import {
+  interpenetratingCamera,
+  interpenetratingScene,
+  materialSurface,
+  unlit,
+} from './helpers/transparency-scenes.js';
 
 const size = 80;
 const device = createHeadlessDevice(size, size);
@@ -48,14 +53,24 @@ describe('depth peeling (§3.3.2) against a ray-traced per-pixel sort', () => {
       assert.match(explain, new RegExp(`: ${layers} depth layers? peeled \\(fixed;`));
       const full = colorError(pixels, exact);
       // n layers peeled exactly are the reference cut after its n nearest layers.
-      const truncated = colorError(pixels, reference.map((p) => composite(p, layers)));
-      console.log(`depth peeling, ${layers} layer(s): against all layers mean ${full.mean.toFixed(3)} max ${full.max.toFixed(0)} (${(100 * full.over8).toFixed(2)} % > 8); against the nearest ${layers} mean ${truncated.mean.toFixed(3)} (${(100 * truncated.over8).toFixed(2)} % > 8)`);
-      assert.ok(truncated.mean < 0.6 && truncated.over8 < 0.01, `layer ${layers}: the peeled layers are the ${layers} nearest ones`);
+      const truncated = colorError(
+        pixels,
+        reference.map((p) => composite(p, layers)),
+      );
+      console.log(
+        `depth peeling, ${layers} layer(s): against all layers mean ${full.mean.toFixed(3)} max ${full.max.toFixed(0)} (${(100 * full.over8).toFixed(2)} % > 8); against the nearest ${layers} mean ${truncated.mean.toFixed(3)} (${(100 * truncated.over8).toFixed(2)} % > 8)`,
+      );
+      assert.ok(
+        truncated.mean < 0.6 && truncated.over8 < 0.01,
+        `layer ${layers}: the peeled layers are the ${layers} nearest ones`,
+      );
       errors.push(full.mean);
     }
-    for (let i = 1; i < errors.length; i++) assert.ok(errors[i]! <= errors[i - 1]! + 0.02, `error does not grow from ${i} to ${i + 1} layers`);
+    for (let i = 1; i < errors.length; i++)
+      assert.ok(errors[i]! <= errors[i - 1]! + 0.02, `error does not grow from ${i} to ${i + 1} layers`);
     assert.ok(errors[0]! > 10 * errors[complexity - 1]!, 'one layer is far off, five are right');
-    for (let layers = complexity; layers <= 8; layers++) assert.ok(errors[layers - 1]! < 0.6, `${layers} layers: mean error ${errors[layers - 1]} < 0.6`);
+    for (let layers = complexity; layers <= 8; layers++)
+      assert.ok(errors[layers - 1]! < 0.6, `${layers} layers: mean error ${errors[layers - 1]} < 0.6`);
   });
 
   test('every depth convention peels the same layers', () => {
@@ -64,7 +79,9 @@ describe('depth peeling (§3.3.2) against a ray-traced per-pixel sort', () => {
       renderer.render(interpenetrating({ technique: 'depth-peeling', layers: 6 }), camera);
       const e = colorError(device.readPixels(), exact);
       renderer.dispose();
-      console.log(`depth peeling, 6 layers, ${convention}: mean ${e.mean.toFixed(3)} (${(100 * e.over8).toFixed(2)} % > 8)`);
+      console.log(
+        `depth peeling, 6 layers, ${convention}: mean ${e.mean.toFixed(3)} (${(100 * e.over8).toFixed(2)} % > 8)`,
+      );
       assert.ok(e.mean < 0.6 && e.over8 < 0.01, convention);
     }
   });
@@ -74,35 +91,79 @@ describe('depth peeling (§3.3.2) against a ray-traced per-pixel sort', () => {
     sorted.renderer.dispose();
     const peeled = render(interpenetrating({ technique: 'depth-peeling', layers: 6 }));
     peeled.renderer.dispose();
-    const s = colorError(sorted.pixels, exact), p = colorError(peeled.pixels, exact);
-    console.log(`interpenetrating: sorted mean ${s.mean.toFixed(3)} max ${s.max.toFixed(0)} (${(100 * s.over8).toFixed(1)} % > 8); depth peeling mean ${p.mean.toFixed(3)} max ${p.max.toFixed(0)} (${(100 * p.over8).toFixed(2)} % > 8)`);
+    const s = colorError(sorted.pixels, exact),
+      p = colorError(peeled.pixels, exact);
+    console.log(
+      `interpenetrating: sorted mean ${s.mean.toFixed(3)} max ${s.max.toFixed(0)} (${(100 * s.over8).toFixed(1)} % > 8); depth peeling mean ${p.mean.toFixed(3)} max ${p.max.toFixed(0)} (${(100 * p.over8).toFixed(2)} % > 8)`,
+    );
     assert.ok(s.over8 > 0.05, 'sorting whole shapes gets many pixels wrong');
     assert.ok(s.mean > 5 * p.mean, 'depth peeling is several times closer');
     assert.ok(p.over8 < 0.01);
   });
 
   test('adaptive mode stops at the first empty layer: the count used is the depth complexity', () => {
-    const { pixels, explain, renderer } = render(interpenetrating({ technique: 'depth-peeling', layers: 'adaptive', maxLayers: 8 }));
+    const { pixels, explain, renderer } = render(
+      interpenetrating({ technique: 'depth-peeling', layers: 'adaptive', maxLayers: 8 }),
+    );
     renderer.dispose();
-    console.log(explain.split('\n').filter((l) => l.includes('depth-peeling:composite')).join('\n'));
-    assert.match(explain, new RegExp(`${complexity} depth layers used of ${complexity + 1} peeled \\(adaptive, synchronous occlusion queries: layer ${complexity + 1} came out empty\\)`));
-    assert.equal([...explain.matchAll(/^\d+\. depth-peeling:layer-\d+ /gm)].length, complexity + 1, 'the empty layer is the last one peeled');
+    console.log(
+      explain
+        .split('\n')
+        .filter((l) => l.includes('depth-peeling:composite'))
+        .join('\n'),
+    );
+    assert.match(
+      explain,
+      new RegExp(
+        `${complexity} depth layers used of ${complexity + 1} peeled \\(adaptive, synchronous occlusion queries: layer ${complexity + 1} came out empty\\)`,
+      ),
+    );
+    assert.equal(
+      [...explain.matchAll(/^\d+\. depth-peeling:layer-\d+ /gm)].length,
+      complexity + 1,
+      'the empty layer is the last one peeled',
+    );
     const e = colorError(pixels, exact);
     console.log(`adaptive: mean ${e.mean.toFixed(3)}`);
     assert.ok(e.mean < 0.6);
   });
 
   test('adaptive mode counts stacked quads exactly and honours maxLayers', () => {
-    const ortho = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
-    const quads = (transparency: Partial<TransparencySettings>) => new Scene([0, 1, 2, 3, 4].map((z) => new Group([
-      Transform.translate(0, 0, z * 0.5), new Shape(plane({ width: 1.5 - 0.2 * z, height: 1.5 - 0.2 * z }), { material: unlit([0.2 * z, 0.5, 1 - 0.2 * z], z === 0 ? 1 : 0.4, false) }),
-    ])), { transparency });
+    const ortho = new OrthographicCamera({
+      left: -1,
+      right: 1,
+      bottom: -1,
+      top: 1,
+      near: 1,
+      far: 20,
+      position: [0, 0, 10],
+      target: [0, 0, 0],
+    });
+    const quads = (transparency: Partial<TransparencySettings>) =>
+      new Scene(
+        [0, 1, 2, 3, 4].map(
+          (z) =>
+            new Group([
+              Transform.translate(0, 0, z * 0.5),
+              new Shape(plane({ width: 1.5 - 0.2 * z, height: 1.5 - 0.2 * z }), {
+                material: unlit([0.2 * z, 0.5, 1 - 0.2 * z], z === 0 ? 1 : 0.4, false),
+              }),
+            ]),
+        ),
+        { transparency },
+      );
     const all = render(quads({ technique: 'depth-peeling', layers: 'adaptive' }), ortho);
     all.renderer.dispose();
-    assert.match(all.explain, /4 depth layers used of 5 peeled \(adaptive, synchronous occlusion queries: layer 5 came out empty\)/);
+    assert.match(
+      all.explain,
+      /4 depth layers used of 5 peeled \(adaptive, synchronous occlusion queries: layer 5 came out empty\)/,
+    );
     const capped = render(quads({ technique: 'depth-peeling', layers: 'adaptive', maxLayers: 2 }), ortho);
     capped.renderer.dispose();
-    assert.match(capped.explain, /2 depth layers used of 2 peeled \(adaptive, synchronous occlusion queries: maxLayers 2 reached\)/);
+    assert.match(
+      capped.explain,
+      /2 depth layers used of 2 peeled \(adaptive, synchronous occlusion queries: maxLayers 2 reached\)/,
+    );
   });
 });
 
@@ -132,8 +193,12 @@ describe('depth peeling composes with the frame around it', () => {
     const shadowed = device.readPixels();
     assert.match(renderer.explain(), /shadow-map/);
     renderer.dispose();
-    const t = colorError(intoTarget, reference), f = colorError(filtered, reference), l = colorError(shadowed, reference);
-    console.log(`depth peeling into an rgba8 target: mean ${t.mean.toFixed(3)} (${(100 * t.over8).toFixed(2)} % > 8); under a filter: mean ${f.mean.toFixed(3)}; beside a shadowed light: mean ${l.mean.toFixed(3)}`);
+    const t = colorError(intoTarget, reference),
+      f = colorError(filtered, reference),
+      l = colorError(shadowed, reference);
+    console.log(
+      `depth peeling into an rgba8 target: mean ${t.mean.toFixed(3)} (${(100 * t.over8).toFixed(2)} % > 8); under a filter: mean ${f.mean.toFixed(3)}; beside a shadowed light: mean ${l.mean.toFixed(3)}`,
+    );
     assert.ok(l.mean < 0.6 && l.over8 < 0.01, 'beside a shadow map and its light pass: exact');
     // Blending sRGB values instead of linear light is what an rgba8 target asks for: close, not exact.
     assert.ok(t.mean < 4 && t.over8 < 0.2, 'sRGB-value blending stays near the linear reference');
@@ -144,7 +209,13 @@ describe('depth peeling composes with the frame around it', () => {
 describe('depth peeling and alternatives after a lost context', () => {
   test('a restored context draws the same image with as many resources', () => {
     const scene = interpenetrating({ technique: 'depth-peeling', layers: 'adaptive' });
-    scene.add(new Group([new Alternative({ id: 'a', alpha: 0.5 }), Transform.translate(1.2, 0.8, 0), new Shape(box({ size: 0.5 }), { material: unlit([0.9, 0.9, 0.2]) })]));
+    scene.add(
+      new Group([
+        new Alternative({ id: 'a', alpha: 0.5 }),
+        Transform.translate(1.2, 0.8, 0),
+        new Shape(box({ size: 0.5 }), { material: unlit([0.9, 0.9, 0.2]) }),
+      ]),
+    );
     const renderer = new Renderer(device);
     renderer.render(scene, camera);
     const before = device.readPixels();
@@ -155,8 +226,11 @@ describe('depth peeling and alternatives after a lost context', () => {
     renderer.render(scene, camera);
     const after = device.readPixels();
     let differing = 0;
-    for (let i = 0; i < before.length; i += 4) if (before[i] !== after[i] || before[i + 1] !== after[i + 1] || before[i + 2] !== after[i + 2]) differing++;
-    console.log(`after a context restore: ${differing} pixels differ; resources ${live} before, ${device.resources.count()} after`);
+    for (let i = 0; i < before.length; i += 4)
+      if (before[i] !== after[i] || before[i + 1] !== after[i + 1] || before[i + 2] !== after[i + 2]) differing++;
+    console.log(
+      `after a context restore: ${differing} pixels differ; resources ${live} before, ${device.resources.count()} after`,
+    );
     assert.equal(differing, 0);
     assert.equal(device.resources.count(), live);
     assert.match(renderer.explain(), /5 depth layers used of 6 peeled/);
@@ -166,7 +240,8 @@ describe('depth peeling and alternatives after a lost context', () => {
 
 describe('depth peeling is declared per scene and left out where not needed', () => {
   test('without transparent shapes a depth-peeling scene makes no pass, target or program for it', () => {
-    const opaque = (transparency: Partial<TransparencySettings>) => new Scene([new Shape(box({ size: 1 }), { material: unlit([0.5, 0.5, 0.5], 1) })], { transparency });
+    const opaque = (transparency: Partial<TransparencySettings>) =>
+      new Scene([new Shape(box({ size: 1 }), { material: unlit([0.5, 0.5, 0.5], 1) })], { transparency });
     const a = render(opaque({ technique: 'depth-peeling', layers: 8 }));
     const stats = { ...a.renderer.stats };
     a.renderer.dispose();
@@ -191,7 +266,9 @@ describe('depth peeling is declared per scene and left out where not needed', ()
     assert.equal(scene.transparency.layers, 3, 'a partial setting keeps the rest');
     renderer.render(scene, camera);
     renderer.render(scene, camera);
-    console.log(`render targets: sorted ${targetsSorted}, depth peeling ${targetsPeeling}, back to sorted ${renderer.stats.renderTargets}`);
+    console.log(
+      `render targets: sorted ${targetsSorted}, depth peeling ${targetsPeeling}, back to sorted ${renderer.stats.renderTargets}`,
+    );
     assert.equal(targetsPeeling, targetsSorted + 3, 'two layer targets (ping-pong) and one accumulation target');
     assert.equal(renderer.stats.renderTargets, targetsSorted, 'freed once the scene no longer asks for peeling');
     renderer.dispose();
@@ -199,13 +276,30 @@ describe('depth peeling is declared per scene and left out where not needed', ()
   });
 
   test('bad settings are refused with the property named; the scene file keeps the setting', () => {
-    assert.throws(() => new Scene([], { transparency: { layers: 0 } }), (e: unknown) => e instanceof InvalidValueError && /transparency\.layers: expected an integer in \[1,16\] or "adaptive", got 0/.test(e.message));
-    assert.throws(() => new Scene([], { transparency: { technique: 'peeling' as never } }), /transparency\.technique: expected one of "sorted", "depth-peeling"/);
-    assert.throws(() => new Scene([], { transparency: { passes: 4 } as never }), /transparency\.passes: is not an option; use "layers"/);
-    assert.throws(() => new Scene([], { useOrderIndependentTransparency: true } as never), /use transparency: \{ technique: "depth-peeling" \}/);
+    assert.throws(
+      () => new Scene([], { transparency: { layers: 0 } }),
+      (e: unknown) =>
+        e instanceof InvalidValueError &&
+        /transparency\.layers: expected an integer in \[1,16\] or "adaptive", got 0/.test(e.message),
+    );
+    assert.throws(
+      () => new Scene([], { transparency: { technique: 'peeling' as never } }),
+      /transparency\.technique: expected one of "sorted", "depth-peeling"/,
+    );
+    assert.throws(
+      () => new Scene([], { transparency: { passes: 4 } as never }),
+      /transparency\.passes: is not an option; use "layers"/,
+    );
+    assert.throws(
+      () => new Scene([], { useOrderIndependentTransparency: true } as never),
+      /use transparency: \{ technique: "depth-peeling" \}/,
+    );
     const scene = new Scene([], { transparency: { technique: 'depth-peeling', layers: 'adaptive', maxLayers: 6 } });
     const loaded = loadScene(JSON.parse(JSON.stringify(saveScene(scene)))).scene;
     assert.deepEqual(loaded.transparency, { technique: 'depth-peeling', layers: 'adaptive', maxLayers: 6 });
-    assert.throws(() => loadScene({ transparency: { layers: 99 }, children: [] }), /scene\.transparency\.layers: expected an integer in \[1,16\]/);
+    assert.throws(
+      () => loadScene({ transparency: { layers: 99 }, children: [] }),
+      /scene\.transparency\.layers: expected an integer in \[1,16\]/,
+    );
   });
 });

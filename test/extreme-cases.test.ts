@@ -20,9 +20,19 @@ import { Mesh } from '../src/scene/mesh.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { depthConventionNames, supportsDepthConvention, type DepthConventionName } from '../src/techniques/core/depth-convention.js';
+import {
+  depthConventionNames,
+  supportsDepthConvention,
+  type DepthConventionName,
+} from '../src/techniques/core/depth-convention.js';
 import { Renderer } from '../src/techniques/core/renderer.js';
-import { zFightCamera, zFightFraction, zFightRatios, zFightScene, zFightSeparations } from './helpers/depth-precision.js';
+import {
+  zFightCamera,
+  zFightFraction,
+  zFightRatios,
+  zFightScene,
+  zFightSeparations,
+} from './helpers/depth-precision.js';
 import { measureDifference, type Image } from './helpers/image-compare.js';
 
 /** What a case reports: one printable figure, whether it is within the threshold, and optional table lines. */
@@ -48,62 +58,112 @@ interface ExtremeCase {
 const size = 128;
 const device = createHeadlessDevice(size, size);
 const renderer = new Renderer(device);
-after(() => { renderer.dispose(); device.dispose(); });
+after(() => {
+  renderer.dispose();
+  device.dispose();
+});
 
-function render(scene: Scene, camera: Camera, on: { device: GLDevice; renderer: Renderer } = { device, renderer }): Image {
+function render(
+  scene: Scene,
+  camera: Camera,
+  on: { device: GLDevice; renderer: Renderer } = { device, renderer },
+): Image {
   on.renderer.render(scene, camera);
   return { width: on.device.width, height: on.device.height, data: on.device.readPixels() };
 }
 
 const encode = (linear: number) => Math.round(255 * linearToSrgb(Math.min(1, Math.max(0, linear))));
-const unlit = (colour: readonly [number, number, number]) => ({ diffuse: [0, 0, 0] as const, specular: [0, 0, 0] as const, emissive: colour });
+const unlit = (colour: readonly [number, number, number]) => ({
+  diffuse: [0, 0, 0] as const,
+  specular: [0, 0, 0] as const,
+  emissive: colour,
+});
 
 /** The conventions this context can use, the chosen one first. */
 function conventionsHere(): DepthConventionName[] {
   const chosen = renderer.depthConvention.name;
-  return [chosen, ...depthConventionNames.filter((n) => n !== chosen && supportsDepthConvention(n, device.capabilities))];
+  return [
+    chosen,
+    ...depthConventionNames.filter((n) => n !== chosen && supportsDepthConvention(n, device.capabilities)),
+  ];
 }
 
 // ---- z-fighting against the far/near ratio --------------------------------------------------------------------
 
 function zFightingTable(): Measurement {
   const chosen = renderer.depthConvention.name;
-  const lines = [`far/near ratio:${zFightRatios.map((r) => r.toExponential(0).padStart(9)).join('')}   (wrong-surface pixels, ${size}², far = 1000, planes at ~100)`];
+  const lines = [
+    `far/near ratio:${zFightRatios.map((r) => r.toExponential(0).padStart(9)).join('')}   (wrong-surface pixels, ${size}², far = 1000, planes at ~100)`,
+  ];
   let pass = true;
   let chosenWorst = 0;
   for (const separation of zFightSeparations) {
     for (const name of conventionsHere()) {
       const r = new Renderer(device, { depthConvention: name });
       try {
-        const fractions = zFightRatios.map((ratio) => zFightFraction(render(zFightScene(separation), zFightCamera(ratio), { device, renderer: r }).data));
+        const fractions = zFightRatios.map((ratio) =>
+          zFightFraction(render(zFightScene(separation), zFightCamera(ratio), { device, renderer: r }).data),
+        );
         for (const f of fractions) assert.ok(f.covered > 1000, `${name}: the planes cover ${f.covered} pixels`);
         if (name === chosen) chosenWorst = Math.max(chosenWorst, ...fractions.map((f) => f.fraction));
         // The measurement must be able to fail: 24-bit fixed-point depth loses at 1e6.
-        if (name === 'conventional') pass &&= fractions[zFightRatios.indexOf(1e6)]!.fraction > 0.1 && fractions[0]!.fraction === 0;
-        lines.push(`sep ${separation} ${name.padEnd(24)}${fractions.map((f) => `${(f.fraction * 100).toFixed(2)}%`.padStart(9)).join('')}`);
+        if (name === 'conventional')
+          pass &&= fractions[zFightRatios.indexOf(1e6)]!.fraction > 0.1 && fractions[0]!.fraction === 0;
+        lines.push(
+          `sep ${separation} ${name.padEnd(24)}${fractions.map((f) => `${(f.fraction * 100).toFixed(2)}%`.padStart(9)).join('')}`,
+        );
       } finally {
         r.dispose();
       }
     }
   }
-  return { figure: `chosen convention "${chosen}": worst ${(chosenWorst * 100).toFixed(2)}% wrong pixels`, pass: pass && chosenWorst === 0, table: lines };
+  return {
+    figure: `chosen convention "${chosen}": worst ${(chosenWorst * 100).toFixed(2)}% wrong pixels`,
+    pass: pass && chosenWorst === 0,
+    table: lines,
+  };
 }
 
 // ---- far from the origin ---------------------------------------------------------------------------------------
 
 function offsetScene(origin: readonly [number, number, number]): { scene: Scene; camera: PerspectiveCamera } {
   const [x, y, z] = origin;
-  const scene = new Scene([new Group([
-    Transform.translate(x, y, z),
-    new AmbientLight({ intensity: 0.1 }),
-    new DirectionalLight({ direction: [-0.3, -1, -0.6], intensity: 0.8 }),
-    new PointLight({ position: [-2, 1.8, 1.5], intensity: 8, color: [0.3, 0.55, 1] }),
-    new SpotLight({ position: [2.5, 4, 1], direction: [-0.5, -1, -0.2], angle: 0.55, penumbra: 0.3, intensity: 30 }),
-    new Group([Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 8, height: 8 }), { material: { diffuse: [0.7, 0.7, 0.68] } })]),
-    new Group([Transform.translate(-1.3, 0.5, 0), new Shape(box(), { material: { diffuse: [0.85, 0.2, 0.18] } })]),
-    new Group([Transform.translate(0.3, 0.6, 0.9), new Shape(sphere({ radius: 0.6, widthSegments: 48, heightSegments: 24 }), { material: { diffuse: [0.9, 0.9, 0.9], specular: [0.6, 0.6, 0.6], shininess: 80 } })]),
-  ])], { background: [0.1, 0.1, 0.14, 1] });
-  const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 50, position: [x + 3.2, y + 3, z + 5.5], target: [x, y + 0.4, z] });
+  const scene = new Scene(
+    [
+      new Group([
+        Transform.translate(x, y, z),
+        new AmbientLight({ intensity: 0.1 }),
+        new DirectionalLight({ direction: [-0.3, -1, -0.6], intensity: 0.8 }),
+        new PointLight({ position: [-2, 1.8, 1.5], intensity: 8, color: [0.3, 0.55, 1] }),
+        new SpotLight({
+          position: [2.5, 4, 1],
+          direction: [-0.5, -1, -0.2],
+          angle: 0.55,
+          penumbra: 0.3,
+          intensity: 30,
+        }),
+        new Group([
+          Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+          new Shape(plane({ width: 8, height: 8 }), { material: { diffuse: [0.7, 0.7, 0.68] } }),
+        ]),
+        new Group([Transform.translate(-1.3, 0.5, 0), new Shape(box(), { material: { diffuse: [0.85, 0.2, 0.18] } })]),
+        new Group([
+          Transform.translate(0.3, 0.6, 0.9),
+          new Shape(sphere({ radius: 0.6, widthSegments: 48, heightSegments: 24 }), {
+            material: { diffuse: [0.9, 0.9, 0.9], specular: [0.6, 0.6, 0.6], shininess: 80 },
+          }),
+        ]),
+      ]),
+    ],
+    { background: [0.1, 0.1, 0.14, 1] },
+  );
+  const camera = new PerspectiveCamera({
+    fovY: 0.8,
+    near: 0.1,
+    far: 50,
+    position: [x + 3.2, y + 3, z + 5.5],
+    target: [x, y + 0.4, z],
+  });
   return { scene, camera };
 }
 
@@ -113,7 +173,10 @@ function farFromOrigin(offset: number): Measurement {
   const far = offsetScene([offset, -offset / 2, offset]);
   const image = render(far.scene, far.camera);
   const d = measureDifference(image, reference, { threshold: 0.1 });
-  return { figure: `RMSE ${d.rmse.toFixed(3)}/255, max ${d.maxError}, ${(d.fraction * 100).toFixed(3)}% pixels differ`, pass: d.rmse <= 0.5 && d.fraction <= 0.001 };
+  return {
+    figure: `RMSE ${d.rmse.toFixed(3)}/255, max ${d.maxError}, ${(d.fraction * 100).toFixed(3)}% pixels differ`,
+    pass: d.rmse <= 0.5 && d.fraction <= 0.001,
+  };
 }
 
 // ---- grazing view angles ---------------------------------------------------------------------------------------
@@ -123,26 +186,45 @@ function farFromOrigin(offset: number): Measurement {
  * with a red plane 0.001 below it. Every pixel whose four corner rays all hit the floor
  * (computed in float64) must show the floor: background there is a hole, red a sparkle.
  */
-function grazingFloor(name: DepthConventionName): { holes: number; sparkles: number; checked: number; maxAngle: number } {
-  const floor = (y: number, colour: readonly [number, number, number]) => new Group([
-    Transform.translate(0, y, 0), Transform.rotate(-Math.PI / 2, [1, 0, 0]),
-    new Shape(plane({ width: 1000, height: 1000, widthSegments: 40, heightSegments: 40 }), { material: unlit(colour) }),
-  ]);
+function grazingFloor(name: DepthConventionName): {
+  holes: number;
+  sparkles: number;
+  checked: number;
+  maxAngle: number;
+} {
+  const floor = (y: number, colour: readonly [number, number, number]) =>
+    new Group([
+      Transform.translate(0, y, 0),
+      Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+      new Shape(plane({ width: 1000, height: 1000, widthSegments: 40, heightSegments: 40 }), {
+        material: unlit(colour),
+      }),
+    ]);
   const scene = new Scene([floor(-0.001, [1, 0, 0]), floor(0, [0.5, 0.5, 0.5])], { background: [0, 0, 1, 1] });
   const fovY = 0.8;
   const camera = new PerspectiveCamera({ fovY, near: 0.1, far: 2000, position: [0, 1, 0], target: [0, 1, -1] });
   const r = new Renderer(device, { depthConvention: name });
-  const image = (() => { try { return render(scene, camera, { device, renderer: r }); } finally { r.dispose(); } })();
+  const image = (() => {
+    try {
+      return render(scene, camera, { device, renderer: r });
+    } finally {
+      r.dispose();
+    }
+  })();
   const t = Math.tan(fovY / 2);
   // The view ray through window point (px, py); the camera looks down −Z with +Y up.
   const hits = (px: number, py: number) => {
-    const dx = ((px / size) * 2 - 1) * t, dy = ((py / size) * 2 - 1) * t;
+    const dx = ((px / size) * 2 - 1) * t,
+      dy = ((py / size) * 2 - 1) * t;
     if (dy >= 0) return null;
     const s = 1 / -dy;
     return Math.abs(dx * s) < 500 && s < 500 ? Math.acos(-dy / Math.hypot(dx, dy, 1)) : null;
   };
   const grey = encode(srgbToLinear(0.5));
-  let holes = 0, sparkles = 0, checked = 0, maxAngle = 0;
+  let holes = 0,
+    sparkles = 0,
+    checked = 0,
+    maxAngle = 0;
   for (let j = 0; j < size; j++) {
     for (let i = 0; i < size; i++) {
       const corners = [hits(i, j), hits(i + 1, j), hits(i, j + 1), hits(i + 1, j + 1)];
@@ -153,7 +235,11 @@ function grazingFloor(name: DepthConventionName): { holes: number; sparkles: num
       const [rr, g, b] = [image.data[p]!, image.data[p + 1]!, image.data[p + 2]!];
       if (b > 200 && rr < 50) holes++;
       else if (rr > g + 50) sparkles++;
-      else assert.ok(Math.abs(rr - grey) <= 1 && Math.abs(g - grey) <= 1, `floor pixel (${i}, ${j}) is ${rr},${g},${b}, want ${grey}`);
+      else
+        assert.ok(
+          Math.abs(rr - grey) <= 1 && Math.abs(g - grey) <= 1,
+          `floor pixel (${i}, ${j}) is ${rr},${g},${b}, want ${grey}`,
+        );
     }
   }
   return { holes, sparkles, checked, maxAngle: (maxAngle * 180) / Math.PI };
@@ -165,7 +251,9 @@ function grazing(): Measurement {
   for (const name of conventionsHere()) {
     const m = grazingFloor(name);
     if (name === renderer.depthConvention.name) chosen = m;
-    table.push(`${name.padEnd(24)} holes ${m.holes}, red sparkles ${m.sparkles} of ${m.checked} floor pixels (view angles up to ${m.maxAngle.toFixed(2)}°)`);
+    table.push(
+      `${name.padEnd(24)} holes ${m.holes}, red sparkles ${m.sparkles} of ${m.checked} floor pixels (view angles up to ${m.maxAngle.toFixed(2)}°)`,
+    );
   }
   return {
     figure: `${chosen.holes} holes, ${chosen.sparkles} sparkles of ${chosen.checked} pixels, angles up to ${chosen.maxAngle.toFixed(2)}°`,
@@ -180,14 +268,18 @@ function coplanar(): Measurement {
   // The same plane twice under the same transform, drawn by two different programs
   // (single- and double-sided): `invariant gl_Position` makes their depths bit-equal.
   const facet = plane({ width: 3, height: 3, widthSegments: 7, heightSegments: 5 });
-  const scene = new Scene([
-    Transform.rotate(-1.1, [1, 0.3, 0]),
-    new Shape(facet, { material: unlit([0, 0, 1]) }),
-    new Shape(facet, { material: { ...unlit([1, 1, 0]), doubleSided: true } }),
-  ], { background: [0, 0, 0, 1] });
+  const scene = new Scene(
+    [
+      Transform.rotate(-1.1, [1, 0.3, 0]),
+      new Shape(facet, { material: unlit([0, 0, 1]) }),
+      new Shape(facet, { material: { ...unlit([1, 1, 0]), doubleSided: true } }),
+    ],
+    { background: [0, 0, 0, 1] },
+  );
   const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.01, far: 1e5, position: [0, 0, 4], target: [0, 0, 0] });
   const images = [render(scene, camera), render(scene, camera), render(scene, camera)];
-  let first = 0, second = 0;
+  let first = 0,
+    second = 0;
   for (let i = 0; i < images[0]!.data.length; i += 4) {
     if (images[0]!.data[i + 2]! > 128) first++;
     else if (images[0]!.data[i]! > 128) second++;
@@ -202,14 +294,47 @@ function coplanar(): Measurement {
 // ---- degenerate and huge triangles -----------------------------------------------------------------------------
 
 const litGrey = new Material({ diffuse: [0.6, 0.6, 0.6], specular: [0.3, 0.3, 0.3], shininess: 16 });
-const lights = () => [new AmbientLight({ intensity: 0.1 }), new DirectionalLight({ direction: [0, -1, -0.2] }), new PointLight({ position: [0, 3, -2], intensity: 2 })];
+const lights = () => [
+  new AmbientLight({ intensity: 0.1 }),
+  new DirectionalLight({ direction: [0, -1, -0.2] }),
+  new PointLight({ position: [0, 3, -2], intensity: 2 }),
+];
 
 function degenerateTriangles(): Measurement {
   const quad = [-1, 0, -1, 1, 0, -1, 1, 0, 1, -1, 0, 1];
   const clean = new Mesh({ positions: quad, indices: [0, 3, 2, 0, 2, 1] }).computeNormals();
   // Plus a repeated-index triangle, a collinear one, one with three equal corners and a sliver of area ~1e-14.
   const dirty = new Mesh({
-    positions: [...quad, 0, 0, 0, 0.5, 0, 0.5, 0.25, 0, 0.25, 0.3, 0, 0.3, 0.3, 0, 0.3, 0.3, 0, 0.3, -0.5, 0, 0, 0.5, 0, 1e-14, 0.5, 0, 0],
+    positions: [
+      ...quad,
+      0,
+      0,
+      0,
+      0.5,
+      0,
+      0.5,
+      0.25,
+      0,
+      0.25,
+      0.3,
+      0,
+      0.3,
+      0.3,
+      0,
+      0.3,
+      0.3,
+      0,
+      0.3,
+      -0.5,
+      0,
+      0,
+      0.5,
+      0,
+      1e-14,
+      0.5,
+      0,
+      0,
+    ],
     indices: [0, 3, 2, 0, 2, 1, 0, 0, 1, 4, 5, 6, 7, 8, 9, 10, 11, 12],
   }).computeNormals();
   const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.1, far: 20, position: [0, 2, 2.5], target: [0, 0, 0] });
@@ -227,19 +352,34 @@ function hugeTriangles(): Measurement {
   // One triangle 2e7 across lit straight from above: every floor pixel has the same colour.
   const mesh = new Mesh({ positions: [-1e7, 0, 1e7, 1e7, 0, 1e7, 0, 0, -1e7], normals: [0, 1, 0, 0, 1, 0, 0, 1, 0] });
   const material = new Material({ diffuse: [0.6, 0.6, 0.6], specular: [0, 0, 0] });
-  const scene = new Scene([new AmbientLight({ intensity: 0.1 }), new DirectionalLight({ direction: [0, -1, 0], intensity: 0.5 }), new Shape(mesh, { attributes: [material] })], { background: [0, 0, 1, 1] });
+  const scene = new Scene(
+    [
+      new AmbientLight({ intensity: 0.1 }),
+      new DirectionalLight({ direction: [0, -1, 0], intensity: 0.5 }),
+      new Shape(mesh, { attributes: [material] }),
+    ],
+    { background: [0, 0, 1, 1] },
+  );
   const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 1e8, position: [3, 1, 2], target: [3, 0.8, -10] });
   const image = render(scene, camera);
   const want = encode(srgbToLinear(0.6) * 0.6);
-  let floor = 0, wrong = 0, sky = 0;
+  let floor = 0,
+    wrong = 0,
+    sky = 0;
   for (let i = 0; i < image.data.length; i += 4) {
     const [r, g, b] = [image.data[i]!, image.data[i + 1]!, image.data[i + 2]!];
-    if (b === 255 && r === 0) { sky++; continue; }
+    if (b === 255 && r === 0) {
+      sky++;
+      continue;
+    }
     floor++;
     if (Math.abs(r - want) > 1 || Math.abs(g - want) > 1 || Math.abs(b - want) > 1) wrong++;
   }
   // The camera looks 1° down: floor up to near the middle row, then sky beyond the triangle's far corner.
-  return { figure: `${floor} floor pixels, ${wrong} off the expected ${want}/255; ${sky} sky`, pass: wrong === 0 && floor > 0.4 * size * size && sky > 0.4 * size * size };
+  return {
+    figure: `${floor} floor pixels, ${wrong} off the expected ${want}/255; ${sky} sky`,
+    pass: wrong === 0 && floor > 0.4 * size * size && sky > 0.4 * size * size,
+  };
 }
 
 // ---- viewports ---------------------------------------------------------------------------------------------------
@@ -248,7 +388,9 @@ function viewport(side: number): Measurement {
   const d = createHeadlessDevice(side, side);
   const r = new Renderer(d);
   try {
-    const scene = new Scene([new Shape(plane({ width: 4, height: 4 }), { material: unlit([0.2, 0.4, 0.8]) })], { background: [0, 0, 0, 1] });
+    const scene = new Scene([new Shape(plane({ width: 4, height: 4 }), { material: unlit([0.2, 0.4, 0.8]) })], {
+      background: [0, 0, 0, 1],
+    });
     const camera = new OrthographicCamera({ near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
     const started = performance.now();
     const image = render(scene, camera, { device: d, renderer: r });
@@ -256,9 +398,17 @@ function viewport(side: number): Measurement {
     const want = [0.2, 0.4, 0.8].map((c) => Math.round(c * 255));
     let wrong = 0;
     for (let i = 0; i < image.data.length; i += 4) {
-      if (Math.abs(image.data[i]! - want[0]!) > 1 || Math.abs(image.data[i + 1]! - want[1]!) > 1 || Math.abs(image.data[i + 2]! - want[2]!) > 1) wrong++;
+      if (
+        Math.abs(image.data[i]! - want[0]!) > 1 ||
+        Math.abs(image.data[i + 1]! - want[1]!) > 1 ||
+        Math.abs(image.data[i + 2]! - want[2]!) > 1
+      )
+        wrong++;
     }
-    return { figure: `${side}×${side}: ${wrong} of ${side * side} pixels wrong; render + readPixels ${ms.toFixed(0)} ms`, pass: wrong === 0 };
+    return {
+      figure: `${side}×${side}: ${wrong} of ${side * side} pixels wrong; render + readPixels ${ms.toFixed(0)} ms`,
+      pass: wrong === 0,
+    };
   } finally {
     r.dispose();
     d.dispose();
@@ -282,38 +432,117 @@ function rejections(): Measurement {
   const paint = new Material({ name: 'paint', diffuse: [0.8, 0.3, 0.2] });
   const mover = Transform.translate(0.2, 0, 0, { name: 'mover' });
   const content = new Group([mover, new Shape(sphere(), { name: 'ball', attributes: [paint] })], { name: 'content' });
-  const scene = new Scene([new AmbientLight({ intensity: 0.1 }), sun, lamp, content], { background: [0.1, 0.1, 0.1, 1] });
+  const scene = new Scene([new AmbientLight({ intensity: 0.1 }), sun, lamp, content], {
+    background: [0.1, 0.1, 0.1, 1],
+  });
   const camera = new PerspectiveCamera({ name: 'eye', position: [0, 1, 4], target: [0, 0, 0] });
   const before = render(scene, camera);
-  const blowUp = [Transform.scale(1e20, 1e20, 1e20, { name: 'grow' }), Transform.scale(1e20, 1e20, 1e20, { name: 'grow-more' })];
+  const blowUp = [
+    Transform.scale(1e20, 1e20, 1e20, { name: 'grow' }),
+    Transform.scale(1e20, 1e20, 1e20, { name: 'grow-more' }),
+  ];
   const cases: Rejection[] = [
-    { what: 'NaN translation', act: () => content.insert(0, Transform.translate(NaN, 0, 0)), message: /^Transform\.translate\.offset: expected \[x, y, z\] of finite numbers, got \[NaN, 0, 0\]$/ },
-    { what: 'Infinity in a matrix', act: () => { mover.matrix = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, Infinity, 0, 0, 1]; }, message: /^Transform "mover"\.matrix: expected 16 finite numbers, got \[1, 0, 0, 0, 0, 1, … \(16 items\)\]$/ },
-    { what: 'NaN vertex', act: () => new Mesh({ name: 'bad', positions: [0, 0, 0, 1, NaN, 0, 0, 1, 0] }), message: /^mesh "bad": position 1 is NaN$/ },
-    { what: 'Infinity camera position', act: () => { camera.position = [0, Infinity, 4]; }, message: /^PerspectiveCamera "eye"\.position: expected \[x, y, z\] of finite numbers, got \[0, Infinity, 4\]$/ },
-    { what: 'NaN near plane', act: () => camera.setClipRange(NaN, 100), message: /^PerspectiveCamera "eye"\.near: expected positive finite number, got NaN$/ },
-    { what: 'NaN field of view', act: () => { camera.fovY = NaN; }, message: /^PerspectiveCamera "eye"\.fovY: expected angle in radians in \(0, π\), got NaN$/ },
-    { what: 'Infinity light intensity', act: () => { sun.intensity = Infinity; }, message: /^DirectionalLight "sun"\.intensity: expected finite number ≥ 0, got Infinity$/ },
-    { what: 'NaN light direction', act: () => { sun.direction = [NaN, -1, 0]; }, message: /^DirectionalLight "sun"\.direction: expected non-zero \[x, y, z\] of finite numbers, got \[NaN, -1, 0\]$/ },
-    { what: 'NaN material colour', act: () => { paint.diffuse = [NaN, 0, 0]; }, message: /^Material "paint"\.diffuse: / },
-    { what: 'NaN shininess', act: () => { paint.shininess = NaN; }, message: /^Material "paint"\.shininess: .*got NaN$/ },
+    {
+      what: 'NaN translation',
+      act: () => content.insert(0, Transform.translate(NaN, 0, 0)),
+      message: /^Transform\.translate\.offset: expected \[x, y, z\] of finite numbers, got \[NaN, 0, 0\]$/,
+    },
+    {
+      what: 'Infinity in a matrix',
+      act: () => {
+        mover.matrix = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, Infinity, 0, 0, 1];
+      },
+      message: /^Transform "mover"\.matrix: expected 16 finite numbers, got \[1, 0, 0, 0, 0, 1, … \(16 items\)\]$/,
+    },
+    {
+      what: 'NaN vertex',
+      act: () => new Mesh({ name: 'bad', positions: [0, 0, 0, 1, NaN, 0, 0, 1, 0] }),
+      message: /^mesh "bad": position 1 is NaN$/,
+    },
+    {
+      what: 'Infinity camera position',
+      act: () => {
+        camera.position = [0, Infinity, 4];
+      },
+      message: /^PerspectiveCamera "eye"\.position: expected \[x, y, z\] of finite numbers, got \[0, Infinity, 4\]$/,
+    },
+    {
+      what: 'NaN near plane',
+      act: () => camera.setClipRange(NaN, 100),
+      message: /^PerspectiveCamera "eye"\.near: expected positive finite number, got NaN$/,
+    },
+    {
+      what: 'NaN field of view',
+      act: () => {
+        camera.fovY = NaN;
+      },
+      message: /^PerspectiveCamera "eye"\.fovY: expected angle in radians in \(0, π\), got NaN$/,
+    },
+    {
+      what: 'Infinity light intensity',
+      act: () => {
+        sun.intensity = Infinity;
+      },
+      message: /^DirectionalLight "sun"\.intensity: expected finite number ≥ 0, got Infinity$/,
+    },
+    {
+      what: 'NaN light direction',
+      act: () => {
+        sun.direction = [NaN, -1, 0];
+      },
+      message:
+        /^DirectionalLight "sun"\.direction: expected non-zero \[x, y, z\] of finite numbers, got \[NaN, -1, 0\]$/,
+    },
+    {
+      what: 'NaN material colour',
+      act: () => {
+        paint.diffuse = [NaN, 0, 0];
+      },
+      message: /^Material "paint"\.diffuse: /,
+    },
+    {
+      what: 'NaN shininess',
+      act: () => {
+        paint.shininess = NaN;
+      },
+      message: /^Material "paint"\.shininess: .*got NaN$/,
+    },
     {
       what: 'world transform overflowing float32 (finite in float64)',
-      act: () => { content.insert(0, blowUp[1]!); content.insert(0, blowUp[0]!); renderer.render(scene, camera); },
-      message: /^Transform "grow-more"\.matrix: makes the world transform reach 1e\+40, beyond float32 \(±3\.4e38\); nothing after it can be drawn$/,
-      undo: () => { for (const t of blowUp) content.remove(t); },
+      act: () => {
+        content.insert(0, blowUp[1]!);
+        content.insert(0, blowUp[0]!);
+        renderer.render(scene, camera);
+      },
+      message:
+        /^Transform "grow-more"\.matrix: makes the world transform reach 1e\+40, beyond float32 \(±3\.4e38\); nothing after it can be drawn$/,
+      undo: () => {
+        for (const t of blowUp) content.remove(t);
+      },
     },
     {
       what: 'light position overflowing float32',
-      act: () => { lamp.position = [1e39, 0, 0]; renderer.render(scene, camera); },
-      message: /^PointLight "lamp"\.position: gives \[.*\] on the GPU side, beyond float32 \(±3\.4e38\); use smaller values$/,
-      undo: () => { lamp.position = [0, 2, 1]; },
+      act: () => {
+        lamp.position = [1e39, 0, 0];
+        renderer.render(scene, camera);
+      },
+      message:
+        /^PointLight "lamp"\.position: gives \[.*\] on the GPU side, beyond float32 \(±3\.4e38\); use smaller values$/,
+      undo: () => {
+        lamp.position = [0, 2, 1];
+      },
     },
     {
       what: 'camera so far away that camera-relative coordinates overflow',
-      act: () => { camera.position = [0, 1, 1e39]; renderer.render(scene, camera); },
-      message: /^PerspectiveCamera "eye"\.position: is so far from Shape "ball" that its camera-relative transform reaches 1e\+39, beyond float32/,
-      undo: () => { camera.position = [0, 1, 4]; },
+      act: () => {
+        camera.position = [0, 1, 1e39];
+        renderer.render(scene, camera);
+      },
+      message:
+        /^PerspectiveCamera "eye"\.position: is so far from Shape "ball" that its camera-relative transform reaches 1e\+39, beyond float32/,
+      undo: () => {
+        camera.position = [0, 1, 4];
+      },
     },
   ];
   const table: string[] = [];
@@ -333,14 +562,21 @@ function rejections(): Measurement {
     pass &&= ok && again.maxError === 0;
     table.push(`${ok ? 'ok  ' : 'FAIL'} ${c.what}: "${message}"; next render differs by max ${again.maxError}/255`);
   }
-  return { figure: `${table.filter((l) => l.startsWith('ok')).length} of ${cases.length} rejected with the expected message`, pass, table };
+  return {
+    figure: `${table.filter((l) => l.startsWith('ok')).length} of ${cases.length} rejected with the expected message`,
+    pass,
+    table,
+  };
 }
 
 // ---- topology ----------------------------------------------------------------------------------------------------
 
 function nonManifold(): Measurement {
   // Three triangles on one edge (a "book" of three pages).
-  const book = new Mesh({ positions: [0, 0, 0, 0, 1, 0, 1, 0, 0, -1, 0, 0, 0, 0, 1], indices: [0, 1, 2, 1, 0, 3, 0, 1, 4] });
+  const book = new Mesh({
+    positions: [0, 0, 0, 0, 1, 0, 1, 0, 0, -1, 0, 0, 0, 0, 1],
+    indices: [0, 1, 2, 1, 0, 3, 0, 1, 4],
+  });
   const t = book.topology();
   const closedBox = box().topology();
   const open = plane().topology();
@@ -358,30 +594,53 @@ function nonManifold(): Measurement {
 function grazingMirror(): Measurement {
   const lines: string[] = [];
   let pass = true;
-  const hidden = [0.9, 0.1, 0.9] as const, front = [0.1, 0.9, 0.2] as const;
+  const hidden = [0.9, 0.1, 0.9] as const,
+    front = [0.1, 0.9, 0.2] as const;
   const count = (image: Image, c: readonly [number, number, number]) => {
     let n = 0;
     // Material colours are sRGB: the frame encodes them back to these bytes.
     const want = c.map((v) => Math.round(v * 255));
     for (let p = 0; p < image.width * image.height; p++) {
-      if (Math.abs(image.data[4 * p]! - want[0]!) + Math.abs(image.data[4 * p + 1]! - want[1]!) + Math.abs(image.data[4 * p + 2]! - want[2]!) < 30) n++;
+      if (
+        Math.abs(image.data[4 * p]! - want[0]!) +
+          Math.abs(image.data[4 * p + 1]! - want[1]!) +
+          Math.abs(image.data[4 * p + 2]! - want[2]!) <
+        30
+      )
+        n++;
     }
     return n;
   };
   for (const technique of ['stencil', 'texture'] as const) {
     for (const degrees of [80, 85, 88, 89, 89.5]) {
       const mirror = new PlanarMirror({ brightness: 1, technique });
-      const scene = new Scene([
-        new Mirrored({ mirror }),
-        new Group([Transform.translate(-1.5, 1, 1.2), new Shape(box({ size: 0.8 }), { material: unlit(front) })]),
-        new Group([Transform.translate(0, 1, -1.5), new Shape(box({ size: 1.2 }), { material: unlit(hidden) })]),
-        new Group([Transform.translate(0, 1, 0), mirror, new Shape(plane({ width: 24, height: 8 }), { material: unlit([0.05, 0.05, 0.05]) })]),
-      ], { background: [0, 0, 0, 1] });
+      const scene = new Scene(
+        [
+          new Mirrored({ mirror }),
+          new Group([Transform.translate(-1.5, 1, 1.2), new Shape(box({ size: 0.8 }), { material: unlit(front) })]),
+          new Group([Transform.translate(0, 1, -1.5), new Shape(box({ size: 1.2 }), { material: unlit(hidden) })]),
+          new Group([
+            Transform.translate(0, 1, 0),
+            mirror,
+            new Shape(plane({ width: 24, height: 8 }), { material: unlit([0.05, 0.05, 0.05]) }),
+          ]),
+        ],
+        { background: [0, 0, 0, 1] },
+      );
       const a = (degrees * Math.PI) / 180;
-      const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.05, far: 60, position: [6 * Math.sin(a), 1.2, 6 * Math.cos(a)], target: [-1, 1, 0] });
+      const camera = new PerspectiveCamera({
+        fovY: 0.9,
+        near: 0.05,
+        far: 60,
+        position: [6 * Math.sin(a), 1.2, 6 * Math.cos(a)],
+        target: [-1, 1, 0],
+      });
       const image = render(scene, camera);
-      const leaked = count(image, hidden), reflected = count(image, front);
-      lines.push(`${technique} mirror at ${degrees}° from its normal: hidden box ${leaked} px, front box and its reflection ${reflected} px`);
+      const leaked = count(image, hidden),
+        reflected = count(image, front);
+      lines.push(
+        `${technique} mirror at ${degrees}° from its normal: hidden box ${leaked} px, front box and its reflection ${reflected} px`,
+      );
       if (leaked > 0 || reflected === 0) pass = false;
     }
   }
@@ -390,48 +649,88 @@ function grazingMirror(): Measurement {
 
 const cases: readonly ExtremeCase[] = [
   {
-    name: 'near/far ratios from 1e3 to 1e9', scene: 'two parallel planes 0.05 and 0.001 apart at ~100 units, tilted 70°, far plane drawn first',
-    measures: 'fraction of pixels where the far plane wins, per ratio and depth convention', threshold: 'chosen convention 0 at every ratio; conventional fails at 1e6 (the measurement can fail)',
+    name: 'near/far ratios from 1e3 to 1e9',
+    scene: 'two parallel planes 0.05 and 0.001 apart at ~100 units, tilted 70°, far plane drawn first',
+    measures: 'fraction of pixels where the far plane wins, per ratio and depth convention',
+    threshold: 'chosen convention 0 at every ratio; conventional fails at 1e6 (the measurement can fail)',
     run: zFightingTable,
   },
   {
-    name: 'scene 1e6 units from the origin', scene: 'lit floor, box, sphere, 4 lights, translated by (1e6, −5e5, 1e6) with the camera',
-    measures: 'image difference to the same scene at the origin', threshold: 'RMSE ≤ 0.5/255, ≤ 0.1% pixels differ', run: () => farFromOrigin(1e6),
+    name: 'scene 1e6 units from the origin',
+    scene: 'lit floor, box, sphere, 4 lights, translated by (1e6, −5e5, 1e6) with the camera',
+    measures: 'image difference to the same scene at the origin',
+    threshold: 'RMSE ≤ 0.5/255, ≤ 0.1% pixels differ',
+    run: () => farFromOrigin(1e6),
   },
   {
-    name: 'scene 1e9 units from the origin', scene: 'as above, offset (1e9, −5e8, 1e9)', measures: 'image difference to the scene at the origin',
-    threshold: 'RMSE ≤ 0.5/255, ≤ 0.1% pixels differ', run: () => farFromOrigin(1e9),
+    name: 'scene 1e9 units from the origin',
+    scene: 'as above, offset (1e9, −5e8, 1e9)',
+    measures: 'image difference to the scene at the origin',
+    threshold: 'RMSE ≤ 0.5/255, ≤ 0.1% pixels differ',
+    run: () => farFromOrigin(1e9),
   },
   {
-    name: 'grazing view angles', scene: '1000² floor of 40² quads seen from 1 unit above, red plane 0.001 below',
-    measures: 'holes (background) and sparkles (red) among pixels that must show the floor', threshold: '0 and 0, angles beyond 89.5°', run: grazing,
+    name: 'grazing view angles',
+    scene: '1000² floor of 40² quads seen from 1 unit above, red plane 0.001 below',
+    measures: 'holes (background) and sparkles (red) among pixels that must show the floor',
+    threshold: '0 and 0, angles beyond 89.5°',
+    run: grazing,
   },
   {
-    name: 'coplanar faces', scene: 'one plane drawn twice under one transform by two programs',
-    measures: 'pixels won by the second face; repeatability', threshold: 'first drawn wins everywhere, bit-identical repeats', run: coplanar,
+    name: 'coplanar faces',
+    scene: 'one plane drawn twice under one transform by two programs',
+    measures: 'pixels won by the second face; repeatability',
+    threshold: 'first drawn wins everywhere, bit-identical repeats',
+    run: coplanar,
   },
   {
-    name: 'degenerate triangles', scene: 'a quad with four zero-area triangles added', measures: 'difference to the clean quad',
-    threshold: 'bit-identical', run: degenerateTriangles,
+    name: 'degenerate triangles',
+    scene: 'a quad with four zero-area triangles added',
+    measures: 'difference to the clean quad',
+    threshold: 'bit-identical',
+    run: degenerateTriangles,
   },
   {
-    name: 'huge triangles', scene: 'one triangle 2e7 units across, viewed from 1 unit above', measures: 'floor pixels off the hand-computed colour',
-    threshold: '0 (±1/255)', run: hugeTriangles,
+    name: 'huge triangles',
+    scene: 'one triangle 2e7 units across, viewed from 1 unit above',
+    measures: 'floor pixels off the hand-computed colour',
+    threshold: '0 (±1/255)',
+    run: hugeTriangles,
   },
-  { name: '1×1 viewport', scene: 'an unlit plane filling the view', measures: 'wrong pixels', threshold: '0', run: () => viewport(1) },
+  {
+    name: '1×1 viewport',
+    scene: 'an unlit plane filling the view',
+    measures: 'wrong pixels',
+    threshold: '0',
+    run: () => viewport(1),
+  },
   // 4096² takes ~1 s on llvmpipe for this scene (measured; see the printed time), affordable in the suite.
-  { name: '4096² viewport', scene: 'an unlit plane filling the view', measures: 'wrong pixels, time', threshold: '0', run: () => viewport(4096) },
   {
-    name: 'NaN and Infinity in inputs', scene: 'a lit sphere; bad values in transforms, vertices, camera, lights, material; float32 overflow',
-    measures: 'error message per input; image after the rejection', threshold: 'message names node and property; next render bit-identical', run: rejections,
+    name: '4096² viewport',
+    scene: 'an unlit plane filling the view',
+    measures: 'wrong pixels, time',
+    threshold: '0',
+    run: () => viewport(4096),
   },
   {
-    name: 'mirror at grazing angles', scene: 'a wall mirror seen 80°–89.5° from its normal; a Mirrored box in front of it and one behind it',
-    measures: 'pixels of the box behind the mirror (the oblique near plane must cut it away), per technique and angle', threshold: '0 at every angle, the front box still seen',
+    name: 'NaN and Infinity in inputs',
+    scene: 'a lit sphere; bad values in transforms, vertices, camera, lights, material; float32 overflow',
+    measures: 'error message per input; image after the rejection',
+    threshold: 'message names node and property; next render bit-identical',
+    run: rejections,
+  },
+  {
+    name: 'mirror at grazing angles',
+    scene: 'a wall mirror seen 80°–89.5° from its normal; a Mirrored box in front of it and one behind it',
+    measures: 'pixels of the box behind the mirror (the oblique near plane must cut it away), per technique and angle',
+    threshold: '0 at every angle, the front box still seen',
     run: grazingMirror,
   },
   {
-    name: 'non-manifold mesh', scene: 'three triangles on one edge; a box; a plane', measures: 'topology()', threshold: 'book non-manifold, box closed, plane open',
+    name: 'non-manifold mesh',
+    scene: 'three triangles on one edge; a box; a plane',
+    measures: 'topology()',
+    threshold: 'book non-manifold, box closed, plane open',
     run: nonManifold,
   },
 ];
@@ -439,7 +738,10 @@ const cases: readonly ExtremeCase[] = [
 describe('extreme cases of the standard renderer', () => {
   test('the renderer reports its depth convention', () => {
     console.log(renderer.explain());
-    assert.equal(renderer.depthConvention.name, device.capabilities.clipControl ? 'reversed-z' : 'reversed-fragment-depth');
+    assert.equal(
+      renderer.depthConvention.name,
+      device.capabilities.clipControl ? 'reversed-z' : 'reversed-fragment-depth',
+    );
   });
   for (const c of cases) {
     test(c.name, { timeout: 120_000 }, () => {

@@ -24,7 +24,8 @@ const analyticVolume: Record<string, number> = {
   'default torus': 2 * Math.PI * Math.PI * 0.35 * 0.15 * 0.15,
 };
 
-const vertex = (array: Float32Array, i: number, size = 3) => Array.from(array.subarray(size * i, size * i + 3)) as [number, number, number];
+const vertex = (array: Float32Array, i: number, size = 3) =>
+  Array.from(array.subarray(size * i, size * i + 3)) as [number, number, number];
 
 for (const [name, make] of Object.entries(closedGenerators)) {
   test(`${name} is closed and consistently oriented`, () => {
@@ -37,8 +38,11 @@ for (const [name, make] of Object.entries(closedGenerators)) {
 
   test(`${name} has no zero-area triangles, and each faces where its vertex normals point`, () => {
     const mesh = make();
-    const p = mesh.positions, n = mesh.normals!;
-    const e1 = vec3.create(), e2 = vec3.create(), face = vec3.create();
+    const p = mesh.positions,
+      n = mesh.normals!;
+    const e1 = vec3.create(),
+      e2 = vec3.create(),
+      face = vec3.create();
     for (let t = 0; t < mesh.triangleCount; t++) {
       const [a, b, c] = [0, 1, 2].map((k) => mesh.vertexIndex(3 * t + k));
       vec3.sub(e1, vertex(p, b!), vertex(p, a!));
@@ -68,9 +72,11 @@ for (const [name, make] of Object.entries(closedGenerators)) {
 
   test(`${name} has unit normals and unit tangents orthogonal to them`, () => {
     const mesh = make();
-    const n = mesh.normals!, t = mesh.tangents!;
+    const n = mesh.normals!,
+      t = mesh.tangents!;
     for (let v = 0; v < mesh.vertexCount; v++) {
-      const normal = vertex(n, v), tangent = vertex(t, v, 4);
+      const normal = vertex(n, v),
+        tangent = vertex(t, v, 4);
       assert.ok(Math.abs(vec3.length(normal) - 1) < 1e-5, `normal ${v}`);
       assert.ok(Math.abs(vec3.length(tangent) - 1) < 1e-5, `tangent ${v}`);
       assert.ok(Math.abs(vec3.dot(normal, tangent)) < 1e-5, `tangent ${v} not orthogonal`);
@@ -98,7 +104,13 @@ test('an uncapped cylinder and a plane are open', () => {
 
 test('bounds match the requested sizes', () => {
   const b = box({ width: 2, height: 4, depth: 6 }).bounds;
-  assert.deepEqual([Array.from(b.min), Array.from(b.max)], [[-1, -2, -3], [1, 2, 3]]);
+  assert.deepEqual(
+    [Array.from(b.min), Array.from(b.max)],
+    [
+      [-1, -2, -3],
+      [1, 2, 3],
+    ],
+  );
   const s = sphere({ radius: 2 }).bounds;
   assert.ok(Math.abs(s.max[1] - 2) < 1e-6 && Math.abs(s.min[1] + 2) < 1e-6);
   const c = cone({ radius: 1, height: 3 }).bounds;
@@ -120,13 +132,22 @@ test('flipping one triangle makes a closed mesh inconsistent', () => {
 test('NaN, bad lengths and out-of-range indices are rejected naming the mesh', () => {
   const positions = new Float32Array(18 * 3);
   positions[17 * 3 + 1] = NaN;
-  assert.throws(() => new Mesh({ positions, name: 'x' }), (e: unknown) =>
-    e instanceof GeometryError && e.message === 'mesh "x": position 17 is NaN');
-  assert.throws(() => new Mesh({ positions: [0, 0, 0, 1, 0, 0, 0, 1, 0], indices: [0, 1, 3], name: 'y' }),
-    /^GeometryError: mesh "y": index 2 is 3, out of range for 3 vertices$/);
-  assert.throws(() => new Mesh({ positions: [0, 0, 0, 1, 0, 0, 0, 1, 0], indices: [0, 1], name: 'z' }), /mesh "z": 2 indices/);
-  assert.throws(() => new Mesh({ positions: [0, 0, 0, 1, 0, 0, 0, 1, 0], normals: [0, 0, 1], name: 'w' }),
-    /mesh "w": normals has 3 values; expected 3 per vertex \(9 for 3 vertices\)/);
+  assert.throws(
+    () => new Mesh({ positions, name: 'x' }),
+    (e: unknown) => e instanceof GeometryError && e.message === 'mesh "x": position 17 is NaN',
+  );
+  assert.throws(
+    () => new Mesh({ positions: [0, 0, 0, 1, 0, 0, 0, 1, 0], indices: [0, 1, 3], name: 'y' }),
+    /^GeometryError: mesh "y": index 2 is 3, out of range for 3 vertices$/,
+  );
+  assert.throws(
+    () => new Mesh({ positions: [0, 0, 0, 1, 0, 0, 0, 1, 0], indices: [0, 1], name: 'z' }),
+    /mesh "z": 2 indices/,
+  );
+  assert.throws(
+    () => new Mesh({ positions: [0, 0, 0, 1, 0, 0, 0, 1, 0], normals: [0, 0, 1], name: 'w' }),
+    /mesh "w": normals has 3 values; expected 3 per vertex \(9 for 3 vertices\)/,
+  );
   assert.throws(() => new Mesh({ positions: [0, 0, 0, 1, 0, 0, 0, 1, Infinity] }), /mesh #\d+: position 2 is Infinity/);
   const edited = box({ name: 'edited' });
   edited.positions[4] = NaN;
@@ -134,7 +155,10 @@ test('NaN, bad lengths and out-of-range indices are rejected naming the mesh', (
 });
 
 test('generator options are validated', () => {
-  assert.throws(() => sphere({ radius: -1 }), /^InvalidValueError: sphere\.radius: expected positive finite number, got -1$/);
+  assert.throws(
+    () => sphere({ radius: -1 }),
+    /^InvalidValueError: sphere\.radius: expected positive finite number, got -1$/,
+  );
   assert.throws(() => torus({ radius: 1, tube: 2 }), /torus\.tube/);
   assert.throws(() => cylinder({ radialSegments: 2 }), /cylinder\.radialSegments: expected integer in \[3,/);
 });
@@ -155,7 +179,12 @@ test('a non-planar facet is rejected naming it', () => {
     (e: unknown) => e instanceof GeometryError && /^facet "bent": vertex \d is .* off the plane/.test(e.message),
   );
   assert.throws(
-    () => new Facet({ positions: [0, 0, 0, 1, 0, 0, 0, 1, 0, 2, 0, 0, 2.5, 0, 0, 2, 0.5, 0], indices: [0, 1, 2, 3, 5, 4], name: 'folded' }),
+    () =>
+      new Facet({
+        positions: [0, 0, 0, 1, 0, 0, 0, 1, 0, 2, 0, 0, 2.5, 0, 0, 2, 0.5, 0],
+        indices: [0, 1, 2, 3, 5, 4],
+        name: 'folded',
+      }),
     /facet "folded": triangle 1 faces the other way/,
   );
 });

@@ -39,7 +39,12 @@ describe('render-state cache', () => {
     assert.equal(gl.isEnabled(gl.DEPTH_TEST), false);
     state.push({
       depth: { test: true, func: 'greater', write: false },
-      stencil: { test: true, funcFront: ['equal', 3, 0x0f], opBack: ['keep', 'incr-wrap', 'decr-wrap'], writeMask: 0x7 },
+      stencil: {
+        test: true,
+        funcFront: ['equal', 3, 0x0f],
+        opBack: ['keep', 'incr-wrap', 'decr-wrap'],
+        writeMask: 0x7,
+      },
       blend: { enabled: true, func: ['src-alpha', 'one-minus-src-alpha', 'one', 'zero'] },
       cull: { enabled: true, face: 'front' },
       colorMask: [true, false, true, false],
@@ -89,9 +94,18 @@ describe('resources', () => {
     const before = device.resources.count();
     const buffer = new GpuBuffer(device, 'vertex', new Float32Array(12));
     const texture = new GpuTexture(device, { width: 4, height: 4, format: 'rgba8' });
-    const target = new RenderTarget(device, { width: 8, height: 8, color: ['rgba8', 'rgba16f'], depth: { format: 'depth24', sampled: true } });
+    const target = new RenderTarget(device, {
+      width: 8,
+      height: 8,
+      color: ['rgba8', 'rgba16f'],
+      depth: { format: 'depth24', sampled: true },
+    });
     const program = new GpuProgram(device, vs, fs, 'flat');
-    assert.equal(device.resources.count() - before, 1 + 1 + 4 + 1, 'the target owns two colour textures and a depth texture');
+    assert.equal(
+      device.resources.count() - before,
+      1 + 1 + 4 + 1,
+      'the target owns two colour textures and a depth texture',
+    );
     assert.ok(device.resources.byteSize() >= 48 + 64 + 8 * 8 * (4 + 8 + 4));
     for (const r of [buffer, texture, target, program]) r.dispose();
     buffer.dispose();
@@ -102,11 +116,16 @@ describe('resources', () => {
   test('MRT works: a fragment shader writes two attachments (headless-gl drawBuffers fix)', () => {
     const { gl } = device;
     const target = new RenderTarget(device, { width: 4, height: 4, color: ['rgba8', 'rgba8'], depth: null });
-    const mrt = new GpuProgram(device, vs, `#version 300 es
+    const mrt = new GpuProgram(
+      device,
+      vs,
+      `#version 300 es
 precision highp float;
 layout(location = 0) out vec4 a;
 layout(location = 1) out vec4 b;
-void main() { a = vec4(1.0, 0.0, 0.0, 1.0); b = vec4(0.0, 0.0, 1.0, 1.0); }`, 'mrt');
+void main() { a = vec4(1.0, 0.0, 0.0, 1.0); b = vec4(0.0, 0.0, 1.0, 1.0); }`,
+      'mrt',
+    );
     const quad = new GpuBuffer(device, 'vertex', new Float32Array([-1, -1, 0, 3, -1, 0, -1, 3, 0]));
     gl.bindFramebuffer(gl.FRAMEBUFFER, target.handle);
     device.state.push({ viewport: [0, 0, 4, 4] });

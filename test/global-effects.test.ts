@@ -37,7 +37,14 @@ const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
 
 /** A checker texture: sharp edges everywhere, so any blur or shift shows. */
-function checker(n = 64, cell = 4, colors: readonly [number[], number[]] = [[230, 210, 60, 255], [30, 40, 150, 255]]): Texture {
+function checker(
+  n = 64,
+  cell = 4,
+  colors: readonly [number[], number[]] = [
+    [230, 210, 60, 255],
+    [30, 40, 150, 255],
+  ],
+): Texture {
   const data = new Uint8Array(n * n * 4);
   for (let y = 0; y < n; y++) {
     for (let x = 0; x < n; x++) {
@@ -51,13 +58,27 @@ function checker(n = 64, cell = 4, colors: readonly [number[], number[]] = [[230
 const focus = 6;
 /** A textured wall at the focus distance and three spheres before and behind it. */
 function focusScene(): Scene {
-  return new Scene([
-    new AmbientLight({ intensity: 0.35 }), new DirectionalLight({ direction: [-0.3, -0.6, -1] }),
-    // Diffuse only: a lens offset changes the view direction, which moves highlights.
-    new Group([Transform.translate(0, 0, 5 - focus), checker(), new Shape(plane({ width: 12, height: 12 }), { name: 'wall', material: { specular: [0, 0, 0] } })]),
-    new Group([Transform.translate(-1.1, -0.6, 2.5), new Shape(sphere({ radius: 0.55 }), { name: 'near ball', material: { diffuse: [0.9, 0.3, 0.2] } })]),
-    new Group([Transform.translate(1.4, 0.9, -4), new Shape(sphere({ radius: 0.9 }), { name: 'far ball', material: { diffuse: [0.2, 0.8, 0.4] } })]),
-  ], { background: [0.08, 0.08, 0.1, 1] });
+  return new Scene(
+    [
+      new AmbientLight({ intensity: 0.35 }),
+      new DirectionalLight({ direction: [-0.3, -0.6, -1] }),
+      // Diffuse only: a lens offset changes the view direction, which moves highlights.
+      new Group([
+        Transform.translate(0, 0, 5 - focus),
+        checker(),
+        new Shape(plane({ width: 12, height: 12 }), { name: 'wall', material: { specular: [0, 0, 0] } }),
+      ]),
+      new Group([
+        Transform.translate(-1.1, -0.6, 2.5),
+        new Shape(sphere({ radius: 0.55 }), { name: 'near ball', material: { diffuse: [0.9, 0.3, 0.2] } }),
+      ]),
+      new Group([
+        Transform.translate(1.4, 0.9, -4),
+        new Shape(sphere({ radius: 0.9 }), { name: 'far ball', material: { diffuse: [0.2, 0.8, 0.4] } }),
+      ]),
+    ],
+    { background: [0.08, 0.08, 0.1, 1] },
+  );
 }
 const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 60, position: [0, 0, 5], target: [0, 0, 0] });
 
@@ -69,7 +90,8 @@ function render(renderer: Renderer, scene: Scene, view: Camera, effects: readonl
 
 /** RMSE over RGB in 0..255 units, optionally only where `mask` is set. */
 function rmse(a: Image, b: Image, mask?: (x: number, y: number) => boolean): number {
-  let sum = 0, count = 0;
+  let sum = 0,
+    count = 0;
   for (let y = 0; y < a.height; y++) {
     for (let x = 0; x < a.width; x++) {
       if (mask && !mask(x, y)) continue;
@@ -122,10 +144,13 @@ test('depth of field by accumulation converges to the many-sample image as sampl
     const ms = performance.now() - start;
     assert.equal(renderer.stats.sceneEvaluations, samples);
     errors.push(rmse(image, reference));
-    console.log(`DOF ${samples} samples: RMSE ${errors.at(-1)!.toFixed(2)}/255 against 256 samples, ${ms.toFixed(0)} ms`);
+    console.log(
+      `DOF ${samples} samples: RMSE ${errors.at(-1)!.toFixed(2)}/255 against 256 samples, ${ms.toFixed(0)} ms`,
+    );
   }
   console.log(`plain render against 256 samples: RMSE ${rmse(plain, reference).toFixed(2)}/255`);
-  for (let i = 1; i < errors.length; i++) assert.ok(errors[i]! < errors[i - 1]!, `error must fall with samples: ${errors.join(', ')}`);
+  for (let i = 1; i < errors.length; i++)
+    assert.ok(errors[i]! < errors[i - 1]!, `error must fall with samples: ${errors.join(', ')}`);
   assert.ok(errors.at(-1)! < 0.35 * errors[0]!, `64 samples should be far closer than 1: ${errors.join(', ')}`);
   assert.ok(rmse(plain, reference) > 4, 'the reference must actually be blurred');
 });
@@ -134,7 +159,9 @@ test('the plane in focus stays pixel-exact under depth of field; what is not in 
   const renderer = new Renderer(device);
   const scene = focusScene();
   const plain = render(renderer, scene, camera, []);
-  const blurred = render(renderer, scene, camera, [new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 32 })]);
+  const blurred = render(renderer, scene, camera, [
+    new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 32 }),
+  ]);
   // The wall pixels farther than the largest blur radius (~9 px here) from either ball.
   const project = (p: [number, number, number]) => {
     const clip = mat4.multiply(mat4.create(), camera.projectionMatrix(1), camera.viewMatrix());
@@ -147,14 +174,21 @@ test('the plane in focus stays pixel-exact under depth of field; what is not in 
   const pixelsPerUnit = size / (2 * Math.tan(camera.fovY / 2));
   const ball = (centre: [number, number, number], radius: number) => {
     const distance = 5 - centre[2];
-    return { c: project(centre), r: (radius / distance) * pixelsPerUnit * 1.1, coc: 0.25 * Math.abs(1 / focus - 1 / distance) * pixelsPerUnit };
+    return {
+      c: project(centre),
+      r: (radius / distance) * pixelsPerUnit * 1.1,
+      coc: 0.25 * Math.abs(1 / focus - 1 / distance) * pixelsPerUnit,
+    };
   };
   const balls = [ball([-1.1, -0.6, 2.5], 0.55), ball([1.4, 0.9, -4], 0.9)];
   const onWall = (x: number, y: number) => balls.every(({ c, r, coc }) => Math.hypot(x - c[0], y - c[1]) > r + coc + 3);
-  const nearBall = (x: number, y: number) => Math.abs(Math.hypot(x - balls[0]!.c[0], y - balls[0]!.c[1]) - balls[0]!.r / 1.1) < 4;
+  const nearBall = (x: number, y: number) =>
+    Math.abs(Math.hypot(x - balls[0]!.c[0], y - balls[0]!.c[1]) - balls[0]!.r / 1.1) < 4;
   const wallError = maxDiff(blurred, plain, onWall);
   const ballChange = rmse(blurred, plain, nearBall);
-  console.log(`in-focus wall: max difference ${wallError}/255 against the plain render; near ball region RMSE ${ballChange.toFixed(1)}/255`);
+  console.log(
+    `in-focus wall: max difference ${wallError}/255 against the plain render; near ball region RMSE ${ballChange.toFixed(1)}/255`,
+  );
   assert.ok(wallError <= 1, `the focus plane must match the plain render within 1/255, got ${wallError}`);
   assert.ok(ballChange > 10, 'the ball out of focus must be blurred');
 });
@@ -164,8 +198,14 @@ test('a 16-sample depth of field renders each shadow map and environment cube on
   const sun = new DirectionalLight({ direction: [-0.4, -1, -0.5], shadow: { technique: 'shadow-map', mapSize: 512 } });
   const chrome = new EnvironmentMirror({ name: 'chrome', size: 32 });
   const scene = new Scene([
-    new AmbientLight({ intensity: 0.2 }), sun, new Shadowed({ light: sun }), new Mirrored({ mirror: chrome }),
-    new Group([Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 8, height: 8 }), { name: 'floor' })]),
+    new AmbientLight({ intensity: 0.2 }),
+    sun,
+    new Shadowed({ light: sun }),
+    new Mirrored({ mirror: chrome }),
+    new Group([
+      Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+      new Shape(plane({ width: 8, height: 8 }), { name: 'floor' }),
+    ]),
     new ShadowCasting({ light: sun }),
     new Group([Transform.translate(-0.8, 0.5, 0), new Shape(box(), { name: 'box' })]),
     new Group([Transform.translate(1, 0.6, 0.5), chrome, new Shape(sphere({ radius: 0.6 }), { name: 'ball' })]),
@@ -173,7 +213,9 @@ test('a 16-sample depth of field renders each shadow map and environment cube on
   const view = new PerspectiveCamera({ fovY: 0.8, position: [1, 3, 6], target: [0, 0.5, 0] });
   scene.effects = [new DepthOfField({ aperture: 0.2, focusDistance: 6, samples: 16 })];
   renderer.render(scene, view);
-  console.log(`first frame: ${renderer.stats.sceneEvaluations} scene evaluations, ${renderer.stats.dynamicTextureRenders} dynamic textures rendered`);
+  console.log(
+    `first frame: ${renderer.stats.sceneEvaluations} scene evaluations, ${renderer.stats.dynamicTextureRenders} dynamic textures rendered`,
+  );
   assert.equal(renderer.stats.sceneEvaluations, 16);
   assert.equal(renderer.stats.dynamicTextureRenders, 2, 'one shadow map and one environment cube');
   renderer.render(scene, view);
@@ -188,7 +230,11 @@ test('an OffsetCamera shift of 2/width in device coordinates moves the image by 
   let worst = 0;
   for (let y = 0; y < size; y++) {
     for (let x = 1; x < size; x++) {
-      for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(shifted.data[4 * (y * size + x) + c]! - plain.data[4 * (y * size + x - 1) + c]!));
+      for (let c = 0; c < 3; c++)
+        worst = Math.max(
+          worst,
+          Math.abs(shifted.data[4 * (y * size + x) + c]! - plain.data[4 * (y * size + x - 1) + c]!),
+        );
     }
   }
   console.log(`one-pixel shift: max ${worst}/255 against the plain image moved right by one column`);
@@ -231,11 +277,18 @@ test('supersampling approaches the image rendered at 4x the resolution and avera
   const view = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 60, position: [1, 0.4, 5], target: [0, 0, 0] });
   const reference = downsampledReference(scene, view, 4);
   const plain = render(renderer, scene, view, []);
-  const errors = [4, 16].map((samples) => rmse(render(renderer, scene, view, [new Supersampling({ samples })]), reference));
-  console.log(`against 4x4 downsampling: plain RMSE ${rmse(plain, reference).toFixed(2)}, 4 samples ${errors[0]!.toFixed(2)}, 16 samples ${errors[1]!.toFixed(2)}`);
+  const errors = [4, 16].map((samples) =>
+    rmse(render(renderer, scene, view, [new Supersampling({ samples })]), reference),
+  );
+  console.log(
+    `against 4x4 downsampling: plain RMSE ${rmse(plain, reference).toFixed(2)}, 4 samples ${errors[0]!.toFixed(2)}, 16 samples ${errors[1]!.toFixed(2)}`,
+  );
   assert.ok(errors[1]! < errors[0]! && errors[0]! < rmse(plain, reference), 'error must fall with samples');
   // Measured: 2.40 plain, 1.11 at 4 samples, 0.46 at 16 (the sample pattern centred on the pixel).
-  assert.ok(errors[0]! < 0.6 * rmse(plain, reference) && errors[1]! < 0.3 * rmse(plain, reference), 'supersampling must cut the aliasing error');
+  assert.ok(
+    errors[0]! < 0.6 * rmse(plain, reference) && errors[1]! < 0.3 * rmse(plain, reference),
+    'supersampling must cut the aliasing error',
+  );
 });
 
 /**
@@ -244,11 +297,28 @@ test('supersampling approaches the image rendered at 4x the resolution and avera
  * convergence distance (glFrustum's left/right form).
  */
 class ManualEyeCamera extends Camera {
-  constructor(private readonly base: PerspectiveCamera, private readonly offset: number, private readonly convergence: number) {
-    const forward = [base.target[0] - base.position[0], base.target[1] - base.position[1], base.target[2] - base.position[2]];
-    const right = [forward[1]! * base.up[2] - forward[2]! * base.up[1], forward[2]! * base.up[0] - forward[0]! * base.up[2], forward[0]! * base.up[1] - forward[1]! * base.up[0]];
+  constructor(
+    private readonly base: PerspectiveCamera,
+    private readonly offset: number,
+    private readonly convergence: number,
+  ) {
+    const forward = [
+      base.target[0] - base.position[0],
+      base.target[1] - base.position[1],
+      base.target[2] - base.position[2],
+    ];
+    const right = [
+      forward[1]! * base.up[2] - forward[2]! * base.up[1],
+      forward[2]! * base.up[0] - forward[0]! * base.up[2],
+      forward[0]! * base.up[1] - forward[1]! * base.up[0],
+    ];
     const length = Math.hypot(...right);
-    const move = (p: readonly number[]) => [p[0]! + (right[0]! / length) * offset, p[1]! + (right[1]! / length) * offset, p[2]! + (right[2]! / length) * offset] as const;
+    const move = (p: readonly number[]) =>
+      [
+        p[0]! + (right[0]! / length) * offset,
+        p[1]! + (right[1]! / length) * offset,
+        p[2]! + (right[2]! / length) * offset,
+      ] as const;
     super({ position: move(base.position), target: move(base.target), up: base.up, near: base.near, far: base.far });
   }
 
@@ -262,10 +332,13 @@ class ManualEyeCamera extends Camera {
 
   projectionMatrix(aspect: number, depth?: DepthMapping): mat4 {
     const out = this.base.projectionMatrix(aspect, depth);
-    const n = this.near, top = n * Math.tan(this.base.fovY / 2), halfWidth = top * aspect;
+    const n = this.near,
+      top = n * Math.tan(this.base.fovY / 2),
+      halfWidth = top * aspect;
     // The window moves against the eye by offset · near / convergence.
     const shift = (-this.offset * n) / this.convergence;
-    const left = -halfWidth + shift, right = halfWidth + shift;
+    const left = -halfWidth + shift,
+      right = halfWidth + shift;
     out[8] = (right + left) / (right - left);
     return out;
   }
@@ -274,16 +347,24 @@ class ManualEyeCamera extends Camera {
 test('stereo eyes differ exactly by the eye offset: each eye matches a hand-built off-axis camera', () => {
   const renderer = new Renderer(device);
   const scene = focusScene();
-  const separation = 0.4, convergence = 6;
+  const separation = 0.4,
+    convergence = 6;
   const left = render(renderer, scene, new ManualEyeCamera(camera, -separation / 2, convergence), []);
   const right = render(renderer, scene, new ManualEyeCamera(camera, separation / 2, convergence), []);
   const anaglyph = render(renderer, scene, camera, [new Stereo({ eyeSeparation: separation, convergence })]);
   let worst = 0;
   for (let i = 0; i < anaglyph.data.length; i += 4) {
-    worst = Math.max(worst, Math.abs(anaglyph.data[i]! - left.data[i]!), Math.abs(anaglyph.data[i + 1]! - right.data[i + 1]!), Math.abs(anaglyph.data[i + 2]! - right.data[i + 2]!));
+    worst = Math.max(
+      worst,
+      Math.abs(anaglyph.data[i]! - left.data[i]!),
+      Math.abs(anaglyph.data[i + 1]! - right.data[i + 1]!),
+      Math.abs(anaglyph.data[i + 2]! - right.data[i + 2]!),
+    );
   }
   const parallax = rmse(left, right);
-  console.log(`anaglyph: red against the left eye, green/blue against the right: max difference ${worst}/255; the eyes differ by RMSE ${parallax.toFixed(1)}`);
+  console.log(
+    `anaglyph: red against the left eye, green/blue against the right: max difference ${worst}/255; the eyes differ by RMSE ${parallax.toFixed(1)}`,
+  );
   assert.equal(worst, 0);
   assert.ok(parallax > 5, 'the two eyes must see different images');
 
@@ -296,13 +377,16 @@ test('stereo eyes differ exactly by the eye offset: each eye matches a hand-buil
     const leftHalf = half.readPixels();
     halfRenderer.render(scene, new ManualEyeCamera(camera, separation / 2, convergence));
     const rightHalf = half.readPixels();
-    const pair = render(renderer, scene, camera, [new Stereo({ mode: 'side-by-side', eyeSeparation: separation, convergence })]);
+    const pair = render(renderer, scene, camera, [
+      new Stereo({ mode: 'side-by-side', eyeSeparation: separation, convergence }),
+    ]);
     let sideWorst = 0;
     for (let y = 0; y < size; y++) {
       for (let x = 0; x < size; x++) {
         const eye = x < size / 2 ? leftHalf : rightHalf;
         const j = 4 * (y * (size / 2) + (x % (size / 2)));
-        for (let c = 0; c < 3; c++) sideWorst = Math.max(sideWorst, Math.abs(pair.data[4 * (y * size + x) + c]! - eye[j + c]!));
+        for (let c = 0; c < 3; c++)
+          sideWorst = Math.max(sideWorst, Math.abs(pair.data[4 * (y * size + x) + c]! - eye[j + c]!));
       }
     }
     console.log(`side by side: max difference ${sideWorst}/255 against each eye rendered alone at half width`);
@@ -321,19 +405,33 @@ test('post-filter order matters, and each order matches the filters applied on t
     return [y, y, y];
   };
   const sepia = ([r, g, b]: [number, number, number]): [number, number, number] => [
-    Math.min(1, 0.393 * r + 0.769 * g + 0.189 * b), Math.min(1, 0.349 * r + 0.686 * g + 0.168 * b), Math.min(1, 0.272 * r + 0.534 * g + 0.131 * b)];
+    Math.min(1, 0.393 * r + 0.769 * g + 0.189 * b),
+    Math.min(1, 0.349 * r + 0.686 * g + 0.168 * b),
+    Math.min(1, 0.272 * r + 0.534 * g + 0.131 * b),
+  ];
   const greyThenSepia = render(renderer, scene, camera, [new GreyscaleFilter(), new SepiaFilter()]);
   const sepiaThenGrey = render(renderer, scene, camera, [new SepiaFilter(), new GreyscaleFilter()]);
   const expectedGS = mapLinear(mapLinear(plain, grey), sepia);
   const expectedSG = mapLinear(mapLinear(plain, sepia), grey);
   const orderDifference = rmse(greyThenSepia, sepiaThenGrey);
-  console.log(`grey→sepia vs sepia→grey: RMSE ${orderDifference.toFixed(1)}/255; against CPU: ${maxDiff(greyThenSepia, expectedGS)}, ${maxDiff(sepiaThenGrey, expectedSG)} max`);
+  console.log(
+    `grey→sepia vs sepia→grey: RMSE ${orderDifference.toFixed(1)}/255; against CPU: ${maxDiff(greyThenSepia, expectedGS)}, ${maxDiff(sepiaThenGrey, expectedSG)} max`,
+  );
   assert.ok(orderDifference > 5, 'the two orders must differ');
   // The GPU filters once from 8-bit sRGB and encodes once; the CPU path rounds in between.
-  assert.ok(maxDiff(greyThenSepia, expectedGS) <= 2 && maxDiff(sepiaThenGrey, expectedSG) <= 2, 'each order must match its CPU composition within 2/255');
+  assert.ok(
+    maxDiff(greyThenSepia, expectedGS) <= 2 && maxDiff(sepiaThenGrey, expectedSG) <= 2,
+    'each order must match its CPU composition within 2/255',
+  );
 
-  const blurThenEdges = render(renderer, scene, camera, [new BlurFilter({ radius: 3 }), new DepthEdgesFilter({ color: [1, 0, 0, 1] })]);
-  const edgesThenBlur = render(renderer, scene, camera, [new DepthEdgesFilter({ color: [1, 0, 0, 1] }), new BlurFilter({ radius: 3 })]);
+  const blurThenEdges = render(renderer, scene, camera, [
+    new BlurFilter({ radius: 3 }),
+    new DepthEdgesFilter({ color: [1, 0, 0, 1] }),
+  ]);
+  const edgesThenBlur = render(renderer, scene, camera, [
+    new DepthEdgesFilter({ color: [1, 0, 0, 1] }),
+    new BlurFilter({ radius: 3 }),
+  ]);
   const edgeOrder = rmse(blurThenEdges, edgesThenBlur);
   console.log(`blur→edges vs edges→blur: RMSE ${edgeOrder.toFixed(1)}/255`);
   assert.ok(edgeOrder > 2, 'crisp edges over a blurred image differ from blurred edges');
@@ -341,7 +439,8 @@ test('post-filter order matters, and each order matches the filters applied on t
 
 /** Gaussian blur of a linear image on the CPU, with clamped borders, as the filter defines it. */
 function cpuBlur(image: Image, radius: number): Image {
-  const sigma = radius / 2, r = Math.ceil(radius);
+  const sigma = radius / 2,
+    r = Math.ceil(radius);
   const weights = Array.from({ length: 2 * r + 1 }, (_, i) => Math.exp(-((i - r) ** 2) / (2 * sigma * sigma)));
   const total = weights.reduce((a, b) => a + b, 0);
   const { width, height } = image;
@@ -351,8 +450,10 @@ function cpuBlur(image: Image, radius: number): Image {
     for (let y = 0; y < height; y++) {
       for (let x = 0; x < width; x++) {
         for (let k = -r; k <= r; k++) {
-          const sx = Math.min(width - 1, Math.max(0, x + k * dx)), sy = Math.min(height - 1, Math.max(0, y + k * dy));
-          for (let c = 0; c < 4; c++) out[4 * (y * width + x) + c]! += (weights[k + r]! / total) * src[4 * (sy * width + sx) + c]!;
+          const sx = Math.min(width - 1, Math.max(0, x + k * dx)),
+            sy = Math.min(height - 1, Math.max(0, y + k * dy));
+          for (let c = 0; c < 4; c++)
+            out[4 * (y * width + x) + c]! += (weights[k + r]! / total) * src[4 * (sy * width + sx) + c]!;
         }
       }
     }
@@ -369,7 +470,9 @@ test('blur, sharpen and tone mapping match their definitions computed on the CPU
   const blurred = render(renderer, scene, camera, [new BlurFilter({ radius: 4 })]);
   const blurError = maxDiff(blurred, cpuBlur(plain, 4));
   // The GPU keeps the horizontal pass in an 8-bit sRGB image: one rounding more than the CPU.
-  console.log(`blur radius 4: max ${blurError}/255 against the CPU Gaussian; RMSE ${rmse(blurred, plain).toFixed(1)} against the sharp image`);
+  console.log(
+    `blur radius 4: max ${blurError}/255 against the CPU Gaussian; RMSE ${rmse(blurred, plain).toFixed(1)} against the sharp image`,
+  );
   assert.ok(blurError <= 2, 'blur must match the CPU Gaussian within 2/255');
   assert.ok(rmse(blurred, plain) > 5, 'the blur must change the image');
 
@@ -379,8 +482,11 @@ test('blur, sharpen and tone mapping match their definitions computed on the CPU
   assert.ok(rmse(sharpened, soft) > rmse(plain, soft), 'sharpening moves the image away from its blur');
 
   // Tone mapping sees radiance above 1: a bright light rendered into a float target is the input.
-  const bright = new Scene([new AmbientLight({ intensity: 0.2 }), new DirectionalLight({ direction: [0, 0, -1], intensity: 3 }),
-    new Shape(sphere({ radius: 1.5 }), { material: { diffuse: [0.8, 0.6, 0.3], specular: [0, 0, 0] } })]);
+  const bright = new Scene([
+    new AmbientLight({ intensity: 0.2 }),
+    new DirectionalLight({ direction: [0, 0, -1], intensity: 3 }),
+    new Shape(sphere({ radius: 1.5 }), { material: { diffuse: [0.8, 0.6, 0.3], specular: [0, 0, 0] } }),
+  ]);
   const hdr = new RenderTarget(device, { width: size, height: size, color: ['rgba32f'], depth: null });
   try {
     new Renderer(device).render(bright, camera, { target: hdr });
@@ -392,13 +498,19 @@ test('blur, sharpen and tone mapping match their definitions computed on the CPU
     let above = 0;
     for (let i = 0; i < radiance.length; i += 4) if (radiance[i]! > 1) above++;
     for (const operator of ['reinhard', 'aces'] as const) {
-      const curve = operator === 'reinhard' ? (x: number) => x / (1 + x)
-        : (x: number) => Math.min(1, Math.max(0, (x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)));
+      const curve =
+        operator === 'reinhard'
+          ? (x: number) => x / (1 + x)
+          : (x: number) => Math.min(1, Math.max(0, (x * (2.51 * x + 0.03)) / (x * (2.43 * x + 0.59) + 0.14)));
       const mapped = render(renderer, bright, camera, [new ToneMapping({ operator, exposure: 1.5 })]);
-      const expected = Uint8Array.from(radiance, (v, i) => (i % 4 === 3 ? Math.round(v * 255) : toSrgb(curve(1.5 * v))));
+      const expected = Uint8Array.from(radiance, (v, i) =>
+        i % 4 === 3 ? Math.round(v * 255) : toSrgb(curve(1.5 * v)),
+      );
       // The scene before the curve is kept in half float: 11 bits of mantissa.
       const error = maxDiff(mapped, { width: size, height: size, data: expected });
-      console.log(`tone mapping ${operator}: ${above} pixels above 1 before the curve; max ${error}/255 against the CPU curve`);
+      console.log(
+        `tone mapping ${operator}: ${above} pixels above 1 before the curve; max ${error}/255 against the CPU curve`,
+      );
       assert.ok(above > 100, 'the test scene must exceed display range');
       assert.ok(error <= 1, 'tone mapping must match the CPU curve within 1/255');
     }
@@ -410,23 +522,42 @@ test('blur, sharpen and tone mapping match their definitions computed on the CPU
 test('image-based depth of field approximates the accumulated one from one view', () => {
   const renderer = new Renderer(device);
   const scene = focusScene();
-  const reference = render(renderer, scene, camera, [new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 128 })]);
+  const reference = render(renderer, scene, camera, [
+    new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 128 }),
+  ]);
   const plain = render(renderer, scene, camera, []);
-  const image = render(renderer, scene, camera, [new DepthOfField({ aperture: 0.5, focusDistance: focus, mode: 'image' })]);
+  const image = render(renderer, scene, camera, [
+    new DepthOfField({ aperture: 0.5, focusDistance: focus, mode: 'image' }),
+  ]);
   assert.equal(renderer.stats.sceneEvaluations, 1);
-  const error = rmse(image, reference), plainError = rmse(plain, reference);
-  console.log(`image-based DOF: RMSE ${error.toFixed(2)}/255 against 128 accumulated samples (the unblurred image: ${plainError.toFixed(2)})`);
-  assert.ok(error < 0.6 * plainError, 'the image-based blur must come much closer to the accumulated one than the sharp image');
-  assert.match(renderer.explain(), /filter:DepthOfField by DepthOfField #\d+: reads the image before it and the scene's depth/);
+  const error = rmse(image, reference),
+    plainError = rmse(plain, reference);
+  console.log(
+    `image-based DOF: RMSE ${error.toFixed(2)}/255 against 128 accumulated samples (the unblurred image: ${plainError.toFixed(2)})`,
+  );
+  assert.ok(
+    error < 0.6 * plainError,
+    'the image-based blur must come much closer to the accumulated one than the sharp image',
+  );
+  assert.match(
+    renderer.explain(),
+    /filter:DepthOfField by DepthOfField #\d+: reads the image before it and the scene's depth/,
+  );
 });
 
 test('motion blur averages the scene posed at the shutter times, and leaves it posed at t = 0', () => {
   const renderer = new Renderer(device);
   const mover = Transform.translate(-1, 0, 0);
-  const scene = new Scene([new AmbientLight({ intensity: 0.4 }), new DirectionalLight({ direction: [0, -0.5, -1] }),
-    new Group([mover, new Shape(box({ size: 0.8 }), { material: { diffuse: [0.9, 0.8, 0.2] } })])]);
-  const pose = (t: number) => { mover.matrix = mat4.fromTranslation(new Float64Array(16) as unknown as mat4, [-1 + 2 * t, 0, 0]); };
-  const samples = 6, shutter = 0.8;
+  const scene = new Scene([
+    new AmbientLight({ intensity: 0.4 }),
+    new DirectionalLight({ direction: [0, -0.5, -1] }),
+    new Group([mover, new Shape(box({ size: 0.8 }), { material: { diffuse: [0.9, 0.8, 0.2] } })]),
+  ]);
+  const pose = (t: number) => {
+    mover.matrix = mat4.fromTranslation(new Float64Array(16) as unknown as mat4, [-1 + 2 * t, 0, 0]);
+  };
+  const samples = 6,
+    shutter = 0.8;
   const frames: Image[] = [];
   for (let i = 0; i < samples; i++) {
     pose((shutter * (i + 0.5)) / samples);
@@ -435,8 +566,10 @@ test('motion blur averages the scene posed at the shutter times, and leaves it p
   const expected = new Uint8Array(size * size * 4);
   for (let i = 0; i < expected.length; i++) {
     const values = frames.map((f) => f.data[i]!);
-    expected[i] = i % 4 === 3 ? Math.round(values.reduce((a, b) => a + b, 0) / samples)
-      : toSrgb(values.reduce((a, v) => a + toLinear(v), 0) / samples);
+    expected[i] =
+      i % 4 === 3
+        ? Math.round(values.reduce((a, b) => a + b, 0) / samples)
+        : toSrgb(values.reduce((a, v) => a + toLinear(v), 0) / samples);
   }
   pose(0);
   const blurred = render(renderer, scene, camera, [new MotionBlur({ samples, shutter, at: pose })]);
@@ -454,24 +587,44 @@ test('motion blur averages the scene posed at the shutter times, and leaves it p
 test('two-pass motion blur: one evaluation and stretched trails come closer to the accumulated blur than the still frame', () => {
   const renderer = new Renderer(device);
   const mover = Transform.translate(-0.8, 0, 0);
-  const scene = new Scene([new AmbientLight({ intensity: 0.4 }), new DirectionalLight({ direction: [0, -0.5, -1] }),
-    new Group([Transform.translate(0, 0, -3), new Shape(plane({ width: 20, height: 20 }), { name: 'backdrop', material: { diffuse: [0.2, 0.25, 0.35] } })]),
-    new Group([mover, new Shape(box({ size: 0.8 }), { name: 'mover', material: { diffuse: [0.95, 0.8, 0.2] } })])]);
-  const pose = (t: number) => { mover.matrix = mat4.fromTranslation(new Float64Array(16) as unknown as mat4, [-0.8 + 3 * t, 0, 0]); };
+  const scene = new Scene([
+    new AmbientLight({ intensity: 0.4 }),
+    new DirectionalLight({ direction: [0, -0.5, -1] }),
+    new Group([
+      Transform.translate(0, 0, -3),
+      new Shape(plane({ width: 20, height: 20 }), { name: 'backdrop', material: { diffuse: [0.2, 0.25, 0.35] } }),
+    ]),
+    new Group([mover, new Shape(box({ size: 0.8 }), { name: 'mover', material: { diffuse: [0.95, 0.8, 0.2] } })]),
+  ]);
+  const pose = (t: number) => {
+    mover.matrix = mat4.fromTranslation(new Float64Array(16) as unknown as mat4, [-0.8 + 3 * t, 0, 0]);
+  };
   pose(0);
   const still = render(renderer, scene, camera, []);
   const reference = render(renderer, scene, camera, [new MotionBlur({ samples: 32, shutter: 0.5, at: pose })]);
   const trails = render(renderer, scene, camera, [new MotionBlur({ mode: 'geometry', shutter: 0.5, at: pose })]);
   assert.equal(renderer.stats.sceneEvaluations, 1);
-  assert.match(renderer.explain(), /motion-trails:MotionBlur by MotionBlur #\d+: reads the scene once at t = 0 and the poses at t = 0\.5: 1 shape instance moved/);
+  assert.match(
+    renderer.explain(),
+    /motion-trails:MotionBlur by MotionBlur #\d+: reads the scene once at t = 0 and the poses at t = 0\.5: 1 shape instance moved/,
+  );
   assert.equal(mover.matrix[12], -0.8, 'the pose of the frame is restored');
-  const stillError = rmse(still, reference), trailError = rmse(trails, reference);
-  console.log(`two-pass motion blur: RMSE ${trailError.toFixed(2)}/255 against 32 accumulated time samples (the still frame: ${stillError.toFixed(2)})`);
+  const stillError = rmse(still, reference),
+    trailError = rmse(trails, reference);
+  console.log(
+    `two-pass motion blur: RMSE ${trailError.toFixed(2)}/255 against 32 accumulated time samples (the still frame: ${stillError.toFixed(2)})`,
+  );
   assert.ok(trailError < 0.8 * stillError, 'the trails must approach the accumulated blur');
   const nothingMoves = render(renderer, scene, camera, [new MotionBlur({ mode: 'geometry' })]);
   assert.equal(maxDiff(nothingMoves, still), 0, 'without at(t) nothing moves and the frame is the still one');
-  scene.effects = [new GreyscaleFilter({ name: 'grey' }), new MotionBlur({ name: 'trails', mode: 'geometry', at: pose })];
-  assert.throws(() => renderer.render(scene, camera), /MotionBlur "trails" in geometry mode draws its trails into the scene's image and depth, but GreyscaleFilter "grey" stands before it/);
+  scene.effects = [
+    new GreyscaleFilter({ name: 'grey' }),
+    new MotionBlur({ name: 'trails', mode: 'geometry', at: pose }),
+  ];
+  assert.throws(
+    () => renderer.render(scene, camera),
+    /MotionBlur "trails" in geometry mode draws its trails into the scene's image and depth, but GreyscaleFilter "grey" stands before it/,
+  );
 });
 
 test('accumulating effects nest, and a filter after one works on its result', () => {
@@ -483,9 +636,17 @@ test('accumulating effects nest, and a filter after one works on its result', ()
   assert.match(renderer.explain(), /accumulate:DepthOfField.*ran 4 times/);
   const dofOnly = render(renderer, scene, camera, [dof]);
   const greyAfter = render(renderer, scene, camera, [dof, new GreyscaleFilter()]);
-  const greyed = mapLinear(dofOnly, ([r, g, b]) => { const y = 0.2126 * r + 0.7152 * g + 0.0722 * b; return [y, y, y]; });
-  console.log(`DOF inside supersampling vs DOF alone: RMSE ${rmse(nested, dofOnly).toFixed(2)}; grey after DOF vs CPU grey of DOF: max ${maxDiff(greyAfter, greyed)}`);
-  assert.ok(rmse(nested, dofOnly) > 0.3 && rmse(nested, dofOnly) < 6, 'supersampling refines the blurred image a little');
+  const greyed = mapLinear(dofOnly, ([r, g, b]) => {
+    const y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    return [y, y, y];
+  });
+  console.log(
+    `DOF inside supersampling vs DOF alone: RMSE ${rmse(nested, dofOnly).toFixed(2)}; grey after DOF vs CPU grey of DOF: max ${maxDiff(greyAfter, greyed)}`,
+  );
+  assert.ok(
+    rmse(nested, dofOnly) > 0.3 && rmse(nested, dofOnly) < 6,
+    'supersampling refines the blurred image a little',
+  );
   assert.ok(maxDiff(greyAfter, greyed) <= 2, 'grey after DOF must match the CPU grey of the DOF image');
 });
 
@@ -496,8 +657,13 @@ test('progressive depth of field refines while nothing changes and restarts on a
   const dof = new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 4, progressive: true, maxSamples: 12 });
   scene.effects = [dof];
   const counts: number[] = [];
-  const frame = () => { renderer.render(scene, view); counts.push(renderer.stats.accumulatedSamples); return renderer.stats.sceneEvaluations; };
-  frame(); frame();
+  const frame = () => {
+    renderer.render(scene, view);
+    counts.push(renderer.stats.accumulatedSamples);
+    return renderer.stats.sceneEvaluations;
+  };
+  frame();
+  frame();
   const third = frame();
   const complete = { width: size, height: size, data: device.readPixels() };
   assert.equal(third, 4);
@@ -514,7 +680,9 @@ test('progressive depth of field refines while nothing changes and restarts on a
   // The finished progressive image is the 12-sample accumulation.
   view.position = [0, 0, 5];
   dof.focusDistance = focus;
-  const direct = render(new Renderer(device), scene.effects ? scene : scene, view, [new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 12 })]);
+  const direct = render(new Renderer(device), scene.effects ? scene : scene, view, [
+    new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 12 }),
+  ]);
   console.log(`progressive 3×4 samples vs 12 at once: max ${maxDiff(complete, direct)}/255`);
   assert.ok(maxDiff(complete, direct) <= 1, 'progressive refinement must end at the 12-sample image');
 });
@@ -524,18 +692,46 @@ test('with zero aperture, separation and no posing, every sub-frame path reprodu
   const sun = new DirectionalLight({ name: 'sun', direction: [-0.4, -1, -0.6] });
   const wall = new PlanarMirror({ name: 'wall', brightness: 0.85 });
   const chrome = new EnvironmentMirror({ name: 'chrome', size: 32 });
-  const scene = new Scene([
-    new AmbientLight({ intensity: 0.2 }), sun, new Shadowed({ light: sun }), new Mirrored({ mirror: wall }), new Mirrored({ mirror: chrome }),
-    new Group([Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 10, height: 10 }), { name: 'floor' })]),
-    new ShadowCasting({ light: sun }),
-    new Group([Transform.translate(-0.3, 0.6, 0), new Silhouette({ color: [1, 0.5, 0], width: 3 }), new Shape(cylinder({ radius: 0.35, height: 1.2 }), { name: 'piece' })]),
-    new Group([Transform.translate(0.6, 0.6, 1.6), new Shape(sphere({ radius: 0.5 }), { name: 'glass', material: { diffuse: [0.6, 0.8, 1], alpha: 0.4 } })]),
-    new Group([Transform.translate(-1.6, 0.6, 1), chrome, new Shape(sphere({ radius: 0.6 }), { name: 'chrome ball' })]),
-    new Group([Transform.translate(0, 1.5, -2), wall, new Shape(plane({ width: 6, height: 3 }), { name: 'wall mirror' })]),
-  ], { background: [0.1, 0.1, 0.12, 1] });
+  const scene = new Scene(
+    [
+      new AmbientLight({ intensity: 0.2 }),
+      sun,
+      new Shadowed({ light: sun }),
+      new Mirrored({ mirror: wall }),
+      new Mirrored({ mirror: chrome }),
+      new Group([
+        Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+        new Shape(plane({ width: 10, height: 10 }), { name: 'floor' }),
+      ]),
+      new ShadowCasting({ light: sun }),
+      new Group([
+        Transform.translate(-0.3, 0.6, 0),
+        new Silhouette({ color: [1, 0.5, 0], width: 3 }),
+        new Shape(cylinder({ radius: 0.35, height: 1.2 }), { name: 'piece' }),
+      ]),
+      new Group([
+        Transform.translate(0.6, 0.6, 1.6),
+        new Shape(sphere({ radius: 0.5 }), { name: 'glass', material: { diffuse: [0.6, 0.8, 1], alpha: 0.4 } }),
+      ]),
+      new Group([
+        Transform.translate(-1.6, 0.6, 1),
+        chrome,
+        new Shape(sphere({ radius: 0.6 }), { name: 'chrome ball' }),
+      ]),
+      new Group([
+        Transform.translate(0, 1.5, -2),
+        wall,
+        new Shape(plane({ width: 6, height: 3 }), { name: 'wall mirror' }),
+      ]),
+    ],
+    { background: [0.1, 0.1, 0.12, 1] },
+  );
   const view = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 50, position: [2.5, 2.8, 6], target: [0, 1, 0] });
   const plain = render(renderer, scene, view, []);
-  const passes = renderer.explain().split('\n').filter((l) => /^\d+\. /.test(l)).length;
+  const passes = renderer
+    .explain()
+    .split('\n')
+    .filter((l) => /^\d+\. /.test(l)).length;
   const variants: [string, GlobalEffect[]][] = [
     ['DepthOfField aperture 0', [new DepthOfField({ aperture: 0, samples: 3 })]],
     ['Stereo separation 0', [new Stereo({ eyeSeparation: 0 })]],
@@ -544,8 +740,13 @@ test('with zero aperture, separation and no posing, every sub-frame path reprodu
   ];
   for (const [name, effects] of variants) {
     const image = render(renderer, scene, view, effects);
-    const ran = renderer.explain().split('\n').filter((l) => /^\d+\. /.test(l)).length;
-    console.log(`${name}: max ${maxDiff(image, plain)}/255 against the plain frame of ${passes} passes (${ran} in the last sub-frame)`);
+    const ran = renderer
+      .explain()
+      .split('\n')
+      .filter((l) => /^\d+\. /.test(l)).length;
+    console.log(
+      `${name}: max ${maxDiff(image, plain)}/255 against the plain frame of ${passes} passes (${ran} in the last sub-frame)`,
+    );
     assert.equal(maxDiff(image, plain), 0, name);
     assert.equal(ran, passes, `${name}: the sub-frame runs the same passes`);
   }
@@ -570,7 +771,9 @@ test('a frame without global effects keeps no accumulation buffers', () => {
   const plainOnly = framebuffers([[], [], []]);
   const afterDof = framebuffers([dof(), [], []]);
   const withDof = framebuffers([dof(), dof()]);
-  console.log(`framebuffers: plain ${plainOnly.framebuffers}, DOF then plain ${afterDof.framebuffers}, DOF ${withDof.framebuffers}`);
+  console.log(
+    `framebuffers: plain ${plainOnly.framebuffers}, DOF then plain ${afterDof.framebuffers}, DOF ${withDof.framebuffers}`,
+  );
   assert.equal(afterDof.framebuffers, plainOnly.framebuffers, 'the accumulation targets are freed');
   assert.equal(afterDof.accumulated, 0);
   assert.ok(withDof.framebuffers >= plainOnly.framebuffers + 2, 'while the effect is there it holds two float targets');
@@ -581,7 +784,9 @@ test('an accumulation survives a context loss: the next frame after the restore 
   try {
     const renderer = new Renderer(lossy);
     const scene = focusScene();
-    scene.effects = [new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 4, progressive: true, maxSamples: 16 })];
+    scene.effects = [
+      new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 4, progressive: true, maxSamples: 16 }),
+    ];
     renderer.render(scene, camera);
     renderer.render(scene, camera);
     assert.equal(renderer.stats.accumulatedSamples, 8);
@@ -591,7 +796,9 @@ test('an accumulation survives a context loss: the next frame after the restore 
     renderer.render(scene, camera);
     assert.equal(renderer.stats.accumulatedSamples, 4, 'the lost mean is not used');
     const after = { width: size, height: size, data: lossy.readPixels() };
-    const fresh = render(new Renderer(device), scene, camera, [new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 4 })]);
+    const fresh = render(new Renderer(device), scene, camera, [
+      new DepthOfField({ aperture: 0.5, focusDistance: focus, samples: 4 }),
+    ]);
     console.log(`after the restore: max ${maxDiff(after, fresh)}/255 against a fresh 4-sample render`);
     assert.ok(maxDiff(after, fresh) <= 1, 'the restored context renders the same image');
   } finally {
@@ -603,15 +810,47 @@ test('depth of field with a shadow and a planar mirror matches its reviewed gold
   const renderer = new Renderer(device);
   const sun = new DirectionalLight({ name: 'sun', direction: [-0.4, -1, -0.6] });
   const wall = new PlanarMirror({ name: 'wall', brightness: 0.85 });
-  const scene = new Scene([
-    new AmbientLight({ intensity: 0.2 }), sun, new Shadowed({ light: sun }), new Mirrored({ mirror: wall }),
-    new Group([Transform.rotate(-Math.PI / 2, [1, 0, 0]), checker(64, 8, [[235, 235, 225, 255], [150, 160, 175, 255]]), new Shape(plane({ width: 10, height: 10 }), { name: 'floor', material: { specular: [0, 0, 0] } })]),
-    new ShadowCasting({ light: sun }),
-    new Group([Transform.translate(-1.2, 0.6, 1.5), new Shape(cylinder({ radius: 0.35, height: 1.2 }), { name: 'near post', material: { diffuse: [0.2, 0.7, 0.3] } })]),
-    new Group([Transform.translate(0.4, 0.5, 0), new Shape(box(), { name: 'box', material: { diffuse: [0.9, 0.3, 0.2] } })]),
-    new Group([Transform.translate(1.5, 0.6, -1.2), new Shape(sphere({ radius: 0.6 }), { name: 'far ball', material: { diffuse: [0.3, 0.5, 0.9] } })]),
-    new Group([Transform.translate(0, 1.5, -2.5), wall, new Shape(plane({ width: 7, height: 3 }), { name: 'wall mirror', material: { diffuse: [0.8, 0.8, 0.9] } })]),
-  ], { background: [0.1, 0.1, 0.12, 1], effects: [new DepthOfField({ aperture: 0.25, focusDistance: 6.4, samples: 24 })] });
+  const scene = new Scene(
+    [
+      new AmbientLight({ intensity: 0.2 }),
+      sun,
+      new Shadowed({ light: sun }),
+      new Mirrored({ mirror: wall }),
+      new Group([
+        Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+        checker(64, 8, [
+          [235, 235, 225, 255],
+          [150, 160, 175, 255],
+        ]),
+        new Shape(plane({ width: 10, height: 10 }), { name: 'floor', material: { specular: [0, 0, 0] } }),
+      ]),
+      new ShadowCasting({ light: sun }),
+      new Group([
+        Transform.translate(-1.2, 0.6, 1.5),
+        new Shape(cylinder({ radius: 0.35, height: 1.2 }), {
+          name: 'near post',
+          material: { diffuse: [0.2, 0.7, 0.3] },
+        }),
+      ]),
+      new Group([
+        Transform.translate(0.4, 0.5, 0),
+        new Shape(box(), { name: 'box', material: { diffuse: [0.9, 0.3, 0.2] } }),
+      ]),
+      new Group([
+        Transform.translate(1.5, 0.6, -1.2),
+        new Shape(sphere({ radius: 0.6 }), { name: 'far ball', material: { diffuse: [0.3, 0.5, 0.9] } }),
+      ]),
+      new Group([
+        Transform.translate(0, 1.5, -2.5),
+        wall,
+        new Shape(plane({ width: 7, height: 3 }), { name: 'wall mirror', material: { diffuse: [0.8, 0.8, 0.9] } }),
+      ]),
+    ],
+    {
+      background: [0.1, 0.1, 0.12, 1],
+      effects: [new DepthOfField({ aperture: 0.25, focusDistance: 6.4, samples: 24 })],
+    },
+  );
   const view = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 50, position: [2.5, 2.8, 6], target: [0, 0.8, 0] });
   renderer.render(scene, view);
   const explain = renderer.explain();
@@ -625,12 +864,33 @@ test('depth of field with a shadow and a planar mirror matches its reviewed gold
 });
 
 test('bad global-effect input is refused with typed errors naming the effect and property; the renderer stays usable', () => {
-  assert.throws(() => new DepthOfField({ name: 'lens', aperture: -1 }), (e: unknown) => e instanceof InvalidValueError && /DepthOfField "lens"\.aperture: expected finite number ≥ 0, got -1/.test(e.message));
-  assert.throws(() => new DepthOfField({ samples: 0 }), (e: unknown) => e instanceof InvalidValueError && /DepthOfField #\d+\.samples: expected integer in \[1,4096\], got 0/.test(e.message));
+  assert.throws(
+    () => new DepthOfField({ name: 'lens', aperture: -1 }),
+    (e: unknown) =>
+      e instanceof InvalidValueError &&
+      /DepthOfField "lens"\.aperture: expected finite number ≥ 0, got -1/.test(e.message),
+  );
+  assert.throws(
+    () => new DepthOfField({ samples: 0 }),
+    (e: unknown) =>
+      e instanceof InvalidValueError &&
+      /DepthOfField #\d+\.samples: expected integer in \[1,4096\], got 0/.test(e.message),
+  );
   assert.throws(() => new Supersampling({ samples: 2.5 }), /Supersampling #\d+\.samples/);
-  assert.throws(() => new DepthOfField({ radius: 1 } as never), (e: unknown) => e instanceof InvalidValueError && /DepthOfField #\d+\.radius: is not an option; give the lens diameter as aperture/.test(e.message));
-  assert.throws(() => new DepthOfField({ mode: 'bokeh' as never }), /DepthOfField #\d+\.mode: expected one of "accumulation", "image"/);
-  assert.throws(() => new Stereo({ convergence: 0 }), /Stereo #\d+\.convergence: expected positive finite number, got 0/);
+  assert.throws(
+    () => new DepthOfField({ radius: 1 } as never),
+    (e: unknown) =>
+      e instanceof InvalidValueError &&
+      /DepthOfField #\d+\.radius: is not an option; give the lens diameter as aperture/.test(e.message),
+  );
+  assert.throws(
+    () => new DepthOfField({ mode: 'bokeh' as never }),
+    /DepthOfField #\d+\.mode: expected one of "accumulation", "image"/,
+  );
+  assert.throws(
+    () => new Stereo({ convergence: 0 }),
+    /Stereo #\d+\.convergence: expected positive finite number, got 0/,
+  );
   assert.throws(() => new Stereo({ mode: 'top-bottom' as never }), /Stereo #\d+\.mode/);
   assert.throws(() => new MotionBlur({ shutter: 1.5 }), /MotionBlur #\d+\.shutter: expected number in \(0,1\]/);
   assert.throws(() => new MotionBlur({ at: 3 as never }), /MotionBlur #\d+\.at: expected a function/);
@@ -639,13 +899,21 @@ test('bad global-effect input is refused with typed errors naming the effect and
   assert.throws(() => new ToneMapping({ exposure: -2 }), /ToneMapping #\d+\.exposure/);
   assert.throws(() => new DepthEdgesFilter({ color: [1, 0, 0] as never }), /DepthEdgesFilter #\d+\.color/);
   const dof = new DepthOfField();
-  assert.throws(() => { dof.focusDistance = Number.NaN; }, /DepthOfField #\d+\.focusDistance/);
+  assert.throws(() => {
+    dof.focusDistance = Number.NaN;
+  }, /DepthOfField #\d+\.focusDistance/);
 
   const renderer = new Renderer(device);
   const scene = focusScene();
   scene.effects = [new DepthOfField({ name: 'lens', samples: 2 }), new DepthEdgesFilter({ name: 'ink' })];
-  assert.throws(() => renderer.render(scene, camera), (e: unknown) => e instanceof PassPlanningError
-    && /DepthEdgesFilter "ink" reads the scene's depth, but DepthOfField "lens" before it combines several views/.test(e.message));
+  assert.throws(
+    () => renderer.render(scene, camera),
+    (e: unknown) =>
+      e instanceof PassPlanningError &&
+      /DepthEdgesFilter "ink" reads the scene's depth, but DepthOfField "lens" before it combines several views/.test(
+        e.message,
+      ),
+  );
   const plain = render(renderer, scene, camera, []);
   const again = render(new Renderer(device), scene, camera, []);
   assert.equal(maxDiff(plain, again), 0, 'the context renders as before');
@@ -667,13 +935,41 @@ test('the scene file carries every global effect and round-trips it', () => {
     children: [],
   };
   const { scene } = loadScene(json);
-  assert.deepEqual(scene.effects.map((e) => e.kind), ['DepthOfField', 'Supersampling', 'Stereo', 'MotionBlur', 'BlurFilter', 'SharpenFilter', 'DepthEdgesFilter', 'ToneMapping', 'GreyscaleFilter']);
-  const [lens, ss, stereo, motion, blur, sharpen, edges, tone] = scene.effects as [DepthOfField, Supersampling, Stereo, MotionBlur, BlurFilter, SharpenFilter, DepthEdgesFilter, ToneMapping];
-  assert.deepEqual([lens.name, lens.aperture, lens.focusDistance, lens.samples, lens.mode], ['lens', 0.2, 4, 12, 'image']);
+  assert.deepEqual(
+    scene.effects.map((e) => e.kind),
+    [
+      'DepthOfField',
+      'Supersampling',
+      'Stereo',
+      'MotionBlur',
+      'BlurFilter',
+      'SharpenFilter',
+      'DepthEdgesFilter',
+      'ToneMapping',
+      'GreyscaleFilter',
+    ],
+  );
+  const [lens, ss, stereo, motion, blur, sharpen, edges, tone] = scene.effects as [
+    DepthOfField,
+    Supersampling,
+    Stereo,
+    MotionBlur,
+    BlurFilter,
+    SharpenFilter,
+    DepthEdgesFilter,
+    ToneMapping,
+  ];
+  assert.deepEqual(
+    [lens.name, lens.aperture, lens.focusDistance, lens.samples, lens.mode],
+    ['lens', 0.2, 4, 12, 'image'],
+  );
   assert.deepEqual([ss.samples, ss.progressive, ss.maxSamples], [6, true, 60]);
   assert.deepEqual([stereo.mode, stereo.eyeSeparation, stereo.convergence], ['side-by-side', 0.1, 3]);
   assert.deepEqual([motion.samples, motion.shutter, motion.at, motion.mode], [5, 0.25, undefined, 'geometry']);
-  assert.deepEqual([blur.radius, sharpen.amount, edges.color, edges.threshold, tone.operator, tone.exposure], [3, 0.5, [1, 0, 0, 1], 0.1, 'reinhard', 2]);
+  assert.deepEqual(
+    [blur.radius, sharpen.amount, edges.color, edges.threshold, tone.operator, tone.exposure],
+    [3, 0.5, [1, 0, 0, 1], 0.1, 'reinhard', 2],
+  );
   const saved = saveScene(scene);
   assert.deepEqual(saveScene(loadScene(JSON.parse(JSON.stringify(saved))).scene), saved, 'save is a fixpoint');
   assert.deepEqual(saved.effects, [
@@ -687,7 +983,13 @@ test('the scene file carries every global effect and round-trips it', () => {
     { type: 'tone-mapping', operator: 'reinhard', exposure: 2 },
     { type: 'greyscale', amount: 0.5 },
   ]);
-  assert.throws(() => loadScene({ effects: [{ type: 'depth-of-field', aperture: -1 }] }), /scene\.effects\[0\]\.aperture/);
+  assert.throws(
+    () => loadScene({ effects: [{ type: 'depth-of-field', aperture: -1 }] }),
+    /scene\.effects\[0\]\.aperture/,
+  );
   assert.throws(() => loadScene({ effects: [{ type: 'stereo', separation: 1 }] }), /scene\.effects\[0\]\.separation/);
-  assert.throws(() => loadScene({ effects: [{ type: 'bokeh' }] }), /unknown global effect "bokeh"; known types: .*depth-of-field/);
+  assert.throws(
+    () => loadScene({ effects: [{ type: 'bokeh' }] }),
+    /unknown global effect "bokeh"; known types: .*depth-of-field/,
+  );
 });

@@ -21,18 +21,29 @@ import { flipRows, outputDir, writePng } from './helpers/image-compare.js';
 const session = useGallerySession();
 
 /** Screen-space box of projected points, clamped to the image. */
-interface Rect { x0: number; y0: number; x1: number; y1: number }
+interface Rect {
+  x0: number;
+  y0: number;
+  x1: number;
+  y1: number;
+}
 
 describe('the glTF page in Chromium', () => {
-  test('shows the imported model, its shadow and its reflection; loads a picked file and refuses a corrupt one', { timeout: 180_000 }, async () => {
+  test('shows the imported model, its shadow and its reflection; loads a picked file and refuses a corrupt one', {
+    timeout: 180_000,
+  }, async () => {
     const page = await session.chromium.browser.newPage();
     const problems: string[] = [];
     page.on('pageerror', (error) => problems.push(`page error: ${(error as Error).message ?? String(error)}`));
-    page.on('console', (message) => { if (message.type() === 'error') problems.push(`console error: ${message.text()}`); });
+    page.on('console', (message) => {
+      if (message.type() === 'error') problems.push(`console error: ${message.text()}`);
+    });
     await page.setViewport({ width: 640, height: 440 });
     const response = await page.goto(new URL('/gltf/', session.server.url).href, { waitUntil: 'load' });
     assert.equal(response?.status(), 200);
-    await page.waitForFunction('window.effectgraphGltfDemo?.loads >= 1 && window.effectgraphDemo?.frames >= 2', { timeout: 45_000 });
+    await page.waitForFunction('window.effectgraphGltfDemo?.loads >= 1 && window.effectgraphDemo?.frames >= 2', {
+      timeout: 45_000,
+    });
     await page.addStyleTag({ content: '.overlay, .controls, pre.explain { visibility: hidden; }' });
     const afterFrames = async () => {
       const n = await page.evaluate(() => window.effectgraphDemo!.frames);
@@ -42,17 +53,27 @@ describe('the glTF page in Chromium', () => {
       await afterFrames();
       return PNG.sync.read(Buffer.from(await (await page.$('canvas'))!.screenshot({ type: 'png' })));
     };
-    const toggle = async (id: string) => { await page.$eval(`#${id}`, (e) => (e as HTMLInputElement).click()); };
+    const toggle = async (id: string) => {
+      await page.$eval(`#${id}`, (e) => (e as HTMLInputElement).click());
+    };
     const state = await page.evaluate(() => {
       const { camera, device } = window.effectgraphDemo!;
       const demo = window.effectgraphGltfDemo!;
-      return { view: Array.from(camera.viewMatrix()), projection: Array.from(camera.projectionMatrix(device.width / device.height)), model: demo.model, error: demo.error, sun: [...demo.sunDirection] };
+      return {
+        view: Array.from(camera.viewMatrix()),
+        projection: Array.from(camera.projectionMatrix(device.width / device.height)),
+        model: demo.model,
+        error: demo.error,
+        sun: [...demo.sunDirection],
+      };
     });
     assert.equal(state.error, undefined, `the sample was refused: ${state.error}`);
     const model = state.model!;
-    console.log(`sample: ${model.name}, ${model.shapes} shapes, ${model.triangles} triangles, ${model.textures} textures, bounds ${model.bounds.min.map((v) => v.toFixed(2))} … ${model.bounds.max.map((v) => v.toFixed(2))}`);
+    console.log(
+      `sample: ${model.name}, ${model.shapes} shapes, ${model.triangles} triangles, ${model.textures} textures, bounds ${model.bounds.min.map((v) => v.toFixed(2))} … ${model.bounds.max.map((v) => v.toFixed(2))}`,
+    );
     assert.equal(model.shapes, 2);
-    assert.equal(model.triangles, 3674 + 12, 'the bunny package\'s 3674 triangles and the plinth\'s 12');
+    assert.equal(model.triangles, 3674 + 12, "the bunny package's 3674 triangles and the plinth's 12");
     assert.equal(model.textures, 1);
 
     const all = await screenshot();
@@ -62,61 +83,124 @@ describe('the glTF page in Chromium', () => {
     await toggle('shadows');
     const noShadows = await screenshot();
     await toggle('shadows');
-    for (const [name, shot] of [['demo-gltf', all], ['demo-gltf-no-model', noModel], ['demo-gltf-no-shadows', noShadows]] as const) {
-      writePng(join(outputDir, `${name}.png`), { width: shot.width, height: shot.height, data: flipRows(shot.data, shot.width, shot.height) });
+    for (const [name, shot] of [
+      ['demo-gltf', all],
+      ['demo-gltf-no-model', noModel],
+      ['demo-gltf-no-shadows', noShadows],
+    ] as const) {
+      writePng(join(outputDir, `${name}.png`), {
+        width: shot.width,
+        height: shot.height,
+        data: flipRows(shot.data, shot.width, shot.height),
+      });
     }
 
     const { width, height } = all;
-    const viewProjection = mat4.multiply(mat4.create(), state.projection as unknown as mat4, state.view as unknown as mat4);
+    const viewProjection = mat4.multiply(
+      mat4.create(),
+      state.projection as unknown as mat4,
+      state.view as unknown as mat4,
+    );
     const rectOf = (points: readonly (readonly number[])[]): Rect => {
-      const xs: number[] = [], ys: number[] = [];
+      const xs: number[] = [],
+        ys: number[] = [];
       for (const [x, y, z] of points) {
         const clip = vec4.transformMat4(vec4.create(), [x!, y!, z!, 1], viewProjection);
         xs.push(((clip[0]! / clip[3]! + 1) / 2) * width);
         ys.push(((1 - clip[1]! / clip[3]!) / 2) * height);
       }
-      return { x0: Math.max(0, Math.floor(Math.min(...xs))), y0: Math.max(0, Math.floor(Math.min(...ys))), x1: Math.min(width - 1, Math.ceil(Math.max(...xs))), y1: Math.min(height - 1, Math.ceil(Math.max(...ys))) };
+      return {
+        x0: Math.max(0, Math.floor(Math.min(...xs))),
+        y0: Math.max(0, Math.floor(Math.min(...ys))),
+        x1: Math.min(width - 1, Math.ceil(Math.max(...xs))),
+        y1: Math.min(height - 1, Math.ceil(Math.max(...ys))),
+      };
     };
     const { min, max } = model.bounds;
-    const corners = [0, 1, 2, 3, 4, 5, 6, 7].map((i) => [i & 1 ? max[0]! : min[0]!, i & 2 ? max[1]! : min[1]!, i & 4 ? max[2]! : min[2]!]);
+    const corners = [0, 1, 2, 3, 4, 5, 6, 7].map((i) => [
+      i & 1 ? max[0]! : min[0]!,
+      i & 2 ? max[1]! : min[1]!,
+      i & 4 ? max[2]! : min[2]!,
+    ]);
     const d = state.sun;
     const modelRect = rectOf(corners);
     // Where the bounds' shadow falls on y = 0, and where the mirror shows them (y → −y).
-    const shadowRect = rectOf([...corners.map((p) => [p[0]! - (d[0]! * p[1]!) / d[1]!, 0, p[2]! - (d[2]! * p[1]!) / d[1]!]), ...corners.map((p) => [p[0]!, 0, p[2]!])]);
+    const shadowRect = rectOf([
+      ...corners.map((p) => [p[0]! - (d[0]! * p[1]!) / d[1]!, 0, p[2]! - (d[2]! * p[1]!) / d[1]!]),
+      ...corners.map((p) => [p[0]!, 0, p[2]!]),
+    ]);
     const mirrorRect = rectOf(corners.map((p) => [p[0]!, -p[1]!, p[2]!]));
     const inside = (r: Rect, x: number, y: number) => x >= r.x0 && x <= r.x1 && y >= r.y0 && y <= r.y1;
     const at = (shot: PNG, p: number) => [shot.data[4 * p]!, shot.data[4 * p + 1]!, shot.data[4 * p + 2]!];
     const luma = (c: readonly number[]) => 0.2126 * c[0]! + 0.7152 * c[1]! + 0.0722 * c[2]!;
-    const differs = (a: readonly number[], b: readonly number[], by: number) => Math.max(...a.map((v, k) => Math.abs(v - b[k]!))) > by;
+    const differs = (a: readonly number[], b: readonly number[], by: number) =>
+      Math.max(...a.map((v, k) => Math.abs(v - b[k]!))) > by;
 
-    let modelPixels = 0, modelChanged = 0, elsewhereChanged = 0, elsewhere = 0, reflectionChanged = 0;
-    let darkened = 0, darkenedInShadowRect = 0, floorShadow = 0, floorShadowLuma = 0, floorLitLuma = 0;
+    let modelPixels = 0,
+      modelChanged = 0,
+      elsewhereChanged = 0,
+      elsewhere = 0,
+      reflectionChanged = 0;
+    let darkened = 0,
+      darkenedInShadowRect = 0,
+      floorShadow = 0,
+      floorShadowLuma = 0,
+      floorLitLuma = 0;
     for (let y = 0; y < height; y++) {
       for (let x = 0; x < width; x++) {
         const p = y * width + x;
-        const a = at(all, p), b = at(noModel, p), c = at(noShadows, p);
-        const inModel = inside(modelRect, x, y), inShadow = inside(shadowRect, x, y), inMirror = inside(mirrorRect, x, y);
+        const a = at(all, p),
+          b = at(noModel, p),
+          c = at(noShadows, p);
+        const inModel = inside(modelRect, x, y),
+          inShadow = inside(shadowRect, x, y),
+          inMirror = inside(mirrorRect, x, y);
         const changed = differs(a, b, 12);
-        if (inModel) { modelPixels++; if (changed) modelChanged++; }
-        else if (inMirror && !inShadow) { if (differs(a, b, 4)) reflectionChanged++; }
-        else if (!inShadow) { elsewhere++; if (changed) elsewhereChanged++; }
+        if (inModel) {
+          modelPixels++;
+          if (changed) modelChanged++;
+        } else if (inMirror && !inShadow) {
+          if (differs(a, b, 4)) reflectionChanged++;
+        } else if (!inShadow) {
+          elsewhere++;
+          if (changed) elsewhereChanged++;
+        }
         if (luma(a) < 0.85 * luma(c)) {
           darkened++;
           if (inShadow || inModel) darkenedInShadowRect++;
-          if (!inModel) { floorShadow++; floorShadowLuma += luma(a); floorLitLuma += luma(c); }
+          if (!inModel) {
+            floorShadow++;
+            floorShadowLuma += luma(a);
+            floorLitLuma += luma(c);
+          }
         }
       }
     }
     const pct = (n: number, of: number) => `${((100 * n) / Math.max(1, of)).toFixed(1)}%`;
-    console.log(`model's projected bounds ${modelRect.x1 - modelRect.x0}×${modelRect.y1 - modelRect.y0} px: ${pct(modelChanged, modelPixels)} of its pixels differ from the page without the model (> 12 levels); `
-      + `elsewhere (outside the model, shadow and mirror boxes) ${pct(elsewhereChanged, elsewhere)} of ${elsewhere}`);
-    console.log(`shadow: ${darkened} pixels darker than 85% of the unshadowed page, ${pct(darkenedInShadowRect, darkened)} inside the bounds' shadow or the model; `
-      + `on the floor: ${floorShadow} pixels, mean luma ${(floorShadowLuma / Math.max(1, floorShadow)).toFixed(1)} shadowed vs ${(floorLitLuma / Math.max(1, floorShadow)).toFixed(1)} lit (ratio ${(floorShadowLuma / Math.max(1, floorLitLuma)).toFixed(2)})`);
-    console.log(`mirror: ${reflectionChanged} pixels of the reflected bounds (outside the model and shadow boxes) change with the model (> 4 levels)`);
-    assert.ok(modelChanged >= 0.3 * modelPixels, `only ${pct(modelChanged, modelPixels)} of the model's screen box shows the model`);
-    assert.ok(elsewhereChanged <= 0.005 * elsewhere, `${pct(elsewhereChanged, elsewhere)} of the pixels away from the model change with it`);
+    console.log(
+      `model's projected bounds ${modelRect.x1 - modelRect.x0}×${modelRect.y1 - modelRect.y0} px: ${pct(modelChanged, modelPixels)} of its pixels differ from the page without the model (> 12 levels); ` +
+        `elsewhere (outside the model, shadow and mirror boxes) ${pct(elsewhereChanged, elsewhere)} of ${elsewhere}`,
+    );
+    console.log(
+      `shadow: ${darkened} pixels darker than 85% of the unshadowed page, ${pct(darkenedInShadowRect, darkened)} inside the bounds' shadow or the model; ` +
+        `on the floor: ${floorShadow} pixels, mean luma ${(floorShadowLuma / Math.max(1, floorShadow)).toFixed(1)} shadowed vs ${(floorLitLuma / Math.max(1, floorShadow)).toFixed(1)} lit (ratio ${(floorShadowLuma / Math.max(1, floorLitLuma)).toFixed(2)})`,
+    );
+    console.log(
+      `mirror: ${reflectionChanged} pixels of the reflected bounds (outside the model and shadow boxes) change with the model (> 4 levels)`,
+    );
+    assert.ok(
+      modelChanged >= 0.3 * modelPixels,
+      `only ${pct(modelChanged, modelPixels)} of the model's screen box shows the model`,
+    );
+    assert.ok(
+      elsewhereChanged <= 0.005 * elsewhere,
+      `${pct(elsewhereChanged, elsewhere)} of the pixels away from the model change with it`,
+    );
     assert.ok(floorShadow >= 500, `the shadow darkens only ${floorShadow} floor pixels`);
-    assert.ok(darkenedInShadowRect >= 0.98 * darkened, `${darkened - darkenedInShadowRect} darkened pixels lie outside the bounds' shadow`);
+    assert.ok(
+      darkenedInShadowRect >= 0.98 * darkened,
+      `${darkened - darkenedInShadowRect} darkened pixels lie outside the bounds' shadow`,
+    );
     assert.ok(floorShadowLuma <= 0.7 * floorLitLuma, 'the shadow is not clearly darker than the lit floor');
     assert.ok(reflectionChanged >= 200, `the mirror floor shows only ${reflectionChanged} pixels of the model`);
 
@@ -128,11 +212,39 @@ describe('the glTF page in Chromium', () => {
     const buffer = doc.createBuffer();
     const image = new PNG({ width: 2, height: 2 });
     image.data.set([255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255]);
-    const prim = doc.createPrimitive()
-      .setAttribute('POSITION', doc.createAccessor().setType('VEC3').setBuffer(buffer).setArray(new Float32Array([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0])))
-      .setAttribute('TEXCOORD_0', doc.createAccessor().setType('VEC2').setBuffer(buffer).setArray(new Float32Array([0, 1, 1, 1, 1, 0, 0, 0])))
-      .setIndices(doc.createAccessor().setType('SCALAR').setBuffer(buffer).setArray(new Uint16Array([0, 1, 2, 0, 2, 3])))
-      .setMaterial(doc.createMaterial('tiles').setBaseColorTexture(doc.createTexture('colours').setImage(new Uint8Array(PNG.sync.write(image))).setMimeType('image/png')));
+    const prim = doc
+      .createPrimitive()
+      .setAttribute(
+        'POSITION',
+        doc
+          .createAccessor()
+          .setType('VEC3')
+          .setBuffer(buffer)
+          .setArray(new Float32Array([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0])),
+      )
+      .setAttribute(
+        'TEXCOORD_0',
+        doc
+          .createAccessor()
+          .setType('VEC2')
+          .setBuffer(buffer)
+          .setArray(new Float32Array([0, 1, 1, 1, 1, 0, 0, 0])),
+      )
+      .setIndices(
+        doc
+          .createAccessor()
+          .setType('SCALAR')
+          .setBuffer(buffer)
+          .setArray(new Uint16Array([0, 1, 2, 0, 2, 3])),
+      )
+      .setMaterial(
+        doc.createMaterial('tiles').setBaseColorTexture(
+          doc
+            .createTexture('colours')
+            .setImage(new Uint8Array(PNG.sync.write(image)))
+            .setMimeType('image/png'),
+        ),
+      );
     doc.createScene('user scene').addChild(doc.createNode('tile').setMesh(doc.createMesh('tile').addPrimitive(prim)));
     const userFile = join(dir, 'tile.glb');
     writeFileSync(userFile, await new WebIO().writeBinary(doc));
@@ -155,16 +267,25 @@ describe('the glTF page in Chromium', () => {
       }
       return { model: window.effectgraphGltfDemo!.model, texels };
     });
-    console.log(`picked file: ${picked.model?.name}, ${picked.model?.shapes} shape, ${picked.model?.triangles} triangles; texture bytes as decoded in the browser: ${picked.texels?.join(',')}`);
+    console.log(
+      `picked file: ${picked.model?.name}, ${picked.model?.shapes} shape, ${picked.model?.triangles} triangles; texture bytes as decoded in the browser: ${picked.texels?.join(',')}`,
+    );
     assert.equal(picked.model?.name, 'tile.glb');
     assert.equal(picked.model?.triangles, 2);
     // Bottom row first (effectgraph's v = 0), exactly the PNG's bytes: no flip, premultiplication or colour conversion.
     assert.deepEqual(picked.texels, [0, 0, 255, 255, 255, 255, 255, 255, 255, 0, 0, 255, 0, 255, 0, 255]);
     await input.uploadFile(corruptFile);
     await page.waitForFunction('window.effectgraphGltfDemo.loads >= 3', { timeout: 30_000 });
-    const refused = await page.evaluate(() => ({ error: window.effectgraphGltfDemo!.error, shown: document.getElementById('model-error')!.textContent, model: window.effectgraphGltfDemo!.model?.name }));
+    const refused = await page.evaluate(() => ({
+      error: window.effectgraphGltfDemo!.error,
+      shown: document.getElementById('model-error')!.textContent,
+      model: window.effectgraphGltfDemo!.model?.name,
+    }));
     console.log(`corrupt file: ${refused.shown}`);
-    assert.match(refused.error ?? '', /^GLTFImportError: GLB header: declares \d+ bytes, the file has 40: it is truncated/);
+    assert.match(
+      refused.error ?? '',
+      /^GLTFImportError: GLB header: declares \d+ bytes, the file has 40: it is truncated/,
+    );
     assert.match(refused.shown ?? '', /^corrupt\.glb was refused/);
     assert.equal(refused.model, 'tile.glb', 'a refused file leaves the model shown');
     await afterFrames();

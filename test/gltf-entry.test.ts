@@ -14,13 +14,16 @@ const dist = join(dirname(fileURLToPath(import.meta.url)), '..', 'dist');
 
 /** Every module reachable from `entry` by relative imports, and the bare packages they import. */
 function moduleGraph(entry: string): { files: Set<string>; packages: Set<string> } {
-  const files = new Set<string>(), packages = new Set<string>();
+  const files = new Set<string>(),
+    packages = new Set<string>();
   const pending = [entry];
   while (pending.length > 0) {
     const file = pending.pop()!;
     if (files.has(file)) continue;
     files.add(file);
-    for (const m of readFileSync(file, 'utf8').matchAll(/(?:^|\n)\s*(?:import|export)[^'"]*?from\s*['"]([^'"]+)['"]|import\(\s*['"]([^'"]+)['"]\s*\)/g)) {
+    for (const m of readFileSync(file, 'utf8').matchAll(
+      /(?:^|\n)\s*(?:import|export)[^'"]*?from\s*['"]([^'"]+)['"]|import\(\s*['"]([^'"]+)['"]\s*\)/g,
+    )) {
       const spec = m[1] ?? m[2]!;
       if (spec.startsWith('.')) pending.push(resolve(dirname(file), spec));
       else packages.add(spec);
@@ -32,7 +35,7 @@ function moduleGraph(entry: string): { files: Set<string>; packages: Set<string>
 test('effectgraph/gltf resolves to the Node build; the main entries never load @gltf-transform/core', async () => {
   assert.ok(existsSync(join(dist, 'gltf.js')), 'dist/gltf.js is missing: build first (scripts/run-tests.mjs does)');
   const specifier = 'effectgraph/gltf';
-  const entry = await import(specifier) as { loadGLTF?: unknown; decodePngImage?: unknown };
+  const entry = (await import(specifier)) as { loadGLTF?: unknown; decodePngImage?: unknown };
   assert.equal(typeof entry.loadGLTF, 'function');
   assert.equal(typeof entry.decodePngImage, 'function', 'under Node the "node" export condition gives the pngjs build');
   for (const main of ['index.js', 'node.js']) {
@@ -41,5 +44,8 @@ test('effectgraph/gltf resolves to the Node build; the main entries never load @
     assert.ok(!packages.has('@gltf-transform/core'), `dist/${main} reaches @gltf-transform/core`);
   }
   const gltf = moduleGraph(join(dist, 'gltf.js'));
-  assert.ok(gltf.packages.has('@gltf-transform/core') && !gltf.packages.has('pngjs'), 'the browser build of the entry reads with gltf-transform and does not pull pngjs');
+  assert.ok(
+    gltf.packages.has('@gltf-transform/core') && !gltf.packages.has('pngjs'),
+    'the browser build of the entry reads with gltf-transform and does not pull pngjs',
+  );
 });

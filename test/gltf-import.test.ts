@@ -25,7 +25,13 @@ import { inspect } from '../src/techniques/core/inspection.js';
 import { IdPass } from '../src/techniques/picking/id-pass.js';
 import { Renderer } from '../src/techniques/core/renderer.js';
 import { bunnyModel } from '../demos/shared/bunny-model.js';
-import { compareLabels, depthError, formatDepthError, formatLabelMismatch, silhouetteBand } from './reference/metrics.js';
+import {
+  compareLabels,
+  depthError,
+  formatDepthError,
+  formatLabelMismatch,
+  silhouetteBand,
+} from './reference/metrics.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 
 const size = 64;
@@ -36,11 +42,41 @@ const io = new WebIO();
 /** A unit quad in z = 0 facing +Z, uv (0, 0) at its top-left corner as glTF lays images out. */
 function quad(doc: Document, name: string, options: { uvs?: boolean; normals?: boolean } = {}) {
   const buffer = doc.getRoot().listBuffers()[0] ?? doc.createBuffer();
-  const prim = doc.createPrimitive()
-    .setAttribute('POSITION', doc.createAccessor().setType('VEC3').setBuffer(buffer).setArray(new Float32Array([-1, 1, 0, 1, 1, 0, 1, -1, 0, -1, -1, 0])))
-    .setIndices(doc.createAccessor().setType('SCALAR').setBuffer(buffer).setArray(new Uint16Array([0, 3, 2, 0, 2, 1])));
-  if (options.normals ?? true) prim.setAttribute('NORMAL', doc.createAccessor().setType('VEC3').setBuffer(buffer).setArray(new Float32Array([0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1])));
-  if (options.uvs) prim.setAttribute('TEXCOORD_0', doc.createAccessor().setType('VEC2').setBuffer(buffer).setArray(new Float32Array([0, 0, 1, 0, 1, 1, 0, 1])));
+  const prim = doc
+    .createPrimitive()
+    .setAttribute(
+      'POSITION',
+      doc
+        .createAccessor()
+        .setType('VEC3')
+        .setBuffer(buffer)
+        .setArray(new Float32Array([-1, 1, 0, 1, 1, 0, 1, -1, 0, -1, -1, 0])),
+    )
+    .setIndices(
+      doc
+        .createAccessor()
+        .setType('SCALAR')
+        .setBuffer(buffer)
+        .setArray(new Uint16Array([0, 3, 2, 0, 2, 1])),
+    );
+  if (options.normals ?? true)
+    prim.setAttribute(
+      'NORMAL',
+      doc
+        .createAccessor()
+        .setType('VEC3')
+        .setBuffer(buffer)
+        .setArray(new Float32Array([0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1])),
+    );
+  if (options.uvs)
+    prim.setAttribute(
+      'TEXCOORD_0',
+      doc
+        .createAccessor()
+        .setType('VEC2')
+        .setBuffer(buffer)
+        .setArray(new Float32Array([0, 0, 1, 0, 1, 1, 0, 1])),
+    );
   return { mesh: doc.createMesh(name).addPrimitive(prim), prim };
 }
 
@@ -60,9 +96,21 @@ function png(width: number, height: number, rgba: readonly number[]): Uint8Array
 }
 
 /** Renders `root` lit by ambient light only (so a pixel is diffuse × ambient + emissive), seen straight on. */
-function renderFlat(root: import('../src/scene/group.js').Group, background: [number, number, number, number] = [0, 0, 0, 1]): Uint8Array {
+function renderFlat(
+  root: import('../src/scene/group.js').Group,
+  background: [number, number, number, number] = [0, 0, 0, 1],
+): Uint8Array {
   const scene = new Scene([new AmbientLight({ intensity: 1 }), root], { background });
-  const camera = new OrthographicCamera({ left: -1.25, right: 1.25, bottom: -1.25, top: 1.25, position: [0, 0, 5], target: [0, 0, 0], near: 1, far: 10 });
+  const camera = new OrthographicCamera({
+    left: -1.25,
+    right: 1.25,
+    bottom: -1.25,
+    top: 1.25,
+    position: [0, 0, 5],
+    target: [0, 0, 0],
+    near: 1,
+    far: 10,
+  });
   const renderer = new Renderer(device);
   try {
     renderer.render(scene, camera);
@@ -82,7 +130,9 @@ const srgb8 = (linear: number) => Math.round(255 * linearToSrgb(linear));
 
 function expectColor(name: string, got: readonly number[], want: readonly number[], tolerance: number): void {
   const error = Math.max(...got.map((g, i) => Math.abs(g - want[i]!)));
-  console.log(`${name}: rendered ${got.join(', ')}, expected ${want.join(', ')}; max error ${error} (tolerance ${tolerance})`);
+  console.log(
+    `${name}: rendered ${got.join(', ')}, expected ${want.join(', ')}; max error ${error} (tolerance ${tolerance})`,
+  );
   assert.ok(error <= tolerance, `${name}: rendered ${got.join(', ')}, expected ${want.join(', ')}`);
 }
 
@@ -91,7 +141,11 @@ describe('glTF import: hierarchy and transforms', () => {
     const doc = new Document();
     doc.createBuffer();
     const { mesh } = quad(doc, 'panel');
-    const parent = doc.createNode('arm').setTranslation([1, 2, -3]).setRotation([0, Math.sin(0.3), 0, Math.cos(0.3)]).setScale([2, 2, 2]);
+    const parent = doc
+      .createNode('arm')
+      .setTranslation([1, 2, -3])
+      .setRotation([0, Math.sin(0.3), 0, Math.cos(0.3)])
+      .setScale([2, 2, 2]);
     const child = doc.createNode('hand').setMatrix([0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0.5, 0, 0, 1]).setMesh(mesh);
     const grandchild = doc.createNode('finger').setTranslation([0, 0, 1]).setScale([1, 0.5, 1]).setMesh(mesh);
     const unnamed = doc.createNode().setTranslation([4, 0, 0]).setMesh(mesh);
@@ -100,16 +154,25 @@ describe('glTF import: hierarchy and transforms', () => {
     doc.createScene('rig').addChild(parent).addChild(unnamed);
     const model = await loadGLTF(await io.writeBinary(doc));
     assert.equal(model.root.name, 'rig');
-    assert.deepEqual(model.shapes.map((s) => s.name), ['hand', 'finger', 'nodes[3]']);
+    assert.deepEqual(
+      model.shapes.map((s) => s.name),
+      ['hand', 'finger', 'nodes[3]'],
+    );
     assert.equal(model.meshes.length, 1, 'one glTF mesh drawn by three nodes is one mesh');
     const inspection = inspect(model.root);
     let worst = 0;
-    for (const [shape, node] of [[model.shapes[0]!, child], [model.shapes[1]!, grandchild], [model.shapes[2]!, unnamed]] as const) {
+    for (const [shape, node] of [
+      [model.shapes[0]!, child],
+      [model.shapes[1]!, grandchild],
+      [model.shapes[2]!, unnamed],
+    ] as const) {
       const got = inspection.shapes.find((s) => s.shape === shape)!.worldMatrix;
       const want = node.getWorldMatrix();
       for (let i = 0; i < 16; i++) worst = Math.max(worst, Math.abs(got[i]! - want[i]!));
     }
-    console.log(`world matrices of 3 shapes against gltf-transform's getWorldMatrix: max difference ${worst.toExponential(2)}`);
+    console.log(
+      `world matrices of 3 shapes against gltf-transform's getWorldMatrix: max difference ${worst.toExponential(2)}`,
+    );
     assert.ok(worst < 1e-6, `world matrices differ by ${worst}`);
     assert.equal(model.nodes[0]?.name, 'arm');
   });
@@ -117,12 +180,26 @@ describe('glTF import: hierarchy and transforms', () => {
   test('cameras are placed at their node looking down −Z; punctual lights shine from their node as beacons', async () => {
     const doc = singleNodeDoc('rig', (d, node) => {
       node.setTranslation([0, 0, 4]);
-      node.setCamera(d.createCamera('eye').setType('perspective').setYFov(0.7).setZNear(0.5).setZFar(50).setAspectRatio(1.5));
+      node.setCamera(
+        d.createCamera('eye').setType('perspective').setYFov(0.7).setZNear(0.5).setZFar(50).setAspectRatio(1.5),
+      );
     });
     const { json, resources } = await io.writeJSON(doc);
     // KHR_lights_punctual written by hand: the core package has no extension classes.
     json.extensionsUsed = ['KHR_lights_punctual'];
-    json.extensions = { KHR_lights_punctual: { lights: [{ name: 'lamp', type: 'spot', color: [1, 0.5, 0.25], intensity: 3, spot: { innerConeAngle: 0.2, outerConeAngle: 0.4 } }] } };
+    json.extensions = {
+      KHR_lights_punctual: {
+        lights: [
+          {
+            name: 'lamp',
+            type: 'spot',
+            color: [1, 0.5, 0.25],
+            intensity: 3,
+            spot: { innerConeAngle: 0.2, outerConeAngle: 0.4 },
+          },
+        ],
+      },
+    };
     json.nodes![0]!.extensions = { KHR_lights_punctual: { light: 0 } };
     const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources });
     const camera = model.cameras[0]!;
@@ -137,11 +214,18 @@ describe('glTF import: hierarchy and transforms', () => {
     assert.equal(light.name, 'lamp');
     assert.equal(light.angle, 0.4);
     assert.ok(Math.abs(light.penumbra - 0.5) < 1e-12);
-    assert.deepEqual(light.color.map((c) => Number(srgbToLinear(c).toFixed(6))), [1, 0.5, 0.25]);
+    assert.deepEqual(
+      light.color.map((c) => Number(srgbToLinear(c).toFixed(6))),
+      [1, 0.5, 0.25],
+    );
     const placed = inspect(model.root).lights[0]!;
     assert.deepEqual([...placed.worldPosition!], [0, 0, 4]);
     assert.deepEqual([...placed.worldDirection!], [0, 0, -1]);
-    assert.equal(model.root.children[0], light, 'the light stands first in the root group, so it lights the whole model');
+    assert.equal(
+      model.root.children[0],
+      light,
+      'the light stands first in the root group, so it lights the whole model',
+    );
   });
 });
 
@@ -151,12 +235,23 @@ describe('glTF import: materials', () => {
     for (const metallic of [0, 0.5]) {
       const doc = singleNodeDoc('panel', (d, node) => {
         const { mesh, prim } = quad(d, 'quad');
-        prim.setMaterial(d.createMaterial('paint').setBaseColorFactor([...base, 1]).setMetallicFactor(metallic).setRoughnessFactor(1));
+        prim.setMaterial(
+          d
+            .createMaterial('paint')
+            .setBaseColorFactor([...base, 1])
+            .setMetallicFactor(metallic)
+            .setRoughnessFactor(1),
+        );
         node.setMesh(mesh);
       });
       const model = await loadGLTF(await io.writeBinary(doc));
       const got = pixelAt(renderFlat(model.root), 0.5, 0.5);
-      expectColor(`baseColorFactor ${base.join(', ')} metallic ${metallic}`, got, base.map((c) => srgb8(c * (1 - metallic))), 1);
+      expectColor(
+        `baseColorFactor ${base.join(', ')} metallic ${metallic}`,
+        got,
+        base.map((c) => srgb8(c * (1 - metallic))),
+        1,
+      );
     }
   });
 
@@ -166,7 +261,11 @@ describe('glTF import: materials', () => {
     const doc = singleNodeDoc('poster', (d, node) => {
       const { mesh, prim } = quad(d, 'quad', { uvs: true });
       const texture = d.createTexture('checker').setImage(image).setMimeType('image/png');
-      const material = d.createMaterial('print').setBaseColorTexture(texture).setMetallicFactor(0).setEmissiveFactor([0.1, 0.1, 0.1]);
+      const material = d
+        .createMaterial('print')
+        .setBaseColorTexture(texture)
+        .setMetallicFactor(0)
+        .setEmissiveFactor([0.1, 0.1, 0.1]);
       material.getBaseColorTextureInfo()!.setMagFilter(9728).setMinFilter(9728);
       prim.setMaterial(material);
       node.setMesh(mesh);
@@ -175,18 +274,27 @@ describe('glTF import: materials', () => {
     assert.ok(model.shapes[0]!.attributes.some((a) => a instanceof Texture));
     const pixels = renderFlat(model.root);
     const texels: [string, number, number, number[]][] = [
-      ['top left (image top left)', 0.3, 0.7, [1, 0, 0]], ['top right', 0.7, 0.7, [0, 1, 0]],
-      ['bottom left', 0.3, 0.3, [0, 0, 1]], ['bottom right', 0.7, 0.3, [1, 1, 1]],
+      ['top left (image top left)', 0.3, 0.7, [1, 0, 0]],
+      ['top right', 0.7, 0.7, [0, 1, 0]],
+      ['bottom left', 0.3, 0.3, [0, 0, 1]],
+      ['bottom right', 0.7, 0.3, [1, 1, 1]],
     ];
     for (const [where, x, y, texel] of texels) {
-      expectColor(`texel ${where} + emissive 0.1`, pixelAt(pixels, x, y), texel.map((c) => srgb8(Math.min(1, c + 0.1))), 1);
+      expectColor(
+        `texel ${where} + emissive 0.1`,
+        pixelAt(pixels, x, y),
+        texel.map((c) => srgb8(Math.min(1, c + 0.1))),
+        1,
+      );
     }
   });
 
   test('alphaMode BLEND draws the shape transparent, blended in linear light over what is behind it', async () => {
     const doc = singleNodeDoc('glass', (d, node) => {
       const { mesh, prim } = quad(d, 'quad');
-      prim.setMaterial(d.createMaterial('tinted').setBaseColorFactor([1, 0, 0, 0.25]).setAlphaMode('BLEND').setMetallicFactor(0));
+      prim.setMaterial(
+        d.createMaterial('tinted').setBaseColorFactor([1, 0, 0, 0.25]).setAlphaMode('BLEND').setMetallicFactor(0),
+      );
       node.setMesh(mesh);
     });
     const model = await loadGLTF(await io.writeBinary(doc));
@@ -194,7 +302,12 @@ describe('glTF import: materials', () => {
     const bg = 0.5;
     const got = pixelAt(renderFlat(model.root, [bg, bg, bg, 1]), 0.5, 0.5);
     const behind = srgbToLinear(bg);
-    expectColor('BLEND alpha 0.25 red over grey', got, [srgb8(0.25 + 0.75 * behind), srgb8(0.75 * behind), srgb8(0.75 * behind)], 2);
+    expectColor(
+      'BLEND alpha 0.25 red over grey',
+      got,
+      [srgb8(0.25 + 0.75 * behind), srgb8(0.75 * behind), srgb8(0.75 * behind)],
+      2,
+    );
   });
 
   test('alphaMode MASK cuts the texture at alphaCutoff: texels below it show what is behind', async () => {
@@ -203,7 +316,12 @@ describe('glTF import: materials', () => {
     const doc = singleNodeDoc('leaf', (d, node) => {
       const { mesh, prim } = quad(d, 'quad', { uvs: true });
       const texture = d.createTexture('mask').setImage(image).setMimeType('image/png');
-      const material = d.createMaterial('cutout').setBaseColorTexture(texture).setAlphaMode('MASK').setAlphaCutoff(0.5).setMetallicFactor(0);
+      const material = d
+        .createMaterial('cutout')
+        .setBaseColorTexture(texture)
+        .setAlphaMode('MASK')
+        .setAlphaCutoff(0.5)
+        .setMetallicFactor(0);
       material.getBaseColorTextureInfo()!.setMagFilter(9728).setMinFilter(9728);
       prim.setMaterial(material);
       node.setMesh(mesh);
@@ -217,14 +335,22 @@ describe('glTF import: materials', () => {
   test('KHR_materials_emissive_strength scales the emissive factor; metallicRoughness maps onto specular and shininess', async () => {
     const doc = singleNodeDoc('lamp', (d, node) => {
       const { mesh, prim } = quad(d, 'quad');
-      prim.setMaterial(d.createMaterial('glow').setBaseColorFactor([0.5, 0.25, 1, 1]).setEmissiveFactor([0.25, 0.1, 0]).setMetallicFactor(0.5).setRoughnessFactor(0.5));
+      prim.setMaterial(
+        d
+          .createMaterial('glow')
+          .setBaseColorFactor([0.5, 0.25, 1, 1])
+          .setEmissiveFactor([0.25, 0.1, 0])
+          .setMetallicFactor(0.5)
+          .setRoughnessFactor(0.5),
+      );
       node.setMesh(mesh);
     });
     const { json, resources } = await io.writeJSON(doc);
     json.extensionsUsed = ['KHR_materials_emissive_strength'];
     json.materials![0]!.extensions = { KHR_materials_emissive_strength: { emissiveStrength: 2 } };
     const m = (await loadGLTF(json as unknown as Record<string, unknown>, { resources })).materials[0]!;
-    const close = (got: readonly number[], want: readonly number[]) => got.every((g, k) => Math.abs(g - want[k]!) < 1e-9);
+    const close = (got: readonly number[], want: readonly number[]) =>
+      got.every((g, k) => Math.abs(g - want[k]!) < 1e-9);
     assert.ok(close(m.linearEmissive(), [0.5, 0.2, 0]), `emissive ${m.linearEmissive()}`);
     assert.ok(close(m.linearDiffuse(), [0.25, 0.125, 0.5]), `diffuse ${m.linearDiffuse()}`);
     // F0 = mix(0.04, base, metallic); shininess 2/α² − 2 at α = roughness² = 0.25.
@@ -236,7 +362,12 @@ describe('glTF import: materials', () => {
     const image = png(1, 1, [128, 128, 255, 255]);
     const doc = singleNodeDoc('wall', (d, node) => {
       const { mesh, prim } = quad(d, 'quad', { uvs: true });
-      prim.setMaterial(d.createMaterial('bricks').setNormalTexture(d.createTexture('bumps').setImage(image).setMimeType('image/png')).setNormalScale(0.7));
+      prim.setMaterial(
+        d
+          .createMaterial('bricks')
+          .setNormalTexture(d.createTexture('bumps').setImage(image).setMimeType('image/png'))
+          .setNormalScale(0.7),
+      );
       node.setMesh(mesh);
     });
     const model = await loadGLTF(await io.writeBinary(doc));
@@ -260,8 +391,19 @@ describe('glTF import: normal maps', () => {
       const texel = [128, 204, 230];
       const doc = singleNodeDoc('wall', (d, node) => {
         const { mesh, prim } = quad(d, 'quad', { uvs: true });
-        if (tangents) prim.setAttribute('TANGENT', d.createAccessor().setType('VEC4').setBuffer(d.getRoot().listBuffers()[0]!).setArray(new Float32Array([1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1])));
-        const map = d.createTexture('tilt up').setImage(png(1, 1, [...texel, 255])).setMimeType('image/png');
+        if (tangents)
+          prim.setAttribute(
+            'TANGENT',
+            d
+              .createAccessor()
+              .setType('VEC4')
+              .setBuffer(d.getRoot().listBuffers()[0]!)
+              .setArray(new Float32Array([1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1])),
+          );
+        const map = d
+          .createTexture('tilt up')
+          .setImage(png(1, 1, [...texel, 255]))
+          .setMimeType('image/png');
         prim.setMaterial(d.createMaterial('bumpy').setNormalTexture(map).setMetallicFactor(0).setRoughnessFactor(1));
         node.setMesh(mesh);
       });
@@ -269,14 +411,26 @@ describe('glTF import: normal maps', () => {
       const decoded = texel.map((c) => (c / 255) * 2 - 1);
       const length = Math.hypot(...decoded);
       const n = [decoded[0]! / length, decoded[1]! / length, decoded[2]! / length];
-      for (const [from, toLight] of [['above', [0, 1, 1]], ['below', [0, -1, 1]]] as const) {
+      for (const [from, toLight] of [
+        ['above', [0, 1, 1]],
+        ['below', [0, -1, 1]],
+      ] as const) {
         const l = toLight.map((c) => c / Math.SQRT2);
         const h = [l[0]!, l[1]!, l[2]! + 1].map((c, _, a) => c / Math.hypot(...a));
         const dot = (a: readonly number[], b: readonly number[]) => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
         const intensity = 0.6;
         const expected = srgb8(intensity * (Math.max(0, dot(n, l)) + 0.04 * Math.max(0, dot(n, h))));
         const scene = new Scene([new DirectionalLight({ direction: [-l[0]!, -l[1]!, -l[2]!], intensity }), model.root]);
-        const camera = new OrthographicCamera({ left: -1.25, right: 1.25, bottom: -1.25, top: 1.25, position: [0, 0, 5], target: [0, 0, 0], near: 1, far: 10 });
+        const camera = new OrthographicCamera({
+          left: -1.25,
+          right: 1.25,
+          bottom: -1.25,
+          top: 1.25,
+          position: [0, 0, 5],
+          target: [0, 0, 0],
+          near: 1,
+          far: 10,
+        });
         const renderer = new Renderer(device);
         try {
           renderer.render(scene, camera);
@@ -294,21 +448,48 @@ describe('glTF import: geometry', () => {
   test('indices of every component type and non-indexed primitives give the same triangles', async () => {
     const corners = new Float32Array([0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0]);
     const order = [0, 1, 2, 0, 2, 3];
-    const variants: [string, ArrayLike<number> | null][] = [['UNSIGNED_BYTE', new Uint8Array(order)], ['UNSIGNED_SHORT', new Uint16Array(order)], ['UNSIGNED_INT', new Uint32Array(order)], ['none', null]];
+    const variants: [string, ArrayLike<number> | null][] = [
+      ['UNSIGNED_BYTE', new Uint8Array(order)],
+      ['UNSIGNED_SHORT', new Uint16Array(order)],
+      ['UNSIGNED_INT', new Uint32Array(order)],
+      ['none', null],
+    ];
     for (const [type, indices] of variants) {
       const doc = singleNodeDoc('tile', (d, node) => {
         const buffer = d.getRoot().listBuffers()[0]!;
-        const positions = indices ? corners : Float32Array.from(order.flatMap((i) => [...corners.subarray(3 * i, 3 * i + 3)]));
-        const prim = d.createPrimitive().setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(positions));
-        if (indices) prim.setIndices(d.createAccessor().setType('SCALAR').setBuffer(buffer).setArray(indices as Uint8Array));
+        const positions = indices
+          ? corners
+          : Float32Array.from(order.flatMap((i) => [...corners.subarray(3 * i, 3 * i + 3)]));
+        const prim = d
+          .createPrimitive()
+          .setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(positions));
+        if (indices)
+          prim.setIndices(
+            d
+              .createAccessor()
+              .setType('SCALAR')
+              .setBuffer(buffer)
+              .setArray(indices as Uint8Array),
+          );
         node.setMesh(d.createMesh('tile').addPrimitive(prim));
       });
       const mesh = (await loadGLTF(await io.writeBinary(doc), { missingNormals: 'smooth' })).meshes[0]!;
       const triangles: number[][] = [];
       for (let t = 0; t < mesh.triangleCount; t++) {
-        triangles.push([0, 1, 2].flatMap((k) => [...mesh.positions.subarray(3 * mesh.vertexIndex(3 * t + k), 3 * mesh.vertexIndex(3 * t + k) + 3)]));
+        triangles.push(
+          [0, 1, 2].flatMap((k) => [
+            ...mesh.positions.subarray(3 * mesh.vertexIndex(3 * t + k), 3 * mesh.vertexIndex(3 * t + k) + 3),
+          ]),
+        );
       }
-      assert.deepEqual(triangles, [[0, 0, 0, 1, 0, 0, 1, 1, 0], [0, 0, 0, 1, 1, 0, 0, 1, 0]], `indices ${type}`);
+      assert.deepEqual(
+        triangles,
+        [
+          [0, 0, 0, 1, 0, 0, 1, 1, 0],
+          [0, 0, 0, 1, 1, 0, 0, 1, 0],
+        ],
+        `indices ${type}`,
+      );
     }
   });
 
@@ -319,27 +500,56 @@ describe('glTF import: geometry', () => {
       const sparse = new Float32Array(3 * 60);
       sparse.set([1, 0, 0], 3 * 1);
       sparse.set([0, 1, 0], 3 * 2);
-      const first = d.createPrimitive().setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(sparse).setSparse(true))
+      const first = d
+        .createPrimitive()
+        .setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(sparse).setSparse(true))
         .setMaterial(d.createMaterial('red').setBaseColorFactor([1, 0, 0, 1]));
       const second = quad(d, 'unused').prim.setMaterial(d.createMaterial('blue').setBaseColorFactor([0, 0, 1, 1]));
       node.setMesh(d.createMesh('body').addPrimitive(first).addPrimitive(second));
     });
     const { json } = await io.writeJSON(doc);
-    assert.ok(json.accessors!.some((a) => a.sparse), 'the writer stored a sparse accessor');
+    assert.ok(
+      json.accessors!.some((a) => a.sparse),
+      'the writer stored a sparse accessor',
+    );
     const model = await loadGLTF(await io.writeBinary(doc), { missingNormals: 'smooth' });
-    assert.deepEqual(model.shapes.map((s) => s.name), ['robot', 'robot primitives[1]'], 'the first primitive takes the node\'s name, so messages name the node');
-    assert.deepEqual(model.meshes.map((m) => m.name), ['body primitives[0]', 'body primitives[1]']);
-    assert.deepEqual(model.shapes.map((s) => s.material?.name), ['red', 'blue']);
+    assert.deepEqual(
+      model.shapes.map((s) => s.name),
+      ['robot', 'robot primitives[1]'],
+      "the first primitive takes the node's name, so messages name the node",
+    );
+    assert.deepEqual(
+      model.meshes.map((m) => m.name),
+      ['body primitives[0]', 'body primitives[1]'],
+    );
+    assert.deepEqual(
+      model.shapes.map((s) => s.material?.name),
+      ['red', 'blue'],
+    );
     assert.deepEqual([...model.meshes[0]!.positions.subarray(0, 9)], [0, 0, 0, 1, 0, 0, 0, 1, 0]);
   });
 
-  test('a primitive without normals gets flat normals (glTF\'s rule), or smooth ones on request', async () => {
+  test("a primitive without normals gets flat normals (glTF's rule), or smooth ones on request", async () => {
     // A roof: two faces meeting at a ridge, sharing the ridge vertices.
     const doc = singleNodeDoc('roof', (d, node) => {
       const buffer = d.getRoot().listBuffers()[0]!;
-      const prim = d.createPrimitive()
-        .setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(new Float32Array([-1, 0, 1, 0, 1, 1, 0, 1, -1, -1, 0, -1, 1, 0, 1, 1, 0, -1])))
-        .setIndices(d.createAccessor().setType('SCALAR').setBuffer(buffer).setArray(new Uint16Array([0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2])));
+      const prim = d
+        .createPrimitive()
+        .setAttribute(
+          'POSITION',
+          d
+            .createAccessor()
+            .setType('VEC3')
+            .setBuffer(buffer)
+            .setArray(new Float32Array([-1, 0, 1, 0, 1, 1, 0, 1, -1, -1, 0, -1, 1, 0, 1, 1, 0, -1])),
+        )
+        .setIndices(
+          d
+            .createAccessor()
+            .setType('SCALAR')
+            .setBuffer(buffer)
+            .setArray(new Uint16Array([0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2])),
+        );
       node.setMesh(d.createMesh('roof').addPrimitive(prim));
     });
     const glb = await io.writeBinary(doc);
@@ -350,20 +560,43 @@ describe('glTF import: geometry', () => {
     for (let v = 0; v < 12; v++) {
       const want = v < 6 ? [-s, s, 0] : [s, s, 0];
       const got = [...flat.normals!.subarray(3 * v, 3 * v + 3)];
-      assert.ok(got.every((c, k) => Math.abs(c - want[k]!) < 1e-6), `flat normal ${v}: ${got}`);
+      assert.ok(
+        got.every((c, k) => Math.abs(c - want[k]!) < 1e-6),
+        `flat normal ${v}: ${got}`,
+      );
     }
     assert.equal(smooth.vertexCount, 6);
     // The ridge vertex 1 is in one triangle of the left face and two of the right: area-weighted, (−s, s) + 2 (s, s).
     const ridge = [...smooth.normals!.subarray(3, 6)];
     const want = [1 / Math.sqrt(10), 3 / Math.sqrt(10), 0];
-    assert.ok(ridge.every((c, k) => Math.abs(c - want[k]!) < 1e-6), `smooth ridge normal ${ridge}, expected ${want}`);
+    assert.ok(
+      ridge.every((c, k) => Math.abs(c - want[k]!) < 1e-6),
+      `smooth ridge normal ${ridge}, expected ${want}`,
+    );
   });
   test('KHR_mesh_quantization: normalised 16-bit positions and 8-bit normals are decoded', async () => {
     const doc = singleNodeDoc('chip', (d, node) => {
       const buffer = d.getRoot().listBuffers()[0]!;
-      const prim = d.createPrimitive()
-        .setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setNormalized(true).setArray(new Int16Array([0, 0, 0, 32767, 0, 0, 0, -16384, 0])))
-        .setAttribute('NORMAL', d.createAccessor().setType('VEC3').setBuffer(buffer).setNormalized(true).setArray(new Int8Array([0, 0, 127, 0, 0, 127, 0, 0, 127])));
+      const prim = d
+        .createPrimitive()
+        .setAttribute(
+          'POSITION',
+          d
+            .createAccessor()
+            .setType('VEC3')
+            .setBuffer(buffer)
+            .setNormalized(true)
+            .setArray(new Int16Array([0, 0, 0, 32767, 0, 0, 0, -16384, 0])),
+        )
+        .setAttribute(
+          'NORMAL',
+          d
+            .createAccessor()
+            .setType('VEC3')
+            .setBuffer(buffer)
+            .setNormalized(true)
+            .setArray(new Int8Array([0, 0, 127, 0, 0, 127, 0, 0, 127])),
+        );
       node.setScale([2, 2, 2]).setMesh(d.createMesh('chip').addPrimitive(prim));
     });
     const { json, resources } = await io.writeJSON(doc);
@@ -378,21 +611,38 @@ describe('glTF import: geometry', () => {
     const image = png(1, 1, [255, 255, 255, 255]);
     const doc = singleNodeDoc('statue', (d, node) => {
       const { mesh, prim } = quad(d, 'marble');
-      prim.setAttribute('COLOR_0', d.createAccessor().setType('VEC4').setBuffer(d.getRoot().listBuffers()[0]!).setArray(new Float32Array(16).fill(1)));
-      prim.setMaterial(d.createMaterial('stone').setOcclusionTexture(d.createTexture('ao').setImage(image).setMimeType('image/png'))
-        .setBaseColorTexture(d.createTexture('albedo').setImage(image).setMimeType('image/png')));
+      prim.setAttribute(
+        'COLOR_0',
+        d
+          .createAccessor()
+          .setType('VEC4')
+          .setBuffer(d.getRoot().listBuffers()[0]!)
+          .setArray(new Float32Array(16).fill(1)),
+      );
+      prim.setMaterial(
+        d
+          .createMaterial('stone')
+          .setOcclusionTexture(d.createTexture('ao').setImage(image).setMimeType('image/png'))
+          .setBaseColorTexture(d.createTexture('albedo').setImage(image).setMimeType('image/png')),
+      );
       node.setMesh(mesh);
     });
     const model = await loadGLTF(await io.writeBinary(doc));
     console.log(model.warnings.join('\n'));
-    assert.ok(model.warnings.some((w) => /^meshes\[0\] "marble" primitives\[0\]: attributes COLOR_0 are not imported/.test(w)));
+    assert.ok(
+      model.warnings.some((w) => /^meshes\[0\] "marble" primitives\[0\]: attributes COLOR_0 are not imported/.test(w)),
+    );
     assert.ok(model.warnings.some((w) => /^materials\[0\] "stone": the occlusionTexture is not imported/.test(w)));
     assert.ok(model.warnings.some((w) => /^materials\[0\] "stone": its baseColorTexture needs TEXCOORD_0/.test(w)));
   });
 });
 
 describe('glTF import: bad input is refused by name', () => {
-  async function refused(source: Parameters<typeof loadGLTF>[0], expected: RegExp, options?: Parameters<typeof loadGLTF>[1]): Promise<void> {
+  async function refused(
+    source: Parameters<typeof loadGLTF>[0],
+    expected: RegExp,
+    options?: Parameters<typeof loadGLTF>[1],
+  ): Promise<void> {
     await assert.rejects(loadGLTF(source, options), (error: unknown) => {
       assert.ok(error instanceof GLTFImportError, `not a GLTFImportError: ${String(error)}`);
       console.log(`refused: ${error.message}`);
@@ -400,28 +650,41 @@ describe('glTF import: bad input is refused by name', () => {
       return true;
     });
   }
-  const lineDoc = () => singleNodeDoc('wire', (d, node) => {
-    const { mesh, prim } = quad(d, 'fence');
-    prim.setMode(1);
-    node.setMesh(mesh);
-  });
+  const lineDoc = () =>
+    singleNodeDoc('wire', (d, node) => {
+      const { mesh, prim } = quad(d, 'fence');
+      prim.setMode(1);
+      node.setMesh(mesh);
+    });
 
   test('a truncated GLB, a file that is not glTF, and a GLB of another version', async () => {
     const glb = await io.writeBinary(singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh)));
-    await refused(glb.slice(0, glb.byteLength - 10), /^GLB header: declares \d+ bytes, the file has \d+: it is truncated/);
+    await refused(
+      glb.slice(0, glb.byteLength - 10),
+      /^GLB header: declares \d+ bytes, the file has \d+: it is truncated/,
+    );
     await refused(new TextEncoder().encode('PK\u0003\u0004 not a model'), /^file: is neither a GLB/);
     const v1 = glb.slice();
     new DataView(v1.buffer).setUint32(4, 1, true);
     await refused(v1, /GLB header: container version 1/);
     const badJson = glb.slice();
-    badJson[20] = 0x20; badJson[21] = 0x5d;
+    badJson[20] = 0x20;
+    badJson[21] = 0x5d;
     await refused(badJson, /GLB chunk 0: is not valid JSON/);
   });
 
   test('a .gltf finds its files under their percent-decoded names and without folders, as a drop gives them', async () => {
     const doc = singleNodeDoc('n', (d, node) => {
       const { mesh, prim } = quad(d, 'q', { uvs: true });
-      prim.setMaterial(d.createMaterial('m').setBaseColorTexture(d.createTexture('bark').setImage(png(1, 1, [10, 20, 30, 255])).setMimeType('image/png').setURI('textures/my%20bark.png')));
+      prim.setMaterial(
+        d.createMaterial('m').setBaseColorTexture(
+          d
+            .createTexture('bark')
+            .setImage(png(1, 1, [10, 20, 30, 255]))
+            .setMimeType('image/png')
+            .setURI('textures/my%20bark.png'),
+        ),
+      );
       node.setMesh(mesh);
     });
     doc.getRoot().listBuffers()[0]!.setURI('model.bin');
@@ -432,57 +695,103 @@ describe('glTF import: bad input is refused by name', () => {
     const texture = model.shapes[0]!.attributes.find((a) => a instanceof Texture) as Texture;
     assert.deepEqual([...(texture.source as { data: Uint8Array }).data], [10, 20, 30, 255]);
     // Found without its folder: the import says which file it took (another folder's file of that name would look the same).
-    assert.ok(model.warnings.some((w) => w.includes('"textures/my%20bark.png" was not given; the resource named "my bark.png" was used')), model.warnings.join('; '));
+    assert.ok(
+      model.warnings.some((w) =>
+        w.includes('"textures/my%20bark.png" was not given; the resource named "my bark.png" was used'),
+      ),
+      model.warnings.join('; '),
+    );
   });
 
   test('a .gltf whose buffer file was not given names the buffer and its uri', async () => {
     const doc = singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh));
     doc.getRoot().listBuffers()[0]!.setName('geometry').setURI('model.bin');
     const { json } = await io.writeJSON(doc);
-    await refused(json as unknown as Record<string, unknown>, /^buffers\[0\] "geometry": refers to "model\.bin", which was not given: pass its bytes as options\.resources\["model\.bin"\]/);
+    await refused(
+      json as unknown as Record<string, unknown>,
+      /^buffers\[0\] "geometry": refers to "model\.bin", which was not given: pass its bytes as options\.resources\["model\.bin"\]/,
+    );
   });
 
   test('a buffer view past its buffer and an accessor past its view are named', async () => {
     const write = async () => io.writeJSON(singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh)));
     const tooLong = await write();
     tooLong.json.bufferViews![0]!.byteLength! += 400;
-    await refused(tooLong.json as unknown as Record<string, unknown>, /^bufferViews\[0\]: bytes 0…\d+ lie outside buffers\[0\] \(\d+ bytes\)/, { resources: tooLong.resources });
+    await refused(
+      tooLong.json as unknown as Record<string, unknown>,
+      /^bufferViews\[0\]: bytes 0…\d+ lie outside buffers\[0\] \(\d+ bytes\)/,
+      { resources: tooLong.resources },
+    );
     const tooMany = await write();
     tooMany.json.accessors![0]!.count = 1000;
-    await refused(tooMany.json as unknown as Record<string, unknown>, /^accessors\[0\]: 1000 VEC3 elements need \d+ bytes of bufferViews\[\d\], which has \d+/, { resources: tooMany.resources });
+    await refused(
+      tooMany.json as unknown as Record<string, unknown>,
+      /^accessors\[0\]: 1000 VEC3 elements need \d+ bytes of bufferViews\[\d\], which has \d+/,
+      { resources: tooMany.resources },
+    );
   });
 
   test('an image that was not given, and a JPEG under Node without a decoder, are named', async () => {
     // The writer takes the mime type from the uri's extension.
-    const make = (mimeType: string, uri: string) => singleNodeDoc('n', (d, node) => {
-      const { mesh, prim } = quad(d, 'q', { uvs: true });
-      prim.setMaterial(d.createMaterial('m').setBaseColorTexture(d.createTexture('albedo').setImage(png(1, 1, [1, 2, 3, 255])).setMimeType(mimeType).setURI(uri)));
-      node.setMesh(mesh);
-    });
+    const make = (mimeType: string, uri: string) =>
+      singleNodeDoc('n', (d, node) => {
+        const { mesh, prim } = quad(d, 'q', { uvs: true });
+        prim.setMaterial(
+          d.createMaterial('m').setBaseColorTexture(
+            d
+              .createTexture('albedo')
+              .setImage(png(1, 1, [1, 2, 3, 255]))
+              .setMimeType(mimeType)
+              .setURI(uri),
+          ),
+        );
+        node.setMesh(mesh);
+      });
     const { json, resources } = await io.writeJSON(make('image/png', 'albedo.png'));
     delete resources['albedo.png'];
-    await refused(json as unknown as Record<string, unknown>, /^images\[0\] "albedo": refers to "albedo\.png", which was not given/, { resources });
-    await refused(await io.writeBinary(make('image/jpeg', 'albedo.jpg')), /^images\[0\] "albedo": is image\/jpeg; under Node only PNG is decoded built-in, give options\.decodeImage/);
+    await refused(
+      json as unknown as Record<string, unknown>,
+      /^images\[0\] "albedo": refers to "albedo\.png", which was not given/,
+      { resources },
+    );
+    await refused(
+      await io.writeBinary(make('image/jpeg', 'albedo.jpg')),
+      /^images\[0\] "albedo": is image\/jpeg; under Node only PNG is decoded built-in, give options\.decodeImage/,
+    );
   });
 
   test('an unsupported required extension is named', async () => {
     const { json, resources } = await io.writeJSON(singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh)));
     json.extensionsUsed = json.extensionsRequired = ['KHR_draco_mesh_compression'];
-    await refused(json as unknown as Record<string, unknown>, /^extension "KHR_draco_mesh_compression": is required by the file and not supported/, { resources });
+    await refused(
+      json as unknown as Record<string, unknown>,
+      /^extension "KHR_draco_mesh_compression": is required by the file and not supported/,
+      { resources },
+    );
   });
 
   test('a line primitive names the mesh and primitive; an index out of range too', async () => {
-    await refused(await io.writeBinary(lineDoc()), /^meshes\[0\] "fence" primitives\[0\]: has mode 1 \(LINES\); effectgraph draws triangle lists only/);
+    await refused(
+      await io.writeBinary(lineDoc()),
+      /^meshes\[0\] "fence" primitives\[0\]: has mode 1 \(LINES\); effectgraph draws triangle lists only/,
+    );
     const doc = singleNodeDoc('n', (d, node) => {
       const { mesh, prim } = quad(d, 'broken');
       prim.getIndices()!.setArray(new Uint16Array([0, 1, 9]));
       node.setMesh(mesh);
     });
-    await refused(await io.writeBinary(doc), /^meshes\[0\] "broken" primitives\[0\]: .*index 2 is 9, out of range for 4 vertices/);
+    await refused(
+      await io.writeBinary(doc),
+      /^meshes\[0\] "broken" primitives\[0\]: .*index 2 is 9, out of range for 4 vertices/,
+    );
   });
 
   test('a missing scene is named with the scenes the file has', async () => {
-    await refused(await io.writeBinary(lineDoc()), /^scenes: has no scene "other" \(the file has 1: scenes\[0\] "scene"\)/, { scene: 'other' });
+    await refused(
+      await io.writeBinary(lineDoc()),
+      /^scenes: has no scene "other" \(the file has 1: scenes\[0\] "scene"\)/,
+      { scene: 'other' },
+    );
   });
 });
 
@@ -491,22 +800,33 @@ async function bunnyGLB(): Promise<{ glb: Uint8Array; source: ReturnType<typeof 
   const source = bunnyModel(1);
   const doc = singleNodeDoc('bunny', (d, node) => {
     const buffer = d.getRoot().listBuffers()[0]!;
-    const prim = d.createPrimitive()
+    const prim = d
+      .createPrimitive()
       .setAttribute('POSITION', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(source.positions))
       .setAttribute('NORMAL', d.createAccessor().setType('VEC3').setBuffer(buffer).setArray(source.normals!))
-      .setIndices(d.createAccessor().setType('SCALAR').setBuffer(buffer).setArray(source.indices as Uint32Array))
-      .setMaterial(d.createMaterial('fur').setBaseColorFactor([0.8, 0.7, 0.6, 1]).setMetallicFactor(0).setRoughnessFactor(0.6));
+      .setIndices(
+        d
+          .createAccessor()
+          .setType('SCALAR')
+          .setBuffer(buffer)
+          .setArray(source.indices as Uint32Array),
+      )
+      .setMaterial(
+        d.createMaterial('fur').setBaseColorFactor([0.8, 0.7, 0.6, 1]).setMetallicFactor(0).setRoughnessFactor(0.6),
+      );
     node.setMesh(d.createMesh('Stanford bunny').addPrimitive(prim));
   });
   return { glb: await io.writeBinary(doc), source };
 }
 
 describe('glTF import: the Stanford bunny', () => {
-  test('round-trips the bunny package\'s geometry: vertex and triangle counts, bounds, every position', async () => {
+  test("round-trips the bunny package's geometry: vertex and triangle counts, bounds, every position", async () => {
     const { glb, source } = await bunnyGLB();
     const model = await loadGLTF(glb);
     const mesh = model.meshes[0]!;
-    console.log(`bunny: ${bunnyPositions.length} vertices, ${bunnyCells.length} triangles in the package; GLB ${glb.byteLength} bytes; imported ${mesh.vertexCount} vertices, ${mesh.triangleCount} triangles`);
+    console.log(
+      `bunny: ${bunnyPositions.length} vertices, ${bunnyCells.length} triangles in the package; GLB ${glb.byteLength} bytes; imported ${mesh.vertexCount} vertices, ${mesh.triangleCount} triangles`,
+    );
     assert.equal(mesh.vertexCount, bunnyPositions.length);
     assert.equal(mesh.triangleCount, bunnyCells.length);
     assert.deepEqual([...mesh.bounds.min, ...mesh.bounds.max], [...source.bounds.min, ...source.bounds.max]);
@@ -524,7 +844,13 @@ describe('glTF import: the Stanford bunny', () => {
   test('renders what the ray tracer sees of the source mesh: coverage and depth', async () => {
     const { glb, source } = await bunnyGLB();
     const model = await loadGLTF(glb);
-    const camera = new PerspectiveCamera({ fovY: 0.6, position: [1.2, 0.9, 2.2], target: [0, 0.45, 0], near: 0.1, far: 10 });
+    const camera = new PerspectiveCamera({
+      fovY: 0.6,
+      position: [1.2, 0.9, 2.2],
+      target: [0, 0.45, 0],
+      near: 0.1,
+      far: 10,
+    });
     const n = 160;
     const idPass = new IdPass(device);
     try {
@@ -535,11 +861,22 @@ describe('glTF import: the Stanford bunny', () => {
       const covered = reference.ids.filter((id) => id >= 0).length;
       assert.ok(covered > n * n * 0.15, `the bunny covers only ${covered} pixels`);
       const ids = compareLabels(gl.ids, reference.ids, n, n, 1);
-      console.log(`${formatLabelMismatch('imported bunny coverage vs ray-traced source', ids)} (tolerance 0.1% outside the band)`);
+      console.log(
+        `${formatLabelMismatch('imported bunny coverage vs ray-traced source', ids)} (tolerance 0.1% outside the band)`,
+      );
       const band = silhouetteBand(reference.ids, n, n, 1);
-      const depth = depthError(gl.viewDepth, reference.viewDepth, (p) => !band[p] && gl.ids[p] === reference.ids[p] && reference.ids[p]! >= 0);
-      console.log(`${formatDepthError('imported bunny view depth vs ray-traced source', depth, 'units, the bunny 1 unit tall')} (tolerance 1e-4, float32 vertices against float64 rays)`);
-      assert.ok(ids.outside.fraction <= 0.001, `coverage differs outside the 1-px band at ${(ids.outside.fraction * 100).toFixed(3)}% of pixels (tolerance 0.1%)`);
+      const depth = depthError(
+        gl.viewDepth,
+        reference.viewDepth,
+        (p) => !band[p] && gl.ids[p] === reference.ids[p] && reference.ids[p]! >= 0,
+      );
+      console.log(
+        `${formatDepthError('imported bunny view depth vs ray-traced source', depth, 'units, the bunny 1 unit tall')} (tolerance 1e-4, float32 vertices against float64 rays)`,
+      );
+      assert.ok(
+        ids.outside.fraction <= 0.001,
+        `coverage differs outside the 1-px band at ${(ids.outside.fraction * 100).toFixed(3)}% of pixels (tolerance 0.1%)`,
+      );
       assert.ok(depth.max <= 1e-4, `view depth error ${depth.max} > 1e-4`);
     } finally {
       idPass.dispose();

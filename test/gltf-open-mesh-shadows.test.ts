@@ -26,7 +26,14 @@ import { Renderer } from '../src/techniques/core/renderer.js';
 import { ShadowTechniqueError } from '../src/techniques/shadows/technique-choice.js';
 import { bunnyModel } from '../demos/shared/bunny-model.js';
 import {
-  compareShadowMasks, formatMaskComparison, glShadowMask, referenceMasks, renderLinear, shadowOutputDir, writeLinearPng, writeMaskImages,
+  compareShadowMasks,
+  formatMaskComparison,
+  glShadowMask,
+  referenceMasks,
+  renderLinear,
+  shadowOutputDir,
+  writeLinearPng,
+  writeMaskImages,
 } from './helpers/shadow-masks.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 
@@ -48,22 +55,47 @@ async function openModel(): Promise<Uint8Array> {
   }
   const doc = new Document();
   const buffer = doc.createBuffer();
-  const accessor = (type: 'VEC3' | 'SCALAR', array: Float32Array | Uint32Array) => doc.createAccessor().setType(type).setBuffer(buffer).setArray(array);
+  const accessor = (type: 'VEC3' | 'SCALAR', array: Float32Array | Uint32Array) =>
+    doc.createAccessor().setType(type).setBuffer(buffer).setArray(array);
   const fur = doc.createMaterial('fur').setBaseColorFactor([1, 1, 1, 1]).setMetallicFactor(0).setDoubleSided(true);
-  const bunnyMesh = doc.createMesh('cut bunny').addPrimitive(doc.createPrimitive()
-    .setAttribute('POSITION', accessor('VEC3', bunny.positions)).setAttribute('NORMAL', accessor('VEC3', bunny.normals!))
-    .setIndices(accessor('SCALAR', Uint32Array.from(kept))).setMaterial(fur));
-  const awningMesh = doc.createMesh('awning').addPrimitive(doc.createPrimitive()
-    .setAttribute('POSITION', accessor('VEC3', new Float32Array([-0.4, 0, -0.4, -0.4, 0, 0.4, 0.4, 0, 0.4, 0.4, 0, -0.4])))
-    .setAttribute('NORMAL', accessor('VEC3', new Float32Array([0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0])))
-    .setIndices(accessor('SCALAR', new Uint32Array([0, 1, 2, 0, 2, 3]))).setMaterial(fur));
+  const bunnyMesh = doc.createMesh('cut bunny').addPrimitive(
+    doc
+      .createPrimitive()
+      .setAttribute('POSITION', accessor('VEC3', bunny.positions))
+      .setAttribute('NORMAL', accessor('VEC3', bunny.normals!))
+      .setIndices(accessor('SCALAR', Uint32Array.from(kept)))
+      .setMaterial(fur),
+  );
+  const awningMesh = doc.createMesh('awning').addPrimitive(
+    doc
+      .createPrimitive()
+      .setAttribute(
+        'POSITION',
+        accessor('VEC3', new Float32Array([-0.4, 0, -0.4, -0.4, 0, 0.4, 0.4, 0, 0.4, 0.4, 0, -0.4])),
+      )
+      .setAttribute('NORMAL', accessor('VEC3', new Float32Array([0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0])))
+      .setIndices(accessor('SCALAR', new Uint32Array([0, 1, 2, 0, 2, 3])))
+      .setMaterial(fur),
+  );
   const scene = doc.createScene('open models');
   scene.addChild(doc.createNode('bunny').setTranslation([-0.5, 0.1, 0]).setMesh(bunnyMesh));
-  scene.addChild(doc.createNode('awning').setTranslation([0.5, 0.8, -0.6]).setRotation([0, 0, Math.sin(0.15), Math.cos(0.15)]).setMesh(awningMesh));
+  scene.addChild(
+    doc
+      .createNode('awning')
+      .setTranslation([0.5, 0.8, -0.6])
+      .setRotation([0, 0, Math.sin(0.15), Math.cos(0.15)])
+      .setMesh(awningMesh),
+  );
   return new WebIO().writeBinary(doc);
 }
 
-const camera = new PerspectiveCamera({ fovY: 0.8, position: [0.6, 2.6, 3.4], target: [0.1, 0.2, 0], near: 0.1, far: 20 });
+const camera = new PerspectiveCamera({
+  fovY: 0.8,
+  position: [0.6, 2.6, 3.4],
+  target: [0.1, 0.2, 0],
+  near: 0.1,
+  far: 20,
+});
 const floorMesh = plane({ width: 5, height: 5 });
 
 /** The imported model casting, a floor receiving; without `Shadowed` for the unshadowed twin. */
@@ -71,19 +103,25 @@ async function build(shadow: Partial<ShadowSettings>, shadowed: boolean) {
   const model = await loadGLTF(await openModel());
   const light = new DirectionalLight({ name: 'sun', direction: [0.45, -1, 0.55], color: [1, 0, 0], shadow });
   const floor = new Shape(floorMesh, { name: 'floor', material: { diffuse: [1, 1, 1], specular: [0, 0, 0] } });
-  const scene = new Scene([
-    light,
-    new Group([new ShadowCasting({ light }), model.root]),
-    new Group([...(shadowed ? [new Shadowed({ light })] : []), Transform.rotate(-Math.PI / 2, [1, 0, 0]), floor]),
-  ], { background: [0, 0, 0, 1] });
+  const scene = new Scene(
+    [
+      light,
+      new Group([new ShadowCasting({ light }), model.root]),
+      new Group([...(shadowed ? [new Shadowed({ light })] : []), Transform.rotate(-Math.PI / 2, [1, 0, 0]), floor]),
+    ],
+    { background: [0, 0, 0, 1] },
+  );
   return { scene, model, light };
 }
 
 test('the imported meshes are open: the bunny has a hole, the awning is one-sided', async () => {
   const { model } = await build({}, true);
   const [bunny, awning] = model.shapes;
-  const b = bunny!.geometry.topology(), a = awning!.geometry.topology();
-  console.log(`bunny: ${bunny!.geometry.triangleCount} triangles, ${b.openEdges} open edges; awning: ${a.openEdges} open edges`);
+  const b = bunny!.geometry.topology(),
+    a = awning!.geometry.topology();
+  console.log(
+    `bunny: ${bunny!.geometry.triangleCount} triangles, ${b.openEdges} open edges; awning: ${a.openEdges} open edges`,
+  );
   assert.equal(bunny!.name, 'bunny');
   assert.ok(!b.closed && b.openEdges >= 10);
   assert.ok(!a.closed && a.openEdges === 4);
@@ -105,13 +143,26 @@ test('shadow maps render the shadow of open glTF meshes, matching the ray-traced
       const roles = { casts: (i: number) => name(i) !== 'floor', receives: (i: number) => name(i) === 'floor' };
       const light = { direction: [...declared.light.direction] as [number, number, number] };
       const masks = referenceMasks(tracer, image, light, roles, false);
-      const c = compareShadowMasks('gltf-open [shadow-map]', image, light, roles, masks, glShadowMask(shadowedImage, unshadowedImage, 0, { litMin: 1e-4, ratio: 0.5 }));
+      const c = compareShadowMasks(
+        'gltf-open [shadow-map]',
+        image,
+        light,
+        roles,
+        masks,
+        glShadowMask(shadowedImage, unshadowedImage, 0, { litMin: 1e-4, ratio: 0.5 }),
+      );
       console.log(formatMaskComparison(c));
       const base = join(shadowOutputDir, 'gltf-open-shadow-map');
       writeLinearPng(`${base}-render.png`, shadowedImage);
       writeMaskImages(base, c);
-      assert.ok(c.compared > 2000 && c.referenceShadowed > 800, `the view compares ${c.compared} pixels, ${c.referenceShadowed} shadowed: too few to tell`);
-      assert.ok(c.glShadowed > 0.5 * c.referenceShadowed, `GL shadows ${c.glShadowed} pixels, the reference ${c.referenceShadowed}`);
+      assert.ok(
+        c.compared > 2000 && c.referenceShadowed > 800,
+        `the view compares ${c.compared} pixels, ${c.referenceShadowed} shadowed: too few to tell`,
+      );
+      assert.ok(
+        c.glShadowed > 0.5 * c.referenceShadowed,
+        `GL shadows ${c.glShadowed} pixels, the reference ${c.referenceShadowed}`,
+      );
       assert.ok(c.fraction <= 0.02, `${(c.fraction * 100).toFixed(3)}% of compared floor pixels differ (tolerance 2%)`);
       assert.equal(c.nonReceiverShadowed, 0);
     } finally {
@@ -126,12 +177,18 @@ test('shadow volumes refuse an open glTF mesh with a ShadowTechniqueError naming
   const { scene } = await build({ technique: 'shadow-volume' }, true);
   const renderer = new Renderer(device);
   try {
-    assert.throws(() => renderer.render(scene, camera), (error: unknown) => {
-      assert.ok(error instanceof ShadowTechniqueError, String(error));
-      console.log(`refused: ${error.message}`);
-      assert.match(error.message, /DirectionalLight "sun" asks for shadow volumes, but caster Shape "bunny" is not a closed mesh \(\d+ open edges?/);
-      return true;
-    });
+    assert.throws(
+      () => renderer.render(scene, camera),
+      (error: unknown) => {
+        assert.ok(error instanceof ShadowTechniqueError, String(error));
+        console.log(`refused: ${error.message}`);
+        assert.match(
+          error.message,
+          /DirectionalLight "sun" asks for shadow volumes, but caster Shape "bunny" is not a closed mesh \(\d+ open edges?/,
+        );
+        return true;
+      },
+    );
     // The scene and context stay usable: the same scene renders with shadow maps.
     const light = scene.children[0] as DirectionalLight;
     light.shadow = { technique: 'shadow-map' };

@@ -22,11 +22,21 @@ for (let row = 0; row < 20; row++) {
   }
 }
 const scene = new Scene(cells);
-const camera = new OrthographicCamera({ left: -10, right: 10, bottom: -10, top: 10, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+const camera = new OrthographicCamera({
+  left: -10,
+  right: 10,
+  bottom: -10,
+  top: 10,
+  near: 1,
+  far: 20,
+  position: [0, 0, 10],
+  target: [0, 0, 0],
+});
 
 test('every one of 400 instances is read back with its depth-first number and its view depth', () => {
   const buffer = renderIdBuffer(device, scene, camera, { width: 60, height: 60 });
-  let checked = 0, worst = 0;
+  let checked = 0,
+    worst = 0;
   for (let row = 0; row < 20; row++) {
     for (let column = 0; column < 20; column++) {
       const p = (row * 3 + 1) * 60 + column * 3 + 1;
@@ -36,7 +46,9 @@ test('every one of 400 instances is read back with its depth-first number and it
       checked++;
     }
   }
-  console.log(`id pass: ${checked} cells, ids up to ${Math.max(...buffer.ids)}, worst view depth error ${worst.toExponential(2)}`);
+  console.log(
+    `id pass: ${checked} cells, ids up to ${Math.max(...buffer.ids)}, worst view depth error ${worst.toExponential(2)}`,
+  );
   assert.ok(worst < 1e-5);
   assert.equal(buffer.ids[0], -1, 'the corner is background');
   assert.equal(buffer.viewDepth[0], Infinity);

@@ -22,10 +22,13 @@ function filesUnder(dir: string, suffix: string): string[] {
 /** The relative imports and re-exports of each file, resolved to files of the same kind. */
 function moduleGraph(suffix: '.js' | '.d.ts'): Map<string, string[]> {
   const graph = new Map<string, string[]>();
-  const statement = /(?:^|\n)\s*(?:import|export)\s[^'";]*?from\s*['"](\.[^'"]+)['"]|(?:^|\n)\s*import\s*['"](\.[^'"]+)['"]/g;
+  const statement =
+    /(?:^|\n)\s*(?:import|export)\s[^'";]*?from\s*['"](\.[^'"]+)['"]|(?:^|\n)\s*import\s*['"](\.[^'"]+)['"]/g;
   for (const file of filesUnder(dist, suffix)) {
     const text = readFileSync(file, 'utf8');
-    const targets = [...text.matchAll(statement)].map((m) => resolve(dirname(file), (m[1] ?? m[2])!.replace(/\.js$/, suffix)));
+    const targets = [...text.matchAll(statement)].map((m) =>
+      resolve(dirname(file), (m[1] ?? m[2])!.replace(/\.js$/, suffix)),
+    );
     graph.set(file, targets);
   }
   return graph;
@@ -72,7 +75,9 @@ describe('module graph', () => {
       const graph = moduleGraph(suffix);
       const edges = [...graph.values()].reduce((sum, targets) => sum + targets.length, 0);
       const found = cycles(graph);
-      console.log(`${graph.size} ${suffix} files, ${edges} relative imports, ${found.length} cycles${found.map((c) => `\n  ${c.join(' → ')}`).join('')}`);
+      console.log(
+        `${graph.size} ${suffix} files, ${edges} relative imports, ${found.length} cycles${found.map((c) => `\n  ${c.join(' → ')}`).join('')}`,
+      );
       assert.ok(edges > graph.size, 'the imports were read (the check means something)');
       assert.deepEqual(found, []);
     });
@@ -96,15 +101,34 @@ describe('module graph', () => {
     for (const entry of ['index', 'extend', 'builder', 'node']) {
       counts[entry] = Object.keys(await import(join(dist, `${entry}.js`))).length;
     }
-    console.log(`runtime exports: effectgraph ${counts.index}, effectgraph/extend ${counts.extend}, effectgraph/builder ${counts.builder}, effectgraph/node ${counts.node}`);
+    console.log(
+      `runtime exports: effectgraph ${counts.index}, effectgraph/extend ${counts.extend}, effectgraph/builder ${counts.builder}, effectgraph/node ${counts.node}`,
+    );
     assert.ok(counts.index! <= 80, `effectgraph exports ${counts.index} runtime names`);
-    assert.equal(counts.index, 78, 'a change to the main entry\'s size is made on purpose: update this count with it');
+    assert.equal(counts.index, 78, "a change to the main entry's size is made on purpose: update this count with it");
     const main = await import(join(dist, 'index.js'));
-    for (const internal of ['StateCache', 'GpuBuffer', 'planPasses', 'RenderTarget', 'TechniqueProcessor', 'Technique', 'Engine']) {
+    for (const internal of [
+      'StateCache',
+      'GpuBuffer',
+      'planPasses',
+      'RenderTarget',
+      'TechniqueProcessor',
+      'Technique',
+      'Engine',
+    ]) {
       assert.ok(!(internal in main), `${internal} is not in the main entry`);
     }
     const extend = await import(join(dist, 'extend.js'));
-    for (const name of ['Technique', 'Engine', 'Shader', 'StandardShader', 'passResources', 'composeProgram', 'Attribute', 'SceneNode']) {
+    for (const name of [
+      'Technique',
+      'Engine',
+      'Shader',
+      'StandardShader',
+      'passResources',
+      'composeProgram',
+      'Attribute',
+      'SceneNode',
+    ]) {
       assert.ok(name in extend, `effectgraph/extend exports ${name}`);
     }
   });

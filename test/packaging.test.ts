@@ -1,6 +1,15 @@
 import assert from 'node:assert/strict';
 import { spawnSync, type SpawnSyncReturns } from 'node:child_process';
-import { existsSync, mkdirSync, mkdtempSync, readFileSync, realpathSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
+import {
+  existsSync,
+  mkdirSync,
+  mkdtempSync,
+  readFileSync,
+  realpathSync,
+  rmSync,
+  symlinkSync,
+  writeFileSync,
+} from 'node:fs';
 import { builtinModules } from 'node:module';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -22,12 +31,19 @@ const project = join(work, 'project');
 after(() => rmSync(work, { recursive: true, force: true }));
 
 function run(command: string, args: readonly string[], cwd: string, timeout = 180_000): SpawnSyncReturns<string> {
-  return spawnSync(command, args, { cwd, encoding: 'utf8', timeout, env: { ...process.env, npm_config_update_notifier: 'false' } });
+  return spawnSync(command, args, {
+    cwd,
+    encoding: 'utf8',
+    timeout,
+    env: { ...process.env, npm_config_update_notifier: 'false' },
+  });
 }
 
 /** The README's marked usage example, exactly as the README shows it. */
 function readmeExample(): string {
-  const match = /<!-- readme-example[^>]*-->\s*```js\n([\s\S]*?)```/.exec(readFileSync(join(root, 'README.md'), 'utf8'));
+  const match = /<!-- readme-example[^>]*-->\s*```js\n([\s\S]*?)```/.exec(
+    readFileSync(join(root, 'README.md'), 'utf8'),
+  );
   assert.ok(match, 'README.md has a marked usage example');
   return match[1]!;
 }
@@ -44,17 +60,34 @@ describe('the npm package installs into a fresh project and works there', () => 
   before(() => {
     const pack = run(npm, ['pack', '--ignore-scripts', '--json', '--pack-destination', work], root);
     assert.equal(pack.status, 0, `npm pack failed:\n${pack.stderr}`);
-    const [info] = JSON.parse(pack.stdout) as { filename: string; size: number; unpackedSize: number; entryCount: number; files: { path: string }[] }[];
+    const [info] = JSON.parse(pack.stdout) as {
+      filename: string;
+      size: number;
+      unpackedSize: number;
+      entryCount: number;
+      files: { path: string }[];
+    }[];
     packedFiles = info!.files.map((f) => f.path);
-    console.log(`tarball ${info!.filename}: ${info!.size} bytes packed, ${info!.unpackedSize} unpacked, ${info!.entryCount} files`);
+    console.log(
+      `tarball ${info!.filename}: ${info!.size} bytes packed, ${info!.unpackedSize} unpacked, ${info!.entryCount} files`,
+    );
     mkdirSync(project);
-    writeFileSync(join(project, 'package.json'), JSON.stringify({ name: 'fresh-project', private: true, type: 'module' }, null, 2));
+    writeFileSync(
+      join(project, 'package.json'),
+      JSON.stringify({ name: 'fresh-project', private: true, type: 'module' }, null, 2),
+    );
     const started = Date.now();
-    const install = run(npm, ['install', join(work, info!.filename), '--no-audit', '--no-fund', '--prefer-offline'], project);
+    const install = run(
+      npm,
+      ['install', join(work, info!.filename), '--no-audit', '--no-fund', '--prefer-offline'],
+      project,
+    );
     if (install.status !== 0) {
       const ping = run(npm, ['ping'], project, 30_000);
       if (ping.status !== 0) {
-        installed = { unreachable: `the npm registry is unreachable (npm ping: ${(ping.stderr || ping.error?.message || '').trim().split('\n').pop()}), so the tarball's dependencies cannot be installed` };
+        installed = {
+          unreachable: `the npm registry is unreachable (npm ping: ${(ping.stderr || ping.error?.message || '').trim().split('\n').pop()}), so the tarball's dependencies cannot be installed`,
+        };
         return;
       }
       assert.fail(`npm install of the tarball failed although the registry answers:\n${install.stderr}`);
@@ -63,7 +96,11 @@ describe('the npm package installs into a fresh project and works there', () => 
     // The optional peer, as built by scripts/setup.mjs, and Node's types for the TypeScript check.
     symlinkSync(realpathSync(join(root, 'node_modules', 'gl')), join(project, 'node_modules', 'gl'), 'dir');
     mkdirSync(join(project, 'node_modules', '@types'), { recursive: true });
-    symlinkSync(realpathSync(join(root, 'node_modules', '@types', 'node')), join(project, 'node_modules', '@types', 'node'), 'dir');
+    symlinkSync(
+      realpathSync(join(root, 'node_modules', '@types', 'node')),
+      join(project, 'node_modules', '@types', 'node'),
+      'dir',
+    );
   });
 
   const ready = (t: TestContext): boolean => {
@@ -72,12 +109,24 @@ describe('the npm package installs into a fresh project and works there', () => 
   };
 
   test('the tarball holds the build, the CLI, README and LICENSE, and nothing else', () => {
-    const outside = packedFiles.filter((f) => !/^(dist\/.+\.(js|d\.ts)|bin\/effectgraph\.js|README\.md|LICENSE|package\.json)$/.test(f));
+    const outside = packedFiles.filter(
+      (f) => !/^(dist\/.+\.(js|d\.ts)|bin\/effectgraph\.js|README\.md|LICENSE|package\.json)$/.test(f),
+    );
     assert.deepEqual(outside, [], 'no tests, demos, sources or source maps (their sources are not shipped)');
     // Every built file comes from a current source: a stale dist would ship deleted modules.
-    const stale = packedFiles.filter((f) => f.startsWith('dist/') && !existsSync(join(root, 'src', f.slice(5).replace(/\.d\.ts$|\.js$/, '.ts'))));
+    const stale = packedFiles.filter(
+      (f) => f.startsWith('dist/') && !existsSync(join(root, 'src', f.slice(5).replace(/\.d\.ts$|\.js$/, '.ts'))),
+    );
     assert.deepEqual(stale, [], 'no built file without its source');
-    for (const entry of ['dist/index.js', 'dist/index.d.ts', 'dist/node.js', 'dist/node.d.ts', 'dist/cli.js', 'bin/effectgraph.js', 'LICENSE']) {
+    for (const entry of [
+      'dist/index.js',
+      'dist/index.d.ts',
+      'dist/node.js',
+      'dist/node.d.ts',
+      'dist/cli.js',
+      'bin/effectgraph.js',
+      'LICENSE',
+    ]) {
       assert.ok(packedFiles.includes(entry), `the tarball has ${entry}`);
     }
   });
@@ -87,19 +136,37 @@ describe('the npm package installs into a fresh project and works there', () => 
     writeFileSync(join(project, 'example.mjs'), readmeExample());
     const example = run(process.execPath, ['example.mjs'], project, 60_000);
     assert.equal(example.status, 0, `the README example failed in the fresh project:\n${example.stderr}`);
-    const resolved = run(process.execPath, ['-e', 'console.log(import.meta.resolve("effectgraph/node"))', '--input-type=module'], project);
-    assert.match(resolved.stdout, /node_modules\/effectgraph\/dist\/node\.js/, 'the example used the installed package');
-    expectMatchesGolden(readPng(join(project, 'out.png')), 'readme-example', { threshold: 0.1, maxMismatchFraction: 0.001, maxRmse: 1.5 });
+    const resolved = run(
+      process.execPath,
+      ['-e', 'console.log(import.meta.resolve("effectgraph/node"))', '--input-type=module'],
+      project,
+    );
+    assert.match(
+      resolved.stdout,
+      /node_modules\/effectgraph\/dist\/node\.js/,
+      'the example used the installed package',
+    );
+    expectMatchesGolden(readPng(join(project, 'out.png')), 'readme-example', {
+      threshold: 0.1,
+      maxMismatchFraction: 0.001,
+      maxRmse: 1.5,
+    });
   });
 
   test('CLI: npx effectgraph renders a scene file in the fresh project', (t) => {
     if (!ready(t)) return;
     const scene = join(root, 'demos', 'scenes', 'basic.json');
-    const cli = run(npm, ['exec', '--offline', '--', 'effectgraph', 'render', scene, '-o', 'cli.png', '--size', '64x48'], project, 60_000);
+    const cli = run(
+      npm,
+      ['exec', '--offline', '--', 'effectgraph', 'render', scene, '-o', 'cli.png', '--size', '64x48'],
+      project,
+      60_000,
+    );
     assert.equal(cli.status, 0, `effectgraph render failed:\n${cli.stderr}`);
     const image = readPng(join(project, 'cli.png'));
     let lit = 0;
-    for (let i = 0; i < image.data.length; i += 4) if (image.data[i]! + image.data[i + 1]! + image.data[i + 2]! > 120) lit++;
+    for (let i = 0; i < image.data.length; i += 4)
+      if (image.data[i]! + image.data[i + 1]! + image.data[i + 2]! > 120) lit++;
     console.log(`CLI: ${image.width}x${image.height} image, ${lit} pixels brighter than 40/255 on average`);
     assert.deepEqual([image.width, image.height], [64, 48]);
     assert.ok(lit > 300, 'the scene is drawn, not just the background');
@@ -107,21 +174,36 @@ describe('the npm package installs into a fresh project and works there', () => 
 
   test('bundler: esbuild bundles a browser entry importing effectgraph from the installed package, with no Node built-in', async (t) => {
     if (!ready(t)) return;
-    writeFileSync(join(project, 'browser.js'), `
+    writeFileSync(
+      join(project, 'browser.js'),
+      `
 import { AmbientLight, DirectionalLight, PerspectiveCamera, Renderer, Scene, Shape, box, createBrowserDevice } from 'effectgraph';
 const device = createBrowserDevice(document.querySelector('canvas'));
 new Renderer(device).render(new Scene([new AmbientLight({ intensity: 0.1 }), new DirectionalLight({ direction: [-1, -2, -1] }), new Shape(box())]),
   new PerspectiveCamera({ position: [2, 2, 5], target: [0, 0, 0] }));
-`);
+`,
+    );
     const result = await build({
-      entryPoints: [join(project, 'browser.js')], absWorkingDir: project, bundle: true, minify: true, format: 'esm', platform: 'browser',
-      write: false, metafile: true, logLevel: 'silent',
+      entryPoints: [join(project, 'browser.js')],
+      absWorkingDir: project,
+      bundle: true,
+      minify: true,
+      format: 'esm',
+      platform: 'browser',
+      write: false,
+      metafile: true,
+      logLevel: 'silent',
     });
     const inputs = Object.keys(result.metafile.inputs);
     const bytes = result.outputFiles[0]!.contents.length;
-    console.log(`browser bundle from the installed package: ${bytes} bytes, ${inputs.length} inputs, ${result.warnings.length} warnings`);
+    console.log(
+      `browser bundle from the installed package: ${bytes} bytes, ${inputs.length} inputs, ${result.warnings.length} warnings`,
+    );
     assert.deepEqual(result.errors, []);
-    assert.ok(inputs.some((f) => f.startsWith('node_modules/effectgraph/dist/')), 'the bundle is made from the installed package');
+    assert.ok(
+      inputs.some((f) => f.startsWith('node_modules/effectgraph/dist/')),
+      'the bundle is made from the installed package',
+    );
     const builtins = new Set([...builtinModules, ...builtinModules.map((m) => `node:${m}`)]);
     const nodeOnly = inputs.filter((f) => builtins.has(f) || /node_modules\/(gl|pngjs)\//.test(f));
     assert.deepEqual(nodeOnly, [], 'no Node built-in, headless-gl or PNG encoder in a browser bundle');
@@ -129,10 +211,20 @@ new Renderer(device).render(new Scene([new AmbientLight({ intensity: 0.1 }), new
     assert.deepEqual(imports, [], 'the bundle imports nothing at run time');
   });
 
-  test('types: tsc checks code using the public API against the package\'s .d.ts, and rejects wrong use', (t) => {
+  test("types: tsc checks code using the public API against the package's .d.ts, and rejects wrong use", (t) => {
     if (!ready(t)) return;
-    const compilerOptions = { target: 'ES2022', module: 'NodeNext', moduleResolution: 'NodeNext', strict: true, noEmit: true, skipLibCheck: false, lib: ['ES2022', 'DOM'] };
-    writeFileSync(join(project, 'browser.ts'), `
+    const compilerOptions = {
+      target: 'ES2022',
+      module: 'NodeNext',
+      moduleResolution: 'NodeNext',
+      strict: true,
+      noEmit: true,
+      skipLibCheck: false,
+      lib: ['ES2022', 'DOM'],
+    };
+    writeFileSync(
+      join(project, 'browser.ts'),
+      `
 import { CoreRenderer, DirectionalLight, MissingEffectModuleError, PerspectiveCamera, Renderer, Scene, Shape, box, createBrowserDevice, csgEffects, shadowEffects, type RenderStats } from 'effectgraph';
 const device = createBrowserDevice(document.createElement('canvas'));
 const core = new CoreRenderer(device, { effects: [shadowEffects, csgEffects] });
@@ -141,20 +233,30 @@ const stats: RenderStats = core.stats;
 export const passes: number = stats.passes;
 export const full = new Renderer(device, { mergeShadowLookups: false });
 export const refused = (e: unknown): boolean => e instanceof MissingEffectModuleError;
-`);
-    writeFileSync(join(project, 'headless.ts'), `
+`,
+    );
+    writeFileSync(
+      join(project, 'headless.ts'),
+      `
 import { writeFileSync } from 'node:fs';
 import { Renderer, Scene, PerspectiveCamera, createHeadlessDevice, encodePng } from 'effectgraph/node';
 const device = createHeadlessDevice(8, 8);
 new Renderer(device).render(new Scene([]), new PerspectiveCamera({ position: [0, 0, 5], target: [0, 0, 0] }));
 writeFileSync('tiny.png', encodePng(device.readPixels(), 8, 8));
-`);
-    writeFileSync(join(project, 'wrong.ts'), `
+`,
+    );
+    writeFileSync(
+      join(project, 'wrong.ts'),
+      `
 import { Renderer, createBrowserDevice } from 'effectgraph';
 export const r = new Renderer(createBrowserDevice(document.createElement('canvas')), { depthConvention: 'sideways' });
-`);
+`,
+    );
     const check = (name: string, files: string[], types: string[]) => {
-      writeFileSync(join(project, `tsconfig.${name}.json`), JSON.stringify({ compilerOptions: { ...compilerOptions, types }, files }));
+      writeFileSync(
+        join(project, `tsconfig.${name}.json`),
+        JSON.stringify({ compilerOptions: { ...compilerOptions, types }, files }),
+      );
       return run(process.execPath, [tsc, '-p', `tsconfig.${name}.json`], project, 120_000);
     };
     // The browser entry's types need nothing of Node's.

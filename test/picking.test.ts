@@ -21,26 +21,34 @@ function random(seed: number): () => number {
   };
 }
 
-const relative = (a: Vec3, b: readonly number[]) => Math.hypot(a[0] - b[0]!, a[1] - b[1]!, a[2] - b[2]!) / Math.max(1, Math.hypot(...a));
+const relative = (a: Vec3, b: readonly number[]) =>
+  Math.hypot(a[0] - b[0]!, a[1] - b[1]!, a[2] - b[2]!) / Math.max(1, Math.hypot(...a));
 
 describe('picking agrees with the reference ray tracer', () => {
   for (const make of [basicScene, () => traversalScene('perspective')]) {
     const { name, scene, camera } = make();
-    const width = 320, height = 240;
+    const width = 320,
+      height = 240;
 
     test(`${name}: pixels picked in DOM coordinates (y down) hit what the ray tracer sees at that pixel`, () => {
       const picker = new Picker();
       const tracer = new ReferenceRayTracer(scene);
       const rays = new CameraRays(camera, width, height);
       const next = random(7);
-      let hits = 0, worst = 0;
+      let hits = 0,
+        worst = 0;
       for (let n = 0; n < 400; n++) {
-        const i = Math.floor(next() * width), j = Math.floor(next() * height);
+        const i = Math.floor(next() * width),
+          j = Math.floor(next() * height);
         const ray = rays.pixel(i, j);
         const expected = tracer.traceFirst(ray.origin, ray.direction, { far: ray.length });
         // Row j counts from the bottom (GL); DOM rows count from the top.
         const got = picker.pick(scene, { screen: [i + 0.5, height - j - 0.5], camera, width, height });
-        assert.equal(got?.instance ?? -1, expected?.instance ?? -1, `${name}: pixel (${i}, ${j}) picks instance ${got?.instance} instead of ${expected?.instance}`);
+        assert.equal(
+          got?.instance ?? -1,
+          expected?.instance ?? -1,
+          `${name}: pixel (${i}, ${j}) picks instance ${got?.instance} instead of ${expected?.instance}`,
+        );
         if (!got || !expected) continue;
         hits++;
         const instance = tracer.triangles.instances[expected.instance]!;
@@ -50,10 +58,15 @@ describe('picking agrees with the reference ray tracer', () => {
         const error = relative(expected.point, got.point);
         worst = Math.max(worst, error);
         assert.ok(error <= 1e-4, `${name}: pixel (${i}, ${j}): point off by ${error} (relative)`);
-        assert.ok(relative(expected.faceNormal, got.normal) < 1e-6, `${name}: normal ${got.normal} vs ${expected.faceNormal}`);
+        assert.ok(
+          relative(expected.faceNormal, got.normal) < 1e-6,
+          `${name}: normal ${got.normal} vs ${expected.faceNormal}`,
+        );
       }
       tracer.dispose();
-      console.log(`${name}: 400 pixels picked, ${hits} hits, same instances and triangles; worst point error ${worst.toExponential(2)} (relative)`);
+      console.log(
+        `${name}: 400 pixels picked, ${hits} hits, same instances and triangles; worst point error ${worst.toExponential(2)} (relative)`,
+      );
       assert.ok(hits > 100, `only ${hits} of 400 pixels hit something`);
     });
 
@@ -61,7 +74,8 @@ describe('picking agrees with the reference ray tracer', () => {
       const picker = new Picker();
       const tracer = new ReferenceRayTracer(scene);
       const next = random(11);
-      let hits = 0, worst = 0;
+      let hits = 0,
+        worst = 0;
       for (let n = 0; n < 400; n++) {
         const origin: Vec3 = [next() * 12 - 6, next() * 6 - 1, next() * 12 - 6];
         const target: Vec3 = [next() * 4 - 2, next() * 2, next() * 4 - 2];
@@ -70,7 +84,11 @@ describe('picking agrees with the reference ray tracer', () => {
         const unit: Vec3 = [direction[0] / length, direction[1] / length, direction[2] / length];
         const expected = tracer.traceFirst(origin, unit);
         const got = picker.pick(scene, { origin, direction });
-        assert.equal(got?.instance ?? -1, expected?.instance ?? -1, `${name}: ray ${n} from [${origin}] picks ${got?.instance} instead of ${expected?.instance}`);
+        assert.equal(
+          got?.instance ?? -1,
+          expected?.instance ?? -1,
+          `${name}: ray ${n} from [${origin}] picks ${got?.instance} instead of ${expected?.instance}`,
+        );
         if (!got || !expected) continue;
         hits++;
         const error = relative(expected.point, got.point);
@@ -79,10 +97,15 @@ describe('picking agrees with the reference ray tracer', () => {
         assert.ok(Math.abs(got.distance - expected.distance) <= 1e-4 * Math.max(1, expected.distance));
         const normalLength = Math.hypot(...got.normal);
         assert.ok(Math.abs(normalLength - 1) < 1e-9, 'the normal is not unit length');
-        assert.ok(got.normal[0] * unit[0] + got.normal[1] * unit[1] + got.normal[2] * unit[2] <= 0, 'the normal does not face the ray');
+        assert.ok(
+          got.normal[0] * unit[0] + got.normal[1] * unit[1] + got.normal[2] * unit[2] <= 0,
+          'the normal does not face the ray',
+        );
       }
       tracer.dispose();
-      console.log(`${name}: 400 world rays, ${hits} hits, same instances; worst point error ${worst.toExponential(2)} (relative)`);
+      console.log(
+        `${name}: 400 world rays, ${hits} hits, same instances; worst point error ${worst.toExponential(2)} (relative)`,
+      );
       assert.ok(hits > 100, `only ${hits} of 400 rays hit something`);
     });
   }
@@ -90,7 +113,16 @@ describe('picking agrees with the reference ray tracer', () => {
 
 describe('picking conventions', () => {
   // A 4 × 4 view of a box that fills only the upper half (y > 0) of the image.
-  const camera = new OrthographicCamera({ left: -2, right: 2, bottom: -2, top: 2, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+  const camera = new OrthographicCamera({
+    left: -2,
+    right: 2,
+    bottom: -2,
+    top: 2,
+    near: 1,
+    far: 20,
+    position: [0, 0, 10],
+    target: [0, 0, 0],
+  });
   const mesh = box({ size: 1 });
   const scene = new Scene([Transform.translate(0, 1, 0), new Shape(mesh, { name: 'upper box' })]);
 

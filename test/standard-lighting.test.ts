@@ -19,8 +19,20 @@ import { Renderer } from '../src/techniques/core/renderer.js';
 const size = 16;
 const device = createHeadlessDevice(size, size);
 const renderer = new Renderer(device);
-after(() => { renderer.dispose(); device.dispose(); });
-const camera = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+after(() => {
+  renderer.dispose();
+  device.dispose();
+});
+const camera = new OrthographicCamera({
+  left: -1,
+  right: 1,
+  bottom: -1,
+  top: 1,
+  near: 1,
+  far: 20,
+  position: [0, 0, 10],
+  target: [0, 0, 0],
+});
 
 const worldX = (i: number) => -1 + (i + 0.5) * (2 / size);
 const encode = (linear: number) => Math.round(255 * linearToSrgb(Math.min(1, Math.max(0, linear))));
@@ -32,7 +44,12 @@ function renderFloor(material: Material, ...lights: SceneNode[]): Uint8Array {
 }
 
 /** Compares every pixel's RGB with `expected(x, y)` (linear), printing the worst error. */
-function expectPixels(name: string, pixels: Uint8Array, expected: (x: number, y: number) => [number, number, number], tolerance: number): void {
+function expectPixels(
+  name: string,
+  pixels: Uint8Array,
+  expected: (x: number, y: number) => [number, number, number],
+  tolerance: number,
+): void {
   let worst = 0;
   let where = '';
   for (let j = 0; j < size; j++) {
@@ -40,7 +57,10 @@ function expectPixels(name: string, pixels: Uint8Array, expected: (x: number, y:
       const want = expected(worldX(i), worldX(j)).map(encode);
       for (let c = 0; c < 3; c++) {
         const err = Math.abs(pixels[(j * size + i) * 4 + c]! - want[c]!);
-        if (err > worst) { worst = err; where = `pixel (${i}, ${j}) channel ${c}: got ${pixels[(j * size + i) * 4 + c]}, want ${want[c]}`; }
+        if (err > worst) {
+          worst = err;
+          where = `pixel (${i}, ${j}) channel ${c}: got ${pixels[(j * size + i) * 4 + c]}, want ${want[c]}`;
+        }
       }
     }
   }
@@ -68,11 +88,16 @@ describe('standard Blinn-Phong lighting against hand-computed values', () => {
       new PointLight({ position: [0, 0, 1], intensity: 0.8, color: [1, 0.5, 0.25] }),
     );
     const color = [1, 0.5, 0.25].map(srgbToLinear);
-    expectPixels('point light', pixels, (x, y) => {
-      const d2 = x * x + y * y + 1;
-      const e = 0.8 * (1 / Math.sqrt(d2)) / d2;
-      return [color[0]! * e, color[1]! * e, color[2]! * e];
-    }, 1);
+    expectPixels(
+      'point light',
+      pixels,
+      (x, y) => {
+        const d2 = x * x + y * y + 1;
+        const e = (0.8 * (1 / Math.sqrt(d2))) / d2;
+        return [color[0]! * e, color[1]! * e, color[2]! * e];
+      },
+      1,
+    );
   });
 
   test('specular: a light behind an orthographic viewer gives kd + ks (H = N)', () => {
@@ -89,26 +114,40 @@ describe('standard Blinn-Phong lighting against hand-computed values', () => {
     const pixels = renderFloor(
       new Material({ diffuse: [1, 1, 1], specular: [0, 0, 0] }),
       new AmbientLight({ intensity: 0.05 }),
-      new SpotLight({ position: [0, 0, 1], direction: [0, 0, -1], angle: (20 * Math.PI) / 180, penumbra: 0, intensity: 0.5 }),
+      new SpotLight({
+        position: [0, 0, 1],
+        direction: [0, 0, -1],
+        angle: (20 * Math.PI) / 180,
+        penumbra: 0,
+        intensity: 0.5,
+      }),
     );
     const radius = Math.tan((20 * Math.PI) / 180);
     let inside = 0;
-    expectPixels('spot light', pixels, (x, y) => {
-      const r = Math.hypot(x, y);
-      // Pixels right at the cone's edge are skipped: the ramp there is 1e-4 wide in cos.
-      if (Math.abs(r - radius) < 0.02) return decodePixel(pixels, x, y);
-      const d2 = r * r + 1;
-      const e = 0.05 + (r < radius ? (0.5 / Math.sqrt(d2)) / d2 : 0);
-      if (r < radius) inside++;
-      return [e, e, e];
-    }, 1);
+    expectPixels(
+      'spot light',
+      pixels,
+      (x, y) => {
+        const r = Math.hypot(x, y);
+        // Pixels right at the cone's edge are skipped: the ramp there is 1e-4 wide in cos.
+        if (Math.abs(r - radius) < 0.02) return decodePixel(pixels, x, y);
+        const d2 = r * r + 1;
+        const e = 0.05 + (r < radius ? 0.5 / Math.sqrt(d2) / d2 : 0);
+        if (r < radius) inside++;
+        return [e, e, e];
+      },
+      1,
+    );
     assert.ok(inside >= 4, `the cone covers ${inside} pixel centres`);
   });
 
   test('sRGB texels come out unchanged through linear shading (exact transfer functions)', () => {
     // A 2×2 texture under ambient light 1 and a white material: output = texel.
     const texels = [10, 60, 128, 255, 200, 30, 90, 255, 255, 255, 255, 255, 0, 1, 2, 255];
-    const texture = new Texture({ width: 2, height: 2, data: new Uint8Array(texels) }, { filter: 'nearest', mipmaps: false, wrap: 'clamp' });
+    const texture = new Texture(
+      { width: 2, height: 2, data: new Uint8Array(texels) },
+      { filter: 'nearest', mipmaps: false, wrap: 'clamp' },
+    );
     const scene = new Scene([
       new AmbientLight({ intensity: 1 }),
       texture,
@@ -153,19 +192,32 @@ describe('more lighting cases against hand-computed values', () => {
       new Material({ diffuse: [1, 1, 1], specular: [0, 0, 0] }),
       new PointLight({ position: [0, 0, 1], intensity: 1.5, range: 2 }),
     );
-    expectPixels('point light with range', pixels, (x, y) => {
-      const d2 = x * x + y * y + 1;
-      const e = 1.5 * distanceAttenuation(Math.sqrt(d2), 2) / Math.sqrt(d2);
-      return [e, e, e];
-    }, 1);
+    expectPixels(
+      'point light with range',
+      pixels,
+      (x, y) => {
+        const d2 = x * x + y * y + 1;
+        const e = (1.5 * distanceAttenuation(Math.sqrt(d2), 2)) / Math.sqrt(d2);
+        return [e, e, e];
+      },
+      1,
+    );
   });
 
   test('specular in perspective uses the direction to the eye at each pixel', () => {
     // The eye at (0, 0, 2) over the plane, a light along −Z: H = normalize(L + V) varies per pixel.
-    const eye = new PerspectiveCamera({ fovY: Math.PI / 2, near: 0.5, far: 10, position: [0, 0, 2], target: [0, 0, 0] });
+    const eye = new PerspectiveCamera({
+      fovY: Math.PI / 2,
+      near: 0.5,
+      far: 10,
+      position: [0, 0, 2],
+      target: [0, 0, 0],
+    });
     const scene = new Scene([
       new DirectionalLight({ direction: [0, 0, -1], intensity: 0.8 }),
-      new Shape(plane({ width: 8, height: 8 }), { material: { diffuse: [0, 0, 0], specular: [1, 1, 1], shininess: 16 } }),
+      new Shape(plane({ width: 8, height: 8 }), {
+        material: { diffuse: [0, 0, 0], specular: [1, 1, 1], shininess: 16 },
+      }),
     ]);
     renderer.render(scene, eye);
     const pixels = device.readPixels();
@@ -173,7 +225,8 @@ describe('more lighting cases against hand-computed values', () => {
     for (let j = 0; j < size; j++) {
       for (let i = 0; i < size; i++) {
         // Pixel centre → point on the plane: tan(45°) = 1 at the image edge, at distance 2.
-        const x = 2 * (-1 + (i + 0.5) * (2 / size)), y = 2 * (-1 + (j + 0.5) * (2 / size));
+        const x = 2 * (-1 + (i + 0.5) * (2 / size)),
+          y = 2 * (-1 + (j + 0.5) * (2 / size));
         const v = [-x, -y, 2].map((c) => c / Math.hypot(x, y, 2));
         const h = [v[0]!, v[1]!, v[2]! + 1];
         const spec = (h[2]! / Math.hypot(h[0]!, h[1]!, h[2]!)) ** 16;

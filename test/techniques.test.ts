@@ -26,29 +26,47 @@ import { ReferenceRayTracer } from './reference/ray-tracer.js';
 const size = 64;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
-const ortho = new OrthographicCamera({ left: -1, right: 1, bottom: -1, top: 1, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+const ortho = new OrthographicCamera({
+  left: -1,
+  right: 1,
+  bottom: -1,
+  top: 1,
+  near: 1,
+  far: 20,
+  position: [0, 0, 10],
+  target: [0, 0, 0],
+});
 const encode = (linear: number) => Math.round(255 * linearToSrgb(Math.min(1, Math.max(0, linear))));
-const pixel = (pixels: Uint8Array, i: number, j: number) => [...pixels.subarray((j * size + i) * 4, (j * size + i) * 4 + 3)];
+const pixel = (pixels: Uint8Array, i: number, j: number) => [
+  ...pixels.subarray((j * size + i) * 4, (j * size + i) * 4 + 3),
+];
 
 /** An unlit quad in z = `z` of linear colour `emissive` (sRGB given) and `alpha`. */
 function quad(z: number, emissive: [number, number, number], alpha = 1, width = 1.2): Group {
   return new Group([
     Transform.translate(0, 0, z),
-    new Shape(plane({ width, height: width }), { material: { diffuse: [0, 0, 0], specular: [0, 0, 0], emissive, alpha } }),
+    new Shape(plane({ width, height: width }), {
+      material: { diffuse: [0, 0, 0], specular: [0, 0, 0], emissive, alpha },
+    }),
   ]);
 }
 
 function litScene(extra: Array<Scene['children'][number]> = []): Scene {
-  return new Scene([
-    new AmbientLight({ intensity: 0.1 }),
-    new DirectionalLight({ name: 'sun', direction: [-0.5, -1, -0.6], intensity: 1.1 }),
-    new PointLight({ name: 'lamp', position: [1.5, 1.5, 2], intensity: 4, color: [0.5, 0.7, 1] }),
-    new Shape(sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }), { material: { diffuse: [0.8, 0.3, 0.2], shininess: 40 } }),
-    Transform.translate(0.9, -0.4, 0.2),
-    new Shape(box({ size: 0.5 }), { material: { diffuse: [0.2, 0.6, 0.9] } }),
-    new Shape(box({ size: 0.3 }), { material: new Material({ diffuse: [0.3, 0.8, 0.3], doubleSided: true }) }),
-    ...extra,
-  ], { background: [0.05, 0.05, 0.08, 1] });
+  return new Scene(
+    [
+      new AmbientLight({ intensity: 0.1 }),
+      new DirectionalLight({ name: 'sun', direction: [-0.5, -1, -0.6], intensity: 1.1 }),
+      new PointLight({ name: 'lamp', position: [1.5, 1.5, 2], intensity: 4, color: [0.5, 0.7, 1] }),
+      new Shape(sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }), {
+        material: { diffuse: [0.8, 0.3, 0.2], shininess: 40 },
+      }),
+      Transform.translate(0.9, -0.4, 0.2),
+      new Shape(box({ size: 0.5 }), { material: { diffuse: [0.2, 0.6, 0.9] } }),
+      new Shape(box({ size: 0.3 }), { material: new Material({ diffuse: [0.3, 0.8, 0.3], doubleSided: true }) }),
+      ...extra,
+    ],
+    { background: [0.05, 0.05, 0.08, 1] },
+  );
 }
 
 describe('leaving out what the scene does not need', () => {
@@ -86,7 +104,9 @@ describe('sorted transparency (§3.3.1)', () => {
     const green: [number, number, number] = [0.1, 0.8, 0.2];
     const blue: [number, number, number] = [0.2, 0.3, 0.9];
     // Near quad listed first: drawing in scene order would blend it under the far one.
-    const scene = new Scene([quad(2, blue, 0.5), quad(1, green, 0.4), quad(0, red, 1, 2.5)], { background: [0, 0, 0, 1] });
+    const scene = new Scene([quad(2, blue, 0.5), quad(1, green, 0.4), quad(0, red, 1, 2.5)], {
+      background: [0, 0, 0, 1],
+    });
     renderer.render(scene, ortho);
     const pixels = device.readPixels();
     const expected = [0, 1, 2].map((c) => {
@@ -97,22 +117,34 @@ describe('sorted transparency (§3.3.1)', () => {
     });
     const got = pixel(pixels, size / 2, size / 2);
     console.log(`transparency: centre ${got.join(',')}, expected ${expected.join(',')}`);
-    for (let c = 0; c < 3; c++) assert.ok(Math.abs(got[c]! - expected[c]!) <= 1, `channel ${c}: ${got[c]} vs ${expected[c]}`);
-    assert.match(renderer.explain(), /transparency \[full-shading\] by TransparencyTechnique for Material alpha < 1: 2 shape instances have material alpha < 1/);
+    for (let c = 0; c < 3; c++)
+      assert.ok(Math.abs(got[c]! - expected[c]!) <= 1, `channel ${c}: ${got[c]} vs ${expected[c]}`);
+    assert.match(
+      renderer.explain(),
+      /transparency \[full-shading\] by TransparencyTechnique for Material alpha < 1: 2 shape instances have material alpha < 1/,
+    );
     assert.match(renderer.explain(), /1\. main .*\n.*drew 1 shape, filtered 2/);
     renderer.dispose();
   });
 });
 
 /** Renders `scene`, then compares the outline-coloured pixels with the band of `width` px around the ray-traced silhouette. */
-function outlineAgainstReference(name: string, scene: Scene, camera: OrthographicCamera | PerspectiveCamera, width: number): void {
+function outlineAgainstReference(
+  name: string,
+  scene: Scene,
+  camera: OrthographicCamera | PerspectiveCamera,
+  width: number,
+): void {
   const renderer = new Renderer(device);
   renderer.render(scene, camera);
   const pixels = device.readPixels();
   const ids = new ReferenceRayTracer(scene).render(camera, size, size).ids;
   const covered: Array<[number, number]> = [];
   for (let j = 0; j < size; j++) for (let i = 0; i < size; i++) if (ids[j * size + i]! >= 0) covered.push([i, j]);
-  let outlinePixels = 0, expectedPixels = 0, mismatched = 0, band = 0;
+  let outlinePixels = 0,
+    expectedPixels = 0,
+    mismatched = 0,
+    band = 0;
   for (let j = 0; j < size; j++) {
     for (let i = 0; i < size; i++) {
       let d = Infinity;
@@ -123,12 +155,17 @@ function outlineAgainstReference(name: string, scene: Scene, camera: Orthographi
       if (isOutline) outlinePixels++;
       if (expected) expectedPixels++;
       // Rasterised and ray-traced edges may differ by a pixel on both sides of the band.
-      if (d <= 1.5 || Math.abs(d - width) <= 1) { band++; continue; }
+      if (d <= 1.5 || Math.abs(d - width) <= 1) {
+        band++;
+        continue;
+      }
       if (expected !== isOutline) mismatched++;
     }
   }
   const fraction = mismatched / (size * size - band);
-  console.log(`${name}: ${outlinePixels} outline pixels (${expectedPixels} expected); ${mismatched} mismatched outside a ±1 px band (${(100 * fraction).toFixed(2)} % of ${size * size - band})`);
+  console.log(
+    `${name}: ${outlinePixels} outline pixels (${expectedPixels} expected); ${mismatched} mismatched outside a ±1 px band (${(100 * fraction).toFixed(2)} % of ${size * size - band})`,
+  );
   assert.ok(outlinePixels > 0.6 * expectedPixels, 'an outline of about the expected area is drawn');
   assert.ok(fraction <= 0.005, `outline mismatch ${(100 * fraction).toFixed(2)} %`);
   renderer.dispose();
@@ -142,16 +179,19 @@ describe('double-sided transparency', () => {
     // A lamp at the sphere's centre lights the inside: at the image centre the back face
     // (normal turned to the viewer, facing the lamp) is lit, the front face is not. So
     // back-then-front and front-then-back give different colours.
-    const scene = new Scene([
-      new PointLight({ position: [0, 0, 0], intensity: 0.64 }),
-      quad(-2, [0.9, 0.1, 0.1], 1, 2.5),
-      // Turned so that its triangles at the image centre come front first: drawing both
-      // faces in one go would blend them in the wrong order here.
-      Transform.rotate(Math.PI, [0, 1, 0]),
-      new Shape(sphere({ radius: 0.8, widthSegments: 48, heightSegments: 24 }), {
-        material: { diffuse: kd, specular: [0, 0, 0], emissive: glass, alpha: 0.4, doubleSided: true },
-      }),
-    ], { background: [0, 0, 0, 1] });
+    const scene = new Scene(
+      [
+        new PointLight({ position: [0, 0, 0], intensity: 0.64 }),
+        quad(-2, [0.9, 0.1, 0.1], 1, 2.5),
+        // Turned so that its triangles at the image centre come front first: drawing both
+        // faces in one go would blend them in the wrong order here.
+        Transform.rotate(Math.PI, [0, 1, 0]),
+        new Shape(sphere({ radius: 0.8, widthSegments: 48, heightSegments: 24 }), {
+          material: { diffuse: kd, specular: [0, 0, 0], emissive: glass, alpha: 0.4, doubleSided: true },
+        }),
+      ],
+      { background: [0, 0, 0, 1] },
+    );
     renderer.render(scene, ortho);
     const centre = pixel(device.readPixels(), size / 2, size / 2);
     const over = (front: number[], behind: number[]) => front.map((f, c) => 0.4 * f + 0.6 * behind[c]!);
@@ -160,7 +200,9 @@ describe('double-sided transparency', () => {
     const back = glass.map((g, c) => srgbToLinear(g) + srgbToLinear(kd[c]!));
     const expected = over(front, over(back, bg)).map(encode);
     const wrongOrder = over(back, over(front, bg)).map(encode);
-    console.log(`double-sided glass: centre ${centre.join(',')}, expected ${expected.join(',')} (back then front; front then back would give ${wrongOrder.join(',')})`);
+    console.log(
+      `double-sided glass: centre ${centre.join(',')}, expected ${expected.join(',')} (back then front; front then back would give ${wrongOrder.join(',')})`,
+    );
     for (let c = 0; c < 3; c++) assert.ok(Math.abs(centre[c]! - expected[c]!) <= 1, `channel ${c}`);
     renderer.dispose();
   });
@@ -175,21 +217,31 @@ describe('alpha against a transparent background', () => {
     // The canvas takes premultiplied sRGB: the encoded colour times its alpha.
     const expected = [...red.map((c) => Math.round(255 * c * 0.5)), 128];
     console.log(`premultiplied: ${p.join(',')} expected ${expected.join(',')}`);
-    for (let c = 0; c < 4; c++) assert.ok(Math.abs(p[c]! - expected[c]!) <= 1, `channel ${c}: ${p[c]} vs ${expected[c]}`);
+    for (let c = 0; c < 4; c++)
+      assert.ok(Math.abs(p[c]! - expected[c]!) <= 1, `channel ${c}: ${p[c]} vs ${expected[c]}`);
     renderer.dispose();
   });
 });
 
 describe('silhouette highlighting (§5.3)', () => {
-  const outlined = (mesh: Shape['geometry'], width: number, ...place: Transform[]) => new Scene([
-    new AmbientLight({ intensity: 0.3 }),
-    new Silhouette({ color: [1, 0.5, 0], width }),
-    ...place,
-    new Shape(mesh, { material: { diffuse: [0.2, 0.2, 0.8], doubleSided: true } }),
-  ], { background: [0, 0, 0, 1] });
+  const outlined = (mesh: Shape['geometry'], width: number, ...place: Transform[]) =>
+    new Scene(
+      [
+        new AmbientLight({ intensity: 0.3 }),
+        new Silhouette({ color: [1, 0.5, 0], width }),
+        ...place,
+        new Shape(mesh, { material: { diffuse: [0.2, 0.2, 0.8], doubleSided: true } }),
+      ],
+      { background: [0, 0, 0, 1] },
+    );
 
   test('a sphere: the outline covers the band of its width around the ray-traced silhouette', () => {
-    outlineAgainstReference('silhouette sphere', outlined(sphere({ radius: 0.45, widthSegments: 64, heightSegments: 32 }), 3), ortho, 3);
+    outlineAgainstReference(
+      'silhouette sphere',
+      outlined(sphere({ radius: 0.45, widthSegments: 64, heightSegments: 32 }), 3),
+      ortho,
+      3,
+    );
   });
 
   test('a flat facet facing the camera, in perspective: the outline still surrounds it', () => {
@@ -204,9 +256,17 @@ describe('silhouette highlighting (§5.3)', () => {
 
   test('into a target without stencil the Silhouette is refused, naming it, not drawn wrong', () => {
     const renderer = new Renderer(device);
-    const target = new RenderTarget(device, { width: size, height: size, color: ['srgba8'], depth: { format: 'depth32f' } });
-    assert.throws(() => renderer.render(outlined(box(), 2), ortho, { target }),
-      (e: Error) => e instanceof StencilBudgetError && /SilhouetteTechnique for Silhouette needs 1 stencil bit/.test(e.message));
+    const target = new RenderTarget(device, {
+      width: size,
+      height: size,
+      color: ['srgba8'],
+      depth: { format: 'depth32f' },
+    });
+    assert.throws(
+      () => renderer.render(outlined(box(), 2), ortho, { target }),
+      (e: Error) =>
+        e instanceof StencilBudgetError && /SilhouetteTechnique for Silhouette needs 1 stencil bit/.test(e.message),
+    );
     assert.equal(device.state.depth, 0, 'the refusal leaves no render state pushed');
     renderer.render(litScene(), ortho, { target });
     target.dispose();
@@ -219,8 +279,22 @@ describe('post-processing filters (§3.6)', () => {
   after(() => renderer.dispose());
 
   for (const [Filter, matrix] of [
-    [GreyscaleFilter, [[0.2126, 0.7152, 0.0722], [0.2126, 0.7152, 0.0722], [0.2126, 0.7152, 0.0722]]],
-    [SepiaFilter, [[0.393, 0.769, 0.189], [0.349, 0.686, 0.168], [0.272, 0.534, 0.131]]],
+    [
+      GreyscaleFilter,
+      [
+        [0.2126, 0.7152, 0.0722],
+        [0.2126, 0.7152, 0.0722],
+        [0.2126, 0.7152, 0.0722],
+      ],
+    ],
+    [
+      SepiaFilter,
+      [
+        [0.393, 0.769, 0.189],
+        [0.349, 0.686, 0.168],
+        [0.272, 0.534, 0.131],
+      ],
+    ],
   ] as const) {
     test(`${Filter.name} equals its colour matrix applied to the unfiltered frame in linear light`, () => {
       const scene = litScene();
@@ -239,8 +313,11 @@ describe('post-processing filters (§3.6)', () => {
         }
         expected[p + 3] = 255;
       }
-      compareImages({ width: size, height: size, data: filtered }, { width: size, height: size, data: expected },
-        { name: `${Filter.name}-vs-cpu`, threshold: 0.02, includeAA: true, maxRmse: 0.6 });
+      compareImages(
+        { width: size, height: size, data: filtered },
+        { width: size, height: size, data: expected },
+        { name: `${Filter.name}-vs-cpu`, threshold: 0.02, includeAA: true, maxRmse: 0.6 },
+      );
       assert.equal(renderer.stats.globalPasses, 2, 'the filter and the copy to the canvas');
     });
   }
@@ -261,7 +338,10 @@ describe('global effects into offscreen targets', () => {
     gl.bindFramebuffer(gl.FRAMEBUFFER, null);
     const grey = encode(0.2126 * srgbToLinear(0.4) + 0.7152 * srgbToLinear(0.2) + 0.0722 * srgbToLinear(0.1));
     console.log(`far corner of a ${2 * size}x${size / 2} target: ${[...corner].join(',')}, expected grey ${grey}`);
-    assert.ok([0, 1, 2].every((c) => Math.abs(corner[c]! - grey) <= 1), 'the far corner holds the grey background');
+    assert.ok(
+      [0, 1, 2].every((c) => Math.abs(corner[c]! - grey) <= 1),
+      'the far corner holds the grey background',
+    );
     target.dispose();
     renderer.dispose();
   });
@@ -283,7 +363,9 @@ describe('global effects into offscreen targets', () => {
     scene.effects = [new GreyscaleFilter({ amount: 0 })];
     renderer.render(scene, ortho, { target });
     const filtered = read();
-    console.log(`float target: ${plain.toFixed(4)} plain, ${filtered.toFixed(4)} through a filter, linear(0.5) = ${srgbToLinear(0.5).toFixed(4)}`);
+    console.log(
+      `float target: ${plain.toFixed(4)} plain, ${filtered.toFixed(4)} through a filter, linear(0.5) = ${srgbToLinear(0.5).toFixed(4)}`,
+    );
     assert.ok(Math.abs(plain - srgbToLinear(0.5)) < 2e-3);
     assert.ok(Math.abs(filtered - srgbToLinear(0.5)) < 4e-3, 'the filter chain ends in linear light too');
     target.dispose();
@@ -294,13 +376,20 @@ describe('global effects into offscreen targets', () => {
 describe('effects combine', () => {
   test('transparency + silhouette + grey-scale: the plan, and the image against its references', () => {
     const renderer = new Renderer(device);
-    const scene = new Scene([
-      new AmbientLight({ intensity: 0.2 }),
-      new DirectionalLight({ direction: [0, 0, -1] }),
-      quad(-1, [0.9, 0.2, 0.1], 1, 2.5),
-      new Group([new Silhouette({ color: [0, 1, 0], width: 2 }), Transform.translate(-0.4, 0.3, 0), new Shape(sphere({ radius: 0.3 }))]),
-      quad(1, [0.1, 0.2, 0.9], 0.5, 0.8),
-    ], { background: [0, 0, 0, 1] });
+    const scene = new Scene(
+      [
+        new AmbientLight({ intensity: 0.2 }),
+        new DirectionalLight({ direction: [0, 0, -1] }),
+        quad(-1, [0.9, 0.2, 0.1], 1, 2.5),
+        new Group([
+          new Silhouette({ color: [0, 1, 0], width: 2 }),
+          Transform.translate(-0.4, 0.3, 0),
+          new Shape(sphere({ radius: 0.3 })),
+        ]),
+        quad(1, [0.1, 0.2, 0.9], 0.5, 0.8),
+      ],
+      { background: [0, 0, 0, 1] },
+    );
     renderer.render(scene, ortho);
     const coloured = device.readPixels();
     scene.effects = [new GreyscaleFilter()];
@@ -308,36 +397,54 @@ describe('effects combine', () => {
     const grey = device.readPixels();
     const explain = renderer.explain();
     console.log(explain);
-    const lines = explain.split('\n').filter((l) => /^(\d+|G\d+)\. /.test(l)).map((l) => l.replace(/:.*$/, ''));
-    assert.deepEqual(lines, [
-      '1. main [full-shading] by MainTechnique with TransparencyTechnique for Material alpha < 1',
-      '2. transparency [full-shading] by TransparencyTechnique for Material alpha < 1',
-      '3. silhouette',
-      '4. silhouette',
-      'G1. filter',
-      'G2. present by MultiSceneRenderer',
-    ].map((l) => l.replace(/:.*$/, '')));
-    assert.match(explain, /^3\. silhouette:mark \[non-shading\] by SilhouetteTechnique for Silhouette: marks 1 shape instance under a Silhouette$/m);
+    const lines = explain
+      .split('\n')
+      .filter((l) => /^(\d+|G\d+)\. /.test(l))
+      .map((l) => l.replace(/:.*$/, ''));
+    assert.deepEqual(
+      lines,
+      [
+        '1. main [full-shading] by MainTechnique with TransparencyTechnique for Material alpha < 1',
+        '2. transparency [full-shading] by TransparencyTechnique for Material alpha < 1',
+        '3. silhouette',
+        '4. silhouette',
+        'G1. filter',
+        'G2. present by MultiSceneRenderer',
+      ].map((l) => l.replace(/:.*$/, '')),
+    );
+    assert.match(
+      explain,
+      /^3\. silhouette:mark \[non-shading\] by SilhouetteTechnique for Silhouette: marks 1 shape instance under a Silhouette$/m,
+    );
     assert.match(explain, /^4\. silhouette:outline \[non-shading\] by SilhouetteTechnique for Silhouette: outlines/m);
     assert.match(explain, /^stencil: "silhouette" bits 0x01$/m);
     // The coloured frame against hand values: at the centre the half-transparent blue quad over the unlit red one.
     const centre = pixel(coloured, size / 2, size / 2);
-    const blend = [0, 1, 2].map((c) => encode(0.5 * srgbToLinear([0.1, 0.2, 0.9][c]!) + 0.5 * srgbToLinear([0.9, 0.2, 0.1][c]!)));
+    const blend = [0, 1, 2].map((c) =>
+      encode(0.5 * srgbToLinear([0.1, 0.2, 0.9][c]!) + 0.5 * srgbToLinear([0.9, 0.2, 0.1][c]!)),
+    );
     console.log(`combined centre: ${centre.join(',')}, expected ${blend.join(',')}`);
     for (let c = 0; c < 3; c++) assert.ok(Math.abs(centre[c]! - blend[c]!) <= 1, `centre channel ${c}`);
     // The outline is drawn over the blended quad (overlay comes last): pure green in the coloured frame.
     let outline = 0;
-    for (let p = 0; p < coloured.length; p += 4) if (coloured[p + 1]! > 250 && coloured[p]! < 5 && coloured[p + 2]! < 5) outline++;
+    for (let p = 0; p < coloured.length; p += 4)
+      if (coloured[p + 1]! > 250 && coloured[p]! < 5 && coloured[p + 2]! < 5) outline++;
     assert.ok(outline > 40, `outline pixels over everything: ${outline}`);
     // Grey-scale of the combined frame equals the CPU grey-scale of the coloured one.
     const expected = new Uint8Array(coloured.length);
     for (let p = 0; p < coloured.length; p += 4) {
-      const y = 0.2126 * srgbToLinear(coloured[p]! / 255) + 0.7152 * srgbToLinear(coloured[p + 1]! / 255) + 0.0722 * srgbToLinear(coloured[p + 2]! / 255);
+      const y =
+        0.2126 * srgbToLinear(coloured[p]! / 255) +
+        0.7152 * srgbToLinear(coloured[p + 1]! / 255) +
+        0.0722 * srgbToLinear(coloured[p + 2]! / 255);
       expected.fill(encode(y), p, p + 3);
       expected[p + 3] = 255;
     }
-    compareImages({ width: size, height: size, data: grey }, { width: size, height: size, data: expected },
-      { name: 'combined-greyscale-vs-cpu', threshold: 0.02, includeAA: true, maxRmse: 0.6 });
+    compareImages(
+      { width: size, height: size, data: grey },
+      { width: size, height: size, data: expected },
+      { name: 'combined-greyscale-vs-cpu', threshold: 0.02, includeAA: true, maxRmse: 0.6 },
+    );
     renderer.dispose();
   });
 });
@@ -353,39 +460,68 @@ describe('single-light passes', () => {
     for (const node of scene.children) if (node instanceof PointLight) lamp = node;
     /** Claims the lamp, as a shadow technique will, and adds its light additively. */
     class LampPass extends Technique {
-      constructor(private readonly claimed: Set<Light>) { super(); }
-      get label() { return 'LampPass for PointLight "lamp"'; }
+      constructor(private readonly claimed: Set<Light>) {
+        super();
+      }
+      get label() {
+        return 'LampPass for PointLight "lamp"';
+      }
       override start(frame: TechniqueFrame) {
         this.claimed.add(lamp!);
-        frame.requestPass({ name: 'light:lamp', type: 'single-light', light: lamp!, reads: [depth()], writes: [color('add')], reason: 'adds the lamp' });
+        frame.requestPass({
+          name: 'light:lamp',
+          type: 'single-light',
+          light: lamp!,
+          reads: [depth()],
+          writes: [color('add')],
+          reason: 'adds the lamp',
+        });
       }
       override preparePass() {
-        device.state.push({ blend: { enabled: true, func: ['one', 'one', 'one', 'one'] }, depth: { func: 'equal', write: false } });
+        device.state.push({
+          blend: { enabled: true, func: ['one', 'one', 'one', 'one'] },
+          depth: { func: 'equal', write: false },
+        });
         return true;
       }
-      override finishPass() { device.state.pop(); }
+      override finishPass() {
+        device.state.pop();
+      }
     }
     const split = new Renderer(device, { techniques: [(services) => new LampPass(services.claimedLights)] });
     split.render(scene, ortho);
     const image = device.readPixels();
     console.log(split.explain());
     assert.equal(split.stats.passes, 2);
-    compareImages({ width: size, height: size, data: image }, { width: size, height: size, data: reference },
-      { name: 'single-light-split', threshold: 0.02, includeAA: true, maxRmse: 0.6 });
+    compareImages(
+      { width: size, height: size, data: image },
+      { width: size, height: size, data: reference },
+      { name: 'single-light-split', threshold: 0.02, includeAA: true, maxRmse: 0.6 },
+    );
     split.dispose();
   });
 });
 
 describe('shader composition', () => {
   test('a compile error names the chunk and its line', () => {
-    const composed = composeProgram('broken',
+    const composed = composeProgram(
+      'broken',
       { chunks: [{ name: 'fullscreen', source: 'void main() { gl_Position = vec4(0.0); }' }] },
-      { chunks: [{ name: 'good', source: 'out vec4 c;' }, { name: 'bad', source: 'void main() {\n  c = vec4(undefinedThing);\n}' }] });
+      {
+        chunks: [
+          { name: 'good', source: 'out vec4 c;' },
+          { name: 'bad', source: 'void main() {\n  c = vec4(undefinedThing);\n}' },
+        ],
+      },
+    );
     const programsBefore = device.resources.count('program');
-    assert.throws(() => compileComposed(device, composed), (e: Error) => {
-      console.log(e.message);
-      return e instanceof ShaderCompileError && /line 7 is chunk "bad" line 2/.test(e.message);
-    });
+    assert.throws(
+      () => compileComposed(device, composed),
+      (e: Error) => {
+        console.log(e.message);
+        return e instanceof ShaderCompileError && /line 7 is chunk "bad" line 2/.test(e.message);
+      },
+    );
     assert.equal(device.resources.count('program'), programsBefore, 'the failed program leaves nothing behind');
   });
 });
@@ -420,7 +556,9 @@ describe('GPU caches', () => {
     assert.equal(own.resources.count('buffer'), buffersWithBoth, 'kept until the age limit');
     renderer.render(scene, ortho);
     const after = own.resources.count('buffer');
-    console.log(`vertex/index buffers: ${buffersWithBoth} with both shapes, ${after} after 121 frames without the sphere`);
+    console.log(
+      `vertex/index buffers: ${buffersWithBoth} with both shapes, ${after} after 121 frames without the sphere`,
+    );
     assert.equal(after, buffersWithBoth - 5, "the sphere's positions, normals, uvs, tangents and indices are gone");
     renderer.dispose();
     own.dispose();

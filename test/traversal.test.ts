@@ -2,7 +2,16 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
 import {
-  BeaconError, DirectionalLight, Group, Material, PointLight, SceneCycleError, Shape, Switch, Transform, box,
+  BeaconError,
+  DirectionalLight,
+  Group,
+  Material,
+  PointLight,
+  SceneCycleError,
+  Shape,
+  Switch,
+  Transform,
+  box,
   type SceneNode,
 } from '../src/scene/index.js';
 import { Engine, type ActiveAttribute } from '../src/techniques/core/engine.js';
@@ -30,10 +39,7 @@ const materialName = (e: Engine) => e.material?.name;
 const lightNames = (e: Engine) => e.poly('light').map((a: ActiveAttribute) => a.attribute.name);
 
 test('an attribute inside a group does not leak to siblings after the group', () => {
-  const root = new Group([
-    new Group([new Material({ name: 'inner' }), shapeNamed('inside')]),
-    shapeNamed('after'),
-  ]);
+  const root = new Group([new Group([new Material({ name: 'inner' }), shapeNamed('inside')]), shapeNamed('after')]);
   const seen = record(root, materialName);
   assert.deepEqual(seen.get('inside'), ['inner']);
   assert.deepEqual(seen.get('after'), [undefined]);
@@ -73,7 +79,10 @@ test('a shared group under two transforms is visited twice with different world 
     new Group([Transform.translate(0, 5, 0), shared]),
   ]);
   const seen = record(root, (e) => [e.worldMatrix[12], e.worldMatrix[13], e.path.length]);
-  assert.deepEqual(seen.get('shared'), [[1, 0, 4], [0, 5, 4]]);
+  assert.deepEqual(seen.get('shared'), [
+    [1, 0, 4],
+    [0, 5, 4],
+  ]);
   const inspection = inspect(root);
   assert.equal(inspection.worldMatrices.get(shared)?.length, 2);
   assert.equal(inspection.shapes.length, 2);
@@ -85,11 +94,17 @@ test('a cycle is rejected at insertion, names both nodes and leaves the group un
   const b = new Group([], { name: 'b' });
   a.add(b);
   const before = b.version;
-  assert.throws(() => b.add(shapeNamed('x'), a), (error: unknown) => {
-    assert.ok(error instanceof SceneCycleError);
-    assert.equal(error.message, 'adding Group "a" under Group "b" would create a cycle: Group "b" is inside Group "a"');
-    return true;
-  });
+  assert.throws(
+    () => b.add(shapeNamed('x'), a),
+    (error: unknown) => {
+      assert.ok(error instanceof SceneCycleError);
+      assert.equal(
+        error.message,
+        'adding Group "a" under Group "b" would create a cycle: Group "b" is inside Group "a"',
+      );
+      return true;
+    },
+  );
   assert.equal(b.children.length, 0);
   assert.equal(b.version, before);
   assert.throws(() => a.insert(0, a), /under itself/);
@@ -100,7 +115,10 @@ test('a cycle is rejected at insertion, names both nodes and leaves the group un
 test('the traversal guards against a cycle made behind the API', () => {
   const a = new Group([], { name: 'a' });
   (a.children as SceneNode[]).push(a);
-  assert.throws(() => new Engine().traverse(a, {}), (e: unknown) => e instanceof SceneCycleError && /Group "a" contains itself/.test(e.message));
+  assert.throws(
+    () => new Engine().traverse(a, {}),
+    (e: unknown) => e instanceof SceneCycleError && /Group "a" contains itself/.test(e.message),
+  );
 });
 
 test('a Switch visits only its active child and none for -1', () => {
@@ -110,12 +128,18 @@ test('a Switch visits only its active child and none for -1', () => {
   assert.deepEqual([...record(sw, () => 1).keys()], ['one']);
   sw.active = -1;
   assert.equal(record(sw, () => 1).size, 0);
-  assert.throws(() => { sw.active = 2; }, /Switch #\d+\.active: expected integer in \[-1,1\], got 2/);
+  assert.throws(() => {
+    sw.active = 2;
+  }, /Switch #\d+\.active: expected integer in \[-1,1\], got 2/);
 });
 
 test('shape-local attributes apply to that shape only', () => {
   const local = new Material({ name: 'local' });
-  const root = new Group([new Material({ name: 'outer' }), shapeNamed('own', { attributes: [local] }), shapeNamed('next')]);
+  const root = new Group([
+    new Material({ name: 'outer' }),
+    shapeNamed('own', { attributes: [local] }),
+    shapeNamed('next'),
+  ]);
   const seen = record(root, materialName);
   assert.deepEqual(seen.get('own'), ['local']);
   assert.deepEqual(seen.get('next'), ['outer']);
@@ -174,8 +198,10 @@ test('a beacon gives the light its frame; scope stays where the light stands', (
 test('a beacon reached twice or not at all is an error naming light and beacon', () => {
   const beacon = new Group([], { name: 'b' });
   const sun = new DirectionalLight({ name: 'sun', beacon });
-  assert.throws(() => inspect(new Group([sun, beacon, beacon])), (e: unknown) =>
-    e instanceof BeaconError && /DirectionalLight "sun".*Group "b".*reached 2 times/.test(e.message));
+  assert.throws(
+    () => inspect(new Group([sun, beacon, beacon])),
+    (e: unknown) => e instanceof BeaconError && /DirectionalLight "sun".*Group "b".*reached 2 times/.test(e.message),
+  );
   assert.throws(() => inspect(new Group([sun])), /DirectionalLight "sun".*Group "b", which is not reached/);
 });
 
@@ -191,11 +217,15 @@ test('deepVersion changes when anything reachable changes, and only then', () =>
     last = root.deepVersion();
   };
   assert.equal(root.deepVersion(), last);
-  changed('material', () => { material.alpha = 0.5; });
+  changed('material', () => {
+    material.alpha = 0.5;
+  });
   changed('mesh', () => leaf.geometry.markChanged());
   changed('removal', () => inner.remove(leaf));
   changed('re-add', () => inner.add(leaf));
-  changed('name', () => { leaf.name = 'x'; });
+  changed('name', () => {
+    leaf.name = 'x';
+  });
   const unrelated = new Material();
   unrelated.alpha = 0.3;
   assert.equal(root.deepVersion(), last);
@@ -203,20 +233,33 @@ test('deepVersion changes when anything reachable changes, and only then', () =>
 
 class RecordingStack implements RenderStateStack {
   depth = 0;
-  push(_change: RenderStateChange): void { this.depth++; }
-  pop(): void { this.depth--; }
-  get current(): RenderState { throw new Error('not needed'); }
+  push(_change: RenderStateChange): void {
+    this.depth++;
+  }
+  pop(): void {
+    this.depth--;
+  }
+  get current(): RenderState {
+    throw new Error('not needed');
+  }
 }
 
 test('render-state pushes must balance within a traversal', () => {
   const stack = new RecordingStack();
   const engine = new Engine({ stateStack: stack });
   engine.traverse(new Group([shapeNamed('s')]), {
-    shape: (_s, e) => { e.pushState({ depth: { func: 'always' } }); e.popState(); },
+    shape: (_s, e) => {
+      e.pushState({ depth: { func: 'always' } });
+      e.popState();
+    },
   });
-  assert.throws(() => engine.traverse(new Group([shapeNamed('s')]), {
-    shape: (_s, e) => e.pushState({ depth: { func: 'always' } }),
-  }), RenderStateStackError);
+  assert.throws(
+    () =>
+      engine.traverse(new Group([shapeNamed('s')]), {
+        shape: (_s, e) => e.pushState({ depth: { func: 'always' } }),
+      }),
+    RenderStateStackError,
+  );
   assert.equal(stack.depth, 0, 'leaked states are restored');
   assert.throws(() => new Engine().pushState({}), /no render-state stack/);
 });
@@ -228,7 +271,10 @@ test('a nested traversal from a visitor starts from the current state and restor
   new Engine().traverse(root, {
     enter(node, e) {
       if (node !== inner) return;
-      for (let i = 0; i < 2; i++) e.traverse(inner, { shape: (s, e2) => names.push(`${s.name}:${e2.material?.name}:${e2.worldMatrix[12]}:${e2.path.length}`) });
+      for (let i = 0; i < 2; i++)
+        e.traverse(inner, {
+          shape: (s, e2) => names.push(`${s.name}:${e2.material?.name}:${e2.worldMatrix[12]}:${e2.path.length}`),
+        });
       return false;
     },
     shape: (s, e) => names.push(`${s.name}:${e.worldMatrix[12]}`),

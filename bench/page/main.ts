@@ -7,7 +7,15 @@ import * as THREE from 'three';
 import { createBrowserDevice } from '../../src/index.js';
 import { effectgraphFrame, timeKnobValue } from '../effectgraph-frame.js';
 import { timeInterleaved, type TimedFrame } from '../frame-timer.js';
-import type { BackendInfo, FrameFigures, KnobRequest, KnobTimingWire, RendererName, RendererTiming, SceneRequest } from '../records.js';
+import type {
+  BackendInfo,
+  FrameFigures,
+  KnobRequest,
+  KnobTimingWire,
+  RendererName,
+  RendererTiming,
+  SceneRequest,
+} from '../records.js';
 import { benchScene, type BenchScene } from '../scenes.js';
 import { threeGeometryBytes, threeScene } from '../three-scene.js';
 
@@ -49,7 +57,13 @@ interface PreparedRenderer {
 function prepareEffectgraph(spec: BenchScene, width: number, height: number): PreparedRenderer {
   const device = createBrowserDevice(canvas(width, height), { antialias: false });
   const run = effectgraphFrame(device, spec);
-  return { ...run, dispose: () => { run.dispose(); device.dispose(); } };
+  return {
+    ...run,
+    dispose: () => {
+      run.dispose();
+      device.dispose();
+    },
+  };
 }
 
 function prepareThree(spec: BenchScene, width: number, height: number): PreparedRenderer {
@@ -78,7 +92,10 @@ function prepareThree(spec: BenchScene, width: number, height: number): Prepared
       gl.readPixels(0, 0, width, height, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
       return pixels;
     },
-    dispose: () => { renderer.dispose(); renderer.forceContextLoss(); },
+    dispose: () => {
+      renderer.dispose();
+      renderer.forceContextLoss();
+    },
   };
 }
 
@@ -105,7 +122,12 @@ window.bench = {
     try {
       const frames = Object.fromEntries(prepared.map(([r, p]) => [r, p.frame])) as Record<RendererName, TimedFrame>;
       const samples = timeInterleaved(frames, request);
-      return prepared.map(([renderer, p]) => ({ renderer, samples: samples[renderer], figures: p.figures(), image: toBase64(p.image()) }));
+      return prepared.map(([renderer, p]) => ({
+        renderer,
+        samples: samples[renderer],
+        figures: p.figures(),
+        image: toBase64(p.image()),
+      }));
     } finally {
       for (const [, p] of prepared) p.dispose();
     }
@@ -113,7 +135,9 @@ window.bench = {
 
   timeKnob(request) {
     const { supersample, antialias } = request.setup;
-    const device = createBrowserDevice(canvas(request.width * supersample, request.height * supersample), { antialias });
+    const device = createBrowserDevice(canvas(request.width * supersample, request.height * supersample), {
+      antialias,
+    });
     try {
       const { samples, pixels } = timeKnobValue(device, benchScene(request.scene), supersample, request);
       return { samples, pixels: toBase64(pixels) };

@@ -7,7 +7,19 @@
  * the shadow and appear in the mirror; an open mesh gets a shadow map, a closed one
  * may get shadow volumes (the `auto` choice, see the explain panel).
  */
-import { AmbientLight, DirectionalLight, Group, Mirrored, PlanarMirror, Scene, ShadowCasting, Shadowed, Shape, Transform, plane } from '../../src/index.js';
+import {
+  AmbientLight,
+  DirectionalLight,
+  Group,
+  Mirrored,
+  PlanarMirror,
+  Scene,
+  ShadowCasting,
+  Shadowed,
+  Shape,
+  Transform,
+  plane,
+} from '../../src/index.js';
 import { inspect, type SceneNode } from '../../src/extend.js';
 import { GLTFImportError, loadGLTF, type GLTFImport } from '../../src/gltf.js';
 import { onToggle, runEffectDemo } from '../shared/effect-demo.js';
@@ -15,22 +27,36 @@ import { onToggle, runEffectDemo } from '../shared/effect-demo.js';
 /** Height the model is scaled to. */
 const MODEL_HEIGHT = 1.6;
 
-const sun = new DirectionalLight({ name: 'sun', color: [1, 0.95, 0.86], intensity: 0.95, direction: [-0.75, -1, 0.4], shadow: { mapSize: 2048 } });
+const sun = new DirectionalLight({
+  name: 'sun',
+  color: [1, 0.95, 0.86],
+  intensity: 0.95,
+  direction: [-0.75, -1, 0.4],
+  shadow: { mapSize: 2048 },
+});
 const floorMirror = new PlanarMirror({ name: 'floor mirror', brightness: 0.3 });
-const receives = new Shadowed({ name: 'receives the sun\'s shadow', light: sun });
-const floor = new Shape(plane({ width: 14, height: 14 }), { name: 'floor', material: { diffuse: [0.55, 0.58, 0.62], specular: [0.1, 0.1, 0.1], shininess: 60 } });
+const receives = new Shadowed({ name: "receives the sun's shadow", light: sun });
+const floor = new Shape(plane({ width: 14, height: 14 }), {
+  name: 'floor',
+  material: { diffuse: [0.55, 0.58, 0.62], specular: [0.1, 0.1, 0.1], shininess: 60 },
+});
 const floorGroup = new Group([Transform.rotate(-Math.PI / 2, [1, 0, 0]), floorMirror, floor], { name: 'mirror floor' });
 /** Holds the fitting transform and the imported root; replaced when a file is loaded. */
 const slot = new Group([], { name: 'model' });
-const modelGroup = new Group([new ShadowCasting({ light: sun }), new Mirrored({ mirror: floorMirror }), slot], { name: 'model in shadow and mirror' });
-const scene = new Scene([
-  new AmbientLight({ color: [0.62, 0.68, 0.8], intensity: 0.22 }),
-  sun,
-  new DirectionalLight({ name: 'fill', color: [0.8, 0.86, 1], intensity: 0.3, direction: [-0.6, -0.5, -0.7] }),
-  receives,
-  floorGroup,
-  modelGroup,
-], { name: 'gltf', background: [0.08, 0.09, 0.11, 1] });
+const modelGroup = new Group([new ShadowCasting({ light: sun }), new Mirrored({ mirror: floorMirror }), slot], {
+  name: 'model in shadow and mirror',
+});
+const scene = new Scene(
+  [
+    new AmbientLight({ color: [0.62, 0.68, 0.8], intensity: 0.22 }),
+    sun,
+    new DirectionalLight({ name: 'fill', color: [0.8, 0.86, 1], intensity: 0.3, direction: [-0.6, -0.5, -0.7] }),
+    receives,
+    floorGroup,
+    modelGroup,
+  ],
+  { name: 'gltf', background: [0.08, 0.09, 0.11, 1] },
+);
 
 const info = document.getElementById('model-info')!;
 const errorBox = document.getElementById('model-error')!;
@@ -58,7 +84,12 @@ declare global {
     };
   }
 }
-const state: NonNullable<Window['effectgraphGltfDemo']> = { loads: 0, model: undefined, error: undefined, sunDirection: sun.direction };
+const state: NonNullable<Window['effectgraphGltfDemo']> = {
+  loads: 0,
+  model: undefined,
+  error: undefined,
+  sunDirection: sun.direction,
+};
 window.effectgraphGltfDemo = state;
 
 /** Scales and moves the import so it stands MODEL_HEIGHT tall, centred, on y = 0. */
@@ -67,7 +98,7 @@ function fit(model: GLTFImport): { node: Group; min: number[]; max: number[] } {
   if (!bounds) return { node: new Group([model.root]), min: [0, 0, 0], max: [0, 0, 0] };
   const { min, max } = bounds;
   const s = MODEL_HEIGHT / Math.max(max[1]! - min[1]!, 1e-9);
-  const t: [number, number, number] = [-s * (min[0]! + max[0]!) / 2, -s * min[1]!, -s * (min[2]! + max[2]!) / 2];
+  const t: [number, number, number] = [(-s * (min[0]! + max[0]!)) / 2, -s * min[1]!, (-s * (min[2]! + max[2]!)) / 2];
   const matrix = Transform.compose({ translation: t, scale: s }, { name: 'fit to the floor' });
   const corner = (p: ArrayLike<number>) => [0, 1, 2].map((k) => s * p[k]! + t[k]!);
   return { node: new Group([matrix, model.root]), min: corner(min), max: corner(max) };
@@ -82,13 +113,25 @@ async function show(bytes: Uint8Array, name: string, resources: Record<string, U
     slot.clear();
     slot.add(placed.node);
     const triangles = model.shapes.reduce((n, s) => n + s.geometry.triangleCount, 0);
-    const textures = new Set(model.shapes.flatMap((s) => s.attributes.filter((a) => a.attributeType === 'texture'))).size;
-    state.model = { name, shapes: model.shapes.length, triangles, textures, warnings: model.warnings, bounds: { min: placed.min, max: placed.max } };
+    const textures = new Set(model.shapes.flatMap((s) => s.attributes.filter((a) => a.attributeType === 'texture')))
+      .size;
+    state.model = {
+      name,
+      shapes: model.shapes.length,
+      triangles,
+      textures,
+      warnings: model.warnings,
+      bounds: { min: placed.min, max: placed.max },
+    };
     state.error = undefined;
     errorBox.textContent = '';
-    info.textContent = `${name}: ${model.nodes.filter(Boolean).length} nodes, ${model.shapes.length} shapes, ${triangles} triangles, ${model.materials.length} materials, ${textures} textures`
-      + (model.cameras.length ? `, ${model.cameras.length} cameras` : '') + (model.lights.length ? `, ${model.lights.length} lights` : '');
-    warningsList.replaceChildren(...model.warnings.map((w) => Object.assign(document.createElement('li'), { textContent: w })));
+    info.textContent =
+      `${name}: ${model.nodes.filter(Boolean).length} nodes, ${model.shapes.length} shapes, ${triangles} triangles, ${model.materials.length} materials, ${textures} textures` +
+      (model.cameras.length ? `, ${model.cameras.length} cameras` : '') +
+      (model.lights.length ? `, ${model.lights.length} lights` : '');
+    warningsList.replaceChildren(
+      ...model.warnings.map((w) => Object.assign(document.createElement('li'), { textContent: w })),
+    );
     warningsBox.hidden = model.warnings.length === 0;
   } catch (error) {
     state.error = `${(error as Error).name}: ${(error as Error).message}`;
@@ -112,7 +155,10 @@ async function showFiles(files: readonly File[]): Promise<void> {
 
 const input = document.getElementById('file') as HTMLInputElement;
 input.addEventListener('change', () => void showFiles(Array.from(input.files ?? [])));
-window.addEventListener('dragover', (event) => { event.preventDefault(); document.body.classList.add('dragging'); });
+window.addEventListener('dragover', (event) => {
+  event.preventDefault();
+  document.body.classList.add('dragging');
+});
 window.addEventListener('dragleave', () => document.body.classList.remove('dragging'));
 window.addEventListener('drop', (event) => {
   event.preventDefault();
@@ -144,4 +190,8 @@ fetch(source)
     if (!response.ok) throw new Error(`${source.pathname}: HTTP ${response.status}`);
     await show(new Uint8Array(await response.arrayBuffer()), source.pathname.split('/').pop() ?? 'model');
   })
-  .catch((error: Error) => { errorBox.textContent = error.message; state.error = error.message; state.loads++; });
+  .catch((error: Error) => {
+    errorBox.textContent = error.message;
+    state.error = error.message;
+    state.loads++;
+  });

@@ -4,7 +4,27 @@
  * it is computed. The controls change only those declarations; the renderer's
  * explain() below shows which technique ran for each light, and why.
  */
-import { AmbientLight, DirectionalLight, Group, PerspectiveCamera, Renderer, Scene, ShadowCasting, Shadowed, Shape, SpotLight, Transform, box, cylinder, plane, sphere, torus, type ShadowSettings, type ShadowTechniqueName, type Vector3 } from '../../src/index.js';
+import {
+  AmbientLight,
+  DirectionalLight,
+  Group,
+  PerspectiveCamera,
+  Renderer,
+  Scene,
+  ShadowCasting,
+  Shadowed,
+  Shape,
+  SpotLight,
+  Transform,
+  box,
+  cylinder,
+  plane,
+  sphere,
+  torus,
+  type ShadowSettings,
+  type ShadowTechniqueName,
+  type Vector3,
+} from '../../src/index.js';
 import type { PlacedLight, SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { OrbitCamera } from '../shared/orbit-camera.js';
@@ -18,44 +38,82 @@ const controls = document.getElementById('controls') as HTMLFormElement;
 
 const sun = new DirectionalLight({ name: 'sun', color: [1, 0.92, 0.78], intensity: 0.85, direction: [-0.7, -1, 0.35] });
 const spot = new SpotLight({
-  name: 'spot', color: [0.45, 0.65, 1], intensity: 18, position: [-3.5, 5, 3],
-  direction: [3.7, -5, -3.5], angle: 0.6, penumbra: 0.3, range: 20,
+  name: 'spot',
+  color: [0.45, 0.65, 1],
+  intensity: 18,
+  position: [-3.5, 5, 3],
+  direction: [3.7, -5, -3.5],
+  angle: 0.6,
+  penumbra: 0.3,
+  range: 20,
 });
 
 /** Each light with its two roles: the roles are the same objects while switched off, so toggling is only insert/remove. */
-const lights = [sun, spot].map((light) => ({ light, casts: new ShadowCasting({ light }), receives: new Shadowed({ light }) }));
+const lights = [sun, spot].map((light) => ({
+  light,
+  casts: new ShadowCasting({ light }),
+  receives: new Shadowed({ light }),
+}));
 
 // The rook is the test's landmark: the sun's shadow of its top face lies on open floor.
 const rook = { top: [-1.8, 1.2, -1.0] as Vector3, halfWidth: 0.45 };
 const torusSpin = new Transform();
 const orbiter = new Transform();
 const pieces = new Group([
-  standing(box({ width: 0.9, height: 1.2, depth: 0.9 }), rook.top[0], rook.top[2], 0.6, { diffuse: [0.8, 0.22, 0.18], shininess: 40 }),
-  standing(cylinder({ radius: 0.16, height: 2.6, radialSegments: 32 }), 0.6, -0.6, 1.3, { diffuse: [0.9, 0.88, 0.8], shininess: 48 }),
-  standing(sphere({ radius: 0.28, widthSegments: 32, heightSegments: 16 }), 0.6, -0.6, 2.8, { diffuse: [0.9, 0.88, 0.8], specular: [0.5, 0.5, 0.5], shininess: 80 }),
-  standing(sphere({ radius: 0.5, widthSegments: 48, heightSegments: 24 }), -0.4, 1.5, 0.5, { diffuse: [0.3, 0.5, 0.9], specular: [0.6, 0.6, 0.6], shininess: 96 }),
+  standing(box({ width: 0.9, height: 1.2, depth: 0.9 }), rook.top[0], rook.top[2], 0.6, {
+    diffuse: [0.8, 0.22, 0.18],
+    shininess: 40,
+  }),
+  standing(cylinder({ radius: 0.16, height: 2.6, radialSegments: 32 }), 0.6, -0.6, 1.3, {
+    diffuse: [0.9, 0.88, 0.8],
+    shininess: 48,
+  }),
+  standing(sphere({ radius: 0.28, widthSegments: 32, heightSegments: 16 }), 0.6, -0.6, 2.8, {
+    diffuse: [0.9, 0.88, 0.8],
+    specular: [0.5, 0.5, 0.5],
+    shininess: 80,
+  }),
+  standing(sphere({ radius: 0.5, widthSegments: 48, heightSegments: 24 }), -0.4, 1.5, 0.5, {
+    diffuse: [0.3, 0.5, 0.9],
+    specular: [0.6, 0.6, 0.6],
+    shininess: 96,
+  }),
   new Group([
-    Transform.translate(-2.4, 0.35, 1.4), Transform.rotate(Math.PI / 4, [0, 1, 0]),
+    Transform.translate(-2.4, 0.35, 1.4),
+    Transform.rotate(Math.PI / 4, [0, 1, 0]),
     new Shape(box({ size: 0.7 }), { name: 'cube', material: { diffuse: [0.55, 0.3, 0.85], shininess: 32 } }),
   ]),
   // An upright ring turning about the vertical: its shadow narrows to a line and widens again.
   new Group([
-    Transform.translate(1.9, 0.72, 0.9), torusSpin, Transform.rotate(Math.PI / 2, [1, 0, 0]),
-    new Shape(torus({ radius: 0.5, tube: 0.18, radialSegments: 24, tubularSegments: 64 }), { name: 'ring', material: { diffuse: [0.95, 0.75, 0.15], specular: [0.5, 0.45, 0.3], shininess: 64 } }),
+    Transform.translate(1.9, 0.72, 0.9),
+    torusSpin,
+    Transform.rotate(Math.PI / 2, [1, 0, 0]),
+    new Shape(torus({ radius: 0.5, tube: 0.18, radialSegments: 24, tubularSegments: 64 }), {
+      name: 'ring',
+      material: { diffuse: [0.95, 0.75, 0.15], specular: [0.5, 0.45, 0.3], shininess: 64 },
+    }),
   ]),
   // A ball circling the king: its shadow sweeps the floor and the other pieces.
-  new Group([orbiter, new Shape(sphere({ radius: 0.28, widthSegments: 32, heightSegments: 16 }), { name: 'orbiter', material: { diffuse: [0.2, 0.7, 0.35], shininess: 32 } })]),
+  new Group([
+    orbiter,
+    new Shape(sphere({ radius: 0.28, widthSegments: 32, heightSegments: 16 }), {
+      name: 'orbiter',
+      material: { diffuse: [0.2, 0.7, 0.35], shininess: 32 },
+    }),
+  ]),
 ]);
 const floor = new Group([
   Transform.rotate(-Math.PI / 2, [1, 0, 0]),
-  new Shape(plane({ width: 14, height: 14 }), { name: 'floor', material: { diffuse: [0.72, 0.72, 0.7], specular: [0.08, 0.08, 0.08] } }),
+  new Shape(plane({ width: 14, height: 14 }), {
+    name: 'floor',
+    material: { diffuse: [0.72, 0.72, 0.7], specular: [0.08, 0.08, 0.08] },
+  }),
 ]);
 // The floor only receives: as a caster it would only widen the sun's map and shadow nothing.
-const scene = new Scene([
-  new AmbientLight({ name: 'fill', color: [0.55, 0.6, 0.75], intensity: 0.15 }),
-  floor,
-  pieces,
-], { name: 'shadows', background: [0.07, 0.08, 0.1, 1] });
+const scene = new Scene(
+  [new AmbientLight({ name: 'fill', color: [0.55, 0.6, 0.75], intensity: 0.15 }), floor, pieces],
+  { name: 'shadows', background: [0.07, 0.08, 0.1, 1] },
+);
 
 function animate(seconds: number): void {
   torusSpin.matrix = Transform.rotate(seconds * 0.8, [0, 1, 0]).matrix;
@@ -94,7 +152,14 @@ const device = createDeviceOrExplain(canvas);
 const renderer = new Renderer(device);
 const target: Vector3 = [0, 0.6, 0];
 const camera = new PerspectiveCamera({ fovY: (45 * Math.PI) / 180, near: 0.1, far: 100, position: [0, 5, 9], target });
-const orbit = new OrbitCamera(camera, canvas, { target, distance: 9.5, azimuth: 0.5, elevation: 0.5, minDistance: 2, maxDistance: 40 });
+const orbit = new OrbitCamera(camera, canvas, {
+  target,
+  distance: 9.5,
+  azimuth: 0.5,
+  elevation: 0.5,
+  minDistance: 2,
+  maxDistance: 40,
+});
 
 let seconds = 0;
 let last = performance.now();
@@ -148,10 +213,28 @@ declare global {
   }
 }
 
-window.effectgraphDemo = { device, renderer, scene, camera, orbit, get frames() { return loop.frames; } };
+window.effectgraphDemo = {
+  device,
+  renderer,
+  scene,
+  camera,
+  orbit,
+  get frames() {
+    return loop.frames;
+  },
+};
 window.effectgraphShadowsDemo = {
-  sun, spot, lights: [sun, spot], rook,
-  get seconds() { return seconds; },
-  set seconds(value: number) { seconds = value; },
-  get renderError() { return renderError; },
+  sun,
+  spot,
+  lights: [sun, spot],
+  rook,
+  get seconds() {
+    return seconds;
+  },
+  set seconds(value: number) {
+    seconds = value;
+  },
+  get renderError() {
+    return renderError;
+  },
 };

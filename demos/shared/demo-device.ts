@@ -1,5 +1,11 @@
 /** What every demo page shares: creating its device, and the objects it exposes for tests. */
-import { createBrowserDevice, type BrowserDeviceOptions, type PerspectiveCamera, type Renderer, type Scene } from '../../src/index.js';
+import {
+  createBrowserDevice,
+  type BrowserDeviceOptions,
+  type PerspectiveCamera,
+  type Renderer,
+  type Scene,
+} from '../../src/index.js';
 import type { GLDevice } from '../../src/extend.js';
 import type { OrbitCamera } from './orbit-camera.js';
 

@@ -18,7 +18,6 @@ export interface EffectDemo {
   readonly animate?: (seconds: number) => void;
 }
 
-
 /** Starts an effect demo on the page's `#view` canvas. */
 export function runEffectDemo(demo: EffectDemo): void {
   const canvas = document.getElementById('view') as HTMLCanvasElement;
@@ -27,8 +26,21 @@ export function runEffectDemo(demo: EffectDemo): void {
   const device = createDeviceOrExplain(canvas);
   const renderer = new Renderer(device);
   const target = demo.target ?? [0, 0.5, 0];
-  const camera = new PerspectiveCamera({ fovY: (45 * Math.PI) / 180, near: 0.1, far: 100, position: [0, 4, 8], target });
-  const orbit = new OrbitCamera(camera, canvas, { target, distance: demo.distance ?? 8, azimuth: 0.5, elevation: 0.45, minDistance: 2, maxDistance: 40 });
+  const camera = new PerspectiveCamera({
+    fovY: (45 * Math.PI) / 180,
+    near: 0.1,
+    far: 100,
+    position: [0, 4, 8],
+    target,
+  });
+  const orbit = new OrbitCamera(camera, canvas, {
+    target,
+    distance: demo.distance ?? 8,
+    azimuth: 0.5,
+    elevation: 0.45,
+    minDistance: 2,
+    maxDistance: 40,
+  });
   const started = performance.now();
   let shownPlan = '';
   const loop = startRenderLoop(canvas, {
@@ -52,7 +64,16 @@ export function runEffectDemo(demo: EffectDemo): void {
         : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws${s.accumulatedSamples > 0 ? ` · ${s.accumulatedSamples} samples` : ''}`;
     },
   });
-  window.effectgraphDemo = { device, renderer, scene: demo.scene, camera, orbit, get frames() { return loop.frames; } };
+  window.effectgraphDemo = {
+    device,
+    renderer,
+    scene: demo.scene,
+    camera,
+    orbit,
+    get frames() {
+      return loop.frames;
+    },
+  };
 }
 
 /** Wires a checkbox to a callback, calling it once with the initial state. */

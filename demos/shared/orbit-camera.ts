@@ -41,7 +41,11 @@ export class OrbitCamera {
   version = 0;
   private readonly detach: () => void;
 
-  constructor(readonly camera: OrbitableCamera, readonly element: HTMLElement, options: OrbitOptions = {}) {
+  constructor(
+    readonly camera: OrbitableCamera,
+    readonly element: HTMLElement,
+    options: OrbitOptions = {},
+  ) {
     this.target = options.target ?? [0, 0, 0];
     this.distance = options.distance ?? 10;
     this.azimuth = options.azimuth ?? 0;

@@ -56,7 +56,9 @@ export function startRenderLoop(canvas: HTMLCanvasElement, callbacks: RenderLoop
   };
   handle = requestAnimationFrame(frame);
   return {
-    get frames() { return frames; },
+    get frames() {
+      return frames;
+    },
     stop: () => cancelAnimationFrame(handle),
   };
 }

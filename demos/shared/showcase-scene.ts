@@ -1,5 +1,19 @@
 /** The floor, lights and shapes the effect demos share; each demo adds its attributes. */
-import { AmbientLight, DirectionalLight, Group, PointLight, Shape, Transform, box, cylinder, plane, sphere, torus, type MaterialOptions, type Mesh } from '../../src/index.js';
+import {
+  AmbientLight,
+  DirectionalLight,
+  Group,
+  PointLight,
+  Shape,
+  Transform,
+  box,
+  cylinder,
+  plane,
+  sphere,
+  torus,
+  type MaterialOptions,
+  type Mesh,
+} from '../../src/index.js';
 import type { SceneNode } from '../../src/extend.js';
 
 /** The lights and the floor. */
@@ -10,7 +24,10 @@ export function stage(): SceneNode[] {
     new PointLight({ name: 'lamp', color: [0.4, 0.6, 1], intensity: 4, position: [-3, 2.5, 2], range: 14 }),
     new Group([
       Transform.rotate(-Math.PI / 2, [1, 0, 0]),
-      new Shape(plane({ width: 12, height: 12 }), { name: 'floor', material: { diffuse: [0.72, 0.72, 0.7], specular: [0.08, 0.08, 0.08] } }),
+      new Shape(plane({ width: 12, height: 12 }), {
+        name: 'floor',
+        material: { diffuse: [0.72, 0.72, 0.7], specular: [0.08, 0.08, 0.08] },
+      }),
     ]),
   ];
 }
@@ -19,7 +36,14 @@ export function stage(): SceneNode[] {
  * A shape standing on the floor at (x, z), raised by `lift`; `extra` nodes (attributes,
  * or a transform that turns it in place) apply to it alone, after the placement.
  */
-export function standing(mesh: Mesh, x: number, z: number, lift: number, material: MaterialOptions, ...extra: SceneNode[]): Group {
+export function standing(
+  mesh: Mesh,
+  x: number,
+  z: number,
+  lift: number,
+  material: MaterialOptions,
+  ...extra: SceneNode[]
+): Group {
   return new Group([Transform.translate(x, lift, z), ...extra, new Shape(mesh, { material })]);
 }
 

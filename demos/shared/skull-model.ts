@@ -49,13 +49,16 @@ function skullRadius(x: number, y: number, z: number): number {
 
 /** The skull mesh, about `2 · around · down` triangles, radius about 1, face towards +z. */
 export function skullModel(options: SkullOptions = {}): Mesh {
-  const around = options.around ?? 192, down = options.down ?? 120;
+  const around = options.around ?? 192,
+    down = options.down ?? 120;
   const positions: number[] = [];
   for (let j = 0; j <= down; j++) {
     const theta = (j / down) * Math.PI;
     for (let i = 0; i <= around; i++) {
       const phi = (i / around) * 2 * Math.PI;
-      const x = Math.sin(theta) * Math.sin(phi), y = Math.cos(theta), z = Math.sin(theta) * Math.cos(phi);
+      const x = Math.sin(theta) * Math.sin(phi),
+        y = Math.cos(theta),
+        z = Math.sin(theta) * Math.cos(phi);
       const r = skullRadius(x, y, z);
       positions.push(r * x, r * y, r * z);
     }
@@ -64,7 +67,8 @@ export function skullModel(options: SkullOptions = {}): Mesh {
   const row = around + 1;
   for (let j = 0; j < down; j++) {
     for (let i = 0; i < around; i++) {
-      const a = j * row + i, b = a + row;
+      const a = j * row + i,
+        b = a + row;
       // Counter-clockwise seen from outside; the degenerate triangles at the poles are skipped.
       if (j > 0) indices.push(a, b, a + 1);
       if (j < down - 1) indices.push(a + 1, b, b + 1);

@@ -5,7 +5,23 @@
  * the row is laid out from that list. A checkbox takes every shading out, to compare
  * each column with the standard shading at the same place.
  */
-import { AmbientLight, Bumpmap, DirectionalLight, EdgeEnhancement, GoochShading, Group, HatchingShading, Scene, Shape, Texture, ToonShading, Transform, box, cylinder, plane } from '../../src/index.js';
+import {
+  AmbientLight,
+  Bumpmap,
+  DirectionalLight,
+  EdgeEnhancement,
+  GoochShading,
+  Group,
+  HatchingShading,
+  Scene,
+  Shape,
+  Texture,
+  ToonShading,
+  Transform,
+  box,
+  cylinder,
+  plane,
+} from '../../src/index.js';
 import type { SurfaceShading } from '../../src/extend.js';
 import { onToggle, runEffectDemo } from '../shared/effect-demo.js';
 
@@ -17,11 +33,14 @@ interface Column {
 
 /** Twelve vertical flutes around the shaft (u runs around it): the normal tilts across each flute. */
 function flutes(): Texture {
-  const width = 96, height = 4, data = new Uint8Array(width * height * 4);
+  const width = 96,
+    height = 4,
+    data = new Uint8Array(width * height * 4);
   for (let i = 0; i < width; i++) {
     const tilt = 0.55 * Math.sin((2 * Math.PI * 12 * (i + 0.5)) / width);
     const l = Math.hypot(tilt, 1);
-    for (let j = 0; j < height; j++) data.set([Math.round((tilt / l + 1) * 127.5), 128, Math.round((1 / l + 1) * 127.5), 255], (j * width + i) * 4);
+    for (let j = 0; j < height; j++)
+      data.set([Math.round((tilt / l + 1) * 127.5), 128, Math.round((1 / l + 1) * 127.5), 255], (j * width + i) * 4);
   }
   return new Texture({ width, height, data }, { name: 'flutes', colorSpace: 'linear' });
 }
@@ -47,22 +66,34 @@ function columnAt(x: number, shading: SurfaceShading | null): Group {
     Transform.translate(x, 0, 0),
     ...(shading ? [shading] : []),
     new Group([Transform.translate(0, model.plinth / 2, 0), new Shape(plinth, { name: 'plinth', material: stone })]),
-    new Group([Transform.translate(0, model.plinth + model.shaftHeight / 2, 0), new Shape(shaft, { name: 'shaft', material: stone })]),
-    new Group([Transform.translate(0, model.plinth + model.shaftHeight + model.capital / 2, 0), new Shape(capital, { name: 'capital', material: stone })]),
+    new Group([
+      Transform.translate(0, model.plinth + model.shaftHeight / 2, 0),
+      new Shape(shaft, { name: 'shaft', material: stone }),
+    ]),
+    new Group([
+      Transform.translate(0, model.plinth + model.shaftHeight + model.capital / 2, 0),
+      new Shape(capital, { name: 'capital', material: stone }),
+    ]),
   ]);
 }
 
 const xs = columns.map((_, i) => (i - (columns.length - 1) / 2) * model.spacing);
-const scene = new Scene([
-  new AmbientLight({ intensity: 0.2 }),
-  // Directional light only, so every column is lit alike wherever it stands; from the
-  // side, so part of each shaft faces away from it.
-  new DirectionalLight({ name: 'sun', intensity: 0.95, direction: [-0.9, -0.45, 0.1] }),
-  new Group([
-    Transform.rotate(-Math.PI / 2, [1, 0, 0]),
-    new Shape(plane({ width: 24, height: 24 }), { name: 'floor', material: { diffuse: [0.62, 0.63, 0.66], specular: [0.05, 0.05, 0.05] } }),
-  ]),
-], { name: 'surface-shadings', background: [0.86, 0.87, 0.89, 1] });
+const scene = new Scene(
+  [
+    new AmbientLight({ intensity: 0.2 }),
+    // Directional light only, so every column is lit alike wherever it stands; from the
+    // side, so part of each shaft faces away from it.
+    new DirectionalLight({ name: 'sun', intensity: 0.95, direction: [-0.9, -0.45, 0.1] }),
+    new Group([
+      Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+      new Shape(plane({ width: 24, height: 24 }), {
+        name: 'floor',
+        material: { diffuse: [0.62, 0.63, 0.66], specular: [0.05, 0.05, 0.05] },
+      }),
+    ]),
+  ],
+  { name: 'surface-shadings', background: [0.86, 0.87, 0.89, 1] },
+);
 const groups = columns.map((c, i) => columnAt(xs[i]!, c.shading));
 scene.add(...groups);
 
@@ -95,6 +126,10 @@ declare global {
 
 window.effectgraphSurfaceShadingsDemo = {
   columns: columns.map((c, i) => ({
-    label: c.label, x: xs[i]!, shaftRadius: model.shaftRadius, shaftBottom: model.plinth, shaftTop: model.plinth + model.shaftHeight,
+    label: c.label,
+    x: xs[i]!,
+    shaftRadius: model.shaftRadius,
+    shaftBottom: model.plinth,
+    shaftTop: model.plinth + model.shaftHeight,
   })),
 };

@@ -7,7 +7,13 @@
 import { Renderer, createBrowserDevice, loadScene, type Scene } from '../../src/index.js';
 import type { Camera } from '../../src/extend.js';
 import { depthConventionNames, supportsDepthConvention } from '../../src/techniques/core/depth-convention.js';
-import { zFightCamera, zFightFraction, zFightRatios, zFightScene, zFightSeparations } from '../../test/helpers/depth-precision.js';
+import {
+  zFightCamera,
+  zFightFraction,
+  zFightRatios,
+  zFightScene,
+  zFightSeparations,
+} from '../../test/helpers/depth-precision.js';
 
 /** One rendered image as it crosses the puppeteer boundary. */
 export interface HarnessImage {
@@ -74,8 +80,15 @@ function renderAndRead(scene: Scene, camera: Camera, width: number, height: numb
 
 function waitFor(subscribe: (listener: () => void) => () => void, trigger: () => void, what: string): Promise<void> {
   return new Promise((resolve, reject) => {
-    const timer = setTimeout(() => { off(); reject(new Error(`timed out after 5 s waiting for ${what}`)); }, 5000);
-    const off = subscribe(() => { clearTimeout(timer); off(); resolve(); });
+    const timer = setTimeout(() => {
+      off();
+      reject(new Error(`timed out after 5 s waiting for ${what}`));
+    }, 5000);
+    const off = subscribe(() => {
+      clearTimeout(timer);
+      off();
+      resolve();
+    });
     trigger();
   });
 }
@@ -98,7 +111,11 @@ window.contextLossRoundTrip = async (json, width, height) => {
   const resourcesBefore = device.resources.count();
   const epochBefore = device.epoch;
   // The browser reports the loss asynchronously; restoring before that event is an error.
-  await waitFor((l) => device.onLost(l), () => device.simulateContextLoss(), 'webglcontextlost');
+  await waitFor(
+    (l) => device.onLost(l),
+    () => device.simulateContextLoss(),
+    'webglcontextlost',
+  );
   // Chromium allows restoreContext only once the lost event's dispatch has finished (and
   // seen preventDefault); called from a microtask inside the dispatch it is ignored.
   await new Promise((resolve) => setTimeout(resolve, 0));
@@ -109,11 +126,21 @@ window.contextLossRoundTrip = async (json, width, height) => {
   } catch {
     renderWhileLostIsQuiet = false;
   }
-  await waitFor((l) => device.onRestored(l), () => device.simulateContextRestore(), 'webglcontextrestored');
+  await waitFor(
+    (l) => device.onRestored(l),
+    () => device.simulateContextRestore(),
+    'webglcontextrestored',
+  );
   const after = renderAndRead(scene, camera, width, height);
   return {
-    before, after, resourcesBefore, resourcesWhileLost, resourcesAfter: device.resources.count(),
-    renderWhileLostIsQuiet, epochBefore, epochAfter: device.epoch,
+    before,
+    after,
+    resourcesBefore,
+    resourcesWhileLost,
+    resourcesAfter: device.resources.count(),
+    renderWhileLostIsQuiet,
+    epochBefore,
+    epochAfter: device.epoch,
   };
 };
 
@@ -128,7 +155,12 @@ window.depthPrecisionTable = (width, height) => {
           r.render(zFightScene(separation), zFightCamera(ratio));
           return zFightFraction(device.readPixels(0, 0, width, height));
         });
-        rows.push({ convention, separation, fractions: figures.map((f) => f.fraction), covered: figures.map((f) => f.covered) });
+        rows.push({
+          convention,
+          separation,
+          fractions: figures.map((f) => f.fraction),
+          covered: figures.map((f) => f.covered),
+        });
       } finally {
         r.dispose();
       }

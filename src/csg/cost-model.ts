@@ -12,11 +12,18 @@ import { subtractionSequence } from './scs.js';
  */
 
 /** Per-primitive Goldfeather over `batches` of all primitives: each batch drawn twice (test and transfer), each other primitive once per batch, a kill pass per eight. */
-export function goldfeatherDraws(primitives: readonly Primitive[], batches: readonly PrimitiveBatch[], footprint: (p: Primitive) => Rect): number {
+export function goldfeatherDraws(
+  primitives: readonly Primitive[],
+  batches: readonly PrimitiveBatch[],
+  footprint: (p: Primitive) => Rect,
+): number {
   let draws = 0;
   for (const batch of batches) {
     const members = new Set(batch.members);
-    const others = primitives.filter((q) => !members.has(q) && (q.operation === 'intersection' || batch.rects.some((r) => rectsOverlap(footprint(q), r)))).length;
+    const others = primitives.filter(
+      (q) =>
+        !members.has(q) && (q.operation === 'intersection' || batch.rects.some((r) => rectsOverlap(footprint(q), r))),
+    ).length;
     draws += 2 * batch.members.length + others + Math.ceil(others / parityBits);
   }
   return draws;

@@ -14,7 +14,10 @@ export interface ResolvedContext {
   readonly capabilities: Capabilities;
 }
 
-interface BareOwner extends ResourceOwner { epoch: number; capabilities: Capabilities }
+interface BareOwner extends ResourceOwner {
+  epoch: number;
+  capabilities: Capabilities;
+}
 
 const bareOwners = new WeakMap<WebGL2RenderingContext, BareOwner>();
 

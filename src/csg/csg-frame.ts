@@ -31,7 +31,11 @@ export function potentiallyVisibleCull(p: Primitive): RenderStateChange['cull'] 
   return { enabled: true, face: p.operation === 'intersection' ? 'back' : 'front' };
 }
 
-interface Workspace { target: RenderTarget; maxTarget?: RenderTarget; blockTarget?: RenderTarget }
+interface Workspace {
+  target: RenderTarget;
+  maxTarget?: RenderTarget;
+  blockTarget?: RenderTarget;
+}
 
 const workspaces = new WeakMap<ResourceOwner, Workspace>();
 const quadVaos = new WeakMap<ResourceOwner, GpuVertexArray>();
@@ -90,7 +94,13 @@ export class CSGFrame {
       ws?.target.dispose();
       const width = Math.max(w, ws?.target.alive ? ws.target.width : 0);
       const height = Math.max(h, ws?.target.alive ? ws.target.height : 0);
-      const target = new RenderTarget(owner, { width, height, color: ['rgba8'], depth: { format: 'depth24-stencil8', sampled: true }, label: 'csg offscreen' });
+      const target = new RenderTarget(owner, {
+        width,
+        height,
+        color: ['rgba8'],
+        depth: { format: 'depth24-stencil8', sampled: true },
+        label: 'csg offscreen',
+      });
       ws = { target };
       workspaces.set(owner, ws);
     }
@@ -102,7 +112,14 @@ export class CSGFrame {
   /** The 1×1 target a depth-complexity maximum is reduced into. */
   get maxTarget(): RenderTarget {
     const ws = this.workspace;
-    if (!ws.maxTarget?.alive) ws.maxTarget = new RenderTarget(this.owner, { width: 1, height: 1, color: ['rgba8'], depth: { format: 'depth24-stencil8' }, label: 'csg depth-complexity maximum' });
+    if (!ws.maxTarget?.alive)
+      ws.maxTarget = new RenderTarget(this.owner, {
+        width: 1,
+        height: 1,
+        color: ['rgba8'],
+        depth: { format: 'depth24-stencil8' },
+        label: 'csg depth-complexity maximum',
+      });
     return ws.maxTarget;
   }
 
@@ -111,7 +128,13 @@ export class CSGFrame {
     const ws = this.workspace;
     if (!ws.blockTarget?.alive || ws.blockTarget.width < width || ws.blockTarget.height < height) {
       ws.blockTarget?.dispose();
-      ws.blockTarget = new RenderTarget(this.owner, { width, height, color: ['rgba8'], depth: null, label: 'csg depth-complexity blocks' });
+      ws.blockTarget = new RenderTarget(this.owner, {
+        width,
+        height,
+        color: ['rgba8'],
+        depth: null,
+        label: 'csg depth-complexity blocks',
+      });
     }
     return ws.blockTarget;
   }
@@ -162,7 +185,13 @@ export class CSGFrame {
     program.setTexture('uBehind', behind);
     // Four 24-bit steps: the stored layer is quantised, the fragment's depth is not; surfaces
     // nearer than that behind the layer are lost, as are faces meeting at its silhouette.
-    program.set({ uTransform: p.transform, uColor: color, uDepthRange: this.state.current.depth.range, uOrigin: [this.viewport[0], this.viewport[1]], uBehindTolerance: 2 ** -22 });
+    program.set({
+      uTransform: p.transform,
+      uColor: color,
+      uDepthRange: this.state.current.depth.range,
+      uOrigin: [this.viewport[0], this.viewport[1]],
+      uBehindTolerance: 2 ** -22,
+    });
     p.draw(this.gl);
     this.draws++;
   }
@@ -227,7 +256,8 @@ export class CSGFrame {
    * drawn: by default the potentially visible ones; inner layers (§7.5) pass others.
    */
   transfer(
-    items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[], matchLayerDepth = false,
+    items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[],
+    matchLayerDepth = false,
     cull: (p: Primitive) => RenderStateChange['cull'] = potentiallyVisibleCull,
   ): void {
     if (items.length === 0) return;
@@ -237,15 +267,27 @@ export class CSGFrame {
     const [vx, vy] = this.viewport;
     const area: Rect = [this.area[0] + vx, this.area[1] + vy, this.area[2], this.area[3]];
     const caller = this.state.current.scissor;
-    const box = caller.enabled ? intersectRects([area, caller.box], Number.MAX_SAFE_INTEGER, Number.MAX_SAFE_INTEGER) : area;
+    const box = caller.enabled
+      ? intersectRects([area, caller.box], Number.MAX_SAFE_INTEGER, Number.MAX_SAFE_INTEGER)
+      : area;
     this.state.push({
-      depth: { test: true, func: 'less', write: true }, colorMask: [false, false, false, false], stencil: { test: false }, blend: { enabled: false },
+      depth: { test: true, func: 'less', write: true },
+      colorMask: [false, false, false, false],
+      stencil: { test: false },
+      blend: { enabled: false },
       scissor: { enabled: true, box },
     });
-    const cut = items.filter((i) => { const b = this.bounds.get(i.primitive)!; return b.crossesNear || b.crossesFar; });
-    const passes: { program: GpuProgram; items: typeof items; clampedOnly: boolean; nativeClamp: boolean }[] = [{ program: this.exactPrograms.transfer, items, clampedOnly: false, nativeClamp: false }];
-    if (cut.length > 0 && this.clamp === 'emulated') passes.push({ program: this.programs.transfer, items: cut, clampedOnly: true, nativeClamp: false });
-    if (cut.length > 0 && this.clamp === 'native') passes.push({ program: this.exactPrograms.transferOutside, items: cut, clampedOnly: true, nativeClamp: true });
+    const cut = items.filter((i) => {
+      const b = this.bounds.get(i.primitive)!;
+      return b.crossesNear || b.crossesFar;
+    });
+    const passes: { program: GpuProgram; items: typeof items; clampedOnly: boolean; nativeClamp: boolean }[] = [
+      { program: this.exactPrograms.transfer, items, clampedOnly: false, nativeClamp: false },
+    ];
+    if (cut.length > 0 && this.clamp === 'emulated')
+      passes.push({ program: this.programs.transfer, items: cut, clampedOnly: true, nativeClamp: false });
+    if (cut.length > 0 && this.clamp === 'native')
+      passes.push({ program: this.exactPrograms.transferOutside, items: cut, clampedOnly: true, nativeClamp: true });
     for (const pass of passes) {
       const { program } = pass;
       this.setNativeClamp(pass.nativeClamp);
@@ -254,8 +296,10 @@ export class CSGFrame {
       program.setTexture('uLayerDepth', this.target.depthTexture!.handle);
       // 2^-20: above 24-bit quantisation, far below the gap between two faces of one primitive.
       program.set({
-        uOrigin: [this.viewport[0], this.viewport[1]], uDepthRange: this.state.current.depth.range,
-        uDepthTolerance: matchLayerDepth ? 2 ** -20 : 0, uClampedOnly: pass.clampedOnly,
+        uOrigin: [this.viewport[0], this.viewport[1]],
+        uDepthRange: this.state.current.depth.range,
+        uDepthTolerance: matchLayerDepth ? 2 ** -20 : 0,
+        uClampedOnly: pass.clampedOnly,
       });
       for (const { primitive, mask, match } of pass.items) {
         this.state.push({ cull: cull(primitive) });

@@ -71,9 +71,14 @@ void writeClampedDepth() {}
 
 function surfaceSources(clamp: boolean, behind = false) {
   const defines = { CLAMP_DEPTH: clamp, BEHIND: behind };
-  return composeProgram(`csg-surface${clamp ? '-clamp' : ''}${behind ? '-behind' : ''}`,
+  return composeProgram(
+    `csg-surface${clamp ? '-clamp' : ''}${behind ? '-behind' : ''}`,
     { defines, chunks: [transformedPosition, 'void main() { transformPosition(); }'] },
-    { defines, chunks: [clampedDepth, `
+    {
+      defines,
+      chunks: [
+        clampedDepth,
+        `
 uniform vec4 uColor;
 #ifdef BEHIND
 uniform highp sampler2D uBehind;
@@ -97,14 +102,22 @@ void main() {
 #endif
   writeClampedDepth();
   fragColor = uColor;
-}`] });
+}`,
+      ],
+    },
+  );
 }
 
 function transferSources(clamp: boolean, clipTest = false) {
   const defines = { CLAMP_DEPTH: clamp, CLIP_TEST: clipTest };
-  return composeProgram(`csg-transfer${clamp ? '-clamp' : ''}${clipTest ? '-outside' : ''}`,
+  return composeProgram(
+    `csg-transfer${clamp ? '-clamp' : ''}${clipTest ? '-outside' : ''}`,
     { defines, chunks: [transformedPosition, 'void main() { transformPosition(); }'] },
-    { defines, chunks: [clampedDepth, `
+    {
+      defines,
+      chunks: [
+        clampedDepth,
+        `
 uniform sampler2D uIds;
 uniform vec2 uOrigin;
 uniform vec4 uMask;
@@ -135,25 +148,41 @@ void main() {
   if (uDepthTolerance > 0.0 && abs(depth - texelFetch(uLayerDepth, texel, 0).r) > uDepthTolerance + depthStep) discard;
   writeClampedDepth();
   fragColor = vec4(0.0);
-}`] });
+}`,
+      ],
+    },
+  );
 }
 
-const quadSources = composeProgram('csg-quad',
-  { chunks: [`
+const quadSources = composeProgram(
+  'csg-quad',
+  {
+    chunks: [
+      `
 uniform float uDepth;
 void main() {
   vec2 corner = vec2(float((gl_VertexID & 1) << 2), float((gl_VertexID & 2) << 1)) - 1.0;
   gl_Position = vec4(corner, uDepth, 1.0);
-}`] },
-  { chunks: [`
+}`,
+    ],
+  },
+  {
+    chunks: [
+      `
 uniform vec4 uColor;
 out vec4 fragColor;
-void main() { fragColor = uColor; }`] });
+void main() { fragColor = uColor; }`,
+    ],
+  },
+);
 
 // One point per texel of the counted rectangle, all landing on the one pixel of a 1×1
 // target at depth 1 − count: the less-than depth test keeps the maximum.
-const reduceSources = composeProgram('csg-reduce',
-  { chunks: [`
+const reduceSources = composeProgram(
+  'csg-reduce',
+  {
+    chunks: [
+      `
 uniform sampler2D uCounts;
 uniform vec4 uRect;
 out float vCount;
@@ -163,21 +192,35 @@ void main() {
   vCount = texelFetch(uCounts, texel, 0).r;
   gl_Position = vec4(0.0, 0.0, 1.0 - 2.0 * vCount, 1.0);
   gl_PointSize = 1.0;
-}`] },
-  { chunks: [`
+}`,
+    ],
+  },
+  {
+    chunks: [
+      `
 in float vCount;
 out vec4 fragColor;
-void main() { fragColor = vec4(vCount, 0.0, 0.0, 1.0); }`] });
+void main() { fragColor = vec4(vCount, 0.0, 0.0, 1.0); }`,
+    ],
+  },
+);
 
 /** Side of the blocks {@link CSGPrograms.blockMax} reduces. */
 export const reductionBlock = 16;
 
-const blockMaxSources = composeProgram('csg-block-max',
-  { chunks: [`
+const blockMaxSources = composeProgram(
+  'csg-block-max',
+  {
+    chunks: [
+      `
 void main() {
   gl_Position = vec4(vec2(float((gl_VertexID & 1) << 2), float((gl_VertexID & 2) << 1)) - 1.0, 0.0, 1.0);
-}`] },
-  { chunks: [`
+}`,
+    ],
+  },
+  {
+    chunks: [
+      `
 uniform sampler2D uCounts;
 uniform vec4 uRect;
 out vec4 fragColor;
@@ -189,7 +232,10 @@ void main() {
   for (int y = origin.y; y < end.y; y++)
     for (int x = origin.x; x < end.x; x++) m = max(m, texelFetch(uCounts, ivec2(x, y), 0).r);
   fragColor = vec4(m, 0.0, 0.0, 1.0);
-}`] });
+}`,
+    ],
+  },
+);
 
 const cache = new WeakMap<ResourceOwner, { epoch: number; byClamp: Map<boolean, CSGPrograms> }>();
 

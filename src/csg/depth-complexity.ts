@@ -14,7 +14,11 @@ import type { Primitive } from './primitive.js';
  * frames late. Counts saturate at 255. Leaves the offscreen target bound and its
  * ID texture and stencil cleared-dirty (callers clear what they use).
  */
-export function measureDepthComplexity(frame: CSGFrame, faces: readonly { primitive: Primitive; cull: 'back' | 'front' }[], rect: readonly [number, number, number, number]): number {
+export function measureDepthComplexity(
+  frame: CSGFrame,
+  faces: readonly { primitive: Primitive; cull: 'back' | 'front' }[],
+  rect: readonly [number, number, number, number],
+): number {
   const { gl } = frame;
   if (faces.length === 0 || rect[2] === 0 || rect[3] === 0) return 0;
   frame.bindOffscreen();
@@ -23,14 +27,21 @@ export function measureDepthComplexity(frame: CSGFrame, faces: readonly { primit
   frame.clearStencil();
   for (const { primitive, cull } of faces) {
     frame.state.push({
-      depth: { test: false }, colorMask: [false, false, false, false], cull: { enabled: true, face: cull },
+      depth: { test: false },
+      colorMask: [false, false, false, false],
+      cull: { enabled: true, face: cull },
       stencil: { test: true, func: ['always', 0, 0xff], op: ['incr', 'incr', 'incr'], writeMask: 0xff },
     });
     frame.drawSurface(primitive, [0, 0, 0, 0]);
     frame.state.pop();
   }
   // Stencil → red: bit b adds 2^b / 255 where it is set.
-  frame.state.push({ blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one', 'one', 'one'] }, colorMask: [true, false, false, false], depth: { test: false }, cull: { enabled: false } });
+  frame.state.push({
+    blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one', 'one', 'one'] },
+    colorMask: [true, false, false, false],
+    depth: { test: false },
+    cull: { enabled: false },
+  });
   for (let bit = 0; bit < 8; bit++) {
     frame.state.push({ stencil: { test: true, func: ['equal', 1 << bit, 1 << bit], op: ['keep', 'keep', 'keep'] } });
     frame.drawQuad([(1 << bit) / 255, 0, 0, 0]);
@@ -40,12 +51,18 @@ export function measureDepthComplexity(frame: CSGFrame, faces: readonly { primit
   frame.state.pop();
 
   // Max over 16×16 blocks first: one point per texel costs ~1 µs each on llvmpipe.
-  const bw = Math.ceil(rect[2] / reductionBlock), bh = Math.ceil(rect[3] / reductionBlock);
+  const bw = Math.ceil(rect[2] / reductionBlock),
+    bh = Math.ceil(rect[3] / reductionBlock);
   const blocks = frame.blockTarget(bw, bh);
   gl.bindFramebuffer(gl.FRAMEBUFFER, blocks.handle);
   frame.state.push({
-    viewport: [0, 0, bw, bh], scissor: { enabled: false }, depth: { test: false }, stencil: { test: false }, cull: { enabled: false },
-    colorMask: [true, true, true, true], blend: { enabled: false },
+    viewport: [0, 0, bw, bh],
+    scissor: { enabled: false },
+    depth: { test: false },
+    stencil: { test: false },
+    cull: { enabled: false },
+    colorMask: [true, true, true, true],
+    blend: { enabled: false },
   });
   const { blockMax, reduce } = frame.programs;
   blockMax.use();
@@ -57,8 +74,13 @@ export function measureDepthComplexity(frame: CSGFrame, faces: readonly { primit
   const max = frame.maxTarget;
   gl.bindFramebuffer(gl.FRAMEBUFFER, max.handle);
   frame.state.push({
-    viewport: [0, 0, 1, 1], scissor: { enabled: false }, depth: { test: true, func: 'less', write: true, range: [0, 1] },
-    stencil: { test: false }, cull: { enabled: false }, colorMask: [true, true, true, true], blend: { enabled: false },
+    viewport: [0, 0, 1, 1],
+    scissor: { enabled: false },
+    depth: { test: true, func: 'less', write: true, range: [0, 1] },
+    stencil: { test: false },
+    cull: { enabled: false },
+    colorMask: [true, true, true, true],
+    blend: { enabled: false },
   });
   frame.clearIds();
   frame.clearDepthStencil(1, 0);

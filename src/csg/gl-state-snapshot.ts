@@ -1,6 +1,4 @@
-import type {
-  BlendEquation, BlendFactor, CompareFunc, RenderState, StencilOp,
-} from '../gl/render-state.js';
+import type { BlendEquation, BlendFactor, CompareFunc, RenderState, StencilOp } from '../gl/render-state.js';
 
 /** `EXT_depth_clamp`'s enable (not in WebGL2's typings). */
 export const DEPTH_CLAMP_EXT = 0x864f;
@@ -115,7 +113,11 @@ export function readRenderState(gl: WebGL2RenderingContext): RenderState {
       funcFront: [cmp(n(gl.STENCIL_FUNC)), n(gl.STENCIL_REF), n(gl.STENCIL_VALUE_MASK) & 0xff],
       funcBack: [cmp(n(gl.STENCIL_BACK_FUNC)), n(gl.STENCIL_BACK_REF), n(gl.STENCIL_BACK_VALUE_MASK) & 0xff],
       opFront: [op(n(gl.STENCIL_FAIL)), op(n(gl.STENCIL_PASS_DEPTH_FAIL)), op(n(gl.STENCIL_PASS_DEPTH_PASS))],
-      opBack: [op(n(gl.STENCIL_BACK_FAIL)), op(n(gl.STENCIL_BACK_PASS_DEPTH_FAIL)), op(n(gl.STENCIL_BACK_PASS_DEPTH_PASS))],
+      opBack: [
+        op(n(gl.STENCIL_BACK_FAIL)),
+        op(n(gl.STENCIL_BACK_PASS_DEPTH_FAIL)),
+        op(n(gl.STENCIL_BACK_PASS_DEPTH_PASS)),
+      ],
       writeMaskFront: n(gl.STENCIL_WRITEMASK) & 0xff,
       writeMaskBack: n(gl.STENCIL_BACK_WRITEMASK) & 0xff,
     },
@@ -123,7 +125,12 @@ export function readRenderState(gl: WebGL2RenderingContext): RenderState {
     blend: {
       enabled: gl.isEnabled(gl.BLEND),
       equation: [equationName(gl, n(gl.BLEND_EQUATION_RGB)), equationName(gl, n(gl.BLEND_EQUATION_ALPHA))],
-      func: [factorName(gl, n(gl.BLEND_SRC_RGB)), factorName(gl, n(gl.BLEND_DST_RGB)), factorName(gl, n(gl.BLEND_SRC_ALPHA)), factorName(gl, n(gl.BLEND_DST_ALPHA))],
+      func: [
+        factorName(gl, n(gl.BLEND_SRC_RGB)),
+        factorName(gl, n(gl.BLEND_DST_RGB)),
+        factorName(gl, n(gl.BLEND_SRC_ALPHA)),
+        factorName(gl, n(gl.BLEND_DST_ALPHA)),
+      ],
       color: four(gl.BLEND_COLOR),
     },
     cull: {
@@ -131,7 +138,11 @@ export function readRenderState(gl: WebGL2RenderingContext): RenderState {
       face: cullMode === gl.FRONT ? 'front' : cullMode === gl.BACK ? 'back' : 'front-and-back',
       frontFace: n(gl.FRONT_FACE) === gl.CW ? 'cw' : 'ccw',
     },
-    polygonOffset: { enabled: gl.isEnabled(gl.POLYGON_OFFSET_FILL), factor: n(gl.POLYGON_OFFSET_FACTOR), units: n(gl.POLYGON_OFFSET_UNITS) },
+    polygonOffset: {
+      enabled: gl.isEnabled(gl.POLYGON_OFFSET_FILL),
+      factor: n(gl.POLYGON_OFFSET_FACTOR),
+      units: n(gl.POLYGON_OFFSET_UNITS),
+    },
     scissor: { enabled: gl.isEnabled(gl.SCISSOR_TEST), box: four(gl.SCISSOR_BOX) },
     viewport: four(gl.VIEWPORT),
   };
@@ -139,34 +150,59 @@ export function readRenderState(gl: WebGL2RenderingContext): RenderState {
 
 function compareName(gl: WebGL2RenderingContext, v: number): CompareFunc {
   const names: [number, CompareFunc][] = [
-    [gl.NEVER, 'never'], [gl.LESS, 'less'], [gl.EQUAL, 'equal'], [gl.LEQUAL, 'lequal'],
-    [gl.GREATER, 'greater'], [gl.NOTEQUAL, 'notequal'], [gl.GEQUAL, 'gequal'], [gl.ALWAYS, 'always'],
+    [gl.NEVER, 'never'],
+    [gl.LESS, 'less'],
+    [gl.EQUAL, 'equal'],
+    [gl.LEQUAL, 'lequal'],
+    [gl.GREATER, 'greater'],
+    [gl.NOTEQUAL, 'notequal'],
+    [gl.GEQUAL, 'gequal'],
+    [gl.ALWAYS, 'always'],
   ];
   return names.find(([e]) => e === v)?.[1] ?? 'always';
 }
 
 function stencilOpName(gl: WebGL2RenderingContext, v: number): StencilOp {
   const names: [number, StencilOp][] = [
-    [gl.KEEP, 'keep'], [gl.ZERO, 'zero'], [gl.REPLACE, 'replace'], [gl.INCR, 'incr'],
-    [gl.INCR_WRAP, 'incr-wrap'], [gl.DECR, 'decr'], [gl.DECR_WRAP, 'decr-wrap'], [gl.INVERT, 'invert'],
+    [gl.KEEP, 'keep'],
+    [gl.ZERO, 'zero'],
+    [gl.REPLACE, 'replace'],
+    [gl.INCR, 'incr'],
+    [gl.INCR_WRAP, 'incr-wrap'],
+    [gl.DECR, 'decr'],
+    [gl.DECR_WRAP, 'decr-wrap'],
+    [gl.INVERT, 'invert'],
   ];
   return names.find(([e]) => e === v)?.[1] ?? 'keep';
 }
 
 function equationName(gl: WebGL2RenderingContext, v: number): BlendEquation {
   const names: [number, BlendEquation][] = [
-    [gl.FUNC_ADD, 'add'], [gl.FUNC_SUBTRACT, 'subtract'], [gl.FUNC_REVERSE_SUBTRACT, 'reverse-subtract'], [gl.MIN, 'min'], [gl.MAX, 'max'],
+    [gl.FUNC_ADD, 'add'],
+    [gl.FUNC_SUBTRACT, 'subtract'],
+    [gl.FUNC_REVERSE_SUBTRACT, 'reverse-subtract'],
+    [gl.MIN, 'min'],
+    [gl.MAX, 'max'],
   ];
   return names.find(([e]) => e === v)?.[1] ?? 'add';
 }
 
 function factorName(gl: WebGL2RenderingContext, v: number): BlendFactor {
   const names: [number, BlendFactor][] = [
-    [gl.ZERO, 'zero'], [gl.ONE, 'one'], [gl.SRC_COLOR, 'src-color'], [gl.ONE_MINUS_SRC_COLOR, 'one-minus-src-color'],
-    [gl.DST_COLOR, 'dst-color'], [gl.ONE_MINUS_DST_COLOR, 'one-minus-dst-color'], [gl.SRC_ALPHA, 'src-alpha'],
-    [gl.ONE_MINUS_SRC_ALPHA, 'one-minus-src-alpha'], [gl.DST_ALPHA, 'dst-alpha'], [gl.ONE_MINUS_DST_ALPHA, 'one-minus-dst-alpha'],
-    [gl.CONSTANT_COLOR, 'constant-color'], [gl.ONE_MINUS_CONSTANT_COLOR, 'one-minus-constant-color'],
-    [gl.CONSTANT_ALPHA, 'constant-alpha'], [gl.ONE_MINUS_CONSTANT_ALPHA, 'one-minus-constant-alpha'],
+    [gl.ZERO, 'zero'],
+    [gl.ONE, 'one'],
+    [gl.SRC_COLOR, 'src-color'],
+    [gl.ONE_MINUS_SRC_COLOR, 'one-minus-src-color'],
+    [gl.DST_COLOR, 'dst-color'],
+    [gl.ONE_MINUS_DST_COLOR, 'one-minus-dst-color'],
+    [gl.SRC_ALPHA, 'src-alpha'],
+    [gl.ONE_MINUS_SRC_ALPHA, 'one-minus-src-alpha'],
+    [gl.DST_ALPHA, 'dst-alpha'],
+    [gl.ONE_MINUS_DST_ALPHA, 'one-minus-dst-alpha'],
+    [gl.CONSTANT_COLOR, 'constant-color'],
+    [gl.ONE_MINUS_CONSTANT_COLOR, 'one-minus-constant-color'],
+    [gl.CONSTANT_ALPHA, 'constant-alpha'],
+    [gl.ONE_MINUS_CONSTANT_ALPHA, 'one-minus-constant-alpha'],
     [gl.SRC_ALPHA_SATURATE, 'src-alpha-saturate'],
   ];
   return names.find(([e]) => e === v)?.[1] ?? 'one';

@@ -51,22 +51,37 @@ export function renderGoldfeather(frame: CSGFrame, primitives: readonly Primitiv
       stats.batches++;
     });
     frame.state.pop();
-    frame.transfer(group.flatMap((batch, channel) => batch.members.map((primitive) => ({
-      primitive,
-      mask: channelMask(channel).map(Number),
-      match: channelMask(channel).map((on) => (on ? 255 : 0)),
-    }))));
+    frame.transfer(
+      group.flatMap((batch, channel) =>
+        batch.members.map((primitive) => ({
+          primitive,
+          mask: channelMask(channel).map(Number),
+          match: channelMask(channel).map((on) => (on ? 255 : 0)),
+        })),
+      ),
+    );
     stats.transfers++;
   }
   return stats;
 }
 
-function testVisibility(frame: CSGFrame, batch: PrimitiveBatch, channel: number, primitives: readonly Primitive[], stats: { parityPasses: number }): void {
+function testVisibility(
+  frame: CSGFrame,
+  batch: PrimitiveBatch,
+  channel: number,
+  primitives: readonly Primitive[],
+  stats: { parityPasses: number },
+): void {
   // Parity only where the batch's faces are (§7.2.3, "Paritätsberechnung auf Primitivgruppe einschränken").
   frame.state.push({ scissor: { box: batch.rect } });
   frame.clearDepthStencil(1, 0);
   for (const p of batch.members) {
-    frame.state.push({ depth: { test: true, func: 'less', write: true }, colorMask: channelMask(channel), cull: potentiallyVisibleCull(p), stencil: { test: false } });
+    frame.state.push({
+      depth: { test: true, func: 'less', write: true },
+      colorMask: channelMask(channel),
+      cull: potentiallyVisibleCull(p),
+      stencil: { test: false },
+    });
     frame.drawSurface(p, [1, 1, 1, 1]);
     frame.state.pop();
   }
@@ -80,7 +95,9 @@ function testVisibility(frame: CSGFrame, batch: PrimitiveBatch, channel: number,
     if (start > 0) frame.clearStencil();
     const { expected, used } = countParity(frame, qs, stats);
     frame.state.push({
-      depth: { test: false }, colorMask: channelMask(channel), cull: { enabled: false },
+      depth: { test: false },
+      colorMask: channelMask(channel),
+      cull: { enabled: false },
       stencil: { test: true, func: ['notequal', expected, used], op: ['keep', 'keep', 'keep'] },
     });
     frame.drawQuad([0, 0, 0, 0]);

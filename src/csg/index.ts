@@ -3,7 +3,15 @@
  * like OpenCSG — it depends on the WebGL2 layer only, not on the scene graph. Three
  * nouns: {@link Primitive}, {@link renderCSG} and its options, {@link shadeCSG}.
  */
-export { renderCSG, chooseAlgorithm, type CSGAlgorithm, type CSGLayerBehind, type CSGOptions, type CSGReport, type DepthComplexityStrategy } from './render-csg.js';
+export {
+  renderCSG,
+  chooseAlgorithm,
+  type CSGAlgorithm,
+  type CSGLayerBehind,
+  type CSGOptions,
+  type CSGReport,
+  type DepthComplexityStrategy,
+} from './render-csg.js';
 export type { LayerSurfaces } from './layer-surfaces.js';
 export { shadeCSG, shadeNearCaps } from './shading-pass.js';
 export { validatePrimitives, type BoundingBox, type CSGOperation, type Primitive } from './primitive.js';

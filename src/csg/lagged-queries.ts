@@ -51,10 +51,17 @@ function entries(owner: ResourceOwner): Map<string, Entry> {
 function hashInput(primitives: readonly Primitive[], extra: readonly number[], options: string): string {
   const floats: number[] = [...extra];
   for (const p of primitives) {
-    floats.push(p.operation === 'intersection' ? 1 : 2, p.convexity, ...p.bounds.min, ...p.bounds.max, ...Array.from(p.transform));
+    floats.push(
+      p.operation === 'intersection' ? 1 : 2,
+      p.convexity,
+      ...p.bounds.min,
+      ...p.bounds.max,
+      ...Array.from(p.transform),
+    );
   }
   const bytes = new Uint8Array(new Float32Array(floats).buffer);
-  let a = 0x811c9dc5, b = 0x050c5d1f;
+  let a = 0x811c9dc5,
+    b = 0x050c5d1f;
   for (const byte of bytes) {
     a = Math.imul(a ^ byte, 0x01000193);
     b = Math.imul(b ^ byte, 0x01000193) ^ (b >>> 15);
@@ -63,7 +70,12 @@ function hashInput(primitives: readonly Primitive[], extra: readonly number[], o
 }
 
 /** The cache key of one renderCSG call's input. */
-export function laggedKey(primitives: readonly Primitive[], viewport: readonly number[], depthRange: readonly number[], options: string): string {
+export function laggedKey(
+  primitives: readonly Primitive[],
+  viewport: readonly number[],
+  depthRange: readonly number[],
+  options: string,
+): string {
   return hashInput(primitives, [...viewport, ...depthRange], options);
 }
 
@@ -72,7 +84,10 @@ export function laggedKey(primitives: readonly Primitive[], viewport: readonly n
  * them when they just have), with the number of calls since they were issued; else
  * null, and `pending` says whether queries for this input are still in flight.
  */
-export function laggedSchedule(owner: ResourceOwner, key: string): { plan: LaggedPlan; steps: number; age: number } | { pending: boolean } {
+export function laggedSchedule(
+  owner: ResourceOwner,
+  key: string,
+): { plan: LaggedPlan; steps: number; age: number } | { pending: boolean } {
   const map = entries(owner);
   const entry = map.get(key);
   if (!entry) return { pending: false };
@@ -84,7 +99,9 @@ export function laggedSchedule(owner: ResourceOwner, key: string): { plan: Lagge
     const { gl } = owner;
     if (!entry.queries.every((q) => gl.getQueryParameter(q, gl.QUERY_RESULT_AVAILABLE))) return { pending: true };
     let steps = 0;
-    entry.queries.forEach((q, i) => { if (gl.getQueryParameter(q, gl.QUERY_RESULT)) steps = i + 1; });
+    entry.queries.forEach((q, i) => {
+      if (gl.getQueryParameter(q, gl.QUERY_RESULT)) steps = i + 1;
+    });
     if (entry.plan.variant === 'layered') {
       // Layers: the first empty one ends the run.
       const first = entry.queries.findIndex((q) => !gl.getQueryParameter(q, gl.QUERY_RESULT));
@@ -108,7 +125,10 @@ export function recordingProbe(frame: CSGFrame): { probe: FragmentProbe; file(ke
   return {
     probe: (draw) => {
       const query = gl.createQuery();
-      if (!query) { draw(); return undefined; }
+      if (!query) {
+        draw();
+        return undefined;
+      }
       gl.beginQuery(gl.ANY_SAMPLES_PASSED, query);
       draw();
       gl.endQuery(gl.ANY_SAMPLES_PASSED);

@@ -32,7 +32,10 @@ export interface LayeredGoldfeatherStats {
  * ({@link countParityOnSurfaces}); the transfer with its less-than test keeps the nearest.
  */
 export function renderLayeredGoldfeather(
-  frame: CSGFrame, primitives: readonly Primitive[], layers: number, probe?: FragmentProbe,
+  frame: CSGFrame,
+  primitives: readonly Primitive[],
+  layers: number,
+  probe?: FragmentProbe,
   behind?: { readonly depth: WebGLTexture; readonly surfaces: LayerSurfaces },
 ): LayeredGoldfeatherStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
@@ -52,7 +55,8 @@ export function renderLayeredGoldfeather(
     frame.clearDepthStencil(1, 0);
     // The layer: the fragment that finds the stencil count equal to `layer` wins.
     frame.state.push({
-      depth: { test: true, func: 'always', write: true }, colorMask: [true, true, true, true],
+      depth: { test: true, func: 'always', write: true },
+      colorMask: [true, true, true, true],
       stencil: { test: true, func: ['equal', layer, 0xff], op: ['incr', 'incr', 'incr'], writeMask: 0xff },
     });
     let empty = false;
@@ -68,7 +72,10 @@ export function renderLayeredGoldfeather(
     if (probe) empty = probe(extract) === false;
     else extract();
     frame.state.pop();
-    if (empty) { frame.state.pop(); break; }
+    if (empty) {
+      frame.state.pop();
+      break;
+    }
     stats.layers++;
 
     for (let batch = 0; batch < primitives.length; batch += parityBits) {
@@ -76,14 +83,20 @@ export function renderLayeredGoldfeather(
       frame.clearStencil();
       const { expected, used } = parity(frame, qs, stats);
       frame.state.push({
-        depth: { test: false }, colorMask: [true, true, true, true], cull: { enabled: false },
+        depth: { test: false },
+        colorMask: [true, true, true, true],
+        cull: { enabled: false },
         stencil: { test: true, func: ['notequal', expected, used], op: ['keep', 'keep', 'keep'] },
       });
       frame.drawQuad([0, 0, 0, 0]);
       frame.state.pop();
     }
     frame.state.pop();
-    frame.transfer(candidates.map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })), true, cull);
+    frame.transfer(
+      candidates.map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
+      true,
+      cull,
+    );
     stats.transfers++;
   }
   return stats;

@@ -17,7 +17,10 @@ export function occlusionProbe(frame: CSGFrame): FragmentProbe {
   return (draw) => {
     const { gl } = frame;
     const query = gl.createQuery();
-    if (!query) { draw(); return undefined; }
+    if (!query) {
+      draw();
+      return undefined;
+    }
     gl.beginQuery(gl.ANY_SAMPLES_PASSED, query);
     draw();
     gl.endQuery(gl.ANY_SAMPLES_PASSED);

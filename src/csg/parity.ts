@@ -18,11 +18,17 @@ export interface ParityBatch {
 }
 
 /** Counts the parities of `batch` (at most {@link parityBits} primitives) into the stencil bits 0…n−1. */
-export function countParity(frame: CSGFrame, batch: readonly Primitive[], stats: { parityPasses: number }): ParityBatch {
+export function countParity(
+  frame: CSGFrame,
+  batch: readonly Primitive[],
+  stats: { parityPasses: number },
+): ParityBatch {
   let expected = 0;
   batch.forEach((q, bit) => {
     frame.state.push({
-      depth: { test: true, func: 'greater', write: false }, colorMask: [false, false, false, false], cull: { enabled: false },
+      depth: { test: true, func: 'greater', write: false },
+      colorMask: [false, false, false, false],
+      cull: { enabled: false },
       stencil: { test: true, func: ['always', 0, 0xff], op: ['keep', 'keep', 'invert'], writeMask: 1 << bit },
     });
     frame.drawSurface(q, [0, 0, 0, 0]);
@@ -45,14 +51,19 @@ export function countParity(frame: CSGFrame, batch: readonly Primitive[], stats:
  * are odd for the intersected and even for the subtracted primitive. Other
  * primitives' faces meet the point's depth exactly only where surfaces coincide.
  */
-export function countParityOnSurfaces(frame: CSGFrame, batch: readonly Primitive[], stats: { parityPasses: number }): ParityBatch {
+export function countParityOnSurfaces(
+  frame: CSGFrame,
+  batch: readonly Primitive[],
+  stats: { parityPasses: number },
+): ParityBatch {
   let expected = 0;
   batch.forEach((q, bit) => {
     const intersected = q.operation === 'intersection';
     for (const face of ['front', 'back'] as const) {
       const ownCounts = intersected === (face === 'back');
       frame.state.push({
-        depth: { test: true, func: ownCounts ? 'gequal' : 'greater', write: false }, colorMask: [false, false, false, false],
+        depth: { test: true, func: ownCounts ? 'gequal' : 'greater', write: false },
+        colorMask: [false, false, false, false],
         cull: { enabled: true, face: face === 'front' ? 'back' : 'front' },
         stencil: { test: true, func: ['always', 0, 0xff], op: ['keep', 'keep', 'invert'], writeMask: 1 << bit },
       });

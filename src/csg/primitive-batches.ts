@@ -28,26 +28,39 @@ export const footprintOptimisations = { batches: true, depthBound: true };
  * first fit, largest footprint first (large footprints constrain most). Primitives
  * whose footprint misses the area are left out.
  */
-export function primitiveBatches(primitives: readonly Primitive[], footprint: (p: Primitive) => Rect, area: Rect): PrimitiveBatch[] {
+export function primitiveBatches(
+  primitives: readonly Primitive[],
+  footprint: (p: Primitive) => Rect,
+  area: Rect,
+): PrimitiveBatch[] {
   const items = primitives
     .map((p, order) => ({ p, order, rect: intersectRects([footprint(p), area], area[0] + area[2], area[1] + area[3]) }))
     .filter((i) => i.rect[2] > 0 && i.rect[3] > 0)
     .sort((a, b) => b.rect[2] * b.rect[3] - a.rect[2] * a.rect[3] || a.order - b.order);
   const batches: { members: Primitive[]; rects: Rect[] }[] = [];
   for (const item of items) {
-    const batch = footprintOptimisations.batches ? batches.find((b) => !b.rects.some((r) => rectsOverlap(r, item.rect))) : undefined;
-    if (batch) { batch.members.push(item.p); batch.rects.push(item.rect); }
-    else batches.push({ members: [item.p], rects: [item.rect] });
+    const batch = footprintOptimisations.batches
+      ? batches.find((b) => !b.rects.some((r) => rectsOverlap(r, item.rect)))
+      : undefined;
+    if (batch) {
+      batch.members.push(item.p);
+      batch.rects.push(item.rect);
+    } else batches.push({ members: [item.p], rects: [item.rect] });
   }
   return batches.map((b) => ({ ...b, rect: boundingRect(b.rects) }));
 }
 
 /** The smallest rectangle holding all of `rects`. */
 export function boundingRect(rects: readonly Rect[]): Rect {
-  let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+  let x0 = Infinity,
+    y0 = Infinity,
+    x1 = -Infinity,
+    y1 = -Infinity;
   for (const [x, y, w, h] of rects) {
-    x0 = Math.min(x0, x); y0 = Math.min(y0, y);
-    x1 = Math.max(x1, x + w); y1 = Math.max(y1, y + h);
+    x0 = Math.min(x0, x);
+    y0 = Math.min(y0, y);
+    x1 = Math.max(x1, x + w);
+    y1 = Math.max(y1, y + h);
   }
   return x1 > x0 && y1 > y0 ? [x0, y0, x1 - x0, y1 - y0] : [0, 0, 0, 0];
 }
@@ -64,11 +77,15 @@ export function footprintDepth(rects: readonly Rect[], weights?: readonly number
   for (const [x] of rects) {
     const events: [number, number][] = [];
     rects.forEach((r, i) => {
-      if (r[0] <= x && x < r[0] + r[2] && r[2] > 0 && r[3] > 0) events.push([r[1], weights?.[i] ?? 1], [r[1] + r[3], -(weights?.[i] ?? 1)]);
+      if (r[0] <= x && x < r[0] + r[2] && r[2] > 0 && r[3] > 0)
+        events.push([r[1], weights?.[i] ?? 1], [r[1] + r[3], -(weights?.[i] ?? 1)]);
     });
     events.sort((a, b) => a[0] - b[0] || a[1] - b[1]);
     let depth = 0;
-    for (const [, d] of events) { depth += d; best = Math.max(best, depth); }
+    for (const [, d] of events) {
+      depth += d;
+      best = Math.max(best, depth);
+    }
   }
   return best;
 }

@@ -53,7 +53,9 @@ export function validatePrimitives(primitives: readonly Primitive[]): void {
     const { min, max } = p.bounds;
     for (let a = 0; a < 3; a++) {
       if (!Number.isFinite(min[a]!) || !Number.isFinite(max[a]!) || min[a]! > max[a]!) {
-        throw new CSGError(`${name}: bounds must be finite with min ≤ max on every axis, got min ${min.join(',')} max ${max.join(',')}`);
+        throw new CSGError(
+          `${name}: bounds must be finite with min ≤ max on every axis, got min ${min.join(',')} max ${max.join(',')}`,
+        );
       }
     }
     if (typeof p.draw !== 'function') throw new CSGError(`${name}: draw must be a function`);

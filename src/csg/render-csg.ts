@@ -109,22 +109,42 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   validatePrimitives(primitives);
   const requestedComplexity = options.depthComplexity ?? 'none';
   if (!['none', 'stencil', 'occlusion-query'].includes(requestedComplexity)) {
-    throw new CSGError(`depthComplexity must be 'none', 'stencil' or 'occlusion-query', got ${String(requestedComplexity)}`);
+    throw new CSGError(
+      `depthComplexity must be 'none', 'stencil' or 'occlusion-query', got ${String(requestedComplexity)}`,
+    );
   }
   const requested = options.algorithm ?? 'auto';
-  if (!['auto', 'goldfeather', 'scs'].includes(requested)) throw new CSGError(`algorithm must be 'auto', 'goldfeather' or 'scs', got ${String(requested)}`);
+  if (!['auto', 'goldfeather', 'scs'].includes(requested))
+    throw new CSGError(`algorithm must be 'auto', 'goldfeather' or 'scs', got ${String(requested)}`);
   if (!['auto', 'per-primitive', 'layered'].includes(options.goldfeatherVariant ?? 'auto')) {
-    throw new CSGError(`goldfeatherVariant must be 'auto', 'per-primitive' or 'layered', got ${String(options.goldfeatherVariant)}`);
+    throw new CSGError(
+      `goldfeatherVariant must be 'auto', 'per-primitive' or 'layered', got ${String(options.goldfeatherVariant)}`,
+    );
   }
   const behind = options.behind;
   if (behind) {
-    if (requested === 'scs') throw new CSGError("behind: inner depth layers are found by layered Goldfeather; algorithm 'scs' cannot peel them");
-    if (options.goldfeatherVariant === 'per-primitive') throw new CSGError("behind: inner depth layers are found by layered Goldfeather; goldfeatherVariant 'per-primitive' cannot peel them");
+    if (requested === 'scs')
+      throw new CSGError(
+        "behind: inner depth layers are found by layered Goldfeather; algorithm 'scs' cannot peel them",
+      );
+    if (options.goldfeatherVariant === 'per-primitive')
+      throw new CSGError(
+        "behind: inner depth layers are found by layered Goldfeather; goldfeatherVariant 'per-primitive' cannot peel them",
+      );
     if (behind.surfaces !== undefined && !['all', 'entering', 'leaving'].includes(behind.surfaces)) {
       throw new CSGError(`behind.surfaces must be 'all', 'entering' or 'leaving', got ${String(behind.surfaces)}`);
     }
   }
-  const nothing = (reason: string): CSGReport => ({ algorithm: 'none', reason, depthComplexity: requestedComplexity, depthClamp: 'off', draws: 0, transfers: 0, passes: 0, queries: 0 });
+  const nothing = (reason: string): CSGReport => ({
+    algorithm: 'none',
+    reason,
+    depthComplexity: requestedComplexity,
+    depthClamp: 'off',
+    draws: 0,
+    transfers: 0,
+    passes: 0,
+    queries: 0,
+  });
   const context = resolveContext(target);
   if (!context) return nothing('the WebGL context is lost');
   if (primitives.length === 0) return nothing('no primitives');
@@ -133,59 +153,137 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   const { owner, state, capabilities } = context;
   const { gl } = owner;
   const viewport = state.current.viewport;
-  const bounds = new Map<Primitive, ScreenBounds>(primitives.map((p) => [p, screenBounds(p, viewport[2], viewport[3])]));
+  const bounds = new Map<Primitive, ScreenBounds>(
+    primitives.map((p) => [p, screenBounds(p, viewport[2], viewport[3])]),
+  );
   const clipped = [...bounds.values()].some((b) => b.crossesNear || b.crossesFar);
   const clamp: DepthClampMode = !clipped ? 'off' : capabilities.depthClamp ? 'native' : 'emulated';
 
   const bindings = captureBindings(gl, capabilities.depthClamp);
   const stackDepth = state.depth;
   try {
-    const productRect = intersectRects(primitives.filter((p) => p.operation === 'intersection').map((p) => bounds.get(p)!.rect), viewport[2], viewport[3]);
-    const frame = new CSGFrame(owner, state, capabilities, csgPrograms(owner, clamp === 'emulated'), csgPrograms(owner, false), bindings.drawFramebuffer, viewport, clamp, bounds, productRect);
+    const productRect = intersectRects(
+      primitives.filter((p) => p.operation === 'intersection').map((p) => bounds.get(p)!.rect),
+      viewport[2],
+      viewport[3],
+    );
+    const frame = new CSGFrame(
+      owner,
+      state,
+      capabilities,
+      csgPrograms(owner, clamp === 'emulated'),
+      csgPrograms(owner, false),
+      bindings.drawFramebuffer,
+      viewport,
+      clamp,
+      bounds,
+      productRect,
+    );
     if (behind) return renderBehind(frame, primitives, behind, productRect);
-    const run = (plan: LaggedPlan & { k?: number; depthComplexity: DepthComplexityStrategy; queryResults?: CSGReport['queryResults']; estimates?: CSGReport['estimates'] },
-      probe?: FragmentProbe, steps?: number): CSGReport => {
+    const run = (
+      plan: LaggedPlan & {
+        k?: number;
+        depthComplexity: DepthComplexityStrategy;
+        queryResults?: CSGReport['queryResults'];
+        estimates?: CSGReport['estimates'];
+      },
+      probe?: FragmentProbe,
+      steps?: number,
+    ): CSGReport => {
       const base = {
-        algorithm: plan.algorithm, reason: plan.reason, depthComplexity: plan.depthComplexity, depthClamp: clamp,
-        ...(plan.queryResults ? { queryResults: plan.queryResults } : {}), ...(plan.estimates ? { estimates: plan.estimates } : {}),
+        algorithm: plan.algorithm,
+        reason: plan.reason,
+        depthComplexity: plan.depthComplexity,
+        depthClamp: clamp,
+        ...(plan.queryResults ? { queryResults: plan.queryResults } : {}),
+        ...(plan.estimates ? { estimates: plan.estimates } : {}),
         ...(plan.k !== undefined ? { measuredDepthComplexity: plan.k } : {}),
       };
       if (plan.algorithm === 'scs') {
         const stats = renderSCS(frame, primitives, plan.planned, probe, steps);
-        return { ...base, batches: stats.batches, draws: frame.draws, transfers: stats.transfers, passes: stats.subtractions, queries: frame.queries };
+        return {
+          ...base,
+          batches: stats.batches,
+          draws: frame.draws,
+          transfers: stats.transfers,
+          passes: stats.subtractions,
+          queries: frame.queries,
+        };
       }
       if (plan.variant === 'per-primitive') {
         const stats = renderGoldfeather(frame, primitives);
-        return { ...base, variant: 'per-primitive', batches: stats.batches, draws: frame.draws, transfers: stats.transfers, passes: stats.parityPasses, queries: frame.queries };
+        return {
+          ...base,
+          variant: 'per-primitive',
+          batches: stats.batches,
+          draws: frame.draws,
+          transfers: stats.transfers,
+          passes: stats.parityPasses,
+          queries: frame.queries,
+        };
       }
       const stats = renderLayeredGoldfeather(frame, primitives, steps ?? plan.planned, probe);
-      return { ...base, variant: 'layered', layers: stats.layers, draws: frame.draws, transfers: stats.transfers, passes: stats.parityPasses, queries: frame.queries };
+      return {
+        ...base,
+        variant: 'layered',
+        layers: stats.layers,
+        draws: frame.draws,
+        transfers: stats.transfers,
+        passes: stats.parityPasses,
+        queries: frame.queries,
+      };
     };
 
     // Same-frame queries only where results are ready in the same task (§7.2.2); elsewhere frame-lagged.
     const lagged = requestedComplexity === 'occlusion-query' && !capabilities.synchronousOcclusionQueries;
-    const key = lagged ? laggedKey(primitives, viewport, state.current.depth.range, `${requested}/${options.goldfeatherVariant ?? 'auto'}/${footprintOptimisations.batches}/${footprintOptimisations.depthBound}`) : '';
+    const key = lagged
+      ? laggedKey(
+          primitives,
+          viewport,
+          state.current.depth.range,
+          `${requested}/${options.goldfeatherVariant ?? 'auto'}/${footprintOptimisations.batches}/${footprintOptimisations.depthBound}`,
+        )
+      : '';
     let recorder: ReturnType<typeof recordingProbe> | undefined;
     let queryResults: CSGReport['queryResults'];
     if (lagged) {
       const schedule = laggedSchedule(owner, key);
       if ('steps' in schedule) {
-        const what = schedule.plan.algorithm === 'scs' ? `${schedule.steps} subtractions needed`
-          : schedule.plan.variant === 'layered' ? `${schedule.steps} layers had fragments` : 'its plan reused (per-primitive Goldfeather needs no queries)';
-        return run({ ...schedule.plan, depthComplexity: 'occlusion-query', queryResults: 'earlier-frame',
-          reason: `${schedule.plan.reason}; occlusion queries on identical input ${schedule.age} call(s) ago: ${what}` }, undefined, schedule.steps);
+        const what =
+          schedule.plan.algorithm === 'scs'
+            ? `${schedule.steps} subtractions needed`
+            : schedule.plan.variant === 'layered'
+              ? `${schedule.steps} layers had fragments`
+              : 'its plan reused (per-primitive Goldfeather needs no queries)';
+        return run(
+          {
+            ...schedule.plan,
+            depthComplexity: 'occlusion-query',
+            queryResults: 'earlier-frame',
+            reason: `${schedule.plan.reason}; occlusion queries on identical input ${schedule.age} call(s) ago: ${what}`,
+          },
+          undefined,
+          schedule.steps,
+        );
       }
       // No answers for this input yet: count by stencil now, and query this run unless queries for it are in flight.
       queryResults = 'pending';
       if (!schedule.pending) recorder = recordingProbe(frame);
     }
     const strategy: DepthComplexityStrategy = lagged ? 'stencil' : requestedComplexity;
-    const lagNote = lagged ? `; occlusion-query answers arrive frames late here: counted by stencil this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}` : '';
+    const lagNote = lagged
+      ? `; occlusion-query answers arrive frames late here: counted by stencil this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}`
+      : '';
     const probe = strategy === 'occlusion-query' ? occlusionProbe(frame) : recorder?.probe;
     const plan = planProduct(frame, primitives, requested, options, strategy, productRect);
     const report = run({ ...plan, reason: plan.reason + lagNote, ...(queryResults ? { queryResults } : {}) }, probe);
     // Per-primitive Goldfeather issued no queries: its plan alone is filed, so identical calls skip the counting.
-    recorder?.file(key, { algorithm: plan.algorithm, ...(plan.variant ? { variant: plan.variant } : {}), planned: report.layers ?? plan.planned, reason: plan.reason });
+    recorder?.file(key, {
+      algorithm: plan.algorithm,
+      ...(plan.variant ? { variant: plan.variant } : {}),
+      planned: report.layers ?? plan.planned,
+      reason: plan.reason,
+    });
     return report;
   } finally {
     restoreBindings(gl, bindings, capabilities.depthClamp);
@@ -200,19 +298,37 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
  * unit of convexity) — stopped at the first empty one where occlusion queries answer
  * at once.
  */
-function renderBehind(frame: CSGFrame, primitives: readonly Primitive[], behind: CSGLayerBehind, productRect: readonly [number, number, number, number]): CSGReport {
+function renderBehind(
+  frame: CSGFrame,
+  primitives: readonly Primitive[],
+  behind: CSGLayerBehind,
+  productRect: readonly [number, number, number, number],
+): CSGReport {
   const surfaces = behind.surfaces ?? 'all';
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
   const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
   const faceKinds = surfaces === 'all' ? 2 : 1;
-  const bound = Math.min(255, footprintDepth(candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])), candidates.map((p) => faceKinds * p.convexity)));
+  const bound = Math.min(
+    255,
+    footprintDepth(
+      candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])),
+      candidates.map((p) => faceKinds * p.convexity),
+    ),
+  );
   const probe = frame.capabilities.synchronousOcclusionQueries ? occlusionProbe(frame) : undefined;
   const stats = renderLayeredGoldfeather(frame, primitives, bound, probe, { depth: behind.depth, surfaces });
   return {
-    algorithm: 'goldfeather', variant: 'layered', layers: stats.layers,
+    algorithm: 'goldfeather',
+    variant: 'layered',
+    layers: stats.layers,
     reason: `inner depth layer (§7.5): layered Goldfeather over the ${surfaces === 'all' ? 'faces' : `${surfaces} faces`} behind the previous layer, at most ${bound} fragment layers${probe ? ', stopped at the first empty one by occlusion queries' : ''}`,
-    depthComplexity: probe ? 'occlusion-query' : 'none', ...(probe ? { queryResults: 'same-frame' as const } : {}),
-    depthClamp: frame.clamp, draws: frame.draws, transfers: stats.transfers, passes: stats.parityPasses, queries: frame.queries,
+    depthComplexity: probe ? 'occlusion-query' : 'none',
+    ...(probe ? { queryResults: 'same-frame' as const } : {}),
+    depthClamp: frame.clamp,
+    draws: frame.draws,
+    transfers: stats.transfers,
+    passes: stats.parityPasses,
+    queries: frame.queries,
   };
 }
 
@@ -227,20 +343,58 @@ function renderBehind(frame: CSGFrame, primitives: readonly Primitive[], behind:
  * 'stencil' it counts k only if that can change the choice. Goldfeather (convex):
  * layered when k layers need fewer draws than per-primitive.
  */
-function planProduct(frame: CSGFrame, primitives: readonly Primitive[], requested: CSGAlgorithm, options: CSGOptions, strategy: DepthComplexityStrategy, productRect: readonly [number, number, number, number]): LaggedPlan & { k?: number; depthComplexity: DepthComplexityStrategy; estimates?: CSGReport['estimates'] } {
+function planProduct(
+  frame: CSGFrame,
+  primitives: readonly Primitive[],
+  requested: CSGAlgorithm,
+  options: CSGOptions,
+  strategy: DepthComplexityStrategy,
+  productRect: readonly [number, number, number, number],
+): LaggedPlan & { k?: number; depthComplexity: DepthComplexityStrategy; estimates?: CSGReport['estimates'] } {
   const { algorithm, reason } = chooseAlgorithm(primitives, requested);
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
   const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
   const convex = primitives.every((p) => p.convexity === 1);
-  const countLayers = () => measureDepthComplexity(frame, primitives.map((primitive) => ({ primitive, cull: primitive.operation === 'intersection' ? 'back' as const : 'front' as const })), productRect);
-  const countSubtracted = () => measureDepthComplexity(frame, primitives.filter((p) => p.operation === 'subtraction').map((primitive) => ({ primitive, cull: 'back' as const })), productRect);
+  const countLayers = () =>
+    measureDepthComplexity(
+      frame,
+      primitives.map((primitive) => ({
+        primitive,
+        cull: primitive.operation === 'intersection' ? ('back' as const) : ('front' as const),
+      })),
+      productRect,
+    );
+  const countSubtracted = () =>
+    measureDepthComplexity(
+      frame,
+      primitives
+        .filter((p) => p.operation === 'subtraction')
+        .map((primitive) => ({ primitive, cull: 'back' as const })),
+      productRect,
+    );
   const variantOption = options.goldfeatherVariant ?? 'auto';
-  if (!convex && variantOption === 'per-primitive') throw new CSGError("goldfeatherVariant 'per-primitive' needs convex primitives; concave ones need 'layered' (or 'auto')");
+  if (!convex && variantOption === 'per-primitive')
+    throw new CSGError(
+      "goldfeatherVariant 'per-primitive' needs convex primitives; concave ones need 'layered' (or 'auto')",
+    );
   // Layers of potentially visible faces: at most the footprints' bound weighted by convexity, exactly the stencil count.
-  const layerBound = Math.min(255, footprintDepth(candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])), candidates.map((p) => p.convexity)));
+  const layerBound = Math.min(
+    255,
+    footprintDepth(
+      candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])),
+      candidates.map((p) => p.convexity),
+    ),
+  );
   const layeredPlan = (why: string) => {
     const k = strategy === 'stencil' ? countLayers() : undefined;
-    return { algorithm: 'goldfeather' as const, variant: 'layered' as const, planned: k ?? layerBound, reason: why, depthComplexity: strategy, ...(k !== undefined ? { k } : {}) };
+    return {
+      algorithm: 'goldfeather' as const,
+      variant: 'layered' as const,
+      planned: k ?? layerBound,
+      reason: why,
+      depthComplexity: strategy,
+      ...(k !== undefined ? { k } : {}),
+    };
   };
   if (!convex) return layeredPlan(reason);
   if (requested === 'goldfeather' && variantOption === 'layered') return layeredPlan(`${reason} (layered)`);
@@ -254,25 +408,56 @@ function planProduct(frame: CSGFrame, primitives: readonly Primitive[], requeste
   if (algorithm === 'scs' && requested === 'scs') {
     // Counting can only shorten the sequence below the footprints' bound.
     if (strategy === 'stencil' && scsBound <= 1) {
-      return { algorithm, planned: scsBound, reason: `${reason}; k ≤ ${scsBound} from the footprints, not counted`, depthComplexity: 'none', estimates: { scs: scs(scsBound) } };
+      return {
+        algorithm,
+        planned: scsBound,
+        reason: `${reason}; k ≤ ${scsBound} from the footprints, not counted`,
+        depthComplexity: 'none',
+        estimates: { scs: scs(scsBound) },
+      };
     }
     const k = strategy === 'stencil' ? countSubtracted() : undefined;
-    return { algorithm, planned: Math.min(k ?? scsBound, scsBound), reason, depthComplexity: strategy, estimates: { scs: scs(k ?? scsBound) }, ...(k !== undefined ? { k } : {}) };
+    return {
+      algorithm,
+      planned: Math.min(k ?? scsBound, scsBound),
+      reason,
+      depthComplexity: strategy,
+      estimates: { scs: scs(k ?? scsBound) },
+      ...(k !== undefined ? { k } : {}),
+    };
   }
   if (requested === 'goldfeather') {
     const perPrimitive = { algorithm, variant: 'per-primitive' as const, planned: 0, estimates: { goldfeather: gf } };
-    if (variantOption === 'per-primitive') return { ...perPrimitive, reason: `${reason} (per-primitive, ${gfBatches.length} batches)`, depthComplexity: 'none' };
-    if (strategy === 'none') return { ...perPrimitive, reason: `${reason}; per-primitive without depth complexity (${gfBatches.length} batches)`, depthComplexity: strategy };
+    if (variantOption === 'per-primitive')
+      return {
+        ...perPrimitive,
+        reason: `${reason} (per-primitive, ${gfBatches.length} batches)`,
+        depthComplexity: 'none',
+      };
+    if (strategy === 'none')
+      return {
+        ...perPrimitive,
+        reason: `${reason}; per-primitive without depth complexity (${gfBatches.length} batches)`,
+        depthComplexity: strategy,
+      };
     const k = strategy === 'stencil' ? countLayers() : undefined;
     const layers = k ?? layerBound;
     const variant = layered(layers) < gf ? 'layered' : 'per-primitive';
     const why = `${reason}; ${variant}: ${k !== undefined ? `k = ${k}` : `at most ${layers}`} layers × ${primitives.length} primitives ≈ ${layered(layers)} draws ${variant === 'layered' ? '<' : '≥'} ${gf} per-primitive in ${gfBatches.length} batches`;
-    return { algorithm, variant, planned: variant === 'layered' ? layers : 0, reason: why, depthComplexity: strategy, estimates: { goldfeather: gf, layered: layered(layers) }, ...(k !== undefined ? { k } : {}) };
+    return {
+      algorithm,
+      variant,
+      planned: variant === 'layered' ? layers : 0,
+      reason: why,
+      depthComplexity: strategy,
+      estimates: { goldfeather: gf, layered: layered(layers) },
+      ...(k !== undefined ? { k } : {}),
+    };
   }
   // auto, all convex: SCS unless per-primitive Goldfeather needs fewer draws.
   const scsBest = scs(Math.min(1, scsBound));
   const decide = (k: number, measured: boolean) => {
-    const chosen = gf < scs(k) ? 'goldfeather' as const : 'scs' as const;
+    const chosen = gf < scs(k) ? ('goldfeather' as const) : ('scs' as const);
     const kText = measured ? `k = ${k}` : `k ≤ ${k} (footprints)`;
     const why = `${chosen}: ${primitives.length} convex primitives; ${chosen === 'scs' ? `SCS ≈ ${scs(k)} draws (${batches.length} batches of subtracted, ${kText}) ≤ Goldfeather ≈ ${gf}` : `Goldfeather ≈ ${gf} draws (${gfBatches.length} batches) < SCS ≈ ${scs(k)} (${kText})`}`;
     return chosen === 'scs'
@@ -281,16 +466,30 @@ function planProduct(frame: CSGFrame, primitives: readonly Primitive[], requeste
   };
   if (strategy === 'stencil') {
     if (gf < scsBest) {
-      return { ...decide(1, true), reason: `goldfeather: ${primitives.length} convex primitives; Goldfeather ≈ ${gf} draws (${gfBatches.length} batches) < SCS even with k = 1 (≈ ${scsBest}), so k was not counted`, depthComplexity: 'none', estimates: { goldfeather: gf, scs: scsBest } };
+      return {
+        ...decide(1, true),
+        reason: `goldfeather: ${primitives.length} convex primitives; Goldfeather ≈ ${gf} draws (${gfBatches.length} batches) < SCS even with k = 1 (≈ ${scsBest}), so k was not counted`,
+        depthComplexity: 'none',
+        estimates: { goldfeather: gf, scs: scsBest },
+      };
     }
     // Counting can only shorten SCS's sequence below the footprints' bound.
-    if (scsBound <= 1) return { ...decide(scsBound, false), depthComplexity: 'none', estimates: { goldfeather: gf, scs: scs(scsBound) } };
+    if (scsBound <= 1)
+      return {
+        ...decide(scsBound, false),
+        depthComplexity: 'none',
+        estimates: { goldfeather: gf, scs: scs(scsBound) },
+      };
     const k = countSubtracted();
     return { ...decide(k, true), depthComplexity: 'stencil', k, estimates: { goldfeather: gf, scs: scs(k) } };
   }
   // 'none' plans with the footprints' bound; same-frame queries stop SCS after about k rounds, so SCS is weighed at that bound too.
   const d = decide(scsBound, false);
-  return { ...d, depthComplexity: d.algorithm === 'scs' ? strategy : 'none', estimates: { goldfeather: gf, scs: scs(scsBound) } };
+  return {
+    ...d,
+    depthComplexity: d.algorithm === 'scs' ? strategy : 'none',
+    estimates: { goldfeather: gf, scs: scs(scsBound) },
+  };
 }
 
 /**
@@ -300,13 +499,26 @@ function planProduct(frame: CSGFrame, primitives: readonly Primitive[], requeste
  * the draw estimates of SCS and Goldfeather and reports the final choice and both
  * estimates in {@link CSGReport}.
  */
-export function chooseAlgorithm(primitives: readonly Primitive[], requested: CSGAlgorithm): { algorithm: 'goldfeather' | 'scs'; reason: string } {
+export function chooseAlgorithm(
+  primitives: readonly Primitive[],
+  requested: CSGAlgorithm,
+): { algorithm: 'goldfeather' | 'scs'; reason: string } {
   const concave = primitives.filter((p) => p.convexity > 1).length;
   if (requested === 'scs') {
-    if (concave > 0) throw new CSGError(`SCS handles convex primitives only, but ${concave} primitive(s) have convexity > 1; use 'goldfeather' or 'auto'`);
+    if (concave > 0)
+      throw new CSGError(
+        `SCS handles convex primitives only, but ${concave} primitive(s) have convexity > 1; use 'goldfeather' or 'auto'`,
+      );
     return { algorithm: 'scs', reason: 'requested' };
   }
   if (requested === 'goldfeather') return { algorithm: 'goldfeather', reason: 'requested' };
-  if (concave > 0) return { algorithm: 'goldfeather', reason: `goldfeather: ${concave} of ${primitives.length} primitives are concave, which SCS cannot render` };
-  return { algorithm: 'scs', reason: `scs or goldfeather: all ${primitives.length} primitives are convex; renderCSG weighs their draws from the footprints` };
+  if (concave > 0)
+    return {
+      algorithm: 'goldfeather',
+      reason: `goldfeather: ${concave} of ${primitives.length} primitives are concave, which SCS cannot render`,
+    };
+  return {
+    algorithm: 'scs',
+    reason: `scs or goldfeather: all ${primitives.length} primitives are convex; renderCSG weighs their draws from the footprints`,
+  };
 }

@@ -17,20 +17,31 @@ export interface ScreenBounds {
 export function screenBounds(p: Primitive, width: number, height: number): ScreenBounds {
   const m = p.transform;
   const { min, max } = p.bounds;
-  let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity, z0 = Infinity, z1 = -Infinity;
+  let x0 = Infinity,
+    y0 = Infinity,
+    x1 = -Infinity,
+    y1 = -Infinity,
+    z0 = Infinity,
+    z1 = -Infinity;
   let behindEye = false;
   for (let c = 0; c < 8; c++) {
     const x = c & 1 ? max[0] : min[0];
     const y = c & 2 ? max[1] : min[1];
     const z = c & 4 ? max[2] : min[2];
     const cw = m[3]! * x + m[7]! * y + m[11]! * z + m[15]!;
-    if (cw <= 1e-9) { behindEye = true; continue; }
+    if (cw <= 1e-9) {
+      behindEye = true;
+      continue;
+    }
     const nx = (m[0]! * x + m[4]! * y + m[8]! * z + m[12]!) / cw;
     const ny = (m[1]! * x + m[5]! * y + m[9]! * z + m[13]!) / cw;
     const nz = (m[2]! * x + m[6]! * y + m[10]! * z + m[14]!) / cw;
-    x0 = Math.min(x0, nx); x1 = Math.max(x1, nx);
-    y0 = Math.min(y0, ny); y1 = Math.max(y1, ny);
-    z0 = Math.min(z0, nz); z1 = Math.max(z1, nz);
+    x0 = Math.min(x0, nx);
+    x1 = Math.max(x1, nx);
+    y0 = Math.min(y0, ny);
+    y1 = Math.max(y1, ny);
+    z0 = Math.min(z0, nz);
+    z1 = Math.max(z1, nz);
   }
   if (behindEye) return { rect: [0, 0, width, height], crossesNear: true, crossesFar: z1 > 1 };
   // One pixel of margin: rasterisation covers pixel centres the rounded box might miss.
@@ -46,11 +57,20 @@ export function screenBounds(p: Primitive, width: number, height: number): Scree
 }
 
 /** The common area of rectangles (where an intersection can be visible at all, §7.2.3). */
-export function intersectRects(rects: readonly Rect[], width: number, height: number): [number, number, number, number] {
-  let x0 = 0, y0 = 0, x1 = width, y1 = height;
+export function intersectRects(
+  rects: readonly Rect[],
+  width: number,
+  height: number,
+): [number, number, number, number] {
+  let x0 = 0,
+    y0 = 0,
+    x1 = width,
+    y1 = height;
   for (const [x, y, w, h] of rects) {
-    x0 = Math.max(x0, x); y0 = Math.max(y0, y);
-    x1 = Math.min(x1, x + w); y1 = Math.min(y1, y + h);
+    x0 = Math.max(x0, x);
+    y0 = Math.max(y0, y);
+    x1 = Math.min(x1, x + w);
+    y1 = Math.min(y1, y + h);
   }
   return [x0, y0, Math.max(0, x1 - x0), Math.max(0, y1 - y0)];
 }

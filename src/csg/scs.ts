@@ -43,12 +43,19 @@ const countLimit = 255;
  * footprints inside the product's area (§7.2.3) and the depth complexity bound of
  * the footprints, known before drawing anything.
  */
-export function scsBatches(frame: CSGFrame, primitives: readonly Primitive[]): { batches: PrimitiveBatch[]; footprintDepth: number; productRect: readonly [number, number, number, number] } {
+export function scsBatches(
+  frame: CSGFrame,
+  primitives: readonly Primitive[],
+): { batches: PrimitiveBatch[]; footprintDepth: number; productRect: readonly [number, number, number, number] } {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
   const productRect = intersectRects(intersected.map(rectOf), frame.viewport[2], frame.viewport[3]);
   if (intersected.length === 0) return { batches: [], footprintDepth: 0, productRect: [0, 0, 0, 0] };
-  const batches = primitiveBatches(primitives.filter((p) => p.operation === 'subtraction'), rectOf, productRect);
+  const batches = primitiveBatches(
+    primitives.filter((p) => p.operation === 'subtraction'),
+    rectOf,
+    productRect,
+  );
   return { batches, footprintDepth: footprintDepth(batches.flatMap((b) => b.rects)), productRect };
 }
 
@@ -73,7 +80,13 @@ export function scsBatches(frame: CSGFrame, primitives: readonly Primitive[]): {
  * `prefix`, when given, is the number of subtractions to run (a schedule measured by
  * occlusion queries on identical input in an earlier frame).
  */
-export function renderSCS(frame: CSGFrame, primitives: readonly Primitive[], depthComplexity: number | undefined, probe?: FragmentProbe, prefix?: number): SCSStats {
+export function renderSCS(
+  frame: CSGFrame,
+  primitives: readonly Primitive[],
+  depthComplexity: number | undefined,
+  probe?: FragmentProbe,
+  prefix?: number,
+): SCSStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const { batches, footprintDepth: bound, productRect } = scsBatches(frame, primitives);
   const planned = Math.min(depthComplexity ?? bound, bound);
@@ -81,7 +94,9 @@ export function renderSCS(frame: CSGFrame, primitives: readonly Primitive[], dep
     return { subtractions: 0, sequenceLength: 0, batches: 0, plannedDepthComplexity: 0, transfers: 0 };
   }
   const subtracted = batches.flatMap((b) => b.members);
-  const idOf = new Map(primitives.map((p, i) => [p, primitiveId(i).map((b) => b / 255) as [number, number, number, number]]));
+  const idOf = new Map(
+    primitives.map((p, i) => [p, primitiveId(i).map((b) => b / 255) as [number, number, number, number]]),
+  );
 
   frame.bindOffscreen();
   frame.state.push(frame.offscreenState(productRect));
@@ -90,7 +105,12 @@ export function renderSCS(frame: CSGFrame, primitives: readonly Primitive[], dep
 
   // (a) Front of the intersection: the farthest front face (convexity). Greater-or-equal,
   // so front faces clamped onto the near plane (depth 0 = the cleared value) still count.
-  frame.state.push({ depth: { test: true, func: 'gequal', write: true }, cull: { enabled: true, face: 'back' }, colorMask: [true, true, true, true], stencil: { test: false } });
+  frame.state.push({
+    depth: { test: true, func: 'gequal', write: true },
+    cull: { enabled: true, face: 'back' },
+    colorMask: [true, true, true, true],
+    stencil: { test: false },
+  });
   for (const q of intersected) frame.drawSurface(q, idOf.get(q)!);
   frame.state.pop();
 
@@ -100,7 +120,9 @@ export function renderSCS(frame: CSGFrame, primitives: readonly Primitive[], dep
   let subtractions = 0;
   let unchanged = 0;
   for (const batch of run) {
-    subtract(frame, batch, idOf, probe, (changed) => { unchanged = changed === false ? unchanged + 1 : 0; });
+    subtract(frame, batch, idOf, probe, (changed) => {
+      unchanged = changed === false ? unchanged + 1 : 0;
+    });
     subtractions++;
     if (probe && unchanged >= batches.length) break;
   }
@@ -111,29 +133,54 @@ export function renderSCS(frame: CSGFrame, primitives: readonly Primitive[], dep
     // The last subtraction leaves its parity bits behind.
     frame.clearStencil();
     frame.state.push({
-      depth: { test: true, func: 'greater', write: false }, colorMask: [false, false, false, false], cull: { enabled: true, face: 'front' },
+      depth: { test: true, func: 'greater', write: false },
+      colorMask: [false, false, false, false],
+      cull: { enabled: true, face: 'front' },
       stencil: { test: true, func: ['always', 0, 0xff], op: ['keep', 'keep', 'incr'], writeMask: 0xff },
     });
     for (const q of qs) frame.drawSurface(q, [0, 0, 0, 0]);
     frame.state.pop();
-    frame.state.push({ depth: { test: false }, cull: { enabled: false }, colorMask: [true, true, true, true], stencil: { test: true, func: ['notequal', qs.length, 0xff], op: ['keep', 'keep', 'keep'] } });
+    frame.state.push({
+      depth: { test: false },
+      cull: { enabled: false },
+      colorMask: [true, true, true, true],
+      stencil: { test: true, func: ['notequal', qs.length, 0xff], op: ['keep', 'keep', 'keep'] },
+    });
     frame.drawQuad([0, 0, 0, 0]);
     frame.state.pop();
   }
   frame.state.pop();
 
-  frame.transfer([...intersected, ...subtracted].map((primitive) => ({
-    primitive, mask: [1, 1, 1, 0], match: primitiveId(primitives.indexOf(primitive)),
-  })));
-  return { subtractions, sequenceLength: sequence.length, batches: batches.length, plannedDepthComplexity: planned, transfers: 1 };
+  frame.transfer(
+    [...intersected, ...subtracted].map((primitive) => ({
+      primitive,
+      mask: [1, 1, 1, 0],
+      match: primitiveId(primitives.indexOf(primitive)),
+    })),
+  );
+  return {
+    subtractions,
+    sequenceLength: sequence.length,
+    batches: batches.length,
+    plannedDepthComplexity: planned,
+    transfers: 1,
+  };
 }
 
-function subtract(frame: CSGFrame, batch: PrimitiveBatch, idOf: ReadonlyMap<Primitive, readonly [number, number, number, number]>, probe: FragmentProbe | undefined, report: (changed: boolean | undefined) => void): void {
+function subtract(
+  frame: CSGFrame,
+  batch: PrimitiveBatch,
+  idOf: ReadonlyMap<Primitive, readonly [number, number, number, number]>,
+  probe: FragmentProbe | undefined,
+  report: (changed: boolean | undefined) => void,
+): void {
   frame.state.push({ scissor: { box: batch.rect } });
   frame.clearStencil();
   // Parity of each member's faces behind the current surface: odd = the surface is inside it (members never share a pixel).
   frame.state.push({
-    depth: { test: true, func: 'greater', write: false }, colorMask: [false, false, false, false], cull: { enabled: false },
+    depth: { test: true, func: 'greater', write: false },
+    colorMask: [false, false, false, false],
+    cull: { enabled: false },
     stencil: { test: true, func: ['always', 0, 0xff], op: ['keep', 'keep', 'invert'], writeMask: 1 },
   });
   for (const p of batch.members) frame.drawSurface(p, [0, 0, 0, 0]);
@@ -142,7 +189,9 @@ function subtract(frame: CSGFrame, batch: PrimitiveBatch, idOf: ReadonlyMap<Prim
   const draw = () => {
     for (const p of batch.members) {
       frame.state.push({
-        depth: { test: true, func: 'greater', write: true }, colorMask: [true, true, true, true], cull: potentiallyVisibleCull(p),
+        depth: { test: true, func: 'greater', write: true },
+        colorMask: [true, true, true, true],
+        cull: potentiallyVisibleCull(p),
         stencil: { test: true, func: ['equal', 1, 1], op: ['keep', 'keep', 'keep'] },
       });
       frame.drawSurface(p, idOf.get(p)!);

@@ -37,7 +37,11 @@ export function shadeNearCaps(target: CSGTarget, color: readonly [number, number
   const { owner, state, capabilities } = context;
   const { gl } = owner;
   const bindings = captureBindings(gl, capabilities.depthClamp);
-  state.push({ depth: { test: true, func: 'equal', write: false }, cull: { enabled: false }, stencil: { test: false } });
+  state.push({
+    depth: { test: true, func: 'equal', write: false },
+    cull: { enabled: false },
+    stencil: { test: false },
+  });
   try {
     const { quad } = csgPrograms(owner, false);
     quad.use();

@@ -16,7 +16,10 @@ export interface BrowserDeviceOptions {
  * buffer, which the multipass techniques rely on. Context loss is handled: the
  * device forgets its resources and the renderer recreates them on restore.
  */
-export function createBrowserDevice(canvas: HTMLCanvasElement | OffscreenCanvas, options: BrowserDeviceOptions = {}): GLDevice {
+export function createBrowserDevice(
+  canvas: HTMLCanvasElement | OffscreenCanvas,
+  options: BrowserDeviceOptions = {},
+): GLDevice {
   const gl = canvas.getContext('webgl2', {
     antialias: options.antialias ?? false,
     preserveDrawingBuffer: options.preserveDrawingBuffer ?? false,
@@ -30,7 +33,10 @@ export function createBrowserDevice(canvas: HTMLCanvasElement | OffscreenCanvas,
   const loseExt = gl.getExtension('WEBGL_lose_context');
   const host: ContextHost = {
     size: () => [gl.drawingBufferWidth, gl.drawingBufferHeight],
-    resize: (w, h) => { canvas.width = w; canvas.height = h; },
+    resize: (w, h) => {
+      canvas.width = w;
+      canvas.height = h;
+    },
     loseContext: () => loseExt?.loseContext(),
     restoreContext: () => loseExt?.restoreContext(),
     destroy: () => loseExt?.loseContext(),
@@ -38,7 +44,10 @@ export function createBrowserDevice(canvas: HTMLCanvasElement | OffscreenCanvas,
   const device = new GLDevice(gl, host);
   const target = canvas as EventTarget;
   // Without preventDefault the browser never restores the context.
-  target.addEventListener('webglcontextlost', (e) => { e.preventDefault(); device.handleContextLost(); });
+  target.addEventListener('webglcontextlost', (e) => {
+    e.preventDefault();
+    device.handleContextLost();
+  });
   target.addEventListener('webglcontextrestored', () => device.handleContextRestored(gl));
   return device;
 }

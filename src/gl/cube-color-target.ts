@@ -17,7 +17,12 @@ export class CubeColorTarget extends GpuResource {
   private readonly depth: GpuRenderbuffer;
 
   /** A `size`² per face cube with `depthFormat` depth. */
-  constructor(owner: ResourceOwner, readonly size: number, depthFormat: DepthFormat, label = `colour cube ${size}`) {
+  constructor(
+    owner: ResourceOwner,
+    readonly size: number,
+    depthFormat: DepthFormat,
+    label = `colour cube ${size}`,
+  ) {
     super(owner, 'texture', label);
     const { gl } = owner;
     const handle = Number.isInteger(size) && size >= 1 ? gl.createTexture() : null;
@@ -30,12 +35,16 @@ export class CubeColorTarget extends GpuResource {
     gl.texStorage2D(gl.TEXTURE_CUBE_MAP, 1, gl.SRGB8_ALPHA8, size, size);
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
-    for (const wrap of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R]) gl.texParameteri(gl.TEXTURE_CUBE_MAP, wrap, gl.CLAMP_TO_EDGE);
+    for (const wrap of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R])
+      gl.texParameteri(gl.TEXTURE_CUBE_MAP, wrap, gl.CLAMP_TO_EDGE);
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
     this.depth = new GpuRenderbuffer(owner, depthFormat, size, size, `${label} depth`);
     const bound = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     const faces: WebGLFramebuffer[] = [];
-    const attachment = depthFormat === 'depth24-stencil8' || depthFormat === 'depth32f-stencil8' ? gl.DEPTH_STENCIL_ATTACHMENT : gl.DEPTH_ATTACHMENT;
+    const attachment =
+      depthFormat === 'depth24-stencil8' || depthFormat === 'depth32f-stencil8'
+        ? gl.DEPTH_STENCIL_ATTACHMENT
+        : gl.DEPTH_ATTACHMENT;
     try {
       for (let i = 0; i < 6; i++) {
         const fb = gl.createFramebuffer();
@@ -45,7 +54,10 @@ export class CubeColorTarget extends GpuResource {
         gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_CUBE_MAP_POSITIVE_X + i, handle, 0);
         gl.framebufferRenderbuffer(gl.FRAMEBUFFER, attachment, gl.RENDERBUFFER, this.depth.handle);
         const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
-        if (status !== gl.FRAMEBUFFER_COMPLETE) throw new FramebufferIncompleteError(`face ${i} of colour cube "${label}" is incomplete (status 0x${status.toString(16)})`);
+        if (status !== gl.FRAMEBUFFER_COMPLETE)
+          throw new FramebufferIncompleteError(
+            `face ${i} of colour cube "${label}" is incomplete (status 0x${status.toString(16)})`,
+          );
       }
     } catch (error) {
       for (const fb of faces) gl.deleteFramebuffer(fb);

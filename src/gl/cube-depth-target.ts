@@ -14,10 +14,33 @@ export const cubeFaces = ['+x', '-x', '+y', '-y', '+z', '-z'] as const;
  * its up vector: GL's cube faces have their t axis flipped, and these views match the
  * layout that sampling by direction expects.
  */
-export const cubeFaceAxes: ReadonlyArray<readonly [readonly [number, number, number], readonly [number, number, number]]> = [
-  [[1, 0, 0], [0, -1, 0]], [[-1, 0, 0], [0, -1, 0]],
-  [[0, 1, 0], [0, 0, 1]], [[0, -1, 0], [0, 0, -1]],
-  [[0, 0, 1], [0, -1, 0]], [[0, 0, -1], [0, -1, 0]],
+export const cubeFaceAxes: ReadonlyArray<
+  readonly [readonly [number, number, number], readonly [number, number, number]]
+> = [
+  [
+    [1, 0, 0],
+    [0, -1, 0],
+  ],
+  [
+    [-1, 0, 0],
+    [0, -1, 0],
+  ],
+  [
+    [0, 1, 0],
+    [0, 0, 1],
+  ],
+  [
+    [0, -1, 0],
+    [0, 0, -1],
+  ],
+  [
+    [0, 0, 1],
+    [0, -1, 0],
+  ],
+  [
+    [0, 0, -1],
+    [0, -1, 0],
+  ],
 ];
 
 /** A comparing depth cube map that can be rendered face by face. */
@@ -27,7 +50,12 @@ export class CubeDepthTarget extends GpuResource {
   readonly faces: readonly WebGLFramebuffer[];
 
   /** A `size`² per face cube of 24-bit depth, with an 8-bit stencil when `stencil` (for CSG drawn into it). */
-  constructor(owner: ResourceOwner, readonly size: number, label = `depth cube ${size}`, readonly stencil = false) {
+  constructor(
+    owner: ResourceOwner,
+    readonly size: number,
+    label = `depth cube ${size}`,
+    readonly stencil = false,
+  ) {
     super(owner, 'texture', label);
     const { gl } = owner;
     const handle = Number.isInteger(size) && size >= 1 ? gl.createTexture() : null;
@@ -40,7 +68,8 @@ export class CubeDepthTarget extends GpuResource {
     gl.texStorage2D(gl.TEXTURE_CUBE_MAP, 1, stencil ? gl.DEPTH24_STENCIL8 : gl.DEPTH_COMPONENT24, size, size);
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
-    for (const wrap of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R]) gl.texParameteri(gl.TEXTURE_CUBE_MAP, wrap, gl.CLAMP_TO_EDGE);
+    for (const wrap of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R])
+      gl.texParameteri(gl.TEXTURE_CUBE_MAP, wrap, gl.CLAMP_TO_EDGE);
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_COMPARE_MODE, gl.COMPARE_REF_TO_TEXTURE);
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_COMPARE_FUNC, gl.LEQUAL);
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, null);
@@ -53,12 +82,20 @@ export class CubeDepthTarget extends GpuResource {
         if (!fb) throw new GLError(`could not create framebuffer for face ${cubeFaces[i]} of "${label}"`);
         faces.push(fb);
         gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
-        gl.framebufferTexture2D(gl.FRAMEBUFFER, stencil ? gl.DEPTH_STENCIL_ATTACHMENT : gl.DEPTH_ATTACHMENT, gl.TEXTURE_CUBE_MAP_POSITIVE_X + i, handle, 0);
+        gl.framebufferTexture2D(
+          gl.FRAMEBUFFER,
+          stencil ? gl.DEPTH_STENCIL_ATTACHMENT : gl.DEPTH_ATTACHMENT,
+          gl.TEXTURE_CUBE_MAP_POSITIVE_X + i,
+          handle,
+          0,
+        );
         gl.drawBuffers([gl.NONE]);
         gl.readBuffer(gl.NONE);
         const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
         if (status !== gl.FRAMEBUFFER_COMPLETE) {
-          throw new FramebufferIncompleteError(`face ${cubeFaces[i]} of depth cube "${label}" is incomplete (status 0x${status.toString(16)})`);
+          throw new FramebufferIncompleteError(
+            `face ${cubeFaces[i]} of depth cube "${label}" is incomplete (status 0x${status.toString(16)})`,
+          );
         }
       }
     } catch (error) {

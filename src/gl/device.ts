@@ -22,8 +22,15 @@ type Listener = () => void;
 /** Throws unless `gl` is a WebGL2 context (headless-gl reports "WebGL 1.0" in VERSION, so test methods). */
 export function assertWebGL2(gl: unknown): asserts gl is WebGL2RenderingContext {
   const c = gl as Partial<WebGL2RenderingContext> | null;
-  if (!c || typeof c.createVertexArray !== 'function' || typeof c.texImage3D !== 'function' || typeof c.drawBuffers !== 'function') {
-    throw new WebGL2UnavailableError('a WebGL2 context is required (this one lacks vertex arrays, 3D textures or drawBuffers)');
+  if (
+    !c ||
+    typeof c.createVertexArray !== 'function' ||
+    typeof c.texImage3D !== 'function' ||
+    typeof c.drawBuffers !== 'function'
+  ) {
+    throw new WebGL2UnavailableError(
+      'a WebGL2 context is required (this one lacks vertex arrays, 3D textures or drawBuffers)',
+    );
   }
 }
 

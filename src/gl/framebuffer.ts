@@ -64,9 +64,11 @@ export class RenderTarget extends GpuResource {
     const handle = bad < 0 ? gl.createFramebuffer() : null;
     if (!handle) {
       this.abandon();
-      throw new GLError(bad >= 0
-        ? `target "${label}": colour attachment ${bad} has depth format ${colorFormats[bad]}`
-        : `could not create framebuffer "${label}"`);
+      throw new GLError(
+        bad >= 0
+          ? `target "${label}": colour attachment ${bad} has depth format ${colorFormats[bad]}`
+          : `could not create framebuffer "${label}"`,
+      );
     }
     this.handle = handle;
     // Targets may be made mid-frame (a shadow map on first use): the frame's binding must survive.
@@ -88,7 +90,12 @@ export class RenderTarget extends GpuResource {
           // A comparing depth texture filters its comparisons bilinearly (hardware PCF); a
           // plain one is read as values, which filtering would blend across edges.
           this.depthTexture = new GpuTexture(owner, {
-            width, height, format: depth.format, filter: depth.compare ? 'linear' : 'nearest', compare: depth.compare ?? false, label: `${label} depth`,
+            width,
+            height,
+            format: depth.format,
+            filter: depth.compare ? 'linear' : 'nearest',
+            compare: depth.compare ?? false,
+            label: `${label} depth`,
           });
           made.push(this.depthTexture);
           gl.framebufferTexture2D(gl.FRAMEBUFFER, attachment, gl.TEXTURE_2D, this.depthTexture.handle, 0);
@@ -103,7 +110,9 @@ export class RenderTarget extends GpuResource {
       if (buffers.length === 0) gl.readBuffer(gl.NONE);
       const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
       if (status !== gl.FRAMEBUFFER_COMPLETE) {
-        throw new FramebufferIncompleteError(`render target "${label}" is incomplete (status 0x${status.toString(16)}); check that its formats are renderable on this context`);
+        throw new FramebufferIncompleteError(
+          `render target "${label}" is incomplete (status 0x${status.toString(16)}); check that its formats are renderable on this context`,
+        );
       }
     } catch (error) {
       for (const r of made) r.dispose();

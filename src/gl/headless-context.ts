@@ -4,8 +4,12 @@ import { WebGL2UnavailableError } from './errors.js';
 
 type CreateGL = (w: number, h: number, options: Record<string, unknown>) => WebGL2RenderingContext | null;
 
-interface StackGLResize { resize(w: number, h: number): void }
-interface StackGLDestroy { destroy(): void }
+interface StackGLResize {
+  resize(w: number, h: number): void;
+}
+interface StackGLDestroy {
+  destroy(): void;
+}
 
 let createGL: CreateGL | undefined;
 
@@ -14,7 +18,9 @@ function loadHeadlessGL(): CreateGL {
   try {
     createGL = createRequire(import.meta.url)('gl') as CreateGL;
   } catch (error) {
-    throw new WebGL2UnavailableError(`headless rendering needs the "gl" package at 9.0.0-rc.10 (npm install gl@9.0.0-rc.10): ${(error as Error).message}`);
+    throw new WebGL2UnavailableError(
+      `headless rendering needs the "gl" package at 9.0.0-rc.10 (npm install gl@9.0.0-rc.10): ${(error as Error).message}`,
+    );
   }
   return createGL;
 }
@@ -35,13 +41,19 @@ export function createHeadlessDevice(width: number, height: number, options: Hea
   let size: [number, number] = [width, height];
   const make = () => {
     const gl = create(size[0], size[1], {
-      createWebGL2Context: true, stencil: true, depth: true, alpha: true,
-      antialias: options.antialias ?? false, preserveDrawingBuffer: true,
+      createWebGL2Context: true,
+      stencil: true,
+      depth: true,
+      alpha: true,
+      antialias: options.antialias ?? false,
+      preserveDrawingBuffer: true,
     });
     if (!gl) {
-      throw new WebGL2UnavailableError(process.env.DISPLAY
-        ? 'headless-gl could not create a WebGL2 context'
-        : 'headless-gl needs an X display: run under xvfb-run -a -s "-ac -screen 0 1280x1024x24"');
+      throw new WebGL2UnavailableError(
+        process.env.DISPLAY
+          ? 'headless-gl could not create a WebGL2 context'
+          : 'headless-gl needs an X display: run under xvfb-run -a -s "-ac -screen 0 1280x1024x24"',
+      );
     }
     return gl;
   };

@@ -101,7 +101,8 @@ export class GpuProgram extends GpuResource {
       const u = this.uniforms.get(name);
       if (!u) continue;
       const value = values[name]!;
-      const v: ArrayLike<number> = typeof value === 'number' ? [value] : typeof value === 'boolean' ? [value ? 1 : 0] : value;
+      const v: ArrayLike<number> =
+        typeof value === 'number' ? [value] : typeof value === 'boolean' ? [value ? 1 : 0] : value;
       if (u.last && sameValues(u.last, v)) continue;
       u.last = Float64Array.from(v);
       setUniform(gl, u, v, name, this.label);
@@ -123,8 +124,16 @@ export class GpuProgram extends GpuResource {
 }
 
 function isSampler(gl: WebGL2RenderingContext, type: GLenum): boolean {
-  return type === gl.SAMPLER_2D || type === gl.SAMPLER_CUBE || type === gl.SAMPLER_2D_SHADOW || type === gl.SAMPLER_3D
-    || type === gl.SAMPLER_2D_ARRAY || type === gl.SAMPLER_CUBE_SHADOW || type === gl.INT_SAMPLER_2D || type === gl.UNSIGNED_INT_SAMPLER_2D;
+  return (
+    type === gl.SAMPLER_2D ||
+    type === gl.SAMPLER_CUBE ||
+    type === gl.SAMPLER_2D_SHADOW ||
+    type === gl.SAMPLER_3D ||
+    type === gl.SAMPLER_2D_ARRAY ||
+    type === gl.SAMPLER_CUBE_SHADOW ||
+    type === gl.INT_SAMPLER_2D ||
+    type === gl.UNSIGNED_INT_SAMPLER_2D
+  );
 }
 
 function sameValues(a: Float64Array, b: ArrayLike<number>): boolean {
@@ -133,19 +142,47 @@ function sameValues(a: Float64Array, b: ArrayLike<number>): boolean {
   return true;
 }
 
-function setUniform(gl: WebGL2RenderingContext, u: UniformInfo, v: ArrayLike<number>, name: string, label: string): void {
+function setUniform(
+  gl: WebGL2RenderingContext,
+  u: UniformInfo,
+  v: ArrayLike<number>,
+  name: string,
+  label: string,
+): void {
   const f = v instanceof Float32Array ? v : Float32Array.from(v as ArrayLike<number>);
   switch (u.type) {
-    case gl.FLOAT: gl.uniform1fv(u.location, f); break;
-    case gl.FLOAT_VEC2: gl.uniform2fv(u.location, f); break;
-    case gl.FLOAT_VEC3: gl.uniform3fv(u.location, f); break;
-    case gl.FLOAT_VEC4: gl.uniform4fv(u.location, f); break;
-    case gl.FLOAT_MAT3: gl.uniformMatrix3fv(u.location, false, f); break;
-    case gl.FLOAT_MAT4: gl.uniformMatrix4fv(u.location, false, f); break;
-    case gl.INT: case gl.BOOL: gl.uniform1iv(u.location, Int32Array.from(v as ArrayLike<number>)); break;
-    case gl.INT_VEC2: gl.uniform2iv(u.location, Int32Array.from(v as ArrayLike<number>)); break;
-    case gl.UNSIGNED_INT: gl.uniform1uiv(u.location, Uint32Array.from(v as ArrayLike<number>)); break;
-    default: throw new GLError(`program "${label}": uniform "${name}" has a type (0x${u.type.toString(16)}) that set() does not handle; bind samplers with setTexture()`);
+    case gl.FLOAT:
+      gl.uniform1fv(u.location, f);
+      break;
+    case gl.FLOAT_VEC2:
+      gl.uniform2fv(u.location, f);
+      break;
+    case gl.FLOAT_VEC3:
+      gl.uniform3fv(u.location, f);
+      break;
+    case gl.FLOAT_VEC4:
+      gl.uniform4fv(u.location, f);
+      break;
+    case gl.FLOAT_MAT3:
+      gl.uniformMatrix3fv(u.location, false, f);
+      break;
+    case gl.FLOAT_MAT4:
+      gl.uniformMatrix4fv(u.location, false, f);
+      break;
+    case gl.INT:
+    case gl.BOOL:
+      gl.uniform1iv(u.location, Int32Array.from(v as ArrayLike<number>));
+      break;
+    case gl.INT_VEC2:
+      gl.uniform2iv(u.location, Int32Array.from(v as ArrayLike<number>));
+      break;
+    case gl.UNSIGNED_INT:
+      gl.uniform1uiv(u.location, Uint32Array.from(v as ArrayLike<number>));
+      break;
+    default:
+      throw new GLError(
+        `program "${label}": uniform "${name}" has a type (0x${u.type.toString(16)}) that set() does not handle; bind samplers with setTexture()`,
+      );
   }
 }
 
@@ -158,7 +195,11 @@ function compile(gl: WebGL2RenderingContext, stage: GLenum, source: string, labe
   const log = gl.getShaderInfoLog(shader) ?? '';
   gl.deleteShader(shader);
   const stageName = stage === gl.VERTEX_SHADER ? 'vertex' : 'fragment';
-  throw new ShaderCompileError(`${stageName} shader of program "${label}" failed to compile:\n${annotate(log, source)}`, log, source);
+  throw new ShaderCompileError(
+    `${stageName} shader of program "${label}" failed to compile:\n${annotate(log, source)}`,
+    log,
+    source,
+  );
 }
 
 /** Quotes each line the log names, with two lines of context, numbered as the driver counts. */

@@ -15,10 +15,20 @@ export type StencilOp = 'keep' | 'zero' | 'replace' | 'incr' | 'incr-wrap' | 'de
 
 /** Blend factors. */
 export type BlendFactor =
-  | 'zero' | 'one'
-  | 'src-color' | 'one-minus-src-color' | 'dst-color' | 'one-minus-dst-color'
-  | 'src-alpha' | 'one-minus-src-alpha' | 'dst-alpha' | 'one-minus-dst-alpha'
-  | 'constant-color' | 'one-minus-constant-color' | 'constant-alpha' | 'one-minus-constant-alpha'
+  | 'zero'
+  | 'one'
+  | 'src-color'
+  | 'one-minus-src-color'
+  | 'dst-color'
+  | 'one-minus-dst-color'
+  | 'src-alpha'
+  | 'one-minus-src-alpha'
+  | 'dst-alpha'
+  | 'one-minus-dst-alpha'
+  | 'constant-color'
+  | 'one-minus-constant-color'
+  | 'constant-alpha'
+  | 'one-minus-constant-alpha'
   | 'src-alpha-saturate';
 
 /** Blend equations. */
@@ -144,9 +154,12 @@ export function defaultRenderState(width: number, height: number): RenderState {
     depth: { test: false, func: 'less', write: true, range: [0, 1], clip: 'negative-one-to-one' },
     stencil: {
       test: false,
-      funcFront: ['always', 0, 0xff], funcBack: ['always', 0, 0xff],
-      opFront: ['keep', 'keep', 'keep'], opBack: ['keep', 'keep', 'keep'],
-      writeMaskFront: 0xff, writeMaskBack: 0xff,
+      funcFront: ['always', 0, 0xff],
+      funcBack: ['always', 0, 0xff],
+      opFront: ['keep', 'keep', 'keep'],
+      opBack: ['keep', 'keep', 'keep'],
+      writeMaskFront: 0xff,
+      writeMaskBack: 0xff,
     },
     colorMask: [true, true, true, true],
     blend: { enabled: false, equation: ['add', 'add'], func: ['one', 'zero', 'one', 'zero'], color: [0, 0, 0, 0] },

@@ -19,8 +19,10 @@ export class GpuRenderbuffer extends GpuResource {
     }
     this.handle = handle;
     const internal = {
-      'depth24': gl.DEPTH_COMPONENT24, 'depth32f': gl.DEPTH_COMPONENT32F,
-      'depth24-stencil8': gl.DEPTH24_STENCIL8, 'depth32f-stencil8': gl.DEPTH32F_STENCIL8,
+      depth24: gl.DEPTH_COMPONENT24,
+      depth32f: gl.DEPTH_COMPONENT32F,
+      'depth24-stencil8': gl.DEPTH24_STENCIL8,
+      'depth32f-stencil8': gl.DEPTH32F_STENCIL8,
     }[format];
     gl.bindRenderbuffer(gl.RENDERBUFFER, handle);
     gl.renderbufferStorage(gl.RENDERBUFFER, internal, width, height);

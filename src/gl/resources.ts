@@ -104,7 +104,9 @@ export abstract class GpuResource {
   /** Throws a clear error when the object is used after dispose or context loss. */
   protected assertAlive(): void {
     if (!this.alive) {
-      throw new DisposedResourceError(`${this.kind} "${this.label}" was ${this.state === 'disposed' ? 'disposed' : 'lost with its context'} and cannot be used`);
+      throw new DisposedResourceError(
+        `${this.kind} "${this.label}" was ${this.state === 'disposed' ? 'disposed' : 'lost with its context'} and cannot be used`,
+      );
     }
   }
 

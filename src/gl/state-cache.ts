@@ -1,8 +1,16 @@
 import { GLError } from './errors.js';
 import {
-  defaultRenderState, mergeRenderState, RenderStateStackError,
-  type BlendEquation, type BlendFactor, type ClipDepth, type CompareFunc, type RenderState, type RenderStateChange,
-  type RenderStateStack, type StencilOp,
+  defaultRenderState,
+  mergeRenderState,
+  RenderStateStackError,
+  type BlendEquation,
+  type BlendFactor,
+  type ClipDepth,
+  type CompareFunc,
+  type RenderState,
+  type RenderStateChange,
+  type RenderStateStack,
+  type StencilOp,
 } from './render-state.js';
 
 /**
@@ -18,7 +26,11 @@ export class StateCache implements RenderStateStack {
   /** Fields of the render state sent to GL since the counter was last reset (frame statistics). */
   changes = 0;
 
-  constructor(private gl: WebGL2RenderingContext, width: number, height: number) {
+  constructor(
+    private gl: WebGL2RenderingContext,
+    width: number,
+    height: number,
+  ) {
     this.top = defaultRenderState(width, height);
     this.applied = this.top;
     this.sendAll(this.top);
@@ -117,7 +129,8 @@ export class StateCache implements RenderStateStack {
     if (next.polygonOffset !== prev.polygonOffset) {
       const p = next.polygonOffset;
       if (p.enabled !== prev.polygonOffset.enabled) setCap(gl, gl.POLYGON_OFFSET_FILL, p.enabled);
-      if (p.factor !== prev.polygonOffset.factor || p.units !== prev.polygonOffset.units) gl.polygonOffset(p.factor, p.units);
+      if (p.factor !== prev.polygonOffset.factor || p.units !== prev.polygonOffset.units)
+        gl.polygonOffset(p.factor, p.units);
     }
     if (next.scissor !== prev.scissor) {
       if (next.scissor.enabled !== prev.scissor.enabled) setCap(gl, gl.SCISSOR_TEST, next.scissor.enabled);
@@ -128,14 +141,17 @@ export class StateCache implements RenderStateStack {
   }
 
   private clipExtension(): ClipControlExtension | null {
-    if (this.clipControl === undefined) this.clipControl = this.gl.getExtension('EXT_clip_control') as ClipControlExtension | null;
+    if (this.clipControl === undefined)
+      this.clipControl = this.gl.getExtension('EXT_clip_control') as ClipControlExtension | null;
     return this.clipControl;
   }
 
   private sendClip(clip: ClipDepth): void {
     const ext = this.clipExtension();
     if (!ext) {
-      throw new GLError(`depth.clip "${clip}" needs EXT_clip_control, which this context lacks; choose the depth convention from device.capabilities`);
+      throw new GLError(
+        `depth.clip "${clip}" needs EXT_clip_control, which this context lacks; choose the depth convention from device.capabilities`,
+      );
     }
     ext.clipControlEXT(ext.LOWER_LEFT_EXT, clip === 'zero-to-one' ? ext.ZERO_TO_ONE_EXT : ext.NEGATIVE_ONE_TO_ONE_EXT);
   }
@@ -144,8 +160,10 @@ export class StateCache implements RenderStateStack {
     const { gl } = this;
     const s = next.stencil;
     const p = prev?.stencil;
-    if (!p || !same(s.funcFront, p.funcFront)) gl.stencilFuncSeparate(gl.FRONT, compare(gl, s.funcFront[0]), s.funcFront[1], s.funcFront[2]);
-    if (!p || !same(s.funcBack, p.funcBack)) gl.stencilFuncSeparate(gl.BACK, compare(gl, s.funcBack[0]), s.funcBack[1], s.funcBack[2]);
+    if (!p || !same(s.funcFront, p.funcFront))
+      gl.stencilFuncSeparate(gl.FRONT, compare(gl, s.funcFront[0]), s.funcFront[1], s.funcFront[2]);
+    if (!p || !same(s.funcBack, p.funcBack))
+      gl.stencilFuncSeparate(gl.BACK, compare(gl, s.funcBack[0]), s.funcBack[1], s.funcBack[2]);
     if (!p || !same(s.opFront, p.opFront)) gl.stencilOpSeparate(gl.FRONT, ...stencilOps(gl, s.opFront));
     if (!p || !same(s.opBack, p.opBack)) gl.stencilOpSeparate(gl.BACK, ...stencilOps(gl, s.opBack));
     if (!p || s.writeMaskFront !== p.writeMaskFront) gl.stencilMaskSeparate(gl.FRONT, s.writeMaskFront);
@@ -157,7 +175,8 @@ export class StateCache implements RenderStateStack {
     const b = next.blend;
     const p = prev?.blend;
     if (!p || b.enabled !== p.enabled) setCap(gl, gl.BLEND, b.enabled);
-    if (!p || !same(b.equation, p.equation)) gl.blendEquationSeparate(equation(gl, b.equation[0]), equation(gl, b.equation[1]));
+    if (!p || !same(b.equation, p.equation))
+      gl.blendEquationSeparate(equation(gl, b.equation[0]), equation(gl, b.equation[1]));
     if (!p || !same(b.func, p.func)) {
       gl.blendFuncSeparate(factor(gl, b.func[0]), factor(gl, b.func[1]), factor(gl, b.func[2]), factor(gl, b.func[3]));
     }
@@ -196,31 +215,50 @@ function setCap(gl: WebGL2RenderingContext, cap: GLenum, on: boolean): void {
 
 function compare(gl: WebGL2RenderingContext, f: CompareFunc): GLenum {
   switch (f) {
-    case 'never': return gl.NEVER;
-    case 'less': return gl.LESS;
-    case 'equal': return gl.EQUAL;
-    case 'lequal': return gl.LEQUAL;
-    case 'greater': return gl.GREATER;
-    case 'notequal': return gl.NOTEQUAL;
-    case 'gequal': return gl.GEQUAL;
-    case 'always': return gl.ALWAYS;
+    case 'never':
+      return gl.NEVER;
+    case 'less':
+      return gl.LESS;
+    case 'equal':
+      return gl.EQUAL;
+    case 'lequal':
+      return gl.LEQUAL;
+    case 'greater':
+      return gl.GREATER;
+    case 'notequal':
+      return gl.NOTEQUAL;
+    case 'gequal':
+      return gl.GEQUAL;
+    case 'always':
+      return gl.ALWAYS;
   }
 }
 
 function stencilOp(gl: WebGL2RenderingContext, op: StencilOp): GLenum {
   switch (op) {
-    case 'keep': return gl.KEEP;
-    case 'zero': return gl.ZERO;
-    case 'replace': return gl.REPLACE;
-    case 'incr': return gl.INCR;
-    case 'incr-wrap': return gl.INCR_WRAP;
-    case 'decr': return gl.DECR;
-    case 'decr-wrap': return gl.DECR_WRAP;
-    case 'invert': return gl.INVERT;
+    case 'keep':
+      return gl.KEEP;
+    case 'zero':
+      return gl.ZERO;
+    case 'replace':
+      return gl.REPLACE;
+    case 'incr':
+      return gl.INCR;
+    case 'incr-wrap':
+      return gl.INCR_WRAP;
+    case 'decr':
+      return gl.DECR;
+    case 'decr-wrap':
+      return gl.DECR_WRAP;
+    case 'invert':
+      return gl.INVERT;
   }
 }
 
-function stencilOps(gl: WebGL2RenderingContext, ops: readonly [StencilOp, StencilOp, StencilOp]): [GLenum, GLenum, GLenum] {
+function stencilOps(
+  gl: WebGL2RenderingContext,
+  ops: readonly [StencilOp, StencilOp, StencilOp],
+): [GLenum, GLenum, GLenum] {
   return [stencilOp(gl, ops[0]), stencilOp(gl, ops[1]), stencilOp(gl, ops[2])];
 }
 
@@ -230,30 +268,50 @@ function cullFace(gl: WebGL2RenderingContext, face: RenderState['cull']['face'])
 
 function equation(gl: WebGL2RenderingContext, e: BlendEquation): GLenum {
   switch (e) {
-    case 'add': return gl.FUNC_ADD;
-    case 'subtract': return gl.FUNC_SUBTRACT;
-    case 'reverse-subtract': return gl.FUNC_REVERSE_SUBTRACT;
-    case 'min': return gl.MIN;
-    case 'max': return gl.MAX;
+    case 'add':
+      return gl.FUNC_ADD;
+    case 'subtract':
+      return gl.FUNC_SUBTRACT;
+    case 'reverse-subtract':
+      return gl.FUNC_REVERSE_SUBTRACT;
+    case 'min':
+      return gl.MIN;
+    case 'max':
+      return gl.MAX;
   }
 }
 
 function factor(gl: WebGL2RenderingContext, f: BlendFactor): GLenum {
   switch (f) {
-    case 'zero': return gl.ZERO;
-    case 'one': return gl.ONE;
-    case 'src-color': return gl.SRC_COLOR;
-    case 'one-minus-src-color': return gl.ONE_MINUS_SRC_COLOR;
-    case 'dst-color': return gl.DST_COLOR;
-    case 'one-minus-dst-color': return gl.ONE_MINUS_DST_COLOR;
-    case 'src-alpha': return gl.SRC_ALPHA;
-    case 'one-minus-src-alpha': return gl.ONE_MINUS_SRC_ALPHA;
-    case 'dst-alpha': return gl.DST_ALPHA;
-    case 'one-minus-dst-alpha': return gl.ONE_MINUS_DST_ALPHA;
-    case 'constant-color': return gl.CONSTANT_COLOR;
-    case 'one-minus-constant-color': return gl.ONE_MINUS_CONSTANT_COLOR;
-    case 'constant-alpha': return gl.CONSTANT_ALPHA;
-    case 'one-minus-constant-alpha': return gl.ONE_MINUS_CONSTANT_ALPHA;
-    case 'src-alpha-saturate': return gl.SRC_ALPHA_SATURATE;
+    case 'zero':
+      return gl.ZERO;
+    case 'one':
+      return gl.ONE;
+    case 'src-color':
+      return gl.SRC_COLOR;
+    case 'one-minus-src-color':
+      return gl.ONE_MINUS_SRC_COLOR;
+    case 'dst-color':
+      return gl.DST_COLOR;
+    case 'one-minus-dst-color':
+      return gl.ONE_MINUS_DST_COLOR;
+    case 'src-alpha':
+      return gl.SRC_ALPHA;
+    case 'one-minus-src-alpha':
+      return gl.ONE_MINUS_SRC_ALPHA;
+    case 'dst-alpha':
+      return gl.DST_ALPHA;
+    case 'one-minus-dst-alpha':
+      return gl.ONE_MINUS_DST_ALPHA;
+    case 'constant-color':
+      return gl.CONSTANT_COLOR;
+    case 'one-minus-constant-color':
+      return gl.ONE_MINUS_CONSTANT_COLOR;
+    case 'constant-alpha':
+      return gl.CONSTANT_ALPHA;
+    case 'one-minus-constant-alpha':
+      return gl.ONE_MINUS_CONSTANT_ALPHA;
+    case 'src-alpha-saturate':
+      return gl.SRC_ALPHA_SATURATE;
   }
 }

@@ -2,7 +2,16 @@ import { GLError } from './errors.js';
 import { GpuResource, type ResourceOwner } from './resources.js';
 
 /** Texel formats the layer creates. `srgba8` decodes sRGB to linear on sampling. */
-export type TextureFormat = 'rgba8' | 'srgba8' | 'rgba16f' | 'rgba32f' | 'r32f' | 'depth24' | 'depth24-stencil8' | 'depth32f' | 'depth32f-stencil8';
+export type TextureFormat =
+  | 'rgba8'
+  | 'srgba8'
+  | 'rgba16f'
+  | 'rgba32f'
+  | 'r32f'
+  | 'depth24'
+  | 'depth24-stencil8'
+  | 'depth32f'
+  | 'depth32f-stencil8';
 
 /** How a texture is created. */
 export interface TextureOptions {
@@ -28,19 +37,38 @@ export interface TextureOptions {
   label?: string;
 }
 
-interface FormatInfo { internal: GLenum; format: GLenum; type: GLenum; bytes: number }
+interface FormatInfo {
+  internal: GLenum;
+  format: GLenum;
+  type: GLenum;
+  bytes: number;
+}
 
 function formatInfo(gl: WebGL2RenderingContext, f: TextureFormat): FormatInfo {
   switch (f) {
-    case 'rgba8': return { internal: gl.RGBA8, format: gl.RGBA, type: gl.UNSIGNED_BYTE, bytes: 4 };
-    case 'srgba8': return { internal: gl.SRGB8_ALPHA8, format: gl.RGBA, type: gl.UNSIGNED_BYTE, bytes: 4 };
-    case 'rgba16f': return { internal: gl.RGBA16F, format: gl.RGBA, type: gl.HALF_FLOAT, bytes: 8 };
-    case 'rgba32f': return { internal: gl.RGBA32F, format: gl.RGBA, type: gl.FLOAT, bytes: 16 };
-    case 'r32f': return { internal: gl.R32F, format: gl.RED, type: gl.FLOAT, bytes: 4 };
-    case 'depth24': return { internal: gl.DEPTH_COMPONENT24, format: gl.DEPTH_COMPONENT, type: gl.UNSIGNED_INT, bytes: 4 };
-    case 'depth24-stencil8': return { internal: gl.DEPTH24_STENCIL8, format: gl.DEPTH_STENCIL, type: gl.UNSIGNED_INT_24_8, bytes: 4 };
-    case 'depth32f': return { internal: gl.DEPTH_COMPONENT32F, format: gl.DEPTH_COMPONENT, type: gl.FLOAT, bytes: 4 };
-    case 'depth32f-stencil8': return { internal: gl.DEPTH32F_STENCIL8, format: gl.DEPTH_STENCIL, type: gl.FLOAT_32_UNSIGNED_INT_24_8_REV, bytes: 8 };
+    case 'rgba8':
+      return { internal: gl.RGBA8, format: gl.RGBA, type: gl.UNSIGNED_BYTE, bytes: 4 };
+    case 'srgba8':
+      return { internal: gl.SRGB8_ALPHA8, format: gl.RGBA, type: gl.UNSIGNED_BYTE, bytes: 4 };
+    case 'rgba16f':
+      return { internal: gl.RGBA16F, format: gl.RGBA, type: gl.HALF_FLOAT, bytes: 8 };
+    case 'rgba32f':
+      return { internal: gl.RGBA32F, format: gl.RGBA, type: gl.FLOAT, bytes: 16 };
+    case 'r32f':
+      return { internal: gl.R32F, format: gl.RED, type: gl.FLOAT, bytes: 4 };
+    case 'depth24':
+      return { internal: gl.DEPTH_COMPONENT24, format: gl.DEPTH_COMPONENT, type: gl.UNSIGNED_INT, bytes: 4 };
+    case 'depth24-stencil8':
+      return { internal: gl.DEPTH24_STENCIL8, format: gl.DEPTH_STENCIL, type: gl.UNSIGNED_INT_24_8, bytes: 4 };
+    case 'depth32f':
+      return { internal: gl.DEPTH_COMPONENT32F, format: gl.DEPTH_COMPONENT, type: gl.FLOAT, bytes: 4 };
+    case 'depth32f-stencil8':
+      return {
+        internal: gl.DEPTH32F_STENCIL8,
+        format: gl.DEPTH_STENCIL,
+        type: gl.FLOAT_32_UNSIGNED_INT_24_8_REV,
+        bytes: 8,
+      };
   }
 }
 
@@ -68,9 +96,11 @@ export class GpuTexture extends GpuResource {
     const handle = validSize ? gl.createTexture() : null;
     if (!handle) {
       this.abandon();
-      throw new GLError(validSize
-        ? `could not create texture "${this.label}"`
-        : `texture "${this.label}": size must be positive integers, got ${width}x${height}`);
+      throw new GLError(
+        validSize
+          ? `could not create texture "${this.label}"`
+          : `texture "${this.label}": size must be positive integers, got ${width}x${height}`,
+      );
     }
     this.handle = handle;
     this.width = width;
@@ -82,7 +112,17 @@ export class GpuTexture extends GpuResource {
     // Unpack state is global: set for this upload, then back to the WebGL defaults.
     gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
     if (data === null || ArrayBuffer.isView(data)) {
-      gl.texImage2D(gl.TEXTURE_2D, 0, info.internal, width, height, 0, info.format, info.type, data as ArrayBufferView | null);
+      gl.texImage2D(
+        gl.TEXTURE_2D,
+        0,
+        info.internal,
+        width,
+        height,
+        0,
+        info.format,
+        info.type,
+        data as ArrayBufferView | null,
+      );
     } else {
       // Images list their top row first, GL's v = 0 is the bottom row: flip so pictures
       // stand upright (three.js's flipY default), and keep the bytes exactly as stored.
@@ -98,9 +138,13 @@ export class GpuTexture extends GpuResource {
     const linear = (options.filter ?? 'linear') === 'linear';
     if (mipmaps) gl.generateMipmap(gl.TEXTURE_2D);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, linear ? gl.LINEAR : gl.NEAREST);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER,
-      mipmaps ? (linear ? gl.LINEAR_MIPMAP_LINEAR : gl.NEAREST_MIPMAP_NEAREST) : (linear ? gl.LINEAR : gl.NEAREST));
-    const wrap = options.wrap === 'repeat' ? gl.REPEAT : options.wrap === 'mirror' ? gl.MIRRORED_REPEAT : gl.CLAMP_TO_EDGE;
+    gl.texParameteri(
+      gl.TEXTURE_2D,
+      gl.TEXTURE_MIN_FILTER,
+      mipmaps ? (linear ? gl.LINEAR_MIPMAP_LINEAR : gl.NEAREST_MIPMAP_NEAREST) : linear ? gl.LINEAR : gl.NEAREST,
+    );
+    const wrap =
+      options.wrap === 'repeat' ? gl.REPEAT : options.wrap === 'mirror' ? gl.MIRRORED_REPEAT : gl.CLAMP_TO_EDGE;
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap);
     if (mipmaps && (options.anisotropy ?? 1) > 1) {

@@ -7,7 +7,15 @@
  */
 import { GlobalEffect } from './global-effects.js';
 import type { NodeOptions } from './node.js';
-import { booleanValue, integerInRange, invalid, knownOptions, nonNegativeNumber, oneOf, positiveNumber } from './validation.js';
+import {
+  booleanValue,
+  integerInRange,
+  invalid,
+  knownOptions,
+  nonNegativeNumber,
+  oneOf,
+  positiveNumber,
+} from './validation.js';
 
 /** Most sub-frames one effect may ask for in a frame. */
 export const MAX_SAMPLES = 4096;
@@ -88,7 +96,9 @@ export class DepthOfField extends AccumulationEffect {
 
   constructor(options: DepthOfFieldOptions = {}) {
     super(options, 16);
-    knownOptions(this, options, [...accumulationKeys, 'aperture', 'focusDistance', 'mode'], { radius: 'give the lens diameter as aperture' });
+    knownOptions(this, options, [...accumulationKeys, 'aperture', 'focusDistance', 'mode'], {
+      radius: 'give the lens diameter as aperture',
+    });
     this.#aperture = nonNegativeNumber(this, 'aperture', options.aperture ?? 0.1);
     this.#focusDistance = positiveNumber(this, 'focusDistance', options.focusDistance ?? 5);
     this.#mode = oneOf(this, 'mode', options.mode ?? 'accumulation', ['accumulation', 'image']);
@@ -182,11 +192,14 @@ export class MotionBlur extends AccumulationEffect {
     super(options, 8);
     knownOptions(this, options, [...accumulationKeys, 'shutter', 'at', 'mode']);
     this.#mode = oneOf(this, 'mode', options.mode ?? 'accumulation', ['accumulation', 'geometry']);
-    if (this.progressive) invalid(this, 'progressive', 'false: posing the scene changes it, so refinement would restart every frame', true);
+    if (this.progressive)
+      invalid(this, 'progressive', 'false: posing the scene changes it, so refinement would restart every frame', true);
     const shutter = options.shutter ?? 0.5;
-    if (typeof shutter !== 'number' || !(shutter > 0 && shutter <= 1)) invalid(this, 'shutter', 'number in (0,1]', shutter);
+    if (typeof shutter !== 'number' || !(shutter > 0 && shutter <= 1))
+      invalid(this, 'shutter', 'number in (0,1]', shutter);
     this.#shutter = shutter;
-    if (options.at !== undefined && typeof options.at !== 'function') invalid(this, 'at', 'a function (t) => void', options.at);
+    if (options.at !== undefined && typeof options.at !== 'function')
+      invalid(this, 'at', 'a function (t) => void', options.at);
     this.#at = options.at;
   }
 
@@ -271,4 +284,3 @@ export class Stereo extends GlobalEffect {
     this.touch();
   }
 }
-

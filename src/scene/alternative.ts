@@ -19,7 +19,8 @@ export interface AlternativeOptions extends NodeOptions {
 }
 
 function alternativeId(subject: Alternative, value: unknown): string {
-  if (typeof value !== 'string' || value.trim() === '') invalid(subject, 'id', 'a non-empty string naming the alternative', value);
+  if (typeof value !== 'string' || value.trim() === '')
+    invalid(subject, 'id', 'a non-empty string naming the alternative', value);
   return value;
 }
 

@@ -5,10 +5,21 @@
  */
 import type { Vector3 } from './validation.js';
 import {
-  AmbientLight, DirectionalLight, PointLight, SpotLight,
-  type DirectionalLightOptions, type LightOptions, type PointLightOptions, type SpotLightOptions,
+  AmbientLight,
+  DirectionalLight,
+  PointLight,
+  SpotLight,
+  type DirectionalLightOptions,
+  type LightOptions,
+  type PointLightOptions,
+  type SpotLightOptions,
 } from './light.js';
-import { OrthographicCamera, PerspectiveCamera, type OrthographicCameraOptions, type PerspectiveCameraOptions } from './camera.js';
+import {
+  OrthographicCamera,
+  PerspectiveCamera,
+  type OrthographicCameraOptions,
+  type PerspectiveCameraOptions,
+} from './camera.js';
 import { Group } from './group.js';
 import { Material, type MaterialOptions } from './material.js';
 import type { Mesh } from './mesh.js';

@@ -167,7 +167,11 @@ export abstract class Camera {
     }
     const side = vec3.cross(vec3.create(), view, up);
     if (vec3.length(side) <= 1e-12 * vec3.length(view) * vec3.length(up)) {
-      throw new InvalidValueError(this.label(), 'up', 'expected a direction not parallel to the view direction (target − position)');
+      throw new InvalidValueError(
+        this.label(),
+        'up',
+        'expected a direction not parallel to the view direction (target − position)',
+      );
     }
   }
 }
@@ -212,7 +216,8 @@ export class PerspectiveCamera extends Camera {
     const out = mat4.perspective(new Float64Array(16), this.#fovY, this.validateAspect(aspect), this.near, this.far);
     // z_clip = a·z_view + b with w_clip = −z_view, so NDC depth = −a + b/distance;
     // a and b solve NDC(near) = depth.near and NDC(far) = depth.far (far → ∞ if infinite).
-    const n = this.near, f = this.far;
+    const n = this.near,
+      f = this.far;
     const b = depth.infiniteFar ? (depth.near - depth.far) * n : ((depth.near - depth.far) * n * f) / (f - n);
     out[10] = b / n - depth.near;
     out[14] = b;
@@ -256,7 +261,10 @@ export class OrthographicCamera extends Camera {
   constructor(options: OrthographicCameraOptions = {}) {
     super(options);
     [this.#left, this.#right, this.#bottom, this.#top] = this.#validateVolume(
-      options.left ?? -1, options.right ?? 1, options.bottom ?? -1, options.top ?? 1,
+      options.left ?? -1,
+      options.right ?? 1,
+      options.bottom ?? -1,
+      options.top ?? 1,
     );
     this.#adaptToAspect = booleanValue(this, 'adaptToAspect', options.adaptToAspect ?? false);
   }
@@ -310,9 +318,11 @@ export class OrthographicCamera extends Camera {
   /** Orthographic projection; see `adaptToAspect` for what `aspect` does. Depth is linear in distance. */
   projectionMatrix(aspect: number, depth: DepthMapping = openGLDepth): mat4 {
     const a = this.validateAspect(aspect);
-    let left = this.#left, right = this.#right;
+    let left = this.#left,
+      right = this.#right;
     if (this.#adaptToAspect) {
-      const centre = (left + right) / 2, half = ((this.#top - this.#bottom) * a) / 2;
+      const centre = (left + right) / 2,
+        half = ((this.#top - this.#bottom) * a) / 2;
       left = centre - half;
       right = centre + half;
     }
@@ -329,8 +339,10 @@ export class OrthographicCamera extends Camera {
     finiteNumber(this, 'right', right);
     finiteNumber(this, 'bottom', bottom);
     finiteNumber(this, 'top', top);
-    if (!(right > left)) throw new InvalidValueError(this.label(), 'right', `expected a number > left (${left}), got ${right}`);
-    if (!(top > bottom)) throw new InvalidValueError(this.label(), 'top', `expected a number > bottom (${bottom}), got ${top}`);
+    if (!(right > left))
+      throw new InvalidValueError(this.label(), 'right', `expected a number > left (${left}), got ${right}`);
+    if (!(top > bottom))
+      throw new InvalidValueError(this.label(), 'top', `expected a number > bottom (${bottom}), got ${top}`);
     return [left, right, bottom, top];
   }
 }

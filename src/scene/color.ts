@@ -45,6 +45,7 @@ export function color3(subject: Subject, property: string, value: unknown): Colo
 
 /** Validates an sRGB colour with alpha; returns a frozen copy. */
 export function color4(subject: Subject, property: string, value: unknown): Color4 {
-  if (!isUnitComponents(value, 4)) invalid(subject, property, 'sRGB colour [r, g, b, a] with components in [0,1]', value);
+  if (!isUnitComponents(value, 4))
+    invalid(subject, property, 'sRGB colour [r, g, b, a] with components in [0,1]', value);
   return Object.freeze([value[0], value[1], value[2], value[3]] as const);
 }

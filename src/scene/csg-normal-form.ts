@@ -27,7 +27,9 @@ export type CSGProduct = readonly CSGLiteral[];
  * subtrahends are always intersected with something.
  */
 export function csgNormalForm(tree: CSGOperand): CSGProduct[] {
-  return products(tree, false).map(simplify).filter((p): p is CSGProduct => p !== null);
+  return products(tree, false)
+    .map(simplify)
+    .filter((p): p is CSGProduct => p !== null);
 }
 
 function products(node: CSGOperand, complemented: boolean): CSGLiteral[][] {
@@ -35,11 +37,17 @@ function products(node: CSGOperand, complemented: boolean): CSGLiteral[][] {
   const { left, right } = node;
   switch (node.operator) {
     case 'union':
-      return complemented ? cross(products(left, true), products(right, true)) : [...products(left, false), ...products(right, false)];
+      return complemented
+        ? cross(products(left, true), products(right, true))
+        : [...products(left, false), ...products(right, false)];
     case 'intersection':
-      return complemented ? [...products(left, true), ...products(right, true)] : cross(products(left, false), products(right, false));
+      return complemented
+        ? [...products(left, true), ...products(right, true)]
+        : cross(products(left, false), products(right, false));
     case 'subtraction':
-      return complemented ? [...products(left, true), ...products(right, false)] : cross(products(left, false), products(right, true));
+      return complemented
+        ? [...products(left, true), ...products(right, false)]
+        : cross(products(left, false), products(right, true));
   }
 }
 

@@ -32,7 +32,9 @@ export class CSGPrimitive extends Group {
 
   constructor(children: readonly SceneNode[], options: CSGPrimitiveOptions = {}) {
     super(children, options);
-    knownOptions(this, options, ['name', 'convexity'], { operation: 'the tree says how a leaf is combined: put it under a CSGSubtraction' });
+    knownOptions(this, options, ['name', 'convexity'], {
+      operation: 'the tree says how a leaf is combined: put it under a CSGSubtraction',
+    });
     this.#convexity = integerInRange(this, 'convexity', options.convexity ?? 1, 1, 64);
   }
 
@@ -120,7 +122,12 @@ export abstract class CSGOperation extends Group {
 
   #operand(property: string, value: unknown): CSGOperand {
     if (!(value instanceof CSGOperation) && !(value instanceof CSGPrimitive)) {
-      return invalid(this, property, 'a CSGPrimitive or another CSG operation (CSGUnion, CSGIntersection, CSGSubtraction)', value);
+      return invalid(
+        this,
+        property,
+        'a CSGPrimitive or another CSG operation (CSGUnion, CSGIntersection, CSGSubtraction)',
+        value,
+      );
     }
     return value;
   }
@@ -209,7 +216,10 @@ export class CSGComplement extends Attribute {
   constructor(options: CSGComplementOptions = {}) {
     super(options);
     knownOptions(this, options, ['name', 'operation', 'convexity'], { complement: 'use operation: "subtraction"' });
-    this.#operation = oneOf(this, 'operation', options.operation ?? 'subtraction', ['intersection', 'subtraction'] as const);
+    this.#operation = oneOf(this, 'operation', options.operation ?? 'subtraction', [
+      'intersection',
+      'subtraction',
+    ] as const);
     this.#convexity = integerInRange(this, 'convexity', options.convexity ?? 1, 1, 64);
   }
 

@@ -39,10 +39,15 @@ export class Facet extends Mesh {
 
   #computePlane(): Plane {
     const p = this.positions;
-    const normal = vec3.create(), e1 = vec3.create(), e2 = vec3.create(), face = vec3.create();
+    const normal = vec3.create(),
+      e1 = vec3.create(),
+      e2 = vec3.create(),
+      face = vec3.create();
     const faces: vec3[] = [];
     for (let t = 0; t < this.triangleCount; t++) {
-      const a = this.vertexIndex(3 * t), b = this.vertexIndex(3 * t + 1), c = this.vertexIndex(3 * t + 2);
+      const a = this.vertexIndex(3 * t),
+        b = this.vertexIndex(3 * t + 1),
+        c = this.vertexIndex(3 * t + 2);
       vec3.set(e1, p[3 * b]! - p[3 * a]!, p[3 * b + 1]! - p[3 * a + 1]!, p[3 * b + 2]! - p[3 * a + 2]!);
       vec3.set(e2, p[3 * c]! - p[3 * a]!, p[3 * c + 1]! - p[3 * a + 1]!, p[3 * c + 2]! - p[3 * a + 2]!);
       vec3.cross(face, e1, e2);

@@ -41,7 +41,8 @@ class MeshBuilder {
 
   build(type: string, name: string, options: Record<string, number | boolean>): Mesh {
     return new Mesh({ positions: this.positions, normals: this.normals, uvs: this.uvs, indices: this.indices, name })
-      .computeTangents()[recordRecipe]({ type, options });
+      .computeTangents()
+      [recordRecipe]({ type, options });
   }
 }
 
@@ -75,12 +76,36 @@ export function box(options: BoxOptions | number = {}): Mesh {
   const b = new MeshBuilder();
   // Per face: normal n and in-plane axes u, v with u × v = n, so the quad is CCW from outside.
   const faces: ReadonlyArray<readonly [number[], number[], number[]]> = [
-    [[1, 0, 0], [0, 0, -1], [0, 1, 0]],
-    [[-1, 0, 0], [0, 0, 1], [0, 1, 0]],
-    [[0, 1, 0], [1, 0, 0], [0, 0, -1]],
-    [[0, -1, 0], [1, 0, 0], [0, 0, 1]],
-    [[0, 0, 1], [1, 0, 0], [0, 1, 0]],
-    [[0, 0, -1], [-1, 0, 0], [0, 1, 0]],
+    [
+      [1, 0, 0],
+      [0, 0, -1],
+      [0, 1, 0],
+    ],
+    [
+      [-1, 0, 0],
+      [0, 0, 1],
+      [0, 1, 0],
+    ],
+    [
+      [0, 1, 0],
+      [1, 0, 0],
+      [0, 0, -1],
+    ],
+    [
+      [0, -1, 0],
+      [1, 0, 0],
+      [0, 0, 1],
+    ],
+    [
+      [0, 0, 1],
+      [1, 0, 0],
+      [0, 1, 0],
+    ],
+    [
+      [0, 0, -1],
+      [-1, 0, 0],
+      [0, 1, 0],
+    ],
   ];
   for (const [n, u, v] of faces) {
     const corner = (s: number, t: number): number => {
@@ -114,14 +139,21 @@ export function sphere(options: SphereOptions = {}): Mesh {
     if (iy === 0 || iy === h) {
       // One pole vertex per segment, so every pole triangle has its own uv and none collapses.
       const y = iy === 0 ? 1 : -1;
-      for (let ix = 0; ix < w; ix++) row.push(b.vertex([0, y * radius, 0], [0, y, 0], [(ix + 0.5) / w, iy === 0 ? 1 : 0]));
+      for (let ix = 0; ix < w; ix++)
+        row.push(b.vertex([0, y * radius, 0], [0, y, 0], [(ix + 0.5) / w, iy === 0 ? 1 : 0]));
     } else {
       const theta = (iy / h) * Math.PI;
       for (let ix = 0; ix <= w; ix++) {
         // The seam column reuses angle 0 so its positions equal the first column's exactly.
         const phi = ((ix % w) / w) * 2 * Math.PI;
         const n = [Math.sin(theta) * Math.cos(phi), Math.cos(theta), -Math.sin(theta) * Math.sin(phi)];
-        row.push(b.vertex(n.map((c) => c * radius), n, [ix / w, 1 - iy / h]));
+        row.push(
+          b.vertex(
+            n.map((c) => c * radius),
+            n,
+            [ix / w, 1 - iy / h],
+          ),
+        );
       }
     }
     rows.push(row);
@@ -143,7 +175,8 @@ function cap(b: MeshBuilder, radius: number, y: number, radial: number, up: bool
   const ring: number[] = [];
   for (let ix = 0; ix < radial; ix++) {
     const phi = (ix / radial) * 2 * Math.PI;
-    const c = Math.cos(phi), s = Math.sin(phi);
+    const c = Math.cos(phi),
+      s = Math.sin(phi);
     ring.push(b.vertex([radius * c, y, -radius * s], normal, [0.5 + 0.5 * c, 0.5 + (up ? 0.5 : -0.5) * s]));
   }
   for (let ix = 0; ix < radial; ix++) {
@@ -173,10 +206,12 @@ export function cylinder(options: CylinderOptions = {}): Mesh {
   const capped = options.capped ?? true;
   if (typeof capped !== 'boolean') invalid('cylinder', 'capped', 'boolean', capped);
   const b = new MeshBuilder();
-  const top: number[] = [], bottom: number[] = [];
+  const top: number[] = [],
+    bottom: number[] = [];
   for (let ix = 0; ix <= radial; ix++) {
     const phi = ((ix % radial) / radial) * 2 * Math.PI;
-    const c = Math.cos(phi), s = Math.sin(phi);
+    const c = Math.cos(phi),
+      s = Math.sin(phi);
     top.push(b.vertex([radius * c, height / 2, -radius * s], [c, 0, -s], [ix / radial, 1]));
     bottom.push(b.vertex([radius * c, -height / 2, -radius * s], [c, 0, -s], [ix / radial, 0]));
   }
@@ -205,12 +240,17 @@ export function cone(options: ConeOptions = {}): Mesh {
   const radial = segments('cone', 'radialSegments', options.radialSegments ?? 32, 3);
   const b = new MeshBuilder();
   const slope = Math.hypot(height, radius);
-  const normalAt = (phi: number): number[] =>
-    [(height * Math.cos(phi)) / slope, radius / slope, (-height * Math.sin(phi)) / slope];
+  const normalAt = (phi: number): number[] => [
+    (height * Math.cos(phi)) / slope,
+    radius / slope,
+    (-height * Math.sin(phi)) / slope,
+  ];
   const base: number[] = [];
   for (let ix = 0; ix <= radial; ix++) {
     const phi = ((ix % radial) / radial) * 2 * Math.PI;
-    base.push(b.vertex([radius * Math.cos(phi), -height / 2, -radius * Math.sin(phi)], normalAt(phi), [ix / radial, 0]));
+    base.push(
+      b.vertex([radius * Math.cos(phi), -height / 2, -radius * Math.sin(phi)], normalAt(phi), [ix / radial, 0]),
+    );
   }
   for (let ix = 0; ix < radial; ix++) {
     // One apex vertex per segment, with the normal of the segment's middle.
@@ -257,7 +297,12 @@ export function torus(options: TorusOptions = {}): Mesh {
   for (let i = 0; i < tubular; i++) {
     for (let j = 0; j < radial; j++) b.quad(grid[i]![j]!, grid[i + 1]![j]!, grid[i + 1]![j + 1]!, grid[i]![j + 1]!);
   }
-  return b.build('torus', meshName('torus', options), { radius, tube, radialSegments: radial, tubularSegments: tubular });
+  return b.build('torus', meshName('torus', options), {
+    radius,
+    tube,
+    radialSegments: radial,
+    tubularSegments: tubular,
+  });
 }
 
 /** Options of `plane`. */
@@ -282,7 +327,11 @@ export function plane(options: PlaneOptions = {}): Facet {
   const height = positiveNumber('plane', 'height', options.height ?? 1);
   const ws = segments('plane', 'widthSegments', options.widthSegments ?? 1, 1);
   const hs = segments('plane', 'heightSegments', options.heightSegments ?? 1, 1);
-  const positions: number[] = [], normals: number[] = [], uvs: number[] = [], tangents: number[] = [], indices: number[] = [];
+  const positions: number[] = [],
+    normals: number[] = [],
+    uvs: number[] = [],
+    tangents: number[] = [],
+    indices: number[] = [];
   for (let iy = 0; iy <= hs; iy++) {
     for (let ix = 0; ix <= ws; ix++) {
       positions.push((ix / ws - 0.5) * width, (iy / hs - 0.5) * height, 0);
@@ -298,6 +347,7 @@ export function plane(options: PlaneOptions = {}): Facet {
     }
   }
   return new Facet({ positions, normals, uvs, tangents, indices, name: meshName('plane', options) })[recordRecipe]({
-    type: 'plane', options: { width, height, widthSegments: ws, heightSegments: hs },
+    type: 'plane',
+    options: { width, height, widthSegments: ws, heightSegments: hs },
   });
 }

@@ -24,58 +24,84 @@ export interface EffectFileType {
 }
 
 // Options come straight from JSON; the constructors validate every value.
-const options = <T>(fields: Readonly<Record<string, unknown>>): T => Object.fromEntries(Object.entries(fields).filter(([k]) => k !== 'type')) as T;
+const options = <T>(fields: Readonly<Record<string, unknown>>): T =>
+  Object.fromEntries(Object.entries(fields).filter(([k]) => k !== 'type')) as T;
 const accumulationKeys = ['samples', 'progressive', 'maxSamples'];
 const accumulation = (e: DepthOfField | Supersampling | MotionBlur): Record<string, Json> => ({
-  samples: e.samples, ...(e.progressive ? { progressive: true, maxSamples: e.maxSamples } : {}),
+  samples: e.samples,
+  ...(e.progressive ? { progressive: true, maxSamples: e.maxSamples } : {}),
 });
 
 /** The effect types by their name in the file, in the order error messages list them. */
 export const effectFileTypes: Readonly<Record<string, EffectFileType>> = {
-  'greyscale': {
-    keys: ['amount'], make: (f) => new GreyscaleFilter(options(f)), is: (e) => e instanceof GreyscaleFilter,
+  greyscale: {
+    keys: ['amount'],
+    make: (f) => new GreyscaleFilter(options(f)),
+    is: (e) => e instanceof GreyscaleFilter,
     save: (e) => ({ amount: (e as GreyscaleFilter).amount }),
   },
-  'sepia': {
-    keys: ['amount'], make: (f) => new SepiaFilter(options(f)), is: (e) => e instanceof SepiaFilter,
+  sepia: {
+    keys: ['amount'],
+    make: (f) => new SepiaFilter(options(f)),
+    is: (e) => e instanceof SepiaFilter,
     save: (e) => ({ amount: (e as SepiaFilter).amount }),
   },
   'depth-of-field': {
-    keys: ['aperture', 'focusDistance', 'mode', ...accumulationKeys], make: (f) => new DepthOfField(options(f)), is: (e) => e instanceof DepthOfField,
+    keys: ['aperture', 'focusDistance', 'mode', ...accumulationKeys],
+    make: (f) => new DepthOfField(options(f)),
+    is: (e) => e instanceof DepthOfField,
     save: (e) => {
       const d = e as DepthOfField;
       return { aperture: d.aperture, focusDistance: d.focusDistance, ...accumulation(d), mode: d.mode };
     },
   },
-  'supersampling': {
-    keys: accumulationKeys, make: (f) => new Supersampling(options(f)), is: (e) => e instanceof Supersampling,
+  supersampling: {
+    keys: accumulationKeys,
+    make: (f) => new Supersampling(options(f)),
+    is: (e) => e instanceof Supersampling,
     save: (e) => accumulation(e as Supersampling),
   },
-  'stereo': {
-    keys: ['mode', 'eyeSeparation', 'convergence'], make: (f) => new Stereo(options(f)), is: (e) => e instanceof Stereo,
+  stereo: {
+    keys: ['mode', 'eyeSeparation', 'convergence'],
+    make: (f) => new Stereo(options(f)),
+    is: (e) => e instanceof Stereo,
     save: (e) => {
       const s = e as Stereo;
       return { mode: s.mode, eyeSeparation: s.eyeSeparation, convergence: s.convergence };
     },
   },
   'motion-blur': {
-    keys: ['samples', 'shutter', 'mode'], make: (f) => new MotionBlur(options(f)), is: (e) => e instanceof MotionBlur,
-    save: (e) => ({ samples: (e as MotionBlur).samples, shutter: (e as MotionBlur).shutter, mode: (e as MotionBlur).mode }),
+    keys: ['samples', 'shutter', 'mode'],
+    make: (f) => new MotionBlur(options(f)),
+    is: (e) => e instanceof MotionBlur,
+    save: (e) => ({
+      samples: (e as MotionBlur).samples,
+      shutter: (e as MotionBlur).shutter,
+      mode: (e as MotionBlur).mode,
+    }),
   },
-  'blur': {
-    keys: ['radius'], make: (f) => new BlurFilter(options(f)), is: (e) => e instanceof BlurFilter,
+  blur: {
+    keys: ['radius'],
+    make: (f) => new BlurFilter(options(f)),
+    is: (e) => e instanceof BlurFilter,
     save: (e) => ({ radius: (e as BlurFilter).radius }),
   },
-  'sharpen': {
-    keys: ['amount'], make: (f) => new SharpenFilter(options(f)), is: (e) => e instanceof SharpenFilter,
+  sharpen: {
+    keys: ['amount'],
+    make: (f) => new SharpenFilter(options(f)),
+    is: (e) => e instanceof SharpenFilter,
     save: (e) => ({ amount: (e as SharpenFilter).amount }),
   },
   'depth-edges': {
-    keys: ['color', 'threshold'], make: (f) => new DepthEdgesFilter(options(f)), is: (e) => e instanceof DepthEdgesFilter,
+    keys: ['color', 'threshold'],
+    make: (f) => new DepthEdgesFilter(options(f)),
+    is: (e) => e instanceof DepthEdgesFilter,
     save: (e) => ({ color: [...(e as DepthEdgesFilter).color], threshold: (e as DepthEdgesFilter).threshold }),
   },
   'tone-mapping': {
-    keys: ['operator', 'exposure'], make: (f) => new ToneMapping(options(f)), is: (e) => e instanceof ToneMapping,
+    keys: ['operator', 'exposure'],
+    make: (f) => new ToneMapping(options(f)),
+    is: (e) => e instanceof ToneMapping,
     save: (e) => ({ operator: (e as ToneMapping).operator, exposure: (e as ToneMapping).exposure }),
   },
 };

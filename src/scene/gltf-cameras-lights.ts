@@ -31,7 +31,13 @@ export interface GLTFCamera {
 const DEFAULT_FAR_RATIO = 1e6;
 
 /** The camera `camera` of the node `nodeName` whose world matrix is `world`. */
-export function placeCamera(camera: GLTFCameraDef, nodeName: string, world: ReadonlyMat4, node: Group, subject: string): GLTFCamera {
+export function placeCamera(
+  camera: GLTFCameraDef,
+  nodeName: string,
+  world: ReadonlyMat4,
+  node: Group,
+  subject: string,
+): GLTFCamera {
   const name = camera.getName() || nodeName;
   // A glTF camera looks down its node's −Z with +Y up.
   const position = vec3.transformMat4(vec3.create(), [0, 0, 0], world);
@@ -39,14 +45,32 @@ export function placeCamera(camera: GLTFCameraDef, nodeName: string, world: Read
   const upPoint = vec3.transformMat4(vec3.create(), [0, 1, 0], world);
   const up = vec3.subtract(vec3.create(), upPoint, position);
   const near = camera.getZNear();
-  const far = camera.getType() === 'perspective' ? camera.getZFar() ?? near * DEFAULT_FAR_RATIO : camera.getZFar();
-  const placement = { name, position: [...position] as [number, number, number], target: [...target] as [number, number, number], up: [...up] as [number, number, number], near, far };
+  const far = camera.getType() === 'perspective' ? (camera.getZFar() ?? near * DEFAULT_FAR_RATIO) : camera.getZFar();
+  const placement = {
+    name,
+    position: [...position] as [number, number, number],
+    target: [...target] as [number, number, number],
+    up: [...up] as [number, number, number],
+    near,
+    far,
+  };
   try {
     if (camera.getType() === 'orthographic') {
-      const x = camera.getXMag(), y = camera.getYMag();
-      return { name, camera: new OrthographicCamera({ ...placement, left: -x, right: x, bottom: -y, top: y }), aspectRatio: x / y, node };
+      const x = camera.getXMag(),
+        y = camera.getYMag();
+      return {
+        name,
+        camera: new OrthographicCamera({ ...placement, left: -x, right: x, bottom: -y, top: y }),
+        aspectRatio: x / y,
+        node,
+      };
     }
-    return { name, camera: new PerspectiveCamera({ ...placement, fovY: camera.getYFov() }), aspectRatio: camera.getAspectRatio() ?? undefined, node };
+    return {
+      name,
+      camera: new PerspectiveCamera({ ...placement, fovY: camera.getYFov() }),
+      aspectRatio: camera.getAspectRatio() ?? undefined,
+      node,
+    };
   } catch (error) {
     if (error instanceof SceneError) throw new GLTFImportError(`${subject} camera`, error.message);
     throw error;
@@ -63,7 +87,10 @@ export interface LightDefinition {
 export function readLightDefinitions(json: Json): LightDefinition[] {
   const ext = isObject(json.extensions) ? json.extensions.KHR_lights_punctual : undefined;
   const defs = isObject(ext) && Array.isArray(ext.lights) ? ext.lights : [];
-  return defs.map((def, i) => ({ json: isObject(def) ? def : {}, subject: `extension "KHR_lights_punctual" ${subjectOf('lights', i, isObject(def) ? def.name : undefined)}` }));
+  return defs.map((def, i) => ({
+    json: isObject(def) ? def : {},
+    subject: `extension "KHR_lights_punctual" ${subjectOf('lights', i, isObject(def) ? def.name : undefined)}`,
+  }));
 }
 
 /** A KHR_lights_punctual light: it shines down its node's −Z, which `beacon` supplies. */
@@ -83,14 +110,26 @@ export function makeLight(def: Json, subject: string, nodeName: string, beacon: 
         const spot = isObject(def.spot) ? def.spot : {};
         const outer = Math.min(Number(spot.outerConeAngle ?? Math.PI / 4), Math.PI / 2 - 1e-6);
         const inner = Math.min(Number(spot.innerConeAngle ?? 0), outer);
-        return new SpotLight({ name, color, intensity: intensity as number, range: range as number, beacon, direction: [0, 0, -1], angle: outer, penumbra: outer > 0 ? (outer - inner) / outer : 0 });
+        return new SpotLight({
+          name,
+          color,
+          intensity: intensity as number,
+          range: range as number,
+          beacon,
+          direction: [0, 0, -1],
+          angle: outer,
+          penumbra: outer > 0 ? (outer - inner) / outer : 0,
+        });
       }
       default:
-        throw new GLTFImportError(subject, `has type ${JSON.stringify(def.type)}; expected "directional", "point" or "spot"`);
+        throw new GLTFImportError(
+          subject,
+          `has type ${JSON.stringify(def.type)}; expected "directional", "point" or "spot"`,
+        );
     }
   } catch (error) {
-    if (error instanceof SceneError && !(error instanceof GLTFImportError)) throw new GLTFImportError(subject, error.message);
+    if (error instanceof SceneError && !(error instanceof GLTFImportError))
+      throw new GLTFImportError(subject, error.message);
     throw error;
   }
 }
-

@@ -12,14 +12,26 @@ import { GLTFImportError } from './gltf-errors.js';
 export type GLTFSource = Uint8Array | ArrayBuffer | string | Readonly<Record<string, unknown>>;
 
 /** Extensions the importer honours; a file that requires another is refused. */
-export const SUPPORTED_GLTF_EXTENSIONS: readonly string[] = ['KHR_lights_punctual', 'KHR_materials_emissive_strength', 'KHR_mesh_quantization'];
+export const SUPPORTED_GLTF_EXTENSIONS: readonly string[] = [
+  'KHR_lights_punctual',
+  'KHR_materials_emissive_strength',
+  'KHR_mesh_quantization',
+];
 
 const GLB_MAGIC = 0x46546c67;
 const CHUNK_JSON = 0x4e4f534a;
 const CHUNK_BIN = 0x004e4942;
 const GLB_BUFFER = '@glb.bin';
 /** Components per element and bytes per component of glTF accessors. */
-const ACCESSOR_COMPONENTS: Readonly<Record<string, number>> = { SCALAR: 1, VEC2: 2, VEC3: 3, VEC4: 4, MAT2: 4, MAT3: 9, MAT4: 16 };
+const ACCESSOR_COMPONENTS: Readonly<Record<string, number>> = {
+  SCALAR: 1,
+  VEC2: 2,
+  VEC3: 3,
+  VEC4: 4,
+  MAT2: 4,
+  MAT3: 9,
+  MAT4: 16,
+};
 const COMPONENT_BYTES: Readonly<Record<number, number>> = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
 
 /** A JSON object of the file. */
@@ -53,13 +65,25 @@ function readGLB(bytes: Uint8Array): JSONDocument {
   // The reader's typed-array views of the BIN chunk need 4-byte alignment.
   const glb = bytes.byteOffset % 4 === 0 ? bytes : bytes.slice();
   const view = new DataView(glb.buffer, glb.byteOffset, glb.byteLength);
-  if (glb.byteLength < 20) throw new GLTFImportError('GLB header', `the file has ${glb.byteLength} bytes, fewer than a GLB header and chunk header (20)`);
-  const version = view.getUint32(4, true), length = view.getUint32(8, true);
-  if (version !== 2) throw new GLTFImportError('GLB header', `container version ${version}; only glTF 2.0 (version 2) is read`);
-  if (length > glb.byteLength) throw new GLTFImportError('GLB header', `declares ${length} bytes, the file has ${glb.byteLength}: it is truncated`);
-  const jsonLength = view.getUint32(12, true), jsonType = view.getUint32(16, true);
+  if (glb.byteLength < 20)
+    throw new GLTFImportError(
+      'GLB header',
+      `the file has ${glb.byteLength} bytes, fewer than a GLB header and chunk header (20)`,
+    );
+  const version = view.getUint32(4, true),
+    length = view.getUint32(8, true);
+  if (version !== 2)
+    throw new GLTFImportError('GLB header', `container version ${version}; only glTF 2.0 (version 2) is read`);
+  if (length > glb.byteLength)
+    throw new GLTFImportError(
+      'GLB header',
+      `declares ${length} bytes, the file has ${glb.byteLength}: it is truncated`,
+    );
+  const jsonLength = view.getUint32(12, true),
+    jsonType = view.getUint32(16, true);
   if (jsonType !== CHUNK_JSON) throw new GLTFImportError('GLB chunk 0', 'is not the JSON chunk a GLB must start with');
-  if (20 + jsonLength > length) throw new GLTFImportError('GLB chunk 0', `declares ${jsonLength} bytes of JSON, past the end of the file`);
+  if (20 + jsonLength > length)
+    throw new GLTFImportError('GLB chunk 0', `declares ${jsonLength} bytes of JSON, past the end of the file`);
   let json: unknown;
   try {
     json = JSON.parse(new TextDecoder().decode(glb.subarray(20, 20 + jsonLength)));
@@ -70,9 +94,14 @@ function readGLB(bytes: Uint8Array): JSONDocument {
   const resources: Resources = {};
   const binStart = 20 + jsonLength + ((4 - (jsonLength % 4)) % 4);
   if (binStart + 8 <= length) {
-    const binLength = view.getUint32(binStart, true), binType = view.getUint32(binStart + 4, true);
+    const binLength = view.getUint32(binStart, true),
+      binType = view.getUint32(binStart + 4, true);
     if (binType === CHUNK_BIN) {
-      if (binStart + 8 + binLength > length) throw new GLTFImportError('GLB chunk 1', `declares ${binLength} bytes of binary data, past the end of the file`);
+      if (binStart + 8 + binLength > length)
+        throw new GLTFImportError(
+          'GLB chunk 1',
+          `declares ${binLength} bytes of binary data, past the end of the file`,
+        );
       resources[GLB_BUFFER] = glb.subarray(binStart + 8, binStart + 8 + binLength) as Uint8Array<ArrayBuffer>;
     }
   }
@@ -84,14 +113,18 @@ function toJSONDocument(source: GLTFSource, resources: Readonly<Record<string, U
   let json: unknown = source;
   if (source instanceof ArrayBuffer || source instanceof Uint8Array) {
     const bytes = source instanceof ArrayBuffer ? new Uint8Array(source) : source;
-    if (bytes.byteLength >= 4 && new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength).getUint32(0, true) === GLB_MAGIC) {
+    if (
+      bytes.byteLength >= 4 &&
+      new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength).getUint32(0, true) === GLB_MAGIC
+    ) {
       const doc = readGLB(bytes);
       return { json: doc.json, resources: { ...(resources as Resources), ...doc.resources } };
     }
     json = new TextDecoder().decode(bytes);
   }
   if (typeof json === 'string') {
-    if (!/^\s*\{/.test(json)) throw new GLTFImportError('file', 'is neither a GLB (it does not start with "glTF") nor glTF JSON');
+    if (!/^\s*\{/.test(json))
+      throw new GLTFImportError('file', 'is neither a GLB (it does not start with "glTF") nor glTF JSON');
     try {
       json = JSON.parse(json);
     } catch (error) {
@@ -111,19 +144,24 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
   const json = doc.json as unknown as Json;
   const asset = json.asset;
   const version = isObject(asset) ? asset.version : undefined;
-  if (typeof version !== 'string') throw new GLTFImportError('asset.version', 'is missing; this is not a glTF 2.0 file');
+  if (typeof version !== 'string')
+    throw new GLTFImportError('asset.version', 'is missing; this is not a glTF 2.0 file');
   if (!version.startsWith('2.')) throw new GLTFImportError('asset.version', `is "${version}"; only glTF 2.x is read`);
   const required = Array.isArray(json.extensionsRequired) ? json.extensionsRequired.map(String) : [];
   for (const extension of required) {
     if (!SUPPORTED_GLTF_EXTENSIONS.includes(extension)) {
-      throw new GLTFImportError(`extension "${extension}"`, `is required by the file and not supported (supported: ${SUPPORTED_GLTF_EXTENSIONS.join(', ')}); convert the file without it, e.g. with gltf-transform`);
+      throw new GLTFImportError(
+        `extension "${extension}"`,
+        `is required by the file and not supported (supported: ${SUPPORTED_GLTF_EXTENSIONS.join(', ')}); convert the file without it, e.g. with gltf-transform`,
+      );
     }
   }
   // The extensions are handled here, not by the reader's (unregistered) extension classes.
   delete (json as { extensionsRequired?: unknown }).extensionsRequired;
   const used = Array.isArray(json.extensionsUsed) ? json.extensionsUsed.map(String) : [];
   for (const extension of used) {
-    if (!SUPPORTED_GLTF_EXTENSIONS.includes(extension)) warn(`extension "${extension}" is used by the file and not imported`);
+    if (!SUPPORTED_GLTF_EXTENSIONS.includes(extension))
+      warn(`extension "${extension}" is used by the file and not imported`);
   }
   const bufferBytes = list(json, 'buffers').map((buffer, i) => {
     const subject = subjectOf('buffers', i, buffer.name);
@@ -142,39 +180,64 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
       buffer.uri = `__buffer${i}`;
     } else {
       data = resolveResource(doc, uri, warn);
-      if (!data) throw new GLTFImportError(subject, `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`);
+      if (!data)
+        throw new GLTFImportError(
+          subject,
+          `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`,
+        );
     }
     const declared = typeof buffer.byteLength === 'number' ? buffer.byteLength : NaN;
-    if (!(declared <= data.byteLength)) throw new GLTFImportError(subject, `declares ${buffer.byteLength} bytes, the data has ${data.byteLength}`);
+    if (!(declared <= data.byteLength))
+      throw new GLTFImportError(subject, `declares ${buffer.byteLength} bytes, the data has ${data.byteLength}`);
     return data.byteLength;
   });
   const views = list(json, 'bufferViews');
   views.forEach((view, i) => {
     const subject = subjectOf('bufferViews', i, view.name);
     const buffer = view.buffer;
-    if (typeof buffer !== 'number' || bufferBytes[buffer] === undefined) throw new GLTFImportError(subject, `refers to buffer ${String(buffer)}, which does not exist`);
+    if (typeof buffer !== 'number' || bufferBytes[buffer] === undefined)
+      throw new GLTFImportError(subject, `refers to buffer ${String(buffer)}, which does not exist`);
     const offset = typeof view.byteOffset === 'number' ? view.byteOffset : 0;
     const length = typeof view.byteLength === 'number' ? view.byteLength : NaN;
-    if (!(offset + length <= bufferBytes[buffer]!)) throw new GLTFImportError(subject, `bytes ${offset}…${offset + length} lie outside ${subjectOf('buffers', buffer, undefined)} (${bufferBytes[buffer]} bytes)`);
+    if (!(offset + length <= bufferBytes[buffer]!))
+      throw new GLTFImportError(
+        subject,
+        `bytes ${offset}…${offset + length} lie outside ${subjectOf('buffers', buffer, undefined)} (${bufferBytes[buffer]} bytes)`,
+      );
   });
   list(json, 'accessors').forEach((accessor, i) => {
     if (accessor.bufferView === undefined) return;
     const subject = subjectOf('accessors', i, accessor.name);
     const view = typeof accessor.bufferView === 'number' ? views[accessor.bufferView] : undefined;
-    if (!view) throw new GLTFImportError(subject, `refers to bufferView ${String(accessor.bufferView)}, which does not exist`);
-    const components = ACCESSOR_COMPONENTS[String(accessor.type)], bytes = COMPONENT_BYTES[Number(accessor.componentType)];
-    if (!components || !bytes) throw new GLTFImportError(subject, `has type ${String(accessor.type)} / componentType ${String(accessor.componentType)}, which glTF does not define`);
-    const count = Number(accessor.count), element = components * bytes;
+    if (!view)
+      throw new GLTFImportError(subject, `refers to bufferView ${String(accessor.bufferView)}, which does not exist`);
+    const components = ACCESSOR_COMPONENTS[String(accessor.type)],
+      bytes = COMPONENT_BYTES[Number(accessor.componentType)];
+    if (!components || !bytes)
+      throw new GLTFImportError(
+        subject,
+        `has type ${String(accessor.type)} / componentType ${String(accessor.componentType)}, which glTF does not define`,
+      );
+    const count = Number(accessor.count),
+      element = components * bytes;
     const stride = typeof view.byteStride === 'number' ? view.byteStride : element;
-    const end = (typeof accessor.byteOffset === 'number' ? accessor.byteOffset : 0) + (count > 0 ? (count - 1) * stride + element : 0);
+    const end =
+      (typeof accessor.byteOffset === 'number' ? accessor.byteOffset : 0) +
+      (count > 0 ? (count - 1) * stride + element : 0);
     if (!(Number.isInteger(count) && count >= 0 && end <= Number(view.byteLength))) {
-      throw new GLTFImportError(subject, `${accessor.count} ${accessor.type} elements need ${end} bytes of ${subjectOf('bufferViews', accessor.bufferView as number, view.name)}, which has ${String(view.byteLength)}`);
+      throw new GLTFImportError(
+        subject,
+        `${accessor.count} ${accessor.type} elements need ${end} bytes of ${subjectOf('bufferViews', accessor.bufferView as number, view.name)}, which has ${String(view.byteLength)}`,
+      );
     }
   });
   list(json, 'images').forEach((image, i) => {
     const uri = image.uri;
     if (typeof uri === 'string' && !uri.startsWith('data:') && !resolveResource(doc, uri, warn)) {
-      throw new GLTFImportError(subjectOf('images', i, image.name), `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`);
+      throw new GLTFImportError(
+        subjectOf('images', i, image.name),
+        `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`,
+      );
     }
   });
 }
@@ -206,7 +269,8 @@ function resolveResource(doc: JSONDocument, uri: string, warn: (message: string)
 
 function decodeDataUri(uri: string, subject: string): Uint8Array<ArrayBuffer> {
   const comma = uri.indexOf(',');
-  if (comma < 0 || !/;base64$/.test(uri.slice(0, comma))) throw new GLTFImportError(subject, 'has a data: URI that is not base64');
+  if (comma < 0 || !/;base64$/.test(uri.slice(0, comma)))
+    throw new GLTFImportError(subject, 'has a data: URI that is not base64');
   try {
     const text = atob(uri.slice(comma + 1));
     return Uint8Array.from(text, (c) => c.charCodeAt(0));
@@ -219,7 +283,11 @@ function decodeDataUri(uri: string, subject: string): Uint8Array<ArrayBuffer> {
  * The file as a JSON document with its resources, checked; `warn` hears of extensions
  * the file uses and the importer does not. Throws `GLTFImportError` naming the culprit.
  */
-export function readGLTFFile(source: GLTFSource, resources: Readonly<Record<string, Uint8Array>>, warn: (message: string) => void): JSONDocument {
+export function readGLTFFile(
+  source: GLTFSource,
+  resources: Readonly<Record<string, Uint8Array>>,
+  warn: (message: string) => void,
+): JSONDocument {
   const doc = toJSONDocument(source, resources);
   checkDocument(doc, warn);
   return doc;

@@ -31,7 +31,10 @@ export interface PrimitiveSource {
 /** Reads an accessor into floats, `size` per element (normalised integers come out in [0, 1] or [−1, 1]). */
 function floats(accessor: Accessor, size: number, subject: string, semantic: string): Float32Array {
   if (accessor.getElementSize() !== size) {
-    throw new GLTFImportError(subject, `attribute ${semantic} has ${accessor.getType()} elements; expected ${size} components`);
+    throw new GLTFImportError(
+      subject,
+      `attribute ${semantic} has ${accessor.getType()} elements; expected ${size} components`,
+    );
   }
   const count = accessor.getCount();
   const out = new Float32Array(count * size);
@@ -43,7 +46,11 @@ function floats(accessor: Accessor, size: number, subject: string, semantic: str
 /** Reads index data of any glTF index type into 16- or 32-bit indices. */
 function indexArray(accessor: Accessor, subject: string): Uint16Array | Uint32Array {
   const array = accessor.getArray();
-  if (!array || accessor.getElementSize() !== 1 || !(array instanceof Uint8Array || array instanceof Uint16Array || array instanceof Uint32Array)) {
+  if (
+    !array ||
+    accessor.getElementSize() !== 1 ||
+    !(array instanceof Uint8Array || array instanceof Uint16Array || array instanceof Uint32Array)
+  ) {
     throw new GLTFImportError(subject, 'indices must be a SCALAR accessor of unsigned bytes, shorts or ints');
   }
   if (array instanceof Uint32Array) return Uint32Array.from(array);
@@ -55,7 +62,10 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
   const { primitive, subject, name, uvSet } = source;
   const mode = primitive.getMode();
   if (mode !== TRIANGLES) {
-    throw new GLTFImportError(subject, `has mode ${mode} (${MODE_NAMES[mode] ?? 'unknown'}); effectgraph draws triangle lists only (mode 4, TRIANGLES): export the mesh triangulated`);
+    throw new GLTFImportError(
+      subject,
+      `has mode ${mode} (${MODE_NAMES[mode] ?? 'unknown'}); effectgraph draws triangle lists only (mode 4, TRIANGLES): export the mesh triangulated`,
+    );
   }
   const position = primitive.getAttribute('POSITION');
   if (!position) throw new GLTFImportError(subject, 'has no POSITION attribute');
@@ -75,9 +85,15 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
     // w is ±1 by the specification; quantised or rounded files may say 0.99998.
     for (let i = 3; i < tangents.length; i += 4) tangents[i] = tangents[i]! < 0 ? -1 : 1;
   }
-  const ignored = primitive.listSemantics().filter((s) => s.startsWith('COLOR_') || s.startsWith('JOINTS_') || s.startsWith('WEIGHTS_'));
-  if (ignored.length > 0) warn(`${subject}: attributes ${ignored.join(', ')} are not imported (no vertex colours or skinning in effectgraph)`);
-  if (primitive.listTargets().length > 0) warn(`${subject}: ${primitive.listTargets().length} morph targets are not imported; the base shape is used`);
+  const ignored = primitive
+    .listSemantics()
+    .filter((s) => s.startsWith('COLOR_') || s.startsWith('JOINTS_') || s.startsWith('WEIGHTS_'));
+  if (ignored.length > 0)
+    warn(
+      `${subject}: attributes ${ignored.join(', ')} are not imported (no vertex colours or skinning in effectgraph)`,
+    );
+  if (primitive.listTargets().length > 0)
+    warn(`${subject}: ${primitive.listTargets().length} morph targets are not imported; the base shape is used`);
   const indexAccessor = primitive.getIndices();
   let indices = indexAccessor ? indexArray(indexAccessor, subject) : undefined;
   let normals = normal ? floats(normal, 3, subject, 'NORMAL') : undefined;
@@ -86,7 +102,14 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
   if (!normals && source.missingNormals === 'flat' && indices) data = unindexed(data, indices);
   ({ normals, indices } = data);
   try {
-    const mesh = new Mesh({ name, positions: data.positions, normals, uvs: data.uvs, tangents: data.tangents, indices });
+    const mesh = new Mesh({
+      name,
+      positions: data.positions,
+      normals,
+      uvs: data.uvs,
+      tangents: data.tangents,
+      indices,
+    });
     return normals ? mesh : mesh.computeNormals();
   } catch (error) {
     if (error instanceof GeometryError) throw new GLTFImportError(subject, error.message);
@@ -118,5 +141,11 @@ function unindexed(data: VertexArrays, indices: Uint16Array | Uint32Array): Vert
   for (let i = 0; i < indices.length; i++) {
     if (indices[i]! >= vertexCount) return data;
   }
-  return { positions: spread(data.positions, 3)!, normals: undefined, uvs: spread(data.uvs, 2), tangents: spread(data.tangents, 4), indices: undefined };
+  return {
+    positions: spread(data.positions, 3)!,
+    normals: undefined,
+    uvs: spread(data.uvs, 2),
+    tangents: spread(data.tangents, 4),
+    indices: undefined,
+  };
 }

@@ -13,7 +13,11 @@ import type { TexturePixels } from './texture.js';
  * pixels, top row first as image files store them, with straight (not premultiplied)
  * alpha. `subject` names the image for messages, e.g. `images[0] "albedo"`.
  */
-export type GLTFImageDecoder = (bytes: Uint8Array, mimeType: string, subject: string) => TexturePixels | Promise<TexturePixels>;
+export type GLTFImageDecoder = (
+  bytes: Uint8Array,
+  mimeType: string,
+  subject: string,
+) => TexturePixels | Promise<TexturePixels>;
 
 /** Turns top-row-first pixels into bottom-row-first ones (a new array). */
 export function bottomRowFirst(image: TexturePixels): TexturePixels {
@@ -29,15 +33,28 @@ export function bottomRowFirst(image: TexturePixels): TexturePixels {
  * through a 2D canvas. Canvas pixels pass through premultiplied alpha, so colours of
  * texels with alpha well below 1 lose some precision (the browser's, not ours).
  */
-export async function decodeImageInBrowser(bytes: Uint8Array, mimeType: string, subject: string): Promise<TexturePixels> {
+export async function decodeImageInBrowser(
+  bytes: Uint8Array,
+  mimeType: string,
+  subject: string,
+): Promise<TexturePixels> {
   if (typeof createImageBitmap !== 'function' || typeof OffscreenCanvas !== 'function') {
-    throw new GLTFImportError(subject, 'this platform has no createImageBitmap/OffscreenCanvas to decode images; give options.decodeImage (under Node, import from "effectgraph/gltf", which decodes PNG)');
+    throw new GLTFImportError(
+      subject,
+      'this platform has no createImageBitmap/OffscreenCanvas to decode images; give options.decodeImage (under Node, import from "effectgraph/gltf", which decodes PNG)',
+    );
   }
   let bitmap: ImageBitmap;
   try {
-    bitmap = await createImageBitmap(new Blob([bytes as Uint8Array<ArrayBuffer>], { type: mimeType }), { premultiplyAlpha: 'none', colorSpaceConversion: 'none' });
+    bitmap = await createImageBitmap(new Blob([bytes as Uint8Array<ArrayBuffer>], { type: mimeType }), {
+      premultiplyAlpha: 'none',
+      colorSpaceConversion: 'none',
+    });
   } catch (error) {
-    throw new GLTFImportError(subject, `the browser could not decode this ${mimeType} image (${(error as Error).message})`);
+    throw new GLTFImportError(
+      subject,
+      `the browser could not decode this ${mimeType} image (${(error as Error).message})`,
+    );
   }
   try {
     const canvas = new OffscreenCanvas(bitmap.width, bitmap.height);
@@ -45,7 +62,11 @@ export async function decodeImageInBrowser(bytes: Uint8Array, mimeType: string, 
     if (!context) throw new GLTFImportError(subject, 'no 2D canvas context to read the decoded image back');
     context.drawImage(bitmap, 0, 0);
     const pixels = context.getImageData(0, 0, bitmap.width, bitmap.height);
-    return { width: pixels.width, height: pixels.height, data: new Uint8Array(pixels.data.buffer, pixels.data.byteOffset, pixels.data.byteLength) };
+    return {
+      width: pixels.width,
+      height: pixels.height,
+      data: new Uint8Array(pixels.data.buffer, pixels.data.byteOffset, pixels.data.byteLength),
+    };
   } finally {
     bitmap.close();
   }

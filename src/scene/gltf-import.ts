@@ -9,7 +9,14 @@
  * and take their frame from their node's Transform as a beacon (§5.5.1), so they light
  * the whole model as glTF lights do.
  */
-import { Logger, WebIO, type Document, type Mesh as GLTFMesh, type Node as GLTFNode, type Texture as GLTFTexture } from '@gltf-transform/core';
+import {
+  Logger,
+  WebIO,
+  type Document,
+  type Mesh as GLTFMesh,
+  type Node as GLTFNode,
+  type Texture as GLTFTexture,
+} from '@gltf-transform/core';
 import { mat4, quat, type ReadonlyMat4 } from 'gl-matrix';
 import { SceneError } from './errors.js';
 import { makeLight, placeCamera, readLightDefinitions, type GLTFCamera } from './gltf-cameras-lights.js';
@@ -75,7 +82,10 @@ export interface GLTFImport {
  * Throws `GLTFImportError` naming the node, mesh, buffer or extension at fault; the
  * `decodeImage` option is required here (the `effectgraph/gltf` entry supplies one).
  */
-export async function importGLTF(source: GLTFSource, options: GLTFImportOptions & { decodeImage: GLTFImageDecoder }): Promise<GLTFImport> {
+export async function importGLTF(
+  source: GLTFSource,
+  options: GLTFImportOptions & { decodeImage: GLTFImageDecoder },
+): Promise<GLTFImport> {
   const warnings: string[] = [];
   const warn = (message: string) => warnings.push(message);
   const jsonDoc = readGLTFFile(source, options.resources ?? {}, warn);
@@ -93,16 +103,25 @@ export async function importGLTF(source: GLTFSource, options: GLTFImportOptions 
   const nodeIndex = new Map(gltfNodes.map((n, i) => [n, i] as const));
   const meshIndex = new Map(root.listMeshes().map((m, i) => [m, i] as const));
   const rawMaterials = list(json, 'materials');
-  const materialSubjects = new Map(root.listMaterials().map((m, i) => [m, subjectOf('materials', i, m.getName())] as const));
-  const materialJson = new Map(root.listMaterials().map((m, i) => [m, (rawMaterials[i] ?? {}) as RawMaterial] as const));
-  const textureSubjects = new Map(root.listTextures().map((t, i) => [t, subjectOf('images', i, t.getName() || t.getURI())] as const));
+  const materialSubjects = new Map(
+    root.listMaterials().map((m, i) => [m, subjectOf('materials', i, m.getName())] as const),
+  );
+  const materialJson = new Map(
+    root.listMaterials().map((m, i) => [m, (rawMaterials[i] ?? {}) as RawMaterial] as const),
+  );
+  const textureSubjects = new Map(
+    root.listTextures().map((t, i) => [t, subjectOf('images', i, t.getName() || t.getURI())] as const),
+  );
 
-  if (root.listAnimations().length > 0) warn(`${root.listAnimations().length} animations are not imported; the scene is in its rest pose`);
-  if (root.listSkins().length > 0) warn(`${root.listSkins().length} skins are not imported; skinned meshes are drawn in their bind pose`);
+  if (root.listAnimations().length > 0)
+    warn(`${root.listAnimations().length} animations are not imported; the scene is in its rest pose`);
+  if (root.listSkins().length > 0)
+    warn(`${root.listSkins().length} skins are not imported; skinned meshes are drawn in their bind pose`);
 
   // Decode every image a material uses, up front (decoders may be asynchronous).
   const used = new Set<GLTFTexture>();
-  for (const m of root.listMaterials()) for (const t of [m.getBaseColorTexture(), m.getNormalTexture(), m.getEmissiveTexture()]) if (t) used.add(t);
+  for (const m of root.listMaterials())
+    for (const t of [m.getBaseColorTexture(), m.getNormalTexture(), m.getEmissiveTexture()]) if (t) used.add(t);
   const pixels = new Map<GLTFTexture, TexturePixels>();
   for (const texture of used) {
     const subject = textureSubjects.get(texture)!;
@@ -110,7 +129,10 @@ export async function importGLTF(source: GLTFSource, options: GLTFImportOptions 
     if (!image) throw new GLTFImportError(subject, 'has no image data');
     const decoded = await options.decodeImage(image, texture.getMimeType(), subject);
     if (!(decoded.width > 0 && decoded.height > 0 && decoded.data.length === decoded.width * decoded.height * 4)) {
-      throw new GLTFImportError(subject, `the decoder returned ${decoded.width}×${decoded.height} with ${decoded.data.length} bytes; expected RGBA8`);
+      throw new GLTFImportError(
+        subject,
+        `the decoder returned ${decoded.width}×${decoded.height} with ${decoded.data.length} bytes; expected RGBA8`,
+      );
     }
     pixels.set(texture, bottomRowFirst(decoded));
   }
@@ -119,11 +141,17 @@ export async function importGLTF(source: GLTFSource, options: GLTFImportOptions 
   const scenes = root.listScenes();
   let scene: (typeof scenes)[number] | undefined = scenes[0];
   if (options.scene !== undefined) {
-    scene = typeof options.scene === 'number' ? scenes[options.scene] : scenes.find((s) => s.getName() === options.scene);
-    if (!scene) throw new GLTFImportError('scenes', `has no scene ${JSON.stringify(options.scene)} (the file has ${scenes.length}: ${scenes.map((s, i) => subjectOf('scenes', i, s.getName())).join(', ')})`);
+    scene =
+      typeof options.scene === 'number' ? scenes[options.scene] : scenes.find((s) => s.getName() === options.scene);
+    if (!scene)
+      throw new GLTFImportError(
+        'scenes',
+        `has no scene ${JSON.stringify(options.scene)} (the file has ${scenes.length}: ${scenes.map((s, i) => subjectOf('scenes', i, s.getName())).join(', ')})`,
+      );
   } else if (json.scene !== undefined) {
     scene = typeof json.scene === 'number' ? scenes[json.scene] : undefined;
-    if (!scene) throw new GLTFImportError('scene', `is ${JSON.stringify(json.scene)}, but the file has ${scenes.length} scenes`);
+    if (!scene)
+      throw new GLTFImportError('scene', `is ${JSON.stringify(json.scene)}, but the file has ${scenes.length} scenes`);
   }
   if (!scene) warn('the file has no scene: nothing to import (a glTF library file?)');
   const rootGroup = new Group([], { name: options.name ?? (scene?.getName() || 'glTF') });
@@ -147,10 +175,16 @@ export async function importGLTF(source: GLTFSource, options: GLTFImportOptions 
       const key = `${index}/${p}/${uvSet}`;
       let geometry = meshes.get(key);
       if (!geometry) {
-        geometry = primitiveMesh({
-          primitive, subject, uvSet, missingNormals: options.missingNormals ?? 'flat',
-          name: primitives.length === 1 ? meshName : `${meshName} primitives[${p}]`,
-        }, warn);
+        geometry = primitiveMesh(
+          {
+            primitive,
+            subject,
+            uvSet,
+            missingNormals: options.missingNormals ?? 'flat',
+            name: primitives.length === 1 ? meshName : `${meshName} primitives[${p}]`,
+          },
+          warn,
+        );
         meshes.set(key, geometry);
       }
       const shape = new Shape(geometry, {
@@ -179,10 +213,17 @@ export async function importGLTF(source: GLTFSource, options: GLTFImportOptions 
     if (mesh) group.add(...meshShapes(mesh, name));
     const camera = node.getCamera();
     if (camera) cameras.push(placeCamera(camera, name, world, group, subject));
-    const lightRef = isObject(raw.extensions) && isObject(raw.extensions.KHR_lights_punctual) ? raw.extensions.KHR_lights_punctual.light : undefined;
+    const lightRef =
+      isObject(raw.extensions) && isObject(raw.extensions.KHR_lights_punctual)
+        ? raw.extensions.KHR_lights_punctual.light
+        : undefined;
     if (lightRef !== undefined && wantLights) {
       const def = typeof lightRef === 'number' ? lightDefs[lightRef] : undefined;
-      if (!def) throw new GLTFImportError(subject, `refers to KHR_lights_punctual light ${String(lightRef)}, which does not exist`);
+      if (!def)
+        throw new GLTFImportError(
+          subject,
+          `refers to KHR_lights_punctual light ${String(lightRef)}, which does not exist`,
+        );
       lights.push(makeLight(def.json, def.subject, name, transform));
     }
     for (const child of node.listChildren()) group.add(build(child, world));
@@ -193,7 +234,16 @@ export async function importGLTF(source: GLTFSource, options: GLTFImportOptions 
   const children: SceneNode[] = [];
   for (const node of scene?.listChildren() ?? []) children.push(build(node, mat4.identity(matrix64())));
   rootGroup.add(...lights, ...children);
-  return { root: rootGroup, nodes: groups, shapes, meshes: [...new Set(meshes.values())], materials: materials.materials, cameras, lights, warnings };
+  return {
+    root: rootGroup,
+    nodes: groups,
+    shapes,
+    meshes: [...new Set(meshes.values())],
+    materials: materials.materials,
+    cameras,
+    lights,
+    warnings,
+  };
 }
 
 /** The node's local matrix: its JSON `matrix` when it has one (exact, even with shear), else T × R × S. */
@@ -207,6 +257,16 @@ function localMatrix(node: GLTFNode, raw: Json, subject: string): mat4 {
     }
   };
   if (Array.isArray(raw.matrix)) return wrap(() => Float64Array.from(new Transform(raw.matrix as number[]).matrix));
-  const t = node.getTranslation(), r = node.getRotation(), s = node.getScale();
-  return wrap(() => Float64Array.from(Transform.compose({ translation: [t[0], t[1], t[2]], rotation: quat.fromValues(r[0], r[1], r[2], r[3]), scale: [s[0], s[1], s[2]] }).matrix));
+  const t = node.getTranslation(),
+    r = node.getRotation(),
+    s = node.getScale();
+  return wrap(() =>
+    Float64Array.from(
+      Transform.compose({
+        translation: [t[0], t[1], t[2]],
+        rotation: quat.fromValues(r[0], r[1], r[2], r[3]),
+        scale: [s[0], s[1], s[2]],
+      }).matrix,
+    ),
+  );
 }

@@ -75,7 +75,12 @@ export class GLTFMaterialMapper {
    * `subjects` name each material for messages (`materials[1] "paint"`), `raw` holds
    * each one's JSON, whose extensions the reader drops unless they are registered.
    */
-  constructor(pixels: TexturePixelSource, subjects: ReadonlyMap<GLTFMaterial, string>, raw: ReadonlyMap<GLTFMaterial, RawMaterial>, warn: (message: string) => void) {
+  constructor(
+    pixels: TexturePixelSource,
+    subjects: ReadonlyMap<GLTFMaterial, string>,
+    raw: ReadonlyMap<GLTFMaterial, RawMaterial>,
+    warn: (message: string) => void,
+  ) {
     this.#pixels = pixels;
     this.#subjects = subjects;
     this.#raw = raw;
@@ -105,15 +110,32 @@ export class GLTFMaterialMapper {
   }
 
   #map(material: GLTFMaterial | null, hasUvs: boolean): Attribute[] {
-    if (!material) return [this.#material({ name: 'glTF default material', base: [1, 1, 1, 1], metallic: 1, roughness: 1, emissive: [0, 0, 0], alpha: 1, doubleSided: false })];
+    if (!material)
+      return [
+        this.#material({
+          name: 'glTF default material',
+          base: [1, 1, 1, 1],
+          metallic: 1,
+          roughness: 1,
+          emissive: [0, 0, 0],
+          alpha: 1,
+          doubleSided: false,
+        }),
+      ];
     const subject = this.#subjects.get(material)!;
     const name = material.getName() || subject;
     const raw = this.#raw.get(material) ?? {};
     const extensions = raw.extensions ?? {};
     for (const extension of Object.keys(extensions)) {
-      if (extension !== 'KHR_materials_emissive_strength') this.#once(`${subject}: extension ${extension} is not imported; the core metallic-roughness parameters are used`);
+      if (extension !== 'KHR_materials_emissive_strength')
+        this.#once(
+          `${subject}: extension ${extension} is not imported; the core metallic-roughness parameters are used`,
+        );
     }
-    if (material.getMetallicRoughnessTexture()) this.#once(`${subject}: the metallicRoughnessTexture is not imported (Blinn-Phong has no per-texel roughness); its factors are used`);
+    if (material.getMetallicRoughnessTexture())
+      this.#once(
+        `${subject}: the metallicRoughnessTexture is not imported (Blinn-Phong has no per-texel roughness); its factors are used`,
+      );
     if (material.getOcclusionTexture()) this.#once(`${subject}: the occlusionTexture is not imported`);
     const base = material.getBaseColorFactor();
     const mode = material.getAlphaMode();
@@ -122,10 +144,18 @@ export class GLTFMaterialMapper {
     const baseTexture = material.getBaseColorTexture();
     const baseInfo = material.getBaseColorTextureInfo();
     const uvSet = this.uvsOf(material).uvSet;
-    if (baseTexture && baseInfo && !hasUvs) this.#once(`${subject}: its baseColorTexture needs TEXCOORD_${baseInfo.getTexCoord()}, which a primitive using it lacks; that primitive gets the factor only`);
+    if (baseTexture && baseInfo && !hasUvs)
+      this.#once(
+        `${subject}: its baseColorTexture needs TEXCOORD_${baseInfo.getTexCoord()}, which a primitive using it lacks; that primitive gets the factor only`,
+      );
     if (baseTexture && baseInfo && hasUvs) {
       this.#checkTransform(raw.pbrMetallicRoughness?.baseColorTexture, subject, 'baseColorTexture');
-      const texture = this.#texture(baseTexture, baseInfo, 'srgb', mode === 'MASK' ? { cutoff: material.getAlphaCutoff(), factor: base[3] } : undefined);
+      const texture = this.#texture(
+        baseTexture,
+        baseInfo,
+        'srgb',
+        mode === 'MASK' ? { cutoff: material.getAlphaCutoff(), factor: base[3] } : undefined,
+      );
       attributes.push(texture);
       const translucent = hasTranslucentTexels(texture.source as TexturePixels);
       // Under MASK the baked texture has decided every texel, the factor included.
@@ -135,14 +165,29 @@ export class GLTFMaterialMapper {
     const normalTexture = material.getNormalTexture();
     const normalInfo = material.getNormalTextureInfo();
     if (normalTexture && normalInfo) {
-      if (!hasUvs) this.#once(`${subject}: its normalTexture needs TEXCOORD_${normalInfo.getTexCoord()}, which a primitive using it lacks; that primitive is not bump mapped`);
-      else if (normalInfo.getTexCoord() !== uvSet) this.#once(`${subject}: its normalTexture reads TEXCOORD_${normalInfo.getTexCoord()} and its baseColorTexture TEXCOORD_${uvSet}; effectgraph meshes have one uv set, so the normal map is left out`);
+      if (!hasUvs)
+        this.#once(
+          `${subject}: its normalTexture needs TEXCOORD_${normalInfo.getTexCoord()}, which a primitive using it lacks; that primitive is not bump mapped`,
+        );
+      else if (normalInfo.getTexCoord() !== uvSet)
+        this.#once(
+          `${subject}: its normalTexture reads TEXCOORD_${normalInfo.getTexCoord()} and its baseColorTexture TEXCOORD_${uvSet}; effectgraph meshes have one uv set, so the normal map is left out`,
+        );
       else {
         this.#checkTransform(raw.normalTexture, subject, 'normalTexture');
         const scale = material.getNormalScale();
         const strength = Math.min(MAX_NORMAL_STRENGTH, Math.max(0, scale));
-        if (strength !== scale) this.#once(`${subject}: normalTexture scale ${scale} is outside the Bumpmap strength range [0, ${MAX_NORMAL_STRENGTH}]; ${strength} is used`);
-        attributes.push(new Bumpmap({ name: `${name} normal map`, normalMap: this.#texture(normalTexture, normalInfo, 'linear'), strength }));
+        if (strength !== scale)
+          this.#once(
+            `${subject}: normalTexture scale ${scale} is outside the Bumpmap strength range [0, ${MAX_NORMAL_STRENGTH}]; ${strength} is used`,
+          );
+        attributes.push(
+          new Bumpmap({
+            name: `${name} normal map`,
+            normalMap: this.#texture(normalTexture, normalInfo, 'linear'),
+            strength,
+          }),
+        );
       }
     }
     const strength = emissiveStrength(extensions);
@@ -153,41 +198,87 @@ export class GLTFMaterialMapper {
       emissive = [emissive[0] * mean[0], emissive[1] * mean[1], emissive[2] * mean[2]];
       this.#once(`${subject}: the emissiveTexture enters by its mean colour (Material has one emissive colour)`);
     }
-    if (emissive.some((c) => c > 1)) this.#once(`${subject}: emissive ${emissive.map((c) => c.toFixed(3)).join(', ')} is clamped to [0, 1]`);
-    attributes.push(this.#material({
-      name, base: [base[0], base[1], base[2], base[3]], metallic: material.getMetallicFactor(), roughness: material.getRoughnessFactor(),
-      emissive, alpha, doubleSided: material.getDoubleSided(),
-    }));
+    if (emissive.some((c) => c > 1))
+      this.#once(`${subject}: emissive ${emissive.map((c) => c.toFixed(3)).join(', ')} is clamped to [0, 1]`);
+    attributes.push(
+      this.#material({
+        name,
+        base: [base[0], base[1], base[2], base[3]],
+        metallic: material.getMetallicFactor(),
+        roughness: material.getRoughnessFactor(),
+        emissive,
+        alpha,
+        doubleSided: material.getDoubleSided(),
+      }),
+    );
     return attributes;
   }
 
-  #material(p: { name: string; base: readonly number[]; metallic: number; roughness: number; emissive: readonly number[]; alpha: number; doubleSided: boolean }): Material {
-    const m = clamp01(p.metallic), r = clamp01(p.roughness);
-    const encode = (c: readonly number[]): Color3 => [linearToSrgb(clamp01(c[0]!)), linearToSrgb(clamp01(c[1]!)), linearToSrgb(clamp01(c[2]!))];
+  #material(p: {
+    name: string;
+    base: readonly number[];
+    metallic: number;
+    roughness: number;
+    emissive: readonly number[];
+    alpha: number;
+    doubleSided: boolean;
+  }): Material {
+    const m = clamp01(p.metallic),
+      r = clamp01(p.roughness);
+    const encode = (c: readonly number[]): Color3 => [
+      linearToSrgb(clamp01(c[0]!)),
+      linearToSrgb(clamp01(c[1]!)),
+      linearToSrgb(clamp01(c[2]!)),
+    ];
     const diffuse = p.base.slice(0, 3).map((c) => c * (1 - m));
     const specular = p.base.slice(0, 3).map((c) => 0.04 * (1 - m) + c * m);
     const a = r * r;
     const shininess = a === 0 ? MAX_SHININESS : Math.min(MAX_SHININESS, Math.max(1, 2 / (a * a) - 2));
     const material = new Material({
-      name: p.name, diffuse: encode(diffuse), specular: encode(specular), shininess, emissive: encode(p.emissive),
-      alpha: clamp01(p.alpha), doubleSided: p.doubleSided,
+      name: p.name,
+      diffuse: encode(diffuse),
+      specular: encode(specular),
+      shininess,
+      emissive: encode(p.emissive),
+      alpha: clamp01(p.alpha),
+      doubleSided: p.doubleSided,
     });
     this.materials.push(material);
     return material;
   }
 
-  #texture(source: GLTFTexture, info: TextureInfo, colorSpace: TextureColorSpace, mask?: { cutoff: number; factor: number }): Texture {
+  #texture(
+    source: GLTFTexture,
+    info: TextureInfo,
+    colorSpace: TextureColorSpace,
+    mask?: { cutoff: number; factor: number },
+  ): Texture {
     if (!this.#textureIds.has(source)) this.#textureIds.set(source, this.#textureIds.size);
-    const key = [this.#textureIds.get(source), info.getWrapS(), info.getWrapT(), info.getMagFilter(), info.getMinFilter(), colorSpace, mask?.cutoff, mask?.factor].join('|');
+    const key = [
+      this.#textureIds.get(source),
+      info.getWrapS(),
+      info.getWrapT(),
+      info.getMagFilter(),
+      info.getMinFilter(),
+      colorSpace,
+      mask?.cutoff,
+      mask?.factor,
+    ].join('|');
     let texture = this.#textures.get(key);
     if (!texture) {
       let pixels = this.#pixels(source);
       if (mask) pixels = thresholdAlpha(pixels, mask.cutoff, mask.factor);
-      const wrapS = wrapOf(info.getWrapS()), wrapT = wrapOf(info.getWrapT());
-      if (wrapS !== wrapT) this.#once(`textures "${source.getName() || source.getURI()}": wrapS and wrapT differ; effectgraph textures wrap alike in both, wrapS (${wrapS}) is used`);
+      const wrapS = wrapOf(info.getWrapS()),
+        wrapT = wrapOf(info.getWrapT());
+      if (wrapS !== wrapT)
+        this.#once(
+          `textures "${source.getName() || source.getURI()}": wrapS and wrapT differ; effectgraph textures wrap alike in both, wrapS (${wrapS}) is used`,
+        );
       const min = info.getMinFilter();
       texture = new Texture(pixels, {
-        name: source.getName() || source.getURI() || 'glTF texture', colorSpace, wrap: wrapS,
+        name: source.getName() || source.getURI() || 'glTF texture',
+        colorSpace,
+        wrap: wrapS,
         filter: info.getMagFilter() === NEAREST ? 'nearest' : 'linear',
         mipmaps: min === null || min >= LINEAR_MIPMAP_FIRST,
       });

@@ -34,7 +34,10 @@ export class Halo extends Attribute {
 
   constructor(options: HaloOptions = {}) {
     super(options);
-    knownOptions(this, options, ['name', 'color', 'width', 'opacity'], { radius: 'use "width" (pixels)', alpha: 'use "opacity"' });
+    knownOptions(this, options, ['name', 'color', 'width', 'opacity'], {
+      radius: 'use "width" (pixels)',
+      alpha: 'use "opacity"',
+    });
     this.#color = color3(this, 'color', options.color ?? [1, 0.9, 0.4]);
     this.#width = numberInRange(this, 'width', options.width ?? 12, 1, 64);
     this.#opacity = numberInRange(this, 'opacity', options.opacity ?? 0.6, 0, 1);

@@ -42,7 +42,8 @@ export class Highlight extends Attribute {
 
   constructor(options: HighlightOptions) {
     super(options);
-    if (typeof options !== 'object' || options === null) invalid('Highlight', 'options', '{ style: "selected" | "emphasised" | "planned" | … }', options);
+    if (typeof options !== 'object' || options === null)
+      invalid('Highlight', 'options', '{ style: "selected" | "emphasised" | "planned" | … }', options);
     knownOptions(this, options, ['name', 'style'], { type: 'use "style"' });
     this.#style = styleName(this, options.style);
   }
@@ -81,10 +82,14 @@ export class HighlightStyles extends SceneNode {
   readonly #styles = new Map<string, readonly PhysicalHighlight[]>();
 
   /** `styles` maps each style name to its physical attributes. */
-  constructor(styles: Readonly<Record<string, readonly PhysicalHighlight[]>> = {}, options: HighlightStylesOptions = {}) {
+  constructor(
+    styles: Readonly<Record<string, readonly PhysicalHighlight[]>> = {},
+    options: HighlightStylesOptions = {},
+  ) {
     super(options);
     knownOptions(this, options, ['name']);
-    if (typeof styles !== 'object' || styles === null || Array.isArray(styles)) invalid(this, 'styles', 'an object of style name → attributes', styles);
+    if (typeof styles !== 'object' || styles === null || Array.isArray(styles))
+      invalid(this, 'styles', 'an object of style name → attributes', styles);
     for (const [style, attributes] of Object.entries(styles)) this.#set(style, attributes);
   }
 
@@ -93,11 +98,17 @@ export class HighlightStyles extends SceneNode {
    * yellow halo, `planned` dashed blue edges.
    */
   static defaults(): HighlightStyles {
-    return new HighlightStyles({
-      selected: [new Silhouette({ color: [1, 0.55, 0], width: 3 }), new Halo({ color: [1, 0.75, 0.3], width: 10, opacity: 0.45 })],
-      emphasised: [new Halo({ color: [1, 0.9, 0.4], width: 14, opacity: 0.6 })],
-      planned: [new TextureEdges({ stroke: 'dashed', color: [0.1, 0.35, 0.9], width: 2.5, period: 12 })],
-    }, { name: 'default styles' });
+    return new HighlightStyles(
+      {
+        selected: [
+          new Silhouette({ color: [1, 0.55, 0], width: 3 }),
+          new Halo({ color: [1, 0.75, 0.3], width: 10, opacity: 0.45 }),
+        ],
+        emphasised: [new Halo({ color: [1, 0.9, 0.4], width: 14, opacity: 0.6 })],
+        planned: [new TextureEdges({ stroke: 'dashed', color: [0.1, 0.35, 0.9], width: 2.5, period: 12 })],
+      },
+      { name: 'default styles' },
+    );
   }
 
   /** @inheritdoc */
@@ -149,13 +160,25 @@ export class HighlightStyles extends SceneNode {
   #set(style: string, attributes: unknown): void {
     const name = styleName(this, style);
     const property = `styles.${name}`;
-    if (!Array.isArray(attributes)) invalid(this, property, 'an array of Silhouette, Halo or TextureEdges attributes', attributes);
+    if (!Array.isArray(attributes))
+      invalid(this, property, 'an array of Silhouette, Halo or TextureEdges attributes', attributes);
     const types = new Set<string>();
     attributes.forEach((a, i) => {
       if (!(a instanceof Attribute) || !physicalHighlightTypes.includes(a.attributeType)) {
-        invalid(this, `${property}[${i}]`, 'a Silhouette, Halo or TextureEdges (a style maps to physical highlights)', a instanceof SceneNode ? a.label() : a);
+        invalid(
+          this,
+          `${property}[${i}]`,
+          'a Silhouette, Halo or TextureEdges (a style maps to physical highlights)',
+          a instanceof SceneNode ? a.label() : a,
+        );
       }
-      if (types.has(a.attributeType)) invalid(this, `${property}[${i}]`, `at most one ${a.kind} per style (the second would hide the first)`, a.label());
+      if (types.has(a.attributeType))
+        invalid(
+          this,
+          `${property}[${i}]`,
+          `at most one ${a.kind} per style (the second would hide the first)`,
+          a.label(),
+        );
       types.add(a.attributeType);
     });
     for (const a of this.#styles.get(name) ?? []) a[dependents].delete(this);

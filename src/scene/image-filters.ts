@@ -20,7 +20,9 @@ export class BlurFilter extends GlobalEffect {
 
   constructor(options: BlurFilterOptions = {}) {
     super(options);
-    knownOptions(this, options, ['name', 'radius'], { sigma: 'give the kernel radius in pixels as radius (sigma = radius / 2)' });
+    knownOptions(this, options, ['name', 'radius'], {
+      sigma: 'give the kernel radius in pixels as radius (sigma = radius / 2)',
+    });
     this.#radius = numberInRange(this, 'radius', options.radius ?? 2, 0.5, 32);
   }
 

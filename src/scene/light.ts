@@ -10,7 +10,15 @@ import { Attribute } from './attribute.js';
 import { color3, type Color3 } from './color.js';
 import { SceneNode, type NodeOptions } from './node.js';
 import { shadowSettings, type ShadowSettings } from './shadow-settings.js';
-import { direction3, invalid, knownOptions, nonNegativeNumber, numberInRange, vector3, type Vector3 } from './validation.js';
+import {
+  direction3,
+  invalid,
+  knownOptions,
+  nonNegativeNumber,
+  numberInRange,
+  vector3,
+  type Vector3,
+} from './validation.js';
 
 /** Options every light takes. */
 export interface LightOptions extends NodeOptions {
@@ -137,7 +145,10 @@ export class DirectionalLight extends PlacedLight {
 
   constructor(options: DirectionalLightOptions = {}) {
     super(options);
-    knownOptions(this, options, [...PLACED_KEYS, 'direction'], { position: 'a directional light has no position; it shines along "direction"', target: 'give "direction"' });
+    knownOptions(this, options, [...PLACED_KEYS, 'direction'], {
+      position: 'a directional light has no position; it shines along "direction"',
+      target: 'give "direction"',
+    });
     this.#direction = direction3(this, 'direction', options.direction ?? [0, -1, 0]);
   }
 
@@ -185,7 +196,11 @@ export class PointLight extends PlacedLight {
 
   constructor(options: PointLightOptions = {}) {
     super(options);
-    if (new.target === PointLight) knownOptions(this, options, [...PLACED_KEYS, 'position', 'range'], { distance: 'use "range"', decay: 'falloff is inverse-square, windowed by "range"' });
+    if (new.target === PointLight)
+      knownOptions(this, options, [...PLACED_KEYS, 'position', 'range'], {
+        distance: 'use "range"',
+        decay: 'falloff is inverse-square, windowed by "range"',
+      });
     this.#position = vector3(this, 'position', options.position ?? [0, 0, 0]);
     this.#range = nonNegativeNumber(this, 'range', options.range ?? 0);
   }
@@ -234,7 +249,10 @@ export class SpotLight extends PointLight {
 
   constructor(options: SpotLightOptions = {}) {
     super(options);
-    knownOptions(this, options, [...PLACED_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra'], { distance: 'use "range"', target: 'give "direction"' });
+    knownOptions(this, options, [...PLACED_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra'], {
+      distance: 'use "range"',
+      target: 'give "direction"',
+    });
     this.#direction = direction3(this, 'direction', options.direction ?? [0, -1, 0]);
     this.#angle = this.#validateAngle(options.angle ?? Math.PI / 6);
     this.#penumbra = numberInRange(this, 'penumbra', options.penumbra ?? 0.1, 0, 1);

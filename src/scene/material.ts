@@ -57,8 +57,11 @@ export class Material extends Attribute {
   constructor(options: MaterialOptions = {}) {
     super(options);
     knownOptions(this, options, ['name', 'diffuse', 'specular', 'shininess', 'emissive', 'alpha', 'doubleSided'], {
-      color: 'the base colour is "diffuse" (sRGB)', opacity: 'use "alpha"', transparent: 'set "alpha" below 1',
-      map: 'textures are attributes: put a Texture before the shape', side: 'use "doubleSided: true"',
+      color: 'the base colour is "diffuse" (sRGB)',
+      opacity: 'use "alpha"',
+      transparent: 'set "alpha" below 1',
+      map: 'textures are attributes: put a Texture before the shape',
+      side: 'use "doubleSided: true"',
     });
     const d = MATERIAL_DEFAULTS;
     this.#diffuse = color3(this, 'diffuse', options.diffuse ?? d.diffuse);

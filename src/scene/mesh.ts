@@ -91,8 +91,14 @@ export class Mesh {
   #welded: { version: number; value: Uint32Array } | undefined;
 
   constructor(data: MeshData) {
-    if (data instanceof Mesh) throw new GeometryError('new Mesh() takes vertex data, not a Mesh; a shape that draws a mesh is new Shape(mesh, options)');
-    knownOptions('mesh', data, ['name', 'positions', 'normals', 'uvs', 'tangents', 'indices'], { position: 'use "positions"', index: 'use "indices"' });
+    if (data instanceof Mesh)
+      throw new GeometryError(
+        'new Mesh() takes vertex data, not a Mesh; a shape that draws a mesh is new Shape(mesh, options)',
+      );
+    knownOptions('mesh', data, ['name', 'positions', 'normals', 'uvs', 'tangents', 'indices'], {
+      position: 'use "positions"',
+      index: 'use "indices"',
+    });
     this.name = data.name === undefined ? '' : stringValue('mesh', 'name', data.name);
     if (data.positions === undefined) throw new GeometryError(`${this.label()}: positions are missing`);
     this.#positions = toFloat32(data.positions)!;
@@ -210,7 +216,8 @@ export class Mesh {
    * vertices that differ only in normals or uvs share one. Cached until the next change.
    */
   weldedIndices(): Uint32Array {
-    if (this.#welded?.version !== this.#version) this.#welded = { version: this.#version, value: Uint32Array.from(this.#weld()) };
+    if (this.#welded?.version !== this.#version)
+      this.#welded = { version: this.#version, value: Uint32Array.from(this.#weld()) };
     return this.#welded.value;
   }
 
@@ -218,9 +225,13 @@ export class Mesh {
   computeNormals(): this {
     const p = this.#positions;
     const n = new Float32Array(p.length);
-    const e1 = vec3.create(), e2 = vec3.create(), face = vec3.create();
+    const e1 = vec3.create(),
+      e2 = vec3.create(),
+      face = vec3.create();
     for (let t = 0; t < this.triangleCount; t++) {
-      const a = this.vertexIndex(3 * t), b = this.vertexIndex(3 * t + 1), c = this.vertexIndex(3 * t + 2);
+      const a = this.vertexIndex(3 * t),
+        b = this.vertexIndex(3 * t + 1),
+        c = this.vertexIndex(3 * t + 2);
       vec3.set(e1, p[3 * b]! - p[3 * a]!, p[3 * b + 1]! - p[3 * a + 1]!, p[3 * b + 2]! - p[3 * a + 2]!);
       vec3.set(e2, p[3 * c]! - p[3 * a]!, p[3 * c + 1]! - p[3 * a + 1]!, p[3 * c + 2]! - p[3 * a + 2]!);
       // The unnormalised cross product is twice the area: the weighting comes for free.
@@ -249,14 +260,24 @@ export class Mesh {
     const uv = this.#uvs;
     if (!uv) throw new GeometryError(`${this.label()}: computeTangents needs uvs; give the mesh texture coordinates`);
     if (!this.#normals) this.computeNormals();
-    const p = this.#positions, n = this.#normals!;
-    const tan = new Float32Array(p.length), bitan = new Float32Array(p.length);
+    const p = this.#positions,
+      n = this.#normals!;
+    const tan = new Float32Array(p.length),
+      bitan = new Float32Array(p.length);
     for (let t = 0; t < this.triangleCount; t++) {
-      const a = this.vertexIndex(3 * t), b = this.vertexIndex(3 * t + 1), c = this.vertexIndex(3 * t + 2);
-      const x1 = p[3 * b]! - p[3 * a]!, y1 = p[3 * b + 1]! - p[3 * a + 1]!, z1 = p[3 * b + 2]! - p[3 * a + 2]!;
-      const x2 = p[3 * c]! - p[3 * a]!, y2 = p[3 * c + 1]! - p[3 * a + 1]!, z2 = p[3 * c + 2]! - p[3 * a + 2]!;
-      const s1 = uv[2 * b]! - uv[2 * a]!, t1 = uv[2 * b + 1]! - uv[2 * a + 1]!;
-      const s2 = uv[2 * c]! - uv[2 * a]!, t2 = uv[2 * c + 1]! - uv[2 * a + 1]!;
+      const a = this.vertexIndex(3 * t),
+        b = this.vertexIndex(3 * t + 1),
+        c = this.vertexIndex(3 * t + 2);
+      const x1 = p[3 * b]! - p[3 * a]!,
+        y1 = p[3 * b + 1]! - p[3 * a + 1]!,
+        z1 = p[3 * b + 2]! - p[3 * a + 2]!;
+      const x2 = p[3 * c]! - p[3 * a]!,
+        y2 = p[3 * c + 1]! - p[3 * a + 1]!,
+        z2 = p[3 * c + 2]! - p[3 * a + 2]!;
+      const s1 = uv[2 * b]! - uv[2 * a]!,
+        t1 = uv[2 * b + 1]! - uv[2 * a + 1]!;
+      const s2 = uv[2 * c]! - uv[2 * a]!,
+        t2 = uv[2 * c + 1]! - uv[2 * a + 1]!;
       const det = s1 * t2 - s2 * t1;
       // A triangle whose uvs have no area says nothing about the tangent direction.
       if (det === 0 || !Number.isFinite(det)) continue;
@@ -271,7 +292,10 @@ export class Mesh {
       }
     }
     const out = new Float32Array(this.vertexCount * 4);
-    const nv = vec3.create(), tv = vec3.create(), bv = vec3.create(), cross = vec3.create();
+    const nv = vec3.create(),
+      tv = vec3.create(),
+      bv = vec3.create(),
+      cross = vec3.create();
     for (let v = 0; v < this.vertexCount; v++) {
       vec3.set(nv, n[3 * v]!, n[3 * v + 1]!, n[3 * v + 2]!);
       vec3.set(tv, tan[3 * v]!, tan[3 * v + 1]!, tan[3 * v + 2]!);
@@ -315,7 +339,8 @@ export class Mesh {
   #validate(): void {
     const label = this.label();
     const p = this.#positions;
-    if (!(p instanceof Float32Array)) throw new GeometryError(`${label}: positions must be a Float32Array or array of numbers`);
+    if (!(p instanceof Float32Array))
+      throw new GeometryError(`${label}: positions must be a Float32Array or array of numbers`);
     if (p.length % 3 !== 0) {
       throw new GeometryError(`${label}: positions has ${p.length} values; expected 3 per vertex`);
     }
@@ -329,7 +354,8 @@ export class Mesh {
         );
       }
       for (let i = 0; i < array.length; i++) {
-        if (!Number.isFinite(array[i])) throw new GeometryError(`${label}: ${what} ${Math.floor(i / size)} is ${array[i]}`);
+        if (!Number.isFinite(array[i]))
+          throw new GeometryError(`${label}: ${what} ${Math.floor(i / size)} is ${array[i]}`);
       }
     };
     check(p, 'position', 3, 'positions');
@@ -340,7 +366,8 @@ export class Mesh {
     if (tangents) {
       for (let v = 0; v < count; v++) {
         const w = tangents[4 * v + 3]!;
-        if (w !== 1 && w !== -1) throw new GeometryError(`${label}: tangent ${v} has handedness ${w}; expected 1 or -1`);
+        if (w !== 1 && w !== -1)
+          throw new GeometryError(`${label}: tangent ${v} has handedness ${w}; expected 1 or -1`);
       }
     }
     const indices = this.#indices;
@@ -349,7 +376,8 @@ export class Mesh {
         throw new GeometryError(`${label}: ${indices.length} indices is not a positive multiple of 3`);
       }
       for (let i = 0; i < indices.length; i++) {
-        if (indices[i]! >= count) throw new GeometryError(`${label}: index ${i} is ${indices[i]}, out of range for ${count} vertices`);
+        if (indices[i]! >= count)
+          throw new GeometryError(`${label}: index ${i} is ${indices[i]}, out of range for ${count} vertices`);
       }
     } else if (count % 3 !== 0) {
       throw new GeometryError(`${label}: ${count} vertices without indices is not a multiple of 3; add indices`);
@@ -364,9 +392,14 @@ export class Mesh {
     const backward = new Map<number, number>();
     let degenerate = 0;
     const p = this.#positions;
-    const e1 = vec3.create(), e2 = vec3.create(), e3 = vec3.create(), cross = vec3.create();
+    const e1 = vec3.create(),
+      e2 = vec3.create(),
+      e3 = vec3.create(),
+      cross = vec3.create();
     for (let t = 0; t < this.triangleCount; t++) {
-      const a = this.vertexIndex(3 * t), b = this.vertexIndex(3 * t + 1), c = this.vertexIndex(3 * t + 2);
+      const a = this.vertexIndex(3 * t),
+        b = this.vertexIndex(3 * t + 1),
+        c = this.vertexIndex(3 * t + 2);
       const corners = [weld[a]!, weld[b]!, weld[c]!];
       if (corners[0] === corners[1] || corners[1] === corners[2] || corners[2] === corners[0]) {
         degenerate++;
@@ -379,15 +412,19 @@ export class Mesh {
       // A collinear triangle with three distinct corners still connects its edges, so it stays in.
       if (vec3.length(vec3.cross(cross, e1, e2)) <= ZERO_AREA * longest) degenerate++;
       for (let k = 0; k < 3; k++) {
-        const from = corners[k]!, to = corners[(k + 1) % 3]!;
+        const from = corners[k]!,
+          to = corners[(k + 1) % 3]!;
         const key = Math.min(from, to) * welded + Math.max(from, to);
         const map = from < to ? forward : backward;
         map.set(key, (map.get(key) ?? 0) + 1);
       }
     }
-    let openEdges = 0, nonManifoldEdges = 0, inconsistentEdges = 0;
+    let openEdges = 0,
+      nonManifoldEdges = 0,
+      inconsistentEdges = 0;
     for (const key of new Set([...forward.keys(), ...backward.keys()])) {
-      const f = forward.get(key) ?? 0, b = backward.get(key) ?? 0;
+      const f = forward.get(key) ?? 0,
+        b = backward.get(key) ?? 0;
       if (f + b === 1) openEdges++;
       else if (f + b > 2) nonManifoldEdges++;
       else if (f !== b) inconsistentEdges++;
@@ -395,7 +432,9 @@ export class Mesh {
     const edges = forward.size + backward.size;
     return {
       closed: edges > 0 && openEdges === 0 && nonManifoldEdges === 0 && inconsistentEdges === 0,
-      openEdges, nonManifoldEdges, inconsistentEdges,
+      openEdges,
+      nonManifoldEdges,
+      inconsistentEdges,
       degenerateTriangles: degenerate,
       weldedVertexCount: welded,
     };
@@ -419,16 +458,23 @@ export class Mesh {
     const cells = new Map<string, number[]>();
     const representatives: number[] = [];
     for (let v = 0; v < this.vertexCount; v++) {
-      const x = p[3 * v]!, y = p[3 * v + 1]!, z = p[3 * v + 2]!;
-      const cx = Math.floor(x / tolerance), cy = Math.floor(y / tolerance), cz = Math.floor(z / tolerance);
+      const x = p[3 * v]!,
+        y = p[3 * v + 1]!,
+        z = p[3 * v + 2]!;
+      const cx = Math.floor(x / tolerance),
+        cy = Math.floor(y / tolerance),
+        cz = Math.floor(z / tolerance);
       let found = -1;
       search: for (let dx = -1; dx <= 1; dx++) {
         for (let dy = -1; dy <= 1; dy++) {
           for (let dz = -1; dz <= 1; dz++) {
             for (const r of cells.get(`${cx + dx},${cy + dy},${cz + dz}`) ?? []) {
               const u = representatives[r]!;
-              if (Math.abs(p[3 * u]! - x) <= tolerance && Math.abs(p[3 * u + 1]! - y) <= tolerance
-                && Math.abs(p[3 * u + 2]! - z) <= tolerance) {
+              if (
+                Math.abs(p[3 * u]! - x) <= tolerance &&
+                Math.abs(p[3 * u + 1]! - y) <= tolerance &&
+                Math.abs(p[3 * u + 2]! - z) <= tolerance
+              ) {
                 found = r;
                 break search;
               }

@@ -54,7 +54,10 @@ export abstract class Mirror extends Attribute {
   }
 }
 
-const MIRROR_HINTS = { reflectivity: 'use "brightness" (0–1)', color: 'a mirror shows its reflection; its own colour is its Material' };
+const MIRROR_HINTS = {
+  reflectivity: 'use "brightness" (0–1)',
+  color: 'a mirror shows its reflection; its own colour is its Material',
+};
 
 /** The facet shapes that follow reflect the shapes that are `Mirrored` in this mirror. */
 export class PlanarMirror extends Mirror {
@@ -112,7 +115,10 @@ export class EnvironmentMirror extends Mirror {
 
   constructor(options: EnvironmentMirrorOptions = {}) {
     super(options);
-    knownOptions(this, options, ['name', 'brightness', 'size'], { ...MIRROR_HINTS, resolution: 'use "size" (texels per cube face)' });
+    knownOptions(this, options, ['name', 'brightness', 'size'], {
+      ...MIRROR_HINTS,
+      resolution: 'use "size" (texels per cube face)',
+    });
     this.#size = cubeSize(this, options.size ?? 256);
   }
 
@@ -133,7 +139,13 @@ export class EnvironmentMirror extends Mirror {
 }
 
 function cubeSize(subject: Subject, value: unknown): number {
-  if (typeof value !== 'number' || !Number.isInteger(value) || value < 16 || value > 2048 || (value & (value - 1)) !== 0) {
+  if (
+    typeof value !== 'number' ||
+    !Number.isInteger(value) ||
+    value < 16 ||
+    value > 2048 ||
+    (value & (value - 1)) !== 0
+  ) {
     invalid(subject, 'size', 'a power of two in [16,2048]', value);
   }
   return value;

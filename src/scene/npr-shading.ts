@@ -116,7 +116,10 @@ export class HatchingShading extends SurfaceShading {
 
   constructor(options: HatchingShadingOptions = {}) {
     super(options);
-    knownOptions(this, options, ['name', 'ink', 'paper', 'spacing'], { color: 'use "ink" and "paper"', density: 'use "spacing" (pixels)' });
+    knownOptions(this, options, ['name', 'ink', 'paper', 'spacing'], {
+      color: 'use "ink" and "paper"',
+      density: 'use "spacing" (pixels)',
+    });
     this.#ink = color3(this, 'ink', options.ink ?? [0.08, 0.08, 0.1]);
     this.#paper = color3(this, 'paper', options.paper ?? [0.97, 0.95, 0.9]);
     this.#spacing = numberInRange(this, 'spacing', options.spacing ?? 6, 3, 64);
@@ -188,8 +191,11 @@ export class EdgeEnhancement extends SurfaceShading {
 
   constructor(options: EdgeEnhancementOptions = {}) {
     super(options);
-    knownOptions(this, options, ['name', 'color', 'width', 'depthThreshold', 'normalThreshold'],
-      { thickness: 'use "width" (pixels)', threshold: 'use "depthThreshold" and "normalThreshold"', creaseAngle: 'use "normalThreshold" (degrees)' });
+    knownOptions(this, options, ['name', 'color', 'width', 'depthThreshold', 'normalThreshold'], {
+      thickness: 'use "width" (pixels)',
+      threshold: 'use "depthThreshold" and "normalThreshold"',
+      creaseAngle: 'use "normalThreshold" (degrees)',
+    });
     this.#color = color3(this, 'color', options.color ?? [0, 0, 0]);
     this.#width = integerInRange(this, 'width', options.width ?? 2, 1, 4);
     this.#depthThreshold = numberInRange(this, 'depthThreshold', options.depthThreshold ?? 0.02, 0.001, 1);

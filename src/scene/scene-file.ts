@@ -27,7 +27,16 @@ import { Halo } from './halo.js';
 import { Highlight, HighlightStyles, type PhysicalHighlight } from './highlight.js';
 import { Silhouette } from './silhouette.js';
 import { Bumpmap, ToonShading } from './surface-shading.js';
-import { CSGComplement, CSGIntersection, CSGOperation, CSGPartialProduct, CSGPrimitive, CSGSubtraction, CSGUnion, type CSGOperand } from './csg.js';
+import {
+  CSGComplement,
+  CSGIntersection,
+  CSGOperation,
+  CSGPartialProduct,
+  CSGPrimitive,
+  CSGSubtraction,
+  CSGUnion,
+  type CSGOperand,
+} from './csg.js';
 import { Alternative } from './alternative.js';
 import { defaultTransparencySettings } from './transparency-settings.js';
 import { EdgeEnhancement, GoochShading, HatchingShading } from './npr-shading.js';
@@ -52,11 +61,38 @@ export interface LoadedScene {
 }
 
 const NODE_TYPES = [
-  'group', 'switch', 'transform', 'shape', 'material', 'texture',
-  'ambient-light', 'directional-light', 'point-light', 'spot-light', 'silhouette', 'halo', 'texture-edges', 'highlight', 'toon-shading',
-  'gooch-shading', 'hatching-shading', 'edge-enhancement', 'bumpmap',
-  'csg-union', 'csg-intersection', 'csg-subtraction', 'csg-primitive', 'csg-partial-product', 'csg-complement',
-  'shadow-casting', 'shadowed', 'planar-mirror', 'environment-mirror', 'mirrored', 'alternative', 'use',
+  'group',
+  'switch',
+  'transform',
+  'shape',
+  'material',
+  'texture',
+  'ambient-light',
+  'directional-light',
+  'point-light',
+  'spot-light',
+  'silhouette',
+  'halo',
+  'texture-edges',
+  'highlight',
+  'toon-shading',
+  'gooch-shading',
+  'hatching-shading',
+  'edge-enhancement',
+  'bumpmap',
+  'csg-union',
+  'csg-intersection',
+  'csg-subtraction',
+  'csg-primitive',
+  'csg-partial-product',
+  'csg-complement',
+  'shadow-casting',
+  'shadowed',
+  'planar-mirror',
+  'environment-mirror',
+  'mirrored',
+  'alternative',
+  'use',
 ] as const;
 const EFFECT_TYPES = Object.keys(effectFileTypes);
 const GEOMETRY_TYPES = ['box', 'sphere', 'cylinder', 'cone', 'torus', 'plane', 'mesh'] as const;
@@ -65,28 +101,28 @@ const CAMERA_TYPES = ['perspective', 'orthographic'] as const;
 const NODE_KEYS = ['type', 'id', 'name'];
 const LIGHT_KEYS = [...NODE_KEYS, 'color', 'intensity'];
 const KEYS: Record<string, readonly string[]> = {
-  'group': [...NODE_KEYS, 'children'],
-  'switch': [...NODE_KEYS, 'children', 'active'],
-  'transform': [...NODE_KEYS, 'translate', 'rotate', 'scale', 'matrix'],
-  'shape': [...NODE_KEYS, 'geometry', 'material', 'attributes'],
-  'material': [...NODE_KEYS, 'diffuse', 'specular', 'shininess', 'emissive', 'alpha', 'doubleSided'],
-  'texture': [...NODE_KEYS, 'width', 'height', 'data', 'colorSpace', 'wrap', 'filter', 'mipmaps'],
+  group: [...NODE_KEYS, 'children'],
+  switch: [...NODE_KEYS, 'children', 'active'],
+  transform: [...NODE_KEYS, 'translate', 'rotate', 'scale', 'matrix'],
+  shape: [...NODE_KEYS, 'geometry', 'material', 'attributes'],
+  material: [...NODE_KEYS, 'diffuse', 'specular', 'shininess', 'emissive', 'alpha', 'doubleSided'],
+  texture: [...NODE_KEYS, 'width', 'height', 'data', 'colorSpace', 'wrap', 'filter', 'mipmaps'],
   'ambient-light': LIGHT_KEYS,
   'directional-light': [...LIGHT_KEYS, 'direction', 'beacon', 'shadow'],
   'point-light': [...LIGHT_KEYS, 'position', 'range', 'beacon', 'shadow'],
   'spot-light': [...LIGHT_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra', 'beacon', 'shadow'],
   'shadow-casting': [...NODE_KEYS, 'light'],
-  'shadowed': [...NODE_KEYS, 'light'],
+  shadowed: [...NODE_KEYS, 'light'],
   'planar-mirror': [...NODE_KEYS, 'brightness', 'background', 'technique'],
   'environment-mirror': [...NODE_KEYS, 'brightness', 'size'],
-  'mirrored': [...NODE_KEYS, 'mirror'],
-  'silhouette': [...NODE_KEYS, 'color', 'width'],
-  'alternative': [...NODE_KEYS, 'alternative', 'alpha'],
-  'halo': [...NODE_KEYS, 'color', 'width', 'opacity'],
+  mirrored: [...NODE_KEYS, 'mirror'],
+  silhouette: [...NODE_KEYS, 'color', 'width'],
+  alternative: [...NODE_KEYS, 'alternative', 'alpha'],
+  halo: [...NODE_KEYS, 'color', 'width', 'opacity'],
   'texture-edges': [...NODE_KEYS, 'stroke', 'color', 'width', 'period', 'creaseAngle', 'silhouettes'],
-  'highlight': [...NODE_KEYS, 'style'],
+  highlight: [...NODE_KEYS, 'style'],
   'toon-shading': [...NODE_KEYS, 'bands'],
-  'bumpmap': [...NODE_KEYS, 'normalMap', 'strength'],
+  bumpmap: [...NODE_KEYS, 'normalMap', 'strength'],
   'csg-union': [...NODE_KEYS, 'left', 'right'],
   'csg-intersection': [...NODE_KEYS, 'left', 'right'],
   'csg-subtraction': [...NODE_KEYS, 'left', 'right'],
@@ -96,17 +132,30 @@ const KEYS: Record<string, readonly string[]> = {
   'gooch-shading': [...NODE_KEYS, 'warm', 'cool', 'alpha', 'beta'],
   'hatching-shading': [...NODE_KEYS, 'ink', 'paper', 'spacing'],
   'edge-enhancement': [...NODE_KEYS, 'color', 'width', 'depthThreshold', 'normalThreshold'],
-  'use': ['type', 'ref'],
-  'box': ['type', 'name', 'size', 'width', 'height', 'depth'],
-  'sphere': ['type', 'name', 'radius', 'widthSegments', 'heightSegments'],
-  'cylinder': ['type', 'name', 'radius', 'height', 'radialSegments', 'capped'],
-  'cone': ['type', 'name', 'radius', 'height', 'radialSegments'],
-  'torus': ['type', 'name', 'radius', 'tube', 'radialSegments', 'tubularSegments'],
-  'plane': ['type', 'name', 'width', 'height', 'widthSegments', 'heightSegments'],
-  'mesh': ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'indices', 'facet'],
-  'perspective': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
-  'orthographic': ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'left', 'right', 'bottom', 'top', 'adaptToAspect'],
-  'scene': ['name', 'background', 'camera', 'effects', 'transparency', 'children', 'highlightStyles'],
+  use: ['type', 'ref'],
+  box: ['type', 'name', 'size', 'width', 'height', 'depth'],
+  sphere: ['type', 'name', 'radius', 'widthSegments', 'heightSegments'],
+  cylinder: ['type', 'name', 'radius', 'height', 'radialSegments', 'capped'],
+  cone: ['type', 'name', 'radius', 'height', 'radialSegments'],
+  torus: ['type', 'name', 'radius', 'tube', 'radialSegments', 'tubularSegments'],
+  plane: ['type', 'name', 'width', 'height', 'widthSegments', 'heightSegments'],
+  mesh: ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'indices', 'facet'],
+  perspective: ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
+  orthographic: [
+    'type',
+    'name',
+    'position',
+    'target',
+    'up',
+    'near',
+    'far',
+    'left',
+    'right',
+    'bottom',
+    'top',
+    'adaptToAspect',
+  ],
+  scene: ['name', 'background', 'camera', 'effects', 'transparency', 'children', 'highlightStyles'],
 };
 
 type Fields = Record<string, unknown>;
@@ -128,8 +177,10 @@ function array(value: unknown, path: string): unknown[] {
 
 function checkKeys(fields: Fields, path: string, keys: readonly string[]): void {
   for (const [key, value] of Object.entries(fields)) {
-    if (!keys.includes(key)) throw new SceneFileError(`${path}.${key}`, `unknown key; expected one of ${keys.join(', ')}`);
-    if (value === null) throw new SceneFileError(`${path}.${key}`, 'null is not a value here; leave the key out for the default');
+    if (!keys.includes(key))
+      throw new SceneFileError(`${path}.${key}`, `unknown key; expected one of ${keys.join(', ')}`);
+    if (value === null)
+      throw new SceneFileError(`${path}.${key}`, 'null is not a value here; leave the key out for the default');
   }
 }
 
@@ -157,7 +208,11 @@ function numbers(value: unknown, path: string, integers: boolean): number[] {
   const list = array(value, path);
   list.forEach((n, i) => {
     const ok = typeof n === 'number' && (integers ? Number.isInteger(n) && n >= 0 : Number.isFinite(n));
-    if (!ok) throw new SceneFileError(`${path}[${i}]`, `expected ${integers ? 'integer ≥ 0' : 'finite number'}, got ${describe(n)}`);
+    if (!ok)
+      throw new SceneFileError(
+        `${path}[${i}]`,
+        `expected ${integers ? 'integer ≥ 0' : 'finite number'}, got ${describe(n)}`,
+      );
   });
   return list as number[];
 }
@@ -175,12 +230,29 @@ class SceneLoader {
     const list = root.children === undefined ? [] : array(root.children, 'scene.children');
     this.#collectIds(list, 'scene.children');
     if (typeof root.highlightStyles === 'object' && root.highlightStyles !== null) {
-      for (const [style, styleList] of Object.entries(root.highlightStyles)) this.#collectIds(styleList, `scene.highlightStyles.${style}`);
+      for (const [style, styleList] of Object.entries(root.highlightStyles))
+        this.#collectIds(styleList, `scene.highlightStyles.${style}`);
     }
     const children = list.map((child, i) => this.#node(child, `scene.children[${i}]`));
-    const effects = root.effects === undefined ? [] : array(root.effects, 'scene.effects').map((e, i) => this.#effect(e, `scene.effects[${i}]`));
-    const highlightStyles = root.highlightStyles === undefined ? undefined : this.#highlightStyles(root.highlightStyles, 'scene.highlightStyles');
-    const scene = construct('scene', () => new Scene(children, { name: as(root.name), background: as(root.background), effects, transparency: as(root.transparency), ...(highlightStyles ? { highlightStyles } : {}) }));
+    const effects =
+      root.effects === undefined
+        ? []
+        : array(root.effects, 'scene.effects').map((e, i) => this.#effect(e, `scene.effects[${i}]`));
+    const highlightStyles =
+      root.highlightStyles === undefined
+        ? undefined
+        : this.#highlightStyles(root.highlightStyles, 'scene.highlightStyles');
+    const scene = construct(
+      'scene',
+      () =>
+        new Scene(children, {
+          name: as(root.name),
+          background: as(root.background),
+          effects,
+          transparency: as(root.transparency),
+          ...(highlightStyles ? { highlightStyles } : {}),
+        }),
+    );
     for (const { light, ref, path } of this.#beacons) {
       const node = this.#reference(ref, path);
       light.beacon = node;
@@ -194,7 +266,10 @@ class SceneLoader {
     const type = f.type;
     const fileType = typeof type === 'string' ? effectFileTypes[type] : undefined;
     if (!fileType) {
-      throw new SceneFileError(`${path}.type`, `${type === undefined ? 'missing' : `unknown global effect ${describe(type)}`}; known types: ${EFFECT_TYPES.join(', ')}`);
+      throw new SceneFileError(
+        `${path}.type`,
+        `${type === undefined ? 'missing' : `unknown global effect ${describe(type)}`}; known types: ${EFFECT_TYPES.join(', ')}`,
+      );
     }
     checkKeys(f, path, ['type', 'name', ...fileType.keys]);
     return construct(path, () => fileType.make(f));
@@ -208,7 +283,10 @@ class SceneLoader {
       styles[style] = array(list, `${path}.${style}`).map((a, i) => {
         const node = this.#node(a, `${path}.${style}[${i}]`);
         if (!(node instanceof Silhouette || node instanceof Halo || node instanceof TextureEdges)) {
-          throw new SceneFileError(`${path}.${style}[${i}]`, `expected a silhouette, halo or texture-edges, got ${node.label()}`);
+          throw new SceneFileError(
+            `${path}.${style}[${i}]`,
+            `expected a silhouette, halo or texture-edges, got ${node.label()}`,
+          );
         }
         return node;
       });
@@ -227,7 +305,8 @@ class SceneLoader {
     const fields = item as Fields;
     if (typeof fields.id === 'string') {
       const earlier = this.#ids.get(fields.id);
-      if (earlier) throw new SceneFileError(`${path}.id`, `duplicate id ${describe(fields.id)} (first used at ${earlier.path})`);
+      if (earlier)
+        throw new SceneFileError(`${path}.id`, `duplicate id ${describe(fields.id)} (first used at ${earlier.path})`);
       this.#ids.set(fields.id, { json: fields, path, impliedType });
     }
     this.#collectIds(fields.children, `${path}.children`);
@@ -240,14 +319,18 @@ class SceneLoader {
   }
 
   #reference(ref: unknown, path: string): SceneNode {
-    if (typeof ref !== 'string') throw new SceneFileError(path, `expected the id of a node (a string), got ${describe(ref)}`);
+    if (typeof ref !== 'string')
+      throw new SceneFileError(path, `expected the id of a node (a string), got ${describe(ref)}`);
     const entry = this.#ids.get(ref);
     if (!entry) {
       const known = [...this.#ids.keys()].map((id) => JSON.stringify(id)).join(', ') || 'none';
       throw new SceneFileError(path, `no node has id ${describe(ref)}; ids in this file: ${known}`);
     }
     if (this.#building.has(entry.json)) {
-      throw new SceneFileError(path, `${describe(ref)} (${entry.path}) contains this reference, so using it here would create a cycle`);
+      throw new SceneFileError(
+        path,
+        `${describe(ref)} (${entry.path}) contains this reference, so using it here would create a cycle`,
+      );
     }
     return this.#node(entry.json, entry.path, entry.impliedType);
   }
@@ -292,14 +375,34 @@ class SceneLoader {
       case 'silhouette':
         return construct(path, () => new Silhouette({ name, color: as(f.color), width: as(f.width) }));
       case 'halo':
-        return construct(path, () => new Halo({ name, color: as(f.color), width: as(f.width), opacity: as(f.opacity) }));
+        return construct(
+          path,
+          () => new Halo({ name, color: as(f.color), width: as(f.width), opacity: as(f.opacity) }),
+        );
       case 'texture-edges': {
         // A pattern name, or a texture node (inline, where "type" may be left out, or a "use").
-        const stroke = typeof f.stroke === 'object' && f.stroke !== null ? this.#node(f.stroke, `${path}.stroke`, 'texture') : f.stroke;
-        if (typeof stroke === 'object' && !(stroke instanceof Texture)) throw new SceneFileError(`${path}.stroke`, `expected a pattern name or a texture, got ${(stroke as SceneNode).label()}`);
-        return construct(path, () => new TextureEdges({
-          name, stroke: as(stroke), color: as(f.color), width: as(f.width), period: as(f.period), creaseAngle: as(f.creaseAngle), silhouettes: as(f.silhouettes),
-        }));
+        const stroke =
+          typeof f.stroke === 'object' && f.stroke !== null
+            ? this.#node(f.stroke, `${path}.stroke`, 'texture')
+            : f.stroke;
+        if (typeof stroke === 'object' && !(stroke instanceof Texture))
+          throw new SceneFileError(
+            `${path}.stroke`,
+            `expected a pattern name or a texture, got ${(stroke as SceneNode).label()}`,
+          );
+        return construct(
+          path,
+          () =>
+            new TextureEdges({
+              name,
+              stroke: as(stroke),
+              color: as(f.color),
+              width: as(f.width),
+              period: as(f.period),
+              creaseAngle: as(f.creaseAngle),
+              silhouettes: as(f.silhouettes),
+            }),
+        );
       }
       case 'highlight':
         return construct(path, () => new Highlight({ name, style: as(f.style) }));
@@ -309,13 +412,25 @@ class SceneLoader {
       case 'csg-intersection':
       case 'csg-subtraction': {
         const operand = (side: 'left' | 'right'): CSGOperand => {
-          if (f[side] === undefined) throw new SceneFileError(`${path}.${side}`, 'missing; a CSG operation has two operands: left and right');
+          if (f[side] === undefined)
+            throw new SceneFileError(`${path}.${side}`, 'missing; a CSG operation has two operands: left and right');
           const node = this.#node(f[side], `${path}.${side}`);
-          if (!(node instanceof CSGOperation) && !(node instanceof CSGPrimitive)) throw new SceneFileError(`${path}.${side}`, `expected a csg-primitive or a CSG operation, got ${node.label()}`);
+          if (!(node instanceof CSGOperation) && !(node instanceof CSGPrimitive))
+            throw new SceneFileError(
+              `${path}.${side}`,
+              `expected a csg-primitive or a CSG operation, got ${node.label()}`,
+            );
           return node;
         };
-        const left = operand('left'), right = operand('right');
-        return construct(path, () => (type === 'csg-union' ? new CSGUnion(left, right, { name }) : type === 'csg-intersection' ? new CSGIntersection(left, right, { name }) : new CSGSubtraction(left, right, { name })));
+        const left = operand('left'),
+          right = operand('right');
+        return construct(path, () =>
+          type === 'csg-union'
+            ? new CSGUnion(left, right, { name })
+            : type === 'csg-intersection'
+              ? new CSGIntersection(left, right, { name })
+              : new CSGSubtraction(left, right, { name }),
+        );
       }
       case 'csg-primitive': {
         const children = this.#children(f, path);
@@ -324,12 +439,20 @@ class SceneLoader {
       case 'csg-partial-product':
         return construct(path, () => new CSGPartialProduct({ name }));
       case 'csg-complement':
-        return construct(path, () => new CSGComplement({ name, operation: as(f.operation), convexity: as(f.convexity) }));
+        return construct(
+          path,
+          () => new CSGComplement({ name, operation: as(f.operation), convexity: as(f.convexity) }),
+        );
       case 'bumpmap': {
-        if (f.normalMap === undefined) throw new SceneFileError(`${path}.normalMap`, 'missing; give a texture (colorSpace "linear") holding the tangent-space normals');
+        if (f.normalMap === undefined)
+          throw new SceneFileError(
+            `${path}.normalMap`,
+            'missing; give a texture (colorSpace "linear") holding the tangent-space normals',
+          );
         // The shorthand may leave out `"type": "texture"`.
         const normalMap = this.#node(f.normalMap, `${path}.normalMap`, 'texture');
-        if (!(normalMap instanceof Texture)) throw new SceneFileError(`${path}.normalMap`, `expected a texture, got ${normalMap.label()}`);
+        if (!(normalMap instanceof Texture))
+          throw new SceneFileError(`${path}.normalMap`, `expected a texture, got ${normalMap.label()}`);
         return construct(path, () => new Bumpmap({ name, normalMap, strength: as(f.strength) }));
       }
       case 'alternative':
@@ -337,32 +460,74 @@ class SceneLoader {
         try {
           return new Alternative({ name, id: as(f.alternative), alpha: as(f.alpha) });
         } catch (error) {
-          if (error instanceof InvalidValueError) throw new SceneFileError(`${path}.${error.property === 'id' ? 'alternative' : error.property}`, error.detail);
+          if (error instanceof InvalidValueError)
+            throw new SceneFileError(
+              `${path}.${error.property === 'id' ? 'alternative' : error.property}`,
+              error.detail,
+            );
           throw error;
         }
       case 'gooch-shading':
-        return construct(path, () => new GoochShading({ name, warm: as(f.warm), cool: as(f.cool), alpha: as(f.alpha), beta: as(f.beta) }));
+        return construct(
+          path,
+          () => new GoochShading({ name, warm: as(f.warm), cool: as(f.cool), alpha: as(f.alpha), beta: as(f.beta) }),
+        );
       case 'hatching-shading':
-        return construct(path, () => new HatchingShading({ name, ink: as(f.ink), paper: as(f.paper), spacing: as(f.spacing) }));
+        return construct(
+          path,
+          () => new HatchingShading({ name, ink: as(f.ink), paper: as(f.paper), spacing: as(f.spacing) }),
+        );
       case 'edge-enhancement':
-        return construct(path, () => new EdgeEnhancement({
-          name, color: as(f.color), width: as(f.width), depthThreshold: as(f.depthThreshold), normalThreshold: as(f.normalThreshold),
-        }));
+        return construct(
+          path,
+          () =>
+            new EdgeEnhancement({
+              name,
+              color: as(f.color),
+              width: as(f.width),
+              depthThreshold: as(f.depthThreshold),
+              normalThreshold: as(f.normalThreshold),
+            }),
+        );
       case 'shadow-casting':
       case 'shadowed': {
-        if (f.light === undefined) throw new SceneFileError(`${path}.light`, 'missing; give the id of the light whose shadow is meant');
+        if (f.light === undefined)
+          throw new SceneFileError(`${path}.light`, 'missing; give the id of the light whose shadow is meant');
         const light = this.#reference(f.light, `${path}.light`);
-        if (!(light instanceof PlacedLight)) throw new SceneFileError(`${path}.light`, `expected a directional, point or spot light, got ${light.label()}`);
-        return construct(path, () => (type === 'shadowed' ? new Shadowed({ name, light }) : new ShadowCasting({ name, light })));
+        if (!(light instanceof PlacedLight))
+          throw new SceneFileError(
+            `${path}.light`,
+            `expected a directional, point or spot light, got ${light.label()}`,
+          );
+        return construct(path, () =>
+          type === 'shadowed' ? new Shadowed({ name, light }) : new ShadowCasting({ name, light }),
+        );
       }
       case 'planar-mirror':
-        return construct(path, () => new PlanarMirror({ name, brightness: as(f.brightness), background: as(f.background), technique: as(f.technique) }));
+        return construct(
+          path,
+          () =>
+            new PlanarMirror({
+              name,
+              brightness: as(f.brightness),
+              background: as(f.background),
+              technique: as(f.technique),
+            }),
+        );
       case 'environment-mirror':
         return construct(path, () => new EnvironmentMirror({ name, brightness: as(f.brightness), size: as(f.size) }));
       case 'mirrored': {
-        if (f.mirror === undefined) throw new SceneFileError(`${path}.mirror`, 'missing; give the id of the planar-mirror or environment-mirror whose reflection is meant');
+        if (f.mirror === undefined)
+          throw new SceneFileError(
+            `${path}.mirror`,
+            'missing; give the id of the planar-mirror or environment-mirror whose reflection is meant',
+          );
         const mirror = this.#reference(f.mirror, `${path}.mirror`);
-        if (!(mirror instanceof Mirror)) throw new SceneFileError(`${path}.mirror`, `expected a planar-mirror or environment-mirror, got ${mirror.label()}`);
+        if (!(mirror instanceof Mirror))
+          throw new SceneFileError(
+            `${path}.mirror`,
+            `expected a planar-mirror or environment-mirror, got ${mirror.label()}`,
+          );
         return construct(path, () => new Mirrored({ name, mirror }));
       }
       default:
@@ -378,22 +543,28 @@ class SceneLoader {
   #shape(f: Fields, path: string): Shape {
     if (f.geometry === undefined) throw new SceneFileError(`${path}.geometry`, 'missing; a shape needs a geometry');
     const geometry = loadGeometry(f.geometry, `${path}.geometry`);
-    const attributes = f.attributes === undefined ? [] : array(f.attributes, `${path}.attributes`).map((a, i) => {
-      const node = this.#node(a, `${path}.attributes[${i}]`);
-      if (!(node instanceof Attribute)) throw new SceneFileError(`${path}.attributes[${i}]`, `expected an attribute, got ${node.label()}`);
-      return node;
-    });
+    const attributes =
+      f.attributes === undefined
+        ? []
+        : array(f.attributes, `${path}.attributes`).map((a, i) => {
+            const node = this.#node(a, `${path}.attributes[${i}]`);
+            if (!(node instanceof Attribute))
+              throw new SceneFileError(`${path}.attributes[${i}]`, `expected an attribute, got ${node.label()}`);
+            return node;
+          });
     if (f.material !== undefined) {
       // The shorthand may leave out `"type": "material"`.
       const material = this.#node(f.material, `${path}.material`, 'material');
-      if (!(material instanceof Material)) throw new SceneFileError(`${path}.material`, `expected a material, got ${material.label()}`);
+      if (!(material instanceof Material))
+        throw new SceneFileError(`${path}.material`, `expected a material, got ${material.label()}`);
       attributes.push(material);
     }
     return construct(path, () => new Shape(geometry, { name: as(f.name), attributes }));
   }
 
   #texture(f: Fields, path: string): Texture {
-    const width = as<number>(f.width), height = as<number>(f.height);
+    const width = as<number>(f.width),
+      height = as<number>(f.height);
     const bytes = f.data === undefined ? undefined : array(f.data, `${path}.data`);
     bytes?.forEach((b, i) => {
       if (typeof b !== 'number' || !Number.isInteger(b) || b < 0 || b > 255) {
@@ -402,21 +573,39 @@ class SceneLoader {
     });
     if (!bytes) throw new SceneFileError(`${path}.data`, 'missing; give width × height × 4 RGBA bytes');
     const data = Uint8Array.from(bytes as number[]);
-    return construct(path, () => new Texture({ width, height, data }, {
-      name: as(f.name), colorSpace: as(f.colorSpace), wrap: as(f.wrap), filter: as(f.filter), mipmaps: as(f.mipmaps),
-    }));
+    return construct(
+      path,
+      () =>
+        new Texture(
+          { width, height, data },
+          {
+            name: as(f.name),
+            colorSpace: as(f.colorSpace),
+            wrap: as(f.wrap),
+            filter: as(f.filter),
+            mipmaps: as(f.mipmaps),
+          },
+        ),
+    );
   }
 
   #placedLight(type: string, f: Fields, path: string): PlacedLight {
     const common = {
-      name: as<string>(f.name), color: as<[number, number, number]>(f.color), intensity: as<number>(f.intensity), shadow: as<Partial<ShadowSettings>>(f.shadow),
+      name: as<string>(f.name),
+      color: as<[number, number, number]>(f.color),
+      intensity: as<number>(f.intensity),
+      shadow: as<Partial<ShadowSettings>>(f.shadow),
     };
     const light = construct(path, (): PlacedLight => {
       if (type === 'directional-light') return new DirectionalLight({ ...common, direction: as(f.direction) });
       if (type === 'point-light') return new PointLight({ ...common, position: as(f.position), range: as(f.range) });
       return new SpotLight({
-        ...common, position: as(f.position), range: as(f.range), direction: as(f.direction),
-        angle: as(f.angle), penumbra: as(f.penumbra),
+        ...common,
+        position: as(f.position),
+        range: as(f.range),
+        direction: as(f.direction),
+        angle: as(f.angle),
+        penumbra: as(f.penumbra),
       });
     });
     if (f.beacon !== undefined) this.#beacons.push({ light, ref: f.beacon, path: `${path}.beacon` });
@@ -428,7 +617,9 @@ class SceneLoader {
     const type = typeOf(f, path, CAMERA_TYPES, 'camera');
     checkKeys(f, path, KEYS[type]!);
     const options = { ...f, type: undefined } as never;
-    return construct(path, () => (type === 'perspective' ? new PerspectiveCamera(options) : new OrthographicCamera(options)));
+    return construct(path, () =>
+      type === 'perspective' ? new PerspectiveCamera(options) : new OrthographicCamera(options),
+    );
   }
 }
 
@@ -436,7 +627,12 @@ class SceneLoader {
 function transformMatrix(f: Fields): mat4 {
   if (f.matrix !== undefined) {
     const other = ['translate', 'rotate', 'scale'].find((k) => f[k] !== undefined);
-    if (other) throw new InvalidValueError('transform', 'matrix', `cannot be combined with "${other}"; give either a matrix or translate/rotate/scale`);
+    if (other)
+      throw new InvalidValueError(
+        'transform',
+        'matrix',
+        `cannot be combined with "${other}"; give either a matrix or translate/rotate/scale`,
+      );
     return Float64Array.from(finiteNumbers('transform', 'matrix', f.matrix, 16));
   }
   const t = f.translate === undefined ? [0, 0, 0] : [...vector3('transform', 'translate', f.translate)];
@@ -444,18 +640,27 @@ function transformMatrix(f: Fields): mat4 {
   if (f.rotate !== undefined) {
     const rotate = f.rotate;
     if (typeof rotate !== 'object' || rotate === null || Array.isArray(rotate)) {
-      throw new InvalidValueError('transform', 'rotate', `expected {"angle": radians, "axis": [x, y, z]}, got ${describe(rotate)}`);
+      throw new InvalidValueError(
+        'transform',
+        'rotate',
+        `expected {"angle": radians, "axis": [x, y, z]}, got ${describe(rotate)}`,
+      );
     }
     const fields = rotate as Fields;
     const extra = Object.keys(fields).find((k) => k !== 'angle' && k !== 'axis');
     if (extra) throw new InvalidValueError('transform', `rotate.${extra}`, 'unknown key; expected one of angle, axis');
-    quat.setAxisAngle(r, direction3('transform', 'rotate.axis', fields.axis), finiteNumber('transform', 'rotate.angle', fields.angle));
+    quat.setAxisAngle(
+      r,
+      direction3('transform', 'rotate.axis', fields.axis),
+      finiteNumber('transform', 'rotate.angle', fields.angle),
+    );
   }
-  const s = f.scale === undefined
-    ? [1, 1, 1]
-    : typeof f.scale === 'number'
-      ? [...vector3('transform', 'scale', [f.scale, f.scale, f.scale])]
-      : [...vector3('transform', 'scale', f.scale)];
+  const s =
+    f.scale === undefined
+      ? [1, 1, 1]
+      : typeof f.scale === 'number'
+        ? [...vector3('transform', 'scale', [f.scale, f.scale, f.scale])]
+        : [...vector3('transform', 'scale', f.scale)];
   return mat4.fromRotationTranslationScale(matrix64(), r, t, s);
 }
 
@@ -465,15 +670,22 @@ function loadGeometry(json: unknown, path: string): Mesh {
   checkKeys(f, path, KEYS[type]!);
   const o = { ...f, type: undefined } as never;
   switch (type) {
-    case 'box': return construct(path, () => box(o));
-    case 'sphere': return construct(path, () => sphere(o));
-    case 'cylinder': return construct(path, () => cylinder(o));
-    case 'cone': return construct(path, () => cone(o));
-    case 'torus': return construct(path, () => torus(o));
-    case 'plane': return construct(path, () => plane(o));
+    case 'box':
+      return construct(path, () => box(o));
+    case 'sphere':
+      return construct(path, () => sphere(o));
+    case 'cylinder':
+      return construct(path, () => cylinder(o));
+    case 'cone':
+      return construct(path, () => cone(o));
+    case 'torus':
+      return construct(path, () => torus(o));
+    case 'plane':
+      return construct(path, () => plane(o));
     default: {
       if (f.positions === undefined) throw new SceneFileError(`${path}.positions`, 'missing; a mesh needs positions');
-      const read = (key: string): number[] | undefined => (f[key] === undefined ? undefined : numbers(f[key], `${path}.${key}`, false));
+      const read = (key: string): number[] | undefined =>
+        f[key] === undefined ? undefined : numbers(f[key], `${path}.${key}`, false);
       const data = {
         name: as<string | undefined>(f.name),
         positions: read('positions')!,
@@ -526,7 +738,10 @@ class SceneWriter {
       if (!seen.has(beacon)) throw new SceneError(`cannot save: beacon ${beacon.label()} is not in the scene`);
     }
     for (const light of referenced) {
-      if (!seen.has(light)) throw new SceneError(`cannot save: ${light.label()}, named by a ShadowCasting, Shadowed or Mirrored, is not in the scene`);
+      if (!seen.has(light))
+        throw new SceneError(
+          `cannot save: ${light.label()}, named by a ShadowCasting, Shadowed or Mirrored, is not in the scene`,
+        );
     }
     // Ids follow traversal order, so saving a loaded file again gives the same text.
     const used = new Set<string>();
@@ -552,7 +767,8 @@ class SceneWriter {
   #body(node: SceneNode): JsonObject {
     if (node instanceof Switch) return { active: node.active, children: node.children.map((c) => this.node(c)) };
     if (node instanceof CSGOperation) return { left: this.node(node.left), right: this.node(node.right) };
-    if (node instanceof CSGPrimitive) return { convexity: node.convexity, children: node.children.map((c) => this.node(c)) };
+    if (node instanceof CSGPrimitive)
+      return { convexity: node.convexity, children: node.children.map((c) => this.node(c)) };
     if (node instanceof Group) return { children: node.children.map((c) => this.node(c)) };
     if (node instanceof Transform) return { matrix: Array.from(node.matrix) };
     if (node instanceof Shape) {
@@ -562,18 +778,29 @@ class SceneWriter {
     }
     if (node instanceof Material) {
       return {
-        diffuse: [...node.diffuse], specular: [...node.specular], shininess: node.shininess,
-        emissive: [...node.emissive], alpha: node.alpha, doubleSided: node.doubleSided,
+        diffuse: [...node.diffuse],
+        specular: [...node.specular],
+        shininess: node.shininess,
+        emissive: [...node.emissive],
+        alpha: node.alpha,
+        doubleSided: node.doubleSided,
       };
     }
     if (node instanceof Texture) {
       const source = node.source;
       if (!isTexturePixels(source)) {
-        throw new SceneError(`cannot save ${node.label()}: its source is a browser image; the scene file holds RGBA8 pixels only`);
+        throw new SceneError(
+          `cannot save ${node.label()}: its source is a browser image; the scene file holds RGBA8 pixels only`,
+        );
       }
       return {
-        width: source.width, height: source.height, data: Array.from(source.data),
-        colorSpace: node.colorSpace, wrap: node.wrap, filter: node.filter, mipmaps: node.mipmaps,
+        width: source.width,
+        height: source.height,
+        data: Array.from(source.data),
+        colorSpace: node.colorSpace,
+        wrap: node.wrap,
+        filter: node.filter,
+        mipmaps: node.mipmaps,
       };
     }
     if (node instanceof Light) return this.#light(node);
@@ -581,8 +808,12 @@ class SceneWriter {
     if (node instanceof Halo) return { color: [...node.color], width: node.width, opacity: node.opacity };
     if (node instanceof TextureEdges) {
       return {
-        stroke: node.stroke instanceof Texture ? this.node(node.stroke) : node.stroke, color: [...node.color], width: node.width,
-        period: node.period, creaseAngle: node.creaseAngle, silhouettes: node.silhouettes,
+        stroke: node.stroke instanceof Texture ? this.node(node.stroke) : node.stroke,
+        color: [...node.color],
+        width: node.width,
+        period: node.period,
+        creaseAngle: node.creaseAngle,
+        silhouettes: node.silhouettes,
       };
     }
     if (node instanceof Highlight) return { style: node.style };
@@ -591,10 +822,16 @@ class SceneWriter {
     if (node instanceof CSGComplement) return { operation: node.operation, convexity: node.convexity };
     if (node instanceof Bumpmap) return { normalMap: this.node(node.normalMap), strength: node.strength };
     if (node instanceof Alternative) return { alternative: node.alternativeId, alpha: node.alpha };
-    if (node instanceof GoochShading) return { warm: [...node.warm], cool: [...node.cool], alpha: node.alpha, beta: node.beta };
+    if (node instanceof GoochShading)
+      return { warm: [...node.warm], cool: [...node.cool], alpha: node.alpha, beta: node.beta };
     if (node instanceof HatchingShading) return { ink: [...node.ink], paper: [...node.paper], spacing: node.spacing };
     if (node instanceof EdgeEnhancement) {
-      return { color: [...node.color], width: node.width, depthThreshold: node.depthThreshold, normalThreshold: node.normalThreshold };
+      return {
+        color: [...node.color],
+        width: node.width,
+        depthThreshold: node.depthThreshold,
+        normalThreshold: node.normalThreshold,
+      };
     }
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
@@ -687,11 +924,21 @@ function saveCamera(camera: Camera): JsonObject {
   const json: JsonObject = { type: camera.orthographic ? 'orthographic' : 'perspective' };
   if (camera.name) json.name = camera.name;
   Object.assign(json, {
-    position: [...camera.position], target: [...camera.target], up: [...camera.up], near: camera.near, far: camera.far,
+    position: [...camera.position],
+    target: [...camera.target],
+    up: [...camera.up],
+    near: camera.near,
+    far: camera.far,
   });
   if (camera instanceof PerspectiveCamera) json.fovY = camera.fovY;
   if (camera instanceof OrthographicCamera) {
-    Object.assign(json, { left: camera.left, right: camera.right, bottom: camera.bottom, top: camera.top, adaptToAspect: camera.adaptToAspect });
+    Object.assign(json, {
+      left: camera.left,
+      right: camera.right,
+      bottom: camera.bottom,
+      top: camera.top,
+      adaptToAspect: camera.adaptToAspect,
+    });
   }
   return json;
 }
@@ -714,6 +961,10 @@ export function saveScene(scene: Scene, camera?: Camera): JsonObject {
   // After the children, as the loader reads it; a scene that was given no sheet uses the defaults, and saving leaves it so.
   const sheet = scene.givenHighlightStyles;
   const styles = sheet && writer.highlightStyles(sheet);
-  if (styles && JSON.stringify(styles) !== JSON.stringify(new SceneWriter(new Scene()).highlightStyles(HighlightStyles.defaults()))) json.highlightStyles = styles;
+  if (
+    styles &&
+    JSON.stringify(styles) !== JSON.stringify(new SceneWriter(new Scene()).highlightStyles(HighlightStyles.defaults()))
+  )
+    json.highlightStyles = styles;
   return json;
 }

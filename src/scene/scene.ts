@@ -29,7 +29,9 @@ export class Scene extends Group {
 
   constructor(children: readonly SceneNode[] = [], options: SceneOptions = {}) {
     super(children, options);
-    knownOptions(this, options, ['name', 'background', 'effects', 'transparency', 'highlightStyles'], { useOrderIndependentTransparency: 'use transparency: { technique: "depth-peeling" }' });
+    knownOptions(this, options, ['name', 'background', 'effects', 'transparency', 'highlightStyles'], {
+      useOrderIndependentTransparency: 'use transparency: { technique: "depth-peeling" }',
+    });
     this.#background = color4(this, 'background', options.background ?? [0, 0, 0, 1]);
     this.#setEffects(options.effects ?? []);
     this.#transparency = transparencySettings(this, options.transparency);
@@ -84,7 +86,9 @@ export class Scene extends Group {
 
   #setEffects(list: readonly GlobalEffect[]): void {
     if (!Array.isArray(list)) invalid(this, 'effects', 'an array of global effects', list);
-    list.forEach((e, i) => { if (!(e instanceof GlobalEffect)) invalid(this, `effects[${i}]`, 'a global effect (e.g. GreyscaleFilter)', e); });
+    list.forEach((e, i) => {
+      if (!(e instanceof GlobalEffect)) invalid(this, `effects[${i}]`, 'a global effect (e.g. GreyscaleFilter)', e);
+    });
     for (const e of this.#effects) e[dependents].delete(this);
     this.#effects = [...list];
     for (const e of this.#effects) e[dependents].add(this);

@@ -9,7 +9,12 @@ import { invalid, knownOptions, nonNegativeNumber, numberInRange, oneOf, type Su
 export type ShadowTechniqueName = 'auto' | 'shadow-map' | 'shadow-volume' | 'soft-shadow-map';
 
 /** Every shadow technique name. */
-export const shadowTechniqueNames: readonly ShadowTechniqueName[] = ['auto', 'shadow-map', 'shadow-volume', 'soft-shadow-map'];
+export const shadowTechniqueNames: readonly ShadowTechniqueName[] = [
+  'auto',
+  'shadow-map',
+  'shadow-volume',
+  'soft-shadow-map',
+];
 
 /** Percentage-closer filter sizes: taps in a square grid, each a hardware-filtered (bilinear) comparison. */
 export const shadowFilterTaps = [1, 4, 9, 16, 25] as const;
@@ -37,22 +42,44 @@ export interface ShadowSettings {
 
 /** The settings of a light that was given none. */
 export const defaultShadowSettings: ShadowSettings = Object.freeze({
-  technique: 'auto', mapSize: 2048, filterTaps: 9, slopeBias: 1.5, normalBias: 1, lightSize: 0.1,
+  technique: 'auto',
+  mapSize: 2048,
+  filterTaps: 9,
+  slopeBias: 1.5,
+  normalBias: 1,
+  lightSize: 0.1,
 });
 
 const KEYS = ['technique', 'mapSize', 'filterTaps', 'slopeBias', 'normalBias', 'lightSize'];
 
 /** Validates `value` (a partial settings object) over `base`; the property is named `shadow.<key>` in errors. */
-export function shadowSettings(subject: Subject, value: unknown, base: ShadowSettings = defaultShadowSettings): ShadowSettings {
+export function shadowSettings(
+  subject: Subject,
+  value: unknown,
+  base: ShadowSettings = defaultShadowSettings,
+): ShadowSettings {
   if (value === undefined) return base;
-  knownOptions(subject, value, KEYS, { size: 'use "mapSize" (texels per side)', bias: 'use "slopeBias" and "normalBias"', type: 'use "technique"' }, 'shadow');
+  knownOptions(
+    subject,
+    value,
+    KEYS,
+    { size: 'use "mapSize" (texels per side)', bias: 'use "slopeBias" and "normalBias"', type: 'use "technique"' },
+    'shadow',
+  );
   const v = value as Partial<Record<keyof ShadowSettings, unknown>>;
   const mapSize = v.mapSize ?? base.mapSize;
-  if (typeof mapSize !== 'number' || !Number.isInteger(mapSize) || mapSize < 256 || mapSize > 8192 || (mapSize & (mapSize - 1)) !== 0) {
+  if (
+    typeof mapSize !== 'number' ||
+    !Number.isInteger(mapSize) ||
+    mapSize < 256 ||
+    mapSize > 8192 ||
+    (mapSize & (mapSize - 1)) !== 0
+  ) {
     invalid(subject, 'shadow.mapSize', 'a power of two in [256,8192]', mapSize);
   }
   const taps = v.filterTaps ?? base.filterTaps;
-  if (!(shadowFilterTaps as readonly unknown[]).includes(taps)) invalid(subject, 'shadow.filterTaps', 'one of 1, 4, 9, 16, 25', taps);
+  if (!(shadowFilterTaps as readonly unknown[]).includes(taps))
+    invalid(subject, 'shadow.filterTaps', 'one of 1, 4, 9, 16, 25', taps);
   return Object.freeze({
     technique: oneOf(subject, 'shadow.technique', v.technique ?? base.technique, shadowTechniqueNames),
     mapSize,

@@ -22,7 +22,8 @@ export interface ShadowRoleOptions extends NodeOptions {
 
 function shadowLight(subject: Subject, value: unknown): PlacedLight {
   if (value instanceof PlacedLight) return value;
-  if (value instanceof Light) invalid(subject, 'light', 'a directional, point or spot light (ambient light casts no shadow)', value.label());
+  if (value instanceof Light)
+    invalid(subject, 'light', 'a directional, point or spot light (ambient light casts no shadow)', value.label());
   return invalid(subject, 'light', 'a directional, point or spot light', value);
 }
 

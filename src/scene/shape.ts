@@ -27,7 +27,11 @@ export class Shape extends SceneNode {
     super(options);
     knownOptions(this, options, ['name', 'attributes', 'material']);
     if (extra.length > 0) {
-      throw new InvalidValueError(this.label(), 'arguments', 'takes (geometry, options); give a material as { material: {...} } or as an attribute before the shape');
+      throw new InvalidValueError(
+        this.label(),
+        'arguments',
+        'takes (geometry, options); give a material as { material: {...} } or as an attribute before the shape',
+      );
     }
     this.#geometry = this.#validateGeometry(geometry);
     const attributes = [...(options.attributes ?? [])];

@@ -81,7 +81,11 @@ export class Bumpmap extends SurfaceShading {
 
   constructor(options: BumpmapOptions) {
     super(options);
-    knownOptions(this, options, ['name', 'normalMap', 'strength'], { texture: 'use "normalMap"', map: 'use "normalMap"', scale: 'use "strength"' });
+    knownOptions(this, options, ['name', 'normalMap', 'strength'], {
+      texture: 'use "normalMap"',
+      map: 'use "normalMap"',
+      scale: 'use "strength"',
+    });
     this.#normalMap = this.#validateMap(options?.normalMap);
     this.#normalMap[dependents].add(this);
     this.#strength = numberInRange(this, 'strength', options.strength ?? 1, 0, 8);
@@ -119,7 +123,11 @@ export class Bumpmap extends SurfaceShading {
   #validateMap(value: unknown): Texture {
     if (!(value instanceof Texture)) return invalid(this, 'normalMap', 'a Texture (colorSpace "linear")', value);
     if (value.colorSpace !== 'linear') {
-      throw new InvalidValueError(this.label(), 'normalMap', `${value.label()} has colorSpace "${value.colorSpace}"; a normal map holds data, give it colorSpace "linear"`);
+      throw new InvalidValueError(
+        this.label(),
+        'normalMap',
+        `${value.label()} has colorSpace "${value.colorSpace}"; a normal map holds data, give it colorSpace "linear"`,
+      );
     }
     return value;
   }

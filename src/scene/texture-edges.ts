@@ -55,7 +55,9 @@ export class TextureEdges extends Attribute {
   constructor(options: TextureEdgesOptions = {}) {
     super(options);
     knownOptions(this, options, ['name', 'stroke', 'color', 'width', 'period', 'creaseAngle', 'silhouettes'], {
-      texture: 'give the Texture as "stroke"', thickness: 'use "width" (pixels)', angle: 'use "creaseAngle" (degrees)',
+      texture: 'give the Texture as "stroke"',
+      thickness: 'use "width" (pixels)',
+      angle: 'use "creaseAngle" (degrees)',
     });
     this.#setStroke(options.stroke ?? 'pencil');
     this.#color = color3(this, 'color', options.color ?? [0.08, 0.06, 0.05]);
@@ -131,7 +133,8 @@ export class TextureEdges extends Attribute {
   }
 
   #setStroke(value: unknown): void {
-    if (!(value instanceof Texture) && typeof value !== 'string') invalid(this, 'stroke', `one of ${strokePatterns.map((s) => JSON.stringify(s)).join(', ')} or a Texture`, value);
+    if (!(value instanceof Texture) && typeof value !== 'string')
+      invalid(this, 'stroke', `one of ${strokePatterns.map((s) => JSON.stringify(s)).join(', ')} or a Texture`, value);
     const stroke = value instanceof Texture ? value : oneOf(this, 'stroke', value, strokePatterns);
     // A stroke texture edited in place restyles the edges: its changes reach this attribute.
     if (this.#stroke instanceof Texture) this.#stroke[dependents].delete(this);

@@ -18,7 +18,13 @@ export interface TexturePixels {
 }
 
 /** Browser image sources with a size (a `VideoFrame` must be drawn to a canvas first). */
-export type TextureImage = ImageBitmap | ImageData | HTMLImageElement | HTMLCanvasElement | HTMLVideoElement | OffscreenCanvas;
+export type TextureImage =
+  | ImageBitmap
+  | ImageData
+  | HTMLImageElement
+  | HTMLCanvasElement
+  | HTMLVideoElement
+  | OffscreenCanvas;
 
 /** What a texture can be made from. */
 export type TextureSource = TexturePixels | TextureImage;
@@ -48,8 +54,12 @@ const FILTERS: readonly TextureFilter[] = ['linear', 'nearest'];
 
 /** Whether a source is raw pixels rather than a browser image (ImageData counts as pixels). */
 export function isTexturePixels(source: TextureSource): source is TexturePixels {
-  return typeof source === 'object' && source !== null && 'data' in source
-    && (source.data instanceof Uint8Array || source.data instanceof Uint8ClampedArray);
+  return (
+    typeof source === 'object' &&
+    source !== null &&
+    'data' in source &&
+    (source.data instanceof Uint8Array || source.data instanceof Uint8ClampedArray)
+  );
 }
 
 /** A colour texture (mono, concrete, type `texture`). */
@@ -68,7 +78,9 @@ export class Texture extends Attribute {
 
   constructor(source: TextureSource, options: TextureOptions = {}) {
     super(options);
-    knownOptions(this, options, ['name', 'colorSpace', 'wrap', 'filter', 'mipmaps'], { flipY: 'images are uploaded upright; raw pixels are given bottom row first' });
+    knownOptions(this, options, ['name', 'colorSpace', 'wrap', 'filter', 'mipmaps'], {
+      flipY: 'images are uploaded upright; raw pixels are given bottom row first',
+    });
     this.#source = this.#validate(source);
     this.#colorSpace = oneOf(this, 'colorSpace', options.colorSpace ?? 'srgb', COLOR_SPACES);
     this.#wrap = oneOf(this, 'wrap', options.wrap ?? 'repeat', WRAPS);
@@ -154,14 +166,18 @@ export class Texture extends Attribute {
   }
 
   #validate(source: TextureSource): TextureSource {
-    if (typeof source !== 'object' || source === null) invalid(this, 'source', 'pixels {width, height, data} or an image', source);
+    if (typeof source !== 'object' || source === null)
+      invalid(this, 'source', 'pixels {width, height, data} or an image', source);
     if (isTexturePixels(source)) {
       integerInRange(this, 'width', source.width, 1, Number.MAX_SAFE_INTEGER);
       integerInRange(this, 'height', source.height, 1, Number.MAX_SAFE_INTEGER);
       const expected = source.width * source.height * 4;
       if (source.data.length !== expected) {
-        throw new InvalidValueError(this.label(), 'data',
-          `expected ${expected} bytes (${source.width} × ${source.height} RGBA8), got ${source.data.length}`);
+        throw new InvalidValueError(
+          this.label(),
+          'data',
+          `expected ${expected} bytes (${source.width} × ${source.height} RGBA8), got ${source.data.length}`,
+        );
       }
     }
     return source;

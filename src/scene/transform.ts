@@ -56,18 +56,21 @@ export class Transform extends SceneNode {
 
   /** translation × rotation × scale, the order in which glTF and three.js compose. */
   static compose(parts: TransformParts, options?: NodeOptions): Transform {
-    const t = parts.translation === undefined ? [0, 0, 0] : vector3('Transform.compose', 'translation', parts.translation);
+    const t =
+      parts.translation === undefined ? [0, 0, 0] : vector3('Transform.compose', 'translation', parts.translation);
     const r = quat.create();
     if (parts.rotation !== undefined) {
       const q = finiteNumbers('Transform.compose', 'rotation', parts.rotation, 4);
-      if (Math.hypot(...q) === 0) invalid('Transform.compose', 'rotation', 'non-zero quaternion [x, y, z, w]', parts.rotation);
+      if (Math.hypot(...q) === 0)
+        invalid('Transform.compose', 'rotation', 'non-zero quaternion [x, y, z, w]', parts.rotation);
       quat.normalize(r, q as unknown as quat);
     }
-    const s = parts.scale === undefined
-      ? [1, 1, 1]
-      : typeof parts.scale === 'number'
-        ? vector3('Transform.compose', 'scale', [parts.scale, parts.scale, parts.scale])
-        : vector3('Transform.compose', 'scale', parts.scale);
+    const s =
+      parts.scale === undefined
+        ? [1, 1, 1]
+        : typeof parts.scale === 'number'
+          ? vector3('Transform.compose', 'scale', [parts.scale, parts.scale, parts.scale])
+          : vector3('Transform.compose', 'scale', parts.scale);
     return new Transform(mat4.fromRotationTranslationScale(matrix64(), r, t as vec3, s as vec3), options);
   }
 

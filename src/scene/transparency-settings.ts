@@ -31,20 +31,40 @@ export interface TransparencySettings {
 }
 
 /** The settings of a scene that was given none. */
-export const defaultTransparencySettings: TransparencySettings = Object.freeze({ technique: 'sorted', layers: 4, maxLayers: 8 });
+export const defaultTransparencySettings: TransparencySettings = Object.freeze({
+  technique: 'sorted',
+  layers: 4,
+  maxLayers: 8,
+});
 
 const KEYS = ['technique', 'layers', 'maxLayers'];
 
 /** Validates `value` (a partial settings object) over `base`; the property is named `transparency.<key>` in errors. */
-export function transparencySettings(subject: Subject, value: unknown, base: TransparencySettings = defaultTransparencySettings): TransparencySettings {
+export function transparencySettings(
+  subject: Subject,
+  value: unknown,
+  base: TransparencySettings = defaultTransparencySettings,
+): TransparencySettings {
   if (value === undefined) return base;
-  knownOptions(subject, value, KEYS, {
-    passes: 'use "layers" (depth layers peeled per frame)', passCount: 'use "layers"', layerCount: 'use "layers"',
-    type: 'use "technique"', orderIndependent: 'use technique: "depth-peeling"',
-  }, 'transparency');
+  knownOptions(
+    subject,
+    value,
+    KEYS,
+    {
+      passes: 'use "layers" (depth layers peeled per frame)',
+      passCount: 'use "layers"',
+      layerCount: 'use "layers"',
+      type: 'use "technique"',
+      orderIndependent: 'use technique: "depth-peeling"',
+    },
+    'transparency',
+  );
   const v = value as Partial<Record<keyof TransparencySettings, unknown>>;
   const layers = v.layers ?? base.layers;
-  if (layers !== 'adaptive' && (typeof layers !== 'number' || !Number.isInteger(layers) || layers < 1 || layers > MAX_PEEL_LAYERS)) {
+  if (
+    layers !== 'adaptive' &&
+    (typeof layers !== 'number' || !Number.isInteger(layers) || layers < 1 || layers > MAX_PEEL_LAYERS)
+  ) {
     invalid(subject, 'transparency.layers', `an integer in [1,${MAX_PEEL_LAYERS}] or "adaptive"`, layers);
   }
   return Object.freeze({

@@ -24,7 +24,8 @@ export function describe(value: unknown): string {
     if (value.length > MAX_LISTED) shown.push(`… (${value.length} items)`);
     return `[${shown.join(', ')}]`;
   }
-  if (ArrayBuffer.isView(value)) return `${value.constructor.name}(${(value as unknown as ArrayLike<number>).length ?? value.byteLength})`;
+  if (ArrayBuffer.isView(value))
+    return `${value.constructor.name}(${(value as unknown as ArrayLike<number>).length ?? value.byteLength})`;
   if (typeof value === 'function') return 'a function';
   return 'an object';
 }
@@ -121,7 +122,8 @@ export function vector3(subject: Subject, property: string, value: unknown): Vec
 export function direction3(subject: Subject, property: string, value: unknown): Vector3 {
   const v = isNumberList(value, 3) ? value : undefined;
   const length = v ? Math.hypot(v[0], v[1], v[2]) : 0;
-  if (!v || !(length > 0) || !Number.isFinite(length)) invalid(subject, property, 'non-zero [x, y, z] of finite numbers', value);
+  if (!v || !(length > 0) || !Number.isFinite(length))
+    invalid(subject, property, 'non-zero [x, y, z] of finite numbers', value);
   return Object.freeze([v[0] / length, v[1] / length, v[2] / length] as const);
 }
 
@@ -132,14 +134,23 @@ export function direction3(subject: Subject, property: string, value: unknown): 
  * names a nested options object (`shadow` makes errors say `shadow.size`).
  */
 export function knownOptions(
-  subject: Subject, options: unknown, keys: readonly string[], hints: Readonly<Record<string, string>> = {}, property = '',
+  subject: Subject,
+  options: unknown,
+  keys: readonly string[],
+  hints: Readonly<Record<string, string>> = {},
+  property = '',
 ): void {
   if (options === undefined) return;
-  if (typeof options !== 'object' || options === null || Array.isArray(options)) invalid(subject, property || 'options', 'an options object', options);
+  if (typeof options !== 'object' || options === null || Array.isArray(options))
+    invalid(subject, property || 'options', 'an options object', options);
   for (const [key, value] of Object.entries(options)) {
     // An option set to undefined is an option not given, as in the constructors' defaults.
     if (keys.includes(key) || value === undefined) continue;
     const hint = hints[key];
-    fail(subject, property ? `${property}.${key}` : key, `is not an option${hint ? `; ${hint}` : ''} (known: ${keys.join(', ')})`);
+    fail(
+      subject,
+      property ? `${property}.${key}` : key,
+      `is not an option${hint ? `; ${hint}` : ''} (known: ${keys.join(', ')})`,
+    );
   }
 }

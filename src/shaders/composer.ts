@@ -71,5 +71,7 @@ export function composeProgram(key: string, vertex: StageSource, fragment: Stage
 /** Names the chunk a composed line belongs to, e.g. `chunk "blinn-phong" line 12`. */
 export function chunkOfLine(chunks: readonly ChunkLines[], line: number): string {
   const chunk = chunks.find((c) => line >= c.firstLine && line < c.firstLine + c.lineCount);
-  return chunk ? `chunk "${chunk.name}" line ${line - chunk.firstLine + 1}` : 'the generated header (version, precision, defines)';
+  return chunk
+    ? `chunk "${chunk.name}" line ${line - chunk.firstLine + 1}`
+    : 'the generated header (version, precision, defines)';
 }

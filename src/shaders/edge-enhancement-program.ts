@@ -58,7 +58,13 @@ export function composeEdgeGeometryProgram(f: EdgeGeometryFeatures): ComposedPro
   return composeProgram(
     edgeGeometryProgramKey(f),
     { defines, chunks: [{ name: 'standard-vertex', source: standardVertexChunk }] },
-    { defines, chunks: [{ name: 'fragment-depth', source: fragmentDepthChunk }, { name: 'edge-geometry-fragment', source: geometryFragment }] },
+    {
+      defines,
+      chunks: [
+        { name: 'fragment-depth', source: fragmentDepthChunk },
+        { name: 'edge-geometry-fragment', source: geometryFragment },
+      ],
+    },
   );
 }
 
@@ -179,6 +185,9 @@ export function composeEdgeLinesProgram(styles: number, maxWidth: number): Compo
   return composeProgram(
     edgeLinesProgramKey(styles, maxWidth),
     { chunks: [{ name: 'fullscreen-triangle', source: fullscreenTriangleChunk }] },
-    { defines: { NUM_STYLES: styles, MAX_WIDTH: maxWidth }, chunks: [{ name: 'edge-lines-fragment', source: linesFragment }] },
+    {
+      defines: { NUM_STYLES: styles, MAX_WIDTH: maxWidth },
+      chunks: [{ name: 'edge-lines-fragment', source: linesFragment }],
+    },
   );
 }

@@ -8,7 +8,16 @@ import { fullscreenTriangleChunk } from './chunks/fullscreen-triangle.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
 
 /** The global-effect programs by name. */
-export type GlobalEffectProgram = 'accumulate' | 'copy' | 'anaglyph' | 'blur' | 'sharpen' | 'depth-edges' | 'tone-map-aces' | 'tone-map-reinhard' | 'depth-of-field';
+export type GlobalEffectProgram =
+  | 'accumulate'
+  | 'copy'
+  | 'anaglyph'
+  | 'blur'
+  | 'sharpen'
+  | 'depth-edges'
+  | 'tone-map-aces'
+  | 'tone-map-reinhard'
+  | 'depth-of-field';
 
 /** Most taps of the image-based depth of field. */
 export const DOF_TAPS = 48;
@@ -36,7 +45,7 @@ float distanceAt(ivec2 p) {
 `;
 
 const sources: Record<GlobalEffectProgram, string> = {
-  'accumulate': /* glsl */ `
+  accumulate: /* glsl */ `
 uniform sampler2D uMean;
 uniform sampler2D uSample;
 uniform float uWeight;
@@ -49,7 +58,7 @@ void main() {
   fragColor = uFirst ? s : texelFetch(uMean, p, 0) + (s - texelFetch(uMean, p, 0)) * uWeight;
 }
 `,
-  'copy': /* glsl */ `
+  copy: /* glsl */ `
 uniform sampler2D uSource;
 uniform ivec2 uOffset;
 out vec4 fragColor;
@@ -57,7 +66,7 @@ void main() {
   fragColor = texelFetch(uSource, ivec2(gl_FragCoord.xy) - uOffset, 0);
 }
 `,
-  'anaglyph': /* glsl */ `
+  anaglyph: /* glsl */ `
 uniform sampler2D uLeft;
 uniform sampler2D uRight;
 out vec4 fragColor;
@@ -68,7 +77,7 @@ void main() {
   fragColor = vec4(l.r, r.g, r.b, max(l.a, r.a));
 }
 `,
-  'blur': /* glsl */ `
+  blur: /* glsl */ `
 uniform sampler2D uSource;
 uniform ivec2 uDirection;
 uniform int uRadius;
@@ -88,7 +97,7 @@ void main() {
   fragColor = sum / total;
 }
 `,
-  'sharpen': /* glsl */ `
+  sharpen: /* glsl */ `
 uniform sampler2D uSource;
 uniform float uAmount;
 out vec4 fragColor;
@@ -253,7 +262,11 @@ export const motionTrailProgramKey = 'global:motion-trail';
 
 /** Composes the motion-trail program. */
 export function composeMotionTrailProgram(): ComposedProgram {
-  return composeProgram(motionTrailProgramKey, { chunks: [{ name: 'motion-trail-vertex', source: motionTrailVertex }] }, { chunks: [{ name: 'motion-trail-fragment', source: motionTrailFragment }] });
+  return composeProgram(
+    motionTrailProgramKey,
+    { chunks: [{ name: 'motion-trail-vertex', source: motionTrailVertex }] },
+    { chunks: [{ name: 'motion-trail-fragment', source: motionTrailFragment }] },
+  );
 }
 
 /** Composes one global-effect program. */

@@ -64,8 +64,18 @@ export function haloCompositeProgramKey(output: 'srgb' | 'linear'): string {
 export function composeHaloAccumulateProgram(): ComposedProgram {
   return composeProgram(
     haloAccumulateProgramKey,
-    { chunks: [{ name: 'edge-quad', source: edgeQuadChunk }, { name: 'halo-accumulate-vertex', source: accumulateVertex }] },
-    { chunks: [{ name: 'edge-fragment', source: edgeFragmentChunk }, { name: 'halo-accumulate-fragment', source: accumulateFragment }] },
+    {
+      chunks: [
+        { name: 'edge-quad', source: edgeQuadChunk },
+        { name: 'halo-accumulate-vertex', source: accumulateVertex },
+      ],
+    },
+    {
+      chunks: [
+        { name: 'edge-fragment', source: edgeFragmentChunk },
+        { name: 'halo-accumulate-fragment', source: accumulateFragment },
+      ],
+    },
   );
 }
 
@@ -75,6 +85,12 @@ export function composeHaloCompositeProgram(output: 'srgb' | 'linear'): Composed
   return composeProgram(
     haloCompositeProgramKey(output),
     { chunks: [{ name: 'fullscreen-triangle', source: fullscreenTriangleChunk }] },
-    { defines, chunks: [{ name: 'color-space', source: colorSpaceChunk }, { name: 'halo-composite-fragment', source: compositeFragment }] },
+    {
+      defines,
+      chunks: [
+        { name: 'color-space', source: colorSpaceChunk },
+        { name: 'halo-composite-fragment', source: compositeFragment },
+      ],
+    },
   );
 }

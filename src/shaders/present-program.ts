@@ -41,6 +41,12 @@ export function composePresentProgram(f: PresentFeatures): ComposedProgram {
   return composeProgram(
     presentProgramKey(f),
     { defines, chunks: [{ name: 'fullscreen-triangle', source: fullscreenTriangleChunk }] },
-    { defines, chunks: [{ name: 'color-space', source: colorSpaceChunk }, { name: 'present-fragment', source: fragment }] },
+    {
+      defines,
+      chunks: [
+        { name: 'color-space', source: colorSpaceChunk },
+        { name: 'present-fragment', source: fragment },
+      ],
+    },
   );
 }

@@ -47,6 +47,12 @@ export function composeShadowVolumeProgram(fragmentDepth: FragmentDepth): Compos
   return composeProgram(
     shadowVolumeProgramKey(fragmentDepth),
     { chunks: [{ name: 'shadow-volume-vertex', source: vertex }] },
-    { defines, chunks: [{ name: 'fragment-depth', source: fragmentDepthChunk }, { name: 'shadow-volume-fragment', source: fragment }] },
+    {
+      defines,
+      chunks: [
+        { name: 'fragment-depth', source: fragmentDepthChunk },
+        { name: 'shadow-volume-fragment', source: fragment },
+      ],
+    },
   );
 }

@@ -67,6 +67,12 @@ export function composeSilhouetteProgram(output: 'srgb' | 'linear'): ComposedPro
   return composeProgram(
     silhouetteProgramKey(output),
     { defines, chunks: [{ name: 'silhouette-vertex', source: vertex }] },
-    { defines, chunks: [{ name: 'color-space', source: colorSpaceChunk }, { name: 'silhouette-fragment', source: fragment }] },
+    {
+      defines,
+      chunks: [
+        { name: 'color-space', source: colorSpaceChunk },
+        { name: 'silhouette-fragment', source: fragment },
+      ],
+    },
   );
 }

@@ -61,7 +61,9 @@ export function standardFeatureKey(f: StandardFeatures): string {
 /** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
 export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunks): ComposedProgram {
   if (!shadow && (f.shadowMap !== 'none' || f.shadowedLights.length > 0)) {
-    throw new TypeError(`composeStandardProgram: features ${standardFeatureKey(f)} look shadows up, but no shadow chunks were given`);
+    throw new TypeError(
+      `composeStandardProgram: features ${standardFeatureKey(f)} look shadows up, but no shadow chunks were given`,
+    );
   }
   const defines = {
     NUM_DIRECTIONAL_LIGHTS: f.directionalLights,
@@ -102,9 +104,13 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
         { name: 'fragment-depth', source: fragmentDepthChunk },
         ...(f.depthPeel ? [{ name: 'depth-peel', source: depthPeelChunk }] : []),
         { name: 'blinn-phong', source: blinnPhongChunk },
-        ...(f.lighting === 'gooch' || f.lighting === 'hatching' ? [{ name: 'npr-lighting', source: nprLightingChunk }] : []),
+        ...(f.lighting === 'gooch' || f.lighting === 'hatching'
+          ? [{ name: 'npr-lighting', source: nprLightingChunk }]
+          : []),
         ...(f.shadowMap === 'none' ? [] : [{ name: 'shadow-lookup', source: shadow!.lookup }]),
-        ...(f.shadowedLights.length === 0 ? [] : [{ name: 'shadowed-lights', source: shadow!.shadowedLights(f.shadowedLights) }]),
+        ...(f.shadowedLights.length === 0
+          ? []
+          : [{ name: 'shadowed-lights', source: shadow!.shadowedLights(f.shadowedLights) }]),
         { name: 'standard-fragment', source: standardFragmentChunk },
       ],
     },

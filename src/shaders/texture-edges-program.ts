@@ -90,12 +90,29 @@ export function textureEdgesProgramKey(f: TextureEdgesProgramFeatures): string {
 export function composeTextureEdgesProgram(f: TextureEdgesProgramFeatures): ComposedProgram {
   const defines = {
     OUTPUT_SRGB: f.output === 'srgb',
-    FRAGMENT_DEPTH_LINEAR_IN_W: f.fragmentDepth === 'linear-in-w', FRAGMENT_DEPTH_LOGARITHMIC: f.fragmentDepth === 'logarithmic',
-    STROKE_INK: f.stroke === 'ink', STROKE_PENCIL: f.stroke === 'pencil', STROKE_DASHED: f.stroke === 'dashed', STROKE_TEXTURE: f.stroke === 'texture',
+    FRAGMENT_DEPTH_LINEAR_IN_W: f.fragmentDepth === 'linear-in-w',
+    FRAGMENT_DEPTH_LOGARITHMIC: f.fragmentDepth === 'logarithmic',
+    STROKE_INK: f.stroke === 'ink',
+    STROKE_PENCIL: f.stroke === 'pencil',
+    STROKE_DASHED: f.stroke === 'dashed',
+    STROKE_TEXTURE: f.stroke === 'texture',
   };
   return composeProgram(
     textureEdgesProgramKey(f),
-    { chunks: [{ name: 'edge-quad', source: edgeQuadChunk }, { name: 'texture-edges-vertex', source: vertex }] },
-    { defines, chunks: [{ name: 'color-space', source: colorSpaceChunk }, { name: 'fragment-depth', source: fragmentDepthChunk }, { name: 'edge-fragment', source: edgeFragmentChunk }, { name: 'texture-edges-fragment', source: fragment }] },
+    {
+      chunks: [
+        { name: 'edge-quad', source: edgeQuadChunk },
+        { name: 'texture-edges-vertex', source: vertex },
+      ],
+    },
+    {
+      defines,
+      chunks: [
+        { name: 'color-space', source: colorSpaceChunk },
+        { name: 'fragment-depth', source: fragmentDepthChunk },
+        { name: 'edge-fragment', source: edgeFragmentChunk },
+        { name: 'texture-edges-fragment', source: fragment },
+      ],
+    },
   );
 }

@@ -17,12 +17,18 @@ export function paletteColor(id: number): [number, number, number] {
 export function decodePaletteIds(pixels: Uint8Array, count: number, none: readonly number[] | number): Int32Array {
   const palette = Array.from({ length: count }, (_, i) => paletteColor(i));
   return Int32Array.from({ length: pixels.length / 4 }, (_, p) => {
-    const r = pixels[4 * p]!, g = pixels[4 * p + 1]!, b = pixels[4 * p + 2]!;
+    const r = pixels[4 * p]!,
+      g = pixels[4 * p + 1]!,
+      b = pixels[4 * p + 2]!;
     let best = -1;
-    let bestDistance = typeof none === 'number' ? none : Math.hypot(r - none[0]! * 255, g - none[1]! * 255, b - none[2]! * 255);
+    let bestDistance =
+      typeof none === 'number' ? none : Math.hypot(r - none[0]! * 255, g - none[1]! * 255, b - none[2]! * 255);
     palette.forEach((c, i) => {
       const d = Math.hypot(r - c[0], g - c[1], b - c[2]);
-      if (d < bestDistance) { bestDistance = d; best = i; }
+      if (d < bestDistance) {
+        bestDistance = d;
+        best = i;
+      }
     });
     return best;
   });

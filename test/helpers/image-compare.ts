@@ -84,7 +84,11 @@ export function readPng(path: string): Image {
 }
 
 /** Computes the error figures without judging them. */
-export function measureDifference(actual: Image, expected: Image, options: Tolerance = {}): ImageDifference & { diff: Uint8Array } {
+export function measureDifference(
+  actual: Image,
+  expected: Image,
+  options: Tolerance = {},
+): ImageDifference & { diff: Uint8Array } {
   assert.equal(`${actual.width}x${actual.height}`, `${expected.width}x${expected.height}`, 'images differ in size');
   const { width, height } = actual;
   assert.equal(actual.data.length, width * height * 4, 'actual image data does not hold width*height RGBA pixels');
@@ -126,14 +130,18 @@ export function compareImages(actual: Image, expected: Image, options: CompareOp
   const line = formatDifference(options.name, figures, threshold);
   console.log(line);
   const failures: string[] = [];
-  if (figures.fraction > maxFraction) failures.push(`mismatch ${(figures.fraction * 100).toFixed(2)}% > allowed ${(maxFraction * 100).toFixed(2)}%`);
-  if (options.maxRmse !== undefined && figures.rmse > options.maxRmse) failures.push(`RMSE ${figures.rmse.toFixed(2)} > allowed ${options.maxRmse}`);
+  if (figures.fraction > maxFraction)
+    failures.push(`mismatch ${(figures.fraction * 100).toFixed(2)}% > allowed ${(maxFraction * 100).toFixed(2)}%`);
+  if (options.maxRmse !== undefined && figures.rmse > options.maxRmse)
+    failures.push(`RMSE ${figures.rmse.toFixed(2)} > allowed ${options.maxRmse}`);
   if (failures.length > 0) {
     const base = join(outputDir, safeFileName(options.name));
     writePng(`${base}-actual.png`, actual);
     writePng(`${base}-expected.png`, expected);
     writePng(`${base}-diff.png`, { width: actual.width, height: actual.height, data: diff });
-    assert.fail(`${line}\n  ${failures.join('; ')}\n  images: ${relative(process.cwd(), base)}-{actual,expected,diff}.png`);
+    assert.fail(
+      `${line}\n  ${failures.join('; ')}\n  images: ${relative(process.cwd(), base)}-{actual,expected,diff}.png`,
+    );
   }
   return figures;
 }
@@ -147,7 +155,11 @@ export function updatingGoldens(): boolean {
  * Compares `image` with `test/golden/<name>.png`. With UPDATE_GOLDEN=1 it writes the
  * golden instead and returns undefined. A missing golden fails, saying how to make it.
  */
-export function expectMatchesGolden(image: Image, name: string, tolerance: Tolerance = {}): ImageDifference | undefined {
+export function expectMatchesGolden(
+  image: Image,
+  name: string,
+  tolerance: Tolerance = {},
+): ImageDifference | undefined {
   const path = join(goldenDir, `${safeFileName(name)}.png`);
   if (updatingGoldens()) {
     writePng(path, image);
@@ -156,7 +168,9 @@ export function expectMatchesGolden(image: Image, name: string, tolerance: Toler
   }
   if (!existsSync(path)) {
     writePng(join(outputDir, `${safeFileName(name)}-actual.png`), image);
-    assert.fail(`golden image ${relative(process.cwd(), path)} is missing; check test/output/${safeFileName(name)}-actual.png and create it with \`npm run test:update-golden\``);
+    assert.fail(
+      `golden image ${relative(process.cwd(), path)} is missing; check test/output/${safeFileName(name)}-actual.png and create it with \`npm run test:update-golden\``,
+    );
   }
   return compareImages(image, readPng(path), { ...tolerance, name });
 }

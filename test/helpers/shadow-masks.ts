@@ -82,12 +82,16 @@ export interface BuiltShadowScene {
  * white diffuse without specular, there is no ambient light and the background is
  * black, so the only light on a surface is that of the lights, one per channel.
  */
-export function buildShadowScene(spec: ShadowSceneSpec, shadow: Partial<ShadowSettings>, variant: RoleVariant): BuiltShadowScene {
+export function buildShadowScene(
+  spec: ShadowSceneSpec,
+  shadow: Partial<ShadowSettings>,
+  variant: RoleVariant,
+): BuiltShadowScene {
   const lights = new Map(spec.lights.map((l) => [l.key, l.make(shadow)] as const));
   const groups = new Map<string, { roles: SceneNode[]; shapes: SceneNode[] }>();
   for (const s of spec.shapes) {
-    const casts = variant.casting ? s.casts ?? [] : [];
-    const receives = variant.shadowed ? s.receives ?? [] : [];
+    const casts = variant.casting ? (s.casts ?? []) : [];
+    const receives = variant.shadowed ? (s.receives ?? []) : [];
     const signature = `${casts.join(',')}|${receives.join(',')}`;
     let group = groups.get(signature);
     if (!group) {
@@ -96,13 +100,19 @@ export function buildShadowScene(spec: ShadowSceneSpec, shadow: Partial<ShadowSe
         if (!found) throw new Error(`${spec.name}: shape "${s.name}" names the unknown light "${key}"`);
         return found;
       };
-      const roles = [...casts.map((k) => new ShadowCasting({ light: light(k) })), ...receives.map((k) => new Shadowed({ light: light(k) }))];
+      const roles = [
+        ...casts.map((k) => new ShadowCasting({ light: light(k) })),
+        ...receives.map((k) => new Shadowed({ light: light(k) })),
+      ];
       groups.set(signature, (group = { roles, shapes: [] }));
     }
     const material = { diffuse: [1, 1, 1] as const, specular: [0, 0, 0] as const };
     group.shapes.push(new Group([...(s.place ?? []), new Shape(s.mesh, { name: s.name, material })]));
   }
-  const children: SceneNode[] = [...lights.values(), ...[...groups.values()].map((g) => new Group([...g.roles, ...g.shapes]))];
+  const children: SceneNode[] = [
+    ...lights.values(),
+    ...[...groups.values()].map((g) => new Group([...g.roles, ...g.shapes])),
+  ];
   return { scene: new Scene(children, { background: [0, 0, 0, 1] }), lights };
 }
 
@@ -132,7 +142,8 @@ export function referenceLight(light: PlacedLight): ReferenceLight {
 /** Unit vector from `p` towards the light. */
 export function towardsLight(light: ReferenceLight, p: Vec3): Vec3 {
   if ('direction' in light) {
-    const d = light.direction, l = Math.hypot(...d);
+    const d = light.direction,
+      l = Math.hypot(...d);
     return [-d[0] / l, -d[1] / l, -d[2] / l];
   }
   const d: Vec3 = [light.position[0] - p[0], light.position[1] - p[1], light.position[2] - p[2]];
@@ -152,7 +163,14 @@ export interface LinearImage {
  * additive light passes need, where 32-bit floats would need EXT_float_blend) and
  * reads it back as floats.
  */
-export function renderLinear(device: GLDevice, renderer: Renderer, scene: Scene, camera: Camera, width: number, height: number): LinearImage {
+export function renderLinear(
+  device: GLDevice,
+  renderer: Renderer,
+  scene: Scene,
+  camera: Camera,
+  width: number,
+  height: number,
+): LinearImage {
   const target = new RenderTarget(device, { width, height, color: ['rgba16f'], label: 'shadow test target' });
   try {
     renderer.render(scene, camera, { target });
@@ -176,11 +194,18 @@ export interface MaskThresholds {
 }
 
 /** The GL mask of one channel: 1 where lit enough and darkened below `ratio` of the unshadowed render. */
-export function glShadowMask(shadowed: LinearImage, unshadowed: LinearImage, channel: number, t: MaskThresholds): { mask: Uint8Array; lit: Uint8Array } {
+export function glShadowMask(
+  shadowed: LinearImage,
+  unshadowed: LinearImage,
+  channel: number,
+  t: MaskThresholds,
+): { mask: Uint8Array; lit: Uint8Array } {
   const pixels = shadowed.width * shadowed.height;
-  const mask = new Uint8Array(pixels), lit = new Uint8Array(pixels);
+  const mask = new Uint8Array(pixels),
+    lit = new Uint8Array(pixels);
   for (let p = 0; p < pixels; p++) {
-    const on = unshadowed.data[p * 4 + channel]!, got = shadowed.data[p * 4 + channel]!;
+    const on = unshadowed.data[p * 4 + channel]!,
+      got = shadowed.data[p * 4 + channel]!;
     if (!(on > t.litMin)) continue;
     lit[p] = 1;
     if (got < t.ratio * on) mask[p] = 1;
@@ -201,7 +226,12 @@ export interface MaskComparison {
    * Lit receiver pixels excused: in the 2-px band of reference mask edges (and how many
    * of those differ, for information), the 1-px id band, or on the terminator.
    */
-  readonly excused: { readonly maskBand: number; readonly maskBandMismatched: number; readonly idBand: number; readonly terminator: number };
+  readonly excused: {
+    readonly maskBand: number;
+    readonly maskBandMismatched: number;
+    readonly idBand: number;
+    readonly terminator: number;
+  };
   /** Pixels compared, and the reference's and GL's shadowed ones among them. */
   readonly compared: number;
   readonly referenceShadowed: number;
@@ -242,7 +272,13 @@ export interface ReferenceMasks {
 }
 
 /** Traces the reference masks (the costly part: a shadow ray per pixel and mask). */
-export function referenceMasks(tracer: ReferenceRayTracer, image: ReferenceImage, light: ReferenceLight, roles: ShadowRoles, roleless: boolean): ReferenceMasks {
+export function referenceMasks(
+  tracer: ReferenceRayTracer,
+  image: ReferenceImage,
+  light: ReferenceLight,
+  roles: ShadowRoles,
+  roleless: boolean,
+): ReferenceMasks {
   return {
     declared: shadowMask(tracer, image, light, roles),
     roleless: roleless ? shadowMask(tracer, image, light, { casts: () => true, receives: () => true }) : null,
@@ -256,7 +292,11 @@ export function referenceMasks(tracer: ReferenceRayTracer, image: ReferenceImage
  * by the smooth normal, and neither is the one right answer there.
  */
 export function compareShadowMasks(
-  name: string, image: ReferenceImage, light: ReferenceLight, roles: ShadowRoles, reference: ReferenceMasks,
+  name: string,
+  image: ReferenceImage,
+  light: ReferenceLight,
+  roles: ShadowRoles,
+  reference: ReferenceMasks,
   gl: { mask: Uint8Array; lit: Uint8Array },
 ): MaskComparison {
   const { width, height } = image;
@@ -266,14 +306,29 @@ export function compareShadowMasks(
   const rolelessBand = roleless && silhouetteBand(roleless, width, height, MASK_EDGE_BAND);
   const idBand = silhouetteBand(image.ids, width, height, ID_BAND);
   const classes = new Uint8Array(pixels);
-  let receivers = 0, litReceivers = 0, inMaskBand = 0, bandMismatched = 0, inIdBand = 0, terminator = 0;
-  let compared = 0, referenceShadowed = 0, glShadowed = 0, falseShadow = 0, missedShadow = 0;
-  let nonReceivers = 0, nonReceiverShadowed = 0, roleOnly = 0, roleOnlyShadowed = 0, roleOnlyOff = 0, roleOnlyOffShadowed = 0;
+  let receivers = 0,
+    litReceivers = 0,
+    inMaskBand = 0,
+    bandMismatched = 0,
+    inIdBand = 0,
+    terminator = 0;
+  let compared = 0,
+    referenceShadowed = 0,
+    glShadowed = 0,
+    falseShadow = 0,
+    missedShadow = 0;
+  let nonReceivers = 0,
+    nonReceiverShadowed = 0,
+    roleOnly = 0,
+    roleOnlyShadowed = 0,
+    roleOnlyOff = 0,
+    roleOnlyOffShadowed = 0;
   for (let p = 0; p < pixels; p++) {
     const hit = image.hits[p];
     if (!hit) continue;
     const receives = roles.receives(hit.instance);
-    const lit = gl.lit[p] === 1, shadowedGL = gl.mask[p] === 1;
+    const lit = gl.lit[p] === 1,
+      shadowedGL = gl.mask[p] === 1;
     classes[p] = receives ? 1 : 6;
     if (!lit) continue;
     if (idBand[p]) {
@@ -300,22 +355,48 @@ export function compareShadowMasks(
       continue;
     }
     const l = towardsLight(light, hit.point);
-    const flat = dot(hit.faceNormal, l), smooth = dot(hit.normal, l);
-    if ((flat > 0) !== (smooth > 0)) { terminator++; continue; }
+    const flat = dot(hit.faceNormal, l),
+      smooth = dot(hit.normal, l);
+    if (flat > 0 !== smooth > 0) {
+      terminator++;
+      continue;
+    }
     compared++;
     const expected = referenceMask[p] === 1;
     if (expected) referenceShadowed++;
     if (shadowedGL) glShadowed++;
-    if (shadowedGL && !expected) { falseShadow++; classes[p] = 4; }
-    else if (!shadowedGL && expected) { missedShadow++; classes[p] = 5; }
-    else classes[p] = expected ? 3 : 2;
+    if (shadowedGL && !expected) {
+      falseShadow++;
+      classes[p] = 4;
+    } else if (!shadowedGL && expected) {
+      missedShadow++;
+      classes[p] = 5;
+    } else classes[p] = expected ? 3 : 2;
   }
   for (let p = 0; p < pixels; p++) if (image.hits[p] && roles.receives(image.hits[p]!.instance)) receivers++;
   return {
-    name, width, height, receivers, litReceivers, excused: { maskBand: inMaskBand, maskBandMismatched: bandMismatched, idBand: inIdBand, terminator },
-    compared, referenceShadowed, glShadowed, falseShadow, missedShadow,
+    name,
+    width,
+    height,
+    receivers,
+    litReceivers,
+    excused: { maskBand: inMaskBand, maskBandMismatched: bandMismatched, idBand: inIdBand, terminator },
+    compared,
+    referenceShadowed,
+    glShadowed,
+    falseShadow,
+    missedShadow,
     fraction: compared === 0 ? 0 : (falseShadow + missedShadow) / compared,
-    nonReceivers, nonReceiverShadowed, roleChecked: roleless !== null, roleOnly, roleOnlyShadowed, roleOnlyOnNonReceivers: roleOnlyOff, roleOnlyOnNonReceiversShadowed: roleOnlyOffShadowed, classes, glMask: gl.mask, referenceMask,
+    nonReceivers,
+    nonReceiverShadowed,
+    roleChecked: roleless !== null,
+    roleOnly,
+    roleOnlyShadowed,
+    roleOnlyOnNonReceivers: roleOnlyOff,
+    roleOnlyOnNonReceiversShadowed: roleOnlyOffShadowed,
+    classes,
+    glMask: gl.mask,
+    referenceMask,
   };
 }
 
@@ -327,12 +408,16 @@ const pct = (n: number, of: number) => (of === 0 ? '0.000' : ((100 * n) / of).to
 
 /** The comparison in two lines of figures. */
 export function formatMaskComparison(c: MaskComparison): string {
-  return `${c.name}: mismatch ${pct(c.falseShadow + c.missedShadow, c.compared)}% of ${c.compared} compared receiver pixels `
-    + `(${c.falseShadow} false shadow, ${c.missedShadow} missed; reference shadows ${c.referenceShadowed} = ${pct(c.referenceShadowed, c.compared)}%, GL ${c.glShadowed})\n`
-    + `  ${c.receivers} receiver pixels, ${c.litReceivers} lit; excused: ${c.excused.maskBand} in the ${MASK_EDGE_BAND}-px mask-edge band (${pct(c.excused.maskBandMismatched, c.excused.maskBand)}% of them differ), `
-    + `${c.excused.idBand} in the ${ID_BAND}-px id band, ${c.excused.terminator} on the terminator; `
-    + `non-receivers: ${c.nonReceiverShadowed}/${c.nonReceivers} lit pixels shadowed; `
-    + (c.roleChecked ? `role-only region: ${c.roleOnlyShadowed}/${c.roleOnly} shadowed (${c.roleOnlyOnNonReceiversShadowed}/${c.roleOnlyOnNonReceivers} on non-receivers)` : 'role-only region not traced');
+  return (
+    `${c.name}: mismatch ${pct(c.falseShadow + c.missedShadow, c.compared)}% of ${c.compared} compared receiver pixels ` +
+    `(${c.falseShadow} false shadow, ${c.missedShadow} missed; reference shadows ${c.referenceShadowed} = ${pct(c.referenceShadowed, c.compared)}%, GL ${c.glShadowed})\n` +
+    `  ${c.receivers} receiver pixels, ${c.litReceivers} lit; excused: ${c.excused.maskBand} in the ${MASK_EDGE_BAND}-px mask-edge band (${pct(c.excused.maskBandMismatched, c.excused.maskBand)}% of them differ), ` +
+    `${c.excused.idBand} in the ${ID_BAND}-px id band, ${c.excused.terminator} on the terminator; ` +
+    `non-receivers: ${c.nonReceiverShadowed}/${c.nonReceivers} lit pixels shadowed; ` +
+    (c.roleChecked
+      ? `role-only region: ${c.roleOnlyShadowed}/${c.roleOnly} shadowed (${c.roleOnlyOnNonReceiversShadowed}/${c.roleOnlyOnNonReceivers} on non-receivers)`
+      : 'role-only region not traced')
+  );
 }
 
 const classColours: readonly (readonly [number, number, number])[] = [
@@ -352,7 +437,8 @@ export function writeMaskImages(base: string, c: MaskComparison): string[] {
     const data = new Uint8Array(width * height * 4);
     for (let p = 0; p < width * height; p++) {
       const cls = c.classes[p]!;
-      const colour = cls === 0 ? classColours[0]! : cls === 6 ? classColours[6]! : mask[p] ? classColours[3]! : classColours[2]!;
+      const colour =
+        cls === 0 ? classColours[0]! : cls === 6 ? classColours[6]! : mask[p] ? classColours[3]! : classColours[2]!;
       data.set([...colour, 255], p * 4);
     }
     return { width, height, data };
@@ -370,7 +456,8 @@ export function writeMaskImages(base: string, c: MaskComparison): string[] {
 export function writeLinearPng(path: string, image: LinearImage): void {
   const data = new Uint8Array(image.width * image.height * 4);
   for (let p = 0; p < image.width * image.height; p++) {
-    for (let c = 0; c < 3; c++) data[p * 4 + c] = Math.round(255 * linearToSrgb(Math.min(1, Math.max(0, image.data[p * 4 + c]!))));
+    for (let c = 0; c < 3; c++)
+      data[p * 4 + c] = Math.round(255 * linearToSrgb(Math.min(1, Math.max(0, image.data[p * 4 + c]!))));
     data[p * 4 + 3] = 255;
   }
   writePng(path, { width: image.width, height: image.height, data });

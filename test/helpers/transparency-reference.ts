@@ -12,16 +12,31 @@ import { CameraRays } from '../reference/camera-rays.js';
 import { ReferenceRayTracer } from '../reference/ray-tracer.js';
 
 /** How a shape shows in the reference: unlit colour (sRGB, as given to `emissive`) and alpha; null leaves it out. */
-export type SurfaceOf = (shape: Shape) => { readonly color: readonly [number, number, number]; readonly alpha: number; readonly group?: string } | null;
+export type SurfaceOf = (
+  shape: Shape,
+) => { readonly color: readonly [number, number, number]; readonly alpha: number; readonly group?: string } | null;
 
 /** One visible transparent surface crossing, in linear colour. */
-export interface Layer { readonly color: [number, number, number]; readonly alpha: number; readonly group?: string }
+export interface Layer {
+  readonly color: [number, number, number];
+  readonly alpha: number;
+  readonly group?: string;
+}
 
 /** What a pixel's ray meets: the opaque colour behind, and the transparent layers in front of it, nearest first. */
-export interface ReferencePixel { readonly opaque: [number, number, number]; readonly layers: Layer[] }
+export interface ReferencePixel {
+  readonly opaque: [number, number, number];
+  readonly layers: Layer[];
+}
 
 /** Traces every pixel of `camera`'s `width`×`height` view; the background is black. */
-export function traceLayers(scene: Scene, camera: Camera, width: number, height: number, surfaceOf: SurfaceOf): ReferencePixel[] {
+export function traceLayers(
+  scene: Scene,
+  camera: Camera,
+  width: number,
+  height: number,
+  surfaceOf: SurfaceOf,
+): ReferencePixel[] {
   const tracer = new ReferenceRayTracer(scene);
   const rays = new CameraRays(camera, width, height);
   const pixels: ReferencePixel[] = [];
@@ -41,8 +56,15 @@ export function traceLayers(scene: Scene, camera: Camera, width: number, height:
           const surface = surfaceOf(instance.shape);
           if (!surface) continue;
           const color = surface.color.map(srgbToLinear) as [number, number, number];
-          if (surface.alpha >= 1 && surface.group === undefined) { opaque = color; break; }
-          layers.push({ color, alpha: surface.alpha, ...(surface.group !== undefined ? { group: surface.group } : {}) });
+          if (surface.alpha >= 1 && surface.group === undefined) {
+            opaque = color;
+            break;
+          }
+          layers.push({
+            color,
+            alpha: surface.alpha,
+            ...(surface.group !== undefined ? { group: surface.group } : {}),
+          });
         }
         pixels.push({ opaque, layers });
       }
@@ -54,7 +76,11 @@ export function traceLayers(scene: Scene, camera: Camera, width: number, height:
 }
 
 /** Front-to-back composite of the first `n` layers over the opaque colour, linear. */
-export function composite(pixel: ReferencePixel, n = Infinity, layers: readonly Layer[] = pixel.layers): [number, number, number] {
+export function composite(
+  pixel: ReferencePixel,
+  n = Infinity,
+  layers: readonly Layer[] = pixel.layers,
+): [number, number, number] {
   const c = [0, 0, 0];
   let transmittance = 1;
   layers.slice(0, n).forEach((l) => {
@@ -65,11 +91,17 @@ export function composite(pixel: ReferencePixel, n = Infinity, layers: readonly 
 }
 
 /** Colour error of an RGBA8 sRGB image against linear expected colours, in 8-bit sRGB steps. */
-export interface ColorError { readonly mean: number; readonly max: number; readonly over8: number }
+export interface ColorError {
+  readonly mean: number;
+  readonly max: number;
+  readonly over8: number;
+}
 
 /** Mean and largest per-channel error, and the share of pixels off by more than 8 steps. */
 export function colorError(pixels: Uint8Array, expected: readonly (readonly number[])[]): ColorError {
-  let sum = 0, max = 0, over = 0;
+  let sum = 0,
+    max = 0,
+    over = 0;
   expected.forEach((e, p) => {
     let worst = 0;
     for (let k = 0; k < 3; k++) {

@@ -46,20 +46,36 @@ export function shadowedLightsChunk(lights: readonly ShadowedLightFeature[]): st
     const lookup = shadowLookupChunk
       .replace(/\b(uShadow\w*)\b/g, (name) => shadowedUniform(name, j))
       .replace(/\bshadowVisibility\b/g, `shadowVisibility_${j}`);
-    parts.push(`#define ${define}`, `#define SHADOW_TAPS_PER_SIDE ${l.tapsPerSide}`, lookup, `#undef ${define}`, '#undef SHADOW_TAPS_PER_SIDE');
+    parts.push(
+      `#define ${define}`,
+      `#define SHADOW_TAPS_PER_SIDE ${l.tapsPerSide}`,
+      lookup,
+      `#undef ${define}`,
+      '#undef SHADOW_TAPS_PER_SIDE',
+    );
     const u = (name: string) => shadowedUniform(name, j);
     parts.push(`uniform vec3 ${u('uShadowedColor')};`);
     if (l.light !== 'point') parts.push(`uniform vec3 ${u('uShadowedDirection')};`);
-    if (l.light !== 'directional') parts.push(`uniform vec3 ${u('uShadowedPosition')};`, `uniform float ${u('uShadowedRange')};`);
+    if (l.light !== 'directional')
+      parts.push(`uniform vec3 ${u('uShadowedPosition')};`, `uniform float ${u('uShadowedRange')};`);
     if (l.light === 'spot') parts.push(`uniform vec2 ${u('uShadowedCone')};`);
-    const term = l.light === 'directional'
-      ? `directionalTerm(n, v, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, diffuse)`
-      : l.light === 'point'
-        ? `pointTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedColor')}, ${u('uShadowedRange')}, diffuse)`
-        : `spotTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, ${u('uShadowedRange')}, ${u('uShadowedCone')}, diffuse)`;
+    const term =
+      l.light === 'directional'
+        ? `directionalTerm(n, v, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, diffuse)`
+        : l.light === 'point'
+          ? `pointTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedColor')}, ${u('uShadowedRange')}, diffuse)`
+          : `spotTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, ${u('uShadowedRange')}, ${u('uShadowedCone')}, diffuse)`;
     terms.push(`  color += ${term} * shadowVisibility_${j}(p, ng);`);
   });
-  return [...parts, 'vec3 shadowedLights(vec3 p, vec3 n, vec3 ng, vec3 v, vec3 diffuse) {', '  vec3 color = vec3(0.0);', ...terms, '  return color;', '}', ''].join('\n');
+  return [
+    ...parts,
+    'vec3 shadowedLights(vec3 p, vec3 n, vec3 ng, vec3 v, vec3 diffuse) {',
+    '  vec3 color = vec3(0.0);',
+    ...terms,
+    '  return color;',
+    '}',
+    '',
+  ].join('\n');
 }
 
 /** The shadow GLSL the shadow module gives the standard program with its lookups. */

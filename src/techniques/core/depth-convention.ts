@@ -78,25 +78,44 @@ interface Recipe {
 
 const recipes: Record<DepthConventionName, Recipe> = {
   conventional: {
-    mapping: { near: -1, far: 1 }, clip: 'negative-one-to-one', reversed: false, depthFormat: 'depth24-stencil8',
-    fragmentDepth: 'none', summary: 'OpenGL −1…1 clip depth, 24-bit fixed point',
+    mapping: { near: -1, far: 1 },
+    clip: 'negative-one-to-one',
+    reversed: false,
+    depthFormat: 'depth24-stencil8',
+    fragmentDepth: 'none',
+    summary: 'OpenGL −1…1 clip depth, 24-bit fixed point',
   },
   'reversed-z': {
-    mapping: { near: 1, far: 0 }, clip: 'zero-to-one', reversed: true, depthFormat: 'depth32f-stencil8',
-    fragmentDepth: 'none', summary: 'reversed-Z with EXT_clip_control (0…1 clip depth), 32-bit float depth',
+    mapping: { near: 1, far: 0 },
+    clip: 'zero-to-one',
+    reversed: true,
+    depthFormat: 'depth32f-stencil8',
+    fragmentDepth: 'none',
+    summary: 'reversed-Z with EXT_clip_control (0…1 clip depth), 32-bit float depth',
   },
   'reversed-float': {
-    mapping: { near: 1, far: -1 }, clip: 'negative-one-to-one', reversed: true, depthFormat: 'depth32f-stencil8',
-    fragmentDepth: 'none', summary: 'reversed −1…1 clip depth into 32-bit float depth (no clip control)',
+    mapping: { near: 1, far: -1 },
+    clip: 'negative-one-to-one',
+    reversed: true,
+    depthFormat: 'depth32f-stencil8',
+    fragmentDepth: 'none',
+    summary: 'reversed −1…1 clip depth into 32-bit float depth (no clip control)',
   },
   'reversed-fragment-depth': {
-    mapping: { near: 1, far: -1 }, clip: 'negative-one-to-one', reversed: true, depthFormat: 'depth32f-stencil8',
+    mapping: { near: 1, far: -1 },
+    clip: 'negative-one-to-one',
+    reversed: true,
+    depthFormat: 'depth32f-stencil8',
     fragmentDepth: 'linear-in-w',
     summary: 'reversed-Z window depth written from gl_FragCoord.w into 32-bit float depth (no clip control)',
   },
   logarithmic: {
-    mapping: { near: -1, far: 1 }, clip: 'negative-one-to-one', reversed: false, depthFormat: 'depth24-stencil8',
-    fragmentDepth: 'logarithmic', summary: 'logarithmic depth written in the fragment shader, 24-bit fixed point',
+    mapping: { near: -1, far: 1 },
+    clip: 'negative-one-to-one',
+    reversed: false,
+    depthFormat: 'depth24-stencil8',
+    fragmentDepth: 'logarithmic',
+    summary: 'logarithmic depth written in the fragment shader, 24-bit fixed point',
   },
 };
 
@@ -111,9 +130,14 @@ export function supportsDepthConvention(name: DepthConventionName, capabilities:
 /** The convention called `name`; throws if the context cannot use it. */
 export function depthConvention(name: DepthConventionName, capabilities: Capabilities): DepthConvention {
   const recipe = recipes[name];
-  if (!recipe) throw new RangeError(`unknown depth convention "${String(name)}"; expected one of ${depthConventionNames.join(', ')}`);
+  if (!recipe)
+    throw new RangeError(
+      `unknown depth convention "${String(name)}"; expected one of ${depthConventionNames.join(', ')}`,
+    );
   if (!supportsDepthConvention(name, capabilities)) {
-    throw new RangeError(`depth convention "${name}" needs EXT_clip_control, which this context (${capabilities.renderer}) lacks`);
+    throw new RangeError(
+      `depth convention "${name}" needs EXT_clip_control, which this context (${capabilities.renderer}) lacks`,
+    );
   }
   const depthFunc: CompareFunc = recipe.reversed ? 'greater' : 'less';
   const fragmentDepth = recipe.fragmentDepth;
@@ -127,10 +151,12 @@ export function depthConvention(name: DepthConventionName, capabilities: Capabil
     offscreen: recipe.depthFormat !== 'depth24-stencil8',
     fragmentDepth,
     state: { depth: { test: true, write: true, func: depthFunc, clip: recipe.clip } },
-    projection: (camera, aspect, infiniteFar = false) => camera.projectionMatrix(aspect, infiniteFar ? { ...recipe.mapping, infiniteFar } : recipe.mapping),
+    projection: (camera, aspect, infiniteFar = false) =>
+      camera.projectionMatrix(aspect, infiniteFar ? { ...recipe.mapping, infiniteFar } : recipe.mapping),
     fragmentDepthCoefficients(camera, infiniteFar = false) {
       if (fragmentDepth === 'none' || camera.orthographic) return [0, 0];
-      const n = camera.near, f = camera.far;
+      const n = camera.near,
+        f = camera.far;
       if (fragmentDepth === 'logarithmic') return [n, 1 / Math.log2(f / n)];
       // The projection's own window depth as a function of 1/w, evaluated in float64:
       // window = ½·NDC + ½ with NDC = −P[10] + P[14]·(1/w) (only −1…1 recipes write it).

@@ -50,7 +50,10 @@ export class DrawItemCollector {
   private readonly lightSets = new Map<string, readonly ViewLight[]>();
   private readonly serials = new Map<ActiveAttribute, number>();
 
-  constructor(private readonly view: PassView, private readonly inspection: Inspection) {}
+  constructor(
+    private readonly view: PassView,
+    private readonly inspection: Inspection,
+  ) {}
 
   /** The draw item for `shape` with the engine's current state. */
   collect(shape: Shape, engine: Engine): DrawItem {
@@ -60,20 +63,33 @@ export class DrawItemCollector {
     const worldMatrix = mat4.copy(new Float64Array(16), engine.worldMatrix);
     const modelView = mat4.multiply(new Float64Array(16), view, worldMatrix);
     if (!fitsFloat32(modelView)) {
-      throw new InvalidValueError(this.view.camera.label(), 'position',
-        `is so far from ${shape.label()} that its camera-relative transform reaches ${largestMagnitude(modelView)}, beyond float32 (±3.4e38)`);
+      throw new InvalidValueError(
+        this.view.camera.label(),
+        'position',
+        `is so far from ${shape.label()} that its camera-relative transform reaches ${largestMagnitude(modelView)}, beyond float32 (±3.4e38)`,
+      );
     }
     const { min, max } = shape.geometry.bounds;
     for (const corner of [min, max]) {
       const v = vec3.transformMat4(new Float64Array(3), corner, modelView);
       if (!fitsFloat32(v)) {
-        throw new InvalidValueError(shape.label(), 'geometry', `reaches ${largestMagnitude(v)} in view space under its transform, beyond float32 (±3.4e38)`);
+        throw new InvalidValueError(
+          shape.label(),
+          'geometry',
+          `reaches ${largestMagnitude(v)} in view space under its transform, beyond float32 (±3.4e38)`,
+        );
       }
     }
     const centre = vec3.lerp(new Float64Array(3), min as vec3, max as vec3, 0.5);
     const viewCentre = vec3.transformMat4(centre, centre, modelView);
     return {
-      shape, worldMatrix, modelView, material, texture, lights: this.lights(engine.poly('light')), viewDepth: viewCentre[2]!,
+      shape,
+      worldMatrix,
+      modelView,
+      material,
+      texture,
+      lights: this.lights(engine.poly('light')),
+      viewDepth: viewCentre[2]!,
       shading: engine.monoStack('surface-shader').map((a) => a.attribute),
       shadowedBy: engine.poly('shadowed').map((a) => (a.attribute as ShadowRole).light),
     };

@@ -37,8 +37,10 @@ export class MissingEffectModuleError extends PassPlanningError {
     readonly module: EffectModuleName,
     what: string,
   ) {
-    super(`${declaration} declares ${what}, but this renderer was made without ${module}: `
-      + `create it with new CoreRenderer(device, { effects: [${module}] }) or use Renderer, which has every effect`);
+    super(
+      `${declaration} declares ${what}, but this renderer was made without ${module}: ` +
+        `create it with new CoreRenderer(device, { effects: [${module}] }) or use Renderer, which has every effect`,
+    );
   }
 }
 
@@ -141,7 +143,13 @@ export interface EffectEvaluation {
    */
   readonly neverCulled?: (shape: Shape, engine: Engine) => boolean;
   /** Extra shading options of a shape in a single-light pass (CSG: the clip matrix its depth was drawn with). */
-  singleLightShading(item: DrawItem, shape: Shape, engine: Engine, pass: ActivePass, view: PassView): Partial<ShadingOptions> | undefined;
+  singleLightShading(
+    item: DrawItem,
+    shape: Shape,
+    engine: Engine,
+    pass: ActivePass,
+    view: PassView,
+  ): Partial<ShadingOptions> | undefined;
 }
 
 /** A module's lines in `explain()`. */

@@ -113,9 +113,11 @@ export class Engine {
       // A completed traversal's leak is the caller's error; a failed one keeps its own exception.
       if (completed && leaked !== 0) {
         // biome-ignore lint/correctness/noUnsafeFinally: thrown only when the try block completed
-        throw new RenderStateStackError(leaked > 0
-          ? `traversal of ${root.label()} ended with ${leaked} render state(s) still pushed; pair every pushState with a popState (try/finally)`
-          : `traversal of ${root.label()} popped ${-leaked} render state(s) it had not pushed`);
+        throw new RenderStateStackError(
+          leaked > 0
+            ? `traversal of ${root.label()} ended with ${leaked} render state(s) still pushed; pair every pushState with a popState (try/finally)`
+            : `traversal of ${root.label()} popped ${-leaked} render state(s) it had not pushed`,
+        );
       }
     }
   }
@@ -200,7 +202,9 @@ export class Engine {
   /** Applies a render-state change until the matching `popState`. */
   pushState(change: RenderStateChange): void {
     if (!this.#stateStack) {
-      throw new RenderStateStackError('Engine.pushState: this engine has no render-state stack; pass { stateStack } to new Engine()');
+      throw new RenderStateStackError(
+        'Engine.pushState: this engine has no render-state stack; pass { stateStack } to new Engine()',
+      );
     }
     this.#stateStack.push(change);
     this.#pushedStates++;

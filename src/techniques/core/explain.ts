@@ -15,7 +15,11 @@ export interface OmissionNote {
 }
 
 /** Renders a frame report (and notes on what was left out) as numbered lines. */
-export function explainFrame(report: FrameReport, omissions: readonly OmissionNote[] = [], header: readonly string[] = []): string {
+export function explainFrame(
+  report: FrameReport,
+  omissions: readonly OmissionNote[] = [],
+  header: readonly string[] = [],
+): string {
   const lines: string[] = [...header];
   report.passes.forEach((p, i) => {
     const reads = (p.reads ?? []).map(describeResource).join(', ') || 'nothing';
@@ -28,12 +32,18 @@ export function explainFrame(report: FrameReport, omissions: readonly OmissionNo
       ? p.shapesCulled > 0
         ? `drew ${p.shapesDrawn} of ${met} shapes${culled}${p.shapesFiltered > 0 ? `, filtered ${p.shapesFiltered}` : ''}`
         : `drew ${shapes}${p.shapesFiltered > 0 ? `, filtered ${p.shapesFiltered}` : ''}${p.culling?.startsWith('none: ') ? `; culls nothing (${p.culling.slice(6)})` : ''}`
-      : p.shapesDrawn > 0 ? `drew ${shapes} from its own list (no traversal)` : p.skipped ? `skipped: ${p.skipped}` : 'no traversal';
+      : p.shapesDrawn > 0
+        ? `drew ${shapes} from its own list (no traversal)`
+        : p.skipped
+          ? `skipped: ${p.skipped}`
+          : 'no traversal';
     lines.push(`${i + 1}. ${p.name} [${p.type}] by ${p.technique}${joined}${p.reason ? `: ${p.reason}` : ''}`);
     lines.push(`   reads ${reads}; writes ${writes}; ${drew}`);
   });
   if (report.stencil.size > 0) {
-    const layout = [...report.stencil.values()].map((s) => `"${s.name}" bits 0x${s.mask.toString(16).padStart(2, '0')}`);
+    const layout = [...report.stencil.values()].map(
+      (s) => `"${s.name}" bits 0x${s.mask.toString(16).padStart(2, '0')}`,
+    );
     lines.push(`stencil: ${layout.join(', ')}`);
   }
   for (const o of omissions) lines.push(`left out: ${o.what} (${o.why})`);

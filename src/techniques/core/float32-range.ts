@@ -35,8 +35,11 @@ export function largestMagnitude(values: ArrayLike<number>): number {
 export function float32Vector(subject: Subject, property: string, values: ArrayLike<number>): Float32Array {
   if (!fitsFloat32(values)) {
     const label = typeof subject === 'string' ? subject : subject.label();
-    throw new InvalidValueError(label, property,
-      `gives ${describe(Array.from(values))} on the GPU side, beyond float32 (±3.4e38); use smaller values`);
+    throw new InvalidValueError(
+      label,
+      property,
+      `gives ${describe(Array.from(values))} on the GPU side, beyond float32 (±3.4e38); use smaller values`,
+    );
   }
   return Float32Array.from(values);
 }

@@ -64,12 +64,15 @@ export interface FrameServices {
    * Reflections rendered into textures this frame (environment cubes, texture mirrors),
    * by mirror shape and instance (world matrix).
    */
-  readonly reflections: Map<Shape, {
-    /** The mirror instance's object → world. */
-    readonly worldMatrix: ReadonlyMat4;
-    /** Its reflection texture. */
-    readonly lookup: ReflectionLookup;
-  }[]>;
+  readonly reflections: Map<
+    Shape,
+    {
+      /** The mirror instance's object → world. */
+      readonly worldMatrix: ReadonlyMat4;
+      /** Its reflection texture. */
+      readonly lookup: ReflectionLookup;
+    }[]
+  >;
   /**
    * The stencil mirrors' reflected views of this frame, so highlighting can draw in
    * them too (§6.3.5, Abb. 28): each with its pass view, stencil region and mirror.

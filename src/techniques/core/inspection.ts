@@ -98,28 +98,42 @@ export function inspect(root: SceneNode, also: Pick<TraversalVisitor, 'leave' | 
     },
     shape(shape, engine) {
       const worldMatrix = engine.worldMatrix;
-      shapes.push({ shape, worldMatrix, bounds: transformBounds(shape.geometry.bounds, worldMatrix), path: engine.path });
+      shapes.push({
+        shape,
+        worldMatrix,
+        bounds: transformBounds(shape.geometry.bounds, worldMatrix),
+        path: engine.path,
+      });
       also.shape?.(shape, engine);
     },
   });
   const lights = reached.map(({ light, worldMatrix, path }): LightInstance => {
-    const frame = light instanceof PlacedLight && light.beacon ? beaconFrame(light, light.beacon, worldMatrices) : worldMatrix;
+    const frame =
+      light instanceof PlacedLight && light.beacon ? beaconFrame(light, light.beacon, worldMatrices) : worldMatrix;
     const position = light instanceof PointLight ? vec3.transformMat4(vec3.create(), light.position, frame) : undefined;
-    const direction = light instanceof DirectionalLight || light instanceof SpotLight
-      ? transformDirection(light.direction, frame)
-      : undefined;
+    const direction =
+      light instanceof DirectionalLight || light instanceof SpotLight
+        ? transformDirection(light.direction, frame)
+        : undefined;
     return { light, worldMatrix, frame, worldPosition: position, worldDirection: direction, path };
   });
   return new Inspection(worldMatrices, lights, shapes);
 }
 
-function beaconFrame(light: Light, beacon: SceneNode, worldMatrices: ReadonlyMap<SceneNode, readonly ReadonlyMat4[]>): ReadonlyMat4 {
+function beaconFrame(
+  light: Light,
+  beacon: SceneNode,
+  worldMatrices: ReadonlyMap<SceneNode, readonly ReadonlyMat4[]>,
+): ReadonlyMat4 {
   const frames = worldMatrices.get(beacon) ?? [];
   if (frames.length !== 1) {
-    const how = frames.length === 0
-      ? 'which is not reached (not in the scene, or under an inactive Switch child)'
-      : `which is reached ${frames.length} times (it is in a shared subgraph)`;
-    throw new BeaconError(`${light.label()} takes its position from beacon ${beacon.label()}, ${how}; a beacon must be reached exactly once`);
+    const how =
+      frames.length === 0
+        ? 'which is not reached (not in the scene, or under an inactive Switch child)'
+        : `which is reached ${frames.length} times (it is in a shared subgraph)`;
+    throw new BeaconError(
+      `${light.label()} takes its position from beacon ${beacon.label()}, ${how}; a beacon must be reached exactly once`,
+    );
   }
   return frames[0]!;
 }
@@ -139,7 +153,12 @@ export function transformBounds(bounds: Bounds, m: ReadonlyMat4): Bounds {
   const max = vec3.fromValues(-Infinity, -Infinity, -Infinity);
   const corner = vec3.create();
   for (let i = 0; i < 8; i++) {
-    vec3.set(corner, i & 1 ? bounds.max[0] : bounds.min[0], i & 2 ? bounds.max[1] : bounds.min[1], i & 4 ? bounds.max[2] : bounds.min[2]);
+    vec3.set(
+      corner,
+      i & 1 ? bounds.max[0] : bounds.min[0],
+      i & 2 ? bounds.max[1] : bounds.min[1],
+      i & 4 ? bounds.max[2] : bounds.min[2],
+    );
     vec3.transformMat4(corner, corner, m);
     vec3.min(min, min, corner);
     vec3.max(max, max, corner);
@@ -148,7 +167,8 @@ export function transformBounds(bounds: Bounds, m: ReadonlyMat4): Bounds {
 }
 
 function union(list: readonly Bounds[]): Bounds {
-  const min = vec3.clone(list[0]!.min), max = vec3.clone(list[0]!.max);
+  const min = vec3.clone(list[0]!.min),
+    max = vec3.clone(list[0]!.max);
   for (const b of list) {
     vec3.min(min, min, b.min);
     vec3.max(max, max, b.max);

@@ -11,7 +11,10 @@ export class MainTechnique extends Technique {
    * `reads`: textures the main pass samples (shadow maps merged into its shading, §6.5);
    * `writes`: what techniques joining it write besides colour and depth (mirror stencil marks).
    */
-  constructor(private readonly reads: readonly PassResource[] = [], private readonly writes: readonly PassResource[] = []) {
+  constructor(
+    private readonly reads: readonly PassResource[] = [],
+    private readonly writes: readonly PassResource[] = [],
+  ) {
     super();
   }
 
@@ -23,10 +26,14 @@ export class MainTechnique extends Technique {
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     frame.requestPass({
-      name: 'main', type: 'full-shading', reads: this.reads, writes: [color('replace'), depth(), ...this.writes],
-      reason: this.reads.length === 0
-        ? 'draws the scene with the standard shading'
-        : `draws the scene with the standard shading, applying ${this.reads.filter((r) => r.kind === 'texture' && r.name.startsWith('shadow-map:')).length} merged shadow map(s) itself (§6.5)`,
+      name: 'main',
+      type: 'full-shading',
+      reads: this.reads,
+      writes: [color('replace'), depth(), ...this.writes],
+      reason:
+        this.reads.length === 0
+          ? 'draws the scene with the standard shading'
+          : `draws the scene with the standard shading, applying ${this.reads.filter((r) => r.kind === 'texture' && r.name.startsWith('shadow-map:')).length} merged shadow map(s) itself (§6.5)`,
     });
   }
 }

@@ -87,7 +87,12 @@ export class MeshBufferCache {
   /** Buffers for `mesh`, uploading when missing or stale. */
   get(mesh: Mesh): MeshBuffers {
     const cached = this.entries.get(mesh);
-    if (cached && cached.buffers.epoch === this.device.epoch && cached.buffers.version === mesh.version && cached.buffers.vao.alive) {
+    if (
+      cached &&
+      cached.buffers.epoch === this.device.epoch &&
+      cached.buffers.version === mesh.version &&
+      cached.buffers.vao.alive
+    ) {
       cached.lastUsed = this.clock.frame;
       return cached.buffers;
     }
@@ -121,12 +126,21 @@ export class MeshBufferCache {
   drawInstanced(mesh: Mesh, matrices: Float32Array, count: number): void {
     const { gl } = this.device;
     const entry = this.get(mesh);
-    if (!this.instances?.alive) this.instances = new GpuBuffer(this.device, 'vertex', matrices, `instance matrices${this.suffix}`);
+    if (!this.instances?.alive)
+      this.instances = new GpuBuffer(this.device, 'vertex', matrices, `instance matrices${this.suffix}`);
     else this.instances.upload(matrices);
     entry.vao.bind();
     gl.bindBuffer(gl.ARRAY_BUFFER, this.instances.handle);
     const stride = INSTANCE_FLOATS * 4;
-    const columns: [number, number, number][] = [[4, 4, 0], [5, 4, 16], [6, 4, 32], [7, 4, 48], [8, 3, 64], [9, 3, 76], [10, 3, 88]];
+    const columns: [number, number, number][] = [
+      [4, 4, 0],
+      [5, 4, 16],
+      [6, 4, 32],
+      [7, 4, 48],
+      [8, 3, 64],
+      [9, 3, 76],
+      [10, 3, 88],
+    ];
     for (const [location, size, offset] of columns) {
       gl.enableVertexAttribArray(location);
       gl.vertexAttribPointer(location, size, gl.FLOAT, false, stride, offset);

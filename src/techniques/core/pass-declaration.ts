@@ -27,37 +27,37 @@ export const colorModeOrder: Readonly<Record<ColorMode, number>> = { replace: 0,
 /** A resource a pass reads or writes. */
 export type PassResource =
   | {
-    /** Colour of the bound target. */
-    readonly kind: 'color';
-    /** How the pass composes with what is there (§6.3.5 order). */
-    readonly mode: ColorMode;
-  }
+      /** Colour of the bound target. */
+      readonly kind: 'color';
+      /** How the pass composes with what is there (§6.3.5 order). */
+      readonly mode: ColorMode;
+    }
   | {
-    /** The bound target's depth. */
-    readonly kind: 'depth';
-  }
+      /** The bound target's depth. */
+      readonly kind: 'depth';
+    }
   /**
    * `bits` stencil bits under a name; the planner decides which bits. A `counter`
    * counts with increment/decrement (shadow volumes), which carries across bits, so it
    * gets the lowest bits of the buffer.
    */
   | {
-    /** Stencil bits. */
-    readonly kind: 'stencil';
-    /** The name passes share the bits by. */
-    readonly name: string;
-    /** How many bits. */
-    readonly bits: number;
-    /** Counted with increment/decrement. */
-    readonly counter?: boolean;
-  }
+      /** Stencil bits. */
+      readonly kind: 'stencil';
+      /** The name passes share the bits by. */
+      readonly name: string;
+      /** How many bits. */
+      readonly bits: number;
+      /** Counted with increment/decrement. */
+      readonly counter?: boolean;
+    }
   /** A named texture (shadow map, mirror image, …) that one pass makes and others sample. */
   | {
-    /** A texture. */
-    readonly kind: 'texture';
-    /** The name passes share it by. */
-    readonly name: string;
-  };
+      /** A texture. */
+      readonly kind: 'texture';
+      /** The name passes share it by. */
+      readonly name: string;
+    };
 
 /** Colour written in a composition mode. */
 export function color(mode: ColorMode = 'replace'): PassResource {
@@ -87,23 +87,23 @@ export function texture(name: string): PassResource {
  */
 export type PassCulling =
   | {
-    /** Cull by the pass's view (the camera's, or the pass's own `view`). */
-    readonly kind: 'view';
-  }
+      /** Cull by the pass's view (the camera's, or the pass's own `view`). */
+      readonly kind: 'view';
+    }
   | {
-    /** Cull by a clip volume of the pass's own (a light's frustum). */
-    readonly kind: 'clip';
-    /** World → clip of what the pass draws in. */
-    readonly clip: ReadonlyMat4;
-    /** Its name for explain(). */
-    readonly what: string;
-  }
+      /** Cull by a clip volume of the pass's own (a light's frustum). */
+      readonly kind: 'clip';
+      /** World → clip of what the pass draws in. */
+      readonly clip: ReadonlyMat4;
+      /** Its name for explain(). */
+      readonly what: string;
+    }
   | {
-    /** Cull nothing. */
-    readonly kind: 'none';
-    /** Why, for explain(). */
-    readonly why: string;
-  };
+      /** Cull nothing. */
+      readonly kind: 'none';
+      /** Why, for explain(). */
+      readonly why: string;
+    };
 
 /** A pass as a technique requests it. */
 export interface PassDeclaration {
@@ -136,9 +136,13 @@ export interface PassDeclaration {
 /** Describes a resource in the words `explain()` uses. */
 export function describeResource(r: PassResource): string {
   switch (r.kind) {
-    case 'color': return `colour (${r.mode})`;
-    case 'depth': return 'depth';
-    case 'stencil': return `stencil "${r.name}" (${r.bits} bit${r.bits === 1 ? '' : 's'})`;
-    case 'texture': return `texture "${r.name}"`;
+    case 'color':
+      return `colour (${r.mode})`;
+    case 'depth':
+      return 'depth';
+    case 'stencil':
+      return `stencil "${r.name}" (${r.bits} bit${r.bits === 1 ? '' : 's'})`;
+    case 'texture':
+      return `texture "${r.name}"`;
   }
 }

@@ -83,7 +83,8 @@ export function planPasses<Owner extends PassOwner>(
 ): PassPlan<Owner> {
   const names = new Set<string>();
   for (const r of requests) {
-    if (names.has(r.declaration.name)) throw new PassPlanningError(`two passes are named "${r.declaration.name}" (${r.owner.label})`);
+    if (names.has(r.declaration.name))
+      throw new PassPlanningError(`two passes are named "${r.declaration.name}" (${r.owner.label})`);
     names.add(r.declaration.name);
   }
   const edges = dependencyEdges(requests);
@@ -113,7 +114,10 @@ function dependencyEdges(requests: readonly PassRequest[]): Map<number, Set<numb
       const key = named(read);
       if (key) {
         const from = writers.get(key);
-        if (!from) throw new MissingResourceError(`${passLabel(r)} reads ${describeResource(read)}, which no pass of this frame writes`);
+        if (!from)
+          throw new MissingResourceError(
+            `${passLabel(r)} reads ${describeResource(read)}, which no pass of this frame writes`,
+          );
         for (const w of from) if (!writes.some((x) => named(x) === key)) addEdge(w, i);
       }
       if (read.kind === 'depth' && !writes.some((x) => x.kind === 'depth')) {
@@ -153,22 +157,48 @@ function stableTopologicalOrder(requests: readonly PassRequest[], edges: Map<num
   }
   if (order.length < requests.length) {
     const stuck = requests.filter((_, i) => !order.includes(i));
-    throw new PassCycleError(`these passes cannot be ordered, their reads and writes depend on each other in a circle: ${stuck.map(passLabel).join('; ')}`);
+    throw new PassCycleError(
+      `these passes cannot be ordered, their reads and writes depend on each other in a circle: ${stuck.map(passLabel).join('; ')}`,
+    );
   }
   return order;
 }
 
-function allocateStencil(passes: readonly PassRequest[], stencilBits: number): Pick<PassPlan, 'stencil' | 'stencilClears'> {
-  interface Lifetime { name: string; bits: number; counter: boolean; first: number; last: number; owners: Set<string> }
+function allocateStencil(
+  passes: readonly PassRequest[],
+  stencilBits: number,
+): Pick<PassPlan, 'stencil' | 'stencilClears'> {
+  interface Lifetime {
+    name: string;
+    bits: number;
+    counter: boolean;
+    first: number;
+    last: number;
+    owners: Set<string>;
+  }
   const lifetimes = new Map<string, Lifetime>();
   passes.forEach((p, index) => {
     for (const r of [...(p.declaration.reads ?? []), ...(p.declaration.writes ?? [])]) {
       if (r.kind !== 'stencil') continue;
-      if (!(Number.isInteger(r.bits) && r.bits >= 1)) throw new PassPlanningError(`${passLabel(p)} asks for ${r.bits} stencil bits for "${r.name}"; ask for a positive whole number`);
+      if (!(Number.isInteger(r.bits) && r.bits >= 1))
+        throw new PassPlanningError(
+          `${passLabel(p)} asks for ${r.bits} stencil bits for "${r.name}"; ask for a positive whole number`,
+        );
       const life = lifetimes.get(r.name);
-      if (!life) lifetimes.set(r.name, { name: r.name, bits: r.bits, counter: r.counter ?? false, first: index, last: index, owners: new Set([p.owner.label]) });
+      if (!life)
+        lifetimes.set(r.name, {
+          name: r.name,
+          bits: r.bits,
+          counter: r.counter ?? false,
+          first: index,
+          last: index,
+          owners: new Set([p.owner.label]),
+        });
       else {
-        if (life.bits !== r.bits) throw new PassPlanningError(`stencil "${r.name}" is declared with ${life.bits} and with ${r.bits} bits (${passLabel(p)})`);
+        if (life.bits !== r.bits)
+          throw new PassPlanningError(
+            `stencil "${r.name}" is declared with ${life.bits} and with ${r.bits} bits (${passLabel(p)})`,
+          );
         life.last = index;
         life.counter ||= r.counter ?? false;
         life.owners.add(p.owner.label);
@@ -186,14 +216,22 @@ function allocateStencil(passes: readonly PassRequest[], stencilBits: number): P
     for (const p of overlapping) used |= ((1 << p.bits) - 1) << p.shift;
     let shift = -1;
     for (let s = 0; s + life.bits <= stencilBits && (s === 0 || !life.counter); s++) {
-      if ((used & (((1 << life.bits) - 1) << s)) === 0) { shift = s; break; }
+      if ((used & (((1 << life.bits) - 1) << s)) === 0) {
+        shift = s;
+        break;
+      }
     }
     if (shift < 0) {
       const needs = `${[...life.owners].join(', ')} needs ${life.bits} stencil bit${life.bits === 1 ? '' : 's'} for "${life.name}"`;
-      throw new StencilBudgetError(life.counter && life.bits <= stencilBits
-        ? `${needs} as a counter (the lowest bits) while ${overlapping.filter((p) => p.shift === 0).map(label).join(' and ')} counts in them too; remove one of these effects`
-        : `${needs} while ${overlapping.map(label).join(' and ')} hold${overlapping.length === 1 ? 's' : ''} bits of the ${stencilBits}-bit stencil buffer; `
-          + 'remove one of these effects or give one of them fewer bits');
+      throw new StencilBudgetError(
+        life.counter && life.bits <= stencilBits
+          ? `${needs} as a counter (the lowest bits) while ${overlapping
+              .filter((p) => p.shift === 0)
+              .map(label)
+              .join(' and ')} counts in them too; remove one of these effects`
+          : `${needs} while ${overlapping.map(label).join(' and ')} hold${overlapping.length === 1 ? 's' : ''} bits of the ${stencilBits}-bit stencil buffer; ` +
+              'remove one of these effects or give one of them fewer bits',
+      );
     }
     placed.push({ ...life, shift });
     result.set(life.name, { name: life.name, bits: life.bits, shift, mask: ((1 << life.bits) - 1) << shift });

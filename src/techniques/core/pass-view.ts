@@ -41,7 +41,14 @@ export interface PassView {
 }
 
 /** The view of `camera` on a `width`×`height` target; `infiniteFar` drops a perspective camera's far plane. */
-export function passView(camera: Camera, convention: DepthConvention, width: number, height: number, output: ColorOutput, infiniteFar = false): PassView {
+export function passView(
+  camera: Camera,
+  convention: DepthConvention,
+  width: number,
+  height: number,
+  output: ColorOutput,
+  infiniteFar = false,
+): PassView {
   const infinite = infiniteFar && !camera.orthographic;
   return {
     camera,

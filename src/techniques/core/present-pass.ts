@@ -15,14 +15,23 @@ export const identityColorMatrix: ColorMatrix = [1, 0, 0, 0, 1, 0, 0, 0, 1];
 
 /** Draws the full-screen copy into whatever framebuffer is bound, at the state's viewport. */
 export function drawPresentPass(
-  resources: RenderResources, source: GpuTexture, features: PresentFeatures, matrix: ColorMatrix = identityColorMatrix, amount = 1,
+  resources: RenderResources,
+  source: GpuTexture,
+  features: PresentFeatures,
+  matrix: ColorMatrix = identityColorMatrix,
+  amount = 1,
 ): void {
   const { device } = resources;
   const { gl } = device;
   const program = resources.programs.get(presentProgramKey(features), () => composePresentProgram(features));
   device.state.push({
-    depth: { test: false, write: false }, stencil: { test: false }, blend: { enabled: false }, cull: { enabled: false },
-    colorMask: [true, true, true, true], scissor: { enabled: false }, viewport: [0, 0, source.width, source.height],
+    depth: { test: false, write: false },
+    stencil: { test: false },
+    blend: { enabled: false },
+    cull: { enabled: false },
+    colorMask: [true, true, true, true],
+    scissor: { enabled: false },
+    viewport: [0, 0, source.width, source.height],
   });
   try {
     program.use();

@@ -92,7 +92,10 @@ export class RenderResources {
   /** A cache an effect module added; throws naming it when the renderer has no such module. */
   cache<K extends keyof ModuleCaches>(name: K): ModuleCaches[K] {
     const entry = this.moduleCaches.get(name);
-    if (!entry) throw new Error(`RenderResources: no ${name} cache; the renderer was made without the effect module that adds it`);
+    if (!entry)
+      throw new Error(
+        `RenderResources: no ${name} cache; the renderer was made without the effect module that adds it`,
+      );
     return entry.cache as ModuleCaches[K];
   }
 
@@ -103,7 +106,8 @@ export class RenderResources {
 
   /** A collector of CSG shadow casters; throws when the renderer has no CSG module (then no caster is CSG). */
   makeCasterSolids(): CasterSolids {
-    if (!this.casterSolidsFactory) throw new Error('RenderResources: CSG shadow casters need csgEffects, which this renderer was made without');
+    if (!this.casterSolidsFactory)
+      throw new Error('RenderResources: CSG shadow casters need csgEffects, which this renderer was made without');
     return this.casterSolidsFactory();
   }
 
@@ -133,7 +137,8 @@ export class RenderResources {
     this.edges.evictUnusedSince(since);
     this.textures.evictUnusedSince(since);
     this.environmentMaps.evictUnusedSince(since);
-    for (const { cache, keepFrames } of this.moduleCaches.values()) cache.evictUnusedSince(this.clock.frame - keepFrames);
+    for (const { cache, keepFrames } of this.moduleCaches.values())
+      cache.evictUnusedSince(this.clock.frame - keepFrames);
     this.clock.frame++;
   }
 

@@ -29,15 +29,38 @@ import { Transform } from '../../scene/transform.js';
 import { Facet } from '../../scene/facet.js';
 import { EnvironmentMirror, PlanarMirror } from '../../scene/mirror.js';
 import type { mat4 } from 'gl-matrix';
-import { mirrorStencil, mirrorStencilBits, StencilMirrorTechnique, type MirrorInstance } from '../mirrors/stencil-technique.js';
+import {
+  mirrorStencil,
+  mirrorStencilBits,
+  StencilMirrorTechnique,
+  type MirrorInstance,
+} from '../mirrors/stencil-technique.js';
 import { isPlacedAt } from '../mirrors/reflected-view.js';
 import { mirrorTexture, TextureMirrorTechnique } from '../mirrors/texture-technique.js';
-import { environmentTexture, EnvironmentMirrorTechnique, type EnvironmentReflector } from '../mirrors/environment-technique.js';
+import {
+  environmentTexture,
+  EnvironmentMirrorTechnique,
+  type EnvironmentReflector,
+} from '../mirrors/environment-technique.js';
 import type { ReflectionLookup } from '../mirrors/reflection-lookup.js';
-import { chooseDepthConvention, depthConvention, type DepthConvention, type DepthConventionName } from './depth-convention.js';
+import {
+  chooseDepthConvention,
+  depthConvention,
+  type DepthConvention,
+  type DepthConventionName,
+} from './depth-convention.js';
 import { DrawItemCollector, type DrawItem } from './draw-item.js';
 import type { ShadowMapLookup } from '../shadows/lookup.js';
-import { MissingEffectModuleError, type CoreDeclarations, type EffectDeclarations, type EffectEvaluation, type EffectExplanation, type EffectModule, type EffectModuleName, type TechniqueSlots } from './effect-module.js';
+import {
+  MissingEffectModuleError,
+  type CoreDeclarations,
+  type EffectDeclarations,
+  type EffectEvaluation,
+  type EffectExplanation,
+  type EffectModule,
+  type EffectModuleName,
+  type TechniqueSlots,
+} from './effect-module.js';
 import { Engine } from './engine.js';
 import { explainFrame, type OmissionNote } from './explain.js';
 import { fitsFloat32, largestMagnitude } from './float32-range.js';
@@ -46,7 +69,13 @@ import { inspect, type Inspection } from './inspection.js';
 import { CullingIndex, FrameCulling, type CullingMode } from '../culling/pass-culling.js';
 import { OpaqueSorter } from './state-sorting.js';
 import { MainTechnique } from './main-technique.js';
-import { MultiSceneRenderer, TargetPool, type ChainOutput, type GlobalPassReport, type SceneEvaluation } from '../global/multi-scene-renderer.js';
+import {
+  MultiSceneRenderer,
+  TargetPool,
+  type ChainOutput,
+  type GlobalPassReport,
+  type SceneEvaluation,
+} from '../global/multi-scene-renderer.js';
 import { colorModeOrder } from './pass-declaration.js';
 import { passView, premultipliedColor, type ColorOutput, type PassView } from './pass-view.js';
 import { RenderResources } from './render-resources.js';
@@ -68,18 +97,33 @@ import { makeNprShader, nprShaderName } from '../shading/npr-shaders.js';
 import { EdgeEnhancementTechnique } from '../shading/edge-enhancement-technique.js';
 import { TransparencyTechnique } from '../transparency/sorted-technique.js';
 import { DepthPeelingTechnique } from '../transparency/depth-peeling-technique.js';
-import { AlternativeDeclarations, AlternativeTechnique, type AlternativeGroup } from '../transparency/alternative-technique.js';
+import {
+  AlternativeDeclarations,
+  AlternativeTechnique,
+  type AlternativeGroup,
+} from '../transparency/alternative-technique.js';
 import { Alternative } from '../../scene/alternative.js';
 
 /**
  * Effects whose techniques come in modules, and how the core finds their declarations
  * on a shape: a scene that declares one is refused by a renderer without the module.
  */
-const moduleEffects: readonly { module: EffectModuleName; what: string; find: (engine: Engine) => string | undefined }[] = [
-  { module: 'shadowEffects', what: 'shadows', find: (e) => (e.poly('shadow-casting')[0] ?? e.poly('shadowed')[0])?.attribute.label() },
+const moduleEffects: readonly {
+  module: EffectModuleName;
+  what: string;
+  find: (engine: Engine) => string | undefined;
+}[] = [
   {
-    module: 'csgEffects', what: 'a CSG solid',
-    find: (e) => e.path.find((n) => n instanceof CSGOperation || n instanceof CSGPrimitive)?.label() ?? e.mono('csg-product')?.attribute.label(),
+    module: 'shadowEffects',
+    what: 'shadows',
+    find: (e) => (e.poly('shadow-casting')[0] ?? e.poly('shadowed')[0])?.attribute.label(),
+  },
+  {
+    module: 'csgEffects',
+    what: 'a CSG solid',
+    find: (e) =>
+      e.path.find((n) => n instanceof CSGOperation || n instanceof CSGPrimitive)?.label() ??
+      e.mono('csg-product')?.attribute.label(),
   },
 ];
 
@@ -88,22 +132,36 @@ const moduleEffects: readonly { module: EffectModuleName; what: string; find: (e
  * asks, `auto` taking the stencil where the target has the bits for all of them.
  * Throws when a mirror asks for the stencil and the target has none.
  */
-function splitMirrors(mirrors: readonly MirrorInstance[], stencilBits: number): { stencilMirrors: MirrorInstance[]; textureMirrors: MirrorInstance[]; why: string } {
+function splitMirrors(
+  mirrors: readonly MirrorInstance[],
+  stencilBits: number,
+): { stencilMirrors: MirrorInstance[]; textureMirrors: MirrorInstance[]; why: string } {
   const bumpedStencil = mirrors.find((m) => m.bumpmap && m.attribute.technique === 'stencil');
   if (bumpedStencil) {
-    throw new PassPlanningError(`${bumpedStencil.attribute.label()} asks for the stencil technique, but ${bumpedStencil.shape.label()} is under ${bumpedStencil.bumpmap!.label()}: a stencil reflection cannot follow bumped normals; use technique "texture" or "auto"`);
+    throw new PassPlanningError(
+      `${bumpedStencil.attribute.label()} asks for the stencil technique, but ${bumpedStencil.shape.label()} is under ${bumpedStencil.bumpmap!.label()}: a stencil reflection cannot follow bumped normals; use technique "texture" or "auto"`,
+    );
   }
   // A bumped mirror reflects through a texture, which the bumped normals can displace.
   const wantsStencil = mirrors.filter((m) => m.attribute.technique !== 'texture' && !m.bumpmap);
   const fits = mirrorStencilBits(wantsStencil.length) <= stencilBits;
   const forced = mirrors.find((m) => m.attribute.technique === 'stencil');
   if (forced && !fits) {
-    throw new PassPlanningError(`${forced.attribute.label()} asks for the stencil technique, but the target has ${stencilBits} stencil bits and ${wantsStencil.length} stencil mirror(s) need ${mirrorStencilBits(wantsStencil.length)}; use technique "texture" or "auto"`);
+    throw new PassPlanningError(
+      `${forced.attribute.label()} asks for the stencil technique, but the target has ${stencilBits} stencil bits and ${wantsStencil.length} stencil mirror(s) need ${mirrorStencilBits(wantsStencil.length)}; use technique "texture" or "auto"`,
+    );
   }
   const stencilMirrors = fits ? wantsStencil : [];
   const textureMirrors = mirrors.filter((m) => !stencilMirrors.includes(m));
-  const reasons = new Set(textureMirrors.map((m) => (m.attribute.technique === 'texture' ? 'texture requested by the mirror'
-    : m.bumpmap ? `auto: ${m.shape.label()} is bump-mapped, and only a texture reflection follows bumped normals` : `auto: the target has ${stencilBits} stencil bits`)));
+  const reasons = new Set(
+    textureMirrors.map((m) =>
+      m.attribute.technique === 'texture'
+        ? 'texture requested by the mirror'
+        : m.bumpmap
+          ? `auto: ${m.shape.label()} is bump-mapped, and only a texture reflection follows bumped normals`
+          : `auto: the target has ${stencilBits} stencil bits`,
+    ),
+  );
   return { stencilMirrors, textureMirrors, why: [...reasons].join('; ') };
 }
 
@@ -261,15 +319,28 @@ export class CoreRenderer {
   private multisampled: { epoch: number; value: boolean } | undefined;
   /** Figures of the last frame. */
   readonly stats: RenderStats = {
-    passes: 0, globalPasses: 0, drawCalls: 0, triangles: 0, stateChanges: 0, programs: 0, textures: 0, renderTargets: 0, gpuBytes: 0,
-    sceneEvaluations: 0, accumulatedSamples: 0, dynamicTextureRenders: 0, culledShapes: 0,
+    passes: 0,
+    globalPasses: 0,
+    drawCalls: 0,
+    triangles: 0,
+    stateChanges: 0,
+    programs: 0,
+    textures: 0,
+    renderTargets: 0,
+    gpuBytes: 0,
+    sceneEvaluations: 0,
+    accumulatedSamples: 0,
+    dynamicTextureRenders: 0,
+    culledShapes: 0,
   };
   private readonly cullingMode: CullingMode;
   private readonly stateSorting: boolean;
   private readonly instancing: boolean;
   private readonly cullingIndex = new CullingIndex();
   /** The last pre-inspection, reused while the scene's deep version stands still (a walkthrough). */
-  private lastInspection: { scene: Scene; version: number; value: { declared: DeclaredEffects; inspection: Inspection } } | undefined;
+  private lastInspection:
+    | { scene: Scene; version: number; value: { declared: DeclaredEffects; inspection: Inspection } }
+    | undefined;
 
   /** A renderer for `device`; it makes its GPU objects on first use and after a context restore. */
   constructor(
@@ -291,7 +362,8 @@ export class CoreRenderer {
     this.missingModules = moduleEffects.filter((m) => !this.modules.some((given) => given.name === m.module));
     this.instancing = options.instancing ?? false;
     this.stateSorting = (options.stateSorting ?? false) || this.instancing;
-    this.cullingMode = options.culling === false ? 'off' : options.culling === 'brute-force' ? 'brute-force' : 'hierarchy';
+    this.cullingMode =
+      options.culling === false ? 'off' : options.culling === 'brute-force' ? 'brute-force' : 'hierarchy';
   }
 
   /** The depth convention in use on the current context (chosen again after a context restore). */
@@ -328,7 +400,9 @@ export class CoreRenderer {
     const dynamicRendersBefore = this.resources.dynamicTextureRenders;
     let sceneEvaluations = 0;
     // A module may need another convention (the CSG library tests less-than on rasterised depth).
-    const convention = declared.modules.some((m) => m.depthConvention === 'conventional') ? this.csgDepthConvention : this.depthConvention;
+    const convention = declared.modules.some((m) => m.depthConvention === 'conventional')
+      ? this.csgDepthConvention
+      : this.depthConvention;
     this.pool.trim();
     this.resources.counters.drawCalls = 0;
     this.resources.counters.triangles = 0;
@@ -345,16 +419,39 @@ export class CoreRenderer {
       const width = into ? into.width : device.width;
       const height = into ? into.height : device.height;
       // The stencil the passes can use is the bound target's, which may have none.
-      const stencilBits = into ? (into.depthFormat && hasStencil(into.depthFormat) ? 8 : 0) : device.capabilities.stencilBits;
+      const stencilBits = into
+        ? into.depthFormat && hasStencil(into.depthFormat)
+          ? 8
+          : 0
+        : device.capabilities.stencilBits;
       const core: CoreDeclarations = declared;
-      const evaluations = declared.modules.map((m) => m.evaluate({ camera: viewCamera, stencilBits, core })).filter((e): e is EffectEvaluation => e !== null);
-      const view = passView(viewCamera, convention, width, height, output, evaluations.some((e) => e.infiniteFar));
+      const evaluations = declared.modules
+        .map((m) => m.evaluate({ camera: viewCamera, stencilBits, core }))
+        .filter((e): e is EffectEvaluation => e !== null);
+      const view = passView(
+        viewCamera,
+        convention,
+        width,
+        height,
+        output,
+        evaluations.some((e) => e.infiniteFar),
+      );
       const shaders = new ShaderScheduler(this.shader, (attribute) => this.makeShader(attribute));
       const culling = this.frameCulling(inspection, view, evaluations);
       const services: FrameServices = {
-        resources: this.resources, view, culling,
+        resources: this.resources,
+        view,
+        culling,
         shade: (item, pass, shading) => shaders.shade(item, pass.declaration.view ?? view, pass, shading),
-        items: new DrawItemCollector(view, inspection), claimedLights: new Set(), shadowLookups: new Map(), mergedShadows: new Map(), reflections: new Map(), targets: this.pool, mirrorViews: [], reflectionPasses: [], frame: into,
+        items: new DrawItemCollector(view, inspection),
+        claimedLights: new Set(),
+        shadowLookups: new Map(),
+        mergedShadows: new Map(),
+        reflections: new Map(),
+        targets: this.pool,
+        mirrorViews: [],
+        reflectionPasses: [],
+        frame: into,
         mergedShadowsOf: (item) => (services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined),
         itemsFor: (other) => {
           let collector = collectors.get(other);
@@ -364,8 +461,13 @@ export class CoreRenderer {
       };
       const collectors = new Map<PassView, DrawItemCollector>([[view, services.items]]);
       const sorter = this.stateSorting
-        ? new OpaqueSorter(device.state, (item, pass, shading) => services.shade(item, pass, shading),
-          this.instancing ? (items, pass, shading) => this.shader.evalInstanced(items, pass.declaration.view ?? view, shading) : undefined)
+        ? new OpaqueSorter(
+            device.state,
+            (item, pass, shading) => services.shade(item, pass, shading),
+            this.instancing
+              ? (items, pass, shading) => this.shader.evalInstanced(items, pass.declaration.view ?? view, shading)
+              : undefined,
+          )
         : undefined;
       const { gl } = device;
       gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
@@ -376,7 +478,9 @@ export class CoreRenderer {
         gl.clearDepth(convention.clearDepth);
         gl.clearStencil(0);
         gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
-        report = new TechniqueProcessor(this.techniques(declared, evaluations, services, scene, inspection, stencilBits)).run({
+        report = new TechniqueProcessor(
+          this.techniques(declared, evaluations, services, scene, inspection, stencilBits),
+        ).run({
           root: scene,
           engine: new Engine({ stateStack: device.state }),
           stencilBits,
@@ -404,9 +508,16 @@ export class CoreRenderer {
 
     let globalPasses: GlobalPassReport[] = [];
     // Depth peeling and alternatives copy the frame's depth into textures: not from a multisampled canvas.
-    const copiesDepth = declared.alternatives.length > 0 || declared.peeledByModule || (declared.transparentShapes > 0 && scene.transparency.technique === 'depth-peeling');
+    const copiesDepth =
+      declared.alternatives.length > 0 ||
+      declared.peeledByModule ||
+      (declared.transparentShapes > 0 && scene.transparency.technique === 'depth-peeling');
     const evaluation: SceneEvaluation = {
-      depthFormat: convention.depthFormat, convention, camera, scene, stamp: () => scene.deepVersion(),
+      depthFormat: convention.depthFormat,
+      convention,
+      camera,
+      scene,
+      stamp: () => scene.deepVersion(),
       renderScene: (into, view) => renderScene(into, 'linear', view),
     };
     // Light passes add radiance, which is only right in linear light: not into sRGB values.
@@ -414,8 +525,10 @@ export class CoreRenderer {
     if (target) {
       const format = target.colorTextures[0]?.format;
       // rgba32f blends only with EXT_float_blend; without it blended passes go through the frame target.
-      const blends = lightPasses || declared.transparentShapes > 0 || declared.peeledByModule || declared.alternatives.length > 0;
-      const blendable = !(format === 'rgba8' && lightPasses) && !(format === 'rgba32f' && blends && !device.capabilities.floatBlend);
+      const blends =
+        lightPasses || declared.transparentShapes > 0 || declared.peeledByModule || declared.alternatives.length > 0;
+      const blendable =
+        !(format === 'rgba8' && lightPasses) && !(format === 'rgba32f' && blends && !device.capabilities.floatBlend);
       if ((scene.effects.length === 0 && blendable) || format === 'srgba8') {
         // A target that stores linear light gets it directly; a plain rgba8 one gets sRGB.
         const output: ColorOutput = format === 'rgba8' ? 'srgb' : 'linear';
@@ -435,8 +548,10 @@ export class CoreRenderer {
       const output: ChainOutput = { kind: 'canvas' };
       globalPasses = this.multiScene.evaluate(scene.effects, output, evaluation);
       outputNote = `draws into an sRGB frame target (${convention.depthFormat} depth), then copies it to the canvas`;
-      if (lightPasses && this.canvasMultisampled()) outputNote += ' (single-sampled: shadowed lights add light passes, which need linear blending)';
-      else if (copiesDepth && this.canvasMultisampled()) outputNote += ' (single-sampled: depth peeling and alternatives copy the frame\'s depth)';
+      if (lightPasses && this.canvasMultisampled())
+        outputNote += ' (single-sampled: shadowed lights add light passes, which need linear blending)';
+      else if (copiesDepth && this.canvasMultisampled())
+        outputNote += " (single-sampled: depth peeling and alternatives copy the frame's depth)";
     }
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
     this.resources.endFrame();
@@ -451,14 +566,20 @@ export class CoreRenderer {
     let text: string | undefined;
     // The modules' lines now: their declarations outlive this frame (the pre-inspection is cached), and a failed later frame must not rewrite this one's.
     const modules = declared.modules.map((m) => m.explain(camera));
-    this.lastExplanation = () => (text ??= this.describe(frame, globalPasses, declared, scene, convention, modules, outputNote));
+    this.lastExplanation = () =>
+      (text ??= this.describe(frame, globalPasses, declared, scene, convention, modules, outputNote));
   }
 
   /** The culling of one evaluation of the scene; shapes a module keeps (CSG primitives) are never culled (docs/culling.md). */
   private frameCulling(inspection: Inspection, view: PassView, evaluations: readonly EffectEvaluation[]): FrameCulling {
     this.cullingIndex.update(inspection, this.cullingMode);
     const keepers = evaluations.flatMap((e) => (e.neverCulled ? [e.neverCulled] : []));
-    return new FrameCulling(this.cullingIndex, view, this.cullingMode, keepers.length > 0 ? (shape, engine) => keepers.some((keep) => keep(shape, engine)) : undefined);
+    return new FrameCulling(
+      this.cullingIndex,
+      view,
+      this.cullingMode,
+      keepers.length > 0 ? (shape, engine) => keepers.some((keep) => keep(shape, engine)) : undefined,
+    );
   }
 
   /** Frees every GPU object the renderer made. */
@@ -484,21 +605,32 @@ export class CoreRenderer {
   /** The depth convention of frames with CSG (the CSG library's less-than on rasterised depth). */
   private get csgDepthConvention(): DepthConvention {
     if (this.csgConvention?.epoch !== this.device.epoch) {
-      this.csgConvention = { epoch: this.device.epoch, value: depthConvention('conventional', this.device.capabilities) };
+      this.csgConvention = {
+        epoch: this.device.epoch,
+        value: depthConvention('conventional', this.device.capabilities),
+      };
     }
     return this.csgConvention.value;
   }
 
   /** The techniques the declared effects need, and nothing else. */
   private techniques(
-    declared: DeclaredEffects, evaluations: readonly EffectEvaluation[], services: FrameServices,
-    scene: Scene, inspection: Inspection, stencilBits: number,
+    declared: DeclaredEffects,
+    evaluations: readonly EffectEvaluation[],
+    services: FrameServices,
+    scene: Scene,
+    inspection: Inspection,
+    stencilBits: number,
   ): Technique[] {
     const background = scene.background;
     const { stencilMirrors, textureMirrors, why } = splitMirrors(declared.mirrors, stencilBits);
     const slots: TechniqueSlots = {
-      mainReads: [], beforeMain: [], afterMain: [], afterTransparency: [],
-      reflected: stencilMirrors.length > 0 || textureMirrors.length > 0 || declared.reflectors.length > 0, peeled: null,
+      mainReads: [],
+      beforeMain: [],
+      afterMain: [],
+      afterTransparency: [],
+      reflected: stencilMirrors.length > 0 || textureMirrors.length > 0 || declared.reflectors.length > 0,
+      peeled: null,
     };
     for (const evaluation of evaluations) evaluation.techniques(services, slots);
     const { mainReads } = slots;
@@ -507,24 +639,35 @@ export class CoreRenderer {
     for (const [i, m] of textureMirrors.entries()) mainReads.push(mirrorTexture(m, i));
     const techniques: Technique[] = [...slots.beforeMain, new MainTechnique(mainReads, mainWrites), ...slots.afterMain];
     if (stencilMirrors.length > 0) techniques.push(new StencilMirrorTechnique(services, stencilMirrors, background));
-    if (textureMirrors.length > 0) techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
-    if (declared.reflectors.length > 0) techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
+    if (textureMirrors.length > 0)
+      techniques.push(new TextureMirrorTechnique(services, textureMirrors, background, why));
+    if (declared.reflectors.length > 0)
+      techniques.push(new EnvironmentMirrorTechnique(services, declared.reflectors, scene, inspection, background));
     // Before alternatives and transparency: the lines belong to the opaque image, which they blend over.
-    if (declared.edgeEnhancedShapes > 0) techniques.push(new EdgeEnhancementTechnique(services, declared.edgeEnhancements, declared.edgeEnhancedShapes));
-    if (declared.alternatives.length > 0) techniques.push(new AlternativeTechnique(services, declared.alternatives, stencilBits));
+    if (declared.edgeEnhancedShapes > 0)
+      techniques.push(new EdgeEnhancementTechnique(services, declared.edgeEnhancements, declared.edgeEnhancedShapes));
+    if (declared.alternatives.length > 0)
+      techniques.push(new AlternativeTechnique(services, declared.alternatives, stencilBits));
     if (slots.peeled) {
       // Transparent CSG exists per pixel only, so the whole frame's transparency is peeled with it (§7.5).
-      techniques.push(new DepthPeelingTechnique(services, declared.transparentShapes, scene.transparency, scene, slots.peeled));
+      techniques.push(
+        new DepthPeelingTechnique(services, declared.transparentShapes, scene.transparency, scene, slots.peeled),
+      );
     } else if (declared.transparentShapes > 0) {
-      techniques.push(scene.transparency.technique === 'depth-peeling'
-        ? new DepthPeelingTechnique(services, declared.transparentShapes, scene.transparency, scene)
-        : new TransparencyTechnique(services, declared.transparentShapes));
+      techniques.push(
+        scene.transparency.technique === 'depth-peeling'
+          ? new DepthPeelingTechnique(services, declared.transparentShapes, scene.transparency, scene)
+          : new TransparencyTechnique(services, declared.transparentShapes),
+      );
     }
     techniques.push(...slots.afterTransparency);
     // The glow goes under the outline, the strokes over both.
-    if (declared.haloShapes > 0) techniques.push(new HaloTechnique(services, this.resources.outlines, this.resources.edges, declared.haloShapes));
-    if (declared.highlightedShapes > 0) techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
-    if (declared.edgeShapes > 0) techniques.push(new TextureEdgesTechnique(services, this.resources.edges, declared.edgeShapes));
+    if (declared.haloShapes > 0)
+      techniques.push(new HaloTechnique(services, this.resources.outlines, this.resources.edges, declared.haloShapes));
+    if (declared.highlightedShapes > 0)
+      techniques.push(new SilhouetteTechnique(services, this.resources.outlines, declared.highlightedShapes));
+    if (declared.edgeShapes > 0)
+      techniques.push(new TextureEdgesTechnique(services, this.resources.edges, declared.edgeShapes));
     for (const make of this.customTechniques) {
       const technique = make(services);
       if (technique) techniques.push(technique);
@@ -543,27 +686,49 @@ export class CoreRenderer {
   }
 
   /** The default drawing of a shape in a pass: its local technique for shading passes. */
-  private drawShape(services: FrameServices, evaluations: readonly EffectEvaluation[], shape: Shape, engine: Engine, pass: ActivePass, sorter?: OpaqueSorter): void {
+  private drawShape(
+    services: FrameServices,
+    evaluations: readonly EffectEvaluation[],
+    shape: Shape,
+    engine: Engine,
+    pass: ActivePass,
+    sorter?: OpaqueSorter,
+  ): void {
     const passView = pass.declaration.view;
     const item = (passView ? services.itemsFor(passView) : services.items).collect(shape, engine);
     const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
     const opaque = colorWrite?.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
-    const reflection = services.reflections.size > 0 ? this.reflectionOf(item, services, passView !== undefined) : undefined;
+    const reflection =
+      services.reflections.size > 0 ? this.reflectionOf(item, services, passView !== undefined) : undefined;
     if (pass.type === 'full-shading') {
       const merged = services.mergedShadows.size > 0 ? this.mergedShadowsOf(item, services) : undefined;
       // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them.
       const excludedLights = passView ? undefined : services.claimedLights;
-      const shading = { opaque, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}), ...(reflection ? { reflection } : {}) };
+      const shading = {
+        opaque,
+        ...(excludedLights ? { excludedLights } : {}),
+        ...(merged ? { shadowedLights: merged } : {}),
+        ...(reflection ? { reflection } : {}),
+      };
       if (sorter?.accepts(item, pass, shading)) sorter.add(item, pass, shading);
       else services.shade(item, pass, shading);
     } else if (pass.type === 'single-light' && pass.declaration.light) {
       const light = pass.declaration.light;
       const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
       let extra: Partial<ShadingOptions> = {};
-      for (const evaluation of evaluations) extra = { ...extra, ...evaluation.singleLightShading(item, shape, engine, pass, passView ?? services.view) };
-      services.shade(item, pass, { opaque, singleLight: light, ...(shadow ? { shadow } : {}), ...(reflection ? { reflection } : {}), ...extra });
+      for (const evaluation of evaluations)
+        extra = { ...extra, ...evaluation.singleLightShading(item, shape, engine, pass, passView ?? services.view) };
+      services.shade(item, pass, {
+        opaque,
+        singleLight: light,
+        ...(shadow ? { shadow } : {}),
+        ...(reflection ? { reflection } : {}),
+        ...extra,
+      });
     } else {
-      throw new TypeError(`${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`);
+      throw new TypeError(
+        `${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`,
+      );
     }
   }
 
@@ -575,7 +740,9 @@ export class CoreRenderer {
   private reflectionOf(item: DrawItem, services: FrameServices, otherView: boolean): ReflectionLookup | undefined {
     const candidates = services.reflections.get(item.shape);
     if (!candidates) return undefined;
-    const found = candidates.find((c) => isPlacedAt({ shape: item.shape, worldMatrix: c.worldMatrix }, item.shape, item.worldMatrix))?.lookup;
+    const found = candidates.find((c) =>
+      isPlacedAt({ shape: item.shape, worldMatrix: c.worldMatrix }, item.shape, item.worldMatrix),
+    )?.lookup;
     return found && (found.kind === 'cube' || !otherView) ? found : undefined;
   }
 
@@ -596,17 +763,36 @@ export class CoreRenderer {
    */
   private inspectScene(scene: Scene): { declared: DeclaredEffects; inspection: Inspection } {
     const version = scene.deepVersion();
-    if (this.lastInspection?.scene === scene && this.lastInspection.version === version) return this.lastInspection.value;
+    if (this.lastInspection?.scene === scene && this.lastInspection.version === version)
+      return this.lastInspection.value;
     const declared: DeclaredEffects = {
-      transparentShapes: 0, alternatives: [], highlightedShapes: 0, nprShapes: new Map(), edgeEnhancements: [], edgeEnhancedShapes: 0, edgeEnhancedGlass: 0, haloShapes: 0, edgeShapes: 0, bumpedShapes: 0, overriddenShadings: { count: 0 }, mirrors: [], ignoredMirrors: [], reflectors: [],
-      modules: this.modules.map((m) => m.inspect()), transparency: scene.transparency.technique, peeledByModule: false,
+      transparentShapes: 0,
+      alternatives: [],
+      highlightedShapes: 0,
+      nprShapes: new Map(),
+      edgeEnhancements: [],
+      edgeEnhancedShapes: 0,
+      edgeEnhancedGlass: 0,
+      haloShapes: 0,
+      edgeShapes: 0,
+      bumpedShapes: 0,
+      overriddenShadings: { count: 0 },
+      mirrors: [],
+      ignoredMirrors: [],
+      reflectors: [],
+      modules: this.modules.map((m) => m.inspect()),
+      transparency: scene.transparency.technique,
+      peeledByModule: false,
     };
     const alternatives = new AlternativeDeclarations();
     const inspection = inspect(scene, {
       leave: (node, e) => {
         if (node instanceof Transform && !fitsFloat32(e.worldMatrix)) {
-          throw new InvalidValueError(node.label(), 'matrix',
-            `makes the world transform reach ${largestMagnitude(e.worldMatrix)}, beyond float32 (±3.4e38); nothing after it can be drawn`);
+          throw new InvalidValueError(
+            node.label(),
+            'matrix',
+            `makes the world transform reach ${largestMagnitude(e.worldMatrix)}, beyond float32 (±3.4e38); nothing after it can be drawn`,
+          );
         }
       },
       shape: (shape, e) => {
@@ -622,7 +808,7 @@ export class CoreRenderer {
         if (npr) declared.nprShapes.set(npr, (declared.nprShapes.get(npr) ?? 0) + 1);
         if (shading instanceof EdgeEnhancement) {
           declared.edgeEnhancedShapes++;
-          if ((material && material.alpha < 1) && !(alternative instanceof Alternative)) declared.edgeEnhancedGlass++;
+          if (material && material.alpha < 1 && !(alternative instanceof Alternative)) declared.edgeEnhancedGlass++;
           if (!declared.edgeEnhancements.includes(shading)) declared.edgeEnhancements.push(shading);
         }
         if (e.mono('halo')) declared.haloShapes++;
@@ -634,18 +820,33 @@ export class CoreRenderer {
         const shadings = e.monoStack('surface-shader');
         if (shadings.length > 1) {
           declared.overriddenShadings.count++;
-          declared.overriddenShadings.example ??= { shape, inner: shadings[shadings.length - 1]!.attribute, outer: shadings[shadings.length - 2]!.attribute };
+          declared.overriddenShadings.example ??= {
+            shape,
+            inner: shadings[shadings.length - 1]!.attribute,
+            outer: shadings[shadings.length - 2]!.attribute,
+          };
         }
         const bumpmap = shading instanceof Bumpmap ? shading : undefined;
         if (bumpmap && !shape.geometry.uvs) {
-          throw new InvalidValueError(shape.label(), 'geometry', `is under ${bumpmap.label()}, which needs texture coordinates to place its normal map; give the mesh uvs`);
+          throw new InvalidValueError(
+            shape.label(),
+            'geometry',
+            `is under ${bumpmap.label()}, which needs texture coordinates to place its normal map; give the mesh uvs`,
+          );
         }
         if (bumpmap) declared.bumpedShapes++;
         const mirror = e.mono('mirror')?.attribute;
         const worldMatrix = () => Float64Array.from(e.worldMatrix) as unknown as mat4;
-        if (mirror instanceof EnvironmentMirror) declared.reflectors.push({ attribute: mirror, shape, worldMatrix: worldMatrix() });
+        if (mirror instanceof EnvironmentMirror)
+          declared.reflectors.push({ attribute: mirror, shape, worldMatrix: worldMatrix() });
         else if (mirror instanceof PlanarMirror) {
-          if (shape.geometry instanceof Facet) declared.mirrors.push({ attribute: mirror, shape, worldMatrix: worldMatrix(), ...(bumpmap ? { bumpmap } : {}) });
+          if (shape.geometry instanceof Facet)
+            declared.mirrors.push({
+              attribute: mirror,
+              shape,
+              worldMatrix: worldMatrix(),
+              ...(bumpmap ? { bumpmap } : {}),
+            });
           else declared.ignoredMirrors.push(shape);
         }
       },
@@ -672,45 +873,81 @@ export class CoreRenderer {
   }
 
   private describe(
-    report: FrameReport, globalPasses: readonly GlobalPassReport[], declared: DeclaredEffects, scene: Scene,
-    convention: DepthConvention, modules: readonly EffectExplanation[], outputNote: string,
+    report: FrameReport,
+    globalPasses: readonly GlobalPassReport[],
+    declared: DeclaredEffects,
+    scene: Scene,
+    convention: DepthConvention,
+    modules: readonly EffectExplanation[],
+    outputNote: string,
   ): string {
     const omissions: OmissionNote[] = [];
     const peeling = scene.transparency.technique === 'depth-peeling' || declared.peeledByModule;
-    if (declared.transparentShapes === 0 && !declared.peeledByModule) omissions.push({ what: peeling ? 'DepthPeelingTechnique' : 'TransparencyTechnique', why: 'no shape has material alpha < 1' });
-    if (declared.alternatives.length === 0) omissions.push({ what: 'AlternativeTechnique', why: 'no shape is under an Alternative' });
-    if (declared.highlightedShapes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
-    if (declared.edgeEnhancedShapes === 0) omissions.push({ what: 'EdgeEnhancementTechnique', why: 'no shape is under an EdgeEnhancement' });
+    if (declared.transparentShapes === 0 && !declared.peeledByModule)
+      omissions.push({
+        what: peeling ? 'DepthPeelingTechnique' : 'TransparencyTechnique',
+        why: 'no shape has material alpha < 1',
+      });
+    if (declared.alternatives.length === 0)
+      omissions.push({ what: 'AlternativeTechnique', why: 'no shape is under an Alternative' });
+    if (declared.highlightedShapes === 0)
+      omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
+    if (declared.edgeEnhancedShapes === 0)
+      omissions.push({ what: 'EdgeEnhancementTechnique', why: 'no shape is under an EdgeEnhancement' });
     if (declared.haloShapes === 0) omissions.push({ what: 'HaloTechnique', why: 'no shape is under a Halo' });
-    if (declared.edgeShapes === 0) omissions.push({ what: 'TextureEdgesTechnique', why: 'no shape is under TextureEdges' });
+    if (declared.edgeShapes === 0)
+      omissions.push({ what: 'TextureEdgesTechnique', why: 'no shape is under TextureEdges' });
     if (scene.effects.length === 0) omissions.push({ what: 'global effects', why: 'the scene declares none' });
     for (const m of modules) omissions.push(...m.omissions);
-    for (const { module } of this.missingModules) omissions.push({ what: module, why: 'this renderer was made without that effect module' });
-    if (declared.mirrors.length === 0) omissions.push({ what: 'StencilMirrorTechnique', why: 'no facet shape is under a PlanarMirror' });
-    for (const shape of declared.ignoredMirrors) omissions.push({ what: `the mirror ${shape.label()}`, why: 'a PlanarMirror reflects only on Facet geometry (one plane); this shape is drawn as a surface' });
+    for (const { module } of this.missingModules)
+      omissions.push({ what: module, why: 'this renderer was made without that effect module' });
+    if (declared.mirrors.length === 0)
+      omissions.push({ what: 'StencilMirrorTechnique', why: 'no facet shape is under a PlanarMirror' });
+    for (const shape of declared.ignoredMirrors)
+      omissions.push({
+        what: `the mirror ${shape.label()}`,
+        why: 'a PlanarMirror reflects only on Facet geometry (one plane); this shape is drawn as a surface',
+      });
     const header = [`depth: ${convention.describe()}`, `frame: ${outputNote}`, ...modules.flatMap((m) => m.header)];
     if (declared.nprShapes.size > 0) {
-      const drawn = [...declared.nprShapes].map(([shader, n]) => `${shader} draws ${n} shape instance${n === 1 ? '' : 's'}`);
-      header.push(`note: ${drawn.join(', ')}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`);
+      const drawn = [...declared.nprShapes].map(
+        ([shader, n]) => `${shader} draws ${n} shape instance${n === 1 ? '' : 's'}`,
+      );
+      header.push(
+        `note: ${drawn.join(', ')}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`,
+      );
     }
     header.push(...modules.flatMap((m) => m.notes));
     const reflected = declared.mirrors.length > 0 || declared.reflectors.length > 0;
-    const cameraOnly = [peeling && declared.transparentShapes > 0 ? 'peeled glass' : '', declared.alternatives.length > 0 ? 'alternatives' : ''].filter(Boolean);
+    const cameraOnly = [
+      peeling && declared.transparentShapes > 0 ? 'peeled glass' : '',
+      declared.alternatives.length > 0 ? 'alternatives' : '',
+    ].filter(Boolean);
     if (reflected && cameraOnly.length > 0) {
-      header.push(`note: ${cameraOnly.join(' and ')} ${cameraOnly.join() === 'peeled glass' ? 'is' : 'are'} drawn in the camera's view only, not in reflections (sorted transparency is reflected)`);
+      header.push(
+        `note: ${cameraOnly.join(' and ')} ${cameraOnly.join() === 'peeled glass' ? 'is' : 'are'} drawn in the camera's view only, not in reflections (sorted transparency is reflected)`,
+      );
     }
     if (declared.edgeEnhancedGlass > 0) {
-      header.push(`note: EdgeEnhancement draws no lines on ${declared.edgeEnhancedGlass} transparent shape instance${declared.edgeEnhancedGlass === 1 ? '' : 's'}: its lines belong to the opaque image, which transparency blends over`);
+      header.push(
+        `note: EdgeEnhancement draws no lines on ${declared.edgeEnhancedGlass} transparent shape instance${declared.edgeEnhancedGlass === 1 ? '' : 's'}: its lines belong to the opaque image, which transparency blends over`,
+      );
     }
     const { count: overridden, example } = declared.overriddenShadings;
     if (example) {
-      header.push(`note: one surface shading per shape (§3.8.1): ${overridden} shape instance${overridden === 1 ? ' is' : 's are'} under several, and the innermost draws ${overridden === 1 ? 'it' : 'them'} (${example.shape.label()}: ${example.inner.label()}; ${example.outer.label()} further out does not apply)`);
+      header.push(
+        `note: one surface shading per shape (§3.8.1): ${overridden} shape instance${overridden === 1 ? ' is' : 's are'} under several, and the innermost draws ${overridden === 1 ? 'it' : 'them'} (${example.shape.label()}: ${example.inner.label()}; ${example.outer.label()} further out does not apply)`,
+      );
     }
     if (declared.bumpedShapes > 0) {
-      header.push(`note: BumpShader for Bumpmap draws ${declared.bumpedShapes} shape instance${declared.bumpedShapes === 1 ? '' : 's'} with bumped normals in every shading pass: all lights, their shadows, reflections`);
+      header.push(
+        `note: BumpShader for Bumpmap draws ${declared.bumpedShapes} shape instance${declared.bumpedShapes === 1 ? '' : 's'} with bumped normals in every shading pass: all lights, their shadows, reflections`,
+      );
     }
     const text = explainFrame(report, omissions, header);
-    const global = globalPasses.map((g, i) => `G${i + 1}. ${g.name} by ${g.effect}: reads ${g.reads}; writes ${g.writes}`);
+    const global = globalPasses.map(
+      (g, i) => `G${i + 1}. ${g.name} by ${g.effect}: reads ${g.reads}; writes ${g.writes}`,
+    );
     return [text, ...global].join('\n');
   }
 }
@@ -723,6 +960,9 @@ export class Renderer extends CoreRenderer {
   /** A renderer for `device`; it makes its GPU objects on first use and after a context restore. */
   constructor(device: GLDevice, options: RendererOptions = {}) {
     const { mergeShadowLookups, ...core } = options;
-    super(device, { ...core, effects: [shadowEffectsWith({ mergeShadowLookups: mergeShadowLookups ?? true }), csgEffects] });
+    super(device, {
+      ...core,
+      effects: [shadowEffectsWith({ mergeShadowLookups: mergeShadowLookups ?? true }), csgEffects],
+    });
   }
 }

@@ -44,14 +44,28 @@ export class OpaqueSorter {
 
   /** Whether `item` may be drawn out of traversal order in `pass`. */
   accepts(item: DrawItem, pass: ActivePass, options: ShadingOptions): boolean {
-    return pass.name === 'main' && options.opaque && item.shading.length === 0 && item.material.alpha >= 1 && options.csg === undefined && options.peel === undefined;
+    return (
+      pass.name === 'main' &&
+      options.opaque &&
+      item.shading.length === 0 &&
+      item.material.alpha >= 1 &&
+      options.csg === undefined &&
+      options.peel === undefined
+    );
   }
 
   /** Keeps `item` for the end of the pass, with the state in effect now. */
   add(item: DrawItem, pass: ActivePass, options: ShadingOptions): void {
     // Handedness before traversal order: mirrored placements flip the winding, and instancing groups each kind apart.
-    const key = [this.serial(item.lights), item.material.doubleSided ? 1 : 0, item.texture ? this.serial(item.texture) : 0, this.serial(item.material), this.serial(item.shape.geometry),
-      mat4.determinant(item.modelView) < 0 ? 1 : 0, this.deferred.length];
+    const key = [
+      this.serial(item.lights),
+      item.material.doubleSided ? 1 : 0,
+      item.texture ? this.serial(item.texture) : 0,
+      this.serial(item.material),
+      this.serial(item.shape.geometry),
+      mat4.determinant(item.modelView) < 0 ? 1 : 0,
+      this.deferred.length,
+    ];
     this.deferred.push({ item, pass, options, state: this.state.current, key });
   }
 
@@ -68,13 +82,18 @@ export class OpaqueSorter {
       for (let i = 0; i < a.key.length; i++) if (a.key[i] !== b.key[i]) return a.key[i]! - b.key[i]!;
       return 0;
     });
-    for (let start = 0; start < list.length;) {
+    for (let start = 0; start < list.length; ) {
       const d = list[start]!;
       let end = start + 1;
       if (this.shadeInstanced) while (end < list.length && instancesAlike(d, list[end]!)) end++;
       this.state.push(d.state);
       try {
-        if (end - start > 1) this.shadeInstanced!(list.slice(start, end).map((e) => e.item), d.pass, d.options);
+        if (end - start > 1)
+          this.shadeInstanced!(
+            list.slice(start, end).map((e) => e.item),
+            d.pass,
+            d.options,
+          );
         else this.shade(d.item, d.pass, d.options);
       } finally {
         this.state.pop();
@@ -98,8 +117,14 @@ export class OpaqueSorter {
 function instancesAlike(a: Deferred, b: Deferred): boolean {
   for (let i = 0; i < a.key.length - 1; i++) if (a.key[i] !== b.key[i]) return false;
   if (a.state !== b.state || a.pass !== b.pass || a.options.reflection || b.options.reflection) return false;
-  if (a.options.excludedLights !== b.options.excludedLights || a.options.opaque !== b.options.opaque || a.options.faces !== b.options.faces) return false;
-  const sa = a.options.shadowedLights, sb = b.options.shadowedLights;
+  if (
+    a.options.excludedLights !== b.options.excludedLights ||
+    a.options.opaque !== b.options.opaque ||
+    a.options.faces !== b.options.faces
+  )
+    return false;
+  const sa = a.options.shadowedLights,
+    sb = b.options.shadowedLights;
   if ((sa?.size ?? 0) !== (sb?.size ?? 0)) return false;
   if (sa && sb) for (const [light, lookup] of sa) if (sb.get(light) !== lookup) return false;
   return true;

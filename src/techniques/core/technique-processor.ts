@@ -31,7 +31,10 @@ export interface ProcessorTarget {
    * The culler of a pass (§6.5), given what its evaluators keep from culling; null or
    * absent: the pass culls nothing.
    */
-  cullerFor?(declaration: PassDeclaration, keep: readonly ((shape: Shape, engine: Engine) => boolean)[]): PassCuller | null;
+  cullerFor?(
+    declaration: PassDeclaration,
+    keep: readonly ((shape: Shape, engine: Engine) => boolean)[],
+  ): PassCuller | null;
   /**
    * Called when a pass has drawn everything, before its techniques finish it; `aborted`
    * when it ends by an exception, so deferred drawing is dropped, not done.
@@ -97,16 +100,24 @@ export class TechniqueProcessor {
     const frameFor = (technique: Technique, into: Request[] | null): TechniqueFrame => ({
       requestPass: (declaration) => {
         if (!into) {
-          throw new PassPlanningError(`${technique.label} requested pass "${declaration.name}" while a pass runs; request passes in start() or nextPass()`);
+          throw new PassPlanningError(
+            `${technique.label} requested pass "${declaration.name}" while a pass runs; request passes in start() or nextPass()`,
+          );
         }
         into.push({ declaration, owner: technique });
       },
       joinPass: (passName) => {
-        if (!into) throw new PassPlanningError(`${technique.label} joined pass "${passName}" while a pass runs; join in start() or nextPass()`);
+        if (!into)
+          throw new PassPlanningError(
+            `${technique.label} joined pass "${passName}" while a pass runs; join in start() or nextPass()`,
+          );
         joins.set(passName, [...(joins.get(passName) ?? []), technique]);
       },
       filterEveryPass: () => {
-        if (!into) throw new PassPlanningError(`${technique.label} asked to filter every pass while a pass runs; ask in start()`);
+        if (!into)
+          throw new PassPlanningError(
+            `${technique.label} asked to filter every pass while a pass runs; ask in start()`,
+          );
         if (!filters.includes(technique)) filters.push(technique);
       },
     });
@@ -119,7 +130,15 @@ export class TechniqueProcessor {
         const request = plan.passes[index]!;
         const participants = [request.owner, ...(joins.get(request.declaration.name) ?? [])];
         const evaluators = [...participants, ...filters.filter((t) => !participants.includes(t))];
-        const report = this.runPass(request, participants, evaluators, plan.stencil, plan.stencilClears.get(request.declaration.name) ?? [], target, (t) => frameFor(t, null));
+        const report = this.runPass(
+          request,
+          participants,
+          evaluators,
+          plan.stencil,
+          plan.stencilClears.get(request.declaration.name) ?? [],
+          target,
+          (t) => frameFor(t, null),
+        );
         reports.push(report.report);
         const more: Request[] = [];
         for (const t of participants) t.nextPass(report.active, frameFor(t, more));
@@ -138,14 +157,21 @@ export class TechniqueProcessor {
   private checkJoins(joins: ReadonlyMap<string, readonly Technique[]>, requests: readonly Request[]): void {
     for (const [name, techniques] of joins) {
       if (!requests.some((r) => r.declaration.name === name)) {
-        throw new PassPlanningError(`${techniques.map((t) => t.label).join(', ')} joined pass "${name}", which no technique of this frame requested`);
+        throw new PassPlanningError(
+          `${techniques.map((t) => t.label).join(', ')} joined pass "${name}", which no technique of this frame requested`,
+        );
       }
     }
   }
 
   private runPass(
-    request: Request, participants: readonly Technique[], evaluators: readonly Technique[],
-    stencil: ReadonlyMap<string, StencilAllocation>, clears: readonly string[], target: ProcessorTarget, frameFor: (t: Technique) => TechniqueFrame,
+    request: Request,
+    participants: readonly Technique[],
+    evaluators: readonly Technique[],
+    stencil: ReadonlyMap<string, StencilAllocation>,
+    clears: readonly string[],
+    target: ProcessorTarget,
+    frameFor: (t: Technique) => TechniqueFrame,
   ): { active: ActivePass; report: PassReport } {
     const { declaration } = request;
     let shapesDrawn = 0;
@@ -158,14 +184,25 @@ export class TechniqueProcessor {
       owner: request.owner,
       joined: participants.slice(1),
       stencil: (name) => {
-        const declared = [...(declaration.reads ?? []), ...(declaration.writes ?? [])].some((r) => r.kind === 'stencil' && r.name === name);
+        const declared = [...(declaration.reads ?? []), ...(declaration.writes ?? [])].some(
+          (r) => r.kind === 'stencil' && r.name === name,
+        );
         const allocation = declared ? stencil.get(name) : undefined;
-        if (!allocation) throw new PassPlanningError(`pass "${declaration.name}" uses stencil "${name}" without declaring it in its reads or writes`);
+        if (!allocation)
+          throw new PassPlanningError(
+            `pass "${declaration.name}" uses stencil "${name}" without declaring it in its reads or writes`,
+          );
         return allocation;
       },
-      get shapesDrawn() { return shapesDrawn; },
-      noteDrawn: (count) => { shapesDrawn += count; },
-      skip: (why) => { skipped = why; },
+      get shapesDrawn() {
+        return shapesDrawn;
+      },
+      noteDrawn: (count) => {
+        shapesDrawn += count;
+      },
+      skip: (why) => {
+        skipped = why;
+      },
     };
     for (const name of clears) target.clearStencil(stencil.get(name)!.mask);
     const stateDepth = target.stateDepth();
@@ -198,7 +235,10 @@ export class TechniqueProcessor {
               const evaluated: Technique[] = [];
               try {
                 for (const t of evaluators) {
-                  if (!t.prepareEval(active, shape, e)) { shapesFiltered++; return; }
+                  if (!t.prepareEval(active, shape, e)) {
+                    shapesFiltered++;
+                    return;
+                  }
                   evaluated.push(t);
                 }
                 if (!participants.some((t) => t.render(active, shape, e))) target.drawShape(shape, e, active);
@@ -219,7 +259,9 @@ export class TechniqueProcessor {
     }
     const leaked = target.stateDepth() - stateDepth;
     if (leaked !== 0) {
-      throw new RenderStateStackError(`pass "${declaration.name}" of ${request.owner.label} left ${leaked > 0 ? `${leaked} render state(s) pushed` : `${-leaked} render state(s) popped too many`}; pop in finishPass/finishEval what preparePass/prepareEval pushed`);
+      throw new RenderStateStackError(
+        `pass "${declaration.name}" of ${request.owner.label} left ${leaked > 0 ? `${leaked} render state(s) pushed` : `${-leaked} render state(s) popped too many`}; pop in finishPass/finishEval what preparePass/prepareEval pushed`,
+      );
     }
     return {
       active,
@@ -236,7 +278,11 @@ export class TechniqueProcessor {
         shapesFiltered,
         shapesCulled: culler?.culled ?? 0,
         ...(skipped !== undefined ? { skipped } : {}),
-        ...(culler ? { culling: culler.volume } : target.cullerFor && declaration.culling?.kind === 'none' ? { culling: `none: ${declaration.culling.why}` } : {}),
+        ...(culler
+          ? { culling: culler.volume }
+          : target.cullerFor && declaration.culling?.kind === 'none'
+            ? { culling: `none: ${declaration.culling.why}` }
+            : {}),
       },
     };
   }
@@ -244,19 +290,26 @@ export class TechniqueProcessor {
   // Passes requested during the frame are planned into what is left of it; passes that
   // already ran and stencil bits already handed out must stay as they were.
   private replan(
-    requests: readonly Request[], done: readonly Request[], stencil: ReadonlyMap<string, StencilAllocation>, stencilBits: number,
+    requests: readonly Request[],
+    done: readonly Request[],
+    stencil: ReadonlyMap<string, StencilAllocation>,
+    stencilBits: number,
   ) {
     const plan = planPasses(requests, stencilBits);
     done.forEach((request, i) => {
       if (plan.passes[i] !== request) {
         const late = plan.passes.slice(0, done.length).find((p) => !done.includes(p))!;
-        throw new PassPlanningError(`pass "${late.declaration.name}" of ${late.owner.label} was requested after pass "${request.declaration.name}" of ${request.owner.label} ran, but would have to run before it`);
+        throw new PassPlanningError(
+          `pass "${late.declaration.name}" of ${late.owner.label} was requested after pass "${request.declaration.name}" of ${request.owner.label} ran, but would have to run before it`,
+        );
       }
     });
     for (const [name, allocation] of stencil) {
       const now = plan.stencil.get(name);
       if (now && now.mask !== allocation.mask) {
-        throw new PassPlanningError(`passes requested during the frame would move stencil "${name}" to other bits after they were used`);
+        throw new PassPlanningError(
+          `passes requested during the frame would move stencil "${name}" to other bits after they were used`,
+        );
       }
     }
     return plan;

@@ -2,7 +2,11 @@ import type { GLDevice } from '../../gl/device.js';
 import { GpuTexture } from '../../gl/texture.js';
 import { isTexturePixels, type Texture } from '../../scene/texture.js';
 
-interface Entry { texture: GpuTexture; version: number; lastUsed: number }
+interface Entry {
+  texture: GpuTexture;
+  version: number;
+  lastUsed: number;
+}
 
 /**
  * Scene textures on the GPU, uploaded on first use and when their version changes,
@@ -11,7 +15,10 @@ interface Entry { texture: GpuTexture; version: number; lastUsed: number }
 export class TextureCache {
   private readonly entries = new Map<Texture, Entry>();
 
-  constructor(private readonly device: GLDevice, private readonly clock: { readonly frame: number }) {}
+  constructor(
+    private readonly device: GLDevice,
+    private readonly clock: { readonly frame: number },
+  ) {}
 
   /**
    * The GPU texture for `texture` (sRGB textures decode to linear in the sampler), or

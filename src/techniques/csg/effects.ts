@@ -13,7 +13,14 @@ import type { CasterSolids } from '../shadows/caster-solids.js';
 import { csgMembership, csgSolidLabel, refuseWithCSG } from './membership.js';
 import { clipFromObject, csgPrimitive, CSGSolids, refuseOverlappingTransparentProducts } from './solids.js';
 import { CSGReflectionTechnique, CSGTechnique } from './technique.js';
-import type { CoreDeclarations, EffectDeclarations, EffectEvaluation, EffectExplanation, EffectModule, TechniqueSlots } from '../core/effect-module.js';
+import type {
+  CoreDeclarations,
+  EffectDeclarations,
+  EffectEvaluation,
+  EffectExplanation,
+  EffectModule,
+  TechniqueSlots,
+} from '../core/effect-module.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { Engine } from '../core/engine.js';
 import type { ActivePass } from '../core/technique.js';
@@ -55,7 +62,11 @@ class CSGDeclarations implements EffectDeclarations {
     refuseWithCSG(shape, engine, membership);
     const alpha = (engine.mono('material')?.attribute as Material | undefined)?.alpha ?? 1;
     if (alpha < 1) this.transparentShapes++;
-    this.solids.add(membership, { shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4, value: alpha });
+    this.solids.add(membership, {
+      shape,
+      worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4,
+      value: alpha,
+    });
     return true;
   }
 
@@ -66,10 +77,15 @@ class CSGDeclarations implements EffectDeclarations {
   finish(_inspection: Inspection, core: CoreDeclarations): void {
     this.core = core;
     const { products, solidOf, labels } = this.solids.take();
-    if (this.transparentShapes > 0) refuseOverlappingTransparentProducts(products, solidOf, labels, (product) => product.some((p) => p.entries.some((e) => e.value < 1)));
+    if (this.transparentShapes > 0)
+      refuseOverlappingTransparentProducts(products, solidOf, labels, (product) =>
+        product.some((p) => p.entries.some((e) => e.value < 1)),
+      );
     if (this.solid && core.edgeEnhancements.length > 0) {
       // Its normal-and-depth pass draws every opaque shape as itself, which a CSG solid is not.
-      throw new PassPlanningError(`${core.edgeEnhancements[0]!.label()} and the CSG solid ${this.solid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`);
+      throw new PassPlanningError(
+        `${core.edgeEnhancements[0]!.label()} and the CSG solid ${this.solid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`,
+      );
     }
   }
 
@@ -104,15 +120,24 @@ class CSGDeclarations implements EffectDeclarations {
     if (this.shapes === 0 || !this.technique) return { header: [], notes: [], omissions: [] };
     const { solids, products, pruned, algorithms } = this.technique.lastSummary;
     const ran = [...algorithms].map(([name, n]) => `${name} ×${n}`).join(', ') || 'none';
-    const notes = [`note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`];
+    const notes = [
+      `note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`,
+    ];
     if (this.transparentShapes > 0) {
       const peeled = this.technique.peeledProducts;
       const how = [...this.technique.peelSummary].map(([what, n]) => `${what} ×${n}`).join(', ') || 'nothing peeled';
-      const asked = this.core && this.core.transparency === 'sorted' && this.core.transparentShapes > 0
-        ? '; the scene asks for sorted transparency, but transparent CSG exists per pixel only, so all its transparent shapes are peeled with it' : '';
-      const reflected = this.core && (this.core.mirrors.length > 0 || this.core.reflectors.length > 0) ? '; drawn in the camera\'s view only, not in reflections (like peeled glass)' : '';
+      const asked =
+        this.core && this.core.transparency === 'sorted' && this.core.transparentShapes > 0
+          ? '; the scene asks for sorted transparency, but transparent CSG exists per pixel only, so all its transparent shapes are peeled with it'
+          : '';
+      const reflected =
+        this.core && (this.core.mirrors.length > 0 || this.core.reflectors.length > 0)
+          ? "; drawn in the camera's view only, not in reflections (like peeled glass)"
+          : '';
       const n = this.transparentShapes;
-      notes.push(`note: transparent CSG (§7.5): ${n} shape instance${n === 1 ? '' : 's'} in ${peeled} partial product${peeled === 1 ? '' : 's'}, peeled by depth layers: ${how}${asked}${reflected}`);
+      notes.push(
+        `note: transparent CSG (§7.5): ${n} shape instance${n === 1 ? '' : 's'} in ${peeled} partial product${peeled === 1 ? '' : 's'}, peeled by depth layers: ${how}${asked}${reflected}`,
+      );
     }
     return { header: [], notes, omissions: [] };
   }
@@ -131,14 +156,31 @@ class CSGCasterSolids implements CasterSolids {
   add(shape: Shape, engine: Engine): boolean {
     const membership = csgMembership(shape, engine);
     if (!membership) return false;
-    this.solids.add(membership, { shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4, value: null });
+    this.solids.add(membership, {
+      shape,
+      worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4,
+      value: null,
+    });
     return true;
   }
 
-  draw(transform: (worldMatrix: ReadonlyMat4) => Float32Array, shadeEqual?: (worldMatrix: ReadonlyMat4, shapes: readonly Shape[]) => void): void {
+  draw(
+    transform: (worldMatrix: ReadonlyMat4) => Float32Array,
+    shadeEqual?: (worldMatrix: ReadonlyMat4, shapes: readonly Shape[]) => void,
+  ): void {
     for (const product of this.solids.take().products) {
-      renderCSG(this.resources.device, product.map((p) => csgPrimitive(p, transform(p.entries[0]!.worldMatrix), this.resources)));
-      if (shadeEqual) shadeCSG(this.resources.device, () => { for (const p of product) shadeEqual(p.entries[0]!.worldMatrix, p.entries.map((e) => e.shape)); });
+      renderCSG(
+        this.resources.device,
+        product.map((p) => csgPrimitive(p, transform(p.entries[0]!.worldMatrix), this.resources)),
+      );
+      if (shadeEqual)
+        shadeCSG(this.resources.device, () => {
+          for (const p of product)
+            shadeEqual(
+              p.entries[0]!.worldMatrix,
+              p.entries.map((e) => e.shape),
+            );
+        });
     }
   }
 }

@@ -12,20 +12,20 @@ import { PassPlanningError } from '../core/pass-planner.js';
 /** A shape's place in the frame's CSG, or undefined for ordinary shapes. */
 export type CSGMembership =
   | {
-    readonly form: 'tree';
-    /** The outermost CSG node above the shape. */
-    readonly root: CSGOperand;
-    /** Tells instances of a shared CSG tree apart: the ids on the path to its root. */
-    readonly instance: string;
-    readonly leaf: CSGPrimitive;
-  }
+      readonly form: 'tree';
+      /** The outermost CSG node above the shape. */
+      readonly root: CSGOperand;
+      /** Tells instances of a shared CSG tree apart: the ids on the path to its root. */
+      readonly instance: string;
+      readonly leaf: CSGPrimitive;
+    }
   | {
-    readonly form: 'attributes';
-    /** The product's attribute as the traversal met it (one per instance). */
-    readonly product: ActiveAttribute;
-    readonly operation: 'intersection' | 'subtraction';
-    readonly convexity: number;
-  };
+      readonly form: 'attributes';
+      /** The product's attribute as the traversal met it (one per instance). */
+      readonly product: ActiveAttribute;
+      readonly operation: 'intersection' | 'subtraction';
+      readonly convexity: number;
+    };
 
 /** How messages name the solid of a membership: its tree's root, or its product attribute. */
 export function csgSolidLabel(membership: CSGMembership): string {
@@ -40,17 +40,34 @@ export function csgMembership(shape: Shape, engine: Engine): CSGMembership | und
     const leafIndex = path.findIndex((n, i) => i >= rootIndex && n instanceof CSGPrimitive);
     const nested = path.find((n, i) => i > leafIndex && (n instanceof CSGOperation || n instanceof CSGPrimitive));
     if (nested) {
-      throw new SceneError(`${nested.label()} is inside the CSG leaf ${path[leafIndex]!.label()}: a leaf holds the shapes of one solid; put the tree into the CSG operation above instead`);
+      throw new SceneError(
+        `${nested.label()} is inside the CSG leaf ${path[leafIndex]!.label()}: a leaf holds the shapes of one solid; put the tree into the CSG operation above instead`,
+      );
     }
     if (engine.mono('csg-product')) {
-      throw new SceneError(`${shape.label()} is in the CSG tree ${path[rootIndex]!.label()} and under ${engine.mono('csg-product')!.attribute.label()}: use one form of CSG declaration for a shape`);
+      throw new SceneError(
+        `${shape.label()} is in the CSG tree ${path[rootIndex]!.label()} and under ${engine.mono('csg-product')!.attribute.label()}: use one form of CSG declaration for a shape`,
+      );
     }
-    return { form: 'tree', root: path[rootIndex] as CSGOperand, instance: path.slice(0, rootIndex + 1).map((n) => n.id).join('/'), leaf: path[leafIndex] as CSGPrimitive };
+    return {
+      form: 'tree',
+      root: path[rootIndex] as CSGOperand,
+      instance: path
+        .slice(0, rootIndex + 1)
+        .map((n) => n.id)
+        .join('/'),
+      leaf: path[leafIndex] as CSGPrimitive,
+    };
   }
   const product = engine.mono('csg-product');
   if (!product) return undefined;
   const complement = engine.mono('csg-complement')?.attribute as CSGComplement | undefined;
-  return { form: 'attributes', product, operation: complement?.operation ?? 'intersection', convexity: complement?.convexity ?? 1 };
+  return {
+    form: 'attributes',
+    product,
+    operation: complement?.operation ?? 'intersection',
+    convexity: complement?.convexity ?? 1,
+  };
 }
 
 /**
@@ -61,8 +78,15 @@ export function csgMembership(shape: Shape, engine: Engine): CSGMembership | und
  */
 export function refuseWithCSG(shape: Shape, engine: Engine, membership: CSGMembership): void {
   const solid = csgSolidLabel(membership);
-  const conflict = engine.mono('mirror') ?? engine.mono('silhouette') ?? engine.mono('halo') ?? engine.mono('texture-edges') ?? engine.mono('alternative');
+  const conflict =
+    engine.mono('mirror') ??
+    engine.mono('silhouette') ??
+    engine.mono('halo') ??
+    engine.mono('texture-edges') ??
+    engine.mono('alternative');
   if (conflict) {
-    throw new PassPlanningError(`${shape.label()} is part of the CSG solid ${solid} and under ${conflict.attribute.label()}: CSG is evaluated in the camera's view, shadow maps, reflections and depth-peeled transparency so far; CSG mirrors, highlighting and alternatives are not built yet`);
+    throw new PassPlanningError(
+      `${shape.label()} is part of the CSG solid ${solid} and under ${conflict.attribute.label()}: CSG is evaluated in the camera's view, shadow maps, reflections and depth-peeled transparency so far; CSG mirrors, highlighting and alternatives are not built yet`,
+    );
   }
 }

@@ -32,12 +32,21 @@ export interface CSGPrimitiveGroup<T> {
 }
 
 /** A world-space axis-aligned box. */
-interface Box { min: [number, number, number]; max: [number, number, number] }
+interface Box {
+  min: [number, number, number];
+  max: [number, number, number];
+}
 
 /** The solids of one pass. */
 export class CSGSolids<T> {
-  private readonly trees = new Map<string, { root: CSGMembership & { form: 'tree' }; leaves: Map<CSGPrimitive, CSGEntry<T>[]> }>();
-  private readonly products = new Map<ActiveAttribute, { membership: CSGMembership & { form: 'attributes' }; entry: CSGEntry<T> }[]>();
+  private readonly trees = new Map<
+    string,
+    { root: CSGMembership & { form: 'tree' }; leaves: Map<CSGPrimitive, CSGEntry<T>[]> }
+  >();
+  private readonly products = new Map<
+    ActiveAttribute,
+    { membership: CSGMembership & { form: 'attributes' }; entry: CSGEntry<T> }[]
+  >();
 
   /** Whether no shape was added. */
   get empty(): boolean {
@@ -68,14 +77,27 @@ export class CSGSolids<T> {
     const labels: string[] = [];
     for (const { root, leaves } of this.trees.values()) {
       labels.push(root.root.label());
-      solids.push(csgNormalForm(root.root).map((product) => product.map((literal) => ({
-        entries: leaves.get(literal.primitive) ?? [], operation: literal.complemented ? 'subtraction' as const : 'intersection' as const,
-        convexity: literal.primitive.convexity, label: literal.primitive.label(),
-      }))));
+      solids.push(
+        csgNormalForm(root.root).map((product) =>
+          product.map((literal) => ({
+            entries: leaves.get(literal.primitive) ?? [],
+            operation: literal.complemented ? ('subtraction' as const) : ('intersection' as const),
+            convexity: literal.primitive.convexity,
+            label: literal.primitive.label(),
+          })),
+        ),
+      );
     }
     for (const [product, list] of this.products) {
       labels.push(product.attribute.label());
-      solids.push([list.map(({ membership, entry }) => ({ entries: [entry], operation: membership.operation, convexity: membership.convexity, label: entry.shape.label() }))]);
+      solids.push([
+        list.map(({ membership, entry }) => ({
+          entries: [entry],
+          operation: membership.operation,
+          convexity: membership.convexity,
+          label: entry.shape.label(),
+        })),
+      ]);
     }
     this.trees.clear();
     this.products.clear();
@@ -105,17 +127,33 @@ export function clipFromObject(view: PassView, item: DrawItem): Float32Array {
  * The CSG library's view of a primitive: its shapes drawn with `transform` (one matrix,
  * so they must share their placement), positions only.
  */
-export function csgPrimitive<T>(group: CSGPrimitiveGroup<T>, transform: Float32Array, resources: RenderResources): Primitive {
+export function csgPrimitive<T>(
+  group: CSGPrimitiveGroup<T>,
+  transform: Float32Array,
+  resources: RenderResources,
+): Primitive {
   const first = group.entries[0]!;
   if (group.entries.some((e) => !mat4.exactEquals(e.worldMatrix, first.worldMatrix))) {
-    throw new PassPlanningError(`the shapes of ${group.label} have different transforms; a CSG leaf is drawn with one: put the transforms outside the CSGPrimitive`);
+    throw new PassPlanningError(
+      `the shapes of ${group.label} have different transforms; a CSG leaf is drawn with one: put the transforms outside the CSGPrimitive`,
+    );
   }
   const boxes = group.entries.map((e) => e.shape.geometry.bounds);
   return {
-    operation: group.operation, convexity: group.convexity, transform,
+    operation: group.operation,
+    convexity: group.convexity,
+    transform,
     bounds: {
-      min: [Math.min(...boxes.map((b) => b.min[0])), Math.min(...boxes.map((b) => b.min[1])), Math.min(...boxes.map((b) => b.min[2]))],
-      max: [Math.max(...boxes.map((b) => b.max[0])), Math.max(...boxes.map((b) => b.max[1])), Math.max(...boxes.map((b) => b.max[2]))],
+      min: [
+        Math.min(...boxes.map((b) => b.min[0])),
+        Math.min(...boxes.map((b) => b.min[1])),
+        Math.min(...boxes.map((b) => b.min[2])),
+      ],
+      max: [
+        Math.max(...boxes.map((b) => b.max[0])),
+        Math.max(...boxes.map((b) => b.max[1])),
+        Math.max(...boxes.map((b) => b.max[2])),
+      ],
     },
     draw: () => {
       for (const { shape } of group.entries) {
@@ -140,14 +178,25 @@ function prune<T>(product: readonly CSGPrimitiveGroup<T>[]): CSGPrimitiveGroup<T
     if (!overlap) return null;
   }
   const within = overlap!;
-  return [...intersected, ...product.filter((p) => p.operation === 'subtraction' && p.entries.length > 0 && intersect(within, worldBox(p)) !== null)];
+  return [
+    ...intersected,
+    ...product.filter(
+      (p) => p.operation === 'subtraction' && p.entries.length > 0 && intersect(within, worldBox(p)) !== null,
+    ),
+  ];
 }
 
 /** Whether the world boxes of two products (their intersected primitives' common box) meet. */
 export function productsMeet<T>(a: readonly CSGPrimitiveGroup<T>[], b: readonly CSGPrimitiveGroup<T>[]): boolean {
-  const box = (product: readonly CSGPrimitiveGroup<T>[]) => product.filter((p) => p.operation === 'intersection')
-    .reduce<Box | null>((acc, p) => (acc ? intersect(acc, worldBox(p)) : null), { min: [-Infinity, -Infinity, -Infinity], max: [Infinity, Infinity, Infinity] });
-  const boxA = box(a), boxB = box(b);
+  const box = (product: readonly CSGPrimitiveGroup<T>[]) =>
+    product
+      .filter((p) => p.operation === 'intersection')
+      .reduce<Box | null>((acc, p) => (acc ? intersect(acc, worldBox(p)) : null), {
+        min: [-Infinity, -Infinity, -Infinity],
+        max: [Infinity, Infinity, Infinity],
+      });
+  const boxA = box(a),
+    boxB = box(b);
   return boxA !== null && boxB !== null && intersect(boxA, boxB) !== null;
 }
 
@@ -169,8 +218,16 @@ function worldBox<T>(p: CSGPrimitiveGroup<T>): Box {
 }
 
 function intersect(a: Box, b: Box): Box | null {
-  const min: [number, number, number] = [Math.max(a.min[0], b.min[0]), Math.max(a.min[1], b.min[1]), Math.max(a.min[2], b.min[2])];
-  const max: [number, number, number] = [Math.min(a.max[0], b.max[0]), Math.min(a.max[1], b.max[1]), Math.min(a.max[2], b.max[2])];
+  const min: [number, number, number] = [
+    Math.max(a.min[0], b.min[0]),
+    Math.max(a.min[1], b.min[1]),
+    Math.max(a.min[2], b.min[2]),
+  ];
+  const max: [number, number, number] = [
+    Math.min(a.max[0], b.max[0]),
+    Math.min(a.max[1], b.max[1]),
+    Math.min(a.max[2], b.max[2]),
+  ];
   return min.every((v, i) => v <= max[i]!) ? { min, max } : null;
 }
 
@@ -181,14 +238,22 @@ function intersect(a: Box, b: Box): Box | null {
  * transparent product; `solidOf` and `labels` come from {@link CSGSolids.take}.
  */
 export function refuseOverlappingTransparentProducts<T>(
-  products: readonly CSGPrimitiveGroup<T>[][], solidOf: readonly number[], labels: readonly string[], transparent: (product: readonly CSGPrimitiveGroup<T>[]) => boolean,
+  products: readonly CSGPrimitiveGroup<T>[][],
+  solidOf: readonly number[],
+  labels: readonly string[],
+  transparent: (product: readonly CSGPrimitiveGroup<T>[]) => boolean,
 ): void {
-  const peeled = products.map((product, i) => ({ product, solid: solidOf[i]! })).filter(({ product }) => transparent(product));
+  const peeled = products
+    .map((product, i) => ({ product, solid: solidOf[i]! }))
+    .filter(({ product }) => transparent(product));
   for (let i = 0; i < peeled.length; i++) {
     for (let j = i + 1; j < peeled.length; j++) {
-      const a = peeled[i]!, b = peeled[j]!;
+      const a = peeled[i]!,
+        b = peeled[j]!;
       if (a.solid === b.solid && productsMeet(a.product, b.product)) {
-        throw new PassPlanningError(`the transparent CSG solid ${labels[a.solid]} is a union of partial products whose bounding boxes overlap: peeled product by product, the surfaces inside the union would show as layers of their own; depth-peeled CSG (§7.5) takes solids of one product or of products apart — make it opaque (alpha 1) or keep its united parts apart`);
+        throw new PassPlanningError(
+          `the transparent CSG solid ${labels[a.solid]} is a union of partial products whose bounding boxes overlap: peeled product by product, the surfaces inside the union would show as layers of their own; depth-peeled CSG (§7.5) takes solids of one product or of products apart — make it opaque (alpha 1) or keep its united parts apart`,
+        );
       }
     }
   }

@@ -57,7 +57,11 @@ export class CSGTechnique extends Technique implements PeeledSolids {
   private peeled: { product: CSGPrimitiveGroup<DrawItem>[]; clip: Map<DrawItem, Float32Array> }[] = [];
   private readonly peelAlgorithms = new Map<string, number>();
 
-  constructor(private readonly services: FrameServices, private readonly shapes: number, private readonly reads: readonly PassResource[]) {
+  constructor(
+    private readonly services: FrameServices,
+    private readonly shapes: number,
+    private readonly reads: readonly PassResource[],
+  ) {
     super();
   }
 
@@ -75,7 +79,10 @@ export class CSGTechnique extends Technique implements PeeledSolids {
   override start(frame: TechniqueFrame): void {
     frame.filterEveryPass();
     frame.requestPass({
-      name: PASS, type: 'full-shading', reads: [...this.reads], writes: [color('replace'), depth(), stencil(PASS, 8)],
+      name: PASS,
+      type: 'full-shading',
+      reads: [...this.reads],
+      writes: [color('replace'), depth(), stencil(PASS, 8)],
       reason: `${this.shapes} shape instance${this.shapes === 1 ? ' is' : 's are'} part of CSG solids: normalised into partial products, each rendered into depth by renderCSG and shaded with depth EQUAL`,
     });
   }
@@ -93,7 +100,11 @@ export class CSGTechnique extends Technique implements PeeledSolids {
       return pass.type === 'single-light' && !(material && material.alpha < 1);
     }
     if (!membership) return false;
-    this.solids.add(membership, { shape, worldMatrix: engine.worldMatrix, value: this.services.items.collect(shape, engine) });
+    this.solids.add(membership, {
+      shape,
+      worldMatrix: engine.worldMatrix,
+      value: this.services.items.collect(shape, engine),
+    });
     return false;
   }
 
@@ -109,7 +120,9 @@ export class CSGTechnique extends Technique implements PeeledSolids {
     const { solids, products, dropped } = this.solids.take();
     const opaque = products.filter((p) => !transparent(p));
     // (A transparent union of overlapping products was refused by the pre-inspection.)
-    this.peeled = products.filter(transparent).map((product) => ({ product, clip: clipMatrices(this.services.view, product) }));
+    this.peeled = products
+      .filter(transparent)
+      .map((product) => ({ product, clip: clipMatrices(this.services.view, product) }));
     // As the main pass: lights that light passes add are left out here.
     drawProducts(this.services, pass, this.services.view, opaque, algorithms, this.services.claimedLights);
     this.summary = { solids, products: products.length, pruned: dropped, algorithms };
@@ -133,11 +146,18 @@ export class CSGTechnique extends Technique implements PeeledSolids {
    */
   peelDepth(k: number, previous: WebGLTexture | undefined, alone: boolean): void {
     const { device } = this.services.resources;
-    const surfaces = alone && this.peeled.length === 1 ? (k % 2 === 0 ? 'leaving' as const : 'entering' as const) : 'all' as const;
+    const surfaces =
+      alone && this.peeled.length === 1
+        ? k % 2 === 0
+          ? ('leaving' as const)
+          : ('entering' as const)
+        : ('all' as const);
     for (const { product, clip } of this.peeled) {
       const primitives = product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, this.services.resources));
       const report = renderCSG(device, primitives, previous ? { behind: { depth: previous, surfaces } } : {});
-      const key = previous ? `inner layers by layered Goldfeather over ${surfaces === 'all' ? 'all faces' : 'entering or leaving faces (one product alone)'}` : `layer 1 by ${report.algorithm}`;
+      const key = previous
+        ? `inner layers by layered Goldfeather over ${surfaces === 'all' ? 'all faces' : 'entering or leaving faces (one product alone)'}`
+        : `layer 1 by ${report.algorithm}`;
       this.peelAlgorithms.set(key, (this.peelAlgorithms.get(key) ?? 0) + 1);
     }
   }
@@ -154,7 +174,11 @@ export class CSGTechnique extends Technique implements PeeledSolids {
         for (const p of product) {
           for (const { value: item } of p.entries) {
             const merged = this.services.mergedShadowsOf(item);
-            this.services.shade(item, pass, { opaque: false, csg: { clipFromObject: clip.get(item)! }, ...(merged ? { shadowedLights: merged } : {}) });
+            this.services.shade(item, pass, {
+              opaque: false,
+              csg: { clipFromObject: clip.get(item)! },
+              ...(merged ? { shadowedLights: merged } : {}),
+            });
           }
         }
       });
@@ -203,7 +227,11 @@ export class CSGReflectionTechnique extends Technique {
     const solids = this.solids.get(pass.name);
     const membership = solids && pass.declaration.view ? csgMembership(shape, engine) : undefined;
     if (!membership) return true;
-    solids!.add(membership, { shape, worldMatrix: engine.worldMatrix, value: this.services.itemsFor(pass.declaration.view!).collect(shape, engine) });
+    solids!.add(membership, {
+      shape,
+      worldMatrix: engine.worldMatrix,
+      value: this.services.itemsFor(pass.declaration.view!).collect(shape, engine),
+    });
     return false;
   }
 
@@ -223,8 +251,12 @@ export class CSGReflectionTechnique extends Technique {
     try {
       gl.bindFramebuffer(gl.FRAMEBUFFER, apart.handle);
       device.state.push({
-        viewport: [0, 0, view.width, view.height], scissor: { enabled: false }, stencil: { test: false },
-        depth: { test: true, write: true, func: view.convention.depthFunc }, blend: { enabled: false }, colorMask: [true, true, true, true],
+        viewport: [0, 0, view.width, view.height],
+        scissor: { enabled: false },
+        stencil: { test: false },
+        depth: { test: true, write: true, func: view.convention.depthFunc },
+        blend: { enabled: false },
+        colorMask: [true, true, true, true],
       });
       try {
         // Typed arrays: headless-gl crashes on plain ones.
@@ -236,7 +268,11 @@ export class CSGReflectionTechnique extends Technique {
       }
       gl.bindFramebuffer(gl.FRAMEBUFFER, restore);
       const program = resources.programs.get(depthCompositeProgramKey, composeDepthCompositeProgram);
-      device.state.push({ depth: { test: true, write: true, func: view.convention.depthFunc }, blend: { enabled: false }, cull: { enabled: false } });
+      device.state.push({
+        depth: { test: true, write: true, func: view.convention.depthFunc },
+        blend: { enabled: false },
+        cull: { enabled: false },
+      });
       try {
         program.use();
         program.set({ uClearDepth: view.convention.clearDepth });
@@ -257,8 +293,12 @@ export class CSGReflectionTechnique extends Technique {
 
 /** Per product: renderCSG lays down its depth, then its primitives are shaded with depth EQUAL in `view`. */
 function drawProducts(
-  services: FrameServices, pass: ActivePass, view: PassView, products: readonly CSGPrimitiveGroup<DrawItem>[][],
-  algorithms: Map<CSGReport['algorithm'], number>, excludedLights?: ReadonlySet<Light>,
+  services: FrameServices,
+  pass: ActivePass,
+  view: PassView,
+  products: readonly CSGPrimitiveGroup<DrawItem>[][],
+  algorithms: Map<CSGReport['algorithm'], number>,
+  excludedLights?: ReadonlySet<Light>,
 ): void {
   const { device } = services.resources;
   for (const product of products) {
@@ -267,7 +307,10 @@ function drawProducts(
     device.state.push({ cull: { frontFace: mat4.determinant(view.view as mat4) < 0 ? 'cw' : 'ccw' } });
     let report: CSGReport;
     try {
-      report = renderCSG(device, product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources)));
+      report = renderCSG(
+        device,
+        product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources)),
+      );
     } finally {
       device.state.pop();
     }
@@ -276,7 +319,12 @@ function drawProducts(
       for (const p of product) {
         for (const { value: item } of p.entries) {
           const merged = services.mergedShadowsOf(item);
-          services.shade(item, pass, { opaque: true, csg: { clipFromObject: clip.get(item)! }, ...(excludedLights ? { excludedLights } : {}), ...(merged ? { shadowedLights: merged } : {}) });
+          services.shade(item, pass, {
+            opaque: true,
+            csg: { clipFromObject: clip.get(item)! },
+            ...(excludedLights ? { excludedLights } : {}),
+            ...(merged ? { shadowedLights: merged } : {}),
+          });
         }
       }
     });

@@ -30,7 +30,14 @@ export class BoundsHierarchy {
   /** Boxes the hierarchy was built over. */
   readonly size: number;
 
-  private constructor(boxes: Float64Array, itemBoxes: Float64Array, first: Int32Array, counts: Int32Array, items: Int32Array, nodes: number) {
+  private constructor(
+    boxes: Float64Array,
+    itemBoxes: Float64Array,
+    first: Int32Array,
+    counts: Int32Array,
+    items: Int32Array,
+    nodes: number,
+  ) {
     this.boxes = boxes;
     this.itemBoxes = itemBoxes;
     this.first = first;
@@ -59,7 +66,9 @@ export class BoundsHierarchy {
     // An explicit stack of (node, start, end): deep trees must not exhaust the call stack.
     const stack: number[] = [0, 0, n];
     while (stack.length > 0) {
-      const end = stack.pop()!, start = stack.pop()!, node = stack.pop()!;
+      const end = stack.pop()!,
+        start = stack.pop()!,
+        node = stack.pop()!;
       enclose(boxes, node, itemBoxes, items, start, end);
       if (end - start <= LEAF_SIZE) {
         first[node] = start;
@@ -79,17 +88,19 @@ export class BoundsHierarchy {
 
   /** The same tree over new boxes of the same instances (transforms changed): node boxes recomputed bottom-up. */
   refit(bounds: readonly Bounds[]): void {
-    if (bounds.length !== this.size) throw new RangeError(`BoundsHierarchy.refit: ${bounds.length} boxes for a hierarchy over ${this.size}`);
+    if (bounds.length !== this.size)
+      throw new RangeError(`BoundsHierarchy.refit: ${bounds.length} boxes for a hierarchy over ${this.size}`);
     copyBoxes(this.itemBoxes, bounds);
     const box = this.boxes;
     // Children have higher indices than their parent: a reverse sweep meets children first.
     for (let node = this.nodes - 1; node >= 0; node--) {
       const count = this.counts[node]!;
-      if (count > 0 || node === 0 && this.size === 0) {
+      if (count > 0 || (node === 0 && this.size === 0)) {
         enclose(box, node, this.itemBoxes, this.items, this.first[node]!, this.first[node]! + count);
         continue;
       }
-      const a = this.first[node]!, b = a + 1;
+      const a = this.first[node]!,
+        b = a + 1;
       for (let k = 0; k < 3; k++) {
         box[6 * node + k] = Math.min(box[6 * a + k]!, box[6 * b + k]!);
         box[6 * node + 3 + k] = Math.max(box[6 * a + 3 + k]!, box[6 * b + 3 + k]!);
@@ -106,14 +117,24 @@ export class BoundsHierarchy {
     if (this.size === 0) return 0;
     const { boxes, itemBoxes, first, counts, items } = this;
     const all = frustum.allInside;
-    let found = 0, tested = 0;
+    let found = 0,
+      tested = 0;
     const stack: number[] = [0, 0];
     while (stack.length > 0) {
-      const inside = stack.pop()!, node = stack.pop()!;
+      const inside = stack.pop()!,
+        node = stack.pop()!;
       let mask = inside;
       if (inside !== all) {
         const o = 6 * node;
-        mask = frustum.test(boxes[o]!, boxes[o + 1]!, boxes[o + 2]!, boxes[o + 3]!, boxes[o + 4]!, boxes[o + 5]!, inside);
+        mask = frustum.test(
+          boxes[o]!,
+          boxes[o + 1]!,
+          boxes[o + 2]!,
+          boxes[o + 3]!,
+          boxes[o + 4]!,
+          boxes[o + 5]!,
+          inside,
+        );
         tested++;
         if (mask === OUTSIDE) continue;
       }
@@ -128,7 +149,18 @@ export class BoundsHierarchy {
         if (mask !== all && count > 1) {
           const o = 6 * item;
           tested++;
-          if (frustum.test(itemBoxes[o]!, itemBoxes[o + 1]!, itemBoxes[o + 2]!, itemBoxes[o + 3]!, itemBoxes[o + 4]!, itemBoxes[o + 5]!, mask) === OUTSIDE) continue;
+          if (
+            frustum.test(
+              itemBoxes[o]!,
+              itemBoxes[o + 1]!,
+              itemBoxes[o + 2]!,
+              itemBoxes[o + 3]!,
+              itemBoxes[o + 4]!,
+              itemBoxes[o + 5]!,
+              mask,
+            ) === OUTSIDE
+          )
+            continue;
         }
         visible[item] = 1;
         found++;
@@ -143,24 +175,50 @@ function copyBoxes(into: Float64Array, bounds: readonly Bounds[]): void {
   for (let i = 0; i < bounds.length; i++) {
     const { min, max } = bounds[i]!;
     const o = 6 * i;
-    into[o] = min[0]!; into[o + 1] = min[1]!; into[o + 2] = min[2]!;
-    into[o + 3] = max[0]!; into[o + 4] = max[1]!; into[o + 5] = max[2]!;
+    into[o] = min[0]!;
+    into[o + 1] = min[1]!;
+    into[o + 2] = min[2]!;
+    into[o + 3] = max[0]!;
+    into[o + 4] = max[1]!;
+    into[o + 5] = max[2]!;
   }
 }
 
-function enclose(boxes: Float64Array, node: number, itemBoxes: Float64Array, items: Int32Array, start: number, end: number): void {
-  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+function enclose(
+  boxes: Float64Array,
+  node: number,
+  itemBoxes: Float64Array,
+  items: Int32Array,
+  start: number,
+  end: number,
+): void {
+  let x0 = Infinity,
+    y0 = Infinity,
+    z0 = Infinity,
+    x1 = -Infinity,
+    y1 = -Infinity,
+    z1 = -Infinity;
   for (let j = start; j < end; j++) {
     const o = 6 * items[j]!;
-    x0 = Math.min(x0, itemBoxes[o]!); y0 = Math.min(y0, itemBoxes[o + 1]!); z0 = Math.min(z0, itemBoxes[o + 2]!);
-    x1 = Math.max(x1, itemBoxes[o + 3]!); y1 = Math.max(y1, itemBoxes[o + 4]!); z1 = Math.max(z1, itemBoxes[o + 5]!);
+    x0 = Math.min(x0, itemBoxes[o]!);
+    y0 = Math.min(y0, itemBoxes[o + 1]!);
+    z0 = Math.min(z0, itemBoxes[o + 2]!);
+    x1 = Math.max(x1, itemBoxes[o + 3]!);
+    y1 = Math.max(y1, itemBoxes[o + 4]!);
+    z1 = Math.max(z1, itemBoxes[o + 5]!);
   }
   const o = 6 * node;
-  boxes[o] = x0; boxes[o + 1] = y0; boxes[o + 2] = z0; boxes[o + 3] = x1; boxes[o + 4] = y1; boxes[o + 5] = z1;
+  boxes[o] = x0;
+  boxes[o + 1] = y0;
+  boxes[o + 2] = z0;
+  boxes[o + 3] = x1;
+  boxes[o + 4] = y1;
+  boxes[o + 5] = z1;
 }
 
 function longestCentreAxis(centres: Float64Array, items: Int32Array, start: number, end: number): number {
-  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  const lo = [Infinity, Infinity, Infinity],
+    hi = [-Infinity, -Infinity, -Infinity];
   for (let j = start; j < end; j++) {
     for (let k = 0; k < 3; k++) {
       const c = centres[3 * items[j]! + k]!;
@@ -173,12 +231,21 @@ function longestCentreAxis(centres: Float64Array, items: Int32Array, start: numb
 }
 
 /** Reorders items[start, end) so that the one at `k` has the k-th smallest centre along `axis` (quickselect). */
-function selectByCentre(items: Int32Array, centres: Float64Array, axis: number, start: number, end: number, k: number): void {
-  let lo = start, hi = end - 1;
+function selectByCentre(
+  items: Int32Array,
+  centres: Float64Array,
+  axis: number,
+  start: number,
+  end: number,
+  k: number,
+): void {
+  let lo = start,
+    hi = end - 1;
   const key = (j: number) => centres[3 * items[j]! + axis]!;
   while (lo < hi) {
     const pivot = key((lo + hi) >> 1);
-    let i = lo, j = hi;
+    let i = lo,
+      j = hi;
     while (i <= j) {
       while (key(i) < pivot) i++;
       while (key(j) > pivot) j--;

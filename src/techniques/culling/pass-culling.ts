@@ -140,7 +140,9 @@ export class FrameCulling {
    * with it, groups are always entered, so the exempt instances are met.
    */
   constructor(
-    private readonly index: CullingIndex, private readonly view: PassView, private readonly mode: CullingMode,
+    private readonly index: CullingIndex,
+    private readonly view: PassView,
+    private readonly mode: CullingMode,
     private readonly exempt?: (shape: Shape, engine: Engine) => boolean,
   ) {}
 
@@ -159,12 +161,16 @@ export class FrameCulling {
   }
 
   /** The culler of a pass, or null when it culls nothing (culling off, or the pass declares `culling: { kind: 'none' }`). */
-  forPass(declaration: PassDeclaration, keep: readonly ((shape: Shape, engine: Engine) => boolean)[] = []): PassCuller | null {
+  forPass(
+    declaration: PassDeclaration,
+    keep: readonly ((shape: Shape, engine: Engine) => boolean)[] = [],
+  ): PassCuller | null {
     if (!this.enabled) return null;
     const culling = declaration.culling ?? { kind: 'view' };
     if (culling.kind === 'none') return null;
-    const frustum = culling.kind === 'clip' ? ViewFrustum.fromClip(culling.clip) : this.frustumOf(declaration.view ?? this.view);
-    const volume = culling.kind === 'clip' ? culling.what : declaration.view ? 'its own view' : 'the camera\'s view';
+    const frustum =
+      culling.kind === 'clip' ? ViewFrustum.fromClip(culling.clip) : this.frustumOf(declaration.view ?? this.view);
+    const volume = culling.kind === 'clip' ? culling.what : declaration.view ? 'its own view' : "the camera's view";
     const { visible, prefix } = this.visibleIn(frustum);
     const inspection = this.index.current;
     const exempt = this.exempt;
@@ -178,7 +184,9 @@ export class FrameCulling {
     let lost = false;
     return {
       volume,
-      get culled() { return culled; },
+      get culled() {
+        return culled;
+      },
       enterGroup(group) {
         if (!skipGroups || lost) return true;
         const count = index.shapeCount(group);

@@ -30,9 +30,18 @@ export class ViewFrustum {
     const planes = new Float64Array(24);
     let count = 0;
     // Row r of the column-major matrix is (m[r], m[4 + r], m[8 + r], m[12 + r]); w ± x, w ± y, w ± z.
-    for (const [row, sign] of [[0, 1], [0, -1], [1, 1], [1, -1], [2, 1], [2, -1]] as const) {
-      const a = clip[3] + sign * clip[row]!, b = clip[7] + sign * clip[4 + row]!;
-      const c = clip[11] + sign * clip[8 + row]!, d = clip[15] + sign * clip[12 + row]!;
+    for (const [row, sign] of [
+      [0, 1],
+      [0, -1],
+      [1, 1],
+      [1, -1],
+      [2, 1],
+      [2, -1],
+    ] as const) {
+      const a = clip[3] + sign * clip[row]!,
+        b = clip[7] + sign * clip[4 + row]!;
+      const c = clip[11] + sign * clip[8 + row]!,
+        d = clip[15] + sign * clip[12 + row]!;
       const length = Math.hypot(a, b, c);
       // An infinite far plane gives w − z = const: no normal, and it keeps everything in front.
       if (!(length > 1e-12 * (Math.abs(d) + 1))) continue;
@@ -48,7 +57,9 @@ export class ViewFrustum {
 
   /** False only when the box lies wholly outside one plane. */
   intersects(bounds: Bounds): boolean {
-    return this.test(bounds.min[0], bounds.min[1], bounds.min[2], bounds.max[0], bounds.max[1], bounds.max[2], 0) !== OUTSIDE;
+    return (
+      this.test(bounds.min[0], bounds.min[1], bounds.min[2], bounds.max[0], bounds.max[1], bounds.max[2], 0) !== OUTSIDE
+    );
   }
 
   /**
@@ -62,10 +73,14 @@ export class ViewFrustum {
     let mask = inside;
     for (let i = 0; i < this.count; i++) {
       if (inside & (1 << i)) continue;
-      const a = p[4 * i]!, b = p[4 * i + 1]!, c = p[4 * i + 2]!, d = p[4 * i + 3]!;
+      const a = p[4 * i]!,
+        b = p[4 * i + 1]!,
+        c = p[4 * i + 2]!,
+        d = p[4 * i + 3]!;
       // The corner farthest along the normal, and the nearest.
       const far = a * (a > 0 ? x1 : x0) + b * (b > 0 ? y1 : y0) + c * (c > 0 ? z1 : z0) + d;
-      const slack = SLACK * (Math.abs(d) + Math.abs(a * (x1 - x0)) + Math.abs(b * (y1 - y0)) + Math.abs(c * (z1 - z0)) + 1);
+      const slack =
+        SLACK * (Math.abs(d) + Math.abs(a * (x1 - x0)) + Math.abs(b * (y1 - y0)) + Math.abs(c * (z1 - z0)) + 1);
       if (far < -slack) return OUTSIDE;
       const near = a * (a > 0 ? x0 : x1) + b * (b > 0 ? y0 : y1) + c * (c > 0 ? z0 : z1) + d;
       if (near >= 0) mask |= 1 << i;
@@ -84,5 +99,9 @@ export const OUTSIDE = -1;
 
 /** World → clip of a pass view in float64: its projection as uploaded, times its view. */
 export function worldToClip(view: PassView): mat4 {
-  return mat4.multiply(new Float64Array(16) as unknown as mat4, Float64Array.from(view.projection) as unknown as mat4, view.view);
+  return mat4.multiply(
+    new Float64Array(16) as unknown as mat4,
+    Float64Array.from(view.projection) as unknown as mat4,
+    view.view,
+  );
 }

@@ -24,13 +24,21 @@ export class Accumulator {
   /** Sub-frames in the mean. */
   count = 0;
 
-  constructor(private readonly device: GLDevice, private readonly label: string) {}
+  constructor(
+    private readonly device: GLDevice,
+    private readonly label: string,
+  ) {}
 
   /** Whether the mean holds sub-frames accumulated for `key`. */
   matches(key: AccumulationKey): boolean {
     const k = this.key;
-    return k !== null && this.count > 0 && this.targets?.[0].alive === true
-      && k.length === key.length && k.every((v, i) => v === key[i]);
+    return (
+      k !== null &&
+      this.count > 0 &&
+      this.targets?.[0].alive === true &&
+      k.length === key.length &&
+      k.every((v, i) => v === key[i])
+    );
   }
 
   /** Empties the mean and sizes it for `width`×`height`; `key` says what it will hold. */
@@ -38,7 +46,8 @@ export class Accumulator {
     const t = this.targets;
     if (!t?.[0].alive || !t[1].alive || t[0].width !== width || t[0].height !== height) {
       this.dispose();
-      const make = (i: number) => new RenderTarget(this.device, { width, height, color: ['rgba32f'], depth: null, label: `${this.label} ${i}` });
+      const make = (i: number) =>
+        new RenderTarget(this.device, { width, height, color: ['rgba32f'], depth: null, label: `${this.label} ${i}` });
       const first = make(0);
       try {
         this.targets = [first, make(1)];
@@ -54,9 +63,16 @@ export class Accumulator {
   /** Adds one sub-frame (a texture of the mean's size) to the mean. */
   add(resources: RenderResources, image: GpuTexture): void {
     if (!this.targets) throw new Error(`${this.label}: add() before reset()`);
-    const from = this.targets[this.current]!, to = this.targets[1 - this.current]!;
+    const from = this.targets[this.current]!,
+      to = this.targets[1 - this.current]!;
     this.count++;
-    drawEffectPass(resources, 'accumulate', to, { uWeight: 1 / this.count, uFirst: this.count === 1 }, { uMean: from.colorTextures[0]!, uSample: image });
+    drawEffectPass(
+      resources,
+      'accumulate',
+      to,
+      { uWeight: 1 / this.count, uFirst: this.count === 1 },
+      { uMean: from.colorTextures[0]!, uSample: image },
+    );
     this.current = 1 - this.current;
   }
 

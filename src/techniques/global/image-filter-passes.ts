@@ -32,8 +32,13 @@ export interface FilterContext {
 
 /** Whether `effect` is a filter of this file. */
 export function isImageFilter(effect: GlobalEffect): boolean {
-  return effect instanceof BlurFilter || effect instanceof SharpenFilter || effect instanceof DepthEdgesFilter
-    || effect instanceof ToneMapping || (effect instanceof DepthOfField && effect.mode === 'image');
+  return (
+    effect instanceof BlurFilter ||
+    effect instanceof SharpenFilter ||
+    effect instanceof DepthEdgesFilter ||
+    effect instanceof ToneMapping ||
+    (effect instanceof DepthOfField && effect.mode === 'image')
+  );
 }
 
 /** Whether `effect` reads the scene's depth. */
@@ -45,19 +50,42 @@ let dofTaps: Float32Array | undefined;
 
 function depthUniforms(context: FilterContext): Record<string, UniformValue> {
   const { camera, convention } = context;
-  return { uClip: [camera.near, camera.far], uOrthographic: camera.orthographic, uReversed: convention.clearDepth === 0 };
+  return {
+    uClip: [camera.near, camera.far],
+    uOrthographic: camera.orthographic,
+    uReversed: convention.clearDepth === 0,
+  };
 }
 
 /** Draws `effect` over `source` into `into`; `depth` is the scene's depth when the filter reads it. */
-export function applyImageFilter(effect: GlobalEffect, source: RenderTarget, depth: GpuTexture | null, into: RenderTarget, context: FilterContext): string {
+export function applyImageFilter(
+  effect: GlobalEffect,
+  source: RenderTarget,
+  depth: GpuTexture | null,
+  into: RenderTarget,
+  context: FilterContext,
+): string {
   const { resources } = context;
   const image = source.colorTextures[0]!;
   if (effect instanceof BlurFilter) {
-    const radius = Math.ceil(effect.radius), sigma = effect.radius / 2;
+    const radius = Math.ceil(effect.radius),
+      sigma = effect.radius / 2;
     const scratch = context.scratch();
     try {
-      drawEffectPass(resources, 'blur', scratch.target, { uDirection: [1, 0], uRadius: radius, uSigma: sigma }, { uSource: image });
-      drawEffectPass(resources, 'blur', into, { uDirection: [0, 1], uRadius: radius, uSigma: sigma }, { uSource: scratch.target.colorTextures[0]! });
+      drawEffectPass(
+        resources,
+        'blur',
+        scratch.target,
+        { uDirection: [1, 0], uRadius: radius, uSigma: sigma },
+        { uSource: image },
+      );
+      drawEffectPass(
+        resources,
+        'blur',
+        into,
+        { uDirection: [0, 1], uRadius: radius, uSigma: sigma },
+        { uSource: scratch.target.colorTextures[0]! },
+      );
     } finally {
       scratch.release();
     }
@@ -68,14 +96,28 @@ export function applyImageFilter(effect: GlobalEffect, source: RenderTarget, dep
     return `unsharp mask, amount ${effect.amount}, 3x3 binomial blur`;
   }
   if (effect instanceof ToneMapping) {
-    drawEffectPass(resources, effect.operator === 'aces' ? 'tone-map-aces' : 'tone-map-reinhard', into, { uExposure: effect.exposure }, { uSource: image });
+    drawEffectPass(
+      resources,
+      effect.operator === 'aces' ? 'tone-map-aces' : 'tone-map-reinhard',
+      into,
+      { uExposure: effect.exposure },
+      { uSource: image },
+    );
     return `${effect.operator === 'aces' ? 'ACES (Narkowicz fit)' : 'Reinhard'} curve after exposure x${effect.exposure}`;
   }
   if (!depth) throw new Error(`${effect.label()}: no depth texture reached the filter`);
   if (effect instanceof DepthEdgesFilter) {
-    drawEffectPass(resources, 'depth-edges', into, {
-      ...depthUniforms(context), uEdgeColor: premultipliedColor(effect.color, 'linear'), uThreshold: effect.threshold,
-    }, { uSource: image, uDepth: depth });
+    drawEffectPass(
+      resources,
+      'depth-edges',
+      into,
+      {
+        ...depthUniforms(context),
+        uEdgeColor: premultipliedColor(effect.color, 'linear'),
+        uThreshold: effect.threshold,
+      },
+      { uSource: image, uDepth: depth },
+    );
     return `edges where the distance jumps by more than ${effect.threshold} of the nearer one, from the depth buffer`;
   }
   if (effect instanceof DepthOfField) {
@@ -84,10 +126,20 @@ export function applyImageFilter(effect: GlobalEffect, source: RenderTarget, dep
       for (let i = 0; i < DOF_TAPS; i++) dofTaps.set(lensSample(i), 2 * i);
     }
     const projection = context.convention.projection(context.camera, source.width / source.height);
-    drawEffectPass(resources, 'depth-of-field', into, {
-      ...depthUniforms(context), uFocus: effect.focusDistance, uLensRadius: effect.aperture / 2,
-      uPixelScale: (projection[0]! * source.width) / 2, uMaxRadius: MAX_COC_RADIUS, uTaps: dofTaps,
-    }, { uSource: image, uDepth: depth });
+    drawEffectPass(
+      resources,
+      'depth-of-field',
+      into,
+      {
+        ...depthUniforms(context),
+        uFocus: effect.focusDistance,
+        uLensRadius: effect.aperture / 2,
+        uPixelScale: (projection[0]! * source.width) / 2,
+        uMaxRadius: MAX_COC_RADIUS,
+        uTaps: dofTaps,
+      },
+      { uSource: image, uDepth: depth },
+    );
     return `one view blurred by each pixel's circle of confusion from the depth buffer (${DOF_TAPS} taps, radius at most ${MAX_COC_RADIUS} px)`;
   }
   throw new TypeError(`${effect.label()}: no technique evaluates this filter`);

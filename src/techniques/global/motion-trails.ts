@@ -44,7 +44,9 @@ export function drawMotionTrails(resources: RenderResources, input: MotionTrailI
   const { image, camera, convention, start, end } = input;
   drawEffectPass(resources, 'copy', into, { uOffset: [0, 0] }, { uSource: image.colorTextures[0]! });
   if (start.length !== end.length || !image.depthTexture) return 0;
-  const moving = start.map((s, i) => ({ s, e: end[i]! })).filter(({ s, e }) => s.shape === e.shape && !sameMatrix(s.worldMatrix, e.worldMatrix));
+  const moving = start
+    .map((s, i) => ({ s, e: end[i]! }))
+    .filter(({ s, e }) => s.shape === e.shape && !sameMatrix(s.worldMatrix, e.worldMatrix));
   if (moving.length === 0) return 0;
   const { device } = resources;
   const { gl } = device;
@@ -53,24 +55,32 @@ export function drawMotionTrails(resources: RenderResources, input: MotionTrailI
   const projection = Float32Array.from(convention.projection(camera, into.width / into.height));
   gl.bindFramebuffer(gl.FRAMEBUFFER, into.handle);
   device.state.push({
-    depth: { test: false, write: false }, stencil: { test: false }, cull: { enabled: true },
+    depth: { test: false, write: false },
+    stencil: { test: false },
+    cull: { enabled: true },
     blend: { enabled: true, func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
-    colorMask: [true, true, true, true], scissor: { enabled: false }, viewport: [0, 0, into.width, into.height],
+    colorMask: [true, true, true, true],
+    scissor: { enabled: false },
+    viewport: [0, 0, into.width, into.height],
   });
   try {
     program.use();
     program.setTexture('uImage', image.colorTextures[0]!.handle);
     program.setTexture('uDepth', image.depthTexture.handle);
     program.set({
-      uProjection: projection, uOpacity: TRAIL_OPACITY,
-      uClip: [camera.near, camera.far], uOrthographic: camera.orthographic, uReversed: convention.clearDepth === 0,
+      uProjection: projection,
+      uOpacity: TRAIL_OPACITY,
+      uClip: [camera.near, camera.far],
+      uOrthographic: camera.orthographic,
+      uReversed: convention.clearDepth === 0,
     });
     for (const { s, e } of moving) {
       // View × world in float64, rounded once: camera-relative like every other pass.
       const modelView0 = mat4.multiply(new Float64Array(16), view, s.worldMatrix);
       const modelView1 = mat4.multiply(new Float64Array(16), view, e.worldMatrix);
       program.set({
-        uModelView0: Float32Array.from(modelView0), uModelView1: Float32Array.from(modelView1),
+        uModelView0: Float32Array.from(modelView0),
+        uModelView1: Float32Array.from(modelView1),
         uNormalMatrix0: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView0) ?? mat3.create()),
       });
       // Normals averaged over shared positions: a box's faces then stretch at their edges instead of only moving.

@@ -64,17 +64,35 @@ export class TargetPool {
    * only copied; by default one sRGB colour texture and a depth renderbuffer, or the
    * colour formats and a sampleable depth texture that `options` ask for.
    */
-  acquire(width: number, height: number, depthFormat: DepthFormat | null, options: { color?: readonly TextureFormat[]; sampledDepth?: boolean } = {}): RenderTarget {
+  acquire(
+    width: number,
+    height: number,
+    depthFormat: DepthFormat | null,
+    options: { color?: readonly TextureFormat[]; sampledDepth?: boolean } = {},
+  ): RenderTarget {
     const color = options.color ?? ['srgba8'];
     // Without a depth buffer there is no depth to sample.
     const sampled = (options.sampledDepth ?? false) && depthFormat !== null;
-    const index = this.free.findIndex((t) => t.alive && t.width === width && t.height === height && t.depthFormat === depthFormat
-      && (t.depthTexture !== null) === sampled && t.colorTextures.length === color.length && t.colorTextures.every((c, i) => c.format === color[i]));
-    const target = index >= 0
-      ? this.free.splice(index, 1)[0]!
-      : new RenderTarget(this.device, {
-        width, height, color: [...color], depth: depthFormat ? { format: depthFormat, sampled } : null, label: `frame ${this.all.length}`,
-      });
+    const index = this.free.findIndex(
+      (t) =>
+        t.alive &&
+        t.width === width &&
+        t.height === height &&
+        t.depthFormat === depthFormat &&
+        (t.depthTexture !== null) === sampled &&
+        t.colorTextures.length === color.length &&
+        t.colorTextures.every((c, i) => c.format === color[i]),
+    );
+    const target =
+      index >= 0
+        ? this.free.splice(index, 1)[0]!
+        : new RenderTarget(this.device, {
+            width,
+            height,
+            color: [...color],
+            depth: depthFormat ? { format: depthFormat, sampled } : null,
+            label: `frame ${this.all.length}`,
+          });
     if (index < 0) this.all.push(target);
     this.used.add(target);
     return target;
@@ -145,8 +163,11 @@ const noImage: ChainImage = { depth: null, release: () => {} };
 
 /** Whether `effect` averages sub-frames (depth of field from the depth buffer is a filter). */
 function accumulates(effect: GlobalEffect): effect is AccumulationEffect {
-  return effect instanceof AccumulationEffect && !(effect instanceof DepthOfField && effect.mode === 'image')
-    && !(effect instanceof MotionBlur && effect.mode === 'geometry');
+  return (
+    effect instanceof AccumulationEffect &&
+    !(effect instanceof DepthOfField && effect.mode === 'image') &&
+    !(effect instanceof MotionBlur && effect.mode === 'geometry')
+  );
 }
 
 /** Filters that leave the scene's depth valid for the filters after them. */
@@ -161,17 +182,23 @@ export class MultiSceneRenderer {
   /** Sub-frames in the outermost accumulation of the last frame (0 without one). */
   accumulatedSamples = 0;
 
-  constructor(private readonly resources: RenderResources, private readonly pool: TargetPool) {}
+  constructor(
+    private readonly resources: RenderResources,
+    private readonly pool: TargetPool,
+  ) {}
 
   /** Renders `effects` applied to the scene into `output`. */
   evaluate(effects: readonly GlobalEffect[], output: ChainOutput, evaluation: SceneEvaluation): GlobalPassReport[] {
     const { device } = this.resources;
     const { depthFormat } = evaluation;
-    const [width, height] = output.kind === 'target' ? [output.target.width, output.target.height] : [device.width, device.height];
+    const [width, height] =
+      output.kind === 'target' ? [output.target.width, output.target.height] : [device.width, device.height];
     this.validate(effects, evaluation.convention);
     const firstReader = effects.findIndex(readsDepth);
     const frame: ChainFrame = {
-      effects, evaluation, reports: new Map(),
+      effects,
+      evaluation,
+      reports: new Map(),
       format: effects.some((e) => e instanceof ToneMapping) ? 'rgba16f' : 'srgba8',
       sampledDepth: firstReader >= 0 && effects.slice(0, firstReader).every(passesDepth),
     };
@@ -191,7 +218,9 @@ export class MultiSceneRenderer {
     }
     // The canvas, a plain RGBA8 target and a float target are made in an sRGB frame
     // first; the copy encodes sRGB for the first two and keeps linear light for floats.
-    const image = this.pool.acquire(width, height, effects.length === 0 ? depthFormat : null, { color: [frame.format] });
+    const image = this.pool.acquire(width, height, effects.length === 0 ? depthFormat : null, {
+      color: [frame.format],
+    });
     const format = output.kind === 'target' ? output.target.colorTextures[0]?.format : undefined;
     const linear = format !== undefined && format !== 'rgba8';
     try {
@@ -202,7 +231,12 @@ export class MultiSceneRenderer {
       this.pool.release(image);
     }
     const reports = this.reports(frame);
-    reports.push({ name: 'present', effect: 'MultiSceneRenderer', reads: 'the sRGB frame', writes: output.kind === 'canvas' ? 'the canvas' : 'the target' });
+    reports.push({
+      name: 'present',
+      effect: 'MultiSceneRenderer',
+      reads: 'the sRGB frame',
+      writes: output.kind === 'canvas' ? 'the canvas' : 'the target',
+    });
     return reports;
   }
 
@@ -216,15 +250,24 @@ export class MultiSceneRenderer {
   private validate(effects: readonly GlobalEffect[], convention: DepthConvention): void {
     effects.forEach((effect, i) => {
       if (effect instanceof MotionBlur && effect.mode === 'geometry' && i > 0) {
-        throw new PassPlanningError(`${effect.label()} in geometry mode draws its trails into the scene's image and depth, but ${effects[i - 1]!.label()} stands before it; put the MotionBlur first in scene.effects`);
+        throw new PassPlanningError(
+          `${effect.label()} in geometry mode draws its trails into the scene's image and depth, but ${effects[i - 1]!.label()} stands before it; put the MotionBlur first in scene.effects`,
+        );
       }
       if (!readsDepth(effect)) return;
       if (convention.name === 'logarithmic') {
-        throw new PassPlanningError(`${effect.label()} reads the depth buffer, which the logarithmic depth convention stores in a form it cannot read; use another depth convention`);
+        throw new PassPlanningError(
+          `${effect.label()} reads the depth buffer, which the logarithmic depth convention stores in a form it cannot read; use another depth convention`,
+        );
       }
-      const blocker = effects.slice(0, i).reverse().find((e) => !passesDepth(e));
+      const blocker = effects
+        .slice(0, i)
+        .reverse()
+        .find((e) => !passesDepth(e));
       if (blocker) {
-        throw new PassPlanningError(`${effect.label()} reads the scene's depth, but ${blocker.label()} before it combines several views, which have no single depth; put the ${effect.kind} before the ${blocker.kind} in scene.effects`);
+        throw new PassPlanningError(
+          `${effect.label()} reads the scene's depth, but ${blocker.label()} before it combines several views, which have no single depth; put the ${effect.kind} before the ${blocker.kind} in scene.effects`,
+        );
       }
     });
   }
@@ -249,7 +292,8 @@ export class MultiSceneRenderer {
       this.motionTrails(level, effect, into, camera, frame);
       return noImage;
     }
-    if (!(effect instanceof ColorFilter) && !isImageFilter(effect)) throw new TypeError(`${effect.label()}: no technique evaluates this global effect`);
+    if (!(effect instanceof ColorFilter) && !isImageFilter(effect))
+      throw new TypeError(`${effect.label()}: no technique evaluates this global effect`);
     // Only the scene needs depth and stencil; a filter's input is an image.
     const before = this.acquireInput(level, into, frame, frame.sampledDepth);
     let input: ChainImage = noImage;
@@ -258,11 +302,19 @@ export class MultiSceneRenderer {
       let what: string;
       if (effect instanceof ColorFilter) {
         this.bind({ kind: 'target', target: into });
-        drawPresentPass(this.resources, before.colorTextures[0]!, { output: 'linear' }, colorFilterMatrix(effect), effect.amount);
+        drawPresentPass(
+          this.resources,
+          before.colorTextures[0]!,
+          { output: 'linear' },
+          colorFilterMatrix(effect),
+          effect.amount,
+        );
         what = `colour matrix, amount ${effect.amount}`;
       } else {
         what = applyImageFilter(effect, before, input.depth, into, {
-          resources: this.resources, camera, convention: evaluation.convention,
+          resources: this.resources,
+          camera,
+          convention: evaluation.convention,
           scratch: () => {
             const target = this.pool.acquire(into.width, into.height, null, { color: [frame.format] });
             return { target, release: () => this.pool.release(target) };
@@ -270,7 +322,10 @@ export class MultiSceneRenderer {
         });
       }
       this.record(frame, level, {
-        name: `filter:${effect.kind}`, effect: effect.label(), reads: `the image before it${readsDepth(effect) ? ' and the scene\'s depth' : ''}`, writes: `colour (${what})`,
+        name: `filter:${effect.kind}`,
+        effect: effect.label(),
+        reads: `the image before it${readsDepth(effect) ? " and the scene's depth" : ''}`,
+        writes: `colour (${what})`,
       });
     } catch (error) {
       input.release();
@@ -278,25 +333,48 @@ export class MultiSceneRenderer {
       throw error;
     }
     const { depth } = input;
-    return { depth, release: () => { input.release(); this.pool.release(before); } };
+    return {
+      depth,
+      release: () => {
+        input.release();
+        this.pool.release(before);
+      },
+    };
   }
 
   /** The target level `level` reads what precedes it from: the scene's (with depth) at level 1. */
-  private acquireInput(level: number, like: { width: number; height: number }, frame: ChainFrame, sampledDepth: boolean): RenderTarget {
+  private acquireInput(
+    level: number,
+    like: { width: number; height: number },
+    frame: ChainFrame,
+    sampledDepth: boolean,
+  ): RenderTarget {
     const scene = level === 1;
-    return this.pool.acquire(like.width, like.height, scene ? frame.evaluation.depthFormat : null, { color: [frame.format], sampledDepth: scene && sampledDepth });
+    return this.pool.acquire(like.width, like.height, scene ? frame.evaluation.depthFormat : null, {
+      color: [frame.format],
+      sampledDepth: scene && sampledDepth,
+    });
   }
 
   /** Averages the sub-frames of an accumulating effect (§3.5) into `into`. */
-  private accumulate(level: number, effect: AccumulationEffect, into: RenderTarget, camera: Camera, frame: ChainFrame): void {
+  private accumulate(
+    level: number,
+    effect: AccumulationEffect,
+    into: RenderTarget,
+    camera: Camera,
+    frame: ChainFrame,
+  ): void {
     const { width, height } = into;
     const subFrames = subFramesOf(effect, camera, width, height);
     let acc = this.accumulators.get(level);
-    if (!acc) this.accumulators.set(level, (acc = new Accumulator(this.resources.device, `${effect.label()} accumulation`)));
+    if (!acc)
+      this.accumulators.set(level, (acc = new Accumulator(this.resources.device, `${effect.label()} accumulation`)));
     const key = [effect, camera, camera.version, frame.evaluation.stamp(), width, height];
     const progressive = effect.progressive && subFrames.count > 1;
     if (!(progressive && acc.matches(key))) acc.reset(width, height, key);
-    const end = progressive ? Math.min(acc.count + effect.samples, Math.max(effect.maxSamples, effect.samples)) : subFrames.count;
+    const end = progressive
+      ? Math.min(acc.count + effect.samples, Math.max(effect.maxSamples, effect.samples))
+      : subFrames.count;
     const start = acc.count;
     try {
       for (let i = start; i < end; i++) {
@@ -315,9 +393,12 @@ export class MultiSceneRenderer {
     drawEffectPass(this.resources, 'copy', into, { uOffset: [0, 0] }, { uSource: acc.mean });
     // The outermost accumulation finishes last, so its count is what the frame shows.
     this.accumulatedSamples = acc.count;
-    const progress = progressive ? `; progressive: ${acc.count} of ${Math.max(effect.maxSamples, effect.samples)} sub-frames so far, ${end - start} this frame` : '';
+    const progress = progressive
+      ? `; progressive: ${acc.count} of ${Math.max(effect.maxSamples, effect.samples)} sub-frames so far, ${end - start} this frame`
+      : '';
     this.record(frame, level, {
-      name: `accumulate:${effect.kind}`, effect: effect.label(),
+      name: `accumulate:${effect.kind}`,
+      effect: effect.label(),
       reads: `what is before it ${subFrames.count === 1 ? 'once' : `${progressive ? end - start : subFrames.count} times`}: ${subFrames.description}${progress}`,
       writes: 'colour (running mean in two rgba32f targets, then copied)',
     });
@@ -341,21 +422,33 @@ export class MultiSceneRenderer {
     let moved = 0;
     try {
       this.run(level - 1, image, camera, frame).release();
-      moved = drawMotionTrails(this.resources, { image, camera, convention: frame.evaluation.convention, start, end: at ? end : start }, into);
+      moved = drawMotionTrails(
+        this.resources,
+        { image, camera, convention: frame.evaluation.convention, start, end: at ? end : start },
+        into,
+      );
     } finally {
       this.pool.release(image);
     }
     this.record(frame, level, {
-      name: 'motion-trails:MotionBlur', effect: effect.label(),
-      reads: at ? `the scene once at t = 0 and the poses at t = ${shutter}: ${moved} shape instance${moved === 1 ? '' : 's'} moved` : 'the scene once: no at(t) callback poses it, so nothing moves',
-      writes: 'colour (the image, then each moving shape stretched along its motion, translucent, fading to the leading edge)',
+      name: 'motion-trails:MotionBlur',
+      effect: effect.label(),
+      reads: at
+        ? `the scene once at t = 0 and the poses at t = ${shutter}: ${moved} shape instance${moved === 1 ? '' : 's'} moved`
+        : 'the scene once: no at(t) callback poses it, so nothing moves',
+      writes:
+        'colour (the image, then each moving shape stretched along its motion, translucent, fading to the leading edge)',
     });
   }
 
   /** Renders the two eyes of a stereo pair (§3.5) and combines them into `into`. */
   private stereo(level: number, effect: Stereo, into: RenderTarget, camera: Camera, frame: ChainFrame): void {
-    const half = effect.eyeSeparation / 2, focus = effect.convergence;
-    const eyes = [new OffsetCamera(camera, { eye: [-half, 0], focus }), new OffsetCamera(camera, { eye: [half, 0], focus })] as const;
+    const half = effect.eyeSeparation / 2,
+      focus = effect.convergence;
+    const eyes = [
+      new OffsetCamera(camera, { eye: [-half, 0], focus }),
+      new OffsetCamera(camera, { eye: [half, 0], focus }),
+    ] as const;
     const { width, height } = into;
     const leftWidth = effect.mode === 'side-by-side' ? Math.max(1, Math.floor(width / 2)) : width;
     const widths = effect.mode === 'side-by-side' ? [leftWidth, Math.max(1, width - leftWidth)] : [width, width];
@@ -368,18 +461,40 @@ export class MultiSceneRenderer {
       });
       const [left, right] = images as [RenderTarget, RenderTarget];
       if (effect.mode === 'anaglyph') {
-        drawEffectPass(this.resources, 'anaglyph', into, {}, { uLeft: left.colorTextures[0]!, uRight: right.colorTextures[0]! });
+        drawEffectPass(
+          this.resources,
+          'anaglyph',
+          into,
+          {},
+          { uLeft: left.colorTextures[0]!, uRight: right.colorTextures[0]! },
+        );
       } else {
-        drawEffectPass(this.resources, 'copy', into, { uOffset: [0, 0] }, { uSource: left.colorTextures[0]! }, [0, 0, leftWidth, height]);
-        drawEffectPass(this.resources, 'copy', into, { uOffset: [leftWidth, 0] }, { uSource: right.colorTextures[0]! }, [leftWidth, 0, width - leftWidth, height]);
+        drawEffectPass(this.resources, 'copy', into, { uOffset: [0, 0] }, { uSource: left.colorTextures[0]! }, [
+          0,
+          0,
+          leftWidth,
+          height,
+        ]);
+        drawEffectPass(
+          this.resources,
+          'copy',
+          into,
+          { uOffset: [leftWidth, 0] },
+          { uSource: right.colorTextures[0]! },
+          [leftWidth, 0, width - leftWidth, height],
+        );
       }
     } finally {
       for (const image of images) this.pool.release(image);
     }
     this.record(frame, level, {
-      name: `stereo:${effect.mode}`, effect: effect.label(),
+      name: `stereo:${effect.mode}`,
+      effect: effect.label(),
       reads: `what is before it twice, eyes ${effect.eyeSeparation} apart with off-axis frusta converging at distance ${focus}`,
-      writes: effect.mode === 'anaglyph' ? 'colour (red from the left eye, green and blue from the right)' : 'colour (left eye in the left half, right eye in the right half)',
+      writes:
+        effect.mode === 'anaglyph'
+          ? 'colour (red from the left eye, green and blue from the right)'
+          : 'colour (left eye in the left half, right eye in the right half)',
     });
   }
 
@@ -390,8 +505,13 @@ export class MultiSceneRenderer {
   }
 
   private reports(frame: ChainFrame): GlobalPassReport[] {
-    return [...frame.reports.entries()].sort(([a], [b]) => a - b)
-      .map(([, { report, runs }]) => (runs > 1 ? { ...report, writes: `${report.writes}; ran ${runs} times, once per sub-frame of the effects after it` } : report));
+    return [...frame.reports.entries()]
+      .sort(([a], [b]) => a - b)
+      .map(([, { report, runs }]) =>
+        runs > 1
+          ? { ...report, writes: `${report.writes}; ran ${runs} times, once per sub-frame of the effects after it` }
+          : report,
+      );
   }
 
   private bind(output: ChainOutput): void {

@@ -21,7 +21,11 @@ export interface CameraOffset {
 }
 
 function moved(point: Vector3, right: vec3, up: vec3, [x, y]: readonly [number, number]): Vector3 {
-  return [point[0] + right[0]! * x + up[0]! * y, point[1] + right[1]! * x + up[1]! * y, point[2] + right[2]! * x + up[2]! * y];
+  return [
+    point[0] + right[0]! * x + up[0]! * y,
+    point[1] + right[1]! * x + up[1]! * y,
+    point[2] + right[2]! * x + up[2]! * y,
+  ];
 }
 
 /** The base camera seen from an offset eye with a sheared, shifted frustum. */
@@ -41,8 +45,12 @@ export class OffsetCamera extends Camera {
     const right = vec3.fromValues(view[0]!, view[4]!, view[8]!);
     const up = vec3.fromValues(view[1]!, view[5]!, view[9]!);
     super({
-      position: moved(base.position, right, up, eye), target: moved(base.target, right, up, eye), up: base.up,
-      near: base.near, far: base.far, ...(base.name ? { name: base.name } : {}),
+      position: moved(base.position, right, up, eye),
+      target: moved(base.target, right, up, eye),
+      up: base.up,
+      near: base.near,
+      far: base.far,
+      ...(base.name ? { name: base.name } : {}),
     });
     this.#eye = eye;
     this.#focus = offset.focus ?? 1;

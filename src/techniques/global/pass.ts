@@ -6,13 +6,20 @@
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { UniformValue } from '../../gl/program.js';
 import type { GpuTexture } from '../../gl/texture.js';
-import { composeGlobalEffectProgram, globalEffectProgramKey, type GlobalEffectProgram } from '../../shaders/global-effect-programs.js';
+import {
+  composeGlobalEffectProgram,
+  globalEffectProgramKey,
+  type GlobalEffectProgram,
+} from '../../shaders/global-effect-programs.js';
 import type { RenderResources } from '../core/render-resources.js';
 
 /** Draws program `name` into `target` (the whole of it unless `viewport` is given). */
 export function drawEffectPass(
-  resources: RenderResources, name: GlobalEffectProgram, target: RenderTarget,
-  uniforms: Record<string, UniformValue>, textures: Record<string, GpuTexture>,
+  resources: RenderResources,
+  name: GlobalEffectProgram,
+  target: RenderTarget,
+  uniforms: Record<string, UniformValue>,
+  textures: Record<string, GpuTexture>,
   viewport: readonly [number, number, number, number] = [0, 0, target.width, target.height],
 ): void {
   const { device } = resources;
@@ -20,8 +27,13 @@ export function drawEffectPass(
   const program = resources.programs.get(globalEffectProgramKey(name), () => composeGlobalEffectProgram(name));
   gl.bindFramebuffer(gl.FRAMEBUFFER, target.handle);
   device.state.push({
-    depth: { test: false, write: false }, stencil: { test: false }, blend: { enabled: false }, cull: { enabled: false },
-    colorMask: [true, true, true, true], scissor: { enabled: false }, viewport: [...viewport] as [number, number, number, number],
+    depth: { test: false, write: false },
+    stencil: { test: false },
+    blend: { enabled: false },
+    cull: { enabled: false },
+    colorMask: [true, true, true, true],
+    scissor: { enabled: false },
+    viewport: [...viewport] as [number, number, number, number],
   });
   try {
     program.use();

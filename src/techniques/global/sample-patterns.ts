@@ -25,7 +25,8 @@ export function haltonPoint(index: number): [number, number] {
 
 /** Concentric map of a point of the unit square onto the unit disc. */
 export function concentricDisc([u, v]: readonly [number, number]): [number, number] {
-  const a = 2 * u - 1, b = 2 * v - 1;
+  const a = 2 * u - 1,
+    b = 2 * v - 1;
   if (a === 0 && b === 0) return [0, 0];
   if (Math.abs(a) > Math.abs(b)) {
     const phi = (Math.PI / 4) * (b / a);

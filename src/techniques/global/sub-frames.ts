@@ -32,7 +32,8 @@ export interface SubFrames {
  * made depth of field slightly worse (4 samples 4.52 -> 4.75 against 256).
  */
 function centre(sample: (i: number) => [number, number], n: number): [number, number] {
-  let x = 0, y = 0;
+  let x = 0,
+    y = 0;
   for (let i = 0; i < n; i++) {
     const [sx, sy] = sample(i);
     x += sx / n;
@@ -45,9 +46,12 @@ function centre(sample: (i: number) => [number, number], n: number): [number, nu
 export function subFramesOf(effect: AccumulationEffect, camera: Camera, width: number, height: number): SubFrames {
   const none = () => {};
   if (effect instanceof DepthOfField) {
-    const radius = effect.aperture / 2, focus = effect.focusDistance;
+    const radius = effect.aperture / 2,
+      focus = effect.focusDistance;
     return {
-      count: effect.samples, pose: none, finish: none,
+      count: effect.samples,
+      pose: none,
+      finish: none,
       camera: (i) => {
         const [u, v] = lensSample(i);
         return new OffsetCamera(camera, { eye: [u * radius, v * radius], focus });
@@ -59,7 +63,9 @@ export function subFramesOf(effect: AccumulationEffect, camera: Camera, width: n
     const n = effect.progressive ? 0 : effect.samples;
     const [cx, cy] = centre(pixelSample, n);
     return {
-      count: effect.samples, pose: none, finish: none,
+      count: effect.samples,
+      pose: none,
+      finish: none,
       camera: (i) => {
         const [x, y] = pixelSample(i);
         return new OffsetCamera(camera, { shift: [(2 * (x - cx)) / width, (2 * (y - cy)) / height] });
@@ -70,11 +76,19 @@ export function subFramesOf(effect: AccumulationEffect, camera: Camera, width: n
   if (effect instanceof MotionBlur) {
     const at = effect.at;
     if (!at) {
-      return { count: 1, pose: none, finish: none, camera: () => camera, description: 'once: no at(t) callback poses the scene, so it is the same at every time of the shutter' };
+      return {
+        count: 1,
+        pose: none,
+        finish: none,
+        camera: () => camera,
+        description: 'once: no at(t) callback poses the scene, so it is the same at every time of the shutter',
+      };
     }
-    const n = effect.samples, shutter = effect.shutter;
+    const n = effect.samples,
+      shutter = effect.shutter;
     return {
-      count: n, camera: () => camera,
+      count: n,
+      camera: () => camera,
       // Times at the centres of n equal slices of the open shutter.
       pose: (i) => at((shutter * (i + 0.5)) / n),
       finish: () => at(0),

@@ -24,7 +24,9 @@ export function meshEdges(mesh: Mesh): { data: Float32Array; count: number; open
   const p = mesh.positions;
   const faces = new Float64Array(mesh.triangleCount * 3);
   for (let t = 0; t < mesh.triangleCount; t++) {
-    const a = mesh.vertexIndex(3 * t), b = mesh.vertexIndex(3 * t + 1), c = mesh.vertexIndex(3 * t + 2);
+    const a = mesh.vertexIndex(3 * t),
+      b = mesh.vertexIndex(3 * t + 1),
+      c = mesh.vertexIndex(3 * t + 2);
     const e1 = [p[3 * b]! - p[3 * a]!, p[3 * b + 1]! - p[3 * a + 1]!, p[3 * b + 2]! - p[3 * a + 2]!];
     const e2 = [p[3 * c]! - p[3 * a]!, p[3 * c + 1]! - p[3 * a + 1]!, p[3 * c + 2]! - p[3 * a + 2]!];
     const n = [e1[1]! * e2[2]! - e1[2]! * e2[1]!, e1[2]! * e2[0]! - e1[0]! * e2[2]!, e1[0]! * e2[1]! - e1[1]! * e2[0]!];
@@ -37,8 +39,10 @@ export function meshEdges(mesh: Mesh): { data: Float32Array; count: number; open
   for (let t = 0; t < mesh.triangleCount; t++) {
     if (Number.isNaN(faces[3 * t]!)) continue;
     for (let k = 0; k < 3; k++) {
-      const from = mesh.vertexIndex(3 * t + k), to = mesh.vertexIndex(3 * t + ((k + 1) % 3));
-      const a = weld[from]!, b = weld[to]!;
+      const from = mesh.vertexIndex(3 * t + k),
+        to = mesh.vertexIndex(3 * t + ((k + 1) % 3));
+      const a = weld[from]!,
+        b = weld[to]!;
       if (a === b) continue;
       const key = a < b ? `${a},${b}` : `${b},${a}`;
       const entry = edges.get(key);
@@ -56,7 +60,16 @@ export function meshEdges(mesh: Mesh): { data: Float32Array; count: number; open
     const n2 = manifold ? [faces[3 * t2!]!, faces[3 * t2! + 1]!, faces[3 * t2! + 2]!] : [0, 0, 0];
     if (manifold && n1[0]! * n2[0]! + n1[1]! * n2[1]! + n1[2]! * n2[2]! > 1 - 1e-9) continue;
     if (!manifold) open++;
-    out.push(p[3 * from]!, p[3 * from + 1]!, p[3 * from + 2]!, p[3 * to]!, p[3 * to + 1]!, p[3 * to + 2]!, ...n1, ...n2);
+    out.push(
+      p[3 * from]!,
+      p[3 * from + 1]!,
+      p[3 * from + 2]!,
+      p[3 * to]!,
+      p[3 * to + 1]!,
+      p[3 * to + 2]!,
+      ...n1,
+      ...n2,
+    );
   }
   return { data: Float32Array.from(out), count: out.length / EDGE_FLOATS, open };
 }
@@ -74,7 +87,10 @@ interface EdgeEntry {
 export class EdgeGeometryCache {
   private readonly entries = new Map<Mesh, EdgeEntry>();
 
-  constructor(private readonly device: GLDevice, private readonly clock: { readonly frame: number }) {}
+  constructor(
+    private readonly device: GLDevice,
+    private readonly clock: { readonly frame: number },
+  ) {}
 
   /** Draws the edge quads of `mesh` (instanced); returns how many edges were sent. */
   draw(mesh: Mesh): number {

@@ -15,7 +15,12 @@ import { srgbColorToLinear } from '../../scene/color.js';
 import type { Halo } from '../../scene/halo.js';
 import type { Mirrored } from '../../scene/mirror.js';
 import type { Shape } from '../../scene/shape.js';
-import { composeHaloAccumulateProgram, composeHaloCompositeProgram, haloAccumulateProgramKey, haloCompositeProgramKey } from '../../shaders/halo-program.js';
+import {
+  composeHaloAccumulateProgram,
+  composeHaloCompositeProgram,
+  haloAccumulateProgramKey,
+  haloCompositeProgramKey,
+} from '../../shaders/halo-program.js';
 import type { EdgeGeometryCache } from './edge-geometry.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices, MirrorView } from '../core/frame-services.js';
@@ -69,14 +74,31 @@ export class HaloTechnique extends Technique {
       const where = v.mirror ? ` in the reflection of ${v.mirror.name} (stencil = ${v.mirror.id})` : '';
       const region = v.mirror ? [v.mirror.region] : [];
       // The glow reaches past the silhouette in screen space: a shape just outside the view still glows into it.
-      const inView = { ...(v.mirror ? { view: v.mirror.view } : {}), culling: { kind: 'none', why: 'the glow reaches past the shapes\' silhouettes in screen space' } as const };
-      frame.requestPass({ name: v.mark, type: 'non-shading', ...inView, reads: region, writes: [stencil(v.bit)], reason: `marks ${shapes}${where}` });
+      const inView = {
+        ...(v.mirror ? { view: v.mirror.view } : {}),
+        culling: { kind: 'none', why: "the glow reaches past the shapes' silhouettes in screen space" } as const,
+      };
       frame.requestPass({
-        name: v.glow, type: 'non-shading', ...inView, writes: [texture(v.texture)],
+        name: v.mark,
+        type: 'non-shading',
+        ...inView,
+        reads: region,
+        writes: [stencil(v.bit)],
+        reason: `marks ${shapes}${where}`,
+      });
+      frame.requestPass({
+        name: v.glow,
+        type: 'non-shading',
+        ...inView,
+        writes: [texture(v.texture)],
         reason: `draws the silhouette edges of ${shapes} as glow quads into a ${view.width}×${view.height} texture (depth = distance: each pixel keeps its nearest edge)${where}`,
       });
       frame.requestPass({
-        name: v.composite, type: 'non-shading', ...inView, reads: [...region, stencil(v.bit), texture(v.texture)], writes: [color('overlay')],
+        name: v.composite,
+        type: 'non-shading',
+        ...inView,
+        reads: [...region, stencil(v.bit), texture(v.texture)],
+        writes: [color('overlay')],
         reason: `lays the glow over the frame outside the marked pixels${v.mirror ? `, weighted by the mirror's brightness ${v.mirror.brightness}` : ''}${where}`,
       });
     }
@@ -100,8 +122,12 @@ export class HaloTechnique extends Technique {
       this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
       gl.bindFramebuffer(gl.FRAMEBUFFER, v.target.handle);
       device.state.push({
-        stencil: { test: false }, depth: { test: true, func: 'less', write: true }, cull: { enabled: false }, scissor: { enabled: false },
-        colorMask: [true, true, true, true], blend: { enabled: false },
+        stencil: { test: false },
+        depth: { test: true, func: 'less', write: true },
+        cull: { enabled: false },
+        scissor: { enabled: false },
+        colorMask: [true, true, true, true],
+        blend: { enabled: false },
       });
       this.pushed = true;
       // Distances are 0..1 in depth: cleared to 1, without touching the frame's clear values.
@@ -114,21 +140,41 @@ export class HaloTechnique extends Technique {
     const region = v.mirror ? pass.stencil(v.mirror.regionName).mask : 0;
     if (pass.name === v.mark) {
       device.state.push({
-        stencil: { test: true, func: ['equal', id | pass.stencil(v.bit).mask, region], op: ['keep', 'replace', 'replace'], writeMask: pass.stencil(v.bit).mask },
-        colorMask: [false, false, false, false], depth: { test: false, write: false }, cull: { enabled: false }, blend: { enabled: false },
+        stencil: {
+          test: true,
+          func: ['equal', id | pass.stencil(v.bit).mask, region],
+          op: ['keep', 'replace', 'replace'],
+          writeMask: pass.stencil(v.bit).mask,
+        },
+        colorMask: [false, false, false, false],
+        depth: { test: false, write: false },
+        cull: { enabled: false },
+        blend: { enabled: false },
       });
       this.pushed = true;
       return true;
     }
     const mask = pass.stencil(v.bit).mask;
     device.state.push({
-      stencil: { test: true, func: v.mirror ? ['equal', id, region | mask] : ['notequal', mask, mask], op: ['keep', 'keep', 'keep'], writeMask: 0 },
-      depth: { test: false, write: false }, cull: { enabled: false },
-      blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
+      stencil: {
+        test: true,
+        func: v.mirror ? ['equal', id, region | mask] : ['notequal', mask, mask],
+        op: ['keep', 'keep', 'keep'],
+        writeMask: 0,
+      },
+      depth: { test: false, write: false },
+      cull: { enabled: false },
+      blend: {
+        enabled: true,
+        equation: ['add', 'add'],
+        func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'],
+      },
     });
     try {
       const output = this.services.view.output;
-      const program = this.services.resources.programs.get(haloCompositeProgramKey(output), () => composeHaloCompositeProgram(output));
+      const program = this.services.resources.programs.get(haloCompositeProgramKey(output), () =>
+        composeHaloCompositeProgram(output),
+      );
       program.use();
       program.setTexture('uGlow', v.target!.colorTextures[0]!.handle);
       program.set({ uStrength: v.mirror ? v.mirror.brightness : 1 });
@@ -158,7 +204,8 @@ export class HaloTechnique extends Technique {
     if (!v) return false;
     const halo = engine.mono('halo')!.attribute as Halo;
     const view = pass.declaration.view ?? this.services.view;
-    if (pass.name === v.mark) drawExpandedShape(this.services, this.outlines, view, shape, engine.worldMatrix, 0, halo.color);
+    if (pass.name === v.mark)
+      drawExpandedShape(this.services, this.outlines, view, shape, engine.worldMatrix, 0, halo.color);
     else this.drawGlow(view, shape, engine, halo);
     return true;
   }
@@ -191,9 +238,15 @@ export class HaloTechnique extends Technique {
       uOrthographic: view.camera.orthographic,
       uViewport: [view.width, view.height],
       // Quads reach a pixel past the width, so the fall-off to 0 at the width is not cut short.
-      uAcross: halo.width + 1, uAlong: halo.width + 1,
-      uCreaseCos: -2, uCreases: false, uSilhouettes: true, uDepthBias: 0,
-      uColor: srgbColorToLinear(halo.color), uOpacity: halo.opacity, uWidth: halo.width,
+      uAcross: halo.width + 1,
+      uAlong: halo.width + 1,
+      uCreaseCos: -2,
+      uCreases: false,
+      uSilhouettes: true,
+      uDepthBias: 0,
+      uColor: srgbColorToLinear(halo.color),
+      uOpacity: halo.opacity,
+      uWidth: halo.width,
     });
     const edges = this.edges.draw(shape.geometry);
     resources.countDraw(2 * edges);
@@ -203,6 +256,12 @@ export class HaloTechnique extends Technique {
 /** Pass, stencil and texture names of a view, after the silhouette's pattern: `halo:mark`, `halo:mark:<mirror>`. */
 function viewPasses(mirror?: MirrorView): HaloView {
   const suffix = mirror ? `:${mirror.name}` : '';
-  const names = { mark: `halo:mark${suffix}`, glow: `halo:glow${suffix}`, composite: `halo:composite${suffix}`, bit: `halo${suffix}`, texture: `halo:glow${suffix}` };
+  const names = {
+    mark: `halo:mark${suffix}`,
+    glow: `halo:glow${suffix}`,
+    composite: `halo:composite${suffix}`,
+    bit: `halo${suffix}`,
+    texture: `halo:glow${suffix}`,
+  };
   return mirror ? { ...names, mirror } : names;
 }

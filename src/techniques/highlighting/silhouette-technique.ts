@@ -23,7 +23,10 @@ const MARK = 'silhouette:mark';
 const OUTLINE = 'silhouette:outline';
 
 /** Why outline passes cull nothing. */
-const OUTLINES_REACH_OUT = { kind: 'none', why: 'outlines are widened in screen space, past the shapes\' bounds' } as const;
+const OUTLINES_REACH_OUT = {
+  kind: 'none',
+  why: "outlines are widened in screen space, past the shapes' bounds",
+} as const;
 
 /** The passes of one view: the camera's, or a stencil mirror's reflection. */
 interface HighlightView {
@@ -38,14 +41,26 @@ interface HighlightView {
  * pixels; width 0 draws the shape itself, which is how highlights mark it in a stencil bit.
  */
 export function drawExpandedShape(
-  services: FrameServices, outlines: OutlineGeometryCache, view: PassView, shape: Shape, worldMatrix: ReadonlyMat4, width: number, colour: Color3,
+  services: FrameServices,
+  outlines: OutlineGeometryCache,
+  view: PassView,
+  shape: Shape,
+  worldMatrix: ReadonlyMat4,
+  width: number,
+  colour: Color3,
 ): void {
   const { resources } = services;
-  const program = resources.programs.get(silhouetteProgramKey(view.output), () => composeSilhouetteProgram(view.output));
+  const program = resources.programs.get(silhouetteProgramKey(view.output), () =>
+    composeSilhouetteProgram(view.output),
+  );
   program.use();
   const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
   const { min, max } = shape.geometry.bounds;
-  const centre = vec3.transformMat4(new Float64Array(3), vec3.lerp(new Float64Array(3), min as vec3, max as vec3, 0.5), modelView);
+  const centre = vec3.transformMat4(
+    new Float64Array(3),
+    vec3.lerp(new Float64Array(3), min as vec3, max as vec3, 0.5),
+    modelView,
+  );
   program.set({
     uCentre: Float32Array.from(centre),
     uOrthographic: view.camera.orthographic,
@@ -85,9 +100,17 @@ export class SilhouetteTechnique extends Technique {
   override start(frame: TechniqueFrame): void {
     const shapes = `${this.highlightedShapes} shape instance${this.highlightedShapes === 1 ? '' : 's'} under a Silhouette`;
     const main: HighlightView = { mark: MARK, outline: OUTLINE, bit: 'silhouette' };
-    const views = [main, ...this.services.mirrorViews.map((mirror): HighlightView => ({
-      mark: `${MARK}:${mirror.name}`, outline: `${OUTLINE}:${mirror.name}`, bit: `silhouette:${mirror.name}`, mirror,
-    }))];
+    const views = [
+      main,
+      ...this.services.mirrorViews.map(
+        (mirror): HighlightView => ({
+          mark: `${MARK}:${mirror.name}`,
+          outline: `${OUTLINE}:${mirror.name}`,
+          bit: `silhouette:${mirror.name}`,
+          mirror,
+        }),
+      ),
+    ];
     for (const v of views) {
       this.views.set(v.mark, v);
       this.views.set(v.outline, v);
@@ -95,9 +118,20 @@ export class SilhouetteTechnique extends Technique {
       const region = v.mirror ? [v.mirror.region] : [];
       // The outline is widened in screen space: a shape just outside the view still outlines into it.
       const inView = { ...(v.mirror ? { view: v.mirror.view } : {}), culling: OUTLINES_REACH_OUT };
-      frame.requestPass({ name: v.mark, type: 'non-shading', ...inView, reads: region, writes: [stencil(v.bit)], reason: `marks ${shapes}${where}` });
       frame.requestPass({
-        name: v.outline, type: 'non-shading', ...inView, reads: [...region, stencil(v.bit)], writes: [color('overlay')],
+        name: v.mark,
+        type: 'non-shading',
+        ...inView,
+        reads: region,
+        writes: [stencil(v.bit)],
+        reason: `marks ${shapes}${where}`,
+      });
+      frame.requestPass({
+        name: v.outline,
+        type: 'non-shading',
+        ...inView,
+        reads: [...region, stencil(v.bit)],
+        writes: [color('overlay')],
         reason: `outlines ${shapes} outside the marked pixels${where}`,
       });
     }
@@ -122,19 +156,39 @@ export class SilhouetteTechnique extends Technique {
     const id = v.mirror?.id ?? 0;
     // In a reflection both tests hold at once: the mirror's region, and the mark (or not).
     this.pushed = true;
-    this.services.resources.device.state.push(pass.name === v.mark
-      ? {
-          stencil: { test: true, func: ['equal', id | mask, region], op: ['keep', 'replace', 'replace'], writeMask: mask },
-          colorMask: [false, false, false, false], depth: { test: false, write: false }, cull: { enabled: false },
-        }
-      : {
-          stencil: { test: true, func: v.mirror ? ['equal', id, region | mask] : ['notequal', mask, mask], op: ['keep', 'keep', 'keep'], writeMask: 0 },
-          depth: { test: false, write: false }, cull: { enabled: false },
-          // In a reflection the outline is seen as the reflection is: weighted by the mirror's brightness.
-          blend: v.mirror
-            ? { enabled: true, equation: ['add', 'add'], func: ['constant-alpha', 'one-minus-constant-alpha', 'zero', 'one'], color: [0, 0, 0, v.mirror.brightness] }
-            : { enabled: false },
-        });
+    this.services.resources.device.state.push(
+      pass.name === v.mark
+        ? {
+            stencil: {
+              test: true,
+              func: ['equal', id | mask, region],
+              op: ['keep', 'replace', 'replace'],
+              writeMask: mask,
+            },
+            colorMask: [false, false, false, false],
+            depth: { test: false, write: false },
+            cull: { enabled: false },
+          }
+        : {
+            stencil: {
+              test: true,
+              func: v.mirror ? ['equal', id, region | mask] : ['notequal', mask, mask],
+              op: ['keep', 'keep', 'keep'],
+              writeMask: 0,
+            },
+            depth: { test: false, write: false },
+            cull: { enabled: false },
+            // In a reflection the outline is seen as the reflection is: weighted by the mirror's brightness.
+            blend: v.mirror
+              ? {
+                  enabled: true,
+                  equation: ['add', 'add'],
+                  func: ['constant-alpha', 'one-minus-constant-alpha', 'zero', 'one'],
+                  color: [0, 0, 0, v.mirror.brightness],
+                }
+              : { enabled: false },
+          },
+    );
     return true;
   }
 
@@ -148,7 +202,12 @@ export class SilhouetteTechnique extends Technique {
     const reflected = this.reflected.get(pass.name);
     const silhouette = engine.mono('silhouette')?.attribute as Silhouette | undefined;
     // The owner of a reflected pass has kept only what its mirror shows.
-    if (reflected && silhouette) reflected.push({ shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as ReadonlyMat4, silhouette });
+    if (reflected && silhouette)
+      reflected.push({
+        shape,
+        worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as ReadonlyMat4,
+        silhouette,
+      });
     const v = this.views.get(pass.name);
     if (!v) return true;
     if (engine.mono('silhouette') === undefined) return false;
@@ -162,14 +221,23 @@ export class SilhouetteTechnique extends Technique {
     const v = this.views.get(pass.name);
     if (!v) return false;
     const silhouette = engine.mono('silhouette')!.attribute as Silhouette;
-    drawExpandedShape(this.services, this.outlines, pass.declaration.view ?? this.services.view, shape, engine.worldMatrix, pass.name === v.outline ? silhouette.width : 0, silhouette.color);
+    drawExpandedShape(
+      this.services,
+      this.outlines,
+      pass.declaration.view ?? this.services.view,
+      shape,
+      engine.worldMatrix,
+      pass.name === v.outline ? silhouette.width : 0,
+      silhouette.color,
+    );
     return true;
   }
 
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
     const reflected = this.reflected.get(pass.name);
-    if (reflected && reflected.length > 0 && pass.declaration.view) this.outlineReflected(reflected, pass.declaration.view);
+    if (reflected && reflected.length > 0 && pass.declaration.view)
+      this.outlineReflected(reflected, pass.declaration.view);
     if (!this.views.has(pass.name) || !this.pushed) return;
     this.pushed = false;
     this.services.resources.device.state.pop();
@@ -180,7 +248,10 @@ export class SilhouetteTechnique extends Technique {
    * is still bound: its stencil is the pass's own, so it is cleared first. The mirror's
    * brightness weighs the outline with the rest of the reflection when it is looked up.
    */
-  private outlineReflected(list: { shape: Shape; worldMatrix: ReadonlyMat4; silhouette: Silhouette }[], view: PassView): void {
+  private outlineReflected(
+    list: { shape: Shape; worldMatrix: ReadonlyMat4; silhouette: Silhouette }[],
+    view: PassView,
+  ): void {
     const { device } = this.services.resources;
     device.state.push({ stencil: { writeMask: 0xff }, scissor: { enabled: false } });
     try {
@@ -189,11 +260,14 @@ export class SilhouetteTechnique extends Technique {
       device.state.pop();
     }
     const draw = (width: (s: Silhouette) => number) => {
-      for (const { shape, worldMatrix, silhouette } of list) drawExpandedShape(this.services, this.outlines, view, shape, worldMatrix, width(silhouette), silhouette.color);
+      for (const { shape, worldMatrix, silhouette } of list)
+        drawExpandedShape(this.services, this.outlines, view, shape, worldMatrix, width(silhouette), silhouette.color);
     };
     device.state.push({
       stencil: { test: true, func: ['always', 1, 0xff], op: ['keep', 'replace', 'replace'], writeMask: 0xff },
-      colorMask: [false, false, false, false], depth: { test: false, write: false }, cull: { enabled: false },
+      colorMask: [false, false, false, false],
+      depth: { test: false, write: false },
+      cull: { enabled: false },
     });
     try {
       draw(() => 0);
@@ -202,7 +276,9 @@ export class SilhouetteTechnique extends Technique {
     }
     device.state.push({
       stencil: { test: true, func: ['notequal', 1, 0xff], op: ['keep', 'keep', 'keep'], writeMask: 0 },
-      depth: { test: false, write: false }, cull: { enabled: false }, blend: { enabled: false },
+      depth: { test: false, write: false },
+      cull: { enabled: false },
+      blend: { enabled: false },
     });
     try {
       draw((s) => s.width);

@@ -55,7 +55,11 @@ export class TextureEdgesTechnique extends Technique {
    */
   private readonly reflections = new Map<string, { mirror?: MirrorView; shapes: ReflectedShape[] }>();
 
-  constructor(private readonly services: FrameServices, private readonly edges: EdgeGeometryCache, private readonly edgeShapes: number) {
+  constructor(
+    private readonly services: FrameServices,
+    private readonly edges: EdgeGeometryCache,
+    private readonly edgeShapes: number,
+  ) {
     super();
   }
 
@@ -68,8 +72,11 @@ export class TextureEdgesTechnique extends Technique {
   override start(frame: TechniqueFrame): void {
     const shapes = `${this.edgeShapes} shape instance${this.edgeShapes === 1 ? '' : 's'} under TextureEdges`;
     frame.requestPass({
-      name: PASS, type: 'non-shading', reads: [depth()], writes: [color('overlay')],
-      culling: { kind: 'none', why: 'strokes are widened in screen space, past the shapes\' bounds' },
+      name: PASS,
+      type: 'non-shading',
+      reads: [depth()],
+      writes: [color('overlay')],
+      culling: { kind: 'none', why: "strokes are widened in screen space, past the shapes' bounds" },
       reason: `draws the crease, border and silhouette edges of ${shapes} as stroke quads, depth-tested against the frame`,
     });
     for (const mirror of this.services.mirrorViews) {
@@ -114,7 +121,12 @@ export class TextureEdgesTechnique extends Technique {
     if (reflection) {
       const edges = engine.mono('texture-edges')?.attribute as TextureEdges | undefined;
       const { mirror } = reflection;
-      if (edges && (!mirror || (!isPlacedAt(mirror, shape, engine.worldMatrix) && engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === mirror.mirror)))) {
+      if (
+        edges &&
+        (!mirror ||
+          (!isPlacedAt(mirror, shape, engine.worldMatrix) &&
+            engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === mirror.mirror)))
+      ) {
         reflection.shapes.push({ shape, worldMatrix: engine.worldMatrix, edges });
       }
       return false;
@@ -144,9 +156,15 @@ export class TextureEdgesTechnique extends Technique {
   /** Depth-tested, not written; premultiplied blending; the stencil as it is in a reflection. */
   private pushStrokeState(keepStencil = false): void {
     this.services.resources.device.state.push({
-      ...(keepStencil ? {} : { stencil: { test: false } }), depth: { test: true, write: false }, cull: { enabled: false },
+      ...(keepStencil ? {} : { stencil: { test: false } }),
+      depth: { test: true, write: false },
+      cull: { enabled: false },
       colorMask: [true, true, true, true],
-      blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
+      blend: {
+        enabled: true,
+        equation: ['add', 'add'],
+        func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'],
+      },
     });
   }
 
@@ -156,7 +174,9 @@ export class TextureEdgesTechnique extends Technique {
     const strokeTexture = edges.stroke instanceof Texture ? resources.textures.get(edges.stroke) : null;
     const stroke = edges.stroke instanceof Texture ? (strokeTexture ? 'texture' : 'solid') : edges.stroke;
     const features = { stroke, output: view.output, fragmentDepth: view.fragmentDepth } as const;
-    const program = resources.programs.get(textureEdgesProgramKey(features), () => composeTextureEdgesProgram(features));
+    const program = resources.programs.get(textureEdgesProgramKey(features), () =>
+      composeTextureEdgesProgram(features),
+    );
     program.use();
     if (strokeTexture) program.setTexture('uStroke', strokeTexture.handle);
     const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
@@ -167,11 +187,16 @@ export class TextureEdgesTechnique extends Technique {
       uOrthographic: view.camera.orthographic,
       uViewport: [view.width, view.height],
       // Quads reach past the ends by half the width, so strokes meeting at a corner join.
-      uAcross: edges.width / 2 + 1, uAlong: edges.width / 2,
-      uCreaseCos: Math.cos((edges.creaseAngle * Math.PI) / 180), uCreases: true, uSilhouettes: edges.silhouettes,
+      uAcross: edges.width / 2 + 1,
+      uAlong: edges.width / 2,
+      uCreaseCos: Math.cos((edges.creaseAngle * Math.PI) / 180),
+      uCreases: true,
+      uSilhouettes: edges.silhouettes,
       uDepthBias: edgeDepthBias(edges.width),
       uFragmentDepth: view.fragmentDepthCoefficients,
-      uColor: srgbColorToLinear(edges.color), uHalfWidth: edges.width / 2, uPeriod: edges.period,
+      uColor: srgbColorToLinear(edges.color),
+      uHalfWidth: edges.width / 2,
+      uPeriod: edges.period,
     });
     const count = this.edges.draw(shape.geometry);
     resources.countDraw(2 * count);

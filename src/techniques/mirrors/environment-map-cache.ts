@@ -21,21 +21,35 @@ export class EnvironmentMapCache {
   /** Cube maps rendered since the renderer was made. */
   renders = 0;
 
-  constructor(private readonly device: GLDevice, private readonly clock: { readonly frame: number }) {}
+  constructor(
+    private readonly device: GLDevice,
+    private readonly clock: { readonly frame: number },
+  ) {}
 
   /** The cube of one reflector instance, and whether it already shows `signature`. */
-  acquire(shape: Shape, instance: string, size: number, depthFormat: DepthFormat, signature: readonly unknown[]): { target: CubeColorTarget; current: boolean } {
+  acquire(
+    shape: Shape,
+    instance: string,
+    size: number,
+    depthFormat: DepthFormat,
+    signature: readonly unknown[],
+  ): { target: CubeColorTarget; current: boolean } {
     let byInstance = this.entries.get(shape);
     if (!byInstance) this.entries.set(shape, (byInstance = new Map()));
     let entry = byInstance.get(instance);
     if (!entry?.target.alive || entry.target.size !== size) {
       entry?.target.dispose();
-      entry = { target: new CubeColorTarget(this.device, size, depthFormat, `environment map of ${shape.label()}`), signature: null, lastUsed: this.clock.frame };
+      entry = {
+        target: new CubeColorTarget(this.device, size, depthFormat, `environment map of ${shape.label()}`),
+        signature: null,
+        lastUsed: this.clock.frame,
+      };
       byInstance.set(instance, entry);
     }
     entry.lastUsed = this.clock.frame;
     const previous = entry.signature;
-    const current = previous !== null && previous.length === signature.length && previous.every((v, i) => v === signature[i]);
+    const current =
+      previous !== null && previous.length === signature.length && previous.every((v, i) => v === signature[i]);
     return { target: entry.target, current };
   }
 

@@ -56,13 +56,27 @@ export function viewToWorldRotation(view: PassView): Float32Array {
 
 /** Renders and provides the frame's environment maps. */
 export class EnvironmentMirrorTechnique extends Technique {
-  private readonly faces = new Map<string, { reflector: EnvironmentReflector; face: number; target: CubeColorTarget; signature: unknown[]; current: boolean; last: boolean; unseen: boolean }>();
+  private readonly faces = new Map<
+    string,
+    {
+      reflector: EnvironmentReflector;
+      face: number;
+      target: CubeColorTarget;
+      signature: unknown[];
+      current: boolean;
+      last: boolean;
+      unseen: boolean;
+    }
+  >();
   private restore: WebGLFramebuffer | null = null;
   private pushed = false;
 
   constructor(
-    private readonly services: FrameServices, private readonly reflectors: readonly EnvironmentReflector[], private readonly scene: Scene,
-    private readonly inspection: Inspection, private readonly background: Color4,
+    private readonly services: FrameServices,
+    private readonly reflectors: readonly EnvironmentReflector[],
+    private readonly scene: Scene,
+    private readonly inspection: Inspection,
+    private readonly background: Color4,
   ) {
     super();
   }
@@ -85,32 +99,54 @@ export class EnvironmentMirrorTechnique extends Technique {
       const centre = vec3.lerp(vec3.create(), bounds.min, bounds.max, 0.5);
       const radius = 0.5 * vec3.distance(bounds.min, bounds.max);
       let far = radius * 2;
-      if (sceneBounds) for (let i = 0; i < 8; i++) {
-        const corner = [i & 1 ? sceneBounds.max[0] : sceneBounds.min[0], i & 2 ? sceneBounds.max[1] : sceneBounds.min[1], i & 4 ? sceneBounds.max[2] : sceneBounds.min[2]] as const;
-        far = Math.max(far, vec3.distance(centre, corner as unknown as vec3));
-      }
+      if (sceneBounds)
+        for (let i = 0; i < 8; i++) {
+          const corner = [
+            i & 1 ? sceneBounds.max[0] : sceneBounds.min[0],
+            i & 2 ? sceneBounds.max[1] : sceneBounds.min[1],
+            i & 4 ? sceneBounds.max[2] : sceneBounds.min[2],
+          ] as const;
+          far = Math.max(far, vec3.distance(centre, corner as unknown as vec3));
+        }
       far *= 1.01;
       // The reflector is left out of its own cube, so near may reach into it.
       const near = Math.max(radius * 0.25, far * 1e-4);
       const { size, brightness } = reflector.attribute;
-      const signature = [version, ...centre, size, near, far, ...(this.background)];
-      const { target, current } = resources.environmentMaps.acquire(reflector.shape, instanceKey(reflector.worldMatrix), size, view.convention.depthFormat, signature);
+      const signature = [version, ...centre, size, near, far, ...this.background];
+      const { target, current } = resources.environmentMaps.acquire(
+        reflector.shape,
+        instanceKey(reflector.worldMatrix),
+        size,
+        view.convention.depthFormat,
+        signature,
+      );
       let lookups = this.services.reflections.get(reflector.shape);
       if (!lookups) this.services.reflections.set(reflector.shape, (lookups = []));
-      lookups.push({ worldMatrix: reflector.worldMatrix, lookup: { kind: 'cube', texture: target.handle, brightness } });
+      lookups.push({
+        worldMatrix: reflector.worldMatrix,
+        lookup: { kind: 'cube', texture: target.handle, brightness },
+      });
       const declared = environmentTexture(reflector, index);
       cubeFaces.forEach((face, f) => {
         const [axis, up] = cubeFaceAxes[f]!;
         const camera = new PerspectiveCamera({
-          name: `${reflector.shape.label()} ${face}`, fovY: Math.PI / 2, near, far,
-          position: [centre[0], centre[1], centre[2]], target: [centre[0] + axis[0], centre[1] + axis[1], centre[2] + axis[2]], up: [...up],
+          name: `${reflector.shape.label()} ${face}`,
+          fovY: Math.PI / 2,
+          near,
+          far,
+          position: [centre[0], centre[1], centre[2]],
+          target: [centre[0] + axis[0], centre[1] + axis[1], centre[2] + axis[2]],
+          up: [...up],
         });
         const faceView = passView(camera, view.convention, size, size, 'linear');
         const name = `${declared.kind === 'texture' ? declared.name : ''}:${face}`;
         this.faces.set(name, { reflector, face: f, target, signature, current, last: f === 5, unseen });
         if (!unseen) this.services.reflectionPasses.push(name);
         frame.requestPass({
-          name, type: 'full-shading', view: faceView, writes: [declared],
+          name,
+          type: 'full-shading',
+          view: faceView,
+          writes: [declared],
           reason: current
             ? 'reused: the scene is unchanged since the cube was rendered'
             : `renders the shapes Mirrored in ${reflector.attribute.label()} into a ${size}² cube face seen from the reflector's centre`,
@@ -126,14 +162,18 @@ export class EnvironmentMirrorTechnique extends Technique {
     if (entry.current) return false;
     if (entry.unseen) {
       // Not rendered, and not recorded as rendered: the cube is rendered once its reflector comes into view.
-      pass.skip('the reflector lies outside the camera\'s view, and no other view shows it (§6.5)');
+      pass.skip("the reflector lies outside the camera's view, and no other view shows it (§6.5)");
       return false;
     }
     const { resources } = this.services;
     const { gl } = resources.device;
     this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     gl.bindFramebuffer(gl.FRAMEBUFFER, entry.target.faces[entry.face]!);
-    resources.device.state.push({ viewport: [0, 0, entry.target.size, entry.target.size], scissor: { enabled: false }, stencil: { test: false } });
+    resources.device.state.push({
+      viewport: [0, 0, entry.target.size, entry.target.size],
+      scissor: { enabled: false },
+      stencil: { test: false },
+    });
     this.pushed = true;
     // Linear light, as these passes write; the frame's clear colour is set again at the start of every frame.
     gl.clearColor(...premultipliedColor(this.background, 'linear'));
@@ -157,6 +197,11 @@ export class EnvironmentMirrorTechnique extends Technique {
     const { resources } = this.services;
     resources.device.state.pop();
     resources.device.gl.bindFramebuffer(resources.device.gl.FRAMEBUFFER, this.restore);
-    if (entry.last) resources.environmentMaps.rendered(entry.reflector.shape, instanceKey(entry.reflector.worldMatrix), entry.signature);
+    if (entry.last)
+      resources.environmentMaps.rendered(
+        entry.reflector.shape,
+        instanceKey(entry.reflector.worldMatrix),
+        entry.signature,
+      );
   }
 }

@@ -27,9 +27,15 @@ export function obliqueNearPlane(projection: ReadonlyMat4, plane: ReadonlyVec4, 
     [Math.sign(clipPlane[0]) || 1, Math.sign(clipPlane[1]) || 1, mapping.far, 1] as unknown as vec4,
     inverse,
   );
-  const row = (r: number): [number, number, number, number] => [projection[r]!, projection[4 + r]!, projection[8 + r]!, projection[12 + r]!];
+  const row = (r: number): [number, number, number, number] => [
+    projection[r]!,
+    projection[4 + r]!,
+    projection[8 + r]!,
+    projection[12 + r]!,
+  ];
   const w = row(3);
-  const dot = (a: ArrayLike<number>, b: ArrayLike<number>) => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]! + a[3]! * b[3]!;
+  const dot = (a: ArrayLike<number>, b: ArrayLike<number>) =>
+    a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]! + a[3]! * b[3]!;
   const planeAtCorner = dot(plane, corner);
   if (planeAtCorner === 0) return null;
   // New depth row n·w + s·plane: zero on the plane (NDC depth = near there), NDC depth = far at the corner.

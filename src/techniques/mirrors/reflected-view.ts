@@ -38,12 +38,12 @@ export function reflectionMatrix(plane: vec4): mat4 {
   const [nx, ny, nz, d] = plane;
   const n = [nx, ny, nz];
   const m = new Float64Array(16) as unknown as mat4;
-  for (let col = 0; col < 3; col++) for (let row = 0; row < 3; row++) m[4 * col + row] = (row === col ? 1 : 0) - 2 * n[row]! * n[col]!;
+  for (let col = 0; col < 3; col++)
+    for (let row = 0; row < 3; row++) m[4 * col + row] = (row === col ? 1 : 0) - 2 * n[row]! * n[col]!;
   for (let row = 0; row < 3; row++) m[12 + row] = -2 * d * n[row]!;
   m[15] = 1;
   return m;
 }
-
 
 /** Whether the eye (world position) is on the mirror's front side. */
 export function facesEye(plane: vec4, eye: vec3): boolean {
@@ -55,7 +55,11 @@ export function reflectedView(view: PassView, plane: vec4): PassView | null {
   const reflected = mat4.multiply(new Float64Array(16) as unknown as mat4, view.view, reflectionMatrix(plane));
   // The kept side is behind the mirror as the camera sees it: the plane turned away from the eye, in view space.
   const inverseView = mat4.invert(new Float64Array(16) as unknown as mat4, view.view)!;
-  const viewPlane = vec4.transformMat4(new Float64Array(4) as unknown as vec4, vec4.negate(vec4.create(), plane), mat4.transpose(inverseView, inverseView));
+  const viewPlane = vec4.transformMat4(
+    new Float64Array(4) as unknown as vec4,
+    vec4.negate(vec4.create(), plane),
+    mat4.transpose(inverseView, inverseView),
+  );
   const { convention } = view;
   const projection = convention.projection(view.camera, view.width / view.height, view.infiniteFar);
   const mapping = { ...convention.mapping, ...(view.infiniteFar ? { infiniteFar: true } : {}) };

@@ -57,7 +57,11 @@ export class StencilMirrorTechnique extends Technique {
   /** Per shape of the main pass, whether prepareEval pushed its mirror's stencil value (innermost last). */
   private readonly marks: boolean[] = [];
 
-  constructor(private readonly services: FrameServices, private readonly mirrors: readonly MirrorInstance[], private readonly background: Color4) {
+  constructor(
+    private readonly services: FrameServices,
+    private readonly mirrors: readonly MirrorInstance[],
+    private readonly background: Color4,
+  ) {
     super();
   }
 
@@ -72,7 +76,11 @@ export class StencilMirrorTechnique extends Technique {
     frame.filterEveryPass();
     const region = mirrorStencil(this.mirrors.length);
     const { view } = this.services;
-    const eye = vec3.transformMat4(vec3.create(), [0, 0, 0], mat4.invert(new Float64Array(16) as unknown as mat4, view.view)!);
+    const eye = vec3.transformMat4(
+      vec3.create(),
+      [0, 0, 0],
+      mat4.invert(new Float64Array(16) as unknown as mat4, view.view)!,
+    );
     this.mirrors.forEach((mirror, index) => {
       const id = index + 1;
       const plane = mirrorPlane(mirror);
@@ -85,22 +93,43 @@ export class StencilMirrorTechnique extends Technique {
       // A mirror outside the view marks no stencil: its reflection would be drawn nowhere.
       if (!this.services.culling.sees(bounds)) {
         this.unseen.add(`mirror:${name}`);
-        frame.requestPass({ name: `mirror:${name}`, type: 'full-shading', reads: [region], writes: [color('replace'), depth()], reason: `would draw the shapes Mirrored in ${mirror.attribute.label()}` });
+        frame.requestPass({
+          name: `mirror:${name}`,
+          type: 'full-shading',
+          reads: [region],
+          writes: [color('replace'), depth()],
+          reason: `would draw the shapes Mirrored in ${mirror.attribute.label()}`,
+        });
         return;
       }
       this.passes.set(`mirror:${name}`, { mirror, id, role: 'reflection' });
       this.services.mirrorViews.push({
-        name, view: reflected, mirror: mirror.attribute, region, regionName: STENCIL, id, brightness: mirror.attribute.brightness, shape: mirror.shape, worldMatrix: mirror.worldMatrix,
+        name,
+        view: reflected,
+        mirror: mirror.attribute,
+        region,
+        regionName: STENCIL,
+        id,
+        brightness: mirror.attribute.brightness,
+        shape: mirror.shape,
+        worldMatrix: mirror.worldMatrix,
       });
       this.passes.set(`mirror-surface:${name}`, { mirror, id, role: 'surface' });
       this.services.reflectionPasses.push(`mirror:${name}`);
       frame.requestPass({
-        name: `mirror:${name}`, type: 'full-shading', view: reflected, reads: [region], writes: [color('replace'), depth()],
+        name: `mirror:${name}`,
+        type: 'full-shading',
+        view: reflected,
+        reads: [region],
+        writes: [color('replace'), depth()],
         culling: reflectionCulling(view, reflected, bounds),
         reason: `draws the shapes Mirrored in ${mirror.attribute.label()} with the reflected camera where stencil = ${id}, with an oblique near plane on the mirror`,
       });
       frame.requestPass({
-        name: `mirror-surface:${name}`, type: 'full-shading', reads: [region], writes: [color('replace'), depth()],
+        name: `mirror-surface:${name}`,
+        type: 'full-shading',
+        reads: [region],
+        writes: [color('replace'), depth()],
         reason: `draws the mirror's own surface over its reflection (brightness ${mirror.attribute.brightness}) and restores its depth`,
       });
     });
@@ -109,7 +138,7 @@ export class StencilMirrorTechnique extends Technique {
   /** @inheritdoc */
   override preparePass(pass: ActivePass): boolean {
     if (this.unseen.has(pass.name)) {
-      pass.skip('the mirror lies outside the camera\'s view, so its reflection would be seen nowhere (§6.5)');
+      pass.skip("the mirror lies outside the camera's view, so its reflection would be seen nowhere (§6.5)");
       return false;
     }
     const entry = this.passes.get(pass.name);
@@ -118,20 +147,33 @@ export class StencilMirrorTechnique extends Technique {
       if (pass.name !== 'main') return false;
       // Every shape writes 0 where it wins the depth test; mirrors change just the value, shape by shape.
       const { mask } = pass.stencil(STENCIL);
-      device.state.push({ stencil: { test: true, func: ['always', 0, mask], op: ['keep', 'keep', 'replace'], writeMask: mask } });
+      device.state.push({
+        stencil: { test: true, func: ['always', 0, mask], op: ['keep', 'keep', 'replace'], writeMask: mask },
+      });
       this.pushed++;
       return true;
     }
     const { mask } = pass.stencil(STENCIL);
-    const inRegion = { test: true, func: ['equal', entry.id, mask] as const, op: ['keep', 'keep', 'keep'] as const, writeMask: 0 };
+    const inRegion = {
+      test: true,
+      func: ['equal', entry.id, mask] as const,
+      op: ['keep', 'keep', 'keep'] as const,
+      writeMask: 0,
+    };
     if (entry.role === 'reflection') {
       device.state.push({ stencil: inRegion });
       this.clearRegion(entry.mirror);
     } else {
       const b = entry.mirror.attribute.brightness;
       device.state.push({
-        stencil: inRegion, depth: { func: 'always', write: true },
-        blend: { enabled: true, equation: ['add', 'add'], func: ['one-minus-constant-alpha', 'constant-alpha', 'zero', 'one'], color: [0, 0, 0, b] },
+        stencil: inRegion,
+        depth: { func: 'always', write: true },
+        blend: {
+          enabled: true,
+          equation: ['add', 'add'],
+          func: ['one-minus-constant-alpha', 'constant-alpha', 'zero', 'one'],
+          color: [0, 0, 0, b],
+        },
       });
     }
     this.pushed++;
@@ -144,10 +186,17 @@ export class StencilMirrorTechnique extends Technique {
     const { device } = resources;
 
     const program = resources.programs.get(regionClearProgramKey, composeRegionClearProgram);
-    device.state.push({ depth: { test: true, func: 'always', write: true }, blend: { enabled: false }, cull: { enabled: false } });
+    device.state.push({
+      depth: { test: true, func: 'always', write: true },
+      blend: { enabled: false },
+      cull: { enabled: false },
+    });
     try {
       program.use();
-      program.set({ uColor: premultipliedColor(mirror.attribute.background ?? this.background, view.output), uDepth: view.convention.clearDepth });
+      program.set({
+        uColor: premultipliedColor(mirror.attribute.background ?? this.background, view.output),
+        uDepth: view.convention.clearDepth,
+      });
       device.gl.bindVertexArray(null);
       device.gl.drawArrays(device.gl.TRIANGLES, 0, 3);
       resources.countDraw(1);
@@ -169,7 +218,14 @@ export class StencilMirrorTechnique extends Technique {
       if (mirror) {
         // The whole stencil state, not just the value: another participant may have pushed its own since preparePass.
         const { mask } = pass.stencil(STENCIL);
-        this.services.resources.device.state.push({ stencil: { test: true, func: ['always', this.mirrors.indexOf(mirror) + 1, mask], op: ['keep', 'keep', 'replace'], writeMask: mask } });
+        this.services.resources.device.state.push({
+          stencil: {
+            test: true,
+            func: ['always', this.mirrors.indexOf(mirror) + 1, mask],
+            op: ['keep', 'keep', 'replace'],
+            writeMask: mask,
+          },
+        });
       }
       this.marks.push(mirror !== undefined);
       return true;

@@ -38,7 +38,12 @@ export class TextureMirrorTechnique extends Technique {
   private pushed = false;
 
   /** `why` says why these mirrors are drawn this way. */
-  constructor(private readonly services: FrameServices, private readonly mirrors: readonly MirrorInstance[], private readonly background: Color4, private readonly why: string) {
+  constructor(
+    private readonly services: FrameServices,
+    private readonly mirrors: readonly MirrorInstance[],
+    private readonly background: Color4,
+    private readonly why: string,
+  ) {
     super();
   }
 
@@ -50,7 +55,11 @@ export class TextureMirrorTechnique extends Technique {
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     const { view } = this.services;
-    const eye = vec3.transformMat4(vec3.create(), [0, 0, 0], mat4.invert(new Float64Array(16) as unknown as mat4, view.view)!);
+    const eye = vec3.transformMat4(
+      vec3.create(),
+      [0, 0, 0],
+      mat4.invert(new Float64Array(16) as unknown as mat4, view.view)!,
+    );
     this.mirrors.forEach((mirror, index) => {
       const plane = mirrorPlane(mirror);
       const reflected = facesEye(plane, eye) ? reflectedView(view, plane) : null;
@@ -58,25 +67,41 @@ export class TextureMirrorTechnique extends Technique {
       const name = declared.kind === 'texture' ? declared.name : '';
       if (!reflected) {
         // Seen from behind: nothing to reflect, but the main pass reads the texture.
-        frame.requestPass({ name, type: 'non-shading', writes: [declared], reason: 'the mirror is seen from behind: no reflection' });
+        frame.requestPass({
+          name,
+          type: 'non-shading',
+          writes: [declared],
+          reason: 'the mirror is seen from behind: no reflection',
+        });
         return;
       }
       // Nothing samples the reflection of a mirror outside the view (other views show it as a plain surface).
       const bounds = transformBounds(mirror.shape.geometry.bounds, mirror.worldMatrix);
       if (!this.services.culling.sees(bounds)) {
         this.unseen.add(name);
-        frame.requestPass({ name, type: 'non-shading', writes: [declared], reason: `would render the shapes Mirrored in ${mirror.attribute.label()} into a texture` });
+        frame.requestPass({
+          name,
+          type: 'non-shading',
+          writes: [declared],
+          reason: `would render the shapes Mirrored in ${mirror.attribute.label()} into a texture`,
+        });
         return;
       }
       const target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
       this.acquired.push(target);
       this.passes.set(name, { mirror, target });
       const list = this.services.reflections.get(mirror.shape) ?? [];
-      list.push({ worldMatrix: mirror.worldMatrix, lookup: { kind: 'screen', texture: target.colorTextures[0]!.handle, brightness: mirror.attribute.brightness } });
+      list.push({
+        worldMatrix: mirror.worldMatrix,
+        lookup: { kind: 'screen', texture: target.colorTextures[0]!.handle, brightness: mirror.attribute.brightness },
+      });
       this.services.reflections.set(mirror.shape, list);
       this.services.reflectionPasses.push(name);
       frame.requestPass({
-        name, type: 'full-shading', view: reflected, writes: [declared],
+        name,
+        type: 'full-shading',
+        view: reflected,
+        writes: [declared],
         // Bumped normals look the texture up off the mirror's own pixels: those mirrors cull by the whole reflected view.
         ...(mirror.bumpmap ? {} : { culling: reflectionCulling(view, reflected, bounds) }),
         reason: `renders the shapes Mirrored in ${mirror.attribute.label()} with the reflected camera into a ${view.width}×${view.height} texture, oblique near plane on the mirror (${this.why})`,
@@ -86,7 +111,8 @@ export class TextureMirrorTechnique extends Technique {
 
   /** @inheritdoc */
   override preparePass(pass: ActivePass): boolean {
-    if (this.unseen.has(pass.name)) pass.skip('the mirror lies outside the camera\'s view, so nothing samples its reflection (§6.5)');
+    if (this.unseen.has(pass.name))
+      pass.skip("the mirror lies outside the camera's view, so nothing samples its reflection (§6.5)");
     const entry = this.passes.get(pass.name);
     if (!entry) return false;
     const { device } = this.services.resources;

@@ -95,13 +95,18 @@ export class IdPass {
    */
   render(root: SceneNode, camera: Camera, options: IdPassOptions = {}): IdBuffer {
     const device = this.#device;
-    const width = options.width ?? device.width, height = options.height ?? device.height;
+    const width = options.width ?? device.width,
+      height = options.height ?? device.height;
     if (!device.capabilities.floatRenderTargets) {
-      throw new IdPassError('the id pass needs float render targets (EXT_color_buffer_float), which this context lacks');
+      throw new IdPassError(
+        'the id pass needs float render targets (EXT_color_buffer_float), which this context lacks',
+      );
     }
     const items = collect(root);
     if (items.length > MAX_INSTANCES) {
-      throw new IdPassError(`the scene has ${items.length} shape instances; the id pass encodes at most ${MAX_INSTANCES}`);
+      throw new IdPassError(
+        `the scene has ${items.length} shape instances; the id pass encodes at most ${MAX_INSTANCES}`,
+      );
     }
     const gl = device.gl;
     const target = this.#targetOf(width, height);
@@ -127,7 +132,10 @@ export class IdPass {
       program.set({ uView: view, uViewProjection: viewProjection });
       items.forEach((item, id) => {
         const code = id + 1;
-        program.set({ uModel: item.worldMatrix, uId: [(code & 0xff) / 255, ((code >> 8) & 0xff) / 255, ((code >> 16) & 0xff) / 255] });
+        program.set({
+          uModel: item.worldMatrix,
+          uId: [(code & 0xff) / 255, ((code >> 8) & 0xff) / 255, ((code >> 16) & 0xff) / 255],
+        });
         // Cull as the main pass does; a mirroring transform flips which winding is front.
         const mirrored = mat4.determinant(item.worldMatrix) < 0;
         device.state.push({ cull: { enabled: !item.doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
@@ -162,11 +170,17 @@ export class IdPass {
   }
 
   #targetOf(width: number, height: number): RenderTarget {
-    const epoch = this.#device.epoch, current = this.#target;
-    if (current?.epoch === epoch && current.value.width === width && current.value.height === height) return current.value;
+    const epoch = this.#device.epoch,
+      current = this.#target;
+    if (current?.epoch === epoch && current.value.width === width && current.value.height === height)
+      return current.value;
     if (current?.epoch === epoch) current.value.dispose();
     const value = new RenderTarget(this.#device, {
-      width, height, color: ['rgba8', 'r32f'], depth: { format: 'depth24-stencil8' }, label: 'id pass',
+      width,
+      height,
+      color: ['rgba8', 'r32f'],
+      depth: { format: 'depth24-stencil8' },
+      label: 'id pass',
     });
     this.#target = { epoch, value };
     return value;
@@ -174,7 +188,12 @@ export class IdPass {
 }
 
 /** Renders one id buffer with a temporary {@link IdPass} and frees it again. */
-export function renderIdBuffer(device: GLDevice, root: SceneNode, camera: Camera, options: IdPassOptions = {}): IdBuffer {
+export function renderIdBuffer(
+  device: GLDevice,
+  root: SceneNode,
+  camera: Camera,
+  options: IdPassOptions = {},
+): IdBuffer {
   const pass = new IdPass(device);
   try {
     return pass.render(root, camera, options);
@@ -187,7 +206,11 @@ function collect(root: SceneNode): IdItem[] {
   const items: IdItem[] = [];
   new Engine().traverse(root, {
     shape(shape, engine) {
-      items.push({ shape, worldMatrix: mat4.clone(engine.worldMatrix), doubleSided: engine.material?.doubleSided ?? false });
+      items.push({
+        shape,
+        worldMatrix: mat4.clone(engine.worldMatrix),
+        doubleSided: engine.material?.doubleSided ?? false,
+      });
     },
   });
   return items;

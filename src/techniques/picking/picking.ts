@@ -136,7 +136,8 @@ export class Picker {
   }
 
   #pickInstance(instance: PickInstance, ray: WorldRay, frontOnly: boolean): Omit<PickResult, 'instance'> | null {
-    const inverse = instance.inverse!, m = instance.world;
+    const inverse = instance.inverse!,
+      m = instance.world;
     const o = transformPoint(inverse, ray.origin);
     const d = transformVector(inverse, ray.direction);
     // Distances along the local ray are the world distances times this factor (the map is affine).
@@ -146,10 +147,18 @@ export class Picker {
     this.#ray.direction.set(d[0] / scale, d[1] / scale, d[2] / scale);
     // The front-face test is the same in object space: n · d is invariant under M and
     // its inverse transpose, also for mirroring transforms.
-    const local = this.#bvhOf(instance.shape.geometry).raycastFirst(this.#ray, frontOnly ? FrontSide : DoubleSide, 0, ray.far * scale) as BvhIntersection | null;
+    const local = this.#bvhOf(instance.shape.geometry).raycastFirst(
+      this.#ray,
+      frontOnly ? FrontSide : DoubleSide,
+      0,
+      ray.far * scale,
+    ) as BvhIntersection | null;
     if (!local) return null;
     const point = transformPoint(m, [local.point.x, local.point.y, local.point.z]);
-    const distance = (point[0] - ray.origin[0]) * ray.direction[0] + (point[1] - ray.origin[1]) * ray.direction[1] + (point[2] - ray.origin[2]) * ray.direction[2];
+    const distance =
+      (point[0] - ray.origin[0]) * ray.direction[0] +
+      (point[1] - ray.origin[1]) * ray.direction[1] +
+      (point[2] - ray.origin[2]) * ray.direction[2];
     const normal = worldFaceNormal(instance.shape.geometry, local.faceIndex, m);
     if (normal[0] * ray.direction[0] + normal[1] * ray.direction[1] + normal[2] * ray.direction[2] > 0) {
       // 0 − v rather than −v: a flipped zero stays +0.
@@ -158,7 +167,12 @@ export class Picker {
       normal[2] = 0 - normal[2];
     }
     return {
-      shape: instance.shape, path: instance.path, point, normal, distance, triangle: local.faceIndex,
+      shape: instance.shape,
+      path: instance.path,
+      point,
+      normal,
+      distance,
+      triangle: local.faceIndex,
       ray: { origin: ray.origin, direction: ray.direction },
     };
   }
@@ -170,7 +184,12 @@ export class Picker {
     const geometry = new BufferGeometry();
     geometry.setAttribute('position', new BufferAttribute(mesh.positions.slice(), 3));
     const count = mesh.triangleCount * 3;
-    geometry.setIndex(new BufferAttribute(mesh.indices ? Uint32Array.from(mesh.indices) : Uint32Array.from({ length: count }, (_, i) => i), 1));
+    geometry.setIndex(
+      new BufferAttribute(
+        mesh.indices ? Uint32Array.from(mesh.indices) : Uint32Array.from({ length: count }, (_, i) => i),
+        1,
+      ),
+    );
     // Indirect: the BVH leaves the triangle order alone, so faceIndex is the mesh's triangle index.
     const bvh = new MeshBVH(geometry, { indirect: true });
     this.#bvhs.set(mesh, { version: mesh.version, bvh });
@@ -187,7 +206,10 @@ export class Picker {
         const world = Float64Array.from(engine.worldMatrix);
         const inverse = mat4.invert(new Float64Array(16), world) as Float64Array | null;
         list.push({
-          shape, path: engine.path, world, inverse,
+          shape,
+          path: engine.path,
+          world,
+          inverse,
           bounds: padded(transformBounds(shape.geometry.bounds, engine.worldMatrix)),
           doubleSided: engine.material?.doubleSided ?? false,
         });
@@ -210,22 +232,41 @@ function worldRay(query: RayPickQuery): WorldRay {
   const { origin, direction } = query;
   const length = Math.hypot(...direction);
   if (![...origin, ...direction].every(Number.isFinite) || length === 0) {
-    throw new PickQueryError(`pick: expected a finite origin and a non-zero finite direction, got origin [${origin.join(', ')}], direction [${direction.join(', ')}]`);
+    throw new PickQueryError(
+      `pick: expected a finite origin and a non-zero finite direction, got origin [${origin.join(', ')}], direction [${direction.join(', ')}]`,
+    );
   }
-  return { origin: [...origin], direction: [direction[0] / length, direction[1] / length, direction[2] / length], far: Infinity };
+  return {
+    origin: [...origin],
+    direction: [direction[0] / length, direction[1] / length, direction[2] / length],
+    far: Infinity,
+  };
 }
 
 function screenRay(query: ScreenPickQuery): WorldRay {
-  const { screen: [x, y], camera, width, height } = query;
+  const {
+    screen: [x, y],
+    camera,
+    width,
+    height,
+  } = query;
   if (!(width > 0 && height > 0) || !Number.isFinite(x) || !Number.isFinite(y)) {
-    throw new PickQueryError(`pick: expected finite screen coordinates in a viewport of positive size, got [${x}, ${y}] in ${width}x${height}`);
+    throw new PickQueryError(
+      `pick: expected finite screen coordinates in a viewport of positive size, got [${x}, ${y}] in ${width}x${height}`,
+    );
   }
-  const viewProjection = mat4.multiply(new Float64Array(16), camera.projectionMatrix(width / height), camera.viewMatrix());
+  const viewProjection = mat4.multiply(
+    new Float64Array(16),
+    camera.projectionMatrix(width / height),
+    camera.viewMatrix(),
+  );
   const inverse = mat4.invert(new Float64Array(16), viewProjection) as Float64Array | null;
   if (!inverse) throw new PickQueryError(`pick: the view-projection of ${camera.label()} is singular`);
   // DOM y grows downwards; NDC y grows upwards.
-  const nx = (x / width) * 2 - 1, ny = 1 - (y / height) * 2;
-  const near = transformPoint(inverse, [nx, ny, -1], true), far = transformPoint(inverse, [nx, ny, 1], true);
+  const nx = (x / width) * 2 - 1,
+    ny = 1 - (y / height) * 2;
+  const near = transformPoint(inverse, [nx, ny, -1], true),
+    far = transformPoint(inverse, [nx, ny, 1], true);
   const d: Vec3 = [far[0] - near[0], far[1] - near[1], far[2] - near[2]];
   const length = Math.hypot(...d);
   return { origin: near, direction: [d[0] / length, d[1] / length, d[2] / length], far: length };
@@ -256,13 +297,20 @@ function worldFaceNormal(mesh: Mesh, triangle: number, m: Float64Array): [number
     const v = mesh.vertexIndex(triangle * 3 + k);
     return transformPoint(m, [p[v * 3]!, p[v * 3 + 1]!, p[v * 3 + 2]!]);
   };
-  const a = corner(0), b = corner(1), c = corner(2);
-  const e1 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]], e2 = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-  const n: [number, number, number] = [e1[1]! * e2[2]! - e1[2]! * e2[1]!, e1[2]! * e2[0]! - e1[0]! * e2[2]!, e1[0]! * e2[1]! - e1[1]! * e2[0]!];
+  const a = corner(0),
+    b = corner(1),
+    c = corner(2);
+  const e1 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+    e2 = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+  const n: [number, number, number] = [
+    e1[1]! * e2[2]! - e1[2]! * e2[1]!,
+    e1[2]! * e2[0]! - e1[0]! * e2[2]!,
+    e1[0]! * e2[1]! - e1[1]! * e2[0]!,
+  ];
   // A mirroring transform reverses the winding of the world triangle.
   const sign = mat4.determinant(m) < 0 ? -1 : 1;
   const length = Math.hypot(...n) || 1;
-  return [sign * n[0] / length, sign * n[1] / length, sign * n[2] / length];
+  return [(sign * n[0]) / length, (sign * n[1]) / length, (sign * n[2]) / length];
 }
 
 /** The box grown by float32 rounding, so that a grazing ray is not refused by its rounded bounds. */
@@ -276,14 +324,19 @@ function padded(box: Bounds): Bounds {
 
 /** Distance along a unit ray to where it enters the box (0 when it starts inside), or null if it misses. */
 function rayBoxEntry(origin: Vec3, direction: Vec3, box: Bounds): number | null {
-  let near = 0, far = Infinity;
+  let near = 0,
+    far = Infinity;
   for (let k = 0; k < 3; k++) {
-    const o = origin[k]!, d = direction[k]!, lo = box.min[k]!, hi = box.max[k]!;
+    const o = origin[k]!,
+      d = direction[k]!,
+      lo = box.min[k]!,
+      hi = box.max[k]!;
     if (d === 0) {
       if (o < lo || o > hi) return null;
       continue;
     }
-    let t0 = (lo - o) / d, t1 = (hi - o) / d;
+    let t0 = (lo - o) / d,
+      t1 = (hi - o) / d;
     if (t0 > t1) [t0, t1] = [t1, t0];
     near = Math.max(near, t0);
     far = Math.min(far, t1);

@@ -14,7 +14,10 @@ import { StandardShader } from './standard-shader.js';
 
 /** Evaluates `Bumpmap`. */
 export class BumpShader extends StandardShader {
-  constructor(resources: RenderResources, private readonly attribute: Bumpmap) {
+  constructor(
+    resources: RenderResources,
+    private readonly attribute: Bumpmap,
+  ) {
     super(resources);
   }
 

@@ -11,7 +11,10 @@ import type { RenderResources } from '../core/render-resources.js';
 
 /** Shades `EdgeEnhancement` shapes. */
 export class EdgeEnhancementShader extends NprShader {
-  constructor(resources: RenderResources, private readonly attribute: EdgeEnhancement) {
+  constructor(
+    resources: RenderResources,
+    private readonly attribute: EdgeEnhancement,
+  ) {
     super(resources, 'blinn-phong');
   }
 

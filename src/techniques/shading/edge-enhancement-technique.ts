@@ -17,7 +17,12 @@ import type { Material } from '../../scene/material.js';
 import { EdgeEnhancement } from '../../scene/npr-shading.js';
 import type { Shape } from '../../scene/shape.js';
 import {
-  composeEdgeDetectProgram, composeEdgeGeometryProgram, composeEdgeLinesProgram, edgeDetectProgramKey, edgeGeometryProgramKey, edgeLinesProgramKey,
+  composeEdgeDetectProgram,
+  composeEdgeGeometryProgram,
+  composeEdgeLinesProgram,
+  edgeDetectProgramKey,
+  edgeGeometryProgramKey,
+  edgeLinesProgramKey,
   type EdgeGeometryFeatures,
 } from '../../shaders/edge-enhancement-program.js';
 import type { Engine } from '../core/engine.js';
@@ -54,7 +59,11 @@ export class EdgeEnhancementTechnique extends Technique {
    * `attributes` in the order the inspection met them; `shapes` counts their shape
    * instances. Throws `PassPlanningError` beyond MAX_EDGE_STYLES distinct settings.
    */
-  constructor(private readonly services: FrameServices, attributes: readonly EdgeEnhancement[], private readonly shapes: number) {
+  constructor(
+    private readonly services: FrameServices,
+    attributes: readonly EdgeEnhancement[],
+    private readonly shapes: number,
+  ) {
     super();
     const byKey = new Map<string, number>();
     for (const a of attributes) {
@@ -62,7 +71,9 @@ export class EdgeEnhancementTechnique extends Technique {
       let style = byKey.get(key);
       if (style === undefined) {
         if (this.styles.length === MAX_EDGE_STYLES) {
-          throw new PassPlanningError(`${a.label()}: a frame takes at most ${MAX_EDGE_STYLES} EdgeEnhancement attributes with distinct settings; share one attribute between shapes drawn alike`);
+          throw new PassPlanningError(
+            `${a.label()}: a frame takes at most ${MAX_EDGE_STYLES} EdgeEnhancement attributes with distinct settings; share one attribute between shapes drawn alike`,
+          );
         }
         this.styles.push(a);
         byKey.set(key, (style = this.styles.length));
@@ -80,20 +91,30 @@ export class EdgeEnhancementTechnique extends Technique {
   override start(frame: TechniqueFrame): void {
     const { view, resources } = this.services;
     if (!resources.device.capabilities.floatRenderTargets) {
-      throw new PassPlanningError(`${this.styles[0]!.label()} needs float render targets (EXT_color_buffer_float) for its normal and depth buffer, which this context lacks`);
+      throw new PassPlanningError(
+        `${this.styles[0]!.label()} needs float render targets (EXT_color_buffer_float) for its normal and depth buffer, which this context lacks`,
+      );
     }
     const shapes = `${this.shapes} shape instance${this.shapes === 1 ? '' : 's'} under EdgeEnhancement`;
     frame.requestPass({
-      name: GEOMETRY, type: 'non-shading', writes: [geometryTexture],
+      name: GEOMETRY,
+      type: 'non-shading',
+      writes: [geometryTexture],
       reason: `view normals and depth of every opaque shape (occluders too) into a ${view.width}×${view.height} rgba16f texture, marking the ${shapes}`,
     });
     const thresholds = this.styles.map((a) => `${a.depthThreshold * 100}% / ${a.normalThreshold}°`).join(', ');
     frame.requestPass({
-      name: DETECT, type: 'non-shading', reads: [geometryTexture], writes: [edgesTexture],
+      name: DETECT,
+      type: 'non-shading',
+      reads: [geometryTexture],
+      writes: [edgesTexture],
       reason: `marks depth jumps off the tangent plane and creases next to enhanced shapes (depth / angle thresholds: ${thresholds}) in an rgba8 texture`,
     });
     frame.requestPass({
-      name: LINES, type: 'non-shading', reads: [edgesTexture], writes: [color('over')],
+      name: LINES,
+      type: 'non-shading',
+      reads: [edgesTexture],
+      writes: [color('over')],
       reason: `widens the marks into lines (${this.styles.map((a) => `${a.width} px`).join(', ')}) of ${this.styles.length} edge style${this.styles.length === 1 ? '' : 's'}`,
     });
   }
@@ -119,19 +140,27 @@ export class EdgeEnhancementTechnique extends Technique {
     const { resources, view } = this.services;
     const item = this.services.items.collect(shape, engine);
     const shading = engine.mono('surface-shader')?.attribute;
-    const features: EdgeGeometryFeatures = { normals: shape.geometry.normals !== undefined, doubleSided: item.material.doubleSided, fragmentDepth: view.fragmentDepth };
-    const program = resources.programs.get(edgeGeometryProgramKey(features), () => composeEdgeGeometryProgram(features));
+    const features: EdgeGeometryFeatures = {
+      normals: shape.geometry.normals !== undefined,
+      doubleSided: item.material.doubleSided,
+      fragmentDepth: view.fragmentDepth,
+    };
+    const program = resources.programs.get(edgeGeometryProgramKey(features), () =>
+      composeEdgeGeometryProgram(features),
+    );
     program.use();
     program.set({
       uProjection: view.projection,
       uFragmentDepth: view.fragmentDepthCoefficients,
       uModelView: Float32Array.from(item.modelView),
       uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create()),
-      uEdgeStyle: shading instanceof EdgeEnhancement ? this.style.get(shading) ?? 0 : 0,
+      uEdgeStyle: shading instanceof EdgeEnhancement ? (this.style.get(shading) ?? 0) : 0,
     });
     // Culled as the StandardShader culls, so the texture shows what the main pass shows.
     const mirrored = mat4.determinant(item.modelView) < 0;
-    resources.device.state.push({ cull: { enabled: !item.material.doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
+    resources.device.state.push({
+      cull: { enabled: !item.material.doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' },
+    });
     try {
       resources.meshes.draw(shape.geometry);
     } finally {
@@ -163,7 +192,10 @@ export class EdgeEnhancementTechnique extends Technique {
     this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     gl.bindFramebuffer(gl.FRAMEBUFFER, this.geometry.handle);
     device.state.push({
-      stencil: { test: false }, scissor: { enabled: false }, blend: { enabled: false }, colorMask: [true, true, true, true],
+      stencil: { test: false },
+      scissor: { enabled: false },
+      blend: { enabled: false },
+      colorMask: [true, true, true, true],
       depth: { test: true, write: true, func: view.convention.depthFunc },
     });
     gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
@@ -181,7 +213,9 @@ export class EdgeEnhancementTechnique extends Technique {
     this.edges = targets.acquire(view.width, view.height, null, { color: ['rgba8'] });
     const restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     gl.bindFramebuffer(gl.FRAMEBUFFER, this.edges.handle);
-    const program = resources.programs.get(edgeDetectProgramKey(this.styles.length), () => composeEdgeDetectProgram(this.styles.length));
+    const program = resources.programs.get(edgeDetectProgramKey(this.styles.length), () =>
+      composeEdgeDetectProgram(this.styles.length),
+    );
     try {
       this.fullScreen(() => {
         program.use();
@@ -203,7 +237,9 @@ export class EdgeEnhancementTechnique extends Technique {
   private drawLines(): void {
     const { view, resources } = this.services;
     const maxWidth = Math.max(...this.styles.map((a) => a.width));
-    const program = resources.programs.get(edgeLinesProgramKey(this.styles.length, maxWidth), () => composeEdgeLinesProgram(this.styles.length, maxWidth));
+    const program = resources.programs.get(edgeLinesProgramKey(this.styles.length, maxWidth), () =>
+      composeEdgeLinesProgram(this.styles.length, maxWidth),
+    );
     this.fullScreen(() => {
       program.use();
       program.set({
@@ -219,8 +255,12 @@ export class EdgeEnhancementTechnique extends Technique {
     const { resources } = this.services;
     const { device } = resources;
     device.state.push({
-      depth: { test: false, write: false }, stencil: { test: false }, blend: { enabled: false }, cull: { enabled: false },
-      colorMask: [true, true, true, true], scissor: { enabled: false },
+      depth: { test: false, write: false },
+      stencil: { test: false },
+      blend: { enabled: false },
+      cull: { enabled: false },
+      colorMask: [true, true, true, true],
+      scissor: { enabled: false },
     });
     try {
       bind();

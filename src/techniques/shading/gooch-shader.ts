@@ -10,7 +10,10 @@ import type { RenderResources } from '../core/render-resources.js';
 
 /** Evaluates `GoochShading`. */
 export class GoochShader extends NprShader {
-  constructor(resources: RenderResources, private readonly attribute: GoochShading) {
+  constructor(
+    resources: RenderResources,
+    private readonly attribute: GoochShading,
+  ) {
     super(resources, 'gooch');
   }
 
@@ -22,6 +25,11 @@ export class GoochShader extends NprShader {
   /** @inheritdoc */
   protected uniforms(): Record<string, UniformValue> {
     const a = this.attribute;
-    return { uGoochWarm: srgbColorToLinear(a.warm), uGoochCool: srgbColorToLinear(a.cool), uGoochAlpha: a.alpha, uGoochBeta: a.beta };
+    return {
+      uGoochWarm: srgbColorToLinear(a.warm),
+      uGoochCool: srgbColorToLinear(a.cool),
+      uGoochAlpha: a.alpha,
+      uGoochBeta: a.beta,
+    };
   }
 }

@@ -20,7 +20,10 @@ import type { RenderResources } from '../core/render-resources.js';
 
 /** Evaluates `HatchingShading`. */
 export class HatchingShader extends NprShader {
-  constructor(resources: RenderResources, private readonly attribute: HatchingShading) {
+  constructor(
+    resources: RenderResources,
+    private readonly attribute: HatchingShading,
+  ) {
     super(resources, 'hatching');
   }
 
@@ -32,7 +35,12 @@ export class HatchingShader extends NprShader {
   /** @inheritdoc */
   protected uniforms(item: DrawItem, view: PassView): Record<string, UniformValue> {
     const a = this.attribute;
-    return { uHatchInk: srgbColorToLinear(a.ink), uHatchPaper: srgbColorToLinear(a.paper), uHatchSpacing: a.spacing, uHatchOrigin: screenOrigin(item, view) };
+    return {
+      uHatchInk: srgbColorToLinear(a.ink),
+      uHatchPaper: srgbColorToLinear(a.paper),
+      uHatchSpacing: a.spacing,
+      uHatchOrigin: screenOrigin(item, view),
+    };
   }
 }
 
@@ -45,5 +53,8 @@ function screenOrigin(item: DrawItem, view: PassView): [number, number] {
   const clip = vec4.transformMat4(new Float64Array(4) as unknown as vec4, eye, view.projection);
   if (!(clip[3] > 0)) return [0, 0];
   const clamp = (v: number) => Math.max(-ORIGIN_LIMIT, Math.min(ORIGIN_LIMIT, v));
-  return [clamp(((clip[0] / clip[3]) * 0.5 + 0.5) * view.width), clamp(((clip[1] / clip[3]) * 0.5 + 0.5) * view.height)];
+  return [
+    clamp(((clip[0] / clip[3]) * 0.5 + 0.5) * view.width),
+    clamp(((clip[1] / clip[3]) * 0.5 + 0.5) * view.height),
+  ];
 }

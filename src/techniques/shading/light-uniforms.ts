@@ -8,38 +8,38 @@ import { float32Vector } from '../core/float32-range.js';
  * space keeps light positions small however far from the origin the scene is.
  */
 export type ViewLight =
-  | ViewLightBase & {
-    /** Light from everywhere. */
-    kind: 'ambient';
-  }
-  | ViewLightBase & {
-    /** Parallel light from one direction. */
-    kind: 'directional';
-    /** Unit direction the light travels, in view space. */
-    direction: vec3;
-  }
-  | ViewLightBase & {
-    /** Light from a point in all directions. */
-    kind: 'point';
-    /** Position in view space. */
-    position: vec3;
-    /** Distance where the light's window reaches zero; 0 for none. */
-    range: number;
-  }
-  | ViewLightBase & {
-    /** Light from a point within a cone. */
-    kind: 'spot';
-    /** Position in view space. */
-    position: vec3;
-    /** Unit direction of the cone's axis in view space. */
-    direction: vec3;
-    /** Distance where the light's window reaches zero; 0 for none. */
-    range: number;
-    /** Cosine of the cone's outer half angle (no light beyond). */
-    cosOuter: number;
-    /** Cosine of the inner half angle (full light within). */
-    cosInner: number;
-  };
+  | (ViewLightBase & {
+      /** Light from everywhere. */
+      kind: 'ambient';
+    })
+  | (ViewLightBase & {
+      /** Parallel light from one direction. */
+      kind: 'directional';
+      /** Unit direction the light travels, in view space. */
+      direction: vec3;
+    })
+  | (ViewLightBase & {
+      /** Light from a point in all directions. */
+      kind: 'point';
+      /** Position in view space. */
+      position: vec3;
+      /** Distance where the light's window reaches zero; 0 for none. */
+      range: number;
+    })
+  | (ViewLightBase & {
+      /** Light from a point within a cone. */
+      kind: 'spot';
+      /** Position in view space. */
+      position: vec3;
+      /** Unit direction of the cone's axis in view space. */
+      direction: vec3;
+      /** Distance where the light's window reaches zero; 0 for none. */
+      range: number;
+      /** Cosine of the cone's outer half angle (no light beyond). */
+      cosOuter: number;
+      /** Cosine of the inner half angle (full light within). */
+      cosInner: number;
+    });
 
 /** What every light in view space has. */
 export interface ViewLightBase {
@@ -61,7 +61,11 @@ export interface ViewLightBase {
  */
 export function viewLight(light: Light, frame: mat4, view: mat4): ViewLight {
   const c = light.color;
-  const radiance = float32Vector(light, 'intensity', [srgbToLinear(c[0]), srgbToLinear(c[1]), srgbToLinear(c[2])].map((x) => x * light.intensity));
+  const radiance = float32Vector(
+    light,
+    'intensity',
+    [srgbToLinear(c[0]), srgbToLinear(c[1]), srgbToLinear(c[2])].map((x) => x * light.intensity),
+  );
   const frameView = mat4.multiply(new Float64Array(16), view, frame);
   if (light instanceof AmbientLight) return { kind: 'ambient', light, radiance };
   if (light instanceof DirectionalLight) {
@@ -72,13 +76,24 @@ export function viewLight(light: Light, frame: mat4, view: mat4): ViewLight {
     // smoothstep needs distinct edges; a hard-edged spot still gets a sub-pixel ramp.
     const cosInner = Math.max(Math.cos(light.angle * (1 - light.penumbra)), cosOuter + 1e-4);
     return {
-      kind: 'spot', light, radiance,
+      kind: 'spot',
+      light,
+      radiance,
       position: transformPoint(frameView, light.position, light),
-      direction: transformDirection(frameView, light.direction, light), range: light.range, cosOuter, cosInner,
+      direction: transformDirection(frameView, light.direction, light),
+      range: light.range,
+      cosOuter,
+      cosInner,
     };
   }
   if (light instanceof PointLight) {
-    return { kind: 'point', light, radiance, position: transformPoint(frameView, light.position, light), range: light.range };
+    return {
+      kind: 'point',
+      light,
+      radiance,
+      position: transformPoint(frameView, light.position, light),
+      range: light.range,
+    };
   }
   throw new TypeError(`unknown light type ${(light as Light).constructor.name}`);
 }

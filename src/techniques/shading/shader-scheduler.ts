@@ -13,7 +13,11 @@ import type { ShadingOptions } from './options.js';
 import type { StandardShader } from './standard-shader.js';
 import type { ActivePass } from '../core/technique.js';
 
-interface Running { attribute: Attribute; shader: Shader; paused: boolean }
+interface Running {
+  attribute: Attribute;
+  shader: Shader;
+  paused: boolean;
+}
 
 /** The local techniques of one frame. */
 export class ShaderScheduler {
@@ -22,7 +26,10 @@ export class ShaderScheduler {
   /** Started shaders of the current pass, outermost first. */
   private running: Running[] = [];
 
-  constructor(private readonly standard: StandardShader, private readonly make: (attribute: Attribute) => Shader | null) {}
+  constructor(
+    private readonly standard: StandardShader,
+    private readonly make: (attribute: Attribute) => Shader | null,
+  ) {}
 
   /** Draws `item` in `pass` with the shader responsible for it. */
   shade(item: DrawItem, view: PassView, pass: ActivePass, options: ShadingOptions): void {

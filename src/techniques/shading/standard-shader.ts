@@ -50,7 +50,10 @@ export interface SurfaceNormalMap {
 export class StandardShader extends Shader {
   private readonly packed = new WeakMap<readonly ViewLight[], LightUniforms>();
 
-  constructor(private readonly resources: RenderResources, private readonly lighting: StandardFeatures['lighting'] = 'blinn-phong') {
+  constructor(
+    private readonly resources: RenderResources,
+    private readonly lighting: StandardFeatures['lighting'] = 'blinn-phong',
+  ) {
     super();
   }
 
@@ -83,7 +86,14 @@ export class StandardShader extends Shader {
   }
 
   /** Draws `item` with extra uniforms (for shaders built on the standard program); with `instances`, as many shapes at once. */
-  protected draw(item: DrawItem, view: PassView, options: ShadingOptions, uniforms: Record<string, UniformValue>, normalMap?: SurfaceNormalMap, instances?: { matrices: Float32Array; count: number }): void {
+  protected draw(
+    item: DrawItem,
+    view: PassView,
+    options: ShadingOptions,
+    uniforms: Record<string, UniformValue>,
+    normalMap?: SurfaceNormalMap,
+    instances?: { matrices: Float32Array; count: number },
+  ): void {
     const { material, shape } = item;
     const { geometry } = shape;
     const { lights, shadowed } = this.split(item.lights, options);
@@ -91,7 +101,8 @@ export class StandardShader extends Shader {
     const texture = item.texture && geometry.uvs ? this.resources.textures.get(item.texture) : null;
     const bump = normalMap && geometry.uvs ? this.resources.textures.get(normalMap.texture) : null;
     // Tangents and normals come from the mesh, or are generated where it has none.
-    const meshes = bump && (!geometry.tangents || !geometry.normals) ? this.resources.tangentMeshes : this.resources.meshes;
+    const meshes =
+      bump && (!geometry.tangents || !geometry.normals) ? this.resources.tangentMeshes : this.resources.meshes;
     const features: StandardFeatures = {
       directionalLights: lights.counts.directional,
       pointLights: lights.counts.point,
@@ -108,11 +119,17 @@ export class StandardShader extends Shader {
       shadowMap: options.shadow?.kind ?? 'none',
       shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
       reflection: options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none',
-      shadowedLights: shadowed.map(({ light, lookup }) => ({ light: light.kind as 'directional' | 'point' | 'spot', map: lookup.kind, tapsPerSide: lookup.tapsPerSide })),
+      shadowedLights: shadowed.map(({ light, lookup }) => ({
+        light: light.kind as 'directional' | 'point' | 'spot',
+        map: lookup.kind,
+        tapsPerSide: lookup.tapsPerSide,
+      })),
       ...(options.peel ? { depthPeel: true } : {}),
       ...(instances ? { instanced: true } : {}),
     };
-    const program = this.resources.programs.get(standardFeatureKey(features), () => composeStandardProgram(features, options.shadow?.chunks ?? shadowed[0]?.lookup.chunks));
+    const program = this.resources.programs.get(standardFeatureKey(features), () =>
+      composeStandardProgram(features, options.shadow?.chunks ?? shadowed[0]?.lookup.chunks),
+    );
     program.use();
     const single = options.singleLight !== undefined;
     if (!instances) {
@@ -161,8 +178,14 @@ export class StandardShader extends Shader {
       program.set(shadowedLightUniforms(entry, j));
     });
     const { device } = this.resources;
-    const faces = material.doubleSided || options.csg ? options.faces ?? 'both' : 'front';
-    device.state.push({ cull: { enabled: faces !== 'both', face: faces === 'back' ? 'front' : 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
+    const faces = material.doubleSided || options.csg ? (options.faces ?? 'both') : 'front';
+    device.state.push({
+      cull: {
+        enabled: faces !== 'both',
+        face: faces === 'back' ? 'front' : 'back',
+        frontFace: mirrored ? 'cw' : 'ccw',
+      },
+    });
     try {
       if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count);
       else meshes.draw(geometry);
@@ -177,7 +200,11 @@ export class StandardShader extends Shader {
     if (suffix === '') program.set(values);
     else for (const name in values) program.set({ [`${name}${suffix}`]: values[name]! });
     const { gl } = this.resources.device;
-    program.setTexture(`uShadowMap${suffix}`, lookup.texture, lookup.kind === 'cube' ? gl.TEXTURE_CUBE_MAP : gl.TEXTURE_2D);
+    program.setTexture(
+      `uShadowMap${suffix}`,
+      lookup.texture,
+      lookup.kind === 'cube' ? gl.TEXTURE_CUBE_MAP : gl.TEXTURE_2D,
+    );
     if (lookup.soft) {
       program.setTexture(`uShadowCasterDistance${suffix}`, lookup.soft.casterDistance);
       program.setTexture(`uShadowWidth${suffix}`, lookup.soft.width);
@@ -185,9 +212,13 @@ export class StandardShader extends Shader {
   }
 
   /** The lights packed into the program's arrays, and the merged shadowed ones apart (§6.5). */
-  private split(lights: readonly ViewLight[], options: ShadingOptions): { lights: LightUniforms; shadowed: readonly ShadowedViewLight[] } {
+  private split(
+    lights: readonly ViewLight[],
+    options: ShadingOptions,
+  ): { lights: LightUniforms; shadowed: readonly ShadowedViewLight[] } {
     const merged = options.shadowedLights;
-    if (!merged || merged.size === 0 || options.singleLight) return { lights: this.lightsFor(lights, options), shadowed: [] };
+    if (!merged || merged.size === 0 || options.singleLight)
+      return { lights: this.lightsFor(lights, options), shadowed: [] };
     const shadowed: ShadowedViewLight[] = [];
     const rest: ViewLight[] = [];
     for (const l of lights) {

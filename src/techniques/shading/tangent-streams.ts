@@ -8,7 +8,12 @@ import type { MeshStreams } from '../core/mesh-buffers.js';
 /** Normals (the mesh's own, or area-weighted ones), uvs and tangents (the mesh's own, or generated). */
 export function tangentStreams(mesh: Mesh): MeshStreams {
   if (!mesh.uvs) throw new TypeError(`${mesh.name || 'mesh'}: tangents need uvs`);
-  const copy = new Mesh({ positions: mesh.positions, uvs: mesh.uvs, ...(mesh.normals ? { normals: mesh.normals } : {}), ...(mesh.indices ? { indices: mesh.indices } : {}) });
+  const copy = new Mesh({
+    positions: mesh.positions,
+    uvs: mesh.uvs,
+    ...(mesh.normals ? { normals: mesh.normals } : {}),
+    ...(mesh.indices ? { indices: mesh.indices } : {}),
+  });
   if (!mesh.tangents) copy.computeTangents();
   else copy.computeNormals();
   return { normals: copy.normals, uvs: copy.uvs, tangents: mesh.tangents ?? copy.tangents };

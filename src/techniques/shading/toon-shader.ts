@@ -11,7 +11,10 @@ import type { RenderResources } from '../core/render-resources.js';
 
 /** Evaluates `ToonShading`. */
 export class ToonShader extends NprShader {
-  constructor(resources: RenderResources, private readonly attribute: ToonShading) {
+  constructor(
+    resources: RenderResources,
+    private readonly attribute: ToonShading,
+  ) {
     super(resources, 'toon');
   }
 

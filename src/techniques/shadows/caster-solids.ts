@@ -20,5 +20,8 @@ export interface CasterSolids {
    * product's depth, calls it per primitive with depth test EQUAL (a soft map writes
    * its caster distances so): it draws the primitive's shapes with the same matrix.
    */
-  draw(clipFromObject: (worldMatrix: ReadonlyMat4) => Float32Array, shadeEqual?: (worldMatrix: ReadonlyMat4, shapes: readonly Shape[]) => void): void;
+  draw(
+    clipFromObject: (worldMatrix: ReadonlyMat4) => Float32Array,
+    shadeEqual?: (worldMatrix: ReadonlyMat4, shapes: readonly Shape[]) => void,
+  ): void;
 }

@@ -64,11 +64,26 @@ export class ShadowDeclarations {
     const csg = membership && csgSolidLabel(membership);
     // A solid's shape can stay as it is while the solid changes around it (another operation, a complement more).
     const complement = engine.mono('csg-complement')?.attribute;
-    const csgKey = membership && (membership.form === 'tree'
-      ? [membership.root, membership.root.deepVersion()]
-      : [membership.product.attribute, membership.product.attribute.version, complement ?? null, complement?.version ?? -1]);
-    const participant: ShadowParticipant = { shape, worldMatrix, bounds: transformBounds(shape.geometry.bounds, worldMatrix), ...(csg && csgKey ? { csg, csgKey } : {}) };
-    for (const [entries, role] of [[casting, 'casters'], [shadowed, 'receivers']] as const) {
+    const csgKey =
+      membership &&
+      (membership.form === 'tree'
+        ? [membership.root, membership.root.deepVersion()]
+        : [
+            membership.product.attribute,
+            membership.product.attribute.version,
+            complement ?? null,
+            complement?.version ?? -1,
+          ]);
+    const participant: ShadowParticipant = {
+      shape,
+      worldMatrix,
+      bounds: transformBounds(shape.geometry.bounds, worldMatrix),
+      ...(csg && csgKey ? { csg, csgKey } : {}),
+    };
+    for (const [entries, role] of [
+      [casting, 'casters'],
+      [shadowed, 'receivers'],
+    ] as const) {
       for (const entry of entries) {
         const light = (entry.attribute as ShadowRole).light;
         let lists = this.byLight.get(light);
@@ -89,12 +104,21 @@ export class ShadowDeclarations {
     for (const [light, { casters, receivers }] of this.byLight) {
       const instances = inspection.lights.filter((l) => l.light === light);
       if (instances.length > 1) {
-        throw new InvalidValueError(light.label(), 'shadow',
-          `is reached ${instances.length} times (it is in a shared subgraph), so which of its places casts the shadow named by ShadowCasting/Shadowed is ambiguous; give each place its own light`);
+        throw new InvalidValueError(
+          light.label(),
+          'shadow',
+          `is reached ${instances.length} times (it is in a shared subgraph), so which of its places casts the shadow named by ShadowCasting/Shadowed is ambiguous; give each place its own light`,
+        );
       }
-      if (instances.length === 0) skipped.push({ light, why: 'it is named by ShadowCasting/Shadowed but not in the scene (or under an inactive Switch child)' });
-      else if (casters.length === 0) skipped.push({ light, why: 'no shape casts its shadow (no ShadowCasting names it)' });
-      else if (receivers.length === 0) skipped.push({ light, why: 'no shape receives its shadow (no Shadowed names it)' });
+      if (instances.length === 0)
+        skipped.push({
+          light,
+          why: 'it is named by ShadowCasting/Shadowed but not in the scene (or under an inactive Switch child)',
+        });
+      else if (casters.length === 0)
+        skipped.push({ light, why: 'no shape casts its shadow (no ShadowCasting names it)' });
+      else if (receivers.length === 0)
+        skipped.push({ light, why: 'no shape receives its shadow (no Shadowed names it)' });
       else lights.push({ light, casters, receivers, instance: instances[0]! });
     }
     return { lights, skipped };

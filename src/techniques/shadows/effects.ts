@@ -6,7 +6,14 @@
  */
 import type { Camera } from '../../scene/camera.js';
 import type { Shape } from '../../scene/shape.js';
-import type { EffectDeclarations, EffectEvaluation, EffectExplanation, EffectModule, EvaluationContext, TechniqueSlots } from '../core/effect-module.js';
+import type {
+  EffectDeclarations,
+  EffectEvaluation,
+  EffectExplanation,
+  EffectModule,
+  EvaluationContext,
+  TechniqueSlots,
+} from '../core/effect-module.js';
 import type { Engine } from '../core/engine.js';
 import type { OmissionNote } from '../core/explain.js';
 import type { FrameServices } from '../core/frame-services.js';
@@ -33,7 +40,9 @@ export interface ShadowEffectsOptions {
 const MAX_MERGED_SHADOWS = 4;
 
 const techniqueClassNames: Record<ShadowChoice['technique'], string> = {
-  'shadow-map': 'ShadowMapTechnique', 'shadow-volume': 'ShadowVolumeTechnique', 'soft-shadow-map': 'SoftShadowMapTechnique',
+  'shadow-map': 'ShadowMapTechnique',
+  'shadow-volume': 'ShadowVolumeTechnique',
+  'soft-shadow-map': 'SoftShadowMapTechnique',
 };
 
 /** The shadow module with these options. */
@@ -79,7 +88,10 @@ class ShadowEffectDeclarations implements EffectDeclarations {
   }
 
   evaluate({ camera, stencilBits, core }: EvaluationContext): EffectEvaluation | null {
-    const choices = this.shadows.lights.map((shadow) => ({ shadow, choice: chooseShadowTechnique(shadow, camera, stencilBits, [...core.mirrors, ...core.reflectors]) }));
+    const choices = this.shadows.lights.map((shadow) => ({
+      shadow,
+      choice: chooseShadowTechnique(shadow, camera, stencilBits, [...core.mirrors, ...core.reflectors]),
+    }));
     this.choices = choices;
     if (choices.length === 0) return null;
     const merge = this.merge;
@@ -106,9 +118,16 @@ class ShadowEffectDeclarations implements EffectDeclarations {
   }
 
   explain(camera: Camera): EffectExplanation {
-    const header = this.choices.some((c) => c.choice.technique === 'shadow-volume') && !camera.orthographic
-      ? ['projection: no far plane (shadow volumes reach infinity)'] : [];
-    header.push(...this.choices.map(({ shadow, choice }) => `shadow: ${shadow.light.label()} by ${techniqueClassNames[choice.technique]} (${choice.why})`));
+    const header =
+      this.choices.some((c) => c.choice.technique === 'shadow-volume') && !camera.orthographic
+        ? ['projection: no far plane (shadow volumes reach infinity)']
+        : [];
+    header.push(
+      ...this.choices.map(
+        ({ shadow, choice }) =>
+          `shadow: ${shadow.light.label()} by ${techniqueClassNames[choice.technique]} (${choice.why})`,
+      ),
+    );
     const omissions: OmissionNote[] = [];
     if (this.shadows.lights.length === 0 && this.shadows.skipped.length === 0) {
       omissions.push({ what: 'shadow techniques', why: 'no ShadowCasting or Shadowed in the scene' });

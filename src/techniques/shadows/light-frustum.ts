@@ -53,7 +53,8 @@ function corners(b: Bounds): vec3[] {
 }
 
 function centreOf(list: readonly Bounds[]): vec3 {
-  const min = vec3.fromValues(Infinity, Infinity, Infinity), max = vec3.fromValues(-Infinity, -Infinity, -Infinity);
+  const min = vec3.fromValues(Infinity, Infinity, Infinity),
+    max = vec3.fromValues(-Infinity, -Infinity, -Infinity);
   for (const b of list) {
     vec3.min(min, min, b.min);
     vec3.max(max, max, b.max);
@@ -72,31 +73,59 @@ function lookAlong(eye: ReadonlyVec3, direction: ReadonlyVec3): mat4 {
  * bounds) for a `size`² map whose filter reaches `margin` texels beyond a point.
  * Returns null when no receiver can be in the casters' shadow region at all.
  */
-export function fitLightFrustum(light: LightInstance, casters: readonly Bounds[], receivers: readonly Bounds[], size: number, margin: number): LightFrustum | null {
-  if (light.light instanceof DirectionalLight) return fitDirectional(light.worldDirection!, casters, receivers, size, margin);
-  if (light.light instanceof SpotLight) return fitSpot(light.worldPosition!, light.worldDirection!, light.light.angle, casters, receivers, size, margin);
+export function fitLightFrustum(
+  light: LightInstance,
+  casters: readonly Bounds[],
+  receivers: readonly Bounds[],
+  size: number,
+  margin: number,
+): LightFrustum | null {
+  if (light.light instanceof DirectionalLight)
+    return fitDirectional(light.worldDirection!, casters, receivers, size, margin);
+  if (light.light instanceof SpotLight)
+    return fitSpot(light.worldPosition!, light.worldDirection!, light.light.angle, casters, receivers, size, margin);
   return fitCube(light.worldPosition!, casters, receivers, size);
 }
 
-function fitDirectional(direction: ReadonlyVec3, casters: readonly Bounds[], receivers: readonly Bounds[], size: number, margin: number): MapFrustum | null {
+function fitDirectional(
+  direction: ReadonlyVec3,
+  casters: readonly Bounds[],
+  receivers: readonly Bounds[],
+  size: number,
+  margin: number,
+): MapFrustum | null {
   const view = lookAlong(centreOf(casters), direction);
   const p = vec3.create();
-  let x0 = Infinity, x1 = -Infinity, y0 = Infinity, y1 = -Infinity, zNear = -Infinity, zFar = Infinity;
+  let x0 = Infinity,
+    x1 = -Infinity,
+    y0 = Infinity,
+    y1 = -Infinity,
+    zNear = -Infinity,
+    zFar = Infinity;
   for (const b of casters) {
     for (const c of corners(b)) {
       vec3.transformMat4(p, c, view);
-      x0 = Math.min(x0, p[0]); x1 = Math.max(x1, p[0]);
-      y0 = Math.min(y0, p[1]); y1 = Math.max(y1, p[1]);
-      zNear = Math.max(zNear, p[2]); zFar = Math.min(zFar, p[2]);
+      x0 = Math.min(x0, p[0]);
+      x1 = Math.max(x1, p[0]);
+      y0 = Math.min(y0, p[1]);
+      y1 = Math.max(y1, p[1]);
+      zNear = Math.max(zNear, p[2]);
+      zFar = Math.min(zFar, p[2]);
     }
   }
   let reached = false;
   for (const b of receivers) {
-    let rx0 = Infinity, rx1 = -Infinity, ry0 = Infinity, ry1 = -Infinity, rz = Infinity;
+    let rx0 = Infinity,
+      rx1 = -Infinity,
+      ry0 = Infinity,
+      ry1 = -Infinity,
+      rz = Infinity;
     for (const c of corners(b)) {
       vec3.transformMat4(p, c, view);
-      rx0 = Math.min(rx0, p[0]); rx1 = Math.max(rx1, p[0]);
-      ry0 = Math.min(ry0, p[1]); ry1 = Math.max(ry1, p[1]);
+      rx0 = Math.min(rx0, p[0]);
+      rx1 = Math.max(rx1, p[0]);
+      ry0 = Math.min(ry0, p[1]);
+      ry1 = Math.max(ry1, p[1]);
       rz = Math.min(rz, p[2]);
     }
     // Only receivers beside the casters' footprint and behind their nearest point can be shadowed.
@@ -109,24 +138,45 @@ function fitDirectional(direction: ReadonlyVec3, casters: readonly Bounds[], rec
   // The filter's reach and a texel of slack on every side, so the footprint's edge is inside the map.
   const pad = (extent * (margin + 1)) / Math.max(size - 2 * (margin + 1), 1);
   const depthPad = Math.max(zNear - zFar, extent) * 1e-3;
-  const projection = mat4.ortho(new Float64Array(16) as unknown as mat4, x0 - pad, x1 + pad, y0 - pad, y1 + pad, -(zNear + depthPad), -(zFar - depthPad));
+  const projection = mat4.ortho(
+    new Float64Array(16) as unknown as mat4,
+    x0 - pad,
+    x1 + pad,
+    y0 - pad,
+    y1 + pad,
+    -(zNear + depthPad),
+    -(zFar - depthPad),
+  );
   const texelPerUnit = (Math.max(x1 - x0, y1 - y0) + 2 * pad) / size;
   return { kind: '2d', view, projection, perspective: false, texelPerUnit, position: undefined };
 }
 
 function fitSpot(
-  position: ReadonlyVec3, direction: ReadonlyVec3, angle: number, casters: readonly Bounds[], receivers: readonly Bounds[], size: number, margin: number,
+  position: ReadonlyVec3,
+  direction: ReadonlyVec3,
+  angle: number,
+  casters: readonly Bounds[],
+  receivers: readonly Bounds[],
+  size: number,
+  margin: number,
 ): MapFrustum | null {
   const view = lookAlong(position, direction);
   const p = vec3.create();
   const coneTan = Math.tan(angle);
-  let spread = 0, near = Infinity, far = 0, straddles = false, extent = 0;
+  let spread = 0,
+    near = Infinity,
+    far = 0,
+    straddles = false,
+    extent = 0;
   for (const b of casters) {
     extent = Math.max(extent, vec3.distance(b.min, b.max));
     for (const c of corners(b)) {
       vec3.transformMat4(p, c, view);
       const depth = -p[2];
-      if (depth <= 0) { straddles = true; continue; }
+      if (depth <= 0) {
+        straddles = true;
+        continue;
+      }
       spread = Math.max(spread, Math.abs(p[0]) / depth, Math.abs(p[1]) / depth);
       near = Math.min(near, depth);
       far = Math.max(far, depth);
@@ -152,9 +202,16 @@ function boxDistance(point: ReadonlyVec3, b: Bounds): number {
   return Math.sqrt(sum);
 }
 
-function fitCube(position: ReadonlyVec3, casters: readonly Bounds[], receivers: readonly Bounds[], size: number): CubeFrustum | null {
-  let far = 0, nearest = Infinity;
-  for (const b of [...casters, ...receivers]) for (const c of corners(b)) far = Math.max(far, vec3.distance(c, position));
+function fitCube(
+  position: ReadonlyVec3,
+  casters: readonly Bounds[],
+  receivers: readonly Bounds[],
+  size: number,
+): CubeFrustum | null {
+  let far = 0,
+    nearest = Infinity;
+  for (const b of [...casters, ...receivers])
+    for (const c of corners(b)) far = Math.max(far, vec3.distance(c, position));
   for (const b of casters) nearest = Math.min(nearest, boxDistance(position, b));
   if (far <= 0) return null;
   far *= 1.01;
@@ -168,7 +225,11 @@ function fitCube(position: ReadonlyVec3, casters: readonly Bounds[], receivers: 
 }
 
 /** `light view-projection × world` in float64. */
-export function lightModelViewProjection(frustum: { readonly projection: ReadonlyMat4 }, view: ReadonlyMat4, world: ReadonlyMat4): mat4 {
+export function lightModelViewProjection(
+  frustum: { readonly projection: ReadonlyMat4 },
+  view: ReadonlyMat4,
+  world: ReadonlyMat4,
+): mat4 {
   const m = mat4.multiply(new Float64Array(16) as unknown as mat4, view, world);
   return mat4.multiply(m, frustum.projection, m);
 }

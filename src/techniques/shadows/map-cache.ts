@@ -13,7 +13,10 @@ import { ShadowWidthMap } from './width-map.js';
 
 /** A soft shadow's map: depth to compare plus caster distance, and its width map (§3.4.3). */
 export class SoftShadowStorage {
-  constructor(readonly map: RenderTarget, readonly width: ShadowWidthMap) {}
+  constructor(
+    readonly map: RenderTarget,
+    readonly width: ShadowWidthMap,
+  ) {}
 
   /** True while every part lives. */
   get alive(): boolean {
@@ -35,15 +38,30 @@ export type ShadowMapKind = '2d' | 'cube' | 'soft';
 
 function storageFits(storage: ShadowMapStorage, kind: ShadowMapKind, size: number, stencil: boolean): boolean {
   if (!storage.alive) return false;
-  if (kind === 'cube') return storage instanceof CubeDepthTarget && storage.size === size && storage.stencil === stencil;
+  if (kind === 'cube')
+    return storage instanceof CubeDepthTarget && storage.size === size && storage.stencil === stencil;
   if (kind === 'soft') return storage instanceof SoftShadowStorage && storage.map.width === size;
-  return storage instanceof RenderTarget && storage.width === size && (storage.depthFormat === 'depth24-stencil8') === stencil;
+  return (
+    storage instanceof RenderTarget &&
+    storage.width === size &&
+    (storage.depthFormat === 'depth24-stencil8') === stencil
+  );
 }
 
-function makeStorage(device: GLDevice, kind: ShadowMapKind, size: number, label: string, stencil: boolean): ShadowMapStorage {
+function makeStorage(
+  device: GLDevice,
+  kind: ShadowMapKind,
+  size: number,
+  label: string,
+  stencil: boolean,
+): ShadowMapStorage {
   if (kind === 'cube') return new CubeDepthTarget(device, size, label, stencil);
   // CSG casters are drawn into the map by the CSG library, which counts in the stencil.
-  const depth = { format: stencil ? 'depth24-stencil8' as const : 'depth24' as const, sampled: true, compare: true };
+  const depth = {
+    format: stencil ? ('depth24-stencil8' as const) : ('depth24' as const),
+    sampled: true,
+    compare: true,
+  };
   if (kind === '2d') return new RenderTarget(device, { width: size, height: size, color: [], depth, label });
   const map = new RenderTarget(device, { width: size, height: size, color: ['r32f'], depth, label });
   try {
@@ -73,12 +91,21 @@ export class ShadowMapCache {
   /** Maps rendered since the renderer was made (a static walkthrough adds none). */
   renders = 0;
 
-  constructor(private readonly device: GLDevice, private readonly clock: { readonly frame: number }) {}
+  constructor(
+    private readonly device: GLDevice,
+    private readonly clock: { readonly frame: number },
+  ) {}
 
   /**
    * The map of `light` in the wanted kind and size (with a stencil when `stencil`), and whether its content is that of `signature` (then it need not be rendered).
    */
-  acquire(light: Light, kind: ShadowMapKind, size: number, signature: readonly unknown[], stencil = false): { storage: ShadowMapStorage; current: boolean } {
+  acquire(
+    light: Light,
+    kind: ShadowMapKind,
+    size: number,
+    signature: readonly unknown[],
+    stencil = false,
+  ): { storage: ShadowMapStorage; current: boolean } {
     let entry = this.entries.get(light);
     if (!entry || !storageFits(entry.storage, kind, size, stencil)) {
       entry?.storage.dispose();

@@ -63,7 +63,12 @@ export class ShadowMapTechnique extends Technique {
    * adds the width map; `merged` leaves the light in the main pass, which applies the
    * lookup itself (§6.5), instead of adding it in a light pass of its own.
    */
-  constructor(private readonly services: FrameServices, private readonly shadow: ShadowedLight, private readonly why: string, options: { soft?: boolean; merged?: boolean } = {}) {
+  constructor(
+    private readonly services: FrameServices,
+    private readonly shadow: ShadowedLight,
+    private readonly why: string,
+    options: { soft?: boolean; merged?: boolean } = {},
+  ) {
     super();
     this.soft = options.soft ?? false;
     this.merged = options.merged ?? false;
@@ -93,14 +98,27 @@ export class ShadowMapTechnique extends Technique {
     const { mapSize, filterTaps, slopeBias } = light.shadow;
     const tapsPerSide = Math.sqrt(filterTaps);
     const kindWanted = this.soft ? 'soft' : '2d';
-    const fit = fitted(this.shadow, kindWanted, [mapSize, tapsPerSide, slopeBias], () => fitLightFrustum(instance, casters.map((c) => c.bounds), receivers.map((r) => r.bounds), mapSize, tapsPerSide));
+    const fit = fitted(this.shadow, kindWanted, [mapSize, tapsPerSide, slopeBias], () =>
+      fitLightFrustum(
+        instance,
+        casters.map((c) => c.bounds),
+        receivers.map((r) => r.bounds),
+        mapSize,
+        tapsPerSide,
+      ),
+    );
     const { frustum } = fit;
     // No receiver lies where a caster could shadow it: the light stays in the main pass,
     // and a merged main pass, which reads the map, gets it declared but not drawn.
     if (!frustum) {
       if (this.merged) {
         for (const t of ShadowMapTechnique.textures(light, this.soft)) {
-          frame.requestPass({ name: `${t.kind === 'texture' ? t.name : ''}:empty`, type: 'geometry-only', writes: [t], reason: 'no receiver lies where a caster could shadow it: nothing to draw' });
+          frame.requestPass({
+            name: `${t.kind === 'texture' ? t.name : ''}:empty`,
+            type: 'geometry-only',
+            writes: [t],
+            reason: 'no receiver lies where a caster could shadow it: nothing to draw',
+          });
         }
       }
       return;
@@ -108,7 +126,12 @@ export class ShadowMapTechnique extends Technique {
     this.frustum = frustum;
     const kind = frustum.kind === 'cube' ? 'cube' : this.soft ? 'soft' : '2d';
     this.signature = fit.signature ??= [
-      kind, mapSize, slopeBias, ...(frustum.kind === 'cube' ? [...frustum.position, frustum.near, frustum.far] : [...frustum.view, ...frustum.projection]),
+      kind,
+      mapSize,
+      slopeBias,
+      ...(frustum.kind === 'cube'
+        ? [...frustum.position, frustum.near, frustum.far]
+        : [...frustum.view, ...frustum.projection]),
       ...casters.flatMap((c) => [c.shape.geometry, c.shape.geometry.version, ...c.worldMatrix, ...(c.csgKey ?? [])]),
     ];
     const acquired = this.services.resources.shadowMaps.acquire(light, kind, mapSize, this.signature, this.csgCasters);
@@ -132,12 +155,20 @@ export class ShadowMapTechnique extends Technique {
       // Casters are culled by the volume the map is drawn in: a fitted frustum holds every caster that can shadow a receiver.
       const faceView = frustum.kind === 'cube' ? frustum.faceViews[index]! : frustum.view;
       frame.requestPass({
-        name: passName, type: 'geometry-only', writes: [map],
-        culling: { kind: 'clip', clip: clipVolume(frustum.projection, faceView), what: frustum.kind === 'cube' ? `the ${face.slice(1)} face of the light's cube` : 'the light\'s frustum' },
+        name: passName,
+        type: 'geometry-only',
+        writes: [map],
+        culling: {
+          kind: 'clip',
+          clip: clipVolume(frustum.projection, faceView),
+          what: frustum.kind === 'cube' ? `the ${face.slice(1)} face of the light's cube` : "the light's frustum",
+        },
         reason: this.current
           ? 'reused: the light, its frustum and its casters are unchanged since the map was rendered'
-          : `renders the depth of ${casterCount} into a ${mapSize}² ${frustum.kind === 'cube' ? 'cube face' : 'map'} (${describeFrustum(frustum)})`
-            + (this.merged && index === faces.length - 1 ? `; the main pass applies it to ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} itself (${filter}; merged, §6.5; ${this.why})` : ''),
+          : `renders the depth of ${casterCount} into a ${mapSize}² ${frustum.kind === 'cube' ? 'cube face' : 'map'} (${describeFrustum(frustum)})` +
+            (this.merged && index === faces.length - 1
+              ? `; the main pass applies it to ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} itself (${filter}; merged, §6.5; ${this.why})`
+              : ''),
       });
     });
     const reads = [depth(), map];
@@ -145,15 +176,24 @@ export class ShadowMapTechnique extends Technique {
       const width = texture(`shadow-width:${name}`);
       this.widthPass = `shadow-width:${name}`;
       frame.requestPass({
-        name: this.widthPass, type: 'non-shading', reads: [map], writes: [width],
-        reason: this.current ? 'reused with its map' : `turns the caster coverage into a ${Math.min(mapSize, SHADOW_WIDTH_MAP_LIMIT)}² shadow-width map on the GPU (distance transform up to ${SHADOW_WIDTH_MAX_TEXELS} of its texels)`,
+        name: this.widthPass,
+        type: 'non-shading',
+        reads: [map],
+        writes: [width],
+        reason: this.current
+          ? 'reused with its map'
+          : `turns the caster coverage into a ${Math.min(mapSize, SHADOW_WIDTH_MAP_LIMIT)}² shadow-width map on the GPU (distance transform up to ${SHADOW_WIDTH_MAX_TEXELS} of its texels)`,
       });
       reads.push(width);
     }
     if (this.merged) return;
     this.lightPass = `shadow-light:${name}`;
     frame.requestPass({
-      name: this.lightPass, type: 'single-light', light, reads, writes: [color('add')],
+      name: this.lightPass,
+      type: 'single-light',
+      light,
+      reads,
+      writes: [color('add')],
       reason: `adds ${name}, shadowed on ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} by ${casterCount} (${filter}; ${this.why})`,
     });
   }
@@ -166,7 +206,9 @@ export class ShadowMapTechnique extends Technique {
     if (face !== undefined) {
       if (this.current) return false;
       if (this.receiversUnseen()) {
-        pass.skip(`none of the ${this.shadow.receivers.length} receiver instance(s) is in the camera's view or a mirror's: the map is not rendered (§6.5)`);
+        pass.skip(
+          `none of the ${this.shadow.receivers.length} receiver instance(s) is in the camera's view or a mirror's: the map is not rendered (§6.5)`,
+        );
         return false;
       }
       const storage = this.storage!;
@@ -174,13 +216,19 @@ export class ShadowMapTechnique extends Technique {
       const size = target instanceof CubeDepthTarget ? target.size : target.width;
       // The binding is answered from the client side; DEPTH_CLEAR_VALUE would wait for the GPU
       // in Chrome, so the frame's clear depth comes from its convention instead.
-      this.restore = { framebuffer: gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null, clearDepth: this.services.view.convention.clearDepth };
+      this.restore = {
+        framebuffer: gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null,
+        clearDepth: this.services.view.convention.clearDepth,
+      };
       gl.bindFramebuffer(gl.FRAMEBUFFER, target instanceof CubeDepthTarget ? target.faces[face]! : target.handle);
       const soft = storage instanceof SoftShadowStorage;
       device.state.push({
-        viewport: [0, 0, size, size], scissor: { enabled: false },
+        viewport: [0, 0, size, size],
+        scissor: { enabled: false },
         depth: { test: true, write: true, func: 'less', clip: 'negative-one-to-one' },
-        colorMask: soft ? [true, false, false, false] : [false, false, false, false], blend: { enabled: false }, stencil: { test: false },
+        colorMask: soft ? [true, false, false, false] : [false, false, false, false],
+        blend: { enabled: false },
+        stencil: { test: false },
         // Both faces: open meshes and single planes cast too. The slope-scaled offset keeps receivers from shadowing themselves.
         cull: { enabled: false },
         polygonOffset: { enabled: true, factor: this.shadow.light.shadow.slopeBias, units: 2 },
@@ -197,7 +245,8 @@ export class ShadowMapTechnique extends Technique {
     }
     if (pass.name === this.widthPass) {
       const storage = this.storage as SoftShadowStorage;
-      if (!this.current && !this.receiversUnseen()) storage.width.compute(this.services.resources, storage.map.colorTextures[0]!);
+      if (!this.current && !this.receiversUnseen())
+        storage.width.compute(this.services.resources, storage.map.colorTextures[0]!);
       return false;
     }
     if (pass.name === this.lightPass) {
@@ -229,7 +278,8 @@ export class ShadowMapTechnique extends Technique {
   /** Map passes draw the light's casters; the light pass draws what the light reaches. */
   override prepareEval(pass: ActivePass, _shape: Shape, engine: Engine): boolean {
     const { light } = this.shadow;
-    if (this.mapPasses.has(pass.name)) return engine.poly('shadow-casting').some((a) => (a.attribute as ShadowRole).light === light);
+    if (this.mapPasses.has(pass.name))
+      return engine.poly('shadow-casting').some((a) => (a.attribute as ShadowRole).light === light);
     if (pass.name === this.lightPass) return engine.poly('light').some((a) => a.attribute === light);
     return true;
   }
@@ -246,10 +296,14 @@ export class ShadowMapTechnique extends Technique {
     const program = resources.programs.get(shadowDepthProgramKey(soft), () => composeShadowDepthProgram(soft));
     program.use();
     const view = frustum.kind === 'cube' ? frustum.faceViews[face]! : frustum.view;
-    program.set({ uLightModelViewProjection: Float32Array.from(lightModelViewProjection(frustum, view, engine.worldMatrix)) });
+    program.set({
+      uLightModelViewProjection: Float32Array.from(lightModelViewProjection(frustum, view, engine.worldMatrix)),
+    });
     if (soft && frustum.kind === '2d') {
       program.set({
-        uLightModelView: Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, view, engine.worldMatrix)),
+        uLightModelView: Float32Array.from(
+          mat4.multiply(new Float64Array(16) as unknown as mat4, view, engine.worldMatrix),
+        ),
         uPerspective: frustum.perspective,
       });
     }
@@ -270,7 +324,8 @@ export class ShadowMapTechnique extends Technique {
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, this.restore.framebuffer);
     device.gl.clearDepth(this.restore.clearDepth);
     this.restore = null;
-    if (face === this.mapPasses.size - 1) this.services.resources.shadowMaps.rendered(this.shadow.light, this.signature);
+    if (face === this.mapPasses.size - 1)
+      this.services.resources.shadowMaps.rendered(this.shadow.light, this.signature);
   }
 
   /**
@@ -292,7 +347,8 @@ export class ShadowMapTechnique extends Technique {
     solids.draw(clip, (worldMatrix, shapes) => {
       program.use();
       program.set({
-        uLightModelViewProjection: clip(worldMatrix), uPerspective: frustum.perspective,
+        uLightModelViewProjection: clip(worldMatrix),
+        uPerspective: frustum.perspective,
         uLightModelView: Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, view, worldMatrix)),
       });
       for (const shape of shapes) {
@@ -306,10 +362,14 @@ export class ShadowMapTechnique extends Technique {
     const { light } = this.shadow;
     const { mapSize, normalBias } = light.shadow;
     const storage = this.storage!;
-    const handle = storage instanceof CubeDepthTarget ? storage.handle : (storage instanceof SoftShadowStorage ? storage.map : storage).depthTexture!.handle;
-    const soft = storage instanceof SoftShadowStorage
-      ? { casterDistance: storage.map.colorTextures[0]!.handle, width: storage.width.result.handle }
-      : undefined;
+    const handle =
+      storage instanceof CubeDepthTarget
+        ? storage.handle
+        : (storage instanceof SoftShadowStorage ? storage.map : storage).depthTexture!.handle;
+    const soft =
+      storage instanceof SoftShadowStorage
+        ? { casterDistance: storage.map.colorTextures[0]!.handle, width: storage.width.result.handle }
+        : undefined;
     const cache = new WeakMap<PassView, ReturnType<ShadowMapLookup['uniforms']>>();
     return {
       kind: soft ? 'soft' : frustum.kind,
@@ -321,10 +381,15 @@ export class ShadowMapTechnique extends Technique {
         const cached = cache.get(view);
         if (cached) return cached;
         const viewToWorld = mat4.invert(new Float64Array(16) as unknown as mat4, view.view)!;
-        const lightPosition = frustum.position ? vec3.transformMat4(vec3.create(), frustum.position, view.view) : vec3.create();
+        const lightPosition = frustum.position
+          ? vec3.transformMat4(vec3.create(), frustum.position, view.view)
+          : vec3.create();
         const common = {
-          uShadowTexel: frustum.texelPerUnit, uShadowPerspective: frustum.kind === 'cube' || frustum.perspective,
-          uShadowNormalOffset: normalBias, uShadowLightPosition: Float32Array.from(lightPosition), uShadowMapSize: mapSize,
+          uShadowTexel: frustum.texelPerUnit,
+          uShadowPerspective: frustum.kind === 'cube' || frustum.perspective,
+          uShadowNormalOffset: normalBias,
+          uShadowLightPosition: Float32Array.from(lightPosition),
+          uShadowMapSize: mapSize,
         };
         let uniforms: ReturnType<ShadowMapLookup['uniforms']>;
         if (frustum.kind === 'cube') {
@@ -341,7 +406,10 @@ export class ShadowMapTechnique extends Technique {
           uniforms = soft
             ? {
                 // In shadow-map texels: the width map may be coarser than the map.
-                ...common, uShadowMatrix: Float32Array.from(m), uShadowMaxWidth: SHADOW_WIDTH_MAX_TEXELS * (storage as SoftShadowStorage).width.scale, uShadowLightSize: light.shadow.lightSize,
+                ...common,
+                uShadowMatrix: Float32Array.from(m),
+                uShadowMaxWidth: SHADOW_WIDTH_MAX_TEXELS * (storage as SoftShadowStorage).width.scale,
+                uShadowLightSize: light.shadow.lightSize,
                 uShadowDepthRange: orthographicRange(frustum.projection),
               }
             : { ...common, uShadowMatrix: Float32Array.from(m) };
@@ -367,7 +435,12 @@ interface Fit {
  */
 const fits = new WeakMap<ShadowedLight, Fit>();
 
-function fitted(shadow: ShadowedLight, kind: string, settings: readonly unknown[], fit: () => LightFrustum | null): Fit {
+function fitted(
+  shadow: ShadowedLight,
+  kind: string,
+  settings: readonly unknown[],
+  fit: () => LightFrustum | null,
+): Fit {
   const key = [kind, ...settings];
   const known = fits.get(shadow);
   if (known && known.settings.length === key.length && known.settings.every((v, i) => v === key[i])) return known;
@@ -385,6 +458,9 @@ function orthographicRange(p: mat4): [number, number] {
 }
 
 function describeFrustum(frustum: LightFrustum): string {
-  if (frustum.kind === 'cube') return `90° faces, near ${frustum.near.toPrecision(3)}, far ${frustum.far.toPrecision(3)}`;
-  return frustum.perspective ? 'perspective, fitted to the casters within the cone' : 'orthographic, fitted to the casters\' footprint';
+  if (frustum.kind === 'cube')
+    return `90° faces, near ${frustum.near.toPrecision(3)}, far ${frustum.far.toPrecision(3)}`;
+  return frustum.perspective
+    ? 'perspective, fitted to the casters within the cone'
+    : "orthographic, fitted to the casters' footprint";
 }

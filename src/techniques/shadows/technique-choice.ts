@@ -35,44 +35,63 @@ export const AUTO_VOLUME_TRIANGLE_LIMIT = 20000;
  * `stencilBits` bits and which has `mirrors` (reflections are drawn with other views,
  * which shadow maps serve and shadow volumes, built for the camera's view, do not).
  */
-export function chooseShadowTechnique(shadow: ShadowedLight, camera: Camera, stencilBits: number, mirrors: readonly { readonly shape: Shape; readonly attribute: Attribute }[] = []): ShadowChoice {
+export function chooseShadowTechnique(
+  shadow: ShadowedLight,
+  camera: Camera,
+  stencilBits: number,
+  mirrors: readonly { readonly shape: Shape; readonly attribute: Attribute }[] = [],
+): ShadowChoice {
   const { light, casters } = shadow;
   const requested = light.shadow.technique;
   const csg = casters.find((c) => c.csg);
-  if (requested === 'shadow-map') return { technique: 'shadow-map', why: 'shadow-map requested by its shadow settings' };
+  if (requested === 'shadow-map')
+    return { technique: 'shadow-map', why: 'shadow-map requested by its shadow settings' };
   if (requested === 'soft-shadow-map') {
     return light instanceof PointLight && !(light instanceof SpotLight)
-      ? { technique: 'shadow-map', why: 'soft-shadow-map requested, but a point light\'s cube map has no width map: hard PCF shadow' }
+      ? {
+          technique: 'shadow-map',
+          why: "soft-shadow-map requested, but a point light's cube map has no width map: hard PCF shadow",
+        }
       : { technique: 'soft-shadow-map', why: 'soft-shadow-map requested by its shadow settings' };
   }
   const open = casters.find((c) => !c.shape.geometry.topology().closed);
   const problem = csg
     ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry (§3.8.2)`
     : open
-    ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`
-    : camera.orthographic
-      ? `${camera.label()} is orthographic, and shadow volumes need a perspective projection with an infinite far plane`
-      : stencilBits < SHADOW_VOLUME_COUNT_BITS
-        ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
-        : mirrors.length > 0
-          ? `${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
-          : undefined;
+      ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`
+      : camera.orthographic
+        ? `${camera.label()} is orthographic, and shadow volumes need a perspective projection with an infinite far plane`
+        : stencilBits < SHADOW_VOLUME_COUNT_BITS
+          ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
+          : mirrors.length > 0
+            ? `${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
+            : undefined;
   if (requested === 'shadow-volume') {
-    if (problem) throw new ShadowTechniqueError(`${light.label()} asks for shadow volumes, but ${problem}; use technique "shadow-map" or "auto" for this light`);
+    if (problem)
+      throw new ShadowTechniqueError(
+        `${light.label()} asks for shadow volumes, but ${problem}; use technique "shadow-map" or "auto" for this light`,
+      );
     return { technique: 'shadow-volume', why: 'shadow-volume requested by its shadow settings' };
   }
   if (problem) return { technique: 'shadow-map', why: `auto: shadow map because ${problem}` };
   const triangles = casters.reduce((sum, c) => sum + c.shape.geometry.triangleCount, 0);
   if (triangles > AUTO_VOLUME_TRIANGLE_LIMIT) {
-    return { technique: 'shadow-map', why: `auto: shadow map because the casters have ${triangles} triangles (> ${AUTO_VOLUME_TRIANGLE_LIMIT}), too many for cheap volumes` };
+    return {
+      technique: 'shadow-map',
+      why: `auto: shadow map because the casters have ${triangles} triangles (> ${AUTO_VOLUME_TRIANGLE_LIMIT}), too many for cheap volumes`,
+    };
   }
-  return { technique: 'shadow-volume', why: `auto: exact shadow volumes, the ${casters.length} caster instance${casters.length === 1 ? ' is' : 's are'} closed (${triangles} triangles)` };
+  return {
+    technique: 'shadow-volume',
+    why: `auto: exact shadow volumes, the ${casters.length} caster instance${casters.length === 1 ? ' is' : 's are'} closed (${triangles} triangles)`,
+  };
 }
 
 function describeOpenness(t: { openEdges: number; nonManifoldEdges: number; inconsistentEdges: number }): string {
   const parts = [];
   if (t.openEdges) parts.push(`${t.openEdges} open edge${t.openEdges === 1 ? '' : 's'}`);
   if (t.nonManifoldEdges) parts.push(`${t.nonManifoldEdges} non-manifold edge${t.nonManifoldEdges === 1 ? '' : 's'}`);
-  if (t.inconsistentEdges) parts.push(`${t.inconsistentEdges} edge${t.inconsistentEdges === 1 ? '' : 's'} with flipped winding`);
+  if (t.inconsistentEdges)
+    parts.push(`${t.inconsistentEdges} edge${t.inconsistentEdges === 1 ? '' : 's'} with flipped winding`);
   return parts.join(', ') || 'no edges';
 }

@@ -24,7 +24,10 @@ export class ShadowVolumeCache {
   /** Volumes built since the renderer was made. */
   builds = 0;
 
-  constructor(private readonly device: GLDevice, private readonly clock: { readonly frame: number }) {}
+  constructor(
+    private readonly device: GLDevice,
+    private readonly clock: { readonly frame: number },
+  ) {}
 
   /** Draws the volume of `mesh` for the object-space `light` (w = 1 point, w = 0 direction); returns its triangle count. */
   draw(mesh: Mesh, light: readonly [number, number, number, number]): number {

@@ -34,7 +34,11 @@ export class ShadowVolumeTechnique extends Technique {
   private pushed = false;
 
   /** `why` says why this technique was chosen for the light, for `explain()`. */
-  constructor(private readonly services: FrameServices, private readonly shadow: ShadowedLight, private readonly why: string) {
+  constructor(
+    private readonly services: FrameServices,
+    private readonly shadow: ShadowedLight,
+    private readonly why: string,
+  ) {
     super();
     const name = shadow.light.label();
     this.volumePass = `shadow-volume:${name}`;
@@ -54,13 +58,23 @@ export class ShadowVolumeTechnique extends Technique {
     const count = stencil(this.countName, SHADOW_VOLUME_COUNT_BITS, { counter: true });
     const casterCount = `${casters.length} caster instance${casters.length === 1 ? '' : 's'}`;
     frame.requestPass({
-      name: this.volumePass, type: 'non-shading', reads: [depth()], writes: [count],
+      name: this.volumePass,
+      type: 'non-shading',
+      reads: [depth()],
+      writes: [count],
       // A caster outside the view casts into it: its volume reaches to infinity.
-      culling: { kind: 'none', why: 'shadow volumes reach from their casters to infinity, into the view from outside it' },
+      culling: {
+        kind: 'none',
+        why: 'shadow volumes reach from their casters to infinity, into the view from outside it',
+      },
       reason: `counts the volumes of ${casterCount} behind the visible surface (z-fail, both faces in one pass, infinite far plane)`,
     });
     frame.requestPass({
-      name: this.lightPass, type: 'single-light', light, reads: [depth(), count], writes: [color('add')],
+      name: this.lightPass,
+      type: 'single-light',
+      light,
+      reads: [depth(), count],
+      writes: [color('add')],
       reason: `adds ${light.label()} where the count is 0 on ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} (${this.why})`,
     });
   }
@@ -71,10 +85,16 @@ export class ShadowVolumeTechnique extends Technique {
     if (pass.name === this.volumePass) {
       const { mask } = pass.stencil(this.countName);
       device.state.push({
-        colorMask: [false, false, false, false], depth: { write: false }, blend: { enabled: false }, cull: { enabled: false },
+        colorMask: [false, false, false, false],
+        depth: { write: false },
+        blend: { enabled: false },
+        cull: { enabled: false },
         stencil: {
-          test: true, func: ['always', 0, mask], writeMask: mask,
-          opFront: ['keep', 'decr-wrap', 'keep'], opBack: ['keep', 'incr-wrap', 'keep'],
+          test: true,
+          func: ['always', 0, mask],
+          writeMask: mask,
+          opFront: ['keep', 'decr-wrap', 'keep'],
+          opBack: ['keep', 'incr-wrap', 'keep'],
         },
       });
     } else if (pass.name === this.lightPass) {
@@ -92,13 +112,16 @@ export class ShadowVolumeTechnique extends Technique {
   /** Volumes of the light's casters; in the light pass, receivers are limited to count 0. */
   override prepareEval(pass: ActivePass, _shape: Shape, engine: Engine): boolean {
     const { light } = this.shadow;
-    if (pass.name === this.volumePass) return engine.poly('shadow-casting').some((a) => (a.attribute as ShadowRole).light === light);
+    if (pass.name === this.volumePass)
+      return engine.poly('shadow-casting').some((a) => (a.attribute as ShadowRole).light === light);
     if (pass.name !== this.lightPass) return true;
     if (!engine.poly('light').some((a) => a.attribute === light)) return false;
     const receives = engine.poly('shadowed').some((a) => (a.attribute as ShadowRole).light === light);
     if (receives) {
       const { mask } = pass.stencil(this.countName);
-      this.services.resources.device.state.push({ stencil: { test: true, func: ['equal', 0, mask], op: ['keep', 'keep', 'keep'], writeMask: 0 } });
+      this.services.resources.device.state.push({
+        stencil: { test: true, func: ['equal', 0, mask], op: ['keep', 'keep', 'keep'], writeMask: 0 },
+      });
     }
     this.receiverPushes.push(receives);
     return true;
@@ -121,7 +144,9 @@ export class ShadowVolumeTechnique extends Technique {
       ? vec4.fromValues(instance.worldPosition[0], instance.worldPosition[1], instance.worldPosition[2], 1)
       : vec4.fromValues(instance.worldDirection![0], instance.worldDirection![1], instance.worldDirection![2], 0);
     const local = vec4.transformMat4(vec4.create(), source, inverse);
-    const program = resources.programs.get(shadowVolumeProgramKey(view.fragmentDepth), () => composeShadowVolumeProgram(view.fragmentDepth));
+    const program = resources.programs.get(shadowVolumeProgramKey(view.fragmentDepth), () =>
+      composeShadowVolumeProgram(view.fragmentDepth),
+    );
     program.use();
     program.set({
       uModelView: Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, view.view, world)),

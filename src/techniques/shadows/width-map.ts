@@ -43,7 +43,14 @@ export class ShadowWidthMap {
     const size = Math.min(mapSize, SHADOW_WIDTH_MAP_LIMIT);
     this.size = size;
     this.scale = mapSize / size;
-    const make = (i: number) => new RenderTarget(device, { width: size, height: size, color: ['rgba16f'], depth: null, label: `${label} width ${i}` });
+    const make = (i: number) =>
+      new RenderTarget(device, {
+        width: size,
+        height: size,
+        color: ['rgba16f'],
+        depth: null,
+        label: `${label} width ${i}`,
+      });
     const first = make(0);
     try {
       this.targets = [first, make(1)];
@@ -69,15 +76,22 @@ export class ShadowWidthMap {
     const { gl } = device;
     const previous = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     device.state.push({
-      viewport: [0, 0, this.size, this.size], scissor: { enabled: false }, depth: { test: false, write: false },
-      stencil: { test: false }, blend: { enabled: false }, cull: { enabled: false }, colorMask: [true, true, true, true],
+      viewport: [0, 0, this.size, this.size],
+      scissor: { enabled: false },
+      depth: { test: false, write: false },
+      stencil: { test: false },
+      blend: { enabled: false },
+      cull: { enabled: false },
+      colorMask: [true, true, true, true],
     });
     try {
       let source = distances;
       for (let pass = 0; pass < PASSES; pass++) {
         const step = pass === 0 ? 0 : 2 ** (pass - 1);
         const target = this.targets[pass % 2]!;
-        const program = resources.programs.get(shadowWidthProgramKey(step === 0), () => composeShadowWidthProgram(step === 0));
+        const program = resources.programs.get(shadowWidthProgramKey(step === 0), () =>
+          composeShadowWidthProgram(step === 0),
+        );
         program.use();
         program.set({ uStep: step, uMaxWidth: SHADOW_WIDTH_MAX_TEXELS, uScale: this.scale });
         program.setTexture('uSource', source.handle);

@@ -54,11 +54,18 @@ export class AlternativeDeclarations {
   collect(attribute: Alternative): void {
     const group = this.groups.get(attribute.alternativeId);
     if (!group) {
-      this.groups.set(attribute.alternativeId, { id: attribute.alternativeId, alpha: attribute.alpha, shapes: 1, attribute });
+      this.groups.set(attribute.alternativeId, {
+        id: attribute.alternativeId,
+        alpha: attribute.alpha,
+        shapes: 1,
+        attribute,
+      });
       return;
     }
     if (group.alpha !== attribute.alpha) {
-      throw new PassPlanningError(`${group.attribute.label()} and ${attribute.label()} both name alternative "${attribute.alternativeId}" but give alpha ${group.alpha} and ${attribute.alpha}; one alternative has one alpha`);
+      throw new PassPlanningError(
+        `${group.attribute.label()} and ${attribute.label()} both name alternative "${attribute.alternativeId}" but give alpha ${group.alpha} and ${attribute.alpha}; one alternative has one alpha`,
+      );
     }
     group.shapes++;
   }
@@ -74,10 +81,16 @@ export class AlternativeTechnique extends Technique {
   private readonly items = new Map<string, DrawItem[]>();
   private saved: RenderTarget | null = null;
 
-  constructor(private readonly services: FrameServices, private readonly alternatives: readonly AlternativeGroup[], stencilBits: number) {
+  constructor(
+    private readonly services: FrameServices,
+    private readonly alternatives: readonly AlternativeGroup[],
+    stencilBits: number,
+  ) {
     super();
     if (alternatives.length > stencilBits) {
-      throw new StencilBudgetError(`${alternatives.length} Alternatives (${alternatives.map((a) => `"${a.id}"`).join(', ')}) need one stencil bit each to mark where they are visible, but the frame target has ${stencilBits} stencil bits; show at most ${stencilBits} alternatives at once (a Switch can hide the others)`);
+      throw new StencilBudgetError(
+        `${alternatives.length} Alternatives (${alternatives.map((a) => `"${a.id}"`).join(', ')}) need one stencil bit each to mark where they are visible, but the frame target has ${stencilBits} stencil bits; show at most ${stencilBits} alternatives at once (a Switch can hide the others)`,
+      );
     }
     for (const a of alternatives) this.items.set(a.id, []);
   }
@@ -93,17 +106,25 @@ export class AlternativeTechnique extends Technique {
     frame.filterEveryPass();
     const ids = this.alternatives.map((a) => `"${a.id}"`).join(', ');
     frame.requestPass({
-      name: SAVE, type: 'non-shading', reads: [depth()], writes: [texture(SAVED_DEPTH)],
+      name: SAVE,
+      type: 'non-shading',
+      reads: [depth()],
+      writes: [texture(SAVED_DEPTH)],
       reason: `keeps the opaque depth to write it back where alternatives replace it`,
     });
     frame.requestPass({
-      name: MARK, type: 'non-shading', reads: [depth()], writes: this.alternatives.map((a) => stencil(bitName(a.id))),
+      name: MARK,
+      type: 'non-shading',
+      reads: [depth()],
+      writes: this.alternatives.map((a) => stencil(bitName(a.id))),
       reason: `marks where each of ${this.alternatives.length} alternative${this.alternatives.length === 1 ? '' : 's'} (${ids}) lies in front of the opaque depth, one stencil bit each`,
     });
     for (const a of this.alternatives) {
       frame.requestPass({
-        name: bitName(a.id), type: 'full-shading',
-        reads: [depth(), stencil(bitName(a.id)), texture(SAVED_DEPTH)], writes: [color('over')],
+        name: bitName(a.id),
+        type: 'full-shading',
+        reads: [depth(), stencil(bitName(a.id)), texture(SAVED_DEPTH)],
+        writes: [color('over')],
         reason: `${a.shapes} shape instance${a.shapes === 1 ? '' : 's'} of alternative "${a.id}": finds its front layer in its marked area, blends it with alpha ${a.alpha} (depth equal), restores the opaque depth there`,
       });
     }
@@ -111,10 +132,12 @@ export class AlternativeTechnique extends Technique {
 
   /** Alternatives stay out of every shading pass but their own; the main pass remembers them. */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
-    if (pass.name.startsWith('alternative') || (pass.type !== 'full-shading' && pass.type !== 'single-light')) return true;
+    if (pass.name.startsWith('alternative') || (pass.type !== 'full-shading' && pass.type !== 'single-light'))
+      return true;
     const alternative = engine.mono('alternative')?.attribute as Alternative | undefined;
     if (!alternative) return true;
-    if (pass.name === 'main') this.items.get(alternative.alternativeId)?.push(this.services.items.collect(shape, engine));
+    if (pass.name === 'main')
+      this.items.get(alternative.alternativeId)?.push(this.services.items.collect(shape, engine));
     return false;
   }
 
@@ -139,7 +162,9 @@ export class AlternativeTechnique extends Technique {
     const { gl } = this.services.resources.device;
     const frame = this.services.frame;
     if (!frame?.depthFormat) {
-      throw new PassPlanningError(`${this.label}: alternatives write the opaque depth back after each one, so the frame target ${frame ? `"${frame.label}" needs a depth buffer` : 'cannot be the canvas'}`);
+      throw new PassPlanningError(
+        `${this.label}: alternatives write the opaque depth back after each one, so the frame target ${frame ? `"${frame.label}" needs a depth buffer` : 'cannot be the canvas'}`,
+      );
     }
     const { width, height } = frame;
     this.saved = this.services.targets.acquire(width, height, frame.depthFormat, { color: [], sampledDepth: true });
@@ -160,7 +185,8 @@ export class AlternativeTechnique extends Technique {
     for (const a of this.alternatives) {
       const { mask } = pass.stencil(bitName(a.id));
       device.state.push({
-        colorMask: [false, false, false, false], depth: { test: true, write: false, func: this.services.view.convention.depthFunc },
+        colorMask: [false, false, false, false],
+        depth: { test: true, write: false, func: this.services.view.convention.depthFunc },
         stencil: { test: true, func: ['always', mask, mask], op: ['keep', 'keep', 'replace'], writeMask: mask },
       });
       try {
@@ -177,7 +203,12 @@ export class AlternativeTechnique extends Technique {
     const { device } = resources;
     const { gl } = device;
     const { mask } = pass.stencil(bitName(a.id));
-    const inArea = { test: true, func: ['equal', mask, mask] as const, op: ['keep', 'keep', 'keep'] as const, writeMask: 0 };
+    const inArea = {
+      test: true,
+      func: ['equal', mask, mask] as const,
+      op: ['keep', 'keep', 'keep'] as const,
+      writeMask: 0,
+    };
     const fullscreen = () => {
       gl.bindVertexArray(null);
       gl.drawArrays(gl.TRIANGLES, 0, 3);
@@ -186,7 +217,10 @@ export class AlternativeTechnique extends Technique {
     device.state.push({ stencil: inArea, cull: { enabled: false }, blend: { enabled: false } });
     try {
       // Depth only: clear the marked area to the far value, then the alternative's nearest fragments.
-      device.state.push({ colorMask: [false, false, false, false], depth: { test: true, func: 'always', write: true } });
+      device.state.push({
+        colorMask: [false, false, false, false],
+        depth: { test: true, func: 'always', write: true },
+      });
       try {
         const clear = resources.programs.get(regionClearProgramKey, composeRegionClearProgram);
         clear.use();
@@ -205,7 +239,12 @@ export class AlternativeTechnique extends Technique {
       if (a.alpha > 0) {
         device.state.push({
           depth: { test: true, func: 'equal', write: false },
-          blend: { enabled: true, equation: ['add', 'add'], func: ['constant-alpha', 'one-minus-constant-alpha', 'zero', 'one'], color: [0, 0, 0, a.alpha] },
+          blend: {
+            enabled: true,
+            equation: ['add', 'add'],
+            func: ['constant-alpha', 'one-minus-constant-alpha', 'zero', 'one'],
+            color: [0, 0, 0, a.alpha],
+          },
         });
         try {
           pass.noteDrawn(this.shadeAll(a, pass));
@@ -214,7 +253,10 @@ export class AlternativeTechnique extends Technique {
         }
       }
       // The opaque depth back where the front layer replaced it.
-      device.state.push({ colorMask: [false, false, false, false], depth: { test: true, func: 'always', write: true } });
+      device.state.push({
+        colorMask: [false, false, false, false],
+        depth: { test: true, func: 'always', write: true },
+      });
       try {
         const restore = resources.programs.get(depthRestoreProgramKey, composeDepthRestoreProgram);
         restore.use();

@@ -47,7 +47,8 @@ function laggedLayers(resources: RenderResources, scene: Scene): LaggedLayers {
   let byScene = lagged.get(resources);
   if (!byScene) lagged.set(resources, (byScene = new WeakMap()));
   let entry = byScene.get(scene);
-  if (!entry || entry.epoch !== resources.device.epoch) byScene.set(scene, (entry = { epoch: resources.device.epoch, queries: null }));
+  if (!entry || entry.epoch !== resources.device.epoch)
+    byScene.set(scene, (entry = { epoch: resources.device.epoch, queries: null }));
   return entry;
 }
 
@@ -134,9 +135,14 @@ export class DepthPeelingTechnique extends Technique {
     for (let k = 1; k <= requested; k++) frame.requestPass(this.layerPass(k));
     const technique = this;
     const composite: PassDeclaration = {
-      name: COMPOSITE, type: 'non-shading', reads: [texture(ACCUMULATION)], writes: [color('over')],
+      name: COMPOSITE,
+      type: 'non-shading',
+      reads: [texture(ACCUMULATION)],
+      writes: [color('over')],
       // Read when the frame is explained, after peeling: the count is the one used.
-      get reason() { return technique.compositeReason(); },
+      get reason() {
+        return technique.compositeReason();
+      },
     };
     frame.requestPass(composite);
   }
@@ -169,7 +175,8 @@ export class DepthPeelingTechnique extends Technique {
   /** The layer and composite passes draw the remembered shapes and images themselves. */
   override preparePass(pass: ActivePass): boolean {
     if (pass.name === COMPOSITE) this.composite();
-    else if (pass.name.startsWith(`${PREFIX}layer-`)) this.peel(Number(pass.name.slice(`${PREFIX}layer-`.length)), pass);
+    else if (pass.name.startsWith(`${PREFIX}layer-`))
+      this.peel(Number(pass.name.slice(`${PREFIX}layer-`.length)), pass);
     return false;
   }
 
@@ -182,14 +189,18 @@ export class DepthPeelingTechnique extends Technique {
   }
 
   private layerPass(k: number): PassDeclaration {
-    const limit = this.adaptive === 'off' ? `${this.planned} fixed layers` : `adaptive, at most ${this.settings.maxLayers}`;
+    const limit =
+      this.adaptive === 'off' ? `${this.planned} fixed layers` : `adaptive, at most ${this.settings.maxLayers}`;
     return {
-      name: layerName(k), type: 'full-shading', view: this.view,
+      name: layerName(k),
+      type: 'full-shading',
+      view: this.view,
       reads: [depth(), ...(k > 1 ? [texture(layerName(k - 1))] : [])],
       writes: [texture(layerName(k)), texture(ACCUMULATION)],
-      reason: k === 1
-        ? `${this.transparentShapes} shape instance${this.transparentShapes === 1 ? ' has' : 's have'} material alpha < 1${this.solids ? ' (with transparent CSG, evaluated per layer by Goldfeather behind the previous layer, §7.5)' : ''}; peels the nearest layer in front of the opaque depth (${limit})`
-        : `peels depth layer ${k}: fragments behind layer ${k - 1} and in front of the opaque depth (${limit})`,
+      reason:
+        k === 1
+          ? `${this.transparentShapes} shape instance${this.transparentShapes === 1 ? ' has' : 's have'} material alpha < 1${this.solids ? ' (with transparent CSG, evaluated per layer by Goldfeather behind the previous layer, §7.5)' : ''}; peels the nearest layer in front of the opaque depth (${limit})`
+          : `peels depth layer ${k}: fragments behind layer ${k - 1} and in front of the opaque depth (${limit})`,
     };
   }
 
@@ -198,10 +209,14 @@ export class DepthPeelingTechnique extends Technique {
       return `blends the accumulated layers (front to back, under-blended in ${this.colorFormat}) over the opaque frame: ${this.peeled} depth layer${this.peeled === 1 ? '' : 's'} peeled (fixed; layers "adaptive" stops at the first empty one)`;
     }
     const layers = (n: number) => `${n} depth layer${n === 1 ? '' : 's'}`;
-    const used = this.adaptive === 'synchronous' ? `${layers(this.nonEmpty)} used of ${this.peeled} peeled` : `${layers(this.peeled)} peeled`;
-    const how = this.adaptive === 'synchronous'
-      ? `adaptive, synchronous occlusion queries: ${this.stopReason}`
-      : `adaptive, frame-lagged occlusion queries: ${this.history?.known === undefined ? 'no answer yet, peeled maxLayers' : `the last answer had ${layers(this.history.known)} with fragments, one more is peeled to notice growth`}`;
+    const used =
+      this.adaptive === 'synchronous'
+        ? `${layers(this.nonEmpty)} used of ${this.peeled} peeled`
+        : `${layers(this.peeled)} peeled`;
+    const how =
+      this.adaptive === 'synchronous'
+        ? `adaptive, synchronous occlusion queries: ${this.stopReason}`
+        : `adaptive, frame-lagged occlusion queries: ${this.history?.known === undefined ? 'no answer yet, peeled maxLayers' : `the last answer had ${layers(this.history.known)} with fragments, one more is peeled to notice growth`}`;
     return `blends the accumulated layers (front to back, under-blended in ${this.colorFormat}) over the opaque frame: ${used} (${how})`;
   }
 
@@ -211,17 +226,26 @@ export class DepthPeelingTechnique extends Technique {
     const { gl } = device;
     const frame = this.services.frame;
     if (!frame?.depthFormat) {
-      throw new PassPlanningError(`${this.label}: depth peeling starts each layer from the frame's opaque depth, but the frame target ${frame ? `"${frame.label}" has no depth buffer` : 'is the canvas'}; render into a target with depth`);
+      throw new PassPlanningError(
+        `${this.label}: depth peeling starts each layer from the frame's opaque depth, but the frame target ${frame ? `"${frame.label}" has no depth buffer` : 'is the canvas'}; render into a target with depth`,
+      );
     }
     const { width, height, depthFormat } = frame;
     if (this.layers.length === 0) {
-      for (let i = 0; i < 2; i++) this.layers.push(targets.acquire(width, height, depthFormat, { color: [this.colorFormat], sampledDepth: true }));
+      for (let i = 0; i < 2; i++)
+        this.layers.push(
+          targets.acquire(width, height, depthFormat, { color: [this.colorFormat], sampledDepth: true }),
+        );
       this.accumulation = targets.acquire(width, height, null, { color: [this.colorFormat] });
     }
     const layer = this.layers[(k - 1) % 2]!;
     const previous = this.layers[k % 2]!;
     const accumulation = this.accumulation!;
-    device.state.push({ scissor: { enabled: false }, colorMask: [true, true, true, true], viewport: [0, 0, width, height] });
+    device.state.push({
+      scissor: { enabled: false },
+      colorMask: [true, true, true, true],
+      viewport: [0, 0, width, height],
+    });
     try {
       // The layer's depth starts as the opaque scene's: hidden fragments fail the ordinary depth test.
       gl.bindFramebuffer(gl.READ_FRAMEBUFFER, frame.handle);
@@ -230,10 +254,19 @@ export class DepthPeelingTechnique extends Technique {
       gl.bindFramebuffer(gl.FRAMEBUFFER, layer.handle);
       gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
       const convention = this.view.convention;
-      const peel = k > 1
-        ? { depth: previous.depthTexture!.handle, farther: convention.depthFunc === 'less' ? 1 as const : -1 as const, epsilon: depthFormat.startsWith('depth24') ? 2 ** -23 : 0 }
-        : undefined;
-      device.state.push({ depth: { test: true, write: true, func: convention.depthFunc }, blend: { enabled: false }, stencil: { test: false } });
+      const peel =
+        k > 1
+          ? {
+              depth: previous.depthTexture!.handle,
+              farther: convention.depthFunc === 'less' ? (1 as const) : (-1 as const),
+              epsilon: depthFormat.startsWith('depth24') ? 2 ** -23 : 0,
+            }
+          : undefined;
+      device.state.push({
+        depth: { test: true, write: true, func: convention.depthFunc },
+        blend: { enabled: false },
+        stencil: { test: false },
+      });
       // The solids' depth first, outside the layer's query (the CSG library runs queries of its own):
       // the shapes then depth-test against it, and where they are nearer they overwrite the solids' colour.
       const solids = this.solids && this.solids.peeledProducts > 0 ? this.solids : null;
@@ -246,7 +279,12 @@ export class DepthPeelingTechnique extends Technique {
         for (const item of this.items) {
           // Glass receives the merged shadow maps, as sorted transparency does.
           const merged = this.services.mergedShadowsOf(item);
-          this.services.shade(item, pass, { opaque: false, faces: 'both', ...(peel ? { peel } : {}), ...(merged ? { shadowedLights: merged } : {}) });
+          this.services.shade(item, pass, {
+            opaque: false,
+            faces: 'both',
+            ...(peel ? { peel } : {}),
+            ...(merged ? { shadowedLights: merged } : {}),
+          });
         }
       } finally {
         device.state.pop();
@@ -260,7 +298,12 @@ export class DepthPeelingTechnique extends Technique {
         gl.bindFramebuffer(gl.FRAMEBUFFER, accumulation.handle);
         if (k === 1) gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
         // Under-blending: what is already accumulated lies in front of this layer.
-        drawImage(resources, layer.colorTextures[0]!, 'linear', ['one-minus-dst-alpha', 'one', 'one-minus-dst-alpha', 'one']);
+        drawImage(resources, layer.colorTextures[0]!, 'linear', [
+          'one-minus-dst-alpha',
+          'one',
+          'one-minus-dst-alpha',
+          'one',
+        ]);
       }
     } finally {
       gl.bindFramebuffer(gl.FRAMEBUFFER, frame.handle);
@@ -287,7 +330,12 @@ export class DepthPeelingTechnique extends Technique {
     if (this.accumulation) {
       resources.device.state.push({ viewport: [0, 0, this.accumulation.width, this.accumulation.height] });
       try {
-        drawImage(resources, this.accumulation.colorTextures[0]!, this.services.view.output, ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha']);
+        drawImage(resources, this.accumulation.colorTextures[0]!, this.services.view.output, [
+          'one',
+          'one-minus-src-alpha',
+          'one',
+          'one-minus-src-alpha',
+        ]);
       } finally {
         resources.device.state.pop();
       }
@@ -314,13 +362,23 @@ export class DepthPeelingTechnique extends Technique {
 
 /** A full-screen copy of `source` into the bound target with a blend function (premultiplied colour). */
 function drawImage(
-  resources: RenderResources, source: GpuTexture, output: ColorOutput,
-  func: readonly ['one' | 'one-minus-dst-alpha', 'one' | 'one-minus-src-alpha', 'one' | 'one-minus-dst-alpha', 'one' | 'one-minus-src-alpha'],
+  resources: RenderResources,
+  source: GpuTexture,
+  output: ColorOutput,
+  func: readonly [
+    'one' | 'one-minus-dst-alpha',
+    'one' | 'one-minus-src-alpha',
+    'one' | 'one-minus-dst-alpha',
+    'one' | 'one-minus-src-alpha',
+  ],
 ): void {
   const { device } = resources;
   const program = resources.programs.get(presentProgramKey({ output }), () => composePresentProgram({ output }));
   device.state.push({
-    depth: { test: false, write: false }, stencil: { test: false }, cull: { enabled: false }, colorMask: [true, true, true, true],
+    depth: { test: false, write: false },
+    stencil: { test: false },
+    cull: { enabled: false },
+    colorMask: [true, true, true, true],
     blend: { enabled: true, equation: ['add', 'add'], func },
   });
   try {

@@ -23,7 +23,10 @@ export class TransparencyTechnique extends Technique {
   /** Transparent shapes met in each reflected view's pass, drawn when that pass ends. */
   private readonly reflected = new Map<string, DrawItem[]>();
 
-  constructor(private readonly services: FrameServices, private readonly transparentShapes: number) {
+  constructor(
+    private readonly services: FrameServices,
+    private readonly transparentShapes: number,
+  ) {
     super();
   }
 
@@ -41,7 +44,10 @@ export class TransparencyTechnique extends Technique {
     }
     frame.filterEveryPass();
     frame.requestPass({
-      name: 'transparency', type: 'full-shading', reads: [depth()], writes: [color('over')],
+      name: 'transparency',
+      type: 'full-shading',
+      reads: [depth()],
+      writes: [color('over')],
       reason: `${this.transparentShapes} shape instance${this.transparentShapes === 1 ? ' has' : 's have'} material alpha < 1; drawn back to front`,
     });
   }
@@ -60,7 +66,8 @@ export class TransparencyTechnique extends Technique {
     if (!material || material.alpha >= 1) return true;
     if (pass.name === 'main') this.items.push(this.services.items.collect(shape, engine));
     const reflected = this.reflected.get(pass.name);
-    if (reflected && pass.declaration.view) reflected.push(this.services.itemsFor(pass.declaration.view).collect(shape, engine));
+    if (reflected && pass.declaration.view)
+      reflected.push(this.services.itemsFor(pass.declaration.view).collect(shape, engine));
     return false;
   }
 
@@ -89,7 +96,11 @@ export class TransparencyTechnique extends Technique {
     const sorted = [...items].sort((a, b) => a.viewDepth - b.viewDepth);
     resources.device.state.push({
       depth: { write: false },
-      blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'] },
+      blend: {
+        enabled: true,
+        equation: ['add', 'add'],
+        func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'],
+      },
     });
     try {
       for (const item of sorted) {
