@@ -12,7 +12,7 @@
  * the smooth shading normals disagree about self-shadowing by design, whatever the
  * technique.
  */
-import { srgbToLinear } from '../src/index.js';
+import { srgbToLinear } from '../src/extend.js';
 import { ReferenceRayTracer, type ReferenceImage } from '../test/reference/ray-tracer.js';
 import { silhouetteBand } from '../test/reference/metrics.js';
 import { shadowMask, type ReferenceLight } from '../test/reference/shadow-mask.js';

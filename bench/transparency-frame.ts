@@ -4,7 +4,7 @@
  * by a 1-pixel readback; then each setting's last image and explanation.
  */
 import type { GLDevice } from '../src/gl/device.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { timeInterleaved } from './frame-timer.js';
 import {
   transparencyBenchCamera,

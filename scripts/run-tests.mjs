@@ -3,7 +3,7 @@
 // every test file with node's test runner, under Xvfb when no X display is present
 // (headless-gl needs one). `--update-golden` rewrites the golden images.
 import { spawnSync } from 'node:child_process';
-import { readdirSync } from 'node:fs';
+import { readdirSync, rmSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -20,6 +20,8 @@ const files =
         .sort()
         .map((f) => join('test', f));
 
+// A clean build: files of moved or deleted sources must not linger in dist and be packed or bundled.
+rmSync(join(root, 'dist'), { recursive: true, force: true });
 const build = spawnSync(
   process.execPath,
   [join(root, 'node_modules', 'typescript', 'bin', 'tsc'), '-p', 'tsconfig.json'],

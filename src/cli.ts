@@ -8,7 +8,7 @@ import { createHeadlessDevice } from './gl/headless-context.js';
 import { encodePng } from './png.js';
 import { PerspectiveCamera } from './scene/camera.js';
 import { loadScene } from './scene/scene-file.js';
-import { Renderer } from './techniques/core/renderer.js';
+import { Renderer } from './renderer.js';
 
 const usage = `usage: effectgraph render <scene.json> [-o out.png] [--size WxH]
 

@@ -59,7 +59,7 @@ export {
 } from './techniques/core/depth-convention.js';
 export { type DrawItem, DrawItemCollector } from './techniques/core/draw-item.js';
 export type {
-  CoreDeclarations,
+  SceneDeclarations,
   EffectDeclarations,
   EffectEvaluation,
   EffectExplanation,
@@ -81,6 +81,7 @@ export type {
 export {
   MissingResourceError,
   PassCycleError,
+  StencilBudgetError,
   type PassOwner,
   type PassPlan,
   type PassRequest,
@@ -92,8 +93,8 @@ export {
   type ModuleCache,
   type ModuleCaches,
   RenderResources,
-} from './techniques/core/render-resources.js';
-export type { ShaderFactory, TechniqueFactory } from './techniques/core/renderer.js';
+} from './techniques/resources/render-resources.js';
+export type { ShaderFactory, TechniqueFactory } from './techniques/core/renderer-options.js';
 export type { FrameReport, PassReport, ProcessorTarget } from './techniques/core/technique-processor.js';
 export { type ActivePass, Technique, type TechniqueFrame } from './techniques/core/technique.js';
 export type { CSGFrameSummary } from './techniques/csg/technique.js';
@@ -112,3 +113,5 @@ export type { CasterSolids } from './techniques/shadows/caster-solids.js';
 export { type ShadowEffectsOptions, shadowEffectsWith } from './techniques/shadows/effects.js';
 export type { ShadowMapLookup } from './techniques/shadows/lookup.js';
 export type { PeeledSolids } from './techniques/transparency/depth-peeling-technique.js';
+export { ShaderCompileError } from './gl/errors.js';
+export { linearToSrgb, srgbToLinear } from './scene/color.js';

@@ -9,7 +9,7 @@
 export { type BrowserDeviceOptions, createBrowserDevice } from './gl/browser-context.js';
 export type { Capabilities } from './gl/capabilities.js';
 export type { GLDevice } from './gl/device.js';
-export { ContextLostError, GLError, ShaderCompileError, WebGL2UnavailableError } from './gl/errors.js';
+export { ContextLostError, GLError, WebGL2UnavailableError } from './gl/errors.js';
 export {
   type AccumulationEffect,
   type AccumulationOptions,
@@ -38,7 +38,7 @@ export {
   type PerspectiveCameraOptions,
 } from './scene/camera.js';
 export type { ChangeListener } from './scene/change-tracking.js';
-export { type Color3, type Color4, linearToSrgb, srgbToLinear } from './scene/color.js';
+export type { Color3, Color4 } from './scene/color.js';
 export {
   CSGComplement,
   type CSGComplementOptions,
@@ -165,15 +165,15 @@ export { Transform, type TransformParts } from './scene/transform.js';
 export type { TransparencySettings, TransparencyTechniqueName } from './scene/transparency-settings.js';
 export type { Vector3 } from './scene/validation.js';
 export { type EffectModule, type EffectModuleName, MissingEffectModuleError } from './techniques/core/effect-module.js';
-export { PassPlanningError, StencilBudgetError } from './techniques/core/pass-planner.js';
-export {
-  CoreRenderer,
-  type CoreRendererOptions,
-  type RenderOptions,
-  type RenderStats,
-  Renderer,
-  type RendererOptions,
-} from './techniques/core/renderer.js';
+export type { RequiredModule } from './scene/effect-module-name.js';
+export { PassPlanningError } from './techniques/core/pass-planner.js';
+export { CoreRenderer } from './techniques/core/renderer.js';
+export type { CoreRendererOptions, RenderOptions, RenderStats } from './techniques/core/renderer-options.js';
+export { Renderer, type RendererOptions } from './renderer.js';
+export { highlightEffects } from './techniques/highlighting/effects.js';
+export { mirrorEffects } from './techniques/mirrors/effects.js';
+export { shadingEffects } from './techniques/shading/effects.js';
+export { transparencyEffects } from './techniques/transparency/effects.js';
 export { csgEffects } from './techniques/csg/effects.js';
 export {
   type PickOptions,

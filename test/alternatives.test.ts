@@ -13,7 +13,7 @@ import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { Transform } from '../src/scene/transform.js';
 import { StencilBudgetError } from '../src/techniques/core/pass-planner.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { colorError, composite, traceLayers, type ReferencePixel } from './helpers/transparency-reference.js';
 
 const size = 80;

@@ -14,7 +14,7 @@ import { PNG } from 'pngjs';
 import type { Page } from 'puppeteer-core';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadScene } from '../src/scene/scene-file.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { useGallerySession } from './helpers/gallery-session.js';
 import { compareImages, flipRows, outputDir, writePng, type Image } from './helpers/image-compare.js';
 

@@ -28,7 +28,7 @@ import { Transform } from '../src/scene/transform.js';
 import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
 import { SceneFileError } from '../src/scene/errors.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { decodePaletteIds, paletteColor } from './helpers/id-palette.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { compareLabels } from './reference/metrics.js';

@@ -5,7 +5,7 @@ import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadScene } from '../src/scene/scene-file.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { compareImages, expectMatchesGolden, outputDir, readPng } from './helpers/image-compare.js';
 
 const root = join(import.meta.dirname, '..');

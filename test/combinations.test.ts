@@ -37,7 +37,7 @@ import { Alternative } from '../src/scene/alternative.js';
 import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
 import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { updatingGoldens } from './helpers/image-compare.js';
 
 const size = 96;

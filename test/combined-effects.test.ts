@@ -18,7 +18,7 @@ import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { join } from 'node:path';
 import { expectMatchesGolden, formatDifference, outputDir, writePng } from './helpers/image-compare.js';
 

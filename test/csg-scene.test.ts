@@ -36,7 +36,7 @@ import { Bumpmap } from '../src/scene/surface-shading.js';
 import { Texture } from '../src/scene/texture.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { decodePaletteIds, paletteColor } from './helpers/id-palette.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { csgRayEntry, csgVisibility, type CsgExpression } from './reference/csg-visibility.js';

@@ -19,7 +19,7 @@ import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import type { TransparencySettings } from '../src/scene/transparency-settings.js';
 import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { colorError, composite, type Layer, type ReferencePixel } from './helpers/transparency-reference.js';

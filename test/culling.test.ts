@@ -35,7 +35,7 @@ import { BoundsHierarchy } from '../src/techniques/culling/bounds-hierarchy.js';
 import { inspect, transformBounds } from '../src/techniques/core/inspection.js';
 import { CullingIndex } from '../src/techniques/culling/pass-culling.js';
 import { passView } from '../src/techniques/core/pass-view.js';
-import { Renderer, type RendererOptions } from '../src/techniques/core/renderer.js';
+import { Renderer, type RendererOptions } from '../src/renderer.js';
 import { ViewFrustum } from '../src/techniques/culling/view-frustum.js';
 import { join } from 'node:path';
 import { outputDir, writePng } from './helpers/image-compare.js';

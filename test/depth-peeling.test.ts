@@ -10,7 +10,7 @@ import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import type { TransparencySettings } from '../src/scene/transparency-settings.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { Alternative } from '../src/scene/alternative.js';
 import { RenderTarget } from '../src/gl/framebuffer.js';
 import { GreyscaleFilter } from '../src/scene/global-effects.js';

@@ -25,7 +25,7 @@ import {
   supportsDepthConvention,
   type DepthConventionName,
 } from '../src/techniques/core/depth-convention.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import {
   zFightCamera,
   zFightFraction,

@@ -29,7 +29,7 @@ import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
 import { OffsetCamera } from '../src/techniques/global/offset-camera.js';
 import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { expectMatchesGolden, type Image } from './helpers/image-compare.js';
 
 const size = 128;

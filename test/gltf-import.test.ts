@@ -23,7 +23,7 @@ import { Bumpmap } from '../src/scene/surface-shading.js';
 import { Texture } from '../src/scene/texture.js';
 import { inspect } from '../src/techniques/core/inspection.js';
 import { IdPass } from '../src/techniques/picking/id-pass.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { bunnyModel } from '../demos/shared/bunny-model.js';
 import {
   compareLabels,

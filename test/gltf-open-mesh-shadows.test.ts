@@ -22,7 +22,7 @@ import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import type { ShadowSettings } from '../src/scene/shadow-settings.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { ShadowTechniqueError } from '../src/techniques/shadows/technique-choice.js';
 import { bunnyModel } from '../demos/shared/bunny-model.js';
 import {

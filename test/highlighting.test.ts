@@ -26,7 +26,7 @@ import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
 import { depthConventionNames, supportsDepthConvention } from '../src/techniques/core/depth-convention.js';
 import { meshEdges } from '../src/techniques/highlighting/edge-geometry.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { join } from 'node:path';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';

@@ -7,6 +7,8 @@ import assert from 'node:assert/strict';
 import { readdirSync, readFileSync, statSync } from 'node:fs';
 import { dirname, join, relative, resolve } from 'node:path';
 import { describe, test } from 'node:test';
+// @ts-expect-error: a plain script of the repository, without types
+import { diagram, layers, roomGraph } from '../scripts/architecture-diagram.mjs';
 
 const root = join(import.meta.dirname, '..');
 const dist = join(root, 'dist');
@@ -131,5 +133,22 @@ describe('module graph', () => {
     ]) {
       assert.ok(name in extend, `effectgraph/extend exports ${name}`);
     }
+  });
+
+  test('docs/architecture.svg shows every room of the source in a layer, drawn from the current imports', () => {
+    const { rooms } = roomGraph() as { rooms: Set<string> };
+    const placed = (layers as { rooms: string[] }[]).flatMap((l) => l.rooms);
+    const missing = [...rooms].filter((r) => !placed.includes(r));
+    const gone = placed.filter((r) => !rooms.has(r));
+    console.log(
+      `${rooms.size} rooms, ${layers.length} layers; not in a layer: ${missing.join(', ') || 'none'}; in a layer but gone: ${gone.join(', ') || 'none'}`,
+    );
+    assert.deepEqual(missing, [], 'every room is in the picture');
+    assert.deepEqual(gone, [], 'the picture shows no room that is gone');
+    assert.equal(
+      readFileSync(join(root, 'docs', 'architecture.svg'), 'utf8'),
+      diagram(),
+      'docs/architecture.svg is current (node scripts/architecture-diagram.mjs redraws it)',
+    );
   });
 });

@@ -15,7 +15,7 @@ import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { ToonShading, type SurfaceShading } from '../src/scene/surface-shading.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { compareImages } from './helpers/image-compare.js';
 
 const device = createHeadlessDevice(64, 64);

@@ -25,7 +25,7 @@ import { DirectionalLight, PointLight, SpotLight } from '../src/scene/light.js';
 import { Mesh } from '../src/scene/mesh.js';
 import type { ShadowSettings, ShadowTechniqueName } from '../src/scene/shadow-settings.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import {
   buildShadowScene,
   compareShadowMasks,

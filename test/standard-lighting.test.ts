@@ -11,7 +11,7 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Texture } from '../src/scene/texture.js';
 import type { SceneNode } from '../src/scene/node.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 
 // A 16×16 orthographic view of a 4×4 floor plane in z = 0 facing +Z: pixel (i, j)
 // sees world point (x, y, 0) with x = -1 + (i + 0.5)/8, so every expected value

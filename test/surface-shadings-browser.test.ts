@@ -13,7 +13,7 @@ import { mat4, vec4 } from 'gl-matrix';
 import { PNG } from 'pngjs';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadScene } from '../src/scene/scene-file.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { useGallerySession } from './helpers/gallery-session.js';
 import { compareImages, flipRows, outputDir, writePng } from './helpers/image-compare.js';
 

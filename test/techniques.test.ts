@@ -17,7 +17,7 @@ import { composeProgram } from '../src/shaders/composer.js';
 import { compileComposed } from '../src/shaders/program-cache.js';
 import { color, depth } from '../src/techniques/core/pass-declaration.js';
 import { StencilBudgetError } from '../src/techniques/core/pass-planner.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { RenderTarget } from '../src/gl/framebuffer.js';
 import { Technique, type TechniqueFrame } from '../src/techniques/core/technique.js';
 import { compareImages } from './helpers/image-compare.js';

@@ -25,7 +25,7 @@ import { OrthographicCamera } from '../src/scene/camera.js';
 import { AmbientLight, DirectionalLight } from '../src/scene/light.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 

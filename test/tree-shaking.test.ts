@@ -5,7 +5,7 @@ import { build, type Metafile } from 'esbuild';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { CSGPartialProduct, CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
-import { box, sphere } from '../src/scene/generators.js';
+import { box, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { AmbientLight, DirectionalLight } from '../src/scene/light.js';
 import { Scene } from '../src/scene/scene.js';
@@ -13,18 +13,41 @@ import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { csgEffects } from '../src/techniques/csg/effects.js';
+import { highlightEffects } from '../src/techniques/highlighting/effects.js';
+import { mirrorEffects } from '../src/techniques/mirrors/effects.js';
+import { shadingEffects } from '../src/techniques/shading/effects.js';
+import { transparencyEffects } from '../src/techniques/transparency/effects.js';
+import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
+import { Silhouette } from '../src/scene/silhouette.js';
+import { ToonShading } from '../src/scene/surface-shading.js';
+import type { SceneNode } from '../src/scene/node.js';
 import { MissingEffectModuleError } from '../src/techniques/core/effect-module.js';
 import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
-import { CoreRenderer, Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
+import { CoreRenderer } from '../src/techniques/core/renderer.js';
 import { shadowEffects } from '../src/techniques/shadows/effects.js';
 
 const root = join(import.meta.dirname, '..');
 // The built package, as a user's bundler sees it (package.json says sideEffects: false).
 const dist = join(root, 'dist', 'index.js');
 
-/** The files of the shadow and CSG modules in dist: none may reach a bundle that uses only the core. */
-const moduleFile =
-  /^dist\/(csg\/|techniques\/(csg|shadows)\/|shaders\/(shadow-|chunks\/shadow-lookup)|scene\/csg-normal-form)/;
+/** The files of each effect module in dist: none may reach a bundle whose renderer is made without the module. */
+const moduleFiles = {
+  shadowEffects: /^dist\/(techniques\/shadows\/|shaders\/(shadow-|chunks\/shadow-lookup))/,
+  mirrorEffects: /^dist\/techniques\/mirrors\/(?!reflection-lookup)/,
+  shadingEffects:
+    /^dist\/(techniques\/shading\/(effects|bump-shader|npr-shaders?|gooch-shader|hatching-shader|toon-shader|edge-enhancement-(shader|technique))\.|shaders\/edge-enhancement-program)/,
+  csgEffects: /^dist\/(csg\/|techniques\/csg\/(?!membership)|scene\/csg-normal-form)/,
+  transparencyEffects: /^dist\/techniques\/transparency\//,
+  highlightEffects: /^dist\/(techniques\/highlighting\/|shaders\/(halo|silhouette|texture-edges)-program)/,
+} as const;
+type ModuleName = keyof typeof moduleFiles;
+const moduleNames = Object.keys(moduleFiles) as ModuleName[];
+const moduleFile = new RegExp(
+  Object.values(moduleFiles)
+    .map((r) => `(${r.source})`)
+    .join('|'),
+);
 
 async function bundle(
   entry: string,
@@ -64,61 +87,69 @@ const camera = new PerspectiveCamera({ position: [2, 2, 5], target: [0.7, 0, 0] 
 new ${renderer}(createBrowserDevice(document.querySelector('canvas'))).render(scene, camera);
 `;
 
-describe('tree-shaking: a bundle of the core renderer leaves the shadow and CSG modules out', () => {
-  test('esbuild keeps no file of the shadow or CSG module in a CoreRenderer bundle, and the full Renderer bundle is larger by at least their bytes', async () => {
+const withModules = (modules: readonly string[]) =>
+  sceneEntry('CoreRenderer')
+    .replace(', CoreRenderer }', `, CoreRenderer${modules.map((m) => `, ${m}`).join('')} }`)
+    .replace(
+      "new CoreRenderer(createBrowserDevice(document.querySelector('canvas')))",
+      `new CoreRenderer(createBrowserDevice(document.querySelector('canvas')), { effects: [${modules.join(', ')}] })`,
+    );
+
+/** The bytes in a bundle of each module's files. */
+function moduleBytes(
+  inputs: Metafile['outputs'][string]['inputs'],
+): Record<ModuleName, { files: number; bytes: number }> {
+  const out = {} as Record<ModuleName, { files: number; bytes: number }>;
+  for (const name of moduleNames) {
+    const mine = Object.entries(inputs).filter(([file]) => moduleFiles[name].test(file));
+    out[name] = { files: mine.length, bytes: mine.reduce((sum, [, input]) => sum + input.bytesInOutput, 0) };
+  }
+  return out;
+}
+
+describe('tree-shaking: a bundle carries the code of the effect modules its renderer is given, and no other', () => {
+  test("a CoreRenderer bundle holds no file of any effect module; each module alone brings its own files and no other module's", async () => {
     const core = await bundle(sceneEntry('CoreRenderer'));
     const full = await bundle(sceneEntry('Renderer'));
+    const inFull = moduleBytes(full.inputs);
     const kept = Object.keys(core.inputs).filter((file) => moduleFile.test(file));
-    const moduleInputs = Object.entries(full.inputs).filter(([file]) => moduleFile.test(file));
-    const moduleBytes = moduleInputs.reduce((sum, [, input]) => sum + input.bytesInOutput, 0);
+    const totalModuleBytes = moduleNames.reduce((sum, name) => sum + inFull[name].bytes, 0);
     console.log(
-      `bundles (esbuild, minified, esm, browser): CoreRenderer ${core.bytes} bytes, Renderer ${full.bytes} bytes, ratio ${(core.bytes / full.bytes).toFixed(3)}; ` +
-        `the Renderer bundle holds ${moduleInputs.length} shadow/CSG module files with ${moduleBytes} bytes; the core bundle holds ${kept.length}`,
+      `bundles (esbuild, minified, esm, browser): CoreRenderer ${core.bytes} bytes, Renderer ${full.bytes} bytes, ratio ${(core.bytes / full.bytes).toFixed(3)}; the core bundle holds ${kept.length} module files`,
     );
-    assert.deepEqual(kept, [], 'no shadow or CSG module file in the core bundle');
+    assert.deepEqual(kept, [], 'no effect module file in the core bundle');
     assert.ok(
-      moduleInputs.length >= 20,
-      `the full bundle holds the modules (${moduleInputs.length} files), so the check above means something`,
+      full.bytes - core.bytes >= totalModuleBytes,
+      `the core bundle is smaller by at least the modules' ${totalModuleBytes} bytes`,
     );
-    const saved = full.bytes - core.bytes;
-    assert.ok(
-      saved >= moduleBytes,
-      `the core bundle is smaller by ${saved} bytes, at least the modules' ${moduleBytes}`,
-    );
-    // Shadows without CSG: the CSG library comes only with csgEffects (CSG casters of shadow maps are drawn through it).
-    const shadowsOnly = await bundle(
-      sceneEntry('CoreRenderer')
-        .replace(', CoreRenderer }', ', CoreRenderer, shadowEffects }')
-        .replace(
-          "new CoreRenderer(createBrowserDevice(document.querySelector('canvas')))",
-          "new CoreRenderer(createBrowserDevice(document.querySelector('canvas')), { effects: [shadowEffects] })",
-        ),
-    );
-    const csgKept = Object.keys(shadowsOnly.inputs).filter((file) =>
-      /^dist\/(csg\/|techniques\/csg\/|scene\/csg-normal-form)/.test(file),
-    );
-    const shadowFiles = Object.keys(shadowsOnly.inputs).filter((file) =>
-      /^dist\/techniques\/shadows\/map-technique/.test(file),
-    );
-    console.log(`CoreRenderer + shadowEffects: ${shadowsOnly.bytes} bytes, ${csgKept.length} CSG files`);
-    assert.equal(shadowFiles.length, 1, 'the shadow module is in that bundle');
-    assert.deepEqual(csgKept, [], 'no CSG library, CSG technique or normal form in a bundle with shadows only');
-    // The rest of the core does not pull the modules in either: scene files (which name ShadowCasting and CSG nodes), picking, the id pass.
-    const wider =
-      await bundle(`import { CoreRenderer, IdPass, Picker, inspect, loadScene } from ${JSON.stringify(dist)};
+    for (const name of moduleNames) {
+      const alone = await bundle(withModules([name]));
+      const bytes = moduleBytes(alone.inputs);
+      const others = moduleNames.filter((other) => other !== name && bytes[other].files > 0);
+      console.log(
+        `CoreRenderer + ${name}: ${alone.bytes} bytes (+${alone.bytes - core.bytes} over the core); ${bytes[name].files} files of the module with ${bytes[name].bytes} bytes; in the full bundle ${inFull[name].files} files`,
+      );
+      assert.ok(bytes[name].files > 0 && bytes[name].files === inFull[name].files, `${name}'s files are in its bundle`);
+      assert.deepEqual(others, [], `a bundle with ${name} alone holds no other module's files`);
+    }
+    // The rest of the core does not pull the modules in either: scene files (which name every effect's nodes), picking, the id pass.
+    const wider = await bundle(`import { CoreRenderer, Picker, loadScene } from ${JSON.stringify(dist)};
+import { IdPass, inspect } from ${JSON.stringify(join(root, 'dist', 'extend.js'))};
 export const run = (device, json) => { const { scene, camera } = loadScene(json); new CoreRenderer(device).render(scene, camera); return [IdPass, Picker, inspect]; };`);
     const widerKept = Object.keys(wider.inputs).filter((file) => moduleFile.test(file));
     console.log(
-      `CoreRenderer + loadScene + Picker + IdPass + inspect: ${wider.bytes} bytes, ${widerKept.length} shadow/CSG module files`,
+      `CoreRenderer + loadScene + Picker + IdPass + inspect: ${wider.bytes} bytes, ${widerKept.length} module files`,
     );
     assert.deepEqual(widerKept, []);
     // Strings minification keeps: class labels for messages and GLSL identifiers.
     for (const marker of [
       'ShadowVolumeTechnique',
-      'SoftShadowMapTechnique',
       'CSGTechnique',
       'renderCSG',
-      'uShadowViewToCube',
+      'StencilMirrorTechnique',
+      'DepthPeelingTechnique',
+      'HaloTechnique',
+      'ToonShader',
       'uLayerDepth',
     ]) {
       assert.ok(full.text.includes(marker), `the Renderer bundle contains "${marker}"`);
@@ -160,12 +191,12 @@ describe('CoreRenderer: the core with the modules it is given', () => {
     const fullRenderer = new Renderer(device);
     const core = draw(coreRenderer, scene);
     const full = draw(fullRenderer, scene);
-    // explain() says what the core renderer lacks; Renderer says why it drew no shadow.
+    // explain() names the modules each renderer has; Renderer says why it drew no shadow.
+    assert.match(coreRenderer.explain(), /effect modules: none/);
     assert.match(
-      coreRenderer.explain(),
-      /left out: shadowEffects \(this renderer was made without that effect module\)/,
+      fullRenderer.explain(),
+      /effect modules: csgEffects, shadowEffects, mirrorEffects, shadingEffects, transparencyEffects, highlightEffects/,
     );
-    assert.match(coreRenderer.explain(), /left out: csgEffects/);
     assert.match(fullRenderer.explain(), /left out: shadow techniques \(no ShadowCasting or Shadowed in the scene\)/);
     assert.doesNotMatch(fullRenderer.explain(), /Effects \(this renderer/);
     const lit = core.filter((v, i) => i % 4 === 0 && v > 40).length;
@@ -260,5 +291,78 @@ describe('CoreRenderer: the core with the modules it is given', () => {
     console.log(`CSG scene: CoreRenderer with csgEffects vs Renderer: ${differ} pixels differ`);
     assert.equal(differ, 0);
     assert.throws(() => new CoreRenderer(device, { effects: [csgEffects, csgEffects] }), /csgEffects twice/);
+  });
+
+  test("mirrors, transparency, highlighting and surface shading are each refused by a CoreRenderer without their module, naming the attribute and the module; with it the image is Renderer's", () => {
+    const cases: { module: ModuleName; what: RegExp; declare: () => SceneNode[] }[] = [
+      {
+        module: 'mirrorEffects',
+        what: /PlanarMirror "glass wall" \(for Shape "wall"\) declares a mirror/,
+        declare: () => [
+          ...(() => {
+            const mirror = new PlanarMirror({ name: 'glass wall', brightness: 0.8 });
+            return [
+              new Group([
+                mirror,
+                Transform.translate(0, 0, -1.5),
+                new Shape(plane({ width: 4, height: 3 }), { name: 'wall' }),
+              ]),
+              new Mirrored({ mirror }),
+            ];
+          })(),
+        ],
+      },
+      {
+        module: 'transparencyEffects',
+        what: /Material #\d+ \(for Shape "pane"\) declares a transparent material/,
+        declare: () => [
+          new Shape(box({ size: 0.8 }), { name: 'pane', material: { diffuse: [0.2, 0.8, 0.3], alpha: 0.5 } }),
+        ],
+      },
+      {
+        module: 'highlightEffects',
+        what: /Silhouette "outline" \(for Shape "picked"\) declares a silhouette/,
+        declare: () => [
+          new Group([new Silhouette({ name: 'outline' }), new Shape(sphere({ radius: 0.4 }), { name: 'picked' })]),
+        ],
+      },
+      {
+        module: 'shadingEffects',
+        what: /ToonShading "cel" \(for Shape "toon"\) declares a surface shading/,
+        declare: () => [
+          new Group([new ToonShading({ name: 'cel' }), new Shape(sphere({ radius: 0.4 }), { name: 'toon' })]),
+        ],
+      },
+    ];
+    const all = [shadowEffects, mirrorEffects, shadingEffects, csgEffects, transparencyEffects, highlightEffects];
+    const sceneWith = (nodes: SceneNode[]) =>
+      new Scene([
+        new AmbientLight({ intensity: 0.2 }),
+        new DirectionalLight({ direction: [-1, -2, -1] }),
+        new Shape(box(), { material: { diffuse: [0.9, 0.2, 0.2] } }),
+        Transform.translate(0.3, 0.2, 0.8),
+        ...nodes,
+      ]);
+    for (const { module, what, declare } of cases) {
+      const scene = sceneWith(declare());
+      const without = new CoreRenderer(device, { effects: all.filter((m) => m.name !== module) });
+      const error = thrown(() => without.render(scene, camera));
+      assert.ok(
+        error instanceof MissingEffectModuleError,
+        `${module}: a MissingEffectModuleError (got ${String(error)})`,
+      );
+      console.log(`refused: ${error.message}`);
+      assert.match(error.message, what);
+      assert.equal(error.module, module);
+      const withIt = draw(new CoreRenderer(device, { effects: all.filter((m) => m.name === module) }), scene);
+      const full = draw(new Renderer(device), scene);
+      const differ = differing(withIt, full);
+      const changed = differing(full, draw(new CoreRenderer(device, { effects: all }), sceneWith([])));
+      console.log(
+        `${module} scene: CoreRenderer with ${module} vs Renderer: ${differ} pixels differ; the declared nodes change ${changed} pixels`,
+      );
+      assert.equal(differ, 0);
+      assert.ok(changed > 50, `the ${module} scene differs from the scene without its nodes`);
+    }
   });
 });

@@ -6,6 +6,7 @@
  * hidden back faces. Shapes with the same `id` form one alternative; the
  * alternative's `alpha` replaces their material alpha.
  */
+import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
 import type { NodeOptions } from './node.js';
 import { invalid, knownOptions, numberInRange } from './validation.js';
@@ -26,6 +27,11 @@ function alternativeId(subject: Alternative, value: unknown): string {
 
 /** Marks the shapes that follow as one design alternative. */
 export class Alternative extends Attribute {
+  /** Alternatives are drawn by the transparency module. */
+  override get requiredModule(): RequiredModule {
+    return { module: 'transparencyEffects', what: 'an alternative' };
+  }
+
   /** @inheritdoc */
   readonly multiplicity = 'mono';
   /** @inheritdoc */

@@ -8,6 +8,7 @@
  *   shape one primitive, with `CSGComplement` saying which are subtracted (and how
  *   convex each is). Removing the attribute shows the plain primitives again.
  */
+import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
 import { SceneError } from './errors.js';
 import { Group } from './group.js';
@@ -28,6 +29,11 @@ export interface CSGPrimitiveOptions extends NodeOptions {
  * as a whole, not between them.
  */
 export class CSGPrimitive extends Group {
+  /** CSG solids are drawn by the CSG module. */
+  override get requiredModule(): RequiredModule {
+    return { module: 'csgEffects', what: 'a CSG solid' };
+  }
+
   #convexity: number;
 
   constructor(children: readonly SceneNode[], options: CSGPrimitiveOptions = {}) {
@@ -65,6 +71,11 @@ export type CSGOperator = 'union' | 'intersection' | 'subtraction';
  * for traversal, but its children are set through `left` and `right` only.
  */
 export abstract class CSGOperation extends Group {
+  /** CSG solids are drawn by the CSG module. */
+  override get requiredModule(): RequiredModule {
+    return { module: 'csgEffects', what: 'a CSG solid' };
+  }
+
   /** How the operands combine. */
   abstract readonly operator: CSGOperator;
 
@@ -172,6 +183,11 @@ export class CSGSubtraction extends CSGOperation {
  * `CSGComplement` says it is subtracted.
  */
 export class CSGPartialProduct extends Attribute {
+  /** CSG solids are drawn by the CSG module. */
+  override get requiredModule(): RequiredModule {
+    return { module: 'csgEffects', what: 'a CSG solid' };
+  }
+
   /** @inheritdoc */
   readonly multiplicity = 'mono';
   /** @inheritdoc */

@@ -5,6 +5,7 @@
  * is drawn as if its shape were opaque, unlit and unshadowed; it is its own mono
  * attribute type, so it combines with a Silhouette and TextureEdges on one shape.
  */
+import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
 import { color3, type Color3 } from './color.js';
 import type { NodeOptions } from './node.js';
@@ -22,6 +23,11 @@ export interface HaloOptions extends NodeOptions {
 
 /** A glow around the outline of the shapes that follow. */
 export class Halo extends Attribute {
+  /** Halos are drawn by the highlighting module. */
+  override get requiredModule(): RequiredModule {
+    return { module: 'highlightEffects', what: 'a halo' };
+  }
+
   /** @inheritdoc */
   readonly multiplicity = 'mono';
   /** @inheritdoc */

@@ -2,6 +2,7 @@
  * Material (aggregating, §4.4.2): the Blinn-Phong surface parameters of the shapes
  * that follow, set together. Colours are sRGB as users pick them.
  */
+import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
 import { color3, srgbColorToLinear, type Color3 } from './color.js';
 import type { NodeOptions } from './node.js';
@@ -41,6 +42,11 @@ export const MATERIAL_DEFAULTS = Object.freeze({
 
 /** Surface parameters (mono, aggregating, type `material`). */
 export class Material extends Attribute {
+  /** A material with alpha below 1 makes transparent shapes, which the transparency module draws. */
+  override get requiredModule(): RequiredModule | undefined {
+    return this.#alpha < 1 ? { module: 'transparencyEffects', what: 'a transparent material' } : undefined;
+  }
+
   /** @inheritdoc */
   readonly multiplicity = 'mono';
   /** @inheritdoc */

@@ -6,6 +6,7 @@
  * an application decides what each mirror reflects (a mirror never shows itself). Both
  * mirror kinds are one mono attribute type: the innermost decides how a shape mirrors.
  */
+import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
 import { color4, type Color4 } from './color.js';
 import type { NodeOptions } from './node.js';
@@ -30,6 +31,11 @@ export type PlanarMirrorTechnique = 'auto' | 'stencil' | 'texture';
 
 /** Base of the mirror attributes: what they share is the share of the reflection. */
 export abstract class Mirror extends Attribute {
+  /** Mirrors are evaluated by the mirror module. */
+  override get requiredModule(): RequiredModule {
+    return { module: 'mirrorEffects', what: 'a mirror' };
+  }
+
   /** @inheritdoc */
   readonly multiplicity = 'mono';
   /** @inheritdoc */

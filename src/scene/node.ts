@@ -2,6 +2,7 @@
  * The common base of everything that can stand in a group (§4.3): groups, switches,
  * transforms, shapes and attributes.
  */
+import type { RequiredModule } from './effect-module-name.js';
 import { Dependents, dependents, nextStamp, partChanged, type ChangeListener } from './change-tracking.js';
 import { stringValue } from './validation.js';
 
@@ -52,6 +53,14 @@ export abstract class SceneNode implements ChangeListener {
    */
   deepVersion(): number {
     return this.#deepStamp;
+  }
+
+  /**
+   * The effect module that evaluates this node's effect, or undefined when the core
+   * renderer does (groups, transforms, lights, cameras, opaque materials).
+   */
+  get requiredModule(): RequiredModule | undefined {
+    return undefined;
   }
 
   /** `Kind "name"`, or `Kind #id` when unnamed: how messages refer to this node. */

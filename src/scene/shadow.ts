@@ -9,6 +9,7 @@
  * their quality knobs — is a property of the light (`light.shadow`), not of the
  * attributes: one light has one shadow, however many attributes name it.
  */
+import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
 import { Light, PlacedLight } from './light.js';
 import type { NodeOptions } from './node.js';
@@ -29,6 +30,11 @@ function shadowLight(subject: Subject, value: unknown): PlacedLight {
 
 /** Base of the two shadow roles. */
 export abstract class ShadowRole extends Attribute {
+  /** Shadows are evaluated by the shadow module. */
+  override get requiredModule(): RequiredModule {
+    return { module: 'shadowEffects', what: 'shadows' };
+  }
+
   /** @inheritdoc */
   readonly multiplicity = 'poly';
   /** @inheritdoc */

@@ -4,6 +4,7 @@
  * highlight types may apply to one shape at once; each type is its own mono
  * attribute, so an inner Silhouette restyles the outline of an outer one.
  */
+import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
 import { color3, type Color3 } from './color.js';
 import type { NodeOptions } from './node.js';
@@ -19,6 +20,11 @@ export interface SilhouetteOptions extends NodeOptions {
 
 /** An outline around the silhouette of the shapes that follow. */
 export class Silhouette extends Attribute {
+  /** Silhouettes are drawn by the highlighting module. */
+  override get requiredModule(): RequiredModule {
+    return { module: 'highlightEffects', what: 'a silhouette' };
+  }
+
   /** @inheritdoc */
   readonly multiplicity = 'mono';
   /** @inheritdoc */

@@ -3,6 +3,7 @@
  * one surface shading applies to a shape — the innermost. Each is evaluated by a local
  * technique (a Shader, §6.4); without one, the standard Blinn-Phong shading applies.
  */
+import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
 import { dependents } from './change-tracking.js';
 import { InvalidValueError } from './errors.js';
@@ -12,6 +13,11 @@ import { integerInRange, invalid, knownOptions, numberInRange } from './validati
 
 /** Base of the surface shading attributes. */
 export abstract class SurfaceShading extends Attribute {
+  /** Surface shadings (bump mapping, NPR) are drawn by the shading module. */
+  override get requiredModule(): RequiredModule {
+    return { module: 'shadingEffects', what: 'a surface shading' };
+  }
+
   /** @inheritdoc */
   readonly multiplicity = 'mono';
   /** @inheritdoc */

@@ -5,6 +5,7 @@
  * one adjacent face is turned to the camera and the other away. Only edges the camera
  * sees are drawn. Its own mono attribute type, so it combines with Silhouette and Halo.
  */
+import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
 import { dependents } from './change-tracking.js';
 import { color3, type Color3 } from './color.js';
@@ -39,6 +40,11 @@ export interface TextureEdgesOptions extends NodeOptions {
 
 /** Stroke-textured edges of the shapes that follow. */
 export class TextureEdges extends Attribute {
+  /** Texture edges are drawn by the highlighting module. */
+  override get requiredModule(): RequiredModule {
+    return { module: 'highlightEffects', what: 'texture edges' };
+  }
+
   /** @inheritdoc */
   readonly multiplicity = 'mono';
   /** @inheritdoc */

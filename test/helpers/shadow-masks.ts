@@ -21,7 +21,7 @@ import { ShadowCasting, Shadowed } from '../../src/scene/shadow.js';
 import type { ShadowSettings } from '../../src/scene/shadow-settings.js';
 import { Shape } from '../../src/scene/shape.js';
 import type { Transform } from '../../src/scene/transform.js';
-import type { Renderer } from '../../src/techniques/core/renderer.js';
+import type { Renderer } from '../../src/renderer.js';
 import type { Vec3 } from '../reference/camera-rays.js';
 import { silhouetteBand } from '../reference/metrics.js';
 import type { ReferenceImage, ReferenceRayTracer } from '../reference/ray-tracer.js';

@@ -3,7 +3,7 @@
  * met it, resolved against the pass's view. Techniques that draw shapes out of
  * traversal order (sorted transparency) keep these and draw them later.
  */
-import { mat4, vec3 } from 'gl-matrix';
+import { mat4, type ReadonlyMat4, vec3 } from 'gl-matrix';
 import type { Attribute } from '../../scene/attribute.js';
 import { InvalidValueError } from '../../scene/errors.js';
 import type { Light } from '../../scene/light.js';
@@ -114,4 +114,17 @@ export class DrawItemCollector {
     if (n === undefined) this.serials.set(entry, (n = this.serials.size));
     return n;
   }
+}
+
+/** A shape instance (a mirror, a reflector, a highlighted shape) with its world matrix. */
+export interface ShapePlacement {
+  readonly shape: Shape;
+  readonly worldMatrix: ReadonlyMat4;
+}
+
+/** Whether `shape` reached under `worldMatrix` is the instance `placement` (exact: both are float64 copies of one traversal's matrices). */
+export function isPlacedAt(placement: ShapePlacement, shape: Shape, worldMatrix: ReadonlyMat4): boolean {
+  if (placement.shape !== shape) return false;
+  for (let i = 0; i < 16; i++) if (placement.worldMatrix[i] !== worldMatrix[i]) return false;
+  return true;
 }

@@ -1,13 +1,18 @@
 /**
- * Effect modules: the techniques of some effects (shadows, CSG) come to a renderer as
- * modules, so an application that bundles only `CoreRenderer` carries none of their
- * code. A module takes part in every stage the renderer runs for a frame — the
- * pre-inspection (§6.3.1), the choice of depth convention, the techniques of each
- * evaluation of the scene, the shading of single shapes and `explain()` — through the
- * interfaces here. `Renderer` is the core with every module.
+ * Effect modules: every effect family (shadows, mirrors, transparency, highlighting,
+ * surface shading, CSG) comes to a renderer as a module, so an application that bundles
+ * `CoreRenderer` with some of them carries none of the others' code, and the core names
+ * no effect. A module takes part in every stage the renderer runs for a frame — the
+ * pre-inspection (§6.3.1), the choice of depth convention and frame target, the
+ * techniques of each evaluation of the scene, the local techniques of shapes, the
+ * shading of single shapes and `explain()` — through the interfaces here. `Renderer` is
+ * the core with every module.
  */
 import type { Camera } from '../../scene/camera.js';
+import type { Attribute } from '../../scene/attribute.js';
+import type { EffectModuleName } from '../../scene/effect-module-name.js';
 import type { EdgeEnhancement } from '../../scene/npr-shading.js';
+import type { Scene } from '../../scene/scene.js';
 import type { Shape } from '../../scene/shape.js';
 import type { DepthConventionName } from './depth-convention.js';
 import type { DrawItem } from './draw-item.js';
@@ -19,14 +24,14 @@ import type { Inspection } from './inspection.js';
 import type { PassResource } from './pass-declaration.js';
 import { PassPlanningError } from './pass-planner.js';
 import type { PassView } from './pass-view.js';
-import type { RenderResources } from './render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
+import type { Shader } from '../shading/shader.js';
 import type { ShadingOptions } from '../shading/options.js';
 import type { MirrorInstance } from '../mirrors/stencil-technique.js';
 import type { ActivePass, Technique } from './technique.js';
 import type { PeeledSolids } from '../transparency/depth-peeling-technique.js';
 
-/** The names of the built-in modules, as error messages and `explain()` give them. */
-export type EffectModuleName = 'shadowEffects' | 'csgEffects';
+export type { EffectModuleName } from '../../scene/effect-module-name.js';
 
 /** A scene declares an effect whose module the renderer was made without. */
 export class MissingEffectModuleError extends PassPlanningError {
@@ -52,24 +57,37 @@ export class MissingEffectModuleError extends PassPlanningError {
 export interface EffectModule {
   /** Names the module in messages and `explain()`. */
   readonly name: EffectModuleName;
+  /**
+   * Whether the module draws some shapes in its own way (CSG primitives): such modules
+   * see each shape first, and the others learn that it is claimed.
+   */
+  readonly claimsShapes?: boolean;
   /** Adds the module's caches to a renderer's resources, once, when the renderer is made. */
   install(resources: RenderResources): void;
-  /** Starts one pre-inspection of a scene. */
-  inspect(): EffectDeclarations;
+  /** Starts one pre-inspection of a scene; the module records what others must know in `facts`. */
+  inspect(facts: SceneDeclarations): EffectDeclarations;
+  /** The local technique for a surface-shading attribute the module evaluates, or null (§6.4). */
+  shader?(attribute: Attribute, resources: RenderResources): Shader | null;
 }
 
-/** What the core renderer's pre-inspection found, which modules may consult. */
-export interface CoreDeclarations {
+/**
+ * What the modules' pre-inspection found that other modules consult (to combine with it,
+ * or to refuse the combination by name). Filled during the traversal; complete when
+ * `finish` is called.
+ */
+export interface SceneDeclarations {
   /** Facet shapes under a PlanarMirror. */
-  readonly mirrors: readonly MirrorInstance[];
+  readonly mirrors: MirrorInstance[];
   /** Shape instances under an EnvironmentMirror. */
-  readonly reflectors: readonly EnvironmentReflector[];
+  readonly reflectors: EnvironmentReflector[];
   /** The EdgeEnhancement attributes in effect. */
-  readonly edgeEnhancements: readonly EdgeEnhancement[];
-  /** Shape instances the core draws as transparent (material alpha < 1, not claimed by a module). */
-  readonly transparentShapes: number;
+  readonly edgeEnhancements: EdgeEnhancement[];
+  /** Shape instances drawn as transparent shapes (material alpha < 1, not claimed by a module, not under an Alternative). */
+  transparentShapes: number;
   /** The transparency technique the scene asks for. */
   readonly transparency: 'sorted' | 'depth-peeling';
+  /** Whether a module has transparent geometry of its own that the depth-peeling layers must peel (transparent CSG); set after the traversal. */
+  peeledByModule: boolean;
 }
 
 /**
@@ -80,22 +98,26 @@ export interface CoreDeclarations {
 export interface EffectDeclarations {
   /**
    * A shape instance at the traversal's place in `engine`; throws for declarations the
-   * module refuses. Returns true when the module draws the shape in its own way (a CSG
-   * primitive): the core then counts it in none of its own effects (transparency).
+   * module refuses. `claimed` says whether a module that claims shapes draws it its own
+   * way; a module that does returns true.
    */
-  shape(shape: Shape, engine: Engine): boolean;
+  shape(shape: Shape, engine: Engine, claimed: boolean): boolean;
   /**
    * Whether the module has transparent geometry the depth-peeling layers must peel with
    * the transparent shapes (transparent CSG, §7.5): the frame then peels all its
    * transparency.
    */
   readonly peelsTransparency: boolean;
-  /** After the traversal: resolves what was collected, and refuses combinations with the core's effects. */
-  finish(inspection: Inspection, core: CoreDeclarations): void;
+  /** After the traversal: resolves what was collected, and refuses combinations with other modules' effects. */
+  finish(inspection: Inspection, facts: SceneDeclarations): void;
   /** The depth convention frames of this scene need instead of the renderer's (CSG: `conventional`), or undefined. */
   readonly depthConvention: DepthConventionName | undefined;
   /** Whether the frame adds light passes, whose radiance must be blended in linear light. */
   readonly lightPasses: boolean;
+  /** Whether the frame blends colour over colour (transparency): a float target then needs float blending. */
+  readonly blends?: boolean;
+  /** Whether the frame copies its depth into textures (depth peeling, alternatives): not from a multisampled canvas. */
+  readonly copiesDepth?: boolean;
   /** The module's part in one evaluation of the scene, or null when the scene declares none of its effects. */
   evaluate(context: EvaluationContext): EffectEvaluation | null;
   /** Lines for `explain()` about the last evaluation. */
@@ -108,23 +130,39 @@ export interface EvaluationContext {
   readonly camera: Camera;
   /** Stencil bits of the bound target. */
   readonly stencilBits: number;
-  /** What the core found in the scene. */
-  readonly core: CoreDeclarations;
+  /** What the modules found in the scene. */
+  readonly facts: SceneDeclarations;
+  /** The scene. */
+  readonly scene: Scene;
+  /** Its pre-inspection. */
+  readonly inspection: Inspection;
 }
 
 /**
- * Where a module's techniques go in a frame's list (request order, which the planner
- * keeps where declarations leave it free) and what the main pass reads.
+ * Where a module's techniques go in a frame's list. The planner orders passes by what
+ * they read and write and by colour mode; where declarations leave the order free,
+ * passes keep request order, which these phases of frame composition give: before the
+ * main pass, after it (light passes, reflections), over the opaque image before
+ * anything transparent, transparent, after transparency, and the overlay on top.
+ * Within a phase, modules come in the renderer's order.
  */
 export interface TechniqueSlots {
   /** What the main pass reads (textures merged into its shading); a module may add to it. Read by techniques in `start`. */
   readonly mainReads: PassResource[];
+  /** What the main pass writes besides colour and depth (a mirror's stencil region). */
+  readonly mainWrites: PassResource[];
   /** Before the main technique (CSG: the library's stencil use ends before anyone else's begins). */
   readonly beforeMain: Technique[];
-  /** Right after the main technique (shadows). */
+  /** Right after the main technique (light passes, reflections). */
   readonly afterMain: Technique[];
-  /** After transparency, before highlighting (CSG in reflections ends a reflection pass before glass does). */
+  /** Over the opaque image, before anything transparent (lines that belong to the opaque image). */
+  readonly overOpaque: Technique[];
+  /** Transparent shapes. */
+  readonly transparent: Technique[];
+  /** After transparency (CSG in reflections ends a reflection pass before glass does). */
   readonly afterTransparency: Technique[];
+  /** On top of everything (highlighting). */
+  readonly overlay: Technique[];
   /** Whether the frame renders reflected views (stencil, texture or environment mirrors). */
   readonly reflected: boolean;
   /** Transparent geometry to peel in the depth-peeling layers with the transparent shapes (at most one source). */

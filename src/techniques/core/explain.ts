@@ -49,3 +49,44 @@ export function explainFrame(
   for (const o of omissions) lines.push(`left out: ${o.what} (${o.why})`);
   return lines.join('\n');
 }
+
+/** What a rendered frame explains besides its passes. */
+export interface RenderedFrame {
+  /** The passes of the last scene evaluation. */
+  readonly report: FrameReport;
+  /** The global effects' full-screen passes. */
+  readonly globalPasses: readonly { name: string; effect: string; reads: string; writes: string }[];
+  /** The depth convention in words. */
+  readonly depth: string;
+  /** Where the frame was drawn. */
+  readonly output: string;
+  /** Whether the scene declares global effects. */
+  readonly globalEffects: boolean;
+  /** The effect modules' lines, in module order. */
+  readonly modules: readonly {
+    readonly header: readonly string[];
+    readonly notes: readonly string[];
+    readonly omissions: readonly OmissionNote[];
+  }[];
+  /** The names of the renderer's effect modules. */
+  readonly installed: readonly string[];
+}
+
+/** The whole `explain()` text of a rendered frame: depth, output, the modules' lines, the passes, the global passes. */
+export function explainRendered(frame: RenderedFrame): string {
+  const { modules } = frame;
+  const omissions: OmissionNote[] = [];
+  if (!frame.globalEffects) omissions.push({ what: 'global effects', why: 'the scene declares none' });
+  for (const m of modules) omissions.push(...m.omissions);
+  const header = [
+    `depth: ${frame.depth}`,
+    `frame: ${frame.output}`,
+    `effect modules: ${frame.installed.join(', ') || 'none (standard shading and global effects only)'}`,
+    ...modules.flatMap((m) => m.header),
+    ...modules.flatMap((m) => m.notes),
+  ];
+  const global = frame.globalPasses.map(
+    (g, i) => `G${i + 1}. ${g.name} by ${g.effect}: reads ${g.reads}; writes ${g.writes}`,
+  );
+  return [explainFrame(frame.report, omissions, header), ...global].join('\n');
+}

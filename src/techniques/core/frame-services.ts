@@ -10,7 +10,7 @@ import type { TargetPool } from '../global/multi-scene-renderer.js';
 import type { DrawItem, DrawItemCollector } from './draw-item.js';
 import type { FrameCulling } from '../culling/pass-culling.js';
 import type { PassView } from './pass-view.js';
-import type { RenderResources } from './render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 import type { ShadowMapLookup } from '../shadows/lookup.js';
 import type { ShadingOptions } from '../shading/options.js';
 import type { ActivePass } from './technique.js';

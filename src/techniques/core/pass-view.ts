@@ -3,7 +3,7 @@
  * target's size and how colour is encoded. Techniques derive other views from it
  * (a mirror's reflected camera, a light's frustum) and hand them to the shader.
  */
-import type { mat4 } from 'gl-matrix';
+import { mat3, mat4 } from 'gl-matrix';
 import type { Camera } from '../../scene/camera.js';
 import type { DepthConvention, FragmentDepth } from './depth-convention.js';
 import { srgbToLinear, type Color4 } from '../../scene/color.js';
@@ -72,4 +72,16 @@ export function premultipliedColor(color: Color4, output: ColorOutput): [number,
   const encode = output === 'linear' ? srgbToLinear : (c: number) => c;
   const a = color[3];
   return [encode(color[0]) * a, encode(color[1]) * a, encode(color[2]) * a, a];
+}
+
+const rotations = new WeakMap<PassView, Float32Array>();
+
+/** The rotation part of `view`'s inverse: view-space directions → world directions (once per view). */
+export function viewToWorldRotation(view: PassView): Float32Array {
+  let rotation = rotations.get(view);
+  if (!rotation) {
+    const inverse = mat4.invert(new Float64Array(16) as unknown as mat4, view.view)!;
+    rotations.set(view, (rotation = Float32Array.from(mat3.fromMat4(new Float64Array(9) as unknown as mat3, inverse))));
+  }
+  return rotation;
 }

@@ -14,7 +14,7 @@ import { csgMembership, csgSolidLabel, refuseWithCSG } from './membership.js';
 import { clipFromObject, csgPrimitive, CSGSolids, refuseOverlappingTransparentProducts } from './solids.js';
 import { CSGReflectionTechnique, CSGTechnique } from './technique.js';
 import type {
-  CoreDeclarations,
+  SceneDeclarations,
   EffectDeclarations,
   EffectEvaluation,
   EffectExplanation,
@@ -28,11 +28,12 @@ import type { FrameServices } from '../core/frame-services.js';
 import type { Inspection } from '../core/inspection.js';
 import { PassPlanningError } from '../core/pass-planner.js';
 import type { PassView } from '../core/pass-view.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 
 /** CSG trees (`CSGUnion`, `CSGIntersection`, `CSGSubtraction` of `CSGPrimitive`s) and `CSGPartialProduct`s, by image-based CSG. */
 export const csgEffects: EffectModule = {
   name: 'csgEffects',
+  claimsShapes: true,
   install(resources: RenderResources): void {
     resources.installCasterSolids(() => new CSGCasterSolids(resources));
   },
@@ -49,7 +50,7 @@ class CSGDeclarations implements EffectDeclarations {
   private transparentShapes = 0;
   /** The last evaluation's CSG technique, for explain(). */
   private technique: CSGTechnique | null = null;
-  private core: CoreDeclarations | null = null;
+  private facts: SceneDeclarations | null = null;
 
   /** The solids as the pre-inspection met them, with each shape's alpha: transparent unions are checked before any frame. */
   private readonly solids = new CSGSolids<number>();
@@ -74,17 +75,17 @@ class CSGDeclarations implements EffectDeclarations {
     return this.transparentShapes > 0;
   }
 
-  finish(_inspection: Inspection, core: CoreDeclarations): void {
-    this.core = core;
+  finish(_inspection: Inspection, facts: SceneDeclarations): void {
+    this.facts = facts;
     const { products, solidOf, labels } = this.solids.take();
     if (this.transparentShapes > 0)
       refuseOverlappingTransparentProducts(products, solidOf, labels, (product) =>
         product.some((p) => p.entries.some((e) => e.value < 1)),
       );
-    if (this.solid && core.edgeEnhancements.length > 0) {
+    if (this.solid && facts.edgeEnhancements.length > 0) {
       // Its normal-and-depth pass draws every opaque shape as itself, which a CSG solid is not.
       throw new PassPlanningError(
-        `${core.edgeEnhancements[0]!.label()} and the CSG solid ${this.solid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`,
+        `${facts.edgeEnhancements[0]!.label()} and the CSG solid ${this.solid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`,
       );
     }
   }
@@ -95,6 +96,15 @@ class CSGDeclarations implements EffectDeclarations {
   }
 
   readonly lightPasses = false;
+
+  /** Transparent CSG is peeled: its layers blend over the opaque image and read its depth back. */
+  get blends(): boolean {
+    return this.transparentShapes > 0;
+  }
+
+  get copiesDepth(): boolean {
+    return this.transparentShapes > 0;
+  }
 
   evaluate(): EffectEvaluation | null {
     if (this.shapes === 0) return null;
@@ -127,11 +137,11 @@ class CSGDeclarations implements EffectDeclarations {
       const peeled = this.technique.peeledProducts;
       const how = [...this.technique.peelSummary].map(([what, n]) => `${what} ×${n}`).join(', ') || 'nothing peeled';
       const asked =
-        this.core && this.core.transparency === 'sorted' && this.core.transparentShapes > 0
+        this.facts && this.facts.transparency === 'sorted' && this.facts.transparentShapes > 0
           ? '; the scene asks for sorted transparency, but transparent CSG exists per pixel only, so all its transparent shapes are peeled with it'
           : '';
       const reflected =
-        this.core && (this.core.mirrors.length > 0 || this.core.reflectors.length > 0)
+        this.facts && (this.facts.mirrors.length > 0 || this.facts.reflectors.length > 0)
           ? "; drawn in the camera's view only, not in reflections (like peeled glass)"
           : '';
       const n = this.transparentShapes;

@@ -14,7 +14,7 @@ import type { DrawItem } from '../core/draw-item.js';
 import type { ActiveAttribute } from '../core/engine.js';
 import { PassPlanningError } from '../core/pass-planner.js';
 import type { PassView } from '../core/pass-view.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 
 /** One shape of a solid as a pass met it, with what the pass keeps about it. */
 export interface CSGEntry<T> {

@@ -11,7 +11,7 @@ import type { GLDevice } from '../../gl/device.js';
 import { RenderTarget } from '../../gl/framebuffer.js';
 import type { GpuTexture } from '../../gl/texture.js';
 import { drawEffectPass } from './pass.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 
 /** What the mean was accumulated for: restart when any of it changes. */
 export type AccumulationKey = readonly unknown[];

@@ -15,7 +15,7 @@ import { DOF_TAPS } from '../../shaders/global-effect-programs.js';
 import type { DepthConvention } from '../core/depth-convention.js';
 import { drawEffectPass } from './pass.js';
 import { premultipliedColor } from '../core/pass-view.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 import { lensSample } from './sample-patterns.js';
 
 /** Largest circle of confusion the image-based depth of field gathers, in pixels. */

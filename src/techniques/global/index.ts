@@ -8,5 +8,6 @@ export * from './motion-trails.js';
 export * from './multi-scene-renderer.js';
 export * from './offset-camera.js';
 export * from './pass.js';
+export * from './present-pass.js';
 export * from './sample-patterns.js';
 export * from './sub-frames.js';

@@ -14,7 +14,7 @@ import { composeMotionTrailProgram, motionTrailProgramKey } from '../../shaders/
 import type { DepthConvention } from '../core/depth-convention.js';
 import { drawEffectPass } from './pass.js';
 import type { ShapeInstance } from '../core/inspection.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 
 /** Opacity of a trail where it leaves the shape. */
 const TRAIL_OPACITY = 0.6;

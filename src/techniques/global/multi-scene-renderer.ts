@@ -25,8 +25,8 @@ import { inspect } from '../core/inspection.js';
 import { drawMotionTrails } from './motion-trails.js';
 import { OffsetCamera } from './offset-camera.js';
 import { PassPlanningError } from '../core/pass-planner.js';
-import { drawPresentPass, type ColorMatrix } from '../core/present-pass.js';
-import type { RenderResources } from '../core/render-resources.js';
+import { drawPresentPass, type ColorMatrix } from './present-pass.js';
+import type { RenderResources } from '../resources/render-resources.js';
 import { subFramesOf } from './sub-frames.js';
 
 /** One pass a global effect ran, for `explain()`. */

@@ -11,7 +11,7 @@ import {
   globalEffectProgramKey,
   type GlobalEffectProgram,
 } from '../../shaders/global-effect-programs.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 
 /** Draws program `name` into `target` (the whole of it unless `viewport` is given). */
 export function drawEffectPass(

@@ -24,10 +24,10 @@ import {
 import type { EdgeGeometryCache } from './edge-geometry.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices, MirrorView } from '../core/frame-services.js';
-import type { OutlineGeometryCache } from './outline-geometry.js';
+import type { OutlineGeometryCache } from '../resources/outline-geometry.js';
 import { color, stencil, texture } from '../core/pass-declaration.js';
 import type { PassView } from '../core/pass-view.js';
-import { isPlacedAt } from '../mirrors/reflected-view.js';
+import { isPlacedAt } from '../core/draw-item.js';
 import { drawExpandedShape } from './silhouette-technique.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 

@@ -14,8 +14,8 @@ import type { Mirrored } from '../../scene/mirror.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices, MirrorView } from '../core/frame-services.js';
 import type { PassView } from '../core/pass-view.js';
-import { isPlacedAt } from '../mirrors/reflected-view.js';
-import type { OutlineGeometryCache } from './outline-geometry.js';
+import { isPlacedAt } from '../core/draw-item.js';
+import type { OutlineGeometryCache } from '../resources/outline-geometry.js';
 import { color, stencil } from '../core/pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 

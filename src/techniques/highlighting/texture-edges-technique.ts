@@ -26,7 +26,7 @@ import type { Engine } from '../core/engine.js';
 import type { FrameServices, MirrorView } from '../core/frame-services.js';
 import { color, depth } from '../core/pass-declaration.js';
 import type { PassView } from '../core/pass-view.js';
-import { isPlacedAt } from '../mirrors/reflected-view.js';
+import { isPlacedAt } from '../core/draw-item.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 
 const PASS = 'texture-edges';

@@ -7,7 +7,7 @@
  * surface shading apply in the cube's passes as in any other. A cube is reused while
  * the scene is unchanged (its deep version), however the camera moves.
  */
-import { mat3, mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
+import { vec3, type ReadonlyMat4 } from 'gl-matrix';
 import { cubeFaceAxes, cubeFaces } from '../../gl/cube-depth-target.js';
 import type { CubeColorTarget } from '../../gl/cube-color-target.js';
 import { PerspectiveCamera } from '../../scene/camera.js';
@@ -19,7 +19,7 @@ import type { Engine } from '../core/engine.js';
 import type { FrameServices } from '../core/frame-services.js';
 import { transformBounds, type Inspection } from '../core/inspection.js';
 import { texture, type PassResource } from '../core/pass-declaration.js';
-import { passView, premultipliedColor, type PassView } from '../core/pass-view.js';
+import { passView, premultipliedColor } from '../core/pass-view.js';
 import { isPlacedAt } from './reflected-view.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 
@@ -40,18 +40,6 @@ function instanceKey(worldMatrix: ReadonlyMat4): string {
 /** The texture a reflector's cube is declared as. */
 export function environmentTexture(reflector: EnvironmentReflector, index: number): PassResource {
   return texture(`environment-map:${reflector.shape.label()}#${index + 1}`);
-}
-
-const rotations = new WeakMap<PassView, Float32Array>();
-
-/** The rotation part of `view`'s inverse: view-space directions → world directions (once per view). */
-export function viewToWorldRotation(view: PassView): Float32Array {
-  let rotation = rotations.get(view);
-  if (!rotation) {
-    const inverse = mat4.invert(new Float64Array(16) as unknown as mat4, view.view)!;
-    rotations.set(view, (rotation = Float32Array.from(mat3.fromMat4(new Float64Array(9) as unknown as mat3, inverse))));
-  }
-  return rotation;
 }
 
 /** Renders and provides the frame's environment maps. */

@@ -3,6 +3,7 @@
  * and the reflected view, oblique near plane and culling they share.
  */
 export * from './culling.js';
+export * from './effects.js';
 export * from './environment-map-cache.js';
 export * from './environment-technique.js';
 export * from './oblique-projection.js';

@@ -3,25 +3,17 @@
  * reflection about it, and the camera's view reflected in it with an oblique near
  * plane on the mirror — shared by the stencil and the texture mirror techniques.
  */
-import { mat4, type vec3, vec4, type ReadonlyMat4 } from 'gl-matrix';
+import { mat4, type vec3, vec4 } from 'gl-matrix';
 import type { Facet } from '../../scene/facet.js';
-import type { Shape } from '../../scene/shape.js';
 import { float32Vector } from '../core/float32-range.js';
 import { obliqueNearPlane } from './oblique-projection.js';
 import type { PassView } from '../core/pass-view.js';
+import { isPlacedAt, type ShapePlacement } from '../core/draw-item.js';
 
-/** A shape instance (a mirror, a reflector) with its world matrix. */
-export interface MirrorPlacement {
-  readonly shape: Shape;
-  readonly worldMatrix: ReadonlyMat4;
-}
+/** A mirror instance: the shape and its world matrix. */
+export type MirrorPlacement = ShapePlacement;
 
-/** Whether `shape` reached under `worldMatrix` is the instance `placement` (exact: both are float64 copies of one traversal's matrices). */
-export function isPlacedAt(placement: MirrorPlacement, shape: Shape, worldMatrix: ReadonlyMat4): boolean {
-  if (placement.shape !== shape) return false;
-  for (let i = 0; i < 16; i++) if (placement.worldMatrix[i] !== worldMatrix[i]) return false;
-  return true;
-}
+export { isPlacedAt };
 
 /** The world-space plane of a mirror instance, its normal on the front side. */
 export function mirrorPlane(mirror: MirrorPlacement): vec4 {

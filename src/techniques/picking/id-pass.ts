@@ -14,7 +14,7 @@ import type { Camera } from '../../scene/camera.js';
 import type { SceneNode } from '../../scene/node.js';
 import type { Shape } from '../../scene/shape.js';
 import { Engine } from '../core/engine.js';
-import { MeshBufferCache } from '../core/mesh-buffers.js';
+import { MeshBufferCache } from '../resources/mesh-buffers.js';
 
 /** What one id pass read back; arrays are per pixel, rows bottom to top (readPixels order). */
 export interface IdBuffer {

@@ -8,7 +8,7 @@
 import type { Bumpmap } from '../../scene/surface-shading.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { PassView } from '../core/pass-view.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 import type { ShadingOptions } from './options.js';
 import { StandardShader } from './standard-shader.js';
 

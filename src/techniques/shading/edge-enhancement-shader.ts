@@ -7,7 +7,7 @@
 import type { UniformValue } from '../../gl/program.js';
 import type { EdgeEnhancement } from '../../scene/npr-shading.js';
 import { NprShader } from './npr-shader.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 
 /** Shades `EdgeEnhancement` shapes. */
 export class EdgeEnhancementShader extends NprShader {

@@ -6,7 +6,7 @@ import type { UniformValue } from '../../gl/program.js';
 import { srgbColorToLinear } from '../../scene/color.js';
 import type { GoochShading } from '../../scene/npr-shading.js';
 import { NprShader } from './npr-shader.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 
 /** Evaluates `GoochShading`. */
 export class GoochShader extends NprShader {

@@ -16,7 +16,7 @@ import type { HatchingShading } from '../../scene/npr-shading.js';
 import type { DrawItem } from '../core/draw-item.js';
 import { NprShader } from './npr-shader.js';
 import type { PassView } from '../core/pass-view.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 
 /** Evaluates `HatchingShading`. */
 export class HatchingShader extends NprShader {

@@ -5,6 +5,7 @@
 export * from './bump-shader.js';
 export * from './edge-enhancement-shader.js';
 export * from './edge-enhancement-technique.js';
+export * from './effects.js';
 export * from './gooch-shader.js';
 export * from './hatching-shader.js';
 export * from './light-uniforms.js';

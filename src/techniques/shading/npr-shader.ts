@@ -10,7 +10,7 @@ import type { StandardFeatures } from '../../shaders/standard-program.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { PassType } from '../core/pass-declaration.js';
 import type { PassView } from '../core/pass-view.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 import type { ShadingOptions } from './options.js';
 import { StandardShader } from './standard-shader.js';
 

@@ -5,7 +5,7 @@ import { ToonShading } from '../../scene/surface-shading.js';
 import { EdgeEnhancementShader } from './edge-enhancement-shader.js';
 import { GoochShader } from './gooch-shader.js';
 import { HatchingShader } from './hatching-shader.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 import type { Shader } from './shader.js';
 import { ToonShader } from './toon-shader.js';
 

@@ -9,13 +9,12 @@ import { composeStandardProgram, standardFeatureKey, type StandardFeatures } fro
 import type { GpuProgram, UniformValue } from '../../gl/program.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { ShadowMapLookup } from '../shadows/lookup.js';
-import { viewToWorldRotation } from '../mirrors/environment-technique.js';
 import { packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
-import type { PassView } from '../core/pass-view.js';
-import type { RenderResources } from '../core/render-resources.js';
+import { type PassView, viewToWorldRotation } from '../core/pass-view.js';
+import type { RenderResources } from '../resources/render-resources.js';
 import { Shader } from './shader.js';
 import type { ShadingOptions } from './options.js';
-import { INSTANCE_FLOATS } from '../core/mesh-buffers.js';
+import { INSTANCE_FLOATS } from '../resources/mesh-buffers.js';
 import type { Texture } from '../../scene/texture.js';
 
 const noLight = new Float32Array(3);

@@ -3,7 +3,7 @@
  * derived on a copy, so the application's mesh keeps exactly the streams it was given.
  */
 import { Mesh } from '../../scene/mesh.js';
-import type { MeshStreams } from '../core/mesh-buffers.js';
+import type { MeshStreams } from '../resources/mesh-buffers.js';
 
 /** Normals (the mesh's own, or area-weighted ones), uvs and tangents (the mesh's own, or generated). */
 export function tangentStreams(mesh: Mesh): MeshStreams {

@@ -7,7 +7,7 @@
 import type { UniformValue } from '../../gl/program.js';
 import type { ToonShading } from '../../scene/surface-shading.js';
 import { NprShader } from './npr-shader.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 
 /** Evaluates `ToonShading`. */
 export class ToonShader extends NprShader {

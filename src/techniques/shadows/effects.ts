@@ -18,7 +18,7 @@ import type { Engine } from '../core/engine.js';
 import type { OmissionNote } from '../core/explain.js';
 import type { FrameServices } from '../core/frame-services.js';
 import type { Inspection } from '../core/inspection.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 import { ShadowDeclarations, type ShadowedLight, type SkippedShadow } from './declarations.js';
 import { ShadowMapCache } from './map-cache.js';
 import { ShadowMapTechnique } from './map-technique.js';
@@ -87,10 +87,10 @@ class ShadowEffectDeclarations implements EffectDeclarations {
     return this.shadows.lights.length > 0;
   }
 
-  evaluate({ camera, stencilBits, core }: EvaluationContext): EffectEvaluation | null {
+  evaluate({ camera, stencilBits, facts }: EvaluationContext): EffectEvaluation | null {
     const choices = this.shadows.lights.map((shadow) => ({
       shadow,
-      choice: chooseShadowTechnique(shadow, camera, stencilBits, [...core.mirrors, ...core.reflectors]),
+      choice: chooseShadowTechnique(shadow, camera, stencilBits, [...facts.mirrors, ...facts.reflectors]),
     }));
     this.choices = choices;
     if (choices.length === 0) return null;

@@ -23,7 +23,7 @@ import type { FrameServices } from '../core/frame-services.js';
 import { color, depth, texture, type PassDeclaration } from '../core/pass-declaration.js';
 import { PassPlanningError } from '../core/pass-planner.js';
 import type { ColorOutput, PassView } from '../core/pass-view.js';
-import type { RenderResources } from '../core/render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 
 const PREFIX = 'depth-peeling:';

@@ -3,4 +3,5 @@
  */
 export * from './alternative-technique.js';
 export * from './depth-peeling-technique.js';
+export * from './effects.js';
 export * from './sorted-technique.js';

@@ -5,7 +5,7 @@
  */
 import type { GpuTexture } from '../../gl/texture.js';
 import { composePresentProgram, presentProgramKey, type PresentFeatures } from '../../shaders/present-program.js';
-import type { RenderResources } from './render-resources.js';
+import type { RenderResources } from '../resources/render-resources.js';
 
 /** A column-major 3×3 colour matrix applied to linear RGB. */
 export type ColorMatrix = readonly [number, number, number, number, number, number, number, number, number];

@@ -4,10 +4,10 @@
  */
 import type { GLDevice } from '../../gl/device.js';
 import { ProgramCache } from '../../shaders/program-cache.js';
-import { EdgeGeometryCache } from '../highlighting/edge-geometry.js';
-import { EnvironmentMapCache } from '../mirrors/environment-map-cache.js';
+import type { EdgeGeometryCache } from '../highlighting/edge-geometry.js';
+import type { EnvironmentMapCache } from '../mirrors/environment-map-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
-import { OutlineGeometryCache } from '../highlighting/outline-geometry.js';
+import { OutlineGeometryCache } from './outline-geometry.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
 import type { ShadowMapCache } from '../shadows/map-cache.js';
 import type { ShadowVolumeCache } from '../shadows/volume-cache.js';
@@ -38,6 +38,10 @@ export interface ModuleCaches {
   readonly shadowMaps: ShadowMapCache;
   /** Shadow volumes by mesh and light position. */
   readonly shadowVolumes: ShadowVolumeCache;
+  /** Edge instance buffers for TextureEdges and Halo. */
+  readonly edges: EdgeGeometryCache;
+  /** Dynamic cube maps of environment mirrors. */
+  readonly environmentMaps: EnvironmentMapCache;
 }
 
 /** Frames a mesh, texture or shadow map may go unused before its GPU copy is freed (about 2 s at 60 Hz). */
@@ -51,14 +55,10 @@ export class RenderResources {
   readonly meshes: MeshBufferCache;
   /** Bump-mapped meshes that came without tangents, uploaded with generated ones. */
   readonly tangentMeshes: MeshBufferCache;
-  /** Smoothed outline normals for Silhouette. */
+  /** Smoothed outline normals (Silhouette, Halo, motion trails). */
   readonly outlines: OutlineGeometryCache;
-  /** Edge instance buffers for TextureEdges and Halo; empty until a shape declares one. */
-  readonly edges: EdgeGeometryCache;
   /** GPU copies of scene textures. */
   readonly textures: TextureCache;
-  /** Dynamic cube maps of environment mirrors. */
-  readonly environmentMaps: EnvironmentMapCache;
   /** Draw calls and triangles of the current frame. */
   readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
   /** Frames rendered so far; caches stamp what each frame uses. */
@@ -79,9 +79,7 @@ export class RenderResources {
     this.meshes = new MeshBufferCache(device, this.clock);
     this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');
     this.outlines = new OutlineGeometryCache(device, this.clock);
-    this.edges = new EdgeGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);
-    this.environmentMaps = new EnvironmentMapCache(device, this.clock);
   }
 
   /** Adds an effect module's cache, freed with the others; an entry unused for `keepFrames` frames is evicted. */
@@ -121,9 +119,19 @@ export class RenderResources {
     return this.cache('shadowVolumes');
   }
 
+  /** Edge instance buffers (added by highlightEffects). */
+  get edges(): EdgeGeometryCache {
+    return this.cache('edges');
+  }
+
+  /** Dynamic cube maps of environment mirrors (added by mirrorEffects). */
+  get environmentMaps(): EnvironmentMapCache {
+    return this.cache('environmentMaps');
+  }
+
   /** Dynamic textures (shadow maps, environment cubes) rendered so far; cached ones are not rendered again. */
   get dynamicTextureRenders(): number {
-    let renders = this.environmentMaps.renders;
+    let renders = 0;
     for (const { cache } of this.moduleCaches.values()) renders += cache.renders ?? 0;
     return renders;
   }
@@ -134,9 +142,7 @@ export class RenderResources {
     this.meshes.evictUnusedSince(since);
     this.tangentMeshes.evictUnusedSince(since);
     this.outlines.evictUnusedSince(since);
-    this.edges.evictUnusedSince(since);
     this.textures.evictUnusedSince(since);
-    this.environmentMaps.evictUnusedSince(since);
     for (const { cache, keepFrames } of this.moduleCaches.values())
       cache.evictUnusedSince(this.clock.frame - keepFrames);
     this.clock.frame++;
@@ -154,9 +160,7 @@ export class RenderResources {
     this.meshes.dispose();
     this.tangentMeshes.dispose();
     this.outlines.dispose();
-    this.edges.dispose();
     this.textures.dispose();
-    this.environmentMaps.dispose();
     for (const { cache } of this.moduleCaches.values()) cache.dispose();
   }
 }

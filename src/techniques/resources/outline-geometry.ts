@@ -5,7 +5,7 @@
  */
 import type { GLDevice } from '../../gl/device.js';
 import type { Mesh } from '../../scene/mesh.js';
-import { MeshBufferCache } from '../core/mesh-buffers.js';
+import { MeshBufferCache } from './mesh-buffers.js';
 
 /** Welded-normal vertex arrays of highlighted meshes. */
 export class OutlineGeometryCache extends MeshBufferCache {

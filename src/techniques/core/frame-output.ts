@@ -1,0 +1,74 @@
+/**
+ * Where a frame is drawn: straight into the bound target or canvas when that gives the
+ * same image, otherwise into an sRGB frame target that the global-effect chain then
+ * writes out. Colour must be blended in linear light, which only an sRGB or float
+ * target stores; a multisampled canvas cannot take a single-sampled frame's samples.
+ */
+import type { RenderTarget } from '../../gl/framebuffer.js';
+import type { ChainOutput } from '../global/multi-scene-renderer.js';
+import type { ColorOutput } from './pass-view.js';
+
+/** What the frame's effects need of its target. */
+export interface FrameNeeds {
+  /** The target of the `render` call, or null for the canvas. */
+  readonly target: RenderTarget | null;
+  /** Whether the scene declares global effects. */
+  readonly globalEffects: boolean;
+  /** Whether light passes add radiance (only right in linear light). */
+  readonly lightPasses: boolean;
+  /** Whether passes blend colour over colour. */
+  readonly blends: boolean;
+  /** Whether passes copy the frame's depth into textures. */
+  readonly copiesDepth: boolean;
+  /** Whether the canvas is multisampled. */
+  readonly canvasMultisampled: boolean;
+  /** Whether float targets blend (EXT_float_blend). */
+  readonly floatBlend: boolean;
+  /** The frame target's depth format, for the note. */
+  readonly depthFormat: string;
+}
+
+/** The frame's route: the scene drawn straight into `into`, or through the global-effect chain into `output`. */
+export type FrameRoute =
+  | { readonly kind: 'scene'; readonly into: RenderTarget | null; readonly output: ColorOutput; readonly note: string }
+  | { readonly kind: 'chain'; readonly output: ChainOutput; readonly note: string };
+
+/** Chooses the route of a frame with these needs; `note` says it for `explain()`. */
+export function routeFrame(needs: FrameNeeds): FrameRoute {
+  const { target, globalEffects, lightPasses, copiesDepth, canvasMultisampled } = needs;
+  if (target) {
+    const format = target.colorTextures[0]?.format;
+    // rgba32f blends only with EXT_float_blend; without it blended passes go through the frame target.
+    const blends = lightPasses || needs.blends;
+    const blendable = !(format === 'rgba8' && lightPasses) && !(format === 'rgba32f' && blends && !needs.floatBlend);
+    if ((!globalEffects && blendable) || format === 'srgba8') {
+      // A target that stores linear light gets it directly; a plain rgba8 one gets sRGB.
+      const output: ColorOutput = format === 'rgba8' ? 'srgb' : 'linear';
+      const note = `draws into the target "${target.label}" (${format}, ${output === 'linear' ? 'linear light' : 'sRGB values'})`;
+      return globalEffects
+        ? { kind: 'chain', output: { kind: 'target', target }, note }
+        : { kind: 'scene', into: target, output, note };
+    }
+    return {
+      kind: 'chain',
+      output: { kind: 'target', target },
+      note: `draws into an sRGB frame target, then into "${target.label}"`,
+    };
+  }
+  if (canvasMultisampled && !globalEffects && !lightPasses && !copiesDepth) {
+    // WebGL2 cannot resolve our single-sample frame into an antialiased canvas without
+    // losing its samples, so the scene is drawn into the canvas itself.
+    return {
+      kind: 'scene',
+      into: null,
+      output: 'srgb',
+      note: 'draws into the multisampled canvas directly (its 24-bit depth; blending in sRGB values)',
+    };
+  }
+  let note = `draws into an sRGB frame target (${needs.depthFormat} depth), then copies it to the canvas`;
+  if (lightPasses && canvasMultisampled)
+    note += ' (single-sampled: shadowed lights add light passes, which need linear blending)';
+  else if (copiesDepth && canvasMultisampled)
+    note += " (single-sampled: depth peeling and alternatives copy the frame's depth)";
+  return { kind: 'chain', output: { kind: 'canvas' }, note };
+}

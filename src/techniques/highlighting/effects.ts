@@ -1,0 +1,73 @@
+/**
+ * The highlighting module (§3.2, §5.3): shapes under `Silhouette`, `Halo` and
+ * `TextureEdges` (declared, or through a `Highlight`'s style) get their outline, glow
+ * or strokes drawn over the finished image. Give it to a `CoreRenderer` — `Renderer`
+ * has it already.
+ */
+import type { Shape } from '../../scene/shape.js';
+import type { Engine } from '../core/engine.js';
+import type {
+  EffectDeclarations,
+  EffectEvaluation,
+  EffectExplanation,
+  EffectModule,
+  TechniqueSlots,
+} from '../core/effect-module.js';
+import type { FrameServices } from '../core/frame-services.js';
+import type { OmissionNote } from '../core/explain.js';
+import type { RenderResources } from '../resources/render-resources.js';
+import { EdgeGeometryCache } from './edge-geometry.js';
+import { HaloTechnique } from './halo-technique.js';
+import { SilhouetteTechnique } from './silhouette-technique.js';
+import { TextureEdgesTechnique } from './texture-edges-technique.js';
+
+/** Silhouettes, halos and texture edges. */
+export const highlightEffects: EffectModule = {
+  name: 'highlightEffects',
+  install(resources: RenderResources): void {
+    resources.addCache('edges', new EdgeGeometryCache(resources.device, resources.clock));
+  },
+  inspect: () => new HighlightDeclarations(),
+};
+
+/** How many shape instances each highlighting technique draws. */
+class HighlightDeclarations implements EffectDeclarations {
+  private silhouettes = 0;
+  private halos = 0;
+  private edges = 0;
+  readonly peelsTransparency = false;
+  readonly depthConvention = undefined;
+  readonly lightPasses = false;
+
+  shape(_shape: Shape, engine: Engine): boolean {
+    if (engine.mono('silhouette')) this.silhouettes++;
+    if (engine.mono('halo')) this.halos++;
+    if (engine.mono('texture-edges')) this.edges++;
+    return false;
+  }
+
+  finish(): void {}
+
+  evaluate(): EffectEvaluation | null {
+    if (this.silhouettes + this.halos + this.edges === 0) return null;
+    return {
+      infiniteFar: false,
+      techniques: (services: FrameServices, slots: TechniqueSlots) => {
+        const { outlines, edges } = services.resources;
+        // The glow goes under the outline, the strokes over both.
+        if (this.halos > 0) slots.overlay.push(new HaloTechnique(services, outlines, edges, this.halos));
+        if (this.silhouettes > 0) slots.overlay.push(new SilhouetteTechnique(services, outlines, this.silhouettes));
+        if (this.edges > 0) slots.overlay.push(new TextureEdgesTechnique(services, edges, this.edges));
+      },
+      singleLightShading: () => undefined,
+    };
+  }
+
+  explain(): EffectExplanation {
+    const omissions: OmissionNote[] = [];
+    if (this.silhouettes === 0) omissions.push({ what: 'SilhouetteTechnique', why: 'no shape is under a Silhouette' });
+    if (this.halos === 0) omissions.push({ what: 'HaloTechnique', why: 'no shape is under a Halo' });
+    if (this.edges === 0) omissions.push({ what: 'TextureEdgesTechnique', why: 'no shape is under TextureEdges' });
+    return { header: [], notes: [], omissions };
+  }
+}

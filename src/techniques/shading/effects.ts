@@ -1,0 +1,143 @@
+/**
+ * The surface-shading module (§5.2, §6.4): the local techniques of `Bumpmap`,
+ * `ToonShading`, `GoochShading`, `HatchingShading` and `EdgeEnhancement`, and the
+ * image-based edge enhancement that draws the latter's lines. One surface shading
+ * applies per shape: the innermost. Give it to a `CoreRenderer` — `Renderer` has it
+ * already.
+ */
+import type { Attribute } from '../../scene/attribute.js';
+import { InvalidValueError } from '../../scene/errors.js';
+import type { Material } from '../../scene/material.js';
+import { EdgeEnhancement } from '../../scene/npr-shading.js';
+import type { Shape } from '../../scene/shape.js';
+import { Bumpmap } from '../../scene/surface-shading.js';
+import type {
+  EffectDeclarations,
+  EffectEvaluation,
+  EffectExplanation,
+  EffectModule,
+  SceneDeclarations,
+  TechniqueSlots,
+} from '../core/effect-module.js';
+import type { Engine } from '../core/engine.js';
+import type { OmissionNote } from '../core/explain.js';
+import type { FrameServices } from '../core/frame-services.js';
+import type { RenderResources } from '../resources/render-resources.js';
+import { BumpShader } from './bump-shader.js';
+import { EdgeEnhancementTechnique } from './edge-enhancement-technique.js';
+import { makeNprShader, nprShaderName } from './npr-shaders.js';
+import type { Shader } from './shader.js';
+
+/** Bump mapping, the NPR shadings and edge enhancement. */
+export const shadingEffects: EffectModule = {
+  name: 'shadingEffects',
+  install(): void {},
+  inspect: (facts) => new ShadingDeclarations(facts),
+  shader(attribute: Attribute, resources: RenderResources): Shader | null {
+    if (attribute instanceof Bumpmap) return new BumpShader(resources, attribute);
+    return makeNprShader(attribute, resources);
+  },
+};
+
+const plural = (n: number, one: string, many: string) => `${n} ${n === 1 ? one : many}`;
+
+/** The surface shadings one pre-inspection found. */
+class ShadingDeclarations implements EffectDeclarations {
+  /** Shape instances by the NPR shader that draws them (NPR shaders ignore shadows). */
+  private readonly nprShapes = new Map<string, number>();
+  private edgeEnhancedShapes = 0;
+  /** Of those, the transparent ones, which get no lines: the lines belong to the opaque image. */
+  private edgeEnhancedGlass = 0;
+  private bumpedShapes = 0;
+  /** Shape instances under more than one surface shading: the innermost draws them (§3.8.1). */
+  private overridden = 0;
+  private overriddenExample: { shape: Shape; inner: Attribute; outer: Attribute } | undefined;
+  readonly peelsTransparency = false;
+  readonly depthConvention = undefined;
+  readonly lightPasses = false;
+
+  constructor(private readonly facts: SceneDeclarations) {}
+
+  shape(shape: Shape, engine: Engine): boolean {
+    const shadings = engine.monoStack('surface-shader');
+    const shading = shadings[shadings.length - 1]?.attribute;
+    if (!shading) return false;
+    const npr = nprShaderName(shading);
+    if (npr) this.nprShapes.set(npr, (this.nprShapes.get(npr) ?? 0) + 1);
+    if (shading instanceof EdgeEnhancement) {
+      this.edgeEnhancedShapes++;
+      const material = engine.mono('material')?.attribute as Material | undefined;
+      if (material && material.alpha < 1 && !engine.mono('alternative')) this.edgeEnhancedGlass++;
+      if (!this.facts.edgeEnhancements.includes(shading)) this.facts.edgeEnhancements.push(shading);
+    }
+    if (shadings.length > 1) {
+      this.overridden++;
+      this.overriddenExample ??= {
+        shape,
+        inner: shadings[shadings.length - 1]!.attribute,
+        outer: shadings[shadings.length - 2]!.attribute,
+      };
+    }
+    if (shading instanceof Bumpmap) {
+      if (!shape.geometry.uvs) {
+        throw new InvalidValueError(
+          shape.label(),
+          'geometry',
+          `is under ${shading.label()}, which needs texture coordinates to place its normal map; give the mesh uvs`,
+        );
+      }
+      this.bumpedShapes++;
+    }
+    return false;
+  }
+
+  finish(): void {}
+
+  evaluate(): EffectEvaluation | null {
+    if (this.edgeEnhancedShapes === 0) return null;
+    return {
+      infiniteFar: false,
+      techniques: (services: FrameServices, slots: TechniqueSlots) => {
+        // Before alternatives and transparency: the lines belong to the opaque image, which they blend over.
+        slots.overOpaque.push(
+          new EdgeEnhancementTechnique(services, this.facts.edgeEnhancements, this.edgeEnhancedShapes),
+        );
+      },
+      singleLightShading: () => undefined,
+    };
+  }
+
+  explain(): EffectExplanation {
+    const omissions: OmissionNote[] = [];
+    if (this.edgeEnhancedShapes === 0)
+      omissions.push({ what: 'EdgeEnhancementTechnique', why: 'no shape is under an EdgeEnhancement' });
+    const header: string[] = [];
+    if (this.nprShapes.size > 0) {
+      const drawn = [...this.nprShapes].map(
+        ([shader, n]) => `${shader} draws ${plural(n, 'shape instance', 'shape instances')}`,
+      );
+      header.push(
+        `note: ${drawn.join(', ')}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`,
+      );
+    }
+    const notes: string[] = [];
+    if (this.edgeEnhancedGlass > 0) {
+      notes.push(
+        `note: EdgeEnhancement draws no lines on ${plural(this.edgeEnhancedGlass, 'transparent shape instance', 'transparent shape instances')}: its lines belong to the opaque image, which transparency blends over`,
+      );
+    }
+    const example = this.overriddenExample;
+    if (example) {
+      const n = this.overridden;
+      notes.push(
+        `note: one surface shading per shape (§3.8.1): ${n} shape instance${n === 1 ? ' is' : 's are'} under several, and the innermost draws ${n === 1 ? 'it' : 'them'} (${example.shape.label()}: ${example.inner.label()}; ${example.outer.label()} further out does not apply)`,
+      );
+    }
+    if (this.bumpedShapes > 0) {
+      notes.push(
+        `note: BumpShader for Bumpmap draws ${plural(this.bumpedShapes, 'shape instance', 'shape instances')} with bumped normals in every shading pass: all lights, their shadows, reflections`,
+      );
+    }
+    return { header, notes, omissions };
+  }
+}
