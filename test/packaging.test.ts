@@ -48,6 +48,15 @@ function readmeExample(): string {
   return match[1]!;
 }
 
+/** The example of docs/csg.md (the standalone CSG library), exactly as the page shows it. */
+function csgExample(): string {
+  const match = /<!-- csg-example[^>]*-->\s*```js\n([\s\S]*?)```/.exec(
+    readFileSync(join(root, 'docs', 'csg.md'), 'utf8'),
+  );
+  assert.ok(match, 'docs/csg.md has a marked example');
+  return match[1]!;
+}
+
 interface Installed {
   /** Set when the registry cannot be reached: the tests skip with it. */
   readonly unreachable?: string;
@@ -124,6 +133,8 @@ describe('the npm package installs into a fresh project and works there', () => 
       'dist/node.js',
       'dist/node.d.ts',
       'dist/cli.js',
+      'dist/csg-entry.js',
+      'dist/csg-entry.d.ts',
       'bin/effectgraph.js',
       'LICENSE',
     ]) {
@@ -151,6 +162,45 @@ describe('the npm package installs into a fresh project and works there', () => 
       maxMismatchFraction: 0.001,
       maxRmse: 1.5,
     });
+  });
+
+  test("effectgraph/csg: docs/csg.md's example, unchanged, cuts a notch into a cube from the installed package", (t) => {
+    if (!ready(t)) return;
+    writeFileSync(join(project, 'csg-example.mjs'), csgExample());
+    const example = run(process.execPath, ['csg-example.mjs'], project, 60_000);
+    assert.equal(example.status, 0, `the CSG example failed in the fresh project:\n${example.stderr}`);
+    const resolved = run(
+      process.execPath,
+      ['-e', 'console.log(import.meta.resolve("effectgraph/csg"))', '--input-type=module'],
+      project,
+    );
+    assert.match(
+      resolved.stdout,
+      /node_modules\/effectgraph\/dist\/csg-entry\.js/,
+      'the example used the installed package',
+    );
+    // Head-on: the cube's front face (grey) frames the notch, whose floor is the cut-out cube's back face (red).
+    const image = readPng(join(project, 'csg.png'));
+    const counts = { grey: 0, red: 0, background: 0, other: 0 };
+    for (let i = 0; i < image.data.length; i += 4) {
+      const [r, g, b] = [image.data[i]!, image.data[i + 1]!, image.data[i + 2]!];
+      if (r === 0 && g === 0 && b === 0) counts.background++;
+      else if (Math.abs(r - 179) <= 1 && Math.abs(g - 179) <= 1 && Math.abs(b - 179) <= 1) counts.grey++;
+      else if (Math.abs(r - 230) <= 1 && Math.abs(g - 51) <= 1 && Math.abs(b - 26) <= 1) counts.red++;
+      else counts.other++;
+    }
+    const centre = ((image.height / 2) * image.width + image.width / 2) * 4;
+    console.log(
+      `CSG example (${example.stdout.trim()}): ${image.width}², grey ${counts.grey}, red ${counts.red}, background ${counts.background}, other ${counts.other} px`,
+    );
+    assert.deepEqual([...image.data.subarray(centre, centre + 3)], [230, 51, 26], 'the notch shows in the middle');
+    assert.equal(counts.other, 0, 'flat colours only: nothing but the two faces and the background');
+    // The front face is 2 × 2 at distance 4 (45° view: ~0.6 of the width), the notch half of it.
+    assert.ok(
+      counts.red > 0.2 * counts.grey && counts.red < 0.6 * counts.grey,
+      'the notch is a hole in the front face',
+    );
+    assert.ok(counts.background > counts.grey, 'the cube does not fill the image');
   });
 
   test('CLI: npx effectgraph renders a scene file in the fresh project', (t) => {
@@ -236,6 +286,18 @@ export const refused = (e: unknown): boolean => e instanceof MissingEffectModule
 `,
     );
     writeFileSync(
+      join(project, 'csg.ts'),
+      `
+import { CSGError, renderCSG, shadeCSG, type CSGReport, type Primitive } from 'effectgraph/csg';
+const gl = document.createElement('canvas').getContext('webgl2')!;
+const cube: Primitive = { operation: 'subtraction', convexity: 1, bounds: { min: [-1, -1, -1], max: [1, 1, 1] }, transform: new Float32Array(16), draw: (g) => g.drawArrays(g.TRIANGLES, 0, 36) };
+const report: CSGReport = renderCSG(gl, [cube], { algorithm: 'scs', depthComplexity: 'stencil' });
+shadeCSG(gl, () => {});
+export const draws: number = report.draws;
+export const refused = (e: unknown): boolean => e instanceof CSGError;
+`,
+    );
+    writeFileSync(
       join(project, 'headless.ts'),
       `
 import { writeFileSync } from 'node:fs';
@@ -260,7 +322,7 @@ export const r = new Renderer(createBrowserDevice(document.createElement('canvas
       return run(process.execPath, [tsc, '-p', `tsconfig.${name}.json`], project, 120_000);
     };
     // The browser entry's types need nothing of Node's.
-    const browser = check('browser', ['browser.ts'], []);
+    const browser = check('browser', ['browser.ts', 'csg.ts'], []);
     assert.equal(browser.status, 0, `tsc on browser.ts:\n${browser.stdout}${browser.stderr}`);
     const headless = check('headless', ['headless.ts'], ['node']);
     assert.equal(headless.status, 0, `tsc on headless.ts:\n${headless.stdout}${headless.stderr}`);

@@ -11,7 +11,7 @@ import { intersectRects, type Rect, type ScreenBounds } from './screen-bounds.js
 
 /**
  * How depth outside the near/far planes is handled: not at all, by EXT_depth_clamp,
- * or by the fragment-depth emulation in the library's programs (§7.1.3).
+ * or by the fragment-depth emulation in the library's programs.
  */
 export type DepthClampMode = 'off' | 'native' | 'emulated';
 

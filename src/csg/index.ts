@@ -1,5 +1,5 @@
 /**
- * effectgraph/csg: image-based CSG rendering of partial products (§7), standalone
+ * The image-based CSG library (published as effectgraph/csg, see src/csg-entry.ts), standalone
  * like OpenCSG — it depends on the WebGL2 layer only, not on the scene graph. Three
  * nouns: {@link Primitive}, {@link renderCSG} and its options, {@link shadeCSG}.
  */

@@ -3,7 +3,7 @@ import { potentiallyVisibleCull } from './csg-frame.js';
 import type { Primitive } from './primitive.js';
 
 /**
- * Which faces can form an inner depth layer (§7.5). `all`: any face of any primitive,
+ * Which faces can form an inner depth layer (transparent CSG). `all`: any face of any primitive,
  * needed where several products or other transparent geometry are peeled together.
  * A product peeled alone alternates along every ray between the faces where the ray
  * enters it (front faces of intersected, back faces of subtracted primitives: odd

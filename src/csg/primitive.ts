@@ -1,21 +1,23 @@
 import { CSGError } from './errors.js';
 
 /**
- * How a primitive joins the partial product (§7.1): intersected primitives bound the
+ * How a primitive joins the partial product: intersected primitives bound the
  * product, subtracted ones carve it. `x − y` is `x ∩ complement(y)`.
  */
 export type CSGOperation = 'intersection' | 'subtraction';
 
 /** An axis-aligned box in the primitive's own (object) coordinates. */
 export interface BoundingBox {
+  /** The smallest x, y and z. */
   readonly min: readonly [number, number, number];
+  /** The largest x, y and z. */
   readonly max: readonly [number, number, number];
 }
 
 /**
  * One CSG primitive of a partial product: a closed, consistently wound solid (front
  * faces counter-clockwise on screen) that the application draws itself, as in
- * OpenCSG's `Primitive` (§7.3.2).
+ * OpenCSG's `Primitive`.
  */
 export interface Primitive {
   /** Intersected with, or subtracted from, the partial product. */

@@ -15,10 +15,10 @@ import { validatePrimitives, type Primitive } from './primitive.js';
 import { renderSCS, scsBatches } from './scs.js';
 import { intersectRects, rectsOverlap, screenBounds, type ScreenBounds } from './screen-bounds.js';
 
-/** Which image-based CSG algorithm renders the partial product (§7.1). */
+/** Which image-based CSG algorithm renders the partial product: Goldfeather's or the Sequenced Convex Subtraction (SCS). */
 export type CSGAlgorithm = 'auto' | 'goldfeather' | 'scs';
 
-/** How depth complexity is measured to shorten the algorithms (§7.2.2). */
+/** How depth complexity (the most surfaces over one pixel) is measured to shorten the algorithms. */
 export type DepthComplexityStrategy = 'none' | 'stencil' | 'occlusion-query';
 
 /** Options of {@link renderCSG}. */
@@ -35,14 +35,14 @@ export interface CSGOptions {
    */
   goldfeatherVariant?: 'auto' | 'per-primitive' | 'layered';
   /**
-   * An inner depth layer (transparent CSG, §7.5): only surfaces behind this layer
+   * An inner depth layer (transparent CSG): only surfaces behind this layer
    * count, and the nearest visible one behind it is written. Always layered
    * Goldfeather (the algorithm options other than 'auto'/'goldfeather' are refused).
    */
   behind?: CSGLayerBehind;
 }
 
-/** The previous depth layer an inner layer lies behind (§7.5). */
+/** The previous depth layer an inner layer lies behind (transparent CSG, depth peeling). */
 export interface CSGLayerBehind {
   /**
    * A depth texture the size of the caller's framebuffer (sampled with texelFetch in
@@ -78,10 +78,17 @@ export interface CSGReport {
   readonly variant?: 'per-primitive' | 'layered';
   /** Layered Goldfeather: depth layers tested. */
   readonly layers?: number;
-  /** Per-primitive Goldfeather: primitive batches tested; SCS: batches of subtracted primitives (§7.2.3). */
+  /** Per-primitive Goldfeather: primitive batches tested; SCS: batches of subtracted primitives (primitives with disjoint screen footprints). */
   readonly batches?: number;
   /** Draw estimates from the footprints that the choice weighed (`auto`, and Goldfeather's variant). */
-  readonly estimates?: { readonly goldfeather?: number; readonly layered?: number; readonly scs?: number };
+  readonly estimates?: {
+    /** Per-primitive Goldfeather's draws. */
+    readonly goldfeather?: number;
+    /** Layered Goldfeather's draws. */
+    readonly layered?: number;
+    /** SCS's draws. */
+    readonly scs?: number;
+  };
   /** Occlusion queries issued. */
   readonly queries: number;
   /** How near/far clipping was kept from breaking parity. */
@@ -96,7 +103,7 @@ export interface CSGReport {
 
 /**
  * Writes the depth of one partial product (an intersection of primitives and
- * complements of primitives, §7.1) into the framebuffer bound now, inside the
+ * complements of primitives) into the framebuffer bound now, inside the
  * current viewport, where it is nearer than the depth already there (less-than
  * test). Colour and stencil of that framebuffer are left untouched; all CSG work
  * happens in an offscreen target, and every GL state and binding the call changes is
@@ -502,7 +509,12 @@ function planProduct(
 export function chooseAlgorithm(
   primitives: readonly Primitive[],
   requested: CSGAlgorithm,
-): { algorithm: 'goldfeather' | 'scs'; reason: string } {
+): {
+  /** The algorithm before the footprints are weighed. */
+  algorithm: 'goldfeather' | 'scs';
+  /** Why, in a sentence. */
+  reason: string;
+} {
   const concave = primitives.filter((p) => p.convexity > 1).length;
   if (requested === 'scs') {
     if (concave > 0)

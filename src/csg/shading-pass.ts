@@ -4,7 +4,7 @@ import { csgPrograms } from './csg-programs.js';
 import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
 
 /**
- * The shading pass after {@link renderCSG} (§7.3.4): runs `shade` with the depth test
+ * The shading pass after {@link renderCSG}: runs `shade` with the depth test
  * EQUAL and depth writes off, so the caller's own shaders colour exactly the
  * surfaces renderCSG left in the depth buffer. Draw each primitive with its usual
  * program and the same transform; everything else about the pass (programs,
