@@ -103,6 +103,8 @@ export interface CsgFrameFigures {
   algorithm: string;
   variant?: string;
   depthComplexity: string;
+  /** The strategy asked for when none ran (per-primitive Goldfeather). */
+  unusedDepthComplexity?: string;
   estimates?: CSGReport['estimates'];
   reason: string;
 }
@@ -150,6 +152,7 @@ export function csgFrame(device: GLDevice) {
         algorithm: r.algorithm,
         ...(r.variant ? { variant: r.variant } : {}),
         depthComplexity: r.depthComplexity,
+        ...(r.unusedDepthComplexity ? { unusedDepthComplexity: r.unusedDepthComplexity } : {}),
         ...(r.estimates ? { estimates: r.estimates } : {}),
         reason: r.reason,
       };

@@ -14,7 +14,9 @@
  * against time) and writes bench/results/global.{json,md}; --combo runs only the combo benchmark (bench/combo-bench.ts:
  * shadows + mirror + highlight + transparency against three.js in Chromium) and writes bench/results/combo.{json,md}, combo-subsets.svg; --culling runs only the culling benchmark
  * (bench/culling-bench.ts: a 10 000-object walkthrough with culling off, on, and on with the bounds
- * hierarchy) and writes bench/results/culling.{json,md}.
+ * hierarchy) and writes bench/results/culling.{json,md}; --csg-exact runs only OpenCSG's exact scenes on
+ * headless-gl (bench/csg-exact-bench.ts; --opencsg-scenes FILE, default ../shared/benchmarks/opencsg-scenes/scenes.json,
+ * --scene NAME to pick scenes) and writes bench/results/csg-exact.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -27,6 +29,7 @@ import type { BenchBackend } from './backend.js';
 import { openChromiumBackend } from './chromium-backend.js';
 import { writeComboBench } from './combo-bench.js';
 import { writeCsgBench } from './csg-bench.js';
+import { writeCsgExactBench } from './csg-exact-bench.js';
 import { writeMirrorBench } from './mirror-bench.js';
 import { writeGlobalBench } from './global-bench.js';
 import { writeCullingBench } from './culling-bench.js';
@@ -49,6 +52,8 @@ const { values: flags } = parseArgs({
     scene: { type: 'string', multiple: true },
     backend: { type: 'string', multiple: true },
     csg: { type: 'boolean', default: false },
+    'csg-exact': { type: 'boolean', default: false },
+    'opencsg-scenes': { type: 'string' },
     shadows: { type: 'boolean', default: false },
     mirrors: { type: 'boolean', default: false },
     transparency: { type: 'boolean', default: false },
@@ -60,6 +65,21 @@ const { values: flags } = parseArgs({
 });
 
 const log = (line: string) => console.log(`[bench] ${line}`);
+
+// OpenCSG's exact scenes on headless-gl alone (bench/csg-exact-bench.ts); its scenes are named as in their data.
+if (flags['csg-exact']) {
+  const file =
+    flags['opencsg-scenes'] ??
+    join(dirname(fileURLToPath(import.meta.url)), '..', '..', 'shared', 'benchmarks', 'opencsg-scenes', 'scenes.json');
+  const files = writeCsgExactBench(resultsDir, {
+    file,
+    quick: flags.quick,
+    ...(flags.scene ? { scenes: flags.scene } : {}),
+    log,
+  });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
 const scenes = flags.scene ?? [...benchScenes.keys()];
 for (const s of scenes) {
   if (!benchScenes.has(s)) throw new Error(`unknown --scene "${s}"; known: ${[...benchScenes.keys()].join(', ')}`);

@@ -91,7 +91,7 @@ describe('batches in the algorithms', () => {
 
 describe('auto weighs SCS against Goldfeather by draw estimates and reports them', () => {
   for (const name of ['widget', 'grid2d', 'grid3d', 'pipe'] as const) {
-    for (const depthComplexity of ['none', 'stencil'] as const) {
+    for (const depthComplexity of ['none', 'stencil', 'occlusion-query'] as const) {
       test(`${name}, auto + ${depthComplexity}: the algorithm with the smaller estimate runs, and the reason names both`, () => {
         const c = opencsgCases[name];
         const r = checkProduct(`${name} auto+${depthComplexity}`, c.products()[0]!, c.camera(), {

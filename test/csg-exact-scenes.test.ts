@@ -10,9 +10,9 @@ import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 import { checkCSG } from './csg-check.js';
 import { csgSettings } from './csg-fixtures.js';
-import { loadOpenCSGScenes, widgetData } from './opencsg-scene-data.js';
+import { loadOpenCSGScenes, sceneExtract } from './opencsg-scene-data.js';
 
-const { scenes, cameras } = loadOpenCSGScenes(widgetData);
+const { scenes, cameras } = loadOpenCSGScenes(sceneExtract);
 
 describe("OpenCSG's Widget cut by the near plane at 4.9, 512², against the ray-traced reference", () => {
   const products = scenes.get('Widget')!;
@@ -24,4 +24,50 @@ describe("OpenCSG's Widget cut by the near plane at 4.9, 512², against the ray-
       assert.notEqual(r.reports[0]!.depthClamp, 'off', 'the cut was seen');
     });
   }
+});
+
+describe("auto with same-frame occlusion queries on OpenCSG's exact Cuberack (cube − 343 overlapping spheres)", () => {
+  test('runs SCS with the queries, not per-primitive Goldfeather, which cannot batch there', () => {
+    const r = checkCSG(
+      'Cuberack auto+OQ',
+      scenes.get('Cuberack')!,
+      cameras.get('outside_rot0')!,
+      { algorithm: 'auto', depthComplexity: 'occlusion-query' },
+      { size: 128, maxMismatch: 0.001 },
+    );
+    const report = r.reports[0]!;
+    const { goldfeather, scs } = report.estimates ?? {};
+    console.log(
+      `Cuberack auto+OQ: ${report.algorithm}, ${report.draws} draws, ${report.passes} subtractions in ${report.batches} batches, ${report.queries} queries; estimates ${JSON.stringify(report.estimates)}`,
+    );
+    // Before, auto weighed SCS at the footprints' bound (343 rounds, ≈ 235 000 draws) and ran per-primitive Goldfeather's 133 472.
+    assert.equal(report.algorithm, 'scs');
+    assert.equal(report.depthComplexity, 'occlusion-query');
+    assert.ok(
+      goldfeather !== undefined && scs !== undefined && goldfeather > 10 * scs,
+      'Goldfeather is weighed unbatched',
+    );
+    assert.ok(report.draws < goldfeather / 10, `the queries ended the sequence early: ${report.draws} draws`);
+  });
+});
+
+describe('a depth-complexity strategy asked for but not run is reported', () => {
+  const products = scenes.get('Widget')!;
+  const cam = cameras.get('outside_rot0')!;
+  test('per-primitive Goldfeather with occlusion queries: it has no schedule they could shorten', () => {
+    const report = checkCSG('Widget GF+OQ', products, cam, {
+      algorithm: 'goldfeather',
+      goldfeatherVariant: 'per-primitive',
+      depthComplexity: 'occlusion-query',
+    }).reports[0]!;
+    assert.equal(report.depthComplexity, 'none');
+    assert.equal(report.unusedDepthComplexity, 'occlusion-query');
+  });
+  test('SCS with queries runs them, and says nothing is unused', () => {
+    const report = checkCSG('Widget SCS+OQ', products, cam, { algorithm: 'scs', depthComplexity: 'occlusion-query' })
+      .reports[0]!;
+    assert.equal(report.depthComplexity, 'occlusion-query');
+    assert.equal(report.unusedDepthComplexity, undefined);
+    assert.ok(report.queries > 0);
+  });
 });

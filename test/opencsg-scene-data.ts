@@ -2,7 +2,7 @@
  * OpenCSG's example scenes exactly as its example program renders them (every
  * primitive's matrix and mesh, the cameras), read from the data of
  * ../shared/benchmarks/opencsg-scenes/ (scenes.json and meshes/*.f32) or from the
- * extract of it in test/opencsg-scenes/ (the Widget and the near-plane-4.9 camera), as
+ * extract of it in test/opencsg-scenes/ (the Widget, the Cuberack and the cameras), as
  * the fixtures' scene primitives and cameras. Node only (reads files).
  */
 import { readFileSync } from 'node:fs';
@@ -12,7 +12,7 @@ import { PerspectiveCamera } from '../src/scene/camera.js';
 import type { Camera, Mesh, ScenePrimitive } from './csg-fixtures.js';
 
 /** The extract of the scene data kept in the repository. */
-export const widgetData = join(import.meta.dirname, 'opencsg-scenes', 'widget.json');
+export const sceneExtract = join(import.meta.dirname, 'opencsg-scenes', 'scenes.json');
 
 interface CameraData {
   readonly name: string;

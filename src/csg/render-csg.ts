@@ -70,6 +70,13 @@ export interface CSGReport {
    * answered, then as 'occlusion-query' with their schedule ({@link queryResults}).
    */
   readonly depthComplexity: DepthComplexityStrategy;
+  /**
+   * The strategy asked for when none ran: per-primitive Goldfeather has no schedule a
+   * depth complexity could shorten (`auto` picks it only where it is cheaper even so),
+   * and SCS skips counting where the footprints already bound k to 1. The reason says
+   * why.
+   */
+  readonly unusedDepthComplexity?: DepthComplexityStrategy;
   /** Where the occlusion-query answers came from: this call, an earlier call on identical input, or none yet (stencil this time, queries in flight). */
   readonly queryResults?: 'same-frame' | 'earlier-frame' | 'pending';
   /** Depth complexity measured by stencil counting, when it was. */
@@ -201,6 +208,9 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         algorithm: plan.algorithm,
         reason: plan.reason,
         depthComplexity: plan.depthComplexity,
+        ...(requestedComplexity !== 'none' && plan.depthComplexity === 'none'
+          ? { unusedDepthComplexity: requestedComplexity }
+          : {}),
         depthClamp: clamp,
         ...(plan.queryResults ? { queryResults: plan.queryResults } : {}),
         ...(plan.estimates ? { estimates: plan.estimates } : {}),
@@ -490,14 +500,43 @@ function planProduct(
     const k = countSubtracted();
     return { ...decide(k, true), depthComplexity: 'stencil', k, estimates: { goldfeather: gf, scs: scs(k) } };
   }
-  // 'none' plans with the footprints' bound; same-frame queries stop SCS after about k rounds, so SCS is weighed at that bound too.
+  if (strategy === 'occlusion-query') {
+    // Same-frame queries end SCS's sequence once a whole round of batches changes nothing, so it costs the
+    // rounds the image needs, not the footprints' bound; per-primitive Goldfeather has nothing they could shorten.
+    const rounds = Math.min(queryTerminatedRounds, scsBound);
+    const chosen = gf < scs(rounds) ? ('goldfeather' as const) : ('scs' as const);
+    const weighed = `SCS ≈ ${scs(rounds)} draws with same-frame queries (${batches.length} batches of subtracted, weighed at ${rounds} rounds; the footprints allow ${scsBound})`;
+    const perPrimitive = `per-primitive Goldfeather ≈ ${gf} draws (${gfBatches.length} batches of ${primitives.length} primitives)`;
+    const estimates = { goldfeather: gf, scs: scs(rounds) };
+    if (chosen === 'scs') {
+      return {
+        algorithm: chosen,
+        planned: scsBound,
+        reason: `scs: ${primitives.length} convex primitives; ${weighed} ≤ ${perPrimitive}`,
+        depthComplexity: strategy,
+        estimates,
+      };
+    }
+    return {
+      algorithm: chosen,
+      variant: 'per-primitive',
+      planned: 0,
+      reason: `goldfeather: ${primitives.length} convex primitives; ${perPrimitive} < ${weighed}; the occlusion queries are not used (per-primitive Goldfeather has no schedule they could shorten)`,
+      depthComplexity: 'none',
+      estimates,
+    };
+  }
+  // 'none' plans with the footprints' bound.
   const d = decide(scsBound, false);
-  return {
-    ...d,
-    depthComplexity: d.algorithm === 'scs' ? strategy : 'none',
-    estimates: { goldfeather: gf, scs: scs(scsBound) },
-  };
+  return { ...d, depthComplexity: 'none', estimates: { goldfeather: gf, scs: scs(scsBound) } };
 }
+
+/**
+ * The rounds of SCS's subtraction sequence `auto` expects when same-frame occlusion
+ * queries end it: on OpenCSG's example scenes the sequence stopped after 1–3.5 rounds
+ * of the batches (bench/csg-exact-bench.ts), however deep the footprints overlap.
+ */
+const queryTerminatedRounds = 3;
 
 /**
  * The algorithm `requested` resolves to before any footprint is weighed: Goldfeather

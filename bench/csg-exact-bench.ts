@@ -1,0 +1,185 @@
+/**
+ * OpenCSG's own example scenes, exactly (`node bench/run.mjs --csg-exact`): every
+ * primitive, matrix and mesh of ../shared/benchmarks/opencsg-scenes/scenes.json (or
+ * `--opencsg-scenes FILE`), at its 512² and two cameras, timed on headless-gl with
+ * every setting — including `auto` with occlusion queries — as clear + renderCSG +
+ * EQUAL shading + a 1-pixel readback, the frame OpenCSG's figures time. Prints and
+ * writes ms/frame medians, what ran, draws, and per scene how far each `auto` is from
+ * the best setting, beside OpenCSG's best from that directory's README (a run on
+ * another occasion: compare ratios, not absolute times). Images are not compared
+ * here: test/csg-exact-scenes.test.ts does that for the Widget.
+ */
+import { mkdirSync, writeFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
+import { join } from 'node:path';
+import type { CSGOptions } from '../src/csg/index.js';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { csgSettings, gpuPrimitives, releasePrimitives, type CSGSetting } from '../test/csg-fixtures.js';
+import { loadOpenCSGScenes } from '../test/opencsg-scene-data.js';
+import { csgFrame } from './csg-scenes.js';
+import { summarize, timeFrames } from './frame-timer.js';
+
+/** OpenCSG 1.8.2's best ms/frame per scene on Mesa llvmpipe, 512², from the scenes' README (another run). */
+const openCSGBest: Readonly<Record<string, { ms: number; setting: string }>> = {
+  Basic: { ms: 4.8, setting: 'SCS' },
+  Widget: { ms: 16.3, setting: 'SCS+OQ' },
+  Grid2D: { ms: 15.1, setting: 'SCS+OQ' },
+  Grid3D: { ms: 57.8, setting: 'SCS+OQ' },
+  Pipe: { ms: 25.2, setting: 'SCS+OQ' },
+  Concave: { ms: 33.4, setting: 'GF' },
+  Cuberack: { ms: 582, setting: 'SCS+OQ' },
+};
+
+/** The settings timed: the test matrix's plus `auto` with occlusion queries. */
+const settings: readonly CSGSetting[] = [
+  ...csgSettings,
+  { label: 'auto+OQ', options: { algorithm: 'auto', depthComplexity: 'occlusion-query' } },
+];
+
+/**
+ * Settings left out on the real Cuberack (344 primitives, every footprint overlapping
+ * every other): each needs 50 000–275 000 draws, 17–120 s per frame on llvmpipe.
+ */
+const perPrimitiveCuberack =
+  'per-primitive Goldfeather: 344 batches, 133 472 draws, 17.7 s per frame on a quiet machine';
+const cuberackSkips: Readonly<Record<string, string>> = {
+  GF: perPrimitiveCuberack,
+  auto: `runs ${perPrimitiveCuberack} (without queries auto weighs SCS at the footprints' bound of 343 rounds)`,
+  'auto+stencil': `runs ${perPrimitiveCuberack} (stencil-counted k saturates at 255)`,
+  'GF layered': "344 layers (the footprints' bound) × 344 primitives ≈ 274 000 draws",
+  'GF layered+stencil': 'stencil-counted k saturates at 255: ≈ 200 000 draws',
+  'GF layered+OQ': 'one layer per fragment depth until an empty one: tens of thousands of draws',
+  SCS: "343 rounds (the footprints' bound) × 343 subtractions ≈ 235 000 draws",
+  'SCS+stencil': 'stencil-counted k saturates at 255: ≈ 175 000 draws, ~67 s per frame',
+};
+
+/** One scene × camera × setting. */
+export interface CsgExactRun {
+  readonly scene: string;
+  readonly camera: string;
+  readonly setting: string;
+  readonly median: number;
+  readonly frames: number;
+  /** What ran: algorithm, variant, strategy. */
+  readonly ran: string;
+  readonly draws: number;
+  readonly passes: number;
+  readonly batches?: number;
+  readonly reason: string;
+}
+
+function isConvexOnly(options: CSGOptions): boolean {
+  return options.algorithm === 'scs' || options.goldfeatherVariant === 'per-primitive';
+}
+
+/** Runs the benchmark and writes bench/results/csg-exact.{json,md}. */
+export function writeCsgExactBench(
+  dir: string,
+  options: { file: string; quick: boolean; scenes?: readonly string[]; log: (line: string) => void },
+): string[] {
+  const { scenes, cameras } = loadOpenCSGScenes(options.file);
+  const size = 512;
+  const device = createHeadlessDevice(size, size);
+  const frameOf = csgFrame(device);
+  const load = [loadavg()[0]!];
+  const runs: CsgExactRun[] = [];
+  const skipped: string[] = [];
+  const started = performance.now();
+  const cameraNames = options.quick ? ['outside_rot0'] : ['outside_rot0', 'outside_rot30'];
+  try {
+    for (const [scene, products] of scenes) {
+      if (options.scenes && !options.scenes.includes(scene)) continue;
+      const concave = products.flat().some((p) => (p.convexity ?? 1) > 1);
+      for (const cameraName of cameraNames) {
+        const cam = cameras.get(cameraName)!;
+        const gpu = products.map((p) => gpuPrimitives(device, p, cam));
+        try {
+          for (const s of settings) {
+            if (concave && isConvexOnly(s.options)) continue;
+            const skip = scene === 'Cuberack' ? cuberackSkips[s.label] : undefined;
+            if (skip) {
+              skipped.push(`${scene} ${cameraName} ${s.label}: ${skip}`);
+              continue;
+            }
+            const { frame, figures } = frameOf(gpu, s.options);
+            // One untimed frame compiles and measures; a frame over 2 s is timed once more only.
+            const first = timeFrames(frame, 1)[0]!;
+            const count = first > 2000 ? 1 : options.quick ? 3 : 7;
+            const sum = summarize(timeFrames(frame, count));
+            const f = figures();
+            const run: CsgExactRun = {
+              scene,
+              camera: cameraName,
+              setting: s.label,
+              median: sum.median,
+              frames: sum.frames,
+              ran: `${f.algorithm === 'goldfeather' ? 'GF' : 'SCS'}${f.variant === 'layered' ? ' layered' : ''}+${f.depthComplexity}${f.unusedDepthComplexity ? ` (${f.unusedDepthComplexity} unused)` : ''}`,
+              draws: f.draws,
+              passes: f.passes,
+              ...(f.batches !== undefined ? { batches: f.batches } : {}),
+              reason: f.reason,
+            };
+            runs.push(run);
+            options.log(
+              `csg-exact ${scene} ${cameraName} ${s.label}: ${run.median.toFixed(1)} ms (${run.frames} frames), ran ${run.ran}, ${run.draws} draws, ${run.passes} passes, batches ${run.batches ?? '-'}; ${run.reason}`,
+            );
+          }
+        } finally {
+          for (const p of gpu) releasePrimitives(device.gl, p);
+        }
+      }
+    }
+  } finally {
+    device.dispose();
+  }
+  load.push(loadavg()[0]!);
+  const markdown = exactMarkdown(runs, skipped, load, (performance.now() - started) / 1000);
+  options.log(`\n${markdown}`);
+  mkdirSync(dir, { recursive: true });
+  const files: [string, string][] = [
+    ['csg-exact.json', `${JSON.stringify({ size, load, runs, skipped }, null, 2)}\n`],
+    ['csg-exact.md', `${markdown}\n`],
+  ];
+  for (const [file, text] of files) writeFileSync(join(dir, file), text);
+  return files.map(([file]) => join(dir, file));
+}
+
+function exactMarkdown(
+  runs: readonly CsgExactRun[],
+  skipped: readonly string[],
+  load: number[],
+  seconds: number,
+): string {
+  const lines = [
+    `# OpenCSG's exact scenes on headless-gl, 512² (load ${load.map((l) => l.toFixed(1)).join(' → ')}, ${seconds.toFixed(0)} s)`,
+    '',
+    '| scene | camera | best setting | best ms | auto | auto+stencil | auto+OQ | OpenCSG best ms (another run) | best / OpenCSG |',
+    '| --- | --- | --- | --- | --- | --- | --- | --- | --- |',
+  ];
+  const groups = new Map<string, CsgExactRun[]>();
+  for (const r of runs) {
+    const key = `${r.scene}|${r.camera}`;
+    groups.set(key, [...(groups.get(key) ?? []), r]);
+  }
+  for (const [key, group] of groups) {
+    const [scene, camera] = key.split('|') as [string, string];
+    const best = group.reduce((a, b) => (b.median < a.median ? b : a));
+    const auto = (label: string) => {
+      const r = group.find((g) => g.setting === label);
+      return r ? `${r.median.toFixed(1)} ms = ${(r.median / best.median).toFixed(2)}× (${r.ran})` : '-';
+    };
+    const peer = openCSGBest[scene];
+    lines.push(
+      `| ${scene} | ${camera} | ${best.setting} (${best.ran}) | ${best.median.toFixed(1)} | ${auto('auto')} | ${auto('auto+stencil')} | ${auto('auto+OQ')} | ${peer ? `${peer.ms} (${peer.setting})` : '-'} | ${peer ? (best.median / peer.ms).toFixed(2) : '-'} |`,
+    );
+  }
+  lines.push('', '| scene | camera | setting | ran | median ms | frames | draws | passes | batches |');
+  lines.push('| --- | --- | --- | --- | --- | --- | --- | --- | --- |');
+  for (const r of runs) {
+    lines.push(
+      `| ${r.scene} | ${r.camera} | ${r.setting} | ${r.ran} | ${r.median.toFixed(1)} | ${r.frames} | ${r.draws} | ${r.passes} | ${r.batches ?? '-'} |`,
+    );
+  }
+  if (skipped.length > 0) lines.push('', 'Not timed:', '', ...skipped.map((s) => `- ${s}`));
+  return lines.join('\n');
+}
