@@ -11,19 +11,25 @@ import { subtractionSequence } from './scs.js';
  * scissor boxes (bench/csg-bench.ts prints estimate and measured time side by side).
  */
 
-/** Per-primitive Goldfeather over `batches` of all primitives: each batch drawn twice (test and transfer), each other primitive once per batch, a kill pass per eight. */
+/**
+ * Per-primitive Goldfeather over `batches` of all primitives: each batch drawn twice
+ * (test and transfer), each other primitive once per batch (and a member whose own
+ * parity counts, `ownParity`), a kill pass per eight.
+ */
 export function goldfeatherDraws(
   primitives: readonly Primitive[],
   batches: readonly PrimitiveBatch[],
   footprint: (p: Primitive) => Rect,
+  ownParity: (p: Primitive) => boolean,
 ): number {
   let draws = 0;
   for (const batch of batches) {
     const members = new Set(batch.members);
-    const others = primitives.filter(
-      (q) =>
-        !members.has(q) && (q.operation === 'intersection' || batch.rects.some((r) => rectsOverlap(footprint(q), r))),
-    ).length;
+    const others =
+      primitives.filter(
+        (q) =>
+          !members.has(q) && (q.operation === 'intersection' || batch.rects.some((r) => rectsOverlap(footprint(q), r))),
+      ).length + batch.members.filter(ownParity).length;
     draws += 2 * batch.members.length + others + Math.ceil(others / parityBits);
   }
   return draws;

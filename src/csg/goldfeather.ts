@@ -65,6 +65,17 @@ export function renderGoldfeather(frame: CSGFrame, primitives: readonly Primitiv
   return stats;
 }
 
+/**
+ * Whether a batch member's parity against itself is counted too: an intersected
+ * primitive cut by the near plane. Its front face clamped onto the near plane stands
+ * for the near-plane point, which lies outside the primitive where its back face is in
+ * front of the near plane too (layered Goldfeather counts every primitive anyway).
+ * Without it, OpenCSG's Widget at near 4.9 showed 1 356 px of false cap at 512².
+ */
+export function countsOwnParity(frame: CSGFrame, p: Primitive): boolean {
+  return p.operation === 'intersection' && frame.bounds.get(p)!.crossesNear;
+}
+
 function testVisibility(
   frame: CSGFrame,
   batch: PrimitiveBatch,
@@ -90,11 +101,7 @@ function testVisibility(
   const members = new Set(batch.members);
   const touches = (q: Primitive) => batch.rects.some((r: Rect) => rectsOverlap(frame.bounds.get(q)!.rect, r));
   const others = primitives.filter((q) => !members.has(q) && (q.operation === 'intersection' || touches(q)));
-  // A front face clamped onto the near plane stands for the near-plane point, which lies outside its own
-  // intersected primitive where the back face is in front of the near plane too: count the member's own
-  // parity there, as layered Goldfeather does (OpenCSG's Widget at near 4.9: 1 356 px of false cap without).
-  const clampedOwn = batch.members.filter((p) => p.operation === 'intersection' && frame.bounds.get(p)!.crossesNear);
-  others.push(...clampedOwn);
+  others.push(...batch.members.filter((p) => countsOwnParity(frame, p)));
   for (let start = 0; start < others.length; start += parityBits) {
     const qs = others.slice(start, start + parityBits);
     if (start > 0) frame.clearStencil();

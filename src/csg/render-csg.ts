@@ -5,7 +5,7 @@ import { CSGError } from './errors.js';
 import { goldfeatherDraws, layeredDraws, scsDraws } from './cost-model.js';
 import { measureDepthComplexity } from './depth-complexity.js';
 import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
-import { renderGoldfeather } from './goldfeather.js';
+import { countsOwnParity, renderGoldfeather } from './goldfeather.js';
 import { laggedKey, laggedSchedule, recordingProbe, type LaggedPlan } from './lagged-queries.js';
 import { renderLayeredGoldfeather } from './layered-goldfeather.js';
 import type { LayerSurfaces } from './layer-surfaces.js';
@@ -416,7 +416,7 @@ function planProduct(
   if (!convex) return layeredPlan(reason);
   if (requested === 'goldfeather' && variantOption === 'layered') return layeredPlan(`${reason} (layered)`);
   const gfBatches = primitiveBatches(primitives, rectOf, productRect);
-  const gf = goldfeatherDraws(primitives, gfBatches, rectOf);
+  const gf = goldfeatherDraws(primitives, gfBatches, rectOf, (p) => countsOwnParity(frame, p));
   const intersected = primitives.filter((p) => p.operation === 'intersection').length;
   const { batches, footprintDepth: scsBound } = scsBatches(frame, primitives);
   const scs = (k: number) => scsDraws(intersected, batches, k);
