@@ -1,10 +1,13 @@
 /**
- * OpenCSG's exact Widget (sphere ∩ cube − three cylinders, its own meshes and
- * matrices) seen through its failure-case camera, whose near plane at 4.9 cuts the
- * widget's front, at OpenCSG's 512²: every setting matches the ray-traced CSG depth
- * within 0.1 % outside the 1-pixel band. The approximated widget of the fixtures
- * (test/csg-clipping.test.ts) did not show the per-primitive Goldfeather bug this
- * scene showed: 1 356 px (2.15 %) of false near-plane cap.
+ * OpenCSG's exact example scenes (its own meshes and matrices, test/opencsg-scenes/).
+ * The Widget (sphere ∩ cube − three cylinders) through its failure-case camera, whose
+ * near plane at 4.9 cuts the widget's front, at OpenCSG's 512²: every setting matches
+ * the ray-traced CSG depth within 0.1 % outside the 1-pixel band (the approximated
+ * widget of test/csg-clipping.test.ts did not show the per-primitive Goldfeather bug
+ * this scene showed: 1 356 px of false near-plane cap). The real Cuberack (344
+ * primitives, every footprint overlapping every other): `auto` with same-frame
+ * occlusion queries runs SCS with them. And a strategy asked for but not run is named
+ * in the report.
  */
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
