@@ -16,8 +16,18 @@ import type { Page } from 'puppeteer-core';
 import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/static-server.mjs';
 import type { CSGReport } from '../src/csg/index.js';
-import type { BrowserCase, BrowserResult } from './csg-browser-page.js';
-import { csgSettings, matrixSize, opencsgCases, settingApplies, turned, type OpenCSGCaseName } from './csg-fixtures.js';
+import type { BrowserCase, BrowserResult, DataScene } from './csg-browser-page.js';
+import {
+  csgSettings,
+  matrixSize,
+  opencsgCases,
+  settingApplies,
+  turned,
+  type Camera,
+  type OpenCSGCaseName,
+  type ScenePrimitive,
+} from './csg-fixtures.js';
+import { loadOpenCSGScenes, sceneExtract } from './opencsg-scene-data.js';
 import {
   assertCheck,
   compare,
@@ -29,6 +39,34 @@ import {
 } from './csg-reference.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
+
+/** Scenes sent to the page as data, by name: what the Node side traces. */
+const exactScenes = new Map<string, { products: ScenePrimitive[][]; camera: Camera }>();
+
+/** `name` of {@link exactScenes} as the page receives it. */
+function dataScene(name: string, nearCut: boolean): DataScene {
+  const { products, camera } = exactScenes.get(name)!;
+  const base64 = new Map<Float32Array, string>();
+  const encode = (positions: Float32Array) =>
+    base64.get(positions) ??
+    base64
+      .set(positions, Buffer.from(positions.buffer, positions.byteOffset, positions.byteLength).toString('base64'))
+      .get(positions)!;
+  return {
+    name,
+    nearCut,
+    products: products.map((product) =>
+      product.map((p) => ({
+        name: p.name,
+        positions: encode(p.mesh.positions),
+        model: Array.from(p.model),
+        operation: p.operation,
+        convexity: p.convexity ?? 1,
+      })),
+    ),
+    viewProjection: Array.from(camera.viewProjection),
+  };
+}
 let server: { url: string; close(): Promise<void> };
 let chromium: RunningChromium;
 let page: Page;
@@ -159,23 +197,20 @@ describe('CSG in Chromium against the CPU reference', () => {
   const referenceOf = (c: BrowserCase, f: number): ReferenceImage => {
     const size = c.size ?? 160,
       angle = f * (c.turn ?? 0);
-    const key = `${c.scene}@${angle}@${size}`;
+    const key = `${typeof c.scene === 'string' ? c.scene : c.scene.name}@${angle}@${size}`;
     let ref = references.get(key);
-    if (!ref)
-      references.set(
-        key,
-        (ref = unionReference(
-          opencsgCases[c.scene].products(),
-          turned(opencsgCases[c.scene].camera(), angle),
-          size,
-          size,
-        )),
-      );
+    if (!ref) {
+      const source =
+        typeof c.scene === 'string'
+          ? { products: opencsgCases[c.scene].products(), camera: turned(opencsgCases[c.scene].camera(), angle) }
+          : exactScenes.get(c.scene.name)!;
+      references.set(key, (ref = unionReference(source.products, source.camera, size, size)));
+    }
     return ref;
   };
 
   /** Renders a case in the page and checks every frame against the reference; returns the frames' reports. */
-  async function run(name: string, c: BrowserCase): Promise<CSGReport[][]> {
+  async function run(name: string, c: BrowserCase, maxMismatch = 0.005): Promise<CSGReport[][]> {
     const result = JSON.parse(
       await referencePage.evaluate(async (bc) => JSON.stringify(await window.csgReference.render(bc)), c),
     ) as BrowserResult;
@@ -197,7 +232,7 @@ describe('CSG in Chromium against the CPU reference', () => {
       };
       console.log(describeCheck(`chromium ${name}${result.frames.length > 1 ? ` frame ${f}` : ''}`, figures));
       assertCheck(figures, {
-        maxMismatch: 0.005,
+        maxMismatch,
         minCoverage: 0.05,
         // SwiftShader snaps vertices to a coarser subpixel grid than llvmpipe: at grazing faces that is a depth error
         // of ~1e-4 (headless-gl: < 1e-6), so the bound is a fraction of a pixel of the local depth slope.
@@ -208,7 +243,8 @@ describe('CSG in Chromium against the CPU reference', () => {
       });
       for (const r of frame.reports) {
         if (c.options.algorithm !== 'auto') assert.equal(r.algorithm, c.options.algorithm);
-        assert.equal(r.depthClamp, opencsgCases[c.scene].nearCut ? 'native' : 'off');
+        const nearCut = typeof c.scene === 'string' ? opencsgCases[c.scene].nearCut : c.scene.nearCut;
+        assert.equal(r.depthClamp, nearCut ? 'native' : 'off');
       }
     });
     assert.deepEqual(pageProblems, []);
@@ -240,6 +276,22 @@ describe('CSG in Chromium against the CPU reference', () => {
       });
     }
   }
+  // OpenCSG's exact Widget with the near plane at 4.9 (per-primitive Goldfeather added 1 387 px of false cap here).
+  const widget = loadOpenCSGScenes(sceneExtract);
+  exactScenes.set('Widget near 4.9', {
+    products: widget.scenes.get('Widget')!,
+    camera: widget.cameras.get('outside_rot0_near4.9')!,
+  });
+  for (const s of csgSettings) {
+    test(`OpenCSG's exact Widget cut by the near plane at 4.9, 512², ${s.label}: within 0.1 % of the ray tracer`, async () => {
+      await run(
+        `Widget near 4.9 ${s.label}`,
+        { scene: dataScene('Widget near 4.9', true), options: s.options, size: 512 },
+        0.001,
+      );
+    });
+  }
+
   test('widget, SCS+OQ, a view turning every frame: no answers ever match the input, every frame counts by stencil and is right', async () => {
     const reports = await run('widget SCS+OQ turning', {
       scene: 'widget',

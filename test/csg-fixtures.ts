@@ -479,7 +479,7 @@ const uploads = new WeakMap<Primitive, { vao: WebGLVertexArrayObject; buffer: We
 export function gpuPrimitives(
   device: { readonly gl: WebGL2RenderingContext },
   scene: readonly ScenePrimitive[],
-  cam: Camera,
+  cam: Pick<Camera, 'viewProjection'>,
 ): Primitive[] {
   const { gl } = device;
   return scene.map((s) => {
