@@ -6,8 +6,8 @@
  * EQUAL shading + a 1-pixel readback, the frame OpenCSG's figures time. Prints and
  * writes ms/frame medians, what ran, draws, and per scene how far each `auto` is from
  * the best setting, beside OpenCSG's best from that directory's README (a run on
- * another occasion: compare ratios, not absolute times). Images are not compared
- * here: test/csg-exact-scenes.test.ts does that for the Widget.
+ * another occasion: compare ratios, not absolute times), and the error of the last
+ * timed image against the ray-traced CSG depth (test/csg-reference.ts).
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
@@ -15,6 +15,7 @@ import { join } from 'node:path';
 import type { CSGOptions } from '../src/csg/index.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { csgSettings, gpuPrimitives, releasePrimitives, type CSGSetting } from '../test/csg-fixtures.js';
+import { compare, unionReference } from '../test/csg-reference.js';
 import { loadOpenCSGScenes } from '../test/opencsg-scene-data.js';
 import { csgFrame } from './csg-scenes.js';
 import { summarize, timeFrames } from './frame-timer.js';
@@ -65,6 +66,10 @@ export interface CsgExactRun {
   readonly draws: number;
   readonly passes: number;
   readonly batches?: number;
+  /** Coverage mismatch of the last timed image against the ray tracer outside the 1-px band, fraction of all pixels. */
+  readonly mismatch: number;
+  /** Largest window-depth error where both cover. */
+  readonly maxDepthError: number;
   readonly reason: string;
 }
 
@@ -92,6 +97,8 @@ export function writeCsgExactBench(
       const concave = products.flat().some((p) => (p.convexity ?? 1) > 1);
       for (const cameraName of cameraNames) {
         const cam = cameras.get(cameraName)!;
+        const ref = unionReference(products, cam, size, size);
+        options.log(`csg-exact ${scene} ${cameraName}: reference traced in ${(ref.ms / 1000).toFixed(1)} s`);
         const gpu = products.map((p) => gpuPrimitives(device, p, cam));
         try {
           for (const s of settings) {
@@ -107,6 +114,7 @@ export function writeCsgExactBench(
             const count = first > 2000 ? 1 : options.quick ? 3 : 7;
             const sum = summarize(timeFrames(frame, count));
             const f = figures();
+            const error = compare(device.readPixels(), ref);
             const run: CsgExactRun = {
               scene,
               camera: cameraName,
@@ -117,11 +125,13 @@ export function writeCsgExactBench(
               draws: f.draws,
               passes: f.passes,
               ...(f.batches !== undefined ? { batches: f.batches } : {}),
+              mismatch: error.mismatch,
+              maxDepthError: error.maxDepthError,
               reason: f.reason,
             };
             runs.push(run);
             options.log(
-              `csg-exact ${scene} ${cameraName} ${s.label}: ${run.median.toFixed(1)} ms (${run.frames} frames), ran ${run.ran}, ${run.draws} draws, ${run.passes} passes, batches ${run.batches ?? '-'}; ${run.reason}`,
+              `csg-exact ${scene} ${cameraName} ${s.label}: ${run.median.toFixed(1)} ms (${run.frames} frames), ran ${run.ran}, ${run.draws} draws, ${run.passes} passes, batches ${run.batches ?? '-'}, mismatch ${(run.mismatch * 100).toFixed(3)} %, depth error ${run.maxDepthError.toExponential(1)}; ${run.reason}`,
             );
           }
         } finally {
@@ -173,11 +183,14 @@ function exactMarkdown(
       `| ${scene} | ${camera} | ${best.setting} (${best.ran}) | ${best.median.toFixed(1)} | ${auto('auto')} | ${auto('auto+stencil')} | ${auto('auto+OQ')} | ${peer ? `${peer.ms} (${peer.setting})` : '-'} | ${peer ? (best.median / peer.ms).toFixed(2) : '-'} |`,
     );
   }
-  lines.push('', '| scene | camera | setting | ran | median ms | frames | draws | passes | batches |');
-  lines.push('| --- | --- | --- | --- | --- | --- | --- | --- | --- |');
+  lines.push(
+    '',
+    '| scene | camera | setting | ran | median ms | frames | draws | passes | batches | mismatch % | max depth error |',
+  );
+  lines.push('| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |');
   for (const r of runs) {
     lines.push(
-      `| ${r.scene} | ${r.camera} | ${r.setting} | ${r.ran} | ${r.median.toFixed(1)} | ${r.frames} | ${r.draws} | ${r.passes} | ${r.batches ?? '-'} |`,
+      `| ${r.scene} | ${r.camera} | ${r.setting} | ${r.ran} | ${r.median.toFixed(1)} | ${r.frames} | ${r.draws} | ${r.passes} | ${r.batches ?? '-'} | ${(r.mismatch * 100).toFixed(3)} | ${r.maxDepthError.toExponential(1)} |`,
     );
   }
   if (skipped.length > 0) lines.push('', 'Not timed:', '', ...skipped.map((s) => `- ${s}`));
