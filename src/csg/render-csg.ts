@@ -357,7 +357,8 @@ function renderBehind(
  * Goldfeather's k layers. k is the stencil-counted value where that strategy runs;
  * else the most footprints over one pixel, an upper bound known before drawing.
  * `auto` (convex): SCS unless per-primitive Goldfeather needs fewer draws; with
- * 'stencil' it counts k only if that can change the choice. Goldfeather (convex):
+ * 'stencil' it counts k only if that can change the choice; with same-frame
+ * occlusion queries SCS is weighed at the rounds the queries let it run. Goldfeather (convex):
  * layered when k layers need fewer draws than per-primitive.
  */
 function planProduct(
