@@ -66,6 +66,15 @@ describe('a depth-complexity strategy asked for but not run is reported', () => 
     assert.equal(report.depthComplexity, 'none');
     assert.equal(report.unusedDepthComplexity, 'occlusion-query');
   });
+  test('auto with queries where the footprints bound SCS to 3 rounds: no queries, and it says so', () => {
+    const report = checkCSG('Widget auto+OQ', products, cam, { algorithm: 'auto', depthComplexity: 'occlusion-query' })
+      .reports[0]!;
+    console.log(`Widget auto+OQ: ${report.reason}`);
+    assert.equal(report.algorithm, 'scs');
+    assert.equal(report.queries, 0);
+    assert.equal(report.unusedDepthComplexity, 'occlusion-query');
+    assert.match(report.reason, /occlusion queries are not used/);
+  });
   test('SCS with queries runs them, and says nothing is unused', () => {
     const report = checkCSG('Widget SCS+OQ', products, cam, { algorithm: 'scs', depthComplexity: 'occlusion-query' })
       .reports[0]!;

@@ -291,8 +291,14 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
     const lagNote = lagged
       ? `; occlusion-query answers arrive frames late here: counted by stencil this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}`
       : '';
-    const probe = strategy === 'occlusion-query' ? occlusionProbe(frame) : recorder?.probe;
     const plan = planProduct(frame, primitives, requested, options, strategy, productRect);
+    // Same-frame queries only where the plan uses them (auto may find they cannot shorten it).
+    const probe =
+      strategy === 'occlusion-query'
+        ? plan.depthComplexity === 'occlusion-query'
+          ? occlusionProbe(frame)
+          : undefined
+        : recorder?.probe;
     const report = run({ ...plan, reason: plan.reason + lagNote, ...(queryResults ? { queryResults } : {}) }, probe);
     // Per-primitive Goldfeather issued no queries: its plan alone is filed, so identical calls skip the counting.
     recorder?.file(key, {
@@ -510,11 +516,13 @@ function planProduct(
     const perPrimitive = `per-primitive Goldfeather ≈ ${gf} draws (${gfBatches.length} batches of ${primitives.length} primitives)`;
     const estimates = { goldfeather: gf, scs: scs(rounds) };
     if (chosen === 'scs') {
+      // A sequence the footprints already bound to as few rounds gains nothing from a synchronous query per subtraction.
+      const useless = scsBound <= queryTerminatedRounds;
       return {
         algorithm: chosen,
         planned: scsBound,
-        reason: `scs: ${primitives.length} convex primitives; ${weighed} ≤ ${perPrimitive}`,
-        depthComplexity: strategy,
+        reason: `scs: ${primitives.length} convex primitives; ${weighed} ≤ ${perPrimitive}${useless ? `; the occlusion queries are not used: the footprints bound the sequence to ${scsBound} round(s), fewer than queries could save` : ''}`,
+        depthComplexity: useless ? 'none' : strategy,
         estimates,
       };
     }
