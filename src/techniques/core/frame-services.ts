@@ -84,8 +84,14 @@ export interface FrameServices {
    * draw after the traversal (sorted transparency) join them to be reflected too.
    */
   readonly reflectionPasses: string[];
-  /** The merged shadow maps (§6.5) of the lights whose shadow `item` receives, for techniques that shade outside the traversal. */
-  mergedShadowsOf(item: DrawItem): ReadonlyMap<Light, ShadowMapLookup> | undefined;
+  /**
+   * The shadow maps a full-shading draw of `item` applies itself, for the lights whose
+   * shadow it receives: the merged ones (§6.5), and, unless the draw leaves the claimed
+   * lights out (`claimedLightsExcluded`: the camera's main pass, whose light passes add
+   * them), the maps of claimed lights too. Light passes draw the camera's opaque view
+   * only, so reflections, cube faces and glass shade those lights themselves.
+   */
+  mergedShadowsOf(item: DrawItem, claimedLightsExcluded?: boolean): ReadonlyMap<Light, ShadowMapLookup> | undefined;
   /** The target the frame is drawn into; null for the canvas. Techniques that copy the frame's depth read it here. */
   readonly frame: RenderTarget | null;
   /** Device-sized colour (sRGB unless asked otherwise) + depth targets for the frame's offscreen passes (released in `stop()`). */

@@ -106,7 +106,7 @@ export class SceneEvaluator {
       mirrorViews: [],
       reflectionPasses: [],
       frame: into,
-      mergedShadowsOf: (item) => (services.mergedShadows.size > 0 ? mergedShadowsOf(item, services) : undefined),
+      mergedShadowsOf: (item, claimedLightsExcluded = false) => mergedShadowsOf(item, services, claimedLightsExcluded),
       itemsFor: (other) => {
         let collector = collectors.get(other);
         if (!collector) collectors.set(other, (collector = new DrawItemCollector(other, inspection)));

@@ -31,9 +31,9 @@ export function drawShape(
   const opaque = colorWrite?.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
   const reflection = services.reflections.size > 0 ? reflectionOf(item, services, passView !== undefined) : undefined;
   if (pass.type === 'full-shading') {
-    const merged = services.mergedShadows.size > 0 ? mergedShadowsOf(item, services) : undefined;
-    // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them.
+    // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them, with their shadows.
     const excludedLights = passView ? undefined : services.claimedLights;
+    const merged = mergedShadowsOf(item, services, excludedLights !== undefined);
     const shading = {
       opaque,
       ...(excludedLights ? { excludedLights } : {}),
@@ -76,12 +76,39 @@ function reflectionOf(item: DrawItem, services: FrameServices, otherView: boolea
   return found && (found.kind === 'cube' || !otherView) ? found : undefined;
 }
 
-/** The merged shadow maps of the lights whose shadow `item` receives, or undefined for none. */
-export function mergedShadowsOf(item: DrawItem, services: FrameServices): Map<Light, ShadowMapLookup> | undefined {
+/** Texture units the shadow lookups of one draw may take: four soft maps, the most the shadow module merges. */
+const SHADOW_TEXTURE_UNITS = 12;
+
+/** Texture units one lookup samples: its depth map, and a soft shadow's two more. */
+function shadowTextureUnits(lookup: ShadowMapLookup): number {
+  return lookup.soft ? 3 : 1;
+}
+
+/**
+ * The shadow maps a full-shading draw of `item` applies (see `FrameServices.mergedShadowsOf`),
+ * or undefined for none. Claimed lights' maps are added while their texture units fit
+ * beside the merged ones; a light past that is drawn unshadowed there.
+ */
+export function mergedShadowsOf(
+  item: DrawItem,
+  services: FrameServices,
+  claimedLightsExcluded: boolean,
+): Map<Light, ShadowMapLookup> | undefined {
+  if (item.shadowedBy.length === 0) return undefined;
   let result: Map<Light, ShadowMapLookup> | undefined;
+  let units = 0;
   for (const light of item.shadowedBy) {
     const lookup = services.mergedShadows.get(light);
-    if (lookup) (result ??= new Map()).set(light, lookup);
+    if (!lookup) continue;
+    (result ??= new Map()).set(light, lookup);
+    units += shadowTextureUnits(lookup);
+  }
+  if (claimedLightsExcluded || services.shadowLookups.size === 0) return result;
+  for (const light of item.shadowedBy) {
+    const lookup = services.shadowLookups.get(light);
+    if (!lookup || units + shadowTextureUnits(lookup) > SHADOW_TEXTURE_UNITS) continue;
+    (result ??= new Map()).set(light, lookup);
+    units += shadowTextureUnits(lookup);
   }
   return result;
 }

@@ -318,7 +318,7 @@ function drawProducts(
     shadeCSG(device, () => {
       for (const p of product) {
         for (const { value: item } of p.entries) {
-          const merged = services.mergedShadowsOf(item);
+          const merged = services.mergedShadowsOf(item, excludedLights !== undefined);
           services.shade(item, pass, {
             opaque: true,
             csg: { clipFromObject: clip.get(item)! },
