@@ -7,9 +7,11 @@
  * the frame outside the mark (`composite`). Outside the shape the distance to the
  * nearest silhouette edge is the distance to the outline, so the glow fades exactly
  * with the distance from the silhouette. Unlit, unshadowed, over everything, as the
- * Silhouette is; also in every stencil mirror's reflection, weighted by its brightness.
+ * Silhouette is; also in every stencil mirror's reflection, weighted by its brightness,
+ * and in the reflections texture mirrors and cube faces render into targets of their
+ * own, where the three steps run when the reflection pass ends.
  */
-import { mat3, mat4 } from 'gl-matrix';
+import { mat3, mat4, type ReadonlyMat4 } from 'gl-matrix';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import { srgbColorToLinear } from '../../scene/color.js';
 import type { Halo } from '../../scene/halo.js';
@@ -46,6 +48,8 @@ interface HaloView {
 /** Draws a glow around the shapes that carry a Halo. */
 export class HaloTechnique extends Technique {
   private readonly views = new Map<string, HaloView>();
+  /** Haloed shapes met in the passes of texture mirrors and cube faces, drawn when each pass ends. */
+  private readonly reflected = new Map<string, { shape: Shape; worldMatrix: ReadonlyMat4; halo: Halo }[]>();
   private readonly acquired: RenderTarget[] = [];
   private restore: WebGLFramebuffer | null = null;
   private pushed = false;
@@ -102,6 +106,19 @@ export class HaloTechnique extends Technique {
         reason: `lays the glow over the frame outside the marked pixels${v.mirror ? `, weighted by the mirror's brightness ${v.mirror.brightness}` : ''}${where}`,
       });
     }
+    // Texture mirrors and cube faces render their reflection into a target of their own:
+    // the halo joins those passes and glows there, into the reflection.
+    const stencilViews = new Set(this.services.mirrorViews.map((m) => `mirror:${m.name}`));
+    for (const name of this.services.reflectionPasses) {
+      if (stencilViews.has(name)) continue;
+      frame.joinPass(name);
+      this.reflected.set(name, []);
+    }
+  }
+
+  /** In the reflection passes it joined, haloed shapes just outside the view still glow into it. */
+  override cullingExemption(pass: ActivePass): ((shape: Shape, engine: Engine) => boolean) | null {
+    return this.reflected.has(pass.name) ? (_shape, engine) => engine.mono('halo') !== undefined : null;
   }
 
   /** @inheritdoc */
@@ -171,16 +188,7 @@ export class HaloTechnique extends Technique {
       },
     });
     try {
-      const output = this.services.view.output;
-      const program = this.services.resources.programs.get(haloCompositeProgramKey(output), () =>
-        composeHaloCompositeProgram(output),
-      );
-      program.use();
-      program.setTexture('uGlow', v.target!.colorTextures[0]!.handle);
-      program.set({ uStrength: v.mirror ? v.mirror.brightness : 1 });
-      gl.bindVertexArray(null);
-      gl.drawArrays(gl.TRIANGLES, 0, 3);
-      this.services.resources.countDraw(1);
+      this.composite(v.target!, this.services.view.output, v.mirror ? v.mirror.brightness : 1);
     } finally {
       device.state.pop();
     }
@@ -190,6 +198,11 @@ export class HaloTechnique extends Technique {
 
   /** Only shapes under a Halo take part; in a reflection, only those Mirrored in it. */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const reflected = this.reflected.get(pass.name);
+    const halo = engine.mono('halo')?.attribute as Halo | undefined;
+    // The owner of a reflected pass has kept only what its mirror shows.
+    if (reflected && halo)
+      reflected.push({ shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as ReadonlyMat4, halo });
     const v = this.views.get(pass.name);
     if (!v) return true;
     if (engine.mono('halo') === undefined) return false;
@@ -206,12 +219,15 @@ export class HaloTechnique extends Technique {
     const view = pass.declaration.view ?? this.services.view;
     if (pass.name === v.mark)
       drawExpandedShape(this.services, this.outlines, view, shape, engine.worldMatrix, 0, halo.color);
-    else this.drawGlow(view, shape, engine, halo);
+    else this.drawGlow(view, shape, engine.worldMatrix, halo);
     return true;
   }
 
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
+    const reflected = this.reflected.get(pass.name);
+    if (reflected && reflected.length > 0 && pass.declaration.view)
+      this.glowReflected(reflected, pass.declaration.view);
     const v = this.views.get(pass.name);
     if (!v || !this.pushed) return;
     this.pushed = false;
@@ -226,11 +242,90 @@ export class HaloTechnique extends Technique {
     this.acquired.length = 0;
   }
 
-  private drawGlow(view: PassView, shape: Shape, engine: Engine, halo: Halo): void {
+  /**
+   * Mark, glow and composite in the target of a texture mirror's or cube face's pass,
+   * which is still bound: its stencil is the pass's own, so it is cleared first; the
+   * glow goes into a target of the view's size and is laid over the reflection outside
+   * the mark. The mirror's brightness weighs the glow with the rest of the reflection
+   * when it is looked up.
+   */
+  private glowReflected(list: { shape: Shape; worldMatrix: ReadonlyMat4; halo: Halo }[], view: PassView): void {
+    const { device } = this.services.resources;
+    const { gl } = device;
+    device.state.push({ stencil: { writeMask: 0xff }, scissor: { enabled: false } });
+    try {
+      gl.clear(gl.STENCIL_BUFFER_BIT);
+    } finally {
+      device.state.pop();
+    }
+    device.state.push({
+      stencil: { test: true, func: ['always', 1, 0xff], op: ['keep', 'replace', 'replace'], writeMask: 0xff },
+      colorMask: [false, false, false, false],
+      depth: { test: false, write: false },
+      cull: { enabled: false },
+      blend: { enabled: false },
+    });
+    try {
+      for (const { shape, worldMatrix, halo } of list)
+        drawExpandedShape(this.services, this.outlines, view, shape, worldMatrix, 0, halo.color);
+    } finally {
+      device.state.pop();
+    }
+    const target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
+    this.acquired.push(target);
+    const reflection = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, target.handle);
+    device.state.push({
+      stencil: { test: false },
+      depth: { test: true, func: 'less', write: true },
+      cull: { enabled: false },
+      scissor: { enabled: false },
+      colorMask: [true, true, true, true],
+      blend: { enabled: false },
+    });
+    try {
+      gl.clearBufferfv(gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
+      gl.clearBufferfv(gl.DEPTH, 0, new Float32Array([1]));
+      for (const { shape, worldMatrix, halo } of list) this.drawGlow(view, shape, worldMatrix, halo);
+    } finally {
+      device.state.pop();
+      gl.bindFramebuffer(gl.FRAMEBUFFER, reflection);
+    }
+    device.state.push({
+      stencil: { test: true, func: ['notequal', 1, 0xff], op: ['keep', 'keep', 'keep'], writeMask: 0 },
+      depth: { test: false, write: false },
+      cull: { enabled: false },
+      blend: {
+        enabled: true,
+        equation: ['add', 'add'],
+        func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'],
+      },
+    });
+    try {
+      this.composite(target, view.output, 1);
+    } finally {
+      device.state.pop();
+    }
+    list.length = 0;
+  }
+
+  /** One full-screen triangle laying `target`'s glow over the bound framebuffer, times `strength`. */
+  private composite(target: RenderTarget, output: PassView['output'], strength: number): void {
+    const { resources } = this.services;
+    const program = resources.programs.get(haloCompositeProgramKey(output), () => composeHaloCompositeProgram(output));
+    program.use();
+    program.setTexture('uGlow', target.colorTextures[0]!.handle);
+    program.set({ uStrength: strength });
+    resources.device.gl.bindVertexArray(null);
+    resources.device.gl.drawArrays(resources.device.gl.TRIANGLES, 0, 3);
+    resources.countDraw(1);
+  }
+
+  private drawGlow(view: PassView, shape: Shape, worldMatrix: ReadonlyMat4, halo: Halo): void {
     const { resources } = this.services;
     const program = resources.programs.get(haloAccumulateProgramKey, composeHaloAccumulateProgram);
     program.use();
-    const modelView = mat4.multiply(new Float64Array(16), view.view, engine.worldMatrix);
+    const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
     program.set({
       uModelView: Float32Array.from(modelView),
       uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView) ?? mat3.create()),
