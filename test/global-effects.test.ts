@@ -627,6 +627,33 @@ test('two-pass motion blur: one evaluation and stretched trails come closer to t
   );
 });
 
+test('two DepthOfField in one chain are refused by name; the next frame with one renders', () => {
+  const renderer = new Renderer(device);
+  const scene = focusScene();
+  const near = new DepthOfField({ name: 'near focus', focusDistance: 2.5, samples: 4 });
+  const far = new DepthOfField({ name: 'far focus', focusDistance: 9, samples: 4, mode: 'image' });
+  for (const effects of [
+    [near, far],
+    [near, new Supersampling({ samples: 2 }), far],
+  ]) {
+    scene.effects = effects;
+    assert.throws(
+      () => renderer.render(scene, camera),
+      (e: unknown) =>
+        e instanceof PassPlanningError &&
+        /DepthOfField "near focus" and DepthOfField "far focus" are both in scene\.effects/.test(e.message),
+    );
+  }
+  const one = render(renderer, scene, camera, [near]);
+  const fresh = new Renderer(device);
+  const reference = render(fresh, focusScene(), camera, [new DepthOfField({ focusDistance: 2.5, samples: 4 })]);
+  fresh.dispose();
+  renderer.dispose();
+  const error = maxDiff(one, reference);
+  console.log(`after the refusal, one DepthOfField renders: max error ${error}/255 against a fresh renderer's frame`);
+  assert.equal(error, 0, 'the refused frame leaves nothing behind');
+});
+
 test('accumulating effects nest, and a filter after one works on its result', () => {
   const renderer = new Renderer(device);
   const scene = focusScene();

@@ -246,8 +246,15 @@ export class MultiSceneRenderer {
     this.accumulators.clear();
   }
 
-  /** Refuses chains no technique can evaluate, before anything is drawn. */
+  /** Refuses chains no technique can evaluate, or that mean nothing, before anything is drawn. */
   private validate(effects: readonly GlobalEffect[], convention: DepthConvention): void {
+    // One lens has one focus: a depth of field of a depth-of-field image has no meaning (Abb. 14).
+    const lenses = effects.filter((e) => e instanceof DepthOfField);
+    if (lenses.length > 1) {
+      throw new PassPlanningError(
+        `${lenses[0]!.label()} and ${lenses[1]!.label()} are both in scene.effects: a camera has one lens with one focus, so depth of field inside depth of field means nothing; keep one DepthOfField`,
+      );
+    }
     effects.forEach((effect, i) => {
       if (effect instanceof MotionBlur && effect.mode === 'geometry' && i > 0) {
         throw new PassPlanningError(
