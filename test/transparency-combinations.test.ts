@@ -22,6 +22,7 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { OrthographicCamera } from '../src/scene/camera.js';
+import { ShadowTechniqueError } from '../src/techniques/shadows/technique-choice.js';
 import { AmbientLight, DirectionalLight } from '../src/scene/light.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
@@ -230,58 +231,154 @@ describe('glass receives shadows', () => {
   const px = 2 / n;
   const inShadow = (x: number, y: number, m: number) => x > -0.4 + m && x < 0.2 - m && Math.abs(y) < 0.4 - m;
   const onSlab = (x: number, y: number, m: number) => x > -0.9 - m && x < -0.4 + m && Math.abs(y) < 0.4 + m;
-  for (const technique of ['shadow-map', 'soft-shadow-map'] as const) {
-    test(`${technique} merged into the transparency pass: the glass is darker exactly in the shadow`, () => {
-      const light = new DirectionalLight({
-        direction: [1, 0, -1],
-        shadow: { technique, mapSize: 1024, lightSize: 0.001 },
-      });
-      const scene = new Scene(
-        [
-          new AmbientLight({ intensity: 0.2 }),
-          light,
-          new Group([
-            Transform.translate(-0.65, 0, 0.55),
-            new ShadowCasting({ light }),
-            new Shape(box({ width: 0.5, height: 0.8, depth: 0.1 }), { attributes: [flat([0, 0, 0])] }),
-          ]),
-          new Group([
-            new Shadowed({ light }),
-            new Shape(plane({ width: 2, height: 2 }), {
-              attributes: [new Material({ diffuse: [0.8, 0.8, 0.8], specular: [0, 0, 0], alpha: 0.5 })],
-            }),
-          ]),
-        ],
-        { background: [0, 0, 0, 1] },
-      );
-      const renderer = new Renderer(small);
-      renderer.render(scene, top);
-      const pixels = small.readPixels();
-      const explain = renderer.explain();
+  // Sees z = 0 as the orthographic camera does (the slab, nearer, a little larger): shadow volumes need a perspective camera.
+  const perspectiveTop = new PerspectiveCamera({
+    fovY: 2 * Math.atan(1 / 10),
+    near: 1,
+    far: 20,
+    position: [0, 0, 10],
+    target: [0, 0, 0],
+  });
+  /** Renders the glass floor under the slab's shadow; `dummies` shadowed lights of intensity 0 come first (they take the merge slots). */
+  const render = (
+    light: DirectionalLight,
+    options: { merge?: boolean; dummies?: number; perspective?: boolean; peel?: boolean } = {},
+  ) => {
+    const dummies = Array.from(
+      { length: options.dummies ?? 0 },
+      (_, k) => new DirectionalLight({ name: `dark ${k}`, direction: [0, 0, -1], intensity: 0 }),
+    );
+    const scene = new Scene(
+      [
+        new AmbientLight({ intensity: 0.2 }),
+        ...dummies,
+        light,
+        new Group([
+          Transform.translate(-0.65, 0, 0.55),
+          ...dummies.map((d) => new ShadowCasting({ light: d })),
+          new ShadowCasting({ light }),
+          new Shape(box({ width: 0.5, height: 0.8, depth: 0.1 }), { attributes: [flat([0, 0, 0])] }),
+        ]),
+        new Group([
+          ...dummies.map((d) => new Shadowed({ light: d })),
+          new Shadowed({ light }),
+          new Shape(plane({ width: 2, height: 2 }), {
+            name: 'glass floor',
+            attributes: [new Material({ diffuse: [0.8, 0.8, 0.8], specular: [0, 0, 0], alpha: 0.5 })],
+          }),
+        ]),
+      ],
+      { background: [0, 0, 0, 1], ...(options.peel ? { transparency: { technique: 'depth-peeling' as const } } : {}) },
+    );
+    const renderer = new Renderer(small, { mergeShadowLookups: options.merge ?? true });
+    try {
+      renderer.render(scene, options.perspective ? perspectiveTop : top);
+      return { pixels: small.readPixels(), explain: renderer.explain() };
+    } finally {
       renderer.dispose();
-      writePng(join(dir, `glass-shadow-${technique}.png`), { width: n, height: n, data: pixels });
-      const kd = srgbToLinear(0.8);
-      const encode = (v: number) => Math.round(255 * linearToSrgb(v));
-      const lit = encode(0.5 * kd * (0.2 + Math.SQRT1_2)),
-        dark = encode(0.5 * kd * 0.2);
-      let worst = 0,
-        count = 0;
-      for (let j = 0; j < n; j++)
-        for (let i = 0; i < n; i++) {
-          const x = worldOf(i),
-            y = worldOf(j);
-          if (onSlab(x, y, 2 * px)) continue;
-          const shadowed = inShadow(x, y, 2 * px),
-            free = !inShadow(x, y, -2 * px);
-          if (!shadowed && !free) continue;
-          count++;
-          worst = Math.max(worst, Math.abs(pixels[(j * n + i) * 4]! - (shadowed ? dark : lit)));
-        }
+    }
+  };
+  /** The largest error of the glass against the hand-computed lit and shadowed colours, and the pixels compared. */
+  const glassError = (pixels: Uint8Array, slabMargin: number) => {
+    const kd = srgbToLinear(0.8);
+    const encode = (v: number) => Math.round(255 * linearToSrgb(v));
+    const lit = encode(0.5 * kd * (0.2 + Math.SQRT1_2)),
+      dark = encode(0.5 * kd * 0.2);
+    let worst = 0,
+      count = 0;
+    for (let j = 0; j < n; j++)
+      for (let i = 0; i < n; i++) {
+        const x = worldOf(i),
+          y = worldOf(j);
+        if (onSlab(x, y, slabMargin)) continue;
+        const shadowed = inShadow(x, y, 2 * px),
+          free = !inShadow(x, y, -2 * px);
+        if (!shadowed && !free) continue;
+        count++;
+        worst = Math.max(worst, Math.abs(pixels[(j * n + i) * 4]! - (shadowed ? dark : lit)));
+      }
+    return { worst, count, lit, dark };
+  };
+  const cases = [
+    { name: 'shadow-map merged into the transparency pass', technique: 'shadow-map' as const },
+    { name: 'soft-shadow-map merged into the transparency pass', technique: 'soft-shadow-map' as const },
+    { name: 'shadow-map merged into depth-peeled layers', technique: 'shadow-map' as const, peel: true },
+    {
+      name: 'shadow-map with a light pass of its own, depth-peeled layers',
+      technique: 'shadow-map' as const,
+      merge: false,
+      peel: true,
+    },
+    {
+      name: 'shadow-map with a light pass of its own (mergeShadowLookups: false)',
+      technique: 'shadow-map' as const,
+      merge: false,
+    },
+    {
+      name: 'shadow-map of a fifth shadowed light (past the four merged ones)',
+      technique: 'shadow-map' as const,
+      dummies: 4,
+    },
+    {
+      name: 'auto, caster closed, perspective camera (shadow volumes were chosen before)',
+      technique: 'auto' as const,
+      perspective: true,
+    },
+  ];
+  for (const c of cases) {
+    test(`${c.name}: the glass is darker exactly in the shadow`, () => {
+      const light = new DirectionalLight({
+        name: 'sun',
+        direction: [1, 0, -1],
+        shadow: { technique: c.technique, mapSize: 1024, lightSize: 0.001 },
+      });
+      const { pixels, explain } = render(light, c);
+      const file = c.name.replace(/[^a-z0-9]+/gi, '-').toLowerCase();
+      writePng(join(dir, `glass-shadow-${file}.png`), { width: n, height: n, data: pixels });
+      const { worst, count, lit, dark } = glassError(pixels, (c.perspective ? 3 : 2) * px);
       console.log(
-        `${technique}: glass floor, ${count} px compared (lit ${lit}, shadowed ${dark}): max error ${worst}/255`,
+        `${c.name}: glass floor, ${count} px compared (lit ${lit}, shadowed ${dark}): max error ${worst}/255`,
       );
-      assert.match(explain, /transparency \[full-shading\]/);
+      assert.match(explain, c.peel ? /DepthPeelingTechnique/ : /transparency \[full-shading\]/);
+      if (c.technique === 'auto')
+        assert.match(
+          explain,
+          /shadow: DirectionalLight "sun" by ShadowMapTechnique \(auto: shadow map because receiver Shape "glass floor" is glass/,
+        );
       assert.ok(worst <= 2, `max error ${worst}/255`);
     });
   }
+  test('shadow volumes asked for with a glass receiver are refused, naming the light and the glass', () => {
+    const light = new DirectionalLight({ name: 'sun', direction: [1, 0, -1], shadow: { technique: 'shadow-volume' } });
+    const perspective = new PerspectiveCamera({ fovY: 0.2, near: 1, far: 20, position: [0, 0, 10], target: [0, 0, 0] });
+    assert.throws(
+      () => {
+        const renderer = new Renderer(small);
+        try {
+          renderer.render(
+            new Scene([
+              light,
+              new Group([
+                Transform.translate(-0.65, 0, 0.55),
+                new ShadowCasting({ light }),
+                new Shape(box({ size: 0.3 })),
+              ]),
+              new Group([
+                new Shadowed({ light }),
+                new Shape(plane({ width: 2, height: 2 }), { name: 'glass floor', material: { alpha: 0.5 } }),
+              ]),
+            ]),
+            perspective,
+          );
+        } finally {
+          renderer.dispose();
+        }
+      },
+      (e: unknown) =>
+        e instanceof ShadowTechniqueError &&
+        /DirectionalLight "sun" asks for shadow volumes, but receiver Shape "glass floor" is glass \(material alpha < 1\)/.test(
+          e.message,
+        ),
+    );
+  });
 });

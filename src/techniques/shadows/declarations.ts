@@ -9,6 +9,7 @@ import { csgMembership, csgSolidLabel } from '../csg/membership.js';
 import type { mat4, ReadonlyMat4 } from 'gl-matrix';
 import { InvalidValueError } from '../../scene/errors.js';
 import type { PlacedLight } from '../../scene/light.js';
+import type { Material } from '../../scene/material.js';
 import type { Bounds } from '../../scene/mesh.js';
 import type { ShadowRole } from '../../scene/shadow.js';
 import type { Shape } from '../../scene/shape.js';
@@ -25,6 +26,8 @@ export interface ShadowParticipant {
   readonly csg?: string;
   /** What the solid's declaration is now (its tree, or its product and complement attributes, with versions). */
   readonly csgKey?: readonly unknown[];
+  /** Whether its material has alpha < 1: glass is shaded after the light passes, so only a lookup shadows it. */
+  readonly glass?: boolean;
 }
 
 /** One light's shadow as the scene declares it. */
@@ -74,11 +77,13 @@ export class ShadowDeclarations {
             complement ?? null,
             complement?.version ?? -1,
           ]);
+    const material = engine.mono('material')?.attribute as Material | undefined;
     const participant: ShadowParticipant = {
       shape,
       worldMatrix,
       bounds: transformBounds(shape.geometry.bounds, worldMatrix),
       ...(csg && csgKey ? { csg, csgKey } : {}),
+      ...(material && material.alpha < 1 ? { glass: true } : {}),
     };
     for (const [entries, role] of [
       [casting, 'casters'],

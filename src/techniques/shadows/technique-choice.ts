@@ -2,8 +2,9 @@
  * Which technique draws a light's shadow (the `ShadowTechnique` of DESIGN §2): the
  * light's `shadow.technique` when it names one, otherwise shadow volumes where they
  * are exact and affordable — every caster closed, a perspective camera (the volumes
- * need an infinite far plane), stencil bits to count in, and few enough caster
- * triangles that the volumes' fill stays cheap — and shadow maps everywhere else.
+ * need an infinite far plane), stencil bits to count in, no glass among the receivers
+ * (glass is shaded after the light passes), and few enough caster triangles that the
+ * volumes' fill stays cheap — and shadow maps everywhere else.
  * The reason is part of `explain()`. Asking for shadow volumes where they cannot work
  * is refused with an error naming the light and the shape or camera at fault.
  */
@@ -55,6 +56,7 @@ export function chooseShadowTechnique(
       : { technique: 'soft-shadow-map', why: 'soft-shadow-map requested by its shadow settings' };
   }
   const open = casters.find((c) => !c.shape.geometry.topology().closed);
+  const glass = shadow.receivers.find((r) => r.glass);
   const problem = csg
     ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry (§3.8.2)`
     : open
@@ -65,7 +67,9 @@ export function chooseShadowTechnique(
           ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
           : mirrors.length > 0
             ? `${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
-            : undefined;
+            : glass
+              ? `receiver ${glass.shape.label()} is glass (material alpha < 1), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
+              : undefined;
   if (requested === 'shadow-volume') {
     if (problem)
       throw new ShadowTechniqueError(
