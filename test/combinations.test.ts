@@ -18,7 +18,7 @@ import type { Attribute } from '../src/scene/attribute.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { box, plane, sphere } from '../src/scene/generators.js';
 import { GreyscaleFilter, type GlobalEffect } from '../src/scene/global-effects.js';
-import { DepthOfField } from '../src/scene/accumulation-effects.js';
+import { DepthOfField, Stereo } from '../src/scene/accumulation-effects.js';
 import { Group } from '../src/scene/group.js';
 import { AmbientLight, DirectionalLight } from '../src/scene/light.js';
 import { Material } from '../src/scene/material.js';
@@ -279,6 +279,15 @@ const effects: Effect[] = [
     named: /DepthOfField/,
     declare: (d) => {
       d.effects.push(new DepthOfField({ name: 'lens', aperture: 0.5, focusDistance: 6.2, samples: 8 }));
+    },
+  },
+  // Two eyes converging in front of the subject, one anaglyph image: the subject and its shadow are doubled.
+  {
+    name: 'Stereo',
+    category: 'post-processing',
+    named: /Stereo/,
+    declare: (d) => {
+      d.effects.push(new Stereo({ name: 'eyes', eyeSeparation: 0.8, convergence: 4 }));
     },
   },
   {
