@@ -18,7 +18,7 @@ import { Group } from '../src/scene/group.js';
 import { Material } from '../src/scene/material.js';
 import { EnvironmentMirror, Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import type { SceneNode } from '../src/scene/node.js';
-import { Scene } from '../src/scene/scene.js';
+import { Scene, type SceneOptions } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { OrthographicCamera } from '../src/scene/camera.js';
@@ -87,9 +87,20 @@ function mirrorRegion(scene: Scene): Uint8Array {
   });
 }
 
-describe('sorted transparency in planar mirrors, against the virtual scene', () => {
-  for (const technique of ['stencil', 'texture'] as const) {
-    test(`${technique} mirror: the reflection of glass equals the glass of the virtual scene`, () => {
+describe('transparency in planar mirrors, against the virtual scene', () => {
+  // Depth peeling peels the camera's view; a reflected view draws its glass sorted (these pieces do not intersect).
+  for (const [technique, peel] of [
+    ['stencil', false],
+    ['texture', false],
+    ['stencil', true],
+    ['texture', true],
+  ] as const) {
+    const kind = peel ? 'depth-peeled' : 'sorted';
+    const options: SceneOptions = {
+      background: [...background],
+      ...(peel ? { transparency: { technique: 'depth-peeling' as const } } : {}),
+    };
+    test(`${technique} mirror, ${kind} glass: the reflection of glass equals the glass of the virtual scene`, () => {
       const mirror = new PlanarMirror({ brightness: 1, technique });
       const scene = new Scene(
         [
@@ -101,11 +112,9 @@ describe('sorted transparency in planar mirrors, against the virtual scene', () 
             new Shape(plane({ width: 6, height: 3 }), { name: 'mirror', attributes: [flat([0, 0, 0])] }),
           ]),
         ],
-        { background: [...background] },
+        options,
       );
-      const virtual = new Scene([...objects(), new Group([reflectAboutMirror, ...objects()])], {
-        background: [...background],
-      });
+      const virtual = new Scene([...objects(), new Group([reflectAboutMirror, ...objects()])], options);
       const region = mirrorRegion(scene);
       const renderer = new Renderer(device);
       renderer.render(scene, camera);
@@ -124,14 +133,14 @@ describe('sorted transparency in planar mirrors, against the virtual scene', () 
               new Shape(plane({ width: 6, height: 3 }), { name: 'mirror', attributes: [flat([0, 0, 0])] }),
             ]),
           ],
-          { background: [...background] },
+          options,
         ),
         camera,
       );
       const withoutGlass = device.readPixels();
       renderer.dispose();
-      writePng(join(dir, `${technique}.png`), { width: size, height: size, data: got });
-      writePng(join(dir, 'virtual-scene.png'), { width: size, height: size, data: want });
+      writePng(join(dir, `${technique}-${kind}.png`), { width: size, height: size, data: got });
+      writePng(join(dir, `virtual-scene-${kind}.png`), { width: size, height: size, data: want });
       let pixels = 0,
         worst = 0,
         off = 0,
@@ -150,18 +159,18 @@ describe('sorted transparency in planar mirrors, against the virtual scene', () 
         if (g > 8) glassDiffers++;
       }
       console.log(
-        `${technique} mirror: ${pixels} mirror px; ${off} differ from the virtual scene by more than 2/255 (worst ${worst}/255); the reflected glass covers ${glassDiffers} px`,
+        `${technique} mirror, ${kind} glass: ${pixels} mirror px; ${off} differ from the virtual scene by more than 2/255 (worst ${worst}/255); the reflected glass covers ${glassDiffers} px`,
       );
-      assert.match(explain, /joins: TransparencyTechnique|TransparencyTechnique/);
+      assert.match(explain, peel ? /DepthPeelingTechnique/ : /TransparencyTechnique/);
       assert.ok(glassDiffers > 400, 'the reflected glass covers too little of the mirror to prove anything');
       assert.ok(off <= pixels * 0.005, `${off} of ${pixels} mirror px differ from the virtual scene`);
     });
   }
 });
 
-describe('sorted transparency in environment mirrors', () => {
+describe('transparency in environment mirrors', () => {
   test('a glass shape Mirrored in a chrome ball shows in its cube; one not Mirrored does not', () => {
-    const render = (mirroredGlass: boolean) => {
+    const render = (mirroredGlass: boolean, peel = false) => {
       const chrome = new EnvironmentMirror({ brightness: 1, size: 128 });
       const [opaque, ...glass] = objects();
       const scene = new Scene(
@@ -179,7 +188,7 @@ describe('sorted transparency in environment mirrors', () => {
             }),
           ]),
         ],
-        { background: [...background] },
+        { background: [...background], ...(peel ? { transparency: { technique: 'depth-peeling' as const } } : {}) },
       );
       const renderer = new Renderer(device);
       const view = new PerspectiveCamera({
@@ -207,6 +216,18 @@ describe('sorted transparency in environment mirrors', () => {
     console.log(`chrome ball: ${changed} px change when the glass is Mirrored in it`);
     assert.match(withGlass.explain, /environment-map:.*joins: TransparencyTechnique|TransparencyTechnique/);
     assert.ok(changed > 300, 'the glass does not show in the chrome ball');
+    // Depth peeling peels the camera's view; the cube faces draw the Mirrored glass sorted, as sorted transparency does.
+    const peeled = render(true, true);
+    let peelOff = 0;
+    for (let p = 0; p < size * size; p++) {
+      let d = 0;
+      for (let c = 0; c < 3; c++) d = Math.max(d, Math.abs(peeled.pixels[4 * p + c]! - withGlass.pixels[4 * p + c]!));
+      if (d > 2) peelOff++;
+    }
+    console.log(
+      `chrome ball, depth-peeled glass: ${peelOff} px differ from the sorted glass by more than 2/255 (tolerance 0.5 %)`,
+    );
+    assert.ok(peelOff <= size * size * 0.005, `${peelOff} px differ from the sorted glass`);
   });
 });
 

@@ -142,7 +142,7 @@ class CSGDeclarations implements EffectDeclarations {
           : '';
       const reflected =
         this.facts && (this.facts.mirrors.length > 0 || this.facts.reflectors.length > 0)
-          ? "; drawn in the camera's view only, not in reflections (like peeled glass)"
+          ? "; drawn in the camera's view only, not in reflections"
           : '';
       const n = this.transparentShapes;
       notes.push(

@@ -240,7 +240,7 @@ export class CSGReflectionTechnique extends Technique {
     const solids = this.solids.get(pass.name);
     const view = pass.declaration.view;
     if (!solids || solids.empty || !view) return;
-    // Transparent solids are peeled in the camera's view only, as peeled glass is.
+    // Transparent solids are peeled in the camera's view only: they exist per pixel, so no sorted fallback draws them.
     const products = solids.take().products.filter((p) => !transparent(p));
     if (products.length === 0) return;
     const { resources, targets } = this.services;

@@ -9,6 +9,10 @@
  * as they are peeled, and the accumulated colour is blended over the opaque frame
  * once at the end: memory stays two layers and one accumulator whatever the layer
  * count, and peeling can stop at the first empty layer (adaptive mode).
+ *
+ * Reflected views (stencil and texture mirrors, cube faces) are not peeled: the
+ * technique joins their passes and draws the glass Mirrored there sorted back to front
+ * for that view, as sorted transparency does, when each pass ends.
  */
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { GpuTexture, TextureFormat } from '../../gl/texture.js';
@@ -25,6 +29,7 @@ import { PassPlanningError } from '../core/pass-planner.js';
 import type { ColorOutput, PassView } from '../core/pass-view.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
+import { drawSorted } from './sorted-technique.js';
 
 const PREFIX = 'depth-peeling:';
 const ACCUMULATION = `${PREFIX}accumulation`;
@@ -74,6 +79,8 @@ export interface PeeledSolids {
 /** Draws the transparent shapes of a frame by depth peeling. */
 export class DepthPeelingTechnique extends Technique {
   private readonly items: DrawItem[] = [];
+  /** Transparent shapes met in each reflected view's pass, drawn sorted when that pass ends. */
+  private readonly reflected = new Map<string, DrawItem[]>();
   private readonly view: PassView;
   private readonly colorFormat: TextureFormat;
   private layers: RenderTarget[] = [];
@@ -130,6 +137,10 @@ export class DepthPeelingTechnique extends Technique {
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     frame.joinPass('main');
+    for (const name of this.services.reflectionPasses) {
+      frame.joinPass(name);
+      this.reflected.set(name, []);
+    }
     frame.filterEveryPass();
     const requested = this.adaptive === 'synchronous' ? 1 : this.planned;
     for (let k = 1; k <= requested; k++) frame.requestPass(this.layerPass(k));
@@ -169,7 +180,18 @@ export class DepthPeelingTechnique extends Technique {
     if (material && material.alpha < 1 && this.solids?.claims(shape, engine)) return true;
     if (!material || material.alpha >= 1) return true;
     if (pass.name === 'main') this.items.push(this.services.items.collect(shape, engine));
+    const reflected = this.reflected.get(pass.name);
+    if (reflected && pass.declaration.view)
+      reflected.push(this.services.itemsFor(pass.declaration.view).collect(shape, engine));
     return false;
+  }
+
+  /** At the end of a reflected view's pass, its target, stencil region and depth still in place, its glass goes over it. */
+  override finishPass(pass: ActivePass): void {
+    const reflected = this.reflected.get(pass.name);
+    if (!reflected || reflected.length === 0) return;
+    drawSorted(this.services, reflected, pass);
+    reflected.length = 0;
   }
 
   /** The layer and composite passes draw the remembered shapes and images themselves. */

@@ -104,15 +104,15 @@ class TransparencyDeclarations implements EffectDeclarations {
     if (this.alternatives.length === 0)
       omissions.push({ what: 'AlternativeTechnique', why: 'no shape is under an Alternative' });
     const notes: string[] = [];
-    const cameraOnly = [
-      this.peels && transparentShapes > 0 ? 'peeled glass' : '',
-      this.alternatives.length > 0 ? 'alternatives' : '',
-    ].filter(Boolean);
-    if ((mirrors.length > 0 || reflectors.length > 0) && cameraOnly.length > 0) {
+    const reflected = mirrors.length > 0 || reflectors.length > 0;
+    if (reflected && this.peels && transparentShapes > 0)
       notes.push(
-        `note: ${cameraOnly.join(' and ')} ${cameraOnly.join() === 'peeled glass' ? 'is' : 'are'} drawn in the camera's view only, not in reflections (sorted transparency is reflected)`,
+        "note: glass is peeled in the camera's view only; reflected views draw their glass sorted back to front",
       );
-    }
+    if (reflected && this.alternatives.length > 0)
+      notes.push(
+        "note: alternatives are drawn in the camera's view only, not in reflections (sorted transparency is reflected)",
+      );
     return { header: [], notes, omissions };
   }
 }

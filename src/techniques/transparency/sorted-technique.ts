@@ -74,7 +74,7 @@ export class TransparencyTechnique extends Technique {
   /** The transparency pass draws the remembered shapes itself, so it needs no traversal. */
   override preparePass(pass: ActivePass): boolean {
     if (pass.name !== 'transparency') return false;
-    this.drawSorted(this.items, pass);
+    drawSorted(this.services, this.items, pass);
     return false;
   }
 
@@ -86,38 +86,42 @@ export class TransparencyTechnique extends Technique {
   override finishPass(pass: ActivePass): void {
     const reflected = this.reflected.get(pass.name);
     if (!reflected || reflected.length === 0) return;
-    this.drawSorted(reflected, pass);
+    drawSorted(this.services, reflected, pass);
     reflected.length = 0;
   }
+}
 
-  private drawSorted(items: readonly DrawItem[], pass: ActivePass): void {
-    const { resources } = this.services;
-    // Farthest first: view-space depth is negative in front of the camera.
-    const sorted = [...items].sort((a, b) => a.viewDepth - b.viewDepth);
-    resources.device.state.push({
-      depth: { write: false },
-      blend: {
-        enabled: true,
-        equation: ['add', 'add'],
-        func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'],
-      },
-    });
-    try {
-      for (const item of sorted) {
-        // Glass receives the shadows merged into shading passes; light passes add onto opaque colour only.
-        const merged = this.services.mergedShadowsOf(item);
-        const shading = { opaque: false, ...(merged ? { shadowedLights: merged } : {}) };
-        // A double-sided shape's far side shows through its near side: back faces first.
-        if (item.material.doubleSided) {
-          this.services.shade(item, pass, { ...shading, faces: 'back' });
-          this.services.shade(item, pass, { ...shading, faces: 'front' });
-        } else {
-          this.services.shade(item, pass, shading);
-        }
+/**
+ * Draws transparent `items` back to front over what `pass` has drawn, blended without
+ * writing depth, each with the frame's shadow maps looked up in its shading (light
+ * passes add onto opaque colour only). Depth peeling draws its reflected glass this way.
+ */
+export function drawSorted(services: FrameServices, items: readonly DrawItem[], pass: ActivePass): void {
+  const { resources } = services;
+  // Farthest first: view-space depth is negative in front of the camera.
+  const sorted = [...items].sort((a, b) => a.viewDepth - b.viewDepth);
+  resources.device.state.push({
+    depth: { write: false },
+    blend: {
+      enabled: true,
+      equation: ['add', 'add'],
+      func: ['one', 'one-minus-src-alpha', 'one', 'one-minus-src-alpha'],
+    },
+  });
+  try {
+    for (const item of sorted) {
+      const merged = services.mergedShadowsOf(item);
+      const shading = { opaque: false, ...(merged ? { shadowedLights: merged } : {}) };
+      // A double-sided shape's far side shows through its near side: back faces first.
+      if (item.material.doubleSided) {
+        services.shade(item, pass, { ...shading, faces: 'back' });
+        services.shade(item, pass, { ...shading, faces: 'front' });
+      } else {
+        services.shade(item, pass, shading);
       }
-    } finally {
-      resources.device.state.pop();
     }
-    pass.noteDrawn(sorted.length);
+  } finally {
+    resources.device.state.pop();
   }
+  pass.noteDrawn(sorted.length);
 }
