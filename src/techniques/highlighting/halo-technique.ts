@@ -271,8 +271,24 @@ export class HaloTechnique extends Technique {
     } finally {
       device.state.pop();
     }
+    // Used up by the composite below: given back at once, so six cube faces share one.
     const target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
-    this.acquired.push(target);
+    try {
+      this.glowInto(target, list, view);
+    } finally {
+      this.services.targets.release(target);
+    }
+    list.length = 0;
+  }
+
+  /** Glow of `list` into `target`, then laid over the bound reflection outside the mark. */
+  private glowInto(
+    target: RenderTarget,
+    list: readonly { shape: Shape; worldMatrix: ReadonlyMat4; halo: Halo }[],
+    view: PassView,
+  ): void {
+    const { device } = this.services.resources;
+    const { gl } = device;
     const reflection = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     gl.bindFramebuffer(gl.FRAMEBUFFER, target.handle);
     device.state.push({
@@ -306,7 +322,6 @@ export class HaloTechnique extends Technique {
     } finally {
       device.state.pop();
     }
-    list.length = 0;
   }
 
   /** One full-screen triangle laying `target`'s glow over the bound framebuffer, times `strength`. */
