@@ -317,3 +317,53 @@ describe('shadows in reflected views', () => {
     assert.ok(off <= pixels * MAX_MISMATCH, `${off} of ${pixels} ball px differ`);
   });
 });
+
+test('a light whose map does not fit beside the others in a reflection is named in explain()', () => {
+  // Four maps are merged; nine more have light passes: thirteen texture units, one more than a reflection's program takes.
+  const lights = Array.from(
+    { length: 13 },
+    (_, k) =>
+      new DirectionalLight({
+        name: `lamp ${k + 1}`,
+        direction: [0.1 * k - 0.6, -1, -0.3],
+        intensity: 0.05,
+        shadow: { technique: 'shadow-map', mapSize: 256 },
+      }),
+  );
+  const mirror = new PlanarMirror({ brightness: 1, technique: 'stencil' });
+  const build = (withMirror: boolean) =>
+    new Scene([
+      ...(withMirror ? [new Mirrored({ mirror })] : []),
+      ...lights,
+      new Group([
+        ...lights.flatMap((light) => [new ShadowCasting({ light }), new Shadowed({ light })]),
+        new Group([Transform.translate(0, 0.6, -0.6), new Shape(box({ size: 1 }), { name: 'box' })]),
+        new Group([
+          Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+          new Shape(plane({ width: 4, height: 3.9 }), { name: 'floor' }),
+        ]),
+      ]),
+      ...(withMirror
+        ? [
+            new Group([
+              Transform.translate(0, 1.5, -2),
+              mirror,
+              new Shape(plane({ width: 6, height: 3 }), { name: 'mirror' }),
+            ]),
+          ]
+        : []),
+    ]);
+  const explain = (withMirror: boolean) => {
+    const renderer = new Renderer(device);
+    renderer.render(build(withMirror), camera);
+    const text = renderer.explain();
+    renderer.dispose();
+    return text;
+  };
+  const note =
+    /note: DirectionalLight "lamp 13" lights reflections and glass unshadowed: its map does not fit beside the others in one program's 12 shadow texture units/;
+  const withMirror = explain(true);
+  console.log(withMirror.split('\n').find((l) => l.includes('unshadowed')) ?? 'no note');
+  assert.match(withMirror, note);
+  assert.doesNotMatch(explain(false), /lights reflections and glass unshadowed/);
+});

@@ -14,6 +14,7 @@
  */
 import type { GLDevice } from '../../gl/device.js';
 import type { Camera } from '../../scene/camera.js';
+import type { Light } from '../../scene/light.js';
 import type { Scene } from '../../scene/scene.js';
 import { CullingIndex } from '../culling/pass-culling.js';
 import {
@@ -30,7 +31,7 @@ import {
   chooseDepthConvention,
   depthConvention,
 } from './depth-convention.js';
-import type { EffectModule } from './effect-module.js';
+import type { EffectExplanation, EffectModule } from './effect-module.js';
 import { explainRendered } from './explain.js';
 import { routeFrame } from './frame-output.js';
 import type { Inspection } from './inspection.js';
@@ -43,6 +44,7 @@ import {
   emptyStats,
 } from './renderer-options.js';
 import { SceneEvaluator } from './scene-evaluation.js';
+import { SHADOW_TEXTURE_UNITS } from './shape-drawing.js';
 import { type FrameDeclarations, inspectScene } from './scene-inspection.js';
 import type { FrameReport } from './technique-processor.js';
 import type { RenderTarget } from '../../gl/framebuffer.js';
@@ -133,6 +135,7 @@ export class CoreRenderer {
     // Motion blur poses the scene between sub-frames: each pose is inspected anew.
     let inspected = scene.deepVersion();
     const dynamicRendersBefore = this.resources.dynamicTextureRenders;
+    this.evaluator.unshadowedInViews.clear();
     let sceneEvaluations = 0;
     // A module may need another convention than the renderer's (one that tests less-than on rasterised depth).
     const convention = declared.modules.some((m) => m.depthConvention === 'conventional')
@@ -191,7 +194,7 @@ export class CoreRenderer {
       depth: convention.describe(),
       output: route.note,
       globalEffects: scene.effects.length > 0,
-      modules: declared.modules.map((m) => m.explain(camera)),
+      modules: [...declared.modules.map((m) => m.explain(camera)), ...unshadowedNote(this.evaluator.unshadowedInViews)],
       installed: this.modules.map((m) => m.name),
     };
     let text: string | undefined;
@@ -238,4 +241,20 @@ export class CoreRenderer {
     }
     return this.conventional.value;
   }
+}
+
+/** The explain() line naming lights whose shadow maps did not fit a reflection's or glass's program, if any. */
+function unshadowedNote(lights: ReadonlySet<Light>): EffectExplanation[] {
+  const names = [...lights].map((l) => l.label());
+  if (names.length === 0) return [];
+  const one = names.length === 1;
+  return [
+    {
+      header: [
+        `note: ${names.join(', ')} ${one ? 'lights' : 'light'} reflections and glass unshadowed: ${one ? 'its map does' : 'their maps do'} not fit beside the others in one program's ${SHADOW_TEXTURE_UNITS} shadow texture units (the camera's opaque view is shadowed by ${one ? 'its light pass' : 'their light passes'})`,
+      ],
+      notes: [],
+      omissions: [],
+    },
+  ];
 }

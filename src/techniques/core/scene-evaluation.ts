@@ -20,6 +20,7 @@ import { DrawItemCollector } from './draw-item.js';
 import type { EffectEvaluation, EffectModule, TechniqueSlots } from './effect-module.js';
 import { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
+import type { Light } from '../../scene/light.js';
 import type { Inspection } from './inspection.js';
 import { MainTechnique } from './main-technique.js';
 import { type ColorOutput, type PassView, passView, premultipliedColor } from './pass-view.js';
@@ -56,6 +57,9 @@ export interface EvaluatorSetup {
 
 /** Evaluates scenes for one renderer. */
 export class SceneEvaluator {
+  /** Lights whose map did not fit a reflection's or glass's texture units since `clear()`: lit unshadowed there. */
+  readonly unshadowedInViews = new Set<Light>();
+
   constructor(private readonly setup: EvaluatorSetup) {}
 
   /** One evaluation of the scene into `into` (null: the canvas), as seen by `camera`. */
@@ -106,7 +110,8 @@ export class SceneEvaluator {
       mirrorViews: [],
       reflectionPasses: [],
       frame: into,
-      mergedShadowsOf: (item, claimedLightsExcluded = false) => mergedShadowsOf(item, services, claimedLightsExcluded),
+      mergedShadowsOf: (item, claimedLightsExcluded = false) =>
+        mergedShadowsOf(item, services, claimedLightsExcluded, this.unshadowedInViews),
       itemsFor: (other) => {
         let collector = collectors.get(other);
         if (!collector) collectors.set(other, (collector = new DrawItemCollector(other, inspection)));

@@ -77,7 +77,7 @@ function reflectionOf(item: DrawItem, services: FrameServices, otherView: boolea
 }
 
 /** Texture units the shadow lookups of one draw may take: four soft maps, the most the shadow module merges. */
-const SHADOW_TEXTURE_UNITS = 12;
+export const SHADOW_TEXTURE_UNITS = 12;
 
 /** Texture units one lookup samples: its depth map, and a soft shadow's two more. */
 function shadowTextureUnits(lookup: ShadowMapLookup): number {
@@ -87,12 +87,13 @@ function shadowTextureUnits(lookup: ShadowMapLookup): number {
 /**
  * The shadow maps a full-shading draw of `item` applies (see `FrameServices.mergedShadowsOf`),
  * or undefined for none. Claimed lights' maps are added while their texture units fit
- * beside the merged ones; a light past that is drawn unshadowed there.
+ * beside the merged ones; a light past that is drawn unshadowed there, and put in `unfit`.
  */
 export function mergedShadowsOf(
   item: DrawItem,
   services: FrameServices,
   claimedLightsExcluded: boolean,
+  unfit?: Set<Light>,
 ): Map<Light, ShadowMapLookup> | undefined {
   if (item.shadowedBy.length === 0) return undefined;
   let result: Map<Light, ShadowMapLookup> | undefined;
@@ -106,7 +107,11 @@ export function mergedShadowsOf(
   if (claimedLightsExcluded || services.shadowLookups.size === 0) return result;
   for (const light of item.shadowedBy) {
     const lookup = services.shadowLookups.get(light);
-    if (!lookup || units + shadowTextureUnits(lookup) > SHADOW_TEXTURE_UNITS) continue;
+    if (!lookup) continue;
+    if (units + shadowTextureUnits(lookup) > SHADOW_TEXTURE_UNITS) {
+      unfit?.add(light);
+      continue;
+    }
     (result ??= new Map()).set(light, lookup);
     units += shadowTextureUnits(lookup);
   }
