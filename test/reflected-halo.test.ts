@@ -20,7 +20,7 @@ import type { SceneNode } from '../src/scene/node.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 
