@@ -33,7 +33,7 @@ export function drawShape(
   if (pass.type === 'full-shading') {
     // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them, with their shadows.
     const excludedLights = passView ? undefined : services.claimedLights;
-    const merged = mergedShadowsOf(item, services, excludedLights !== undefined);
+    const merged = services.mergedShadowsOf(item, excludedLights !== undefined);
     const shading = {
       opaque,
       ...(excludedLights ? { excludedLights } : {}),
