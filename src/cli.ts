@@ -3,7 +3,8 @@
  * headlessly with headless-gl. Without an X display it re-runs itself under xvfb-run.
  */
 import { spawnSync } from 'node:child_process';
-import { readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, readFileSync, realpathSync, writeFileSync } from 'node:fs';
+import { resolve } from 'node:path';
 import { createHeadlessDevice } from './gl/headless-context.js';
 import { encodePng } from './png.js';
 import { PerspectiveCamera } from './scene/camera.js';
@@ -11,9 +12,26 @@ import { loadScene } from './scene/scene-file.js';
 import { Renderer } from './renderer.js';
 
 const usage = `usage: effectgraph render <scene.json> [-o out.png] [--size WxH]
+       effectgraph --help | --version
 
-  -o, --output   PNG file to write (default: out.png)
-  --size         image size in pixels (default: 512x512)`;
+Renders a scene file to a PNG image with headless-gl.
+
+  -o, --output   PNG file to write (default: out.png); must not be the scene file
+  --size         image size in pixels (default: 512x512)
+  -h, --help     print this help and exit
+  --version      print the effectgraph version and exit`;
+
+/** The version in the package's own package.json (one level above dist/ and src/). */
+function packageVersion(): string {
+  const pkg = JSON.parse(readFileSync(new URL('../package.json', import.meta.url), 'utf8')) as { version: string };
+  return pkg.version;
+}
+
+/** The canonical path of a file, following symlinks when it exists, so two names for one file compare equal. */
+function canonicalPath(file: string): string {
+  const absolute = resolve(file);
+  return existsSync(absolute) ? realpathSync(absolute) : absolute;
+}
 
 interface RenderArgs {
   scene: string;
@@ -50,6 +68,9 @@ function parseArgs(argv: string[]): RenderArgs {
     }
   }
   if (!scene) throw new UsageError('no scene file given');
+  // Writing the PNG over the scene file would destroy the user's input.
+  if (canonicalPath(output) === canonicalPath(scene))
+    throw new UsageError(`-o "${output}" is the scene file itself; choose another output file`);
   return { scene, output, width, height };
 }
 
@@ -81,6 +102,15 @@ function render(args: RenderArgs): void {
 
 /** Runs the CLI; returns the process exit code. */
 export function main(argv: string[]): number {
+  // Help and version need no display, so they are answered before any xvfb-run re-run.
+  if (argv.includes('-h') || argv.includes('--help')) {
+    console.log(usage);
+    return 0;
+  }
+  if (argv.includes('--version')) {
+    console.log(packageVersion());
+    return 0;
+  }
   if (!process.env.DISPLAY && !process.env.EFFECTGRAPH_NO_XVFB) {
     const rerun = spawnSync(
       'xvfb-run',

@@ -1,6 +1,6 @@
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
-import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { copyFileSync, mkdirSync, readFileSync, symlinkSync, unlinkSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
@@ -58,5 +58,42 @@ describe('effectgraph render (CLI)', () => {
     assert.equal(run.status, 2);
     assert.match(run.stderr, /--size expects WxH/);
     assert.match(run.stderr, /usage: effectgraph render/);
+  });
+
+  for (const flag of ['--help', '-h']) {
+    test(`${flag} prints the usage on stdout and exits 0`, () => {
+      const run = runCli(flag);
+      assert.equal(run.status, 0, run.stderr);
+      assert.match(run.stdout, /^usage: effectgraph render <scene\.json>/);
+      assert.match(run.stdout, /--version/);
+      assert.equal(run.stderr, '');
+    });
+  }
+
+  test('--version prints the package version and exits 0', () => {
+    const { version } = JSON.parse(readFileSync(join(root, 'package.json'), 'utf8')) as { version: string };
+    const run = runCli('--version');
+    assert.equal(run.status, 0, run.stderr);
+    assert.equal(run.stdout.trim(), version);
+  });
+
+  test('refuses -o naming the scene file (also through a symlink) with exit code 2 and leaves it untouched', () => {
+    mkdirSync(outputDir, { recursive: true });
+    const input = join(outputDir, 'cli-own-output.json');
+    copyFileSync(sceneFile, input);
+    const before = readFileSync(input, 'utf8');
+    const link = join(outputDir, 'cli-own-output-link.json');
+    try {
+      unlinkSync(link);
+    } catch {
+      // No link left from an earlier run.
+    }
+    symlinkSync(input, link);
+    for (const output of [input, link]) {
+      const run = runCli('render', input, '-o', output);
+      assert.equal(run.status, 2, run.stderr);
+      assert.match(run.stderr, /is the scene file itself; choose another output file/);
+      assert.equal(readFileSync(input, 'utf8'), before);
+    }
   });
 });
