@@ -11,6 +11,9 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Texture } from '../src/scene/texture.js';
 import type { SceneNode } from '../src/scene/node.js';
+import { InvalidValueError } from '../src/scene/errors.js';
+import { loadScene, saveScene } from '../src/scene/scene-file.js';
+import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Renderer } from '../src/renderer.js';
 
 // A 16×16 orthographic view of a 4×4 floor plane in z = 0 facing +Z: pixel (i, j)
@@ -235,5 +238,100 @@ describe('more lighting cases against hand-computed values', () => {
     }
     console.log(`perspective specular: max error ${worst}/255`);
     assert.ok(worst <= 1, `max error ${worst}`);
+  });
+});
+
+// The lit pixel straight under a light at height 1 over the floor is at distance 1, so
+// decay shows off-centre: at (x, y) the light is d = √(x² + y² + 1) away and cos θ = 1/d.
+describe('light decay: 1/d^decay, against the analytic value of every pixel', () => {
+  const white = () => new Material({ diffuse: [1, 1, 1], specular: [0, 0, 0] });
+  const expected =
+    (intensity: number, decay: number, range = 0) =>
+    (x: number, y: number) => {
+      const d = Math.sqrt(x * x + y * y + 1);
+      const e = (intensity * distanceAttenuation(d, range, decay)) / d;
+      return [e, e, e] as [number, number, number];
+    };
+
+  test('a point light with decay 0 does not fall off: E = I cos θ', () => {
+    const pixels = renderFloor(white(), new PointLight({ position: [0, 0, 1], intensity: 0.6, decay: 0 }));
+    expectPixels('point light, decay 0', pixels, expected(0.6, 0), 1);
+    // The corner pixel (d ≈ 1.68) would be 2.8× darker with the inverse square.
+    const corner = expected(0.6, 0)(worldX(0), worldX(0))[0];
+    assert.ok(Math.abs(corner - 0.6 / Math.hypot(worldX(0), worldX(0), 1)) < 1e-12);
+  });
+
+  test('a point light with decay 1 falls off with 1/d, windowed by its range', () => {
+    const pixels = renderFloor(white(), new PointLight({ position: [0, 0, 1], intensity: 0.7, decay: 1, range: 2 }));
+    expectPixels('point light, decay 1, range 2', pixels, expected(0.7, 1, 2), 1);
+  });
+
+  test('the default decay is 2, the inverse square, and equals decay: 2 bit for bit', () => {
+    const light = new PointLight({ position: [0, 0, 1], intensity: 0.8 });
+    assert.equal(light.decay, 2);
+    const byDefault = renderFloor(white(), light);
+    expectPixels('point light, default decay', byDefault, expected(0.8, 2), 1);
+    const explicit = renderFloor(white(), new PointLight({ position: [0, 0, 1], intensity: 0.8, decay: 2 }));
+    assert.deepEqual(explicit, byDefault);
+  });
+
+  test('a spot light with decay 0 lights its cone without falloff', () => {
+    const angle = (30 * Math.PI) / 180;
+    const pixels = renderFloor(
+      white(),
+      new SpotLight({ position: [0, 0, 1], direction: [0, 0, -1], angle, penumbra: 0, intensity: 0.5, decay: 0 }),
+    );
+    const radius = Math.tan(angle);
+    expectPixels(
+      'spot light, decay 0',
+      pixels,
+      (x, y) => {
+        const r = Math.hypot(x, y);
+        // Pixels right at the cone's edge are skipped: the ramp there is 1e-4 wide in cos.
+        if (Math.abs(r - radius) < 0.02) return decodePixel(pixels, x, y);
+        return r < radius ? expected(0.5, 0)(x, y) : [0, 0, 0];
+      },
+      1,
+    );
+  });
+
+  test('a shadowed point light (its lookup merged into the shading pass) honours decay', () => {
+    // decay 1 and range 3, so an unset (0, 0) falloff uniform could not pass for them.
+    const light = new PointLight({
+      position: [0, 0, 1],
+      intensity: 0.6,
+      decay: 1,
+      range: 3,
+      shadow: { technique: 'shadow-map' },
+    });
+    const pixels = renderFloor(white(), light, new ShadowCasting({ light }), new Shadowed({ light }));
+    expectPixels('shadowed point light, decay 1, range 3', pixels, expected(0.6, 1, 3), 1);
+  });
+
+  test('decay is validated: a negative, infinite or non-number decay names the light', () => {
+    for (const bad of [-1, Number.POSITIVE_INFINITY, Number.NaN, '2']) {
+      assert.throws(
+        () => new SpotLight({ name: 'lamp', decay: bad as number }),
+        (e: unknown) =>
+          e instanceof InvalidValueError && /SpotLight "lamp"\.decay: expected finite number ≥ 0, got/.test(e.message),
+      );
+    }
+    const light = new PointLight({ name: 'bulb' });
+    assert.throws(() => {
+      light.decay = -0.5;
+    }, /PointLight "bulb"\.decay: expected finite number ≥ 0, got -0\.5/);
+    assert.equal(light.decay, 2);
+  });
+
+  test('scene files carry decay both ways and name the JSON path of a bad one', () => {
+    const { scene } = loadScene({ children: [{ type: 'spot-light', name: 's', decay: 0 }] });
+    const spot = scene.children[0] as SpotLight;
+    assert.equal(spot.decay, 0);
+    const saved = saveScene(scene) as { children: Array<{ decay?: number }> };
+    assert.equal(saved.children[0]!.decay, 0);
+    assert.throws(
+      () => loadScene({ children: [{ type: 'point-light', decay: -2 }] }),
+      /scene\.children\[0\]\.decay: expected finite number ≥ 0, got -2/,
+    );
   });
 });

@@ -4,6 +4,9 @@
  * light is traversed, or, when `beacon` is set, in the beacon node's world frame
  * (OpenSG's beacon: the light's place comes from another node, its scope from where
  * it stands).
+ *
+ * Units: the diffuse term is `kd × radiance × cos θ` without three.js's 1/π Lambert
+ * normalisation, so a three.js light of intensity I matches one of intensity I/π here.
  */
 import { dependents } from './change-tracking.js';
 import { Attribute } from './attribute.js';
@@ -24,7 +27,11 @@ import {
 export interface LightOptions extends NodeOptions {
   /** sRGB colour; default white. */
   color?: Color3;
-  /** Scale of the colour (linear radiance = linear(color) × intensity); default 1. */
+  /**
+   * Scale of the colour (linear radiance = linear(color) × intensity); default 1.
+   * three.js divides diffuse light by π, so its intensity I is I/π here
+   * (three.js `intensity: Math.PI` is `intensity: 1`).
+   */
   intensity?: number;
 }
 
@@ -77,7 +84,15 @@ export abstract class Light extends Attribute {
   }
 }
 
-/** Constant light from all directions. */
+/**
+ * Constant light from all directions.
+ *
+ * @example
+ * ```ts
+ * // three.js `new AmbientLight(0xffffff, 0.3)` looks like:
+ * new AmbientLight({ intensity: 0.3 / Math.PI });
+ * ```
+ */
 export class AmbientLight extends Light {
   constructor(options: LightOptions = {}) {
     super(options);
@@ -139,7 +154,10 @@ export interface DirectionalLightOptions extends PlacedLightOptions {
   direction?: Vector3;
 }
 
-/** Parallel light from infinitely far away, like the sun. */
+/**
+ * Parallel light from infinitely far away, like the sun. Its intensity is π times
+ * smaller than a three.js DirectionalLight giving the same diffuse brightness.
+ */
 export class DirectionalLight extends PlacedLight {
   #direction: Vector3;
 
@@ -172,37 +190,55 @@ export class DirectionalLight extends PlacedLight {
 export interface PointLightOptions extends PlacedLightOptions {
   /** Default [0, 0, 0]. */
   position?: Vector3;
-  /** 0 = unlimited (inverse-square falloff); else the light fades smoothly to 0 at this distance. Default 0. */
+  /** 0 = unlimited; else the light fades smoothly to 0 at this distance (three.js's `distance`). Default 0. */
   range?: number;
+  /**
+   * Exponent of the distance falloff 1/d^decay, a finite number ≥ 0 as in three.js:
+   * 2 (the default) is the physical inverse square, 0 no falloff at all.
+   */
+  decay?: number;
 }
 
 /**
- * Distance attenuation shared by point and spot lights: inverse square, windowed by
- * `(1 − (d/range)⁴)²` so it reaches 0 at `range` without a visible edge (the
- * Karis/Frostbite window); `range` 0 means no window.
+ * Distance attenuation shared by point and spot lights: `1/d^decay` (decay 2, the
+ * inverse square, by default), windowed by `(1 − (d/range)⁴)²` so it reaches 0 at
+ * `range` without a visible edge (the Karis/Frostbite window); `range` 0 means no window.
  */
-export function distanceAttenuation(distance: number, range: number): number {
-  const inverseSquare = 1 / Math.max(distance * distance, 1e-8);
-  if (range <= 0) return inverseSquare;
+export function distanceAttenuation(distance: number, range: number, decay = 2): number {
+  const falloff = 1 / Math.max(decay === 0 ? 1 : distance ** decay, 1e-8);
+  if (range <= 0) return falloff;
   const ratio = distance / range;
   const window = Math.max(0, Math.min(1, 1 - ratio ** 4));
-  return inverseSquare * window * window;
+  return falloff * window * window;
 }
 
-/** Light from a point, in all directions. */
+/**
+ * Light from a point, in all directions. Its intensity is π times smaller than a
+ * three.js PointLight giving the same diffuse brightness; `decay` and `range` work
+ * like three.js's `decay` and `distance`.
+ *
+ * @example
+ * ```ts
+ * // three.js `new PointLight(0xffffff, 10, 0, 2)`:
+ * new PointLight({ position: [0, 3, 0], intensity: 10 / Math.PI });
+ * // A lamp that lights everything equally, whatever the distance:
+ * new PointLight({ position: [0, 3, 0], intensity: 1, decay: 0 });
+ * ```
+ */
 export class PointLight extends PlacedLight {
   #position: Vector3;
   #range: number;
+  #decay: number;
 
   constructor(options: PointLightOptions = {}) {
     super(options);
     if (new.target === PointLight)
-      knownOptions(this, options, [...PLACED_KEYS, 'position', 'range'], {
+      knownOptions(this, options, [...PLACED_KEYS, 'position', 'range', 'decay'], {
         distance: 'use "range"',
-        decay: 'falloff is inverse-square, windowed by "range"',
       });
     this.#position = vector3(this, 'position', options.position ?? [0, 0, 0]);
     this.#range = nonNegativeNumber(this, 'range', options.range ?? 0);
+    this.#decay = nonNegativeNumber(this, 'decay', options.decay ?? 2);
   }
 
   /** @inheritdoc */
@@ -229,6 +265,16 @@ export class PointLight extends PlacedLight {
     this.#range = nonNegativeNumber(this, 'range', value);
     this.touch();
   }
+
+  /** Exponent of the distance falloff 1/d^decay: 2 = inverse square, 0 = none. */
+  get decay(): number {
+    return this.#decay;
+  }
+
+  set decay(value: number) {
+    this.#decay = nonNegativeNumber(this, 'decay', value);
+    this.touch();
+  }
 }
 
 /** Options of a spot light. */
@@ -241,7 +287,11 @@ export interface SpotLightOptions extends PointLightOptions {
   penumbra?: number;
 }
 
-/** Light from a point, in a cone. */
+/**
+ * Light from a point, in a cone. Its intensity is π times smaller than a three.js
+ * SpotLight giving the same diffuse brightness; `decay` and `range` work like
+ * three.js's `decay` and `distance`.
+ */
 export class SpotLight extends PointLight {
   #direction: Vector3;
   #angle: number;
@@ -249,7 +299,7 @@ export class SpotLight extends PointLight {
 
   constructor(options: SpotLightOptions = {}) {
     super(options);
-    knownOptions(this, options, [...PLACED_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra'], {
+    knownOptions(this, options, [...PLACED_KEYS, 'position', 'range', 'decay', 'direction', 'angle', 'penumbra'], {
       distance: 'use "range"',
       target: 'give "direction"',
     });

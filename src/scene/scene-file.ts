@@ -109,8 +109,8 @@ const KEYS: Record<string, readonly string[]> = {
   texture: [...NODE_KEYS, 'width', 'height', 'data', 'colorSpace', 'wrap', 'filter', 'mipmaps'],
   'ambient-light': LIGHT_KEYS,
   'directional-light': [...LIGHT_KEYS, 'direction', 'beacon', 'shadow'],
-  'point-light': [...LIGHT_KEYS, 'position', 'range', 'beacon', 'shadow'],
-  'spot-light': [...LIGHT_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra', 'beacon', 'shadow'],
+  'point-light': [...LIGHT_KEYS, 'position', 'range', 'decay', 'beacon', 'shadow'],
+  'spot-light': [...LIGHT_KEYS, 'position', 'range', 'decay', 'direction', 'angle', 'penumbra', 'beacon', 'shadow'],
   'shadow-casting': [...NODE_KEYS, 'light'],
   shadowed: [...NODE_KEYS, 'light'],
   'planar-mirror': [...NODE_KEYS, 'brightness', 'background', 'technique'],
@@ -598,11 +598,13 @@ class SceneLoader {
     };
     const light = construct(path, (): PlacedLight => {
       if (type === 'directional-light') return new DirectionalLight({ ...common, direction: as(f.direction) });
-      if (type === 'point-light') return new PointLight({ ...common, position: as(f.position), range: as(f.range) });
+      if (type === 'point-light')
+        return new PointLight({ ...common, position: as(f.position), range: as(f.range), decay: as(f.decay) });
       return new SpotLight({
         ...common,
         position: as(f.position),
         range: as(f.range),
+        decay: as(f.decay),
         direction: as(f.direction),
         angle: as(f.angle),
         penumbra: as(f.penumbra),
@@ -852,7 +854,8 @@ class SceneWriter {
 
   #light(light: Light): JsonObject {
     const body: JsonObject = { color: [...light.color], intensity: light.intensity };
-    if (light instanceof PointLight) Object.assign(body, { position: [...light.position], range: light.range });
+    if (light instanceof PointLight)
+      Object.assign(body, { position: [...light.position], range: light.range, decay: light.decay });
     if (light instanceof DirectionalLight || light instanceof SpotLight) body.direction = [...light.direction];
     if (light instanceof SpotLight) Object.assign(body, { angle: light.angle, penumbra: light.penumbra });
     if (light instanceof PlacedLight && light.beacon) body.beacon = this.#ids.get(light.beacon)!;

@@ -2,8 +2,8 @@
  * Per-fragment Blinn-Phong in linear light, in view space: the eye is at the origin,
  * so positions and light positions stay small wherever the scene is (DESIGN §5). Light colours arrive premultiplied by
  * intensity and converted from sRGB on the CPU. Point and spot lights fall off with
- * the inverse square of distance, windowed to zero at `range` when range > 0 (the
- * convention of glTF's KHR_lights_punctual).
+ * 1/d^decay (decay 2, the inverse square, by default; 0 for none), windowed to zero
+ * at `range` when range > 0 (the convention of glTF's KHR_lights_punctual).
  */
 export const blinnPhongChunk = /* glsl */ `
 // An orthographic viewer looks along -Z everywhere; a perspective one from the origin.
@@ -21,13 +21,14 @@ uniform vec3 uDirectionalColor[NUM_DIRECTIONAL_LIGHTS];
 #if NUM_POINT_LIGHTS > 0
 uniform vec3 uPointPosition[NUM_POINT_LIGHTS];
 uniform vec3 uPointColor[NUM_POINT_LIGHTS];
-uniform float uPointRange[NUM_POINT_LIGHTS];
+// (range, decay) per light.
+uniform vec2 uPointFalloff[NUM_POINT_LIGHTS];
 #endif
 #if NUM_SPOT_LIGHTS > 0
 uniform vec3 uSpotPosition[NUM_SPOT_LIGHTS];
 uniform vec3 uSpotDirection[NUM_SPOT_LIGHTS];
 uniform vec3 uSpotColor[NUM_SPOT_LIGHTS];
-uniform float uSpotRange[NUM_SPOT_LIGHTS];
+uniform vec2 uSpotFalloff[NUM_SPOT_LIGHTS];
 uniform vec2 uSpotCone[NUM_SPOT_LIGHTS];
 #endif
 
@@ -36,6 +37,13 @@ float rangeWindow(float d, float range) {
   float r = d / range;
   float w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
   return w * w;
+}
+
+// falloff = (range, decay). decay 2 is multiplied out so the default matches d² exactly.
+float distanceFalloff(float d, vec2 falloff) {
+  float decay = falloff.y;
+  float power = decay == 2.0 ? d * d : decay == 0.0 ? 1.0 : pow(d, decay);
+  return rangeWindow(d, falloff.x) / max(power, 1e-8);
 }
 
 #ifdef TOON_LIGHTING
@@ -59,18 +67,18 @@ vec3 directionalTerm(vec3 n, vec3 v, vec3 direction, vec3 radiance, vec3 diffuse
   return blinnPhongTerm(n, v, -direction, radiance, diffuse);
 }
 
-vec3 pointTerm(vec3 p, vec3 n, vec3 v, vec3 position, vec3 radiance, float range, vec3 diffuse) {
+vec3 pointTerm(vec3 p, vec3 n, vec3 v, vec3 position, vec3 radiance, vec2 falloff, vec3 diffuse) {
   vec3 d = position - p;
   float dist = length(d);
-  float atten = rangeWindow(dist, range) / max(dist * dist, 1e-8);
+  float atten = distanceFalloff(dist, falloff);
   return blinnPhongTerm(n, v, d / dist, radiance * atten, diffuse);
 }
 
-vec3 spotTerm(vec3 p, vec3 n, vec3 v, vec3 position, vec3 direction, vec3 radiance, float range, vec2 cone, vec3 diffuse) {
+vec3 spotTerm(vec3 p, vec3 n, vec3 v, vec3 position, vec3 direction, vec3 radiance, vec2 falloff, vec2 cone, vec3 diffuse) {
   vec3 d = position - p;
   float dist = length(d);
   vec3 l = d / dist;
-  float atten = smoothstep(cone.x, cone.y, dot(-l, direction)) * rangeWindow(dist, range) / max(dist * dist, 1e-8);
+  float atten = smoothstep(cone.x, cone.y, dot(-l, direction)) * distanceFalloff(dist, falloff);
   return blinnPhongTerm(n, v, l, radiance * atten, diffuse);
 }
 
@@ -90,12 +98,12 @@ vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 ng, vec3 diffuse) {
 #endif
 #if NUM_POINT_LIGHTS > 0
   for (int i = 0; i < NUM_POINT_LIGHTS; i++) {
-    color += pointTerm(p, n, v, uPointPosition[i], uPointColor[i], uPointRange[i], diffuse);
+    color += pointTerm(p, n, v, uPointPosition[i], uPointColor[i], uPointFalloff[i], diffuse);
   }
 #endif
 #if NUM_SPOT_LIGHTS > 0
   for (int i = 0; i < NUM_SPOT_LIGHTS; i++) {
-    color += spotTerm(p, n, v, uSpotPosition[i], uSpotDirection[i], uSpotColor[i], uSpotRange[i], uSpotCone[i], diffuse);
+    color += spotTerm(p, n, v, uSpotPosition[i], uSpotDirection[i], uSpotColor[i], uSpotFalloff[i], uSpotCone[i], diffuse);
   }
 #endif
 #ifdef SHADOWED_LIGHTS

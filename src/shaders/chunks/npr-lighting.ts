@@ -36,7 +36,7 @@ vec3 shadeNpr(vec3 p, vec3 n, vec3 diffuse) {
   for (int i = 0; i < NUM_POINT_LIGHTS; i++) {
     vec3 d = uPointPosition[i] - p;
     float dist = length(d);
-    float atten = rangeWindow(dist, uPointRange[i]) / max(dist * dist, 1e-8);
+    float atten = distanceFalloff(dist, uPointFalloff[i]);
     color += goochTerm(n, v, d / dist, uPointColor[i] * atten, diffuse);
   }
 #endif
@@ -45,7 +45,7 @@ vec3 shadeNpr(vec3 p, vec3 n, vec3 diffuse) {
     vec3 d = uSpotPosition[i] - p;
     float dist = length(d);
     vec3 l = d / dist;
-    float atten = smoothstep(uSpotCone[i].x, uSpotCone[i].y, dot(-l, uSpotDirection[i])) * rangeWindow(dist, uSpotRange[i]) / max(dist * dist, 1e-8);
+    float atten = smoothstep(uSpotCone[i].x, uSpotCone[i].y, dot(-l, uSpotDirection[i])) * distanceFalloff(dist, uSpotFalloff[i]);
     color += goochTerm(n, v, l, uSpotColor[i] * atten, diffuse);
   }
 #endif

@@ -57,14 +57,14 @@ export function shadowedLightsChunk(lights: readonly ShadowedLightFeature[]): st
     parts.push(`uniform vec3 ${u('uShadowedColor')};`);
     if (l.light !== 'point') parts.push(`uniform vec3 ${u('uShadowedDirection')};`);
     if (l.light !== 'directional')
-      parts.push(`uniform vec3 ${u('uShadowedPosition')};`, `uniform float ${u('uShadowedRange')};`);
+      parts.push(`uniform vec3 ${u('uShadowedPosition')};`, `uniform vec2 ${u('uShadowedFalloff')};`);
     if (l.light === 'spot') parts.push(`uniform vec2 ${u('uShadowedCone')};`);
     const term =
       l.light === 'directional'
         ? `directionalTerm(n, v, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, diffuse)`
         : l.light === 'point'
-          ? `pointTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedColor')}, ${u('uShadowedRange')}, diffuse)`
-          : `spotTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, ${u('uShadowedRange')}, ${u('uShadowedCone')}, diffuse)`;
+          ? `pointTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedColor')}, ${u('uShadowedFalloff')}, diffuse)`
+          : `spotTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, ${u('uShadowedFalloff')}, ${u('uShadowedCone')}, diffuse)`;
     terms.push(`  color += ${term} * shadowVisibility_${j}(p, ng);`);
   });
   return [

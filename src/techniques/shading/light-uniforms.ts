@@ -25,6 +25,8 @@ export type ViewLight =
       position: vec3;
       /** Distance where the light's window reaches zero; 0 for none. */
       range: number;
+      /** Exponent of the distance falloff 1/d^decay. */
+      decay: number;
     })
   | (ViewLightBase & {
       /** Light from a point within a cone. */
@@ -35,6 +37,8 @@ export type ViewLight =
       direction: vec3;
       /** Distance where the light's window reaches zero; 0 for none. */
       range: number;
+      /** Exponent of the distance falloff 1/d^decay. */
+      decay: number;
       /** Cosine of the cone's outer half angle (no light beyond). */
       cosOuter: number;
       /** Cosine of the inner half angle (full light within). */
@@ -82,6 +86,7 @@ export function viewLight(light: Light, frame: mat4, view: mat4): ViewLight {
       position: transformPoint(frameView, light.position, light),
       direction: transformDirection(frameView, light.direction, light),
       range: light.range,
+      decay: light.decay,
       cosOuter,
       cosInner,
     };
@@ -93,6 +98,7 @@ export function viewLight(light: Light, frame: mat4, view: mat4): ViewLight {
       radiance,
       position: transformPoint(frameView, light.position, light),
       range: light.range,
+      decay: light.decay,
     };
   }
   throw new TypeError(`unknown light type ${(light as Light).constructor.name}`);
@@ -137,11 +143,11 @@ export function packLights(lights: readonly ViewLight[]): LightUniforms {
       uDirectionalColor: flatten(dir.map((l) => l.radiance)),
       uPointPosition: flatten(point.map((l) => l.position)),
       uPointColor: flatten(point.map((l) => l.radiance)),
-      uPointRange: flatten(point.map((l) => [l.range])),
+      uPointFalloff: flatten(point.map((l) => [l.range, l.decay])),
       uSpotPosition: flatten(spot.map((l) => l.position)),
       uSpotDirection: flatten(spot.map((l) => l.direction)),
       uSpotColor: flatten(spot.map((l) => l.radiance)),
-      uSpotRange: flatten(spot.map((l) => [l.range])),
+      uSpotFalloff: flatten(spot.map((l) => [l.range, l.decay])),
       uSpotCone: flatten(spot.map((l) => [l.cosOuter, l.cosInner])),
     },
   };

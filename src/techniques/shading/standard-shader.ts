@@ -31,7 +31,7 @@ function shadowedLightUniforms({ light }: ShadowedViewLight, j: number): Record<
   if (light.kind === 'directional' || light.kind === 'spot') values[`uShadowedDirection_${j}`] = light.direction;
   if (light.kind === 'point' || light.kind === 'spot') {
     values[`uShadowedPosition_${j}`] = light.position;
-    values[`uShadowedRange_${j}`] = light.range;
+    values[`uShadowedFalloff_${j}`] = [light.range, light.decay];
   }
   if (light.kind === 'spot') values[`uShadowedCone_${j}`] = [light.cosOuter, light.cosInner];
   return values;
