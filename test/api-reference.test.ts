@@ -17,7 +17,7 @@ test('the API reference builds from TSDoc with every export documented (typedoc,
   assert.equal(config.validation?.notDocumented, true, 'typedoc.json asks for a comment on every exported symbol');
   assert.deepEqual(
     config.entryPoints,
-    ['src/index.ts', 'src/node.ts', 'src/extend.ts', 'src/builder.ts'],
+    ['src/index.ts', 'src/node.ts', 'src/extend.ts', 'src/builder.ts', 'src/browser.ts'],
     'every entry point of the package is documented',
   );
   const started = Date.now();
@@ -49,4 +49,8 @@ test('the API reference builds from TSDoc with every export documented (typedoc,
   // The TSDoc text itself is on the page, not just the signature.
   assert.match(readFileSync(join(out, 'classes', 'index.CoreRenderer.html'), 'utf8'), /effect\s+modules it is given/);
   assert.ok(existsSync(join(out, 'modules', 'node.html')), 'the effectgraph/node entry has its page');
+  assert.ok(
+    existsSync(join(out, 'classes', 'browser.OrbitControls.html')),
+    'the effectgraph/browser entry has its pages',
+  );
 });

@@ -100,12 +100,18 @@ describe('module graph', () => {
 
   test('the main entry exports at most 80 runtime names; the other entries are counted', async () => {
     const counts: Record<string, number> = {};
-    for (const entry of ['index', 'extend', 'builder', 'node']) {
+    for (const entry of ['index', 'extend', 'builder', 'node', 'browser']) {
       counts[entry] = Object.keys(await import(join(dist, `${entry}.js`))).length;
     }
     console.log(
-      `runtime exports: effectgraph ${counts.index}, effectgraph/extend ${counts.extend}, effectgraph/builder ${counts.builder}, effectgraph/node ${counts.node}`,
+      `runtime exports: effectgraph ${counts.index}, effectgraph/extend ${counts.extend}, effectgraph/builder ${counts.builder}, effectgraph/node ${counts.node}, effectgraph/browser ${counts.browser}`,
     );
+    // The page helpers need the DOM, so they live in effectgraph/browser, not in the entry Node shares.
+    assert.deepEqual(Object.keys(await import(join(dist, 'browser.js'))).sort(), [
+      'OrbitControls',
+      'autoResize',
+      'startRenderLoop',
+    ]);
     assert.ok(counts.index! <= 80, `effectgraph exports ${counts.index} runtime names`);
     assert.equal(counts.index, 78, "a change to the main entry's size is made on purpose: update this count with it");
     const main = await import(join(dist, 'index.js'));
