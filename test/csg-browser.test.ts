@@ -75,7 +75,6 @@ async function show(scene: string, algorithm: string, depthComplexity: string, d
       const demo = window.effectgraphCsgDemo!;
       if (dist !== undefined) {
         demo.orbit.distance = dist;
-        demo.orbit.apply();
       }
     },
     scene,

@@ -3,6 +3,7 @@
  * spot light of different colours plus a dim ambient fill. Everything is declared in
  * one group: the lights come first, so they light every shape that follows them.
  */
+import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
   DirectionalLight,
@@ -24,8 +25,7 @@ import {
   type Mesh,
 } from '../../src/index.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
-import { OrbitCamera } from '../shared/orbit-camera.js';
-import { startRenderLoop } from '../shared/render-loop.js';
+import { FrameMeter } from '../shared/frame-meter.js';
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;
@@ -97,7 +97,7 @@ const camera = new PerspectiveCamera({
 
 const device = createDeviceOrExplain(canvas, { antialias: true });
 const renderer = new Renderer(device);
-const orbit = new OrbitCamera(camera, canvas, {
+const orbit = new OrbitControls(camera, canvas, {
   target: [0, 0.5, 0],
   distance: 9.5,
   azimuth: 0.35,
@@ -107,19 +107,18 @@ const orbit = new OrbitCamera(camera, canvas, {
 });
 
 const started = performance.now();
-const loop = startRenderLoop(canvas, {
-  resize: (w, h) => device.resize(w, h),
-  render: () => {
-    // While the context is lost the renderer draws nothing; it recreates its GPU objects on restore.
-    torusSpin.matrix = Transform.rotate(((performance.now() - started) / 1000) * 0.8, [0.3, 1, 0.2]).matrix;
-    renderer.render(scene, camera);
-  },
-  stats: (fps, ms) => {
-    const s = renderer.stats;
-    info.textContent = device.lost
-      ? 'context lost — waiting for restore'
-      : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${device.width}×${device.height} · ${s.drawCalls} draws · ${s.triangles} triangles`;
-  },
+const meter = new FrameMeter((fps, ms) => {
+  const s = renderer.stats;
+  info.textContent = device.lost
+    ? 'context lost — waiting for restore'
+    : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${device.width}×${device.height} · ${s.drawCalls} draws · ${s.triangles} triangles`;
+});
+startRenderLoop(canvas, device, ({ time }) => {
+  orbit.update();
+  // While the context is lost the renderer draws nothing; it recreates its GPU objects on restore.
+  torusSpin.matrix = Transform.rotate(((performance.now() - started) / 1000) * 0.8, [0.3, 1, 0.2]).matrix;
+  renderer.render(scene, camera);
+  meter.tick(time);
 });
 
 window.effectgraphDemo = {
@@ -129,6 +128,6 @@ window.effectgraphDemo = {
   camera,
   orbit,
   get frames() {
-    return loop.frames;
+    return meter.frames;
   },
 };

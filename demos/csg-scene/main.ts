@@ -319,7 +319,6 @@ runEffectDemo({ scene, target, distance: 11 });
 const { orbit } = window.effectgraphDemo!;
 orbit.azimuth = 0.18;
 orbit.elevation = 0.36;
-orbit.apply();
 
 declare global {
   interface Window {

@@ -4,6 +4,7 @@
  * Lambert program. Nothing here uses the scene graph's renderer; the scene module
  * only supplies meshes and the orbit-able camera.
  */
+import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import { mat4 } from 'gl-matrix';
 import {
   renderCSG,
@@ -16,8 +17,7 @@ import {
 import { GpuProgram, type GLDevice } from '../../src/extend.js';
 import { PerspectiveCamera, box, cylinder, sphere, torus, type Mesh } from '../../src/index.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
-import { OrbitCamera } from '../shared/orbit-camera.js';
-import { startRenderLoop } from '../shared/render-loop.js';
+import { FrameMeter } from '../shared/frame-meter.js';
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;
@@ -151,7 +151,7 @@ const camera = new PerspectiveCamera({
   position: [3, 2.5, 4],
   target: [0, 0, 0],
 });
-const orbit = new OrbitCamera(camera, canvas, {
+const orbit = new OrbitControls(camera, canvas, {
   target: [0, 0, 0],
   distance: 5.5,
   azimuth: 0.6,
@@ -179,9 +179,18 @@ function primitivesFor(solids: readonly Solid[], viewProjection: mat4): Primitiv
   }));
 }
 
-const loop = startRenderLoop(canvas, {
-  resize: (w, h) => device.resize(w, h),
-  render: () => {
+const meter = new FrameMeter((fps, ms) => {
+  const r = lastReport;
+  info.textContent = !r
+    ? 'starting…'
+    : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms/frame · CSG submit ${csgMs.toFixed(1)} ms · ${r.algorithm}${r.variant ? ` (${r.variant}${r.layers !== undefined ? `, ${r.layers} layers` : ''})` : ''}` +
+      ` · depth complexity ${r.depthComplexity}${r.measuredDepthComplexity !== undefined ? ` k=${r.measuredDepthComplexity}` : ''} · clamp ${r.depthClamp} · ${r.draws} draws · ${r.reason}`;
+});
+startRenderLoop(
+  canvas,
+  device,
+  ({ time }) => {
+    orbit.update();
     if (device.lost) return;
     const form = new FormData(controls);
     const solids = scenes[String(form.get('scene'))]!;
@@ -211,15 +220,17 @@ const loop = startRenderLoop(canvas, {
     });
     shadeNearCaps(device, [0.55, 0.55, 0.6, 1]);
     gl.bindVertexArray(null);
+    meter.tick(time);
   },
-  stats: (fps, ms) => {
-    const r = lastReport;
-    info.textContent = !r
-      ? 'starting…'
-      : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms/frame · CSG submit ${csgMs.toFixed(1)} ms · ${r.algorithm}${r.variant ? ` (${r.variant}${r.layers !== undefined ? `, ${r.layers} layers` : ''})` : ''}` +
-        ` · depth complexity ${r.depthComplexity}${r.measuredDepthComplexity !== undefined ? ` k=${r.measuredDepthComplexity}` : ''} · clamp ${r.depthClamp} · ${r.draws} draws · ${r.reason}`;
+  {
+    // A refused choice (SCS on a concave scene) is shown on the page once; another choice recovers.
+    onError: (error) => {
+      const message = `${(error as Error).name}: ${(error as Error).message}`;
+      if (info.textContent !== message) console.warn(error);
+      info.textContent = message;
+    },
   },
-});
+);
 
 declare global {
   interface Window {
@@ -227,7 +238,7 @@ declare global {
     effectgraphCsgDemo?: {
       device: GLDevice;
       camera: PerspectiveCamera;
-      orbit: OrbitCamera;
+      orbit: OrbitControls;
       readonly report: CSGReport | undefined;
       readonly frames: number;
     };
@@ -242,6 +253,6 @@ window.effectgraphCsgDemo = {
     return lastReport;
   },
   get frames() {
-    return loop.frames;
+    return meter.frames;
   },
 };

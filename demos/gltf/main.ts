@@ -180,7 +180,6 @@ runEffectDemo({ scene, target: [0, 0.6, 0], distance: 6.5 });
 const { orbit } = window.effectgraphDemo!;
 orbit.azimuth = 0.35;
 orbit.elevation = 0.42;
-orbit.apply();
 
 const sample = new URL('../dist/models/bunny.glb', location.href);
 const requested = new URLSearchParams(location.search).get('src');

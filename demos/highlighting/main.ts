@@ -7,6 +7,7 @@
  * without touching its graph. With the wall mirror on, the highlights show in the
  * reflection too (Abb. 28).
  */
+import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
   DirectionalLight,
@@ -34,8 +35,7 @@ import {
   type Vector3,
 } from '../../src/index.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
-import { OrbitCamera } from '../shared/orbit-camera.js';
-import { startRenderLoop } from '../shared/render-loop.js';
+import { FrameMeter } from '../shared/frame-meter.js';
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;
@@ -238,7 +238,7 @@ const device = createDeviceOrExplain(canvas);
 const renderer = new Renderer(device);
 const target: Vector3 = [0, 0.3, 0];
 const camera = new PerspectiveCamera({ fovY: (40 * Math.PI) / 180, near: 0.1, far: 100, position: [3, 4, 5], target });
-const orbit = new OrbitCamera(camera, canvas, {
+const orbit = new OrbitControls(camera, canvas, {
   target,
   distance: 6.2,
   azimuth: 0.35,
@@ -251,33 +251,32 @@ let seconds = 0;
 let last = performance.now();
 let renderError: string | null = null;
 let shown = '';
-const loop = startRenderLoop(canvas, {
-  resize: (w, h) => device.resize(w, h),
-  render: () => {
-    const now = performance.now();
-    if (animating) seconds += (now - last) / 1000;
-    last = now;
-    turn.matrix = Transform.rotate(0.35 * Math.sin(seconds * 0.4), [0, 1, 0]).matrix;
-    try {
-      renderer.render(scene, camera);
-      renderError = null;
-    } catch (error) {
-      const message = `${(error as Error).name}: ${(error as Error).message}`;
-      if (message !== renderError) console.warn(error);
-      renderError = message;
-    }
-    const text = renderError === null ? renderer.explain() : `rendering failed — ${renderError}`;
-    if (text !== shown) {
-      explain.textContent = shown = text;
-      explain.classList.toggle('failed', renderError !== null);
-    }
-  },
-  stats: (fps, ms) => {
-    const s = renderer.stats;
-    info.textContent = device.lost
-      ? 'context lost — waiting for restore'
-      : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws · ${s.triangles} triangles`;
-  },
+const meter = new FrameMeter((fps, ms) => {
+  const s = renderer.stats;
+  info.textContent = device.lost
+    ? 'context lost — waiting for restore'
+    : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws · ${s.triangles} triangles`;
+});
+startRenderLoop(canvas, device, ({ time }) => {
+  orbit.update();
+  const now = performance.now();
+  if (animating) seconds += (now - last) / 1000;
+  last = now;
+  turn.matrix = Transform.rotate(0.35 * Math.sin(seconds * 0.4), [0, 1, 0]).matrix;
+  try {
+    renderer.render(scene, camera);
+    renderError = null;
+  } catch (error) {
+    const message = `${(error as Error).name}: ${(error as Error).message}`;
+    if (message !== renderError) console.warn(error);
+    renderError = message;
+  }
+  const text = renderError === null ? renderer.explain() : `rendering failed — ${renderError}`;
+  if (text !== shown) {
+    explain.textContent = shown = text;
+    explain.classList.toggle('failed', renderError !== null);
+  }
+  meter.tick(time);
 });
 
 declare global {
@@ -306,7 +305,7 @@ window.effectgraphDemo = {
   camera,
   orbit,
   get frames() {
-    return loop.frames;
+    return meter.frames;
   },
 };
 window.effectgraphHighlightingDemo = {

@@ -5,6 +5,7 @@
  * checkbox that removes them takes the king out of both reflections and nothing else.
  * The sun's shadows are shadow maps, so they appear in the reflections too.
  */
+import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
   DirectionalLight,
@@ -30,8 +31,7 @@ import {
 } from '../../src/index.js';
 import type { SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
-import { OrbitCamera } from '../shared/orbit-camera.js';
-import { startRenderLoop } from '../shared/render-loop.js';
+import { FrameMeter } from '../shared/frame-meter.js';
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;
@@ -348,7 +348,7 @@ const device = createDeviceOrExplain(canvas);
 const renderer = new Renderer(device);
 const target: Vector3 = [0, 0.8, -0.4];
 const camera = new PerspectiveCamera({ fovY: (45 * Math.PI) / 180, near: 0.1, far: 100, position: [4, 5, 8], target });
-const orbit = new OrbitCamera(camera, canvas, {
+const orbit = new OrbitControls(camera, canvas, {
   target,
   distance: 9,
   azimuth: 0.5,
@@ -361,34 +361,33 @@ let seconds = 0;
 let last = performance.now();
 let renderError: string | null = null;
 let shown = '';
-const loop = startRenderLoop(canvas, {
-  resize: (w, h) => device.resize(w, h),
-  render: () => {
-    const now = performance.now();
-    if (animating) seconds += (now - last) / 1000;
-    last = now;
-    animate(seconds);
-    try {
-      renderer.render(scene, camera);
-      renderError = null;
-    } catch (error) {
-      // Shown where the user looks; the loop goes on, so changing a control can recover.
-      const message = `${(error as Error).name}: ${(error as Error).message}`;
-      if (message !== renderError) console.warn(error);
-      renderError = message;
-    }
-    const text = renderError === null ? renderer.explain() : `rendering failed — ${renderError}`;
-    if (text !== shown) {
-      explain.textContent = shown = text;
-      explain.classList.toggle('failed', renderError !== null);
-    }
-  },
-  stats: (fps, ms) => {
-    const s = renderer.stats;
-    info.textContent = device.lost
-      ? 'context lost — waiting for restore'
-      : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws · ${s.triangles} triangles`;
-  },
+const meter = new FrameMeter((fps, ms) => {
+  const s = renderer.stats;
+  info.textContent = device.lost
+    ? 'context lost — waiting for restore'
+    : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws · ${s.triangles} triangles`;
+});
+startRenderLoop(canvas, device, ({ time }) => {
+  orbit.update();
+  const now = performance.now();
+  if (animating) seconds += (now - last) / 1000;
+  last = now;
+  animate(seconds);
+  try {
+    renderer.render(scene, camera);
+    renderError = null;
+  } catch (error) {
+    // Shown where the user looks; the loop goes on, so changing a control can recover.
+    const message = `${(error as Error).name}: ${(error as Error).message}`;
+    if (message !== renderError) console.warn(error);
+    renderError = message;
+  }
+  const text = renderError === null ? renderer.explain() : `rendering failed — ${renderError}`;
+  if (text !== shown) {
+    explain.textContent = shown = text;
+    explain.classList.toggle('failed', renderError !== null);
+  }
+  meter.tick(time);
 });
 
 /** A mirror's glass as the test needs it: world corners (counter-clockwise seen from the front) and front normal. */
@@ -435,7 +434,7 @@ window.effectgraphDemo = {
   camera,
   orbit,
   get frames() {
-    return loop.frames;
+    return meter.frames;
   },
 };
 window.effectgraphMirrorsDemo = {

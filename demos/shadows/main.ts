@@ -4,6 +4,7 @@
  * it is computed. The controls change only those declarations; the renderer's
  * explain() below shows which technique ran for each light, and why.
  */
+import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
   DirectionalLight,
@@ -27,8 +28,7 @@ import {
 } from '../../src/index.js';
 import type { PlacedLight, SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
-import { OrbitCamera } from '../shared/orbit-camera.js';
-import { startRenderLoop } from '../shared/render-loop.js';
+import { FrameMeter } from '../shared/frame-meter.js';
 import { standing } from '../shared/showcase-scene.js';
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
@@ -152,7 +152,7 @@ const device = createDeviceOrExplain(canvas);
 const renderer = new Renderer(device);
 const target: Vector3 = [0, 0.6, 0];
 const camera = new PerspectiveCamera({ fovY: (45 * Math.PI) / 180, near: 0.1, far: 100, position: [0, 5, 9], target });
-const orbit = new OrbitCamera(camera, canvas, {
+const orbit = new OrbitControls(camera, canvas, {
   target,
   distance: 9.5,
   azimuth: 0.5,
@@ -165,35 +165,34 @@ let seconds = 0;
 let last = performance.now();
 let renderError: string | null = null;
 let shown = '';
-const loop = startRenderLoop(canvas, {
-  resize: (w, h) => device.resize(w, h),
-  render: () => {
-    const now = performance.now();
-    if (animating) seconds += (now - last) / 1000;
-    last = now;
-    animate(seconds);
-    try {
-      renderer.render(scene, camera);
-      renderError = null;
-    } catch (error) {
-      // A technique that refuses (or is not there yet) is shown where the user looks; the loop goes on,
-      // so choosing another technique recovers.
-      const message = `${(error as Error).name}: ${(error as Error).message}`;
-      if (message !== renderError) console.warn(error);
-      renderError = message;
-    }
-    const text = renderError === null ? renderer.explain() : `rendering failed — ${renderError}`;
-    if (text !== shown) {
-      explain.textContent = shown = text;
-      explain.classList.toggle('failed', renderError !== null);
-    }
-  },
-  stats: (fps, ms) => {
-    const s = renderer.stats;
-    info.textContent = device.lost
-      ? 'context lost — waiting for restore'
-      : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws · ${s.triangles} triangles`;
-  },
+const meter = new FrameMeter((fps, ms) => {
+  const s = renderer.stats;
+  info.textContent = device.lost
+    ? 'context lost — waiting for restore'
+    : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws · ${s.triangles} triangles`;
+});
+startRenderLoop(canvas, device, ({ time }) => {
+  orbit.update();
+  const now = performance.now();
+  if (animating) seconds += (now - last) / 1000;
+  last = now;
+  animate(seconds);
+  try {
+    renderer.render(scene, camera);
+    renderError = null;
+  } catch (error) {
+    // A technique that refuses (or is not there yet) is shown where the user looks; the loop goes on,
+    // so choosing another technique recovers.
+    const message = `${(error as Error).name}: ${(error as Error).message}`;
+    if (message !== renderError) console.warn(error);
+    renderError = message;
+  }
+  const text = renderError === null ? renderer.explain() : `rendering failed — ${renderError}`;
+  if (text !== shown) {
+    explain.textContent = shown = text;
+    explain.classList.toggle('failed', renderError !== null);
+  }
+  meter.tick(time);
 });
 
 declare global {
@@ -220,7 +219,7 @@ window.effectgraphDemo = {
   camera,
   orbit,
   get frames() {
-    return loop.frames;
+    return meter.frames;
   },
 };
 window.effectgraphShadowsDemo = {

@@ -7,7 +7,7 @@ import {
   type Scene,
 } from '../../src/index.js';
 import type { GLDevice } from '../../src/extend.js';
-import type { OrbitCamera } from './orbit-camera.js';
+import type { OrbitControls } from '../../src/browser.js';
 
 declare global {
   interface Window {
@@ -17,7 +17,7 @@ declare global {
       renderer: Renderer;
       scene: Scene;
       camera: PerspectiveCamera;
-      orbit: OrbitCamera;
+      orbit: OrbitControls;
       readonly frames: number;
     };
   }

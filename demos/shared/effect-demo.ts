@@ -3,10 +3,10 @@
  * and the renderer's `explain()` on the page, so one sees how the declared effects
  * were evaluated — which passes ran, what they read and wrote, what was left out.
  */
+import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import { PerspectiveCamera, Renderer, type Scene } from '../../src/index.js';
 import { createDeviceOrExplain } from './demo-device.js';
-import { OrbitCamera } from './orbit-camera.js';
-import { startRenderLoop } from './render-loop.js';
+import { FrameMeter } from './frame-meter.js';
 
 /** What an effect demo page provides. */
 export interface EffectDemo {
@@ -33,7 +33,7 @@ export function runEffectDemo(demo: EffectDemo): void {
     position: [0, 4, 8],
     target,
   });
-  const orbit = new OrbitCamera(camera, canvas, {
+  const orbit = new OrbitControls(camera, canvas, {
     target,
     distance: demo.distance ?? 8,
     azimuth: 0.5,
@@ -43,27 +43,36 @@ export function runEffectDemo(demo: EffectDemo): void {
   });
   const started = performance.now();
   let shownPlan = '';
-  const loop = startRenderLoop(canvas, {
-    resize: (w, h) => device.resize(w, h),
-    render: () => {
+  let shownError = '';
+  const meter = new FrameMeter((fps, ms) => {
+    const s = renderer.stats;
+    info.textContent = device.lost
+      ? 'context lost — waiting for restore'
+      : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws${s.accumulatedSamples > 0 ? ` · ${s.accumulatedSamples} samples` : ''}`;
+  });
+  startRenderLoop(
+    canvas,
+    device,
+    ({ time }) => {
+      orbit.update();
       demo.animate?.((performance.now() - started) / 1000);
-      try {
-        renderer.render(demo.scene, camera);
-      } catch (error) {
-        // A refused combination of effects is shown where the user looks, not only in the console.
-        explain.textContent = `${(error as Error).name}: ${(error as Error).message}`;
-        throw error;
-      }
+      renderer.render(demo.scene, camera);
+      shownError = '';
       const plan = renderer.explain();
       if (plan !== shownPlan) explain.textContent = shownPlan = plan;
+      meter.tick(time);
     },
-    stats: (fps, ms) => {
-      const s = renderer.stats;
-      info.textContent = device.lost
-        ? 'context lost — waiting for restore'
-        : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws${s.accumulatedSamples > 0 ? ` · ${s.accumulatedSamples} samples` : ''}`;
+    {
+      // A refused combination of effects is shown where the user looks; the loop goes on,
+      // so changing a control can recover.
+      onError: (error) => {
+        const message = `${(error as Error).name}: ${(error as Error).message}`;
+        if (message !== shownError) console.warn(error);
+        explain.textContent = shownError = message;
+        shownPlan = '';
+      },
     },
-  });
+  );
   window.effectgraphDemo = {
     device,
     renderer,
@@ -71,7 +80,7 @@ export function runEffectDemo(demo: EffectDemo): void {
     camera,
     orbit,
     get frames() {
-      return loop.frames;
+      return meter.frames;
     },
   };
 }

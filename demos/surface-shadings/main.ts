@@ -113,7 +113,6 @@ runEffectDemo({ scene, target, distance: 1.6 * columns.length });
 const { orbit } = window.effectgraphDemo!;
 orbit.azimuth = 0;
 orbit.elevation = 0.15;
-orbit.apply();
 
 declare global {
   interface Window {

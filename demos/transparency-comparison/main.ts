@@ -5,6 +5,7 @@
  * alternatives, side by side; and a city-planning view that cross-fades two building
  * designs at one site with two Alternatives of alpha t and 1 − t.
  */
+import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
   Alternative,
@@ -26,8 +27,7 @@ import {
 import type { GLDevice, SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { onSlider } from '../shared/effect-demo.js';
-import { OrbitCamera } from '../shared/orbit-camera.js';
-import { startRenderLoop } from '../shared/render-loop.js';
+import { FrameMeter } from '../shared/frame-meter.js';
 
 type Mode = 'opaque' | 'peeling' | 'sorted' | 'alternatives';
 
@@ -156,44 +156,7 @@ const planningCamera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 60, po
 const views: Record<string, View> = {};
 const info = document.getElementById('info') as HTMLElement;
 
-function startView(name: string, scene: Scene, viewCamera: PerspectiveCamera): void {
-  const canvas = document.getElementById(`view-${name}`) as HTMLCanvasElement;
-  const explain = document.getElementById(`explain-${name}`) as HTMLElement;
-  const device = createDeviceOrExplain(canvas);
-  const renderer = new Renderer(device);
-  let shown = '';
-  const view: View = {
-    device,
-    renderer,
-    scene,
-    get frames() {
-      return loop.frames;
-    },
-  };
-  const loop = startRenderLoop(canvas, {
-    resize: (w, h) => device.resize(w, h),
-    render: () => {
-      try {
-        renderer.render(scene, viewCamera);
-      } catch (error) {
-        explain.textContent = `${(error as Error).name}: ${(error as Error).message}`;
-        throw error;
-      }
-      const plan = renderer.explain();
-      if (plan !== shown) explain.textContent = shown = plan;
-    },
-    // The five views share one animation frame: one figure for the page.
-    stats: (fps, ms) => {
-      info.textContent = `${fps.toFixed(0)} fps · ${ms.toFixed(0)} ms per frame of all five views`;
-    },
-  });
-  views[name] = view;
-}
-
-const modes: readonly Mode[] = ['opaque', 'peeling', 'sorted', 'alternatives'];
-for (const mode of modes) startView(mode, comparisonScene(mode), camera);
-startView('planning', planningScene(), planningCamera);
-const orbit = new OrbitCamera(camera, document.getElementById('view-opaque')!, {
+const orbit = new OrbitControls(camera, document.getElementById('view-opaque')!, {
   target: [0, 0.5, 0],
   distance: 6.8,
   azimuth: 0.6,
@@ -201,7 +164,7 @@ const orbit = new OrbitCamera(camera, document.getElementById('view-opaque')!, {
   minDistance: 2,
   maxDistance: 30,
 });
-const planningOrbit = new OrbitCamera(planningCamera, document.getElementById('view-planning')!, {
+const planningOrbit = new OrbitControls(planningCamera, document.getElementById('view-planning')!, {
   target: [0, 1, 0],
   distance: 11,
   azimuth: 0.6,
@@ -209,6 +172,44 @@ const planningOrbit = new OrbitCamera(planningCamera, document.getElementById('v
   minDistance: 4,
   maxDistance: 40,
 });
+
+function startView(name: string, scene: Scene, viewCamera: PerspectiveCamera, controls?: OrbitControls): void {
+  const canvas = document.getElementById(`view-${name}`) as HTMLCanvasElement;
+  const explain = document.getElementById(`explain-${name}`) as HTMLElement;
+  const device = createDeviceOrExplain(canvas);
+  const renderer = new Renderer(device);
+  let shown = '';
+  // The five views share one animation frame: one figure for the page.
+  const meter = new FrameMeter((fps, ms) => {
+    info.textContent = `${fps.toFixed(0)} fps · ${ms.toFixed(0)} ms per frame of all five views`;
+  });
+  const view: View = {
+    device,
+    renderer,
+    scene,
+    get frames() {
+      return meter.frames;
+    },
+  };
+  startRenderLoop(canvas, device, ({ time }) => {
+    // The view that owns the controls moves the shared camera before the others draw.
+    controls?.update();
+    try {
+      renderer.render(scene, viewCamera);
+    } catch (error) {
+      explain.textContent = `${(error as Error).name}: ${(error as Error).message}`;
+      throw error;
+    }
+    const plan = renderer.explain();
+    if (plan !== shown) explain.textContent = shown = plan;
+    meter.tick(time);
+  });
+  views[name] = view;
+}
+
+const modes: readonly Mode[] = ['opaque', 'peeling', 'sorted', 'alternatives'];
+for (const mode of modes) startView(mode, comparisonScene(mode), camera, mode === 'opaque' ? orbit : undefined);
+startView('planning', planningScene(), planningCamera, planningOrbit);
 
 /** Cross-fades the designs: design A at alpha t, design B at 1 − t. */
 function setBlend(t: number): void {
@@ -223,8 +224,8 @@ declare global {
     effectgraphTransparencyDemo?: {
       views: Record<string, View>;
       camera: PerspectiveCamera;
-      orbit: OrbitCamera;
-      planningOrbit: OrbitCamera;
+      orbit: OrbitControls;
+      planningOrbit: OrbitControls;
       setBlend(t: number): void;
     };
   }
