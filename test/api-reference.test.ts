@@ -17,7 +17,7 @@ test('the API reference builds from TSDoc with every export documented (typedoc,
   assert.equal(config.validation?.notDocumented, true, 'typedoc.json asks for a comment on every exported symbol');
   assert.deepEqual(
     config.entryPoints,
-    ['src/index.ts', 'src/node.ts', 'src/extend.ts', 'src/builder.ts', 'src/browser.ts'],
+    ['src/index.ts', 'src/node.ts', 'src/extend.ts', 'src/builder.ts', 'src/browser.ts', 'src/gltf.ts'],
     'every entry point of the package is documented',
   );
   const started = Date.now();
@@ -53,4 +53,5 @@ test('the API reference builds from TSDoc with every export documented (typedoc,
     existsSync(join(out, 'classes', 'browser.OrbitControls.html')),
     'the effectgraph/browser entry has its pages',
   );
+  assert.ok(existsSync(join(out, 'functions', 'gltf.loadGLTF.html')), 'the effectgraph/gltf entry has its pages');
 });
