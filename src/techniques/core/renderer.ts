@@ -113,6 +113,17 @@ export class CoreRenderer {
   }
 
   /**
+   * Renders every cached shadow map and environment cube again when it is next used.
+   * They are kept between frames and re-rendered exactly when what they show changes
+   * (a caster, a light, a node's version); call this when they must be redrawn for a
+   * reason the scene graph cannot see, e.g. GPU data a technique of your own changed,
+   * or to measure their cost (`stats.dynamicTextureRenders` counts them per frame).
+   */
+  invalidateCachedMaps(): void {
+    this.resources.invalidateDynamicTextures();
+  }
+
+  /**
    * The last frame in words: the depth convention, each pass with its technique, why
    * it ran, what it read and wrote and how many shapes it drew, and what was left out.
    */

@@ -30,6 +30,8 @@ export interface ModuleCache {
   dispose(): void;
   /** Dynamic textures rendered so far, if the cache holds such (shadow maps). */
   readonly renders?: number;
+  /** Forgets what its dynamic textures show, so each is rendered again when next used. */
+  invalidate?(): void;
 }
 
 /** The caches effect modules add, by name. */
@@ -134,6 +136,12 @@ export class RenderResources {
     let renders = 0;
     for (const { cache } of this.moduleCaches.values()) renders += cache.renders ?? 0;
     return renders;
+  }
+
+  /** Makes every cached dynamic texture (shadow maps, environment cubes) render again when next used. */
+  invalidateDynamicTextures(): void {
+    this.environmentMaps.invalidate();
+    for (const { cache } of this.moduleCaches.values()) cache.invalidate?.();
   }
 
   /** Ends a frame: frees meshes and textures that no frame used for a while. */
