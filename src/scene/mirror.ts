@@ -8,7 +8,7 @@
  */
 import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
-import { color4, type Color4 } from './color.js';
+import { color3, color4, srgbToLinear, type Color3, type Color4 } from './color.js';
 import type { NodeOptions } from './node.js';
 import { invalid, knownOptions, numberInRange, oneOf, type Subject } from './validation.js';
 
@@ -16,6 +16,8 @@ import { invalid, knownOptions, numberInRange, oneOf, type Subject } from './val
 export interface PlanarMirrorOptions extends NodeOptions {
   /** Share of the reflection in the mirror's colour, 0–1; the rest is its own shaded surface. Default 0.9. */
   brightness?: number;
+  /** sRGB tint the reflection is multiplied by (three.js Reflector's `color`); default white, no tint. */
+  color?: Color3;
   /** sRGB colour (with alpha) the mirror shows where its reflection meets no geometry; default the scene's background. */
   background?: Color4;
   /**
@@ -43,10 +45,27 @@ export abstract class Mirror extends Attribute {
   /** @inheritdoc */
   readonly attributeType = 'mirror';
   #brightness: number;
+  #color: Color3;
 
-  constructor(options: { name?: string; brightness?: number }) {
+  constructor(options: { name?: string; brightness?: number; color?: Color3 }) {
     super(options);
     this.#brightness = numberInRange(this, 'brightness', options.brightness ?? 0.9, 0, 1);
+    this.#color = color3(this, 'color', options.color ?? [1, 1, 1]);
+  }
+
+  /** sRGB tint the reflection is multiplied by; white leaves it as it is. */
+  get color(): Color3 {
+    return this.#color;
+  }
+
+  set color(value: Color3) {
+    this.#color = color3(this, 'color', value);
+    this.touch();
+  }
+
+  /** The tint in linear light, as the shading multiplies it. */
+  linearColor(): [number, number, number] {
+    return [srgbToLinear(this.#color[0]), srgbToLinear(this.#color[1]), srgbToLinear(this.#color[2])];
   }
 
   /** Share of the reflection in the mirror's colour; the rest is its own shaded surface. */
@@ -62,7 +81,7 @@ export abstract class Mirror extends Attribute {
 
 const MIRROR_HINTS = {
   reflectivity: 'use "brightness" (0–1)',
-  color: 'a mirror shows its reflection; its own colour is its Material',
+  tint: 'use "color"',
 };
 
 /** The facet shapes that follow reflect the shapes that are `Mirrored` in this mirror. */
@@ -72,7 +91,7 @@ export class PlanarMirror extends Mirror {
 
   constructor(options: PlanarMirrorOptions = {}) {
     super(options);
-    knownOptions(this, options, ['name', 'brightness', 'background', 'technique'], MIRROR_HINTS);
+    knownOptions(this, options, ['name', 'brightness', 'color', 'background', 'technique'], MIRROR_HINTS);
     this.#background = options.background === undefined ? undefined : color4(this, 'background', options.background);
     this.#technique = oneOf(this, 'technique', options.technique ?? 'auto', ['auto', 'stencil', 'texture']);
   }
@@ -107,6 +126,8 @@ export class PlanarMirror extends Mirror {
 export interface EnvironmentMirrorOptions extends NodeOptions {
   /** Share of the reflection in the colour, 0–1; default 0.9. */
   brightness?: number;
+  /** sRGB tint the reflection is multiplied by; default white, no tint. */
+  color?: Color3;
   /** Texels per side of each face of its dynamic cube map (a power of two, 16–2048); default 256. */
   size?: number;
 }
@@ -121,7 +142,7 @@ export class EnvironmentMirror extends Mirror {
 
   constructor(options: EnvironmentMirrorOptions = {}) {
     super(options);
-    knownOptions(this, options, ['name', 'brightness', 'size'], {
+    knownOptions(this, options, ['name', 'brightness', 'color', 'size'], {
       ...MIRROR_HINTS,
       resolution: 'use "size" (texels per cube face)',
     });

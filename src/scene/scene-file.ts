@@ -113,8 +113,8 @@ const KEYS: Record<string, readonly string[]> = {
   'spot-light': [...LIGHT_KEYS, 'position', 'range', 'decay', 'direction', 'angle', 'penumbra', 'beacon', 'shadow'],
   'shadow-casting': [...NODE_KEYS, 'light'],
   shadowed: [...NODE_KEYS, 'light'],
-  'planar-mirror': [...NODE_KEYS, 'brightness', 'background', 'technique'],
-  'environment-mirror': [...NODE_KEYS, 'brightness', 'size'],
+  'planar-mirror': [...NODE_KEYS, 'brightness', 'color', 'background', 'technique'],
+  'environment-mirror': [...NODE_KEYS, 'brightness', 'color', 'size'],
   mirrored: [...NODE_KEYS, 'mirror'],
   silhouette: [...NODE_KEYS, 'color', 'width'],
   alternative: [...NODE_KEYS, 'alternative', 'alpha'],
@@ -510,12 +510,16 @@ class SceneLoader {
             new PlanarMirror({
               name,
               brightness: as(f.brightness),
+              color: as(f.color),
               background: as(f.background),
               technique: as(f.technique),
             }),
         );
       case 'environment-mirror':
-        return construct(path, () => new EnvironmentMirror({ name, brightness: as(f.brightness), size: as(f.size) }));
+        return construct(
+          path,
+          () => new EnvironmentMirror({ name, brightness: as(f.brightness), color: as(f.color), size: as(f.size) }),
+        );
       case 'mirrored': {
         if (f.mirror === undefined)
           throw new SceneFileError(
@@ -837,11 +841,11 @@ class SceneWriter {
     }
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
-    if (node instanceof EnvironmentMirror) return { brightness: node.brightness, size: node.size };
+    if (node instanceof EnvironmentMirror)
+      return { brightness: node.brightness, color: [...node.color], size: node.size };
     if (node instanceof PlanarMirror) {
-      return node.background
-        ? { brightness: node.brightness, background: [...node.background], technique: node.technique }
-        : { brightness: node.brightness, technique: node.technique };
+      const common = { brightness: node.brightness, color: [...node.color], technique: node.technique };
+      return node.background ? { ...common, background: [...node.background] } : common;
     }
     throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
   }

@@ -20,6 +20,10 @@ uniform float uBitangentSign;
 #if defined(REFLECTION_CUBE) || defined(REFLECTION_SCREEN) || defined(REFLECTION_SURFACE)
 uniform float uReflectionBrightness;
 #endif
+#if defined(REFLECTION_CUBE) || defined(REFLECTION_SCREEN)
+// The mirror's tint, linear.
+uniform vec3 uReflectionTint;
+#endif
 #ifdef REFLECTION_CUBE
 // The reflector's cube (linear colour) and view-space directions -> the cube's world axes.
 uniform samplerCube uEnvironmentMap;
@@ -92,7 +96,7 @@ void main() {
 #if defined(REFLECTION_CUBE)
   vec3 toEye = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vViewPosition);
   vec3 reflected = uViewToWorld * reflect(-toEye, shadingNormal);
-  color = mix(color, texture(uEnvironmentMap, reflected).rgb, uReflectionBrightness);
+  color = mix(color, texture(uEnvironmentMap, reflected).rgb * uReflectionTint, uReflectionBrightness);
 #elif defined(REFLECTION_SCREEN)
 #ifdef USE_NORMAL_MAP
   // The texture holds what the flat mirror reflects. A bumped ray is followed as far
@@ -105,7 +109,7 @@ void main() {
 #else
   vec2 mirrorUv = gl_FragCoord.xy / uViewportSize;
 #endif
-  color = mix(color, texture(uMirrorTexture, mirrorUv).rgb, uReflectionBrightness);
+  color = mix(color, texture(uMirrorTexture, mirrorUv).rgb * uReflectionTint, uReflectionBrightness);
 #elif defined(REFLECTION_SURFACE)
   color *= 1.0 - uReflectionBrightness;
 #endif

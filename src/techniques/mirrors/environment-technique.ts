@@ -112,7 +112,7 @@ export class EnvironmentMirrorTechnique extends Technique {
       if (!lookups) this.services.reflections.set(reflector.shape, (lookups = []));
       lookups.push({
         worldMatrix: reflector.worldMatrix,
-        lookup: { kind: 'cube', texture: target.handle, brightness },
+        lookup: { kind: 'cube', texture: target.handle, brightness, tint: reflector.attribute.linearColor() },
       });
       const declared = environmentTexture(reflector, index);
       cubeFaces.forEach((face, f) => {

@@ -10,4 +10,6 @@ export interface ReflectionLookup {
   readonly texture: WebGLTexture;
   /** Share of the reflection in the mirror's colour. */
   readonly brightness: number;
+  /** Linear tint the reflection is multiplied by. */
+  readonly tint: readonly [number, number, number];
 }

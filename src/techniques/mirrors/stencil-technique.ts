@@ -165,14 +165,17 @@ export class StencilMirrorTechnique extends Technique {
       this.clearRegion(entry.mirror);
     } else {
       const b = entry.mirror.attribute.brightness;
+      // The reflection already in the frame is kept at brightness × tint, in the frame's encoding.
+      const tint =
+        this.services.view.output === 'linear' ? entry.mirror.attribute.linearColor() : entry.mirror.attribute.color;
       device.state.push({
         stencil: inRegion,
         depth: { func: 'always', write: true },
         blend: {
           enabled: true,
           equation: ['add', 'add'],
-          func: ['one-minus-constant-alpha', 'constant-alpha', 'zero', 'one'],
-          color: [0, 0, 0, b],
+          func: ['one-minus-constant-alpha', 'constant-color', 'zero', 'one'],
+          color: [b * tint[0], b * tint[1], b * tint[2], b],
         },
       });
     }

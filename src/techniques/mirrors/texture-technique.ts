@@ -93,7 +93,12 @@ export class TextureMirrorTechnique extends Technique {
       const list = this.services.reflections.get(mirror.shape) ?? [];
       list.push({
         worldMatrix: mirror.worldMatrix,
-        lookup: { kind: 'screen', texture: target.colorTextures[0]!.handle, brightness: mirror.attribute.brightness },
+        lookup: {
+          kind: 'screen',
+          texture: target.colorTextures[0]!.handle,
+          brightness: mirror.attribute.brightness,
+          tint: mirror.attribute.linearColor(),
+        },
       });
       this.services.reflections.set(mirror.shape, list);
       this.services.reflectionPasses.push(name);

@@ -163,7 +163,7 @@ export class StandardShader extends Shader {
     if (options.shadow) this.bindShadow(program, options.shadow, view, '');
     const reflection = options.reflection;
     if (reflection) {
-      program.set({ uReflectionBrightness: reflection.brightness });
+      program.set({ uReflectionBrightness: reflection.brightness, uReflectionTint: reflection.tint });
       if (!options.singleLight && reflection.kind === 'cube') {
         program.set({ uViewToWorld: viewToWorldRotation(view) });
         program.setTexture('uEnvironmentMap', reflection.texture, this.resources.device.gl.TEXTURE_CUBE_MAP);
