@@ -15,7 +15,7 @@ import { Scene } from '../src/scene/scene.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 
 const size = 128;
 const device = createHeadlessDevice(size, size);

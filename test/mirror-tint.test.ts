@@ -17,7 +17,7 @@ import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import type { Color3 } from '../src/scene/color.js';
 
 const size = 32;

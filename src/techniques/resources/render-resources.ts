@@ -140,7 +140,6 @@ export class RenderResources {
 
   /** Makes every cached dynamic texture (shadow maps, environment cubes) render again when next used. */
   invalidateDynamicTextures(): void {
-    this.environmentMaps.invalidate();
     for (const { cache } of this.moduleCaches.values()) cache.invalidate?.();
   }
 
