@@ -10,6 +10,7 @@
  * depth for the passes that follow. One bounce: mirrors seen in a mirror are surfaces.
  */
 import { mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
+import type { RenderStateChange } from '../../gl/render-state.js';
 import type { Color4 } from '../../scene/color.js';
 import type { Mirrored, PlanarMirror } from '../../scene/mirror.js';
 import type { Shape } from '../../scene/shape.js';
@@ -165,17 +166,15 @@ export class StencilMirrorTechnique extends Technique {
       this.clearRegion(entry.mirror);
     } else {
       const b = entry.mirror.attribute.brightness;
-      // The reflection already in the frame is kept at brightness × tint, in the frame's encoding.
-      const tint =
-        this.services.view.output === 'linear' ? entry.mirror.attribute.linearColor() : entry.mirror.attribute.color;
+      this.tintRegion(entry.mirror, inRegion);
       device.state.push({
         stencil: inRegion,
         depth: { func: 'always', write: true },
         blend: {
           enabled: true,
           equation: ['add', 'add'],
-          func: ['one-minus-constant-alpha', 'constant-color', 'zero', 'one'],
-          color: [b * tint[0], b * tint[1], b * tint[2], b],
+          func: ['one-minus-constant-alpha', 'constant-alpha', 'zero', 'one'],
+          color: [0, 0, 0, b],
         },
       });
     }
@@ -200,6 +199,33 @@ export class StencilMirrorTechnique extends Technique {
         uColor: premultipliedColor(mirror.attribute.background ?? this.background, view.output),
         uDepth: view.convention.clearDepth,
       });
+      device.gl.bindVertexArray(null);
+      device.gl.drawArrays(device.gl.TRIANGLES, 0, 3);
+      resources.countDraw(1);
+    } finally {
+      device.state.pop();
+    }
+  }
+
+  /**
+   * Multiplies the reflection in the mirror's region by the mirror's tint. A draw of its
+   * own, because WebGL refuses a blend that weighs by a constant colour and a constant alpha at once.
+   */
+  private tintRegion(mirror: MirrorInstance, inRegion: RenderStateChange['stencil']): void {
+    const color = mirror.attribute.color;
+    if (color[0] === 1 && color[1] === 1 && color[2] === 1) return;
+    const { resources, view } = this.services;
+    const { device } = resources;
+    const program = resources.programs.get(regionClearProgramKey, composeRegionClearProgram);
+    device.state.push({
+      stencil: inRegion,
+      depth: { test: false, write: false },
+      blend: { enabled: true, equation: ['add', 'add'], func: ['zero', 'src-color', 'zero', 'one'] },
+      cull: { enabled: false },
+    });
+    try {
+      program.use();
+      program.set({ uColor: premultipliedColor([color[0], color[1], color[2], 1], view.output), uDepth: 0 });
       device.gl.bindVertexArray(null);
       device.gl.drawArrays(device.gl.TRIANGLES, 0, 3);
       resources.countDraw(1);
