@@ -13,7 +13,7 @@ const out = join(root, 'docs', 'architecture.svg');
 
 /** The layers, top to bottom; every room of the tree must be in one (the test checks). */
 export const layers = [
-  { name: 'entry points', rooms: ['entries'] },
+  { name: 'entry points, page helpers', rooms: ['entries', 'browser'] },
   {
     name: 'effect modules',
     rooms: [
