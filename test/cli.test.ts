@@ -96,4 +96,32 @@ describe('effectgraph render (CLI)', () => {
       assert.equal(readFileSync(input, 'utf8'), before);
     }
   });
+
+  test('renders the example scene file with effects: shadow map, planar mirror and silhouette, as the library does', () => {
+    mkdirSync(outputDir, { recursive: true });
+    const file = join(root, 'demos', 'scenes', 'effects.json');
+    const out = join(outputDir, 'cli-effects.png');
+    const run = runCli('render', file, '-o', out, '--size', '240x160');
+    assert.equal(run.status, 0, run.stderr);
+    const image = readPng(out);
+    const device = createHeadlessDevice(240, 160);
+    const renderer = new Renderer(device);
+    try {
+      const { scene, camera } = loadScene(JSON.parse(readFileSync(file, 'utf8')));
+      renderer.render(scene, camera!);
+      const plan = renderer.explain();
+      console.log(`effects.json: ${run.stdout.trim()}`);
+      for (const technique of ['ShadowMapTechnique', 'StencilMirrorTechnique', 'SilhouetteTechnique'])
+        assert.match(plan, new RegExp(technique), `the scene file declares what ${technique} draws`);
+      compareImages({ width: 240, height: 160, data: device.readPixels() }, image, {
+        name: 'cli-effects-vs-library',
+        threshold: 0,
+        includeAA: true,
+        maxRmse: 0,
+      });
+    } finally {
+      renderer.dispose();
+      device.dispose();
+    }
+  });
 });
