@@ -17,7 +17,7 @@ test('the API reference builds from TSDoc with every export documented (typedoc,
   assert.equal(config.validation?.notDocumented, true, 'typedoc.json asks for a comment on every exported symbol');
   assert.deepEqual(
     config.entryPoints,
-    ['src/index.ts', 'src/node.ts', 'src/extend.ts', 'src/builder.ts', 'src/csg-entry.ts'],
+    ['src/index.ts', 'src/node.ts', 'src/extend.ts', 'src/builder.ts', 'src/csg-entry.ts', 'src/browser.ts', 'src/gltf.ts'],
     'every entry point of the package is documented',
   );
   const started = Date.now();
@@ -52,4 +52,9 @@ test('the API reference builds from TSDoc with every export documented (typedoc,
   assert.ok(existsSync(join(out, 'modules', 'csg.html')), 'the effectgraph/csg entry has its page');
   assert.ok(classes.includes('csg.CSGError.html'), "the CSG library's error class has its page");
   assert.ok(existsSync(join(out, 'functions', 'csg.renderCSG.html')), 'renderCSG has its page');
+  assert.ok(
+    existsSync(join(out, 'classes', 'browser.OrbitControls.html')),
+    'the effectgraph/browser entry has its pages',
+  );
+  assert.ok(existsSync(join(out, 'functions', 'gltf.loadGLTF.html')), 'the effectgraph/gltf entry has its pages');
 });

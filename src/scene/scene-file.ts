@@ -109,12 +109,12 @@ const KEYS: Record<string, readonly string[]> = {
   texture: [...NODE_KEYS, 'width', 'height', 'data', 'colorSpace', 'wrap', 'filter', 'mipmaps'],
   'ambient-light': LIGHT_KEYS,
   'directional-light': [...LIGHT_KEYS, 'direction', 'beacon', 'shadow'],
-  'point-light': [...LIGHT_KEYS, 'position', 'range', 'beacon', 'shadow'],
-  'spot-light': [...LIGHT_KEYS, 'position', 'range', 'direction', 'angle', 'penumbra', 'beacon', 'shadow'],
+  'point-light': [...LIGHT_KEYS, 'position', 'range', 'decay', 'beacon', 'shadow'],
+  'spot-light': [...LIGHT_KEYS, 'position', 'range', 'decay', 'direction', 'angle', 'penumbra', 'beacon', 'shadow'],
   'shadow-casting': [...NODE_KEYS, 'light'],
   shadowed: [...NODE_KEYS, 'light'],
-  'planar-mirror': [...NODE_KEYS, 'brightness', 'background', 'technique'],
-  'environment-mirror': [...NODE_KEYS, 'brightness', 'size'],
+  'planar-mirror': [...NODE_KEYS, 'brightness', 'color', 'background', 'technique'],
+  'environment-mirror': [...NODE_KEYS, 'brightness', 'color', 'size'],
   mirrored: [...NODE_KEYS, 'mirror'],
   silhouette: [...NODE_KEYS, 'color', 'width'],
   alternative: [...NODE_KEYS, 'alternative', 'alpha'],
@@ -510,12 +510,16 @@ class SceneLoader {
             new PlanarMirror({
               name,
               brightness: as(f.brightness),
+              color: as(f.color),
               background: as(f.background),
               technique: as(f.technique),
             }),
         );
       case 'environment-mirror':
-        return construct(path, () => new EnvironmentMirror({ name, brightness: as(f.brightness), size: as(f.size) }));
+        return construct(
+          path,
+          () => new EnvironmentMirror({ name, brightness: as(f.brightness), color: as(f.color), size: as(f.size) }),
+        );
       case 'mirrored': {
         if (f.mirror === undefined)
           throw new SceneFileError(
@@ -598,11 +602,13 @@ class SceneLoader {
     };
     const light = construct(path, (): PlacedLight => {
       if (type === 'directional-light') return new DirectionalLight({ ...common, direction: as(f.direction) });
-      if (type === 'point-light') return new PointLight({ ...common, position: as(f.position), range: as(f.range) });
+      if (type === 'point-light')
+        return new PointLight({ ...common, position: as(f.position), range: as(f.range), decay: as(f.decay) });
       return new SpotLight({
         ...common,
         position: as(f.position),
         range: as(f.range),
+        decay: as(f.decay),
         direction: as(f.direction),
         angle: as(f.angle),
         penumbra: as(f.penumbra),
@@ -835,11 +841,11 @@ class SceneWriter {
     }
     if (node instanceof ShadowRole) return { light: this.#ids.get(node.light)! };
     if (node instanceof Mirrored) return { mirror: this.#ids.get(node.mirror)! };
-    if (node instanceof EnvironmentMirror) return { brightness: node.brightness, size: node.size };
+    if (node instanceof EnvironmentMirror)
+      return { brightness: node.brightness, color: [...node.color], size: node.size };
     if (node instanceof PlanarMirror) {
-      return node.background
-        ? { brightness: node.brightness, background: [...node.background], technique: node.technique }
-        : { brightness: node.brightness, technique: node.technique };
+      const common = { brightness: node.brightness, color: [...node.color], technique: node.technique };
+      return node.background ? { ...common, background: [...node.background] } : common;
     }
     throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
   }
@@ -852,7 +858,8 @@ class SceneWriter {
 
   #light(light: Light): JsonObject {
     const body: JsonObject = { color: [...light.color], intensity: light.intensity };
-    if (light instanceof PointLight) Object.assign(body, { position: [...light.position], range: light.range });
+    if (light instanceof PointLight)
+      Object.assign(body, { position: [...light.position], range: light.range, decay: light.decay });
     if (light instanceof DirectionalLight || light instanceof SpotLight) body.direction = [...light.direction];
     if (light instanceof SpotLight) Object.assign(body, { angle: light.angle, penumbra: light.penumbra });
     if (light instanceof PlacedLight && light.beacon) body.beacon = this.#ids.get(light.beacon)!;

@@ -10,6 +10,7 @@
  * depth for the passes that follow. One bounce: mirrors seen in a mirror are surfaces.
  */
 import { mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
+import type { RenderStateChange } from '../../gl/render-state.js';
 import type { Color4 } from '../../scene/color.js';
 import type { Mirrored, PlanarMirror } from '../../scene/mirror.js';
 import type { Shape } from '../../scene/shape.js';
@@ -165,6 +166,7 @@ export class StencilMirrorTechnique extends Technique {
       this.clearRegion(entry.mirror);
     } else {
       const b = entry.mirror.attribute.brightness;
+      this.tintRegion(entry.mirror, inRegion);
       device.state.push({
         stencil: inRegion,
         depth: { func: 'always', write: true },
@@ -197,6 +199,33 @@ export class StencilMirrorTechnique extends Technique {
         uColor: premultipliedColor(mirror.attribute.background ?? this.background, view.output),
         uDepth: view.convention.clearDepth,
       });
+      device.gl.bindVertexArray(null);
+      device.gl.drawArrays(device.gl.TRIANGLES, 0, 3);
+      resources.countDraw(1);
+    } finally {
+      device.state.pop();
+    }
+  }
+
+  /**
+   * Multiplies the reflection in the mirror's region by the mirror's tint. A draw of its
+   * own, because WebGL refuses a blend that weighs by a constant colour and a constant alpha at once.
+   */
+  private tintRegion(mirror: MirrorInstance, inRegion: RenderStateChange['stencil']): void {
+    const color = mirror.attribute.color;
+    if (color[0] === 1 && color[1] === 1 && color[2] === 1) return;
+    const { resources, view } = this.services;
+    const { device } = resources;
+    const program = resources.programs.get(regionClearProgramKey, composeRegionClearProgram);
+    device.state.push({
+      stencil: inRegion,
+      depth: { test: false, write: false },
+      blend: { enabled: true, equation: ['add', 'add'], func: ['zero', 'src-color', 'zero', 'one'] },
+      cull: { enabled: false },
+    });
+    try {
+      program.use();
+      program.set({ uColor: premultipliedColor([color[0], color[1], color[2], 1], view.output), uDepth: 0 });
       device.gl.bindVertexArray(null);
       device.gl.drawArrays(device.gl.TRIANGLES, 0, 3);
       resources.countDraw(1);

@@ -31,7 +31,7 @@ function shadowedLightUniforms({ light }: ShadowedViewLight, j: number): Record<
   if (light.kind === 'directional' || light.kind === 'spot') values[`uShadowedDirection_${j}`] = light.direction;
   if (light.kind === 'point' || light.kind === 'spot') {
     values[`uShadowedPosition_${j}`] = light.position;
-    values[`uShadowedRange_${j}`] = light.range;
+    values[`uShadowedFalloff_${j}`] = [light.range, light.decay];
   }
   if (light.kind === 'spot') values[`uShadowedCone_${j}`] = [light.cosOuter, light.cosInner];
   return values;
@@ -163,7 +163,7 @@ export class StandardShader extends Shader {
     if (options.shadow) this.bindShadow(program, options.shadow, view, '');
     const reflection = options.reflection;
     if (reflection) {
-      program.set({ uReflectionBrightness: reflection.brightness });
+      program.set({ uReflectionBrightness: reflection.brightness, uReflectionTint: reflection.tint });
       if (!options.singleLight && reflection.kind === 'cube') {
         program.set({ uViewToWorld: viewToWorldRotation(view) });
         program.setTexture('uEnvironmentMap', reflection.texture, this.resources.device.gl.TEXTURE_CUBE_MAP);
