@@ -17,7 +17,15 @@ test('the API reference builds from TSDoc with every export documented (typedoc,
   assert.equal(config.validation?.notDocumented, true, 'typedoc.json asks for a comment on every exported symbol');
   assert.deepEqual(
     config.entryPoints,
-    ['src/index.ts', 'src/node.ts', 'src/extend.ts', 'src/builder.ts', 'src/csg-entry.ts', 'src/browser.ts', 'src/gltf.ts'],
+    [
+      'src/index.ts',
+      'src/node.ts',
+      'src/extend.ts',
+      'src/builder.ts',
+      'src/csg-entry.ts',
+      'src/browser.ts',
+      'src/gltf.ts',
+    ],
     'every entry point of the package is documented',
   );
   const started = Date.now();
