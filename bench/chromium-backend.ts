@@ -56,7 +56,7 @@ export async function openChromiumBackend(): Promise<BenchBackend> {
     const info: BackendInfo = { ...gpu, version: `${gpu.version}; ${await chromium.browser.version()}` };
     return {
       info,
-      renderers: ['effectgraph', 'three'],
+      renderers: ['effectgraph', 'three', 'raw'],
       timeScene: (request: SceneRequest): Promise<RendererTiming[]> =>
         page.evaluate((r) => window.bench.timeScene(r), request),
       timeKnob: async (request: KnobRequest) => {

@@ -35,7 +35,7 @@ import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQualit
 import { openNodeBackend } from './node-backend.js';
 import { errorVsTimeSvg } from './plot.js';
 import type { Backend, BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from './records.js';
-import { markdownReport, peerRatios, type BenchResults, type RunSettings } from './report.js';
+import { markdownReport, peerRatios, ratioText, type BenchResults, type RunSettings } from './report.js';
 import { benchScene, benchScenes } from './scenes.js';
 import { writeShadowBench } from './shadow-bench.js';
 import { writeTransparencyBench } from './transparency-bench.js';
@@ -176,15 +176,25 @@ async function timeScenes(backend: BenchBackend): Promise<SceneRun[]> {
         );
     }
     const eg = images.get('effectgraph'),
-      three = images.get('three');
-    if (eg && three) {
-      const d = measureDifference(
-        { width: settings.width, height: settings.height, data: eg },
-        { width: settings.width, height: settings.height, data: three },
-      );
+      three = images.get('three'),
+      raw = images.get('raw');
+    const rmse = (a: Uint8Array, b: Uint8Array) =>
+      measureDifference(
+        { width: settings.width, height: settings.height, data: a },
+        { width: settings.width, height: settings.height, data: b },
+      ).rmse;
+    if (eg && three)
       log(
-        `${backend.info.backend} ${scene}: effectgraph vs three.js image RMSE ${d.rmse.toFixed(1)}/255 (same geometry and lights; specular terms differ)`,
+        `${backend.info.backend} ${scene}: effectgraph vs three.js image RMSE ${rmse(eg, three).toFixed(1)}/255 (same geometry and lights; specular terms differ)`,
       );
+    if (eg && raw) {
+      // The raw loop does the same work only if it draws the same image.
+      const d = rmse(eg, raw);
+      log(`${backend.info.backend} ${scene}: effectgraph vs raw loop image RMSE ${d.toFixed(2)}/255`);
+      if (d > 4)
+        throw new Error(
+          `the raw loop's image of ${scene} on ${backend.info.backend} differs from effectgraph's (RMSE ${d.toFixed(2)}/255): it does not do the same work`,
+        );
     }
     for (const t of timings) {
       const run: SceneRun = {
@@ -327,7 +337,9 @@ const written = [
 ] as const;
 for (const [file, text] of written) writeFileSync(join(resultsDir, file), text);
 for (const r of results.ratios)
-  log(`ratio effectgraph/three ${r.scene}: ${r.medianRatio.toFixed(2)}× (median), ${r.p90Ratio.toFixed(2)}× (p90)`);
+  log(
+    `${r.backend} ${r.scene}: effectgraph/raw ${ratioText(r.effectgraphRaw)}, three.js/raw ${ratioText(r.threeRaw)}, effectgraph/three.js ${ratioText(r.effectgraphThree)} (medians)`,
+  );
 log(
   `done in ${results.durationSeconds.toFixed(0)} s; wrote ${written.map(([f]) => relative(process.cwd(), join(resultsDir, f))).join(', ')}`,
 );

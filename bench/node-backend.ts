@@ -1,13 +1,15 @@
 /**
  * The headless-gl backend (Node, ANGLE on Mesa llvmpipe; needs an X display, which
- * bench/run.mjs provides). three.js is not run here: its peer figures come from
- * Chromium, where both libraries share one session.
+ * bench/run.mjs provides). effectgraph runs interleaved with the raw WebGL2 loop
+ * (bench/raw-scene.ts); three.js is not run here: its peer figures come from
+ * Chromium, where all three share one session.
  */
 import { createRequire } from 'node:module';
 import { createHeadlessDevice } from '../src/node.js';
 import type { BenchBackend } from './backend.js';
 import { effectgraphFrame, timeKnobValue } from './effectgraph-frame.js';
 import { timeInterleaved } from './frame-timer.js';
+import { rawFrame } from './raw-scene.js';
 import { benchScene } from './scenes.js';
 
 /** Opens the headless-gl backend. */
@@ -25,12 +27,16 @@ export function openNodeBackend(): Promise<BenchBackend> {
   probe.dispose();
   return Promise.resolve({
     info,
-    renderers: ['effectgraph'],
+    renderers: ['effectgraph', 'raw'],
     timeScene: async (request) => {
+      const spec = benchScene(request.scene);
       const device = createHeadlessDevice(request.width, request.height);
-      const run = effectgraphFrame(device, benchScene(request.scene));
+      // The raw loop gets a context of its own, so neither sees the other's GL state.
+      const rawDevice = createHeadlessDevice(request.width, request.height);
+      const run = effectgraphFrame(device, spec);
+      const raw = rawFrame(rawDevice.gl, spec, request.width, request.height);
       try {
-        const samples = timeInterleaved({ effectgraph: run.frame }, request);
+        const samples = timeInterleaved({ effectgraph: run.frame, raw: raw.frame }, request);
         return [
           {
             renderer: 'effectgraph',
@@ -38,10 +44,18 @@ export function openNodeBackend(): Promise<BenchBackend> {
             figures: run.figures(),
             image: Buffer.from(run.image()).toString('base64'),
           },
+          {
+            renderer: 'raw',
+            samples: samples.raw,
+            figures: raw.figures(),
+            image: Buffer.from(raw.image()).toString('base64'),
+          },
         ];
       } finally {
         run.dispose();
+        raw.dispose();
         device.dispose();
+        rawDevice.dispose();
       }
     },
     timeKnob: async (request) => {

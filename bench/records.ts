@@ -5,8 +5,8 @@ import type { FrameSetup } from './knobs.js';
 /** Where a run happened: headless-gl under Node, or Chromium (SwiftShader). */
 export type Backend = 'node' | 'chromium';
 
-/** Whose renderer drew the frames. */
-export type RendererName = 'effectgraph' | 'three';
+/** Whose renderer drew the frames: the library, three.js, or the hand-written raw WebGL2 loop (bench/raw-scene.ts). */
+export type RendererName = 'effectgraph' | 'three' | 'raw';
 
 /** What one frame did, as the renderer reports it. */
 export interface FrameFigures {

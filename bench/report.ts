@@ -1,5 +1,5 @@
 /** The benchmark's results as data (latest.json) and as Markdown tables (latest.md). */
-import type { BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from './records.js';
+import type { Backend, BackendInfo, KnobRun, RendererName, SceneRun, SkippedKnobValue } from './records.js';
 
 /** Facts about the machine a run measured, printed with its numbers. */
 export interface MachineFacts {
@@ -25,13 +25,24 @@ export interface RunSettings {
   readonly errorReference: string;
 }
 
-/** effectgraph / three.js on one scene in one Chromium session. */
+/**
+ * Ratios of medians on one scene and backend, all measured interleaved in one run:
+ * effectgraph and three.js against the raw WebGL2 loop (the practical limit), and
+ * effectgraph against three.js. A ratio is absent where its renderer did not run
+ * (three.js runs in Chromium only).
+ */
 export interface PeerRatio {
   readonly scene: string;
+  readonly backend: Backend;
   readonly effectgraphMedian: number;
-  readonly threeMedian: number;
-  readonly medianRatio: number;
-  readonly p90Ratio: number;
+  readonly rawMedian: number | null;
+  readonly threeMedian: number | null;
+  /** effectgraph / raw. */
+  readonly effectgraphRaw: number | null;
+  /** three.js / raw. */
+  readonly threeRaw: number | null;
+  /** effectgraph / three.js. */
+  readonly effectgraphThree: number | null;
 }
 
 /** Everything one `npm run bench` measured. */
@@ -46,22 +57,30 @@ export interface BenchResults {
   readonly skipped: readonly SkippedKnobValue[];
 }
 
-/** Ratios of effectgraph to three.js per scene, from the Chromium runs. */
+/** Ratios per scene and backend, from runs of the same run. */
 export function peerRatios(runs: readonly SceneRun[]): PeerRatio[] {
   const ratios: PeerRatio[] = [];
-  for (const eg of runs.filter((r) => r.backend === 'chromium' && r.renderer === 'effectgraph')) {
-    const three = runs.find((r) => r.backend === 'chromium' && r.renderer === 'three' && r.scene === eg.scene);
-    if (!three) continue;
+  for (const eg of runs.filter((r) => r.renderer === 'effectgraph')) {
+    const peer = (name: RendererName) =>
+      runs.find((r) => r.backend === eg.backend && r.renderer === name && r.scene === eg.scene)?.median ?? null;
+    const raw = peer('raw'),
+      three = peer('three');
     ratios.push({
       scene: eg.scene,
+      backend: eg.backend,
       effectgraphMedian: eg.median,
-      threeMedian: three.median,
-      medianRatio: eg.median / three.median,
-      p90Ratio: eg.p90 / three.p90,
+      rawMedian: raw,
+      threeMedian: three,
+      effectgraphRaw: raw === null ? null : eg.median / raw,
+      threeRaw: raw === null || three === null ? null : three / raw,
+      effectgraphThree: three === null ? null : eg.median / three,
     });
   }
   return ratios;
 }
+
+/** A ratio as the reports print it. */
+export const ratioText = (r: number | null): string => (r === null ? '—' : `${r.toFixed(2)}×`);
 
 const ms = (n: number): string => n.toFixed(n < 10 ? 2 : 1);
 const kib = (bytes: number): string => `${(bytes / 1024).toFixed(0)} KiB`;
@@ -117,16 +136,28 @@ export function markdownReport(results: BenchResults): string {
   ];
   if (results.ratios.length > 0) {
     out.push(
-      '### effectgraph / three.js in the same Chromium session',
+      '### Ratios against the raw WebGL2 loop, measured interleaved in the same run',
       '',
       table(
-        ['scene', 'effectgraph median ms', 'three.js median ms', 'ratio (median)', 'ratio (p90)'],
+        [
+          'scene',
+          'backend',
+          'effectgraph median ms',
+          'raw median ms',
+          'three.js median ms',
+          'effectgraph / raw',
+          'three.js / raw',
+          'effectgraph / three.js',
+        ],
         results.ratios.map((r) => [
           r.scene,
+          r.backend,
           ms(r.effectgraphMedian),
-          ms(r.threeMedian),
-          `${r.medianRatio.toFixed(2)}×`,
-          `${r.p90Ratio.toFixed(2)}×`,
+          r.rawMedian === null ? '—' : ms(r.rawMedian),
+          r.threeMedian === null ? '—' : ms(r.threeMedian),
+          ratioText(r.effectgraphRaw),
+          ratioText(r.threeRaw),
+          ratioText(r.effectgraphThree),
         ]),
       ),
       '',

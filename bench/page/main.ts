@@ -1,5 +1,5 @@
 /**
- * Browser side of the benchmark: effectgraph and three.js draw the same scenes in
+ * Browser side of the benchmark: effectgraph, three.js and the raw loop draw the same scenes in
  * the same Chromium session, each on its own canvas of the same size, timed side by
  * side (bench/frame-timer.ts). Driven by bench/chromium-backend.ts through `window.bench`.
  */
@@ -16,6 +16,7 @@ import type {
   RendererTiming,
   SceneRequest,
 } from '../records.js';
+import { rawFrame } from '../raw-scene.js';
 import { benchScene, type BenchScene } from '../scenes.js';
 import { threeGeometryBytes, threeScene } from '../three-scene.js';
 
@@ -99,9 +100,25 @@ function prepareThree(spec: BenchScene, width: number, height: number): Prepared
   };
 }
 
+function prepareRaw(spec: BenchScene, width: number, height: number): PreparedRenderer {
+  const c = canvas(width, height);
+  // The canvas three.js gets: depth, no stencil, no multisampling.
+  const gl = c.getContext('webgl2', { antialias: false, depth: true, stencil: false, premultipliedAlpha: true });
+  if (!gl) throw new Error('this Chromium offers no WebGL2 context');
+  const run = rawFrame(gl, spec, width, height);
+  return {
+    ...run,
+    dispose: () => {
+      run.dispose();
+      gl.getExtension('WEBGL_lose_context')?.loseContext();
+    },
+  };
+}
+
 const prepare: Record<RendererName, (spec: BenchScene, width: number, height: number) => PreparedRenderer> = {
   effectgraph: prepareEffectgraph,
   three: prepareThree,
+  raw: prepareRaw,
 };
 
 window.bench = {
