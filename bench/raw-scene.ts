@@ -232,8 +232,9 @@ export function rawFrame(
   const pointPosition: number[] = [];
   const pointColor: number[] = [];
   for (const l of spec.lights) {
-    if (l.type === 'ambient') radiance(l.color, l.intensity).forEach((c, i) => (ambient[i]! += c));
-    else if (l.type === 'directional') {
+    if (l.type === 'ambient') {
+      for (const [i, c] of radiance(l.color, l.intensity).entries()) ambient[i]! += c;
+    } else if (l.type === 'directional') {
       const d = vec3.transformMat3(
         vec3.create(),
         vec3.normalize(vec3.create(), l.direction),
