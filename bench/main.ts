@@ -14,7 +14,8 @@
  * against time) and writes bench/results/global.{json,md}; --combo runs only the combo benchmark (bench/combo-bench.ts:
  * shadows + mirror + highlight + transparency against three.js in Chromium) and writes bench/results/combo.{json,md}, combo-subsets.svg; --culling runs only the culling benchmark
  * (bench/culling-bench.ts: a 10 000-object walkthrough with culling off, on, and on with the bounds
- * hierarchy) and writes bench/results/culling.{json,md}.
+ * hierarchy) and writes bench/results/culling.{json,md}; --profile runs only the A/B profile (bench/profile-bench.ts:
+ * the raw loop with each suspect of effectgraph's frame switched on alone) and writes bench/results/profile.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -34,6 +35,7 @@ import { summarize } from './frame-timer.js';
 import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQuality } from './knobs.js';
 import { openNodeBackend } from './node-backend.js';
 import { errorVsTimeSvg } from './plot.js';
+import { writeProfileBench } from './profile-bench.js';
 import type { Backend, BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from './records.js';
 import { markdownReport, peerRatios, ratioText, type BenchResults, type RunSettings } from './report.js';
 import { benchScene, benchScenes } from './scenes.js';
@@ -55,6 +57,7 @@ const { values: flags } = parseArgs({
     global: { type: 'boolean', default: false },
     combo: { type: 'boolean', default: false },
     culling: { type: 'boolean', default: false },
+    profile: { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -107,6 +110,18 @@ if (flags.global) {
 // The combo benchmark alone (bench/combo-bench.ts): 2–4 min, Chromium only (three.js runs there).
 if (flags.combo) {
   const files = await writeComboBench(resultsDir, { quick: flags.quick, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The A/B profile alone (bench/profile-bench.ts): the raw loop with each suspect of effectgraph's frame, 2–4 min.
+if (flags.profile) {
+  const files = await writeProfileBench(resultsDir, {
+    quick: flags.quick,
+    backends,
+    scenes: flags.scene ?? ['grid-25', 'many-small'],
+    log,
+  });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }

@@ -51,7 +51,8 @@ void main() {
   gl_Position = uProjection * view;
 }`;
 
-const fragmentSource = (fragmentDepth: boolean) => `#version 300 es
+// Into the canvas the shader encodes sRGB; into an sRGB frame target it writes linear light, which the target encodes.
+const fragmentSource = (fragmentDepth: boolean, encode: boolean) => `#version 300 es
 precision highp float;
 in vec3 vViewPosition;
 in vec3 vViewNormal;
@@ -81,7 +82,7 @@ void main() {
     color += term(n, v, d / dist, uPointColor[i] / max(dist * dist, 1e-8));
   }
   vec3 c = clamp(color, 0.0, 1.0);
-  fragColor = vec4(mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c)), 1.0);
+  fragColor = vec4(${encode ? 'mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c))' : 'c'}, 1.0);
 }`;
 
 // The full-screen copy of the frame target, encoding sRGB as effectgraph's present pass does.
@@ -186,7 +187,11 @@ export function rawFrame(
   height: number,
   suspects: RawSuspects = {},
 ): RawFrame {
-  const program = compile(gl, vertexSource, fragmentSource(suspects.fragmentDepth ?? false));
+  const program = compile(
+    gl,
+    vertexSource,
+    fragmentSource(suspects.fragmentDepth ?? false, suspects.frameTarget === undefined),
+  );
   const location = (name: string) => gl.getUniformLocation(program, name);
   const u = {
     modelView: location('uModelView'),

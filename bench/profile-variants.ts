@@ -1,0 +1,147 @@
+/**
+ * The A/B profile of effectgraph's frame (`--profile`), shared by the Node and the
+ * browser side: the raw loop (bench/raw-scene.ts) with each suspect of effectgraph's
+ * frame switched on alone, and effectgraph itself, timed interleaved on one scene.
+ * A suspect's cost is its variant's median minus the bare loop's. Each frame is split
+ * into the CPU time of issuing it (until the last GL call returns) and the whole
+ * frame (until a 1-pixel readback returns).
+ */
+import { Renderer } from '../src/index.js';
+import type { GLDevice } from '../src/extend.js';
+import { rawFrame, type RawSuspects } from './raw-scene.js';
+import { benchScene, effectgraphScene } from './scenes.js';
+
+/** One variant of the profile. */
+export interface ProfileVariant {
+  readonly name: string;
+  /** What it adds to the bare loop. */
+  readonly adds: string;
+  /** The raw loop's suspects, or null for effectgraph itself. */
+  readonly suspects: RawSuspects | null;
+}
+
+/** The variants, bare loop first. */
+export const profileVariants: readonly ProfileVariant[] = [
+  { name: 'raw', adds: 'nothing: the bare loop', suspects: {} },
+  {
+    name: 'raw + frame target (depth24-stencil8)',
+    adds: 'an sRGB colour texture with 24-bit depth and stencil, and its full-screen copy to the canvas',
+    suspects: { frameTarget: 'depth24-stencil8' },
+  },
+  {
+    name: 'raw + frame target (depth32f-stencil8)',
+    adds: "the same with effectgraph's 32-bit float depth and stencil",
+    suspects: { frameTarget: 'depth32f-stencil8' },
+  },
+  { name: 'raw + stencil clear', adds: 'the stencil cleared with colour and depth', suspects: { stencilClear: true } },
+  {
+    name: 'raw + tangent stream',
+    adds: 'a fourth vertex stream (tangents) enabled that the program does not read',
+    suspects: { tangents: true },
+  },
+  {
+    name: 'raw + fragment depth',
+    adds: 'gl_FragDepth written by the fragment shader (no early depth rejection)',
+    suspects: { fragmentDepth: true },
+  },
+  {
+    name: 'raw + all of the above',
+    adds: 'every suspect at once, with the 32-bit float depth target',
+    suspects: { frameTarget: 'depth32f-stencil8', stencilClear: true, tangents: true, fragmentDepth: true },
+  },
+  { name: 'effectgraph', adds: 'the library', suspects: null },
+];
+
+/** What the profile is asked to time. */
+export interface ProfileRequest {
+  readonly scene: string;
+  readonly width: number;
+  readonly height: number;
+  readonly warmup: number;
+  readonly rounds: number;
+  readonly framesPerRound: number;
+  /** Names of the variants to time (of `profileVariants`). */
+  readonly variants: readonly string[];
+}
+
+/** Frame and CPU times of one variant, ms, and its last image (base64 RGBA8 on the wire). */
+export interface ProfileTiming {
+  readonly variant: string;
+  readonly frame: readonly number[];
+  readonly cpu: readonly number[];
+  readonly image: string;
+}
+
+interface Runner {
+  issue(): void;
+  wait(): void;
+  image(): Uint8Array;
+  dispose(): void;
+}
+
+/**
+ * Times the requested variants interleaved (each round starting one variant later):
+ * raw variants on `raw` (a context with depth and stencil that nothing else uses),
+ * effectgraph on `device`.
+ */
+export function timeProfile(
+  raw: WebGL2RenderingContext,
+  device: GLDevice,
+  request: ProfileRequest,
+  toBase64: (bytes: Uint8Array) => string,
+): ProfileTiming[] {
+  const spec = benchScene(request.scene);
+  const pixel = new Uint8Array(4);
+  const runners = new Map<string, Runner>();
+  try {
+    for (const v of profileVariants.filter((p) => request.variants.includes(p.name))) {
+      if (v.suspects) {
+        const run = rawFrame(raw, spec, request.width, request.height, v.suspects);
+        runners.set(v.name, {
+          issue: run.draw,
+          wait: () => raw.readPixels(0, 0, 1, 1, raw.RGBA, raw.UNSIGNED_BYTE, pixel),
+          image: run.image,
+          dispose: run.dispose,
+        });
+      } else {
+        const renderer = new Renderer(device);
+        const { scene, camera } = effectgraphScene(spec);
+        runners.set(v.name, {
+          issue: () => renderer.render(scene, camera),
+          wait: () => device.readPixels(0, 0, 1, 1),
+          image: () => device.readPixels(),
+          dispose: () => renderer.dispose(),
+        });
+      }
+    }
+    const names = [...runners.keys()];
+    const frame = new Map(names.map((n) => [n, [] as number[]]));
+    const cpu = new Map(names.map((n) => [n, [] as number[]]));
+    const once = (name: string, record: boolean) => {
+      const r = runners.get(name)!;
+      const start = performance.now();
+      r.issue();
+      const issued = performance.now();
+      r.wait();
+      const done = performance.now();
+      if (record) {
+        cpu.get(name)!.push(issued - start);
+        frame.get(name)!.push(done - start);
+      }
+    };
+    for (const n of names) for (let i = 0; i < request.warmup; i++) once(n, false);
+    for (let round = 0; round < request.rounds; round++) {
+      const first = round % names.length;
+      for (const n of [...names.slice(first), ...names.slice(0, first)])
+        for (let i = 0; i < request.framesPerRound; i++) once(n, true);
+    }
+    return names.map((n) => {
+      // The raw variants share one canvas: each draws again before its image is read.
+      const r = runners.get(n)!;
+      r.issue();
+      return { variant: n, frame: frame.get(n)!, cpu: cpu.get(n)!, image: toBase64(r.image()) };
+    });
+  } finally {
+    for (const r of runners.values()) r.dispose();
+  }
+}
