@@ -146,7 +146,7 @@ describe('local techniques (§6.4)', () => {
       log.filter((l) => l.includes('eval')),
       ['m.eval(a,0)', 'm.eval(a,1)', 'm.eval(a,2)', 'm.eval(b,0)', 'm.eval(b,1)', 'm.eval(b,2)'],
     );
-    assert.equal(renderer.stats.drawCalls, 6 + 1);
+    assert.equal(renderer.stats.drawCalls, 6, 'drawn straight into the canvas: no copy of a frame target');
     renderer.dispose();
   });
 
@@ -158,7 +158,7 @@ describe('local techniques (§6.4)', () => {
       ortho,
     );
     assert.deepEqual(log, []);
-    assert.equal(renderer.stats.drawCalls, 1 + 1, 'the shape is still drawn');
+    assert.equal(renderer.stats.drawCalls, 1, 'the shape is still drawn');
     renderer.dispose();
   });
 });
@@ -195,7 +195,8 @@ describe('ToonShader', () => {
         new ToonShading(),
         new Shape(sphere({ radius: 0.7 }), { material: new Material({ diffuse: [0.8, 0.5, 0.3] }) }),
       ]);
-    const plain = new Renderer(device);
+    // A technique of one's own keeps the frame in the sRGB frame target; the reference takes the same path, so the images agree bit for bit.
+    const plain = new Renderer(device, { techniques: [() => null] });
     plain.render(scene(), ortho);
     const reference = device.readPixels();
     plain.dispose();

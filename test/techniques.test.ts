@@ -75,10 +75,11 @@ describe('leaving out what the scene does not need', () => {
     renderer.render(litScene(), ortho);
     console.log(renderer.explain());
     assert.equal(renderer.stats.passes, 1, 'only the main pass');
-    assert.equal(renderer.stats.globalPasses, 1, 'and the copy of the sRGB frame to the canvas');
-    // Two standard feature sets (single- and double-sided) and the copy to the canvas.
-    assert.equal(renderer.stats.programs, 3);
-    assert.equal(renderer.stats.drawCalls, 3 + 1);
+    assert.equal(renderer.stats.globalPasses, 0, 'drawn into the canvas directly: no frame target to copy');
+    // Two standard feature sets (single- and double-sided), no copy program.
+    assert.equal(renderer.stats.programs, 2);
+    assert.equal(renderer.stats.drawCalls, 3);
+    assert.match(renderer.explain(), /frame: draws into the canvas directly/);
     assert.match(renderer.explain(), /^1\. main \[full-shading\] by MainTechnique/m);
     assert.match(renderer.explain(), /left out: TransparencyTechnique \(no shape has material alpha < 1\)/);
     assert.match(renderer.explain(), /left out: SilhouetteTechnique/);
@@ -92,7 +93,7 @@ describe('leaving out what the scene does not need', () => {
     const names = [...renderer.explain().matchAll(/^\d+\. (\S+) /gm)].map((m) => m[1]);
     assert.deepEqual(names, ['main', 'silhouette:mark', 'silhouette:outline']);
     assert.equal(renderer.stats.passes, 3);
-    assert.equal(renderer.stats.programs, 4, 'the outline program joins the two standard ones and the copy');
+    assert.equal(renderer.stats.programs, 3, 'the outline program joins the two standard ones');
     renderer.dispose();
   });
 });
@@ -533,8 +534,13 @@ describe('frame statistics', () => {
     renderer.render(litScene(), new PerspectiveCamera({ position: [0, 1, 4], target: [0, 0, 0] }));
     const s = renderer.stats;
     console.log(`stats: ${JSON.stringify(s)}`);
-    assert.equal(s.triangles, sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }).triangleCount + 24 + 1);
+    assert.equal(s.triangles, sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }).triangleCount + 24);
     assert.ok(s.stateChanges > 0);
+    assert.equal(s.renderTargets, 0, 'an effect-free frame draws into the canvas');
+    // Glass blends in linear light: the frame goes through the sRGB frame target and its copy.
+    const glass = new Shape(box({ size: 0.2 }), { material: { diffuse: [1, 1, 1], alpha: 0.5 } });
+    renderer.render(litScene([glass]), new PerspectiveCamera({ position: [0, 1, 4], target: [0, 0, 0] }));
+    assert.equal(s.triangles, sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }).triangleCount + 36 + 1);
     assert.equal(s.renderTargets, 1, 'one frame target');
     assert.ok(s.gpuBytes >= size * size * (4 + 8), 'the frame target colour and depth are counted');
     renderer.dispose();
@@ -559,7 +565,8 @@ describe('GPU caches', () => {
     console.log(
       `vertex/index buffers: ${buffersWithBoth} with both shapes, ${after} after 121 frames without the sphere`,
     );
-    assert.equal(after, buffersWithBoth - 5, "the sphere's positions, normals, uvs, tangents and indices are gone");
+    // Tangents are uploaded for bump-mapped draws only.
+    assert.equal(after, buffersWithBoth - 4, "the sphere's positions, normals, uvs and indices are gone");
     renderer.dispose();
     own.dispose();
   });

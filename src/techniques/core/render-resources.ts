@@ -47,9 +47,9 @@ const EVICT_AFTER_FRAMES = 120;
 export class RenderResources {
   /** Compiled programs by feature key. */
   readonly programs: ProgramCache;
-  /** Vertex and index buffers of meshes. */
+  /** Vertex and index buffers of meshes: positions, normals and uvs. */
   readonly meshes: MeshBufferCache;
-  /** Bump-mapped meshes that came without tangents, uploaded with generated ones. */
+  /** Bump-mapped meshes, uploaded with their tangents (generated where they have none). */
   readonly tangentMeshes: MeshBufferCache;
   /** Smoothed outline normals for Silhouette. */
   readonly outlines: OutlineGeometryCache;
@@ -76,7 +76,8 @@ export class RenderResources {
     readonly device: GLDevice,
   ) {
     this.programs = new ProgramCache(device);
-    this.meshes = new MeshBufferCache(device, this.clock);
+    // Tangents only for bump mapping (tangentMeshes): no other program reads them.
+    this.meshes = new MeshBufferCache(device, this.clock, (mesh) => ({ normals: mesh.normals, uvs: mesh.uvs }));
     this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');
     this.outlines = new OutlineGeometryCache(device, this.clock);
     this.edges = new EdgeGeometryCache(device, this.clock);

@@ -5,8 +5,10 @@
  * scene does not need — lets the TechniqueProcessor plan and run their passes, and
  * wraps that in the global effects of the scene (MultiSceneRenderer, §6.2).
  *
- * Colour: the frame is drawn into an sRGB target, so shading, blending and additive
- * light passes happen in linear light, and is then copied to the canvas. Precision
+ * Colour: a frame that blends (glass, light passes, mirror surfaces), copies its depth
+ * or has global effects is drawn into an sRGB target, so that blending happens in
+ * linear light, and is then copied to the canvas; any other frame is drawn into the
+ * canvas directly, its fragment shaders encoding sRGB. Precision
  * (DESIGN §5): model-view matrices and lights are float64 relative to the camera and
  * rounded once; depth follows the most precise `DepthConvention` of the context.
  *
@@ -163,6 +165,31 @@ function splitMirrors(
     ),
   );
   return { stencilMirrors, textureMirrors, why: [...reasons].join('; ') };
+}
+
+/**
+ * Why a frame drawn for the canvas needs the sRGB frame target (linear-light blending,
+ * a depth copy, or global effects reading the image); empty when it can be drawn into
+ * the canvas directly.
+ */
+function frameTargetNeeds(
+  declared: DeclaredEffects,
+  scene: Scene,
+  lightPasses: boolean,
+  copiesDepth: boolean,
+  customTechniques: boolean,
+): string[] {
+  const needs: string[] = [];
+  if (scene.effects.length > 0) needs.push('global effects read the frame');
+  if (lightPasses) needs.push('shadowed lights add light passes, which blend in linear light');
+  if (copiesDepth) needs.push("depth peeling or alternatives copy the frame's depth");
+  if (declared.transparentShapes > 0) needs.push('glass (material alpha < 1) blends in linear light');
+  if (declared.mirrors.length > 0) needs.push('a planar mirror blends its surface over the reflection');
+  if (declared.haloShapes > 0 || declared.edgeShapes > 0) needs.push('halos and texture edges blend in linear light');
+  if (declared.modules.some((m) => m.depthConvention !== undefined))
+    needs.push('CSG needs its own depth convention in a target of its format');
+  if (customTechniques) needs.push('techniques of your own may add light passes, which blend in linear light');
+  return needs;
 }
 
 /** Options of a renderer. */
@@ -473,11 +500,6 @@ export class CoreRenderer {
       gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
       device.state.push({ ...convention.state, viewport: [0, 0, width, height] });
       try {
-        // Premultiplied by alpha, like every colour the passes write.
-        gl.clearColor(...premultipliedColor(scene.background, output));
-        gl.clearDepth(convention.clearDepth);
-        gl.clearStencil(0);
-        gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
         report = new TechniqueProcessor(
           this.techniques(declared, evaluations, services, scene, inspection, stencilBits),
         ).run({
@@ -490,6 +512,14 @@ export class CoreRenderer {
             if (aborted) sorter?.discard();
             else sorter?.flush();
             shaders.endPass();
+          },
+          clearFrame: (stencil) => {
+            gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
+            // Premultiplied by alpha, like every colour the passes write.
+            gl.clearColor(...premultipliedColor(scene.background, output));
+            gl.clearDepth(convention.clearDepth);
+            gl.clearStencil(0);
+            gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | (stencil ? gl.STENCIL_BUFFER_BIT : 0));
           },
           clearStencil: (mask) => {
             device.state.push({ stencil: { writeMask: mask }, scissor: { enabled: false } });
@@ -545,13 +575,18 @@ export class CoreRenderer {
       renderScene(null, 'srgb');
       outputNote = 'draws into the multisampled canvas directly (its 24-bit depth; blending in sRGB values)';
     } else {
-      const output: ChainOutput = { kind: 'canvas' };
-      globalPasses = this.multiScene.evaluate(scene.effects, output, evaluation);
-      outputNote = `draws into an sRGB frame target (${convention.depthFormat} depth), then copies it to the canvas`;
-      if (lightPasses && this.canvasMultisampled())
-        outputNote += ' (single-sampled: shadowed lights add light passes, which need linear blending)';
-      else if (copiesDepth && this.canvasMultisampled())
-        outputNote += " (single-sampled: depth peeling and alternatives copy the frame's depth)";
+      const needs = frameTargetNeeds(declared, scene, lightPasses, copiesDepth, this.customTechniques.length > 0);
+      if (needs.length === 0) {
+        // Nothing blends or reads the frame: the frame target and its copy would be pure cost.
+        renderScene(null, 'srgb');
+        outputNote =
+          'draws into the canvas directly (its 24-bit depth; sRGB encoded by the fragment shader): no declared effect needs the sRGB frame target';
+      } else {
+        const output: ChainOutput = { kind: 'canvas' };
+        globalPasses = this.multiScene.evaluate(scene.effects, output, evaluation);
+        outputNote = `draws into an sRGB frame target (${convention.depthFormat} depth), then copies it to the canvas, because ${needs.join('; ')}`;
+        if (this.canvasMultisampled()) outputNote += ' (single-sampled)';
+      }
     }
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
     this.resources.endFrame();

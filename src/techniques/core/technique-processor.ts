@@ -17,6 +17,13 @@ import { RenderStateStackError } from '../../gl/render-state.js';
 import { PassPlanningError, planPasses, type PassRequest, type StencilAllocation } from './pass-planner.js';
 import type { ActivePass, Technique, TechniqueFrame } from './technique.js';
 
+/** Whether any of `requests` declares a stencil name among its reads or writes. */
+function usesStencil(requests: readonly Request[]): boolean {
+  return requests.some(({ declaration: d }) =>
+    [...(d.reads ?? []), ...(d.writes ?? [])].some((r) => r.kind === 'stencil'),
+  );
+}
+
 /** What the processor needs from the renderer that drives it. */
 export interface ProcessorTarget {
   /** The graph to traverse in each pass. */
@@ -42,6 +49,12 @@ export interface ProcessorTarget {
   endPass?(pass: ActivePass, aborted: boolean): void;
   /** Clears the stencil bits of `mask` (bits another name used earlier in the frame). */
   clearStencil(mask: number): void;
+  /**
+   * Clears the frame before its first pass, the stencil only when `stencil` (a pass of
+   * the plan declares a stencil name); absent: the caller cleared. Should a pass
+   * requested later declare one, the processor clears the stencil then.
+   */
+  clearFrame?(stencil: boolean): void;
   /** Depth of the render-state stack, to prove every pass pops what it pushed. */
   stateDepth(): number;
 }
@@ -124,6 +137,9 @@ export class TechniqueProcessor {
     for (const t of this.techniques) t.start(frameFor(t, requests));
     let plan = planPasses(requests, target.stencilBits);
     this.checkJoins(joins, requests);
+    // A frame no pass of which uses the stencil need not clear it.
+    let stencilCleared = usesStencil(requests);
+    target.clearFrame?.(stencilCleared);
     const reports: PassReport[] = [];
     try {
       for (let index = 0; index < plan.passes.length; index++) {
@@ -146,6 +162,10 @@ export class TechniqueProcessor {
           requests.push(...more);
           plan = this.replan(requests, plan.passes.slice(0, index + 1), plan.stencil, target.stencilBits);
           this.checkJoins(joins, requests);
+          if (target.clearFrame && !stencilCleared && usesStencil(more)) {
+            target.clearStencil(0xff);
+            stencilCleared = true;
+          }
         }
       }
     } finally {

@@ -100,9 +100,8 @@ export class StandardShader extends Shader {
     // An image still loading has no GPU texture yet: the shape is drawn without it.
     const texture = item.texture && geometry.uvs ? this.resources.textures.get(item.texture) : null;
     const bump = normalMap && geometry.uvs ? this.resources.textures.get(normalMap.texture) : null;
-    // Tangents and normals come from the mesh, or are generated where it has none.
-    const meshes =
-      bump && (!geometry.tangents || !geometry.normals) ? this.resources.tangentMeshes : this.resources.meshes;
+    // Only bumped draws bind tangents; they come from the mesh, or are generated where it has none (normals too).
+    const meshes = bump ? this.resources.tangentMeshes : this.resources.meshes;
     const features: StandardFeatures = {
       directionalLights: lights.counts.directional,
       pointLights: lights.counts.point,

@@ -1,11 +1,11 @@
 /**
- * Vertex streams for bump mapping a mesh that lacks tangents or normals (§6.4.4):
+ * Vertex streams for bump mapping a mesh (§6.4.4), with tangents and normals derived where it lacks them:
  * derived on a copy, so the application's mesh keeps exactly the streams it was given.
  */
 import { Mesh } from '../../scene/mesh.js';
 import type { MeshStreams } from '../core/mesh-buffers.js';
 
-/** Normals (the mesh's own, or area-weighted ones), uvs and tangents (the mesh's own, or generated). */
+/** Normals (the mesh's own, or area-weighted ones), uvs and tangents (the mesh's own, or generated): the streams of a bump-mapped draw. */
 export function tangentStreams(mesh: Mesh): MeshStreams {
   if (!mesh.uvs) throw new TypeError(`${mesh.name || 'mesh'}: tangents need uvs`);
   const copy = new Mesh({
@@ -15,6 +15,6 @@ export function tangentStreams(mesh: Mesh): MeshStreams {
     ...(mesh.indices ? { indices: mesh.indices } : {}),
   });
   if (!mesh.tangents) copy.computeTangents();
-  else copy.computeNormals();
+  else if (!mesh.normals) copy.computeNormals();
   return { normals: copy.normals, uvs: copy.uvs, tangents: mesh.tangents ?? copy.tangents };
 }

@@ -1,0 +1,170 @@
+/**
+ * What an effect-free frame leaves out, asserted by counting GL calls (not by timing):
+ * no framebuffer but the canvas, no stencil clear, no vertex stream its program does not
+ * read, no program beyond the standard one. And the image is the one the sRGB frame
+ * target gave.
+ */
+import assert from 'node:assert/strict';
+import { after, describe, test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { PerspectiveCamera } from '../src/scene/camera.js';
+import { box, plane, sphere } from '../src/scene/generators.js';
+import { Group } from '../src/scene/group.js';
+import { AmbientLight, DirectionalLight, PointLight } from '../src/scene/light.js';
+import type { SceneNode } from '../src/scene/node.js';
+import { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
+import { Silhouette } from '../src/scene/silhouette.js';
+import { Bumpmap } from '../src/scene/surface-shading.js';
+import { Texture } from '../src/scene/texture.js';
+import { Transform } from '../src/scene/transform.js';
+import { Renderer } from '../src/techniques/core/renderer.js';
+import { compareImages } from './helpers/image-compare.js';
+
+const size = 96;
+const device = createHeadlessDevice(size, size);
+after(() => device.dispose());
+const camera = new PerspectiveCamera({ position: [2.5, 2, 3.5], target: [0, 0.2, 0], fovY: 0.8 });
+const { gl } = device;
+
+/** The GL calls of one frame that the leave-out rules are about. */
+interface FrameCalls {
+  /** Framebuffers bound (null is the canvas). */
+  framebuffers: (WebGLFramebuffer | null)[];
+  /** Buffer bits of every clear. */
+  clears: number[];
+  /** Attribute locations enabled. */
+  enabled: Set<number>;
+  /** Programs linked. */
+  linked: number;
+}
+
+/** Records the calls `frame` makes on the device's context. */
+function recordCalls(frame: () => void): FrameCalls {
+  const calls: FrameCalls = { framebuffers: [], clears: [], enabled: new Set(), linked: 0 };
+  const context = gl as unknown as Record<string, unknown>;
+  const wrap = <A extends unknown[]>(name: string, record: (...args: A) => void) => {
+    const original = context[name] as (...args: A) => unknown;
+    context[name] = (...args: A) => {
+      record(...args);
+      return original.apply(gl, args);
+    };
+    // headless-gl's context holds its methods as own, bound properties: put the original back.
+    return () => {
+      context[name] = original;
+    };
+  };
+  const restores = [
+    wrap('bindFramebuffer', (_target: number, fb: WebGLFramebuffer | null) => calls.framebuffers.push(fb)),
+    wrap('clear', (mask: number) => calls.clears.push(mask)),
+    wrap('enableVertexAttribArray', (location: number) => calls.enabled.add(location)),
+    wrap('linkProgram', () => calls.linked++),
+  ];
+  try {
+    frame();
+  } finally {
+    for (const restore of restores) restore();
+  }
+  return calls;
+}
+
+/** A floor (its generator gives it tangents and uvs), a sphere and a box, three lights. */
+function effectFree(extra: SceneNode[] = []): Scene {
+  return new Scene(
+    [
+      new AmbientLight({ intensity: 0.2 }),
+      new DirectionalLight({ direction: [-0.4, -1, -0.5], intensity: 0.8 }),
+      new PointLight({ position: [-2, 2, 2], intensity: 6, color: [0.4, 0.6, 1] }),
+      new Group([Transform.rotate(-Math.PI / 2, [1, 0, 0]), new Shape(plane({ width: 4, height: 4 }))]),
+      new Group([
+        Transform.translate(0, 0.5, 0),
+        new Shape(sphere({ radius: 0.5 }), { material: { diffuse: [0.8, 0.3, 0.2], shininess: 40 } }),
+      ]),
+      new Group([
+        Transform.translate(1, 0.25, 0.4),
+        new Shape(box({ size: 0.5 }), { material: { diffuse: [0.2, 0.6, 0.9] } }),
+      ]),
+      ...extra,
+    ],
+    { background: [0.1, 0.1, 0.14, 1] },
+  );
+}
+
+const stencilBit = () => gl.STENCIL_BUFFER_BIT;
+
+describe('an effect-free frame leaves the machinery out', () => {
+  test('it binds only the canvas, clears no stencil, enables position/normal/uv only and links one program', () => {
+    const renderer = new Renderer(device);
+    const scene = effectFree();
+    const first = recordCalls(() => renderer.render(scene, camera));
+    const second = recordCalls(() => renderer.render(scene, camera));
+    console.log(
+      `first frame: ${first.framebuffers.length} framebuffer binds (${first.framebuffers.filter((f) => f !== null).length} not the canvas), clears [${first.clears.map((c) => `0x${c.toString(16)}`).join(', ')}], attributes enabled [${[...first.enabled].join(', ')}], ${first.linked} program(s) linked; second frame: ${second.linked} linked, ${second.enabled.size} attributes enabled`,
+    );
+    console.log(renderer.explain());
+    for (const calls of [first, second]) {
+      assert.deepEqual(
+        calls.framebuffers.filter((f) => f !== null),
+        [],
+        'no framebuffer but the canvas is bound',
+      );
+      assert.ok(calls.clears.length > 0, 'the frame is cleared');
+      assert.ok(
+        calls.clears.every((mask) => (mask & stencilBit()) === 0),
+        'no clear touches the stencil: no pass uses it',
+      );
+    }
+    assert.ok(
+      [...first.enabled].every((l) => l <= 2),
+      `only position, normal and uv streams are enabled, not the floor's tangents (got ${[...first.enabled]})`,
+    );
+    assert.equal(first.linked, 1, 'one program: the standard one, no copy program');
+    assert.equal(second.linked, 0, 'nothing is compiled in a steady frame');
+    assert.equal(renderer.stats.programs, 1);
+    assert.match(renderer.explain(), /frame: draws into the canvas directly/);
+    renderer.dispose();
+  });
+
+  test('drawn into the canvas directly, it shows the image the sRGB frame target gave', () => {
+    const scene = effectFree();
+    const direct = new Renderer(device);
+    direct.render(scene, camera);
+    const image = device.readPixels();
+    direct.dispose();
+    // A technique of one's own (taking no part) keeps the frame in the sRGB target.
+    const throughTarget = new Renderer(device, { techniques: [() => null] });
+    throughTarget.render(scene, camera);
+    assert.match(throughTarget.explain(), /frame: draws into an sRGB frame target .*techniques of your own/);
+    const reference = device.readPixels();
+    throughTarget.dispose();
+    compareImages(
+      { width: size, height: size, data: image },
+      { width: size, height: size, data: reference },
+      { name: 'direct-vs-frame-target', maxRmse: 1, maxMismatchFraction: 0.002 },
+    );
+  });
+
+  test('a frame whose passes use the stencil clears it, and a bump-mapped shape enables its tangents', () => {
+    const texel = new Uint8Array([128, 128, 255, 255]);
+    const normalMap = new Texture({ width: 1, height: 1, data: texel }, { colorSpace: 'linear', mipmaps: false });
+    const renderer = new Renderer(device);
+    const scene = effectFree([
+      new Silhouette({ color: [1, 0.5, 0] }),
+      new Group([
+        Transform.translate(-1, 0.3, 0.5),
+        new Bumpmap({ normalMap }),
+        new Shape(sphere({ radius: 0.3 }), { name: 'bumped' }),
+      ]),
+    ]);
+    const calls = recordCalls(() => renderer.render(scene, camera));
+    console.log(
+      `with a Silhouette and a Bumpmap: clears [${calls.clears.map((c) => `0x${c.toString(16)}`).join(', ')}], attributes enabled [${[...calls.enabled].join(', ')}]`,
+    );
+    assert.ok(
+      calls.clears.some((mask) => (mask & stencilBit()) !== 0),
+      'the Silhouette marks the stencil: it is cleared',
+    );
+    assert.ok(calls.enabled.has(3), 'the bumped sphere reads its tangent stream');
+    renderer.dispose();
+  });
+});
