@@ -22,6 +22,8 @@ interface UniformInfo {
   size: number;
   /** The value last sent; a program keeps its uniforms, so an equal value is not sent again. */
   last?: Float64Array;
+  /** The value converted for the GL call, kept so that a steady frame allocates nothing. */
+  scratch?: Float32Array | Int32Array | Uint32Array;
 }
 
 /** A linked GLSL ES 3.00 program with its active uniforms looked up once. */
@@ -96,17 +98,25 @@ export class GpuProgram extends GpuResource {
    * Names the program does not use are ignored (the compiler may have dropped them).
    */
   set(values: Record<string, UniformValue>): void {
-    const { gl } = this.owner;
-    for (const name in values) {
-      const u = this.uniforms.get(name);
-      if (!u) continue;
-      const value = values[name]!;
-      const v: ArrayLike<number> =
-        typeof value === 'number' ? [value] : typeof value === 'boolean' ? [value ? 1 : 0] : value;
-      if (u.last && sameValues(u.last, v)) continue;
-      u.last = Float64Array.from(v);
-      setUniform(gl, u, v, name, this.label);
+    for (const name in values) this.setOne(name, values[name]!);
+  }
+
+  /** Sets one uniform by name, as `set` does, without a record to allocate per draw. */
+  setOne(name: string, value: UniformValue): void {
+    const u = this.uniforms.get(name);
+    if (!u) return;
+    if (typeof value === 'number' || typeof value === 'boolean') {
+      const x = typeof value === 'number' ? value : value ? 1 : 0;
+      if (u.last?.length === 1 && u.last[0] === x) return;
+      if (u.last?.length !== 1) u.last = new Float64Array(1);
+      u.last[0] = x;
+      setUniform(this.owner.gl, u, u.last, name, this.label);
+      return;
     }
+    if (u.last && sameValues(u.last, value)) return;
+    if (u.last?.length !== value.length) u.last = new Float64Array(value.length);
+    for (let i = 0; i < value.length; i++) u.last[i] = value[i]!;
+    setUniform(this.owner.gl, u, value, name, this.label);
   }
 
   /** Binds a texture to the sampler uniform `name`. */
@@ -149,35 +159,39 @@ function setUniform(
   name: string,
   label: string,
 ): void {
-  const f = v instanceof Float32Array ? v : Float32Array.from(v as ArrayLike<number>);
+  const isInteger = u.type === gl.INT || u.type === gl.BOOL || u.type === gl.INT_VEC2;
+  const make = u.type === gl.UNSIGNED_INT ? Uint32Array : isInteger ? Int32Array : Float32Array;
+  if (!(u.scratch instanceof make) || u.scratch.length !== v.length) u.scratch = new make(v.length);
+  const f = u.scratch;
+  for (let i = 0; i < v.length; i++) f[i] = v[i]!;
   switch (u.type) {
     case gl.FLOAT:
-      gl.uniform1fv(u.location, f);
+      gl.uniform1fv(u.location, f as Float32Array);
       break;
     case gl.FLOAT_VEC2:
-      gl.uniform2fv(u.location, f);
+      gl.uniform2fv(u.location, f as Float32Array);
       break;
     case gl.FLOAT_VEC3:
-      gl.uniform3fv(u.location, f);
+      gl.uniform3fv(u.location, f as Float32Array);
       break;
     case gl.FLOAT_VEC4:
-      gl.uniform4fv(u.location, f);
+      gl.uniform4fv(u.location, f as Float32Array);
       break;
     case gl.FLOAT_MAT3:
-      gl.uniformMatrix3fv(u.location, false, f);
+      gl.uniformMatrix3fv(u.location, false, f as Float32Array);
       break;
     case gl.FLOAT_MAT4:
-      gl.uniformMatrix4fv(u.location, false, f);
+      gl.uniformMatrix4fv(u.location, false, f as Float32Array);
       break;
     case gl.INT:
     case gl.BOOL:
-      gl.uniform1iv(u.location, Int32Array.from(v as ArrayLike<number>));
+      gl.uniform1iv(u.location, f as Int32Array);
       break;
     case gl.INT_VEC2:
-      gl.uniform2iv(u.location, Int32Array.from(v as ArrayLike<number>));
+      gl.uniform2iv(u.location, f as Int32Array);
       break;
     case gl.UNSIGNED_INT:
-      gl.uniform1uiv(u.location, Uint32Array.from(v as ArrayLike<number>));
+      gl.uniform1uiv(u.location, f as Uint32Array);
       break;
     default:
       throw new GLError(

@@ -30,6 +30,8 @@ export interface ModuleCache {
   dispose(): void;
   /** Dynamic textures rendered so far, if the cache holds such (shadow maps). */
   readonly renders?: number;
+  /** Makes the next frame render its dynamic textures again, if the cache holds such. */
+  invalidate?(): void;
 }
 
 /** The caches effect modules add, by name. */
@@ -127,6 +129,12 @@ export class RenderResources {
     let renders = this.environmentMaps.renders;
     for (const { cache } of this.moduleCaches.values()) renders += cache.renders ?? 0;
     return renders;
+  }
+
+  /** Makes the next frame render every cached shadow map and environment cube again. */
+  invalidateDynamicTextures(): void {
+    this.environmentMaps.invalidate();
+    for (const { cache } of this.moduleCaches.values()) cache.invalidate?.();
   }
 
   /** Ends a frame: frees meshes and textures that no frame used for a while. */

@@ -617,6 +617,16 @@ export class CoreRenderer {
     );
   }
 
+  /**
+   * Renders every shadow map and environment cube again on the next frame, although
+   * nothing they show has changed as far as the renderer can tell: for a scene that
+   * changes in ways it does not see (a texture's pixels edited in place, say), or to
+   * time a frame that renders them, as a dynamic scene does.
+   */
+  invalidate(): void {
+    this.resources.invalidateDynamicTextures();
+  }
+
   /** Frees every GPU object the renderer made. */
   dispose(): void {
     this.resources.dispose();

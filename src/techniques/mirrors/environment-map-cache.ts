@@ -60,6 +60,11 @@ export class EnvironmentMapCache {
     this.renders++;
   }
 
+  /** Forgets what every cube shows, so the next frame renders each again (its target is kept). */
+  invalidate(): void {
+    for (const byInstance of this.entries.values()) for (const entry of byInstance.values()) entry.signature = null;
+  }
+
   /** Frees cubes no frame has used since `frame`. */
   evictUnusedSince(frame: number): void {
     for (const [shape, byInstance] of this.entries) {

@@ -17,8 +17,18 @@ import { Shader } from './shader.js';
 import type { ShadingOptions } from './options.js';
 import { INSTANCE_FLOATS } from '../core/mesh-buffers.js';
 import type { Texture } from '../../scene/texture.js';
+import { srgbToLinear, type Color3 } from '../../scene/color.js';
 
 const noLight = new Float32Array(3);
+const identity3 = new Float64Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
+
+/** `color` decoded from sRGB into `out`: the material's linear colour without an array per draw. */
+function linear3(out: Float64Array, color: Color3): Float64Array {
+  out[0] = srgbToLinear(color[0]);
+  out[1] = srgbToLinear(color[1]);
+  out[2] = srgbToLinear(color[2]);
+  return out;
+}
 
 /** A light of the item whose shadow lookup is merged into the full-shading program. */
 interface ShadowedViewLight {
@@ -49,6 +59,15 @@ export interface SurfaceNormalMap {
 /** Draws draw items with the standard program for their feature set. */
 export class StandardShader extends Shader {
   private readonly packed = new WeakMap<readonly ViewLight[], LightUniforms>();
+  /** Per-draw values computed into these, so that a steady frame allocates nothing per draw. */
+  private readonly scratch = {
+    normalMatrix64: new Float64Array(9),
+    modelView32: new Float32Array(16),
+    normalMatrix32: new Float32Array(9),
+    diffuse: new Float64Array(3),
+    specular: new Float64Array(3),
+    emissive: new Float64Array(3),
+  };
 
   constructor(
     private readonly resources: RenderResources,
@@ -131,22 +150,27 @@ export class StandardShader extends Shader {
     );
     program.use();
     const single = options.singleLight !== undefined;
+    const scratch = this.scratch;
     if (!instances) {
-      const normalMatrix = mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create();
-      program.set({ uModelView: Float32Array.from(item.modelView), uNormalMatrix: Float32Array.from(normalMatrix) });
+      // A singular model-view matrix (a zero scale) leaves the identity's normals.
+      const normalMatrix = mat3.normalFromMat4(scratch.normalMatrix64 as unknown as mat3, item.modelView)
+        ? scratch.normalMatrix64
+        : identity3;
+      scratch.modelView32.set(item.modelView);
+      scratch.normalMatrix32.set(normalMatrix);
+      program.setOne('uModelView', scratch.modelView32);
+      program.setOne('uNormalMatrix', scratch.normalMatrix32);
     }
-    program.set({
-      ...lights.values,
-      uProjection: view.projection,
-      uOrthographic: view.camera.orthographic,
-      uFragmentDepth: view.fragmentDepthCoefficients,
-      uDiffuse: material.linearDiffuse(),
-      uSpecular: material.linearSpecular(),
-      uShininess: material.shininess,
-      uEmissive: single ? noLight : material.linearEmissive(),
-      uAlpha: material.alpha,
-      ...uniforms,
-    });
+    program.set(lights.values);
+    program.setOne('uProjection', view.projection);
+    program.setOne('uOrthographic', view.camera.orthographic);
+    program.setOne('uFragmentDepth', view.fragmentDepthCoefficients);
+    program.setOne('uDiffuse', linear3(scratch.diffuse, material.diffuse));
+    program.setOne('uSpecular', linear3(scratch.specular, material.specular));
+    program.setOne('uShininess', material.shininess);
+    program.setOne('uEmissive', single ? noLight : linear3(scratch.emissive, material.emissive));
+    program.setOne('uAlpha', material.alpha);
+    program.set(uniforms);
     // A mirroring transform (negative determinant) flips the winding of front faces,
     // also a reflected camera's (a mirror pass's view), and the sense of n x t.
     const mirrored = mat4.determinant(item.modelView) < 0;

@@ -124,6 +124,11 @@ export class ShadowMapCache {
     this.renders++;
   }
 
+  /** Forgets what every map shows, so the next frame renders each again (its storage is kept). */
+  invalidate(): void {
+    for (const entry of this.entries.values()) entry.signature = null;
+  }
+
   /** Frees maps no frame has used since `frame`. */
   evictUnusedSince(frame: number): void {
     for (const [light, entry] of this.entries) {
