@@ -4,7 +4,7 @@
  * knobs against a reference image, and writes bench/results/latest.{json,md} and
  * error-vs-time.svg. Started by bench/run.mjs, which provides the X display.
  *
- * Flags: --quick (fewer frames), --scene NAME, --backend node|chromium; --csg runs only
+ * Flags: --quick (fewer frames), --scene NAME, --backend node|chromium, --skip-knobs (scenes only); --csg runs only
  * the CSG benchmark (bench/csg-bench.ts) and writes bench/results/csg.{json,md}, csg-scaling.svg;
  * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
  * bench/results/shadows.{json,md}; --mirrors runs only the mirror benchmark (bench/mirror-bench.ts) and
@@ -58,6 +58,7 @@ const { values: flags } = parseArgs({
     combo: { type: 'boolean', default: false },
     culling: { type: 'boolean', default: false },
     profile: { type: 'boolean', default: false },
+    'skip-knobs': { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -316,7 +317,7 @@ for (const name of backends) {
     log(`${name}: ${backend.info.renderer}`);
     infos.push(backend.info);
     runs.push(...(await timeScenes(backend)));
-    knobs.push(...(await runKnobs(backend, standardRendererQuality)));
+    if (!flags['skip-knobs']) knobs.push(...(await runKnobs(backend, standardRendererQuality)));
   } finally {
     await backend.close();
   }
@@ -342,13 +343,17 @@ mkdirSync(resultsDir, { recursive: true });
 const written = [
   ['latest.json', `${JSON.stringify(results, null, 2)}\n`],
   ['latest.md', `${markdownReport(results)}\n`],
-  [
-    'error-vs-time.svg',
-    errorVsTimeSvg(
-      knobs,
-      `standard renderer, ${settings.knobScene} at ${settings.width}×${settings.height}: error vs frame time`,
-    ),
-  ],
+  ...(knobs.length === 0
+    ? []
+    : ([
+        [
+          'error-vs-time.svg',
+          errorVsTimeSvg(
+            knobs,
+            `standard renderer, ${settings.knobScene} at ${settings.width}×${settings.height}: error vs frame time`,
+          ),
+        ],
+      ] as const)),
 ] as const;
 for (const [file, text] of written) writeFileSync(join(resultsDir, file), text);
 for (const r of results.ratios)

@@ -93,7 +93,7 @@ function effectFree(extra: SceneNode[] = []): Scene {
 const stencilBit = () => gl.STENCIL_BUFFER_BIT;
 
 describe('an effect-free frame leaves the machinery out', () => {
-  test('it binds only the canvas, clears no stencil, enables position/normal/uv only and links one program', () => {
+  test('it binds only the canvas, clears no stencil, enables the position and normal streams only and links one program', () => {
     const renderer = new Renderer(device);
     const scene = effectFree();
     const first = recordCalls(() => renderer.render(scene, camera));
@@ -114,9 +114,10 @@ describe('an effect-free frame leaves the machinery out', () => {
         'no clear touches the stencil: no pass uses it',
       );
     }
-    assert.ok(
-      [...first.enabled].every((l) => l <= 2),
-      `only position, normal and uv streams are enabled, not the floor's tangents (got ${[...first.enabled]})`,
+    assert.deepEqual(
+      [...first.enabled].sort(),
+      [0, 1],
+      "only the position and normal streams the standard program reads are enabled, not the floor's uvs and tangents",
     );
     assert.equal(first.linked, 1, 'one program: the standard one, no copy program');
     assert.equal(second.linked, 0, 'nothing is compiled in a steady frame');
@@ -164,7 +165,7 @@ describe('an effect-free frame leaves the machinery out', () => {
       calls.clears.some((mask) => (mask & stencilBit()) !== 0),
       'the Silhouette marks the stencil: it is cleared',
     );
-    assert.ok(calls.enabled.has(3), 'the bumped sphere reads its tangent stream');
+    assert.ok(calls.enabled.has(2) && calls.enabled.has(3), 'the bumped sphere reads its uv and tangent streams');
     renderer.dispose();
   });
 });

@@ -195,7 +195,11 @@ describe('Halo', () => {
     assert.match(explain, /left out: HaloTechnique \(no shape is under a Halo\)/);
     const programs = renderer.stats.programs;
     render(haloScene(true), ortho, renderer);
-    assert.equal(renderer.stats.programs, programs + 3, 'a Halo adds its mark, glow and composite programs');
+    assert.equal(
+      renderer.stats.programs,
+      programs + 5,
+      'a Halo adds its mark, glow and composite programs; its glow blends in linear light, so the frame goes through the sRGB frame target: its copy, and the standard program writing linear light',
+    );
     renderer.dispose();
   });
 
@@ -618,7 +622,11 @@ describe('TextureEdges', () => {
       `buffers ${buffers} -> ${device.resources.count('buffer')}, programs ${programs} -> ${renderer.stats.programs}`,
     );
     assert.equal(device.resources.count('buffer'), buffers + 1, 'two shapes of one mesh share one edge buffer');
-    assert.equal(renderer.stats.programs, programs + 1, 'one stroke program');
+    assert.equal(
+      renderer.stats.programs,
+      programs + 3,
+      'one stroke program; the strokes blend in linear light, so the frame goes through the sRGB frame target: its copy, and the standard program writing linear light',
+    );
     assert.match(renderer.explain(), /texture-edges \[non-shading\]/);
     renderer.render(shapes(false), ortho);
     assert.doesNotMatch(renderer.explain(), /texture-edges \[/);

@@ -4,10 +4,23 @@ import { AttributeLocation } from '../../gl/program.js';
 import { GpuVertexArray } from '../../gl/vertex-array.js';
 import type { Mesh } from '../../scene/mesh.js';
 
-/** A mesh on the GPU: one VAO over its vertex streams and index buffer. */
+/**
+ * Vertex streams beside the positions, as bits: a program reads some of them, and only
+ * those are enabled in the vertex array it draws with (an enabled stream is fetched per
+ * vertex whether or not the program reads it).
+ */
+export const VertexStreams = { normals: 1, uvs: 2, tangents: 4, all: 7 } as const;
+
+/** A mesh on the GPU: its vertex streams and index buffer, and a VAO per set of streams drawn with. */
 export interface MeshBuffers {
-  readonly vao: GpuVertexArray;
-  readonly buffers: readonly GpuBuffer[];
+  readonly positions: GpuBuffer;
+  readonly normals: GpuBuffer | undefined;
+  readonly uvs: GpuBuffer | undefined;
+  readonly tangents: GpuBuffer | undefined;
+  readonly indices: GpuBuffer | undefined;
+  /** Vertex arrays by stream bits (of those the mesh has), made on first use. */
+  readonly vaos: Map<number, GpuVertexArray>;
+  readonly label: string;
   readonly count: number;
   readonly indexType: GLenum | null;
   readonly epoch: number;
@@ -21,46 +34,69 @@ export interface MeshStreams {
   readonly tangents?: Float32Array | undefined;
 }
 
-/** Uploads `mesh`'s positions, the given streams and its indices under one VAO. */
+/** Uploads `mesh`'s positions, the given streams and its indices; vertex arrays are made as draws ask. */
 export function uploadMesh(device: GLDevice, mesh: Mesh, streams: MeshStreams, label: string): MeshBuffers {
   const { gl } = device;
-  const vao = new GpuVertexArray(device, label);
+  const buffer = (data: Float32Array | undefined, name: string) =>
+    data ? new GpuBuffer(device, 'vertex', data, `${label} ${name}`) : undefined;
+  // An index buffer binds to a VAO; none may be bound while it is created.
+  gl.bindVertexArray(null);
+  const indices = mesh.indices ? new GpuBuffer(device, 'index', mesh.indices, `${label} indices`) : undefined;
+  return {
+    positions: buffer(mesh.positions, 'positions')!,
+    normals: buffer(streams.normals, 'normals'),
+    uvs: buffer(streams.uvs, 'uvs'),
+    tangents: buffer(streams.tangents, 'tangents'),
+    indices,
+    vaos: new Map(),
+    label,
+    indexType: mesh.indices ? (mesh.indices instanceof Uint32Array ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT) : null,
+    count: mesh.indices ? mesh.indices.length : mesh.vertexCount,
+    epoch: device.epoch,
+    version: mesh.version,
+  };
+}
+
+/** The VAO of `entry` enabling positions and the streams of `streams` the mesh has. */
+function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): GpuVertexArray {
+  const { gl } = device;
+  const bits =
+    (entry.normals ? streams & VertexStreams.normals : 0) |
+    (entry.uvs ? streams & VertexStreams.uvs : 0) |
+    (entry.tangents ? streams & VertexStreams.tangents : 0);
+  const cached = entry.vaos.get(bits);
+  if (cached) return cached;
+  const vao = new GpuVertexArray(device, `${entry.label} (streams ${bits})`);
   vao.bind();
-  const buffers: GpuBuffer[] = [];
-  const stream = (data: Float32Array | undefined, location: number, size: number, name: string) => {
-    if (!data) return;
-    buffers.push(new GpuBuffer(device, 'vertex', data, `${label} ${name}`));
+  const stream = (buffer: GpuBuffer | undefined, location: number, size: number) => {
+    if (!buffer) return;
+    gl.bindBuffer(gl.ARRAY_BUFFER, buffer.handle);
     gl.enableVertexAttribArray(location);
     gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
   };
-  stream(mesh.positions, AttributeLocation.position, 3, 'positions');
-  stream(streams.normals, AttributeLocation.normal, 3, 'normals');
-  stream(streams.uvs, AttributeLocation.uv, 2, 'uvs');
-  stream(streams.tangents, AttributeLocation.tangent, 4, 'tangents');
-  let indexType: GLenum | null = null;
-  let count = mesh.vertexCount;
-  if (mesh.indices) {
-    buffers.push(new GpuBuffer(device, 'index', mesh.indices, `${label} indices`));
-    indexType = mesh.indices instanceof Uint32Array ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT;
-    count = mesh.indices.length;
-  }
+  stream(entry.positions, AttributeLocation.position, 3);
+  if (bits & VertexStreams.normals) stream(entry.normals, AttributeLocation.normal, 3);
+  if (bits & VertexStreams.uvs) stream(entry.uvs, AttributeLocation.uv, 2);
+  if (bits & VertexStreams.tangents) stream(entry.tangents, AttributeLocation.tangent, 4);
+  if (entry.indices) gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, entry.indices.handle);
   gl.bindVertexArray(null);
-  return { vao, buffers, count, indexType, epoch: device.epoch, version: mesh.version };
+  entry.vaos.set(bits, vao);
+  return vao;
 }
 
-/** Binds the VAO and issues the draw call. */
-export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers): void {
+/** Binds the VAO of `streams` and issues the draw call. */
+export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers, streams: number = VertexStreams.all): void {
   const { gl } = device;
-  entry.vao.bind();
+  vertexArray(device, entry, streams).bind();
   if (entry.indexType !== null) gl.drawElements(gl.TRIANGLES, entry.count, entry.indexType, 0);
   else gl.drawArrays(gl.TRIANGLES, 0, entry.count);
   gl.bindVertexArray(null);
 }
 
-/** Frees the VAO and buffers. */
+/** Frees the VAOs and buffers. */
 export function releaseMeshBuffers(entry: MeshBuffers): void {
-  entry.vao.dispose();
-  for (const b of entry.buffers) b.dispose();
+  for (const vao of entry.vaos.values()) vao.dispose();
+  for (const b of [entry.positions, entry.normals, entry.uvs, entry.tangents, entry.indices]) b?.dispose();
 }
 
 /** Floats per instance of an instanced draw: a model-view matrix and a normal matrix. */
@@ -68,8 +104,8 @@ export const INSTANCE_FLOATS = 25;
 
 /**
  * Uploads meshes on first use and again when their version changes or the context
- * was restored. Only the streams a mesh has are uploaded; programs that need fewer
- * (depth passes read positions only) simply leave the others unread.
+ * was restored. Only the streams a mesh has are uploaded, and a draw enables only the
+ * streams its program reads (depth passes read positions only).
  */
 export class MeshBufferCache {
   private readonly entries = new Map<Mesh, { buffers: MeshBuffers; lastUsed: number }>();
@@ -91,7 +127,7 @@ export class MeshBufferCache {
       cached &&
       cached.buffers.epoch === this.device.epoch &&
       cached.buffers.version === mesh.version &&
-      cached.buffers.vao.alive
+      cached.buffers.positions.alive
     ) {
       cached.lastUsed = this.clock.frame;
       return cached.buffers;
@@ -112,9 +148,9 @@ export class MeshBufferCache {
     }
   }
 
-  /** Binds the mesh's VAO and issues its draw call. */
-  draw(mesh: Mesh): void {
-    drawMeshBuffers(this.device, this.get(mesh));
+  /** Binds the mesh's VAO of `streams` (the streams the program reads; default all it has) and issues its draw call. */
+  draw(mesh: Mesh, streams: number = VertexStreams.all): void {
+    drawMeshBuffers(this.device, this.get(mesh), streams);
   }
 
   /**
@@ -123,13 +159,14 @@ export class MeshBufferCache {
    * instance streams are switched off again afterwards, so other programs see the
    * mesh's VAO as before.
    */
-  drawInstanced(mesh: Mesh, matrices: Float32Array, count: number): void {
+  drawInstanced(mesh: Mesh, matrices: Float32Array, count: number, streams: number = VertexStreams.all): void {
     const { gl } = this.device;
     const entry = this.get(mesh);
+    const vao = vertexArray(this.device, entry, streams);
     if (!this.instances?.alive)
       this.instances = new GpuBuffer(this.device, 'vertex', matrices, `instance matrices${this.suffix}`);
     else this.instances.upload(matrices);
-    entry.vao.bind();
+    vao.bind();
     gl.bindBuffer(gl.ARRAY_BUFFER, this.instances.handle);
     const stride = INSTANCE_FLOATS * 4;
     const columns: [number, number, number][] = [

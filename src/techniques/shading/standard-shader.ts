@@ -15,7 +15,7 @@ import type { PassView } from '../core/pass-view.js';
 import type { RenderResources } from '../core/render-resources.js';
 import { Shader } from './shader.js';
 import type { ShadingOptions } from './options.js';
-import { INSTANCE_FLOATS } from '../core/mesh-buffers.js';
+import { INSTANCE_FLOATS, VertexStreams } from '../core/mesh-buffers.js';
 import type { Texture } from '../../scene/texture.js';
 import { srgbToLinear, type Color3 } from '../../scene/color.js';
 
@@ -210,8 +210,13 @@ export class StandardShader extends Shader {
       },
     });
     try {
-      if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count);
-      else meshes.draw(geometry);
+      // The streams the program reads (USE_NORMALS, USE_UV, USE_NORMAL_MAP), and no others.
+      const streams =
+        (features.normals ? VertexStreams.normals : 0) |
+        (features.diffuseMap || features.normalMap ? VertexStreams.uvs : 0) |
+        (features.normalMap ? VertexStreams.tangents : 0);
+      if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count, streams);
+      else meshes.draw(geometry, streams);
     } finally {
       device.state.pop();
     }

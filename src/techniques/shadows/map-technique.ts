@@ -33,6 +33,9 @@ import { SoftShadowStorage, type ShadowMapStorage } from './map-cache.js';
 import { SHADOW_WIDTH_MAP_LIMIT, SHADOW_WIDTH_MAX_TEXELS } from './width-map.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 
+/** The vertex streams the shadow depth programs read beside the positions: none. */
+const depthOnly = 0;
+
 /** Texture coordinates and window depth from clip space: ×½ + ½ on every axis. */
 const clipToTexture = mat4.fromValues(0.5, 0, 0, 0, 0, 0.5, 0, 0, 0, 0, 0.5, 0, 0.5, 0.5, 0.5, 1);
 
@@ -307,7 +310,7 @@ export class ShadowMapTechnique extends Technique {
         uPerspective: frustum.perspective,
       });
     }
-    resources.meshes.draw(shape.geometry);
+    resources.meshes.draw(shape.geometry, depthOnly);
     resources.countDraw(shape.geometry.triangleCount);
     return true;
   }
@@ -352,7 +355,7 @@ export class ShadowMapTechnique extends Technique {
         uLightModelView: Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, view, worldMatrix)),
       });
       for (const shape of shapes) {
-        resources.meshes.draw(shape.geometry);
+        resources.meshes.draw(shape.geometry, depthOnly);
         resources.countDraw(shape.geometry.triangleCount);
       }
     });
