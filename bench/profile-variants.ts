@@ -45,9 +45,20 @@ export const profileVariants: readonly ProfileVariant[] = [
     suspects: { fragmentDepth: true },
   },
   {
+    name: 'raw + per-draw state',
+    adds: 'face culling enabled before and disabled after every draw, and the VAO unbound, as the state push/pop does',
+    suspects: { perDrawState: true },
+  },
+  {
     name: 'raw + all of the above',
     adds: 'every suspect at once, with the 32-bit float depth target',
-    suspects: { frameTarget: 'depth32f-stencil8', stencilClear: true, tangents: true, fragmentDepth: true },
+    suspects: {
+      frameTarget: 'depth32f-stencil8',
+      stencilClear: true,
+      tangents: true,
+      fragmentDepth: true,
+      perDrawState: true,
+    },
   },
   { name: 'effectgraph', adds: 'the library', suspects: null },
 ];

@@ -23,6 +23,11 @@ export interface RawSuspects {
   readonly tangents?: boolean;
   /** Write `gl_FragDepth` from the fragment shader (effectgraph's depth convention on contexts without clip control). */
   readonly fragmentDepth?: boolean;
+  /**
+   * Per draw, as effectgraph's state push/pop does: enable face culling before the draw
+   * and disable it after, and unbind the VAO.
+   */
+  readonly perDrawState?: boolean;
 }
 
 /** The raw loop bound to one scene on one context. */
@@ -279,8 +284,13 @@ export function rawFrame(
       gl.uniform3fv(u.diffuse, d.diffuse);
       gl.uniform3fv(u.specular, d.specular);
       gl.uniform1f(u.shininess, d.shininess);
+      if (suspects.perDrawState) gl.enable(gl.CULL_FACE);
       gl.bindVertexArray(d.mesh.vao);
       gl.drawElements(gl.TRIANGLES, d.mesh.count, d.mesh.indexType, 0);
+      if (suspects.perDrawState) {
+        gl.bindVertexArray(null);
+        gl.disable(gl.CULL_FACE);
+      }
     }
     gl.bindVertexArray(null);
     if (target && copy) {
