@@ -822,7 +822,9 @@ describe('NPR shading ignores shadows (§3.8.1)', () => {
   };
   for (const merge of [true, false]) {
     test(`a Shadowed NPR shape renders the same with and without the caster; an NPR caster still casts (${merge ? 'merged lookups' : 'light passes'})`, () => {
-      const renderer = new Renderer(device, { mergeShadowLookups: merge });
+      // A technique of one's own (taking no part) keeps every frame in the sRGB frame target, so the frames with
+      // and without the caster take the same path (without it no light is shadowed: the canvas directly).
+      const renderer = new Renderer(device, { mergeShadowLookups: merge, techniques: [() => null] });
       const standardWith = render(scene(null, true), camera, size, renderer).pixels;
       const standardWithout = render(scene(null, false), camera, size, renderer).pixels;
       const image = (data: Uint8Array) => ({ width: size, height: size, data });
