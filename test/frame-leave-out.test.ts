@@ -18,7 +18,7 @@ import { Silhouette } from '../src/scene/silhouette.js';
 import { Bumpmap } from '../src/scene/surface-shading.js';
 import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/techniques/core/renderer.js';
+import { Renderer } from '../src/renderer.js';
 import { compareImages } from './helpers/image-compare.js';
 
 const size = 96;
