@@ -345,7 +345,9 @@ class ManualEyeCamera extends Camera {
 }
 
 test('stereo eyes differ exactly by the eye offset: each eye matches a hand-built off-axis camera', () => {
-  const renderer = new Renderer(device);
+  // A technique of one's own (taking no part) keeps the effect-free eyes in the sRGB frame target too, so the
+  // bit-exact comparison with the anaglyph compares views, not output paths.
+  const renderer = new Renderer(device, { techniques: [() => null] });
   const scene = focusScene();
   const separation = 0.4,
     convergence = 6;
@@ -371,7 +373,7 @@ test('stereo eyes differ exactly by the eye offset: each eye matches a hand-buil
   // Side by side: each half is one eye at half the width.
   const half = createHeadlessDevice(size / 2, size);
   try {
-    const halfRenderer = new Renderer(half);
+    const halfRenderer = new Renderer(half, { techniques: [() => null] });
     scene.effects = [];
     halfRenderer.render(scene, new ManualEyeCamera(camera, -separation / 2, convergence));
     const leftHalf = half.readPixels();
@@ -585,7 +587,9 @@ test('motion blur averages the scene posed at the shutter times, and leaves it p
 });
 
 test('two-pass motion blur: one evaluation and stretched trails come closer to the accumulated blur than the still frame', () => {
-  const renderer = new Renderer(device);
+  // A technique of one's own (taking no part) keeps the still frame in the sRGB frame target too, so it can be
+  // compared bit for bit with a motion-blurred frame in which nothing moves.
+  const renderer = new Renderer(device, { techniques: [() => null] });
   const mover = Transform.translate(-0.8, 0, 0);
   const scene = new Scene([
     new AmbientLight({ intensity: 0.4 }),
