@@ -22,7 +22,8 @@ describe('effectgraph render (CLI)', () => {
     const out = join(outputDir, 'cli-basic.png');
     const run = runCli('render', sceneFile, '-o', out, '--size', '320x240');
     assert.equal(run.status, 0, run.stderr);
-    assert.match(run.stdout, /wrote .*cli-basic\.png \(320x240, 2 passes, 7 draw calls\)/);
+    // Drawn straight into the canvas: the main pass only, no copy of a frame target.
+    assert.match(run.stdout, /wrote .*cli-basic\.png \(320x240, 1 passes, 6 draw calls\)/);
     const image = readPng(out);
     assert.equal(image.width, 320);
     assert.equal(image.height, 240);

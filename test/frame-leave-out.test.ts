@@ -24,7 +24,8 @@ import { compareImages } from './helpers/image-compare.js';
 const size = 96;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
-const camera = new PerspectiveCamera({ position: [2.5, 2, 3.5], target: [0, 0.2, 0], fovY: 0.8 });
+// A far/near ratio of 500, as the bench scenes have: the canvas's 24-bit depth serves it (1e3 and less).
+const camera = new PerspectiveCamera({ position: [2.5, 2, 3.5], target: [0, 0.2, 0], fovY: 0.8, near: 0.1, far: 50 });
 const { gl } = device;
 
 /** The GL calls of one frame that the leave-out rules are about. */
@@ -143,6 +144,14 @@ describe('an effect-free frame leaves the machinery out', () => {
       { width: size, height: size, data: reference },
       { name: 'direct-vs-frame-target', maxRmse: 1, maxMismatchFraction: 0.002 },
     );
+  });
+
+  test('a camera whose far/near ratio exceeds what 24-bit depth resolves keeps the float-depth frame target', () => {
+    const renderer = new Renderer(device);
+    renderer.render(effectFree(), new PerspectiveCamera({ position: [2.5, 2, 3.5], target: [0, 0.2, 0], near: 0.01 }));
+    console.log(renderer.explain().split('\n')[1]);
+    assert.match(renderer.explain(), /frame: draws into an sRGB frame target .*far\/near ratio 1e\+5/);
+    renderer.dispose();
   });
 
   test('a frame whose passes use the stencil clears it, and a bump-mapped shape enables its tangents', () => {

@@ -531,7 +531,9 @@ describe('frame statistics', () => {
   test('the renderer reports passes, draw calls, state changes, programs, targets and bytes', () => {
     const own = createHeadlessDevice(size, size);
     const renderer = new Renderer(own);
-    renderer.render(litScene(), new PerspectiveCamera({ position: [0, 1, 4], target: [0, 0, 0] }));
+    // far/near 500: the canvas's 24-bit depth serves it, so an effect-free frame needs no frame target.
+    const camera = new PerspectiveCamera({ position: [0, 1, 4], target: [0, 0, 0], near: 0.1, far: 50 });
+    renderer.render(litScene(), camera);
     const s = renderer.stats;
     console.log(`stats: ${JSON.stringify(s)}`);
     assert.equal(s.triangles, sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }).triangleCount + 24);
@@ -539,7 +541,7 @@ describe('frame statistics', () => {
     assert.equal(s.renderTargets, 0, 'an effect-free frame draws into the canvas');
     // Glass blends in linear light: the frame goes through the sRGB frame target and its copy.
     const glass = new Shape(box({ size: 0.2 }), { material: { diffuse: [1, 1, 1], alpha: 0.5 } });
-    renderer.render(litScene([glass]), new PerspectiveCamera({ position: [0, 1, 4], target: [0, 0, 0] }));
+    renderer.render(litScene([glass]), camera);
     assert.equal(s.triangles, sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }).triangleCount + 36 + 1);
     assert.equal(s.renderTargets, 1, 'one frame target');
     assert.ok(s.gpuBytes >= size * size * (4 + 8), 'the frame target colour and depth are counted');

@@ -31,7 +31,17 @@ export interface FrameNeeds {
   readonly ownDepthConvention: boolean;
   /** Whether the renderer has techniques of the user's own, which may add light passes. */
   readonly customTechniques: boolean;
+  /** The camera's far/near ratio (0 for an orthographic camera, whose depth is linear). */
+  readonly depthRange: number;
 }
+
+/**
+ * The largest far/near ratio for which a frame is drawn with the canvas's 24-bit depth
+ * instead of the frame target's float depth: 24 bits resolve about `ratio × 6e-8` of the
+ * distance at the far plane, and in test/extreme-cases.test.ts's z-fighting table
+ * (planes 0.001 apart at 100 units) the canvas's depth holds at 1e3 and fails at 1e4.
+ */
+const CANVAS_DEPTH_RANGE = 1e3;
 
 /**
  * Why a frame drawn for the canvas needs the sRGB frame target (linear-light blending,
@@ -47,6 +57,10 @@ function frameTargetNeeds(needs: FrameNeeds): string[] {
     reasons.push('passes blend colour over colour (glass, mirror surfaces, halos, strokes) in linear light');
   if (needs.ownDepthConvention) reasons.push('CSG needs its own depth convention in a target of its format');
   if (needs.customTechniques) reasons.push('techniques of your own may add light passes, which blend in linear light');
+  if (needs.depthFormat !== 'depth24-stencil8' && needs.depthRange > CANVAS_DEPTH_RANGE)
+    reasons.push(
+      `the camera's far/near ratio ${needs.depthRange.toExponential(0)} needs the ${needs.depthFormat} depth beyond the canvas's 24 bits`,
+    );
   return reasons;
 }
 

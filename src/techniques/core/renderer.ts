@@ -175,6 +175,7 @@ export class CoreRenderer {
       depthFormat: convention.depthFormat,
       ownDepthConvention: declared.modules.some((m) => m.depthConvention !== undefined),
       customTechniques: this.customTechniques,
+      depthRange: camera.orthographic ? 0 : camera.far / camera.near,
     });
     let globalPasses: GlobalPassReport[] = [];
     if (route.kind === 'scene') renderScene(route.into, route.output);
