@@ -4,7 +4,7 @@
  * knobs against a reference image, and writes bench/results/latest.{json,md} and
  * error-vs-time.svg. Started by bench/run.mjs, which provides the X display.
  *
- * Flags: --quick (fewer frames), --scene NAME, --backend node|chromium; --csg runs only
+ * Flags: --quick (fewer frames), --scene NAME, --backend node|chromium, --skip-knobs (scenes only); --csg runs only
  * the CSG benchmark (bench/csg-bench.ts) and writes bench/results/csg.{json,md}, csg-scaling.svg;
  * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
  * bench/results/shadows.{json,md}; --mirrors runs only the mirror benchmark (bench/mirror-bench.ts) and
@@ -16,7 +16,8 @@
  * (bench/culling-bench.ts: a 10 000-object walkthrough with culling off, on, and on with the bounds
  * hierarchy) and writes bench/results/culling.{json,md}; --csg-exact runs only OpenCSG's exact scenes on
  * headless-gl (bench/csg-exact-bench.ts; --opencsg-scenes FILE, default ../shared/benchmarks/opencsg-scenes/scenes.json,
- * --scene NAME to pick scenes) and writes bench/results/csg-exact.{json,md}.
+ * --scene NAME to pick scenes) and writes bench/results/csg-exact.{json,md}; --profile runs only the A/B profile (bench/profile-bench.ts:
+ * the raw loop with each suspect of effectgraph's frame switched on alone) and writes bench/results/profile.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { availableParallelism, cpus } from 'node:os';
@@ -37,8 +38,9 @@ import { summarize } from './frame-timer.js';
 import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQuality } from './knobs.js';
 import { openNodeBackend } from './node-backend.js';
 import { errorVsTimeSvg } from './plot.js';
+import { writeProfileBench } from './profile-bench.js';
 import type { Backend, BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from './records.js';
-import { markdownReport, peerRatios, type BenchResults, type RunSettings } from './report.js';
+import { markdownReport, peerRatios, ratioText, type BenchResults, type RunSettings } from './report.js';
 import { benchScene, benchScenes } from './scenes.js';
 import { writeShadowBench } from './shadow-bench.js';
 import { writeTransparencyBench } from './transparency-bench.js';
@@ -60,6 +62,8 @@ const { values: flags } = parseArgs({
     global: { type: 'boolean', default: false },
     combo: { type: 'boolean', default: false },
     culling: { type: 'boolean', default: false },
+    profile: { type: 'boolean', default: false },
+    'skip-knobs': { type: 'boolean', default: false },
   },
   strict: true,
 });
@@ -131,6 +135,18 @@ if (flags.combo) {
   process.exit(0);
 }
 
+// The A/B profile alone (bench/profile-bench.ts): the raw loop with each suspect of effectgraph's frame, 2–4 min.
+if (flags.profile) {
+  const files = await writeProfileBench(resultsDir, {
+    quick: flags.quick,
+    backends,
+    scenes: flags.scene ?? ['grid-25', 'many-small'],
+    log,
+  });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
 // The culling benchmark alone (bench/culling-bench.ts): about a minute, headless-gl only.
 if (flags.culling) {
   const files = await writeCullingBench(resultsDir, { quick: flags.quick, log });
@@ -196,15 +212,25 @@ async function timeScenes(backend: BenchBackend): Promise<SceneRun[]> {
         );
     }
     const eg = images.get('effectgraph'),
-      three = images.get('three');
-    if (eg && three) {
-      const d = measureDifference(
-        { width: settings.width, height: settings.height, data: eg },
-        { width: settings.width, height: settings.height, data: three },
-      );
+      three = images.get('three'),
+      raw = images.get('raw');
+    const rmse = (a: Uint8Array, b: Uint8Array) =>
+      measureDifference(
+        { width: settings.width, height: settings.height, data: a },
+        { width: settings.width, height: settings.height, data: b },
+      ).rmse;
+    if (eg && three)
       log(
-        `${backend.info.backend} ${scene}: effectgraph vs three.js image RMSE ${d.rmse.toFixed(1)}/255 (same geometry and lights; specular terms differ)`,
+        `${backend.info.backend} ${scene}: effectgraph vs three.js image RMSE ${rmse(eg, three).toFixed(1)}/255 (same geometry and lights; specular terms differ)`,
       );
+    if (eg && raw) {
+      // The raw loop does the same work only if it draws the same image.
+      const d = rmse(eg, raw);
+      log(`${backend.info.backend} ${scene}: effectgraph vs raw loop image RMSE ${d.toFixed(2)}/255`);
+      if (d > 4)
+        throw new Error(
+          `the raw loop's image of ${scene} on ${backend.info.backend} differs from effectgraph's (RMSE ${d.toFixed(2)}/255): it does not do the same work`,
+        );
     }
     for (const t of timings) {
       const run: SceneRun = {
@@ -311,7 +337,7 @@ for (const name of backends) {
     log(`${name}: ${backend.info.renderer}`);
     infos.push(backend.info);
     runs.push(...(await timeScenes(backend)));
-    knobs.push(...(await runKnobs(backend, standardRendererQuality)));
+    if (!flags['skip-knobs']) knobs.push(...(await runKnobs(backend, standardRendererQuality)));
   } finally {
     await backend.close();
   }
@@ -337,17 +363,23 @@ mkdirSync(resultsDir, { recursive: true });
 const written = [
   ['latest.json', `${JSON.stringify(results, null, 2)}\n`],
   ['latest.md', `${markdownReport(results)}\n`],
-  [
-    'error-vs-time.svg',
-    errorVsTimeSvg(
-      knobs,
-      `standard renderer, ${settings.knobScene} at ${settings.width}×${settings.height}: error vs frame time`,
-    ),
-  ],
+  ...(knobs.length === 0
+    ? []
+    : ([
+        [
+          'error-vs-time.svg',
+          errorVsTimeSvg(
+            knobs,
+            `standard renderer, ${settings.knobScene} at ${settings.width}×${settings.height}: error vs frame time`,
+          ),
+        ],
+      ] as const)),
 ] as const;
 for (const [file, text] of written) writeFileSync(join(resultsDir, file), text);
 for (const r of results.ratios)
-  log(`ratio effectgraph/three ${r.scene}: ${r.medianRatio.toFixed(2)}× (median), ${r.p90Ratio.toFixed(2)}× (p90)`);
+  log(
+    `${r.backend} ${r.scene}: effectgraph/raw ${ratioText(r.effectgraphRaw)}, three.js/raw ${ratioText(r.threeRaw)}, effectgraph/three.js ${ratioText(r.effectgraphThree)} (medians)`,
+  );
 log(
   `done in ${results.durationSeconds.toFixed(0)} s; wrote ${written.map(([f]) => relative(process.cwd(), join(resultsDir, f))).join(', ')}`,
 );

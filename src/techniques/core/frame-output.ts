@@ -1,6 +1,7 @@
 /**
  * Where a frame is drawn: straight into the bound target or canvas when that gives the
- * same image, otherwise into an sRGB frame target that the global-effect chain then
+ * same image — an effect-free frame goes into the canvas, the fragment shader encoding
+ * sRGB — otherwise into an sRGB frame target that the global-effect chain then
  * writes out. Colour must be blended in linear light, which only an sRGB or float
  * target stores; a multisampled canvas cannot take a single-sampled frame's samples.
  */
@@ -26,6 +27,41 @@ export interface FrameNeeds {
   readonly floatBlend: boolean;
   /** The frame target's depth format, for the note. */
   readonly depthFormat: string;
+  /** Whether a module asks for a depth convention of its own (CSG). */
+  readonly ownDepthConvention: boolean;
+  /** Whether the renderer has techniques of the user's own, which may add light passes. */
+  readonly customTechniques: boolean;
+  /** The camera's far/near ratio (0 for an orthographic camera, whose depth is linear). */
+  readonly depthRange: number;
+}
+
+/**
+ * The largest far/near ratio for which a frame is drawn with the canvas's 24-bit depth
+ * instead of the frame target's float depth: 24 bits resolve about `ratio × 6e-8` of the
+ * distance at the far plane, and in test/extreme-cases.test.ts's z-fighting table
+ * (planes 0.001 apart at 100 units) the canvas's depth holds at 1e3 and fails at 1e4.
+ */
+const CANVAS_DEPTH_RANGE = 1e3;
+
+/**
+ * Why a frame drawn for the canvas needs the sRGB frame target (linear-light blending,
+ * a depth copy, or global effects reading the image); empty when it can be drawn into
+ * the canvas directly.
+ */
+function frameTargetNeeds(needs: FrameNeeds): string[] {
+  const reasons: string[] = [];
+  if (needs.globalEffects) reasons.push('global effects read the frame');
+  if (needs.lightPasses) reasons.push('shadowed lights add light passes, which blend in linear light');
+  if (needs.copiesDepth) reasons.push("depth peeling or alternatives copy the frame's depth");
+  if (needs.blends)
+    reasons.push('passes blend colour over colour (glass, mirror surfaces, halos, strokes) in linear light');
+  if (needs.ownDepthConvention) reasons.push('CSG needs its own depth convention in a target of its format');
+  if (needs.customTechniques) reasons.push('techniques of your own may add light passes, which blend in linear light');
+  if (needs.depthFormat !== 'depth24-stencil8' && needs.depthRange > CANVAS_DEPTH_RANGE)
+    reasons.push(
+      `the camera's far/near ratio ${needs.depthRange.toExponential(0)} needs the ${needs.depthFormat} depth beyond the canvas's 24 bits`,
+    );
+  return reasons;
 }
 
 /** The frame's route: the scene drawn straight into `into`, or through the global-effect chain into `output`. */
@@ -65,10 +101,16 @@ export function routeFrame(needs: FrameNeeds): FrameRoute {
       note: 'draws into the multisampled canvas directly (its 24-bit depth; blending in sRGB values)',
     };
   }
-  let note = `draws into an sRGB frame target (${needs.depthFormat} depth), then copies it to the canvas`;
-  if (lightPasses && canvasMultisampled)
-    note += ' (single-sampled: shadowed lights add light passes, which need linear blending)';
-  else if (copiesDepth && canvasMultisampled)
-    note += " (single-sampled: depth peeling and alternatives copy the frame's depth)";
+  const reasons = frameTargetNeeds(needs);
+  if (reasons.length === 0) {
+    // Nothing blends or reads the frame: the frame target and its copy would be pure cost.
+    return {
+      kind: 'scene',
+      into: null,
+      output: 'srgb',
+      note: 'draws into the canvas directly (its 24-bit depth; sRGB encoded by the fragment shader): no declared effect needs the sRGB frame target',
+    };
+  }
+  const note = `draws into an sRGB frame target (${needs.depthFormat} depth), then copies it to the canvas, because ${reasons.join('; ')}${canvasMultisampled ? ' (single-sampled)' : ''}`;
   return { kind: 'chain', output: { kind: 'canvas' }, note };
 }

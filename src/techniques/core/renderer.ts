@@ -61,6 +61,8 @@ export class CoreRenderer {
   private readonly requestedDepth: DepthConventionName | undefined;
   /** The modules, those that claim shapes first: they see shapes and make techniques before the others. */
   private readonly modules: readonly EffectModule[];
+  /** Whether the user gave techniques of their own (they may blend light passes: the frame target stays). */
+  private readonly customTechniques: boolean;
   private convention: { epoch: number; value: DepthConvention } | undefined;
   private conventional: { epoch: number; value: DepthConvention } | undefined;
   /** Formats the last frame's explanation when asked: most frames are never explained. */
@@ -85,6 +87,7 @@ export class CoreRenderer {
     this.pool = new TargetPool(device);
     this.multiScene = new MultiSceneRenderer(this.resources, this.pool);
     this.requestedDepth = options.depthConvention;
+    this.customTechniques = (options.techniques ?? []).length > 0;
     const given = options.effects ?? [];
     const twice = given.find((m, i) => given.findIndex((other) => other.name === m.name) !== i);
     if (twice) throw new TypeError(`CoreRenderer: effects lists ${twice.name} twice; give each module once`);
@@ -112,17 +115,6 @@ export class CoreRenderer {
       this.convention = { epoch: this.device.epoch, value };
     }
     return this.convention.value;
-  }
-
-  /**
-   * Renders every cached shadow map and environment cube again when it is next used.
-   * They are kept between frames and re-rendered exactly when what they show changes
-   * (a caster, a light, a node's version); call this when they must be redrawn for a
-   * reason the scene graph cannot see, e.g. GPU data a technique of your own changed,
-   * or to measure their cost (`stats.dynamicTextureRenders` counts them per frame).
-   */
-  invalidateCachedMaps(): void {
-    this.resources.invalidateDynamicTextures();
   }
 
   /**
@@ -184,6 +176,9 @@ export class CoreRenderer {
       canvasMultisampled: !options.target && this.canvasMultisampled(),
       floatBlend: device.capabilities.floatBlend,
       depthFormat: convention.depthFormat,
+      ownDepthConvention: declared.modules.some((m) => m.depthConvention !== undefined),
+      customTechniques: this.customTechniques,
+      depthRange: camera.orthographic ? 0 : camera.far / camera.near,
     });
     let globalPasses: GlobalPassReport[] = [];
     if (route.kind === 'scene') renderScene(route.into, route.output);
@@ -220,6 +215,17 @@ export class CoreRenderer {
     const value = inspectScene(scene, this.modules);
     this.lastInspection = { scene, version, value };
     return value;
+  }
+
+  /**
+   * Renders every cached shadow map and environment cube again when it is next used.
+   * They are kept between frames and re-rendered exactly when what they show changes
+   * (a caster, a light, a node's version); call this when they must be redrawn for a
+   * reason the scene graph cannot see, e.g. GPU data a technique of your own changed,
+   * or to measure their cost (`stats.dynamicTextureRenders` counts them per frame).
+   */
+  invalidate(): void {
+    this.resources.invalidateDynamicTextures();
   }
 
   /** Frees every GPU object the renderer made. */

@@ -132,11 +132,6 @@ export class SceneEvaluator {
     gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
     device.state.push({ ...convention.state, viewport: [0, 0, width, height] });
     try {
-      // Premultiplied by alpha, like every colour the passes write.
-      gl.clearColor(...premultipliedColor(scene.background, output));
-      gl.clearDepth(convention.clearDepth);
-      gl.clearStencil(0);
-      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
       return new TechniqueProcessor(this.techniques(evaluations, services, declared)).run({
         root: scene,
         engine: new Engine({ stateStack: device.state }),
@@ -147,6 +142,14 @@ export class SceneEvaluator {
           if (aborted) sorter?.discard();
           else sorter?.flush();
           shaders.endPass();
+        },
+        clearFrame: (stencil) => {
+          gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
+          // Premultiplied by alpha, like every colour the passes write.
+          gl.clearColor(...premultipliedColor(scene.background, output));
+          gl.clearDepth(convention.clearDepth);
+          gl.clearStencil(0);
+          gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | (stencil ? gl.STENCIL_BUFFER_BIT : 0));
         },
         clearStencil: (mask) => {
           device.state.push({ stencil: { writeMask: mask }, scissor: { enabled: false } });

@@ -39,6 +39,11 @@ class HighlightDeclarations implements EffectDeclarations {
   readonly depthConvention = undefined;
   readonly lightPasses = false;
 
+  /** A halo's glow and texture edges' strokes blend over the image. */
+  get blends(): boolean {
+    return this.halos + this.edges > 0;
+  }
+
   shape(_shape: Shape, engine: Engine): boolean {
     if (engine.mono('silhouette')) this.silhouettes++;
     if (engine.mono('halo')) this.halos++;

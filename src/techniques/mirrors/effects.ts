@@ -85,6 +85,11 @@ class MirrorDeclarations implements EffectDeclarations {
 
   constructor(private readonly facts: SceneDeclarations) {}
 
+  /** A planar mirror blends its own surface over the reflection. */
+  get blends(): boolean {
+    return this.facts.mirrors.length > 0;
+  }
+
   shape(shape: Shape, engine: Engine): boolean {
     const mirror = engine.mono('mirror')?.attribute;
     if (!mirror) return false;

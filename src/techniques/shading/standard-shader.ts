@@ -14,10 +14,20 @@ import { type PassView, viewToWorldRotation } from '../core/pass-view.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import { Shader } from './shader.js';
 import type { ShadingOptions } from './options.js';
-import { INSTANCE_FLOATS } from '../resources/mesh-buffers.js';
+import { INSTANCE_FLOATS, VertexStreams } from '../resources/mesh-buffers.js';
 import type { Texture } from '../../scene/texture.js';
+import { srgbToLinear, type Color3 } from '../../scene/color.js';
 
 const noLight = new Float32Array(3);
+const identity3 = new Float64Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
+
+/** `color` decoded from sRGB into `out`: the material's linear colour without an array per draw. */
+function linear3(out: Float64Array, color: Color3): Float64Array {
+  out[0] = srgbToLinear(color[0]);
+  out[1] = srgbToLinear(color[1]);
+  out[2] = srgbToLinear(color[2]);
+  return out;
+}
 
 /** A light of the item whose shadow lookup is merged into the full-shading program. */
 interface ShadowedViewLight {
@@ -48,6 +58,15 @@ export interface SurfaceNormalMap {
 /** Draws draw items with the standard program for their feature set. */
 export class StandardShader extends Shader {
   private readonly packed = new WeakMap<readonly ViewLight[], LightUniforms>();
+  /** Per-draw values computed into these, so that a steady frame allocates nothing per draw. */
+  private readonly scratch = {
+    normalMatrix64: new Float64Array(9),
+    modelView32: new Float32Array(16),
+    normalMatrix32: new Float32Array(9),
+    diffuse: new Float64Array(3),
+    specular: new Float64Array(3),
+    emissive: new Float64Array(3),
+  };
 
   constructor(
     private readonly resources: RenderResources,
@@ -99,9 +118,8 @@ export class StandardShader extends Shader {
     // An image still loading has no GPU texture yet: the shape is drawn without it.
     const texture = item.texture && geometry.uvs ? this.resources.textures.get(item.texture) : null;
     const bump = normalMap && geometry.uvs ? this.resources.textures.get(normalMap.texture) : null;
-    // Tangents and normals come from the mesh, or are generated where it has none.
-    const meshes =
-      bump && (!geometry.tangents || !geometry.normals) ? this.resources.tangentMeshes : this.resources.meshes;
+    // Only bumped draws bind tangents; they come from the mesh, or are generated where it has none (normals too).
+    const meshes = bump ? this.resources.tangentMeshes : this.resources.meshes;
     const features: StandardFeatures = {
       directionalLights: lights.counts.directional,
       pointLights: lights.counts.point,
@@ -131,22 +149,27 @@ export class StandardShader extends Shader {
     );
     program.use();
     const single = options.singleLight !== undefined;
+    const scratch = this.scratch;
     if (!instances) {
-      const normalMatrix = mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create();
-      program.set({ uModelView: Float32Array.from(item.modelView), uNormalMatrix: Float32Array.from(normalMatrix) });
+      // A singular model-view matrix (a zero scale) leaves the identity's normals.
+      const normalMatrix = mat3.normalFromMat4(scratch.normalMatrix64 as unknown as mat3, item.modelView)
+        ? scratch.normalMatrix64
+        : identity3;
+      scratch.modelView32.set(item.modelView);
+      scratch.normalMatrix32.set(normalMatrix);
+      program.setOne('uModelView', scratch.modelView32);
+      program.setOne('uNormalMatrix', scratch.normalMatrix32);
     }
-    program.set({
-      ...lights.values,
-      uProjection: view.projection,
-      uOrthographic: view.camera.orthographic,
-      uFragmentDepth: view.fragmentDepthCoefficients,
-      uDiffuse: material.linearDiffuse(),
-      uSpecular: material.linearSpecular(),
-      uShininess: material.shininess,
-      uEmissive: single ? noLight : material.linearEmissive(),
-      uAlpha: material.alpha,
-      ...uniforms,
-    });
+    program.set(lights.values);
+    program.setOne('uProjection', view.projection);
+    program.setOne('uOrthographic', view.camera.orthographic);
+    program.setOne('uFragmentDepth', view.fragmentDepthCoefficients);
+    program.setOne('uDiffuse', linear3(scratch.diffuse, material.diffuse));
+    program.setOne('uSpecular', linear3(scratch.specular, material.specular));
+    program.setOne('uShininess', material.shininess);
+    program.setOne('uEmissive', single ? noLight : linear3(scratch.emissive, material.emissive));
+    program.setOne('uAlpha', material.alpha);
+    program.set(uniforms);
     // A mirroring transform (negative determinant) flips the winding of front faces,
     // also a reflected camera's (a mirror pass's view), and the sense of n x t.
     const mirrored = mat4.determinant(item.modelView) < 0;
@@ -186,8 +209,13 @@ export class StandardShader extends Shader {
       },
     });
     try {
-      if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count);
-      else meshes.draw(geometry);
+      // The streams the program reads (USE_NORMALS, USE_UV, USE_NORMAL_MAP), and no others.
+      const streams =
+        (features.normals ? VertexStreams.normals : 0) |
+        (features.diffuseMap || features.normalMap ? VertexStreams.uvs : 0) |
+        (features.normalMap ? VertexStreams.tangents : 0);
+      if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count, streams);
+      else meshes.draw(geometry, streams);
     } finally {
       device.state.pop();
     }
