@@ -54,6 +54,69 @@ describe("auto with same-frame occlusion queries on OpenCSG's exact Cuberack (cu
   });
 });
 
+describe("auto with the default depth complexity on OpenCSG's exact Cuberack", () => {
+  test("weighs same-frame queries itself: SCS + OQ's schedule, within 1.1× of its draws, not per-primitive Goldfeather", () => {
+    const cuberack = scenes.get('Cuberack')!;
+    const cam = cameras.get('outside_rot0')!;
+    const best = checkCSG(
+      'Cuberack SCS+OQ',
+      cuberack,
+      cam,
+      { algorithm: 'scs', depthComplexity: 'occlusion-query' },
+      { size: 128, maxMismatch: 0.001 },
+    ).reports[0]!;
+    const auto = checkCSG('Cuberack auto', cuberack, cam, { algorithm: 'auto' }, { size: 128, maxMismatch: 0.001 })
+      .reports[0]!;
+    console.log(
+      `Cuberack default auto: ${auto.algorithm}+${auto.depthComplexity}, ${auto.draws} draws (SCS+OQ ${best.draws}), ${auto.queries} queries; ${auto.reason}`,
+    );
+    // Before, the default planned without queries and ran per-primitive Goldfeather: 344 batches, 133 472 draws.
+    assert.equal(auto.algorithm, 'scs');
+    assert.equal(auto.depthComplexity, 'occlusion-query');
+    assert.equal(auto.unusedDepthComplexity, undefined, 'nothing was asked for, so nothing is unused');
+    assert.ok(auto.draws <= 1.1 * best.draws, `${auto.draws} draws against SCS+OQ's ${best.draws}`);
+  });
+  test('an explicit none is kept: no queries', () => {
+    const report = checkCSG('Widget auto+none', scenes.get('Widget')!, cameras.get('outside_rot0')!, {
+      algorithm: 'auto',
+      depthComplexity: 'none',
+    }).reports[0]!;
+    assert.equal(report.depthComplexity, 'none');
+    assert.equal(report.queries, 0);
+  });
+});
+
+describe("stencil counting saturated at 255 on OpenCSG's exact Cuberack", () => {
+  const cuberack = scenes.get('Cuberack')!;
+  const cam = cameras.get('outside_rot0')!;
+  for (const algorithm of ['scs', 'auto'] as const) {
+    test(`${algorithm} + stencil: SCS planned for the footprints' bound, ended by a readback per round, within 2× of SCS + OQ's draws`, () => {
+      const best = checkCSG(
+        'Cuberack SCS+OQ',
+        cuberack,
+        cam,
+        { algorithm: 'scs', depthComplexity: 'occlusion-query' },
+        { size: 128, maxMismatch: 0.001 },
+      ).reports[0]!;
+      const report = checkCSG(
+        `Cuberack ${algorithm}+stencil`,
+        cuberack,
+        cam,
+        { algorithm, depthComplexity: 'stencil' },
+        { size: 128, maxMismatch: 0.001 },
+      ).reports[0]!;
+      console.log(
+        `Cuberack ${algorithm}+stencil: ${report.algorithm}, k = ${report.measuredDepthComplexity}, ${report.passes} subtractions, ${report.draws} draws (SCS+OQ ${best.passes}, ${best.draws}); ${report.reason}`,
+      );
+      // Before, SCS ran 255 rounds (≈ 175 000 draws, 67 s per frame at 512²) and auto per-primitive Goldfeather (133 472).
+      assert.equal(report.algorithm, 'scs');
+      assert.equal(report.measuredDepthComplexity, 255);
+      assert.match(report.reason, /saturated/);
+      assert.ok(report.draws <= 2 * best.draws, `${report.draws} draws against SCS+OQ's ${best.draws}`);
+    });
+  }
+});
+
 describe('a depth-complexity strategy asked for but not run is reported', () => {
   const products = scenes.get('Widget')!;
   const cam = cameras.get('outside_rot0')!;

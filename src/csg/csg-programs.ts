@@ -223,6 +223,7 @@ void main() {
       `
 uniform sampler2D uCounts;
 uniform vec4 uRect;
+uniform vec4 uChannel;
 out vec4 fragColor;
 void main() {
   ivec4 rect = ivec4(uRect);
@@ -230,7 +231,7 @@ void main() {
   ivec2 end = min(origin + ${reductionBlock}, rect.xy + rect.zw);
   float m = 0.0;
   for (int y = origin.y; y < end.y; y++)
-    for (int x = origin.x; x < end.x; x++) m = max(m, texelFetch(uCounts, ivec2(x, y), 0).r);
+    for (int x = origin.x; x < end.x; x++) m = max(m, dot(texelFetch(uCounts, ivec2(x, y), 0), uChannel));
   fragColor = vec4(m, 0.0, 0.0, 1.0);
 }`,
     ],

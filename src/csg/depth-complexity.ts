@@ -19,7 +19,6 @@ export function measureDepthComplexity(
   faces: readonly { primitive: Primitive; cull: 'back' | 'front' }[],
   rect: readonly [number, number, number, number],
 ): number {
-  const { gl } = frame;
   if (faces.length === 0 || rect[2] === 0 || rect[3] === 0) return 0;
   frame.bindOffscreen();
   frame.state.push(frame.offscreenState(rect));
@@ -50,6 +49,21 @@ export function measureDepthComplexity(
   frame.state.pop();
   frame.state.pop();
 
+  return maxOverRect(frame, rect, 'red');
+}
+
+/**
+ * The largest byte of one channel of the ID texture over `rect` (0–255): a 16×16
+ * block-max pass, then one point per block onto a 1×1 target whose depth test keeps
+ * the maximum, and a 1-pixel readback — synchronous, but one pixel in browsers too.
+ * Leaves the 1×1 target bound.
+ */
+export function maxOverRect(
+  frame: CSGFrame,
+  rect: readonly [number, number, number, number],
+  channel: 'red' | 'alpha',
+): number {
+  const { gl } = frame;
   // Max over 16×16 blocks first: one point per texel costs ~1 µs each on llvmpipe.
   const bw = Math.ceil(rect[2] / reductionBlock),
     bh = Math.ceil(rect[3] / reductionBlock);
@@ -67,7 +81,7 @@ export function measureDepthComplexity(
   const { blockMax, reduce } = frame.programs;
   blockMax.use();
   blockMax.setTexture('uCounts', frame.target.colorTextures[0]!.handle);
-  blockMax.set({ uRect: rect });
+  blockMax.set({ uRect: rect, uChannel: channel === 'red' ? [1, 0, 0, 0] : [0, 0, 0, 1] });
   frame.drawQuadWithBoundProgram();
   frame.state.pop();
 

@@ -25,7 +25,12 @@ export type DepthComplexityStrategy = 'none' | 'stencil' | 'occlusion-query';
 export interface CSGOptions {
   /** Default 'auto': Goldfeather for concave products, else whichever of SCS and Goldfeather needs fewer draws (see {@link CSGReport.estimates}). */
   algorithm?: CSGAlgorithm;
-  /** Default 'none'. */
+  /**
+   * Unset (the default): 'none', except that `algorithm` 'auto' uses same-frame
+   * occlusion queries where the context answers them in the same task (headless-gl)
+   * and its cost model says they pay (long SCS sequences, e.g. OpenCSG's Cuberack).
+   * Given explicitly, the strategy is used as asked.
+   */
   depthComplexity?: DepthComplexityStrategy;
   /**
    * Goldfeather's variant: per primitive batch (convex products only; O(n²) draws
@@ -197,6 +202,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
     const run = (
       plan: LaggedPlan & {
         k?: number;
+        endByReadback?: boolean;
         depthComplexity: DepthComplexityStrategy;
         queryResults?: CSGReport['queryResults'];
         estimates?: CSGReport['estimates'];
@@ -217,7 +223,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         ...(plan.k !== undefined ? { measuredDepthComplexity: plan.k } : {}),
       };
       if (plan.algorithm === 'scs') {
-        const stats = renderSCS(frame, primitives, plan.planned, probe, steps);
+        const stats = renderSCS(frame, primitives, plan.planned, probe, steps, plan.endByReadback);
         return {
           ...base,
           batches: stats.batches,
@@ -251,8 +257,19 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
       };
     };
 
+    // Unset under auto: queries where the cost model says they can pay. Same-frame ones where they answer at once
+    // (the planner drops them where they cannot pay); frame-lagged ones only for an all-convex product whose
+    // footprints allow a longer SCS sequence than queries typically end at, since their first frame counts by stencil.
+    const unsetUnderAuto = options.depthComplexity === undefined && requested === 'auto';
+    const defaultQueries = unsetUnderAuto && capabilities.synchronousOcclusionQueries;
+    const defaultLagged =
+      unsetUnderAuto &&
+      !capabilities.synchronousOcclusionQueries &&
+      primitives.every((p) => p.convexity === 1) &&
+      scsBatches(frame, primitives).footprintDepth > queryTerminatedRounds;
     // Same-frame queries only where results are ready in the same task (§7.2.2); elsewhere frame-lagged.
-    const lagged = requestedComplexity === 'occlusion-query' && !capabilities.synchronousOcclusionQueries;
+    const lagged =
+      (requestedComplexity === 'occlusion-query' && !capabilities.synchronousOcclusionQueries) || defaultLagged;
     const key = lagged
       ? laggedKey(
           primitives,
@@ -287,10 +304,16 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
       queryResults = 'pending';
       if (!schedule.pending) recorder = recordingProbe(frame);
     }
-    const strategy: DepthComplexityStrategy = lagged ? 'stencil' : requestedComplexity;
+    const strategy: DepthComplexityStrategy = lagged
+      ? 'stencil'
+      : defaultQueries
+        ? 'occlusion-query'
+        : requestedComplexity;
     const lagNote = lagged
-      ? `; occlusion-query answers arrive frames late here: counted by stencil this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}`
-      : '';
+      ? `; ${defaultLagged ? 'depth complexity unset, frame-lagged occlusion queries used (the footprints allow a long SCS sequence); ' : ''}occlusion-query answers arrive frames late here: counted by stencil this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}`
+      : defaultQueries
+        ? '; depth complexity unset: same-frame occlusion queries weighed (this context answers them at once)'
+        : '';
     const plan = planProduct(frame, primitives, requested, options, strategy, productRect);
     // Same-frame queries only where the plan uses them (auto may find they cannot shorten it).
     const probe =
@@ -374,7 +397,12 @@ function planProduct(
   options: CSGOptions,
   strategy: DepthComplexityStrategy,
   productRect: readonly [number, number, number, number],
-): LaggedPlan & { k?: number; depthComplexity: DepthComplexityStrategy; estimates?: CSGReport['estimates'] } {
+): LaggedPlan & {
+  k?: number;
+  endByReadback?: boolean;
+  depthComplexity: DepthComplexityStrategy;
+  estimates?: CSGReport['estimates'];
+} {
   const { algorithm, reason } = chooseAlgorithm(primitives, requested);
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
   const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
@@ -441,6 +469,17 @@ function planProduct(
       };
     }
     const k = strategy === 'stencil' ? countSubtracted() : undefined;
+    if (k !== undefined && k >= stencilSaturation && scsBound > k) {
+      return {
+        algorithm,
+        planned: scsBound,
+        reason: `${reason}; ${saturatedNote(scsBound)}`,
+        depthComplexity: strategy,
+        endByReadback: true,
+        estimates: { scs: scs(Math.min(queryTerminatedRounds, scsBound)) },
+        k,
+      };
+    }
     return {
       algorithm,
       planned: Math.min(k ?? scsBound, scsBound),
@@ -505,6 +544,23 @@ function planProduct(
         estimates: { goldfeather: gf, scs: scs(scsBound) },
       };
     const k = countSubtracted();
+    if (k >= stencilSaturation && scsBound > k) {
+      // Unknown beyond 255: SCS ended by a readback per round costs the rounds the image needs, as with queries.
+      const rounds = Math.min(queryTerminatedRounds, scsBound);
+      const chosen = decide(rounds, false);
+      const saturated = `k ≥ ${stencilSaturation} (stencil saturated)`;
+      return chosen.algorithm === 'scs'
+        ? {
+            algorithm: 'scs',
+            planned: scsBound,
+            reason: `scs: ${primitives.length} convex primitives, ${saturated}; SCS ≈ ${scs(rounds)} draws weighed at ${rounds} rounds ≤ Goldfeather ≈ ${gf}; ${saturatedNote(scsBound)}`,
+            depthComplexity: 'stencil',
+            endByReadback: true,
+            k,
+            estimates: { goldfeather: gf, scs: scs(rounds) },
+          }
+        : { ...chosen, depthComplexity: 'stencil', k, estimates: { goldfeather: gf, scs: scs(rounds) } };
+    }
     return { ...decide(k, true), depthComplexity: 'stencil', k, estimates: { goldfeather: gf, scs: scs(k) } };
   }
   if (strategy === 'occlusion-query') {
@@ -546,6 +602,12 @@ function planProduct(
  * of the batches (bench/csg-exact-bench.ts), however deep the footprints overlap.
  */
 const queryTerminatedRounds = 3;
+
+/** An 8-bit stencil count stops here: the depth complexity is this or more. */
+const stencilSaturation = 255;
+
+const saturatedNote = (bound: number) =>
+  `the stencil count saturated at ${stencilSaturation}, so the sequence is planned for the footprints' ${bound} rounds and ended by a 1-pixel readback after the first round that writes no depth`;
 
 /**
  * The algorithm `requested` resolves to before any footprint is weighed: Goldfeather

@@ -1,4 +1,5 @@
 import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.js';
+import { maxOverRect } from './depth-complexity.js';
 import type { FragmentProbe } from './occlusion-probe.js';
 import { footprintDepth, primitiveBatches, type PrimitiveBatch } from './primitive-batches.js';
 import type { Primitive } from './primitive.js';
@@ -78,7 +79,11 @@ export function scsBatches(
  * complexity: the measured one, else the most footprints over one pixel (a
  * convex primitive covers a pixel only inside its footprint, with one front face).
  * `prefix`, when given, is the number of subtractions to run (a schedule measured by
- * occlusion queries on identical input in an earlier frame).
+ * occlusion queries on identical input in an earlier frame). `endByReadback` ends the
+ * sequence after the first whole round of batches that wrote no depth, seen by a
+ * 1-pixel readback per round (a round that changes nothing is a fixed point of every
+ * batch): for a depth complexity too large to count (stencil saturates at 255) where
+ * no same-frame query answers.
  */
 export function renderSCS(
   frame: CSGFrame,
@@ -86,6 +91,7 @@ export function renderSCS(
   depthComplexity: number | undefined,
   probe?: FragmentProbe,
   prefix?: number,
+  endByReadback = false,
 ): SCSStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const { batches, footprintDepth: bound, productRect } = scsBatches(frame, primitives);
@@ -117,14 +123,26 @@ export function renderSCS(
   // (b) Subtraction sequence; a probe may end it after b unchanged subtractions in a row.
   const sequence = subtractionSequence(batches, planned);
   const run = prefix === undefined ? sequence : sequence.slice(0, prefix);
+  // The ID's alpha byte is no part of the ID (transfers match RGB): set by every depth write, it marks the round's changes.
+  const subtractIds = endByReadback
+    ? new Map([...idOf].map(([p, id]) => [p, [id[0], id[1], id[2], 1] as [number, number, number, number]]))
+    : idOf;
   let subtractions = 0;
   let unchanged = 0;
   for (const batch of run) {
-    subtract(frame, batch, idOf, probe, (changed) => {
+    subtract(frame, batch, subtractIds, probe, (changed) => {
       unchanged = changed === false ? unchanged + 1 : 0;
     });
     subtractions++;
     if (probe && unchanged >= batches.length) break;
+    if (endByReadback && subtractions % batches.length === 0 && subtractions < run.length) {
+      const changed = maxOverRect(frame, productRect, 'alpha') > 0;
+      frame.bindOffscreen();
+      if (!changed) break;
+      frame.state.push({ colorMask: [false, false, false, true] });
+      frame.gl.clearBufferfv(frame.gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
+      frame.state.pop();
+    }
   }
 
   // (c) Clip to the back faces: every intersected primitive must have its back face behind.
