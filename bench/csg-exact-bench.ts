@@ -45,13 +45,10 @@ const perPrimitiveCuberack =
   'per-primitive Goldfeather: 344 batches, 133 472 draws, 17.7 s per frame on a quiet machine';
 const cuberackSkips: Readonly<Record<string, string>> = {
   GF: perPrimitiveCuberack,
-  auto: `runs ${perPrimitiveCuberack} (without queries auto weighs SCS at the footprints' bound of 343 rounds)`,
-  'auto+stencil': `runs ${perPrimitiveCuberack} (stencil-counted k saturates at 255)`,
   'GF layered': "344 layers (the footprints' bound) × 344 primitives ≈ 274 000 draws",
   'GF layered+stencil': 'stencil-counted k saturates at 255: ≈ 200 000 draws',
   'GF layered+OQ': 'one layer per fragment depth until an empty one: tens of thousands of draws',
   SCS: "343 rounds (the footprints' bound) × 343 subtractions ≈ 235 000 draws",
-  'SCS+stencil': 'stencil-counted k saturates at 255: ≈ 175 000 draws, ~67 s per frame',
 };
 
 /** One scene × camera × setting. */
