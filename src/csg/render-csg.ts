@@ -26,10 +26,13 @@ export interface CSGOptions {
   /** Default 'auto': Goldfeather for concave products, else whichever of SCS and Goldfeather needs fewer draws (see {@link CSGReport.estimates}). */
   algorithm?: CSGAlgorithm;
   /**
-   * Unset (the default): 'none', except that `algorithm` 'auto' uses same-frame
-   * occlusion queries where the context answers them in the same task (headless-gl)
-   * and its cost model says they pay (long SCS sequences, e.g. OpenCSG's Cuberack).
-   * Given explicitly, the strategy is used as asked.
+   * Unset (the default): 'none', except that `algorithm` 'auto' uses occlusion
+   * queries where its cost model says they pay (long SCS sequences, e.g. OpenCSG's
+   * Cuberack): same-frame where the context answers them in the same task
+   * (headless-gl), frame-lagged elsewhere for all-convex products whose footprints
+   * allow more than 3 rounds. Given explicitly, the strategy is used as asked. A
+   * stencil count saturated at 255 does not bound SCS: its sequence then ends by a
+   * 1-pixel readback after the first round that writes no depth.
    */
   depthComplexity?: DepthComplexityStrategy;
   /**
@@ -387,7 +390,8 @@ function renderBehind(
  * else the most footprints over one pixel, an upper bound known before drawing.
  * `auto` (convex): SCS unless per-primitive Goldfeather needs fewer draws; with
  * 'stencil' it counts k only if that can change the choice; with same-frame
- * occlusion queries SCS is weighed at the rounds the queries let it run. Goldfeather (convex):
+ * occlusion queries, or a stencil count saturated at 255 (SCS then ends by readback), SCS is
+ * weighed at the rounds the image needs. Goldfeather (convex):
  * layered when k layers need fewer draws than per-primitive.
  */
 function planProduct(
