@@ -5,13 +5,16 @@
  */
 
 /** The names of the built-in effect modules, as error messages and `explain()` give them. */
-export type EffectModuleName =
+export type BuiltInEffectModuleName =
   | 'shadowEffects'
   | 'csgEffects'
   | 'mirrorEffects'
   | 'transparencyEffects'
   | 'highlightEffects'
   | 'shadingEffects';
+
+/** An effect module's name: a built-in one, or the name of a module of an application's own. */
+export type EffectModuleName = BuiltInEffectModuleName | (string & {});
 
 /** A node's claim on an effect module: the module, and the effect in words (`shadows`, `a mirror`). */
 export interface RequiredModule {

@@ -44,7 +44,7 @@ export class MissingEffectModuleError extends PassPlanningError {
   ) {
     super(
       `${declaration} declares ${what}, but this renderer was made without ${module}: ` +
-        `create it with new CoreRenderer(device, { effects: [${module}] }) or use Renderer, which has every effect`,
+        `add ${module} to the effects of its CoreRenderer, or use Renderer, which has every effect`,
     );
   }
 }
@@ -115,9 +115,9 @@ export interface EffectDeclarations {
   /** Whether the frame adds light passes, whose radiance must be blended in linear light. */
   readonly lightPasses: boolean;
   /** Whether the frame blends colour over colour (transparency): a float target then needs float blending. */
-  readonly blends?: boolean;
+  readonly blends: boolean;
   /** Whether the frame copies its depth into textures (depth peeling, alternatives): not from a multisampled canvas. */
-  readonly copiesDepth?: boolean;
+  readonly copiesDepth: boolean;
   /** The module's part in one evaluation of the scene, or null when the scene declares none of its effects. */
   evaluate(context: EvaluationContext): EffectEvaluation | null;
   /** Lines for `explain()` about the last evaluation. */
@@ -144,7 +144,7 @@ export interface EvaluationContext {
  * passes keep request order, which these phases of frame composition give: before the
  * main pass, after it (light passes, reflections), over the opaque image before
  * anything transparent, transparent, after transparency, and the overlay on top.
- * Within a phase, modules come in the renderer's order.
+ * Within a phase, modules come in the renderer's order, those that claim shapes first.
  */
 export interface TechniqueSlots {
   /** What the main pass reads (textures merged into its shading); a module may add to it. Read by techniques in `start`. */

@@ -4,6 +4,8 @@
  * sRGB — otherwise into an sRGB frame target that the global-effect chain then
  * writes out. Colour must be blended in linear light, which only an sRGB or float
  * target stores; a multisampled canvas cannot take a single-sampled frame's samples.
+ * Techniques of an application's own (the `techniques` option) may add light passes,
+ * so they keep the frame target; shaders of its own do not.
  */
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { ChainOutput } from '../global/multi-scene-renderer.js';

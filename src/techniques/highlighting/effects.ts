@@ -38,6 +38,7 @@ class HighlightDeclarations implements EffectDeclarations {
   readonly peelsTransparency = false;
   readonly depthConvention = undefined;
   readonly lightPasses = false;
+  readonly copiesDepth = false;
 
   /** A halo's glow and texture edges' strokes blend over the image. */
   get blends(): boolean {

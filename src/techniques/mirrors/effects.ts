@@ -82,6 +82,7 @@ class MirrorDeclarations implements EffectDeclarations {
   readonly peelsTransparency = false;
   readonly depthConvention = undefined;
   readonly lightPasses = false;
+  readonly copiesDepth = false;
 
   constructor(private readonly facts: SceneDeclarations) {}
 

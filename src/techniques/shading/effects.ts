@@ -55,6 +55,8 @@ class ShadingDeclarations implements EffectDeclarations {
   readonly peelsTransparency = false;
   readonly depthConvention = undefined;
   readonly lightPasses = false;
+  readonly blends = false;
+  readonly copiesDepth = false;
 
   constructor(private readonly facts: SceneDeclarations) {}
 

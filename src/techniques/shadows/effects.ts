@@ -83,6 +83,9 @@ class ShadowEffectDeclarations implements EffectDeclarations {
     if (!this.collected.empty) this.shadows = this.collected.resolve(inspection);
   }
 
+  readonly blends = false;
+  readonly copiesDepth = false;
+
   get lightPasses(): boolean {
     return this.shadows.lights.length > 0;
   }
