@@ -22,7 +22,7 @@ import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
-import { ReferenceRayTracer } from './reference/ray-tracer.js';
+import { differing, mirroredLeftToRight, regionOf } from './helpers/reflection-reference.js';
 
 const size = 192;
 const device = createHeadlessDevice(size, size);
@@ -70,52 +70,14 @@ function render(scene: Scene, view: PerspectiveCamera): { pixels: Uint8Array; ex
   return { pixels, explain };
 }
 
-function mirroredLeftToRight(pixels: Uint8Array): Uint8Array {
-  const out = new Uint8Array(pixels.length);
-  for (let y = 0; y < size; y++)
-    for (let x = 0; x < size; x++)
-      out.set(pixels.subarray(4 * (y * size + size - 1 - x), 4 * (y * size + size - x)), 4 * (y * size + x));
-  return out;
-}
-
-/** Pixels where `view` sees the shape named `name`, a 1-pixel band at its outline left out. */
-function regionOf(scene: Scene, view: PerspectiveCamera, name: string): Uint8Array {
-  const tracer = new ReferenceRayTracer(scene);
-  const id = tracer.triangles.instances.find((i) => i.shape.name === name)!.id;
-  const image = tracer.render(view, size, size);
-  tracer.dispose();
-  const inside = (i: number, j: number) =>
-    i >= 0 && i < size && j >= 0 && j < size && image.hits[j * size + i]?.instance === id;
-  const region = new Uint8Array(size * size);
-  for (let j = 0; j < size; j++)
-    for (let i = 0; i < size; i++) {
-      let all = true;
-      for (let dj = -1; dj <= 1 && all; dj++) for (let di = -1; di <= 1 && all; di++) all = inside(i + di, j + dj);
-      region[j * size + i] = all ? 1 : 0;
-    }
-  return region;
-}
-
-/** Pixels of `region` where `a` and `b` differ by more than the tolerance in some channel, and the worst difference. */
-function differing(a: Uint8Array, b: Uint8Array, region: Uint8Array): { pixels: number; off: number; worst: number } {
-  let pixels = 0,
-    off = 0,
-    worst = 0;
-  for (let p = 0; p < size * size; p++) {
-    if (!region[p]) continue;
-    pixels++;
-    let d = 0;
-    for (let c = 0; c < 3; c++) d = Math.max(d, Math.abs(a[4 * p + c]! - b[4 * p + c]!));
-    worst = Math.max(worst, d);
-    if (d > CHANNEL_TOLERANCE) off++;
-  }
-  return { pixels, off, worst };
-}
+const mirrored = (pixels: Uint8Array) => mirroredLeftToRight(pixels, size);
+const seenRegion = (s: Scene, view: PerspectiveCamera, name: string) => regionOf(s, view, name, size);
+const differ = (a: Uint8Array, b: Uint8Array, inside: Uint8Array) => differing(a, b, inside, CHANNEL_TOLERANCE);
 
 describe('Halo in reflections', () => {
   const plain = (withHalo: boolean) => new Scene([haloedBox(withHalo), floor()], { background: [0, 0, 0, 1] });
-  const reference = mirroredLeftToRight(render(plain(true), reflectedCamera).pixels);
-  const withoutGlow = mirroredLeftToRight(render(plain(false), reflectedCamera).pixels);
+  const reference = mirrored(render(plain(true), reflectedCamera).pixels);
+  const withoutGlow = mirrored(render(plain(false), reflectedCamera).pixels);
   writePng(join(dir, 'reference.png'), { width: size, height: size, data: reference });
   // The camera's own halo is laid over the frame, the mirror included: those pixels are the direct view's, not the reflection's.
   const directGlow = (() => {
@@ -144,11 +106,11 @@ describe('Halo in reflections', () => {
         ],
         { background: [0, 0, 0, 1] },
       );
-      const region = regionOf(scene, camera, 'mirror').map((v, p) => (directGlow[p] ? 0 : v));
+      const region = seenRegion(scene, camera, 'mirror').map((v, p) => (directGlow[p] ? 0 : v));
       const { pixels, explain } = render(scene, camera);
       writePng(join(dir, `${technique}.png`), { width: size, height: size, data: pixels });
-      const { pixels: mirrorPixels, off, worst } = differing(pixels, reference, region);
-      const glowing = differing(reference, withoutGlow, region).off;
+      const { pixels: mirrorPixels, off, worst } = differ(pixels, reference, region);
+      const glowing = differ(reference, withoutGlow, region).off;
       console.log(
         `${technique} mirror: ${off} of ${mirrorPixels} mirror px differ from the reflected view by more than ${CHANNEL_TOLERANCE}/255 (worst ${worst}/255; tolerance ${MAX_MISMATCH * 100} %); the glow covers ${glowing} mirror px of the reference`,
       );
@@ -194,7 +156,7 @@ describe('Halo in reflections', () => {
         { background: [0, 0, 0, 1] },
       );
     };
-    const region = regionOf(make(true, true), view, 'chrome');
+    const region = seenRegion(make(true, true), view, 'chrome');
     const glowing = render(make(true, true), view);
     const plainBall = render(make(false, true), view).pixels;
     // The camera's own halo can reach over the ball: the box not Mirrored keeps it and shows no reflection.

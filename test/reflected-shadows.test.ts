@@ -26,6 +26,7 @@ import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
+import { differing, mirroredLeftToRight, regionOf } from './helpers/reflection-reference.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 import { shadowMask } from './reference/shadow-mask.js';
 
@@ -117,52 +118,15 @@ function render(s: Scene, view: PerspectiveCamera, merge: boolean): Uint8Array {
   return pixels;
 }
 
-function mirroredLeftToRight(pixels: Uint8Array): Uint8Array {
-  const out = new Uint8Array(pixels.length);
-  for (let y = 0; y < size; y++)
-    for (let x = 0; x < size; x++)
-      out.set(pixels.subarray(4 * (y * size + size - 1 - x), 4 * (y * size + size - x)), 4 * (y * size + x));
-  return out;
-}
-
-/** Pixels where `camera` sees the shape named `name`, a 1-pixel band at its outline left out. */
-function regionOf(s: Scene, view: PerspectiveCamera, name: string): Uint8Array {
-  const tracer = new ReferenceRayTracer(s);
-  const id = tracer.triangles.instances.find((i) => i.shape.name === name)!.id;
-  const image = tracer.render(view, size, size);
-  tracer.dispose();
-  const inside = (i: number, j: number) =>
-    i >= 0 && i < size && j >= 0 && j < size && image.hits[j * size + i]?.instance === id;
-  const region = new Uint8Array(size * size);
-  for (let j = 0; j < size; j++)
-    for (let i = 0; i < size; i++) {
-      let all = true;
-      for (let dj = -1; dj <= 1 && all; dj++) for (let di = -1; di <= 1 && all; di++) all = inside(i + di, j + dj);
-      region[j * size + i] = all ? 1 : 0;
-    }
-  return region;
-}
-
-function differing(a: Uint8Array, b: Uint8Array, region: Uint8Array): { pixels: number; off: number; worst: number } {
-  let pixels = 0,
-    off = 0,
-    worst = 0;
-  for (let p = 0; p < size * size; p++) {
-    if (!region[p]) continue;
-    pixels++;
-    let d = 0;
-    for (let c = 0; c < 3; c++) d = Math.max(d, Math.abs(a[4 * p + c]! - b[4 * p + c]!));
-    worst = Math.max(worst, d);
-    if (d > CHANNEL_TOLERANCE) off++;
-  }
-  return { pixels, off, worst };
-}
+const mirrored = (pixels: Uint8Array) => mirroredLeftToRight(pixels, size);
+const seenRegion = (s: Scene, view: PerspectiveCamera, name: string) => regionOf(s, view, name, size);
+const differ = (a: Uint8Array, b: Uint8Array, inside: Uint8Array) => differing(a, b, inside, CHANNEL_TOLERANCE);
 
 describe('shadows in reflected views', () => {
   // The reference itself: the reflected camera's view of the scene without a mirror has the ray-traced shadows.
   const plain = scene(null);
-  const reference = mirroredLeftToRight(render(plain, reflectedCamera, true));
-  const bumpedReference = mirroredLeftToRight(render(scene(null, true, true), reflectedCamera, true));
+  const reference = mirrored(render(plain, reflectedCamera, true));
+  const bumpedReference = mirrored(render(scene(null, true, true), reflectedCamera, true));
   const shadowed = (() => {
     const tracer = new ReferenceRayTracer(plain);
     const image = tracer.render(reflectedCamera, size, size);
@@ -173,7 +137,7 @@ describe('shadows in reflected views', () => {
       { casts: () => true, receives: () => true },
     );
     tracer.dispose();
-    return mirroredLeftToRight(
+    return mirrored(
       Uint8Array.from(mask, (v) => v * 255).reduce(
         (o, v, p) => o.fill(v, 4 * p, 4 * p + 4),
         new Uint8Array(4 * size * size),
@@ -189,13 +153,13 @@ describe('shadows in reflected views', () => {
         test(`${technique} mirror, shadow ${how}${what}: the mirror shows the reflected view's shadows`, () => {
           const mirror = new PlanarMirror({ brightness: 1, technique });
           const s = scene(mirror, true, bumped);
-          const region = regionOf(s, camera, 'mirror');
+          const region = seenRegion(s, camera, 'mirror');
           const got = render(s, camera, merge);
           const name = `${technique}-${merge ? 'merged' : 'light-pass'}${bumped ? '-bumped' : ''}`;
           const want = bumped ? bumpedReference : reference;
           writePng(join(dir, `${name}.png`), { width: size, height: size, data: got });
           writePng(join(dir, `reference${bumped ? '-bumped' : ''}.png`), { width: size, height: size, data: want });
-          const { pixels, off, worst } = differing(got, want, region);
+          const { pixels, off, worst } = differ(got, want, region);
           let inShadow = 0;
           for (let p = 0; p < size * size; p++) if (region[p] && shadowed[4 * p]) inShadow++;
           console.log(
@@ -246,11 +210,11 @@ describe('shadows in reflected views', () => {
         );
       };
       const s = build(new PlanarMirror({ brightness: 1, technique: 'stencil' }));
-      const region = regionOf(s, camera, 'mirror');
+      const region = seenRegion(s, camera, 'mirror');
       const got = render(s, camera, merge);
       // The reflected camera sees the mirror's back, which is culled: it only casts.
-      const want = mirroredLeftToRight(render(build(null), reflectedCamera, true));
-      const unshadowed = mirroredLeftToRight(
+      const want = mirrored(render(build(null), reflectedCamera, true));
+      const unshadowed = mirrored(
         render(
           new Scene(
             build(null).children.filter((c) => !(c instanceof ShadowCasting)),
@@ -265,8 +229,8 @@ describe('shadows in reflected views', () => {
         height: size,
         data: got,
       });
-      const { pixels, off, worst } = differing(got, want, region);
-      const shadowShown = differing(want, unshadowed, region).off;
+      const { pixels, off, worst } = differ(got, want, region);
+      const shadowShown = differ(want, unshadowed, region).off;
       console.log(
         `casting mirror, ${merge ? 'merged' : 'light pass'}: ${off} of ${pixels} mirror px differ from the reflected view by more than ${CHANNEL_TOLERANCE}/255 (worst ${worst}/255; tolerance ${MAX_MISMATCH * 100} %); shadows change ${shadowShown} mirror px`,
       );
@@ -302,14 +266,14 @@ describe('shadows in reflected views', () => {
       target: [1.3, 0.5, 0.5],
     });
     const s = (shadows = true) => scene(new EnvironmentMirror({ brightness: 1, size: 256 }), shadows);
-    const region = regionOf(s(), view, 'chrome');
+    const region = seenRegion(s(), view, 'chrome');
     const merged = render(s(), view, true);
     const separate = render(s(), view, false);
     const unshadowed = render(s(false), view, true);
     writePng(join(dir, 'environment-merged.png'), { width: size, height: size, data: merged });
     writePng(join(dir, 'environment-light-pass.png'), { width: size, height: size, data: separate });
-    const { pixels, off, worst } = differing(separate, merged, region);
-    const shadowShown = differing(merged, unshadowed, region).off;
+    const { pixels, off, worst } = differ(separate, merged, region);
+    const shadowShown = differ(merged, unshadowed, region).off;
     console.log(
       `environment mirror: ${off} of ${pixels} ball px differ between light pass and merged lookup by more than ${CHANNEL_TOLERANCE}/255 (worst ${worst}/255; tolerance ${MAX_MISMATCH * 100} %); the shadows change ${shadowShown} ball px`,
     );
