@@ -26,8 +26,11 @@ export interface ShadowParticipant {
   readonly csg?: string;
   /** What the solid's declaration is now (its tree, or its product and complement attributes, with versions). */
   readonly csgKey?: readonly unknown[];
-  /** Whether its material has alpha < 1: glass is shaded after the light passes, so only a lookup shadows it. */
-  readonly glass?: boolean;
+  /**
+   * Why it is glass (material alpha < 1, or under an Alternative), if it is: glass is
+   * shaded after the light passes, so only a lookup shadows it.
+   */
+  readonly glass?: string;
 }
 
 /** One light's shadow as the scene declares it. */
@@ -78,12 +81,18 @@ export class ShadowDeclarations {
             complement?.version ?? -1,
           ]);
     const material = engine.mono('material')?.attribute as Material | undefined;
+    const alternative = engine.mono('alternative')?.attribute;
+    const glass = alternative
+      ? `under ${alternative.label()}`
+      : material && material.alpha < 1
+        ? 'material alpha < 1'
+        : undefined;
     const participant: ShadowParticipant = {
       shape,
       worldMatrix,
       bounds: transformBounds(shape.geometry.bounds, worldMatrix),
       ...(csg && csgKey ? { csg, csgKey } : {}),
-      ...(material && material.alpha < 1 ? { glass: true } : {}),
+      ...(glass ? { glass } : {}),
     };
     for (const [entries, role] of [
       [casting, 'casters'],

@@ -58,7 +58,7 @@ export function chooseShadowTechnique(
   const open = casters.find((c) => !c.shape.geometry.topology().closed);
   const glass = shadow.receivers.find((r) => r.glass);
   const problem = csg
-    ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry (§3.8.2)`
+    ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry`
     : open
       ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`
       : camera.orthographic
@@ -68,7 +68,7 @@ export function chooseShadowTechnique(
           : mirrors.length > 0
             ? `${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
             : glass
-              ? `receiver ${glass.shape.label()} is glass (material alpha < 1), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
+              ? `receiver ${glass.shape.label()} is glass (${glass.glass}), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
               : undefined;
   if (requested === 'shadow-volume') {
     if (problem)

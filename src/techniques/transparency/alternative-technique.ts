@@ -14,6 +14,11 @@
  * Alternatives are blended in the order they are first met in the scene; a nearer one
  * drawn before a farther one blends in the wrong order where they overlap, which the
  * seed measures as hardly visible (Abb. 7e/f).
+ *
+ * In a reflected view (a planar mirror's reflection, a cube face) the technique joins the
+ * view's pass and, at its end, blends each alternative over it with its alpha, farthest
+ * first, without the front-layer passes: every face the view sees is blended, which is
+ * the front layer exactly for a convex single-sided alternative (as sorted glass is).
  */
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { Alternative } from '../../scene/alternative.js';
@@ -79,6 +84,8 @@ export class AlternativeDeclarations {
 /** Draws each alternative's front layer blended over the opaque scene. */
 export class AlternativeTechnique extends Technique {
   private readonly items = new Map<string, DrawItem[]>();
+  /** Alternatives' shapes met in each reflected view's pass, blended when that pass ends. */
+  private readonly reflected = new Map<string, { item: DrawItem; alpha: number }[]>();
   private saved: RenderTarget | null = null;
 
   constructor(
@@ -103,6 +110,10 @@ export class AlternativeTechnique extends Technique {
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     frame.joinPass('main');
+    for (const name of this.services.reflectionPasses) {
+      frame.joinPass(name);
+      this.reflected.set(name, []);
+    }
     frame.filterEveryPass();
     const ids = this.alternatives.map((a) => `"${a.id}"`).join(', ');
     frame.requestPass({
@@ -138,7 +149,42 @@ export class AlternativeTechnique extends Technique {
     if (!alternative) return true;
     if (pass.name === 'main')
       this.items.get(alternative.alternativeId)?.push(this.services.items.collect(shape, engine));
+    const reflected = this.reflected.get(pass.name);
+    if (reflected && pass.declaration.view)
+      reflected.push({
+        item: this.services.itemsFor(pass.declaration.view).collect(shape, engine),
+        alpha: alternative.alpha,
+      });
     return false;
+  }
+
+  /** At the end of a reflected view's pass, its target, stencil region and depth still in place, its alternatives go over it. */
+  override finishPass(pass: ActivePass): void {
+    const reflected = this.reflected.get(pass.name);
+    if (!reflected || reflected.length === 0) return;
+    // Farthest first: view-space depth is negative in front of the camera.
+    reflected.sort((a, b) => a.item.viewDepth - b.item.viewDepth);
+    const { device } = this.services.resources;
+    for (const { item, alpha } of reflected) {
+      if (alpha <= 0) continue;
+      device.state.push({
+        depth: { write: false },
+        blend: {
+          enabled: true,
+          equation: ['add', 'add'],
+          func: ['constant-alpha', 'one-minus-constant-alpha', 'zero', 'one'],
+          color: [0, 0, 0, alpha],
+        },
+      });
+      try {
+        const merged = this.services.mergedShadowsOf(item);
+        this.services.shade(item, pass, { opaque: true, ...(merged ? { shadowedLights: merged } : {}) });
+      } finally {
+        device.state.pop();
+      }
+    }
+    pass.noteDrawn(reflected.length);
+    reflected.length = 0;
   }
 
   /** Every pass of this technique draws its remembered shapes itself. */

@@ -111,7 +111,7 @@ class TransparencyDeclarations implements EffectDeclarations {
       );
     if (reflected && this.alternatives.length > 0)
       notes.push(
-        "note: alternatives are drawn in the camera's view only, not in reflections (sorted transparency is reflected)",
+        "note: alternatives find their front layer in the camera's view only; reflected views blend every face they see with the alternative's alpha",
       );
     return { header: [], notes, omissions };
   }
