@@ -16,11 +16,11 @@
  *   environment mirror a lookup along the reflected ray into six views from its centre;
  * - CSG: the solid's id colours against the ray-traced CSG of the ball minus the box;
  * - global effects: the image against the global effect computed from plain renders of
- *   its sub-frames (lens samples, the two eyes) or from the image (filters).
+ *   its sub-frames (lens samples, pixel offsets, the two eyes) or from the image (filters).
  */
 import type { GLDevice } from '../../src/gl/device.js';
 import { PerspectiveCamera, type Camera } from '../../src/scene/camera.js';
-import { DepthOfField, Stereo } from '../../src/scene/accumulation-effects.js';
+import { DepthOfField, Stereo, Supersampling } from '../../src/scene/accumulation-effects.js';
 import { GreyscaleFilter, type GlobalEffect } from '../../src/scene/global-effects.js';
 import { OffsetCamera } from '../../src/techniques/global/offset-camera.js';
 import { subFramesOf } from '../../src/techniques/global/sub-frames.js';
@@ -650,7 +650,7 @@ export class CombinationChecks {
     const evaluate = (level: number, camera: Camera): Float64Array => {
       if (level === 0) return plain(camera);
       const effect: GlobalEffect = globals[level - 1]!;
-      if (effect instanceof DepthOfField) {
+      if (effect instanceof DepthOfField || effect instanceof Supersampling) {
         const frames = subFramesOf(effect, camera, size, size);
         const sum = new Float64Array(4 * size * size);
         for (let i = 0; i < frames.count; i++) {
@@ -678,7 +678,10 @@ export class CombinationChecks {
     const want = encoded(evaluate(globals.length, matrixCamera));
     const { checked, off } = compareIn(r.render(pair, {}, cameraView), want, new Uint8Array(size * size).fill(1), 4);
     return {
-      what: `the frame against ${globals.map((g) => g.constructor.name).join(' of ')} computed from ${renders} plain renders`,
+      what: `the frame against ${[...globals]
+        .reverse()
+        .map((g) => g.constructor.name)
+        .join(' of ')} computed from ${renders} plain renders`,
       checked,
       off,
       tolerance: fraction(checked, 0.005),

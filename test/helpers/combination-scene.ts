@@ -8,7 +8,7 @@ import type { Attribute } from '../../src/scene/attribute.js';
 import { PerspectiveCamera } from '../../src/scene/camera.js';
 import { box, plane, sphere } from '../../src/scene/generators.js';
 import { GreyscaleFilter, type GlobalEffect } from '../../src/scene/global-effects.js';
-import { DepthOfField, Stereo } from '../../src/scene/accumulation-effects.js';
+import { DepthOfField, Stereo, Supersampling } from '../../src/scene/accumulation-effects.js';
 import { Group } from '../../src/scene/group.js';
 import { AmbientLight, DirectionalLight } from '../../src/scene/light.js';
 import { Material } from '../../src/scene/material.js';
@@ -368,6 +368,17 @@ export const effects: readonly Effect[] = [
     shapes: [],
     declare: (d) => {
       d.effects.push(new Stereo({ name: 'eyes', eyeSeparation: 0.8, convergence: 4 }));
+    },
+  },
+  // Four sub-pixel offsets averaged: every edge is smoothed.
+  {
+    name: 'Supersampling',
+    category: 'post-processing',
+    family: 'global',
+    named: /Supersampling/,
+    shapes: [],
+    declare: (d) => {
+      d.effects.push(new Supersampling({ name: 'smooth', samples: 4 }));
     },
   },
   {
