@@ -16,7 +16,7 @@ import { after, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { Renderer } from '../src/renderer.js';
 import { updatingGoldens } from './helpers/image-compare.js';
-import { type Effect, effects, sceneOf, matrixCamera } from './helpers/combination-scene.js';
+import { type Effect, effects, matrixCamera, sceneOf, twins } from './helpers/combination-scene.js';
 import { type Check, CombinationChecks, CombinationReferences } from './helpers/combination-checks.js';
 
 const size = 96;
@@ -188,12 +188,13 @@ test('every pair of effects is checked against references in every view, or refu
         cells.push('');
         continue;
       }
-      if (j === i || oneOf(a, b)) {
+      const second = j === i ? twins[a.name] : b;
+      if (!second || oneOf(a, second)) {
         cells.push(j === i ? '·' : 'one of');
         continue;
       }
-      const name = `${a.name} + ${b.name}`;
-      const o = measure([a, b]);
+      const name = `${a.name} + ${second.name}`;
+      const o = measure([a, second]);
       cells.push(cell(o, name));
       if (o.kind === 'wrong') failures.push(`${name}: ${o.problem}`);
       if (o.kind === 'refused') refused.push(`- **${name}**: ${o.message}`);

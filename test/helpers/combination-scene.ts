@@ -203,6 +203,52 @@ function planarMirror(
 
 const chromeCentre: Vec3 = [1.3, 0.5, 1.1];
 
+function environmentMirror(name: string, ball: string, centre: Vec3): Effect {
+  return {
+    name,
+    category: 'reflection',
+    family: 'mirror',
+    named: /EnvironmentMirror|mirror/,
+    shapes: [ball],
+    mirror: { kind: 'environment', centre, shape: ball },
+    declare: (d) => {
+      const mirror = new EnvironmentMirror({ name: `${name} surface`, size: 128, brightness: 1 });
+      const plain = d.variant.plainMirrors === true;
+      if (!plain) d.head.push(new Mirrored({ mirror }));
+      d.nodes.push(
+        new Group([
+          Transform.translate(...centre),
+          ...(plain ? [] : [mirror]),
+          new Shape(sphere({ radius: 0.5, widthSegments: 48, heightSegments: 24 }), {
+            name: ball,
+            attributes: [new Material({ diffuse: [0.1, 0.1, 0.1] })],
+          }),
+        ]),
+      );
+    },
+  };
+}
+
+/**
+ * The diagonal of the matrix: a second effect of the same kind for another light or in
+ * another place (two shadow maps for two lights, two stencil mirrors, two chrome balls).
+ */
+export const twins: Readonly<Record<string, Effect>> = {
+  'shadow map': shadowEffect('second shadow map', 'shadow-map', [-0.8, -1, -0.5]),
+  'shadow volume': shadowEffect('second shadow volume', 'shadow-volume', [0.7, -1, -0.6]),
+  'soft shadow map': shadowEffect('second soft shadow map', 'soft-shadow-map', [0.6, -0.9, 0.5]),
+  'stencil mirror': planarMirror(
+    'second stencil mirror',
+    'stencil',
+    'left wall',
+    [-2.2, 1.5, 0],
+    [1, 0, 0],
+    Math.PI / 2,
+  ),
+  'texture mirror': planarMirror('second texture mirror', 'texture', 'far wall', [0, 1.5, -2.2], [0, 0, 1], 0),
+  'environment mirror': environmentMirror('second environment mirror', 'second chrome ball', [-1.2, 0.5, 1.3]),
+};
+
 /** Every effect of the matrix, in the order of its rows. */
 export const effects: readonly Effect[] = [
   {
@@ -325,29 +371,7 @@ export const effects: readonly Effect[] = [
   shadowEffect('soft shadow map', 'soft-shadow-map', [-0.7, -0.8, 0.6]),
   planarMirror('stencil mirror', 'stencil', 'back wall', [0, 1.5, -2.2], [0, 0, 1], 0),
   planarMirror('texture mirror', 'texture', 'side wall', [-2.2, 1.5, 0], [1, 0, 0], Math.PI / 2),
-  {
-    name: 'environment mirror',
-    category: 'reflection',
-    family: 'mirror',
-    named: /EnvironmentMirror|mirror/,
-    shapes: ['chrome ball'],
-    mirror: { kind: 'environment', centre: chromeCentre, shape: 'chrome ball' },
-    declare: (d) => {
-      const mirror = new EnvironmentMirror({ name: 'chrome', size: 128, brightness: 1 });
-      const plain = d.variant.plainMirrors === true;
-      if (!plain) d.head.push(new Mirrored({ mirror }));
-      d.nodes.push(
-        new Group([
-          Transform.translate(...chromeCentre),
-          ...(plain ? [] : [mirror]),
-          new Shape(sphere({ radius: 0.5, widthSegments: 48, heightSegments: 24 }), {
-            name: 'chrome ball',
-            attributes: [new Material({ diffuse: [0.1, 0.1, 0.1] })],
-          }),
-        ]),
-      );
-    },
-  },
+  environmentMirror('environment mirror', 'chrome ball', chromeCentre),
   // Accumulated over the lens, focused on the subject: the floor's near and far parts blur.
   {
     name: 'DepthOfField',
