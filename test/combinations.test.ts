@@ -177,6 +177,9 @@ test('every pair of effects is checked against references in every view, or refu
   const unproven: string[] = [];
   const measuredFailures = new Map<string, string>();
   const refused: string[] = [];
+  /** Passing comparisons of few pixels: the effect shows little in that view of this scene. */
+  const thin: string[] = [];
+  let cellCount = 0;
   const marks = new Set<string>();
   rows.push(`| | ${effects.map((e) => e.name).join(' | ')} |`, `|---|${effects.map(() => '---').join('|')}|`);
   for (let i = 0; i < effects.length; i++) {
@@ -195,12 +198,14 @@ test('every pair of effects is checked against references in every view, or refu
       }
       const name = `${a.name} + ${second.name}`;
       const o = measure([a, second]);
+      cellCount++;
       cells.push(cell(o, name));
       if (o.kind === 'wrong') failures.push(`${name}: ${o.problem}`);
       if (o.kind === 'refused') refused.push(`- **${name}**: ${o.message}`);
       if (o.kind !== 'checked') continue;
       for (const m of o.marks) marks.add(m);
       for (const c of o.checks) console.log(`${name} — ${line(c)}`);
+      for (const c of o.checks) if (c.vacuous && !failing(c)) thin.push(`- ${name}: ${line(c)}`);
       if (o.checks.length === 0) unproven.push(name);
       const bad = o.checks.filter(failing);
       if (bad.length > 0) measuredFailures.set(name, bad.map(line).join('; '));
@@ -235,7 +240,12 @@ test('every pair of effects is checked against references in every view, or refu
     ...refused,
     '',
     ...excuses.filter((x) => marks.has(x.mark)).map((x) => `- (${x.mark}) ${x.why} (said in \`explain()\`)`),
+    '',
+    'Comparisons within tolerance that cover few pixels (the effect shows little in that view of this scene):',
+    '',
+    ...thin,
   ];
+  console.log(`${cellCount} cells from ${refs.renders} renders and ${refs.traces} ray-traced views`);
   const measured = [BEGIN, '', ...rows, '', ...notes, '', ...alone, '', END].join('\n');
   console.log(measured);
   for (const [pair, what] of measuredFailures) if (!(pair in knownFailures)) failures.push(`${pair}: ${what}`);

@@ -82,6 +82,16 @@ export class CombinationReferences {
     readonly size: number,
   ) {}
 
+  /** Frames rendered so far (each cached frame once). */
+  get renders(): number {
+    return this.#renders.size;
+  }
+
+  /** Views ray-traced so far. */
+  get traces(): number {
+    return this.#seen.size;
+  }
+
   /** The frame of `chosen` under `variant` from `view` (cached). */
   render(chosen: readonly Effect[], variant: Variant, view: View, csgIds = false): Uint8Array {
     const key = `${chosen.map((e) => e.name).join('+')}|${JSON.stringify(variant)}|${view.name}|${csgIds}`;
