@@ -216,6 +216,25 @@ const faceAxes: readonly { forward: Vec3; up: Vec3 }[] = [
   { forward: [0, 0, -1], up: [0, 1, 0] },
 ];
 
+/** A view from the camera's side close to an environment mirror, which fills most of it. */
+function closeUpView(mirror: Effect): View {
+  const m = mirror.mirror!;
+  if (m.kind !== 'environment') throw new Error(`${mirror.name} is not an environment mirror`);
+  const c = m.centre,
+    eye = [...matrixCamera.position] as Vec3;
+  const d = Math.hypot(eye[0] - c[0], eye[1] - c[1], eye[2] - c[2]);
+  return {
+    name: `${mirror.name} close-up`,
+    camera: new PerspectiveCamera({
+      fovY: 0.6,
+      near: 0.1,
+      far: 60,
+      position: [0, 1, 2].map((k) => c[k]! + (2 * (eye[k]! - c[k]!)) / d) as Vec3,
+      target: c,
+    }),
+  };
+}
+
 /** The six 90° views from an environment mirror's centre. */
 function faceViews(mirror: Effect): View[] {
   const m = mirror.mirror!;
@@ -533,50 +552,59 @@ export class CombinationChecks {
 
   /** What `mirror` shows, with everything of `pair` in it, against its virtual scene. */
   mirror(mirror: Effect, pair: readonly Effect[]): Check[] {
+    const size = this.size;
+    const m = mirror.mirror!;
+    if (m.kind === 'environment')
+      return [cameraView, closeUpView(mirror)].map((view) => this.#environment(mirror, pair, view));
+    const { got, region } = this.#mirrorRegion(mirror, pair, cameraView);
+    const view = reflectedView(mirror);
+    // One bounce for planar mirrors; an environment mirror shows its cube map in a planar one.
+    const want = mirroredLeftToRight(this.refs.render(pair, { plainMirrors: 'planar' }, view), size);
+    const { checked, off } = compareIn(got, want, region);
+    const checks: Check[] = [
+      {
+        what: `${mirror.name}: the mirror against the reflected camera's view of the scene, flipped`,
+        checked,
+        off,
+        tolerance: fraction(checked, 0.005),
+        vacuous: checked < 200,
+      },
+    ];
+    // The virtual scene's own shadows against the ray tracer, inside the mirror.
+    for (const e of pair)
+      if (e.family === 'shadow')
+        checks.push(this.shadow(e, pair, view, { plainMirrors: 'planar' }, mirroredLeftToRight4(region, size)));
+    return checks;
+  }
+
+  /** The frame of `pair` from `view` and the pixels where it shows `mirror`, highlights drawn over it left out. */
+  #mirrorRegion(mirror: Effect, pair: readonly Effect[], view: View) {
     const r = this.refs,
       size = this.size;
-    const m = mirror.mirror!;
-    const seen = r.seen(pair, {}, cameraView);
-    // Highlights of the shapes in front, drawn in the camera's view, may lie over the mirror.
+    const seen = r.seen(pair, {}, view);
+    // Highlights of the shapes in front, drawn in this view, may lie over the mirror.
     const overlays = pair.some((e) => e.family === 'highlighting')
       ? [
           dilate(
-            changed(
-              r.render(pair, { plainMirrors: true }, cameraView),
-              r.render([mirror], { plainMirrors: true }, cameraView),
-              3,
-            ),
+            changed(r.render(pair, { plainMirrors: true }, view), r.render([mirror], { plainMirrors: true }, view), 3),
             size,
             1,
           ),
         ]
       : [];
-    const region = Uint8Array.from(regionOf(seen, [m.shape], size), (v, p) =>
+    const region = Uint8Array.from(regionOf(seen, [mirror.mirror!.shape], size), (v, p) =>
       v && !overlays.some((o) => o[p]) ? 1 : 0,
     );
-    const got = r.render(pair, {}, cameraView);
-    if (m.kind === 'planar') {
-      const view = reflectedView(mirror);
-      // One bounce for planar mirrors; an environment mirror shows its cube map in a planar one.
-      const want = mirroredLeftToRight(r.render(pair, { plainMirrors: 'planar' }, view), size);
-      const { checked, off } = compareIn(got, want, region);
-      const checks: Check[] = [
-        {
-          what: `${mirror.name}: the mirror against the reflected camera's view of the scene, flipped`,
-          checked,
-          off,
-          tolerance: fraction(checked, 0.005),
-          vacuous: checked < 200,
-        },
-      ];
-      // The virtual scene's own shadows against the ray tracer, inside the mirror.
-      for (const e of pair)
-        if (e.family === 'shadow')
-          checks.push(this.shadow(e, pair, view, { plainMirrors: 'planar' }, mirroredLeftToRight4(region, size)));
-      return checks;
-    }
-    // Environment mirror: a lookup along each pixel's reflected ray into six views from the centre.
-    const faces = faceViews(mirror).map((v) => linear(r.render(pair, { plainMirrors: true, hide: [m.shape] }, v)));
+    return { seen, region, got: r.render(pair, {}, view) };
+  }
+
+  /** An environment mirror in `view` against a lookup along each pixel's reflected ray into six views from its centre. */
+  #environment(mirror: Effect, pair: readonly Effect[], view: View): Check {
+    const r = this.refs,
+      size = this.size;
+    const shape = mirror.mirror!.shape;
+    const { seen, region, got } = this.#mirrorRegion(mirror, pair, view);
+    const faces = faceViews(mirror).map((v) => linear(r.render(pair, { plainMirrors: true, hide: [shape] }, v)));
     const want = new Float64Array(got.length);
     for (let p = 0; p < size * size; p++) {
       if (!region[p]) continue;
@@ -587,15 +615,13 @@ export class CombinationChecks {
       want.set(lookup(faces, rd, size), 4 * p);
     }
     const { checked, off } = compareIn(got, encoded(want), region);
-    return [
-      {
-        what: `${mirror.name}: the ball against a lookup of its reflected rays in six views from its centre`,
-        checked,
-        off,
-        tolerance: fraction(checked, 0.03),
-        vacuous: checked < 200,
-      },
-    ];
+    return {
+      what: `${mirror.name} in the ${view.name} view: the ball against a lookup of its reflected rays in six views from its centre`,
+      checked,
+      off,
+      tolerance: fraction(checked, 0.02),
+      vacuous: checked < 200,
+    };
   }
 
   /**

@@ -380,7 +380,7 @@ export const effects: readonly Effect[] = [
     named: /DepthOfField/,
     shapes: [],
     declare: (d) => {
-      d.effects.push(new DepthOfField({ name: 'lens', aperture: 0.5, focusDistance: 6.2, samples: 8 }));
+      d.effects.push(new DepthOfField({ name: 'lens', aperture: 0.5, focusDistance: 6.2, samples: 4 }));
     },
   },
   // Two eyes converging in front of the subject, one anaglyph image: the subject and its shadow are doubled.
