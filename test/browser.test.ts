@@ -1125,7 +1125,7 @@ describe('the highlighting demo in Chromium', () => {
       assert.ok(figures.changed[style]! > 40, `the ${style} piece is restyled`);
     assert.equal(figures.changed.plain, 0, 'a piece without a Highlight looks the same under both sheets');
     // With the wall mirror, every highlight shows in the reflection too (Abb. 28).
-    await page.select('select[name="sheet"]', 'as in the seed (Abb. 6)');
+    await page.select('select[name="sheet"]', 'classic');
     // The controls are hidden for the screenshots: click the checkbox from the page.
     await page.evaluate(() => (document.querySelector('input[name="mirror"]') as HTMLInputElement).click());
     await waitForFrames(page, 2);

@@ -201,7 +201,7 @@ describe('the CSG-in-the-scene page in Chromium', () => {
         `plate point ${k + 1}: the grey behind shows through the transparent brass`,
       );
     for (const v of holesNow) assert.ok(v < 0.15, "the transparent key's holes stay open");
-    assert.match(seeThroughExplain, /note: transparent CSG \(§7\.5\): 11 shape instances in 1 partial product/);
+    assert.match(seeThroughExplain, /note: transparent CSG: 11 shape instances in 1 partial product/);
     assert.match(seeThroughExplain, /depth-peeling:layer-1 /);
 
     assert.match(explain, /csg \[full-shading\] by CSGTechnique/);

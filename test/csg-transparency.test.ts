@@ -238,8 +238,7 @@ describe('transparent CSG (§7.5) against the ray-traced boundary crossings of t
       const { pixels, explain } = render(
         new Scene([wall(), solid], { background: [0, 0, 0, 1], transparency: peeling(layers) }),
       );
-      if (layers === 1)
-        assert.match(explain, /note: transparent CSG \(§7\.5\): 5 shape instances in 1 partial product/);
+      if (layers === 1) assert.match(explain, /note: transparent CSG: 5 shape instances in 1 partial product/);
       const truncated = colorError(
         pixels,
         ref.map((p) => composite(p, layers)),

@@ -851,11 +851,7 @@ describe('NPR shading ignores shadows (§3.8.1)', () => {
           includeAA: true,
           maxRmse: 0,
         });
-        assert.match(
-          withCaster.explain,
-          /Shader draws 1 shape instance; NPR shading ignores shadows \(§3\.8\.1\)/,
-          name,
-        );
+        assert.match(withCaster.explain, /Shader draws 1 shape instance; NPR shading ignores shadows:/, name);
         // Cause and effect stay apart: an NPR caster still shadows a standard receiver.
         const npCaster = render(scene(null, true, make()), camera, size, renderer).pixels;
         const cast = compareImages(image(npCaster), image(standardWithout), {

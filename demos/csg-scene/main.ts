@@ -1,10 +1,10 @@
 /**
- * CSG declared in the scene graph (§7.4), after the seed's figures: a slab with balls
- * carved out of its underside, whose holes show mainly in its shadow (Abb. 46); the
- * "key" of Abb. 50, a plate drilled ten times; and a bump-mapped block with a ball
- * carved out under two shadowing lights (Abb. 48). A wall mirror (a stencil mirror)
+ * CSG declared in the scene graph: a slab with balls
+ * carved out of its underside, whose holes show mainly in its shadow; the
+ * "key", a plate drilled ten times; and a bump-mapped block with a ball
+ * carved out under two shadowing lights. A wall mirror (a stencil mirror)
  * reflects all three. The checkboxes put each solid's plain primitives in place of
- * its CSG tree, make the key transparent (Abb. 50b: depth-peeled CSG, §7.5; the
+ * its CSG tree, make the key transparent (depth-peeled CSG; the
  * mirror then leaves the key out, as peeled transparency is drawn in the camera's
  * view only), and take the mirror away; the slider moves the carving ball.
  */
@@ -123,7 +123,7 @@ function exhibit(name: string, place: readonly SceneNode[], base: Leaf, cuts: re
   return { holder: new Group([...place, solid], { name: `${name} exhibit` }), solid, plain };
 }
 
-// Abb. 46: a floating slab, four balls carved out of its underside; they come out of
+// A floating slab, four balls carved out of its underside; they come out of
 // the top face only as small holes, the shadow on the floor shows them whole.
 const slab = { centre: [-3.6, 1.55, 0.3] as Vector3, width: 1.9, height: 0.36, depth: 1.5, ballRadius: 0.42 };
 const ballCentres: Vector3[] = [
@@ -149,7 +149,7 @@ const slabExhibit = exhibit(
   ),
 );
 
-// Abb. 50: the key, an upright plate minus a union of ten drills along z.
+// The key, an upright plate minus a union of ten drills along z.
 const key = { centre: [0, 0.75, 0] as Vector3, width: 2.8, height: 1.1, thickness: 0.2, holeRadius: 0.14 };
 const holeOffsets: [number, number][] = [];
 for (let row = 0; row < 2; row++)
@@ -172,13 +172,13 @@ const keyExhibit = exhibit(
   ),
 );
 
-/** The key's shapes, whose materials the "transparent key" checkbox makes see-through (Abb. 50b, §7.5). */
+/** The key's shapes, whose materials the "transparent key" checkbox makes see-through. */
 const keyShapes = (): Shape[] =>
   [keyExhibit.solid, keyExhibit.plain].flatMap(function shapes(n: SceneNode): Shape[] {
     return n instanceof Shape ? [n] : n instanceof Group ? n.children.flatMap(shapes) : [];
   });
 
-// Abb. 48: a hammered block, a ball carved from its top corner (the slider moves it), drilled through.
+// A hammered block, a ball carved from its top corner (the slider moves it), drilled through.
 const block = { centre: [3.6, 0.65, 0.2] as Vector3, size: 1.3 };
 const ballPlace = new Transform();
 const bumped = exhibit(
@@ -292,7 +292,7 @@ onToggle('csg', (on) => {
     if (!e.holder.children.includes(to)) e.holder.add(to);
   }
 });
-// Abb. 50b: the plate and its drills' walls see-through, peeled layer by layer (§7.5).
+// The plate and its drills' walls see-through, peeled layer by layer.
 onToggle('transparent', (on) => {
   for (const shape of keyShapes()) shape.material!.alpha = on ? (shape.name === 'plate' ? 0.45 : 0.7) : 1;
 });

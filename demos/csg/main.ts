@@ -1,5 +1,5 @@
 /**
- * The CSG library on its own (src/csg, §7): a partial product is rendered into the
+ * The CSG library on its own (effectgraph/csg): a partial product is rendered into the
  * depth buffer by renderCSG, then shaded with depth test EQUAL by the page's own
  * Lambert program. Nothing here uses the scene graph's renderer; the scene module
  * only supplies meshes and the orbit-able camera.

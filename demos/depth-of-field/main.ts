@@ -1,9 +1,9 @@
 /**
- * Depth-of-field demo, the focus series of the seed's Abb. 12: five models recede from
+ * Depth-of-field demo, a focus series: five models recede from
  * the camera — the Stanford bunny (a scanned model, from the `bunny` package) or a
  * procedural skull (demos/shared/skull-model.ts) — and the focus slider moves the sharp
  * plane from the first to the last. `DepthOfField` is a
- * scene-configuration attribute (§5.6); in accumulation mode the scene is rendered
+ * scene-configuration attribute; in accumulation mode the scene is rendered
  * from points on the lens, a few per animation frame, refining while the view is
  * still (progressive) and starting again when anything changes.
  */

@@ -1,11 +1,11 @@
 /**
- * Highlighting demo (§3.2, after the seed's Abb. 6): a chess position in which the
+ * Highlighting demo: a chess position in which the
  * white queen gives check ("planned": stroke-textured edges), the black knight must
  * take her ("selected": outlined in a signal colour) and the white rook mates next
  * ("emphasised": a halo). The pieces carry only logical `Highlight`s; the style sheet
  * on the scene decides how they look, so switching the sheet restyles the scene
  * without touching its graph. With the wall mirror on, the highlights show in the
- * reflection too (Abb. 28).
+ * reflection too.
  */
 import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
@@ -150,9 +150,9 @@ const others = [
   piece('black rook', 'rook', 'a8', ebony),
 ];
 
-/** The style sheets the page offers: the seed's picture, the library's defaults, and a third look. */
+/** The style sheets the page offers: a classic look, the library's defaults, and a third look. */
 const sheets: Record<string, HighlightStyles> = {
-  'as in the seed (Abb. 6)': new HighlightStyles(
+  classic: new HighlightStyles(
     {
       selected: [new Silhouette({ color: [1, 0.55, 0], width: 3 })],
       emphasised: [new Halo({ color: [1, 0.9, 0.35], width: 16, opacity: 0.75 })],
@@ -175,7 +175,7 @@ const sheets: Record<string, HighlightStyles> = {
 };
 
 const toon = new ToonShading({ name: 'toon', bands: 3 });
-// A wall mirror behind the board; the game is Mirrored in it, highlights included (§6.3.5).
+// A wall mirror behind the board; the game is Mirrored in it, highlights included.
 const wallMirror = new PlanarMirror({ name: 'wall mirror', brightness: 0.85 });
 const inMirror = new Mirrored({ name: 'in the wall mirror', mirror: wallMirror });
 const wall = new Group(
@@ -205,7 +205,7 @@ const scene = new Scene(
     new DirectionalLight({ name: 'fill', intensity: 0.35, color: [0.8, 0.85, 1], direction: [-0.6, -0.5, 0.6] }),
     game,
   ],
-  { name: 'highlighting', background: [0.1, 0.11, 0.13, 1], highlightStyles: sheets['as in the seed (Abb. 6)']! },
+  { name: 'highlighting', background: [0.1, 0.11, 0.13, 1], highlightStyles: sheets['classic']! },
 );
 
 const select = controls.elements.namedItem('sheet') as HTMLSelectElement;

@@ -1,5 +1,5 @@
 /**
- * Mirrors demo (§3.4.1, §5.5.3, after the seed's Abb. 28): a chess board before a wall
+ * Mirrors demo: a chess board before a wall
  * mirror and a second mirror at an angle. `PlanarMirror` makes a plane reflect,
  * `Mirrored(mirror)` says what appears in it: the red king carries its own pair, so the
  * checkbox that removes them takes the king out of both reflections and nothing else.

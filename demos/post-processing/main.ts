@@ -1,6 +1,6 @@
 /**
  * Post-processing demo: grey-scale and sepia filters are scene-configuration
- * attributes (§5.6) in `scene.effects`, applied in list order by the
+ * attributes in `scene.effects`, applied in list order by the
  * MultiSceneRenderer; their matrices work in linear light.
  */
 import { GreyscaleFilter, Scene, SepiaFilter, Transform } from '../../src/index.js';

@@ -1,5 +1,5 @@
 /**
- * Shadows demo (§3.4.2–3.4.3, §5.5): `ShadowCasting(light)` and `Shadowed(light)`
+ * Shadows demo: `ShadowCasting(light)` and `Shadowed(light)`
  * declare which shapes cast and receive each light's shadow, `light.shadow` says how
  * it is computed. The controls change only those declarations; the renderer's
  * explain() below shows which technique ran for each light, and why.

@@ -1,5 +1,5 @@
 /**
- * A procedural skull-like model for the depth-of-field focus series (seed Abb. 12).
+ * A procedural skull-like model for the depth-of-field focus series.
  * The repository ships no scanned model, so this one is built from a finely tessellated
  * sphere whose radius is shaped by a sum of smooth terms: an elongated cranium, brow
  * ridge, deep eye sockets, a nasal cavity, cheekbones, a narrowed jaw and a row of

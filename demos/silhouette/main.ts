@@ -1,5 +1,5 @@
 /**
- * Silhouette demo: a Silhouette attribute before a shape outlines it (§5.3). The
+ * Silhouette demo: a Silhouette attribute before a shape outlines it. The
  * outline is unlit and drawn over everything, so a selected shape stays visible
  * behind others; toggling the selection adds or removes the technique's two passes.
  */

@@ -1,5 +1,5 @@
 /**
- * Surface shadings side by side (the seed's Abb. 5): the same column model under each
+ * Surface shadings side by side: the same column model under each
  * surface-shading attribute — none (standard Blinn-Phong), Bumpmap (fluted), ToonShading,
  * GoochShading, HatchingShading, EdgeEnhancement. Each column's shading is one entry of `columns`;
  * the row is laid out from that list. A checkbox takes every shading out, to compare

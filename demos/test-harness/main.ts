@@ -180,7 +180,7 @@ window.frameTimeByConvention = (json, width, height, frames) => {
       for (let i = 0; i <= frames; i++) {
         const started = performance.now();
         r.render(scene, camera);
-        // gl.finish() does not block in Chrome; a 1-pixel read does (shared/platform.md).
+        // gl.finish() does not block in Chrome; a 1-pixel read does.
         device.readPixels(0, 0, 1, 1);
         if (i > 0) times.push(performance.now() - started);
       }

@@ -1,6 +1,6 @@
 /**
- * Toon shading demo: a ToonShading attribute makes the ToonShader (a local technique,
- * §6.4) responsible for the shapes after it; the others keep the standard shading.
+ * Toon shading demo: a ToonShading attribute makes the ToonShader (a local
+ * technique) responsible for the shapes after it; the others keep the standard shading.
  */
 import { Group, Scene, ToonShading, Transform } from '../../src/index.js';
 import { onSlider, runEffectDemo } from '../shared/effect-demo.js';

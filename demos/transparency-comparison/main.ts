@@ -1,5 +1,5 @@
 /**
- * Transparency compared (§3.3, Abb. 7 and 8): one scene — a transparent knot and ball
+ * Transparency compared: one scene — a transparent knot and ball
  * that pass through each other above a transparent floor, opaque shapes below and
  * through it — drawn opaque, by depth peeling, by sorted transparency and as
  * alternatives, side by side; and a city-planning view that cross-fades two building
@@ -34,7 +34,7 @@ type Mode = 'opaque' | 'peeling' | 'sorted' | 'alternatives';
 const knotMesh = torus({ radius: 0.7, tube: 0.28, radialSegments: 24, tubularSegments: 72 });
 const ballMesh = sphere({ radius: 0.55, widthSegments: 40, heightSegments: 20 });
 
-/** The Abb. 7 scene in one of the four modes. */
+/** The scene in one of the four modes. */
 function comparisonScene(mode: Mode): Scene {
   const see = (options: MaterialOptions): MaterialOptions =>
     mode === 'opaque' || mode === 'alternatives' ? { ...options, alpha: 1 } : options;
@@ -97,7 +97,7 @@ function comparisonScene(mode: Mode): Scene {
   );
 }
 
-/** Two designs for one site among existing blocks (Abb. 8). */
+/** Two designs for one site among existing blocks. */
 const designA = new Alternative({ id: 'design A', alpha: 0.5 });
 const designB = new Alternative({ id: 'design B', alpha: 0.5 });
 function planningScene(): Scene {

@@ -15,7 +15,7 @@ import { intersectRects, type Rect, type ScreenBounds } from './screen-bounds.js
  */
 export type DepthClampMode = 'off' | 'native' | 'emulated';
 
-/** One colour channel of the ID texture as a colour mask (RGBA visibility bits, §7.2.1). */
+/** One colour channel of the ID texture as a colour mask (RGBA visibility bits). */
 export function channelMask(channel: number): readonly [boolean, boolean, boolean, boolean] {
   return [channel === 0, channel === 1, channel === 2, channel === 3];
 }
@@ -26,7 +26,7 @@ export function primitiveId(index: number): [number, number, number, number] {
   return [id & 0xff, (id >> 8) & 0xff, (id >> 16) & 0xff, 0];
 }
 
-/** Potentially visible faces (§7.1.1): front faces of intersected, back faces of subtracted primitives. */
+/** Potentially visible faces: front faces of intersected, back faces of subtracted primitives. */
 export function potentiallyVisibleCull(p: Primitive): RenderStateChange['cull'] {
   return { enabled: true, face: p.operation === 'intersection' ? 'back' : 'front' };
 }
@@ -177,7 +177,7 @@ export class CSGFrame {
 
   /**
    * Draws `p` like {@link drawSurface}, keeping only fragments behind the depth texture
-   * `behind` (the caller's previous depth layer, in the caller's pixels, §7.5).
+   * `behind` (the caller's previous depth layer, in the caller's pixels).
    */
   drawSurfaceBehind(p: Primitive, color: readonly [number, number, number, number], behind: WebGLTexture): void {
     const program = this.programs.surfaceBehind;
@@ -245,7 +245,7 @@ export class CSGFrame {
   }
 
   /**
-   * Visibility transfer (§7.2.1): draws the potentially visible faces of each listed
+   * Visibility transfer: draws the potentially visible faces of each listed
    * primitive into the caller's framebuffer with a less-than depth test, keeping
    * only fragments whose ID-texture texel matches, so the existing depth is honoured
    * and the written depth is exactly what the caller's own rasterisation gives.
@@ -253,7 +253,7 @@ export class CSGFrame {
    * depth inside the frustum is bit-identical to the caller's clipped rasterisation
    * and EQUAL shading matches), then clamped — emulated, or by EXT_depth_clamp —
    * for the clipped-away rest only (the near-plane caps). `cull` picks the faces
-   * drawn: by default the potentially visible ones; inner layers (§7.5) pass others.
+   * drawn: by default the potentially visible ones; inner layers pass others.
    */
   transfer(
     items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[],

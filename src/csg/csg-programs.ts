@@ -6,12 +6,12 @@ import { composeProgram } from '../shaders/composer.js';
  * The library's programs. Primitives are drawn with `surface` (a flat colour:
  * an ID, a visibility bit or nothing), screen-wide passes with `quad`, and the
  * visibility transfer with `transfer`, which discards where the ID texture does not
- * name the primitive (§7.2.1).
+ * name the primitive.
  *
  * With `clampDepth` the vertex stage keeps every vertex inside the near/far planes
  * and the fragment stage writes the true depth clamped to the depth range: the
  * emulation of EXT_depth_clamp, so primitives cut by the near or far plane stay
- * closed for parity counting (§7.1.3).
+ * closed for parity counting.
  */
 export interface CSGPrograms {
   readonly surface: GpuProgram;
@@ -24,11 +24,11 @@ export interface CSGPrograms {
    */
   readonly transferOutside: GpuProgram;
   /**
-   * `surface` for inner depth layers (§7.5): discards fragments not behind the depth
+   * `surface` for inner depth layers: discards fragments not behind the depth
    * texture `uBehind` (the previous layer), so only surfaces behind it are candidates.
    */
   readonly surfaceBehind: GpuProgram;
-  /** Max-reduces a counts texture into one pixel by depth test (depth complexity, §7.2.2). */
+  /** Max-reduces a counts texture into one pixel by depth test (depth complexity). */
   readonly reduce: GpuProgram;
   /** Max over 16×16 texel blocks, so the point reduction draws 256× fewer points. */
   readonly blockMax: GpuProgram;

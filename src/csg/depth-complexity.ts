@@ -3,7 +3,7 @@ import { reductionBlock } from './csg-programs.js';
 import type { Primitive } from './primitive.js';
 
 /**
- * Depth complexity by stencil counting (§7.2.2, after Stewart et al.): the faces are
+ * Depth complexity by stencil counting (after Stewart et al.): the faces are
  * drawn without depth test, each fragment incrementing the stencil; the maximum over
  * `rect` is the number of layers. Instead of copying the stencil buffer to the CPU,
  * eight bit-tested screen passes turn the count into the ID texture's red channel,

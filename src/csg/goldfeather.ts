@@ -8,7 +8,7 @@ import { intersectRects, rectsOverlap, type Rect } from './screen-bounds.js';
 export interface GoldfeatherStats {
   /** Primitives whose visibility was tested. */
   readonly tested: number;
-  /** Primitive batches tested (§7.2.3): primitives with disjoint footprints are tested together. */
+  /** Primitive batches tested: primitives with disjoint footprints are tested together. */
   readonly batches: number;
   /** Parity passes (one draw of another primitive each). */
   readonly parityPasses: number;
@@ -17,7 +17,7 @@ export interface GoldfeatherStats {
 }
 
 /**
- * Goldfeather's algorithm for convex primitives (§7.1.1): each primitive's potentially
+ * Goldfeather's algorithm for convex primitives: each primitive's potentially
  * visible faces go into the empty offscreen depth buffer, every other primitive
  * flips one stencil parity bit per face *behind* that surface, and where a parity
  * says "outside an intersected" or "inside a subtracted" primitive the visibility
@@ -26,10 +26,10 @@ export interface GoldfeatherStats {
  * surface to infinity crosses a closed solid an odd number of times exactly when the
  * surface point is inside it.
  *
- * Primitives whose footprints do not overlap are tested as one batch (§7.2.3): none
+ * Primitives whose footprints do not overlap are tested as one batch: none
  * can hide another, so their parities against each other are not needed, and the
  * others' parities are counted once for the whole batch. Four batches share one RGBA
- * ID texture, one channel each, so one transfer serves four (§7.2.1).
+ * ID texture, one channel each, so one transfer serves four.
  */
 export function renderGoldfeather(frame: CSGFrame, primitives: readonly Primitive[]): GoldfeatherStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');

@@ -4,7 +4,7 @@ import type { FragmentProbe } from './occlusion-probe.js';
 import type { Primitive } from './primitive.js';
 
 /**
- * Frame-lagged occlusion queries (§7.2.2 for browsers, where query results arrive
+ * Frame-lagged occlusion queries (for browsers, where query results arrive
  * one or two animation frames late). A frame that has no usable results renders
  * correctly without them — depth complexity by stencil counting — and wraps each
  * subtraction (SCS) or layer extraction (layered Goldfeather) in a query. When a

@@ -8,7 +8,7 @@ import type { Primitive } from './primitive.js';
  * A product peeled alone alternates along every ray between the faces where the ray
  * enters it (front faces of intersected, back faces of subtracted primitives: odd
  * layers) and those where it leaves (the others: even layers), so `entering` and
- * `leaving` test half the faces — the seed's speed-up for a single partial product.
+ * `leaving` test half the faces, a speed-up for a single partial product.
  */
 export type LayerSurfaces = 'all' | 'entering' | 'leaving';
 

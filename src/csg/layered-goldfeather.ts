@@ -16,7 +16,7 @@ export interface LayeredGoldfeatherStats {
 }
 
 /**
- * Layered Goldfeather (§7.1.1, "Ausnutzung der Tiefenkomplexität"): instead of one
+ * Layered Goldfeather ("Ausnutzung der Tiefenkomplexität"): instead of one
  * primitive at a time, the l-th fragment of all potentially visible faces at each
  * pixel (stencil-counted, in drawing order — layers need not be sorted) is tested at
  * once, so k layers cost O(n·k) draws instead of O(n²). The ID texture records which
@@ -27,7 +27,7 @@ export interface LayeredGoldfeatherStats {
  * instead runs until a layer has no fragments, capped at `layers`.
  *
  * With `behind`, the nearest surface behind the depth texture `behind.depth` (an inner
- * depth layer, §7.5): the candidates are the faces `behind.surfaces` picks that lie
+ * depth layer): the candidates are the faces `behind.surfaces` picks that lie
  * behind it, and parity counts a point's own face where it must
  * ({@link countParityOnSurfaces}); the transfer with its less-than test keeps the nearest.
  */

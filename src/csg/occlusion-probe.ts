@@ -2,12 +2,12 @@ import type { CSGFrame } from './csg-frame.js';
 
 /**
  * Runs a draw and answers whether it produced any fragment, or undefined when the
- * answer is not available in time (then the caller runs its full schedule, §7.2.2).
+ * answer is not available in time (then the caller runs its full schedule).
  */
 export type FragmentProbe = (draw: () => void) => boolean | undefined;
 
 /**
- * A same-frame occlusion query around `draw` (§7.2.2): true when any sample passed.
+ * A same-frame occlusion query around `draw`: true when any sample passed.
  * Only used where the context answers in the same task (capabilities
  * `synchronousOcclusionQueries`, e.g. headless-gl); the `finish()` per query is the
  * price of a same-frame loop. Undefined if the answer still is not there, and the

@@ -1,5 +1,5 @@
 /**
- * Parity counting, shared by both Goldfeather variants (§7.1.1): for up to eight
+ * Parity counting, shared by both Goldfeather variants: for up to eight
  * primitives at once, each stencil bit is inverted by every surface of its primitive
  * behind the depth in the offscreen buffer, so an odd count means "inside".
  */
@@ -41,7 +41,7 @@ export function countParity(
 }
 
 /**
- * Parity for inner depth layers (§7.5), whose surfaces may be any face of any
+ * Parity for inner depth layers, whose surfaces may be any face of any
  * primitive, its own included. A point on a primitive's own surface must count as
  * inside an intersected primitive and outside a subtracted one (it lies on the
  * product's boundary exactly when the other primitives allow it), whichever way the

@@ -2,7 +2,7 @@ import type { Primitive } from './primitive.js';
 import { intersectRects, rectsOverlap, type Rect } from './screen-bounds.js';
 
 /**
- * A primitive batch (§7.2.3, "Primitivgruppen"): primitives whose footprints inside
+ * A primitive batch ("Primitivgruppen"): primitives whose footprints inside
  * the product's area do not overlap on screen, so none can influence another's
  * visibility and at every pixel at most one of them is present. Goldfeather tests a
  * batch's visibility like one primitive's (one parity pass per other primitive, one
@@ -17,7 +17,7 @@ export interface PrimitiveBatch {
 }
 
 /**
- * The footprint optimisations of §7.2.3 that change schedules: primitive batches and
+ * The footprint optimisations that change schedules: primitive batches and
  * the footprints' depth-complexity bound. Always on; switched off only by
  * bench/csg-bench.ts to measure what they gain.
  */

@@ -342,7 +342,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
 }
 
 /**
- * An inner depth layer (§7.5): layered Goldfeather over the faces behind the previous
+ * An inner depth layer: layered Goldfeather over the faces behind the previous
  * layer, as many fragment layers as the footprints allow (each face kind counted per
  * unit of convexity) — stopped at the first empty one where occlusion queries answer
  * at once.
@@ -370,7 +370,7 @@ function renderBehind(
     algorithm: 'goldfeather',
     variant: 'layered',
     layers: stats.layers,
-    reason: `inner depth layer (§7.5): layered Goldfeather over the ${surfaces === 'all' ? 'faces' : `${surfaces} faces`} behind the previous layer, at most ${bound} fragment layers${probe ? ', stopped at the first empty one by occlusion queries' : ''}`,
+    reason: `inner depth layer: layered Goldfeather over the ${surfaces === 'all' ? 'faces' : `${surfaces} faces`} behind the previous layer, at most ${bound} fragment layers${probe ? ', stopped at the first empty one by occlusion queries' : ''}`,
     depthComplexity: probe ? 'occlusion-query' : 'none',
     ...(probe ? { queryResults: 'same-frame' as const } : {}),
     depthClamp: frame.clamp,

@@ -3,7 +3,7 @@ import type { Primitive } from './primitive.js';
 /** A pixel rectangle `[x, y, width, height]` relative to the CSG viewport. */
 export type Rect = readonly [number, number, number, number];
 
-/** A primitive's footprint in the CSG viewport, from its bounding box (§7.2.3). */
+/** A primitive's footprint in the CSG viewport, from its bounding box. */
 export interface ScreenBounds {
   /** Pixel rectangle `[x, y, width, height]` relative to the viewport; may be empty. */
   readonly rect: Rect;
@@ -56,7 +56,7 @@ export function screenBounds(p: Primitive, width: number, height: number): Scree
   };
 }
 
-/** The common area of rectangles (where an intersection can be visible at all, §7.2.3). */
+/** The common area of rectangles (where an intersection can be visible at all). */
 export function intersectRects(
   rects: readonly Rect[],
   width: number,

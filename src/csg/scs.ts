@@ -11,7 +11,7 @@ export interface SCSStats {
   readonly subtractions: number;
   /** Length of the planned subtraction sequence. */
   readonly sequenceLength: number;
-  /** Batches of subtracted primitives with disjoint footprints (§7.2.3). */
+  /** Batches of subtracted primitives with disjoint footprints. */
   readonly batches: number;
   /** The depth complexity the sequence was planned for: measured, or the footprints' bound. */
   readonly plannedDepthComplexity: number;
@@ -20,7 +20,7 @@ export interface SCSStats {
 }
 
 /**
- * The subtraction sequence of §7.2.2: `(P1 … Pn)` repeated, then `P1`. Without
+ * The subtraction sequence: `(P1 … Pn)` repeated, then `P1`. Without
  * knowledge of depth complexity it is repeated n − 1 times, which orders every
  * chain of dependent subtractions; with depth complexity k of the subtracted
  * primitives, k repetitions contain every chain of length ≤ k and suffice.
@@ -41,7 +41,7 @@ const countLimit = 255;
 
 /**
  * The subtracted primitives of a product as SCS sees them: batches of disjoint
- * footprints inside the product's area (§7.2.3) and the depth complexity bound of
+ * footprints inside the product's area and the depth complexity bound of
  * the footprints, known before drawing anything.
  */
 export function scsBatches(
@@ -61,19 +61,19 @@ export function scsBatches(
 }
 
 /**
- * The SCS algorithm for convex primitives (§7.1.2) on the offscreen target:
+ * The SCS algorithm for convex primitives on the offscreen target:
  * (a) the farthest front face of the intersected primitives, (b) the subtraction
  * sequence, (c) a count of intersected back faces behind the result, which must
  * equal the number of intersected primitives. IDs record which primitive wrote each
- * pixel for the single visibility transfer (§7.2.1).
+ * pixel for the single visibility transfer.
  *
  * Subtraction tests "is the current surface inside P" by parity behind it (odd
  * number of P's faces farther away) rather than by "front face in front, back face
  * behind", so a subtracted primitive around the camera, whose front faces are
  * behind the eye, still subtracts.
  *
- * The sequence runs over batches of subtracted primitives with disjoint footprints
- * (§7.2.3): at any pixel at most one member of a batch is present, so a batch
+ * The sequence runs over batches of subtracted primitives with disjoint footprints:
+ * at any pixel at most one member of a batch is present, so a batch
  * subtracts like one primitive, and the sequence has b(b − 1) + 1 entries for b
  * batches instead of n(n − 1) + 1. Its repetitions are bounded by the depth
  * complexity: the measured one, else the most footprints over one pixel (a

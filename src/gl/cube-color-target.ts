@@ -1,6 +1,6 @@
 /**
  * A colour cube map with a depth renderbuffer shared by its six faces, each face a
- * framebuffer of its own: the dynamic environment map of a reflector (§3.4.1). The
+ * framebuffer of its own: the dynamic environment map of a reflector. The
  * colour is `SRGB8_ALPHA8`, so passes write linear light that is stored sRGB-encoded
  * and decoded again when sampled.
  */

@@ -1,6 +1,6 @@
 /**
- * A depth cube map with one framebuffer per face: the shadow map of a point light
- * (§3.4.2). Sampled with hardware comparison (`samplerCubeShadow`, bilinear, so each
+ * A depth cube map with one framebuffer per face: the shadow map of a point light.
+ * Sampled with hardware comparison (`samplerCubeShadow`, bilinear, so each
  * tap is a 2×2 percentage-closer filter). Disposing it frees the faces' framebuffers.
  */
 import { FramebufferIncompleteError, GLError } from './errors.js';

@@ -1,7 +1,7 @@
 /**
  * Declarative render state (regl's idea): a technique pushes a small change object,
  * the cache applies only what differs from the GL state and restores it on pop, so
- * nothing leaks between passes (DESIGN §2, the engine's render-state stack).
+ * nothing leaks between passes (the engine's render-state stack).
  */
 
 /** Depth and stencil comparison functions. */

@@ -1,6 +1,5 @@
 /**
- * Global effects that evaluate the scene several times and combine the images (§3.5,
- * §6.2): depth of field, supersampling, stereo and motion blur. Each renders what
+ * Global effects that evaluate the scene several times and combine the images: depth of field, supersampling, stereo and motion blur. Each renders what
  * stands before it in the scene's effect list once per sub-frame — with a jittered
  * camera, an eye offset or the scene posed at another time — so they nest: a
  * `DepthOfField` before a `Supersampling` is blurred per supersample.
@@ -81,14 +80,14 @@ export interface DepthOfFieldOptions extends AccumulationOptions {
   focusDistance?: number;
   /**
    * `accumulation` (default) renders the scene once per lens sample with the eye moved
-   * over the lens and the frustum sheared so the focus plane stays put (exact, §3.5);
+   * over the lens and the frustum sheared so the focus plane stays put (exact);
    * `image` renders it once and blurs each pixel by its circle of confusion, computed
    * from the depth buffer (fast, approximate at depth edges).
    */
   mode?: DepthOfFieldMode;
 }
 
-/** Depth of field of a thin lens (§3.5): only the plane at `focusDistance` is sharp. */
+/** Depth of field of a thin lens: only the plane at `focusDistance` is sharp. */
 export class DepthOfField extends AccumulationEffect {
   #aperture: number;
   #focusDistance: number;
@@ -138,7 +137,7 @@ export class DepthOfField extends AccumulationEffect {
 /** Options of `Supersampling`. */
 export type SupersamplingOptions = AccumulationOptions;
 
-/** Antialiasing by accumulation: the scene rendered with sub-pixel offsets and averaged (§3.5). */
+/** Antialiasing by accumulation: the scene rendered with sub-pixel offsets and averaged. */
 export class Supersampling extends AccumulationEffect {
   constructor(options: SupersamplingOptions = {}) {
     super(options, 8);
@@ -166,7 +165,7 @@ export type MotionBlurMode = 'accumulation' | 'geometry';
 export interface MotionBlurOptions extends AccumulationOptions {
   /**
    * `accumulation` (default): the scene rendered at `samples` times over the shutter and
-   * averaged (exact, §3.5). `geometry`: the two-pass variant of the seed — the scene
+   * averaged (exact). `geometry`: the two-pass variant — the scene
    * rendered once at t = 0, then each moving shape drawn again as translucent geometry
    * stretched by a vertex program from its pose at t = 0 to its pose at t = shutter,
    * carrying its own colour and fading along the motion (one scene evaluation;
@@ -182,7 +181,7 @@ export interface MotionBlurOptions extends AccumulationOptions {
   at?: PoseAtTime;
 }
 
-/** Motion blur by accumulation over time (§3.5): sub-frames at times spread over the shutter. */
+/** Motion blur by accumulation over time: sub-frames at times spread over the shutter. */
 export class MotionBlur extends AccumulationEffect {
   readonly #shutter: number;
   readonly #mode: MotionBlurMode;
@@ -240,7 +239,7 @@ export interface StereoOptions extends NodeOptions {
   convergence?: number;
 }
 
-/** Stereo pairs with off-axis frusta converging at `convergence` (§3.5, no toe-in). */
+/** Stereo pairs with off-axis frusta converging at `convergence` (no toe-in). */
 export class Stereo extends GlobalEffect {
   readonly #mode: StereoMode;
   #eyeSeparation: number;

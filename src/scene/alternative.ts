@@ -1,7 +1,7 @@
 /**
- * Alternative (abstract, §3.3.3): the shapes that follow are one design alternative,
+ * Alternative (abstract): the shapes that follow are one design alternative,
  * shown transparently by only its front-most layer, blended over the opaque scene
- * with `alpha`. Comparing planning alternatives in a city model (Abb. 8) needs
+ * with `alpha`. Comparing planning alternatives in a city model needs
  * exactly this: each alternative recognisable, free of the artefacts of its own
  * hidden back faces. Shapes with the same `id` form one alternative; the
  * alternative's `alpha` replaces their material alpha.

@@ -1,7 +1,7 @@
 /**
- * Attributes (§4.4): properties for the geometry that follows them in their group.
+ * Attributes: properties for the geometry that follows them in their group.
  * Multiplicity decides how attributes of one type combine, category how they are
- * evaluated (§4.4.1, §4.4.2).
+ * evaluated.
  */
 import { SceneNode } from './node.js';
 

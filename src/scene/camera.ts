@@ -1,8 +1,8 @@
 /**
  * Cameras. Not nodes: a scene is viewed by a camera, the same scene by several.
  * View space is right-handed, looking down −Z. Matrices are float64 so that the
- * renderer can subtract the eye position before anything is rounded to float32
- * (DESIGN §5). The projection's depth mapping is chosen by the renderer's depth
+ * renderer can subtract the eye position before anything is rounded to float32. The
+ * projection's depth mapping is chosen by the renderer's depth
  * convention; by default it is OpenGL's (near → −1, far → +1).
  */
 import { mat4, vec3, type ReadonlyVec3 } from 'gl-matrix';

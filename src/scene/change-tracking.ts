@@ -1,6 +1,6 @@
 /**
- * Automatic change tracking (DESIGN §2 "tracked automatically through node
- * versions"; VRS needed a manual call, §6.5). Every mutation takes a stamp from one
+ * Automatic change tracking through node versions: no
+ * manual call. Every mutation takes a stamp from one
  * global clock and propagates it to everything that contains the changed part, so a
  * container's deep stamp is the newest stamp in its subgraph and comparing it with a
  * remembered value is O(1). Internal to src/scene: not re-exported from the index.

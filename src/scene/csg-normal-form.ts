@@ -1,5 +1,5 @@
 /**
- * Normal form of a CSG tree (§7.1): a union of partial products, each an intersection
+ * Normal form of a CSG tree: a union of partial products, each an intersection
  * of primitives and complements of primitives — the input every image-based CSG
  * algorithm needs. Goldfeather's rules a–i rewrite a tree into this form; applying
  * them exhaustively is the same as distributing intersection over union and pushing

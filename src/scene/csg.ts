@@ -1,9 +1,9 @@
 /**
- * CSG in the scene graph (§7.4.1), in the dissertation's two forms:
+ * CSG in the scene graph, in two forms:
  * - **nodes:** a CSG tree of `CSGUnion`, `CSGIntersection` and `CSGSubtraction`, each
  *   with exactly two operands, and `CSGPrimitive` leaves — a closed solid made of the
  *   shapes, transforms and attributes inside it. The renderer normalises the tree into a
- *   union of partial products itself (§7.1);
+ *   union of partial products itself;
  * - **attributes:** `CSGPartialProduct` before the shapes of one partial product, each
  *   shape one primitive, with `CSGComplement` saying which are subtracted (and how
  *   convex each is). Removing the attribute shows the plain primitives again.

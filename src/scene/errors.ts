@@ -61,7 +61,7 @@ export class SceneFileError extends SceneError {
 
 /**
  * Raised when a light's world frame is missing or ambiguous: its beacon is reached
- * zero times or several times (§5.5.1). A light without a beacon that is reached
+ * zero times or several times. A light without a beacon that is reached
  * along several paths is several light instances, one per path.
  */
 export class BeaconError extends SceneError {
@@ -73,7 +73,7 @@ export class BeaconError extends SceneError {
 
 /**
  * Raised when a logical `Highlight` names a style the scene's style sheet does not
- * define (§5.3): the message names the Highlight node and the style, and lists the
+ * define: the message names the Highlight node and the style, and lists the
  * styles the sheet has.
  */
 export class HighlightStyleError extends SceneError {

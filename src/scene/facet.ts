@@ -1,5 +1,5 @@
 /**
- * Facet (§5.5.2): planar geometry, the kind a planar mirror reflects in. The plane is
+ * Facet: planar geometry, the kind a planar mirror reflects in. The plane is
  * derived from the triangles, so it cannot disagree with what is drawn.
  */
 import { vec3 } from 'gl-matrix';

@@ -1,8 +1,8 @@
 /**
- * Scene-configuration attributes (§5.6): global effects that apply to the whole image
+ * Scene-configuration attributes: global effects that apply to the whole image
  * rather than to geometry. A scene holds an ordered list of them, read like a filter
  * chain: the first works on the rendered scene, each later one on the result of those
- * before it (VRS allowed only one).
+ * before it.
  */
 import { SceneNode, type NodeOptions } from './node.js';
 import { knownOptions, numberInRange } from './validation.js';
@@ -16,7 +16,7 @@ export interface ColorFilterOptions extends NodeOptions {
   amount?: number;
 }
 
-/** A post-processing filter that maps each pixel's colour (§3.6). */
+/** A post-processing filter that maps each pixel's colour. */
 export abstract class ColorFilter extends GlobalEffect {
   #amount: number;
 

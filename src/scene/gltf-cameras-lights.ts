@@ -2,7 +2,7 @@
  * glTF cameras and KHR_lights_punctual lights as effectgraph cameras and lights. A
  * glTF camera or light looks down its node's −Z with +Y up. effectgraph cameras are
  * not nodes, so a camera is placed in the world once; a light stands where the
- * importer puts it and takes its frame from its node's Transform as a beacon (§5.5.1).
+ * importer puts it and takes its frame from its node's Transform as a beacon.
  */
 import type { Camera as GLTFCameraDef } from '@gltf-transform/core';
 import { vec3, type ReadonlyMat4 } from 'gl-matrix';

@@ -1,12 +1,12 @@
 /**
- * glTF 2.0 / GLB import (DESIGN §1, "import of real models via a well-kept library"):
+ * glTF 2.0 / GLB import:
  * @gltf-transform/core reads the file (checked first by gltf-file.ts); this file turns
  * the chosen scene into effectgraph nodes. Each glTF node becomes a Group named like
  * the node, holding a Transform with the node's local matrix, one Shape per mesh
  * primitive, and the child nodes' groups (attributes and transforms act on the siblings
- * that follow, §6.1, so the children inherit the node's frame). Cameras are returned
+ * that follow, so the children inherit the node's frame). Cameras are returned
  * placed in the world; KHR_lights_punctual lights stand at the start of the root group
- * and take their frame from their node's Transform as a beacon (§5.5.1), so they light
+ * and take their frame from their node's Transform as a beacon, so they light
  * the whole model as glTF lights do.
  */
 import {

@@ -1,7 +1,7 @@
 /**
- * Group (VRS `SceneThing`, §4.3): an ordered list of nodes. An attribute or
+ * Group: an ordered list of nodes. An attribute or
  * transform among the children affects only the siblings that follow it, and only
- * inside this group (§6.1).
+ * inside this group.
  */
 import { dependents } from './change-tracking.js';
 import { SceneCycleError } from './errors.js';

@@ -1,5 +1,5 @@
 /**
- * Halo (abstract, §3.2, §5.3): a transparent glow in a constant colour around the
+ * Halo (abstract): a transparent glow in a constant colour around the
  * shapes that follow, just outside their visible outline (Kilgard's "magic halo",
  * seed [41]), fading out with the distance from the outline. Like every highlight it
  * is drawn as if its shape were opaque, unlit and unshadowed; it is its own mono

@@ -1,5 +1,5 @@
 /**
- * Logical highlighting (§5.3, the HTML/CSS analogy): a `Highlight` says what a shape
+ * Logical highlighting (the HTML/CSS analogy): a `Highlight` says what a shape
  * *is* ("selected", "planned"), a `HighlightStyles` sheet on the scene says how that
  * looks, as physical highlight attributes (Silhouette, Halo, TextureEdges). Changing
  * the sheet restyles the scene without touching the scene graph.

@@ -1,5 +1,5 @@
 /**
- * Post-processing filters over the neighbourhood of each pixel (§3.6): blur, sharpen,
+ * Post-processing filters over the neighbourhood of each pixel: blur, sharpen,
  * depth-discontinuity edges and tone mapping. Like the colour filters they take the
  * image made by what stands before them in the scene's effect list.
  */
@@ -75,7 +75,7 @@ export interface DepthEdgesFilterOptions extends NodeOptions {
   threshold?: number;
 }
 
-/** Outlines where the depth buffer jumps: silhouettes and creases between objects (§3.6). */
+/** Outlines where the depth buffer jumps: silhouettes and creases between objects. */
 export class DepthEdgesFilter extends GlobalEffect {
   readonly #color: Color4;
   readonly #threshold: number;

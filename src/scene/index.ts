@@ -1,4 +1,4 @@
-/** The scene description (DESIGN §1): nodes, attributes, geometry, cameras and the scene file. */
+/** The scene description: nodes, attributes, geometry, cameras and the scene file. */
 export { SceneNode, type NodeOptions } from './node.js';
 export { Group } from './group.js';
 export { Switch, type SwitchOptions } from './switch.js';

@@ -1,5 +1,5 @@
 /**
- * Lights (poly, concrete, §4.4, §5.5.1). Lights accumulate: every light met before a
+ * Lights (poly, concrete). Lights accumulate: every light met before a
  * shape in its scope lights it. `position` and `direction` are in the frame where the
  * light is traversed, or, when `beacon` is set, in the beacon node's world frame
  * (OpenSG's beacon: the light's place comes from another node, its scope from where

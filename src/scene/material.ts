@@ -1,5 +1,5 @@
 /**
- * Material (aggregating, §4.4.2): the Blinn-Phong surface parameters of the shapes
+ * Material (aggregating): the Blinn-Phong surface parameters of the shapes
  * that follow, set together. Colours are sRGB as users pick them.
  */
 import type { RequiredModule } from './effect-module-name.js';

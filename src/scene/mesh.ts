@@ -1,7 +1,7 @@
 /**
- * Indexed triangle meshes (§4.2): the geometry a Shape draws. A mesh knows its
+ * Indexed triangle meshes: the geometry a Shape draws. A mesh knows its
  * bounds and whether it is closed (2-manifold, consistently oriented), because CSG
- * and shadow volumes need closed geometry and must say so when it is not (DESIGN §1).
+ * and shadow volumes need closed geometry and must say so when it is not.
  */
 import { vec3, type ReadonlyVec3 } from 'gl-matrix';
 import { Dependents, dependents, nextStamp } from './change-tracking.js';

@@ -1,5 +1,5 @@
 /**
- * Mirrors as cause and effect (§3.4.1, §5.5.3): `PlanarMirror` makes the facet shapes
+ * Mirrors as cause and effect: `PlanarMirror` makes the facet shapes
  * that follow reflect, `EnvironmentMirror` makes any shapes that follow reflect their
  * surroundings, and `Mirrored(mirror)` makes the shapes that follow appear in that
  * mirror. A shape shows in a mirror only where a `Mirrored` naming it is in effect, so

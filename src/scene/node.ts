@@ -1,5 +1,5 @@
 /**
- * The common base of everything that can stand in a group (§4.3): groups, switches,
+ * The common base of everything that can stand in a group: groups, switches,
  * transforms, shapes and attributes.
  */
 import type { RequiredModule } from './effect-module-name.js';

@@ -1,8 +1,8 @@
 /**
- * Non-photorealistic surface shadings (§3.1, §5.2): Gooch tone shading, pen-and-ink
+ * Non-photorealistic surface shadings: Gooch tone shading, pen-and-ink
  * hatching and edge enhancement. Like every surface shading they are mono attributes
  * of type `surface-shader` (the innermost applies), and like every NPR shading they
- * ignore shadows (§3.8.1): their shapes are lit by every light in the main pass and
+ * ignore shadows: their shapes are lit by every light in the main pass and
  * take no part in the single-light passes that add shadowed light.
  */
 import { color3, type Color3 } from './color.js';
@@ -177,7 +177,7 @@ export interface EdgeEnhancementOptions extends NodeOptions {
 }
 
 /**
- * Image-based edge enhancement (Saito and Takahashi 1990; the seed's Abb. 5e): the
+ * Image-based edge enhancement (Saito and Takahashi 1990): the
  * shapes are shaded with Blinn-Phong and get lines where the depth or the normal of
  * neighbouring pixels jumps — silhouettes, contours in front of other surfaces, and
  * creases. The depth and normals of every opaque shape are rendered into a float

@@ -1,6 +1,6 @@
 /**
  * The JSON scene file: the scene description's vocabulary written down, so scenes
- * can be written by hand, loaded, rendered by the CLI and diffed (DESIGN §1).
+ * can be written by hand, loaded, rendered by the CLI and diffed.
  * Errors name the JSON path of the first problem, e.g.
  * `scene.children[3].material.alpha: expected number in [0,1], got "x"`; unknown
  * keys are errors so that typos never pass silently.

@@ -12,11 +12,11 @@ import { transparencySettings, type TransparencySettings } from './transparency-
 export interface SceneOptions extends NodeOptions {
   /** sRGB clear colour with alpha; default opaque black. */
   background?: Color4;
-  /** Global effects in evaluation order (post-processing filters, …), §5.6. */
+  /** Global effects in evaluation order (post-processing filters, …). */
   effects?: readonly GlobalEffect[];
-  /** How shapes with material alpha < 1 are drawn (§3.3); default sorted. */
+  /** How shapes with material alpha < 1 are drawn; default sorted. */
   transparency?: Partial<TransparencySettings>;
-  /** How logical `Highlight` styles look (§5.3); default `HighlightStyles.defaults()`. */
+  /** How logical `Highlight` styles look; default `HighlightStyles.defaults()`. */
   highlightStyles?: HighlightStyles;
 }
 
@@ -38,7 +38,7 @@ export class Scene extends Group {
     if (options.highlightStyles !== undefined) this.#setHighlightStyles(options.highlightStyles);
   }
 
-  /** How shapes with material alpha < 1 are drawn: sorted (default) or depth peeling (§3.3.2). */
+  /** How shapes with material alpha < 1 are drawn: sorted (default) or depth peeling. */
   get transparency(): TransparencySettings {
     return this.#transparency;
   }

@@ -1,5 +1,5 @@
 /**
- * How a light's shadow is computed (§3.4.2–3.4.3): the technique and its quality
+ * How a light's shadow is computed: the technique and its quality
  * knobs. They belong to the light, as in three.js's `light.shadow`: the attributes
  * `ShadowCasting`/`Shadowed` say *which* shapes take part, these say *how*.
  */

@@ -1,5 +1,5 @@
 /**
- * Shadows as cause and effect (§3.4.2, §5.5): `ShadowCasting(light)` marks the shapes
+ * Shadows as cause and effect: `ShadowCasting(light)` marks the shapes
  * that follow as casters of that light's shadow, `Shadowed(light)` as receivers. A
  * shadow of a light appears only on receivers, and only where a caster of the same
  * light lies between; a shape may be both (self-shadowing). Both are poly attributes:

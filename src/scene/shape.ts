@@ -1,5 +1,5 @@
 /**
- * Shape (§4.2): a node that draws a mesh. Its own attributes apply to it alone, as
+ * Shape: a node that draws a mesh. Its own attributes apply to it alone, as
  * if it were a group holding those attributes and then the geometry.
  */
 import { dependents } from './change-tracking.js';

@@ -1,5 +1,5 @@
 /**
- * Silhouette (abstract, §5.3): outlines the shapes that follow in a signal colour.
+ * Silhouette (abstract): outlines the shapes that follow in a signal colour.
  * Highlighting is drawn as if its shape were opaque, is not shadowed, and several
  * highlight types may apply to one shape at once; each type is its own mono
  * attribute, so an inner Silhouette restyles the outline of an outer one.

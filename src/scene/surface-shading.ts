@@ -1,7 +1,7 @@
 /**
- * Surface shading attributes (§5.2): abstract mono attributes of one type, so exactly
+ * Surface shading attributes: abstract mono attributes of one type, so exactly
  * one surface shading applies to a shape — the innermost. Each is evaluated by a local
- * technique (a Shader, §6.4); without one, the standard Blinn-Phong shading applies.
+ * technique (a Shader); without one, the standard Blinn-Phong shading applies.
  */
 import type { RequiredModule } from './effect-module-name.js';
 import { Attribute } from './attribute.js';
@@ -34,7 +34,7 @@ export interface ToonShadingOptions extends NodeOptions {
 
 /**
  * Toon (cel) shading, a non-photorealistic shader: diffuse light in a few flat bands
- * and a hard-edged highlight. Like every NPR shader it ignores shadows (§3.8.1): it
+ * and a hard-edged highlight. Like every NPR shader it ignores shadows: it
  * lights with all its lights in the main pass and draws nothing in light passes.
  */
 export class ToonShading extends SurfaceShading {
@@ -75,7 +75,7 @@ export interface BumpmapOptions extends NodeOptions {
 }
 
 /**
- * Bump (normal) mapping (§3.1, §6.4.4): per-fragment normals from a tangent-space
+ * Bump (normal) mapping: per-fragment normals from a tangent-space
  * normal map, a photorealistic shading that every light in scope uses, shadowed
  * lights included — its shader draws the full-shading and the single-light passes, so
  * shadows fall on the bumps. Needs uvs; tangents are generated when the mesh has none.

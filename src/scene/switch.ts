@@ -1,4 +1,4 @@
-/** Switch (§4.3): a group of which exactly one child, or none, is evaluated. */
+/** Switch: a group of which exactly one child, or none, is evaluated. */
 import { Group } from './group.js';
 import type { SceneNode, NodeOptions } from './node.js';
 import { integerInRange, knownOptions } from './validation.js';

@@ -1,6 +1,6 @@
 /**
- * TextureEdges (abstract, §3.2, §5.3): the edges of the shapes that follow are drawn
- * as textured strips of constant screen width ("stroke textures", seed [19]): creases
+ * TextureEdges (abstract): the edges of the shapes that follow are drawn
+ * as textured strips of constant screen width ("stroke textures"): creases
  * whose dihedral angle exceeds a threshold, open borders, and silhouette edges, where
  * one adjacent face is turned to the camera and the other away. Only edges the camera
  * sees are drawn. Its own mono attribute type, so it combines with Silhouette and Halo.

@@ -1,5 +1,5 @@
 /**
- * Texture (concrete, §4.4.1): an image that modulates the diffuse colour of the
+ * Texture (concrete): an image that modulates the diffuse colour of the
  * shapes that follow.
  */
 import { Attribute } from './attribute.js';

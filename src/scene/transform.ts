@@ -1,5 +1,5 @@
 /**
- * Transform (§4.3): a 4×4 matrix that composes with the current transform for the
+ * Transform: a 4×4 matrix that composes with the current transform for the
  * siblings that follow it (current = current × matrix), inside its group only.
  */
 import { mat4, quat, type vec3, type ReadonlyMat4, type ReadonlyQuat } from 'gl-matrix';
@@ -19,7 +19,7 @@ export interface TransformParts {
 /**
  * A fresh float64 matrix. Transforms are kept in double precision so that a scene far
  * from the origin keeps its small offsets exact until the renderer subtracts the
- * camera position (DESIGN §5, camera-relative rendering).
+ * camera position (camera-relative rendering).
  */
 export function matrix64(): mat4 {
   return new Float64Array(16);

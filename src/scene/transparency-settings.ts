@@ -1,6 +1,6 @@
 /**
- * How a scene draws shapes whose material alpha is below 1 (§3.3): sorted back to
- * front (§3.3.1, the default) or order-independent by depth peeling (§3.3.2). A
+ * How a scene draws shapes whose material alpha is below 1: sorted back to
+ * front (the default) or order-independent by depth peeling. A
  * scene-level setting like Babylon's `scene.useOrderIndependentTransparency`: the
  * choice is a trade of image quality for time that holds for the whole frame, not
  * for single shapes (peeling peels every transparent shape together).

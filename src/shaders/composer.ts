@@ -1,6 +1,6 @@
 /**
- * Assembles GLSL ES 3.00 programs from named feature chunks (DESIGN §2, shader
- * composition; §8 leaves it open). A program is identified by its feature key, so a
+ * Assembles GLSL ES 3.00 programs from named feature chunks (shader
+ * composition). A program is identified by its feature key, so a
  * scene compiles only the feature combinations it uses, each once, and a compile
  * error can say which chunk, and which line of it, is at fault.
  */

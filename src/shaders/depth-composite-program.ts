@@ -2,7 +2,7 @@
  * Copies an image drawn apart — colour and depth — into the bound target where it is
  * nearer than what is there: a full-screen triangle that writes the image's depth as
  * gl_FragDepth under the ordinary depth test. CSG in reflected views is drawn this way
- * (isolated from the stencil the mirror techniques keep their regions in, §7.4.3);
+ * (isolated from the stencil the mirror techniques keep their regions in);
  * both images share one depth convention, so the depths compare as they are.
  */
 import { fullscreenTriangleChunk } from './chunks/fullscreen-triangle.js';

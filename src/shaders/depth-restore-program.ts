@@ -1,7 +1,7 @@
 /**
  * Writes a saved depth texture back into the depth buffer where the stencil test lets
  * it through: the opaque depth under an alternative after its front layer was found
- * there (§3.3.3), so later passes test against the opaque scene again.
+ * there, so later passes test against the opaque scene again.
  */
 import { fullscreenTriangleChunk } from './chunks/fullscreen-triangle.js';
 import { composeProgram, type ComposedProgram } from './composer.js';

@@ -1,5 +1,5 @@
 /**
- * Full-screen programs of the global effects (§3.5, §3.6): the running mean of the
+ * Full-screen programs of the global effects: the running mean of the
  * accumulating effects, copies into part of a target (side-by-side stereo), the
  * anaglyph, and the post filters. Every image holds linear colour premultiplied by
  * alpha; every program reads texels with texelFetch (float targets need no filtering).

@@ -1,5 +1,5 @@
 /**
- * The halo programs (§3.2): `accumulate` draws the silhouette and border edges of a
+ * The halo programs: `accumulate` draws the silhouette and border edges of a
  * shape as quads reaching `width` pixels past each edge, each fragment taking the
  * glow of its distance to the edge and writing that distance (over the width) as its
  * depth; with the depth test LESS in an offscreen target every pixel keeps the glow of

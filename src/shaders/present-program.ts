@@ -1,6 +1,6 @@
 /**
  * Full-screen copy of a frame texture to the next target, through an optional colour
- * matrix (the post-processing filters, §3.6). The source is sRGB-encoded and sampled
+ * matrix (the post-processing filters). The source is sRGB-encoded and sampled
  * as such, so the matrix works in linear light; the result is encoded for the target.
  */
 import { colorSpaceChunk } from './chunks/color-space.js';

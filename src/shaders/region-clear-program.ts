@@ -1,6 +1,6 @@
 /**
  * Clears the pixels the stencil test lets through to a colour and a depth: the region
- * of one mirror before its reflection is drawn there (§3.4.1). A full-screen triangle
+ * of one mirror before its reflection is drawn there. A full-screen triangle
  * that writes gl_FragDepth, so the cleared depth is exact under every depth convention.
  */
 import { fullscreenTriangleChunk } from './chunks/fullscreen-triangle.js';

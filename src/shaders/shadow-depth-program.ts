@@ -1,9 +1,9 @@
 /**
- * The program of shadow-map passes: positions only (§6.5, adaptive vertex data). The
+ * The program of shadow-map passes: positions only (adaptive vertex data). The
  * light's model-view-projection arrives composed in float64 on the CPU and rounded
  * once. Hard shadow maps write depth only; the soft-shadow variant also writes each
  * caster texel's distance from the light (along the light's axis for orthographic
- * maps), from which the penumbra is scaled (§3.4.3).
+ * maps), from which the penumbra is scaled.
  */
 import { composeProgram, type ComposedProgram } from './composer.js';
 

@@ -1,6 +1,6 @@
 /**
- * The shadow-width map of single-sample soft shadows (§3.4.3, after the seed's
- * hardware variant): for every map texel covered by a caster, its distance to the
+ * The shadow-width map of single-sample soft shadows (a hardware
+ * variant): for every map texel covered by a caster, its distance to the
  * nearest uncovered texel, as a fraction of `uMaxWidth` texels. The first pass marks
  * coverage (0 outside, 1 inside), sampling the map at the width map's own, possibly
  * coarser, resolution; each further pass takes the minimum of the texel

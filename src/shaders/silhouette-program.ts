@@ -1,7 +1,7 @@
 /**
  * The silhouette outline program: the shape pushed outwards along its smoothed
  * normals by a constant width in pixels, in a flat signal colour (highlighting is
- * not lit, §5.3). Width 0 draws the shape itself, for marking it in the stencil.
+ * not lit). Width 0 draws the shape itself, for marking it in the stencil.
  */
 import { colorSpaceChunk } from './chunks/color-space.js';
 import { composeProgram, type ComposedProgram } from './composer.js';

@@ -25,7 +25,7 @@ export interface StandardFeatures {
   readonly normals: boolean;
   /** Blinn-Phong, its toon variant (flat diffuse bands, hard highlight), or an NPR model of chunks/npr-lighting.ts. */
   readonly lighting: 'blinn-phong' | 'toon' | 'gooch' | 'hatching';
-  /** Shadow-map lookup for the single light of a light pass: none, a 2D map, a cube map (point lights) or a soft shadow (§3.4.3). */
+  /** Shadow-map lookup for the single light of a light pass: none, a 2D map, a cube map (point lights) or a soft shadow. */
   readonly shadowMap: 'none' | '2d' | 'cube' | 'soft';
   /** PCF taps per side of the square filter grid (1–5). */
   readonly shadowTapsPerSide: number;
@@ -41,13 +41,13 @@ export interface StandardFeatures {
    */
   readonly normalMap: boolean;
   /**
-   * CSG shading (§7.3.4): the clip position is `uClipFromObject · position`, the very
+   * CSG shading: the clip position is `uClipFromObject · position`, the very
    * expression the CSG library rasterises, so the depth test EQUAL finds its depth.
    */
   readonly clipFromObject: boolean;
-  /** Full-shading passes: shadowed lights whose lookup is merged into this program (§6.5), in uniform order. */
+  /** Full-shading passes: shadowed lights whose lookup is merged into this program, in uniform order. */
   readonly shadowedLights: readonly ShadowedLightFeature[];
-  /** Depth peeling (§3.3.2): discard fragments not behind the previous layer's depth. Absent means false. */
+  /** Depth peeling: discard fragments not behind the previous layer's depth. Absent means false. */
   readonly depthPeel?: boolean;
   /** One draw for many shapes of one mesh and material: model-view and normal matrices per instance. Absent means false. */
   readonly instanced?: boolean;

@@ -1,5 +1,5 @@
 /**
- * The texture-edges program (§3.2, stroke textures after seed [19]): each shown edge
+ * The texture-edges program (stroke textures after seed [19]): each shown edge
  * is a quad of the stroke width in pixels; the stroke pattern is laid along the edge
  * in pixels, one period per `uPeriod` pixels, so strokes never stretch with an edge's
  * length on screen. A pattern is a compile-time feature: a scene compiles the ones it

@@ -1,6 +1,6 @@
 /**
  * Per-fragment Blinn-Phong in linear light, in view space: the eye is at the origin,
- * so positions and light positions stay small wherever the scene is (DESIGN §5). Light colours arrive premultiplied by
+ * so positions and light positions stay small wherever the scene is. Light colours arrive premultiplied by
  * intensity and converted from sRGB on the CPU. Point and spot lights fall off with
  * 1/d^decay (decay 2, the inverse square, by default; 0 for none), windowed to zero
  * at `range` when range > 0 (the convention of glTF's KHR_lights_punctual).

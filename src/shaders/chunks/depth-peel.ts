@@ -1,6 +1,6 @@
 /**
- * The second depth test of depth peeling (§3.3.2): a fragment survives only behind
- * the previous layer's depth at its pixel. The seed uses the texture shadow test for
+ * The second depth test of depth peeling: a fragment survives only behind
+ * the previous layer's depth at its pixel. The classic method uses the shadow test for
  * this; a texelFetch of the previous layer's depth texture does the same without
  * filtering. The fragment's own depth is what the depth buffer stores for it: the
  * depth the fragment stage writes (depth conventions that write it) or gl_FragCoord.z.

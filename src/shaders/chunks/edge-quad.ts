@@ -1,5 +1,5 @@
 /**
- * Edge instances expanded into screen-space quads (TextureEdges, Halo, §3.2). Each
+ * Edge instances expanded into screen-space quads (TextureEdges, Halo). Each
  * instance is one mesh edge with both face normals; from them the vertex stage decides
  * per frame whether the edge is shown (a crease, an open border, or a silhouette: one
  * face towards the eye, one away) and otherwise collapses the quad. `uAcross` and

@@ -1,5 +1,5 @@
 /**
- * The NPR lighting variants of the standard program (§3.1): Gooch tone shading and
+ * The NPR lighting variants of the standard program: Gooch tone shading and
  * pen-and-ink hatching. Included after the Blinn-Phong chunk, and only when one of
  * them is used; the standard fragment calls `shadeNpr` instead of `shadeBlinnPhong`.
  * Both use the Blinn-Phong chunk's light uniforms, in view space.

@@ -1,5 +1,5 @@
 /**
- * Shadow-map lookup for the one light of a single-light pass (§3.4.2, §6.3.1). The
+ * Shadow-map lookup for the one light of a single-light pass. The
  * map stores conventional window depth (near 0, far 1) of the casters as the light
  * sees them; the comparison is the hardware's (`sampler2DShadow` / `samplerCubeShadow`,
  * each tap a bilinear-filtered 2×2 comparison), filtered further over a square grid of

@@ -1,5 +1,5 @@
 /**
- * Shadow lookups merged into the shading pass (§6.5): instead of a single-light pass
+ * Shadow lookups merged into the shading pass: instead of a single-light pass
  * per shadowed light, the full-shading program adds each shadowed light itself, times
  * its own shadow lookup. GLSL ES 3.00 indexes sampler arrays only with constant
  * expressions, so every shadowed light gets its own uniforms and lookup function:
@@ -14,7 +14,7 @@ import { shadowLookupChunk } from './shadow-lookup.js';
 export interface ShadowChunks {
   /** `shadowVisibility()` of the single light of a light pass (shadow-lookup.ts). */
   readonly lookup: string;
-  /** The merged lookups of `lights` and `shadowedLights()` (this file, §6.5). */
+  /** The merged lookups of `lights` and `shadowedLights()` (this file). */
   shadowedLights(lights: readonly ShadowedLightFeature[]): string;
 }
 

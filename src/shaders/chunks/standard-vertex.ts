@@ -1,7 +1,7 @@
 /**
  * Transforms positions and normals to view space. The model-view matrix arrives
  * camera-relative (computed in float64 on the CPU), so nothing large is ever rounded
- * to float32 here (DESIGN §5); instanced draws take it per instance from an
+ * to float32 here; instanced draws take it per instance from an
  * attribute stream instead. Bump-mapped surfaces also carry the tangent frame. `invariant` makes every program that shares this chunk
  * produce bit-identical depth, which later depth-EQUAL passes rely on.
  */

@@ -1,5 +1,5 @@
 /**
- * Depth conventions (DESIGN §5, numerical stability): how clip-space depth, the depth
+ * Depth conventions (numerical stability): how clip-space depth, the depth
  * buffer's format, the comparison and the clear value fit together. Every technique
  * takes these from one `DepthConvention` instead of hard-coding LESS and 1.0, so a
  * shadow map, a CSG pass or a mirror agrees with the main pass on what "nearer" is.

@@ -36,7 +36,7 @@ export interface DrawItem {
   readonly lights: readonly ViewLight[];
   /** View-space depth of the bounds' centre (negative in front of the camera). */
   readonly viewDepth: number;
-  /** The surface-shading attributes in effect, outermost first; the last is responsible (§6.4). */
+  /** The surface-shading attributes in effect, outermost first; the last is responsible. */
   readonly shading: readonly Attribute[];
   /** Lights whose shadow the shape receives (`Shadowed`). */
   readonly shadowedBy: readonly Light[];

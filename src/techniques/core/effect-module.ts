@@ -3,7 +3,7 @@
  * surface shading, CSG) comes to a renderer as a module, so an application that bundles
  * `CoreRenderer` with some of them carries none of the others' code, and the core names
  * no effect. A module takes part in every stage the renderer runs for a frame — the
- * pre-inspection (§6.3.1), the choice of depth convention and frame target, the
+ * pre-inspection, the choice of depth convention and frame target, the
  * techniques of each evaluation of the scene, the local techniques of shapes, the
  * shading of single shapes and `explain()` — through the interfaces here. `Renderer` is
  * the core with every module.
@@ -66,7 +66,7 @@ export interface EffectModule {
   install(resources: RenderResources): void;
   /** Starts one pre-inspection of a scene; the module records what others must know in `facts`. */
   inspect(facts: SceneDeclarations): EffectDeclarations;
-  /** The local technique for a surface-shading attribute the module evaluates, or null (§6.4). */
+  /** The local technique for a surface-shading attribute the module evaluates, or null. */
   shader?(attribute: Attribute, resources: RenderResources): Shader | null;
 }
 
@@ -104,7 +104,7 @@ export interface EffectDeclarations {
   shape(shape: Shape, engine: Engine, claimed: boolean): boolean;
   /**
    * Whether the module has transparent geometry the depth-peeling layers must peel with
-   * the transparent shapes (transparent CSG, §7.5): the frame then peels all its
+   * the transparent shapes (transparent CSG): the frame then peels all its
    * transparency.
    */
   readonly peelsTransparency: boolean;

@@ -1,5 +1,5 @@
 /**
- * The evaluation context (§6.1): a depth-first traversal with enter/leave that keeps
+ * The evaluation context: a depth-first traversal with enter/leave that keeps
  * a stack per mono attribute type, a set per poly attribute type, the transform
  * stack and the render-state stack. What a node changes inside a group is undone
  * when the traversal leaves the group, so nothing leaks to the group's siblings.
@@ -45,7 +45,7 @@ export interface EngineOptions {
   /** Where `pushState`/`popState` go; without one they throw. */
   stateStack?: RenderStateStack;
   /**
-   * The style sheet logical `Highlight`s resolve against (§5.3); default the
+   * The style sheet logical `Highlight`s resolve against; default the
    * traversed Scene's, or `HighlightStyles.defaults()` below a root that is no Scene.
    */
   highlightStyles?: HighlightStyles;
@@ -84,7 +84,7 @@ export class Engine {
 
   /**
    * Visits `root` depth-first. May be called from inside a visitor (a local technique
-   * evaluating a subgraph several times, §6.4): the nested traversal starts from the
+   * evaluating a subgraph several times): the nested traversal starts from the
    * current state and leaves it as it found it. Re-traversing the node currently
    * entered does not add it to `path` twice. Throws `RenderStateStackError` if the
    * visitor's pushes and pops do not balance (after restoring the state).
@@ -184,7 +184,7 @@ export class Engine {
 
   /**
    * Puts an attribute in effect as if the traversal had met it here (a technique's
-   * extra attribute for a pass or a shape, §6.3.2), until the matching
+   * extra attribute for a pass or a shape), until the matching
    * `popAttribute` or the end of the current scope, whichever comes first.
    */
   pushAttribute(attribute: Attribute): void {

@@ -1,5 +1,5 @@
 /**
- * The boundary between float64 scene data and float32 GPU data (DESIGN §5): values
+ * The boundary between float64 scene data and float32 GPU data: values
  * are computed in double precision on the CPU and rounded once, here. A value that
  * does not survive the rounding (NaN, ±Infinity, beyond ±3.4e38) would reach the GPU
  * as Inf/NaN and draw garbage or nothing, so it is refused with an error naming the

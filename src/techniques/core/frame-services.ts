@@ -41,24 +41,24 @@ export interface MirrorView {
 export interface FrameServices {
   /** The renderer's caches and counters. */
   readonly resources: RenderResources;
-  /** Draws an item in a pass with the local technique responsible for it (§6.4), in the pass's view. */
+  /** Draws an item in a pass with the local technique responsible for it, in the pass's view. */
   shade(item: DrawItem, pass: ActivePass, options: ShadingOptions): void;
   /** The camera's view of the frame target. */
   readonly view: PassView;
-  /** What the frame's views see (§6.5): techniques skip passes whose effect lies outside them. */
+  /** What the frame's views see: techniques skip passes whose effect lies outside them. */
   readonly culling: FrameCulling;
   /** Draw items for the camera's view. */
   readonly items: DrawItemCollector;
   /** Draw items for another view of the frame (a reflected camera), one collector per view. */
   itemsFor(view: PassView): DrawItemCollector;
   /**
-   * Lights that techniques add in single-light passes of their own (shadowed lights,
-   * §6.3.1); the main pass leaves them out.
+   * Lights that techniques add in single-light passes of their own (shadowed
+   * lights); the main pass leaves them out.
    */
   readonly claimedLights: Set<Light>;
   /** Shadow maps of this frame by light, applied in the light's single-light pass to the shapes it shadows. */
   readonly shadowLookups: Map<Light, ShadowMapLookup>;
-  /** Shadow maps whose lookup the full-shading passes apply themselves (§6.5): these lights are not claimed. */
+  /** Shadow maps whose lookup the full-shading passes apply themselves: these lights are not claimed. */
   readonly mergedShadows: Map<Light, ShadowMapLookup>;
   /**
    * Reflections rendered into textures this frame (environment cubes, texture mirrors),
@@ -75,7 +75,7 @@ export interface FrameServices {
   >;
   /**
    * The stencil mirrors' reflected views of this frame, so highlighting can draw in
-   * them too (§6.3.5, Abb. 28): each with its pass view, stencil region and mirror.
+   * them too: each with its pass view, stencil region and mirror.
    */
   readonly mirrorViews: MirrorView[];
   /**
@@ -86,7 +86,7 @@ export interface FrameServices {
   readonly reflectionPasses: string[];
   /**
    * The shadow maps a full-shading draw of `item` applies itself, for the lights whose
-   * shadow it receives: the merged ones (§6.5), and, unless the draw leaves the claimed
+   * shadow it receives: the merged ones, and, unless the draw leaves the claimed
    * lights out (`claimedLightsExcluded`: the camera's main pass, whose light passes add
    * them), the maps of claimed lights too. Light passes draw the camera's opaque view
    * only, so reflections, cube faces and glass shade those lights themselves.

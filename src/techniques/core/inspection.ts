@@ -1,7 +1,7 @@
 /**
- * Pre-inspection (§6.3.1): one traversal before the passes that finds where every
+ * Pre-inspection: one traversal before the passes that finds where every
  * node instance is in the world, which lights there are and where they stand
- * (resolving beacons, §5.5.1), and the world bounds of every shape instance.
+ * (resolving beacons), and the world bounds of every shape instance.
  */
 import { mat4, vec3, type ReadonlyMat4, type ReadonlyVec3 } from 'gl-matrix';
 import { BeaconError } from '../../scene/errors.js';

@@ -1,5 +1,5 @@
 /**
- * The main technique (§6.3.2): implicit in every frame, it draws the scene once with
+ * The main technique: implicit in every frame, it draws the scene once with
  * the standard shading and every light no other technique claims.
  */
 import { color, depth, type PassResource } from './pass-declaration.js';
@@ -8,7 +8,7 @@ import { Technique, type TechniqueFrame } from './technique.js';
 /** Requests the frame's main pass. */
 export class MainTechnique extends Technique {
   /**
-   * `reads`: textures the main pass samples (shadow maps merged into its shading, §6.5);
+   * `reads`: textures the main pass samples (shadow maps merged into its shading);
    * `writes`: what techniques joining it write besides colour and depth (mirror stencil marks).
    */
   constructor(
@@ -33,7 +33,7 @@ export class MainTechnique extends Technique {
       reason:
         this.reads.length === 0
           ? 'draws the scene with the standard shading'
-          : `draws the scene with the standard shading, applying ${this.reads.filter((r) => r.kind === 'texture' && r.name.startsWith('shadow-map:')).length} merged shadow map(s) itself (§6.5)`,
+          : `draws the scene with the standard shading, applying ${this.reads.filter((r) => r.kind === 'texture' && r.name.startsWith('shadow-map:')).length} merged shadow map(s) itself`,
     });
   }
 }

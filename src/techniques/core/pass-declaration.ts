@@ -1,6 +1,5 @@
 /**
- * What a pass says about itself (Filament's frame graph idea, answering the
- * dissertation's open question of automatic pass ordering, §6.3.5, §8): the kind of
+ * What a pass says about itself (Filament's frame graph idea): the kind of
  * pass, and which resources it reads and writes. The planner orders passes and
  * allocates stencil bits from these declarations alone; nobody numbers passes.
  */
@@ -9,7 +8,7 @@ import type { Attribute } from '../../scene/attribute.js';
 import type { Light } from '../../scene/light.js';
 import type { PassView } from './pass-view.js';
 
-/** How a shader decides whether it applies in a pass (§6.4). */
+/** How a shader decides whether it applies in a pass. */
 export type PassType = 'full-shading' | 'single-light' | 'geometry-only' | 'non-shading';
 
 /**
@@ -17,7 +16,7 @@ export type PassType = 'full-shading' | 'single-light' | 'geometry-only' | 'non-
  * rule of a frame: `replace` (the main pass lays down opaque colour) before `add`
  * (light passes add radiance, in any order among themselves) before `over`
  * (transparency blends over the finished opaque image) before `overlay`
- * (highlighting is drawn on top of everything, §6.3.5).
+ * (highlighting is drawn on top of everything).
  */
 export type ColorMode = 'replace' | 'add' | 'over' | 'overlay';
 
@@ -29,7 +28,7 @@ export type PassResource =
   | {
       /** Colour of the bound target. */
       readonly kind: 'color';
-      /** How the pass composes with what is there (§6.3.5 order). */
+      /** How the pass composes with what is there. */
       readonly mode: ColorMode;
     }
   | {
@@ -80,7 +79,7 @@ export function texture(name: string): PassResource {
 }
 
 /**
- * What a pass may leave out (§6.5 view-frustum culling per pass). By default the
+ * What a pass may leave out. By default the
  * shapes outside its `view` (or the camera's); a pass that draws with other matrices
  * declares the clip volume it draws in; a pass that draws beyond the shapes' bounds
  * (extruded shadow volumes, outlines widened in screen space) culls nothing.
@@ -111,7 +110,7 @@ export interface PassDeclaration {
   readonly light?: Light;
   /** Unique within the frame, e.g. `shadow-map:light#3`. */
   readonly name: string;
-  /** Tells shaders whether they apply (§6.4). */
+  /** Tells shaders whether they apply. */
   readonly type: PassType;
   /** What the pass needs others to have made. */
   readonly reads?: readonly PassResource[];
@@ -121,10 +120,10 @@ export interface PassDeclaration {
   readonly reason?: string;
   /** The view the pass renders (a mirror's reflected camera); default the frame's camera. */
   readonly view?: PassView;
-  /** Attributes the pass puts in effect at the root, before the scene's (§6.3.2 extra attributes). */
+  /** Attributes the pass puts in effect at the root, before the scene's. */
   readonly attributes?: readonly Attribute[];
   /**
-   * Attribute types the scene may not set in this pass (§6.3.2 attribute filtering):
+   * Attribute types the scene may not set in this pass:
    * with an extra attribute of the same type, a technique's own texture or material
    * cannot be replaced by one in the scene.
    */

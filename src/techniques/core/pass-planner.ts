@@ -1,7 +1,6 @@
 /**
  * Orders a frame's passes from their declarations and allocates stencil bits between
- * techniques (DESIGN §2 "Pass order"; the dissertation fixes the order by hand,
- * §6.3.5, and leaves automatic ordering open, §8). Rules, all derived from what the
+ * techniques. Rules, all derived from what the
  * passes declare:
  * - a texture or stencil name is written before it is read;
  * - a pass that reads depth without writing it follows the passes that write depth;

@@ -24,12 +24,12 @@ export interface CoreRendererOptions {
    */
   techniques?: readonly TechniqueFactory[];
   /**
-   * Local techniques of your own (§6.4): given a surface-shading attribute, return the
+   * Local techniques of your own: given a surface-shading attribute, return the
    * shader that evaluates it, or null to leave it to the built-in ones.
    */
   shaders?: readonly ShaderFactory[];
   /**
-   * View-frustum culling per pass (§6.5, docs/culling.md); default true: a bounding
+   * View-frustum culling per pass (docs/culling.md); default true: a bounding
    * volume hierarchy over the shapes' world bounds answers each pass's view.
    * `'brute-force'` tests every shape's box instead, false culls nothing; both only to
    * measure the difference (the images are the same).

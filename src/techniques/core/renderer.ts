@@ -1,14 +1,14 @@
 /**
- * The core renderer: evaluates a scene's declared effects with cooperating techniques
- * (DESIGN §2). Per frame it inspects the scene (§6.3.1) to find which techniques the
+ * The core renderer: evaluates a scene's declared effects with cooperating techniques.
+ * Per frame it inspects the scene to find which techniques the
  * declared attributes need — and leaves out every technique, pass and program the
  * scene does not need — lets the TechniqueProcessor plan and run their passes, and
- * wraps that in the global effects of the scene (MultiSceneRenderer, §6.2).
+ * wraps that in the global effects of the scene (MultiSceneRenderer).
  *
  * The core names no effect: every effect family is an effect module (effect-module.ts)
  * that contributes its findings, techniques, local techniques and `explain()` lines.
  * Colour: the frame is drawn into an sRGB target where blending needs linear light
- * (frame-output.ts). Precision (DESIGN §5): model-view matrices and lights are float64
+ * (frame-output.ts). Precision: model-view matrices and lights are float64
  * relative to the camera and rounded once; depth follows the most precise
  * `DepthConvention` of the context.
  */

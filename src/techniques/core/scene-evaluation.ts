@@ -1,5 +1,5 @@
 /**
- * One evaluation of the scene (§6.3.2): the effect modules' techniques for this camera
+ * One evaluation of the scene: the effect modules' techniques for this camera
  * and target, the frame services they share, and the TechniqueProcessor that plans and
  * runs their passes. The renderer runs it once per frame, or once per sub-frame and eye
  * of the global effects.
@@ -202,7 +202,7 @@ export class SceneEvaluator {
     ];
   }
 
-  /** The local technique of a surface-shading attribute (§6.4): the user's first, then the modules'; null for the standard one. */
+  /** The local technique of a surface-shading attribute: the user's first, then the modules'; null for the standard one. */
   private makeShader(attribute: Attribute): Shader | null {
     for (const make of this.setup.shaders) {
       const shader = make(attribute, this.setup.resources);

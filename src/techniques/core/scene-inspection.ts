@@ -1,5 +1,5 @@
 /**
- * The renderer's pre-inspection of a scene (§6.3.1), in one traversal: world matrices,
+ * The renderer's pre-inspection of a scene, in one traversal: world matrices,
  * lights and bounds; what each effect module finds; a refusal by name of effects whose
  * module the renderer lacks; and a check of every transform, so an overflow is blamed
  * on the node that causes it.

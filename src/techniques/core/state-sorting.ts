@@ -1,13 +1,13 @@
 /**
- * State sorting in the main pass (§6.5; the dissertation leaves a general algorithm
- * open because abstract attributes decide state per shape): the opaque shapes the
+ * State sorting in the main pass (no general algorithm,
+ * because abstract attributes decide state per shape): the opaque shapes the
  * StandardShader draws are not drawn as the traversal meets them but at the end of the
  * pass, grouped by what changes programs and uniforms — the set of lights, the
  * texture, the material, the mesh — each with the render state that was in effect
  * where it was met (a mirror's stencil value, say), so the techniques that set state
  * per shape keep their meaning. What needs traversal order stays in it: glass (sorted
  * by its own technique), alternatives, CSG, shapes under a surface-shading attribute
- * (local techniques with a lifecycle, §6.4), and every pass but the main one. Opaque
+ * (local techniques with a lifecycle), and every pass but the main one. Opaque
  * shapes under a depth test give the same image in any order, except for exactly
  * coplanar faces, where the first drawn wins: there sorting may pick the other one.
  */

@@ -1,5 +1,5 @@
 /**
- * The TechniqueProcessor (§6.3.2, Abb. 25–26, 30): collects the passes the frame's
+ * The TechniqueProcessor: collects the passes the frame's
  * techniques request, has the planner order them, and runs them. Per pass every
  * participating technique prepares (results OR-ed: one true is enough to traverse),
  * each shape is filtered and prepared by all of them (results AND-ed: one false
@@ -35,7 +35,7 @@ export interface ProcessorTarget {
   /** Draws one shape with the engine's current state in `pass`. */
   drawShape(shape: Shape, engine: Engine, pass: ActivePass): void;
   /**
-   * The culler of a pass (§6.5), given what its evaluators keep from culling; null or
+   * The culler of a pass, given what its evaluators keep from culling; null or
    * absent: the pass culls nothing.
    */
   cullerFor?(

@@ -1,9 +1,9 @@
 /**
- * Global rendering techniques (§6.3): one class per algorithm. A technique requests
+ * Global rendering techniques: one class per algorithm. A technique requests
  * its passes with declarations in `start` (and may request more in `nextPass`), sets
  * up each pass in `preparePass`, filters and prepares single shapes in
  * `prepareEval`, and undoes what it changed in `finishEval` / `finishPass`. The
- * processor calls these in the order of the seed's Abb. 26 and 30.
+ * processor calls these in this order.
  */
 import type { Shape } from '../../scene/shape.js';
 import type { Engine } from './engine.js';
@@ -20,7 +20,7 @@ export interface ActivePass {
   readonly type: PassType;
   /** The technique that requested the pass. */
   readonly owner: Technique;
-  /** Other techniques taking part in this pass (combined passes, §6.3.2). */
+  /** Other techniques taking part in this pass (combined passes). */
   readonly joined: readonly Technique[];
   /** The bits the planner gave a stencil name this frame. */
   stencil(name: string): StencilAllocation;
@@ -28,7 +28,7 @@ export interface ActivePass {
   readonly shapesDrawn: number;
   /** Counts shapes a technique drew outside the traversal (a sorted list, say). */
   noteDrawn(count: number): void;
-  /** Says why the pass does nothing this frame (its effect lies outside every view, §6.5), for explain(). */
+  /** Says why the pass does nothing this frame (its effect lies outside every view), for explain(). */
   skip(why: string): void;
 }
 

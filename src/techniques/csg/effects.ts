@@ -1,5 +1,5 @@
 /**
- * The CSG module (§7.4): CSG trees and partial products found by the pre-inspection,
+ * The CSG module: CSG trees and partial products found by the pre-inspection,
  * the CSG pass before the main pass (the image-based CSG library of src/csg), CSG in
  * reflections, the CSG clip matrix in light passes, the conventional depth convention
  * of frames with CSG, and the CSG note of `explain()`. Give it to a `CoreRenderer` —
@@ -46,7 +46,7 @@ class CSGDeclarations implements EffectDeclarations {
   private shapes = 0;
   /** One solid's name, for messages. */
   private solid: string | undefined;
-  /** Of those, the ones whose material has alpha < 1 (transparent CSG, §7.5). */
+  /** Of those, the ones whose material has alpha < 1 (transparent CSG). */
   private transparentShapes = 0;
   /** The last evaluation's CSG technique, for explain(). */
   private technique: CSGTechnique | null = null;
@@ -146,14 +146,14 @@ class CSGDeclarations implements EffectDeclarations {
           : '';
       const n = this.transparentShapes;
       notes.push(
-        `note: transparent CSG (§7.5): ${n} shape instance${n === 1 ? '' : 's'} in ${peeled} partial product${peeled === 1 ? '' : 's'}, peeled by depth layers: ${how}${asked}${reflected}`,
+        `note: transparent CSG: ${n} shape instance${n === 1 ? '' : 's'} in ${peeled} partial product${peeled === 1 ? '' : 's'}, peeled by depth layers: ${how}${asked}${reflected}`,
       );
     }
     return { header: [], notes, omissions: [] };
   }
 }
 
-/** CSG shadow casters, drawn from the light as solids (§7.4.3): their depth is the map's. */
+/** CSG shadow casters, drawn from the light as solids: their depth is the map's. */
 class CSGCasterSolids implements CasterSolids {
   private readonly solids = new CSGSolids<null>();
 

@@ -1,5 +1,5 @@
 /**
- * Which CSG solid a shape belongs to, read from the traversal (§7.4.1): below a CSG
+ * Which CSG solid a shape belongs to, read from the traversal: below a CSG
  * tree the shape is part of the leaf (`CSGPrimitive`) around it; under a
  * `CSGPartialProduct` it is a primitive of that product on its own.
  */

@@ -1,6 +1,6 @@
 /**
  * The CSG solids a pass meets, gathered shape by shape during its traversal and turned
- * into the partial products to draw (§7.1, §7.2.3): trees normalised, products and
+ * into the partial products to draw: trees normalised, products and
  * subtrahends whose world bounding boxes cannot meet dropped. Shared by the camera's
  * CSG pass and the shadow-map passes, which draw the same solids from the light.
  */
@@ -165,7 +165,7 @@ export function csgPrimitive<T>(
 }
 
 /**
- * §7.2.3 on world bounding boxes: a product whose intersected primitives' boxes do not
+ * Footprints on world bounding boxes: a product whose intersected primitives' boxes do not
  * overlap is empty, and a subtracted primitive outside that overlap carves nothing.
  * A leaf with no shapes in this pass (a Switch hid them) is the empty solid.
  */
@@ -233,7 +233,7 @@ function intersect(a: Box, b: Box): Box | null {
 
 /**
  * Refuses a transparent solid that is a union of products whose world boxes overlap:
- * where they meet, its inner surfaces would be peeled as layers of their own (§7.5);
+ * where they meet, its inner surfaces would be peeled as layers of their own;
  * opaque CSG hides them, so only transparency has this limit. `transparent` tells a
  * transparent product; `solidOf` and `labels` come from {@link CSGSolids.take}.
  */
@@ -252,7 +252,7 @@ export function refuseOverlappingTransparentProducts<T>(
         b = peeled[j]!;
       if (a.solid === b.solid && productsMeet(a.product, b.product)) {
         throw new PassPlanningError(
-          `the transparent CSG solid ${labels[a.solid]} is a union of partial products whose bounding boxes overlap: peeled product by product, the surfaces inside the union would show as layers of their own; depth-peeled CSG (§7.5) takes solids of one product or of products apart — make it opaque (alpha 1) or keep its united parts apart`,
+          `the transparent CSG solid ${labels[a.solid]} is a union of partial products whose bounding boxes overlap: peeled product by product, the surfaces inside the union would show as layers of their own; depth-peeled CSG takes solids of one product or of products apart — make it opaque (alpha 1) or keep its united parts apart`,
         );
       }
     }

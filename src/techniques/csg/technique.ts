@@ -1,14 +1,14 @@
 /**
- * CSG in the scene graph (§7.4.2): the shapes of CSG trees and partial products are
+ * CSG in the scene graph: the shapes of CSG trees and partial products are
  * drawn by image-based CSG, not as themselves. One pass, planned before the main pass,
- * collects them during its traversal (the analysis pass of the seed's CSGShader), then
+ * collects them during its traversal (an analysis pass), then
  * per product lets `renderCSG` lay down its depth and shades its primitives with depth
  * test EQUAL — with the surface shading each primitive is under, so CSG looks
- * bump-mapped or toon-shaded as its shapes declare (§7.4.4), and with the shadows it
+ * bump-mapped or toon-shaded as its shapes declare, and with the shadows it
  * receives. Everything else in the frame then depth-tests against the CSG as against
  * any opaque geometry. Light passes draw CSG shapes with depth EQUAL too (the CSG depth
  * is in the buffer by then), and shadow-map passes evaluate the solids from the light
- * themselves; every other pass leaves CSG shapes out (§7.4.3).
+ * themselves; every other pass leaves CSG shapes out.
  */
 import { mat4 } from 'gl-matrix';
 import { renderCSG, shadeCSG, type CSGReport } from '../../csg/index.js';
@@ -30,7 +30,7 @@ import type { PeeledSolids } from '../transparency/depth-peeling-technique.js';
 export interface CSGFrameSummary {
   /** CSG solids in the frame. */
   readonly solids: number;
-  /** Partial products they normalised into (§7.1). */
+  /** Partial products they normalised into. */
   readonly products: number;
   /** Products dropped because their bounding boxes cannot meet. */
   readonly pruned: number;
@@ -47,7 +47,7 @@ function transparent(product: readonly CSGPrimitiveGroup<DrawItem>[]): boolean {
 
 /**
  * Evaluates the frame's CSG solids in the camera's view: opaque products in its own
- * pass, transparent ones (§7.5) layer by layer in the depth-peeling passes, which
+ * pass, transparent ones layer by layer in the depth-peeling passes, which
  * call it as their {@link PeeledSolids}.
  */
 export class CSGTechnique extends Technique implements PeeledSolids {
@@ -141,7 +141,7 @@ export class CSGTechnique extends Technique implements PeeledSolids {
   /**
    * Layer 1 is each product's nearest surface, as for opaque CSG; layer k > 1 the
    * nearest behind layer k − 1. A lone product alternates between the faces where rays
-   * enter and leave it, so only those are tested (§7.5); with other peeled geometry
+   * enter and leave it, so only those are tested; with other peeled geometry
    * every face is a candidate.
    */
   peelDepth(k: number, previous: WebGLTexture | undefined, alone: boolean): void {
@@ -195,10 +195,10 @@ function clipMatrices(view: PassView, product: readonly CSGPrimitiveGroup<DrawIt
 }
 
 /**
- * CSG in reflected views (§7.4.3): joins every pass that renders a reflection (stencil
+ * CSG in reflected views: joins every pass that renders a reflection (stencil
  * and texture mirrors, cube faces) and draws the Mirrored CSG solids there at the
  * pass's end. The CSG library counts in the stencil, where stencil mirrors keep their
- * regions — the resource conflict the dissertation left open — so the solids are drawn
+ * regions so the solids are drawn
  * apart, into an offscreen target of their own, and copied in with their depth under
  * the pass's own stencil and depth tests.
  */

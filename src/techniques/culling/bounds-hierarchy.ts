@@ -1,6 +1,6 @@
 /**
  * A bounding-volume hierarchy over the world bounds of a frame's shape instances, for
- * view-frustum culling of large scenes (§4.2, §6.5). Built top-down by splitting at
+ * view-frustum culling of large scenes. Built top-down by splitting at
  * the median of the box centres along the longest axis; flat typed arrays, no node
  * objects. When transforms change but the instances stay the same, `refit` recomputes
  * the node boxes bottom-up in one sweep and keeps the tree; `build` starts anew.

@@ -1,5 +1,5 @@
 /**
- * View-frustum culling per pass (§4.2, §6.5): every pass of the TechniqueProcessor
+ * View-frustum culling per pass: every pass of the TechniqueProcessor
  * leaves out the shape instances whose world bounds lie outside the volume it draws
  * in — its own view (the camera's, a mirror's reflected camera with its oblique near
  * plane, a cube face) or the clip volume it declares (a shadow map's light frustum) —
@@ -15,7 +15,7 @@
  * the other primitives), and the
  * shapes a technique keeps (`Technique.cullingExemption`).
  *
- * The instances' bounds come from the pre-inspection (§6.3.1); above a few dozen
+ * The instances' bounds come from the pre-inspection; above a few dozen
  * instances a `BoundsHierarchy` answers each pass's query, refitted when only
  * transforms changed and rebuilt when the instances did.
  */
@@ -154,7 +154,7 @@ export class FrameCulling {
   /**
    * Whether world `bounds` may be seen in `view` (default the frame's camera): always
    * true with culling off. Techniques ask it to skip passes whose effect nobody would
-   * see (§6.5 extended culling).
+   * see.
    */
   sees(bounds: Bounds, view: PassView = this.view): boolean {
     return !this.enabled || this.frustumOf(view).intersects(bounds);

@@ -2,7 +2,7 @@
  * The volume a pass sees, as six world-space planes taken from its clip matrix
  * (projection × view; Gribb and Hartmann's row sums), so that a mirror's oblique near
  * plane, a light's fitted frustum and a cube face are culled by exactly what the GPU
- * clips to (§6.5: each pass culls with its own camera). The planes are those of the
+ * clips to (each pass culls with its own camera). The planes are those of the
  * −w ≤ x, y, z ≤ w clip volume, which contains the 0 ≤ z ≤ w one of clip control, so
  * a box found outside is outside under every depth convention.
  */

@@ -1,5 +1,5 @@
 /**
- * The accumulation buffer of the accumulating global effects (§3.5): a running mean of
+ * The accumulation buffer of the accumulating global effects: a running mean of
  * sub-frames in two float32 targets used in turn. Blending into one float target is
  * what the classic accumulation buffer did, but headless-gl cannot blend rgba32f and
  * rgba16f rounds every sum to 11 bits; a running mean computed in the shader keeps

@@ -1,5 +1,5 @@
 /**
- * The post filters of the chain (§3.6) that look at more than one pixel or at depth:
+ * The post filters of the chain that look at more than one pixel or at depth:
  * Gaussian blur, sharpening, depth-discontinuity edges, tone mapping and depth of
  * field from the depth buffer. Each draws `source` (and maybe the scene's depth) into
  * `into` and says in a sentence what it did, for `explain()`.

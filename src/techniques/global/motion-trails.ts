@@ -1,5 +1,5 @@
 /**
- * The two-pass motion blur of the seed (§3.5, after [92]): the scene is drawn once at
+ * The two-pass motion blur : the scene is drawn once at
  * t = 0, then every shape whose pose at the end of the shutter differs is drawn again as
  * translucent geometry stretched by a vertex program along its motion — vertices facing
  * the motion move to the end pose, the others stay — carrying the colour the shape has in

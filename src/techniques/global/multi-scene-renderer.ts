@@ -1,8 +1,8 @@
 /**
- * The MultiSceneRenderer (§6.2): evaluates the scene as often as the global effects
+ * The MultiSceneRenderer: evaluates the scene as often as the global effects
  * need and combines the results. The effects form a chain in list order — the first
  * works on the rendered scene, each later one on the result of those before it — so
- * several global effects combine, where VRS allowed only one. Each effect renders
+ * several global effects combine. Each effect renders
  * what lies before it into a target it gets from the pool, then draws its own pass:
  * a filter once, an accumulating effect (depth of field, supersampling, motion blur)
  * once per sub-frame with the camera or the scene's pose of that sub-frame, stereo
@@ -363,7 +363,7 @@ export class MultiSceneRenderer {
     });
   }
 
-  /** Averages the sub-frames of an accumulating effect (§3.5) into `into`. */
+  /** Averages the sub-frames of an accumulating effect into `into`. */
   private accumulate(
     level: number,
     effect: AccumulationEffect,
@@ -411,7 +411,7 @@ export class MultiSceneRenderer {
     });
   }
 
-  /** The two-pass motion blur (§3.5): the scene at t = 0, then trails of what moves by t = shutter. */
+  /** The two-pass motion blur: the scene at t = 0, then trails of what moves by t = shutter. */
   private motionTrails(level: number, effect: MotionBlur, into: RenderTarget, camera: Camera, frame: ChainFrame): void {
     const { at, shutter } = effect;
     const root = frame.evaluation.scene;
@@ -448,7 +448,7 @@ export class MultiSceneRenderer {
     });
   }
 
-  /** Renders the two eyes of a stereo pair (§3.5) and combines them into `into`. */
+  /** Renders the two eyes of a stereo pair and combines them into `into`. */
   private stereo(level: number, effect: Stereo, into: RenderTarget, camera: Camera, frame: ChainFrame): void {
     const half = effect.eyeSeparation / 2,
       focus = effect.convergence;

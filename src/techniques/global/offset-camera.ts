@@ -1,5 +1,5 @@
 /**
- * A camera derived from another for one sub-frame of a global effect (§3.5): the eye
+ * A camera derived from another for one sub-frame of a global effect: the eye
  * moved within the base camera's image plane, the frustum sheared so that the plane at
  * distance `focus` projects exactly as before (off-axis projection, not toe-in), and
  * the image shifted by a fraction of a pixel. Depth of field moves the eye over the

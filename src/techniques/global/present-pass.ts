@@ -1,7 +1,7 @@
 /**
  * Copies a frame texture into the bound target with a full-screen triangle, applying
  * a colour matrix on the way: presenting the sRGB frame to the canvas, and the
- * grey-scale and sepia filters (§3.6).
+ * grey-scale and sepia filters.
  */
 import type { GpuTexture } from '../../gl/texture.js';
 import { composePresentProgram, presentProgramKey, type PresentFeatures } from '../../shaders/present-program.js';

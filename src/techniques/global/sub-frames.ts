@@ -1,5 +1,5 @@
 /**
- * The sub-frames of the accumulating effects (§3.5): for sample `i`, the camera to
+ * The sub-frames of the accumulating effects: for sample `i`, the camera to
  * render with and, for motion blur, the time to pose the scene at. Samples follow
  * deterministic low-discrepancy sequences, so a frame is reproducible and progressive
  * refinement continues where the last frame stopped.

@@ -1,5 +1,5 @@
 /**
- * Edge geometry for TextureEdges and Halo (§3.2): every edge of a mesh's welded
+ * Edge geometry for TextureEdges and Halo: every edge of a mesh's welded
  * adjacency that can ever be drawn — a crease, an open border, or a potential
  * silhouette — as one instance of (end A, end B, normal of face 1, normal of face 2).
  * Edges inside a plane (the diagonals of a quad) are left out: they are never a crease

@@ -1,5 +1,5 @@
 /**
- * The highlighting module (§3.2, §5.3): shapes under `Silhouette`, `Halo` and
+ * The highlighting module: shapes under `Silhouette`, `Halo` and
  * `TextureEdges` (declared, or through a `Highlight`'s style) get their outline, glow
  * or strokes drawn over the finished image. Give it to a `CoreRenderer` — `Renderer`
  * has it already.

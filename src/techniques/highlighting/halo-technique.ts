@@ -1,5 +1,5 @@
 /**
- * Halo highlighting (§3.2, §5.3; Kilgard's stenciled halo, seed [41]): per view, the
+ * Halo highlighting (Kilgard's stenciled halo): per view, the
  * shapes under a `Halo` are marked in a stencil bit (`mark`); their silhouette and
  * border edges are drawn as quads reaching `width` pixels out, each fragment taking
  * the glow of its distance to its edge, into an offscreen target whose depth test keeps

@@ -1,5 +1,5 @@
 /**
- * Silhouette highlighting (§5.3): the shapes under a `Silhouette` attribute are marked
+ * Silhouette highlighting: the shapes under a `Silhouette` attribute are marked
  * in a stencil bit, then drawn again pushed outwards by the outline width where the
  * bit is not set, so exactly a band of that width around their silhouette takes the
  * signal colour. Highlighting is unlit, unshadowed and drawn over everything (also

@@ -1,5 +1,5 @@
 /**
- * Texture edges (§3.2, §5.3; stroke textures after seed [19]): one pass draws the
+ * Texture edges (stroke textures after seed [19]): one pass draws the
  * edges of every shape under `TextureEdges` as stroke quads of constant screen width.
  * Per edge the vertex program decides, from both face normals, whether it is a crease
  * (dihedral angle above the threshold), an open border, or a silhouette this frame;
@@ -7,7 +7,7 @@
  * towards the eye by a bias of a few pixels so they win against their own faces, so
  * hidden edges are not drawn. Unlit and unshadowed, like every highlight.
  *
- * In a stencil mirror the technique joins the mirror's reflection pass (§6.3.5: a
+ * In a stencil mirror the technique joins the mirror's reflection pass (a
  * highlighting technique takes part in the reflection technique's pass): it notes the
  * shapes drawn there and, at the end of the pass, while the reflection's depth is in
  * the buffer and the mirror's stencil test holds, strokes their reflected edges. The

@@ -1,5 +1,5 @@
 /**
- * Culling of a planar mirror's reflection pass (§6.5): the reflected camera draws onto
+ * Culling of a planar mirror's reflection pass: the reflected camera draws onto
  * the same screen as the camera, and only where the mirror is (its stencil region, or
  * the fragments that look its texture up), so the pass culls by the reflected view
  * narrowed to the mirror's rectangle on screen — a portal, not the whole reflected

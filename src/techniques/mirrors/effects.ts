@@ -1,5 +1,5 @@
 /**
- * The mirror module (§3.4.1, §6.3.3): facet shapes under a `PlanarMirror` reflect
+ * The mirror module: facet shapes under a `PlanarMirror` reflect
  * through the stencil buffer or a texture, shapes under an `EnvironmentMirror` through
  * a dynamic cube map; the main pass mixes the reflections into their surfaces. Give it
  * to a `CoreRenderer` — `Renderer` has it already.
@@ -38,7 +38,7 @@ export const mirrorEffects: EffectModule = {
 };
 
 /**
- * Which planar mirrors the stencil draws and which a texture (§3.4.1): as each mirror
+ * Which planar mirrors the stencil draws and which a texture: as each mirror
  * asks, `auto` taking the stencil where the target has the bits for all of them.
  * Throws when a mirror asks for the stencil and the target has none.
  */

@@ -1,5 +1,5 @@
 /**
- * Dynamic environment maps kept between frames (§6.5): each reflector instance's cube
+ * Dynamic environment maps kept between frames: each reflector instance's cube
  * remembers what it was rendered for — the scene's deep version, the reflector's
  * centre and the cube's size and depth range — and is reused while that is unchanged,
  * so a camera moving through a static scene renders no cube map.

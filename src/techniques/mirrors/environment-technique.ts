@@ -1,5 +1,5 @@
 /**
- * Environment mirrors (§3.4.1, §6.3.3): per reflector instance a dynamic cube map is
+ * Environment mirrors: per reflector instance a dynamic cube map is
  * rendered from the centre of its bounds — six full-shading passes, one per face, each
  * with its own 90° view, the reflector itself left out and only shapes `Mirrored` in
  * its mirror drawn — and the shading passes then reflect the view ray about the
@@ -150,7 +150,7 @@ export class EnvironmentMirrorTechnique extends Technique {
     if (entry.current) return false;
     if (entry.unseen) {
       // Not rendered, and not recorded as rendered: the cube is rendered once its reflector comes into view.
-      pass.skip("the reflector lies outside the camera's view, and no other view shows it (§6.5)");
+      pass.skip("the reflector lies outside the camera's view, and no other view shows it");
       return false;
     }
     const { resources } = this.services;

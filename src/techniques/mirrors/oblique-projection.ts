@@ -1,5 +1,5 @@
 /**
- * The oblique near plane (Lengyel 2005) for mirrored passes (§3.4.1): the projection's
+ * The oblique near plane (Lengyel 2005) for mirrored passes: the projection's
  * near plane is replaced by the mirror's plane, so geometry on the far side of the
  * mirror — which the reflection would bring between the camera and the mirror — is
  * clipped by the rasteriser, and the far plane is tilted to still enclose the view

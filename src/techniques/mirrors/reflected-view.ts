@@ -1,5 +1,5 @@
 /**
- * The geometry of planar reflection (§3.4.1): a mirror instance's world plane, the
+ * The geometry of planar reflection: a mirror instance's world plane, the
  * reflection about it, and the camera's view reflected in it with an oblique near
  * plane on the mirror — shared by the stencil and the texture mirror techniques.
  */

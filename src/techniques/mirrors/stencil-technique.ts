@@ -1,5 +1,5 @@
 /**
- * Planar mirrors with the stencil buffer (§3.4.1, §6.3.3, Abb. 27). The main pass
+ * Planar mirrors with the stencil buffer. The main pass
  * marks each visible mirror with its own stencil value (every shape writes its
  * mirror's value, or 0, where its fragment wins the depth test, so the final value is
  * the visible surface's). Then per mirror: its region is cleared to the mirror's
@@ -52,7 +52,7 @@ export function mirrorStencil(count: number): PassResource {
 /** Draws the frame's planar mirrors. */
 export class StencilMirrorTechnique extends Technique {
   private readonly passes = new Map<string, { mirror: MirrorInstance; id: number; role: 'reflection' | 'surface' }>();
-  /** Reflection passes of mirrors outside the camera's view (§6.5 extended culling). */
+  /** Reflection passes of mirrors outside the camera's view. */
   private readonly unseen = new Set<string>();
   private pushed = 0;
   /** Per shape of the main pass, whether prepareEval pushed its mirror's stencil value (innermost last). */
@@ -139,7 +139,7 @@ export class StencilMirrorTechnique extends Technique {
   /** @inheritdoc */
   override preparePass(pass: ActivePass): boolean {
     if (this.unseen.has(pass.name)) {
-      pass.skip("the mirror lies outside the camera's view, so its reflection would be seen nowhere (§6.5)");
+      pass.skip("the mirror lies outside the camera's view, so its reflection would be seen nowhere");
       return false;
     }
     const entry = this.passes.get(pass.name);

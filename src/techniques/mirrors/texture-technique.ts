@@ -1,5 +1,5 @@
 /**
- * Planar mirrors through a texture (§3.4.1, §6.3.3): per mirror the reflected view —
+ * Planar mirrors through a texture: per mirror the reflected view —
  * the same reflected camera and oblique near plane as the stencil technique — is
  * rendered into an offscreen target first, and the shading passes then mix it into the
  * mirror's colour at each fragment's screen position (the reflected image is rendered
@@ -32,7 +32,7 @@ export function mirrorTexture(mirror: MirrorInstance, index: number): PassResour
 export class TextureMirrorTechnique extends Technique {
   private readonly passes = new Map<string, { mirror: MirrorInstance; target: RenderTarget }>();
   private readonly acquired: RenderTarget[] = [];
-  /** Passes of mirrors outside the camera's view (§6.5 extended culling). */
+  /** Passes of mirrors outside the camera's view. */
   private readonly unseen = new Set<string>();
   private restore: WebGLFramebuffer | null = null;
   private pushed = false;
@@ -117,7 +117,7 @@ export class TextureMirrorTechnique extends Technique {
   /** @inheritdoc */
   override preparePass(pass: ActivePass): boolean {
     if (this.unseen.has(pass.name))
-      pass.skip("the mirror lies outside the camera's view, so nothing samples its reflection (§6.5)");
+      pass.skip("the mirror lies outside the camera's view, so nothing samples its reflection");
     const entry = this.passes.get(pass.name);
     if (!entry) return false;
     const { device } = this.services.resources;

@@ -1,7 +1,7 @@
 /**
  * The id pass: every shape instance drawn with its depth-first number (the order
- * of the Engine's traversal, §6.1) as colour, and its linear view depth in a second
- * attachment, then read back. A verification service (DESIGN §5: it is compared
+ * of the Engine's traversal) as colour, and its linear view depth in a second
+ * attachment, then read back. A verification service (it is compared
  * with the reference ray tracer) and the base of GPU picking. Faces are culled as
  * the standard renderer culls them, so the ids are what the main pass shows.
  */

@@ -1,5 +1,5 @@
 /**
- * Picking (§4.2, a standard service of a scene graph): which shape instance a world
+ * Picking (a standard service of a scene graph): which shape instance a world
  * ray or a pixel hits first, where, and on which triangle. One three-mesh-bvh BVH
  * per Mesh in its own space, rebuilt when the mesh's version changes; each instance
  * is tested by taking the ray into its object space. Faces are culled as the

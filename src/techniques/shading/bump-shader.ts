@@ -1,5 +1,5 @@
 /**
- * The BumpShader: the local technique of `Bumpmap` (§6.4.4). Bump mapping is
+ * The BumpShader: the local technique of `Bumpmap`. Bump mapping is
  * photorealistic shading, so it takes part wherever the standard shading does: the
  * full-shading pass with every light (merged shadow lookups included) and each
  * single-light pass that adds a shadowed light — so shadows fall on the bumps — and,

@@ -1,7 +1,7 @@
 /**
  * The EdgeEnhancementShader: the fill of `EdgeEnhancement` shapes, the standard
- * Blinn-Phong shading as in the seed's Abb. 5e (a flat fill would hide the creases the
- * lines are meant to stress). It is an NPR shader, so it ignores shadows (§3.8.1); the
+ * Blinn-Phong shading (a flat fill would hide the creases the
+ * lines are meant to stress). It is an NPR shader, so it ignores shadows; the
  * lines themselves are drawn by the EdgeEnhancementTechnique.
  */
 import type { UniformValue } from '../../gl/program.js';

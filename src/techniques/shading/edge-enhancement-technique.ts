@@ -1,5 +1,5 @@
 /**
- * Image-based edge enhancement (Saito and Takahashi 1990; §3.1, Abb. 5e): a geometry
+ * Image-based edge enhancement (Saito and Takahashi 1990): a geometry
  * pass renders the view normal and depth of every opaque shape into an rgba16f
  * texture — all of them, so that other shapes hide the lines of what they occlude —
  * marking each pixel with the edge style of its EdgeEnhancement (attributes with equal

@@ -1,5 +1,5 @@
 /**
- * The surface-shading module (§5.2, §6.4): the local techniques of `Bumpmap`,
+ * The surface-shading module: the local techniques of `Bumpmap`,
  * `ToonShading`, `GoochShading`, `HatchingShading` and `EdgeEnhancement`, and the
  * image-based edge enhancement that draws the latter's lines. One surface shading
  * applies per shape: the innermost. Give it to a `CoreRenderer` — `Renderer` has it
@@ -49,7 +49,7 @@ class ShadingDeclarations implements EffectDeclarations {
   /** Of those, the transparent ones, which get no lines: the lines belong to the opaque image. */
   private edgeEnhancedGlass = 0;
   private bumpedShapes = 0;
-  /** Shape instances under more than one surface shading: the innermost draws them (§3.8.1). */
+  /** Shape instances under more than one surface shading: the innermost draws them. */
   private overridden = 0;
   private overriddenExample: { shape: Shape; inner: Attribute; outer: Attribute } | undefined;
   readonly peelsTransparency = false;
@@ -119,7 +119,7 @@ class ShadingDeclarations implements EffectDeclarations {
         ([shader, n]) => `${shader} draws ${plural(n, 'shape instance', 'shape instances')}`,
       );
       header.push(
-        `note: ${drawn.join(', ')}; NPR shading ignores shadows (§3.8.1): lit by every light in the main pass, no part in light passes`,
+        `note: ${drawn.join(', ')}; NPR shading ignores shadows: lit by every light in the main pass, no part in light passes`,
       );
     }
     const notes: string[] = [];
@@ -132,7 +132,7 @@ class ShadingDeclarations implements EffectDeclarations {
     if (example) {
       const n = this.overridden;
       notes.push(
-        `note: one surface shading per shape (§3.8.1): ${n} shape instance${n === 1 ? ' is' : 's are'} under several, and the innermost draws ${n === 1 ? 'it' : 'them'} (${example.shape.label()}: ${example.inner.label()}; ${example.outer.label()} further out does not apply)`,
+        `note: one surface shading per shape: ${n} shape instance${n === 1 ? ' is' : 's are'} under several, and the innermost draws ${n === 1 ? 'it' : 'them'} (${example.shape.label()}: ${example.inner.label()}; ${example.outer.label()} further out does not apply)`,
       );
     }
     if (this.bumpedShapes > 0) {

@@ -57,7 +57,7 @@ export interface ViewLightBase {
 
 /**
  * Resolves a light to view space. `frame` is the world matrix of the light's beacon
- * when it has one, else the transform current where the light was traversed (§5.5.1);
+ * when it has one, else the transform current where the light was traversed;
  * `view` is the camera's world → view matrix. Both are float64 and are multiplied
  * before anything is rounded, so a light 1e6 units from the origin next to the camera
  * lands at its exact small offset. Throws `InvalidValueError` naming the light when a

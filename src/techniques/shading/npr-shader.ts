@@ -1,7 +1,7 @@
 /**
- * The base of the NPR shaders (§5.2): each draws with a lighting variant of the
+ * The base of the NPR shaders: each draws with a lighting variant of the
  * standard program in full-shading passes, with every light in effect. NPR shading
- * ignores shadows (§3.8.1), so it draws nothing in the single-light passes that add
+ * ignores shadows, so it draws nothing in the single-light passes that add
  * shadowed light, lights claimed by them still shine on it, and merged shadow lookups
  * and excluded lights are dropped for the same reason.
  */

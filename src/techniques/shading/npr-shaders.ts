@@ -1,4 +1,4 @@
-/** Which NPR shader (§5.2) evaluates a surface-shading attribute; see npr-shader.ts for what they share. */
+/** Which NPR shader evaluates a surface-shading attribute; see npr-shader.ts for what they share. */
 import type { Attribute } from '../../scene/attribute.js';
 import { EdgeEnhancement, GoochShading, HatchingShading } from '../../scene/npr-shading.js';
 import { ToonShading } from '../../scene/surface-shading.js';

@@ -19,7 +19,7 @@ export interface ShadingOptions {
   /** Single-light passes: the light's shadow map, for a shape that receives its shadow. */
   readonly shadow?: ShadowMapLookup;
   /**
-   * Full-shading passes: lights whose shadow lookup is merged into this pass (§6.5),
+   * Full-shading passes: lights whose shadow lookup is merged into this pass,
    * with their maps — only lights whose shadow the shape receives.
    */
   readonly shadowedLights?: ReadonlyMap<Light, ShadowMapLookup>;
@@ -32,7 +32,7 @@ export interface ShadingOptions {
    */
   readonly reflection?: ReflectionLookup;
   /**
-   * CSG shading (§7.3.4): draw with this clip-from-object matrix (the one the CSG
+   * CSG shading: draw with this clip-from-object matrix (the one the CSG
    * library rasterised with), both faces lit two-sided — a subtracted primitive shows
    * its back faces — and no face culling.
    */
@@ -41,7 +41,7 @@ export interface ShadingOptions {
     readonly clipFromObject: Float32Array;
   };
   /**
-   * Depth peeling (§3.3.2): only fragments behind this depth texture (the previous
+   * Depth peeling: only fragments behind this depth texture (the previous
    * layer, the frame's depth format) are drawn; `farther` is +1 when larger depth is
    * farther, −1 under reversed-Z; `epsilon` absorbs fixed-point rounding.
    */

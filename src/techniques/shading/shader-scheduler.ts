@@ -1,5 +1,5 @@
 /**
- * Decides, shape by shape, which local technique (§6.4) draws, and drives the shaders'
+ * Decides, shape by shape, which local technique draws, and drives the shaders'
  * lifecycle in a pass: a shader starts when it first becomes responsible, pauses
  * while a nested surface-shading attribute's shader takes over and resumes after it,
  * and stops when its scope is left or the pass ends. Each shape is drawn in as many

@@ -1,5 +1,5 @@
 /**
- * Local techniques (§6.4) — the dissertation's "Shader", not a GLSL shader: evaluates
+ * Local techniques — not a GLSL shader: evaluates
  * the shapes under one surface-shading attribute, possibly several times each (one
  * pass per light, say). Exactly one local technique is responsible for a shape: the
  * one of the innermost surface-shading attribute. Entering a nested attribute pauses

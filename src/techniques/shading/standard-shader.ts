@@ -1,5 +1,5 @@
 /**
- * The StandardShader (§6.4): the local technique every shape gets when no other
+ * The StandardShader: the local technique every shape gets when no other
  * shader is responsible for it, or where the responsible one does not apply. It draws full-shading passes (all lights in effect,
  * ambient and emissive) and single-light passes (one light's contribution only, to
  * be added onto the frame), with per-fragment Blinn-Phong.
@@ -238,7 +238,7 @@ export class StandardShader extends Shader {
     }
   }
 
-  /** The lights packed into the program's arrays, and the merged shadowed ones apart (§6.5). */
+  /** The lights packed into the program's arrays, and the merged shadowed ones apart. */
   private split(
     lights: readonly ViewLight[],
     options: ShadingOptions,

@@ -1,5 +1,5 @@
 /**
- * Vertex streams for bump mapping a mesh (§6.4.4), with tangents and normals derived where it lacks them:
+ * Vertex streams for bump mapping a mesh, with tangents and normals derived where it lacks them:
  * derived on a copy, so the application's mesh keeps exactly the streams it was given.
  */
 import { Mesh } from '../../scene/mesh.js';

@@ -1,7 +1,7 @@
 /**
- * The ToonShader: the local technique of `ToonShading` (an NPR shader, §5.2), the
+ * The ToonShader: the local technique of `ToonShading` (an NPR shader), the
  * standard program's toon variant. Like every NPR shader (npr-shader.ts) it ignores
- * shadows (§3.8.1): every light is in effect in full-shading passes, and it takes no
+ * shadows: every light is in effect in full-shading passes, and it takes no
  * part in the single-light passes that add shadowed light.
  */
 import type { UniformValue } from '../../gl/program.js';

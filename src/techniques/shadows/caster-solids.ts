@@ -1,5 +1,5 @@
 /**
- * CSG solids among a shadow map's casters (§7.4.3): the shadow module collects them in
+ * CSG solids among a shadow map's casters: the shadow module collects them in
  * its map passes and has them drawn as solids from the light. The CSG module installs
  * the implementation (see csg/effects.ts), so a bundle with shadows but without CSG
  * carries no CSG code.

@@ -1,5 +1,5 @@
 /**
- * Which shapes cast and receive which light's shadow (§5.5), as the pre-inspection
+ * Which shapes cast and receive which light's shadow, as the pre-inspection
  * finds them: per light, the caster and receiver instances with their world
  * matrices and bounds. Techniques fit light frusta to these and build shadow volumes
  * from the casters; the renderer creates a shadow technique only for a light that has

@@ -1,7 +1,7 @@
 /**
- * The shadow module (§3.4.2, §3.4.3, §5.5): `ShadowCasting`/`Shadowed` found by the
+ * The shadow module: `ShadowCasting`/`Shadowed` found by the
  * pre-inspection, a technique chosen per light (shadow map, shadow volume, soft shadow
- * map), merged lookups in the main pass (§6.5), and the shadow lines of `explain()`.
+ * map), merged lookups in the main pass, and the shadow lines of `explain()`.
  * Give it to a `CoreRenderer` — `Renderer` has it already.
  */
 import type { Camera } from '../../scene/camera.js';
@@ -30,7 +30,7 @@ import { ShadowVolumeTechnique } from './volume-technique.js';
 export interface ShadowEffectsOptions {
   /**
    * Apply shadow maps in the main pass's shading instead of a light pass per shadowed
-   * light (§6.5); default true. Up to four lights per frame are merged; shadow volumes
+   * light; default true. Up to four lights per frame are merged; shadow volumes
    * always need their own light pass. Off only to measure the difference.
    */
   readonly mergeShadowLookups?: boolean;

@@ -1,10 +1,10 @@
 /**
- * Light frusta for shadow maps (§3.4.2), fitted to the casters: only points inside a
+ * Light frusta for shadow maps, fitted to the casters: only points inside a
  * caster's projection from the light can be in its shadow, so the map covers the
  * casters' footprint and nothing else — a huge receiver plane costs no resolution —
  * and depth runs from the nearest caster to the farthest receiver. The fit depends on
  * the light, the casters and the receivers, not on the camera: a walkthrough keeps
- * the same frusta and so the same maps (§6.5).
+ * the same frusta and so the same maps.
  *
  * Maps store conventional window depth (near 0, far 1) under OpenGL's −1…1 clip depth.
  */

@@ -18,7 +18,7 @@ export interface ShadowMapLookup {
   readonly soft?: {
     /** Distance from the light to the nearest caster, per texel. */
     readonly casterDistance: WebGLTexture;
-    /** The shadow-width map (§3.4.3). */
+    /** The shadow-width map. */
     readonly width: WebGLTexture;
   };
   /** PCF taps per side of the filter grid. */

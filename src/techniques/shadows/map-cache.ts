@@ -1,7 +1,6 @@
 /**
- * Shadow maps kept between frames (§6.5: dynamic textures are reused while nothing
- * they depend on changed; VRS needed a manual call, here it follows from node
- * versions). Each map remembers the signature it was rendered for — the light's
+ * Shadow maps kept between frames (reused while nothing
+ * they depend on changed, which follows from node versions). Each map remembers the signature it was rendered for — the light's
  * frustum and every caster's mesh, mesh version and world matrix — and a frame whose
  * signature is equal samples the map without rendering it again.
  */
@@ -11,7 +10,7 @@ import { RenderTarget } from '../../gl/framebuffer.js';
 import type { Light } from '../../scene/light.js';
 import { ShadowWidthMap } from './width-map.js';
 
-/** A soft shadow's map: depth to compare plus caster distance, and its width map (§3.4.3). */
+/** A soft shadow's map: depth to compare plus caster distance, and its width map. */
 export class SoftShadowStorage {
   constructor(
     readonly map: RenderTarget,

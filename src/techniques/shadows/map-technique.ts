@@ -1,5 +1,5 @@
 /**
- * Shadow mapping (§3.4.2, §6.3.1): the light is taken out of the main pass; the
+ * Shadow mapping: the light is taken out of the main pass; the
  * casters' depth as the light sees them is rendered into a depth texture (a cube for
  * point lights, one pass per face), and a single-light pass adds the light's
  * contribution, which the standard shading multiplies by the percentage-closer
@@ -7,7 +7,7 @@
  * the light get it unshadowed. Depth passes send positions only; the map is reused
  * while the light, its frustum and its casters are unchanged.
  *
- * Soft shadows (§3.4.3, single-sample soft shadows) are the same technique with two
+ * Soft shadows (single-sample soft shadows) are the same technique with two
  * additions: the map pass also writes each caster texel's distance from the light,
  * and a width pass turns the caster coverage into a shadow-width map on the GPU. The
  * lookup darkens a point in the hard shadow by how deep inside it lies relative to
@@ -44,7 +44,7 @@ export class ShadowMapTechnique extends Technique {
   private frustum: LightFrustum | null = null;
   private storage: ShadowMapStorage | null = null;
   private current = false;
-  /** No receiver is seen this frame: the map is not rendered (§6.5 extended culling); decided at the first map pass. */
+  /** No receiver is seen this frame: the map is not rendered; decided at the first map pass. */
   private unseen: boolean | undefined;
   private signature: unknown[] = [];
   private readonly mapPasses = new Map<string, number>();
@@ -64,7 +64,7 @@ export class ShadowMapTechnique extends Technique {
   /**
    * `why` says why this technique was chosen for the light, for `explain()`; `soft`
    * adds the width map; `merged` leaves the light in the main pass, which applies the
-   * lookup itself (§6.5), instead of adding it in a light pass of its own.
+   * lookup itself, instead of adding it in a light pass of its own.
    */
   constructor(
     private readonly services: FrameServices,
@@ -170,7 +170,7 @@ export class ShadowMapTechnique extends Technique {
           ? 'reused: the light, its frustum and its casters are unchanged since the map was rendered'
           : `renders the depth of ${casterCount} into a ${mapSize}² ${frustum.kind === 'cube' ? 'cube face' : 'map'} (${describeFrustum(frustum)})` +
             (this.merged && index === faces.length - 1
-              ? `; the main pass applies it to ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} itself (${filter}; merged, §6.5; ${this.why})`
+              ? `; the main pass applies it to ${receivers.length} receiver instance${receivers.length === 1 ? '' : 's'} itself (${filter}; merged; ${this.why})`
               : ''),
       });
     });
@@ -210,7 +210,7 @@ export class ShadowMapTechnique extends Technique {
       if (this.current) return false;
       if (this.receiversUnseen()) {
         pass.skip(
-          `none of the ${this.shadow.receivers.length} receiver instance(s) is in the camera's view or a mirror's: the map is not rendered (§6.5)`,
+          `none of the ${this.shadow.receivers.length} receiver instance(s) is in the camera's view or a mirror's: the map is not rendered`,
         );
         return false;
       }
@@ -332,7 +332,7 @@ export class ShadowMapTechnique extends Technique {
   }
 
   /**
-   * The CSG casters of a map pass, as solids seen from the light (§7.4.3): their depth
+   * The CSG casters of a map pass, as solids seen from the light: their depth
    * is the map's. A soft map also needs each texel's caster distance: the solid's
    * primitives write it with depth EQUAL on the depth the solid laid down, through the
    * distance program, which rasterises the same matrix.

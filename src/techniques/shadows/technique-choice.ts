@@ -1,5 +1,5 @@
 /**
- * Which technique draws a light's shadow (the `ShadowTechnique` of DESIGN §2): the
+ * Which technique draws a light's shadow: the
  * light's `shadow.technique` when it names one, otherwise shadow volumes where they
  * are exact and affordable — every caster closed, a perspective camera (the volumes
  * need an infinite far plane), stencil bits to count in, no glass among the receivers
@@ -58,7 +58,7 @@ export function chooseShadowTechnique(
   const open = casters.find((c) => !c.shape.geometry.topology().closed);
   const glass = shadow.receivers.find((r) => r.glass);
   const problem = csg
-    ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry (§3.8.2)`
+    ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry`
     : open
       ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`
       : camera.orthographic

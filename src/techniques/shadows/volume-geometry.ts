@@ -1,5 +1,5 @@
 /**
- * Shadow-volume geometry (§3.4.2, §6.3.4) for a closed caster mesh and a light given
+ * Shadow-volume geometry for a closed caster mesh and a light given
  * in the mesh's object space: the triangles facing the light (front cap), the same
  * triangles projected to infinity (back cap; a directional light's back cap is a
  * single point and is left out), and for every silhouette edge — an edge between a

@@ -1,5 +1,5 @@
 /**
- * Shadow volumes (§3.4.2, §6.3.4): exact hard shadows from closed casters. After the
+ * Shadow volumes: exact hard shadows from closed casters. After the
  * main pass (which leaves the light out), the volumes of the light's casters are
  * drawn without colour or depth writes, both faces in one pass with separate stencil
  * operations — back faces behind the visible surface increment, front faces behind it

@@ -1,5 +1,5 @@
 /**
- * The GPU side of the shadow-width map (§3.4.3): two half-float targets the size of
+ * The GPU side of the shadow-width map: two half-float targets the size of
  * the shadow map, ping-ponged through the passes of `shadow-width-program`. The
  * result is read by the soft-shadow lookup; nothing goes through the CPU.
  */

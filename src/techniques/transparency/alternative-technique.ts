@@ -1,5 +1,5 @@
 /**
- * Transparent display of alternatives (§3.3.3): of each alternative only the front-
+ * Transparent display of alternatives: of each alternative only the front-
  * most layer is blended over the opaque scene, with the alternative's alpha. After
  * the opaque scene (the main pass, which leaves alternatives out):
  * 1. the opaque depth is saved into a depth texture (a blit), to be written back later;
@@ -12,8 +12,8 @@
  *    against the opaque scene again.
  * Step 3 is one declared pass because, seen from the frame, it leaves depth as it found it.
  * Alternatives are blended in the order they are first met in the scene; a nearer one
- * drawn before a farther one blends in the wrong order where they overlap, which the
- * seed measures as hardly visible (Abb. 7e/f).
+ * drawn before a farther one blends in the wrong order where they overlap, which is
+ * hardly visible.
  */
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { Alternative } from '../../scene/alternative.js';

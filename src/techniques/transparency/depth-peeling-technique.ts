@@ -1,5 +1,5 @@
 /**
- * Order-independent transparency by depth peeling (§3.3.2, Everitt's "interactive
+ * Order-independent transparency by depth peeling (Everitt's "interactive
  * order-independent transparency"): the transparent shapes are drawn once per depth
  * layer into an offscreen colour + depth pair. Layer k keeps, per pixel, the nearest
  * fragment that lies behind layer k−1 (a second depth test against the previous
@@ -58,7 +58,7 @@ function laggedLayers(resources: RenderResources, scene: Scene): LaggedLayers {
 }
 
 /**
- * Transparent geometry that is not drawn as itself — transparent CSG (§7.5) — peeled
+ * Transparent geometry that is not drawn as itself — transparent CSG — peeled
  * along with the transparent shapes: per layer its depth first, then its shading.
  */
 export interface PeeledSolids {
@@ -221,7 +221,7 @@ export class DepthPeelingTechnique extends Technique {
       writes: [texture(layerName(k)), texture(ACCUMULATION)],
       reason:
         k === 1
-          ? `${this.transparentShapes} shape instance${this.transparentShapes === 1 ? ' has' : 's have'} material alpha < 1${this.solids ? ' (with transparent CSG, evaluated per layer by Goldfeather behind the previous layer, §7.5)' : ''}; peels the nearest layer in front of the opaque depth (${limit})`
+          ? `${this.transparentShapes} shape instance${this.transparentShapes === 1 ? ' has' : 's have'} material alpha < 1${this.solids ? ' (with transparent CSG, evaluated per layer by Goldfeather behind the previous layer)' : ''}; peels the nearest layer in front of the opaque depth (${limit})`
           : `peels depth layer ${k}: fragments behind layer ${k - 1} and in front of the opaque depth (${limit})`,
     };
   }

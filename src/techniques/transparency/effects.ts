@@ -1,5 +1,5 @@
 /**
- * The transparency module (§3.3): shapes whose material alpha is below 1 are drawn
+ * The transparency module: shapes whose material alpha is below 1 are drawn
  * after the opaque image, sorted or by depth peeling as the scene's transparency
  * settings ask, and shapes under an `Alternative` are shown transparently where they
  * hide each other. Give it to a `CoreRenderer` — `Renderer` has it already.

@@ -1,11 +1,11 @@
 /**
- * Sorted transparency (§3.3.1): shapes whose material alpha is below 1 are left out of
+ * Sorted transparency: shapes whose material alpha is below 1 are left out of
  * the main pass and drawn after everything opaque, back to front, blended over the
  * frame without writing depth. Blending happens in linear light (the frame target
  * is sRGB-encoded). Intersecting transparent shapes are not resolved per pixel; order-
  * independent depth peeling is its own technique.
  *
- * Transparency is reflected like the rest of the scene (§3.8.1: photorealistic effects
+ * Transparency is reflected like the rest of the scene (photorealistic effects
  * combine): the technique joins every pass that renders a reflected view and, at its
  * end, draws the transparent shapes Mirrored there, sorted for that view.
  */
@@ -54,7 +54,7 @@ export class TransparencyTechnique extends Technique {
 
   /**
    * Keeps transparent shapes out of every other shading pass (no light passes: those add
-   * onto opaque colour, §6.3.5) and remembers them from the main pass and the reflected
+   * onto opaque colour) and remembers them from the main pass and the reflected
    * views; their own pass applies the merged shadow maps. Non-shading and geometry-only passes keep them: they are highlighted and
    * cast shadows as if opaque.
    */
