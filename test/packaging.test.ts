@@ -117,9 +117,12 @@ describe('the npm package installs into a fresh project and works there', () => 
     return !installed.unreachable;
   };
 
-  test('the tarball holds the build, the CLI, README and LICENSE, and nothing else', () => {
+  test('the tarball holds the build, the CLI, the scene-file schema, README and LICENSE, and nothing else', () => {
     const outside = packedFiles.filter(
-      (f) => !/^(dist\/.+\.(js|d\.ts)|bin\/effectgraph\.js|README\.md|LICENSE|package\.json)$/.test(f),
+      (f) =>
+        !/^(dist\/.+\.(js|d\.ts)|bin\/effectgraph\.js|schema\/effectgraph-scene\.schema\.json|README\.md|LICENSE|package\.json)$/.test(
+          f,
+        ),
     );
     assert.deepEqual(outside, [], 'no tests, demos, sources or source maps (their sources are not shipped)');
     // Every built file comes from a current source: a stale dist would ship deleted modules.
@@ -136,6 +139,7 @@ describe('the npm package installs into a fresh project and works there', () => 
       'dist/csg-entry.js',
       'dist/csg-entry.d.ts',
       'bin/effectgraph.js',
+      'schema/effectgraph-scene.schema.json',
       'LICENSE',
     ]) {
       assert.ok(packedFiles.includes(entry), `the tarball has ${entry}`);

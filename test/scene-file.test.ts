@@ -124,7 +124,7 @@ test('an unknown key is an error naming the key', () => {
   );
   fails(
     { backgroud: [0, 0, 0, 1] },
-    'scene.backgroud: unknown key; expected one of name, background, camera, effects, transparency, children, highlightStyles',
+    'scene.backgroud: unknown key; expected one of $schema, name, background, camera, effects, transparency, children, highlightStyles',
   );
   fails(
     { children: [{ type: 'transform', matrix: new Array(16).fill(0), scale: 2 }] },

@@ -155,10 +155,22 @@ const KEYS: Record<string, readonly string[]> = {
     'top',
     'adaptToAspect',
   ],
-  scene: ['name', 'background', 'camera', 'effects', 'transparency', 'children', 'highlightStyles'],
+  scene: ['$schema', 'name', 'background', 'camera', 'effects', 'transparency', 'children', 'highlightStyles'],
 };
 
 type Fields = Record<string, unknown>;
+
+/**
+ * The file's vocabulary: the node, geometry and camera types and the keys each type
+ * (and the scene object, `scene`) takes. The JSON Schema and the reference page are
+ * generated from it.
+ */
+export const sceneFileVocabulary = {
+  nodeTypes: NODE_TYPES,
+  geometryTypes: GEOMETRY_TYPES,
+  cameraTypes: CAMERA_TYPES,
+  keys: KEYS,
+} as const;
 
 /** Takes the value as the constructor's option type; the constructor validates it. */
 const as = <T>(value: unknown): T => value as T;
