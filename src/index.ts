@@ -2,7 +2,7 @@
  * effectgraph: a WebGL2 scene graph in which rendering effects are declared as
  * attributes and evaluated by cooperating multipass techniques. This entry holds what an
  * application uses: scene nodes, attributes, geometry, lights, cameras, renderers, the
- * browser device, scene files, picking and the errors they throw. It is browser-safe;
+ * browser device, scene files and the errors they throw (picking is `effectgraph/picking`). It is browser-safe;
  * `effectgraph/node` adds headless rendering under Node, `effectgraph/extend` the API
  * for techniques and shaders of one's own.
  */
@@ -175,13 +175,4 @@ export { mirrorEffects } from './techniques/mirrors/effects.js';
 export { shadingEffects } from './techniques/shading/effects.js';
 export { transparencyEffects } from './techniques/transparency/effects.js';
 export { csgEffects } from './techniques/csg/effects.js';
-export {
-  type PickOptions,
-  type PickQuery,
-  PickQueryError,
-  type PickResult,
-  Picker,
-  type RayPickQuery,
-  type ScreenPickQuery,
-} from './techniques/picking/picking.js';
 export { shadowEffects } from './techniques/shadows/effects.js';

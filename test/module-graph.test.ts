@@ -100,11 +100,11 @@ describe('module graph', () => {
 
   test('the main entry exports at most 80 runtime names; the other entries are counted', async () => {
     const counts: Record<string, number> = {};
-    for (const entry of ['index', 'extend', 'builder', 'node', 'browser']) {
+    for (const entry of ['index', 'extend', 'builder', 'node', 'browser', 'picking']) {
       counts[entry] = Object.keys(await import(join(dist, `${entry}.js`))).length;
     }
     console.log(
-      `runtime exports: effectgraph ${counts.index}, effectgraph/extend ${counts.extend}, effectgraph/builder ${counts.builder}, effectgraph/node ${counts.node}, effectgraph/browser ${counts.browser}`,
+      `runtime exports: effectgraph ${counts.index}, effectgraph/extend ${counts.extend}, effectgraph/builder ${counts.builder}, effectgraph/node ${counts.node}, effectgraph/browser ${counts.browser}, effectgraph/picking ${counts.picking}`,
     );
     // The page helpers need the DOM, so they live in effectgraph/browser, not in the entry Node shares.
     assert.deepEqual(Object.keys(await import(join(dist, 'browser.js'))).sort(), [
@@ -112,8 +112,10 @@ describe('module graph', () => {
       'autoResize',
       'startRenderLoop',
     ]);
+    // Picking needs three.js (an optional peer dependency), so it is an entry of its own.
+    assert.deepEqual(Object.keys(await import(join(dist, 'picking.js'))).sort(), ['PickQueryError', 'Picker']);
     assert.ok(counts.index! <= 80, `effectgraph exports ${counts.index} runtime names`);
-    assert.equal(counts.index, 78, "a change to the main entry's size is made on purpose: update this count with it");
+    assert.equal(counts.index, 76, "a change to the main entry's size is made on purpose: update this count with it");
     const main = await import(join(dist, 'index.js'));
     for (const internal of [
       'StateCache',

@@ -146,6 +146,49 @@ describe('the npm package installs into a fresh project and works there', () => 
     }
   });
 
+  test('installing the package without picking installs no three.js: three and three-mesh-bvh are optional peers', (t) => {
+    const manifest = JSON.parse(readFileSync(join(root, 'package.json'), 'utf8')) as {
+      dependencies: Record<string, string>;
+      peerDependencies: Record<string, string>;
+      peerDependenciesMeta: Record<string, { optional?: boolean }>;
+    };
+    for (const name of ['three', 'three-mesh-bvh']) {
+      assert.equal(manifest.dependencies[name], undefined, `${name} is not a dependency`);
+      assert.ok(manifest.peerDependencies[name], `${name} is a peer dependency`);
+      assert.equal(manifest.peerDependenciesMeta[name]?.optional, true, `${name} is optional`);
+    }
+    if (!ready(t)) return;
+    const tree = run(npm, ['ls', '--all', '--json'], project, 60_000);
+    type Node = { version?: string; missing?: boolean; dependencies?: Record<string, Node> };
+    const names: string[] = [];
+    const walk = (deps: Record<string, Node> | undefined): void => {
+      for (const [name, dep] of Object.entries(deps ?? {})) {
+        if (name === 'gl') continue;
+        if (dep.version && !dep.missing) names.push(name);
+        walk(dep.dependencies);
+      }
+    };
+    // `gl` is the repository's build linked in by this test (with its own dev tree), not installed from the tarball.
+    const {
+      gl: _linked,
+      '@types/node': _types,
+      ...installedDeps
+    } = (JSON.parse(tree.stdout) as { dependencies?: Record<string, Node> }).dependencies ?? {};
+    walk(installedDeps);
+    console.log(`installed from the tarball: ${names.length} packages (${[...new Set(names)].sort().join(', ')})`);
+    assert.ok(names.includes('effectgraph') && names.includes('gl-matrix'), 'the tree lists the package and its deps');
+    for (const name of ['three', 'three-mesh-bvh'])
+      assert.ok(!existsSync(join(project, 'node_modules', name)) && !names.includes(name), `${name} is not installed`);
+    // The picking entry says what is missing when used without its peers.
+    const picking = run(
+      process.execPath,
+      ['--input-type=module', '-e', 'await import("effectgraph/picking")'],
+      project,
+    );
+    assert.notEqual(picking.status, 0);
+    assert.match(picking.stderr, /Cannot find package 'three/);
+  });
+
   test('Node: the README example, unchanged, renders its golden image from the installed package', (t) => {
     if (!ready(t)) return;
     writeFileSync(join(project, 'example.mjs'), readmeExample());

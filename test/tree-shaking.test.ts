@@ -133,7 +133,8 @@ describe('tree-shaking: a bundle carries the code of the effect modules its rend
       assert.deepEqual(others, [], `a bundle with ${name} alone holds no other module's files`);
     }
     // The rest of the core does not pull the modules in either: scene files (which name every effect's nodes), picking, the id pass.
-    const wider = await bundle(`import { CoreRenderer, Picker, loadScene } from ${JSON.stringify(dist)};
+    const wider = await bundle(`import { CoreRenderer, loadScene } from ${JSON.stringify(dist)};
+import { Picker } from ${JSON.stringify(join(root, 'dist', 'picking.js'))};
 import { IdPass, inspect } from ${JSON.stringify(join(root, 'dist', 'extend.js'))};
 export const run = (device, json) => { const { scene, camera } = loadScene(json); new CoreRenderer(device).render(scene, camera); return [IdPass, Picker, inspect]; };`);
     const widerKept = Object.keys(wider.inputs).filter((file) => moduleFile.test(file));
