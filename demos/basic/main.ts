@@ -3,6 +3,7 @@
  * spot light of different colours plus a dim ambient fill. Everything is declared in
  * one group: the lights come first, so they light every shape that follows them.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
@@ -26,6 +27,8 @@ import {
 } from '../../src/index.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { FrameMeter } from '../shared/frame-meter.js';
+
+installPageChrome();
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;

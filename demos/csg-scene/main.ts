@@ -8,6 +8,7 @@
  * mirror then leaves the key out, as peeled transparency is drawn in the camera's
  * view only), and take the mirror away; the slider moves the carving ball.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import {
   AmbientLight,
   Bumpmap,
@@ -35,6 +36,8 @@ import {
 } from '../../src/index.js';
 import type { SceneNode } from '../../src/extend.js';
 import { onSlider, onToggle, runEffectDemo } from '../shared/effect-demo.js';
+
+installPageChrome();
 
 /** Domes in a 6x6 grid (linear normal map): the normal tilts away from each dome's centre. */
 function hammered(): Texture {

@@ -4,6 +4,7 @@
  * Lambert program. Nothing here uses the scene graph's renderer; the scene module
  * only supplies meshes and the orbit-able camera.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import { mat4 } from 'gl-matrix';
 import {
@@ -18,6 +19,8 @@ import { GpuProgram, type GLDevice } from '../../src/extend.js';
 import { PerspectiveCamera, box, cylinder, sphere, torus, type Mesh } from '../../src/index.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { FrameMeter } from '../shared/frame-meter.js';
+
+installPageChrome();
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;
@@ -160,6 +163,27 @@ const orbit = new OrbitControls(camera, canvas, {
   maxDistance: 20,
 });
 
+// SCS handles convex primitives only: on a scene with concave ones the choice is refused in
+// the form (and a chosen SCS falls back to auto), so the page never asks renderCSG for it.
+const note = document.getElementById('note') as HTMLElement;
+const errorBox = document.getElementById('error') as HTMLElement;
+const algorithmSelect = controls.elements.namedItem('algorithm') as HTMLSelectElement;
+const scsOption = algorithmSelect.querySelector<HTMLOptionElement>('option[value="scs"]')!;
+function applyChoiceRules(): void {
+  const concave = scenes[(controls.elements.namedItem('scene') as HTMLSelectElement).value]!.some(
+    (s) => s.convexity > 1,
+  );
+  scsOption.disabled = concave;
+  if (concave && algorithmSelect.value === 'scs') {
+    algorithmSelect.value = 'auto';
+    note.textContent = 'SCS handles convex primitives only, so this concave scene uses auto.';
+  } else {
+    note.textContent = concave ? 'SCS is off: this scene has concave primitives.' : '';
+  }
+}
+controls.addEventListener('change', applyChoiceRules);
+applyChoiceRules();
+
 let lastReport: CSGReport | undefined;
 let csgMs = 0;
 
@@ -210,6 +234,7 @@ startRenderLoop(
     device.state.pop();
     const start = performance.now();
     lastReport = renderCSG(device, primitives, options);
+    errorBox.hidden = true;
     csgMs = performance.now() - start;
     shadeCSG(device, () => {
       shading.use();
@@ -223,11 +248,12 @@ startRenderLoop(
     meter.tick(time);
   },
   {
-    // A refused choice (SCS on a concave scene) is shown on the page once; another choice recovers.
+    // An error is shown on the page once, not thrown every frame; another choice recovers.
     onError: (error) => {
       const message = `${(error as Error).name}: ${(error as Error).message}`;
-      if (info.textContent !== message) console.warn(error);
-      info.textContent = message;
+      if (errorBox.textContent !== message) console.warn(error);
+      errorBox.textContent = message;
+      errorBox.hidden = false;
     },
   },
 );

@@ -7,6 +7,7 @@
  * from points on the lens, a few per animation frame, refining while the view is
  * still (progressive) and starting again when anything changes.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import {
   AmbientLight,
   DepthOfField,
@@ -22,6 +23,8 @@ import {
 import { bunnyModel } from '../shared/bunny-model.js';
 import { onSlider, onToggle, runEffectDemo } from '../shared/effect-demo.js';
 import { skullModel } from '../shared/skull-model.js';
+
+installPageChrome();
 
 // A coarser skull (20k triangles instead of 46k): every sub-frame draws five of them.
 const skull = skullModel({ around: 128, down: 80 });

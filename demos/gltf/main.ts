@@ -7,6 +7,7 @@
  * the shadow and appear in the mirror; an open mesh gets a shadow map, a closed one
  * may get shadow volumes (the `auto` choice, see the explain panel).
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import {
   AmbientLight,
   DirectionalLight,
@@ -23,6 +24,8 @@ import {
 import { inspect, type SceneNode } from '../../src/extend.js';
 import { GLTFImportError, loadGLTF, type GLTFImport } from '../../src/gltf.js';
 import { onToggle, runEffectDemo } from '../shared/effect-demo.js';
+
+installPageChrome();
 
 /** Height the model is scaled to. */
 const MODEL_HEIGHT = 1.6;

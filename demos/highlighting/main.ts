@@ -7,6 +7,7 @@
  * without touching its graph. With the wall mirror on, the highlights show in the
  * reflection too.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
@@ -36,6 +37,8 @@ import {
 } from '../../src/index.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { FrameMeter } from '../shared/frame-meter.js';
+
+installPageChrome();
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;
@@ -205,7 +208,7 @@ const scene = new Scene(
     new DirectionalLight({ name: 'fill', intensity: 0.35, color: [0.8, 0.85, 1], direction: [-0.6, -0.5, 0.6] }),
     game,
   ],
-  { name: 'highlighting', background: [0.1, 0.11, 0.13, 1], highlightStyles: sheets['classic']! },
+  { name: 'highlighting', background: [0.1, 0.11, 0.13, 1], highlightStyles: sheets.classic! },
 );
 
 const select = controls.elements.namedItem('sheet') as HTMLSelectElement;

@@ -5,6 +5,7 @@
  * checkbox that removes them takes the king out of both reflections and nothing else.
  * The sun's shadows are shadow maps, so they appear in the reflections too.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
@@ -32,6 +33,8 @@ import {
 import type { SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { FrameMeter } from '../shared/frame-meter.js';
+
+installPageChrome();
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;

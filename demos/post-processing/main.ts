@@ -3,10 +3,13 @@
  * attributes in `scene.effects`, applied in list order by the
  * MultiSceneRenderer; their matrices work in linear light.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { GreyscaleFilter, Scene, SepiaFilter, Transform } from '../../src/index.js';
 import type { GlobalEffect } from '../../src/extend.js';
 import { onSlider, onToggle, runEffectDemo } from '../shared/effect-demo.js';
 import { meshes, stage, standing } from '../shared/showcase-scene.js';
+
+installPageChrome();
 
 const greyscale = new GreyscaleFilter();
 const sepia = new SepiaFilter();

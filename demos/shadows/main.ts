@@ -4,6 +4,7 @@
  * it is computed. The controls change only those declarations; the renderer's
  * explain() below shows which technique ran for each light, and why.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
@@ -30,6 +31,8 @@ import type { PlacedLight, SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { FrameMeter } from '../shared/frame-meter.js';
 import { standing } from '../shared/showcase-scene.js';
+
+installPageChrome();
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;

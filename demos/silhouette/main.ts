@@ -3,9 +3,12 @@
  * outline is unlit and drawn over everything, so a selected shape stays visible
  * behind others; toggling the selection adds or removes the technique's two passes.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { Group, Scene, Silhouette, Transform } from '../../src/index.js';
 import { onSlider, onToggle, runEffectDemo } from '../shared/effect-demo.js';
 import { meshes, stage, standing } from '../shared/showcase-scene.js';
+
+installPageChrome();
 
 const selected = new Silhouette({ name: 'selected', color: [1, 0.55, 0.05], width: 3 });
 const spin = new Transform();

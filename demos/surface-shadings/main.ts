@@ -5,6 +5,7 @@
  * the row is laid out from that list. A checkbox takes every shading out, to compare
  * each column with the standard shading at the same place.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import {
   AmbientLight,
   Bumpmap,
@@ -24,6 +25,8 @@ import {
 } from '../../src/index.js';
 import type { SurfaceShading } from '../../src/extend.js';
 import { onToggle, runEffectDemo } from '../shared/effect-demo.js';
+
+installPageChrome();
 
 /** One column of the row: its label and its surface shading (null for the standard one). */
 interface Column {

@@ -2,9 +2,12 @@
  * Toon shading demo: a ToonShading attribute makes the ToonShader (a local
  * technique) responsible for the shapes after it; the others keep the standard shading.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { Group, Scene, ToonShading, Transform } from '../../src/index.js';
 import { onSlider, runEffectDemo } from '../shared/effect-demo.js';
 import { meshes, stage, standing } from '../shared/showcase-scene.js';
+
+installPageChrome();
 
 const toon = new ToonShading({ bands: 3 });
 const spin = new Transform();

@@ -5,6 +5,7 @@
  * alternatives, side by side; and a city-planning view that cross-fades two building
  * designs at one site with two Alternatives of alpha t and 1 − t.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
@@ -28,6 +29,8 @@ import type { GLDevice, SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { onSlider } from '../shared/effect-demo.js';
 import { FrameMeter } from '../shared/frame-meter.js';
+
+installPageChrome();
 
 type Mode = 'opaque' | 'peeling' | 'sorted' | 'alternatives';
 

@@ -3,9 +3,12 @@
  * scene only declares alpha; the TransparencyTechnique leaves them out of the main
  * pass and draws them back to front afterwards, as the explanation below shows.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { Material, Scene, Transform } from '../../src/index.js';
 import { onSlider, runEffectDemo } from '../shared/effect-demo.js';
 import { meshes, stage, standing } from '../shared/showcase-scene.js';
+
+installPageChrome();
 
 const glass = [
   new Material({
