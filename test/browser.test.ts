@@ -530,7 +530,7 @@ describe('the depth-of-field demo in Chromium', () => {
 
 describe('the shadows demo in Chromium', () => {
   const viewport = { width: 640, height: 480 };
-  const bare = '.bare .overlay, .bare .controls, .bare pre.explain { visibility: hidden; }';
+  const bare = '.bare .overlay, .bare .controls, .bare details.explain-panel { visibility: hidden; }';
 
   /** Opens the page with the animation stopped at t = 0, so every measured frame shows the same scene. */
   async function openStill(): Promise<{ page: Page; problems: PageProblems }> {
@@ -737,7 +737,7 @@ describe('the shadows demo in Chromium', () => {
 
 describe('the mirrors demo in Chromium', () => {
   const viewport = { width: 640, height: 480 };
-  const bare = '.bare .overlay, .bare .controls, .bare pre.explain { visibility: hidden; }';
+  const bare = '.bare .overlay, .bare .controls, .bare details.explain-panel { visibility: hidden; }';
 
   /**
    * Opens the page and waits for its first frame, which compiles every program and may take
@@ -981,7 +981,7 @@ describe('the mirrors demo in Chromium', () => {
 
 describe('the highlighting demo in Chromium', () => {
   const viewport = { width: 640, height: 480 };
-  const bare = '.bare .overlay, .bare .controls, .bare pre.explain { visibility: hidden; }';
+  const bare = '.bare .overlay, .bare .controls, .bare details.explain-panel { visibility: hidden; }';
 
   /** The page with the board still (t = 0) and the overlays hidden, under the style sheet `sheet`. */
   async function openStill(): Promise<{ page: Page; problems: PageProblems }> {

@@ -42,7 +42,7 @@ describe('the CSG-in-the-scene page in Chromium', () => {
     await page.waitForFunction('window.effectgraphDemo !== undefined && window.effectgraphDemo.frames >= 2', {
       timeout: 30_000,
     });
-    await page.addStyleTag({ content: '.overlay, .controls, pre.explain { visibility: hidden; }' });
+    await page.addStyleTag({ content: '.overlay, .controls, details.explain-panel { visibility: hidden; }' });
     await settle(page);
     const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
     const s = await page.evaluate(() => {

@@ -44,7 +44,7 @@ describe('the glTF page in Chromium', () => {
     await page.waitForFunction('window.effectgraphGltfDemo?.loads >= 1 && window.effectgraphDemo?.frames >= 2', {
       timeout: 45_000,
     });
-    await page.addStyleTag({ content: '.overlay, .controls, pre.explain { visibility: hidden; }' });
+    await page.addStyleTag({ content: '.overlay, .controls, details.explain-panel { visibility: hidden; }' });
     const afterFrames = async () => {
       const n = await page.evaluate(() => window.effectgraphDemo!.frames);
       await page.waitForFunction((m: number) => window.effectgraphDemo!.frames >= m, { timeout: 30_000 }, n + 2);

@@ -50,7 +50,7 @@ describe('the surface-shadings page in Chromium', () => {
     await page.waitForFunction('window.effectgraphDemo !== undefined && window.effectgraphDemo.frames >= 3', {
       timeout: 20_000,
     });
-    await page.addStyleTag({ content: '.overlay, .controls, pre.explain { visibility: hidden; }' });
+    await page.addStyleTag({ content: '.overlay, .controls, details.explain-panel { visibility: hidden; }' });
     const start = await page.evaluate(() => window.effectgraphDemo!.frames);
     await page.waitForFunction((n: number) => window.effectgraphDemo!.frames >= n, { timeout: 20_000 }, start + 2);
     const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
