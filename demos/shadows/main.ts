@@ -1,9 +1,10 @@
 /**
- * Shadows demo (§3.4.2–3.4.3, §5.5): `ShadowCasting(light)` and `Shadowed(light)`
+ * Shadows demo: `ShadowCasting(light)` and `Shadowed(light)`
  * declare which shapes cast and receive each light's shadow, `light.shadow` says how
  * it is computed. The controls change only those declarations; the renderer's
  * explain() below shows which technique ran for each light, and why.
  */
+import { installPageChrome } from '../shared/page-chrome.js';
 import { OrbitControls, startRenderLoop } from '../../src/browser.js';
 import {
   AmbientLight,
@@ -30,6 +31,8 @@ import type { PlacedLight, SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { FrameMeter } from '../shared/frame-meter.js';
 import { standing } from '../shared/showcase-scene.js';
+
+installPageChrome();
 
 const canvas = document.getElementById('view') as HTMLCanvasElement;
 const info = document.getElementById('info') as HTMLElement;

@@ -1,5 +1,5 @@
 /**
- * Which technique draws a light's shadow (the `ShadowTechnique` of DESIGN §2): the
+ * Which technique draws a light's shadow: the
  * light's `shadow.technique` when it names one, otherwise shadow volumes where they
  * are exact and affordable — every caster closed, a perspective camera (the volumes
  * need an infinite far plane), stencil bits to count in, no glass among the receivers
