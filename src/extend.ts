@@ -108,7 +108,8 @@ export type { ViewLight, ViewLightBase } from './techniques/shading/light-unifor
 export { NprShader } from './techniques/shading/npr-shader.js';
 export type { ShadingOptions } from './techniques/shading/options.js';
 export { Shader } from './techniques/shading/shader.js';
-export { StandardShader, type SurfaceNormalMap } from './techniques/shading/standard-shader.js';
+export { StandardShader, type SurfaceModelDraw, type SurfaceNormalMap } from './techniques/shading/standard-shader.js';
+export type { SurfaceModel } from './shaders/standard-program.js';
 export type { CasterSolids } from './techniques/shadows/caster-solids.js';
 export { type ShadowEffectsOptions, shadowEffectsWith } from './techniques/shadows/effects.js';
 export type { ShadowMapLookup } from './techniques/shadows/lookup.js';

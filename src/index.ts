@@ -136,6 +136,7 @@ export {
   HatchingShading,
   type HatchingShadingOptions,
 } from './scene/npr-shading.js';
+export { type PBRMapName, PBRShading, type PBRShadingOptions } from './scene/pbr-shading.js';
 export { type JsonObject, type JsonValue, type LoadedScene, loadScene, saveScene } from './scene/scene-file.js';
 export { Scene, type SceneOptions } from './scene/scene.js';
 export type { ShadowSettings, ShadowTechniqueName } from './scene/shadow-settings.js';
@@ -173,6 +174,7 @@ export { Renderer, type RendererOptions } from './renderer.js';
 export { highlightEffects } from './techniques/highlighting/effects.js';
 export { mirrorEffects } from './techniques/mirrors/effects.js';
 export { shadingEffects } from './techniques/shading/effects.js';
+export { pbrEffects } from './techniques/shading/pbr-effects.js';
 export { transparencyEffects } from './techniques/transparency/effects.js';
 export { csgEffects } from './techniques/csg/effects.js';
 export {

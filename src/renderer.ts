@@ -1,7 +1,7 @@
 /**
  * The renderer with every effect: the core renderer given all built-in effect modules,
  * in the order that composes them (CSG, shadows, mirrors, surface shading,
- * transparency and highlighting).
+ * physically based shading, transparency and highlighting).
  */
 import type { GLDevice } from './gl/device.js';
 import { csgEffects } from './techniques/csg/effects.js';
@@ -9,6 +9,7 @@ import { CoreRenderer } from './techniques/core/renderer.js';
 import type { CoreRendererOptions } from './techniques/core/renderer-options.js';
 import { highlightEffects } from './techniques/highlighting/effects.js';
 import { mirrorEffects } from './techniques/mirrors/effects.js';
+import { pbrEffects } from './techniques/shading/pbr-effects.js';
 import { shadingEffects } from './techniques/shading/effects.js';
 import { shadowEffectsWith } from './techniques/shadows/effects.js';
 import { transparencyEffects } from './techniques/transparency/effects.js';
@@ -38,6 +39,7 @@ export class Renderer extends CoreRenderer {
         shadowEffectsWith({ mergeShadowLookups: mergeShadowLookups ?? true }),
         mirrorEffects,
         shadingEffects,
+        pbrEffects,
         transparencyEffects,
         highlightEffects,
       ],

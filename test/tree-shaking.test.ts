@@ -16,6 +16,8 @@ import { csgEffects } from '../src/techniques/csg/effects.js';
 import { highlightEffects } from '../src/techniques/highlighting/effects.js';
 import { mirrorEffects } from '../src/techniques/mirrors/effects.js';
 import { shadingEffects } from '../src/techniques/shading/effects.js';
+import { pbrEffects } from '../src/techniques/shading/pbr-effects.js';
+import { PBRShading } from '../src/scene/pbr-shading.js';
 import { transparencyEffects } from '../src/techniques/transparency/effects.js';
 import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import { Silhouette } from '../src/scene/silhouette.js';
@@ -40,6 +42,7 @@ const moduleFiles = {
   csgEffects: /^dist\/(csg\/|techniques\/csg\/(?!membership)|scene\/csg-normal-form)/,
   transparencyEffects: /^dist\/techniques\/transparency\//,
   highlightEffects: /^dist\/(techniques\/highlighting\/|shaders\/(halo|silhouette|texture-edges)-program)/,
+  pbrEffects: /^dist\/(techniques\/shading\/pbr-|shaders\/chunks\/pbr-lighting)/,
 } as const;
 type ModuleName = keyof typeof moduleFiles;
 const moduleNames = Object.keys(moduleFiles) as ModuleName[];
@@ -151,6 +154,8 @@ export const run = (device, json) => { const { scene, camera } = loadScene(json)
       'HaloTechnique',
       'ToonShader',
       'uLayerDepth',
+      'PBRShader',
+      'uMetallicRoughnessMap',
     ]) {
       assert.ok(full.text.includes(marker), `the Renderer bundle contains "${marker}"`);
       assert.ok(!core.text.includes(marker), `the CoreRenderer bundle does not contain "${marker}"`);
@@ -195,7 +200,7 @@ describe('CoreRenderer: the core with the modules it is given', () => {
     assert.match(coreRenderer.explain(), /effect modules: none/);
     assert.match(
       fullRenderer.explain(),
-      /effect modules: csgEffects, shadowEffects, mirrorEffects, shadingEffects, transparencyEffects, highlightEffects/,
+      /effect modules: csgEffects, shadowEffects, mirrorEffects, shadingEffects, pbrEffects, transparencyEffects, highlightEffects/,
     );
     assert.match(fullRenderer.explain(), /left out: shadow techniques \(no ShadowCasting or Shadowed in the scene\)/);
     assert.doesNotMatch(fullRenderer.explain(), /Effects \(this renderer/);
@@ -293,7 +298,7 @@ describe('CoreRenderer: the core with the modules it is given', () => {
     assert.throws(() => new CoreRenderer(device, { effects: [csgEffects, csgEffects] }), /csgEffects twice/);
   });
 
-  test("mirrors, transparency, highlighting and surface shading are each refused by a CoreRenderer without their module, naming the attribute and the module; with it the image is Renderer's", () => {
+  test("mirrors, transparency, highlighting, surface shading and PBR are each refused by a CoreRenderer without their module, naming the attribute and the module; with it the image is Renderer's", () => {
     const cases: { module: ModuleName; what: RegExp; declare: () => SceneNode[] }[] = [
       {
         module: 'mirrorEffects',
@@ -333,8 +338,26 @@ describe('CoreRenderer: the core with the modules it is given', () => {
           new Group([new ToonShading({ name: 'cel' }), new Shape(sphere({ radius: 0.4 }), { name: 'toon' })]),
         ],
       },
+      {
+        module: 'pbrEffects',
+        what: /PBRShading "brass" \(for Shape "ball"\) declares physically based shading/,
+        declare: () => [
+          new Group([
+            new PBRShading({ name: 'brass', metallic: 1, roughness: 0.3 }),
+            new Shape(sphere({ radius: 0.4 }), { name: 'ball', material: { diffuse: [0.9, 0.7, 0.3] } }),
+          ]),
+        ],
+      },
     ];
-    const all = [shadowEffects, mirrorEffects, shadingEffects, csgEffects, transparencyEffects, highlightEffects];
+    const all = [
+      shadowEffects,
+      mirrorEffects,
+      shadingEffects,
+      pbrEffects,
+      csgEffects,
+      transparencyEffects,
+      highlightEffects,
+    ];
     const sceneWith = (nodes: SceneNode[]) =>
       new Scene([
         new AmbientLight({ intensity: 0.2 }),

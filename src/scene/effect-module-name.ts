@@ -11,7 +11,8 @@ export type BuiltInEffectModuleName =
   | 'mirrorEffects'
   | 'transparencyEffects'
   | 'highlightEffects'
-  | 'shadingEffects';
+  | 'shadingEffects'
+  | 'pbrEffects';
 
 /** An effect module's name: a built-in one, or the name of a module of an application's own. */
 export type EffectModuleName = BuiltInEffectModuleName | (string & {});

@@ -112,6 +112,7 @@ export {
   type ToneMappingOperator,
   type ToneMappingOptions,
 } from './image-filters.js';
+export { PBRShading, type PBRMapName, type PBRShadingOptions } from './pbr-shading.js';
 export {
   Bumpmap,
   SurfaceShading,

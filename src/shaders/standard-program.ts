@@ -8,6 +8,24 @@ import { standardFragmentChunk } from './chunks/standard-fragment.js';
 import { standardVertexChunk } from './chunks/standard-vertex.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
 
+/**
+ * A lighting model that a shader outside the standard program brings (PBR): its GLSL
+ * defines `prepareSurface`, `surfaceLightTerm` and `surfaceBaseTerm` (declared in the
+ * blinn-phong chunk), which replace Blinn-Phong's per-light term and its ambient and
+ * emitted light. Everything else — lights, merged and single-light shadow lookups,
+ * reflections, depth peeling, CSG's clip matrix — stays the standard program's.
+ */
+export interface SurfaceModel {
+  /** Determines `source` and `defines` exactly; part of the program's cache key. */
+  readonly key: string;
+  /** The model's GLSL, placed last in the fragment stage. */
+  readonly source: string;
+  /** Its own `#define`s. */
+  readonly defines: Readonly<Record<string, boolean | number>>;
+  /** Whether it samples textures at the mesh's uvs. */
+  readonly readsUv: boolean;
+}
+
 /** The features of the standard surface program; each combination is one program. */
 export interface StandardFeatures {
   readonly directionalLights: number;
@@ -51,11 +69,13 @@ export interface StandardFeatures {
   readonly depthPeel?: boolean;
   /** One draw for many shapes of one mesh and material: model-view and normal matrices per instance. Absent means false. */
   readonly instanced?: boolean;
+  /** A lighting model of another shader in place of Blinn-Phong's. Absent: Blinn-Phong (or `lighting`'s variant). */
+  readonly surfaceModel?: SurfaceModel;
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
@@ -69,7 +89,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     NUM_DIRECTIONAL_LIGHTS: f.directionalLights,
     NUM_POINT_LIGHTS: f.pointLights,
     NUM_SPOT_LIGHTS: f.spotLights,
-    USE_UV: f.diffuseMap || f.normalMap,
+    USE_UV: f.diffuseMap || f.normalMap || (f.surfaceModel?.readsUv ?? false),
     USE_NORMAL_MAP: f.normalMap,
     CLIP_FROM_OBJECT: f.clipFromObject,
     INSTANCED: f.instanced ?? false,
@@ -93,6 +113,8 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     REFLECTION_SCREEN: f.reflection === 'screen',
     REFLECTION_SURFACE: f.reflection === 'surface',
     DEPTH_PEEL: f.depthPeel ?? false,
+    SURFACE_MODEL: f.surfaceModel !== undefined,
+    ...f.surfaceModel?.defines,
   };
   return composeProgram(
     standardFeatureKey(f),
@@ -112,6 +134,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
           ? []
           : [{ name: 'shadowed-lights', source: shadow!.shadowedLights(f.shadowedLights) }]),
         { name: 'standard-fragment', source: standardFragmentChunk },
+        ...(f.surfaceModel ? [{ name: f.surfaceModel.key, source: f.surfaceModel.source }] : []),
       ],
     },
   );

@@ -50,7 +50,18 @@ float distanceFalloff(float d, vec2 falloff) {
 uniform float uToonBands;
 #endif
 
+#ifdef SURFACE_MODEL
+// A lighting model given by a shader outside this program (PBR) replaces the per-light
+// term and the ambient and emitted light; its chunk, the program's last, defines these.
+void prepareSurface(vec3 diffuse, inout float alpha);
+vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 diffuse);
+vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 diffuse);
+#endif
+
 vec3 blinnPhongTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 diffuse) {
+#ifdef SURFACE_MODEL
+  return surfaceLightTerm(n, v, l, radiance, diffuse);
+#else
   float nl = dot(n, l);
   if (nl <= 0.0) return vec3(0.0);
   vec3 h = normalize(l + v);
@@ -61,6 +72,7 @@ vec3 blinnPhongTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 diffuse) {
   spec = step(0.5, spec);
 #endif
   return radiance * (diffuse * nl + uSpecular * spec);
+#endif
 }
 
 vec3 directionalTerm(vec3 n, vec3 v, vec3 direction, vec3 radiance, vec3 diffuse) {
@@ -90,7 +102,11 @@ vec3 shadowedLights(vec3 p, vec3 n, vec3 ng, vec3 v, vec3 diffuse);
 
 vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 ng, vec3 diffuse) {
   vec3 v = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p);
+#ifdef SURFACE_MODEL
+  vec3 color = surfaceBaseTerm(n, v, diffuse);
+#else
   vec3 color = uEmissive + uAmbient * diffuse;
+#endif
 #if NUM_DIRECTIONAL_LIGHTS > 0
   for (int i = 0; i < NUM_DIRECTIONAL_LIGHTS; i++) {
     color += directionalTerm(n, v, uDirectionalDirection[i], uDirectionalColor[i], diffuse);

@@ -84,6 +84,10 @@ void main() {
   diffuse *= texel.rgb;
   alpha *= texel.a;
 #endif
+#ifdef SURFACE_MODEL
+  // The model's own maps (PBR: metallic-roughness, occlusion, emissive; the alpha test).
+  prepareSurface(diffuse, alpha);
+#endif
 #ifdef NPR_LIGHTING
   vec3 color = shadeNpr(vViewPosition, shadingNormal, diffuse);
 #else

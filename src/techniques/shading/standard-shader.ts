@@ -5,7 +5,12 @@
  * be added onto the frame), with per-fragment Blinn-Phong.
  */
 import { mat3, mat4 } from 'gl-matrix';
-import { composeStandardProgram, standardFeatureKey, type StandardFeatures } from '../../shaders/standard-program.js';
+import {
+  composeStandardProgram,
+  standardFeatureKey,
+  type StandardFeatures,
+  type SurfaceModel,
+} from '../../shaders/standard-program.js';
 import type { GpuProgram, UniformValue } from '../../gl/program.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { ShadowMapLookup } from '../shadows/lookup.js';
@@ -53,6 +58,16 @@ export interface SurfaceNormalMap {
   readonly texture: Texture;
   /** Scales the bump's tilt: 0 is flat, 1 the map as it is. */
   readonly strength: number;
+}
+
+/** A lighting model of another shader (PBR) drawn with the standard program: its GLSL, uniforms and textures. */
+export interface SurfaceModelDraw {
+  /** The model's GLSL and defines. */
+  readonly model: SurfaceModel;
+  /** Its uniforms. */
+  readonly uniforms: Record<string, UniformValue>;
+  /** Its 2D textures by sampler uniform. */
+  readonly textures: readonly (readonly [uniform: string, texture: WebGLTexture])[];
 }
 
 /** Draws draw items with the standard program for their feature set. */
@@ -103,7 +118,10 @@ export class StandardShader extends Shader {
     this.draw(items[0]!, view, options, {}, undefined, { matrices, count: items.length });
   }
 
-  /** Draws `item` with extra uniforms (for shaders built on the standard program); with `instances`, as many shapes at once. */
+  /**
+   * Draws `item` with extra uniforms (for shaders built on the standard program); with
+   * `instances`, as many shapes at once; with `surface`, lit by that model instead of Blinn-Phong.
+   */
   protected draw(
     item: DrawItem,
     view: PassView,
@@ -111,6 +129,7 @@ export class StandardShader extends Shader {
     uniforms: Record<string, UniformValue>,
     normalMap?: SurfaceNormalMap,
     instances?: { matrices: Float32Array; count: number },
+    surface?: SurfaceModelDraw,
   ): void {
     const { material, shape } = item;
     const { geometry } = shape;
@@ -143,6 +162,7 @@ export class StandardShader extends Shader {
       })),
       ...(options.peel ? { depthPeel: true } : {}),
       ...(instances ? { instanced: true } : {}),
+      ...(surface ? { surfaceModel: surface.model } : {}),
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () =>
       composeStandardProgram(features, options.shadow?.chunks ?? shadowed[0]?.lookup.chunks),
@@ -170,6 +190,10 @@ export class StandardShader extends Shader {
     program.setOne('uEmissive', single ? noLight : linear3(scratch.emissive, material.emissive));
     program.setOne('uAlpha', material.alpha);
     program.set(uniforms);
+    if (surface) {
+      program.set(surface.uniforms);
+      for (const [name, handle] of surface.textures) program.setTexture(name, handle);
+    }
     // A mirroring transform (negative determinant) flips the winding of front faces,
     // also a reflected camera's (a mirror pass's view), and the sense of n x t.
     const mirrored = mat4.determinant(item.modelView) < 0;
@@ -212,7 +236,7 @@ export class StandardShader extends Shader {
       // The streams the program reads (USE_NORMALS, USE_UV, USE_NORMAL_MAP), and no others.
       const streams =
         (features.normals ? VertexStreams.normals : 0) |
-        (features.diffuseMap || features.normalMap ? VertexStreams.uvs : 0) |
+        (features.diffuseMap || features.normalMap || surface?.model.readsUv ? VertexStreams.uvs : 0) |
         (features.normalMap ? VertexStreams.tangents : 0);
       if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count, streams);
       else meshes.draw(geometry, streams);

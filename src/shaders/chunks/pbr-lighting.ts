@@ -1,0 +1,106 @@
+/**
+ * glTF 2.0's metallic-roughness BRDF (the specification's appendix B) as a lighting
+ * model of the standard program: GGX distribution, Smith height-correlated visibility
+ * (as Filament and the Khronos sample viewer), Schlick Fresnel, Lambert diffuse, and
+ * the normative mix of the dielectric and metal lobes by `metallic`.
+ *
+ * Units: a light of intensity I gives irradiance π·I at normal incidence, so a matte
+ * white surface reflects I, as with Blinn-Phong (whose diffuse term has no 1/π); the
+ * outgoing radiance is π·BRDF·cosθ·I. An ambient light of intensity I is a uniform
+ * environment of radiance I, lit by the split-sum integral (Karis's analytic fit of
+ * the DFG terms) with Fdez-Agüera's multiple-scattering compensation, so that a white
+ * surface in a white environment reflects all of it, at any roughness.
+ */
+export const pbrLightingChunk = /* glsl */ `
+const float PBR_PI = 3.141592653589793;
+uniform float uMetallic;
+uniform float uRoughness;
+uniform float uEmissiveStrength;
+#ifdef PBR_METALLIC_ROUGHNESS_MAP
+uniform sampler2D uMetallicRoughnessMap;
+#endif
+#ifdef PBR_OCCLUSION_MAP
+uniform sampler2D uOcclusionMap;
+uniform float uOcclusionStrength;
+#endif
+#ifdef PBR_EMISSIVE_MAP
+uniform sampler2D uEmissiveMap;
+#endif
+#ifdef PBR_ALPHA_CUTOFF
+uniform float uAlphaCutoff;
+#endif
+
+// The fragment's surface, set once by prepareSurface() for every light term.
+float pbrMetallic;
+// GGX alpha: the perceptual roughness squared.
+float pbrAlpha;
+float pbrOcclusion;
+vec3 pbrEmitted;
+
+void prepareSurface(vec3 baseColor, inout float alpha) {
+#ifdef PBR_ALPHA_CUTOFF
+  if (alpha < uAlphaCutoff) discard;
+  alpha = 1.0;
+#endif
+  float metallic = uMetallic;
+  float roughness = uRoughness;
+#ifdef PBR_METALLIC_ROUGHNESS_MAP
+  vec4 packed = texture(uMetallicRoughnessMap, vUv);
+  roughness *= packed.g;
+  metallic *= packed.b;
+#endif
+  pbrMetallic = clamp(metallic, 0.0, 1.0);
+  // Below 0.045 the GGX peak outgrows float precision (Filament's bound).
+  float r = clamp(roughness, 0.045, 1.0);
+  pbrAlpha = r * r;
+  pbrOcclusion = 1.0;
+#ifdef PBR_OCCLUSION_MAP
+  pbrOcclusion = 1.0 + uOcclusionStrength * (texture(uOcclusionMap, vUv).r - 1.0);
+#endif
+  pbrEmitted = uEmissive * uEmissiveStrength;
+#ifdef PBR_EMISSIVE_MAP
+  pbrEmitted *= texture(uEmissiveMap, vUv).rgb;
+#endif
+}
+
+vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {
+  float nl = dot(n, l);
+  vec3 halfway = l + v;
+  if (nl <= 0.0 || dot(halfway, halfway) < 1e-12) return vec3(0.0);
+  vec3 h = normalize(halfway);
+  float nv = max(dot(n, v), 1e-4);
+  float nh = max(dot(n, h), 0.0);
+  float vh = max(dot(v, h), 0.0);
+  float a2 = pbrAlpha * pbrAlpha;
+  float d = nh * nh * (a2 - 1.0) + 1.0;
+  float distribution = a2 / (PBR_PI * d * d);
+  float visibility = 0.5 / (nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2));
+  float specular = distribution * visibility;
+  float schlick = pow(1.0 - vh, 5.0);
+  vec3 metal = (baseColor + (1.0 - baseColor) * schlick) * specular;
+  vec3 dielectric = mix(baseColor / PBR_PI, vec3(specular), 0.04 + 0.96 * schlick);
+  return mix(dielectric, metal, pbrMetallic) * (PBR_PI * nl) * radiance;
+}
+
+// The split-sum scale and bias of f0 for a uniform environment (Karis, "Physically
+// Based Shading on Mobile", 2014).
+vec2 environmentBrdf(float nv, float roughness) {
+  vec4 r = roughness * vec4(-1.0, -0.0275, -0.572, 0.022) + vec4(1.0, 0.0425, 1.04, -0.04);
+  float a004 = min(r.x * r.x, exp2(-9.28 * nv)) * r.x + r.y;
+  return vec2(-1.04, 1.04) * a004 + r.zw;
+}
+
+vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
+  float nv = max(dot(n, v), 1e-4);
+  vec2 ab = environmentBrdf(nv, sqrt(pbrAlpha));
+  vec3 f0 = mix(vec3(0.04), baseColor, pbrMetallic);
+  // Multiple scattering (Fdez-Agüera 2019): the energy single scattering loses returns.
+  vec3 singleScattering = f0 * ab.x + ab.y;
+  float lost = 1.0 - (ab.x + ab.y);
+  vec3 averageFresnel = f0 + (1.0 - f0) / 21.0;
+  vec3 multipleScattering = lost * singleScattering * averageFresnel / (1.0 - lost * averageFresnel);
+  vec3 specular = singleScattering + multipleScattering;
+  vec3 diffuse = baseColor * (1.0 - pbrMetallic) * (1.0 - specular);
+  return uAmbient * (diffuse + specular) * pbrOcclusion + pbrEmitted;
+}
+`;

@@ -1,0 +1,105 @@
+/**
+ * The PBRShader: the local technique of `PBRShading` (§6.4). It draws with the standard
+ * program and glTF's metallic-roughness model in place of Blinn-Phong, in the
+ * full-shading pass (every light, merged shadow lookups) and in each single-light pass
+ * that adds a shadowed light, so every shadow technique, mirror, transparency and CSG
+ * shade it as they shade the standard surface.
+ */
+import type { PBRShading } from '../../scene/pbr-shading.js';
+import { pbrLightingChunk } from '../../shaders/chunks/pbr-lighting.js';
+import type { SurfaceModel } from '../../shaders/standard-program.js';
+import type { DrawItem } from '../core/draw-item.js';
+import type { PassView } from '../core/pass-view.js';
+import type { RenderResources } from '../resources/render-resources.js';
+import type { ShadingOptions } from './options.js';
+import { StandardShader } from './standard-shader.js';
+
+/** Which of its maps a PBR draw samples, and whether it tests alpha. */
+interface PBRVariant {
+  readonly metallicRoughnessMap: boolean;
+  readonly occlusionMap: boolean;
+  readonly emissiveMap: boolean;
+  readonly alphaCutoff: boolean;
+}
+
+const models = new Map<string, SurfaceModel>();
+
+/** The lighting model of a variant, made once per variant. */
+function pbrModel(v: PBRVariant): SurfaceModel {
+  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}`;
+  let model = models.get(key);
+  if (!model) {
+    model = {
+      key,
+      source: pbrLightingChunk,
+      defines: {
+        PBR_METALLIC_ROUGHNESS_MAP: v.metallicRoughnessMap,
+        PBR_OCCLUSION_MAP: v.occlusionMap,
+        PBR_EMISSIVE_MAP: v.emissiveMap,
+        PBR_ALPHA_CUTOFF: v.alphaCutoff,
+      },
+      readsUv: v.metallicRoughnessMap || v.occlusionMap || v.emissiveMap,
+    };
+    models.set(key, model);
+  }
+  return model;
+}
+
+/** Evaluates `PBRShading`. */
+export class PBRShader extends StandardShader {
+  constructor(
+    private readonly res: RenderResources,
+    private readonly attribute: PBRShading,
+  ) {
+    super(res);
+  }
+
+  /** @inheritdoc */
+  override get label(): string {
+    return `PBRShader for ${this.attribute.label()}`;
+  }
+
+  /** @inheritdoc */
+  override eval(item: DrawItem, view: PassView, options: ShadingOptions): void {
+    const a = this.attribute;
+    const hasUvs = item.shape.geometry.uvs !== undefined;
+    // A map still loading (or a mesh without uvs) is drawn without that map.
+    const gpu = (name: 'metallicRoughnessMap' | 'occlusionMap' | 'emissiveMap') => {
+      const texture = a.map(name);
+      return texture && hasUvs ? this.res.textures.get(texture) : null;
+    };
+    const metallicRoughness = gpu('metallicRoughnessMap');
+    const occlusion = gpu('occlusionMap');
+    const emissive = gpu('emissiveMap');
+    const textures: [string, WebGLTexture][] = [];
+    if (metallicRoughness) textures.push(['uMetallicRoughnessMap', metallicRoughness.handle]);
+    if (occlusion) textures.push(['uOcclusionMap', occlusion.handle]);
+    if (emissive) textures.push(['uEmissiveMap', emissive.handle]);
+    const model = pbrModel({
+      metallicRoughnessMap: metallicRoughness !== null,
+      occlusionMap: occlusion !== null,
+      emissiveMap: emissive !== null,
+      alphaCutoff: a.alphaCutoff !== undefined,
+    });
+    const normalMap = a.map('normalMap');
+    this.draw(
+      item,
+      view,
+      options,
+      {},
+      normalMap ? { texture: normalMap, strength: a.normalScale } : undefined,
+      undefined,
+      {
+        model,
+        uniforms: {
+          uMetallic: a.metallic,
+          uRoughness: a.roughness,
+          uEmissiveStrength: a.emissiveStrength,
+          uOcclusionStrength: a.occlusionStrength,
+          uAlphaCutoff: a.alphaCutoff ?? 0,
+        },
+        textures,
+      },
+    );
+  }
+}

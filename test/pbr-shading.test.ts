@@ -1,0 +1,135 @@
+import assert from 'node:assert/strict';
+import { mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { after, describe, test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { PerspectiveCamera } from '../src/scene/camera.js';
+import { srgbToLinear } from '../src/scene/color.js';
+import { plane, sphere } from '../src/scene/generators.js';
+import { PointLight } from '../src/scene/light.js';
+import { PBRShading } from '../src/scene/pbr-shading.js';
+import { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
+import type { SceneNode } from '../src/scene/node.js';
+import { Transform } from '../src/scene/transform.js';
+import { Renderer } from '../src/renderer.js';
+import { ReferenceRayTracer } from './reference/ray-tracer.js';
+import type { Vec3 } from './reference/camera-rays.js';
+import { outputDir, writePng } from './helpers/image-compare.js';
+import { pbrDirect, srgbByte, type PBRSurface } from './helpers/pbr-reference.js';
+
+const size = 96;
+const device = createHeadlessDevice(size, size);
+const renderer = new Renderer(device);
+after(() => {
+  renderer.dispose();
+  device.dispose();
+});
+const out = join(outputDir, 'pbr');
+mkdirSync(out, { recursive: true });
+
+const eye: Vec3 = [0, -1.6, 2.2];
+const camera = new PerspectiveCamera({ position: eye, target: [0, 0, 0.3], fovY: Math.PI / 3, near: 0.1, far: 20 });
+const lightPosition: Vec3 = [0.6, -0.4, 1.6];
+const lightColor = [1, 0.9, 0.8] as const;
+const lightIntensity = 2;
+
+/** Renders `shape` lit by the point light and compares every covered pixel with the CPU BRDF at the ray-cast surface. */
+function compareWithBrdf(
+  name: string,
+  nodes: SceneNode[],
+  surface: PBRSurface,
+  skip: (point: Vec3, normal: Vec3) => boolean,
+): { worst: number; mean: number; pixels: number } {
+  const scene = new Scene([
+    new PointLight({ position: lightPosition, color: lightColor, intensity: lightIntensity }),
+    ...nodes,
+  ]);
+  renderer.render(scene, camera);
+  const actual = device.readPixels();
+  const tracer = new ReferenceRayTracer(scene);
+  const image = tracer.render(camera, size, size);
+  const expected = new Uint8Array(actual.length);
+  const radiance = lightColor.map((c) => srgbToLinear(c) * lightIntensity);
+  let worst = 0;
+  let sum = 0;
+  let count = 0;
+  let where = '';
+  for (let p = 0; p < size * size; p++) {
+    const hit = image.hits[p];
+    if (!hit || skip(hit.point, hit.normal)) continue;
+    const q = hit.point;
+    const toLight: Vec3 = [lightPosition[0] - q[0], lightPosition[1] - q[1], lightPosition[2] - q[2]];
+    const d2 = toLight[0] ** 2 + toLight[1] ** 2 + toLight[2] ** 2;
+    const d = Math.sqrt(d2);
+    const toEye: Vec3 = [eye[0] - q[0], eye[1] - q[1], eye[2] - q[2]];
+    const e = Math.hypot(...toEye);
+    const rgb = pbrDirect(
+      surface,
+      hit.normal,
+      [toEye[0] / e, toEye[1] / e, toEye[2] / e],
+      [toLight[0] / d, toLight[1] / d, toLight[2] / d],
+      [radiance[0]! / d2, radiance[1]! / d2, radiance[2]! / d2],
+    );
+    for (let c = 0; c < 3; c++) {
+      const want = srgbByte(rgb[c]!);
+      expected[p * 4 + c] = want;
+      const err = Math.abs(actual[p * 4 + c]! - want);
+      sum += err;
+      if (err > worst) {
+        worst = err;
+        where = `pixel ${p % size},${Math.floor(p / size)} channel ${c}: got ${actual[p * 4 + c]}, want ${want}`;
+      }
+    }
+    expected[p * 4 + 3] = 255;
+    count++;
+  }
+  writePng(join(out, `${name}.png`), { width: size, height: size, data: actual });
+  writePng(join(out, `${name}-reference.png`), { width: size, height: size, data: expected });
+  const mean = sum / (count * 3);
+  console.log(
+    `${name}: ${count} px compared, max error ${worst}/255, mean ${mean.toFixed(3)}/255${worst ? ` (${where})` : ''}`,
+  );
+  tracer.dispose();
+  return { worst, mean, pixels: count };
+}
+
+const surfaces: { label: string; surface: PBRSurface; sRGB: [number, number, number] }[] = [
+  { label: 'dielectric r0.2', surface: { base: [0, 0, 0], metallic: 0, roughness: 0.2 }, sRGB: [0.8, 0.3, 0.2] },
+  { label: 'dielectric r0.6', surface: { base: [0, 0, 0], metallic: 0, roughness: 0.6 }, sRGB: [0.2, 0.6, 0.9] },
+  { label: 'metal r0.1', surface: { base: [0, 0, 0], metallic: 1, roughness: 0.1 }, sRGB: [0.95, 0.75, 0.4] },
+  { label: 'metal r0.4', surface: { base: [0, 0, 0], metallic: 1, roughness: 0.4 }, sRGB: [0.9, 0.9, 0.9] },
+  { label: 'half-metal r1', surface: { base: [0, 0, 0], metallic: 0.5, roughness: 1 }, sRGB: [0.7, 0.5, 0.3] },
+];
+
+describe('PBR shading against the glTF BRDF evaluated on the CPU (point light)', () => {
+  for (const { label, surface: s, sRGB } of surfaces) {
+    const surface = { ...s, base: sRGB.map(srgbToLinear) as [number, number, number] };
+    const pbr = () => new PBRShading({ metallic: surface.metallic, roughness: surface.roughness });
+    test(`a plane, ${label}: every pixel within 2/255 of the BRDF`, () => {
+      const shape = new Shape(plane({ width: 3, height: 3 }), {
+        name: 'floor',
+        material: { diffuse: sRGB },
+        attributes: [pbr()],
+      });
+      const r = compareWithBrdf(`plane-${label.replace(/ /g, '-')}`, [shape], surface, () => false);
+      assert.ok(r.pixels > size * size * 0.5, `the plane covers ${r.pixels} px`);
+      assert.ok(r.worst <= 2, `max error ${r.worst}/255`);
+    });
+    test(`a sphere, ${label}: every pixel within 3/255 of the BRDF at the mesh's interpolated normal`, () => {
+      const centre: Vec3 = [0, 0, 0.5];
+      const ball = new Shape(sphere({ radius: 0.5, widthSegments: 64, heightSegments: 32 }), {
+        name: 'ball',
+        material: { diffuse: sRGB },
+        attributes: [pbr()],
+      });
+      const placed = [Transform.translate(...centre), ball];
+      // Where the tracer had to turn the interpolated normal towards the eye, the GPU does not.
+      const outward = (p: Vec3, n: Vec3) =>
+        (p[0] - centre[0]) * n[0] + (p[1] - centre[1]) * n[1] + (p[2] - centre[2]) * n[2] < 0;
+      const r = compareWithBrdf(`sphere-${label.replace(/ /g, '-')}`, placed, surface, outward);
+      assert.ok(r.pixels > 1000, `the sphere covers ${r.pixels} px`);
+      assert.ok(r.worst <= 3, `max error ${r.worst}/255`);
+    });
+  }
+});
