@@ -3,7 +3,8 @@
  * reference: shadows (map merged into the shading, map in a light pass of its own,
  * volume) with the CPU BRDF times the ray-traced shadow mask; stencil and texture
  * mirrors with the reflected camera's view of the scene without the mirror; sorted and
- * peeled glass with the composite of the opaque images with and without the glass.
+ * peeled glass with the composite of the opaque images with and without the glass;
+ * a CSG solid with the BRDF at the ray-traced CSG surface.
  */
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
@@ -12,7 +13,8 @@ import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
-import { box, plane } from '../src/scene/generators.js';
+import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
+import { box, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { AmbientLight, DirectionalLight } from '../src/scene/light.js';
 import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
@@ -27,7 +29,8 @@ import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { pbrDirect, srgbByte } from './helpers/pbr-reference.js';
 import { differing, mirroredLeftToRight, regionOf } from './helpers/reflection-reference.js';
-import type { Vec3 } from './reference/camera-rays.js';
+import { CameraRays, type Vec3 } from './reference/camera-rays.js';
+import { csgRayEntry, type CsgExpression } from './reference/csg-visibility.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 import { shadowMask } from './reference/shadow-mask.js';
 
@@ -239,4 +242,81 @@ describe('PBR glass: the blended image is alpha × the opaque glass + (1 − alp
       assert.ok(off <= pixels * 0.002, `${off} of ${pixels} glass px differ`);
     });
   }
+});
+
+describe('PBR shading on a CSG solid: every pixel is the BRDF at the ray-traced CSG surface', () => {
+  test('box minus sphere, both PBR: pixels within 3/255 of the BRDF away from the 1-px outlines of the parts', () => {
+    const light: Vec3 = [-0.5, -0.8, -0.6];
+    const surface = { metallic: 0, roughness: 0.45 };
+    const color = [0.8, 0.45, 0.3] as const;
+    const part = (shape: Shape) => new CSGPrimitive([new PBRShading(surface), shape]);
+    const scene = new Scene(
+      [
+        new DirectionalLight({ direction: [...light], intensity: 1.2 }),
+        new Group([
+          Transform.translate(0, 1, -0.5),
+          Transform.rotate(0.6, [0, 1, 0]),
+          new CSGSubtraction(
+            part(new Shape(box({ size: 1.6 }), { name: 'block', material: { diffuse: [...color] } })),
+            new CSGPrimitive([
+              Transform.translate(0.5, 0.5, 0.5),
+              new PBRShading(surface),
+              new Shape(sphere({ radius: 0.8, widthSegments: 64, heightSegments: 32 }), {
+                name: 'ball',
+                material: { diffuse: [...color] },
+              }),
+            ]),
+          ),
+        ]),
+      ],
+      { background: [...background] },
+    );
+    const got = render(scene, camera);
+    const tracer = new ReferenceRayTracer(scene);
+    const idOf = (name: string) => tracer.triangles.instances.find((i) => i.shape.name === name)!.id;
+    const tree: CsgExpression = {
+      operation: 'subtraction',
+      operands: [{ instance: idOf('block') }, { instance: idOf('ball') }],
+    };
+    const rays = new CameraRays(camera, size, size);
+    const ids = new Int32Array(size * size).fill(-1);
+    const expected = new Uint8Array(4 * size * size);
+    const base = color.map(srgbToLinear) as [number, number, number];
+    const n = Math.hypot(...light);
+    const l: Vec3 = [-light[0] / n, -light[1] / n, -light[2] / n];
+    for (let j = 0; j < size; j++)
+      for (let i = 0; i < size; i++) {
+        const ray = rays.pixel(i, j);
+        const entry = csgRayEntry(tracer, tree, ray.origin, ray.direction);
+        if (!entry) continue;
+        const hit = tracer.surface(entry, ray.origin, ray.direction);
+        const p = j * size + i;
+        ids[p] = entry.instance;
+        const eye = camera.position;
+        const v: Vec3 = [eye[0] - hit.point[0], eye[1] - hit.point[1], eye[2] - hit.point[2]];
+        const e = Math.hypot(...v);
+        const rgb = pbrDirect({ base, ...surface }, hit.normal, [v[0] / e, v[1] / e, v[2] / e], l, [1.2, 1.2, 1.2]);
+        for (let c = 0; c < 3; c++) expected[4 * p + c] = srgbByte(rgb[c]!);
+      }
+    tracer.dispose();
+    const inside = new Uint8Array(size * size);
+    const cavity = [0, 0];
+    for (let j = 1; j < size - 1; j++)
+      for (let i = 1; i < size - 1; i++) {
+        const p = j * size + i;
+        let same = ids[p] !== -1;
+        for (let dj = -1; dj <= 1 && same; dj++)
+          for (let di = -1; di <= 1 && same; di++) same = ids[p + dj * size + di] === ids[p];
+        inside[p] = same ? 1 : 0;
+        if (same) cavity[ids[p] === idOf('ball') ? 1 : 0]!++;
+      }
+    writePng(join(dir, 'csg.png'), { width: size, height: size, data: got });
+    writePng(join(dir, 'csg-reference.png'), { width: size, height: size, data: expected });
+    const { pixels, off, worst } = differing(got, expected, inside, 3);
+    console.log(
+      `PBR CSG (box − sphere): ${off} of ${pixels} px off the BRDF by more than 3/255 (worst ${worst}/255); ${cavity[1]} px show the sphere's cavity, ${cavity[0]} the box`,
+    );
+    assert.ok(cavity[1]! > 300 && cavity[0]! > 300, 'both parts of the solid are visible');
+    assert.ok(off <= pixels * 0.002, `${off} of ${pixels} px differ`);
+  });
 });
