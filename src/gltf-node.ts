@@ -6,6 +6,7 @@ import { decodePngImage } from './png-decode.js';
 import { importGLTF, type GLTFImport, type GLTFImportOptions, type GLTFSource } from './scene/gltf-import.js';
 
 export { GLTFImportError } from './scene/gltf-errors.js';
+export type { GLTFMaterialShading } from './scene/gltf-materials.js';
 export { decodeImageInBrowser, type GLTFImageDecoder } from './scene/gltf-images.js';
 export type { MissingNormals } from './scene/gltf-geometry.js';
 export {

@@ -19,6 +19,7 @@ import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { AmbientLight, DirectionalLight, SpotLight } from '../src/scene/light.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
+import { PBRShading } from '../src/scene/pbr-shading.js';
 import { Bumpmap } from '../src/scene/surface-shading.js';
 import { Texture } from '../src/scene/texture.js';
 import { inspect } from '../src/techniques/core/inspection.js';
@@ -94,6 +95,10 @@ function png(width: number, height: number, rgba: readonly number[]): Uint8Array
   image.data.set(rgba);
   return new Uint8Array(PNG.sync.write(image));
 }
+
+/** Imports with the Blinn-Phong mapping, which the tests of that mapping check. */
+const loadBlinnPhong = (source: Parameters<typeof loadGLTF>[0], options: Parameters<typeof loadGLTF>[1] = {}) =>
+  loadGLTF(source, { ...options, materials: 'blinn-phong' });
 
 /** Renders `root` lit by ambient light only (so a pixel is diffuse × ambient + emissive), seen straight on. */
 function renderFlat(
@@ -244,7 +249,7 @@ describe('glTF import: materials', () => {
         );
         node.setMesh(mesh);
       });
-      const model = await loadGLTF(await io.writeBinary(doc));
+      const model = await loadBlinnPhong(await io.writeBinary(doc));
       const got = pixelAt(renderFlat(model.root), 0.5, 0.5);
       expectColor(
         `baseColorFactor ${base.join(', ')} metallic ${metallic}`,
@@ -270,7 +275,7 @@ describe('glTF import: materials', () => {
       prim.setMaterial(material);
       node.setMesh(mesh);
     });
-    const model = await loadGLTF(await io.writeBinary(doc));
+    const model = await loadBlinnPhong(await io.writeBinary(doc));
     assert.ok(model.shapes[0]!.attributes.some((a) => a instanceof Texture));
     const pixels = renderFlat(model.root);
     const texels: [string, number, number, number[]][] = [
@@ -297,7 +302,7 @@ describe('glTF import: materials', () => {
       );
       node.setMesh(mesh);
     });
-    const model = await loadGLTF(await io.writeBinary(doc));
+    const model = await loadBlinnPhong(await io.writeBinary(doc));
     assert.equal(model.materials[0]!.alpha, 0.25);
     const bg = 0.5;
     const got = pixelAt(renderFlat(model.root, [bg, bg, bg, 1]), 0.5, 0.5);
@@ -326,7 +331,7 @@ describe('glTF import: materials', () => {
       prim.setMaterial(material);
       node.setMesh(mesh);
     });
-    const model = await loadGLTF(await io.writeBinary(doc));
+    const model = await loadBlinnPhong(await io.writeBinary(doc));
     const pixels = renderFlat(model.root, [0, 0, 1, 1]);
     expectColor('MASK texel alpha 0.3 < cutoff: background', pixelAt(pixels, 0.3, 0.5), [0, 0, 255], 1);
     expectColor('MASK texel alpha 0.8 ≥ cutoff: opaque white', pixelAt(pixels, 0.7, 0.5), [255, 255, 255], 1);
@@ -348,7 +353,7 @@ describe('glTF import: materials', () => {
     const { json, resources } = await io.writeJSON(doc);
     json.extensionsUsed = ['KHR_materials_emissive_strength'];
     json.materials![0]!.extensions = { KHR_materials_emissive_strength: { emissiveStrength: 2 } };
-    const m = (await loadGLTF(json as unknown as Record<string, unknown>, { resources })).materials[0]!;
+    const m = (await loadBlinnPhong(json as unknown as Record<string, unknown>, { resources })).materials[0]!;
     const close = (got: readonly number[], want: readonly number[]) =>
       got.every((g, k) => Math.abs(g - want[k]!) < 1e-9);
     assert.ok(close(m.linearEmissive(), [0.5, 0.2, 0]), `emissive ${m.linearEmissive()}`);
@@ -370,7 +375,7 @@ describe('glTF import: materials', () => {
       );
       node.setMesh(mesh);
     });
-    const model = await loadGLTF(await io.writeBinary(doc));
+    const model = await loadBlinnPhong(await io.writeBinary(doc));
     const bump = model.shapes[0]!.attributes.find((a) => a instanceof Bumpmap) as Bumpmap | undefined;
     assert.ok(bump, 'no Bumpmap');
     assert.equal(bump.normalMap.colorSpace, 'linear');
@@ -407,7 +412,7 @@ describe('glTF import: normal maps', () => {
         prim.setMaterial(d.createMaterial('bumpy').setNormalTexture(map).setMetallicFactor(0).setRoughnessFactor(1));
         node.setMesh(mesh);
       });
-      const model = await loadGLTF(await io.writeBinary(doc));
+      const model = await loadBlinnPhong(await io.writeBinary(doc));
       const decoded = texel.map((c) => (c / 255) * 2 - 1);
       const length = Math.hypot(...decoded);
       const n = [decoded[0]! / length, decoded[1]! / length, decoded[2]! / length];
@@ -627,13 +632,122 @@ describe('glTF import: geometry', () => {
       );
       node.setMesh(mesh);
     });
-    const model = await loadGLTF(await io.writeBinary(doc));
+    const model = await loadBlinnPhong(await io.writeBinary(doc));
     console.log(model.warnings.join('\n'));
     assert.ok(
       model.warnings.some((w) => /^meshes\[0\] "marble" primitives\[0\]: attributes COLOR_0 are not imported/.test(w)),
     );
     assert.ok(model.warnings.some((w) => /^materials\[0\] "stone": the occlusionTexture is not imported/.test(w)));
     assert.ok(model.warnings.some((w) => /^materials\[0\] "stone": its baseColorTexture needs TEXCOORD_0/.test(w)));
+  });
+});
+
+describe('glTF import: metallic-roughness materials as PBRShading (the default)', () => {
+  test('factors, metallic-roughness, occlusion, emissive and normal textures and the emissive strength become a PBRShading', async () => {
+    const image = png(1, 1, [255, 128, 64, 255]);
+    const doc = singleNodeDoc('robot', (d, node) => {
+      const { mesh, prim } = quad(d, 'plate', { uvs: true });
+      const tex = (name: string) => d.createTexture(name).setImage(image).setMimeType('image/png');
+      prim.setMaterial(
+        d
+          .createMaterial('steel')
+          .setBaseColorFactor([0.5, 0.4, 0.3, 1])
+          .setMetallicFactor(0.9)
+          .setRoughnessFactor(0.35)
+          .setMetallicRoughnessTexture(tex('mr'))
+          .setOcclusionTexture(tex('ao'))
+          .setOcclusionStrength(0.7)
+          .setEmissiveTexture(tex('glow'))
+          .setEmissiveFactor([1, 0.5, 0])
+          .setNormalTexture(tex('bumps'))
+          .setNormalScale(0.6),
+      );
+      node.setMesh(mesh);
+    });
+    const { json, resources } = await io.writeJSON(doc);
+    json.extensionsUsed = ['KHR_materials_emissive_strength'];
+    json.materials![0]!.extensions = { KHR_materials_emissive_strength: { emissiveStrength: 4 } };
+    const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources });
+    const shading = model.shapes[0]!.attributes.find((a) => a instanceof PBRShading) as PBRShading | undefined;
+    assert.ok(shading, 'a PBRShading');
+    console.log(`PBR import warnings: ${model.warnings.length ? model.warnings.join('; ') : 'none'}`);
+    assert.deepEqual(model.warnings, []);
+    assert.equal(shading.metallic, 0.9);
+    assert.equal(shading.roughness, 0.35);
+    assert.equal(shading.occlusionStrength, 0.7);
+    assert.equal(shading.emissiveStrength, 4);
+    assert.equal(shading.normalScale, 0.6);
+    assert.equal(shading.map('metallicRoughnessMap')?.colorSpace, 'linear');
+    assert.equal(shading.map('occlusionMap')?.colorSpace, 'linear');
+    assert.equal(shading.map('normalMap')?.colorSpace, 'linear');
+    assert.equal(shading.map('emissiveMap')?.colorSpace, 'srgb');
+    const m = model.materials[0]!;
+    const near = (got: readonly number[], want: readonly number[]) =>
+      got.every((g, k) => Math.abs(g - want[k]!) < 1e-9);
+    assert.ok(near(m.linearDiffuse(), [0.5, 0.4, 0.3]), `base colour ${m.linearDiffuse()}`);
+    assert.ok(near(m.linearEmissive(), [1, 0.5, 0]), `emissive ${m.linearEmissive()}`);
+    assert.ok(!model.shapes[0]!.attributes.some((a) => a instanceof Bumpmap), 'no Bumpmap under PBR');
+  });
+
+  test('an emissive texture glows texel by texel, times the factor and the strength (not its mean colour)', async () => {
+    // 2 × 2 image, top row red, green; bottom row blue, grey 50 %.
+    const image = png(2, 2, [255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 188, 188, 188, 255]);
+    const doc = singleNodeDoc('sign', (d, node) => {
+      const { mesh, prim } = quad(d, 'quad', { uvs: true });
+      const material = d
+        .createMaterial('label')
+        .setBaseColorFactor([0, 0, 0, 1])
+        .setEmissiveTexture(d.createTexture('letters').setImage(image).setMimeType('image/png'))
+        .setEmissiveFactor([0.5, 0.5, 0.5]);
+      material.getEmissiveTextureInfo()!.setMagFilter(9728).setMinFilter(9728);
+      prim.setMaterial(material);
+      node.setMesh(mesh);
+    });
+    const { json, resources } = await io.writeJSON(doc);
+    json.extensionsUsed = ['KHR_materials_emissive_strength'];
+    json.materials![0]!.extensions = { KHR_materials_emissive_strength: { emissiveStrength: 1.6 } };
+    const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources });
+    assert.deepEqual(model.warnings, []);
+    // No light: a pixel is the emitted light alone, 0.5 × 1.6 × texel.
+    const scene = new Scene([model.root], { background: [0, 0, 0, 1] });
+    const camera = new OrthographicCamera({
+      left: -1.25,
+      right: 1.25,
+      bottom: -1.25,
+      top: 1.25,
+      position: [0, 0, 5],
+      target: [0, 0, 0],
+      near: 1,
+      far: 10,
+    });
+    const renderer = new Renderer(device);
+    renderer.render(scene, camera);
+    const pixels = device.readPixels();
+    renderer.dispose();
+    const grey = srgbToLinear(188 / 255);
+    const texels: [string, number, number, number[]][] = [
+      ['top left', 0.3, 0.7, [1, 0, 0]],
+      ['top right', 0.7, 0.7, [0, 1, 0]],
+      ['bottom left', 0.3, 0.3, [0, 0, 1]],
+      ['bottom right', 0.7, 0.3, [grey, grey, grey]],
+    ];
+    for (const [where, x, y, texel] of texels)
+      expectColor(
+        `emissive texel ${where}`,
+        pixelAt(pixels, x, y),
+        texel.map((c) => srgb8(Math.min(1, 0.8 * c))),
+        1,
+      );
+  });
+
+  test("glTF's default material is a PBR white metal of roughness 1; materials: 'blinn-phong' keeps the old mapping", async () => {
+    const doc = singleNodeDoc('plain', (d, node) => node.setMesh(quad(d, 'quad').mesh));
+    const glb = await io.writeBinary(doc);
+    const pbr = await loadGLTF(glb);
+    const shading = pbr.shapes[0]!.attributes.find((a) => a instanceof PBRShading) as PBRShading | undefined;
+    assert.ok(shading && shading.metallic === 1 && shading.roughness === 1, 'metallic 1, roughness 1');
+    const phong = await loadBlinnPhong(glb);
+    assert.ok(!phong.shapes[0]!.attributes.some((a) => a instanceof PBRShading), 'no PBRShading');
   });
 });
 

@@ -24,7 +24,7 @@ import { GLTFImportError } from './gltf-errors.js';
 import { isObject, list, readGLTFFile, subjectOf, type GLTFSource, type Json } from './gltf-file.js';
 import { primitiveMesh, type MissingNormals } from './gltf-geometry.js';
 import { bottomRowFirst, type GLTFImageDecoder } from './gltf-images.js';
-import { GLTFMaterialMapper, type RawMaterial } from './gltf-materials.js';
+import { GLTFMaterialMapper, type GLTFMaterialShading, type RawMaterial } from './gltf-materials.js';
 import { Group } from './group.js';
 import type { PlacedLight } from './light.js';
 import type { Material } from './material.js';
@@ -54,6 +54,12 @@ export interface GLTFImportOptions {
   lights?: boolean;
   /** Name of the root group; default the glTF scene's name, else `glTF`. */
   name?: string;
+  /**
+   * How materials are shaded: `pbr` (the default) imports glTF's metallic-roughness
+   * model as `PBRShading` with all its textures; `blinn-phong` maps it onto the standard
+   * Blinn-Phong `Material` (see docs/gltf.md), for renderers without `pbrEffects`.
+   */
+  materials?: GLTFMaterialShading;
 }
 
 /** What `loadGLTF` made. */
@@ -120,8 +126,13 @@ export async function importGLTF(
 
   // Decode every image a material uses, up front (decoders may be asynchronous).
   const used = new Set<GLTFTexture>();
-  for (const m of root.listMaterials())
-    for (const t of [m.getBaseColorTexture(), m.getNormalTexture(), m.getEmissiveTexture()]) if (t) used.add(t);
+  const pbr = (options.materials ?? 'pbr') === 'pbr';
+  for (const m of root.listMaterials()) {
+    const textures = [m.getBaseColorTexture(), m.getNormalTexture(), m.getEmissiveTexture()];
+    // The Blinn-Phong mapping has no use for the metallic-roughness and occlusion images.
+    if (pbr) textures.push(m.getMetallicRoughnessTexture(), m.getOcclusionTexture());
+    for (const t of textures) if (t) used.add(t);
+  }
   const pixels = new Map<GLTFTexture, TexturePixels>();
   for (const texture of used) {
     const subject = textureSubjects.get(texture)!;
@@ -136,7 +147,13 @@ export async function importGLTF(
     }
     pixels.set(texture, bottomRowFirst(decoded));
   }
-  const materials = new GLTFMaterialMapper((t) => pixels.get(t)!, materialSubjects, materialJson, warn);
+  const materials = new GLTFMaterialMapper(
+    (t) => pixels.get(t)!,
+    materialSubjects,
+    materialJson,
+    warn,
+    options.materials ?? 'pbr',
+  );
 
   const scenes = root.listScenes();
   let scene: (typeof scenes)[number] | undefined = scenes[0];

@@ -1,8 +1,12 @@
 /**
- * glTF's metallic-roughness materials mapped onto effectgraph's Blinn-Phong
- * `Material`, a `Texture` for the base colour and a `Bumpmap` for the normal map.
+ * glTF's metallic-roughness materials mapped onto effectgraph attributes. By default
+ * (`materials: 'pbr'`) a `Material` (base colour, alpha, emissive colour, sides), a
+ * `Texture` for the base colour and a `PBRShading` with the metallic and roughness
+ * factors, the metallic-roughness, occlusion, emissive and normal textures, the
+ * emissive strength and the alpha cutoff. With `materials: 'blinn-phong'` the older
+ * approximation: a Blinn-Phong `Material`, the base-colour `Texture` and a `Bumpmap`.
  * glTF factors are linear, effectgraph colours sRGB: every colour is encoded on the
- * way. The mapping (documented in docs/gltf.md):
+ * way. The Blinn-Phong mapping (documented in docs/gltf.md):
  * - diffuse = baseColor × (1 − metallic); specular = mix(0.04, baseColor, metallic),
  *   the reflectance at normal incidence of a dielectric and of a metal;
  * - shininess = 2 / α² − 2 with α = roughness², the Blinn-Phong exponent whose lobe
@@ -16,8 +20,12 @@ import type { Material as GLTFMaterial, Texture as GLTFTexture, TextureInfo } fr
 import type { Attribute } from './attribute.js';
 import { linearToSrgb, srgbToLinear, type Color3 } from './color.js';
 import { Material } from './material.js';
+import { PBRShading, type PBRShadingOptions } from './pbr-shading.js';
 import { Bumpmap } from './surface-shading.js';
 import { Texture, type TextureColorSpace, type TexturePixels, type TextureWrap } from './texture.js';
+
+/** How glTF materials are imported: glTF's own shading model, or its Blinn-Phong approximation. */
+export type GLTFMaterialShading = 'pbr' | 'blinn-phong';
 
 /** Where a material's textures take their uvs from. */
 export interface MaterialUvs {
@@ -28,8 +36,13 @@ export interface MaterialUvs {
 /** The parts of a material's JSON the mapping reads besides what the reader gives. */
 export interface RawMaterial {
   readonly extensions?: Readonly<Record<string, unknown>>;
-  readonly pbrMetallicRoughness?: { readonly baseColorTexture?: RawTextureInfo };
+  readonly pbrMetallicRoughness?: {
+    readonly baseColorTexture?: RawTextureInfo;
+    readonly metallicRoughnessTexture?: RawTextureInfo;
+  };
   readonly normalTexture?: RawTextureInfo;
+  readonly occlusionTexture?: RawTextureInfo;
+  readonly emissiveTexture?: RawTextureInfo;
 }
 
 /** A texture reference's JSON, for its extensions. */
@@ -68,6 +81,7 @@ export class GLTFMaterialMapper {
   /** A number per glTF texture, for the keys of `#textures`. */
   readonly #textureIds = new Map<GLTFTexture, number>();
   readonly #warned = new Set<string>();
+  readonly #shading: GLTFMaterialShading;
   /** Every material made, in order. */
   readonly materials: Material[] = [];
 
@@ -80,19 +94,33 @@ export class GLTFMaterialMapper {
     subjects: ReadonlyMap<GLTFMaterial, string>,
     raw: ReadonlyMap<GLTFMaterial, RawMaterial>,
     warn: (message: string) => void,
+    shading: GLTFMaterialShading = 'pbr',
   ) {
+    this.#shading = shading;
     this.#pixels = pixels;
     this.#subjects = subjects;
     this.#raw = raw;
     this.#warn = warn;
   }
 
-  /** The uv set the material's imported textures read (the base colour's, else the normal map's). */
+  /**
+   * The uv set the material's imported textures read: the base colour's, else the
+   * normal map's (and under PBR else the metallic-roughness, occlusion or emissive texture's).
+   */
   uvsOf(material: GLTFMaterial | null): MaterialUvs {
     if (!material) return { uvSet: undefined };
-    const base = material.getBaseColorTexture() ? material.getBaseColorTextureInfo() : null;
-    const normal = material.getNormalTexture() ? material.getNormalTextureInfo() : null;
-    return { uvSet: (base ?? normal)?.getTexCoord() };
+    const infos = [
+      material.getBaseColorTexture() ? material.getBaseColorTextureInfo() : null,
+      material.getNormalTexture() ? material.getNormalTextureInfo() : null,
+      ...(this.#shading === 'pbr'
+        ? [
+            material.getMetallicRoughnessTexture() ? material.getMetallicRoughnessTextureInfo() : null,
+            material.getOcclusionTexture() ? material.getOcclusionTextureInfo() : null,
+            material.getEmissiveTexture() ? material.getEmissiveTextureInfo() : null,
+          ]
+        : []),
+    ];
+    return { uvSet: infos.find((info) => info !== null)?.getTexCoord() };
   }
 
   /**
@@ -110,6 +138,11 @@ export class GLTFMaterialMapper {
   }
 
   #map(material: GLTFMaterial | null, hasUvs: boolean): Attribute[] {
+    if (!material && this.#shading === 'pbr')
+      return [
+        this.#pbrMaterial('glTF default material', [1, 1, 1], [0, 0, 0], 1, false),
+        new PBRShading({ name: 'glTF default material', metallic: 1, roughness: 1 }),
+      ];
     if (!material)
       return [
         this.#material({
@@ -126,6 +159,7 @@ export class GLTFMaterialMapper {
     const name = material.getName() || subject;
     const raw = this.#raw.get(material) ?? {};
     const extensions = raw.extensions ?? {};
+    if (this.#shading === 'pbr') return this.#mapPBR(material, hasUvs, subject, name, raw);
     for (const extension of Object.keys(extensions)) {
       if (extension !== 'KHR_materials_emissive_strength')
         this.#once(
@@ -212,6 +246,137 @@ export class GLTFMaterialMapper {
       }),
     );
     return attributes;
+  }
+
+  /** glTF's model itself: the factors and every texture on the primitive's one uv set. */
+  #mapPBR(material: GLTFMaterial, hasUvs: boolean, subject: string, name: string, raw: RawMaterial): Attribute[] {
+    const extensions = raw.extensions ?? {};
+    for (const extension of Object.keys(extensions)) {
+      if (extension !== 'KHR_materials_emissive_strength')
+        this.#once(
+          `${subject}: extension ${extension} is not imported; the core metallic-roughness parameters are used`,
+        );
+    }
+    const base = material.getBaseColorFactor();
+    const mode = material.getAlphaMode();
+    const uvSet = this.uvsOf(material).uvSet;
+    const attributes: Attribute[] = [];
+    const options: PBRShadingOptions = {
+      name: `${name} shading`,
+      metallic: clamp01(material.getMetallicFactor()),
+      roughness: clamp01(material.getRoughnessFactor()),
+      emissiveStrength: emissiveStrength(extensions),
+    };
+    // BLEND: the factor's alpha (or just under 1 for translucent texels); MASK: a cutoff test in opaque passes.
+    let alpha = mode === 'BLEND' ? base[3] : mode === 'MASK' ? (base[3] >= material.getAlphaCutoff() ? 1 : 0) : 1;
+    /** A texture slot on the primitive's uv set, or null with a warning why not. */
+    const slot = (
+      texture: GLTFTexture | null,
+      info: TextureInfo | null,
+      slotName: string,
+      rawInfo: RawTextureInfo | undefined,
+    ): { texture: GLTFTexture; info: TextureInfo } | null => {
+      if (!texture || !info) return null;
+      if (!hasUvs) {
+        this.#once(
+          `${subject}: its ${slotName} needs TEXCOORD_${info.getTexCoord()}, which a primitive using it lacks; that primitive gets the factor only`,
+        );
+        return null;
+      }
+      if (info.getTexCoord() !== uvSet) {
+        this.#once(
+          `${subject}: its ${slotName} reads TEXCOORD_${info.getTexCoord()} and its other textures TEXCOORD_${uvSet}; effectgraph meshes have one uv set, so it is left out`,
+        );
+        return null;
+      }
+      this.#checkTransform(rawInfo, subject, slotName);
+      return { texture, info };
+    };
+    const baseColor = slot(
+      material.getBaseColorTexture(),
+      material.getBaseColorTextureInfo(),
+      'baseColorTexture',
+      raw.pbrMetallicRoughness?.baseColorTexture,
+    );
+    if (baseColor) {
+      const texture = this.#texture(
+        baseColor.texture,
+        baseColor.info,
+        'srgb',
+        mode === 'MASK' ? { cutoff: material.getAlphaCutoff(), factor: base[3] } : undefined,
+      );
+      attributes.push(texture);
+      if (mode === 'MASK') {
+        // The baked texture holds 0 or 1 per texel, the factor included; the shader drops the 0s.
+        alpha = 1;
+        options.alphaCutoff = 0.5;
+      } else if (mode === 'BLEND' && alpha === 1 && hasTranslucentTexels(texture.source as TexturePixels))
+        alpha = TEXTURE_ALPHA_ONLY;
+    }
+    const metallicRoughness = slot(
+      material.getMetallicRoughnessTexture(),
+      material.getMetallicRoughnessTextureInfo(),
+      'metallicRoughnessTexture',
+      raw.pbrMetallicRoughness?.metallicRoughnessTexture,
+    );
+    if (metallicRoughness)
+      options.metallicRoughnessMap = this.#texture(metallicRoughness.texture, metallicRoughness.info, 'linear');
+    const occlusion = slot(
+      material.getOcclusionTexture(),
+      material.getOcclusionTextureInfo(),
+      'occlusionTexture',
+      raw.occlusionTexture,
+    );
+    if (occlusion) {
+      options.occlusionMap = this.#texture(occlusion.texture, occlusion.info, 'linear');
+      options.occlusionStrength = clamp01(material.getOcclusionStrength());
+    }
+    const emissive = slot(
+      material.getEmissiveTexture(),
+      material.getEmissiveTextureInfo(),
+      'emissiveTexture',
+      raw.emissiveTexture,
+    );
+    if (emissive) options.emissiveMap = this.#texture(emissive.texture, emissive.info, 'srgb');
+    const normal = slot(
+      material.getNormalTexture(),
+      material.getNormalTextureInfo(),
+      'normalTexture',
+      raw.normalTexture,
+    );
+    if (normal) {
+      const scale = material.getNormalScale();
+      const strength = Math.min(MAX_NORMAL_STRENGTH, Math.max(0, scale));
+      if (strength !== scale)
+        this.#once(
+          `${subject}: normalTexture scale ${scale} is outside the normalScale range [0, ${MAX_NORMAL_STRENGTH}]; ${strength} is used`,
+        );
+      options.normalMap = this.#texture(normal.texture, normal.info, 'linear');
+      options.normalScale = strength;
+    }
+    const factor = material.getEmissiveFactor();
+    attributes.push(
+      this.#pbrMaterial(name, base, factor, clamp01(alpha), material.getDoubleSided()),
+      new PBRShading(options),
+    );
+    return attributes;
+  }
+
+  #pbrMaterial(
+    name: string,
+    base: readonly number[],
+    emissive: readonly number[],
+    alpha: number,
+    doubleSided: boolean,
+  ): Material {
+    const encode = (c: readonly number[]): Color3 => [
+      linearToSrgb(clamp01(c[0]!)),
+      linearToSrgb(clamp01(c[1]!)),
+      linearToSrgb(clamp01(c[2]!)),
+    ];
+    const material = new Material({ name, diffuse: encode(base), emissive: encode(emissive), alpha, doubleSided });
+    this.materials.push(material);
+    return material;
   }
 
   #material(p: {
