@@ -13,10 +13,9 @@ import { Shape } from '../src/scene/shape.js';
 import type { SceneNode } from '../src/scene/node.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
-import { ReferenceRayTracer } from './reference/ray-tracer.js';
 import type { Vec3 } from './reference/camera-rays.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
-import { pbrDirect, srgbByte, type PBRSurface } from './helpers/pbr-reference.js';
+import { compareCovered, pointLitReference, type PBRSurface } from './helpers/pbr-reference.js';
 
 const size = 96;
 const device = createHeadlessDevice(size, size);
@@ -34,7 +33,7 @@ const lightPosition: Vec3 = [0.6, -0.4, 1.6];
 const lightColor = [1, 0.9, 0.8] as const;
 const lightIntensity = 2;
 
-/** Renders `shape` lit by the point light and compares every covered pixel with the CPU BRDF at the ray-cast surface. */
+/** Renders `nodes` lit by the point light and compares every covered pixel with the CPU BRDF at the ray-cast surface. */
 function compareWithBrdf(
   name: string,
   nodes: SceneNode[],
@@ -47,51 +46,22 @@ function compareWithBrdf(
   ]);
   renderer.render(scene, camera);
   const actual = device.readPixels();
-  const tracer = new ReferenceRayTracer(scene);
-  const image = tracer.render(camera, size, size);
-  const expected = new Uint8Array(actual.length);
-  const radiance = lightColor.map((c) => srgbToLinear(c) * lightIntensity);
-  let worst = 0;
-  let sum = 0;
-  let count = 0;
-  let where = '';
-  for (let p = 0; p < size * size; p++) {
-    const hit = image.hits[p];
-    if (!hit || skip(hit.point, hit.normal)) continue;
-    const q = hit.point;
-    const toLight: Vec3 = [lightPosition[0] - q[0], lightPosition[1] - q[1], lightPosition[2] - q[2]];
-    const d2 = toLight[0] ** 2 + toLight[1] ** 2 + toLight[2] ** 2;
-    const d = Math.sqrt(d2);
-    const toEye: Vec3 = [eye[0] - q[0], eye[1] - q[1], eye[2] - q[2]];
-    const e = Math.hypot(...toEye);
-    const rgb = pbrDirect(
-      surface,
-      hit.normal,
-      [toEye[0] / e, toEye[1] / e, toEye[2] / e],
-      [toLight[0] / d, toLight[1] / d, toLight[2] / d],
-      [radiance[0]! / d2, radiance[1]! / d2, radiance[2]! / d2],
-    );
-    for (let c = 0; c < 3; c++) {
-      const want = srgbByte(rgb[c]!);
-      expected[p * 4 + c] = want;
-      const err = Math.abs(actual[p * 4 + c]! - want);
-      sum += err;
-      if (err > worst) {
-        worst = err;
-        where = `pixel ${p % size},${Math.floor(p / size)} channel ${c}: got ${actual[p * 4 + c]}, want ${want}`;
-      }
-    }
-    expected[p * 4 + 3] = 255;
-    count++;
-  }
+  const radiance = lightColor.map((c) => srgbToLinear(c) * lightIntensity) as Vec3;
+  const { expected, covered } = pointLitReference(
+    scene,
+    camera,
+    size,
+    { position: lightPosition, radiance },
+    surface,
+    skip,
+  );
   writePng(join(out, `${name}.png`), { width: size, height: size, data: actual });
   writePng(join(out, `${name}-reference.png`), { width: size, height: size, data: expected });
-  const mean = sum / (count * 3);
+  const r = compareCovered(actual, expected, covered, size);
   console.log(
-    `${name}: ${count} px compared, max error ${worst}/255, mean ${mean.toFixed(3)}/255${worst ? ` (${where})` : ''}`,
+    `${name}: ${r.pixels} px compared, max error ${r.worst}/255, mean ${r.mean.toFixed(3)}/255${r.worst ? ` (${r.where})` : ''}`,
   );
-  tracer.dispose();
-  return { worst, mean, pixels: count };
+  return r;
 }
 
 const surfaces: { label: string; surface: PBRSurface; sRGB: [number, number, number] }[] = [
