@@ -5,6 +5,7 @@
  * that adds a shadowed light, so every shadow technique, mirror, transparency and CSG
  * shade it as they shade the standard surface.
  */
+import type { UniformValue } from '../../gl/program.js';
 import type { PBRShading } from '../../scene/pbr-shading.js';
 import { pbrLightingChunk } from '../../shaders/chunks/pbr-lighting.js';
 import type { SurfaceModel } from '../../shaders/standard-program.js';
@@ -12,7 +13,7 @@ import type { DrawItem } from '../core/draw-item.js';
 import type { PassView } from '../core/pass-view.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import type { ShadingOptions } from './options.js';
-import { StandardShader } from './standard-shader.js';
+import { StandardShader, type SurfaceNormalMap } from './standard-shader.js';
 
 /** Which of its maps a PBR draw samples, and whether it tests alpha. */
 interface PBRVariant {
@@ -45,8 +46,23 @@ function pbrModel(v: PBRVariant): SurfaceModel {
   return model;
 }
 
+const noUniforms: Record<string, UniformValue> = {};
+
 /** Evaluates `PBRShading`. */
 export class PBRShader extends StandardShader {
+  private readonly textures: [string, WebGLTexture][] = [];
+  private readonly surface: {
+    model: SurfaceModel;
+    uniforms: Record<string, UniformValue>;
+    textures: readonly (readonly [string, WebGLTexture])[];
+  } = {
+    model: pbrModel({ metallicRoughnessMap: false, occlusionMap: false, emissiveMap: false, alphaCutoff: false }),
+    uniforms: {},
+    textures: this.textures,
+  };
+  /** The normal map as the standard program takes it, made again only when the attribute's changes. */
+  private normalMap: SurfaceNormalMap | undefined;
+
   constructor(
     private readonly res: RenderResources,
     private readonly attribute: PBRShading,
@@ -71,35 +87,28 @@ export class PBRShader extends StandardShader {
     const metallicRoughness = gpu('metallicRoughnessMap');
     const occlusion = gpu('occlusionMap');
     const emissive = gpu('emissiveMap');
-    const textures: [string, WebGLTexture][] = [];
+    // Filled in place: a steady frame allocates nothing per draw.
+    const textures = this.textures;
+    textures.length = 0;
     if (metallicRoughness) textures.push(['uMetallicRoughnessMap', metallicRoughness.handle]);
     if (occlusion) textures.push(['uOcclusionMap', occlusion.handle]);
     if (emissive) textures.push(['uEmissiveMap', emissive.handle]);
-    const model = pbrModel({
+    const uniforms = this.surface.uniforms;
+    uniforms.uMetallic = a.metallic;
+    uniforms.uRoughness = a.roughness;
+    uniforms.uEmissiveStrength = a.emissiveStrength;
+    uniforms.uOcclusionStrength = a.occlusionStrength;
+    uniforms.uAlphaCutoff = a.alphaCutoff ?? 0;
+    this.surface.model = pbrModel({
       metallicRoughnessMap: metallicRoughness !== null,
       occlusionMap: occlusion !== null,
       emissiveMap: emissive !== null,
       alphaCutoff: a.alphaCutoff !== undefined,
     });
     const normalMap = a.map('normalMap');
-    this.draw(
-      item,
-      view,
-      options,
-      {},
-      normalMap ? { texture: normalMap, strength: a.normalScale } : undefined,
-      undefined,
-      {
-        model,
-        uniforms: {
-          uMetallic: a.metallic,
-          uRoughness: a.roughness,
-          uEmissiveStrength: a.emissiveStrength,
-          uOcclusionStrength: a.occlusionStrength,
-          uAlphaCutoff: a.alphaCutoff ?? 0,
-        },
-        textures,
-      },
-    );
+    if (!normalMap) this.normalMap = undefined;
+    else if (this.normalMap?.texture !== normalMap || this.normalMap.strength !== a.normalScale)
+      this.normalMap = { texture: normalMap, strength: a.normalScale };
+    this.draw(item, view, options, noUniforms, this.normalMap, undefined, this.surface);
   }
 }
