@@ -9,6 +9,8 @@ import { plane, sphere } from '../src/scene/generators.js';
 import { PointLight } from '../src/scene/light.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
 import { Scene } from '../src/scene/scene.js';
+import { loadScene, saveScene } from '../src/scene/scene-file.js';
+import { Texture } from '../src/scene/texture.js';
 import { Shape } from '../src/scene/shape.js';
 import type { SceneNode } from '../src/scene/node.js';
 import { Transform } from '../src/scene/transform.js';
@@ -102,4 +104,39 @@ describe('PBR shading against the glTF BRDF evaluated on the CPU (point light)',
       assert.ok(r.worst <= 3, `max error ${r.worst}/255`);
     });
   }
+});
+
+describe('PBRShading in scene files', () => {
+  test('a scene with a PBRShading and its maps saves and loads to the same image; a bad value names its path', () => {
+    const pixels = new Uint8Array([255, 128, 64, 255, 20, 200, 90, 255, 0, 0, 0, 255, 255, 255, 255, 255]);
+    const map = (colorSpace: 'linear' | 'srgb') =>
+      new Texture({ width: 2, height: 2, data: pixels }, { colorSpace, filter: 'nearest', mipmaps: false });
+    const scene = new Scene([
+      new PointLight({ position: lightPosition, intensity: lightIntensity }),
+      new PBRShading({
+        metallic: 0.7,
+        roughness: 0.4,
+        metallicRoughnessMap: map('linear'),
+        occlusionMap: map('linear'),
+        emissiveMap: map('srgb'),
+        emissiveStrength: 2,
+        normalScale: 0.5,
+        normalMap: map('linear'),
+      }),
+      new Shape(plane({ width: 3, height: 3 }), { material: { diffuse: [0.8, 0.6, 0.4], emissive: [0.1, 0.1, 0.1] } }),
+    ]);
+    renderer.render(scene, camera);
+    const before = Uint8Array.from(device.readPixels());
+    const json = JSON.parse(JSON.stringify(saveScene(scene)));
+    renderer.render(loadScene(json).scene, camera);
+    const after = device.readPixels();
+    let differ = 0;
+    for (let i = 0; i < before.length; i++) if (before[i] !== after[i]) differ++;
+    const lit = before.filter((v, i) => i % 4 === 0 && v > 30).length;
+    console.log(`scene file round trip: ${differ} bytes differ; ${lit} px lit`);
+    assert.ok(lit > 1000, 'the plane is drawn');
+    assert.equal(differ, 0);
+    json.children[1].metallic = 2;
+    assert.throws(() => loadScene(json), /children\[1\]\.metallic/);
+  });
 });

@@ -27,6 +27,7 @@ import { Halo } from './halo.js';
 import { Highlight, HighlightStyles, type PhysicalHighlight } from './highlight.js';
 import { Silhouette } from './silhouette.js';
 import { Bumpmap, ToonShading } from './surface-shading.js';
+import { PBRShading, type PBRMapName } from './pbr-shading.js';
 import {
   CSGComplement,
   CSGIntersection,
@@ -80,6 +81,7 @@ const NODE_TYPES = [
   'hatching-shading',
   'edge-enhancement',
   'bumpmap',
+  'pbr-shading',
   'csg-union',
   'csg-intersection',
   'csg-subtraction',
@@ -123,6 +125,19 @@ const KEYS: Record<string, readonly string[]> = {
   highlight: [...NODE_KEYS, 'style'],
   'toon-shading': [...NODE_KEYS, 'bands'],
   bumpmap: [...NODE_KEYS, 'normalMap', 'strength'],
+  'pbr-shading': [
+    ...NODE_KEYS,
+    'metallic',
+    'roughness',
+    'metallicRoughnessMap',
+    'occlusionMap',
+    'occlusionStrength',
+    'emissiveMap',
+    'emissiveStrength',
+    'normalMap',
+    'normalScale',
+    'alphaCutoff',
+  ],
   'csg-union': [...NODE_KEYS, 'left', 'right'],
   'csg-intersection': [...NODE_KEYS, 'left', 'right'],
   'csg-subtraction': [...NODE_KEYS, 'left', 'right'],
@@ -162,6 +177,9 @@ type Fields = Record<string, unknown>;
 
 /** Takes the value as the constructor's option type; the constructor validates it. */
 const as = <T>(value: unknown): T => value as T;
+
+/** The texture slots of a `pbr-shading` node. */
+const PBR_MAPS: readonly PBRMapName[] = ['metallicRoughnessMap', 'occlusionMap', 'emissiveMap', 'normalMap'];
 
 function object(value: unknown, path: string): Fields {
   if (typeof value !== 'object' || value === null || Array.isArray(value)) {
@@ -455,6 +473,31 @@ class SceneLoader {
           throw new SceneFileError(`${path}.normalMap`, `expected a texture, got ${normalMap.label()}`);
         return construct(path, () => new Bumpmap({ name, normalMap, strength: as(f.strength) }));
       }
+      case 'pbr-shading': {
+        const maps: Partial<Record<PBRMapName, Texture>> = {};
+        for (const slot of PBR_MAPS) {
+          if (f[slot] === undefined) continue;
+          // The shorthand may leave out `"type": "texture"`.
+          const map = this.#node(f[slot], `${path}.${slot}`, 'texture');
+          if (!(map instanceof Texture))
+            throw new SceneFileError(`${path}.${slot}`, `expected a texture, got ${map.label()}`);
+          maps[slot] = map;
+        }
+        return construct(
+          path,
+          () =>
+            new PBRShading({
+              name,
+              metallic: as(f.metallic),
+              roughness: as(f.roughness),
+              occlusionStrength: as(f.occlusionStrength),
+              emissiveStrength: as(f.emissiveStrength),
+              normalScale: as(f.normalScale),
+              alphaCutoff: as(f.alphaCutoff),
+              ...maps,
+            }),
+        );
+      }
       case 'alternative':
         // The file's key is "alternative" ("id" names nodes for "use"), so errors about the option "id" point there.
         try {
@@ -736,6 +779,7 @@ class SceneWriter {
       if (node instanceof Mirrored) referenced.push(node.mirror);
       if (node instanceof TextureEdges && node.stroke instanceof Texture) count(node.stroke);
       if (node instanceof Bumpmap) count(node.normalMap);
+      if (node instanceof PBRShading) for (const slot of PBR_MAPS) if (node.map(slot)) count(node.map(slot)!);
     };
     scene.children.forEach(count);
     const sheet = scene.givenHighlightStyles;
@@ -827,6 +871,18 @@ class SceneWriter {
     if (node instanceof CSGPartialProduct) return {};
     if (node instanceof CSGComplement) return { operation: node.operation, convexity: node.convexity };
     if (node instanceof Bumpmap) return { normalMap: this.node(node.normalMap), strength: node.strength };
+    if (node instanceof PBRShading) {
+      const fields: JsonObject = {
+        metallic: node.metallic,
+        roughness: node.roughness,
+        occlusionStrength: node.occlusionStrength,
+        emissiveStrength: node.emissiveStrength,
+        normalScale: node.normalScale,
+      };
+      if (node.alphaCutoff !== undefined) fields.alphaCutoff = node.alphaCutoff;
+      for (const slot of PBR_MAPS) if (node.map(slot)) fields[slot] = this.node(node.map(slot)!);
+      return fields;
+    }
     if (node instanceof Alternative) return { alternative: node.alternativeId, alpha: node.alpha };
     if (node instanceof GoochShading)
       return { warm: [...node.warm], cool: [...node.cool], alpha: node.alpha, beta: node.beta };
@@ -888,6 +944,7 @@ function typeName(node: SceneNode): string {
   if (node instanceof Highlight) return 'highlight';
   if (node instanceof ToonShading) return 'toon-shading';
   if (node instanceof Bumpmap) return 'bumpmap';
+  if (node instanceof PBRShading) return 'pbr-shading';
   if (node instanceof Alternative) return 'alternative';
   if (node instanceof GoochShading) return 'gooch-shading';
   if (node instanceof HatchingShading) return 'hatching-shading';
