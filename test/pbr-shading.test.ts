@@ -8,6 +8,8 @@ import { srgbToLinear } from '../src/scene/color.js';
 import { plane, sphere } from '../src/scene/generators.js';
 import { PointLight } from '../src/scene/light.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
+import { InvalidValueError } from '../src/scene/errors.js';
+import { Mesh } from '../src/scene/mesh.js';
 import { Scene } from '../src/scene/scene.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Texture } from '../src/scene/texture.js';
@@ -138,5 +140,35 @@ describe('PBRShading in scene files', () => {
     assert.equal(differ, 0);
     json.children[1].metallic = 2;
     assert.throws(() => loadScene(json), /children\[1\]\.metallic/);
+  });
+});
+
+describe('PBRShading refuses bad input by name', () => {
+  test('a map in the wrong colour space, a value out of range, and maps on a mesh without uvs; the renderer still draws', () => {
+    const texel = { width: 1, height: 1, data: new Uint8Array([255, 255, 255, 255]) };
+    assert.throws(
+      () => new PBRShading({ name: 'steel', metallicRoughnessMap: new Texture(texel) }),
+      (e: unknown) =>
+        e instanceof InvalidValueError &&
+        /PBRShading "steel".*metallicRoughnessMap.*colorSpace "linear"/.test(e.message),
+    );
+    assert.throws(() => new PBRShading({ name: 'steel', roughness: 1.5 }), /PBRShading "steel"\.roughness/);
+    assert.throws(() => new PBRShading({ metalness: 1 } as never), /use "metallic"/);
+    const quad = new Mesh({ positions: [-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0], indices: [0, 1, 2, 0, 2, 3] });
+    const bad = new Scene([
+      new PointLight({ position: lightPosition }),
+      new PBRShading({ name: 'glowing', emissiveMap: new Texture(texel) }),
+      new Shape(quad, { name: 'sign' }),
+    ]);
+    assert.throws(
+      () => renderer.render(bad, camera),
+      (e: unknown) =>
+        e instanceof InvalidValueError && /Shape "sign".*PBRShading "glowing".*emissiveMap.*uvs/.test(e.message),
+    );
+    const good = new Scene([new PointLight({ position: lightPosition }), new PBRShading(), new Shape(quad)]);
+    renderer.render(good, camera);
+    const lit = device.readPixels().filter((v, i) => i % 4 === 0 && v > 20).length;
+    console.log(`after the refusal the renderer draws the quad: ${lit} px lit`);
+    assert.ok(lit > 500);
   });
 });
