@@ -143,9 +143,8 @@ describe('PBR shading with shadows: the floor is the CPU BRDF times the ray-trac
     return [-sunDirection[0] / n, -sunDirection[1] / n, -sunDirection[2] / n] as Vec3;
   })();
   const base = floorColor.map(srgbToLinear) as [number, number, number];
-  /** The expected floor bytes, and pixels next to a shadow edge (where a filtered map may differ). */
+  /** The expected floor bytes. */
   const expected = new Uint8Array(4 * size * size);
-  const edge = new Uint8Array(size * size);
   for (let p = 0; p < size * size; p++) {
     const hit = image.hits[p];
     if (!floor[p] || !hit) continue;
@@ -156,28 +155,37 @@ describe('PBR shading with shadows: the floor is the CPU BRDF times the ray-trac
       ? [0, 0, 0]
       : pbrDirect({ base, ...floorSurface }, [0, 1, 0], [v[0] / e, v[1] / e, v[2] / e], l, [1, 1, 1]);
     for (let c = 0; c < 3; c++) expected[4 * p + c] = srgbByte(lit[c]!);
-    const i = p % size;
-    const j = Math.floor(p / size);
-    for (let dj = -2; dj <= 2; dj++)
-      for (let di = -2; di <= 2; di++) {
-        const q = (j + dj) * size + i + di;
-        if (i + di >= 0 && i + di < size && j + dj >= 0 && j + dj < size && mask[q] !== mask[p]) edge[p] = 1;
-      }
   }
+  /** Pixels within `radius` px of a shadow edge, where a filtered map may differ from the hard mask. */
+  const edgeBand = (radius: number) => {
+    const edge = new Uint8Array(size * size);
+    for (let p = 0; p < size * size; p++) {
+      const i = p % size;
+      const j = Math.floor(p / size);
+      for (let dj = -radius; dj <= radius; dj++)
+        for (let di = -radius; di <= radius; di++) {
+          const q = (j + dj) * size + i + di;
+          if (i + di >= 0 && i + di < size && j + dj >= 0 && j + dj < size && mask[q] !== mask[p]) edge[p] = 1;
+        }
+    }
+    return edge;
+  };
   const inShadow = [...mask].filter((m, p) => m && floor[p]).length;
 
-  const cases: { technique: ShadowTechniqueName; merge: boolean; label: string }[] = [
-    { technique: 'shadow-map', merge: true, label: 'shadow map merged into the shading' },
-    { technique: 'shadow-map', merge: false, label: 'shadow map in a light pass of its own' },
-    { technique: 'shadow-volume', merge: true, label: 'shadow volume (stencil light pass)' },
+  const cases: { technique: ShadowTechniqueName; merge: boolean; label: string; band: number }[] = [
+    { technique: 'shadow-map', merge: true, label: 'shadow map merged into the shading', band: 2 },
+    { technique: 'shadow-map', merge: false, label: 'shadow map in a light pass of its own', band: 2 },
+    { technique: 'shadow-volume', merge: true, label: 'shadow volume (stencil light pass)', band: 2 },
   ];
-  for (const { technique, merge, label } of cases) {
-    test(`${label}: floor pixels within 3/255 of the reference outside a 2-px band at shadow edges`, () => {
+  for (const { technique, merge, label, band: radius } of cases) {
+    test(`${label}: floor pixels within 3/255 of the reference outside a ${radius}-px band at shadow edges`, () => {
+      const edge = edgeBand(radius);
       const got = render(scene({ shadow: technique }), camera, { mergeShadowLookups: merge });
       const name = `${technique}-${merge ? 'merged' : 'light-pass'}`;
       writePng(join(dir, `${name}.png`), { width: size, height: size, data: got });
       writePng(join(dir, 'shadow-reference.png'), { width: size, height: size, data: expected });
       const away = floor.map((f, p) => (f && !edge[p] ? 1 : 0));
+      const shadowCore = [...mask].filter((m, p) => m && away[p]).length;
       const { pixels, off, worst } = differing(got, expected, away, 3);
       const band = differing(
         got,
@@ -186,9 +194,9 @@ describe('PBR shading with shadows: the floor is the CPU BRDF times the ray-trac
         8,
       );
       console.log(
-        `PBR + ${label}: ${off} of ${pixels} floor px off by more than 3/255 (worst ${worst}/255) away from shadow edges; in the 2-px edge band ${band.off} of ${band.pixels} off by more than 8/255; ${inShadow} floor px in the ray-traced shadow`,
+        `PBR + ${label}: ${off} of ${pixels} floor px off by more than 3/255 (worst ${worst}/255) away from shadow edges; in the ${radius}-px edge band ${band.off} of ${band.pixels} off by more than 8/255; ${inShadow} floor px in the ray-traced shadow, ${shadowCore} of them outside the band`,
       );
-      assert.ok(inShadow > 150, 'the shadow is too small to prove anything');
+      assert.ok(shadowCore > 50, 'the shadow outside the band is too small to prove anything');
       assert.ok(off <= pixels * 0.002, `${off} of ${pixels} floor px differ`);
     });
   }
