@@ -172,3 +172,31 @@ describe('PBRShading refuses bad input by name', () => {
     assert.ok(lit > 500);
   });
 });
+
+describe('PBR is left out where it is not declared', () => {
+  test('a scene without PBRShading compiles no PBR program; with it on one shape, one program more, and explain() says so', () => {
+    const build = (pbr: boolean) =>
+      new Scene([
+        new PointLight({ position: lightPosition }),
+        new Shape(sphere({ radius: 0.4 }), { material: { diffuse: [0.8, 0.2, 0.2] } }),
+        Transform.translate(0.9, 0, 0),
+        new Shape(sphere({ radius: 0.4 }), {
+          material: { diffuse: [0.2, 0.2, 0.8] },
+          attributes: pbr ? [new PBRShading({ metallic: 1, roughness: 0.3 })] : [],
+        }),
+      ]);
+    const count = (pbr: boolean) => {
+      const fresh = new Renderer(device);
+      fresh.render(build(pbr), camera);
+      const result = { programs: fresh.stats.programs, explain: fresh.explain() };
+      fresh.dispose();
+      return result;
+    };
+    const plain = count(false);
+    const withPbr = count(true);
+    console.log(`programs compiled: ${plain.programs} without PBR, ${withPbr.programs} with PBR on one shape`);
+    assert.equal(withPbr.programs, plain.programs + 1);
+    assert.doesNotMatch(plain.explain, /PBRShader/);
+    assert.match(withPbr.explain, /PBRShader for PBRShading draws 1 shape instance/);
+  });
+});
