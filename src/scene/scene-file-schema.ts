@@ -118,6 +118,25 @@ const values: Record<string, JsonObject> = {
     anyOf: [ref('texture-shorthand'), ref('node-use')],
   },
   strength: nonNegative('bump strength'),
+  metallic: unit('0 for a dielectric, 1 for a metal'),
+  roughness: unit('microfacet roughness: 0 mirror-like, 1 fully rough'),
+  metallicRoughnessMap: {
+    description:
+      'glTF metallic-roughness texture (B metallic, G roughness; the `type` may be left out) or a `use` of one',
+    anyOf: [ref('texture-shorthand'), ref('node-use')],
+  },
+  occlusionMap: {
+    description: 'ambient-occlusion texture (R; the `type` may be left out) or a `use` of one',
+    anyOf: [ref('texture-shorthand'), ref('node-use')],
+  },
+  occlusionStrength: unit('how much of the occlusion map applies'),
+  emissiveMap: {
+    description: 'emitted-colour texture (sRGB; the `type` may be left out) or a `use` of one',
+    anyOf: [ref('texture-shorthand'), ref('node-use')],
+  },
+  emissiveStrength: nonNegative('factor on the emitted colour'),
+  normalScale: number('factor on the normal map’s x and y', { minimum: 0, maximum: 8 }),
+  alphaCutoff: unit('alpha below which the surface is cut away (glTF MASK)'),
   'csg-union.left': ref('csg-operand'),
   'csg-union.right': ref('csg-operand'),
   'csg-intersection.left': ref('csg-operand'),
