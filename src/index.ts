@@ -136,7 +136,14 @@ export {
   HatchingShading,
   type HatchingShadingOptions,
 } from './scene/npr-shading.js';
-export { type JsonObject, type JsonValue, type LoadedScene, loadScene, saveScene } from './scene/scene-file.js';
+export {
+  type JsonObject,
+  type JsonValue,
+  type LoadedScene,
+  loadScene,
+  type SceneFileOptions,
+  saveScene,
+} from './scene/scene-file.js';
 export { Scene, type SceneOptions } from './scene/scene.js';
 export type { ShadowSettings, ShadowTechniqueName } from './scene/shadow-settings.js';
 export { ShadowCasting, type ShadowRole, type ShadowRoleOptions, Shadowed } from './scene/shadow.js';

@@ -53,6 +53,53 @@ function meshName(type: string, options: GeneratorOptions): string {
 const segments = (type: string, property: string, value: number, min: number): number =>
   integerInRange(type, property, value, min, 1 << 20);
 
+/**
+ * Most vertices one generated mesh may have (2^24, about 1 GB of vertex data in
+ * JavaScript arrays): beyond it a mistyped segment count would exhaust memory
+ * before anything could be drawn.
+ */
+export const MAX_GENERATED_VERTICES = 1 << 24;
+
+/** The vertex budget of the load in progress, charged by each generator before it allocates. */
+let loadBudget: { limit: number; used: number } | undefined;
+
+/**
+ * Runs `load` with a budget of `limit` generated vertices in all, so that a small
+ * file asking for huge meshes is refused before anything is allocated.
+ */
+export function withVertexBudget<T>(limit: number, load: () => T): T {
+  const outer = loadBudget;
+  loadBudget = { limit, used: 0 };
+  try {
+    return load();
+  } finally {
+    loadBudget = outer;
+  }
+}
+
+/** Charges `count` vertices of a mesh whose size `property` chose; refuses a mesh over either limit. */
+export function reserveVertices(subject: string, property: string, value: unknown, count: number): void {
+  const what = `${count.toLocaleString('en')} vertices`;
+  if (count > MAX_GENERATED_VERTICES)
+    invalid(
+      subject,
+      property,
+      `a size giving at most ${MAX_GENERATED_VERTICES.toLocaleString('en')} vertices, not ${what}`,
+      value,
+    );
+  if (!loadBudget) return;
+  if (loadBudget.used + count > loadBudget.limit) {
+    const before = loadBudget.used > 0 ? ` after ${loadBudget.used.toLocaleString('en')} already loaded` : '';
+    invalid(
+      subject,
+      property,
+      `a size within this load's budget of ${loadBudget.limit.toLocaleString('en')} vertices (the maxVertices option), not ${what}${before}`,
+      value,
+    );
+  }
+  loadBudget.used += count;
+}
+
 /** Options of `box`. */
 export interface BoxOptions extends GeneratorOptions {
   /** Edge length of a cube, the default for the three below; default 1. */
@@ -73,6 +120,7 @@ export function box(options: BoxOptions | number = {}): Mesh {
   const height = positiveNumber('box', 'height', o.height ?? size);
   const depth = positiveNumber('box', 'depth', o.depth ?? size);
   const half = [width / 2, height / 2, depth / 2];
+  reserveVertices('box', 'size', o.size, 24);
   const b = new MeshBuilder();
   // Per face: normal n and in-plane axes u, v with u × v = n, so the quad is CCW from outside.
   const faces: ReadonlyArray<readonly [number[], number[], number[]]> = [
@@ -132,6 +180,7 @@ export function sphere(options: SphereOptions = {}): Mesh {
   const radius = positiveNumber('sphere', 'radius', options.radius ?? 0.5);
   const w = segments('sphere', 'widthSegments', options.widthSegments ?? 32, 3);
   const h = segments('sphere', 'heightSegments', options.heightSegments ?? 16, 2);
+  reserveVertices('sphere', 'widthSegments', w, 2 * w + (h - 1) * (w + 1));
   const b = new MeshBuilder();
   const rows: number[][] = [];
   for (let iy = 0; iy <= h; iy++) {
@@ -205,6 +254,7 @@ export function cylinder(options: CylinderOptions = {}): Mesh {
   const radial = segments('cylinder', 'radialSegments', options.radialSegments ?? 32, 3);
   const capped = options.capped ?? true;
   if (typeof capped !== 'boolean') invalid('cylinder', 'capped', 'boolean', capped);
+  reserveVertices('cylinder', 'radialSegments', radial, 2 * (radial + 1) + (capped ? 2 * (radial + 1) : 0));
   const b = new MeshBuilder();
   const top: number[] = [],
     bottom: number[] = [];
@@ -238,6 +288,7 @@ export function cone(options: ConeOptions = {}): Mesh {
   const radius = positiveNumber('cone', 'radius', options.radius ?? 0.5);
   const height = positiveNumber('cone', 'height', options.height ?? 1);
   const radial = segments('cone', 'radialSegments', options.radialSegments ?? 32, 3);
+  reserveVertices('cone', 'radialSegments', radial, 3 * radial + 2);
   const b = new MeshBuilder();
   const slope = Math.hypot(height, radius);
   const normalAt = (phi: number): number[] => [
@@ -281,6 +332,7 @@ export function torus(options: TorusOptions = {}): Mesh {
   if (tube >= radius) invalid('torus', 'tube', `number < radius (${radius}), else the torus intersects itself`, tube);
   const radial = segments('torus', 'radialSegments', options.radialSegments ?? 16, 3);
   const tubular = segments('torus', 'tubularSegments', options.tubularSegments ?? 48, 3);
+  reserveVertices('torus', 'tubularSegments', tubular, (radial + 1) * (tubular + 1));
   const b = new MeshBuilder();
   const grid: number[][] = [];
   for (let i = 0; i <= tubular; i++) {
@@ -327,6 +379,7 @@ export function plane(options: PlaneOptions = {}): Facet {
   const height = positiveNumber('plane', 'height', options.height ?? 1);
   const ws = segments('plane', 'widthSegments', options.widthSegments ?? 1, 1);
   const hs = segments('plane', 'heightSegments', options.heightSegments ?? 1, 1);
+  reserveVertices('plane', 'widthSegments', ws, (ws + 1) * (hs + 1));
   const positions: number[] = [],
     normals: number[] = [],
     uvs: number[] = [],

@@ -267,16 +267,47 @@ function resolveResource(doc: JSONDocument, uri: string, warn: (message: string)
   return found;
 }
 
+/** Base64 digit values by character code; -1 for characters that are not digits. */
+const BASE64_DIGITS = (() => {
+  const table = new Int8Array(128).fill(-1);
+  const digits = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/';
+  for (let i = 0; i < digits.length; i++) table[digits.charCodeAt(i)] = i;
+  return table;
+})();
+
+/**
+ * Decodes the URI's base64 straight into bytes: no intermediate string or array per
+ * byte, so a large embedded buffer costs its own size in memory and no more.
+ */
 function decodeDataUri(uri: string, subject: string): Uint8Array<ArrayBuffer> {
   const comma = uri.indexOf(',');
   if (comma < 0 || !/;base64$/.test(uri.slice(0, comma)))
     throw new GLTFImportError(subject, 'has a data: URI that is not base64');
-  try {
-    const text = atob(uri.slice(comma + 1));
-    return Uint8Array.from(text, (c) => c.charCodeAt(0));
-  } catch {
-    throw new GLTFImportError(subject, 'has a data: URI whose base64 does not decode');
+  let end = uri.length;
+  while (end > comma + 1 && uri.charCodeAt(end - 1) === 61 /* = */) end--;
+  const digits = end - comma - 1;
+  if (digits % 4 === 1 || uri.length - end > 2)
+    throw new GLTFImportError(subject, 'has a data: URI whose base64 does not decode (wrong length)');
+  const bytes = new Uint8Array((digits * 3) >> 2);
+  let value = 0;
+  let bits = 0;
+  let out = 0;
+  for (let i = comma + 1; i < end; i++) {
+    const code = uri.charCodeAt(i);
+    const digit = code < 128 ? BASE64_DIGITS[code]! : -1;
+    if (digit < 0)
+      throw new GLTFImportError(
+        subject,
+        `has a data: URI whose base64 does not decode (character ${JSON.stringify(uri[i])} at ${i})`,
+      );
+    value = ((value << 6) | digit) & 0xffffff;
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      bytes[out++] = (value >> bits) & 0xff;
+    }
   }
+  return bytes;
 }
 
 /**

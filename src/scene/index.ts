@@ -70,7 +70,14 @@ export {
   SceneError,
   SceneFileError,
 } from './errors.js';
-export { loadScene, saveScene, type JsonObject, type JsonValue, type LoadedScene } from './scene-file.js';
+export {
+  loadScene,
+  saveScene,
+  type JsonObject,
+  type JsonValue,
+  type LoadedScene,
+  type SceneFileOptions,
+} from './scene-file.js';
 export * from './builder.js';
 export { Silhouette, type SilhouetteOptions } from './silhouette.js';
 export { Halo, type HaloOptions } from './halo.js';

@@ -10,7 +10,7 @@ import { Attribute } from './attribute.js';
 import { type Camera, OrthographicCamera, PerspectiveCamera } from './camera.js';
 import { GeometryError, InvalidValueError, SceneError, SceneFileError } from './errors.js';
 import { Facet } from './facet.js';
-import { box, cone, cylinder, plane, sphere, torus } from './generators.js';
+import { box, cone, cylinder, plane, reserveVertices, sphere, torus, withVertexBudget } from './generators.js';
 import type { GlobalEffect } from './global-effects.js';
 import { effectFileTypes } from './global-effect-file-types.js';
 import { Group } from './group.js';
@@ -264,7 +264,8 @@ class SceneLoader {
   #effect(json: unknown, path: string): GlobalEffect {
     const f = object(json, path);
     const type = f.type;
-    const fileType = typeof type === 'string' ? effectFileTypes[type] : undefined;
+    const fileType =
+      typeof type === 'string' && Object.hasOwn(effectFileTypes, type) ? effectFileTypes[type] : undefined;
     if (!fileType) {
       throw new SceneFileError(
         `${path}.type`,
@@ -278,9 +279,10 @@ class SceneLoader {
   /** A style sheet: style name → list of silhouette, halo and texture-edges nodes. */
   #highlightStyles(json: unknown, path: string): HighlightStyles {
     const f = object(json, path);
+    // Defined, not assigned: a style named `__proto__` must be a style, not a prototype.
     const styles: Record<string, PhysicalHighlight[]> = {};
     for (const [style, list] of Object.entries(f)) {
-      styles[style] = array(list, `${path}.${style}`).map((a, i) => {
+      const value = array(list, `${path}.${style}`).map((a, i) => {
         const node = this.#node(a, `${path}.${style}[${i}]`);
         if (!(node instanceof Silhouette || node instanceof Halo || node instanceof TextureEdges)) {
           throw new SceneFileError(
@@ -290,6 +292,7 @@ class SceneLoader {
         }
         return node;
       });
+      Object.defineProperty(styles, style, { value, enumerable: true, writable: true, configurable: true });
     }
     return construct(path, () => new HighlightStyles(styles));
   }
@@ -692,9 +695,11 @@ function loadGeometry(json: unknown, path: string): Mesh {
       if (f.positions === undefined) throw new SceneFileError(`${path}.positions`, 'missing; a mesh needs positions');
       const read = (key: string): number[] | undefined =>
         f[key] === undefined ? undefined : numbers(f[key], `${path}.${key}`, false);
+      const positions = read('positions')!;
+      construct(path, () => reserveVertices('mesh', 'positions', positions, Math.floor(positions.length / 3)));
       const data = {
         name: as<string | undefined>(f.name),
-        positions: read('positions')!,
+        positions,
         normals: read('normals'),
         uvs: read('uvs'),
         tangents: read('tangents'),
@@ -708,12 +713,26 @@ function loadGeometry(json: unknown, path: string): Mesh {
   }
 }
 
+/** Limits of one `loadScene`, checked before anything is allocated. */
+export interface SceneFileOptions {
+  /**
+   * Most vertices the file's meshes may have in all, generated or listed; default
+   * 1,048,576. A file over it is refused with a `SceneFileError` naming the mesh.
+   */
+  maxVertices?: number;
+}
+
+const DEFAULT_MAX_VERTICES = 1 << 20;
+
 /**
  * Reads a scene file (parsed JSON). Throws `SceneFileError` naming the JSON path of
  * the first problem.
  */
-export function loadScene(json: unknown): LoadedScene {
-  return new SceneLoader().load(json);
+export function loadScene(json: unknown, options: SceneFileOptions = {}): LoadedScene {
+  const limit = options.maxVertices ?? DEFAULT_MAX_VERTICES;
+  if (!Number.isInteger(limit) || limit < 0)
+    throw new InvalidValueError('loadScene', 'maxVertices', `expected integer ≥ 0, got ${describe(limit)}`);
+  return withVertexBudget(limit, () => new SceneLoader().load(json));
 }
 
 /** Writes one scene; all state of one save. */

@@ -146,7 +146,7 @@ export function knownOptions(
   for (const [key, value] of Object.entries(options)) {
     // An option set to undefined is an option not given, as in the constructors' defaults.
     if (keys.includes(key) || value === undefined) continue;
-    const hint = hints[key];
+    const hint = Object.hasOwn(hints, key) ? hints[key] : undefined;
     fail(
       subject,
       property ? `${property}.${key}` : key,

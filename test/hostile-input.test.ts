@@ -1,0 +1,174 @@
+/**
+ * Input a careless or hostile user may give: prototype names where the loader looks
+ * names up, tiny files asking for huge meshes, and large embedded glTF buffers. Each
+ * case is refused with a typed error naming its JSON path, or loaded within a memory
+ * bound, instead of a raw JavaScript error, minutes of work or gigabytes.
+ */
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+import { loadGLTF } from '../src/gltf-node.js';
+import { SceneError, SceneFileError } from '../src/scene/errors.js';
+import {
+  box,
+  cone,
+  cylinder,
+  MAX_GENERATED_VERTICES,
+  plane,
+  sphere,
+  torus,
+  withVertexBudget,
+} from '../src/scene/generators.js';
+import { HighlightStyles } from '../src/scene/highlight.js';
+import { Material } from '../src/scene/material.js';
+import { loadScene } from '../src/scene/scene-file.js';
+
+const PROTOTYPE_KEYS = ['constructor', '__proto__', 'toString', 'hasOwnProperty', 'valueOf', 'isPrototypeOf'];
+
+/** Parses, so that `__proto__` is an own key as in a file, not the literal's prototype. */
+const file = (text: string): unknown => JSON.parse(text);
+
+test('prototype names as types, keys and values are refused with SceneFileError naming the path', () => {
+  for (const key of PROTOTYPE_KEYS) {
+    const k = JSON.stringify(key);
+    const cases: [string, string][] = [
+      [`{"effects":[{"type":${k}}]}`, 'scene.effects[0].type'],
+      [`{"children":[{"type":${k}}]}`, 'scene.children[0].type'],
+      [`{"children":[{"type":"shape","geometry":{"type":${k}}}]}`, 'scene.children[0].geometry.type'],
+      [`{"children":[{"type":"group",${k}:1}]}`, `scene.children[0].${key}`],
+      [`{"camera":{"type":${k}}}`, 'scene.camera.type'],
+      [`{"children":[{"type":"use","ref":${k}}]}`, 'scene.children[0].ref'],
+      [`{"transparency":${k}}`, 'scene.transparency'],
+    ];
+    for (const [text, path] of cases) {
+      assert.throws(
+        () => loadScene(file(text)),
+        (e: unknown) => e instanceof SceneFileError && e.path.startsWith(path),
+        `${text} is refused at ${path}`,
+      );
+    }
+  }
+});
+
+test('a style named like a prototype key is a style, not a prototype', () => {
+  const loaded = loadScene(file('{"highlightStyles":{"__proto__":[{"type":"halo"}],"constructor":[]}}'));
+  const sheet = loaded.scene.highlightStyles;
+  assert.ok(sheet instanceof HighlightStyles);
+  assert.deepEqual([...sheet.styles].sort(), ['__proto__', 'constructor']);
+});
+
+test('an option named like a prototype key gets no hint from Object.prototype', () => {
+  assert.throws(
+    () => new Material(file('{"constructor":1}') as never),
+    (e: unknown) => e instanceof SceneError && !/native code|function/.test(e.message) && /constructor/.test(e.message),
+  );
+});
+
+test('the 83-byte file asking for a 100,000-segment sphere is refused before it allocates', () => {
+  const text = '{"children":[{"type":"shape","geometry":{"type":"sphere","widthSegments":100000}}]}';
+  assert.equal(text.length, 83);
+  const start = performance.now();
+  assert.throws(
+    () => loadScene(file(text)),
+    (e: unknown) =>
+      e instanceof SceneFileError &&
+      e.path === 'scene.children[0].geometry.widthSegments' &&
+      /1,048,576 vertices \(the maxVertices option\), not 1,700,015 vertices/.test(e.message),
+  );
+  console.log(`refused in ${(performance.now() - start).toFixed(1)} ms`);
+  // The budget is the whole file's: two meshes within it one by one can exceed it together.
+  const two = {
+    children: [0, 1].map(() => ({ type: 'shape', geometry: { type: 'plane', widthSegments: 20, heightSegments: 20 } })),
+  };
+  assert.throws(
+    () => loadScene(two, { maxVertices: 600 }),
+    /scene\.children\[1\]\.geometry\.widthSegments: .*budget of 600 vertices.*after 441 already loaded/,
+  );
+  assert.doesNotThrow(() => loadScene(two, { maxVertices: 882 }));
+  const listed = { children: [{ type: 'shape', geometry: { type: 'mesh', positions: new Array(30).fill(0) } }] };
+  assert.throws(
+    () => loadScene(listed, { maxVertices: 9 }),
+    (e: unknown) => e instanceof SceneFileError && e.path === 'scene.children[0].geometry.positions',
+  );
+});
+
+test('each generator charges exactly the vertices it makes', () => {
+  const makers: [string, () => { positions: Float32Array }][] = [
+    ['box', () => box()],
+    ['sphere', () => sphere({ widthSegments: 7, heightSegments: 5 })],
+    ['cylinder', () => cylinder({ radialSegments: 9 })],
+    ['open cylinder', () => cylinder({ radialSegments: 9, capped: false })],
+    ['cone', () => cone({ radialSegments: 11 })],
+    ['torus', () => torus({ radialSegments: 5, tubularSegments: 13 })],
+    ['plane', () => plane({ widthSegments: 4, heightSegments: 3 })],
+  ];
+  for (const [name, make] of makers) {
+    const count = make().positions.length / 3;
+    assert.doesNotThrow(() => withVertexBudget(count, make), `${name} fits a budget of its ${count} vertices`);
+    assert.throws(() => withVertexBudget(count - 1, make), /maxVertices/, `${name} does not fit ${count - 1}`);
+  }
+  // Outside a load only the per-mesh limit applies.
+  assert.throws(
+    () => sphere({ widthSegments: 1 << 20, heightSegments: 1 << 10 }),
+    (e: unknown) => {
+      return e instanceof SceneError && e.message.includes(MAX_GENERATED_VERTICES.toLocaleString('en'));
+    },
+  );
+});
+
+/** A triangle's positions at `offset` in a buffer of `offset + 36 + tail` bytes, embedded as base64. */
+function triangleGLTF(offset: number, tail: number, unpadded = false): { json: string; positions: number[] } {
+  const positions = [0.25, 0, -1, 1, 0.5, 0, 0, 1, 0.75];
+  const n = offset + 36 + tail;
+  const bytes = new Uint8Array(n);
+  for (let i = 0; i < n; i++) bytes[i] = (i * 151 + 7) & 255;
+  bytes.set(new Uint8Array(new Float32Array(positions).buffer), offset);
+  let base64 = Buffer.from(bytes).toString('base64');
+  if (unpadded) base64 = base64.replace(/=+$/, '');
+  const gltf = {
+    asset: { version: '2.0' },
+    buffers: [{ byteLength: n, uri: `data:application/octet-stream;base64,${base64}` }],
+    bufferViews: [{ buffer: 0, byteOffset: offset, byteLength: 36 }],
+    accessors: [{ bufferView: 0, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, -1], max: [1, 1, 0.75] }],
+    meshes: [{ primitives: [{ attributes: { POSITION: 0 } }] }],
+    nodes: [{ mesh: 0 }],
+    scenes: [{ nodes: [0] }],
+    scene: 0,
+  };
+  return { json: JSON.stringify(gltf), positions };
+}
+
+test('data: URIs decode exactly, padded or not, at every length', async () => {
+  // Three tails give the three lengths modulo 3, so every kind of final base64 group.
+  for (const offset of [0, 4, 8]) {
+    for (const tail of [0, 1, 2]) {
+      for (const unpadded of [false, true]) {
+        const { json, positions } = triangleGLTF(offset, tail, unpadded);
+        const imported = await loadGLTF(new TextEncoder().encode(json));
+        assert.deepEqual([...imported.meshes[0]!.positions], positions, `offset ${offset}, tail ${tail}`);
+      }
+    }
+  }
+  const broken = triangleGLTF(0, 0).json.replace(/base64,./, 'base64,*');
+  await assert.rejects(loadGLTF(new TextEncoder().encode(broken)), /buffers\[0\].*does not decode \(character "\*"/);
+});
+
+test('a 64 MB data: URI loads with peak memory at most 3× its size', async () => {
+  const { json } = triangleGLTF(0, 48 * 1024 * 1024);
+  const source = new TextEncoder().encode(json);
+  const gc = (globalThis as { gc?: () => void }).gc;
+  gc?.();
+  const base = process.memoryUsage().rss;
+  let peak = base;
+  const sampler = setInterval(() => {
+    peak = Math.max(peak, process.memoryUsage().rss);
+  }, 2);
+  const imported = await loadGLTF(source);
+  peak = Math.max(peak, process.memoryUsage().rss);
+  clearInterval(sampler);
+  assert.equal(imported.meshes.length, 1);
+  const ratio = (peak - base) / source.byteLength;
+  console.log(
+    `${(source.byteLength / 2 ** 20).toFixed(1)} MB file: peak memory growth ${((peak - base) / 2 ** 20).toFixed(0)} MB, ${ratio.toFixed(2)}× the file`,
+  );
+  assert.ok(ratio <= 3, `peak growth ${ratio.toFixed(2)}× the file, bound 3×`);
+});
