@@ -26,3 +26,6 @@ export function startServer(options: StartServerOptions): Promise<RunningServer>
 
 /** The MIME type served for a file name. */
 export function mimeType(path: string): string;
+
+/** The content security policy sent with the files of the served root. */
+export const GALLERY_CSP: string;

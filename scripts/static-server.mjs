@@ -1,7 +1,7 @@
 // A small static file server for the demos and the browser tests (node:http only, so
 // `npm start` and the tests need no server dependency).
 import { createReadStream } from 'node:fs';
-import { stat } from 'node:fs/promises';
+import { realpath, stat } from 'node:fs/promises';
 import { createServer } from 'node:http';
 import { extname, join, normalize, resolve, sep } from 'node:path';
 
@@ -27,6 +27,22 @@ const mimeTypes = {
   '.wasm': 'application/wasm',
 };
 
+/**
+ * The gallery's content security policy: its own scripts only, no plugins, no
+ * framing. Styles may be inline (pages set them from script); images may be data:
+ * and blob: URLs (textures and glTF images a user drops in).
+ */
+export const GALLERY_CSP = [
+  "default-src 'self'",
+  "script-src 'self'",
+  "style-src 'self' 'unsafe-inline'",
+  "img-src 'self' data: blob:",
+  "connect-src 'self' data: blob:",
+  "object-src 'none'",
+  "base-uri 'self'",
+  "frame-ancestors 'none'",
+].join('; ');
+
 /** The MIME type for a file name; unknown extensions are served as bytes. */
 export function mimeType(path) {
   return mimeTypes[extname(path).toLowerCase()] ?? 'application/octet-stream';
@@ -36,7 +52,10 @@ export function mimeType(path) {
  * Starts serving `root` on 127.0.0.1. `port: 0` picks a free port (for tests).
  * A directory request serves its index.html; a directory without a trailing slash is
  * redirected so that the page's relative URLs resolve inside it. `mounts` serves other
- * folders under URL prefixes, e.g. `{ '/api/': 'docs/api' }`.
+ * folders under URL prefixes, e.g. `{ '/api/': 'docs/api' }`. Nothing outside a served
+ * folder is sent, not even through a symbolic link inside it; every response says
+ * `nosniff`, and files of `root` carry the gallery's CSP (the API reference under a
+ * mount is generated with inline scripts, so it carries none).
  * @param {{ port?: number, root: string, mounts?: Record<string, string>, log?: (line: string) => void }} options
  * @returns {Promise<{ url: string, port: number, close(): Promise<void> }>}
  */
@@ -44,7 +63,11 @@ export function startServer({ port = 8080, root, mounts = {}, log }) {
   const mounted = Object.entries(mounts).map(([prefix, dir]) => [prefix, resolve(dir)]);
   const server = createServer(async (req, res) => {
     const send = (status, body, headers = {}) => {
-      res.writeHead(status, { 'content-type': 'text/plain; charset=utf-8', ...headers });
+      res.writeHead(status, {
+        'content-type': 'text/plain; charset=utf-8',
+        'x-content-type-options': 'nosniff',
+        ...headers,
+      });
       res.end(body);
       log?.(`${status} ${req.method} ${req.url}`);
     };
@@ -67,9 +90,15 @@ export function startServer({ port = 8080, root, mounts = {}, log }) {
         file = join(file, 'index.html');
         info = await stat(file);
       }
+      // The path check above sees names only; a link inside the folder may point anywhere.
+      const real = await realpath(file);
+      const realRoot = await realpath(rootDir);
+      if (!real.startsWith(realRoot + sep)) return send(403, 'forbidden\n');
       res.writeHead(200, {
         'content-type': mimeType(file),
         'content-length': info.size,
+        'x-content-type-options': 'nosniff',
+        ...(prefix === '/' ? { 'content-security-policy': GALLERY_CSP } : {}),
         // Demos are rebuilt while the server runs; never let the browser serve a stale bundle.
         'cache-control': 'no-store',
       });
