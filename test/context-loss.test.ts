@@ -75,4 +75,37 @@ describe('context loss and restore', () => {
     assert.equal(device.resources.count(), 0, 'dispose frees everything the renderer made');
     device.dispose();
   });
+
+  test('a loss in the middle of a frame ends the frame quietly; the next frames after restore are right', () => {
+    const device = createHeadlessDevice(64, 64);
+    const renderer = new Renderer(device);
+    const scene = testScene();
+    renderer.render(scene, camera);
+    const before = device.readPixels();
+
+    // The driver resets after the frame's second draw call.
+    const gl = device.gl as unknown as Record<'drawElements' | 'drawArrays', (...args: unknown[]) => void>;
+    let draws = 0;
+    for (const name of ['drawElements', 'drawArrays'] as const) {
+      const draw = gl[name].bind(gl);
+      gl[name] = (...args: unknown[]) => {
+        draw(...args);
+        if (++draws === 2) device.simulateContextLoss();
+      };
+    }
+    let lostEvents = 0;
+    device.onLost(() => lostEvents++);
+    assert.doesNotThrow(() => renderer.render(scene, camera), 'the loss does not escape render()');
+    assert.equal(draws, 2, 'the frame stopped drawing at the loss');
+    assert.equal(lostEvents, 1);
+    assert.doesNotThrow(() => renderer.render(scene, camera), 'frames while lost do nothing');
+
+    device.simulateContextRestore();
+    renderer.render(scene, camera);
+    const differing = differingPixels(before, device.readPixels());
+    console.log(`loss mid-frame, then restore: ${differing} of ${64 * 64} pixels differ`);
+    assert.equal(differing, 0);
+    renderer.dispose();
+    device.dispose();
+  });
 });

@@ -126,12 +126,24 @@ export class CoreRenderer {
   }
 
   /**
-   * Renders `scene` as seen by `camera`. Does nothing while the context is lost.
+   * Renders `scene` as seen by `camera`. Does nothing while the context is lost; a
+   * loss during the frame ends the frame quietly (`device.onLost` hears of it), so a
+   * render loop goes on and draws again once the context is restored.
    * Throws `InvalidValueError` naming the node and property, before drawing, when a
    * transform, light or the camera yields values beyond float32, and a
    * `PassPlanningError` naming both effects when declared effects cannot be combined.
    */
   render(scene: Scene, camera: Camera, options: RenderOptions = {}): void {
+    try {
+      this.renderFrame(scene, camera, options);
+    } catch (error) {
+      // Once the context is gone every GL call may fail (ContextLostError, or headless-gl's
+      // own "Invalid GL context"): the frame is void, and a real fault recurs after restore.
+      if (!this.device.lost) throw error;
+    }
+  }
+
+  private renderFrame(scene: Scene, camera: Camera, options: RenderOptions): void {
     const { device } = this;
     if (device.lost) return;
     let { declared, inspection } = this.inspect(scene);
