@@ -9,7 +9,7 @@
 export { type BrowserDeviceOptions, createBrowserDevice } from './gl/browser-context.js';
 export type { Capabilities } from './gl/capabilities.js';
 export type { GLDevice } from './gl/device.js';
-export { ContextLostError, GLError, WebGL2UnavailableError } from './gl/errors.js';
+export { ContextLostError, DeviceLimitError, GLError, WebGL2UnavailableError } from './gl/errors.js';
 export {
   type AccumulationEffect,
   type AccumulationOptions,

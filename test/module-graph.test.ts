@@ -113,7 +113,7 @@ describe('module graph', () => {
       'startRenderLoop',
     ]);
     assert.ok(counts.index! <= 80, `effectgraph exports ${counts.index} runtime names`);
-    assert.equal(counts.index, 78, "a change to the main entry's size is made on purpose: update this count with it");
+    assert.equal(counts.index, 79, "a change to the main entry's size is made on purpose: update this count with it");
     const main = await import(join(dist, 'index.js'));
     for (const internal of [
       'StateCache',

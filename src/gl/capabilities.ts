@@ -25,6 +25,8 @@ export interface Capabilities {
   readonly maxTextureSize: number;
   /** `MAX_DRAW_BUFFERS`: colour attachments one pass can write. */
   readonly maxDrawBuffers: number;
+  /** `MAX_FRAGMENT_UNIFORM_VECTORS`: vec4 uniform slots of one fragment shader (WebGL2 guarantees 224). */
+  readonly maxFragmentUniformVectors: number;
   /** `MAX_SAMPLES` of multisampled renderbuffers. */
   readonly maxSamples: number;
   /** Stencil bits of the default framebuffer (the canvas). */
@@ -53,6 +55,7 @@ export function detectCapabilities(gl: WebGL2RenderingContext): Capabilities {
     synchronousOcclusionQueries: probeSynchronousQueries(gl),
     maxTextureSize: Number(gl.getParameter(gl.MAX_TEXTURE_SIZE)),
     maxDrawBuffers: Number(gl.getParameter(gl.MAX_DRAW_BUFFERS)),
+    maxFragmentUniformVectors: Number(gl.getParameter(gl.MAX_FRAGMENT_UNIFORM_VECTORS)),
     maxSamples: Number(gl.getParameter(gl.MAX_SAMPLES)),
     stencilBits: Number(gl.getParameter(gl.STENCIL_BITS)),
     depthBits: Number(gl.getParameter(gl.DEPTH_BITS)),

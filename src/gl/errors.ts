@@ -36,3 +36,21 @@ export class ShaderCompileError extends GLError {
 
 /** A framebuffer is incomplete; the message names the target and the status. */
 export class FramebufferIncompleteError extends GLError {}
+
+/**
+ * The scene asks for more than this GPU can do: a texture wider than
+ * `MAX_TEXTURE_SIZE`, more lights on one shape than its shader's uniforms hold. The
+ * message names the node, the GL limit and both numbers; nothing was allocated for it.
+ */
+export class DeviceLimitError extends GLError {
+  constructor(
+    /** The node at fault, as its label (`Texture "sky"`, `Shape "floor"`). */
+    readonly subject: string,
+    /** The GL limit, e.g. `MAX_TEXTURE_SIZE`. */
+    readonly limit: string,
+    /** What the scene asks for and what the limit allows, in words. */
+    detail: string,
+  ) {
+    super(`${subject}: ${detail} (${limit})`);
+  }
+}

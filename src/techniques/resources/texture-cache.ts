@@ -1,4 +1,5 @@
 import type { GLDevice } from '../../gl/device.js';
+import { DeviceLimitError } from '../../gl/errors.js';
 import { GpuTexture } from '../../gl/texture.js';
 import { isTexturePixels, type Texture } from '../../scene/texture.js';
 
@@ -31,6 +32,14 @@ export class TextureCache {
       return cached.texture;
     }
     if (texture.width === 0 || texture.height === 0) return null;
+    const max = this.device.capabilities.maxTextureSize;
+    if (texture.width > max || texture.height > max) {
+      throw new DeviceLimitError(
+        texture.label(),
+        'MAX_TEXTURE_SIZE',
+        `${texture.width}×${texture.height} texels, and this GPU's textures have at most ${max} per side; scale the image down`,
+      );
+    }
     cached?.texture.dispose();
     const source = texture.source;
     const gpu = new GpuTexture(this.device, {

@@ -4,6 +4,7 @@
  * ambient and emissive) and single-light passes (one light's contribution only, to
  * be added onto the frame), with per-fragment Blinn-Phong.
  */
+import { assertLightUniformsFit } from './light-uniform-limit.js';
 import { mat3, mat4 } from 'gl-matrix';
 import { composeStandardProgram, standardFeatureKey, type StandardFeatures } from '../../shaders/standard-program.js';
 import type { GpuProgram, UniformValue } from '../../gl/program.js';
@@ -144,9 +145,10 @@ export class StandardShader extends Shader {
       ...(options.peel ? { depthPeel: true } : {}),
       ...(instances ? { instanced: true } : {}),
     };
-    const program = this.resources.programs.get(standardFeatureKey(features), () =>
-      composeStandardProgram(features, options.shadow?.chunks ?? shadowed[0]?.lookup.chunks),
-    );
+    const program = this.resources.programs.get(standardFeatureKey(features), () => {
+      assertLightUniformsFit(this.resources.device, shape, lights.counts);
+      return composeStandardProgram(features, options.shadow?.chunks ?? shadowed[0]?.lookup.chunks);
+    });
     program.use();
     const single = options.singleLight !== undefined;
     const scratch = this.scratch;
