@@ -6,7 +6,15 @@
  */
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadGLTF } from '../src/gltf-node.js';
+import { Renderer } from '../src/renderer.js';
+import { PerspectiveCamera } from '../src/scene/camera.js';
+import { Group } from '../src/scene/group.js';
+import { DirectionalLight } from '../src/scene/light.js';
+import type { SceneNode } from '../src/scene/node.js';
+import { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
 import { SceneError, SceneFileError } from '../src/scene/errors.js';
 import {
   box,
@@ -20,7 +28,7 @@ import {
 } from '../src/scene/generators.js';
 import { HighlightStyles } from '../src/scene/highlight.js';
 import { Material } from '../src/scene/material.js';
-import { loadScene } from '../src/scene/scene-file.js';
+import { loadScene, saveScene } from '../src/scene/scene-file.js';
 
 const PROTOTYPE_KEYS = ['constructor', '__proto__', 'toString', 'hasOwnProperty', 'valueOf', 'isPrototypeOf'];
 
@@ -171,4 +179,47 @@ test('a 64 MB data: URI loads with peak memory at most 3× its size', async () =
     `${(source.byteLength / 2 ** 20).toFixed(1)} MB file: peak memory growth ${((peak - base) / 2 ** 20).toFixed(0)} MB, ${ratio.toFixed(2)}× the file`,
   );
   assert.ok(ratio <= 3, `peak growth ${ratio.toFixed(2)}× the file, bound 3×`);
+});
+
+test('a 100,000-deep chain of groups builds, saves, loads and renders like the shape alone', () => {
+  const depth = 100_000;
+  let start = performance.now();
+  let node: SceneNode = new Shape(box(), { name: 'deep box' });
+  for (let i = 0; i < depth; i++) node = new Group([node]);
+  const scene = new Scene([new DirectionalLight({ direction: [-0.3, -1, -0.6] }), node]);
+  const built = performance.now() - start;
+  start = performance.now();
+  const saved = saveScene(scene);
+  const savedMs = performance.now() - start;
+  start = performance.now();
+  // The saved object itself: JSON.stringify recurses, JSON.parse does not (a 100,000-deep text parses).
+  const loaded = loadScene(saved).scene;
+  const loadedMs = performance.now() - start;
+  const camera = new PerspectiveCamera({ position: [1.6, 1.3, 2.4], target: [0, 0, 0], near: 0.5, far: 20 });
+  const device = createHeadlessDevice(40, 40);
+  const renderer = new Renderer(device);
+  const image = (s: Scene): Uint8Array => {
+    renderer.render(s, camera);
+    return device.readPixels();
+  };
+  const flat = image(new Scene([new DirectionalLight({ direction: [-0.3, -1, -0.6] }), new Shape(box())]));
+  start = performance.now();
+  const deep = image(scene);
+  const renderedMs = performance.now() - start;
+  const reloaded = image(loaded);
+  console.log(
+    `${depth} deep: built in ${built.toFixed(0)} ms, saved ${savedMs.toFixed(0)} ms, loaded ${loadedMs.toFixed(0)} ms, rendered ${renderedMs.toFixed(0)} ms`,
+  );
+  assert.ok(
+    flat.some((v, i) => i % 4 !== 3 && v > 0),
+    'the box is drawn',
+  );
+  assert.deepEqual(deep, flat, 'the deep chain renders as the shape alone');
+  assert.deepEqual(reloaded, flat, 'the saved and loaded chain renders as the shape alone');
+  // Changes deep down still reach the top: the version tracking is a loop too.
+  const before = scene.deepVersion();
+  (node as Group).children[0]!.name = 'renamed';
+  assert.notEqual(scene.deepVersion(), before);
+  renderer.dispose();
+  device.dispose();
 });

@@ -21,8 +21,11 @@ export const dependents = Symbol('dependents');
 
 /** Something that contains parts and must learn when one of them changes. */
 export interface ChangeListener {
-  /** Called by a part when it changed, with the stamp of the change. */
-  [partChanged](stamp: number): void;
+  /**
+   * Called when a part changed, with the stamp of the change: adopts it and returns
+   * its own containers to pass it on to, or undefined when it had the stamp already.
+   */
+  [partChanged](stamp: number): Dependents | undefined;
 }
 
 /**
@@ -44,8 +47,14 @@ export class Dependents {
     else this.#counts.set(listener, count - 1);
   }
 
-  /** Passes a change stamp up to every container. */
+  /** Passes a change stamp up to every container, and theirs: a loop, so any depth of nesting works. */
   notify(stamp: number): void {
-    for (const listener of this.#counts.keys()) listener[partChanged](stamp);
+    const pending: Dependents[] = [this];
+    while (pending.length > 0) {
+      for (const listener of pending.pop()!.#counts.keys()) {
+        const next = listener[partChanged](stamp);
+        if (next) pending.push(next);
+      }
+    }
   }
 }

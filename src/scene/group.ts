@@ -15,7 +15,10 @@ export class Group extends SceneNode {
   constructor(children: readonly SceneNode[] = [], options: NodeOptions = {}) {
     super(options);
     if (new.target === Group) knownOptions(this, options, ['name']);
-    this.#attach(children);
+    // A group being made is inside nothing yet, so no child can contain it: no cycle
+    // search, which would make building a deep chain quadratic.
+    for (const node of children) if (!(node instanceof SceneNode)) invalid(this, 'children', 'a SceneNode', node);
+    this.#push(children);
   }
 
   /** @inheritdoc */
@@ -65,6 +68,10 @@ export class Group extends SceneNode {
   /** Validates all nodes first, so a bad one leaves the group unchanged. */
   #attach(nodes: readonly SceneNode[]): void {
     for (const node of nodes) this.#check(node);
+    this.#push(nodes);
+  }
+
+  #push(nodes: readonly SceneNode[]): void {
     for (const node of nodes) {
       this.#children.push(node);
       node[dependents].add(this);

@@ -71,13 +71,14 @@ export abstract class SceneNode implements ChangeListener {
   /** Records a mutation of this node's own state; every setter calls it. */
   protected touch(): void {
     this.#version++;
-    this[partChanged](nextStamp());
+    const stamp = nextStamp();
+    this[partChanged](stamp)?.notify(stamp);
   }
 
-  /** @internal A contained part changed: adopt its stamp and pass it on. */
-  [partChanged](stamp: number): void {
-    if (this.#deepStamp === stamp) return;
+  /** @internal A contained part changed: adopt its stamp; the containers to pass it on to. */
+  [partChanged](stamp: number): Dependents | undefined {
+    if (this.#deepStamp === stamp) return undefined;
     this.#deepStamp = stamp;
-    this[dependents].notify(stamp);
+    return this[dependents];
   }
 }

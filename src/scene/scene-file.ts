@@ -163,6 +163,10 @@ type Fields = Record<string, unknown>;
 /** Takes the value as the constructor's option type; the constructor validates it. */
 const as = <T>(value: unknown): T => value as T;
 
+function isFields(value: unknown): value is Fields {
+  return typeof value === 'object' && value !== null && !Array.isArray(value);
+}
+
 function object(value: unknown, path: string): Fields {
   if (typeof value !== 'object' || value === null || Array.isArray(value)) {
     throw new SceneFileError(path, `expected an object, got ${describe(value)}`);
@@ -297,28 +301,33 @@ class SceneLoader {
     return construct(path, () => new HighlightStyles(styles));
   }
 
-  /** Finds every `id` first, so `use` and `beacon` may refer forwards. */
+  /** Finds every `id` first, so `use` and `beacon` may refer forwards; a loop, so any depth works. */
   #collectIds(list: unknown, path: string): void {
-    if (!Array.isArray(list)) return;
-    for (const [i, item] of list.entries()) this.#collectId(item, `${path}[${i}]`);
-  }
-
-  #collectId(item: unknown, path: string, impliedType?: string): void {
-    if (typeof item !== 'object' || item === null || Array.isArray(item)) return;
-    const fields = item as Fields;
-    if (typeof fields.id === 'string') {
-      const earlier = this.#ids.get(fields.id);
-      if (earlier)
-        throw new SceneFileError(`${path}.id`, `duplicate id ${describe(fields.id)} (first used at ${earlier.path})`);
-      this.#ids.set(fields.id, { json: fields, path, impliedType });
+    const pending: { item: unknown; path: string; impliedType?: string }[] = [];
+    const pushList = (items: unknown, at: string): void => {
+      if (!Array.isArray(items)) return;
+      for (let i = items.length - 1; i >= 0; i--) pending.push({ item: items[i], path: `${at}[${i}]` });
+    };
+    pushList(list, path);
+    while (pending.length > 0) {
+      const { item, path: at, impliedType } = pending.pop()!;
+      if (!isFields(item)) continue;
+      if (typeof item.id === 'string') {
+        const earlier = this.#ids.get(item.id);
+        if (earlier)
+          throw new SceneFileError(`${at}.id`, `duplicate id ${describe(item.id)} (first used at ${earlier.path})`);
+        this.#ids.set(item.id, { json: item, path: at, impliedType });
+      }
+      pending.push(
+        { item: item.right, path: `${at}.right` },
+        { item: item.left, path: `${at}.left` },
+        { item: item.normalMap, path: `${at}.normalMap`, impliedType: 'texture' },
+        { item: item.stroke, path: `${at}.stroke`, impliedType: 'texture' },
+        { item: item.material, path: `${at}.material`, impliedType: 'material' },
+      );
+      pushList(item.attributes, `${at}.attributes`);
+      pushList(item.children, `${at}.children`);
     }
-    this.#collectIds(fields.children, `${path}.children`);
-    this.#collectIds(fields.attributes, `${path}.attributes`);
-    this.#collectId(fields.material, `${path}.material`, 'material');
-    this.#collectId(fields.stroke, `${path}.stroke`, 'texture');
-    this.#collectId(fields.normalMap, `${path}.normalMap`, 'texture');
-    this.#collectId(fields.left, `${path}.left`);
-    this.#collectId(fields.right, `${path}.right`);
   }
 
   #reference(ref: unknown, path: string): SceneNode {
@@ -349,6 +358,7 @@ class SceneLoader {
     if (fields.id !== undefined && typeof fields.id !== 'string') {
       throw new SceneFileError(`${path}.id`, `expected string, got ${describe(fields.id)}`);
     }
+    this.#buildNestedFirst(fields, path);
     this.#building.add(fields);
     const node = this.#build(type, fields, path);
     this.#building.delete(fields);
@@ -539,6 +549,27 @@ class SceneLoader {
       }
       default:
         return this.#placedLight(type, f, path);
+    }
+  }
+
+  /**
+   * Builds the groups nested below `fields`, deepest first, so that building each one
+   * finds its children made and recurses one level only: any depth of nesting loads.
+   */
+  #buildNestedFirst(fields: Fields, path: string): void {
+    const stack: { fields: Fields; path: string; next: number }[] = [{ fields, path, next: 0 }];
+    while (stack.length > 0) {
+      const top = stack[stack.length - 1]!;
+      const children = Array.isArray(top.fields.children) ? top.fields.children : [];
+      if (top.next < children.length) {
+        const i = top.next++;
+        const child: unknown = children[i];
+        if (isFields(child) && Array.isArray(child.children) && !this.#built.has(child) && !this.#building.has(child))
+          stack.push({ fields: child, path: `${top.path}.children[${i}]`, next: 0 });
+        continue;
+      }
+      stack.pop();
+      if (stack.length > 0) this.#node(top.fields, top.path);
     }
   }
 
@@ -744,21 +775,29 @@ class SceneWriter {
     const seen = new Map<SceneNode, number>();
     const beacons: SceneNode[] = [];
     const referenced: SceneNode[] = [];
-    const count = (node: SceneNode): void => {
-      const n = (seen.get(node) ?? 0) + 1;
-      seen.set(node, n);
-      if (n > 1) return;
-      if (node instanceof Group) node.children.forEach(count);
-      if (node instanceof Shape) node.attributes.forEach(count);
-      if (node instanceof PlacedLight && node.beacon) beacons.push(node.beacon);
-      if (node instanceof ShadowRole) referenced.push(node.light);
-      if (node instanceof Mirrored) referenced.push(node.mirror);
-      if (node instanceof TextureEdges && node.stroke instanceof Texture) count(node.stroke);
-      if (node instanceof Bumpmap) count(node.normalMap);
+    // Counted in traversal order by a loop (depth-first, children before later siblings), so any depth saves.
+    const pending: SceneNode[] = [];
+    const visit = (nodes: readonly SceneNode[]): void => {
+      for (let i = nodes.length - 1; i >= 0; i--) pending.push(nodes[i]!);
+      while (pending.length > 0) {
+        const node = pending.pop()!;
+        const n = (seen.get(node) ?? 0) + 1;
+        seen.set(node, n);
+        if (n > 1) continue;
+        if (node instanceof PlacedLight && node.beacon) beacons.push(node.beacon);
+        if (node instanceof ShadowRole) referenced.push(node.light);
+        if (node instanceof Mirrored) referenced.push(node.mirror);
+        const parts: SceneNode[] = [];
+        if (node instanceof Group) parts.push(...node.children);
+        if (node instanceof Shape) parts.push(...node.attributes);
+        if (node instanceof TextureEdges && node.stroke instanceof Texture) parts.push(node.stroke);
+        if (node instanceof Bumpmap) parts.push(node.normalMap);
+        for (let i = parts.length - 1; i >= 0; i--) pending.push(parts[i]!);
+      }
     };
-    scene.children.forEach(count);
+    visit(scene.children);
     const sheet = scene.givenHighlightStyles;
-    if (sheet) for (const style of sheet.styles) sheet.get(style)!.forEach(count);
+    if (sheet) for (const style of sheet.styles) visit(sheet.get(style)!);
     for (const beacon of beacons) {
       if (!seen.has(beacon)) throw new SceneError(`cannot save: beacon ${beacon.label()} is not in the scene`);
     }
@@ -779,7 +818,24 @@ class SceneWriter {
     }
   }
 
-  node(node: SceneNode): JsonObject {
+  /** The node as JSON. Children are written by a loop in traversal order, so any depth of nesting saves. */
+  node(root: SceneNode): JsonObject {
+    const written: JsonObject[] = [];
+    const pending: { node: SceneNode; into: JsonValue[] }[] = [{ node: root, into: written }];
+    while (pending.length > 0) {
+      const { node, into } = pending.pop()!;
+      const json = this.#one(node);
+      into.push(json);
+      if (json.type !== 'use' && node instanceof Group && !(node instanceof CSGOperation)) {
+        const children = json.children as JsonValue[];
+        for (let i = node.children.length - 1; i >= 0; i--) pending.push({ node: node.children[i]!, into: children });
+      }
+    }
+    return written[0]!;
+  }
+
+  /** One node, a group with its `children` still empty. */
+  #one(node: SceneNode): JsonObject {
     const id = this.#ids.get(node);
     if (id !== undefined && this.#written.has(node)) return { type: 'use', ref: id };
     this.#written.add(node);
@@ -790,11 +846,10 @@ class SceneWriter {
   }
 
   #body(node: SceneNode): JsonObject {
-    if (node instanceof Switch) return { active: node.active, children: node.children.map((c) => this.node(c)) };
+    if (node instanceof Switch) return { active: node.active, children: [] };
     if (node instanceof CSGOperation) return { left: this.node(node.left), right: this.node(node.right) };
-    if (node instanceof CSGPrimitive)
-      return { convexity: node.convexity, children: node.children.map((c) => this.node(c)) };
-    if (node instanceof Group) return { children: node.children.map((c) => this.node(c)) };
+    if (node instanceof CSGPrimitive) return { convexity: node.convexity, children: [] };
+    if (node instanceof Group) return { children: [] };
     if (node instanceof Transform) return { matrix: Array.from(node.matrix) };
     if (node instanceof Shape) {
       const body: JsonObject = { geometry: saveGeometry(node.geometry) };

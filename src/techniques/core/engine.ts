@@ -219,48 +219,62 @@ export class Engine {
     this.#pushedStates--;
   }
 
-  #visit(node: SceneNode, visitor: TraversalVisitor, onPath = true): void {
-    if (onPath) this.#path.push(node);
-    try {
-      if (visitor.enter?.(node, this) === false) return;
-      if (node instanceof Group) this.#visitGroup(node, visitor);
-      else if (node instanceof Transform) this.#applyTransform(node);
-      else if (node instanceof Attribute) this.#applyAttribute(node);
-      else if (node instanceof Shape) this.#visitShape(node, visitor);
-      visitor.leave?.(node, this);
-    } finally {
-      if (onPath) this.#path.pop();
-    }
-  }
-
-  #visitGroup(group: Group, visitor: TraversalVisitor): void {
-    if (this.#expanding.has(group)) {
-      const names = this.#path.map((n) => n.label()).join(' > ');
-      throw new SceneCycleError(`${group.label()} contains itself (path: ${names}); remove it from its own subtree`);
-    }
-    this.#expanding.add(group);
-    const mark = this.#undo.length;
-    try {
-      if (group instanceof Switch) {
-        const child = group.activeChild;
-        if (child) this.#visit(child, visitor);
-      } else {
+  /**
+   * Depth-first by a loop over an explicit stack, not by recursion, so any depth of
+   * nesting renders. A group or shape stays on the stack while its children (or
+   * attributes) are visited; leaving it closes its scope.
+   */
+  #visit(root: SceneNode, visitor: TraversalVisitor, onPath = true): void {
+    const stack: ScopeFrame[] = [];
+    const enter = (node: SceneNode, onPath: boolean): void => {
+      if (onPath) this.#path.push(node);
+      if (visitor.enter?.(node, this) === false) {
+        if (onPath) this.#path.pop();
+        return;
+      }
+      if (node instanceof Group) {
+        if (this.#expanding.has(node)) {
+          const names = this.#path.map((n) => n.label()).join(' > ');
+          throw new SceneCycleError(`${node.label()} contains itself (path: ${names}); remove it from its own subtree`);
+        }
+        this.#expanding.add(node);
         // A snapshot: a visitor editing the group must not derail this traversal.
-        for (const child of group.children.slice()) this.#visit(child, visitor);
+        const active = node instanceof Switch ? node.activeChild : undefined;
+        const children = node instanceof Switch ? (active ? [active] : []) : node.children.slice();
+        stack.push({ node, onPath, mark: this.#undo.length, children, next: 0 });
+        return;
+      }
+      if (node instanceof Shape) {
+        stack.push({ node, onPath, mark: this.#undo.length, children: node.attributes, next: 0 });
+        return;
+      }
+      if (node instanceof Transform) this.#applyTransform(node);
+      else if (node instanceof Attribute) this.#applyAttribute(node);
+      visitor.leave?.(node, this);
+      if (onPath) this.#path.pop();
+    };
+    try {
+      enter(root, onPath);
+      while (stack.length > 0) {
+        const top = stack[stack.length - 1]!;
+        if (top.next < top.children.length) {
+          enter(top.children[top.next++]!, true);
+          continue;
+        }
+        stack.pop();
+        if (top.node instanceof Shape) visitor.shape?.(top.node, this);
+        this.#unwind(top.mark);
+        if (top.node instanceof Group) this.#expanding.delete(top.node);
+        visitor.leave?.(top.node, this);
+        if (top.onPath) this.#path.pop();
       }
     } finally {
-      this.#unwind(mark);
-      this.#expanding.delete(group);
-    }
-  }
-
-  #visitShape(shape: Shape, visitor: TraversalVisitor): void {
-    const mark = this.#undo.length;
-    try {
-      for (const attribute of shape.attributes) this.#visit(attribute, visitor);
-      visitor.shape?.(shape, this);
-    } finally {
-      this.#unwind(mark);
+      // After an exception: close the scopes still open (traverse restores the path).
+      for (let i = stack.length - 1; i >= 0; i--) {
+        const frame = stack[i]!;
+        this.#unwind(frame.mark);
+        if (frame.node instanceof Group) this.#expanding.delete(frame.node);
+      }
     }
   }
 
@@ -293,6 +307,16 @@ export class Engine {
       else this.#world = undo.previous;
     }
   }
+}
+
+/** A group or shape whose scope is open while its children or attributes are visited. */
+interface ScopeFrame {
+  readonly node: Group | Shape;
+  readonly onPath: boolean;
+  /** Length of the undo list when the scope opened. */
+  readonly mark: number;
+  readonly children: readonly SceneNode[];
+  next: number;
 }
 
 /** Cofactor matrix of the upper 3×3: transforms normals like the inverse transpose, up to scale, even when singular. */

@@ -112,13 +112,29 @@ export class CullingIndex {
 
   /** Shape instances one instance of `node` contains, as the engine traverses it. */
   shapeCount(node: SceneNode): number {
-    let n = this.shapeCounts.get(node);
-    if (n !== undefined) return n;
-    if (node instanceof Switch) n = node.activeChild ? this.shapeCount(node.activeChild) : 0;
-    else if (node instanceof Group) n = node.children.reduce((sum, c) => sum + this.shapeCount(c), 0);
-    else n = node instanceof Shape ? 1 : 0;
-    this.shapeCounts.set(node, n);
-    return n;
+    const counts = this.shapeCounts;
+    // Post-order by a loop over an explicit stack, so any depth of nesting is counted.
+    const pending: SceneNode[] = [node];
+    while (pending.length > 0) {
+      const top = pending[pending.length - 1]!;
+      if (counts.has(top)) {
+        pending.pop();
+        continue;
+      }
+      const parts =
+        top instanceof Switch ? (top.activeChild ? [top.activeChild] : []) : top instanceof Group ? top.children : [];
+      const missing = parts.filter((c) => !counts.has(c));
+      if (missing.length > 0) {
+        pending.push(...missing);
+        continue;
+      }
+      pending.pop();
+      counts.set(
+        top,
+        top instanceof Group ? parts.reduce((sum, c) => sum + counts.get(c)!, 0) : top instanceof Shape ? 1 : 0,
+      );
+    }
+    return counts.get(node)!;
   }
 }
 
