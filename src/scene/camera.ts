@@ -161,6 +161,15 @@ export abstract class Camera {
   }
 
   #checkOrientation(position: ReadonlyVec3, target: ReadonlyVec3, up: ReadonlyVec3): void {
+    // The view matrix normalises target − position through its squared length, in float64.
+    const [dx, dy, dz] = [target[0] - position[0], target[1] - position[1], target[2] - position[2]];
+    if (!Number.isFinite(dx * dx + dy * dy + dz * dz)) {
+      throw new InvalidValueError(
+        this.label(),
+        'position',
+        `expected a position whose distance to target squares to a finite number (at most about 1e154), got ${Math.hypot(dx, dy, dz).toExponential(2)}`,
+      );
+    }
     const view = vec3.subtract(vec3.create(), target, position);
     if (vec3.length(view) === 0) {
       throw new InvalidValueError(this.label(), 'target', 'expected a point different from position');

@@ -7,6 +7,7 @@
  */
 import type { JSONDocument } from '@gltf-transform/core';
 import { GLTFImportError } from './gltf-errors.js';
+import { checkStructure, isObject, type Json, subjectOf } from './gltf-structure.js';
 
 /** What `loadGLTF` reads: GLB or .gltf bytes, .gltf JSON text, or the parsed JSON. */
 export type GLTFSource = Uint8Array | ArrayBuffer | string | Readonly<Record<string, unknown>>;
@@ -34,20 +35,10 @@ const ACCESSOR_COMPONENTS: Readonly<Record<string, number>> = {
 };
 const COMPONENT_BYTES: Readonly<Record<number, number>> = { 5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4 };
 
-/** A JSON object of the file. */
-export type Json = Record<string, unknown>;
 /** The reader's resource map (it wants plain ArrayBuffer-backed views). */
 type Resources = JSONDocument['resources'];
 
-/** `nodes[3] "wheel"` or `nodes[3]`: how messages name an item of the file. */
-export function subjectOf(kind: string, index: number, name: unknown): string {
-  return typeof name === 'string' && name !== '' ? `${kind}[${index}] "${name}"` : `${kind}[${index}]`;
-}
-
-/** Whether a JSON value is an object (not an array or null). */
-export function isObject(value: unknown): value is Json {
-  return typeof value === 'object' && value !== null && !Array.isArray(value);
-}
+export { isObject, type Json, subjectOf };
 
 /** The array `json[key]` of objects (empty when absent); throws naming `key` when it is not one. */
 export function list(json: Json, key: string): Json[] {
@@ -158,6 +149,7 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
   }
   // The extensions are handled here, not by the reader's (unregistered) extension classes.
   delete (json as { extensionsRequired?: unknown }).extensionsRequired;
+  checkStructure(json);
   const used = Array.isArray(json.extensionsUsed) ? json.extensionsUsed.map(String) : [];
   for (const extension of used) {
     if (!SUPPORTED_GLTF_EXTENSIONS.includes(extension))
@@ -249,7 +241,10 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
  * filed under the URI too, where the reader looks.
  */
 function resolveResource(doc: JSONDocument, uri: string, warn: (message: string) => void): Uint8Array | undefined {
-  if (doc.resources[uri]) return doc.resources[uri];
+  // Own keys only: a URI named `constructor` must not find Object.prototype's.
+  const given = (key: string): Resources[string] | undefined =>
+    Object.hasOwn(doc.resources, key) ? doc.resources[key] : undefined;
+  if (given(uri)) return given(uri);
   let decoded = uri;
   try {
     decoded = decodeURIComponent(uri);
@@ -257,9 +252,9 @@ function resolveResource(doc: JSONDocument, uri: string, warn: (message: string)
     // A malformed escape: the URI is only looked up as written.
   }
   const segment = decoded.slice(decoded.lastIndexOf('/') + 1);
-  let found = doc.resources[decoded];
-  if (!found && segment !== decoded && doc.resources[segment]) {
-    found = doc.resources[segment];
+  let found = given(decoded);
+  if (!found && segment !== decoded && given(segment)) {
+    found = given(segment);
     // Another folder's file of the same name would be taken as silently: say which was used.
     warn(`"${uri}" was not given; the resource named "${segment}" was used for it`);
   }
