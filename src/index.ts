@@ -9,7 +9,7 @@
 export { type BrowserDeviceOptions, createBrowserDevice } from './gl/browser-context.js';
 export type { Capabilities } from './gl/capabilities.js';
 export type { GLDevice } from './gl/device.js';
-export { ContextLostError, GLError, WebGL2UnavailableError } from './gl/errors.js';
+export { ContextLostError, DeviceLimitError, GLError, WebGL2UnavailableError } from './gl/errors.js';
 export {
   type AccumulationEffect,
   type AccumulationOptions,
@@ -137,7 +137,14 @@ export {
   type HatchingShadingOptions,
 } from './scene/npr-shading.js';
 export { type PBRMapName, PBRShading, type PBRShadingOptions } from './scene/pbr-shading.js';
-export { type JsonObject, type JsonValue, type LoadedScene, loadScene, saveScene } from './scene/scene-file.js';
+export {
+  type JsonObject,
+  type JsonValue,
+  type LoadedScene,
+  loadScene,
+  type SceneFileOptions,
+  saveScene,
+} from './scene/scene-file.js';
 export { Scene, type SceneOptions } from './scene/scene.js';
 export type { ShadowSettings, ShadowTechniqueName } from './scene/shadow-settings.js';
 export { ShadowCasting, type ShadowRole, type ShadowRoleOptions, Shadowed } from './scene/shadow.js';
