@@ -84,16 +84,22 @@ export function startServer({ port = 8080, root, mounts = {}, log }) {
     let file = join(rootDir, normalize(pathname.slice(prefix.length - 1)));
     if (file !== rootDir && !file.startsWith(rootDir + sep)) return send(403, 'forbidden\n');
     try {
+      // The path check above sees names only; a link inside the folder may point anywhere,
+      // so the real path is checked before anything about the file is told.
+      const realRoot = await realpath(rootDir);
+      const inside = async (path) => {
+        const real = await realpath(path);
+        return real === realRoot || real.startsWith(realRoot.endsWith(sep) ? realRoot : realRoot + sep);
+      };
+      if (!(await inside(file))) return send(403, 'forbidden\n');
       let info = await stat(file);
       if (info.isDirectory()) {
         if (!pathname.endsWith('/')) return send(301, '', { location: `${pathname}/` });
         file = join(file, 'index.html');
+        if (!(await inside(file))) return send(403, 'forbidden\n');
         info = await stat(file);
       }
-      // The path check above sees names only; a link inside the folder may point anywhere.
-      const real = await realpath(file);
-      const realRoot = await realpath(rootDir);
-      if (!real.startsWith(realRoot + sep)) return send(403, 'forbidden\n');
+      if (!info.isFile()) return send(404, `not found: ${pathname}\n`);
       res.writeHead(200, {
         'content-type': mimeType(file),
         'content-length': info.size,

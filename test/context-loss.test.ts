@@ -1,4 +1,7 @@
 import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { describe, test } from 'node:test';
 import { ContextLostError } from '../src/gl/errors.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
@@ -10,6 +13,9 @@ import { Shape } from '../src/scene/shape.js';
 import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
+import { loadScene } from '../src/scene/scene-file.js';
+
+const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 
 function testScene(): Scene {
   const checker = new Uint8Array(4 * 4 * 4).map((_, i) => ((((i >> 2) % 4) + ((i >> 4) % 4)) % 2 ? 230 : 40));
@@ -107,5 +113,44 @@ describe('context loss and restore', () => {
     assert.equal(differing, 0);
     renderer.dispose();
     device.dispose();
+  });
+
+  test('a loss inside a pass that pushed render states leaves no state pushed, and restore draws the same image', () => {
+    const effects = JSON.parse(readFileSync(join(root, 'demos', 'scenes', 'effects.json'), 'utf8'));
+    const { scene, camera: fileCamera } = loadScene(effects);
+    for (const lossAt of [1, 5, 12]) {
+      const device = createHeadlessDevice(64, 64);
+      const renderer = new Renderer(device);
+      renderer.render(scene, fileCamera!);
+      const before = device.readPixels();
+      const gl = device.gl as unknown as Record<'drawElements' | 'drawArrays', (...args: unknown[]) => void>;
+      let draws = 0;
+      let depthAtLoss = 0;
+      for (const name of ['drawElements', 'drawArrays'] as const) {
+        const draw = gl[name].bind(gl);
+        gl[name] = (...args: unknown[]) => {
+          draw(...args);
+          if (++draws === lossAt) {
+            depthAtLoss = device.state.depth;
+            device.simulateContextLoss();
+          }
+        };
+      }
+      assert.doesNotThrow(() => renderer.render(scene, fileCamera!));
+      assert.equal(
+        device.state.depth,
+        0,
+        `loss at draw ${lossAt} (${depthAtLoss} states pushed then): none is left pushed`,
+      );
+      device.simulateContextRestore();
+      renderer.render(scene, fileCamera!);
+      const differing = differingPixels(before, device.readPixels());
+      console.log(
+        `loss at draw ${lossAt} with ${depthAtLoss} render states pushed: ${differing} px differ after restore`,
+      );
+      assert.equal(differing, 0);
+      renderer.dispose();
+      device.dispose();
+    }
   });
 });

@@ -5,6 +5,11 @@
  * bound, instead of a raw JavaScript error, minutes of work or gigabytes.
  */
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadGLTF } from '../src/gltf-node.js';
@@ -28,8 +33,9 @@ import {
 } from '../src/scene/generators.js';
 import { HighlightStyles } from '../src/scene/highlight.js';
 import { Material } from '../src/scene/material.js';
-import { loadScene, saveScene } from '../src/scene/scene-file.js';
+import { type JsonObject, loadScene, saveScene } from '../src/scene/scene-file.js';
 
+const here = dirname(fileURLToPath(import.meta.url));
 const PROTOTYPE_KEYS = ['constructor', '__proto__', 'toString', 'hasOwnProperty', 'valueOf', 'isPrototypeOf'];
 
 /** Parses, so that `__proto__` is an own key as in a file, not the literal's prototype. */
@@ -160,23 +166,22 @@ test('data: URIs decode exactly, padded or not, at every length', async () => {
   await assert.rejects(loadGLTF(new TextEncoder().encode(broken)), /buffers\[0\].*does not decode \(character "\*"/);
 });
 
-test('a 64 MB data: URI loads with peak memory at most 3× its size', async () => {
+test('a 64 MB data: URI loads with peak memory at most 3× its size', () => {
+  // In a process of its own: its peak resident size (VmHWM) is the true peak of the decode.
   const { json } = triangleGLTF(0, 48 * 1024 * 1024);
-  const source = new TextEncoder().encode(json);
-  const gc = (globalThis as { gc?: () => void }).gc;
-  gc?.();
-  const base = process.memoryUsage().rss;
-  let peak = base;
-  const sampler = setInterval(() => {
-    peak = Math.max(peak, process.memoryUsage().rss);
-  }, 2);
-  const imported = await loadGLTF(source);
-  peak = Math.max(peak, process.memoryUsage().rss);
-  clearInterval(sampler);
-  assert.equal(imported.meshes.length, 1);
-  const ratio = (peak - base) / source.byteLength;
+  const dir = mkdtempSync(join(tmpdir(), 'effectgraph-data-uri-'));
+  const file = join(dir, 'big.gltf');
+  writeFileSync(file, json);
+  const run = spawnSync(process.execPath, ['--expose-gc', join(here, 'helpers', 'import-peak-memory.mjs'), file], {
+    encoding: 'utf8',
+  });
+  rmSync(dir, { recursive: true, force: true });
+  assert.equal(run.status, 0, run.stderr);
+  const { before, peak, fileBytes, shapes } = JSON.parse(run.stdout) as Record<string, number>;
+  assert.equal(shapes, 1);
+  const ratio = (peak! - before!) / fileBytes!;
   console.log(
-    `${(source.byteLength / 2 ** 20).toFixed(1)} MB file: peak memory growth ${((peak - base) / 2 ** 20).toFixed(0)} MB, ${ratio.toFixed(2)}× the file`,
+    `${(fileBytes! / 2 ** 20).toFixed(1)} MB file: peak memory ${((peak! - before!) / 2 ** 20).toFixed(0)} MB above the process before the import, ${ratio.toFixed(2)}× the file (bound 3×)`,
   );
   assert.ok(ratio <= 3, `peak growth ${ratio.toFixed(2)}× the file, bound 3×`);
 });
@@ -222,4 +227,61 @@ test('a 100,000-deep chain of groups builds, saves, loads and renders like the s
   assert.notEqual(scene.deepVersion(), before);
   renderer.dispose();
   device.dispose();
+});
+
+test('loading deep files keeps a recursive reading’s checks: first problem first, cycles refused at once', () => {
+  // A use of an ancestor from 20,000 levels below is a cycle, found without descending again.
+  let text = '{"type":"use","ref":"top"}';
+  for (let i = 0; i < 20_000; i++) text = `{"type":"group","children":[${text}]}`;
+  text = text.replace('{"type":"group"', '{"type":"group","id":"top"');
+  assert.throws(
+    () => loadScene(file(`{"children":[${text}]}`)),
+    (e: unknown) => e instanceof SceneFileError && /cycle/.test(e.message),
+  );
+  // Errors come in file order, a group's own before its children's.
+  assert.throws(
+    () => loadScene({ children: [{ type: 'bogus' }, { type: 'group', children: [{ type: 'nope' }] }] }),
+    (e: unknown) => e instanceof SceneFileError && e.path === 'scene.children[0].type',
+  );
+  assert.throws(
+    () => loadScene({ children: [{ type: 'group', bad: 1, children: [{ type: 'nope' }] }] }),
+    (e: unknown) => e instanceof SceneFileError && e.path === 'scene.children[0].bad',
+  );
+  // A caller's object that contains itself is refused, not followed forever.
+  const cyclic: { type: string; children: unknown[] } = { type: 'group', children: [] };
+  cyclic.children.push(cyclic);
+  assert.throws(
+    () => loadScene({ children: [cyclic] }),
+    (e: unknown) =>
+      e instanceof SceneFileError && e.path === 'scene.children[0].children[0]' && /cyclic/.test(e.message),
+  );
+});
+
+test('a group of 150,000 children saves (no argument-list spread)', () => {
+  const wide = new Group(Array.from({ length: 150_000 }, () => new Shape(box())));
+  const saved = saveScene(new Scene([wide]));
+  assert.equal(((saved.children as JsonObject[])[0]!.children as unknown[]).length, 150_000);
+});
+
+test('data: URIs wrapped with whitespace decode; a texture without a source image is refused where it is used', async () => {
+  const { json, positions } = triangleGLTF(4, 2);
+  const wrapped = json.replace(
+    /base64,([A-Za-z0-9+/=]+)/,
+    (_, digits: string) => `base64,${digits.replace(/(.{8})/g, '$1\\n ')}`,
+  );
+  assert.notEqual(wrapped, json);
+  const imported = await loadGLTF(new TextEncoder().encode(wrapped));
+  assert.deepEqual([...imported.meshes[0]!.positions], positions);
+  const gltf = JSON.parse(json) as Record<string, unknown>;
+  gltf.textures = [{}];
+  await assert.doesNotReject(
+    loadGLTF(new TextEncoder().encode(JSON.stringify(gltf))),
+    'an unused texture without source loads',
+  );
+  gltf.materials = [{ name: 'webp only', pbrMetallicRoughness: { baseColorTexture: { index: 0 } } }];
+  (gltf.meshes as { primitives: { material?: number }[] }[])[0]!.primitives[0]!.material = 0;
+  await assert.rejects(
+    loadGLTF(new TextEncoder().encode(JSON.stringify(gltf))),
+    /materials\[0\] "webp only"\.pbrMetallicRoughness\.baseColorTexture: uses textures\[0\], which has no source image/,
+  );
 });

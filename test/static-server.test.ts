@@ -25,6 +25,7 @@ before(async () => {
   symlinkSync(secret, join(site, 'linked-dir'), 'dir');
   symlinkSync(join(secret, 'passwd'), join(site, 'linked-file.txt'));
   symlinkSync(join(site, 'index.html'), join(site, 'inner-link.html'));
+  symlinkSync(secret, join(api, 'linked'), 'dir');
   server = await startServer({ port: 0, root: site, mounts: { '/api/': api } });
 });
 
@@ -59,11 +60,31 @@ test('links and .. out of the served folder are refused', async () => {
     '/api/%2e%2e/secret/passwd',
   ]) {
     const res = await get(path);
+    // Not even a redirect: that would tell the linked folder exists.
     assert.ok(res.status === 403 || res.status === 404, `${path}: ${res.status}`);
     assert.ok(!res.body.includes('root:x'), `${path} leaks the file`);
   }
   const inner = await get('/inner-link.html');
   assert.equal(inner.status, 200, 'a link that stays inside the folder is served');
+});
+
+test('a served root that is itself a link serves its files', async () => {
+  const linkedRoot = join(base, 'linked-root');
+  symlinkSync(site, linkedRoot, 'dir');
+  const other = await startServer({ port: 0, root: linkedRoot });
+  try {
+    const res = await new Promise<number>((resolve, reject) => {
+      request({ host: '127.0.0.1', port: other.port, path: '/page/', method: 'GET' }, (r) => {
+        r.resume();
+        resolve(r.statusCode ?? 0);
+      })
+        .on('error', reject)
+        .end();
+    });
+    assert.equal(res, 200);
+  } finally {
+    await other.close();
+  }
 });
 
 test('every response says nosniff; the gallery files carry its CSP, the API reference none', async () => {

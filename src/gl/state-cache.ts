@@ -73,6 +73,16 @@ export class StateCache implements RenderStateStack {
     this.send(this.top);
   }
 
+  /**
+   * Forgets the states still pushed by a frame that a context loss ended: the base
+   * state is current again. Nothing is sent; `rebind` sends it all to the restored context.
+   */
+  abandonPushed(): void {
+    if (this.stack.length === 0) return;
+    this.top = this.stack[0]!;
+    this.stack.length = 0;
+  }
+
   /** After context restore: a new GL context has WebGL defaults, send everything again. */
   rebind(gl: WebGL2RenderingContext): void {
     this.gl = gl;

@@ -120,7 +120,7 @@ export function box(options: BoxOptions | number = {}): Mesh {
   const height = positiveNumber('box', 'height', o.height ?? size);
   const depth = positiveNumber('box', 'depth', o.depth ?? size);
   const half = [width / 2, height / 2, depth / 2];
-  reserveVertices('box', 'size', o.size, 24);
+  reserveVertices('box', 'size', size, 24);
   const b = new MeshBuilder();
   // Per face: normal n and in-plane axes u, v with u × v = n, so the quad is CCW from outside.
   const faces: ReadonlyArray<readonly [number[], number[], number[]]> = [

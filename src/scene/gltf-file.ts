@@ -123,7 +123,13 @@ function toJSONDocument(source: GLTFSource, resources: Readonly<Record<string, U
     }
   }
   if (!isObject(json)) throw new GLTFImportError('file', 'expected GLB bytes, glTF JSON text or a parsed glTF object');
-  return { json: structuredClone(json) as unknown as JSONDocument['json'], resources: { ...(resources as Resources) } };
+  // The checks rewrite the JSON (embedded buffers become resources): a caller's object is
+  // copied first; one parsed here is not, which would double the memory of a large file.
+  const own = typeof source === 'string' || source instanceof ArrayBuffer || source instanceof Uint8Array;
+  return {
+    json: (own ? json : structuredClone(json)) as unknown as JSONDocument['json'],
+    resources: { ...(resources as Resources) },
+  };
 }
 
 /**
@@ -138,6 +144,7 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
   if (typeof version !== 'string')
     throw new GLTFImportError('asset.version', 'is missing; this is not a glTF 2.0 file');
   if (!version.startsWith('2.')) throw new GLTFImportError('asset.version', `is "${version}"; only glTF 2.x is read`);
+  checkStructure(json);
   const required = Array.isArray(json.extensionsRequired) ? json.extensionsRequired.map(String) : [];
   for (const extension of required) {
     if (!SUPPORTED_GLTF_EXTENSIONS.includes(extension)) {
@@ -149,7 +156,6 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
   }
   // The extensions are handled here, not by the reader's (unregistered) extension classes.
   delete (json as { extensionsRequired?: unknown }).extensionsRequired;
-  checkStructure(json);
   const used = Array.isArray(json.extensionsUsed) ? json.extensionsUsed.map(String) : [];
   for (const extension of used) {
     if (!SUPPORTED_GLTF_EXTENSIONS.includes(extension))
@@ -278,17 +284,24 @@ function decodeDataUri(uri: string, subject: string): Uint8Array<ArrayBuffer> {
   const comma = uri.indexOf(',');
   if (comma < 0 || !/;base64$/.test(uri.slice(0, comma)))
     throw new GLTFImportError(subject, 'has a data: URI that is not base64');
+  // ASCII whitespace is skipped, as atob does: data URIs are sometimes wrapped.
+  const isSpace = (code: number): boolean => code === 32 || code === 9 || code === 10 || code === 12 || code === 13;
   let end = uri.length;
-  while (end > comma + 1 && uri.charCodeAt(end - 1) === 61 /* = */) end--;
-  const digits = end - comma - 1;
-  if (digits % 4 === 1 || uri.length - end > 2)
-    throw new GLTFImportError(subject, 'has a data: URI whose base64 does not decode (wrong length)');
+  while (end > comma + 1 && (uri.charCodeAt(end - 1) === 61 /* = */ || isSpace(uri.charCodeAt(end - 1)))) end--;
+  let digits = 0;
+  for (let i = comma + 1; i < end; i++) if (!isSpace(uri.charCodeAt(i))) digits++;
+  if (digits % 4 === 1)
+    throw new GLTFImportError(
+      subject,
+      'has a data: URI whose base64 does not decode (its length is not a base64 length)',
+    );
   const bytes = new Uint8Array((digits * 3) >> 2);
   let value = 0;
   let bits = 0;
   let out = 0;
   for (let i = comma + 1; i < end; i++) {
     const code = uri.charCodeAt(i);
+    if (isSpace(code)) continue;
     const digit = code < 128 ? BASE64_DIGITS[code]! : -1;
     if (digit < 0)
       throw new GLTFImportError(

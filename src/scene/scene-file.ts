@@ -163,6 +163,29 @@ type Fields = Record<string, unknown>;
 /** Takes the value as the constructor's option type; the constructor validates it. */
 const as = <T>(value: unknown): T => value as T;
 
+/** Fields that may hold a node with an `id` besides children and attributes, and the type they imply. */
+const ID_FIELDS: readonly (readonly [string, string | undefined])[] = [
+  ['material', 'material'],
+  ['stroke', 'texture'],
+  ['metallicRoughnessMap', 'texture'],
+  ['occlusionMap', 'texture'],
+  ['emissiveMap', 'texture'],
+  ['normalMap', 'texture'],
+  ['left', undefined],
+  ['right', undefined],
+];
+
+/** Node types whose `children` the loader builds. */
+const NESTING_TYPES: ReadonlySet<string> = new Set(['group', 'switch', 'csg-primitive']);
+
+/** An object given to `loadScene` (not parsed JSON) that contains itself. */
+function cyclicObject(path: string): SceneFileError {
+  return new SceneFileError(
+    path,
+    'contains itself (the object is cyclic); a scene file is a tree: share a node with "id" and "use"',
+  );
+}
+
 function isFields(value: unknown): value is Fields {
   return typeof value === 'object' && value !== null && !Array.isArray(value);
 }
@@ -309,22 +332,23 @@ class SceneLoader {
       for (let i = items.length - 1; i >= 0; i--) pending.push({ item: items[i], path: `${at}[${i}]` });
     };
     pushList(list, path);
+    // A caller's object (not parsed JSON) may contain itself: each object is read once.
+    const seen = new Set<Fields>();
     while (pending.length > 0) {
       const { item, path: at, impliedType } = pending.pop()!;
-      if (!isFields(item)) continue;
+      if (!isFields(item) || seen.has(item)) continue;
+      seen.add(item);
       if (typeof item.id === 'string') {
         const earlier = this.#ids.get(item.id);
         if (earlier)
           throw new SceneFileError(`${at}.id`, `duplicate id ${describe(item.id)} (first used at ${earlier.path})`);
         this.#ids.set(item.id, { json: item, path: at, impliedType });
       }
-      pending.push(
-        { item: item.right, path: `${at}.right` },
-        { item: item.left, path: `${at}.left` },
-        { item: item.normalMap, path: `${at}.normalMap`, impliedType: 'texture' },
-        { item: item.stroke, path: `${at}.stroke`, impliedType: 'texture' },
-        { item: item.material, path: `${at}.material`, impliedType: 'material' },
-      );
+      // Last pushed, first visited: children, attributes, then the fields in ID_FIELDS' order.
+      for (let k = ID_FIELDS.length - 1; k >= 0; k--) {
+        const [key, impliedType] = ID_FIELDS[k]!;
+        if (item[key] !== undefined) pending.push({ item: item[key], path: `${at}.${key}`, impliedType });
+      }
       pushList(item.attributes, `${at}.attributes`);
       pushList(item.children, `${at}.children`);
     }
@@ -355,10 +379,11 @@ class SceneLoader {
     if (type === 'use') return this.#reference(fields.ref, `${path}.ref`);
     const built = this.#built.get(fields);
     if (built) return built;
+    if (this.#building.has(fields)) throw cyclicObject(path);
     if (fields.id !== undefined && typeof fields.id !== 'string') {
       throw new SceneFileError(`${path}.id`, `expected string, got ${describe(fields.id)}`);
     }
-    this.#buildNestedFirst(fields, path);
+    if (NESTING_TYPES.has(type)) this.#buildChildren(fields, path);
     this.#building.add(fields);
     const node = this.#build(type, fields, path);
     this.#building.delete(fields);
@@ -553,23 +578,45 @@ class SceneLoader {
   }
 
   /**
-   * Builds the groups nested below `fields`, deepest first, so that building each one
-   * finds its children made and recurses one level only: any depth of nesting loads.
+   * Builds the children of `fields` (a group, switch or CSG primitive), and theirs,
+   * by a loop instead of recursion, so any depth of nesting loads. The order is a
+   * recursive reading's: children in file order, each nested node's own checks
+   * (type, keys, id) before its children, and the nodes on the way down count as
+   * being built, so a `use` of one of them from below is refused as a cycle.
    */
-  #buildNestedFirst(fields: Fields, path: string): void {
+  #buildChildren(fields: Fields, path: string): void {
     const stack: { fields: Fields; path: string; next: number }[] = [{ fields, path, next: 0 }];
-    while (stack.length > 0) {
-      const top = stack[stack.length - 1]!;
-      const children = Array.isArray(top.fields.children) ? top.fields.children : [];
-      if (top.next < children.length) {
-        const i = top.next++;
-        const child: unknown = children[i];
-        if (isFields(child) && Array.isArray(child.children) && !this.#built.has(child) && !this.#building.has(child))
-          stack.push({ fields: child, path: `${top.path}.children[${i}]`, next: 0 });
-        continue;
+    this.#building.add(fields);
+    try {
+      while (stack.length > 0) {
+        const top = stack[stack.length - 1]!;
+        const children = Array.isArray(top.fields.children) ? top.fields.children : [];
+        if (top.next < children.length) {
+          const i = top.next++;
+          const child: unknown = children[i];
+          const at = `${top.path}.children[${i}]`;
+          if (isFields(child) && NESTING_TYPES.has(child.type as string) && !this.#built.has(child)) {
+            if (this.#building.has(child)) throw cyclicObject(at);
+            checkKeys(child, at, KEYS[child.type as string]!);
+            if (child.id !== undefined && typeof child.id !== 'string')
+              throw new SceneFileError(`${at}.id`, `expected string, got ${describe(child.id)}`);
+            this.#building.add(child);
+            stack.push({ fields: child, path: at, next: 0 });
+          } else {
+            this.#node(child, at);
+          }
+          continue;
+        }
+        stack.pop();
+        if (stack.length > 0) {
+          // Its children are built: building it now recurses one level only.
+          this.#building.delete(top.fields);
+          this.#node(top.fields, top.path);
+        }
       }
-      stack.pop();
-      if (stack.length > 0) this.#node(top.fields, top.path);
+    } finally {
+      for (const frame of stack) this.#building.delete(frame.fields);
+      this.#building.delete(fields);
     }
   }
 
@@ -787,9 +834,10 @@ class SceneWriter {
         if (node instanceof PlacedLight && node.beacon) beacons.push(node.beacon);
         if (node instanceof ShadowRole) referenced.push(node.light);
         if (node instanceof Mirrored) referenced.push(node.mirror);
+        // Indexed, not spread: a group of 200,000 children would overflow the argument list.
         const parts: SceneNode[] = [];
-        if (node instanceof Group) parts.push(...node.children);
-        if (node instanceof Shape) parts.push(...node.attributes);
+        if (node instanceof Group) for (const child of node.children) parts.push(child);
+        if (node instanceof Shape) for (const attribute of node.attributes) parts.push(attribute);
         if (node instanceof TextureEdges && node.stroke instanceof Texture) parts.push(node.stroke);
         if (node instanceof Bumpmap) parts.push(node.normalMap);
         for (let i = parts.length - 1; i >= 0; i--) pending.push(parts[i]!);

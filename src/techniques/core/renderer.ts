@@ -15,6 +15,8 @@
 import type { GLDevice } from '../../gl/device.js';
 import type { Camera } from '../../scene/camera.js';
 import type { Light } from '../../scene/light.js';
+import { SceneError } from '../../scene/errors.js';
+import { PassPlanningError } from './pass-planner.js';
 import type { Scene } from '../../scene/scene.js';
 import { CullingIndex } from '../culling/pass-culling.js';
 import {
@@ -138,8 +140,10 @@ export class CoreRenderer {
       this.renderFrame(scene, camera, options);
     } catch (error) {
       // Once the context is gone every GL call may fail (ContextLostError, or headless-gl's
-      // own "Invalid GL context"): the frame is void, and a real fault recurs after restore.
-      if (!this.device.lost) throw error;
+      // own "Invalid GL context"): the frame is void. A fault of the scene itself is still
+      // told, and any other fault recurs after restore.
+      if (!this.device.lost || error instanceof SceneError || error instanceof PassPlanningError) throw error;
+      this.device.state.abandonPushed();
     }
   }
 

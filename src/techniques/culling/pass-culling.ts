@@ -123,11 +123,10 @@ export class CullingIndex {
       }
       const parts =
         top instanceof Switch ? (top.activeChild ? [top.activeChild] : []) : top instanceof Group ? top.children : [];
-      const missing = parts.filter((c) => !counts.has(c));
-      if (missing.length > 0) {
-        pending.push(...missing);
-        continue;
-      }
+      // Indexed, not spread: a group of 200,000 children would overflow the argument list.
+      const before = pending.length;
+      for (const child of parts) if (!counts.has(child)) pending.push(child);
+      if (pending.length > before) continue;
       pending.pop();
       counts.set(
         top,
