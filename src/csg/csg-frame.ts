@@ -234,6 +234,22 @@ export class CSGFrame {
     this.state.pop();
   }
 
+  /**
+   * The primitive IDs ({@link primitiveId}, RGB) the ID texture holds inside `rect`
+   * (viewport-relative pixels), read back: a transfer need not draw a primitive whose
+   * ID is nowhere. Binds the offscreen target.
+   */
+  presentIds(rect: Rect): Set<number> {
+    const { gl } = this;
+    const [x, y, w, h] = rect;
+    const pixels = new Uint8Array(w * h * 4);
+    this.bindOffscreen();
+    gl.readPixels(x, y, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    const ids = new Set<number>();
+    for (let i = 0; i < pixels.length; i += 4) ids.add(pixels[i]! | (pixels[i + 1]! << 8) | (pixels[i + 2]! << 16));
+    return ids;
+  }
+
   /** State for offscreen work inside `rect` (viewport-relative pixels). */
   offscreenState(rect: readonly [number, number, number, number]): RenderStateChange {
     const [, , w, h] = this.viewport;

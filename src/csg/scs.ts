@@ -36,6 +36,13 @@ export function subtractionSequence<T>(subtracted: readonly T[], depthComplexity
   return sequence;
 }
 
+/**
+ * From this many subtracted primitives on, the ID texture is read back before the
+ * transfer: the readback costs about as much as a few screen passes, a transfer draw
+ * of a primitive that shows nowhere its whole footprint.
+ */
+const presentIdsReadFrom = 16;
+
 // Stencil counts to 255; more intersected primitives are counted in batches.
 const countLimit = 255;
 
@@ -171,12 +178,17 @@ export function renderSCS(
   }
   frame.state.pop();
 
+  // Many primitives: read which IDs the texture holds and transfer only those (OpenCSG's Cuberack: 35 of 344).
+  const present = subtracted.length >= presentIdsReadFrom ? frame.presentIds(productRect) : undefined;
+  const idNumber = (p: Primitive) => primitives.indexOf(p) + 1;
   frame.transfer(
-    [...intersected, ...subtracted].map((primitive) => ({
-      primitive,
-      mask: [1, 1, 1, 0],
-      match: primitiveId(primitives.indexOf(primitive)),
-    })),
+    [...intersected, ...subtracted]
+      .filter((p) => !present || present.has(idNumber(p)))
+      .map((primitive) => ({
+        primitive,
+        mask: [1, 1, 1, 0],
+        match: primitiveId(primitives.indexOf(primitive)),
+      })),
   );
   return {
     subtractions,
