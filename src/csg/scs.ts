@@ -207,12 +207,13 @@ function subtract(
   report: (changed: boolean | undefined) => void,
 ): void {
   frame.state.push({ scissor: { box: batch.rect } });
-  // Mark where a member's front face lies behind the current surface: the surface is in front of the member there.
+  // Mark where a member's front face lies behind the current surface (the surface is in front of the member there),
+  // unmark where it lies in front: a mark a silhouette pixel kept from an earlier subtraction is overwritten.
   frame.state.push({
     depth: { test: true, func: 'greater', write: false },
     colorMask: [false, false, false, false],
     cull: { enabled: true, face: 'back' },
-    stencil: { test: true, func: ['always', 1, 1], op: ['keep', 'keep', 'replace'], writeMask: 1 },
+    stencil: { test: true, func: ['always', 1, 1], op: ['keep', 'zero', 'replace'], writeMask: 1 },
   });
   for (const p of batch.members) frame.drawSurface(p, [0, 0, 0, 0]);
   frame.state.pop();
