@@ -74,12 +74,11 @@ export function scsBatches(
  * equal the number of intersected primitives. IDs record which primitive wrote each
  * pixel for the single visibility transfer (§7.2.1).
  *
- * Subtraction tests "is the current surface inside P" by P's faces behind it: its
- * back face behind and its front face not (odd parity behind, for convex P), rather
- * than by "front face in front, back face behind", so a subtracted primitive around
- * the camera, whose front faces are behind the eye, still subtracts. The front-face
- * pass marks one stencil bit and the back-face pass unmarks it, so subtractions need
- * no stencil clear between them.
+ * Subtraction tests "is the current surface inside P" by parity behind it (odd
+ * number of P's faces farther away) rather than by "front face in front, back face
+ * behind", so a subtracted primitive around the camera, whose front faces are
+ * behind the eye, still subtracts. The back-face pass zeroes the parity bit it
+ * covers, so subtractions need no stencil clear between them.
  *
  * The sequence runs over batches of subtracted primitives with disjoint footprints
  * (§7.2.3): at any pixel at most one member of a batch is present, so a batch
@@ -157,7 +156,7 @@ export function renderSCS(
   // (c) Clip to the back faces: every intersected primitive must have its back face behind.
   for (let batch = 0; batch < intersected.length; batch += countLimit) {
     const qs = intersected.slice(batch, batch + countLimit);
-    // Counts start at zero (subtractions leave no marks, but an earlier batch of counts does).
+    // Counts start at zero (subtractions leave no parity bits, but an earlier batch of counts does).
     frame.clearStencil();
     frame.state.push({
       depth: { test: true, func: 'greater', write: false },
@@ -207,26 +206,25 @@ function subtract(
   report: (changed: boolean | undefined) => void,
 ): void {
   frame.state.push({ scissor: { box: batch.rect } });
-  // Mark where a member's front face lies behind the current surface (the surface is in front of the member there),
-  // unmark where it lies in front: a mark a silhouette pixel kept from an earlier subtraction is overwritten.
+  // Parity of each member's faces behind the current surface: odd = the surface is inside it (members never share a pixel).
   frame.state.push({
     depth: { test: true, func: 'greater', write: false },
     colorMask: [false, false, false, false],
-    cull: { enabled: true, face: 'back' },
-    stencil: { test: true, func: ['always', 1, 1], op: ['keep', 'zero', 'replace'], writeMask: 1 },
+    cull: { enabled: false },
+    stencil: { test: true, func: ['always', 0, 0xff], op: ['keep', 'keep', 'invert'], writeMask: 1 },
   });
   for (const p of batch.members) frame.drawSurface(p, [0, 0, 0, 0]);
   frame.state.pop();
-  // Push the surface back to the member's back face where that lies behind it unmarked (the surface is inside).
-  // The back faces cover every marked pixel (a convex member's front face behind the surface has its back face
-  // behind it too) and unmark it on the failed stencil test, so the next subtraction needs no stencil clear.
+  // Push the surface back to the member's back face where the parity is odd. Every back-face fragment zeroes the
+  // bit, whatever its tests: the back faces cover every pixel of odd parity (where any face of a convex member lies
+  // behind the surface, its back face does), so the next subtraction needs no stencil clear.
   const draw = () => {
     for (const p of batch.members) {
       frame.state.push({
         depth: { test: true, func: 'greater', write: true },
         colorMask: [true, true, true, true],
         cull: potentiallyVisibleCull(p),
-        stencil: { test: true, func: ['equal', 0, 1], op: ['zero', 'keep', 'keep'], writeMask: 1 },
+        stencil: { test: true, func: ['equal', 1, 1], op: ['zero', 'zero', 'zero'], writeMask: 1 },
       });
       frame.drawSurface(p, idOf.get(p)!);
       frame.state.pop();
