@@ -36,6 +36,13 @@ export function subtractionSequence<T>(subtracted: readonly T[], depthComplexity
   return sequence;
 }
 
+/**
+ * From this many subtracted primitives on, the ID texture is read back before the
+ * transfer: the readback costs about as much as a few screen passes, a transfer draw
+ * of a primitive that shows nowhere its whole footprint.
+ */
+const presentIdsReadFrom = 16;
+
 // Stencil counts to 255; more intersected primitives are counted in batches.
 const countLimit = 255;
 
@@ -70,7 +77,8 @@ export function scsBatches(
  * Subtraction tests "is the current surface inside P" by parity behind it (odd
  * number of P's faces farther away) rather than by "front face in front, back face
  * behind", so a subtracted primitive around the camera, whose front faces are
- * behind the eye, still subtracts.
+ * behind the eye, still subtracts. The back-face pass zeroes the parity bit it
+ * covers, so subtractions need no stencil clear between them.
  *
  * The sequence runs over batches of subtracted primitives with disjoint footprints:
  * at any pixel at most one member of a batch is present, so a batch
@@ -148,7 +156,7 @@ export function renderSCS(
   // (c) Clip to the back faces: every intersected primitive must have its back face behind.
   for (let batch = 0; batch < intersected.length; batch += countLimit) {
     const qs = intersected.slice(batch, batch + countLimit);
-    // The last subtraction leaves its parity bits behind.
+    // Counts start at zero (subtractions leave no parity bits, but an earlier batch of counts does).
     frame.clearStencil();
     frame.state.push({
       depth: { test: true, func: 'greater', write: false },
@@ -169,12 +177,17 @@ export function renderSCS(
   }
   frame.state.pop();
 
+  // Many primitives: read which IDs the texture holds and transfer only those (OpenCSG's Cuberack: 35 of 344).
+  const present = subtracted.length >= presentIdsReadFrom ? frame.presentIds(productRect) : undefined;
+  const idNumber = (p: Primitive) => primitives.indexOf(p) + 1;
   frame.transfer(
-    [...intersected, ...subtracted].map((primitive) => ({
-      primitive,
-      mask: [1, 1, 1, 0],
-      match: primitiveId(primitives.indexOf(primitive)),
-    })),
+    [...intersected, ...subtracted]
+      .filter((p) => !present || present.has(idNumber(p)))
+      .map((primitive) => ({
+        primitive,
+        mask: [1, 1, 1, 0],
+        match: primitiveId(primitives.indexOf(primitive)),
+      })),
   );
   return {
     subtractions,
@@ -193,7 +206,6 @@ function subtract(
   report: (changed: boolean | undefined) => void,
 ): void {
   frame.state.push({ scissor: { box: batch.rect } });
-  frame.clearStencil();
   // Parity of each member's faces behind the current surface: odd = the surface is inside it (members never share a pixel).
   frame.state.push({
     depth: { test: true, func: 'greater', write: false },
@@ -203,14 +215,16 @@ function subtract(
   });
   for (const p of batch.members) frame.drawSurface(p, [0, 0, 0, 0]);
   frame.state.pop();
-  // Push the surface back to the member's back face there.
+  // Push the surface back to the member's back face where the parity is odd. Every back-face fragment zeroes the
+  // bit, whatever its tests: the back faces cover every pixel of odd parity (where any face of a convex member lies
+  // behind the surface, its back face does), so the next subtraction needs no stencil clear.
   const draw = () => {
     for (const p of batch.members) {
       frame.state.push({
         depth: { test: true, func: 'greater', write: true },
         colorMask: [true, true, true, true],
         cull: potentiallyVisibleCull(p),
-        stencil: { test: true, func: ['equal', 1, 1], op: ['keep', 'keep', 'keep'] },
+        stencil: { test: true, func: ['equal', 1, 1], op: ['zero', 'zero', 'zero'], writeMask: 1 },
       });
       frame.drawSurface(p, idOf.get(p)!);
       frame.state.pop();
