@@ -39,6 +39,7 @@ import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQualit
 import { openNodeBackend } from './node-backend.js';
 import { errorVsTimeSvg } from './plot.js';
 import { writeProfileBench } from './profile-bench.js';
+import { writeCpuProfileBench } from './cpu-profile-bench.js';
 import type { Backend, BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from './records.js';
 import { markdownReport, peerRatios, ratioText, type BenchResults, type RunSettings } from './report.js';
 import { benchScene, benchScenes } from './scenes.js';
@@ -63,6 +64,7 @@ const { values: flags } = parseArgs({
     combo: { type: 'boolean', default: false },
     culling: { type: 'boolean', default: false },
     profile: { type: 'boolean', default: false },
+    'cpu-profile': { type: 'boolean', default: false },
     'skip-knobs': { type: 'boolean', default: false },
   },
   strict: true,
@@ -140,6 +142,17 @@ if (flags.profile) {
   const files = await writeProfileBench(resultsDir, {
     quick: flags.quick,
     backends,
+    scenes: flags.scene ?? ['grid-25', 'many-small'],
+    log,
+  });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// Where render() spends its CPU time in Chromium (bench/cpu-profile-bench.ts), against three.js's render().
+if (flags['cpu-profile']) {
+  const files = await writeCpuProfileBench(resultsDir, {
+    quick: flags.quick,
     scenes: flags.scene ?? ['grid-25', 'many-small'],
     log,
   });

@@ -23,7 +23,7 @@ export class StateCache implements RenderStateStack {
   private applied: RenderState;
   private top: RenderState;
   private clipControl: ClipControlExtension | null | undefined;
-  /** Fields of the render state sent to GL since the counter was last reset (frame statistics). */
+  /** GL state calls sent since the counter was last reset (frame statistics). */
   changes = 0;
 
   constructor(
@@ -106,38 +106,71 @@ export class StateCache implements RenderStateStack {
   private send(next: RenderState): void {
     const { gl } = this;
     const prev = this.applied;
-    this.changes += differingFields(prev, next);
     if (next.depth !== prev.depth) {
-      if (next.depth.test !== prev.depth.test) setCap(gl, gl.DEPTH_TEST, next.depth.test);
-      if (next.depth.func !== prev.depth.func) gl.depthFunc(compare(gl, next.depth.func));
-      if (next.depth.write !== prev.depth.write) gl.depthMask(next.depth.write);
-      if (!same(next.depth.range, prev.depth.range)) gl.depthRange(next.depth.range[0], next.depth.range[1]);
+      if (next.depth.test !== prev.depth.test) this.cap(gl.DEPTH_TEST, next.depth.test);
+      if (next.depth.func !== prev.depth.func) {
+        gl.depthFunc(compare(gl, next.depth.func));
+        this.changes++;
+      }
+      if (next.depth.write !== prev.depth.write) {
+        gl.depthMask(next.depth.write);
+        this.changes++;
+      }
+      if (!same(next.depth.range, prev.depth.range)) {
+        gl.depthRange(next.depth.range[0], next.depth.range[1]);
+        this.changes++;
+      }
       const clip = next.depth.clip ?? 'negative-one-to-one';
-      if (clip !== (prev.depth.clip ?? 'negative-one-to-one')) this.sendClip(clip);
+      if (clip !== (prev.depth.clip ?? 'negative-one-to-one')) {
+        this.sendClip(clip);
+        this.changes++;
+      }
     }
     if (next.stencil !== prev.stencil) {
-      if (next.stencil.test !== prev.stencil.test) setCap(gl, gl.STENCIL_TEST, next.stencil.test);
+      if (next.stencil.test !== prev.stencil.test) this.cap(gl.STENCIL_TEST, next.stencil.test);
       this.sendStencil(next, prev);
     }
-    if (!same(next.colorMask, prev.colorMask)) gl.colorMask(...next.colorMask);
+    if (!same(next.colorMask, prev.colorMask)) {
+      gl.colorMask(...next.colorMask);
+      this.changes++;
+    }
     if (next.blend !== prev.blend) this.sendBlend(next, prev);
     if (next.cull !== prev.cull) {
-      if (next.cull.enabled !== prev.cull.enabled) setCap(gl, gl.CULL_FACE, next.cull.enabled);
-      if (next.cull.face !== prev.cull.face) gl.cullFace(cullFace(gl, next.cull.face));
-      if (next.cull.frontFace !== prev.cull.frontFace) gl.frontFace(next.cull.frontFace === 'ccw' ? gl.CCW : gl.CW);
+      if (next.cull.enabled !== prev.cull.enabled) this.cap(gl.CULL_FACE, next.cull.enabled);
+      if (next.cull.face !== prev.cull.face) {
+        gl.cullFace(cullFace(gl, next.cull.face));
+        this.changes++;
+      }
+      if (next.cull.frontFace !== prev.cull.frontFace) {
+        gl.frontFace(next.cull.frontFace === 'ccw' ? gl.CCW : gl.CW);
+        this.changes++;
+      }
     }
     if (next.polygonOffset !== prev.polygonOffset) {
       const p = next.polygonOffset;
-      if (p.enabled !== prev.polygonOffset.enabled) setCap(gl, gl.POLYGON_OFFSET_FILL, p.enabled);
-      if (p.factor !== prev.polygonOffset.factor || p.units !== prev.polygonOffset.units)
+      if (p.enabled !== prev.polygonOffset.enabled) this.cap(gl.POLYGON_OFFSET_FILL, p.enabled);
+      if (p.factor !== prev.polygonOffset.factor || p.units !== prev.polygonOffset.units) {
         gl.polygonOffset(p.factor, p.units);
+        this.changes++;
+      }
     }
     if (next.scissor !== prev.scissor) {
-      if (next.scissor.enabled !== prev.scissor.enabled) setCap(gl, gl.SCISSOR_TEST, next.scissor.enabled);
-      if (!same(next.scissor.box, prev.scissor.box)) gl.scissor(...next.scissor.box);
+      if (next.scissor.enabled !== prev.scissor.enabled) this.cap(gl.SCISSOR_TEST, next.scissor.enabled);
+      if (!same(next.scissor.box, prev.scissor.box)) {
+        gl.scissor(...next.scissor.box);
+        this.changes++;
+      }
     }
-    if (!same(next.viewport, prev.viewport)) gl.viewport(...next.viewport);
+    if (!same(next.viewport, prev.viewport)) {
+      gl.viewport(...next.viewport);
+      this.changes++;
+    }
     this.applied = next;
+  }
+
+  private cap(cap: GLenum, on: boolean): void {
+    setCap(this.gl, cap, on);
+    this.changes++;
   }
 
   private clipExtension(): ClipControlExtension | null {
@@ -160,27 +193,49 @@ export class StateCache implements RenderStateStack {
     const { gl } = this;
     const s = next.stencil;
     const p = prev?.stencil;
-    if (!p || !same(s.funcFront, p.funcFront))
+    if (!p || !same(s.funcFront, p.funcFront)) {
       gl.stencilFuncSeparate(gl.FRONT, compare(gl, s.funcFront[0]), s.funcFront[1], s.funcFront[2]);
-    if (!p || !same(s.funcBack, p.funcBack))
+      this.changes++;
+    }
+    if (!p || !same(s.funcBack, p.funcBack)) {
       gl.stencilFuncSeparate(gl.BACK, compare(gl, s.funcBack[0]), s.funcBack[1], s.funcBack[2]);
-    if (!p || !same(s.opFront, p.opFront)) gl.stencilOpSeparate(gl.FRONT, ...stencilOps(gl, s.opFront));
-    if (!p || !same(s.opBack, p.opBack)) gl.stencilOpSeparate(gl.BACK, ...stencilOps(gl, s.opBack));
-    if (!p || s.writeMaskFront !== p.writeMaskFront) gl.stencilMaskSeparate(gl.FRONT, s.writeMaskFront);
-    if (!p || s.writeMaskBack !== p.writeMaskBack) gl.stencilMaskSeparate(gl.BACK, s.writeMaskBack);
+      this.changes++;
+    }
+    if (!p || !same(s.opFront, p.opFront)) {
+      gl.stencilOpSeparate(gl.FRONT, ...stencilOps(gl, s.opFront));
+      this.changes++;
+    }
+    if (!p || !same(s.opBack, p.opBack)) {
+      gl.stencilOpSeparate(gl.BACK, ...stencilOps(gl, s.opBack));
+      this.changes++;
+    }
+    if (!p || s.writeMaskFront !== p.writeMaskFront) {
+      gl.stencilMaskSeparate(gl.FRONT, s.writeMaskFront);
+      this.changes++;
+    }
+    if (!p || s.writeMaskBack !== p.writeMaskBack) {
+      gl.stencilMaskSeparate(gl.BACK, s.writeMaskBack);
+      this.changes++;
+    }
   }
 
   private sendBlend(next: RenderState, prev?: RenderState): void {
     const { gl } = this;
     const b = next.blend;
     const p = prev?.blend;
-    if (!p || b.enabled !== p.enabled) setCap(gl, gl.BLEND, b.enabled);
-    if (!p || !same(b.equation, p.equation))
+    if (!p || b.enabled !== p.enabled) this.cap(gl.BLEND, b.enabled);
+    if (!p || !same(b.equation, p.equation)) {
       gl.blendEquationSeparate(equation(gl, b.equation[0]), equation(gl, b.equation[1]));
+      this.changes++;
+    }
     if (!p || !same(b.func, p.func)) {
       gl.blendFuncSeparate(factor(gl, b.func[0]), factor(gl, b.func[1]), factor(gl, b.func[2]), factor(gl, b.func[3]));
+      this.changes++;
     }
-    if (!p || !same(b.color, p.color)) gl.blendColor(...b.color);
+    if (!p || !same(b.color, p.color)) {
+      gl.blendColor(...b.color);
+      this.changes++;
+    }
   }
 }
 
@@ -190,16 +245,6 @@ interface ClipControlExtension {
   readonly NEGATIVE_ONE_TO_ONE_EXT: GLenum;
   readonly ZERO_TO_ONE_EXT: GLenum;
   clipControlEXT(origin: GLenum, depth: GLenum): void;
-}
-
-// Counts leaf fields that differ; unchanged groups share their object and cost nothing.
-function differingFields(a: unknown, b: unknown): number {
-  if (a === b) return 0;
-  if (typeof a !== 'object' || typeof b !== 'object' || a === null || b === null) return 1;
-  // Both sides are render states (or parts of them): they have the same keys.
-  let n = 0;
-  for (const k in a) n += differingFields((a as Record<string, unknown>)[k], (b as Record<string, unknown>)[k]);
-  return n;
 }
 
 function same(a: readonly unknown[], b: readonly unknown[]): boolean {

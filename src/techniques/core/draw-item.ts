@@ -49,6 +49,10 @@ export interface DrawItem {
 export class DrawItemCollector {
   private readonly lightSets = new Map<string, readonly ViewLight[]>();
   private readonly serials = new Map<ActiveAttribute, number>();
+  /** The light set of the last shape, and the engine's entries it was resolved from. */
+  private lastLights: { active: readonly ActiveAttribute[]; resolved: readonly ViewLight[] } | undefined;
+  /** Scratch for the bounds' corners in view space. */
+  private readonly corner = new Float64Array(3);
 
   constructor(
     private readonly view: PassView,
@@ -60,8 +64,32 @@ export class DrawItemCollector {
     const { view } = this.view;
     const material = (engine.mono('material')?.attribute as Material | undefined) ?? defaultMaterial;
     const texture = (engine.mono('texture')?.attribute as Texture | undefined) ?? null;
-    const worldMatrix = mat4.copy(new Float64Array(16), engine.worldMatrix);
-    const modelView = mat4.multiply(new Float64Array(16), view, worldMatrix);
+    // The engine's world matrices are never written after they are made: the item keeps the object.
+    const worldMatrix = engine.worldMatrix as mat4;
+    const { modelView, viewDepth } = this.placed(shape, worldMatrix, view);
+    return {
+      shape,
+      worldMatrix,
+      modelView,
+      material,
+      texture,
+      lights: this.lights(engine.poly('light')),
+      viewDepth,
+      shading: attributesOf(engine.monoStack('surface-shader')),
+      shadowedBy: lightsOf(engine.poly('shadowed')),
+    };
+  }
+
+  /**
+   * The shape's model-view matrix and view depth, checked against float32's range. A
+   * shape standing still under a camera standing still gets last frame's objects: no
+   * allocation and no checks per draw (the engine hands out the same world matrix).
+   */
+  private placed(shape: Shape, world: mat4, view: ReadonlyMat4): PlacedInView {
+    let placements = placedInViews.get(shape);
+    if (!placements) placedInViews.set(shape, (placements = []));
+    for (const p of placements) if (p.world === world && mat4.exactEquals(p.view, view)) return p;
+    const modelView = mat4.multiply(new Float64Array(16), view, world);
     if (!fitsFloat32(modelView)) {
       throw new InvalidValueError(
         this.view.camera.label(),
@@ -70,42 +98,41 @@ export class DrawItemCollector {
       );
     }
     const { min, max } = shape.geometry.bounds;
-    for (const corner of [min, max]) {
-      const v = vec3.transformMat4(new Float64Array(3), corner, modelView);
-      if (!fitsFloat32(v)) {
+    const corner = this.corner;
+    for (const bound of [min, max]) {
+      vec3.transformMat4(corner, bound, modelView);
+      if (!fitsFloat32(corner)) {
         throw new InvalidValueError(
           shape.label(),
           'geometry',
-          `reaches ${largestMagnitude(v)} in view space under its transform, beyond float32 (±3.4e38)`,
+          `reaches ${largestMagnitude(corner)} in view space under its transform, beyond float32 (±3.4e38)`,
         );
       }
     }
-    const centre = vec3.lerp(new Float64Array(3), min as vec3, max as vec3, 0.5);
-    const viewCentre = vec3.transformMat4(centre, centre, modelView);
-    return {
-      shape,
-      worldMatrix,
-      modelView,
-      material,
-      texture,
-      lights: this.lights(engine.poly('light')),
-      viewDepth: viewCentre[2]!,
-      shading: engine.monoStack('surface-shader').map((a) => a.attribute),
-      shadowedBy: engine.poly('shadowed').map((a) => (a.attribute as ShadowRole).light),
-    };
+    const centre = vec3.transformMat4(corner, vec3.lerp(corner, min as vec3, max as vec3, 0.5), modelView);
+    const placed = { world, view: mat4.copy(new Float64Array(16), view), modelView, viewDepth: centre[2]! };
+    // A few views per shape (the camera, a mirror's, a cube's faces…): the oldest makes room.
+    if (placements.length >= PLACEMENTS_KEPT) placements.shift();
+    placements.push(placed);
+    return placed;
   }
 
   private lights(active: readonly ActiveAttribute[]): readonly ViewLight[] {
+    // Neighbouring shapes mostly stand under the same lights: no key to build for them.
+    const last = this.lastLights;
+    if (last && sameEntries(last.active, active)) return last.resolved;
     // Keyed by the engine's entries, not the lights: one light reached under two
     // transforms (a shared subgraph) is two entries with two frames.
     const key = active.map((a) => this.serial(a)).join(',');
-    const cached = this.lightSets.get(key);
-    if (cached) return cached;
-    const resolved = active.map((a) => {
-      const light = a.attribute as Light;
-      return viewLight(light, this.inspection.lightFrame(light, a.worldMatrix), this.view.view);
-    });
-    this.lightSets.set(key, resolved);
+    let resolved = this.lightSets.get(key);
+    if (!resolved) {
+      resolved = active.map((a) => {
+        const light = a.attribute as Light;
+        return viewLight(light, this.inspection.lightFrame(light, a.worldMatrix), this.view.view);
+      });
+      this.lightSets.set(key, resolved);
+    }
+    this.lastLights = { active, resolved };
     return resolved;
   }
 
@@ -114,6 +141,36 @@ export class DrawItemCollector {
     if (n === undefined) this.serials.set(entry, (n = this.serials.size));
     return n;
   }
+}
+
+/** A shape instance placed in one view. */
+interface PlacedInView {
+  readonly world: ReadonlyMat4;
+  readonly view: ReadonlyMat4;
+  readonly modelView: mat4;
+  readonly viewDepth: number;
+}
+
+/** Each shape's last placements in a view (see `DrawItemCollector.placed`). */
+const placedInViews = new WeakMap<Shape, PlacedInView[]>();
+const PLACEMENTS_KEPT = 8;
+
+function sameEntries(a: readonly ActiveAttribute[], b: readonly ActiveAttribute[]): boolean {
+  if (a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
+}
+
+const noAttributes: readonly Attribute[] = [];
+const noLights: readonly Light[] = [];
+
+// Most shapes have no surface shading and receive no shadow: they share one empty list.
+function attributesOf(active: readonly ActiveAttribute[]): readonly Attribute[] {
+  return active.length === 0 ? noAttributes : active.map((a) => a.attribute);
+}
+
+function lightsOf(shadowed: readonly ActiveAttribute[]): readonly Light[] {
+  return shadowed.length === 0 ? noLights : shadowed.map((a) => (a.attribute as ShadowRole).light);
 }
 
 /** A shape instance (a mirror, a reflector, a highlighted shape) with its world matrix. */

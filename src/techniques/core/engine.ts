@@ -266,9 +266,7 @@ export class Engine {
 
   #applyTransform(transform: Transform): void {
     this.#undo.push({ kind: 'transform', previous: this.#world });
-    // A new matrix each time: ActiveAttribute and callers may keep references. Float64,
-    // so world matrices far from the origin keep their small offsets (DESIGN §5).
-    this.#world = mat4.multiply(matrix64(), this.#world, transform.matrix);
+    this.#world = composedWorld(transform, this.#world);
   }
 
   #applyAttribute(attribute: Attribute): void {
@@ -293,6 +291,25 @@ export class Engine {
       else this.#world = undo.previous;
     }
   }
+}
+
+/** Each transform's last world matrix, with the parent's matrix and its own it was made of. */
+const lastComposed = new WeakMap<Transform, { parent: ReadonlyMat4; local: ReadonlyMat4; world: ReadonlyMat4 }>();
+
+/**
+ * `parent × transform.matrix`, float64, so world matrices far from the origin keep their
+ * small offsets (DESIGN §5). World matrices are never written after they are made
+ * (ActiveAttribute and callers keep references), so a scene standing still gets the
+ * same objects every traversal: no allocation per transform and frame, and a parent's
+ * unchanged object vouches for its whole chain.
+ */
+function composedWorld(transform: Transform, parent: ReadonlyMat4): ReadonlyMat4 {
+  const local = transform.matrix;
+  const last = lastComposed.get(transform);
+  if (last && last.parent === parent && last.local === local) return last.world;
+  const world = mat4.multiply(matrix64(), parent, local);
+  lastComposed.set(transform, { parent, local, world });
+  return world;
 }
 
 /** Cofactor matrix of the upper 3×3: transforms normals like the inverse transpose, up to scale, even when singular. */

@@ -81,7 +81,7 @@ export interface RenderStats {
   drawCalls: number;
   /** Triangles those draw calls sent. */
   triangles: number;
-  /** Render-state fields sent to GL during the frame. */
+  /** Render-state calls sent to GL during the frame (enable, depthFunc, blendFunc, …). */
   stateChanges: number;
   /** Programs this renderer has compiled and alive on the current context. */
   programs: number;
