@@ -2,7 +2,7 @@
  * `bench --cpu-profile`: where effectgraph's `render()` spends its CPU time in
  * Chromium. Times render() against three.js's in one page (medians of the calls), then
  * takes a V8 CPU profile (CDP `Profiler`) of effectgraph's frames alone and lists the
- * functions by self time. Writes bench/results/cpu-profile.md and the raw
+ * functions by self time, as shares of the samples outside the 1-pixel readback. Writes bench/results/cpu-profile.md and the raw
  * `.cpuprofile` (Chrome DevTools opens it).
  */
 import { writeFileSync } from 'node:fs';
@@ -27,11 +27,15 @@ function median(values: readonly number[]): number {
   return sorted[Math.floor(sorted.length / 2)] ?? Number.NaN;
 }
 
-/** The functions with the most self time: name, file:line, share of all samples. */
+/** Samples that are not render(): the readback waiting for the GPU, idle time, the engine itself. */
+const outsideRender = new Set(['readPixels', '(idle)', '(program)']);
+
+/** The functions with the most self time: name, file:line, share of the samples spent issuing frames. */
 function selfTimes(profile: CpuProfile, top: number): { name: string; where: string; share: number }[] {
   const byFunction = new Map<string, { name: string; where: string; hits: number }>();
   let total = 0;
   for (const node of profile.nodes) {
+    if (outsideRender.has(node.callFrame.functionName)) continue;
     const hits = node.hitCount ?? 0;
     total += hits;
     const { functionName, url, lineNumber } = node.callFrame;

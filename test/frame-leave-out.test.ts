@@ -10,9 +10,10 @@ import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { box, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
-import { AmbientLight, DirectionalLight, PointLight } from '../src/scene/light.js';
+import { AmbientLight, DirectionalLight, PointLight, type PlacedLight } from '../src/scene/light.js';
 import type { SceneNode } from '../src/scene/node.js';
 import { Scene } from '../src/scene/scene.js';
+import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { Bumpmap } from '../src/scene/surface-shading.js';
@@ -38,11 +39,13 @@ interface FrameCalls {
   enabled: Set<number>;
   /** Programs linked. */
   linked: number;
+  /** Sources of the shaders compiled. */
+  shaderSources: string[];
 }
 
 /** Records the calls `frame` makes on the device's context. */
 function recordCalls(frame: () => void): FrameCalls {
-  const calls: FrameCalls = { framebuffers: [], clears: [], enabled: new Set(), linked: 0 };
+  const calls: FrameCalls = { framebuffers: [], clears: [], enabled: new Set(), linked: 0, shaderSources: [] };
   const context = gl as unknown as Record<string, unknown>;
   const wrap = <A extends unknown[]>(name: string, record: (...args: A) => void) => {
     const original = context[name] as (...args: A) => unknown;
@@ -60,6 +63,7 @@ function recordCalls(frame: () => void): FrameCalls {
     wrap('clear', (mask: number) => calls.clears.push(mask)),
     wrap('enableVertexAttribArray', (location: number) => calls.enabled.add(location)),
     wrap('linkProgram', () => calls.linked++),
+    wrap('shaderSource', (_shader: WebGLShader, source: string) => calls.shaderSources.push(source)),
   ];
   try {
     frame();
@@ -121,6 +125,12 @@ describe('an effect-free frame leaves the machinery out', () => {
       "only the position and normal streams the standard program reads are enabled, not the floor's uvs and tangents",
     );
     assert.equal(first.linked, 1, 'one program: the standard one, no copy program');
+    assert.ok(first.shaderSources.length > 0, 'the standard program is compiled in the first frame');
+    assert.ok(
+      first.shaderSources.every((source) => !/#define FRAGMENT_DEPTH_/.test(source)),
+      "no shader writes gl_FragDepth: the canvas's 24-bit depth is rasterised, keeping early depth rejection",
+    );
+    if (!device.capabilities.clipControl) assert.match(renderer.explain(), /depth: conventional/);
     assert.equal(second.linked, 0, 'nothing is compiled in a steady frame');
     assert.equal(renderer.stats.programs, 1);
     assert.match(renderer.explain(), /frame: draws into the canvas directly/);
@@ -176,5 +186,56 @@ describe('an effect-free frame leaves the machinery out', () => {
     );
     assert.ok(calls.enabled.has(2) && calls.enabled.has(3), 'the bumped sphere reads its uv and tangent streams');
     renderer.dispose();
+  });
+
+  test('a shadow-map frame whose lookups are merged into the main pass draws into the canvas, with the image of the frame target', () => {
+    // Every shape receives the light's shadow; the closed ones (sphere, box) cast it, so shadow volumes could draw it too.
+    const shadowed = (light: PlacedLight) =>
+      effectFree().children.map((child) => {
+        if (!(child instanceof Group)) return child;
+        const closed = child.children.some((c) => c instanceof Shape && c.geometry.topology().closed);
+        return new Group([
+          ...(closed ? [new ShadowCasting({ light })] : []),
+          new Shadowed({ light }),
+          ...child.children,
+        ]);
+      });
+    const sun = new DirectionalLight({ name: 'sun', direction: [-0.4, -1, -0.5], intensity: 0.8 });
+    sun.shadow = { technique: 'shadow-map', mapSize: 256 };
+    const scene = new Scene([sun, ...shadowed(sun)], { background: [0.1, 0.1, 0.14, 1] });
+    const renderer = new Renderer(device);
+    const calls = recordCalls(() => renderer.render(scene, camera));
+    const image = device.readPixels();
+    const mapTargets = new Set(calls.framebuffers.filter((f) => f !== null));
+    console.log(
+      `merged shadow map: ${calls.framebuffers.length} framebuffer binds, ${mapTargets.size} framebuffer(s) besides the canvas, ${calls.linked} program(s) linked`,
+    );
+    console.log(renderer.explain());
+    assert.match(renderer.explain(), /frame: draws into the canvas directly/);
+    assert.equal(mapTargets.size, 1, "one framebuffer besides the canvas: the light's shadow map, no frame target");
+    assert.equal(calls.linked, 2, 'two programs: the shadow depth program and the standard one, no copy program');
+    assert.equal(calls.framebuffers.at(-1), null, 'the frame ends on the canvas');
+    renderer.dispose();
+    // The same scene through the sRGB frame target: a technique of one's own keeps it.
+    const throughTarget = new Renderer(device, { techniques: [() => null] });
+    throughTarget.render(scene, camera);
+    assert.match(throughTarget.explain(), /frame: draws into an sRGB frame target/);
+    const reference = device.readPixels();
+    throughTarget.dispose();
+    compareImages(
+      { width: size, height: size, data: image },
+      { width: size, height: size, data: reference },
+      { name: 'merged-shadow-direct-vs-frame-target', maxRmse: 1, maxMismatchFraction: 0.002 },
+    );
+    // Controls: a light pass of its own (lookups not merged) and shadow volumes blend in linear light.
+    const unmerged = new Renderer(device, { mergeShadowLookups: false });
+    unmerged.render(scene, camera);
+    assert.match(unmerged.explain(), /frame: draws into an sRGB frame target .*light passes/);
+    unmerged.dispose();
+    const volumes = new Renderer(device);
+    sun.shadow = { technique: 'shadow-volume' };
+    volumes.render(scene, camera);
+    assert.match(volumes.explain(), /frame: draws into an sRGB frame target .*light passes/);
+    volumes.dispose();
   });
 });

@@ -141,7 +141,7 @@ export class CoreRenderer {
     this.evaluator.unshadowedInViews.clear();
     let sceneEvaluations = 0;
     // A module may need another convention than the renderer's (one that tests less-than on rasterised depth).
-    const convention = declared.modules.some((m) => m.depthConvention === 'conventional')
+    let convention = declared.modules.some((m) => m.depthConvention === 'conventional')
       ? this.conventionalDepth
       : this.depthConvention;
     this.pool.trim();
@@ -180,6 +180,10 @@ export class CoreRenderer {
       customTechniques: this.customTechniques,
       depthRange: camera.orthographic ? 0 : camera.far / camera.near,
     });
+    // The canvas's depth is 24-bit fixed point, where reversed-Z gains nothing: a depth
+    // written by the fragment shader would only cost early depth rejection there.
+    if (route.kind === 'scene' && route.into === null && !this.requestedDepth && convention.fragmentDepth !== 'none')
+      convention = this.conventionalDepth;
     let globalPasses: GlobalPassReport[] = [];
     if (route.kind === 'scene') renderScene(route.into, route.output);
     else globalPasses = this.multiScene.evaluate(scene.effects, route.output, evaluation);

@@ -22,7 +22,7 @@ import type { RenderResources } from '../resources/render-resources.js';
 import { ShadowDeclarations, type ShadowedLight, type SkippedShadow } from './declarations.js';
 import { ShadowMapCache } from './map-cache.js';
 import { ShadowMapTechnique } from './map-technique.js';
-import { chooseShadowTechnique, type ShadowChoice } from './technique-choice.js';
+import { chooseShadowTechnique, mayChooseShadowVolume, type ShadowChoice } from './technique-choice.js';
 import { ShadowVolumeCache } from './volume-cache.js';
 import { ShadowVolumeTechnique } from './volume-technique.js';
 
@@ -87,7 +87,11 @@ class ShadowEffectDeclarations implements EffectDeclarations {
   readonly copiesDepth = false;
 
   get lightPasses(): boolean {
-    return this.shadows.lights.length > 0;
+    const { lights } = this.shadows;
+    if (lights.length === 0) return false;
+    // Merged map lookups shade in the main pass; unmerged maps and shadow volumes add light passes.
+    if (!this.merge || lights.length > MAX_MERGED_SHADOWS) return true;
+    return lights.some(mayChooseShadowVolume);
   }
 
   evaluate({ camera, stencilBits, facts }: EvaluationContext): EffectEvaluation | null {

@@ -99,3 +99,19 @@ function describeOpenness(t: { openEdges: number; nonManifoldEdges: number; inco
     parts.push(`${t.inconsistentEdges} edge${t.inconsistentEdges === 1 ? '' : 's'} with flipped winding`);
   return parts.join(', ') || 'no edges';
 }
+
+/**
+ * Whether `chooseShadowTechnique` may pick shadow volumes, and so a light pass, for
+ * `shadow` in some frame: its settings ask for them, or they leave it to `auto` and
+ * no reason against volumes holds whatever the camera and target (a CSG or open
+ * caster, a glass receiver, too many caster triangles). Shadow maps need no light
+ * pass when their lookups are merged into the main pass.
+ */
+export function mayChooseShadowVolume(shadow: ShadowedLight): boolean {
+  const requested = shadow.light.shadow.technique;
+  if (requested === 'shadow-volume') return true;
+  if (requested !== 'auto') return false;
+  const { casters, receivers } = shadow;
+  if (casters.some((c) => c.csg || !c.shape.geometry.topology().closed) || receivers.some((r) => r.glass)) return false;
+  return casters.reduce((sum, c) => sum + c.shape.geometry.triangleCount, 0) <= AUTO_VOLUME_TRIANGLE_LIMIT;
+}
