@@ -18,10 +18,12 @@ export class GpuBuffer extends GpuResource {
     this.upload(data);
   }
 
-  /** Replaces the buffer's contents. Index buffers must be uploaded while a VAO is bound or none. */
+  /** Replaces the buffer's contents. */
   upload(data: ArrayBufferView): void {
     this.assertAlive();
     const { gl } = this.owner;
+    // The index binding belongs to the bound VAO (mesh draws leave theirs bound): unbind it first.
+    if (this.target === gl.ELEMENT_ARRAY_BUFFER) gl.bindVertexArray(null);
     gl.bindBuffer(this.target, this.handle);
     gl.bufferData(this.target, data, gl.STATIC_DRAW);
     this.byteSize = data.byteLength;

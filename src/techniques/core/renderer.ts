@@ -188,6 +188,8 @@ export class CoreRenderer {
     if (route.kind === 'scene') renderScene(route.into, route.output);
     else globalPasses = this.multiScene.evaluate(scene.effects, route.output, evaluation);
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
+    // Mesh draws leave their VAO bound; the application gets the context without one.
+    device.gl.bindVertexArray(null);
     this.resources.endFrame();
     // A finished progressive accumulation shows its image without evaluating the scene.
     const frame: FrameReport = report ?? { passes: [], stencil: new Map() };

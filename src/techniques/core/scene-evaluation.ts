@@ -142,6 +142,8 @@ export class SceneEvaluator {
           if (aborted) sorter?.discard();
           else sorter?.flush();
           shaders.endPass();
+          // Mesh draws leave their VAO bound; the techniques finishing the pass find none.
+          gl.bindVertexArray(null);
         },
         clearFrame: (stencil) => {
           gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);

@@ -84,13 +84,16 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
   return vao;
 }
 
-/** Binds the VAO of `streams` and issues the draw call. */
+/**
+ * Binds the VAO of `streams` and issues the draw call. The VAO stays bound, so a run of
+ * mesh draws binds one VAO per draw and unbinds none: code that draws without a VAO of
+ * its own binds null first, and index buffers are uploaded with none bound (GpuBuffer).
+ */
 export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers, streams: number = VertexStreams.all): void {
   const { gl } = device;
   vertexArray(device, entry, streams).bind();
   if (entry.indexType !== null) gl.drawElements(gl.TRIANGLES, entry.count, entry.indexType, 0);
   else gl.drawArrays(gl.TRIANGLES, 0, entry.count);
-  gl.bindVertexArray(null);
 }
 
 /** Frees the VAOs and buffers. */
