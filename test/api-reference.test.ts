@@ -1,4 +1,5 @@
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, readdirSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -33,7 +34,7 @@ test('the API reference builds from TSDoc with every export documented (typedoc,
   const run = spawnSync(
     process.execPath,
     [join(root, 'node_modules', 'typedoc', 'bin', 'typedoc'), '--treatWarningsAsErrors', '--out', out],
-    { cwd: root, encoding: 'utf8', timeout: 300_000 },
+    { cwd: root, encoding: 'utf8', timeout: patient(300_000) },
   );
   // biome-ignore lint/suspicious/noControlCharactersInRegex: strips typedoc's colour escapes
   const log = `${run.stdout}${run.stderr}`.replace(/\x1b\[[0-9;]*m/g, '');

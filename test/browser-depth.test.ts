@@ -5,6 +5,7 @@
  * for every convention the browser supports. Needs Chromium (scripts/chromium.mjs).
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { test } from 'node:test';
@@ -17,14 +18,14 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const session = useGallerySession();
 
 test('in Chromium the renderer uses reversed-Z with clip control, and no surface z-fights from far/near 1e3 to 1e9', {
-  timeout: 60_000,
+  timeout: patient(60_000),
 }, async () => {
   const page = await session.chromium.browser.newPage();
   const errors: string[] = [];
   page.on('pageerror', (error) => errors.push(String(error)));
   await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
   // Loading the harness bundle in SwiftShader can take long while other browser tests share the cores.
-  await page.waitForFunction('window.harnessReady === true', { timeout: 45_000 });
+  await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
   const report = await page.evaluate(() => window.depthPrecisionTable(128, 128));
   console.log(report.explain);
   console.log(
@@ -54,12 +55,12 @@ test('in Chromium the renderer uses reversed-Z with clip control, and no surface
 });
 
 test('frame time per depth convention in Chromium (printed, not judged: timing belongs in bench/)', {
-  timeout: 90_000,
+  timeout: patient(90_000),
 }, async () => {
   const page = await session.chromium.browser.newPage();
   await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
   // Loading the harness bundle in SwiftShader can take long while other browser tests share the cores.
-  await page.waitForFunction('window.harnessReady === true', { timeout: 45_000 });
+  await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
   const scene = JSON.parse(readFileSync(join(root, 'demos', 'scenes', 'basic.json'), 'utf8')) as unknown;
   const times = await page.evaluate((json) => window.frameTimeByConvention(json, 512, 512, 9), scene);
   const base = times.conventional!;

@@ -7,6 +7,7 @@
  * package as an application would, bundled by esbuild.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { mkdirSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
@@ -76,7 +77,7 @@ async function open(deviceScaleFactor: number): Promise<{ page: Page; errors: st
   const errors: string[] = [];
   page.on('pageerror', (error) => errors.push((error as Error).message ?? String(error)));
   await page.goto(server.url, { waitUntil: 'load' });
-  await page.waitForFunction(() => window.helpersReady === true, { timeout: 30_000 });
+  await page.waitForFunction(() => window.helpersReady === true, { timeout: patient(30_000) });
   return { page, errors };
 }
 
@@ -115,7 +116,7 @@ describe('autoResize', () => {
       (document.getElementById('view') as HTMLCanvasElement).style.cssText = 'width: 333px; height: 177px';
     });
     await page.waitForFunction(() => (document.getElementById('view') as HTMLCanvasElement).width === 666, {
-      timeout: 10_000,
+      timeout: patient(10_000),
     });
     assert.deepEqual(
       await page.evaluate(() => {
@@ -193,7 +194,7 @@ describe('startRenderLoop', () => {
       stop: () => void;
     };
     const loop = () => (window as unknown as { loop: Loop }).loop;
-    await page.waitForFunction(`(${loop})().state.frames >= 3`, { timeout: 20_000 });
+    await page.waitForFunction(`(${loop})().state.frames >= 3`, { timeout: patient(20_000) });
     const start = await page.evaluate(`(${loop})().log.slice(0, 2)`);
     assert.deepEqual(start, ['resize 600x300', 'frame 600x300']);
 
@@ -201,7 +202,7 @@ describe('startRenderLoop', () => {
     await page.evaluate(() => {
       (document.getElementById('view') as HTMLCanvasElement).style.cssText = 'width: 200px; height: 120px';
     });
-    await page.waitForFunction(`(${loop})().log.includes('resize 400x240')`, { timeout: 10_000 });
+    await page.waitForFunction(`(${loop})().log.includes('resize 400x240')`, { timeout: patient(10_000) });
     const log = (await page.evaluate(`(${loop})().log`)) as string[];
     assert.equal(log[log.indexOf('resize 400x240') + 1], 'frame 400x240', 'a frame follows the resize at once');
 
@@ -217,7 +218,7 @@ describe('startRenderLoop', () => {
     );
     await page.waitForFunction(
       (n: number) => (window as unknown as { loop: Loop }).loop.state.frames >= n + 2,
-      { timeout: 20_000 },
+      { timeout: patient(20_000) },
       whileLost,
     );
     const state = (await page.evaluate(`(${loop})().state`)) as Loop['state'];
@@ -244,12 +245,12 @@ describe('startRenderLoop', () => {
       window.effectgraphBrowser.startRenderLoop(canvas, device, () => {});
     });
     await page.waitForFunction(() => (document.getElementById('view') as HTMLCanvasElement).width === 666, {
-      timeout: 10_000,
+      timeout: patient(10_000),
     });
     // A ratio change without a CSS change (as browser zoom or another screen makes).
     await page.setViewport({ width: 800, height: 600, deviceScaleFactor: 1.5 });
     await page.waitForFunction(() => (document.getElementById('view') as HTMLCanvasElement).width < 600, {
-      timeout: 10_000,
+      timeout: patient(10_000),
     });
     const after = await page.evaluate(() => {
       const c = document.getElementById('view') as HTMLCanvasElement;
@@ -288,7 +289,7 @@ describe('startRenderLoop', () => {
       Object.assign(window, { counts });
     });
     const counts = () => (window as unknown as { counts: Record<string, number> }).counts;
-    await page.waitForFunction(`(${counts})().reported >= 5`, { timeout: 20_000 });
+    await page.waitForFunction(`(${counts})().reported >= 5`, { timeout: patient(20_000) });
     const figures = (await page.evaluate(`(${counts})()`)) as Record<string, number>;
     console.log(
       `throwing loop: ${figures.throwing} frame(s), ${errors.length} page error(s); with onError: ${figures.reported} reported`,
@@ -375,7 +376,7 @@ describe('OrbitControls', () => {
     close('orbit target', p.target, [0, 0, 0], 0);
 
     await page.mouse.wheel({ deltaY: 100 });
-    await page.waitForFunction(`(${pose})().distance !== 10`, { timeout: 5_000 });
+    await page.waitForFunction(`(${pose})().distance !== 10`, { timeout: patient(5_000) });
     p = await readPose(page);
     close('wheel zoom', [p.distance], [10 * Math.exp(0.1)], 1e-9);
 
@@ -487,7 +488,7 @@ describe('OrbitControls', () => {
     await setUp(page, { enableDamping: false }, true);
     await page.mouse.move(200, 150);
     await page.mouse.wheel({ deltaY: -200 });
-    await page.waitForFunction(`(${pose})().volume[1] !== 1.5`, { timeout: 5_000 });
+    await page.waitForFunction(`(${pose})().volume[1] !== 1.5`, { timeout: patient(5_000) });
     const p = await readPose(page);
     close('orthographic zoom (left, top)', p.volume, [-2 * Math.exp(-0.2), 1.5 * Math.exp(-0.2)], 1e-9);
     close('the camera stays put', p.position, [0, 0, 10], 1e-9);

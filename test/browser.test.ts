@@ -7,6 +7,7 @@
  * under xvfb-run (scripts/run-tests.mjs does).
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { mat4, vec4 } from 'gl-matrix';
@@ -143,9 +144,13 @@ function assertNoProblems(problems: PageProblems): void {
 
 /** Waits until the demo has drawn `count` more frames. */
 async function waitForFrames(page: Page, count: number): Promise<void> {
-  await page.waitForFunction('window.effectgraphDemo !== undefined', { timeout: 30_000 });
+  await page.waitForFunction('window.effectgraphDemo !== undefined', { timeout: patient(30_000) });
   const start = await page.evaluate(() => window.effectgraphDemo!.frames);
-  await page.waitForFunction((n: number) => window.effectgraphDemo!.frames >= n, { timeout: 20_000 }, start + count);
+  await page.waitForFunction(
+    (n: number) => window.effectgraphDemo!.frames >= n,
+    { timeout: patient(20_000) },
+    start + count,
+  );
 }
 
 /** Screenshot of the canvas as composited by the browser (top row first, like a PNG). */
@@ -199,7 +204,7 @@ function decode(image: { pixels: string; width: number; height: number }): Image
 }
 
 describe('demos in Chromium', () => {
-  test('the gallery lists the basic demo and links to it', { timeout: 30_000 }, async () => {
+  test('the gallery lists the basic demo and links to it', { timeout: patient(30_000) }, async () => {
     const { page, problems } = await open('/');
     const links = await page.$$eval('ul.demos a', (as) =>
       as.map((a) => ({
@@ -221,7 +226,7 @@ describe('demos in Chromium', () => {
   });
 
   test('the basic demo renders a lit scene continuously at the canvas size × devicePixelRatio', {
-    timeout: 60_000,
+    timeout: patient(60_000),
   }, async () => {
     const { page, problems } = await open('/basic/', { width: 800, height: 600 });
     await waitForFrames(page, 5);
@@ -270,7 +275,9 @@ describe('demos in Chromium', () => {
     await page.close();
   });
 
-  test('the basic demo keeps rendering after its context is lost and restored', { timeout: 60_000 }, async () => {
+  test('the basic demo keeps rendering after its context is lost and restored', {
+    timeout: patient(60_000),
+  }, async () => {
     const { page, problems } = await open('/basic/');
     await waitForFrames(page, 3);
     await page.evaluate(
@@ -307,10 +314,10 @@ describe('the browser and headless-gl agree', () => {
     height = 256;
 
   test('one scene file renders the same in Chromium (SwiftShader) and in Node (headless-gl, llvmpipe)', {
-    timeout: 60_000,
+    timeout: patient(60_000),
   }, async () => {
     const { page, problems } = await open('/test-harness/');
-    await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
     const browserImage = decode(
       await page.evaluate((json, w, h) => window.renderSceneJSON(json, w, h), crossBackendScene, width, height),
     );
@@ -373,10 +380,12 @@ describe('global effects agree between the browser and headless-gl', () => {
     },
   ];
   for (const { name, effects } of variants) {
-    test(`${name}: Chromium (SwiftShader) and Node (llvmpipe) draw the same image`, { timeout: 60_000 }, async () => {
+    test(`${name}: Chromium (SwiftShader) and Node (llvmpipe) draw the same image`, {
+      timeout: patient(60_000),
+    }, async () => {
       const json = { ...crossBackendScene, effects };
       const { page, problems } = await open('/test-harness/');
-      await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+      await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
       const browserImage = decode(
         await page.evaluate((j, w, h) => window.renderSceneJSON(j, w, h), json, width, height),
       );
@@ -406,10 +415,10 @@ describe('global effects agree between the browser and headless-gl', () => {
 
 describe('context loss in the browser', () => {
   test('after loseContext/restoreContext the harness draws the same image with the same resources', {
-    timeout: 60_000,
+    timeout: patient(60_000),
   }, async () => {
     const { page, problems } = await open('/test-harness/');
-    await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
     const report = await page.evaluate(
       (json, w, h) => window.contextLossRoundTrip(json, w, h),
       crossBackendScene,
@@ -458,7 +467,7 @@ describe('effect demos in Chromium', () => {
     { path: '/toon/', passes: ['main'], shows: /note: ToonShader draws 2 shape instances/ },
   ];
   for (const { path, passes, shows } of pages) {
-    test(`${path} renders and explains its pass plan on the page`, { timeout: 60_000 }, async () => {
+    test(`${path} renders and explains its pass plan on the page`, { timeout: patient(60_000) }, async () => {
       const { page, problems } = await open(path, { width: 640, height: 480 });
       await waitForFrames(page, 5);
       const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
@@ -486,7 +495,7 @@ describe('effect demos in Chromium', () => {
 
 describe('the depth-of-field demo in Chromium', () => {
   test('the focus series refines while still, restarts when the focus moves, and switches to the depth-buffer blur', {
-    timeout: 90_000,
+    timeout: patient(90_000),
   }, async () => {
     const { page, problems } = await open('/depth-of-field/', { width: 640, height: 480 });
     await waitForFrames(page, 4);
@@ -606,7 +615,7 @@ describe('the shadows demo in Chromium', () => {
   }
 
   test('/shadows/ shadows both lights, names the technique of each, shows fps, ms and draws, and passes the map settings on', {
-    timeout: 90_000,
+    timeout: patient(90_000),
   }, async () => {
     // Wider than the other checks, so the page's screenshot shows the scene around the controls.
     const { page, problems } = await open('/shadows/', { width: 1024, height: 680 });
@@ -621,7 +630,7 @@ describe('the shadows demo in Chromium', () => {
     }
     await page.waitForFunction(
       () => /\d+ fps · [\d.]+ ms · .* \d+ draws/.test(document.getElementById('info')!.textContent ?? ''),
-      { timeout: 20_000 },
+      { timeout: patient(20_000) },
     );
     console.log(`/shadows/: info line "${await page.$eval('#info', (e) => e.textContent)}"`);
 
@@ -666,7 +675,7 @@ describe('the shadows demo in Chromium', () => {
   });
 
   test("the floor behind the rook, away from the sun, is darker with the sun's shadow than without it", {
-    timeout: 90_000,
+    timeout: patient(90_000),
   }, async () => {
     const { page, problems } = await openStill();
     const points = await floorPoints(page);
@@ -692,7 +701,7 @@ describe('the shadows demo in Chromium', () => {
   });
 
   test("each technique either draws the sun's shadow or says on the page why not, and the page recovers", {
-    timeout: 120_000,
+    timeout: patient(120_000),
   }, async () => {
     const { page, problems } = await openStill();
     const points = await floorPoints(page);
@@ -745,7 +754,7 @@ describe('the mirrors demo in Chromium', () => {
    */
   async function openMirrors(size: { width: number; height: number }): Promise<{ page: Page; problems: PageProblems }> {
     const opened = await open('/mirrors/', size);
-    await opened.page.waitForFunction(() => (window.effectgraphDemo?.frames ?? 0) >= 1, { timeout: 60_000 });
+    await opened.page.waitForFunction(() => (window.effectgraphDemo?.frames ?? 0) >= 1, { timeout: patient(60_000) });
     return opened;
   }
 
@@ -865,14 +874,14 @@ describe('the mirrors demo in Chromium', () => {
   const show = (c: readonly number[]) => `(${c.map((v) => v.toFixed(0)).join(', ')})`;
 
   test("/mirrors/ renders frames without errors, shows fps, ms, passes and draws, and explains the StencilMirrorTechnique's passes", {
-    timeout: 90_000,
+    timeout: patient(90_000),
   }, async () => {
     // Wider than the other checks, so the page's screenshot shows the scene around the controls.
     const { page, problems } = await openMirrors({ width: 1024, height: 680 });
     await waitForFrames(page, 5);
     await page.waitForFunction(
       () => /\d+ fps · [\d.]+ ms · \d+ passes .* \d+ draws/.test(document.getElementById('info')!.textContent ?? ''),
-      { timeout: 20_000 },
+      { timeout: patient(20_000) },
     );
     await page.screenshot({ path: join(outputDir, 'mirrors-page.png') });
     console.log(`/mirrors/: info line "${await page.$eval('#info', (e) => e.textContent)}"`);
@@ -934,7 +943,7 @@ describe('the mirrors demo in Chromium', () => {
   });
 
   test('the red king appears in the wall mirror where its reflection must be, and not without its Mirrored or with brightness 0', {
-    timeout: 90_000,
+    timeout: patient(90_000),
   }, async () => {
     const { page, problems } = await openStill();
     const landmarks = await kingInWallMirror(page);
@@ -987,7 +996,7 @@ describe('the highlighting demo in Chromium', () => {
   async function openStill(): Promise<{ page: Page; problems: PageProblems }> {
     const opened = await open('/highlighting/', viewport);
     // The first frame compiles every program; SwiftShader compiles on the CPU.
-    await opened.page.waitForFunction(() => (window.effectgraphDemo?.frames ?? 0) >= 1, { timeout: 60_000 });
+    await opened.page.waitForFunction(() => (window.effectgraphDemo?.frames ?? 0) >= 1, { timeout: patient(60_000) });
     await opened.page.click('input[name="animate"]');
     await opened.page.evaluate(() => {
       window.effectgraphHighlightingDemo!.seconds = 0;
@@ -1082,7 +1091,7 @@ describe('the highlighting demo in Chromium', () => {
   const cyan = (r: number, g: number, b: number) => b > 170 && g > 150 && r < 120 && b - r > 80;
 
   test('/highlighting/ draws the three logical styles through the sheet, and switching the sheet restyles only the highlighted pieces', {
-    timeout: 120_000,
+    timeout: patient(120_000),
   }, async () => {
     const { page, problems } = await openStill();
     const explain = await page.$eval('#explain', (e) => e.textContent ?? '');

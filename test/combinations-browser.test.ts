@@ -9,6 +9,7 @@
  * shadows and mirrors, CSG with shadows and mirrors, the global effects over others).
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { join } from 'node:path';
 import { after, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
@@ -51,13 +52,13 @@ const CHANNEL_TOLERANCE = 8;
 const MAX_SHARE = 0.003;
 
 test('a subset of the matrix renders in Chromium as in headless-gl, where the matrix proves each cell', {
-  timeout: 300_000,
+  timeout: patient(300_000),
 }, async () => {
   const page = await session.chromium.browser.newPage();
   const problems: string[] = [];
   page.on('pageerror', (error) => problems.push(`page error: ${(error as Error).message ?? String(error)}`));
   await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
-  await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+  await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
   const failures: string[] = [];
   for (const names of pairs) {
     const pair = names.map((n) => effects.find((e) => e.name === n)!);

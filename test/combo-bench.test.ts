@@ -6,6 +6,7 @@
  * judged here: the ratio belongs to the bench's output.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { join } from 'node:path';
 import { after, before, test } from 'node:test';
 import { openComboPage, type ComboPage } from '../bench/combo-bench.js';
@@ -23,7 +24,7 @@ after(async () => {
 });
 
 test('the combo bench times two frames of every subset with effectgraph and three.js (and OutlinePass where it highlights)', {
-  timeout: 240_000,
+  timeout: patient(240_000),
 }, async () => {
   const runs = await page.time({
     width: size,
@@ -67,7 +68,7 @@ test('the combo bench times two frames of every subset with effectgraph and thre
 });
 
 test('both renderers draw the reflection in the mirror and the outline of the highlighted ball', {
-  timeout: 240_000,
+  timeout: patient(240_000),
 }, async () => {
   const spec = comboBenchScene();
   const mirror = mirrorPixels(spec, size, size);

@@ -6,6 +6,7 @@
  * browser's depth image by image against the CPU reference computed here in Node.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { spawnSync } from 'node:child_process';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
@@ -94,7 +95,7 @@ before(async () => {
     if (m.type() === 'error') problems.push(m.text());
   });
   await page.goto(new URL('csg/index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
-  await page.waitForFunction(() => (window.effectgraphCsgDemo?.frames ?? 0) > 2, { timeout: 20000 });
+  await page.waitForFunction(() => (window.effectgraphCsgDemo?.frames ?? 0) > 2, { timeout: patient(20000) });
 });
 
 after(async () => {
@@ -121,7 +122,7 @@ async function show(scene: string, algorithm: string, depthComplexity: string, d
     distance,
   );
   const start = await page.evaluate(() => window.effectgraphCsgDemo!.frames);
-  await page.waitForFunction((f) => window.effectgraphCsgDemo!.frames > f + 1, { timeout: 20000 }, start);
+  await page.waitForFunction((f) => window.effectgraphCsgDemo!.frames > f + 1, { timeout: patient(20000) }, start);
   return JSON.parse(await page.evaluate(() => JSON.stringify(window.effectgraphCsgDemo!.report))) as DemoReport;
 }
 
@@ -138,7 +139,7 @@ describe('CSG in Chromium', () => {
     console.log(`chromium widget GF+OQ, first frames: ${JSON.stringify(first)}`);
     // The demo renders every animation frame; the view is still, so the input repeats exactly.
     await page.waitForFunction(() => window.effectgraphCsgDemo!.report?.queryResults === 'earlier-frame', {
-      timeout: 10000,
+      timeout: patient(10000),
     });
     const later = JSON.parse(
       await page.evaluate(() => JSON.stringify(window.effectgraphCsgDemo!.report)),
@@ -185,7 +186,7 @@ describe('CSG in Chromium against the CPU reference', () => {
     await referencePage.goto(
       new URL('index.html', pageServer.url.endsWith('/') ? pageServer.url : `${pageServer.url}/`).href,
     );
-    await referencePage.waitForFunction(() => window.csgReference !== undefined, { timeout: 20000 });
+    await referencePage.waitForFunction(() => window.csgReference !== undefined, { timeout: patient(20000) });
   });
   after(async () => {
     await pageServer?.close();

@@ -7,6 +7,7 @@
  * frame's plan shows the CSG pass, CSG in the reflection, the bump shader and both maps.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { mat4, vec4 } from 'gl-matrix';
@@ -23,12 +24,16 @@ type Point = readonly [number, number, number];
 /** Waits for two more frames, so a change made on the page has been rendered. */
 async function settle(page: Page): Promise<void> {
   const start = await page.evaluate(() => window.effectgraphDemo!.frames);
-  await page.waitForFunction((n: number) => window.effectgraphDemo!.frames >= n, { timeout: 30_000 }, start + 2);
+  await page.waitForFunction(
+    (n: number) => window.effectgraphDemo!.frames >= n,
+    { timeout: patient(30_000) },
+    start + 2,
+  );
 }
 
 describe('the CSG-in-the-scene page in Chromium', () => {
   test("holes through the key and through the slab's shadow are there with CSG and gone without", {
-    timeout: 300_000,
+    timeout: patient(300_000),
   }, async () => {
     const page = await session.chromium.browser.newPage();
     const problems: string[] = [];
@@ -40,7 +45,7 @@ describe('the CSG-in-the-scene page in Chromium', () => {
     const response = await page.goto(new URL('/csg-scene/', session.server.url).href, { waitUntil: 'load' });
     assert.equal(response?.status(), 200);
     await page.waitForFunction('window.effectgraphDemo !== undefined && window.effectgraphDemo.frames >= 2', {
-      timeout: 30_000,
+      timeout: patient(30_000),
     });
     await page.addStyleTag({ content: '.overlay, .controls, details.explain-panel { visibility: hidden; }' });
     await settle(page);

@@ -5,6 +5,7 @@
  * grazing light, CSG with touching faces, …) to the same table.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { after, describe, test } from 'node:test';
 import type { GLDevice } from '../src/gl/device.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
@@ -744,7 +745,7 @@ describe('extreme cases of the standard renderer', () => {
     );
   });
   for (const c of cases) {
-    test(c.name, { timeout: 120_000 }, () => {
+    test(c.name, { timeout: patient(120_000) }, () => {
       const m = c.run();
       for (const line of m.table ?? []) console.log(`  ${line}`);
       console.log(`${c.name}: ${c.measures} = ${m.figure} (threshold: ${c.threshold})`);

@@ -7,6 +7,7 @@
  * its reference image.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { test } from 'node:test';
@@ -155,7 +156,7 @@ interface Tally {
   slowestInput: string;
 }
 
-test('fuzzed scene files are loaded and rendered or refused with typed errors', { timeout: 1_800_000 }, () => {
+test('fuzzed scene files are loaded and rendered or refused with typed errors', { timeout: patient(1_800_000) }, () => {
   const device = createHeadlessDevice(24, 24);
   const renderer = new Renderer(device);
   const camera = new PerspectiveCamera({ position: [3, 2.5, 5], target: [0, 0.5, 0], near: 0.1, far: 50 });
@@ -279,7 +280,9 @@ const GLTF_KEYS = [
   'weights',
 ];
 
-test('fuzzed glTF files are imported and rendered or refused with typed errors', { timeout: 1_800_000 }, async () => {
+test('fuzzed glTF files are imported and rendered or refused with typed errors', {
+  timeout: patient(1_800_000),
+}, async () => {
   const texture = new Uint8Array(4 * 4 * 4).map((_, i) => (i % 4 === 3 ? 255 : (i * 37) & 255));
   const base = sampleGLTF(encodePng(texture, 4, 4));
   const encoder = new TextEncoder();

@@ -6,6 +6,7 @@
  * page refuses SCS for its concave scene in the form instead of failing every frame.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { existsSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
@@ -123,7 +124,7 @@ describe('every gallery page works control by control with no page error', () =>
   });
 
   for (const name of pages) {
-    test(`${name}: every control once, 0 page errors`, { timeout: 600_000 }, async () => {
+    test(`${name}: every control once, 0 page errors`, { timeout: patient(600_000) }, async () => {
       const opened = await open(`/${name}/`);
       const { page } = opened;
       try {

@@ -9,6 +9,7 @@
  * the importer's message. Figures are printed.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
@@ -30,7 +31,7 @@ interface Rect {
 
 describe('the glTF page in Chromium', () => {
   test('shows the imported model, its shadow and its reflection; loads a picked file and refuses a corrupt one', {
-    timeout: 180_000,
+    timeout: patient(180_000),
   }, async () => {
     const page = await session.chromium.browser.newPage();
     const problems: string[] = [];
@@ -42,12 +43,16 @@ describe('the glTF page in Chromium', () => {
     const response = await page.goto(new URL('/gltf/', session.server.url).href, { waitUntil: 'load' });
     assert.equal(response?.status(), 200);
     await page.waitForFunction('window.effectgraphGltfDemo?.loads >= 1 && window.effectgraphDemo?.frames >= 2', {
-      timeout: 45_000,
+      timeout: patient(45_000),
     });
     await page.addStyleTag({ content: '.overlay, .controls, details.explain-panel { visibility: hidden; }' });
     const afterFrames = async () => {
       const n = await page.evaluate(() => window.effectgraphDemo!.frames);
-      await page.waitForFunction((m: number) => window.effectgraphDemo!.frames >= m, { timeout: 30_000 }, n + 2);
+      await page.waitForFunction(
+        (m: number) => window.effectgraphDemo!.frames >= m,
+        { timeout: patient(30_000) },
+        n + 2,
+      );
     };
     const screenshot = async () => {
       await afterFrames();
@@ -252,7 +257,7 @@ describe('the glTF page in Chromium', () => {
     writeFileSync(corruptFile, (await new WebIO().writeBinary(doc)).slice(0, 40));
     const input = (await page.$('input#file'))! as import('puppeteer-core').ElementHandle<HTMLInputElement>;
     await input.uploadFile(userFile);
-    await page.waitForFunction('window.effectgraphGltfDemo.loads >= 2', { timeout: 30_000 });
+    await page.waitForFunction('window.effectgraphGltfDemo.loads >= 2', { timeout: patient(30_000) });
     const picked = await page.evaluate(() => {
       // The texture's pixels as the page's scene holds them, found by walking the graph.
       type Walked = { children?: Walked[]; attributes?: { source?: { width: number; data?: ArrayLike<number> } }[] };
@@ -275,7 +280,7 @@ describe('the glTF page in Chromium', () => {
     // Bottom row first (effectgraph's v = 0), exactly the PNG's bytes: no flip, premultiplication or colour conversion.
     assert.deepEqual(picked.texels, [0, 0, 255, 255, 255, 255, 255, 255, 255, 0, 0, 255, 0, 255, 0, 255]);
     await input.uploadFile(corruptFile);
-    await page.waitForFunction('window.effectgraphGltfDemo.loads >= 3', { timeout: 30_000 });
+    await page.waitForFunction('window.effectgraphGltfDemo.loads >= 3', { timeout: patient(30_000) });
     const refused = await page.evaluate(() => ({
       error: window.effectgraphGltfDemo!.error,
       shown: document.getElementById('model-error')!.textContent,

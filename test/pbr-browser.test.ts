@@ -7,6 +7,7 @@
  * single edge pixels).
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { build } from 'esbuild';
@@ -70,7 +71,7 @@ before(async () => {
   });
   await page.setContent('<!doctype html><html><body></body></html>');
   await page.addScriptTag({ type: 'module', content: bundle.outputFiles[0]!.text });
-  await page.waitForFunction(() => 'renderPBR' in window, { timeout: 20_000 });
+  await page.waitForFunction(() => 'renderPBR' in window, { timeout: patient(20_000) });
 });
 
 after(async () => {

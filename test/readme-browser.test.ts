@@ -8,6 +8,7 @@
  * while the corners show the background.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { spawnSync } from 'node:child_process';
 import { mkdirSync, readFileSync, rmSync, symlinkSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -77,7 +78,7 @@ describe('the README browser quick start', () => {
             c.width !== 300
           );
         },
-        { timeout: 30_000 },
+        { timeout: patient(30_000) },
       );
       // Two animation frames later the loop has drawn at least once at that size.
       await page.evaluate(

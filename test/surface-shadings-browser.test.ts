@@ -7,6 +7,7 @@
  * And one scene file with every NPR shading renders alike in Chromium and headless-gl.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { mat4, vec4 } from 'gl-matrix';
@@ -37,7 +38,7 @@ interface ColumnFigures {
 }
 
 describe('the surface-shadings page in Chromium', () => {
-  test('each column differs from the standard one where its shading must', { timeout: 90_000 }, async () => {
+  test('each column differs from the standard one where its shading must', { timeout: patient(90_000) }, async () => {
     const page = await session.chromium.browser.newPage();
     const problems: string[] = [];
     page.on('pageerror', (error) => problems.push(`page error: ${(error as Error).message ?? String(error)}`));
@@ -48,11 +49,15 @@ describe('the surface-shadings page in Chromium', () => {
     const response = await page.goto(new URL('/surface-shadings/', session.server.url).href, { waitUntil: 'load' });
     assert.equal(response?.status(), 200);
     await page.waitForFunction('window.effectgraphDemo !== undefined && window.effectgraphDemo.frames >= 3', {
-      timeout: 20_000,
+      timeout: patient(20_000),
     });
     await page.addStyleTag({ content: '.overlay, .controls, details.explain-panel { visibility: hidden; }' });
     const start = await page.evaluate(() => window.effectgraphDemo!.frames);
-    await page.waitForFunction((n: number) => window.effectgraphDemo!.frames >= n, { timeout: 20_000 }, start + 2);
+    await page.waitForFunction(
+      (n: number) => window.effectgraphDemo!.frames >= n,
+      { timeout: patient(20_000) },
+      start + 2,
+    );
     const explain = await page.$eval('#explain', (e) => e.textContent ?? '');
     const s = await page.evaluate(() => {
       const { camera, device } = window.effectgraphDemo!;
@@ -68,7 +73,11 @@ describe('the surface-shadings page in Chromium', () => {
     // Hidden for the screenshots, so clicked from the page: a checkbox's click() fires its change event.
     await page.$eval('#shadings', (e) => (e as HTMLInputElement).click());
     const next = await page.evaluate(() => window.effectgraphDemo!.frames);
-    await page.waitForFunction((n: number) => window.effectgraphDemo!.frames >= n, { timeout: 20_000 }, next + 2);
+    await page.waitForFunction(
+      (n: number) => window.effectgraphDemo!.frames >= n,
+      { timeout: patient(20_000) },
+      next + 2,
+    );
     const plain = await screenshot();
     const plainExplain = await page.$eval('#explain', (e) => e.textContent ?? '');
     for (const [name, shot] of [
@@ -253,13 +262,13 @@ const nprScene = {
 
 describe('NPR shadings on both backends', () => {
   test('one scene file with every NPR shading renders the same in Chromium and in headless-gl', {
-    timeout: 60_000,
+    timeout: patient(60_000),
   }, async () => {
     const width = 256,
       height = 192;
     const page = await session.chromium.browser.newPage();
     await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
-    await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
     const shot = await page.evaluate((json, w, h) => window.renderSceneJSON(json, w, h), nprScene, width, height);
     await page.close();
     const browserImage = { width, height, data: new Uint8Array(Buffer.from(shot.pixels, 'base64')) };

@@ -6,6 +6,7 @@
  * designs. Adaptive depth peeling runs on frame-lagged occlusion queries here.
  */
 import assert from 'node:assert/strict';
+import { patient } from './helpers/patience.js';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { PNG } from 'pngjs';
@@ -41,7 +42,7 @@ async function waitForFrames(page: Page, count: number): Promise<void> {
   );
   await page.waitForFunction(
     (n: number) => Object.values(window.effectgraphTransparencyDemo!.views).every((v) => v.frames >= n),
-    { timeout: 60_000 },
+    { timeout: patient(60_000) },
     start + count,
   );
 }
@@ -70,7 +71,7 @@ function difference(a: PNG, b: PNG, threshold = 12): { fraction: number; mean: n
 
 describe('the transparency comparison page in Chromium', () => {
   test('opaque, depth peeling, sorted and alternatives differ where they must; the planning slider cross-fades', {
-    timeout: 180_000,
+    timeout: patient(180_000),
   }, async () => {
     const page = await session.chromium.browser.newPage();
     await page.setViewport({ width: 1000, height: 900 });
@@ -83,12 +84,12 @@ describe('the transparency comparison page in Chromium', () => {
       waitUntil: 'load',
     });
     assert.equal(response?.status(), 200);
-    await page.waitForFunction(() => window.effectgraphTransparencyDemo !== undefined, { timeout: 30_000 });
+    await page.waitForFunction(() => window.effectgraphTransparencyDemo !== undefined, { timeout: patient(30_000) });
     await waitForFrames(page, 4);
     // Occlusion queries answer a frame or two later in a browser: then adaptive peeling knows its layer count.
     await page.waitForFunction(
       () => /the last answer had/.test(document.getElementById('explain-peeling')!.textContent ?? ''),
-      { timeout: 60_000 },
+      { timeout: patient(60_000) },
     );
     const explain = Object.fromEntries(
       await Promise.all(
@@ -159,12 +160,12 @@ describe('the transparency comparison page in Chromium', () => {
 
 describe('depth peeling and alternatives in Chromium against the ray-traced references', () => {
   test('reversed-Z with clip control (rasterised depth): peeling finds the right layers, an alternative its front layer', {
-    timeout: 90_000,
+    timeout: patient(90_000),
   }, async () => {
     const size = 128;
     const page = await session.chromium.browser.newPage();
     await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
-    await page.waitForFunction('window.harnessReady === true', { timeout: 10_000 });
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
     const exact = traceLayers(interpenetratingScene({}), interpenetratingCamera, size, size, materialSurface).map((p) =>
       composite(p),
     );
