@@ -24,6 +24,7 @@ const pictures: Record<string, string> = {
   'csg-shadow': 'csg-shadow.json',
   'glass-halo-toon': 'glass-and-highlights.json',
   'chrome-gooch-filters': 'chrome-and-filters.json',
+  'pbr-spheres': 'pbr-spheres.json',
 };
 
 /** Which pictures each page shows. */
@@ -36,6 +37,7 @@ const pages: Record<string, string[]> = {
   'docs/surface-shading.md': ['glass-halo-toon', 'chrome-gooch-filters'],
   'docs/csg.md': ['csg-shadow'],
   'docs/global-effects.md': ['chrome-gooch-filters'],
+  'docs/pbr.md': ['pbr-spheres'],
 };
 
 describe('pictures of the docs, rendered from the example scene files', () => {

@@ -12,7 +12,10 @@ import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { loadGLTF } from '../src/gltf-node.js';
+import { decodePngImage, loadGLTF } from '../src/gltf-node.js';
+import { encodePng } from '../src/png.js';
+import { imageHeaderSize } from '../src/scene/gltf-images.js';
+import { sampleGLTF } from './helpers/fuzz-inputs.js';
 import { Renderer } from '../src/renderer.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { Group } from '../src/scene/group.js';
@@ -283,5 +286,42 @@ test('data: URIs wrapped with whitespace decode; a texture without a source imag
   await assert.rejects(
     loadGLTF(new TextEncoder().encode(JSON.stringify(gltf))),
     /materials\[0\] "webp only"\.pbrMetallicRoughness\.baseColorTexture: uses textures\[0\], which has no source image/,
+  );
+});
+
+test('an image larger than maxTextureSize is refused from its header, before its pixels are decoded', async () => {
+  const png = (width: number, height: number): Uint8Array => {
+    const bytes = new Uint8Array(33);
+    const view = new DataView(bytes.buffer);
+    bytes.set([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]);
+    view.setUint32(8, 13);
+    view.setUint32(12, 0x49484452); // IHDR
+    view.setUint32(16, width);
+    view.setUint32(20, height);
+    return bytes;
+  };
+  assert.deepEqual(imageHeaderSize(png(40_000, 3)), { width: 40_000, height: 3 });
+  const jpeg = Uint8Array.from([
+    0xff, 0xd8, 0xff, 0xe0, 0, 4, 0, 0, 0xff, 0xc0, 0, 11, 8, 0x01, 0x2c, 0x02, 0x58, 3, 0,
+  ]);
+  assert.deepEqual(imageHeaderSize(jpeg), { width: 600, height: 300 });
+  assert.equal(imageHeaderSize(Uint8Array.from([1, 2, 3])), undefined);
+  const encoder = new TextEncoder();
+  let decoded = 0;
+  const decodeImage = (bytes: Uint8Array, mimeType: string, subject: string) => {
+    decoded++;
+    return decodePngImage(bytes, mimeType, subject);
+  };
+  const huge = JSON.stringify(sampleGLTF(png(40_000, 3)));
+  await assert.rejects(
+    loadGLTF(encoder.encode(huge), { decodeImage }),
+    /images\[0\]: is 40000×3 pixels, more than maxTextureSize \(16384\)/,
+  );
+  assert.equal(decoded, 0, 'the decoder never saw the huge image');
+  const small = JSON.stringify(sampleGLTF(encodePng(new Uint8Array(4 * 4 * 4).fill(200), 4, 4)));
+  await assert.doesNotReject(loadGLTF(encoder.encode(small), { decodeImage }));
+  await assert.rejects(
+    loadGLTF(encoder.encode(small), { decodeImage, maxTextureSize: 2 }),
+    /is 4×4 pixels, more than maxTextureSize \(2\)/,
   );
 });

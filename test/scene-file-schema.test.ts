@@ -140,6 +140,7 @@ describe('example scene files rendered by the CLI', () => {
     'csg-shadow.json': ['CSG', 'ShadowMapTechnique'],
     'glass-and-highlights.json': ['DepthPeeling', 'Halo', 'Toon'],
     'chrome-and-filters.json': ['EnvironmentMirror', 'Gooch', 'DepthEdgesFilter', 'ToneMapping'],
+    'pbr-spheres.json': ['PBRShading', 'ShadowMapTechnique'],
   };
   for (const [file, techniques] of Object.entries(expected)) {
     test(`${file}: the CLI's image is the reviewed golden and the library's, with ${techniques.join(', ')}`, () => {

@@ -71,3 +71,39 @@ export async function decodeImageInBrowser(
     bitmap.close();
   }
 }
+
+/**
+ * Width and height from a PNG, JPEG or WebP header, without decoding; undefined for
+ * other or broken data. Lets an image too large for any texture be refused before its
+ * pixels (4 bytes each) are allocated.
+ */
+export function imageHeaderSize(bytes: Uint8Array): { width: number; height: number } | undefined {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const at = (offset: number, length: number): boolean => offset + length <= bytes.byteLength;
+  if (at(0, 24) && view.getUint32(0) === 0x89504e47 && view.getUint32(12) === 0x49484452) {
+    return { width: view.getUint32(16), height: view.getUint32(20) };
+  }
+  if (at(0, 4) && view.getUint16(0) === 0xffd8) {
+    // Walk the segments to the first start-of-frame (SOF0–SOF15 but DHT, JPG and DAC).
+    let offset = 2;
+    while (at(offset, 9) && bytes[offset] === 0xff) {
+      const marker = bytes[offset + 1]!;
+      if (marker >= 0xc0 && marker <= 0xcf && marker !== 0xc4 && marker !== 0xc8 && marker !== 0xcc)
+        return { width: view.getUint16(offset + 7), height: view.getUint16(offset + 5) };
+      offset += 2 + view.getUint16(offset + 2);
+    }
+    return undefined;
+  }
+  if (at(0, 30) && view.getUint32(0) === 0x52494646 && view.getUint32(8) === 0x57454250) {
+    const chunk = view.getUint32(12);
+    const u24 = (o: number): number => bytes[o]! | (bytes[o + 1]! << 8) | (bytes[o + 2]! << 16);
+    if (chunk === 0x56503858) return { width: u24(24) + 1, height: u24(27) + 1 }; // VP8X
+    if (chunk === 0x56503820)
+      return { width: view.getUint16(26, true) & 0x3fff, height: view.getUint16(28, true) & 0x3fff }; // VP8
+    if (chunk === 0x5650384c) {
+      const bits = view.getUint32(21, true); // VP8L: 14 bits each, minus one
+      return { width: (bits & 0x3fff) + 1, height: ((bits >> 14) & 0x3fff) + 1 };
+    }
+  }
+  return undefined;
+}

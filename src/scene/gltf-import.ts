@@ -23,7 +23,7 @@ import { makeLight, placeCamera, readLightDefinitions, type GLTFCamera } from '.
 import { GLTFImportError } from './gltf-errors.js';
 import { isObject, list, readGLTFFile, subjectOf, type GLTFSource, type Json } from './gltf-file.js';
 import { primitiveMesh, type MissingNormals } from './gltf-geometry.js';
-import { bottomRowFirst, type GLTFImageDecoder } from './gltf-images.js';
+import { bottomRowFirst, type GLTFImageDecoder, imageHeaderSize } from './gltf-images.js';
 import { GLTFMaterialMapper, type GLTFMaterialShading, type RawMaterial } from './gltf-materials.js';
 import { Group } from './group.js';
 import type { PlacedLight } from './light.js';
@@ -46,6 +46,12 @@ export interface GLTFImportOptions {
   resources?: Readonly<Record<string, Uint8Array>>;
   /** Decodes an image to RGBA8 pixels; the entry point gives a default for the platform. */
   decodeImage?: GLTFImageDecoder;
+  /**
+   * Largest image side accepted, checked from the image's header before it is decoded;
+   * default 16384. A texture is refused by the GPU beyond its
+   * `device.capabilities.maxTextureSize` anyway; this refuses it before the pixels are allocated.
+   */
+  maxTextureSize?: number;
   /** The scene to import, by index or name; default the file's `scene`, else the first. */
   scene?: number | string;
   /** Normals for primitives without: `flat` (glTF's rule, the default) or `smooth` (area-weighted). */
@@ -81,6 +87,8 @@ export interface GLTFImport {
   /** What the file has that was not imported or was approximated, one line each. */
   readonly warnings: readonly string[];
 }
+
+const DEFAULT_MAX_TEXTURE_SIZE = 16384;
 
 /**
  * Imports a glTF 2.0 file (GLB, or .gltf JSON with its resources) as effectgraph
@@ -133,12 +141,21 @@ export async function importGLTF(
     if (pbr) textures.push(m.getMetallicRoughnessTexture(), m.getOcclusionTexture());
     for (const t of textures) if (t) used.add(t);
   }
+  const maxTextureSize = options.maxTextureSize ?? DEFAULT_MAX_TEXTURE_SIZE;
+  const tooLarge = (subject: string, size: { width: number; height: number }) =>
+    new GLTFImportError(
+      subject,
+      `is ${size.width}×${size.height} pixels, more than maxTextureSize (${maxTextureSize}) on a side; scale it down, or raise the option to your GPU's limit (device.capabilities.maxTextureSize)`,
+    );
   const pixels = new Map<GLTFTexture, TexturePixels>();
   for (const texture of used) {
     const subject = textureSubjects.get(texture)!;
     const image = texture.getImage();
     if (!image) throw new GLTFImportError(subject, 'has no image data');
+    const header = imageHeaderSize(image);
+    if (header && (header.width > maxTextureSize || header.height > maxTextureSize)) throw tooLarge(subject, header);
     const decoded = await options.decodeImage(image, texture.getMimeType(), subject);
+    if (decoded.width > maxTextureSize || decoded.height > maxTextureSize) throw tooLarge(subject, decoded);
     if (!(decoded.width > 0 && decoded.height > 0 && decoded.data.length === decoded.width * decoded.height * 4)) {
       throw new GLTFImportError(
         subject,
