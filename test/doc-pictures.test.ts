@@ -25,6 +25,7 @@ const pictures: Record<string, string> = {
   'glass-halo-toon': 'glass-and-highlights.json',
   'chrome-gooch-filters': 'chrome-and-filters.json',
   'pbr-spheres': 'pbr-spheres.json',
+  'bump-studs': 'bump-studs.json',
 };
 
 /** Which pictures each page shows. */
@@ -38,6 +39,7 @@ const pages: Record<string, string[]> = {
   'docs/csg.md': ['csg-shadow'],
   'docs/global-effects.md': ['chrome-gooch-filters'],
   'docs/pbr.md': ['pbr-spheres'],
+  'docs/bump-mapping.md': ['bump-studs'],
 };
 
 describe('pictures of the docs, rendered from the example scene files', () => {

@@ -141,6 +141,7 @@ describe('example scene files rendered by the CLI', () => {
     'glass-and-highlights.json': ['DepthPeeling', 'Halo', 'Toon'],
     'chrome-and-filters.json': ['EnvironmentMirror', 'Gooch', 'DepthEdgesFilter', 'ToneMapping'],
     'pbr-spheres.json': ['PBRShading', 'ShadowMapTechnique'],
+    'bump-studs.json': ['BumpShader'],
   };
   for (const [file, techniques] of Object.entries(expected)) {
     test(`${file}: the CLI's image is the reviewed golden and the library's, with ${techniques.join(', ')}`, () => {
