@@ -36,7 +36,7 @@ import {
   type Vector3,
 } from '../../src/index.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
-import { FrameMeter } from '../shared/frame-meter.js';
+import { ExplainedFrame } from '../shared/explained-frame.js';
 
 installPageChrome();
 
@@ -252,34 +252,14 @@ const orbit = new OrbitControls(camera, canvas, {
 
 let seconds = 0;
 let last = performance.now();
-let renderError: string | null = null;
-let shown = '';
-const meter = new FrameMeter((fps, ms) => {
-  const s = renderer.stats;
-  info.textContent = device.lost
-    ? 'context lost — waiting for restore'
-    : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws · ${s.triangles} triangles`;
-});
+const explained = new ExplainedFrame(renderer, device, explain, info);
 startRenderLoop(canvas, device, ({ time }) => {
   orbit.update();
   const now = performance.now();
   if (animating) seconds += (now - last) / 1000;
   last = now;
   turn.matrix = Transform.rotate(0.35 * Math.sin(seconds * 0.4), [0, 1, 0]).matrix;
-  try {
-    renderer.render(scene, camera);
-    renderError = null;
-  } catch (error) {
-    const message = `${(error as Error).name}: ${(error as Error).message}`;
-    if (message !== renderError) console.warn(error);
-    renderError = message;
-  }
-  const text = renderError === null ? renderer.explain() : `rendering failed — ${renderError}`;
-  if (text !== shown) {
-    explain.textContent = shown = text;
-    explain.classList.toggle('failed', renderError !== null);
-  }
-  meter.tick(time);
+  explained.render(scene, camera, time);
 });
 
 declare global {
@@ -308,7 +288,7 @@ window.effectgraphDemo = {
   camera,
   orbit,
   get frames() {
-    return meter.frames;
+    return explained.meter.frames;
   },
 };
 window.effectgraphHighlightingDemo = {
@@ -325,6 +305,6 @@ window.effectgraphHighlightingDemo = {
     seconds = value;
   },
   get renderError() {
-    return renderError;
+    return explained.error;
   },
 };

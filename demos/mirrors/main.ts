@@ -32,7 +32,7 @@ import {
 } from '../../src/index.js';
 import type { SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
-import { FrameMeter } from '../shared/frame-meter.js';
+import { ExplainedFrame } from '../shared/explained-frame.js';
 
 installPageChrome();
 
@@ -362,35 +362,14 @@ const orbit = new OrbitControls(camera, canvas, {
 
 let seconds = 0;
 let last = performance.now();
-let renderError: string | null = null;
-let shown = '';
-const meter = new FrameMeter((fps, ms) => {
-  const s = renderer.stats;
-  info.textContent = device.lost
-    ? 'context lost — waiting for restore'
-    : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws · ${s.triangles} triangles`;
-});
+const explained = new ExplainedFrame(renderer, device, explain, info);
 startRenderLoop(canvas, device, ({ time }) => {
   orbit.update();
   const now = performance.now();
   if (animating) seconds += (now - last) / 1000;
   last = now;
   animate(seconds);
-  try {
-    renderer.render(scene, camera);
-    renderError = null;
-  } catch (error) {
-    // Shown where the user looks; the loop goes on, so changing a control can recover.
-    const message = `${(error as Error).name}: ${(error as Error).message}`;
-    if (message !== renderError) console.warn(error);
-    renderError = message;
-  }
-  const text = renderError === null ? renderer.explain() : `rendering failed — ${renderError}`;
-  if (text !== shown) {
-    explain.textContent = shown = text;
-    explain.classList.toggle('failed', renderError !== null);
-  }
-  meter.tick(time);
+  explained.render(scene, camera, time);
 });
 
 /** A mirror's glass as the test needs it: world corners (counter-clockwise seen from the front) and front normal. */
@@ -437,7 +416,7 @@ window.effectgraphDemo = {
   camera,
   orbit,
   get frames() {
-    return meter.frames;
+    return explained.meter.frames;
   },
 };
 window.effectgraphMirrorsDemo = {
@@ -451,6 +430,6 @@ window.effectgraphMirrorsDemo = {
     seconds = value;
   },
   get renderError() {
-    return renderError;
+    return explained.error;
   },
 };

@@ -29,7 +29,7 @@ import {
 } from '../../src/index.js';
 import type { PlacedLight, SceneNode } from '../../src/extend.js';
 import { createDeviceOrExplain } from '../shared/demo-device.js';
-import { FrameMeter } from '../shared/frame-meter.js';
+import { ExplainedFrame } from '../shared/explained-frame.js';
 import { standing } from '../shared/showcase-scene.js';
 
 installPageChrome();
@@ -166,36 +166,14 @@ const orbit = new OrbitControls(camera, canvas, {
 
 let seconds = 0;
 let last = performance.now();
-let renderError: string | null = null;
-let shown = '';
-const meter = new FrameMeter((fps, ms) => {
-  const s = renderer.stats;
-  info.textContent = device.lost
-    ? 'context lost — waiting for restore'
-    : `${fps.toFixed(0)} fps · ${ms.toFixed(1)} ms · ${s.passes} passes + ${s.globalPasses} global · ${s.drawCalls} draws · ${s.triangles} triangles`;
-});
+const explained = new ExplainedFrame(renderer, device, explain, info);
 startRenderLoop(canvas, device, ({ time }) => {
   orbit.update();
   const now = performance.now();
   if (animating) seconds += (now - last) / 1000;
   last = now;
   animate(seconds);
-  try {
-    renderer.render(scene, camera);
-    renderError = null;
-  } catch (error) {
-    // A technique that refuses (or is not there yet) is shown where the user looks; the loop goes on,
-    // so choosing another technique recovers.
-    const message = `${(error as Error).name}: ${(error as Error).message}`;
-    if (message !== renderError) console.warn(error);
-    renderError = message;
-  }
-  const text = renderError === null ? renderer.explain() : `rendering failed — ${renderError}`;
-  if (text !== shown) {
-    explain.textContent = shown = text;
-    explain.classList.toggle('failed', renderError !== null);
-  }
-  meter.tick(time);
+  explained.render(scene, camera, time);
 });
 
 declare global {
@@ -222,7 +200,7 @@ window.effectgraphDemo = {
   camera,
   orbit,
   get frames() {
-    return meter.frames;
+    return explained.meter.frames;
   },
 };
 window.effectgraphShadowsDemo = {
@@ -237,6 +215,6 @@ window.effectgraphShadowsDemo = {
     seconds = value;
   },
   get renderError() {
-    return renderError;
+    return explained.error;
   },
 };
