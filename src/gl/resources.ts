@@ -19,15 +19,23 @@ export interface ResourceOwner {
  */
 export class ResourceRegistry {
   private readonly live = new Set<GpuResource>();
+  /** The sum of the live resources' `byteSize`, kept as they change, so a frame can ask for it at no cost. */
+  private bytes = 0;
 
   /** @internal Called by every resource's constructor. */
   register(resource: GpuResource): void {
     this.live.add(resource);
+    this.bytes += resource.byteSize;
   }
 
   /** @internal Called by `dispose()`. */
   unregister(resource: GpuResource): void {
-    this.live.delete(resource);
+    if (this.live.delete(resource)) this.bytes -= resource.byteSize;
+  }
+
+  /** @internal Called when a live resource's size changes (a buffer re-uploaded, say). */
+  resized(resource: GpuResource, from: number, to: number): void {
+    if (this.live.has(resource)) this.bytes += to - from;
   }
 
   /** Number of live resources, of one kind or of all. */
@@ -40,15 +48,14 @@ export class ResourceRegistry {
 
   /** Approximate bytes of GPU memory held by live buffers, textures and renderbuffers. */
   byteSize(): number {
-    let bytes = 0;
-    for (const r of this.live) bytes += r.byteSize;
-    return bytes;
+    return this.bytes;
   }
 
   /** @internal On context loss every handle is gone: forget them all. */
   forgetAll(): void {
     for (const r of this.live) r.markLost();
     this.live.clear();
+    this.bytes = 0;
   }
 }
 
@@ -58,8 +65,7 @@ export class ResourceRegistry {
  */
 export abstract class GpuResource {
   private state: 'live' | 'disposed' | 'lost' = 'live';
-  /** Bytes of GPU memory this object holds (0 where it holds none of note). */
-  byteSize = 0;
+  #byteSize = 0;
   /** The context epoch this object belongs to. */
   readonly epoch: number;
 
@@ -73,6 +79,16 @@ export abstract class GpuResource {
   ) {
     this.epoch = owner.epoch;
     owner.resources.register(this);
+  }
+
+  /** Bytes of GPU memory this object holds (0 where it holds none of note). */
+  get byteSize(): number {
+    return this.#byteSize;
+  }
+
+  set byteSize(bytes: number) {
+    this.owner.resources.resized(this, this.#byteSize, bytes);
+    this.#byteSize = bytes;
   }
 
   /** True while the handle can be used. */

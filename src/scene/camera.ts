@@ -5,8 +5,9 @@
  * projection's depth mapping is chosen by the renderer's depth
  * convention; by default it is OpenGL's (near → −1, far → +1).
  */
-import { mat4, vec3, type ReadonlyVec3 } from 'gl-matrix';
+import { mat4, type ReadonlyVec3 } from 'gl-matrix';
 import { InvalidValueError } from './errors.js';
+import { viewMatrixAlong } from './view-matrix.js';
 import { booleanValue, finiteNumber, positiveNumber, stringValue, vector3, type Vector3 } from './validation.js';
 
 /**
@@ -42,6 +43,10 @@ export interface CameraOptions {
   /** A name for messages. */
   name?: string;
 }
+
+/** The camera distances (position to target) at which a scene keeps its picture. */
+const MIN_VIEW_DISTANCE = 1e-18;
+const MAX_VIEW_DISTANCE = 1e18;
 
 /** What every camera offers the renderer. */
 export abstract class Camera {
@@ -140,7 +145,8 @@ export abstract class Camera {
 
   /** World → view matrix, float64 (its translation is large when the eye is far from the origin). */
   viewMatrix(): mat4 {
-    return mat4.lookAt(new Float64Array(16), this.#position, this.#target, this.#up);
+    const [p, t] = [this.#position, this.#target];
+    return viewMatrixAlong(p, [t[0] - p[0], t[1] - p[1], t[2] - p[2]], this.#up);
   }
 
   /** Records a change. */
@@ -161,21 +167,25 @@ export abstract class Camera {
   }
 
   #checkOrientation(position: ReadonlyVec3, target: ReadonlyVec3, up: ReadonlyVec3): void {
-    // The view matrix normalises target − position through its squared length, in float64.
-    const [dx, dy, dz] = [target[0] - position[0], target[1] - position[1], target[2] - position[2]];
-    if (!Number.isFinite(dx * dx + dy * dy + dz * dz)) {
+    const view = [target[0] - position[0], target[1] - position[1], target[2] - position[2]] as const;
+    const distance = Math.hypot(...view);
+    if (distance === 0) throw new InvalidValueError(this.label(), 'target', 'expected a point different from position');
+    // The GPU squares view-space distances in float32 (±3.4e38, normal down to 1.2e-38): beyond
+    // this range the lighting overflows or flushes to zero, and the picture is lost.
+    if (!(distance >= MIN_VIEW_DISTANCE && distance <= MAX_VIEW_DISTANCE)) {
       throw new InvalidValueError(
         this.label(),
         'position',
-        `expected a position whose distance to target squares to a finite number (at most about 1e154), got ${Math.hypot(dx, dy, dz).toExponential(2)}`,
+        `is ${distance.toExponential(2)} from target; the GPU computes in float32, which keeps a scene's picture for camera distances from ${MIN_VIEW_DISTANCE.toExponential(0)} to ${MAX_VIEW_DISTANCE.toExponential(0)}: scale the scene and camera into that range`,
       );
     }
-    const view = vec3.subtract(vec3.create(), target, position);
-    if (vec3.length(view) === 0) {
-      throw new InvalidValueError(this.label(), 'target', 'expected a point different from position');
-    }
-    const side = vec3.cross(vec3.create(), view, up);
-    if (vec3.length(side) <= 1e-12 * vec3.length(view) * vec3.length(up)) {
+    const unitUp = Math.hypot(up[0], up[1], up[2]);
+    const side = Math.hypot(
+      view[1] * up[2] - view[2] * up[1],
+      view[2] * up[0] - view[0] * up[2],
+      view[0] * up[1] - view[1] * up[0],
+    );
+    if (side <= 1e-12 * distance * unitUp) {
       throw new InvalidValueError(
         this.label(),
         'up',

@@ -53,6 +53,16 @@ export interface CoreRendererOptions {
    * that draw in the same phase of the frame draw in this order.
    */
   effects?: readonly EffectModule[];
+  /**
+   * Bytes of GPU memory (counted as in `stats.gpuBytes`) above which the renderer
+   * frees cached GPU copies that the last frame did not use — meshes, textures, shadow
+   * maps, shadow volumes, edge buffers, environment cubes — those unused longest
+   * first, at the end of a frame. Default 512 MiB. Without a budget a copy is kept for
+   * 120 frames after its last use, so an application that shows many different
+   * scenes in turn holds every one of them for two seconds; with it, memory stays near
+   * the budget. What a frame uses is never freed, however large.
+   */
+  gpuMemoryBudget?: number;
 }
 
 /** Makes the local technique for a surface-shading attribute, or null if it is not this factory's. */

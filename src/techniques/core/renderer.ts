@@ -16,6 +16,7 @@ import type { GLDevice } from '../../gl/device.js';
 import type { Camera } from '../../scene/camera.js';
 import type { Light } from '../../scene/light.js';
 import { SceneError } from '../../scene/errors.js';
+import { invalid } from '../../scene/validation.js';
 import { PassPlanningError } from './pass-planner.js';
 import type { Scene } from '../../scene/scene.js';
 import { CullingIndex } from '../culling/pass-culling.js';
@@ -51,6 +52,9 @@ import { type FrameDeclarations, inspectScene } from './scene-inspection.js';
 import type { FrameReport } from './technique-processor.js';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 
+/** `gpuMemoryBudget`'s default: 512 MiB. */
+const DEFAULT_GPU_MEMORY_BUDGET = 512 * 1024 * 1024;
+
 /**
  * Renders scenes on one device with standard shading, the global effects and the
  * effect modules it is given. A scene declaring an effect of a module it lacks is
@@ -85,7 +89,10 @@ export class CoreRenderer {
     readonly device: GLDevice,
     options: CoreRendererOptions = {},
   ) {
-    this.resources = new RenderResources(device);
+    const budget = options.gpuMemoryBudget ?? DEFAULT_GPU_MEMORY_BUDGET;
+    if (typeof budget !== 'number' || !(budget >= 0) || budget === Infinity)
+      invalid('CoreRenderer', 'gpuMemoryBudget', 'a number of bytes ≥ 0', budget);
+    this.resources = new RenderResources(device, budget);
     this.pool = new TargetPool(device);
     this.multiScene = new MultiSceneRenderer(this.resources, this.pool);
     this.requestedDepth = options.depthConvention;

@@ -123,7 +123,8 @@ export class EnvironmentMirrorTechnique extends Technique {
           near,
           far,
           position: [centre[0], centre[1], centre[2]],
-          target: [centre[0] + axis[0], centre[1] + axis[1], centre[2] + axis[2]],
+          // A target `far` away: a unit step would vanish in a centre's rounding once it lies beyond ~1e16.
+          target: [centre[0] + axis[0] * far, centre[1] + axis[1] * far, centre[2] + axis[2] * far],
           up: [...up],
         });
         const faceView = passView(camera, view.convention, size, size, 'linear');

@@ -76,6 +76,8 @@ export class RenderResources {
   constructor(
     /** The device the resources live on. */
     readonly device: GLDevice,
+    /** Bytes of GPU memory above which `endFrame` frees cached copies the frame did not use, oldest first. */
+    readonly memoryBudget = Infinity,
   ) {
     this.programs = new ProgramCache(device);
     // Tangents only for bump mapping (tangentMeshes): no other program reads them.
@@ -144,16 +146,31 @@ export class RenderResources {
     for (const { cache } of this.moduleCaches.values()) cache.invalidate?.();
   }
 
-  /** Ends a frame: frees meshes and textures that no frame used for a while. */
+  /**
+   * Ends a frame: frees the cached copies no frame used for a while, and, while the
+   * device holds more than the budget, those unused longest, in bands of halving age
+   * down to everything this frame did not use.
+   */
   endFrame(): void {
-    const since = this.clock.frame - EVICT_AFTER_FRAMES;
-    this.meshes.evictUnusedSince(since);
-    this.tangentMeshes.evictUnusedSince(since);
-    this.outlines.evictUnusedSince(since);
-    this.textures.evictUnusedSince(since);
-    for (const { cache, keepFrames } of this.moduleCaches.values())
-      cache.evictUnusedSince(this.clock.frame - keepFrames);
+    this.evictUnusedSince(this.clock.frame - EVICT_AFTER_FRAMES, true);
+    for (let age = EVICT_AFTER_FRAMES / 2; age >= 1 && this.device.resources.byteSize() > this.memoryBudget; age >>= 1)
+      this.evictUnusedSince(this.clock.frame - age + 1, false);
     this.clock.frame++;
+  }
+
+  /**
+   * Frees what no frame used since `frame`. With `ownWindows` each module cache keeps its
+   * own window instead; without, it frees by `frame` or its window, whichever frees more.
+   */
+  private evictUnusedSince(frame: number, ownWindows: boolean): void {
+    this.meshes.evictUnusedSince(frame);
+    this.tangentMeshes.evictUnusedSince(frame);
+    this.outlines.evictUnusedSince(frame);
+    this.textures.evictUnusedSince(frame);
+    for (const { cache, keepFrames } of this.moduleCaches.values())
+      cache.evictUnusedSince(
+        ownWindows ? this.clock.frame - keepFrames : Math.max(frame, this.clock.frame - keepFrames),
+      );
   }
 
   /** Counts one draw call of `triangles` triangles. */

@@ -12,6 +12,7 @@ import { mat4, vec3, type ReadonlyMat4, type ReadonlyVec3 } from 'gl-matrix';
 import { cubeFaceAxes } from '../../gl/cube-depth-target.js';
 import { DirectionalLight, SpotLight } from '../../scene/light.js';
 import type { Bounds } from '../../scene/mesh.js';
+import { viewMatrixAlong } from '../../scene/view-matrix.js';
 import type { LightInstance } from '../core/inspection.js';
 
 /** A 2D shadow map's projection (directional: orthographic; spot: perspective). */
@@ -59,13 +60,12 @@ function centreOf(list: readonly Bounds[]): vec3 {
     vec3.min(min, min, b.min);
     vec3.max(max, max, b.max);
   }
-  return vec3.lerp(vec3.create(), min, max, 0.5);
+  return vec3.lerp(new Float64Array(3) as unknown as vec3, min, max, 0.5);
 }
 
 function lookAlong(eye: ReadonlyVec3, direction: ReadonlyVec3): mat4 {
   const up: vec3 = Math.abs(direction[1]) < 0.99 ? [0, 1, 0] : [1, 0, 0];
-  const target = vec3.add(vec3.create(), eye, direction);
-  return mat4.lookAt(new Float64Array(16) as unknown as mat4, eye, target, up);
+  return viewMatrixAlong(eye, direction, up);
 }
 
 /**
@@ -134,7 +134,8 @@ function fitDirectional(
     zFar = Math.min(zFar, rz);
   }
   if (!reached) return null;
-  const extent = Math.max(x1 - x0, y1 - y0, 1e-6);
+  // Relative to the casters, so a scene a billionth of a unit across keeps its map's resolution.
+  const extent = Math.max(x1 - x0, y1 - y0, (zNear - zFar) * 1e-3) || 1e-6;
   // The filter's reach and a texel of slack on every side, so the footprint's edge is inside the map.
   const pad = (extent * (margin + 1)) / Math.max(size - 2 * (margin + 1), 1);
   const depthPad = Math.max(zNear - zFar, extent) * 1e-3;
@@ -216,10 +217,7 @@ function fitCube(
   if (far <= 0) return null;
   far *= 1.01;
   const near = Math.max(nearest * 0.5, far * 1e-4);
-  const faceViews = cubeFaceAxes.map(([axis, up]) => {
-    const target = vec3.add(vec3.create(), position, axis as vec3);
-    return mat4.lookAt(new Float64Array(16) as unknown as mat4, position, target, up as vec3);
-  });
+  const faceViews = cubeFaceAxes.map(([axis, up]) => viewMatrixAlong(position, axis as vec3, up as vec3));
   const projection = mat4.perspective(new Float64Array(16) as unknown as mat4, Math.PI / 2, 1, near, far);
   return { kind: 'cube', position, near, far, faceViews, projection, texelPerUnit: 2 / size };
 }
