@@ -102,7 +102,8 @@ describe('GPU memory budget', () => {
       assert.throws(
         () => new Renderer(device, { gpuMemoryBudget: value as number }),
         (error: unknown) =>
-          error instanceof InvalidValueError && /^CoreRenderer\.gpuMemoryBudget: expected a number of bytes/.test(error.message),
+          error instanceof InvalidValueError &&
+          /^CoreRenderer\.gpuMemoryBudget: expected a number of bytes/.test(error.message),
       );
   });
 });

@@ -47,6 +47,11 @@ export class Dependents {
     else this.#counts.set(listener, count - 1);
   }
 
+  /** Whether nothing contains or listens to the node. */
+  get empty(): boolean {
+    return this.#counts.size === 0;
+  }
+
   /** Passes a change stamp up to every container, and theirs: a loop, so any depth of nesting works. */
   notify(stamp: number): void {
     const pending: Dependents[] = [this];

@@ -83,7 +83,8 @@ export class Group extends SceneNode {
     if (node === this) {
       throw new SceneCycleError(`adding ${node.label()} under itself would create a cycle`);
     }
-    if (node instanceof Group && node.#contains(this)) {
+    // A group inside nothing cannot be inside `node`: no search (building a CSG chain stays linear).
+    if (node instanceof Group && !this[dependents].empty && node.#contains(this)) {
       throw new SceneCycleError(
         `adding ${node.label()} under ${this.label()} would create a cycle: ${this.label()} is inside ${node.label()}`,
       );

@@ -206,7 +206,25 @@ const ID_FIELDS: readonly (readonly [string, string | undefined])[] = [
 ];
 
 /** Node types whose `children` the loader builds. */
-const NESTING_TYPES: ReadonlySet<string> = new Set(['group', 'switch', 'csg-primitive']);
+const NESTING_TYPES: ReadonlySet<string> = new Set([
+  'group',
+  'switch',
+  'csg-primitive',
+  'csg-union',
+  'csg-intersection',
+  'csg-subtraction',
+]);
+
+/** The nodes a nesting node's fields hold, each with its path below the node: children, or a CSG operation's operands. */
+function nestedFields(fields: Fields): [unknown, string][] {
+  if (typeof fields.type === 'string' && fields.type.startsWith('csg-') && fields.type !== 'csg-primitive') {
+    const operands: [unknown, string][] = [];
+    if (fields.left !== undefined) operands.push([fields.left, '.left']);
+    if (fields.right !== undefined) operands.push([fields.right, '.right']);
+    return operands;
+  }
+  return Array.isArray(fields.children) ? fields.children.map((child, i) => [child, `.children[${i}]`]) : [];
+}
 
 /** An object given to `loadScene` (not parsed JSON) that contains itself. */
 function cyclicObject(path: string): SceneFileError {
@@ -633,30 +651,31 @@ class SceneLoader {
   }
 
   /**
-   * Builds the children of `fields` (a group, switch or CSG primitive), and theirs,
+   * Builds the children of `fields` (a group, switch or CSG primitive; a CSG
+   * operation's operands), and theirs,
    * by a loop instead of recursion, so any depth of nesting loads. The order is a
    * recursive reading's: children in file order, each nested node's own checks
    * (type, keys, id) before its children, and the nodes on the way down count as
    * being built, so a `use` of one of them from below is refused as a cycle.
    */
   #buildChildren(fields: Fields, path: string): void {
-    const stack: { fields: Fields; path: string; next: number }[] = [{ fields, path, next: 0 }];
+    const stack: { fields: Fields; path: string; nested: [unknown, string][]; next: number }[] = [
+      { fields, path, nested: nestedFields(fields), next: 0 },
+    ];
     this.#building.add(fields);
     try {
       while (stack.length > 0) {
         const top = stack[stack.length - 1]!;
-        const children = Array.isArray(top.fields.children) ? top.fields.children : [];
-        if (top.next < children.length) {
-          const i = top.next++;
-          const child: unknown = children[i];
-          const at = `${top.path}.children[${i}]`;
+        if (top.next < top.nested.length) {
+          const [child, suffix] = top.nested[top.next++]!;
+          const at = `${top.path}${suffix}`;
           if (isFields(child) && NESTING_TYPES.has(child.type as string) && !this.#built.has(child)) {
             if (this.#building.has(child)) throw cyclicObject(at);
             checkKeys(child, at, KEYS[child.type as string]!);
             if (child.id !== undefined && typeof child.id !== 'string')
               throw new SceneFileError(`${at}.id`, `expected string, got ${describe(child.id)}`);
             this.#building.add(child);
-            stack.push({ fields: child, path: at, next: 0 });
+            stack.push({ fields: child, path: at, nested: nestedFields(child), next: 0 });
           } else {
             this.#node(child, at);
           }
@@ -924,21 +943,29 @@ class SceneWriter {
 
   /** The node as JSON. Children are written by a loop in traversal order, so any depth of nesting saves. */
   node(root: SceneNode): JsonObject {
-    const written: JsonObject[] = [];
-    const pending: { node: SceneNode; into: JsonValue[] }[] = [{ node: root, into: written }];
+    let written: JsonObject | undefined;
+    const pending: { node: SceneNode; put: (json: JsonObject) => void }[] = [
+      { node: root, put: (json) => (written = json) },
+    ];
     while (pending.length > 0) {
-      const { node, into } = pending.pop()!;
+      const { node, put } = pending.pop()!;
       const json = this.#one(node);
-      into.push(json);
-      if (json.type !== 'use' && node instanceof Group && !(node instanceof CSGOperation)) {
+      put(json);
+      if (json.type === 'use') continue;
+      if (node instanceof CSGOperation) {
+        // Right pushed first, so the left operand is written (and takes its ids) first.
+        pending.push({ node: node.right, put: (operand) => (json.right = operand) });
+        pending.push({ node: node.left, put: (operand) => (json.left = operand) });
+      } else if (node instanceof Group) {
         const children = json.children as JsonValue[];
-        for (let i = node.children.length - 1; i >= 0; i--) pending.push({ node: node.children[i]!, into: children });
+        for (let i = node.children.length - 1; i >= 0; i--)
+          pending.push({ node: node.children[i]!, put: (child) => children.push(child) });
       }
     }
-    return written[0]!;
+    return written!;
   }
 
-  /** One node, a group with its `children` still empty. */
+  /** One node, a group with its `children` still empty, a CSG operation with its operands still null. */
   #one(node: SceneNode): JsonObject {
     const id = this.#ids.get(node);
     if (id !== undefined && this.#written.has(node)) return { type: 'use', ref: id };
@@ -951,7 +978,7 @@ class SceneWriter {
 
   #body(node: SceneNode): JsonObject {
     if (node instanceof Switch) return { active: node.active, children: [] };
-    if (node instanceof CSGOperation) return { left: this.node(node.left), right: this.node(node.right) };
+    if (node instanceof CSGOperation) return { left: null, right: null };
     if (node instanceof CSGPrimitive) return { convexity: node.convexity, children: [] };
     if (node instanceof Group) return { children: [] };
     if (node instanceof Transform) return { matrix: Array.from(node.matrix) };
