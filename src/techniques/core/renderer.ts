@@ -36,6 +36,7 @@ import {
 } from './depth-convention.js';
 import type { EffectExplanation, EffectModule } from './effect-module.js';
 import { explainRendered } from './explain.js';
+import { scopeChecks } from './scope-checks.js';
 import { routeFrame } from './frame-output.js';
 import type { Inspection } from './inspection.js';
 import type { ColorOutput } from './pass-view.js';
@@ -233,7 +234,14 @@ export class CoreRenderer {
       installed: this.modules.map((m) => m.name),
     };
     let text: string | undefined;
-    this.lastExplanation = () => (text ??= explainRendered(rendered));
+    const version = scene.deepVersion();
+    this.lastExplanation = () =>
+      (text ??= [
+        explainRendered(rendered),
+        ...(scene.deepVersion() === version
+          ? scopeChecks(scene)
+          : ['check: not made (the scene changed after the frame; render it again to check its scopes)']),
+      ].join('\n'));
   }
 
   /** The pre-inspection, reused while the scene stands still. */
