@@ -28,6 +28,8 @@ const build = spawnSync(
   { cwd: root, stdio: 'inherit' },
 );
 if (build.status !== 0) process.exit(build.status ?? 1);
+const bundle = spawnSync(process.execPath, [join(root, 'scripts', 'bundle.mjs')], { cwd: root, stdio: 'inherit' });
+if (bundle.status !== 0) process.exit(bundle.status ?? 1);
 
 const nodeArgs = ['--import', 'tsx', '--test', '--test-concurrency=2', ...files];
 const [cmd, cmdArgs] = env.DISPLAY

@@ -13,6 +13,7 @@ import {
 import { builtinModules } from 'node:module';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
 import { after, before, describe, test, type TestContext } from 'node:test';
 import { build } from 'esbuild';
 import { expectMatchesGolden, readPng } from './helpers/image-compare.js';
@@ -24,6 +25,8 @@ import { expectMatchesGolden, readPng } from './helpers/image-compare.js';
 // into the fresh project instead.
 
 const root = join(import.meta.dirname, '..');
+/** The one-file ES module for CDN use (scripts/bundle.mjs). */
+const BUNDLE = 'dist/effectgraph.bundle.js';
 const npm = process.platform === 'win32' ? 'npm.cmd' : 'npm';
 const tsc = join(root, 'node_modules', 'typescript', 'bin', 'tsc');
 const work = mkdtempSync(join(tmpdir(), 'effectgraph-pack-'));
@@ -117,17 +120,20 @@ describe('the npm package installs into a fresh project and works there', () => 
     return !installed.unreachable;
   };
 
-  test('the tarball holds the build, the CLI, the scene-file schema, README and LICENSE, and nothing else', () => {
+  test('the tarball holds the build, the one-file bundle, the CLI, the scene-file schema, the docs, README and LICENSE, and nothing else', () => {
     const outside = packedFiles.filter(
       (f) =>
-        !/^(dist\/.+\.(js|d\.ts)|bin\/effectgraph\.js|schema\/effectgraph-scene\.schema\.json|README\.md|LICENSE|package\.json)$/.test(
+        !/^(dist\/.+\.(js|d\.ts)|bin\/effectgraph\.js|schema\/effectgraph-scene\.schema\.json|docs\/.+\.(md|png|svg)|README\.md|LICENSE|package\.json)$/.test(
           f,
         ),
     );
     assert.deepEqual(outside, [], 'no tests, demos, sources or source maps (their sources are not shipped)');
     // Every built file comes from a current source: a stale dist would ship deleted modules.
     const stale = packedFiles.filter(
-      (f) => f.startsWith('dist/') && !existsSync(join(root, 'src', f.slice(5).replace(/\.d\.ts$|\.js$/, '.ts'))),
+      (f) =>
+        f.startsWith('dist/') &&
+        f !== BUNDLE &&
+        !existsSync(join(root, 'src', f.slice(5).replace(/\.d\.ts$|\.js$/, '.ts'))),
     );
     assert.deepEqual(stale, [], 'no built file without its source');
     for (const entry of [
@@ -140,10 +146,37 @@ describe('the npm package installs into a fresh project and works there', () => 
       'dist/csg-entry.d.ts',
       'bin/effectgraph.js',
       'schema/effectgraph-scene.schema.json',
+      BUNDLE,
+      'docs/shadows.md',
       'LICENSE',
     ]) {
       assert.ok(packedFiles.includes(entry), `the tarball has ${entry}`);
     }
+  });
+
+  test("the one-file bundle imports nothing and exports the main and browser entries' names", async (t) => {
+    if (!ready(t)) return;
+    const installedBundle = join(project, 'node_modules', 'effectgraph', BUNDLE);
+    const text = readFileSync(installedBundle, 'utf8');
+    // Minified static imports read `import{…}from"…"`, `import*as…` or `import"…"`; dynamic ones `import(`.
+    assert.doesNotMatch(text, /\bimport\s*[{*("']/, 'the bundle imports no other module');
+    const names = (entry: string) =>
+      run(
+        process.execPath,
+        [
+          '--input-type=module',
+          '-e',
+          `console.log(JSON.stringify(Object.keys(await import(${JSON.stringify(entry)})).sort()))`,
+        ],
+        project,
+      );
+    const bundle = names(pathToFileURL(installedBundle).href);
+    const main = names('effectgraph');
+    const browser = names('effectgraph/browser');
+    for (const r of [bundle, main, browser]) assert.equal(r.status, 0, r.stderr);
+    const expected = [...new Set([...JSON.parse(main.stdout), ...JSON.parse(browser.stdout)])].sort();
+    assert.deepEqual(JSON.parse(bundle.stdout), expected);
+    console.log(`${BUNDLE}: ${(text.length / 1024).toFixed(0)} kB, ${expected.length} exports`);
   });
 
   test('installing the package without picking installs no three.js: three and three-mesh-bvh are optional peers', (t) => {
