@@ -325,3 +325,43 @@ test('an image larger than maxTextureSize is refused from its header, before its
     /is 4×4 pixels, more than maxTextureSize \(2\)/,
   );
 });
+
+test('maxBytes bounds what an import brings in: buffers, images and their pixels, each refused before it is allocated', async () => {
+  // A 3 MB embedded buffer against a 1 MB budget: refused from the base64's length, before decoding.
+  const { json } = triangleGLTF(0, 3 * 2 ** 20);
+  await assert.rejects(
+    loadGLTF(json, { maxBytes: 2 ** 20 }),
+    /^GLTFImportError: buffers\[0\]: decodes to 3145764 bytes, which would bring the import to 3145764, more than maxBytes \(1048576\)/,
+  );
+  await assert.doesNotReject(loadGLTF(json, { maxBytes: 4 * 2 ** 20 }));
+  // The same bytes as an external resource.
+  const external = JSON.parse(json) as { buffers: { uri: string }[] };
+  const bytes = Buffer.from(external.buffers[0]!.uri.split(',')[1]!, 'base64');
+  external.buffers[0]!.uri = 'big.bin';
+  await assert.rejects(
+    loadGLTF(JSON.stringify(external), { resources: { 'big.bin': bytes }, maxBytes: 2 ** 20 }),
+    /buffers\[0\]: holds 3145764 bytes, which would bring the import to 3145764, more than maxBytes/,
+  );
+  // A 4 × 4 PNG is 64 bytes of pixels: the header's size is charged before the decoder runs.
+  let decoded = 0;
+  const decodeImage = (image: Uint8Array, mimeType: string, subject: string) => {
+    decoded++;
+    return decodePngImage(image, mimeType, subject);
+  };
+  const png = encodePng(new Uint8Array(4 * 4 * 4).fill(200), 4, 4);
+  const sample = sampleGLTF(png) as { buffers: { byteLength: number }[] };
+  const textured = new TextEncoder().encode(JSON.stringify(sample));
+  // Room for the buffer and the PNG as stored (its base64 charged at ¾ of its length, rounded down), not for its pixels.
+  const stored = sample.buffers[0]!.byteLength + Math.floor((Buffer.from(png).toString('base64').length * 3) / 4);
+  await assert.doesNotReject(loadGLTF(textured, { decodeImage, maxBytes: stored + 64 }));
+  await assert.rejects(
+    loadGLTF(textured, { decodeImage, maxBytes: stored + 63 }),
+    /images\[0\]: decodes to 64 bytes, which would bring the import to \d+, more than maxBytes/,
+  );
+  assert.equal(decoded, 1, 'only the import within the budget decoded its image');
+  for (const value of [-1, Number.NaN, '1GB'])
+    await assert.rejects(
+      loadGLTF(json, { maxBytes: value as number }),
+      /options\.maxBytes: expected a number of bytes ≥ 0/,
+    );
+});

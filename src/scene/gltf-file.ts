@@ -99,6 +99,30 @@ function readGLB(bytes: Uint8Array): JSONDocument {
   return { json: json as unknown as JSONDocument['json'], resources };
 }
 
+/**
+ * The bytes a glTF import may bring in — its buffers and images as stored, and the
+ * pixels they decode to — charged before each is allocated, so a file cannot ask for
+ * more memory than the caller allows.
+ */
+export class ImportBudget {
+  #used = 0;
+
+  constructor(
+    /** `maxBytes`. */
+    readonly limit: number,
+  ) {}
+
+  /** Counts `bytes` for `subject`, or throws `GLTFImportError` naming it when they would pass the limit. */
+  charge(subject: string, bytes: number, what: string): void {
+    if (this.#used + bytes > this.limit)
+      throw new GLTFImportError(
+        subject,
+        `${what} ${bytes} bytes, which would bring the import to ${this.#used + bytes}, more than maxBytes (${this.limit}); raise the option for a file you trust`,
+      );
+    this.#used += bytes;
+  }
+}
+
 /** The source as a JSON document with its resources, or a GLTFImportError saying what it is not. */
 function toJSONDocument(source: GLTFSource, resources: Readonly<Record<string, Uint8Array>>): JSONDocument {
   let json: unknown = source;
@@ -137,7 +161,7 @@ function toJSONDocument(source: GLTFSource, resources: Readonly<Record<string, U
  * culprit: the version, required extensions, missing or short buffers and images,
  * buffer views past their buffer.
  */
-function checkDocument(doc: JSONDocument, warn: (message: string) => void): void {
+function checkDocument(doc: JSONDocument, warn: (message: string) => void, budget: ImportBudget): void {
   const json = doc.json as unknown as Json;
   const asset = json.asset;
   const version = isObject(asset) ? asset.version : undefined;
@@ -172,7 +196,7 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
     } else if (typeof uri !== 'string') {
       throw new GLTFImportError(subject, 'uri is not a string');
     } else if (uri.startsWith('data:')) {
-      const decoded = decodeDataUri(uri, subject);
+      const decoded = decodeDataUri(uri, subject, budget);
       data = decoded;
       doc.resources[`__buffer${i}`] = decoded;
       buffer.uri = `__buffer${i}`;
@@ -184,6 +208,7 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
           `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`,
         );
     }
+    if (uri === undefined || !uri.startsWith('data:')) budget.charge(subject, data.byteLength, 'holds');
     const declared = typeof buffer.byteLength === 'number' ? buffer.byteLength : NaN;
     if (!(declared <= data.byteLength))
       throw new GLTFImportError(subject, `declares ${buffer.byteLength} bytes, the data has ${data.byteLength}`);
@@ -231,11 +256,19 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void): void
   });
   list(json, 'images').forEach((image, i) => {
     const uri = image.uri;
-    if (typeof uri === 'string' && !uri.startsWith('data:') && !resolveResource(doc, uri, warn)) {
-      throw new GLTFImportError(
-        subjectOf('images', i, image.name),
-        `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`,
-      );
+    if (typeof uri !== 'string') return;
+    const subject = subjectOf('images', i, image.name);
+    // The reader decodes an image's data: URI itself; its bytes are about ¾ of the text after the comma.
+    if (uri.startsWith('data:'))
+      budget.charge(subject, Math.floor(((uri.length - uri.indexOf(',') - 1) * 3) / 4), 'holds about');
+    else {
+      const bytes = resolveResource(doc, uri, warn);
+      if (!bytes)
+        throw new GLTFImportError(
+          subject,
+          `refers to "${uri}", which was not given: pass its bytes as options.resources["${uri}"]`,
+        );
+      budget.charge(subject, bytes.byteLength, 'holds');
     }
   });
 }
@@ -280,7 +313,7 @@ const BASE64_DIGITS = (() => {
  * Decodes the URI's base64 straight into bytes: no intermediate string or array per
  * byte, so a large embedded buffer costs its own size in memory and no more.
  */
-function decodeDataUri(uri: string, subject: string): Uint8Array<ArrayBuffer> {
+function decodeDataUri(uri: string, subject: string, budget: ImportBudget): Uint8Array<ArrayBuffer> {
   const comma = uri.indexOf(',');
   if (comma < 0 || !/;base64$/.test(uri.slice(0, comma)))
     throw new GLTFImportError(subject, 'has a data: URI that is not base64');
@@ -295,6 +328,7 @@ function decodeDataUri(uri: string, subject: string): Uint8Array<ArrayBuffer> {
       subject,
       'has a data: URI whose base64 does not decode (its length is not a base64 length)',
     );
+  budget.charge(subject, (digits * 3) >> 2, 'decodes to');
   const bytes = new Uint8Array((digits * 3) >> 2);
   let value = 0;
   let bits = 0;
@@ -320,14 +354,15 @@ function decodeDataUri(uri: string, subject: string): Uint8Array<ArrayBuffer> {
 
 /**
  * The file as a JSON document with its resources, checked; `warn` hears of extensions
- * the file uses and the importer does not. Throws `GLTFImportError` naming the culprit.
+ * the file uses and the importer does not, `budget` is charged for its buffers and images. Throws `GLTFImportError` naming the culprit.
  */
 export function readGLTFFile(
   source: GLTFSource,
   resources: Readonly<Record<string, Uint8Array>>,
   warn: (message: string) => void,
+  budget: ImportBudget,
 ): JSONDocument {
   const doc = toJSONDocument(source, resources);
-  checkDocument(doc, warn);
+  checkDocument(doc, warn, budget);
   return doc;
 }

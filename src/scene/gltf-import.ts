@@ -21,7 +21,7 @@ import { mat4, quat, type ReadonlyMat4 } from 'gl-matrix';
 import { SceneError } from './errors.js';
 import { makeLight, placeCamera, readLightDefinitions, type GLTFCamera } from './gltf-cameras-lights.js';
 import { GLTFImportError } from './gltf-errors.js';
-import { isObject, list, readGLTFFile, subjectOf, type GLTFSource, type Json } from './gltf-file.js';
+import { ImportBudget, isObject, list, readGLTFFile, subjectOf, type GLTFSource, type Json } from './gltf-file.js';
 import { primitiveMesh, type MissingNormals } from './gltf-geometry.js';
 import { bottomRowFirst, type GLTFImageDecoder, imageHeaderSize } from './gltf-images.js';
 import { GLTFMaterialMapper, type GLTFMaterialShading, type RawMaterial } from './gltf-materials.js';
@@ -52,6 +52,13 @@ export interface GLTFImportOptions {
    * `device.capabilities.maxTextureSize` anyway; this refuses it before the pixels are allocated.
    */
   maxTextureSize?: number;
+  /**
+   * Bytes the import may bring in: its buffers and images as stored, and the pixels
+   * its images decode to (width × height × 4), each checked before it is allocated;
+   * default 1 GiB. A file past it is refused with a `GLTFImportError` naming the buffer
+   * or image that would cross it.
+   */
+  maxBytes?: number;
   /** The scene to import, by index or name; default the file's `scene`, else the first. */
   scene?: number | string;
   /** Normals for primitives without: `flat` (glTF's rule, the default) or `smooth` (area-weighted). */
@@ -89,6 +96,7 @@ export interface GLTFImport {
 }
 
 const DEFAULT_MAX_TEXTURE_SIZE = 16384;
+const DEFAULT_MAX_BYTES = 2 ** 30;
 
 /**
  * Imports a glTF 2.0 file (GLB, or .gltf JSON with its resources) as effectgraph
@@ -102,7 +110,11 @@ export async function importGLTF(
 ): Promise<GLTFImport> {
   const warnings: string[] = [];
   const warn = (message: string) => warnings.push(message);
-  const jsonDoc = readGLTFFile(source, options.resources ?? {}, warn);
+  const maxBytes = options.maxBytes ?? DEFAULT_MAX_BYTES;
+  if (typeof maxBytes !== 'number' || !(maxBytes >= 0))
+    throw new GLTFImportError('options.maxBytes', `expected a number of bytes ≥ 0, got ${String(maxBytes)}`);
+  const budget = new ImportBudget(maxBytes);
+  const jsonDoc = readGLTFFile(source, options.resources ?? {}, warn, budget);
   const json = jsonDoc.json as unknown as Json;
   let document: Document;
   try {
@@ -154,8 +166,10 @@ export async function importGLTF(
     if (!image) throw new GLTFImportError(subject, 'has no image data');
     const header = imageHeaderSize(image);
     if (header && (header.width > maxTextureSize || header.height > maxTextureSize)) throw tooLarge(subject, header);
+    if (header) budget.charge(subject, header.width * header.height * 4, 'decodes to');
     const decoded = await options.decodeImage(image, texture.getMimeType(), subject);
     if (decoded.width > maxTextureSize || decoded.height > maxTextureSize) throw tooLarge(subject, decoded);
+    if (!header) budget.charge(subject, decoded.data.length, 'decoded to');
     if (!(decoded.width > 0 && decoded.height > 0 && decoded.data.length === decoded.width * decoded.height * 4)) {
       throw new GLTFImportError(
         subject,
