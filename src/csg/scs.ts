@@ -74,11 +74,12 @@ export function scsBatches(
  * equal the number of intersected primitives. IDs record which primitive wrote each
  * pixel for the single visibility transfer.
  *
- * Subtraction tests "is the current surface inside P" by parity behind it (odd
- * number of P's faces farther away) rather than by "front face in front, back face
- * behind", so a subtracted primitive around the camera, whose front faces are
- * behind the eye, still subtracts. The back-face pass zeroes the parity bit it
- * covers, so subtractions need no stencil clear between them.
+ * Subtraction tests "is the current surface inside P" as "P's back face behind it and
+ * P's front face not behind it": one pass marks where a front face lies behind the
+ * surface, the back-face pass pushes the surface back where no mark is set. A
+ * subtracted primitive around the camera, whose front faces are behind the eye (or
+ * clamped onto the near plane), marks nothing and still subtracts. The back-face pass
+ * zeroes the bit it covers, so subtractions need no stencil clear between them.
  *
  * The sequence runs over batches of subtracted primitives with disjoint footprints:
  * at any pixel at most one member of a batch is present, so a batch
@@ -156,7 +157,7 @@ export function renderSCS(
   // (c) Clip to the back faces: every intersected primitive must have its back face behind.
   for (let batch = 0; batch < intersected.length; batch += countLimit) {
     const qs = intersected.slice(batch, batch + countLimit);
-    // Counts start at zero (subtractions leave no parity bits, but an earlier batch of counts does).
+    // Counts start at zero (subtractions leave no marks, but an earlier batch of counts does).
     frame.clearStencil();
     frame.state.push({
       depth: { test: true, func: 'greater', write: false },
@@ -206,25 +207,27 @@ function subtract(
   report: (changed: boolean | undefined) => void,
 ): void {
   frame.state.push({ scissor: { box: batch.rect } });
-  // Parity of each member's faces behind the current surface: odd = the surface is inside it (members never share a pixel).
+  // A convex member holds the surface point where its back face lies behind it and its front face does not (a
+  // front face behind the eye or clamped onto the near plane is never behind it, so a camera inside still works).
+  // Mark where a front face lies behind: one face per member instead of the parity of both.
   frame.state.push({
     depth: { test: true, func: 'greater', write: false },
     colorMask: [false, false, false, false],
-    cull: { enabled: false },
-    stencil: { test: true, func: ['always', 0, 0xff], op: ['keep', 'keep', 'invert'], writeMask: 1 },
+    cull: { enabled: true, face: 'back' },
+    stencil: { test: true, func: ['always', 1, 0xff], op: ['keep', 'keep', 'replace'], writeMask: 1 },
   });
   for (const p of batch.members) frame.drawSurface(p, [0, 0, 0, 0]);
   frame.state.pop();
-  // Push the surface back to the member's back face where the parity is odd. Every back-face fragment zeroes the
-  // bit, whatever its tests: the back faces cover every pixel of odd parity (where any face of a convex member lies
-  // behind the surface, its back face does), so the next subtraction needs no stencil clear.
+  // Push the surface back to the member's back face where it lies behind and no mark is set. Every back-face
+  // fragment zeroes the bit, whatever its tests: the back faces cover every pixel the front faces do, so the next
+  // subtraction needs no stencil clear.
   const draw = () => {
     for (const p of batch.members) {
       frame.state.push({
         depth: { test: true, func: 'greater', write: true },
         colorMask: [true, true, true, true],
         cull: potentiallyVisibleCull(p),
-        stencil: { test: true, func: ['equal', 1, 1], op: ['zero', 'zero', 'zero'], writeMask: 1 },
+        stencil: { test: true, func: ['equal', 0, 1], op: ['zero', 'zero', 'zero'], writeMask: 1 },
       });
       frame.drawSurface(p, idOf.get(p)!);
       frame.state.pop();
