@@ -78,8 +78,7 @@ export function scsBatches(
  * P's front face not behind it": one pass marks where a front face lies behind the
  * surface, the back-face pass pushes the surface back where no mark is set. A
  * subtracted primitive around the camera, whose front faces are behind the eye (or
- * clamped onto the near plane), marks nothing and still subtracts. The back-face pass
- * zeroes the bit it covers, so subtractions need no stencil clear between them.
+ * clamped onto the near plane), marks nothing and still subtracts.
  *
  * The sequence runs over batches of subtracted primitives with disjoint footprints:
  * at any pixel at most one member of a batch is present, so a batch
@@ -157,7 +156,7 @@ export function renderSCS(
   // (c) Clip to the back faces: every intersected primitive must have its back face behind.
   for (let batch = 0; batch < intersected.length; batch += countLimit) {
     const qs = intersected.slice(batch, batch + countLimit);
-    // Counts start at zero (subtractions leave no marks, but an earlier batch of counts does).
+    // Counts start at zero (the last subtraction leaves its marks, an earlier batch of counts its counts).
     frame.clearStencil();
     frame.state.push({
       depth: { test: true, func: 'greater', write: false },
@@ -209,7 +208,10 @@ function subtract(
   frame.state.push({ scissor: { box: batch.rect } });
   // A convex member holds the surface point where its back face lies behind it and its front face does not (a
   // front face behind the eye or clamped onto the near plane is never behind it, so a camera inside still works).
-  // Mark where a front face lies behind: one face per member instead of the parity of both.
+  // Mark where a front face lies behind: one face per member instead of the parity of both. The marks are cleared
+  // first and kept by the push: SwiftShader covers a few pixels twice with back faces, and a push that unmarked
+  // would let the second one through (2 px, 0.012 %, of OpenCSG's exact Cuberack in Chromium).
+  frame.clearStencil();
   frame.state.push({
     depth: { test: true, func: 'greater', write: false },
     colorMask: [false, false, false, false],
@@ -218,16 +220,14 @@ function subtract(
   });
   for (const p of batch.members) frame.drawSurface(p, [0, 0, 0, 0]);
   frame.state.pop();
-  // Push the surface back to the member's back face where it lies behind and no mark is set. Every back-face
-  // fragment zeroes the bit, whatever its tests: the back faces cover every pixel the front faces do, so the next
-  // subtraction needs no stencil clear.
+  // Push the surface back to the member's back face where it lies behind and no mark is set.
   const draw = () => {
     for (const p of batch.members) {
       frame.state.push({
         depth: { test: true, func: 'greater', write: true },
         colorMask: [true, true, true, true],
         cull: potentiallyVisibleCull(p),
-        stencil: { test: true, func: ['equal', 0, 1], op: ['zero', 'zero', 'zero'], writeMask: 1 },
+        stencil: { test: true, func: ['equal', 0, 1], op: ['keep', 'keep', 'keep'] },
       });
       frame.drawSurface(p, idOf.get(p)!);
       frame.state.pop();
