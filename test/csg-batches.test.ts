@@ -7,6 +7,7 @@
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 import type { Primitive } from '../src/csg/primitive.js';
+import { layerReach } from '../src/csg/layered-goldfeather.js';
 import { footprintDepth, primitiveBatches } from '../src/csg/primitive-batches.js';
 import type { Rect } from '../src/csg/screen-bounds.js';
 import { checkCSG, checkProduct, rig } from './csg-check.js';
@@ -49,6 +50,18 @@ describe('primitive batches and the footprints’ depth bound (§7.2.3)', () => 
     assert.equal(primitiveBatches([a, b], (p) => rects.get(p)!, [0, 0, 50, 100]).length, 2);
     assert.equal(primitiveBatches([a, b], (p) => rects.get(p)!, [0, 0, 45, 100]).length, 2);
     assert.equal(primitiveBatches([a, b], (p) => rects.get(p)!, [0, 0, 40, 100]).length, 1);
+  });
+  test("a layer's transfer leaves out the candidates that cannot reach it: their own faces and the earlier overlapping ones'", () => {
+    const rects: Rect[] = [
+      [0, 0, 100, 100],
+      [0, 0, 10, 10],
+      [20, 0, 10, 10],
+      [5, 5, 10, 10],
+      [50, 50, 10, 10],
+    ];
+    // A torus-like first candidate (2 faces), then convex ones: the last overlaps only the first.
+    assert.deepEqual(layerReach(rects, [2, 1, 1, 1, 1]), [2, 3, 3, 4, 3]);
+    assert.deepEqual(layerReach(rects.slice(1), [1, 1, 1, 1]), [1, 1, 2, 1], 'disjoint footprints reach layer 0 only');
   });
   test('the depth bound is the most footprints over one pixel, weighted by convexity', () => {
     const rects: Rect[] = [

@@ -3,7 +3,7 @@ import type { FragmentProbe } from './occlusion-probe.js';
 import { countParity, countParityOnSurfaces, parityBits } from './parity.js';
 import { layerCull, type LayerSurfaces } from './layer-surfaces.js';
 import type { Primitive } from './primitive.js';
-import { intersectRects, rectsOverlap } from './screen-bounds.js';
+import { intersectRects, rectsOverlap, type Rect } from './screen-bounds.js';
 
 /** What one layered Goldfeather run did. */
 export interface LayeredGoldfeatherStats {
@@ -44,6 +44,10 @@ export function renderLayeredGoldfeather(
   const stats = { layers: 0, parityPasses: 0, transfers: 0 };
   if (intersected.length === 0 || productRect[2] === 0 || productRect[3] === 0) return stats;
   const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
+  const reach = layerReach(
+    candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])),
+    candidates.map((p) => (behind?.surfaces === 'all' ? 2 : 1) * p.convexity),
+  );
   const idOf = (p: Primitive) => primitiveId(primitives.indexOf(p));
   const cull = behind ? layerCull(behind.surfaces) : potentiallyVisibleCull;
   const parity = behind ? countParityOnSurfaces : countParity;
@@ -93,11 +97,29 @@ export function renderLayeredGoldfeather(
     }
     frame.state.pop();
     frame.transfer(
-      candidates.map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
+      candidates
+        .filter((_, i) => layer < reach[i]!)
+        .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
       true,
       cull,
     );
     stats.transfers++;
   }
   return stats;
+}
+
+/**
+ * How many layers each candidate can reach, in drawing order: a fragment of candidate i is
+ * the l-th at a pixel only if l earlier fragments lie there, which can come only from
+ * earlier candidates whose footprints overlap i's and from i's own earlier faces, so
+ * l < the faces (`faces[j]`: convexity, twice that where both kinds are drawn) of i and of
+ * the earlier candidates overlapping it. A layer's transfer leaves out the candidates it
+ * cannot hold: no texel of the ID texture names them.
+ */
+export function layerReach(rects: readonly Rect[], faces: readonly number[]): number[] {
+  return rects.map((r, i) => {
+    let reach = faces[i]!;
+    for (let j = 0; j < i; j++) if (rectsOverlap(rects[j]!, r)) reach += faces[j]!;
+    return reach;
+  });
 }
