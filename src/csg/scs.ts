@@ -138,7 +138,11 @@ export function renderSCS(
   let subtractions = 0;
   let unchanged = 0;
   for (const batch of run) {
-    subtract(frame, batch, subtractIds, probe, (changed) => {
+    // Each subtraction marks in a stencil bit of its own; all eight are cleared together before one is used again
+    // (a clear per subtraction cost the Cuberack's 600 small ones 1.11x of this).
+    const bit = subtractions % 8;
+    if (bit === 0 && subtractions > 0) frame.clearStencil();
+    subtract(frame, batch, bit, subtractIds, probe, (changed) => {
       unchanged = changed === false ? unchanged + 1 : 0;
     });
     subtractions++;
@@ -201,6 +205,7 @@ export function renderSCS(
 function subtract(
   frame: CSGFrame,
   batch: PrimitiveBatch,
+  bit: number,
   idOf: ReadonlyMap<Primitive, readonly [number, number, number, number]>,
   probe: FragmentProbe | undefined,
   report: (changed: boolean | undefined) => void,
@@ -208,15 +213,14 @@ function subtract(
   frame.state.push({ scissor: { box: batch.rect } });
   // A convex member holds the surface point where its back face lies behind it and its front face does not (a
   // front face behind the eye or clamped onto the near plane is never behind it, so a camera inside still works).
-  // Mark where a front face lies behind: one face per member instead of the parity of both. The marks are cleared
-  // first and kept by the push: SwiftShader covers a few pixels twice with back faces, and a push that unmarked
-  // would let the second one through (2 px, 0.012 %, of OpenCSG's exact Cuberack in Chromium).
-  frame.clearStencil();
+  // Mark where a front face lies behind, in `bit` (clear): one face per member instead of the parity of both. The
+  // push keeps the marks: SwiftShader covers a few pixels twice with back faces, and a push that unmarked would let
+  // the second one through (2 px, 0.012 %, of OpenCSG's exact Cuberack in Chromium).
   frame.state.push({
     depth: { test: true, func: 'greater', write: false },
     colorMask: [false, false, false, false],
     cull: { enabled: true, face: 'back' },
-    stencil: { test: true, func: ['always', 1, 0xff], op: ['keep', 'keep', 'replace'], writeMask: 1 },
+    stencil: { test: true, func: ['always', 0xff, 0xff], op: ['keep', 'keep', 'replace'], writeMask: 1 << bit },
   });
   for (const p of batch.members) frame.drawSurface(p, [0, 0, 0, 0]);
   frame.state.pop();
@@ -227,7 +231,7 @@ function subtract(
         depth: { test: true, func: 'greater', write: true },
         colorMask: [true, true, true, true],
         cull: potentiallyVisibleCull(p),
-        stencil: { test: true, func: ['equal', 0, 1], op: ['keep', 'keep', 'keep'] },
+        stencil: { test: true, func: ['equal', 0, 1 << bit], op: ['keep', 'keep', 'keep'] },
       });
       frame.drawSurface(p, idOf.get(p)!);
       frame.state.pop();
