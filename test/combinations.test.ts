@@ -34,14 +34,7 @@ after(() => {
  * Cells the matrix measures as wrong today, with what is wrong. The test fails when a
  * cell not listed here fails, and when a listed cell passes (so the list stays true).
  */
-const knownFailures: Readonly<Record<string, string>> = {
-  'HatchingShading + stencil mirror':
-    "hatching strokes are laid out in the screen's space: in a stencil mirror they run as in the camera's image, not mirrored as the reflected view draws them (a texture mirror renders from the reflected camera and matches)",
-  'EdgeEnhancement + stencil mirror': "edge-enhancement lines are drawn in the camera's view only, not in reflections",
-  'EdgeEnhancement + texture mirror': "edge-enhancement lines are drawn in the camera's view only, not in reflections",
-  'environment mirror + second environment mirror':
-    "the second chrome ball's cube shows the first ball otherwise than the one-bounce reference (a plain surface) does: in a close-up the first ball carries a reflection of its own; not yet analysed",
-};
+const knownFailures: Readonly<Record<string, string>> = {};
 
 /**
  * Cells where a part of the pair has no reference in this matrix: shown "○" with the

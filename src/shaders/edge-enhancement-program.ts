@@ -78,6 +78,9 @@ uniform float uCosNormalThreshold[NUM_STYLES];
 uniform bool uOrthographic;
 uniform vec2 uProjectionScale;
 uniform vec2 uProjectionOffset;
+// 1, or -1 in a reflected view, whose image is the reflected camera's flipped left to
+// right: the neighbour compared is then the left one, as that camera would compare it.
+uniform int uStepX;
 out vec4 outEdge;
 
 struct Texel {
@@ -121,7 +124,7 @@ void main() {
   ivec2 c = ivec2(gl_FragCoord.xy);
   Texel centre = fetchTexel(c, size);
   // At the border the clamped neighbour is the pixel itself: no discontinuity.
-  int right = discontinuity(centre, fetchTexel(c + ivec2(1, 0), size));
+  int right = discontinuity(centre, fetchTexel(c + ivec2(uStepX, 0), size));
   int up = discontinuity(centre, fetchTexel(c + ivec2(0, 1), size));
   int style = right > 0 ? right : up;
   outEdge = vec4(float(style) / 255.0, 0.0, 0.0, 1.0);
@@ -148,6 +151,8 @@ uniform highp sampler2D uEdges;
 // widest, is a constant so that the compiler unrolls the window.
 uniform vec3 uColor[NUM_STYLES];
 uniform int uWidth[NUM_STYLES];
+// 1, or -1 in a reflected view: the window is flipped left to right with the marks.
+uniform int uStepX;
 out vec4 fragColor;
 
 // An edge marked at pixel e lies between e and e + 1; a line w pixels wide covers
@@ -160,7 +165,7 @@ void main() {
   int found = 0;
   for (int y = -(MAX_WIDTH / 2); y <= (MAX_WIDTH - 1) / 2; y++) {
     for (int x = -(MAX_WIDTH / 2); x <= (MAX_WIDTH - 1) / 2; x++) {
-      int style = int(texelFetch(uEdges, clamp(c + ivec2(x, y), ivec2(0), last), 0).r * 255.0 + 0.5);
+      int style = int(texelFetch(uEdges, clamp(c + ivec2(x * uStepX, y), ivec2(0), last), 0).r * 255.0 + 0.5);
 #if NUM_STYLES == 1
       int w = uWidth[0];
 #else

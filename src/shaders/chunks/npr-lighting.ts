@@ -55,11 +55,14 @@ vec3 shadeNpr(vec3 p, vec3 n, vec3 diffuse) {
 
 #ifdef HATCHING_LIGHTING
 // Linear ink and paper colours, stroke spacing in pixels, and the screen position (pixels)
-// of the shape's origin, so the strokes move with the shape on the screen.
+// of the shape's origin, so the strokes move with the shape on the screen. uHatchAxes is
+// (-1, 1) in a reflected view (a stencil or texture mirror's pass): that image is the
+// reflected camera's, flipped left to right, so the strokes are laid out flipped too.
 uniform vec3 uHatchInk;
 uniform vec3 uHatchPaper;
 uniform float uHatchSpacing;
 uniform vec2 uHatchOrigin;
+uniform vec2 uHatchAxes;
 
 // Ink coverage of one family of parallel strokes, antialiased over a pixel; strokes
 // thinner than a pixel fade instead of vanishing abruptly.
@@ -79,7 +82,7 @@ vec3 shadeNpr(vec3 p, vec3 n, vec3 diffuse) {
   // so stroke density follows what the eye sees, not linear radiance.
   vec3 lit = shadeBlinnPhong(p, n, n, diffuse);
   float tone = linearToSrgb(vec3(dot(lit, vec3(0.2126, 0.7152, 0.0722)))).r;
-  vec2 q = gl_FragCoord.xy - uHatchOrigin;
+  vec2 q = (gl_FragCoord.xy - uHatchOrigin) * uHatchAxes;
   float ink = hatchStrokes(q, vec2(0.70710678, 0.70710678), hatchLayer(tone, 0.9));
   ink = max(ink, hatchStrokes(q, vec2(0.70710678, -0.70710678), hatchLayer(tone, 0.6)));
   ink = max(ink, hatchStrokes(q, vec2(0.0, 1.0), hatchLayer(tone, 0.3)));

@@ -71,6 +71,8 @@ export interface FrameServices {
       readonly worldMatrix: ReadonlyMat4;
       /** Its reflection texture. */
       readonly lookup: ReflectionLookup;
+      /** Passes that show the mirror as a plain surface instead (the cube faces of environment mirrors: one bounce). */
+      readonly plainIn?: ReadonlySet<string>;
     }[]
   >;
   /**

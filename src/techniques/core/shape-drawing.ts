@@ -29,7 +29,7 @@ export function drawShape(
   const item = (passView ? services.itemsFor(passView) : services.items).collect(shape, engine);
   const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
   const opaque = colorWrite?.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
-  const reflection = services.reflections.size > 0 ? reflectionOf(item, services, passView !== undefined) : undefined;
+  const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
   if (pass.type === 'full-shading') {
     // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them, with their shadows.
     const excludedLights = passView ? undefined : services.claimedLights;
@@ -63,17 +63,19 @@ export function drawShape(
 }
 
 /**
- * The reflection texture of `item` when it is a mirror drawn that way. A texture
- * mirror's image is aligned with the camera's screen, so other views (a reflection,
- * a cube face) show it as a plain surface.
+ * The reflection texture of `item` when it is a mirror drawn that way in `pass`. A
+ * texture mirror's image is aligned with the camera's screen, so other views (a
+ * reflection, a cube face) show it as a plain surface; an environment mirror is plain in
+ * cube faces, whose cube it would show may not be rendered yet.
  */
-function reflectionOf(item: DrawItem, services: FrameServices, otherView: boolean): ReflectionLookup | undefined {
+function reflectionOf(item: DrawItem, services: FrameServices, pass: ActivePass): ReflectionLookup | undefined {
   const candidates = services.reflections.get(item.shape);
   if (!candidates) return undefined;
   const found = candidates.find((c) =>
     isPlacedAt({ shape: item.shape, worldMatrix: c.worldMatrix }, item.shape, item.worldMatrix),
-  )?.lookup;
-  return found && (found.kind === 'cube' || !otherView) ? found : undefined;
+  );
+  if (!found || found.plainIn?.has(pass.name)) return undefined;
+  return found.lookup.kind === 'cube' || pass.declaration.view === undefined ? found.lookup : undefined;
 }
 
 /** Texture units the shadow lookups of one draw may take: four soft maps, the most the shadow module merges. */

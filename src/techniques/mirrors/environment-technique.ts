@@ -81,6 +81,8 @@ export class EnvironmentMirrorTechnique extends Technique {
     const version = this.scene.deepVersion();
     // A cube is looked up by every view that shows its reflector: it may be skipped only where the camera's is the only view.
     const onlyView = this.services.reflectionPasses.length === 0 && this.reflectors.length === 1;
+    // One bounce: every reflector is a plain surface in every cube face, whose order would otherwise decide what it shows.
+    const facePasses = new Set<string>();
     this.reflectors.forEach((reflector, index) => {
       const bounds = transformBounds(reflector.shape.geometry.bounds, reflector.worldMatrix);
       const unseen = onlyView && !this.services.culling.sees(bounds);
@@ -113,6 +115,7 @@ export class EnvironmentMirrorTechnique extends Technique {
       lookups.push({
         worldMatrix: reflector.worldMatrix,
         lookup: { kind: 'cube', texture: target.handle, brightness, tint: reflector.attribute.linearColor() },
+        plainIn: facePasses,
       });
       const declared = environmentTexture(reflector, index);
       cubeFaces.forEach((face, f) => {
@@ -129,6 +132,7 @@ export class EnvironmentMirrorTechnique extends Technique {
         const faceView = passView(camera, view.convention, size, size, 'linear');
         const name = `${declared.kind === 'texture' ? declared.name : ''}:${face}`;
         this.faces.set(name, { reflector, face: f, target, signature, current, last: f === 5, unseen });
+        facePasses.add(name);
         if (!unseen) this.services.reflectionPasses.push(name);
         frame.requestPass({
           name,

@@ -7,10 +7,12 @@
  * upper neighbour are discontinuous in depth or normal next to an enhanced shape;
  * another widens the marks into lines of their style's colour and width: three passes
  * whatever the number of attributes. The lines are part of the opaque image, so they
- * come before transparency, which blends over them; they are drawn in the camera's
- * view only (reflections show the fill alone).
+ * come before transparency, which blends over them. In a reflection (a stencil or
+ * texture mirror's pass, a cube face) the technique joins the pass, keeps the opaque
+ * shapes it draws, and runs the same three steps in the reflected view when it ends, so
+ * the reflection shows the lines its camera would draw.
  */
-import { mat3, mat4 } from 'gl-matrix';
+import { mat3, mat4, type ReadonlyMat4 } from 'gl-matrix';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import { srgbColorToLinear } from '../../scene/color.js';
 import type { Material } from '../../scene/material.js';
@@ -27,6 +29,7 @@ import {
 } from '../../shaders/edge-enhancement-program.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices } from '../core/frame-services.js';
+import type { PassView } from '../core/pass-view.js';
 import { color, texture } from '../core/pass-declaration.js';
 import { PassPlanningError } from '../core/pass-planner.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
@@ -45,6 +48,14 @@ function styleKey(a: EdgeEnhancement): string {
   return [...a.color, a.width, a.depthThreshold, a.normalThreshold].join(',');
 }
 
+/** An opaque shape a reflection pass drew: the geometry step of that view draws it again. */
+interface ReflectedShape {
+  readonly shape: Shape;
+  readonly worldMatrix: ReadonlyMat4;
+  readonly style: number;
+  readonly doubleSided: boolean;
+}
+
 /** Draws the lines of the frame's EdgeEnhancement attributes. */
 export class EdgeEnhancementTechnique extends Technique {
   /** The 1-based style of each attribute, as the textures store it. */
@@ -54,6 +65,8 @@ export class EdgeEnhancementTechnique extends Technique {
   private geometry: RenderTarget | null = null;
   private edges: RenderTarget | null = null;
   private restore: WebGLFramebuffer | null = null;
+  /** The opaque shapes of each reflection pass joined, drawn into its view's geometry texture when it ends. */
+  private readonly reflected = new Map<string, ReflectedShape[]>();
 
   /**
    * `attributes` in the order the inspection met them; `shapes` counts their shape
@@ -117,32 +130,72 @@ export class EdgeEnhancementTechnique extends Technique {
       writes: [color('over')],
       reason: `widens the marks into lines (${this.styles.map((a) => `${a.width} px`).join(', ')}) of ${this.styles.length} edge style${this.styles.length === 1 ? '' : 's'}`,
     });
+    // Reflections (stencil and texture mirrors, cube faces) draw their own lines at the end of their pass.
+    for (const name of this.services.reflectionPasses) {
+      frame.joinPass(name);
+      this.reflected.set(name, []);
+    }
   }
 
   /** @inheritdoc */
   override preparePass(pass: ActivePass): boolean {
-    if (pass.name === GEOMETRY) return this.prepareGeometry();
-    if (pass.name === DETECT) this.detect();
-    if (pass.name === LINES) this.drawLines();
+    const { view } = this.services;
+    if (pass.name === GEOMETRY) {
+      this.geometry = this.bindGeometryTarget(view);
+      return true;
+    }
+    if (pass.name === DETECT) this.edges = this.detect(view, this.geometry!);
+    if (pass.name === LINES) this.drawLines(view, this.edges!, false);
     return false;
   }
 
-  /** The geometry pass draws every opaque shape; transparent ones hide nothing. */
-  override prepareEval(pass: ActivePass, _shape: Shape, engine: Engine): boolean {
-    if (pass.name !== GEOMETRY) return true;
+  /**
+   * The geometry pass draws every opaque shape; transparent ones hide nothing. In a
+   * reflection pass joined, whose owner has kept only what its mirror shows, the opaque
+   * shapes are kept for its geometry step.
+   */
+  override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const reflected = this.reflected.get(pass.name);
+    if (pass.name !== GEOMETRY && !reflected) return true;
     const material = engine.mono('material')?.attribute as Material | undefined;
-    return !material || material.alpha >= 1;
+    const opaque = !material || material.alpha >= 1;
+    if (!reflected) return opaque;
+    if (opaque)
+      reflected.push({
+        shape,
+        worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as ReadonlyMat4,
+        style: this.styleOf(engine),
+        doubleSided: material?.doubleSided ?? false,
+      });
+    return true;
   }
 
   /** @inheritdoc */
   override render(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     if (pass.name !== GEOMETRY) return false;
-    const { resources, view } = this.services;
     const item = this.services.items.collect(shape, engine);
+    this.drawGeometry(this.services.view, shape, item.modelView, this.styleOf(engine), item.material.doubleSided);
+    return true;
+  }
+
+  /** The 1-based edge style of the shading the engine is under, 0 for none. */
+  private styleOf(engine: Engine): number {
     const shading = engine.mono('surface-shader')?.attribute;
+    return shading instanceof EdgeEnhancement ? (this.style.get(shading) ?? 0) : 0;
+  }
+
+  /** Draws one shape's view normals, depth and edge style into the bound geometry target. */
+  private drawGeometry(
+    view: PassView,
+    shape: Shape,
+    modelView: ReadonlyMat4,
+    style: number,
+    doubleSided: boolean,
+  ): void {
+    const { resources } = this.services;
     const features: EdgeGeometryFeatures = {
       normals: shape.geometry.normals !== undefined,
-      doubleSided: item.material.doubleSided,
+      doubleSided,
       fragmentDepth: view.fragmentDepth,
     };
     const program = resources.programs.get(edgeGeometryProgramKey(features), () =>
@@ -152,14 +205,14 @@ export class EdgeEnhancementTechnique extends Technique {
     program.set({
       uProjection: view.projection,
       uFragmentDepth: view.fragmentDepthCoefficients,
-      uModelView: Float32Array.from(item.modelView),
-      uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create()),
-      uEdgeStyle: shading instanceof EdgeEnhancement ? (this.style.get(shading) ?? 0) : 0,
+      uModelView: Float32Array.from(modelView),
+      uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView as mat4) ?? mat3.create()),
+      uEdgeStyle: style,
     });
     // Culled as the StandardShader culls, so the texture shows what the main pass shows.
-    const mirrored = mat4.determinant(item.modelView) < 0;
+    const mirrored = mat4.determinant(modelView) < 0;
     resources.device.state.push({
-      cull: { enabled: !item.material.doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' },
+      cull: { enabled: !doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' },
     });
     try {
       resources.meshes.draw(shape.geometry);
@@ -167,12 +220,47 @@ export class EdgeEnhancementTechnique extends Technique {
       resources.device.state.pop();
     }
     resources.countDraw(shape.geometry.triangleCount);
-    return true;
   }
 
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
+    const reflected = this.reflected.get(pass.name);
+    if (reflected && reflected.length > 0 && pass.declaration.view)
+      this.drawReflected(reflected, pass.declaration.view);
     if (pass.name !== GEOMETRY || !this.geometry) return;
+    this.unbindGeometryTarget();
+  }
+
+  /**
+   * The three steps in a reflection's view, at the end of its pass: its target is still
+   * bound and its stencil test (a stencil mirror's region) still holds for the lines.
+   */
+  private drawReflected(list: ReflectedShape[], view: PassView): void {
+    const { targets } = this.services;
+    const geometry = this.bindGeometryTarget(view);
+    try {
+      for (const r of list)
+        this.drawGeometry(
+          view,
+          r.shape,
+          mat4.multiply(new Float64Array(16), view.view, r.worldMatrix),
+          r.style,
+          r.doubleSided,
+        );
+    } finally {
+      this.unbindGeometryTarget();
+    }
+    list.length = 0;
+    const edges = this.detect(view, geometry);
+    targets.release(geometry);
+    try {
+      this.drawLines(view, edges, true);
+    } finally {
+      targets.release(edges);
+    }
+  }
+
+  private unbindGeometryTarget(): void {
     const { device } = this.services.resources;
     device.state.pop();
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, this.restore);
@@ -184,13 +272,14 @@ export class EdgeEnhancementTechnique extends Technique {
     this.geometry = this.edges = null;
   }
 
-  private prepareGeometry(): boolean {
-    const { view, resources, targets } = this.services;
+  /** Acquires and binds a geometry target for `view`, cleared, with the state its draws need. */
+  private bindGeometryTarget(view: PassView): RenderTarget {
+    const { resources, targets } = this.services;
     const { device } = resources;
     const { gl } = device;
-    this.geometry = targets.acquire(view.width, view.height, view.convention.depthFormat, { color: ['rgba16f'] });
+    const geometry = targets.acquire(view.width, view.height, view.convention.depthFormat, { color: ['rgba16f'] });
     this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, this.geometry.handle);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, geometry.handle);
     device.state.push({
       stencil: { test: false },
       scissor: { enabled: false },
@@ -201,18 +290,18 @@ export class EdgeEnhancementTechnique extends Technique {
     gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
     gl.clearDepth(view.convention.clearDepth);
     gl.clear(gl.DEPTH_BUFFER_BIT);
-    return true;
+    return geometry;
   }
 
-  /** Marks the discontinuities into the edges texture. */
-  private detect(): void {
-    const { view, resources, targets } = this.services;
+  /** Marks the discontinuities of `geometry` into an edges texture, which it returns. */
+  private detect(view: PassView, geometry: RenderTarget): RenderTarget {
+    const { resources, targets } = this.services;
     const { gl } = resources.device;
     const p = view.projection;
     const orthographic = view.camera.orthographic;
-    this.edges = targets.acquire(view.width, view.height, null, { color: ['rgba8'] });
+    const edges = targets.acquire(view.width, view.height, null, { color: ['rgba8'] });
     const restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, this.edges.handle);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, edges.handle);
     const program = resources.programs.get(edgeDetectProgramKey(this.styles.length), () =>
       composeEdgeDetectProgram(this.styles.length),
     );
@@ -225,17 +314,22 @@ export class EdgeEnhancementTechnique extends Technique {
           uOrthographic: orthographic,
           uProjectionScale: [p[0]!, p[5]!],
           uProjectionOffset: orthographic ? [p[12]!, p[13]!] : [p[8]!, p[9]!],
+          uStepX: stepX(view),
         });
-        program.setTexture('uGeometry', this.geometry!.colorTextures[0]!.handle);
-      });
+        program.setTexture('uGeometry', geometry.colorTextures[0]!.handle);
+      }, false);
     } finally {
       gl.bindFramebuffer(gl.FRAMEBUFFER, restore);
     }
+    return edges;
   }
 
-  /** Draws the widened marks in their styles' colours over the frame. */
-  private drawLines(): void {
-    const { view, resources } = this.services;
+  /**
+   * Draws the widened marks of `edges` in their styles' colours over the bound target;
+   * `inPass` keeps the pass's stencil test and scissor (a stencil mirror's region).
+   */
+  private drawLines(view: PassView, edges: RenderTarget, inPass: boolean): void {
+    const { resources } = this.services;
     const maxWidth = Math.max(...this.styles.map((a) => a.width));
     const program = resources.programs.get(edgeLinesProgramKey(this.styles.length, maxWidth), () =>
       composeEdgeLinesProgram(this.styles.length, maxWidth),
@@ -245,22 +339,22 @@ export class EdgeEnhancementTechnique extends Technique {
       program.set({
         uColor: this.styles.flatMap((a) => (view.output === 'linear' ? srgbColorToLinear(a.color) : [...a.color])),
         uWidth: this.styles.map((a) => a.width),
+        uStepX: stepX(view),
       });
-      program.setTexture('uEdges', this.edges!.colorTextures[0]!.handle);
-    });
+      program.setTexture('uEdges', edges.colorTextures[0]!.handle);
+    }, inPass);
   }
 
   /** One full-screen triangle with the program `bind` sets up, writing colour unblended. */
-  private fullScreen(bind: () => void): void {
+  private fullScreen(bind: () => void, inPass: boolean): void {
     const { resources } = this.services;
     const { device } = resources;
     device.state.push({
       depth: { test: false, write: false },
-      stencil: { test: false },
       blend: { enabled: false },
       cull: { enabled: false },
       colorMask: [true, true, true, true],
-      scissor: { enabled: false },
+      ...(inPass ? {} : { stencil: { test: false }, scissor: { enabled: false } }),
     });
     try {
       bind();
@@ -271,4 +365,9 @@ export class EdgeEnhancementTechnique extends Technique {
     }
     resources.countDraw(1);
   }
+}
+
+/** 1, or -1 where the view has a reflection in it: its image is the reflected camera's, flipped left to right. */
+function stepX(view: PassView): number {
+  return mat4.determinant(view.view) < 0 ? -1 : 1;
 }

@@ -7,9 +7,11 @@
  * however it is meshed (no UVs needed, no stretching at a sphere's poles), and they
  * travel with the shape when it moves across the screen. They do not turn with it —
  * the "shower door" effect of screen-space strokes under rotation, accepted for a
- * spacing that stays legible at every distance.
+ * spacing that stays legible at every distance. In a planar mirror's reflected view
+ * the strokes are laid out as the reflected camera lays them out, flipped left to
+ * right with the rest of the reflection.
  */
-import { vec4 } from 'gl-matrix';
+import { mat4, vec4 } from 'gl-matrix';
 import type { UniformValue } from '../../gl/program.js';
 import { srgbColorToLinear } from '../../scene/color.js';
 import type { HatchingShading } from '../../scene/npr-shading.js';
@@ -40,6 +42,8 @@ export class HatchingShader extends NprShader {
       uHatchPaper: srgbColorToLinear(a.paper),
       uHatchSpacing: a.spacing,
       uHatchOrigin: screenOrigin(item, view),
+      // A view matrix with a reflection in it draws the reflected camera's image flipped left to right.
+      uHatchAxes: mat4.determinant(view.view) < 0 ? [-1, 1] : [1, 1],
     };
   }
 }
