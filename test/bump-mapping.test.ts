@@ -292,6 +292,122 @@ describe('Bumpmap on a flat plane against the analytic bumped shading', () => {
   });
 });
 
+describe('Bumpmap({ lights }) bumps only for the lights it names', () => {
+  const first = normalMap(bumpNormal);
+  // Another pattern, so a light lit by the wrong map shows.
+  const second = normalMap((i, j) =>
+    normalize([0.4 * Math.cos((2 * Math.PI * j) / 7), 0.5 * Math.sin((2 * Math.PI * i) / 5), 1]),
+  );
+  const a: Vec3 = [-0.6, -0.3, -1],
+    b: Vec3 = [0.5, 0.4, -1];
+  const towards = (d: Vec3) => normalize([-d[0], -d[1], -d[2]]);
+  const flat = (): Vec3 => [0, 0, 1];
+  /** kd · Σ intensity · max(0, n · l), each light with the normal its map gives (null: the smooth one). */
+  const expected =
+    (mapOfA: typeof first | null, mapOfB: typeof first | null) =>
+    (i: number, j: number): number => {
+      const n = (m: typeof first | null) => (m ? shadedNormal(m.decoded(i, j), 1, X, Y, Z) : flat());
+      return kd * (0.5 * Math.max(0, dot(n(mapOfA), towards(a))) + 0.5 * Math.max(0, dot(n(mapOfB), towards(b))));
+    };
+  // With a shadowed light, a small caster over the plate's corner (x, y > 0.5, left out of the comparison) gives it a light pass.
+  const corner = (i: number, j: number) => i >= (size * 3) / 4 && j >= (size * 3) / 4;
+  const scene = (lights: DirectionalLight[], shading: Bumpmap[], shadowed?: DirectionalLight) => [
+    ...lights,
+    new Group([
+      ...(shadowed ? [new Shadowed({ light: shadowed })] : []),
+      new Shape(plane({ width: 2, height: 2 }), { name: 'plate', attributes: [material(), ...shading] }),
+    ]),
+    ...(shadowed
+      ? [
+          new Group([
+            new ShadowCasting({ light: shadowed }),
+            Transform.translate(0.85, 0.85, 0.2),
+            new Shape(box({ size: 0.1 })),
+          ]),
+        ]
+      : []),
+  ];
+  const cases = [
+    {
+      name: 'one Bumpmap for light A: A lit by its bumps, B by the smooth plane',
+      shading: (la: DirectionalLight) => [new Bumpmap({ normalMap: first.texture, lights: [la] })],
+      want: expected(first, null),
+    },
+    {
+      name: 'a Bumpmap for B inside one for A: each light sees its own bumps',
+      shading: (la: DirectionalLight, lb: DirectionalLight) => [
+        new Bumpmap({ name: 'for A', normalMap: first.texture, lights: [la] }),
+        new Bumpmap({ name: 'for B', normalMap: second.texture, lights: [lb] }),
+      ],
+      want: expected(first, second),
+    },
+    {
+      name: 'a Bumpmap for B inside one for every light: A sees the outer bumps',
+      shading: (_la: DirectionalLight, lb: DirectionalLight) => [
+        new Bumpmap({ normalMap: first.texture }),
+        new Bumpmap({ normalMap: second.texture, lights: [lb] }),
+      ],
+      want: expected(first, second),
+    },
+  ];
+  for (const c of cases)
+    for (const path of ['merged into the main pass', 'A in a light pass of its own'] as const) {
+      test(`${c.name} (${path}): every pixel within 2/255 of the per-light analytic shading`, () => {
+        const own = path !== 'merged into the main pass';
+        const la = new DirectionalLight({
+          name: 'A',
+          direction: a,
+          intensity: 0.5,
+          ...(own ? { shadow: { technique: 'shadow-map' as const } } : {}),
+        });
+        const lb = new DirectionalLight({ name: 'B', direction: b, intensity: 0.5 });
+        const r = new Renderer(device, { mergeShadowLookups: !own });
+        try {
+          r.render(new Scene(scene([la, lb], c.shading(la, lb), own ? la : undefined)), camera);
+          const pixels = device.readPixels();
+          if (own) assert.match(r.explain(), /shadow-light:DirectionalLight "A" \[single-light\]/);
+          const away = (i: number, j: number) => !own || !corner(i, j);
+          const e = worstError(pixels, c.want, away);
+          const wrong = worstError(pixels, expected(first, first), away);
+          console.log(
+            `${c.name} (${path}): max error ${e.worst}/255 over ${e.count} px${e.worst ? ` (${e.where})` : ''}; against both lights bumped by the first map ${wrong.worst}/255`,
+          );
+          assert.ok(wrong.worst > 10, 'the lights are not told apart');
+          assert.ok(e.worst <= 2, `max error ${e.worst}/255 at ${e.where}`);
+        } finally {
+          r.dispose();
+        }
+      });
+    }
+
+  test('three nested Bumpmaps naming lights are refused naming the shape and all three; bad light lists are named', () => {
+    const la = new DirectionalLight({ direction: a }),
+      lb = new DirectionalLight({ direction: b });
+    const shading = [
+      new Bumpmap({ name: 'one', normalMap: first.texture, lights: [la] }),
+      new Bumpmap({ name: 'two', normalMap: second.texture, lights: [lb] }),
+      new Bumpmap({ name: 'three', normalMap: first.texture, lights: [la] }),
+    ];
+    assert.throws(
+      () => renderer.render(new Scene(scene([la, lb], shading)), camera),
+      (e: Error) =>
+        e instanceof PassPlanningError &&
+        /"plate"/.test(e.message) &&
+        /"one"/.test(e.message) &&
+        /"three"/.test(e.message),
+    );
+    renderer.render(new Scene(scene([la, lb], shading.slice(1))), camera);
+    assert.throws(
+      () => new Bumpmap({ normalMap: first.texture, lights: [] }),
+      (e: Error) => e instanceof InvalidValueError && /lights/.test(e.message),
+    );
+    assert.throws(
+      () => new Bumpmap({ normalMap: first.texture, lights: [new AmbientLight({ name: 'sky' })] as never }),
+      (e: Error) => e instanceof InvalidValueError && /lights/.test(e.message) && /sky/.test(e.message),
+    );
+  });
+});
+
 test('scene file: a bumpmap with its normal map saves and loads to the same scene, and a missing map is named', () => {
   const json = {
     children: [
@@ -320,6 +436,43 @@ test('scene file: a bumpmap with its normal map saves and loads to the same scen
   assert.throws(
     () => loadScene({ children: [{ type: 'bumpmap', normalMap: { width: 1, height: 1, data: [1, 2, 3, 4] } }] }),
     /colorSpace "srgb"; a normal map holds data/,
+  );
+  // A light list names lights by id, saves as ids and loads to the same lights.
+  const lit = loadScene({
+    children: [
+      { type: 'directional-light', id: 'sun', direction: [0, -1, 0] },
+      { type: 'ambient-light', id: 'sky' },
+      {
+        type: 'shape',
+        geometry: { type: 'plane', width: 2 },
+        attributes: [
+          {
+            type: 'bumpmap',
+            lights: ['sun'],
+            normalMap: { width: 1, height: 1, data: [128, 200, 230, 255], colorSpace: 'linear' },
+          },
+        ],
+      },
+    ],
+  });
+  const litBump = (lit.scene.children[2] as Shape).attributes[0] as Bumpmap;
+  assert.deepEqual(litBump.lights, [lit.scene.children[0]]);
+  const litSaved = saveScene(lit.scene);
+  assert.deepEqual(saveScene(loadScene(JSON.parse(JSON.stringify(litSaved))).scene), litSaved);
+  assert.match(JSON.stringify(litSaved), /"lights":\["[^"]+"\]/);
+  assert.throws(
+    () =>
+      loadScene({
+        children: [
+          { type: 'ambient-light', id: 'sky' },
+          {
+            type: 'bumpmap',
+            lights: ['sky'],
+            normalMap: { width: 1, height: 1, data: [1, 2, 3, 4], colorSpace: 'linear' },
+          },
+        ],
+      }),
+    (e: unknown) => e instanceof SceneFileError && /children\[1\]\.lights\[0\]: expected a directional/.test(e.message),
   );
 });
 

@@ -118,6 +118,12 @@ const values: Record<string, JsonObject> = {
     anyOf: [ref('texture-shorthand'), ref('node-use')],
   },
   strength: nonNegative('bump strength'),
+  lights: {
+    type: 'array',
+    description: 'the `id`s of the lights that see the bumps (default: every light)',
+    items: idOf('directional, point or spot light'),
+    minItems: 1,
+  },
   metallic: unit('0 for a dielectric, 1 for a metal'),
   roughness: unit('microfacet roughness: 0 mirror-like, 1 fully rough'),
   metallicRoughnessMap: {

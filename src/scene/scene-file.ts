@@ -124,7 +124,7 @@ const KEYS: Record<string, readonly string[]> = {
   'texture-edges': [...NODE_KEYS, 'stroke', 'color', 'width', 'period', 'creaseAngle', 'silhouettes'],
   highlight: [...NODE_KEYS, 'style'],
   'toon-shading': [...NODE_KEYS, 'bands'],
-  bumpmap: [...NODE_KEYS, 'normalMap', 'strength'],
+  bumpmap: [...NODE_KEYS, 'normalMap', 'strength', 'lights'],
   'pbr-shading': [
     ...NODE_KEYS,
     'metallic',
@@ -521,7 +521,24 @@ class SceneLoader {
         const normalMap = this.#node(f.normalMap, `${path}.normalMap`, 'texture');
         if (!(normalMap instanceof Texture))
           throw new SceneFileError(`${path}.normalMap`, `expected a texture, got ${normalMap.label()}`);
-        return construct(path, () => new Bumpmap({ name, normalMap, strength: as(f.strength) }));
+        let lights: PlacedLight[] | undefined;
+        if (f.lights !== undefined) {
+          if (!Array.isArray(f.lights) || f.lights.length === 0)
+            throw new SceneFileError(`${path}.lights`, 'expected a non-empty array of light ids');
+          lights = f.lights.map((ref, k) => {
+            const light = this.#reference(ref, `${path}.lights[${k}]`);
+            if (!(light instanceof PlacedLight))
+              throw new SceneFileError(
+                `${path}.lights[${k}]`,
+                `expected a directional, point or spot light, got ${light.label()}`,
+              );
+            return light;
+          });
+        }
+        return construct(
+          path,
+          () => new Bumpmap({ name, normalMap, strength: as(f.strength), ...(lights ? { lights } : {}) }),
+        );
       }
       case 'pbr-shading': {
         const maps: Partial<Record<PBRMapName, Texture>> = {};
@@ -888,6 +905,7 @@ class SceneWriter {
         if (n > 1) continue;
         if (node instanceof PlacedLight && node.beacon) beacons.push(node.beacon);
         if (node instanceof ShadowRole) referenced.push(node.light);
+        if (node instanceof Bumpmap) for (const light of node.lights ?? []) referenced.push(light);
         if (node instanceof Mirrored) referenced.push(node.mirror);
         // Indexed, not spread: a group of 200,000 children would overflow the argument list.
         const parts: SceneNode[] = [];
@@ -908,7 +926,7 @@ class SceneWriter {
     for (const light of referenced) {
       if (!seen.has(light))
         throw new SceneError(
-          `cannot save: ${light.label()}, named by a ShadowCasting, Shadowed or Mirrored, is not in the scene`,
+          `cannot save: ${light.label()}, named by a ShadowCasting, Shadowed, Mirrored or Bumpmap, is not in the scene`,
         );
     }
     // Ids follow traversal order, so saving a loaded file again gives the same text.
@@ -1004,7 +1022,12 @@ class SceneWriter {
     if (node instanceof ToonShading) return { bands: node.bands };
     if (node instanceof CSGPartialProduct) return {};
     if (node instanceof CSGComplement) return { operation: node.operation, convexity: node.convexity };
-    if (node instanceof Bumpmap) return { normalMap: this.node(node.normalMap), strength: node.strength };
+    if (node instanceof Bumpmap)
+      return {
+        normalMap: this.node(node.normalMap),
+        strength: node.strength,
+        ...(node.lights ? { lights: node.lights.map((l) => this.#ids.get(l)!) } : {}),
+      };
     if (node instanceof PBRShading) {
       const fields: JsonObject = {
         metallic: node.metallic,

@@ -8,6 +8,7 @@ import { Attribute } from './attribute.js';
 import { dependents } from './change-tracking.js';
 import { InvalidValueError } from './errors.js';
 import type { NodeOptions } from './node.js';
+import { Light, PlacedLight } from './light.js';
 import { Texture } from './texture.js';
 import { integerInRange, invalid, knownOptions, numberInRange } from './validation.js';
 
@@ -72,6 +73,30 @@ export interface BumpmapOptions extends NodeOptions {
   normalMap: Texture;
   /** Scales the bump's tilt (the normal's tangential part), 0–8; default 1. */
   strength?: number;
+  /**
+   * The lights that see the bumps; the others light the shape as if it were smooth.
+   * Default: every light. Bumpmaps nested with different lights combine: each light sees
+   * the bumps of the innermost Bumpmap that names it (or names no lights).
+   */
+  lights?: readonly PlacedLight[];
+}
+
+function bumpLights(subject: Bumpmap, value: unknown): readonly PlacedLight[] | undefined {
+  if (value === undefined) return undefined;
+  if (!Array.isArray(value) || value.length === 0)
+    return invalid(subject, 'lights', 'a non-empty array of directional, point or spot lights', value);
+  for (const light of value) {
+    if (light instanceof PlacedLight) continue;
+    if (light instanceof Light)
+      invalid(
+        subject,
+        'lights',
+        'directional, point or spot lights (ambient light has no direction to bump)',
+        light.label(),
+      );
+    invalid(subject, 'lights', 'directional, point or spot lights', light);
+  }
+  return Object.freeze([...new Set(value as PlacedLight[])]);
 }
 
 /**
@@ -84,17 +109,35 @@ export interface BumpmapOptions extends NodeOptions {
 export class Bumpmap extends SurfaceShading {
   #normalMap: Texture;
   #strength: number;
+  #lights: readonly PlacedLight[] | undefined;
 
   constructor(options: BumpmapOptions) {
     super(options);
-    knownOptions(this, options, ['name', 'normalMap', 'strength'], {
+    knownOptions(this, options, ['name', 'normalMap', 'strength', 'lights'], {
       texture: 'use "normalMap"',
       map: 'use "normalMap"',
       scale: 'use "strength"',
+      light: 'use "lights": [light]',
     });
     this.#normalMap = this.#validateMap(options?.normalMap);
     this.#normalMap[dependents].add(this);
     this.#strength = numberInRange(this, 'strength', options.strength ?? 1, 0, 8);
+    this.#lights = bumpLights(this, options.lights);
+  }
+
+  /** The lights that see the bumps; undefined for every light. */
+  get lights(): readonly PlacedLight[] | undefined {
+    return this.#lights;
+  }
+
+  set lights(value: readonly PlacedLight[] | undefined) {
+    this.#lights = bumpLights(this, value);
+    this.touch();
+  }
+
+  /** Whether `light` sees this Bumpmap's bumps (when no Bumpmap further in takes it). */
+  bumps(light: Light): boolean {
+    return this.#lights === undefined || this.#lights.includes(light as PlacedLight);
   }
 
   /** @inheritdoc */

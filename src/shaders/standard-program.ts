@@ -59,6 +59,12 @@ export interface StandardFeatures {
    */
   readonly normalMap: boolean;
   /**
+   * Bumpmaps that name their lights: each light sees the smooth normal or one of one or
+   * two normal maps (the first is `normalMap`'s), chosen per light by uniform. Absent:
+   * every light sees the one map's normal.
+   */
+  readonly lightNormalMaps?: 1 | 2;
+  /**
    * CSG shading: the clip position is `uClipFromObject · position`, the very
    * expression the CSG library rasterises, so the depth test EQUAL finds its depth.
    */
@@ -75,7 +81,7 @@ export interface StandardFeatures {
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.lightNormalMaps ? `:light-normals${f.lightNormalMaps}` : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
@@ -91,6 +97,8 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     NUM_SPOT_LIGHTS: f.spotLights,
     USE_UV: f.diffuseMap || f.normalMap || (f.surfaceModel?.readsUv ?? false),
     USE_NORMAL_MAP: f.normalMap,
+    PER_LIGHT_NORMALS: f.normalMap && f.lightNormalMaps !== undefined,
+    USE_NORMAL_MAP_1: f.normalMap && f.lightNormalMaps === 2,
     CLIP_FROM_OBJECT: f.clipFromObject,
     INSTANCED: f.instanced ?? false,
     USE_DIFFUSE_MAP: f.diffuseMap,

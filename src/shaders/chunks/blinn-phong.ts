@@ -50,6 +50,24 @@ float distanceFalloff(float d, vec2 falloff) {
 uniform float uToonBands;
 #endif
 
+#ifdef PER_LIGHT_NORMALS
+// Bumpmaps naming lights: the normal each light sees, by index 0 (the smooth surface's),
+// 1 (the first normal map's) or 2 (the second's), set per light as these uniforms say.
+vec3 gLightNormals[3];
+#if NUM_DIRECTIONAL_LIGHTS > 0
+uniform int uDirectionalNormal[NUM_DIRECTIONAL_LIGHTS];
+#endif
+#if NUM_POINT_LIGHTS > 0
+uniform int uPointNormal[NUM_POINT_LIGHTS];
+#endif
+#if NUM_SPOT_LIGHTS > 0
+uniform int uSpotNormal[NUM_SPOT_LIGHTS];
+#endif
+#define LIGHT_NORMAL(k, n) gLightNormals[k]
+#else
+#define LIGHT_NORMAL(k, n) (n)
+#endif
+
 #ifdef SURFACE_MODEL
 // A lighting model given by a shader outside this program (PBR) replaces the per-light
 // term and the ambient and emitted light; its chunk, the program's last, defines these.
@@ -109,17 +127,17 @@ vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 ng, vec3 diffuse) {
 #endif
 #if NUM_DIRECTIONAL_LIGHTS > 0
   for (int i = 0; i < NUM_DIRECTIONAL_LIGHTS; i++) {
-    color += directionalTerm(n, v, uDirectionalDirection[i], uDirectionalColor[i], diffuse);
+    color += directionalTerm(LIGHT_NORMAL(uDirectionalNormal[i], n), v, uDirectionalDirection[i], uDirectionalColor[i], diffuse);
   }
 #endif
 #if NUM_POINT_LIGHTS > 0
   for (int i = 0; i < NUM_POINT_LIGHTS; i++) {
-    color += pointTerm(p, n, v, uPointPosition[i], uPointColor[i], uPointFalloff[i], diffuse);
+    color += pointTerm(p, LIGHT_NORMAL(uPointNormal[i], n), v, uPointPosition[i], uPointColor[i], uPointFalloff[i], diffuse);
   }
 #endif
 #if NUM_SPOT_LIGHTS > 0
   for (int i = 0; i < NUM_SPOT_LIGHTS; i++) {
-    color += spotTerm(p, n, v, uSpotPosition[i], uSpotDirection[i], uSpotColor[i], uSpotFalloff[i], uSpotCone[i], diffuse);
+    color += spotTerm(p, LIGHT_NORMAL(uSpotNormal[i], n), v, uSpotPosition[i], uSpotDirection[i], uSpotColor[i], uSpotFalloff[i], uSpotCone[i], diffuse);
   }
 #endif
 #ifdef SHADOWED_LIGHTS

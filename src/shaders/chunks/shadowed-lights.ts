@@ -59,12 +59,15 @@ export function shadowedLightsChunk(lights: readonly ShadowedLightFeature[]): st
     if (l.light !== 'directional')
       parts.push(`uniform vec3 ${u('uShadowedPosition')};`, `uniform vec2 ${u('uShadowedFalloff')};`);
     if (l.light === 'spot') parts.push(`uniform vec2 ${u('uShadowedCone')};`);
+    // The normal this light sees where Bumpmaps name lights (blinn-phong.ts).
+    parts.push('#ifdef PER_LIGHT_NORMALS', `uniform int ${u('uShadowedNormal')};`, '#endif');
+    const nj = `LIGHT_NORMAL(${u('uShadowedNormal')}, n)`;
     const term =
       l.light === 'directional'
-        ? `directionalTerm(n, v, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, diffuse)`
+        ? `directionalTerm(${nj}, v, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, diffuse)`
         : l.light === 'point'
-          ? `pointTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedColor')}, ${u('uShadowedFalloff')}, diffuse)`
-          : `spotTerm(p, n, v, ${u('uShadowedPosition')}, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, ${u('uShadowedFalloff')}, ${u('uShadowedCone')}, diffuse)`;
+          ? `pointTerm(p, ${nj}, v, ${u('uShadowedPosition')}, ${u('uShadowedColor')}, ${u('uShadowedFalloff')}, diffuse)`
+          : `spotTerm(p, ${nj}, v, ${u('uShadowedPosition')}, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, ${u('uShadowedFalloff')}, ${u('uShadowedCone')}, diffuse)`;
     terms.push(`  color += ${term} * shadowVisibility_${j}(p, ng);`);
   });
   return [

@@ -14,6 +14,11 @@ uniform sampler2D uDiffuseMap;
 in vec4 vViewTangent;
 uniform sampler2D uNormalMap;
 uniform float uBumpStrength;
+#ifdef USE_NORMAL_MAP_1
+// A second Bumpmap's map, for the lights it names (PER_LIGHT_NORMALS).
+uniform sampler2D uNormalMap1;
+uniform float uBumpStrength1;
+#endif
 // -1 where the model-view matrix mirrors (a reflected view): it flips n x t against the bitangent.
 uniform float uBitangentSign;
 #endif
@@ -40,13 +45,13 @@ uniform mat4 uProjection;
 out vec4 fragColor;
 
 #ifdef USE_NORMAL_MAP
-// The normal map's normal in the surface's tangent frame (front side).
-vec3 bumpedNormal(vec3 n) {
+// A normal map's texel m (as stored) in the surface's tangent frame (front side).
+vec3 bumpedNormal(vec3 n, vec3 texel, float strength) {
   vec3 t = vViewTangent.xyz - n * dot(n, vViewTangent.xyz);
   t = dot(t, t) > 0.0 ? normalize(t) : vec3(0.0);
   vec3 b = cross(n, t) * (vViewTangent.w * uBitangentSign);
-  vec3 m = texture(uNormalMap, vUv).xyz * 2.0 - 1.0;
-  m.xy *= uBumpStrength;
+  vec3 m = texel * 2.0 - 1.0;
+  m.xy *= strength;
   vec3 bumped = t * m.x + b * m.y + n * m.z;
   return dot(bumped, bumped) > 0.0 ? normalize(bumped) : n;
 }
@@ -60,16 +65,31 @@ void main() {
 #ifdef USE_NORMALS
   vec3 n = normalize(vViewNormal);
 #ifdef USE_NORMAL_MAP
-  vec3 shadingNormal = bumpedNormal(n);
+  vec3 shadingNormal = bumpedNormal(n, texture(uNormalMap, vUv).xyz, uBumpStrength);
 #else
   vec3 shadingNormal = n;
+#endif
+#ifdef USE_NORMAL_MAP_1
+  vec3 secondNormal = bumpedNormal(n, texture(uNormalMap1, vUv).xyz, uBumpStrength1);
 #endif
 #ifdef DOUBLE_SIDED
   // The back of a bumped surface has the same bumps, seen from the other side.
   if (!gl_FrontFacing) {
     n = -n;
     shadingNormal = -shadingNormal;
+#ifdef USE_NORMAL_MAP_1
+    secondNormal = -secondNormal;
+#endif
   }
+#endif
+#ifdef PER_LIGHT_NORMALS
+  gLightNormals[0] = n;
+  gLightNormals[1] = shadingNormal;
+#ifdef USE_NORMAL_MAP_1
+  gLightNormals[2] = secondNormal;
+#else
+  gLightNormals[2] = shadingNormal;
+#endif
 #endif
 #else
   // A mesh without normals is lit flat: the face normal from the screen-space

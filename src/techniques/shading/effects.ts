@@ -23,7 +23,8 @@ import type { Engine } from '../core/engine.js';
 import type { OmissionNote } from '../core/explain.js';
 import type { FrameServices } from '../core/frame-services.js';
 import type { RenderResources } from '../resources/render-resources.js';
-import { BumpShader } from './bump-shader.js';
+import { BumpShader, combinedBumpmaps, MAX_COMBINED_BUMPMAPS } from './bump-shader.js';
+import { PassPlanningError } from '../core/pass-planner.js';
 import { EdgeEnhancementTechnique } from './edge-enhancement-technique.js';
 import { makeNprShader, nprShaderName } from './npr-shaders.js';
 import type { Shader } from './shader.js';
@@ -72,12 +73,26 @@ class ShadingDeclarations implements EffectDeclarations {
       if (material && material.alpha < 1 && !engine.mono('alternative')) this.edgeEnhancedGlass++;
       if (!this.facts.edgeEnhancements.includes(shading)) this.facts.edgeEnhancements.push(shading);
     }
-    if (shadings.length > 1) {
+    // Bumpmaps naming their lights combine with those directly around them.
+    const combined = combinedBumpmaps(shadings.map((s) => s.attribute));
+    if (combined.length > MAX_COMBINED_BUMPMAPS) {
+      throw new PassPlanningError(
+        `${shape.label()} is under ${combined
+          .slice()
+          .reverse()
+          .map((b) => b.label())
+          .join(
+            ', ',
+          )}, nested Bumpmaps naming their lights: one shape combines at most ${MAX_COMBINED_BUMPMAPS}; give the lights of one to another`,
+      );
+    }
+    const applying = Math.max(1, combined.length);
+    if (shadings.length > applying) {
       this.overridden++;
       this.overriddenExample ??= {
         shape,
         inner: shadings[shadings.length - 1]!.attribute,
-        outer: shadings[shadings.length - 2]!.attribute,
+        outer: shadings[shadings.length - 1 - applying]!.attribute,
       };
     }
     if (shading instanceof Bumpmap) {

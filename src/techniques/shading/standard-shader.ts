@@ -21,6 +21,7 @@ import type { RenderResources } from '../resources/render-resources.js';
 import { Shader } from './shader.js';
 import type { ShadingOptions } from './options.js';
 import { INSTANCE_FLOATS, VertexStreams } from '../resources/mesh-buffers.js';
+import type { Light } from '../../scene/light.js';
 import type { Texture } from '../../scene/texture.js';
 import { srgbToLinear, type Color3 } from '../../scene/color.js';
 
@@ -59,6 +60,13 @@ export interface SurfaceNormalMap {
   readonly texture: Texture;
   /** Scales the bump's tilt: 0 is flat, 1 the map as it is. */
   readonly strength: number;
+  /**
+   * Where Bumpmaps name their lights: the normal each light sees, 0 the smooth one, 1
+   * this map's, 2 `second`'s. Absent: every light sees this map's.
+   */
+  readonly lightNormal?: (light: Light) => 0 | 1 | 2;
+  /** A second map, for the lights `lightNormal` gives 2. */
+  readonly second?: { readonly texture: Texture; readonly strength: number };
 }
 
 /** A lighting model of another shader (PBR) drawn with the standard program: its GLSL, uniforms and textures. */
@@ -134,10 +142,12 @@ export class StandardShader extends Shader {
   ): void {
     const { material, shape } = item;
     const { geometry } = shape;
-    const { lights, shadowed } = this.split(item.lights, options);
+    const { lights, packed, shadowed } = this.split(item.lights, options);
     // An image still loading has no GPU texture yet: the shape is drawn without it.
     const texture = item.texture && geometry.uvs ? this.resources.textures.get(item.texture) : null;
     const bump = normalMap && geometry.uvs ? this.resources.textures.get(normalMap.texture) : null;
+    const secondBump = bump && normalMap?.second ? this.resources.textures.get(normalMap.second.texture) : null;
+    const lightNormal = bump ? normalMap?.lightNormal : undefined;
     // Only bumped draws bind tangents; they come from the mesh, or are generated where it has none (normals too).
     const meshes = bump ? this.resources.tangentMeshes : this.resources.meshes;
     const features: StandardFeatures = {
@@ -152,6 +162,7 @@ export class StandardShader extends Shader {
       lighting: this.lighting,
       normals: geometry.normals !== undefined || meshes === this.resources.tangentMeshes,
       normalMap: bump !== null,
+      ...(lightNormal ? { lightNormalMaps: secondBump ? 2 : 1 } : {}),
       clipFromObject: options.csg !== undefined,
       shadowMap: options.shadow?.kind ?? 'none',
       shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
@@ -204,6 +215,13 @@ export class StandardShader extends Shader {
     if (bump) {
       program.set({ uBumpStrength: normalMap!.strength, uBitangentSign: mirrored ? -1 : 1 });
       program.setTexture('uNormalMap', bump.handle);
+      if (secondBump) {
+        program.set({ uBumpStrength1: normalMap!.second!.strength });
+        program.setTexture('uNormalMap1', secondBump.handle);
+      }
+      // A second map still loading: its lights see the first one's bumps meanwhile.
+      if (lightNormal)
+        this.setLightNormals(program, packed, shadowed, (l) => Math.min(lightNormal(l), secondBump ? 2 : 1));
     }
     if (options.peel) {
       program.set({ uPeelFarther: options.peel.farther, uPeelEpsilon: options.peel.epsilon });
@@ -248,6 +266,21 @@ export class StandardShader extends Shader {
     this.resources.countDraw(geometry.triangleCount * (instances?.count ?? 1));
   }
 
+  /** The normal index each packed and each merged light sees, in the order of their uniforms. */
+  private setLightNormals(
+    program: GpuProgram,
+    packed: readonly ViewLight[],
+    shadowed: readonly ShadowedViewLight[],
+    normalOf: (light: Light) => number,
+  ): void {
+    const byKind = { directional: [] as number[], point: [] as number[], spot: [] as number[] };
+    for (const l of packed) if (l.kind !== 'ambient') byKind[l.kind].push(normalOf(l.light));
+    if (byKind.directional.length > 0) program.set({ uDirectionalNormal: byKind.directional });
+    if (byKind.point.length > 0) program.set({ uPointNormal: byKind.point });
+    if (byKind.spot.length > 0) program.set({ uSpotNormal: byKind.spot });
+    shadowed.forEach(({ light }, j) => program.set({ [`uShadowedNormal_${j}`]: normalOf(light.light) }));
+  }
+
   private bindShadow(program: GpuProgram, lookup: ShadowMapLookup, view: PassView, suffix: string): void {
     const values = lookup.uniforms(view);
     if (suffix === '') program.set(values);
@@ -268,10 +301,10 @@ export class StandardShader extends Shader {
   private split(
     lights: readonly ViewLight[],
     options: ShadingOptions,
-  ): { lights: LightUniforms; shadowed: readonly ShadowedViewLight[] } {
+  ): { lights: LightUniforms; packed: readonly ViewLight[]; shadowed: readonly ShadowedViewLight[] } {
     const merged = options.shadowedLights;
     if (!merged || merged.size === 0 || options.singleLight)
-      return { lights: this.lightsFor(lights, options), shadowed: [] };
+      return { ...this.lightsFor(lights, options), shadowed: [] };
     const shadowed: ShadowedViewLight[] = [];
     const rest: ViewLight[] = [];
     for (const l of lights) {
@@ -279,22 +312,28 @@ export class StandardShader extends Shader {
       if (lookup) shadowed.push({ light: l, lookup });
       else rest.push(l);
     }
-    if (shadowed.length === 0) return { lights: this.lightsFor(lights, options), shadowed };
-    return { lights: this.lightsFor(rest, options), shadowed };
+    if (shadowed.length === 0) return { ...this.lightsFor(lights, options), shadowed };
+    return { ...this.lightsFor(rest, options), shadowed };
   }
 
-  private lightsFor(lights: readonly ViewLight[], options: ShadingOptions): LightUniforms {
+  /** The uniforms of the lights a draw packs, and those lights in packing order. */
+  private lightsFor(
+    lights: readonly ViewLight[],
+    options: ShadingOptions,
+  ): { lights: LightUniforms; packed: readonly ViewLight[] } {
     const { singleLight, excludedLights } = options;
     if (singleLight) {
-      const uniforms = packLights(lights.filter((l) => l.light === singleLight && l.kind !== 'ambient'));
+      const packed = lights.filter((l) => l.light === singleLight && l.kind !== 'ambient');
+      const uniforms = packLights(packed);
       uniforms.values.uAmbient = noLight;
-      return uniforms;
+      return { lights: uniforms, packed };
     }
     if (excludedLights && excludedLights.size > 0 && lights.some((l) => excludedLights.has(l.light))) {
-      return packLights(lights.filter((l) => !excludedLights.has(l.light)));
+      const packed = lights.filter((l) => !excludedLights.has(l.light));
+      return { lights: packLights(packed), packed };
     }
     let uniforms = this.packed.get(lights);
     if (!uniforms) this.packed.set(lights, (uniforms = packLights(lights)));
-    return uniforms;
+    return { lights: uniforms, packed: lights };
   }
 }
