@@ -52,6 +52,8 @@ const notProvenHere: Readonly<Record<string, string>> = {
 /** Pairs that are one effect's techniques: the scene has one transparency technique, and an Alternative's alpha replaces the material's. */
 const oneOf = (a: Effect, b: Effect) => a.category === 'transparency' && b.category === 'transparency';
 const surfaces = ['PR surface', 'NPR surface'];
+/** Bumpmaps for different lights combine: the diagonal's second one bumps a light of its own. */
+const bumpmap = (e: Effect) => e.named.source === 'Bumpmap';
 
 interface Excuse {
   readonly mark: string;
@@ -66,7 +68,7 @@ const excuses: readonly Excuse[] = [
     mark: 's',
     why: 'one surface shading per shape: the inner one draws, the outer one does not apply',
     note: /one surface shading per shape/,
-    applies: (a, b) => surfaces.includes(a.category) && surfaces.includes(b.category),
+    applies: (a, b) => surfaces.includes(a.category) && surfaces.includes(b.category) && !(bumpmap(a) && bumpmap(b)),
   },
   {
     mark: 't',
@@ -105,6 +107,7 @@ function checksOf(
       return [checks.highlight(effect, other)];
     case 'surface':
       if (!other) return [];
+      if (bumpmap(effect) && bumpmap(other)) return pair[0] === effect ? [checks.bumps(effect, other)] : [];
       if (other.family === 'surface') return pair[1] === other ? [checks.surface(effect, other, other)] : [];
       if (other.family === 'transparency' && marks.includes('t')) return [];
       return [checks.surface(effect, other)];

@@ -20,7 +20,7 @@
  */
 import type { GLDevice } from '../../src/gl/device.js';
 import { PerspectiveCamera, type Camera } from '../../src/scene/camera.js';
-import { DepthOfField, Stereo, Supersampling } from '../../src/scene/accumulation-effects.js';
+import { DepthOfField, MotionBlur, Stereo, Supersampling } from '../../src/scene/accumulation-effects.js';
 import { GreyscaleFilter, type GlobalEffect } from '../../src/scene/global-effects.js';
 import { OffsetCamera } from '../../src/techniques/global/offset-camera.js';
 import { subFramesOf } from '../../src/techniques/global/sub-frames.js';
@@ -522,6 +522,36 @@ export class CombinationChecks {
     };
   }
 
+  /**
+   * Two Bumpmaps for different lights on the subject: `inner` bumps its own light, the
+   * `outer` one the rest. Light adds up, so the reference is, in linear light, the outer
+   * one alone (without the inner one's light), plus the inner one's light: the inner one
+   * alone minus the same without its light.
+   */
+  bumps(outer: Effect, inner: Effect): Check {
+    const r = this.refs,
+      size = this.size;
+    const pair = [outer, inner];
+    const unlit: Variant = { unlit: inner.name };
+    const a = linear(r.render([outer], {}, cameraView)),
+      b = linear(r.render([inner], {}, cameraView)),
+      c = linear(r.render([inner], unlit, cameraView));
+    const sum = a.map((v, k) => v + b[k]! - c[k]!);
+    const got = r.render(pair, {}, cameraView);
+    // Where the sum saturates, the frame clamps each light's share otherwise than the sum does.
+    const saturated = (p: number) => [0, 1, 2].some((k) => sum[4 * p + k]! >= 1);
+    const region = regionOf(r.seen(pair, {}, cameraView), ['subject'], size);
+    const inside = Uint8Array.from(region, (v, p) => (v && !saturated(p) ? 1 : 0));
+    const { checked, off } = compareIn(got, encoded(sum), inside);
+    return {
+      what: `both Bumpmaps on the subject in the camera view against the sum of each light's share, each bumped by its own map`,
+      checked,
+      off,
+      tolerance: fraction(checked, 0.01),
+      vacuous: checked < 50,
+    };
+  }
+
   /** The glass against the blend of the same scene with the subject opaque and clear (alpha 0.5). */
   transparency(effect: Effect, other: Effect | undefined, ignoresOther = false): Check {
     const r = this.refs,
@@ -681,28 +711,48 @@ export class CombinationChecks {
       size = this.size;
     const globals = sceneOf(pair).effects;
     let renders = 0;
-    const plain = (camera: Camera) =>
-      linear(r.render(pair, { noGlobalEffects: true }, { name: `sub-frame ${renders++}`, camera }));
-    const evaluate = (level: number, camera: Camera): Float64Array => {
-      if (level === 0) return plain(camera);
+    // The subject posed at `time` by a variant, as a MotionBlur's sub-frame poses it.
+    const plain = (camera: Camera, time: number) =>
+      linear(
+        r.render(
+          pair,
+          { noGlobalEffects: true, ...(time ? { time } : {}) },
+          { name: `sub-frame ${renders++}`, camera },
+        ),
+      );
+    const mean = (images: Float64Array[]) => {
+      const sum = new Float64Array(4 * size * size);
+      for (const image of images) for (let k = 0; k < sum.length; k++) sum[k]! += image[k]! / images.length;
+      return sum;
+    };
+    const evaluate = (level: number, camera: Camera, time: number): Float64Array => {
+      if (level === 0) return plain(camera, time);
       const effect: GlobalEffect = globals[level - 1]!;
       if (effect instanceof DepthOfField || effect instanceof Supersampling) {
         const frames = subFramesOf(effect, camera, size, size);
-        const sum = new Float64Array(4 * size * size);
-        for (let i = 0; i < frames.count; i++) {
-          const image = evaluate(level - 1, frames.camera(i));
-          for (let k = 0; k < sum.length; k++) sum[k]! += image[k]! / frames.count;
-        }
-        return sum;
+        return mean(Array.from({ length: frames.count }, (_, i) => evaluate(level - 1, frames.camera(i), time)));
+      }
+      if (effect instanceof MotionBlur) {
+        // The shutter's times at the centres of equal slices, independent of the library's own sub-frames.
+        const n = effect.samples;
+        return mean(Array.from({ length: n }, (_, i) => evaluate(level - 1, camera, (effect.shutter * (i + 0.5)) / n)));
       }
       if (effect instanceof Stereo) {
         const half = effect.eyeSeparation / 2;
-        const left = evaluate(level - 1, new OffsetCamera(camera, { eye: [-half, 0], focus: effect.convergence }));
-        const right = evaluate(level - 1, new OffsetCamera(camera, { eye: [half, 0], focus: effect.convergence }));
+        const left = evaluate(
+          level - 1,
+          new OffsetCamera(camera, { eye: [-half, 0], focus: effect.convergence }),
+          time,
+        );
+        const right = evaluate(
+          level - 1,
+          new OffsetCamera(camera, { eye: [half, 0], focus: effect.convergence }),
+          time,
+        );
         return right.map((v, k) => (k % 4 === 0 ? left[k]! : v));
       }
       if (effect instanceof GreyscaleFilter) {
-        const image = evaluate(level - 1, camera);
+        const image = evaluate(level - 1, camera, time);
         for (let p = 0; p < size * size; p++) {
           const y = 0.2126 * image[4 * p]! + 0.7152 * image[4 * p + 1]! + 0.0722 * image[4 * p + 2]!;
           image.fill(y, 4 * p, 4 * p + 3);
@@ -711,7 +761,7 @@ export class CombinationChecks {
       }
       throw new Error(`no reference for ${effect.label()}`);
     };
-    const want = encoded(evaluate(globals.length, matrixCamera));
+    const want = encoded(evaluate(globals.length, matrixCamera, 0));
     const { checked, off } = compareIn(r.render(pair, {}, cameraView), want, new Uint8Array(size * size).fill(1), 4);
     return {
       what: `the frame against ${[...globals]

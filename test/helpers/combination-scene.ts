@@ -8,7 +8,7 @@ import type { Attribute } from '../../src/scene/attribute.js';
 import { PerspectiveCamera } from '../../src/scene/camera.js';
 import { box, plane, sphere } from '../../src/scene/generators.js';
 import { GreyscaleFilter, type GlobalEffect } from '../../src/scene/global-effects.js';
-import { DepthOfField, Stereo, Supersampling } from '../../src/scene/accumulation-effects.js';
+import { DepthOfField, MotionBlur, Stereo, Supersampling } from '../../src/scene/accumulation-effects.js';
 import { Group } from '../../src/scene/group.js';
 import { AmbientLight, DirectionalLight } from '../../src/scene/light.js';
 import { Material } from '../../src/scene/material.js';
@@ -20,6 +20,7 @@ import { ShadowCasting, Shadowed } from '../../src/scene/shadow.js';
 import { Shape } from '../../src/scene/shape.js';
 import { Silhouette } from '../../src/scene/silhouette.js';
 import { Bumpmap, ToonShading } from '../../src/scene/surface-shading.js';
+import { PBRShading } from '../../src/scene/pbr-shading.js';
 import { EdgeEnhancement, GoochShading, HatchingShading } from '../../src/scene/npr-shading.js';
 import { Halo } from '../../src/scene/halo.js';
 import { TextureEdges } from '../../src/scene/texture-edges.js';
@@ -54,7 +55,12 @@ export interface Variant {
   readonly alpha?: number;
   /** Global effects left out. */
   readonly noGlobalEffects?: boolean;
+  /** The time (in frames) the subject is posed at, as MotionBlur's sub-frames pose it; default 0. */
+  readonly time?: number;
 }
+
+/** Where the subject's centre is at time `t` (frames): it slides along +x, 0.4 units per frame. */
+export const subjectAt = (t: number): Vec3 => [0.4 * t, 0.9, 0];
 
 /** What effects put into the test scene. */
 export interface Declaration {
@@ -75,6 +81,8 @@ export interface Declaration {
   csg: boolean;
   /** The subject's alpha comes from an Alternative, not its material. */
   alternative: boolean;
+  /** The subject's transform, which a MotionBlur poses (set by sceneOf once the subject is built). */
+  place?: Transform;
 }
 
 /** Which reference checks an effect's contribution. */
@@ -119,13 +127,13 @@ export interface Effect {
   readonly mirror?: (MirrorPlane | MirrorCentre) & { readonly shape: string };
 }
 
-function normalMap(): Texture {
+function normalMap(period = 4, tilt = 0.6): Texture {
   const n = 16;
   const data = new Uint8Array(n * n * 4);
   for (let j = 0; j < n; j++)
     for (let i = 0; i < n; i++) {
-      const x = 0.6 * Math.sin((2 * Math.PI * i) / 4),
-        y = 0.6 * Math.cos((2 * Math.PI * j) / 4);
+      const x = tilt * Math.sin((2 * Math.PI * i) / period),
+        y = tilt * Math.cos((2 * Math.PI * j) / period);
       const l = Math.hypot(x, y, 1);
       data.set(
         [Math.round((x / l + 1) * 127.5), Math.round((y / l + 1) * 127.5), Math.round((1 / l + 1) * 127.5), 255],
@@ -247,6 +255,29 @@ export const twins: Readonly<Record<string, Effect>> = {
   ),
   'texture mirror': planarMirror('second texture mirror', 'texture', 'far wall', [0, 1.5, -2.2], [0, 0, 1], 0),
   'environment mirror': environmentMirror('second environment mirror', 'second chrome ball', [-1.2, 0.5, 1.3]),
+  // Bump × bump for different lights: a fill light of its own, bumped by another map inside the first Bumpmap.
+  Bumpmap: {
+    name: 'Bumpmap for the fill light',
+    category: 'PR surface',
+    family: 'surface',
+    named: /Bumpmap/,
+    shapes: [],
+    declare: (d) => {
+      const fill = new DirectionalLight({ name: 'fill', direction: [0.8, -0.4, -0.5], intensity: 0.35 });
+      if (d.variant.unlit !== 'Bumpmap for the fill light') d.nodes.push(fill);
+      d.subject.push(new Bumpmap({ name: 'fill bumps', normalMap: normalMap(8 / 3, 0.8), lights: [fill] }));
+    },
+  },
+  DepthOfField: {
+    name: 'second DepthOfField',
+    category: 'post-processing',
+    family: 'global',
+    named: /DepthOfField/,
+    shapes: [],
+    declare: (d) => {
+      d.effects.push(new DepthOfField({ name: 'second lens', aperture: 0.3, focusDistance: 4, samples: 4 }));
+    },
+  },
 };
 
 /** Every effect of the matrix, in the order of its rows. */
@@ -259,6 +290,16 @@ export const effects: readonly Effect[] = [
     shapes: [],
     declare: (d) => {
       d.subject.push(new Bumpmap({ name: 'bumps', normalMap: normalMap() }));
+    },
+  },
+  {
+    name: 'PBRShading',
+    category: 'PR surface',
+    family: 'surface',
+    named: /PBRShading|PBR/,
+    shapes: [],
+    declare: (d) => {
+      d.subject.push(new PBRShading({ name: 'plastic', metallic: 0.2, roughness: 0.45 }));
     },
   },
   {
@@ -405,6 +446,26 @@ export const effects: readonly Effect[] = [
       d.effects.push(new Supersampling({ name: 'smooth', samples: 4 }));
     },
   },
+  // Four times over the open half of the frame, the subject sliding along +x: it is smeared.
+  {
+    name: 'MotionBlur',
+    category: 'post-processing',
+    family: 'global',
+    named: /MotionBlur/,
+    shapes: [],
+    declare: (d) => {
+      d.effects.push(
+        new MotionBlur({
+          name: 'shutter',
+          samples: 4,
+          shutter: 0.5,
+          at: (t) => {
+            d.place!.matrix = Transform.translate(...subjectAt(t)).matrix;
+          },
+        }),
+      );
+    },
+  },
   {
     name: 'GreyscaleFilter',
     category: 'post-processing',
@@ -464,6 +525,8 @@ export function sceneOf(chosen: readonly Effect[], variant: Variant = {}, csgIds
         { name: 'carved ball' },
       )
     : ball;
+  const place = Transform.translate(...subjectAt(variant.time ?? 0));
+  d.place = place;
   const hidden = new Set(variant.hide ?? []);
   const visible = (node: SceneNode): boolean =>
     !(node instanceof Shape && hidden.has(node.name)) &&
@@ -484,7 +547,7 @@ export function sceneOf(chosen: readonly Effect[], variant: Variant = {}, csgIds
           attributes: [new Material({ diffuse: [0.7, 0.7, 0.7] })],
         }),
       ]),
-      ...(hidden.has('subject') ? [] : [new Group([Transform.translate(0, 0.9, 0), ...d.subject, subject])]),
+      ...(hidden.has('subject') ? [] : [new Group([place, ...d.subject, subject])]),
     ],
     {
       background: [0.15, 0.2, 0.3, 1],
