@@ -6,7 +6,9 @@
  * 5–40 renders and the CPU ray tracer per pair, and every Chromium frame is a page round
  * trip on a software rasteriser; the pairs chosen cross every effect family at least once
  * (shadows in mirrors, highlights in reflections, alternatives and peeled glass with
- * shadows and mirrors, CSG with shadows and mirrors, the global effects over others).
+ * shadows and mirrors, CSG with shadows and mirrors, the global effects over others,
+ * edge lines and hatching in reflections, PBR with shadows). MotionBlur is left out: its
+ * sub-frames pose the scene by a callback, which a scene file cannot carry.
  */
 import assert from 'node:assert/strict';
 import { patient } from './helpers/patience.js';
@@ -44,6 +46,9 @@ const pairs = [
   ['DepthOfField', 'shadow map'],
   ['Stereo', 'Halo'],
   ['Supersampling', 'sorted transparency'],
+  ['EdgeEnhancement', 'stencil mirror'],
+  ['HatchingShading', 'texture mirror'],
+  ['PBRShading', 'shadow map'],
 ] as const;
 
 /** A channel may differ by this much between the backends. */
