@@ -5,7 +5,7 @@
  * single-light pass that adds a shadowed light — so shadows fall on the bumps — and,
  * through the mirror techniques, reflections along the bumped normal.
  *
- * A Bumpmap that names its lights bumps only for them (the seed's Bumpmap(lights…)):
+ * A Bumpmap that names its lights bumps only for them:
  * directly nested Bumpmaps then combine, each light seeing the bumps of the innermost
  * one that takes it, the lights none takes the smooth surface. Reflections follow the
  * innermost Bumpmap.
