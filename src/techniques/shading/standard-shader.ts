@@ -278,7 +278,9 @@ export class StandardShader extends Shader {
     if (byKind.directional.length > 0) program.set({ uDirectionalNormal: byKind.directional });
     if (byKind.point.length > 0) program.set({ uPointNormal: byKind.point });
     if (byKind.spot.length > 0) program.set({ uSpotNormal: byKind.spot });
-    shadowed.forEach(({ light }, j) => program.set({ [`uShadowedNormal_${j}`]: normalOf(light.light) }));
+    shadowed.forEach(({ light }, j) => {
+      program.set({ [`uShadowedNormal_${j}`]: normalOf(light.light) });
+    });
   }
 
   private bindShadow(program: GpuProgram, lookup: ShadowMapLookup, view: PassView, suffix: string): void {
