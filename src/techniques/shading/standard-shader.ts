@@ -66,7 +66,12 @@ export interface SurfaceNormalMap {
    */
   readonly lightNormal?: (light: Light) => 0 | 1 | 2;
   /** A second map, for the lights `lightNormal` gives 2. */
-  readonly second?: { readonly texture: Texture; readonly strength: number };
+  readonly second?: {
+    /** Its `linear` tangent-space normal map. */
+    readonly texture: Texture;
+    /** Its tilt scale. */
+    readonly strength: number;
+  };
 }
 
 /** A lighting model of another shader (PBR) drawn with the standard program: its GLSL, uniforms and textures. */
