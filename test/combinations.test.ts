@@ -34,14 +34,7 @@ after(() => {
  * Cells the matrix measures as wrong today, with what is wrong. The test fails when a
  * cell not listed here fails, and when a listed cell passes (so the list stays true).
  */
-const knownFailures: Readonly<Record<string, string>> = {
-  'HatchingShading + stencil mirror':
-    "hatching strokes are laid out in the screen's space: in a stencil mirror they run as in the camera's image, not mirrored as the reflected view draws them (a texture mirror renders from the reflected camera and matches)",
-  'EdgeEnhancement + stencil mirror': "edge-enhancement lines are drawn in the camera's view only, not in reflections",
-  'EdgeEnhancement + texture mirror': "edge-enhancement lines are drawn in the camera's view only, not in reflections",
-  'environment mirror + second environment mirror':
-    "the second chrome ball's cube shows the first ball otherwise than the one-bounce reference (a plain surface) does: in a close-up the first ball carries a reflection of its own; not yet analysed",
-};
+const knownFailures: Readonly<Record<string, string>> = {};
 
 /**
  * Cells where a part of the pair has no reference in this matrix: shown "○" with the
@@ -59,6 +52,8 @@ const notProvenHere: Readonly<Record<string, string>> = {
 /** Pairs that are one effect's techniques: the scene has one transparency technique, and an Alternative's alpha replaces the material's. */
 const oneOf = (a: Effect, b: Effect) => a.category === 'transparency' && b.category === 'transparency';
 const surfaces = ['PR surface', 'NPR surface'];
+/** Bumpmaps for different lights combine: the diagonal's second one bumps a light of its own. */
+const bumpmap = (e: Effect) => e.named.source === 'Bumpmap';
 
 interface Excuse {
   readonly mark: string;
@@ -73,7 +68,7 @@ const excuses: readonly Excuse[] = [
     mark: 's',
     why: 'one surface shading per shape: the inner one draws, the outer one does not apply',
     note: /one surface shading per shape/,
-    applies: (a, b) => surfaces.includes(a.category) && surfaces.includes(b.category),
+    applies: (a, b) => surfaces.includes(a.category) && surfaces.includes(b.category) && !(bumpmap(a) && bumpmap(b)),
   },
   {
     mark: 't',
@@ -112,6 +107,7 @@ function checksOf(
       return [checks.highlight(effect, other)];
     case 'surface':
       if (!other) return [];
+      if (bumpmap(effect) && bumpmap(other)) return pair[0] === effect ? [checks.bumps(effect, other)] : [];
       if (other.family === 'surface') return pair[1] === other ? [checks.surface(effect, other, other)] : [];
       if (other.family === 'transparency' && marks.includes('t')) return [];
       return [checks.surface(effect, other)];
