@@ -27,6 +27,24 @@ export {
   type SupersamplingOptions,
 } from './scene/accumulation-effects.js';
 export { Alternative, type AlternativeOptions } from './scene/alternative.js';
+export {
+  type AnimationChannel,
+  AnimationClip,
+  type AnimationClipOptions,
+  AnimationError,
+  type ClipChannel,
+  type MorphWeightsTarget,
+  type TransformChannel,
+  type TransformPath,
+  type WeightsChannel,
+} from './scene/animation-clip.js';
+export {
+  type AnimationAction,
+  type AnimationActionOptions,
+  AnimationPlayer,
+  type LoopMode,
+} from './scene/animation-player.js';
+export type { AnimationSamplerData, Interpolation, KeyframeSampler } from './scene/animation-sampler.js';
 export type { Attribute } from './scene/attribute.js';
 export {
   type Camera,

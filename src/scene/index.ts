@@ -3,6 +3,19 @@ export { SceneNode, type NodeOptions } from './node.js';
 export { Group } from './group.js';
 export { Switch, type SwitchOptions } from './switch.js';
 export { Transform, type TransformParts } from './transform.js';
+export {
+  type AnimationChannel,
+  AnimationClip,
+  type AnimationClipOptions,
+  AnimationError,
+  type ClipChannel,
+  type MorphWeightsTarget,
+  type TransformChannel,
+  type TransformPath,
+  type WeightsChannel,
+} from './animation-clip.js';
+export { AnimationAction, type AnimationActionOptions, AnimationPlayer, type LoopMode } from './animation-player.js';
+export { type AnimationSamplerData, type Interpolation, KeyframeSampler } from './animation-sampler.js';
 export { Scene, type SceneOptions } from './scene.js';
 export { Shape, type ShapeOptions } from './shape.js';
 export { Attribute, type AttributeCategory, type AttributeMultiplicity } from './attribute.js';
