@@ -16,12 +16,15 @@ export class AnimationError extends SceneError {
   readonly clip: string;
   /** Index of the channel at fault in the clip's `channels`, or -1 for the clip itself. */
   readonly channel: number;
+  /** What is wrong, without the clip and channel, e.g. `sampler.times[2]: expected times strictly increasing, got 1 after 1`. */
+  readonly detail: string;
 
   constructor(clip: string, channel: number, detail: string) {
     super(`AnimationClip "${clip}"${channel >= 0 ? ` channels[${channel}]` : ''}: ${detail}`);
     this.name = 'AnimationError';
     this.clip = clip;
     this.channel = channel;
+    this.detail = detail;
   }
 }
 

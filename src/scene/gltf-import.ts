@@ -18,7 +18,9 @@ import {
   type Texture as GLTFTexture,
 } from '@gltf-transform/core';
 import { mat4, quat, type ReadonlyMat4 } from 'gl-matrix';
+import type { AnimationClip } from './animation-clip.js';
 import { SceneError } from './errors.js';
+import { importAnimations } from './gltf-animations.js';
 import { makeLight, placeCamera, readLightDefinitions, type GLTFCamera } from './gltf-cameras-lights.js';
 import { GLTFImportError } from './gltf-errors.js';
 import { isObject, list, readGLTFFile, subjectOf, type GLTFSource, type Json } from './gltf-file.js';
@@ -84,6 +86,8 @@ export interface GLTFImport {
   readonly cameras: readonly GLTFCamera[];
   /** KHR_lights_punctual lights, at the start of `root`. */
   readonly lights: readonly PlacedLight[];
+  /** The file's animations, one clip each, bound to the imported nodes; play them with an `AnimationPlayer`. */
+  readonly animations: readonly AnimationClip[];
   /** What the file has that was not imported or was approximated, one line each. */
   readonly warnings: readonly string[];
 }
@@ -127,8 +131,6 @@ export async function importGLTF(
     root.listTextures().map((t, i) => [t, subjectOf('images', i, t.getName() || t.getURI())] as const),
   );
 
-  if (root.listAnimations().length > 0)
-    warn(`${root.listAnimations().length} animations are not imported; the scene is in its rest pose`);
   if (root.listSkins().length > 0)
     warn(`${root.listSkins().length} skins are not imported; skinned meshes are drawn in their bind pose`);
 
@@ -276,6 +278,7 @@ export async function importGLTF(
     materials: materials.materials,
     cameras,
     lights,
+    animations: importAnimations(document, nodeIndex, groups, warn),
     warnings,
   };
 }

@@ -1,0 +1,107 @@
+/**
+ * glTF animations as `AnimationClip`s, one per glTF animation, bound to the imported
+ * scene: translation, rotation and scale channels drive the Transform that heads each
+ * node's group; weights channels drive the node's shapes (one per primitive) when they
+ * take morph weights. What cannot be bound is left out with a warning: channels of
+ * nodes outside the imported scene, channels without a node (KHR_animation_pointer),
+ * and weights of shapes without morph targets.
+ */
+import type { Document, Node as GLTFNode, Accessor as GLTFAccessor } from '@gltf-transform/core';
+import { type AnimationChannel, AnimationClip, AnimationError, type MorphWeightsTarget } from './animation-clip.js';
+import type { Interpolation } from './animation-sampler.js';
+import { GLTFImportError } from './gltf-errors.js';
+import { subjectOf } from './gltf-file.js';
+import type { Group } from './group.js';
+import { Shape } from './shape.js';
+import { Transform } from './transform.js';
+
+/** Every glTF animation of `document` as a clip on the imported `groups` (by node index). */
+export function importAnimations(
+  document: Document,
+  nodeIndex: ReadonlyMap<GLTFNode, number>,
+  groups: readonly (Group | undefined)[],
+  warn: (message: string) => void,
+): AnimationClip[] {
+  return document
+    .getRoot()
+    .listAnimations()
+    .map((animation, a) => {
+      const subject = subjectOf('animations', a, animation.getName());
+      const channels: AnimationChannel[] = [];
+      // The glTF channel each clip channel came from (a weights channel gives one per primitive).
+      const origin: number[] = [];
+      const skipped = new Map<string, number>();
+      const skip = (why: string): void => {
+        skipped.set(why, (skipped.get(why) ?? 0) + 1);
+      };
+      for (const [c, channel] of animation.listChannels().entries()) {
+        const node = channel.getTargetNode();
+        const path = channel.getTargetPath();
+        const sampler = channel.getSampler();
+        const input = sampler?.getInput();
+        const output = sampler?.getOutput();
+        if (!node) {
+          skip('the target is not a node (KHR_animation_pointer is not supported)');
+          continue;
+        }
+        if (!sampler || !input || !output)
+          throw new GLTFImportError(`${subject} channels[${c}]`, 'has no sampler with input and output accessors');
+        const group = groups[nodeIndex.get(node) ?? -1];
+        if (!group) {
+          skip('the target node is not in the imported scene');
+          continue;
+        }
+        const keys = {
+          times: readAccessor(input),
+          values: readAccessor(output),
+          interpolation: sampler.getInterpolation() as Interpolation,
+        };
+        if (path === 'weights') {
+          const shapes = group.children.filter(
+            (child): child is Shape & MorphWeightsTarget =>
+              child instanceof Shape &&
+              'morphWeights' in child &&
+              (child as MorphWeightsTarget).morphWeights.length > 0,
+          );
+          if (shapes.length === 0) {
+            skip('morph weights of a node whose shapes have no morph targets');
+            continue;
+          }
+          for (const shape of shapes) {
+            channels.push({ target: shape, path, sampler: keys });
+            origin.push(c);
+          }
+          continue;
+        }
+        const transform = group.children[0];
+        if (!(transform instanceof Transform) || (path !== 'translation' && path !== 'rotation' && path !== 'scale')) {
+          skip(`the path ${JSON.stringify(path)} is unknown`);
+          continue;
+        }
+        channels.push({ target: transform, path, sampler: keys });
+        origin.push(c);
+      }
+      for (const [why, count] of skipped)
+        warn(`${subject}: ${count} channel${count === 1 ? '' : 's'} not imported: ${why}`);
+      try {
+        return new AnimationClip(channels, { name: animation.getName() || `animations[${a}]` });
+      } catch (error) {
+        if (!(error instanceof AnimationError)) throw error;
+        const at = error.channel >= 0 ? ` channels[${origin[error.channel]}]` : '';
+        throw new GLTFImportError(`${subject}${at}`, error.detail);
+      }
+    });
+}
+
+/** An accessor's elements as floats, normalised integers decoded (glTF allows them for rotations and weights). */
+function readAccessor(accessor: GLTFAccessor): number[] {
+  const size = accessor.getElementSize();
+  const count = accessor.getCount();
+  const out = new Array<number>(size * count);
+  const element: number[] = [];
+  for (let i = 0; i < count; i++) {
+    accessor.getElement(i, element);
+    for (let j = 0; j < size; j++) out[i * size + j] = element[j]!;
+  }
+  return out;
+}
