@@ -115,7 +115,10 @@ export class AnimationAction {
     return this.clipTimeAt(this.player.time);
   }
 
-  /** Moves the action to clip time `value` at the player's current time (it goes on from there). */
+  /**
+   * Moves a playing action to clip time `value` at the player's current time (it goes on
+   * from there); `play()` on a stopped action starts it from the start again.
+   */
   set time(value: number) {
     this.#reanchor(finiteNumber(this.#subject(), 'time', value));
   }
