@@ -149,6 +149,28 @@ describe('glTF animations', () => {
     close(transform.matrix, rest, 'stopped: back at the node TRS', 1e-12);
   });
 
+  test('a KHR_animation_pointer channel (no target node) is left out with a warning', async () => {
+    const { doc, add } = animatedDocument();
+    add('pointer');
+    const { json, resources } = await io.writeJSON(doc);
+    const channel = json.animations![0]!.channels[0]!;
+    // As the extension writes it: no node, path "pointer", the property in the extension.
+    channel.target = {
+      path: 'pointer' as never,
+      extensions: { KHR_animation_pointer: { pointer: '/nodes/0/translation' } },
+    };
+    json.extensionsUsed = ['KHR_animation_pointer'];
+    const uri = json.buffers![0]!.uri!;
+    const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources: { [uri]: resources[uri]! } });
+    console.log(`  warnings: ${model.warnings.join(' | ')}`);
+    assert.equal(model.animations[0]!.channels.length, 2, 'rotation and scale are imported');
+    assert.ok(
+      model.warnings.includes(
+        'animations[0] "pointer": 1 channel not imported: the target is not a node (KHR_animation_pointer is not supported)',
+      ),
+    );
+  });
+
   test('a file without animations gives no clips; a bad sampler is refused naming the animation and channel', async () => {
     const plain = animatedDocument().doc;
     const model = await loadGLTF(await io.writeBinary(plain));
