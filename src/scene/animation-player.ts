@@ -176,7 +176,7 @@ export class AnimationAction {
   /**
    * Cross-fade: this action fades out while `other` fades in, over `duration` player
    * seconds; `other` is started if it is not playing. Their poses blend per target
-   * (lerp, nlerp for rotations) with weights that sum to one throughout.
+   * (lerp, nlerp for rotations) with fade factors that sum to one throughout.
    */
   crossFadeTo(other: AnimationAction, duration: number): this {
     if (!(other instanceof AnimationAction) || other.player !== this.player)
