@@ -233,6 +233,27 @@ describe('the animation player', () => {
     }
   });
 
+  test('blending takes the short way between q and a negated quaternion of another clip', () => {
+    const node = new Transform();
+    const player = new AnimationPlayer();
+    const turn = (q: number[], name: string) =>
+      new AnimationClip([{ target: node, path: 'rotation', sampler: { times: [0], values: q } }], { name });
+    player.action(turn(rotationZ(0.2), 'a'), { weight: 0.5 }).play();
+    // −q is the same rotation as q; summed as it stands it would cancel the other clip's.
+    player
+      .action(
+        turn(
+          rotationZ(0.4).map((x) => -x),
+          'b',
+        ),
+        { weight: 0.5 },
+      )
+      .play();
+    player.update(0);
+    const q = Array.from(mat4.getRotation(new Float64Array(4), node.matrix as mat4));
+    close(q[3]! < 0 ? q.map((x) => -x) : q, rotationZ(0.3), 'equal weights: the bisector, 0.3 rad', 1e-9);
+  });
+
   test('only targets whose value changed are written', () => {
     const moving = new Transform();
     const still = new Transform();
