@@ -7,6 +7,15 @@ import { vec3, type ReadonlyVec3 } from 'gl-matrix';
 import { Dependents, dependents, nextStamp } from './change-tracking.js';
 import { GeometryError } from './errors.js';
 import { knownOptions, stringValue } from './validation.js';
+import {
+  type MeshSkin,
+  type MorphTarget,
+  type MorphTargetData,
+  morphTargetsOf,
+  morphWeightsOf,
+  type SkinData,
+  skinOf,
+} from './mesh-deformation.js';
 
 /** The arrays a mesh is made of; plain number arrays are copied into typed arrays. */
 export interface MeshData {
@@ -22,6 +31,12 @@ export interface MeshData {
   indices?: Uint16Array | Uint32Array | readonly number[];
   /** A name for messages. */
   name?: string;
+  /** Morph targets: per-vertex deltas blended by a shape's `morphWeights`. */
+  morphTargets?: readonly MorphTargetData[];
+  /** The weights of the morph targets where a shape gives none; default all 0. */
+  morphWeights?: readonly number[] | Float32Array;
+  /** Joint indices and weights (4 or 8 per vertex), posed by a shape's `Skeleton`. */
+  skin?: SkinData;
 }
 
 /** An axis-aligned box. */
@@ -84,6 +99,9 @@ export class Mesh {
   #uvs: Float32Array | undefined;
   #tangents: Float32Array | undefined;
   #indices: Uint16Array | Uint32Array | undefined;
+  readonly #morphTargets: readonly MorphTarget[];
+  readonly #morphWeights: Float32Array;
+  readonly #skin: MeshSkin | undefined;
   #version = 0;
   #recipe: GeneratorRecipe | undefined;
   #bounds: { version: number; value: Bounds } | undefined;
@@ -95,10 +113,15 @@ export class Mesh {
       throw new GeometryError(
         'new Mesh() takes vertex data, not a Mesh; a shape that draws a mesh is new Shape(mesh, options)',
       );
-    knownOptions('mesh', data, ['name', 'positions', 'normals', 'uvs', 'tangents', 'indices'], {
-      position: 'use "positions"',
-      index: 'use "indices"',
-    });
+    knownOptions(
+      'mesh',
+      data,
+      ['name', 'positions', 'normals', 'uvs', 'tangents', 'indices', 'morphTargets', 'morphWeights', 'skin'],
+      {
+        position: 'use "positions"',
+        index: 'use "indices"',
+      },
+    );
     this.name = data.name === undefined ? '' : stringValue('mesh', 'name', data.name);
     if (data.positions === undefined) throw new GeometryError(`${this.label()}: positions are missing`);
     this.#positions = toFloat32(data.positions)!;
@@ -107,6 +130,31 @@ export class Mesh {
     this.#tangents = toFloat32(data.tangents);
     this.#indices = this.#toIndices(data.indices);
     this.#validate();
+    const count = this.vertexCount;
+    this.#morphTargets = morphTargetsOf(
+      this.label(),
+      data.morphTargets,
+      count,
+      this.#normals !== undefined,
+      this.#tangents !== undefined,
+    );
+    this.#morphWeights = morphWeightsOf(this.label(), data.morphWeights, this.#morphTargets.length);
+    this.#skin = skinOf(this.label(), data.skin, count);
+  }
+
+  /** The morph targets (empty when the mesh has none). */
+  get morphTargets(): readonly MorphTarget[] {
+    return this.#morphTargets;
+  }
+
+  /** The weights a shape starts with (a copy; one per morph target). */
+  get defaultMorphWeights(): Float32Array {
+    return this.#morphWeights.slice();
+  }
+
+  /** Joint indices and weights, if the mesh is skinned. */
+  get skin(): MeshSkin | undefined {
+    return this.#skin;
   }
 
   /** `mesh "name"`, or `mesh #id` when unnamed. */

@@ -12,12 +12,15 @@ import { fragmentDepthChunk } from './chunks/fragment-depth.js';
 import { fullscreenTriangleChunk } from './chunks/fullscreen-triangle.js';
 import { standardVertexChunk } from './chunks/standard-vertex.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
+import { type DeformFeatures, deformChunk, deformDefines, deformKey } from './chunks/deform-vertex.js';
 
 /** What selects a geometry program. */
 export interface EdgeGeometryFeatures {
   readonly normals: boolean;
   readonly doubleSided: boolean;
   readonly fragmentDepth: 'none' | 'linear-in-w' | 'logarithmic';
+  /** Morph targets and skin of the shape drawn. Absent: the mesh is drawn as stored. */
+  readonly deform?: DeformFeatures;
 }
 
 const geometryFragment = /* glsl */ `
@@ -44,7 +47,7 @@ void main() {
 
 /** The cache key of a geometry program. */
 export function edgeGeometryProgramKey(f: EdgeGeometryFeatures): string {
-  return `edge-geometry:${f.normals ? 'normals' : 'flat'}:ds${+f.doubleSided}:fd-${f.fragmentDepth}`;
+  return `edge-geometry:${f.normals ? 'normals' : 'flat'}:ds${+f.doubleSided}:fd-${f.fragmentDepth}${deformKey(f.deform)}`;
 }
 
 /** Composes the program that writes normals and depth (the standard vertex stage, so depth matches the main pass). */
@@ -54,10 +57,11 @@ export function composeEdgeGeometryProgram(f: EdgeGeometryFeatures): ComposedPro
     DOUBLE_SIDED: f.doubleSided,
     FRAGMENT_DEPTH_LINEAR_IN_W: f.fragmentDepth === 'linear-in-w',
     FRAGMENT_DEPTH_LOGARITHMIC: f.fragmentDepth === 'logarithmic',
+    ...deformDefines(f.deform),
   };
   return composeProgram(
     edgeGeometryProgramKey(f),
-    { defines, chunks: [{ name: 'standard-vertex', source: standardVertexChunk }] },
+    { defines, chunks: [deformChunk(f.deform), { name: 'standard-vertex', source: standardVertexChunk }] },
     {
       defines,
       chunks: [

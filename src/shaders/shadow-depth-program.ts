@@ -6,6 +6,7 @@
  * maps), from which the penumbra is scaled.
  */
 import { composeProgram, type ComposedProgram } from './composer.js';
+import { type DeformFeatures, deformChunk, deformDefines, deformKey } from './chunks/deform-vertex.js';
 
 const vertex = /* glsl */ `
 layout(location = 0) in vec3 position;
@@ -16,10 +17,12 @@ out vec3 vLightView;
 #endif
 
 void main() {
+  beginDeform();
+  vec3 objectPosition = deformPosition(position);
 #ifdef WRITE_DISTANCE
-  vLightView = (uLightModelView * vec4(position, 1.0)).xyz;
+  vLightView = (uLightModelView * vec4(objectPosition, 1.0)).xyz;
 #endif
-  gl_Position = uLightModelViewProjection * vec4(position, 1.0);
+  gl_Position = uLightModelViewProjection * vec4(objectPosition, 1.0);
 }
 `;
 
@@ -37,17 +40,17 @@ void main() {
 }
 `;
 
-/** The cache key of the depth-only or the depth-and-distance program. */
-export function shadowDepthProgramKey(writeDistance: boolean): string {
-  return writeDistance ? 'shadow-depth:distance' : 'shadow-depth';
+/** The cache key of the depth-only or the depth-and-distance program, of a shape deforming by `deform`. */
+export function shadowDepthProgramKey(writeDistance: boolean, deform?: DeformFeatures): string {
+  return `${writeDistance ? 'shadow-depth:distance' : 'shadow-depth'}${deformKey(deform)}`;
 }
 
 /** Composes the shadow-map program. */
-export function composeShadowDepthProgram(writeDistance: boolean): ComposedProgram {
-  const defines = { WRITE_DISTANCE: writeDistance };
+export function composeShadowDepthProgram(writeDistance: boolean, deform?: DeformFeatures): ComposedProgram {
+  const defines = { WRITE_DISTANCE: writeDistance, ...deformDefines(deform) };
   return composeProgram(
-    shadowDepthProgramKey(writeDistance),
-    { defines, chunks: [{ name: 'shadow-depth-vertex', source: vertex }] },
+    shadowDepthProgramKey(writeDistance, deform),
+    { defines, chunks: [deformChunk(deform), { name: 'shadow-depth-vertex', source: vertex }] },
     { defines, chunks: [{ name: 'shadow-depth-fragment', source: fragment }] },
   );
 }

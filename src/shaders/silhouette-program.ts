@@ -5,6 +5,7 @@
  */
 import { colorSpaceChunk } from './chunks/color-space.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
+import { type DeformFeatures, deformChunk, deformDefines, deformKey } from './chunks/deform-vertex.js';
 
 const vertex = /* glsl */ `
 layout(location = 0) in vec3 position;
@@ -25,10 +26,11 @@ vec2 toPixels(vec4 clip) {
 }
 
 void main() {
-  vec4 view = uModelView * vec4(position, 1.0);
+  beginDeform();
+  vec4 view = uModelView * vec4(deformPosition(position), 1.0);
   vec4 clip = uProjection * view;
   if (uWidth > 0.0) {
-    vec3 n = normalize(uNormalMatrix * normal);
+    vec3 n = normalize(uNormalMatrix * deformNormal(normal));
     vec3 viewDirection = uOrthographic ? vec3(0.0, 0.0, -1.0) : normalize(view.xyz);
     // On the silhouette the normal lies across the view and points outwards; where a
     // face is turned to the viewer (a flat facet, an open edge) the shape grows away
@@ -56,17 +58,17 @@ void main() {
 }
 `;
 
-/** The cache key of the outline program for an output encoding. */
-export function silhouetteProgramKey(output: 'srgb' | 'linear'): string {
-  return `silhouette:${output}`;
+/** The cache key of the outline program for an output encoding, of a shape deforming by `deform`. */
+export function silhouetteProgramKey(output: 'srgb' | 'linear', deform?: DeformFeatures): string {
+  return `silhouette:${output}${deformKey(deform)}`;
 }
 
 /** Composes the outline program. */
-export function composeSilhouetteProgram(output: 'srgb' | 'linear'): ComposedProgram {
-  const defines = { OUTPUT_SRGB: output === 'srgb' };
+export function composeSilhouetteProgram(output: 'srgb' | 'linear', deform?: DeformFeatures): ComposedProgram {
+  const defines = { OUTPUT_SRGB: output === 'srgb', ...deformDefines(deform) };
   return composeProgram(
-    silhouetteProgramKey(output),
-    { defines, chunks: [{ name: 'silhouette-vertex', source: vertex }] },
+    silhouetteProgramKey(output, deform),
+    { defines, chunks: [deformChunk(deform), { name: 'silhouette-vertex', source: vertex }] },
     {
       defines,
       chunks: [

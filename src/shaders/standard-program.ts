@@ -6,6 +6,7 @@ import { depthPeelChunk } from './chunks/depth-peel.js';
 import { nprLightingChunk } from './chunks/npr-lighting.js';
 import { standardFragmentChunk } from './chunks/standard-fragment.js';
 import { standardVertexChunk } from './chunks/standard-vertex.js';
+import { type DeformFeatures, deformChunk, deformDefines, deformKey } from './chunks/deform-vertex.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
 
 /**
@@ -71,11 +72,13 @@ export interface StandardFeatures {
   readonly instanced?: boolean;
   /** A lighting model of another shader in place of Blinn-Phong's. Absent: Blinn-Phong (or `lighting`'s variant). */
   readonly surfaceModel?: SurfaceModel;
+  /** Morph targets and skin of the shape drawn. Absent: the mesh is drawn as stored. */
+  readonly deform?: DeformFeatures;
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}${deformKey(f.deform)}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
@@ -115,10 +118,14 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     DEPTH_PEEL: f.depthPeel ?? false,
     SURFACE_MODEL: f.surfaceModel !== undefined,
     ...f.surfaceModel?.defines,
+    ...deformDefines(f.deform),
   };
   return composeProgram(
     standardFeatureKey(f),
-    { defines, chunks: [{ name: 'standard-vertex', source: standardVertexChunk }] },
+    {
+      defines,
+      chunks: [deformChunk(f.deform), { name: 'standard-vertex', source: standardVertexChunk }],
+    },
     {
       defines,
       chunks: [

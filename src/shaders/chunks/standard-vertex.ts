@@ -2,7 +2,7 @@
  * Transforms positions and normals to view space. The model-view matrix arrives
  * camera-relative (computed in float64 on the CPU), so nothing large is ever rounded
  * to float32 here; instanced draws take it per instance from an
- * attribute stream instead. Bump-mapped surfaces also carry the tangent frame. `invariant` makes every program that shares this chunk
+ * attribute stream instead. Deformation (chunks/deform-vertex.ts) comes first. Bump-mapped surfaces also carry the tangent frame. `invariant` makes every program that shares this chunk
  * produce bit-identical depth, which later depth-EQUAL passes rely on.
  */
 export const standardVertexChunk = /* glsl */ `
@@ -42,20 +42,22 @@ out vec3 vViewNormal;
 invariant gl_Position;
 
 void main() {
-  vec4 view = MODEL_VIEW * vec4(position, 1.0);
+  beginDeform();
+  vec3 objectPosition = deformPosition(position);
+  vec4 view = MODEL_VIEW * vec4(objectPosition, 1.0);
   vViewPosition = view.xyz;
 #ifdef USE_NORMALS
-  vViewNormal = NORMAL_MATRIX * normal;
+  vViewNormal = NORMAL_MATRIX * deformNormal(normal);
 #endif
 #ifdef USE_UV
   vUv = uv;
 #endif
 #ifdef USE_NORMAL_MAP
   // A tangent follows the surface like a position difference: the model-view matrix, not the normal matrix.
-  vViewTangent = vec4(mat3(MODEL_VIEW) * tangent.xyz, tangent.w);
+  vViewTangent = vec4(mat3(MODEL_VIEW) * deformTangent(tangent.xyz), tangent.w);
 #endif
 #ifdef CLIP_FROM_OBJECT
-  gl_Position = uClipFromObject * vec4(position.xyz, 1.0);
+  gl_Position = uClipFromObject * vec4(objectPosition, 1.0);
 #else
   gl_Position = uProjection * view;
 #endif

@@ -97,7 +97,7 @@ export class DrawItemCollector {
         `is so far from ${shape.label()} that its camera-relative transform reaches ${largestMagnitude(modelView)}, beyond float32 (±3.4e38)`,
       );
     }
-    const { min, max } = shape.geometry.bounds;
+    const { min, max } = shape.bounds;
     const corner = this.corner;
     for (const bound of [min, max]) {
       vec3.transformMat4(corner, bound, modelView);

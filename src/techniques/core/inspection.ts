@@ -101,7 +101,7 @@ export function inspect(root: SceneNode, also: Pick<TraversalVisitor, 'leave' | 
       shapes.push({
         shape,
         worldMatrix,
-        bounds: transformBounds(shape.geometry.bounds, worldMatrix),
+        bounds: transformBounds(shape.bounds, worldMatrix),
         path: engine.path,
       });
       also.shape?.(shape, engine);

@@ -115,6 +115,8 @@ export class OpaqueSorter {
  * traversal order), and the same render state and shading options.
  */
 function instancesAlike(a: Deferred, b: Deferred): boolean {
+  // Deforming shapes of one mesh differ in pose (joint textures, morph weights): drawn one by one.
+  if (a.item.shape.deforms) return false;
   for (let i = 0; i < a.key.length - 1; i++) if (a.key[i] !== b.key[i]) return false;
   if (a.state !== b.state || a.pass !== b.pass || a.options.reflection || b.options.reflection) return false;
   if (

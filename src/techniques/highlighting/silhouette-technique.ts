@@ -16,6 +16,8 @@ import type { FrameServices, MirrorView } from '../core/frame-services.js';
 import type { PassView } from '../core/pass-view.js';
 import { isPlacedAt } from '../core/draw-item.js';
 import type { OutlineGeometryCache } from '../resources/outline-geometry.js';
+import { deformFeaturesOf } from '../resources/deformation-cache.js';
+import { VertexStreams } from '../resources/mesh-buffers.js';
 import { color, stencil } from '../core/pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 
@@ -50,12 +52,14 @@ export function drawExpandedShape(
   colour: Color3,
 ): void {
   const { resources } = services;
-  const program = resources.programs.get(silhouetteProgramKey(view.output), () =>
-    composeSilhouetteProgram(view.output),
+  const deform = deformFeaturesOf(shape);
+  const program = resources.programs.get(silhouetteProgramKey(view.output, deform), () =>
+    composeSilhouetteProgram(view.output, deform),
   );
   program.use();
+  const skin = resources.deformations.bind(program, shape, deform);
   const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
-  const { min, max } = shape.geometry.bounds;
+  const { min, max } = shape.bounds;
   const centre = vec3.transformMat4(
     new Float64Array(3),
     vec3.lerp(new Float64Array(3), min as vec3, max as vec3, 0.5),
@@ -71,7 +75,7 @@ export function drawExpandedShape(
     uWidth: width,
     uColor: srgbColorToLinear(colour),
   });
-  outlines.draw(shape.geometry);
+  outlines.draw(shape.geometry, VertexStreams.all | skin);
   resources.countDraw(shape.geometry.triangleCount);
 }
 

@@ -14,7 +14,9 @@ import type { Camera } from '../../scene/camera.js';
 import type { SceneNode } from '../../scene/node.js';
 import type { Shape } from '../../scene/shape.js';
 import { Engine } from '../core/engine.js';
-import { MeshBufferCache } from '../resources/mesh-buffers.js';
+import { DeformationCache, deformFeaturesOf } from '../resources/deformation-cache.js';
+import { MeshBufferCache, VertexStreams } from '../resources/mesh-buffers.js';
+import { type DeformFeatures, deformChunk, deformDefines, deformKey } from '../../shaders/chunks/deform-vertex.js';
 
 /** What one id pass read back; arrays are per pixel, rows bottom to top (readPixels order). */
 export interface IdBuffer {
@@ -42,14 +44,16 @@ export class IdPassError extends GLError {}
 /** (id + 1) in 24 bits of RGB: 0 is left for the background. */
 const MAX_INSTANCES = 0xfffffe;
 
-const vertexSource = `#version 300 es
+/** The vertex stage, after the deformation chunk of the shapes it draws. */
+const vertexMain = `
 layout(location = 0) in vec3 position;
 uniform mat4 uModel;
 uniform mat4 uView;
 uniform mat4 uViewProjection;
 out float vViewDepth;
 void main() {
-  vec4 world = uModel * vec4(position, 1.0);
+  beginDeform();
+  vec4 world = uModel * vec4(deformPosition(position), 1.0);
   vViewDepth = -(uView * world).z;
   gl_Position = uViewProjection * world;
 }
@@ -80,12 +84,14 @@ interface IdItem {
 export class IdPass {
   readonly #device: GLDevice;
   readonly #meshes: MeshBufferCache;
-  #program: { epoch: number; value: GpuProgram } | undefined;
+  readonly #deformations: DeformationCache;
+  readonly #programs = new Map<string, { epoch: number; value: GpuProgram }>();
   #target: { epoch: number; value: RenderTarget } | undefined;
 
   constructor(device: GLDevice) {
     this.#device = device;
     this.#meshes = new MeshBufferCache(device, { frame: 0 });
+    this.#deformations = new DeformationCache(device, { frame: 0 });
   }
 
   /**
@@ -110,7 +116,6 @@ export class IdPass {
     }
     const gl = device.gl;
     const target = this.#targetOf(width, height);
-    const program = this.#programOf();
     const view = camera.viewMatrix();
     const viewProjection = mat4.multiply(mat4.create(), camera.projectionMatrix(width / height), view);
 
@@ -128,10 +133,13 @@ export class IdPass {
       gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
       gl.clearBufferfv(gl.COLOR, 1, new Float32Array(4));
       gl.clearBufferfi(gl.DEPTH_STENCIL, 0, 1, 0);
-      program.use();
-      program.set({ uView: view, uViewProjection: viewProjection });
       items.forEach((item, id) => {
         const code = id + 1;
+        const deform = deformFeaturesOf(item.shape);
+        const program = this.#programOf(deform);
+        program.use();
+        program.set({ uView: view, uViewProjection: viewProjection });
+        const skin = this.#deformations.bind(program, item.shape, deform);
         program.set({
           uModel: item.worldMatrix,
           uId: [(code & 0xff) / 255, ((code >> 8) & 0xff) / 255, ((code >> 16) & 0xff) / 255],
@@ -140,7 +148,7 @@ export class IdPass {
         const mirrored = mat4.determinant(item.worldMatrix) < 0;
         device.state.push({ cull: { enabled: !item.doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' } });
         try {
-          this.#meshes.draw(item.shape.geometry);
+          this.#meshes.draw(item.shape.geometry, VertexStreams.all | skin);
         } finally {
           device.state.pop();
         }
@@ -154,19 +162,29 @@ export class IdPass {
 
   /** Frees the program, the render target and the mesh buffers. */
   dispose(): void {
-    this.#program?.value.dispose();
+    for (const program of this.#programs.values()) program.value.dispose();
+    this.#programs.clear();
     this.#target?.value.dispose();
-    this.#program = undefined;
+    this.#deformations.dispose();
     this.#target = undefined;
     this.#meshes.dispose();
   }
 
-  #programOf(): GpuProgram {
+  /** The id program of shapes deforming by `deform` (none for most). */
+  #programOf(deform: DeformFeatures | undefined): GpuProgram {
     const epoch = this.#device.epoch;
-    if (this.#program?.epoch !== epoch) {
-      this.#program = { epoch, value: new GpuProgram(this.#device, vertexSource, fragmentSource, 'id pass') };
+    const key = `id pass${deformKey(deform)}`;
+    let program = this.#programs.get(key);
+    if (program?.epoch !== epoch) {
+      const defines = Object.entries(deformDefines(deform))
+        .filter(([, value]) => value !== false)
+        .map(([name, value]) => `#define ${name}${value === true ? '' : ` ${value}`}\n`)
+        .join('');
+      const vertex = `#version 300 es\n${defines}${deformChunk(deform).source}${vertexMain}`;
+      program = { epoch, value: new GpuProgram(this.#device, vertex, fragmentSource, key) };
+      this.#programs.set(key, program);
     }
-    return this.#program.value;
+    return program.value;
   }
 
   #targetOf(width: number, height: number): RenderTarget {

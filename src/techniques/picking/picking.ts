@@ -9,6 +9,7 @@ import { mat4 } from 'gl-matrix';
 import { BufferAttribute, BufferGeometry, DoubleSide, FrontSide, Ray, Vector3 } from 'three';
 import { MeshBVH } from 'three-mesh-bvh';
 import type { Camera } from '../../scene/camera.js';
+import { posedMesh } from '../../scene/deformation.js';
 import type { Bounds, Mesh } from '../../scene/mesh.js';
 import type { SceneNode } from '../../scene/node.js';
 import type { Shape } from '../../scene/shape.js';
@@ -110,6 +111,8 @@ interface BvhIntersection {
 /** Picks shape instances by ray; keeps one BVH per mesh and the instance list per scene version. */
 export class Picker {
   #bvhs = new WeakMap<Mesh, CachedBvh>();
+  /** Deforming shapes' current pose, posed on the CPU, by the shape's deep version. */
+  #posed = new WeakMap<Shape, { stamp: number; mesh: Mesh }>();
   #instances = new WeakMap<SceneNode, { stamp: number; list: readonly PickInstance[] }>();
   readonly #ray = new Ray(new Vector3(), new Vector3());
 
@@ -132,6 +135,7 @@ export class Picker {
   /** Forgets every cached BVH and instance list. */
   clear(): void {
     this.#bvhs = new WeakMap();
+    this.#posed = new WeakMap();
     this.#instances = new WeakMap();
   }
 
@@ -147,7 +151,8 @@ export class Picker {
     this.#ray.direction.set(d[0] / scale, d[1] / scale, d[2] / scale);
     // The front-face test is the same in object space: n · d is invariant under M and
     // its inverse transpose, also for mirroring transforms.
-    const local = this.#bvhOf(instance.shape.geometry).raycastFirst(
+    const geometry = this.#geometryOf(instance.shape);
+    const local = this.#bvhOf(geometry).raycastFirst(
       this.#ray,
       frontOnly ? FrontSide : DoubleSide,
       0,
@@ -159,7 +164,7 @@ export class Picker {
       (point[0] - ray.origin[0]) * ray.direction[0] +
       (point[1] - ray.origin[1]) * ray.direction[1] +
       (point[2] - ray.origin[2]) * ray.direction[2];
-    const normal = worldFaceNormal(instance.shape.geometry, local.faceIndex, m);
+    const normal = worldFaceNormal(geometry, local.faceIndex, m);
     if (normal[0] * ray.direction[0] + normal[1] * ray.direction[1] + normal[2] * ray.direction[2] > 0) {
       // 0 − v rather than −v: a flipped zero stays +0.
       normal[0] = 0 - normal[0];
@@ -175,6 +180,17 @@ export class Picker {
       triangle: local.faceIndex,
       ray: { origin: ray.origin, direction: ray.direction },
     };
+  }
+
+  /** What the renderer draws of `shape`: its mesh, or a deforming shape's current pose. */
+  #geometryOf(shape: Shape): Mesh {
+    if (!shape.deforms) return shape.geometry;
+    const stamp = shape.deepVersion();
+    const cached = this.#posed.get(shape);
+    if (cached?.stamp === stamp) return cached.mesh;
+    const mesh = posedMesh(shape.geometry, shape.skeleton, shape.morphWeights);
+    this.#posed.set(shape, { stamp, mesh });
+    return mesh;
   }
 
   #bvhOf(mesh: Mesh): MeshBVH {
@@ -210,7 +226,7 @@ export class Picker {
           path: engine.path,
           world,
           inverse,
-          bounds: padded(transformBounds(shape.geometry.bounds, engine.worldMatrix)),
+          bounds: padded(transformBounds(shape.bounds, engine.worldMatrix)),
           doubleSided: engine.material?.doubleSided ?? false,
         });
       },

@@ -3,13 +3,14 @@ import { GpuBuffer } from '../../gl/buffer.js';
 import { AttributeLocation } from '../../gl/program.js';
 import { GpuVertexArray } from '../../gl/vertex-array.js';
 import type { Mesh } from '../../scene/mesh.js';
+import { SkinLocation } from '../../shaders/chunks/deform-vertex.js';
 
 /**
  * Vertex streams beside the positions, as bits: a program reads some of them, and only
  * those are enabled in the vertex array it draws with (an enabled stream is fetched per
  * vertex whether or not the program reads it).
  */
-export const VertexStreams = { normals: 1, uvs: 2, tangents: 4, all: 7 } as const;
+export const VertexStreams = { normals: 1, uvs: 2, tangents: 4, all: 7, skin: 8 } as const;
 
 /** A mesh on the GPU: its vertex streams and index buffer, and a VAO per set of streams drawn with. */
 export interface MeshBuffers {
@@ -17,6 +18,8 @@ export interface MeshBuffers {
   readonly normals: GpuBuffer | undefined;
   readonly uvs: GpuBuffer | undefined;
   readonly tangents: GpuBuffer | undefined;
+  /** Joint indices (uint16) and weights of a skinned mesh, 4 or 8 per vertex each. */
+  readonly skin: { joints: GpuBuffer; weights: GpuBuffer; influences: 4 | 8 } | undefined;
   readonly indices: GpuBuffer | undefined;
   /** Vertex arrays by stream bits (of those the mesh has), made on first use. */
   readonly vaos: Map<number, GpuVertexArray>;
@@ -47,6 +50,11 @@ export function uploadMesh(device: GLDevice, mesh: Mesh, streams: MeshStreams, l
     normals: buffer(streams.normals, 'normals'),
     uvs: buffer(streams.uvs, 'uvs'),
     tangents: buffer(streams.tangents, 'tangents'),
+    skin: mesh.skin && {
+      joints: new GpuBuffer(device, 'vertex', mesh.skin.joints, `${label} joints`),
+      weights: new GpuBuffer(device, 'vertex', mesh.skin.weights, `${label} weights`),
+      influences: mesh.skin.influences,
+    },
     indices,
     vaos: new Map(),
     label,
@@ -63,7 +71,8 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
   const bits =
     (entry.normals ? streams & VertexStreams.normals : 0) |
     (entry.uvs ? streams & VertexStreams.uvs : 0) |
-    (entry.tangents ? streams & VertexStreams.tangents : 0);
+    (entry.tangents ? streams & VertexStreams.tangents : 0) |
+    (entry.skin ? streams & VertexStreams.skin : 0);
   const cached = entry.vaos.get(bits);
   if (cached) return cached;
   const vao = new GpuVertexArray(device, `${entry.label} (streams ${bits})`);
@@ -78,10 +87,26 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
   if (bits & VertexStreams.normals) stream(entry.normals, AttributeLocation.normal, 3);
   if (bits & VertexStreams.uvs) stream(entry.uvs, AttributeLocation.uv, 2);
   if (bits & VertexStreams.tangents) stream(entry.tangents, AttributeLocation.tangent, 4);
+  if (bits & VertexStreams.skin) skinStreams(gl, entry.skin!);
   if (entry.indices) gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, entry.indices.handle);
   gl.bindVertexArray(null);
   entry.vaos.set(bits, vao);
   return vao;
+}
+
+/** Joints (uint16, read as floats) and weights at the skin locations; 8 influences take two of each. */
+function skinStreams(gl: WebGL2RenderingContext, skin: NonNullable<MeshBuffers['skin']>): void {
+  const sets = skin.influences / 4;
+  for (let set = 0; set < sets; set++) {
+    const [joints, weights] =
+      set === 0 ? [SkinLocation.joints0, SkinLocation.weights0] : [SkinLocation.joints1, SkinLocation.weights1];
+    gl.bindBuffer(gl.ARRAY_BUFFER, skin.joints.handle);
+    gl.enableVertexAttribArray(joints);
+    gl.vertexAttribPointer(joints, 4, gl.UNSIGNED_SHORT, false, 2 * skin.influences, 8 * set);
+    gl.bindBuffer(gl.ARRAY_BUFFER, skin.weights.handle);
+    gl.enableVertexAttribArray(weights);
+    gl.vertexAttribPointer(weights, 4, gl.FLOAT, false, 4 * skin.influences, 16 * set);
+  }
 }
 
 /**
@@ -100,6 +125,8 @@ export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers, streams: n
 export function releaseMeshBuffers(entry: MeshBuffers): void {
   for (const vao of entry.vaos.values()) vao.dispose();
   for (const b of [entry.positions, entry.normals, entry.uvs, entry.tangents, entry.indices]) b?.dispose();
+  entry.skin?.joints.dispose();
+  entry.skin?.weights.dispose();
 }
 
 /** Floats per instance of an instanced draw: a model-view matrix and a normal matrix. */

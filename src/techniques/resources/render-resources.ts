@@ -6,6 +6,7 @@ import type { GLDevice } from '../../gl/device.js';
 import { ProgramCache } from '../../shaders/program-cache.js';
 import type { EdgeGeometryCache } from '../highlighting/edge-geometry.js';
 import type { EnvironmentMapCache } from '../mirrors/environment-map-cache.js';
+import { DeformationCache } from './deformation-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
@@ -61,6 +62,8 @@ export class RenderResources {
   readonly outlines: OutlineGeometryCache;
   /** GPU copies of scene textures. */
   readonly textures: TextureCache;
+  /** Joint-matrix and morph-delta textures of deforming shapes. */
+  readonly deformations: DeformationCache;
   /** Draw calls and triangles of the current frame. */
   readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
   /** Frames rendered so far; caches stamp what each frame uses. */
@@ -83,6 +86,7 @@ export class RenderResources {
     this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');
     this.outlines = new OutlineGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);
+    this.deformations = new DeformationCache(device, this.clock);
   }
 
   /** Adds an effect module's cache, freed with the others; an entry unused for `keepFrames` frames is evicted. */
@@ -151,6 +155,7 @@ export class RenderResources {
     this.tangentMeshes.evictUnusedSince(since);
     this.outlines.evictUnusedSince(since);
     this.textures.evictUnusedSince(since);
+    this.deformations.evictUnusedSince(since);
     for (const { cache, keepFrames } of this.moduleCaches.values())
       cache.evictUnusedSince(this.clock.frame - keepFrames);
     this.clock.frame++;
@@ -169,6 +174,7 @@ export class RenderResources {
     this.tangentMeshes.dispose();
     this.outlines.dispose();
     this.textures.dispose();
+    this.deformations.dispose();
     for (const { cache } of this.moduleCaches.values()) cache.dispose();
   }
 }

@@ -30,6 +30,8 @@ import type { FrameServices } from '../core/frame-services.js';
 import { color, texture } from '../core/pass-declaration.js';
 import { PassPlanningError } from '../core/pass-planner.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
+import { deformFeaturesOf } from '../resources/deformation-cache.js';
+import { VertexStreams } from '../resources/mesh-buffers.js';
 
 const GEOMETRY = 'edge-enhancement:geometry';
 const DETECT = 'edge-enhancement:detect';
@@ -140,15 +142,18 @@ export class EdgeEnhancementTechnique extends Technique {
     const { resources, view } = this.services;
     const item = this.services.items.collect(shape, engine);
     const shading = engine.mono('surface-shader')?.attribute;
+    const deform = deformFeaturesOf(shape);
     const features: EdgeGeometryFeatures = {
       normals: shape.geometry.normals !== undefined,
       doubleSided: item.material.doubleSided,
       fragmentDepth: view.fragmentDepth,
+      ...(deform ? { deform } : {}),
     };
     const program = resources.programs.get(edgeGeometryProgramKey(features), () =>
       composeEdgeGeometryProgram(features),
     );
     program.use();
+    const skin = resources.deformations.bind(program, shape, deform);
     program.set({
       uProjection: view.projection,
       uFragmentDepth: view.fragmentDepthCoefficients,
@@ -162,7 +167,7 @@ export class EdgeEnhancementTechnique extends Technique {
       cull: { enabled: !item.material.doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' },
     });
     try {
-      resources.meshes.draw(shape.geometry);
+      resources.meshes.draw(shape.geometry, VertexStreams.all | skin);
     } finally {
       resources.device.state.pop();
     }

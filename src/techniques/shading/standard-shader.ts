@@ -21,6 +21,7 @@ import type { RenderResources } from '../resources/render-resources.js';
 import { Shader } from './shader.js';
 import type { ShadingOptions } from './options.js';
 import { INSTANCE_FLOATS, VertexStreams } from '../resources/mesh-buffers.js';
+import { deformFeaturesOf } from '../resources/deformation-cache.js';
 import type { Texture } from '../../scene/texture.js';
 import { srgbToLinear, type Color3 } from '../../scene/color.js';
 
@@ -140,6 +141,7 @@ export class StandardShader extends Shader {
     const bump = normalMap && geometry.uvs ? this.resources.textures.get(normalMap.texture) : null;
     // Only bumped draws bind tangents; they come from the mesh, or are generated where it has none (normals too).
     const meshes = bump ? this.resources.tangentMeshes : this.resources.meshes;
+    const deform = deformFeaturesOf(shape);
     const features: StandardFeatures = {
       directionalLights: lights.counts.directional,
       pointLights: lights.counts.point,
@@ -164,6 +166,7 @@ export class StandardShader extends Shader {
       ...(options.peel ? { depthPeel: true } : {}),
       ...(instances ? { instanced: true } : {}),
       ...(surface ? { surfaceModel: surface.model } : {}),
+      ...(deform ? { deform } : {}),
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => {
       assertLightUniformsFit(this.resources.device, shape, lights.counts);
@@ -210,6 +213,7 @@ export class StandardShader extends Shader {
       program.setTexture('uPeelDepth', options.peel.depth);
     }
     if (options.shadow) this.bindShadow(program, options.shadow, view, '');
+    const skin = this.resources.deformations.bind(program, shape, deform);
     const reflection = options.reflection;
     if (reflection) {
       program.set({ uReflectionBrightness: reflection.brightness, uReflectionTint: reflection.tint });
@@ -239,7 +243,8 @@ export class StandardShader extends Shader {
       const streams =
         (features.normals ? VertexStreams.normals : 0) |
         (features.diffuseMap || features.normalMap || surface?.model.readsUv ? VertexStreams.uvs : 0) |
-        (features.normalMap ? VertexStreams.tangents : 0);
+        (features.normalMap ? VertexStreams.tangents : 0) |
+        skin;
       if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count, streams);
       else meshes.draw(geometry, streams);
     } finally {

@@ -90,7 +90,7 @@ export class ShadowDeclarations {
     const participant: ShadowParticipant = {
       shape,
       worldMatrix,
-      bounds: transformBounds(shape.geometry.bounds, worldMatrix),
+      bounds: transformBounds(shape.bounds, worldMatrix),
       ...(csg && csgKey ? { csg, csgKey } : {}),
       ...(glass ? { glass } : {}),
     };

@@ -32,6 +32,7 @@ import type { ShadowMapLookup } from './lookup.js';
 import { SoftShadowStorage, type ShadowMapStorage } from './map-cache.js';
 import { SHADOW_WIDTH_MAP_LIMIT, SHADOW_WIDTH_MAX_TEXELS } from './width-map.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
+import { deformFeaturesOf } from '../resources/deformation-cache.js';
 
 /** The vertex streams the shadow depth programs read beside the positions: none. */
 const depthOnly = 0;
@@ -296,8 +297,12 @@ export class ShadowMapTechnique extends Technique {
     // Part of a CSG solid: drawn as the solid when the pass ends.
     if (this.csg?.add(shape, engine)) return true;
     const soft = this.storage instanceof SoftShadowStorage;
-    const program = resources.programs.get(shadowDepthProgramKey(soft), () => composeShadowDepthProgram(soft));
+    const deform = deformFeaturesOf(shape);
+    const program = resources.programs.get(shadowDepthProgramKey(soft, deform), () =>
+      composeShadowDepthProgram(soft, deform),
+    );
     program.use();
+    const skin = resources.deformations.bind(program, shape, deform);
     const view = frustum.kind === 'cube' ? frustum.faceViews[face]! : frustum.view;
     program.set({
       uLightModelViewProjection: Float32Array.from(lightModelViewProjection(frustum, view, engine.worldMatrix)),
@@ -310,7 +315,7 @@ export class ShadowMapTechnique extends Technique {
         uPerspective: frustum.perspective,
       });
     }
-    resources.meshes.draw(shape.geometry, depthOnly);
+    resources.meshes.draw(shape.geometry, depthOnly | skin);
     resources.countDraw(shape.geometry.triangleCount);
     return true;
   }

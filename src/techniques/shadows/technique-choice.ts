@@ -3,8 +3,10 @@
  * light's `shadow.technique` when it names one, otherwise shadow volumes where they
  * are exact and affordable — every caster closed, a perspective camera (the volumes
  * need an infinite far plane), stencil bits to count in, no glass among the receivers
- * (glass is shaded after the light passes), and few enough caster triangles that the
- * volumes' fill stays cheap — and shadow maps everywhere else.
+ * (glass is shaded after the light passes), no caster deforming (skins and morph
+ * targets are posed on the GPU; extracting silhouettes would pose every vertex on the
+ * CPU each frame, and a shadow map follows the pose for free), and few enough caster
+ * triangles that the volumes' fill stays cheap — and shadow maps everywhere else.
  * The reason is part of `explain()`. Asking for shadow volumes where they cannot work
  * is refused with an error naming the light and the shape or camera at fault.
  */
@@ -57,19 +59,22 @@ export function chooseShadowTechnique(
   }
   const open = casters.find((c) => !c.shape.geometry.topology().closed);
   const glass = shadow.receivers.find((r) => r.glass);
+  const deforming = casters.find((c) => c.shape.deforms);
   const problem = csg
     ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry`
-    : open
-      ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`
-      : camera.orthographic
-        ? `${camera.label()} is orthographic, and shadow volumes need a perspective projection with an infinite far plane`
-        : stencilBits < SHADOW_VOLUME_COUNT_BITS
-          ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
-          : mirrors.length > 0
-            ? `${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
-            : glass
-              ? `receiver ${glass.shape.label()} is glass (${glass.glass}), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
-              : undefined;
+    : deforming
+      ? `caster ${deforming.shape.label()} deforms (${deforming.shape.skeleton ? 'skinned' : 'morph targets'}) on the GPU, and shadow volumes need its silhouette edges on the CPU`
+      : open
+        ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`
+        : camera.orthographic
+          ? `${camera.label()} is orthographic, and shadow volumes need a perspective projection with an infinite far plane`
+          : stencilBits < SHADOW_VOLUME_COUNT_BITS
+            ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
+            : mirrors.length > 0
+              ? `${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
+              : glass
+                ? `receiver ${glass.shape.label()} is glass (${glass.glass}), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
+                : undefined;
   if (requested === 'shadow-volume') {
     if (problem)
       throw new ShadowTechniqueError(
@@ -112,6 +117,10 @@ export function mayChooseShadowVolume(shadow: ShadowedLight): boolean {
   if (requested === 'shadow-volume') return true;
   if (requested !== 'auto') return false;
   const { casters, receivers } = shadow;
-  if (casters.some((c) => c.csg || !c.shape.geometry.topology().closed) || receivers.some((r) => r.glass)) return false;
+  if (
+    casters.some((c) => c.csg || c.shape.deforms || !c.shape.geometry.topology().closed) ||
+    receivers.some((r) => r.glass)
+  )
+    return false;
   return casters.reduce((sum, c) => sum + c.shape.geometry.triangleCount, 0) <= AUTO_VOLUME_TRIANGLE_LIMIT;
 }

@@ -1,0 +1,379 @@
+/**
+ * GPU skinning and morph targets against the same mesh posed on the CPU
+ * (`posedMesh`): id and view depth per pixel from the id pass, the lit image of the
+ * standard program, the shadow map's shadow against the ray-traced shadow of the
+ * posed mesh, and picking. Every comparison also measures the mesh in its bind pose
+ * against the posed reference, so a renderer that ignored the deformation would fail.
+ */
+import assert from 'node:assert/strict';
+import { join } from 'node:path';
+import { after, describe, test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { PerspectiveCamera } from '../src/scene/camera.js';
+import { posedMesh } from '../src/scene/deformation.js';
+import { box, plane } from '../src/scene/generators.js';
+import { Group } from '../src/scene/group.js';
+import { Halo } from '../src/scene/halo.js';
+import { DirectionalLight } from '../src/scene/light.js';
+import type { Mesh } from '../src/scene/mesh.js';
+import { Scene } from '../src/scene/scene.js';
+import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
+import { Shape } from '../src/scene/shape.js';
+import { Transform } from '../src/scene/transform.js';
+import { Renderer } from '../src/renderer.js';
+import { renderIdBuffer, type IdBuffer } from '../src/techniques/picking/id-pass.js';
+import { Picker } from '../src/techniques/picking/picking.js';
+import {
+  buildShadowScene,
+  compareShadowMasks,
+  formatMaskComparison,
+  glShadowMask,
+  referenceLight,
+  referenceMasks,
+  renderLinear,
+  shadowOutputDir,
+  specRoles,
+  writeMaskImages,
+  type ShadowSceneSpec,
+} from './helpers/shadow-masks.js';
+import { barSkeleton, bendBar, skinnedBar } from './helpers/skinned-bar.js';
+import { ReferenceRayTracer } from './reference/ray-tracer.js';
+
+const device = createHeadlessDevice(64, 64);
+after(() => device.dispose());
+
+const size = 256;
+const camera = new PerspectiveCamera({
+  fovY: 0.9,
+  near: 0.5,
+  far: 40,
+  position: [1.2, 2.4, 6.5],
+  target: [-0.8, 2, 0],
+});
+
+/** How two id buffers differ: pixels whose instance differs, and the largest view-depth difference where both see the shape. */
+function compareIds(a: IdBuffer, b: IdBuffer): { idMismatch: number; covered: number; depthError: number } {
+  let idMismatch = 0,
+    covered = 0,
+    depthError = 0;
+  for (let p = 0; p < a.ids.length; p++) {
+    if (a.ids[p]! >= 0 || b.ids[p]! >= 0) covered++;
+    if (a.ids[p] !== b.ids[p]) idMismatch++;
+    else if (a.ids[p]! >= 0) depthError = Math.max(depthError, Math.abs(a.viewDepth[p]! - b.viewDepth[p]!));
+  }
+  return { idMismatch, covered, depthError };
+}
+
+function idBufferOf(shape: Shape): IdBuffer {
+  return renderIdBuffer(device, new Scene([shape]), camera, { width: size, height: size });
+}
+
+/** Id pass of `deformed` against the CPU-posed `reference`, with the bind pose as the control. */
+function expectSameIds(name: string, deformed: Shape, reference: Mesh): void {
+  const gpu = idBufferOf(deformed);
+  const cpu = idBufferOf(new Shape(reference));
+  const bind = idBufferOf(new Shape(deformed.geometry));
+  const c = compareIds(gpu, cpu);
+  const control = compareIds(bind, cpu);
+  console.log(
+    `${name}: ${c.idMismatch} of ${c.covered} covered pixels differ in id (${((100 * c.idMismatch) / c.covered).toFixed(3)}%), ` +
+      `worst view depth difference ${c.depthError.toExponential(2)}; bind pose vs posed: ${control.idMismatch} pixels differ`,
+  );
+  assert.ok(c.covered > 3000, `${name}: the shape covers only ${c.covered} pixels`);
+  assert.ok(
+    control.idMismatch > 0.1 * c.covered,
+    `${name}: the pose hardly differs from the bind pose; the test cannot tell`,
+  );
+  // Rasterisation of the same triangles from float32 positions computed two ways: edge pixels may flip.
+  assert.ok(c.idMismatch <= 0.005 * c.covered, `${name}: ${c.idMismatch} pixels differ in id`);
+  assert.ok(c.depthError < 1e-3, `${name}: view depth differs by ${c.depthError}`);
+}
+
+describe('skinning', () => {
+  for (const influences of [4, 8] as const) {
+    test(`a mesh skinned with ${influences} influences renders the ids and depths of the same mesh posed on the CPU`, () => {
+      const mesh = skinnedBar(influences);
+      const { skeleton, joints } = barSkeleton();
+      bendBar(joints, 0.22);
+      const shape = new Shape(mesh, { skeleton });
+      expectSameIds(`skin ${influences}`, shape, posedMesh(mesh, skeleton, undefined));
+    });
+  }
+
+  test('morph targets at weights 0, 0.5 and 1 render the ids and depths of the CPU-blended mesh', () => {
+    const mesh = skinnedBar(4, true);
+    for (const w of [0, 0.5, 1]) {
+      const weights = [w, w];
+      const shape = new Shape(mesh, { morphWeights: weights });
+      const gpu = idBufferOf(shape);
+      const cpu = idBufferOf(new Shape(posedMesh(mesh, undefined, weights)));
+      const c = compareIds(gpu, cpu);
+      const control = compareIds(idBufferOf(new Shape(posedMesh(mesh, undefined, [1 - w, 1 - w]))), cpu);
+      console.log(
+        `morph weights ${w}: ${c.idMismatch} of ${c.covered} pixels differ in id, worst view depth difference ${c.depthError.toExponential(2)}; weights ${1 - w} instead: ${control.idMismatch} differ`,
+      );
+      assert.ok(c.idMismatch <= 0.005 * c.covered, `weights ${w}: ${c.idMismatch} pixels differ`);
+      assert.ok(c.depthError < 1e-3, `weights ${w}: view depth differs by ${c.depthError}`);
+      if (w !== 0.5) assert.ok(control.idMismatch > 0.02 * c.covered, 'the targets hardly move the mesh');
+    }
+  });
+
+  test('morph targets then skin, as glTF orders them, match the CPU pose', () => {
+    const mesh = skinnedBar(4, true);
+    const { skeleton, joints } = barSkeleton();
+    bendBar(joints, -0.18);
+    const shape = new Shape(mesh, { skeleton, morphWeights: [1, 0.5] });
+    expectSameIds('morph + skin', shape, posedMesh(mesh, skeleton, [1, 0.5]));
+  });
+
+  test('the lit image of a skinned mesh posed far from its bind pose matches the CPU-posed mesh (it is not culled by its bind-pose bounds)', () => {
+    const mesh = skinnedBar(8);
+    const { skeleton, joints } = barSkeleton();
+    // The root moves the bar 30 units away: the bind-pose box is outside the view.
+    bendBar(joints, 0.22, [30, 0, 0]);
+    const view = new PerspectiveCamera({
+      fovY: 0.9,
+      near: 0.5,
+      far: 40,
+      position: [31.2, 2.4, 6.5],
+      target: [29.2, 2, 0],
+    });
+    const light = new DirectionalLight({ direction: [-0.4, -0.5, -0.8] });
+    const material = { diffuse: [0.8, 0.7, 0.6] as const };
+    const renderer = new Renderer(device);
+    try {
+      const gpu = renderLinear(
+        device,
+        renderer,
+        new Scene([light, new Shape(mesh, { skeleton, material })]),
+        view,
+        size,
+        size,
+      );
+      const reference = posedMesh(mesh, skeleton, undefined);
+      const cpu = renderLinear(
+        device,
+        renderer,
+        new Scene([light, new Shape(reference, { material })]),
+        view,
+        size,
+        size,
+      );
+      let differ = 0,
+        lit = 0,
+        worst = 0;
+      for (let p = 0; p < size * size; p++) {
+        const d = Math.max(...[0, 1, 2].map((c) => Math.abs(gpu.data[4 * p + c]! - cpu.data[4 * p + c]!)));
+        if (cpu.data[4 * p]! > 0.01) lit++;
+        if (d > 0.02) differ++;
+        worst = Math.max(worst, d);
+      }
+      console.log(
+        `lit image, 8 influences, 30 units from the bind pose: ${differ} of ${lit} lit pixels differ by more than 0.02 (worst ${worst.toFixed(3)})`,
+      );
+      assert.ok(lit > 3000, `only ${lit} pixels lit: the skinned shape was not drawn where its pose is`);
+      assert.ok(differ <= 0.01 * lit, `${differ} pixels differ`);
+    } finally {
+      renderer.dispose();
+    }
+  });
+
+  test("a skinned caster's shadow map shadow matches the ray-traced shadow of the CPU-posed mesh", () => {
+    const mesh = skinnedBar(4);
+    const { skeleton, joints } = barSkeleton();
+    bendBar(joints, 0.2);
+    const posed = posedMesh(mesh, skeleton, undefined, 'arm');
+    const spec: ShadowSceneSpec = {
+      name: 'skinned-arm',
+      lights: [
+        {
+          key: 'sun',
+          channel: 0,
+          make: (shadow) =>
+            new DirectionalLight({ name: 'sun', direction: [0.8, -0.45, -0.4], color: [1, 0, 0], shadow }),
+        },
+      ],
+      shapes: [
+        {
+          name: 'floor',
+          mesh: plane({ width: 12, height: 12 }),
+          place: [Transform.rotate(-Math.PI / 2, [1, 0, 0])],
+          receives: ['sun'],
+        },
+        { name: 'arm', mesh: posed, place: [Transform.translate(0, 0.5, 0)], casts: ['sun'] },
+      ],
+      camera: new PerspectiveCamera({ fovY: 0.9, near: 0.5, far: 40, position: [3, 8, 7], target: [0, 0, 0] }),
+    };
+    const tracer = new ReferenceRayTracer(buildShadowScene(spec, {}, { shadowed: true, casting: true }).scene);
+    const renderer = new Renderer(device);
+    try {
+      const image = tracer.render(spec.camera, size, size);
+      // The GL scenes draw the skinned mesh where the reference has its CPU pose.
+      const skinned = (variant: { shadowed: boolean; casting: boolean }) => {
+        const built = buildShadowScene(spec, { technique: 'shadow-map', mapSize: 2048 }, variant);
+        const arm = findShape(built.scene, 'arm');
+        arm.geometry = mesh;
+        arm.skeleton = skeleton;
+        return built;
+      };
+      const declared = skinned({ shadowed: true, casting: true });
+      const shadowed = renderLinear(device, renderer, declared.scene, spec.camera, size, size);
+      assert.match(renderer.explain(), /ShadowMapTechnique/);
+      const unshadowed = renderLinear(
+        device,
+        renderer,
+        skinned({ shadowed: false, casting: true }).scene,
+        spec.camera,
+        size,
+        size,
+      );
+      const light = referenceLight(declared.lights.get('sun')!);
+      const roles = specRoles(spec, tracer, 'sun');
+      const c = compareShadowMasks(
+        'skinned arm [shadow-map]',
+        image,
+        light,
+        roles,
+        referenceMasks(tracer, image, light, roles, false),
+        glShadowMask(shadowed, unshadowed, 0, { litMin: 1e-4, ratio: 0.5 }),
+      );
+      console.log(formatMaskComparison(c));
+      writeMaskImages(join(shadowOutputDir, 'skinned-arm-shadow-map'), c);
+      assert.ok(c.referenceShadowed > 500, `the reference shadows only ${c.referenceShadowed} pixels`);
+      assert.ok(c.fraction <= 0.02, `${(c.fraction * 100).toFixed(2)}% of receiver pixels differ`);
+      // The bind pose's shadow is elsewhere: a map of the unposed mesh would fail.
+      const bind = buildShadowScene(
+        spec,
+        { technique: 'shadow-map', mapSize: 2048 },
+        { shadowed: true, casting: true },
+      );
+      findShape(bind.scene, 'arm').geometry = mesh;
+      const bindShadowed = renderLinear(device, renderer, bind.scene, spec.camera, size, size);
+      const control = compareShadowMasks(
+        'bind pose [shadow-map]',
+        image,
+        light,
+        roles,
+        referenceMasks(tracer, image, light, roles, false),
+        glShadowMask(bindShadowed, unshadowed, 0, { litMin: 1e-4, ratio: 0.5 }),
+      );
+      const wrong = control.falseShadow + control.missedShadow;
+      console.log(
+        `control, the bind pose's shadow: ${wrong} pixels differ (the posed shadow has ${c.referenceShadowed})`,
+      );
+      assert.ok(wrong > 0.5 * c.referenceShadowed, 'the bind pose casts nearly the same shadow; the test cannot tell');
+    } finally {
+      renderer.dispose();
+      tracer.dispose();
+    }
+  });
+
+  test('moving a joint changes the shape, re-renders its shadow map, and keeps its bounds around the pose', () => {
+    const mesh = skinnedBar(4);
+    const { skeleton, joints } = barSkeleton();
+    const sun = new DirectionalLight({ direction: [0.3, -1, -0.35], shadow: { technique: 'shadow-map' } });
+    const arm = new Shape(mesh, { skeleton });
+    const scene = new Scene([
+      sun,
+      new Group([new ShadowCasting({ light: sun }), arm]),
+      new Group([new Shadowed({ light: sun }), new Shape(box({ size: 20 }).computeNormals())]),
+    ]);
+    const renderer = new Renderer(device);
+    try {
+      renderer.render(scene, camera);
+      renderer.render(scene, camera);
+      assert.equal(renderer.stats.dynamicTextureRenders, 0, 'an unchanged scene re-rendered its shadow map');
+      const before = arm.deepVersion();
+      bendBar(joints, 0.3);
+      assert.notEqual(arm.deepVersion(), before, 'the shape did not notice its joint moved');
+      renderer.render(scene, camera);
+      assert.equal(renderer.stats.dynamicTextureRenders, 1, 'the shadow map was not re-rendered after a joint moved');
+      const posed = posedMesh(mesh, skeleton, undefined).positions;
+      const { min, max } = arm.bounds;
+      for (let i = 0; i < posed.length; i++)
+        assert.ok(
+          posed[i]! >= min[i % 3]! && posed[i]! <= max[i % 3]!,
+          `posed vertex ${Math.floor(i / 3)} is outside the bounds`,
+        );
+    } finally {
+      renderer.dispose();
+    }
+  });
+
+  test('picking hits the posed mesh', () => {
+    const mesh = skinnedBar(4);
+    const { skeleton, joints } = barSkeleton();
+    bendBar(joints, 0.25);
+    const reference = posedMesh(mesh, skeleton, undefined);
+    const skinnedScene = new Scene([new Shape(mesh, { skeleton })]);
+    const cpuScene = new Scene([new Shape(reference)]);
+    const picker = new Picker();
+    let hits = 0,
+      worst = 0;
+    for (let x = 4; x < size; x += 8) {
+      for (let y = 4; y < size; y += 8) {
+        const query = { screen: [x, y] as const, camera, width: size, height: size };
+        const a = picker.pick(skinnedScene, query);
+        const b = picker.pick(cpuScene, query);
+        assert.equal(a === null, b === null, `pixel (${x}, ${y}): hit on one and not the other`);
+        if (a && b) {
+          hits++;
+          worst = Math.max(worst, Math.abs(a.distance - b.distance));
+        }
+      }
+    }
+    console.log(`picking: ${hits} hits of 1024 rays, worst distance difference ${worst.toExponential(2)}`);
+    assert.ok(hits > 50, `only ${hits} rays hit the shape`);
+    assert.ok(worst < 1e-4);
+  });
+
+  test('shadow volumes of a deforming caster are refused by name, and auto chooses a shadow map', () => {
+    const mesh = skinnedBar(4);
+    const { skeleton } = barSkeleton();
+    for (const technique of ['shadow-volume', 'auto'] as const) {
+      const sun = new DirectionalLight({ name: 'sun', direction: [0.3, -1, -0.35], shadow: { technique } });
+      const scene = new Scene([
+        sun,
+        new Group([new ShadowCasting({ light: sun }), new Shape(mesh, { name: 'arm', skeleton })]),
+        new Group([new Shadowed({ light: sun }), new Shape(box({ size: 20 }).computeNormals())]),
+      ]);
+      const renderer = new Renderer(device);
+      try {
+        if (technique === 'shadow-volume')
+          assert.throws(
+            () => renderer.render(scene, camera),
+            /DirectionalLight "sun" asks for shadow volumes, but caster Shape "arm" deforms/,
+          );
+        else {
+          renderer.render(scene, camera);
+          assert.match(renderer.explain(), /shadow map because caster Shape "arm" deforms/);
+        }
+      } finally {
+        renderer.dispose();
+      }
+    }
+  });
+
+  test('a Halo on a skinned shape is refused, naming both', () => {
+    const { skeleton } = barSkeleton();
+    const scene = new Scene([
+      new Group([new Halo({ name: 'glow' }), new Shape(skinnedBar(4), { name: 'arm', skeleton })]),
+    ]);
+    const renderer = new Renderer(device);
+    try {
+      assert.throws(() => renderer.render(scene, camera), /Halo "glow" cannot draw Shape "arm": it deforms/);
+    } finally {
+      renderer.dispose();
+    }
+  });
+});
+
+function findShape(root: Scene, name: string): Shape {
+  const pending: unknown[] = [...root.children];
+  while (pending.length > 0) {
+    const node = pending.pop();
+    if (node instanceof Shape && node.name === name) return node;
+    if (node instanceof Group) pending.push(...node.children);
+  }
+  throw new Error(`no shape "${name}"`);
+}
