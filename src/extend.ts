@@ -27,6 +27,7 @@ export { Attribute, type AttributeCategory, type AttributeMultiplicity } from '.
 export { Camera } from './scene/camera.js';
 export type { CSGLiteral, CSGProduct } from './scene/csg-normal-form.js';
 export { CSGOperation, type CSGOperator } from './scene/csg.js';
+export { type PosedVertices, posedMesh, poseVertices } from './scene/deformation.js';
 export { BeaconError } from './scene/errors.js';
 export { GlobalEffect } from './scene/global-effects.js';
 export { Light, PlacedLight } from './scene/light.js';

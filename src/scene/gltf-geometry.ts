@@ -7,6 +7,7 @@
 import type { Accessor, Primitive } from '@gltf-transform/core';
 import { GeometryError } from './errors.js';
 import { GLTFImportError } from './gltf-errors.js';
+import { primitiveDeformation, unindexedDeformation } from './gltf-skins.js';
 import { Mesh } from './mesh.js';
 
 /** How normals are made for a primitive that has none. */
@@ -26,6 +27,8 @@ export interface PrimitiveSource {
   /** The TEXCOORD_n set the primitive's textures use; undefined when it has no textures. */
   readonly uvSet: number | undefined;
   readonly missingNormals: MissingNormals;
+  /** The glTF mesh's default morph weights (`weights`), if it has targets. */
+  readonly weights?: readonly number[];
 }
 
 /** Reads an accessor into floats, `size` per element (normalised integers come out in [0, 1] or [−1, 1]). */
@@ -85,21 +88,19 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
     // w is ±1 by the specification; quantised or rounded files may say 0.99998.
     for (let i = 3; i < tangents.length; i += 4) tangents[i] = tangents[i]! < 0 ? -1 : 1;
   }
-  const ignored = primitive
-    .listSemantics()
-    .filter((s) => s.startsWith('COLOR_') || s.startsWith('JOINTS_') || s.startsWith('WEIGHTS_'));
+  const ignored = primitive.listSemantics().filter((s) => s.startsWith('COLOR_'));
   if (ignored.length > 0)
-    warn(
-      `${subject}: attributes ${ignored.join(', ')} are not imported (no vertex colours or skinning in effectgraph)`,
-    );
-  if (primitive.listTargets().length > 0)
-    warn(`${subject}: ${primitive.listTargets().length} morph targets are not imported; the base shape is used`);
+    warn(`${subject}: attributes ${ignored.join(', ')} are not imported (no vertex colours in effectgraph)`);
+  let deformation = primitiveDeformation(primitive, subject, { normals: !!normal, tangents: !!tangents }, warn);
   const indexAccessor = primitive.getIndices();
   let indices = indexAccessor ? indexArray(indexAccessor, subject) : undefined;
   let normals = normal ? floats(normal, 3, subject, 'NORMAL') : undefined;
   let data = { positions, normals, uvs, tangents, indices };
   // glTF asks for flat normals where a primitive has none: one vertex per corner.
-  if (!normals && source.missingNormals === 'flat' && indices) data = unindexed(data, indices);
+  if (!normals && source.missingNormals === 'flat' && indices) {
+    data = unindexed(data, indices);
+    if (!data.indices) deformation = unindexedDeformation(deformation, indices, positions.length / 3);
+  }
   ({ normals, indices } = data);
   try {
     const mesh = new Mesh({
@@ -109,6 +110,8 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
       uvs: data.uvs,
       tangents: data.tangents,
       indices,
+      ...deformation,
+      ...(deformation.morphTargets && source.weights?.length ? { morphWeights: source.weights } : {}),
     });
     return normals ? mesh : mesh.computeNormals();
   } catch (error) {

@@ -25,6 +25,7 @@ import { isObject, list, readGLTFFile, subjectOf, type GLTFSource, type Json } f
 import { primitiveMesh, type MissingNormals } from './gltf-geometry.js';
 import { bottomRowFirst, type GLTFImageDecoder, imageHeaderSize } from './gltf-images.js';
 import { GLTFMaterialMapper, type GLTFMaterialShading, type RawMaterial } from './gltf-materials.js';
+import { applyNodeWeights, placeSkinnedShapes, type SkinnedShapes } from './gltf-skins.js';
 import { Group } from './group.js';
 import type { PlacedLight } from './light.js';
 import type { Material } from './material.js';
@@ -74,6 +75,8 @@ export interface GLTFImport {
   readonly root: Group;
   /** The group of each glTF node by its index in the file's `nodes`; undefined where a node is not in the imported scene. */
   readonly nodes: readonly (Group | undefined)[];
+  /** The Transform of each glTF node by its index (the first child of its group); undefined as in `nodes`. */
+  readonly transforms: readonly (Transform | undefined)[];
   /** Every shape, in traversal order. */
   readonly shapes: readonly Shape[];
   /** Every distinct mesh (a glTF mesh drawn by several nodes is one mesh, several shapes). */
@@ -129,8 +132,6 @@ export async function importGLTF(
 
   if (root.listAnimations().length > 0)
     warn(`${root.listAnimations().length} animations are not imported; the scene is in its rest pose`);
-  if (root.listSkins().length > 0)
-    warn(`${root.listSkins().length} skins are not imported; skinned meshes are drawn in their bind pose`);
 
   // Decode every image a material uses, up front (decoders may be asynchronous).
   const used = new Set<GLTFTexture>();
@@ -190,6 +191,8 @@ export async function importGLTF(
   if (!scene) warn('the file has no scene: nothing to import (a glTF library file?)');
   const rootGroup = new Group([], { name: options.name ?? (scene?.getName() || 'glTF') });
   const groups: (Group | undefined)[] = new Array(gltfNodes.length).fill(undefined);
+  const transforms: (Transform | undefined)[] = new Array(gltfNodes.length).fill(undefined);
+  const skinned: SkinnedShapes[] = [];
   const shapes: Shape[] = [];
   const meshes = new Map<string, Mesh>();
   const cameras: GLTFCamera[] = [];
@@ -216,6 +219,7 @@ export async function importGLTF(
             uvSet,
             missingNormals: options.missingNormals ?? 'flat',
             name: primitives.length === 1 ? meshName : `${meshName} primitives[${p}]`,
+            weights: mesh.getWeights(),
           },
           warn,
         );
@@ -243,8 +247,16 @@ export async function importGLTF(
     const group = new Group([transform], { name });
     groups[index] = group;
     ancestors.add(node);
+    transforms[index] = transform;
     const mesh = node.getMesh();
-    if (mesh) group.add(...meshShapes(mesh, name));
+    if (mesh) {
+      const made = meshShapes(mesh, name);
+      applyNodeWeights(made, node.getWeights(), subject);
+      const skin = node.getSkin();
+      // Placed once every node exists: a skinned mesh hangs where its joints' common ancestor is.
+      if (skin) skinned.push({ skin, shapes: made, subject, group });
+      else group.add(...made);
+    }
     const camera = node.getCamera();
     if (camera) cameras.push(placeCamera(camera, name, world, group, subject));
     const lightRef =
@@ -268,9 +280,17 @@ export async function importGLTF(
   const children: SceneNode[] = [];
   for (const node of scene?.listChildren() ?? []) children.push(build(node, mat4.identity(matrix64())));
   rootGroup.add(...lights, ...children);
+  const skinIndex = new Map(root.listSkins().map((skin, i) => [skin, i] as const));
+  placeSkinnedShapes(skinned, {
+    groupOf: (node) => groups[nodeIndex.get(node)!],
+    transformOf: (node) => transforms[nodeIndex.get(node)!],
+    root: rootGroup,
+    skinSubject: (skin) => subjectOf('skins', skinIndex.get(skin)!, skin.getName()),
+  });
   return {
     root: rootGroup,
     nodes: groups,
+    transforms,
     shapes,
     meshes: [...new Set(meshes.values())],
     materials: materials.materials,

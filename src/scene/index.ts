@@ -43,6 +43,9 @@ export {
   type PerspectiveCameraOptions,
 } from './camera.js';
 export { Mesh, type Bounds, type GeneratorRecipe, type MeshData, type MeshTopology } from './mesh.js';
+export type { MeshSkin, MorphTarget, MorphTargetData, SkinData } from './mesh-deformation.js';
+export { Skeleton, type SkeletonOptions } from './skeleton.js';
+export { type PosedVertices, posedMesh, poseVertices } from './deformation.js';
 export { Facet, type Plane } from './facet.js';
 export {
   box,
