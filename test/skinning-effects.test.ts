@@ -1,0 +1,116 @@
+/**
+ * A skinned subject under every effect of the combination matrix that can draw a
+ * deforming shape (surface shaders, PBR, outlines, transparency, shadow maps, the
+ * three kinds of mirror, a filter): the image equals the one of the same scene with
+ * the subject's mesh posed on the CPU, so every program that draws it (lit, bumped,
+ * NPR, PBR, peeled, the shadow-map depth, mirrors' views, cube faces, silhouette marks,
+ * edge-enhancement geometry) deforms it. Each case also renders the bind pose: a
+ * program that ignored the skin would draw that instead.
+ */
+import assert from 'node:assert/strict';
+import { after, describe, test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { posedMesh } from '../src/scene/deformation.js';
+import { sphere } from '../src/scene/generators.js';
+import { Group } from '../src/scene/group.js';
+import { Mesh } from '../src/scene/mesh.js';
+import { PBRShading } from '../src/scene/pbr-shading.js';
+import type { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
+import { Skeleton } from '../src/scene/skeleton.js';
+import { Transform } from '../src/scene/transform.js';
+import { Renderer } from '../src/renderer.js';
+import { effects, matrixCamera, sceneOf, type Effect } from './helpers/combination-scene.js';
+import { renderLinear } from './helpers/shadow-masks.js';
+
+const device = createHeadlessDevice(64, 64);
+after(() => device.dispose());
+const size = 160;
+
+/** The matrix's ball, skinned to two joints: the upper half follows the second. */
+function skinnedBall(): { mesh: Mesh; skeleton: Skeleton } {
+  const ball = sphere({ radius: 0.7, widthSegments: 32, heightSegments: 16 });
+  const joints: number[] = [];
+  const weights: number[] = [];
+  for (let v = 0; v < ball.vertexCount; v++) {
+    const t = Math.min(1, Math.max(0, (ball.positions[3 * v + 1]! + 0.3) / 0.6));
+    const w = t * t * (3 - 2 * t);
+    joints.push(0, 1, 0, 0);
+    weights.push(1 - w, w, 0, 0);
+  }
+  const mesh = new Mesh({
+    name: 'skinned ball',
+    positions: ball.positions,
+    normals: ball.normals!,
+    uvs: ball.uvs!,
+    indices: ball.indices!,
+    skin: { joints, weights },
+  });
+  const pose = Transform.compose({ translation: [0.3, 0.1, 0.15], rotation: [0.3, 0.2, 0, 0.93] });
+  const skeleton = new Skeleton({ name: 'ball', joints: [new Transform(), pose], parents: [-1, 0] });
+  return { mesh, skeleton };
+}
+
+function subjectOf(scene: Scene): Shape {
+  const pending: unknown[] = [...scene.children];
+  while (pending.length > 0) {
+    const node = pending.pop();
+    if (node instanceof Shape && node.name === 'subject') return node;
+    if (node instanceof Group) pending.push(...node.children);
+  }
+  throw new Error('no subject');
+}
+
+/** Pixels whose colour differs by more than 0.03 in a channel (linear). */
+function differing(a: Float32Array, b: Float32Array): number {
+  let n = 0;
+  for (let p = 0; p < a.length; p += 4) {
+    if (Math.max(Math.abs(a[p]! - b[p]!), Math.abs(a[p + 1]! - b[p + 1]!), Math.abs(a[p + 2]! - b[p + 2]!)) > 0.03) n++;
+  }
+  return n;
+}
+
+const pbr: Effect = {
+  name: 'PBRShading',
+  category: 'PR surface',
+  family: 'surface',
+  named: /PBR/,
+  shapes: [],
+  declare: (d) => {
+    d.subject.push(new PBRShading({ name: 'plastic', metallic: 0.3, roughness: 0.4 }));
+  },
+};
+
+/** Effects that refuse deforming shapes (Halo, TextureEdges, shadow volumes), CSG, and accumulating effects (slow, same programs). */
+const skipped = new Set(['Halo', 'TextureEdges', 'shadow volume', 'CSG', 'DepthOfField', 'Stereo', 'Supersampling']);
+
+describe('a skinned subject under every effect that draws it', () => {
+  const { mesh, skeleton } = skinnedBall();
+  const reference = posedMesh(mesh, skeleton, undefined, 'posed ball');
+  for (const effect of [pbr, ...effects.filter((e) => !skipped.has(e.name))]) {
+    test(`${effect.name}: the skinned subject looks like the CPU-posed one`, () => {
+      const renderer = new Renderer(device);
+      try {
+        const render = (geometry: Mesh, skinned: boolean) => {
+          const scene = sceneOf([effect]);
+          const subject = subjectOf(scene);
+          subject.geometry = geometry;
+          if (skinned) subject.skeleton = skeleton;
+          return renderLinear(device, renderer, scene, matrixCamera, size, size).data;
+        };
+        const gpu = render(mesh, true);
+        const cpu = render(reference, false);
+        const bind = render(mesh, false);
+        const wrong = differing(gpu, cpu);
+        const control = differing(bind, cpu);
+        console.log(
+          `${effect.name}: ${wrong} of ${size * size} pixels differ from the CPU pose by > 0.03; the bind pose differs in ${control}`,
+        );
+        assert.ok(control > 0.01 * size * size, `${effect.name}: the bind pose looks like the posed subject`);
+        assert.ok(wrong <= 0.003 * size * size, `${effect.name}: ${wrong} pixels differ`);
+      } finally {
+        renderer.dispose();
+      }
+    });
+  }
+});
