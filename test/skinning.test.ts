@@ -10,6 +10,7 @@ import { join } from 'node:path';
 import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
+import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
 import { posedMesh } from '../src/scene/deformation.js';
 import { box, plane } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
@@ -366,6 +367,24 @@ describe('skinning', () => {
       renderer.dispose();
     }
   });
+});
+
+test('a deforming CSG primitive is refused, naming the shape and the solid', () => {
+  const { skeleton } = barSkeleton();
+  const solid = new CSGSubtraction(
+    new CSGPrimitive([new Shape(skinnedBar(4), { name: 'arm', skeleton })]),
+    new CSGPrimitive([new Shape(box({ size: 0.5 }), { name: 'hole' })]),
+    { name: 'carved' },
+  );
+  const renderer = new Renderer(device);
+  try {
+    assert.throws(
+      () => renderer.render(new Scene([solid]), camera),
+      /Shape "arm" deforms \(skinned\) and is a primitive of the CSG solid/,
+    );
+  } finally {
+    renderer.dispose();
+  }
 });
 
 function findShape(root: Scene, name: string): Shape {

@@ -61,6 +61,11 @@ class CSGDeclarations implements EffectDeclarations {
     this.shapes++;
     this.solid ??= csgSolidLabel(membership);
     refuseWithCSG(shape, engine, membership);
+    // The CSG library rasterises primitives with its own position-only programs.
+    if (shape.deforms)
+      throw new PassPlanningError(
+        `${shape.label()} deforms (${shape.skeleton ? 'skinned' : 'morph targets'}) and is a primitive of the CSG solid ${csgSolidLabel(membership)}, which draws its primitives as their meshes store them; bake the pose with posedMesh`,
+      );
     const alpha = (engine.mono('material')?.attribute as Material | undefined)?.alpha ?? 1;
     if (alpha < 1) this.transparentShapes++;
     this.solids.add(membership, {

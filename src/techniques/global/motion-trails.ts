@@ -46,7 +46,8 @@ export function drawMotionTrails(resources: RenderResources, input: MotionTrailI
   if (start.length !== end.length || !image.depthTexture) return 0;
   const moving = start
     .map((s, i) => ({ s, e: end[i]! }))
-    .filter(({ s, e }) => s.shape === e.shape && !sameMatrix(s.worldMatrix, e.worldMatrix));
+    // A deforming shape's trail would be swept from its stored mesh, not its pose: it gets none.
+    .filter(({ s, e }) => s.shape === e.shape && !s.shape.deforms && !sameMatrix(s.worldMatrix, e.worldMatrix));
   if (moving.length === 0) return 0;
   const { device } = resources;
   const { gl } = device;
