@@ -16,7 +16,8 @@ import { box, plane } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { Halo } from '../src/scene/halo.js';
 import { DirectionalLight } from '../src/scene/light.js';
-import type { Mesh } from '../src/scene/mesh.js';
+import { Mesh } from '../src/scene/mesh.js';
+import { Skeleton } from '../src/scene/skeleton.js';
 import { Scene } from '../src/scene/scene.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
@@ -385,6 +386,42 @@ test('a deforming CSG primitive is refused, naming the shape and the solid', () 
   } finally {
     renderer.dispose();
   }
+});
+
+test('bad skins, skeletons and weights are refused naming the mesh, shape or skeleton', () => {
+  const positions = [0, 0, 0, 1, 0, 0, 0, 1, 0];
+  assert.throws(
+    () => new Mesh({ name: 'tri', positions, skin: { joints: [0, 0, 0], weights: [1, 1, 1] } }),
+    /mesh "tri": skin joints has 3 values; expected 4 or 8 per vertex/,
+  );
+  assert.throws(
+    () => new Mesh({ name: 'tri', positions, skin: { joints: new Array(12).fill(0), weights: new Array(12).fill(0) } }),
+    /mesh "tri": vertex 0 has skin weights summing to 0/,
+  );
+  assert.throws(
+    () => new Mesh({ name: 'tri', positions, morphTargets: [{ positions: [0, 0, 0] }] }),
+    /mesh "tri": morph target 0 positions has 3 values; expected 3 per vertex \(9\)/,
+  );
+  const skinned = new Mesh({
+    name: 'tri',
+    positions,
+    skin: { joints: [0, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0], weights: [1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0] },
+    morphTargets: [{ positions: new Array(9).fill(0.1) }],
+  });
+  const two = new Skeleton({ name: 'short', joints: [new Transform(), new Transform()] });
+  assert.throws(
+    () => new Shape(skinned, { name: 'tri', skeleton: two }),
+    /Shape "tri".skeleton: Skeleton "short" has 2 joints, but mesh "tri" uses joint 2/,
+  );
+  const shape = new Shape(skinned, { name: 'tri' });
+  assert.throws(() => {
+    shape.morphWeights = [1, 2];
+  }, /Shape "tri": morphWeights has 2 values; the mesh has 1 morph targets/);
+  assert.throws(
+    () => new Skeleton({ name: 'loop', joints: [new Transform(), new Transform()], parents: [1, 0] }),
+    /Skeleton "loop".parents: joint 0 is its own ancestor/,
+  );
+  assert.throws(() => new Shape(box(), { skeleton: two }), /has no skin/);
 });
 
 function findShape(root: Scene, name: string): Shape {

@@ -37,19 +37,31 @@ function keepingBinding<T>(gl: WebGL2RenderingContext, upload: () => T): T {
   }
 }
 
+/** Per mesh, its features posed by a skeleton and without one: one object each, so a draw allocates none. */
+const featuresOfMesh = new WeakMap<
+  Mesh,
+  { skinned: DeformFeatures | undefined; unskinned: DeformFeatures | undefined }
+>();
+
 /** The features of `shape`'s draw, or undefined when it does not deform (then its programs have none). */
 export function deformFeaturesOf(shape: Shape): DeformFeatures | undefined {
   if (!shape.deforms) return undefined;
   const mesh = shape.geometry;
-  const targets = mesh.morphTargets;
-  const skinned = shape.skeleton !== undefined && mesh.skin !== undefined;
-  if (targets.length === 0 && !skinned) return undefined;
-  return {
-    morphTargets: targets.length,
-    morphNormals: targets.some((t) => t.normals !== undefined),
-    morphTangents: targets.some((t) => t.tangents !== undefined),
-    skinInfluences: skinned ? mesh.skin!.influences : 0,
-  };
+  let cached = featuresOfMesh.get(mesh);
+  if (!cached) {
+    const targets = mesh.morphTargets;
+    const morph = {
+      morphTargets: targets.length,
+      morphNormals: targets.some((t) => t.normals !== undefined),
+      morphTangents: targets.some((t) => t.tangents !== undefined),
+    };
+    cached = {
+      skinned: mesh.skin ? { ...morph, skinInfluences: mesh.skin.influences } : undefined,
+      unskinned: targets.length > 0 ? { ...morph, skinInfluences: 0 } : undefined,
+    };
+    featuresOfMesh.set(mesh, cached);
+  }
+  return shape.skeleton && cached.skinned ? cached.skinned : cached.unskinned;
 }
 
 /** Joint-matrix and morph-delta textures of one renderer. */
@@ -58,6 +70,8 @@ export class DeformationCache {
   private readonly morphs = new Map<Mesh, Entry<Mesh>>();
   /** float32 scratch of one skeleton's matrices. */
   private scratch = new Float32Array(0);
+  /** The morph weights padded to whole vec4s. */
+  private weights = new Float32Array(0);
 
   constructor(
     private readonly device: GLDevice,
@@ -76,9 +90,11 @@ export class DeformationCache {
       program.setTexture('uMorphDeltas', this.morphTexture(mesh, features).handle);
       program.setOne('uMorphVertexCount', mesh.vertexCount);
       const weights = shape.currentMorphWeights;
-      const packed = new Float32Array(4 * Math.ceil(weights.length / 4));
-      packed.set(weights);
-      program.setOne('uMorphWeights', packed);
+      const padded = 4 * Math.ceil(weights.length / 4);
+      if (this.weights.length !== padded) this.weights = new Float32Array(padded);
+      this.weights.fill(0);
+      this.weights.set(weights);
+      program.setOne('uMorphWeights', this.weights);
     }
     if (features.skinInfluences === 0) return 0;
     program.setTexture('uJointMatrices', this.jointTexture(shape.skeleton!).handle);
