@@ -15,7 +15,7 @@ import { posedMesh } from '../src/scene/deformation.js';
 import { box, plane } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { Halo } from '../src/scene/halo.js';
-import { DirectionalLight } from '../src/scene/light.js';
+import { DirectionalLight, PointLight } from '../src/scene/light.js';
 import { Mesh } from '../src/scene/mesh.js';
 import { Skeleton } from '../src/scene/skeleton.js';
 import { Scene } from '../src/scene/scene.js';
@@ -268,6 +268,49 @@ describe('skinning', () => {
       renderer.dispose();
       tracer.dispose();
     }
+  });
+
+  test("a skinned caster's cube-map shadow (point light) matches the CPU-posed caster's", () => {
+    const mesh = skinnedBar(8);
+    const { skeleton, joints } = barSkeleton();
+    bendBar(joints, 0.22);
+    const reference = posedMesh(mesh, skeleton, undefined);
+    const view = new PerspectiveCamera({ fovY: 1.1, near: 0.5, far: 60, position: [3, 9, 9], target: [0, 0, 0] });
+    const render = (arm: Shape) => {
+      const lamp = new PointLight({ position: [2.5, 6, 1.5], intensity: 40, shadow: { technique: 'shadow-map' } });
+      const scene = new Scene([
+        lamp,
+        new Group([new ShadowCasting({ light: lamp }), Transform.translate(0, 0.5, 0), arm]),
+        new Group([
+          new Shadowed({ light: lamp }),
+          Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+          new Shape(plane({ width: 14, height: 14 })),
+        ]),
+      ]);
+      const renderer = new Renderer(device);
+      try {
+        const image = renderLinear(device, renderer, scene, view, size, size);
+        assert.match(renderer.explain(), /ShadowMapTechnique/);
+        return image.data;
+      } finally {
+        renderer.dispose();
+      }
+    };
+    const gpu = render(new Shape(mesh, { skeleton }));
+    const cpu = render(new Shape(reference));
+    const bind = render(new Shape(mesh));
+    const differing = (a: Float32Array, b: Float32Array) => {
+      let n = 0;
+      for (let p = 0; p < a.length; p += 4) if (Math.abs(a[p]! - b[p]!) > 0.02 * Math.max(b[p]!, 0.05)) n++;
+      return n;
+    };
+    const wrong = differing(gpu, cpu);
+    const control = differing(bind, cpu);
+    console.log(
+      `cube-map shadow of a skinned caster: ${wrong} of ${size * size} pixels differ from the CPU pose; the bind pose differs in ${control}`,
+    );
+    assert.ok(control > 0.01 * size * size, 'the bind pose looks like the posed caster');
+    assert.ok(wrong <= 0.002 * size * size, `${wrong} pixels differ`);
   });
 
   test('moving a joint changes the shape, re-renders its shadow map, and keeps its bounds around the pose', () => {
