@@ -23,6 +23,8 @@ import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
+import { composeStandardProgram, type StandardFeatures, standardFeatureKey } from '../src/shaders/standard-program.js';
+import { deformFeaturesOf } from '../src/techniques/resources/deformation-cache.js';
 import { renderIdBuffer, type IdBuffer } from '../src/techniques/picking/id-pass.js';
 import { Picker } from '../src/techniques/picking/picking.js';
 import {
@@ -465,6 +467,40 @@ test('bad skins, skeletons and weights are refused naming the mesh, shape or ske
     /Skeleton "loop".parents: joint 0 is its own ancestor/,
   );
   assert.throws(() => new Shape(box(), { skeleton: two }), /has no skin/);
+});
+
+test('programs of shapes that do not deform hold no deformation code; those of deforming ones are keyed by it', () => {
+  const features: StandardFeatures = {
+    directionalLights: 1,
+    pointLights: 0,
+    spotLights: 0,
+    diffuseMap: false,
+    doubleSided: false,
+    output: 'srgb',
+    fragmentDepth: 'none',
+    opaque: true,
+    normals: true,
+    lighting: 'blinn-phong',
+    shadowMap: 'none',
+    shadowTapsPerSide: 1,
+    reflection: 'none',
+    normalMap: false,
+    clipFromObject: false,
+    shadowedLights: [],
+  };
+  const plain = composeStandardProgram(features);
+  assert.doesNotMatch(plain.vertex, /uJointMatrices|uMorphDeltas|aJoints0|gl_VertexID/);
+  const skinned = {
+    ...features,
+    deform: deformFeaturesOf(new Shape(skinnedBar(8), { skeleton: barSkeleton().skeleton }))!,
+  };
+  const morphed = { ...features, deform: deformFeaturesOf(new Shape(skinnedBar(4, true)))! };
+  assert.match(composeStandardProgram(skinned).vertex, /uJointMatrices/);
+  assert.match(composeStandardProgram(morphed).vertex, /uMorphDeltas/);
+  assert.equal(deformFeaturesOf(new Shape(box())), undefined);
+  assert.doesNotMatch(standardFeatureKey(features), /skin|morph/);
+  assert.ok(standardFeatureKey(skinned).endsWith(':skin8'), standardFeatureKey(skinned));
+  assert.ok(standardFeatureKey(morphed).endsWith(':morph2'), standardFeatureKey(morphed));
 });
 
 function findShape(root: Scene, name: string): Shape {
