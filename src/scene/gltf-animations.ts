@@ -7,19 +7,26 @@
  * and weights of shapes without morph targets.
  */
 import type { Document, Node as GLTFNode, Accessor as GLTFAccessor } from '@gltf-transform/core';
-import { type AnimationChannel, AnimationClip, AnimationError, type MorphWeightsTarget } from './animation-clip.js';
+import { type AnimationChannel, AnimationClip, AnimationError } from './animation-clip.js';
 import type { Interpolation } from './animation-sampler.js';
 import { GLTFImportError } from './gltf-errors.js';
 import { subjectOf } from './gltf-file.js';
-import type { Group } from './group.js';
-import { Shape } from './shape.js';
-import { Transform } from './transform.js';
+import type { Shape } from './shape.js';
+import type { Transform } from './transform.js';
 
-/** Every glTF animation of `document` as a clip on the imported `groups` (by node index). */
+/** What the import made of each glTF node, by node index: its Transform and its shapes. */
+export interface ImportedNodes {
+  /** The node's Transform; undefined for a node outside the imported scene. */
+  readonly transforms: readonly (Transform | undefined)[];
+  /** The node's shapes (one per primitive of its mesh), if it has a mesh. */
+  readonly shapes: readonly (readonly Shape[] | undefined)[];
+}
+
+/** Every glTF animation of `document` as a clip on the imported nodes. */
 export function importAnimations(
   document: Document,
   nodeIndex: ReadonlyMap<GLTFNode, number>,
-  groups: readonly (Group | undefined)[],
+  imported: ImportedNodes,
   warn: (message: string) => void,
 ): AnimationClip[] {
   return document
@@ -46,8 +53,9 @@ export function importAnimations(
         }
         if (!sampler || !input || !output)
           throw new GLTFImportError(`${subject} channels[${c}]`, 'has no sampler with input and output accessors');
-        const group = groups[nodeIndex.get(node) ?? -1];
-        if (!group) {
+        const index = nodeIndex.get(node) ?? -1;
+        const transform = imported.transforms[index];
+        if (!transform) {
           skip('the target node is not in the imported scene');
           continue;
         }
@@ -57,12 +65,7 @@ export function importAnimations(
           interpolation: sampler.getInterpolation() as Interpolation,
         };
         if (path === 'weights') {
-          const shapes = group.children.filter(
-            (child): child is Shape & MorphWeightsTarget =>
-              child instanceof Shape &&
-              'morphWeights' in child &&
-              (child as MorphWeightsTarget).morphWeights.length > 0,
-          );
+          const shapes = (imported.shapes[index] ?? []).filter((shape) => shape.morphWeights.length > 0);
           if (shapes.length === 0) {
             skip('morph weights of a node whose shapes have no morph targets');
             continue;
@@ -73,8 +76,7 @@ export function importAnimations(
           }
           continue;
         }
-        const transform = group.children[0];
-        if (!(transform instanceof Transform) || (path !== 'translation' && path !== 'rotation' && path !== 'scale')) {
+        if (path !== 'translation' && path !== 'rotation' && path !== 'scale') {
           skip(`the path ${JSON.stringify(path)} is unknown`);
           continue;
         }

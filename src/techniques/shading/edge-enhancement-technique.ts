@@ -33,6 +33,8 @@ import type { PassView } from '../core/pass-view.js';
 import { color, texture } from '../core/pass-declaration.js';
 import { PassPlanningError } from '../core/pass-planner.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
+import { deformFeaturesOf } from '../resources/deformation-cache.js';
+import { VertexStreams } from '../resources/mesh-buffers.js';
 
 const GEOMETRY = 'edge-enhancement:geometry';
 const DETECT = 'edge-enhancement:detect';
@@ -193,15 +195,18 @@ export class EdgeEnhancementTechnique extends Technique {
     doubleSided: boolean,
   ): void {
     const { resources } = this.services;
+    const deform = deformFeaturesOf(shape);
     const features: EdgeGeometryFeatures = {
       normals: shape.geometry.normals !== undefined,
       doubleSided,
       fragmentDepth: view.fragmentDepth,
+      ...(deform ? { deform } : {}),
     };
     const program = resources.programs.get(edgeGeometryProgramKey(features), () =>
       composeEdgeGeometryProgram(features),
     );
     program.use();
+    const skin = resources.deformations.bind(program, shape, deform);
     program.set({
       uProjection: view.projection,
       uFragmentDepth: view.fragmentDepthCoefficients,
@@ -215,7 +220,7 @@ export class EdgeEnhancementTechnique extends Technique {
       cull: { enabled: !doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' },
     });
     try {
-      resources.meshes.draw(shape.geometry);
+      resources.meshes.draw(shape.geometry, VertexStreams.all | skin);
     } finally {
       resources.device.state.pop();
     }

@@ -22,6 +22,7 @@ import { Shader } from './shader.js';
 import type { ShadingOptions } from './options.js';
 import { INSTANCE_FLOATS, VertexStreams } from '../resources/mesh-buffers.js';
 import type { Light } from '../../scene/light.js';
+import { deformFeaturesOf } from '../resources/deformation-cache.js';
 import type { Texture } from '../../scene/texture.js';
 import { srgbToLinear, type Color3 } from '../../scene/color.js';
 
@@ -155,6 +156,7 @@ export class StandardShader extends Shader {
     const lightNormal = bump ? normalMap?.lightNormal : undefined;
     // Only bumped draws bind tangents; they come from the mesh, or are generated where it has none (normals too).
     const meshes = bump ? this.resources.tangentMeshes : this.resources.meshes;
+    const deform = deformFeaturesOf(shape);
     const features: StandardFeatures = {
       directionalLights: lights.counts.directional,
       pointLights: lights.counts.point,
@@ -180,6 +182,7 @@ export class StandardShader extends Shader {
       ...(options.peel ? { depthPeel: true } : {}),
       ...(instances ? { instanced: true } : {}),
       ...(surface ? { surfaceModel: surface.model } : {}),
+      ...(deform ? { deform } : {}),
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => {
       assertLightUniformsFit(this.resources.device, shape, lights.counts);
@@ -233,6 +236,7 @@ export class StandardShader extends Shader {
       program.setTexture('uPeelDepth', options.peel.depth);
     }
     if (options.shadow) this.bindShadow(program, options.shadow, view, '');
+    const skin = this.resources.deformations.bind(program, shape, deform);
     const reflection = options.reflection;
     if (reflection) {
       program.set({ uReflectionBrightness: reflection.brightness, uReflectionTint: reflection.tint });
@@ -262,7 +266,8 @@ export class StandardShader extends Shader {
       const streams =
         (features.normals ? VertexStreams.normals : 0) |
         (features.diffuseMap || features.normalMap || surface?.model.readsUv ? VertexStreams.uvs : 0) |
-        (features.normalMap ? VertexStreams.tangents : 0);
+        (features.normalMap ? VertexStreams.tangents : 0) |
+        skin;
       if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count, streams);
       else meshes.draw(geometry, streams);
     } finally {
