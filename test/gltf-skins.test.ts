@@ -12,6 +12,7 @@ import { after, test } from 'node:test';
 import { Document, WebIO } from '@gltf-transform/core';
 import { mat4 } from 'gl-matrix';
 import { loadGLTF } from '../src/gltf-node.js';
+import { AnimationPlayer } from '../src/scene/animation-player.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { posedMesh } from '../src/scene/deformation.js';
@@ -28,7 +29,7 @@ const size = 192;
 const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.5, far: 40, position: [2.2, 3, 7.5], target: [0.2, 2.5, 0] });
 
 /** The bar as a glTF file: nodes root → armature → j0 → … → j7, and a skinned node "body" far away. */
-async function barFile(): Promise<Uint8Array> {
+async function barFile(animate = false): Promise<Uint8Array> {
   const source = skinnedBar(8);
   const doc = new Document();
   const buffer = doc.createBuffer();
@@ -93,6 +94,23 @@ async function barFile(): Promise<Uint8Array> {
   const root = doc.createNode('root').setTranslation([1, 0, 0]).addChild(armature);
   const body = doc.createNode('body').setMesh(mesh).setSkin(gltfSkin).setTranslation([100, 0, 0]).setWeights([1, 0.25]);
   doc.createScene('scene').addChild(root).addChild(body);
+  if (animate) {
+    // "bend": every joint turns 0 → 0.4 rad about z, and the body's weights go [1, 0.25] → [0, 1], over 2 s.
+    const times = accessor('SCALAR', Float32Array.from([0, 2]));
+    const bend = doc.createAnimation('bend');
+    const sampler = (output: Float32Array) =>
+      doc
+        .createAnimationSampler()
+        .setInput(times)
+        .setOutput(accessor(output.length === 8 ? 'VEC4' : 'SCALAR', output));
+    const turn = sampler(Float32Array.from([0, 0, 0, 1, 0, 0, Math.sin(0.2), Math.cos(0.2)]));
+    bend.addSampler(turn);
+    for (const joint of joints)
+      bend.addChannel(doc.createAnimationChannel().setTargetNode(joint).setTargetPath('rotation').setSampler(turn));
+    const weights = sampler(Float32Array.from([1, 0.25, 0, 1]));
+    bend.addSampler(weights);
+    bend.addChannel(doc.createAnimationChannel().setTargetNode(body).setTargetPath('weights').setSampler(weights));
+  }
   return new WebIO().writeBinary(doc);
 }
 
@@ -141,4 +159,45 @@ test('a glTF skin and morph targets are imported and posed through the joints’
   assert.ok(covered > 2000, `only ${covered} pixels covered`);
   assert.ok(differ <= 0.005 * covered, `${differ} pixels differ`);
   assert.ok(worst < 1e-3, `view depth differs by ${worst}`);
+});
+
+test('a glTF animation poses the imported skin through its joints and plays its morph weights', async () => {
+  const model = await loadGLTF(await barFile(true));
+  assert.ok(!model.warnings.some((w) => /not imported/.test(w)), `warnings: ${model.warnings.join('; ')}`);
+  const [clip] = model.animations;
+  assert.ok(clip, 'the animation is imported');
+  const shape = model.shapes.find((s) => s.name === 'body')!;
+  const player = new AnimationPlayer();
+  player.action(clip, { loop: 'once' }).play();
+  player.time = 1;
+  // Halfway: weights lerped, each joint turned 0.2 rad (slerp halfway).
+  const weights = [...shape.morphWeights];
+  assert.ok(Math.abs(weights[0]! - 0.5) < 1e-6 && Math.abs(weights[1]! - 0.625) < 1e-6, `weights ${weights}`);
+  const joint = shape.skeleton!.joints[3]!.matrix;
+  assert.ok(Math.abs(Math.atan2(joint[1]!, joint[0]!) - 0.2) < 1e-6, 'joint 3 is turned 0.2 rad');
+  const gpu = renderIdBuffer(device, new Scene([model.root]), camera, { width: size, height: size });
+  const cpu = renderIdBuffer(
+    device,
+    new Scene([
+      new Group([
+        Transform.translate(1, 0.5, 0),
+        new Shape(posedMesh(shape.geometry, shape.skeleton!, shape.morphWeights)),
+      ]),
+    ]),
+    camera,
+    { width: size, height: size },
+  );
+  const rest = renderIdBuffer(
+    device,
+    new Scene([new Group([Transform.translate(1, 0.5, 0), new Shape(shape.geometry)])]),
+    camera,
+    { width: size, height: size },
+  );
+  const coverageDiffers = (a: { ids: Int32Array }, b: { ids: Int32Array }) =>
+    a.ids.reduce((n, id, p) => n + (id >= 0 !== b.ids[p]! >= 0 ? 1 : 0), 0);
+  const off = coverageDiffers(gpu, cpu),
+    fromRest = coverageDiffers(gpu, rest);
+  console.log(`animated glTF skin at 1 s: ${off} px differ from the CPU pose, ${fromRest} from the rest pose`);
+  assert.ok(fromRest > 500, 'the animation moves the bar');
+  assert.ok(off <= 0.005 * gpu.ids.length, `${off} px differ from the CPU pose`);
 });

@@ -36,7 +36,7 @@ import {
 } from './depth-convention.js';
 import type { EffectExplanation, EffectModule } from './effect-module.js';
 import { explainRendered } from './explain.js';
-import { scopeChecks } from './scope-checks.js';
+
 import { routeFrame } from './frame-output.js';
 import type { Inspection } from './inspection.js';
 import type { ColorOutput } from './pass-view.js';
@@ -49,7 +49,7 @@ import {
 } from './renderer-options.js';
 import { SceneEvaluator } from './scene-evaluation.js';
 import { SHADOW_TEXTURE_UNITS } from './shape-drawing.js';
-import { type FrameDeclarations, inspectScene } from './scene-inspection.js';
+import { type FrameDeclarations, inspectScene, scopeChecks } from './scene-inspection.js';
 import type { FrameReport } from './technique-processor.js';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 

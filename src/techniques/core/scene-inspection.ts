@@ -2,11 +2,15 @@
  * The renderer's pre-inspection of a scene, in one traversal: world matrices,
  * lights and bounds; what each effect module finds; a refusal by name of effects whose
  * module the renderer lacks; and a check of every transform, so an overflow is blamed
- * on the node that causes it.
+ * on the node that causes it. And, when `explain()` asks, the likely mistakes of
+ * attribute scope.
  */
+import { Attribute } from '../../scene/attribute.js';
 import type { EffectModuleName } from '../../scene/effect-module-name.js';
 import { InvalidValueError } from '../../scene/errors.js';
+import { PlanarMirror } from '../../scene/mirror.js';
 import type { Scene } from '../../scene/scene.js';
+import type { Shape } from '../../scene/shape.js';
 import { Transform } from '../../scene/transform.js';
 import {
   type EffectDeclarations,
@@ -14,7 +18,7 @@ import {
   MissingEffectModuleError,
   type SceneDeclarations,
 } from './effect-module.js';
-import type { Engine } from './engine.js';
+import { Engine } from './engine.js';
 import { fitsFloat32, largestMagnitude } from './float32-range.js';
 import { type Inspection, inspect } from './inspection.js';
 
@@ -84,4 +88,49 @@ export function inspectScene(
   facts.peeledByModule = declarations.some((d) => d.peelsTransparency);
   for (const d of declarations) d.finish(inspection, facts);
   return { declared: { facts, modules: declarations }, inspection };
+}
+
+/*
+ * Likely mistakes of scope, for `explain()`: an attribute affects the shapes after
+ * it in its group, and nothing else, which is easy to get wrong in both directions —
+ * a light or `Mirrored` placed after the shapes it was meant for affects nothing, and
+ * a `PlanarMirror` at the top of a scene turns every shape after it into a mirror.
+ * The scene is walked once more only when `explain()` asks, so frames pay nothing.
+ */
+
+/** Names listed before "…" in a check's line. */
+const LISTED = 3;
+
+/** One line per likely mistake of attribute scope in `scene`, most telling first. */
+export function scopeChecks(scene: Scene): string[] {
+  const placed = new Set<Attribute>();
+  const reached = new Map<Attribute, Set<Shape>>();
+  new Engine().traverse(scene, {
+    leave(node) {
+      if (node instanceof Attribute) placed.add(node);
+    },
+    shape(shape, engine) {
+      for (const { attribute } of engine.activeAttributes()) {
+        const shapes = reached.get(attribute);
+        if (shapes) shapes.add(shape);
+        else reached.set(attribute, new Set([shape]));
+      }
+    },
+  });
+  const lines: string[] = [];
+  for (const attribute of placed) {
+    if (reached.has(attribute)) continue;
+    lines.push(
+      `check: ${attribute.label()} affects no shape; an attribute affects only the shapes after it in its group (move it before them)`,
+    );
+  }
+  for (const [attribute, shapes] of reached) {
+    if (!(attribute instanceof PlanarMirror) || shapes.size < 2) continue;
+    const names = [...shapes].slice(0, LISTED).map((s) => s.label());
+    const more = shapes.size > LISTED ? ', …' : '';
+    lines.push(
+      `check: ${attribute.label()} makes ${shapes.size} shapes mirrors (${names.join(', ')}${more}); if only its surface should reflect, put the mirror and that surface in a group of their own`,
+    );
+  }
+  return lines;
 }
