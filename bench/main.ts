@@ -6,6 +6,8 @@
  *
  * Flags: --quick (fewer frames), --scene NAME, --backend node|chromium, --skip-knobs (scenes only); --csg runs only
  * the CSG benchmark (bench/csg-bench.ts) and writes bench/results/csg.{json,md}, csg-scaling.svg;
+ * --skinning runs only the skinning benchmark (bench/skinning-bench.ts: animated skinned bars with a
+ * shadow against three.js in Chromium) and writes bench/results/skinning.{json,md};
  * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
  * bench/results/shadows.{json,md}; --mirrors runs only the mirror benchmark (bench/mirror-bench.ts) and
  * writes bench/results/mirrors.{json,md}; --transparency runs only the transparency benchmark
@@ -44,6 +46,7 @@ import type { Backend, BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from '
 import { markdownReport, peerRatios, ratioText, type BenchResults, type RunSettings } from './report.js';
 import { benchScene, benchScenes } from './scenes.js';
 import { writeShadowBench } from './shadow-bench.js';
+import { writeSkinningBench } from './skinning-bench.js';
 import { writeTransparencyBench } from './transparency-bench.js';
 
 const resultsDir = join(dirname(fileURLToPath(import.meta.url)), 'results');
@@ -58,6 +61,7 @@ const { values: flags } = parseArgs({
     'csg-exact': { type: 'boolean', default: false },
     'opencsg-scenes': { type: 'string' },
     shadows: { type: 'boolean', default: false },
+    skinning: { type: 'boolean', default: false },
     mirrors: { type: 'boolean', default: false },
     transparency: { type: 'boolean', default: false },
     global: { type: 'boolean', default: false },
@@ -105,6 +109,13 @@ if (flags.csg) {
 // The shadow benchmark alone (bench/shadow-bench.ts): 5–10 min with soft shadow maps, too long to join the default run.
 if (flags.shadows) {
   const files = await writeShadowBench(resultsDir, { quick: flags.quick, backends, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The skinning benchmark alone (bench/skinning-bench.ts): Chromium only, 1–3 min.
+if (flags.skinning) {
+  const files = await writeSkinningBench(resultsDir, { quick: flags.quick, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }
