@@ -103,7 +103,21 @@ test('a CSG tree whose normal form would explode is refused by name', () => {
     (error: unknown) =>
       error instanceof SceneError &&
       error.message.startsWith(`CSGIntersection "bomb": its normal form`) &&
+      error.message.includes('would hold 4.03e+8 literals') &&
       error.message.includes(String(MAX_NORMAL_FORM_LITERALS)),
   );
   console.log(`refused in ${(performance.now() - start).toFixed(0)} ms`);
+  // Shared operands: 200 primitives intersected, then 14 unions of the node with itself, each
+  // expanding it again: 200 × 2^14 literals, refused before any is built.
+  let shared: CSGOperand = new CSGPrimitive(placed(0));
+  for (let i = 1; i < 200; i++) shared = new CSGIntersection(shared, new CSGPrimitive(placed(i)));
+  for (let i = 0; i < 14; i++) shared = new CSGUnion(shared, shared, { name: i === 13 ? 'doubled' : undefined });
+  const at = performance.now();
+  assert.throws(
+    () => csgNormalForm(shared),
+    (error: unknown) =>
+      error instanceof SceneError && /^CSGUnion "doubled": .* would hold 3\.28e\+6 literals/.test(error.message),
+  );
+  const sharedMs = performance.now() - at;
+  console.log(`shared operands refused in ${sharedMs.toFixed(0)} ms`);
 });

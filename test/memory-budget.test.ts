@@ -63,7 +63,7 @@ function showAll(device: GLDevice, renderer: Renderer): number[] {
 const MiB = (bytes: number) => `${(bytes / 1024 / 1024).toFixed(1)} MiB`;
 
 describe('GPU memory budget', () => {
-  test(`${SCENES} different scenes stay within the budget plus one frame's own memory`, () => {
+  test(`${SCENES} different scenes stay within the budget plus the last four frames' own memory`, () => {
     const device = createHeadlessDevice(SIZE, SIZE);
     try {
       // One frame's working set: scene 0 (it has the ball) alone on a fresh renderer.
@@ -73,19 +73,20 @@ describe('GPU memory budget', () => {
       const aloneImage = device.readPixels();
       alone.dispose();
 
-      const unbounded = new Renderer(device, { gpuMemoryBudget: Number.MAX_SAFE_INTEGER });
+      const unbounded = new Renderer(device, { gpuMemoryBudget: Number.POSITIVE_INFINITY });
       const grown = Math.max(...showAll(device, unbounded));
       unbounded.dispose();
 
       const renderer = new Renderer(device, { gpuMemoryBudget: BUDGET });
       const bytes = showAll(device, renderer);
       const peak = Math.max(...bytes);
-      const bound = BUDGET + frameBytes;
+      // What the last four render() calls used is kept over budget (several views per animation frame).
+      const bound = BUDGET + 4 * frameBytes;
       console.log(
         `one frame ${MiB(frameBytes)}; ${SCENES} scenes without a budget peak at ${MiB(grown)}, with ${MiB(BUDGET)} at ${MiB(peak)} (bound ${MiB(bound)})`,
       );
       assert.ok(grown > bound, `the scenes must overflow the budget without it to prove anything (${MiB(grown)})`);
-      assert.ok(peak <= bound, `GPU memory ${MiB(peak)} exceeds the budget plus one frame, ${MiB(bound)}`);
+      assert.ok(peak <= bound, `GPU memory ${MiB(peak)} exceeds the budget plus four frames, ${MiB(bound)}`);
 
       // What was freed comes back: scene 0 again renders as it did alone.
       renderer.render(sceneNumber(0), camera);
@@ -96,9 +97,45 @@ describe('GPU memory budget', () => {
     }
   });
 
+  test('two views drawn in turn, together over the budget, do not upload each other again', () => {
+    const device = createHeadlessDevice(SIZE, SIZE);
+    try {
+      const renderer = new Renderer(device, { gpuMemoryBudget: 1.5 * 1024 * 1024 });
+      // Each view: a 512² texture (1.3 MiB with mipmaps) and a box of its own.
+      const view = (shade: number) =>
+        new Scene([
+          new AmbientLight({ intensity: 1 }),
+          new Texture({ width: 512, height: 512, data: new Uint8Array(512 * 512 * 4).fill(shade) }),
+          new Shape(box({ width: 1 + shade / 255 })),
+        ]);
+      const [a, b] = [view(90), view(180)];
+      const { gl } = device;
+      let created = 0;
+      const count = <F extends (...args: never[]) => unknown>(f: F): F =>
+        ((...args: Parameters<F>) => {
+          created++;
+          return f.apply(gl, args);
+        }) as F;
+      const originals = { createTexture: gl.createTexture, createBuffer: gl.createBuffer };
+      for (let i = 0; i < 3; i++) for (const scene of [a, b]) renderer.render(scene, camera);
+      gl.createTexture = count(originals.createTexture);
+      gl.createBuffer = count(originals.createBuffer);
+      try {
+        for (let i = 0; i < 10; i++) for (const scene of [a, b]) renderer.render(scene, camera);
+      } finally {
+        Object.assign(gl, originals);
+      }
+      console.log(`A, B, A, B … over a 1.5 MiB budget: ${created} textures and buffers created in 20 frames`);
+      assert.equal(created, 0, 'views drawn in turn re-uploaded each other');
+      renderer.dispose();
+    } finally {
+      device.dispose();
+    }
+  });
+
   test('a budget that is not a number of bytes is refused by name', () => {
     const device = createHeadlessDevice(8, 8);
-    for (const value of [-1, Number.NaN, Number.POSITIVE_INFINITY, '1GB'])
+    for (const value of [-1, Number.NaN, '1GB'])
       assert.throws(
         () => new Renderer(device, { gpuMemoryBudget: value as number }),
         (error: unknown) =>

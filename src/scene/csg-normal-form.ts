@@ -32,33 +32,64 @@ export const MAX_NORMAL_FORM_LITERALS = 1 << 20;
  * tree when the form would exceed `MAX_NORMAL_FORM_LITERALS`.
  */
 export function csgNormalForm(tree: CSGOperand): CSGProduct[] {
-  return products(tree)
+  // Counted first, by numbers, each shared subtree once: a tree that would explode is
+  // refused before any product is built.
+  const [, literals] = bottomUp<readonly [number, number]>(
+    tree,
+    () => [1, 1],
+    ([pa, la], [pb, lb], intersects) => (intersects ? [pa * pb, la * pb + lb * pa] : [pa + pb, la + lb]),
+    new Map(),
+  );
+  if (literals > MAX_NORMAL_FORM_LITERALS)
+    throw new SceneError(
+      `${tree.label()}: its normal form (a union of intersections of primitives) would hold ${literals.toExponential(2)} literals, more than ${MAX_NORMAL_FORM_LITERALS}; intersections of unions multiply the products: intersect fewer unions, or split the solid`,
+    );
+  return bottomUp<CSGLiteral[][]>(
+    tree,
+    (primitive, complemented) => [[{ primitive, complemented }]],
+    // A union appends its right operand's products to its left's, so a chain of unions stays linear.
+    (a, b, intersects) => {
+      if (intersects) return cross(a, b);
+      for (const q of b) a.push(q);
+      return a;
+    },
+  )
     .map(simplify)
     .filter((p): p is CSGProduct => p !== null);
 }
 
 /**
- * The products of `tree`, evaluated bottom-up over an explicit stack, so a tree of
- * any depth works; a union appends its right operand's products to its left's, so a
- * chain of unions stays linear.
+ * Evaluates `tree` bottom-up over an explicit stack, so a tree of any depth works:
+ * `leaf` gives a primitive's value, `combine` an operation's from its operands' and
+ * whether it intersects them (De Morgan: under a complement, union and intersection
+ * swap, and a subtraction's subtrahend is no longer complemented). With `memo`, a
+ * subtree shared by several operations is evaluated once.
  */
-function products(tree: CSGOperand): CSGLiteral[][] {
-  const results: CSGLiteral[][][] = [];
+function bottomUp<T>(
+  tree: CSGOperand,
+  leaf: (primitive: CSGPrimitive, complemented: boolean) => T,
+  combine: (left: T, right: T, intersects: boolean) => T,
+  memo?: Map<CSGOperand, [T | undefined, T | undefined]>,
+): T {
+  const results: T[] = [];
   const pending: { node: CSGOperand; complemented: boolean; expanded: boolean }[] = [
     { node: tree, complemented: false, expanded: false },
   ];
   while (pending.length > 0) {
     const top = pending.pop()!;
     const { node, complemented } = top;
-    if (!(node instanceof CSGOperation)) {
-      results.push([[{ primitive: node, complemented }]]);
+    const known = memo?.get(node)?.[+complemented];
+    if (known !== undefined) {
+      results.push(known);
       continue;
     }
-    // De Morgan: under a complement, union and intersection swap, and a subtraction's
-    // subtrahend is no longer complemented.
-    const rightComplemented = node.operator === 'subtraction' ? !complemented : complemented;
+    if (!(node instanceof CSGOperation)) {
+      results.push(remember(memo, node, complemented, leaf(node, complemented)));
+      continue;
+    }
     if (!top.expanded) {
       pending.push({ ...top, expanded: true });
+      const rightComplemented = node.operator === 'subtraction' ? !complemented : complemented;
       pending.push({ node: node.right, complemented: rightComplemented, expanded: false });
       pending.push({ node: node.left, complemented, expanded: false });
       continue;
@@ -66,36 +97,29 @@ function products(tree: CSGOperand): CSGLiteral[][] {
     const right = results.pop()!;
     const left = results.pop()!;
     const intersects = (node.operator === 'union') === complemented;
-    results.push(intersects ? cross(left, right, tree) : append(left, right, tree));
+    results.push(remember(memo, node, complemented, combine(left, right, intersects)));
   }
   return results[0]!;
 }
 
-function append(a: CSGLiteral[][], b: readonly CSGLiteral[][], tree: CSGOperand): CSGLiteral[][] {
-  for (const q of b) a.push(q);
-  checkSize(a, tree);
-  return a;
+function remember<T>(
+  memo: Map<CSGOperand, [T | undefined, T | undefined]> | undefined,
+  node: CSGOperand,
+  complemented: boolean,
+  value: T,
+): T {
+  if (memo) {
+    const entry = memo.get(node) ?? [undefined, undefined];
+    entry[+complemented] = value;
+    memo.set(node, entry);
+  }
+  return value;
 }
 
-function cross(a: readonly CSGLiteral[][], b: readonly CSGLiteral[][], tree: CSGOperand): CSGLiteral[][] {
-  let literals = 0;
-  for (const p of a) literals += p.length * b.length;
-  for (const q of b) literals += q.length * a.length;
-  if (literals > MAX_NORMAL_FORM_LITERALS) tooLarge(tree, literals);
+function cross(a: readonly CSGLiteral[][], b: readonly CSGLiteral[][]): CSGLiteral[][] {
   const out: CSGLiteral[][] = [];
   for (const p of a) for (const q of b) out.push([...p, ...q]);
   return out;
-}
-
-function checkSize(list: readonly CSGLiteral[][], tree: CSGOperand): void {
-  if (list.length <= MAX_NORMAL_FORM_LITERALS) return;
-  tooLarge(tree, list.length);
-}
-
-function tooLarge(tree: CSGOperand, literals: number): never {
-  throw new SceneError(
-    `${tree.label()}: its normal form (a union of intersections of primitives) would hold more than ${MAX_NORMAL_FORM_LITERALS} literals (at least ${literals}); intersections of unions multiply the products: intersect fewer unions, or split the solid`,
-  );
 }
 
 function simplify(product: readonly CSGLiteral[]): CSGProduct | null {

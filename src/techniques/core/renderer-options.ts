@@ -57,10 +57,12 @@ export interface CoreRendererOptions {
    * Bytes of GPU memory (counted as in `stats.gpuBytes`) above which the renderer
    * frees cached GPU copies that the last frame did not use — meshes, textures, shadow
    * maps, shadow volumes, edge buffers, environment cubes — those unused longest
-   * first, at the end of a frame. Default 512 MiB. Without a budget a copy is kept for
-   * 120 frames after its last use, so an application that shows many different
-   * scenes in turn holds every one of them for two seconds; with it, memory stays near
-   * the budget. What a frame uses is never freed, however large.
+   * first, at the end of a `render()`. Default 512 MiB; `Infinity` for none. Without a
+   * budget a copy is kept for 120 frames after its last use, so an application that
+   * shows many different scenes in turn holds every one of them for two seconds; with
+   * it, memory stays near the budget. What the last four `render()` calls used is never
+   * freed, however large, so several views per animation frame do not upload each
+   * other's copies again.
    */
   gpuMemoryBudget?: number;
 }

@@ -91,8 +91,8 @@ export class CoreRenderer {
     options: CoreRendererOptions = {},
   ) {
     const budget = options.gpuMemoryBudget ?? DEFAULT_GPU_MEMORY_BUDGET;
-    if (typeof budget !== 'number' || !(budget >= 0) || budget === Infinity)
-      invalid('CoreRenderer', 'gpuMemoryBudget', 'a number of bytes ≥ 0', budget);
+    if (typeof budget !== 'number' || !(budget >= 0))
+      invalid('CoreRenderer', 'gpuMemoryBudget', 'a number of bytes ≥ 0 (Infinity for none)', budget);
     this.resources = new RenderResources(device, budget);
     this.pool = new TargetPool(device);
     this.multiScene = new MultiSceneRenderer(this.resources, this.pool);

@@ -49,6 +49,13 @@ export interface ModuleCaches {
 
 /** Frames a mesh, texture or shadow map may go unused before its GPU copy is freed (about 2 s at 60 Hz). */
 const EVICT_AFTER_FRAMES = 120;
+/**
+ * Over budget, what the last frames used is still kept: an application that renders
+ * several views per animation frame (split screens, several canvases, an offscreen
+ * view then the screen) calls `render()` once per view, and freeing one view's copies
+ * for the next would upload them again every time.
+ */
+const KEEP_RECENT_FRAMES = 4;
 
 /** The caches and counters of one renderer. */
 export class RenderResources {
@@ -153,11 +160,15 @@ export class RenderResources {
   /**
    * Ends a frame: frees the cached copies no frame used for a while, and, while the
    * device holds more than the budget, those unused longest, in bands of halving age
-   * down to everything this frame did not use.
+   * down to everything the last `KEEP_RECENT_FRAMES` frames did not use.
    */
   endFrame(): void {
     this.evictUnusedSince(this.clock.frame - EVICT_AFTER_FRAMES, true);
-    for (let age = EVICT_AFTER_FRAMES / 2; age >= 1 && this.device.resources.byteSize() > this.memoryBudget; age >>= 1)
+    for (
+      let age = EVICT_AFTER_FRAMES / 2;
+      age >= KEEP_RECENT_FRAMES && this.device.resources.byteSize() > this.memoryBudget;
+      age >>= 1
+    )
       this.evictUnusedSince(this.clock.frame - age + 1, false);
     this.clock.frame++;
   }
