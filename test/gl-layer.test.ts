@@ -84,6 +84,33 @@ describe('render-state cache', () => {
     assert.equal(state.depth, 0);
   });
 
+  test('popKeepingCull leaves culling on for the next draw of a run, and any push, pop or flush restores it', () => {
+    const { gl, state } = device;
+    const draw = { cull: { enabled: true, face: 'back', frontFace: 'ccw' } } as const;
+    state.push({ depth: { test: true } });
+    state.push(draw);
+    state.popKeepingCull();
+    assert.equal(gl.isEnabled(gl.CULL_FACE), true, 'culling stays as the run left it');
+    assert.equal(state.current.cull.enabled, false, 'the state in effect is the popped-to one');
+    const before = state.changes;
+    state.push(draw);
+    assert.equal(state.changes, before, 'the next draw of the run sends no culling');
+    state.popKeepingCull();
+    state.flush();
+    assert.equal(gl.isEnabled(gl.CULL_FACE), false, 'flush sends what a draw without a push needs');
+    state.push(draw);
+    state.popKeepingCull();
+    state.push({ blend: { enabled: true } });
+    assert.equal(gl.isEnabled(gl.CULL_FACE), false, 'a push of other fields sends the culling in effect too');
+    state.pop();
+    state.push(draw);
+    state.popKeepingCull();
+    state.pop();
+    assert.equal(gl.isEnabled(gl.CULL_FACE), false, 'an ordinary pop restores culling');
+    assert.equal(gl.isEnabled(gl.DEPTH_TEST), false);
+    assert.equal(state.depth, 0);
+  });
+
   test('a pop without push is an error, not a silent leak', () => {
     assert.throws(() => device.state.pop(), RenderStateStackError);
   });

@@ -21,6 +21,8 @@ import {
 export class StateCache implements RenderStateStack {
   private readonly stack: RenderState[] = [];
   private applied: RenderState;
+  /** The face culling GL holds, which may lag behind `applied` after {@link popKeepingCull}. */
+  private sentCull: RenderState['cull'];
   private top: RenderState;
   private clipControl: ClipControlExtension | null | undefined;
   /** GL state calls sent since the counter was last reset (frame statistics). */
@@ -33,6 +35,7 @@ export class StateCache implements RenderStateStack {
   ) {
     this.top = defaultRenderState(width, height);
     this.applied = this.top;
+    this.sentCull = this.top.cull;
     this.sendAll(this.top);
   }
 
@@ -59,6 +62,25 @@ export class StateCache implements RenderStateStack {
     if (!previous) throw new RenderStateStackError('popState without a matching pushState');
     this.top = previous;
     this.send(this.top);
+  }
+
+  /**
+   * Restores the state before the matching push, as {@link pop} does, but leaves face
+   * culling as GL has it until the next push, pop or {@link flush}: a run of draws
+   * that each push the same culling sends it once instead of switching it on and off
+   * around every draw. Culling affects draw calls only, so callers that draw without
+   * pushing a state first call `flush` (mesh draws do).
+   */
+  popKeepingCull(): void {
+    const previous = this.stack.pop();
+    if (!previous) throw new RenderStateStackError('popState without a matching pushState');
+    this.top = previous;
+    this.send(this.top, true);
+  }
+
+  /** Sends the face culling a {@link popKeepingCull} left behind, if any. */
+  flush(): void {
+    if (this.sentCull !== this.top.cull) this.send(this.top);
   }
 
   /**
@@ -105,6 +127,7 @@ export class StateCache implements RenderStateStack {
     setCap(gl, gl.CULL_FACE, state.cull.enabled);
     gl.cullFace(cullFace(gl, state.cull.face));
     gl.frontFace(state.cull.frontFace === 'ccw' ? gl.CCW : gl.CW);
+    this.sentCull = state.cull;
     setCap(gl, gl.POLYGON_OFFSET_FILL, state.polygonOffset.enabled);
     gl.polygonOffset(state.polygonOffset.factor, state.polygonOffset.units);
     setCap(gl, gl.SCISSOR_TEST, state.scissor.enabled);
@@ -113,7 +136,7 @@ export class StateCache implements RenderStateStack {
     this.applied = state;
   }
 
-  private send(next: RenderState): void {
+  private send(next: RenderState, keepCull = false): void {
     const { gl } = this;
     const prev = this.applied;
     if (next.depth !== prev.depth) {
@@ -145,16 +168,18 @@ export class StateCache implements RenderStateStack {
       this.changes++;
     }
     if (next.blend !== prev.blend) this.sendBlend(next, prev);
-    if (next.cull !== prev.cull) {
-      if (next.cull.enabled !== prev.cull.enabled) this.cap(gl.CULL_FACE, next.cull.enabled);
-      if (next.cull.face !== prev.cull.face) {
+    const sent = this.sentCull;
+    if (!keepCull && next.cull !== sent) {
+      if (next.cull.enabled !== sent.enabled) this.cap(gl.CULL_FACE, next.cull.enabled);
+      if (next.cull.face !== sent.face) {
         gl.cullFace(cullFace(gl, next.cull.face));
         this.changes++;
       }
-      if (next.cull.frontFace !== prev.cull.frontFace) {
+      if (next.cull.frontFace !== sent.frontFace) {
         gl.frontFace(next.cull.frontFace === 'ccw' ? gl.CCW : gl.CW);
         this.changes++;
       }
+      this.sentCull = next.cull;
     }
     if (next.polygonOffset !== prev.polygonOffset) {
       const p = next.polygonOffset;

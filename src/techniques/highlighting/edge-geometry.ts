@@ -97,6 +97,7 @@ export class EdgeGeometryCache {
     const entry = this.get(mesh);
     if (entry.count === 0) return 0;
     const { gl } = this.device;
+    this.device.state.flush();
     entry.vao.bind();
     gl.drawArraysInstanced(gl.TRIANGLES, 0, EDGE_QUAD_VERTICES, entry.count);
     gl.bindVertexArray(null);

@@ -85,12 +85,14 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
 }
 
 /**
- * Binds the VAO of `streams` and issues the draw call. The VAO stays bound, so a run of
+ * Binds the VAO of `streams` and issues the draw call, with the face culling of the
+ * state in effect (see `StateCache.popKeepingCull`). The VAO stays bound, so a run of
  * mesh draws binds one VAO per draw and unbinds none: code that draws without a VAO of
  * its own binds null first, and index buffers are uploaded with none bound (GpuBuffer).
  */
 export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers, streams: number = VertexStreams.all): void {
   const { gl } = device;
+  device.state.flush();
   vertexArray(device, entry, streams).bind();
   if (entry.indexType !== null) gl.drawElements(gl.TRIANGLES, entry.count, entry.indexType, 0);
   else gl.drawArrays(gl.TRIANGLES, 0, entry.count);
@@ -169,6 +171,7 @@ export class MeshBufferCache {
     if (!this.instances?.alive)
       this.instances = new GpuBuffer(this.device, 'vertex', matrices, `instance matrices${this.suffix}`);
     else this.instances.upload(matrices);
+    this.device.state.flush();
     vao.bind();
     gl.bindBuffer(gl.ARRAY_BUFFER, this.instances.handle);
     const stride = INSTANCE_FLOATS * 4;

@@ -35,6 +35,36 @@ function linear3(out: Float64Array, color: Color3): Float64Array {
   return out;
 }
 
+const fragmentDepthCode = { none: 0, 'linear-in-w': 1, logarithmic: 2 } as const;
+const lightingCode = { 'blinn-phong': 0, toon: 1, gooch: 2, hatching: 3 } as const;
+const shadowMapCode = { none: 0, '2d': 1, cube: 2, soft: 3 } as const;
+const reflectionCode = { none: 0, cube: 1, screen: 2, surface: 3 } as const;
+
+/**
+ * The features of a draw without merged shadows or a surface model as one number
+ * (what {@link standardFeatureKey} spells out, digit by digit), or -1 where a light
+ * count does not fit its digit. `flags` holds the boolean features as bits.
+ */
+function featureCode(
+  counts: { readonly directional: number; readonly point: number; readonly spot: number },
+  options: ShadingOptions,
+  view: PassView,
+  lighting: StandardFeatures['lighting'],
+  reflection: StandardFeatures['reflection'],
+  flags: number,
+): number {
+  if (counts.directional > 63 || counts.point > 63 || counts.spot > 63) return -1;
+  let code = counts.directional;
+  code = code * 64 + counts.point;
+  code = code * 64 + counts.spot;
+  code = code * 8 + (options.shadow?.tapsPerSide ?? 1);
+  code = code * 4 + shadowMapCode[options.shadow?.kind ?? 'none'];
+  code = code * 4 + reflectionCode[reflection];
+  code = code * 4 + lightingCode[lighting];
+  code = code * 4 + fragmentDepthCode[view.fragmentDepth];
+  return code * 1024 + flags;
+}
+
 /** A light of the item whose shadow lookup is merged into the full-shading program. */
 interface ShadowedViewLight {
   readonly light: ViewLight;
@@ -74,14 +104,18 @@ export interface SurfaceModelDraw {
 /** Draws draw items with the standard program for their feature set. */
 export class StandardShader extends Shader {
   private readonly packed = new WeakMap<readonly ViewLight[], LightUniforms>();
+  /**
+   * Programs by {@link featureCode}, for draws without merged shadows or a surface
+   * model: a number is found without building and hashing the feature key per draw.
+   */
+  private readonly byCode = new Map<number, GpuProgram>();
+  /** Materials' linear colours by their (frozen) sRGB colour, decoded once. */
+  private readonly linearColors = new WeakMap<Color3, Float64Array>();
   /** Per-draw values computed into these, so that a steady frame allocates nothing per draw. */
   private readonly scratch = {
     normalMatrix64: new Float64Array(9),
     modelView32: new Float32Array(16),
     normalMatrix32: new Float32Array(9),
-    diffuse: new Float64Array(3),
-    specular: new Float64Array(3),
-    emissive: new Float64Array(3),
   };
 
   constructor(
@@ -140,35 +174,61 @@ export class StandardShader extends Shader {
     const bump = normalMap && geometry.uvs ? this.resources.textures.get(normalMap.texture) : null;
     // Only bumped draws bind tangents; they come from the mesh, or are generated where it has none (normals too).
     const meshes = bump ? this.resources.tangentMeshes : this.resources.meshes;
-    const features: StandardFeatures = {
-      directionalLights: lights.counts.directional,
-      pointLights: lights.counts.point,
-      spotLights: lights.counts.spot,
-      diffuseMap: texture !== null,
-      doubleSided: material.doubleSided || options.csg !== undefined,
-      output: view.output,
-      fragmentDepth: view.fragmentDepth,
-      opaque: options.opaque,
-      lighting: this.lighting,
-      normals: geometry.normals !== undefined || meshes === this.resources.tangentMeshes,
-      normalMap: bump !== null,
-      clipFromObject: options.csg !== undefined,
-      shadowMap: options.shadow?.kind ?? 'none',
-      shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
-      reflection: options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none',
-      shadowedLights: shadowed.map(({ light, lookup }) => ({
-        light: light.kind as 'directional' | 'point' | 'spot',
-        map: lookup.kind,
-        tapsPerSide: lookup.tapsPerSide,
-      })),
-      ...(options.peel ? { depthPeel: true } : {}),
-      ...(instances ? { instanced: true } : {}),
-      ...(surface ? { surfaceModel: surface.model } : {}),
-    };
-    const program = this.resources.programs.get(standardFeatureKey(features), () => {
-      assertLightUniformsFit(this.resources.device, shape, lights.counts);
-      return composeStandardProgram(features, options.shadow?.chunks ?? shadowed[0]?.lookup.chunks);
-    });
+    const normals = geometry.normals !== undefined || meshes === this.resources.tangentMeshes;
+    const reflectionKind = options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none';
+    const doubleSided = material.doubleSided || options.csg !== undefined;
+    const code =
+      shadowed.length === 0 && !surface
+        ? featureCode(
+            lights.counts,
+            options,
+            view,
+            this.lighting,
+            reflectionKind,
+            (texture ? 1 : 0) |
+              (doubleSided ? 2 : 0) |
+              (view.output === 'srgb' ? 4 : 0) |
+              (options.opaque ? 8 : 0) |
+              (normals ? 16 : 0) |
+              (bump ? 32 : 0) |
+              (options.csg ? 64 : 0) |
+              (options.peel ? 128 : 0) |
+              (instances ? 256 : 0),
+          )
+        : -1;
+    let program = code >= 0 ? this.byCode.get(code) : undefined;
+    if (!program?.alive) {
+      const features: StandardFeatures = {
+        directionalLights: lights.counts.directional,
+        pointLights: lights.counts.point,
+        spotLights: lights.counts.spot,
+        diffuseMap: texture !== null,
+        doubleSided,
+        output: view.output,
+        fragmentDepth: view.fragmentDepth,
+        opaque: options.opaque,
+        lighting: this.lighting,
+        normals,
+        normalMap: bump !== null,
+        clipFromObject: options.csg !== undefined,
+        shadowMap: options.shadow?.kind ?? 'none',
+        shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
+        reflection: reflectionKind,
+        shadowedLights: shadowed.map(({ light, lookup }) => ({
+          light: light.kind as 'directional' | 'point' | 'spot',
+          map: lookup.kind,
+          tapsPerSide: lookup.tapsPerSide,
+        })),
+        ...(options.peel ? { depthPeel: true } : {}),
+        ...(instances ? { instanced: true } : {}),
+        ...(surface ? { surfaceModel: surface.model } : {}),
+      };
+      program = this.resources.programs.get(standardFeatureKey(features), () => {
+        assertLightUniformsFit(this.resources.device, shape, lights.counts);
+        return composeStandardProgram(features, options.shadow?.chunks ?? shadowed[0]?.lookup.chunks);
+      });
+      if (code >= 0) this.byCode.set(code, program);
+    }
     program.use();
     const single = options.singleLight !== undefined;
     const scratch = this.scratch;
@@ -186,10 +246,10 @@ export class StandardShader extends Shader {
     program.setOne('uProjection', view.projection);
     program.setOne('uOrthographic', view.camera.orthographic);
     program.setOne('uFragmentDepth', view.fragmentDepthCoefficients);
-    program.setOne('uDiffuse', linear3(scratch.diffuse, material.diffuse));
-    program.setOne('uSpecular', linear3(scratch.specular, material.specular));
+    program.setOne('uDiffuse', this.linear(material.diffuse));
+    program.setOne('uSpecular', this.linear(material.specular));
     program.setOne('uShininess', material.shininess);
-    program.setOne('uEmissive', single ? noLight : linear3(scratch.emissive, material.emissive));
+    program.setOne('uEmissive', single ? noLight : this.linear(material.emissive));
     program.setOne('uAlpha', material.alpha);
     program.set(uniforms);
     if (surface) {
@@ -237,15 +297,23 @@ export class StandardShader extends Shader {
     try {
       // The streams the program reads (USE_NORMALS, USE_UV, USE_NORMAL_MAP), and no others.
       const streams =
-        (features.normals ? VertexStreams.normals : 0) |
-        (features.diffuseMap || features.normalMap || surface?.model.readsUv ? VertexStreams.uvs : 0) |
-        (features.normalMap ? VertexStreams.tangents : 0);
+        (normals ? VertexStreams.normals : 0) |
+        (texture || bump || surface?.model.readsUv ? VertexStreams.uvs : 0) |
+        (bump ? VertexStreams.tangents : 0);
       if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count, streams);
       else meshes.draw(geometry, streams);
     } finally {
-      device.state.pop();
+      // The next draw most often pushes the same culling.
+      device.state.popKeepingCull();
     }
     this.resources.countDraw(geometry.triangleCount * (instances?.count ?? 1));
+  }
+
+  /** `color`'s linear values; a material's colours are frozen, so each is decoded once. */
+  private linear(color: Color3): Float64Array {
+    let linear = this.linearColors.get(color);
+    if (!linear) this.linearColors.set(color, (linear = linear3(new Float64Array(3), color)));
+    return linear;
   }
 
   private bindShadow(program: GpuProgram, lookup: ShadowMapLookup, view: PassView, suffix: string): void {

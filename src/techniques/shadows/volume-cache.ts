@@ -56,6 +56,7 @@ export class ShadowVolumeCache {
     entry.lastUsed = this.clock.frame;
     if (entry.vertexCount > 0) {
       const { gl } = this.device;
+      this.device.state.flush();
       entry.vao.bind();
       gl.drawArrays(gl.TRIANGLES, 0, entry.vertexCount);
       gl.bindVertexArray(null);

@@ -256,6 +256,7 @@ export class AlternativeTechnique extends Technique {
       writeMask: 0,
     };
     const fullscreen = () => {
+      device.state.flush();
       gl.bindVertexArray(null);
       gl.drawArrays(gl.TRIANGLES, 0, 3);
       resources.countDraw(1);
