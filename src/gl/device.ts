@@ -50,6 +50,8 @@ export class GLDevice implements ResourceOwner {
   readonly resources = new ResourceRegistry();
   /** The render-state cache; techniques change GL state only through it. */
   readonly state: StateCache;
+  /** @inheritdoc */
+  boundProgram: WebGLProgram | null | undefined = undefined;
   private caps: Capabilities;
 
   constructor(
@@ -140,6 +142,7 @@ export class GLDevice implements ResourceOwner {
     this.context = gl;
     this.lostFlag = false;
     this.epochCount++;
+    this.boundProgram = undefined;
     this.caps = detectCapabilities(gl);
     this.state.rebind(gl);
     const [w, h] = this.host.size();

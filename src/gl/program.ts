@@ -40,6 +40,12 @@ export class GpuProgram extends GpuResource {
     /** The fragment shader's GLSL. */
     readonly fragmentSource: string,
     label = 'program',
+    /**
+     * Whether `use()` skips the GL call when this program is the one bound last (see
+     * `ResourceOwner.boundProgram`). Programs used by code that restores the bound
+     * program behind their back (the CSG library's state snapshot) leave it false.
+     */
+    private readonly cachedBinding = false,
   ) {
     super(owner, 'program', label);
     const { gl } = owner;
@@ -80,6 +86,7 @@ export class GpuProgram extends GpuResource {
     gl.useProgram(program);
     for (const [name, u] of this.textureUnits) gl.uniform1i(this.uniforms.get(name)!.location, u);
     gl.useProgram(null);
+    owner.boundProgram = null;
   }
 
   /** Whether the program uses a uniform (the compiler drops unused ones). */
@@ -87,10 +94,13 @@ export class GpuProgram extends GpuResource {
     return this.uniforms.has(name);
   }
 
-  /** Binds the program. */
+  /** Binds the program; nothing is sent when it is the one this class bound last. */
   use(): void {
     this.assertAlive();
-    this.owner.gl.useProgram(this.handle);
+    const { owner } = this;
+    if (this.cachedBinding && owner.boundProgram === this.handle) return;
+    owner.gl.useProgram(this.handle);
+    owner.boundProgram = this.cachedBinding ? this.handle : undefined;
   }
 
   /**
@@ -129,6 +139,7 @@ export class GpuProgram extends GpuResource {
   }
 
   protected release(gl: WebGL2RenderingContext): void {
+    if (this.owner.boundProgram === this.handle) this.owner.boundProgram = undefined;
     gl.deleteProgram(this.handle);
   }
 }

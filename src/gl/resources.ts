@@ -11,6 +11,12 @@ export interface ResourceOwner {
   readonly resources: ResourceRegistry;
   /** Incremented by every context restore; resources of an older epoch are dead. */
   readonly epoch: number;
+  /**
+   * The program `GpuProgram.use()` last bound on this context, so binding it again
+   * sends nothing; undefined when unknown. Code that binds programs otherwise (or
+   * restores a bound program) sets it to undefined.
+   */
+  boundProgram?: WebGLProgram | null | undefined;
 }
 
 /**

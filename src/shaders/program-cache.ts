@@ -40,7 +40,7 @@ export class ProgramCache {
 /** Compiles a composed program; a compile error names the chunk of each offending line. */
 export function compileComposed(device: GLDevice, composed: ComposedProgram): GpuProgram {
   try {
-    return new GpuProgram(device, composed.vertex, composed.fragment, composed.key);
+    return new GpuProgram(device, composed.vertex, composed.fragment, composed.key, true);
   } catch (error) {
     if (!(error instanceof ShaderCompileError) || !error.source) throw error;
     const chunks = error.source === composed.vertex ? composed.vertexChunks : composed.fragmentChunks;

@@ -150,6 +150,8 @@ export class CoreRenderer {
   private renderFrame(scene: Scene, camera: Camera, options: RenderOptions): void {
     const { device } = this;
     if (device.lost) return;
+    // Code outside the renderer may have bound programs of its own since the last frame.
+    device.boundProgram = undefined;
     let { declared, inspection } = this.inspect(scene);
     // Motion blur poses the scene between sub-frames: each pose is inspected anew.
     let inspected = scene.deepVersion();

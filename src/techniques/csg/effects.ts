@@ -183,7 +183,7 @@ class CSGCasterSolids implements CasterSolids {
         this.resources.device,
         product.map((p) => csgPrimitive(p, transform(p.entries[0]!.worldMatrix), this.resources)),
       );
-      if (shadeEqual)
+      if (shadeEqual) {
         shadeCSG(this.resources.device, () => {
           for (const p of product)
             shadeEqual(
@@ -191,6 +191,9 @@ class CSGCasterSolids implements CasterSolids {
               p.entries.map((e) => e.shape),
             );
         });
+        // The library restores the program bound before it, behind the program cache's back.
+        this.resources.device.boundProgram = undefined;
+      }
     }
   }
 }

@@ -182,6 +182,8 @@ export class CSGTechnique extends Technique implements PeeledSolids {
           }
         }
       });
+      // The library restores the program bound before it, behind the program cache's back.
+      this.services.resources.device.boundProgram = undefined;
       pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
     }
   }
@@ -328,6 +330,7 @@ function drawProducts(
         }
       }
     });
+    device.boundProgram = undefined;
     pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
   }
 }
