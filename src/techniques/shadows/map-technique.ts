@@ -51,6 +51,10 @@ export class ShadowMapTechnique extends Technique {
   private lightPass = '';
   private restore: { framebuffer: WebGLFramebuffer | null; clearDepth: number } | null = null;
   private pushed = false;
+  private readonly scratch = {
+    modelViewProjection64: new Float64Array(16) as unknown as mat4,
+    modelViewProjection32: new Float32Array(16),
+  };
 
   private widthPass = '';
   /** CSG casters met in the current map pass (made by csgEffects), or null when no caster is part of a CSG solid. */
@@ -299,9 +303,12 @@ export class ShadowMapTechnique extends Technique {
     const program = resources.programs.get(shadowDepthProgramKey(soft), () => composeShadowDepthProgram(soft));
     program.use();
     const view = frustum.kind === 'cube' ? frustum.faceViews[face]! : frustum.view;
-    program.set({
-      uLightModelViewProjection: Float32Array.from(lightModelViewProjection(frustum, view, engine.worldMatrix)),
-    });
+    // Into scratch arrays: a map re-rendered every frame allocates nothing per caster.
+    const { modelViewProjection64, modelViewProjection32 } = this.scratch;
+    mat4.multiply(modelViewProjection64, view, engine.worldMatrix);
+    mat4.multiply(modelViewProjection64, frustum.projection, modelViewProjection64);
+    modelViewProjection32.set(modelViewProjection64);
+    program.setOne('uLightModelViewProjection', modelViewProjection32);
     if (soft && frustum.kind === '2d') {
       program.set({
         uLightModelView: Float32Array.from(
