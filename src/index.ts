@@ -103,6 +103,11 @@ export {
   type ToneMappingOptions,
 } from './scene/image-filters.js';
 export {
+  EnvironmentLight,
+  type EnvironmentLightOptions,
+  type EquirectangularImage,
+} from './scene/environment-light.js';
+export {
   AmbientLight,
   DirectionalLight,
   type DirectionalLightOptions,

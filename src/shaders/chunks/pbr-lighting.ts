@@ -29,6 +29,17 @@ uniform sampler2D uEmissiveMap;
 #ifdef PBR_ALPHA_CUTOFF
 uniform float uAlphaCutoff;
 #endif
+#ifdef PBR_ENVIRONMENT
+// An environment light, prefiltered (see shaders/environment-prefilter-programs.ts).
+uniform samplerCube uEnvironmentSpecular;
+uniform samplerCube uEnvironmentIrradiance;
+uniform sampler2D uEnvironmentBrdf;
+// Its tint times intensity, linear.
+uniform vec3 uEnvironmentScale;
+uniform mat3 uEnvironmentFromView;
+uniform float uEnvironmentMaxLevel;
+uniform float uEnvironmentBrdfSize;
+#endif
 
 // The fragment's surface, set once by prepareSurface() for every light term.
 float pbrMetallic;
@@ -92,7 +103,13 @@ vec2 environmentBrdf(float nv, float roughness) {
 
 vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
   float nv = max(dot(n, v), 1e-4);
-  vec2 ab = environmentBrdf(nv, sqrt(pbrAlpha));
+  float roughness = sqrt(pbrAlpha);
+#ifdef PBR_ENVIRONMENT
+  // The table of this BRDF, sampled at texel centres (cos(n, v) across, roughness up).
+  vec2 ab = texture(uEnvironmentBrdf, (vec2(nv, roughness) * (uEnvironmentBrdfSize - 1.0) + 0.5) / uEnvironmentBrdfSize).rg;
+#else
+  vec2 ab = environmentBrdf(nv, roughness);
+#endif
   vec3 f0 = mix(vec3(0.04), baseColor, pbrMetallic);
   // Multiple scattering (Fdez-Agüera 2019): the energy single scattering loses returns.
   vec3 singleScattering = f0 * ab.x + ab.y;
@@ -101,6 +118,15 @@ vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
   vec3 multipleScattering = lost * singleScattering * averageFresnel / (1.0 - lost * averageFresnel);
   vec3 specular = singleScattering + multipleScattering;
   vec3 diffuse = baseColor * (1.0 - pbrMetallic) * (1.0 - specular);
-  return uAmbient * (diffuse + specular) * pbrOcclusion + pbrEmitted;
+  vec3 color = uAmbient * (diffuse + specular);
+#ifdef PBR_ENVIRONMENT
+  // Split sum: the prefiltered radiance along the reflected ray carries single
+  // scattering; multiple scattering and the diffuse lobe take the irradiance.
+  vec3 r = uEnvironmentFromView * reflect(-v, n);
+  vec3 prefiltered = textureLod(uEnvironmentSpecular, r, roughness * uEnvironmentMaxLevel).rgb;
+  vec3 irradiance = texture(uEnvironmentIrradiance, uEnvironmentFromView * n).rgb;
+  color += uEnvironmentScale * (singleScattering * prefiltered + (multipleScattering + diffuse) * irradiance);
+#endif
+  return color * pbrOcclusion + pbrEmitted;
 }
 `;

@@ -6,6 +6,7 @@ import type { GLDevice } from '../../gl/device.js';
 import { ProgramCache } from '../../shaders/program-cache.js';
 import type { EdgeGeometryCache } from '../highlighting/edge-geometry.js';
 import type { EnvironmentMapCache } from '../mirrors/environment-map-cache.js';
+import type { EnvironmentLightingCache } from '../shading/environment-lighting.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
@@ -44,6 +45,8 @@ export interface ModuleCaches {
   readonly edges: EdgeGeometryCache;
   /** Dynamic cube maps of environment mirrors. */
   readonly environmentMaps: EnvironmentMapCache;
+  /** Prefiltered environment lights (image-based lighting). */
+  readonly environmentLighting: EnvironmentLightingCache;
 }
 
 /** Frames a mesh, texture or shadow map may go unused before its GPU copy is freed (about 2 s at 60 Hz). */

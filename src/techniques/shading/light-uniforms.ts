@@ -1,5 +1,6 @@
 import { mat4, vec3 } from 'gl-matrix';
 import { srgbToLinear } from '../../scene/color.js';
+import { EnvironmentLight } from '../../scene/environment-light.js';
 import { AmbientLight, DirectionalLight, PointLight, SpotLight, type Light } from '../../scene/light.js';
 import { float32Vector } from '../core/float32-range.js';
 
@@ -72,6 +73,9 @@ export function viewLight(light: Light, frame: mat4, view: mat4): ViewLight {
   );
   const frameView = mat4.multiply(new Float64Array(16), view, frame);
   if (light instanceof AmbientLight) return { kind: 'ambient', light, radiance };
+  // Shadings without image-based lighting take an environment as its mean radiance.
+  if (light instanceof EnvironmentLight)
+    return { kind: 'ambient', light, radiance: radiance.map((x, c) => x * light.meanRadiance[c]!) as vec3 };
   if (light instanceof DirectionalLight) {
     return { kind: 'directional', light, radiance, direction: transformDirection(frameView, light.direction, light) };
   }

@@ -6,11 +6,15 @@
  * shade it as they shade the standard surface.
  */
 import type { UniformValue } from '../../gl/program.js';
+import { srgbToLinear } from '../../scene/color.js';
+import { EnvironmentLight } from '../../scene/environment-light.js';
 import type { PBRShading } from '../../scene/pbr-shading.js';
 import { pbrLightingChunk } from '../../shaders/chunks/pbr-lighting.js';
 import type { SurfaceModel } from '../../shaders/standard-program.js';
 import type { DrawItem } from '../core/draw-item.js';
-import type { PassView } from '../core/pass-view.js';
+import { type PassView, viewToWorldRotation } from '../core/pass-view.js';
+import { BRDF_TABLE_SIZE, SPECULAR_LEVELS } from './environment-lighting.js';
+import type { ViewLight } from './light-uniforms.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import type { ShadingOptions } from './options.js';
 import { StandardShader, type SurfaceNormalMap } from './standard-shader.js';
@@ -21,13 +25,14 @@ interface PBRVariant {
   readonly occlusionMap: boolean;
   readonly emissiveMap: boolean;
   readonly alphaCutoff: boolean;
+  readonly environment: boolean;
 }
 
 const models = new Map<string, SurfaceModel>();
 
 /** The lighting model of a variant, made once per variant. */
 function pbrModel(v: PBRVariant): SurfaceModel {
-  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}`;
+  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}${v.environment ? '-env' : ''}`;
   let model = models.get(key);
   if (!model) {
     model = {
@@ -38,6 +43,7 @@ function pbrModel(v: PBRVariant): SurfaceModel {
         PBR_OCCLUSION_MAP: v.occlusionMap,
         PBR_EMISSIVE_MAP: v.emissiveMap,
         PBR_ALPHA_CUTOFF: v.alphaCutoff,
+        PBR_ENVIRONMENT: v.environment,
       },
       readsUv: v.metallicRoughnessMap || v.occlusionMap || v.emissiveMap,
     };
@@ -50,16 +56,26 @@ const noUniforms: Record<string, UniformValue> = {};
 
 /** Evaluates `PBRShading`. */
 export class PBRShader extends StandardShader {
-  private readonly textures: [string, WebGLTexture][] = [];
+  private readonly textures: [string, WebGLTexture, GLenum?][] = [];
   private readonly surface: {
     model: SurfaceModel;
     uniforms: Record<string, UniformValue>;
-    textures: readonly (readonly [string, WebGLTexture])[];
+    textures: readonly (readonly [string, WebGLTexture, GLenum?])[];
   } = {
-    model: pbrModel({ metallicRoughnessMap: false, occlusionMap: false, emissiveMap: false, alphaCutoff: false }),
+    model: pbrModel({
+      metallicRoughnessMap: false,
+      occlusionMap: false,
+      emissiveMap: false,
+      alphaCutoff: false,
+      environment: false,
+    }),
     uniforms: {},
     textures: this.textures,
   };
+  /** The ambient lights other than the environment, summed. */
+  private readonly ambient = new Float32Array(3);
+  /** The environment's tint times intensity, linear. */
+  private readonly environmentScale = new Float32Array(3);
   /** The normal map as the standard program takes it, made again only when the attribute's changes. */
   private normalMap: SurfaceNormalMap | undefined;
 
@@ -99,11 +115,16 @@ export class PBRShader extends StandardShader {
     uniforms.uEmissiveStrength = a.emissiveStrength;
     uniforms.uOcclusionStrength = a.occlusionStrength;
     uniforms.uAlphaCutoff = a.alphaCutoff ?? 0;
+    // Image-based light only where ambient light goes: the full-shading pass.
+    const environment = options.singleLight ? undefined : item.lights.find(isEnvironment);
+    if (environment) this.bindEnvironment(environment, item, view);
+    else if ('uAmbient' in uniforms) delete uniforms.uAmbient;
     this.surface.model = pbrModel({
       metallicRoughnessMap: metallicRoughness !== null,
       occlusionMap: occlusion !== null,
       emissiveMap: emissive !== null,
       alphaCutoff: a.alphaCutoff !== undefined,
+      environment: environment !== undefined,
     });
     const normalMap = a.map('normalMap');
     if (!normalMap) this.normalMap = undefined;
@@ -111,4 +132,33 @@ export class PBRShader extends StandardShader {
       this.normalMap = { texture: normalMap, strength: a.normalScale };
     this.draw(item, view, options, noUniforms, this.normalMap, undefined, this.surface);
   }
+
+  /** The environment's maps and scale; the ambient uniform keeps only the other ambient lights. */
+  private bindEnvironment(environment: ViewLight & { light: EnvironmentLight }, item: DrawItem, view: PassView): void {
+    const light = environment.light;
+    const maps = this.res.cache('environmentLighting').get(light);
+    const { gl } = this.res.device;
+    this.textures.push(
+      ['uEnvironmentSpecular', maps.specular, gl.TEXTURE_CUBE_MAP],
+      ['uEnvironmentIrradiance', maps.irradiance, gl.TEXTURE_CUBE_MAP],
+      ['uEnvironmentBrdf', maps.brdfTable],
+    );
+    const ambient = this.ambient;
+    ambient.fill(0);
+    for (const l of item.lights) {
+      if (l.kind === 'ambient' && !isEnvironment(l)) for (let c = 0; c < 3; c++) ambient[c]! += l.radiance[c]!;
+    }
+    const uniforms = this.surface.uniforms;
+    uniforms.uAmbient = ambient;
+    const scale = this.environmentScale;
+    for (let c = 0; c < 3; c++) scale[c] = srgbToLinear(light.color[c]!) * light.intensity;
+    uniforms.uEnvironmentScale = scale;
+    uniforms.uEnvironmentFromView = viewToWorldRotation(view);
+    uniforms.uEnvironmentMaxLevel = SPECULAR_LEVELS - 1;
+    uniforms.uEnvironmentBrdfSize = BRDF_TABLE_SIZE;
+  }
+}
+
+function isEnvironment(l: ViewLight): l is ViewLight & { light: EnvironmentLight } {
+  return l.light instanceof EnvironmentLight;
 }

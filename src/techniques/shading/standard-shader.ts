@@ -67,8 +67,8 @@ export interface SurfaceModelDraw {
   readonly model: SurfaceModel;
   /** Its uniforms. */
   readonly uniforms: Record<string, UniformValue>;
-  /** Its 2D textures by sampler uniform. */
-  readonly textures: readonly (readonly [uniform: string, texture: WebGLTexture])[];
+  /** Its textures by sampler uniform, 2D unless a target is given. */
+  readonly textures: readonly (readonly [uniform: string, texture: WebGLTexture, target?: GLenum])[];
 }
 
 /** Draws draw items with the standard program for their feature set. */
@@ -194,7 +194,7 @@ export class StandardShader extends Shader {
     program.set(uniforms);
     if (surface) {
       program.set(surface.uniforms);
-      for (const [name, handle] of surface.textures) program.setTexture(name, handle);
+      for (const [name, handle, target] of surface.textures) program.setTexture(name, handle, target);
     }
     // A mirroring transform (negative determinant) flips the winding of front faces,
     // also a reflected camera's (a mirror pass's view), and the sense of n x t.

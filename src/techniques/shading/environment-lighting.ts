@@ -1,0 +1,320 @@
+/**
+ * The prefiltered maps of environment lights, made on the GPU when an environment
+ * first lights a frame and again when its version changes (a new image, cube size),
+ * freed when no frame used them for a while: a specular cube whose mip levels hold the
+ * environment convolved with GGX lobes of rising roughness, an irradiance cube, and
+ * the split-sum table of the BRDF (one per renderer, shared by all environments).
+ */
+import type { GLDevice } from '../../gl/device.js';
+import { DeviceLimitError, GLError } from '../../gl/errors.js';
+import { GpuResource } from '../../gl/resources.js';
+import type { EnvironmentLight } from '../../scene/environment-light.js';
+import {
+  composePrefilterProgram,
+  IRRADIANCE_SIZE,
+  type PrefilterStep,
+  prefilterProgramKey,
+} from '../../shaders/environment-prefilter-programs.js';
+import type { GpuProgram } from '../../gl/program.js';
+import type { ProgramCache } from '../../shaders/program-cache.js';
+
+/** Texels per side of the BRDF table (cos(n, v) across, roughness up). */
+export const BRDF_TABLE_SIZE = 32;
+/** Roughness levels of the specular cube: level k holds roughness k / (levels − 1). */
+export const SPECULAR_LEVELS = 6;
+
+/** A float texture (cube or 2D) the prefilter renders into. */
+class PrefilterTexture extends GpuResource {
+  readonly handle: WebGLTexture;
+
+  constructor(
+    owner: GLDevice,
+    readonly target: GLenum,
+    size: number,
+    levels: number,
+    label: string,
+  ) {
+    super(owner, 'texture', label);
+    const { gl } = owner;
+    const handle = gl.createTexture();
+    if (!handle) {
+      this.abandon();
+      throw new GLError(`could not create texture "${label}"`);
+    }
+    this.handle = handle;
+    gl.bindTexture(target, handle);
+    gl.texStorage2D(target, levels, gl.RGBA16F, size, size);
+    gl.texParameteri(target, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+    gl.texParameteri(target, gl.TEXTURE_MIN_FILTER, levels > 1 ? gl.LINEAR_MIPMAP_LINEAR : gl.LINEAR);
+    gl.texParameteri(target, gl.TEXTURE_MAX_LEVEL, levels - 1);
+    for (const wrap of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R])
+      gl.texParameteri(target, wrap, gl.CLAMP_TO_EDGE);
+    gl.bindTexture(target, null);
+    let bytes = 0;
+    for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * 8;
+    this.byteSize = bytes * (target === gl.TEXTURE_CUBE_MAP ? 6 : 1);
+  }
+
+  protected release(gl: WebGL2RenderingContext): void {
+    gl.deleteTexture(this.handle);
+  }
+}
+
+/** The uploaded environment image (RGBA16F with mipmaps, repeating in longitude). */
+class EquirectangularTexture extends GpuResource {
+  readonly handle: WebGLTexture;
+
+  constructor(owner: GLDevice, light: EnvironmentLight) {
+    super(owner, 'texture', `${light.label()} image`);
+    const { gl } = owner;
+    const { width, height, data } = light.equirectangular;
+    const handle = gl.createTexture();
+    if (!handle) {
+      this.abandon();
+      throw new GLError(`could not create the texture of ${light.label()}`);
+    }
+    this.handle = handle;
+    const rgba = data.length === width * height * 4 ? data : expandToRgba(data, width * height);
+    gl.bindTexture(gl.TEXTURE_2D, handle);
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA16F, width, height, 0, gl.RGBA, gl.FLOAT, rgba);
+    gl.generateMipmap(gl.TEXTURE_2D);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.REPEAT);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+    gl.bindTexture(gl.TEXTURE_2D, null);
+    this.byteSize = width * height * 8;
+  }
+
+  protected release(gl: WebGL2RenderingContext): void {
+    gl.deleteTexture(this.handle);
+  }
+}
+
+function expandToRgba(rgb: Float32Array, texels: number): Float32Array {
+  const out = new Float32Array(texels * 4);
+  for (let i = 0; i < texels; i++) {
+    out[4 * i] = rgb[3 * i]!;
+    out[4 * i + 1] = rgb[3 * i + 1]!;
+    out[4 * i + 2] = rgb[3 * i + 2]!;
+    out[4 * i + 3] = 1;
+  }
+  return out;
+}
+
+/** The prefiltered maps of one environment. */
+export interface PrefilteredEnvironment {
+  /** Specular cube: level k is the environment convolved for roughness k / (SPECULAR_LEVELS − 1). */
+  readonly specular: WebGLTexture;
+  /** Cosine-weighted mean radiance around each normal (irradiance / π). */
+  readonly irradiance: WebGLTexture;
+  /** The BRDF's split-sum scale (red) and bias (green) of f0, by cos(n, v) and roughness. */
+  readonly brdfTable: WebGLTexture;
+}
+
+interface Entry {
+  readonly version: number;
+  readonly specular: PrefilterTexture;
+  readonly irradiance: PrefilterTexture;
+  lastUsed: number;
+}
+
+/** Prefiltered environments by light. */
+export class EnvironmentLightingCache {
+  private readonly entries = new Map<EnvironmentLight, Entry>();
+  private table: PrefilterTexture | undefined;
+  /** Environments prefiltered so far. */
+  renders = 0;
+
+  constructor(
+    private readonly device: GLDevice,
+    private readonly clock: { readonly frame: number },
+    private readonly programs: ProgramCache,
+  ) {}
+
+  /** The maps of `light`, prefiltered now when missing or out of date. */
+  get(light: EnvironmentLight): PrefilteredEnvironment {
+    const { frame } = this.clock;
+    let entry = this.entries.get(light);
+    if (!entry || entry.version !== light.version || !entry.specular.alive || !entry.irradiance.alive) {
+      if (entry) this.free(entry);
+      entry = this.prefilter(light);
+      this.entries.set(light, entry);
+    }
+    entry.lastUsed = frame;
+    return { specular: entry.specular.handle, irradiance: entry.irradiance.handle, brdfTable: this.brdfTable() };
+  }
+
+  /** Frees the maps of environments no frame has used since `frame`. */
+  evictUnusedSince(frame: number): void {
+    for (const [light, entry] of this.entries) {
+      if (entry.lastUsed < frame) {
+        this.free(entry);
+        this.entries.delete(light);
+      }
+    }
+  }
+
+  /** Forgets every environment's maps; each is prefiltered again when next used. */
+  invalidate(): void {
+    for (const entry of this.entries.values()) this.free(entry);
+    this.entries.clear();
+  }
+
+  /** Frees every map. */
+  dispose(): void {
+    this.invalidate();
+    this.table?.dispose();
+    this.table = undefined;
+  }
+
+  private free(entry: Entry): void {
+    entry.specular.dispose();
+    entry.irradiance.dispose();
+  }
+
+  private brdfTable(): WebGLTexture {
+    if (this.table?.alive) return this.table.handle;
+    const { device } = this;
+    const table = new PrefilterTexture(device, device.gl.TEXTURE_2D, BRDF_TABLE_SIZE, 1, 'split-sum BRDF table');
+    this.render(table, 'brdf-table', BRDF_TABLE_SIZE, () => {}, [{ face: -1, level: 0 }]);
+    this.table = table;
+    return table.handle;
+  }
+
+  private prefilter(light: EnvironmentLight): Entry {
+    const { device } = this;
+    const { gl } = device;
+    if (!device.capabilities.floatRenderTargets) {
+      throw new DeviceLimitError(
+        light.label(),
+        'EXT_color_buffer_float',
+        'is prefiltered into half-float cube maps, which this context cannot render to',
+      );
+    }
+    const size = light.cubeSize;
+    const maxLevel = Math.log2(size);
+    const image = new EquirectangularTexture(device, light);
+    const radiance = new PrefilterTexture(device, gl.TEXTURE_CUBE_MAP, size, maxLevel + 1, `${light.label()} radiance`);
+    const specular = new PrefilterTexture(
+      device,
+      gl.TEXTURE_CUBE_MAP,
+      size,
+      SPECULAR_LEVELS,
+      `${light.label()} specular`,
+    );
+    const irradiance = new PrefilterTexture(
+      device,
+      gl.TEXTURE_CUBE_MAP,
+      IRRADIANCE_SIZE,
+      1,
+      `${light.label()} irradiance`,
+    );
+    try {
+      const faces = (level: number) => [0, 1, 2, 3, 4, 5].map((face) => ({ face, level }));
+      const { width } = light.equirectangular;
+      // The image's level whose texels are about as wide as a cube texel (a quarter turn per face).
+      const lod = Math.max(0, Math.log2(width / (4 * size)));
+      this.render(
+        radiance,
+        'equirectangular-to-cube',
+        size,
+        (program) => {
+          program.set({ uLod: lod });
+          program.setTexture('uEquirectangular', image.handle);
+        },
+        faces(0),
+      );
+      gl.bindTexture(gl.TEXTURE_CUBE_MAP, radiance.handle);
+      gl.generateMipmap(gl.TEXTURE_CUBE_MAP);
+      for (let level = 0; level < SPECULAR_LEVELS; level++) {
+        const roughness = level / (SPECULAR_LEVELS - 1);
+        this.render(
+          specular,
+          'specular',
+          size,
+          (program) => {
+            program.set({
+              uRoughness: roughness,
+              uTexelSolidAngle: (4 * Math.PI) / (6 * size * size),
+              // Level 0 (a mirror) reads the source texel for texel.
+              uMaxSourceLevel: level === 0 ? 0 : maxLevel,
+            });
+            program.setTexture('uRadiance', radiance.handle, gl.TEXTURE_CUBE_MAP);
+          },
+          faces(level),
+        );
+      }
+      this.render(
+        irradiance,
+        'irradiance',
+        IRRADIANCE_SIZE,
+        (program) => {
+          program.set({ uSourceLevel: Math.max(0, maxLevel - Math.log2(IRRADIANCE_SIZE)) });
+          program.setTexture('uRadiance', radiance.handle, gl.TEXTURE_CUBE_MAP);
+        },
+        faces(0),
+      );
+    } catch (error) {
+      specular.dispose();
+      irradiance.dispose();
+      throw error;
+    } finally {
+      image.dispose();
+      radiance.dispose();
+    }
+    this.renders++;
+    return { version: light.version, specular, irradiance, lastUsed: this.clock.frame };
+  }
+
+  /** Draws `step` into each face and level of `target` (face −1: a 2D texture). */
+  private render(
+    target: PrefilterTexture,
+    step: PrefilterStep,
+    size: number,
+    bind: (program: GpuProgram) => void,
+    views: readonly { face: number; level: number }[],
+  ): void {
+    const { device } = this;
+    const { gl } = device;
+    const program = this.programs.get(prefilterProgramKey(step), () => composePrefilterProgram(step));
+    const bound = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+    const framebuffer = gl.createFramebuffer();
+    if (!framebuffer) throw new GLError(`could not create a framebuffer to prefilter "${target.label}"`);
+    try {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+      gl.bindVertexArray(null);
+      program.use();
+      bind(program);
+      for (const { face, level } of views) {
+        const levelSize = Math.max(1, size >> level);
+        const faceTarget = face < 0 ? gl.TEXTURE_2D : gl.TEXTURE_CUBE_MAP_POSITIVE_X + face;
+        gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, faceTarget, target.handle, level);
+        const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
+        if (status !== gl.FRAMEBUFFER_COMPLETE)
+          throw new GLError(
+            `prefiltering "${target.label}": face ${face} level ${level} is incomplete (0x${status.toString(16)})`,
+          );
+        device.state.push({
+          depth: { test: false, write: false },
+          stencil: { test: false },
+          blend: { enabled: false },
+          cull: { enabled: false },
+          colorMask: [true, true, true, true],
+          scissor: { enabled: false },
+          viewport: [0, 0, levelSize, levelSize],
+        });
+        try {
+          program.set({ uFace: Math.max(face, 0), uSize: levelSize });
+          gl.drawArrays(gl.TRIANGLES, 0, 3);
+        } finally {
+          device.state.pop();
+        }
+      }
+    } finally {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, bound);
+      gl.deleteFramebuffer(framebuffer);
+    }
+  }
+}
