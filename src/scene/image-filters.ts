@@ -104,13 +104,16 @@ export class DepthEdgesFilter extends GlobalEffect {
 }
 
 /** Tone-mapping curves. */
-export type ToneMappingOperator = 'aces' | 'reinhard';
+export type ToneMappingOperator = 'aces' | 'reinhard' | 'agx' | 'neutral';
 
 /** Options of `ToneMapping`. */
 export interface ToneMappingOptions extends NodeOptions {
   /**
    * `aces` (default): Narkowicz's fit of the ACES filmic curve; `reinhard`: x / (1 + x)
-   * on each channel.
+   * on each channel; `agx`: Sobotka's AgX with Wrensch's polynomial fit of its base
+   * contrast (bright colours desaturate toward white instead of skewing hue);
+   * `neutral`: Khronos's PBR Neutral, which leaves colours below 0.76 as they are
+   * (apart from a small offset in the darks), so base colours render true.
    */
   operator?: ToneMappingOperator;
   /** Factor on the linear radiance before the curve, > 0; default 1. */
@@ -129,7 +132,7 @@ export class ToneMapping extends GlobalEffect {
   constructor(options: ToneMappingOptions = {}) {
     super(options);
     knownOptions(this, options, ['name', 'operator', 'exposure']);
-    this.#operator = oneOf(this, 'operator', options.operator ?? 'aces', ['aces', 'reinhard']);
+    this.#operator = oneOf(this, 'operator', options.operator ?? 'aces', ['aces', 'reinhard', 'agx', 'neutral']);
     this.#exposure = positiveNumber(this, 'exposure', options.exposure ?? 1);
   }
 

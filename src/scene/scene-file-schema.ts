@@ -215,7 +215,7 @@ const values: Record<string, JsonObject> = {
   'blur.radius': positive('blur radius in pixels'),
   'depth-edges.color': color4('line colour'),
   threshold: nonNegative('depth jump that makes a line'),
-  operator: choice('tone-mapping operator', ['aces', 'reinhard']),
+  operator: choice('tone-mapping operator', ['aces', 'reinhard', 'agx', 'neutral']),
   exposure: positive('exposure factor'),
 };
 

@@ -17,6 +17,8 @@ export type GlobalEffectProgram =
   | 'depth-edges'
   | 'tone-map-aces'
   | 'tone-map-reinhard'
+  | 'tone-map-agx'
+  | 'tone-map-neutral'
   | 'depth-of-field';
 
 /** Most taps of the image-based depth of field. */
@@ -153,6 +155,59 @@ void main() {
   vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
   vec3 x = c.a > 0.0 ? c.rgb / c.a * uExposure : vec3(0.0);
   fragColor = vec4(x / (1.0 + x) * c.a, c.a);
+}
+`,
+  'tone-map-agx': /* glsl */ `
+uniform sampler2D uSource;
+uniform float uExposure;
+out vec4 fragColor;
+// AgX (Troy Sobotka): into the AgX working space, a log2 encoding of 16.5 stops, the
+// base contrast curve (Benjamin Wrensch's sixth-order fit), back out and to linear.
+const mat3 agxInset = mat3(
+  0.842479062253094, 0.0423282422610123, 0.0423756549057051,
+  0.0784335999999992, 0.878468636469772, 0.0784336,
+  0.0792237451477643, 0.0791661274605434, 0.879142973793104);
+const mat3 agxOutset = mat3(
+  1.19687900512017, -0.0528968517574562, -0.0529716355144438,
+  -0.0980208811401368, 1.15190312990417, -0.0980434501171241,
+  -0.0990297440797205, -0.0989611768448433, 1.15107367264116);
+const float agxMinEv = -12.47393;
+const float agxMaxEv = 4.026069;
+void main() {
+  vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
+  vec3 x = c.a > 0.0 ? c.rgb / c.a * uExposure : vec3(0.0);
+  vec3 v = agxInset * x;
+  v = (clamp(log2(max(v, vec3(1e-10))), agxMinEv, agxMaxEv) - agxMinEv) / (agxMaxEv - agxMinEv);
+  vec3 v2 = v * v;
+  vec3 v4 = v2 * v2;
+  v = 15.5 * v4 * v2 - 40.14 * v4 * v + 31.96 * v4 - 6.868 * v2 * v + 0.4298 * v2 + 0.1191 * v - 0.00232;
+  // The curve's output is display-encoded with a 2.2 power: decoded to linear here, the present encodes it.
+  vec3 y = clamp(pow(max(agxOutset * v, vec3(0.0)), vec3(2.2)), 0.0, 1.0);
+  fragColor = vec4(y * c.a, c.a);
+}
+`,
+  'tone-map-neutral': /* glsl */ `
+uniform sampler2D uSource;
+uniform float uExposure;
+out vec4 fragColor;
+// Khronos PBR Neutral: an offset in the darks, then the peak channel compressed above
+// 0.76 and the colour desaturated toward the compressed peak.
+void main() {
+  vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
+  vec3 x = c.a > 0.0 ? c.rgb / c.a * uExposure : vec3(0.0);
+  const float start = 0.76;
+  const float desaturation = 0.15;
+  float low = min(x.r, min(x.g, x.b));
+  x -= low < 0.08 ? low - 6.25 * low * low : 0.04;
+  float peak = max(x.r, max(x.g, x.b));
+  if (peak >= start) {
+    float d = 1.0 - start;
+    float compressed = 1.0 - d * d / (peak + d - start);
+    x *= compressed / peak;
+    float g = 1.0 - 1.0 / (desaturation * (peak - compressed) + 1.0);
+    x = mix(x, vec3(compressed), g);
+  }
+  fragColor = vec4(clamp(x, 0.0, 1.0) * c.a, c.a);
 }
 `,
   'depth-of-field': /* glsl */ `

@@ -10,7 +10,20 @@ import type { UniformValue } from '../../gl/program.js';
 import { DepthOfField } from '../../scene/accumulation-effects.js';
 import type { Camera } from '../../scene/camera.js';
 import type { GlobalEffect } from '../../scene/global-effects.js';
-import { BlurFilter, DepthEdgesFilter, SharpenFilter, ToneMapping } from '../../scene/image-filters.js';
+import {
+  BlurFilter,
+  DepthEdgesFilter,
+  SharpenFilter,
+  ToneMapping,
+  type ToneMappingOperator,
+} from '../../scene/image-filters.js';
+
+const toneCurveNames: Record<ToneMappingOperator, string> = {
+  aces: 'ACES (Narkowicz fit)',
+  reinhard: 'Reinhard',
+  agx: 'AgX (Wrensch fit)',
+  neutral: 'Khronos PBR Neutral',
+};
 import { DOF_TAPS } from '../../shaders/global-effect-programs.js';
 import type { DepthConvention } from '../core/depth-convention.js';
 import { drawEffectPass } from './pass.js';
@@ -96,14 +109,8 @@ export function applyImageFilter(
     return `unsharp mask, amount ${effect.amount}, 3x3 binomial blur`;
   }
   if (effect instanceof ToneMapping) {
-    drawEffectPass(
-      resources,
-      effect.operator === 'aces' ? 'tone-map-aces' : 'tone-map-reinhard',
-      into,
-      { uExposure: effect.exposure },
-      { uSource: image },
-    );
-    return `${effect.operator === 'aces' ? 'ACES (Narkowicz fit)' : 'Reinhard'} curve after exposure x${effect.exposure}`;
+    drawEffectPass(resources, `tone-map-${effect.operator}`, into, { uExposure: effect.exposure }, { uSource: image });
+    return `${toneCurveNames[effect.operator]} curve after exposure x${effect.exposure}`;
   }
   if (!depth) throw new Error(`${effect.label()}: no depth texture reached the filter`);
   if (effect instanceof DepthEdgesFilter) {
