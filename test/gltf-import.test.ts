@@ -887,7 +887,7 @@ describe('glTF import: bad input is refused by name', () => {
   test('a line primitive names the mesh and primitive; an index out of range too', async () => {
     await refused(
       await io.writeBinary(lineDoc()),
-      /^meshes\[0\] "fence" primitives\[0\]: has mode 1 \(LINES\); effectgraph draws triangle lists only/,
+      /^meshes\[0\] "fence" primitives\[0\]: has mode 1 \(LINES\); effectgraph draws triangles only/,
     );
     const doc = singleNodeDoc('n', (d, node) => {
       const { mesh, prim } = quad(d, 'broken');

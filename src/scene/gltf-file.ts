@@ -17,6 +17,7 @@ export const SUPPORTED_GLTF_EXTENSIONS: readonly string[] = [
   'KHR_lights_punctual',
   'KHR_materials_emissive_strength',
   'KHR_mesh_quantization',
+  'KHR_texture_transform',
 ];
 
 const GLB_MAGIC = 0x46546c67;

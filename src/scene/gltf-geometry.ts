@@ -2,19 +2,17 @@
  * glTF mesh primitives as effectgraph meshes: positions, normals, one uv set and
  * tangents read through the accessors (any component type, normalised integers
  * decoded, sparse accessors resolved by the reader), indices of any index type.
- * Only triangle lists: strips, fans, lines and points are refused by name.
+ * Triangle strips and fans become lists (gltf-primitive-modes.ts); lines and points are refused by name.
  */
 import type { Accessor, Primitive } from '@gltf-transform/core';
 import { GeometryError } from './errors.js';
 import { GLTFImportError } from './gltf-errors.js';
+import { assertTriangleMode, triangleListIndices } from './gltf-primitive-modes.js';
+import { applyUvTransform, type UvTransform } from './gltf-texture-transform.js';
 import { Mesh } from './mesh.js';
 
 /** How normals are made for a primitive that has none. */
 export type MissingNormals = 'flat' | 'smooth';
-
-/** glTF primitive modes by number, for messages. */
-const MODE_NAMES = ['POINTS', 'LINES', 'LINE_LOOP', 'LINE_STRIP', 'TRIANGLES', 'TRIANGLE_STRIP', 'TRIANGLE_FAN'];
-const TRIANGLES = 4;
 
 /** What the importer needs to make one primitive's mesh. */
 export interface PrimitiveSource {
@@ -25,6 +23,8 @@ export interface PrimitiveSource {
   readonly name: string;
   /** The TEXCOORD_n set the primitive's textures use; undefined when it has no textures. */
   readonly uvSet: number | undefined;
+  /** KHR_texture_transform applied to the uvs (absent: none). */
+  readonly uvTransform?: UvTransform;
   readonly missingNormals: MissingNormals;
 }
 
@@ -57,16 +57,11 @@ function indexArray(accessor: Accessor, subject: string): Uint16Array | Uint32Ar
   return Uint16Array.from(array);
 }
 
-/** The mesh of one triangle-list primitive. Throws `GLTFImportError` naming the primitive. */
+/** The mesh of one triangle primitive. Throws `GLTFImportError` naming the primitive. */
 export function primitiveMesh(source: PrimitiveSource, warn: (message: string) => void): Mesh {
   const { primitive, subject, name, uvSet } = source;
   const mode = primitive.getMode();
-  if (mode !== TRIANGLES) {
-    throw new GLTFImportError(
-      subject,
-      `has mode ${mode} (${MODE_NAMES[mode] ?? 'unknown'}); effectgraph draws triangle lists only (mode 4, TRIANGLES): export the mesh triangulated`,
-    );
-  }
+  assertTriangleMode(mode, subject);
   const position = primitive.getAttribute('POSITION');
   if (!position) throw new GLTFImportError(subject, 'has no POSITION attribute');
   const positions = floats(position, 3, subject, 'POSITION');
@@ -76,6 +71,7 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
   let uvs: Float32Array | undefined;
   if (uv) {
     uvs = floats(uv, 2, subject, `TEXCOORD_${uvSet}`);
+    if (source.uvTransform) applyUvTransform(uvs, source.uvTransform);
     // glTF's v runs down the image, effectgraph's up (see gltf-images.ts).
     for (let i = 1; i < uvs.length; i += 2) uvs[i] = 1 - uvs[i]!;
   }
@@ -95,7 +91,11 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
   if (primitive.listTargets().length > 0)
     warn(`${subject}: ${primitive.listTargets().length} morph targets are not imported; the base shape is used`);
   const indexAccessor = primitive.getIndices();
-  let indices = indexAccessor ? indexArray(indexAccessor, subject) : undefined;
+  let indices = triangleListIndices(
+    mode,
+    indexAccessor ? indexArray(indexAccessor, subject) : undefined,
+    positions.length / 3,
+  );
   let normals = normal ? floats(normal, 3, subject, 'NORMAL') : undefined;
   let data = { positions, normals, uvs, tangents, indices };
   // glTF asks for flat normals where a primitive has none: one vertex per corner.

@@ -24,6 +24,7 @@ import { GLTFImportError } from './gltf-errors.js';
 import { isObject, list, readGLTFFile, subjectOf, type GLTFSource, type Json } from './gltf-file.js';
 import { primitiveMesh, type MissingNormals } from './gltf-geometry.js';
 import { bottomRowFirst, type GLTFImageDecoder, imageHeaderSize } from './gltf-images.js';
+import { uvTransformKey } from './gltf-texture-transform.js';
 import { GLTFMaterialMapper, type GLTFMaterialShading, type RawMaterial } from './gltf-materials.js';
 import { Group } from './group.js';
 import type { PlacedLight } from './light.js';
@@ -205,8 +206,8 @@ export async function importGLTF(
       const meshName = mesh.getName() || `meshes[${index}]`;
       const subject = `${subjectOf('meshes', index, mesh.getName())} primitives[${p}]`;
       const material = primitive.getMaterial();
-      const { uvSet } = materials.uvsOf(material);
-      const key = `${index}/${p}/${uvSet}`;
+      const { uvSet, transform } = materials.uvsOf(material);
+      const key = `${index}/${p}/${uvSet}/${uvTransformKey(transform)}`;
       let geometry = meshes.get(key);
       if (!geometry) {
         geometry = primitiveMesh(
@@ -214,6 +215,7 @@ export async function importGLTF(
             primitive,
             subject,
             uvSet,
+            ...(transform ? { uvTransform: transform } : {}),
             missingNormals: options.missingNormals ?? 'flat',
             name: primitives.length === 1 ? meshName : `${meshName} primitives[${p}]`,
           },

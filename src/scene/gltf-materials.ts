@@ -21,6 +21,7 @@ import type { Attribute } from './attribute.js';
 import { linearToSrgb, srgbToLinear, type Color3 } from './color.js';
 import { Material } from './material.js';
 import { PBRShading, type PBRShadingOptions } from './pbr-shading.js';
+import { readTextureTransform, type UvTransform, uvTransformKey } from './gltf-texture-transform.js';
 import { Bumpmap } from './surface-shading.js';
 import { Texture, type TextureColorSpace, type TexturePixels, type TextureWrap } from './texture.js';
 
@@ -31,6 +32,8 @@ export type GLTFMaterialShading = 'pbr' | 'blinn-phong';
 export interface MaterialUvs {
   /** The TEXCOORD_n set the imported textures use; undefined when the material has none. */
   readonly uvSet: number | undefined;
+  /** KHR_texture_transform of the texture that decides the uv set, applied to the mesh's uvs. */
+  readonly transform?: UvTransform;
 }
 
 /** The parts of a material's JSON the mapping reads besides what the reader gives. */
@@ -109,18 +112,29 @@ export class GLTFMaterialMapper {
    */
   uvsOf(material: GLTFMaterial | null): MaterialUvs {
     if (!material) return { uvSet: undefined };
-    const infos = [
-      material.getBaseColorTexture() ? material.getBaseColorTextureInfo() : null,
-      material.getNormalTexture() ? material.getNormalTextureInfo() : null,
+    const raw = this.#raw.get(material) ?? {};
+    const slots: [TextureInfo | null, RawTextureInfo | undefined][] = [
+      [
+        material.getBaseColorTexture() ? material.getBaseColorTextureInfo() : null,
+        raw.pbrMetallicRoughness?.baseColorTexture,
+      ],
+      [material.getNormalTexture() ? material.getNormalTextureInfo() : null, raw.normalTexture],
       ...(this.#shading === 'pbr'
-        ? [
-            material.getMetallicRoughnessTexture() ? material.getMetallicRoughnessTextureInfo() : null,
-            material.getOcclusionTexture() ? material.getOcclusionTextureInfo() : null,
-            material.getEmissiveTexture() ? material.getEmissiveTextureInfo() : null,
-          ]
+        ? ([
+            [
+              material.getMetallicRoughnessTexture() ? material.getMetallicRoughnessTextureInfo() : null,
+              raw.pbrMetallicRoughness?.metallicRoughnessTexture,
+            ],
+            [material.getOcclusionTexture() ? material.getOcclusionTextureInfo() : null, raw.occlusionTexture],
+            [material.getEmissiveTexture() ? material.getEmissiveTextureInfo() : null, raw.emissiveTexture],
+          ] as [TextureInfo | null, RawTextureInfo | undefined][])
         : []),
     ];
-    return { uvSet: infos.find((info) => info !== null)?.getTexCoord() };
+    const first = slots.find(([info]) => info !== null);
+    if (!first) return { uvSet: undefined };
+    const transform = readTextureTransform(first[1], this.#subjects.get(material) ?? 'material');
+    const uvSet = transform?.texCoord ?? first[0]!.getTexCoord();
+    return transform ? { uvSet, transform } : { uvSet };
   }
 
   /**
@@ -183,7 +197,7 @@ export class GLTFMaterialMapper {
         `${subject}: its baseColorTexture needs TEXCOORD_${baseInfo.getTexCoord()}, which a primitive using it lacks; that primitive gets the factor only`,
       );
     if (baseTexture && baseInfo && hasUvs) {
-      this.#checkTransform(raw.pbrMetallicRoughness?.baseColorTexture, subject, 'baseColorTexture');
+      this.#checkTransform(raw.pbrMetallicRoughness?.baseColorTexture, subject, 'baseColorTexture', material);
       const texture = this.#texture(
         baseTexture,
         baseInfo,
@@ -208,7 +222,7 @@ export class GLTFMaterialMapper {
           `${subject}: its normalTexture reads TEXCOORD_${normalInfo.getTexCoord()} and its baseColorTexture TEXCOORD_${uvSet}; effectgraph meshes have one uv set, so the normal map is left out`,
         );
       else {
-        this.#checkTransform(raw.normalTexture, subject, 'normalTexture');
+        this.#checkTransform(raw.normalTexture, subject, 'normalTexture', material);
         const scale = material.getNormalScale();
         const strength = Math.min(MAX_NORMAL_STRENGTH, Math.max(0, scale));
         if (strength !== scale)
@@ -283,13 +297,14 @@ export class GLTFMaterialMapper {
         );
         return null;
       }
-      if (info.getTexCoord() !== uvSet) {
+      const texCoord = readTextureTransform(rawInfo, subject)?.texCoord ?? info.getTexCoord();
+      if (texCoord !== uvSet) {
         this.#once(
-          `${subject}: its ${slotName} reads TEXCOORD_${info.getTexCoord()} and its other textures TEXCOORD_${uvSet}; effectgraph meshes have one uv set, so it is left out`,
+          `${subject}: its ${slotName} reads TEXCOORD_${texCoord} and its other textures TEXCOORD_${uvSet}; effectgraph meshes have one uv set, so it is left out`,
         );
         return null;
       }
-      this.#checkTransform(rawInfo, subject, slotName);
+      this.#checkTransform(rawInfo, subject, slotName, material);
       return { texture, info };
     };
     const baseColor = slot(
@@ -452,11 +467,23 @@ export class GLTFMaterialMapper {
     return texture;
   }
 
-  /** KHR_texture_transform is dropped by the reader unless registered; say so rather than misplace the texture. */
-  #checkTransform(raw: RawTextureInfo | undefined, subject: string, slot: string): void {
+  /**
+   * The mesh's uvs carry one KHR_texture_transform (see gltf-texture-transform.ts); a
+   * texture with another, or with an extension not read, is said to be misplaced.
+   */
+  #checkTransform(raw: RawTextureInfo | undefined, subject: string, slot: string, material: GLTFMaterial): void {
     for (const extension of Object.keys(raw?.extensions ?? {})) {
-      this.#once(`${subject}: ${slot} extension ${extension} is not imported; the texture is placed by its plain uvs`);
+      if (extension !== 'KHR_texture_transform')
+        this.#once(
+          `${subject}: ${slot} extension ${extension} is not imported; the texture is placed by its plain uvs`,
+        );
     }
+    const applied = this.uvsOf(material).transform;
+    const own = readTextureTransform(raw, subject);
+    if (uvTransformKey(own) !== uvTransformKey(applied))
+      this.#once(
+        `${subject}: ${slot} has another KHR_texture_transform than the texture whose transform the mesh's one uv set carries; it is placed by that one`,
+      );
   }
 
   #once(message: string): void {
