@@ -16,6 +16,7 @@ export type GLTFSource = Uint8Array | ArrayBuffer | string | Readonly<Record<str
 export const SUPPORTED_GLTF_EXTENSIONS: readonly string[] = [
   'KHR_lights_punctual',
   'KHR_materials_emissive_strength',
+  'KHR_materials_unlit',
   'KHR_mesh_quantization',
   'KHR_texture_transform',
 ];

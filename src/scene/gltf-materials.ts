@@ -266,11 +266,12 @@ export class GLTFMaterialMapper {
   #mapPBR(material: GLTFMaterial, hasUvs: boolean, subject: string, name: string, raw: RawMaterial): Attribute[] {
     const extensions = raw.extensions ?? {};
     for (const extension of Object.keys(extensions)) {
-      if (extension !== 'KHR_materials_emissive_strength')
+      if (extension !== 'KHR_materials_emissive_strength' && extension !== 'KHR_materials_unlit')
         this.#once(
           `${subject}: extension ${extension} is not imported; the core metallic-roughness parameters are used`,
         );
     }
+    const unlit = extensions.KHR_materials_unlit !== undefined;
     const base = material.getBaseColorFactor();
     const mode = material.getAlphaMode();
     const uvSet = this.uvsOf(material).uvSet;
@@ -280,6 +281,7 @@ export class GLTFMaterialMapper {
       metallic: clamp01(material.getMetallicFactor()),
       roughness: clamp01(material.getRoughnessFactor()),
       emissiveStrength: emissiveStrength(extensions),
+      ...(unlit ? { unlit: true } : {}),
     };
     // BLEND: the factor's alpha (or just under 1 for translucent texels); MASK: a cutoff test in opaque passes.
     let alpha = mode === 'BLEND' ? base[3] : mode === 'MASK' ? (base[3] >= material.getAlphaCutoff() ? 1 : 0) : 1;

@@ -12,7 +12,7 @@ import { InvalidValueError } from './errors.js';
 import type { NodeOptions } from './node.js';
 import { SurfaceShading } from './surface-shading.js';
 import { Texture } from './texture.js';
-import { invalid, knownOptions, nonNegativeNumber, numberInRange } from './validation.js';
+import { booleanValue, invalid, knownOptions, nonNegativeNumber, numberInRange } from './validation.js';
 
 /** The texture slots of a `PBRShading`. */
 export type PBRMapName = 'metallicRoughnessMap' | 'occlusionMap' | 'emissiveMap' | 'normalMap';
@@ -42,6 +42,11 @@ export interface PBRShadingOptions extends NodeOptions {
    * texture's) is below the cutoff are not drawn, the others are opaque. Absent: no test.
    */
   alphaCutoff?: number;
+  /**
+   * Unlit (KHR_materials_unlit): the surface shows its base colour (times the base-colour
+   * map) whatever the lights, as three.js's `MeshBasicMaterial`; default false.
+   */
+  unlit?: boolean;
 }
 
 const MAP_COLOR_SPACES: Record<PBRMapName, 'linear' | 'srgb'> = {
@@ -71,6 +76,7 @@ export class PBRShading extends SurfaceShading {
   #emissiveStrength: number;
   #normalScale: number;
   #alphaCutoff: number | undefined;
+  #unlit: boolean;
   readonly #maps: Partial<Record<PBRMapName, Texture>> = {};
 
   constructor(options: PBRShadingOptions = {}) {
@@ -90,6 +96,7 @@ export class PBRShading extends SurfaceShading {
         'normalMap',
         'normalScale',
         'alphaCutoff',
+        'unlit',
       ],
       {
         metalness: 'use "metallic"',
@@ -109,6 +116,7 @@ export class PBRShading extends SurfaceShading {
     this.#normalScale = numberInRange(this, 'normalScale', options.normalScale ?? 1, 0, 8);
     this.#alphaCutoff =
       options.alphaCutoff === undefined ? undefined : numberInRange(this, 'alphaCutoff', options.alphaCutoff, 0, 1);
+    this.#unlit = booleanValue(this, 'unlit', options.unlit ?? false);
     for (const name of Object.keys(MAP_COLOR_SPACES) as PBRMapName[]) {
       const map = options[name];
       if (map !== undefined) this.#setMap(name, map);
@@ -177,6 +185,16 @@ export class PBRShading extends SurfaceShading {
 
   set alphaCutoff(value: number | undefined) {
     this.#alphaCutoff = value === undefined ? undefined : numberInRange(this, 'alphaCutoff', value, 0, 1);
+    this.touch();
+  }
+
+  /** Whether the surface shows its base colour unlit. */
+  get unlit(): boolean {
+    return this.#unlit;
+  }
+
+  set unlit(value: boolean) {
+    this.#unlit = booleanValue(this, 'unlit', value);
     this.touch();
   }
 

@@ -137,6 +137,7 @@ const values: Record<string, JsonObject> = {
   emissiveStrength: nonNegative('factor on the emitted colour'),
   normalScale: number('factor on the normal map’s x and y', { minimum: 0, maximum: 8 }),
   alphaCutoff: unit('alpha below which the surface is cut away (glTF MASK)'),
+  unlit: boolean('show the base colour whatever the lights (glTF KHR_materials_unlit)'),
   'csg-union.left': ref('csg-operand'),
   'csg-union.right': ref('csg-operand'),
   'csg-intersection.left': ref('csg-operand'),

@@ -137,6 +137,7 @@ const KEYS: Record<string, readonly string[]> = {
     'normalMap',
     'normalScale',
     'alphaCutoff',
+    'unlit',
   ],
   'csg-union': [...NODE_KEYS, 'left', 'right'],
   'csg-intersection': [...NODE_KEYS, 'left', 'right'],
@@ -544,6 +545,7 @@ class SceneLoader {
               emissiveStrength: as(f.emissiveStrength),
               normalScale: as(f.normalScale),
               alphaCutoff: as(f.alphaCutoff),
+              unlit: as(f.unlit),
               ...maps,
             }),
         );
@@ -1014,6 +1016,7 @@ class SceneWriter {
         normalScale: node.normalScale,
       };
       if (node.alphaCutoff !== undefined) fields.alphaCutoff = node.alphaCutoff;
+      if (node.unlit) fields.unlit = true;
       for (const slot of PBR_MAPS) if (node.map(slot)) fields[slot] = this.node(node.map(slot)!);
       return fields;
     }

@@ -29,6 +29,10 @@ uniform sampler2D uEmissiveMap;
 #ifdef PBR_ALPHA_CUTOFF
 uniform float uAlphaCutoff;
 #endif
+#ifdef PBR_UNLIT
+// 1 in the full-shading pass, 0 in light passes.
+uniform float uUnlitColor;
+#endif
 #ifdef PBR_ENVIRONMENT
 // An environment light, prefiltered (see shaders/environment-prefilter-programs.ts).
 uniform samplerCube uEnvironmentSpecular;
@@ -75,6 +79,9 @@ void prepareSurface(vec3 baseColor, inout float alpha) {
 }
 
 vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {
+#ifdef PBR_UNLIT
+  return vec3(0.0);
+#endif
   float nl = dot(n, l);
   vec3 halfway = l + v;
   if (nl <= 0.0 || dot(halfway, halfway) < 1e-12) return vec3(0.0);
@@ -102,6 +109,9 @@ vec2 environmentBrdf(float nv, float roughness) {
 }
 
 vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
+#ifdef PBR_UNLIT
+  return baseColor * uUnlitColor;
+#endif
   float nv = max(dot(n, v), 1e-4);
   float roughness = sqrt(pbrAlpha);
 #ifdef PBR_ENVIRONMENT

@@ -26,13 +26,14 @@ interface PBRVariant {
   readonly emissiveMap: boolean;
   readonly alphaCutoff: boolean;
   readonly environment: boolean;
+  readonly unlit: boolean;
 }
 
 const models = new Map<string, SurfaceModel>();
 
 /** The lighting model of a variant, made once per variant. */
 function pbrModel(v: PBRVariant): SurfaceModel {
-  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}${v.environment ? '-env' : ''}`;
+  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}${v.environment ? '-env' : ''}${v.unlit ? '-unlit' : ''}`;
   let model = models.get(key);
   if (!model) {
     model = {
@@ -44,6 +45,7 @@ function pbrModel(v: PBRVariant): SurfaceModel {
         PBR_EMISSIVE_MAP: v.emissiveMap,
         PBR_ALPHA_CUTOFF: v.alphaCutoff,
         PBR_ENVIRONMENT: v.environment,
+        PBR_UNLIT: v.unlit,
       },
       readsUv: v.metallicRoughnessMap || v.occlusionMap || v.emissiveMap,
     };
@@ -68,6 +70,7 @@ export class PBRShader extends StandardShader {
       emissiveMap: false,
       alphaCutoff: false,
       environment: false,
+      unlit: false,
     }),
     uniforms: {},
     textures: this.textures,
@@ -116,7 +119,9 @@ export class PBRShader extends StandardShader {
     uniforms.uOcclusionStrength = a.occlusionStrength;
     uniforms.uAlphaCutoff = a.alphaCutoff ?? 0;
     // Image-based light only where ambient light goes: the full-shading pass.
-    const environment = options.singleLight ? undefined : item.lights.find(isEnvironment);
+    const environment = options.singleLight || a.unlit ? undefined : item.lights.find(isEnvironment);
+    // An unlit surface shows its colour once, in the full-shading pass; light passes add nothing.
+    uniforms.uUnlitColor = options.singleLight ? 0 : 1;
     if (environment) this.bindEnvironment(environment, item, view);
     else if ('uAmbient' in uniforms) delete uniforms.uAmbient;
     this.surface.model = pbrModel({
@@ -125,6 +130,7 @@ export class PBRShader extends StandardShader {
       emissiveMap: emissive !== null,
       alphaCutoff: a.alphaCutoff !== undefined,
       environment: environment !== undefined,
+      unlit: a.unlit,
     });
     const normalMap = a.map('normalMap');
     if (!normalMap) this.normalMap = undefined;
