@@ -617,7 +617,7 @@ describe('glTF import: geometry', () => {
     const doc = singleNodeDoc('statue', (d, node) => {
       const { mesh, prim } = quad(d, 'marble');
       prim.setAttribute(
-        'COLOR_0',
+        'COLOR_1',
         d
           .createAccessor()
           .setType('VEC4')
@@ -635,7 +635,7 @@ describe('glTF import: geometry', () => {
     const model = await loadBlinnPhong(await io.writeBinary(doc));
     console.log(model.warnings.join('\n'));
     assert.ok(
-      model.warnings.some((w) => /^meshes\[0\] "marble" primitives\[0\]: attributes COLOR_0 are not imported/.test(w)),
+      model.warnings.some((w) => /^meshes\[0\] "marble" primitives\[0\]: attributes COLOR_1 are not imported/.test(w)),
     );
     assert.ok(model.warnings.some((w) => /^materials\[0\] "stone": the occlusionTexture is not imported/.test(w)));
     assert.ok(model.warnings.some((w) => /^materials\[0\] "stone": its baseColorTexture needs TEXCOORD_0/.test(w)));

@@ -11,6 +11,8 @@ export const AttributeLocation = {
   uv: 2,
   /** `aTangent` (bump mapping). */
   tangent: 3,
+  /** Linear RGBA vertex colours (glTF COLOR_0); far above the instancing locations 4–10. */
+  vertexColor: 14,
 } as const;
 
 /** A uniform value: a number, a boolean, or a flat array of numbers (vectors, matrices, arrays). */

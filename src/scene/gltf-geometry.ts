@@ -9,6 +9,7 @@ import { GeometryError } from './errors.js';
 import { GLTFImportError } from './gltf-errors.js';
 import { assertTriangleMode, triangleListIndices } from './gltf-primitive-modes.js';
 import { applyUvTransform, type UvTransform } from './gltf-texture-transform.js';
+import { vertexColors } from './gltf-vertex-colors.js';
 import { Mesh } from './mesh.js';
 
 /** How normals are made for a primitive that has none. */
@@ -83,11 +84,12 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
   }
   const ignored = primitive
     .listSemantics()
-    .filter((s) => s.startsWith('COLOR_') || s.startsWith('JOINTS_') || s.startsWith('WEIGHTS_'));
+    .filter((s) => (s.startsWith('COLOR_') && s !== 'COLOR_0') || s.startsWith('JOINTS_') || s.startsWith('WEIGHTS_'));
   if (ignored.length > 0)
     warn(
-      `${subject}: attributes ${ignored.join(', ')} are not imported (no vertex colours or skinning in effectgraph)`,
+      `${subject}: attributes ${ignored.join(', ')} are not imported (one vertex colour set, COLOR_0, and no skinning in effectgraph)`,
     );
+  const color = primitive.getAttribute('COLOR_0');
   if (primitive.listTargets().length > 0)
     warn(`${subject}: ${primitive.listTargets().length} morph targets are not imported; the base shape is used`);
   const indexAccessor = primitive.getIndices();
@@ -97,7 +99,7 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
     positions.length / 3,
   );
   let normals = normal ? floats(normal, 3, subject, 'NORMAL') : undefined;
-  let data = { positions, normals, uvs, tangents, indices };
+  let data = { positions, normals, uvs, tangents, colors: color ? vertexColors(color, subject) : undefined, indices };
   // glTF asks for flat normals where a primitive has none: one vertex per corner.
   if (!normals && source.missingNormals === 'flat' && indices) data = unindexed(data, indices);
   ({ normals, indices } = data);
@@ -108,6 +110,7 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
       normals,
       uvs: data.uvs,
       tangents: data.tangents,
+      colors: data.colors,
       indices,
     });
     return normals ? mesh : mesh.computeNormals();
@@ -122,6 +125,7 @@ interface VertexArrays {
   normals: Float32Array | undefined;
   uvs: Float32Array | undefined;
   tangents: Float32Array | undefined;
+  colors: Float32Array | undefined;
   indices: Uint16Array | Uint32Array | undefined;
 }
 
@@ -146,6 +150,7 @@ function unindexed(data: VertexArrays, indices: Uint16Array | Uint32Array): Vert
     normals: undefined,
     uvs: spread(data.uvs, 2),
     tangents: spread(data.tangents, 4),
+    colors: spread(data.colors, 4),
     indices: undefined,
   };
 }

@@ -18,6 +18,8 @@ export interface MeshData {
   uvs?: Float32Array | readonly number[];
   /** 4 components per vertex; w = ±1 is the handedness of the bitangent `w · (n × t)`. */
   tangents?: Float32Array | readonly number[];
+  /** 4 components per vertex: linear RGBA multiplied into the material's diffuse colour and alpha (glTF COLOR_0). */
+  colors?: Float32Array | readonly number[];
   /** 3 per triangle, counter-clockwise seen from the front; omitted = consecutive vertex triples. */
   indices?: Uint16Array | Uint32Array | readonly number[];
   /** A name for messages. */
@@ -83,6 +85,7 @@ export class Mesh {
   #normals: Float32Array | undefined;
   #uvs: Float32Array | undefined;
   #tangents: Float32Array | undefined;
+  #colors: Float32Array | undefined;
   #indices: Uint16Array | Uint32Array | undefined;
   #version = 0;
   #recipe: GeneratorRecipe | undefined;
@@ -95,7 +98,7 @@ export class Mesh {
       throw new GeometryError(
         'new Mesh() takes vertex data, not a Mesh; a shape that draws a mesh is new Shape(mesh, options)',
       );
-    knownOptions('mesh', data, ['name', 'positions', 'normals', 'uvs', 'tangents', 'indices'], {
+    knownOptions('mesh', data, ['name', 'positions', 'normals', 'uvs', 'tangents', 'colors', 'indices'], {
       position: 'use "positions"',
       index: 'use "indices"',
     });
@@ -105,6 +108,7 @@ export class Mesh {
     this.#normals = toFloat32(data.normals);
     this.#uvs = toFloat32(data.uvs);
     this.#tangents = toFloat32(data.tangents);
+    this.#colors = toFloat32(data.colors);
     this.#indices = this.#toIndices(data.indices);
     this.#validate();
   }
@@ -137,6 +141,11 @@ export class Mesh {
   /** Tangents with handedness, 4 per vertex, if present. */
   get tangents(): Float32Array | undefined {
     return this.#tangents;
+  }
+
+  /** Linear RGBA vertex colours, 4 per vertex, if present. */
+  get colors(): Float32Array | undefined {
+    return this.#colors;
   }
 
   /** Triangle indices, if the mesh is indexed. */
@@ -362,6 +371,7 @@ export class Mesh {
     check(this.#normals, 'normal', 3, 'normals');
     check(this.#uvs, 'uv', 2, 'uvs');
     check(this.#tangents, 'tangent', 4, 'tangents');
+    check(this.#colors, 'colour', 4, 'colors');
     const tangents = this.#tangents;
     if (tangents) {
       for (let v = 0; v < count; v++) {

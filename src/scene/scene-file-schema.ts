@@ -175,6 +175,7 @@ const values: Record<string, JsonObject> = {
   normals: numbers('x, y, z per vertex'),
   uvs: numbers('u, v per vertex'),
   tangents: numbers('x, y, z, w per vertex'),
+  colors: numbers('linear r, g, b, a per vertex, multiplied into the diffuse colour and alpha'),
   indices: numbers('three vertex indices per triangle', undefined, { type: 'integer', minimum: 0 }),
   facet: boolean('the mesh is a planar facet (a mirror surface)'),
   // cameras

@@ -155,7 +155,7 @@ const KEYS: Record<string, readonly string[]> = {
   cone: ['type', 'name', 'radius', 'height', 'radialSegments'],
   torus: ['type', 'name', 'radius', 'tube', 'radialSegments', 'tubularSegments'],
   plane: ['type', 'name', 'width', 'height', 'widthSegments', 'heightSegments'],
-  mesh: ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'indices', 'facet'],
+  mesh: ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'colors', 'indices', 'facet'],
   perspective: ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
   orthographic: [
     'type',
@@ -838,6 +838,7 @@ function loadGeometry(json: unknown, path: string): Mesh {
         normals: read('normals'),
         uvs: read('uvs'),
         tangents: read('tangents'),
+        colors: read('colors'),
         indices: f.indices === undefined ? undefined : numbers(f.indices, `${path}.indices`, true),
       };
       if (f.facet !== undefined && typeof f.facet !== 'boolean') {
@@ -1116,6 +1117,7 @@ function saveGeometry(mesh: Mesh): JsonObject {
   if (mesh.normals) json.normals = Array.from(mesh.normals);
   if (mesh.uvs) json.uvs = Array.from(mesh.uvs);
   if (mesh.tangents) json.tangents = Array.from(mesh.tangents);
+  if (mesh.colors) json.colors = Array.from(mesh.colors);
   if (mesh.indices) json.indices = Array.from(mesh.indices);
   if (mesh instanceof Facet) json.facet = true;
   return json;

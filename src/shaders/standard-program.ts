@@ -69,13 +69,15 @@ export interface StandardFeatures {
   readonly depthPeel?: boolean;
   /** One draw for many shapes of one mesh and material: model-view and normal matrices per instance. Absent means false. */
   readonly instanced?: boolean;
+  /** The mesh's linear RGBA vertex colours multiply the diffuse colour and alpha. Absent means false. */
+  readonly vertexColors?: boolean;
   /** A lighting model of another shader in place of Blinn-Phong's. Absent: Blinn-Phong (or `lighting`'s variant). */
   readonly surfaceModel?: SurfaceModel;
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.vertexColors ? ':vertex-colors' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
@@ -93,6 +95,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     USE_NORMAL_MAP: f.normalMap,
     CLIP_FROM_OBJECT: f.clipFromObject,
     INSTANCED: f.instanced ?? false,
+    USE_VERTEX_COLOR: f.vertexColors ?? false,
     USE_DIFFUSE_MAP: f.diffuseMap,
     DOUBLE_SIDED: f.doubleSided,
     OUTPUT_SRGB: f.output === 'srgb',

@@ -10,6 +10,9 @@ in vec2 vUv;
 #ifdef USE_DIFFUSE_MAP
 uniform sampler2D uDiffuseMap;
 #endif
+#ifdef USE_VERTEX_COLOR
+in vec4 vVertexColor;
+#endif
 #ifdef USE_NORMAL_MAP
 in vec4 vViewTangent;
 uniform sampler2D uNormalMap;
@@ -83,6 +86,10 @@ void main() {
   vec4 texel = texture(uDiffuseMap, vUv);
   diffuse *= texel.rgb;
   alpha *= texel.a;
+#endif
+#ifdef USE_VERTEX_COLOR
+  diffuse *= vVertexColor.rgb;
+  alpha *= vVertexColor.a;
 #endif
 #ifdef SURFACE_MODEL
   // The model's own maps (PBR: metallic-roughness, occlusion, emissive; the alpha test).

@@ -19,6 +19,10 @@ out vec2 vUv;
 layout(location = 3) in vec4 tangent;
 out vec4 vViewTangent;
 #endif
+#ifdef USE_VERTEX_COLOR
+layout(location = 14) in vec4 vertexColor;
+out vec4 vVertexColor;
+#endif
 #ifdef INSTANCED
 // Instancing: each instance's matrices arrive as attributes (locations 4-7 and 8-10).
 layout(location = 4) in mat4 aInstanceModelView;
@@ -49,6 +53,9 @@ void main() {
 #endif
 #ifdef USE_UV
   vUv = uv;
+#endif
+#ifdef USE_VERTEX_COLOR
+  vVertexColor = vertexColor;
 #endif
 #ifdef USE_NORMAL_MAP
   // A tangent follows the surface like a position difference: the model-view matrix, not the normal matrix.

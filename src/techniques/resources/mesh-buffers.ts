@@ -9,7 +9,7 @@ import type { Mesh } from '../../scene/mesh.js';
  * those are enabled in the vertex array it draws with (an enabled stream is fetched per
  * vertex whether or not the program reads it).
  */
-export const VertexStreams = { normals: 1, uvs: 2, tangents: 4, all: 7 } as const;
+export const VertexStreams = { normals: 1, uvs: 2, tangents: 4, colors: 8, all: 15 } as const;
 
 /** A mesh on the GPU: its vertex streams and index buffer, and a VAO per set of streams drawn with. */
 export interface MeshBuffers {
@@ -17,6 +17,7 @@ export interface MeshBuffers {
   readonly normals: GpuBuffer | undefined;
   readonly uvs: GpuBuffer | undefined;
   readonly tangents: GpuBuffer | undefined;
+  readonly colors: GpuBuffer | undefined;
   readonly indices: GpuBuffer | undefined;
   /** Vertex arrays by stream bits (of those the mesh has), made on first use. */
   readonly vaos: Map<number, GpuVertexArray>;
@@ -32,6 +33,7 @@ export interface MeshStreams {
   readonly normals?: Float32Array | undefined;
   readonly uvs?: Float32Array | undefined;
   readonly tangents?: Float32Array | undefined;
+  readonly colors?: Float32Array | undefined;
 }
 
 /** Uploads `mesh`'s positions, the given streams and its indices; vertex arrays are made as draws ask. */
@@ -47,6 +49,7 @@ export function uploadMesh(device: GLDevice, mesh: Mesh, streams: MeshStreams, l
     normals: buffer(streams.normals, 'normals'),
     uvs: buffer(streams.uvs, 'uvs'),
     tangents: buffer(streams.tangents, 'tangents'),
+    colors: buffer(streams.colors, 'colors'),
     indices,
     vaos: new Map(),
     label,
@@ -63,7 +66,8 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
   const bits =
     (entry.normals ? streams & VertexStreams.normals : 0) |
     (entry.uvs ? streams & VertexStreams.uvs : 0) |
-    (entry.tangents ? streams & VertexStreams.tangents : 0);
+    (entry.tangents ? streams & VertexStreams.tangents : 0) |
+    (entry.colors ? streams & VertexStreams.colors : 0);
   const cached = entry.vaos.get(bits);
   if (cached) return cached;
   const vao = new GpuVertexArray(device, `${entry.label} (streams ${bits})`);
@@ -78,6 +82,7 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
   if (bits & VertexStreams.normals) stream(entry.normals, AttributeLocation.normal, 3);
   if (bits & VertexStreams.uvs) stream(entry.uvs, AttributeLocation.uv, 2);
   if (bits & VertexStreams.tangents) stream(entry.tangents, AttributeLocation.tangent, 4);
+  if (bits & VertexStreams.colors) stream(entry.colors, AttributeLocation.vertexColor, 4);
   if (entry.indices) gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, entry.indices.handle);
   gl.bindVertexArray(null);
   entry.vaos.set(bits, vao);
@@ -99,7 +104,8 @@ export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers, streams: n
 /** Frees the VAOs and buffers. */
 export function releaseMeshBuffers(entry: MeshBuffers): void {
   for (const vao of entry.vaos.values()) vao.dispose();
-  for (const b of [entry.positions, entry.normals, entry.uvs, entry.tangents, entry.indices]) b?.dispose();
+  for (const b of [entry.positions, entry.normals, entry.uvs, entry.tangents, entry.colors, entry.indices])
+    b?.dispose();
 }
 
 /** Floats per instance of an instanced draw: a model-view matrix and a normal matrix. */

@@ -82,7 +82,11 @@ export class RenderResources {
   ) {
     this.programs = new ProgramCache(device);
     // Tangents only for bump mapping (tangentMeshes): no other program reads them.
-    this.meshes = new MeshBufferCache(device, this.clock, (mesh) => ({ normals: mesh.normals, uvs: mesh.uvs }));
+    this.meshes = new MeshBufferCache(device, this.clock, (mesh) => ({
+      normals: mesh.normals,
+      uvs: mesh.uvs,
+      colors: mesh.colors,
+    }));
     this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');
     this.outlines = new OutlineGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);

@@ -163,6 +163,7 @@ export class StandardShader extends Shader {
       })),
       ...(options.peel ? { depthPeel: true } : {}),
       ...(instances ? { instanced: true } : {}),
+      ...(geometry.colors ? { vertexColors: true } : {}),
       ...(surface ? { surfaceModel: surface.model } : {}),
     };
     const program = this.resources.programs.get(standardFeatureKey(features), () => {
@@ -239,7 +240,8 @@ export class StandardShader extends Shader {
       const streams =
         (features.normals ? VertexStreams.normals : 0) |
         (features.diffuseMap || features.normalMap || surface?.model.readsUv ? VertexStreams.uvs : 0) |
-        (features.normalMap ? VertexStreams.tangents : 0);
+        (features.normalMap ? VertexStreams.tangents : 0) |
+        (features.vertexColors ? VertexStreams.colors : 0);
       if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count, streams);
       else meshes.draw(geometry, streams);
     } finally {

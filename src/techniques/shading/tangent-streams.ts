@@ -16,5 +16,5 @@ export function tangentStreams(mesh: Mesh): MeshStreams {
   });
   if (!mesh.tangents) copy.computeTangents();
   else if (!mesh.normals) copy.computeNormals();
-  return { normals: copy.normals, uvs: copy.uvs, tangents: mesh.tangents ?? copy.tangents };
+  return { normals: copy.normals, uvs: copy.uvs, tangents: mesh.tangents ?? copy.tangents, colors: mesh.colors };
 }
