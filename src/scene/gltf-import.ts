@@ -26,6 +26,7 @@ import { GLTFImportError } from './gltf-errors.js';
 import { ImportBudget, isObject, list, readGLTFFile, subjectOf, type GLTFSource, type Json } from './gltf-file.js';
 import { primitiveMesh, type MissingNormals } from './gltf-geometry.js';
 import { bottomRowFirst, type GLTFImageDecoder, imageHeaderSize } from './gltf-images.js';
+import { uvTransformKey } from './gltf-texture-transform.js';
 import { GLTFMaterialMapper, type GLTFMaterialShading, type RawMaterial } from './gltf-materials.js';
 import { applyNodeWeights, placeSkinnedShapes, type SkinnedShapes } from './gltf-skins.js';
 import { Group } from './group.js';
@@ -225,8 +226,8 @@ export async function importGLTF(
       const meshName = mesh.getName() || `meshes[${index}]`;
       const subject = `${subjectOf('meshes', index, mesh.getName())} primitives[${p}]`;
       const material = primitive.getMaterial();
-      const { uvSet } = materials.uvsOf(material);
-      const key = `${index}/${p}/${uvSet}`;
+      const { uvSet, transform } = materials.uvsOf(material);
+      const key = `${index}/${p}/${uvSet}/${uvTransformKey(transform)}`;
       let geometry = meshes.get(key);
       if (!geometry) {
         geometry = primitiveMesh(
@@ -234,6 +235,7 @@ export async function importGLTF(
             primitive,
             subject,
             uvSet,
+            ...(transform ? { uvTransform: transform } : {}),
             missingNormals: options.missingNormals ?? 'flat',
             name: primitives.length === 1 ? meshName : `${meshName} primitives[${p}]`,
             weights: mesh.getWeights(),

@@ -143,6 +143,7 @@ const values: Record<string, JsonObject> = {
   emissiveStrength: nonNegative('factor on the emitted colour'),
   normalScale: number('factor on the normal map’s x and y', { minimum: 0, maximum: 8 }),
   alphaCutoff: unit('alpha below which the surface is cut away (glTF MASK)'),
+  unlit: boolean('show the base colour whatever the lights (glTF KHR_materials_unlit)'),
   'csg-union.left': ref('csg-operand'),
   'csg-union.right': ref('csg-operand'),
   'csg-intersection.left': ref('csg-operand'),
@@ -180,6 +181,7 @@ const values: Record<string, JsonObject> = {
   normals: numbers('x, y, z per vertex'),
   uvs: numbers('u, v per vertex'),
   tangents: numbers('x, y, z, w per vertex'),
+  colors: numbers('linear r, g, b, a per vertex, multiplied into the diffuse colour and alpha'),
   indices: numbers('three vertex indices per triangle', undefined, { type: 'integer', minimum: 0 }),
   facet: boolean('the mesh is a planar facet (a mirror surface)'),
   // cameras
@@ -221,7 +223,7 @@ const values: Record<string, JsonObject> = {
   'blur.radius': positive('blur radius in pixels'),
   'depth-edges.color': color4('line colour'),
   threshold: nonNegative('depth jump that makes a line'),
-  operator: choice('tone-mapping operator', ['aces', 'reinhard']),
+  operator: choice('tone-mapping operator', ['aces', 'reinhard', 'agx', 'neutral']),
   exposure: positive('exposure factor'),
 };
 

@@ -10,7 +10,7 @@ import { SkinLocation } from '../../shaders/chunks/deform-vertex.js';
  * those are enabled in the vertex array it draws with (an enabled stream is fetched per
  * vertex whether or not the program reads it).
  */
-export const VertexStreams = { normals: 1, uvs: 2, tangents: 4, all: 7, skin: 8 } as const;
+export const VertexStreams = { normals: 1, uvs: 2, tangents: 4, colors: 8, all: 15, skin: 16 } as const;
 
 /** A mesh on the GPU: its vertex streams and index buffer, and a VAO per set of streams drawn with. */
 export interface MeshBuffers {
@@ -20,6 +20,7 @@ export interface MeshBuffers {
   readonly tangents: GpuBuffer | undefined;
   /** Joint indices (uint16) and weights of a skinned mesh, 4 or 8 per vertex each. */
   readonly skin: { joints: GpuBuffer; weights: GpuBuffer; influences: 4 | 8 } | undefined;
+  readonly colors: GpuBuffer | undefined;
   readonly indices: GpuBuffer | undefined;
   /** Vertex arrays by stream bits (of those the mesh has), made on first use. */
   readonly vaos: Map<number, GpuVertexArray>;
@@ -35,6 +36,7 @@ export interface MeshStreams {
   readonly normals?: Float32Array | undefined;
   readonly uvs?: Float32Array | undefined;
   readonly tangents?: Float32Array | undefined;
+  readonly colors?: Float32Array | undefined;
 }
 
 /** Uploads `mesh`'s positions, the given streams and its indices; vertex arrays are made as draws ask. */
@@ -55,6 +57,7 @@ export function uploadMesh(device: GLDevice, mesh: Mesh, streams: MeshStreams, l
       weights: new GpuBuffer(device, 'vertex', mesh.skin.weights, `${label} weights`),
       influences: mesh.skin.influences,
     },
+    colors: buffer(streams.colors, 'colors'),
     indices,
     vaos: new Map(),
     label,
@@ -72,6 +75,7 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
     (entry.normals ? streams & VertexStreams.normals : 0) |
     (entry.uvs ? streams & VertexStreams.uvs : 0) |
     (entry.tangents ? streams & VertexStreams.tangents : 0) |
+    (entry.colors ? streams & VertexStreams.colors : 0) |
     (entry.skin ? streams & VertexStreams.skin : 0);
   const cached = entry.vaos.get(bits);
   if (cached) return cached;
@@ -87,6 +91,7 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
   if (bits & VertexStreams.normals) stream(entry.normals, AttributeLocation.normal, 3);
   if (bits & VertexStreams.uvs) stream(entry.uvs, AttributeLocation.uv, 2);
   if (bits & VertexStreams.tangents) stream(entry.tangents, AttributeLocation.tangent, 4);
+  if (bits & VertexStreams.colors) stream(entry.colors, AttributeLocation.vertexColor, 4);
   if (bits & VertexStreams.skin) skinStreams(gl, entry.skin!);
   if (entry.indices) gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, entry.indices.handle);
   gl.bindVertexArray(null);
@@ -126,7 +131,8 @@ export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers, streams: n
 /** Frees the VAOs and buffers. */
 export function releaseMeshBuffers(entry: MeshBuffers): void {
   for (const vao of entry.vaos.values()) vao.dispose();
-  for (const b of [entry.positions, entry.normals, entry.uvs, entry.tangents, entry.indices]) b?.dispose();
+  for (const b of [entry.positions, entry.normals, entry.uvs, entry.tangents, entry.colors, entry.indices])
+    b?.dispose();
   entry.skin?.joints.dispose();
   entry.skin?.weights.dispose();
 }

@@ -111,8 +111,8 @@ export interface SurfaceModelDraw {
   readonly model: SurfaceModel;
   /** Its uniforms. */
   readonly uniforms: Record<string, UniformValue>;
-  /** Its 2D textures by sampler uniform. */
-  readonly textures: readonly (readonly [uniform: string, texture: WebGLTexture])[];
+  /** Its textures by sampler uniform, 2D unless a target is given. */
+  readonly textures: readonly (readonly [uniform: string, texture: WebGLTexture, target?: GLenum])[];
 }
 
 /** Draws draw items with the standard program for their feature set. */
@@ -210,7 +210,8 @@ export class StandardShader extends Shader {
               (bump ? 32 : 0) |
               (options.csg ? 64 : 0) |
               (options.peel ? 128 : 0) |
-              (instances ? 256 : 0),
+              (instances ? 256 : 0) |
+              (geometry.colors ? 512 : 0),
           )
         : -1;
     let program = code >= 0 ? this.byCode.get(code) : undefined;
@@ -239,6 +240,7 @@ export class StandardShader extends Shader {
         })),
         ...(options.peel ? { depthPeel: true } : {}),
         ...(instances ? { instanced: true } : {}),
+        ...(geometry.colors ? { vertexColors: true } : {}),
         ...(surface ? { surfaceModel: surface.model } : {}),
         ...(deform ? { deform } : {}),
       };
@@ -273,7 +275,7 @@ export class StandardShader extends Shader {
     program.set(uniforms);
     if (surface) {
       program.set(surface.uniforms);
-      for (const [name, handle] of surface.textures) program.setTexture(name, handle);
+      for (const [name, handle, target] of surface.textures) program.setTexture(name, handle, target);
     }
     // A mirroring transform (negative determinant) flips the winding of front faces,
     // also a reflected camera's (a mirror pass's view), and the sense of n x t.
@@ -327,6 +329,7 @@ export class StandardShader extends Shader {
         (normals ? VertexStreams.normals : 0) |
         (texture || bump || surface?.model.readsUv ? VertexStreams.uvs : 0) |
         (bump ? VertexStreams.tangents : 0) |
+        (geometry.colors ? VertexStreams.colors : 0) |
         skin;
       if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count, streams);
       else meshes.draw(geometry, streams);
