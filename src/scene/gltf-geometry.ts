@@ -2,20 +2,19 @@
  * glTF mesh primitives as effectgraph meshes: positions, normals, one uv set and
  * tangents read through the accessors (any component type, normalised integers
  * decoded, sparse accessors resolved by the reader), indices of any index type.
- * Only triangle lists: strips, fans, lines and points are refused by name.
+ * Triangle strips and fans become lists (gltf-primitive-modes.ts); lines and points are refused by name.
  */
 import type { Accessor, Primitive } from '@gltf-transform/core';
 import { GeometryError } from './errors.js';
 import { GLTFImportError } from './gltf-errors.js';
+import { assertTriangleMode, triangleListIndices } from './gltf-primitive-modes.js';
+import { applyUvTransform, type UvTransform } from './gltf-texture-transform.js';
+import { vertexColors } from './gltf-vertex-colors.js';
 import { primitiveDeformation, unindexedDeformation } from './gltf-skins.js';
 import { Mesh } from './mesh.js';
 
 /** How normals are made for a primitive that has none. */
 export type MissingNormals = 'flat' | 'smooth';
-
-/** glTF primitive modes by number, for messages. */
-const MODE_NAMES = ['POINTS', 'LINES', 'LINE_LOOP', 'LINE_STRIP', 'TRIANGLES', 'TRIANGLE_STRIP', 'TRIANGLE_FAN'];
-const TRIANGLES = 4;
 
 /** What the importer needs to make one primitive's mesh. */
 export interface PrimitiveSource {
@@ -26,6 +25,8 @@ export interface PrimitiveSource {
   readonly name: string;
   /** The TEXCOORD_n set the primitive's textures use; undefined when it has no textures. */
   readonly uvSet: number | undefined;
+  /** KHR_texture_transform applied to the uvs (absent: none). */
+  readonly uvTransform?: UvTransform;
   readonly missingNormals: MissingNormals;
   /** The glTF mesh's default morph weights (`weights`), if it has targets. */
   readonly weights?: readonly number[];
@@ -60,16 +61,11 @@ function indexArray(accessor: Accessor, subject: string): Uint16Array | Uint32Ar
   return Uint16Array.from(array);
 }
 
-/** The mesh of one triangle-list primitive. Throws `GLTFImportError` naming the primitive. */
+/** The mesh of one triangle primitive. Throws `GLTFImportError` naming the primitive. */
 export function primitiveMesh(source: PrimitiveSource, warn: (message: string) => void): Mesh {
   const { primitive, subject, name, uvSet } = source;
   const mode = primitive.getMode();
-  if (mode !== TRIANGLES) {
-    throw new GLTFImportError(
-      subject,
-      `has mode ${mode} (${MODE_NAMES[mode] ?? 'unknown'}); effectgraph draws triangle lists only (mode 4, TRIANGLES): export the mesh triangulated`,
-    );
-  }
+  assertTriangleMode(mode, subject);
   const position = primitive.getAttribute('POSITION');
   if (!position) throw new GLTFImportError(subject, 'has no POSITION attribute');
   const positions = floats(position, 3, subject, 'POSITION');
@@ -79,6 +75,7 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
   let uvs: Float32Array | undefined;
   if (uv) {
     uvs = floats(uv, 2, subject, `TEXCOORD_${uvSet}`);
+    if (source.uvTransform) applyUvTransform(uvs, source.uvTransform);
     // glTF's v runs down the image, effectgraph's up (see gltf-images.ts).
     for (let i = 1; i < uvs.length; i += 2) uvs[i] = 1 - uvs[i]!;
   }
@@ -88,14 +85,19 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
     // w is ±1 by the specification; quantised or rounded files may say 0.99998.
     for (let i = 3; i < tangents.length; i += 4) tangents[i] = tangents[i]! < 0 ? -1 : 1;
   }
-  const ignored = primitive.listSemantics().filter((s) => s.startsWith('COLOR_'));
+  const ignored = primitive.listSemantics().filter((s) => s.startsWith('COLOR_') && s !== 'COLOR_0');
   if (ignored.length > 0)
-    warn(`${subject}: attributes ${ignored.join(', ')} are not imported (no vertex colours in effectgraph)`);
+    warn(`${subject}: attributes ${ignored.join(', ')} are not imported (one vertex colour set, COLOR_0)`);
+  const color = primitive.getAttribute('COLOR_0');
   let deformation = primitiveDeformation(primitive, subject, { normals: !!normal, tangents: !!tangents }, warn);
   const indexAccessor = primitive.getIndices();
-  let indices = indexAccessor ? indexArray(indexAccessor, subject) : undefined;
+  let indices = triangleListIndices(
+    mode,
+    indexAccessor ? indexArray(indexAccessor, subject) : undefined,
+    positions.length / 3,
+  );
   let normals = normal ? floats(normal, 3, subject, 'NORMAL') : undefined;
-  let data = { positions, normals, uvs, tangents, indices };
+  let data = { positions, normals, uvs, tangents, colors: color ? vertexColors(color, subject) : undefined, indices };
   // glTF asks for flat normals where a primitive has none: one vertex per corner.
   if (!normals && source.missingNormals === 'flat' && indices) {
     data = unindexed(data, indices);
@@ -109,6 +111,7 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
       normals,
       uvs: data.uvs,
       tangents: data.tangents,
+      colors: data.colors,
       indices,
       ...deformation,
       ...(deformation.morphTargets && source.weights?.length ? { morphWeights: source.weights } : {}),
@@ -125,6 +128,7 @@ interface VertexArrays {
   normals: Float32Array | undefined;
   uvs: Float32Array | undefined;
   tangents: Float32Array | undefined;
+  colors: Float32Array | undefined;
   indices: Uint16Array | Uint32Array | undefined;
 }
 
@@ -149,6 +153,7 @@ function unindexed(data: VertexArrays, indices: Uint16Array | Uint32Array): Vert
     normals: undefined,
     uvs: spread(data.uvs, 2),
     tangents: spread(data.tangents, 4),
+    colors: spread(data.colors, 4),
     indices: undefined,
   };
 }

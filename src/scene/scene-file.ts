@@ -137,6 +137,7 @@ const KEYS: Record<string, readonly string[]> = {
     'normalMap',
     'normalScale',
     'alphaCutoff',
+    'unlit',
   ],
   'csg-union': [...NODE_KEYS, 'left', 'right'],
   'csg-intersection': [...NODE_KEYS, 'left', 'right'],
@@ -154,7 +155,7 @@ const KEYS: Record<string, readonly string[]> = {
   cone: ['type', 'name', 'radius', 'height', 'radialSegments'],
   torus: ['type', 'name', 'radius', 'tube', 'radialSegments', 'tubularSegments'],
   plane: ['type', 'name', 'width', 'height', 'widthSegments', 'heightSegments'],
-  mesh: ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'indices', 'facet'],
+  mesh: ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'colors', 'indices', 'facet'],
   perspective: ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
   orthographic: [
     'type',
@@ -579,6 +580,7 @@ class SceneLoader {
               emissiveStrength: as(f.emissiveStrength),
               normalScale: as(f.normalScale),
               alphaCutoff: as(f.alphaCutoff),
+              unlit: as(f.unlit),
               ...maps,
             }),
         );
@@ -872,6 +874,7 @@ function loadGeometry(json: unknown, path: string): Mesh {
         normals: read('normals'),
         uvs: read('uvs'),
         tangents: read('tangents'),
+        colors: read('colors'),
         indices: f.indices === undefined ? undefined : numbers(f.indices, `${path}.indices`, true),
       };
       if (f.facet !== undefined && typeof f.facet !== 'boolean') {
@@ -1064,6 +1067,7 @@ class SceneWriter {
         normalScale: node.normalScale,
       };
       if (node.alphaCutoff !== undefined) fields.alphaCutoff = node.alphaCutoff;
+      if (node.unlit) fields.unlit = true;
       for (const slot of PBR_MAPS) if (node.map(slot)) fields[slot] = this.node(node.map(slot)!);
       return fields;
     }
@@ -1163,6 +1167,7 @@ function saveGeometry(mesh: Mesh): JsonObject {
   if (mesh.normals) json.normals = Array.from(mesh.normals);
   if (mesh.uvs) json.uvs = Array.from(mesh.uvs);
   if (mesh.tangents) json.tangents = Array.from(mesh.tangents);
+  if (mesh.colors) json.colors = Array.from(mesh.colors);
   if (mesh.indices) json.indices = Array.from(mesh.indices);
   if (mesh instanceof Facet) json.facet = true;
   return json;

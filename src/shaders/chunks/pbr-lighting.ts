@@ -29,6 +29,21 @@ uniform sampler2D uEmissiveMap;
 #ifdef PBR_ALPHA_CUTOFF
 uniform float uAlphaCutoff;
 #endif
+#ifdef PBR_UNLIT
+// 1 in the full-shading pass, 0 in light passes.
+uniform float uUnlitColor;
+#endif
+#ifdef PBR_ENVIRONMENT
+// An environment light, prefiltered (see shaders/environment-prefilter-programs.ts).
+uniform samplerCube uEnvironmentSpecular;
+uniform samplerCube uEnvironmentIrradiance;
+uniform sampler2D uEnvironmentBrdf;
+// Its tint times intensity, linear.
+uniform vec3 uEnvironmentScale;
+uniform mat3 uEnvironmentFromView;
+uniform float uEnvironmentMaxLevel;
+uniform float uEnvironmentBrdfSize;
+#endif
 
 // The fragment's surface, set once by prepareSurface() for every light term.
 float pbrMetallic;
@@ -64,6 +79,9 @@ void prepareSurface(vec3 baseColor, inout float alpha) {
 }
 
 vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {
+#ifdef PBR_UNLIT
+  return vec3(0.0);
+#endif
   float nl = dot(n, l);
   vec3 halfway = l + v;
   if (nl <= 0.0 || dot(halfway, halfway) < 1e-12) return vec3(0.0);
@@ -91,8 +109,17 @@ vec2 environmentBrdf(float nv, float roughness) {
 }
 
 vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
+#ifdef PBR_UNLIT
+  return baseColor * uUnlitColor;
+#endif
   float nv = max(dot(n, v), 1e-4);
-  vec2 ab = environmentBrdf(nv, sqrt(pbrAlpha));
+  float roughness = sqrt(pbrAlpha);
+#ifdef PBR_ENVIRONMENT
+  // The table of this BRDF, sampled at texel centres (cos(n, v) across, roughness up).
+  vec2 ab = texture(uEnvironmentBrdf, (vec2(nv, roughness) * (uEnvironmentBrdfSize - 1.0) + 0.5) / uEnvironmentBrdfSize).rg;
+#else
+  vec2 ab = environmentBrdf(nv, roughness);
+#endif
   vec3 f0 = mix(vec3(0.04), baseColor, pbrMetallic);
   // Multiple scattering (Fdez-Agüera 2019): the energy single scattering loses returns.
   vec3 singleScattering = f0 * ab.x + ab.y;
@@ -101,6 +128,15 @@ vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
   vec3 multipleScattering = lost * singleScattering * averageFresnel / (1.0 - lost * averageFresnel);
   vec3 specular = singleScattering + multipleScattering;
   vec3 diffuse = baseColor * (1.0 - pbrMetallic) * (1.0 - specular);
-  return uAmbient * (diffuse + specular) * pbrOcclusion + pbrEmitted;
+  vec3 color = uAmbient * (diffuse + specular);
+#ifdef PBR_ENVIRONMENT
+  // Split sum: the prefiltered radiance along the reflected ray carries single
+  // scattering; multiple scattering and the diffuse lobe take the irradiance.
+  vec3 r = uEnvironmentFromView * reflect(-v, n);
+  vec3 prefiltered = textureLod(uEnvironmentSpecular, r, roughness * uEnvironmentMaxLevel).rgb;
+  vec3 irradiance = texture(uEnvironmentIrradiance, uEnvironmentFromView * n).rgb;
+  color += uEnvironmentScale * (singleScattering * prefiltered + (multipleScattering + diffuse) * irradiance);
+#endif
+  return color * pbrOcclusion + pbrEmitted;
 }
 `;

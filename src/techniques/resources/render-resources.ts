@@ -6,6 +6,7 @@ import type { GLDevice } from '../../gl/device.js';
 import { ProgramCache } from '../../shaders/program-cache.js';
 import type { EdgeGeometryCache } from '../highlighting/edge-geometry.js';
 import type { EnvironmentMapCache } from '../mirrors/environment-map-cache.js';
+import type { EnvironmentLightingCache } from '../shading/environment-lighting.js';
 import { DeformationCache } from './deformation-cache.js';
 import { MeshBufferCache } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
@@ -45,6 +46,8 @@ export interface ModuleCaches {
   readonly edges: EdgeGeometryCache;
   /** Dynamic cube maps of environment mirrors. */
   readonly environmentMaps: EnvironmentMapCache;
+  /** Prefiltered environment lights (image-based lighting). */
+  readonly environmentLighting: EnvironmentLightingCache;
 }
 
 /** Frames a mesh, texture or shadow map may go unused before its GPU copy is freed (about 2 s at 60 Hz). */
@@ -91,7 +94,11 @@ export class RenderResources {
   ) {
     this.programs = new ProgramCache(device);
     // Tangents only for bump mapping (tangentMeshes): no other program reads them.
-    this.meshes = new MeshBufferCache(device, this.clock, (mesh) => ({ normals: mesh.normals, uvs: mesh.uvs }));
+    this.meshes = new MeshBufferCache(device, this.clock, (mesh) => ({
+      normals: mesh.normals,
+      uvs: mesh.uvs,
+      colors: mesh.colors,
+    }));
     this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');
     this.outlines = new OutlineGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);

@@ -52,6 +52,10 @@ export class ShadowMapTechnique extends Technique {
   private lightPass = '';
   private restore: { framebuffer: WebGLFramebuffer | null; clearDepth: number } | null = null;
   private pushed = false;
+  private readonly scratch = {
+    modelViewProjection64: new Float64Array(16) as unknown as mat4,
+    modelViewProjection32: new Float32Array(16),
+  };
 
   private widthPass = '';
   /** CSG casters met in the current map pass (made by csgEffects), or null when no caster is part of a CSG solid. */
@@ -304,9 +308,12 @@ export class ShadowMapTechnique extends Technique {
     program.use();
     const skin = resources.deformations.bind(program, shape, deform);
     const view = frustum.kind === 'cube' ? frustum.faceViews[face]! : frustum.view;
-    program.set({
-      uLightModelViewProjection: Float32Array.from(lightModelViewProjection(frustum, view, engine.worldMatrix)),
-    });
+    // Into scratch arrays: a map re-rendered every frame allocates nothing per caster.
+    const { modelViewProjection64, modelViewProjection32 } = this.scratch;
+    mat4.multiply(modelViewProjection64, view, engine.worldMatrix);
+    mat4.multiply(modelViewProjection64, frustum.projection, modelViewProjection64);
+    modelViewProjection32.set(modelViewProjection64);
+    program.setOne('uLightModelViewProjection', modelViewProjection32);
     if (soft && frustum.kind === '2d') {
       program.set({
         uLightModelView: Float32Array.from(
