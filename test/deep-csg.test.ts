@@ -12,7 +12,7 @@ import { Renderer } from '../src/renderer.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { CSGIntersection, type CSGOperand, CSGPrimitive, CSGUnion } from '../src/scene/csg.js';
 import { csgNormalForm, MAX_NORMAL_FORM_LITERALS } from '../src/scene/csg-normal-form.js';
-import { SceneError } from '../src/scene/errors.js';
+import { SceneError, SceneFileError } from '../src/scene/errors.js';
 import { box } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { AmbientLight, DirectionalLight } from '../src/scene/light.js';
@@ -120,4 +120,19 @@ test('a CSG tree whose normal form would explode is refused by name', () => {
   );
   const sharedMs = performance.now() - at;
   console.log(`shared operands refused in ${sharedMs.toFixed(0)} ms`);
+});
+
+test('loading a CSG operation reports its left operand before anything in its right one', () => {
+  const bad = { type: 'group', children: [{ type: 'nope' }] };
+  const primitive = { type: 'csg-primitive', children: [{ type: 'shape', geometry: { type: 'box' } }] };
+  for (const [operation, path, message] of [
+    [{ type: 'csg-union', right: bad }, 'scene.children[0].left', /missing/],
+    [{ type: 'csg-union', left: { type: 'group' }, right: bad }, 'scene.children[0].left', /expected a csg-primitive/],
+    [{ type: 'csg-union', left: primitive, right: bad }, 'scene.children[0].right.children[0].type', /nope/],
+  ] as const)
+    assert.throws(
+      () => loadScene({ children: [operation] }),
+      (error: unknown) => error instanceof SceneFileError && error.path === path && message.test(error.message),
+      `${JSON.stringify(operation)} should fail at ${path}`,
+    );
 });

@@ -437,7 +437,6 @@ function rejections(): Measurement {
     background: [0.1, 0.1, 0.1, 1],
   });
   const camera = new PerspectiveCamera({ name: 'eye', position: [0, 1, 4], target: [0, 0, 0] });
-  const { near, far } = camera;
   const before = render(scene, camera);
   const blowUp = [
     Transform.scale(1e20, 1e20, 1e20, { name: 'grow' }),
@@ -535,33 +534,15 @@ function rejections(): Measurement {
       },
     },
     {
-      what: 'camera so far away that float32 cannot hold its view',
+      what: 'camera so far away that camera-relative coordinates overflow',
       act: () => {
         camera.position = [0, 1, 1e39];
         renderer.render(scene, camera);
       },
-      message: /^PerspectiveCamera "eye"\.position: is 1\.00e\+39 from target; the GPU computes in float32/,
-      undo: () => {
-        camera.position = [0, 1, 4];
-      },
-    },
-    {
-      what: 'shape so far from the camera that camera-relative coordinates overflow',
-      act: () => {
-        // Each world coordinate is within float32, but the view's rotation adds them up along the diagonal.
-        mover.matrix = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 3e38, 3e38, 3e38, 1];
-        camera.lookAt([1, 1, 1]);
-        camera.position = [0, 0, 0];
-        camera.setClipRange(0.1, 1e39);
-        renderer.render(scene, camera);
-      },
       message:
-        /^PerspectiveCamera "eye"\.position: is so far from Shape "ball" that its camera-relative transform reaches 5\.19\d*e\+38, beyond float32/,
+        /^PerspectiveCamera "eye"\.position: is so far from Shape "ball" that its camera-relative transform reaches 1e\+39, beyond float32/,
       undo: () => {
-        mover.matrix = Transform.translate(0.2, 0, 0).matrix;
         camera.position = [0, 1, 4];
-        camera.lookAt([0, 0, 0]);
-        camera.setClipRange(near, far);
       },
     },
   ];

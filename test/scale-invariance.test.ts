@@ -1,8 +1,8 @@
 /**
  * A scene keeps its picture at any uniform scale the GPU's float32 arithmetic can hold:
  * the same lit, shadowed and mirrored scene, with its camera and lights scaled alike,
- * renders like the unit scene from 1e-18 to 1e17, and a camera beyond that range is
- * refused by name. Before, a scene a ten-millionth of a unit across rendered empty
+ * renders like the unit scene from 1e-18 to 1e17, and a camera whose near or far plane
+ * lies beyond 1e-18…1e18 is refused by name. Before, a scene a ten-millionth of a unit across rendered empty
  * (the view matrix fell back to the identity within 1e-6 of the target), and shadow
  * maps of scenes 1e10 across pointed the wrong way (the light's target was its
  * position plus a unit direction, rounded in float32).
@@ -85,7 +85,7 @@ function pixelsOff(a: Image, b: Image): { off: number; worst: number } {
   return { off, worst: measureDifference(a, b).maxError };
 }
 
-const SCALES = [1e-18, 1e-12, 1e-7, 1e-3, 1e3, 1e7, 1e10, 1e17];
+const SCALES = [1e-19, 1e-12, 1e-7, 1e-3, 1e3, 1e7, 1e10, 1e18];
 /** Edge pixels a rasteriser may round the other way after scaling; 4 of 4 096. */
 const MAX_OFF = 4;
 const VARIANTS: readonly Variant[] = [
@@ -98,7 +98,7 @@ const VARIANTS: readonly Variant[] = [
 
 describe('uniform scale', () => {
   for (const variant of VARIANTS) {
-    test(`${variant}: 1e-18 to 1e17 render like the unit scene (≤ ${MAX_OFF} px off by > 8/255)`, () => {
+    test(`${variant}: 1e-19 to 1e18 render like the unit scene (≤ ${MAX_OFF} px off by > 8/255)`, () => {
       const unit = render(1, variant);
       const lines: string[] = [];
       let pass = true;
@@ -112,8 +112,11 @@ describe('uniform scale', () => {
     });
   }
 
-  test('a camera beyond float32 range is refused, naming it and the range', () => {
-    for (const scale of [1e-20, 1e20]) {
+  test('a camera whose near or far plane lies beyond float32 range is refused, naming it and the range', () => {
+    for (const [scale, plane] of [
+      [1e-21, 'near'],
+      [1e21, 'far'],
+    ] as const) {
       assert.throws(
         () =>
           new PerspectiveCamera({
@@ -124,9 +127,9 @@ describe('uniform scale', () => {
           }),
         (error: unknown) =>
           error instanceof InvalidValueError &&
-          /^PerspectiveCamera "eye"\.position: is 5\.74e[-+]\d+ from target; the GPU computes in float32, .*from 1e-18 to 1e\+18/.test(
-            error.message,
-          ),
+          new RegExp(
+            `^PerspectiveCamera "eye"\\.${plane}: is [0-9.]+e[-+]\\d+; the GPU computes in float32, .*from 1e-20 to 1e\\+20`,
+          ).test(error.message),
       );
     }
   });

@@ -63,8 +63,26 @@ test('a mirror at the top level, and a light and a Mirrored after every shape, a
     'check: DirectionalLight "late sun" affects no shape; an attribute affects only the shapes after it in its group (move it before them)',
     'check: Mirrored "late mirrored" affects no shape; an attribute affects only the shapes after it in its group (move it before them)',
     'check: Material "late paint" affects no shape; an attribute affects only the shapes after it in its group (move it before them)',
-    'check: PlanarMirror "wall" makes 3 shapes mirrors (Shape "surface", Shape "floor", Shape "box"); if only its surface should reflect, put the mirror and that surface in a group of their own',
+    'check: PlanarMirror "wall" is in effect on 1 shape that is not a flat facet (Shape "box"), of 3 it reaches; if only its surface should reflect, put the mirror and that surface in a group of their own',
   ]);
+});
+
+test('an overridden default material, and a mirror of several flat tiles, get no check line', () => {
+  const tiles = new PlanarMirror({ name: 'tiles' });
+  const scene = new Scene([
+    new DirectionalLight({ direction: [-1, -2, -1] }),
+    new Material({ name: 'default paint', diffuse: [0.5, 0.5, 0.5] }),
+    new Group([new Material({ diffuse: [1, 0, 0] }), new Shape(box())]),
+    new Group([new Material({ diffuse: [0, 0, 1] }), Transform.translate(2, 0, 0), new Shape(box())]),
+    new Group([
+      Transform.translate(0, 0, -2),
+      tiles,
+      new Shape(plane({ width: 1, height: 1 })),
+      Transform.translate(1, 0, 0),
+      new Shape(plane({ width: 1, height: 1 })),
+    ]),
+  ]);
+  assert.deepEqual(checks(scene), []);
 });
 
 test('explain() after the scene changed says the checks were not made', () => {

@@ -44,9 +44,9 @@ export interface CameraOptions {
   name?: string;
 }
 
-/** The camera distances (position to target) at which a scene keeps its picture. */
-const MIN_VIEW_DISTANCE = 1e-18;
-const MAX_VIEW_DISTANCE = 1e18;
+/** The view distances (near to far) at which a scene keeps its picture on float32 GPUs. */
+const MIN_VIEW_DISTANCE = 1e-20;
+const MAX_VIEW_DISTANCE = 1e20;
 
 /** What every camera offers the renderer. */
 export abstract class Camera {
@@ -64,7 +64,7 @@ export abstract class Camera {
     this.#position = vector3(this, 'position', options.position ?? [0, 0, 5]);
     this.#target = vector3(this, 'target', options.target ?? [0, 0, 0]);
     this.#up = vector3(this, 'up', options.up ?? [0, 1, 0]);
-    this.#near = positiveNumber(this, 'near', options.near ?? 0.1);
+    this.#near = this.#validateNear(options.near ?? 0.1);
     this.#far = this.#validateFar(options.far ?? 1000, this.#near);
     this.#checkOrientation(this.#position, this.#target, this.#up);
   }
@@ -129,7 +129,7 @@ export abstract class Camera {
 
   /** Sets both clip distances at once (setting them one by one could pass through near ≥ far). */
   setClipRange(near: number, far: number): void {
-    const n = positiveNumber(this, 'near', near);
+    const n = this.#validateNear(near);
     this.#far = this.#validateFar(far, n);
     this.#near = n;
     this.touch();
@@ -159,26 +159,35 @@ export abstract class Camera {
     return positiveNumber(this, 'projectionMatrix(aspect)', aspect);
   }
 
+  #validateNear(near: number): number {
+    const n = positiveNumber(this, 'near', near);
+    if (n < MIN_VIEW_DISTANCE) throw this.#outOfRange('near', n);
+    return n;
+  }
+
   #validateFar(far: number, near: number): number {
     if (typeof far !== 'number' || !Number.isFinite(far) || far <= near) {
       throw new InvalidValueError(this.label(), 'far', `expected finite number > near (${near}), got ${String(far)}`);
     }
+    if (far > MAX_VIEW_DISTANCE) throw this.#outOfRange('far', far);
     return far;
+  }
+
+  /** What is drawn lies between near and far, and the GPU squares those distances in float32. */
+  #outOfRange(property: 'near' | 'far', value: number): InvalidValueError {
+    return new InvalidValueError(
+      this.label(),
+      property,
+      `is ${value.toExponential(2)}; the GPU computes in float32, which keeps a scene's picture for distances from ${MIN_VIEW_DISTANCE.toExponential(0)} to ${MAX_VIEW_DISTANCE.toExponential(0)} from the camera: scale the scene and camera into that range`,
+    );
   }
 
   #checkOrientation(position: ReadonlyVec3, target: ReadonlyVec3, up: ReadonlyVec3): void {
     const view = [target[0] - position[0], target[1] - position[1], target[2] - position[2]] as const;
     const distance = Math.hypot(...view);
     if (distance === 0) throw new InvalidValueError(this.label(), 'target', 'expected a point different from position');
-    // The GPU squares view-space distances in float32 (±3.4e38, normal down to 1.2e-38): beyond
-    // this range the lighting overflows or flushes to zero, and the picture is lost.
-    if (!(distance >= MIN_VIEW_DISTANCE && distance <= MAX_VIEW_DISTANCE)) {
-      throw new InvalidValueError(
-        this.label(),
-        'position',
-        `is ${distance.toExponential(2)} from target; the GPU computes in float32, which keeps a scene's picture for camera distances from ${MIN_VIEW_DISTANCE.toExponential(0)} to ${MAX_VIEW_DISTANCE.toExponential(0)}: scale the scene and camera into that range`,
-      );
-    }
+    if (!Number.isFinite(distance))
+      throw new InvalidValueError(this.label(), 'position', `expected a finite distance to target, got ${distance}`);
     const unitUp = Math.hypot(up[0], up[1], up[2]);
     const side = Math.hypot(
       view[1] * up[2] - view[2] * up[1],

@@ -219,10 +219,17 @@ const NESTING_TYPES: ReadonlySet<string> = new Set([
 /** The nodes a nesting node's fields hold, each with its path below the node: children, or a CSG operation's operands. */
 function nestedFields(fields: Fields): [unknown, string][] {
   if (typeof fields.type === 'string' && fields.type.startsWith('csg-') && fields.type !== 'csg-primitive') {
-    const operands: [unknown, string][] = [];
-    if (fields.left !== undefined) operands.push([fields.left, '.left']);
-    if (fields.right !== undefined) operands.push([fields.right, '.right']);
-    return operands;
+    // As a recursive reading goes: the left operand, and its kind checked, before the right one.
+    const left = fields.left;
+    if (left === undefined) return [];
+    const leftType = isFields(left) ? left.type : undefined;
+    const operand = typeof leftType === 'string' && (leftType.startsWith('csg-') || leftType === 'use');
+    return operand && fields.right !== undefined
+      ? [
+          [left, '.left'],
+          [fields.right, '.right'],
+        ]
+      : [[left, '.left']];
   }
   return Array.isArray(fields.children) ? fields.children.map((child, i) => [child, `.children[${i}]`]) : [];
 }

@@ -8,6 +8,7 @@
 import { Attribute } from '../../scene/attribute.js';
 import type { EffectModuleName } from '../../scene/effect-module-name.js';
 import { InvalidValueError } from '../../scene/errors.js';
+import { Facet } from '../../scene/facet.js';
 import { PlanarMirror } from '../../scene/mirror.js';
 import type { Scene } from '../../scene/scene.js';
 import type { Shape } from '../../scene/shape.js';
@@ -94,7 +95,7 @@ export function inspectScene(
  * Likely mistakes of scope, for `explain()`: an attribute affects the shapes after
  * it in its group, and nothing else, which is easy to get wrong in both directions —
  * a light or `Mirrored` placed after the shapes it was meant for affects nothing, and
- * a `PlanarMirror` at the top of a scene turns every shape after it into a mirror.
+ * a `PlanarMirror` at the top of a scene is in effect on the solids after it too.
  * The scene is walked once more only when `explain()` asks, so frames pay nothing.
  */
 
@@ -110,10 +111,16 @@ export function scopeChecks(scene: Scene): string[] {
       if (node instanceof Attribute) placed.add(node);
     },
     shape(shape, engine) {
-      for (const { attribute } of engine.activeAttributes()) {
+      const reach = (attribute: Attribute) => {
         const shapes = reached.get(attribute);
         if (shapes) shapes.add(shape);
         else reached.set(attribute, new Set([shape]));
+      };
+      for (const { attribute } of engine.activeAttributes()) {
+        reach(attribute);
+        // A mono attribute overridden further in (a default material, say) is still in scope: no mistake.
+        if (attribute.multiplicity === 'mono')
+          for (const outer of engine.monoStack(attribute.attributeType)) reach(outer.attribute);
       }
     },
   });
@@ -125,11 +132,14 @@ export function scopeChecks(scene: Scene): string[] {
     );
   }
   for (const [attribute, shapes] of reached) {
-    if (!(attribute instanceof PlanarMirror) || shapes.size < 2) continue;
-    const names = [...shapes].slice(0, LISTED).map((s) => s.label());
-    const more = shapes.size > LISTED ? ', …' : '';
+    if (!(attribute instanceof PlanarMirror)) continue;
+    // Flat facets under one mirror may be its tiles; a solid under it cannot mirror and tells of a mirror placed too early.
+    const solids = [...shapes].filter((s) => !(s.geometry instanceof Facet));
+    if (solids.length === 0) continue;
+    const names = solids.slice(0, LISTED).map((s) => s.label());
+    const more = solids.length > LISTED ? ', …' : '';
     lines.push(
-      `check: ${attribute.label()} makes ${shapes.size} shapes mirrors (${names.join(', ')}${more}); if only its surface should reflect, put the mirror and that surface in a group of their own`,
+      `check: ${attribute.label()} is in effect on ${solids.length} shape${solids.length === 1 ? '' : 's'} that ${solids.length === 1 ? 'is' : 'are'} not a flat facet (${names.join(', ')}${more}), of ${shapes.size} it reaches; if only its surface should reflect, put the mirror and that surface in a group of their own`,
     );
   }
   return lines;

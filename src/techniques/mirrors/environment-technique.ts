@@ -101,6 +101,7 @@ export class EnvironmentMirrorTechnique extends Technique {
       far *= 1.01;
       // The reflector is left out of its own cube, so near may reach into it.
       const near = Math.max(radius * 0.25, far * 1e-4);
+      const reach = Math.max(far, Math.hypot(centre[0], centre[1], centre[2]));
       const { size, brightness } = reflector.attribute;
       const signature = [version, ...centre, size, near, far, ...this.background];
       const { target, current } = resources.environmentMaps.acquire(
@@ -126,8 +127,8 @@ export class EnvironmentMirrorTechnique extends Technique {
           near,
           far,
           position: [centre[0], centre[1], centre[2]],
-          // A target `far` away: a unit step would vanish in a centre's rounding once it lies beyond ~1e16.
-          target: [centre[0] + axis[0] * far, centre[1] + axis[1] * far, centre[2] + axis[2] * far],
+          // A target at least as far as the centre is from the origin: a unit step would vanish in its rounding.
+          target: [centre[0] + axis[0] * reach, centre[1] + axis[1] * reach, centre[2] + axis[2] * reach],
           up: [...up],
         });
         const faceView = passView(camera, view.convention, size, size, 'linear');
