@@ -6,6 +6,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import { DeviceLimitError } from '../src/gl/errors.js';
+import { RenderTarget } from '../src/gl/framebuffer.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { box } from '../src/scene/generators.js';
@@ -71,6 +72,28 @@ test('more lights than the shader uniforms hold are refused naming the shape and
   // Lights within the limit still compile: the check refuses only what the driver would.
   const many = Array.from({ length: 64 }, (_, i) => new PointLight({ position: [i % 5, 2, 2], intensity: 0.01 }));
   assert.doesNotThrow(() => renderer.render(new Scene([...many, new Shape(box())]), camera));
+  renderer.dispose();
+  device.dispose();
+});
+
+test('a render target beyond MAX_TEXTURE_SIZE is refused naming it and the limit, before anything is allocated', () => {
+  const device = createHeadlessDevice(48, 48);
+  const renderer = new Renderer(device);
+  const max = Math.min(
+    device.gl.getParameter(device.gl.MAX_TEXTURE_SIZE),
+    device.gl.getParameter(device.gl.MAX_RENDERBUFFER_SIZE),
+  );
+  const before = device.resources.count();
+  assert.throws(
+    () => new RenderTarget(device, { width: 2 * max, height: 4, label: 'oversized frame' }),
+    (e: unknown) =>
+      e instanceof DeviceLimitError &&
+      e.message.startsWith('render target "oversized frame": ') &&
+      e.message.includes(`${2 * max}×4`) &&
+      e.message.includes(String(max)),
+  );
+  assert.equal(device.resources.count(), before, 'nothing of the refused target stays registered');
+  assertUsable(device, renderer);
   renderer.dispose();
   device.dispose();
 });

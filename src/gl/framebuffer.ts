@@ -1,4 +1,4 @@
-import { FramebufferIncompleteError, GLError } from './errors.js';
+import { DeviceLimitError, FramebufferIncompleteError, GLError } from './errors.js';
 import { GpuRenderbuffer } from './renderbuffer.js';
 import { GpuResource, type ResourceOwner } from './resources.js';
 import { GpuTexture, isDepthFormat, type TextureFormat } from './texture.js';
@@ -60,6 +60,19 @@ export class RenderTarget extends GpuResource {
     this.width = width;
     this.height = height;
     this.depthFormat = depth?.format ?? null;
+    // Beyond the limits the attachments are refused with GL_INVALID_VALUE and the target draws nothing.
+    const max = Math.min(
+      gl.getParameter(gl.MAX_TEXTURE_SIZE) as number,
+      gl.getParameter(gl.MAX_RENDERBUFFER_SIZE) as number,
+    );
+    if (width > max || height > max) {
+      this.abandon();
+      throw new DeviceLimitError(
+        `render target "${label}"`,
+        'MAX_TEXTURE_SIZE, MAX_RENDERBUFFER_SIZE',
+        `${width}×${height} pixels, and this GPU's render targets have at most ${max} per side; draw a smaller canvas or a smaller map`,
+      );
+    }
     const bad = colorFormats.findIndex(isDepthFormat);
     const handle = bad < 0 ? gl.createFramebuffer() : null;
     if (!handle) {
