@@ -6,6 +6,7 @@
  */
 import type { Accessor, Primitive } from '@gltf-transform/core';
 import { GeometryError } from './errors.js';
+import { accessorFloats } from './gltf-accessors.js';
 import { GLTFImportError } from './gltf-errors.js';
 import { assertTriangleMode, triangleListIndices } from './gltf-primitive-modes.js';
 import { applyUvTransform, type UvTransform } from './gltf-texture-transform.js';
@@ -32,21 +33,6 @@ export interface PrimitiveSource {
   readonly weights?: readonly number[];
 }
 
-/** Reads an accessor into floats, `size` per element (normalised integers come out in [0, 1] or [−1, 1]). */
-function floats(accessor: Accessor, size: number, subject: string, semantic: string): Float32Array {
-  if (accessor.getElementSize() !== size) {
-    throw new GLTFImportError(
-      subject,
-      `attribute ${semantic} has ${accessor.getType()} elements; expected ${size} components`,
-    );
-  }
-  const count = accessor.getCount();
-  const out = new Float32Array(count * size);
-  const element: number[] = new Array(size).fill(0);
-  for (let i = 0; i < count; i++) out.set(accessor.getElement(i, element), i * size);
-  return out;
-}
-
 /** Reads index data of any glTF index type into 16- or 32-bit indices. */
 function indexArray(accessor: Accessor, subject: string): Uint16Array | Uint32Array {
   const array = accessor.getArray();
@@ -68,20 +54,20 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
   assertTriangleMode(mode, subject);
   const position = primitive.getAttribute('POSITION');
   if (!position) throw new GLTFImportError(subject, 'has no POSITION attribute');
-  const positions = floats(position, 3, subject, 'POSITION');
+  const positions = accessorFloats(position, 3, subject, 'POSITION');
   const normal = primitive.getAttribute('NORMAL');
   const tangent = primitive.getAttribute('TANGENT');
   const uv = uvSet === undefined ? null : primitive.getAttribute(`TEXCOORD_${uvSet}`);
   let uvs: Float32Array | undefined;
   if (uv) {
-    uvs = floats(uv, 2, subject, `TEXCOORD_${uvSet}`);
+    uvs = accessorFloats(uv, 2, subject, `TEXCOORD_${uvSet}`);
     if (source.uvTransform) applyUvTransform(uvs, source.uvTransform);
     // glTF's v runs down the image, effectgraph's up (see gltf-images.ts).
     for (let i = 1; i < uvs.length; i += 2) uvs[i] = 1 - uvs[i]!;
   }
   let tangents: Float32Array | undefined;
   if (tangent && normal && uvs) {
-    tangents = floats(tangent, 4, subject, 'TANGENT');
+    tangents = accessorFloats(tangent, 4, subject, 'TANGENT');
     // w is ±1 by the specification; quantised or rounded files may say 0.99998.
     for (let i = 3; i < tangents.length; i += 4) tangents[i] = tangents[i]! < 0 ? -1 : 1;
   }
@@ -96,7 +82,7 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
     indexAccessor ? indexArray(indexAccessor, subject) : undefined,
     positions.length / 3,
   );
-  let normals = normal ? floats(normal, 3, subject, 'NORMAL') : undefined;
+  let normals = normal ? accessorFloats(normal, 3, subject, 'NORMAL') : undefined;
   let data = { positions, normals, uvs, tangents, colors: color ? vertexColors(color, subject) : undefined, indices };
   // glTF asks for flat normals where a primitive has none: one vertex per corner.
   if (!normals && source.missingNormals === 'flat' && indices) {

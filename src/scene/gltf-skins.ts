@@ -5,7 +5,8 @@
  * vertices: in the space of the joints' common ancestor, ignoring the skinned node's
  * own transform (the glTF rule).
  */
-import type { Accessor, Node as GLTFNode, Primitive, Skin } from '@gltf-transform/core';
+import type { Node as GLTFNode, Primitive, Skin } from '@gltf-transform/core';
+import { accessorFloats } from './gltf-accessors.js';
 import { GLTFImportError } from './gltf-errors.js';
 import type { Group } from './group.js';
 import type { MorphTargetData, SkinData } from './mesh-deformation.js';
@@ -17,19 +18,6 @@ import type { Transform } from './transform.js';
 export interface PrimitiveDeformation {
   skin?: SkinData;
   morphTargets?: MorphTargetData[];
-}
-
-function read(accessor: Accessor, size: number, subject: string, semantic: string): Float32Array {
-  if (accessor.getElementSize() !== size)
-    throw new GLTFImportError(
-      subject,
-      `attribute ${semantic} has ${accessor.getType()} elements; expected ${size} components`,
-    );
-  const count = accessor.getCount();
-  const out = new Float32Array(count * size);
-  const element: number[] = new Array(size).fill(0);
-  for (let i = 0; i < count; i++) out.set(accessor.getElement(i, element), i * size);
-  return out;
 }
 
 /**
@@ -47,12 +35,12 @@ export function primitiveDeformation(
   const weights0 = primitive.getAttribute('WEIGHTS_0');
   if (joints0 && weights0) {
     const sets: [Float32Array, Float32Array][] = [
-      [read(joints0, 4, subject, 'JOINTS_0'), read(weights0, 4, subject, 'WEIGHTS_0')],
+      [accessorFloats(joints0, 4, subject, 'JOINTS_0'), accessorFloats(weights0, 4, subject, 'WEIGHTS_0')],
     ];
     const joints1 = primitive.getAttribute('JOINTS_1');
     const weights1 = primitive.getAttribute('WEIGHTS_1');
     if (joints1 && weights1)
-      sets.push([read(joints1, 4, subject, 'JOINTS_1'), read(weights1, 4, subject, 'WEIGHTS_1')]);
+      sets.push([accessorFloats(joints1, 4, subject, 'JOINTS_1'), accessorFloats(weights1, 4, subject, 'WEIGHTS_1')]);
     const extra = primitive.listSemantics().filter((s) => /^(JOINTS|WEIGHTS)_([2-9]|\d\d)/.test(s));
     if (extra.length > 0)
       warn(`${subject}: attributes ${extra.join(', ')} are not imported (at most 8 joints per vertex)`);
@@ -80,10 +68,12 @@ export function primitiveDeformation(
       const tangent = target.getAttribute('TANGENT');
       const count = primitive.getAttribute('POSITION')!.getCount();
       const data: MorphTargetData = {
-        positions: position ? read(position, 3, subject, `targets[${t}] POSITION`) : new Float32Array(3 * count),
+        positions: position
+          ? accessorFloats(position, 3, subject, `targets[${t}] POSITION`)
+          : new Float32Array(3 * count),
       };
-      if (normal && base.normals) data.normals = read(normal, 3, subject, `targets[${t}] NORMAL`);
-      if (tangent && base.tangents) data.tangents = read(tangent, 3, subject, `targets[${t}] TANGENT`);
+      if (normal && base.normals) data.normals = accessorFloats(normal, 3, subject, `targets[${t}] NORMAL`);
+      if (tangent && base.tangents) data.tangents = accessorFloats(tangent, 3, subject, `targets[${t}] TANGENT`);
       return data;
     });
   }
@@ -204,7 +194,7 @@ function skeletonOf(skin: Skin, nodes: ImportedNodes): { skeleton: Skeleton; anc
   if (accessor) {
     if (accessor.getElementSize() !== 16 || accessor.getCount() < joints.length)
       throw new GLTFImportError(subject, `inverseBindMatrices must be ${joints.length} MAT4 elements`);
-    inverse.set(read(accessor, 16, subject, 'inverseBindMatrices').subarray(0, 16 * joints.length));
+    inverse.set(accessorFloats(accessor, 16, subject, 'inverseBindMatrices').subarray(0, 16 * joints.length));
   }
   const anchor = anchorNode ? nodes.groupOf(anchorNode) : nodes.root;
   if (!anchor) throw new GLTFImportError(subject, 'the joints’ common ancestor is not in the imported scene');
