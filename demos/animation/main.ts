@@ -1,8 +1,9 @@
 /**
  * Animation: a crane arm turning about its mast (a LINEAR rotation clip on one
- * Transform, its hook swinging on a second) and a block hopping with a squash (a
- * CUBICSPLINE translation and a STEP scale), played by one AnimationPlayer. The sun's
- * shadow, the wall mirror and the block's outline follow by themselves: the player
+ * Transform, its hook swinging on a second), a block hopping with a squash (a
+ * CUBICSPLINE translation and a STEP scale), and a skinned tentacle waving (a tube
+ * bound to a chain of six joints, bent on the GPU), played by one AnimationPlayer. The
+ * sun's shadow, the wall mirror and the outlines follow by themselves: the player
  * writes the Transforms, and the renderer sees what moved. `?t=seconds` holds the
  * animation at that time (for tests and screenshots).
  */
@@ -14,6 +15,7 @@ import {
   DirectionalLight,
   Group,
   type MaterialOptions,
+  Mesh,
   Mirrored,
   PerspectiveCamera,
   PlanarMirror,
@@ -23,6 +25,7 @@ import {
   Shadowed,
   Shape,
   Silhouette,
+  Skeleton,
   Transform,
   box,
   cylinder,
@@ -105,6 +108,61 @@ const block = new Group(
   { name: 'block' },
 );
 
+// The tentacle: a tube of rings along y, each vertex bound to its two nearest joints of a chain of six.
+const JOINTS = 6,
+  LENGTH = 1.8,
+  RINGS = 36,
+  SIDES = 16;
+function tentacleMesh(): Mesh {
+  const positions: number[] = [],
+    normals: number[] = [],
+    indices: number[] = [],
+    joints: number[] = [],
+    weights: number[] = [];
+  const spacing = LENGTH / JOINTS;
+  for (let r = 0; r <= RINGS; r++) {
+    const y = (r / RINGS) * LENGTH;
+    const radius = 0.16 * (1 - (0.75 * r) / RINGS);
+    // Between joint centres the weight slides from one to the next.
+    const at = Math.min(Math.max(y / spacing - 0.5, 0), JOINTS - 1);
+    const j = Math.min(Math.floor(at), JOINTS - 2);
+    const t = Math.min(at - j, 1);
+    for (let k = 0; k <= SIDES; k++) {
+      const phi = ((k % SIDES) / SIDES) * 2 * Math.PI;
+      positions.push(radius * Math.cos(phi), y, -radius * Math.sin(phi));
+      normals.push(Math.cos(phi), 0, -Math.sin(phi));
+      joints.push(j, j + 1, 0, 0);
+      weights.push(1 - t, t, 0, 0);
+    }
+  }
+  for (let r = 0; r < RINGS; r++)
+    for (let k = 0; k < SIDES; k++) {
+      const a = r * (SIDES + 1) + k,
+        b = a + SIDES + 1;
+      indices.push(a, a + 1, b + 1, a, b + 1, b);
+    }
+  return new Mesh({ name: 'tentacle', positions, normals, indices, skin: { joints, weights } });
+}
+const spacing = LENGTH / JOINTS;
+const tentacleJoints = Array.from({ length: JOINTS }, (_, j) =>
+  Transform.translate(0, j === 0 ? 0 : spacing, 0, { name: `tentacle joint ${j}` }),
+);
+const skeleton = new Skeleton({
+  name: 'tentacle',
+  joints: tentacleJoints,
+  parents: tentacleJoints.map((_, j) => j - 1),
+  inverseBindMatrices: tentacleJoints.flatMap((_, j) => [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -j * spacing, 0, 1]),
+});
+const tentacle = new Group(
+  [
+    casts,
+    new Silhouette({ name: 'tentacle outline', color: [0.2, 1, 0.4], width: 2 }),
+    Transform.translate(0.1, 0, 1.6),
+    new Shape(tentacleMesh(), { name: 'tentacle', skeleton, material: paint([0.75, 0.25, 0.55], 60) }),
+  ],
+  { name: 'tentacle' },
+);
+
 // The mirror comes first: Mirrored reaches only what follows it, so the glass is not in its own reflection.
 const scene = new Scene(
   [
@@ -130,6 +188,7 @@ const scene = new Scene(
     ]),
     crane,
     block,
+    tentacle,
   ],
   { name: 'animation', background: [0.07, 0.08, 0.1, 1] },
 );
@@ -175,9 +234,23 @@ const hop = new AnimationClip(
   { name: 'hop' },
 );
 
+// Each joint bends 0.35 rad about z and back every 2 s, a quarter period behind the one below it: a wave up the tentacle.
+const wave = new AnimationClip(
+  tentacleJoints.map((joint, j) => ({
+    target: joint,
+    path: 'rotation' as const,
+    sampler: {
+      times: [0, 0.5, 1, 1.5, 2],
+      values: [0, 1, 2, 3, 4].flatMap((k) => about('z', 0.35 * Math.sin(((k - j) * Math.PI) / 2))),
+    },
+  })),
+  { name: 'wave' },
+);
+
 const player = new AnimationPlayer();
 const turning = player.action(turn).play();
 const hopping = player.action(hop).play();
+const waving = player.action(wave).play();
 
 const held = new URLSearchParams(location.search).get('t');
 const heldTime = held === null ? undefined : Number(held);
@@ -187,6 +260,7 @@ function applyControls(): void {
   const speed = Number(form.get('speed'));
   turning.speed = speed;
   hopping.speed = speed;
+  waving.speed = speed;
   const hopOn = form.has('hop');
   // Fade the hop in or out; the block eases back to its rest pose as its weight goes.
   if (hopOn !== hopShown) {
