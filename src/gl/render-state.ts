@@ -170,6 +170,19 @@ export function defaultRenderState(width: number, height: number): RenderState {
   };
 }
 
+/** The state of a full-screen pass that overwrites every pixel of its viewport: no tests, no blending, no culling. */
+export function fullScreenPassState(viewport: readonly [number, number, number, number]): RenderStateChange {
+  return {
+    depth: { test: false, write: false },
+    stencil: { test: false },
+    blend: { enabled: false },
+    cull: { enabled: false },
+    colorMask: [true, true, true, true],
+    scissor: { enabled: false },
+    viewport: [...viewport] as [number, number, number, number],
+  };
+}
+
 /** Applies a change on top of a state, giving a new complete state. */
 export function mergeRenderState(base: RenderState, change: RenderStateChange): RenderState {
   const s = change.stencil;

@@ -3,6 +3,7 @@
  * textures, and restores every render state it set. `viewport` draws into part of the
  * target (one half of a side-by-side stereo pair).
  */
+import { fullScreenPassState } from '../../gl/render-state.js';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { UniformValue } from '../../gl/program.js';
 import type { GpuTexture } from '../../gl/texture.js';
@@ -26,15 +27,7 @@ export function drawEffectPass(
   const { gl } = device;
   const program = resources.programs.get(globalEffectProgramKey(name), () => composeGlobalEffectProgram(name));
   gl.bindFramebuffer(gl.FRAMEBUFFER, target.handle);
-  device.state.push({
-    depth: { test: false, write: false },
-    stencil: { test: false },
-    blend: { enabled: false },
-    cull: { enabled: false },
-    colorMask: [true, true, true, true],
-    scissor: { enabled: false },
-    viewport: [...viewport] as [number, number, number, number],
-  });
+  device.state.push(fullScreenPassState(viewport));
   try {
     program.use();
     program.set(uniforms);

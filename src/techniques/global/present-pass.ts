@@ -3,6 +3,7 @@
  * a colour matrix on the way: presenting the sRGB frame to the canvas, and the
  * grey-scale and sepia filters.
  */
+import { fullScreenPassState } from '../../gl/render-state.js';
 import type { GpuTexture } from '../../gl/texture.js';
 import { composePresentProgram, presentProgramKey, type PresentFeatures } from '../../shaders/present-program.js';
 import type { RenderResources } from '../resources/render-resources.js';
@@ -24,15 +25,7 @@ export function drawPresentPass(
   const { device } = resources;
   const { gl } = device;
   const program = resources.programs.get(presentProgramKey(features), () => composePresentProgram(features));
-  device.state.push({
-    depth: { test: false, write: false },
-    stencil: { test: false },
-    blend: { enabled: false },
-    cull: { enabled: false },
-    colorMask: [true, true, true, true],
-    scissor: { enabled: false },
-    viewport: [0, 0, source.width, source.height],
-  });
+  device.state.push(fullScreenPassState([0, 0, source.width, source.height]));
   try {
     program.use();
     program.set({ uColorMatrix: matrix, uAmount: amount });

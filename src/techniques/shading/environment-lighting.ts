@@ -5,6 +5,7 @@
  * environment convolved with GGX lobes of rising roughness, an irradiance cube, and
  * the split-sum table of the BRDF (one per renderer, shared by all environments).
  */
+import { fullScreenPassState } from '../../gl/render-state.js';
 import type { GLDevice } from '../../gl/device.js';
 import { DeviceLimitError, GLError } from '../../gl/errors.js';
 import { GpuResource } from '../../gl/resources.js';
@@ -296,15 +297,7 @@ export class EnvironmentLightingCache {
           throw new GLError(
             `prefiltering "${target.label}": face ${face} level ${level} is incomplete (0x${status.toString(16)})`,
           );
-        device.state.push({
-          depth: { test: false, write: false },
-          stencil: { test: false },
-          blend: { enabled: false },
-          cull: { enabled: false },
-          colorMask: [true, true, true, true],
-          scissor: { enabled: false },
-          viewport: [0, 0, levelSize, levelSize],
-        });
+        device.state.push(fullScreenPassState([0, 0, levelSize, levelSize]));
         try {
           program.set({ uFace: Math.max(face, 0), uSize: levelSize });
           gl.drawArrays(gl.TRIANGLES, 0, 3);
