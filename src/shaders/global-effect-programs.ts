@@ -46,6 +46,25 @@ float distanceAt(ivec2 p) {
 }
 `;
 
+/**
+ * A tone-mapping pass around `curve`, GLSL defining `vec3 toneCurve(vec3 x)`: the
+ * premultiplied source is divided by its alpha and scaled by the exposure, mapped,
+ * and premultiplied again.
+ */
+function toneMapProgram(curve: string): string {
+  return /* glsl */ `
+uniform sampler2D uSource;
+uniform float uExposure;
+out vec4 fragColor;
+${curve}
+void main() {
+  vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
+  vec3 x = c.a > 0.0 ? c.rgb / c.a * uExposure : vec3(0.0);
+  fragColor = vec4(toneCurve(x) * c.a, c.a);
+}
+`;
+}
+
 const sources: Record<GlobalEffectProgram, string> = {
   accumulate: /* glsl */ `
 uniform sampler2D uMean;
@@ -135,32 +154,16 @@ void main() {
   fragColor = mix(c, uEdgeColor, edge * uEdgeColor.a);
 }
 `,
-  'tone-map-aces': /* glsl */ `
-uniform sampler2D uSource;
-uniform float uExposure;
-out vec4 fragColor;
-void main() {
-  vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
-  vec3 x = c.a > 0.0 ? c.rgb / c.a * uExposure : vec3(0.0);
-  // Narkowicz's fit of the ACES reference rendering transform.
-  vec3 y = clamp(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
-  fragColor = vec4(y * c.a, c.a);
-}
-`,
-  'tone-map-reinhard': /* glsl */ `
-uniform sampler2D uSource;
-uniform float uExposure;
-out vec4 fragColor;
-void main() {
-  vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
-  vec3 x = c.a > 0.0 ? c.rgb / c.a * uExposure : vec3(0.0);
-  fragColor = vec4(x / (1.0 + x) * c.a, c.a);
-}
-`,
-  'tone-map-agx': /* glsl */ `
-uniform sampler2D uSource;
-uniform float uExposure;
-out vec4 fragColor;
+  'tone-map-aces': toneMapProgram(`
+// Narkowicz's fit of the ACES reference rendering transform.
+vec3 toneCurve(vec3 x) {
+  return clamp(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0);
+}`),
+  'tone-map-reinhard': toneMapProgram(`
+vec3 toneCurve(vec3 x) {
+  return x / (1.0 + x);
+}`),
+  'tone-map-agx': toneMapProgram(`
 // AgX (Troy Sobotka): into the AgX working space, a log2 encoding of 16.5 stops, the
 // base contrast curve (Benjamin Wrensch's sixth-order fit), back out and to linear.
 const mat3 agxInset = mat3(
@@ -173,28 +176,19 @@ const mat3 agxOutset = mat3(
   -0.0990297440797205, -0.0989611768448433, 1.15107367264116);
 const float agxMinEv = -12.47393;
 const float agxMaxEv = 4.026069;
-void main() {
-  vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
-  vec3 x = c.a > 0.0 ? c.rgb / c.a * uExposure : vec3(0.0);
+vec3 toneCurve(vec3 x) {
   vec3 v = agxInset * x;
   v = (clamp(log2(max(v, vec3(1e-10))), agxMinEv, agxMaxEv) - agxMinEv) / (agxMaxEv - agxMinEv);
   vec3 v2 = v * v;
   vec3 v4 = v2 * v2;
   v = 15.5 * v4 * v2 - 40.14 * v4 * v + 31.96 * v4 - 6.868 * v2 * v + 0.4298 * v2 + 0.1191 * v - 0.00232;
   // The curve's output is display-encoded with a 2.2 power: decoded to linear here, the present encodes it.
-  vec3 y = clamp(pow(max(agxOutset * v, vec3(0.0)), vec3(2.2)), 0.0, 1.0);
-  fragColor = vec4(y * c.a, c.a);
-}
-`,
-  'tone-map-neutral': /* glsl */ `
-uniform sampler2D uSource;
-uniform float uExposure;
-out vec4 fragColor;
+  return clamp(pow(max(agxOutset * v, vec3(0.0)), vec3(2.2)), 0.0, 1.0);
+}`),
+  'tone-map-neutral': toneMapProgram(`
 // Khronos PBR Neutral: an offset in the darks, then the peak channel compressed above
 // 0.76 and the colour desaturated toward the compressed peak.
-void main() {
-  vec4 c = texelFetch(uSource, ivec2(gl_FragCoord.xy), 0);
-  vec3 x = c.a > 0.0 ? c.rgb / c.a * uExposure : vec3(0.0);
+vec3 toneCurve(vec3 x) {
   const float start = 0.76;
   const float desaturation = 0.15;
   float low = min(x.r, min(x.g, x.b));
@@ -207,9 +201,8 @@ void main() {
     float g = 1.0 - 1.0 / (desaturation * (peak - compressed) + 1.0);
     x = mix(x, vec3(compressed), g);
   }
-  fragColor = vec4(clamp(x, 0.0, 1.0) * c.a, c.a);
-}
-`,
+  return clamp(x, 0.0, 1.0);
+}`),
   'depth-of-field': /* glsl */ `
 uniform sampler2D uSource;
 uniform float uFocus;
