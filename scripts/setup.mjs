@@ -32,6 +32,9 @@ const aptPackages = forStart
       'libegl1',
       'libegl-mesa0',
       'chromium',
+      // Khronos glTF sample models (AnimatedMorphCube, SimpleSkin, the primitive-mode,
+      // texture-transform and Draco samples) that the glTF tests import.
+      'assimp-testmodels',
     ];
 
 function missingAptPackages() {
