@@ -98,7 +98,7 @@ const camera = new PerspectiveCamera({
   target: [0, 0.5, 0],
 });
 
-const device = createDeviceOrExplain(canvas, { antialias: true });
+const device = createDeviceOrExplain(canvas);
 const renderer = new Renderer(device);
 const orbit = new OrbitControls(camera, canvas, {
   target: [0, 0.5, 0],

@@ -23,10 +23,15 @@ declare global {
   }
 }
 
-/** Creates the device; without WebGL2 says so on the page, not only in the console. */
+/**
+ * Creates the device, with a multisampled canvas unless the page says otherwise: frames
+ * that need no frame target draw straight into it, antialiased; the others are copied
+ * into it single-sampled, as `explain()` says. Without WebGL2 says so on the page, not
+ * only in the console.
+ */
 export function createDeviceOrExplain(canvas: HTMLCanvasElement, options: BrowserDeviceOptions = {}): GLDevice {
   try {
-    return createBrowserDevice(canvas, options);
+    return createBrowserDevice(canvas, { antialias: true, ...options });
   } catch (error) {
     const message = document.createElement('div');
     message.className = 'error';

@@ -3,7 +3,12 @@ import { WebGL2UnavailableError } from './errors.js';
 
 /** Options for a canvas context. */
 export interface BrowserDeviceOptions {
-  /** A multisampled canvas; default false. The renderer draws into such a canvas directly (its 24-bit depth, blending in sRGB values). */
+  /**
+   * A multisampled canvas; default false. Frames that need no frame target (nothing
+   * blends, no light passes, no global effects, no depth copies) are drawn into it
+   * directly and antialiased; other frames are drawn single-sampled and copied into it,
+   * as `renderer.explain()` says.
+   */
   antialias?: boolean;
   /** Keep the drawing buffer after compositing, needed to read pixels back later. */
   preserveDrawingBuffer?: boolean;

@@ -3,7 +3,9 @@
  * same image — an effect-free frame goes into the canvas, the fragment shader encoding
  * sRGB — otherwise into an sRGB frame target that the global-effect chain then
  * writes out. Colour must be blended in linear light, which only an sRGB or float
- * target stores; a multisampled canvas cannot take a single-sampled frame's samples.
+ * target stores. A multisampled canvas is drawn into directly only when nothing needs the
+ * frame target; otherwise the frame is single-sampled, because blending in the canvas's
+ * sRGB values would give another image (a mirror floor 12 levels darker).
  * Techniques of an application's own (the `techniques` option) may add light passes,
  * so they keep the frame target; shaders of its own do not.
  */
@@ -73,7 +75,7 @@ export type FrameRoute =
 
 /** Chooses the route of a frame with these needs; `note` says it for `explain()`. */
 export function routeFrame(needs: FrameNeeds): FrameRoute {
-  const { target, globalEffects, lightPasses, copiesDepth, canvasMultisampled } = needs;
+  const { target, globalEffects, lightPasses, canvasMultisampled } = needs;
   if (target) {
     const format = target.colorTextures[0]?.format;
     // rgba32f blends only with EXT_float_blend; without it blended passes go through the frame target.
@@ -93,24 +95,15 @@ export function routeFrame(needs: FrameNeeds): FrameRoute {
       note: `draws into an sRGB frame target, then into "${target.label}"`,
     };
   }
-  if (canvasMultisampled && !globalEffects && !lightPasses && !copiesDepth) {
-    // WebGL2 cannot resolve our single-sample frame into an antialiased canvas without
-    // losing its samples, so the scene is drawn into the canvas itself.
-    return {
-      kind: 'scene',
-      into: null,
-      output: 'srgb',
-      note: 'draws into the multisampled canvas directly (its 24-bit depth; blending in sRGB values)',
-    };
-  }
   const reasons = frameTargetNeeds(needs);
   if (reasons.length === 0) {
-    // Nothing blends or reads the frame: the frame target and its copy would be pure cost.
+    // Nothing blends or reads the frame: the frame target and its copy would be pure
+    // cost, and a multisampled canvas keeps its samples.
     return {
       kind: 'scene',
       into: null,
       output: 'srgb',
-      note: 'draws into the canvas directly (its 24-bit depth; sRGB encoded by the fragment shader): no declared effect needs the sRGB frame target',
+      note: `draws into the ${canvasMultisampled ? 'multisampled ' : ''}canvas directly (its 24-bit depth; sRGB encoded by the fragment shader): no declared effect needs the sRGB frame target`,
     };
   }
   const note = `draws into an sRGB frame target (${needs.depthFormat} depth), then copies it to the canvas, because ${reasons.join('; ')}${canvasMultisampled ? ' (single-sampled)' : ''}`;
