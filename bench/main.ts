@@ -18,7 +18,7 @@
  * (bench/culling-bench.ts: a 10 000-object walkthrough with culling off, on, and on with the bounds
  * hierarchy) and writes bench/results/culling.{json,md}; --csg-exact runs only OpenCSG's exact scenes on
  * headless-gl (bench/csg-exact-bench.ts; --opencsg-scenes FILE, default ../shared/benchmarks/opencsg-scenes/scenes.json,
- * --scene NAME to pick scenes) and writes bench/results/csg-exact.{json,md}; --profile runs only the A/B profile (bench/profile-bench.ts:
+ * --scene NAME to pick scenes) and writes bench/results/csg-exact.{json,md}; --profile runs only the A/B profile (bench/profile-bench.ts, --variant NAME to pick variants besides the bare loop:
  * the raw loop with each suspect of effectgraph's frame switched on alone) and writes bench/results/profile.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
@@ -56,6 +56,7 @@ const { values: flags } = parseArgs({
   options: {
     quick: { type: 'boolean', default: false },
     scene: { type: 'string', multiple: true },
+    variant: { type: 'string', multiple: true },
     backend: { type: 'string', multiple: true },
     csg: { type: 'boolean', default: false },
     'csg-exact': { type: 'boolean', default: false },
@@ -154,6 +155,7 @@ if (flags.profile) {
     quick: flags.quick,
     backends,
     scenes: flags.scene ?? ['grid-25', 'many-small'],
+    ...(flags.variant ? { variants: flags.variant } : {}),
     log,
   });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);

@@ -56,7 +56,14 @@ function runsOf(backend: Backend, request: ProfileRequest, timings: readonly Pro
 /** Runs the profile and writes its files; returns their paths. */
 export async function writeProfileBench(
   resultsDir: string,
-  options: { quick: boolean; backends: readonly Backend[]; scenes: readonly string[]; log: (line: string) => void },
+  options: {
+    quick: boolean;
+    backends: readonly Backend[];
+    scenes: readonly string[];
+    /** Names of the variants to time besides the bare loop; absent: all. */
+    variants?: readonly string[];
+    log: (line: string) => void;
+  },
 ): Promise<string[]> {
   const { log } = options;
   const load0 = loadavg()[0]!;
@@ -71,7 +78,9 @@ export async function writeProfileBench(
       warmup: options.quick ? 1 : 3,
       rounds: options.quick ? 2 : 6,
       framesPerRound: options.quick ? 2 : 4,
-      variants: profileVariants.map((v) => v.name),
+      variants: profileVariants
+        .map((v) => v.name)
+        .filter((n) => n === 'raw' || (options.variants?.includes(n) ?? true)),
     };
     for (const backend of options.backends) {
       let timings: ProfileTiming[];

@@ -23,13 +23,21 @@ window.profileBench = {
       stencil: true,
       premultipliedAlpha: true,
     });
-    if (!raw) throw new Error('this Chromium offers no WebGL2 context');
+    // The canvas three.js and the standard bench's raw loop get: depth, no stencil.
+    const rawWithoutStencil = canvas(request.width, request.height).getContext('webgl2', {
+      antialias: false,
+      depth: true,
+      stencil: false,
+      premultipliedAlpha: true,
+    });
+    if (!raw || !rawWithoutStencil) throw new Error('this Chromium offers no WebGL2 context');
     const device = createBrowserDevice(canvas(request.width, request.height), { antialias: false });
     try {
-      return timeProfile(raw, device, request, toBase64);
+      return timeProfile(raw, device, request, toBase64, rawWithoutStencil);
     } finally {
       device.dispose();
       raw.getExtension('WEBGL_lose_context')?.loseContext();
+      rawWithoutStencil.getExtension('WEBGL_lose_context')?.loseContext();
     }
   },
 };

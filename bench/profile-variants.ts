@@ -8,6 +8,7 @@
  */
 import { Renderer } from '../src/index.js';
 import type { GLDevice } from '../src/extend.js';
+import { composeStandardProgram, type StandardFeatures } from '../src/shaders/standard-program.js';
 import { rawFrame, type RawSuspects } from './raw-scene.js';
 import { benchScene, effectgraphScene } from './scenes.js';
 
@@ -18,6 +19,29 @@ export interface ProfileVariant {
   readonly adds: string;
   /** The raw loop's suspects, or null for effectgraph itself. */
   readonly suspects: RawSuspects | null;
+}
+
+/** The standard program's features for the bench scenes' draws into the canvas. */
+function benchFeatures(inverseSquareFalloff: boolean): StandardFeatures {
+  return {
+    directionalLights: 1,
+    pointLights: 2,
+    spotLights: 0,
+    diffuseMap: false,
+    doubleSided: false,
+    output: 'srgb',
+    fragmentDepth: 'none',
+    opaque: true,
+    normals: true,
+    lighting: 'blinn-phong',
+    shadowMap: 'none',
+    shadowTapsPerSide: 1,
+    reflection: 'none',
+    normalMap: false,
+    clipFromObject: false,
+    shadowedLights: [],
+    inverseSquareFalloff,
+  };
 }
 
 /** The variants, bare loop first. */
@@ -60,6 +84,31 @@ export const profileVariants: readonly ProfileVariant[] = [
       perDrawState: true,
     },
   },
+  {
+    name: 'raw + invariant position',
+    adds: '`invariant gl_Position` in the vertex shader',
+    suspects: { invariantPosition: true },
+  },
+  {
+    name: 'raw + uniform branches',
+    adds: "the standard program's uniform-driven fragment work (orthographic viewer, emissive, alpha, range window and decay per point light)",
+    suspects: { uniformBranches: true },
+  },
+  {
+    name: 'raw + standard program, falloff by uniforms',
+    adds: "effectgraph's composed program with each point light's range window and decay read from uniforms, as before the fourth pass",
+    suspects: { standardProgram: composeStandardProgram(benchFeatures(false)) },
+  },
+  {
+    name: 'raw + standard program',
+    adds: "effectgraph's own composed program for these draws (sRGB into the canvas, no fragment depth, 1/d² falloff compiled in)",
+    suspects: { standardProgram: composeStandardProgram(benchFeatures(true)) },
+  },
+  {
+    name: 'raw, canvas without stencil',
+    adds: "nothing but the canvas: depth without stencil, as three.js's (the bare loop's canvas has stencil, as effectgraph's)",
+    suspects: { canvasWithoutStencil: true },
+  },
   { name: 'effectgraph', adds: 'the library', suspects: null },
 ];
 
@@ -100,6 +149,7 @@ export function timeProfile(
   device: GLDevice,
   request: ProfileRequest,
   toBase64: (bytes: Uint8Array) => string,
+  rawWithoutStencil?: WebGL2RenderingContext,
 ): ProfileTiming[] {
   const spec = benchScene(request.scene);
   const pixel = new Uint8Array(4);
@@ -107,10 +157,13 @@ export function timeProfile(
   try {
     for (const v of profileVariants.filter((p) => request.variants.includes(p.name))) {
       if (v.suspects) {
-        const run = rawFrame(raw, spec, request.width, request.height, v.suspects);
+        // Without a second context (headless-gl's always has stencil) that variant is left out.
+        const gl = v.suspects.canvasWithoutStencil ? rawWithoutStencil : raw;
+        if (!gl) continue;
+        const run = rawFrame(gl, spec, request.width, request.height, v.suspects);
         runners.set(v.name, {
           issue: run.draw,
-          wait: () => raw.readPixels(0, 0, 1, 1, raw.RGBA, raw.UNSIGNED_BYTE, pixel),
+          wait: () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel),
           image: run.image,
           dispose: run.dispose,
         });

@@ -28,6 +28,20 @@ export interface RawSuspects {
    * and disable it after, and unbind the VAO.
    */
   readonly perDrawState?: boolean;
+  /** Declare `invariant gl_Position` in the vertex shader, as the standard program did. */
+  readonly invariantPosition?: boolean;
+  /**
+   * The standard program's uniform-driven fragment work: the orthographic-viewer
+   * branch, emissive and alpha terms, and each point light's range window and decay.
+   */
+  readonly uniformBranches?: boolean;
+  /**
+   * The standard program's own sources (bench/profile-variants.ts composes them for
+   * the bench scenes' features) in place of the raw loop's; the uniforms are the same.
+   */
+  readonly standardProgram?: { readonly vertex: string; readonly fragment: string };
+  /** Draw into a canvas without stencil (as three.js's), where the bare loop's has stencil. */
+  readonly canvasWithoutStencil?: boolean;
 }
 
 /** The raw loop bound to one scene on one context. */
@@ -41,7 +55,7 @@ export interface RawFrame {
   dispose(): void;
 }
 
-const vertexSource = `#version 300 es
+const vertexSource = (invariant: boolean) => `#version 300 es
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 uniform mat4 uModelView;
@@ -49,6 +63,7 @@ uniform mat3 uNormalMatrix;
 uniform mat4 uProjection;
 out vec3 vViewPosition;
 out vec3 vViewNormal;
+${invariant ? 'invariant gl_Position;' : ''}
 void main() {
   vec4 view = uModelView * vec4(position, 1.0);
   vViewPosition = view.xyz;
@@ -57,7 +72,7 @@ void main() {
 }`;
 
 // Into the canvas the shader encodes sRGB; into an sRGB frame target it writes linear light, which the target encodes.
-const fragmentSource = (fragmentDepth: boolean, encode: boolean) => `#version 300 es
+const fragmentSource = (fragmentDepth: boolean, encode: boolean, branches: boolean) => `#version 300 es
 precision highp float;
 in vec3 vViewPosition;
 in vec3 vViewNormal;
@@ -69,6 +84,25 @@ uniform vec3 uDirectionalDirection;
 uniform vec3 uDirectionalColor;
 uniform vec3 uPointPosition[2];
 uniform vec3 uPointColor[2];
+${
+  branches
+    ? `uniform bool uOrthographic;
+uniform vec3 uEmissive;
+uniform float uAlpha;
+uniform vec2 uPointFalloff[2];
+float rangeWindow(float d, float range) {
+  if (range <= 0.0) return 1.0;
+  float r = d / range;
+  float w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
+  return w * w;
+}
+float distanceFalloff(float d, vec2 falloff) {
+  float decay = falloff.y;
+  float power = decay == 2.0 ? d * d : decay == 0.0 ? 1.0 : pow(d, decay);
+  return rangeWindow(d, falloff.x) / max(power, 1e-8);
+}`
+    : ''
+}
 out vec4 fragColor;
 vec3 term(vec3 n, vec3 v, vec3 l, vec3 radiance) {
   float nl = dot(n, l);
@@ -79,15 +113,15 @@ vec3 term(vec3 n, vec3 v, vec3 l, vec3 radiance) {
 void main() {
   ${fragmentDepth ? 'gl_FragDepth = gl_FragCoord.z;' : ''}
   vec3 n = normalize(vViewNormal);
-  vec3 v = normalize(-vViewPosition);
-  vec3 color = uAmbient * uDiffuse + term(n, v, -uDirectionalDirection, uDirectionalColor);
+  vec3 v = ${branches ? 'uOrthographic ? vec3(0.0, 0.0, 1.0) : ' : ''}normalize(-vViewPosition);
+  vec3 color = ${branches ? 'uEmissive + ' : ''}uAmbient * uDiffuse + term(n, v, -uDirectionalDirection, uDirectionalColor);
   for (int i = 0; i < 2; i++) {
     vec3 d = uPointPosition[i] - vViewPosition;
     float dist = length(d);
-    color += term(n, v, d / dist, uPointColor[i] / max(dist * dist, 1e-8));
+    color += term(n, v, d / dist, ${branches ? 'uPointColor[i] * distanceFalloff(dist, uPointFalloff[i])' : 'uPointColor[i] / max(dist * dist, 1e-8)'});
   }
   vec3 c = clamp(color, 0.0, 1.0);
-  fragColor = vec4(${encode ? 'mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c))' : 'c'}, 1.0);
+  fragColor = ${branches ? 'uAlpha * ' : ''}vec4(${encode ? 'mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c))' : 'c'}, 1.0);
 }`;
 
 // The full-screen copy of the frame target, encoding sRGB as effectgraph's present pass does.
@@ -192,12 +226,21 @@ export function rawFrame(
   height: number,
   suspects: RawSuspects = {},
 ): RawFrame {
-  const program = compile(
-    gl,
-    vertexSource,
-    fragmentSource(suspects.fragmentDepth ?? false, suspects.frameTarget === undefined),
-  );
-  const location = (name: string) => gl.getUniformLocation(program, name);
+  const program = suspects.standardProgram
+    ? compile(gl, suspects.standardProgram.vertex, suspects.standardProgram.fragment)
+    : compile(
+        gl,
+        vertexSource(suspects.invariantPosition ?? false),
+        fragmentSource(
+          suspects.fragmentDepth ?? false,
+          suspects.frameTarget === undefined,
+          suspects.uniformBranches ?? false,
+        ),
+      );
+  // The standard program declares its directional light as an array of one.
+  const location = (name: string) =>
+    gl.getUniformLocation(program, name) ?? gl.getUniformLocation(program, `${name}[0]`);
+  const branches = suspects.uniformBranches === true || suspects.standardProgram !== undefined;
   const u = {
     modelView: location('uModelView'),
     normalMatrix: location('uNormalMatrix'),
@@ -211,6 +254,10 @@ export function rawFrame(
     // headless-gl finds an array's uniforms only by the name of its first element.
     pointPosition: location('uPointPosition[0]'),
     pointColor: location('uPointColor[0]'),
+    pointFalloff: location('uPointFalloff[0]'),
+    orthographic: location('uOrthographic'),
+    emissive: location('uEmissive'),
+    alpha: location('uAlpha'),
   };
   const copy = suspects.frameTarget ? compile(gl, copyVertexSource, copyFragmentSource) : null;
   const target = suspects.frameTarget ? frameTarget(gl, width, height, suspects.frameTarget) : null;
@@ -278,6 +325,13 @@ export function rawFrame(
     gl.uniform3fv(u.directionalColor, directionalColor);
     gl.uniform3fv(u.pointPosition, points.position);
     gl.uniform3fv(u.pointColor, points.color);
+    if (branches) {
+      // No range window, inverse-square decay, a perspective viewer, nothing emitted, opaque.
+      gl.uniform2fv(u.pointFalloff, [0, 2, 0, 2]);
+      gl.uniform1i(u.orthographic, 0);
+      gl.uniform3fv(u.emissive, [0, 0, 0]);
+      gl.uniform1f(u.alpha, 1);
+    }
     for (const d of draws) {
       gl.uniformMatrix4fv(u.modelView, false, d.modelView);
       gl.uniformMatrix3fv(u.normalMatrix, false, d.normalMatrix);

@@ -130,6 +130,10 @@ describe('an effect-free frame leaves the machinery out', () => {
       first.shaderSources.every((source) => !/#define FRAGMENT_DEPTH_/.test(source)),
       "no shader writes gl_FragDepth: the canvas's 24-bit depth is rasterised, keeping early depth rejection",
     );
+    assert.ok(
+      first.shaderSources.some((source) => /#define INVERSE_SQUARE_FALLOFF$/m.test(source)),
+      'the point light has no range and decay 2: its 1/d² falloff is compiled in, without per-light branches',
+    );
     if (!device.capabilities.clipControl) assert.match(renderer.explain(), /depth: conventional/);
     assert.equal(second.linked, 0, 'nothing is compiled in a steady frame');
     assert.equal(renderer.stats.programs, 1);
@@ -154,6 +158,26 @@ describe('an effect-free frame leaves the machinery out', () => {
       { width: size, height: size, data: reference },
       { name: 'direct-vs-frame-target', maxRmse: 1, maxMismatchFraction: 0.002 },
     );
+  });
+
+  test('a point light with a range or another decay keeps the falloff read from uniforms', () => {
+    for (const light of [
+      new PointLight({ position: [2, 2, 1], intensity: 4, range: 6 }),
+      new PointLight({ position: [2, 2, 1], intensity: 4, decay: 1 }),
+    ]) {
+      const renderer = new Renderer(device);
+      // A light lights what follows it: first in the scene, it reaches every shape.
+      const scene = new Scene([light, ...effectFree().children], { background: [0.1, 0.1, 0.14, 1] });
+      const calls = recordCalls(() => renderer.render(scene, camera));
+      // Shapes the ranged light cannot reach are lit by the other lights alone, which may assume 1/d².
+      const lit = calls.shaderSources.filter((source) => /#define NUM_POINT_LIGHTS 2$/m.test(source));
+      assert.ok(lit.length > 0, 'a program for both point lights is compiled');
+      assert.ok(
+        lit.every((source) => !/#define INVERSE_SQUARE_FALLOFF$/m.test(source)),
+        `range ${light.range}, decay ${light.decay}: no program shading this light assumes 1/d²`,
+      );
+      renderer.dispose();
+    }
   });
 
   test('a camera whose far/near ratio exceeds what 24-bit depth resolves keeps the float-depth frame target', () => {

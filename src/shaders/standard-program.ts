@@ -82,11 +82,16 @@ export interface StandardFeatures {
   readonly surfaceModel?: SurfaceModel;
   /** Morph targets and skin of the shape drawn. Absent: the mesh is drawn as stored. */
   readonly deform?: DeformFeatures;
+  /**
+   * Every point and spot light the program shades (merged shadowed ones too) has no
+   * range window and decay 2, so the falloff is 1/d² without per-light branches. Absent means false.
+   */
+  readonly inverseSquareFalloff?: boolean;
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.lightNormalMaps ? `:light-normals${f.lightNormalMaps}` : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.vertexColors ? ':vertex-colors' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}${deformKey(f.deform)}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.lightNormalMaps ? `:light-normals${f.lightNormalMaps}` : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.vertexColors ? ':vertex-colors' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}${deformKey(f.deform)}${f.inverseSquareFalloff ? ':inverse-square' : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
@@ -128,6 +133,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     REFLECTION_SURFACE: f.reflection === 'surface',
     DEPTH_PEEL: f.depthPeel ?? false,
     SURFACE_MODEL: f.surfaceModel !== undefined,
+    INVERSE_SQUARE_FALLOFF: f.inverseSquareFalloff ?? false,
     ...f.surfaceModel?.defines,
     ...deformDefines(f.deform),
   };

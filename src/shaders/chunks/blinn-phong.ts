@@ -41,9 +41,15 @@ float rangeWindow(float d, float range) {
 
 // falloff = (range, decay). decay 2 is multiplied out so the default matches d² exactly.
 float distanceFalloff(float d, vec2 falloff) {
+#ifdef INVERSE_SQUARE_FALLOFF
+  // Every light of this program has no range and decay 2: the uniform-driven branches
+  // below cost per fragment on a software rasteriser, which computes both sides (and pow).
+  return 1.0 / max(d * d, 1e-8);
+#else
   float decay = falloff.y;
   float power = decay == 2.0 ? d * d : decay == 0.0 ? 1.0 : pow(d, decay);
   return rangeWindow(d, falloff.x) / max(power, 1e-8);
+#endif
 }
 
 #ifdef TOON_LIGHTING

@@ -124,6 +124,8 @@ function transformDirection(m: mat4, d: ArrayLike<number>, light: Light): vec3 {
 /** Uniform values for a set of view lights, grouped as the standard program expects. */
 export interface LightUniforms {
   counts: { directional: number; point: number; spot: number };
+  /** Whether every point and spot light has no range window and decay 2 (the plain 1/d² falloff). */
+  inverseSquare: boolean;
   values: Record<string, Float32Array>;
 }
 
@@ -141,6 +143,7 @@ export function packLights(lights: readonly ViewLight[]): LightUniforms {
   }
   return {
     counts: { directional: dir.length, point: point.length, spot: spot.length },
+    inverseSquare: point.every(inverseSquare) && spot.every(inverseSquare),
     values: {
       uAmbient: ambient,
       uDirectionalDirection: flatten(dir.map((l) => l.direction)),
@@ -155,6 +158,11 @@ export function packLights(lights: readonly ViewLight[]): LightUniforms {
       uSpotCone: flatten(spot.map((l) => [l.cosOuter, l.cosInner])),
     },
   };
+}
+
+/** Whether `light` falls off as plain 1/d²: no range window (range ≤ 0, as the shader reads it) and decay 2. */
+export function inverseSquare(light: { readonly range: number; readonly decay: number }): boolean {
+  return light.range <= 0 && light.decay === 2;
 }
 
 function flatten(parts: readonly ArrayLike<number>[]): Float32Array {

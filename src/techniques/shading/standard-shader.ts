@@ -15,7 +15,7 @@ import {
 import type { GpuProgram, UniformValue } from '../../gl/program.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { ShadowMapLookup } from '../shadows/lookup.js';
-import { packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
+import { inverseSquare, packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
 import { type PassView, viewToWorldRotation } from '../core/pass-view.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import { Shader } from './shader.js';
@@ -64,7 +64,12 @@ function featureCode(
   code = code * 4 + reflectionCode[reflection];
   code = code * 4 + lightingCode[lighting];
   code = code * 4 + fragmentDepthCode[view.fragmentDepth];
-  return code * 1024 + flags;
+  return code * 2048 + flags;
+}
+
+/** Whether a light, if it falls off with distance at all, falls off as plain 1/d². */
+function falloffIsInverseSquare(light: ViewLight): boolean {
+  return light.kind === 'point' || light.kind === 'spot' ? inverseSquare(light) : true;
 }
 
 /** A light of the item whose shadow lookup is merged into the full-shading program. */
@@ -194,6 +199,7 @@ export class StandardShader extends Shader {
     const normals = geometry.normals !== undefined || meshes === this.resources.tangentMeshes;
     const reflectionKind = options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none';
     const doubleSided = material.doubleSided || options.csg !== undefined;
+    const inverseSquareFalloff = lights.inverseSquare && shadowed.every(({ light }) => falloffIsInverseSquare(light));
     const code =
       shadowed.length === 0 && !surface && !lightNormal && !deform
         ? featureCode(
@@ -211,7 +217,8 @@ export class StandardShader extends Shader {
               (options.csg ? 64 : 0) |
               (options.peel ? 128 : 0) |
               (instances ? 256 : 0) |
-              (geometry.colors ? 512 : 0),
+              (geometry.colors ? 512 : 0) |
+              (inverseSquareFalloff ? 1024 : 0),
           )
         : -1;
     let program = code >= 0 ? this.byCode.get(code) : undefined;
@@ -243,6 +250,7 @@ export class StandardShader extends Shader {
         ...(geometry.colors ? { vertexColors: true } : {}),
         ...(surface ? { surfaceModel: surface.model } : {}),
         ...(deform ? { deform } : {}),
+        ...(inverseSquareFalloff ? { inverseSquareFalloff } : {}),
       };
       program = this.resources.programs.get(standardFeatureKey(features), () => {
         assertLightUniformsFit(this.resources.device, shape, lights.counts);
