@@ -10,6 +10,7 @@ import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { box, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
+import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import { AmbientLight, DirectionalLight, PointLight, type PlacedLight } from '../src/scene/light.js';
 import type { SceneNode } from '../src/scene/node.js';
 import { Scene } from '../src/scene/scene.js';
@@ -178,6 +179,53 @@ describe('an effect-free frame leaves the machinery out', () => {
       );
       renderer.dispose();
     }
+  });
+
+  test('a texture mirror frame draws into the canvas, with the image of the frame target; a stencil mirror keeps the target', () => {
+    const mirrorScene = (technique: 'texture' | 'stencil') => {
+      const mirror = new PlanarMirror({ brightness: 0.8, technique });
+      const [ambient, directional, point, ...objects] = effectFree().children;
+      return new Scene(
+        [
+          ambient!,
+          directional!,
+          point!,
+          new Mirrored({ mirror }),
+          ...objects,
+          new Group([
+            Transform.translate(0, 0.8, -1.2),
+            mirror,
+            new Shape(plane({ width: 3, height: 1.6 }), { name: 'wall mirror' }),
+          ]),
+        ],
+        { background: [0.1, 0.1, 0.14, 1] },
+      );
+    };
+    const direct = new Renderer(device);
+    const calls = recordCalls(() => direct.render(mirrorScene('texture'), camera));
+    const image = device.readPixels();
+    console.log(direct.explain().split('\n')[1]);
+    assert.match(direct.explain(), /frame: draws into the canvas directly/);
+    assert.equal(
+      calls.framebuffers.filter((f) => f !== null).length > 0,
+      true,
+      "the reflection's own texture is bound for its pass",
+    );
+    direct.dispose();
+    const throughTarget = new Renderer(device, { techniques: [() => null] });
+    throughTarget.render(mirrorScene('texture'), camera);
+    assert.match(throughTarget.explain(), /frame: draws into an sRGB frame target/);
+    const reference = device.readPixels();
+    throughTarget.dispose();
+    compareImages(
+      { width: size, height: size, data: image },
+      { width: size, height: size, data: reference },
+      { name: 'texture-mirror-direct-vs-frame-target', maxRmse: 1, maxMismatchFraction: 0.002 },
+    );
+    const stencil = new Renderer(device);
+    stencil.render(mirrorScene('stencil'), camera);
+    assert.match(stencil.explain(), /frame: draws into an sRGB frame target .*blend colour over colour/);
+    stencil.dispose();
   });
 
   test('a camera whose far/near ratio exceeds what 24-bit depth resolves keeps the float-depth frame target', () => {

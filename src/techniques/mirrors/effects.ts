@@ -86,9 +86,13 @@ class MirrorDeclarations implements EffectDeclarations {
 
   constructor(private readonly facts: SceneDeclarations) {}
 
-  /** A planar mirror blends its own surface over the reflection. */
+  /**
+   * A stencil mirror blends its own surface over the reflection; a texture mirror mixes
+   * its reflection in the main pass's shader, which needs no blending. Mirrors that may
+   * take the stencil (`stencil`, or `auto` without a Bumpmap) count as blending.
+   */
   get blends(): boolean {
-    return this.facts.mirrors.length > 0;
+    return this.facts.mirrors.some((m) => m.attribute.technique !== 'texture' && !m.bumpmap);
   }
 
   shape(shape: Shape, engine: Engine): boolean {

@@ -62,7 +62,9 @@ export class TextureMirrorTechnique extends Technique {
     );
     this.mirrors.forEach((mirror, index) => {
       const plane = mirrorPlane(mirror);
-      const reflected = facesEye(plane, eye) ? reflectedView(view, plane) : null;
+      const seen = facesEye(plane, eye) ? reflectedView(view, plane) : null;
+      // Its sRGB texture stores linear light, also when the frame itself goes to the canvas in sRGB values.
+      const reflected = seen && { ...seen, output: 'linear' as const };
       const declared = mirrorTexture(mirror, index);
       const name = declared.kind === 'texture' ? declared.name : '';
       if (!reflected) {
