@@ -10,6 +10,7 @@ import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { box, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
+import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import { AmbientLight, DirectionalLight, PointLight, type PlacedLight } from '../src/scene/light.js';
 import type { SceneNode } from '../src/scene/node.js';
 import { Scene } from '../src/scene/scene.js';
@@ -130,6 +131,10 @@ describe('an effect-free frame leaves the machinery out', () => {
       first.shaderSources.every((source) => !/#define FRAGMENT_DEPTH_/.test(source)),
       "no shader writes gl_FragDepth: the canvas's 24-bit depth is rasterised, keeping early depth rejection",
     );
+    assert.ok(
+      first.shaderSources.some((source) => /#define INVERSE_SQUARE_FALLOFF$/m.test(source)),
+      'the point light has no range and decay 2: its 1/d² falloff is compiled in, without per-light branches',
+    );
     if (!device.capabilities.clipControl) assert.match(renderer.explain(), /depth: conventional/);
     assert.equal(second.linked, 0, 'nothing is compiled in a steady frame');
     assert.equal(renderer.stats.programs, 1);
@@ -154,6 +159,73 @@ describe('an effect-free frame leaves the machinery out', () => {
       { width: size, height: size, data: reference },
       { name: 'direct-vs-frame-target', maxRmse: 1, maxMismatchFraction: 0.002 },
     );
+  });
+
+  test('a point light with a range or another decay keeps the falloff read from uniforms', () => {
+    for (const light of [
+      new PointLight({ position: [2, 2, 1], intensity: 4, range: 6 }),
+      new PointLight({ position: [2, 2, 1], intensity: 4, decay: 1 }),
+    ]) {
+      const renderer = new Renderer(device);
+      // A light lights what follows it: first in the scene, it reaches every shape.
+      const scene = new Scene([light, ...effectFree().children], { background: [0.1, 0.1, 0.14, 1] });
+      const calls = recordCalls(() => renderer.render(scene, camera));
+      // Shapes the ranged light cannot reach are lit by the other lights alone, which may assume 1/d².
+      const lit = calls.shaderSources.filter((source) => /#define NUM_POINT_LIGHTS 2$/m.test(source));
+      assert.ok(lit.length > 0, 'a program for both point lights is compiled');
+      assert.ok(
+        lit.every((source) => !/#define INVERSE_SQUARE_FALLOFF$/m.test(source)),
+        `range ${light.range}, decay ${light.decay}: no program shading this light assumes 1/d²`,
+      );
+      renderer.dispose();
+    }
+  });
+
+  test('a texture mirror frame draws into the canvas, with the image of the frame target; a stencil mirror keeps the target', () => {
+    const mirrorScene = (technique: 'texture' | 'stencil') => {
+      const mirror = new PlanarMirror({ brightness: 0.8, technique });
+      const [ambient, directional, point, ...objects] = effectFree().children;
+      return new Scene(
+        [
+          ambient!,
+          directional!,
+          point!,
+          new Mirrored({ mirror }),
+          ...objects,
+          new Group([
+            Transform.translate(0, 0.8, -1.2),
+            mirror,
+            new Shape(plane({ width: 3, height: 1.6 }), { name: 'wall mirror' }),
+          ]),
+        ],
+        { background: [0.1, 0.1, 0.14, 1] },
+      );
+    };
+    const direct = new Renderer(device);
+    const calls = recordCalls(() => direct.render(mirrorScene('texture'), camera));
+    const image = device.readPixels();
+    console.log(direct.explain().split('\n')[1]);
+    assert.match(direct.explain(), /frame: draws into the canvas directly/);
+    assert.equal(
+      calls.framebuffers.filter((f) => f !== null).length > 0,
+      true,
+      "the reflection's own texture is bound for its pass",
+    );
+    direct.dispose();
+    const throughTarget = new Renderer(device, { techniques: [() => null] });
+    throughTarget.render(mirrorScene('texture'), camera);
+    assert.match(throughTarget.explain(), /frame: draws into an sRGB frame target/);
+    const reference = device.readPixels();
+    throughTarget.dispose();
+    compareImages(
+      { width: size, height: size, data: image },
+      { width: size, height: size, data: reference },
+      { name: 'texture-mirror-direct-vs-frame-target', maxRmse: 1, maxMismatchFraction: 0.002 },
+    );
+    const stencil = new Renderer(device);
+    stencil.render(mirrorScene('stencil'), camera);
+    assert.match(stencil.explain(), /frame: draws into an sRGB frame target .*blend colour over colour/);
+    stencil.dispose();
   });
 
   test('a camera whose far/near ratio exceeds what 24-bit depth resolves keeps the float-depth frame target', () => {
