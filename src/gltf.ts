@@ -10,6 +10,7 @@ import { importGLTF, type GLTFImport, type GLTFImportOptions, type GLTFSource } 
 export { GLTFImportError } from './scene/gltf-errors.js';
 export type { GLTFMaterialShading } from './scene/gltf-materials.js';
 export { decodeImageInBrowser, type GLTFImageDecoder } from './scene/gltf-images.js';
+export type { GLTFDecoders } from './scene/gltf-compression.js';
 export type { MissingNormals } from './scene/gltf-geometry.js';
 export {
   SUPPORTED_GLTF_EXTENSIONS,

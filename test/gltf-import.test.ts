@@ -874,12 +874,18 @@ describe('glTF import: bad input is refused by name', () => {
     );
   });
 
-  test('an unsupported required extension is named', async () => {
+  test('an unsupported required extension is named; KTX2 textures (KHR_texture_basisu) with the reason', async () => {
     const { json, resources } = await io.writeJSON(singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh)));
-    json.extensionsUsed = json.extensionsRequired = ['KHR_draco_mesh_compression'];
+    json.extensionsUsed = json.extensionsRequired = ['EXT_mesh_gpu_instancing'];
     await refused(
       json as unknown as Record<string, unknown>,
-      /^extension "KHR_draco_mesh_compression": is required by the file and not supported/,
+      /^extension "EXT_mesh_gpu_instancing": is required by the file and not supported/,
+      { resources },
+    );
+    json.extensionsUsed = json.extensionsRequired = ['KHR_texture_basisu'];
+    await refused(
+      json as unknown as Record<string, unknown>,
+      /^extension "KHR_texture_basisu": is required by the file: its KTX2 \(Basis Universal\) textures need a transcoder/,
       { resources },
     );
   });

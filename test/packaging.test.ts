@@ -335,10 +335,48 @@ new Renderer(device).render(new Scene([new AmbientLight({ intensity: 0.1 }), new
       'the bundle is made from the installed package',
     );
     const builtins = new Set([...builtinModules, ...builtinModules.map((m) => `node:${m}`)]);
-    const nodeOnly = inputs.filter((f) => builtins.has(f) || /node_modules\/(gl|pngjs)\//.test(f));
-    assert.deepEqual(nodeOnly, [], 'no Node built-in, headless-gl or PNG encoder in a browser bundle');
+    const nodeOnly = inputs.filter(
+      (f) => builtins.has(f) || /node_modules\/(gl|pngjs|@gltf-transform\/[^/]+|draco3d|meshoptimizer)\//.test(f),
+    );
+    assert.deepEqual(
+      nodeOnly,
+      [],
+      'no Node built-in, headless-gl, PNG encoder, glTF reader or mesh decoder in a browser bundle of the main entry',
+    );
     const imports = Object.values(result.metafile.outputs)[0]!.imports.map((i) => i.path);
     assert.deepEqual(imports, [], 'the bundle imports nothing at run time');
+  });
+
+  test('effectgraph/gltf without the optional decoders installed: a plain GLB imports, a Draco file is refused naming draco3d', (t) => {
+    if (!ready(t)) return;
+    for (const pkg of ['draco3d', 'meshoptimizer'])
+      assert.ok(!existsSync(join(project, 'node_modules', pkg)), `${pkg}, an optional peer, is not installed`);
+    const samples = '/usr/share/assimp/models/glTF2';
+    writeFileSync(
+      join(project, 'compressed.js'),
+      `
+import { readFileSync } from 'node:fs';
+import { loadGLTF } from 'effectgraph/gltf';
+const plain = await loadGLTF(readFileSync('${samples}/2CylinderEngine-glTF-Binary/2CylinderEngine.glb'));
+console.log('plain: ' + plain.shapes.length + ' shapes');
+try {
+  await loadGLTF(readFileSync('${samples}/draco/2CylinderEngine.gltf'), {
+    resources: { '2CylinderEngine.bin': readFileSync('${samples}/draco/2CylinderEngine.bin') },
+  });
+  console.log('draco: imported');
+} catch (error) {
+  console.log('draco: ' + error.name + ': ' + error.message);
+}
+`,
+    );
+    const result = run(process.execPath, ['compressed.js'], project);
+    console.log(result.stdout.trim());
+    assert.equal(result.status, 0, result.stderr);
+    assert.match(result.stdout, /^plain: 115 shapes$/m);
+    assert.match(
+      result.stdout,
+      /^draco: GLTFImportError: extension "KHR_draco_mesh_compression": the file is compressed with it and its decoder could not be loaded .*install the npm package "draco3d"/m,
+    );
   });
 
   test("types: tsc checks code using the public API against the package's .d.ts, and rejects wrong use", (t) => {

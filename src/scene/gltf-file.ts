@@ -12,8 +12,13 @@ import { checkStructure, isObject, type Json, subjectOf } from './gltf-structure
 /** What `loadGLTF` reads: GLB or .gltf bytes, .gltf JSON text, or the parsed JSON. */
 export type GLTFSource = Uint8Array | ArrayBuffer | string | Readonly<Record<string, unknown>>;
 
+/** The compression extensions the importer decodes (gltf-compression.ts). */
+export const COMPRESSION_EXTENSIONS: readonly string[] = ['KHR_draco_mesh_compression', 'EXT_meshopt_compression'];
+
 /** Extensions the importer honours; a file that requires another is refused. */
 export const SUPPORTED_GLTF_EXTENSIONS: readonly string[] = [
+  'EXT_meshopt_compression',
+  'KHR_draco_mesh_compression',
   'KHR_lights_punctual',
   'KHR_materials_emissive_strength',
   'KHR_materials_unlit',
@@ -173,6 +178,11 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void, budge
   checkStructure(json);
   const required = Array.isArray(json.extensionsRequired) ? json.extensionsRequired.map(String) : [];
   for (const extension of required) {
+    if (extension === 'KHR_texture_basisu')
+      throw new GLTFImportError(
+        `extension "${extension}"`,
+        'is required by the file: its KTX2 (Basis Universal) textures need a transcoder, which effectgraph does not have; convert the textures to PNG or JPEG, e.g. with gltf-transform (`gltf-transform png in.glb out.glb`)',
+      );
     if (!SUPPORTED_GLTF_EXTENSIONS.includes(extension)) {
       throw new GLTFImportError(
         `extension "${extension}"`,
@@ -180,8 +190,11 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void, budge
       );
     }
   }
-  // The extensions are handled here, not by the reader's (unregistered) extension classes.
-  delete (json as { extensionsRequired?: unknown }).extensionsRequired;
+  // The extensions are handled here, not by the reader's (unregistered) extension
+  // classes, except the compression ones, whose reader classes decode the geometry.
+  const decoded = required.filter((extension) => COMPRESSION_EXTENSIONS.includes(extension));
+  if (decoded.length > 0) json.extensionsRequired = decoded;
+  else delete (json as { extensionsRequired?: unknown }).extensionsRequired;
   const used = Array.isArray(json.extensionsUsed) ? json.extensionsUsed.map(String) : [];
   for (const extension of used) {
     if (!SUPPORTED_GLTF_EXTENSIONS.includes(extension))
@@ -191,6 +204,8 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void, budge
     const subject = subjectOf('buffers', i, buffer.name);
     const uri = buffer.uri;
     let data: Uint8Array | undefined;
+    // An EXT_meshopt_compression fallback buffer may have no data: its views are decoded.
+    if (uri === undefined && isMeshoptFallback(buffer)) return Number(buffer.byteLength);
     if (uri === undefined) {
       data = doc.resources[GLB_BUFFER];
       if (!data && !buffer.byteLength) return 0;
@@ -273,6 +288,12 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void, budge
       budget.charge(subject, bytes.byteLength, 'holds');
     }
   });
+}
+
+/** Whether a buffer is an EXT_meshopt_compression fallback, whose views are decoded from compressed ones. */
+function isMeshoptFallback(buffer: Json): boolean {
+  const extension = isObject(buffer.extensions) ? buffer.extensions.EXT_meshopt_compression : undefined;
+  return isObject(extension) && extension.fallback === true;
 }
 
 /**

@@ -21,9 +21,19 @@ import { mat4, quat, type ReadonlyMat4 } from 'gl-matrix';
 import type { AnimationClip } from './animation-clip.js';
 import { SceneError } from './errors.js';
 import { importAnimations } from './gltf-animations.js';
+import type { GLTFDecoders } from './gltf-compression.js';
 import { makeLight, placeCamera, readLightDefinitions, type GLTFCamera } from './gltf-cameras-lights.js';
 import { GLTFImportError } from './gltf-errors.js';
-import { ImportBudget, isObject, list, readGLTFFile, subjectOf, type GLTFSource, type Json } from './gltf-file.js';
+import {
+  COMPRESSION_EXTENSIONS,
+  ImportBudget,
+  isObject,
+  list,
+  readGLTFFile,
+  subjectOf,
+  type GLTFSource,
+  type Json,
+} from './gltf-file.js';
 import { primitiveMesh, type MissingNormals } from './gltf-geometry.js';
 import { bottomRowFirst, type GLTFImageDecoder, imageHeaderSize } from './gltf-images.js';
 import { uvTransformKey } from './gltf-texture-transform.js';
@@ -77,6 +87,12 @@ export interface GLTFImportOptions {
    * Blinn-Phong `Material` (see docs/gltf.md), for renderers without `pbrEffects`.
    */
   materials?: GLTFMaterialShading;
+  /**
+   * Decoders for KHR_draco_mesh_compression and EXT_meshopt_compression files; by
+   * default the importer imports the npm packages draco3d and meshoptimizer when a
+   * file needs them (and names the package when it is not installed).
+   */
+  decoders?: GLTFDecoders;
 }
 
 /** What `loadGLTF` made. */
@@ -124,10 +140,19 @@ export async function importGLTF(
   const budget = new ImportBudget(maxBytes);
   const jsonDoc = readGLTFFile(source, options.resources ?? {}, warn, budget);
   const json = jsonDoc.json as unknown as Json;
+  const extensionsUsed = Array.isArray(json.extensionsUsed) ? json.extensionsUsed.map(String) : [];
+  // Imported only for a compressed file: the readers and decoders stay out of other imports.
+  const compression = extensionsUsed.some((extension) => COMPRESSION_EXTENSIONS.includes(extension))
+    ? await (await import('./gltf-compression.js')).compressionReaders(extensionsUsed, options.decoders ?? {})
+    : { extensions: [], dependencies: {} };
   let document: Document;
   try {
     // The reader's warnings (unregistered extensions) are ours to give, in `warnings`.
-    document = await new WebIO().setLogger(new Logger(Logger.Verbosity.ERROR)).readJSON(jsonDoc);
+    document = await new WebIO()
+      .setLogger(new Logger(Logger.Verbosity.ERROR))
+      .registerExtensions(compression.extensions)
+      .registerDependencies(compression.dependencies)
+      .readJSON(jsonDoc);
   } catch (error) {
     throw new GLTFImportError('file', `could not be read: ${(error as Error).message}`);
   }

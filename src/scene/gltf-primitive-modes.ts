@@ -17,7 +17,7 @@ export function assertTriangleMode(mode: number, subject: string): void {
   if (mode === TRIANGLES || mode === TRIANGLE_STRIP || mode === TRIANGLE_FAN) return;
   throw new GLTFImportError(
     subject,
-    `has mode ${mode} (${MODE_NAMES[mode] ?? 'unknown'}); effectgraph draws triangles only (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN): export points and lines as thin triangles, or leave them out`,
+    `has mode ${mode} (${MODE_NAMES[mode] ?? 'unknown'}); effectgraph draws triangles only (TRIANGLES, TRIANGLE_STRIP, TRIANGLE_FAN): its shapes are surfaces, which shadows, mirrors, transparency and CSG need (a point or a line has no side to light, reflect or cut); export points and lines as thin triangles, or leave them out`,
   );
 }
 
