@@ -140,12 +140,7 @@ const samples: readonly Sample[] = [
     warnings: [/^textures "CesiumLogoFlat.png": wrapS and wrapT differ; .* wrapS \(mirror\) is used$/],
     coverage: 0.2,
   },
-  {
-    path: 'BoxTexcoords-glTF/boxTexcoords.gltf',
-    picture: 'box-texcoords',
-    warnings: [/metallicRoughnessTexture reads TEXCOORD_1 .* so it is left out$/],
-    coverage: 0.2,
-  },
+  { path: 'BoxTexcoords-glTF/boxTexcoords.gltf', picture: 'box-texcoords', coverage: 0.2 },
   { path: 'textureTransform/TextureTransformTest.gltf', picture: 'texture-transform', coverage: 0.1 },
   { path: 'cameras/Cameras.gltf', picture: 'cameras', coverage: 0.05 },
 ];

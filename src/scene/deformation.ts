@@ -80,6 +80,7 @@ export function posedMesh(
     positions: posed.positions,
     ...(posed.normals ? { normals: posed.normals } : {}),
     ...(mesh.uvs ? { uvs: mesh.uvs } : {}),
+    ...(mesh.uvs1 ? { uvs1: mesh.uvs1 } : {}),
     ...(posed.tangents ? { tangents: posed.tangents } : {}),
     ...(mesh.indices ? { indices: mesh.indices } : {}),
   });

@@ -1,5 +1,5 @@
 /**
- * glTF mesh primitives as effectgraph meshes: positions, normals, one uv set and
+ * glTF mesh primitives as effectgraph meshes: positions, normals, one or two uv sets and
  * tangents read through the accessors (any component type, normalised integers
  * decoded, sparse accessors resolved by the reader), indices of any index type.
  * Triangle strips and fans become lists (gltf-primitive-modes.ts); lines and points are refused by name.
@@ -28,6 +28,10 @@ export interface PrimitiveSource {
   readonly uvSet: number | undefined;
   /** KHR_texture_transform applied to the uvs (absent: none). */
   readonly uvTransform?: UvTransform;
+  /** The set of the maps placed apart from the others (the mesh's `uvs1`); absent when none are. */
+  readonly uvSet1?: number;
+  /** KHR_texture_transform applied to `uvs1`. */
+  readonly uvTransform1?: UvTransform;
   readonly missingNormals: MissingNormals;
   /** The glTF mesh's default morph weights (`weights`), if it has targets. */
   readonly weights?: readonly number[];
@@ -57,14 +61,9 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
   const positions = accessorFloats(position, 3, subject, 'POSITION');
   const normal = primitive.getAttribute('NORMAL');
   const tangent = primitive.getAttribute('TANGENT');
-  const uv = uvSet === undefined ? null : primitive.getAttribute(`TEXCOORD_${uvSet}`);
-  let uvs: Float32Array | undefined;
-  if (uv) {
-    uvs = accessorFloats(uv, 2, subject, `TEXCOORD_${uvSet}`);
-    if (source.uvTransform) applyUvTransform(uvs, source.uvTransform);
-    // glTF's v runs down the image, effectgraph's up (see gltf-images.ts).
-    for (let i = 1; i < uvs.length; i += 2) uvs[i] = 1 - uvs[i]!;
-  }
+  const uvs = readUvs(primitive, uvSet, source.uvTransform, subject);
+  // The second set only where a map reads it, and only beside the first.
+  const uvs1 = uvs && readUvs(primitive, source.uvSet1, source.uvTransform1, subject);
   let tangents: Float32Array | undefined;
   if (tangent && normal && uvs) {
     tangents = accessorFloats(tangent, 4, subject, 'TANGENT');
@@ -83,7 +82,15 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
     positions.length / 3,
   );
   let normals = normal ? accessorFloats(normal, 3, subject, 'NORMAL') : undefined;
-  let data = { positions, normals, uvs, tangents, colors: color ? vertexColors(color, subject) : undefined, indices };
+  let data = {
+    positions,
+    normals,
+    uvs,
+    uvs1,
+    tangents,
+    colors: color ? vertexColors(color, subject) : undefined,
+    indices,
+  };
   // glTF asks for flat normals where a primitive has none: one vertex per corner.
   if (!normals && source.missingNormals === 'flat' && indices) {
     data = unindexed(data, indices);
@@ -96,6 +103,7 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
       positions: data.positions,
       normals,
       uvs: data.uvs,
+      uvs1: data.uvs1,
       tangents: data.tangents,
       colors: data.colors,
       indices,
@@ -109,10 +117,27 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
   }
 }
 
+/** The primitive's TEXCOORD_`set` with its transform and v flipped, or undefined when it has none. */
+function readUvs(
+  primitive: Primitive,
+  set: number | undefined,
+  transform: UvTransform | undefined,
+  subject: string,
+): Float32Array | undefined {
+  const uv = set === undefined ? null : primitive.getAttribute(`TEXCOORD_${set}`);
+  if (!uv) return undefined;
+  const uvs = accessorFloats(uv, 2, subject, `TEXCOORD_${set}`);
+  if (transform) applyUvTransform(uvs, transform);
+  // glTF's v runs down the image, effectgraph's up (see gltf-images.ts).
+  for (let i = 1; i < uvs.length; i += 2) uvs[i] = 1 - uvs[i]!;
+  return uvs;
+}
+
 interface VertexArrays {
   positions: Float32Array;
   normals: Float32Array | undefined;
   uvs: Float32Array | undefined;
+  uvs1: Float32Array | undefined;
   tangents: Float32Array | undefined;
   colors: Float32Array | undefined;
   indices: Uint16Array | Uint32Array | undefined;
@@ -138,6 +163,7 @@ function unindexed(data: VertexArrays, indices: Uint16Array | Uint32Array): Vert
     positions: spread(data.positions, 3)!,
     normals: undefined,
     uvs: spread(data.uvs, 2),
+    uvs1: spread(data.uvs1, 2),
     tangents: spread(data.tangents, 4),
     colors: spread(data.colors, 4),
     indices: undefined,

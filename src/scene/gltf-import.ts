@@ -251,8 +251,8 @@ export async function importGLTF(
       const meshName = mesh.getName() || `meshes[${index}]`;
       const subject = `${subjectOf('meshes', index, mesh.getName())} primitives[${p}]`;
       const material = primitive.getMaterial();
-      const { uvSet, transform } = materials.uvsOf(material);
-      const key = `${index}/${p}/${uvSet}/${uvTransformKey(transform)}`;
+      const { uvSet, transform, uvSet1, transform1 } = materials.uvsOf(material);
+      const key = `${index}/${p}/${uvSet}/${uvTransformKey(transform)}/${uvSet1}/${uvTransformKey(transform1)}`;
       let geometry = meshes.get(key);
       if (!geometry) {
         geometry = primitiveMesh(
@@ -261,6 +261,8 @@ export async function importGLTF(
             subject,
             uvSet,
             ...(transform ? { uvTransform: transform } : {}),
+            ...(uvSet1 !== undefined ? { uvSet1 } : {}),
+            ...(transform1 ? { uvTransform1: transform1 } : {}),
             missingNormals: options.missingNormals ?? 'flat',
             name: primitives.length === 1 ? meshName : `${meshName} primitives[${p}]`,
             weights: mesh.getWeights(),
@@ -271,7 +273,7 @@ export async function importGLTF(
       }
       const shape = new Shape(geometry, {
         name: p === 0 ? nodeName : `${nodeName} primitives[${p}]`,
-        attributes: materials.attributesFor(material, geometry.uvs !== undefined),
+        attributes: materials.attributesFor(material, geometry.uvs !== undefined, geometry.uvs1 !== undefined),
       });
       shapes.push(shape);
       return shape;

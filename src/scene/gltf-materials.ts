@@ -20,7 +20,7 @@ import type { Material as GLTFMaterial, Texture as GLTFTexture, TextureInfo } fr
 import type { Attribute } from './attribute.js';
 import { linearToSrgb, srgbToLinear, type Color3 } from './color.js';
 import { Material } from './material.js';
-import { PBRShading, type PBRShadingOptions } from './pbr-shading.js';
+import { PBRShading, type PBRShadingOptions, type PBRUvs1MapName } from './pbr-shading.js';
 import { readTextureTransform, type UvTransform, uvTransformKey } from './gltf-texture-transform.js';
 import { Bumpmap } from './surface-shading.js';
 import { Texture, type TextureColorSpace, type TexturePixels, type TextureWrap } from './texture.js';
@@ -34,7 +34,21 @@ export interface MaterialUvs {
   readonly uvSet: number | undefined;
   /** KHR_texture_transform of the texture that decides the uv set, applied to the mesh's uvs. */
   readonly transform?: UvTransform;
+  /**
+   * The set the metallic-roughness, occlusion or emissive texture reads where it is not
+   * `uvSet` (under PBR): the mesh's `uvs1`; undefined when every texture reads `uvSet`.
+   */
+  readonly uvSet1?: number;
+  /** KHR_texture_transform of the first texture on `uvSet1`, applied to the mesh's `uvs1`. */
+  readonly transform1?: UvTransform;
 }
+
+/** The slots whose texture may read the second uv set (PBRShading's uvs1Maps). */
+const SECOND_SET_SLOTS: Readonly<Record<string, PBRUvs1MapName>> = {
+  metallicRoughnessTexture: 'metallicRoughnessMap',
+  occlusionTexture: 'occlusionMap',
+  emissiveTexture: 'emissiveMap',
+};
 
 /** The parts of a material's JSON the mapping reads besides what the reader gives. */
 export interface RawMaterial {
@@ -130,28 +144,39 @@ export class GLTFMaterialMapper {
           ] as [TextureInfo | null, RawTextureInfo | undefined][])
         : []),
     ];
+    const subject = this.#subjects.get(material) ?? 'material';
+    const setOf = ([info, raw]: [TextureInfo | null, RawTextureInfo | undefined]) =>
+      readTextureTransform(raw, subject)?.texCoord ?? info!.getTexCoord();
     const first = slots.find(([info]) => info !== null);
     if (!first) return { uvSet: undefined };
-    const transform = readTextureTransform(first[1], this.#subjects.get(material) ?? 'material');
-    const uvSet = transform?.texCoord ?? first[0]!.getTexCoord();
-    return transform ? { uvSet, transform } : { uvSet };
+    const transform = readTextureTransform(first[1], subject);
+    const uvSet = setOf(first);
+    // Under PBR, the first of the metallic-roughness, occlusion and emissive textures on another set gives uvs1.
+    const second = slots.slice(2).find((s) => s[0] !== null && setOf(s) !== uvSet);
+    const transform1 = second ? readTextureTransform(second[1], subject) : undefined;
+    return {
+      uvSet,
+      ...(transform ? { transform } : {}),
+      ...(second ? { uvSet1: setOf(second) } : {}),
+      ...(transform1 ? { transform1 } : {}),
+    };
   }
 
   /**
    * The attributes of a primitive with `material` (null = glTF's default material),
-   * given whether its mesh has the uvs the textures need.
+   * given whether its mesh has the uvs the textures need (`hasUvs1`: the second set, `uvs1`).
    */
-  attributesFor(material: GLTFMaterial | null, hasUvs: boolean): Attribute[] {
-    const key = `${material ? this.#subjects.get(material) : 'default'}|${hasUvs}`;
+  attributesFor(material: GLTFMaterial | null, hasUvs: boolean, hasUvs1 = false): Attribute[] {
+    const key = `${material ? this.#subjects.get(material) : 'default'}|${hasUvs}|${hasUvs1}`;
     let list = this.#attributes.get(key);
     if (!list) {
-      list = this.#map(material, hasUvs);
+      list = this.#map(material, hasUvs, hasUvs1);
       this.#attributes.set(key, list);
     }
     return list;
   }
 
-  #map(material: GLTFMaterial | null, hasUvs: boolean): Attribute[] {
+  #map(material: GLTFMaterial | null, hasUvs: boolean, hasUvs1: boolean): Attribute[] {
     if (!material && this.#shading === 'pbr')
       return [
         this.#pbrMaterial('glTF default material', [1, 1, 1], [0, 0, 0], 1, false),
@@ -173,7 +198,7 @@ export class GLTFMaterialMapper {
     const name = material.getName() || subject;
     const raw = this.#raw.get(material) ?? {};
     const extensions = raw.extensions ?? {};
-    if (this.#shading === 'pbr') return this.#mapPBR(material, hasUvs, subject, name, raw);
+    if (this.#shading === 'pbr') return this.#mapPBR(material, hasUvs, hasUvs1, subject, name, raw);
     for (const extension of Object.keys(extensions)) {
       if (extension !== 'KHR_materials_emissive_strength')
         this.#once(
@@ -262,8 +287,18 @@ export class GLTFMaterialMapper {
     return attributes;
   }
 
-  /** glTF's model itself: the factors and every texture on the primitive's one uv set. */
-  #mapPBR(material: GLTFMaterial, hasUvs: boolean, subject: string, name: string, raw: RawMaterial): Attribute[] {
+  /**
+   * glTF's model itself: the factors and every texture on the primitive's uv set, and the
+   * metallic-roughness, occlusion and emissive textures also on a second one (`uvs1`).
+   */
+  #mapPBR(
+    material: GLTFMaterial,
+    hasUvs: boolean,
+    hasUvs1: boolean,
+    subject: string,
+    name: string,
+    raw: RawMaterial,
+  ): Attribute[] {
     const extensions = raw.extensions ?? {};
     for (const extension of Object.keys(extensions)) {
       if (extension !== 'KHR_materials_emissive_strength' && extension !== 'KHR_materials_unlit')
@@ -274,7 +309,9 @@ export class GLTFMaterialMapper {
     const unlit = extensions.KHR_materials_unlit !== undefined;
     const base = material.getBaseColorFactor();
     const mode = material.getAlphaMode();
-    const uvSet = this.uvsOf(material).uvSet;
+    const uvs = this.uvsOf(material);
+    const uvSet = uvs.uvSet;
+    const uvs1Maps: PBRUvs1MapName[] = [];
     const attributes: Attribute[] = [];
     const options: PBRShadingOptions = {
       name: `${name} shading`,
@@ -300,13 +337,23 @@ export class GLTFMaterialMapper {
         return null;
       }
       const texCoord = readTextureTransform(rawInfo, subject)?.texCoord ?? info.getTexCoord();
-      if (texCoord !== uvSet) {
+      const secondMap = SECOND_SET_SLOTS[slotName];
+      if (texCoord !== uvSet && (texCoord !== uvs.uvSet1 || !secondMap)) {
         this.#once(
-          `${subject}: its ${slotName} reads TEXCOORD_${texCoord} and its other textures TEXCOORD_${uvSet}; effectgraph meshes have one uv set, so it is left out`,
+          `${subject}: its ${slotName} reads TEXCOORD_${texCoord} and its other textures TEXCOORD_${uvSet}${uvs.uvSet1 === undefined ? '' : ` and TEXCOORD_${uvs.uvSet1}`}; effectgraph meshes have two uv sets, the second for metallic-roughness, occlusion and emissive maps, so it is left out`,
         );
         return null;
       }
-      this.#checkTransform(rawInfo, subject, slotName, material);
+      if (texCoord !== uvSet) {
+        if (!hasUvs1) {
+          this.#once(
+            `${subject}: its ${slotName} needs TEXCOORD_${texCoord}, which a primitive using it lacks; that primitive gets the factor only`,
+          );
+          return null;
+        }
+        uvs1Maps.push(secondMap!);
+      }
+      this.#checkTransform(rawInfo, subject, slotName, material, texCoord !== uvSet);
       return { texture, info };
     };
     const baseColor = slot(
@@ -371,6 +418,7 @@ export class GLTFMaterialMapper {
       options.normalMap = this.#texture(normal.texture, normal.info, 'linear');
       options.normalScale = strength;
     }
+    if (uvs1Maps.length > 0) options.uvs1Maps = uvs1Maps;
     const factor = material.getEmissiveFactor();
     attributes.push(
       this.#pbrMaterial(name, base, factor, clamp01(alpha), material.getDoubleSided()),
@@ -470,21 +518,29 @@ export class GLTFMaterialMapper {
   }
 
   /**
-   * The mesh's uvs carry one KHR_texture_transform (see gltf-texture-transform.ts); a
-   * texture with another, or with an extension not read, is said to be misplaced.
+   * Each of the mesh's uv sets carries one KHR_texture_transform (see
+   * gltf-texture-transform.ts); a texture with another than its set's, or with an
+   * extension not read, is said to be misplaced.
    */
-  #checkTransform(raw: RawTextureInfo | undefined, subject: string, slot: string, material: GLTFMaterial): void {
+  #checkTransform(
+    raw: RawTextureInfo | undefined,
+    subject: string,
+    slot: string,
+    material: GLTFMaterial,
+    secondSet = false,
+  ): void {
     for (const extension of Object.keys(raw?.extensions ?? {})) {
       if (extension !== 'KHR_texture_transform')
         this.#once(
           `${subject}: ${slot} extension ${extension} is not imported; the texture is placed by its plain uvs`,
         );
     }
-    const applied = this.uvsOf(material).transform;
+    const uvs = this.uvsOf(material);
+    const applied = secondSet ? uvs.transform1 : uvs.transform;
     const own = readTextureTransform(raw, subject);
     if (uvTransformKey(own) !== uvTransformKey(applied))
       this.#once(
-        `${subject}: ${slot} has another KHR_texture_transform than the texture whose transform the mesh's one uv set carries; it is placed by that one`,
+        `${subject}: ${slot} has another KHR_texture_transform than the texture whose transform its uv set carries; it is placed by that one`,
       );
   }
 

@@ -25,6 +25,11 @@ export interface MeshData {
   normals?: Float32Array | readonly number[];
   /** 2 components per vertex. */
   uvs?: Float32Array | readonly number[];
+  /**
+   * A second texture-coordinate set, 2 components per vertex, for maps placed apart
+   * from the others (glTF's TEXCOORD_1, e.g. an occlusion map); needs `uvs`.
+   */
+  uvs1?: Float32Array | readonly number[];
   /** 4 components per vertex; w = ±1 is the handedness of the bitangent `w · (n × t)`. */
   tangents?: Float32Array | readonly number[];
   /** 4 components per vertex: linear RGBA multiplied into the material's diffuse colour and alpha (glTF COLOR_0). */
@@ -99,6 +104,7 @@ export class Mesh {
   #positions: Float32Array;
   #normals: Float32Array | undefined;
   #uvs: Float32Array | undefined;
+  #uvs1: Float32Array | undefined;
   #tangents: Float32Array | undefined;
   #colors: Float32Array | undefined;
   #indices: Uint16Array | Uint32Array | undefined;
@@ -119,7 +125,19 @@ export class Mesh {
     knownOptions(
       'mesh',
       data,
-      ['name', 'positions', 'normals', 'uvs', 'tangents', 'colors', 'indices', 'morphTargets', 'morphWeights', 'skin'],
+      [
+        'name',
+        'positions',
+        'normals',
+        'uvs',
+        'uvs1',
+        'tangents',
+        'colors',
+        'indices',
+        'morphTargets',
+        'morphWeights',
+        'skin',
+      ],
       {
         position: 'use "positions"',
         index: 'use "indices"',
@@ -130,6 +148,7 @@ export class Mesh {
     this.#positions = toFloat32(data.positions)!;
     this.#normals = toFloat32(data.normals);
     this.#uvs = toFloat32(data.uvs);
+    this.#uvs1 = toFloat32(data.uvs1);
     this.#tangents = toFloat32(data.tangents);
     this.#colors = toFloat32(data.colors);
     this.#indices = this.#toIndices(data.indices);
@@ -184,6 +203,11 @@ export class Mesh {
   /** Texture coordinates, 2 per vertex, if present. */
   get uvs(): Float32Array | undefined {
     return this.#uvs;
+  }
+
+  /** The second texture-coordinate set, 2 per vertex, if present. */
+  get uvs1(): Float32Array | undefined {
+    return this.#uvs1;
   }
 
   /** Tangents with handedness, 4 per vertex, if present. */
@@ -418,6 +442,9 @@ export class Mesh {
     check(p, 'position', 3, 'positions');
     check(this.#normals, 'normal', 3, 'normals');
     check(this.#uvs, 'uv', 2, 'uvs');
+    check(this.#uvs1, 'second-set uv', 2, 'uvs1');
+    if (this.#uvs1 && !this.#uvs)
+      throw new GeometryError(`${label}: has uvs1 but no uvs; the second set needs the first`);
     check(this.#tangents, 'tangent', 4, 'tangents');
     check(this.#colors, 'colour', 4, 'colors');
     const tangents = this.#tangents;

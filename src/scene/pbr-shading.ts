@@ -17,6 +17,11 @@ import { booleanValue, invalid, knownOptions, nonNegativeNumber, numberInRange }
 /** The texture slots of a `PBRShading`. */
 export type PBRMapName = 'metallicRoughnessMap' | 'occlusionMap' | 'emissiveMap' | 'normalMap';
 
+/** The maps that may be placed by the mesh's second uv set (`Mesh.uvs1`). */
+export type PBRUvs1MapName = 'metallicRoughnessMap' | 'occlusionMap' | 'emissiveMap';
+
+const UVS1_MAPS: readonly PBRUvs1MapName[] = ['metallicRoughnessMap', 'occlusionMap', 'emissiveMap'];
+
 /** Options of physically based shading; every one is optional. */
 export interface PBRShadingOptions extends NodeOptions {
   /** 0 for a dielectric, 1 for a metal; default 0. */
@@ -47,6 +52,12 @@ export interface PBRShadingOptions extends NodeOptions {
    * map) whatever the lights, as three.js's `MeshBasicMaterial`; default false.
    */
   unlit?: boolean;
+  /**
+   * The maps placed by the mesh's second uv set (`Mesh.uvs1`, glTF's TEXCOORD_1: an
+   * occlusion map baked on its own unwrap) instead of its `uvs`; default none. A mesh
+   * without `uvs1` draws these maps at its `uvs`.
+   */
+  uvs1Maps?: readonly PBRUvs1MapName[];
 }
 
 const MAP_COLOR_SPACES: Record<PBRMapName, 'linear' | 'srgb'> = {
@@ -77,6 +88,7 @@ export class PBRShading extends SurfaceShading {
   #normalScale: number;
   #alphaCutoff: number | undefined;
   #unlit: boolean;
+  #uvs1Maps: readonly PBRUvs1MapName[];
   readonly #maps: Partial<Record<PBRMapName, Texture>> = {};
 
   constructor(options: PBRShadingOptions = {}) {
@@ -97,6 +109,7 @@ export class PBRShading extends SurfaceShading {
         'normalScale',
         'alphaCutoff',
         'unlit',
+        'uvs1Maps',
       ],
       {
         metalness: 'use "metallic"',
@@ -117,6 +130,7 @@ export class PBRShading extends SurfaceShading {
     this.#alphaCutoff =
       options.alphaCutoff === undefined ? undefined : numberInRange(this, 'alphaCutoff', options.alphaCutoff, 0, 1);
     this.#unlit = booleanValue(this, 'unlit', options.unlit ?? false);
+    this.#uvs1Maps = this.#checkUvs1Maps(options.uvs1Maps ?? []);
     for (const name of Object.keys(MAP_COLOR_SPACES) as PBRMapName[]) {
       const map = options[name];
       if (map !== undefined) this.#setMap(name, map);
@@ -196,6 +210,23 @@ export class PBRShading extends SurfaceShading {
   set unlit(value: boolean) {
     this.#unlit = booleanValue(this, 'unlit', value);
     this.touch();
+  }
+
+  /** The maps placed by the mesh's second uv set (`Mesh.uvs1`). */
+  get uvs1Maps(): readonly PBRUvs1MapName[] {
+    return this.#uvs1Maps;
+  }
+
+  set uvs1Maps(value: readonly PBRUvs1MapName[]) {
+    this.#uvs1Maps = this.#checkUvs1Maps(value);
+    this.touch();
+  }
+
+  #checkUvs1Maps(value: unknown): readonly PBRUvs1MapName[] {
+    const expected = `an array of map names from ${UVS1_MAPS.join(', ')}`;
+    if (!Array.isArray(value)) invalid(this, 'uvs1Maps', expected, value);
+    for (const name of value) if (!UVS1_MAPS.includes(name)) invalid(this, 'uvs1Maps', expected, name);
+    return Object.freeze([...new Set(value as PBRUvs1MapName[])]);
   }
 
   /** The texture in slot `name`, or undefined. */

@@ -138,6 +138,7 @@ const KEYS: Record<string, readonly string[]> = {
     'normalScale',
     'alphaCutoff',
     'unlit',
+    'uvs1Maps',
   ],
   'csg-union': [...NODE_KEYS, 'left', 'right'],
   'csg-intersection': [...NODE_KEYS, 'left', 'right'],
@@ -155,7 +156,7 @@ const KEYS: Record<string, readonly string[]> = {
   cone: ['type', 'name', 'radius', 'height', 'radialSegments'],
   torus: ['type', 'name', 'radius', 'tube', 'radialSegments', 'tubularSegments'],
   plane: ['type', 'name', 'width', 'height', 'widthSegments', 'heightSegments'],
-  mesh: ['type', 'name', 'positions', 'normals', 'uvs', 'tangents', 'colors', 'indices', 'facet'],
+  mesh: ['type', 'name', 'positions', 'normals', 'uvs', 'uvs1', 'tangents', 'colors', 'indices', 'facet'],
   perspective: ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
   orthographic: [
     'type',
@@ -588,6 +589,7 @@ class SceneLoader {
               normalScale: as(f.normalScale),
               alphaCutoff: as(f.alphaCutoff),
               unlit: as(f.unlit),
+              uvs1Maps: as(f.uvs1Maps),
               ...maps,
             }),
         );
@@ -880,6 +882,7 @@ function loadGeometry(json: unknown, path: string): Mesh {
         positions,
         normals: read('normals'),
         uvs: read('uvs'),
+        uvs1: read('uvs1'),
         tangents: read('tangents'),
         colors: read('colors'),
         indices: f.indices === undefined ? undefined : numbers(f.indices, `${path}.indices`, true),
@@ -1075,6 +1078,7 @@ class SceneWriter {
       };
       if (node.alphaCutoff !== undefined) fields.alphaCutoff = node.alphaCutoff;
       if (node.unlit) fields.unlit = true;
+      if (node.uvs1Maps.length > 0) fields.uvs1Maps = [...node.uvs1Maps];
       for (const slot of PBR_MAPS) if (node.map(slot)) fields[slot] = this.node(node.map(slot)!);
       return fields;
     }
@@ -1173,6 +1177,7 @@ function saveGeometry(mesh: Mesh): JsonObject {
   json.positions = Array.from(mesh.positions);
   if (mesh.normals) json.normals = Array.from(mesh.normals);
   if (mesh.uvs) json.uvs = Array.from(mesh.uvs);
+  if (mesh.uvs1) json.uvs1 = Array.from(mesh.uvs1);
   if (mesh.tangents) json.tangents = Array.from(mesh.tangents);
   if (mesh.colors) json.colors = Array.from(mesh.colors);
   if (mesh.indices) json.indices = Array.from(mesh.indices);

@@ -25,6 +25,8 @@ export interface SurfaceModel {
   readonly defines: Readonly<Record<string, boolean | number>>;
   /** Whether it samples textures at the mesh's uvs. */
   readonly readsUv: boolean;
+  /** Whether it also samples at the mesh's second uv set (`Mesh.uvs1`, in the uv stream's zw). */
+  readonly readsUv1?: boolean;
 }
 
 /** The features of the standard surface program; each combination is one program. */
@@ -101,6 +103,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     NUM_POINT_LIGHTS: f.pointLights,
     NUM_SPOT_LIGHTS: f.spotLights,
     USE_UV: f.diffuseMap || f.normalMap || (f.surfaceModel?.readsUv ?? false),
+    USE_UV1: f.surfaceModel?.readsUv1 ?? false,
     USE_NORMAL_MAP: f.normalMap,
     PER_LIGHT_NORMALS: f.normalMap && f.lightNormalMaps !== undefined,
     USE_NORMAL_MAP_1: f.normalMap && f.lightNormalMaps === 2,

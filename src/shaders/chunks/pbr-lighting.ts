@@ -52,6 +52,22 @@ float pbrAlpha;
 float pbrOcclusion;
 vec3 pbrEmitted;
 
+// Each map is placed by the first uv set, or by the second where PBRShading.uvs1Maps says so.
+#ifdef PBR_METALLIC_ROUGHNESS_UV1
+#define PBR_METALLIC_ROUGHNESS_UV vUv1
+#else
+#define PBR_METALLIC_ROUGHNESS_UV vUv
+#endif
+#ifdef PBR_OCCLUSION_UV1
+#define PBR_OCCLUSION_UV vUv1
+#else
+#define PBR_OCCLUSION_UV vUv
+#endif
+#ifdef PBR_EMISSIVE_UV1
+#define PBR_EMISSIVE_UV vUv1
+#else
+#define PBR_EMISSIVE_UV vUv
+#endif
 void prepareSurface(vec3 baseColor, inout float alpha) {
 #ifdef PBR_ALPHA_CUTOFF
   if (alpha < uAlphaCutoff) discard;
@@ -60,7 +76,7 @@ void prepareSurface(vec3 baseColor, inout float alpha) {
   float metallic = uMetallic;
   float roughness = uRoughness;
 #ifdef PBR_METALLIC_ROUGHNESS_MAP
-  vec4 packed = texture(uMetallicRoughnessMap, vUv);
+  vec4 packed = texture(uMetallicRoughnessMap, PBR_METALLIC_ROUGHNESS_UV);
   roughness *= packed.g;
   metallic *= packed.b;
 #endif
@@ -70,11 +86,11 @@ void prepareSurface(vec3 baseColor, inout float alpha) {
   pbrAlpha = r * r;
   pbrOcclusion = 1.0;
 #ifdef PBR_OCCLUSION_MAP
-  pbrOcclusion = 1.0 + uOcclusionStrength * (texture(uOcclusionMap, vUv).r - 1.0);
+  pbrOcclusion = 1.0 + uOcclusionStrength * (texture(uOcclusionMap, PBR_OCCLUSION_UV).r - 1.0);
 #endif
   pbrEmitted = uEmissive * uEmissiveStrength;
 #ifdef PBR_EMISSIVE_MAP
-  pbrEmitted *= texture(uEmissiveMap, vUv).rgb;
+  pbrEmitted *= texture(uEmissiveMap, PBR_EMISSIVE_UV).rgb;
 #endif
 }
 

@@ -7,6 +7,9 @@ in vec3 vViewNormal;
 #ifdef USE_UV
 in vec2 vUv;
 #endif
+#ifdef USE_UV1
+in vec2 vUv1;
+#endif
 #ifdef USE_DIFFUSE_MAP
 uniform sampler2D uDiffuseMap;
 #endif

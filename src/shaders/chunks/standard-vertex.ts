@@ -11,7 +11,13 @@ layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 #endif
 #ifdef USE_UV
+#ifdef USE_UV1
+// The second uv set rides in the same stream (zw): every other location is taken.
+layout(location = 2) in vec4 uv;
+out vec2 vUv1;
+#else
 layout(location = 2) in vec2 uv;
+#endif
 out vec2 vUv;
 #endif
 #ifdef USE_NORMAL_MAP
@@ -54,7 +60,10 @@ void main() {
   vViewNormal = NORMAL_MATRIX * deformNormal(normal);
 #endif
 #ifdef USE_UV
-  vUv = uv;
+  vUv = uv.xy;
+#ifdef USE_UV1
+  vUv1 = uv.zw;
+#endif
 #endif
 #ifdef USE_VERTEX_COLOR
   vVertexColor = vertexColor;

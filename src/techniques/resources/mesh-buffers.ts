@@ -17,6 +17,8 @@ export interface MeshBuffers {
   readonly positions: GpuBuffer;
   readonly normals: GpuBuffer | undefined;
   readonly uvs: GpuBuffer | undefined;
+  /** Floats per vertex of `uvs`: 2, or 4 where the mesh's second set rides along (`uvStream`). */
+  readonly uvComponents: 2 | 4;
   readonly tangents: GpuBuffer | undefined;
   /** Joint indices (uint16) and weights of a skinned mesh, 4 or 8 per vertex each. */
   readonly skin: { joints: GpuBuffer; weights: GpuBuffer; influences: 4 | 8 } | undefined;
@@ -39,6 +41,24 @@ export interface MeshStreams {
   readonly colors?: Float32Array | undefined;
 }
 
+/**
+ * The uv stream of a mesh: its uvs, or with a second set (`uvs1`) both interleaved as
+ * (u, v, u1, v1), since every other attribute location is taken. Meshes without a
+ * second set upload 2 floats per vertex as before.
+ */
+export function uvStream(mesh: Mesh): Float32Array | undefined {
+  const { uvs, uvs1: second } = mesh;
+  if (!uvs || !second) return uvs;
+  const both = new Float32Array(uvs.length * 2);
+  for (let v = 0; v < uvs.length / 2; v++) {
+    both[4 * v] = uvs[2 * v]!;
+    both[4 * v + 1] = uvs[2 * v + 1]!;
+    both[4 * v + 2] = second[2 * v]!;
+    both[4 * v + 3] = second[2 * v + 1]!;
+  }
+  return both;
+}
+
 /** Uploads `mesh`'s positions, the given streams and its indices; vertex arrays are made as draws ask. */
 export function uploadMesh(device: GLDevice, mesh: Mesh, streams: MeshStreams, label: string): MeshBuffers {
   const { gl } = device;
@@ -51,6 +71,7 @@ export function uploadMesh(device: GLDevice, mesh: Mesh, streams: MeshStreams, l
     positions: buffer(mesh.positions, 'positions')!,
     normals: buffer(streams.normals, 'normals'),
     uvs: buffer(streams.uvs, 'uvs'),
+    uvComponents: streams.uvs && streams.uvs.length === 4 * mesh.vertexCount ? 4 : 2,
     tangents: buffer(streams.tangents, 'tangents'),
     skin: mesh.skin && {
       joints: new GpuBuffer(device, 'vertex', mesh.skin.joints, `${label} joints`),
@@ -89,7 +110,7 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
   };
   stream(entry.positions, AttributeLocation.position, 3);
   if (bits & VertexStreams.normals) stream(entry.normals, AttributeLocation.normal, 3);
-  if (bits & VertexStreams.uvs) stream(entry.uvs, AttributeLocation.uv, 2);
+  if (bits & VertexStreams.uvs) stream(entry.uvs, AttributeLocation.uv, entry.uvComponents);
   if (bits & VertexStreams.tangents) stream(entry.tangents, AttributeLocation.tangent, 4);
   if (bits & VertexStreams.colors) stream(entry.colors, AttributeLocation.vertexColor, 4);
   if (bits & VertexStreams.skin) skinStreams(gl, entry.skin!);

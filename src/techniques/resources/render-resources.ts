@@ -8,7 +8,7 @@ import type { EdgeGeometryCache } from '../highlighting/edge-geometry.js';
 import type { EnvironmentMapCache } from '../mirrors/environment-map-cache.js';
 import type { EnvironmentLightingCache } from '../shading/environment-lighting.js';
 import { DeformationCache } from './deformation-cache.js';
-import { MeshBufferCache } from './mesh-buffers.js';
+import { MeshBufferCache, uvStream } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
 import type { ShadowMapCache } from '../shadows/map-cache.js';
@@ -96,7 +96,7 @@ export class RenderResources {
     // Tangents only for bump mapping (tangentMeshes): no other program reads them.
     this.meshes = new MeshBufferCache(device, this.clock, (mesh) => ({
       normals: mesh.normals,
-      uvs: mesh.uvs,
+      uvs: uvStream(mesh),
       colors: mesh.colors,
     }));
     this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');

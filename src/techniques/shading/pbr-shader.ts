@@ -27,13 +27,17 @@ interface PBRVariant {
   readonly alphaCutoff: boolean;
   readonly environment: boolean;
   readonly unlit: boolean;
+  /** Bits of the maps placed by the mesh's second uv set: 1 metallic-roughness, 2 occlusion, 4 emissive. */
+  readonly uvs1: number;
 }
+
+const UVS1_BITS = { metallicRoughnessMap: 1, occlusionMap: 2, emissiveMap: 4 } as const;
 
 const models = new Map<string, SurfaceModel>();
 
 /** The lighting model of a variant, made once per variant. */
 function pbrModel(v: PBRVariant): SurfaceModel {
-  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}${v.environment ? '-env' : ''}${v.unlit ? '-unlit' : ''}`;
+  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}${v.environment ? '-env' : ''}${v.unlit ? '-unlit' : ''}${v.uvs1 ? `-uv1-${v.uvs1}` : ''}`;
   let model = models.get(key);
   if (!model) {
     model = {
@@ -46,8 +50,12 @@ function pbrModel(v: PBRVariant): SurfaceModel {
         PBR_ALPHA_CUTOFF: v.alphaCutoff,
         PBR_ENVIRONMENT: v.environment,
         PBR_UNLIT: v.unlit,
+        PBR_METALLIC_ROUGHNESS_UV1: (v.uvs1 & UVS1_BITS.metallicRoughnessMap) !== 0,
+        PBR_OCCLUSION_UV1: (v.uvs1 & UVS1_BITS.occlusionMap) !== 0,
+        PBR_EMISSIVE_UV1: (v.uvs1 & UVS1_BITS.emissiveMap) !== 0,
       },
       readsUv: v.metallicRoughnessMap || v.occlusionMap || v.emissiveMap,
+      readsUv1: v.uvs1 !== 0,
     };
     models.set(key, model);
   }
@@ -71,6 +79,7 @@ export class PBRShader extends StandardShader {
       alphaCutoff: false,
       environment: false,
       unlit: false,
+      uvs1: 0,
     }),
     uniforms: {},
     textures: this.textures,
@@ -124,6 +133,13 @@ export class PBRShader extends StandardShader {
     uniforms.uUnlitColor = options.singleLight ? 0 : 1;
     if (environment) this.bindEnvironment(environment, item, view);
     else if ('uAmbient' in uniforms) delete uniforms.uAmbient;
+    // Maps on the second set read it only where the mesh has one (else they fall back to its uvs).
+    let uvs1 = 0;
+    if (item.shape.geometry.uvs1) {
+      for (const name of a.uvs1Maps)
+        if (name === 'metallicRoughnessMap' ? metallicRoughness : name === 'occlusionMap' ? occlusion : emissive)
+          uvs1 |= UVS1_BITS[name];
+    }
     this.surface.model = pbrModel({
       metallicRoughnessMap: metallicRoughness !== null,
       occlusionMap: occlusion !== null,
@@ -131,6 +147,7 @@ export class PBRShader extends StandardShader {
       alphaCutoff: a.alphaCutoff !== undefined,
       environment: environment !== undefined,
       unlit: a.unlit,
+      uvs1,
     });
     const normalMap = a.map('normalMap');
     if (!normalMap) this.normalMap = undefined;

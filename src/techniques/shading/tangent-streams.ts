@@ -3,7 +3,7 @@
  * derived on a copy, so the application's mesh keeps exactly the streams it was given.
  */
 import { Mesh } from '../../scene/mesh.js';
-import type { MeshStreams } from '../resources/mesh-buffers.js';
+import { type MeshStreams, uvStream } from '../resources/mesh-buffers.js';
 
 /** Normals (the mesh's own, or area-weighted ones), uvs and tangents (the mesh's own, or generated): the streams of a bump-mapped draw. */
 export function tangentStreams(mesh: Mesh): MeshStreams {
@@ -16,5 +16,5 @@ export function tangentStreams(mesh: Mesh): MeshStreams {
   });
   if (!mesh.tangents) copy.computeTangents();
   else if (!mesh.normals) copy.computeNormals();
-  return { normals: copy.normals, uvs: copy.uvs, tangents: mesh.tangents ?? copy.tangents, colors: mesh.colors };
+  return { normals: copy.normals, uvs: uvStream(mesh), tangents: mesh.tangents ?? copy.tangents, colors: mesh.colors };
 }
