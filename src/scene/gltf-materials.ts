@@ -244,7 +244,7 @@ export class GLTFMaterialMapper {
         );
       else if (normalInfo.getTexCoord() !== uvSet)
         this.#once(
-          `${subject}: its normalTexture reads TEXCOORD_${normalInfo.getTexCoord()} and its baseColorTexture TEXCOORD_${uvSet}; effectgraph meshes have one uv set, so the normal map is left out`,
+          `${subject}: its normalTexture reads TEXCOORD_${normalInfo.getTexCoord()} and its baseColorTexture TEXCOORD_${uvSet}; the Blinn-Phong mapping places every texture by one uv set, so the normal map is left out`,
         );
       else {
         this.#checkTransform(raw.normalTexture, subject, 'normalTexture', material);
