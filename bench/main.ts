@@ -8,6 +8,8 @@
  * the CSG benchmark (bench/csg-bench.ts) and writes bench/results/csg.{json,md}, csg-scaling.svg;
  * --skinning runs only the skinning benchmark (bench/skinning-bench.ts: animated skinned bars with a
  * shadow against three.js in Chromium) and writes bench/results/skinning.{json,md};
+ * --pbr runs only the PBR benchmark (bench/pbr-bench.ts: Blinn-Phong, PBRShading and three.js's
+ * MeshStandardMaterial, with and without an environment light) and writes bench/results/pbr.{json,md};
  * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
  * bench/results/shadows.{json,md}; --mirrors runs only the mirror benchmark (bench/mirror-bench.ts) and
  * writes bench/results/mirrors.{json,md}; --transparency runs only the transparency benchmark
@@ -40,6 +42,7 @@ import { summarize } from './frame-timer.js';
 import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQuality } from './knobs.js';
 import { openNodeBackend } from './node-backend.js';
 import { errorVsTimeSvg } from './plot.js';
+import { writePbrBench } from './pbr-bench.js';
 import { writeProfileBench } from './profile-bench.js';
 import { writeCpuProfileBench } from './cpu-profile-bench.js';
 import type { Backend, BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from './records.js';
@@ -62,6 +65,7 @@ const { values: flags } = parseArgs({
     'opencsg-scenes': { type: 'string' },
     shadows: { type: 'boolean', default: false },
     skinning: { type: 'boolean', default: false },
+    pbr: { type: 'boolean', default: false },
     mirrors: { type: 'boolean', default: false },
     transparency: { type: 'boolean', default: false },
     global: { type: 'boolean', default: false },
@@ -116,6 +120,13 @@ if (flags.shadows) {
 // The skinning benchmark alone (bench/skinning-bench.ts): Chromium only, 1–3 min.
 if (flags.skinning) {
   const files = await writeSkinningBench(resultsDir, { quick: flags.quick, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The PBR benchmark alone (bench/pbr-bench.ts): Chromium, then headless-gl, 2–4 min (--backend picks one).
+if (flags.pbr) {
+  const files = await writePbrBench(resultsDir, { quick: flags.quick, backends, log });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }

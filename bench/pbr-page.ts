@@ -1,0 +1,168 @@
+/**
+ * Browser side of the PBR benchmark: the grid of spheres of bench/pbr-scenes.ts drawn
+ * by effectgraph with Blinn-Phong, by effectgraph with `PBRShading`, and by three.js
+ * with `MeshStandardMaterial`, each on its own canvas, timed interleaved in one
+ * Chromium session; with an environment, effectgraph's `EnvironmentLight` and
+ * three.js's PMREM of the same sky as an equirectangular `DataTexture`
+ * (`scene.environment`). A frame ends with a 1-pixel readback. Driven by
+ * bench/pbr-bench.ts via `window.pbrBench`.
+ */
+import * as THREE from 'three';
+import { createBrowserDevice, Renderer } from '../src/index.js';
+import { type TimedFrame, timeInterleaved } from './frame-timer.js';
+import { canvas, toBase64, webglRenderer } from './page-helpers.js';
+import {
+  ballArrays,
+  effectgraphPbrScene,
+  pbrBalls,
+  POINT,
+  type PbrShadingKind,
+  SKY_SIZE,
+  SUN,
+  threeSky,
+  VIEW,
+} from './pbr-scenes.js';
+
+/** One measurement. */
+export interface PbrRequest {
+  readonly environment: boolean;
+  readonly size: number;
+  readonly warmup: number;
+  readonly rounds: number;
+  readonly framesPerRound: number;
+}
+
+/** The three renderers of a run. */
+export type PbrRenderer = 'blinn-phong' | 'pbr' | 'three';
+
+/** Frame times and the last frame of each renderer. */
+export interface PbrResult {
+  readonly samples: Record<PbrRenderer, number[]>;
+  /** The last frame of each (base64 RGBA8, GL row order). */
+  readonly frames: Record<PbrRenderer, string>;
+}
+
+declare global {
+  interface Window {
+    pbrBench: { info(): string; time(request: PbrRequest): PbrResult };
+  }
+}
+
+interface Prepared {
+  readonly frame: TimedFrame;
+  pixels(): Uint8Array;
+  dispose(): void;
+}
+
+function prepareEffectgraph(shading: PbrShadingKind, request: PbrRequest): Prepared {
+  const device = createBrowserDevice(canvas(request.size, request.size), { antialias: false });
+  const renderer = new Renderer(device);
+  const { scene, camera } = effectgraphPbrScene(shading, request.environment);
+  const pixel = new Uint8Array(4);
+  return {
+    frame: () => {
+      renderer.render(scene, camera);
+      device.gl.readPixels(0, 0, 1, 1, device.gl.RGBA, device.gl.UNSIGNED_BYTE, pixel);
+    },
+    pixels: () => {
+      renderer.render(scene, camera);
+      return device.readPixels();
+    },
+    dispose: () => {
+      renderer.dispose();
+      device.dispose();
+    },
+  };
+}
+
+function prepareThree(request: PbrRequest): Prepared {
+  const renderer = new THREE.WebGLRenderer({ canvas: canvas(request.size, request.size), antialias: false });
+  renderer.setPixelRatio(1);
+  renderer.setSize(request.size, request.size, false);
+  renderer.outputColorSpace = THREE.SRGBColorSpace;
+  renderer.setClearColor(new THREE.Color().setRGB(0.05, 0.05, 0.05, THREE.SRGBColorSpace), 1);
+  const scene = new THREE.Scene();
+  // effectgraph's light units are three.js's divided by π.
+  const sun = new THREE.DirectionalLight(0xffffff, SUN.intensity * Math.PI);
+  sun.position.set(-SUN.direction[0], -SUN.direction[1], -SUN.direction[2]);
+  const point = new THREE.PointLight(0xffffff, POINT.intensity * Math.PI, 0, 2);
+  point.position.set(...POINT.position);
+  scene.add(sun, sun.target, point);
+  let environment: THREE.Texture | undefined;
+  if (request.environment) {
+    const sky = new THREE.DataTexture(threeSky(), SKY_SIZE.width, SKY_SIZE.height, THREE.RGBAFormat, THREE.FloatType);
+    sky.mapping = THREE.EquirectangularReflectionMapping;
+    sky.magFilter = THREE.LinearFilter;
+    sky.minFilter = THREE.LinearFilter;
+    sky.needsUpdate = true;
+    const pmrem = new THREE.PMREMGenerator(renderer);
+    environment = pmrem.fromEquirectangular(sky).texture;
+    pmrem.dispose();
+    sky.dispose();
+    scene.environment = environment;
+  }
+  const arrays = ballArrays();
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(arrays.positions, 3));
+  geometry.setAttribute('normal', new THREE.BufferAttribute(arrays.normals, 3));
+  geometry.setIndex(new THREE.BufferAttribute(arrays.indices, 1));
+  for (const b of pbrBalls()) {
+    const material = new THREE.MeshStandardMaterial({
+      color: new THREE.Color().setRGB(...b.color, THREE.SRGBColorSpace),
+      metalness: b.metallic,
+      roughness: b.roughness,
+    });
+    const mesh = new THREE.Mesh(geometry, material);
+    mesh.position.set(b.x, b.y, 0);
+    scene.add(mesh);
+  }
+  const camera = new THREE.PerspectiveCamera((VIEW.fovY * 180) / Math.PI, 1, VIEW.near, VIEW.far);
+  camera.position.set(...VIEW.position);
+  camera.lookAt(0, 0, 0);
+  const gl = renderer.getContext();
+  const pixel = new Uint8Array(4);
+  return {
+    frame: () => {
+      renderer.render(scene, camera);
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
+    },
+    pixels: () => {
+      renderer.render(scene, camera);
+      const all = new Uint8Array(request.size * request.size * 4);
+      gl.readPixels(0, 0, request.size, request.size, gl.RGBA, gl.UNSIGNED_BYTE, all);
+      return all;
+    },
+    dispose: () => {
+      environment?.dispose();
+      renderer.dispose();
+      renderer.forceContextLoss();
+    },
+  };
+}
+
+window.pbrBench = {
+  info: webglRenderer,
+  time(request) {
+    const prepared = {
+      'blinn-phong': prepareEffectgraph('blinn-phong', request),
+      pbr: prepareEffectgraph('pbr', request),
+      three: prepareThree(request),
+    };
+    try {
+      const samples = timeInterleaved(
+        { 'blinn-phong': prepared['blinn-phong'].frame, pbr: prepared.pbr.frame, three: prepared.three.frame },
+        { warmup: request.warmup, rounds: request.rounds, framesPerRound: request.framesPerRound, rotate: true },
+      );
+      return {
+        samples,
+        frames: {
+          'blinn-phong': toBase64(prepared['blinn-phong'].pixels()),
+          pbr: toBase64(prepared.pbr.pixels()),
+          three: toBase64(prepared.three.pixels()),
+        },
+      };
+    } finally {
+      for (const p of Object.values(prepared)) p.dispose();
+    }
+  },
+};
