@@ -112,6 +112,10 @@ vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
 #ifdef PBR_UNLIT
   return baseColor * uUnlitColor;
 #endif
+#ifndef PBR_AMBIENT
+  // No ambient or environment light reaches the draw: only its own light.
+  return pbrEmitted;
+#else
   float nv = max(dot(n, v), 1e-4);
   float roughness = sqrt(pbrAlpha);
 #ifdef PBR_ENVIRONMENT
@@ -138,5 +142,6 @@ vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
   color += uEnvironmentScale * (singleScattering * prefiltered + (multipleScattering + diffuse) * irradiance);
 #endif
   return color * pbrOcclusion + pbrEmitted;
+#endif
 }
 `;

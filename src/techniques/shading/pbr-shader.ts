@@ -25,6 +25,8 @@ interface PBRVariant {
   readonly occlusionMap: boolean;
   readonly emissiveMap: boolean;
   readonly alphaCutoff: boolean;
+  /** Whether ambient or environment light reaches the draw; without, the split-sum terms are left out. */
+  readonly ambient: boolean;
   readonly environment: boolean;
   readonly unlit: boolean;
 }
@@ -33,7 +35,7 @@ const models = new Map<string, SurfaceModel>();
 
 /** The lighting model of a variant, made once per variant. */
 function pbrModel(v: PBRVariant): SurfaceModel {
-  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}${v.environment ? '-env' : ''}${v.unlit ? '-unlit' : ''}`;
+  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}${v.ambient ? '-amb' : ''}${v.environment ? '-env' : ''}${v.unlit ? '-unlit' : ''}`;
   let model = models.get(key);
   if (!model) {
     model = {
@@ -44,6 +46,7 @@ function pbrModel(v: PBRVariant): SurfaceModel {
         PBR_OCCLUSION_MAP: v.occlusionMap,
         PBR_EMISSIVE_MAP: v.emissiveMap,
         PBR_ALPHA_CUTOFF: v.alphaCutoff,
+        PBR_AMBIENT: v.ambient,
         PBR_ENVIRONMENT: v.environment,
         PBR_UNLIT: v.unlit,
       },
@@ -69,6 +72,7 @@ export class PBRShader extends StandardShader {
       occlusionMap: false,
       emissiveMap: false,
       alphaCutoff: false,
+      ambient: false,
       environment: false,
       unlit: false,
     }),
@@ -129,6 +133,8 @@ export class PBRShader extends StandardShader {
       occlusionMap: occlusion !== null,
       emissiveMap: emissive !== null,
       alphaCutoff: a.alphaCutoff !== undefined,
+      // Light passes add no ambient light, and a scene may have none.
+      ambient: !options.singleLight && item.lights.some((l) => l.kind === 'ambient'),
       environment: environment !== undefined,
       unlit: a.unlit,
     });
