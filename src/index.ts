@@ -123,6 +123,7 @@ export {
 export {
   EnvironmentLight,
   type EnvironmentLightOptions,
+  type EnvironmentCapture,
   type EquirectangularImage,
 } from './scene/environment-light.js';
 export {

@@ -2,7 +2,8 @@
  * A colour cube map with a depth renderbuffer shared by its six faces, each face a
  * framebuffer of its own: the dynamic environment map of a reflector. The
  * colour is `SRGB8_ALPHA8`, so passes write linear light that is stored sRGB-encoded
- * and decoded again when sampled.
+ * and decoded again when sampled; or `RGBA16F` where light above 1 must survive (an
+ * environment light's capture).
  */
 import { FramebufferIncompleteError, GLError } from './errors.js';
 import type { DepthFormat } from './framebuffer.js';
@@ -22,6 +23,7 @@ export class CubeColorTarget extends GpuResource {
     readonly size: number,
     depthFormat: DepthFormat,
     label = `colour cube ${size}`,
+    format: 'srgb8' | 'rgba16f' = 'srgb8',
   ) {
     super(owner, 'texture', label);
     const { gl } = owner;
@@ -32,7 +34,7 @@ export class CubeColorTarget extends GpuResource {
     }
     this.handle = handle;
     gl.bindTexture(gl.TEXTURE_CUBE_MAP, handle);
-    gl.texStorage2D(gl.TEXTURE_CUBE_MAP, 1, gl.SRGB8_ALPHA8, size, size);
+    gl.texStorage2D(gl.TEXTURE_CUBE_MAP, 1, format === 'srgb8' ? gl.SRGB8_ALPHA8 : gl.RGBA16F, size, size);
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
     gl.texParameteri(gl.TEXTURE_CUBE_MAP, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
     for (const wrap of [gl.TEXTURE_WRAP_S, gl.TEXTURE_WRAP_T, gl.TEXTURE_WRAP_R])
@@ -69,7 +71,7 @@ export class CubeColorTarget extends GpuResource {
       gl.bindFramebuffer(gl.FRAMEBUFFER, bound);
     }
     this.faces = faces;
-    this.byteSize = 6 * size * size * 4;
+    this.byteSize = 6 * size * size * (format === 'srgb8' ? 4 : 8);
   }
 
   protected release(gl: WebGL2RenderingContext): void {

@@ -7,7 +7,7 @@
  */
 import { Light, type LightOptions } from './light.js';
 import { InvalidValueError } from './errors.js';
-import { integerInRange, invalid, knownOptions } from './validation.js';
+import { integerInRange, invalid, knownOptions, type Vector3, vector3 } from './validation.js';
 
 /**
  * A latitude-longitude (equirectangular) image of linear radiance, float data.
@@ -23,10 +23,25 @@ export interface EquirectangularImage {
   readonly data: Float32Array;
 }
 
-/** Options of an environment light. */
+/**
+ * An environment captured from the scene: what the shapes it does not light show,
+ * seen from one point, rendered into a cube as an `EnvironmentMirror` renders its own.
+ */
+export interface EnvironmentCapture {
+  /** The point it is seen from, world coordinates. */
+  readonly position: Vector3;
+}
+
+/** Options of an environment light: an image, or a capture of the scene. */
 export interface EnvironmentLightOptions extends LightOptions {
-  /** The environment's radiance; `color` (sRGB) tints it and `intensity` scales it. */
-  equirectangular: EquirectangularImage;
+  /** The environment's radiance; `color` (sRGB) tints it and `intensity` scales it. Not with `capture`. */
+  equirectangular?: EquirectangularImage;
+  /**
+   * The environment is the scene seen from `position`, captured on the GPU into a cube
+   * of `cubeSize` (linear half float), re-captured when the scene changes. Shapes
+   * this light lights are left out of its capture. Not with `equirectangular`.
+   */
+  capture?: EnvironmentCapture;
   /** Texels per side of the prefiltered cube map's largest face, a power of two 16–1024; default 128. */
   cubeSize?: number;
 }
@@ -45,19 +60,34 @@ export interface EnvironmentLightOptions extends LightOptions {
  * ```
  */
 export class EnvironmentLight extends Light {
-  #image: EquirectangularImage;
+  #image: EquirectangularImage | undefined;
+  #capture: EnvironmentCapture | undefined;
   #mean: [number, number, number];
   #cubeSize: number;
 
   constructor(options: EnvironmentLightOptions) {
     super(options);
-    knownOptions(this, options, ['name', 'color', 'intensity', 'equirectangular', 'cubeSize'], {
+    knownOptions(this, options, ['name', 'color', 'intensity', 'equirectangular', 'capture', 'cubeSize'], {
       envMap: 'give the image as "equirectangular": { width, height, data }',
       environment: 'give the image as "equirectangular": { width, height, data }',
     });
     this.#cubeSize = cubeSize(this, options.cubeSize ?? 128);
-    this.#image = this.#checked(options.equirectangular);
-    this.#mean = meanRadiance(this.#image);
+    if ((options.equirectangular === undefined) === (options.capture === undefined)) {
+      throw new InvalidValueError(
+        this.label(),
+        'equirectangular',
+        options.capture === undefined
+          ? 'is missing; give an image, or "capture": { position } to capture the scene'
+          : 'and "capture" are both given; an environment is an image or a capture of the scene, not both',
+      );
+    }
+    if (options.capture !== undefined) {
+      this.#capture = this.#checkedCapture(options.capture);
+      this.#mean = [0, 0, 0];
+    } else {
+      this.#image = this.#checked(options.equirectangular);
+      this.#mean = meanRadiance(this.#image);
+    }
   }
 
   /** @inheritdoc */
@@ -65,15 +95,29 @@ export class EnvironmentLight extends Light {
     return 'EnvironmentLight';
   }
 
-  /** The environment image. */
-  get equirectangular(): EquirectangularImage {
+  /** The environment image; undefined for a captured environment. */
+  get equirectangular(): EquirectangularImage | undefined {
     return this.#image;
   }
 
-  /** Replaces the image; the prefiltered maps are made again for the next frame. */
+  /** Replaces the image (ending a capture); the prefiltered maps are made again for the next frame. */
   set equirectangular(value: EquirectangularImage) {
     this.#image = this.#checked(value);
+    this.#capture = undefined;
     this.#mean = meanRadiance(this.#image);
+    this.touch();
+  }
+
+  /** Where the environment is captured from the scene; undefined for an image. */
+  get capture(): EnvironmentCapture | undefined {
+    return this.#capture;
+  }
+
+  /** Captures the scene from a point instead of the image; it is captured for the next frame. */
+  set capture(value: EnvironmentCapture) {
+    this.#capture = this.#checkedCapture(value);
+    this.#image = undefined;
+    this.#mean = [0, 0, 0];
     this.touch();
   }
 
@@ -87,9 +131,18 @@ export class EnvironmentLight extends Light {
     this.touch();
   }
 
-  /** The image's mean radiance over the sphere (linear, before `color` and `intensity`). */
+  /**
+   * The image's mean radiance over the sphere (linear, before `color` and `intensity`);
+   * 0 for a captured environment, whose radiance only the GPU knows.
+   */
   get meanRadiance(): readonly [number, number, number] {
     return this.#mean;
+  }
+
+  #checkedCapture(capture: unknown): EnvironmentCapture {
+    if (typeof capture !== 'object' || capture === null) invalid(this, 'capture', '{ position: [x, y, z] }', capture);
+    knownOptions(this, capture, ['position'], {}, 'capture');
+    return Object.freeze({ position: vector3(this, 'capture.position', (capture as { position?: unknown }).position) });
   }
 
   #checked(image: unknown): EquirectangularImage {

@@ -1,6 +1,7 @@
 /**
  * The programs that prefilter an environment for image-based lighting (Karis's split
- * sum, "Real Shading in Unreal Engine 4", 2013): the image resampled onto a cube, the
+ * sum, "Real Shading in Unreal Engine 4", 2013): the image resampled onto a cube (or a
+ * captured cube copied into one with a mip chain), the
  * cube prefiltered by GGX for a chain of roughnesses, its cosine-weighted irradiance,
  * and the table of the BRDF's scale and bias of f0 for this library's BRDF (Smith
  * height-correlated visibility). Each draws one full-screen triangle into one cube
@@ -10,7 +11,7 @@ import { fullscreenTriangleChunk } from './chunks/fullscreen-triangle.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
 
 /** What a prefilter program computes. */
-export type PrefilterStep = 'equirectangular-to-cube' | 'specular' | 'irradiance' | 'brdf-table';
+export type PrefilterStep = 'equirectangular-to-cube' | 'cube-copy' | 'specular' | 'irradiance' | 'brdf-table';
 
 /** Importance samples per texel of the specular prefilter. */
 export const SPECULAR_SAMPLES = 256;
@@ -71,6 +72,14 @@ void main() {
   vec2 uv = vec2(0.5 + atan(d.x, -d.z) / (2.0 * PI), acos(clamp(d.y, -1.0, 1.0)) / PI);
   // An explicit level: the derivatives jump at the seam of the longitude.
   fragColor = vec4(textureLod(uEquirectangular, uv, uLod).rgb, 1.0);
+}
+`;
+
+// A cube captured from the scene, copied texel for texel into the mipmapped radiance cube.
+const cubeCopy = /* glsl */ `
+uniform samplerCube uCaptured;
+void main() {
+  fragColor = vec4(textureLod(uCaptured, faceDirection(gl_FragCoord.xy, uFace, uSize), 0.0).rgb, 1.0);
 }
 `;
 
@@ -169,6 +178,7 @@ void main() {
 
 const sources: Record<PrefilterStep, string> = {
   'equirectangular-to-cube': equirectangularToCube,
+  'cube-copy': cubeCopy,
   specular,
   irradiance,
   'brdf-table': brdfTable,

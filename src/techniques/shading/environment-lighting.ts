@@ -1,6 +1,7 @@
 /**
  * The prefiltered maps of environment lights, made on the GPU when an environment
- * first lights a frame and again when its version changes (a new image, cube size),
+ * first lights a frame and again when its version changes (a new image, cube size) or,
+ * for a captured environment, right after each capture,
  * freed when no frame used them for a while: a specular cube whose mip levels hold the
  * environment convolved with GGX lobes of rising roughness, an irradiance cube, and
  * the split-sum table of the BRDF (one per renderer, shared by all environments).
@@ -9,7 +10,7 @@ import { fullScreenPassState } from '../../gl/render-state.js';
 import type { GLDevice } from '../../gl/device.js';
 import { DeviceLimitError, GLError } from '../../gl/errors.js';
 import { GpuResource } from '../../gl/resources.js';
-import type { EnvironmentLight } from '../../scene/environment-light.js';
+import type { EnvironmentLight, EquirectangularImage } from '../../scene/environment-light.js';
 import {
   composePrefilterProgram,
   IRRADIANCE_SIZE,
@@ -65,10 +66,10 @@ class PrefilterTexture extends GpuResource {
 class EquirectangularTexture extends GpuResource {
   readonly handle: WebGLTexture;
 
-  constructor(owner: GLDevice, light: EnvironmentLight) {
+  constructor(owner: GLDevice, light: EnvironmentLight, image: EquirectangularImage) {
     super(owner, 'texture', `${light.label()} image`);
     const { gl } = owner;
-    const { width, height, data } = light.equirectangular;
+    const { width, height, data } = image;
     const handle = gl.createTexture();
     if (!handle) {
       this.abandon();
@@ -91,6 +92,11 @@ class EquirectangularTexture extends GpuResource {
   protected release(gl: WebGL2RenderingContext): void {
     gl.deleteTexture(this.handle);
   }
+}
+
+/** The six faces of one level of a cube. */
+function cubeViews(level: number): { face: number; level: number }[] {
+  return [0, 1, 2, 3, 4, 5].map((face) => ({ face, level }));
 }
 
 function expandToRgba(rgb: Float32Array, texels: number): Float32Array {
@@ -116,6 +122,8 @@ export interface PrefilteredEnvironment {
 
 interface Entry {
   readonly version: number;
+  /** What a captured environment's capture saw. */
+  readonly capture?: readonly unknown[];
   readonly specular: PrefilterTexture;
   readonly irradiance: PrefilterTexture;
   lastUsed: number;
@@ -134,17 +142,55 @@ export class EnvironmentLightingCache {
     private readonly programs: ProgramCache,
   ) {}
 
-  /** The maps of `light`, prefiltered now when missing or out of date. */
-  get(light: EnvironmentLight): PrefilteredEnvironment {
+  /**
+   * The maps of `light`, prefiltered now when missing or out of date; a captured
+   * environment's are those of its last capture (`captured`), undefined before it (a
+   * shape seen in another environment's capture, captured earlier in the frame).
+   */
+  get(light: EnvironmentLight): PrefilteredEnvironment | undefined {
     const { frame } = this.clock;
     let entry = this.entries.get(light);
-    if (!entry || entry.version !== light.version || !entry.specular.alive || !entry.irradiance.alive) {
+    const image = light.equirectangular;
+    if (!image) {
+      if (!entry?.specular.alive || !entry.irradiance.alive) return undefined;
+    } else if (!entry || entry.version !== light.version || !entry.specular.alive || !entry.irradiance.alive) {
       if (entry) this.free(entry);
-      entry = this.prefilter(light);
+      entry = this.prefilter(light, (radiance) => this.fromImage(light, image, radiance));
       this.entries.set(light, entry);
     }
     entry.lastUsed = frame;
     return { specular: entry.specular.handle, irradiance: entry.irradiance.handle, brdfTable: this.brdfTable() };
+  }
+
+  /** Whether the maps of captured `light` show `signature` (what its capture saw), so that it need not be captured again. */
+  captureIsCurrent(light: EnvironmentLight, signature: readonly unknown[]): boolean {
+    const entry = this.entries.get(light);
+    const previous = entry?.capture;
+    return (
+      entry?.specular.alive === true &&
+      entry.irradiance.alive &&
+      previous !== undefined &&
+      previous.length === signature.length &&
+      previous.every((v, i) => v === signature[i])
+    );
+  }
+
+  /** Prefilters the cube just captured for `light` (linear radiance, `light.cubeSize` per face) showing `signature`. */
+  captured(light: EnvironmentLight, cube: WebGLTexture, signature: readonly unknown[]): void {
+    const previous = this.entries.get(light);
+    if (previous) this.free(previous);
+    this.entries.delete(light);
+    const size = light.cubeSize;
+    const entry = this.prefilter(light, (radiance) =>
+      this.render(
+        radiance,
+        'cube-copy',
+        size,
+        (program) => program.setTexture('uCaptured', cube, this.device.gl.TEXTURE_CUBE_MAP),
+        cubeViews(0),
+      ),
+    );
+    this.entries.set(light, { ...entry, capture: signature });
   }
 
   /** Frees the maps of environments no frame has used since `frame`. */
@@ -184,7 +230,29 @@ export class EnvironmentLightingCache {
     return table.handle;
   }
 
-  private prefilter(light: EnvironmentLight): Entry {
+  /** Resamples an equirectangular image onto level 0 of `radiance`. */
+  private fromImage(light: EnvironmentLight, image: EquirectangularImage, radiance: PrefilterTexture): void {
+    const texture = new EquirectangularTexture(this.device, light, image);
+    try {
+      // The image's level whose texels are about as wide as a cube texel (a quarter turn per face).
+      const lod = Math.max(0, Math.log2(image.width / (4 * light.cubeSize)));
+      this.render(
+        radiance,
+        'equirectangular-to-cube',
+        light.cubeSize,
+        (program) => {
+          program.set({ uLod: lod });
+          program.setTexture('uEquirectangular', texture.handle);
+        },
+        cubeViews(0),
+      );
+    } finally {
+      texture.dispose();
+    }
+  }
+
+  /** The maps of `light` from the radiance `fill` draws into level 0 of a cube of `light.cubeSize`. */
+  private prefilter(light: EnvironmentLight, fill: (radiance: PrefilterTexture) => void): Entry {
     const { device } = this;
     const { gl } = device;
     if (!device.capabilities.floatRenderTargets) {
@@ -196,7 +264,6 @@ export class EnvironmentLightingCache {
     }
     const size = light.cubeSize;
     const maxLevel = Math.log2(size);
-    const image = new EquirectangularTexture(device, light);
     const radiance = new PrefilterTexture(device, gl.TEXTURE_CUBE_MAP, size, maxLevel + 1, `${light.label()} radiance`);
     const specular = new PrefilterTexture(
       device,
@@ -213,20 +280,7 @@ export class EnvironmentLightingCache {
       `${light.label()} irradiance`,
     );
     try {
-      const faces = (level: number) => [0, 1, 2, 3, 4, 5].map((face) => ({ face, level }));
-      const { width } = light.equirectangular;
-      // The image's level whose texels are about as wide as a cube texel (a quarter turn per face).
-      const lod = Math.max(0, Math.log2(width / (4 * size)));
-      this.render(
-        radiance,
-        'equirectangular-to-cube',
-        size,
-        (program) => {
-          program.set({ uLod: lod });
-          program.setTexture('uEquirectangular', image.handle);
-        },
-        faces(0),
-      );
+      fill(radiance);
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, radiance.handle);
       gl.generateMipmap(gl.TEXTURE_CUBE_MAP);
       for (let level = 0; level < SPECULAR_LEVELS; level++) {
@@ -244,7 +298,7 @@ export class EnvironmentLightingCache {
             });
             program.setTexture('uRadiance', radiance.handle, gl.TEXTURE_CUBE_MAP);
           },
-          faces(level),
+          cubeViews(level),
         );
       }
       this.render(
@@ -255,14 +309,13 @@ export class EnvironmentLightingCache {
           program.set({ uSourceLevel: Math.max(0, maxLevel - Math.log2(IRRADIANCE_SIZE)) });
           program.setTexture('uRadiance', radiance.handle, gl.TEXTURE_CUBE_MAP);
         },
-        faces(0),
+        cubeViews(0),
       );
     } catch (error) {
       specular.dispose();
       irradiance.dispose();
       throw error;
     } finally {
-      image.dispose();
       radiance.dispose();
     }
     this.renders++;

@@ -9,9 +9,16 @@ import { InvalidValueError } from '../../scene/errors.js';
 import { EnvironmentLight } from '../../scene/environment-light.js';
 import { PBRShading } from '../../scene/pbr-shading.js';
 import type { Shape } from '../../scene/shape.js';
-import type { EffectDeclarations, EffectExplanation, EffectModule } from '../core/effect-module.js';
+import type {
+  EffectDeclarations,
+  EffectEvaluation,
+  EffectExplanation,
+  EffectModule,
+  EvaluationContext,
+} from '../core/effect-module.js';
 import type { Engine } from '../core/engine.js';
 import type { RenderResources } from '../resources/render-resources.js';
+import { EnvironmentCaptureTechnique, environmentCaptureTexture } from './environment-capture-technique.js';
 import { EnvironmentLightingCache } from './environment-lighting.js';
 import { PBRShader } from './pbr-shader.js';
 import type { Shader } from './shader.js';
@@ -36,6 +43,8 @@ export const pbrEffects: EffectModule = {
 class PBRDeclarations implements EffectDeclarations {
   private shapes = 0;
   private environments = 0;
+  /** Environment lights captured from the scene that reach a PBR shape. */
+  private readonly captured = new Set<EnvironmentLight>();
   readonly peelsTransparency = false;
   readonly depthConvention = undefined;
   readonly lightPasses = false;
@@ -66,15 +75,28 @@ class PBRDeclarations implements EffectDeclarations {
         `are reached by ${environments[0]!.attribute.label()} and ${environments[1]!.attribute.label()} under ${shading.label()}; one environment light may light a shape`,
       );
     }
-    if (environments.length === 1) this.environments++;
+    if (environments.length === 1) {
+      this.environments++;
+      const light = environments[0]!.attribute as EnvironmentLight;
+      if (light.capture) this.captured.add(light);
+    }
     this.shapes++;
     return false;
   }
 
   finish(): void {}
 
-  evaluate(): null {
-    return null;
+  evaluate({ scene, inspection }: EvaluationContext): EffectEvaluation | null {
+    if (this.captured.size === 0) return null;
+    const lights = [...this.captured];
+    return {
+      infiniteFar: false,
+      techniques: (services, slots) => {
+        for (const [i, light] of lights.entries()) slots.mainReads.push(environmentCaptureTexture(light, i));
+        slots.afterMain.push(new EnvironmentCaptureTechnique(services, lights, scene, inspection, scene.background));
+      },
+      singleLightShading: () => undefined,
+    };
   }
 
   explain(): EffectExplanation {
@@ -86,6 +108,11 @@ class PBRDeclarations implements EffectDeclarations {
             ...(this.environments > 0
               ? [
                   `note: ${this.environments} of them lit by an environment light: prefiltered specular cube, irradiance cube and BRDF table, made on the GPU once per environment version`,
+                ]
+              : []),
+            ...(this.captured.size > 0
+              ? [
+                  `note: ${this.captured.size} environment light${this.captured.size === 1 ? ' is' : 's are'} captured from the scene into a cube (6 passes), again only when the scene changes`,
                 ]
               : []),
           ]

@@ -13,7 +13,7 @@ import { pbrLightingChunk } from '../../shaders/chunks/pbr-lighting.js';
 import type { SurfaceModel } from '../../shaders/standard-program.js';
 import type { DrawItem } from '../core/draw-item.js';
 import { type PassView, viewToWorldRotation } from '../core/pass-view.js';
-import { BRDF_TABLE_SIZE, SPECULAR_LEVELS } from './environment-lighting.js';
+import { BRDF_TABLE_SIZE, type PrefilteredEnvironment, SPECULAR_LEVELS } from './environment-lighting.js';
 import type { ViewLight } from './light-uniforms.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import type { ShadingOptions } from './options.js';
@@ -123,10 +123,13 @@ export class PBRShader extends StandardShader {
     uniforms.uOcclusionStrength = a.occlusionStrength;
     uniforms.uAlphaCutoff = a.alphaCutoff ?? 0;
     // Image-based light only where ambient light goes: the full-shading pass.
-    const environment = options.singleLight || a.unlit ? undefined : item.lights.find(isEnvironment);
+    const environmentLight = options.singleLight || a.unlit ? undefined : item.lights.find(isEnvironment);
+    const maps = environmentLight && this.res.cache('environmentLighting').get(environmentLight.light);
+    // A captured environment not yet captured (seen in another's capture) lights nothing.
+    const environment = maps ? environmentLight : undefined;
     // An unlit surface shows its colour once, in the full-shading pass; light passes add nothing.
     uniforms.uUnlitColor = options.singleLight ? 0 : 1;
-    if (environment) this.bindEnvironment(environment, item, view);
+    if (environment && maps) this.bindEnvironment(environment.light, maps, item, view);
     else if ('uAmbient' in uniforms) delete uniforms.uAmbient;
     this.surface.model = pbrModel({
       metallicRoughnessMap: metallicRoughness !== null,
@@ -146,9 +149,7 @@ export class PBRShader extends StandardShader {
   }
 
   /** The environment's maps and scale; the ambient uniform keeps only the other ambient lights. */
-  private bindEnvironment(environment: ViewLight & { light: EnvironmentLight }, item: DrawItem, view: PassView): void {
-    const light = environment.light;
-    const maps = this.res.cache('environmentLighting').get(light);
+  private bindEnvironment(light: EnvironmentLight, maps: PrefilteredEnvironment, item: DrawItem, view: PassView): void {
     const { gl } = this.res.device;
     this.textures.push(
       ['uEnvironmentSpecular', maps.specular, gl.TEXTURE_CUBE_MAP],

@@ -1,0 +1,165 @@
+/**
+ * Environment lights captured from the scene: per captured `EnvironmentLight` a
+ * dynamic cube is rendered from its capture point as an environment mirror renders
+ * its own — six full-shading passes, one per face, each with its own 90° view, in
+ * linear half float — leaving out every shape the light itself lights (its effect
+ * geometry; the rest of the scene is its cause). After the sixth face the cube is
+ * prefiltered like an image (specular mip chain, irradiance). The capture is reused
+ * while the scene is unchanged (its deep version), however the camera moves.
+ */
+import { vec3 } from 'gl-matrix';
+import { CubeColorTarget } from '../../gl/cube-color-target.js';
+import { cubeFaceAxes, cubeFaces } from '../../gl/cube-depth-target.js';
+import { PerspectiveCamera } from '../../scene/camera.js';
+import type { Color4 } from '../../scene/color.js';
+import type { EnvironmentLight } from '../../scene/environment-light.js';
+import type { Scene } from '../../scene/scene.js';
+import type { Shape } from '../../scene/shape.js';
+import type { Engine } from '../core/engine.js';
+import type { FrameServices } from '../core/frame-services.js';
+import type { Inspection } from '../core/inspection.js';
+import { type PassResource, texture } from '../core/pass-declaration.js';
+import { passView, premultipliedColor } from '../core/pass-view.js';
+import { type ActivePass, Technique, type TechniqueFrame } from '../core/technique.js';
+
+/** The texture a captured environment is declared as. */
+export function environmentCaptureTexture(light: EnvironmentLight, index: number): PassResource {
+  return texture(`environment-capture:${light.label()}#${index + 1}`);
+}
+
+interface Capture {
+  readonly light: EnvironmentLight;
+  readonly signature: readonly unknown[];
+  target: CubeColorTarget | undefined;
+}
+
+/** Captures and prefilters the frame's captured environments that are out of date. */
+export class EnvironmentCaptureTechnique extends Technique {
+  private readonly faces = new Map<string, { capture: Capture; face: number }>();
+  private restore: WebGLFramebuffer | null = null;
+  private pushed = false;
+
+  constructor(
+    private readonly services: FrameServices,
+    private readonly lights: readonly EnvironmentLight[],
+    private readonly scene: Scene,
+    private readonly inspection: Inspection,
+    private readonly background: Color4,
+  ) {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'EnvironmentCaptureTechnique for EnvironmentLight';
+  }
+
+  /** @inheritdoc */
+  override start(frame: TechniqueFrame): void {
+    const { resources, view } = this.services;
+    const cache = resources.cache('environmentLighting');
+    const version = this.scene.deepVersion();
+    const bounds = this.inspection.bounds;
+    this.lights.forEach((light, index) => {
+      const centre = light.capture!.position;
+      // Far reaches every corner of the scene's bounds; near keeps 24-bit depth precise.
+      let far = 1;
+      if (bounds)
+        for (let i = 0; i < 8; i++) {
+          const corner = vec3.fromValues(
+            i & 1 ? bounds.max[0] : bounds.min[0],
+            i & 2 ? bounds.max[1] : bounds.min[1],
+            i & 4 ? bounds.max[2] : bounds.min[2],
+          );
+          far = Math.max(far, vec3.distance(vec3.fromValues(centre[0], centre[1], centre[2]), corner));
+        }
+      far *= 1.01;
+      const near = far * 1e-3;
+      const size = light.cubeSize;
+      const signature = [version, ...centre, size, near, far, ...this.background];
+      const current = cache.captureIsCurrent(light, signature);
+      const capture: Capture = { light, signature, target: undefined };
+      const declared = environmentCaptureTexture(light, index);
+      const reach = Math.max(far, Math.hypot(centre[0], centre[1], centre[2]));
+      cubeFaces.forEach((face, f) => {
+        const [axis, up] = cubeFaceAxes[f]!;
+        const camera = new PerspectiveCamera({
+          name: `${light.label()} ${face}`,
+          fovY: Math.PI / 2,
+          near,
+          far,
+          position: [centre[0], centre[1], centre[2]],
+          // A target at least as far as the centre is from the origin: a unit step would vanish in its rounding.
+          target: [centre[0] + axis[0] * reach, centre[1] + axis[1] * reach, centre[2] + axis[2] * reach],
+          up: [...up],
+        });
+        const name = `${declared.kind === 'texture' ? declared.name : ''}:${face}`;
+        if (!current) this.faces.set(name, { capture, face: f });
+        frame.requestPass({
+          name,
+          type: 'full-shading',
+          view: passView(camera, view.convention, size, size, 'linear'),
+          writes: [declared],
+          reason: current
+            ? 'reused: the scene is unchanged since the environment was captured'
+            : `captures the shapes ${light.label()} does not light into a ${size}² half-float cube face seen from its capture point`,
+        });
+      });
+    });
+  }
+
+  /** @inheritdoc */
+  override preparePass(pass: ActivePass): boolean {
+    const entry = this.faces.get(pass.name);
+    if (!entry) return false;
+    const { resources, view } = this.services;
+    const { gl } = resources.device;
+    const { capture } = entry;
+    capture.target ??= new CubeColorTarget(
+      resources.device,
+      capture.light.cubeSize,
+      view.convention.depthFormat,
+      `capture of ${capture.light.label()}`,
+      'rgba16f',
+    );
+    this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, capture.target.faces[entry.face]!);
+    resources.device.state.push({
+      viewport: [0, 0, capture.target.size, capture.target.size],
+      scissor: { enabled: false },
+      stencil: { test: false },
+    });
+    this.pushed = true;
+    // Linear light, as these passes write; the frame's clear colour is set again at the start of every frame.
+    gl.clearColor(...premultipliedColor(this.background, 'linear'));
+    gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+    return true;
+  }
+
+  /** Every shape but those the captured light lights. */
+  override prepareEval(pass: ActivePass, _shape: Shape, engine: Engine): boolean {
+    const entry = this.faces.get(pass.name);
+    if (!entry) return true;
+    return !engine.poly('light').some((a) => a.attribute === entry.capture.light);
+  }
+
+  /** @inheritdoc */
+  override finishPass(pass: ActivePass): void {
+    const entry = this.faces.get(pass.name);
+    if (!entry || !this.pushed) return;
+    this.pushed = false;
+    const { resources } = this.services;
+    resources.device.state.pop();
+    resources.device.gl.bindFramebuffer(resources.device.gl.FRAMEBUFFER, this.restore);
+    const { capture } = entry;
+    if (entry.face === 5 && capture.target) {
+      try {
+        resources.cache('environmentLighting').captured(capture.light, capture.target.handle, capture.signature);
+      } finally {
+        // The prefiltered maps are what shading reads; the capture is made again when the scene changes.
+        capture.target.dispose();
+        capture.target = undefined;
+      }
+    }
+  }
+}

@@ -1,0 +1,208 @@
+/**
+ * An `EnvironmentLight` captured from the scene: a sphere inside a room of six
+ * coloured, self-lit walls, lit by the room as captured from the sphere's centre,
+ * against the same sphere lit by the room's analytic equirectangular image (each
+ * direction's radiance is the colour of the wall it meets) through the image path.
+ * Both go through the same prefilter, so what differs is the capture: its faces'
+ * orientation, its resolution, its precision. Also: the capture is made once while
+ * the scene is unchanged, and again after the room changes.
+ */
+import assert from 'node:assert/strict';
+import { join } from 'node:path';
+import { after, describe, test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { PerspectiveCamera } from '../src/scene/camera.js';
+import { srgbToLinear } from '../src/scene/color.js';
+import { EnvironmentLight } from '../src/scene/environment-light.js';
+import { InvalidValueError } from '../src/scene/errors.js';
+import { plane, sphere } from '../src/scene/generators.js';
+import { Group } from '../src/scene/group.js';
+import { Material } from '../src/scene/material.js';
+import { PBRShading } from '../src/scene/pbr-shading.js';
+import { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
+import { Transform } from '../src/scene/transform.js';
+import { Renderer } from '../src/renderer.js';
+import { outputDir, writePng } from './helpers/image-compare.js';
+
+const size = 96;
+const device = createHeadlessDevice(size, size);
+const renderer = new Renderer(device);
+after(() => {
+  renderer.dispose();
+  device.dispose();
+});
+const camera = new PerspectiveCamera({ position: [0, 0, 1.8], target: [0, 0, 0], fovY: 0.8, near: 0.05, far: 10 });
+const HALF = 2;
+
+type V3 = [number, number, number];
+/** The walls' sRGB colours by the axis and sign of their outward direction: +X, −X, +Y, −Y, +Z, −Z. */
+const WALLS: V3[] = [
+  [0.9, 0.2, 0.2],
+  [0.2, 0.8, 0.3],
+  [0.95, 0.95, 0.9],
+  [0.35, 0.25, 0.15],
+  [0.2, 0.3, 0.9],
+  [0.9, 0.8, 0.2],
+];
+
+/** Six inward walls of a cube of half-size HALF, each emitting its colour (no lights: what they show is their emission). */
+function room(colors: readonly V3[]): { walls: Group; materials: Material[] } {
+  const placements: Transform[][] = [
+    [Transform.translate(HALF, 0, 0), Transform.rotate(-Math.PI / 2, [0, 1, 0])],
+    [Transform.translate(-HALF, 0, 0), Transform.rotate(Math.PI / 2, [0, 1, 0])],
+    [Transform.translate(0, HALF, 0), Transform.rotate(Math.PI / 2, [1, 0, 0])],
+    [Transform.translate(0, -HALF, 0), Transform.rotate(-Math.PI / 2, [1, 0, 0])],
+    [Transform.translate(0, 0, HALF), Transform.rotate(Math.PI, [0, 1, 0])],
+    [Transform.translate(0, 0, -HALF)],
+  ];
+  const materials = colors.map(
+    (emissive) => new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive, doubleSided: true }),
+  );
+  const walls = new Group(
+    placements.map(
+      (transforms, i) =>
+        new Group([
+          ...transforms,
+          new Shape(plane({ width: 2 * HALF, height: 2 * HALF }), { name: `wall ${i}`, material: materials[i]! }),
+        ]),
+    ),
+  );
+  return { walls, materials };
+}
+
+/** The room's radiance toward d from its centre: the linear colour of the wall met. */
+function roomRadiance(d: V3): V3 {
+  const a = d.map(Math.abs);
+  const axis = a[0] >= a[1] && a[0] >= a[2] ? 0 : a[1] >= a[2] ? 1 : 2;
+  const wall = WALLS[2 * axis + (d[axis]! > 0 ? 0 : 1)]!;
+  return wall.map(srgbToLinear) as V3;
+}
+
+/** An equirectangular image of `radiance` at texel centres (top row up, centre column along −Z). */
+function equirectangular(width: number, height: number): Float32Array {
+  const data = new Float32Array(width * height * 3);
+  for (let y = 0; y < height; y++) {
+    const theta = (Math.PI * (y + 0.5)) / height;
+    for (let x = 0; x < width; x++) {
+      const azimuth = 2 * Math.PI * ((x + 0.5) / width - 0.5);
+      const d: V3 = [Math.sin(theta) * Math.sin(azimuth), Math.cos(theta), -Math.sin(theta) * Math.cos(azimuth)];
+      data.set(roomRadiance(d), (y * width + x) * 3);
+    }
+  }
+  return data;
+}
+
+function scene(light: EnvironmentLight, metallic: number, roughness: number, walls: Group): Scene {
+  return new Scene([
+    walls,
+    new Group([
+      light,
+      new PBRShading({ metallic, roughness }),
+      new Shape(sphere({ radius: 0.5, widthSegments: 96, heightSegments: 48 }), {
+        name: 'ball',
+        material: { diffuse: [1, 1, 1] },
+      }),
+    ]),
+  ]);
+}
+
+/** Pixels whose centre ray meets the sphere well inside its outline. */
+function ballPixels(): number[] {
+  const out: number[] = [];
+  const t = Math.tan(0.4);
+  for (let py = 0; py < size; py++)
+    for (let px = 0; px < size; px++) {
+      const x = (((px + 0.5) / size) * 2 - 1) * t;
+      const y = (((py + 0.5) / size) * 2 - 1) * t;
+      const l = Math.hypot(x, y, 1);
+      // Eye at z = 1.8 looking down −z at the unit-half sphere: the ray's closest approach.
+      const along = 1.8 / l;
+      const miss = Math.sqrt(Math.max(0, 1.8 * 1.8 - along * along));
+      if (miss < 0.5 * 0.92) out.push(py * size + px);
+    }
+  return out;
+}
+
+describe('EnvironmentLight captured from the scene', () => {
+  const image = new EnvironmentLight({
+    name: 'room image',
+    equirectangular: { width: 512, height: 256, data: equirectangular(512, 256) },
+  });
+  const pixels = ballPixels();
+
+  for (const [metallic, roughness, worst, mean] of [
+    // A mirror shows the walls' edges, resampled differently by the capture and the image.
+    [1, 0, 64, 1],
+    [1, 0.3, 3, 0.5],
+    [1, 0.7, 3, 0.5],
+    [0, 1, 3, 0.5],
+  ] as const) {
+    test(`a sphere of metallic ${metallic}, roughness ${roughness} lit by the captured room matches it lit by the room's image`, () => {
+      const { walls } = room(WALLS);
+      const captured = new EnvironmentLight({ name: 'room capture', capture: { position: [0, 0, 0] } });
+      renderer.render(scene(captured, metallic, roughness, walls), camera);
+      const actual = device.readPixels();
+      renderer.render(scene(image, metallic, roughness, walls), camera);
+      const expected = device.readPixels();
+      const name = `pbr-capture-m${metallic}-r${roughness}`;
+      writePng(join(outputDir, `${name}.png`), { width: size, height: size, data: actual });
+      writePng(join(outputDir, `${name}-reference.png`), { width: size, height: size, data: expected });
+      let max = 0;
+      let sum = 0;
+      for (const p of pixels)
+        for (let c = 0; c < 3; c++) {
+          const d = Math.abs(actual[4 * p + c]! - expected[4 * p + c]!);
+          max = Math.max(max, d);
+          sum += d;
+        }
+      const meanError = sum / (3 * pixels.length);
+      console.log(
+        `# captured room, metallic ${metallic} roughness ${roughness}: ${pixels.length} px, worst ${max}/255, mean ${meanError.toFixed(2)}/255 from the image path`,
+      );
+      assert.ok(
+        max <= worst && meanError <= mean,
+        `worst ${max}/255 (≤ ${worst}), mean ${meanError.toFixed(2)}/255 (≤ ${mean})`,
+      );
+    });
+  }
+
+  test('the capture is made once while the scene is unchanged, and again after the room changes', () => {
+    const { walls, materials } = room(WALLS);
+    const captured = new EnvironmentLight({ name: 'room capture', capture: { position: [0, 0, 0] } });
+    const s = scene(captured, 1, 0.3, walls);
+    renderer.render(s, camera);
+    assert.equal(renderer.stats.dynamicTextureRenders, 1, 'the first frame captures and prefilters');
+    const first = device.readPixels();
+    renderer.render(
+      s,
+      new PerspectiveCamera({ position: [0.3, 0.2, 1.7], target: [0, 0, 0], fovY: 0.8, near: 0.05, far: 10 }),
+    );
+    assert.equal(renderer.stats.dynamicTextureRenders, 0, 'a moved camera captures nothing');
+    renderer.render(s, camera);
+    assert.equal(renderer.stats.dynamicTextureRenders, 0, 'an unchanged scene captures nothing');
+    // The +Z wall behind the camera, which the sphere's front reflects, turns from blue to black.
+    materials[4]!.emissive = [0, 0, 0];
+    renderer.render(s, camera);
+    assert.equal(renderer.stats.dynamicTextureRenders, 1, 'the changed room is captured again');
+    const second = device.readPixels();
+    let changed = 0;
+    for (const p of pixels) if ([0, 1, 2].some((c) => Math.abs(first[4 * p + c]! - second[4 * p + c]!) > 8)) changed++;
+    console.log(`# after the +Z wall went dark, ${changed} of ${pixels.length} sphere px changed by more than 8/255`);
+    assert.ok(changed > pixels.length / 10, `only ${changed} sphere px changed`);
+  });
+
+  test('an environment light is an image or a capture, not both and not neither', () => {
+    assert.throws(() => new EnvironmentLight({ name: 'none' }), InvalidValueError);
+    assert.throws(
+      () =>
+        new EnvironmentLight({
+          name: 'both',
+          capture: { position: [0, 0, 0] },
+          equirectangular: { width: 1, height: 1, data: new Float32Array(3) },
+        }),
+      /both given/,
+    );
+    assert.throws(() => new EnvironmentLight({ capture: { position: [0, Number.NaN, 0] } }), /capture\.position/);
+  });
+});
