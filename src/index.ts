@@ -126,6 +126,7 @@ export {
   type EnvironmentCapture,
   type EquirectangularImage,
 } from './scene/environment-light.js';
+export { decodeRadianceHDR } from './scene/radiance-hdr.js';
 export {
   AmbientLight,
   DirectionalLight,

@@ -115,7 +115,7 @@ describe('module graph', () => {
     // Picking needs three.js (an optional peer dependency), so it is an entry of its own.
     assert.deepEqual(Object.keys(await import(join(dist, 'picking.js'))).sort(), ['PickQueryError', 'Picker']);
     assert.ok(counts.index! <= 85, `effectgraph exports ${counts.index} runtime names`);
-    assert.equal(counts.index, 84, "a change to the main entry's size is made on purpose: update this count with it");
+    assert.equal(counts.index, 85, "a change to the main entry's size is made on purpose: update this count with it");
     const main = await import(join(dist, 'index.js'));
     for (const internal of [
       'StateCache',

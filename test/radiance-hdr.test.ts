@@ -1,0 +1,166 @@
+/**
+ * Radiance HDR decoding: files written here by Ward's encoding (flat rows and the
+ * per-channel run-length rows), decoded and compared with the radiance written; the
+ * header's exposure; errors naming the file; and a decoded uniform white file as an
+ * environment light (the white furnace).
+ */
+import assert from 'node:assert/strict';
+import { describe, test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { PerspectiveCamera } from '../src/scene/camera.js';
+import { EnvironmentLight } from '../src/scene/environment-light.js';
+import { sphere } from '../src/scene/generators.js';
+import { PBRShading } from '../src/scene/pbr-shading.js';
+import { decodeRadianceHDR } from '../src/scene/radiance-hdr.js';
+import { InvalidValueError } from '../src/scene/errors.js';
+import { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
+import { Renderer } from '../src/renderer.js';
+
+/** Ward's float → RGBE: the largest channel's exponent shared by all three. */
+function rgbe(r: number, g: number, b: number): [number, number, number, number] {
+  const max = Math.max(r, g, b);
+  if (max < 1e-32) return [0, 0, 0, 0];
+  // 2^(exponent − 1) ≤ max < 2^exponent, as frexp gives it.
+  let exponent = Math.ceil(Math.log2(max));
+  while (max >= 2 ** exponent) exponent++;
+  while (max < 2 ** (exponent - 1)) exponent--;
+  const scale = 256 / 2 ** exponent;
+  return [Math.floor(r * scale), Math.floor(g * scale), Math.floor(b * scale), exponent + 128];
+}
+
+/** One channel of a row in the run-length encoding: runs of equal bytes, literals between. */
+function encodeChannel(values: number[]): number[] {
+  const out: number[] = [];
+  let i = 0;
+  while (i < values.length) {
+    let run = 1;
+    while (i + run < values.length && run < 127 && values[i + run] === values[i]) run++;
+    if (run >= 3) {
+      out.push(128 + run, values[i]!);
+      i += run;
+    } else {
+      const start = i;
+      while (i < values.length && i - start < 128 && !(values[i] === values[i + 1] && values[i] === values[i + 2])) i++;
+      out.push(i - start, ...values.slice(start, i));
+    }
+  }
+  return out;
+}
+
+/** A .hdr file of `radiance(x, y)`, rows run-length encoded when `rle`. */
+function hdrFile(
+  width: number,
+  height: number,
+  radiance: (x: number, y: number) => [number, number, number],
+  options: { rle: boolean; header?: string[] },
+): Uint8Array {
+  const header = [
+    '#?RADIANCE',
+    '# made by a test',
+    'FORMAT=32-bit_rle_rgbe',
+    ...(options.header ?? []),
+    '',
+    `-Y ${height} +X ${width}`,
+    '',
+  ];
+  const bytes: number[] = [...Buffer.from(header.join('\n'), 'latin1')];
+  for (let y = 0; y < height; y++) {
+    const pixels = Array.from({ length: width }, (_, x) => rgbe(...radiance(x, y)));
+    if (!options.rle) for (const p of pixels) bytes.push(...p);
+    else {
+      bytes.push(2, 2, width >> 8, width & 0xff);
+      for (let c = 0; c < 4; c++) bytes.push(...encodeChannel(pixels.map((p) => p[c]!)));
+    }
+  }
+  return Uint8Array.from(bytes);
+}
+
+/** A sky with smooth gradients, a flat band (runs) and a bright spot of radiance 50. */
+const sky = (x: number, y: number): [number, number, number] =>
+  y < 4 ? [0.5, 0.5, 0.5] : x === 9 && y === 6 ? [50, 40, 30] : [0.01 + x * 0.05, 0.2 + y * 0.1, 1.5 - x * 0.02];
+
+describe('Radiance HDR decoding', () => {
+  for (const rle of [false, true]) {
+    test(`a ${rle ? 'run-length encoded' : 'flat'} file decodes to the radiance written, within RGBE's precision`, () => {
+      const [width, height] = [40, 12];
+      const image = decodeRadianceHDR(hdrFile(width, height, sky, { rle }), 'sky.hdr');
+      assert.equal(image.width, width);
+      assert.equal(image.height, height);
+      let worst = 0;
+      for (let y = 0; y < height; y++)
+        for (let x = 0; x < width; x++) {
+          const expected = sky(x, y);
+          const max = Math.max(...expected);
+          for (let c = 0; c < 3; c++)
+            worst = Math.max(worst, Math.abs(image.data[(y * width + x) * 3 + c]! - expected[c]!) / max);
+        }
+      console.log(
+        `# ${rle ? 'RLE' : 'flat'} .hdr ${width}×${height}: worst error ${(worst * 256).toFixed(2)}/256 of the pixel's largest channel`,
+      );
+      // One mantissa step of the shared exponent, halved by Ward's rounding on decode.
+      assert.ok(worst <= 1 / 256 + 1e-9, `worst error ${worst} of the largest channel`);
+    });
+  }
+
+  test("the header's EXPOSURE is divided out", () => {
+    const image = decodeRadianceHDR(
+      hdrFile(8, 1, () => [2, 2, 2], { rle: true, header: ['EXPOSURE=4'] }),
+      'lit.hdr',
+    );
+    assert.ok(Math.abs(image.data[0]! - 0.5) < 0.5 / 128, `got ${image.data[0]}`);
+  });
+
+  test('files that are not Radiance RGBE are refused naming the file and the problem', () => {
+    const good = hdrFile(16, 2, sky, { rle: true });
+    assert.throws(
+      () => decodeRadianceHDR(Buffer.from('\x89PNG\r\n'), 'a.png'),
+      (e: unknown) => {
+        assert.ok(e instanceof InvalidValueError);
+        assert.match(e.message, /^HDR image "a\.png"\.bytes: starts with/);
+        return true;
+      },
+    );
+    assert.throws(
+      () => decodeRadianceHDR(good.subarray(0, good.length - 5), 'cut.hdr'),
+      /"cut\.hdr"\.bytes: ends in row 1/,
+    );
+    const xyz = Buffer.from('#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 1\n\0\0\0\0', 'latin1');
+    assert.throws(() => decodeRadianceHDR(xyz, 'xyz.hdr'), /only 32-bit_rle_rgbe/);
+    const flipped = Buffer.from('#?RADIANCE\n\n+Y 1 +X 1\n\0\0\0\0', 'latin1');
+    assert.throws(() => decodeRadianceHDR(flipped, 'up.hdr'), /top-down/);
+  });
+
+  test('a decoded uniform white file lights a metal sphere white (the white furnace)', () => {
+    const size = 48;
+    const device = createHeadlessDevice(size, size);
+    const renderer = new Renderer(device);
+    try {
+      const white = decodeRadianceHDR(
+        hdrFile(32, 16, () => [1, 1, 1], { rle: true }),
+        'white.hdr',
+      );
+      const scene = new Scene(
+        [
+          new EnvironmentLight({ equirectangular: white }),
+          new PBRShading({ metallic: 1, roughness: 0.5 }),
+          new Shape(sphere({ radius: 1, widthSegments: 64, heightSegments: 32 }), { material: { diffuse: [1, 1, 1] } }),
+        ],
+        { background: [0, 0, 0, 1] },
+      );
+      renderer.render(
+        scene,
+        new PerspectiveCamera({ position: [0, 0, 3], target: [0, 0, 0], fovY: 0.8, near: 0.1, far: 10 }),
+      );
+      const pixels = device.readPixels();
+      const centre = (size / 2) * size + size / 2;
+      const rgb = [0, 1, 2].map((c) => pixels[4 * centre + c]!);
+      console.log(`# white .hdr furnace: centre pixel ${rgb.join(', ')}`);
+      // Decoded white is 128.5 / 128 ≈ 1.004 (Ward's rounding): white, within the furnace test's 1/255.
+      for (const v of rgb) assert.ok(v >= 254, `centre channel ${v}/255`);
+    } finally {
+      renderer.dispose();
+      device.dispose();
+    }
+  });
+});
