@@ -123,8 +123,10 @@ export {
 export {
   EnvironmentLight,
   type EnvironmentLightOptions,
+  type EnvironmentCapture,
   type EquirectangularImage,
 } from './scene/environment-light.js';
+export { decodeRadianceHDR } from './scene/radiance-hdr.js';
 export {
   AmbientLight,
   DirectionalLight,

@@ -13,7 +13,7 @@ import { pbrLightingChunk } from '../../shaders/chunks/pbr-lighting.js';
 import type { SurfaceModel } from '../../shaders/standard-program.js';
 import type { DrawItem } from '../core/draw-item.js';
 import { type PassView, viewToWorldRotation } from '../core/pass-view.js';
-import { BRDF_TABLE_SIZE, SPECULAR_LEVELS } from './environment-lighting.js';
+import { BRDF_TABLE_SIZE, type PrefilteredEnvironment, SPECULAR_LEVELS } from './environment-lighting.js';
 import type { ViewLight } from './light-uniforms.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import type { ShadingOptions } from './options.js';
@@ -25,6 +25,8 @@ interface PBRVariant {
   readonly occlusionMap: boolean;
   readonly emissiveMap: boolean;
   readonly alphaCutoff: boolean;
+  /** Whether ambient or environment light reaches the draw; without, the split-sum terms are left out. */
+  readonly ambient: boolean;
   readonly environment: boolean;
   readonly unlit: boolean;
   /** Bits of the maps placed by the mesh's second uv set: 1 metallic-roughness, 2 occlusion, 4 emissive. */
@@ -37,7 +39,7 @@ const models = new Map<string, SurfaceModel>();
 
 /** The lighting model of a variant, made once per variant. */
 function pbrModel(v: PBRVariant): SurfaceModel {
-  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}${v.environment ? '-env' : ''}${v.unlit ? '-unlit' : ''}${v.uvs1 ? `-uv1-${v.uvs1}` : ''}`;
+  const key = `pbr${v.metallicRoughnessMap ? '-mr' : ''}${v.occlusionMap ? '-ao' : ''}${v.emissiveMap ? '-em' : ''}${v.alphaCutoff ? '-cut' : ''}${v.ambient ? '-amb' : ''}${v.environment ? '-env' : ''}${v.unlit ? '-unlit' : ''}${v.uvs1 ? `-uv1-${v.uvs1}` : ''}`;
   let model = models.get(key);
   if (!model) {
     model = {
@@ -48,6 +50,7 @@ function pbrModel(v: PBRVariant): SurfaceModel {
         PBR_OCCLUSION_MAP: v.occlusionMap,
         PBR_EMISSIVE_MAP: v.emissiveMap,
         PBR_ALPHA_CUTOFF: v.alphaCutoff,
+        PBR_AMBIENT: v.ambient,
         PBR_ENVIRONMENT: v.environment,
         PBR_UNLIT: v.unlit,
         PBR_METALLIC_ROUGHNESS_UV1: (v.uvs1 & UVS1_BITS.metallicRoughnessMap) !== 0,
@@ -77,6 +80,7 @@ export class PBRShader extends StandardShader {
       occlusionMap: false,
       emissiveMap: false,
       alphaCutoff: false,
+      ambient: false,
       environment: false,
       unlit: false,
       uvs1: 0,
@@ -128,10 +132,13 @@ export class PBRShader extends StandardShader {
     uniforms.uOcclusionStrength = a.occlusionStrength;
     uniforms.uAlphaCutoff = a.alphaCutoff ?? 0;
     // Image-based light only where ambient light goes: the full-shading pass.
-    const environment = options.singleLight || a.unlit ? undefined : item.lights.find(isEnvironment);
+    const environmentLight = options.singleLight || a.unlit ? undefined : item.lights.find(isEnvironment);
+    const maps = environmentLight && this.res.cache('environmentLighting').get(environmentLight.light);
+    // A captured environment not yet captured (seen in another's capture) lights nothing.
+    const environment = maps ? environmentLight : undefined;
     // An unlit surface shows its colour once, in the full-shading pass; light passes add nothing.
     uniforms.uUnlitColor = options.singleLight ? 0 : 1;
-    if (environment) this.bindEnvironment(environment, item, view);
+    if (environment && maps) this.bindEnvironment(environment.light, maps, item, view);
     else if ('uAmbient' in uniforms) delete uniforms.uAmbient;
     // Maps on the second set read it only where the mesh has one (else they fall back to its uvs).
     let uvs1 = 0;
@@ -145,6 +152,8 @@ export class PBRShader extends StandardShader {
       occlusionMap: occlusion !== null,
       emissiveMap: emissive !== null,
       alphaCutoff: a.alphaCutoff !== undefined,
+      // Light passes add no ambient light, and a scene may have none.
+      ambient: !options.singleLight && item.lights.some((l) => l.kind === 'ambient'),
       environment: environment !== undefined,
       unlit: a.unlit,
       uvs1,
@@ -157,9 +166,7 @@ export class PBRShader extends StandardShader {
   }
 
   /** The environment's maps and scale; the ambient uniform keeps only the other ambient lights. */
-  private bindEnvironment(environment: ViewLight & { light: EnvironmentLight }, item: DrawItem, view: PassView): void {
-    const light = environment.light;
-    const maps = this.res.cache('environmentLighting').get(light);
+  private bindEnvironment(light: EnvironmentLight, maps: PrefilteredEnvironment, item: DrawItem, view: PassView): void {
     const { gl } = this.res.device;
     this.textures.push(
       ['uEnvironmentSpecular', maps.specular, gl.TEXTURE_CUBE_MAP],
