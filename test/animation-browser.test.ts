@@ -1,7 +1,8 @@
 /**
  * The gallery's animation page in Chromium: it renders without errors with the shadow
  * map, the mirror and the outline in its plan; held at one time (`?t=`) two frames are
- * the same, and the frame at another time differs.
+ * the same, and the frame at another time differs. Its two Khronos glTF samples load
+ * and play.
  */
 import assert from 'node:assert/strict';
 import { mkdirSync, writeFileSync } from 'node:fs';
@@ -15,7 +16,13 @@ import { patient } from './helpers/patience.js';
 
 const session = useGallerySession();
 
-async function open(time: number): Promise<{ page: Page; problems: string[] }> {
+/** Which of the page's Khronos sample files were imported, and why others were not. */
+interface SampleStatus {
+  loaded: string[];
+  failed: string[];
+}
+
+async function open(time: number): Promise<{ page: Page; problems: string[]; samples: SampleStatus }> {
   const page = await session.chromium.browser.newPage();
   await page.setViewport({ width: 480, height: 320 });
   const problems: string[] = [];
@@ -27,7 +34,9 @@ async function open(time: number): Promise<{ page: Page; problems: string[] }> {
   assert.equal(response?.status(), 200);
   // The overlay's frame-rate line changes every second and lies over the canvas.
   await page.addStyleTag({ content: '.overlay { display: none !important; }' });
-  return { page, problems };
+  // The Khronos samples join the scene once fetched: frames compared must all have them.
+  const samples = (await page.evaluate('window.effectgraphAnimationDemo.samples')) as SampleStatus;
+  return { page, problems, samples };
 }
 
 /** Waits until the page has drawn `n` more frames, then returns the canvas as RGBA. */
@@ -69,6 +78,26 @@ test('the animation page renders its shadow, mirror and outline, and the frame f
   assert.match(plan, /silhouette/i, plan);
   assert.equal(same, 0, 'held at one time, the scene stands still');
   assert.ok(moved > 500, 'the arm and the block are elsewhere at 2.9 s');
+  await early.page.close();
+  await late.page.close();
+});
+
+test('the Khronos samples AnimatedMorphCube and SimpleSkin load on the animation page and play', {
+  timeout: patient(240_000),
+}, async () => {
+  // The page's own clips repeat every 24 s (8, 1.2 and 2 s long); the samples' (4.2 and 5.5 s) do not, so
+  // between 0.3 s and 24.3 s only the samples (and their shadows, reflections and outline) differ.
+  const views = [];
+  for (const time of [0.3, 24.3]) {
+    const view = await open(time);
+    assert.deepEqual(view.samples, { loaded: ['AnimatedMorphCube.gltf', 'simple_skin.gltf'], failed: [] });
+    views.push({ ...view, frame: await frameAfter(view.page, 2) });
+  }
+  const [early, late] = views as [(typeof views)[0], (typeof views)[0]];
+  const moved = differing(early.frame, late.frame);
+  console.log(`animation page: ${moved} pixels differ between 0.3 s and 24.3 s, where only the samples' clips differ`);
+  assert.deepEqual([...early.problems, ...late.problems], []);
+  assert.ok(moved > 300, 'the samples move between the two times');
   await early.page.close();
   await late.page.close();
 });

@@ -2,12 +2,15 @@
  * Animation: a crane arm turning about its mast (a LINEAR rotation clip on one
  * Transform, its hook swinging on a second), a block hopping with a squash (a
  * CUBICSPLINE translation and a STEP scale), and a skinned tentacle waving (a tube
- * bound to a chain of six joints, bent on the GPU), played by one AnimationPlayer. The
- * sun's shadow, the wall mirror and the outlines follow by themselves: the player
+ * bound to a chain of six joints, bent on the GPU), played by one AnimationPlayer, and
+ * two Khronos sample models imported from glTF with their own clips: AnimatedMorphCube
+ * (morph weights) and SimpleSkin (a skinned strip; both CC0, in ./models). The sun's
+ * shadow, the wall mirror and the outlines follow by themselves: the player
  * writes the Transforms, and the renderer sees what moved. `?t=seconds` holds the
  * animation at that time (for tests and screenshots).
  */
 import { OrbitControls, startRenderLoop } from '../../src/browser.js';
+import { loadGLTF } from '../../src/gltf.js';
 import {
   AmbientLight,
   AnimationClip,
@@ -27,6 +30,7 @@ import {
   Silhouette,
   Skeleton,
   Transform,
+  type AnimationAction,
   box,
   cylinder,
   plane,
@@ -163,6 +167,9 @@ const tentacle = new Group(
   { name: 'tentacle' },
 );
 
+// The Khronos samples join this group once fetched and imported (see loadSamples below).
+const samples = new Group([casts], { name: 'Khronos samples' });
+
 // The mirror comes first: Mirrored reaches only what follows it, so the glass is not in its own reflection.
 const scene = new Scene(
   [
@@ -189,6 +196,7 @@ const scene = new Scene(
     crane,
     block,
     tentacle,
+    samples,
   ],
   { name: 'animation', background: [0.07, 0.08, 0.1, 1] },
 );
@@ -251,6 +259,7 @@ const player = new AnimationPlayer();
 const turning = player.action(turn).play();
 const hopping = player.action(hop).play();
 const waving = player.action(wave).play();
+const sampleActions: AnimationAction[] = [];
 
 const held = new URLSearchParams(location.search).get('t');
 const heldTime = held === null ? undefined : Number(held);
@@ -261,6 +270,7 @@ function applyControls(): void {
   turning.speed = speed;
   hopping.speed = speed;
   waving.speed = speed;
+  for (const action of sampleActions) action.speed = speed;
   const hopOn = form.has('hop');
   // Fade the hop in or out; the block eases back to its rest pose as its weight goes.
   if (hopOn !== hopShown) {
@@ -291,6 +301,67 @@ const orbit = new OrbitControls(camera, canvas, {
 const explained = new ExplainedFrame(renderer, device, explain, info);
 applyControls();
 if (heldTime !== undefined && Number.isFinite(heldTime)) player.time = heldTime;
+
+/** A sample's file (with the buffers it names beside it) and where it stands in the room. */
+interface SampleModel {
+  file: string;
+  place: Transform;
+  outline?: Silhouette;
+}
+const sampleModels: SampleModel[] = [
+  {
+    // A 2-unit cube: 0.35 makes it 0.7 across, resting on the floor.
+    file: 'AnimatedMorphCube.gltf',
+    place: Transform.compose({ translation: [2.5, 0.35, -0.5], scale: 0.35 }, { name: 'morph cube place' }),
+    outline: new Silhouette({ name: 'morph cube outline', color: [0.3, 0.8, 1], width: 2 }),
+  },
+  {
+    // A 1 × 2 strip in the xy plane bending at its middle joint: 0.6 makes it 1.2 tall.
+    file: 'simple_skin.gltf',
+    place: Transform.compose(
+      { translation: [-3.1, 0, 1.3], rotation: [0, Math.sin(0.2), 0, Math.cos(0.2)], scale: 0.6 },
+      { name: 'simple skin place' },
+    ),
+  },
+];
+const sampleStatus = { loaded: [] as string[], failed: [] as string[] };
+const sampleNote = document.getElementById('samples') as HTMLElement;
+
+/** Fetches and imports the samples; each clip plays in step with the page's clock, so `?t=` holds it too. */
+async function loadSamples(): Promise<void> {
+  for (const { file, place, outline } of sampleModels) {
+    try {
+      const fetchBytes = async (name: string) => {
+        const response = await fetch(new URL(`./models/${name}`, location.href));
+        if (!response.ok) throw new Error(`models/${name}: HTTP ${response.status}`);
+        return new Uint8Array(await response.arrayBuffer());
+      };
+      const bytes = await fetchBytes(file);
+      const json = JSON.parse(new TextDecoder().decode(bytes)) as { buffers?: { uri?: string }[] };
+      const resources: Record<string, Uint8Array> = {};
+      for (const { uri } of json.buffers ?? [])
+        if (uri && !uri.startsWith('data:')) resources[uri] = await fetchBytes(uri);
+      const model = await loadGLTF(bytes, { resources });
+      samples.add(new Group([...(outline ? [outline] : []), place, model.root], { name: file }));
+      for (const clip of model.animations) {
+        const action = player.action(clip).play();
+        action.time = player.time;
+        action.speed = turning.speed;
+        sampleActions.push(action);
+      }
+      sampleStatus.loaded.push(file);
+    } catch (error) {
+      sampleStatus.failed.push(`${file}: ${(error as Error).message}`);
+    }
+  }
+  // Poses the new clips at the present time (a held page does not call update).
+  player.poseAt(player.time);
+  sampleNote.textContent =
+    sampleStatus.failed.length === 0
+      ? `Khronos samples playing: ${sampleStatus.loaded.join(', ')}`
+      : `Khronos samples not shown: ${sampleStatus.failed.join('; ')}`;
+}
+const samplesReady = loadSamples();
 startRenderLoop(canvas, device, ({ time, delta }) => {
   orbit.update();
   if (heldTime === undefined && playing) player.update(delta / 1000);
@@ -300,7 +371,18 @@ startRenderLoop(canvas, device, ({ time, delta }) => {
 declare global {
   interface Window {
     /** This page's own objects, for tests. */
-    effectgraphAnimationDemo?: { player: AnimationPlayer; renderer: Renderer; frames: () => number };
+    effectgraphAnimationDemo?: {
+      player: AnimationPlayer;
+      renderer: Renderer;
+      frames: () => number;
+      /** Settles once the Khronos samples are imported (or failed), with the files of each. */
+      samples: Promise<{ loaded: string[]; failed: string[] }>;
+    };
   }
 }
-window.effectgraphAnimationDemo = { player, renderer, frames: () => explained.meter.frames };
+window.effectgraphAnimationDemo = {
+  player,
+  renderer,
+  frames: () => explained.meter.frames,
+  samples: samplesReady.then(() => sampleStatus),
+};
