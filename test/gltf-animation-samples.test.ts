@@ -12,16 +12,10 @@ import { basename, dirname, join } from 'node:path';
 import { after, test } from 'node:test';
 import { loadGLTF } from '../src/gltf-node.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { inspect } from '../src/techniques/core/inspection.js';
 import { renderIdBuffer, type IdBuffer } from '../src/techniques/picking/id-pass.js';
 import { AnimationPlayer } from '../src/scene/animation-player.js';
-import { PerspectiveCamera } from '../src/scene/camera.js';
-import { posedMesh } from '../src/scene/deformation.js';
-import { Group } from '../src/scene/group.js';
-import type { SceneNode } from '../src/scene/node.js';
 import { Scene } from '../src/scene/scene.js';
-import { Shape } from '../src/scene/shape.js';
-import { Transform } from '../src/scene/transform.js';
+import { cpuTwin, sampleCameras } from './helpers/deformed-scenes.js';
 import { khronosSample } from './helpers/khronos-samples.js';
 
 const device = createHeadlessDevice(64, 64);
@@ -37,19 +31,6 @@ async function sample(relativePath: string) {
   for (const { uri } of json.buffers ?? [])
     if (uri && !uri.startsWith('data:')) resources[uri] = new Uint8Array(readFileSync(join(dirname(path), uri)));
   return { name: basename(path), model: await loadGLTF(bytes, { resources }) };
-}
-
-/** The scene's shapes as posed on the CPU (or left at rest), each in its world frame. */
-function cpuScene(root: SceneNode, pose: boolean): Scene {
-  return new Scene(
-    inspect(root).shapes.map(
-      ({ shape, worldMatrix }) =>
-        new Group([
-          new Transform(worldMatrix),
-          new Shape(pose ? posedMesh(shape.geometry, shape.skeleton, shape.morphWeights) : shape.geometry),
-        ]),
-    ),
-  );
 }
 
 interface Comparison {
@@ -87,11 +68,11 @@ function movedPixels(a: IdBuffer, b: IdBuffer): number {
 
 async function playsLikeTheCpuPose(
   relativePath: string,
-  camera: PerspectiveCamera,
   times: readonly number[],
   expect: { shapes: number; skinned: boolean; morphed: boolean },
 ) {
   const { name, model } = await sample(relativePath);
+  const camera = sampleCameras[name]!();
   assert.deepEqual(model.warnings, [], `${name} imports with warnings`);
   assert.equal(model.shapes.length, expect.shapes);
   assert.equal(
@@ -113,8 +94,8 @@ async function playsLikeTheCpuPose(
   for (const time of times) {
     player.time = time;
     const gpu = renderIdBuffer(device, root, camera, options);
-    const cpu = renderIdBuffer(device, cpuScene(model.root, true), camera, options);
-    const rest = renderIdBuffer(device, cpuScene(model.root, false), camera, options);
+    const cpu = renderIdBuffer(device, cpuTwin(model.root), camera, options);
+    const rest = renderIdBuffer(device, cpuTwin(model.root, false), camera, options);
     const { covered, differ, worstDepth } = compare(gpu, cpu);
     const moved = movedPixels(gpu, rest);
     console.log(
@@ -129,19 +110,17 @@ async function playsLikeTheCpuPose(
 }
 
 test('AnimatedMorphCube plays its weights animation and matches the CPU-blended cube', async () => {
-  await playsLikeTheCpuPose(
-    'glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf',
-    new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 50, position: [3.5, 3, 6], target: [0, 0.4, 0] }),
-    [0.8, 1.7, 2.9, 3.6],
-    { shapes: 1, skinned: false, morphed: true },
-  );
+  await playsLikeTheCpuPose('glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf', [0.8, 1.7, 2.9, 3.6], {
+    shapes: 1,
+    skinned: false,
+    morphed: true,
+  });
 });
 
 test('SimpleSkin plays its joint rotation and matches the CPU-skinned strip', async () => {
-  await playsLikeTheCpuPose(
-    'simple_skin/simple_skin.gltf',
-    new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 50, position: [0.6, 1.4, 4.5], target: [0.2, 1.1, 0] }),
-    [1, 2.2, 3.4, 4.6],
-    { shapes: 1, skinned: true, morphed: false },
-  );
+  await playsLikeTheCpuPose('simple_skin/simple_skin.gltf', [1, 2.2, 3.4, 4.6], {
+    shapes: 1,
+    skinned: true,
+    morphed: false,
+  });
 });

@@ -14,6 +14,7 @@ import {
   zFightScene,
   zFightSeparations,
 } from '../../test/helpers/depth-precision.js';
+import { installDeformationChecks } from './deformation.js';
 
 /** One rendered image as it crosses the puppeteer boundary. */
 export interface HarnessImage {
@@ -192,5 +193,7 @@ window.frameTimeByConvention = (json, width, height, frames) => {
   }
   return result;
 };
+
+installDeformationChecks(device);
 
 window.harnessReady = true;
