@@ -81,8 +81,8 @@ const pbr: Effect = {
   },
 };
 
-/** Effects that refuse deforming shapes (Halo, TextureEdges, shadow volumes), CSG, and accumulating effects (slow, same programs). */
-const skipped = new Set(['Halo', 'TextureEdges', 'shadow volume', 'CSG', 'DepthOfField', 'Stereo', 'Supersampling']);
+/** Effects that refuse deforming shapes (shadow volumes, CSG), and accumulating effects (slow, same programs). */
+const skipped = new Set(['shadow volume', 'CSG', 'DepthOfField', 'Stereo', 'Supersampling']);
 
 describe('a skinned subject under every effect that draws it', () => {
   const { mesh, skeleton } = skinnedBall();

@@ -14,7 +14,6 @@ import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
 import { posedMesh } from '../src/scene/deformation.js';
 import { box, plane } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
-import { Halo } from '../src/scene/halo.js';
 import { DirectionalLight, PointLight } from '../src/scene/light.js';
 import { Mesh } from '../src/scene/mesh.js';
 import { Skeleton } from '../src/scene/skeleton.js';
@@ -398,19 +397,6 @@ describe('skinning', () => {
       } finally {
         renderer.dispose();
       }
-    }
-  });
-
-  test('a Halo on a skinned shape is refused, naming both', () => {
-    const { skeleton } = barSkeleton();
-    const scene = new Scene([
-      new Group([new Halo({ name: 'glow' }), new Shape(skinnedBar(4), { name: 'arm', skeleton })]),
-    ]);
-    const renderer = new Renderer(device);
-    try {
-      assert.throws(() => renderer.render(scene, camera), /Halo "glow" cannot draw Shape "arm": it deforms/);
-    } finally {
-      renderer.dispose();
     }
   });
 });

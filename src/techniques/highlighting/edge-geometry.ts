@@ -10,7 +10,9 @@
 import type { GLDevice } from '../../gl/device.js';
 import { GpuBuffer } from '../../gl/buffer.js';
 import { GpuVertexArray } from '../../gl/vertex-array.js';
+import { poseVertices } from '../../scene/deformation.js';
 import type { Mesh } from '../../scene/mesh.js';
+import type { Shape } from '../../scene/shape.js';
 
 /** Floats per edge instance: A, B, face normal 1, face normal 2 (zero for an open border). */
 export const EDGE_FLOATS = 12;
@@ -18,11 +20,12 @@ export const EDGE_FLOATS = 12;
 /** Vertices per edge instance: two triangles of the quad, picked by gl_VertexID. */
 export const EDGE_QUAD_VERTICES = 6;
 
-/** The drawable edges of `mesh` as instance data, and how many there are. */
-export function meshEdges(mesh: Mesh): { data: Float32Array; count: number; open: number } {
-  const weld = mesh.weldedIndices();
-  const p = mesh.positions;
-  const faces = new Float64Array(mesh.triangleCount * 3);
+/** Unit face normals of `mesh`'s triangles at `positions` (NaN for a triangle without area). */
+function faceNormals(
+  mesh: Mesh,
+  p: ArrayLike<number>,
+  out: Float64Array = new Float64Array(mesh.triangleCount * 3),
+): Float64Array {
   for (let t = 0; t < mesh.triangleCount; t++) {
     const a = mesh.vertexIndex(3 * t),
       b = mesh.vertexIndex(3 * t + 1),
@@ -32,8 +35,26 @@ export function meshEdges(mesh: Mesh): { data: Float32Array; count: number; open
     const n = [e1[1]! * e2[2]! - e1[2]! * e2[1]!, e1[2]! * e2[0]! - e1[0]! * e2[2]!, e1[0]! * e2[1]! - e1[1]! * e2[0]!];
     const length = Math.hypot(n[0]!, n[1]!, n[2]!);
     // A triangle without area (a pole of a UV sphere) has no facing: it takes no part in the adjacency.
-    for (let k = 0; k < 3; k++) faces[3 * t + k] = length > 0 ? n[k]! / length : NaN;
+    for (let k = 0; k < 3; k++) out[3 * t + k] = length > 0 ? n[k]! / length : NaN;
   }
+  return out;
+}
+
+/** The edges of a mesh's welded adjacency: the two ends (vertex indices) and the one or two faces of each. */
+interface EdgeTopology {
+  readonly from: Uint32Array;
+  readonly to: Uint32Array;
+  readonly face1: Uint32Array;
+  /** The second face, −1 for an open border (one face, or more than two). */
+  readonly face2: Int32Array;
+}
+
+/**
+ * The edges that can be drawn; with `keepFlat` false those between coplanar faces (as
+ * `faces` stand) are left out, which only a mesh that never deforms may do.
+ */
+function edgeTopology(mesh: Mesh, faces: Float64Array, keepFlat: boolean): EdgeTopology {
+  const weld = mesh.weldedIndices();
   // Per welded edge: its first vertex pair and the triangles that share it.
   const edges = new Map<string, { from: number; to: number; triangles: number[] }>();
   for (let t = 0; t < mesh.triangleCount; t++) {
@@ -50,28 +71,63 @@ export function meshEdges(mesh: Mesh): { data: Float32Array; count: number; open
       else edges.set(key, { from, to, triangles: [t] });
     }
   }
-  const out: number[] = [];
-  let open = 0;
+  const kept: { from: number; to: number; t1: number; t2: number }[] = [];
   for (const { from, to, triangles } of edges.values()) {
-    const [t1, t2] = triangles;
+    const [t1, t2] = triangles as [number, number | undefined];
     // Two faces: an edge of a 2-manifold. One face, or more than two: a border, always drawn.
     const manifold = triangles.length === 2;
-    const n1 = [faces[3 * t1!]!, faces[3 * t1! + 1]!, faces[3 * t1! + 2]!];
-    const n2 = manifold ? [faces[3 * t2!]!, faces[3 * t2! + 1]!, faces[3 * t2! + 2]!] : [0, 0, 0];
-    if (manifold && n1[0]! * n2[0]! + n1[1]! * n2[1]! + n1[2]! * n2[2]! > 1 - 1e-9) continue;
-    if (!manifold) open++;
-    out.push(
-      p[3 * from]!,
-      p[3 * from + 1]!,
-      p[3 * from + 2]!,
-      p[3 * to]!,
-      p[3 * to + 1]!,
-      p[3 * to + 2]!,
-      ...n1,
-      ...n2,
-    );
+    if (manifold && !keepFlat) {
+      let dot = 0;
+      for (let k = 0; k < 3; k++) dot += faces[3 * t1 + k]! * faces[3 * t2! + k]!;
+      if (dot > 1 - 1e-9) continue;
+    }
+    kept.push({ from, to, t1, t2: manifold ? t2! : -1 });
   }
-  return { data: Float32Array.from(out), count: out.length / EDGE_FLOATS, open };
+  return {
+    from: Uint32Array.from(kept, (e) => e.from),
+    to: Uint32Array.from(kept, (e) => e.to),
+    face1: Uint32Array.from(kept, (e) => e.t1),
+    face2: Int32Array.from(kept, (e) => e.t2),
+  };
+}
+
+/** Instance data of `edges` at `positions` with face normals `faces`. */
+function edgeInstances(
+  edges: EdgeTopology,
+  p: ArrayLike<number>,
+  faces: Float64Array,
+  out: Float32Array = new Float32Array(edges.from.length * EDGE_FLOATS),
+): Float32Array {
+  for (let e = 0; e < edges.from.length; e++) {
+    const o = e * EDGE_FLOATS,
+      from = edges.from[e]!,
+      to = edges.to[e]!,
+      t1 = edges.face1[e]!,
+      t2 = edges.face2[e]!;
+    for (let k = 0; k < 3; k++) {
+      out[o + k] = p[3 * from + k]!;
+      out[o + 3 + k] = p[3 * to + k]!;
+      // A face that lost its area in this pose faces nowhere: zero, which draws the edge as a border.
+      out[o + 6 + k] = faces[3 * t1 + k]! || 0;
+      out[o + 9 + k] = t2 < 0 ? 0 : faces[3 * t2 + k]! || 0;
+    }
+  }
+  return out;
+}
+
+/** The drawable edges of `mesh` as instance data, and how many there are. */
+export function meshEdges(mesh: Mesh): { data: Float32Array; count: number; open: number } {
+  const faces = faceNormals(mesh, mesh.positions);
+  const edges = edgeTopology(mesh, faces, false);
+  const open = edges.face2.reduce((n, t) => n + (t < 0 ? 1 : 0), 0);
+  return { data: edgeInstances(edges, mesh.positions, faces), count: edges.from.length, open };
+}
+
+/** The edges of a deforming shape, kept with the arrays its poses are written into. */
+interface PosedEdges {
+  readonly edges: EdgeTopology;
+  readonly faces: Float64Array;
+  readonly data: Float32Array;
 }
 
 interface EdgeEntry {
@@ -81,20 +137,27 @@ interface EdgeEntry {
   readonly epoch: number;
   readonly version: number;
   lastUsed: number;
+  /** A deforming shape's edges, and the pose they were last written for. */
+  posed?: PosedEdges & { pose: string };
 }
 
-/** Edge instance buffers of the meshes that need them, remade when a mesh changes. */
+/**
+ * Edge instance buffers of the meshes that need them, remade when a mesh changes. A
+ * deforming shape has its own, rewritten from its pose computed on the CPU whenever
+ * the pose changes: the edge quads need both faces' normals of the posed mesh, which the
+ * vertex stage of one edge instance cannot compute from per-vertex skin attributes.
+ */
 export class EdgeGeometryCache {
-  private readonly entries = new Map<Mesh, EdgeEntry>();
+  private readonly entries = new Map<Mesh | Shape, EdgeEntry>();
 
   constructor(
     private readonly device: GLDevice,
     private readonly clock: { readonly frame: number },
   ) {}
 
-  /** Draws the edge quads of `mesh` (instanced); returns how many edges were sent. */
-  draw(mesh: Mesh): number {
-    const entry = this.get(mesh);
+  /** Draws the edge quads of `shape` as posed (instanced); returns how many edges were sent. */
+  draw(shape: Shape): number {
+    const entry = shape.deforms ? this.getPosed(shape) : this.get(shape.geometry);
     if (entry.count === 0) return 0;
     const { gl } = this.device;
     this.device.state.flush();
@@ -111,8 +174,44 @@ export class EdgeGeometryCache {
       return cached;
     }
     if (cached) this.release(cached);
-    const { gl } = this.device;
     const { data, count } = meshEdges(mesh);
+    const entry = this.upload(mesh, data, count, mesh.version);
+    this.entries.set(mesh, entry);
+    return entry;
+  }
+
+  /** A deforming shape's edges at its current pose; all edges kept, as faces flat at rest may bend. */
+  private getPosed(shape: Shape): EdgeEntry {
+    const mesh = shape.geometry;
+    const pose = `${shape.deepVersion()}:${shape.skeleton?.version ?? -1}`;
+    let entry = this.entries.get(shape);
+    if (entry?.posed?.pose === pose && entry.epoch === this.device.epoch && entry.vao.alive) {
+      entry.lastUsed = this.clock.frame;
+      return entry;
+    }
+    const { positions } = poseVertices(mesh, shape.skeleton, shape.currentMorphWeights);
+    const fresh = !entry || entry.epoch !== this.device.epoch || !entry.vao.alive || entry.version !== mesh.version;
+    if (fresh) {
+      if (entry) this.release(entry);
+      const faces = faceNormals(mesh, positions);
+      const edges = edgeTopology(mesh, faceNormals(mesh, mesh.positions), true);
+      const data = edgeInstances(edges, positions, faces);
+      entry = this.upload(mesh, data, edges.from.length, mesh.version);
+      entry.posed = { edges, faces, data, pose };
+      this.entries.set(shape, entry);
+      return entry;
+    }
+    const posed = entry!.posed!;
+    faceNormals(mesh, positions, posed.faces);
+    edgeInstances(posed.edges, positions, posed.faces, posed.data);
+    entry!.buffer.upload(posed.data);
+    posed.pose = pose;
+    entry!.lastUsed = this.clock.frame;
+    return entry!;
+  }
+
+  private upload(mesh: Mesh, data: Float32Array, count: number, version: number): EdgeEntry {
+    const { gl } = this.device;
     const label = `${mesh.name || 'mesh'} edges`;
     const vao = new GpuVertexArray(this.device, label);
     vao.bind();
@@ -124,17 +223,15 @@ export class EdgeGeometryCache {
       gl.vertexAttribDivisor(location, 1);
     }
     gl.bindVertexArray(null);
-    const entry = { vao, buffer, count, epoch: this.device.epoch, version: mesh.version, lastUsed: this.clock.frame };
-    this.entries.set(mesh, entry);
-    return entry;
+    return { vao, buffer, count, epoch: this.device.epoch, version, lastUsed: this.clock.frame };
   }
 
   /** Frees meshes no frame has used since `frame`. */
   evictUnusedSince(frame: number): void {
-    for (const [mesh, entry] of this.entries) {
+    for (const [owner, entry] of this.entries) {
       if (entry.lastUsed < frame) {
         this.release(entry);
-        this.entries.delete(mesh);
+        this.entries.delete(owner);
       }
     }
   }

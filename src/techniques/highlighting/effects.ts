@@ -5,7 +5,6 @@
  * has it already.
  */
 import type { Shape } from '../../scene/shape.js';
-import { PassPlanningError } from '../core/pass-planner.js';
 import type { Engine } from '../core/engine.js';
 import type {
   EffectDeclarations,
@@ -46,18 +45,12 @@ class HighlightDeclarations implements EffectDeclarations {
     return this.halos + this.edges > 0;
   }
 
-  shape(shape: Shape, engine: Engine): boolean {
+  shape(_shape: Shape, engine: Engine): boolean {
     if (engine.mono('silhouette')) this.silhouettes++;
     const halo = engine.mono('halo');
     if (halo) this.halos++;
     const edges = engine.mono('texture-edges');
     if (edges) this.edges++;
-    // Glow and strokes are drawn from edge geometry built on the CPU from the mesh as stored.
-    const along = halo ?? edges;
-    if (along && shape.deforms)
-      throw new PassPlanningError(
-        `${along.attribute.label()} cannot draw ${shape.label()}: it deforms (${shape.skeleton ? 'skinned' : 'morph targets'}), and ${along.attribute.kind} strokes its edges as the mesh stores them; use a Silhouette for a deforming shape`,
-      );
     return false;
   }
 

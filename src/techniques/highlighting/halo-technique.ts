@@ -358,7 +358,7 @@ export class HaloTechnique extends Technique {
       uOpacity: halo.opacity,
       uWidth: halo.width,
     });
-    const edges = this.edges.draw(shape.geometry);
+    const edges = this.edges.draw(shape);
     resources.countDraw(2 * edges);
   }
 }

@@ -198,7 +198,7 @@ export class TextureEdgesTechnique extends Technique {
       uHalfWidth: edges.width / 2,
       uPeriod: edges.period,
     });
-    const count = this.edges.draw(shape.geometry);
+    const count = this.edges.draw(shape);
     resources.countDraw(2 * count);
   }
 }
