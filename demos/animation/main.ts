@@ -2,7 +2,8 @@
  * Animation: a crane arm turning about its mast (a LINEAR rotation clip on one
  * Transform, its hook swinging on a second), a block hopping with a squash (a
  * CUBICSPLINE translation and a STEP scale), and a skinned tentacle waving (a tube
- * bound to a chain of six joints, bent on the GPU), played by one AnimationPlayer, and
+ * bound to a chain of six joints, bent on the GPU), a figure walking a circle (a
+ * humanoid skinned to eleven joints, see walker.ts), played by one AnimationPlayer, and
  * two Khronos sample models imported from glTF with their own clips: AnimatedMorphCube
  * (morph weights) and SimpleSkin (a skinned strip; both CC0, in ./models). The sun's
  * shadow, the wall mirror and the outlines follow by themselves: the player
@@ -39,6 +40,7 @@ import {
 import { createDeviceOrExplain } from '../shared/demo-device.js';
 import { ExplainedFrame } from '../shared/explained-frame.js';
 import { installPageChrome } from '../shared/page-chrome.js';
+import { walker } from './walker.js';
 
 installPageChrome();
 
@@ -167,6 +169,18 @@ const tentacle = new Group(
   { name: 'tentacle' },
 );
 
+// The walker circles the middle of the room, between the crane and the mirror.
+const walking = walker({ radius: 1.1, scale: 0.75, material: paint([0.85, 0.78, 0.62], 30) });
+const figure = new Group(
+  [
+    casts,
+    new Silhouette({ name: 'walker outline', color: [1, 0.3, 0.3], width: 2 }),
+    Transform.translate(0.2, 0, -1.2),
+    ...walking.nodes,
+  ],
+  { name: 'walker' },
+);
+
 // The Khronos samples join this group once fetched and imported (see loadSamples below).
 const samples = new Group([casts], { name: 'Khronos samples' });
 
@@ -196,6 +210,7 @@ const scene = new Scene(
     crane,
     block,
     tentacle,
+    figure,
     samples,
   ],
   { name: 'animation', background: [0.07, 0.08, 0.1, 1] },
@@ -260,6 +275,7 @@ const turning = player.action(turn).play();
 const hopping = player.action(hop).play();
 const waving = player.action(wave).play();
 const sampleActions: AnimationAction[] = [];
+const walkActions = walking.clips.map((clip) => player.action(clip).play());
 
 const held = new URLSearchParams(location.search).get('t');
 const heldTime = held === null ? undefined : Number(held);
@@ -270,7 +286,7 @@ function applyControls(): void {
   turning.speed = speed;
   hopping.speed = speed;
   waving.speed = speed;
-  for (const action of sampleActions) action.speed = speed;
+  for (const action of [...walkActions, ...sampleActions]) action.speed = speed;
   const hopOn = form.has('hop');
   // Fade the hop in or out; the block eases back to its rest pose as its weight goes.
   if (hopOn !== hopShown) {
