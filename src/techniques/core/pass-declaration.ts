@@ -130,6 +130,12 @@ export interface PassDeclaration {
   readonly ignoredAttributeTypes?: readonly string[];
   /** What the pass culls by; default its view (see `PassCulling`). */
   readonly culling?: PassCulling;
+  /**
+   * The pass's technique collects the shapes of CSG solids itself (through
+   * `RenderResources.makeCasterSolids`) and draws them as solids: the CSG module lets
+   * them through to it rather than leaving them out.
+   */
+  readonly drawsSolids?: boolean;
 }
 
 /** Describes a resource in the words `explain()` uses. */

@@ -10,7 +10,7 @@ import { renderCSG, shadeCSG } from '../../csg/index.js';
 import type { Material } from '../../scene/material.js';
 import type { Shape } from '../../scene/shape.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
-import { csgMembership, csgSolidLabel, refuseWithCSG } from './membership.js';
+import { csgMembership, csgSolidLabel, refuseWithCSG, WholeSolidHighlights } from './membership.js';
 import { clipFromObject, csgPrimitive, CSGSolids, refuseOverlappingTransparentProducts } from './solids.js';
 import { CSGReflectionTechnique, CSGTechnique } from './technique.js';
 import type {
@@ -54,6 +54,7 @@ class CSGDeclarations implements EffectDeclarations {
 
   /** The solids as the pre-inspection met them, with each shape's alpha: transparent unions are checked before any frame. */
   private readonly solids = new CSGSolids<number>();
+  private readonly highlights = new WholeSolidHighlights();
 
   shape(shape: Shape, engine: Engine): boolean {
     const membership = csgMembership(shape, engine);
@@ -61,6 +62,7 @@ class CSGDeclarations implements EffectDeclarations {
     this.shapes++;
     this.solid ??= csgSolidLabel(membership);
     refuseWithCSG(shape, engine, membership);
+    this.highlights.check(shape, engine, membership);
     // The CSG library rasterises primitives with its own position-only programs.
     if (shape.deforms)
       throw new PassPlanningError(

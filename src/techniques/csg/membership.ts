@@ -71,22 +71,55 @@ export function csgMembership(shape: Shape, engine: Engine): CSGMembership | und
 }
 
 /**
- * Effects that do not yet reach CSG shapes — their techniques draw shapes in passes
- * the CSG pass does not evaluate (highlighting, alternatives), and CSG shapes
- * that would be mirrors themselves — are refused, naming the shape's CSG solid and the effect, rather
- * than drawing the plain primitives there.
+ * Effects a CSG shape cannot be under, refused naming the shape's solid and the effect
+ * rather than drawing the plain primitives there: a CSG solid as a mirror; texture
+ * edges, which stroke a mesh's edges (a solid's edges are none of its primitives'); an
+ * alternative, whose front layer is found by drawing its shapes depth-only.
  */
 export function refuseWithCSG(shape: Shape, engine: Engine, membership: CSGMembership): void {
   const solid = csgSolidLabel(membership);
-  const conflict =
-    engine.mono('mirror') ??
-    engine.mono('silhouette') ??
-    engine.mono('halo') ??
-    engine.mono('texture-edges') ??
-    engine.mono('alternative');
-  if (conflict) {
+  const mirror = engine.mono('mirror');
+  if (mirror)
     throw new PassPlanningError(
-      `${shape.label()} is part of the CSG solid ${solid} and under ${conflict.attribute.label()}: CSG is evaluated in the camera's view, shadow maps, reflections and depth-peeled transparency so far; CSG mirrors, highlighting and alternatives are not built yet`,
+      `${shape.label()} is part of the CSG solid ${solid} and under ${mirror.attribute.label()}: CSG is evaluated in the camera's view, shadow maps, reflections and depth-peeled transparency so far; CSG mirrors are not built yet`,
+    );
+  const edges = engine.mono('texture-edges');
+  if (edges)
+    throw new PassPlanningError(
+      `${shape.label()} is part of the CSG solid ${solid} and under ${edges.attribute.label()}: TextureEdges strokes the edges of a mesh, and the solid's edges (where primitives cut each other) belong to no primitive's mesh; outline the solid with a Silhouette or a Halo, which follow its depth image`,
+    );
+  const alternative = engine.mono('alternative');
+  if (alternative)
+    throw new PassPlanningError(
+      `${shape.label()} is part of the CSG solid ${solid} and under ${alternative.attribute.label()}: an Alternative finds its front layer by drawing its shapes depth-only, which for a CSG solid would draw the primitives, not the solid; give the solid a material alpha below 1 (transparent CSG is depth-peeled) instead`,
+    );
+}
+
+/** The attribute kinds a CSG solid takes as a whole, from its depth image. */
+const WHOLE_SOLID = ['silhouette', 'halo'] as const;
+
+/**
+ * Checks that every CSG solid is highlighted as a whole: its outline and glow come
+ * from the solid's depth image, so all its shapes must be under the same Silhouette and
+ * Halo (or none).
+ */
+export class WholeSolidHighlights {
+  private readonly solids = new Map<unknown, { shape: Shape; attributes: readonly (ActiveAttribute | undefined)[] }>();
+
+  /** Records `shape`'s highlights in its solid; throws naming both shapes when they differ from another shape's. */
+  check(shape: Shape, engine: Engine, membership: CSGMembership): void {
+    const key = membership.form === 'tree' ? membership.instance : membership.product;
+    const attributes = WHOLE_SOLID.map((kind) => engine.mono(kind));
+    const first = this.solids.get(key);
+    if (!first) {
+      this.solids.set(key, { shape, attributes });
+      return;
+    }
+    const i = attributes.findIndex((a, k) => a?.attribute !== first.attributes[k]?.attribute);
+    if (i < 0) return;
+    const highlight = (attributes[i] ?? first.attributes[i])!.attribute;
+    throw new PassPlanningError(
+      `${first.shape.label()} and ${shape.label()} are parts of the CSG solid ${csgSolidLabel(membership)}, and only one is under ${highlight.label()}: a CSG solid is highlighted as a whole, from its depth image; put the ${highlight.kind} above the CSG tree or partial product`,
     );
   }
 }

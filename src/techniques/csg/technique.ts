@@ -7,8 +7,9 @@
  * bump-mapped or toon-shaded as its shapes declare, and with the shadows it
  * receives. Everything else in the frame then depth-tests against the CSG as against
  * any opaque geometry. Light passes draw CSG shapes with depth EQUAL too (the CSG depth
- * is in the buffer by then), and shadow-map passes evaluate the solids from the light
- * themselves; every other pass leaves CSG shapes out.
+ * is in the buffer by then), and shadow-map passes and the passes that declare
+ * `drawsSolids` (highlighting's marks) evaluate the solids themselves; every other pass
+ * leaves CSG shapes out.
  */
 import { mat4 } from 'gl-matrix';
 import { renderCSG, shadeCSG, type CSGReport } from '../../csg/index.js';
@@ -94,7 +95,7 @@ export class CSGTechnique extends Technique implements PeeledSolids {
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     const membership = csgMembership(shape, engine);
     if (pass.name !== PASS) {
-      if (membership === undefined || pass.type === 'geometry-only') return true;
+      if (membership === undefined || pass.type === 'geometry-only' || pass.declaration.drawsSolids) return true;
       // Light passes draw CSG with depth EQUAL on the opaque depth, where transparent solids are not.
       const material = engine.mono('material')?.attribute as Material | undefined;
       return pass.type === 'single-light' && !(material && material.alpha < 1);

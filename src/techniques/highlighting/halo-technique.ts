@@ -9,7 +9,8 @@
  * with the distance from the silhouette. Unlit, unshadowed, over everything, as the
  * Silhouette is; also in every stencil mirror's reflection, weighted by its brightness,
  * and in the reflections texture mirrors and cube faces render into targets of their
- * own, where the three steps run when the reflection pass ends.
+ * own, where the three steps run when the reflection pass ends. A CSG solid is marked
+ * and glows from its depth image instead (solid-masks.ts): its shapes are primitives.
  */
 import { mat3, mat4, type ReadonlyMat4 } from 'gl-matrix';
 import type { RenderTarget } from '../../gl/framebuffer.js';
@@ -32,6 +33,7 @@ import type { PassView } from '../core/pass-view.js';
 import { isPlacedAt } from '../core/draw-item.js';
 import { drawExpandedShape } from './silhouette-technique.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
+import { SolidMasks } from './solid-masks.js';
 
 /** The passes of one view: the camera's, or a stencil mirror's reflection. */
 interface HaloView {
@@ -53,6 +55,8 @@ export class HaloTechnique extends Technique {
   private readonly acquired: RenderTarget[] = [];
   private restore: WebGLFramebuffer | null = null;
   private pushed = false;
+  /** The CSG solids under a Halo, per view (keyed by its mark pass). */
+  private readonly solids: SolidMasks;
 
   constructor(
     private readonly services: FrameServices,
@@ -61,6 +65,7 @@ export class HaloTechnique extends Technique {
     private readonly haloShapes: number,
   ) {
     super();
+    this.solids = new SolidMasks(services);
   }
 
   /** @inheritdoc */
@@ -89,6 +94,7 @@ export class HaloTechnique extends Technique {
         reads: region,
         writes: [stencil(v.bit)],
         reason: `marks ${shapes}${where}`,
+        drawsSolids: true,
       });
       frame.requestPass({
         name: v.glow,
@@ -217,6 +223,8 @@ export class HaloTechnique extends Technique {
     if (!v) return false;
     const halo = engine.mono('halo')!.attribute as Halo;
     const view = pass.declaration.view ?? this.services.view;
+    // Part of a CSG solid: marked as the solid when the pass ends (and glowing from that mark's image).
+    if (pass.name === v.mark && this.solids.add(v.mark, halo, shape, engine)) return true;
     if (pass.name === v.mark)
       drawExpandedShape(this.services, this.outlines, view, shape, engine.worldMatrix, 0, halo.color);
     else this.drawGlow(view, shape, engine.worldMatrix, halo);
@@ -232,12 +240,21 @@ export class HaloTechnique extends Technique {
     if (!v || !this.pushed) return;
     this.pushed = false;
     const { device } = this.services.resources;
-    device.state.pop();
+    const view = pass.declaration.view ?? this.services.view;
+    try {
+      if (pass.name === v.mark) {
+        this.solids.evaluate(v.mark, view);
+        this.solids.mark(v.mark, view.output);
+      } else if (pass.name === v.glow) this.solids.glow(v.mark, (a) => a as Halo);
+    } finally {
+      device.state.pop();
+    }
     if (pass.name === v.glow) device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, this.restore);
   }
 
   /** @inheritdoc */
   override stop(): void {
+    this.solids.release();
     for (const target of this.acquired) this.services.targets.release(target);
     this.acquired.length = 0;
   }

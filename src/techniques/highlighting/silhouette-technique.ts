@@ -3,7 +3,8 @@
  * in a stencil bit, then drawn again pushed outwards by the outline width where the
  * bit is not set, so exactly a band of that width around their silhouette takes the
  * signal colour. Highlighting is unlit, unshadowed and drawn over everything (also
- * where the shape is hidden), as a selection should be.
+ * where the shape is hidden), as a selection should be. A CSG solid is marked and
+ * outlined from its depth image instead (solid-masks.ts): its shapes are primitives.
  */
 import { mat3, mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
 import { srgbColorToLinear, type Color3 } from '../../scene/color.js';
@@ -20,6 +21,7 @@ import { deformFeaturesOf } from '../resources/deformation-cache.js';
 import { VertexStreams } from '../resources/mesh-buffers.js';
 import { color, stencil } from '../core/pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
+import { SolidMasks } from './solid-masks.js';
 
 const MARK = 'silhouette:mark';
 const OUTLINE = 'silhouette:outline';
@@ -86,6 +88,8 @@ export class SilhouetteTechnique extends Technique {
   private readonly reflected = new Map<string, { shape: Shape; worldMatrix: ReadonlyMat4; silhouette: Silhouette }[]>();
   /** Whether `preparePass` pushed a state for `finishPass` to pop (not for a mirror of brightness 0). */
   private pushed = false;
+  /** The CSG solids under a Silhouette, per view (keyed by its mark pass). */
+  private readonly solids: SolidMasks;
 
   constructor(
     private readonly services: FrameServices,
@@ -93,6 +97,7 @@ export class SilhouetteTechnique extends Technique {
     private readonly highlightedShapes: number,
   ) {
     super();
+    this.solids = new SolidMasks(services);
   }
 
   /** @inheritdoc */
@@ -129,6 +134,7 @@ export class SilhouetteTechnique extends Technique {
         reads: region,
         writes: [stencil(v.bit)],
         reason: `marks ${shapes}${where}`,
+        drawsSolids: true,
       });
       frame.requestPass({
         name: v.outline,
@@ -225,6 +231,8 @@ export class SilhouetteTechnique extends Technique {
     const v = this.views.get(pass.name);
     if (!v) return false;
     const silhouette = engine.mono('silhouette')!.attribute as Silhouette;
+    // Part of a CSG solid: marked as the solid when the pass ends (and outlined from that mark's image).
+    if (pass.name === v.mark && this.solids.add(v.mark, silhouette, shape, engine)) return true;
     drawExpandedShape(
       this.services,
       this.outlines,
@@ -242,9 +250,23 @@ export class SilhouetteTechnique extends Technique {
     const reflected = this.reflected.get(pass.name);
     if (reflected && reflected.length > 0 && pass.declaration.view)
       this.outlineReflected(reflected, pass.declaration.view);
-    if (!this.views.has(pass.name) || !this.pushed) return;
+    const v = this.views.get(pass.name);
+    if (!v || !this.pushed) return;
     this.pushed = false;
-    this.services.resources.device.state.pop();
+    const view = pass.declaration.view ?? this.services.view;
+    try {
+      if (pass.name === v.mark) {
+        this.solids.evaluate(v.mark, view);
+        this.solids.mark(v.mark, view.output);
+      } else this.solids.outline(v.mark, view.output, (a) => a as Silhouette);
+    } finally {
+      this.services.resources.device.state.pop();
+    }
+  }
+
+  /** @inheritdoc */
+  override stop(): void {
+    this.solids.release();
   }
 
   /**

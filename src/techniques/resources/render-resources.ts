@@ -125,6 +125,11 @@ export class RenderResources {
     this.casterSolidsFactory = make;
   }
 
+  /** Whether {@link makeCasterSolids} can make one: the renderer has the CSG module. */
+  get drawsCasterSolids(): boolean {
+    return this.casterSolidsFactory !== undefined;
+  }
+
   /** A collector of CSG shadow casters; throws when the renderer has no CSG module (then no caster is CSG). */
   makeCasterSolids(): CasterSolids {
     if (!this.casterSolidsFactory)
