@@ -6,9 +6,12 @@
  * 5–40 renders and the CPU ray tracer per pair, and every Chromium frame is a page round
  * trip on a software rasteriser; the pairs chosen cross every effect family at least once
  * (shadows in mirrors, highlights in reflections, alternatives and peeled glass with
- * shadows and mirrors, CSG with shadows and mirrors, the global effects over others,
+ * shadows and mirrors, CSG with shadows, mirrors and highlights, the global effects over others,
  * edge lines and hatching in reflections, PBR with shadows). MotionBlur is left out: its
- * sub-frames pose the scene by a callback, which a scene file cannot carry.
+ * sub-frames pose the scene by a callback, which a scene file cannot carry. Halo × CSG is
+ * left out: its glow is read from the solid's pixels, so the few edge pixels the two
+ * rasterisers give the solid differently (as for CSG alone) shift the glow beside them by
+ * 9–12/255, past the channel tolerance (29 px against 28 allowed when measured).
  */
 import assert from 'node:assert/strict';
 import { patient } from './helpers/patience.js';
@@ -43,6 +46,7 @@ const pairs = [
   ['GoochShading', 'soft shadow map'],
   ['CSG', 'shadow map'],
   ['CSG', 'stencil mirror'],
+  ['Silhouette', 'CSG'],
   ['DepthOfField', 'shadow map'],
   ['Stereo', 'Halo'],
   ['Supersampling', 'sorted transparency'],
