@@ -235,19 +235,43 @@ export class CSGFrame {
   }
 
   /**
-   * The primitive IDs ({@link primitiveId}, RGB) the ID texture holds inside `rect`
-   * (viewport-relative pixels), read back: a transfer need not draw a primitive whose
-   * ID is nowhere. Binds the offscreen target.
+   * The primitive IDs ({@link primitiveId}, RGB; 0, nothing, left out) the ID texture holds
+   * inside `rect` (viewport-relative pixels), read back, and the smallest rectangle holding
+   * all texels that name one (undefined when none does): a transfer need not draw a
+   * primitive whose ID is nowhere, nor touch pixels outside that box. `marked`: the same
+   * for texels whose alpha byte is set (no part of the ID; callers mark pixels in it).
+   * Binds the offscreen target.
    */
-  presentIds(rect: Rect): Set<number> {
+  idsIn(rect: Rect): { ids: Set<number>; box?: Rect; marked?: Rect } {
     const { gl } = this;
     const [x, y, w, h] = rect;
     const pixels = new Uint8Array(w * h * 4);
     this.bindOffscreen();
     gl.readPixels(x, y, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
     const ids = new Set<number>();
-    for (let i = 0; i < pixels.length; i += 4) ids.add(pixels[i]! | (pixels[i + 1]! << 8) | (pixels[i + 2]! << 16));
-    return ids;
+    const box = [w, h, -1, -1];
+    const marked = [w, h, -1, -1];
+    const grow = (b: number[], col: number, row: number) => {
+      if (col < b[0]!) b[0] = col;
+      if (col > b[2]!) b[2] = col;
+      if (row < b[1]!) b[1] = row;
+      b[3] = row;
+    };
+    for (let row = 0, i = 0; row < h; row++) {
+      for (let col = 0; col < w; col++, i += 4) {
+        const id = pixels[i]! | (pixels[i + 1]! << 8) | (pixels[i + 2]! << 16);
+        if (id !== 0) {
+          ids.add(id);
+          grow(box, col, row);
+        }
+        if (pixels[i + 3] !== 0) grow(marked, col, row);
+      }
+    }
+    const rectOf = (b: number[]): Rect | undefined =>
+      b[2]! < 0 ? undefined : [x + b[0]!, y + b[1]!, b[2]! - b[0]! + 1, b[3]! - b[1]! + 1];
+    const found = rectOf(box);
+    const markedRect = rectOf(marked);
+    return { ids, ...(found ? { box: found } : {}), ...(markedRect ? { marked: markedRect } : {}) };
   }
 
   /** State for offscreen work inside `rect` (viewport-relative pixels). */
@@ -269,19 +293,22 @@ export class CSGFrame {
    * depth inside the frustum is bit-identical to the caller's clipped rasterisation
    * and EQUAL shading matches), then clamped — emulated, or by EXT_depth_clamp —
    * for the clipped-away rest only (the near-plane caps). `cull` picks the faces
-   * drawn: by default the potentially visible ones; inner layers pass others.
+   * drawn: by default the potentially visible ones; inner layers pass others. `within`
+   * (viewport-relative) narrows the product's area to where the ID texture was written.
    */
   transfer(
     items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[],
     matchLayerDepth = false,
     cull: (p: Primitive) => RenderStateChange['cull'] = potentiallyVisibleCull,
+    within: Rect = this.area,
   ): void {
     if (items.length === 0) return;
     const { gl } = this;
     this.bindMain();
     // Inside the product's area only: outside it the ID texture still holds an earlier call's IDs. Within the caller's scissor box, if any.
     const [vx, vy] = this.viewport;
-    const area: Rect = [this.area[0] + vx, this.area[1] + vy, this.area[2], this.area[3]];
+    const [ax, ay, aw, ah] = intersectRects([this.area, within], Number.MAX_SAFE_INTEGER, Number.MAX_SAFE_INTEGER);
+    const area: Rect = [ax + vx, ay + vy, aw, ah];
     const caller = this.state.current.scissor;
     const box = caller.enabled
       ? intersectRects([area, caller.box], Number.MAX_SAFE_INTEGER, Number.MAX_SAFE_INTEGER)

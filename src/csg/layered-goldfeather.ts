@@ -48,13 +48,21 @@ export function renderLayeredGoldfeather(
     candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])),
     candidates.map((p) => (behind?.surfaces === 'all' ? 2 : 1) * p.convexity),
   );
+  const reachOf = new Map(candidates.map((p, i) => [p, reach[i]!]));
   const idOf = (p: Primitive) => primitiveId(primitives.indexOf(p));
   const cull = behind ? layerCull(behind.surfaces) : potentiallyVisibleCull;
   const parity = behind ? countParityOnSurfaces : countParity;
 
+  // Where reading the ID texture back costs no more than a query's finish (a context that answers queries at once),
+  // each layer is read twice: after extraction, so parity, kill and the next layer keep to the pixels the layer
+  // holds (a pixel with l + 2 fragments has l + 1) and an empty layer ends the loop; after the kill, so the
+  // transfer draws only the primitives still named (OpenCSG's Concave: 19 of 31 transfer draws).
+  const readBack = frame.capabilities.synchronousOcclusionQueries;
+  let region: Rect = productRect;
   for (let layer = 0; layer < layers; layer++) {
+    const drawn = candidates.filter((p) => rectsOverlap(rectOf(p), region));
     frame.bindOffscreen();
-    frame.state.push(frame.offscreenState(productRect));
+    frame.state.push(frame.offscreenState(region));
     frame.clearIds();
     frame.clearDepthStencil(1, 0);
     // The layer: the fragment that finds the stencil count equal to `layer` wins.
@@ -65,7 +73,7 @@ export function renderLayeredGoldfeather(
     });
     let empty = false;
     const extract = () => {
-      for (const p of candidates) {
+      for (const p of drawn) {
         const id = idOf(p).map((b) => b / 255) as [number, number, number, number];
         frame.state.push({ cull: cull(p) });
         if (behind) frame.drawSurfaceBehind(p, id, behind.depth);
@@ -76,14 +84,34 @@ export function renderLayeredGoldfeather(
     if (probe) empty = probe(extract) === false;
     else extract();
     frame.state.pop();
-    if (empty) {
+    let next: Rect | undefined = region;
+    let box: Rect | undefined = region;
+    if (readBack && !empty) {
+      // The extraction left each pixel's fragment count in the stencil: mark where a next layer has fragments.
+      frame.state.push({
+        depth: { test: false },
+        colorMask: [false, false, false, true],
+        cull: { enabled: false },
+        stencil: { test: true, func: ['less', layer + 1, 0xff], op: ['keep', 'keep', 'keep'] },
+      });
+      frame.drawQuad([0, 0, 0, 1]);
+      frame.state.pop();
+      ({ box, marked: next } = frame.idsIn(region));
+    }
+    if (empty || !box) {
       frame.state.pop();
       break;
     }
     stats.layers++;
+    frame.bindOffscreen();
+    frame.state.push({ scissor: { enabled: true, box } });
 
-    for (let batch = 0; batch < primitives.length; batch += parityBits) {
-      const qs = primitives.slice(batch, batch + parityBits);
+    // A subtracted primitive away from the layer's pixels leaves its parity bit clear there, as required.
+    const counted = readBack
+      ? primitives.filter((p) => p.operation === 'intersection' || rectsOverlap(rectOf(p), box))
+      : primitives;
+    for (let batch = 0; batch < counted.length; batch += parityBits) {
+      const qs = counted.slice(batch, batch + parityBits);
       frame.clearStencil();
       const { expected, used } = parity(frame, qs, stats);
       frame.state.push({
@@ -96,14 +124,21 @@ export function renderLayeredGoldfeather(
       frame.state.pop();
     }
     frame.state.pop();
-    frame.transfer(
-      candidates
-        .filter((_, i) => layer < reach[i]!)
-        .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
-      true,
-      cull,
-    );
-    stats.transfers++;
+    frame.state.pop();
+    const visible = readBack ? frame.idsIn(box) : undefined;
+    if (!visible || visible.box) {
+      frame.transfer(
+        drawn
+          .filter((p) => layer < reachOf.get(p)! && (!visible || visible.ids.has(primitives.indexOf(p) + 1)))
+          .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
+        true,
+        cull,
+        visible?.box ?? box,
+      );
+      stats.transfers++;
+    }
+    if (!next) break;
+    region = next;
   }
   return stats;
 }

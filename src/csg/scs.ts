@@ -182,7 +182,7 @@ export function renderSCS(
   frame.state.pop();
 
   // Many primitives: read which IDs the texture holds and transfer only those (OpenCSG's Cuberack: 35 of 344).
-  const present = subtracted.length >= presentIdsReadFrom ? frame.presentIds(productRect) : undefined;
+  const present = subtracted.length >= presentIdsReadFrom ? frame.idsIn(productRect).ids : undefined;
   const idNumber = (p: Primitive) => primitives.indexOf(p) + 1;
   frame.transfer(
     [...intersected, ...subtracted]
