@@ -35,7 +35,12 @@ interface Workspace {
   target: RenderTarget;
   maxTarget?: RenderTarget;
   blockTarget?: RenderTarget;
+  /** The ID texture read back by {@link CSGFrame.idsIn}, kept between calls. */
+  readback?: Uint8Array;
 }
+
+const zeroStencil = new Int32Array([0]);
+const zeroColor = new Float32Array([0, 0, 0, 0]);
 
 const workspaces = new WeakMap<ResourceOwner, Workspace>();
 const quadVaos = new WeakMap<ResourceOwner, GpuVertexArray>();
@@ -223,14 +228,14 @@ export class CSGFrame {
   /** Clears the stencil bits of the bound target inside the current scissor box. */
   clearStencil(): void {
     this.state.push({ stencil: { writeMask: 0xff } });
-    this.gl.clearBufferiv(this.gl.STENCIL, 0, new Int32Array([0]));
+    this.gl.clearBufferiv(this.gl.STENCIL, 0, zeroStencil);
     this.state.pop();
   }
 
   /** Clears the ID texture to "nothing visible" inside the current scissor box. */
   clearIds(): void {
     this.state.push({ colorMask: [true, true, true, true] });
-    this.gl.clearBufferfv(this.gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
+    this.gl.clearBufferfv(this.gl.COLOR, 0, zeroColor);
     this.state.pop();
   }
 
@@ -245,32 +250,48 @@ export class CSGFrame {
   idsIn(rect: Rect): { ids: Set<number>; box?: Rect; marked?: Rect } {
     const { gl } = this;
     const [x, y, w, h] = rect;
-    const pixels = new Uint8Array(w * h * 4);
+    const ws = this.workspace;
+    if (!ws.readback || ws.readback.length < w * h * 4) ws.readback = new Uint8Array(w * h * 4);
+    const pixels = ws.readback.subarray(0, w * h * 4);
     this.bindOffscreen();
     gl.readPixels(x, y, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    // One 32-bit word per texel, R in the low byte on the little-endian machines WebGL runs on; a run of one ID is added once.
+    const words = new Uint32Array(pixels.buffer, 0, w * h);
     const ids = new Set<number>();
-    const box = [w, h, -1, -1];
-    const marked = [w, h, -1, -1];
-    const grow = (b: number[], col: number, row: number) => {
-      if (col < b[0]!) b[0] = col;
-      if (col > b[2]!) b[2] = col;
-      if (row < b[1]!) b[1] = row;
-      b[3] = row;
-    };
+    let last = 0;
+    let bx0 = w,
+      bx1 = -1,
+      by0 = -1,
+      by1 = -1,
+      mx0 = w,
+      mx1 = -1,
+      my0 = -1,
+      my1 = -1;
     for (let row = 0, i = 0; row < h; row++) {
-      for (let col = 0; col < w; col++, i += 4) {
-        const id = pixels[i]! | (pixels[i + 1]! << 8) | (pixels[i + 2]! << 16);
+      for (let col = 0; col < w; col++, i++) {
+        const word = words[i]!;
+        if (word === 0) continue;
+        const id = word & 0xffffff;
         if (id !== 0) {
-          ids.add(id);
-          grow(box, col, row);
+          if (id !== last) {
+            ids.add(id);
+            last = id;
+          }
+          if (col < bx0) bx0 = col;
+          if (col > bx1) bx1 = col;
+          if (by0 < 0) by0 = row;
+          by1 = row;
         }
-        if (pixels[i + 3] !== 0) grow(marked, col, row);
+        if (word >>> 24 !== 0) {
+          if (col < mx0) mx0 = col;
+          if (col > mx1) mx1 = col;
+          if (my0 < 0) my0 = row;
+          my1 = row;
+        }
       }
     }
-    const rectOf = (b: number[]): Rect | undefined =>
-      b[2]! < 0 ? undefined : [x + b[0]!, y + b[1]!, b[2]! - b[0]! + 1, b[3]! - b[1]! + 1];
-    const found = rectOf(box);
-    const markedRect = rectOf(marked);
+    const found: Rect | undefined = bx1 < 0 ? undefined : [x + bx0, y + by0, bx1 - bx0 + 1, by1 - by0 + 1];
+    const markedRect: Rect | undefined = mx1 < 0 ? undefined : [x + mx0, y + my0, mx1 - mx0 + 1, my1 - my0 + 1];
     return { ids, ...(found ? { box: found } : {}), ...(markedRect ? { marked: markedRect } : {}) };
   }
 
