@@ -7,7 +7,11 @@
  * writes ms/frame medians, what ran, draws, and per scene how far each `auto` is from
  * the best setting, beside OpenCSG's best from that directory's README (a run on
  * another occasion: compare ratios, not absolute times), and the error of the last
- * timed image against the ray-traced CSG depth (test/csg-reference.ts).
+ * timed image against the ray-traced CSG depth (test/csg-reference.ts). With
+ * `backend: 'chromium'` the same scenes and settings run in Chromium instead
+ * (bench/csg-page.ts), every frame in its own animation frame, so occlusion-query
+ * answers of earlier identical frames can arrive; it also counts the frames counted
+ * by a saturated stencil and lists the draws of every frame.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
@@ -16,7 +20,9 @@ import type { CSGOptions } from '../src/csg/index.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { csgSettings, gpuPrimitives, releasePrimitives, type CSGSetting } from '../test/csg-fixtures.js';
 import { compare, unionReference } from '../test/csg-reference.js';
-import { loadOpenCSGScenes } from '../test/opencsg-scene-data.js';
+import { loadOpenCSGScenes, toDataScene } from '../test/opencsg-scene-data.js';
+import { openBenchPage } from './bench-page.js';
+import type { CsgDataRequest, CsgDataResult } from './csg-page.js';
 import { csgFrame } from './csg-scenes.js';
 import { summarize, timeFrames } from './frame-timer.js';
 
@@ -68,17 +74,26 @@ export interface CsgExactRun {
   /** Largest window-depth error where both cover. */
   readonly maxDepthError: number;
   readonly reason: string;
+  /** Chromium: frames (warm-up included) counted by stencil that saturated at 255, and the draws of each frame. */
+  readonly saturatedFrames?: number;
+  readonly frameDraws?: readonly number[];
 }
 
 function isConvexOnly(options: CSGOptions): boolean {
   return options.algorithm === 'scs' || options.goldfeatherVariant === 'per-primitive';
 }
 
-/** Runs the benchmark and writes bench/results/csg-exact.{json,md}. */
-export function writeCsgExactBench(
+/** Runs the benchmark and writes bench/results/csg-exact.{json,md} (Chromium: csg-exact-chromium.{json,md}). */
+export async function writeCsgExactBench(
   dir: string,
-  options: { file: string; quick: boolean; scenes?: readonly string[]; log: (line: string) => void },
-): string[] {
+  options: {
+    file: string;
+    quick: boolean;
+    scenes?: readonly string[];
+    backend?: 'node' | 'chromium';
+    log: (line: string) => void;
+  },
+): Promise<string[]> {
   const { scenes, cameras } = loadOpenCSGScenes(options.file);
   const size = 512;
   const device = createHeadlessDevice(size, size);
@@ -87,6 +102,8 @@ export function writeCsgExactBench(
   const runs: CsgExactRun[] = [];
   const skipped: string[] = [];
   const started = performance.now();
+  const browser = options.backend === 'chromium' ? await openBenchPage('csg-page', 'csgBench') : undefined;
+  const renderer = browser ? await browser.page.evaluate((n) => window.csgBench.open(n), size) : 'headless-gl';
   const cameraNames = options.quick ? ['outside_rot0'] : ['outside_rot0', 'outside_rot30'];
   try {
     for (const [scene, products] of scenes) {
@@ -96,7 +113,8 @@ export function writeCsgExactBench(
         const cam = cameras.get(cameraName)!;
         const ref = unionReference(products, cam, size, size);
         options.log(`csg-exact ${scene} ${cameraName}: reference traced in ${(ref.ms / 1000).toFixed(1)} s`);
-        const gpu = products.map((p) => gpuPrimitives(device, p, cam));
+        const gpu = browser ? [] : products.map((p) => gpuPrimitives(device, p, cam));
+        const data = browser ? toDataScene(`${scene} ${cameraName}`, products, cam, false) : undefined;
         try {
           for (const s of settings) {
             if (concave && isConvexOnly(s.options)) continue;
@@ -105,13 +123,35 @@ export function writeCsgExactBench(
               skipped.push(`${scene} ${cameraName} ${s.label}: ${skip}`);
               continue;
             }
-            const { frame, figures } = frameOf(gpu, s.options);
-            // One untimed frame compiles and measures; a frame over 2 s is timed once more only.
-            const first = timeFrames(frame, 1)[0]!;
-            const count = first > 2000 ? 1 : options.quick ? 3 : 7;
-            const sum = summarize(timeFrames(frame, count));
-            const f = figures();
-            const error = compare(device.readPixels(), ref);
+            let samples: number[];
+            let f: ReturnType<ReturnType<typeof frameOf>['figures']>;
+            let image: Uint8Array;
+            let chromium: { saturatedFrames: number; frameDraws: readonly number[] } | undefined;
+            if (browser && data) {
+              const request: CsgDataRequest = {
+                scene: data,
+                options: s.options,
+                warmup: 1,
+                frames: options.quick ? 3 : scene === 'Cuberack' ? 5 : 7,
+              };
+              const r = JSON.parse(
+                await browser.page.evaluate(async (q) => JSON.stringify(await window.csgBench.timeData(q)), request),
+              ) as CsgDataResult;
+              samples = r.samples;
+              f = r.figures;
+              image = new Uint8Array(Buffer.from(r.image, 'base64'));
+              chromium = { saturatedFrames: r.saturated, frameDraws: r.frameDraws };
+            } else {
+              const { frame, figures } = frameOf(gpu, s.options);
+              // One untimed frame compiles and measures; a frame over 2 s is timed once more only.
+              const first = timeFrames(frame, 1)[0]!;
+              const count = first > 2000 ? 1 : options.quick ? 3 : 7;
+              samples = timeFrames(frame, count);
+              f = figures();
+              image = device.readPixels();
+            }
+            const sum = summarize(samples);
+            const error = compare(image, ref);
             const run: CsgExactRun = {
               scene,
               camera: cameraName,
@@ -125,10 +165,11 @@ export function writeCsgExactBench(
               mismatch: error.mismatch,
               maxDepthError: error.maxDepthError,
               reason: f.reason,
+              ...chromium,
             };
             runs.push(run);
             options.log(
-              `csg-exact ${scene} ${cameraName} ${s.label}: ${run.median.toFixed(1)} ms (${run.frames} frames), ran ${run.ran}, ${run.draws} draws, ${run.passes} passes, batches ${run.batches ?? '-'}, mismatch ${(run.mismatch * 100).toFixed(3)} %, depth error ${run.maxDepthError.toExponential(1)}; ${run.reason}`,
+              `csg-exact${browser ? ' chromium' : ''} ${scene} ${cameraName} ${s.label}: ${run.median.toFixed(1)} ms (${run.frames} frames), ${chromium ? `${chromium.saturatedFrames} frame(s) counted by a saturated stencil, draws per frame ${chromium.frameDraws.join('/')}, ` : ''}ran ${run.ran}, ${run.draws} draws, ${run.passes} passes, batches ${run.batches ?? '-'}, mismatch ${(run.mismatch * 100).toFixed(3)} %, depth error ${run.maxDepthError.toExponential(1)}; ${run.reason}`,
             );
           }
         } finally {
@@ -138,14 +179,18 @@ export function writeCsgExactBench(
     }
   } finally {
     device.dispose();
+    await browser?.close();
   }
+  if (browser && browser.problems.length > 0)
+    throw new Error(`the CSG bench page reported: ${browser.problems.join('; ')}`);
   load.push(loadavg()[0]!);
-  const markdown = exactMarkdown(runs, skipped, load, (performance.now() - started) / 1000);
+  const markdown = exactMarkdown(runs, skipped, load, (performance.now() - started) / 1000, renderer);
   options.log(`\n${markdown}`);
   mkdirSync(dir, { recursive: true });
+  const base = browser ? 'csg-exact-chromium' : 'csg-exact';
   const files: [string, string][] = [
-    ['csg-exact.json', `${JSON.stringify({ size, load, runs, skipped }, null, 2)}\n`],
-    ['csg-exact.md', `${markdown}\n`],
+    [`${base}.json`, `${JSON.stringify({ size, renderer, load, runs, skipped }, null, 2)}\n`],
+    [`${base}.md`, `${markdown}\n`],
   ];
   for (const [file, text] of files) writeFileSync(join(dir, file), text);
   return files.map(([file]) => join(dir, file));
@@ -156,9 +201,10 @@ function exactMarkdown(
   skipped: readonly string[],
   load: number[],
   seconds: number,
+  renderer: string,
 ): string {
   const lines = [
-    `# OpenCSG's exact scenes on headless-gl, 512² (load ${load.map((l) => l.toFixed(1)).join(' → ')}, ${seconds.toFixed(0)} s)`,
+    `# OpenCSG's exact scenes on ${renderer}, 512² (load ${load.map((l) => l.toFixed(1)).join(' → ')}, ${seconds.toFixed(0)} s)`,
     '',
     '| scene | camera | best setting | best ms | auto | auto+stencil | auto+OQ | OpenCSG best ms (another run) | best / OpenCSG |',
     '| --- | --- | --- | --- | --- | --- | --- | --- | --- |',

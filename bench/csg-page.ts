@@ -6,9 +6,10 @@
  * Occlusion-query settings are timed one frame per animation frame, where the
  * answers of earlier identical frames have arrived (in one task they never do).
  */
+import type { CSGOptions } from '../src/csg/index.js';
 import { createBrowserDevice } from '../src/gl/browser-context.js';
 import type { GLDevice } from '../src/gl/device.js';
-import { gpuPrimitives, releasePrimitives } from '../test/csg-fixtures.js';
+import { dataScenePrimitives, gpuPrimitives, releasePrimitives, type DataScene } from '../test/csg-fixtures.js';
 import { toBase64 } from '../test/csg-harness.js';
 import { timeFrames } from './frame-timer.js';
 import { footprintOptimisations } from '../src/csg/primitive-batches.js';
@@ -39,6 +40,25 @@ export interface CsgGainRequest {
   blocks: number;
 }
 
+/** A scene sent as data (OpenCSG's exact scenes) × options, every frame in its own animation frame. */
+export interface CsgDataRequest {
+  scene: DataScene;
+  options: CSGOptions;
+  warmup: number;
+  frames: number;
+}
+
+/** Frame times, the last frame's image and figures, and every frame's draws (warm-up included) and report reasons. */
+export interface CsgDataResult {
+  samples: number[];
+  image: string;
+  figures: CsgFrameFigures;
+  /** Draws of each frame, the warm-up's first. */
+  frameDraws: number[];
+  /** Frames counted by stencil that saturated at 255. */
+  saturated: number;
+}
+
 /** Frame times with the footprint optimisations off and on, and the figures of each. */
 export interface CsgGainResult {
   samples: { off: number[]; on: number[] };
@@ -52,6 +72,7 @@ declare global {
       open(size: number): string;
       time(request: CsgPageRequest): Promise<CsgPageResult>;
       gain(request: CsgGainRequest): Promise<CsgGainResult>;
+      timeData(request: CsgDataRequest): Promise<CsgDataResult>;
     };
   }
 }
@@ -98,6 +119,30 @@ window.csgBench = {
     const image = toBase64(device.readPixels());
     for (const p of gpu) releasePrimitives(device.gl, p);
     return { samples, image, figures: figures(), acrossFrames };
+  },
+  async timeData(request) {
+    if (!device || !prepare) throw new Error('csgBench.open first');
+    const camera = { viewProjection: new Float64Array(request.scene.viewProjection) };
+    const gpu = dataScenePrimitives(request.scene).map((p) => gpuPrimitives(device!, p, camera));
+    const { frame, figures } = prepare(gpu, request.options);
+    // Every setting one frame per animation frame: occlusion-query answers (asked for, or auto's default in
+    // browsers) arrive frames late; two extra warm-up frames let them.
+    const samples: number[] = [];
+    const frameDraws: number[] = [];
+    let saturated = 0;
+    const total = request.warmup + 2 + request.frames;
+    for (let i = 0; i < total; i++) {
+      await nextFrame();
+      const ms = timeFrames(frame, 1)[0]!;
+      if (i >= total - request.frames) samples.push(ms);
+      const f = figures();
+      frameDraws.push(f.draws);
+      // Counted by stencil in this frame and saturated (a reused schedule repeats the first frame's reason, not its count).
+      if (f.depthComplexity === 'stencil' && f.k === 255) saturated++;
+    }
+    const image = toBase64(device.readPixels());
+    for (const p of gpu) releasePrimitives(device.gl, p);
+    return { samples, image, figures: figures(), frameDraws, saturated };
   },
   async gain(request) {
     if (!device || !prepare) throw new Error('csgBench.open first');

@@ -18,7 +18,8 @@
  * (bench/culling-bench.ts: a 10 000-object walkthrough with culling off, on, and on with the bounds
  * hierarchy) and writes bench/results/culling.{json,md}; --csg-exact runs only OpenCSG's exact scenes on
  * headless-gl (bench/csg-exact-bench.ts; --opencsg-scenes FILE, default ../shared/benchmarks/opencsg-scenes/scenes.json,
- * --scene NAME to pick scenes) and writes bench/results/csg-exact.{json,md}; --profile runs only the A/B profile (bench/profile-bench.ts:
+ * --scene NAME to pick scenes, --backend chromium to time them in Chromium instead) and writes
+ * bench/results/csg-exact.{json,md} (Chromium: csg-exact-chromium.{json,md}); --profile runs only the A/B profile (bench/profile-bench.ts:
  * the raw loop with each suspect of effectgraph's frame switched on alone) and writes bench/results/profile.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
@@ -76,18 +77,22 @@ const { values: flags } = parseArgs({
 
 const log = (line: string) => console.log(`[bench] ${line}`);
 
-// OpenCSG's exact scenes on headless-gl alone (bench/csg-exact-bench.ts); its scenes are named as in their data.
+// OpenCSG's exact scenes on headless-gl, or in Chromium with --backend chromium (bench/csg-exact-bench.ts); its scenes are named as in their data.
 if (flags['csg-exact']) {
   const file =
     flags['opencsg-scenes'] ??
     join(dirname(fileURLToPath(import.meta.url)), '..', '..', 'shared', 'benchmarks', 'opencsg-scenes', 'scenes.json');
-  const files = writeCsgExactBench(resultsDir, {
-    file,
-    quick: flags.quick,
-    ...(flags.scene ? { scenes: flags.scene } : {}),
-    log,
-  });
-  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  for (const backend of (flags.backend ?? ['node']) as Backend[]) {
+    if (!backendNames.includes(backend)) throw new Error(`unknown --backend "${backend}"; use node or chromium`);
+    const files = await writeCsgExactBench(resultsDir, {
+      file,
+      quick: flags.quick,
+      ...(flags.scene ? { scenes: flags.scene } : {}),
+      backend,
+      log,
+    });
+    log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  }
   process.exit(0);
 }
 const scenes = flags.scene ?? [...benchScenes.keys()];

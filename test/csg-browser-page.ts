@@ -6,33 +6,17 @@
  * tests, and hands back both images of every frame. Frames are rendered one per
  * animation frame, so occlusion-query results of earlier frames can arrive.
  */
-import type { CSGOperation, CSGOptions, CSGReport } from '../src/csg/index.js';
+import type { CSGOptions, CSGReport } from '../src/csg/index.js';
 import {
+  dataScenePrimitives,
   gpuPrimitives,
   opencsgCases,
   releasePrimitives,
   turned,
+  type DataScene,
   type OpenCSGCaseName,
-  type ScenePrimitive,
 } from './csg-fixtures.js';
 import { CSGHarness, toBase64 } from './csg-harness.js';
-
-/** A scene sent as data (OpenCSG's exact scenes, read from files in Node), seen by one fixed camera. */
-export interface DataScene {
-  /** Names the scene and its view in logs and the reference cache. */
-  readonly name: string;
-  readonly products: readonly (readonly {
-    readonly name: string;
-    /** The mesh's float32 positions, base64. */
-    readonly positions: string;
-    readonly model: readonly number[];
-    readonly operation: CSGOperation;
-    readonly convexity: number;
-  }[])[];
-  readonly viewProjection: readonly number[];
-  /** The camera's near plane cuts primitives (the Node side checks for native clamping). */
-  readonly nearCut?: boolean;
-}
 
 /** A scene of the comparison by name (or as data), a setting, and how many frames with what motion. */
 export interface BrowserCase {
@@ -91,7 +75,7 @@ window.csgReference = {
     const h = harness(c.size ?? 160);
     const data = typeof c.scene === 'string' ? undefined : c.scene;
     const named = typeof c.scene === 'string' ? opencsgCases[c.scene] : undefined;
-    const products = data ? fromData(data) : named!.products();
+    const products = data ? dataScenePrimitives(data) : named!.products();
     const frames: BrowserFrame[] = [];
     for (let f = 0; f < (c.frames ?? 1); f++) {
       await nextFrame();
@@ -112,25 +96,3 @@ window.csgReference = {
     return { frames, error: h.gl.getError() };
   },
 };
-
-/** The scene primitives of a data scene (its meshes decoded once per product list). */
-function fromData(data: DataScene): ScenePrimitive[][] {
-  const meshes = new Map<string, { positions: Float32Array }>();
-  const mesh = (base64: string) => {
-    let m = meshes.get(base64);
-    if (!m) {
-      const bytes = Uint8Array.from(atob(base64), (ch) => ch.charCodeAt(0));
-      meshes.set(base64, (m = { positions: new Float32Array(bytes.buffer) }));
-    }
-    return m;
-  };
-  return data.products.map((product) =>
-    product.map((p) => ({
-      name: p.name,
-      mesh: mesh(p.positions),
-      model: new Float32Array(p.model),
-      operation: p.operation,
-      convexity: p.convexity,
-    })),
-  );
-}

@@ -17,7 +17,7 @@ import type { Page } from 'puppeteer-core';
 import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/static-server.mjs';
 import type { CSGReport } from '../src/csg/index.js';
-import type { BrowserCase, BrowserResult, DataScene } from './csg-browser-page.js';
+import type { BrowserCase, BrowserResult } from './csg-browser-page.js';
 import {
   csgSettings,
   matrixSize,
@@ -25,10 +25,11 @@ import {
   settingApplies,
   turned,
   type Camera,
+  type DataScene,
   type OpenCSGCaseName,
   type ScenePrimitive,
 } from './csg-fixtures.js';
-import { loadOpenCSGScenes, sceneExtract } from './opencsg-scene-data.js';
+import { loadOpenCSGScenes, sceneExtract, toDataScene } from './opencsg-scene-data.js';
 import {
   assertCheck,
   compare,
@@ -47,26 +48,7 @@ const exactScenes = new Map<string, { products: ScenePrimitive[][]; camera: Came
 /** `name` of {@link exactScenes} as the page receives it. */
 function dataScene(name: string, nearCut: boolean): DataScene {
   const { products, camera } = exactScenes.get(name)!;
-  const base64 = new Map<Float32Array, string>();
-  const encode = (positions: Float32Array) =>
-    base64.get(positions) ??
-    base64
-      .set(positions, Buffer.from(positions.buffer, positions.byteOffset, positions.byteLength).toString('base64'))
-      .get(positions)!;
-  return {
-    name,
-    nearCut,
-    products: products.map((product) =>
-      product.map((p) => ({
-        name: p.name,
-        positions: encode(p.mesh.positions),
-        model: Array.from(p.model),
-        operation: p.operation,
-        convexity: p.convexity ?? 1,
-      })),
-    ),
-    viewProjection: Array.from(camera.viewProjection),
-  };
+  return toDataScene(name, products, camera, nearCut);
 }
 let server: { url: string; close(): Promise<void> };
 let chromium: RunningChromium;

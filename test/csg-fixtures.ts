@@ -85,6 +85,45 @@ export interface ScenePrimitive {
   convexity?: number;
 }
 
+/** A scene sent as data (OpenCSG's exact scenes, read from files in Node) to a browser page, seen by one fixed camera. */
+export interface DataScene {
+  /** Names the scene and its view in logs and the reference cache. */
+  readonly name: string;
+  readonly products: readonly (readonly {
+    readonly name: string;
+    /** The mesh's float32 positions, base64. */
+    readonly positions: string;
+    readonly model: readonly number[];
+    readonly operation: CSGOperation;
+    readonly convexity: number;
+  }[])[];
+  readonly viewProjection: readonly number[];
+  /** The camera's near plane cuts primitives (the Node side checks for native clamping). */
+  readonly nearCut?: boolean;
+}
+
+/** The scene primitives of a data scene (its meshes decoded once per product list). */
+export function dataScenePrimitives(data: DataScene): ScenePrimitive[][] {
+  const meshes = new Map<string, { positions: Float32Array }>();
+  const mesh = (base64: string) => {
+    let m = meshes.get(base64);
+    if (!m) {
+      const bytes = Uint8Array.from(atob(base64), (ch) => ch.charCodeAt(0));
+      meshes.set(base64, (m = { positions: new Float32Array(bytes.buffer) }));
+    }
+    return m;
+  };
+  return data.products.map((product) =>
+    product.map((p) => ({
+      name: p.name,
+      mesh: mesh(p.positions),
+      model: new Float32Array(p.model),
+      operation: p.operation,
+      convexity: p.convexity,
+    })),
+  );
+}
+
 export function modelMatrix(
   translate: [number, number, number],
   scale: [number, number, number],

@@ -9,7 +9,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { mat4 } from 'gl-matrix';
 import { PerspectiveCamera } from '../src/scene/camera.js';
-import type { Camera, Mesh, ScenePrimitive } from './csg-fixtures.js';
+import type { Camera, DataScene, Mesh, ScenePrimitive } from './csg-fixtures.js';
 
 /** The extract of the scene data kept in the repository. */
 export const sceneExtract = join(import.meta.dirname, 'opencsg-scenes', 'scenes.json');
@@ -118,4 +118,33 @@ function cameraOf(c: CameraData, file: string): Camera {
   const off = Math.max(...Array.from(ours, (v, i) => Math.abs(v - viewProjection[i]!) / (1 + Math.abs(v))));
   if (off > 1e-5) throw new Error(`${file}: camera ${c.name} differs from its recorded matrices by ${off}`);
   return { view, viewProjection, near, far };
+}
+
+/** `products` seen by `camera` as data for a browser page (each mesh encoded once). */
+export function toDataScene(
+  name: string,
+  products: readonly (readonly ScenePrimitive[])[],
+  camera: Pick<Camera, 'viewProjection'>,
+  nearCut: boolean,
+): DataScene {
+  const base64 = new Map<Float32Array, string>();
+  const encode = (positions: Float32Array) =>
+    base64.get(positions) ??
+    base64
+      .set(positions, Buffer.from(positions.buffer, positions.byteOffset, positions.byteLength).toString('base64'))
+      .get(positions)!;
+  return {
+    name,
+    nearCut,
+    products: products.map((product) =>
+      product.map((p) => ({
+        name: p.name,
+        positions: encode(p.mesh.positions),
+        model: Array.from(p.model),
+        operation: p.operation,
+        convexity: p.convexity ?? 1,
+      })),
+    ),
+    viewProjection: Array.from(camera.viewProjection),
+  };
 }
