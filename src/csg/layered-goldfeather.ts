@@ -54,9 +54,9 @@ export function renderLayeredGoldfeather(
   const parity = behind ? countParityOnSurfaces : countParity;
 
   // Where reading the ID texture back costs no more than a query's finish (a context that answers queries at once),
-  // each layer is read twice: after extraction, so parity, kill and the next layer keep to the pixels the layer
-  // holds (a pixel with l + 2 fragments has l + 1) and an empty layer ends the loop; after the kill, so the
-  // transfer draws only the primitives still named (OpenCSG's Concave: 19 of 31 transfer draws).
+  // each layer is read once, after the kill: the transfer draws only the primitives still named, inside their box
+  // (OpenCSG's Concave: 19 of 31 transfer draws), and the next layer keeps to the box of the pixels where one has
+  // fragments (a pixel with l + 2 fragments has l + 1), or the loop ends without extracting an empty layer.
   const readBack = frame.capabilities.synchronousOcclusionQueries;
   let region: Rect = productRect;
   for (let layer = 0; layer < layers; layer++) {
@@ -84,9 +84,11 @@ export function renderLayeredGoldfeather(
     if (probe) empty = probe(extract) === false;
     else extract();
     frame.state.pop();
-    let next: Rect | undefined = region;
-    let box: Rect | undefined = region;
-    if (readBack && !empty) {
+    if (empty) {
+      frame.state.pop();
+      break;
+    }
+    if (readBack) {
       // The extraction left each pixel's fragment count in the stencil: mark where a next layer has fragments.
       frame.state.push({
         depth: { test: false },
@@ -96,27 +98,21 @@ export function renderLayeredGoldfeather(
       });
       frame.drawQuad([0, 0, 0, 1]);
       frame.state.pop();
-      ({ box, marked: next } = frame.idsIn(region));
-    }
-    if (empty || !box) {
-      frame.state.pop();
-      break;
     }
     stats.layers++;
-    frame.bindOffscreen();
-    frame.state.push({ scissor: { enabled: true, box } });
 
     // A subtracted primitive away from the layer's pixels leaves its parity bit clear there, as required.
     const counted = readBack
-      ? primitives.filter((p) => p.operation === 'intersection' || rectsOverlap(rectOf(p), box))
+      ? primitives.filter((p) => p.operation === 'intersection' || rectsOverlap(rectOf(p), region))
       : primitives;
     for (let batch = 0; batch < counted.length; batch += parityBits) {
       const qs = counted.slice(batch, batch + parityBits);
       frame.clearStencil();
       const { expected, used } = parity(frame, qs, stats);
+      // The kill keeps the alpha byte: the marks of the next layer.
       frame.state.push({
         depth: { test: false },
-        colorMask: [true, true, true, true],
+        colorMask: [true, true, true, false],
         cull: { enabled: false },
         stencil: { test: true, func: ['notequal', expected, used], op: ['keep', 'keep', 'keep'] },
       });
@@ -124,8 +120,7 @@ export function renderLayeredGoldfeather(
       frame.state.pop();
     }
     frame.state.pop();
-    frame.state.pop();
-    const visible = readBack ? frame.idsIn(box) : undefined;
+    const visible = readBack ? frame.idsIn(region) : undefined;
     if (!visible || visible.box) {
       frame.transfer(
         drawn
@@ -133,12 +128,14 @@ export function renderLayeredGoldfeather(
           .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
         true,
         cull,
-        visible?.box ?? box,
+        visible?.box ?? region,
       );
       stats.transfers++;
     }
-    if (!next) break;
-    region = next;
+    if (visible) {
+      if (!visible.marked) break;
+      region = visible.marked;
+    }
   }
   return stats;
 }
