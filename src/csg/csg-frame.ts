@@ -35,7 +35,12 @@ interface Workspace {
   target: RenderTarget;
   maxTarget?: RenderTarget;
   blockTarget?: RenderTarget;
+  /** The ID texture read back by {@link CSGFrame.idsIn}, kept between calls. */
+  readback?: Uint8Array;
 }
+
+const zeroStencil = new Int32Array([0]);
+const zeroColor = new Float32Array([0, 0, 0, 0]);
 
 const workspaces = new WeakMap<ResourceOwner, Workspace>();
 const quadVaos = new WeakMap<ResourceOwner, GpuVertexArray>();
@@ -223,31 +228,71 @@ export class CSGFrame {
   /** Clears the stencil bits of the bound target inside the current scissor box. */
   clearStencil(): void {
     this.state.push({ stencil: { writeMask: 0xff } });
-    this.gl.clearBufferiv(this.gl.STENCIL, 0, new Int32Array([0]));
+    this.gl.clearBufferiv(this.gl.STENCIL, 0, zeroStencil);
     this.state.pop();
   }
 
   /** Clears the ID texture to "nothing visible" inside the current scissor box. */
   clearIds(): void {
     this.state.push({ colorMask: [true, true, true, true] });
-    this.gl.clearBufferfv(this.gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
+    this.gl.clearBufferfv(this.gl.COLOR, 0, zeroColor);
     this.state.pop();
   }
 
   /**
-   * The primitive IDs ({@link primitiveId}, RGB) the ID texture holds inside `rect`
-   * (viewport-relative pixels), read back: a transfer need not draw a primitive whose
-   * ID is nowhere. Binds the offscreen target.
+   * The primitive IDs ({@link primitiveId}, RGB; 0, nothing, left out) the ID texture holds
+   * inside `rect` (viewport-relative pixels), read back, and the smallest rectangle holding
+   * all texels that name one (undefined when none does): a transfer need not draw a
+   * primitive whose ID is nowhere, nor touch pixels outside that box. `marked`: the same
+   * for texels whose alpha byte is set (no part of the ID; callers mark pixels in it).
+   * Binds the offscreen target.
    */
-  presentIds(rect: Rect): Set<number> {
+  idsIn(rect: Rect): { ids: Set<number>; box?: Rect; marked?: Rect } {
     const { gl } = this;
     const [x, y, w, h] = rect;
-    const pixels = new Uint8Array(w * h * 4);
+    const ws = this.workspace;
+    if (!ws.readback || ws.readback.length < w * h * 4) ws.readback = new Uint8Array(w * h * 4);
+    const pixels = ws.readback.subarray(0, w * h * 4);
     this.bindOffscreen();
     gl.readPixels(x, y, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    // One 32-bit word per texel, R in the low byte on the little-endian machines WebGL runs on; a run of one ID is added once.
+    const words = new Uint32Array(pixels.buffer, 0, w * h);
     const ids = new Set<number>();
-    for (let i = 0; i < pixels.length; i += 4) ids.add(pixels[i]! | (pixels[i + 1]! << 8) | (pixels[i + 2]! << 16));
-    return ids;
+    let last = 0;
+    let bx0 = w,
+      bx1 = -1,
+      by0 = -1,
+      by1 = -1,
+      mx0 = w,
+      mx1 = -1,
+      my0 = -1,
+      my1 = -1;
+    for (let row = 0, i = 0; row < h; row++) {
+      for (let col = 0; col < w; col++, i++) {
+        const word = words[i]!;
+        if (word === 0) continue;
+        const id = word & 0xffffff;
+        if (id !== 0) {
+          if (id !== last) {
+            ids.add(id);
+            last = id;
+          }
+          if (col < bx0) bx0 = col;
+          if (col > bx1) bx1 = col;
+          if (by0 < 0) by0 = row;
+          by1 = row;
+        }
+        if (word >>> 24 !== 0) {
+          if (col < mx0) mx0 = col;
+          if (col > mx1) mx1 = col;
+          if (my0 < 0) my0 = row;
+          my1 = row;
+        }
+      }
+    }
+    const found: Rect | undefined = bx1 < 0 ? undefined : [x + bx0, y + by0, bx1 - bx0 + 1, by1 - by0 + 1];
+    const markedRect: Rect | undefined = mx1 < 0 ? undefined : [x + mx0, y + my0, mx1 - mx0 + 1, my1 - my0 + 1];
+    return { ids, ...(found ? { box: found } : {}), ...(markedRect ? { marked: markedRect } : {}) };
   }
 
   /** State for offscreen work inside `rect` (viewport-relative pixels). */
@@ -269,19 +314,22 @@ export class CSGFrame {
    * depth inside the frustum is bit-identical to the caller's clipped rasterisation
    * and EQUAL shading matches), then clamped — emulated, or by EXT_depth_clamp —
    * for the clipped-away rest only (the near-plane caps). `cull` picks the faces
-   * drawn: by default the potentially visible ones; inner layers pass others.
+   * drawn: by default the potentially visible ones; inner layers pass others. `within`
+   * (viewport-relative) narrows the product's area to where the ID texture was written.
    */
   transfer(
     items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[],
     matchLayerDepth = false,
     cull: (p: Primitive) => RenderStateChange['cull'] = potentiallyVisibleCull,
+    within: Rect = this.area,
   ): void {
     if (items.length === 0) return;
     const { gl } = this;
     this.bindMain();
     // Inside the product's area only: outside it the ID texture still holds an earlier call's IDs. Within the caller's scissor box, if any.
     const [vx, vy] = this.viewport;
-    const area: Rect = [this.area[0] + vx, this.area[1] + vy, this.area[2], this.area[3]];
+    const [ax, ay, aw, ah] = intersectRects([this.area, within], Number.MAX_SAFE_INTEGER, Number.MAX_SAFE_INTEGER);
+    const area: Rect = [ax + vx, ay + vy, aw, ah];
     const caller = this.state.current.scissor;
     const box = caller.enabled
       ? intersectRects([area, caller.box], Number.MAX_SAFE_INTEGER, Number.MAX_SAFE_INTEGER)

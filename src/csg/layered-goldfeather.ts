@@ -48,13 +48,21 @@ export function renderLayeredGoldfeather(
     candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])),
     candidates.map((p) => (behind?.surfaces === 'all' ? 2 : 1) * p.convexity),
   );
+  const reachOf = new Map(candidates.map((p, i) => [p, reach[i]!]));
   const idOf = (p: Primitive) => primitiveId(primitives.indexOf(p));
   const cull = behind ? layerCull(behind.surfaces) : potentiallyVisibleCull;
   const parity = behind ? countParityOnSurfaces : countParity;
 
+  // Where reading the ID texture back costs no more than a query's finish (a context that answers queries at once),
+  // each layer is read once, after the kill: the transfer draws only the primitives still named, inside their box
+  // (OpenCSG's Concave: 19 of 31 transfer draws), and the next layer keeps to the box of the pixels where one has
+  // fragments (a pixel with l + 2 fragments has l + 1), or the loop ends without extracting an empty layer.
+  const readBack = frame.capabilities.synchronousOcclusionQueries;
+  let region: Rect = productRect;
   for (let layer = 0; layer < layers; layer++) {
+    const drawn = candidates.filter((p) => rectsOverlap(rectOf(p), region));
     frame.bindOffscreen();
-    frame.state.push(frame.offscreenState(productRect));
+    frame.state.push(frame.offscreenState(region));
     frame.clearIds();
     frame.clearDepthStencil(1, 0);
     // The layer: the fragment that finds the stencil count equal to `layer` wins.
@@ -65,7 +73,7 @@ export function renderLayeredGoldfeather(
     });
     let empty = false;
     const extract = () => {
-      for (const p of candidates) {
+      for (const p of drawn) {
         const id = idOf(p).map((b) => b / 255) as [number, number, number, number];
         frame.state.push({ cull: cull(p) });
         if (behind) frame.drawSurfaceBehind(p, id, behind.depth);
@@ -80,15 +88,31 @@ export function renderLayeredGoldfeather(
       frame.state.pop();
       break;
     }
-    stats.layers++;
-
-    for (let batch = 0; batch < primitives.length; batch += parityBits) {
-      const qs = primitives.slice(batch, batch + parityBits);
-      frame.clearStencil();
-      const { expected, used } = parity(frame, qs, stats);
+    if (readBack) {
+      // The extraction left each pixel's fragment count in the stencil: mark where a next layer has fragments.
       frame.state.push({
         depth: { test: false },
-        colorMask: [true, true, true, true],
+        colorMask: [false, false, false, true],
+        cull: { enabled: false },
+        stencil: { test: true, func: ['less', layer + 1, 0xff], op: ['keep', 'keep', 'keep'] },
+      });
+      frame.drawQuad([0, 0, 0, 1]);
+      frame.state.pop();
+    }
+    stats.layers++;
+
+    // A subtracted primitive away from the layer's pixels leaves its parity bit clear there, as required.
+    const counted = readBack
+      ? primitives.filter((p) => p.operation === 'intersection' || rectsOverlap(rectOf(p), region))
+      : primitives;
+    for (let batch = 0; batch < counted.length; batch += parityBits) {
+      const qs = counted.slice(batch, batch + parityBits);
+      frame.clearStencil();
+      const { expected, used } = parity(frame, qs, stats);
+      // The kill keeps the alpha byte: the marks of the next layer.
+      frame.state.push({
+        depth: { test: false },
+        colorMask: [true, true, true, false],
         cull: { enabled: false },
         stencil: { test: true, func: ['notequal', expected, used], op: ['keep', 'keep', 'keep'] },
       });
@@ -96,14 +120,22 @@ export function renderLayeredGoldfeather(
       frame.state.pop();
     }
     frame.state.pop();
-    frame.transfer(
-      candidates
-        .filter((_, i) => layer < reach[i]!)
-        .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
-      true,
-      cull,
-    );
-    stats.transfers++;
+    const visible = readBack ? frame.idsIn(region) : undefined;
+    if (!visible || visible.box) {
+      frame.transfer(
+        drawn
+          .filter((p) => layer < reachOf.get(p)! && (!visible || visible.ids.has(primitives.indexOf(p) + 1)))
+          .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
+        true,
+        cull,
+        visible?.box ?? region,
+      );
+      stats.transfers++;
+    }
+    if (visible) {
+      if (!visible.marked) break;
+      region = visible.marked;
+    }
   }
   return stats;
 }
