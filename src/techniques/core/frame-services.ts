@@ -35,6 +35,30 @@ export interface MirrorView {
   readonly shape: Shape;
   /** The mirror instance's object → world. */
   readonly worldMatrix: ReadonlyMat4;
+  /**
+   * The reflection as drawn so far: the reflection pass writes it and the mirror's
+   * surface pass reads it, so passes that add to the reflection (light passes of the
+   * reflected view) read and write it to run between the two.
+   */
+  readonly reflection: PassResource;
+}
+
+/** A texture mirror's reflected view, rendered into a target of its own before the camera's main pass samples it. */
+export interface TextureMirrorView {
+  /** The full-shading pass that renders the view. */
+  readonly pass: string;
+  /** The reflected camera's view. */
+  readonly view: PassView;
+  /** The mirror whose `Mirrored` shapes the view shows. */
+  readonly mirror: Mirror;
+  /** The mirror's own shape instance, never shown in its view. */
+  readonly shape: Shape;
+  /** The mirror instance's object → world. */
+  readonly worldMatrix: ReadonlyMat4;
+  /** The target the view is drawn into (colour, depth and stencil of its own). */
+  readonly target: RenderTarget;
+  /** The texture the pass writes and the main pass reads: passes that add to the view read and write it. */
+  readonly texture: PassResource;
 }
 
 /** The frame's shared services: caches, shading, the camera's view. */
@@ -56,6 +80,11 @@ export interface FrameServices {
    * lights); the main pass leaves them out.
    */
   readonly claimedLights: Set<Light>;
+  /**
+   * Lights that techniques add in light passes of their own inside a reflected view,
+   * by the name of the full-shading pass that draws the view; that pass leaves them out.
+   */
+  readonly claimedLightsIn: Map<string, Set<Light>>;
   /** Shadow maps of this frame by light, applied in the light's single-light pass to the shapes it shadows. */
   readonly shadowLookups: Map<Light, ShadowMapLookup>;
   /** Shadow maps whose lookup the full-shading passes apply themselves: these lights are not claimed. */
@@ -80,6 +109,8 @@ export interface FrameServices {
    * them too: each with its pass view, stencil region and mirror.
    */
   readonly mirrorViews: MirrorView[];
+  /** The texture mirrors' reflected views of this frame, so shadow volumes can be drawn in them too. */
+  readonly textureMirrorViews: TextureMirrorView[];
   /**
    * Full-shading passes of this frame that render a reflected view (stencil and texture
    * mirrors, cube faces), named by the mirror techniques in `start`: techniques that

@@ -103,11 +103,13 @@ export class SceneEvaluator {
       shade: (item, pass, shading) => shaders.shade(item, pass.declaration.view ?? view, pass, shading),
       items: new DrawItemCollector(view, inspection),
       claimedLights: new Set(),
+      claimedLightsIn: new Map(),
       shadowLookups: new Map(),
       mergedShadows: new Map(),
       reflections: new Map(),
       targets: this.setup.pool,
       mirrorViews: [],
+      textureMirrorViews: [],
       reflectionPasses: [],
       frame: into,
       mergedShadowsOf: (item, claimedLightsExcluded = false) =>

@@ -31,9 +31,9 @@ export function drawShape(
   const opaque = colorWrite?.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
   const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
   if (pass.type === 'full-shading') {
-    // Light passes add claimed lights in the camera's view only: a pass with a view of its own (a reflection) keeps them, with their shadows.
-    const excludedLights = passView ? undefined : services.claimedLights;
-    const merged = services.mergedShadowsOf(item, excludedLights !== undefined);
+    // A pass with a view of its own (a reflection) keeps the camera's claimed lights, with their shadows, but those its own light passes add.
+    const excludedLights = passView ? services.claimedLightsIn.get(pass.name) : services.claimedLights;
+    const merged = services.mergedShadowsOf(item, passView === undefined);
     const shading = {
       opaque,
       ...(excludedLights ? { excludedLights } : {}),

@@ -153,8 +153,9 @@ export class HaloTechnique extends Technique {
       gl.clearBufferfv(gl.DEPTH, 0, new Float32Array([1]));
       return true;
     }
-    const id = v.mirror?.id ?? 0;
-    const region = v.mirror ? pass.stencil(v.mirror.regionName).mask : 0;
+    const allocation = v.mirror ? pass.stencil(v.mirror.regionName) : undefined;
+    const region = allocation?.mask ?? 0;
+    const id = v.mirror && allocation ? v.mirror.id << allocation.shift : 0;
     if (pass.name === v.mark) {
       device.state.push({
         stencil: {

@@ -156,8 +156,9 @@ export class SilhouetteTechnique extends Technique {
     // A mirror of brightness 0 shows no reflection, so nothing in it is outlined.
     if (v.mirror && v.mirror.brightness === 0) return false;
     const { mask } = pass.stencil(v.bit);
-    const region = v.mirror ? pass.stencil(v.mirror.regionName).mask : 0;
-    const id = v.mirror?.id ?? 0;
+    const allocation = v.mirror ? pass.stencil(v.mirror.regionName) : undefined;
+    const region = allocation?.mask ?? 0;
+    const id = v.mirror && allocation ? v.mirror.id << allocation.shift : 0;
     // In a reflection both tests hold at once: the mirror's region, and the mark (or not).
     this.pushed = true;
     this.services.resources.device.state.push(

@@ -22,7 +22,7 @@ import { premultipliedColor } from '../core/pass-view.js';
 import { transformBounds } from '../core/inspection.js';
 import { reflectionCulling } from './culling.js';
 import { facesEye, isPlacedAt, mirrorPlane, reflectedView } from './reflected-view.js';
-import { color, depth, stencil, type PassResource } from '../core/pass-declaration.js';
+import { color, depth, stencil, texture, type PassResource } from '../core/pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 
 /** One mirror shape instance of the frame. */
@@ -104,6 +104,7 @@ export class StencilMirrorTechnique extends Technique {
         return;
       }
       this.passes.set(`mirror:${name}`, { mirror, id, role: 'reflection' });
+      const reflection = texture(`reflection:${name}`);
       this.services.mirrorViews.push({
         name,
         view: reflected,
@@ -114,6 +115,7 @@ export class StencilMirrorTechnique extends Technique {
         brightness: mirror.attribute.brightness,
         shape: mirror.shape,
         worldMatrix: mirror.worldMatrix,
+        reflection,
       });
       this.passes.set(`mirror-surface:${name}`, { mirror, id, role: 'surface' });
       this.services.reflectionPasses.push(`mirror:${name}`);
@@ -122,14 +124,14 @@ export class StencilMirrorTechnique extends Technique {
         type: 'full-shading',
         view: reflected,
         reads: [region],
-        writes: [color('replace'), depth()],
+        writes: [color('replace'), depth(), reflection],
         culling: reflectionCulling(view, reflected, bounds),
         reason: `draws the shapes Mirrored in ${mirror.attribute.label()} with the reflected camera where stencil = ${id}, with an oblique near plane on the mirror`,
       });
       frame.requestPass({
         name: `mirror-surface:${name}`,
         type: 'full-shading',
-        reads: [region],
+        reads: [region, reflection],
         writes: [color('replace'), depth()],
         reason: `draws the mirror's own surface over its reflection (brightness ${mirror.attribute.brightness}) and restores its depth`,
       });
@@ -154,10 +156,10 @@ export class StencilMirrorTechnique extends Technique {
       this.pushed++;
       return true;
     }
-    const { mask } = pass.stencil(STENCIL);
+    const { mask, shift } = pass.stencil(STENCIL);
     const inRegion = {
       test: true,
-      func: ['equal', entry.id, mask] as const,
+      func: ['equal', entry.id << shift, mask] as const,
       op: ['keep', 'keep', 'keep'] as const,
       writeMask: 0,
     };
@@ -246,11 +248,12 @@ export class StencilMirrorTechnique extends Technique {
       const mirror = this.mirrorAt(shape, engine);
       if (mirror) {
         // The whole stencil state, not just the value: another participant may have pushed its own since preparePass.
-        const { mask } = pass.stencil(STENCIL);
+        // The region's bits sit above a shadow-volume counter of a reflected view, which the planner gives the lowest bits.
+        const { mask, shift } = pass.stencil(STENCIL);
         this.services.resources.device.state.push({
           stencil: {
             test: true,
-            func: ['always', this.mirrors.indexOf(mirror) + 1, mask],
+            func: ['always', (this.mirrors.indexOf(mirror) + 1) << shift, mask],
             op: ['keep', 'keep', 'replace'],
             writeMask: mask,
           },

@@ -102,6 +102,15 @@ export class TextureMirrorTechnique extends Technique {
       });
       this.services.reflections.set(mirror.shape, list);
       this.services.reflectionPasses.push(name);
+      this.services.textureMirrorViews.push({
+        pass: name,
+        view: reflected,
+        mirror: mirror.attribute,
+        shape: mirror.shape,
+        worldMatrix: mirror.worldMatrix,
+        target,
+        texture: declared,
+      });
       frame.requestPass({
         name,
         type: 'full-shading',

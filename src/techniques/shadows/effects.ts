@@ -22,6 +22,7 @@ import type { RenderResources } from '../resources/render-resources.js';
 import { ShadowDeclarations, type ShadowedLight, type SkippedShadow } from './declarations.js';
 import { ShadowMapCache } from './map-cache.js';
 import { ShadowMapTechnique } from './map-technique.js';
+import { ReflectedShadowVolumeTechnique } from './reflected-volume-technique.js';
 import { chooseShadowTechnique, mayChooseShadowVolume, type ShadowChoice } from './technique-choice.js';
 import { ShadowVolumeCache } from './volume-cache.js';
 import { ShadowVolumeTechnique } from './volume-technique.js';
@@ -97,7 +98,7 @@ class ShadowEffectDeclarations implements EffectDeclarations {
   evaluate({ camera, stencilBits, facts }: EvaluationContext): EffectEvaluation | null {
     const choices = this.shadows.lights.map((shadow) => ({
       shadow,
-      choice: chooseShadowTechnique(shadow, camera, stencilBits, [...facts.mirrors, ...facts.reflectors]),
+      choice: chooseShadowTechnique(shadow, camera, stencilBits, facts.mirrors, facts.reflectors),
     }));
     this.choices = choices;
     if (choices.length === 0) return null;
@@ -109,6 +110,8 @@ class ShadowEffectDeclarations implements EffectDeclarations {
         for (const { shadow, choice } of choices) {
           if (choice.technique === 'shadow-volume') {
             slots.afterMain.push(new ShadowVolumeTechnique(services, shadow, choice.why));
+            // After the mirror techniques, which name their reflected views when they start.
+            if (slots.reflected) slots.overOpaque.push(new ReflectedShadowVolumeTechnique(services, shadow));
             continue;
           }
           const soft = choice.technique === 'soft-shadow-map';

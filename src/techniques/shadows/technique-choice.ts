@@ -2,7 +2,8 @@
  * Which technique draws a light's shadow: the
  * light's `shadow.technique` when it names one, otherwise shadow volumes where they
  * are exact and affordable — every caster closed, a perspective camera (the volumes
- * need an infinite far plane), stencil bits to count in, no glass among the receivers
+ * need an infinite far plane), stencil bits to count in beside the ids of stencil
+ * mirrors, no environment mirror (its cube faces draw no volumes), no glass among the receivers
  * (glass is shaded after the light passes), no caster deforming (skins and morph
  * targets are posed on the GPU; extracting silhouettes would pose every vertex on the
  * CPU each frame, and a shadow map follows the pose for free), and few enough caster
@@ -33,16 +34,30 @@ export class ShadowTechniqueError extends PassPlanningError {}
 /** Above this many caster triangles `auto` prefers shadow maps: volume fill grows with silhouette complexity. */
 export const AUTO_VOLUME_TRIANGLE_LIMIT = 20000;
 
+/** A mirror of the frame as the choice sees it. */
+export interface MirrorOfFrame {
+  readonly shape: Shape;
+  readonly attribute: Attribute;
+}
+
+/** A planar mirror of the frame: whether it may be drawn with the stencil (not asked for as a texture, not bumped). */
+export interface PlanarMirrorOfFrame extends MirrorOfFrame {
+  readonly attribute: Attribute & { readonly technique: string };
+  readonly bumpmap?: unknown;
+}
+
 /**
  * Chooses the technique for `shadow` seen by `camera` in a frame whose target has
- * `stencilBits` bits and which has `mirrors` (reflections are drawn with other views,
- * which shadow maps serve and shadow volumes, built for the camera's view, do not).
+ * `stencilBits` bits, with planar `mirrors` (volumes are drawn in their reflected views
+ * too; stencil mirrors' ids need bits beside the counter) and environment `reflectors`
+ * (cube faces, which shadow maps serve and shadow volumes do not).
  */
 export function chooseShadowTechnique(
   shadow: ShadowedLight,
   camera: Camera,
   stencilBits: number,
-  mirrors: readonly { readonly shape: Shape; readonly attribute: Attribute }[] = [],
+  mirrors: readonly PlanarMirrorOfFrame[] = [],
+  reflectors: readonly MirrorOfFrame[] = [],
 ): ShadowChoice {
   const { light, casters } = shadow;
   const requested = light.shadow.technique;
@@ -70,11 +85,13 @@ export function chooseShadowTechnique(
           ? `${camera.label()} is orthographic, and shadow volumes need a perspective projection with an infinite far plane`
           : stencilBits < SHADOW_VOLUME_COUNT_BITS
             ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
-            : mirrors.length > 0
-              ? `${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} is drawn with other views (reflected camera, cube faces), and shadow volumes are built for the camera's view only`
-              : glass
-                ? `receiver ${glass.shape.label()} is glass (${glass.glass}), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
-                : undefined;
+            : reflectors.length > 0
+              ? `${reflectors[0]!.attribute.label()} on ${reflectors[0]!.shape.label()} is drawn in the six faces of a cube, and shadow volumes are built for the camera's view and planar reflections only`
+              : stencilIdBits(mirrors) + SHADOW_VOLUME_COUNT_BITS > stencilBits
+                ? `${mirrors.length} planar mirrors (${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} and others) may be drawn with the stencil, whose ids need ${stencilIdBits(mirrors)} stencil bits beside the ${SHADOW_VOLUME_COUNT_BITS} of the volume counter in their reflections, more than the target's ${stencilBits} (mirrors with technique "texture" take none)`
+                : glass
+                  ? `receiver ${glass.shape.label()} is glass (${glass.glass}), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
+                  : undefined;
   if (requested === 'shadow-volume') {
     if (problem)
       throw new ShadowTechniqueError(
@@ -94,6 +111,12 @@ export function chooseShadowTechnique(
     technique: 'shadow-volume',
     why: `auto: exact shadow volumes, the ${casters.length} caster instance${casters.length === 1 ? ' is' : 's are'} closed (${triangles} triangles)`,
   };
+}
+
+/** Stencil bits the ids of the planar mirrors that may be drawn with the stencil take (values 1…n, 0 = none). */
+function stencilIdBits(mirrors: readonly PlanarMirrorOfFrame[]): number {
+  const n = mirrors.filter((m) => m.attribute.technique !== 'texture' && !m.bumpmap).length;
+  return n === 0 ? 0 : Math.ceil(Math.log2(n + 1));
 }
 
 function describeOpenness(t: { openEdges: number; nonManifoldEdges: number; inconsistentEdges: number }): string {

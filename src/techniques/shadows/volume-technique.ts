@@ -13,7 +13,9 @@ import { mat4, vec4 } from 'gl-matrix';
 import type { ShadowRole } from '../../scene/shadow.js';
 import type { Shape } from '../../scene/shape.js';
 import { composeShadowVolumeProgram, shadowVolumeProgramKey } from '../../shaders/shadow-volume-program.js';
+import type { RenderStateChange } from '../../gl/render-state.js';
 import type { Engine } from '../core/engine.js';
+import type { PassView } from '../core/pass-view.js';
 import type { FrameServices } from '../core/frame-services.js';
 import { color, depth, stencil } from '../core/pass-declaration.js';
 import type { ShadowedLight } from './declarations.js';
@@ -24,6 +26,73 @@ import { Technique, type ActivePass, type TechniqueFrame } from '../core/techniq
  * exactly 64 volumes overlap it; the other bits stay free for other techniques.
  */
 export const SHADOW_VOLUME_COUNT_BITS = 6;
+
+/**
+ * The volume pass's state: no colour or depth writes, both faces, z-fail counting into
+ * `countMask` (back faces behind the surface increment, front faces decrement); in a
+ * stencil mirror's reflection only where `region` holds.
+ */
+export function volumeCountState(
+  countMask: number,
+  region: { readonly ref: number; readonly mask: number } = { ref: 0, mask: 0 },
+): RenderStateChange {
+  return {
+    colorMask: [false, false, false, false],
+    depth: { write: false },
+    blend: { enabled: false },
+    cull: { enabled: false },
+    stencil: {
+      test: true,
+      func: region.mask ? ['equal', region.ref, region.mask] : ['always', 0, countMask],
+      writeMask: countMask,
+      opFront: ['keep', 'decr-wrap', 'keep'],
+      opBack: ['keep', 'incr-wrap', 'keep'],
+    },
+  };
+}
+
+/** The light pass's state: the light added where the depth is the visible surface's. */
+export const lightPassState: RenderStateChange = {
+  depth: { func: 'equal', write: false },
+  blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one', 'zero', 'one'] },
+};
+
+/** Draws the volume of `shadow`'s light for the caster `shape` at `engine`'s place, as `view` sees it. */
+export function drawShadowVolume(
+  services: FrameServices,
+  view: PassView,
+  shadow: ShadowedLight,
+  shape: Shape,
+  engine: Engine,
+): void {
+  const { resources } = services;
+  const { instance } = shadow;
+  const world = engine.worldMatrix;
+  const inverse = mat4.invert(new Float64Array(16) as unknown as mat4, world);
+  if (!inverse) return;
+  const source = instance.worldPosition
+    ? vec4.fromValues(instance.worldPosition[0], instance.worldPosition[1], instance.worldPosition[2], 1)
+    : vec4.fromValues(instance.worldDirection![0], instance.worldDirection![1], instance.worldDirection![2], 0);
+  const local = vec4.transformMat4(vec4.create(), source, inverse);
+  const program = resources.programs.get(shadowVolumeProgramKey(view.fragmentDepth), () =>
+    composeShadowVolumeProgram(view.fragmentDepth),
+  );
+  program.use();
+  const modelView = mat4.multiply(new Float64Array(16) as unknown as mat4, view.view, world);
+  program.set({
+    uModelView: Float32Array.from(modelView),
+    uProjection: view.projection,
+    uFragmentDepth: view.fragmentDepthCoefficients,
+  });
+  // A mirroring transform turns the volume inside out: its faces' roles swap with the winding (a reflected view's too).
+  resources.device.state.push({ cull: { frontFace: mat4.determinant(modelView) < 0 ? 'cw' : 'ccw' } });
+  try {
+    const triangles = resources.shadowVolumes.draw(shape.geometry, [local[0], local[1], local[2], local[3]]);
+    resources.countDraw(triangles);
+  } finally {
+    resources.device.state.pop();
+  }
+}
 
 /** Draws one light's shadow with stencil shadow volumes. */
 export class ShadowVolumeTechnique extends Technique {
@@ -83,25 +152,9 @@ export class ShadowVolumeTechnique extends Technique {
   override preparePass(pass: ActivePass): boolean {
     const { device } = this.services.resources;
     if (pass.name === this.volumePass) {
-      const { mask } = pass.stencil(this.countName);
-      device.state.push({
-        colorMask: [false, false, false, false],
-        depth: { write: false },
-        blend: { enabled: false },
-        cull: { enabled: false },
-        stencil: {
-          test: true,
-          func: ['always', 0, mask],
-          writeMask: mask,
-          opFront: ['keep', 'decr-wrap', 'keep'],
-          opBack: ['keep', 'incr-wrap', 'keep'],
-        },
-      });
+      device.state.push(volumeCountState(pass.stencil(this.countName).mask));
     } else if (pass.name === this.lightPass) {
-      device.state.push({
-        depth: { func: 'equal', write: false },
-        blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one', 'zero', 'one'] },
-      });
+      device.state.push(lightPassState);
     } else {
       return false;
     }
@@ -135,32 +188,7 @@ export class ShadowVolumeTechnique extends Technique {
   /** @inheritdoc */
   override render(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     if (pass.name !== this.volumePass) return false;
-    const { resources, view } = this.services;
-    const { instance } = this.shadow;
-    const world = engine.worldMatrix;
-    const inverse = mat4.invert(new Float64Array(16) as unknown as mat4, world);
-    if (!inverse) return true;
-    const source = instance.worldPosition
-      ? vec4.fromValues(instance.worldPosition[0], instance.worldPosition[1], instance.worldPosition[2], 1)
-      : vec4.fromValues(instance.worldDirection![0], instance.worldDirection![1], instance.worldDirection![2], 0);
-    const local = vec4.transformMat4(vec4.create(), source, inverse);
-    const program = resources.programs.get(shadowVolumeProgramKey(view.fragmentDepth), () =>
-      composeShadowVolumeProgram(view.fragmentDepth),
-    );
-    program.use();
-    program.set({
-      uModelView: Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, view.view, world)),
-      uProjection: view.projection,
-      uFragmentDepth: view.fragmentDepthCoefficients,
-    });
-    // A mirroring transform turns the volume inside out: its faces' roles swap with the winding.
-    resources.device.state.push({ cull: { frontFace: mat4.determinant(world) < 0 ? 'cw' : 'ccw' } });
-    try {
-      const triangles = resources.shadowVolumes.draw(shape.geometry, [local[0], local[1], local[2], local[3]]);
-      resources.countDraw(triangles);
-    } finally {
-      resources.device.state.pop();
-    }
+    drawShadowVolume(this.services, this.services.view, this.shadow, shape, engine);
     return true;
   }
 
