@@ -49,6 +49,8 @@ const pairs = [
   ['EdgeEnhancement', 'stencil mirror'],
   ['HatchingShading', 'texture mirror'],
   ['PBRShading', 'shadow map'],
+  ['shadow volume', 'stencil mirror'],
+  ['shadow volume', 'texture mirror'],
 ] as const;
 
 /** A channel may differ by this much between the backends. */

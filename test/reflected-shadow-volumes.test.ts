@@ -52,15 +52,23 @@ const MAX_MISMATCH = 0.005;
 
 type LightKind = 'directional' | 'point';
 
-/** The shadow technique of the scenes' light. */
-let technique: 'shadow-volume' | 'shadow-map' = 'shadow-volume';
+/** What a scene declares besides its mirror and light: shadows, an outline on the box, the light's shadow technique. */
+interface SceneOptions {
+  readonly shadows?: boolean;
+  readonly outlined?: boolean;
+  readonly technique?: 'shadow-volume' | 'shadow-map';
+}
 
 /**
  * A box on a floor, its shadow of shadow volumes falling between it and the mirror,
  * where only the mirror shows it; the mirror stands outside the shadow roles. The box
  * alone casts (volumes need closed casters), box and floor receive.
  */
-function scene(mirror: PlanarMirror | null, kind: LightKind, shadows = true, outlined = false): Scene {
+function scene(
+  mirror: PlanarMirror | null,
+  kind: LightKind,
+  { shadows = true, outlined = false, technique = 'shadow-volume' }: SceneOptions = {},
+): Scene {
   const light =
     kind === 'directional'
       ? new DirectionalLight({ name: 'sun', direction: [...sunDirection], shadow: { technique } })
@@ -137,7 +145,7 @@ function reflectedShadowMask(kind: LightKind): Uint8Array {
 for (const kind of ['directional', 'point'] as const) {
   describe(`shadow volumes of a ${kind} light in planar mirrors`, () => {
     const reference = mirrored(render(scene(null, kind), reflectedCamera));
-    const unshadowed = mirrored(render(scene(null, kind, false), reflectedCamera));
+    const unshadowed = mirrored(render(scene(null, kind, { shadows: false }), reflectedCamera));
     const shadowed = reflectedShadowMask(kind);
 
     test('the reference (the mirrored scene drawn by hand) has the ray-traced shadow', () => {
@@ -181,12 +189,10 @@ for (const kind of ['directional', 'point'] as const) {
 
 test('a Silhouette in a stencil mirror beside shadow volumes: the mirror ids sit above the volume counter, the outline is unchanged', () => {
   // The outline is unlit: it changes the same mirror pixels whichever technique draws the light's shadow.
-  const outlinePixels = (shadowTechnique: typeof technique) => {
-    technique = shadowTechnique;
+  const outlinePixels = (technique: SceneOptions['technique']) => {
     const mirror = () => new PlanarMirror({ brightness: 1, technique: 'stencil' });
-    const with_ = render(scene(mirror(), 'directional', true, true), camera);
-    const without = render(scene(mirror(), 'directional', true, false), camera);
-    technique = 'shadow-volume';
+    const with_ = render(scene(mirror(), 'directional', { outlined: true, technique }), camera);
+    const without = render(scene(mirror(), 'directional', { technique }), camera);
     const region = regionOf(scene(mirror(), 'directional'), camera, 'mirror', size);
     return Uint8Array.from(region, (inside, p) => {
       if (!inside) return 0;

@@ -9,6 +9,7 @@ export * from './light-frustum.js';
 export * from './lookup.js';
 export * from './map-cache.js';
 export * from './map-technique.js';
+export * from './reflected-volume-technique.js';
 export * from './technique-choice.js';
 export * from './volume-cache.js';
 export * from './volume-geometry.js';
