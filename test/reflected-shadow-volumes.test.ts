@@ -272,3 +272,103 @@ test('more stencil mirrors than leave bits beside the volume counter: volumes re
     renderer.dispose();
   }
 });
+
+test('a mirror that receives a volume shadow: refused naming the light and the mirror, auto picks a shadow map', () => {
+  const build = (shadowTechnique: 'shadow-volume' | 'auto') => {
+    const sun = new DirectionalLight({
+      name: 'sun',
+      direction: [...sunDirection],
+      shadow: { technique: shadowTechnique },
+    });
+    const mirror = new PlanarMirror({ name: 'floor mirror', brightness: 0.3, technique: 'stencil' });
+    return new Scene([
+      new Mirrored({ mirror }),
+      sun,
+      new Shadowed({ light: sun }),
+      new Group([
+        new ShadowCasting({ light: sun }),
+        Transform.translate(0, 0.6, 0),
+        new Shape(box({ size: 1 }), { name: 'box' }),
+      ]),
+      new Group([
+        Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+        mirror,
+        new Shape(plane({ width: 4, height: 4 }), { name: 'floor' }),
+      ]),
+    ]);
+  };
+  const renderer = new Renderer(device);
+  try {
+    assert.throws(
+      () => renderer.render(build('shadow-volume'), camera),
+      (error: Error) => {
+        console.log(error.message);
+        return (
+          error.name === 'ShadowTechniqueError' &&
+          /DirectionalLight "sun"/.test(error.message) &&
+          /Shape "floor" is the surface of PlanarMirror "floor mirror"/.test(error.message)
+        );
+      },
+    );
+    renderer.render(build('auto'), camera);
+    const line =
+      renderer
+        .explain()
+        .split('\n')
+        .find((l) => l.includes('shadow: DirectionalLight "sun"')) ?? '';
+    console.log(line);
+    assert.match(line, /ShadowMapTechnique \(auto: shadow map because receiver Shape "floor" is the surface of/);
+  } finally {
+    renderer.dispose();
+  }
+});
+
+test("a stencil mirror's surface lit by a light with light passes (volumes, an unmerged map) is lit as with a merged map", () => {
+  // Light passes leave stencil mirrors out, so the surface pass lights them with every light; the mirror receives no shadow.
+  const frame = (shadowTechnique: 'shadow-volume' | 'shadow-map', merge: boolean) => {
+    const sun = new DirectionalLight({
+      name: 'sun',
+      direction: [...sunDirection],
+      shadow: { technique: shadowTechnique },
+    });
+    const mirror = new PlanarMirror({ brightness: 0.5, technique: 'stencil' });
+    const s = new Scene([
+      new Mirrored({ mirror }),
+      sun,
+      new Group([
+        Transform.translate(0, 1.5, -2),
+        Transform.rotate(-0.6, [1, 0, 0]),
+        mirror,
+        new Shape(plane({ width: 6, height: 3 }), { name: 'mirror', material: { diffuse: [1, 1, 1] } }),
+      ]),
+      new Shadowed({ light: sun }),
+      new Group([
+        new ShadowCasting({ light: sun }),
+        Transform.translate(0, 0.6, 0),
+        new Shape(box({ size: 1 }), { name: 'box' }),
+      ]),
+      new Group([
+        Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+        new Shape(plane({ width: 4, height: 4 }), { name: 'floor' }),
+      ]),
+    ]);
+    const renderer = new Renderer(device, { mergeShadowLookups: merge });
+    renderer.render(s, camera);
+    const pixels = device.readPixels();
+    renderer.dispose();
+    return { s, pixels };
+  };
+  const merged = frame('shadow-map', true);
+  const region = regionOf(merged.s, camera, 'mirror', size);
+  for (const [what, got] of [
+    ['shadow volumes', frame('shadow-volume', true).pixels],
+    ['an unmerged shadow map', frame('shadow-map', false).pixels],
+  ] as const) {
+    const { pixels, off, worst } = differing(got, merged.pixels, region, CHANNEL_TOLERANCE);
+    console.log(
+      `mirror surface with ${what}: ${off} of ${pixels} mirror px differ from the merged map's (worst ${worst}/255)`,
+    );
+    assert.ok(pixels > 1000, 'the mirror covers too little of the view');
+    assert.ok(off <= pixels * MAX_MISMATCH, `${off} of ${pixels} mirror px differ with ${what}`);
+  }
+});

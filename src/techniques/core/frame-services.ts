@@ -85,6 +85,12 @@ export interface FrameServices {
    * by the name of the full-shading pass that draws the view; that pass leaves them out.
    */
   readonly claimedLightsIn: Map<string, Set<Light>>;
+  /**
+   * Passes of the camera's view that draw surfaces composed apart from the light passes
+   * (a stencil mirror's surface over its reflection): they shade the claimed lights
+   * themselves, with those lights' shadow maps.
+   */
+  readonly passesShadingClaimedLights: Set<string>;
   /** Shadow maps of this frame by light, applied in the light's single-light pass to the shapes it shadows. */
   readonly shadowLookups: Map<Light, ShadowMapLookup>;
   /** Shadow maps whose lookup the full-shading passes apply themselves: these lights are not claimed. */

@@ -104,6 +104,7 @@ export class SceneEvaluator {
       items: new DrawItemCollector(view, inspection),
       claimedLights: new Set(),
       claimedLightsIn: new Map(),
+      passesShadingClaimedLights: new Set(),
       shadowLookups: new Map(),
       mergedShadows: new Map(),
       reflections: new Map(),

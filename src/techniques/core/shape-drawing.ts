@@ -32,8 +32,9 @@ export function drawShape(
   const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
   if (pass.type === 'full-shading') {
     // A pass with a view of its own (a reflection) keeps the camera's claimed lights, with their shadows, but those its own light passes add.
-    const excludedLights = passView ? services.claimedLightsIn.get(pass.name) : services.claimedLights;
-    const merged = services.mergedShadowsOf(item, passView === undefined);
+    const ownLights = passView !== undefined || services.passesShadingClaimedLights.has(pass.name);
+    const excludedLights = ownLights ? services.claimedLightsIn.get(pass.name) : services.claimedLights;
+    const merged = services.mergedShadowsOf(item, !ownLights);
     const shading = {
       opaque,
       ...(excludedLights ? { excludedLights } : {}),

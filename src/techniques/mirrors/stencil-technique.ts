@@ -118,6 +118,8 @@ export class StencilMirrorTechnique extends Technique {
         reflection,
       });
       this.passes.set(`mirror-surface:${name}`, { mirror, id, role: 'surface' });
+      // Light passes leave mirrors out: the surface is lit here by every light, claimed ones too.
+      this.services.passesShadingClaimedLights.add(`mirror-surface:${name}`);
       this.services.reflectionPasses.push(`mirror:${name}`);
       frame.requestPass({
         name: `mirror:${name}`,

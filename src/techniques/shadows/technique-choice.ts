@@ -75,6 +75,8 @@ export function chooseShadowTechnique(
   const open = casters.find((c) => !c.shape.geometry.topology().closed);
   const glass = shadow.receivers.find((r) => r.glass);
   const deforming = casters.find((c) => c.shape.deforms);
+  // A mirror's surface is composed over its reflection, outside the light passes that volumes shadow by.
+  const mirrorReceiver = mirrors.find((m) => shadow.receivers.some((r) => r.shape === m.shape));
   const problem = csg
     ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry`
     : deforming
@@ -89,9 +91,11 @@ export function chooseShadowTechnique(
               ? `${reflectors[0]!.attribute.label()} on ${reflectors[0]!.shape.label()} is drawn in the six faces of a cube, and shadow volumes are built for the camera's view and planar reflections only`
               : stencilIdBits(mirrors) + SHADOW_VOLUME_COUNT_BITS > stencilBits
                 ? `${mirrors.length} planar mirrors (${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} and others) may be drawn with the stencil, whose ids need ${stencilIdBits(mirrors)} stencil bits beside the ${SHADOW_VOLUME_COUNT_BITS} of the volume counter in their reflections, more than the target's ${stencilBits} (mirrors with technique "texture" take none)`
-                : glass
-                  ? `receiver ${glass.shape.label()} is glass (${glass.glass}), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
-                  : undefined;
+                : mirrorReceiver
+                  ? `receiver ${mirrorReceiver.shape.label()} is the surface of ${mirrorReceiver.attribute.label()}, drawn over its reflection apart from the light passes in which shadow volumes shadow: only a shadow map is looked up on a mirror's surface`
+                  : glass
+                    ? `receiver ${glass.shape.label()} is glass (${glass.glass}), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
+                    : undefined;
   if (requested === 'shadow-volume') {
     if (problem)
       throw new ShadowTechniqueError(
@@ -105,6 +109,13 @@ export function chooseShadowTechnique(
     return {
       technique: 'shadow-map',
       why: `auto: shadow map because the casters have ${triangles} triangles (> ${AUTO_VOLUME_TRIANGLE_LIMIT}), too many for cheap volumes`,
+    };
+  }
+  // Every planar mirror draws the volumes again in its reflected view, where one map serves all views.
+  if (mirrors.length > 0 && triangles * (1 + mirrors.length) > AUTO_VOLUME_TRIANGLE_LIMIT) {
+    return {
+      technique: 'shadow-map',
+      why: `auto: shadow map because the casters' ${triangles} triangles would be drawn as volumes in ${1 + mirrors.length} views (the camera's and ${mirrors.length} planar reflection${mirrors.length === 1 ? '' : 's'}), more than ${AUTO_VOLUME_TRIANGLE_LIMIT} in all`,
     };
   }
   return {
