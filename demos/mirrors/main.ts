@@ -3,7 +3,7 @@
  * mirror and a second mirror at an angle. `PlanarMirror` makes a plane reflect,
  * `Mirrored(mirror)` says what appears in it: the red king carries its own pair, so the
  * checkbox that removes them takes the king out of both reflections and nothing else.
- * The sun's shadows (the `auto` choice, see the explain panel) appear in the reflections too.
+ * The sun's shadows are shadow maps, so they appear in the reflections too.
  */
 import { installPageChrome } from '../shared/page-chrome.js';
 import { OrbitControls, startRenderLoop } from '../../src/browser.js';
