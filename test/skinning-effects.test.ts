@@ -28,8 +28,8 @@ after(() => device.dispose());
 const size = 160;
 
 /** The matrix's ball, skinned to two joints: the upper half follows the second. */
-function skinnedBall(): { mesh: Mesh; skeleton: Skeleton } {
-  const ball = sphere({ radius: 0.7, widthSegments: 32, heightSegments: 16 });
+function skinnedBall(radius = 0.7, widthSegments = 32): { mesh: Mesh; skeleton: Skeleton } {
+  const ball = sphere({ radius, widthSegments, heightSegments: widthSegments / 2 });
   const joints: number[] = [];
   const weights: number[] = [];
   for (let v = 0; v < ball.vertexCount; v++) {
@@ -110,6 +110,41 @@ describe('a skinned subject under every effect that draws it', () => {
         assert.ok(wrong <= 0.003 * size * size, `${effect.name}: ${wrong} pixels differ`);
       } finally {
         renderer.dispose();
+      }
+    });
+  }
+});
+
+describe('a deforming shape given another mesh', () => {
+  for (const name of ['Halo', 'TextureEdges']) {
+    test(`${name}: the edges follow the new mesh, not the old one's edge list`, () => {
+      const effect = effects.find((e) => e.name === name)!;
+      const first = skinnedBall(0.7, 32);
+      const second = skinnedBall(0.55, 12);
+      // Both meshes are new, so both are at version 0: only their identity tells them apart.
+      assert.equal(first.mesh.version, second.mesh.version);
+      const renderer = new Renderer(device);
+      const fresh = new Renderer(device);
+      try {
+        const scene = sceneOf([effect]);
+        const subject = subjectOf(scene);
+        subject.geometry = first.mesh;
+        subject.skeleton = first.skeleton;
+        const before = renderLinear(device, renderer, scene, matrixCamera, size, size).data;
+        subject.geometry = second.mesh;
+        subject.skeleton = second.skeleton;
+        const swapped = renderLinear(device, renderer, scene, matrixCamera, size, size).data;
+        const reference = renderLinear(device, fresh, scene, matrixCamera, size, size).data;
+        const wrong = differing(swapped, reference);
+        const control = differing(before, reference);
+        console.log(
+          `${name}: after the swap ${wrong} of ${size * size} px differ from a fresh renderer's frame; the first mesh's frame differs in ${control}`,
+        );
+        assert.ok(control > 0.01 * size * size, `${name}: the two meshes look alike`);
+        assert.equal(wrong, 0, `${name}: ${wrong} pixels differ after the mesh was replaced`);
+      } finally {
+        renderer.dispose();
+        fresh.dispose();
       }
     });
   }

@@ -131,6 +131,8 @@ interface PosedEdges {
 }
 
 interface EdgeEntry {
+  /** The mesh the edges were made of: a shape given another mesh at the same version needs new ones. */
+  readonly mesh: Mesh;
   readonly vao: GpuVertexArray;
   readonly buffer: GpuBuffer;
   readonly count: number;
@@ -190,7 +192,12 @@ export class EdgeGeometryCache {
       return entry;
     }
     const { positions } = poseVertices(mesh, shape.skeleton, shape.currentMorphWeights);
-    const fresh = !entry || entry.epoch !== this.device.epoch || !entry.vao.alive || entry.version !== mesh.version;
+    const fresh =
+      !entry ||
+      entry.mesh !== mesh ||
+      entry.epoch !== this.device.epoch ||
+      !entry.vao.alive ||
+      entry.version !== mesh.version;
     if (fresh) {
       if (entry) this.release(entry);
       const faces = faceNormals(mesh, positions);
@@ -223,7 +230,7 @@ export class EdgeGeometryCache {
       gl.vertexAttribDivisor(location, 1);
     }
     gl.bindVertexArray(null);
-    return { vao, buffer, count, epoch: this.device.epoch, version, lastUsed: this.clock.frame };
+    return { mesh, vao, buffer, count, epoch: this.device.epoch, version, lastUsed: this.clock.frame };
   }
 
   /** Frees meshes no frame has used since `frame`. */
