@@ -39,13 +39,24 @@ export function missingDecoder(extension: string, pkg: string, error: unknown): 
 
 // Each import() stands inside its try block: bundlers then treat a decoder package that
 // is not installed as optional (esbuild warns instead of failing), so bundles build without it.
-async function loadDraco(): Promise<unknown> {
+async function instantiateDraco(): Promise<unknown> {
   try {
     const draco = await import('draco3d');
     return await draco.createDecoderModule({});
   } catch (error) {
     throw missingDecoder('KHR_draco_mesh_compression', 'draco3d', error);
   }
+}
+
+// One decoder instance (a WebAssembly module and its memory) for every Draco file of the
+// process; a failed load is forgotten, so installing the package later works.
+let draco: Promise<unknown> | undefined;
+function loadDraco(): Promise<unknown> {
+  draco ??= instantiateDraco().catch((error: unknown) => {
+    draco = undefined;
+    throw error;
+  });
+  return draco;
 }
 
 async function loadMeshopt(): Promise<unknown> {
