@@ -11,7 +11,7 @@ export function decodePngImage(bytes: Uint8Array, mimeType: string, subject: str
   if (mimeType !== 'image/png') {
     throw new GLTFImportError(
       subject,
-      `is ${mimeType || 'of unknown type'}; under Node only PNG is decoded built-in, give options.decodeImage for other formats`,
+      `is ${mimeType || 'of unknown type'}; under Node PNG and JPEG (with jpeg-js) are decoded, give options.decodeImage for other formats`,
     );
   }
   try {

@@ -845,7 +845,7 @@ describe('glTF import: bad input is refused by name', () => {
     );
   });
 
-  test('an image that was not given, and a JPEG under Node without a decoder, are named', async () => {
+  test('an image that was not given, a JPEG that is none, and a format Node does not decode are named', async () => {
     // The writer takes the mime type from the uri's extension.
     const make = (mimeType: string, uri: string) =>
       singleNodeDoc('n', (d, node) => {
@@ -870,7 +870,11 @@ describe('glTF import: bad input is refused by name', () => {
     );
     await refused(
       await io.writeBinary(make('image/jpeg', 'albedo.jpg')),
-      /^images\[0\] "albedo": is image\/jpeg; under Node only PNG is decoded built-in, give options\.decodeImage/,
+      /^images\[0\] "albedo": is not a readable JPEG/,
+    );
+    await refused(
+      await io.writeBinary(make('image/webp', 'albedo.webp')),
+      /^images\[0\] "albedo": is image\/webp; under Node PNG and JPEG \(with jpeg-js\) are decoded, give options\.decodeImage/,
     );
   });
 

@@ -182,16 +182,36 @@ describe('Khronos sample models import and render', () => {
     assert.equal(d.over, 0);
   });
 
-  test('ClearCoatTest under Node is refused naming its JPEG image (no JPEG decoder built in)', async () => {
-    await assert.rejects(load('ClearCoat-glTF/ClearCoatTest.gltf'), (error: unknown) => {
-      assert.ok(error instanceof GLTFImportError);
-      console.log(`refused: ${error.message}`);
-      assert.match(
-        error.message,
-        /^images\[4\] "PlasticWrap_normals": is image\/jpeg; under Node only PNG is decoded built-in/,
-      );
-      return true;
-    });
+  test('ClearCoatTest under Node decodes its JPEG images (jpeg-js) as the headers give them, and renders', async () => {
+    const model = await load('ClearCoat-glTF/ClearCoatTest.gltf');
+    // Clearcoat is left out (warned, per material); nothing else may be.
+    assert.ok(
+      model.warnings.length > 0 && model.warnings.every((w) => /KHR_materials_clearcoat/.test(w)),
+      `warnings: ${JSON.stringify(model.warnings)}`,
+    );
+    const json = JSON.parse(readFileSync(khronosSample('ClearCoat-glTF/ClearCoatTest.gltf'), 'utf8')) as {
+      images: { uri?: string; mimeType?: string }[];
+    };
+    const jpegs = json.images.filter((i) => i.mimeType === 'image/jpeg' || i.uri?.endsWith('.jpg'));
+    assert.ok(jpegs.length > 0, 'the sample has JPEG images');
+    const camera = await framing('ClearCoat-glTF/ClearCoatTest.gltf');
+    const covered = coverage(render(model, camera), camera);
+    console.log(
+      `ClearCoatTest: ${jpegs.length} JPEG images decoded, ${(100 * covered).toFixed(1)} % of the frame covered`,
+    );
+    assert.ok(covered >= 0.1, `covers ${(100 * covered).toFixed(1)} % of the frame`);
+  });
+
+  test('a corrupt JPEG is refused naming its image', async () => {
+    const { decodeJpegImage } = await import('../src/jpeg-decode.js');
+    await assert.rejects(
+      decodeJpegImage(new Uint8Array([0xff, 0xd8, 0xff, 0x00, 1, 2, 3]), 'images[0] "broken"'),
+      (error: unknown) => {
+        assert.ok(error instanceof GLTFImportError);
+        assert.match(error.message, /^images\[0\] "broken": is not a readable JPEG/);
+        return true;
+      },
+    );
   });
 });
 
