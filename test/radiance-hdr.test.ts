@@ -112,7 +112,8 @@ describe('Radiance HDR decoding', () => {
   });
 
   test('files that are not Radiance RGBE are refused naming the file and the problem', () => {
-    const good = hdrFile(16, 2, sky, { rle: true });
+    // Rows 4 and 5 are gradients, long literal runs: cut short, the file still looks long enough until row 5.
+    const good = hdrFile(16, 6, sky, { rle: true });
     assert.throws(
       () => decodeRadianceHDR(Buffer.from('\x89PNG\r\n'), 'a.png'),
       (e: unknown) => {
@@ -123,12 +124,46 @@ describe('Radiance HDR decoding', () => {
     );
     assert.throws(
       () => decodeRadianceHDR(good.subarray(0, good.length - 5), 'cut.hdr'),
-      /"cut\.hdr"\.bytes: ends in row 1/,
+      /"cut\.hdr"\.bytes: ends in row 5/,
     );
     const xyz = Buffer.from('#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 1\n\0\0\0\0', 'latin1');
     assert.throws(() => decodeRadianceHDR(xyz, 'xyz.hdr'), /only 32-bit_rle_rgbe/);
     const flipped = Buffer.from('#?RADIANCE\n\n+Y 1 +X 1\n\0\0\0\0', 'latin1');
     assert.throws(() => decodeRadianceHDR(flipped, 'up.hdr'), /top-down/);
+  });
+
+  test('hostile headers are refused before they are read or allocated for', () => {
+    // A binary file without a newline: its first "line" is a megabyte long.
+    const binary = new Uint8Array(1 << 20).fill(0x41);
+    assert.throws(
+      () => decodeRadianceHDR(binary, 'blob.bin'),
+      /^InvalidValueError: HDR image "blob\.bin"\.bytes: starts with "A{16}"/,
+    );
+    const long = Buffer.concat([
+      Buffer.from('#?RADIANCE\n# ', 'latin1'),
+      Buffer.alloc(1 << 20, 0x41),
+      Buffer.from('\n'),
+    ]);
+    assert.throws(
+      () => decodeRadianceHDR(long, 'long.hdr'),
+      (e: unknown) =>
+        e instanceof InvalidValueError && /"long\.hdr"\.bytes: has a header line longer than 4096/.test(e.message),
+    );
+    // 10¹⁰ pixels claimed in a few bytes: 120 GB of floats if allocated first.
+    const huge = Buffer.from('#?RADIANCE\n\n-Y 100000 +X 100000\n\0\0\0\0', 'latin1');
+    assert.throws(
+      () => decodeRadianceHDR(huge, 'huge.hdr'),
+      (e: unknown) =>
+        e instanceof InvalidValueError && /"huge\.hdr"\.bytes: is 100000×100000, more than/.test(e.message),
+    );
+    // Within the pixel limit but far more rows than the bytes can hold.
+    const tall = Buffer.from('#?RADIANCE\n\n-Y 8000 +X 8000\n\0\0\0\0', 'latin1');
+    assert.throws(
+      () => decodeRadianceHDR(tall, 'tall.hdr'),
+      (e: unknown) =>
+        e instanceof InvalidValueError &&
+        /"tall\.hdr"\.bytes: is 8000×8000 but 4 bytes of pixels cannot hold/.test(e.message),
+    );
   });
 
   test('a decoded uniform white file lights a metal sphere white (the white furnace)', () => {

@@ -13,11 +13,18 @@ function notReadable(file: string, detail: string): InvalidValueError {
   return new InvalidValueError(`HDR image "${file}"`, 'bytes', detail);
 }
 
+/** The longest header line read: real headers are a few dozen bytes; the cap keeps a binary file from being read as one line. */
+const maxHeaderLine = 4096;
+/** The most pixels decoded (16384 × 8192, the largest panoramas published), before any memory is allocated for them. */
+const maxPixels = 16384 * 8192;
+
 /**
  * Decodes a Radiance HDR file into linear RGB floats, top row first, as an
  * `EnvironmentLight`'s `equirectangular` takes it. `EXPOSURE` in the header is divided
  * out, so values are radiance as written before exposure. Other files (XYZ, bottom-up
- * or right-to-left rows, cut short) are refused with an `InvalidValueError` naming the file.
+ * or right-to-left rows, cut short, a header line over 4 KB, more than 16384 × 8192 pixels or
+ * more rows than the bytes can hold) are refused with an `InvalidValueError` naming the file,
+ * the last two before anything is allocated.
  *
  * @example
  * ```ts
@@ -25,16 +32,19 @@ function notReadable(file: string, detail: string): InvalidValueError {
  * ```
  */
 export function decodeRadianceHDR(bytes: Uint8Array, file = 'HDR image'): EquirectangularImage {
-  let pos = 0;
+  const text = (from: number, to: number): string => String.fromCharCode(...bytes.subarray(from, to));
+  // The magic bytes first, so that other files are refused before anything is read as a header.
+  const magic = ['#?RADIANCE\n', '#?RGBE\n'].find((m) => text(0, m.length) === m);
+  if (!magic) throw notReadable(file, `starts with "${text(0, 16).split('\n')[0]}", not #?RADIANCE or #?RGBE`);
+  let pos = magic.length;
   const line = (): string => {
     const start = pos;
-    while (pos < bytes.length && bytes[pos] !== 0x0a) pos++;
+    const end = Math.min(bytes.length, start + maxHeaderLine);
+    while (pos < end && bytes[pos] !== 0x0a) pos++;
     if (pos >= bytes.length) throw notReadable(file, 'ends inside its header');
-    return String.fromCharCode(...bytes.subarray(start, pos++));
+    if (pos >= end) throw notReadable(file, `has a header line longer than ${maxHeaderLine} bytes`);
+    return text(start, pos++);
   };
-  const magic = line();
-  if (magic !== '#?RADIANCE' && magic !== '#?RGBE')
-    throw notReadable(file, `starts with "${magic.slice(0, 16)}", not #?RADIANCE or #?RGBE`);
   let exposure = 1;
   for (let header = line(); header !== ''; header = line()) {
     if (header.startsWith('FORMAT=') && header !== 'FORMAT=32-bit_rle_rgbe')
@@ -50,6 +60,12 @@ export function decodeRadianceHDR(bytes: Uint8Array, file = 'HDR image'): Equire
   const height = Number(size[1]);
   const width = Number(size[2]);
   if (!(width > 0 && height > 0)) throw notReadable(file, `is ${width}×${height}`);
+  if (width * height > maxPixels)
+    throw notReadable(file, `is ${width}×${height}, more than the ${maxPixels} pixels decoded`);
+  // The fewest bytes a row can take (four per pixel flat; run-length: 4 bytes of header, runs of at most 127 per channel).
+  const rowBytes = width >= 8 && width < 0x8000 ? 4 + 4 * 2 * Math.ceil(width / 127) : 4 * width;
+  if ((bytes.length - pos) / rowBytes < height)
+    throw notReadable(file, `is ${width}×${height} but ${bytes.length - pos} bytes of pixels cannot hold its rows`);
   const data = new Float32Array(width * height * 3);
   const row = new Uint8Array(width * 4);
   for (let y = 0; y < height; y++) {
