@@ -10,6 +10,7 @@
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, describe, test } from 'node:test';
+import { DeviceLimitError } from '../src/gl/errors.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { srgbToLinear } from '../src/scene/color.js';
@@ -190,6 +191,32 @@ describe('EnvironmentLight captured from the scene', () => {
     for (const p of pixels) if ([0, 1, 2].some((c) => Math.abs(first[4 * p + c]! - second[4 * p + c]!) > 8)) changed++;
     console.log(`# after the +Z wall went dark, ${changed} of ${pixels.length} sphere px changed by more than 8/255`);
     assert.ok(changed > pixels.length / 10, `only ${changed} sphere px changed`);
+  });
+
+  test('a context without float render targets refuses a captured light by name and stays usable', () => {
+    const real = Object.getOwnPropertyDescriptor(Object.getPrototypeOf(device), 'capabilities')!;
+    Object.defineProperty(device, 'capabilities', {
+      configurable: true,
+      get: () => ({ ...real.get!.call(device), floatRenderTargets: false }),
+    });
+    try {
+      const { walls } = room(WALLS);
+      const captured = new EnvironmentLight({ name: 'probe', capture: { position: [0, 0, 0] } });
+      assert.throws(
+        () => renderer.render(scene(captured, 1, 0.3, walls), camera),
+        (e: unknown) =>
+          e instanceof DeviceLimitError &&
+          /^EnvironmentLight "probe": is captured from the scene .*\(EXT_color_buffer_float\)$/.test(e.message),
+      );
+    } finally {
+      delete (device as { capabilities?: unknown }).capabilities;
+    }
+    const { walls } = room(WALLS);
+    renderer.render(scene(image, 1, 0.3, walls), camera);
+    assert.ok(
+      device.readPixels().some((v, i) => i % 4 !== 3 && v > 0),
+      'the next frame renders',
+    );
   });
 
   test('an environment light is an image or a capture, not both and not neither', () => {

@@ -10,6 +10,7 @@
 import { vec3 } from 'gl-matrix';
 import { CubeColorTarget } from '../../gl/cube-color-target.js';
 import { cubeFaceAxes, cubeFaces } from '../../gl/cube-depth-target.js';
+import { DeviceLimitError } from '../../gl/errors.js';
 import { PerspectiveCamera } from '../../scene/camera.js';
 import type { Color4 } from '../../scene/color.js';
 import type { EnvironmentLight } from '../../scene/environment-light.js';
@@ -57,6 +58,14 @@ export class EnvironmentCaptureTechnique extends Technique {
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     const { resources, view } = this.services;
+    if (!resources.device.capabilities.floatRenderTargets) {
+      // Refused while planning, before any face target exists: an incomplete framebuffer would name no light.
+      throw new DeviceLimitError(
+        this.lights[0]!.label(),
+        'EXT_color_buffer_float',
+        'is captured from the scene into a half-float cube, which this context cannot render to',
+      );
+    }
     const cache = resources.cache('environmentLighting');
     const version = this.scene.deepVersion();
     const bounds = this.inspection.bounds;
