@@ -14,9 +14,10 @@ import { DeviceLimitError } from '../src/gl/errors.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { srgbToLinear } from '../src/scene/color.js';
+import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
 import { EnvironmentLight } from '../src/scene/environment-light.js';
 import { InvalidValueError } from '../src/scene/errors.js';
-import { plane, sphere } from '../src/scene/generators.js';
+import { box, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { Material } from '../src/scene/material.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
@@ -81,14 +82,14 @@ function roomRadiance(d: V3): V3 {
 }
 
 /** An equirectangular image of `radiance` at texel centres (top row up, centre column along −Z). */
-function equirectangular(width: number, height: number): Float32Array {
+function equirectangular(width: number, height: number, radiance: (d: V3) => V3 = roomRadiance): Float32Array {
   const data = new Float32Array(width * height * 3);
   for (let y = 0; y < height; y++) {
     const theta = (Math.PI * (y + 0.5)) / height;
     for (let x = 0; x < width; x++) {
       const azimuth = 2 * Math.PI * ((x + 0.5) / width - 0.5);
       const d: V3 = [Math.sin(theta) * Math.sin(azimuth), Math.cos(theta), -Math.sin(theta) * Math.cos(azimuth)];
-      data.set(roomRadiance(d), (y * width + x) * 3);
+      data.set(radiance(d), (y * width + x) * 3);
     }
   }
   return data;
@@ -191,6 +192,113 @@ describe('EnvironmentLight captured from the scene', () => {
     for (const p of pixels) if ([0, 1, 2].some((c) => Math.abs(first[4 * p + c]! - second[4 * p + c]!) > 8)) changed++;
     console.log(`# after the +Z wall went dark, ${changed} of ${pixels.length} sphere px changed by more than 8/255`);
     assert.ok(changed > pixels.length / 10, `only ${changed} sphere px changed`);
+  });
+
+  test('a captured room shows the glass pane in it: transparent shapes are drawn into the capture', () => {
+    // A red emissive pane of alpha ½ in front of the +Z wall, behind the camera; the mirror sphere's front reflects it.
+    const PANE_Z = 1.9;
+    const alpha = 0.5;
+    const { walls } = room(WALLS);
+    const pane = new Group([
+      Transform.translate(0, 0, PANE_Z),
+      Transform.rotate(Math.PI, [0, 1, 0]),
+      new Shape(plane({ width: 2 * HALF, height: 2 * HALF }), {
+        name: 'glass pane',
+        material: new Material({
+          diffuse: [0, 0, 0],
+          specular: [0, 0, 0],
+          emissive: [1, 0, 0],
+          alpha,
+          doubleSided: true,
+        }),
+      }),
+    ]);
+    // The reference: each direction through the pane sees the wall behind it blended under the pane, in linear light.
+    const behindPane = (d: V3): V3 => {
+      const wall = roomRadiance(d);
+      if (d[2] <= 0) return wall;
+      const t = PANE_Z / d[2];
+      if (Math.abs(d[0] * t) > HALF || Math.abs(d[1] * t) > HALF) return wall;
+      return [alpha * 1 + (1 - alpha) * wall[0], (1 - alpha) * wall[1], (1 - alpha) * wall[2]];
+    };
+    const paneImage = new EnvironmentLight({
+      name: 'room and pane image',
+      equirectangular: { width: 512, height: 256, data: equirectangular(512, 256, behindPane) },
+    });
+    const captured = new EnvironmentLight({ name: 'room capture', capture: { position: [0, 0, 0] } });
+    const withPane = new Group([walls, pane]);
+    renderer.render(scene(captured, 1, 0.3, withPane), camera);
+    const actual = device.readPixels();
+    renderer.render(scene(paneImage, 1, 0.3, withPane), camera);
+    const expected = device.readPixels();
+    renderer.render(scene(image, 1, 0.3, withPane), camera);
+    const withoutPane = device.readPixels();
+    writePng(join(outputDir, 'pbr-capture-glass.png'), { width: size, height: size, data: actual });
+    writePng(join(outputDir, 'pbr-capture-glass-reference.png'), { width: size, height: size, data: expected });
+    let max = 0;
+    let sum = 0;
+    let paneShown = 0;
+    for (const p of pixels) {
+      for (let c = 0; c < 3; c++) {
+        const d = Math.abs(actual[4 * p + c]! - expected[4 * p + c]!);
+        max = Math.max(max, d);
+        sum += d;
+      }
+      if (Math.abs(expected[4 * p]! - withoutPane[4 * p]!) > 16) paneShown++;
+    }
+    const meanError = sum / (3 * pixels.length);
+    console.log(
+      `# captured room with a glass pane: worst ${max}/255, mean ${meanError.toFixed(2)}/255 from the image of room and pane; the pane changes ${paneShown} of ${pixels.length} sphere px by more than 16/255`,
+    );
+    assert.ok(paneShown > pixels.length / 10, `the reference shows the pane in only ${paneShown} px`);
+    assert.ok(max <= 3 && meanError <= 0.5, `worst ${max}/255 (≤ 3), mean ${meanError.toFixed(2)}/255 (≤ 0.5)`);
+  });
+
+  test('a captured room shows the CSG solid in it as it shows the same solid built of boxes', () => {
+    // Above the sphere, out of the camera's view: only the sphere's upper half reflects it, dark against the white ceiling.
+    const dark = { diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: [0, 0, 0.3] } as const;
+    const slotted = new CSGSubtraction(
+      new CSGPrimitive([new Shape(box({ size: 1 }), { name: 'block', material: dark })]),
+      new CSGPrimitive([
+        Transform.translate(0, 0.2, 0),
+        new Shape(box({ width: 0.4, height: 1, depth: 1.6 }), { name: 'slot', material: dark }),
+      ]),
+      { name: 'slotted box' },
+    );
+    const part = (name: string, x: number, y: number, width: number, height: number) =>
+      new Group([Transform.translate(x, y, 0), new Shape(box({ width, height, depth: 1 }), { name, material: dark })]);
+    const boxes = new Group([
+      part('floor', 0, -0.4, 1, 0.2),
+      part('left post', -0.35, 0.1, 0.3, 0.8),
+      part('right post', 0.35, 0.1, 0.3, 0.8),
+    ]);
+    const images = [slotted, boxes, undefined].map((solid) => {
+      const { walls } = room(WALLS);
+      const captured = new EnvironmentLight({ name: 'room capture', capture: { position: [0, 0, 0] } });
+      const content = solid ? new Group([walls, new Group([Transform.translate(0, 1.3, 0), solid])]) : walls;
+      renderer.render(scene(captured, 1, 0, content), camera);
+      return device.readPixels();
+    });
+    const [csg, meshes, empty] = images as [Uint8Array, Uint8Array, Uint8Array];
+    writePng(join(outputDir, 'pbr-capture-csg.png'), { width: size, height: size, data: csg });
+    writePng(join(outputDir, 'pbr-capture-csg-reference.png'), { width: size, height: size, data: meshes });
+    let max = 0;
+    let sum = 0;
+    let solidShown = 0;
+    for (const p of pixels) {
+      for (let c = 0; c < 3; c++) {
+        const d = Math.abs(csg[4 * p + c]! - meshes[4 * p + c]!);
+        max = Math.max(max, d);
+        sum += d;
+      }
+      if (Math.abs(meshes[4 * p]! - empty[4 * p]!) > 16) solidShown++;
+    }
+    const meanError = sum / (3 * pixels.length);
+    console.log(
+      `# captured CSG solid: worst ${max}/255, mean ${meanError.toFixed(2)}/255 from the same solid of boxes, which changes ${solidShown} of ${pixels.length} sphere px by more than 16/255`,
+    );
+    assert.ok(solidShown > pixels.length / 50, `the boxes show in only ${solidShown} px`);
+    assert.ok(max <= 3 && meanError <= 0.5, `worst ${max}/255 (≤ 3), mean ${meanError.toFixed(2)}/255 (≤ 0.5)`);
   });
 
   test('a context without float render targets refuses a captured light by name and stays usable', () => {

@@ -163,7 +163,7 @@ export interface TechniqueSlots {
   readonly afterTransparency: Technique[];
   /** On top of everything (highlighting). */
   readonly overlay: Technique[];
-  /** Whether the frame renders reflected views (stencil, texture or environment mirrors). */
+  /** Whether the frame renders reflected views (stencil, texture or environment mirrors, environment captures). */
   readonly reflected: boolean;
   /** Transparent geometry to peel in the depth-peeling layers with the transparent shapes (at most one source). */
   peeled: PeeledSolids | null;
@@ -175,6 +175,12 @@ export interface EffectEvaluation {
   readonly infiniteFar: boolean;
   /** Makes the module's techniques for the frame and puts them into their slots. */
   techniques(services: FrameServices, slots: TechniqueSlots): void;
+  /**
+   * Whether the module's techniques render views of the scene besides the camera's
+   * (environment captures) and name them in `reflectionPasses`: the frame then has the
+   * techniques that draw into reflected views (CSG in reflections).
+   */
+  readonly rendersReflectedViews?: boolean;
   /**
    * Shapes no pass may cull by their own bounds (CSG primitives: an intersected one off
    * screen still bounds what is on it), or undefined when the module has none.

@@ -187,7 +187,7 @@ export class SceneEvaluator {
       transparent: [],
       afterTransparency: [],
       overlay: [],
-      reflected: mirrors.length > 0 || reflectors.length > 0,
+      reflected: mirrors.length > 0 || reflectors.length > 0 || evaluations.some((e) => e.rendersReflectedViews),
       peeled: null,
     };
     for (const evaluation of evaluations) evaluation.techniques(services, slots);

@@ -104,6 +104,8 @@ export class EnvironmentCaptureTechnique extends Technique {
         });
         const name = `${declared.kind === 'texture' ? declared.name : ''}:${face}`;
         if (!current) this.faces.set(name, { capture, face: f });
+        // Glass, CSG solids, alternatives and shadow maps join reflected views by this list: a capture is one.
+        this.services.reflectionPasses.push(name);
         frame.requestPass({
           name,
           type: 'full-shading',

@@ -91,6 +91,7 @@ class PBRDeclarations implements EffectDeclarations {
     const lights = [...this.captured];
     return {
       infiniteFar: false,
+      rendersReflectedViews: true,
       techniques: (services, slots) => {
         for (const [i, light] of lights.entries()) slots.mainReads.push(environmentCaptureTexture(light, i));
         slots.afterMain.push(new EnvironmentCaptureTechnique(services, lights, scene, inspection, scene.background));
