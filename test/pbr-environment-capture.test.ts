@@ -20,6 +20,7 @@ import { InvalidValueError } from '../src/scene/errors.js';
 import { box, plane, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { Material } from '../src/scene/material.js';
+import { EnvironmentMirror, Mirrored } from '../src/scene/mirror.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
@@ -299,6 +300,60 @@ describe('EnvironmentLight captured from the scene', () => {
     );
     assert.ok(solidShown > pixels.length / 50, `the boxes show in only ${solidShown} px`);
     assert.ok(max <= 3 && meanError <= 0.5, `worst ${max}/255 (≤ 3), mean ${meanError.toFixed(2)}/255 (≤ 0.5)`);
+  });
+
+  test('an environment mirror shows a capture-lit sphere lit by its capture already in the first frame', () => {
+    // The chrome sphere is under the captured light too, so the capture sees the walls alone: the image path is its reference.
+    const make = (light: EnvironmentLight) => {
+      const chrome = new EnvironmentMirror({ name: 'chrome', size: 64, brightness: 1 });
+      return new Scene([
+        new Mirrored({ mirror: chrome }),
+        room(WALLS).walls,
+        new Group([
+          light,
+          new Group([
+            Transform.translate(0.45, 0, 0),
+            new PBRShading({ metallic: 1, roughness: 0.3 }),
+            new Shape(sphere({ radius: 0.35, widthSegments: 64, heightSegments: 32 }), {
+              name: 'ball',
+              material: { diffuse: [1, 1, 1] },
+            }),
+          ]),
+          new Group([
+            Transform.translate(-0.45, 0, 0),
+            chrome,
+            new Shape(sphere({ radius: 0.35, widthSegments: 64, heightSegments: 32 }), {
+              name: 'chrome ball',
+              material: { diffuse: [0, 0, 0], specular: [0, 0, 0] },
+            }),
+          ]),
+        ]),
+      ]);
+    };
+    const first = new Renderer(device);
+    try {
+      first.render(make(new EnvironmentLight({ name: 'room capture', capture: { position: [0, 0, 0] } })), camera);
+      const actual = device.readPixels();
+      first.render(make(image), camera);
+      const expected = device.readPixels();
+      writePng(join(outputDir, 'pbr-capture-in-mirror.png'), { width: size, height: size, data: actual });
+      writePng(join(outputDir, 'pbr-capture-in-mirror-reference.png'), { width: size, height: size, data: expected });
+      let max = 0;
+      let sum = 0;
+      for (let i = 0; i < actual.length; i++) {
+        if (i % 4 === 3) continue;
+        const d = Math.abs(actual[i]! - expected[i]!);
+        max = Math.max(max, d);
+        sum += d;
+      }
+      const meanError = sum / (size * size * 3);
+      console.log(
+        `# first frame of a mirror showing a capture-lit sphere: worst ${max}/255, mean ${meanError.toFixed(2)}/255 from the sphere lit by the room's image`,
+      );
+      assert.ok(max <= 3 && meanError <= 0.5, `worst ${max}/255 (≤ 3), mean ${meanError.toFixed(2)}/255 (≤ 0.5)`);
+    } finally {
+      first.dispose();
+    }
   });
 
   test('a context without float render targets refuses a captured light by name and stays usable', () => {

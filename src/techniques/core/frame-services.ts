@@ -87,6 +87,12 @@ export interface FrameServices {
    */
   readonly reflectionPasses: string[];
   /**
+   * What every reflected view that renders before the main pass reads (texture and
+   * environment mirrors): the captured environments, filled when the techniques are
+   * made, so that a capture-lit shape in a mirror is drawn after its capture.
+   */
+  readonly reflectionReads: PassResource[];
+  /**
    * The shadow maps a full-shading draw of `item` applies itself, for the lights whose
    * shadow it receives: the merged ones, and, unless the draw leaves the claimed
    * lights out (`claimedLightsExcluded`: the camera's main pass, whose light passes add

@@ -109,6 +109,7 @@ export class SceneEvaluator {
       targets: this.setup.pool,
       mirrorViews: [],
       reflectionPasses: [],
+      reflectionReads: [],
       frame: into,
       mergedShadowsOf: (item, claimedLightsExcluded = false) =>
         mergedShadowsOf(item, services, claimedLightsExcluded, this.unshadowedInViews),

@@ -140,6 +140,7 @@ export class EnvironmentMirrorTechnique extends Technique {
           name,
           type: 'full-shading',
           view: faceView,
+          reads: [...this.services.reflectionReads],
           writes: [declared],
           reason: current
             ? 'reused: the scene is unchanged since the cube was rendered'

@@ -108,6 +108,7 @@ export class TextureMirrorTechnique extends Technique {
         name,
         type: 'full-shading',
         view: reflected,
+        reads: [...this.services.reflectionReads],
         writes: [declared],
         // Bumped normals look the texture up off the mirror's own pixels: those mirrors cull by the whole reflected view.
         ...(mirror.bumpmap ? {} : { culling: reflectionCulling(view, reflected, bounds) }),

@@ -93,7 +93,10 @@ class PBRDeclarations implements EffectDeclarations {
       infiniteFar: false,
       rendersReflectedViews: true,
       techniques: (services, slots) => {
-        for (const [i, light] of lights.entries()) slots.mainReads.push(environmentCaptureTexture(light, i));
+        const captures = lights.map(environmentCaptureTexture);
+        slots.mainReads.push(...captures);
+        // Mirrors may show capture-lit shapes: their views come after the captures, also in the first frame.
+        services.reflectionReads.push(...captures);
         slots.afterMain.push(new EnvironmentCaptureTechnique(services, lights, scene, inspection, scene.background));
       },
       singleLightShading: () => undefined,
