@@ -356,6 +356,45 @@ describe('EnvironmentLight captured from the scene', () => {
     }
   });
 
+  test('two captures that see each other give the same image in either order: one bounce, whatever was captured before', () => {
+    // Sphere a and b, each lit by the room captured at its own centre; each capture sees the other sphere.
+    const ball = (name: string, x: number) => {
+      const light = new EnvironmentLight({ name: `capture at ${name}`, capture: { position: [x, 0, 0] } });
+      return new Group([
+        light,
+        new PBRShading({ metallic: 1, roughness: 0.2 }),
+        new Group([
+          Transform.translate(x, 0, 0),
+          new Shape(sphere({ radius: 0.3, widthSegments: 64, heightSegments: 32 }), {
+            name,
+            material: { diffuse: [1, 1, 1] },
+          }),
+        ]),
+      ]);
+    };
+    const frame = (order: 'ab' | 'ba') => {
+      const [a, b] = [ball('a', -0.45), ball('b', 0.45)];
+      renderer.render(new Scene([room(WALLS).walls, ...(order === 'ab' ? [a, b] : [b, a])]), camera);
+      return device.readPixels();
+    };
+    const ab = frame('ab');
+    const ba = frame('ba');
+    writePng(join(outputDir, 'pbr-capture-pair-ab.png'), { width: size, height: size, data: ab });
+    writePng(join(outputDir, 'pbr-capture-pair-ba.png'), { width: size, height: size, data: ba });
+    let max = 0;
+    let differing = 0;
+    for (let i = 0; i < ab.length; i++) {
+      if (i % 4 === 3) continue;
+      const d = Math.abs(ab[i]! - ba[i]!);
+      max = Math.max(max, d);
+      if (d > 2) differing++;
+    }
+    console.log(
+      `# two captures seeing each other, captured a then b against b then a: worst ${max}/255, ${differing} channels > 2/255`,
+    );
+    assert.ok(max <= 2, `worst ${max}/255 between the two capture orders`);
+  });
+
   test('a context without float render targets refuses a captured light by name and stays usable', () => {
     const real = Object.getOwnPropertyDescriptor(Object.getPrototypeOf(device), 'capabilities')!;
     Object.defineProperty(device, 'capabilities', {

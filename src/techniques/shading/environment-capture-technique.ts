@@ -67,6 +67,8 @@ export class EnvironmentCaptureTechnique extends Technique {
       );
     }
     const cache = resources.cache('environmentLighting');
+    // A frame that failed inside a capture pass did not end it.
+    cache.capturing = false;
     const version = this.scene.deepVersion();
     const bounds = this.inspection.bounds;
     this.lights.forEach((light, index) => {
@@ -141,6 +143,7 @@ export class EnvironmentCaptureTechnique extends Technique {
       stencil: { test: false },
     });
     this.pushed = true;
+    resources.cache('environmentLighting').capturing = true;
     // Linear light, as these passes write; the frame's clear colour is set again at the start of every frame.
     gl.clearColor(...premultipliedColor(this.background, 'linear'));
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
@@ -160,6 +163,7 @@ export class EnvironmentCaptureTechnique extends Technique {
     if (!entry || !this.pushed) return;
     this.pushed = false;
     const { resources } = this.services;
+    resources.cache('environmentLighting').capturing = false;
     resources.device.state.pop();
     resources.device.gl.bindFramebuffer(resources.device.gl.FRAMEBUFFER, this.restore);
     const { capture } = entry;

@@ -135,6 +135,11 @@ export class EnvironmentLightingCache {
   private table: PrefilterTexture | undefined;
   /** Environments prefiltered so far. */
   renders = 0;
+  /**
+   * Whether a capture pass is drawing: captured environments then light nothing, so
+   * that a capture is one bounce whichever capture ran before it.
+   */
+  capturing = false;
 
   constructor(
     private readonly device: GLDevice,
@@ -144,15 +149,15 @@ export class EnvironmentLightingCache {
 
   /**
    * The maps of `light`, prefiltered now when missing or out of date; a captured
-   * environment's are those of its last capture (`captured`), undefined before it (a
-   * shape seen in another environment's capture, captured earlier in the frame).
+   * environment's are those of its last capture (`captured`), undefined before it and
+   * while any capture is drawing (a shape seen in another environment's capture).
    */
   get(light: EnvironmentLight): PrefilteredEnvironment | undefined {
     const { frame } = this.clock;
     let entry = this.entries.get(light);
     const image = light.equirectangular;
     if (!image) {
-      if (!entry?.specular.alive || !entry.irradiance.alive) return undefined;
+      if (this.capturing || !entry?.specular.alive || !entry.irradiance.alive) return undefined;
     } else if (!entry || entry.version !== light.version || !entry.specular.alive || !entry.irradiance.alive) {
       if (entry) this.free(entry);
       entry = this.prefilter(light, (radiance) => this.fromImage(light, image, radiance));

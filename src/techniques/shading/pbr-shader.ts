@@ -134,7 +134,7 @@ export class PBRShader extends StandardShader {
     // Image-based light only where ambient light goes: the full-shading pass.
     const environmentLight = options.singleLight || a.unlit ? undefined : item.lights.find(isEnvironment);
     const maps = environmentLight && this.res.cache('environmentLighting').get(environmentLight.light);
-    // A captured environment not yet captured (seen in another's capture) lights nothing.
+    // A captured environment lights nothing in a capture (one bounce) nor before its first capture.
     const environment = maps ? environmentLight : undefined;
     // An unlit surface shows its colour once, in the full-shading pass; light passes add nothing.
     uniforms.uUnlitColor = options.singleLight ? 0 : 1;
