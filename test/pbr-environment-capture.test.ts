@@ -25,6 +25,8 @@ import { PBRShading } from '../src/scene/pbr-shading.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
+import { DirectionalLight } from '../src/scene/light.js';
+import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 
@@ -393,6 +395,63 @@ describe('EnvironmentLight captured from the scene', () => {
       `# two captures seeing each other, captured a then b against b then a: worst ${max}/255, ${differing} channels > 2/255`,
     );
     assert.ok(max <= 2, `worst ${max}/255 between the two capture orders`);
+  });
+
+  test('a captured room shows a shadow on a floor the camera does not see, as a capture made while the camera saw it', () => {
+    // A sunlit floor just above the bottom wall, out of the camera's view; a box beside the sphere's view down casts its shadow under it.
+    const make = (shadows: boolean) => {
+      const sun = new DirectionalLight({ name: 'sun', direction: [1, -1, 0], shadow: { technique: 'shadow-map' } });
+      return scene(
+        new EnvironmentLight({ name: 'room capture', capture: { position: [0, 0, 0] } }),
+        1,
+        0.3,
+        new Group([
+          room(WALLS).walls,
+          sun,
+          new Group([
+            ...(shadows ? [new ShadowCasting({ light: sun })] : []),
+            Transform.translate(-0.8, -1.2, 0),
+            new Shape(box({ size: 0.8 }), { name: 'box' }),
+          ]),
+          new Group([
+            ...(shadows ? [new Shadowed({ light: sun })] : []),
+            new Group([
+              Transform.translate(0, -1.9, 0),
+              Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+              new Shape(plane({ width: 4, height: 4 }), { name: 'floor' }),
+            ]),
+          ]),
+        ]),
+      );
+    };
+    const downward = new PerspectiveCamera({
+      position: [0, 0, 1.8],
+      target: [0, -1.9, 0],
+      fovY: 0.8,
+      near: 0.05,
+      far: 10,
+    });
+    renderer.render(make(true), camera);
+    const unseen = device.readPixels();
+    const seenFirst = make(true);
+    renderer.render(seenFirst, downward);
+    renderer.render(seenFirst, camera);
+    const reference = device.readPixels();
+    renderer.render(make(false), camera);
+    const unshadowed = device.readPixels();
+    writePng(join(outputDir, 'pbr-capture-shadow.png'), { width: size, height: size, data: unseen });
+    writePng(join(outputDir, 'pbr-capture-shadow-reference.png'), { width: size, height: size, data: reference });
+    let max = 0;
+    let shadowShown = 0;
+    for (const p of pixels) {
+      for (let c = 0; c < 3; c++) max = Math.max(max, Math.abs(unseen[4 * p + c]! - reference[4 * p + c]!));
+      if (Math.abs(reference[4 * p + 1]! - unshadowed[4 * p + 1]!) > 8) shadowShown++;
+    }
+    console.log(
+      `# captured shadow on an unseen floor: worst ${max}/255 from the capture made while the camera saw the floor; the shadow changes ${shadowShown} of ${pixels.length} sphere px by more than 8/255`,
+    );
+    assert.ok(shadowShown > pixels.length / 100, `the shadow shows in only ${shadowShown} px`);
+    assert.ok(max <= 2, `worst ${max}/255`);
   });
 
   test('a context without float render targets refuses a captured light by name and stays usable', () => {
