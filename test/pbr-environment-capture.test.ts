@@ -454,6 +454,48 @@ describe('EnvironmentLight captured from the scene', () => {
     assert.ok(max <= 2, `worst ${max}/255`);
   });
 
+  test('an environment mirror is a plain surface in a capture, whatever its cube showed before', () => {
+    // A chrome sphere beside the capture-lit one, seen by the capture; the second frame captures again after a wall changes.
+    const make = (mirror: boolean) => {
+      const { walls, materials } = room(WALLS);
+      const chrome = mirror ? new EnvironmentMirror({ name: 'chrome', size: 64, brightness: 1 }) : undefined;
+      const s = scene(
+        new EnvironmentLight({ name: 'room capture', capture: { position: [0, 0, 0] } }),
+        1,
+        0.3,
+        new Group([
+          ...(chrome ? [new Mirrored({ mirror: chrome })] : []),
+          walls,
+          new Group([
+            Transform.translate(-1.2, 0.6, 0),
+            ...(chrome ? [chrome] : []),
+            new Shape(sphere({ radius: 0.5, widthSegments: 48, heightSegments: 24 }), {
+              name: 'chrome ball',
+              material: { diffuse: [0, 0, 0], specular: [0, 0, 0] },
+            }),
+          ]),
+        ]),
+      );
+      return { s, materials };
+    };
+    const mirrored = make(true);
+    renderer.render(mirrored.s, camera);
+    mirrored.materials[0]!.emissive = [0.2, 0.2, 0.9];
+    renderer.render(mirrored.s, camera);
+    const actual = device.readPixels();
+    const plain = make(false);
+    plain.materials[0]!.emissive = [0.2, 0.2, 0.9];
+    renderer.render(plain.s, camera);
+    const expected = device.readPixels();
+    let max = 0;
+    for (const p of pixels)
+      for (let c = 0; c < 3; c++) max = Math.max(max, Math.abs(actual[4 * p + c]! - expected[4 * p + c]!));
+    console.log(
+      `# a chrome sphere in a capture, second capture: worst ${max}/255 on the sphere from a plain black sphere in its place`,
+    );
+    assert.ok(max <= 2, `worst ${max}/255`);
+  });
+
   test('a context without float render targets refuses a captured light by name and stays usable', () => {
     const real = Object.getOwnPropertyDescriptor(Object.getPrototypeOf(device), 'capabilities')!;
     Object.defineProperty(device, 'capabilities', {

@@ -92,6 +92,8 @@ export interface FrameServices {
    * made, so that a capture-lit shape in a mirror is drawn after its capture.
    */
   readonly reflectionReads: PassResource[];
+  /** Passes in which every mirror is a plain surface (environment captures: one bounce, whatever a mirror rendered before). */
+  readonly plainMirrorPasses: Set<string>;
   /**
    * The shadow maps a full-shading draw of `item` applies itself, for the lights whose
    * shadow it receives: the merged ones, and, unless the draw leaves the claimed

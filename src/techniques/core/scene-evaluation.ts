@@ -110,6 +110,7 @@ export class SceneEvaluator {
       mirrorViews: [],
       reflectionPasses: [],
       reflectionReads: [],
+      plainMirrorPasses: new Set(),
       frame: into,
       mergedShadowsOf: (item, claimedLightsExcluded = false) =>
         mergedShadowsOf(item, services, claimedLightsExcluded, this.unshadowedInViews),

@@ -66,7 +66,7 @@ export function drawShape(
  * The reflection texture of `item` when it is a mirror drawn that way in `pass`. A
  * texture mirror's image is aligned with the camera's screen, so other views (a
  * reflection, a cube face) show it as a plain surface; an environment mirror is plain in
- * cube faces, whose cube it would show may not be rendered yet.
+ * cube faces and environment captures, whose cube it would show may not be rendered yet.
  */
 function reflectionOf(item: DrawItem, services: FrameServices, pass: ActivePass): ReflectionLookup | undefined {
   const candidates = services.reflections.get(item.shape);
@@ -74,7 +74,7 @@ function reflectionOf(item: DrawItem, services: FrameServices, pass: ActivePass)
   const found = candidates.find((c) =>
     isPlacedAt({ shape: item.shape, worldMatrix: c.worldMatrix }, item.shape, item.worldMatrix),
   );
-  if (!found || found.plainIn?.has(pass.name)) return undefined;
+  if (!found || found.plainIn?.has(pass.name) || services.plainMirrorPasses.has(pass.name)) return undefined;
   return found.lookup.kind === 'cube' || pass.declaration.view === undefined ? found.lookup : undefined;
 }
 

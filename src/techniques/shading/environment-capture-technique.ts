@@ -108,6 +108,7 @@ export class EnvironmentCaptureTechnique extends Technique {
         if (!current) this.faces.set(name, { capture, face: f });
         // Glass, CSG solids, alternatives and shadow maps join reflected views by this list: a capture is one.
         this.services.reflectionPasses.push(name);
+        this.services.plainMirrorPasses.add(name);
         frame.requestPass({
           name,
           type: 'full-shading',
