@@ -496,6 +496,37 @@ describe('EnvironmentLight captured from the scene', () => {
     assert.ok(max <= 2, `worst ${max}/255`);
   });
 
+  test('an animated room is captured every frame into the same textures', () => {
+    const { walls, materials } = room(WALLS);
+    const captured = new EnvironmentLight({ name: 'room capture', capture: { position: [0, 0, 0] } });
+    const s = scene(captured, 1, 0.3, walls);
+    renderer.render(s, camera);
+    const registry = device.resources;
+    const register = registry.register;
+    let made = 0;
+    registry.register = (resource) => {
+      made++;
+      register.call(registry, resource);
+    };
+    const textures = registry.count('texture');
+    let captures = 0;
+    try {
+      for (let frame = 1; frame <= 4; frame++) {
+        materials[4]!.emissive = [0.2, 0.3, 0.9 - 0.1 * frame];
+        renderer.render(s, camera);
+        captures += renderer.stats.dynamicTextureRenders;
+      }
+    } finally {
+      registry.register = register;
+    }
+    console.log(
+      `# 4 frames of an animated room: ${captures} captures, ${made} GPU objects made, ${registry.count('texture') - textures} more live textures`,
+    );
+    assert.equal(captures, 4, 'every frame captures');
+    assert.equal(made, 0, 'no GPU object is made after the first capture');
+    assert.equal(registry.count('texture'), textures);
+  });
+
   test('a context without float render targets refuses a captured light by name and stays usable', () => {
     const real = Object.getOwnPropertyDescriptor(Object.getPrototypeOf(device), 'capabilities')!;
     Object.defineProperty(device, 'capabilities', {

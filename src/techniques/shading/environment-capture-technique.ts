@@ -8,7 +8,7 @@
  * while the scene is unchanged (its deep version), however the camera moves.
  */
 import { vec3 } from 'gl-matrix';
-import { CubeColorTarget } from '../../gl/cube-color-target.js';
+import type { CubeColorTarget } from '../../gl/cube-color-target.js';
 import { cubeFaceAxes, cubeFaces } from '../../gl/cube-depth-target.js';
 import { DeviceLimitError } from '../../gl/errors.js';
 import { PerspectiveCamera } from '../../scene/camera.js';
@@ -129,17 +129,12 @@ export class EnvironmentCaptureTechnique extends Technique {
     const { resources, view } = this.services;
     const { gl } = resources.device;
     const { capture } = entry;
-    capture.target ??= new CubeColorTarget(
-      resources.device,
-      capture.light.cubeSize,
-      view.convention.depthFormat,
-      `capture of ${capture.light.label()}`,
-      'rgba16f',
-    );
+    const target = resources.cache('environmentLighting').captureTarget(capture.light, view.convention.depthFormat);
+    capture.target = target;
     this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, capture.target.faces[entry.face]!);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, target.faces[entry.face]!);
     resources.device.state.push({
-      viewport: [0, 0, capture.target.size, capture.target.size],
+      viewport: [0, 0, target.size, target.size],
       scissor: { enabled: false },
       stencil: { test: false },
     });
@@ -169,13 +164,9 @@ export class EnvironmentCaptureTechnique extends Technique {
     resources.device.gl.bindFramebuffer(resources.device.gl.FRAMEBUFFER, this.restore);
     const { capture } = entry;
     if (entry.face === 5 && capture.target) {
-      try {
-        resources.cache('environmentLighting').captured(capture.light, capture.target.handle, capture.signature);
-      } finally {
-        // The prefiltered maps are what shading reads; the capture is made again when the scene changes.
-        capture.target.dispose();
-        capture.target = undefined;
-      }
+      const { handle } = capture.target;
+      capture.target = undefined;
+      resources.cache('environmentLighting').captured(capture.light, handle, capture.signature);
     }
   }
 }

@@ -6,6 +6,8 @@
  * environment convolved with GGX lobes of rising roughness, an irradiance cube, and
  * the split-sum table of the BRDF (one per renderer, shared by all environments).
  */
+import { CubeColorTarget } from '../../gl/cube-color-target.js';
+import type { DepthFormat } from '../../gl/framebuffer.js';
 import { fullScreenPassState } from '../../gl/render-state.js';
 import type { GLDevice } from '../../gl/device.js';
 import { DeviceLimitError, GLError } from '../../gl/errors.js';
@@ -122,16 +124,22 @@ export interface PrefilteredEnvironment {
 
 interface Entry {
   readonly version: number;
+  /** Texels per face of its radiance and specular cubes. */
+  readonly size: number;
   /** What a captured environment's capture saw. */
   readonly capture?: readonly unknown[];
   readonly specular: PrefilterTexture;
   readonly irradiance: PrefilterTexture;
+  /** A captured environment's radiance cube, kept for its next capture. */
+  readonly radiance?: PrefilterTexture;
   lastUsed: number;
 }
 
 /** Prefiltered environments by light. */
 export class EnvironmentLightingCache {
   private readonly entries = new Map<EnvironmentLight, Entry>();
+  /** The cube each captured environment is rendered into, kept while its size and depth format hold. */
+  private readonly targets = new Map<EnvironmentLight, { target: CubeColorTarget; depthFormat: DepthFormat }>();
   private table: PrefilterTexture | undefined;
   /** Environments prefiltered so far. */
   renders = 0;
@@ -182,28 +190,54 @@ export class EnvironmentLightingCache {
 
   /** Prefilters the cube just captured for `light` (linear radiance, `light.cubeSize` per face) showing `signature`. */
   captured(light: EnvironmentLight, cube: WebGLTexture, signature: readonly unknown[]): void {
+    // An animated scene is captured every frame: its textures are drawn again, not made again, while the size holds.
     const previous = this.entries.get(light);
-    if (previous) this.free(previous);
     this.entries.delete(light);
     const size = light.cubeSize;
-    const entry = this.prefilter(light, (radiance) =>
-      this.render(
-        radiance,
-        'cube-copy',
-        size,
-        (program) => program.setTexture('uCaptured', cube, this.device.gl.TEXTURE_CUBE_MAP),
-        cubeViews(0),
-      ),
+    const entry = this.prefilter(
+      light,
+      (radiance) =>
+        this.render(
+          radiance,
+          'cube-copy',
+          size,
+          (program) => program.setTexture('uCaptured', cube, this.device.gl.TEXTURE_CUBE_MAP),
+          cubeViews(0),
+        ),
+      previous,
     );
     this.entries.set(light, { ...entry, capture: signature });
   }
 
-  /** Frees the maps of environments no frame has used since `frame`. */
+  /** The half-float cube captured `light` is rendered into, `light.cubeSize` per face. */
+  captureTarget(light: EnvironmentLight, depthFormat: DepthFormat): CubeColorTarget {
+    const kept = this.targets.get(light);
+    if (kept?.target.alive && kept.target.size === light.cubeSize && kept.depthFormat === depthFormat)
+      return kept.target;
+    kept?.target.dispose();
+    const target = new CubeColorTarget(
+      this.device,
+      light.cubeSize,
+      depthFormat,
+      `capture of ${light.label()}`,
+      'rgba16f',
+    );
+    this.targets.set(light, { target, depthFormat });
+    return target;
+  }
+
+  /** Frees the maps (and capture cubes) of environments no frame has used since `frame`. */
   evictUnusedSince(frame: number): void {
     for (const [light, entry] of this.entries) {
       if (entry.lastUsed < frame) {
         this.free(entry);
         this.entries.delete(light);
+      }
+    }
+    for (const [light, { target }] of this.targets) {
+      if (!this.entries.has(light)) {
+        target.dispose();
+        this.targets.delete(light);
       }
     }
   }
@@ -212,6 +246,8 @@ export class EnvironmentLightingCache {
   invalidate(): void {
     for (const entry of this.entries.values()) this.free(entry);
     this.entries.clear();
+    for (const { target } of this.targets.values()) target.dispose();
+    this.targets.clear();
   }
 
   /** Frees every map. */
@@ -224,6 +260,7 @@ export class EnvironmentLightingCache {
   private free(entry: Entry): void {
     entry.specular.dispose();
     entry.irradiance.dispose();
+    entry.radiance?.dispose();
   }
 
   private brdfTable(): WebGLTexture {
@@ -256,8 +293,12 @@ export class EnvironmentLightingCache {
     }
   }
 
-  /** The maps of `light` from the radiance `fill` draws into level 0 of a cube of `light.cubeSize`. */
-  private prefilter(light: EnvironmentLight, fill: (radiance: PrefilterTexture) => void): Entry {
+  /**
+   * The maps of `light` from the radiance `fill` draws into level 0 of a cube of
+   * `light.cubeSize`. A capture's textures are those of its previous entry `kept`
+   * when they are of that size (kept with its radiance cube); others are freed.
+   */
+  private prefilter(light: EnvironmentLight, fill: (radiance: PrefilterTexture) => void, kept?: Entry): Entry {
     const { device } = this;
     const { gl } = device;
     if (!device.capabilities.floatRenderTargets) {
@@ -269,21 +310,19 @@ export class EnvironmentLightingCache {
     }
     const size = light.cubeSize;
     const maxLevel = Math.log2(size);
-    const radiance = new PrefilterTexture(device, gl.TEXTURE_CUBE_MAP, size, maxLevel + 1, `${light.label()} radiance`);
-    const specular = new PrefilterTexture(
-      device,
-      gl.TEXTURE_CUBE_MAP,
-      size,
-      SPECULAR_LEVELS,
-      `${light.label()} specular`,
-    );
-    const irradiance = new PrefilterTexture(
-      device,
-      gl.TEXTURE_CUBE_MAP,
-      IRRADIANCE_SIZE,
-      1,
-      `${light.label()} irradiance`,
-    );
+    const reuse =
+      kept?.size === size && kept.specular.alive && kept.irradiance.alive && kept.radiance?.alive ? kept : undefined;
+    if (kept && !reuse) this.free(kept);
+    const captured = light.capture !== undefined;
+    const radiance =
+      reuse?.radiance ??
+      new PrefilterTexture(device, gl.TEXTURE_CUBE_MAP, size, maxLevel + 1, `${light.label()} radiance`);
+    const specular =
+      reuse?.specular ??
+      new PrefilterTexture(device, gl.TEXTURE_CUBE_MAP, size, SPECULAR_LEVELS, `${light.label()} specular`);
+    const irradiance =
+      reuse?.irradiance ??
+      new PrefilterTexture(device, gl.TEXTURE_CUBE_MAP, IRRADIANCE_SIZE, 1, `${light.label()} irradiance`);
     try {
       fill(radiance);
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, radiance.handle);
@@ -319,12 +358,20 @@ export class EnvironmentLightingCache {
     } catch (error) {
       specular.dispose();
       irradiance.dispose();
-      throw error;
-    } finally {
       radiance.dispose();
+      throw error;
     }
+    // An image is prefiltered once per version: its radiance cube is not needed again.
+    if (!captured) radiance.dispose();
     this.renders++;
-    return { version: light.version, specular, irradiance, lastUsed: this.clock.frame };
+    return {
+      version: light.version,
+      size,
+      specular,
+      irradiance,
+      ...(captured ? { radiance } : {}),
+      lastUsed: this.clock.frame,
+    };
   }
 
   /** Draws `step` into each face and level of `target` (face −1: a 2D texture). */
