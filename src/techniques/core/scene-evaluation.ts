@@ -112,6 +112,8 @@ export class SceneEvaluator {
       mirrorViews: [],
       textureMirrorViews: [],
       reflectionPasses: [],
+      reflectionReads: [],
+      plainMirrorPasses: new Set(),
       frame: into,
       mergedShadowsOf: (item, claimedLightsExcluded = false) =>
         mergedShadowsOf(item, services, claimedLightsExcluded, this.unshadowedInViews),
@@ -190,7 +192,7 @@ export class SceneEvaluator {
       transparent: [],
       afterTransparency: [],
       overlay: [],
-      reflected: mirrors.length > 0 || reflectors.length > 0,
+      reflected: mirrors.length > 0 || reflectors.length > 0 || evaluations.some((e) => e.rendersReflectedViews),
       peeled: null,
     };
     for (const evaluation of evaluations) evaluation.techniques(services, slots);

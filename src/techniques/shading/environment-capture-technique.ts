@@ -8,8 +8,9 @@
  * while the scene is unchanged (its deep version), however the camera moves.
  */
 import { vec3 } from 'gl-matrix';
-import { CubeColorTarget } from '../../gl/cube-color-target.js';
+import type { CubeColorTarget } from '../../gl/cube-color-target.js';
 import { cubeFaceAxes, cubeFaces } from '../../gl/cube-depth-target.js';
+import { DeviceLimitError } from '../../gl/errors.js';
 import { PerspectiveCamera } from '../../scene/camera.js';
 import type { Color4 } from '../../scene/color.js';
 import type { EnvironmentLight } from '../../scene/environment-light.js';
@@ -57,7 +58,17 @@ export class EnvironmentCaptureTechnique extends Technique {
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     const { resources, view } = this.services;
+    if (!resources.device.capabilities.floatRenderTargets) {
+      // Refused while planning, before any face target exists: an incomplete framebuffer would name no light.
+      throw new DeviceLimitError(
+        this.lights[0]!.label(),
+        'EXT_color_buffer_float',
+        'is captured from the scene into a half-float cube, which this context cannot render to',
+      );
+    }
     const cache = resources.cache('environmentLighting');
+    // A frame that failed inside a capture pass did not end it.
+    cache.capturing = false;
     const version = this.scene.deepVersion();
     const bounds = this.inspection.bounds;
     this.lights.forEach((light, index) => {
@@ -95,6 +106,9 @@ export class EnvironmentCaptureTechnique extends Technique {
         });
         const name = `${declared.kind === 'texture' ? declared.name : ''}:${face}`;
         if (!current) this.faces.set(name, { capture, face: f });
+        // Glass, CSG solids, alternatives and shadow maps join reflected views by this list: a capture is one.
+        this.services.reflectionPasses.push(name);
+        this.services.plainMirrorPasses.add(name);
         frame.requestPass({
           name,
           type: 'full-shading',
@@ -115,21 +129,17 @@ export class EnvironmentCaptureTechnique extends Technique {
     const { resources, view } = this.services;
     const { gl } = resources.device;
     const { capture } = entry;
-    capture.target ??= new CubeColorTarget(
-      resources.device,
-      capture.light.cubeSize,
-      view.convention.depthFormat,
-      `capture of ${capture.light.label()}`,
-      'rgba16f',
-    );
+    const target = resources.cache('environmentLighting').captureTarget(capture.light, view.convention.depthFormat);
+    capture.target = target;
     this.restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, capture.target.faces[entry.face]!);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, target.faces[entry.face]!);
     resources.device.state.push({
-      viewport: [0, 0, capture.target.size, capture.target.size],
+      viewport: [0, 0, target.size, target.size],
       scissor: { enabled: false },
       stencil: { test: false },
     });
     this.pushed = true;
+    resources.cache('environmentLighting').capturing = true;
     // Linear light, as these passes write; the frame's clear colour is set again at the start of every frame.
     gl.clearColor(...premultipliedColor(this.background, 'linear'));
     gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
@@ -149,17 +159,14 @@ export class EnvironmentCaptureTechnique extends Technique {
     if (!entry || !this.pushed) return;
     this.pushed = false;
     const { resources } = this.services;
+    resources.cache('environmentLighting').capturing = false;
     resources.device.state.pop();
     resources.device.gl.bindFramebuffer(resources.device.gl.FRAMEBUFFER, this.restore);
     const { capture } = entry;
     if (entry.face === 5 && capture.target) {
-      try {
-        resources.cache('environmentLighting').captured(capture.light, capture.target.handle, capture.signature);
-      } finally {
-        // The prefiltered maps are what shading reads; the capture is made again when the scene changes.
-        capture.target.dispose();
-        capture.target = undefined;
-      }
+      const { handle } = capture.target;
+      capture.target = undefined;
+      resources.cache('environmentLighting').captured(capture.light, handle, capture.signature);
     }
   }
 }
