@@ -11,7 +11,8 @@ import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
 import { srgbToLinear } from '../src/scene/color.js';
-import { box } from '../src/scene/generators.js';
+import { box, plane, sphere } from '../src/scene/generators.js';
+import { EnvironmentMirror, Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import { Group } from '../src/scene/group.js';
 import { Halo } from '../src/scene/halo.js';
 import type { SceneNode } from '../src/scene/node.js';
@@ -232,6 +233,94 @@ describe('CSG solids highlighted', () => {
           );
         },
       );
+    }
+  });
+
+  describe('a highlighted solid in mirrors', () => {
+    const mirrorCamera = new PerspectiveCamera({
+      near: 0.5,
+      far: 30,
+      position: [0.6, 0.9, 3.2],
+      target: [0, 0.3, -0.5],
+    });
+    const wall = (mirror: PlanarMirror) =>
+      new Group([
+        Transform.translate(0, 0.5, -1.5),
+        mirror,
+        new Shape(plane({ width: 4, height: 3 }), { name: 'wall mirror', material: { diffuse: [0, 0, 0] } }),
+      ]);
+    const sceneWith = (mirror: PlanarMirror, mirrored: boolean, outlined: boolean) =>
+      new Scene(
+        [
+          ...(mirrored ? [new Mirrored({ mirror })] : []),
+          new Group([
+            ...(outlined ? [new Silhouette({ name: 'outline', color: [1, 0.8, 0], width: 3 })] : []),
+            slottedBox(),
+          ]),
+          wall(mirror),
+        ],
+        { background },
+      );
+
+    test('in a stencil mirror the reflection is outlined too', () => {
+      const frame = (mirrored: boolean, outlined: boolean) => {
+        const renderer = new Renderer(device);
+        renderer.render(
+          sceneWith(new PlanarMirror({ technique: 'stencil', brightness: 1 }), mirrored, outlined),
+          mirrorCamera,
+        );
+        const pixels = device.readPixels();
+        renderer.dispose();
+        return pixels;
+      };
+      const direct = changed(frame(false, true), frame(false, false), 24);
+      const withReflection = changed(frame(true, true), frame(true, false), 24);
+      let reflected = 0;
+      for (let p = 0; p < size * size; p++) if (withReflection[p] && !direct[p]) reflected++;
+      console.log(
+        `stencil mirror: the outline adds ${reflected} px to the reflection (beyond the camera view's own outline)`,
+      );
+      assert.ok(reflected >= 40, `the reflected solid gains only ${reflected} outline px`);
+    });
+
+    for (const kind of ['texture mirror', 'environment mirror'] as const) {
+      test(`in ${kind === 'texture mirror' ? 'a' : 'an'} ${kind} it is refused, naming the Silhouette and the mirror (the outline would be missing there)`, () => {
+        const scene =
+          kind === 'texture mirror'
+            ? sceneWith(new PlanarMirror({ name: 'glass wall', technique: 'texture' }), true, true)
+            : (() => {
+                const chrome = new EnvironmentMirror({ name: 'chrome', size: 64 });
+                return new Scene(
+                  [
+                    new Mirrored({ mirror: chrome }),
+                    new Group([new Silhouette({ name: 'outline' }), slottedBox()]),
+                    new Group([
+                      Transform.translate(1.5, 0, 0),
+                      chrome,
+                      new Shape(sphere({ radius: 0.5 }), { name: 'ball' }),
+                    ]),
+                  ],
+                  { background },
+                );
+              })();
+        const renderer = new Renderer(device);
+        try {
+          assert.throws(
+            () => renderer.render(scene, mirrorCamera),
+            (error: unknown) => {
+              assert.ok(error instanceof PassPlanningError);
+              console.log(`refused: ${error.message}`);
+              assert.match(
+                error.message,
+                /Silhouette "outline" and (PlanarMirror "glass wall"|EnvironmentMirror "chrome") cannot share the CSG solid/,
+              );
+              return true;
+            },
+          );
+        } finally {
+          renderer.dispose();
+        }
+      });
     }
   });
 });
