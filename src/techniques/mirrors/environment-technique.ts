@@ -8,9 +8,8 @@
  * the scene is unchanged (its deep version), however the camera moves.
  */
 import { vec3, type ReadonlyMat4 } from 'gl-matrix';
-import { cubeFaceAxes, cubeFaces } from '../../gl/cube-depth-target.js';
+import { cubeFaces } from '../../gl/cube-depth-target.js';
 import type { CubeColorTarget } from '../../gl/cube-color-target.js';
-import { PerspectiveCamera } from '../../scene/camera.js';
 import type { Color4 } from '../../scene/color.js';
 import type { EnvironmentMirror, Mirrored } from '../../scene/mirror.js';
 import type { Scene } from '../../scene/scene.js';
@@ -20,6 +19,7 @@ import type { FrameServices } from '../core/frame-services.js';
 import { transformBounds, type Inspection } from '../core/inspection.js';
 import { texture, type PassResource } from '../core/pass-declaration.js';
 import { passView, premultipliedColor } from '../core/pass-view.js';
+import { cubeFaceCameras, farthestCorner } from './cube-views.js';
 import { isPlacedAt } from './reflected-view.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 
@@ -88,20 +88,10 @@ export class EnvironmentMirrorTechnique extends Technique {
       const unseen = onlyView && !this.services.culling.sees(bounds);
       const centre = vec3.lerp(vec3.create(), bounds.min, bounds.max, 0.5);
       const radius = 0.5 * vec3.distance(bounds.min, bounds.max);
-      let far = radius * 2;
-      if (sceneBounds)
-        for (let i = 0; i < 8; i++) {
-          const corner = [
-            i & 1 ? sceneBounds.max[0] : sceneBounds.min[0],
-            i & 2 ? sceneBounds.max[1] : sceneBounds.min[1],
-            i & 4 ? sceneBounds.max[2] : sceneBounds.min[2],
-          ] as const;
-          far = Math.max(far, vec3.distance(centre, corner as unknown as vec3));
-        }
+      let far = farthestCorner(centre, sceneBounds, radius * 2);
       far *= 1.01;
       // The reflector is left out of its own cube, so near may reach into it.
       const near = Math.max(radius * 0.25, far * 1e-4);
-      const reach = Math.max(far, Math.hypot(centre[0], centre[1], centre[2]));
       const { size, brightness } = reflector.attribute;
       const signature = [version, ...centre, size, near, far, ...this.background];
       const { target, current } = resources.environmentMaps.acquire(
@@ -119,18 +109,9 @@ export class EnvironmentMirrorTechnique extends Technique {
         plainIn: facePasses,
       });
       const declared = environmentTexture(reflector, index);
+      const cameras = cubeFaceCameras(reflector.shape.label(), centre, near, far);
       cubeFaces.forEach((face, f) => {
-        const [axis, up] = cubeFaceAxes[f]!;
-        const camera = new PerspectiveCamera({
-          name: `${reflector.shape.label()} ${face}`,
-          fovY: Math.PI / 2,
-          near,
-          far,
-          position: [centre[0], centre[1], centre[2]],
-          // A target at least as far as the centre is from the origin: a unit step would vanish in its rounding.
-          target: [centre[0] + axis[0] * reach, centre[1] + axis[1] * reach, centre[2] + axis[2] * reach],
-          up: [...up],
-        });
+        const camera = cameras[f]!;
         const faceView = passView(camera, view.convention, size, size, 'linear');
         const name = `${declared.kind === 'texture' ? declared.name : ''}:${face}`;
         this.faces.set(name, { reflector, face: f, target, signature, current, last: f === 5, unseen });

@@ -7,11 +7,9 @@
  * prefiltered like an image (specular mip chain, irradiance). The capture is reused
  * while the scene is unchanged (its deep version), however the camera moves.
  */
-import { vec3 } from 'gl-matrix';
 import type { CubeColorTarget } from '../../gl/cube-color-target.js';
-import { cubeFaceAxes, cubeFaces } from '../../gl/cube-depth-target.js';
+import { cubeFaces } from '../../gl/cube-depth-target.js';
 import { DeviceLimitError } from '../../gl/errors.js';
-import { PerspectiveCamera } from '../../scene/camera.js';
 import type { Color4 } from '../../scene/color.js';
 import type { EnvironmentLight } from '../../scene/environment-light.js';
 import type { Scene } from '../../scene/scene.js';
@@ -22,6 +20,7 @@ import type { Inspection } from '../core/inspection.js';
 import { type PassResource, texture } from '../core/pass-declaration.js';
 import { passView, premultipliedColor } from '../core/pass-view.js';
 import { type ActivePass, Technique, type TechniqueFrame } from '../core/technique.js';
+import { cubeFaceCameras, farthestCorner } from '../mirrors/cube-views.js';
 
 /** The texture a captured environment is declared as. */
 export function environmentCaptureTexture(light: EnvironmentLight, index: number): PassResource {
@@ -74,36 +73,15 @@ export class EnvironmentCaptureTechnique extends Technique {
     this.lights.forEach((light, index) => {
       const centre = light.capture!.position;
       // Far reaches every corner of the scene's bounds; near keeps 24-bit depth precise.
-      let far = 1;
-      if (bounds)
-        for (let i = 0; i < 8; i++) {
-          const corner = vec3.fromValues(
-            i & 1 ? bounds.max[0] : bounds.min[0],
-            i & 2 ? bounds.max[1] : bounds.min[1],
-            i & 4 ? bounds.max[2] : bounds.min[2],
-          );
-          far = Math.max(far, vec3.distance(vec3.fromValues(centre[0], centre[1], centre[2]), corner));
-        }
-      far *= 1.01;
+      const far = farthestCorner(centre, bounds, 1) * 1.01;
       const near = far * 1e-3;
       const size = light.cubeSize;
       const signature = [version, ...centre, size, near, far, ...this.background];
       const current = cache.captureIsCurrent(light, signature);
       const capture: Capture = { light, signature, target: undefined };
       const declared = environmentCaptureTexture(light, index);
-      const reach = Math.max(far, Math.hypot(centre[0], centre[1], centre[2]));
+      const cameras = cubeFaceCameras(light.label(), centre, near, far);
       cubeFaces.forEach((face, f) => {
-        const [axis, up] = cubeFaceAxes[f]!;
-        const camera = new PerspectiveCamera({
-          name: `${light.label()} ${face}`,
-          fovY: Math.PI / 2,
-          near,
-          far,
-          position: [centre[0], centre[1], centre[2]],
-          // A target at least as far as the centre is from the origin: a unit step would vanish in its rounding.
-          target: [centre[0] + axis[0] * reach, centre[1] + axis[1] * reach, centre[2] + axis[2] * reach],
-          up: [...up],
-        });
         const name = `${declared.kind === 'texture' ? declared.name : ''}:${face}`;
         if (!current) this.faces.set(name, { capture, face: f });
         // Glass, CSG solids, alternatives and shadow maps join reflected views by this list: a capture is one.
@@ -112,7 +90,7 @@ export class EnvironmentCaptureTechnique extends Technique {
         frame.requestPass({
           name,
           type: 'full-shading',
-          view: passView(camera, view.convention, size, size, 'linear'),
+          view: passView(cameras[f]!, view.convention, size, size, 'linear'),
           writes: [declared],
           reason: current
             ? 'reused: the scene is unchanged since the environment was captured'
