@@ -19,7 +19,7 @@ import type { FrameServices } from '../core/frame-services.js';
 import { transformBounds, type Inspection } from '../core/inspection.js';
 import { texture, type PassResource } from '../core/pass-declaration.js';
 import { passView, premultipliedColor } from '../core/pass-view.js';
-import { cubeFaceCameras, farthestCorner } from './cube-views.js';
+import { cubeFaceCameras, farthestCorner } from '../resources/cube-views.js';
 import { isPlacedAt } from './reflected-view.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 

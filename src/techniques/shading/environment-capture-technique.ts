@@ -20,7 +20,7 @@ import type { Inspection } from '../core/inspection.js';
 import { type PassResource, texture } from '../core/pass-declaration.js';
 import { passView, premultipliedColor } from '../core/pass-view.js';
 import { type ActivePass, Technique, type TechniqueFrame } from '../core/technique.js';
-import { cubeFaceCameras, farthestCorner } from '../mirrors/cube-views.js';
+import { cubeFaceCameras, farthestCorner } from '../resources/cube-views.js';
 
 /** The texture a captured environment is declared as. */
 export function environmentCaptureTexture(light: EnvironmentLight, index: number): PassResource {

@@ -1,5 +1,5 @@
 /**
- * The six views of a cube rendered from a point, shared by environment mirrors and
+ * The six views of a cube target rendered from a point, shared by environment mirrors and
  * environment captures: a far plane that reaches the scene, and one camera per face in
  * GL's face order.
  */
