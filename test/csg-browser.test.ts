@@ -274,7 +274,7 @@ describe('CSG in Chromium against the CPU reference', () => {
     });
   }
 
-  // OpenCSG's exact Cuberack (cube − 343 spheres, every footprint over every other): stencil counting saturates at 255.
+  // OpenCSG's exact Cuberack (cube − 343 spheres, every footprint over every other): a stencil count would saturate at 255.
   exactScenes.set('Cuberack', {
     products: widget.scenes.get('Cuberack')!,
     camera: widget.cameras.get('outside_rot0')!,
@@ -283,7 +283,7 @@ describe('CSG in Chromium against the CPU reference', () => {
     { label: 'SCS+OQ', options: { algorithm: 'scs', depthComplexity: 'occlusion-query' } as const },
     { label: 'auto (default depth complexity)', options: { algorithm: 'auto' } as const },
   ]) {
-    test(`OpenCSG's exact Cuberack, ${s.label}, 4 still frames: the first, counted by stencil, does not run the saturated count's 255 rounds`, async () => {
+    test(`OpenCSG's exact Cuberack, ${s.label}, 4 still frames: the first, whose answers are pending, does not count by stencil (it would saturate) nor run 255 rounds`, async () => {
       const reports = await run(
         `Cuberack ${s.label}`,
         { scene: dataScene('Cuberack', false), options: s.options, size: 128, frames: 4 },
@@ -294,11 +294,12 @@ describe('CSG in Chromium against the CPU reference', () => {
       console.log(
         `chromium Cuberack ${s.label}: first frame ${first.algorithm}+${first.depthComplexity}, k = ${first.measuredDepthComplexity}, ${first.passes} subtractions, ${first.draws} draws; last frame ${last.depthComplexity} (${last.queryResults}), ${last.passes} subtractions, ${last.draws} draws`,
       );
-      // Before, the first frame ran 255 rounds of 343 subtractions: 175 630 draws, 260 s.
+      // Once, the first frame ran 255 rounds of 343 subtractions: 175 630 draws, 260 s; later it counted by stencil to 255 first.
       assert.equal(first.algorithm, 'scs');
       assert.equal(first.queryResults, 'pending');
-      assert.equal(first.measuredDepthComplexity, 255);
-      assert.match(first.reason, /saturated/);
+      assert.equal(first.measuredDepthComplexity, undefined);
+      assert.equal(first.depthComplexity, 'none');
+      assert.match(first.reason, /not counted by stencil: the footprints allow \d+ rounds/);
       assert.ok(first.draws < 5000, `${first.draws} draws in the first frame`);
       assert.equal(last.queryResults, 'earlier-frame');
       assert.ok(last.draws <= first.draws, `the queries' schedule is no longer: ${last.draws} draws`);

@@ -11,8 +11,11 @@
  */
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
-import { checkCSG } from './csg-check.js';
-import { csgSettings } from './csg-fixtures.js';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { checkCSG, reference } from './csg-check.js';
+import { csgSettings, gpuPrimitives, releasePrimitives } from './csg-fixtures.js';
+import { CSGHarness } from './csg-harness.js';
+import { compare } from './csg-reference.js';
 import { loadOpenCSGScenes, sceneExtract } from './opencsg-scene-data.js';
 
 const { scenes, cameras } = loadOpenCSGScenes(sceneExtract);
@@ -113,6 +116,52 @@ describe("stencil counting saturated at 255 on OpenCSG's exact Cuberack", () => 
       assert.equal(report.measuredDepthComplexity, 255);
       assert.match(report.reason, /saturated/);
       assert.ok(report.draws <= 2 * best.draws, `${report.draws} draws against SCS+OQ's ${best.draws}`);
+    });
+  }
+});
+
+describe("occlusion-query answers that arrive frames late (headless-gl told so) on OpenCSG's exact Cuberack", () => {
+  for (const options of [
+    { algorithm: 'scs', depthComplexity: 'occlusion-query' } as const,
+    { algorithm: 'auto' } as const,
+  ]) {
+    test(`${JSON.stringify(options)}: the first frame, answers pending, plans for the footprints' bound without a stencil count (it would saturate), the second reuses the answers; both right`, () => {
+      const size = 128;
+      const device = createHeadlessDevice(size, size);
+      // The browser's case: queries answer frames late, so the first frame has none.
+      Object.defineProperty(device, 'capabilities', {
+        value: { ...device.capabilities, synchronousOcclusionQueries: false },
+      });
+      const harness = new CSGHarness(device, size);
+      const products = scenes.get('Cuberack')!;
+      const cam = cameras.get('outside_rot0')!;
+      const ref = reference(products, cam, size);
+      const gpu = products.map((p) => gpuPrimitives(device, p, cam));
+      try {
+        const frames = [0, 1].map(() => harness.render(gpu, options));
+        const [first, second] = frames.map((f) => f.reports[0]!);
+        for (const [i, f] of frames.entries()) {
+          const e = compare(f.depth, ref);
+          const r = f.reports[0]!;
+          console.log(
+            `Cuberack ${JSON.stringify(options)}, lagged, frame ${i}: ${r.algorithm}+${r.depthComplexity} (${r.queryResults}), ${r.passes} subtractions, ${r.draws} draws; mismatch ${(e.mismatch * 100).toFixed(3)} %, depth error ${e.maxDepthError.toExponential(1)}`,
+          );
+          assert.ok(e.mismatch <= 0.001, `frame ${i}: ${(e.mismatch * 100).toFixed(3)} % mismatch`);
+        }
+        // Before, the first frame counted by stencil to 255, 344 draws more.
+        assert.equal(first!.queryResults, 'pending');
+        assert.equal(first!.measuredDepthComplexity, undefined);
+        assert.equal(first!.depthComplexity, 'none');
+        assert.equal(first!.unusedDepthComplexity, undefined, 'the queries are in flight, not unused');
+        assert.match(first!.reason, /not counted by stencil: the footprints allow 343 rounds/);
+        assert.ok(first!.draws < 5000, `${first!.draws} draws`);
+        assert.equal(second!.queryResults, 'earlier-frame');
+        assert.ok(second!.draws <= first!.draws);
+      } finally {
+        for (const p of gpu) releasePrimitives(device.gl, p);
+        harness.dispose();
+        device.dispose();
+      }
     });
   }
 });

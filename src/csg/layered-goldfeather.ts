@@ -24,7 +24,9 @@ export interface LayeredGoldfeatherStats {
  * primitive including its own, decides visibility as in {@link renderGoldfeather}.
  *
  * `layers` is the depth complexity (from stencil counting); with a probe the loop
- * instead runs until a layer has no fragments, capped at `layers`.
+ * instead runs until a layer has no fragments, capped at `layers`; with
+ * `readBackAlways` (or where queries answer at once) each layer's ID texture is read
+ * back and the loop ends at the first layer no pixel has a next one for.
  *
  * With `behind`, the nearest surface behind the depth texture `behind.depth` (an inner
  * depth layer): the candidates are the faces `behind.surfaces` picks that lie
@@ -37,6 +39,7 @@ export function renderLayeredGoldfeather(
   layers: number,
   probe?: FragmentProbe,
   behind?: { readonly depth: WebGLTexture; readonly surfaces: LayerSurfaces },
+  readBackAlways = false,
 ): LayeredGoldfeatherStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
@@ -57,7 +60,8 @@ export function renderLayeredGoldfeather(
   // each layer is read once, after the kill: the transfer draws only the primitives still named, inside their box
   // (OpenCSG's Concave: 19 of 31 transfer draws), and the next layer keeps to the box of the pixels where one has
   // fragments (a pixel with l + 2 fragments has l + 1), or the loop ends without extracting an empty layer.
-  const readBack = frame.capabilities.synchronousOcclusionQueries;
+  // Also where the layers are planned for a bound no count confirmed (`readBackAlways`): the readback then ends them.
+  const readBack = frame.capabilities.synchronousOcclusionQueries || readBackAlways;
   let region: Rect = productRect;
   for (let layer = 0; layer < layers; layer++) {
     const drawn = candidates.filter((p) => rectsOverlap(rectOf(p), region));

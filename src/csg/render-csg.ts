@@ -217,7 +217,8 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         algorithm: plan.algorithm,
         reason: plan.reason,
         depthComplexity: plan.depthComplexity,
-        ...(requestedComplexity !== 'none' && plan.depthComplexity === 'none'
+        // A pending frame's queries are in flight for the frames to come, not unused.
+        ...(requestedComplexity !== 'none' && plan.depthComplexity === 'none' && plan.queryResults !== 'pending'
           ? { unusedDepthComplexity: requestedComplexity }
           : {}),
         depthClamp: clamp,
@@ -248,7 +249,14 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
           queries: frame.queries,
         };
       }
-      const stats = renderLayeredGoldfeather(frame, primitives, steps ?? plan.planned, probe);
+      const stats = renderLayeredGoldfeather(
+        frame,
+        primitives,
+        steps ?? plan.planned,
+        probe,
+        undefined,
+        plan.endByReadback,
+      );
       return {
         ...base,
         variant: 'layered',
@@ -312,12 +320,13 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
       : defaultQueries
         ? 'occlusion-query'
         : requestedComplexity;
+    // A count that may saturate tells nothing the footprints do not: the pending frame plans for their bound instead.
+    const plan = planProduct(frame, primitives, requested, options, strategy, productRect, lagged);
     const lagNote = lagged
-      ? `; ${defaultLagged ? 'depth complexity unset, frame-lagged occlusion queries used (the footprints allow a long SCS sequence); ' : ''}occlusion-query answers arrive frames late here: counted by stencil this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}`
+      ? `; ${defaultLagged ? 'depth complexity unset, frame-lagged occlusion queries used (the footprints allow a long SCS sequence); ' : ''}occlusion-query answers arrive frames late here: ${plan.depthComplexity === 'stencil' ? 'counted by stencil' : 'none'} this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}`
       : defaultQueries
         ? '; depth complexity unset: same-frame occlusion queries weighed (this context answers them at once)'
         : '';
-    const plan = planProduct(frame, primitives, requested, options, strategy, productRect);
     // Same-frame queries only where the plan uses them (auto may find they cannot shorten it).
     const probe =
       strategy === 'occlusion-query'
@@ -401,6 +410,7 @@ function planProduct(
   options: CSGOptions,
   strategy: DepthComplexityStrategy,
   productRect: readonly [number, number, number, number],
+  skipSaturableCount = false,
 ): LaggedPlan & {
   k?: number;
   endByReadback?: boolean;
@@ -442,6 +452,15 @@ function planProduct(
     ),
   );
   const layeredPlan = (why: string) => {
+    if (strategy === 'stencil' && skipSaturableCount && layerBound >= stencilSaturation)
+      return {
+        algorithm: 'goldfeather' as const,
+        variant: 'layered' as const,
+        planned: layerBound,
+        reason: `${why}; ${uncountedNote(layerBound, 'layers')}, each layer read back to end at the first without a next one`,
+        depthComplexity: 'none' as const,
+        endByReadback: true,
+      };
     const k = strategy === 'stencil' ? countLayers() : undefined;
     return {
       algorithm: 'goldfeather' as const,
@@ -452,6 +471,8 @@ function planProduct(
       ...(k !== undefined ? { k } : {}),
     };
   };
+  // Where the footprints allow 255 or more, an 8-bit count may saturate: the count is skipped where asked (counted as saturated).
+  const uncountable = (bound: number) => skipSaturableCount && bound >= stencilSaturation;
   if (!convex) return layeredPlan(reason);
   if (requested === 'goldfeather' && variantOption === 'layered') return layeredPlan(`${reason} (layered)`);
   const gfBatches = primitiveBatches(primitives, rectOf, productRect);
@@ -470,6 +491,16 @@ function planProduct(
         reason: `${reason}; k ≤ ${scsBound} from the footprints, not counted`,
         depthComplexity: 'none',
         estimates: { scs: scs(scsBound) },
+      };
+    }
+    if (strategy === 'stencil' && uncountable(scsBound)) {
+      return {
+        algorithm,
+        planned: scsBound,
+        reason: `${reason}; ${uncountedNote(scsBound, 'rounds')}, ${readbackEnd}`,
+        depthComplexity: 'none',
+        endByReadback: true,
+        estimates: { scs: scs(Math.min(queryTerminatedRounds, scsBound)) },
       };
     }
     const k = strategy === 'stencil' ? countSubtracted() : undefined;
@@ -507,7 +538,8 @@ function planProduct(
         reason: `${reason}; per-primitive without depth complexity (${gfBatches.length} batches)`,
         depthComplexity: strategy,
       };
-    const k = strategy === 'stencil' ? countLayers() : undefined;
+    const skip = strategy === 'stencil' && uncountable(layerBound);
+    const k = strategy === 'stencil' && !skip ? countLayers() : undefined;
     const layers = k ?? layerBound;
     const variant = layered(layers) < gf ? 'layered' : 'per-primitive';
     const why = `${reason}; ${variant}: ${k !== undefined ? `k = ${k}` : `at most ${layers}`} layers × ${primitives.length} primitives ≈ ${layered(layers)} draws ${variant === 'layered' ? '<' : '≥'} ${gf} per-primitive in ${gfBatches.length} batches`;
@@ -515,10 +547,11 @@ function planProduct(
       algorithm,
       variant,
       planned: variant === 'layered' ? layers : 0,
-      reason: why,
-      depthComplexity: strategy,
+      reason: skip ? `${why}; ${uncountedNote(layerBound, 'layers')}` : why,
+      depthComplexity: skip ? 'none' : strategy,
       estimates: { goldfeather: gf, layered: layered(layers) },
       ...(k !== undefined ? { k } : {}),
+      ...(skip && variant === 'layered' ? { endByReadback: true } : {}),
     };
   }
   // auto, all convex: SCS unless per-primitive Goldfeather needs fewer draws.
@@ -547,23 +580,26 @@ function planProduct(
         depthComplexity: 'none',
         estimates: { goldfeather: gf, scs: scs(scsBound) },
       };
-    const k = countSubtracted();
-    if (k >= stencilSaturation && scsBound > k) {
+    const skip = uncountable(scsBound);
+    const k = skip ? undefined : countSubtracted();
+    if (k === undefined || (k >= stencilSaturation && scsBound > k)) {
       // Unknown beyond 255: SCS ended by a readback per round costs the rounds the image needs, as with queries.
       const rounds = Math.min(queryTerminatedRounds, scsBound);
       const chosen = decide(rounds, false);
-      const saturated = `k ≥ ${stencilSaturation} (stencil saturated)`;
+      const saturated =
+        k === undefined ? uncountedNote(scsBound, 'rounds') : `k ≥ ${stencilSaturation} (stencil saturated)`;
+      const counted =
+        k === undefined ? { depthComplexity: 'none' as const } : { depthComplexity: 'stencil' as const, k };
       return chosen.algorithm === 'scs'
         ? {
             algorithm: 'scs',
             planned: scsBound,
-            reason: `scs: ${primitives.length} convex primitives, ${saturated}; SCS ≈ ${scs(rounds)} draws weighed at ${rounds} rounds ≤ Goldfeather ≈ ${gf}; ${saturatedNote(scsBound)}`,
-            depthComplexity: 'stencil',
+            reason: `scs: ${primitives.length} convex primitives, ${saturated}; SCS ≈ ${scs(rounds)} draws weighed at ${rounds} rounds ≤ Goldfeather ≈ ${gf}; ${k === undefined ? readbackEnd : saturatedNote(scsBound)}`,
+            ...counted,
             endByReadback: true,
-            k,
             estimates: { goldfeather: gf, scs: scs(rounds) },
           }
-        : { ...chosen, depthComplexity: 'stencil', k, estimates: { goldfeather: gf, scs: scs(rounds) } };
+        : { ...chosen, ...counted, estimates: { goldfeather: gf, scs: scs(rounds) } };
     }
     return { ...decide(k, true), depthComplexity: 'stencil', k, estimates: { goldfeather: gf, scs: scs(k) } };
   }
@@ -609,6 +645,12 @@ const queryTerminatedRounds = 3;
 
 /** An 8-bit stencil count stops here: the depth complexity is this or more. */
 const stencilSaturation = 255;
+
+const uncountedNote = (bound: number, what: 'rounds' | 'layers') =>
+  `not counted by stencil: the footprints allow ${bound} ${what}, where an 8-bit count may saturate at ${stencilSaturation}`;
+
+const readbackEnd =
+  "planned for the footprints' bound and ended by a 1-pixel readback after the first round that writes no depth";
 
 const saturatedNote = (bound: number) =>
   `the stencil count saturated at ${stencilSaturation}, so the sequence is planned for the footprints' ${bound} rounds and ended by a 1-pixel readback after the first round that writes no depth`;
