@@ -67,7 +67,10 @@ export function renderLayeredGoldfeather(
     const drawn = candidates.filter((p) => rectsOverlap(rectOf(p), region));
     frame.bindOffscreen();
     frame.state.push(frame.offscreenState(region));
-    frame.clearIds();
+    // Later layers need no ID clear: where no fragment is extracted the depth stays 1, nothing lies behind it, so
+    // every parity is even and the kill (an intersected primitive is always counted) zeroes the previous layer's ID;
+    // the mark there is already clear (the previous layer marked only pixels with a fragment in this one).
+    if (layer === 0) frame.clearIds();
     frame.clearDepthStencil(1, 0);
     // The layer: the fragment that finds the stencil count equal to `layer` wins.
     frame.state.push({
