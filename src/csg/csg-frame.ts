@@ -35,6 +35,8 @@ interface Workspace {
   target: RenderTarget;
   maxTarget?: RenderTarget;
   blockTarget?: RenderTarget;
+  /** The nearest layer fragments so far, of layered Goldfeather (IDs and depth). */
+  nearestTarget?: RenderTarget;
   /** The ID texture read back by {@link CSGFrame.idsIn}, kept between calls. */
   readback?: Uint8Array;
 }
@@ -126,6 +128,50 @@ export class CSGFrame {
         label: 'csg depth-complexity maximum',
       });
     return ws.maxTarget;
+  }
+
+  /** A target like {@link target} holding the nearest visible layer fragments (IDs, depth), kept per context. */
+  get nearestTarget(): RenderTarget {
+    const ws = this.workspace;
+    const { width, height } = this.target;
+    if (!ws.nearestTarget?.alive || ws.nearestTarget.width !== width || ws.nearestTarget.height !== height) {
+      ws.nearestTarget?.dispose();
+      ws.nearestTarget = new RenderTarget(this.owner, {
+        width,
+        height,
+        color: ['rgba8'],
+        depth: { format: 'depth24-stencil8', sampled: true },
+        label: 'csg nearest layer fragments',
+      });
+    }
+    return ws.nearestTarget;
+  }
+
+  /**
+   * Keeps, inside `rect` of {@link nearestTarget}, the current layer's fragments (the
+   * offscreen target's IDs with their depth) where they are nearer than those kept.
+   */
+  keepNearest(rect: Rect): void {
+    const { gl } = this;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, this.nearestTarget.handle);
+    this.state.push(this.offscreenState(rect));
+    this.state.push({
+      depth: { test: true, func: 'less', write: true },
+      colorMask: [true, true, true, true],
+      stencil: { test: false },
+      cull: { enabled: false },
+    });
+    const program = this.programs.accumulate;
+    program.use();
+    program.setTexture('uIds', this.target.colorTextures[0]!.handle);
+    program.setTexture('uLayerDepth', this.target.depthTexture!.handle);
+    this.drawQuadWithBoundProgram();
+    this.state.pop();
+    this.state.pop();
+    for (const unit of [0, 1]) {
+      gl.activeTexture(gl.TEXTURE0 + unit);
+      gl.bindTexture(gl.TEXTURE_2D, null);
+    }
   }
 
   /** A colour target of at least `width` × `height` for block maxima, kept per context. */
@@ -316,12 +362,14 @@ export class CSGFrame {
    * for the clipped-away rest only (the near-plane caps). `cull` picks the faces
    * drawn: by default the potentially visible ones; inner layers pass others. `within`
    * (viewport-relative) narrows the product's area to where the ID texture was written.
+   * `source` holds the IDs and the layer depth (default the offscreen target).
    */
   transfer(
     items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[],
     matchLayerDepth = false,
     cull: (p: Primitive) => RenderStateChange['cull'] = potentiallyVisibleCull,
     within: Rect = this.area,
+    source: RenderTarget = this.target,
   ): void {
     if (items.length === 0) return;
     const { gl } = this;
@@ -356,8 +404,8 @@ export class CSGFrame {
       const { program } = pass;
       this.setNativeClamp(pass.nativeClamp);
       program.use();
-      program.setTexture('uIds', this.target.colorTextures[0]!.handle);
-      program.setTexture('uLayerDepth', this.target.depthTexture!.handle);
+      program.setTexture('uIds', source.colorTextures[0]!.handle);
+      program.setTexture('uLayerDepth', source.depthTexture!.handle);
       // 2^-20: above 24-bit quantisation, far below the gap between two faces of one primitive.
       program.set({
         uOrigin: [this.viewport[0], this.viewport[1]],

@@ -28,6 +28,12 @@ export interface CSGPrograms {
    * texture `uBehind` (the previous layer), so only surfaces behind it are candidates.
    */
   readonly surfaceBehind: GpuProgram;
+  /**
+   * A screen pass keeping, per pixel, the nearest of the layers tested so far: the ID
+   * texture's ID with the layer's depth (written as fragment depth, so a less-than test
+   * keeps the nearest), where the ID texture names a primitive.
+   */
+  readonly accumulate: GpuProgram;
   /** Max-reduces a counts texture into one pixel by depth test (depth complexity). */
   readonly reduce: GpuProgram;
   /** Max over 16×16 texel blocks, so the point reduction draws 256× fewer points. */
@@ -240,6 +246,33 @@ void main() {
 
 const cache = new WeakMap<ResourceOwner, { epoch: number; byClamp: Map<boolean, CSGPrograms> }>();
 
+const accumulateSources = composeProgram(
+  'csg-accumulate',
+  {
+    chunks: [
+      `
+void main() {
+  gl_Position = vec4(vec2(float((gl_VertexID & 1) << 2), float((gl_VertexID & 2) << 1)) - 1.0, 0.0, 1.0);
+}`,
+    ],
+  },
+  {
+    chunks: [
+      `
+uniform sampler2D uIds;
+uniform sampler2D uLayerDepth;
+out vec4 fragColor;
+void main() {
+  ivec2 texel = ivec2(gl_FragCoord.xy);
+  vec4 id = texelFetch(uIds, texel, 0);
+  if (all(lessThan(id.rgb, vec3(0.5 / 255.0)))) discard;
+  gl_FragDepth = texelFetch(uLayerDepth, texel, 0).r;
+  fragColor = vec4(id.rgb, 0.0);
+}`,
+    ],
+  },
+);
+
 /** The programs for `owner`, compiled once per context and clamp mode. */
 export function csgPrograms(owner: ResourceOwner, clampDepth: boolean): CSGPrograms {
   let entry = cache.get(owner);
@@ -273,6 +306,7 @@ export function csgPrograms(owner: ResourceOwner, clampDepth: boolean): CSGProgr
         }
         return behind;
       },
+      accumulate: new GpuProgram(owner, accumulateSources.vertex, accumulateSources.fragment, accumulateSources.key),
       reduce: new GpuProgram(owner, reduceSources.vertex, reduceSources.fragment, reduceSources.key),
       blockMax: new GpuProgram(owner, blockMaxSources.vertex, blockMaxSources.fragment, blockMaxSources.key),
     };

@@ -11,7 +11,7 @@ export interface LayeredGoldfeatherStats {
   readonly layers: number;
   /** Parity passes (one primitive draw each). */
   readonly parityPasses: number;
-  /** Visibility transfers (one per layer). */
+  /** Visibility transfers into the caller's framebuffer (one, of the nearest visible fragments of all layers). */
   readonly transfers: number;
 }
 
@@ -62,6 +62,15 @@ export function renderLayeredGoldfeather(
   // fragments (a pixel with l + 2 fragments has l + 1), or the loop ends without extracting an empty layer.
   // Also where the layers are planned for a bound no count confirmed (`readBackAlways`): the readback then ends them.
   const readBack = frame.capabilities.synchronousOcclusionQueries || readBackAlways;
+  // Each layer's visible fragments are kept in the nearest-fragments target, and one transfer at the end draws each
+  // primitive once instead of once per layer (OpenCSG's Concave: 19 transfer draws into the caller's framebuffer → 7).
+  frame.gl.bindFramebuffer(frame.gl.FRAMEBUFFER, frame.nearestTarget.handle);
+  frame.state.push(frame.offscreenState(productRect));
+  frame.clearIds();
+  frame.clearDepthStencil(1, 0);
+  frame.state.pop();
+  const transferred = new Set<Primitive>();
+  let kept: Rect | undefined;
   let region: Rect = productRect;
   for (let layer = 0; layer < layers; layer++) {
     const drawn = candidates.filter((p) => rectsOverlap(rectOf(p), region));
@@ -129,22 +138,36 @@ export function renderLayeredGoldfeather(
     frame.state.pop();
     const visible = readBack ? frame.idsIn(region) : undefined;
     if (!visible || visible.box) {
-      frame.transfer(
-        drawn
-          .filter((p) => layer < reachOf.get(p)! && (!visible || visible.ids.has(primitives.indexOf(p) + 1)))
-          .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
-        true,
-        cull,
-        visible?.box ?? region,
-      );
-      stats.transfers++;
+      for (const p of drawn)
+        if (layer < reachOf.get(p)! && (!visible || visible.ids.has(primitives.indexOf(p) + 1))) transferred.add(p);
+      const box = visible?.box ?? region;
+      frame.keepNearest(box);
+      kept = kept ? unionRect(kept, box) : box;
     }
     if (visible) {
       if (!visible.marked) break;
       region = visible.marked;
     }
   }
+  if (kept && transferred.size > 0) {
+    frame.transfer(
+      primitives
+        .filter((p) => transferred.has(p))
+        .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
+      true,
+      cull,
+      kept,
+      frame.nearestTarget,
+    );
+    stats.transfers++;
+  }
   return stats;
+}
+
+function unionRect(a: Rect, b: Rect): Rect {
+  const x0 = Math.min(a[0], b[0]);
+  const y0 = Math.min(a[1], b[1]);
+  return [x0, y0, Math.max(a[0] + a[2], b[0] + b[2]) - x0, Math.max(a[1] + a[3], b[1] + b[3]) - y0];
 }
 
 /**
