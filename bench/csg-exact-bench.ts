@@ -1,8 +1,7 @@
 /**
  * OpenCSG's own example scenes, exactly (`node bench/run.mjs --csg-exact`): every
  * primitive, matrix and mesh of ../shared/benchmarks/opencsg-scenes/scenes.json (or
- * `--opencsg-scenes FILE`; meshes drawn indexed, as OpenCSG's display lists are), at its
- * 512² and two cameras, timed on headless-gl with
+ * `--opencsg-scenes FILE`), at its 512² and two cameras, timed on headless-gl with
  * every setting — including `auto` with occlusion queries — as clear + renderCSG +
  * EQUAL shading + a 1-pixel readback, the frame OpenCSG's figures time. Prints and
  * writes ms/frame medians, what ran, draws, and per scene how far each `auto` is from
@@ -19,15 +18,7 @@ import { loadavg } from 'node:os';
 import { join } from 'node:path';
 import type { CSGOptions } from '../src/csg/index.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import type { Primitive } from '../src/csg/index.js';
-import {
-  csgSettings,
-  gpuPrimitives,
-  releasePrimitives,
-  type Camera,
-  type CSGSetting,
-  type ScenePrimitive,
-} from '../test/csg-fixtures.js';
+import { csgSettings, gpuPrimitives, releasePrimitives, type CSGSetting } from '../test/csg-fixtures.js';
 import { compare, unionReference } from '../test/csg-reference.js';
 import { loadOpenCSGScenes, toDataScene } from '../test/opencsg-scene-data.js';
 import { openBenchPage } from './bench-page.js';
@@ -65,69 +56,6 @@ const cuberackSkips: Readonly<Record<string, string>> = {
   'GF layered+OQ': 'one layer per fragment depth until an empty one: tens of thousands of draws',
   SCS: "343 rounds (the footprints' bound) × 343 subtractions ≈ 235 000 draws",
 };
-
-/**
- * The scene's meshes drawn indexed, each distinct vertex once: OpenCSG's example draws its
- * GLU/GLUT shapes from display lists, which Mesa stores with shared vertices, while the
- * captured meshes are triangle soups (a 20 × 20 cylinder: 14 160 vertices for 1 223
- * distinct ones), whose vertex work llvmpipe does on the calling thread for every draw.
- * Same triangles in the same order, so the same pixels.
- */
-function indexedPrimitives(
-  device: { readonly gl: WebGL2RenderingContext },
-  scene: readonly ScenePrimitive[],
-  cam: Camera,
-) {
-  const { gl } = device;
-  const soup = gpuPrimitives(device, scene, cam);
-  releasePrimitives(gl, soup);
-  const uploads: { vao: WebGLVertexArrayObject; buffers: WebGLBuffer[] }[] = [];
-  const primitives = scene.map((s, i): Primitive => {
-    const positions = s.mesh.positions;
-    const bits = new Uint32Array(positions.buffer, positions.byteOffset, positions.length);
-    const first = new Map<string, number>();
-    const vertices: number[] = [];
-    const indices = new Uint32Array(positions.length / 3);
-    for (let v = 0; v < indices.length; v++) {
-      const key = `${bits[3 * v]},${bits[3 * v + 1]},${bits[3 * v + 2]}`;
-      let index = first.get(key);
-      if (index === undefined) {
-        index = vertices.length / 3;
-        first.set(key, index);
-        vertices.push(positions[3 * v]!, positions[3 * v + 1]!, positions[3 * v + 2]!);
-      }
-      indices[v] = index;
-    }
-    const vao = gl.createVertexArray()!;
-    const vertexBuffer = gl.createBuffer()!;
-    const indexBuffer = gl.createBuffer()!;
-    gl.bindVertexArray(vao);
-    gl.bindBuffer(gl.ARRAY_BUFFER, vertexBuffer);
-    gl.bufferData(gl.ARRAY_BUFFER, new Float32Array(vertices), gl.STATIC_DRAW);
-    gl.enableVertexAttribArray(0);
-    gl.vertexAttribPointer(0, 3, gl.FLOAT, false, 0, 0);
-    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, indexBuffer);
-    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, indices, gl.STATIC_DRAW);
-    gl.bindVertexArray(null);
-    gl.bindBuffer(gl.ARRAY_BUFFER, null);
-    uploads.push({ vao, buffers: [vertexBuffer, indexBuffer] });
-    const count = indices.length;
-    return {
-      ...soup[i]!,
-      draw: (g: WebGL2RenderingContext) => {
-        g.bindVertexArray(vao);
-        g.drawElements(g.TRIANGLES, count, g.UNSIGNED_INT, 0);
-      },
-    };
-  });
-  const release = () => {
-    for (const u of uploads) {
-      gl.deleteVertexArray(u.vao);
-      for (const b of u.buffers) gl.deleteBuffer(b);
-    }
-  };
-  return { primitives, release };
-}
 
 /** One scene × camera × setting. */
 export interface CsgExactRun {
@@ -185,8 +113,7 @@ export async function writeCsgExactBench(
         const cam = cameras.get(cameraName)!;
         const ref = unionReference(products, cam, size, size);
         options.log(`csg-exact ${scene} ${cameraName}: reference traced in ${(ref.ms / 1000).toFixed(1)} s`);
-        const uploaded = browser ? [] : products.map((p) => indexedPrimitives(device, p, cam));
-        const gpu = uploaded.map((u) => u.primitives);
+        const gpu = browser ? [] : products.map((p) => gpuPrimitives(device, p, cam));
         const data = browser ? toDataScene(`${scene} ${cameraName}`, products, cam, false) : undefined;
         try {
           for (const s of settings) {
@@ -246,7 +173,7 @@ export async function writeCsgExactBench(
             );
           }
         } finally {
-          for (const u of uploaded) u.release();
+          for (const p of gpu) releasePrimitives(device.gl, p);
         }
       }
     }
