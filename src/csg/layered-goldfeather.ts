@@ -11,7 +11,7 @@ export interface LayeredGoldfeatherStats {
   readonly layers: number;
   /** Parity passes (one primitive draw each). */
   readonly parityPasses: number;
-  /** Visibility transfers (one per layer). */
+  /** Visibility transfers into the caller's framebuffer (one, of the nearest visible fragments of all layers). */
   readonly transfers: number;
 }
 
@@ -24,7 +24,9 @@ export interface LayeredGoldfeatherStats {
  * primitive including its own, decides visibility as in {@link renderGoldfeather}.
  *
  * `layers` is the depth complexity (from stencil counting); with a probe the loop
- * instead runs until a layer has no fragments, capped at `layers`.
+ * instead runs until a layer has no fragments, capped at `layers`; with
+ * `readBackAlways` (or where queries answer at once) each layer's ID texture is read
+ * back and the loop ends at the first layer no pixel has a next one for.
  *
  * With `behind`, the nearest surface behind the depth texture `behind.depth` (an inner
  * depth layer): the candidates are the faces `behind.surfaces` picks that lie
@@ -37,6 +39,7 @@ export function renderLayeredGoldfeather(
   layers: number,
   probe?: FragmentProbe,
   behind?: { readonly depth: WebGLTexture; readonly surfaces: LayerSurfaces },
+  readBackAlways = false,
 ): LayeredGoldfeatherStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
@@ -57,13 +60,26 @@ export function renderLayeredGoldfeather(
   // each layer is read once, after the kill: the transfer draws only the primitives still named, inside their box
   // (OpenCSG's Concave: 19 of 31 transfer draws), and the next layer keeps to the box of the pixels where one has
   // fragments (a pixel with l + 2 fragments has l + 1), or the loop ends without extracting an empty layer.
-  const readBack = frame.capabilities.synchronousOcclusionQueries;
+  // Also where the layers are planned for a bound no count confirmed (`readBackAlways`): the readback then ends them.
+  const readBack = frame.capabilities.synchronousOcclusionQueries || readBackAlways;
+  // Each layer's visible fragments are kept in the nearest-fragments target, and one transfer at the end draws each
+  // primitive once instead of once per layer (OpenCSG's Concave: 19 transfer draws into the caller's framebuffer → 7).
+  frame.gl.bindFramebuffer(frame.gl.FRAMEBUFFER, frame.nearestTarget.handle);
+  frame.state.push(frame.offscreenState(productRect));
+  frame.clearIds();
+  frame.clearDepthStencil(1, 0);
+  frame.state.pop();
+  const transferred = new Set<Primitive>();
+  let kept: Rect | undefined;
   let region: Rect = productRect;
   for (let layer = 0; layer < layers; layer++) {
     const drawn = candidates.filter((p) => rectsOverlap(rectOf(p), region));
     frame.bindOffscreen();
     frame.state.push(frame.offscreenState(region));
-    frame.clearIds();
+    // Later layers need no ID clear: where no fragment is extracted the depth stays 1, nothing lies behind it, so
+    // every parity is even and the kill (an intersected primitive is always counted) zeroes the previous layer's ID;
+    // the mark there is already clear (the previous layer marked only pixels with a fragment in this one).
+    if (layer === 0) frame.clearIds();
     frame.clearDepthStencil(1, 0);
     // The layer: the fragment that finds the stencil count equal to `layer` wins.
     frame.state.push({
@@ -122,22 +138,36 @@ export function renderLayeredGoldfeather(
     frame.state.pop();
     const visible = readBack ? frame.idsIn(region) : undefined;
     if (!visible || visible.box) {
-      frame.transfer(
-        drawn
-          .filter((p) => layer < reachOf.get(p)! && (!visible || visible.ids.has(primitives.indexOf(p) + 1)))
-          .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
-        true,
-        cull,
-        visible?.box ?? region,
-      );
-      stats.transfers++;
+      for (const p of drawn)
+        if (layer < reachOf.get(p)! && (!visible || visible.ids.has(primitives.indexOf(p) + 1))) transferred.add(p);
+      const box = visible?.box ?? region;
+      frame.keepNearest(box);
+      kept = kept ? unionRect(kept, box) : box;
     }
     if (visible) {
       if (!visible.marked) break;
       region = visible.marked;
     }
   }
+  if (kept && transferred.size > 0) {
+    frame.transfer(
+      primitives
+        .filter((p) => transferred.has(p))
+        .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
+      true,
+      cull,
+      kept,
+      frame.nearestTarget,
+    );
+    stats.transfers++;
+  }
   return stats;
+}
+
+function unionRect(a: Rect, b: Rect): Rect {
+  const x0 = Math.min(a[0], b[0]);
+  const y0 = Math.min(a[1], b[1]);
+  return [x0, y0, Math.max(a[0] + a[2], b[0] + b[2]) - x0, Math.max(a[1] + a[3], b[1] + b[3]) - y0];
 }
 
 /**
