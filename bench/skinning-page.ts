@@ -37,6 +37,8 @@ export interface SkinningRequest {
   readonly warmup: number;
   readonly rounds: number;
   readonly framesPerRound: number;
+  /** Profiling only (bench/skinning-profile.ts): the bars drawn rigid, without their skins, the clips still playing. */
+  readonly rigid?: boolean;
 }
 
 /** Frame times and the last frame's draw calls, per renderer. */
@@ -58,15 +60,21 @@ const SUN = { direction: [-0.5, -1, -0.3] as [number, number, number], intensity
 const AMBIENT = 0.2;
 const COLOR: [number, number, number] = [0.8, 0.45, 0.2];
 
-interface Prepared {
+/** One library's prepared scene: a timed frame, a full frame, its draw calls. */
+export interface Prepared {
   readonly frame: TimedFrame;
+  /** The frame's three phases alone, for profiling: animate, issue the draws, wait with a 1-pixel readback. */
+  readonly phases: { update(): void; render(): void; wait(): void };
+  /** The frame in words (effectgraph's explain), or '' */
+  explain(): string;
   /** Draws one more frame and reads all of it (GL row order). */
   pixels(): Uint8Array;
   drawCalls(): number;
   dispose(): void;
 }
 
-function prepareEffectgraph(request: SkinningRequest): Prepared {
+/** effectgraph's scene for `request`. */
+export function prepareEffectgraph(request: SkinningRequest): Prepared {
   const device = createBrowserDevice(canvas(request.size, request.size), { antialias: false });
   const renderer = new Renderer(device);
   const bar = barArrays();
@@ -76,6 +84,7 @@ function prepareEffectgraph(request: SkinningRequest): Prepared {
     indices: bar.indices,
     skin: { joints: bar.joints, weights: bar.weights },
   });
+  const rigidMesh = new Mesh({ positions: bar.positions, normals: bar.normals, indices: bar.indices });
   const sun = new DirectionalLight({ direction: SUN.direction, intensity: SUN.intensity });
   sun.shadow = { technique: 'shadow-map', mapSize: request.mapSize };
   const player = new AnimationPlayer();
@@ -113,7 +122,15 @@ function prepareEffectgraph(request: SkinningRequest): Prepared {
       })),
     );
     player.action(clip).play();
-    bars.push(new Group([Transform.translate(x, 0, z), new Shape(mesh, { skeleton, material: { diffuse: COLOR } })]));
+    bars.push(
+      new Group([
+        Transform.translate(x, 0, z),
+        new Shape(request.rigid ? rigidMesh : mesh, {
+          ...(request.rigid ? {} : { skeleton }),
+          material: { diffuse: COLOR },
+        }),
+      ]),
+    );
   }
   const side = Math.ceil(Math.sqrt(request.count));
   const scene = new Scene([
@@ -134,6 +151,12 @@ function prepareEffectgraph(request: SkinningRequest): Prepared {
       renderer.render(scene, camera);
       device.gl.readPixels(0, 0, 1, 1, device.gl.RGBA, device.gl.UNSIGNED_BYTE, pixel);
     },
+    phases: {
+      update: () => player.update(DT),
+      render: () => renderer.render(scene, camera),
+      wait: () => device.gl.readPixels(0, 0, 1, 1, device.gl.RGBA, device.gl.UNSIGNED_BYTE, pixel),
+    },
+    explain: () => renderer.explain(),
     pixels: () => {
       player.update(DT);
       renderer.render(scene, camera);
@@ -147,7 +170,8 @@ function prepareEffectgraph(request: SkinningRequest): Prepared {
   };
 }
 
-function prepareThree(request: SkinningRequest): Prepared {
+/** three.js's scene for `request`. */
+export function prepareThree(request: SkinningRequest): Prepared {
   const renderer = new THREE.WebGLRenderer({ canvas: canvas(request.size, request.size), antialias: false });
   renderer.setPixelRatio(1);
   renderer.setSize(request.size, request.size, false);
@@ -190,13 +214,13 @@ function prepareThree(request: SkinningRequest): Prepared {
       return bone;
     });
     for (let j = 1; j < bones.length; j++) bones[j - 1]!.add(bones[j]!);
-    const skinned = new THREE.SkinnedMesh(geometry, material);
+    const skinned = request.rigid ? new THREE.Mesh(geometry, material) : new THREE.SkinnedMesh(geometry, material);
     skinned.position.set(x, 0, z);
     skinned.castShadow = true;
     skinned.receiveShadow = true;
     skinned.add(bones[0]!);
     skinned.updateMatrixWorld(true);
-    skinned.bind(new THREE.Skeleton(bones));
+    if (skinned instanceof THREE.SkinnedMesh) skinned.bind(new THREE.Skeleton(bones));
     scene.add(skinned);
     const rotations = swingRotations(phase);
     const clip = new THREE.AnimationClip(
@@ -220,6 +244,14 @@ function prepareThree(request: SkinningRequest): Prepared {
       renderer.render(scene, camera);
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
     },
+    phases: {
+      update: () => {
+        for (const mixer of mixers) mixer.update(DT);
+      },
+      render: () => renderer.render(scene, camera),
+      wait: () => gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel),
+    },
+    explain: () => '',
     pixels: () => {
       for (const mixer of mixers) mixer.update(DT);
       renderer.render(scene, camera);

@@ -234,6 +234,8 @@ export class AnimationAction {
   }
 }
 
+const TRS_PATHS = ['translation', 'rotation', 'scale'] as const;
+
 /** What the player keeps per animated Transform: its rest pose and the weighted sums of one pose. */
 class TransformBinding {
   readonly rest: Record<'translation' | 'rotation' | 'scale', Float64Array>;
@@ -246,7 +248,7 @@ class TransformBinding {
   }
 
   reset(): void {
-    for (const path of ['translation', 'rotation', 'scale'] as const) {
+    for (const path of TRS_PATHS) {
       this.#sum[path].fill(0);
       this.#weight[path] = 0;
     }

@@ -4,7 +4,7 @@
  * computed without touching the vertices. The GPU does the same per vertex: morph
  * targets first, then the skin (glTF's order).
  */
-import { type mat4, vec3 } from 'gl-matrix';
+import { vec3 } from 'gl-matrix';
 import { type Bounds, Mesh } from './mesh.js';
 import type { Skeleton } from './skeleton.js';
 
@@ -182,18 +182,24 @@ export function deformedBounds(mesh: Mesh, skeleton: Skeleton | undefined, weigh
     return { min, max };
   }
   const matrices = skeleton.jointMatrices();
-  // float64 scratch: a box rounded inward by float32 could cut off a vertex.
-  const corner = new Float64Array(3) as unknown as vec3;
-  const m = new Float64Array(16) as unknown as mat4;
+  // Each joint's box as centre and half extents, carried by its matrix: the box of the
+  // moved box's corners (|M| × extents), in float64, since a box rounded inward by
+  // float32 could cut off a vertex; one transform per joint instead of eight corners.
   for (let j = 0; j < joints.length / 6; j++) {
     if (joints[6 * j]! === Infinity) continue;
-    for (let i = 0; i < 16; i++) m[i] = matrices[16 * j + i]!;
-    for (let n = 0; n < 8; n++) {
-      for (let c = 0; c < 3; c++)
-        corner[c] = n & (1 << c) ? joints[6 * j + 3 + c]! + grow[3 + c]! : joints[6 * j + c]! + grow[c]!;
-      vec3.transformMat4(corner, corner, m);
-      vec3.min(min, min, corner);
-      vec3.max(max, max, corner);
+    const at = 16 * j;
+    for (let r = 0; r < 3; r++) {
+      let centre = matrices[at + 12 + r]!,
+        extent = 0;
+      for (let c = 0; c < 3; c++) {
+        const lo = joints[6 * j + c]! + grow[c]!,
+          hi = joints[6 * j + 3 + c]! + grow[3 + c]!;
+        const m = matrices[at + 4 * c + r]!;
+        centre += m * 0.5 * (lo + hi);
+        extent += Math.abs(m) * 0.5 * (hi - lo);
+      }
+      if (centre - extent < min[r]!) min[r] = centre - extent;
+      if (centre + extent > max[r]!) max[r] = centre + extent;
     }
   }
   return { min, max };

@@ -4,7 +4,15 @@
  */
 import { mat4, quat, type vec3, type ReadonlyMat4, type ReadonlyQuat } from 'gl-matrix';
 import { SceneNode, type NodeOptions } from './node.js';
-import { direction3, finiteNumber, finiteNumbers, invalid, vector3, type Vector3 } from './validation.js';
+import {
+  direction3,
+  finiteNumber,
+  finiteNumberList,
+  finiteNumbers,
+  invalid,
+  vector3,
+  type Vector3,
+} from './validation.js';
 
 /** The parts of `Transform.compose`, applied as translation × rotation × scale. */
 export interface TransformParts {
@@ -89,7 +97,10 @@ export class Transform extends SceneNode {
     this.touch();
   }
 
+  // One copy by `set`: an animation player assigns hundreds of matrices a frame.
   #validate(value: ReadonlyMat4 | readonly number[]): mat4 {
-    return Float64Array.from(finiteNumbers(this, 'matrix', value, 16));
+    const matrix = new Float64Array(16);
+    matrix.set(finiteNumberList(this, 'matrix', value, 16));
+    return matrix;
   }
 }

@@ -106,6 +106,17 @@ function isNumberList(value: unknown, length: number): value is ArrayLike<number
   return true;
 }
 
+/** `length` finite numbers (array or typed array), checked and returned as given (no copy). */
+export function finiteNumberList(
+  subject: Subject,
+  property: string,
+  value: unknown,
+  length: number,
+): ArrayLike<number> {
+  if (!isNumberList(value, length)) invalid(subject, property, `${length} finite numbers`, value);
+  return value;
+}
+
 /** `length` finite numbers (array or typed array); returns a plain copy. */
 export function finiteNumbers(subject: Subject, property: string, value: unknown, length: number): number[] {
   if (!isNumberList(value, length)) invalid(subject, property, `${length} finite numbers`, value);

@@ -7,7 +7,8 @@
  * targets, and attribute locations (16, of which 11 are taken) would allow two or
  * three. Texel `(target · kinds + kind) · vertexCount + gl_VertexID`, rows of the
  * texture's width; weights are a uniform array, four to a vec4.
- * Joint matrices come from a float texture as well (four texels, one row per joint):
+ * Joint matrices come from a float texture as well (four texels per joint, every
+ * skeleton's joints in one texture from `uJointBase` on, 256 joints to a row):
  * WebGL2 contexts may offer as few as 256 vertex uniform vectors, too few for a
  * character's joints beside the programs' own uniforms.
  * A program without deformation compiles none of this: it gets `noDeformChunk`,
@@ -82,10 +83,13 @@ layout(location = 13) in vec4 aJoints1;
 layout(location = 14) in vec4 aWeights1;
 #endif
 uniform highp sampler2D uJointMatrices;
+// The skeleton's first joint in the texture all skeletons share, 256 joints (1024 texels) to a row.
+uniform int uJointBase;
 mat4 jointMatrix(float joint) {
-  int row = int(joint + 0.5);
-  return mat4(texelFetch(uJointMatrices, ivec2(0, row), 0), texelFetch(uJointMatrices, ivec2(1, row), 0),
-              texelFetch(uJointMatrices, ivec2(2, row), 0), texelFetch(uJointMatrices, ivec2(3, row), 0));
+  int i = uJointBase + int(joint + 0.5);
+  ivec2 at = ivec2((i & 255) << 2, i >> 8);
+  return mat4(texelFetch(uJointMatrices, at, 0), texelFetch(uJointMatrices, at + ivec2(1, 0), 0),
+              texelFetch(uJointMatrices, at + ivec2(2, 0), 0), texelFetch(uJointMatrices, at + ivec2(3, 0), 0));
 }
 mat4 deformSkin;
 #endif

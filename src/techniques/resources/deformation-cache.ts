@@ -1,6 +1,6 @@
 /**
- * The GPU side of deformation: per skeleton a float texture of its joint matrices
- * (refreshed when a joint moved), per mesh a float texture of its morph deltas, and
+ * The GPU side of deformation: one float texture of every skeleton's joint matrices
+ * (the rows of those whose joints moved refreshed once a frame), per mesh a float texture of its morph deltas, and
  * for one draw the features its program needs and the uniforms and textures it reads.
  * Nothing exists for shapes that do not deform.
  */
@@ -64,19 +64,169 @@ export function deformFeaturesOf(shape: Shape): DeformFeatures | undefined {
   return shape.skeleton && cached.skinned ? cached.skinned : cached.unskinned;
 }
 
+/** One skeleton's place in the shared joint texture. */
+interface JointSlot {
+  /** Index of its first joint among all joints of the texture. */
+  readonly base: number;
+  /** The skeleton version its texels hold; -1 before the first upload. */
+  version: number;
+  lastUsed: number;
+}
+
+/**
+ * The joint-matrix texture of all skeletons: each joint four RGBA32F texels, 256 joints
+ * to a row (1024 texels; WebGL2 guarantees 2048), skeletons one after another, so a
+ * frame uploads the joints of every skeleton that moved with one `texSubImage2D` and
+ * binds one texture for every skinned draw (one upload and texture per skeleton cost
+ * a texture upload, two binds and a state query per skeleton and frame).
+ */
+class JointTexture {
+  private texture: GpuTexture | undefined;
+  private readonly slots = new Map<Skeleton, JointSlot>();
+  /** The texels as uploaded (or about to be), 16 float32 per joint. */
+  private texels = new Float32Array(0);
+  /** Joints placed so far (the next slot's base). */
+  private placed = 0;
+  /** The last frame whose first skinned draw uploaded every skeleton that had moved. */
+  private sweptFrame = -1;
+
+  constructor(
+    private readonly device: GLDevice,
+    private readonly clock: { readonly frame: number },
+  ) {}
+
+  /** The texture holding `skeleton`'s current joint matrices, and the index of its first joint there. */
+  bind(skeleton: Skeleton): { texture: GpuTexture; base: number } {
+    if (this.texture && !this.texture.alive) this.reset();
+    let slot = this.slots.get(skeleton);
+    // Making the texture binds it on the active unit, where a draw may have bound its own.
+    if (!slot) slot = keepingBinding(this.device.gl, () => this.place(skeleton));
+    slot.lastUsed = this.clock.frame;
+    if (slot.version !== skeleton.version) {
+      // The frame's first stale skeleton uploads all that moved since their last upload, at once.
+      if (this.sweptFrame !== this.clock.frame) {
+        this.sweptFrame = this.clock.frame;
+        this.upload([...this.slots].filter(([s, at]) => at.version !== s.version));
+      } else this.upload([[skeleton, slot]]);
+    }
+    return { texture: this.texture!, base: slot.base };
+  }
+
+  private place(skeleton: Skeleton): JointSlot {
+    const n = skeleton.joints.length;
+    const rows = Math.ceil((this.placed + n) / JOINTS_PER_ROW);
+    const maxRows = this.device.capabilities.maxTextureSize;
+    if (rows > maxRows)
+      throw new GeometryError(
+        `${skeleton.label()}: its ${n} joints with the ${this.placed} of the other skeletons drawn exceed what this context's textures hold (${JOINTS_PER_ROW * maxRows} joints)`,
+      );
+    if (!this.texture || this.texture.height < rows)
+      this.grow(Math.min(maxRows, Math.max(rows, 2 * (this.texture?.height ?? 0))));
+    const slot: JointSlot = { base: this.placed, version: -1, lastUsed: this.clock.frame };
+    this.placed += n;
+    this.slots.set(skeleton, slot);
+    return slot;
+  }
+
+  /** A texture of `rows` rows, the present texels copied, uploaded in full at the next upload. */
+  private grow(rows: number): void {
+    this.texture?.dispose();
+    this.texture = new GpuTexture(this.device, {
+      width: 4 * JOINTS_PER_ROW,
+      height: rows,
+      format: 'rgba32f',
+      filter: 'nearest',
+      label: 'joint matrices',
+    });
+    const texels = new Float32Array(16 * JOINTS_PER_ROW * rows);
+    texels.set(this.texels.subarray(0, Math.min(this.texels.length, texels.length)));
+    this.texels = texels;
+    for (const slot of this.slots.values()) slot.version = -1;
+  }
+
+  /** Writes the skeletons' matrices into the texels and uploads the rows they span. */
+  private upload(stale: readonly (readonly [Skeleton, JointSlot])[]): void {
+    if (stale.length === 0) return;
+    let first = Number.POSITIVE_INFINITY,
+      last = -1;
+    for (const [skeleton, slot] of stale) {
+      this.texels.set(skeleton.jointMatrices(), 16 * slot.base);
+      slot.version = skeleton.version;
+      first = Math.min(first, Math.floor(slot.base / JOINTS_PER_ROW));
+      last = Math.max(last, Math.floor((slot.base + skeleton.joints.length - 1) / JOINTS_PER_ROW));
+    }
+    const { gl } = this.device;
+    const texture = this.texture!;
+    const width = 4 * JOINTS_PER_ROW;
+    keepingBinding(gl, () => {
+      gl.bindTexture(gl.TEXTURE_2D, texture.handle);
+      gl.texSubImage2D(
+        gl.TEXTURE_2D,
+        0,
+        0,
+        first,
+        width,
+        last - first + 1,
+        gl.RGBA,
+        gl.FLOAT,
+        this.texels.subarray(4 * width * first, 4 * width * (last + 1)),
+      );
+    });
+  }
+
+  /** Forgets every slot (the next binds place the skeletons anew and upload them). */
+  private reset(): void {
+    this.slots.clear();
+    this.placed = 0;
+    if (this.texture && !this.texture.alive) {
+      this.texture = undefined;
+      this.texels = new Float32Array(0);
+    }
+  }
+
+  /** Frees the slots of skeletons no frame used since `frame` (packing the rest anew), and the texture when none is left. */
+  evictUnusedSince(frame: number): void {
+    let evicted = false;
+    for (const [skeleton, slot] of this.slots)
+      if (slot.lastUsed < frame) {
+        this.slots.delete(skeleton);
+        evicted = true;
+      }
+    if (!evicted) return;
+    const kept = [...this.slots.keys()];
+    this.reset();
+    if (kept.length === 0) this.dispose();
+    else
+      keepingBinding(this.device.gl, () => {
+        for (const skeleton of kept) this.place(skeleton);
+      });
+  }
+
+  dispose(): void {
+    this.texture?.dispose();
+    this.texture = undefined;
+    this.texels = new Float32Array(0);
+    this.slots.clear();
+    this.placed = 0;
+  }
+}
+
+/** Joints per row of the shared joint texture (4 texels each); the vertex stage's `JOINTS_PER_ROW`. */
+const JOINTS_PER_ROW = 256;
+
 /** Joint-matrix and morph-delta textures of one renderer. */
 export class DeformationCache {
-  private readonly joints = new Map<Skeleton, Entry<Skeleton>>();
+  private readonly joints: JointTexture;
   private readonly morphs = new Map<Mesh, Entry<Mesh>>();
-  /** float32 scratch of one skeleton's matrices. */
-  private scratch = new Float32Array(0);
   /** The morph weights padded to whole vec4s. */
   private weights = new Float32Array(0);
 
   constructor(
     private readonly device: GLDevice,
     private readonly clock: { readonly frame: number },
-  ) {}
+  ) {
+    this.joints = new JointTexture(device, clock);
+  }
 
   /**
    * Sets the deformation uniforms and textures of `shape` on `program` (drawn with
@@ -97,52 +247,10 @@ export class DeformationCache {
       program.setOne('uMorphWeights', this.weights);
     }
     if (features.skinInfluences === 0) return 0;
-    program.setTexture('uJointMatrices', this.jointTexture(shape.skeleton!).handle);
+    const { texture, base } = this.joints.bind(shape.skeleton!);
+    program.setTexture('uJointMatrices', texture.handle);
+    program.setOne('uJointBase', base);
     return VertexStreams.skin;
-  }
-
-  private jointTexture(skeleton: Skeleton): GpuTexture {
-    const entry = this.joints.get(skeleton);
-    if (entry?.texture.alive && entry.version === skeleton.version) {
-      entry.lastUsed = this.clock.frame;
-      return entry.texture;
-    }
-    return keepingBinding(this.device.gl, () => this.refreshJoints(skeleton));
-  }
-
-  private refreshJoints(skeleton: Skeleton): GpuTexture {
-    const { gl } = this.device;
-    let entry = this.joints.get(skeleton);
-    if (entry && !entry.texture.alive) {
-      this.joints.delete(skeleton);
-      entry = undefined;
-    }
-    const n = skeleton.joints.length;
-    if (n > this.device.capabilities.maxTextureSize)
-      throw new GeometryError(
-        `${skeleton.label()}: has ${n} joints; this context's textures hold at most ${this.device.capabilities.maxTextureSize}`,
-      );
-    if (!entry) {
-      const texture = new GpuTexture(this.device, {
-        width: 4,
-        height: n,
-        format: 'rgba32f',
-        filter: 'nearest',
-        label: `${skeleton.label()} joint matrices`,
-      });
-      entry = { texture, version: -1, lastUsed: 0, key: skeleton };
-      this.joints.set(skeleton, entry);
-    }
-    entry.lastUsed = this.clock.frame;
-    if (entry.version !== skeleton.version) {
-      if (this.scratch.length !== 16 * n) this.scratch = new Float32Array(16 * n);
-      this.scratch.set(skeleton.jointMatrices());
-      gl.bindTexture(gl.TEXTURE_2D, entry.texture.handle);
-      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, 4, n, gl.RGBA, gl.FLOAT, this.scratch);
-      gl.bindTexture(gl.TEXTURE_2D, null);
-      entry.version = skeleton.version;
-    }
-    return entry.texture;
   }
 
   private morphTexture(mesh: Mesh, features: DeformFeatures): GpuTexture {
@@ -199,21 +307,19 @@ export class DeformationCache {
 
   /** Frees textures no frame has used since `frame`. */
   evictUnusedSince(frame: number): void {
-    for (const map of [this.joints, this.morphs] as Map<unknown, Entry<unknown>>[]) {
-      for (const [key, entry] of map) {
-        if (entry.lastUsed < frame) {
-          entry.texture.dispose();
-          map.delete(key);
-        }
+    this.joints.evictUnusedSince(frame);
+    for (const [key, entry] of this.morphs) {
+      if (entry.lastUsed < frame) {
+        entry.texture.dispose();
+        this.morphs.delete(key);
       }
     }
   }
 
   /** Frees every texture. */
   dispose(): void {
-    for (const map of [this.joints, this.morphs] as Map<unknown, Entry<unknown>>[]) {
-      for (const entry of map.values()) entry.texture.dispose();
-      map.clear();
-    }
+    this.joints.dispose();
+    for (const entry of this.morphs.values()) entry.texture.dispose();
+    this.morphs.clear();
   }
 }
