@@ -373,30 +373,138 @@ describe('skinning', () => {
     assert.ok(worst < 1e-4);
   });
 
-  test('shadow volumes of a deforming caster are refused by name, and auto chooses a shadow map', () => {
-    const mesh = skinnedBar(4);
-    const { skeleton } = barSkeleton();
-    for (const technique of ['shadow-volume', 'auto'] as const) {
-      const sun = new DirectionalLight({ name: 'sun', direction: [0.3, -1, -0.35], shadow: { technique } });
-      const scene = new Scene([
-        sun,
-        new Group([new ShadowCasting({ light: sun }), new Shape(mesh, { name: 'arm', skeleton })]),
-        new Group([new Shadowed({ light: sun }), new Shape(box({ size: 20 }).computeNormals())]),
-      ]);
+  for (const { kind, morph } of [
+    { kind: 'directional', morph: false },
+    { kind: 'point', morph: true },
+  ] as const) {
+    const what = morph ? 'skinned and morphed' : 'skinned';
+    test(`a ${what} caster's shadow volume (${kind} light) matches the ray-traced shadow of the CPU-posed mesh, and follows a new pose`, () => {
+      const mesh = skinnedBar(4, morph);
+      const weights = morph ? [0.7, 0.4] : undefined;
+      const { skeleton, joints } = barSkeleton();
+      const spec = (posed: Mesh): ShadowSceneSpec => ({
+        name: `skinned-arm-volume-${kind}`,
+        lights: [
+          {
+            key: 'lamp',
+            channel: 0,
+            make: (shadow) =>
+              kind === 'directional'
+                ? new DirectionalLight({ name: 'lamp', direction: [0.8, -0.45, -0.4], color: [1, 0, 0], shadow })
+                : new PointLight({ name: 'lamp', position: [-5, 6, 3], intensity: 60, color: [1, 0, 0], shadow }),
+          },
+        ],
+        shapes: [
+          {
+            name: 'floor',
+            mesh: plane({ width: 12, height: 12 }),
+            place: [Transform.rotate(-Math.PI / 2, [1, 0, 0])],
+            receives: ['lamp'],
+          },
+          { name: 'arm', mesh: posed, place: [Transform.translate(0, 0.5, 0)], casts: ['lamp'] },
+        ],
+        camera: new PerspectiveCamera({ fovY: 0.9, near: 0.5, far: 40, position: [3, 8, 7], target: [0, 0, 0] }),
+      });
       const renderer = new Renderer(device);
+      // The GL scene draws the deforming mesh where the reference has its CPU pose; one scene for both poses.
+      const build = (variant: { shadowed: boolean; casting: boolean }, deforming = true) => {
+        const built = buildShadowScene(spec(mesh), { technique: 'shadow-volume' }, variant);
+        const arm = findShape(built.scene, 'arm');
+        if (deforming) {
+          arm.skeleton = skeleton;
+          if (weights) arm.morphWeights = weights;
+        }
+        return built;
+      };
+      const declared = build({ shadowed: true, casting: true });
+      const unshadowedScene = build({ shadowed: false, casting: true }).scene;
       try {
-        if (technique === 'shadow-volume')
-          assert.throws(
-            () => renderer.render(scene, camera),
-            /DirectionalLight "sun" asks for shadow volumes, but caster Shape "arm" deforms/,
+        for (const [pose, angle] of [
+          ['first pose', 0.2],
+          ['second pose', -0.25],
+        ] as const) {
+          bendBar(joints, angle);
+          const reference = buildShadowScene(
+            spec(posedMesh(mesh, skeleton, weights, 'arm')),
+            {},
+            { shadowed: true, casting: true },
           );
-        else {
-          renderer.render(scene, camera);
-          assert.match(renderer.explain(), /shadow map because caster Shape "arm" deforms/);
+          const tracer = new ReferenceRayTracer(reference.scene);
+          try {
+            const { camera: view } = spec(mesh);
+            const image = tracer.render(view, size, size);
+            const shadowed = renderLinear(device, renderer, declared.scene, view, size, size);
+            assert.match(renderer.explain(), /ShadowVolumeTechnique/);
+            const unshadowed = renderLinear(device, renderer, unshadowedScene, view, size, size);
+            const light = referenceLight(declared.lights.get('lamp')!);
+            const roles = specRoles(spec(mesh), tracer, 'lamp');
+            const masks = referenceMasks(tracer, image, light, roles, false);
+            const c = compareShadowMasks(
+              `${what} arm, ${pose} [shadow-volume, ${kind}]`,
+              image,
+              light,
+              roles,
+              masks,
+              glShadowMask(shadowed, unshadowed, 0, { litMin: 1e-4, ratio: 0.5 }),
+            );
+            console.log(formatMaskComparison(c));
+            writeMaskImages(join(shadowOutputDir, `skinned-arm-volume-${kind}-${angle}`), c);
+            assert.ok(c.referenceShadowed > 500, `the reference shadows only ${c.referenceShadowed} pixels`);
+            // Volumes are exact: only pixels along the shadow's edge may flip (float32 positions posed two ways).
+            assert.ok(c.fraction <= 0.005, `${(c.fraction * 100).toFixed(2)}% of receiver pixels differ`);
+            // Control: the volume of the bind pose casts its shadow elsewhere.
+            const bind = renderLinear(
+              device,
+              renderer,
+              build({ shadowed: true, casting: true }, false).scene,
+              view,
+              size,
+              size,
+            );
+            const control = compareShadowMasks(
+              `bind pose [shadow-volume, ${kind}]`,
+              image,
+              light,
+              roles,
+              masks,
+              glShadowMask(bind, unshadowed, 0, { litMin: 1e-4, ratio: 0.5 }),
+            );
+            const wrong = control.falseShadow + control.missedShadow;
+            console.log(
+              `control, the bind pose's volume: ${wrong} pixels differ (the posed shadow has ${c.referenceShadowed})`,
+            );
+            assert.ok(
+              wrong > 0.3 * c.referenceShadowed,
+              'the bind pose casts nearly the same shadow; the test cannot tell',
+            );
+          } finally {
+            tracer.dispose();
+          }
         }
       } finally {
         renderer.dispose();
       }
+    });
+  }
+
+  test('auto chooses a shadow map for a deforming caster and says why', () => {
+    const mesh = skinnedBar(4);
+    const { skeleton } = barSkeleton();
+    const sun = new DirectionalLight({ name: 'sun', direction: [0.3, -1, -0.35], shadow: { technique: 'auto' } });
+    const scene = new Scene([
+      sun,
+      new Group([new ShadowCasting({ light: sun }), new Shape(mesh, { name: 'arm', skeleton })]),
+      new Group([new Shadowed({ light: sun }), new Shape(box({ size: 20 }).computeNormals())]),
+    ]);
+    const renderer = new Renderer(device);
+    try {
+      renderer.render(scene, camera);
+      assert.match(
+        renderer.explain(),
+        /shadow map because caster Shape "arm" deforms \(skinned\) on the GPU, and its volume would be rebuilt from a pose computed on the CPU/,
+      );
+    } finally {
+      renderer.dispose();
     }
   });
 });

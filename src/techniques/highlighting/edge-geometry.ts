@@ -10,9 +10,9 @@
 import type { GLDevice } from '../../gl/device.js';
 import { GpuBuffer } from '../../gl/buffer.js';
 import { GpuVertexArray } from '../../gl/vertex-array.js';
-import { poseVertices } from '../../scene/deformation.js';
 import type { Mesh } from '../../scene/mesh.js';
 import type { Shape } from '../../scene/shape.js';
+import { cpuPose, poseKey } from '../resources/cpu-pose.js';
 
 /** Floats per edge instance: A, B, face normal 1, face normal 2 (zero for an open border). */
 export const EDGE_FLOATS = 12;
@@ -185,13 +185,13 @@ export class EdgeGeometryCache {
   /** A deforming shape's edges at its current pose; all edges kept, as faces flat at rest may bend. */
   private getPosed(shape: Shape): EdgeEntry {
     const mesh = shape.geometry;
-    const pose = `${shape.deepVersion()}:${shape.skeleton?.version ?? -1}`;
+    const pose = poseKey(shape);
     let entry = this.entries.get(shape);
     if (entry?.posed?.pose === pose && entry.epoch === this.device.epoch && entry.vao.alive) {
       entry.lastUsed = this.clock.frame;
       return entry;
     }
-    const { positions } = poseVertices(mesh, shape.skeleton, shape.currentMorphWeights);
+    const { positions } = cpuPose(shape);
     const fresh =
       !entry ||
       entry.mesh !== mesh ||

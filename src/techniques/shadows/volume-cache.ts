@@ -1,26 +1,33 @@
 /**
  * Shadow volumes on the GPU, kept while the caster's mesh and the light's position in
  * the caster's object space are unchanged — a static light and caster build their
- * volume once, however the camera moves.
+ * volume once, however the camera moves. A deforming caster (skin, morph targets) has
+ * volumes of its own, rebuilt from its pose computed on the CPU whenever the pose
+ * changed: the silhouette towards the light is an edge property of the posed triangles,
+ * which no vertex stage sees.
  */
 import { GpuBuffer } from '../../gl/buffer.js';
 import type { GLDevice } from '../../gl/device.js';
 import { AttributeLocation } from '../../gl/program.js';
 import { GpuVertexArray } from '../../gl/vertex-array.js';
 import type { Mesh } from '../../scene/mesh.js';
+import type { Shape } from '../../scene/shape.js';
+import { cpuPose, poseKey } from '../resources/cpu-pose.js';
 import { shadowVolume } from './volume-geometry.js';
 
 interface Entry {
   readonly vao: GpuVertexArray;
   readonly buffer: GpuBuffer;
-  readonly vertexCount: number;
+  vertexCount: number;
   readonly version: number;
+  /** A deforming caster's pose the volume was built for. */
+  pose: string | undefined;
   lastUsed: number;
 }
 
-/** Volumes by caster mesh and object-space light. */
+/** Volumes by caster mesh (by shape for deforming casters) and object-space light. */
 export class ShadowVolumeCache {
-  private readonly entries = new Map<Mesh, Map<string, Entry>>();
+  private readonly entries = new Map<Mesh | Shape, Map<string, Entry>>();
   /** Volumes built since the renderer was made. */
   builds = 0;
 
@@ -29,19 +36,29 @@ export class ShadowVolumeCache {
     private readonly clock: { readonly frame: number },
   ) {}
 
-  /** Draws the volume of `mesh` for the object-space `light` (w = 1 point, w = 0 direction); returns its triangle count. */
-  draw(mesh: Mesh, light: readonly [number, number, number, number]): number {
+  /** Draws the volume of `shape` as posed for the object-space `light` (w = 1 point, w = 0 direction); returns its triangle count. */
+  draw(shape: Shape, light: readonly [number, number, number, number]): number {
+    const mesh = shape.geometry;
+    const owner = shape.deforms ? shape : mesh;
     const key = light.join(',');
-    let byLight = this.entries.get(mesh);
-    if (!byLight) this.entries.set(mesh, (byLight = new Map()));
+    let byLight = this.entries.get(owner);
+    if (!byLight) this.entries.set(owner, (byLight = new Map()));
     let entry = byLight.get(key);
     if (entry && (entry.version !== mesh.version || !entry.vao.alive)) {
       release(entry);
       byLight.delete(key);
       entry = undefined;
     }
+    const pose = shape.deforms ? poseKey(shape) : undefined;
+    if (entry && entry.pose !== pose) {
+      const positions = shadowVolume(mesh, light, cpuPose(shape).positions);
+      entry.buffer.upload(positions);
+      entry.vertexCount = positions.length / 4;
+      entry.pose = pose;
+      this.builds++;
+    }
     if (!entry) {
-      const positions = shadowVolume(mesh, light);
+      const positions = shadowVolume(mesh, light, shape.deforms ? cpuPose(shape).positions : mesh.positions);
       const { gl } = this.device;
       const vao = new GpuVertexArray(this.device, `${mesh.name || 'mesh'} shadow volume`);
       vao.bind();
@@ -49,7 +66,14 @@ export class ShadowVolumeCache {
       gl.enableVertexAttribArray(AttributeLocation.position);
       gl.vertexAttribPointer(AttributeLocation.position, 4, gl.FLOAT, false, 0, 0);
       gl.bindVertexArray(null);
-      entry = { vao, buffer, vertexCount: positions.length / 4, version: mesh.version, lastUsed: this.clock.frame };
+      entry = {
+        vao,
+        buffer,
+        vertexCount: positions.length / 4,
+        version: mesh.version,
+        pose,
+        lastUsed: this.clock.frame,
+      };
       byLight.set(key, entry);
       this.builds++;
     }
@@ -66,14 +90,14 @@ export class ShadowVolumeCache {
 
   /** Frees volumes no frame has used since `frame`. */
   evictUnusedSince(frame: number): void {
-    for (const [mesh, byLight] of this.entries) {
+    for (const [owner, byLight] of this.entries) {
       for (const [key, entry] of byLight) {
         if (entry.lastUsed < frame) {
           release(entry);
           byLight.delete(key);
         }
       }
-      if (byLight.size === 0) this.entries.delete(mesh);
+      if (byLight.size === 0) this.entries.delete(owner);
     }
   }
 

@@ -51,10 +51,15 @@ function adjacency(mesh: Mesh): Adjacency {
 /**
  * The volume of `mesh` for a light at `light` = (x, y, z, 1) (point and spot lights)
  * or travelling along `light` = (x, y, z, 0) (directional), in object space: xyzw
- * triangles. The mesh must be closed (`mesh.topology().closed`).
+ * triangles. The mesh must be closed (`mesh.topology().closed`). `positions` (3 per
+ * vertex) are the mesh's own or a pose of them: the adjacency is the mesh's either way.
  */
-export function shadowVolume(mesh: Mesh, light: readonly [number, number, number, number]): Float32Array {
-  const p = mesh.positions;
+export function shadowVolume(
+  mesh: Mesh,
+  light: readonly [number, number, number, number],
+  positions: Float32Array = mesh.positions,
+): Float32Array {
+  const p = positions;
   const facing = new Uint8Array(mesh.triangleCount);
   const [lx, ly, lz, lw] = light;
   let lit = 0;

@@ -87,7 +87,7 @@ export function drawShadowVolume(
   // A mirroring transform turns the volume inside out: its faces' roles swap with the winding (a reflected view's too).
   resources.device.state.push({ cull: { frontFace: mat4.determinant(modelView) < 0 ? 'cw' : 'ccw' } });
   try {
-    const triangles = resources.shadowVolumes.draw(shape.geometry, [local[0], local[1], local[2], local[3]]);
+    const triangles = resources.shadowVolumes.draw(shape, [local[0], local[1], local[2], local[3]]);
     resources.countDraw(triangles);
   } finally {
     resources.device.state.pop();
