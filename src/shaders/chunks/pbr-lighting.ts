@@ -36,7 +36,8 @@ uniform float uUnlitColor;
 #ifdef PBR_ENVIRONMENT
 // An environment light, prefiltered (see shaders/environment-prefilter-programs.ts).
 uniform samplerCube uEnvironmentSpecular;
-uniform samplerCube uEnvironmentIrradiance;
+// Irradiance / pi as nine spherical-harmonic coefficients (environment-prefilter-programs.ts).
+uniform vec3 uEnvironmentIrradiance[9];
 uniform sampler2D uEnvironmentBrdf;
 // Its tint times intensity, linear.
 uniform vec3 uEnvironmentScale;
@@ -51,6 +52,10 @@ float pbrMetallic;
 float pbrAlpha;
 float pbrOcclusion;
 vec3 pbrEmitted;
+// Per light: the specular lobe's Fresnel at normal incidence, and the diffuse lobe's
+// colour times the dielectric's 1 - F(0.04) at normal incidence (0.96).
+vec3 pbrF0;
+vec3 pbrDiffuse;
 
 // Each map is placed by the first uv set, or by the second where PBRShading.uvs1Maps says so.
 #ifdef PBR_METALLIC_ROUGHNESS_UV1
@@ -81,6 +86,8 @@ void prepareSurface(vec3 baseColor, inout float alpha) {
   metallic *= packed.b;
 #endif
   pbrMetallic = clamp(metallic, 0.0, 1.0);
+  pbrF0 = mix(vec3(0.04), baseColor, pbrMetallic);
+  pbrDiffuse = baseColor * (0.96 * (1.0 - pbrMetallic));
   // Below 0.045 the GGX peak outgrows float precision (Filament's bound).
   float r = clamp(roughness, 0.045, 1.0);
   pbrAlpha = r * r;
@@ -99,21 +106,25 @@ vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {
   return vec3(0.0);
 #endif
   float nl = dot(n, l);
+  if (nl <= 0.0) return vec3(0.0);
+  // No branch for l = -v (no half vector): h is then 0, and so are n.h and v.h.
   vec3 halfway = l + v;
-  if (nl <= 0.0 || dot(halfway, halfway) < 1e-12) return vec3(0.0);
-  vec3 h = normalize(halfway);
+  vec3 h = halfway * inversesqrt(max(dot(halfway, halfway), 1e-12));
   float nv = max(dot(n, v), 1e-4);
   float nh = max(dot(n, h), 0.0);
   float vh = max(dot(v, h), 0.0);
   float a2 = pbrAlpha * pbrAlpha;
   float d = nh * nh * (a2 - 1.0) + 1.0;
-  float distribution = a2 / (PBR_PI * d * d);
+  // The GGX distribution times pi (the pi of the outgoing radiance, pi * BRDF * cos * I).
+  float distribution = a2 / (d * d);
   float visibility = 0.5 / (nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2));
-  float specular = distribution * visibility;
-  float schlick = pow(1.0 - vh, 5.0);
-  vec3 metal = (baseColor + (1.0 - baseColor) * schlick) * specular;
-  vec3 dielectric = mix(baseColor / PBR_PI, vec3(specular), 0.04 + 0.96 * schlick);
-  return mix(dielectric, metal, pbrMetallic) * (PBR_PI * nl) * radiance;
+  float fv = 1.0 - vh;
+  float fv2 = fv * fv;
+  float schlick = fv2 * fv2 * fv;
+  // glTF's mix of the metal and dielectric lobes by metallic is one Fresnel of f0 on
+  // the specular lobe and the dielectric's 1 - F(0.04) on the diffuse one.
+  vec3 fresnel = pbrF0 + (1.0 - pbrF0) * schlick;
+  return (pbrDiffuse * (1.0 - schlick) + fresnel * (distribution * visibility)) * (nl * radiance);
 }
 
 // The split-sum scale and bias of f0 for a uniform environment (Karis, "Physically
@@ -123,6 +134,17 @@ vec2 environmentBrdf(float nv, float roughness) {
   float a004 = min(r.x * r.x, exp2(-9.28 * nv)) * r.x + r.y;
   return vec2(-1.04, 1.04) * a004 + r.zw;
 }
+
+#ifdef PBR_ENVIRONMENT
+// Nine multiply-adds instead of a cube lookup; band 2's ringing below 0 is clamped.
+vec3 environmentIrradiance(vec3 d) {
+  vec3 e = uEnvironmentIrradiance[0] + uEnvironmentIrradiance[1] * d.y + uEnvironmentIrradiance[2] * d.z
+    + uEnvironmentIrradiance[3] * d.x + uEnvironmentIrradiance[4] * (d.x * d.y)
+    + uEnvironmentIrradiance[5] * (d.y * d.z) + uEnvironmentIrradiance[6] * (3.0 * d.z * d.z - 1.0)
+    + uEnvironmentIrradiance[7] * (d.x * d.z) + uEnvironmentIrradiance[8] * (d.x * d.x - d.y * d.y);
+  return max(e, vec3(0.0));
+}
+#endif
 
 vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
 #ifdef PBR_UNLIT
@@ -140,7 +162,7 @@ vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
 #else
   vec2 ab = environmentBrdf(nv, roughness);
 #endif
-  vec3 f0 = mix(vec3(0.04), baseColor, pbrMetallic);
+  vec3 f0 = pbrF0;
   // Multiple scattering (Fdez-Agüera 2019): the energy single scattering loses returns.
   vec3 singleScattering = f0 * ab.x + ab.y;
   float lost = 1.0 - (ab.x + ab.y);
@@ -154,7 +176,7 @@ vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
   // scattering; multiple scattering and the diffuse lobe take the irradiance.
   vec3 r = uEnvironmentFromView * reflect(-v, n);
   vec3 prefiltered = textureLod(uEnvironmentSpecular, r, roughness * uEnvironmentMaxLevel).rgb;
-  vec3 irradiance = texture(uEnvironmentIrradiance, uEnvironmentFromView * n).rgb;
+  vec3 irradiance = environmentIrradiance(uEnvironmentFromView * n);
   color += uEnvironmentScale * (singleScattering * prefiltered + (multipleScattering + diffuse) * irradiance);
 #endif
   return color * pbrOcclusion + pbrEmitted;
