@@ -10,6 +10,8 @@
  * shadow against three.js in Chromium) and writes bench/results/skinning.{json,md};
  * --pbr runs only the PBR benchmark (bench/pbr-bench.ts: Blinn-Phong, PBRShading and three.js's
  * MeshStandardMaterial, with and without an environment light) and writes bench/results/pbr.{json,md};
+ * --pbr --profile runs the PBR program's A/B profile instead (bench/pbr-profile-bench.ts, --variant NAME to pick
+ * variants) and writes bench/results/pbr-profile.{json,md};
  * --shadows runs only the shadow benchmark (bench/shadow-bench.ts) and writes
  * bench/results/shadows.{json,md}; --mirrors runs only the mirror benchmark (bench/mirror-bench.ts) and
  * writes bench/results/mirrors.{json,md}; --transparency runs only the transparency benchmark
@@ -44,6 +46,7 @@ import { setupOf, standardRendererQuality, type FrameSetup, type TechniqueQualit
 import { openNodeBackend } from './node-backend.js';
 import { errorVsTimeSvg } from './plot.js';
 import { writePbrBench } from './pbr-bench.js';
+import { writePbrProfileBench } from './pbr-profile-bench.js';
 import { writeProfileBench } from './profile-bench.js';
 import { writeCpuProfileBench } from './cpu-profile-bench.js';
 import type { Backend, BackendInfo, KnobRun, SceneRun, SkippedKnobValue } from './records.js';
@@ -126,6 +129,18 @@ if (flags.shadows) {
 // The skinning benchmark alone (bench/skinning-bench.ts): Chromium only, 1–3 min.
 if (flags.skinning) {
   const files = await writeSkinningBench(resultsDir, { quick: flags.quick, log });
+  log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  process.exit(0);
+}
+
+// The PBR program's A/B profile (bench/pbr-profile-bench.ts): Chromium, then headless-gl, 5–12 min (--backend picks one).
+if (flags.pbr && flags.profile) {
+  const files = await writePbrProfileBench(resultsDir, {
+    quick: flags.quick,
+    backends,
+    ...(flags.variant ? { variants: flags.variant } : {}),
+    log,
+  });
   log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
   process.exit(0);
 }

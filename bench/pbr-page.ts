@@ -11,6 +11,7 @@ import * as THREE from 'three';
 import { createBrowserDevice, Renderer } from '../src/index.js';
 import { type TimedFrame, timeInterleaved } from './frame-timer.js';
 import { canvas, toBase64, webglRenderer } from './page-helpers.js';
+import { instrumentShaderSource, pbrProfileVariants, type ShaderEdit } from './pbr-profile-variants.js';
 import {
   ballArrays,
   effectgraphPbrScene,
@@ -42,24 +43,49 @@ export interface PbrResult {
   readonly frames: Record<PbrRenderer, string>;
 }
 
+/** A PBR profile run: the variants of bench/pbr-profile-variants.ts to time. */
+export interface PbrProfileRequest extends PbrRequest {
+  readonly variants: readonly string[];
+}
+
+/** Frame times and last frame per variant, and the fragment sources of the shipped PBR program and three.js's. */
+export interface PbrProfileResult {
+  readonly samples: Record<string, number[]>;
+  readonly frames: Record<string, string>;
+  readonly sources: { readonly effectgraph: string; readonly three: string };
+}
+
 declare global {
   interface Window {
-    pbrBench: { info(): string; time(request: PbrRequest): PbrResult };
+    pbrBench: {
+      info(): string;
+      time(request: PbrRequest): PbrResult;
+      profile(request: PbrProfileRequest): PbrProfileResult;
+    };
   }
 }
 
 interface Prepared {
   readonly frame: TimedFrame;
+  /** Every shader source the renderer's context compiled. */
+  readonly sources: readonly string[];
   pixels(): Uint8Array;
   dispose(): void;
 }
 
-function prepareEffectgraph(shading: PbrShadingKind, request: PbrRequest): Prepared {
+function prepareEffectgraph(
+  shading: PbrShadingKind,
+  request: PbrRequest,
+  edits: readonly ShaderEdit[] = [],
+  variant: string = shading,
+): Prepared {
   const device = createBrowserDevice(canvas(request.size, request.size), { antialias: false });
+  const { sources } = instrumentShaderSource(device.gl, edits, variant);
   const renderer = new Renderer(device);
   const { scene, camera } = effectgraphPbrScene(shading, request.environment);
   const pixel = new Uint8Array(4);
   return {
+    sources,
     frame: () => {
       renderer.render(scene, camera);
       device.gl.readPixels(0, 0, 1, 1, device.gl.RGBA, device.gl.UNSIGNED_BYTE, pixel);
@@ -81,6 +107,7 @@ function prepareThree(request: PbrRequest): Prepared {
   renderer.setSize(request.size, request.size, false);
   renderer.outputColorSpace = THREE.SRGBColorSpace;
   renderer.setClearColor(new THREE.Color().setRGB(0.05, 0.05, 0.05, THREE.SRGBColorSpace), 1);
+  const { sources } = instrumentShaderSource(renderer.getContext() as WebGL2RenderingContext, [], 'three');
   const scene = new THREE.Scene();
   // effectgraph's light units are three.js's divided by π.
   const sun = new THREE.DirectionalLight(0xffffff, SUN.intensity * Math.PI);
@@ -122,6 +149,7 @@ function prepareThree(request: PbrRequest): Prepared {
   const gl = renderer.getContext();
   const pixel = new Uint8Array(4);
   return {
+    sources,
     frame: () => {
       renderer.render(scene, camera);
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
@@ -159,6 +187,35 @@ window.pbrBench = {
           'blinn-phong': toBase64(prepared['blinn-phong'].pixels()),
           pbr: toBase64(prepared.pbr.pixels()),
           three: toBase64(prepared.three.pixels()),
+        },
+      };
+    } finally {
+      for (const p of Object.values(prepared)) p.dispose();
+    }
+  },
+  profile(request) {
+    const prepared: Record<string, Prepared> = {};
+    try {
+      for (const v of pbrProfileVariants.filter((p) => request.variants.includes(p.name))) {
+        const wanted = v.environment === 'both' || (v.environment === 'with') === request.environment;
+        if (!wanted) continue;
+        prepared[v.name] =
+          v.renderer === 'three' ? prepareThree(request) : prepareEffectgraph(v.renderer, request, v.edits, v.name);
+      }
+      const samples = timeInterleaved(
+        Object.fromEntries(Object.entries(prepared).map(([name, p]) => [name, p.frame])),
+        { warmup: request.warmup, rounds: request.rounds, framesPerRound: request.framesPerRound, rotate: true },
+      );
+      const frames = Object.fromEntries(Object.entries(prepared).map(([name, p]) => [name, toBase64(p.pixels())]));
+      // The fragment stages: the PBR program's (it defines surfaceLightTerm) and three.js's standard material's.
+      const fragment = (p: Prepared | undefined, marker: string) =>
+        p?.sources.find((s) => s.includes(marker) && !s.includes('gl_Position')) ?? '';
+      return {
+        samples,
+        frames,
+        sources: {
+          effectgraph: fragment(prepared.pbr, 'vec3 surfaceLightTerm('),
+          three: fragment(prepared.three, 'BRDF_GGX'),
         },
       };
     } finally {

@@ -1,0 +1,205 @@
+/**
+ * The A/B profile of the PBR program (`node bench/run.mjs --pbr --profile`): the PBR
+ * benchmark's scene drawn by effectgraph with its composed PBR fragment shader edited
+ * one suspect at a time, next to the shipped program, Blinn-Phong and three.js's
+ * `MeshStandardMaterial`, timed interleaved in one Chromium session. An edit is a text
+ * replacement applied to the fragment source as it reaches `gl.shaderSource`, so the
+ * library is timed as built, with one change; a variant whose edit finds nothing to
+ * replace is an error, never a silent copy of the shipped program.
+ */
+
+/** One text replacement in the PBR fragment shader. */
+export type ShaderEdit = readonly [from: string, to: string];
+
+/** One variant of the PBR profile. */
+export interface PbrProfileVariant {
+  readonly name: string;
+  /** What it changes against the shipped PBR program. */
+  readonly changes: string;
+  /** Who draws: effectgraph with Blinn-Phong or PBRShading, or three.js. */
+  readonly renderer: 'blinn-phong' | 'pbr' | 'three';
+  /** Whether the scene has the environment light (the variant is left out of runs without it otherwise). */
+  readonly environment: 'with' | 'without' | 'both';
+  readonly edits: readonly ShaderEdit[];
+}
+
+const LIGHT_TERM_START = '#ifdef PBR_UNLIT\n  return vec3(0.0);\n#endif\n  float nl';
+const HALF_VECTOR = `  if (nl <= 0.0) return vec3(0.0);
+  // No branch for l = -v (no half vector): h is then 0, and so are n.h and v.h.
+  vec3 halfway = l + v;
+  vec3 h = halfway * inversesqrt(max(dot(halfway, halfway), 1e-12));`;
+const SCHLICK = `  float fv = 1.0 - vh;
+  float fv2 = fv * fv;
+  float schlick = fv2 * fv2 * fv;`;
+const ONE_LOBE = `  vec3 fresnel = pbrF0 + (1.0 - pbrF0) * schlick;
+  return (pbrDiffuse * (1.0 - schlick) + fresnel * (distribution * visibility)) * (nl * radiance);`;
+/** The light term before the profile: both lobes per light, pow, a branch on the half vector. */
+const LIGHT_TERM_BEFORE = `vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {
+  float nl = dot(n, l);
+  vec3 halfway = l + v;
+  if (nl <= 0.0 || dot(halfway, halfway) < 1e-12) return vec3(0.0);
+  vec3 h = normalize(halfway);
+  float nv = max(dot(n, v), 1e-4);
+  float nh = max(dot(n, h), 0.0);
+  float vh = max(dot(v, h), 0.0);
+  float a2 = pbrAlpha * pbrAlpha;
+  float d = nh * nh * (a2 - 1.0) + 1.0;
+  float distribution = a2 / (PBR_PI * d * d);
+  float visibility = 0.5 / (nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2));
+  float specular = distribution * visibility;
+  float schlick = pow(1.0 - vh, 5.0);
+  vec3 metal = (baseColor + (1.0 - baseColor) * schlick) * specular;
+  vec3 dielectric = mix(baseColor / PBR_PI, vec3(specular), 0.04 + 0.96 * schlick);
+  return mix(dielectric, metal, pbrMetallic) * (PBR_PI * nl) * radiance;
+}
+vec3 unusedLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {`;
+const IRRADIANCE = 'vec3 irradiance = environmentIrradiance(uEnvironmentFromView * n);';
+const BRDF_TABLE =
+  'vec2 ab = texture(uEnvironmentBrdf, (vec2(nv, roughness) * (uEnvironmentBrdfSize - 1.0) + 0.5) / uEnvironmentBrdfSize).rg;';
+const SPECULAR = 'vec3 prefiltered = textureLod(uEnvironmentSpecular, r, roughness * uEnvironmentMaxLevel).rgb;';
+
+/** The variants; the shipped program first. */
+export const pbrProfileVariants: readonly PbrProfileVariant[] = [
+  { name: 'pbr', changes: 'nothing: the shipped program', renderer: 'pbr', environment: 'both', edits: [] },
+  {
+    name: 'pbr again',
+    changes: 'nothing: a second copy of the shipped program (the noise floor)',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [],
+  },
+  { name: 'blinn-phong', changes: 'the Blinn-Phong program', renderer: 'blinn-phong', environment: 'both', edits: [] },
+  { name: 'three', changes: "three.js's MeshStandardMaterial", renderer: 'three', environment: 'both', edits: [] },
+  {
+    name: 'light term empty',
+    changes: 'the per-light BRDF returns 0: what the rest of the program costs',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [[LIGHT_TERM_START, 'return vec3(0.0);\n  float nl']],
+  },
+  {
+    name: 'light term Blinn-Phong',
+    changes: "the per-light BRDF is Blinn-Phong's (shininess 32, white specular)",
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [
+      [
+        LIGHT_TERM_START,
+        'float bnl = dot(n, l);\n  if (bnl <= 0.0) return vec3(0.0);\n  return radiance * (baseColor * bnl + vec3(pow(max(dot(n, normalize(l + v)), 0.0), 32.0)));\n  float nl',
+      ],
+    ],
+  },
+  {
+    name: 'light term as before',
+    changes: 'the light term as it was: both lobes mixed per light, pow for Schlick, a branch on the half vector',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [['vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {', LIGHT_TERM_BEFORE]],
+  },
+  {
+    name: 'pow Schlick',
+    changes: '(1 − v·h)⁵ by pow, as before, instead of three multiplications',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [[SCHLICK, '  float schlick = pow(1.0 - vh, 5.0);']],
+  },
+  {
+    name: 'two lobes',
+    changes: 'the metal and dielectric lobes computed and mixed by metallic per light, as before',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [
+      [
+        ONE_LOBE,
+        `  float specular = distribution * visibility / PBR_PI;
+  vec3 metal = (baseColor + (1.0 - baseColor) * schlick) * specular;
+  vec3 dielectric = mix(baseColor / PBR_PI, vec3(specular), 0.04 + 0.96 * schlick);
+  return mix(dielectric, metal, pbrMetallic) * (PBR_PI * nl) * radiance;`,
+      ],
+    ],
+  },
+  {
+    name: 'half-vector branch',
+    changes: 'the degenerate half vector (l = −v) returns early, as before, instead of a guarded inversesqrt',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [
+      [
+        HALF_VECTOR,
+        `  vec3 halfway = l + v;
+  if (nl <= 0.0 || dot(halfway, halfway) < 1e-12) return vec3(0.0);
+  vec3 h = normalize(halfway);`,
+      ],
+    ],
+  },
+  {
+    name: 'mediump',
+    changes: 'precision mediump float in the fragment stage',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [['precision highp float;\nprecision highp int;', 'precision mediump float;\nprecision highp int;']],
+  },
+  {
+    name: 'irradiance by a cube lookup',
+    changes:
+      "the nine coefficients replaced by a bilinear lookup of a cube (the specular cube's roughest level along n), as the irradiance cube cost",
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [
+      [
+        IRRADIANCE,
+        'vec3 irradiance = textureLod(uEnvironmentSpecular, uEnvironmentFromView * n, uEnvironmentMaxLevel).rgb;',
+      ],
+    ],
+  },
+  {
+    name: 'no irradiance',
+    changes: 'the irradiance replaced by a constant (the ceiling of any cheaper irradiance)',
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [[IRRADIANCE, 'vec3 irradiance = vec3(0.5);']],
+  },
+  {
+    name: 'no BRDF table',
+    changes: "Karis's analytic fit instead of the BRDF table lookup",
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [[BRDF_TABLE, 'vec2 ab = environmentBrdf(nv, roughness);']],
+  },
+  {
+    name: 'no specular lookup',
+    changes: 'the prefiltered specular lookup replaced by a constant',
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [[SPECULAR, 'vec3 prefiltered = vec3(0.5);']],
+  },
+];
+
+/** `source` with `edits` applied; throws naming the first edit that matches nothing. */
+export function applyEdits(source: string, edits: readonly ShaderEdit[], variant: string): string {
+  let out = source;
+  for (const [from, to] of edits) {
+    if (!out.includes(from)) throw new Error(`PBR profile variant "${variant}": its edit finds no "${from}"`);
+    out = out.split(from).join(to);
+  }
+  return out;
+}
+
+/**
+ * Routes `gl.shaderSource` through `edits` for the PBR fragment shaders (those
+ * defining surfaceLightTerm) and records every source the context compiles.
+ */
+export function instrumentShaderSource(
+  gl: WebGL2RenderingContext,
+  edits: readonly ShaderEdit[],
+  variant: string,
+): { readonly sources: string[] } {
+  const sources: string[] = [];
+  const original = gl.shaderSource.bind(gl);
+  gl.shaderSource = (shader: WebGLShader, source: string) => {
+    const text = source.includes('vec3 surfaceLightTerm(') ? applyEdits(source, edits, variant) : source;
+    sources.push(text);
+    original(shader, text);
+  };
+  return { sources };
+}
