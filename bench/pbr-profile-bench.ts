@@ -150,7 +150,7 @@ export async function writePbrProfileBench(
       };
       rows.push(row);
       options.log(
-        `pbr-profile: ${backend} ${environment ? 'env' : 'lights'} ${name}: ${q.median.toFixed(1)} ms, ×${row.ofPbr.toFixed(2)} of pbr, ×${row.ofThree.toFixed(2)} of three, rmse ${d.rmse.toFixed(2)}`,
+        `pbr-profile: ${backend} ${environment ? 'env' : 'lights'} ${name}: ${q.median.toFixed(1)} ms, ×${row.ofPbr.toFixed(2)} of pbr, ${Number.isNaN(row.ofThree) ? 'no three.js' : `×${row.ofThree.toFixed(2)} of three`}, rmse ${d.rmse.toFixed(2)}`,
       );
     }
   };

@@ -53,7 +53,7 @@ const LIGHT_TERM_BEFORE = `vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 ra
   return mix(dielectric, metal, pbrMetallic) * (PBR_PI * nl) * radiance;
 }
 vec3 unusedLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {`;
-const IRRADIANCE = 'vec3 irradiance = environmentIrradiance(uEnvironmentFromView * n);';
+const IRRADIANCE = 'vec3 irradiance = texture(uEnvironmentIrradiance, uEnvironmentFromView * n).rgb;';
 const BRDF_TABLE =
   'vec2 ab = texture(uEnvironmentBrdf, (vec2(nv, roughness) * (uEnvironmentBrdfSize - 1.0) + 0.5) / uEnvironmentBrdfSize).rg;';
 const SPECULAR = 'vec3 prefiltered = textureLod(uEnvironmentSpecular, r, roughness * uEnvironmentMaxLevel).rgb;';
@@ -140,21 +140,25 @@ export const pbrProfileVariants: readonly PbrProfileVariant[] = [
     edits: [['precision highp float;\nprecision highp int;', 'precision mediump float;\nprecision highp int;']],
   },
   {
-    name: 'irradiance by a cube lookup',
+    name: 'irradiance by nine SH terms',
     changes:
-      "the nine coefficients replaced by a bilinear lookup of a cube (the specular cube's roughest level along n), as the irradiance cube cost",
+      "the irradiance cube lookup replaced by the sum of nine spherical-harmonic terms at the normal (constant coefficients of a sky's magnitude: the cost, not the image)",
     renderer: 'pbr',
     environment: 'with',
     edits: [
       [
         IRRADIANCE,
-        'vec3 irradiance = textureLod(uEnvironmentSpecular, uEnvironmentFromView * n, uEnvironmentMaxLevel).rgb;',
+        `vec3 sd = uEnvironmentFromView * n;
+  vec3 irradiance = max(vec3(0.0), vec3(0.78, 0.72, 0.71) + vec3(0.22, 0.31, 0.45) * sd.y + vec3(0.31, 0.27, 0.21) * sd.z
+    + vec3(0.16, 0.14, 0.11) * sd.x + vec3(0.09, 0.08, 0.06) * (sd.x * sd.y) + vec3(0.15, 0.13, 0.1) * (sd.y * sd.z)
+    + vec3(0.04, 0.035, 0.03) * (3.0 * sd.z * sd.z - 1.0) + vec3(0.07, 0.06, 0.05) * (sd.x * sd.z)
+    + vec3(-0.03, -0.025, -0.02) * (sd.x * sd.x - sd.y * sd.y));`,
       ],
     ],
   },
   {
     name: 'no irradiance',
-    changes: 'the irradiance replaced by a constant (the ceiling of any cheaper irradiance)',
+    changes: 'the irradiance lookup replaced by a constant (the ceiling of any cheaper irradiance)',
     renderer: 'pbr',
     environment: 'with',
     edits: [[IRRADIANCE, 'vec3 irradiance = vec3(0.5);']],

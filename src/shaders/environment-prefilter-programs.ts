@@ -2,27 +2,23 @@
  * The programs that prefilter an environment for image-based lighting (Karis's split
  * sum, "Real Shading in Unreal Engine 4", 2013): the image resampled onto a cube (or a
  * captured cube copied into one with a mip chain), the
- * cube prefiltered by GGX for a chain of roughnesses, its cosine-weighted irradiance as
- * nine spherical-harmonic coefficients (Ramamoorthi and Hanrahan, "An Efficient
- * Representation for Irradiance Environment Maps", 2001),
+ * cube prefiltered by GGX for a chain of roughnesses, its cosine-weighted irradiance,
  * and the table of the BRDF's scale and bias of f0 for this library's BRDF (Smith
  * height-correlated visibility). Each draws one full-screen triangle into one cube
- * face and level, into the table, or into the row of nine coefficients.
+ * face and level, or into the table.
  */
 import { fullscreenTriangleChunk } from './chunks/fullscreen-triangle.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
 
 /** What a prefilter program computes. */
-export type PrefilterStep = 'equirectangular-to-cube' | 'cube-copy' | 'specular' | 'irradiance-sh' | 'brdf-table';
+export type PrefilterStep = 'equirectangular-to-cube' | 'cube-copy' | 'specular' | 'irradiance' | 'brdf-table';
 
 /** Importance samples per texel of the specular prefilter. */
 export const SPECULAR_SAMPLES = 256;
 /** Importance samples per entry of the BRDF table. */
 export const BRDF_TABLE_SAMPLES = 1024;
-/** Texels per side of the source level the irradiance's quadrature reads. */
+/** Texels per side of the irradiance cube, and of the source level its quadrature reads. */
 export const IRRADIANCE_SIZE = 16;
-/** Spherical-harmonic coefficients of the irradiance: bands 0–2. */
-export const IRRADIANCE_COEFFICIENTS = 9;
 
 const common = /* glsl */ `
 const float PI = 3.141592653589793;
@@ -119,55 +115,33 @@ void main() {
 }
 `;
 
-// Fragment k of a row of nine computes coefficient k of the irradiance / pi, so that
-// the shading sums c0 + c1 y + c2 z + c3 x + c4 xy + c5 yz + c6 (3z^2 - 1) + c7 xz +
-// c8 (x^2 - y^2) at the normal: the radiance projected onto the real basis Y_k by
-// quadrature, times Y_k's constant and the clamped cosine's band factor / pi (1, 2/3,
-// 1/4). Band 2 cannot hold a sharp light: its ringing is clamped at 0 where shaded.
-const irradianceSh = /* glsl */ `
+const irradiance = /* glsl */ `
 uniform samplerCube uRadiance;
 // The source level of IRRADIANCE_SIZE texels per side.
 uniform float uSourceLevel;
-float shPolynomial(int k, vec3 d) {
-  if (k == 0) return 1.0;
-  if (k == 1) return d.y;
-  if (k == 2) return d.z;
-  if (k == 3) return d.x;
-  if (k == 4) return d.x * d.y;
-  if (k == 5) return d.y * d.z;
-  if (k == 6) return 3.0 * d.z * d.z - 1.0;
-  if (k == 7) return d.x * d.z;
-  return d.x * d.x - d.y * d.y;
-}
 void main() {
-  int k = int(gl_FragCoord.x);
-  // Y_k's constant squared (it multiplies the projection and the evaluation) times the band factor.
-  const float c0 = 0.28209479177387814;
-  const float c1 = 0.4886025119029199;
-  const float c2 = 1.0925484305920792;
-  const float c6 = 0.31539156525252005;
-  const float c8 = 0.5462742152960396;
-  float scale = k == 0 ? c0 * c0 : k < 4 ? c1 * c1 * (2.0 / 3.0) : k == 6 ? c6 * c6 * 0.25 : k == 8 ? c8 * c8 * 0.25 : c2 * c2 * 0.25;
+  vec3 n = faceDirection(gl_FragCoord.xy, uFace, uSize);
   vec3 sum = vec3(0.0);
   float weight = 0.0;
   const float side = ${IRRADIANCE_SIZE}.0;
+  // Quadrature over every texel of a small level: each weighted by cos and its solid angle.
   for (int f = 0; f < 6; f++) {
     for (int y = 0; y < ${IRRADIANCE_SIZE}; y++) {
       for (int x = 0; x < ${IRRADIANCE_SIZE}; x++) {
         vec2 c = vec2(float(x) + 0.5, float(y) + 0.5);
         vec3 l = faceDirection(c, float(f), side);
+        float nl = dot(n, l);
+        if (nl <= 0.0) continue;
         vec2 uv = c / side * 2.0 - 1.0;
         float r2 = 1.0 + dot(uv, uv);
         float solidAngle = 4.0 / (side * side * r2 * sqrt(r2));
-        sum += textureLod(uRadiance, l, uSourceLevel).rgb * (shPolynomial(k, l) * solidAngle);
-        weight += solidAngle;
+        sum += textureLod(uRadiance, l, uSourceLevel).rgb * (nl * solidAngle);
+        weight += nl * solidAngle;
       }
     }
   }
-  // The texels' solid angles sum to 4 pi up to the quadrature's error: normalised by
-  // their own sum, a uniform environment gives c0 = its radiance exactly, and the
-  // others 0 (the cube's texels are symmetric).
-  fragColor = vec4(sum * (scale * 4.0 * PI / weight), 1.0);
+  // Normalised by the weights' own sum (π up to the quadrature's error): a uniform environment stays exact.
+  fragColor = vec4(sum / weight, 1.0);
 }
 `;
 
@@ -206,7 +180,7 @@ const sources: Record<PrefilterStep, string> = {
   'equirectangular-to-cube': equirectangularToCube,
   'cube-copy': cubeCopy,
   specular,
-  'irradiance-sh': irradianceSh,
+  irradiance,
   'brdf-table': brdfTable,
 };
 

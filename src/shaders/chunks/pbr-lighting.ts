@@ -36,8 +36,7 @@ uniform float uUnlitColor;
 #ifdef PBR_ENVIRONMENT
 // An environment light, prefiltered (see shaders/environment-prefilter-programs.ts).
 uniform samplerCube uEnvironmentSpecular;
-// Irradiance / pi as nine spherical-harmonic coefficients (environment-prefilter-programs.ts).
-uniform vec3 uEnvironmentIrradiance[9];
+uniform samplerCube uEnvironmentIrradiance;
 uniform sampler2D uEnvironmentBrdf;
 // Its tint times intensity, linear.
 uniform vec3 uEnvironmentScale;
@@ -135,17 +134,6 @@ vec2 environmentBrdf(float nv, float roughness) {
   return vec2(-1.04, 1.04) * a004 + r.zw;
 }
 
-#ifdef PBR_ENVIRONMENT
-// Nine multiply-adds instead of a cube lookup; band 2's ringing below 0 is clamped.
-vec3 environmentIrradiance(vec3 d) {
-  vec3 e = uEnvironmentIrradiance[0] + uEnvironmentIrradiance[1] * d.y + uEnvironmentIrradiance[2] * d.z
-    + uEnvironmentIrradiance[3] * d.x + uEnvironmentIrradiance[4] * (d.x * d.y)
-    + uEnvironmentIrradiance[5] * (d.y * d.z) + uEnvironmentIrradiance[6] * (3.0 * d.z * d.z - 1.0)
-    + uEnvironmentIrradiance[7] * (d.x * d.z) + uEnvironmentIrradiance[8] * (d.x * d.x - d.y * d.y);
-  return max(e, vec3(0.0));
-}
-#endif
-
 vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
 #ifdef PBR_UNLIT
   return baseColor * uUnlitColor;
@@ -176,7 +164,7 @@ vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
   // scattering; multiple scattering and the diffuse lobe take the irradiance.
   vec3 r = uEnvironmentFromView * reflect(-v, n);
   vec3 prefiltered = textureLod(uEnvironmentSpecular, r, roughness * uEnvironmentMaxLevel).rgb;
-  vec3 irradiance = environmentIrradiance(uEnvironmentFromView * n);
+  vec3 irradiance = texture(uEnvironmentIrradiance, uEnvironmentFromView * n).rgb;
   color += uEnvironmentScale * (singleScattering * prefiltered + (multipleScattering + diffuse) * irradiance);
 #endif
   return color * pbrOcclusion + pbrEmitted;

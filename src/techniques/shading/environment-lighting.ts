@@ -3,10 +3,8 @@
  * first lights a frame and again when its version changes (a new image, cube size) or,
  * for a captured environment, right after each capture,
  * freed when no frame used them for a while: a specular cube whose mip levels hold the
- * environment convolved with GGX lobes of rising roughness, the irradiance as nine
- * spherical-harmonic coefficients (read back once per prefilter: the shading sums nine
- * terms where a cube lookup cost more per fragment), and the split-sum table of the
- * BRDF (one per renderer, shared by all environments).
+ * environment convolved with GGX lobes of rising roughness, an irradiance cube, and
+ * the split-sum table of the BRDF (one per renderer, shared by all environments).
  */
 import { CubeColorTarget } from '../../gl/cube-color-target.js';
 import type { DepthFormat } from '../../gl/framebuffer.js';
@@ -17,7 +15,6 @@ import { GpuResource } from '../../gl/resources.js';
 import type { EnvironmentLight, EquirectangularImage } from '../../scene/environment-light.js';
 import {
   composePrefilterProgram,
-  IRRADIANCE_COEFFICIENTS,
   IRRADIANCE_SIZE,
   type PrefilterStep,
   prefilterProgramKey,
@@ -119,12 +116,8 @@ function expandToRgba(rgb: Float32Array, texels: number): Float32Array {
 export interface PrefilteredEnvironment {
   /** Specular cube: level k is the environment convolved for roughness k / (SPECULAR_LEVELS − 1). */
   readonly specular: WebGLTexture;
-  /**
-   * Cosine-weighted mean radiance around each normal (irradiance / π) as nine RGB
-   * spherical-harmonic coefficients in world axes, scaled so that it is
-   * c0 + c1 y + c2 z + c3 x + c4 xy + c5 yz + c6 (3z² − 1) + c7 xz + c8 (x² − y²).
-   */
-  readonly irradiance: Float32Array;
+  /** Cosine-weighted mean radiance around each normal (irradiance / π). */
+  readonly irradiance: WebGLTexture;
   /** The BRDF's split-sum scale (red) and bias (green) of f0, by cos(n, v) and roughness. */
   readonly brdfTable: WebGLTexture;
 }
@@ -136,7 +129,7 @@ interface Entry {
   /** What a captured environment's capture saw. */
   readonly capture?: readonly unknown[];
   readonly specular: PrefilterTexture;
-  readonly irradiance: Float32Array;
+  readonly irradiance: PrefilterTexture;
   /** A captured environment's radiance cube, kept for its next capture. */
   readonly radiance?: PrefilterTexture;
   lastUsed: number;
@@ -172,14 +165,14 @@ export class EnvironmentLightingCache {
     let entry = this.entries.get(light);
     const image = light.equirectangular;
     if (!image) {
-      if (this.capturing || !entry?.specular.alive) return undefined;
-    } else if (!entry || entry.version !== light.version || !entry.specular.alive) {
+      if (this.capturing || !entry?.specular.alive || !entry.irradiance.alive) return undefined;
+    } else if (!entry || entry.version !== light.version || !entry.specular.alive || !entry.irradiance.alive) {
       if (entry) this.free(entry);
       entry = this.prefilter(light, (radiance) => this.fromImage(light, image, radiance));
       this.entries.set(light, entry);
     }
     entry.lastUsed = frame;
-    return { specular: entry.specular.handle, irradiance: entry.irradiance, brdfTable: this.brdfTable() };
+    return { specular: entry.specular.handle, irradiance: entry.irradiance.handle, brdfTable: this.brdfTable() };
   }
 
   /** Whether the maps of captured `light` show `signature` (what its capture saw), so that it need not be captured again. */
@@ -188,6 +181,7 @@ export class EnvironmentLightingCache {
     const previous = entry?.capture;
     return (
       entry?.specular.alive === true &&
+      entry.irradiance.alive &&
       previous !== undefined &&
       previous.length === signature.length &&
       previous.every((v, i) => v === signature[i])
@@ -265,6 +259,7 @@ export class EnvironmentLightingCache {
 
   private free(entry: Entry): void {
     entry.specular.dispose();
+    entry.irradiance.dispose();
     entry.radiance?.dispose();
   }
 
@@ -315,7 +310,8 @@ export class EnvironmentLightingCache {
     }
     const size = light.cubeSize;
     const maxLevel = Math.log2(size);
-    const reuse = kept?.size === size && kept.specular.alive && kept.radiance?.alive ? kept : undefined;
+    const reuse =
+      kept?.size === size && kept.specular.alive && kept.irradiance.alive && kept.radiance?.alive ? kept : undefined;
     if (kept && !reuse) this.free(kept);
     const captured = light.capture !== undefined;
     const radiance =
@@ -324,7 +320,9 @@ export class EnvironmentLightingCache {
     const specular =
       reuse?.specular ??
       new PrefilterTexture(device, gl.TEXTURE_CUBE_MAP, size, SPECULAR_LEVELS, `${light.label()} specular`);
-    let irradiance: Float32Array;
+    const irradiance =
+      reuse?.irradiance ??
+      new PrefilterTexture(device, gl.TEXTURE_CUBE_MAP, IRRADIANCE_SIZE, 1, `${light.label()} irradiance`);
     try {
       fill(radiance);
       gl.bindTexture(gl.TEXTURE_CUBE_MAP, radiance.handle);
@@ -347,9 +345,19 @@ export class EnvironmentLightingCache {
           cubeViews(level),
         );
       }
-      irradiance = this.irradianceCoefficients(light, radiance, Math.max(0, maxLevel - Math.log2(IRRADIANCE_SIZE)));
+      this.render(
+        irradiance,
+        'irradiance',
+        IRRADIANCE_SIZE,
+        (program) => {
+          program.set({ uSourceLevel: Math.max(0, maxLevel - Math.log2(IRRADIANCE_SIZE)) });
+          program.setTexture('uRadiance', radiance.handle, gl.TEXTURE_CUBE_MAP);
+        },
+        cubeViews(0),
+      );
     } catch (error) {
       specular.dispose();
+      irradiance.dispose();
       radiance.dispose();
       throw error;
     }
@@ -364,56 +372,6 @@ export class EnvironmentLightingCache {
       ...(captured ? { radiance } : {}),
       lastUsed: this.clock.frame,
     };
-  }
-
-  /**
-   * The irradiance's nine coefficients, projected from `sourceLevel` of `radiance` into
-   * a row of nine float texels and read back (a wait for the GPU, once per prefilter).
-   */
-  private irradianceCoefficients(
-    light: EnvironmentLight,
-    radiance: PrefilterTexture,
-    sourceLevel: number,
-  ): Float32Array {
-    const { device } = this;
-    const { gl } = device;
-    const program = this.programs.get(prefilterProgramKey('irradiance-sh'), () =>
-      composePrefilterProgram('irradiance-sh'),
-    );
-    const bound = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
-    const texture = gl.createTexture();
-    const framebuffer = gl.createFramebuffer();
-    try {
-      if (!texture || !framebuffer)
-        throw new GLError(`could not create the target of the irradiance of ${light.label()}`);
-      gl.bindTexture(gl.TEXTURE_2D, texture);
-      gl.texStorage2D(gl.TEXTURE_2D, 1, gl.RGBA32F, IRRADIANCE_COEFFICIENTS, 1);
-      gl.bindTexture(gl.TEXTURE_2D, null);
-      gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
-      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, texture, 0);
-      const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
-      if (status !== gl.FRAMEBUFFER_COMPLETE)
-        throw new GLError(`the irradiance target of ${light.label()} is incomplete (0x${status.toString(16)})`);
-      gl.bindVertexArray(null);
-      program.use();
-      program.set({ uSourceLevel: sourceLevel });
-      program.setTexture('uRadiance', radiance.handle, gl.TEXTURE_CUBE_MAP);
-      device.state.push(fullScreenPassState([0, 0, IRRADIANCE_COEFFICIENTS, 1]));
-      try {
-        gl.drawArrays(gl.TRIANGLES, 0, 3);
-      } finally {
-        device.state.pop();
-      }
-      const texels = new Float32Array(4 * IRRADIANCE_COEFFICIENTS);
-      gl.readPixels(0, 0, IRRADIANCE_COEFFICIENTS, 1, gl.RGBA, gl.FLOAT, texels);
-      const rgb = new Float32Array(3 * IRRADIANCE_COEFFICIENTS);
-      for (let k = 0; k < IRRADIANCE_COEFFICIENTS; k++) rgb.set(texels.subarray(4 * k, 4 * k + 3), 3 * k);
-      return rgb;
-    } finally {
-      gl.bindFramebuffer(gl.FRAMEBUFFER, bound);
-      gl.deleteFramebuffer(framebuffer);
-      gl.deleteTexture(texture);
-    }
   }
 
   /** Draws `step` into each face and level of `target` (face −1: a 2D texture). */

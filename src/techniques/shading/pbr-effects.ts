@@ -111,7 +111,7 @@ class PBRDeclarations implements EffectDeclarations {
             `note: PBRShader for PBRShading draws ${n} shape instance${n === 1 ? '' : 's'} with glTF's metallic-roughness BRDF in every shading pass: all lights, their shadows, reflections`,
             ...(this.environments > 0
               ? [
-                  `note: ${this.environments} of them lit by an environment light: prefiltered specular cube, irradiance coefficients and BRDF table, made on the GPU once per environment version`,
+                  `note: ${this.environments} of them lit by an environment light: prefiltered specular cube, irradiance cube and BRDF table, made on the GPU once per environment version`,
                 ]
               : []),
             ...(this.captured.size > 0

@@ -170,6 +170,7 @@ export class PBRShader extends StandardShader {
     const { gl } = this.res.device;
     this.textures.push(
       ['uEnvironmentSpecular', maps.specular, gl.TEXTURE_CUBE_MAP],
+      ['uEnvironmentIrradiance', maps.irradiance, gl.TEXTURE_CUBE_MAP],
       ['uEnvironmentBrdf', maps.brdfTable],
     );
     const ambient = this.ambient;
@@ -182,7 +183,6 @@ export class PBRShader extends StandardShader {
     const scale = this.environmentScale;
     for (let c = 0; c < 3; c++) scale[c] = srgbToLinear(light.color[c]!) * light.intensity;
     uniforms.uEnvironmentScale = scale;
-    uniforms.uEnvironmentIrradiance = maps.irradiance;
     uniforms.uEnvironmentFromView = viewToWorldRotation(view);
     uniforms.uEnvironmentMaxLevel = SPECULAR_LEVELS - 1;
     uniforms.uEnvironmentBrdfSize = BRDF_TABLE_SIZE;
