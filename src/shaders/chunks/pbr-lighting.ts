@@ -51,6 +51,10 @@ float pbrMetallic;
 float pbrAlpha;
 float pbrOcclusion;
 vec3 pbrEmitted;
+// Per light: the specular lobe's Fresnel at normal incidence, and the diffuse lobe's
+// colour times the dielectric's 1 - F(0.04) at normal incidence (0.96).
+vec3 pbrF0;
+vec3 pbrDiffuse;
 
 // Each map is placed by the first uv set, or by the second where PBRShading.uvs1Maps says so.
 #ifdef PBR_METALLIC_ROUGHNESS_UV1
@@ -81,6 +85,8 @@ void prepareSurface(vec3 baseColor, inout float alpha) {
   metallic *= packed.b;
 #endif
   pbrMetallic = clamp(metallic, 0.0, 1.0);
+  pbrF0 = mix(vec3(0.04), baseColor, pbrMetallic);
+  pbrDiffuse = baseColor * (0.96 * (1.0 - pbrMetallic));
   // Below 0.045 the GGX peak outgrows float precision (Filament's bound).
   float r = clamp(roughness, 0.045, 1.0);
   pbrAlpha = r * r;
@@ -99,21 +105,25 @@ vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {
   return vec3(0.0);
 #endif
   float nl = dot(n, l);
+  if (nl <= 0.0) return vec3(0.0);
+  // No branch for l = -v (no half vector): h is then 0, and so are n.h and v.h.
   vec3 halfway = l + v;
-  if (nl <= 0.0 || dot(halfway, halfway) < 1e-12) return vec3(0.0);
-  vec3 h = normalize(halfway);
+  vec3 h = halfway * inversesqrt(max(dot(halfway, halfway), 1e-12));
   float nv = max(dot(n, v), 1e-4);
   float nh = max(dot(n, h), 0.0);
   float vh = max(dot(v, h), 0.0);
   float a2 = pbrAlpha * pbrAlpha;
   float d = nh * nh * (a2 - 1.0) + 1.0;
-  float distribution = a2 / (PBR_PI * d * d);
+  // The GGX distribution times pi (the pi of the outgoing radiance, pi * BRDF * cos * I).
+  float distribution = a2 / (d * d);
   float visibility = 0.5 / (nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2));
-  float specular = distribution * visibility;
-  float schlick = pow(1.0 - vh, 5.0);
-  vec3 metal = (baseColor + (1.0 - baseColor) * schlick) * specular;
-  vec3 dielectric = mix(baseColor / PBR_PI, vec3(specular), 0.04 + 0.96 * schlick);
-  return mix(dielectric, metal, pbrMetallic) * (PBR_PI * nl) * radiance;
+  float fv = 1.0 - vh;
+  float fv2 = fv * fv;
+  float schlick = fv2 * fv2 * fv;
+  // glTF's mix of the metal and dielectric lobes by metallic is one Fresnel of f0 on
+  // the specular lobe and the dielectric's 1 - F(0.04) on the diffuse one.
+  vec3 fresnel = pbrF0 + (1.0 - pbrF0) * schlick;
+  return (pbrDiffuse * (1.0 - schlick) + fresnel * (distribution * visibility)) * (nl * radiance);
 }
 
 // The split-sum scale and bias of f0 for a uniform environment (Karis, "Physically
@@ -140,7 +150,7 @@ vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
 #else
   vec2 ab = environmentBrdf(nv, roughness);
 #endif
-  vec3 f0 = mix(vec3(0.04), baseColor, pbrMetallic);
+  vec3 f0 = pbrF0;
   // Multiple scattering (Fdez-Agüera 2019): the energy single scattering loses returns.
   vec3 singleScattering = f0 * ab.x + ab.y;
   float lost = 1.0 - (ab.x + ab.y);
