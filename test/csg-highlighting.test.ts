@@ -25,6 +25,7 @@ import { Transform } from '../src/scene/transform.js';
 import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
 import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
+import { ReferenceRayTracer } from './reference/ray-tracer.js';
 
 const size = 128;
 const device = createHeadlessDevice(size, size);
@@ -88,6 +89,18 @@ function nearBoundary(mask: Uint8Array, r: number): Uint8Array {
       if (!edge) continue;
       for (let y = Math.max(0, j - r); y <= Math.min(size - 1, j + 1 + r); y++)
         for (let x = Math.max(0, i - r); x <= Math.min(size - 1, i + 1 + r); x++) out[y * size + x] = 1;
+    }
+  return out;
+}
+
+/** `mask` grown by `r` px (Chebyshev). */
+function dilated(mask: Uint8Array, r: number): Uint8Array {
+  const out = new Uint8Array(size * size);
+  for (let j = 0; j < size; j++)
+    for (let i = 0; i < size; i++) {
+      if (!mask[j * size + i]) continue;
+      for (let y = Math.max(0, j - r); y <= Math.min(size - 1, j + r); y++)
+        for (let x = Math.max(0, i - r); x <= Math.min(size - 1, i + r); x++) out[y * size + x] = 1;
     }
   return out;
 }
@@ -283,44 +296,293 @@ describe('CSG solids highlighted', () => {
       assert.ok(reflected >= 40, `the reflected solid gains only ${reflected} outline px`);
     });
 
-    for (const kind of ['texture mirror', 'environment mirror'] as const) {
-      test(`in ${kind === 'texture mirror' ? 'a' : 'an'} ${kind} it is refused, naming the Silhouette and the mirror (the outline would be missing there)`, () => {
-        const scene =
-          kind === 'texture mirror'
-            ? sceneWith(new PlanarMirror({ name: 'glass wall', technique: 'texture' }), true, true)
-            : (() => {
-                const chrome = new EnvironmentMirror({ name: 'chrome', size: 64 });
-                return new Scene(
-                  [
-                    new Mirrored({ mirror: chrome }),
-                    new Group([new Silhouette({ name: 'outline' }), slottedBox()]),
-                    new Group([
-                      Transform.translate(1.5, 0, 0),
-                      chrome,
-                      new Shape(sphere({ radius: 0.5 }), { name: 'ball' }),
-                    ]),
-                  ],
-                  { background },
-                );
-              })();
-        const renderer = new Renderer(device);
-        try {
-          assert.throws(
-            () => renderer.render(scene, mirrorCamera),
-            (error: unknown) => {
-              assert.ok(error instanceof PassPlanningError);
-              console.log(`refused: ${error.message}`);
-              assert.match(
-                error.message,
-                /Silhouette "outline" and (PlanarMirror "glass wall"|EnvironmentMirror "chrome") cannot share the CSG solid/,
-              );
-              return true;
-            },
-          );
-        } finally {
-          renderer.dispose();
+    // From the side, so the reflection shows beside the solid, not behind it.
+    const sideCamera = new PerspectiveCamera({ near: 0.5, far: 30, position: [1.8, 0.9, 2.5], target: [0, 0.3, -1.5] });
+    /** The camera reflected about the wall's plane z = -1.5 (normal +z): the mirror's virtual camera. */
+    const reflectedCamera = new PerspectiveCamera({
+      near: 0.5,
+      far: 30,
+      position: [1.8, 0.9, -3 - 2.5],
+      target: [0, 0.3, -3 + 1.5],
+    });
+    const flipped = (pixels: Uint8Array) => {
+      const out = new Uint8Array(pixels.length);
+      for (let y = 0; y < size; y++)
+        for (let x = 0; x < size; x++)
+          out.set(pixels.subarray(4 * (y * size + size - 1 - x), 4 * (y * size + size - x)), 4 * (y * size + x));
+      return out;
+    };
+    const highlightedSolid = () => [
+      new Group([new Silhouette({ name: 'outline', color: [1, 0.8, 0], width: 3 }), slottedBox()]),
+    ];
+    const renderFrom = (scene: Scene, view: PerspectiveCamera) => {
+      const renderer = new Renderer(device);
+      try {
+        renderer.render(scene, view);
+        return { pixels: device.readPixels(), explain: renderer.explain() };
+      } finally {
+        renderer.dispose();
+      }
+    };
+    /** Where the camera sees the wall's mirror: the wall's pixels of a frame of it alone, less the direct solid and its outline. */
+    const mirrorRegion = (direct: Uint8Array) => {
+      const wallOnly = renderFrom(
+        new Scene(
+          [
+            new Group([
+              Transform.translate(0, 0.5, -1.5),
+              new Shape(plane({ width: 4, height: 3 }), { material: { diffuse: [0, 0, 0], emissive: [1, 1, 1] } }),
+            ]),
+          ],
+          { background },
+        ),
+        sideCamera,
+      ).pixels;
+      const wall = changed(
+        wallOnly,
+        new Uint8Array(size * size * 4).map((_, k) => (k % 4 === 3 ? 255 : 0)),
+        8,
+      );
+      const inFront = nearBoundary(direct, 1);
+      return Uint8Array.from(wall, (v, p) => (v && !direct[p] && !inFront[p] ? 1 : 0));
+    };
+    const signalPixels = (pixels: Uint8Array, region: Uint8Array) =>
+      Uint8Array.from(region, (v, p) =>
+        v && pixels[4 * p]! > 200 && pixels[4 * p + 1]! > 150 && pixels[4 * p + 2]! < 80 ? 1 : 0,
+      );
+
+    for (const kind of [
+      { name: 'a texture mirror', mirror: () => new PlanarMirror({ technique: 'texture', brightness: 1 }), extra: 0 },
+      // 256 auto mirrors need 9 stencil bits: the target has 8, so every one is drawn as a texture.
+      {
+        name: 'a planar mirror drawn as a texture for want of stencil bits',
+        mirror: () => new PlanarMirror({ brightness: 1 }),
+        extra: 255,
+      },
+    ]) {
+      test(`in ${kind.name} the reflection of a highlighted solid is outlined as the solid highlighted and mirrored by hand`, () => {
+        const mirror = kind.mirror();
+        // Mirrors out of every view: their reflection passes are skipped, but they count for the stencil.
+        const others = Array.from({ length: kind.extra }, (_, k) => {
+          const m = new PlanarMirror({ brightness: 1 });
+          return new Group([
+            new Mirrored({ mirror: m }),
+            Transform.translate(40 + k, 0, 40),
+            m,
+            new Shape(plane({ width: 0.1, height: 0.1 }), { material: { diffuse: [0, 0, 0] } }),
+          ]);
+        });
+        const got = renderFrom(
+          new Scene([new Mirrored({ mirror }), ...highlightedSolid(), wall(mirror), ...others], { background }),
+          sideCamera,
+        );
+        if (kind.extra > 0) assert.match(got.explain, /auto: the target has 8 stencil bits/);
+        const directFrame = renderFrom(new Scene(highlightedSolid(), { background }), sideCamera).pixels;
+        const direct = changed(
+          directFrame,
+          new Uint8Array(size * size * 4).map((_, k) => (k % 4 === 3 ? 255 : 0)),
+          8,
+        );
+        const region = mirrorRegion(direct);
+        const want = flipped(renderFrom(new Scene(highlightedSolid(), { background }), reflectedCamera).pixels);
+        const unoutlined = flipped(renderFrom(new Scene([slottedBox()], { background }), reflectedCamera).pixels);
+        save(kind.extra > 0 ? 'auto-mirror' : 'texture-mirror', got.pixels);
+        save('texture-mirror-reference', want);
+        const gotSignal = signalPixels(got.pixels, region);
+        const wantSignal = signalPixels(want, region);
+        const plainSignal = signalPixels(unoutlined, region);
+        // The reflection is resampled from its texture: edges of the outline may move by a pixel.
+        const gotNear = dilated(gotSignal, 1),
+          wantNear = dilated(wantSignal, 1);
+        let mirrorPx = 0,
+          outline = 0,
+          off = 0,
+          blind = 0;
+        for (let p = 0; p < size * size; p++) {
+          if (!region[p]) continue;
+          mirrorPx++;
+          outline += wantSignal[p]!;
+          if ((wantSignal[p] && !gotNear[p]) || (gotSignal[p] && !wantNear[p])) off++;
+          if (wantSignal[p] && !plainSignal[p]) blind++;
         }
+        const tolerance = Math.ceil(outline * 0.02);
+        console.log(
+          `${kind.name}: ${mirrorPx} mirror px, the reflected outline ${outline} px; ${off} outline px of either have none of the other within 1 px (tolerance ${tolerance}); a reflection without the outline would be off by ${blind} px`,
+        );
+        assert.ok(outline > 100, 'the outline is reflected in view');
+        assert.ok(blind > 50, 'the reference tells an outlined reflection from a plain one');
+        assert.ok(off <= tolerance, `${off} px off`);
       });
     }
+
+    test('in a texture mirror the reflection of a haloed solid glows as the solid haloed and mirrored by hand', () => {
+      const haloed = () => [
+        new Group([new Halo({ name: 'glow', color: [1, 0.2, 0.9], width: 6, opacity: 0.8 }), slottedBox()]),
+      ];
+      const mirror = new PlanarMirror({ technique: 'texture', brightness: 1 });
+      const got = renderFrom(
+        new Scene([new Mirrored({ mirror }), ...haloed(), wall(mirror)], { background }),
+        sideCamera,
+      ).pixels;
+      const directFrame = renderFrom(new Scene(haloed(), { background }), sideCamera).pixels;
+      const direct = changed(
+        directFrame,
+        new Uint8Array(size * size * 4).map((_, k) => (k % 4 === 3 ? 255 : 0)),
+        8,
+      );
+      const region = mirrorRegion(direct);
+      const want = flipped(renderFrom(new Scene(haloed(), { background }), reflectedCamera).pixels);
+      const plain = flipped(renderFrom(new Scene([slottedBox()], { background }), reflectedCamera).pixels);
+      save('texture-mirror-halo', got);
+      // The solid's own pixels (dark blue) and a pixel around them are left out: the glow lies outside.
+      const solidThere = dilated(
+        changed(
+          plain,
+          new Uint8Array(size * size * 4).map((_, k) => (k % 4 === 3 ? 255 : 0)),
+          8,
+        ),
+        1,
+      );
+      let glowing = 0,
+        off = 0,
+        blind = 0,
+        worst = 0;
+      for (let p = 0; p < size * size; p++) {
+        if (!region[p] || solidThere[p]) continue;
+        if (want[4 * p]! <= 8 && got[4 * p]! <= 8) continue;
+        glowing++;
+        const d = Math.abs(got[4 * p]! - want[4 * p]!);
+        worst = Math.max(worst, d);
+        if (d > 24) off++;
+        if (Math.abs(plain[4 * p]! - want[4 * p]!) > 24) blind++;
+      }
+      const tolerance = Math.ceil(glowing * 0.03);
+      console.log(
+        `texture mirror, Halo: ${glowing} glowing px in the reflection; ${off} differ from the hand-mirrored glow by more than 24/255 in red (worst ${worst}, tolerance ${tolerance}); without the glow ${blind} would`,
+      );
+      assert.ok(glowing > 150, 'the glow is reflected in view');
+      assert.ok(blind > 100, 'the reference tells a glowing reflection from a plain one');
+      assert.ok(off <= tolerance, `${off} px off`);
+    });
+
+    test('in an environment mirror the reflection of a highlighted solid is outlined as a lookup of its reflected rays in six views of the solid highlighted by hand', () => {
+      // Behind the solid, seen past it: the solid faces the ball, and its reflection faces the camera.
+      const centre = [0, 0.2, -2.2] as const;
+      const ball = (mirror?: EnvironmentMirror) =>
+        new Group([
+          Transform.translate(...centre),
+          ...(mirror ? [mirror] : []),
+          new Shape(sphere({ radius: 0.9, widthSegments: 96, heightSegments: 48 }), {
+            name: 'ball',
+            material: { diffuse: [0, 0, 0], specular: [0, 0, 0] },
+          }),
+        ]);
+      const closeUp = new PerspectiveCamera({
+        fovY: 0.75,
+        near: 0.1,
+        far: 30,
+        position: [2.4, 0.6, -0.6],
+        target: [...centre],
+      });
+      const chrome = new EnvironmentMirror({ name: 'chrome', size, brightness: 1 });
+      const chromeBall = ball(chrome);
+      const got = renderFrom(
+        new Scene([new Mirrored({ mirror: chrome }), ...highlightedSolid(), chromeBall], { background }),
+        closeUp,
+      ).pixels;
+      save('environment-mirror', got);
+      // Six 90° views from the ball's centre of the solid highlighted without the ball.
+      const axes = [
+        { forward: [1, 0, 0], up: [0, 1, 0] },
+        { forward: [-1, 0, 0], up: [0, 1, 0] },
+        { forward: [0, 1, 0], up: [0, 0, 1] },
+        { forward: [0, -1, 0], up: [0, 0, 1] },
+        { forward: [0, 0, 1], up: [0, 1, 0] },
+        { forward: [0, 0, -1], up: [0, 1, 0] },
+      ] as const;
+      const faces = (nodes: () => SceneNode[]) =>
+        axes.map(
+          ({ forward, up }) =>
+            renderFrom(
+              new Scene(nodes(), { background }),
+              new PerspectiveCamera({
+                fovY: Math.PI / 2,
+                near: 0.05,
+                far: 30,
+                position: [...centre],
+                target: [centre[0] + forward[0], centre[1] + forward[1], centre[2] + forward[2]],
+                up: [...up],
+              }),
+            ).pixels,
+        );
+      const dot = (a: readonly number[], b: readonly number[]) => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
+      /** The nearest texel along direction `d`. */
+      const lookup = (images: readonly Uint8Array[], d: readonly number[]) => {
+        let best = 0;
+        for (let k = 1; k < 6; k++) if (dot(d, axes[k]!.forward) > dot(d, axes[best]!.forward)) best = k;
+        const { forward, up } = axes[best]!;
+        const right = [
+          forward[1] * up[2] - forward[2] * up[1],
+          forward[2] * up[0] - forward[0] * up[2],
+          forward[0] * up[1] - forward[1] * up[0],
+        ];
+        const z = dot(d, forward);
+        const i = Math.min(size - 1, Math.max(0, Math.floor(((dot(d, right) / z + 1) / 2) * size)));
+        const j = Math.min(size - 1, Math.max(0, Math.floor(((dot(d, up) / z + 1) / 2) * size)));
+        return images[best]!.subarray(4 * (j * size + i), 4 * (j * size + i) + 4);
+      };
+      const outlined = faces(highlightedSolid);
+      const plain = faces(() => [slottedBox()]);
+      const tracer = new ReferenceRayTracer(new Scene([ball()]));
+      const seen = tracer.render(closeUp, size, size);
+      tracer.dispose();
+      const directFrame = renderFrom(new Scene(highlightedSolid(), { background }), closeUp).pixels;
+      const direct = dilated(
+        changed(
+          directFrame,
+          new Uint8Array(size * size * 4).map((_, k) => (k % 4 === 3 ? 255 : 0)),
+          8,
+        ),
+        1,
+      );
+      const isBall = Uint8Array.from(seen.hits, (h) => (h ? 1 : 0));
+      const region = Uint8Array.from(isBall, (v, p) => (v && !direct[p] && !nearBoundary(isBall, 1)[p] ? 1 : 0));
+      const want = new Uint8Array(size * size * 4),
+        unoutlined = new Uint8Array(size * size * 4);
+      for (let p = 0; p < size * size; p++) {
+        const hit = seen.hits[p];
+        if (!region[p] || !hit) continue;
+        const d = seen.rays.pixel(p % size, Math.floor(p / size)).direction;
+        const k = 2 * dot(d, hit.normal);
+        const r = [d[0] - k * hit.normal[0], d[1] - k * hit.normal[1], d[2] - k * hit.normal[2]];
+        want.set(lookup(outlined, r), 4 * p);
+        unoutlined.set(lookup(plain, r), 4 * p);
+      }
+      save('environment-mirror-reference', want);
+      const gotSignal = signalPixels(got, region),
+        wantSignal = signalPixels(want, region),
+        plainSignal = signalPixels(unoutlined, region);
+      // The cube is sampled filtered, the reference at the nearest texel: the outline may move by a pixel.
+      const gotNear = dilated(gotSignal, 1),
+        wantNear = dilated(wantSignal, 1);
+      let ballPx = 0,
+        outline = 0,
+        off = 0,
+        blind = 0;
+      for (let p = 0; p < size * size; p++) {
+        if (!region[p]) continue;
+        ballPx++;
+        outline += wantSignal[p]!;
+        if ((wantSignal[p] && !gotNear[p]) || (gotSignal[p] && !wantNear[p])) off++;
+        if (wantSignal[p] && !plainSignal[p]) blind++;
+      }
+      const tolerance = Math.ceil(outline * 0.05);
+      console.log(
+        `environment mirror: ${ballPx} ball px, the reflected outline ${outline} px; ${off} outline px of either have none of the other within 1 px (tolerance ${tolerance}); a reflection without the outline would be off by ${blind} px`,
+      );
+      assert.ok(outline > 40, 'the outline is reflected in view');
+      assert.ok(blind > 30, 'the reference tells an outlined reflection from a plain one');
+      assert.ok(off <= tolerance, `${off} px off`);
+    });
   });
 });

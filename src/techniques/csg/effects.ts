@@ -7,9 +7,7 @@
  */
 import type { mat4, ReadonlyMat4 } from 'gl-matrix';
 import { renderCSG, shadeCSG } from '../../csg/index.js';
-import type { Attribute } from '../../scene/attribute.js';
 import type { Material } from '../../scene/material.js';
-import type { Mirror, Mirrored } from '../../scene/mirror.js';
 import type { Shape } from '../../scene/shape.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
 import { csgMembership, csgSolidLabel, refuseWithCSG, WholeSolidHighlights } from './membership.js';
@@ -57,8 +55,6 @@ class CSGDeclarations implements EffectDeclarations {
   /** The solids as the pre-inspection met them, with each shape's alpha: transparent unions are checked before any frame. */
   private readonly solids = new CSGSolids<number>();
   private readonly highlights = new WholeSolidHighlights();
-  /** Highlighted solids' shapes and the mirrors they appear in, checked once the mirrors are known. */
-  private readonly highlightedInMirrors: { shape: Shape; highlight: Attribute; mirror: Mirror; solid: string }[] = [];
 
   shape(shape: Shape, engine: Engine): boolean {
     const membership = csgMembership(shape, engine);
@@ -67,14 +63,6 @@ class CSGDeclarations implements EffectDeclarations {
     this.solid ??= csgSolidLabel(membership);
     refuseWithCSG(shape, engine, membership);
     this.highlights.check(shape, engine, membership);
-    const highlight = engine.mono('silhouette')?.attribute ?? engine.mono('halo')?.attribute;
-    if (highlight) {
-      for (const a of engine.poly('mirrored')) {
-        const mirror = (a.attribute as Mirrored).mirror;
-        if (!this.highlightedInMirrors.some((h) => h.highlight === highlight && h.mirror === mirror))
-          this.highlightedInMirrors.push({ shape, highlight, mirror, solid: csgSolidLabel(membership) });
-      }
-    }
     // The CSG library rasterises primitives with its own position-only programs.
     if (shape.deforms)
       throw new PassPlanningError(
@@ -101,18 +89,6 @@ class CSGDeclarations implements EffectDeclarations {
       refuseOverlappingTransparentProducts(products, solidOf, labels, (product) =>
         product.some((p) => p.entries.some((e) => e.value < 1)),
       );
-    for (const { shape, highlight, mirror, solid } of this.highlightedInMirrors) {
-      // A texture mirror's or cube face's CSG reflection takes the solid before the highlight
-      // sees it, so the outline would be missing there: refused rather than drawn without it.
-      const cube = facts.reflectors.some((r) => r.attribute === mirror);
-      const texture = facts.mirrors.some(
-        (m) => m.attribute === mirror && (m.attribute.technique === 'texture' || m.bumpmap),
-      );
-      if (cube || texture)
-        throw new PassPlanningError(
-          `${highlight.label()} and ${mirror.label()} cannot share the CSG solid ${solid} yet: ${shape.label()} is Mirrored in it, and a highlighted solid is outlined in the camera's view and in stencil mirrors only, not in ${cube ? 'the cube faces of an environment mirror' : 'a texture mirror'}; use a PlanarMirror with technique "stencil", or leave the solid out of the mirror`,
-        );
-    }
     if (this.solid && facts.edgeEnhancements.length > 0) {
       // Its normal-and-depth pass draws every opaque shape as itself, which a CSG solid is not.
       throw new PassPlanningError(

@@ -225,7 +225,11 @@ export class CSGReflectionTechnique extends Technique {
     }
   }
 
-  /** CSG shapes Mirrored in a reflected view are collected there (the owner's filter has let them through). */
+  /**
+   * CSG shapes Mirrored in a reflected view are collected there (the owner's filter has
+   * let them through) and let on to the techniques after this one, so a highlight of the
+   * solid sees them too; the camera's CSG filter keeps them from being drawn as themselves.
+   */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     const solids = this.solids.get(pass.name);
     const membership = solids && pass.declaration.view ? csgMembership(shape, engine) : undefined;
@@ -235,7 +239,12 @@ export class CSGReflectionTechnique extends Technique {
       worldMatrix: engine.worldMatrix,
       value: this.services.itemsFor(pass.declaration.view!).collect(shape, engine),
     });
-    return false;
+    return true;
+  }
+
+  /** A collected CSG shape is drawn with its solid at the pass's end, never as itself. */
+  override render(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    return this.solids.has(pass.name) && csgMembership(shape, engine) !== undefined;
   }
 
   /** A pass that did not traverse (a reused cube face) met no solids and draws none. */

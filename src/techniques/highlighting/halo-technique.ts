@@ -207,8 +207,8 @@ export class HaloTechnique extends Technique {
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     const reflected = this.reflected.get(pass.name);
     const halo = engine.mono('halo')?.attribute as Halo | undefined;
-    // The owner of a reflected pass has kept only what its mirror shows.
-    if (reflected && halo)
+    // The owner of a reflected pass has kept only what its mirror shows; a CSG solid glows from its depth image.
+    if (reflected && halo && !this.solids.add(pass.name, halo, shape, engine))
       reflected.push({ shape, worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as ReadonlyMat4, halo });
     const v = this.views.get(pass.name);
     if (!v) return true;
@@ -235,8 +235,7 @@ export class HaloTechnique extends Technique {
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
     const reflected = this.reflected.get(pass.name);
-    if (reflected && reflected.length > 0 && pass.declaration.view)
-      this.glowReflected(reflected, pass.declaration.view);
+    if (reflected && pass.declaration.view) this.glowReflected(pass.name, reflected, pass.declaration.view);
     const v = this.views.get(pass.name);
     if (!v || !this.pushed) return;
     this.pushed = false;
@@ -267,7 +266,13 @@ export class HaloTechnique extends Technique {
    * the mark. The mirror's brightness weighs the glow with the rest of the reflection
    * when it is looked up.
    */
-  private glowReflected(list: { shape: Shape; worldMatrix: ReadonlyMat4; halo: Halo }[], view: PassView): void {
+  private glowReflected(
+    name: string,
+    list: { shape: Shape; worldMatrix: ReadonlyMat4; halo: Halo }[],
+    view: PassView,
+  ): void {
+    this.solids.evaluate(name, view);
+    if (list.length === 0 && !this.solids.has(name)) return;
     const { device } = this.services.resources;
     const { gl } = device;
     device.state.push({ stencil: { writeMask: 0xff }, scissor: { enabled: false } });
@@ -286,21 +291,24 @@ export class HaloTechnique extends Technique {
     try {
       for (const { shape, worldMatrix, halo } of list)
         drawExpandedShape(this.services, this.outlines, view, shape, worldMatrix, 0, halo.color);
+      this.solids.mark(name, view.output);
     } finally {
       device.state.pop();
     }
     // Used up by the composite below: given back at once, so six cube faces share one.
     const target = this.services.targets.acquire(view.width, view.height, view.convention.depthFormat);
     try {
-      this.glowInto(target, list, view);
+      this.glowInto(name, target, list, view);
     } finally {
       this.services.targets.release(target);
+      this.solids.releaseView(name);
     }
     list.length = 0;
   }
 
   /** Glow of `list` into `target`, then laid over the bound reflection outside the mark. */
   private glowInto(
+    name: string,
     target: RenderTarget,
     list: readonly { shape: Shape; worldMatrix: ReadonlyMat4; halo: Halo }[],
     view: PassView,
@@ -321,6 +329,7 @@ export class HaloTechnique extends Technique {
       gl.clearBufferfv(gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
       gl.clearBufferfv(gl.DEPTH, 0, new Float32Array([1]));
       for (const { shape, worldMatrix, halo } of list) this.drawGlow(view, shape, worldMatrix, halo);
+      this.solids.glow(name, (a) => a as Halo);
     } finally {
       device.state.pop();
       gl.bindFramebuffer(gl.FRAMEBUFFER, reflection);

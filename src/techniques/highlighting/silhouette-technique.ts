@@ -212,8 +212,8 @@ export class SilhouetteTechnique extends Technique {
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     const reflected = this.reflected.get(pass.name);
     const silhouette = engine.mono('silhouette')?.attribute as Silhouette | undefined;
-    // The owner of a reflected pass has kept only what its mirror shows.
-    if (reflected && silhouette)
+    // The owner of a reflected pass has kept only what its mirror shows; a CSG solid is outlined from its depth image.
+    if (reflected && silhouette && !this.solids.add(pass.name, silhouette, shape, engine))
       reflected.push({
         shape,
         worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as ReadonlyMat4,
@@ -249,8 +249,7 @@ export class SilhouetteTechnique extends Technique {
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
     const reflected = this.reflected.get(pass.name);
-    if (reflected && reflected.length > 0 && pass.declaration.view)
-      this.outlineReflected(reflected, pass.declaration.view);
+    if (reflected && pass.declaration.view) this.outlineReflected(pass.name, reflected, pass.declaration.view);
     const v = this.views.get(pass.name);
     if (!v || !this.pushed) return;
     this.pushed = false;
@@ -276,9 +275,12 @@ export class SilhouetteTechnique extends Technique {
    * brightness weighs the outline with the rest of the reflection when it is looked up.
    */
   private outlineReflected(
+    name: string,
     list: { shape: Shape; worldMatrix: ReadonlyMat4; silhouette: Silhouette }[],
     view: PassView,
   ): void {
+    this.solids.evaluate(name, view);
+    if (list.length === 0 && !this.solids.has(name)) return;
     const { device } = this.services.resources;
     device.state.push({ stencil: { writeMask: 0xff }, scissor: { enabled: false } });
     try {
@@ -298,6 +300,7 @@ export class SilhouetteTechnique extends Technique {
     });
     try {
       draw(() => 0);
+      this.solids.mark(name, view.output);
     } finally {
       device.state.pop();
     }
@@ -309,8 +312,10 @@ export class SilhouetteTechnique extends Technique {
     });
     try {
       draw((s) => s.width);
+      this.solids.outline(name, view.output, (a) => a as Silhouette);
     } finally {
       device.state.pop();
+      this.solids.releaseView(name);
     }
     list.length = 0;
   }

@@ -116,6 +116,18 @@ export class SolidMasks {
     }
   }
 
+  /** Whether view `key` has a solid's depth image (after {@link evaluate}). */
+  has(key: string): boolean {
+    return (this.coverage.get(key)?.size ?? 0) > 0;
+  }
+
+  /** Gives back the depth images of view `key`: a reflection's are used up when its pass ends. */
+  releaseView(key: string): void {
+    for (const { target } of this.coverage.get(key)?.values() ?? []) this.services.targets.release(target);
+    this.coverage.delete(key);
+    this.collected.delete(key);
+  }
+
   /** Gives back the depth images of every view. */
   release(): void {
     for (const images of this.coverage.values())
