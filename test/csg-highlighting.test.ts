@@ -21,6 +21,7 @@ import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
 import { TextureEdges } from '../src/scene/texture-edges.js';
 import { Alternative } from '../src/scene/alternative.js';
+import { EdgeEnhancement } from '../src/scene/npr-shading.js';
 import { Transform } from '../src/scene/transform.js';
 import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
 import { Renderer } from '../src/renderer.js';
@@ -247,6 +248,48 @@ describe('CSG solids highlighted', () => {
         },
       );
     }
+  });
+
+  test("EdgeEnhancement above a CSG tree draws the solid's lines (slot included), as the same EdgeEnhancement on its mesh, within 1 px", () => {
+    const lines = () => new EdgeEnhancement({ name: 'lines', color: [1, 0.8, 0], width: 2 });
+    const got = render([lines(), slottedBox()]);
+    const want = render([lines(), uOfBoxes()]);
+    const primitives = render([
+      lines(),
+      new Shape(box({ size: 1 }), { material: dark }),
+      new Group([
+        Transform.translate(0, 0.2, 0),
+        new Shape(box({ width: 0.4, height: 1, depth: 1.6 }), { material: dark }),
+      ]),
+    ]);
+    save('edge-enhancement', got);
+    save('edge-enhancement-reference', want);
+    const all = new Uint8Array(size * size).fill(1);
+    const yellow = (pixels: Uint8Array) =>
+      Uint8Array.from(all, (_, p) =>
+        pixels[4 * p]! > 150 && pixels[4 * p + 1]! > 100 && pixels[4 * p + 2]! < 80 ? 1 : 0,
+      );
+    const gotLines = yellow(got),
+      wantLines = yellow(want),
+      primitiveLines = yellow(primitives);
+    const gotNear = dilated(gotLines, 1),
+      wantNear = dilated(wantLines, 1),
+      primitiveNear = dilated(primitiveLines, 1);
+    let drawn = 0,
+      off = 0,
+      blind = 0;
+    for (let p = 0; p < size * size; p++) {
+      drawn += wantLines[p]!;
+      if ((wantLines[p] && !gotNear[p]) || (gotLines[p] && !wantNear[p])) off++;
+      if ((wantLines[p] && !primitiveNear[p]) || (primitiveLines[p] && !wantNear[p])) blind++;
+    }
+    const tolerance = Math.ceil(drawn * 0.02);
+    console.log(
+      `edge enhancement: the mesh's lines ${drawn} px; ${off} line px of either have none of the other within 1 px (tolerance ${tolerance}); the primitives' lines would have ${blind}`,
+    );
+    assert.ok(drawn > 300, 'the lines are drawn');
+    assert.ok(blind > 50, 'the reference tells the solid from its primitives');
+    assert.ok(off <= tolerance, `${off} px off`);
   });
 
   describe('a highlighted solid in mirrors', () => {
@@ -582,6 +625,48 @@ describe('CSG solids highlighted', () => {
       );
       assert.ok(outline > 40, 'the outline is reflected in view');
       assert.ok(blind > 30, 'the reference tells an outlined reflection from a plain one');
+      assert.ok(off <= tolerance, `${off} px off`);
+    });
+
+    test("in a texture mirror the reflection of an edge-enhanced solid shows the solid's lines, as the solid drawn and mirrored by hand", () => {
+      const lined = () => [
+        new Group([new EdgeEnhancement({ name: 'lines', color: [1, 0.8, 0], width: 2 }), slottedBox()]),
+      ];
+      const mirror = new PlanarMirror({ technique: 'texture', brightness: 1 });
+      const got = renderFrom(
+        new Scene([new Mirrored({ mirror }), ...lined(), wall(mirror)], { background }),
+        sideCamera,
+      ).pixels;
+      const directFrame = renderFrom(new Scene(lined(), { background }), sideCamera).pixels;
+      const direct = changed(
+        directFrame,
+        new Uint8Array(size * size * 4).map((_, k) => (k % 4 === 3 ? 255 : 0)),
+        8,
+      );
+      const region = mirrorRegion(direct);
+      const want = flipped(renderFrom(new Scene(lined(), { background }), reflectedCamera).pixels);
+      const plain = flipped(renderFrom(new Scene([slottedBox()], { background }), reflectedCamera).pixels);
+      save('texture-mirror-edges', got);
+      const gotLines = signalPixels(got, region),
+        wantLines = signalPixels(want, region),
+        plainLines = signalPixels(plain, region);
+      const gotNear = dilated(gotLines, 1),
+        wantNear = dilated(wantLines, 1);
+      let drawn = 0,
+        off = 0,
+        blind = 0;
+      for (let p = 0; p < size * size; p++) {
+        if (!region[p]) continue;
+        drawn += wantLines[p]!;
+        if ((wantLines[p] && !gotNear[p]) || (gotLines[p] && !wantNear[p])) off++;
+        if (wantLines[p] && !plainLines[p]) blind++;
+      }
+      const tolerance = Math.ceil(drawn * 0.02);
+      console.log(
+        `texture mirror, EdgeEnhancement: the reflected lines ${drawn} px; ${off} line px of either have none of the other within 1 px (tolerance ${tolerance}); a reflection without lines would be off by ${blind}`,
+      );
+      assert.ok(drawn > 100, 'the lines are reflected in view');
+      assert.ok(blind > 50, 'the reference tells lines from none');
       assert.ok(off <= tolerance, `${off} px off`);
     });
   });

@@ -21,6 +21,11 @@ export interface EdgeGeometryFeatures {
   readonly fragmentDepth: 'none' | 'linear-in-w' | 'logarithmic';
   /** Morph targets and skin of the shape drawn. Absent: the mesh is drawn as stored. */
   readonly deform?: DeformFeatures;
+  /**
+   * A CSG primitive: the clip position is `uClipFromObject · position`, the expression the
+   * CSG library rasterises, so depth EQUAL finds the solid's depth.
+   */
+  readonly clipFromObject?: boolean;
 }
 
 const geometryFragment = /* glsl */ `
@@ -47,7 +52,7 @@ void main() {
 
 /** The cache key of a geometry program. */
 export function edgeGeometryProgramKey(f: EdgeGeometryFeatures): string {
-  return `edge-geometry:${f.normals ? 'normals' : 'flat'}:ds${+f.doubleSided}:fd-${f.fragmentDepth}${deformKey(f.deform)}`;
+  return `edge-geometry:${f.normals ? 'normals' : 'flat'}:ds${+f.doubleSided}:fd-${f.fragmentDepth}${f.clipFromObject ? ':csg' : ''}${deformKey(f.deform)}`;
 }
 
 /** Composes the program that writes normals and depth (the standard vertex stage, so depth matches the main pass). */
@@ -57,6 +62,7 @@ export function composeEdgeGeometryProgram(f: EdgeGeometryFeatures): ComposedPro
     DOUBLE_SIDED: f.doubleSided,
     FRAGMENT_DEPTH_LINEAR_IN_W: f.fragmentDepth === 'linear-in-w',
     FRAGMENT_DEPTH_LOGARITHMIC: f.fragmentDepth === 'logarithmic',
+    CLIP_FROM_OBJECT: f.clipFromObject === true,
     ...deformDefines(f.deform),
   };
   return composeProgram(

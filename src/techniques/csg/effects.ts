@@ -89,12 +89,6 @@ class CSGDeclarations implements EffectDeclarations {
       refuseOverlappingTransparentProducts(products, solidOf, labels, (product) =>
         product.some((p) => p.entries.some((e) => e.value < 1)),
       );
-    if (this.solid && facts.edgeEnhancements.length > 0) {
-      // Its normal-and-depth pass draws every opaque shape as itself, which a CSG solid is not.
-      throw new PassPlanningError(
-        `${facts.edgeEnhancements[0]!.label()} and the CSG solid ${this.solid} cannot share a frame yet: edge enhancement finds its lines in a pass that would draw the CSG primitives as plain shapes`,
-      );
-    }
   }
 
   /** The CSG library tests less-than on rasterised depth: frames with CSG use the conventional convention. */

@@ -34,6 +34,7 @@ import { color, texture } from '../core/pass-declaration.js';
 import { PassPlanningError } from '../core/pass-planner.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
+import type { CasterSolids } from '../shadows/caster-solids.js';
 import { VertexStreams } from '../resources/mesh-buffers.js';
 
 const GEOMETRY = 'edge-enhancement:geometry';
@@ -69,6 +70,8 @@ export class EdgeEnhancementTechnique extends Technique {
   private restore: WebGLFramebuffer | null = null;
   /** The opaque shapes of each reflection pass joined, drawn into its view's geometry texture when it ends. */
   private readonly reflected = new Map<string, ReflectedShape[]>();
+  /** CSG solids met per pass, drawn as solids when its geometry step ends (their shapes are primitives). */
+  private readonly solids = new Map<string, { solids: CasterSolids; style: Map<Shape, number> }>();
 
   /**
    * `attributes` in the order the inspection met them; `shapes` counts their shape
@@ -161,6 +164,8 @@ export class EdgeEnhancementTechnique extends Technique {
     if (pass.name !== GEOMETRY && !reflected) return true;
     const material = engine.mono('material')?.attribute as Material | undefined;
     const opaque = !material || material.alpha >= 1;
+    // A CSG shape is a primitive: its solid is evaluated at the end of the geometry step, and the CSG filter drops the shape.
+    if (opaque && this.addSolid(pass.name, shape, engine)) return true;
     if (!reflected) return opaque;
     if (opaque)
       reflected.push({
@@ -180,6 +185,48 @@ export class EdgeEnhancementTechnique extends Technique {
     return true;
   }
 
+  /** Collects `shape` for pass `name` when it is part of a CSG solid, and says whether it was. */
+  private addSolid(name: string, shape: Shape, engine: Engine): boolean {
+    const { resources } = this.services;
+    // Without the CSG module no shape is part of a solid.
+    if (!resources.drawsCasterSolids) return false;
+    let entry = this.solids.get(name);
+    if (!entry) this.solids.set(name, (entry = { solids: resources.makeCasterSolids(), style: new Map() }));
+    if (!entry.solids.add(shape, engine)) return false;
+    entry.style.set(shape, this.styleOf(engine));
+    return true;
+  }
+
+  /**
+   * The CSG solids of pass `name` into the bound geometry target: each product's depth
+   * by renderCSG, then its primitives' normals with depth EQUAL, two-sided (a subtracted
+   * primitive shows its back faces, whose normals the program turns towards the eye).
+   */
+  private drawSolids(name: string, view: PassView): void {
+    const entry = this.solids.get(name);
+    if (!entry || entry.solids.empty) return;
+    const clipFromWorld = mat4.multiply(
+      new Float64Array(16) as unknown as mat4,
+      Float64Array.from(view.projection) as unknown as mat4,
+      view.view as mat4,
+    );
+    const { device } = this.services.resources;
+    // A reflected camera mirrors the winding of front faces, which the CSG library's culling relies on.
+    device.state.push({ cull: { frontFace: mat4.determinant(view.view as mat4) < 0 ? 'cw' : 'ccw' } });
+    const clip = (worldMatrix: ReadonlyMat4) =>
+      Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, clipFromWorld, worldMatrix));
+    try {
+      entry.solids.draw(clip, (worldMatrix, shapes) => {
+        const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
+        for (const shape of shapes)
+          this.drawGeometry(view, shape, modelView, entry.style.get(shape) ?? 0, true, clip(worldMatrix));
+      });
+    } finally {
+      device.state.pop();
+    }
+    entry.style.clear();
+  }
+
   /** The 1-based edge style of the shading the engine is under, 0 for none. */
   private styleOf(engine: Engine): number {
     const shading = engine.mono('surface-shader')?.attribute;
@@ -193,6 +240,7 @@ export class EdgeEnhancementTechnique extends Technique {
     modelView: ReadonlyMat4,
     style: number,
     doubleSided: boolean,
+    clipFromObject?: Float32Array,
   ): void {
     const { resources } = this.services;
     const deform = deformFeaturesOf(shape);
@@ -201,6 +249,7 @@ export class EdgeEnhancementTechnique extends Technique {
       doubleSided,
       fragmentDepth: view.fragmentDepth,
       ...(deform ? { deform } : {}),
+      ...(clipFromObject ? { clipFromObject: true } : {}),
     };
     const program = resources.programs.get(edgeGeometryProgramKey(features), () =>
       composeEdgeGeometryProgram(features),
@@ -213,6 +262,7 @@ export class EdgeEnhancementTechnique extends Technique {
       uModelView: Float32Array.from(modelView),
       uNormalMatrix: Float32Array.from(mat3.normalFromMat4(new Float64Array(9), modelView as mat4) ?? mat3.create()),
       uEdgeStyle: style,
+      ...(clipFromObject ? { uClipFromObject: clipFromObject } : {}),
     });
     // Culled as the StandardShader culls, so the texture shows what the main pass shows.
     const mirrored = mat4.determinant(modelView) < 0;
@@ -230,20 +280,25 @@ export class EdgeEnhancementTechnique extends Technique {
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
     const reflected = this.reflected.get(pass.name);
-    if (reflected && reflected.length > 0 && pass.declaration.view)
-      this.drawReflected(reflected, pass.declaration.view);
+    if (reflected && pass.declaration.view) this.drawReflected(pass.name, reflected, pass.declaration.view);
     if (pass.name !== GEOMETRY || !this.geometry) return;
-    this.unbindGeometryTarget();
+    try {
+      this.drawSolids(GEOMETRY, this.services.view);
+    } finally {
+      this.unbindGeometryTarget();
+    }
   }
 
   /**
    * The three steps in a reflection's view, at the end of its pass: its target is still
    * bound and its stencil test (a stencil mirror's region) still holds for the lines.
    */
-  private drawReflected(list: ReflectedShape[], view: PassView): void {
+  private drawReflected(name: string, list: ReflectedShape[], view: PassView): void {
+    if (list.length === 0 && (this.solids.get(name)?.solids.empty ?? true)) return;
     const { targets } = this.services;
     const geometry = this.bindGeometryTarget(view);
     try {
+      this.drawSolids(name, view);
       for (const r of list)
         this.drawGeometry(
           view,
