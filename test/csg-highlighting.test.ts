@@ -395,6 +395,7 @@ describe('CSG solids highlighted', () => {
       );
 
     for (const kind of [
+      { name: 'a stencil mirror', mirror: () => new PlanarMirror({ technique: 'stencil', brightness: 1 }), extra: 0 },
       { name: 'a texture mirror', mirror: () => new PlanarMirror({ technique: 'texture', brightness: 1 }), extra: 0 },
       // 256 auto mirrors need 9 stencil bits: the target has 8, so every one is drawn as a texture.
       {
@@ -429,7 +430,7 @@ describe('CSG solids highlighted', () => {
         const region = mirrorRegion(direct);
         const want = flipped(renderFrom(new Scene(highlightedSolid(), { background }), reflectedCamera).pixels);
         const unoutlined = flipped(renderFrom(new Scene([slottedBox()], { background }), reflectedCamera).pixels);
-        save(kind.extra > 0 ? 'auto-mirror' : 'texture-mirror', got.pixels);
+        save(kind.name.replace(/ /g, '-'), got.pixels);
         save('texture-mirror-reference', want);
         const gotSignal = signalPixels(got.pixels, region);
         const wantSignal = signalPixels(want, region);
@@ -628,46 +629,47 @@ describe('CSG solids highlighted', () => {
       assert.ok(off <= tolerance, `${off} px off`);
     });
 
-    test("in a texture mirror the reflection of an edge-enhanced solid shows the solid's lines, as the solid drawn and mirrored by hand", () => {
-      const lined = () => [
-        new Group([new EdgeEnhancement({ name: 'lines', color: [1, 0.8, 0], width: 2 }), slottedBox()]),
-      ];
-      const mirror = new PlanarMirror({ technique: 'texture', brightness: 1 });
-      const got = renderFrom(
-        new Scene([new Mirrored({ mirror }), ...lined(), wall(mirror)], { background }),
-        sideCamera,
-      ).pixels;
-      const directFrame = renderFrom(new Scene(lined(), { background }), sideCamera).pixels;
-      const direct = changed(
-        directFrame,
-        new Uint8Array(size * size * 4).map((_, k) => (k % 4 === 3 ? 255 : 0)),
-        8,
-      );
-      const region = mirrorRegion(direct);
-      const want = flipped(renderFrom(new Scene(lined(), { background }), reflectedCamera).pixels);
-      const plain = flipped(renderFrom(new Scene([slottedBox()], { background }), reflectedCamera).pixels);
-      save('texture-mirror-edges', got);
-      const gotLines = signalPixels(got, region),
-        wantLines = signalPixels(want, region),
-        plainLines = signalPixels(plain, region);
-      const gotNear = dilated(gotLines, 1),
-        wantNear = dilated(wantLines, 1);
-      let drawn = 0,
-        off = 0,
-        blind = 0;
-      for (let p = 0; p < size * size; p++) {
-        if (!region[p]) continue;
-        drawn += wantLines[p]!;
-        if ((wantLines[p] && !gotNear[p]) || (gotLines[p] && !wantNear[p])) off++;
-        if (wantLines[p] && !plainLines[p]) blind++;
-      }
-      const tolerance = Math.ceil(drawn * 0.02);
-      console.log(
-        `texture mirror, EdgeEnhancement: the reflected lines ${drawn} px; ${off} line px of either have none of the other within 1 px (tolerance ${tolerance}); a reflection without lines would be off by ${blind}`,
-      );
-      assert.ok(drawn > 100, 'the lines are reflected in view');
-      assert.ok(blind > 50, 'the reference tells lines from none');
-      assert.ok(off <= tolerance, `${off} px off`);
-    });
+    for (const technique of ['stencil', 'texture'] as const)
+      test(`in a ${technique} mirror the reflection of an edge-enhanced solid shows the solid's lines, as the solid drawn and mirrored by hand`, () => {
+        const lined = () => [
+          new Group([new EdgeEnhancement({ name: 'lines', color: [1, 0.8, 0], width: 2 }), slottedBox()]),
+        ];
+        const mirror = new PlanarMirror({ technique, brightness: 1 });
+        const got = renderFrom(
+          new Scene([new Mirrored({ mirror }), ...lined(), wall(mirror)], { background }),
+          sideCamera,
+        ).pixels;
+        const directFrame = renderFrom(new Scene(lined(), { background }), sideCamera).pixels;
+        const direct = changed(
+          directFrame,
+          new Uint8Array(size * size * 4).map((_, k) => (k % 4 === 3 ? 255 : 0)),
+          8,
+        );
+        const region = mirrorRegion(direct);
+        const want = flipped(renderFrom(new Scene(lined(), { background }), reflectedCamera).pixels);
+        const plain = flipped(renderFrom(new Scene([slottedBox()], { background }), reflectedCamera).pixels);
+        save(`${technique}-mirror-edges`, got);
+        const gotLines = signalPixels(got, region),
+          wantLines = signalPixels(want, region),
+          plainLines = signalPixels(plain, region);
+        const gotNear = dilated(gotLines, 1),
+          wantNear = dilated(wantLines, 1);
+        let drawn = 0,
+          off = 0,
+          blind = 0;
+        for (let p = 0; p < size * size; p++) {
+          if (!region[p]) continue;
+          drawn += wantLines[p]!;
+          if ((wantLines[p] && !gotNear[p]) || (gotLines[p] && !wantNear[p])) off++;
+          if (wantLines[p] && !plainLines[p]) blind++;
+        }
+        const tolerance = Math.ceil(drawn * 0.02);
+        console.log(
+          `${technique} mirror, EdgeEnhancement: the reflected lines ${drawn} px; ${off} line px of either have none of the other within 1 px (tolerance ${tolerance}); a reflection without lines would be off by ${blind}`,
+        );
+        assert.ok(drawn > 100, 'the lines are reflected in view');
+        assert.ok(blind > 50, 'the reference tells lines from none');
+        assert.ok(off <= tolerance, `${off} px off`);
+      });
   });
 });
