@@ -44,8 +44,6 @@ export const csgEffects: EffectModule = {
 class CSGDeclarations implements EffectDeclarations {
   /** Shape instances that are part of CSG solids (trees or partial products). */
   private shapes = 0;
-  /** One solid's name, for messages. */
-  private solid: string | undefined;
   /** Of those, the ones whose material has alpha < 1 (transparent CSG). */
   private transparentShapes = 0;
   /** The last evaluation's CSG technique, for explain(). */
@@ -60,7 +58,6 @@ class CSGDeclarations implements EffectDeclarations {
     const membership = csgMembership(shape, engine);
     if (!membership) return false;
     this.shapes++;
-    this.solid ??= csgSolidLabel(membership);
     refuseWithCSG(shape, engine, membership);
     this.highlights.check(shape, engine, membership);
     // The CSG library rasterises primitives with its own position-only programs.
