@@ -181,8 +181,8 @@ describe('an effect-free frame leaves the machinery out', () => {
     }
   });
 
-  test('a texture mirror frame draws into the canvas, with the image of the frame target; a stencil mirror keeps the target', () => {
-    const mirrorScene = (technique: 'texture' | 'stencil') => {
+  test('texture and stencil mirror frames draw into the canvas, with the image of the frame target; a stencil mirror before a clear background keeps the target', () => {
+    const mirrorScene = (technique: 'texture' | 'stencil', background: [number, number, number, number]) => {
       const mirror = new PlanarMirror({ brightness: 0.8, technique });
       const [ambient, directional, point, ...objects] = effectFree().children;
       return new Scene(
@@ -198,34 +198,42 @@ describe('an effect-free frame leaves the machinery out', () => {
             new Shape(plane({ width: 3, height: 1.6 }), { name: 'wall mirror' }),
           ]),
         ],
-        { background: [0.1, 0.1, 0.14, 1] },
+        { background },
       );
     };
-    const direct = new Renderer(device);
-    const calls = recordCalls(() => direct.render(mirrorScene('texture'), camera));
-    const image = device.readPixels();
-    console.log(direct.explain().split('\n')[1]);
-    assert.match(direct.explain(), /frame: draws into the canvas directly/);
-    assert.equal(
-      calls.framebuffers.filter((f) => f !== null).length > 0,
-      true,
-      "the reflection's own texture is bound for its pass",
-    );
-    direct.dispose();
-    const throughTarget = new Renderer(device, { techniques: [() => null] });
-    throughTarget.render(mirrorScene('texture'), camera);
-    assert.match(throughTarget.explain(), /frame: draws into an sRGB frame target/);
-    const reference = device.readPixels();
-    throughTarget.dispose();
-    compareImages(
-      { width: size, height: size, data: image },
-      { width: size, height: size, data: reference },
-      { name: 'texture-mirror-direct-vs-frame-target', maxRmse: 1, maxMismatchFraction: 0.002 },
-    );
-    const stencil = new Renderer(device);
-    stencil.render(mirrorScene('stencil'), camera);
-    assert.match(stencil.explain(), /frame: draws into an sRGB frame target .*blend colour over colour/);
-    stencil.dispose();
+    for (const technique of ['texture', 'stencil'] as const) {
+      const direct = new Renderer(device);
+      const scene = mirrorScene(technique, [0.1, 0.1, 0.14, 1]);
+      // The second frame: the first makes the copy texture (its target binds a framebuffer once).
+      direct.render(scene, camera);
+      const calls = recordCalls(() => direct.render(scene, camera));
+      const image = device.readPixels();
+      console.log(technique, direct.explain().split('\n')[1]);
+      assert.match(direct.explain(), /frame: draws into the canvas directly/);
+      // The texture mirror's reflection has a target of its own; the stencil mirror's is drawn into the canvas and copied.
+      assert.equal(
+        calls.framebuffers.some((f) => f !== null),
+        technique === 'texture',
+        technique === 'texture'
+          ? "the reflection's own texture is bound for its pass"
+          : 'a stencil mirror frame binds no target',
+      );
+      direct.dispose();
+      const throughTarget = new Renderer(device, { techniques: [() => null] });
+      throughTarget.render(mirrorScene(technique, [0.1, 0.1, 0.14, 1]), camera);
+      assert.match(throughTarget.explain(), /frame: draws into an sRGB frame target/);
+      const reference = device.readPixels();
+      throughTarget.dispose();
+      compareImages(
+        { width: size, height: size, data: image },
+        { width: size, height: size, data: reference },
+        { name: `${technique}-mirror-direct-vs-frame-target`, maxRmse: 1, maxMismatchFraction: 0.002 },
+      );
+    }
+    const clear = new Renderer(device);
+    clear.render(mirrorScene('stencil', [0.1, 0.1, 0.14, 0.5]), camera);
+    assert.match(clear.explain(), /frame: draws into an sRGB frame target .*blend colour over colour/);
+    clear.dispose();
   });
 
   test('a camera whose far/near ratio exceeds what 24-bit depth resolves keeps the float-depth frame target', () => {

@@ -53,9 +53,11 @@ export interface StandardFeatures {
   /**
    * A mirror's reflection from a texture, mixed into the colour by brightness: `cube`
    * along the reflected ray (environment mirrors), `screen` at the fragment's screen
-   * position (texture mirrors); `surface` only scales the colour by 1 − brightness (light passes).
+   * position (texture mirrors), `screen-srgb` likewise from a texture of sRGB-encoded
+   * values (a stencil mirror's reflection copied from the canvas); `surface` only scales
+   * the colour by 1 − brightness (light passes).
    */
-  readonly reflection: 'none' | 'cube' | 'screen' | 'surface';
+  readonly reflection: 'none' | 'cube' | 'screen' | 'screen-srgb' | 'surface';
   /**
    * Tangent-space normal map (Bumpmap): needs uvs, normals and the tangent stream;
    * lighting and reflection use the bumped normal, shadow biasing the geometric one.
@@ -132,7 +134,8 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     SHADOW_TAPS_PER_SIDE: f.shadowMap === 'none' ? false : f.shadowTapsPerSide,
     SHADOWED_LIGHTS: f.shadowedLights.length > 0,
     REFLECTION_CUBE: f.reflection === 'cube',
-    REFLECTION_SCREEN: f.reflection === 'screen',
+    REFLECTION_SCREEN: f.reflection === 'screen' || f.reflection === 'screen-srgb',
+    REFLECTION_SCREEN_SRGB: f.reflection === 'screen-srgb',
     REFLECTION_SURFACE: f.reflection === 'surface',
     DEPTH_PEEL: f.depthPeel ?? false,
     SURFACE_MODEL: f.surfaceModel !== undefined,

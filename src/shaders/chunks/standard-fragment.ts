@@ -143,7 +143,12 @@ void main() {
 #else
   vec2 mirrorUv = gl_FragCoord.xy / uViewportSize;
 #endif
-  color = mix(color, texture(uMirrorTexture, mirrorUv).rgb * uReflectionTint, uReflectionBrightness);
+  vec3 reflection = texture(uMirrorTexture, mirrorUv).rgb;
+#ifdef REFLECTION_SCREEN_SRGB
+  // Copied from an 8-bit sRGB canvas: decoded exactly, as an sRGB target's blending would.
+  reflection = mix(reflection / 12.92, pow((reflection + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), reflection));
+#endif
+  color = mix(color, reflection * uReflectionTint, uReflectionBrightness);
 #elif defined(REFLECTION_SURFACE)
   color *= 1.0 - uReflectionBrightness;
 #endif

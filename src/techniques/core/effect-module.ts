@@ -64,8 +64,8 @@ export interface EffectModule {
   readonly claimsShapes?: boolean;
   /** Adds the module's caches to a renderer's resources, once, when the renderer is made. */
   install(resources: RenderResources): void;
-  /** Starts one pre-inspection of a scene; the module records what others must know in `facts`. */
-  inspect(facts: SceneDeclarations): EffectDeclarations;
+  /** Starts one pre-inspection of `scene`; the module records what others must know in `facts`. */
+  inspect(facts: SceneDeclarations, scene: Scene): EffectDeclarations;
   /** The local technique for a surface-shading attribute the module evaluates, or null. */
   shader?(attribute: Attribute, resources: RenderResources): Shader | null;
 }
@@ -118,6 +118,12 @@ export interface EffectDeclarations {
   readonly blends: boolean;
   /** Whether the frame copies its depth into textures (depth peeling, alternatives): not from a multisampled canvas. */
   readonly copiesDepth: boolean;
+  /**
+   * Whether the frame copies colour it drew into a texture (a stencil mirror's reflection,
+   * mixed into its surface): a multisampled canvas cannot be copied, so such a frame
+   * then goes through the frame target. Absent means false.
+   */
+  readonly copiesColor?: boolean;
   /** The module's part in one evaluation of the scene, or null when the scene declares none of its effects. */
   evaluate(context: EvaluationContext): EffectEvaluation | null;
   /** Lines for `explain()` about the last evaluation. */

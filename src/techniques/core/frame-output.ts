@@ -25,6 +25,8 @@ export interface FrameNeeds {
   readonly blends: boolean;
   /** Whether passes copy the frame's depth into textures. */
   readonly copiesDepth: boolean;
+  /** Whether passes copy colour from the frame into textures (only a single-sampled canvas allows it). */
+  readonly copiesColor: boolean;
   /** Whether the canvas is multisampled. */
   readonly canvasMultisampled: boolean;
   /** Whether float targets blend (EXT_float_blend). */
@@ -57,6 +59,8 @@ function frameTargetNeeds(needs: FrameNeeds): string[] {
   if (needs.globalEffects) reasons.push('global effects read the frame');
   if (needs.lightPasses) reasons.push('shadowed lights add light passes, which blend in linear light');
   if (needs.copiesDepth) reasons.push("depth peeling or alternatives copy the frame's depth");
+  if (needs.copiesColor && needs.canvasMultisampled)
+    reasons.push('stencil mirrors copy their reflection from the canvas, which a multisampled canvas does not allow');
   if (needs.blends)
     reasons.push('passes blend colour over colour (glass, mirror surfaces, halos, strokes) in linear light');
   if (needs.ownDepthConvention) reasons.push('CSG needs its own depth convention in a target of its format');

@@ -199,6 +199,7 @@ export class CoreRenderer {
       lightPasses: declared.modules.some((m) => m.lightPasses),
       blends: declared.modules.some((m) => m.blends),
       copiesDepth: declared.modules.some((m) => m.copiesDepth),
+      copiesColor: declared.modules.some((m) => m.copiesColor === true),
       canvasMultisampled: !options.target && this.canvasMultisampled(),
       floatBlend: device.capabilities.floatBlend,
       depthFormat: convention.depthFormat,

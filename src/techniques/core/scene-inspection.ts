@@ -63,7 +63,7 @@ export function inspectScene(
     transparency: scene.transparency.technique,
     peeledByModule: false,
   };
-  const declarations = modules.map((m) => m.inspect(facts));
+  const declarations = modules.map((m) => m.inspect(facts, scene));
   const claiming = declarations.filter((_, i) => modules[i]!.claimsShapes);
   const others = declarations.filter((_, i) => !modules[i]!.claimsShapes);
   const installed = new Set(modules.map((m) => m.name));

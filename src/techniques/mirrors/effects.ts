@@ -7,6 +7,7 @@
 import type { mat4 } from 'gl-matrix';
 import { Facet } from '../../scene/facet.js';
 import { EnvironmentMirror, PlanarMirror } from '../../scene/mirror.js';
+import type { Scene } from '../../scene/scene.js';
 import type { Shape } from '../../scene/shape.js';
 import { Bumpmap } from '../../scene/surface-shading.js';
 import type {
@@ -34,7 +35,7 @@ export const mirrorEffects: EffectModule = {
   install(resources: RenderResources): void {
     resources.addCache('environmentMaps', new EnvironmentMapCache(resources.device, resources.clock));
   },
-  inspect: (facts) => new MirrorDeclarations(facts),
+  inspect: (facts, scene) => new MirrorDeclarations(facts, scene),
 };
 
 /**
@@ -84,15 +85,32 @@ class MirrorDeclarations implements EffectDeclarations {
   readonly lightPasses = false;
   readonly copiesDepth = false;
 
-  constructor(private readonly facts: SceneDeclarations) {}
+  constructor(
+    private readonly facts: SceneDeclarations,
+    private readonly scene: Scene,
+  ) {}
 
   /**
-   * A stencil mirror blends its own surface over the reflection; a texture mirror mixes
-   * its reflection in the main pass's shader, which needs no blending. Mirrors that may
-   * take the stencil (`stencil`, or `auto` without a Bumpmap) count as blending.
+   * Mirrors that may take the stencil (`stencil`, or `auto` without a Bumpmap): their
+   * surface mixes in their reflection, copied from the frame, in the shader; a texture
+   * mirror's is mixed by the main pass.
+   */
+  private get stencilMirrors(): MirrorInstance[] {
+    return this.facts.mirrors.filter((m) => m.attribute.technique !== 'texture' && !m.bumpmap);
+  }
+
+  /**
+   * A stencil mirror's reflection copied from the canvas holds sRGB values times alpha,
+   * which the shader can decode only where alpha is 1: behind a background that is not
+   * opaque the surface is blended over the reflection in linear light instead.
    */
   get blends(): boolean {
-    return this.facts.mirrors.some((m) => m.attribute.technique !== 'texture' && !m.bumpmap);
+    return this.stencilMirrors.some((m) => (m.attribute.background ?? this.scene.background)[3] < 1);
+  }
+
+  /** Stencil mirrors copy their reflection from the frame. */
+  get copiesColor(): boolean {
+    return this.stencilMirrors.length > 0;
   }
 
   shape(shape: Shape, engine: Engine): boolean {

@@ -4,8 +4,12 @@
  */
 /** What a shading pass needs to mix a mirror's reflection into its colour. */
 export interface ReflectionLookup {
-  /** `cube`: along the reflected ray (environment mirrors); `screen`: at the fragment's screen position (texture mirrors). */
-  readonly kind: 'cube' | 'screen';
+  /**
+   * `cube`: along the reflected ray (environment mirrors); `screen`: at the fragment's
+   * screen position (texture mirrors); `screen-srgb`: likewise, from sRGB-encoded values
+   * (a stencil mirror's reflection copied from the canvas).
+   */
+  readonly kind: 'cube' | 'screen' | 'screen-srgb';
   /** The reflection image. */
   readonly texture: WebGLTexture;
   /** Share of the reflection in the mirror's colour. */

@@ -8,8 +8,15 @@
  * (nothing behind the mirror comes in front of it), and finally the mirror's own
  * surface is drawn over the reflection, weighted by 1 − brightness, restoring its
  * depth for the passes that follow. One bounce: mirrors seen in a mirror are surfaces.
+ *
+ * That weighting is only right in linear light. Into a frame target of linear light
+ * the surface is blended over the reflection. Into the canvas, whose values are sRGB
+ * encoded, no blend is exact, so the reflection's pixels (the mirror's screen rectangle)
+ * are copied into a texture and the surface's shader decodes and mixes them, as a
+ * texture mirror's does: the frame needs no target of its own and no copy to the canvas.
  */
-import { mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
+import { mat4, vec3, vec4, type ReadonlyMat4 } from 'gl-matrix';
+import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { RenderStateChange } from '../../gl/render-state.js';
 import type { Color4 } from '../../scene/color.js';
 import type { Mirrored, PlanarMirror } from '../../scene/mirror.js';
@@ -18,8 +25,9 @@ import type { Bumpmap } from '../../scene/surface-shading.js';
 import { composeRegionClearProgram, regionClearProgramKey } from '../../shaders/region-clear-program.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices } from '../core/frame-services.js';
-import { premultipliedColor } from '../core/pass-view.js';
+import { premultipliedColor, type PassView } from '../core/pass-view.js';
 import { transformBounds } from '../core/inspection.js';
+import type { Bounds } from '../../scene/mesh.js';
 import { reflectionCulling } from './culling.js';
 import { facesEye, isPlacedAt, mirrorPlane, reflectedView } from './reflected-view.js';
 import { color, depth, stencil, texture, type PassResource } from '../core/pass-declaration.js';
@@ -51,12 +59,25 @@ export function mirrorStencil(count: number): PassResource {
 
 /** Draws the frame's planar mirrors. */
 export class StencilMirrorTechnique extends Technique {
-  private readonly passes = new Map<string, { mirror: MirrorInstance; id: number; role: 'reflection' | 'surface' }>();
+  private readonly passes = new Map<
+    string,
+    {
+      mirror: MirrorInstance;
+      id: number;
+      role: 'reflection' | 'surface';
+      /** The mirror's screen rectangle `[x, y, width, height]`: its passes scissor to it. */
+      box: readonly [number, number, number, number];
+    }
+  >();
   /** Reflection passes of mirrors outside the camera's view. */
   private readonly unseen = new Set<string>();
   private pushed = 0;
   /** Per shape of the main pass, whether prepareEval pushed its mirror's stencil value (innermost last). */
   private readonly marks: boolean[] = [];
+  /** Surface passes that mix the reflection in the shader (sRGB output). */
+  private readonly mixed = new Set<string>();
+  /** The texture the reflection is copied into for those passes (the frame's size, RGBA8). */
+  private copy: RenderTarget | null = null;
 
   constructor(
     private readonly services: FrameServices,
@@ -103,7 +124,9 @@ export class StencilMirrorTechnique extends Technique {
         });
         return;
       }
-      this.passes.set(`mirror:${name}`, { mirror, id, role: 'reflection' });
+      // The region lies within the mirror's screen rectangle: outside it the passes need not even rasterise.
+      const box = screenRectangle(bounds, view);
+      this.passes.set(`mirror:${name}`, { mirror, id, role: 'reflection', box });
       const reflection = texture(`reflection:${name}`);
       this.services.mirrorViews.push({
         name,
@@ -117,7 +140,8 @@ export class StencilMirrorTechnique extends Technique {
         worldMatrix: mirror.worldMatrix,
         reflection,
       });
-      this.passes.set(`mirror-surface:${name}`, { mirror, id, role: 'surface' });
+      this.passes.set(`mirror-surface:${name}`, { mirror, id, role: 'surface', box });
+      if (view.output === 'srgb') this.mixed.add(`mirror-surface:${name}`);
       // Light passes leave mirrors out: the surface is lit here by every light, claimed ones too.
       this.services.passesShadingClaimedLights.add(`mirror-surface:${name}`);
       this.services.reflectionPasses.push(`mirror:${name}`);
@@ -135,7 +159,10 @@ export class StencilMirrorTechnique extends Technique {
         type: 'full-shading',
         reads: [region, reflection],
         writes: [color('replace'), depth()],
-        reason: `draws the mirror's own surface over its reflection (brightness ${mirror.attribute.brightness}) and restores its depth`,
+        reason:
+          view.output === 'srgb'
+            ? `draws the mirror's own surface, mixing in its reflection copied from the target (brightness ${mirror.attribute.brightness}) in the shader, and restores its depth`
+            : `draws the mirror's own surface over its reflection (brightness ${mirror.attribute.brightness}) and restores its depth`,
       });
     });
   }
@@ -165,14 +192,24 @@ export class StencilMirrorTechnique extends Technique {
       op: ['keep', 'keep', 'keep'] as const,
       writeMask: 0,
     };
+    const scissor = { enabled: true, box: entry.box };
     if (entry.role === 'reflection') {
-      device.state.push({ stencil: inRegion });
+      device.state.push({ stencil: inRegion, scissor });
       this.clearRegion(entry.mirror);
+    } else if (this.mixed.has(pass.name)) {
+      this.copyReflection(entry.mirror, entry.box);
+      device.state.push({
+        stencil: inRegion,
+        scissor,
+        depth: { func: 'always', write: true },
+        blend: { enabled: false },
+      });
     } else {
       const b = entry.mirror.attribute.brightness;
       this.tintRegion(entry.mirror, inRegion);
       device.state.push({
         stencil: inRegion,
+        scissor,
         depth: { func: 'always', write: true },
         blend: {
           enabled: true,
@@ -184,6 +221,34 @@ export class StencilMirrorTechnique extends Technique {
     }
     this.pushed++;
     return true;
+  }
+
+  /**
+   * Copies the mirror's screen rectangle of the bound target (its reflection, sRGB
+   * encoded) into the copy texture, and lets the surface pass's shading mix it in.
+   */
+  private copyReflection(mirror: MirrorInstance, box: readonly [number, number, number, number]): void {
+    const { resources, view } = this.services;
+    const { gl } = resources.device;
+    this.copy ??= this.services.targets.acquire(view.width, view.height, null, { color: ['rgba8'] });
+    const texture = this.copy.colorTextures[0]!.handle;
+    const [x, y, width, height] = box;
+    if (width > 0 && height > 0) {
+      gl.bindTexture(gl.TEXTURE_2D, texture);
+      gl.copyTexSubImage2D(gl.TEXTURE_2D, 0, x, y, x, y, width, height);
+      gl.bindTexture(gl.TEXTURE_2D, null);
+    }
+    const list = this.services.reflections.get(mirror.shape) ?? [];
+    list.push({
+      worldMatrix: mirror.worldMatrix,
+      lookup: {
+        kind: 'screen-srgb',
+        texture,
+        brightness: mirror.attribute.brightness,
+        tint: mirror.attribute.linearColor(),
+      },
+    });
+    this.services.reflections.set(mirror.shape, list);
   }
 
   /** The region of one mirror gets its background colour and the far depth. */
@@ -278,10 +343,23 @@ export class StencilMirrorTechnique extends Technique {
 
   /** @inheritdoc */
   override finishPass(pass: ActivePass): void {
+    // Only this surface pass mixes the copied reflection: later passes see the mirror as drawn.
+    const entry = this.passes.get(pass.name);
+    if (entry && this.mixed.has(pass.name)) {
+      const list = this.services.reflections.get(entry.mirror.shape)!;
+      list.pop();
+      if (list.length === 0) this.services.reflections.delete(entry.mirror.shape);
+    }
     if ((this.passes.has(pass.name) || pass.name === 'main') && this.pushed > 0) {
       this.pushed--;
       this.services.resources.device.state.pop();
     }
+  }
+
+  /** @inheritdoc */
+  override stop(): void {
+    if (this.copy) this.services.targets.release(this.copy);
+    this.copy = null;
   }
 
   private mirrorAt(shape: Shape, engine: Engine): MirrorInstance | undefined {
@@ -292,4 +370,39 @@ export class StencilMirrorTechnique extends Technique {
   private isInstance(mirror: MirrorInstance, shape: Shape, engine: Engine): boolean {
     return isPlacedAt(mirror, shape, engine.worldMatrix);
   }
+}
+
+/**
+ * The pixels `[x, y, width, height]` of `view` that world `bounds` may cover: the
+ * projected corners' rectangle, one pixel wider for rounding; the whole view when a
+ * corner lies behind the eye.
+ */
+function screenRectangle(bounds: Bounds, view: PassView): [number, number, number, number] {
+  const clipFromWorld = mat4.multiply(mat4.create(), view.projection as unknown as mat4, view.view);
+  let x0 = Number.POSITIVE_INFINITY;
+  let y0 = Number.POSITIVE_INFINITY;
+  let x1 = Number.NEGATIVE_INFINITY;
+  let y1 = Number.NEGATIVE_INFINITY;
+  const corner = vec4.create();
+  for (let i = 0; i < 8; i++) {
+    vec4.set(
+      corner,
+      i & 1 ? bounds.max[0] : bounds.min[0],
+      i & 2 ? bounds.max[1] : bounds.min[1],
+      i & 4 ? bounds.max[2] : bounds.min[2],
+      1,
+    );
+    vec4.transformMat4(corner, corner, clipFromWorld);
+    if (!(corner[3] > 1e-9)) return [0, 0, view.width, view.height];
+    const x = (corner[0] / corner[3] + 1) * 0.5 * view.width;
+    const y = (corner[1] / corner[3] + 1) * 0.5 * view.height;
+    x0 = Math.min(x0, x);
+    y0 = Math.min(y0, y);
+    x1 = Math.max(x1, x);
+    y1 = Math.max(y1, y);
+  }
+  const clamp = (v: number, max: number) => Math.max(0, Math.min(max, v));
+  const left = clamp(Math.floor(x0) - 1, view.width);
+  const bottom = clamp(Math.floor(y0) - 1, view.height);
+  return [left, bottom, clamp(Math.ceil(x1) + 1, view.width) - left, clamp(Math.ceil(y1) + 1, view.height) - bottom];
 }

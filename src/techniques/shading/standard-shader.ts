@@ -40,7 +40,7 @@ function linear3(out: Float64Array, color: Color3): Float64Array {
 const fragmentDepthCode = { none: 0, 'linear-in-w': 1, logarithmic: 2 } as const;
 const lightingCode = { 'blinn-phong': 0, toon: 1, gooch: 2, hatching: 3 } as const;
 const shadowMapCode = { none: 0, '2d': 1, cube: 2, soft: 3 } as const;
-const reflectionCode = { none: 0, cube: 1, screen: 2, surface: 3 } as const;
+const reflectionCode = { none: 0, cube: 1, screen: 2, surface: 3, 'screen-srgb': 4 } as const;
 
 /**
  * The features of a draw without merged shadows or a surface model as one number
@@ -61,7 +61,7 @@ function featureCode(
   code = code * 64 + counts.spot;
   code = code * 8 + (options.shadow?.tapsPerSide ?? 1);
   code = code * 4 + shadowMapCode[options.shadow?.kind ?? 'none'];
-  code = code * 4 + reflectionCode[reflection];
+  code = code * 8 + reflectionCode[reflection];
   code = code * 4 + lightingCode[lighting];
   code = code * 4 + fragmentDepthCode[view.fragmentDepth];
   return code * 2048 + flags;
