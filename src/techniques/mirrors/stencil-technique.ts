@@ -19,6 +19,7 @@ import { mat4, vec3, vec4, type ReadonlyMat4 } from 'gl-matrix';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { RenderStateChange } from '../../gl/render-state.js';
 import type { Color4 } from '../../scene/color.js';
+import type { Light } from '../../scene/light.js';
 import type { Mirrored, PlanarMirror } from '../../scene/mirror.js';
 import type { Shape } from '../../scene/shape.js';
 import type { Bumpmap } from '../../scene/surface-shading.js';
@@ -74,8 +75,12 @@ export class StencilMirrorTechnique extends Technique {
   private pushed = 0;
   /** Per shape of the main pass, whether prepareEval pushed its mirror's stencil value (innermost last). */
   private readonly marks: boolean[] = [];
+  /** Mirrors whose region their reflection and surface passes recolour this frame. */
+  private readonly recoloured = new Set<MirrorInstance>();
   /** Surface passes that mix the reflection in the shader (sRGB output). */
   private readonly mixed = new Set<string>();
+  /** Every light of the mirror drawn unlit in the main pass. */
+  private readonly unlit = new Set<Light>();
   /** The texture the reflection is copied into for those passes (the frame's size, RGBA8). */
   private copy: RenderTarget | null = null;
 
@@ -141,6 +146,7 @@ export class StencilMirrorTechnique extends Technique {
         reflection,
       });
       this.passes.set(`mirror-surface:${name}`, { mirror, id, role: 'surface', box });
+      this.recoloured.add(mirror);
       if (view.output === 'srgb') this.mixed.add(`mirror-surface:${name}`);
       // Light passes leave mirrors out: the surface is lit here by every light, claimed ones too.
       this.services.passesShadingClaimedLights.add(`mirror-surface:${name}`);
@@ -334,6 +340,21 @@ export class StencilMirrorTechnique extends Technique {
     if (entry.role === 'surface') return isThisMirror;
     if (isThisMirror) return false;
     return engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === entry.mirror.attribute);
+  }
+
+  /**
+   * Main pass: a mirror whose region its own passes clear and recolour counts there for
+   * its depth and stencil only, so it is drawn unlit instead of shading every light twice.
+   */
+  override render(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    if (pass.name !== 'main') return false;
+    const mirror = this.mirrorAt(shape, engine);
+    if (!mirror || !this.recoloured.has(mirror)) return false;
+    const item = this.services.items.collect(shape, engine);
+    this.unlit.clear();
+    for (const light of item.lights) this.unlit.add(light.light);
+    this.services.shade(item, pass, { opaque: true, excludedLights: this.unlit });
+    return true;
   }
 
   /** @inheritdoc */
