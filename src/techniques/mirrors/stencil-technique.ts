@@ -167,7 +167,7 @@ export class StencilMirrorTechnique extends Technique {
         writes: [color('replace'), depth()],
         reason:
           view.output === 'srgb'
-            ? `draws the mirror's own surface, mixing in its reflection copied from the target (brightness ${mirror.attribute.brightness}) in the shader, and restores its depth`
+            ? `draws the mirror's own surface, mixing in its reflection copied from the frame (brightness ${mirror.attribute.brightness}) in the shader, and restores its depth`
             : `draws the mirror's own surface over its reflection (brightness ${mirror.attribute.brightness}) and restores its depth`,
       });
     });
