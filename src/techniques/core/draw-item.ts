@@ -53,6 +53,8 @@ export class DrawItemCollector {
   private lastLights: { active: readonly ActiveAttribute[]; resolved: readonly ViewLight[] } | undefined;
   /** Scratch for the bounds' corners in view space. */
   private readonly corner = new Float64Array(3);
+  /** This collector's view matrix as found in `recentViews`. */
+  private sharedView: ReadonlyMat4 | undefined;
 
   constructor(
     private readonly view: PassView,
@@ -61,23 +63,42 @@ export class DrawItemCollector {
 
   /** The draw item for `shape` with the engine's current state. */
   collect(shape: Shape, engine: Engine): DrawItem {
-    const { view } = this.view;
-    const material = (engine.mono('material')?.attribute as Material | undefined) ?? defaultMaterial;
-    const texture = (engine.mono('texture')?.attribute as Texture | undefined) ?? null;
-    // The engine's world matrices are never written after they are made: the item keeps the object.
-    const worldMatrix = engine.worldMatrix as mat4;
-    const { modelView, viewDepth } = this.placed(shape, worldMatrix, view);
+    return this.collectInstance(recordedShape(shape, engine));
+  }
+
+  /** The draw item of a shape instance recorded by an earlier traversal (see {@link recordedShape}). */
+  collectInstance(instance: RecordedShape): DrawItem {
+    const { shape, worldMatrix } = instance;
+    const { modelView, viewDepth } = this.placed(shape, worldMatrix, this.canonicalView());
     return {
       shape,
       worldMatrix,
       modelView,
-      material,
-      texture,
-      lights: this.lights(engine.poly('light')),
+      material: instance.material,
+      texture: instance.texture,
+      lights: this.lights(instance.lights),
       viewDepth,
-      shading: attributesOf(engine.monoStack('surface-shader')),
-      shadowedBy: lightsOf(engine.poly('shadowed')),
+      shading: instance.shading,
+      shadowedBy: instance.shadowedBy,
     };
+  }
+
+  /**
+   * The view matrix as one object shared by every collector whose view has the same
+   * values: placements are then found by identity, not by comparing 16 numbers per draw.
+   */
+  private canonicalView(): ReadonlyMat4 {
+    if (this.sharedView) return this.sharedView;
+    const { view } = this.view;
+    let shared = recentViews.find((v) => mat4.exactEquals(v, view));
+    if (!shared) {
+      shared = mat4.copy(new Float64Array(16), view);
+      // A few views per frame (the camera, mirrors, cube faces): the oldest makes room.
+      if (recentViews.length >= VIEWS_KEPT) recentViews.shift();
+      recentViews.push(shared);
+    }
+    this.sharedView = shared;
+    return shared;
   }
 
   /**
@@ -88,7 +109,7 @@ export class DrawItemCollector {
   private placed(shape: Shape, world: mat4, view: ReadonlyMat4): PlacedInView {
     let placements = placedInViews.get(shape);
     if (!placements) placedInViews.set(shape, (placements = []));
-    for (const p of placements) if (p.world === world && mat4.exactEquals(p.view, view)) return p;
+    for (const p of placements) if (p.world === world && p.view === view) return p;
     const modelView = mat4.multiply(new Float64Array(16), view, world);
     if (!fitsFloat32(modelView)) {
       throw new InvalidValueError(
@@ -110,7 +131,7 @@ export class DrawItemCollector {
       }
     }
     const centre = vec3.transformMat4(corner, vec3.lerp(corner, min as vec3, max as vec3, 0.5), modelView);
-    const placed = { world, view: mat4.copy(new Float64Array(16), view), modelView, viewDepth: centre[2]! };
+    const placed = { world, view, modelView, viewDepth: centre[2]! };
     // A few views per shape (the camera, a mirror's, a cube's faces…): the oldest makes room.
     if (placements.length >= PLACEMENTS_KEPT) placements.shift();
     placements.push(placed);
@@ -154,6 +175,45 @@ interface PlacedInView {
 /** Each shape's last placements in a view (see `DrawItemCollector.placed`). */
 const placedInViews = new WeakMap<Shape, PlacedInView[]>();
 const PLACEMENTS_KEPT = 8;
+/** The view matrices of the last collectors, never written: a placement's view is one of these (or was). */
+const recentViews: ReadonlyMat4[] = [];
+const VIEWS_KEPT = 16;
+
+/**
+ * What drawing a shape instance needs of the traversal's state, without the view: a
+ * traversal that draws with no technique looking at single shapes can be recorded as
+ * a list of these and replayed while the scene stands still (technique-processor.ts).
+ */
+export interface RecordedShape {
+  /** The shape. */
+  readonly shape: Shape;
+  /** Object → world, float64 (the engine's object, never written). */
+  readonly worldMatrix: mat4;
+  /** The material in effect (a default one where none is). */
+  readonly material: Material;
+  /** The texture in effect, or null. */
+  readonly texture: Texture | null;
+  /** The engine's light entries in effect. */
+  readonly lights: readonly ActiveAttribute[];
+  /** The surface-shading attributes in effect, outermost first. */
+  readonly shading: readonly Attribute[];
+  /** Lights whose shadow the shape receives. */
+  readonly shadowedBy: readonly Light[];
+}
+
+/** `shape` with the engine's current state. */
+export function recordedShape(shape: Shape, engine: Engine): RecordedShape {
+  return {
+    shape,
+    // The engine's world matrices are never written after they are made: the instance keeps the object.
+    worldMatrix: engine.worldMatrix as mat4,
+    material: (engine.mono('material')?.attribute as Material | undefined) ?? defaultMaterial,
+    texture: (engine.mono('texture')?.attribute as Texture | undefined) ?? null,
+    lights: engine.poly('light'),
+    shading: attributesOf(engine.monoStack('surface-shader')),
+    shadowedBy: lightsOf(engine.poly('shadowed')),
+  };
+}
 
 function sameEntries(a: readonly ActiveAttribute[], b: readonly ActiveAttribute[]): boolean {
   if (a.length !== b.length) return false;

@@ -111,6 +111,11 @@ export interface RenderStats {
   dynamicTextureRenders: number;
   /** Shape instances the passes left out because they lay outside the pass's view, summed over the passes counted in `passes` (the last scene evaluation). */
   culledShapes: number;
+  /**
+   * Passes counted in `passes` that drew the shape instances recorded by an earlier
+   * frame's traversal instead of traversing the scene (it stood still; see docs/architecture.md).
+   */
+  replayedPasses: number;
 }
 
 /** The figures of a renderer before its first frame. */
@@ -129,6 +134,7 @@ export function emptyStats(): RenderStats {
     accumulatedSamples: 0,
     dynamicTextureRenders: 0,
     culledShapes: 0,
+    replayedPasses: 0,
   };
 }
 
@@ -150,4 +156,5 @@ export function collectStats(
   stats.renderTargets = device.resources.count('framebuffer');
   stats.gpuBytes = device.resources.byteSize();
   stats.culledShapes = report.passes.reduce((n, p) => n + p.shapesCulled, 0);
+  stats.replayedPasses = report.passes.reduce((n, p) => n + (p.replayed ? 1 : 0), 0);
 }

@@ -48,6 +48,7 @@ import {
   emptyStats,
 } from './renderer-options.js';
 import { SceneEvaluator } from './scene-evaluation.js';
+import { TraversalRecorder } from './traversal-recorder.js';
 import { SHADOW_TEXTURE_UNITS } from './shape-drawing.js';
 import { type FrameDeclarations, inspectScene, scopeChecks } from './scene-inspection.js';
 import type { FrameReport } from './technique-processor.js';
@@ -78,6 +79,7 @@ export class CoreRenderer {
   /** Figures of the last frame. */
   readonly stats: RenderStats = emptyStats();
   private readonly cullingIndex = new CullingIndex();
+  private readonly traversals = new TraversalRecorder();
   private readonly evaluator: SceneEvaluator;
   /** The last pre-inspection, reused while the scene's deep version stands still (a walkthrough). */
   private lastInspection:
@@ -113,6 +115,7 @@ export class CoreRenderer {
       instancing: options.instancing ?? false,
       stateSorting: (options.stateSorting ?? false) || (options.instancing ?? false),
       cullingIndex: this.cullingIndex,
+      traversals: this.traversals,
       cullingMode: options.culling === false ? 'off' : options.culling === 'brute-force' ? 'brute-force' : 'hierarchy',
     });
   }
@@ -160,6 +163,7 @@ export class CoreRenderer {
     if (device.lost) return;
     // Code outside the renderer may have bound programs of its own since the last frame.
     device.boundProgram = undefined;
+    this.traversals.beginFrame(scene);
     let { declared, inspection } = this.inspect(scene);
     // Motion blur poses the scene between sub-frames: each pose is inspected anew.
     let inspected = scene.deepVersion();
@@ -275,6 +279,7 @@ export class CoreRenderer {
     // The cached pre-inspection and culling index refer to the last scene graph.
     this.lastInspection = undefined;
     this.cullingIndex.clear();
+    this.traversals.clear();
   }
 
   // A context's canvas keeps its sample count; asking GL every frame would stall a browser.

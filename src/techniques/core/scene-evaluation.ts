@@ -26,7 +26,8 @@ import { MainTechnique } from './main-technique.js';
 import { type ColorOutput, type PassView, passView, premultipliedColor } from './pass-view.js';
 import type { ShaderFactory, TechniqueFactory } from './renderer-options.js';
 import type { FrameDeclarations } from './scene-inspection.js';
-import { drawShape, mergedShadowsOf } from './shape-drawing.js';
+import { drawRecordedShape, drawShape, mergedShadowsOf } from './shape-drawing.js';
+import type { TraversalRecorder } from './traversal-recorder.js';
 import { OpaqueSorter } from './state-sorting.js';
 import type { Technique } from './technique.js';
 import { type FrameReport, TechniqueProcessor } from './technique-processor.js';
@@ -53,6 +54,8 @@ export interface EvaluatorSetup {
   readonly cullingIndex: CullingIndex;
   /** How passes cull. */
   readonly cullingMode: CullingMode;
+  /** The renderer's recorded traversal of its scene. */
+  readonly traversals: TraversalRecorder;
 }
 
 /** Evaluates scenes for one renderer. */
@@ -142,6 +145,10 @@ export class SceneEvaluator {
         engine: new Engine({ stateStack: device.state }),
         stencilBits,
         drawShape: (shape, engine, pass) => drawShape(services, evaluations, shape, engine, pass, sorter),
+        traversals: {
+          recorder: this.setup.traversals,
+          drawInstance: (instance, pass) => drawRecordedShape(services, instance, pass, sorter),
+        },
         ...(culling.enabled ? { cullerFor: (declaration, keep) => culling.forPass(declaration, keep) } : {}),
         endPass: (_pass, aborted) => {
           if (aborted) sorter?.discard();

@@ -8,7 +8,7 @@ import type { Shape } from '../../scene/shape.js';
 import type { ReflectionLookup } from '../mirrors/reflection-lookup.js';
 import type { ShadingOptions } from '../shading/options.js';
 import type { ShadowMapLookup } from '../shadows/lookup.js';
-import { type DrawItem, isPlacedAt } from './draw-item.js';
+import { type DrawItem, type RecordedShape, isPlacedAt } from './draw-item.js';
 import type { EffectEvaluation } from './effect-module.js';
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
@@ -27,6 +27,32 @@ export function drawShape(
 ): void {
   const passView = pass.declaration.view;
   const item = (passView ? services.itemsFor(passView) : services.items).collect(shape, engine);
+  drawItem(services, evaluations, item, engine, pass, sorter);
+}
+
+/** Draws a shape instance recorded by an earlier traversal in a full-shading `pass`, as `drawShape` would. */
+export function drawRecordedShape(
+  services: FrameServices,
+  instance: RecordedShape,
+  pass: ActivePass,
+  sorter?: OpaqueSorter,
+): void {
+  const passView = pass.declaration.view;
+  const item = (passView ? services.itemsFor(passView) : services.items).collectInstance(instance);
+  drawItem(services, [], item, undefined, pass, sorter);
+}
+
+/** Draws `item`; `engine` (the traversal's state) is needed by single-light passes only. */
+function drawItem(
+  services: FrameServices,
+  evaluations: readonly EffectEvaluation[],
+  item: DrawItem,
+  engine: Engine | undefined,
+  pass: ActivePass,
+  sorter: OpaqueSorter | undefined,
+): void {
+  const passView = pass.declaration.view;
+  const { shape } = item;
   const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
   const opaque = colorWrite?.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
   const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
@@ -43,7 +69,7 @@ export function drawShape(
     };
     if (sorter?.accepts(item, pass, shading)) sorter.add(item, pass, shading);
     else services.shade(item, pass, shading);
-  } else if (pass.type === 'single-light' && pass.declaration.light) {
+  } else if (pass.type === 'single-light' && pass.declaration.light && engine) {
     const light = pass.declaration.light;
     const shadow = item.shadowedBy.includes(light) ? services.shadowLookups.get(light) : undefined;
     let extra: Partial<ShadingOptions> = {};

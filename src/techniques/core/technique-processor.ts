@@ -15,7 +15,9 @@ import type { PassCuller } from '../culling/pass-culling.js';
 import type { PassDeclaration } from './pass-declaration.js';
 import { RenderStateStackError } from '../../gl/render-state.js';
 import { PassPlanningError, planPasses, type PassRequest, type StencilAllocation } from './pass-planner.js';
-import type { ActivePass, Technique, TechniqueFrame } from './technique.js';
+import { type ActivePass, Technique, type TechniqueFrame } from './technique.js';
+import { type RecordedShape, recordedShape } from './draw-item.js';
+import type { TraversalRecorder } from './traversal-recorder.js';
 
 /** Whether any of `requests` declares a stencil name among its reads or writes. */
 function usesStencil(requests: readonly Request[]): boolean {
@@ -34,6 +36,16 @@ export interface ProcessorTarget {
   readonly stencilBits: number;
   /** Draws one shape with the engine's current state in `pass`. */
   drawShape(shape: Shape, engine: Engine, pass: ActivePass): void;
+  /**
+   * Records and replays the traversals of full-shading passes in which no technique
+   * looks at single shapes (see traversal-recorder.ts), drawing each instance with
+   * `drawInstance`; absent: every pass traverses the graph.
+   */
+  readonly traversals?: {
+    readonly recorder: TraversalRecorder;
+    /** Draws a recorded instance in `pass`, as `drawShape` draws a shape with the engine's state. */
+    drawInstance(instance: RecordedShape, pass: ActivePass): void;
+  };
   /**
    * The culler of a pass, given what its evaluators keep from culling; null or
    * absent: the pass culls nothing.
@@ -87,6 +99,8 @@ export interface PassReport {
   readonly culling?: string;
   /** Why a technique skipped the pass, when it did. */
   readonly skipped?: string;
+  /** True when the pass drew the shape instances recorded by an earlier traversal instead of traversing. */
+  readonly replayed: boolean;
 }
 
 /** A frame as the processor ran it. */
@@ -98,6 +112,20 @@ export interface FrameReport {
 }
 
 type Request = PassRequest<Technique>;
+
+/**
+ * Whether a technique leaves every shape of a pass to the shading: it keeps the base
+ * class's per-shape hooks, so a recorded traversal may stand in for the graph.
+ */
+function looksAtNoShape(t: Technique): boolean {
+  const base = Technique.prototype;
+  return (
+    t.prepareEval === base.prepareEval &&
+    t.render === base.render &&
+    t.finishEval === base.finishEval &&
+    t.cullingExemption === base.cullingExemption
+  );
+}
 
 /** Runs the techniques of one frame. */
 export class TechniqueProcessor {
@@ -197,6 +225,7 @@ export class TechniqueProcessor {
     let shapesDrawn = 0;
     let shapesFiltered = 0;
     let skipped: string | undefined;
+    let replayed = false;
     const active: ActivePass = {
       declaration,
       name: declaration.name,
@@ -242,34 +271,67 @@ export class TechniqueProcessor {
         const keep = evaluators.map((t) => t.cullingExemption(active)).filter((k) => k !== null);
         culler = target.cullerFor?.(declaration, keep) ?? null;
         const cull = culler;
-        for (const a of extra) engine.pushAttribute(a);
-        try {
-          engine.traverse(target.root, {
-            enter: (node) => {
-              if (node instanceof Attribute && ignored.includes(node.attributeType)) return false;
-              if (cull && node instanceof Group && !cull.enterGroup(node)) return false;
-              return undefined;
-            },
-            shape: (shape, e) => {
-              if (cull && !cull.shape(shape, e)) return;
-              const evaluated: Technique[] = [];
-              try {
-                for (const t of evaluators) {
-                  if (!t.prepareEval(active, shape, e)) {
-                    shapesFiltered++;
-                    return;
-                  }
-                  evaluated.push(t);
+        const traversals =
+          declaration.type === 'full-shading' &&
+          extra.length === 0 &&
+          ignored.length === 0 &&
+          keep.length === 0 &&
+          (!cull || cull.replayable) &&
+          evaluators.every(looksAtNoShape)
+            ? target.traversals
+            : undefined;
+        const root = target.root;
+        const recorded = traversals?.recorder.instances(root);
+        if (recorded) {
+          replayed = true;
+          for (let i = 0; i < recorded.length; i++) {
+            const instance = recorded[i]!;
+            if (cull && !cull.instance(i, instance.shape)) continue;
+            traversals!.drawInstance(instance, active);
+            shapesDrawn++;
+          }
+        } else {
+          // Recorded only by a traversal that meets every instance: it enters culled groups.
+          const recording = traversals?.recorder.shouldRecord(root) ? ([] as RecordedShape[]) : undefined;
+          const version = root.deepVersion();
+          for (const a of extra) engine.pushAttribute(a);
+          try {
+            engine.traverse(root, {
+              enter: (node) => {
+                if (node instanceof Attribute && ignored.includes(node.attributeType)) return false;
+                if (cull && !recording && node instanceof Group && !cull.enterGroup(node)) return false;
+                return undefined;
+              },
+              shape: (shape, e) => {
+                if (recording) {
+                  const instance = recordedShape(shape, e);
+                  recording.push(instance);
+                  if (cull && !cull.shape(shape, e)) return;
+                  traversals!.drawInstance(instance, active);
+                  shapesDrawn++;
+                  return;
                 }
-                if (!participants.some((t) => t.render(active, shape, e))) target.drawShape(shape, e, active);
-                shapesDrawn++;
-              } finally {
-                for (const t of evaluated.reverse()) t.finishEval(active, shape, e);
-              }
-            },
-          });
-        } finally {
-          for (let i = extra.length; i > 0; i--) engine.popAttribute();
+                if (cull && !cull.shape(shape, e)) return;
+                const evaluated: Technique[] = [];
+                try {
+                  for (const t of evaluators) {
+                    if (!t.prepareEval(active, shape, e)) {
+                      shapesFiltered++;
+                      return;
+                    }
+                    evaluated.push(t);
+                  }
+                  if (!participants.some((t) => t.render(active, shape, e))) target.drawShape(shape, e, active);
+                  shapesDrawn++;
+                } finally {
+                  for (const t of evaluated.reverse()) t.finishEval(active, shape, e);
+                }
+              },
+            });
+          } finally {
+            for (let i = extra.length; i > 0; i--) engine.popAttribute();
+          }
+          if (recording) traversals!.recorder.store(root, version, recording);
         }
       }
       completed = true;
@@ -297,6 +359,7 @@ export class TechniqueProcessor {
         shapesDrawn,
         shapesFiltered,
         shapesCulled: culler?.culled ?? 0,
+        replayed,
         ...(skipped !== undefined ? { skipped } : {}),
         ...(culler
           ? { culling: culler.volume }

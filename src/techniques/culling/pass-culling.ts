@@ -44,6 +44,14 @@ export interface PassCuller {
   enterGroup(group: Group): boolean;
   /** For each shape instance met: false when it is culled. */
   shape(shape: Shape, engine: Engine): boolean;
+  /**
+   * Whether no instance is exempt from culling, so that instances replayed from a
+   * recorded traversal, which have no engine state to ask exemptions with, can be culled
+   * by `instance`.
+   */
+  readonly replayable: boolean;
+  /** For the instance at traversal position `index` of a replayed traversal: false when it is culled. */
+  instance(index: number, shape: Shape): boolean;
   /** Instances culled so far in the pass. */
   readonly culled: number;
   /** The volume culled by, in words, for explain(). */
@@ -219,6 +227,16 @@ export class FrameCulling {
         }
         if (visible[i] === 1) return true;
         for (const e of exempts) if (e(shape, engine)) return true;
+        culled++;
+        return false;
+      },
+      replayable: exempts.length === 0,
+      instance(i, shape) {
+        if (lost || inspection.shapes[i]?.shape !== shape) {
+          lost = true;
+          return true;
+        }
+        if (visible[i] === 1) return true;
         culled++;
         return false;
       },
