@@ -24,6 +24,7 @@ import { INSTANCE_FLOATS, VertexStreams } from '../resources/mesh-buffers.js';
 import type { Light } from '../../scene/light.js';
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
 import type { Texture } from '../../scene/texture.js';
+import type { Material } from '../../scene/material.js';
 import { srgbToLinear, type Color3 } from '../../scene/color.js';
 
 const noLight = new Float32Array(3);
@@ -90,6 +91,23 @@ function shadowedLightUniforms({ light }: ShadowedViewLight, j: number): Record<
   return values;
 }
 
+/** A draw's lights: those packed into the program's arrays, and the merged shadowed ones apart. */
+interface LightSplit {
+  readonly lights: LightUniforms;
+  readonly packed: readonly ViewLight[];
+  readonly shadowed: readonly ShadowedViewLight[];
+}
+
+const noShadowed: readonly ShadowedViewLight[] = [];
+
+/** A material's colours decoded to linear light, with the sRGB arrays they were decoded from. */
+interface LinearColors {
+  readonly of: readonly [Color3, Color3, Color3];
+  readonly diffuse: Float64Array;
+  readonly specular: Float64Array;
+  readonly emissive: Float64Array;
+}
+
 /** A tangent-space normal map applied by a shader built on the standard program (Bumpmap). */
 export interface SurfaceNormalMap {
   /** The `linear` tangent-space normal map. */
@@ -122,14 +140,14 @@ export interface SurfaceModelDraw {
 
 /** Draws draw items with the standard program for their feature set. */
 export class StandardShader extends Shader {
-  private readonly packed = new WeakMap<readonly ViewLight[], LightUniforms>();
+  private readonly packed = new WeakMap<readonly ViewLight[], LightSplit>();
   /**
    * Programs by {@link featureCode}, for draws without merged shadows or a surface
    * model: a number is found without building and hashing the feature key per draw.
    */
   private readonly byCode = new Map<number, GpuProgram>();
-  /** Materials' linear colours by their (frozen) sRGB colour, decoded once. */
-  private readonly linearColors = new WeakMap<Color3, Float64Array>();
+  /** Materials' linear colours, decoded once per (frozen) sRGB colour. */
+  private readonly linearColors = new WeakMap<Material, LinearColors>();
   /** Per-draw values computed into these, so that a steady frame allocates nothing per draw. */
   private readonly scratch = {
     normalMatrix64: new Float64Array(9),
@@ -275,10 +293,11 @@ export class StandardShader extends Shader {
     program.setOne('uProjection', view.projection);
     program.setOne('uOrthographic', view.camera.orthographic);
     program.setOne('uFragmentDepth', view.fragmentDepthCoefficients);
-    program.setOne('uDiffuse', this.linear(material.diffuse));
-    program.setOne('uSpecular', this.linear(material.specular));
+    const colors = this.linearColorsOf(material);
+    program.setOne('uDiffuse', colors.diffuse);
+    program.setOne('uSpecular', colors.specular);
     program.setOne('uShininess', material.shininess);
-    program.setOne('uEmissive', single ? noLight : this.linear(material.emissive));
+    program.setOne('uEmissive', single ? noLight : colors.emissive);
     program.setOne('uAlpha', material.alpha);
     program.set(uniforms);
     if (surface) {
@@ -365,11 +384,27 @@ export class StandardShader extends Shader {
     });
   }
 
-  /** `color`'s linear values; a material's colours are frozen, so each is decoded once. */
-  private linear(color: Color3): Float64Array {
-    let linear = this.linearColors.get(color);
-    if (!linear) this.linearColors.set(color, (linear = linear3(new Float64Array(3), color)));
-    return linear;
+  /**
+   * The material's colours in linear light, found by one lookup per draw. Its colours
+   * are frozen arrays that a setter replaces, so the same arrays mean the same values.
+   */
+  private linearColorsOf(material: Material): LinearColors {
+    const known = this.linearColors.get(material);
+    if (
+      known &&
+      known.of[0] === material.diffuse &&
+      known.of[1] === material.specular &&
+      known.of[2] === material.emissive
+    )
+      return known;
+    const colors = {
+      of: [material.diffuse, material.specular, material.emissive] as const,
+      diffuse: linear3(new Float64Array(3), material.diffuse),
+      specular: linear3(new Float64Array(3), material.specular),
+      emissive: linear3(new Float64Array(3), material.emissive),
+    };
+    this.linearColors.set(material, colors);
+    return colors;
   }
 
   private bindShadow(program: GpuProgram, lookup: ShadowMapLookup, view: PassView, suffix: string): void {
@@ -389,13 +424,9 @@ export class StandardShader extends Shader {
   }
 
   /** The lights packed into the program's arrays, and the merged shadowed ones apart. */
-  private split(
-    lights: readonly ViewLight[],
-    options: ShadingOptions,
-  ): { lights: LightUniforms; packed: readonly ViewLight[]; shadowed: readonly ShadowedViewLight[] } {
+  private split(lights: readonly ViewLight[], options: ShadingOptions): LightSplit {
     const merged = options.shadowedLights;
-    if (!merged || merged.size === 0 || options.singleLight)
-      return { ...this.lightsFor(lights, options), shadowed: [] };
+    if (!merged || merged.size === 0 || options.singleLight) return this.lightsFor(lights, options);
     const shadowed: ShadowedViewLight[] = [];
     const rest: ViewLight[] = [];
     for (const l of lights) {
@@ -403,28 +434,26 @@ export class StandardShader extends Shader {
       if (lookup) shadowed.push({ light: l, lookup });
       else rest.push(l);
     }
-    if (shadowed.length === 0) return { ...this.lightsFor(lights, options), shadowed };
+    if (shadowed.length === 0) return this.lightsFor(lights, options);
     return { ...this.lightsFor(rest, options), shadowed };
   }
 
-  /** The uniforms of the lights a draw packs, and those lights in packing order. */
-  private lightsFor(
-    lights: readonly ViewLight[],
-    options: ShadingOptions,
-  ): { lights: LightUniforms; packed: readonly ViewLight[] } {
+  /** The uniforms of the lights a draw packs, and those lights in packing order; no merged ones. */
+  private lightsFor(lights: readonly ViewLight[], options: ShadingOptions): LightSplit {
     const { singleLight, excludedLights } = options;
     if (singleLight) {
       const packed = lights.filter((l) => l.light === singleLight && l.kind !== 'ambient');
       const uniforms = packLights(packed);
       uniforms.values.uAmbient = noLight;
-      return { lights: uniforms, packed };
+      return { lights: uniforms, packed, shadowed: noShadowed };
     }
     if (excludedLights && excludedLights.size > 0 && lights.some((l) => excludedLights.has(l.light))) {
       const packed = lights.filter((l) => !excludedLights.has(l.light));
-      return { lights: packLights(packed), packed };
+      return { lights: packLights(packed), packed, shadowed: noShadowed };
     }
-    let uniforms = this.packed.get(lights);
-    if (!uniforms) this.packed.set(lights, (uniforms = packLights(lights)));
-    return { lights: uniforms, packed: lights };
+    // A light set is one array per view and frame, shared by its shapes: one split for all their draws.
+    let split = this.packed.get(lights);
+    if (!split) this.packed.set(lights, (split = { lights: packLights(lights), packed: lights, shadowed: noShadowed }));
+    return split;
   }
 }
