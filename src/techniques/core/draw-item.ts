@@ -3,7 +3,7 @@
  * met it, resolved against the pass's view. Techniques that draw shapes out of
  * traversal order (sorted transparency) keep these and draw them later.
  */
-import { mat4, type ReadonlyMat4, vec3 } from 'gl-matrix';
+import { mat3, mat4, type ReadonlyMat4, vec3 } from 'gl-matrix';
 import type { Attribute } from '../../scene/attribute.js';
 import { InvalidValueError } from '../../scene/errors.js';
 import type { Light } from '../../scene/light.js';
@@ -28,6 +28,8 @@ export interface DrawItem {
   readonly worldMatrix: mat4;
   /** Object → view, float64: the camera translation is subtracted before anything is rounded. */
   readonly modelView: mat4;
+  /** `modelView` and its normal matrix rounded to float32, made once per placement; absent in items made elsewhere. */
+  readonly float32?: RoundedMatrices;
   /** The material in effect (a default one where none is). */
   readonly material: Material;
   /** The texture in effect, or null. */
@@ -69,11 +71,17 @@ export class DrawItemCollector {
   /** The draw item of a shape instance recorded by an earlier traversal (see {@link recordedShape}). */
   collectInstance(instance: RecordedShape): DrawItem {
     const { shape, worldMatrix } = instance;
-    const { modelView, viewDepth } = this.placed(shape, worldMatrix, this.canonicalView());
+    const { modelView, viewDepth, float32 } = this.placed(
+      instance.placements,
+      shape,
+      worldMatrix,
+      this.canonicalView(),
+    );
     return {
       shape,
       worldMatrix,
       modelView,
+      float32,
       material: instance.material,
       texture: instance.texture,
       lights: this.lights(instance.lights),
@@ -106,9 +114,7 @@ export class DrawItemCollector {
    * shape standing still under a camera standing still gets last frame's objects: no
    * allocation and no checks per draw (the engine hands out the same world matrix).
    */
-  private placed(shape: Shape, world: mat4, view: ReadonlyMat4): PlacedInView {
-    let placements = placedInViews.get(shape);
-    if (!placements) placedInViews.set(shape, (placements = []));
+  private placed(placements: PlacedInView[], shape: Shape, world: mat4, view: ReadonlyMat4): PlacedInView {
     for (const p of placements) if (p.world === world && p.view === view) return p;
     const modelView = mat4.multiply(new Float64Array(16), view, world);
     if (!fitsFloat32(modelView)) {
@@ -131,7 +137,7 @@ export class DrawItemCollector {
       }
     }
     const centre = vec3.transformMat4(corner, vec3.lerp(corner, min as vec3, max as vec3, 0.5), modelView);
-    const placed = { world, view, modelView, viewDepth: centre[2]! };
+    const placed = { world, view, modelView, float32: rounded(modelView), viewDepth: centre[2]! };
     // A few views per shape (the camera, a mirror's, a cube's faces…): the oldest makes room.
     if (placements.length >= PLACEMENTS_KEPT) placements.shift();
     placements.push(placed);
@@ -165,11 +171,42 @@ export class DrawItemCollector {
 }
 
 /** A shape instance placed in one view. */
-interface PlacedInView {
+export interface PlacedInView {
+  /** Object → world, the engine's object. */
   readonly world: ReadonlyMat4;
+  /** The view matrix, one of `recentViews`. */
   readonly view: ReadonlyMat4;
+  /** Object → view, float64. */
   readonly modelView: mat4;
+  /** The model-view and normal matrices rounded to float32, as the standard program takes them. */
+  readonly float32: RoundedMatrices;
+  /** View-space depth of the bounds' centre. */
   readonly viewDepth: number;
+}
+
+/** A model-view matrix and its normal matrix, rounded to float32 once per placement. */
+export interface RoundedMatrices {
+  /** The model-view matrix. */
+  readonly modelView: Float32Array;
+  /** Inverse transpose of its upper 3×3; the identity where it is singular (a zero scale). */
+  readonly normalMatrix: Float32Array;
+}
+
+const identity3 = new Float64Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
+
+function rounded(modelView: mat4): RoundedMatrices {
+  const normal = new Float64Array(9);
+  return {
+    modelView: new Float32Array(modelView),
+    normalMatrix: new Float32Array(mat3.normalFromMat4(normal as unknown as mat3, modelView) ? normal : identity3),
+  };
+}
+
+/** The last placements of `shape` in views, shared by its instances. */
+function placementsOf(shape: Shape): PlacedInView[] {
+  let placements = placedInViews.get(shape);
+  if (!placements) placedInViews.set(shape, (placements = []));
+  return placements;
 }
 
 /** Each shape's last placements in a view (see `DrawItemCollector.placed`). */
@@ -199,6 +236,8 @@ export interface RecordedShape {
   readonly shading: readonly Attribute[];
   /** Lights whose shadow the shape receives. */
   readonly shadowedBy: readonly Light[];
+  /** The shape's last placements in views (a replayed instance finds them without a lookup). */
+  readonly placements: PlacedInView[];
 }
 
 /** `shape` with the engine's current state. */
@@ -212,6 +251,7 @@ export function recordedShape(shape: Shape, engine: Engine): RecordedShape {
     lights: engine.poly('light'),
     shading: attributesOf(engine.monoStack('surface-shader')),
     shadowedBy: lightsOf(engine.poly('shadowed')),
+    placements: placementsOf(shape),
   };
 }
 

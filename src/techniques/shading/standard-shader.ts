@@ -279,7 +279,11 @@ export class StandardShader extends Shader {
     program.use();
     const single = options.singleLight !== undefined;
     const scratch = this.scratch;
-    if (!instances) {
+    if (item.float32 && !instances) {
+      // Rounded once per placement by the collector: a shape standing still converts nothing per draw.
+      program.setOne('uModelView', item.float32.modelView);
+      program.setOne('uNormalMatrix', item.float32.normalMatrix);
+    } else if (!instances) {
       // A singular model-view matrix (a zero scale) leaves the identity's normals.
       const normalMatrix = mat3.normalFromMat4(scratch.normalMatrix64 as unknown as mat3, item.modelView)
         ? scratch.normalMatrix64
