@@ -68,7 +68,7 @@ export class DrawItemCollector {
     return this.collectInstance(recordedShape(shape, engine));
   }
 
-  /** The draw item of a shape instance recorded by an earlier traversal (see {@link recordedShape}). */
+  /** The draw item of a shape instance recorded by an earlier traversal (see `recordedShape`). */
   collectInstance(instance: RecordedShape): DrawItem {
     const { shape, worldMatrix } = instance;
     const { modelView, viewDepth, float32 } = this.placed(
@@ -219,7 +219,7 @@ const VIEWS_KEPT = 16;
 /**
  * What drawing a shape instance needs of the traversal's state, without the view: a
  * traversal that draws with no technique looking at single shapes can be recorded as
- * a list of these and replayed while the scene stands still (technique-processor.ts).
+ * a list of these and replayed while the scene stands still (`TraversalRecorder`).
  */
 export interface RecordedShape {
   /** The shape. */

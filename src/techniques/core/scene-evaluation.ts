@@ -27,10 +27,9 @@ import { type ColorOutput, type PassView, passView, premultipliedColor } from '.
 import type { ShaderFactory, TechniqueFactory } from './renderer-options.js';
 import type { FrameDeclarations } from './scene-inspection.js';
 import { drawRecordedShape, drawShape, mergedShadowsOf } from './shape-drawing.js';
-import type { TraversalRecorder } from './traversal-recorder.js';
 import { OpaqueSorter } from './state-sorting.js';
 import type { Technique } from './technique.js';
-import { type FrameReport, TechniqueProcessor } from './technique-processor.js';
+import { type FrameReport, TechniqueProcessor, type TraversalRecorder } from './technique-processor.js';
 
 /** What a renderer evaluates scenes with. */
 export interface EvaluatorSetup {

@@ -17,7 +17,6 @@ import { RenderStateStackError } from '../../gl/render-state.js';
 import { PassPlanningError, planPasses, type PassRequest, type StencilAllocation } from './pass-planner.js';
 import { type ActivePass, Technique, type TechniqueFrame } from './technique.js';
 import { type RecordedShape, recordedShape } from './draw-item.js';
-import type { TraversalRecorder } from './traversal-recorder.js';
 
 /** Whether any of `requests` declares a stencil name among its reads or writes. */
 function usesStencil(requests: readonly Request[]): boolean {
@@ -38,10 +37,11 @@ export interface ProcessorTarget {
   drawShape(shape: Shape, engine: Engine, pass: ActivePass): void;
   /**
    * Records and replays the traversals of full-shading passes in which no technique
-   * looks at single shapes (see traversal-recorder.ts), drawing each instance with
+   * looks at single shapes (see `TraversalRecorder`), drawing each instance with
    * `drawInstance`; absent: every pass traverses the graph.
    */
   readonly traversals?: {
+    /** The renderer's recorded traversal of its root. */
     readonly recorder: TraversalRecorder;
     /** Draws a recorded instance in `pass`, as `drawShape` draws a shape with the engine's state. */
     drawInstance(instance: RecordedShape, pass: ActivePass): void;
@@ -396,5 +396,53 @@ export class TechniqueProcessor {
       }
     }
     return plan;
+  }
+}
+
+/*
+ * Recorded traversals: a pass in which no technique looks at single shapes meets the
+ * same shape instances with the same attributes in every frame while the scene stands
+ * still, so the processor draws such passes from a list recorded once instead of walking
+ * the graph again. The list is the scene's, not a view's: a moving camera replays it
+ * too, and culling still runs per pass. It is recorded only once the root's deep version
+ * has stood for a frame, so a scene that changes every frame pays nothing.
+ */
+/** One renderer's recorded traversal of its last root. */
+export class TraversalRecorder {
+  /** The root and deep version of the last frame. */
+  private seen: { root: SceneNode; version: number } | undefined;
+  private standing = false;
+  private recorded: { root: SceneNode; version: number; instances: readonly RecordedShape[] } | undefined;
+
+  /** Called once per frame: notes whether `root` stood still since the last frame. */
+  beginFrame(root: SceneNode): void {
+    const version = root.deepVersion();
+    this.standing = this.seen?.root === root && this.seen.version === version;
+    this.seen = { root, version };
+    // A list of another version can never be replayed again: let it go.
+    if (this.recorded && (this.recorded.root !== root || this.recorded.version !== version)) this.recorded = undefined;
+  }
+
+  /** The instances recorded for `root` as it is now, in traversal order; undefined when there are none. */
+  instances(root: SceneNode): readonly RecordedShape[] | undefined {
+    const r = this.recorded;
+    return r?.root === root && r.version === root.deepVersion() ? r.instances : undefined;
+  }
+
+  /** Whether a traversal of `root` should be recorded now: it stood still since the last frame. */
+  shouldRecord(root: SceneNode): boolean {
+    return this.standing && this.seen?.root === root && this.seen.version === root.deepVersion();
+  }
+
+  /** Keeps the instances a complete traversal of `root` at `version` met. */
+  store(root: SceneNode, version: number, instances: readonly RecordedShape[]): void {
+    if (root.deepVersion() === version) this.recorded = { root, version, instances };
+  }
+
+  /** Forgets everything (the renderer is disposed). */
+  clear(): void {
+    this.seen = undefined;
+    this.recorded = undefined;
+    this.standing = false;
   }
 }
