@@ -195,6 +195,7 @@ export {
   type TexturePixels,
   type TextureSource,
   type TextureWrap,
+  type TextureWrapping,
 } from './scene/texture.js';
 export { Transform, type TransformParts } from './scene/transform.js';
 export type { TransparencySettings, TransparencyTechniqueName } from './scene/transparency-settings.js';

@@ -135,11 +135,7 @@ interface Sample {
 const samples: readonly Sample[] = [
   { path: '2CylinderEngine-glTF-Binary/2CylinderEngine.glb', picture: '2cylinder-engine', coverage: 0.1 },
   { path: 'BoxTextured-glTF-Binary/BoxTextured.glb', picture: 'box-textured', coverage: 0.2 },
-  {
-    path: 'BoxTextured-glTF/BoxTextured.gltf',
-    warnings: [/^textures "CesiumLogoFlat.png": wrapS and wrapT differ; .* wrapS \(mirror\) is used$/],
-    coverage: 0.2,
-  },
+  { path: 'BoxTextured-glTF/BoxTextured.gltf', coverage: 0.2 },
   { path: 'BoxTexcoords-glTF/boxTexcoords.gltf', picture: 'box-texcoords', coverage: 0.2 },
   { path: 'textureTransform/TextureTransformTest.gltf', picture: 'texture-transform', coverage: 0.1 },
   { path: 'cameras/Cameras.gltf', picture: 'cameras', coverage: 0.05 },

@@ -105,7 +105,7 @@ test('values deep inside are reported with their path', () => {
 test('an unknown type lists the known ones', () => {
   fails(
     { children: [{ type: 'lite' }] },
-    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, halo, texture-edges, highlight, toon-shading, gooch-shading, hatching-shading, edge-enhancement, bumpmap, pbr-shading, csg-union, csg-intersection, csg-subtraction, csg-primitive, csg-partial-product, csg-complement, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, alternative, use',
+    'scene.children[0].type: unknown node type "lite"; known types: group, switch, transform, shape, material, texture, ambient-light, environment-light, directional-light, point-light, spot-light, silhouette, halo, texture-edges, highlight, toon-shading, gooch-shading, hatching-shading, edge-enhancement, bumpmap, pbr-shading, csg-union, csg-intersection, csg-subtraction, csg-primitive, csg-partial-product, csg-complement, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, alternative, use',
   );
   fails(
     { children: [{ type: 'shape', geometry: { type: 'teapot' } }] },
@@ -113,7 +113,7 @@ test('an unknown type lists the known ones', () => {
   );
   fails(
     { children: [{ name: 'no type' }] },
-    'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, directional-light, point-light, spot-light, silhouette, halo, texture-edges, highlight, toon-shading, gooch-shading, hatching-shading, edge-enhancement, bumpmap, pbr-shading, csg-union, csg-intersection, csg-subtraction, csg-primitive, csg-partial-product, csg-complement, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, alternative, use',
+    'scene.children[0].type: missing; known types: group, switch, transform, shape, material, texture, ambient-light, environment-light, directional-light, point-light, spot-light, silhouette, halo, texture-edges, highlight, toon-shading, gooch-shading, hatching-shading, edge-enhancement, bumpmap, pbr-shading, csg-union, csg-intersection, csg-subtraction, csg-primitive, csg-partial-product, csg-complement, shadow-casting, shadowed, planar-mirror, environment-mirror, mirrored, alternative, use',
   );
 });
 
@@ -124,7 +124,7 @@ test('an unknown key is an error naming the key', () => {
   );
   fails(
     { backgroud: [0, 0, 0, 1] },
-    'scene.backgroud: unknown key; expected one of $schema, name, background, camera, effects, transparency, children, highlightStyles',
+    'scene.backgroud: unknown key; expected one of $schema, name, background, camera, effects, transparency, children, highlightStyles, skeletons, animations',
   );
   fails(
     { children: [{ type: 'transform', matrix: new Array(16).fill(0), scale: 2 }] },

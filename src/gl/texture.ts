@@ -13,6 +13,9 @@ export type TextureFormat =
   | 'depth32f'
   | 'depth32f-stencil8';
 
+/** Addressing outside [0, 1] along one axis. */
+export type WrapMode = 'repeat' | 'clamp' | 'mirror';
+
 /** How a texture is created. */
 export interface TextureOptions {
   /** Width in texels. */
@@ -25,8 +28,8 @@ export interface TextureOptions {
   data?: ArrayBufferView | TexImageSource | null;
   /** Magnification and minification filter; default linear. */
   filter?: 'linear' | 'nearest';
-  /** Addressing outside [0, 1]; default clamp. */
-  wrap?: 'repeat' | 'clamp' | 'mirror';
+  /** Addressing outside [0, 1], for both axes or `[s, t]` per axis; default clamp. */
+  wrap?: WrapMode | readonly [WrapMode, WrapMode];
   /** Build mipmaps and sample them; default false. */
   mipmaps?: boolean;
   /** Anisotropic filtering of mipmapped textures (1 = off); give at most `capabilities.maxAnisotropy`. */
@@ -143,10 +146,11 @@ export class GpuTexture extends GpuResource {
       gl.TEXTURE_MIN_FILTER,
       mipmaps ? (linear ? gl.LINEAR_MIPMAP_LINEAR : gl.NEAREST_MIPMAP_NEAREST) : linear ? gl.LINEAR : gl.NEAREST,
     );
-    const wrap =
-      options.wrap === 'repeat' ? gl.REPEAT : options.wrap === 'mirror' ? gl.MIRRORED_REPEAT : gl.CLAMP_TO_EDGE;
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, wrap);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, wrap);
+    const mode = (w: WrapMode | undefined): GLenum =>
+      w === 'repeat' ? gl.REPEAT : w === 'mirror' ? gl.MIRRORED_REPEAT : gl.CLAMP_TO_EDGE;
+    const [wrapS, wrapT] = typeof options.wrap === 'object' ? options.wrap : [options.wrap, options.wrap];
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, mode(wrapS));
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, mode(wrapT));
     if (mipmaps && (options.anisotropy ?? 1) > 1) {
       const ext = gl.getExtension('EXT_texture_filter_anisotropic');
       if (ext) gl.texParameterf(gl.TEXTURE_2D, ext.TEXTURE_MAX_ANISOTROPY_EXT, options.anisotropy!);

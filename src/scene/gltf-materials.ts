@@ -498,17 +498,11 @@ export class GLTFMaterialMapper {
     if (!texture) {
       let pixels = this.#pixels(source);
       if (mask) pixels = thresholdAlpha(pixels, mask.cutoff, mask.factor);
-      const wrapS = wrapOf(info.getWrapS()),
-        wrapT = wrapOf(info.getWrapT());
-      if (wrapS !== wrapT)
-        this.#once(
-          `textures "${source.getName() || source.getURI()}": wrapS and wrapT differ; effectgraph textures wrap alike in both, wrapS (${wrapS}) is used`,
-        );
       const min = info.getMinFilter();
       texture = new Texture(pixels, {
         name: source.getName() || source.getURI() || 'glTF texture',
         colorSpace,
-        wrap: wrapS,
+        wrap: [wrapOf(info.getWrapS()), wrapOf(info.getWrapT())],
         filter: info.getMagFilter() === NEAREST ? 'nearest' : 'linear',
         mipmaps: min === null || min >= LINEAR_MIPMAP_FIRST,
       });

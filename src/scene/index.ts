@@ -30,6 +30,7 @@ export {
   type TexturePixels,
   type TextureSource,
   type TextureWrap,
+  type TextureWrapping,
 } from './texture.js';
 export {
   AmbientLight,

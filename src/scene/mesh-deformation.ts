@@ -138,6 +138,9 @@ export function skinOf(label: string, data: SkinData | undefined, count: number)
       if (w > 0 && j + 1 > jointCount) jointCount = j + 1;
     }
     if (!(sum > 0)) throw new GeometryError(`${label}: vertex ${v} has skin weights summing to 0; give it a joint`);
+    // Weights that sum to 1 within float32 rounding are already scaled (as a saved scene file holds them):
+    // left as they are, so that saving and loading again keeps every bit.
+    if (Math.abs(sum - 1) <= influences * 2 ** -24) continue;
     for (let k = 0; k < influences; k++) weights[v * influences + k]! /= sum;
   }
   return { influences, joints, weights, jointCount };

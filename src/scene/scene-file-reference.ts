@@ -3,6 +3,7 @@
  * so that the page, the schema and the loader's vocabulary cannot disagree.
  */
 import type { JsonObject, JsonValue } from './scene-file.js';
+import { SCENE_PARTS } from './scene-file-schema.js';
 
 type Def = { [key: string]: JsonValue };
 
@@ -80,7 +81,13 @@ export function sceneFileReference(schema: JsonObject): string {
     }
   }
   out.push('', '## Shared parts');
-  for (const name of ['material-shorthand', 'texture-shorthand', 'shadow-settings', 'transparency-settings']) {
+  for (const name of [
+    'material-shorthand',
+    'texture-shorthand',
+    'shadow-settings',
+    'transparency-settings',
+    ...SCENE_PARTS,
+  ]) {
     const def = defs[name]!;
     out.push('', `### ${name}`, '', `<a id="${anchor(name)}"></a>`, '');
     if (typeof def.description === 'string')

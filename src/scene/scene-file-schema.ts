@@ -79,7 +79,13 @@ const values: Record<string, JsonObject> = {
   'texture.height': integer('height in pixels', 1),
   data: numbers('width × height × 4 RGBA bytes, row by row', undefined, { type: 'integer', minimum: 0, maximum: 255 }),
   colorSpace: choice('how the bytes are read; normal maps are "linear"', ['srgb', 'linear']),
-  wrap: choice('what lies outside [0, 1]', ['repeat', 'clamp', 'mirror']),
+  wrap: {
+    description: 'what lies outside [0, 1]: one mode for both axes, or [u, v], one per axis',
+    anyOf: [
+      choice('both axes', ['repeat', 'clamp', 'mirror']),
+      numbers('[u, v]', 2, choice('one axis', ['repeat', 'clamp', 'mirror'])),
+    ],
+  },
   filter: choice('texture filtering', ['linear', 'nearest']),
   mipmaps: boolean('build mipmaps'),
   color: color3('colour'),
@@ -190,6 +196,63 @@ const values: Record<string, JsonObject> = {
   colors: numbers('linear r, g, b, a per vertex, multiplied into the diffuse colour and alpha'),
   indices: numbers('three vertex indices per triangle', undefined, { type: 'integer', minimum: 0 }),
   facet: boolean('the mesh is a planar facet (a mirror surface)'),
+  morphTargets: {
+    type: 'array',
+    description: 'per-vertex deltas blended by the shape’s morph weights',
+    items: ref('morph-target'),
+  },
+  'mesh.morphWeights': numbers('one weight per morph target where a shape gives none; default all 0'),
+  skin: ref('skin'),
+  'morph-target.positions': numbers('position deltas, x, y, z per vertex'),
+  'morph-target.normals': numbers('normal deltas, x, y, z per vertex'),
+  'morph-target.tangents': numbers('tangent deltas (the handedness stays), x, y, z per vertex'),
+  'skin.joints': numbers('4 or 8 joint indices per vertex, into the joints of the shape’s skeleton', undefined, {
+    type: 'integer',
+    minimum: 0,
+  }),
+  'skin.weights': numbers('as many weights per vertex as joints, ≥ 0; each vertex’s are scaled to sum to 1'),
+  'shape.skeleton': string('the name of the skeleton in the scene’s `skeletons` that poses the mesh’s skin'),
+  'shape.morphWeights': numbers('one weight per morph target of the mesh'),
+  // skeletons and animations
+  'skeleton.joints': {
+    type: 'array',
+    description: 'the `id`s of the transforms that are the joints, in the order the skin indexes them',
+    items: idOf('transform'),
+    minItems: 1,
+  },
+  parents: numbers('for each joint the index of its parent joint, or -1 for a root; default all roots', undefined, {
+    type: 'integer',
+    minimum: -1,
+  }),
+  inverseBindMatrices: numbers('16 numbers (column-major) per joint: bind-pose mesh space → joint space'),
+  'animation.name': string('the clip’s name, shown in errors; default its place, e.g. "animations[0]"'),
+  duration: nonNegative('length in seconds; default the time of the last key'),
+  channels: { type: 'array', description: 'the animated properties', items: ref('channel') },
+  'channel.target': idOf('transform (translation, rotation, scale) or shape with morph targets (weights) driven'),
+  'channel.path': choice('the property driven', ['translation', 'rotation', 'scale', 'weights']),
+  sampler: ref('sampler'),
+  times: numbers('key times in seconds, ≥ 0 and strictly increasing'),
+  values: numbers(
+    '3 (translation, scale), 4 (rotation, a unit quaternion [x, y, z, w]) or one per morph target (weights) per key; CUBICSPLINE: in-tangent, value, out-tangent per key',
+  ),
+  interpolation: choice('how keys are interpolated, as in glTF; default LINEAR', ['STEP', 'LINEAR', 'CUBICSPLINE']),
+  // environment lights
+  'environment-light.color': color3('tint of the radiance'),
+  'environment-light.intensity': nonNegative('factor on the radiance'),
+  equirectangular: ref('equirectangular'),
+  capture: ref('capture'),
+  cubeSize: choice('texels per side of the prefiltered cube map’s largest face', [16, 32, 64, 128, 256, 512, 1024]),
+  'equirectangular.width': integer('texels per row (360° of longitude)', 1),
+  'equirectangular.height': integer('rows (180° of latitude), the top row looking up (+y)', 1),
+  'equirectangular.data': numbers(
+    'linear radiance, RGB or RGBA per texel (alpha ignored), rows top to bottom',
+    undefined,
+    {
+      type: 'number',
+      minimum: 0,
+    },
+  ),
+  'capture.position': vector3('the point the scene is captured from'),
   // cameras
   target: vector3('the point looked at'),
   up: vector3('the up direction'),
@@ -212,6 +275,16 @@ const values: Record<string, JsonObject> = {
     type: 'object',
     description: 'style name → the silhouette, halo and texture-edges nodes it stands for',
     additionalProperties: nodes('the physical highlights of the style'),
+  },
+  skeletons: {
+    type: 'object',
+    description: 'skeleton name → its joints, parents and inverse bind matrices; a shape’s `skeleton` names one',
+    additionalProperties: ref('skeleton'),
+  },
+  animations: {
+    type: 'array',
+    description: 'animation clips driving the file’s transforms and morph weights, played by an AnimationPlayer',
+    items: ref('animation'),
   },
   // global effects
   amount: unit('strength of the filter'),
@@ -261,6 +334,29 @@ const transparencySettings: JsonObject = {
   additionalProperties: false,
 };
 
+/** Parts of a scene file that are objects of their own but not nodes, with what each is. */
+export const SCENE_PARTS = [
+  'skeleton',
+  'animation',
+  'channel',
+  'sampler',
+  'morph-target',
+  'skin',
+  'equirectangular',
+  'capture',
+] as const;
+
+const PART_DESCRIPTIONS: Record<(typeof SCENE_PARTS)[number], string> = {
+  skeleton: 'an entry of the scene’s `skeletons`: the joints that pose skinned shapes',
+  animation: 'an entry of the scene’s `animations`: a clip, its channels played together',
+  channel: 'one animated property of one node',
+  sampler: 'the keys of a channel, interpolated as glTF defines it',
+  'morph-target': 'one morph target of a mesh',
+  skin: 'the joints and weights of each vertex of a mesh',
+  equirectangular: 'a latitude-longitude image of linear radiance; the centre column looks along −z',
+  capture: 'an environment captured from the scene on the GPU',
+};
+
 function valueSchema(type: string, key: string): JsonObject {
   const value = values[`${type}.${key}`] ?? values[key];
   if (!value) throw new Error(`scene-file schema: no value description for "${key}" of "${type}"`);
@@ -299,6 +395,8 @@ export function sceneFileSchema(): JsonObject {
   for (const type of effectTypes)
     defs[`effect-${type}`] = entry(type, ['type', 'name', ...effectFileTypes[type]!.keys]);
   defs.effect = { description: 'a global effect', anyOf: effectTypes.map((t) => ref(`effect-${t}`)) };
+  for (const part of SCENE_PARTS)
+    defs[part] = { ...entry(part, keys[part]!, false), description: PART_DESCRIPTIONS[part] };
   defs['shadow-settings'] = shadowSettings;
   defs['transparency-settings'] = transparencySettings;
   const scene = entry('scene', keys.scene!, false);

@@ -6,9 +6,12 @@
  * keys are errors so that typos never pass silently.
  */
 import { mat4, quat } from 'gl-matrix';
+import { type AnimationChannel, AnimationClip, AnimationError, type TransformPath } from './animation-clip.js';
+import type { Interpolation } from './animation-sampler.js';
 import { Attribute } from './attribute.js';
 import { type Camera, OrthographicCamera, PerspectiveCamera } from './camera.js';
 import { GeometryError, InvalidValueError, SceneError, SceneFileError } from './errors.js';
+import { type EnvironmentCapture, EnvironmentLight, type EquirectangularImage } from './environment-light.js';
 import { Facet } from './facet.js';
 import { box, cone, cylinder, plane, reserveVertices, sphere, torus, withVertexBudget } from './generators.js';
 import type { GlobalEffect } from './global-effects.js';
@@ -17,9 +20,11 @@ import { Group } from './group.js';
 import { AmbientLight, DirectionalLight, Light, PlacedLight, PointLight, SpotLight } from './light.js';
 import { Material } from './material.js';
 import { Mesh } from './mesh.js';
+import type { MorphTargetData, SkinData } from './mesh-deformation.js';
 import type { SceneNode } from './node.js';
 import { Scene } from './scene.js';
 import { Shape } from './shape.js';
+import { Skeleton } from './skeleton.js';
 import { EnvironmentMirror, Mirror, Mirrored, PlanarMirror } from './mirror.js';
 import { ShadowCasting, Shadowed, ShadowRole } from './shadow.js';
 import { defaultShadowSettings, type ShadowSettings } from './shadow-settings.js';
@@ -59,6 +64,8 @@ export interface LoadedScene {
   readonly scene: Scene;
   /** The file's camera, if it has one. */
   readonly camera?: Camera;
+  /** The file's `animations`, in order, bound to its nodes: play them with an `AnimationPlayer`. */
+  readonly clips: readonly AnimationClip[];
 }
 
 const NODE_TYPES = [
@@ -69,6 +76,7 @@ const NODE_TYPES = [
   'material',
   'texture',
   'ambient-light',
+  'environment-light',
   'directional-light',
   'point-light',
   'spot-light',
@@ -106,10 +114,11 @@ const KEYS: Record<string, readonly string[]> = {
   group: [...NODE_KEYS, 'children'],
   switch: [...NODE_KEYS, 'children', 'active'],
   transform: [...NODE_KEYS, 'translate', 'rotate', 'scale', 'matrix'],
-  shape: [...NODE_KEYS, 'geometry', 'material', 'attributes'],
+  shape: [...NODE_KEYS, 'geometry', 'material', 'attributes', 'skeleton', 'morphWeights'],
   material: [...NODE_KEYS, 'diffuse', 'specular', 'shininess', 'emissive', 'alpha', 'doubleSided'],
   texture: [...NODE_KEYS, 'width', 'height', 'data', 'colorSpace', 'wrap', 'filter', 'mipmaps'],
   'ambient-light': LIGHT_KEYS,
+  'environment-light': [...LIGHT_KEYS, 'equirectangular', 'capture', 'cubeSize'],
   'directional-light': [...LIGHT_KEYS, 'direction', 'beacon', 'shadow'],
   'point-light': [...LIGHT_KEYS, 'position', 'range', 'decay', 'beacon', 'shadow'],
   'spot-light': [...LIGHT_KEYS, 'position', 'range', 'decay', 'direction', 'angle', 'penumbra', 'beacon', 'shadow'],
@@ -156,7 +165,21 @@ const KEYS: Record<string, readonly string[]> = {
   cone: ['type', 'name', 'radius', 'height', 'radialSegments'],
   torus: ['type', 'name', 'radius', 'tube', 'radialSegments', 'tubularSegments'],
   plane: ['type', 'name', 'width', 'height', 'widthSegments', 'heightSegments'],
-  mesh: ['type', 'name', 'positions', 'normals', 'uvs', 'uvs1', 'tangents', 'colors', 'indices', 'facet'],
+  mesh: [
+    'type',
+    'name',
+    'positions',
+    'normals',
+    'uvs',
+    'uvs1',
+    'tangents',
+    'colors',
+    'indices',
+    'facet',
+    'morphTargets',
+    'morphWeights',
+    'skin',
+  ],
   perspective: ['type', 'name', 'position', 'target', 'up', 'near', 'far', 'fovY'],
   orthographic: [
     'type',
@@ -172,7 +195,27 @@ const KEYS: Record<string, readonly string[]> = {
     'top',
     'adaptToAspect',
   ],
-  scene: ['$schema', 'name', 'background', 'camera', 'effects', 'transparency', 'children', 'highlightStyles'],
+  scene: [
+    '$schema',
+    'name',
+    'background',
+    'camera',
+    'effects',
+    'transparency',
+    'children',
+    'highlightStyles',
+    'skeletons',
+    'animations',
+  ],
+  // Parts of the scene and of nodes that are not nodes themselves.
+  skeleton: ['joints', 'parents', 'inverseBindMatrices'],
+  animation: ['name', 'duration', 'channels'],
+  channel: ['target', 'path', 'sampler'],
+  sampler: ['times', 'values', 'interpolation'],
+  'morph-target': ['positions', 'normals', 'tangents'],
+  skin: ['joints', 'weights'],
+  equirectangular: ['width', 'height', 'data'],
+  capture: ['position'],
 };
 
 type Fields = Record<string, unknown>;
@@ -188,6 +231,8 @@ export const sceneFileVocabulary = {
   cameraTypes: CAMERA_TYPES,
   keys: KEYS,
 } as const;
+
+const CHANNEL_PATHS: readonly string[] = ['translation', 'rotation', 'scale', 'weights'];
 
 /** Takes the value as the constructor's option type; the constructor validates it. */
 const as = <T>(value: unknown): T => value as T;
@@ -307,6 +352,7 @@ class SceneLoader {
   readonly #built = new Map<Fields, SceneNode>();
   readonly #building = new Set<Fields>();
   readonly #beacons: { light: PlacedLight; ref: unknown; path: string }[] = [];
+  readonly #skinned: { shape: Shape; ref: unknown; path: string }[] = [];
 
   load(json: unknown): LoadedScene {
     const root = object(json, 'scene');
@@ -318,6 +364,11 @@ class SceneLoader {
         this.#collectIds(styleList, `scene.highlightStyles.${style}`);
     }
     const children = list.map((child, i) => this.#node(child, `scene.children[${i}]`));
+    this.#poseSkinnedShapes(root.skeletons);
+    const clips =
+      root.animations === undefined
+        ? []
+        : array(root.animations, 'scene.animations').map((c, i) => this.#clip(c, `scene.animations[${i}]`));
     const effects =
       root.effects === undefined
         ? []
@@ -342,7 +393,133 @@ class SceneLoader {
       light.beacon = node;
     }
     const camera = root.camera === undefined ? undefined : this.#camera(root.camera, 'scene.camera');
-    return camera ? { scene, camera } : { scene };
+    return camera ? { scene, camera, clips } : { scene, clips };
+  }
+
+  /** Builds the file's skeletons (their joints may be anywhere in the file) and gives each skinned shape its own. */
+  #poseSkinnedShapes(json: unknown): void {
+    const path = 'scene.skeletons';
+    const given = json === undefined ? {} : object(json, path);
+    const skeletons = new Map<string, Skeleton>();
+    for (const { shape, ref, path: at } of this.#skinned) {
+      if (typeof ref !== 'string')
+        throw new SceneFileError(at, `expected the name of a skeleton (a string), got ${describe(ref)}`);
+      if (!Object.hasOwn(given, ref)) {
+        const known =
+          Object.keys(given)
+            .map((n) => JSON.stringify(n))
+            .join(', ') || 'none';
+        throw new SceneFileError(
+          at,
+          `no skeleton is named ${describe(ref)} in scene.skeletons; skeletons in this file: ${known}`,
+        );
+      }
+      let skeleton = skeletons.get(ref);
+      if (!skeleton) {
+        skeleton = this.#skeleton(ref, given[ref], `${path}.${ref}`);
+        skeletons.set(ref, skeleton);
+      }
+      construct(at.slice(0, -'.skeleton'.length), () => {
+        shape.skeleton = skeleton;
+      });
+    }
+  }
+
+  #skeleton(name: string, json: unknown, path: string): Skeleton {
+    const f = object(json, path);
+    checkKeys(f, path, KEYS.skeleton!);
+    if (f.joints === undefined)
+      throw new SceneFileError(`${path}.joints`, 'missing; give the ids of the transforms that are the joints');
+    const joints = array(f.joints, `${path}.joints`).map((ref, k) => {
+      const node = this.#reference(ref, `${path}.joints[${k}]`);
+      if (!(node instanceof Transform))
+        throw new SceneFileError(`${path}.joints[${k}]`, `expected a transform (a joint), got ${node.label()}`);
+      return node;
+    });
+    const inverseBindMatrices =
+      f.inverseBindMatrices === undefined
+        ? undefined
+        : numbers(f.inverseBindMatrices, `${path}.inverseBindMatrices`, false);
+    const parents = f.parents === undefined ? undefined : array(f.parents, `${path}.parents`);
+    parents?.forEach((p, k) => {
+      if (typeof p !== 'number' || !Number.isInteger(p))
+        throw new SceneFileError(
+          `${path}.parents[${k}]`,
+          `expected an integer (a joint's index, or -1), got ${describe(p)}`,
+        );
+    });
+    return construct(
+      path,
+      () =>
+        new Skeleton({
+          name,
+          joints,
+          ...(parents ? { parents: parents as number[] } : {}),
+          ...(inverseBindMatrices ? { inverseBindMatrices } : {}),
+        }),
+    );
+  }
+
+  /** One of the file's `animations`; errors name the clip, the channel and the node it drives. */
+  #clip(json: unknown, path: string): AnimationClip {
+    const f = object(json, path);
+    checkKeys(f, path, KEYS.animation!);
+    if (f.name !== undefined && typeof f.name !== 'string')
+      throw new SceneFileError(`${path}.name`, `expected string, got ${describe(f.name)}`);
+    const name = f.name ?? path.slice('scene.'.length);
+    if (f.channels === undefined)
+      throw new SceneFileError(`${path}.channels`, 'missing; give the channels, each { target, path, sampler }');
+    const channels = array(f.channels, `${path}.channels`).map((c, k): AnimationChannel => {
+      const at = `${path}.channels[${k}]`;
+      const cf = object(c, at);
+      checkKeys(cf, at, KEYS.channel!);
+      const property = cf.path;
+      if (typeof property !== 'string' || !CHANNEL_PATHS.includes(property))
+        throw new SceneFileError(
+          `${at}.path`,
+          `clip "${name}": expected one of ${CHANNEL_PATHS.join(', ')}, got ${describe(property)}`,
+        );
+      if (cf.target === undefined)
+        throw new SceneFileError(`${at}.target`, `clip "${name}": missing; give the id of the node the channel drives`);
+      const target = this.#reference(cf.target, `${at}.target`);
+      const id = JSON.stringify(cf.target);
+      if (property === 'weights' && !(target instanceof Shape && target.geometry.morphTargets.length > 0))
+        throw new SceneFileError(
+          `${at}.target`,
+          `clip "${name}": ${id} is ${target.label()}; a weights channel drives a shape whose mesh has morph targets`,
+        );
+      if (property !== 'weights' && !(target instanceof Transform))
+        throw new SceneFileError(
+          `${at}.target`,
+          `clip "${name}": ${id} is ${target.label()}; a ${property} channel drives a transform`,
+        );
+      if (cf.sampler === undefined)
+        throw new SceneFileError(`${at}.sampler`, `clip "${name}": missing; give { times, values, interpolation }`);
+      const sf = object(cf.sampler, `${at}.sampler`);
+      checkKeys(sf, `${at}.sampler`, KEYS.sampler!);
+      const keys = (key: 'times' | 'values'): number[] => {
+        if (sf[key] === undefined)
+          throw new SceneFileError(`${at}.sampler.${key}`, `clip "${name}": missing; a sampler needs times and values`);
+        return numbers(sf[key], `${at}.sampler.${key}`, false);
+      };
+      const sampler = {
+        times: keys('times'),
+        values: keys('values'),
+        interpolation: as<Interpolation>(sf.interpolation),
+      };
+      return property === 'weights'
+        ? { target: target as Shape, path: 'weights', sampler }
+        : { target: target as Transform, path: property as TransformPath, sampler };
+    });
+    try {
+      return new AnimationClip(channels, { name, ...(f.duration === undefined ? {} : { duration: as(f.duration) }) });
+    } catch (error) {
+      if (!(error instanceof AnimationError)) throw error;
+      const at = error.channel >= 0 ? `${path}.channels[${error.channel}]` : path;
+      const driven =
+        error.channel >= 0 ? `, target ${JSON.stringify((f.channels as Fields[])[error.channel]!.target)}` : '';
+      throw new SceneFileError(at, `clip "${name}"${driven}: ${error.detail}`);
+    }
   }
 
   #effect(json: unknown, path: string): GlobalEffect {
@@ -467,6 +644,8 @@ class SceneLoader {
         return this.#texture(f, path);
       case 'ambient-light':
         return construct(path, () => new AmbientLight({ name, color: as(f.color), intensity: as(f.intensity) }));
+      case 'environment-light':
+        return this.#environmentLight(f, path);
       case 'silhouette':
         return construct(path, () => new Silhouette({ name, color: as(f.color), width: as(f.width) }));
       case 'halo':
@@ -746,7 +925,13 @@ class SceneLoader {
         throw new SceneFileError(`${path}.material`, `expected a material, got ${material.label()}`);
       attributes.push(material);
     }
-    return construct(path, () => new Shape(geometry, { name: as(f.name), attributes }));
+    const shape = construct(
+      path,
+      () => new Shape(geometry, { name: as(f.name), attributes, morphWeights: as(f.morphWeights) }),
+    );
+    // Posed once every node is built: a skeleton's joints may come later in the file.
+    if (f.skeleton !== undefined) this.#skinned.push({ shape, ref: f.skeleton, path: `${path}.skeleton` });
+    return shape;
   }
 
   #texture(f: Fields, path: string): Texture {
@@ -773,6 +958,37 @@ class SceneLoader {
             mipmaps: as(f.mipmaps),
           },
         ),
+    );
+  }
+
+  #environmentLight(f: Fields, path: string): EnvironmentLight {
+    let equirectangular: EquirectangularImage | undefined;
+    if (f.equirectangular !== undefined) {
+      const at = `${path}.equirectangular`;
+      const image = object(f.equirectangular, at);
+      checkKeys(image, at, KEYS.equirectangular!);
+      if (image.data === undefined)
+        throw new SceneFileError(`${at}.data`, 'missing; give width × height × 3 (RGB) or × 4 (RGBA) linear radiances');
+      const data = Float32Array.from(numbers(image.data, `${at}.data`, false));
+      equirectangular = { width: as(image.width), height: as(image.height), data };
+    }
+    let capture: EnvironmentCapture | undefined;
+    if (f.capture !== undefined) {
+      const fields = object(f.capture, `${path}.capture`);
+      checkKeys(fields, `${path}.capture`, KEYS.capture!);
+      capture = { position: as(fields.position) };
+    }
+    return construct(
+      path,
+      () =>
+        new EnvironmentLight({
+          name: as(f.name),
+          color: as(f.color),
+          intensity: as(f.intensity),
+          cubeSize: as(f.cubeSize),
+          ...(equirectangular ? { equirectangular } : {}),
+          ...(capture ? { capture } : {}),
+        }),
     );
   }
 
@@ -886,6 +1102,9 @@ function loadGeometry(json: unknown, path: string): Mesh {
         tangents: read('tangents'),
         colors: read('colors'),
         indices: f.indices === undefined ? undefined : numbers(f.indices, `${path}.indices`, true),
+        morphTargets: f.morphTargets === undefined ? undefined : morphTargets(f.morphTargets, `${path}.morphTargets`),
+        morphWeights: read('morphWeights'),
+        skin: f.skin === undefined ? undefined : skin(f.skin, `${path}.skin`),
       };
       if (f.facet !== undefined && typeof f.facet !== 'boolean') {
         throw new SceneFileError(`${path}.facet`, `expected boolean, got ${describe(f.facet)}`);
@@ -893,6 +1112,28 @@ function loadGeometry(json: unknown, path: string): Mesh {
       return construct(path, () => (f.facet ? new Facet(data) : new Mesh(data)));
     }
   }
+}
+
+function morphTargets(json: unknown, path: string): MorphTargetData[] {
+  return array(json, path).map((t, i) => {
+    const at = `${path}[${i}]`;
+    const f = object(t, at);
+    checkKeys(f, at, KEYS['morph-target']!);
+    if (f.positions === undefined)
+      throw new SceneFileError(`${at}.positions`, 'missing; a morph target moves positions');
+    const target: MorphTargetData = { positions: numbers(f.positions, `${at}.positions`, false) };
+    if (f.normals !== undefined) target.normals = numbers(f.normals, `${at}.normals`, false);
+    if (f.tangents !== undefined) target.tangents = numbers(f.tangents, `${at}.tangents`, false);
+    return target;
+  });
+}
+
+function skin(json: unknown, path: string): SkinData {
+  const f = object(json, path);
+  checkKeys(f, path, KEYS.skin!);
+  for (const key of ['joints', 'weights'])
+    if (f[key] === undefined) throw new SceneFileError(`${path}.${key}`, 'missing; a skin has joints and weights');
+  return { joints: numbers(f.joints, `${path}.joints`, true), weights: numbers(f.weights, `${path}.weights`, false) };
 }
 
 /** Limits of one `loadScene`, checked before anything is allocated. */
@@ -921,11 +1162,15 @@ export function loadScene(json: unknown, options: SceneFileOptions = {}): Loaded
 class SceneWriter {
   readonly #ids = new Map<SceneNode, string>();
   readonly #written = new Set<SceneNode>();
+  /** Each skinned shape's skeleton under the name the file gives it in `skeletons`. */
+  readonly skeletons = new Map<Skeleton, string>();
 
-  constructor(scene: Scene) {
+  constructor(scene: Scene, clips: readonly AnimationClip[] = []) {
     const seen = new Map<SceneNode, number>();
     const beacons: SceneNode[] = [];
     const referenced: SceneNode[] = [];
+    // Joints and animated nodes: named by a skeleton or a clip, so they need ids.
+    const driven: SceneNode[] = [];
     // Counted in traversal order by a loop (depth-first, children before later siblings), so any depth saves.
     const pending: SceneNode[] = [];
     const visit = (nodes: readonly SceneNode[]): void => {
@@ -939,6 +1184,12 @@ class SceneWriter {
         if (node instanceof ShadowRole) referenced.push(node.light);
         if (node instanceof Bumpmap) for (const light of node.lights ?? []) referenced.push(light);
         if (node instanceof Mirrored) referenced.push(node.mirror);
+        if (node instanceof Shape && node.skeleton && !this.skeletons.has(node.skeleton)) {
+          let name = node.skeleton.name || `skeleton-${this.skeletons.size + 1}`;
+          while ([...this.skeletons.values()].includes(name)) name += "'";
+          this.skeletons.set(node.skeleton, name);
+          for (const joint of node.skeleton.joints) driven.push(joint);
+        }
         // Indexed, not spread: a group of 200,000 children would overflow the argument list.
         const parts: SceneNode[] = [];
         if (node instanceof Group) for (const child of node.children) parts.push(child);
@@ -961,6 +1212,22 @@ class SceneWriter {
           `cannot save: ${light.label()}, named by a ShadowCasting, Shadowed, Mirrored or Bumpmap, is not in the scene`,
         );
     }
+    for (const [skeleton] of this.skeletons) {
+      for (const joint of skeleton.joints)
+        if (!seen.has(joint))
+          throw new SceneError(`cannot save: ${joint.label()}, a joint of ${skeleton.label()}, is not in the scene`);
+    }
+    for (const clip of clips) {
+      for (const [k, channel] of clip.channels.entries()) {
+        const target = channel.target as SceneNode;
+        if (!seen.has(target))
+          throw new SceneError(
+            `cannot save: AnimationClip "${clip.name}" channels[${k}] drives ${channel.path === 'weights' && !(target instanceof Shape) ? 'an object that is not a shape' : target.label()}, which is not in the scene`,
+          );
+        driven.push(target);
+      }
+    }
+    referenced.push(...driven);
     // Ids follow traversal order, so saving a loaded file again gives the same text.
     const used = new Set<string>();
     for (const [node, n] of seen) {
@@ -1016,6 +1283,9 @@ class SceneWriter {
     if (node instanceof Shape) {
       const body: JsonObject = { geometry: saveGeometry(node.geometry) };
       if (node.attributes.length > 0) body.attributes = node.attributes.map((a) => this.node(a));
+      if (node.skeleton) body.skeleton = this.skeletons.get(node.skeleton)!;
+      const weights = node.morphWeights;
+      if (weights.some((w, i) => w !== node.geometry.defaultMorphWeights[i])) body.morphWeights = Array.from(weights);
       return body;
     }
     if (node instanceof Material) {
@@ -1040,10 +1310,17 @@ class SceneWriter {
         height: source.height,
         data: Array.from(source.data),
         colorSpace: node.colorSpace,
-        wrap: node.wrap,
+        wrap: typeof node.wrap === 'string' ? node.wrap : [...node.wrap],
         filter: node.filter,
         mipmaps: node.mipmaps,
       };
+    }
+    if (node instanceof EnvironmentLight) {
+      const body: JsonObject = { color: [...node.color], intensity: node.intensity, cubeSize: node.cubeSize };
+      const image = node.equirectangular;
+      if (image) body.equirectangular = { width: image.width, height: image.height, data: Array.from(image.data) };
+      if (node.capture) body.capture = { position: [...node.capture.position] };
+      return body;
     }
     if (node instanceof Light) return this.#light(node);
     if (node instanceof Silhouette) return { color: [...node.color], width: node.width };
@@ -1105,6 +1382,38 @@ class SceneWriter {
     throw new SceneError(`cannot save ${node.label()}: the scene file has no type for ${node.kind}`);
   }
 
+  /** The file's `skeletons`: joints by id. */
+  skeletonsJson(): JsonObject {
+    const json: JsonObject = {};
+    for (const [skeleton, name] of this.skeletons) {
+      const inverse: number[] = [];
+      for (let j = 0; j < skeleton.joints.length; j++) inverse.push(...skeleton.inverseBindMatrix(j));
+      json[name] = {
+        joints: skeleton.joints.map((joint) => this.#ids.get(joint)!),
+        parents: [...skeleton.parents],
+        inverseBindMatrices: inverse,
+      };
+    }
+    return json;
+  }
+
+  /** A clip as an entry of `animations`, its channels' targets by id. */
+  clip(clip: AnimationClip): JsonObject {
+    return {
+      name: clip.name,
+      duration: clip.duration,
+      channels: clip.channels.map((channel) => ({
+        target: this.#ids.get(channel.target as SceneNode)!,
+        path: channel.path,
+        sampler: {
+          times: Array.from(channel.sampler.times),
+          values: Array.from(channel.sampler.values),
+          interpolation: channel.sampler.interpolation,
+        },
+      })),
+    };
+  }
+
   highlightStyles(sheet: HighlightStyles): JsonObject {
     const json: JsonObject = {};
     for (const style of sheet.styles) json[style] = sheet.get(style)!.map((a) => this.node(a));
@@ -1137,6 +1446,7 @@ function typeName(node: SceneNode): string {
   if (node instanceof Material) return 'material';
   if (node instanceof Texture) return 'texture';
   if (node instanceof AmbientLight) return 'ambient-light';
+  if (node instanceof EnvironmentLight) return 'environment-light';
   if (node instanceof Silhouette) return 'silhouette';
   if (node instanceof Halo) return 'halo';
   if (node instanceof TextureEdges) return 'texture-edges';
@@ -1182,6 +1492,16 @@ function saveGeometry(mesh: Mesh): JsonObject {
   if (mesh.colors) json.colors = Array.from(mesh.colors);
   if (mesh.indices) json.indices = Array.from(mesh.indices);
   if (mesh instanceof Facet) json.facet = true;
+  if (mesh.morphTargets.length > 0) {
+    json.morphTargets = mesh.morphTargets.map((t) => {
+      const target: JsonObject = { positions: Array.from(t.positions) };
+      if (t.normals) target.normals = Array.from(t.normals);
+      if (t.tangents) target.tangents = Array.from(t.tangents);
+      return target;
+    });
+    if (mesh.defaultMorphWeights.some((w) => w !== 0)) json.morphWeights = Array.from(mesh.defaultMorphWeights);
+  }
+  if (mesh.skin) json.skin = { joints: Array.from(mesh.skin.joints), weights: Array.from(mesh.skin.weights) };
   return json;
 }
 
@@ -1209,13 +1529,15 @@ function saveCamera(camera: Camera): JsonObject {
 }
 
 /**
- * Writes a scene (and camera) as a JSON object that `loadScene` reads back to an
- * equivalent scene: shared nodes are written once with an `id` and then `use`d,
- * beacons get ids, generated meshes are written as their generator call. Throws
- * `SceneError` for what the format cannot hold (browser images, unknown node kinds).
+ * Writes a scene (and camera, and animation clips) as a JSON object that `loadScene`
+ * reads back to an equivalent scene: shared nodes are written once with an `id` and
+ * then `use`d, beacons, joints and animated nodes get ids, skinned shapes' skeletons
+ * go to `skeletons`, the clips to `animations`, generated meshes are written as their
+ * generator call. Throws `SceneError` for what the format cannot hold (browser images,
+ * unknown node kinds, a joint or animated node outside the scene).
  */
-export function saveScene(scene: Scene, camera?: Camera): JsonObject {
-  const writer = new SceneWriter(scene);
+export function saveScene(scene: Scene, camera?: Camera, clips: readonly AnimationClip[] = []): JsonObject {
+  const writer = new SceneWriter(scene, clips);
   const json: JsonObject = {};
   if (scene.name) json.name = scene.name;
   json.background = [...scene.background];
@@ -1223,6 +1545,8 @@ export function saveScene(scene: Scene, camera?: Camera): JsonObject {
   if (scene.effects.length > 0) json.effects = scene.effects.map(saveEffect);
   if (scene.transparency !== defaultTransparencySettings) json.transparency = { ...scene.transparency };
   json.children = scene.children.map((c) => writer.node(c));
+  if (writer.skeletons.size > 0) json.skeletons = writer.skeletonsJson();
+  if (clips.length > 0) json.animations = clips.map((clip) => writer.clip(clip));
   // After the children, as the loader reads it; a scene that was given no sheet uses the defaults, and saving leaves it so.
   const sheet = scene.givenHighlightStyles;
   const styles = sheet && writer.highlightStyles(sheet);

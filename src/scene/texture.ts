@@ -31,8 +31,10 @@ export type TextureSource = TexturePixels | TextureImage;
 
 /** How colour values are encoded: `srgb` for pictures, `linear` for data (normal maps, masks). */
 export type TextureColorSpace = 'srgb' | 'linear';
-/** Addressing outside [0, 1]. */
+/** Addressing outside [0, 1] along one axis. */
 export type TextureWrap = 'repeat' | 'clamp' | 'mirror';
+/** Addressing outside [0, 1]: one mode for both axes, or `[u, v]`, one per axis (glTF's wrapS and wrapT). */
+export type TextureWrapping = TextureWrap | readonly [TextureWrap, TextureWrap];
 /** Magnification and minification filter. */
 export type TextureFilter = 'linear' | 'nearest';
 
@@ -40,8 +42,8 @@ export type TextureFilter = 'linear' | 'nearest';
 export interface TextureOptions extends NodeOptions {
   /** Default `srgb`. */
   colorSpace?: TextureColorSpace;
-  /** Default `repeat`. */
-  wrap?: TextureWrap;
+  /** Default `repeat`; `[u, v]` wraps the two axes differently, e.g. `['repeat', 'clamp']`. */
+  wrap?: TextureWrapping;
   /** Default `linear`. */
   filter?: TextureFilter;
   /** Build and use mipmaps; default true. */
@@ -72,7 +74,7 @@ export class Texture extends Attribute {
   readonly attributeType = 'texture';
   #source: TextureSource;
   #colorSpace: TextureColorSpace;
-  #wrap: TextureWrap;
+  #wrap: TextureWrapping;
   #filter: TextureFilter;
   #mipmaps: boolean;
 
@@ -83,7 +85,7 @@ export class Texture extends Attribute {
     });
     this.#source = this.#validate(source);
     this.#colorSpace = oneOf(this, 'colorSpace', options.colorSpace ?? 'srgb', COLOR_SPACES);
-    this.#wrap = oneOf(this, 'wrap', options.wrap ?? 'repeat', WRAPS);
+    this.#wrap = this.#wrapping(options.wrap ?? 'repeat');
     this.#filter = oneOf(this, 'filter', options.filter ?? 'linear', FILTERS);
     this.#mipmaps = booleanValue(this, 'mipmaps', options.mipmaps ?? true);
   }
@@ -129,14 +131,24 @@ export class Texture extends Attribute {
     this.touch();
   }
 
-  /** Addressing outside [0, 1]. */
-  get wrap(): TextureWrap {
+  /** Addressing outside [0, 1]: one mode, or `[u, v]` when the axes differ (a pair of equal modes reads as one). */
+  get wrap(): TextureWrapping {
     return this.#wrap;
   }
 
-  set wrap(value: TextureWrap) {
-    this.#wrap = oneOf(this, 'wrap', value, WRAPS);
+  set wrap(value: TextureWrapping) {
+    this.#wrap = this.#wrapping(value);
     this.touch();
+  }
+
+  /** Addressing along u (GL's S axis, the image's rows). */
+  get wrapS(): TextureWrap {
+    return typeof this.#wrap === 'string' ? this.#wrap : this.#wrap[0];
+  }
+
+  /** Addressing along v (GL's T axis, up the image). */
+  get wrapT(): TextureWrap {
+    return typeof this.#wrap === 'string' ? this.#wrap : this.#wrap[1];
   }
 
   /** Texel filter. */
@@ -163,6 +175,15 @@ export class Texture extends Attribute {
   markChanged(): void {
     this.#validate(this.#source);
     this.touch();
+  }
+
+  #wrapping(value: unknown): TextureWrapping {
+    if (!Array.isArray(value)) return oneOf(this, 'wrap', value, WRAPS);
+    if (value.length !== 2)
+      invalid(this, 'wrap', `one of ${WRAPS.map((w) => JSON.stringify(w)).join(', ')}, or [u, v] of two`, value);
+    const u = oneOf(this, 'wrap[0]', value[0], WRAPS);
+    const v = oneOf(this, 'wrap[1]', value[1], WRAPS);
+    return u === v ? u : Object.freeze([u, v] as const);
   }
 
   #validate(source: TextureSource): TextureSource {
