@@ -878,7 +878,7 @@ describe('glTF import: bad input is refused by name', () => {
     );
   });
 
-  test('an unsupported required extension is named; KTX2 textures (KHR_texture_basisu) with the reason', async () => {
+  test('an unsupported required extension is named; KTX2 textures (KHR_texture_basisu) and KHR_meshopt_compression with the reason', async () => {
     const { json, resources } = await io.writeJSON(singleNodeDoc('n', (d, node) => node.setMesh(quad(d, 'q').mesh)));
     json.extensionsUsed = json.extensionsRequired = ['EXT_mesh_gpu_instancing'];
     await refused(
@@ -890,6 +890,12 @@ describe('glTF import: bad input is refused by name', () => {
     await refused(
       json as unknown as Record<string, unknown>,
       /^extension "KHR_texture_basisu": is required by the file: its KTX2 \(Basis Universal\) textures need a transcoder/,
+      { resources },
+    );
+    json.extensionsUsed = json.extensionsRequired = ['KHR_meshopt_compression'];
+    await refused(
+      json as unknown as Record<string, unknown>,
+      /^extension "KHR_meshopt_compression": is required by the file: .*successor of EXT_meshopt_compression, which .*@gltf-transform\/extensions 4\.5\) does not decode yet; re-encode the file with EXT_meshopt_compression/,
       { resources },
     );
   });

@@ -17,10 +17,12 @@ import { Group } from '../src/scene/group.js';
 import { Mesh } from '../src/scene/mesh.js';
 import { Scene } from '../src/scene/scene.js';
 import { type JsonObject, loadScene, saveScene } from '../src/scene/scene-file.js';
+import { sceneFileSchema } from '../src/scene/scene-file-schema.js';
 import { Shape } from '../src/scene/shape.js';
 import { Skeleton } from '../src/scene/skeleton.js';
 import { Transform } from '../src/scene/transform.js';
 import { type IdBuffer, renderIdBuffer } from '../src/techniques/picking/id-pass.js';
+import { validate } from './helpers/json-schema-subset.js';
 import { BAR, skinnedBar } from './helpers/skinned-bar.js';
 
 const size = 128;
@@ -188,6 +190,7 @@ function expectSamePoses(what: string, got: IdBuffer[], expected: IdBuffer[]): v
 test('a scene file with a skeleton, morph targets and a clip poses as the same scene and clip built in code', () => {
   const code = builtInCode();
   const expected = idsOver(code.scene, code.clip);
+  assert.deepEqual(validate(sceneFileSchema(), sceneFile()), [], 'the JSON Schema accepts the file');
   const loaded = loadScene(sceneFile());
   assert.equal(loaded.clips.length, 1);
   const clip = loaded.clips[0]!;

@@ -18,6 +18,8 @@ import { Scene } from '../src/scene/scene.js';
 import { type JsonObject, loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
+import { sceneFileSchema } from '../src/scene/scene-file-schema.js';
+import { validate } from './helpers/json-schema-subset.js';
 
 const size = 64;
 const device = createHeadlessDevice(size, size);
@@ -64,6 +66,11 @@ test('an environment-light with an image lights a metal sphere as the same light
       ball(),
     ],
   };
+  assert.deepEqual(
+    validate(sceneFileSchema(), JSON.parse(JSON.stringify(file))),
+    [],
+    'the JSON Schema accepts the file',
+  );
   const loaded = loadScene(JSON.parse(JSON.stringify(file))).scene;
   const light = loaded.children[0] as EnvironmentLight;
   assert.ok(light instanceof EnvironmentLight);
@@ -123,6 +130,11 @@ test('an environment-light with a capture lights a sphere by the room around it 
       },
     ],
   };
+  assert.deepEqual(
+    validate(sceneFileSchema(), JSON.parse(JSON.stringify(file))),
+    [],
+    'the JSON Schema accepts the file',
+  );
   const loaded = loadScene(JSON.parse(JSON.stringify(file))).scene;
   const code = new Scene([
     ...walls.map(

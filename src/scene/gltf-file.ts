@@ -183,6 +183,11 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void, budge
         `extension "${extension}"`,
         'is required by the file: its KTX2 (Basis Universal) textures need a transcoder, which effectgraph does not have; convert the textures to PNG or JPEG, e.g. with gltf-transform (`gltf-transform png in.glb out.glb`)',
       );
+    if (extension === 'KHR_meshopt_compression')
+      throw new GLTFImportError(
+        `extension "${extension}"`,
+        'is required by the file: its geometry is compressed with the ratified successor of EXT_meshopt_compression, which the glTF reader effectgraph uses (@gltf-transform/extensions 4.5) does not decode yet; re-encode the file with EXT_meshopt_compression (`gltf-transform meshopt in.glb out.glb`) or without compression',
+      );
     if (!SUPPORTED_GLTF_EXTENSIONS.includes(extension)) {
       throw new GLTFImportError(
         `extension "${extension}"`,
