@@ -7,17 +7,20 @@ import { existsSync, readFileSync, realpathSync, writeFileSync } from 'node:fs';
 import { resolve } from 'node:path';
 import { createHeadlessDevice } from './gl/headless-context.js';
 import { encodePng } from './png.js';
+import { AnimationPlayer } from './scene/animation-player.js';
 import { PerspectiveCamera } from './scene/camera.js';
 import { loadScene } from './scene/scene-file.js';
 import { Renderer } from './renderer.js';
 
-const usage = `usage: effectgraph render <scene.json> [-o out.png] [--size WxH]
+const usage = `usage: effectgraph render <scene.json> [-o out.png] [--size WxH] [--time SECONDS]
        effectgraph --help | --version
 
 Renders a scene file to a PNG image with headless-gl.
 
   -o, --output   PNG file to write (default: out.png); must not be the scene file
   --size         image size in pixels (default: 512x512)
+  --time         seconds into the file's animations, all played from 0 and repeating,
+                 at which the scene is posed (default: 0)
   -h, --help     print this help and exit
   --version      print the effectgraph version and exit`;
 
@@ -38,6 +41,7 @@ interface RenderArgs {
   output: string;
   width: number;
   height: number;
+  time: number;
 }
 
 function parseArgs(argv: string[]): RenderArgs {
@@ -47,6 +51,7 @@ function parseArgs(argv: string[]): RenderArgs {
   let output = 'out.png';
   let width = 512;
   let height = 512;
+  let time = 0;
   for (let i = 0; i < rest.length; i++) {
     const arg = rest[i]!;
     if (arg === '-o' || arg === '--output') {
@@ -59,6 +64,10 @@ function parseArgs(argv: string[]): RenderArgs {
       height = Number(m[2]);
       if (width < 1 || height < 1 || width > 8192 || height > 8192)
         throw new UsageError('--size must be between 1x1 and 8192x8192');
+    } else if (arg === '--time') {
+      const value = rest[++i] ?? '';
+      time = Number(value);
+      if (value.trim() === '' || !Number.isFinite(time)) throw new UsageError('--time expects seconds, e.g. 1.5');
     } else if (arg.startsWith('-')) {
       throw new UsageError(`unknown option "${arg}"`);
     } else if (scene === undefined) {
@@ -71,7 +80,7 @@ function parseArgs(argv: string[]): RenderArgs {
   // Writing the PNG over the scene file would destroy the user's input.
   if (canonicalPath(output) === canonicalPath(scene))
     throw new UsageError(`-o "${output}" is the scene file itself; choose another output file`);
-  return { scene, output, width, height };
+  return { scene, output, width, height, time };
 }
 
 class UsageError extends Error {}
@@ -83,7 +92,12 @@ function render(args: RenderArgs): void {
   } catch (error) {
     throw new Error(`${args.scene}: ${(error as Error).message}`);
   }
-  const { scene, camera } = loadScene(json);
+  const { scene, camera, clips } = loadScene(json);
+  if (clips.length > 0) {
+    const player = new AnimationPlayer();
+    for (const clip of clips) player.action(clip).play();
+    player.time = args.time;
+  }
   const device = createHeadlessDevice(args.width, args.height);
   try {
     const renderer = new Renderer(device);

@@ -4,6 +4,7 @@ import { copyFileSync, mkdirSync, readFileSync, symlinkSync, unlinkSync, writeFi
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { AnimationPlayer } from '../src/scene/animation-player.js';
 import { loadScene } from '../src/scene/scene-file.js';
 import { Renderer } from '../src/renderer.js';
 import { compareImages, expectMatchesGolden, outputDir, readPng } from './helpers/image-compare.js';
@@ -96,6 +97,65 @@ describe('effectgraph render (CLI)', () => {
       assert.match(run.stderr, /is the scene file itself; choose another output file/);
       assert.equal(readFileSync(input, 'utf8'), before);
     }
+  });
+
+  test("--time poses the file's animations before rendering, as an AnimationPlayer does in the library", () => {
+    mkdirSync(outputDir, { recursive: true });
+    const file = join(outputDir, 'cli-animated.json');
+    // A box sliding 1.5 to the right over 2 s, turning a quarter turn on the way.
+    const json = {
+      camera: { type: 'perspective', position: [0, 1, 5], target: [0, 0, 0] },
+      children: [
+        { type: 'directional-light', direction: [-0.3, -1, -0.5] },
+        { type: 'transform', id: 'mover' },
+        { type: 'shape', geometry: { type: 'box' }, material: { diffuse: [0.9, 0.5, 0.2] } },
+      ],
+      animations: [
+        {
+          name: 'slide',
+          channels: [
+            { target: 'mover', path: 'translation', sampler: { times: [0, 2], values: [-1, 0, 0, 0.5, 0, 0] } },
+            {
+              target: 'mover',
+              path: 'rotation',
+              sampler: { times: [0, 2], values: [0, 0, 0, 1, 0, Math.SQRT1_2, 0, Math.SQRT1_2] },
+            },
+          ],
+        },
+      ],
+    };
+    writeFileSync(file, JSON.stringify(json));
+    const images = ['0', '1.3'].map((time) => {
+      const out = join(outputDir, `cli-animated-${time}.png`);
+      const run = runCli('render', file, '-o', out, '--size', '96x96', '--time', time);
+      assert.equal(run.status, 0, run.stderr);
+      return readPng(out);
+    });
+    let moved = 0;
+    for (let i = 0; i < images[0]!.data.length; i += 4) if (images[0]!.data[i] !== images[1]!.data[i]) moved++;
+    console.log(`--time 0 and --time 1.3: ${moved} of ${96 * 96} pixels differ`);
+    assert.ok(moved > 200, 'the box moved');
+    const device = createHeadlessDevice(96, 96);
+    const renderer = new Renderer(device);
+    try {
+      const { scene, camera, clips } = loadScene(json);
+      const player = new AnimationPlayer();
+      player.action(clips[0]!).play();
+      player.time = 1.3;
+      renderer.render(scene, camera!);
+      compareImages({ width: 96, height: 96, data: device.readPixels() }, images[1]!, {
+        name: 'cli-animated-vs-library',
+        threshold: 0,
+        includeAA: true,
+        maxRmse: 0,
+      });
+    } finally {
+      renderer.dispose();
+      device.dispose();
+    }
+    const bad = runCli('render', file, '--time', 'soon');
+    assert.equal(bad.status, 2);
+    assert.match(bad.stderr, /--time expects seconds/);
   });
 
   test('renders the example scene file with effects: shadow map, planar mirror and silhouette, as the library does', () => {
