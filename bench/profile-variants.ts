@@ -44,6 +44,52 @@ function benchFeatures(inverseSquareFalloff: boolean): StandardFeatures {
   };
 }
 
+/**
+ * The standard program of the bench scenes with textual edits, each of which must match:
+ * one difference from the raw loop's program removed at a time, to price it alone.
+ */
+function editedStandardProgram(
+  edits: readonly { readonly stage: 'vertex' | 'fragment'; readonly from: string; readonly to: string }[],
+): { vertex: string; fragment: string } {
+  const program = composeStandardProgram(benchFeatures(true));
+  const sources = { vertex: program.vertex, fragment: program.fragment };
+  for (const e of edits) {
+    if (!sources[e.stage].includes(e.from)) throw new Error(`profile: the standard program has no "${e.from}"`);
+    sources[e.stage] = sources[e.stage].replace(e.from, e.to);
+  }
+  return sources;
+}
+
+const withoutInvariant = { stage: 'vertex', from: 'invariant gl_Position;', to: '' } as const;
+const withoutOrthographic = {
+  stage: 'fragment',
+  from: 'uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p)',
+  to: 'normalize(-p)',
+} as const;
+const withoutEmissive = {
+  stage: 'fragment',
+  from: 'uEmissive + uAmbient * diffuse',
+  to: 'uAmbient * diffuse',
+} as const;
+// The light loops the standard program had before its calls were unrolled per light.
+const lightLoops = [
+  {
+    stage: 'fragment',
+    from: 'color += directionalTerm(LIGHT_NORMAL(uDirectionalNormal[0], n), v, uDirectionalDirection[0], uDirectionalColor[0], diffuse);',
+    to: `for (int i = 0; i < NUM_DIRECTIONAL_LIGHTS; i++) {
+    color += directionalTerm(LIGHT_NORMAL(uDirectionalNormal[i], n), v, uDirectionalDirection[i], uDirectionalColor[i], diffuse);
+  }`,
+  },
+  {
+    stage: 'fragment',
+    from: `color += pointTerm(p, LIGHT_NORMAL(uPointNormal[0], n), v, uPointPosition[0], uPointColor[0], uPointFalloff[0], diffuse);
+  color += pointTerm(p, LIGHT_NORMAL(uPointNormal[1], n), v, uPointPosition[1], uPointColor[1], uPointFalloff[1], diffuse);`,
+    to: `for (int i = 0; i < NUM_POINT_LIGHTS; i++) {
+    color += pointTerm(p, LIGHT_NORMAL(uPointNormal[i], n), v, uPointPosition[i], uPointColor[i], uPointFalloff[i], diffuse);
+  }`,
+  },
+] as const;
+
 /** The variants, bare loop first. */
 export const profileVariants: readonly ProfileVariant[] = [
   { name: 'raw', adds: 'nothing: the bare loop', suspects: {} },
@@ -101,8 +147,33 @@ export const profileVariants: readonly ProfileVariant[] = [
   },
   {
     name: 'raw + standard program',
-    adds: "effectgraph's own composed program for these draws (sRGB into the canvas, no fragment depth, 1/d² falloff compiled in)",
+    adds: "effectgraph's own composed program for these draws (sRGB into the canvas, no fragment depth, 1/d² falloff compiled in, one call per light)",
     suspects: { standardProgram: composeStandardProgram(benchFeatures(true)) },
+  },
+  {
+    name: 'standard program − invariant',
+    adds: "effectgraph's program without `invariant gl_Position`",
+    suspects: { standardProgram: editedStandardProgram([withoutInvariant]) },
+  },
+  {
+    name: 'standard program − orthographic select',
+    adds: "effectgraph's program with the view direction normalize(-p), no select on uOrthographic",
+    suspects: { standardProgram: editedStandardProgram([withoutOrthographic]) },
+  },
+  {
+    name: 'standard program − emissive',
+    adds: "effectgraph's program without the emitted light's term",
+    suspects: { standardProgram: editedStandardProgram([withoutEmissive]) },
+  },
+  {
+    name: 'standard program, light loops',
+    adds: "effectgraph's program with its lights shaded in loops over the uniform arrays, as before the fifth pass",
+    suspects: { standardProgram: editedStandardProgram([...lightLoops]) },
+  },
+  {
+    name: 'standard program − three differences',
+    adds: "effectgraph's program without invariant, orthographic select and emissive",
+    suspects: { standardProgram: editedStandardProgram([withoutInvariant, withoutOrthographic, withoutEmissive]) },
   },
   {
     name: 'raw, canvas without stencil',

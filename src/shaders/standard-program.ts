@@ -1,4 +1,4 @@
-import { blinnPhongChunk } from './chunks/blinn-phong.js';
+import { blinnPhongChunk, shadeBlinnPhongChunk } from './chunks/blinn-phong.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
 import { shadowedLightsKey, type ShadowChunks, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
@@ -153,6 +153,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
         { name: 'fragment-depth', source: fragmentDepthChunk },
         ...(f.depthPeel ? [{ name: 'depth-peel', source: depthPeelChunk }] : []),
         { name: 'blinn-phong', source: blinnPhongChunk },
+        { name: 'shade-blinn-phong', source: shadeBlinnPhongChunk(f) },
         ...(f.lighting === 'gooch' || f.lighting === 'hatching'
           ? [{ name: 'npr-lighting', source: nprLightingChunk }]
           : []),

@@ -123,32 +123,51 @@ vec3 spotTerm(vec3 p, vec3 n, vec3 v, vec3 position, vec3 direction, vec3 radian
 // ng, the geometric normal, offsets the lookups; n (bumped, perhaps) shades.
 vec3 shadowedLights(vec3 p, vec3 n, vec3 ng, vec3 v, vec3 diffuse);
 #endif
-
-vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 ng, vec3 diffuse) {
-  vec3 v = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p);
-#ifdef SURFACE_MODEL
-  vec3 color = surfaceBaseTerm(n, v, diffuse);
-#else
-  vec3 color = uEmissive + uAmbient * diffuse;
-#endif
-#if NUM_DIRECTIONAL_LIGHTS > 0
-  for (int i = 0; i < NUM_DIRECTIONAL_LIGHTS; i++) {
-    color += directionalTerm(LIGHT_NORMAL(uDirectionalNormal[i], n), v, uDirectionalDirection[i], uDirectionalColor[i], diffuse);
-  }
-#endif
-#if NUM_POINT_LIGHTS > 0
-  for (int i = 0; i < NUM_POINT_LIGHTS; i++) {
-    color += pointTerm(p, LIGHT_NORMAL(uPointNormal[i], n), v, uPointPosition[i], uPointColor[i], uPointFalloff[i], diffuse);
-  }
-#endif
-#if NUM_SPOT_LIGHTS > 0
-  for (int i = 0; i < NUM_SPOT_LIGHTS; i++) {
-    color += spotTerm(p, LIGHT_NORMAL(uSpotNormal[i], n), v, uSpotPosition[i], uSpotDirection[i], uSpotColor[i], uSpotFalloff[i], uSpotCone[i], diffuse);
-  }
-#endif
-#ifdef SHADOWED_LIGHTS
-  color += shadowedLights(p, n, ng, v, diffuse);
-#endif
-  return color;
-}
 `;
+
+/** How many lights of each kind a program shades; part of its cache key. */
+export interface LightCounts {
+  readonly directionalLights: number;
+  readonly pointLights: number;
+  readonly spotLights: number;
+}
+
+/**
+ * `shadeBlinnPhong`, after the Blinn-Phong chunk: ambient and emitted light, then one
+ * call per light with constant indices. A loop over the light arrays, even of one light,
+ * made the bench scenes' frames 1.1–1.3× as long on SwiftShader (docs/benchmarks.md);
+ * the counts are in the program's key, so the calls are too.
+ */
+export function shadeBlinnPhongChunk(counts: LightCounts): string {
+  const calls = (count: number, call: (i: number) => string) =>
+    Array.from({ length: count }, (_, i) => `  color += ${call(i)};`);
+  return [
+    'vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 ng, vec3 diffuse) {',
+    '  vec3 v = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p);',
+    '#ifdef SURFACE_MODEL',
+    '  vec3 color = surfaceBaseTerm(n, v, diffuse);',
+    '#else',
+    '  vec3 color = uEmissive + uAmbient * diffuse;',
+    '#endif',
+    ...calls(
+      counts.directionalLights,
+      (i) =>
+        `directionalTerm(LIGHT_NORMAL(uDirectionalNormal[${i}], n), v, uDirectionalDirection[${i}], uDirectionalColor[${i}], diffuse)`,
+    ),
+    ...calls(
+      counts.pointLights,
+      (i) =>
+        `pointTerm(p, LIGHT_NORMAL(uPointNormal[${i}], n), v, uPointPosition[${i}], uPointColor[${i}], uPointFalloff[${i}], diffuse)`,
+    ),
+    ...calls(
+      counts.spotLights,
+      (i) =>
+        `spotTerm(p, LIGHT_NORMAL(uSpotNormal[${i}], n), v, uSpotPosition[${i}], uSpotDirection[${i}], uSpotColor[${i}], uSpotFalloff[${i}], uSpotCone[${i}], diffuse)`,
+    ),
+    '#ifdef SHADOWED_LIGHTS',
+    '  color += shadowedLights(p, n, ng, v, diffuse);',
+    '#endif',
+    '  return color;',
+    '}',
+  ].join('\n');
+}
