@@ -61,10 +61,16 @@ function editedStandardProgram(
 }
 
 const withoutInvariant = { stage: 'vertex', from: 'invariant gl_Position;', to: '' } as const;
-const withoutOrthographic = {
+// The select on a uniform the program had before the projection was compiled in.
+const orthographicSelect = {
   stage: 'fragment',
-  from: 'uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p)',
-  to: 'normalize(-p)',
+  from: 'vec3 v = toViewer(p);',
+  to: 'vec3 v = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p);',
+} as const;
+const orthographicUniform = {
+  stage: 'fragment',
+  from: 'vec3 shadeBlinnPhong(',
+  to: 'uniform bool uOrthographic;\nvec3 shadeBlinnPhong(',
 } as const;
 const withoutEmissive = {
   stage: 'fragment',
@@ -156,9 +162,9 @@ export const profileVariants: readonly ProfileVariant[] = [
     suspects: { standardProgram: editedStandardProgram([withoutInvariant]) },
   },
   {
-    name: 'standard program − orthographic select',
-    adds: "effectgraph's program with the view direction normalize(-p), no select on uOrthographic",
-    suspects: { standardProgram: editedStandardProgram([withoutOrthographic]) },
+    name: 'standard program, orthographic select',
+    adds: "effectgraph's program choosing the view direction by a uniform, as before the fifth pass",
+    suspects: { standardProgram: editedStandardProgram([orthographicUniform, orthographicSelect]) },
   },
   {
     name: 'standard program − emissive',
@@ -171,9 +177,14 @@ export const profileVariants: readonly ProfileVariant[] = [
     suspects: { standardProgram: editedStandardProgram([...lightLoops]) },
   },
   {
-    name: 'standard program − three differences',
-    adds: "effectgraph's program without invariant, orthographic select and emissive",
-    suspects: { standardProgram: editedStandardProgram([withoutInvariant, withoutOrthographic, withoutEmissive]) },
+    name: 'standard program, as before the fifth pass',
+    adds: "effectgraph's program with its light loops and the orthographic select",
+    suspects: { standardProgram: editedStandardProgram([...lightLoops, orthographicUniform, orthographicSelect]) },
+  },
+  {
+    name: 'standard program − invariant and emissive',
+    adds: "effectgraph's program without `invariant gl_Position` and the emitted light's term",
+    suspects: { standardProgram: editedStandardProgram([withoutInvariant, withoutEmissive]) },
   },
   {
     name: 'raw, canvas without stencil',

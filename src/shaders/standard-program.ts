@@ -89,11 +89,13 @@ export interface StandardFeatures {
    * range window and decay 2, so the falloff is 1/d² without per-light branches. Absent means false.
    */
   readonly inverseSquareFalloff?: boolean;
+  /** The view's projection is orthographic (the viewer looks along −Z everywhere). Absent means false: perspective. */
+  readonly orthographic?: boolean;
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.lightNormalMaps ? `:light-normals${f.lightNormalMaps}` : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.vertexColors ? ':vertex-colors' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}${deformKey(f.deform)}${f.inverseSquareFalloff ? ':inverse-square' : ''}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.lightNormalMaps ? `:light-normals${f.lightNormalMaps}` : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.vertexColors ? ':vertex-colors' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}${deformKey(f.deform)}${f.inverseSquareFalloff ? ':inverse-square' : ''}${f.orthographic ? ':orthographic' : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
@@ -137,6 +139,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     DEPTH_PEEL: f.depthPeel ?? false,
     SURFACE_MODEL: f.surfaceModel !== undefined,
     INVERSE_SQUARE_FALLOFF: f.inverseSquareFalloff ?? false,
+    ORTHOGRAPHIC_VIEWER: f.orthographic ?? false,
     ...f.surfaceModel?.defines,
     ...deformDefines(f.deform),
   };

@@ -6,8 +6,15 @@
  * at `range` when range > 0 (the convention of glTF's KHR_lights_punctual).
  */
 export const blinnPhongChunk = /* glsl */ `
-// An orthographic viewer looks along -Z everywhere; a perspective one from the origin.
-uniform bool uOrthographic;
+// The direction to the viewer: an orthographic one looks along -Z everywhere, a
+// perspective one from the origin. Compiled in, as a select on a uniform costs per fragment.
+vec3 toViewer(vec3 p) {
+#ifdef ORTHOGRAPHIC_VIEWER
+  return vec3(0.0, 0.0, 1.0);
+#else
+  return normalize(-p);
+#endif
+}
 uniform vec3 uAmbient;
 uniform vec3 uDiffuse;
 uniform vec3 uSpecular;
@@ -143,7 +150,7 @@ export function shadeBlinnPhongChunk(counts: LightCounts): string {
     Array.from({ length: count }, (_, i) => `  color += ${call(i)};`);
   return [
     'vec3 shadeBlinnPhong(vec3 p, vec3 n, vec3 ng, vec3 diffuse) {',
-    '  vec3 v = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p);',
+    '  vec3 v = toViewer(p);',
     '#ifdef SURFACE_MODEL',
     '  vec3 color = surfaceBaseTerm(n, v, diffuse);',
     '#else',

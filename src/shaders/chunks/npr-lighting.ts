@@ -24,7 +24,7 @@ vec3 goochTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 diffuse) {
 }
 
 vec3 shadeNpr(vec3 p, vec3 n, vec3 diffuse) {
-  vec3 v = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-p);
+  vec3 v = toViewer(p);
   // No ambient term: the cool tone is what the unlit side shows.
   vec3 color = uEmissive;
 #if NUM_DIRECTIONAL_LIGHTS > 0

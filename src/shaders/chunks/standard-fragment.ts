@@ -128,7 +128,7 @@ void main() {
   color *= shadowVisibility(vViewPosition, n);
 #endif
 #if defined(REFLECTION_CUBE)
-  vec3 toEye = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vViewPosition);
+  vec3 toEye = toViewer(vViewPosition);
   vec3 reflected = uViewToWorld * reflect(-toEye, shadingNormal);
   color = mix(color, texture(uEnvironmentMap, reflected).rgb * uReflectionTint, uReflectionBrightness);
 #elif defined(REFLECTION_SCREEN)
@@ -136,7 +136,7 @@ void main() {
   // The texture holds what the flat mirror reflects. A bumped ray is followed as far
   // behind the mirror as the eye is in front of it, mirrored back into the texture's
   // view and projected: exact for a flat normal map, an estimate of depth otherwise.
-  vec3 toEye = uOrthographic ? vec3(0.0, 0.0, 1.0) : normalize(-vViewPosition);
+  vec3 toEye = toViewer(vViewPosition);
   vec3 virtualPoint = vViewPosition + reflect(reflect(-toEye, shadingNormal), n) * length(vViewPosition);
   vec4 clip = uProjection * vec4(virtualPoint, 1.0);
   vec2 mirrorUv = clamp(clip.xy / clip.w * 0.5 + 0.5, 0.0, 1.0);

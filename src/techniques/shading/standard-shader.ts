@@ -64,7 +64,7 @@ function featureCode(
   code = code * 4 + reflectionCode[reflection];
   code = code * 4 + lightingCode[lighting];
   code = code * 4 + fragmentDepthCode[view.fragmentDepth];
-  return code * 2048 + flags;
+  return code * 4096 + flags;
 }
 
 /** Whether a light, if it falls off with distance at all, falls off as plain 1/d². */
@@ -218,7 +218,8 @@ export class StandardShader extends Shader {
               (options.peel ? 128 : 0) |
               (instances ? 256 : 0) |
               (geometry.colors ? 512 : 0) |
-              (inverseSquareFalloff ? 1024 : 0),
+              (inverseSquareFalloff ? 1024 : 0) |
+              (view.camera.orthographic ? 2048 : 0),
           )
         : -1;
     let program = code >= 0 ? this.byCode.get(code) : undefined;
@@ -251,6 +252,7 @@ export class StandardShader extends Shader {
         ...(surface ? { surfaceModel: surface.model } : {}),
         ...(deform ? { deform } : {}),
         ...(inverseSquareFalloff ? { inverseSquareFalloff } : {}),
+        ...(view.camera.orthographic ? { orthographic: true } : {}),
       };
       program = this.resources.programs.get(standardFeatureKey(features), () => {
         assertLightUniformsFit(this.resources.device, shape, lights.counts);
@@ -273,7 +275,6 @@ export class StandardShader extends Shader {
     }
     program.set(lights.values);
     program.setOne('uProjection', view.projection);
-    program.setOne('uOrthographic', view.camera.orthographic);
     program.setOne('uFragmentDepth', view.fragmentDepthCoefficients);
     program.setOne('uDiffuse', this.linear(material.diffuse));
     program.setOne('uSpecular', this.linear(material.specular));
