@@ -9,6 +9,30 @@
  * Points outside the map are lit: the frustum is fitted to the casters, so nothing
  * outside it can be in their shadow.
  */
+
+/** A GLSL float literal of `x`. */
+function glslFloat(x: number): string {
+  return Number.isInteger(x) ? x.toFixed(1) : String(x);
+}
+
+/**
+ * The filter grid's taps written out for every taps-per-side count the lookup takes
+ * (1–5), the preprocessor choosing one: a loop over the taps costs per fragment on
+ * software rasterisers, as the light loops did (docs/benchmarks.md). `tap` is one tap's
+ * statement at grid offset (x, y) from the centre, in taps.
+ */
+function unrolledTaps(tap: (x: string, y: string) => string): string {
+  const lines: string[] = [];
+  for (let n = 1; n <= 5; n++) {
+    lines.push(`#${n === 1 ? 'if' : 'elif'} SHADOW_TAPS_PER_SIDE == ${n}`);
+    const half = 0.5 * (n - 1);
+    for (let j = 0; j < n; j++)
+      for (let i = 0; i < n; i++) lines.push(`  ${tap(glslFloat(i - half), glslFloat(j - half))}`);
+  }
+  lines.push('#else', '#error SHADOW_TAPS_PER_SIDE must be 1 to 5', '#endif');
+  return lines.join('\n');
+}
+
 export const shadowLookupChunk = /* glsl */ `
 #if defined(SHADOW_MAP_2D) || defined(SHADOW_MAP_SOFT)
 uniform highp sampler2DShadow uShadowMap;
@@ -44,17 +68,11 @@ float shadowVisibility(vec3 p, vec3 n) {
   float texel = uShadowTexel * distanceToLight;
   vec3 q = p + n * (uShadowNormalOffset * texel);
   float lit = 0.0;
-  float half_ = 0.5 * float(SHADOW_TAPS_PER_SIDE - 1);
 #if defined(SHADOW_MAP_2D)
   vec4 s = uShadowMatrix * vec4(q, 1.0);
   vec3 c = s.xyz / s.w;
   if (s.w <= 0.0 || c.x < 0.0 || c.x > 1.0 || c.y < 0.0 || c.y > 1.0 || c.z > 1.0) return 1.0;
-  for (int j = 0; j < SHADOW_TAPS_PER_SIDE; j++) {
-    for (int i = 0; i < SHADOW_TAPS_PER_SIDE; i++) {
-      vec2 offset = (vec2(float(i), float(j)) - half_) / uShadowMapSize;
-      lit += texture(uShadowMap, vec3(c.xy + offset, c.z));
-    }
-  }
+${unrolledTaps((x, y) => `lit += texture(uShadowMap, vec3(c.xy + vec2(${x}, ${y}) / uShadowMapSize, c.z));`)}
 #elif defined(SHADOW_MAP_CUBE)
   vec3 d = uShadowViewToCube * (q - uShadowLightPosition);
   vec3 a = abs(d);
@@ -64,12 +82,7 @@ float shadowVisibility(vec3 p, vec3 n) {
   vec3 u = normalize(cross(d, abs(d.y) < 0.9 * length(d) ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
   vec3 v = cross(normalize(d), u);
   float step_ = 2.0 * major / uShadowMapSize;
-  for (int j = 0; j < SHADOW_TAPS_PER_SIDE; j++) {
-    for (int i = 0; i < SHADOW_TAPS_PER_SIDE; i++) {
-      vec2 o = (vec2(float(i), float(j)) - half_) * step_;
-      lit += texture(uShadowMap, vec4(d + u * o.x + v * o.y, reference));
-    }
-  }
+${unrolledTaps((x, y) => `lit += texture(uShadowMap, vec4(d + u * (${x} * step_) + v * (${y} * step_), reference));`)}
 #elif defined(SHADOW_MAP_SOFT)
   vec4 s = uShadowMatrix * vec4(q, 1.0);
   vec3 c = s.xyz / s.w;
