@@ -1,4 +1,4 @@
-import { blinnPhongChunk } from './chunks/blinn-phong.js';
+import { blinnPhongChunk, shadeBlinnPhongChunk } from './chunks/blinn-phong.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
 import { shadowedLightsKey, type ShadowChunks, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
@@ -91,11 +91,13 @@ export interface StandardFeatures {
    * range window and decay 2, so the falloff is 1/d² without per-light branches. Absent means false.
    */
   readonly inverseSquareFalloff?: boolean;
+  /** The view's projection is orthographic (the viewer looks along −Z everywhere). Absent means false: perspective. */
+  readonly orthographic?: boolean;
 }
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.lightNormalMaps ? `:light-normals${f.lightNormalMaps}` : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.vertexColors ? ':vertex-colors' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}${deformKey(f.deform)}${f.inverseSquareFalloff ? ':inverse-square' : ''}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.lightNormalMaps ? `:light-normals${f.lightNormalMaps}` : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.vertexColors ? ':vertex-colors' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}${deformKey(f.deform)}${f.inverseSquareFalloff ? ':inverse-square' : ''}${f.orthographic ? ':orthographic' : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
@@ -140,6 +142,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     DEPTH_PEEL: f.depthPeel ?? false,
     SURFACE_MODEL: f.surfaceModel !== undefined,
     INVERSE_SQUARE_FALLOFF: f.inverseSquareFalloff ?? false,
+    ORTHOGRAPHIC_VIEWER: f.orthographic ?? false,
     ...f.surfaceModel?.defines,
     ...deformDefines(f.deform),
   };
@@ -156,6 +159,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
         { name: 'fragment-depth', source: fragmentDepthChunk },
         ...(f.depthPeel ? [{ name: 'depth-peel', source: depthPeelChunk }] : []),
         { name: 'blinn-phong', source: blinnPhongChunk },
+        { name: 'shade-blinn-phong', source: shadeBlinnPhongChunk(f) },
         ...(f.lighting === 'gooch' || f.lighting === 'hatching'
           ? [{ name: 'npr-lighting', source: nprLightingChunk }]
           : []),
