@@ -496,3 +496,65 @@ describe('OrbitControls', () => {
     await page.close();
   });
 });
+
+describe('createBrowserDevice', () => {
+  test('a canvas without alpha shows a stencil mirror as one with alpha does (its reflection cannot be copied from such a canvas)', async () => {
+    const { page, errors } = await open(1);
+    const frames = await page.evaluate(() => {
+      const eg = window.effectgraph;
+      return [true, false].map((alpha) => {
+        const canvas = document.createElement('canvas');
+        canvas.width = 96;
+        canvas.height = 96;
+        document.body.append(canvas);
+        const device = eg.createBrowserDevice(canvas, { alpha, antialias: false });
+        const mirror = new eg.PlanarMirror({ brightness: 0.9, technique: 'stencil' });
+        const scene = new eg.Scene(
+          [
+            new eg.AmbientLight({ intensity: 0.2 }),
+            new eg.DirectionalLight({ direction: [-0.5, -1, -1] }),
+            new eg.Mirrored({ mirror }),
+            new eg.Group([
+              eg.Transform.translate(0.4, 0, 0.5),
+              new eg.Shape(eg.sphere({ radius: 0.4 }), { material: { diffuse: [0.9, 0.3, 0.1] } }),
+            ]),
+            new eg.Group([eg.Transform.translate(0, 0, -1), mirror, new eg.Shape(eg.plane({ width: 4, height: 4 }))]),
+          ],
+          { background: [0.3, 0.3, 0.35, 1] },
+        );
+        const camera = new eg.PerspectiveCamera({ fovY: 0.9, near: 0.1, far: 20, position: [-1.2, 0.3, 3], target: [0, 0, 0] });
+        const renderer = new eg.Renderer(device);
+        renderer.render(scene, camera);
+        const pixels = Array.from(device.readPixels());
+        const frame =
+          renderer
+            .explain()
+            .split('\n')
+            .find((line) => line.includes('frame:')) ?? '';
+        const glError = device.gl.getError();
+        renderer.dispose();
+        return { pixels, frame, glError };
+      });
+    });
+    const [withAlpha, withoutAlpha] = frames as [
+      { pixels: number[]; frame: string; glError: number },
+      { pixels: number[]; frame: string; glError: number },
+    ];
+    console.log(`alpha: ${withAlpha.frame.trim()}\nno alpha: ${withoutAlpha.frame.trim()}`);
+    let worst = 0;
+    let off = 0;
+    for (let i = 0; i < withAlpha.pixels.length; i += 4)
+      for (let c = 0; c < 3; c++) {
+        const d = Math.abs(withAlpha.pixels[i + c]! - withoutAlpha.pixels[i + c]!);
+        worst = Math.max(worst, d);
+        if (d > 2) off++;
+      }
+    console.log(`canvas without alpha against with alpha: worst ${worst}/255, ${off} channel values over 2/255`);
+    assert.equal(withoutAlpha.glError, 0, 'no GL error on the canvas without alpha');
+    assert.match(withAlpha.frame, /draws into the canvas directly/);
+    assert.match(withoutAlpha.frame, /a canvas without alpha does not allow/);
+    assert.ok(worst <= 2, `the canvas without alpha shows the same image (worst ${worst}/255)`);
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
+});

@@ -29,6 +29,8 @@ export interface FrameNeeds {
   readonly copiesColor: boolean;
   /** Whether the canvas is multisampled. */
   readonly canvasMultisampled: boolean;
+  /** Whether the canvas has an alpha channel (true when drawing into a target of the application's). */
+  readonly canvasAlpha: boolean;
   /** Whether float targets blend (EXT_float_blend). */
   readonly floatBlend: boolean;
   /** The frame target's depth format, for the note. */
@@ -61,6 +63,9 @@ function frameTargetNeeds(needs: FrameNeeds): string[] {
   if (needs.copiesDepth) reasons.push("depth peeling or alternatives copy the frame's depth");
   if (needs.copiesColor && needs.canvasMultisampled)
     reasons.push('stencil mirrors copy their reflection from the canvas, which a multisampled canvas does not allow');
+  // WebGL copies a buffer without alpha into no RGBA texture (INVALID_OPERATION, a black copy).
+  if (needs.copiesColor && !needs.canvasAlpha)
+    reasons.push('stencil mirrors copy their reflection from the canvas, which a canvas without alpha does not allow');
   if (needs.blends)
     reasons.push('passes blend colour over colour (glass, mirror surfaces, halos, strokes) in linear light');
   if (needs.ownDepthConvention) reasons.push('CSG needs its own depth convention in a target of its format');

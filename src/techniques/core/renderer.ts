@@ -74,7 +74,7 @@ export class CoreRenderer {
   private conventional: { epoch: number; value: DepthConvention } | undefined;
   /** Formats the last frame's explanation when asked: most frames are never explained. */
   private lastExplanation: () => string = () => 'no frame rendered yet';
-  private multisampled: { epoch: number; value: boolean } | undefined;
+  private canvasFacts: { epoch: number; multisampled: boolean; alpha: boolean } | undefined;
   /** Figures of the last frame. */
   readonly stats: RenderStats = emptyStats();
   private readonly cullingIndex = new CullingIndex();
@@ -203,7 +203,8 @@ export class CoreRenderer {
       blends: declared.modules.some((m) => m.blends),
       copiesDepth: declared.modules.some((m) => m.copiesDepth),
       copiesColor: declared.modules.some((m) => m.copiesColor === true),
-      canvasMultisampled: !options.target && this.canvasMultisampled(),
+      canvasMultisampled: !options.target && this.canvas().multisampled,
+      canvasAlpha: options.target !== undefined || this.canvas().alpha,
       floatBlend: device.capabilities.floatBlend,
       depthFormat: convention.depthFormat,
       ownDepthConvention: declared.modules.some((m) => m.depthConvention !== undefined),
@@ -282,14 +283,18 @@ export class CoreRenderer {
     this.traversals.clear();
   }
 
-  // A context's canvas keeps its sample count; asking GL every frame would stall a browser.
-  private canvasMultisampled(): boolean {
-    if (this.multisampled?.epoch !== this.device.epoch) {
+  // A context's canvas keeps its sample count and alpha; asking GL every frame would stall a browser.
+  private canvas(): { readonly multisampled: boolean; readonly alpha: boolean } {
+    if (this.canvasFacts?.epoch !== this.device.epoch) {
       const { gl } = this.device;
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-      this.multisampled = { epoch: this.device.epoch, value: Number(gl.getParameter(gl.SAMPLES)) > 0 };
+      this.canvasFacts = {
+        epoch: this.device.epoch,
+        multisampled: Number(gl.getParameter(gl.SAMPLES)) > 0,
+        alpha: Number(gl.getParameter(gl.ALPHA_BITS)) > 0,
+      };
     }
-    return this.multisampled.value;
+    return this.canvasFacts;
   }
 
   /** The conventional depth convention, for frames whose modules need it. */
