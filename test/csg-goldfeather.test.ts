@@ -2,7 +2,8 @@ import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 import { renderCSG } from '../src/csg/render-csg.js';
 import { checkProduct, rig } from './csg-check.js';
-import { basicScene, gpuPrimitives, views, widgetScene } from './csg-fixtures.js';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { basicScene, concaveScene, gpuPrimitives, views, widgetScene } from './csg-fixtures.js';
 import { compileProgram, depthEncodingShaders } from './csg-harness.js';
 
 const size = 160;
@@ -188,4 +189,32 @@ describe('renderCSG leaves the context as it found it', () => {
       gl.activeTexture(gl.TEXTURE0);
     });
   }
+});
+
+describe('renderCSG keeps its offscreen targets bounded', () => {
+  test('layered Goldfeather through growing viewports: the side targets are resized, not leaked', () => {
+    const own = createHeadlessDevice(64, 64);
+    const counts: { size: number; framebuffers: number; textures: number }[] = [];
+    try {
+      for (const size of [64, 96, 128, 160, 192]) {
+        own.resize(size, size);
+        const primitives = gpuPrimitives(own, concaveScene(), views.overview());
+        for (let frame = 0; frame < 2; frame++)
+          renderCSG(own, primitives, { algorithm: 'goldfeather', goldfeatherVariant: 'layered' });
+        counts.push({
+          size,
+          framebuffers: own.resources.count('framebuffer'),
+          textures: own.resources.count('texture'),
+        });
+      }
+    } finally {
+      own.dispose();
+    }
+    console.log(counts.map((c) => `${c.size}²: ${c.framebuffers} framebuffers, ${c.textures} textures`).join('\n'));
+    const first = counts[0]!;
+    for (const c of counts) {
+      assert.equal(c.framebuffers, first.framebuffers, `framebuffers at ${c.size}²`);
+      assert.equal(c.textures, first.textures, `textures at ${c.size}²`);
+    }
+  });
 });

@@ -108,7 +108,9 @@ export class CSGFrame {
         depth: { format: 'depth24-stencil8', sampled: true },
         label: 'csg offscreen',
       });
-      ws = { target };
+      // The side targets stay: each is resized (its old one disposed) when next asked for.
+      if (ws) ws.target = target;
+      else ws = { target };
       workspaces.set(owner, ws);
     }
     this.target = ws.target;
