@@ -275,6 +275,11 @@ test('bad skeletons and clips are refused naming the clip, the channel and the n
       (f) => (((f.skeletons as JsonObject).bar as JsonObject).joints = ['j0', 'j1']),
       /^scene\.skeletons\.bar\.parents: has 8 entries; expected one per joint \(2\)$/,
     ],
+    [
+      'a misspelt key in a skeleton no shape names',
+      (f) => ((f.skeletons as JsonObject).spare = { jionts: [] }),
+      /^scene\.skeletons\.spare\.jionts: unknown key; expected one of joints, parents, inverseBindMatrices$/,
+    ],
   ];
   for (const [what, edit, message] of cases) {
     const file = sceneFile() as JsonObject & { animations: JsonObject[] };

@@ -423,6 +423,9 @@ class SceneLoader {
         shape.skeleton = skeleton;
       });
     }
+    // A skeleton no shape names is checked all the same, so that its typos do not pass silently.
+    for (const name of Object.keys(given))
+      if (!skeletons.has(name)) this.#skeleton(name, given[name], `${path}.${name}`);
   }
 
   #skeleton(name: string, json: unknown, path: string): Skeleton {
