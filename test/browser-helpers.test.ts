@@ -522,7 +522,13 @@ describe('createBrowserDevice', () => {
           ],
           { background: [0.3, 0.3, 0.35, 1] },
         );
-        const camera = new eg.PerspectiveCamera({ fovY: 0.9, near: 0.1, far: 20, position: [-1.2, 0.3, 3], target: [0, 0, 0] });
+        const camera = new eg.PerspectiveCamera({
+          fovY: 0.9,
+          near: 0.1,
+          far: 20,
+          position: [-1.2, 0.3, 3],
+          target: [0, 0, 0],
+        });
         const renderer = new eg.Renderer(device);
         renderer.render(scene, camera);
         const pixels = Array.from(device.readPixels());
