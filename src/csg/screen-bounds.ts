@@ -1,3 +1,4 @@
+import { projectBox } from '../gl/scissor-box.js';
 import type { Primitive } from './primitive.js';
 
 /** A pixel rectangle `[x, y, width, height]` relative to the CSG viewport. */
@@ -15,45 +16,8 @@ export interface ScreenBounds {
 
 /** Projects the eight box corners; a corner at or behind the eye makes the footprint the whole viewport. */
 export function screenBounds(p: Primitive, width: number, height: number): ScreenBounds {
-  const m = p.transform;
-  const { min, max } = p.bounds;
-  let x0 = Infinity,
-    y0 = Infinity,
-    x1 = -Infinity,
-    y1 = -Infinity,
-    z0 = Infinity,
-    z1 = -Infinity;
-  let behindEye = false;
-  for (let c = 0; c < 8; c++) {
-    const x = c & 1 ? max[0] : min[0];
-    const y = c & 2 ? max[1] : min[1];
-    const z = c & 4 ? max[2] : min[2];
-    const cw = m[3]! * x + m[7]! * y + m[11]! * z + m[15]!;
-    if (cw <= 1e-9) {
-      behindEye = true;
-      continue;
-    }
-    const nx = (m[0]! * x + m[4]! * y + m[8]! * z + m[12]!) / cw;
-    const ny = (m[1]! * x + m[5]! * y + m[9]! * z + m[13]!) / cw;
-    const nz = (m[2]! * x + m[6]! * y + m[10]! * z + m[14]!) / cw;
-    x0 = Math.min(x0, nx);
-    x1 = Math.max(x1, nx);
-    y0 = Math.min(y0, ny);
-    y1 = Math.max(y1, ny);
-    z0 = Math.min(z0, nz);
-    z1 = Math.max(z1, nz);
-  }
-  if (behindEye) return { rect: [0, 0, width, height], crossesNear: true, crossesFar: z1 > 1 };
-  // One pixel of margin: rasterisation covers pixel centres the rounded box might miss.
-  const px0 = Math.max(0, Math.floor((x0 * 0.5 + 0.5) * width) - 1);
-  const py0 = Math.max(0, Math.floor((y0 * 0.5 + 0.5) * height) - 1);
-  const px1 = Math.min(width, Math.ceil((x1 * 0.5 + 0.5) * width) + 1);
-  const py1 = Math.min(height, Math.ceil((y1 * 0.5 + 0.5) * height) + 1);
-  return {
-    rect: [px0, py0, Math.max(0, px1 - px0), Math.max(0, py1 - py0)],
-    crossesNear: z0 < -1,
-    crossesFar: z1 > 1,
-  };
+  const { rect, behindEye, depthRange } = projectBox(p.bounds.min, p.bounds.max, p.transform, width, height);
+  return { rect, crossesNear: behindEye || depthRange[0] < -1, crossesFar: depthRange[1] > 1 };
 }
 
 /** The common area of rectangles (where an intersection can be visible at all). */

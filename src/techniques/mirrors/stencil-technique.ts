@@ -15,9 +15,10 @@
  * are copied into a texture and the surface's shader decodes and mixes them, as a
  * texture mirror's does: the frame needs no target of its own and no copy to the canvas.
  */
-import { mat4, vec3, vec4, type ReadonlyMat4 } from 'gl-matrix';
+import { mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { RenderStateChange } from '../../gl/render-state.js';
+import { projectBox } from '../../gl/scissor-box.js';
 import type { Color4 } from '../../scene/color.js';
 import type { Light } from '../../scene/light.js';
 import type { Mirrored, PlanarMirror } from '../../scene/mirror.js';
@@ -26,9 +27,8 @@ import type { Bumpmap } from '../../scene/surface-shading.js';
 import { composeRegionClearProgram, regionClearProgramKey } from '../../shaders/region-clear-program.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices } from '../core/frame-services.js';
-import { premultipliedColor, type PassView } from '../core/pass-view.js';
+import { premultipliedColor } from '../core/pass-view.js';
 import { transformBounds } from '../core/inspection.js';
-import type { Bounds } from '../../scene/mesh.js';
 import { reflectionCulling } from './culling.js';
 import { facesEye, isPlacedAt, mirrorPlane, reflectedView } from './reflected-view.js';
 import { color, depth, stencil, texture, type PassResource } from '../core/pass-declaration.js';
@@ -130,7 +130,8 @@ export class StencilMirrorTechnique extends Technique {
         return;
       }
       // The region lies within the mirror's screen rectangle: outside it the passes need not even rasterise.
-      const box = screenRectangle(bounds, view);
+      const clipFromWorld = mat4.multiply(mat4.create(), view.projection as unknown as mat4, view.view);
+      const box = projectBox(bounds.min, bounds.max, clipFromWorld, view.width, view.height).rect;
       this.passes.set(`mirror:${name}`, { mirror, id, role: 'reflection', box });
       const reflection = texture(`reflection:${name}`);
       this.services.mirrorViews.push({
@@ -391,39 +392,4 @@ export class StencilMirrorTechnique extends Technique {
   private isInstance(mirror: MirrorInstance, shape: Shape, engine: Engine): boolean {
     return isPlacedAt(mirror, shape, engine.worldMatrix);
   }
-}
-
-/**
- * The pixels `[x, y, width, height]` of `view` that world `bounds` may cover: the
- * projected corners' rectangle, one pixel wider for rounding; the whole view when a
- * corner lies behind the eye.
- */
-function screenRectangle(bounds: Bounds, view: PassView): [number, number, number, number] {
-  const clipFromWorld = mat4.multiply(mat4.create(), view.projection as unknown as mat4, view.view);
-  let x0 = Number.POSITIVE_INFINITY;
-  let y0 = Number.POSITIVE_INFINITY;
-  let x1 = Number.NEGATIVE_INFINITY;
-  let y1 = Number.NEGATIVE_INFINITY;
-  const corner = vec4.create();
-  for (let i = 0; i < 8; i++) {
-    vec4.set(
-      corner,
-      i & 1 ? bounds.max[0] : bounds.min[0],
-      i & 2 ? bounds.max[1] : bounds.min[1],
-      i & 4 ? bounds.max[2] : bounds.min[2],
-      1,
-    );
-    vec4.transformMat4(corner, corner, clipFromWorld);
-    if (!(corner[3] > 1e-9)) return [0, 0, view.width, view.height];
-    const x = (corner[0] / corner[3] + 1) * 0.5 * view.width;
-    const y = (corner[1] / corner[3] + 1) * 0.5 * view.height;
-    x0 = Math.min(x0, x);
-    y0 = Math.min(y0, y);
-    x1 = Math.max(x1, x);
-    y1 = Math.max(y1, y);
-  }
-  const clamp = (v: number, max: number) => Math.max(0, Math.min(max, v));
-  const left = clamp(Math.floor(x0) - 1, view.width);
-  const bottom = clamp(Math.floor(y0) - 1, view.height);
-  return [left, bottom, clamp(Math.ceil(x1) + 1, view.width) - left, clamp(Math.ceil(y1) + 1, view.height) - bottom];
 }
