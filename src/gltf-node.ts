@@ -33,5 +33,9 @@ function decodeNodeImage(bytes: Uint8Array, mimeType: string, subject: string): 
  * formats need `options.decodeImage`.
  */
 export function loadGLTF(source: GLTFSource, options: GLTFImportOptions = {}): Promise<GLTFImport> {
-  return importGLTF(source, { ...options, decodeImage: options.decodeImage ?? decodeNodeImage });
+  return importGLTF(source, {
+    ...options,
+    decodeImage: options.decodeImage ?? decodeNodeImage,
+    decodes: options.decodeImage ? 'any' : ['image/png', 'image/jpeg'],
+  });
 }

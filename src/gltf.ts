@@ -20,6 +20,9 @@ export {
   type GLTFSource,
 } from './scene/gltf-import.js';
 
+/** What browsers' `createImageBitmap` decodes of glTF's image formats (WebP and AVIF in every current engine). */
+const BROWSER_IMAGE_FORMATS = ['image/png', 'image/jpeg', 'image/webp', 'image/avif'];
+
 /**
  * Imports a glTF 2.0 file — GLB bytes, .gltf bytes or text, or the parsed JSON (with
  * `options.resources` for the files it refers to) — as effectgraph nodes:
@@ -32,5 +35,9 @@ export {
  * Rejects with a `GLTFImportError` that names the node, mesh, buffer or extension at fault.
  */
 export function loadGLTF(source: GLTFSource, options: GLTFImportOptions = {}): Promise<GLTFImport> {
-  return importGLTF(source, { ...options, decodeImage: options.decodeImage ?? decodeImageInBrowser });
+  return importGLTF(source, {
+    ...options,
+    decodeImage: options.decodeImage ?? decodeImageInBrowser,
+    decodes: options.decodeImage ? 'any' : BROWSER_IMAGE_FORMATS,
+  });
 }

@@ -5,8 +5,8 @@
  * from the page without it; the pixels the shadow darkens lie where the bounds' shadow
  * falls and are darker than the same floor unshadowed; the mirror shows the model below
  * the floor. A user's file picked in the file input replaces the model (its texture
- * decoded by the browser, byte for byte), and a corrupt one is refused on the page with
- * the importer's message. Figures are printed.
+ * decoded by the browser byte for byte, from a PNG and from a WebP-only file), and a
+ * corrupt one is refused on the page with the importer's message. Figures are printed.
  */
 import assert from 'node:assert/strict';
 import { patient } from './helpers/patience.js';
@@ -14,6 +14,7 @@ import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { Document, WebIO } from '@gltf-transform/core';
+import { EXTTextureWebP } from '@gltf-transform/extensions';
 import { mat4, vec4 } from 'gl-matrix';
 import { PNG } from 'pngjs';
 import { useGallerySession } from './helpers/gallery-session.js';
@@ -216,7 +217,8 @@ describe('the glTF page in Chromium', () => {
     const doc = new Document();
     const buffer = doc.createBuffer();
     const image = new PNG({ width: 2, height: 2 });
-    image.data.set([255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255]);
+    const tilePattern = [255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255];
+    image.data.set(tilePattern);
     const prim = doc
       .createPrimitive()
       .setAttribute(
@@ -258,20 +260,22 @@ describe('the glTF page in Chromium', () => {
     const input = (await page.$('input#file'))! as import('puppeteer-core').ElementHandle<HTMLInputElement>;
     await input.uploadFile(userFile);
     await page.waitForFunction('window.effectgraphGltfDemo.loads >= 2', { timeout: patient(30_000) });
-    const picked = await page.evaluate(() => {
-      // The texture's pixels as the page's scene holds them, found by walking the graph.
-      type Walked = { children?: Walked[]; attributes?: { source?: { width: number; data?: ArrayLike<number> } }[] };
-      // A stack, not a named recursive function: tsx would wrap that in a helper the page lacks.
-      const pending: Walked[] = [window.effectgraphDemo!.scene as unknown as Walked];
-      let texels: number[] | undefined;
-      while (pending.length > 0 && !texels) {
-        const node = pending.shift()!;
-        const texture = node.attributes?.find((a) => a.source?.data);
-        if (texture) texels = Array.from(texture.source!.data!);
-        pending.push(...(node.children ?? []));
-      }
-      return { model: window.effectgraphGltfDemo!.model, texels };
-    });
+    const pickedModel = () =>
+      page.evaluate(() => {
+        // The texture's pixels as the page's scene holds them, found by walking the graph.
+        type Walked = { children?: Walked[]; attributes?: { source?: { width: number; data?: ArrayLike<number> } }[] };
+        // A stack, not a named recursive function: tsx would wrap that in a helper the page lacks.
+        const pending: Walked[] = [window.effectgraphDemo!.scene as unknown as Walked];
+        let texels: number[] | undefined;
+        while (pending.length > 0 && !texels) {
+          const node = pending.shift()!;
+          const texture = node.attributes?.find((a) => a.source?.data);
+          if (texture) texels = Array.from(texture.source!.data!);
+          pending.push(...(node.children ?? []));
+        }
+        return { model: window.effectgraphGltfDemo!.model, texels };
+      });
+    const picked = await pickedModel();
     console.log(
       `picked file: ${picked.model?.name}, ${picked.model?.shapes} shape, ${picked.model?.triangles} triangles; texture bytes as decoded in the browser: ${picked.texels?.join(',')}`,
     );
@@ -279,8 +283,31 @@ describe('the glTF page in Chromium', () => {
     assert.equal(picked.model?.triangles, 2);
     // Bottom row first (effectgraph's v = 0), exactly the PNG's bytes: no flip, premultiplication or colour conversion.
     assert.deepEqual(picked.texels, [0, 0, 255, 255, 255, 255, 255, 255, 255, 0, 0, 255, 0, 255, 0, 255]);
-    await input.uploadFile(corruptFile);
+    // The same tile with its texture only as WebP (EXT_texture_webp, required), encoded
+    // losslessly by this browser and decoded by it: the same bytes.
+    const webp = await page.evaluate(async (rgba: number[]) => {
+      const canvas = new OffscreenCanvas(2, 2);
+      canvas.getContext('2d')!.putImageData(new ImageData(new Uint8ClampedArray(rgba), 2, 2), 0, 0);
+      const blob = await canvas.convertToBlob({ type: 'image/webp', quality: 1 });
+      return { type: blob.type, bytes: Array.from(new Uint8Array(await blob.arrayBuffer())) };
+    }, tilePattern);
+    assert.equal(webp.type, 'image/webp', 'this browser encodes WebP');
+    doc.getRoot().listTextures()[0]!.setImage(new Uint8Array(webp.bytes)).setMimeType('image/webp');
+    doc.createExtension(EXTTextureWebP).setRequired(true);
+    const webpFile = join(dir, 'tile-webp.glb');
+    writeFileSync(webpFile, await new WebIO().registerExtensions([EXTTextureWebP]).writeBinary(doc));
+    await input.uploadFile(webpFile);
     await page.waitForFunction('window.effectgraphGltfDemo.loads >= 3', { timeout: patient(30_000) });
+    const pickedWebp = await pickedModel();
+    console.log(`picked WebP file: ${pickedWebp.model?.name}; texture bytes: ${pickedWebp.texels?.join(',')}`);
+    assert.equal(
+      pickedWebp.model?.name,
+      'tile-webp.glb',
+      `refused: ${await page.evaluate(() => window.effectgraphGltfDemo!.error)}`,
+    );
+    assert.deepEqual(pickedWebp.texels, picked.texels);
+    await input.uploadFile(corruptFile);
+    await page.waitForFunction('window.effectgraphGltfDemo.loads >= 4', { timeout: patient(30_000) });
     const refused = await page.evaluate(() => ({
       error: window.effectgraphGltfDemo!.error,
       shown: document.getElementById('model-error')!.textContent,
@@ -292,7 +319,7 @@ describe('the glTF page in Chromium', () => {
       /^GLTFImportError: GLB header: declares \d+ bytes, the file has 40: it is truncated/,
     );
     assert.match(refused.shown ?? '', /^corrupt\.glb was refused/);
-    assert.equal(refused.model, 'tile.glb', 'a refused file leaves the model shown');
+    assert.equal(refused.model, 'tile-webp.glb', 'a refused file leaves the model shown');
     await afterFrames();
     assert.deepEqual(problems, []);
     await page.close();

@@ -7,6 +7,7 @@
  */
 import type { JSONDocument } from '@gltf-transform/core';
 import { GLTFImportError } from './gltf-errors.js';
+import { type DecodableFormats, pickTextureImages } from './gltf-image-formats.js';
 import { checkStructure, isObject, type Json, subjectOf } from './gltf-structure.js';
 
 /** What `loadGLTF` reads: GLB or .gltf bytes, .gltf JSON text, or the parsed JSON. */
@@ -18,6 +19,8 @@ export const COMPRESSION_EXTENSIONS: readonly string[] = ['KHR_draco_mesh_compre
 /** Extensions the importer honours; a file that requires another is refused. */
 export const SUPPORTED_GLTF_EXTENSIONS: readonly string[] = [
   'EXT_meshopt_compression',
+  'EXT_texture_avif',
+  'EXT_texture_webp',
   'KHR_draco_mesh_compression',
   'KHR_lights_punctual',
   'KHR_materials_emissive_strength',
@@ -168,7 +171,12 @@ function toJSONDocument(source: GLTFSource, resources: Readonly<Record<string, U
  * culprit: the version, required extensions, missing or short buffers and images,
  * buffer views past their buffer.
  */
-function checkDocument(doc: JSONDocument, warn: (message: string) => void, budget: ImportBudget): void {
+function checkDocument(
+  doc: JSONDocument,
+  warn: (message: string) => void,
+  budget: ImportBudget,
+  formats: DecodableFormats,
+): void {
   const json = doc.json as unknown as Json;
   const asset = json.asset;
   const version = isObject(asset) ? asset.version : undefined;
@@ -176,6 +184,7 @@ function checkDocument(doc: JSONDocument, warn: (message: string) => void, budge
     throw new GLTFImportError('asset.version', 'is missing; this is not a glTF 2.0 file');
   if (!version.startsWith('2.')) throw new GLTFImportError('asset.version', `is "${version}"; only glTF 2.x is read`);
   checkStructure(json);
+  pickTextureImages(json, formats);
   const required = Array.isArray(json.extensionsRequired) ? json.extensionsRequired.map(String) : [];
   for (const extension of required) {
     if (extension === 'KHR_texture_basisu')
@@ -389,8 +398,9 @@ export function readGLTFFile(
   resources: Readonly<Record<string, Uint8Array>>,
   warn: (message: string) => void,
   budget: ImportBudget,
+  formats: DecodableFormats,
 ): JSONDocument {
   const doc = toJSONDocument(source, resources);
-  checkDocument(doc, warn, budget);
+  checkDocument(doc, warn, budget, formats);
   return doc;
 }

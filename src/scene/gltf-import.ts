@@ -22,6 +22,7 @@ import type { AnimationClip } from './animation-clip.js';
 import { SceneError } from './errors.js';
 import { importAnimations } from './gltf-animations.js';
 import type { GLTFDecoders } from './gltf-compression.js';
+import type { DecodableFormats } from './gltf-image-formats.js';
 import { makeLight, placeCamera, readLightDefinitions, type GLTFCamera } from './gltf-cameras-lights.js';
 import { GLTFImportError } from './gltf-errors.js';
 import {
@@ -58,7 +59,11 @@ export interface GLTFImportOptions {
    * in the file: `{ 'scene.bin': bytes }`. GLB files and data: URIs need none.
    */
   resources?: Readonly<Record<string, Uint8Array>>;
-  /** Decodes an image to RGBA8 pixels; the entry point gives a default for the platform. */
+  /**
+   * Decodes an image to RGBA8 pixels; the entry point gives a default for the platform.
+   * A decoder given here is also handed the WebP and AVIF images of EXT_texture_webp and
+   * EXT_texture_avif textures in place of their fallbacks.
+   */
   decodeImage?: GLTFImageDecoder;
   /**
    * Largest image side accepted, checked from the image's header before it is decoded;
@@ -126,11 +131,12 @@ const DEFAULT_MAX_BYTES = 2 ** 30;
  * Imports a glTF 2.0 file (GLB, or .gltf JSON with its resources) as effectgraph
  * nodes. Asynchronous because images are decoded asynchronously in the browser.
  * Throws `GLTFImportError` naming the node, mesh, buffer or extension at fault; the
- * `decodeImage` option is required here (the `effectgraph/gltf` entry supplies one).
+ * `decodeImage` option is required here (the `effectgraph/gltf` entry supplies one), and
+ * `decodes` lists the image formats it reads.
  */
 export async function importGLTF(
   source: GLTFSource,
-  options: GLTFImportOptions & { decodeImage: GLTFImageDecoder },
+  options: GLTFImportOptions & { decodeImage: GLTFImageDecoder; decodes: DecodableFormats },
 ): Promise<GLTFImport> {
   const warnings: string[] = [];
   const warn = (message: string) => warnings.push(message);
@@ -138,7 +144,7 @@ export async function importGLTF(
   if (typeof maxBytes !== 'number' || !(maxBytes >= 0))
     throw new GLTFImportError('options.maxBytes', `expected a number of bytes ≥ 0, got ${String(maxBytes)}`);
   const budget = new ImportBudget(maxBytes);
-  const jsonDoc = readGLTFFile(source, options.resources ?? {}, warn, budget);
+  const jsonDoc = readGLTFFile(source, options.resources ?? {}, warn, budget, options.decodes);
   const json = jsonDoc.json as unknown as Json;
   const extensionsUsed = Array.isArray(json.extensionsUsed) ? json.extensionsUsed.map(String) : [];
   // Imported only for a compressed file: the readers and decoders stay out of other imports.

@@ -244,36 +244,6 @@ export function checkStructure(json: Json): void {
   if (lights !== undefined)
     check(lights, { fields: { lights: { listOf: LIGHTS, required: ['type'] } } }, 'KHR_lights_punctual');
   checkTrees(json);
-  checkTextureSources(json);
-}
-
-/**
- * A texture may leave out `source` when an extension gives its image (EXT_texture_webp,
- * KHR_texture_basisu); none is read here, so a material that uses such a texture is
- * refused by name, and an unused one is harmless.
- */
-function checkTextureSources(json: Json): void {
-  const textures = (Array.isArray(json.textures) ? json.textures : []) as Json[];
-  const materials = (Array.isArray(json.materials) ? json.materials : []) as Json[];
-  materials.forEach((material, m) => {
-    const pbr = isObject(material.pbrMetallicRoughness) ? material.pbrMetallicRoughness : {};
-    const slots: [string, unknown][] = [
-      ['pbrMetallicRoughness.baseColorTexture', pbr.baseColorTexture],
-      ['pbrMetallicRoughness.metallicRoughnessTexture', pbr.metallicRoughnessTexture],
-      ['normalTexture', material.normalTexture],
-      ['occlusionTexture', material.occlusionTexture],
-      ['emissiveTexture', material.emissiveTexture],
-    ];
-    for (const [slot, info] of slots) {
-      if (!isObject(info)) continue;
-      const index = info.index as number;
-      if (textures[index]?.source === undefined)
-        throw new GLTFImportError(
-          `${subjectOf('materials', m, material.name)}.${slot}`,
-          `uses textures[${index}], which has no source image; images given only by an extension (EXT_texture_webp, KHR_texture_basisu) are not read`,
-        );
-    }
-  });
 }
 
 /** glTF's nodes form disjoint trees: no node is the child of two parents or its own ancestor. */
