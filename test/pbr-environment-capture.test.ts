@@ -566,4 +566,94 @@ describe('EnvironmentLight captured from the scene', () => {
     );
     assert.throws(() => new EnvironmentLight({ capture: { position: [0, Number.NaN, 0] } }), /capture\.position/);
   });
+
+  test('the capture point is in the frame where the light stands: it follows a Transform, and moves with it', () => {
+    const { walls } = room(WALLS);
+    const ball = () =>
+      new Shape(sphere({ radius: 0.5, widthSegments: 96, heightSegments: 48 }), {
+        name: 'ball',
+        material: { diffuse: [1, 1, 1] },
+      });
+    const at = (offset: V3, light: EnvironmentLight, lightFirst: boolean): Scene => {
+      const placed = Transform.translate(...offset);
+      return new Scene([
+        walls,
+        new Group(
+          lightFirst
+            ? [light, placed, new PBRShading({ metallic: 1, roughness: 0 }), ball()]
+            : [placed, light, new PBRShading({ metallic: 1, roughness: 0 }), ball()],
+        ),
+      ]);
+    };
+    const capture = (position: V3) => new EnvironmentLight({ name: 'room capture', capture: { position } });
+    const frame = (s: Scene) => {
+      renderer.render(s, camera);
+      return device.readPixels();
+    };
+    const differing = (a: Uint8Array, b: Uint8Array) => {
+      let n = 0;
+      for (let p = 0; p < size * size; p++) if ([0, 1, 2].some((c) => a[4 * p + c] !== b[4 * p + c])) n++;
+      return n;
+    };
+    const offset: V3 = [0.3, 0.15, -0.4];
+    // Under the Transform, [0, 0, 0] is the ball's centre; before it, the world's origin.
+    const followed = frame(at(offset, capture([0, 0, 0]), false));
+    const reference = frame(at(offset, capture(offset), true));
+    const fromOrigin = frame(at(offset, capture([0, 0, 0]), true));
+    writePng(join(outputDir, 'pbr-capture-follows-transform.png'), { width: size, height: size, data: followed });
+    const off = differing(followed, reference);
+    const unfollowed = differing(fromOrigin, reference);
+    console.log(
+      `# capture under a Transform: ${off} px differ from the capture placed at the same world point (a capture at the origin: ${unfollowed} px)`,
+    );
+    assert.equal(off, 0);
+    assert.ok(unfollowed > 100, `a capture from the origin differs in only ${unfollowed} px: the test cannot tell`);
+
+    // Moving the Transform re-captures from the new point.
+    const light = capture([0, 0, 0]);
+    const placed = Transform.translate(...offset);
+    const moving = new Scene([
+      walls,
+      new Group([placed, light, new PBRShading({ metallic: 1, roughness: 0 }), ball()]),
+    ]);
+    frame(moving);
+    const moved: V3 = [-0.25, -0.1, 0.2];
+    placed.matrix = Transform.translate(...moved).matrix;
+    const afterMove = frame(moving);
+    assert.equal(renderer.stats.dynamicTextureRenders, 1, 'the moved light is captured again');
+    const movedOff = differing(afterMove, frame(at(moved, capture(moved), true)));
+    console.log(`# after the Transform moved: ${movedOff} px differ from a capture at the new point`);
+    assert.equal(movedOff, 0);
+  });
+
+  test('a captured light reached at two places with different capture points is refused naming it', () => {
+    const { walls } = room(WALLS);
+    const light = new EnvironmentLight({ name: 'shared probe', capture: { position: [0, 0, 0] } });
+    const shared = new Group([
+      light,
+      new PBRShading({ metallic: 1, roughness: 0.3 }),
+      new Shape(sphere({ radius: 0.3 }), { name: 'ball' }),
+    ]);
+    const twice = new Scene([
+      walls,
+      new Group([Transform.translate(-0.5, 0, 0), shared]),
+      new Group([Transform.translate(0.5, 0, 0), shared]),
+    ]);
+    assert.throws(
+      () => renderer.render(twice, camera),
+      (e: unknown) => {
+        assert.ok(e instanceof InvalidValueError);
+        console.log(`# refused: ${e.message}`);
+        return /^EnvironmentLight "shared probe"\.capture\.position: the light is reached at 2 places/.test(e.message);
+      },
+    );
+    renderer.render(
+      scene(new EnvironmentLight({ name: 'room capture', capture: { position: [0, 0, 0] } }), 1, 0.3, walls),
+      camera,
+    );
+    assert.ok(
+      device.readPixels().some((v, i) => i % 4 !== 3 && v > 0),
+      'the next frame renders',
+    );
+  });
 });

@@ -28,7 +28,10 @@ export interface EquirectangularImage {
  * seen from one point, rendered into a cube as an `EnvironmentMirror` renders its own.
  */
 export interface EnvironmentCapture {
-  /** The point it is seen from, world coordinates. */
+  /**
+   * The point it is seen from, in the frame where the light stands (as a point light's
+   * position is): under a Transform the capture point follows it.
+   */
   readonly position: Vector3;
 }
 

@@ -252,7 +252,7 @@ const values: Record<string, JsonObject> = {
       minimum: 0,
     },
   ),
-  'capture.position': vector3('the point the scene is captured from'),
+  'capture.position': vector3('the point the scene is captured from, in the frame where the light stands'),
   // cameras
   target: vector3('the point looked at'),
   up: vector3('the up direction'),

@@ -4,14 +4,17 @@
  * its own — six full-shading passes, one per face, each with its own 90° view, in
  * linear half float — leaving out every shape the light itself lights (its effect
  * geometry; the rest of the scene is its cause). After the sixth face the cube is
- * prefiltered like an image (specular mip chain, irradiance). The capture is reused
- * while the scene is unchanged (its deep version), however the camera moves.
+ * prefiltered like an image (specular mip chain, irradiance). The capture point is in
+ * the frame where the light stands. The capture is reused while the scene is unchanged
+ * (its deep version), however the camera moves.
  */
+import { mat4, vec3 } from 'gl-matrix';
 import type { CubeColorTarget } from '../../gl/cube-color-target.js';
 import { cubeFaces } from '../../gl/cube-depth-target.js';
 import { DeviceLimitError } from '../../gl/errors.js';
 import type { Color4 } from '../../scene/color.js';
 import type { EnvironmentLight } from '../../scene/environment-light.js';
+import { InvalidValueError } from '../../scene/errors.js';
 import type { Scene } from '../../scene/scene.js';
 import type { Shape } from '../../scene/shape.js';
 import type { Engine } from '../core/engine.js';
@@ -71,7 +74,7 @@ export class EnvironmentCaptureTechnique extends Technique {
     const version = this.scene.deepVersion();
     const bounds = this.inspection.bounds;
     this.lights.forEach((light, index) => {
-      const centre = light.capture!.position;
+      const centre = this.captureCentre(light);
       // Far reaches every corner of the scene's bounds; near keeps 24-bit depth precise.
       const far = farthestCorner(centre, bounds, 1) * 1.01;
       const near = far * 1e-3;
@@ -98,6 +101,26 @@ export class EnvironmentCaptureTechnique extends Technique {
         });
       });
     });
+  }
+
+  /**
+   * The capture point in world space: `capture.position` in the frame where the light
+   * stands, as a point light's position is, so a capture follows its Transform. A light
+   * reached at two places with different frames would need two cubes, and is refused.
+   */
+  private captureCentre(light: EnvironmentLight): vec3 {
+    const frames = this.inspection.lights.filter((instance) => instance.light === light).map((i) => i.frame);
+    const centre = vec3.transformMat4(vec3.create(), light.capture!.position, frames[0] ?? mat4.create());
+    for (const frame of frames.slice(1)) {
+      const other = vec3.transformMat4(vec3.create(), light.capture!.position, frame);
+      if (!vec3.exactEquals(other, centre))
+        throw new InvalidValueError(
+          light.label(),
+          'capture.position',
+          `the light is reached at ${frames.length} places of the scene, which put its capture point at [${[...centre].join(', ')}] and [${[...other].join(', ')}]; one light captures one cube: give each place a light of its own`,
+        );
+    }
+    return centre;
   }
 
   /** @inheritdoc */
