@@ -28,6 +28,7 @@ export {
 } from './scene/accumulation-effects.js';
 export { Alternative, type AlternativeOptions } from './scene/alternative.js';
 export {
+  type AnimatedValue,
   type AnimationChannel,
   AnimationClip,
   type AnimationClipOptions,
@@ -36,6 +37,7 @@ export {
   type MorphWeightsTarget,
   type TransformChannel,
   type TransformPath,
+  type ValueChannel,
   type WeightsChannel,
 } from './scene/animation-clip.js';
 export {

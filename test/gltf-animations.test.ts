@@ -149,26 +149,33 @@ describe('glTF animations', () => {
     close(transform.matrix, rest, 'stopped: back at the node TRS', 1e-12);
   });
 
-  test('a KHR_animation_pointer channel (no target node) is left out with a warning', async () => {
-    const { doc, add } = animatedDocument();
-    add('pointer');
-    const { json, resources } = await io.writeJSON(doc);
-    const channel = json.animations![0]!.channels[0]!;
-    // As the extension writes it: no node, path "pointer", the property in the extension.
-    channel.target = {
-      path: 'pointer' as never,
-      extensions: { KHR_animation_pointer: { pointer: '/nodes/0/translation' } },
-    };
-    json.extensionsUsed = ['KHR_animation_pointer'];
-    const uri = json.buffers![0]!.uri!;
-    const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources: { [uri]: resources[uri]! } });
-    console.log(`  warnings: ${model.warnings.join(' | ')}`);
-    assert.equal(model.animations[0]!.channels.length, 2, 'rotation and scale are imported');
-    assert.ok(
-      model.warnings.includes(
-        'animations[0] "pointer": 1 channel not imported: the target is not a node (KHR_animation_pointer is not supported)',
-      ),
-    );
+  test('a KHR_animation_pointer channel (no target node) to a node is imported; one to another property is warned', async () => {
+    for (const [pointer, imported] of [
+      ['/nodes/0/translation', 3],
+      ['/nodes/0/extras/height', 2],
+    ] as const) {
+      const { doc, add } = animatedDocument();
+      add('pointer');
+      const { json, resources } = await io.writeJSON(doc);
+      const channel = json.animations![0]!.channels[0]!;
+      // As the extension writes it: no node, path "pointer", the property in the extension.
+      channel.target = { path: 'pointer' as never, extensions: { KHR_animation_pointer: { pointer } } };
+      json.extensionsUsed = ['KHR_animation_pointer'];
+      const uri = json.buffers![0]!.uri!;
+      const model = await loadGLTF(json as unknown as Record<string, unknown>, {
+        resources: { [uri]: resources[uri]! },
+      });
+      console.log(`  ${pointer}: warnings: ${model.warnings.join(' | ')}`);
+      assert.equal(model.animations[0]!.channels.length, imported);
+      const pointerWarnings = model.warnings.filter(
+        (w) => w.includes('does not animate') || w.includes('KHR_animation'),
+      );
+      if (imported === 3) assert.deepEqual(pointerWarnings, []);
+      else
+        assert.deepEqual(pointerWarnings, [
+          'animations[0] "pointer": 1 channel not imported: its pointer "/nodes/0/extras/height" names a property the import does not animate (it animates node translation, rotation, scale and weights; material baseColorFactor, emissiveFactor, metallicFactor, roughnessFactor and emissiveStrength; KHR_lights_punctual color and intensity)',
+        ]);
+    }
   });
 
   test('a file without animations gives no clips; a bad sampler is refused naming the animation and channel', async () => {

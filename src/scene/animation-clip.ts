@@ -2,11 +2,12 @@
  * Animation clips: named sets of channels, each driving one property of one target by a
  * keyframe sampler. Translation, rotation and scale channels drive `Transform` nodes
  * (the player composes their matrix T·R·S); weights channels drive anything with a
- * settable `morphWeights` array. Everything is checked when the clip is made, so a bad
- * key is refused by name before the first frame.
+ * settable `morphWeights` array; value channels drive any other vector of numbers
+ * through an `AnimatedValue` (a material's colour, a light's intensity). Everything is
+ * checked when the clip is made, so a bad key is refused by name before the first frame.
  */
 import { type AnimationSamplerData, type Interpolation, KeyframeSampler, normalize } from './animation-sampler.js';
-import { SceneError } from './errors.js';
+import { InvalidValueError, SceneError } from './errors.js';
 import { Transform } from './transform.js';
 import { describe } from './validation.js';
 
@@ -38,6 +39,55 @@ export interface MorphWeightsTarget {
   morphWeights: ArrayLike<number>;
 }
 
+/**
+ * What a value channel drives: a vector of numbers read and written through the object
+ * that owns it, so its setters track every change; e.g. for a light's intensity
+ * `{ label: 'lamp intensity', components: 1, read: () => [lamp.intensity], write: (v) => { lamp.intensity = v[0]; } }`.
+ */
+export interface AnimatedValue {
+  /** Names the value in messages, e.g. `Material "paint".emissive`. */
+  readonly label: string;
+  /** Numbers per value. */
+  readonly components: number;
+  /** The current value; the player keeps it as the rest pose when it binds the channel. */
+  read(): ArrayLike<number>;
+  /** Sets the value; the player calls it only when the value changed. */
+  write(value: Float64Array): void;
+}
+
+/**
+ * An `AnimatedValue` for a numeric or numeric-array property of `owner`, written through
+ * its setter (the glTF importer's KHR_animation_pointer channels use it). Throws
+ * `InvalidValueError` when the property holds no number or array of numbers.
+ */
+export function propertyValue<T extends object>(owner: T, property: keyof T & string, label?: string): AnimatedValue {
+  const name = label ?? `${ownerLabel(owner)}.${property}`;
+  const current: unknown = owner[property];
+  const scalar = typeof current === 'number';
+  if (!scalar && !(Array.isArray(current) && current.every((x) => typeof x === 'number')))
+    invalid(name, 'expected a property holding a number or an array of numbers', current);
+  const components = scalar ? 1 : (current as number[]).length;
+  const record = owner as Record<string, unknown>;
+  return {
+    label: name,
+    components,
+    read: () => (scalar ? [record[property] as number] : (record[property] as number[])),
+    write: (value) => {
+      record[property] = scalar ? value[0] : Array.from(value);
+    },
+  };
+}
+
+function ownerLabel(owner: object): string {
+  const label = (owner as { label?: unknown }).label;
+  if (typeof label === 'function') return String(label.call(owner));
+  return owner.constructor?.name ?? 'object';
+}
+
+function invalid(name: string, expected: string, got: unknown): never {
+  throw new InvalidValueError(name, 'value', `${expected}, got ${describe(got)}`);
+}
+
 /** The property of a `Transform` a channel drives. */
 export type TransformPath = 'translation' | 'rotation' | 'scale';
 
@@ -61,15 +111,25 @@ export interface WeightsChannel {
   readonly sampler: AnimationSamplerData;
 }
 
+/** A channel that drives any other vector of numbers. */
+export interface ValueChannel {
+  /** The value that changes. */
+  readonly target: AnimatedValue;
+  /** Always `value`. */
+  readonly path: 'value';
+  /** The keys: `target.components` numbers per key. */
+  readonly sampler: AnimationSamplerData;
+}
+
 /** One animated property of one target. */
-export type AnimationChannel = TransformChannel | WeightsChannel;
+export type AnimationChannel = TransformChannel | WeightsChannel | ValueChannel;
 
 /** A channel after validation: its sampler in float64. */
 export interface ClipChannel {
   /** The animated object. */
-  readonly target: Transform | MorphWeightsTarget;
+  readonly target: Transform | MorphWeightsTarget | AnimatedValue;
   /** The animated property. */
-  readonly path: TransformPath | 'weights';
+  readonly path: TransformPath | 'weights' | 'value';
   /** The validated keys. */
   readonly sampler: KeyframeSampler;
 }
@@ -82,7 +142,7 @@ export interface AnimationClipOptions {
   duration?: number;
 }
 
-const PATHS: readonly string[] = ['translation', 'rotation', 'scale', 'weights'];
+const PATHS: readonly string[] = ['translation', 'rotation', 'scale', 'weights', 'value'];
 const INTERPOLATIONS: readonly string[] = ['STEP', 'LINEAR', 'CUBICSPLINE'];
 
 /** A named set of channels played together, e.g. `walk`. Immutable once made. */
@@ -139,6 +199,20 @@ function validChannel(clip: string, index: number, channel: AnimationChannel): C
       fail(
         `target: a weights channel needs an object with morphWeights (a shape with morph targets), got ${describe(target)}`,
       );
+  } else if (path === 'value') {
+    const value = target as Partial<AnimatedValue> | null;
+    if (
+      typeof value !== 'object' ||
+      value === null ||
+      typeof value.read !== 'function' ||
+      typeof value.write !== 'function' ||
+      !Number.isInteger(value.components) ||
+      value.components! < 1
+    )
+      fail(
+        `target: a value channel needs an AnimatedValue { label, components, read, write }, got ${describe(target)}`,
+      );
+    components = (target as AnimatedValue).components;
   } else {
     if (!(target instanceof Transform))
       fail(`target: a ${path} channel needs a Transform node, got ${describe(target)}`);
@@ -184,7 +258,7 @@ function validChannel(clip: string, index: number, channel: AnimationChannel): C
     }
   }
   return {
-    target: target as Transform | MorphWeightsTarget,
+    target: target as Transform | MorphWeightsTarget | AnimatedValue,
     path,
     sampler: new KeyframeSampler(times, values, components, interpolation, path === 'rotation'),
   };

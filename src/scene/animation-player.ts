@@ -10,7 +10,7 @@
  */
 import { mat4 } from 'gl-matrix';
 import type { PoseAtTime } from './accumulation-effects.js';
-import type { AnimationClip, ClipChannel, MorphWeightsTarget } from './animation-clip.js';
+import type { AnimatedValue, AnimationClip, ClipChannel, MorphWeightsTarget } from './animation-clip.js';
 import { normalize } from './animation-sampler.js';
 import { matrix64, type Transform } from './transform.js';
 import { finiteNumber, invalid, knownOptions, nonNegativeNumber, oneOf } from './validation.js';
@@ -312,6 +312,40 @@ class WeightsBinding {
   }
 }
 
+/** What the player keeps per animated value: its rest value, the weighted sum of one pose and the value last written. */
+class ValueBinding {
+  readonly rest: Float64Array;
+  readonly #sum: Float64Array;
+  readonly #written: Float64Array;
+  #weight = 0;
+
+  constructor(readonly target: AnimatedValue) {
+    this.rest = Float64Array.from(target.read());
+    this.#sum = new Float64Array(this.rest.length);
+    this.#written = Float64Array.from(this.rest);
+  }
+
+  reset(): void {
+    this.#sum.fill(0);
+    this.#weight = 0;
+  }
+
+  add(value: Float64Array, weight: number): void {
+    for (let i = 0; i < this.#sum.length; i++) this.#sum[i] = this.#sum[i]! + weight * value[i]!;
+    this.#weight += weight;
+  }
+
+  // Compared with what was written, not with read(): an owner may store the value converted (sRGB, clamped).
+  write(): void {
+    const next = blend(this.#sum, this.#weight, this.rest, false);
+    let same = true;
+    for (let i = 0; same && i < next.length; i++) same = this.#written[i] === next[i];
+    if (same) return;
+    this.#written.set(next);
+    this.target.write(next);
+  }
+}
+
 /**
  * The blend of the weighted sum over the rest value: the weighted mean when the weights
  * reach 1, else the rest pose fills the missing share. In place; rotations normalised (nlerp).
@@ -358,6 +392,7 @@ export class AnimationPlayer {
   readonly #actions: AnimationAction[] = [];
   readonly #transforms = new Map<Transform, TransformBinding>();
   readonly #weights = new Map<MorphWeightsTarget, WeightsBinding>();
+  readonly #values = new Map<AnimatedValue, ValueBinding>();
   // One scratch array per component count, reused by every sample of every pose.
   readonly #scratch = new Map<number, Float64Array>();
 
@@ -418,6 +453,9 @@ export class AnimationPlayer {
     if (channel.path === 'weights') {
       const target = channel.target as MorphWeightsTarget;
       if (!this.#weights.has(target)) this.#weights.set(target, new WeightsBinding(target));
+    } else if (channel.path === 'value') {
+      const target = channel.target as AnimatedValue;
+      if (!this.#values.has(target)) this.#values.set(target, new ValueBinding(target));
     } else {
       const target = channel.target as Transform;
       if (!this.#transforms.has(target)) this.#transforms.set(target, new TransformBinding(target));
@@ -427,6 +465,7 @@ export class AnimationPlayer {
   #pose(time: number): void {
     for (const b of this.#transforms.values()) b.reset();
     for (const b of this.#weights.values()) b.reset();
+    for (const b of this.#values.values()) b.reset();
     for (const action of this.#actions) {
       const weight = action.effectiveWeightAt(time);
       if (!(weight > 0)) continue;
@@ -437,10 +476,12 @@ export class AnimationPlayer {
         if (!out) this.#scratch.set(n, (out = new Float64Array(n)));
         channel.sampler.sample(t, out);
         if (channel.path === 'weights') this.#weights.get(channel.target as MorphWeightsTarget)!.add(out, weight);
+        else if (channel.path === 'value') this.#values.get(channel.target as AnimatedValue)!.add(out, weight);
         else this.#transforms.get(channel.target as Transform)!.add(channel.path, out, weight);
       }
     }
     for (const b of this.#transforms.values()) b.write();
     for (const b of this.#weights.values()) b.write();
+    for (const b of this.#values.values()) b.write();
   }
 }

@@ -2,15 +2,17 @@
  * glTF animations as `AnimationClip`s, one per glTF animation, bound to the imported
  * scene: translation, rotation and scale channels drive the Transform that heads each
  * node's group; weights channels drive the node's shapes (one per primitive) when they
- * take morph weights. What cannot be bound is left out with a warning: channels of
- * nodes outside the imported scene, channels without a node (KHR_animation_pointer),
- * and weights of shapes without morph targets.
+ * take morph weights; KHR_animation_pointer channels drive what their pointer names
+ * (gltf-animation-pointer.ts). What cannot be bound is left out with a warning:
+ * channels of nodes outside the imported scene, pointers to properties that are not
+ * animated, and weights of shapes without morph targets.
  */
 import type { Document, Node as GLTFNode, Accessor as GLTFAccessor } from '@gltf-transform/core';
 import { type AnimationChannel, AnimationClip, AnimationError } from './animation-clip.js';
 import type { Interpolation } from './animation-sampler.js';
+import { type PointerScene, resolvePointer } from './gltf-animation-pointer.js';
 import { GLTFImportError } from './gltf-errors.js';
-import { subjectOf } from './gltf-file.js';
+import { isObject, type Json, list, subjectOf } from './gltf-file.js';
 import type { Shape } from './shape.js';
 import type { Transform } from './transform.js';
 
@@ -27,8 +29,10 @@ export function importAnimations(
   document: Document,
   nodeIndex: ReadonlyMap<GLTFNode, number>,
   imported: ImportedNodes,
+  pointers: PointerScene & { readonly json: Json },
   warn: (message: string) => void,
 ): AnimationClip[] {
+  const rawAnimations = list(pointers.json, 'animations');
   return document
     .getRoot()
     .listAnimations()
@@ -47,13 +51,38 @@ export function importAnimations(
         const sampler = channel.getSampler();
         const input = sampler?.getInput();
         const output = sampler?.getOutput();
+        let index = node ? (nodeIndex.get(node) ?? -1) : -1;
+        let property: string = path ?? '';
         if (!node) {
-          skip('the target is not a node (KHR_animation_pointer is not supported)');
-          continue;
+          const pointer = pointerOf(rawAnimations[a], c);
+          if (pointer === undefined) {
+            skip('the target has neither a node nor a KHR_animation_pointer');
+            continue;
+          }
+          const target = resolvePointer(pointer, pointers);
+          if (target.kind === 'skip') {
+            skip(target.why);
+            continue;
+          }
+          if (!sampler || !input || !output)
+            throw new GLTFImportError(`${subject} channels[${c}]`, 'has no sampler with input and output accessors');
+          if (target.kind === 'values') {
+            const keys = {
+              times: readAccessor(input),
+              values: readAccessor(output),
+              interpolation: sampler.getInterpolation() as Interpolation,
+            };
+            for (const value of target.values) {
+              channels.push({ target: value, path: 'value', sampler: keys });
+              origin.push(c);
+            }
+            continue;
+          }
+          index = target.node;
+          property = target.path;
         }
         if (!sampler || !input || !output)
           throw new GLTFImportError(`${subject} channels[${c}]`, 'has no sampler with input and output accessors');
-        const index = nodeIndex.get(node) ?? -1;
         const transform = imported.transforms[index];
         if (!transform) {
           skip('the target node is not in the imported scene');
@@ -64,23 +93,23 @@ export function importAnimations(
           values: readAccessor(output),
           interpolation: sampler.getInterpolation() as Interpolation,
         };
-        if (path === 'weights') {
+        if (property === 'weights') {
           const shapes = (imported.shapes[index] ?? []).filter((shape) => shape.morphWeights.length > 0);
           if (shapes.length === 0) {
             skip('morph weights of a node whose shapes have no morph targets');
             continue;
           }
           for (const shape of shapes) {
-            channels.push({ target: shape, path, sampler: keys });
+            channels.push({ target: shape, path: 'weights', sampler: keys });
             origin.push(c);
           }
           continue;
         }
-        if (path !== 'translation' && path !== 'rotation' && path !== 'scale') {
-          skip(`the path ${JSON.stringify(path)} is unknown`);
+        if (property !== 'translation' && property !== 'rotation' && property !== 'scale') {
+          skip(`the path ${JSON.stringify(property)} is unknown`);
           continue;
         }
-        channels.push({ target: transform, path, sampler: keys });
+        channels.push({ target: transform, path: property, sampler: keys });
         origin.push(c);
       }
       for (const [why, count] of skipped)
@@ -93,6 +122,14 @@ export function importAnimations(
         throw new GLTFImportError(`${subject}${at}`, error.detail);
       }
     });
+}
+
+/** The KHR_animation_pointer pointer of channel `c` of a raw animation, if it has one. */
+function pointerOf(animation: Json | undefined, c: number): string | undefined {
+  const channel = animation && Array.isArray(animation.channels) ? animation.channels[c] : undefined;
+  const target = isObject(channel) && isObject(channel.target) ? channel.target : undefined;
+  const extension = target && isObject(target.extensions) ? target.extensions.KHR_animation_pointer : undefined;
+  return isObject(extension) && typeof extension.pointer === 'string' ? extension.pointer : undefined;
 }
 
 /** An accessor's elements as floats, normalised integers decoded (glTF allows them for rotations and weights). */

@@ -246,6 +246,8 @@ export async function importGLTF(
   const meshes = new Map<string, Mesh>();
   const cameras: GLTFCamera[] = [];
   const lights: PlacedLight[] = [];
+  /** The lights made of each KHR_lights_punctual light, for animation pointers. */
+  const lightsByIndex = new Map<number, PlacedLight[]>();
   const lightDefs = readLightDefinitions(json);
   const wantLights = options.lights ?? true;
   const ancestors = new Set<GLTFNode>();
@@ -323,7 +325,9 @@ export async function importGLTF(
           subject,
           `refers to KHR_lights_punctual light ${String(lightRef)}, which does not exist`,
         );
-      lights.push(makeLight(def.json, def.subject, name, transform));
+      const light = makeLight(def.json, def.subject, name, transform);
+      lights.push(light);
+      lightsByIndex.set(lightRef as number, [...(lightsByIndex.get(lightRef as number) ?? []), light]);
     }
     for (const child of node.listChildren()) group.add(build(child, world));
     ancestors.delete(node);
@@ -349,7 +353,13 @@ export async function importGLTF(
     materials: materials.materials,
     cameras,
     lights,
-    animations: importAnimations(document, nodeIndex, { transforms, shapes: nodeShapes }, warn),
+    animations: importAnimations(
+      document,
+      nodeIndex,
+      { transforms, shapes: nodeShapes },
+      { document, materials, lights: lightsByIndex, json },
+      warn,
+    ),
     warnings,
   };
 }

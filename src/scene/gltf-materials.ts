@@ -94,6 +94,8 @@ export class GLTFMaterialMapper {
   readonly #subjects: ReadonlyMap<GLTFMaterial, string>;
   readonly #raw: ReadonlyMap<GLTFMaterial, RawMaterial>;
   readonly #attributes = new Map<string, Attribute[]>();
+  /** The attribute lists made for each glTF material (one per uv variant), for animation pointers. */
+  readonly #made = new Map<GLTFMaterial, Attribute[][]>();
   readonly #textures = new Map<string, Texture>();
   /** A number per glTF texture, for the keys of `#textures`. */
   readonly #textureIds = new Map<GLTFTexture, number>();
@@ -172,8 +174,19 @@ export class GLTFMaterialMapper {
     if (!list) {
       list = this.#map(material, hasUvs, hasUvs1);
       this.#attributes.set(key, list);
+      if (material) this.#made.set(material, [...(this.#made.get(material) ?? []), list]);
     }
     return list;
+  }
+
+  /** The attributes made for `material` so far, one list per uv variant; empty when no shape uses it. */
+  madeFor(material: GLTFMaterial): readonly (readonly Attribute[])[] {
+    return this.#made.get(material) ?? [];
+  }
+
+  /** How materials are shaded in this import. */
+  get shading(): GLTFMaterialShading {
+    return this.#shading;
   }
 
   #map(material: GLTFMaterial | null, hasUvs: boolean, hasUvs1: boolean): Attribute[] {

@@ -4,6 +4,7 @@ export { Group } from './group.js';
 export { Switch, type SwitchOptions } from './switch.js';
 export { Transform, type TransformParts } from './transform.js';
 export {
+  type AnimatedValue,
   type AnimationChannel,
   AnimationClip,
   type AnimationClipOptions,
@@ -12,6 +13,7 @@ export {
   type MorphWeightsTarget,
   type TransformChannel,
   type TransformPath,
+  type ValueChannel,
   type WeightsChannel,
 } from './animation-clip.js';
 export { AnimationAction, type AnimationActionOptions, AnimationPlayer, type LoopMode } from './animation-player.js';

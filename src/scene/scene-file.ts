@@ -6,7 +6,13 @@
  * keys are errors so that typos never pass silently.
  */
 import { mat4, quat } from 'gl-matrix';
-import { type AnimationChannel, AnimationClip, AnimationError, type TransformPath } from './animation-clip.js';
+import {
+  type AnimatedValue,
+  type AnimationChannel,
+  AnimationClip,
+  AnimationError,
+  type TransformPath,
+} from './animation-clip.js';
 import type { Interpolation } from './animation-sampler.js';
 import { Attribute } from './attribute.js';
 import { type Camera, OrthographicCamera, PerspectiveCamera } from './camera.js';
@@ -1222,6 +1228,10 @@ class SceneWriter {
     }
     for (const clip of clips) {
       for (const [k, channel] of clip.channels.entries()) {
+        if (channel.path === 'value')
+          throw new SceneError(
+            `cannot save: AnimationClip "${clip.name}" channels[${k}] drives ${(channel.target as AnimatedValue).label}, a value channel; scene files hold translation, rotation, scale and weights channels`,
+          );
         const target = channel.target as SceneNode;
         if (!seen.has(target))
           throw new SceneError(

@@ -1,0 +1,130 @@
+/**
+ * KHR_animation_pointer: an animation channel that names its target by a JSON pointer
+ * into the file. Node pointers (translation, rotation, scale, weights) become the
+ * channels a plain glTF channel gives; material factors and KHR_lights_punctual colours
+ * and intensities become value channels that write the imported `Material`,
+ * `PBRShading` or light through its setters, converted as the import converts them
+ * (colours to sRGB, factors clamped to [0, 1]). Other pointers are left out with a
+ * warning that names them.
+ */
+import type { Document, Material as GLTFMaterial } from '@gltf-transform/core';
+import { type AnimatedValue, propertyValue } from './animation-clip.js';
+import { linearToSrgb } from './color.js';
+import type { GLTFMaterialMapper } from './gltf-materials.js';
+import type { PlacedLight } from './light.js';
+import { Material } from './material.js';
+import { PBRShading } from './pbr-shading.js';
+
+/** What a pointer names: a node's property, values to write, or nothing the import animates (with the reason). */
+export type PointerTarget =
+  | { readonly kind: 'node'; readonly node: number; readonly path: 'translation' | 'rotation' | 'scale' | 'weights' }
+  | { readonly kind: 'values'; readonly values: readonly AnimatedValue[] }
+  | { readonly kind: 'skip'; readonly why: string };
+
+/** What the import made, for resolving pointers. */
+export interface PointerScene {
+  readonly document: Document;
+  readonly materials: GLTFMaterialMapper;
+  /** The lights made of each KHR_lights_punctual light, by its index. */
+  readonly lights: ReadonlyMap<number, readonly PlacedLight[]>;
+}
+
+const NODE = /^\/nodes\/(\d+)\/(translation|rotation|scale|weights)$/;
+const MATERIAL =
+  /^\/materials\/(\d+)\/(pbrMetallicRoughness\/baseColorFactor|pbrMetallicRoughness\/metallicFactor|pbrMetallicRoughness\/roughnessFactor|emissiveFactor|extensions\/KHR_materials_emissive_strength\/emissiveStrength)$/;
+const LIGHT = /^\/extensions\/KHR_lights_punctual\/lights\/(\d+)\/(color|intensity)$/;
+
+const clamp01 = (x: number): number => Math.min(1, Math.max(0, x));
+const srgb = (v: Float64Array, i: number): number => linearToSrgb(clamp01(v[i]!));
+
+/** What `pointer` names in the imported scene. */
+export function resolvePointer(pointer: string, scene: PointerScene): PointerTarget {
+  const node = NODE.exec(pointer);
+  if (node) return { kind: 'node', node: Number(node[1]), path: node[2] as 'translation' };
+  const material = MATERIAL.exec(pointer);
+  if (material) return materialValues(Number(material[1]), material[2]!, scene);
+  const light = LIGHT.exec(pointer);
+  if (light) {
+    const made = scene.lights.get(Number(light[1])) ?? [];
+    if (made.length === 0) return { kind: 'skip', why: 'the pointed-to light is on no node of the imported scene' };
+    return {
+      kind: 'values',
+      values: made.map((l) =>
+        light[2] === 'intensity'
+          ? propertyValue(l, 'intensity')
+          : colorValue(`${l.label()}.color`, 3, [1, 1, 1], (v) => {
+              l.color = [srgb(v, 0), srgb(v, 1), srgb(v, 2)];
+            }),
+      ),
+    };
+  }
+  return {
+    kind: 'skip',
+    why: `its pointer ${JSON.stringify(pointer)} names a property the import does not animate (it animates node translation, rotation, scale and weights; material baseColorFactor, emissiveFactor, metallicFactor, roughnessFactor and emissiveStrength; KHR_lights_punctual color and intensity)`,
+  };
+}
+
+function materialValues(index: number, property: string, scene: PointerScene): PointerTarget {
+  const gltf: GLTFMaterial | undefined = scene.document.getRoot().listMaterials()[index];
+  if (!gltf) return { kind: 'skip', why: 'the pointed-to material does not exist' };
+  if (scene.materials.shading !== 'pbr')
+    return { kind: 'skip', why: "material pointers are imported under materials: 'pbr' only" };
+  const made = scene.materials.madeFor(gltf);
+  if (made.length === 0) return { kind: 'skip', why: 'the pointed-to material is used by no imported shape' };
+  const values: AnimatedValue[] = [];
+  for (const attributes of made) {
+    const material = attributes.find((a): a is Material => a instanceof Material)!;
+    const shading = attributes.find((a): a is PBRShading => a instanceof PBRShading)!;
+    switch (property) {
+      case 'pbrMetallicRoughness/baseColorFactor': {
+        // Alpha drives the material's alpha only in BLEND mode (MASK bakes its cutoff into the texture, OPAQUE has none),
+        // kept at or below the import's own value where that was lowered for a texture's translucent texels.
+        const blend = gltf.getAlphaMode() === 'BLEND';
+        const cap = material.alpha < gltf.getBaseColorFactor()[3]! ? material.alpha : 1;
+        values.push(
+          colorValue(`${material.label()}.diffuse`, 4, gltf.getBaseColorFactor(), (v) => {
+            material.diffuse = [srgb(v, 0), srgb(v, 1), srgb(v, 2)];
+            if (blend) material.alpha = Math.min(cap, clamp01(v[3]!));
+          }),
+        );
+        break;
+      }
+      case 'emissiveFactor':
+        values.push(
+          colorValue(`${material.label()}.emissive`, 3, gltf.getEmissiveFactor(), (v) => {
+            material.emissive = [srgb(v, 0), srgb(v, 1), srgb(v, 2)];
+          }),
+        );
+        break;
+      case 'pbrMetallicRoughness/metallicFactor':
+        values.push(
+          clampedValue(`${shading.label()}.metallic`, gltf.getMetallicFactor(), (x) => (shading.metallic = x)),
+        );
+        break;
+      case 'pbrMetallicRoughness/roughnessFactor':
+        values.push(
+          clampedValue(`${shading.label()}.roughness`, gltf.getRoughnessFactor(), (x) => (shading.roughness = x)),
+        );
+        break;
+      default:
+        values.push(propertyValue(shading, 'emissiveStrength'));
+    }
+  }
+  return { kind: 'values', values };
+}
+
+/** A linear colour the file animates, kept linear between keys and written converted by `write`. */
+function colorValue(
+  label: string,
+  components: number,
+  rest: readonly number[],
+  write: (value: Float64Array) => void,
+): AnimatedValue {
+  const start = rest.slice(0, components);
+  return { label, components, read: () => start, write };
+}
+
+/** A factor in [0, 1]: the file's values between keys, clamped as the import clamps it. */
+function clampedValue(label: string, rest: number, write: (x: number) => void): AnimatedValue {
+  return { label, components: 1, read: () => [rest], write: (v) => write(clamp01(v[0]!)) };
+}
