@@ -207,7 +207,7 @@ export function reflectedView(mirror: Effect): View {
   };
 }
 
-const faceAxes: readonly { forward: Vec3; up: Vec3 }[] = [
+export const faceAxes: readonly { forward: Vec3; up: Vec3 }[] = [
   { forward: [1, 0, 0], up: [0, 1, 0] },
   { forward: [-1, 0, 0], up: [0, 1, 0] },
   { forward: [0, 1, 0], up: [0, 0, 1] },
@@ -789,8 +789,8 @@ function mirroredLeftToRight4(mask: Uint8Array, size: number): Uint8Array {
   return out;
 }
 
-/** Linear RGBA along direction `d` from six face images (bilinear within a face). */
-function lookup(faces: readonly Float64Array[], d: Vec3, size: number): number[] {
+/** Linear RGBA along direction `d` from six face images (bilinear within a face), each a 90° view along {@link faceAxes}. */
+export function lookup(faces: readonly Float64Array[], d: Vec3, size: number): number[] {
   let best = 0;
   for (let k = 1; k < 6; k++) if (dot(d, faceAxes[k]!.forward) > dot(d, faceAxes[best]!.forward)) best = k;
   const { forward, up } = faceAxes[best]!;

@@ -18,6 +18,7 @@ import type {
   EffectDeclarations,
   EffectEvaluation,
   EffectExplanation,
+  EvaluationContext,
   EffectModule,
   TechniqueSlots,
 } from '../core/effect-module.js';
@@ -104,7 +105,7 @@ class CSGDeclarations implements EffectDeclarations {
     return this.transparentShapes > 0;
   }
 
-  evaluate(): EffectEvaluation | null {
+  evaluate(context: EvaluationContext): EffectEvaluation | null {
     if (this.shapes === 0) return null;
     return {
       infiniteFar: false,
@@ -115,7 +116,8 @@ class CSGDeclarations implements EffectDeclarations {
         slots.beforeMain.push(this.technique);
         if (this.transparentShapes > 0) slots.peeled = this.technique;
         // After transparency, which joins the same reflection passes: CSG ends a reflection pass before glass does.
-        if (slots.reflected) slots.afterTransparency.push(new CSGReflectionTechnique(services));
+        if (slots.reflected)
+          slots.afterTransparency.push(new CSGReflectionTechnique(services, context.scene.transparency));
       },
       singleLightShading(item: DrawItem, shape: Shape, engine: Engine, _pass: ActivePass, view: PassView) {
         // A CSG shape's surface is in the depth buffer already: drawn as the CSG pass drew it, depth EQUAL keeps just that.
@@ -140,7 +142,7 @@ class CSGDeclarations implements EffectDeclarations {
           : '';
       const reflected =
         this.facts && (this.facts.mirrors.length > 0 || this.facts.reflectors.length > 0)
-          ? "; drawn in the camera's view only, not in reflections"
+          ? '; peeled the same way in every reflected view (stencil and texture mirrors, cube faces)'
           : '';
       const n = this.transparentShapes;
       notes.push(

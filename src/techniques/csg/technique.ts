@@ -26,6 +26,8 @@ import type { PassView } from '../core/pass-view.js';
 import { color, depth, stencil, type PassResource } from '../core/pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 import type { PeeledSolids } from '../transparency/depth-peeling-technique.js';
+import type { TransparencySettings } from '../../scene/transparency-settings.js';
+import { peelInReflection } from './reflected-peeling.js';
 
 /** What the CSG pass did, for `explain()`. */
 export interface CSGFrameSummary {
@@ -208,7 +210,11 @@ function clipMatrices(view: PassView, product: readonly CSGPrimitiveGroup<DrawIt
 export class CSGReflectionTechnique extends Technique {
   private readonly solids = new Map<string, CSGSolids<DrawItem>>();
 
-  constructor(private readonly services: FrameServices) {
+  constructor(
+    private readonly services: FrameServices,
+    /** The scene's depth-peeling layers, with which transparent solids are peeled in each reflected view too. */
+    private readonly transparency: TransparencySettings,
+  ) {
     super();
   }
 
@@ -252,9 +258,16 @@ export class CSGReflectionTechnique extends Technique {
     const solids = this.solids.get(pass.name);
     const view = pass.declaration.view;
     if (!solids || solids.empty || !view) return;
-    // Transparent solids are peeled in the camera's view only: they exist per pixel, so no sorted fallback draws them.
-    const products = solids.take().products.filter((p) => !transparent(p));
-    if (products.length === 0) return;
+    const { products } = solids.take();
+    const opaque = products.filter((p) => !transparent(p));
+    if (opaque.length > 0) this.drawApart(pass, view, opaque);
+    // Transparent solids exist per pixel: peeled in this view, as the camera's layers peel them.
+    const peeled = products.filter(transparent);
+    if (peeled.length > 0) peelInReflection(this.services, pass, view, peeled, this.transparency);
+  }
+
+  /** Opaque products into a target of their own, copied in with their depth under the pass's stencil and depth tests. */
+  private drawApart(pass: ActivePass, view: PassView, products: readonly CSGPrimitiveGroup<DrawItem>[][]): void {
     const { resources, targets } = this.services;
     const { device } = resources;
     const { gl } = device;

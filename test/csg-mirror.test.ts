@@ -1,0 +1,212 @@
+/**
+ * Transparent CSG in mirrors. A planar mirror of brightness 1 must show the *virtual
+ * scene*: no mirror, the Mirrored shapes once more reflected about its plane, peeled by
+ * the camera like any transparent CSG. The pieces here are symmetric about their own
+ * z = 0 plane, so their reflection about the mirror plane z = −2 is the same piece moved
+ * to z′ = −4 − z (a reflecting transform would turn the primitives inside out). An
+ * environment mirror must show, along each pixel's reflected ray, the six 90° views
+ * from its centre of the scene without it.
+ */
+import assert from 'node:assert/strict';
+import { join } from 'node:path';
+import { after, describe, test } from 'node:test';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { PerspectiveCamera } from '../src/scene/camera.js';
+import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
+import { box, plane, sphere } from '../src/scene/generators.js';
+import { Group } from '../src/scene/group.js';
+import { Material } from '../src/scene/material.js';
+import { EnvironmentMirror, Mirrored, PlanarMirror } from '../src/scene/mirror.js';
+import type { SceneNode } from '../src/scene/node.js';
+import { Scene, type SceneOptions } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
+import { Transform } from '../src/scene/transform.js';
+import { Renderer } from '../src/renderer.js';
+import { faceAxes, lookup } from './helpers/combination-checks.js';
+import { outputDir, writePng } from './helpers/image-compare.js';
+import { differing, regionOf } from './helpers/reflection-reference.js';
+import { ReferenceRayTracer } from './reference/ray-tracer.js';
+
+type Vec3 = [number, number, number];
+const size = 128;
+const device = createHeadlessDevice(size, size);
+after(() => device.dispose());
+const background = [0.05, 0.05, 0.08, 1] as const;
+const camera = new PerspectiveCamera({
+  fovY: 0.7,
+  near: 0.1,
+  far: 50,
+  position: [0.5, 1.4, 3],
+  target: [0.2, 1.2, -2],
+});
+const dir = join(outputDir, 'csg-mirror');
+/** Eight fixed layers: the virtual scene peels the piece and its reflection together (up to four crossings each). */
+const options: SceneOptions = {
+  background: [...background],
+  transparency: { technique: 'depth-peeling', layers: 8 },
+};
+/** A colour channel may differ by this much (of 255) … */
+const CHANNEL = 4;
+/** … in at most this share of the compared pixels (edge pixels of the two rasterisations). */
+const SHARE = 0.01;
+
+const flat = (emissive: Vec3, alpha = 1) => new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive, alpha });
+
+/** A glass block with a ball carved out of its corner (one partial product), centred at z. */
+function carvedGlass(z: number): SceneNode {
+  return new Group([
+    Transform.translate(2.4, 1.2, z),
+    Transform.rotate(0.5, [0, 0, 1]),
+    new CSGSubtraction(
+      new CSGPrimitive([
+        new Shape(box({ width: 2, height: 1.4, depth: 0.8 }), {
+          name: 'glass block',
+          attributes: [flat([0.15, 0.35, 0.95], 0.45)],
+        }),
+      ]),
+      new CSGPrimitive([
+        Transform.translate(0.7, 0.5, 0),
+        new Shape(sphere({ radius: 0.75, widthSegments: 40, heightSegments: 20 }), {
+          name: 'carving',
+          attributes: [flat([0.95, 0.3, 0.1], 0.55)],
+        }),
+      ]),
+      { name: 'carved glass' },
+    ),
+  ]);
+}
+
+/** An opaque box beside the glass, centred at z. */
+const opaqueBox = (z: number): SceneNode =>
+  new Group([
+    Transform.translate(2.2, 0.6, z),
+    new Shape(box({ size: 0.6 }), { name: 'box', attributes: [flat([0.8, 0.6, 0.1])] }),
+  ]);
+
+/** The pieces in front of the mirror plane z = −2, or their reflections behind it. */
+const pieces = (reflected: boolean): SceneNode[] =>
+  reflected ? [carvedGlass(-5.4), opaqueBox(-2.5)] : [carvedGlass(1.4), opaqueBox(-1.5)];
+
+const wallMirror = (mirror: PlanarMirror): SceneNode =>
+  new Group([
+    Transform.translate(0, 1.5, -2),
+    mirror,
+    new Shape(plane({ width: 6, height: 3 }), { name: 'mirror', attributes: [flat([0, 0, 0])] }),
+  ]);
+
+function render(scene: Scene, view = camera): Uint8Array {
+  const renderer = new Renderer(device);
+  try {
+    renderer.render(scene, view);
+    return device.readPixels();
+  } finally {
+    renderer.dispose();
+  }
+}
+
+describe('transparent CSG in planar mirrors, against the virtual scene', () => {
+  for (const technique of ['stencil', 'texture'] as const) {
+    test(`${technique} mirror: the reflection of a carved glass block is peeled as the camera peels its reflection`, () => {
+      const mirror = new PlanarMirror({ brightness: 1, technique });
+      const scene = new Scene([new Mirrored({ mirror }), ...pieces(false), wallMirror(mirror)], options);
+      const region = regionOf(new Scene([wallMirror(new PlanarMirror())]), camera, 'mirror', size);
+      const got = render(scene);
+      const want = render(new Scene([...pieces(false), ...pieces(true)], options));
+      const withoutGlass = render(new Scene([...pieces(false), pieces(true)[1]!], options));
+      writePng(join(dir, `${technique}.png`), { width: size, height: size, data: got });
+      writePng(join(dir, 'virtual-scene.png'), { width: size, height: size, data: want });
+      const { pixels, off, worst } = differing(got, want, region, CHANNEL);
+      const glass = differing(want, withoutGlass, region, 8).off;
+      console.log(
+        `${technique} mirror, transparent CSG: ${off} of ${pixels} mirror px differ from the virtual scene by more than ${CHANNEL}/255 (worst ${worst}/255, may be ${Math.floor(pixels * SHARE)}); the reflected solid covers ${glass} px`,
+      );
+      assert.ok(glass > 400, 'the reflected solid covers too little of the mirror to prove anything');
+      assert.ok(off <= pixels * SHARE, `${off} of ${pixels} mirror px differ from the virtual scene`);
+    });
+  }
+});
+
+describe('transparent CSG in an environment mirror', () => {
+  test("a chrome ball shows the carved glass block peeled in each cube face, as the camera peels it from the ball's centre", () => {
+    const centre: Vec3 = [0, 1.1, 1.4];
+    const ball = (mirror?: EnvironmentMirror) =>
+      new Group([
+        Transform.translate(...centre),
+        ...(mirror ? [mirror] : []),
+        new Shape(sphere({ radius: 0.6, widthSegments: 64, heightSegments: 32 }), {
+          name: 'chrome',
+          attributes: [flat([0, 0, 0])],
+        }),
+      ]);
+    const mirror = new EnvironmentMirror({ brightness: 1, size });
+    const scene = new Scene([new Mirrored({ mirror }), ...pieces(false), ball(mirror)], options);
+    const view = new PerspectiveCamera({ fovY: 0.3, near: 0.1, far: 50, position: [2.8, 1.2, 4.4], target: centre });
+    const got = render(scene, view);
+    const want = environmentReference(pieces(false), centre, ball(), view);
+    const withoutGlass = environmentReference([pieces(false)[1]!], centre, ball(), view);
+    writePng(join(dir, 'environment.png'), { width: size, height: size, data: got });
+    writePng(join(dir, 'environment-reference.png'), { width: size, height: size, data: want.image });
+    const { pixels, off, worst } = differing(got, want.image, want.region, CHANNEL);
+    const glass = differing(want.image, withoutGlass.image, want.region, 8).off;
+    console.log(
+      `environment mirror, transparent CSG: ${off} of ${pixels} ball px differ from the lookup into six views by more than ${CHANNEL}/255 (worst ${worst}/255, may be ${Math.floor(pixels * ENVIRONMENT_SHARE)}); the reflected solid covers ${glass} px`,
+    );
+    assert.ok(glass > 400, 'the reflected solid covers too little of the ball to prove anything');
+    assert.ok(off <= pixels * ENVIRONMENT_SHARE, `${off} of ${pixels} ball px differ from the lookup`);
+  });
+});
+
+/** Of an environment mirror's pixels, the share that may be off: the cube's texels are filtered, the reference's bilinear. */
+const ENVIRONMENT_SHARE = 0.03;
+
+/**
+ * What a mirror ball at `centre` shows in `view`: per ball pixel (ray-traced, a 1-pixel
+ * band at its outline left out) the six 90° views from `centre` of `surroundings`,
+ * looked up along the view ray reflected about the ball's normal.
+ */
+function environmentReference(
+  surroundings: readonly SceneNode[],
+  centre: Vec3,
+  ball: SceneNode,
+  view: PerspectiveCamera,
+): { image: Uint8Array; region: Uint8Array } {
+  const faces = faceAxes.map(({ forward, up }) =>
+    linear(
+      render(
+        new Scene([...surroundings], options),
+        new PerspectiveCamera({
+          fovY: Math.PI / 2,
+          near: 0.05,
+          far: 50,
+          position: centre,
+          target: [centre[0] + forward[0], centre[1] + forward[1], centre[2] + forward[2]],
+          up,
+        }),
+      ),
+    ),
+  );
+  const alone = new Scene([ball]);
+  const region = regionOf(alone, view, 'chrome', size);
+  const tracer = new ReferenceRayTracer(alone);
+  const traced = tracer.render(view, size, size);
+  tracer.dispose();
+  const image = new Uint8Array(4 * size * size);
+  for (let p = 0; p < size * size; p++) {
+    const hit = traced.hits[p];
+    if (!region[p] || !hit) continue;
+    const d = traced.rays.pixel(p % size, Math.floor(p / size)).direction;
+    const n = hit.normal;
+    const k = 2 * (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]);
+    const c = lookup(faces, [d[0] - k * n[0], d[1] - k * n[1], d[2] - k * n[2]], size);
+    image.set([encode(c[0]!), encode(c[1]!), encode(c[2]!), 255], 4 * p);
+  }
+  return { image, region };
+}
+
+const decode = (v: number) => {
+  const c = v / 255;
+  return c <= 0.04045 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4;
+};
+const linear = (pixels: Uint8Array) => Float64Array.from(pixels, (v, k) => (k % 4 === 3 ? v / 255 : decode(v)));
+const encode = (v: number) =>
+  Math.round(255 * Math.min(1, Math.max(0, v <= 0.0031308 ? v * 12.92 : 1.055 * v ** (1 / 2.4) - 0.055)));
