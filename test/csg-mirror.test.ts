@@ -25,6 +25,8 @@ import { Renderer } from '../src/renderer.js';
 import { faceAxes, lookup } from './helpers/combination-checks.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { differing, regionOf } from './helpers/reflection-reference.js';
+import { CameraRays } from './reference/camera-rays.js';
+import { csgRayEntry, type CsgExpression } from './reference/csg-visibility.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 
 type Vec3 = [number, number, number];
@@ -142,8 +144,9 @@ describe('transparent CSG in an environment mirror', () => {
     const scene = new Scene([new Mirrored({ mirror }), ...pieces(false), ball(mirror)], options);
     const view = new PerspectiveCamera({ fovY: 0.3, near: 0.1, far: 50, position: [2.8, 1.2, 4.4], target: centre });
     const got = render(scene, view);
-    const want = environmentReference(pieces(false), centre, ball(), view);
-    const withoutGlass = environmentReference([pieces(false)[1]!], centre, ball(), view);
+    const surface = tracedShape(new Scene([ball()]), 'chrome', view);
+    const want = environmentReference(pieces(false), centre, surface);
+    const withoutGlass = environmentReference([pieces(false)[1]!], centre, surface);
     writePng(join(dir, 'environment.png'), { width: size, height: size, data: got });
     writePng(join(dir, 'environment-reference.png'), { width: size, height: size, data: want.image });
     const { pixels, off, worst } = differing(got, want.image, want.region, CHANNEL);
@@ -156,19 +159,139 @@ describe('transparent CSG in an environment mirror', () => {
   });
 });
 
+describe('a CSG solid as an environment mirror', () => {
+  test("a chrome ball with a corner cut out reflects, on its visible surface and along the solid's normals, the six views from its centre", () => {
+    const centre: Vec3 = [0, 1, 0];
+    const chrome = flat([0, 0, 0]);
+    const solid = (mirror?: EnvironmentMirror): SceneNode =>
+      new Group([
+        Transform.translate(...centre),
+        ...(mirror ? [mirror] : []),
+        new CSGSubtraction(
+          new CSGPrimitive([
+            new Shape(sphere({ radius: 0.7, widthSegments: 64, heightSegments: 32 }), {
+              name: 'chrome ball',
+              attributes: [chrome],
+            }),
+          ]),
+          new CSGPrimitive([
+            Transform.translate(0.4, 0.35, 0.4),
+            new Shape(box({ size: 0.8 }), { name: 'cut', attributes: [chrome] }),
+          ]),
+          { name: 'cut ball' },
+        ),
+      ]);
+    const surroundings = (): SceneNode[] => [
+      new Group([
+        Transform.translate(0, 0, 0),
+        Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+        new Shape(plane({ width: 12, height: 12 }), { name: 'floor', attributes: [flat([0.35, 0.5, 0.3])] }),
+      ]),
+      new Group([
+        Transform.translate(1.6, 0.6, 1.2),
+        new Shape(box({ size: 1.2 }), { name: 'red box', attributes: [flat([0.9, 0.2, 0.15])] }),
+      ]),
+      new Group([
+        Transform.translate(-1.2, 0.9, 1.6),
+        new Shape(sphere({ radius: 0.8 }), { name: 'blue ball', attributes: [flat([0.2, 0.35, 0.95])] }),
+      ]),
+      new Group([
+        Transform.translate(0.3, 1.2, 3.4),
+        new Shape(box({ width: 3, height: 2.4, depth: 0.2 }), {
+          name: 'yellow wall',
+          attributes: [flat([0.95, 0.8, 0.2])],
+        }),
+      ]),
+    ];
+    const mirror = new EnvironmentMirror({ brightness: 1, size });
+    const view = new PerspectiveCamera({ fovY: 0.45, near: 0.1, far: 50, position: [1.4, 1.9, 2.9], target: centre });
+    const got = render(new Scene([new Mirrored({ mirror }), ...surroundings(), solid(mirror)], options), view);
+    const surface = tracedSolid(solid(), view);
+    const want = environmentReference(surroundings(), centre, surface);
+    writePng(join(dir, 'csg-environment-mirror.png'), { width: size, height: size, data: got });
+    writePng(join(dir, 'csg-environment-mirror-reference.png'), { width: size, height: size, data: want.image });
+    const { pixels, off, worst } = differing(got, want.image, want.region, CHANNEL);
+    const cut = surface.cut.reduce((n, v, p) => n + (v && want.region[p] ? 1 : 0), 0);
+    const lit = differing(want.image, new Uint8Array(4 * size * size), want.region, 24).off;
+    console.log(
+      `CSG solid as an environment mirror: ${off} of ${pixels} px of its visible surface (${cut} on the cut) differ from the lookup into six views by more than ${CHANNEL}/255 (worst ${worst}/255, may be ${Math.floor(pixels * ENVIRONMENT_SHARE)}); ${lit} reflect something brighter than 24/255`,
+    );
+    assert.ok(cut > 400 && lit > 2000, 'the cut or the reflection covers too little of the solid to prove anything');
+    assert.ok(off <= pixels * ENVIRONMENT_SHARE, `${off} of ${pixels} px differ from the lookup`);
+  });
+});
+
+/**
+ * The visible surface of the ball minus the box of `solid` in `view`, ray-traced as CSG:
+ * pixels whose 3×3 neighbourhood enters the solid through the same primitive (its outline
+ * and the cut's edge left out), the normal there, and which of them are on the cut.
+ */
+function tracedSolid(solid: SceneNode, view: PerspectiveCamera): Reflector & { cut: Uint8Array } {
+  const tracer = new ReferenceRayTracer(new Scene([solid]));
+  const index = (name: string) => tracer.triangles.instances.findIndex((i) => i.shape.name === name);
+  const cutId = index('cut');
+  const tree: CsgExpression = {
+    operation: 'subtraction',
+    operands: [{ instance: index('chrome ball') }, { instance: cutId }],
+  };
+  const rays = new CameraRays(view, size, size);
+  const ids = new Int32Array(size * size).fill(-1);
+  const normals: (Vec3 | null)[] = [];
+  const directions: Vec3[] = [];
+  for (let p = 0; p < size * size; p++) {
+    const ray = rays.pixel(p % size, Math.floor(p / size));
+    directions.push(ray.direction);
+    const entry = csgRayEntry(tracer, tree, ray.origin, ray.direction);
+    normals.push(entry ? tracer.surface(entry, ray.origin, ray.direction).normal : null);
+    if (entry) ids[p] = entry.instance;
+  }
+  tracer.dispose();
+  const region = new Uint8Array(size * size);
+  const cut = new Uint8Array(size * size);
+  for (let j = 1; j < size - 1; j++)
+    for (let i = 1; i < size - 1; i++) {
+      const id = ids[j * size + i]!;
+      let same = id >= 0;
+      for (let dj = -1; dj <= 1 && same; dj++)
+        for (let di = -1; di <= 1 && same; di++) same = ids[(j + dj) * size + i + di] === id;
+      region[j * size + i] = same ? 1 : 0;
+      cut[j * size + i] = same && id === cutId ? 1 : 0;
+    }
+  return { region, normals, directions, cut };
+}
+
 /** Of an environment mirror's pixels, the share that may be off: the cube's texels are filtered, the reference's bilinear. */
 const ENVIRONMENT_SHARE = 0.03;
 
+/** What a reflector shows in a view: its pixels (1/0) and, at each, the unit normal facing the eye and the view ray. */
+interface Reflector {
+  readonly region: Uint8Array;
+  readonly normals: readonly (Vec3 | null)[];
+  readonly directions: readonly Vec3[];
+}
+
+/** The pixels of the shape `name` alone in `view` (a 1-pixel band at its outline left out), ray-traced. */
+function tracedShape(scene: Scene, name: string, view: PerspectiveCamera): Reflector {
+  const region = regionOf(scene, view, name, size);
+  const tracer = new ReferenceRayTracer(scene);
+  const traced = tracer.render(view, size, size);
+  tracer.dispose();
+  return {
+    region,
+    normals: traced.hits.map((h) => (h ? h.normal : null)),
+    directions: traced.hits.map((_, p) => traced.rays.pixel(p % size, Math.floor(p / size)).direction),
+  };
+}
+
 /**
- * What a mirror ball at `centre` shows in `view`: per ball pixel (ray-traced, a 1-pixel
- * band at its outline left out) the six 90° views from `centre` of `surroundings`,
- * looked up along the view ray reflected about the ball's normal.
+ * What a reflector around `centre` shows in `view`: per reflector pixel the six 90°
+ * views from `centre` of `surroundings`, looked up along the view ray reflected about
+ * the reflector's normal.
  */
 function environmentReference(
   surroundings: readonly SceneNode[],
   centre: Vec3,
-  ball: SceneNode,
-  view: PerspectiveCamera,
+  reflector: Reflector,
 ): { image: Uint8Array; region: Uint8Array } {
   const faces = faceAxes.map(({ forward, up }) =>
     linear(
@@ -185,17 +308,12 @@ function environmentReference(
       ),
     ),
   );
-  const alone = new Scene([ball]);
-  const region = regionOf(alone, view, 'chrome', size);
-  const tracer = new ReferenceRayTracer(alone);
-  const traced = tracer.render(view, size, size);
-  tracer.dispose();
+  const { region, normals, directions } = reflector;
   const image = new Uint8Array(4 * size * size);
   for (let p = 0; p < size * size; p++) {
-    const hit = traced.hits[p];
-    if (!region[p] || !hit) continue;
-    const d = traced.rays.pixel(p % size, Math.floor(p / size)).direction;
-    const n = hit.normal;
+    const n = normals[p];
+    if (!region[p] || !n) continue;
+    const d = directions[p]!;
     const k = 2 * (d[0] * n[0] + d[1] * n[1] + d[2] * n[2]);
     const c = lookup(faces, [d[0] - k * n[0], d[1] - k * n[1], d[2] - k * n[2]], size);
     image.set([encode(c[0]!), encode(c[1]!), encode(c[2]!), 255], 4 * p);

@@ -95,7 +95,7 @@ function drawItem(
  * reflection, a cube face) show it as a plain surface; an environment mirror is plain in
  * cube faces and environment captures, whose cube it would show may not be rendered yet.
  */
-function reflectionOf(item: DrawItem, services: FrameServices, pass: ActivePass): ReflectionLookup | undefined {
+export function reflectionOf(item: DrawItem, services: FrameServices, pass: ActivePass): ReflectionLookup | undefined {
   const candidates = services.reflections.get(item.shape);
   if (!candidates) return undefined;
   const found = candidates.find((c) =>

@@ -13,6 +13,7 @@ import type { CasterSolids } from '../shadows/caster-solids.js';
 import { csgMembership, csgSolidLabel, refuseWithCSG, WholeSolidHighlights } from './membership.js';
 import { clipFromObject, csgPrimitive, CSGSolids, refuseOverlappingTransparentProducts } from './solids.js';
 import { CSGReflectionTechnique, CSGTechnique } from './technique.js';
+import { tieReflectorsToSolids } from './mirror-solids.js';
 import type {
   SceneDeclarations,
   EffectDeclarations,
@@ -83,6 +84,7 @@ class CSGDeclarations implements EffectDeclarations {
   finish(_inspection: Inspection, facts: SceneDeclarations): void {
     this.facts = facts;
     const { products, solidOf, labels } = this.solids.take();
+    if (facts.reflectors.length > 0) tieReflectorsToSolids(products, solidOf, labels, facts.reflectors);
     if (this.transparentShapes > 0)
       refuseOverlappingTransparentProducts(products, solidOf, labels, (product) =>
         product.some((p) => p.entries.some((e) => e.value < 1)),

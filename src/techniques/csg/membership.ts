@@ -5,6 +5,7 @@
  */
 import { type CSGComplement, CSGOperation, CSGPrimitive, type CSGOperand } from '../../scene/csg.js';
 import { SceneError } from '../../scene/errors.js';
+import { EnvironmentMirror } from '../../scene/mirror.js';
 import type { Shape } from '../../scene/shape.js';
 import type { ActiveAttribute, Engine } from '../core/engine.js';
 import { PassPlanningError } from '../core/pass-planner.js';
@@ -72,16 +73,16 @@ export function csgMembership(shape: Shape, engine: Engine): CSGMembership | und
 
 /**
  * Effects a CSG shape cannot be under, refused naming the shape's solid and the effect
- * rather than drawing the plain primitives there: a CSG solid as a mirror; texture
+ * rather than drawing the plain primitives there: a CSG solid as a planar mirror; texture
  * edges, which stroke a mesh's edges (a solid's edges are none of its primitives'); an
  * alternative, whose front layer is found by drawing its shapes depth-only.
  */
 export function refuseWithCSG(shape: Shape, engine: Engine, membership: CSGMembership): void {
   const solid = csgSolidLabel(membership);
   const mirror = engine.mono('mirror');
-  if (mirror)
+  if (mirror && !(mirror.attribute instanceof EnvironmentMirror))
     throw new PassPlanningError(
-      `${shape.label()} is part of the CSG solid ${solid} and under ${mirror.attribute.label()}: CSG is evaluated in the camera's view, shadow maps, reflections and depth-peeled transparency so far; CSG mirrors are not built yet`,
+      `${shape.label()} is part of the CSG solid ${solid} and under ${mirror.attribute.label()}: a planar mirror marks its region by drawing its facet, and a solid's visible surface exists only in its depth image; make the solid an EnvironmentMirror, or the mirror a plain Facet`,
     );
   const edges = engine.mono('texture-edges');
   if (edges)

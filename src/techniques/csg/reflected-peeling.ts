@@ -16,6 +16,7 @@ import { composePresentProgram, presentProgramKey } from '../../shaders/present-
 import type { DrawItem } from '../core/draw-item.js';
 import type { FrameServices } from '../core/frame-services.js';
 import type { ColorOutput, PassView } from '../core/pass-view.js';
+import { reflectionOf } from '../core/shape-drawing.js';
 import type { ActivePass } from '../core/technique.js';
 import { clipFromObject, csgPrimitive, type CSGPrimitiveGroup } from './solids.js';
 
@@ -133,10 +134,12 @@ function peelLayer(
         for (const p of product)
           for (const { value: item } of p.entries) {
             const merged = services.mergedShadowsOf(item);
+            const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
             services.shade(item, pass, {
               opaque: false,
               csg: { clipFromObject: clip.get(item)! },
               ...(merged ? { shadowedLights: merged } : {}),
+              ...(reflection ? { reflection } : {}),
             });
           }
       });

@@ -23,6 +23,7 @@ import type { DrawItem } from '../core/draw-item.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices } from '../core/frame-services.js';
 import type { PassView } from '../core/pass-view.js';
+import { reflectionOf } from '../core/shape-drawing.js';
 import { color, depth, stencil, type PassResource } from '../core/pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 import type { PeeledSolids } from '../transparency/depth-peeling-technique.js';
@@ -177,10 +178,12 @@ export class CSGTechnique extends Technique implements PeeledSolids {
         for (const p of product) {
           for (const { value: item } of p.entries) {
             const merged = this.services.mergedShadowsOf(item);
+            const reflection = this.services.reflections.size > 0 ? reflectionOf(item, this.services, pass) : undefined;
             this.services.shade(item, pass, {
               opaque: false,
               csg: { clipFromObject: clip.get(item)! },
               ...(merged ? { shadowedLights: merged } : {}),
+              ...(reflection ? { reflection } : {}),
             });
           }
         }
@@ -344,11 +347,14 @@ function drawProducts(
       for (const p of product) {
         for (const { value: item } of p.entries) {
           const merged = services.mergedShadowsOf(item, excludedLights !== undefined);
+          // A solid that is an environment mirror looks its cube up along its primitives' normals, where they are visible.
+          const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
           services.shade(item, pass, {
             opaque: true,
             csg: { clipFromObject: clip.get(item)! },
             ...(excludedLights ? { excludedLights } : {}),
             ...(merged ? { shadowedLights: merged } : {}),
+            ...(reflection ? { reflection } : {}),
           });
         }
       }

@@ -25,7 +25,7 @@ import type { FrameServices } from '../core/frame-services.js';
 import { PassPlanningError } from '../core/pass-planner.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import { EnvironmentMapCache } from './environment-map-cache.js';
-import { EnvironmentMirrorTechnique, environmentTexture } from './environment-technique.js';
+import { EnvironmentMirrorTechnique, environmentTextures } from './environment-technique.js';
 import { type MirrorInstance, StencilMirrorTechnique, mirrorStencil, mirrorStencilBits } from './stencil-technique.js';
 import { TextureMirrorTechnique, mirrorTexture } from './texture-technique.js';
 
@@ -139,7 +139,7 @@ class MirrorDeclarations implements EffectDeclarations {
       techniques: (services: FrameServices, slots: TechniqueSlots) => {
         const background = scene.background;
         if (stencilMirrors.length > 0) slots.mainWrites.push(mirrorStencil(stencilMirrors.length));
-        for (const [i, r] of reflectors.entries()) slots.mainReads.push(environmentTexture(r, i));
+        slots.mainReads.push(...environmentTextures(reflectors));
         for (const [i, m] of textureMirrors.entries()) slots.mainReads.push(mirrorTexture(m, i));
         if (stencilMirrors.length > 0)
           slots.afterMain.push(new StencilMirrorTechnique(services, stencilMirrors, background));

@@ -11,6 +11,7 @@ import { vec3, type ReadonlyMat4 } from 'gl-matrix';
 import { cubeFaces } from '../../gl/cube-depth-target.js';
 import type { CubeColorTarget } from '../../gl/cube-color-target.js';
 import type { Color4 } from '../../scene/color.js';
+import type { Bounds } from '../../scene/mesh.js';
 import type { EnvironmentMirror, Mirrored } from '../../scene/mirror.js';
 import type { Scene } from '../../scene/scene.js';
 import type { Shape } from '../../scene/shape.js';
@@ -31,6 +32,41 @@ export interface EnvironmentReflector {
   readonly shape: Shape;
   /** Its object → world, float64. */
   readonly worldMatrix: ReadonlyMat4;
+  /**
+   * The CSG solid the shape is a primitive of: the solid's shapes share one cube,
+   * rendered from the centre of the solid's bounds, and none of them is drawn in it.
+   */
+  readonly solid?: {
+    /** The same object for every shape of one solid instance. */
+    readonly key: object;
+    /** The solid's world bounds (where its products can be). */
+    readonly bounds: Bounds;
+  };
+}
+
+/** The reflectors that share one cube: a shape alone, or the shapes of a CSG solid. */
+interface CubeOwner {
+  /** The first reflector, which names the cube. */
+  readonly reflector: EnvironmentReflector;
+  readonly members: EnvironmentReflector[];
+  readonly bounds: Bounds;
+}
+
+function cubeOwners(reflectors: readonly EnvironmentReflector[]): CubeOwner[] {
+  const owners: CubeOwner[] = [];
+  const bySolid = new Map<object, CubeOwner>();
+  for (const reflector of reflectors) {
+    const owner = reflector.solid && bySolid.get(reflector.solid.key);
+    if (owner) {
+      owner.members.push(reflector);
+      continue;
+    }
+    const bounds = reflector.solid?.bounds ?? transformBounds(reflector.shape.geometry.bounds, reflector.worldMatrix);
+    const created = { reflector, members: [reflector], bounds };
+    owners.push(created);
+    if (reflector.solid) bySolid.set(reflector.solid.key, created);
+  }
+  return owners;
 }
 
 function instanceKey(worldMatrix: ReadonlyMat4): string {
@@ -38,8 +74,13 @@ function instanceKey(worldMatrix: ReadonlyMat4): string {
 }
 
 /** The texture a reflector's cube is declared as. */
-export function environmentTexture(reflector: EnvironmentReflector, index: number): PassResource {
+function environmentTexture(reflector: EnvironmentReflector, index: number): PassResource {
   return texture(`environment-map:${reflector.shape.label()}#${index + 1}`);
+}
+
+/** The textures of the frame's cubes, one per reflector or per CSG solid that reflects. */
+export function environmentTextures(reflectors: readonly EnvironmentReflector[]): PassResource[] {
+  return cubeOwners(reflectors).map((owner, i) => environmentTexture(owner.reflector, i));
 }
 
 /** Renders and provides the frame's environment maps. */
@@ -48,6 +89,7 @@ export class EnvironmentMirrorTechnique extends Technique {
     string,
     {
       reflector: EnvironmentReflector;
+      members: readonly EnvironmentReflector[];
       face: number;
       target: CubeColorTarget;
       signature: unknown[];
@@ -80,11 +122,11 @@ export class EnvironmentMirrorTechnique extends Technique {
     const sceneBounds = this.inspection.bounds;
     const version = this.scene.deepVersion();
     // A cube is looked up by every view that shows its reflector: it may be skipped only where the camera's is the only view.
-    const onlyView = this.services.reflectionPasses.length === 0 && this.reflectors.length === 1;
+    const owners = cubeOwners(this.reflectors);
+    const onlyView = this.services.reflectionPasses.length === 0 && owners.length === 1;
     // One bounce: every reflector is a plain surface in every cube face, whose order would otherwise decide what it shows.
     const facePasses = new Set<string>();
-    this.reflectors.forEach((reflector, index) => {
-      const bounds = transformBounds(reflector.shape.geometry.bounds, reflector.worldMatrix);
+    owners.forEach(({ reflector, members, bounds }, index) => {
       const unseen = onlyView && !this.services.culling.sees(bounds);
       const centre = vec3.lerp(vec3.create(), bounds.min, bounds.max, 0.5);
       const radius = 0.5 * vec3.distance(bounds.min, bounds.max);
@@ -101,20 +143,22 @@ export class EnvironmentMirrorTechnique extends Technique {
         view.convention.depthFormat,
         signature,
       );
-      let lookups = this.services.reflections.get(reflector.shape);
-      if (!lookups) this.services.reflections.set(reflector.shape, (lookups = []));
-      lookups.push({
-        worldMatrix: reflector.worldMatrix,
-        lookup: { kind: 'cube', texture: target.handle, brightness, tint: reflector.attribute.linearColor() },
-        plainIn: facePasses,
-      });
+      for (const member of members) {
+        let lookups = this.services.reflections.get(member.shape);
+        if (!lookups) this.services.reflections.set(member.shape, (lookups = []));
+        lookups.push({
+          worldMatrix: member.worldMatrix,
+          lookup: { kind: 'cube', texture: target.handle, brightness, tint: reflector.attribute.linearColor() },
+          plainIn: facePasses,
+        });
+      }
       const declared = environmentTexture(reflector, index);
       const cameras = cubeFaceCameras(reflector.shape.label(), centre, near, far);
       cubeFaces.forEach((face, f) => {
         const camera = cameras[f]!;
         const faceView = passView(camera, view.convention, size, size, 'linear');
         const name = `${declared.kind === 'texture' ? declared.name : ''}:${face}`;
-        this.faces.set(name, { reflector, face: f, target, signature, current, last: f === 5, unseen });
+        this.faces.set(name, { reflector, members, face: f, target, signature, current, last: f === 5, unseen });
         facePasses.add(name);
         if (!unseen) this.services.reflectionPasses.push(name);
         frame.requestPass({
@@ -161,7 +205,7 @@ export class EnvironmentMirrorTechnique extends Technique {
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     const entry = this.faces.get(pass.name);
     if (!entry) return true;
-    if (isPlacedAt(entry.reflector, shape, engine.worldMatrix)) return false;
+    if (entry.members.some((m) => isPlacedAt(m, shape, engine.worldMatrix))) return false;
     return engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === entry.reflector.attribute);
   }
 
