@@ -221,6 +221,41 @@ describe('a CSG solid as an environment mirror', () => {
   });
 });
 
+describe('CSG solids as mirrors that are refused', () => {
+  const cutBall = (outer: SceneNode[], inner: SceneNode[]) =>
+    new Scene([
+      new Group([
+        ...outer,
+        new CSGSubtraction(
+          new CSGPrimitive([...inner, new Shape(sphere({ radius: 0.7 }), { name: 'ball' })]),
+          new CSGPrimitive([Transform.translate(0.4, 0.4, 0.4), new Shape(box({ size: 0.8 }), { name: 'cut' })]),
+          { name: 'cut ball' },
+        ),
+      ]),
+    ]);
+  const refusal = (scene: Scene) => {
+    const renderer = new Renderer(device);
+    try {
+      renderer.render(scene, camera);
+    } catch (error) {
+      return (error as Error).message;
+    } finally {
+      renderer.dispose();
+    }
+    return 'rendered';
+  };
+  test('an EnvironmentMirror on only some shapes of a solid is refused naming the solid and both shapes', () => {
+    const message = refusal(cutBall([], [new EnvironmentMirror({ name: 'chrome' })]));
+    console.log(message);
+    assert.match(message, /Shape "ball".*CSGSubtraction "cut ball".*EnvironmentMirror "chrome".*Shape "cut"/);
+  });
+  test('a PlanarMirror on a solid is refused naming the shape, the solid and the mirror', () => {
+    const message = refusal(cutBall([new PlanarMirror({ name: 'wall' })], []));
+    console.log(message);
+    assert.match(message, /CSG solid CSGSubtraction "cut ball" and under PlanarMirror "wall"/);
+  });
+});
+
 /**
  * The visible surface of the ball minus the box of `solid` in `view`, ray-traced as CSG:
  * pixels whose 3×3 neighbourhood enters the solid through the same primitive (its outline

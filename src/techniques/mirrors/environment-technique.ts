@@ -1,5 +1,6 @@
 /**
- * Environment mirrors: per reflector instance a dynamic cube map is
+ * Environment mirrors: per reflector instance (or per CSG solid that reflects, whose
+ * shapes share one) a dynamic cube map is
  * rendered from the centre of its bounds — six full-shading passes, one per face, each
  * with its own 90° view, the reflector itself left out and only shapes `Mirrored` in
  * its mirror drawn — and the shading passes then reflect the view ray about the
