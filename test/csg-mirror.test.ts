@@ -13,16 +13,26 @@ import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
-import { box, plane, sphere } from '../src/scene/generators.js';
+import { box, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
-import { Material } from '../src/scene/material.js';
 import { EnvironmentMirror, Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import type { SceneNode } from '../src/scene/node.js';
-import { Scene, type SceneOptions } from '../src/scene/scene.js';
+import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
 import { faceAxes, lookup } from './helpers/combination-checks.js';
+import {
+  camera,
+  cutBall,
+  cutBallCentre,
+  cutBallSurroundings,
+  cutBallView,
+  flat,
+  options,
+  pieces,
+  wallMirror,
+} from './helpers/csg-mirror-scenes.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { differing, regionOf } from './helpers/reflection-reference.js';
 import { CameraRays } from './reference/camera-rays.js';
@@ -33,68 +43,11 @@ type Vec3 = [number, number, number];
 const size = 128;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
-const background = [0.05, 0.05, 0.08, 1] as const;
-const camera = new PerspectiveCamera({
-  fovY: 0.7,
-  near: 0.1,
-  far: 50,
-  position: [0.5, 1.4, 3],
-  target: [0.2, 1.2, -2],
-});
 const dir = join(outputDir, 'csg-mirror');
-/** Eight fixed layers: the virtual scene peels the piece and its reflection together (up to four crossings each). */
-const options: SceneOptions = {
-  background: [...background],
-  transparency: { technique: 'depth-peeling', layers: 8 },
-};
 /** A colour channel may differ by this much (of 255) … */
 const CHANNEL = 4;
 /** … in at most this share of the compared pixels (edge pixels of the two rasterisations). */
 const SHARE = 0.01;
-
-const flat = (emissive: Vec3, alpha = 1) => new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive, alpha });
-
-/** A glass block with a ball carved out of its corner (one partial product), centred at z. */
-function carvedGlass(z: number): SceneNode {
-  return new Group([
-    Transform.translate(2.4, 1.2, z),
-    Transform.rotate(0.5, [0, 0, 1]),
-    new CSGSubtraction(
-      new CSGPrimitive([
-        new Shape(box({ width: 2, height: 1.4, depth: 0.8 }), {
-          name: 'glass block',
-          attributes: [flat([0.15, 0.35, 0.95], 0.45)],
-        }),
-      ]),
-      new CSGPrimitive([
-        Transform.translate(0.7, 0.5, 0),
-        new Shape(sphere({ radius: 0.75, widthSegments: 40, heightSegments: 20 }), {
-          name: 'carving',
-          attributes: [flat([0.95, 0.3, 0.1], 0.55)],
-        }),
-      ]),
-      { name: 'carved glass' },
-    ),
-  ]);
-}
-
-/** An opaque box beside the glass, centred at z. */
-const opaqueBox = (z: number): SceneNode =>
-  new Group([
-    Transform.translate(2.2, 0.6, z),
-    new Shape(box({ size: 0.6 }), { name: 'box', attributes: [flat([0.8, 0.6, 0.1])] }),
-  ]);
-
-/** The pieces in front of the mirror plane z = −2, or their reflections behind it. */
-const pieces = (reflected: boolean): SceneNode[] =>
-  reflected ? [carvedGlass(-5.4), opaqueBox(-2.5)] : [carvedGlass(1.4), opaqueBox(-1.5)];
-
-const wallMirror = (mirror: PlanarMirror): SceneNode =>
-  new Group([
-    Transform.translate(0, 1.5, -2),
-    mirror,
-    new Shape(plane({ width: 6, height: 3 }), { name: 'mirror', attributes: [flat([0, 0, 0])] }),
-  ]);
 
 function render(scene: Scene, view = camera): Uint8Array {
   const renderer = new Renderer(device);
@@ -161,50 +114,11 @@ describe('transparent CSG in an environment mirror', () => {
 
 describe('a CSG solid as an environment mirror', () => {
   test("a chrome ball with a corner cut out reflects, on its visible surface and along the solid's normals, the six views from its centre", () => {
-    const centre: Vec3 = [0, 1, 0];
-    const chrome = flat([0, 0, 0]);
-    const solid = (mirror?: EnvironmentMirror): SceneNode =>
-      new Group([
-        Transform.translate(...centre),
-        ...(mirror ? [mirror] : []),
-        new CSGSubtraction(
-          new CSGPrimitive([
-            new Shape(sphere({ radius: 0.7, widthSegments: 64, heightSegments: 32 }), {
-              name: 'chrome ball',
-              attributes: [chrome],
-            }),
-          ]),
-          new CSGPrimitive([
-            Transform.translate(0.4, 0.35, 0.4),
-            new Shape(box({ size: 0.8 }), { name: 'cut', attributes: [chrome] }),
-          ]),
-          { name: 'cut ball' },
-        ),
-      ]);
-    const surroundings = (): SceneNode[] => [
-      new Group([
-        Transform.translate(0, 0, 0),
-        Transform.rotate(-Math.PI / 2, [1, 0, 0]),
-        new Shape(plane({ width: 12, height: 12 }), { name: 'floor', attributes: [flat([0.35, 0.5, 0.3])] }),
-      ]),
-      new Group([
-        Transform.translate(1.6, 0.6, 1.2),
-        new Shape(box({ size: 1.2 }), { name: 'red box', attributes: [flat([0.9, 0.2, 0.15])] }),
-      ]),
-      new Group([
-        Transform.translate(-1.2, 0.9, 1.6),
-        new Shape(sphere({ radius: 0.8 }), { name: 'blue ball', attributes: [flat([0.2, 0.35, 0.95])] }),
-      ]),
-      new Group([
-        Transform.translate(0.3, 1.2, 3.4),
-        new Shape(box({ width: 3, height: 2.4, depth: 0.2 }), {
-          name: 'yellow wall',
-          attributes: [flat([0.95, 0.8, 0.2])],
-        }),
-      ]),
-    ];
+    const centre = cutBallCentre;
+    const solid = cutBall;
+    const surroundings = cutBallSurroundings;
     const mirror = new EnvironmentMirror({ brightness: 1, size });
-    const view = new PerspectiveCamera({ fovY: 0.45, near: 0.1, far: 50, position: [1.4, 1.9, 2.9], target: centre });
+    const view = cutBallView;
     const got = render(new Scene([new Mirrored({ mirror }), ...surroundings(), solid(mirror)], options), view);
     const surface = tracedSolid(solid(), view);
     const want = environmentReference(surroundings(), centre, surface);
