@@ -13,11 +13,13 @@ import type { CasterSolids } from '../shadows/caster-solids.js';
 import { csgMembership, csgSolidLabel, refuseWithCSG, WholeSolidHighlights } from './membership.js';
 import { clipFromObject, csgPrimitive, CSGSolids, refuseOverlappingTransparentProducts } from './solids.js';
 import { CSGReflectionTechnique, CSGTechnique } from './technique.js';
+import { tieReflectorsToSolids } from './mirror-solids.js';
 import type {
   SceneDeclarations,
   EffectDeclarations,
   EffectEvaluation,
   EffectExplanation,
+  EvaluationContext,
   EffectModule,
   TechniqueSlots,
 } from '../core/effect-module.js';
@@ -82,6 +84,7 @@ class CSGDeclarations implements EffectDeclarations {
   finish(_inspection: Inspection, facts: SceneDeclarations): void {
     this.facts = facts;
     const { products, solidOf, labels } = this.solids.take();
+    if (facts.reflectors.length > 0) tieReflectorsToSolids(products, solidOf, labels, facts.reflectors);
     if (this.transparentShapes > 0)
       refuseOverlappingTransparentProducts(products, solidOf, labels, (product) =>
         product.some((p) => p.entries.some((e) => e.value < 1)),
@@ -104,7 +107,7 @@ class CSGDeclarations implements EffectDeclarations {
     return this.transparentShapes > 0;
   }
 
-  evaluate(): EffectEvaluation | null {
+  evaluate(context: EvaluationContext): EffectEvaluation | null {
     if (this.shapes === 0) return null;
     return {
       infiniteFar: false,
@@ -115,7 +118,8 @@ class CSGDeclarations implements EffectDeclarations {
         slots.beforeMain.push(this.technique);
         if (this.transparentShapes > 0) slots.peeled = this.technique;
         // After transparency, which joins the same reflection passes: CSG ends a reflection pass before glass does.
-        if (slots.reflected) slots.afterTransparency.push(new CSGReflectionTechnique(services));
+        if (slots.reflected)
+          slots.afterTransparency.push(new CSGReflectionTechnique(services, context.scene.transparency));
       },
       singleLightShading(item: DrawItem, shape: Shape, engine: Engine, _pass: ActivePass, view: PassView) {
         // A CSG shape's surface is in the depth buffer already: drawn as the CSG pass drew it, depth EQUAL keeps just that.
@@ -140,7 +144,7 @@ class CSGDeclarations implements EffectDeclarations {
           : '';
       const reflected =
         this.facts && (this.facts.mirrors.length > 0 || this.facts.reflectors.length > 0)
-          ? "; drawn in the camera's view only, not in reflections"
+          ? '; peeled the same way in every reflected view (stencil and texture mirrors, cube faces)'
           : '';
       const n = this.transparentShapes;
       notes.push(

@@ -23,9 +23,12 @@ import type { DrawItem } from '../core/draw-item.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices } from '../core/frame-services.js';
 import type { PassView } from '../core/pass-view.js';
+import { reflectionOf } from '../core/shape-drawing.js';
 import { color, depth, stencil, type PassResource } from '../core/pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 import type { PeeledSolids } from '../transparency/depth-peeling-technique.js';
+import type { TransparencySettings } from '../../scene/transparency-settings.js';
+import { peelInReflection } from './reflected-peeling.js';
 
 /** What the CSG pass did, for `explain()`. */
 export interface CSGFrameSummary {
@@ -175,10 +178,12 @@ export class CSGTechnique extends Technique implements PeeledSolids {
         for (const p of product) {
           for (const { value: item } of p.entries) {
             const merged = this.services.mergedShadowsOf(item);
+            const reflection = this.services.reflections.size > 0 ? reflectionOf(item, this.services, pass) : undefined;
             this.services.shade(item, pass, {
               opaque: false,
               csg: { clipFromObject: clip.get(item)! },
               ...(merged ? { shadowedLights: merged } : {}),
+              ...(reflection ? { reflection } : {}),
             });
           }
         }
@@ -208,7 +213,11 @@ function clipMatrices(view: PassView, product: readonly CSGPrimitiveGroup<DrawIt
 export class CSGReflectionTechnique extends Technique {
   private readonly solids = new Map<string, CSGSolids<DrawItem>>();
 
-  constructor(private readonly services: FrameServices) {
+  constructor(
+    private readonly services: FrameServices,
+    /** The scene's depth-peeling layers, with which transparent solids are peeled in each reflected view too. */
+    private readonly transparency: TransparencySettings,
+  ) {
     super();
   }
 
@@ -252,9 +261,16 @@ export class CSGReflectionTechnique extends Technique {
     const solids = this.solids.get(pass.name);
     const view = pass.declaration.view;
     if (!solids || solids.empty || !view) return;
-    // Transparent solids are peeled in the camera's view only: they exist per pixel, so no sorted fallback draws them.
-    const products = solids.take().products.filter((p) => !transparent(p));
-    if (products.length === 0) return;
+    const { products } = solids.take();
+    const opaque = products.filter((p) => !transparent(p));
+    if (opaque.length > 0) this.drawApart(pass, view, opaque);
+    // Transparent solids exist per pixel: peeled in this view, as the camera's layers peel them.
+    const peeled = products.filter(transparent);
+    if (peeled.length > 0) peelInReflection(this.services, pass, view, peeled, this.transparency);
+  }
+
+  /** Opaque products into a target of their own, copied in with their depth under the pass's stencil and depth tests. */
+  private drawApart(pass: ActivePass, view: PassView, products: readonly CSGPrimitiveGroup<DrawItem>[][]): void {
     const { resources, targets } = this.services;
     const { device } = resources;
     const { gl } = device;
@@ -331,11 +347,14 @@ function drawProducts(
       for (const p of product) {
         for (const { value: item } of p.entries) {
           const merged = services.mergedShadowsOf(item, excludedLights !== undefined);
+          // A solid that is an environment mirror looks its cube up along its primitives' normals, where they are visible.
+          const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
           services.shade(item, pass, {
             opaque: true,
             csg: { clipFromObject: clip.get(item)! },
             ...(excludedLights ? { excludedLights } : {}),
             ...(merged ? { shadowedLights: merged } : {}),
+            ...(reflection ? { reflection } : {}),
           });
         }
       }
