@@ -18,7 +18,12 @@ import { openBenchPage } from './bench-page.js';
 import { summarize, type TimeSummary } from './frame-timer.js';
 import { errorVsTimeSvg } from './plot.js';
 import type { Backend, KnobRun } from './records.js';
-import { timeTransparencySettings, type TransparencyFrames, type TransparencyTiming } from './transparency-frame.js';
+import {
+  threeLabel,
+  timeTransparencySettings,
+  type TransparencyFrames,
+  type TransparencyTiming,
+} from './transparency-frame.js';
 import {
   transparencyBenchCamera,
   transparencyBenchScene,
@@ -105,11 +110,13 @@ export async function writeTransparencyBench(
       renderers.chromium = result.renderer;
       frames = result.frames;
     }
-    for (const m of transparencySettingsMeasured) {
+    // In Chromium the three.js twin of sorted transparency was timed among the settings.
+    const peers = threeLabel in frames.samples ? [{ label: threeLabel, knob: threeLabel }] : [];
+    for (const m of [...transparencySettingsMeasured, ...peers]) {
       const image = { width: size, height: size, data: frames.images[m.label]! };
       writePng(join(imageDir, `${backend}-${m.label}.png`), image);
       const e = colorError(image, referenceImage, 0.1);
-      const explain = frames.explanations[m.label]!;
+      const explain = frames.explanations[m.label] ?? '';
       const peeled = /: (\d+) depth layers? (?:used of (\d+) )?peeled/.exec(explain);
       const run: TransparencyRun = {
         backend,
@@ -129,6 +136,12 @@ export async function writeTransparencyBench(
       );
       runs.push(run);
     }
+    const three = runs.find((r) => r.backend === backend && r.knob === threeLabel);
+    const sorted = runs.find((r) => r.backend === backend && r.setting === 'sorted');
+    if (three && sorted)
+      log(
+        `transparency ${backend}: effectgraph sorted / three.js ${(sorted.median / three.median).toFixed(2)}× (median), ${(sorted.min / three.min).toFixed(2)}× (min), draws ${sorted.drawCalls} / ${three.drawCalls}`,
+      );
   }
   const seconds = (performance.now() - started) / 1000;
   const machine = {
@@ -149,23 +162,25 @@ export async function writeTransparencyBench(
     referenceSeconds,
     runs,
   };
-  const knobs: KnobRun[] = runs.map((r) => ({
-    technique: 'transparency',
-    knob: r.knob === 'sorted' ? 'sorted' : 'depth peeling',
-    value: r.setting === 'adaptive' ? 'adapt.' : r.setting,
-    setup: { antialias: false, supersample: 1 },
-    backend: r.backend,
-    scene: 'transparency-grid',
-    width: size,
-    height: size,
-    frames: r.frames,
-    median: r.median,
-    p90: r.p90,
-    min: r.min,
-    rmse: r.rmse,
-    meanDeltaE: r.meanDeltaE,
-    mismatchFraction: r.mismatchFraction,
-  }));
+  const knobs: KnobRun[] = runs
+    .filter((r) => r.knob !== threeLabel)
+    .map((r) => ({
+      technique: 'transparency',
+      knob: r.knob === 'sorted' ? 'sorted' : 'depth peeling',
+      value: r.setting === 'adaptive' ? 'adapt.' : r.setting,
+      setup: { antialias: false, supersample: 1 },
+      backend: r.backend,
+      scene: 'transparency-grid',
+      width: size,
+      height: size,
+      frames: r.frames,
+      median: r.median,
+      p90: r.p90,
+      min: r.min,
+      rmse: r.rmse,
+      meanDeltaE: r.meanDeltaE,
+      mismatchFraction: r.mismatchFraction,
+    }));
   const files = [
     ['transparency.json', `${JSON.stringify(results, null, 2)}\n`],
     ['transparency.md', `${markdown(results)}\n`],
@@ -196,10 +211,19 @@ function markdown(r: {
   ];
   for (const x of r.runs) {
     const sorted = r.runs.find((y) => y.backend === x.backend && y.setting === 'sorted')!;
+    const setting =
+      x.knob === 'sorted' ? 'sorted' : x.knob === threeLabel ? 'three.js, sorted' : `depth peeling ${x.setting}`;
     const layers =
       x.layersPeeled === undefined ? '–' : `${x.layersPeeled}${x.layersUsed === undefined ? '' : ` (${x.layersUsed})`}`;
     lines.push(
-      `| ${x.backend} | ${x.knob === 'sorted' ? 'sorted' : `depth peeling ${x.setting}`} | ${layers} | ${x.median.toFixed(1)} | ${x.p90.toFixed(1)} | ${x.min.toFixed(1)} | ${(x.median / sorted.median).toFixed(2)} | ${(x.min / sorted.min).toFixed(2)} | ${x.drawCalls} | ${x.rmse.toFixed(2)} | ${x.meanDeltaE.toFixed(3)} | ${(100 * x.mismatchFraction).toFixed(2)} % |`,
+      `| ${x.backend} | ${setting} | ${layers} | ${x.median.toFixed(1)} | ${x.p90.toFixed(1)} | ${x.min.toFixed(1)} | ${(x.median / sorted.median).toFixed(2)} | ${(x.min / sorted.min).toFixed(2)} | ${x.drawCalls} | ${x.rmse.toFixed(2)} | ${x.meanDeltaE.toFixed(3)} | ${(100 * x.mismatchFraction).toFixed(2)} % |`,
+    );
+  }
+  for (const three of r.runs.filter((x) => x.knob === threeLabel)) {
+    const sorted = r.runs.find((y) => y.backend === three.backend && y.setting === 'sorted')!;
+    lines.push(
+      '',
+      `${three.backend}: effectgraph sorted / three.js ${(sorted.median / three.median).toFixed(2)}× (median), ${(sorted.min / three.min).toFixed(2)}× (min), draws ${sorted.drawCalls} / ${three.drawCalls}; three.js blends in sRGB values in the canvas, effectgraph in linear light.`,
     );
   }
   return lines.join('\n');

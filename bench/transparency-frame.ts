@@ -5,7 +5,7 @@
  */
 import type { GLDevice } from '../src/gl/device.js';
 import { Renderer } from '../src/renderer.js';
-import { timeInterleaved } from './frame-timer.js';
+import { timeInterleaved, type TimedFrame } from './frame-timer.js';
 import {
   transparencyBenchCamera,
   transparencyBenchScene,
@@ -28,8 +28,21 @@ export interface TransparencyFrames {
   readonly drawCalls: Record<string, number>;
 }
 
+/** The label the three.js twin of sorted transparency is timed and reported under. */
+export const threeLabel = 'three.js';
+
+/** Another renderer's frame timed among the settings (the three.js twin in Chromium). */
+export interface PeerFrame {
+  /** Draws a frame and reads one pixel back. */
+  readonly frame: TimedFrame;
+  /** Its last frame, RGBA8 in GL row order. */
+  image(): Uint8Array;
+  drawCalls(): number;
+}
+
 /**
- * Times every measured setting on `device` (its size is the image size). In a browser,
+ * Times every measured setting on `device` (its size is the image size), and `peers`
+ * interleaved with them under their own labels. In a browser,
  * `nextFrame` waits for an animation frame: adaptive peeling's queries answer only in a
  * later task, so it is rendered frame by frame until they have (at most 60 frames)
  * before the timed frames, which then show its steady state.
@@ -38,6 +51,7 @@ export async function timeTransparencySettings(
   device: GLDevice,
   timing: TransparencyTiming,
   nextFrame?: () => Promise<void>,
+  peers: Readonly<Record<string, PeerFrame>> = {},
 ): Promise<TransparencyFrames> {
   const runs = transparencySettingsMeasured.map((m) => ({
     ...m,
@@ -55,7 +69,7 @@ export async function timeTransparencySettings(
         }
       }
     }
-    const frames = Object.fromEntries(
+    const frames: Record<string, TimedFrame> = Object.fromEntries(
       runs.map((r) => [
         r.label,
         () => {
@@ -64,6 +78,7 @@ export async function timeTransparencySettings(
         },
       ]),
     );
+    for (const [label, peer] of Object.entries(peers)) frames[label] = peer.frame;
     const samples = timeInterleaved(frames, timing);
     const images: Record<string, Uint8Array> = {},
       explanations: Record<string, string> = {},
@@ -73,6 +88,11 @@ export async function timeTransparencySettings(
       images[r.label] = device.readPixels();
       explanations[r.label] = r.renderer.explain();
       drawCalls[r.label] = r.renderer.stats.drawCalls;
+    }
+    for (const [label, peer] of Object.entries(peers)) {
+      images[label] = peer.image();
+      explanations[label] = '';
+      drawCalls[label] = peer.drawCalls();
     }
     return { samples, images, explanations, drawCalls };
   } finally {
