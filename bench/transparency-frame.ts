@@ -79,7 +79,8 @@ export async function timeTransparencySettings(
       ]),
     );
     for (const [label, peer] of Object.entries(peers)) frames[label] = peer.frame;
-    const samples = timeInterleaved(frames, timing);
+    // Rotated, so that the three.js twin (timed last) does not always follow the heaviest settings.
+    const samples = timeInterleaved(frames, { ...timing, rotate: true });
     const images: Record<string, Uint8Array> = {},
       explanations: Record<string, string> = {},
       drawCalls: Record<string, number> = {};
