@@ -25,9 +25,10 @@ import { openBenchPage } from './bench-page.js';
 import type { CsgDataRequest, CsgDataResult } from './csg-page.js';
 import { csgFrame } from './csg-scenes.js';
 import { summarize, timeFrames } from './frame-timer.js';
+import type { OpenCSGPeer } from './opencsg-peer.js';
 
 /** OpenCSG 1.8.2's best ms/frame per scene on Mesa llvmpipe, 512², from the scenes' README (another run). */
-const openCSGBest: Readonly<Record<string, { ms: number; setting: string }>> = {
+export const openCSGBest: Readonly<Record<string, { ms: number; setting: string }>> = {
   Basic: { ms: 4.8, setting: 'SCS' },
   Widget: { ms: 16.3, setting: 'SCS+OQ' },
   Grid2D: { ms: 15.1, setting: 'SCS+OQ' },
@@ -91,6 +92,10 @@ export async function writeCsgExactBench(
     quick: boolean;
     scenes?: readonly string[];
     backend?: 'node' | 'chromium';
+    /** Only these settings (labels of the tables). */
+    settings?: readonly string[];
+    /** OpenCSG timed natively after each scene × camera, alternating with effectgraph (headless-gl only). */
+    peer?: OpenCSGPeer;
     log: (line: string) => void;
   },
 ): Promise<string[]> {
@@ -116,11 +121,13 @@ export async function writeCsgExactBench(
         const gpu = browser ? [] : products.map((p) => gpuPrimitives(device, p, cam));
         const data = browser ? toDataScene(`${scene} ${cameraName}`, products, cam, false) : undefined;
         try {
-          for (const s of settings) {
+          for (const s of options.peer ? options.peer.alternate(settings, scene, cameraName, ref, runs) : settings) {
             if (concave && isConvexOnly(s.options)) continue;
+            if (options.settings && !options.settings.includes(s.label)) continue;
             const skip = scene === 'Cuberack' ? cuberackSkips[s.label] : undefined;
             if (skip) {
-              skipped.push(`${scene} ${cameraName} ${s.label}: ${skip}`);
+              const line = `${scene} ${cameraName} ${s.label}: ${skip}`;
+              if (!skipped.includes(line)) skipped.push(line);
               continue;
             }
             let samples: number[];

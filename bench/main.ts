@@ -23,11 +23,14 @@
  * hierarchy) and writes bench/results/culling.{json,md}; --csg-exact runs only OpenCSG's exact scenes on
  * headless-gl (bench/csg-exact-bench.ts; --opencsg-scenes FILE, default ../shared/benchmarks/opencsg-scenes/scenes.json,
  * --scene NAME to pick scenes, --backend chromium to time them in Chromium instead) and writes
- * bench/results/csg-exact.{json,md} (Chromium: csg-exact-chromium.{json,md}); --profile runs only the A/B profile (bench/profile-bench.ts, --variant NAME to pick variants besides the bare loop:
+ * bench/results/csg-exact.{json,md} (Chromium: csg-exact-chromium.{json,md}); with --csg-setting LABEL only those settings;
+ * with --opencsg-peer PROGRAM it also times OpenCSG natively with that external program after each scene × camera
+ * (bench/opencsg-peer.ts; --peer-rounds N alternations, default 2; --opencsg-peer-setting LABEL to pick the peer's
+ * settings) and writes bench/results/csg-opencsg-peer.{json,md}; --profile runs only the A/B profile (bench/profile-bench.ts, --variant NAME to pick variants besides the bare loop:
  * the raw loop with each suspect of effectgraph's frame switched on alone) and writes bench/results/profile.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
-import { availableParallelism, cpus } from 'node:os';
+import { availableParallelism, cpus, loadavg } from 'node:os';
 import { dirname, join, relative } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { parseArgs } from 'node:util';
@@ -37,8 +40,9 @@ import type { BenchBackend } from './backend.js';
 import { openChromiumBackend } from './chromium-backend.js';
 import { writeComboBench } from './combo-bench.js';
 import { writeCsgBench } from './csg-bench.js';
-import { writeCsgExactBench } from './csg-exact-bench.js';
+import { openCSGBest, writeCsgExactBench } from './csg-exact-bench.js';
 import { writeMirrorBench } from './mirror-bench.js';
+import { OpenCSGPeer } from './opencsg-peer.js';
 import { writeGlobalBench } from './global-bench.js';
 import { writeCullingBench } from './culling-bench.js';
 import { summarize } from './frame-timer.js';
@@ -68,6 +72,10 @@ const { values: flags } = parseArgs({
     csg: { type: 'boolean', default: false },
     'csg-exact': { type: 'boolean', default: false },
     'opencsg-scenes': { type: 'string' },
+    'csg-setting': { type: 'string', multiple: true },
+    'opencsg-peer': { type: 'string' },
+    'opencsg-peer-setting': { type: 'string', multiple: true },
+    'peer-rounds': { type: 'string' },
     shadows: { type: 'boolean', default: false },
     skinning: { type: 'boolean', default: false },
     pbr: { type: 'boolean', default: false },
@@ -90,16 +98,49 @@ if (flags['csg-exact']) {
   const file =
     flags['opencsg-scenes'] ??
     join(dirname(fileURLToPath(import.meta.url)), '..', '..', 'shared', 'benchmarks', 'opencsg-scenes', 'scenes.json');
-  for (const backend of (flags.backend ?? ['node']) as Backend[]) {
-    if (!backendNames.includes(backend)) throw new Error(`unknown --backend "${backend}"; use node or chromium`);
-    const files = await writeCsgExactBench(resultsDir, {
-      file,
-      quick: flags.quick,
-      ...(flags.scene ? { scenes: flags.scene } : {}),
-      backend,
-      log,
-    });
-    log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+  const backends = (flags.backend ?? ['node']) as Backend[];
+  const peerProgram = flags['opencsg-peer'];
+  if (peerProgram && backends.some((b) => b !== 'node'))
+    throw new Error(
+      '--opencsg-peer times OpenCSG against headless-gl only (both on Mesa llvmpipe); leave out --backend chromium',
+    );
+  const rounds = Number(flags['peer-rounds'] ?? 2);
+  if (!Number.isInteger(rounds) || rounds < 1)
+    throw new Error(`--peer-rounds "${flags['peer-rounds']}" is not a positive integer`);
+  const peer = peerProgram
+    ? new OpenCSGPeer(peerProgram, file, {
+        rounds,
+        frames: flags.quick ? 3 : 7,
+        ...(flags['opencsg-peer-setting'] ? { settings: flags['opencsg-peer-setting'] } : {}),
+        log,
+      })
+    : undefined;
+  try {
+    for (const backend of backends) {
+      if (!backendNames.includes(backend)) throw new Error(`unknown --backend "${backend}"; use node or chromium`);
+      const load = [loadavg()[0]!];
+      const files = await writeCsgExactBench(resultsDir, {
+        file,
+        quick: flags.quick,
+        ...(flags.scene ? { scenes: flags.scene } : {}),
+        ...(flags['csg-setting'] ? { settings: flags['csg-setting'] } : {}),
+        backend,
+        ...(peer ? { peer } : {}),
+        log,
+      });
+      if (peer) {
+        load.push(loadavg()[0]!);
+        const markdown = peer.markdown(openCSGBest, load);
+        log(`\n${markdown}`);
+        const base = join(resultsDir, 'csg-opencsg-peer');
+        writeFileSync(`${base}.json`, `${JSON.stringify({ load, ...peer.toJSON() }, null, 2)}\n`);
+        writeFileSync(`${base}.md`, `${markdown}\n`);
+        files.push(`${base}.json`, `${base}.md`);
+      }
+      log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+    }
+  } finally {
+    peer?.dispose();
   }
   process.exit(0);
 }
