@@ -100,6 +100,9 @@ export async function writeCsgExactBench(
   },
 ): Promise<string[]> {
   const { scenes, cameras } = loadOpenCSGScenes(options.file);
+  const unknown = options.settings?.filter((l) => !settings.some((s) => s.label === l)) ?? [];
+  if (unknown.length > 0)
+    throw new Error(`unknown CSG setting ${unknown.join(', ')}; use one of ${settings.map((s) => s.label).join(', ')}`);
   const size = 512;
   const device = createHeadlessDevice(size, size);
   const frameOf = csgFrame(device);

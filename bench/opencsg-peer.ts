@@ -8,7 +8,7 @@
  * speaks the JSON line protocol of docs/csg.md ("OpenCSG in the same run").
  */
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
+import { accessSync, constants, mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { compare, type ReferenceImage } from '../test/csg-reference.js';
@@ -62,7 +62,7 @@ export class OpenCSGPeer {
   /** The peer's library name and version, from its first line. */
   library = '';
   readonly pairs: Pair[] = [];
-  private readonly depthDir = mkdtempSync(join(tmpdir(), 'opencsg-peer-'));
+  private depthDir = '';
 
   /**
    * @param program - path of the peer program.
@@ -79,7 +79,15 @@ export class OpenCSGPeer {
       readonly settings?: readonly string[];
       readonly log: (line: string) => void;
     },
-  ) {}
+  ) {
+    // Refused before effectgraph's first run, not after it.
+    try {
+      accessSync(program, constants.X_OK);
+    } catch {
+      throw new OpenCSGPeerError(`the OpenCSG peer "${program}" is not an executable file`);
+    }
+    this.depthDir = mkdtempSync(join(tmpdir(), 'opencsg-peer-'));
+  }
 
   /**
    * `settings` `rounds` times over; after each round, the peer times the same scene
