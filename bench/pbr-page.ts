@@ -11,7 +11,12 @@ import * as THREE from 'three';
 import { createBrowserDevice, Renderer } from '../src/index.js';
 import { type TimedFrame, timeInterleaved } from './frame-timer.js';
 import { canvas, toBase64, webglRenderer } from './page-helpers.js';
-import { instrumentShaderSource, pbrProfileVariants, type ShaderEdit } from './pbr-profile-variants.js';
+import {
+  instrumentShaderSource,
+  pbrProfileVariants,
+  type ShaderEdit,
+  type TextureStorageEdit,
+} from './pbr-profile-variants.js';
 import {
   ballArrays,
   effectgraphPbrScene,
@@ -78,9 +83,10 @@ function prepareEffectgraph(
   request: PbrRequest,
   edits: readonly ShaderEdit[] = [],
   variant: string = shading,
+  storage?: TextureStorageEdit,
 ): Prepared {
   const device = createBrowserDevice(canvas(request.size, request.size), { antialias: false });
-  const { sources } = instrumentShaderSource(device.gl, edits, variant);
+  const { sources } = instrumentShaderSource(device.gl, edits, variant, storage);
   const renderer = new Renderer(device);
   const { scene, camera } = effectgraphPbrScene(shading, request.environment);
   const pixel = new Uint8Array(4);
@@ -200,7 +206,9 @@ window.pbrBench = {
         const wanted = v.environment === 'both' || (v.environment === 'with') === request.environment;
         if (!wanted) continue;
         prepared[v.name] =
-          v.renderer === 'three' ? prepareThree(request) : prepareEffectgraph(v.renderer, request, v.edits, v.name);
+          v.renderer === 'three'
+            ? prepareThree(request)
+            : prepareEffectgraph(v.renderer, request, v.edits, v.name, v.storage);
       }
       const samples = timeInterleaved(
         Object.fromEntries(Object.entries(prepared).map(([name, p]) => [name, p.frame])),

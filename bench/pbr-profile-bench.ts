@@ -61,7 +61,7 @@ function profileNode(request: PbrProfileRequest): {
     .filter((v) => v.environment === 'both' || (v.environment === 'with') === request.environment)
     .map((v) => {
       const device = createHeadlessDevice(SIZE, SIZE);
-      instrumentShaderSource(device.gl, v.edits, v.name);
+      instrumentShaderSource(device.gl, v.edits, v.name, v.storage);
       const renderer = new Renderer(device);
       const { scene, camera } = effectgraphPbrScene(v.renderer === 'pbr' ? 'pbr' : 'blinn-phong', request.environment);
       return { name: v.name, device, renderer, scene, camera };

@@ -11,6 +11,12 @@
 /** One text replacement in the PBR fragment shader. */
 export type ShaderEdit = readonly [from: string, to: string];
 
+/** A storage format put in place of RGBA16F for cubes or for every texture. */
+export interface TextureStorageEdit {
+  readonly format: 'R11F_G11F_B10F' | 'RGBA8' | 'RGBA32F';
+  readonly targets: 'cubes' | 'all';
+}
+
 /** One variant of the PBR profile. */
 export interface PbrProfileVariant {
   readonly name: string;
@@ -21,6 +27,8 @@ export interface PbrProfileVariant {
   /** Whether the scene has the environment light (the variant is left out of runs without it otherwise). */
   readonly environment: 'with' | 'without' | 'both';
   readonly edits: readonly ShaderEdit[];
+  /** A storage format in place of RGBA16F for the prefiltered cubes, or for every RGBA16F texture. */
+  readonly storage?: TextureStorageEdit;
 }
 
 const LIGHT_TERM_START = '#ifdef PBR_UNLIT\n  return vec3(0.0);\n#endif\n  float nl';
@@ -140,6 +148,55 @@ export const pbrProfileVariants: readonly PbrProfileVariant[] = [
     edits: [['precision highp float;\nprecision highp int;', 'precision mediump float;\nprecision highp int;']],
   },
   {
+    name: 'branchless light term',
+    changes: 'n·l clamped to 0 instead of an early return per light (the same image)',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [['  float nl = dot(n, l);\n  if (nl <= 0.0) return vec3(0.0);', '  float nl = max(dot(n, l), 0.0);']],
+  },
+  {
+    name: 'sRGB by sqrt',
+    changes: "the output's sRGB encoding by sqrt instead of pow(c, 1/2.4) (the cost of the pow, not the image)",
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [['1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055', '1.055 * sqrt(c) - 0.055']],
+  },
+  {
+    name: 'surface per draw',
+    changes:
+      'f0, the diffuse lobe and alpha² read as they are instead of computed per fragment (the ceiling of computing them per draw: the cost, not the image)',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [
+      [
+        `  pbrMetallic = clamp(metallic, 0.0, 1.0);
+  pbrF0 = mix(vec3(0.04), baseColor, pbrMetallic);
+  pbrDiffuse = baseColor * (0.96 * (1.0 - pbrMetallic));
+  // Below 0.045 the GGX peak outgrows float precision (Filament's bound).
+  float r = clamp(roughness, 0.045, 1.0);
+  pbrAlpha = r * r;`,
+        `  pbrMetallic = metallic;
+  pbrF0 = baseColor;
+  pbrDiffuse = baseColor;
+  pbrAlpha = roughness;`,
+      ],
+      ['  float a2 = pbrAlpha * pbrAlpha;', '  float a2 = pbrAlpha;'],
+    ],
+  },
+  {
+    name: 'visibility without sqrt',
+    changes:
+      "Filament's approximation of the height-correlated visibility, without its two square roots (not glTF's form: the cost, not the image)",
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [
+      [
+        '  float visibility = 0.5 / (nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2));',
+        '  float visibility = 0.5 / mix(2.0 * nl * nv, nl + nv, pbrAlpha);',
+      ],
+    ],
+  },
+  {
     name: 'irradiance by nine SH terms',
     changes:
       "the irradiance cube lookup replaced by the sum of nine spherical-harmonic terms at the normal (constant coefficients of a sky's magnitude: the cost, not the image)",
@@ -171,6 +228,82 @@ export const pbrProfileVariants: readonly PbrProfileVariant[] = [
     edits: [[BRDF_TABLE, 'vec2 ab = environmentBrdf(nv, roughness);']],
   },
   {
+    name: 'irradiance lod 0',
+    changes: 'the irradiance cube read by textureLod at level 0 (no derivatives for a level it does not have)',
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [[IRRADIANCE, 'vec3 irradiance = textureLod(uEnvironmentIrradiance, uEnvironmentFromView * n, 0.0).rgb;']],
+  },
+  {
+    name: 'BRDF table lod 0',
+    changes: 'the BRDF table read by textureLod at level 0 (no derivatives)',
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [
+      [
+        BRDF_TABLE,
+        BRDF_TABLE.replace('texture(uEnvironmentBrdf', 'textureLod(uEnvironmentBrdf').replace(').rg;', ', 0.0).rg;'),
+      ],
+    ],
+  },
+  {
+    name: 'irradiance from the specular cube',
+    changes:
+      "the irradiance read from the specular cube's roughest level, as three.js reads its PMREM (the cost, not the image)",
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [
+      [
+        IRRADIANCE,
+        'vec3 irradiance = textureLod(uEnvironmentSpecular, uEnvironmentFromView * n, uEnvironmentMaxLevel).rgb;',
+      ],
+    ],
+  },
+  {
+    name: 'no multiple scattering',
+    changes: 'single scattering only in the split sum (the cost of the compensation, not the image)',
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [
+      [
+        'vec3 multipleScattering = lost * singleScattering * averageFresnel / (1.0 - lost * averageFresnel);',
+        'vec3 multipleScattering = vec3(0.0);',
+      ],
+    ],
+  },
+  {
+    name: 'cubes R11F_G11F_B10F',
+    changes: 'the specular and irradiance cubes stored as R11F_G11F_B10F (4 bytes a texel) instead of RGBA16F (8)',
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [],
+    storage: { format: 'R11F_G11F_B10F', targets: 'cubes' },
+  },
+  {
+    name: 'cubes RGBA8',
+    changes: 'the specular and irradiance cubes stored as RGBA8 (clamped to 1: the cost, not the image)',
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [],
+    storage: { format: 'RGBA8', targets: 'cubes' },
+  },
+  {
+    name: 'cubes RGBA32F',
+    changes: 'the specular and irradiance cubes stored as RGBA32F (16 bytes a texel) instead of RGBA16F',
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [],
+    storage: { format: 'RGBA32F', targets: 'cubes' },
+  },
+  {
+    name: 'all RGBA32F',
+    changes: 'the cubes and the BRDF table stored as RGBA32F instead of RGBA16F',
+    renderer: 'pbr',
+    environment: 'with',
+    edits: [],
+    storage: { format: 'RGBA32F', targets: 'all' },
+  },
+  {
     name: 'no specular lookup',
     changes: 'the prefiltered specular lookup replaced by a constant',
     renderer: 'pbr',
@@ -197,8 +330,16 @@ export function instrumentShaderSource(
   gl: WebGL2RenderingContext,
   edits: readonly ShaderEdit[],
   variant: string,
+  storage?: TextureStorageEdit,
 ): { readonly sources: string[] } {
   const sources: string[] = [];
+  if (storage) {
+    const allocate = gl.texStorage2D.bind(gl);
+    gl.texStorage2D = (target: GLenum, levels: GLsizei, format: GLenum, width: GLsizei, height: GLsizei) => {
+      const swap = format === gl.RGBA16F && (storage.targets === 'all' || target === gl.TEXTURE_CUBE_MAP);
+      allocate(target, levels, swap ? gl[storage.format] : format, width, height);
+    };
+  }
   const original = gl.shaderSource.bind(gl);
   gl.shaderSource = (shader: WebGLShader, source: string) => {
     const text = source.includes('vec3 surfaceLightTerm(') ? applyEdits(source, edits, variant) : source;
