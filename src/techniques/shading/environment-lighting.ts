@@ -27,7 +27,13 @@ export const BRDF_TABLE_SIZE = 32;
 /** Roughness levels of the specular cube: level k holds roughness k / (levels − 1). */
 export const SPECULAR_LEVELS = 6;
 
-/** A float texture (cube or 2D) the prefilter renders into. */
+/**
+ * A float texture (cube or 2D) the prefilter renders into: single floats where they
+ * can be filtered, else half floats. Each PBR fragment in an environment filters
+ * three of them (eight texels trilinear, four and four), and a software rasteriser
+ * (SwiftShader) converts every half-float texel it filters: with single floats the
+ * benchmark's frame took 0.63× as long, for twice the memory.
+ */
 class PrefilterTexture extends GpuResource {
   readonly handle: WebGLTexture;
 
@@ -47,7 +53,8 @@ class PrefilterTexture extends GpuResource {
     }
     this.handle = handle;
     gl.bindTexture(target, handle);
-    gl.texStorage2D(target, levels, gl.RGBA16F, size, size);
+    const single = owner.capabilities.floatLinearFiltering;
+    gl.texStorage2D(target, levels, single ? gl.RGBA32F : gl.RGBA16F, size, size);
     gl.texParameteri(target, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
     gl.texParameteri(target, gl.TEXTURE_MIN_FILTER, levels > 1 ? gl.LINEAR_MIPMAP_LINEAR : gl.LINEAR);
     gl.texParameteri(target, gl.TEXTURE_MAX_LEVEL, levels - 1);
@@ -55,7 +62,7 @@ class PrefilterTexture extends GpuResource {
       gl.texParameteri(target, wrap, gl.CLAMP_TO_EDGE);
     gl.bindTexture(target, null);
     let bytes = 0;
-    for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * 8;
+    for (let l = 0; l < levels; l++) bytes += Math.max(1, size >> l) ** 2 * (single ? 16 : 8);
     this.byteSize = bytes * (target === gl.TEXTURE_CUBE_MAP ? 6 : 1);
   }
 
@@ -305,7 +312,7 @@ export class EnvironmentLightingCache {
       throw new DeviceLimitError(
         light.label(),
         'EXT_color_buffer_float',
-        'is prefiltered into half-float cube maps, which this context cannot render to',
+        'is prefiltered into float cube maps, which this context cannot render to',
       );
     }
     const size = light.cubeSize;
