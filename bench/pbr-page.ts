@@ -12,6 +12,7 @@ import { createBrowserDevice, Renderer } from '../src/index.js';
 import { type TimedFrame, timeInterleaved } from './frame-timer.js';
 import { canvas, toBase64, webglRenderer } from './page-helpers.js';
 import {
+  checkStorageSwapped,
   instrumentShaderSource,
   pbrProfileVariants,
   type ShaderEdit,
@@ -74,6 +75,8 @@ interface Prepared {
   readonly frame: TimedFrame;
   /** Every shader source the renderer's context compiled. */
   readonly sources: readonly string[];
+  /** How many textures a storage edit allocated in its format instead (0 without one). */
+  storageSwaps(): number;
   pixels(): Uint8Array;
   dispose(): void;
 }
@@ -86,12 +89,13 @@ function prepareEffectgraph(
   storage?: TextureStorageEdit,
 ): Prepared {
   const device = createBrowserDevice(canvas(request.size, request.size), { antialias: false });
-  const { sources } = instrumentShaderSource(device.gl, edits, variant, storage);
+  const { sources, storageSwaps } = instrumentShaderSource(device.gl, edits, variant, storage);
   const renderer = new Renderer(device);
   const { scene, camera } = effectgraphPbrScene(shading, request.environment);
   const pixel = new Uint8Array(4);
   return {
     sources,
+    storageSwaps,
     frame: () => {
       renderer.render(scene, camera);
       device.gl.readPixels(0, 0, 1, 1, device.gl.RGBA, device.gl.UNSIGNED_BYTE, pixel);
@@ -156,6 +160,7 @@ function prepareThree(request: PbrRequest): Prepared {
   const pixel = new Uint8Array(4);
   return {
     sources,
+    storageSwaps: () => 0,
     frame: () => {
       renderer.render(scene, camera);
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
@@ -215,6 +220,8 @@ window.pbrBench = {
         { warmup: request.warmup, rounds: request.rounds, framesPerRound: request.framesPerRound, rotate: true },
       );
       const frames = Object.fromEntries(Object.entries(prepared).map(([name, p]) => [name, toBase64(p.pixels())]));
+      for (const v of pbrProfileVariants)
+        if (prepared[v.name]) checkStorageSwapped(v, prepared[v.name]!.storageSwaps());
       // The fragment stages: the PBR program's (it defines surfaceLightTerm) and three.js's standard material's.
       const fragment = (p: Prepared | undefined, marker: string) =>
         p?.sources.find((s) => s.includes(marker) && !s.includes('gl_Position')) ?? '';

@@ -14,7 +14,7 @@ import { Renderer } from '../src/index.js';
 import { openBenchPage } from './bench-page.js';
 import { quartiles, timeInterleaved } from './frame-timer.js';
 import type { PbrProfileRequest } from './pbr-page.js';
-import { instrumentShaderSource, pbrProfileVariants } from './pbr-profile-variants.js';
+import { checkStorageSwapped, instrumentShaderSource, pbrProfileVariants } from './pbr-profile-variants.js';
 import { effectgraphPbrScene } from './pbr-scenes.js';
 
 const SIZE = 512;
@@ -61,10 +61,10 @@ function profileNode(request: PbrProfileRequest): {
     .filter((v) => v.environment === 'both' || (v.environment === 'with') === request.environment)
     .map((v) => {
       const device = createHeadlessDevice(SIZE, SIZE);
-      instrumentShaderSource(device.gl, v.edits, v.name, v.storage);
+      const { storageSwaps } = instrumentShaderSource(device.gl, v.edits, v.name, v.storage);
       const renderer = new Renderer(device);
       const { scene, camera } = effectgraphPbrScene(v.renderer === 'pbr' ? 'pbr' : 'blinn-phong', request.environment);
-      return { name: v.name, device, renderer, scene, camera };
+      return { variant: v, name: v.name, device, renderer, scene, camera, storageSwaps };
     });
   try {
     const samples = timeInterleaved(
@@ -82,6 +82,7 @@ function profileNode(request: PbrProfileRequest): {
     const frames = Object.fromEntries(
       runs.map((r) => {
         r.renderer.render(r.scene, r.camera);
+        checkStorageSwapped(r.variant, r.storageSwaps());
         return [r.name, Buffer.from(r.device.readPixels()).toString('base64')];
       }),
     );

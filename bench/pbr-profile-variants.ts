@@ -11,9 +11,9 @@
 /** One text replacement in the PBR fragment shader. */
 export type ShaderEdit = readonly [from: string, to: string];
 
-/** A storage format put in place of RGBA16F for cubes or for every texture. */
+/** A storage format put in place of the float RGBA ones (RGBA32F, RGBA16F) for cubes or for every texture. */
 export interface TextureStorageEdit {
-  readonly format: 'R11F_G11F_B10F' | 'RGBA8' | 'RGBA32F';
+  readonly format: 'R11F_G11F_B10F' | 'RGBA8' | 'RGBA16F';
   readonly targets: 'cubes' | 'all';
 }
 
@@ -27,7 +27,7 @@ export interface PbrProfileVariant {
   /** Whether the scene has the environment light (the variant is left out of runs without it otherwise). */
   readonly environment: 'with' | 'without' | 'both';
   readonly edits: readonly ShaderEdit[];
-  /** A storage format in place of RGBA16F for the prefiltered cubes, or for every RGBA16F texture. */
+  /** A storage format in place of the float RGBA ones for the prefiltered cubes, or for every such texture. */
   readonly storage?: TextureStorageEdit;
 }
 
@@ -273,7 +273,7 @@ export const pbrProfileVariants: readonly PbrProfileVariant[] = [
   },
   {
     name: 'cubes R11F_G11F_B10F',
-    changes: 'the specular and irradiance cubes stored as R11F_G11F_B10F (4 bytes a texel) instead of RGBA16F (8)',
+    changes: 'the specular and irradiance cubes stored as R11F_G11F_B10F (4 bytes a texel) instead of RGBA32F (16)',
     renderer: 'pbr',
     environment: 'with',
     edits: [],
@@ -288,20 +288,21 @@ export const pbrProfileVariants: readonly PbrProfileVariant[] = [
     storage: { format: 'RGBA8', targets: 'cubes' },
   },
   {
-    name: 'cubes RGBA32F',
-    changes: 'the specular and irradiance cubes stored as RGBA32F (16 bytes a texel) instead of RGBA16F',
+    name: 'cubes RGBA16F',
+    changes:
+      'the specular and irradiance cubes stored as half floats, as before (RGBA16F: 8 bytes a texel, 16 as shipped)',
     renderer: 'pbr',
     environment: 'with',
     edits: [],
-    storage: { format: 'RGBA32F', targets: 'cubes' },
+    storage: { format: 'RGBA16F', targets: 'cubes' },
   },
   {
-    name: 'all RGBA32F',
-    changes: 'the cubes and the BRDF table stored as RGBA32F instead of RGBA16F',
+    name: 'all RGBA16F',
+    changes: 'the cubes and the BRDF table stored as half floats, as before',
     renderer: 'pbr',
     environment: 'with',
     edits: [],
-    storage: { format: 'RGBA32F', targets: 'all' },
+    storage: { format: 'RGBA16F', targets: 'all' },
   },
   {
     name: 'no specular lookup',
@@ -324,20 +325,27 @@ export function applyEdits(source: string, edits: readonly ShaderEdit[], variant
 
 /**
  * Routes `gl.shaderSource` through `edits` for the PBR fragment shaders (those
- * defining surfaceLightTerm) and records every source the context compiles.
+ * defining surfaceLightTerm) and records every source the context compiles; with
+ * `storage`, swaps the format of float textures as they are allocated and counts the swaps.
  */
 export function instrumentShaderSource(
   gl: WebGL2RenderingContext,
   edits: readonly ShaderEdit[],
   variant: string,
   storage?: TextureStorageEdit,
-): { readonly sources: string[] } {
+): { readonly sources: string[]; readonly storageSwaps: () => number } {
   const sources: string[] = [];
+  let swaps = 0;
   if (storage) {
     const allocate = gl.texStorage2D.bind(gl);
     gl.texStorage2D = (target: GLenum, levels: GLsizei, format: GLenum, width: GLsizei, height: GLsizei) => {
-      const swap = format === gl.RGBA16F && (storage.targets === 'all' || target === gl.TEXTURE_CUBE_MAP);
-      allocate(target, levels, swap ? gl[storage.format] : format, width, height);
+      const wanted = gl[storage.format];
+      const swap =
+        (format === gl.RGBA16F || format === gl.RGBA32F) &&
+        format !== wanted &&
+        (storage.targets === 'all' || target === gl.TEXTURE_CUBE_MAP);
+      if (swap) swaps++;
+      allocate(target, levels, swap ? wanted : format, width, height);
     };
   }
   const original = gl.shaderSource.bind(gl);
@@ -346,5 +354,13 @@ export function instrumentShaderSource(
     sources.push(text);
     original(shader, text);
   };
-  return { sources };
+  return { sources, storageSwaps: () => swaps };
+}
+
+/** Throws naming `variant` when its storage edit changed no texture (it would time the shipped program). */
+export function checkStorageSwapped(variant: PbrProfileVariant, swaps: number): void {
+  if (variant.storage && swaps === 0)
+    throw new Error(
+      `PBR profile variant "${variant.name}": no texture was allocated in another format than ${variant.storage.format}`,
+    );
 }
