@@ -307,4 +307,42 @@ describe('EnvironmentLight: image-based lighting of PBR shapes', () => {
     const scene = new Scene([a, b, new PBRShading(), new Shape(sphere(), { name: 'ball' })]);
     assert.throws(() => renderer.render(scene, camera), /EnvironmentLight "a" and EnvironmentLight "b"/);
   });
+
+  test('the prefiltered maps are single floats where the context filters them, half floats elsewhere', () => {
+    // A software rasteriser converts every half-float texel it filters: single floats
+    // made the benchmark's frame with an environment 0.63x as long in Chromium.
+    for (const filterable of [true, false]) {
+      const own = createHeadlessDevice(8, 8);
+      const gl = own.gl;
+      Object.defineProperty(own, 'capabilities', {
+        value: { ...own.capabilities, floatLinearFiltering: filterable && own.capabilities.floatLinearFiltering },
+      });
+      const formats = new Map<string, number[]>();
+      const allocate = gl.texStorage2D.bind(gl);
+      gl.texStorage2D = (target: GLenum, levels: GLsizei, format: GLenum, width: GLsizei, height: GLsizei) => {
+        const kind = target === gl.TEXTURE_CUBE_MAP ? 'cube' : '2d';
+        formats.set(kind, [...(formats.get(kind) ?? []), format]);
+        allocate(target, levels, format, width, height);
+      };
+      const own3d = new Renderer(own);
+      try {
+        const light = new EnvironmentLight({
+          equirectangular: { width: 8, height: 4, data: new Float32Array(96).fill(1) },
+        });
+        own3d.render(new Scene([light, new PBRShading(), new Shape(sphere(), { name: 'ball' })]), camera);
+        const want = filterable && own.capabilities.floatLinearFiltering ? gl.RGBA32F : gl.RGBA16F;
+        const name = (f: number) =>
+          f === gl.RGBA32F ? 'RGBA32F' : f === gl.RGBA16F ? 'RGBA16F' : `0x${f.toString(16)}`;
+        console.log(
+          `float filtering ${filterable ? 'on' : 'off'}: cubes ${formats.get('cube')?.map(name).join(', ')}; 2D ${formats.get('2d')?.map(name).join(', ')}`,
+        );
+        // The radiance, specular and irradiance cubes, and the BRDF table.
+        assert.deepEqual(formats.get('cube'), [want, want, want]);
+        assert.deepEqual(formats.get('2d'), [want]);
+      } finally {
+        own3d.dispose();
+        own.dispose();
+      }
+    }
+  });
 });
