@@ -18,7 +18,13 @@ export const AttributeLocation = {
 /** A uniform value: a number, a boolean, or a flat array of numbers (vectors, matrices, arrays). */
 export type UniformValue = number | boolean | ArrayLike<number>;
 
-interface UniformInfo {
+/** One active uniform of one program, found once by name: {@link GpuProgram.uniform}. */
+export interface UniformSlot {
+  /** The uniform's name (without `[0]`). */
+  readonly name: string;
+}
+
+interface UniformInfo extends UniformSlot {
   location: WebGLUniformLocation;
   type: GLenum;
   size: number;
@@ -26,7 +32,14 @@ interface UniformInfo {
   last?: Float64Array;
   /** The value converted for the GL call, kept so that a steady frame allocates nothing. */
   scratch?: Float32Array | Int32Array | Uint32Array;
+  /** The record of {@link GpuProgram.setGroup} that set this uniform last, if that is how it was set. */
+  group?: object;
+  /** The array of {@link GpuProgram.setUnchangingAt} that set this uniform last, if that is how it was set. */
+  unchanging?: ArrayLike<number>;
 }
+
+/** How many records of `setGroup` a program remembers as standing. */
+const STANDING_GROUPS = 4;
 
 /** A linked GLSL ES 3.00 program with its active uniforms looked up once. */
 export class GpuProgram extends GpuResource {
@@ -34,6 +47,10 @@ export class GpuProgram extends GpuResource {
   readonly handle: WebGLProgram;
   private readonly uniforms = new Map<string, UniformInfo>();
   private readonly textureUnits = new Map<string, number>();
+  /** The last records of {@link setGroup} whose uniforms all still hold their values (a few: a light set or two). */
+  private readonly standing: object[] = [];
+  /** The record {@link setGroup} is setting, while it does. */
+  private applying: object | undefined;
 
   constructor(
     owner: ResourceOwner,
@@ -82,7 +99,7 @@ export class GpuProgram extends GpuResource {
       const name = info.name.endsWith('[0]') ? info.name.slice(0, -3) : info.name;
       const location = gl.getUniformLocation(program, info.name);
       if (!location) continue;
-      this.uniforms.set(name, { location, type: info.type, size: info.size });
+      this.uniforms.set(name, { name, location, type: info.type, size: info.size });
       if (isSampler(gl, info.type)) this.textureUnits.set(name, unit++);
     }
     gl.useProgram(program);
@@ -94,6 +111,15 @@ export class GpuProgram extends GpuResource {
   /** Whether the program uses a uniform (the compiler drops unused ones). */
   has(name: string): boolean {
     return this.uniforms.has(name);
+  }
+
+  /**
+   * The uniform `name` as a slot to set without looking it up again (per-draw uniforms
+   * of a shader that keeps the slots per program), or undefined where the program does
+   * not use it.
+   */
+  uniform(name: string): UniformSlot | undefined {
+    return this.uniforms.get(name);
   }
 
   /** Binds the program; nothing is sent when it is the one this class bound last. */
@@ -113,10 +139,57 @@ export class GpuProgram extends GpuResource {
     for (const name in values) this.setOne(name, values[name]!);
   }
 
+  /**
+   * Sets `values` as `set` does, but when this same record was the last to set its
+   * uniforms here (none was set otherwise since), nothing is compared or sent: one
+   * check instead of one per uniform, for a block that many draws share (a light set).
+   * The record must not change after the call; it stands for its values.
+   */
+  setGroup(values: Record<string, UniformValue>): void {
+    const standing = this.standing;
+    for (let i = 0; i < standing.length; i++) if (standing[i] === values) return;
+    this.applying = values;
+    try {
+      for (const name in values) this.setOne(name, values[name]!);
+    } finally {
+      this.applying = undefined;
+    }
+    // Forgetting a record only costs setting it once more.
+    if (standing.length >= STANDING_GROUPS) standing.shift();
+    standing.push(values);
+  }
+
+  /**
+   * Sets the uniform of `slot` (one of this program's) as `setOne` does, from an array
+   * that is never written after it is made (a placement's rounded matrix, a view's
+   * projection, a material's linear colour): when the same array set it last, nothing
+   * is compared or sent.
+   */
+  setUnchangingAt(slot: UniformSlot | undefined, value: ArrayLike<number>): void {
+    const u = slot as UniformInfo | undefined;
+    if (!u || (u.unchanging === value && u.group === this.applying)) return;
+    this.update(u, u.name, value);
+    u.unchanging = value;
+  }
+
+  /** `setOne` by slot: `slot` must be one of this program's. */
+  setAt(slot: UniformSlot | undefined, value: UniformValue): void {
+    if (slot) this.update(slot as UniformInfo, slot.name, value);
+  }
+
   /** Sets one uniform by name, as `set` does, without a record to allocate per draw. */
   setOne(name: string, value: UniformValue): void {
     const u = this.uniforms.get(name);
-    if (!u) return;
+    if (u) this.update(u, name, value);
+  }
+
+  private update(u: UniformInfo, name: string, value: UniformValue): void {
+    u.unchanging = undefined;
+    if (u.group !== this.applying) {
+      // Another value source takes this uniform: the record that set it no longer stands.
+      if (u.group) this.forget(u.group);
+      u.group = this.applying;
+    }
     if (typeof value === 'number' || typeof value === 'boolean') {
       const x = typeof value === 'number' ? value : value ? 1 : 0;
       if (u.last?.length === 1 && u.last[0] === x) return;
@@ -129,6 +202,11 @@ export class GpuProgram extends GpuResource {
     if (u.last?.length !== value.length) u.last = new Float64Array(value.length);
     for (let i = 0; i < value.length; i++) u.last[i] = value[i]!;
     setUniform(this.owner.gl, u, value, name, this.label);
+  }
+
+  private forget(group: object): void {
+    const i = this.standing.indexOf(group);
+    if (i >= 0) this.standing.splice(i, 1);
   }
 
   /** Binds a texture to the sampler uniform `name`. */

@@ -25,6 +25,8 @@ export class StateCache implements RenderStateStack {
   private sentCull: RenderState['cull'];
   private top: RenderState;
   private clipControl: ClipControlExtension | null | undefined;
+  /** The last merge of each frozen change pushed, with the state it was pushed onto. */
+  private readonly mergedFrozen = new WeakMap<RenderStateChange, { base: RenderState; state: RenderState }>();
   /** GL state calls sent since the counter was last reset (frame statistics). */
   changes = 0;
 
@@ -52,8 +54,22 @@ export class StateCache implements RenderStateStack {
   /** Applies `change` on top of the current state; undo with {@link pop}. */
   push(change: RenderStateChange): void {
     this.stack.push(this.top);
-    this.top = mergeRenderState(this.top, change);
+    this.top = this.merged(this.top, change);
     this.send(this.top);
+  }
+
+  /**
+   * `change` applied to `base`. A frozen change (frozen to its leaves: it is not
+   * checked deeper) is merged once per base state, so a draw that pushes the same
+   * constant change onto the same state each time allocates nothing.
+   */
+  private merged(base: RenderState, change: RenderStateChange): RenderState {
+    if (!Object.isFrozen(change)) return mergeRenderState(base, change);
+    const known = this.mergedFrozen.get(change);
+    if (known?.base === base) return known.state;
+    const state = mergeRenderState(base, change);
+    this.mergedFrozen.set(change, { base, state });
+    return state;
   }
 
   /** Restores the state that was current before the matching push. */

@@ -71,24 +71,33 @@ export class DrawItemCollector {
   /** The draw item of a shape instance recorded by an earlier traversal (see `recordedShape`). */
   collectInstance(instance: RecordedShape): DrawItem {
     const { shape, worldMatrix } = instance;
-    const { modelView, viewDepth, float32 } = this.placed(
-      instance.placements,
-      shape,
-      worldMatrix,
-      this.canonicalView(),
-    );
-    return {
+    const placed = this.placed(instance.placements, shape, worldMatrix, this.canonicalView());
+    const lights = this.lights(instance.lights);
+    // Items are never written: a placement drawn again with the same state (every frame of a still scene) reuses its item.
+    const last = placed.item;
+    if (
+      last &&
+      last.material === instance.material &&
+      last.texture === instance.texture &&
+      last.lights === lights &&
+      last.shading === instance.shading &&
+      last.shadowedBy === instance.shadowedBy
+    )
+      return last;
+    const { modelView, viewDepth, float32 } = placed;
+    placed.item = {
       shape,
       worldMatrix,
       modelView,
       float32,
       material: instance.material,
       texture: instance.texture,
-      lights: this.lights(instance.lights),
+      lights,
       viewDepth,
       shading: instance.shading,
       shadowedBy: instance.shadowedBy,
     };
+    return placed.item;
   }
 
   /**
@@ -137,7 +146,7 @@ export class DrawItemCollector {
       }
     }
     const centre = vec3.transformMat4(corner, vec3.lerp(corner, min as vec3, max as vec3, 0.5), modelView);
-    const placed = { world, view, modelView, float32: rounded(modelView), viewDepth: centre[2]! };
+    const placed = { world, view, modelView, float32: rounded(modelView), viewDepth: centre[2]!, item: undefined };
     // A few views per shape (the camera, a mirror's, a cube's faces…): the oldest makes room.
     if (placements.length >= PLACEMENTS_KEPT) placements.shift();
     placements.push(placed);
@@ -182,6 +191,8 @@ export interface PlacedInView {
   readonly float32: RoundedMatrices;
   /** View-space depth of the bounds' centre. */
   readonly viewDepth: number;
+  /** The last draw item made of this placement (see `DrawItemCollector.collectInstance`). */
+  item?: DrawItem;
 }
 
 /** A model-view matrix and its normal matrix, rounded to float32 once per placement. */
@@ -190,6 +201,8 @@ export interface RoundedMatrices {
   readonly modelView: Float32Array;
   /** Inverse transpose of its upper 3×3; the identity where it is singular (a zero scale). */
   readonly normalMatrix: Float32Array;
+  /** Whether the matrix mirrors (negative determinant), which flips the winding of front faces. */
+  readonly mirrored: boolean;
 }
 
 const identity3 = new Float64Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
@@ -199,6 +212,7 @@ function rounded(modelView: mat4): RoundedMatrices {
   return {
     modelView: new Float32Array(modelView),
     normalMatrix: new Float32Array(mat3.normalFromMat4(normal as unknown as mat3, modelView) ? normal : identity3),
+    mirrored: mat4.determinant(modelView) < 0,
   };
 }
 

@@ -12,7 +12,7 @@ import { type DrawItem, type RecordedShape, isPlacedAt } from './draw-item.js';
 import type { EffectEvaluation } from './effect-module.js';
 import type { Engine } from './engine.js';
 import type { FrameServices } from './frame-services.js';
-import { colorModeOrder } from './pass-declaration.js';
+import { colorModeOrder, type PassDeclaration } from './pass-declaration.js';
 import type { OpaqueSorter } from './state-sorting.js';
 import type { ActivePass } from './technique.js';
 
@@ -53,20 +53,24 @@ function drawItem(
 ): void {
   const passView = pass.declaration.view;
   const { shape } = item;
-  const colorWrite = (pass.declaration.writes ?? []).find((w) => w.kind === 'color');
-  const opaque = colorWrite?.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
+  const opaque = writesOpaque(pass.declaration);
   const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
   if (pass.type === 'full-shading') {
     // A pass with a view of its own (a reflection) keeps the camera's claimed lights, with their shadows, but those its own light passes add.
     const ownLights = passView !== undefined || services.passesShadingClaimedLights.has(pass.name);
     const excludedLights = ownLights ? services.claimedLightsIn.get(pass.name) : services.claimedLights;
     const merged = services.mergedShadowsOf(item, !ownLights);
-    const shading = {
-      opaque,
-      ...(excludedLights ? { excludedLights } : {}),
-      ...(merged ? { shadowedLights: merged } : {}),
-      ...(reflection ? { reflection } : {}),
-    };
+    const shading =
+      excludedLights || merged || reflection
+        ? {
+            opaque,
+            ...(excludedLights ? { excludedLights } : {}),
+            ...(merged ? { shadowedLights: merged } : {}),
+            ...(reflection ? { reflection } : {}),
+          }
+        : opaque
+          ? opaqueShading
+          : blendedShading;
     if (sorter?.accepts(item, pass, shading)) sorter.add(item, pass, shading);
     else services.shade(item, pass, shading);
   } else if (pass.type === 'single-light' && pass.declaration.light && engine) {
@@ -87,6 +91,22 @@ function drawItem(
       `${pass.owner.label}: pass "${pass.name}" is ${pass.type}, which the StandardShader does not draw; the technique must draw it in render()`,
     );
   }
+}
+
+// Most full-shading draws need no options beyond this: one frozen object each instead of one per draw.
+const opaqueShading: ShadingOptions = Object.freeze({ opaque: true });
+const blendedShading: ShadingOptions = Object.freeze({ opaque: false });
+const opaqueWrites = new WeakMap<PassDeclaration, boolean>();
+
+/** Whether `declaration`'s colour write replaces or adds (the shaders' `opaque`), found once per declaration. */
+function writesOpaque(declaration: PassDeclaration): boolean {
+  let opaque = opaqueWrites.get(declaration);
+  if (opaque === undefined) {
+    const colorWrite = (declaration.writes ?? []).find((w) => w.kind === 'color');
+    opaque = colorWrite?.kind !== 'color' || colorModeOrder[colorWrite.mode] <= colorModeOrder.add;
+    opaqueWrites.set(declaration, opaque);
+  }
+  return opaque;
 }
 
 /**

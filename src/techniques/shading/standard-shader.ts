@@ -12,7 +12,7 @@ import {
   type StandardFeatures,
   type SurfaceModel,
 } from '../../shaders/standard-program.js';
-import type { GpuProgram, UniformValue } from '../../gl/program.js';
+import type { GpuProgram, UniformSlot, UniformValue } from '../../gl/program.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { ShadowMapLookup } from '../shadows/lookup.js';
 import { inverseSquare, packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
@@ -108,6 +108,58 @@ interface LinearColors {
   readonly emissive: Float64Array;
 }
 
+/** The per-draw uniforms of one standard program, found by name once. */
+interface StandardSlots {
+  readonly modelView: UniformSlot | undefined;
+  readonly normalMatrix: UniformSlot | undefined;
+  readonly projection: UniformSlot | undefined;
+  readonly fragmentDepth: UniformSlot | undefined;
+  readonly diffuse: UniformSlot | undefined;
+  readonly specular: UniformSlot | undefined;
+  readonly emissive: UniformSlot | undefined;
+  readonly shininess: UniformSlot | undefined;
+  readonly alpha: UniformSlot | undefined;
+}
+
+/** Each program's slots; shared by every StandardShader, as the programs are. */
+const slotsOfPrograms = new WeakMap<GpuProgram, StandardSlots>();
+
+function slotsOf(program: GpuProgram): StandardSlots {
+  let slots = slotsOfPrograms.get(program);
+  if (!slots) {
+    slots = {
+      modelView: program.uniform('uModelView'),
+      normalMatrix: program.uniform('uNormalMatrix'),
+      projection: program.uniform('uProjection'),
+      fragmentDepth: program.uniform('uFragmentDepth'),
+      diffuse: program.uniform('uDiffuse'),
+      specular: program.uniform('uSpecular'),
+      emissive: program.uniform('uEmissive'),
+      shininess: program.uniform('uShininess'),
+      alpha: program.uniform('uAlpha'),
+    };
+    slotsOfPrograms.set(program, slots);
+  }
+  return slots;
+}
+
+/** No extra uniforms: one record for every draw that has none. */
+const noUniforms: Record<string, UniformValue> = Object.freeze({});
+
+/** The face culling a draw pushes, one frozen change per case (faces, then winding), so the state cache merges each once. */
+const cullChanges = (['front', 'back', 'both'] as const).map((faces) =>
+  (['ccw', 'cw'] as const).map((frontFace) =>
+    Object.freeze({
+      cull: Object.freeze({
+        enabled: faces !== 'both',
+        face: faces === 'back' ? ('front' as const) : ('back' as const),
+        frontFace,
+      }),
+    }),
+  ),
+);
+const faceIndex = { front: 0, back: 1, both: 2 } as const;
+
 /** A tangent-space normal map applied by a shader built on the standard program (Bumpmap). */
 export interface SurfaceNormalMap {
   /** The `linear` tangent-space normal map. */
@@ -169,7 +221,7 @@ export class StandardShader extends Shader {
 
   /** Draws `item` as seen in `view`. */
   eval(item: DrawItem, view: PassView, options: ShadingOptions): void {
-    this.draw(item, view, options, {});
+    this.draw(item, view, options, noUniforms);
   }
 
   /**
@@ -179,7 +231,7 @@ export class StandardShader extends Shader {
    */
   evalInstanced(items: readonly DrawItem[], view: PassView, options: ShadingOptions): void {
     if (items.length === 1) {
-      this.draw(items[0]!, view, options, {});
+      this.draw(items[0]!, view, options, noUniforms);
       return;
     }
     const matrices = new Float32Array(items.length * INSTANCE_FLOATS);
@@ -187,7 +239,7 @@ export class StandardShader extends Shader {
       matrices.set(item.modelView as ArrayLike<number>, i * INSTANCE_FLOATS);
       matrices.set(mat3.normalFromMat4(new Float64Array(9), item.modelView) ?? mat3.create(), i * INSTANCE_FLOATS + 16);
     });
-    this.draw(items[0]!, view, options, {}, undefined, { matrices, count: items.length });
+    this.draw(items[0]!, view, options, noUniforms, undefined, { matrices, count: items.length });
   }
 
   /**
@@ -217,7 +269,8 @@ export class StandardShader extends Shader {
     const normals = geometry.normals !== undefined || meshes === this.resources.tangentMeshes;
     const reflectionKind = options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none';
     const doubleSided = material.doubleSided || options.csg !== undefined;
-    const inverseSquareFalloff = lights.inverseSquare && shadowed.every(({ light }) => falloffIsInverseSquare(light));
+    const inverseSquareFalloff =
+      lights.inverseSquare && (shadowed.length === 0 || shadowed.every(({ light }) => falloffIsInverseSquare(light)));
     const code =
       shadowed.length === 0 && !surface && !lightNormal && !deform
         ? featureCode(
@@ -279,12 +332,13 @@ export class StandardShader extends Shader {
       if (code >= 0) this.byCode.set(code, program);
     }
     program.use();
+    const slots = slotsOf(program);
     const single = options.singleLight !== undefined;
     const scratch = this.scratch;
     if (item.float32 && !instances) {
       // Rounded once per placement by the collector: a shape standing still converts nothing per draw.
-      program.setOne('uModelView', item.float32.modelView);
-      program.setOne('uNormalMatrix', item.float32.normalMatrix);
+      program.setUnchangingAt(slots.modelView, item.float32.modelView);
+      program.setUnchangingAt(slots.normalMatrix, item.float32.normalMatrix);
     } else if (!instances) {
       // A singular model-view matrix (a zero scale) leaves the identity's normals.
       const normalMatrix = mat3.normalFromMat4(scratch.normalMatrix64 as unknown as mat3, item.modelView)
@@ -292,18 +346,19 @@ export class StandardShader extends Shader {
         : identity3;
       scratch.modelView32.set(item.modelView);
       scratch.normalMatrix32.set(normalMatrix);
-      program.setOne('uModelView', scratch.modelView32);
-      program.setOne('uNormalMatrix', scratch.normalMatrix32);
+      program.setAt(slots.modelView, scratch.modelView32);
+      program.setAt(slots.normalMatrix, scratch.normalMatrix32);
     }
-    program.set(lights.values);
-    program.setOne('uProjection', view.projection);
-    program.setOne('uFragmentDepth', view.fragmentDepthCoefficients);
+    // A light set's uniforms are one record shared by many draws: one check while it stands.
+    program.setGroup(lights.values);
+    program.setUnchangingAt(slots.projection, view.projection);
+    program.setUnchangingAt(slots.fragmentDepth, view.fragmentDepthCoefficients);
     const colors = this.linearColorsOf(material);
-    program.setOne('uDiffuse', colors.diffuse);
-    program.setOne('uSpecular', colors.specular);
-    program.setOne('uShininess', material.shininess);
-    program.setOne('uEmissive', single ? noLight : colors.emissive);
-    program.setOne('uAlpha', material.alpha);
+    program.setUnchangingAt(slots.diffuse, colors.diffuse);
+    program.setUnchangingAt(slots.specular, colors.specular);
+    program.setUnchangingAt(slots.emissive, single ? noLight : colors.emissive);
+    program.setAt(slots.shininess, material.shininess);
+    program.setAt(slots.alpha, material.alpha);
     program.set(uniforms);
     if (surface) {
       program.set(surface.uniforms);
@@ -311,7 +366,7 @@ export class StandardShader extends Shader {
     }
     // A mirroring transform (negative determinant) flips the winding of front faces,
     // also a reflected camera's (a mirror pass's view), and the sense of n x t.
-    const mirrored = mat4.determinant(item.modelView) < 0;
+    const mirrored = item.float32 ? item.float32.mirrored : mat4.determinant(item.modelView) < 0;
     if (options.csg) program.set({ uClipFromObject: options.csg.clipFromObject });
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
     if (bump) {
@@ -348,13 +403,7 @@ export class StandardShader extends Shader {
     });
     const { device } = this.resources;
     const faces = material.doubleSided || options.csg ? (options.faces ?? 'both') : 'front';
-    device.state.push({
-      cull: {
-        enabled: faces !== 'both',
-        face: faces === 'back' ? 'front' : 'back',
-        frontFace: mirrored ? 'cw' : 'ccw',
-      },
-    });
+    device.state.push(cullChanges[faceIndex[faces]]![mirrored ? 1 : 0]!);
     try {
       // The streams the program reads (USE_NORMALS, USE_UV, USE_NORMAL_MAP), and no others.
       const streams =
