@@ -19,9 +19,9 @@ import type { SceneNode } from '../src/scene/node.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
-import { TextureEdges } from '../src/scene/texture-edges.js';
 import { Alternative } from '../src/scene/alternative.js';
 import { EdgeEnhancement } from '../src/scene/npr-shading.js';
+import { TextureEdges } from '../src/scene/texture-edges.js';
 import { Transform } from '../src/scene/transform.js';
 import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
 import { Renderer } from '../src/renderer.js';
@@ -233,11 +233,8 @@ describe('CSG solids highlighted', () => {
     );
   });
 
-  test('TextureEdges and Alternative on a CSG solid are refused, naming the solid and the attribute, with the reason', () => {
-    for (const attribute of [
-      new TextureEdges({ name: 'strokes', stroke: 'ink' }),
-      new Alternative({ name: 'design', id: 'design' }),
-    ]) {
+  test('an Alternative on a CSG solid is refused, naming the solid and the attribute, with the reason', () => {
+    for (const attribute of [new Alternative({ name: 'design', id: 'design' })]) {
       assert.throws(
         () => render([attribute, slottedBox()]),
         (e: Error) => {
@@ -629,47 +626,59 @@ describe('CSG solids highlighted', () => {
       assert.ok(off <= tolerance, `${off} px off`);
     });
 
-    for (const technique of ['stencil', 'texture'] as const)
-      test(`in a ${technique} mirror the reflection of an edge-enhanced solid shows the solid's lines, as the solid drawn and mirrored by hand`, () => {
-        const lined = () => [
-          new Group([new EdgeEnhancement({ name: 'lines', color: [1, 0.8, 0], width: 2 }), slottedBox()]),
-        ];
-        const mirror = new PlanarMirror({ technique, brightness: 1 });
-        const got = renderFrom(
-          new Scene([new Mirrored({ mirror }), ...lined(), wall(mirror)], { background }),
-          sideCamera,
-        ).pixels;
-        const directFrame = renderFrom(new Scene(lined(), { background }), sideCamera).pixels;
-        const direct = changed(
-          directFrame,
-          new Uint8Array(size * size * 4).map((_, k) => (k % 4 === 3 ? 255 : 0)),
-          8,
-        );
-        const region = mirrorRegion(direct);
-        const want = flipped(renderFrom(new Scene(lined(), { background }), reflectedCamera).pixels);
-        const plain = flipped(renderFrom(new Scene([slottedBox()], { background }), reflectedCamera).pixels);
-        save(`${technique}-mirror-edges`, got);
-        const gotLines = signalPixels(got, region),
-          wantLines = signalPixels(want, region),
-          plainLines = signalPixels(plain, region);
-        const gotNear = dilated(gotLines, 1),
-          wantNear = dilated(wantLines, 1);
-        let drawn = 0,
-          off = 0,
-          blind = 0;
-        for (let p = 0; p < size * size; p++) {
-          if (!region[p]) continue;
-          drawn += wantLines[p]!;
-          if ((wantLines[p] && !gotNear[p]) || (gotLines[p] && !wantNear[p])) off++;
-          if (wantLines[p] && !plainLines[p]) blind++;
-        }
-        const tolerance = Math.ceil(drawn * 0.02);
-        console.log(
-          `${technique} mirror, EdgeEnhancement: the reflected lines ${drawn} px; ${off} line px of either have none of the other within 1 px (tolerance ${tolerance}); a reflection without lines would be off by ${blind}`,
-        );
-        assert.ok(drawn > 100, 'the lines are reflected in view');
-        assert.ok(blind > 50, 'the reference tells lines from none');
-        assert.ok(off <= tolerance, `${off} px off`);
-      });
+    const lineKinds = [
+      {
+        kind: 'EdgeEnhancement',
+        title: "an edge-enhanced solid shows the solid's lines",
+        make: () => new EdgeEnhancement({ name: 'lines', color: [1, 0.8, 0], width: 2 }),
+      },
+      {
+        kind: 'TextureEdges',
+        title: "a solid under TextureEdges shows the solid's strokes",
+        make: () => new TextureEdges({ name: 'strokes', stroke: 'solid', color: [1, 0.8, 0], width: 2 }),
+      },
+    ];
+    for (const { kind, title, make } of lineKinds)
+      for (const technique of ['stencil', 'texture'] as const)
+        test(`in a ${technique} mirror the reflection of ${title}, as the solid drawn and mirrored by hand`, () => {
+          const lined = () => [new Group([make(), slottedBox()])];
+          const mirror = new PlanarMirror({ technique, brightness: 1 });
+          const got = renderFrom(
+            new Scene([new Mirrored({ mirror }), ...lined(), wall(mirror)], { background }),
+            sideCamera,
+          ).pixels;
+          const directFrame = renderFrom(new Scene(lined(), { background }), sideCamera).pixels;
+          const direct = changed(
+            directFrame,
+            new Uint8Array(size * size * 4).map((_, k) => (k % 4 === 3 ? 255 : 0)),
+            8,
+          );
+          const region = mirrorRegion(direct);
+          const want = flipped(renderFrom(new Scene(lined(), { background }), reflectedCamera).pixels);
+          const plain = flipped(renderFrom(new Scene([slottedBox()], { background }), reflectedCamera).pixels);
+          save(`${technique}-mirror-${kind}`, got);
+          save(`${technique}-mirror-${kind}-reference`, want);
+          const gotLines = signalPixels(got, region),
+            wantLines = signalPixels(want, region),
+            plainLines = signalPixels(plain, region);
+          const gotNear = dilated(gotLines, 1),
+            wantNear = dilated(wantLines, 1);
+          let drawn = 0,
+            off = 0,
+            blind = 0;
+          for (let p = 0; p < size * size; p++) {
+            if (!region[p]) continue;
+            drawn += wantLines[p]!;
+            if ((wantLines[p] && !gotNear[p]) || (gotLines[p] && !wantNear[p])) off++;
+            if (wantLines[p] && !plainLines[p]) blind++;
+          }
+          const tolerance = Math.ceil(drawn * 0.02);
+          console.log(
+            `${technique} mirror, ${kind}: the reflected lines ${drawn} px; ${off} line px of either have none of the other within 1 px (tolerance ${tolerance}); a reflection without lines would be off by ${blind}`,
+          );
+          assert.ok(drawn > 100, 'the lines are reflected in view');
+          assert.ok(blind > 50, 'the reference tells lines from none');
+          assert.ok(off <= tolerance, `${off} px off`);
+        });
   });
 });

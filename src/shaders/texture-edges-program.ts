@@ -11,6 +11,7 @@ import { colorSpaceChunk } from './chunks/color-space.js';
 import { edgeFragmentChunk, edgeQuadChunk } from './chunks/edge-quad.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
 import { composeProgram, type ComposedProgram } from './composer.js';
+import { solidImageChunk } from './solid-edges-program.js';
 
 const vertex = /* glsl */ `
 void main() {
@@ -26,6 +27,42 @@ uniform float uPeriod;
 uniform sampler2D uStroke;
 #endif
 out vec4 fragColor;
+#ifdef SOLID_SURFACE
+in float vEdgeDepth;
+// Back from a texel to view space: any projection (a mirror's is oblique), so its inverse.
+uniform mat4 uInverseProjection;
+uniform vec2 uViewport;
+uniform bool uSolidOrthographic;
+// View depth of one pixel at view depth 1 (perspective) or anywhere (orthographic).
+uniform float uPixelSize;
+// How far (in pixels' worth of distance) the solid's surface may lie from the edge.
+uniform float uSurfaceTolerance;
+
+float viewDepthAt(ivec2 texel) {
+  vec3 ndc = vec3((vec2(texel) + 0.5) / uViewport, solidDepth(texel)) * 2.0 - 1.0;
+  vec4 p = uInverseProjection * vec4(ndc, 1.0);
+  return -p.z / p.w;
+}
+
+// Whether the solid's surface passes through the edge point at c: among the solid's
+// texels around it, one lies no farther than the edge and one no nearer, within the
+// tolerance (a face seen edge-on changes depth fast across a texel).
+bool onSolid(vec2 c) {
+  ivec2 t = ivec2(floor(c));
+  float slack = uSurfaceTolerance * uPixelSize * (uSolidOrthographic ? 1.0 : vEdgeDepth);
+  bool nearer = false, farther = false;
+  for (int dy = -1; dy <= 1; dy++) {
+    for (int dx = -1; dx <= 1; dx++) {
+      ivec2 q = t + ivec2(dx, dy);
+      if (solidId(q) == 0) continue;
+      float d = viewDepthAt(q);
+      nearer = nearer || d <= vEdgeDepth + slack;
+      farther = farther || d >= vEdgeDepth - slack;
+    }
+  }
+  return nearer && farther;
+}
+#endif
 
 // A stable pseudo-random value per integer cell (pencil grain).
 float hash(vec2 cell) {
@@ -34,6 +71,11 @@ float hash(vec2 cell) {
 
 void main() {
   EdgePoint e = edgePoint();
+#ifdef SOLID_SURFACE
+  // The whole width of the stroke follows the point of the edge it is drawn for.
+  vec2 dir = e.length > 1e-4 ? (vTo - vFrom) / e.length : vec2(1.0, 0.0);
+  if (!onSolid(vFrom + dir * clamp(e.along, 0.0, e.length))) discard;
+#endif
   float halfWidth = uHalfWidth;
   float u = e.along / uPeriod;
   vec3 colour = uColor;
@@ -79,11 +121,13 @@ export interface TextureEdgesProgramFeatures {
   readonly output: 'srgb' | 'linear';
   /** How the frame's depth convention writes depth (depth-tested strokes must write it the same way). */
   readonly fragmentDepth: FragmentDepth;
+  /** Strokes a CSG primitive's edges only where they lie on its solid's visible surface (its depth image). */
+  readonly solidSurface?: boolean;
 }
 
 /** The cache key of a texture-edges program. */
 export function textureEdgesProgramKey(f: TextureEdgesProgramFeatures): string {
-  return `texture-edges:${f.stroke}:${f.output}:fd-${f.fragmentDepth}`;
+  return `texture-edges:${f.stroke}:${f.output}:fd-${f.fragmentDepth}${f.solidSurface ? ':solid' : ''}`;
 }
 
 /** Composes a texture-edges program. */
@@ -96,10 +140,12 @@ export function composeTextureEdgesProgram(f: TextureEdgesProgramFeatures): Comp
     STROKE_PENCIL: f.stroke === 'pencil',
     STROKE_DASHED: f.stroke === 'dashed',
     STROKE_TEXTURE: f.stroke === 'texture',
+    SOLID_SURFACE: f.solidSurface === true,
   };
   return composeProgram(
     textureEdgesProgramKey(f),
     {
+      defines: { SOLID_SURFACE: f.solidSurface === true },
       chunks: [
         { name: 'edge-quad', source: edgeQuadChunk },
         { name: 'texture-edges-vertex', source: vertex },
@@ -111,6 +157,7 @@ export function composeTextureEdgesProgram(f: TextureEdgesProgramFeatures): Comp
         { name: 'color-space', source: colorSpaceChunk },
         { name: 'fragment-depth', source: fragmentDepthChunk },
         { name: 'edge-fragment', source: edgeFragmentChunk },
+        ...(f.solidSurface ? [{ name: 'solid-image', source: solidImageChunk }] : []),
         { name: 'texture-edges-fragment', source: fragment },
       ],
     },

@@ -30,6 +30,10 @@ uniform float uDepthBias;
 // pixels (ES 3.00 has no noperspective varyings, and perspective-correct ones would stretch).
 flat out vec2 vFrom;
 flat out vec2 vTo;
+#ifdef SOLID_SURFACE
+// The edge's own view depth, unbiased: compared with a CSG solid's depth image.
+out float vEdgeDepth;
+#endif
 
 bool facesEye(vec3 n, vec3 point) {
   vec3 toEye = uOrthographic ? vec3(0.0, 0.0, 1.0) : -point;
@@ -78,6 +82,9 @@ void edgeQuad() {
   vec2 pixel = (atTo ? sb : sa) + side * s * uAcross + dir * (atTo ? uAlong : -uAlong);
   vFrom = sa + 0.5 * uViewport;
   vTo = sb + 0.5 * uViewport;
+#ifdef SOLID_SURFACE
+  vEdgeDepth = -(atTo ? b.z : a.z);
+#endif
   gl_Position = vec4(pixel / (0.5 * uViewport) * clip.w, clip.z, clip.w);
 }
 `;

@@ -72,8 +72,7 @@ export function csgMembership(shape: Shape, engine: Engine): CSGMembership | und
 
 /**
  * Effects a CSG shape cannot be under, refused naming the shape's solid and the effect
- * rather than drawing the plain primitives there: a CSG solid as a mirror; texture
- * edges, which stroke a mesh's edges (a solid's edges are none of its primitives'); an
+ * rather than drawing the plain primitives there: a CSG solid as a mirror; an
  * alternative, whose front layer is found by drawing its shapes depth-only.
  */
 export function refuseWithCSG(shape: Shape, engine: Engine, membership: CSGMembership): void {
@@ -83,11 +82,6 @@ export function refuseWithCSG(shape: Shape, engine: Engine, membership: CSGMembe
     throw new PassPlanningError(
       `${shape.label()} is part of the CSG solid ${solid} and under ${mirror.attribute.label()}: CSG is evaluated in the camera's view, shadow maps, reflections and depth-peeled transparency so far; CSG mirrors are not built yet`,
     );
-  const edges = engine.mono('texture-edges');
-  if (edges)
-    throw new PassPlanningError(
-      `${shape.label()} is part of the CSG solid ${solid} and under ${edges.attribute.label()}: TextureEdges strokes the edges of a mesh, and the solid's edges (where primitives cut each other) belong to no primitive's mesh; outline the solid with a Silhouette or a Halo, which follow its depth image`,
-    );
   const alternative = engine.mono('alternative');
   if (alternative)
     throw new PassPlanningError(
@@ -96,12 +90,12 @@ export function refuseWithCSG(shape: Shape, engine: Engine, membership: CSGMembe
 }
 
 /** The attribute kinds a CSG solid takes as a whole, from its depth image. */
-const WHOLE_SOLID = ['silhouette', 'halo'] as const;
+const WHOLE_SOLID = ['silhouette', 'halo', 'texture-edges'] as const;
 
 /**
- * Checks that every CSG solid is highlighted as a whole: its outline and glow come
- * from the solid's depth image, so all its shapes must be under the same Silhouette and
- * Halo (or none).
+ * Checks that every CSG solid is highlighted as a whole: its outline, glow and strokes
+ * come from the solid's image, so all its shapes must be under the same Silhouette, Halo
+ * and TextureEdges (or none).
  */
 export class WholeSolidHighlights {
   private readonly solids = new Map<unknown, { shape: Shape; attributes: readonly (ActiveAttribute | undefined)[] }>();

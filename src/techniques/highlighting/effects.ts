@@ -65,7 +65,12 @@ class HighlightDeclarations implements EffectDeclarations {
         // The glow goes under the outline, the strokes over both.
         if (this.halos > 0) slots.overlay.push(new HaloTechnique(services, outlines, edges, this.halos));
         if (this.silhouettes > 0) slots.overlay.push(new SilhouetteTechnique(services, outlines, this.silhouettes));
-        if (this.edges > 0) slots.overlay.push(new TextureEdgesTechnique(services, edges, this.edges));
+        if (this.edges > 0) {
+          const strokes = new TextureEdgesTechnique(services, edges, this.edges);
+          slots.overlay.push(strokes);
+          // CSG solids in reflections are drawn as their passes end: their strokes must come after.
+          if (slots.reflected && services.resources.drawsCasterSolids) slots.overOpaque.push(strokes.reflectedSolids());
+        }
       },
       singleLightShading: () => undefined,
     };

@@ -13,6 +13,12 @@
  * the buffer and the mirror's stencil test holds, strokes their reflected edges. The
  * mirror's surface, drawn over the reflection afterwards, dims them with the rest of
  * the reflection.
+ *
+ * A CSG solid's shapes are its primitives: their edges are stroked at the end of the
+ * pass, from the solid's own image, with the curves where primitives cut each other
+ * (solid-edges.ts). In a reflection the solid is drawn when the reflection pass ends
+ * (CSG in reflections), so a companion technique that ends the pass after it strokes
+ * the reflected solids.
  */
 import { mat3, mat4, type ReadonlyMat4 } from 'gl-matrix';
 import { srgbColorToLinear } from '../../scene/color.js';
@@ -22,6 +28,7 @@ import { Texture } from '../../scene/texture.js';
 import type { TextureEdges } from '../../scene/texture-edges.js';
 import { composeTextureEdgesProgram, textureEdgesProgramKey } from '../../shaders/texture-edges-program.js';
 import type { EdgeGeometryCache } from './edge-geometry.js';
+import { SOLID_SURFACE_TOLERANCE, SolidEdges, type SolidImage } from './solid-edges.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices, MirrorView } from '../core/frame-services.js';
 import { color, depth } from '../core/pass-declaration.js';
@@ -54,6 +61,8 @@ export class TextureEdgesTechnique extends Technique {
    * stencil mirrors (with their mirror), texture mirrors and cube faces.
    */
   private readonly reflections = new Map<string, { mirror?: MirrorView; shapes: ReflectedShape[] }>();
+  /** The CSG solids under TextureEdges, per view (keyed by pass name). */
+  private readonly solids: SolidEdges;
 
   constructor(
     private readonly services: FrameServices,
@@ -61,6 +70,7 @@ export class TextureEdgesTechnique extends Technique {
     private readonly edgeShapes: number,
   ) {
     super();
+    this.solids = new SolidEdges(services);
   }
 
   /** @inheritdoc */
@@ -78,6 +88,7 @@ export class TextureEdgesTechnique extends Technique {
       writes: [color('overlay')],
       culling: { kind: 'none', why: "strokes are widened in screen space, past the shapes' bounds" },
       reason: `draws the crease, border and silhouette edges of ${shapes} as stroke quads, depth-tested against the frame`,
+      drawsSolids: true,
     });
     for (const mirror of this.services.mirrorViews) {
       const name = `mirror:${mirror.name}`;
@@ -110,29 +121,50 @@ export class TextureEdgesTechnique extends Technique {
     return this.reflections.has(pass.name) ? (_shape, engine) => engine.mono('texture-edges') !== undefined : null;
   }
 
-  /** Only shapes under TextureEdges take part in the technique's own pass. */
-  override prepareEval(pass: ActivePass, _shape: Shape, engine: Engine): boolean {
+  /**
+   * Only shapes under TextureEdges take part in the technique's own pass. In a reflection
+   * a CSG shape is collected with its solid here, before the CSG reflection technique
+   * claims it for drawing.
+   */
+  override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
+    const reflection = this.reflections.get(pass.name);
+    if (reflection) {
+      const edges = this.reflectedEdges(reflection, shape, engine);
+      if (edges) this.solids.add(pass.name, edges, shape, engine);
+      return true;
+    }
     return pass.name !== PASS || engine.mono('texture-edges') !== undefined;
+  }
+
+  /** The TextureEdges of a shape the reflection shows, if any. */
+  private reflectedEdges(reflection: { mirror?: MirrorView }, shape: Shape, engine: Engine): TextureEdges | undefined {
+    const edges = engine.mono('texture-edges')?.attribute as TextureEdges | undefined;
+    const { mirror } = reflection;
+    if (
+      edges &&
+      (!mirror ||
+        (!isPlacedAt(mirror, shape, engine.worldMatrix) &&
+          engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === mirror.mirror)))
+    )
+      return edges;
+    return undefined;
   }
 
   /** Strokes a shape's edges in the own pass; in a reflection, notes the shape and lets the shading draw it. */
   override render(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     const reflection = this.reflections.get(pass.name);
     if (reflection) {
-      const edges = engine.mono('texture-edges')?.attribute as TextureEdges | undefined;
-      const { mirror } = reflection;
-      if (
-        edges &&
-        (!mirror ||
-          (!isPlacedAt(mirror, shape, engine.worldMatrix) &&
-            engine.poly('mirrored').some((a) => (a.attribute as Mirrored).mirror === mirror.mirror)))
-      ) {
+      const edges = this.reflectedEdges(reflection, shape, engine);
+      // A CSG shape was collected with its solid.
+      if (edges && !this.solids.holds(pass.name, shape))
         reflection.shapes.push({ shape, worldMatrix: engine.worldMatrix, edges });
-      }
       return false;
     }
     if (pass.name !== PASS) return false;
-    this.draw(this.services.view, shape, engine.worldMatrix, engine.mono('texture-edges')!.attribute as TextureEdges);
+    const edges = engine.mono('texture-edges')!.attribute as TextureEdges;
+    // Part of a CSG solid: stroked with the solid when the pass ends.
+    if (this.solids.add(PASS, edges, shape, engine)) return true;
+    this.draw(this.services.view, shape, engine.worldMatrix, edges);
     return true;
   }
 
@@ -150,7 +182,52 @@ export class TextureEdgesTechnique extends Technique {
       }
       return;
     }
-    if (pass.name === PASS) this.services.resources.device.state.pop();
+    if (pass.name !== PASS) return;
+    try {
+      this.strokeSolids(PASS, this.services.view);
+    } finally {
+      this.services.resources.device.state.pop();
+    }
+  }
+
+  /** @inheritdoc */
+  override stop(): void {
+    this.solids.release();
+  }
+
+  /**
+   * The companion that strokes the CSG solids of the reflection passes: it ends them
+   * after CSG in reflections has drawn the solids (a technique earlier in the frame's
+   * order ends a pass later), so the strokes lie over the reflected solid.
+   */
+  reflectedSolids(): Technique {
+    return new ReflectedSolidEdges(this);
+  }
+
+  /** The passes that render reflections: stencil mirrors', texture mirrors' and cube faces'. */
+  reflectionPassNames(): string[] {
+    return [
+      ...new Set([...this.services.mirrorViews.map((m) => `mirror:${m.name}`), ...this.services.reflectionPasses]),
+    ];
+  }
+
+  /** Strokes the CSG solids collected in reflection pass `pass`, its state (stencil region, target) still in place. */
+  strokeReflectedSolids(pass: ActivePass): void {
+    const view = pass.declaration.view;
+    if (!view || !this.reflections.has(pass.name)) return;
+    this.pushStrokeState(true);
+    try {
+      this.strokeSolids(pass.name, view);
+    } finally {
+      this.services.resources.device.state.pop();
+    }
+  }
+
+  /** The CSG solids collected for pass `name`: their primitives' edges on their surface, and their intersection curves. */
+  private strokeSolids(name: string, view: PassView): void {
+    this.solids.stroke(name, view, (shape, worldMatrix, edges, image) =>
+      this.draw(view, shape, worldMatrix, edges, image),
+    );
   }
 
   /** Depth-tested, not written; premultiplied blending; the stencil as it is in a reflection. */
@@ -168,17 +245,33 @@ export class TextureEdgesTechnique extends Technique {
     });
   }
 
-  private draw(view: PassView, shape: Shape, worldMatrix: ReadonlyMat4, edges: TextureEdges): void {
+  private draw(view: PassView, shape: Shape, worldMatrix: ReadonlyMat4, edges: TextureEdges, solid?: SolidImage): void {
     const { resources } = this.services;
     // A stroke texture still loading draws solid strokes meanwhile.
     const strokeTexture = edges.stroke instanceof Texture ? resources.textures.get(edges.stroke) : null;
     const stroke = edges.stroke instanceof Texture ? (strokeTexture ? 'texture' : 'solid') : edges.stroke;
-    const features = { stroke, output: view.output, fragmentDepth: view.fragmentDepth } as const;
+    const features = {
+      stroke,
+      output: view.output,
+      fragmentDepth: view.fragmentDepth,
+      ...(solid ? { solidSurface: true } : {}),
+    } as const;
     const program = resources.programs.get(textureEdgesProgramKey(features), () =>
       composeTextureEdgesProgram(features),
     );
     program.use();
     if (strokeTexture) program.setTexture('uStroke', strokeTexture.handle);
+    if (solid) {
+      program.setTexture('uSolidIds', solid.ids);
+      program.setTexture('uSolidDepth', solid.depth);
+      const p = view.projection;
+      program.set({
+        uInverseProjection: Float32Array.from(mat4.invert(new Float64Array(16), p) ?? mat4.create()),
+        uSolidOrthographic: view.camera.orthographic,
+        uPixelSize: 2 / (p[5]! * view.height),
+        uSurfaceTolerance: SOLID_SURFACE_TOLERANCE,
+      });
+    }
     const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
     program.set({
       uModelView: Float32Array.from(modelView),
@@ -200,5 +293,27 @@ export class TextureEdgesTechnique extends Technique {
     });
     const count = this.edges.draw(shape);
     resources.countDraw(2 * count);
+  }
+}
+
+/** Ends the reflection passes after CSG in reflections, and strokes their CSG solids under TextureEdges there. */
+class ReflectedSolidEdges extends Technique {
+  constructor(private readonly owner: TextureEdgesTechnique) {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'TextureEdgesTechnique for CSG solids in reflections';
+  }
+
+  /** @inheritdoc */
+  override start(frame: TechniqueFrame): void {
+    for (const name of this.owner.reflectionPassNames()) frame.joinPass(name);
+  }
+
+  /** @inheritdoc */
+  override finishPass(pass: ActivePass): void {
+    this.owner.strokeReflectedSolids(pass);
   }
 }
