@@ -66,7 +66,8 @@ class CSGDeclarations implements EffectDeclarations {
         `${shape.label()} deforms (${shape.skeleton ? 'skinned' : 'morph targets'}) and is a primitive of the CSG solid ${csgSolidLabel(membership)}, which draws its primitives as their meshes store them; bake the pose with posedMesh`,
       );
     const alpha = (engine.mono('material')?.attribute as Material | undefined)?.alpha ?? 1;
-    if (alpha < 1) this.transparentShapes++;
+    // An Alternative's alpha replaces the material's: a solid under one is not peeled.
+    if (alpha < 1 && !engine.mono('alternative')) this.transparentShapes++;
     this.solids.add(membership, {
       shape,
       worldMatrix: Float64Array.from(engine.worldMatrix) as unknown as mat4,

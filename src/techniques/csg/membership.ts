@@ -73,7 +73,8 @@ export function csgMembership(shape: Shape, engine: Engine): CSGMembership | und
 /**
  * Effects a CSG shape cannot be under, refused naming the shape's solid and the effect
  * rather than drawing the plain primitives there: a CSG solid as a mirror; an
- * alternative, whose front layer is found by drawing its shapes depth-only.
+ * alternative seen in a reflection, where alternatives blend every face they draw, not
+ * a front layer (a solid has no faces to draw there but its primitives').
  */
 export function refuseWithCSG(shape: Shape, engine: Engine, membership: CSGMembership): void {
   const solid = csgSolidLabel(membership);
@@ -83,19 +84,20 @@ export function refuseWithCSG(shape: Shape, engine: Engine, membership: CSGMembe
       `${shape.label()} is part of the CSG solid ${solid} and under ${mirror.attribute.label()}: CSG is evaluated in the camera's view, shadow maps, reflections and depth-peeled transparency so far; CSG mirrors are not built yet`,
     );
   const alternative = engine.mono('alternative');
-  if (alternative)
+  const mirrored = engine.poly('mirrored')[0];
+  if (alternative && mirrored)
     throw new PassPlanningError(
-      `${shape.label()} is part of the CSG solid ${solid} and under ${alternative.attribute.label()}: an Alternative finds its front layer by drawing its shapes depth-only, which for a CSG solid would draw the primitives, not the solid; give the solid a material alpha below 1 (transparent CSG is depth-peeled) instead`,
+      `${shape.label()} is part of the CSG solid ${solid}, under ${alternative.attribute.label()} and ${mirrored.attribute.label()}: a reflected view blends an Alternative's faces as it draws them, without finding its front layer, and a CSG solid has no faces of its own to draw there; leave the solid out of the reflection or give it a material alpha below 1 instead (transparent CSG is depth-peeled in the camera's view)`,
     );
 }
 
-/** The attribute kinds a CSG solid takes as a whole, from its depth image. */
-const WHOLE_SOLID = ['silhouette', 'halo', 'texture-edges'] as const;
+/** The attribute kinds a CSG solid takes as a whole, from its image. */
+const WHOLE_SOLID = ['silhouette', 'halo', 'texture-edges', 'alternative'] as const;
 
 /**
- * Checks that every CSG solid is highlighted as a whole: its outline, glow and strokes
- * come from the solid's image, so all its shapes must be under the same Silhouette, Halo
- * and TextureEdges (or none).
+ * Checks that every CSG solid is highlighted, and shown as an alternative, as a whole:
+ * its outline, glow, strokes and front layer come from the solid's image, so all its
+ * shapes must be under the same Silhouette, Halo, TextureEdges and Alternative (or none).
  */
 export class WholeSolidHighlights {
   private readonly solids = new Map<unknown, { shape: Shape; attributes: readonly (ActiveAttribute | undefined)[] }>();
@@ -113,7 +115,7 @@ export class WholeSolidHighlights {
     if (i < 0) return;
     const highlight = (attributes[i] ?? first.attributes[i])!.attribute;
     throw new PassPlanningError(
-      `${first.shape.label()} and ${shape.label()} are parts of the CSG solid ${csgSolidLabel(membership)}, and only one is under ${highlight.label()}: a CSG solid is highlighted as a whole, from its depth image; put the ${highlight.kind} above the CSG tree or partial product`,
+      `${first.shape.label()} and ${shape.label()} are parts of the CSG solid ${csgSolidLabel(membership)}, and only one is under ${highlight.label()}: a CSG solid takes it as a whole, from its image; put the ${highlight.kind} above the CSG tree or partial product`,
     );
   }
 }

@@ -101,6 +101,8 @@ export class CSGTechnique extends Technique implements PeeledSolids {
       return pass.type === 'single-light' && !(material && material.alpha < 1);
     }
     if (!membership) return false;
+    // A solid under an Alternative is the alternative technique's (which filters it out of this pass).
+    if (engine.mono('alternative')) return true;
     this.solids.add(membership, {
       shape,
       worldMatrix: engine.worldMatrix,

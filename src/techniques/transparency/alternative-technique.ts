@@ -19,7 +19,13 @@
  * view's pass and, at its end, blends each alternative over it with its alpha, farthest
  * first, without the front-layer passes: every face the view sees is blended, which is
  * the front layer exactly for a convex single-sided alternative (as sorted glass is).
+ *
+ * A CSG solid in an alternative has no faces of its own: its front layer is the solid's
+ * depth, laid down by the CSG module (through `CasterSolids`) where the alternative's
+ * shapes are drawn depth-only, and its primitives are shaded with depth EQUAL on it. The
+ * mark is found the same way, on the opaque depth, which is written back at once.
  */
+import { mat4, type ReadonlyMat4 } from 'gl-matrix';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { Alternative } from '../../scene/alternative.js';
 import type { Shape } from '../../scene/shape.js';
@@ -31,6 +37,7 @@ import type { FrameServices } from '../core/frame-services.js';
 import { color, depth, stencil, texture } from '../core/pass-declaration.js';
 import { PassPlanningError, StencilBudgetError } from '../core/pass-planner.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
+import type { CasterSolids } from '../shadows/caster-solids.js';
 
 const PREFIX = 'alternative:';
 // Plural: no alternative's id can make a pass of its own collide with these.
@@ -81,9 +88,28 @@ export class AlternativeDeclarations {
   }
 }
 
+/**
+ * The CSG solids of one alternative: collected once per frame, each use (mark, front
+ * layer, colour) draws and forgets a collection of its own; the draw items of their
+ * shapes, by shape and placement, shade the primitives.
+ */
+interface AlternativeSolids {
+  readonly mark: CasterSolids;
+  readonly depth: CasterSolids;
+  readonly colour: CasterSolids;
+  readonly items: Map<string, DrawItem>;
+}
+
+/** A shape instance's key: the shape and its placement. */
+const instanceKey = (shape: Shape, worldMatrix: ReadonlyMat4) => `${shape.id}@${Array.from(worldMatrix).join(',')}`;
+
 /** Draws each alternative's front layer blended over the opaque scene. */
 export class AlternativeTechnique extends Technique {
   private readonly items = new Map<string, DrawItem[]>();
+  /** Per alternative id, its CSG solids, made when the first is met. */
+  private readonly solids = new Map<string, AlternativeSolids>();
+  /** An empty collection that told a shape apart from CSG shapes, kept for the next such question. */
+  private probe: CasterSolids | null = null;
   /** Alternatives' shapes met in each reflected view's pass, blended when that pass ends. */
   private readonly reflected = new Map<string, { item: DrawItem; alpha: number }[]>();
   private saved: RenderTarget | null = null;
@@ -141,13 +167,16 @@ export class AlternativeTechnique extends Technique {
     }
   }
 
-  /** Alternatives stay out of every shading pass but their own; the main pass remembers them. */
+  /**
+   * Alternatives stay out of every shading pass but their own; the main pass remembers
+   * them, shapes of CSG solids with their solid.
+   */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     if (pass.name.startsWith('alternative') || (pass.type !== 'full-shading' && pass.type !== 'single-light'))
       return true;
     const alternative = engine.mono('alternative')?.attribute as Alternative | undefined;
     if (!alternative) return true;
-    if (pass.name === 'main')
+    if (pass.name === 'main' && !this.addSolid(alternative.alternativeId, shape, engine))
       this.items.get(alternative.alternativeId)?.push(this.services.items.collect(shape, engine));
     const reflected = this.reflected.get(pass.name);
     if (reflected && pass.declaration.view)
@@ -202,6 +231,91 @@ export class AlternativeTechnique extends Technique {
   override stop(): void {
     if (this.saved) this.services.targets.release(this.saved);
     this.saved = null;
+    this.solids.clear();
+  }
+
+  /** Collects `shape` with its draw item when it is part of a CSG solid, and says whether it was. */
+  private addSolid(id: string, shape: Shape, engine: Engine): boolean {
+    const { resources } = this.services;
+    // Without the CSG module no shape is part of a solid.
+    if (!resources.drawsCasterSolids) return false;
+    let solids = this.solids.get(id);
+    if (solids) {
+      if (!solids.mark.add(shape, engine)) return false;
+    } else {
+      const mark = (this.probe ??= resources.makeCasterSolids());
+      if (!mark.add(shape, engine)) return false;
+      this.probe = null;
+      solids = { mark, depth: resources.makeCasterSolids(), colour: resources.makeCasterSolids(), items: new Map() };
+      this.solids.set(id, solids);
+    }
+    solids.depth.add(shape, engine);
+    solids.colour.add(shape, engine);
+    solids.items.set(instanceKey(shape, engine.worldMatrix), this.services.items.collect(shape, engine));
+    return true;
+  }
+
+  /**
+   * Draws the CSG solids of collection `use` of alternative `a` into the bound target: each
+   * product's depth where nearer (renderCSG), then, unless only the depth is asked for,
+   * its primitives with depth EQUAL, shaded as the alternative's other shapes are.
+   */
+  private drawSolids(a: AlternativeGroup, use: 'mark' | 'depth' | 'colour', pass: ActivePass): number {
+    const solids = this.solids.get(a.id);
+    if (!solids || solids[use].empty) return 0;
+    const { view, resources } = this.services;
+    const clipFromWorld = mat4.multiply(
+      new Float64Array(16) as unknown as mat4,
+      Float64Array.from(view.projection) as unknown as mat4,
+      view.view as mat4,
+    );
+    const clip = (worldMatrix: ReadonlyMat4) =>
+      Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, clipFromWorld, worldMatrix));
+    let drawn = 0;
+    // The CSG library sets depth and cull behind the state cache's back: the cache must hold what is bound.
+    resources.device.state.flush();
+    solids[use].draw(
+      clip,
+      use === 'depth'
+        ? undefined
+        : (worldMatrix, shapes) => {
+            for (const shape of shapes) {
+              const item = solids.items.get(instanceKey(shape, worldMatrix));
+              if (!item) continue;
+              const merged = this.services.mergedShadowsOf(item);
+              this.services.shade(item, pass, {
+                opaque: true,
+                csg: { clipFromObject: clip(worldMatrix) },
+                ...(merged ? { shadowedLights: merged } : {}),
+              });
+              drawn++;
+            }
+          },
+    );
+    return drawn;
+  }
+
+  /** Writes the saved opaque depth back under the bound stencil test. */
+  private restoreDepth(): void {
+    const { resources } = this.services;
+    const { device } = resources;
+    device.state.push({
+      colorMask: [false, false, false, false],
+      depth: { test: true, func: 'always', write: true },
+      cull: { enabled: false },
+      blend: { enabled: false },
+    });
+    try {
+      const restore = resources.programs.get(depthRestoreProgramKey, composeDepthRestoreProgram);
+      restore.use();
+      restore.setTexture('uSavedDepth', this.saved!.depthTexture!.handle);
+      device.state.flush();
+      device.gl.bindVertexArray(null);
+      device.gl.drawArrays(device.gl.TRIANGLES, 0, 3);
+      resources.countDraw(1);
+    } finally {
+      device.state.pop();
+    }
   }
 
   private saveDepth(): void {
@@ -237,6 +351,19 @@ export class AlternativeTechnique extends Technique {
       });
       try {
         drawn += this.shadeAll(a, pass);
+        // A solid is marked where its depth, laid over the opaque depth, is its own; that depth goes back at once.
+        const solids = this.drawSolids(a, 'mark', pass);
+        if (solids > 0) {
+          drawn += solids;
+          device.state.push({
+            stencil: { test: true, func: ['equal', mask, mask], op: ['keep', 'keep', 'keep'], writeMask: 0 },
+          });
+          try {
+            this.restoreDepth();
+          } finally {
+            device.state.pop();
+          }
+        }
       } finally {
         device.state.pop();
       }
@@ -276,6 +403,7 @@ export class AlternativeTechnique extends Technique {
         device.state.push({ depth: { func: view.convention.depthFunc } });
         try {
           this.shadeAll(a, pass);
+          this.drawSolids(a, 'depth', pass);
         } finally {
           device.state.pop();
         }
@@ -294,7 +422,7 @@ export class AlternativeTechnique extends Technique {
           },
         });
         try {
-          pass.noteDrawn(this.shadeAll(a, pass));
+          pass.noteDrawn(this.shadeAll(a, pass) + this.drawSolids(a, 'colour', pass));
         } finally {
           device.state.pop();
         }
