@@ -112,7 +112,8 @@ function checksOf(
       if (other.family === 'transparency' && marks.includes('t')) return [];
       return [checks.surface(effect, other)];
     case 'transparency':
-      if (other?.family === 'csg') return [];
+      // Transparent CSG has several layers (see notProvenHere); an Alternative shows the solid's front layer only.
+      if (other?.family === 'csg' && effect.name !== 'Alternative') return [];
       return [checks.transparency(effect, other, marks.includes('t'))];
     case 'mirror':
       return checks.mirror(effect, pair);

@@ -19,7 +19,6 @@ import type { SceneNode } from '../src/scene/node.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Silhouette } from '../src/scene/silhouette.js';
-import { Alternative } from '../src/scene/alternative.js';
 import { EdgeEnhancement } from '../src/scene/npr-shading.js';
 import { TextureEdges } from '../src/scene/texture-edges.js';
 import { Transform } from '../src/scene/transform.js';
@@ -231,20 +230,6 @@ describe('CSG solids highlighted', () => {
         );
       },
     );
-  });
-
-  test('an Alternative on a CSG solid is refused, naming the solid and the attribute, with the reason', () => {
-    for (const attribute of [new Alternative({ name: 'design', id: 'design' })]) {
-      assert.throws(
-        () => render([attribute, slottedBox()]),
-        (e: Error) => {
-          console.log(`refused: ${e.message}`);
-          return (
-            e instanceof PassPlanningError && /slotted box/.test(e.message) && e.message.includes(attribute.label())
-          );
-        },
-      );
-    }
   });
 
   test("EdgeEnhancement above a CSG tree draws the solid's lines (slot included), as the same EdgeEnhancement on its mesh, within 1 px", () => {

@@ -6,7 +6,8 @@
  * - shadows: the darkening a light's shadow roles cause against the ray-traced shadow
  *   mask of that light (camera view, and a planar mirror's virtual scene);
  * - highlighting: the pixels a highlight changes beside the other effect against the
- *   pixels it changes on the shape alone;
+ *   pixels it changes on the shape alone (TextureEdges on the CSG solid: against the
+ *   strokes computed from the ray-traced solid, test/helpers/solid-strokes.ts);
  * - transparency: the glass against the blend of the same scene with the subject opaque
  *   and fully clear;
  * - surface shading: the shape against the same shape shaded alone, where the other
@@ -27,6 +28,8 @@ import { subFramesOf } from '../../src/techniques/global/sub-frames.js';
 import type { Renderer } from '../../src/renderer.js';
 import { ReferenceRayTracer } from '../reference/ray-tracer.js';
 import { csgRayEntry, type CsgExpression } from '../reference/csg-visibility.js';
+import { CameraRays } from '../reference/camera-rays.js';
+import { solidStrokes } from './solid-strokes.js';
 import { decodePaletteIds } from './id-palette.js';
 import { mirroredLeftToRight } from './reflection-reference.js';
 import { type Effect, matrixCamera, sceneOf, type Variant, type Vec3 } from './combination-scene.js';
@@ -450,6 +453,9 @@ export class CombinationChecks {
         );
         want = want.map((v, p) => v | (region[p]! & reflected[p]!));
       } else skip.push(Uint8Array.from(region, (v, p) => v & (want[p]! ^ 1)));
+    } else if (other.family === 'csg' && effect.name === 'TextureEdges') {
+      got = changed(r.render(pair, {}, cameraView), r.render([other], {}, cameraView), 3);
+      want = this.#solidStrokes(pair, seen);
     } else {
       got = changed(r.render(pair, {}, cameraView), r.render([other], {}, cameraView), 3);
       want = changed(r.render([effect], {}, cameraView), r.render([], {}, cameraView), 3);
@@ -467,7 +473,9 @@ export class CombinationChecks {
     const against =
       other.family === 'highlighting'
         ? `both highlights' pixels against the union of each alone (${marked} px)`
-        : `${effect.name}'s pixels against the shape highlighted alone${other.family === 'mirror' ? ' and in the reflected view' : ''} (${marked} px)`;
+        : other.family === 'csg' && effect.name === 'TextureEdges'
+          ? `${effect.name}'s pixels against the strokes computed from the ray-traced solid (${marked} px)`
+          : `${effect.name}'s pixels against the shape highlighted alone${other.family === 'mirror' ? ' and in the reflected view' : ''} (${marked} px)`;
     return {
       what: `${against}, camera view`,
       checked,
@@ -655,6 +663,32 @@ export class CombinationChecks {
   }
 
   /**
+   * TextureEdges' strokes of the ball minus the box as computed from the ray-traced
+   * solid (test/helpers/solid-strokes.ts): its primitives' edges on its surface and the
+   * curves where the box cuts the ball.
+   */
+  #solidStrokes(pair: readonly Effect[], seen: Seen): Uint8Array {
+    const size = this.size;
+    const rays = new CameraRays(matrixCamera, size, size);
+    const ids = Int32Array.from(seen.names, (n) => (n === 'subject' ? 0 : n === 'carved' ? 1 : -1));
+    const depthOf = (f: (p: Vec3) => number) =>
+      Float64Array.from(seen.points, (p, k) => (ids[k]! >= 0 && p ? f(p) : 1));
+    const tracer = new ReferenceRayTracer(sceneOf(pair));
+    const primitives = tracer.triangles.instances
+      .filter((i) => i.shape.name === 'subject' || i.shape.name === 'carved')
+      .map((i) => ({ mesh: i.shape.geometry, worldMatrix: i.worldMatrix }));
+    tracer.dispose();
+    const strokes = solidStrokes(
+      { ids, windowDepth: depthOf((p) => rays.windowDepth(p)), viewDepth: depthOf((p) => rays.viewDepth(p)) },
+      primitives,
+      matrixCamera,
+      size,
+      { width: 3, stroke: 'ink' },
+    );
+    return strokes.meshEdges.map((v, p) => v | strokes.curves[p]!);
+  }
+
+  /**
    * The CSG solid's id colours beside `other` against the ray-traced ball minus box. NPR
    * shading draws no emissive id colours, so beside it the solid's coverage is compared
    * instead (the pixels it changes against the scene without it).
@@ -681,6 +715,10 @@ export class CombinationChecks {
       : decodePaletteIds(r.render(pair, variant, cameraView, true), 3, 40);
     const skip = [
       this.#mirrorPixels(pair, seen),
+      // TextureEdges strokes over the solid: its ids are compared where no stroke covers them.
+      ...(other?.name === 'TextureEdges'
+        ? [changed(r.render(pair, variant, cameraView, true), r.render([csg], variant, cameraView, true), 3)]
+        : []),
       edgeBand(
         Uint8Array.from(reference, (v) => v + 1),
         size,

@@ -4,6 +4,7 @@
  * or strokes drawn over the finished image. Give it to a `CoreRenderer` — `Renderer`
  * has it already.
  */
+import { CSGPrimitive } from '../../scene/csg.js';
 import type { Shape } from '../../scene/shape.js';
 import type { Engine } from '../core/engine.js';
 import type {
@@ -35,6 +36,8 @@ class HighlightDeclarations implements EffectDeclarations {
   private silhouettes = 0;
   private halos = 0;
   private edges = 0;
+  /** Of those, shape instances of CSG solids (their strokes in reflections need a technique of their own). */
+  private solidEdges = 0;
   readonly peelsTransparency = false;
   readonly depthConvention = undefined;
   readonly lightPasses = false;
@@ -51,6 +54,7 @@ class HighlightDeclarations implements EffectDeclarations {
     if (halo) this.halos++;
     const edges = engine.mono('texture-edges');
     if (edges) this.edges++;
+    if (edges && (engine.mono('csg-product') || engine.path.some((n) => n instanceof CSGPrimitive))) this.solidEdges++;
     return false;
   }
 
@@ -69,7 +73,7 @@ class HighlightDeclarations implements EffectDeclarations {
           const strokes = new TextureEdgesTechnique(services, edges, this.edges);
           slots.overlay.push(strokes);
           // CSG solids in reflections are drawn as their passes end: their strokes must come after.
-          if (slots.reflected && services.resources.drawsCasterSolids) slots.overOpaque.push(strokes.reflectedSolids());
+          if (slots.reflected && this.solidEdges > 0) slots.overOpaque.push(strokes.reflectedSolids());
         }
       },
       singleLightShading: () => undefined,
