@@ -26,11 +26,11 @@ import { Group } from '../src/scene/group.js';
 import type { SceneNode } from '../src/scene/node.js';
 import { DirectionalLight, PointLight } from '../src/scene/light.js';
 import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
+import { Alternative } from '../src/scene/alternative.js';
 import { Material } from '../src/scene/material.js';
 import { Scene } from '../src/scene/scene.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
-import { TextureEdges } from '../src/scene/texture-edges.js';
 import { Transform } from '../src/scene/transform.js';
 import { Bumpmap } from '../src/scene/surface-shading.js';
 import { Texture } from '../src/scene/texture.js';
@@ -339,15 +339,20 @@ describe('rendered CSG trees against the ray-traced tree', () => {
 
   test('CSG with effects not built for it is refused by name, and the renderer stays usable', () => {
     const light = new DirectionalLight({ direction: [0, -1, 0] });
-    const solid = new CSGPrimitive([new TextureEdges({ stroke: 'ink' }), new Shape(box(), { name: 'brick' })], {
-      name: 'brick solid',
-    });
+    const solid = new CSGPrimitive(
+      [
+        new Mirrored({ mirror: new PlanarMirror() }),
+        new Alternative({ id: 'design' }),
+        new Shape(box(), { name: 'brick' }),
+      ],
+      { name: 'brick solid' },
+    );
     const renderer = new Renderer(device);
     assert.throws(
       () => renderer.render(new Scene([light, solid]), camera),
       (e: unknown) =>
         e instanceof PassPlanningError &&
-        /Shape "brick" is part of the CSG solid CSGPrimitive "brick solid" and under TextureEdges/.test(e.message),
+        /Shape "brick" is part of the CSG solid CSGPrimitive "brick solid", under Alternative/.test(e.message),
     );
     renderer.render(
       new Scene([light, new CSGPrimitive([new Shape(box(), { attributes: [new Material({ emissive: [1, 1, 1] })] })])]),
