@@ -4,8 +4,9 @@
  * point lights, one pass per face), and a single-light pass adds the light's
  * contribution, which the standard shading multiplies by the percentage-closer
  * filtered comparison for shapes that are `Shadowed` by the light — other shapes in
- * the light get it unshadowed. Depth passes send positions only; the map is reused
- * while the light, its frustum and its casters are unchanged.
+ * the light get it unshadowed. Depth passes send positions only, and only the front
+ * faces of closed casters; the map is reused while the light, its frustum and its
+ * casters are unchanged.
  *
  * Soft shadows (single-sample soft shadows) are the same technique with two
  * additions: the map pass also writes each caster texel's distance from the light,
@@ -33,6 +34,7 @@ import { SoftShadowStorage, type ShadowMapStorage } from './map-cache.js';
 import { SHADOW_WIDTH_MAP_LIMIT, SHADOW_WIDTH_MAX_TEXELS } from './width-map.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
+import type { DeformFeatures } from '../../shaders/chunks/deform-vertex.js';
 
 /** The vertex streams the shadow depth programs read beside the positions: none. */
 const depthOnly = 0;
@@ -237,7 +239,7 @@ export class ShadowMapTechnique extends Technique {
         colorMask: soft ? [true, false, false, false] : [false, false, false, false],
         blend: { enabled: false },
         stencil: { test: false },
-        // Both faces: open meshes and single planes cast too. The slope-scaled offset keeps receivers from shadowing themselves.
+        // Culled per caster (render): open meshes and single planes cast from both faces. The slope-scaled offset keeps receivers from shadowing themselves.
         cull: { enabled: false },
         polygonOffset: { enabled: true, factor: this.shadow.light.shadow.slopeBias, units: 2 },
       });
@@ -311,6 +313,7 @@ export class ShadowMapTechnique extends Technique {
     // Into scratch arrays: a map re-rendered every frame allocates nothing per caster.
     const { modelViewProjection64, modelViewProjection32 } = this.scratch;
     mat4.multiply(modelViewProjection64, view, engine.worldMatrix);
+    const frontFace = determinant3(modelViewProjection64) < 0 ? 'cw' : 'ccw';
     mat4.multiply(modelViewProjection64, frustum.projection, modelViewProjection64);
     modelViewProjection32.set(modelViewProjection64);
     program.setOne('uLightModelViewProjection', modelViewProjection32);
@@ -322,7 +325,14 @@ export class ShadowMapTechnique extends Technique {
         uPerspective: frustum.perspective,
       });
     }
-    resources.meshes.draw(shape.geometry, depthOnly | skin);
+    const { device } = resources;
+    device.state.push(frontFacesOnly(shape, deform) ? cullBackFaces[frontFace] : cullNothing);
+    try {
+      resources.meshes.draw(shape.geometry, depthOnly | skin);
+    } finally {
+      // The next caster most often pushes the same culling.
+      device.state.popKeepingCull();
+    }
     resources.countDraw(shape.geometry.triangleCount);
     return true;
   }
@@ -434,6 +444,33 @@ export class ShadowMapTechnique extends Technique {
       },
     };
   }
+}
+
+/** Face culling of a caster whose back faces may be left out, by the winding its front faces have in the map. */
+const cullBackFaces = {
+  ccw: { cull: { enabled: true, face: 'back', frontFace: 'ccw' } },
+  cw: { cull: { enabled: true, face: 'back', frontFace: 'cw' } },
+} as const;
+const cullNothing = { cull: { enabled: false } } as const;
+
+/**
+ * Whether only the caster's front faces need to be drawn into the map: along every ray
+ * from the light, a closed mesh is entered through a front face before any back face,
+ * so its back faces never win the depth test and drawing them only costs fill (three.js
+ * draws back faces only, which moves the stored depth to the far side). Open meshes cast
+ * from both faces; a deformed one is drawn whole, as a pose may fold or mirror it.
+ */
+function frontFacesOnly(shape: Shape, deform: DeformFeatures | undefined): boolean {
+  return deform === undefined && shape.geometry.topology().closed;
+}
+
+/** The determinant of a 4×4 matrix's upper-left 3×3 block: negative where it mirrors. */
+function determinant3(m: ReadonlyMat4): number {
+  return (
+    m[0]! * (m[5]! * m[10]! - m[6]! * m[9]!) -
+    m[4]! * (m[1]! * m[10]! - m[2]! * m[9]!) +
+    m[8]! * (m[1]! * m[6]! - m[2]! * m[5]!)
+  );
 }
 
 /** A light's fitted frustum and map signature, for one pre-inspection's shadow declaration and settings. */
