@@ -3,7 +3,8 @@
  * map stores conventional window depth (near 0, far 1) of the casters as the light
  * sees them; the comparison is the hardware's (`sampler2DShadow` / `samplerCubeShadow`,
  * each tap a bilinear-filtered 2×2 comparison), filtered further over a square grid of
- * `SHADOW_TAPS_PER_SIDE²` taps (percentage-closer filtering). Acne is kept away by the
+ * `SHADOW_TAPS_PER_SIDE²` taps (percentage-closer filtering); on 2D maps the grid's
+ * taps are sampled in pairs, 4 samples for 9 taps, 9 for 16 and 25. Acne is kept away by the
  * slope-scaled polygon offset of the map pass and by moving the looked-up point along
  * the surface normal by `uShadowNormalOffset` (world units per map texel at the point).
  * Points outside the map are lit: the frustum is fitted to the casters, so nothing
@@ -16,21 +17,90 @@ function glslFloat(x: number): string {
 }
 
 /**
- * The filter grid's taps written out for every taps-per-side count the lookup takes
- * (1–5), the preprocessor choosing one: a loop over the taps costs per fragment on
- * software rasterisers, as the light loops did (docs/benchmarks.md). `tap` is one tap's
- * statement at grid offset (x, y) from the centre, in taps.
+ * The filter's taps written out for every taps-per-side count the lookup takes (1–5),
+ * the preprocessor choosing one: a loop over the taps costs per fragment on software
+ * rasterisers, as the light loops did (docs/benchmarks.md). `body(n)` gives the
+ * statements for n taps per side.
  */
-function unrolledTaps(tap: (x: string, y: string) => string): string {
+function unrolledTaps(body: (n: number) => string[]): string {
   const lines: string[] = [];
   for (let n = 1; n <= 5; n++) {
-    lines.push(`#${n === 1 ? 'if' : 'elif'} SHADOW_TAPS_PER_SIDE == ${n}`);
-    const half = 0.5 * (n - 1);
-    for (let j = 0; j < n; j++)
-      for (let i = 0; i < n; i++) lines.push(`  ${tap(glslFloat(i - half), glslFloat(j - half))}`);
+    lines.push(`#${n === 1 ? 'if' : 'elif'} SHADOW_TAPS_PER_SIDE == ${n}`, ...body(n).map((line) => `  ${line}`));
   }
   lines.push('#else', '#error SHADOW_TAPS_PER_SIDE must be 1 to 5', '#endif');
   return lines.join('\n');
+}
+
+/** A square grid of n × n taps, `tap` being one tap's statement at grid offset (x, y) from the centre, in taps. */
+function gridTaps(n: number, tap: (x: string, y: string) => string): string[] {
+  const half = 0.5 * (n - 1);
+  const lines: string[] = [];
+  for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) lines.push(tap(glslFloat(i - half), glslFloat(j - half)));
+  return lines;
+}
+
+/**
+ * One tap along an axis of the paired filter: where it samples, in texels from the
+ * base texel's left edge (a constant plus a fraction of `a`, the point's position
+ * between texels), and its weight.
+ */
+interface AxisTap {
+  readonly offset: number;
+  readonly fraction: string | null;
+  readonly weight: string;
+}
+
+/**
+ * The taps along one axis that give an n-tap grid's result with about half the
+ * samples. The grid's bilinear comparisons add up to weights (1 − a, 1, …, 1, a) over
+ * n + 1 consecutive texels (a: the point's fraction between texel centres; n even:
+ * between texel edges); one bilinear comparison sampled between two of them at
+ * q / (p + q) returns their weighted mean, so each neighbouring pair costs one tap of
+ * weight p + q: 2 taps for 3, 3 for 5, 3 for 4. The result is the grid's, up to the
+ * filtering precision of the hardware.
+ */
+function axisTaps(n: number): AxisTap[] {
+  const m = Math.floor(n / 2);
+  const weights = ['1.0 - a', ...Array<string>(n - 1).fill('1.0'), 'a'];
+  const taps: AxisTap[] = [];
+  for (let i = 0; i < weights.length; i += 2) {
+    // The centre of texel i − m.
+    const offset = i - m + 0.5;
+    const p = weights[i]!;
+    const q = weights[i + 1];
+    if (q === undefined) taps.push({ offset, fraction: null, weight: p });
+    else if (p === '1.0 - a') taps.push({ offset, fraction: '1.0 / (2.0 - a)', weight: '2.0 - a' });
+    else if (q === 'a') taps.push({ offset, fraction: 'a / (1.0 + a)', weight: '1.0 + a' });
+    else taps.push({ offset: offset + 0.5, fraction: null, weight: 'vec2(2.0)' });
+  }
+  return taps;
+}
+
+/**
+ * The 2D map's percentage-closer filter of n × n taps: the grid itself up to 2 per
+ * side (pairing saves no tap there), else per axis the paired taps of `axisTaps` (as
+ * vec2, both axes at once) and their products. `c` holds the map coordinates and depth.
+ */
+function mapTaps(n: number): string[] {
+  if (n <= 2)
+    return gridTaps(n, (x, y) => `lit += texture(uShadowMap, vec3(c.xy + vec2(${x}, ${y}) / uShadowMapSize, c.z));`);
+  const taps = axisTaps(n);
+  return [
+    // Odd grids are centred on texel centres, even ones on texel edges.
+    `vec2 texelAt = c.xy * uShadowMapSize${n % 2 === 1 ? ' - 0.5' : ''};`,
+    'vec2 base = floor(texelAt);',
+    'vec2 a = texelAt - base;',
+    ...taps.flatMap((tap, k) => {
+      const offset = `${tap.offset < 0 ? '-' : '+'} ${glslFloat(Math.abs(tap.offset))}`;
+      return [
+        `vec2 at${k} = (base ${offset}${tap.fraction ? ` + ${tap.fraction}` : ''}) / uShadowMapSize;`,
+        `vec2 w${k} = ${tap.weight};`,
+      ];
+    }),
+    ...taps.flatMap((_, j) =>
+      taps.map((_, i) => `lit += w${i}.x * w${j}.y * texture(uShadowMap, vec3(at${i}.x, at${j}.y, c.z));`),
+    ),
+  ];
 }
 
 export const shadowLookupChunk = /* glsl */ `
@@ -72,7 +142,7 @@ float shadowVisibility(vec3 p, vec3 n) {
   vec4 s = uShadowMatrix * vec4(q, 1.0);
   vec3 c = s.xyz / s.w;
   if (s.w <= 0.0 || c.x < 0.0 || c.x > 1.0 || c.y < 0.0 || c.y > 1.0 || c.z > 1.0) return 1.0;
-${unrolledTaps((x, y) => `lit += texture(uShadowMap, vec3(c.xy + vec2(${x}, ${y}) / uShadowMapSize, c.z));`)}
+${unrolledTaps(mapTaps)}
 #elif defined(SHADOW_MAP_CUBE)
   vec3 d = uShadowViewToCube * (q - uShadowLightPosition);
   vec3 a = abs(d);
@@ -82,7 +152,7 @@ ${unrolledTaps((x, y) => `lit += texture(uShadowMap, vec3(c.xy + vec2(${x}, ${y}
   vec3 u = normalize(cross(d, abs(d.y) < 0.9 * length(d) ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
   vec3 v = cross(normalize(d), u);
   float step_ = 2.0 * major / uShadowMapSize;
-${unrolledTaps((x, y) => `lit += texture(uShadowMap, vec4(d + u * (${x} * step_) + v * (${y} * step_), reference));`)}
+${unrolledTaps((n) => gridTaps(n, (x, y) => `lit += texture(uShadowMap, vec4(d + u * (${x} * step_) + v * (${y} * step_), reference));`))}
 #elif defined(SHADOW_MAP_SOFT)
   vec4 s = uShadowMatrix * vec4(q, 1.0);
   vec3 c = s.xyz / s.w;
