@@ -68,7 +68,11 @@ export function shadowedLightsChunk(lights: readonly ShadowedLightFeature[]): st
         : l.light === 'point'
           ? `pointTerm(p, ${nj}, v, ${u('uShadowedPosition')}, ${u('uShadowedColor')}, ${u('uShadowedFalloff')}, diffuse)`
           : `spotTerm(p, ${nj}, v, ${u('uShadowedPosition')}, ${u('uShadowedDirection')}, ${u('uShadowedColor')}, ${u('uShadowedFalloff')}, ${u('uShadowedCone')}, diffuse)`;
-    terms.push(`  color += ${term} * shadowVisibility_${j}(p, ng);`);
+    // A light that adds nothing here (the side facing away, outside a spot's cone) needs no lookup: the sum is the same.
+    terms.push(
+      `  vec3 term_${j} = ${term};`,
+      `  if (term_${j} != vec3(0.0)) color += term_${j} * shadowVisibility_${j}(p, ng);`,
+    );
   });
   return [
     ...parts,
