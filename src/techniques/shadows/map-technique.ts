@@ -34,7 +34,6 @@ import { SoftShadowStorage, type ShadowMapStorage } from './map-cache.js';
 import { SHADOW_WIDTH_MAP_LIMIT, SHADOW_WIDTH_MAX_TEXELS } from './width-map.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
-import type { DeformFeatures } from '../../shaders/chunks/deform-vertex.js';
 
 /** The vertex streams the shadow depth programs read beside the positions: none. */
 const depthOnly = 0;
@@ -326,7 +325,7 @@ export class ShadowMapTechnique extends Technique {
       });
     }
     const { device } = resources;
-    device.state.push(frontFacesOnly(shape, deform) ? cullBackFaces[frontFace] : cullNothing);
+    device.state.push(frontFacesOnly(shape) ? cullBackFaces[frontFace] : cullNothing);
     try {
       resources.meshes.draw(shape.geometry, depthOnly | skin);
     } finally {
@@ -456,12 +455,14 @@ const cullNothing = { cull: { enabled: false } } as const;
 /**
  * Whether only the caster's front faces need to be drawn into the map: along every ray
  * from the light, a closed mesh is entered through a front face before any back face,
- * so its back faces never win the depth test and drawing them only costs fill (three.js
- * draws back faces only, which moves the stored depth to the far side). Open meshes cast
- * from both faces; a deformed one is drawn whole, as a pose may fold or mirror it.
+ * so its back faces never win the depth test and drawing them only costs fill and
+ * triangle setup (three.js draws back faces only, which moves the stored depth to the
+ * far side). A skin or morph keeps the mesh closed; where a pose folds or mirrors part
+ * of it, a ray still crosses a front face there, so the part still casts, from its far
+ * side. Open meshes cast from both faces.
  */
-function frontFacesOnly(shape: Shape, deform: DeformFeatures | undefined): boolean {
-  return deform === undefined && shape.geometry.topology().closed;
+function frontFacesOnly(shape: Shape): boolean {
+  return shape.geometry.topology().closed;
 }
 
 /** The determinant of a 4×4 matrix's upper-left 3×3 block: negative where it mirrors. */
