@@ -395,13 +395,16 @@ export class CSGFrame {
       const b = this.bounds.get(i.primitive)!;
       return b.crossesNear || b.crossesFar;
     });
+    // Without the layer-depth test the transfer samples the ID texture only (SCS, per-primitive Goldfeather).
+    const inside = (programs: CSGPrograms) => (matchLayerDepth ? programs.transferLayer : programs.transfer);
+    const outside = matchLayerDepth ? this.exactPrograms.transferOutsideLayer : this.exactPrograms.transferOutside;
     const passes: { program: GpuProgram; items: typeof items; clampedOnly: boolean; nativeClamp: boolean }[] = [
-      { program: this.exactPrograms.transfer, items, clampedOnly: false, nativeClamp: false },
+      { program: inside(this.exactPrograms), items, clampedOnly: false, nativeClamp: false },
     ];
     if (cut.length > 0 && this.clamp === 'emulated')
-      passes.push({ program: this.programs.transfer, items: cut, clampedOnly: true, nativeClamp: false });
+      passes.push({ program: inside(this.programs), items: cut, clampedOnly: true, nativeClamp: false });
     if (cut.length > 0 && this.clamp === 'native')
-      passes.push({ program: this.exactPrograms.transferOutside, items: cut, clampedOnly: true, nativeClamp: true });
+      passes.push({ program: outside, items: cut, clampedOnly: true, nativeClamp: true });
     for (const pass of passes) {
       const { program } = pass;
       this.setNativeClamp(pass.nativeClamp);
@@ -412,7 +415,7 @@ export class CSGFrame {
       program.set({
         uOrigin: [this.viewport[0], this.viewport[1]],
         uDepthRange: this.state.current.depth.range,
-        uDepthTolerance: matchLayerDepth ? 2 ** -20 : 0,
+        uDepthTolerance: 2 ** -20,
         uClampedOnly: pass.clampedOnly,
       });
       for (const { primitive, mask, match } of pass.items) {

@@ -18,11 +18,18 @@ export interface CSGPrograms {
   readonly quad: GpuProgram;
   readonly transfer: GpuProgram;
   /**
+   * `transfer` that also keeps only fragments at the ID texture's layer depth (layered
+   * Goldfeather: of a concave primitive's several faces at a pixel, the tested one).
+   */
+  readonly transferLayer: GpuProgram;
+  /**
    * The transfer's second pass under native EXT_depth_clamp: unclamped geometry, but
    * only fragments the near/far plane would have clipped (the caps), so the first,
    * unclamped pass's depth stays bit-identical to the caller's own rasterisation.
    */
   readonly transferOutside: GpuProgram;
+  /** `transferOutside` with the layer-depth test of {@link transferLayer}. */
+  readonly transferOutsideLayer: GpuProgram;
   /**
    * `surface` for inner depth layers: discards fragments not behind the depth
    * texture `uBehind` (the previous layer), so only surfaces behind it are candidates.
@@ -114,10 +121,10 @@ void main() {
   );
 }
 
-function transferSources(clamp: boolean, clipTest = false) {
-  const defines = { CLAMP_DEPTH: clamp, CLIP_TEST: clipTest };
+function transferSources(clamp: boolean, clipTest: boolean, layerDepth: boolean) {
+  const defines = { CLAMP_DEPTH: clamp, CLIP_TEST: clipTest, LAYER_DEPTH: layerDepth };
   return composeProgram(
-    `csg-transfer${clamp ? '-clamp' : ''}${clipTest ? '-outside' : ''}`,
+    `csg-transfer${clamp ? '-clamp' : ''}${clipTest ? '-outside' : ''}${layerDepth ? '-layer' : ''}`,
     { defines, chunks: [transformedPosition, 'void main() { transformPosition(); }'] },
     {
       defines,
@@ -128,15 +135,19 @@ uniform sampler2D uIds;
 uniform vec2 uOrigin;
 uniform vec4 uMask;
 uniform vec4 uMatch;
+#ifdef LAYER_DEPTH
 uniform sampler2D uLayerDepth;
 uniform float uDepthTolerance;
+#endif
 #if defined(CLAMP_DEPTH) || defined(CLIP_TEST)
 uniform bool uClampedOnly;
 #endif
 out vec4 fragColor;
 void main() {
+#ifdef LAYER_DEPTH
   // Before any discard: derivatives are undefined in non-uniform control flow.
   float depthStep = fwidth(fragmentDepth());
+#endif
 #if defined(CLAMP_DEPTH) || defined(CLIP_TEST)
   // Second pass for a cut primitive: only what the near/far plane would have clipped.
   if (uClampedOnly && abs(vClipZW.x) <= vClipZW.y) discard;
@@ -144,6 +155,7 @@ void main() {
   ivec2 texel = ivec2(gl_FragCoord.xy - uOrigin);
   vec4 id = texelFetch(uIds, texel, 0) * 255.0;
   if (any(greaterThan(abs(id - uMatch) * uMask, vec4(0.5)))) discard;
+#ifdef LAYER_DEPTH
   // Layered transfer: of a concave primitive's several faces at this pixel, keep the tested layer's.
   // The layer was recorded by the clamping program, this pass may be the exact one whose
   // geometry the near plane clipped: at grazing faces the two depths differ by far more
@@ -151,7 +163,8 @@ void main() {
   // Clamped to the depth range: under native EXT_depth_clamp (Chromium) gl_FragCoord.z in
   // front of the near plane is not clamped, while the recorded layer depth is.
   float depth = clamp(fragmentDepth(), min(uDepthRange.x, uDepthRange.y), max(uDepthRange.x, uDepthRange.y));
-  if (uDepthTolerance > 0.0 && abs(depth - texelFetch(uLayerDepth, texel, 0).r) > uDepthTolerance + depthStep) discard;
+  if (abs(depth - texelFetch(uLayerDepth, texel, 0).r) > uDepthTolerance + depthStep) discard;
+#endif
   writeClampedDepth();
   fragColor = vec4(0.0);
 }`,
@@ -283,20 +296,32 @@ export function csgPrograms(owner: ResourceOwner, clampDepth: boolean): CSGProgr
   let programs = entry.byClamp.get(clampDepth);
   if (!programs?.surface.alive) {
     const s = surfaceSources(clampDepth);
-    const t = transferSources(clampDepth);
-    let outside: GpuProgram | undefined;
+    const t = transferSources(clampDepth, false, false);
+    // Compiled on first use: the layer-depth test only for layered Goldfeather, the outside pass only for
+    // contexts with EXT_depth_clamp that see a cut primitive.
+    const lazy = new Map<string, GpuProgram>();
+    const transferVariant = (clipTest: boolean, layerDepth: boolean) => {
+      const sources = transferSources(clampDepth && !clipTest, clipTest, layerDepth);
+      let program = lazy.get(sources.key);
+      if (!program?.alive) {
+        program = new GpuProgram(owner, sources.vertex, sources.fragment, sources.key);
+        lazy.set(sources.key, program);
+      }
+      return program;
+    };
     let behind: GpuProgram | undefined;
     programs = {
       surface: new GpuProgram(owner, s.vertex, s.fragment, s.key),
       quad: new GpuProgram(owner, quadSources.vertex, quadSources.fragment, quadSources.key),
       transfer: new GpuProgram(owner, t.vertex, t.fragment, t.key),
-      // Compiled on first use: only contexts with EXT_depth_clamp that see a cut primitive need it.
+      get transferLayer() {
+        return transferVariant(false, true);
+      },
       get transferOutside() {
-        if (!outside?.alive) {
-          const o = transferSources(false, true);
-          outside = new GpuProgram(owner, o.vertex, o.fragment, o.key);
-        }
-        return outside;
+        return transferVariant(true, false);
+      },
+      get transferOutsideLayer() {
+        return transferVariant(true, true);
       },
       // Compiled on first use: only transparent CSG peels inner layers.
       get surfaceBehind() {
