@@ -293,9 +293,11 @@ export class CSGFrame {
    * all texels that name one (undefined when none does): a transfer need not draw a
    * primitive whose ID is nowhere, nor touch pixels outside that box. `marked`: the same
    * for texels whose alpha byte is set (no part of the ID; callers mark pixels in it).
+   * `alpha`, when given, counts only the IDs of texels whose alpha byte equals it (SCS's
+   * count of intersected back faces: elsewhere the transfer keeps nothing).
    * Binds the offscreen target.
    */
-  idsIn(rect: Rect): { ids: Set<number>; box?: Rect; marked?: Rect } {
+  idsIn(rect: Rect, alpha?: number): { ids: Set<number>; box?: Rect; marked?: Rect } {
     const { gl } = this;
     const [x, y, w, h] = rect;
     const ws = this.workspace;
@@ -318,7 +320,7 @@ export class CSGFrame {
     for (let row = 0, i = 0; row < h; row++) {
       for (let col = 0; col < w; col++, i++) {
         const word = words[i]!;
-        if (word === 0) continue;
+        if (word === 0 || (alpha !== undefined && word >>> 24 !== alpha)) continue;
         const id = word & 0xffffff;
         if (id !== 0) {
           if (id !== last) {

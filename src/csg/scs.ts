@@ -158,7 +158,25 @@ export function renderSCS(
   }
 
   // (c) Clip to the back faces: every intersected primitive must have its back face behind.
-  for (let batch = 0; batch < intersected.length; batch += countLimit) {
+  const countInAlpha = intersected.length <= countLimit;
+  if (countInAlpha) {
+    // Counted in the ID's alpha byte, which the transfer then matches: no stencil clear and no kill pass.
+    if (endByReadback) {
+      frame.state.push({ colorMask: [false, false, false, true] });
+      frame.gl.clearBufferfv(frame.gl.COLOR, 0, new Float32Array([0, 0, 0, 0]));
+      frame.state.pop();
+    }
+    frame.state.push({
+      depth: { test: true, func: 'greater', write: false },
+      colorMask: [false, false, false, true],
+      cull: { enabled: true, face: 'front' },
+      stencil: { test: false },
+      blend: { enabled: true, equation: ['add', 'add'], func: ['one', 'one', 'one', 'one'] },
+    });
+    for (const q of intersected) frame.drawSurface(q, [0, 0, 0, 1 / 255]);
+    frame.state.pop();
+  }
+  for (let batch = 0; !countInAlpha && batch < intersected.length; batch += countLimit) {
     const qs = intersected.slice(batch, batch + countLimit);
     // Counts start at zero (the last subtraction leaves its marks, an earlier batch of counts its counts).
     frame.clearStencil();
@@ -182,15 +200,16 @@ export function renderSCS(
   frame.state.pop();
 
   // Many primitives: read which IDs the texture holds and transfer only those (OpenCSG's Cuberack: 35 of 344).
-  const present = subtracted.length >= presentIdsReadFrom ? frame.idsIn(productRect).ids : undefined;
+  const count = countInAlpha ? intersected.length : 0;
+  const present = subtracted.length >= presentIdsReadFrom ? frame.idsIn(productRect, count).ids : undefined;
   const idNumber = (p: Primitive) => primitives.indexOf(p) + 1;
   frame.transfer(
     [...intersected, ...subtracted]
       .filter((p) => !present || present.has(idNumber(p)))
       .map((primitive) => ({
         primitive,
-        mask: [1, 1, 1, 0],
-        match: primitiveId(primitives.indexOf(primitive)),
+        mask: [1, 1, 1, 1],
+        match: [...primitiveId(primitives.indexOf(primitive)).slice(0, 3), count],
       })),
   );
   return {
