@@ -6,6 +6,7 @@
  */
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
+import { boxesMayMeet, boxInSpace } from '../src/csg/box-overlap.js';
 import type { Primitive } from '../src/csg/primitive.js';
 import { layerReach } from '../src/csg/layered-goldfeather.js';
 import { footprintDepth, primitiveBatches } from '../src/csg/primitive-batches.js';
@@ -84,6 +85,49 @@ describe('primitive batches and the footprints’ depth bound (§7.2.3)', () => 
   });
 });
 
+describe('primitives that meet in space (the chains SCS must order)', () => {
+  // Perspective (fovy 90°, near 1, far 100) after a camera 10 back on z, then the box's placement.
+  const at = (x: number, y: number, z: number): Primitive => {
+    const t = new Float32Array([
+      1,
+      0,
+      0,
+      0,
+      0,
+      1,
+      0,
+      0,
+      0,
+      0,
+      -1.0202,
+      -1,
+      x,
+      y,
+      -1.0202 * (z - 10) - 2.0202,
+      -(z - 10),
+    ]);
+    return {
+      operation: 'subtraction',
+      convexity: 1,
+      bounds: { min: [-1, -1, -1], max: [1, 1, 1] },
+      transform: t,
+      draw: () => {},
+    };
+  };
+  const meet = (a: Primitive, b: Primitive, cut = false) => boxesMayMeet(boxInSpace(a, cut), boxInSpace(b, false));
+  test('boxes apart in x or in depth do not meet; overlapping or touching ones do; a box cut by the near plane meets everything', () => {
+    assert.equal(meet(at(0, 0, 0), at(2.5, 0, 0)), false);
+    assert.equal(
+      meet(at(0, 0, 0), at(0, 0, -2.5)),
+      false,
+      'one behind the other: the footprints overlap, the boxes do not',
+    );
+    assert.equal(meet(at(0, 0, 0), at(1.5, 0.5, -1)), true);
+    assert.equal(meet(at(0, 0, 0), at(2, 0, 0)), true, 'touching faces count as meeting');
+    assert.equal(meet(at(0, 0, 0), at(0, 0, -2.5), true), true);
+  });
+});
+
 describe('batches in the algorithms', () => {
   const front = views.front();
   test('Goldfeather tests the slab alone and its four disjoint holes as one batch: one transfer, 5 parity passes instead of 8', () => {
@@ -95,10 +139,10 @@ describe('batches in the algorithms', () => {
     assert.equal(r.transfers, 1);
     assert.equal(r.passes, 5, 'the slab against 4 holes, the hole batch against the slab');
   });
-  test('SCS subtracts batches: rods whose footprints all overlap stay one per batch, and the full sequence is n(n − 1) + 1', () => {
+  test('SCS subtracts batches: rods whose footprints all overlap stay one per batch; apart in space, one round of them, not the full sequence n(n − 1) + 1', () => {
     const r = checkProduct('grooves 8 SCS', groovesScene(8), front, { algorithm: 'scs' }).reports[0]!;
     assert.equal(r.batches, 8);
-    assert.equal(r.passes, 8 * 7 + 1);
+    assert.equal(r.passes, 8, 'parallel rods never meet: no subtraction can expose another');
   });
 });
 

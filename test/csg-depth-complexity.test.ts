@@ -81,11 +81,12 @@ describe('depth complexity by occlusion queries (synchronous on headless-gl)', (
 });
 
 describe('more than 255 primitives', () => {
-  test('a slab minus 300 spheres: SCS and layered Goldfeather with stencil-counted depth complexity', () => {
+  test('a slab minus 300 spheres: SCS subtracts each once (the holes lie apart, nothing to count), layered Goldfeather with stencil-counted depth complexity', () => {
     const scene = manyHolesScene(20, 15);
     const scs = check('300 holes', scene, front, { algorithm: 'scs', depthComplexity: 'stencil' });
-    assert.equal(scs.measuredDepthComplexity, 1);
-    // Neighbouring footprints (with their 1-pixel margin) touch, so the 300 holes form a few batches; k = 1: each subtracted once.
+    // No hole meets another in space, so no subtraction can expose another: k is 1 without a stencil count.
+    assert.equal(scs.measuredDepthComplexity, undefined);
+    // Neighbouring footprints (with their 1-pixel margin) touch, so the 300 holes form a few batches, each subtracted once.
     assert.ok(scs.batches! < 20, `${scs.batches} batches`);
     assert.equal(scs.passes, scs.batches);
     const gf = check('300 holes', scene, front, {

@@ -40,6 +40,8 @@ describe('SCS (convex primitives, subtraction sequence)', () => {
     assert.deepEqual(subtractionSequence(['a', 'b', 'c']), ['a', 'b', 'c', 'a', 'b', 'c', 'a']);
     assert.deepEqual(subtractionSequence(['a', 'b', 'c', 'd'], 1), ['a', 'b', 'c', 'd']);
     assert.deepEqual(subtractionSequence(['a', 'b', 'c'], 9), ['a', 'b', 'c', 'a', 'b', 'c', 'a']);
+    // Depth complexity n − 1: no chain of all n, so the closing P1 is not needed.
+    assert.deepEqual(subtractionSequence(['a', 'b', 'c'], 2), ['a', 'b', 'c', 'a', 'b', 'c']);
   });
 });
 

@@ -1,9 +1,10 @@
 import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.js';
 import { maxOverRect } from './depth-complexity.js';
 import type { FragmentProbe } from './occlusion-probe.js';
-import { footprintDepth, primitiveBatches, type PrimitiveBatch } from './primitive-batches.js';
+import { boxesMayMeet, boxInSpace } from './box-overlap.js';
+import { footprintDepth, footprintOptimisations, primitiveBatches, type PrimitiveBatch } from './primitive-batches.js';
 import type { Primitive } from './primitive.js';
-import { intersectRects } from './screen-bounds.js';
+import { intersectRects, rectsOverlap, type Rect } from './screen-bounds.js';
 
 /** What one SCS run did. */
 export interface SCSStats {
@@ -23,7 +24,8 @@ export interface SCSStats {
  * The subtraction sequence: `(P1 … Pn)` repeated, then `P1`. Without
  * knowledge of depth complexity it is repeated n − 1 times, which orders every
  * chain of dependent subtractions; with depth complexity k of the subtracted
- * primitives, k repetitions contain every chain of length ≤ k and suffice.
+ * primitives, k repetitions contain every chain of length ≤ k and suffice (k ≥ n: the
+ * full sequence).
  */
 export function subtractionSequence<T>(subtracted: readonly T[], depthComplexity?: number): T[] {
   const n = subtracted.length;
@@ -32,7 +34,8 @@ export function subtractionSequence<T>(subtracted: readonly T[], depthComplexity
   const repeats = depthComplexity === undefined ? full : Math.max(1, Math.min(full, depthComplexity));
   const sequence: T[] = [];
   for (let r = 0; r < repeats; r++) sequence.push(...subtracted);
-  if (depthComplexity === undefined || repeats === full) sequence.push(subtracted[0]!);
+  // n − 1 rounds contain every chain of n − 1 distinct primitives; a chain of all n needs P1 once more.
+  if (depthComplexity === undefined || depthComplexity >= n) sequence.push(subtracted[0]!);
   return sequence;
 }
 
@@ -64,14 +67,50 @@ export function scsBatches(
     rectOf,
     productRect,
   );
-  return { batches, footprintDepth: footprintDepth(batches.flatMap((b) => b.rects)), productRect };
+  return { batches, footprintDepth: chainBound(frame, batches), productRect };
+}
+
+/**
+ * The longest chain of subtractions any pixel can need: the most footprints over one
+ * pixel among subtracted primitives that meet in space, directly or through others
+ * (connected by {@link boxesMayMeet}), since a later subtraction changes only a surface
+ * an earlier one left on a primitive it meets. OpenCSG's Grid2D: 25 disjoint spheres, 1
+ * instead of the footprints' 3 (rot0) or 6 (rot30).
+ */
+function chainBound(frame: CSGFrame, batches: readonly PrimitiveBatch[]): number {
+  const rects = batches.flatMap((b) => b.rects);
+  if (!footprintOptimisations.depthBound) return footprintDepth(rects);
+  const members = batches.flatMap((b) => b.members);
+  const boxes = members.map((p) => {
+    const b = frame.bounds.get(p)!;
+    return boxInSpace(p, b.crossesNear || b.crossesFar);
+  });
+  const parent = members.map((_, i) => i);
+  const root = (i: number): number => {
+    while (parent[i] !== i) i = parent[i] = parent[parent[i]!]!;
+    return i;
+  };
+  for (let i = 0; i < members.length; i++)
+    for (let j = i + 1; j < members.length; j++) {
+      if (root(i) === root(j) || !rectsOverlap(rects[i]!, rects[j]!)) continue;
+      if (boxesMayMeet(boxes[i]!, boxes[j]!)) parent[root(i)] = root(j);
+    }
+  const components = new Map<number, Rect[]>();
+  for (let i = 0; i < rects.length; i++) {
+    const key = root(i);
+    components.set(key, [...(components.get(key) ?? []), rects[i]!]);
+  }
+  let bound = 0;
+  for (const c of components.values()) bound = Math.max(bound, footprintDepth(c));
+  return bound;
 }
 
 /**
  * The SCS algorithm for convex primitives on the offscreen target:
  * (a) the farthest front face of the intersected primitives, (b) the subtraction
  * sequence, (c) a count of intersected back faces behind the result, which must
- * equal the number of intersected primitives. IDs record which primitive wrote each
+ * equal the number of intersected primitives (counted in the ID texture's alpha byte, which the transfer
+ * matches; in the stencil, with a kill pass, from 256 on). IDs record which primitive wrote each
  * pixel for the single visibility transfer.
  *
  * Subtraction tests "is the current surface inside P" as "P's back face behind it and
