@@ -89,11 +89,11 @@ describe("auto with the default depth complexity on OpenCSG's exact Cuberack", (
   });
 });
 
-describe("stencil counting saturated at 255 on OpenCSG's exact Cuberack", () => {
+describe("'stencil' on OpenCSG's exact Cuberack, where an 8-bit count would saturate", () => {
   const cuberack = scenes.get('Cuberack')!;
   const cam = cameras.get('outside_rot0')!;
   for (const algorithm of ['scs', 'auto'] as const) {
-    test(`${algorithm} + stencil: SCS planned for the footprints' bound, ended by a readback per round, within 2× of SCS + OQ's draws`, () => {
+    test(`${algorithm} + stencil: no count (the footprints allow 343 rounds), SCS ended by a readback per round, within 2× of SCS + OQ's draws`, () => {
       const best = checkCSG(
         'Cuberack SCS+OQ',
         cuberack,
@@ -111,10 +111,11 @@ describe("stencil counting saturated at 255 on OpenCSG's exact Cuberack", () => 
       console.log(
         `Cuberack ${algorithm}+stencil: ${report.algorithm}, k = ${report.measuredDepthComplexity}, ${report.passes} subtractions, ${report.draws} draws (SCS+OQ ${best.passes}, ${best.draws}); ${report.reason}`,
       );
-      // Before, SCS ran 255 rounds (≈ 175 000 draws, 67 s per frame at 512²) and auto per-primitive Goldfeather (133 472).
+      // Before, SCS ran 255 rounds (≈ 175 000 draws, 67 s per frame at 512²) and auto per-primitive Goldfeather (133 472);
+      // then it counted, found the count saturated and ended by readback.
       assert.equal(report.algorithm, 'scs');
-      assert.equal(report.measuredDepthComplexity, 255);
-      assert.match(report.reason, /saturated/);
+      assert.equal(report.measuredDepthComplexity, undefined, 'no stencil count that could only saturate');
+      assert.match(report.reason, /not counted by stencil: the footprints allow 343 rounds/);
       assert.ok(report.draws <= 2 * best.draws, `${report.draws} draws against SCS+OQ's ${best.draws}`);
     });
   }

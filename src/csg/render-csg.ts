@@ -30,9 +30,11 @@ export interface CSGOptions {
    * queries where its cost model says they pay (long SCS sequences, e.g. OpenCSG's
    * Cuberack): same-frame where the context answers them in the same task
    * (headless-gl), frame-lagged elsewhere for all-convex products whose footprints
-   * allow more than 3 rounds. Given explicitly, the strategy is used as asked. A
-   * stencil count saturated at 255 does not bound SCS: its sequence then ends by a
-   * 1-pixel readback after the first round that writes no depth.
+   * allow more than 3 rounds. Given explicitly, the strategy is used as asked, except
+   * that 'stencil' counts nothing where the footprints allow 255 rounds or layers or
+   * more (an 8-bit count may saturate there): the sequence or the layers then end by a
+   * 1-pixel readback after the first round that writes no depth, or at the first layer
+   * without a next one.
    */
   depthComplexity?: DepthComplexityStrategy;
   /**
@@ -320,8 +322,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
       : defaultQueries
         ? 'occlusion-query'
         : requestedComplexity;
-    // A count that may saturate tells nothing the footprints do not: the pending frame plans for their bound instead.
-    const plan = planProduct(frame, primitives, requested, options, strategy, productRect, lagged);
+    const plan = planProduct(frame, primitives, requested, options, strategy, productRect);
     const lagNote = lagged
       ? `; ${defaultLagged ? 'depth complexity unset, frame-lagged occlusion queries used (the footprints allow a long SCS sequence); ' : ''}occlusion-query answers arrive frames late here: ${plan.depthComplexity === 'stencil' ? 'counted by stencil' : 'none'} this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}`
       : defaultQueries
@@ -399,7 +400,7 @@ function renderBehind(
  * else the most footprints over one pixel, an upper bound known before drawing.
  * `auto` (convex): SCS unless per-primitive Goldfeather needs fewer draws; with
  * 'stencil' it counts k only if that can change the choice; with same-frame
- * occlusion queries, or a stencil count saturated at 255 (SCS then ends by readback), SCS is
+ * occlusion queries, or with 'stencil' where the footprints allow 255 rounds or more (no count then: SCS ends by readback), SCS is
  * weighed at the rounds the image needs. Goldfeather (convex):
  * layered when k layers need fewer draws than per-primitive.
  */
@@ -410,7 +411,6 @@ function planProduct(
   options: CSGOptions,
   strategy: DepthComplexityStrategy,
   productRect: readonly [number, number, number, number],
-  skipSaturableCount = false,
 ): LaggedPlan & {
   k?: number;
   endByReadback?: boolean;
@@ -452,7 +452,7 @@ function planProduct(
     ),
   );
   const layeredPlan = (why: string) => {
-    if (strategy === 'stencil' && skipSaturableCount && layerBound >= stencilSaturation)
+    if (strategy === 'stencil' && layerBound >= stencilSaturation)
       return {
         algorithm: 'goldfeather' as const,
         variant: 'layered' as const,
@@ -471,8 +471,9 @@ function planProduct(
       ...(k !== undefined ? { k } : {}),
     };
   };
-  // Where the footprints allow 255 or more, an 8-bit count may saturate: the count is skipped where asked (counted as saturated).
-  const uncountable = (bound: number) => skipSaturableCount && bound >= stencilSaturation;
+  // Where the footprints allow 255 or more, an 8-bit count may saturate, and a count that large would plan more rounds
+  // (layers) than a readback-ended run needs: it is skipped, and the run ends by readback instead.
+  const uncountable = (bound: number) => bound >= stencilSaturation;
   if (!convex) return layeredPlan(reason);
   if (requested === 'goldfeather' && variantOption === 'layered') return layeredPlan(`${reason} (layered)`);
   const gfBatches = primitiveBatches(primitives, rectOf, productRect);
@@ -504,17 +505,6 @@ function planProduct(
       };
     }
     const k = strategy === 'stencil' ? countSubtracted() : undefined;
-    if (k !== undefined && k >= stencilSaturation && scsBound > k) {
-      return {
-        algorithm,
-        planned: scsBound,
-        reason: `${reason}; ${saturatedNote(scsBound)}`,
-        depthComplexity: strategy,
-        endByReadback: true,
-        estimates: { scs: scs(Math.min(queryTerminatedRounds, scsBound)) },
-        k,
-      };
-    }
     return {
       algorithm,
       planned: Math.min(k ?? scsBound, scsBound),
@@ -580,27 +570,22 @@ function planProduct(
         depthComplexity: 'none',
         estimates: { goldfeather: gf, scs: scs(scsBound) },
       };
-    const skip = uncountable(scsBound);
-    const k = skip ? undefined : countSubtracted();
-    if (k === undefined || (k >= stencilSaturation && scsBound > k)) {
-      // Unknown beyond 255: SCS ended by a readback per round costs the rounds the image needs, as with queries.
+    if (uncountable(scsBound)) {
+      // SCS ended by a readback per round costs the rounds the image needs, as with queries.
       const rounds = Math.min(queryTerminatedRounds, scsBound);
       const chosen = decide(rounds, false);
-      const saturated =
-        k === undefined ? uncountedNote(scsBound, 'rounds') : `k ≥ ${stencilSaturation} (stencil saturated)`;
-      const counted =
-        k === undefined ? { depthComplexity: 'none' as const } : { depthComplexity: 'stencil' as const, k };
       return chosen.algorithm === 'scs'
         ? {
             algorithm: 'scs',
             planned: scsBound,
-            reason: `scs: ${primitives.length} convex primitives, ${saturated}; SCS ≈ ${scs(rounds)} draws weighed at ${rounds} rounds ≤ Goldfeather ≈ ${gf}; ${k === undefined ? readbackEnd : saturatedNote(scsBound)}`,
-            ...counted,
+            reason: `scs: ${primitives.length} convex primitives, ${uncountedNote(scsBound, 'rounds')}; SCS ≈ ${scs(rounds)} draws weighed at ${rounds} rounds ≤ Goldfeather ≈ ${gf}; ${readbackEnd}`,
+            depthComplexity: 'none',
             endByReadback: true,
             estimates: { goldfeather: gf, scs: scs(rounds) },
           }
-        : { ...chosen, ...counted, estimates: { goldfeather: gf, scs: scs(rounds) } };
+        : { ...chosen, depthComplexity: 'none', estimates: { goldfeather: gf, scs: scs(rounds) } };
     }
+    const k = countSubtracted();
     return { ...decide(k, true), depthComplexity: 'stencil', k, estimates: { goldfeather: gf, scs: scs(k) } };
   }
   if (strategy === 'occlusion-query') {
@@ -651,9 +636,6 @@ const uncountedNote = (bound: number, what: 'rounds' | 'layers') =>
 
 const readbackEnd =
   "planned for the footprints' bound and ended by a 1-pixel readback after the first round that writes no depth";
-
-const saturatedNote = (bound: number) =>
-  `the stencil count saturated at ${stencilSaturation}, so the sequence is planned for the footprints' ${bound} rounds and ended by a 1-pixel readback after the first round that writes no depth`;
 
 /**
  * The algorithm `requested` resolves to before any footprint is weighed: Goldfeather
