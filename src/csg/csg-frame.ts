@@ -293,9 +293,11 @@ export class CSGFrame {
    * all texels that name one (undefined when none does): a transfer need not draw a
    * primitive whose ID is nowhere, nor touch pixels outside that box. `marked`: the same
    * for texels whose alpha byte is set (no part of the ID; callers mark pixels in it).
+   * `alpha`, when given, counts only the IDs of texels whose alpha byte equals it (SCS's
+   * count of intersected back faces: elsewhere the transfer keeps nothing).
    * Binds the offscreen target.
    */
-  idsIn(rect: Rect): { ids: Set<number>; box?: Rect; marked?: Rect } {
+  idsIn(rect: Rect, alpha?: number): { ids: Set<number>; box?: Rect; marked?: Rect } {
     const { gl } = this;
     const [x, y, w, h] = rect;
     const ws = this.workspace;
@@ -318,7 +320,7 @@ export class CSGFrame {
     for (let row = 0, i = 0; row < h; row++) {
       for (let col = 0; col < w; col++, i++) {
         const word = words[i]!;
-        if (word === 0) continue;
+        if (word === 0 || (alpha !== undefined && word >>> 24 !== alpha)) continue;
         const id = word & 0xffffff;
         if (id !== 0) {
           if (id !== last) {
@@ -395,13 +397,16 @@ export class CSGFrame {
       const b = this.bounds.get(i.primitive)!;
       return b.crossesNear || b.crossesFar;
     });
+    // Without the layer-depth test the transfer samples the ID texture only (SCS, per-primitive Goldfeather).
+    const inside = (programs: CSGPrograms) => (matchLayerDepth ? programs.transferLayer : programs.transfer);
+    const outside = matchLayerDepth ? this.exactPrograms.transferOutsideLayer : this.exactPrograms.transferOutside;
     const passes: { program: GpuProgram; items: typeof items; clampedOnly: boolean; nativeClamp: boolean }[] = [
-      { program: this.exactPrograms.transfer, items, clampedOnly: false, nativeClamp: false },
+      { program: inside(this.exactPrograms), items, clampedOnly: false, nativeClamp: false },
     ];
     if (cut.length > 0 && this.clamp === 'emulated')
-      passes.push({ program: this.programs.transfer, items: cut, clampedOnly: true, nativeClamp: false });
+      passes.push({ program: inside(this.programs), items: cut, clampedOnly: true, nativeClamp: false });
     if (cut.length > 0 && this.clamp === 'native')
-      passes.push({ program: this.exactPrograms.transferOutside, items: cut, clampedOnly: true, nativeClamp: true });
+      passes.push({ program: outside, items: cut, clampedOnly: true, nativeClamp: true });
     for (const pass of passes) {
       const { program } = pass;
       this.setNativeClamp(pass.nativeClamp);
@@ -412,7 +417,7 @@ export class CSGFrame {
       program.set({
         uOrigin: [this.viewport[0], this.viewport[1]],
         uDepthRange: this.state.current.depth.range,
-        uDepthTolerance: matchLayerDepth ? 2 ** -20 : 0,
+        uDepthTolerance: 2 ** -20,
         uClampedOnly: pass.clampedOnly,
       });
       for (const { primitive, mask, match } of pass.items) {
