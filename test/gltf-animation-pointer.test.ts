@@ -11,6 +11,7 @@
 import assert from 'node:assert/strict';
 import { after, test } from 'node:test';
 import { Document, WebIO } from '@gltf-transform/core';
+import { PNG } from 'pngjs';
 import { loadGLTF } from '../src/gltf-node.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { type AnimatedValue, AnimationClip, AnimationError } from '../src/scene/animation-clip.js';
@@ -73,13 +74,17 @@ function step(keys: readonly (readonly number[])[], t: number): number[] {
  * A lit, blended quad whose material, light and node are animated by pointers (or, with
  * `still`, given those values as static factors and no animation).
  */
-async function file(still?: {
-  base: number[];
-  emissive: number[];
-  roughness: number;
-  intensity: number;
-  offset: number[];
-}) {
+async function file(
+  still?: {
+    base: number[];
+    emissive: number[];
+    roughness: number;
+    intensity: number;
+    offset: number[];
+  },
+  variant: { base?: number[][]; translucentTexture?: boolean; alphaMode?: 'BLEND' | 'MASK'; lightsOut?: boolean } = {},
+) {
+  const baseKeys = variant.base ?? BASE;
   const doc = new Document();
   const buffer = doc.createBuffer();
   const accessor = (type: 'SCALAR' | 'VEC2' | 'VEC3' | 'VEC4', values: number[] | Uint16Array) =>
@@ -90,16 +95,27 @@ async function file(still?: {
       .setArray(values instanceof Uint16Array ? values : new Float32Array(values));
   const material = doc
     .createMaterial('paint')
-    .setBaseColorFactor((still?.base ?? BASE[0]!) as [number, number, number, number])
+    .setBaseColorFactor((still?.base ?? baseKeys[0]!) as [number, number, number, number])
     .setEmissiveFactor((still?.emissive ?? EMISSIVE[0]!) as [number, number, number])
     .setRoughnessFactor(still?.roughness ?? ROUGHNESS[0]!)
     .setMetallicFactor(0)
-    .setAlphaMode('BLEND')
+    .setAlphaMode(variant.alphaMode ?? 'BLEND')
     .setDoubleSided(true);
+  if (variant.translucentTexture) {
+    const image = new PNG({ width: 1, height: 1 });
+    image.data.set([255, 255, 255, 128]);
+    material.setBaseColorTexture(
+      doc
+        .createTexture('half')
+        .setImage(new Uint8Array(PNG.sync.write(image)))
+        .setMimeType('image/png'),
+    );
+  }
   const prim = doc
     .createPrimitive()
     .setAttribute('POSITION', accessor('VEC3', [-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0]))
     .setAttribute('NORMAL', accessor('VEC3', [0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1]))
+    .setAttribute('TEXCOORD_0', accessor('VEC2', [0, 0, 1, 0, 1, 1, 0, 1]))
     .setIndices(accessor('SCALAR', new Uint16Array([0, 1, 2, 0, 2, 3])))
     .setMaterial(material);
   const quad = doc
@@ -110,7 +126,7 @@ async function file(still?: {
   doc.createScene('s').addChild(quad).addChild(lamp);
   const animation = doc.createAnimation('pulse');
   const pointers: [string, 'SCALAR' | 'VEC3' | 'VEC4', number[], 'LINEAR' | 'STEP'][] = [
-    ['/materials/0/pbrMetallicRoughness/baseColorFactor', 'VEC4', BASE.flat(), 'LINEAR'],
+    ['/materials/0/pbrMetallicRoughness/baseColorFactor', 'VEC4', baseKeys.flat(), 'LINEAR'],
     ['/materials/0/emissiveFactor', 'VEC3', EMISSIVE.flat(), 'STEP'],
     ['/materials/0/pbrMetallicRoughness/roughnessFactor', 'SCALAR', ROUGHNESS, 'LINEAR'],
     ['/extensions/KHR_lights_punctual/lights/0/intensity', 'SCALAR', INTENSITY, 'LINEAR'],
@@ -129,6 +145,17 @@ async function file(still?: {
         .addSampler(sampler)
         .addChannel(doc.createAnimationChannel().setTargetNode(quad).setTargetPath('translation').setSampler(sampler));
     }
+  // A second clip on the light's intensity, to blend with the first.
+  const lightsOut = doc.createAnimation('lights out');
+  if (variant.lightsOut) {
+    const sampler = doc
+      .createAnimationSampler()
+      .setInput(accessor('SCALAR', TIMES))
+      .setOutput(accessor('SCALAR', [0, 0, 0]));
+    lightsOut
+      .addSampler(sampler)
+      .addChannel(doc.createAnimationChannel().setTargetNode(quad).setTargetPath('translation').setSampler(sampler));
+  } else lightsOut.dispose();
   const { json, resources } = await new WebIO().writeJSON(doc);
   const raw = json as unknown as Record<string, unknown>;
   raw.extensions = {
@@ -141,6 +168,11 @@ async function file(still?: {
     channels.forEach((channel, i) => {
       channel.target = { path: 'pointer', extensions: { KHR_animation_pointer: { pointer: pointers[i]![0] } } };
     });
+    if (variant.lightsOut)
+      (raw.animations as { channels: Record<string, unknown>[] }[])[1]!.channels[0]!.target = {
+        path: 'pointer',
+        extensions: { KHR_animation_pointer: { pointer: pointers[3]![0] } },
+      };
   }
   return { json: raw, resources };
 }
@@ -269,5 +301,58 @@ test('value channels cross-fade like the others; bad ones are refused naming the
     (e: unknown) =>
       e instanceof SceneError &&
       /cannot save: AnimationClip "a" channels\[0\] drives probe, a value channel/.test(e.message),
+  );
+});
+
+test('two clips on one pointer blend on one binding, and a stopped clip gives the value back to the other', async () => {
+  const { json, resources } = await file(undefined, { lightsOut: true });
+  const model = await loadGLTF(json, { resources });
+  const [pulse, out] = model.animations;
+  const light = model.lights[0]! as PointLight;
+  const player = new AnimationPlayer();
+  player.action(pulse!, { weight: 0.5 }).play();
+  const off = player.action(out!, { weight: 0.5 }).play();
+  player.time = 1;
+  console.log(`# both clips at weight 0.5: intensity ${light.intensity} (6 and 0)`);
+  assert.equal(light.intensity, 3);
+  off.stop();
+  player.time = 1;
+  assert.equal(light.intensity, 4, 'a lone action at weight 0.5 blends with the rest value (2)');
+  player.action(pulse!).weight = 1;
+  player.time = 1;
+  assert.equal(light.intensity, 6);
+});
+
+test('an animated BLEND alpha over translucent texels stays under 1, as a static factor of 1 does; MASK alpha is warned', async () => {
+  const keys = [
+    [1, 1, 1, 0.4],
+    [1, 1, 1, 1],
+    [1, 1, 1, 0.7],
+  ];
+  const { json, resources } = await file(undefined, { base: keys, translucentTexture: true });
+  const model = await loadGLTF(json, { resources });
+  const material = model.shapes[0]!.attributes.find((a): a is Material => a instanceof Material)!;
+  const player = new AnimationPlayer();
+  player.action(model.animations[0]!, { loop: 'once' }).play();
+  player.time = 1;
+  const still = await file(
+    { base: keys[1]!, emissive: EMISSIVE[1]!, roughness: ROUGHNESS[1]!, intensity: INTENSITY[1]!, offset: OFFSET[1]! },
+    { translucentTexture: true },
+  );
+  const reference = (await loadGLTF(still.json, { resources: still.resources })).shapes[0]!.attributes.find(
+    (a): a is Material => a instanceof Material,
+  )!;
+  console.log(`# alpha at the key of 1: ${material.alpha} (the static file: ${reference.alpha})`);
+  assert.ok(reference.alpha < 1);
+  assert.equal(material.alpha, reference.alpha);
+  player.time = 0;
+  assert.equal(material.alpha, Math.fround(0.4), 'the file stores its keys as 32-bit floats');
+  const masked = await file(undefined, { alphaMode: 'MASK' });
+  const warned = (await loadGLTF(masked.json, { resources: masked.resources })).warnings;
+  assert.ok(
+    warned.includes(
+      'animations[0] "pulse" channels[0]: the alpha of its baseColorFactor is not animated: the material\'s alphaMode is MASK',
+    ),
+    warned.join(' | '),
   );
 });

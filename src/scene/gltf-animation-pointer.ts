@@ -9,16 +9,17 @@
  */
 import type { Document, Material as GLTFMaterial } from '@gltf-transform/core';
 import { type AnimatedValue, propertyValue } from './animation-clip.js';
-import { linearToSrgb } from './color.js';
-import type { GLTFMaterialMapper } from './gltf-materials.js';
+import { linearToSrgb, srgbToLinear } from './color.js';
+import { type GLTFMaterialMapper, hasTranslucentTexels, TEXTURE_ALPHA_ONLY } from './gltf-materials.js';
 import type { PlacedLight } from './light.js';
 import { Material } from './material.js';
 import { PBRShading } from './pbr-shading.js';
+import { Texture, type TexturePixels } from './texture.js';
 
 /** What a pointer names: a node's property, values to write, or nothing the import animates (with the reason). */
 export type PointerTarget =
   | { readonly kind: 'node'; readonly node: number; readonly path: 'translation' | 'rotation' | 'scale' | 'weights' }
-  | { readonly kind: 'values'; readonly values: readonly AnimatedValue[] }
+  | { readonly kind: 'values'; readonly values: readonly AnimatedValue[]; readonly note?: string }
   | { readonly kind: 'skip'; readonly why: string };
 
 /** What the import made, for resolving pointers. */
@@ -52,7 +53,7 @@ export function resolvePointer(pointer: string, scene: PointerScene): PointerTar
       values: made.map((l) =>
         light[2] === 'intensity'
           ? propertyValue(l, 'intensity')
-          : colorValue(`${l.label()}.color`, 3, [1, 1, 1], (v) => {
+          : colorValue(`${l.label()}.color`, 3, l.color.map(srgbToLinear), (v) => {
               l.color = [srgb(v, 0), srgb(v, 1), srgb(v, 2)];
             }),
       ),
@@ -78,9 +79,10 @@ function materialValues(index: number, property: string, scene: PointerScene): P
     switch (property) {
       case 'pbrMetallicRoughness/baseColorFactor': {
         // Alpha drives the material's alpha only in BLEND mode (MASK bakes its cutoff into the texture, OPAQUE has none),
-        // kept at or below the import's own value where that was lowered for a texture's translucent texels.
+        // kept just under 1 over a texture with translucent texels, as the import keeps a static factor of 1.
         const blend = gltf.getAlphaMode() === 'BLEND';
-        const cap = material.alpha < gltf.getBaseColorFactor()[3]! ? material.alpha : 1;
+        const texture = attributes.find((a): a is Texture => a instanceof Texture);
+        const cap = texture && hasTranslucentTexels(texture.source as TexturePixels) ? TEXTURE_ALPHA_ONLY : 1;
         values.push(
           colorValue(`${material.label()}.diffuse`, 4, gltf.getBaseColorFactor(), (v) => {
             material.diffuse = [srgb(v, 0), srgb(v, 1), srgb(v, 2)];
@@ -110,7 +112,14 @@ function materialValues(index: number, property: string, scene: PointerScene): P
         values.push(propertyValue(shading, 'emissiveStrength'));
     }
   }
-  return { kind: 'values', values };
+  const mode = gltf.getAlphaMode();
+  return property === 'pbrMetallicRoughness/baseColorFactor' && mode !== 'BLEND'
+    ? {
+        kind: 'values',
+        values,
+        note: `the alpha of its baseColorFactor is not animated: the material's alphaMode is ${mode}`,
+      }
+    : { kind: 'values', values };
 }
 
 /** A linear colour the file animates, kept linear between keys and written converted by `write`. */

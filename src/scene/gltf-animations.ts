@@ -10,7 +10,7 @@
 import type { Document, Node as GLTFNode, Accessor as GLTFAccessor } from '@gltf-transform/core';
 import { type AnimationChannel, AnimationClip, AnimationError } from './animation-clip.js';
 import type { Interpolation } from './animation-sampler.js';
-import { type PointerScene, resolvePointer } from './gltf-animation-pointer.js';
+import { type PointerScene, type PointerTarget, resolvePointer } from './gltf-animation-pointer.js';
 import { GLTFImportError } from './gltf-errors.js';
 import { isObject, type Json, list, subjectOf } from './gltf-file.js';
 import type { Shape } from './shape.js';
@@ -33,6 +33,7 @@ export function importAnimations(
   warn: (message: string) => void,
 ): AnimationClip[] {
   const rawAnimations = list(pointers.json, 'animations');
+  const resolved = new Map<string, PointerTarget>();
   return document
     .getRoot()
     .listAnimations()
@@ -59,7 +60,9 @@ export function importAnimations(
             skip('the target has neither a node nor a KHR_animation_pointer');
             continue;
           }
-          const target = resolvePointer(pointer, pointers);
+          // One target per pointer, so that clips animating the same property blend on one binding.
+          const target = resolved.get(pointer) ?? resolvePointer(pointer, pointers);
+          resolved.set(pointer, target);
           if (target.kind === 'skip') {
             skip(target.why);
             continue;
@@ -67,6 +70,7 @@ export function importAnimations(
           if (!sampler || !input || !output)
             throw new GLTFImportError(`${subject} channels[${c}]`, 'has no sampler with input and output accessors');
           if (target.kind === 'values') {
+            if (target.note) warn(`${subject} channels[${c}]: ${target.note}`);
             const keys = {
               times: readAccessor(input),
               values: readAccessor(output),

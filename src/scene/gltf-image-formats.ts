@@ -51,6 +51,7 @@ export function pickTextureImages(json: Json, formats: DecodableFormats): void {
         );
       if (formats === 'any' || formats.includes(format)) {
         texture.source = index;
+        unread.delete(i);
         return;
       }
       if (texture.source === undefined)

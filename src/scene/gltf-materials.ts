@@ -80,7 +80,7 @@ const MAX_SHININESS = 2048;
  * alpha applies (an opaque material ignores texture alpha). 1/1024 less than 1
  * changes a blended colour by under half an 8-bit step.
  */
-const TEXTURE_ALPHA_ONLY = 1 - 1 / 1024;
+export const TEXTURE_ALPHA_ONLY = 1 - 1 / 1024;
 /** What the Bumpmap attribute accepts as strength. */
 const MAX_NORMAL_STRENGTH = 8;
 
@@ -572,7 +572,7 @@ function emissiveStrength(extensions: Readonly<Record<string, unknown>>): number
   return typeof value === 'number' && Number.isFinite(value) && value >= 0 ? value : 1;
 }
 
-function hasTranslucentTexels(pixels: TexturePixels): boolean {
+export function hasTranslucentTexels(pixels: TexturePixels): boolean {
   for (let i = 3; i < pixels.data.length; i += 4) if (pixels.data[i]! < 255) return true;
   return false;
 }

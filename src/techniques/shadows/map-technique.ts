@@ -14,7 +14,7 @@
  * lookup darkens a point in the hard shadow by how deep inside it lies relative to
  * the penumbra an area light of `lightSize` would cast there.
  */
-import { mat3, mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
+import { mat3, mat4, vec3, type ReadonlyMat4, type ReadonlyVec3 } from 'gl-matrix';
 import { cubeFaces, CubeDepthTarget } from '../../gl/cube-depth-target.js';
 import type { Light } from '../../scene/light.js';
 import type { ShadowRole } from '../../scene/shadow.js';
@@ -56,6 +56,7 @@ export class ShadowMapTechnique extends Technique {
   private readonly scratch = {
     modelViewProjection64: new Float64Array(16) as unknown as mat4,
     modelViewProjection32: new Float32Array(16),
+    corner: vec3.create(),
   };
 
   private widthPass = '';
@@ -325,7 +326,11 @@ export class ShadowMapTechnique extends Technique {
       });
     }
     const { device } = resources;
-    device.state.push(frontFacesOnly(shape) ? cullBackFaces[frontFace] : cullNothing);
+    const cullable =
+      frontFacesOnly(shape) &&
+      (frustum.position === undefined ||
+        (!deform && !this.lightNearCaster(frustum.position, frustum, shape, engine.worldMatrix)));
+    device.state.push(cullable ? cullBackFaces[frontFace] : cullNothing);
     try {
       resources.meshes.draw(shape.geometry, depthOnly | skin);
     } finally {
@@ -334,6 +339,36 @@ export class ShadowMapTechnique extends Technique {
     }
     resources.countDraw(shape.geometry.triangleCount);
     return true;
+  }
+
+  /**
+   * Whether a perspective map's light lies within its near distance of the caster's world
+   * box: inside a closed caster (a lamp housing) every face it sees is a back face, and
+   * a near plane through the caster clips the front faces a ray would enter by, so both
+   * faces are drawn there.
+   */
+  private lightNearCaster(position: ReadonlyVec3, frustum: LightFrustum, shape: Shape, world: ReadonlyMat4): boolean {
+    const { projection } = frustum;
+    // OpenGL's perspective matrix: m[10] = (f + n) / (n − f), m[14] = 2fn / (n − f).
+    const near = projection[14]! / (projection[10]! - 1);
+    const { min, max } = shape.geometry.bounds;
+    const corner = this.scratch.corner;
+    const low = [Infinity, Infinity, Infinity];
+    const high = [-Infinity, -Infinity, -Infinity];
+    for (let i = 0; i < 8; i++) {
+      vec3.set(corner, i & 1 ? max[0] : min[0], i & 2 ? max[1] : min[1], i & 4 ? max[2] : min[2]);
+      vec3.transformMat4(corner, corner, world);
+      for (let k = 0; k < 3; k++) {
+        low[k] = Math.min(low[k]!, corner[k]!);
+        high[k] = Math.max(high[k]!, corner[k]!);
+      }
+    }
+    let squared = 0;
+    for (let k = 0; k < 3; k++) {
+      const d = Math.max(low[k]! - position[k]!, 0, position[k]! - high[k]!);
+      squared += d * d;
+    }
+    return squared <= near * near * 1.0001;
   }
 
   /** @inheritdoc */
@@ -454,12 +489,14 @@ const cullNothing = { cull: { enabled: false } } as const;
 
 /**
  * Whether only the caster's front faces need to be drawn into the map: along every ray
- * from the light, a closed mesh is entered through a front face before any back face,
- * so its back faces never win the depth test and drawing them only costs fill and
+ * from a light outside it, a closed mesh is entered through a front face before any back
+ * face, so its back faces never win the depth test and drawing them only costs fill and
  * triangle setup (three.js draws back faces only, which moves the stored depth to the
  * far side). A skin or morph keeps the mesh closed; where a pose folds or mirrors part
  * of it, a ray still crosses a front face there, so the part still casts, from its far
- * side. Open meshes cast from both faces.
+ * side. Open meshes cast from both faces; so do casters a spot or point light stands in
+ * or right beside (`lightNearCaster`), and deformed ones under such lights, whose posed
+ * box is not their mesh's.
  */
 function frontFacesOnly(shape: Shape): boolean {
   return shape.geometry.topology().closed;
