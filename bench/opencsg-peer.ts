@@ -199,7 +199,7 @@ export class OpenCSGPeer {
     const lines = [
       `# effectgraph (headless-gl) and ${this.library} (native) in the same run on ${this.renderer}, 512² (load ${load.map((l) => l.toFixed(1)).join(' → ')})`,
       '',
-      "Per scene × camera, effectgraph and OpenCSG alternate (effectgraph, OpenCSG, effectgraph, OpenCSG, …); best = the fastest explicit setting, `auto` = each library's automatic choice (effectgraph: the faster of `auto` and `auto+OQ`).",
+      "Per scene × camera, effectgraph and OpenCSG alternate (effectgraph, OpenCSG, effectgraph, OpenCSG, …); best = the fastest explicit setting whose image matches the ray-traced CSG depth (≤ 0.1 % mismatch outside the 1-px band), `auto` = each library's automatic choice (effectgraph: the faster of `auto` and `auto+OQ`).",
       '',
       '| scene | camera | round | effectgraph best ms | effectgraph auto ms | OpenCSG best ms | OpenCSG auto ms | best / OpenCSG best (same run) | OpenCSG mismatch % | OpenCSG figure of another run | best / that figure |',
       '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |',
@@ -207,7 +207,8 @@ export class OpenCSGPeer {
     for (const p of this.pairs) {
       const ourBest = fastest(p.ours.filter((r) => !r.setting.startsWith('auto')));
       const ourAuto = fastest(p.ours.filter((r) => r.setting.startsWith('auto')));
-      const theirBest = fastest(p.theirs.filter((r) => r.setting !== 'auto'));
+      // A setting whose image is wrong (SCS on concave primitives) is no one's best.
+      const theirBest = fastest(p.theirs.filter((r) => r.setting !== 'auto' && matches(r)));
       const theirAuto = p.theirs.find((r) => r.setting === 'auto');
       const figure = figures[p.scene];
       const cell = (r: { median: number; setting: string } | undefined) =>
@@ -233,6 +234,11 @@ export class OpenCSGPeer {
   toJSON(): object {
     return { program: this.program, library: this.library, renderer: this.renderer, pairs: this.pairs };
   }
+}
+
+/** Whether a run's image matches the reference within the tests' tolerance (unknown counts as matching). */
+function matches(run: { mismatch?: number }): boolean {
+  return run.mismatch === undefined || run.mismatch <= 0.001;
 }
 
 function fastest<T extends { median: number }>(runs: readonly T[]): T | undefined {
