@@ -10,6 +10,7 @@ import type { mat4, ReadonlyMat4 } from 'gl-matrix';
 import { InvalidValueError } from '../../scene/errors.js';
 import type { PlacedLight } from '../../scene/light.js';
 import type { Material } from '../../scene/material.js';
+import { PBRShading } from '../../scene/pbr-shading.js';
 import type { Bounds } from '../../scene/mesh.js';
 import type { ShadowRole } from '../../scene/shadow.js';
 import type { Shape } from '../../scene/shape.js';
@@ -31,6 +32,8 @@ export interface ShadowParticipant {
    * shaded after the light passes, so only a lookup shadows it.
    */
   readonly glass?: string;
+  /** Why it is masked (its shading drops fragments below an alpha cutoff), if it is: only a map drops them. */
+  readonly cutout?: string;
 }
 
 /** One light's shadow as the scene declares it. */
@@ -87,12 +90,16 @@ export class ShadowDeclarations {
       : material && material.alpha < 1
         ? 'material alpha < 1'
         : undefined;
+    const shadings = engine.monoStack('surface-shader');
+    const shading = shadings[shadings.length - 1]?.attribute;
+    const cutoff = shading instanceof PBRShading ? shading.alphaCutoff : undefined;
     const participant: ShadowParticipant = {
       shape,
       worldMatrix,
       bounds: transformBounds(shape.bounds, worldMatrix),
       ...(csg && csgKey ? { csg, csgKey } : {}),
       ...(glass ? { glass } : {}),
+      ...(cutoff !== undefined ? { cutout: `${shading!.label()} drops fragments below alpha ${cutoff}` } : {}),
     };
     for (const [entries, role] of [
       [casting, 'casters'],

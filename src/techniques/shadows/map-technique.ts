@@ -17,6 +17,9 @@
 import { mat3, mat4, vec3, type ReadonlyMat4, type ReadonlyVec3 } from 'gl-matrix';
 import { cubeFaces, CubeDepthTarget } from '../../gl/cube-depth-target.js';
 import type { Light } from '../../scene/light.js';
+import type { Material } from '../../scene/material.js';
+import { PBRShading } from '../../scene/pbr-shading.js';
+import type { Texture } from '../../scene/texture.js';
 import type { ShadowRole } from '../../scene/shadow.js';
 import type { Shape } from '../../scene/shape.js';
 import { composeShadowDepthProgram, shadowDepthProgramKey } from '../../shaders/shadow-depth-program.js';
@@ -34,6 +37,7 @@ import { SoftShadowStorage, type ShadowMapStorage } from './map-cache.js';
 import { SHADOW_WIDTH_MAP_LIMIT, SHADOW_WIDTH_MAX_TEXELS } from './width-map.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
+import { VertexStreams } from '../resources/mesh-buffers.js';
 
 /** The vertex streams the shadow depth programs read beside the positions: none. */
 const depthOnly = 0;
@@ -304,10 +308,19 @@ export class ShadowMapTechnique extends Technique {
     if (this.csg?.add(shape, engine)) return true;
     const soft = this.storage instanceof SoftShadowStorage;
     const deform = deformFeaturesOf(shape);
-    const program = resources.programs.get(shadowDepthProgramKey(soft, deform), () =>
-      composeShadowDepthProgram(soft, deform),
+    const cutout = alphaCutout(shape, engine);
+    // Wholly below its cutoff, the shape is drawn nowhere, so it casts nothing.
+    if (cutout?.dropped) return true;
+    const texture = cutout?.texture ? resources.textures.get(cutout.texture) : null;
+    const cut = texture !== null;
+    const program = resources.programs.get(shadowDepthProgramKey(soft, deform, cut), () =>
+      composeShadowDepthProgram(soft, deform, cut),
     );
     program.use();
+    if (texture) {
+      program.set({ uAlpha: cutout!.alpha, uAlphaCutoff: cutout!.cutoff });
+      program.setTexture('uDiffuseMap', texture.handle);
+    }
     const skin = resources.deformations.bind(program, shape, deform);
     const view = frustum.kind === 'cube' ? frustum.faceViews[face]! : frustum.view;
     // Into scratch arrays: a map re-rendered every frame allocates nothing per caster.
@@ -332,7 +345,7 @@ export class ShadowMapTechnique extends Technique {
         (!deform && !this.lightNearCaster(frustum.position, frustum, shape, engine.worldMatrix)));
     device.state.push(cullable ? cullBackFaces[frontFace] : cullNothing);
     try {
-      resources.meshes.draw(shape.geometry, depthOnly | skin);
+      resources.meshes.draw(shape.geometry, depthOnly | skin | (cut ? VertexStreams.uvs : 0));
     } finally {
       // The next caster most often pushes the same culling.
       device.state.popKeepingCull();
@@ -500,6 +513,25 @@ const cullNothing = { cull: { enabled: false } } as const;
  */
 function frontFacesOnly(shape: Shape): boolean {
   return shape.geometry.topology().closed;
+}
+
+/**
+ * The alpha test a caster's shading applies (a `PBRShading` with `alphaCutoff`): its
+ * material's alpha, the base texture whose alpha multiplies it (where the mesh has uvs),
+ * and whether the material's alpha alone is below the cutoff (then nothing is drawn).
+ * Undefined where no cutoff applies. Vertex-colour alpha is not read here.
+ */
+function alphaCutout(
+  shape: Shape,
+  engine: Engine,
+): { cutoff: number; alpha: number; texture: Texture | undefined; dropped: boolean } | undefined {
+  const shadings = engine.monoStack('surface-shader');
+  const shading = shadings[shadings.length - 1]?.attribute;
+  const cutoff = shading instanceof PBRShading ? shading.alphaCutoff : undefined;
+  if (cutoff === undefined) return undefined;
+  const alpha = ((engine.mono('material')?.attribute as Material | undefined) ?? shape.material)?.alpha ?? 1;
+  const texture = shape.geometry.uvs ? (engine.mono('texture')?.attribute as Texture | undefined) : undefined;
+  return { cutoff, alpha, texture, dropped: !texture && alpha < cutoff };
 }
 
 /** The determinant of a 4×4 matrix's upper-left 3×3 block: negative where it mirrors. */

@@ -4,7 +4,8 @@
  * are exact and affordable — every caster closed, a perspective camera (the volumes
  * need an infinite far plane), stencil bits to count in beside the ids of stencil
  * mirrors, no environment mirror (its cube faces draw no volumes), no glass among the receivers
- * (glass is shaded after the light passes), no caster deforming under `auto` (skins and
+ * (glass is shaded after the light passes), no masked caster (an alpha cutoff drops
+ * fragments only in a map), no caster deforming under `auto` (skins and
  * morph targets are posed on the GPU; a volume needs the posed silhouette, so it poses
  * every vertex on the CPU each time the caster moves, where a shadow map follows the
  * pose for free; technique "shadow-volume" asks for that), and few enough caster
@@ -74,27 +75,30 @@ export function chooseShadowTechnique(
       : { technique: 'soft-shadow-map', why: 'soft-shadow-map requested by its shadow settings' };
   }
   const open = casters.find((c) => !c.shape.geometry.topology().closed);
+  const masked = casters.find((c) => c.cutout);
   const glass = shadow.receivers.find((r) => r.glass);
   const deforming = casters.find((c) => c.shape.deforms);
   // A mirror's surface is composed over its reflection, outside the light passes that volumes shadow by.
   const mirrorReceiver = mirrors.find((m) => shadow.receivers.some((r) => r.shape === m.shape));
   const problem = csg
     ? `caster ${csg.shape.label()} is part of the CSG solid ${csg.csg}, which exists only as a depth image: shadow volumes need its geometry`
-    : open
-      ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`
-      : camera.orthographic
-        ? `${camera.label()} is orthographic, and shadow volumes need a perspective projection with an infinite far plane`
-        : stencilBits < SHADOW_VOLUME_COUNT_BITS
-          ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
-          : reflectors.length > 0
-            ? `${reflectors[0]!.attribute.label()} on ${reflectors[0]!.shape.label()} is drawn in the six faces of a cube, and shadow volumes are built for the camera's view and planar reflections only`
-            : stencilIdBits(mirrors) + SHADOW_VOLUME_COUNT_BITS > stencilBits
-              ? `${mirrors.length} planar mirrors (${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} and others) may be drawn with the stencil, whose ids need ${stencilIdBits(mirrors)} stencil bits beside the ${SHADOW_VOLUME_COUNT_BITS} of the volume counter in their reflections, more than the target's ${stencilBits} (mirrors with technique "texture" take none)`
-              : mirrorReceiver
-                ? `receiver ${mirrorReceiver.shape.label()} is the surface of ${mirrorReceiver.attribute.label()}, drawn over its reflection apart from the light passes in which shadow volumes shadow: only a shadow map is looked up on a mirror's surface`
-                : glass
-                  ? `receiver ${glass.shape.label()} is glass (${glass.glass}), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
-                  : undefined;
+    : masked
+      ? `caster ${masked.shape.label()} is masked (${masked.cutout}), and a shadow volume is extruded from its whole mesh: only a shadow map drops what the cutoff drops`
+      : open
+        ? `caster ${open.shape.label()} is not a closed mesh (${describeOpenness(open.shape.geometry.topology())}), so it has no inside to count`
+        : camera.orthographic
+          ? `${camera.label()} is orthographic, and shadow volumes need a perspective projection with an infinite far plane`
+          : stencilBits < SHADOW_VOLUME_COUNT_BITS
+            ? `the target has ${stencilBits} stencil bits and shadow volumes count in ${SHADOW_VOLUME_COUNT_BITS}`
+            : reflectors.length > 0
+              ? `${reflectors[0]!.attribute.label()} on ${reflectors[0]!.shape.label()} is drawn in the six faces of a cube, and shadow volumes are built for the camera's view and planar reflections only`
+              : stencilIdBits(mirrors) + SHADOW_VOLUME_COUNT_BITS > stencilBits
+                ? `${mirrors.length} planar mirrors (${mirrors[0]!.attribute.label()} on ${mirrors[0]!.shape.label()} and others) may be drawn with the stencil, whose ids need ${stencilIdBits(mirrors)} stencil bits beside the ${SHADOW_VOLUME_COUNT_BITS} of the volume counter in their reflections, more than the target's ${stencilBits} (mirrors with technique "texture" take none)`
+                : mirrorReceiver
+                  ? `receiver ${mirrorReceiver.shape.label()} is the surface of ${mirrorReceiver.attribute.label()}, drawn over its reflection apart from the light passes in which shadow volumes shadow: only a shadow map is looked up on a mirror's surface`
+                  : glass
+                    ? `receiver ${glass.shape.label()} is glass (${glass.glass}), shaded after the light pass in which shadow volumes count at the opaque surfaces' depth: only a shadow map is looked up on glass`
+                    : undefined;
   if (requested === 'shadow-volume') {
     if (problem)
       throw new ShadowTechniqueError(
