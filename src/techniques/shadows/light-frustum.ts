@@ -194,7 +194,8 @@ function fitSpot(
   return { kind: '2d', view, projection, perspective: true, texelPerUnit: (2 * halfTan) / size, position };
 }
 
-function boxDistance(point: ReadonlyVec3, b: Bounds): number {
+/** Distance from `point` to the box `b` (0 inside it). */
+export function boxDistance(point: ReadonlyVec3, b: Bounds): number {
   let sum = 0;
   for (let k = 0; k < 3; k++) {
     const d = Math.max(b.min[k]! - point[k]!, 0, point[k]! - b.max[k]!);

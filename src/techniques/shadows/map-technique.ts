@@ -14,7 +14,7 @@
  * lookup darkens a point in the hard shadow by how deep inside it lies relative to
  * the penumbra an area light of `lightSize` would cast there.
  */
-import { mat3, mat4, vec3, type ReadonlyMat4, type ReadonlyVec3 } from 'gl-matrix';
+import { mat3, mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
 import { cubeFaces, CubeDepthTarget } from '../../gl/cube-depth-target.js';
 import type { Light } from '../../scene/light.js';
 import type { Material } from '../../scene/material.js';
@@ -27,11 +27,11 @@ import { shadowChunks } from '../../shaders/chunks/shadowed-lights.js';
 import type { CasterSolids } from './caster-solids.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices } from '../core/frame-services.js';
-import { fitLightFrustum, lightModelViewProjection, type LightFrustum } from './light-frustum.js';
+import { boxDistance, fitLightFrustum, lightModelViewProjection, type LightFrustum } from './light-frustum.js';
 import { clipVolume } from '../culling/pass-culling.js';
 import { color, depth, texture, type PassResource } from '../core/pass-declaration.js';
 import type { PassView } from '../core/pass-view.js';
-import type { ShadowedLight } from './declarations.js';
+import type { ShadowedLight, ShadowParticipant } from './declarations.js';
 import type { ShadowMapLookup } from './lookup.js';
 import { SoftShadowStorage, type ShadowMapStorage } from './map-cache.js';
 import { SHADOW_WIDTH_MAP_LIMIT, SHADOW_WIDTH_MAX_TEXELS } from './width-map.js';
@@ -60,8 +60,9 @@ export class ShadowMapTechnique extends Technique {
   private readonly scratch = {
     modelViewProjection64: new Float64Array(16) as unknown as mat4,
     modelViewProjection32: new Float32Array(16),
-    corner: vec3.create(),
   };
+  /** Casters the light stands in or beside this frame: drawn with both faces (see `frontFacesOnly`). */
+  private nearLight: ReadonlySet<Shape> = new Set();
 
   private widthPass = '';
   /** CSG casters met in the current map pass (made by csgEffects), or null when no caster is part of a CSG solid. */
@@ -138,6 +139,7 @@ export class ShadowMapTechnique extends Technique {
       return;
     }
     this.frustum = frustum;
+    this.nearLight = castersNearLight(frustum, casters);
     const kind = frustum.kind === 'cube' ? 'cube' : this.soft ? 'soft' : '2d';
     this.signature = fit.signature ??= [
       kind,
@@ -340,9 +342,7 @@ export class ShadowMapTechnique extends Technique {
     }
     const { device } = resources;
     const cullable =
-      frontFacesOnly(shape) &&
-      (frustum.position === undefined ||
-        (!deform && !this.lightNearCaster(frustum.position, frustum, shape, engine.worldMatrix)));
+      frontFacesOnly(shape) && (frustum.position === undefined || (!deform && !this.nearLight.has(shape)));
     device.state.push(cullable ? cullBackFaces[frontFace] : cullNothing);
     try {
       resources.meshes.draw(shape.geometry, depthOnly | skin | (cut ? VertexStreams.uvs : 0));
@@ -352,36 +352,6 @@ export class ShadowMapTechnique extends Technique {
     }
     resources.countDraw(shape.geometry.triangleCount);
     return true;
-  }
-
-  /**
-   * Whether a perspective map's light lies within its near distance of the caster's world
-   * box: inside a closed caster (a lamp housing) every face it sees is a back face, and
-   * a near plane through the caster clips the front faces a ray would enter by, so both
-   * faces are drawn there.
-   */
-  private lightNearCaster(position: ReadonlyVec3, frustum: LightFrustum, shape: Shape, world: ReadonlyMat4): boolean {
-    const { projection } = frustum;
-    // OpenGL's perspective matrix: m[10] = (f + n) / (n − f), m[14] = 2fn / (n − f).
-    const near = projection[14]! / (projection[10]! - 1);
-    const { min, max } = shape.geometry.bounds;
-    const corner = this.scratch.corner;
-    const low = [Infinity, Infinity, Infinity];
-    const high = [-Infinity, -Infinity, -Infinity];
-    for (let i = 0; i < 8; i++) {
-      vec3.set(corner, i & 1 ? max[0] : min[0], i & 2 ? max[1] : min[1], i & 4 ? max[2] : min[2]);
-      vec3.transformMat4(corner, corner, world);
-      for (let k = 0; k < 3; k++) {
-        low[k] = Math.min(low[k]!, corner[k]!);
-        high[k] = Math.max(high[k]!, corner[k]!);
-      }
-    }
-    let squared = 0;
-    for (let k = 0; k < 3; k++) {
-      const d = Math.max(low[k]! - position[k]!, 0, position[k]! - high[k]!);
-      squared += d * d;
-    }
-    return squared <= near * near * 1.0001;
   }
 
   /** @inheritdoc */
@@ -508,11 +478,24 @@ const cullNothing = { cull: { enabled: false } } as const;
  * far side). A skin or morph keeps the mesh closed; where a pose folds or mirrors part
  * of it, a ray still crosses a front face there, so the part still casts, from its far
  * side. Open meshes cast from both faces; so do casters a spot or point light stands in
- * or right beside (`lightNearCaster`), and deformed ones under such lights, whose posed
+ * or right beside (`castersNearLight`), and deformed ones under such lights, whose posed
  * box is not their mesh's.
  */
 function frontFacesOnly(shape: Shape): boolean {
   return shape.geometry.topology().closed;
+}
+
+/**
+ * The casters whose world box lies within a perspective map's near distance of its light:
+ * inside a closed caster (a lamp housing) every face the light sees is a back face, and a
+ * near plane through a caster clips the front faces a ray would enter by.
+ */
+function castersNearLight(frustum: LightFrustum, casters: readonly ShadowParticipant[]): ReadonlySet<Shape> {
+  const position = frustum.position;
+  if (!position) return new Set();
+  // OpenGL's perspective matrix: m[10] = (f + n) / (n − f), m[14] = 2fn / (n − f).
+  const near = frustum.projection[14]! / (frustum.projection[10]! - 1);
+  return new Set(casters.filter((c) => boxDistance(position, c.bounds) <= near * 1.0001).map((c) => c.shape));
 }
 
 /**
