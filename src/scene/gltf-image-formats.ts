@@ -63,7 +63,7 @@ export function pickTextureImages(json: Json, formats: DecodableFormats): void {
     if (texture.source === undefined && !unread.has(i))
       unread.set(i, 'has no source image; images given only by KHR_texture_basisu are not read');
   });
-  list(json.materials).forEach((material, m) => {
+  ((Array.isArray(json.materials) ? json.materials : []) as Json[]).forEach((material, m) => {
     for (const [slot, info] of textureSlots(material)) {
       if (!isObject(info)) continue;
       const index = info.index as number;
@@ -75,8 +75,4 @@ export function pickTextureImages(json: Json, formats: DecodableFormats): void {
         );
     }
   });
-}
-
-function list(value: unknown): Json[] {
-  return (Array.isArray(value) ? value : []) as Json[];
 }

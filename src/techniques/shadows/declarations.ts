@@ -36,6 +36,15 @@ export interface ShadowParticipant {
   readonly cutout?: string;
 }
 
+/** The shading in effect when it drops fragments below an alpha cutoff (a masked material); else undefined. */
+export function maskingShading(engine: Engine): (PBRShading & { readonly alphaCutoff: number }) | undefined {
+  const shadings = engine.monoStack('surface-shader');
+  const shading = shadings[shadings.length - 1]?.attribute;
+  return shading instanceof PBRShading && shading.alphaCutoff !== undefined
+    ? (shading as PBRShading & { readonly alphaCutoff: number })
+    : undefined;
+}
+
 /** One light's shadow as the scene declares it. */
 export interface DeclaredShadow {
   readonly light: PlacedLight;
@@ -90,16 +99,14 @@ export class ShadowDeclarations {
       : material && material.alpha < 1
         ? 'material alpha < 1'
         : undefined;
-    const shadings = engine.monoStack('surface-shader');
-    const shading = shadings[shadings.length - 1]?.attribute;
-    const cutoff = shading instanceof PBRShading ? shading.alphaCutoff : undefined;
+    const masked = maskingShading(engine);
     const participant: ShadowParticipant = {
       shape,
       worldMatrix,
       bounds: transformBounds(shape.bounds, worldMatrix),
       ...(csg && csgKey ? { csg, csgKey } : {}),
       ...(glass ? { glass } : {}),
-      ...(cutoff !== undefined ? { cutout: `${shading!.label()} drops fragments below alpha ${cutoff}` } : {}),
+      ...(masked ? { cutout: `${masked.label()} drops fragments below alpha ${masked.alphaCutoff}` } : {}),
     };
     for (const [entries, role] of [
       [casting, 'casters'],

@@ -18,7 +18,6 @@ import { mat3, mat4, vec3, type ReadonlyMat4 } from 'gl-matrix';
 import { cubeFaces, CubeDepthTarget } from '../../gl/cube-depth-target.js';
 import type { Light } from '../../scene/light.js';
 import type { Material } from '../../scene/material.js';
-import { PBRShading } from '../../scene/pbr-shading.js';
 import type { Texture } from '../../scene/texture.js';
 import type { ShadowRole } from '../../scene/shadow.js';
 import type { Shape } from '../../scene/shape.js';
@@ -31,7 +30,7 @@ import { boxDistance, fitLightFrustum, lightModelViewProjection, type LightFrust
 import { clipVolume } from '../culling/pass-culling.js';
 import { color, depth, texture, type PassResource } from '../core/pass-declaration.js';
 import type { PassView } from '../core/pass-view.js';
-import type { ShadowedLight, ShadowParticipant } from './declarations.js';
+import { maskingShading, type ShadowedLight, type ShadowParticipant } from './declarations.js';
 import type { ShadowMapLookup } from './lookup.js';
 import { SoftShadowStorage, type ShadowMapStorage } from './map-cache.js';
 import { SHADOW_WIDTH_MAP_LIMIT, SHADOW_WIDTH_MAX_TEXELS } from './width-map.js';
@@ -508,9 +507,7 @@ function alphaCutout(
   shape: Shape,
   engine: Engine,
 ): { cutoff: number; alpha: number; texture: Texture | undefined; dropped: boolean } | undefined {
-  const shadings = engine.monoStack('surface-shader');
-  const shading = shadings[shadings.length - 1]?.attribute;
-  const cutoff = shading instanceof PBRShading ? shading.alphaCutoff : undefined;
+  const cutoff = maskingShading(engine)?.alphaCutoff;
   if (cutoff === undefined) return undefined;
   const alpha = ((engine.mono('material')?.attribute as Material | undefined) ?? shape.material)?.alpha ?? 1;
   const texture = shape.geometry.uvs ? (engine.mono('texture')?.attribute as Texture | undefined) : undefined;
