@@ -7,9 +7,9 @@
  * checked when the clip is made, so a bad key is refused by name before the first frame.
  */
 import { type AnimationSamplerData, type Interpolation, KeyframeSampler, normalize } from './animation-sampler.js';
-import { InvalidValueError, SceneError } from './errors.js';
+import { SceneError } from './errors.js';
 import { Transform } from './transform.js';
-import { describe } from './validation.js';
+import { describe, invalid } from './validation.js';
 
 /** Raised for a malformed clip or channel; the message names the clip and the channel. */
 export class AnimationError extends SceneError {
@@ -65,7 +65,7 @@ export function propertyValue<T extends object>(owner: T, property: keyof T & st
   const current: unknown = owner[property];
   const scalar = typeof current === 'number';
   if (!scalar && !(Array.isArray(current) && current.every((x) => typeof x === 'number')))
-    invalid(name, 'expected a property holding a number or an array of numbers', current);
+    invalid(name, 'value', 'a property holding a number or an array of numbers', current);
   const components = scalar ? 1 : (current as number[]).length;
   const record = owner as Record<string, unknown>;
   return {
@@ -82,10 +82,6 @@ function ownerLabel(owner: object): string {
   const label = (owner as { label?: unknown }).label;
   if (typeof label === 'function') return String(label.call(owner));
   return owner.constructor?.name ?? 'object';
-}
-
-function invalid(name: string, expected: string, got: unknown): never {
-  throw new InvalidValueError(name, 'value', `${expected}, got ${describe(got)}`);
 }
 
 /** The property of a `Transform` a channel drives. */
