@@ -1,11 +1,11 @@
 /**
  * KHR_animation_pointer and value channels. A file animates, by JSON pointers, a
  * material's base colour (BLEND alpha included), emissive factor and roughness, a point
- * light's intensity and a node's translation; one pointer names a camera's field of view,
- * which is not animated and must be warned about by name. At five times the imported
- * objects must hold the glTF spec's interpolated values, converted as the import
- * converts static ones, and the frame must match the same file with those values
- * written as static factors, pixel for pixel. Value channels cross-fade as the other
+ * light's intensity and a node's translation; one pointer names the field of view of
+ * a camera the file does not have, which must be warned about by name. At five times
+ * the imported objects must hold the glTF spec's interpolated values, converted as the
+ * import converts static ones, and the frame must match the same file with those
+ * values written as static factors, pixel for pixel. Value channels cross-fade as the other
  * channels do, bad ones are refused naming the channel, and a scene file refuses them.
  */
 import assert from 'node:assert/strict';
@@ -186,7 +186,7 @@ test('KHR_animation_pointer drives material factors, a light and a node; other p
   assert.equal(model.warnings.length, 1);
   assert.match(
     model.warnings[0]!,
-    /^animations\[0\] "pulse": 1 channel not imported: its pointer "\/cameras\/0\/perspective\/yfov" names a property the import does not animate/,
+    /^animations\[0\] "pulse": 1 channel not imported: the pointed-to camera is on no node of the imported scene$/,
   );
   const clip = model.animations[0]!;
   assert.equal(clip.channels.length, 5);

@@ -48,6 +48,8 @@ export interface CameraOptions {
 const MIN_VIEW_DISTANCE = 1e-20;
 const MAX_VIEW_DISTANCE = 1e20;
 
+const sameVector = (a: Vector3, b: Vector3): boolean => a[0] === b[0] && a[1] === b[1] && a[2] === b[2];
+
 /** What every camera offers the renderer. */
 export abstract class Camera {
   /** A name for messages. */
@@ -132,6 +134,23 @@ export abstract class Camera {
     const n = this.#validateNear(near);
     this.#far = this.#validateFar(far, n);
     this.#near = n;
+    this.touch();
+  }
+
+  /**
+   * Sets position, target and up at once; a camera that follows a moving frame needs
+   * this, as setting them one by one can pass through a target at the eye or an up
+   * along the view. Does nothing (and keeps the version) when all three are unchanged.
+   */
+  setView(position: Vector3, target: Vector3, up: Vector3): void {
+    const p = vector3(this, 'position', position);
+    const t = vector3(this, 'target', target);
+    const u = vector3(this, 'up', up);
+    this.#checkOrientation(p, t, u);
+    if (sameVector(p, this.#position) && sameVector(t, this.#target) && sameVector(u, this.#up)) return;
+    this.#position = p;
+    this.#target = t;
+    this.#up = u;
     this.touch();
   }
 

@@ -4,12 +4,15 @@
  * channels a plain glTF channel gives; material factors and KHR_lights_punctual colours
  * and intensities become value channels that write the imported `Material`,
  * `PBRShading` or light through its setters, converted as the import converts them
- * (colours to sRGB, factors clamped to [0, 1]). Other pointers are left out with a
- * warning that names them.
+ * (colours to sRGB, factors clamped to [0, 1]); a camera's field of view, clip
+ * distances and magnifications write the imported cameras. Other pointers are left out
+ * with a warning that names them.
  */
 import type { Document, Material as GLTFMaterial } from '@gltf-transform/core';
 import { type AnimatedValue, propertyValue } from './animation-clip.js';
+import { type OrthographicCamera, PerspectiveCamera } from './camera.js';
 import { linearToSrgb, srgbToLinear } from './color.js';
+import type { GLTFCamera } from './gltf-cameras-lights.js';
 import { type GLTFMaterialMapper, hasTranslucentTexels, TEXTURE_ALPHA_ONLY } from './gltf-materials.js';
 import type { PlacedLight } from './light.js';
 import { Material } from './material.js';
@@ -28,12 +31,15 @@ export interface PointerScene {
   readonly materials: GLTFMaterialMapper;
   /** The lights made of each KHR_lights_punctual light, by its index. */
   readonly lights: ReadonlyMap<number, readonly PlacedLight[]>;
+  /** The cameras made of each glTF camera (one per node that holds it), by its index. */
+  readonly cameras: ReadonlyMap<number, readonly GLTFCamera[]>;
 }
 
 const NODE = /^\/nodes\/(\d+)\/(translation|rotation|scale|weights)$/;
 const MATERIAL =
   /^\/materials\/(\d+)\/(pbrMetallicRoughness\/baseColorFactor|pbrMetallicRoughness\/metallicFactor|pbrMetallicRoughness\/roughnessFactor|emissiveFactor|extensions\/KHR_materials_emissive_strength\/emissiveStrength)$/;
 const LIGHT = /^\/extensions\/KHR_lights_punctual\/lights\/(\d+)\/(color|intensity)$/;
+const CAMERA = /^\/cameras\/(\d+)\/(perspective|orthographic)\/(yfov|znear|zfar|xmag|ymag|aspectRatio)$/;
 
 const clamp01 = (x: number): number => Math.min(1, Math.max(0, x));
 const srgb = (v: Float64Array, i: number): number => linearToSrgb(clamp01(v[i]!));
@@ -59,10 +65,64 @@ export function resolvePointer(pointer: string, scene: PointerScene): PointerTar
       ),
     };
   }
+  const camera = CAMERA.exec(pointer);
+  if (camera) return cameraValues(Number(camera[1]), camera[2]!, camera[3]!, scene);
   return {
     kind: 'skip',
-    why: `its pointer ${JSON.stringify(pointer)} names a property the import does not animate (it animates node translation, rotation, scale and weights; material baseColorFactor, emissiveFactor, metallicFactor, roughnessFactor and emissiveStrength; KHR_lights_punctual color and intensity)`,
+    why: `its pointer ${JSON.stringify(pointer)} names a property the import does not animate (it animates node translation, rotation, scale and weights; material baseColorFactor, emissiveFactor, metallicFactor, roughnessFactor and emissiveStrength; KHR_lights_punctual color and intensity; camera yfov, znear, zfar, xmag and ymag)`,
   };
+}
+
+/** The nearest clip distance the cameras accept above 0, and the gap kept between near and far. */
+const MIN_NEAR = 1e-20;
+const CLIP_GAP = 1 + 1e-6;
+
+function cameraValues(index: number, type: string, property: string, scene: PointerScene): PointerTarget {
+  const made = scene.cameras.get(index) ?? [];
+  if (made.length === 0) return { kind: 'skip', why: 'the pointed-to camera is on no node of the imported scene' };
+  const perspective = made[0]!.camera instanceof PerspectiveCamera;
+  if (perspective !== (type === 'perspective'))
+    return { kind: 'skip', why: `its pointer names the ${type} fields of a camera that is not ${type}` };
+  if (property === 'aspectRatio')
+    return { kind: 'skip', why: "a camera's aspectRatio is not animated: the renderer takes the viewport's" };
+  if (!perspective && property === 'yfov') return { kind: 'skip', why: 'an orthographic camera has no yfov' };
+  if (perspective && (property === 'xmag' || property === 'ymag'))
+    return { kind: 'skip', why: `a perspective camera has no ${property}` };
+  const values = made.map(({ camera }): AnimatedValue => {
+    const label = `${camera.label()}.${property}`;
+    switch (property) {
+      case 'yfov': {
+        const lens = camera as PerspectiveCamera;
+        // Clamped into the open range the camera takes, as factors are clamped to theirs.
+        return scalar(label, lens.fovY, (x) => {
+          lens.fovY = Math.min(Math.PI - 1e-6, Math.max(1e-6, x));
+        });
+      }
+      case 'znear':
+        // Far stays (a camera the file gave no zfar got 10⁶ × its first znear), pushed out only past near.
+        return scalar(label, camera.near, (x) => {
+          const near = Math.max(MIN_NEAR, x);
+          camera.setClipRange(near, Math.max(camera.far, near * CLIP_GAP));
+        });
+      case 'zfar':
+        return scalar(label, camera.far, (x) => camera.setClipRange(camera.near, Math.max(x, camera.near * CLIP_GAP)));
+      default: {
+        const box = camera as OrthographicCamera;
+        const x = property === 'xmag';
+        return scalar(label, x ? box.right : box.top, (v) => {
+          const m = Math.max(Math.abs(v), MIN_NEAR);
+          if (x) box.setVolume(-m, m, box.bottom, box.top);
+          else box.setVolume(box.left, box.right, -m, m);
+        });
+      }
+    }
+  });
+  return { kind: 'values', values };
+}
+
+/** One number, read as it stood at import and written by `write`. */
+function scalar(label: string, rest: number, write: (x: number) => void): AnimatedValue {
+  return { label, components: 1, read: () => [rest], write: (v) => write(v[0]!) };
 }
 
 function materialValues(index: number, property: string, scene: PointerScene): PointerTarget {

@@ -245,12 +245,17 @@ export async function importGLTF(
   const shapes: Shape[] = [];
   const meshes = new Map<string, Mesh>();
   const cameras: GLTFCamera[] = [];
+  /** The cameras made of each glTF camera, for animation pointers. */
+  const camerasByIndex = new Map<number, GLTFCamera[]>();
+  const cameraIndex = new Map(root.listCameras().map((c, i) => [c, i] as const));
   const lights: PlacedLight[] = [];
   /** The lights made of each KHR_lights_punctual light, for animation pointers. */
   const lightsByIndex = new Map<number, PlacedLight[]>();
   const lightDefs = readLightDefinitions(json);
   const wantLights = options.lights ?? true;
   const ancestors = new Set<GLTFNode>();
+  /** The Transforms from the root down to the node being built, for cameras that follow their node. */
+  const chain: Transform[] = [];
 
   const meshShapes = (mesh: GLTFMesh, nodeName: string): Shape[] => {
     const index = meshIndex.get(mesh)!;
@@ -301,6 +306,7 @@ export async function importGLTF(
     const group = new Group([transform], { name });
     groups[index] = group;
     ancestors.add(node);
+    chain.push(transform);
     transforms[index] = transform;
     const mesh = node.getMesh();
     if (mesh) {
@@ -313,7 +319,12 @@ export async function importGLTF(
       else group.add(...made);
     }
     const camera = node.getCamera();
-    if (camera) cameras.push(placeCamera(camera, name, world, group, subject));
+    if (camera) {
+      const placed = placeCamera(camera, name, world, [...chain], group, subject);
+      cameras.push(placed);
+      const c = cameraIndex.get(camera)!;
+      camerasByIndex.set(c, [...(camerasByIndex.get(c) ?? []), placed]);
+    }
     const lightRef =
       isObject(raw.extensions) && isObject(raw.extensions.KHR_lights_punctual)
         ? raw.extensions.KHR_lights_punctual.light
@@ -331,6 +342,7 @@ export async function importGLTF(
     }
     for (const child of node.listChildren()) group.add(build(child, world));
     ancestors.delete(node);
+    chain.pop();
     return group;
   };
 
@@ -357,7 +369,7 @@ export async function importGLTF(
       document,
       nodeIndex,
       { transforms, shapes: nodeShapes },
-      { document, materials, lights: lightsByIndex, json },
+      { document, materials, lights: lightsByIndex, cameras: camerasByIndex, json },
       warn,
     ),
     warnings,
