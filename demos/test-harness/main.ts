@@ -49,6 +49,12 @@ export interface DepthPrecisionReport {
   rows: { convention: string; separation: number; fractions: number[]; covered: number[] }[];
 }
 
+/** What `srgbCanvasAgainstFrameTarget` reports: both images, `explain()` and draw calls. */
+export interface SrgbCanvasReport {
+  canvas: HarnessImage & { explain: string; drawCalls: number };
+  frameTarget: HarnessImage & { explain: string; drawCalls: number };
+}
+
 declare global {
   interface Window {
     depthPrecisionTable(width: number, height: number): DepthPrecisionReport;
@@ -56,6 +62,8 @@ declare global {
     frameTimeByConvention(json: unknown, width: number, height: number, frames: number): Record<string, number>;
     renderSceneJSON(json: unknown, width: number, height: number): HarnessImage;
     contextLossRoundTrip(json: unknown, width: number, height: number): Promise<ContextLossReport>;
+    /** A scene file drawn into the sRGB-encoded canvas and, on a second canvas, through the frame target. */
+    srgbCanvasAgainstFrameTarget(json: unknown, width: number, height: number): SrgbCanvasReport;
     /** Set once the functions above exist. */
     harnessReady: boolean;
   }
@@ -195,5 +203,34 @@ window.frameTimeByConvention = (json, width, height, frames) => {
 };
 
 installDeformationChecks(device);
+
+window.srgbCanvasAgainstFrameTarget = (json, width, height) => {
+  const { scene, camera } = load(json);
+  const canvasImage = renderAndRead(scene, camera, width, height);
+  const canvasReport = { explain: renderer.explain(), drawCalls: renderer.stats.drawCalls };
+  const second = document.createElement('canvas');
+  second.width = width;
+  second.height = height;
+  const other = createBrowserDevice(second, { preserveDrawingBuffer: true, antialias: false });
+  // The route of a browser without drawingBufferStorage: the sRGB frame target and its copy.
+  Object.defineProperty(other, 'canvasCanStoreSrgb', { value: false });
+  const otherRenderer = new Renderer(other);
+  try {
+    otherRenderer.render(scene, camera);
+    return {
+      canvas: { ...canvasImage, ...canvasReport },
+      frameTarget: {
+        pixels: toBase64(other.readPixels(0, 0, width, height)),
+        width,
+        height,
+        explain: otherRenderer.explain(),
+        drawCalls: otherRenderer.stats.drawCalls,
+      },
+    };
+  } finally {
+    otherRenderer.dispose();
+    other.dispose();
+  }
+};
 
 window.harnessReady = true;

@@ -19,6 +19,12 @@ export interface ContextHost {
 
 type Listener = () => void;
 
+/** WebGL's `drawingBufferStorage` (Chromium 122 and later; headless-gl lacks it). */
+interface DrawingBufferStorage {
+  drawingBufferStorage?(format: number, width: number, height: number): void;
+  readonly drawingBufferFormat?: number;
+}
+
 /** Throws unless `gl` is a WebGL2 context (headless-gl reports "WebGL 1.0" in VERSION, so test methods). */
 export function assertWebGL2(gl: unknown): asserts gl is WebGL2RenderingContext {
   const c = gl as Partial<WebGL2RenderingContext> | null;
@@ -98,6 +104,25 @@ export class GLDevice implements ResourceOwner {
   /** Drawing-buffer height in pixels. */
   get height(): number {
     return this.host.size()[1];
+  }
+
+  /** Whether the canvas's drawing buffer can be made sRGB-encoded (WebGL's `drawingBufferStorage`). */
+  get canvasCanStoreSrgb(): boolean {
+    return typeof (this.context as DrawingBufferStorage).drawingBufferStorage === 'function';
+  }
+
+  /**
+   * Makes the canvas's drawing buffer SRGB8_ALPHA8 (`srgb`: the GPU encodes what is
+   * written and blends in linear light) or RGBA8 again. Reallocating loses the buffer's
+   * contents, so it happens only when the format changes; a context without
+   * `drawingBufferStorage` stays RGBA8.
+   */
+  setCanvasSrgb(srgb: boolean): void {
+    const gl = this.gl as WebGL2RenderingContext & DrawingBufferStorage;
+    if (typeof gl.drawingBufferStorage !== 'function') return;
+    const format = srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8;
+    if (gl.drawingBufferFormat !== format)
+      gl.drawingBufferStorage(format, gl.drawingBufferWidth, gl.drawingBufferHeight);
   }
 
   /** Resizes the drawing buffer and the base viewport. */

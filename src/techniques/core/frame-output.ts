@@ -31,6 +31,10 @@ export interface FrameNeeds {
   readonly canvasMultisampled: boolean;
   /** Whether the canvas has an alpha channel (true when drawing into a target of the application's). */
   readonly canvasAlpha: boolean;
+  /** Whether the canvas's drawing buffer can be made sRGB-encoded (WebGL's `drawingBufferStorage`). */
+  readonly canvasCanStoreSrgb: boolean;
+  /** Whether the scene's background is opaque. */
+  readonly opaqueBackground: boolean;
   /** Whether float targets blend (EXT_float_blend). */
   readonly floatBlend: boolean;
   /** The frame target's depth format, for the note. */
@@ -57,19 +61,30 @@ const CANVAS_DEPTH_RANGE = 1e3;
  * the canvas directly.
  */
 function frameTargetNeeds(needs: FrameNeeds): string[] {
+  return [...otherNeeds(needs), ...linearLightNeeds(needs)];
+}
+
+/** The reasons for the frame target that only ask for blending in linear light, which an sRGB canvas gives too. */
+function linearLightNeeds(needs: FrameNeeds): string[] {
+  const reasons: string[] = [];
+  if (needs.lightPasses) reasons.push('shadowed lights add light passes, which blend in linear light');
+  if (needs.blends)
+    reasons.push('passes blend colour over colour (glass, mirror surfaces, halos, strokes) in linear light');
+  if (needs.customTechniques) reasons.push('techniques of your own may add light passes, which blend in linear light');
+  return reasons;
+}
+
+/** The reasons for the frame target that an sRGB canvas does not answer. */
+function otherNeeds(needs: FrameNeeds): string[] {
   const reasons: string[] = [];
   if (needs.globalEffects) reasons.push('global effects read the frame');
-  if (needs.lightPasses) reasons.push('shadowed lights add light passes, which blend in linear light');
   if (needs.copiesDepth) reasons.push("depth peeling or alternatives copy the frame's depth");
   if (needs.copiesColor && needs.canvasMultisampled)
     reasons.push('stencil mirrors copy their reflection from the canvas, which a multisampled canvas does not allow');
   // WebGL copies a buffer without alpha into no RGBA texture (INVALID_OPERATION, a black copy).
   if (needs.copiesColor && !needs.canvasAlpha)
     reasons.push('stencil mirrors copy their reflection from the canvas, which a canvas without alpha does not allow');
-  if (needs.blends)
-    reasons.push('passes blend colour over colour (glass, mirror surfaces, halos, strokes) in linear light');
   if (needs.ownDepthConvention) reasons.push('CSG needs its own depth convention in a target of its format');
-  if (needs.customTechniques) reasons.push('techniques of your own may add light passes, which blend in linear light');
   if (needs.depthFormat !== 'depth24-stencil8' && needs.depthRange > CANVAS_DEPTH_RANGE)
     reasons.push(
       `the camera's far/near ratio ${needs.depthRange.toExponential(0)} needs the ${needs.depthFormat} depth beyond the canvas's 24 bits`,
@@ -79,7 +94,14 @@ function frameTargetNeeds(needs: FrameNeeds): string[] {
 
 /** The frame's route: the scene drawn straight into `into`, or through the global-effect chain into `output`. */
 export type FrameRoute =
-  | { readonly kind: 'scene'; readonly into: RenderTarget | null; readonly output: ColorOutput; readonly note: string }
+  | {
+      readonly kind: 'scene';
+      readonly into: RenderTarget | null;
+      readonly output: ColorOutput;
+      /** Drawn into the canvas made sRGB-encoded (into is null). */
+      readonly srgbCanvas?: true;
+      readonly note: string;
+    }
   | { readonly kind: 'chain'; readonly output: ChainOutput; readonly note: string };
 
 /** Chooses the route of a frame with these needs; `note` says it for `explain()`. */
@@ -113,6 +135,28 @@ export function routeFrame(needs: FrameNeeds): FrameRoute {
       into: null,
       output: 'srgb',
       note: `draws into the ${canvasMultisampled ? 'multisampled ' : ''}canvas directly (its 24-bit depth; sRGB encoded by the fragment shader): no declared effect needs the sRGB frame target`,
+    };
+  }
+  const linear = linearLightNeeds(needs);
+  // An sRGB drawing buffer blends in linear light as the frame target does, with the same
+  // 8-bit sRGB storage, so the image is the same without the target and its copy. The
+  // present pass encodes colour before its product with alpha, the GPU after it: only an
+  // opaque background keeps alpha 1, where the two agree.
+  if (
+    linear.length === reasons.length &&
+    needs.canvasCanStoreSrgb &&
+    // WebGL copies an sRGB buffer into no RGBA8 texture, which stencil mirrors copy into.
+    !needs.copiesColor &&
+    !canvasMultisampled &&
+    needs.canvasAlpha &&
+    needs.opaqueBackground
+  ) {
+    return {
+      kind: 'scene',
+      into: null,
+      output: 'linear',
+      srgbCanvas: true,
+      note: `draws into the canvas with an sRGB-encoded drawing buffer (its 24-bit depth), because ${linear.join('; ')}`,
     };
   }
   const note = `draws into an sRGB frame target (${needs.depthFormat} depth), then copies it to the canvas, because ${reasons.join('; ')}${canvasMultisampled ? ' (single-sampled)' : ''}`;

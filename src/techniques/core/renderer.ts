@@ -205,6 +205,8 @@ export class CoreRenderer {
       copiesColor: declared.modules.some((m) => m.copiesColor === true),
       canvasMultisampled: !options.target && this.canvas().multisampled,
       canvasAlpha: options.target !== undefined || this.canvas().alpha,
+      canvasCanStoreSrgb: device.canvasCanStoreSrgb,
+      opaqueBackground: scene.background[3] >= 1,
       floatBlend: device.capabilities.floatBlend,
       depthFormat: convention.depthFormat,
       ownDepthConvention: declared.modules.some((m) => m.depthConvention !== undefined),
@@ -215,6 +217,8 @@ export class CoreRenderer {
     // written by the fragment shader would only cost early depth rejection there.
     if (route.kind === 'scene' && route.into === null && !this.requestedDepth && convention.fragmentDepth !== 'none')
       convention = this.conventionalDepth;
+    // The canvas's encoding follows the route: back to RGBA8 for sRGB-encoding shaders and the chain's copy.
+    if (!options.target) device.setCanvasSrgb(route.kind === 'scene' && route.srgbCanvas === true);
     let globalPasses: GlobalPassReport[] = [];
     if (route.kind === 'scene') renderScene(route.into, route.output);
     else globalPasses = this.multiScene.evaluate(scene.effects, route.output, evaluation);
