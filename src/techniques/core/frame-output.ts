@@ -3,7 +3,8 @@
  * same image — an effect-free frame goes into the canvas, the fragment shader encoding
  * sRGB — otherwise into an sRGB frame target that the global-effect chain then
  * writes out. Colour must be blended in linear light, which only an sRGB or float
- * target stores. A multisampled canvas is drawn into directly only when nothing needs the
+ * target stores — or a canvas whose drawing buffer WebGL's drawingBufferStorage made
+ * sRGB-encoded, which then takes the frame target's place. A multisampled canvas is drawn into directly only when nothing needs the
  * frame target; otherwise the frame is single-sampled, because blending in the canvas's
  * sRGB values would give another image (a mirror floor 12 levels darker).
  * Techniques of an application's own (the `techniques` option) may add light passes,
