@@ -158,7 +158,7 @@ test('a mesh gets the second uv set only when a map reads it, and keeps it throu
   assert.deepEqual(shading!.uvs1Maps, ['occlusionMap']);
   assert.throws(() => new Mesh({ positions: [0, 0, 0, 1, 0, 0, 0, 1, 0], uvs1: [0, 0, 1, 0, 0, 1] }), /no uvs/);
   assert.throws(
-    () => new PBRShading({ uvs1Maps: ['normalMap' as 'occlusionMap'] }),
-    /uvs1Maps: expected an array of map names from metallicRoughnessMap, occlusionMap, emissiveMap, got "normalMap"/,
+    () => new PBRShading({ uvs1Maps: ['baseColorMap' as 'occlusionMap'] }),
+    /uvs1Maps: expected an array of map names from metallicRoughnessMap, occlusionMap, emissiveMap, normalMap, got "baseColorMap"/,
   );
 });

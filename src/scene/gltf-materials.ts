@@ -35,16 +35,17 @@ export interface MaterialUvs {
   /** KHR_texture_transform of the texture that decides the uv set, applied to the mesh's uvs. */
   readonly transform?: UvTransform;
   /**
-   * The set the metallic-roughness, occlusion or emissive texture reads where it is not
-   * `uvSet` (under PBR): the mesh's `uvs1`; undefined when every texture reads `uvSet`.
+   * The set the normal, metallic-roughness, occlusion or emissive texture reads where it
+   * is not `uvSet` (under PBR): the mesh's `uvs1`; undefined when every texture reads `uvSet`.
    */
   readonly uvSet1?: number;
   /** KHR_texture_transform of the first texture on `uvSet1`, applied to the mesh's `uvs1`. */
   readonly transform1?: UvTransform;
 }
 
-/** The slots whose texture may read the second uv set (PBRShading's uvs1Maps). */
+/** The slots whose texture may read the second uv set (PBRShading's uvs1Maps); the base colour decides the first. */
 const SECOND_SET_SLOTS: Readonly<Record<string, PBRUvs1MapName>> = {
+  normalTexture: 'normalMap',
   metallicRoughnessTexture: 'metallicRoughnessMap',
   occlusionTexture: 'occlusionMap',
   emissiveTexture: 'emissiveMap',
@@ -153,8 +154,9 @@ export class GLTFMaterialMapper {
     if (!first) return { uvSet: undefined };
     const transform = readTextureTransform(first[1], subject);
     const uvSet = setOf(first);
-    // Under PBR, the first of the metallic-roughness, occlusion and emissive textures on another set gives uvs1.
-    const second = slots.slice(2).find((s) => s[0] !== null && setOf(s) !== uvSet);
+    // Under PBR, the first of the normal, metallic-roughness, occlusion and emissive textures on another set gives uvs1.
+    const second =
+      this.#shading === 'pbr' ? slots.slice(1).find((s) => s[0] !== null && setOf(s) !== uvSet) : undefined;
     const transform1 = second ? readTextureTransform(second[1], subject) : undefined;
     return {
       uvSet,
@@ -352,8 +354,9 @@ export class GLTFMaterialMapper {
       const texCoord = readTextureTransform(rawInfo, subject)?.texCoord ?? info.getTexCoord();
       const secondMap = SECOND_SET_SLOTS[slotName];
       if (texCoord !== uvSet && (texCoord !== uvs.uvSet1 || !secondMap)) {
+        // The base colour decides the first set, so only a third set gets here.
         this.#once(
-          `${subject}: its ${slotName} reads TEXCOORD_${texCoord} and its other textures TEXCOORD_${uvSet}${uvs.uvSet1 === undefined ? '' : ` and TEXCOORD_${uvs.uvSet1}`}; effectgraph meshes have two uv sets, the second for metallic-roughness, occlusion and emissive maps, so it is left out`,
+          `${subject}: its ${slotName} reads TEXCOORD_${texCoord}, a third uv set besides TEXCOORD_${uvSet} and TEXCOORD_${uvs.uvSet1} of its other textures; effectgraph meshes carry two uv sets, so it is left out`,
         );
         return null;
       }

@@ -17,10 +17,13 @@ import { booleanValue, invalid, knownOptions, nonNegativeNumber, numberInRange }
 /** The texture slots of a `PBRShading`. */
 export type PBRMapName = 'metallicRoughnessMap' | 'occlusionMap' | 'emissiveMap' | 'normalMap';
 
-/** The maps that may be placed by the mesh's second uv set (`Mesh.uvs1`). */
-export type PBRUvs1MapName = 'metallicRoughnessMap' | 'occlusionMap' | 'emissiveMap';
+/**
+ * The maps that may be placed by the mesh's second uv set (`Mesh.uvs1`): every map of a
+ * `PBRShading`. The base-colour `Texture` reads the first set, `uvs`.
+ */
+export type PBRUvs1MapName = 'metallicRoughnessMap' | 'occlusionMap' | 'emissiveMap' | 'normalMap';
 
-const UVS1_MAPS: readonly PBRUvs1MapName[] = ['metallicRoughnessMap', 'occlusionMap', 'emissiveMap'];
+const UVS1_MAPS: readonly PBRUvs1MapName[] = ['metallicRoughnessMap', 'occlusionMap', 'emissiveMap', 'normalMap'];
 
 /** Options of physically based shading; every one is optional. */
 export interface PBRShadingOptions extends NodeOptions {
@@ -54,8 +57,9 @@ export interface PBRShadingOptions extends NodeOptions {
   unlit?: boolean;
   /**
    * The maps placed by the mesh's second uv set (`Mesh.uvs1`, glTF's TEXCOORD_1: an
-   * occlusion map baked on its own unwrap) instead of its `uvs`; default none. A mesh
-   * without `uvs1` draws these maps at its `uvs`.
+   * occlusion map baked on its own unwrap) instead of its `uvs`; default none. A normal
+   * map on the second set takes its generated tangents from that set. A mesh without
+   * `uvs1` draws these maps at its `uvs`.
    */
   uvs1Maps?: readonly PBRUvs1MapName[];
 }

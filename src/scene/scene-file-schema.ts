@@ -153,7 +153,7 @@ const values: Record<string, JsonObject> = {
   uvs1Maps: {
     type: 'array',
     description: "the maps placed by the mesh's second uv set (uvs1, glTF TEXCOORD_1) instead of its uvs",
-    items: choice('a map name', ['metallicRoughnessMap', 'occlusionMap', 'emissiveMap']),
+    items: choice('a map name', ['metallicRoughnessMap', 'occlusionMap', 'emissiveMap', 'normalMap']),
   },
   'csg-union.left': ref('csg-operand'),
   'csg-union.right': ref('csg-operand'),

@@ -17,6 +17,12 @@ uniform sampler2D uDiffuseMap;
 in vec4 vVertexColor;
 #endif
 #ifdef USE_NORMAL_MAP
+// A surface model may place the normal map by the second uv set (PBRShading.uvs1Maps).
+#ifdef NORMAL_MAP_UV1
+#define NORMAL_MAP_UV vUv1
+#else
+#define NORMAL_MAP_UV vUv
+#endif
 in vec4 vViewTangent;
 uniform sampler2D uNormalMap;
 uniform float uBumpStrength;
@@ -71,7 +77,7 @@ void main() {
 #ifdef USE_NORMALS
   vec3 n = normalize(vViewNormal);
 #ifdef USE_NORMAL_MAP
-  vec3 shadingNormal = bumpedNormal(n, texture(uNormalMap, vUv).xyz, uBumpStrength);
+  vec3 shadingNormal = bumpedNormal(n, texture(uNormalMap, NORMAL_MAP_UV).xyz, uBumpStrength);
 #else
   vec3 shadingNormal = n;
 #endif

@@ -68,6 +68,8 @@ export class RenderResources {
   readonly meshes: MeshBufferCache;
   /** Bump-mapped meshes, uploaded with their tangents (generated where they have none). */
   readonly tangentMeshes: MeshBufferCache;
+  /** Meshes whose normal map reads their second uv set (`uvs1`): tangents generated along that set. */
+  readonly tangentMeshes1: MeshBufferCache;
   /** Smoothed outline normals (Silhouette, Halo, motion trails). */
   readonly outlines: OutlineGeometryCache;
   /** GPU copies of scene textures. */
@@ -99,7 +101,18 @@ export class RenderResources {
       uvs: uvStream(mesh),
       colors: mesh.colors,
     }));
-    this.tangentMeshes = new MeshBufferCache(device, this.clock, tangentStreams, ' with tangents');
+    this.tangentMeshes = new MeshBufferCache(
+      device,
+      this.clock,
+      (mesh) => tangentStreams(mesh, 'uvs'),
+      ' with tangents',
+    );
+    this.tangentMeshes1 = new MeshBufferCache(
+      device,
+      this.clock,
+      (mesh) => tangentStreams(mesh, 'uvs1'),
+      ' with tangents of uvs1',
+    );
     this.outlines = new OutlineGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);
     this.deformations = new DeformationCache(device, this.clock);
@@ -192,6 +205,7 @@ export class RenderResources {
   private evictUnusedSince(frame: number, ownWindows: boolean): void {
     this.meshes.evictUnusedSince(frame);
     this.tangentMeshes.evictUnusedSince(frame);
+    this.tangentMeshes1.evictUnusedSince(frame);
     this.outlines.evictUnusedSince(frame);
     this.textures.evictUnusedSince(frame);
     this.deformations.evictUnusedSince(frame);
@@ -212,6 +226,7 @@ export class RenderResources {
     this.programs.dispose();
     this.meshes.dispose();
     this.tangentMeshes.dispose();
+    this.tangentMeshes1.dispose();
     this.outlines.dispose();
     this.textures.dispose();
     this.deformations.dispose();

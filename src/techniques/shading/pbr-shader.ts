@@ -29,11 +29,11 @@ interface PBRVariant {
   readonly ambient: boolean;
   readonly environment: boolean;
   readonly unlit: boolean;
-  /** Bits of the maps placed by the mesh's second uv set: 1 metallic-roughness, 2 occlusion, 4 emissive. */
+  /** Bits of the maps placed by the mesh's second uv set: 1 metallic-roughness, 2 occlusion, 4 emissive, 8 normal. */
   readonly uvs1: number;
 }
 
-const UVS1_BITS = { metallicRoughnessMap: 1, occlusionMap: 2, emissiveMap: 4 } as const;
+const UVS1_BITS = { metallicRoughnessMap: 1, occlusionMap: 2, emissiveMap: 4, normalMap: 8 } as const;
 
 const models = new Map<string, SurfaceModel>();
 
@@ -56,6 +56,7 @@ function pbrModel(v: PBRVariant): SurfaceModel {
         PBR_METALLIC_ROUGHNESS_UV1: (v.uvs1 & UVS1_BITS.metallicRoughnessMap) !== 0,
         PBR_OCCLUSION_UV1: (v.uvs1 & UVS1_BITS.occlusionMap) !== 0,
         PBR_EMISSIVE_UV1: (v.uvs1 & UVS1_BITS.emissiveMap) !== 0,
+        NORMAL_MAP_UV1: (v.uvs1 & UVS1_BITS.normalMap) !== 0,
       },
       readsUv: v.metallicRoughnessMap || v.occlusionMap || v.emissiveMap,
       readsUv1: v.uvs1 !== 0,
@@ -140,13 +141,16 @@ export class PBRShader extends StandardShader {
     uniforms.uUnlitColor = options.singleLight ? 0 : 1;
     if (environment && maps) this.bindEnvironment(environment.light, maps, item, view);
     else if ('uAmbient' in uniforms) delete uniforms.uAmbient;
+    const normalMap = a.map('normalMap');
     // Maps on the second set read it only where the mesh has one (else they fall back to its uvs).
     let uvs1 = 0;
     if (item.shape.geometry.uvs1) {
+      const drawn = { metallicRoughnessMap: metallicRoughness, occlusionMap: occlusion, emissiveMap: emissive };
       for (const name of a.uvs1Maps)
-        if (name === 'metallicRoughnessMap' ? metallicRoughness : name === 'occlusionMap' ? occlusion : emissive)
+        if (name === 'normalMap' ? normalMap && hasUvs && this.res.textures.get(normalMap) : drawn[name])
           uvs1 |= UVS1_BITS[name];
     }
+    const normalUvs1 = (uvs1 & UVS1_BITS.normalMap) !== 0;
     this.surface.model = pbrModel({
       metallicRoughnessMap: metallicRoughness !== null,
       occlusionMap: occlusion !== null,
@@ -158,10 +162,13 @@ export class PBRShader extends StandardShader {
       unlit: a.unlit,
       uvs1,
     });
-    const normalMap = a.map('normalMap');
     if (!normalMap) this.normalMap = undefined;
-    else if (this.normalMap?.texture !== normalMap || this.normalMap.strength !== a.normalScale)
-      this.normalMap = { texture: normalMap, strength: a.normalScale };
+    else if (
+      this.normalMap?.texture !== normalMap ||
+      this.normalMap.strength !== a.normalScale ||
+      (this.normalMap.secondUvSet ?? false) !== normalUvs1
+    )
+      this.normalMap = { texture: normalMap, strength: a.normalScale, ...(normalUvs1 ? { secondUvSet: true } : {}) };
     this.draw(item, view, options, noUniforms, this.normalMap, undefined, this.surface);
   }
 

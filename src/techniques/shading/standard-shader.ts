@@ -167,6 +167,11 @@ export interface SurfaceNormalMap {
   /** Scales the bump's tilt: 0 is flat, 1 the map as it is. */
   readonly strength: number;
   /**
+   * Placed by the mesh's second uv set (`Mesh.uvs1`), which its generated tangents then
+   * follow; the surface model's `NORMAL_MAP_UV1` define samples it there. Absent: the first set.
+   */
+  readonly secondUvSet?: boolean;
+  /**
    * Where Bumpmaps name their lights: the normal each light sees, 0 the smooth one, 1
    * this map's, 2 `second`'s. Absent: every light sees this map's.
    */
@@ -263,10 +268,15 @@ export class StandardShader extends Shader {
     const bump = normalMap && geometry.uvs ? this.resources.textures.get(normalMap.texture) : null;
     const secondBump = bump && normalMap?.second ? this.resources.textures.get(normalMap.second.texture) : null;
     const lightNormal = bump ? normalMap?.lightNormal : undefined;
-    // Only bumped draws bind tangents; they come from the mesh, or are generated where it has none (normals too).
-    const meshes = bump ? this.resources.tangentMeshes : this.resources.meshes;
+    // Only bumped draws bind tangents; they come from the mesh, or are generated where it has none (normals too),
+    // along the uv set that places the map.
+    const meshes = bump
+      ? normalMap?.secondUvSet && geometry.uvs1
+        ? this.resources.tangentMeshes1
+        : this.resources.tangentMeshes
+      : this.resources.meshes;
     const deform = deformFeaturesOf(shape);
-    const normals = geometry.normals !== undefined || meshes === this.resources.tangentMeshes;
+    const normals = geometry.normals !== undefined || meshes !== this.resources.meshes;
     const reflectionKind = options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none';
     const doubleSided = material.doubleSided || options.csg !== undefined;
     const inverseSquareFalloff =

@@ -5,12 +5,16 @@
 import { Mesh } from '../../scene/mesh.js';
 import { type MeshStreams, uvStream } from '../resources/mesh-buffers.js';
 
-/** Normals (the mesh's own, or area-weighted ones), uvs and tangents (the mesh's own, or generated): the streams of a bump-mapped draw. */
-export function tangentStreams(mesh: Mesh): MeshStreams {
-  if (!mesh.uvs) throw new TypeError(`${mesh.name || 'mesh'}: tangents need uvs`);
+/**
+ * Normals (the mesh's own, or area-weighted ones), uvs and tangents (the mesh's own, or
+ * generated along uv set `set`, the one that places the normal map): the streams of a bump-mapped draw.
+ */
+export function tangentStreams(mesh: Mesh, set: 'uvs' | 'uvs1'): MeshStreams {
+  const uvs = mesh[set];
+  if (!uvs) throw new TypeError(`${mesh.name || 'mesh'}: tangents need ${set}`);
   const copy = new Mesh({
     positions: mesh.positions,
-    uvs: mesh.uvs,
+    uvs,
     ...(mesh.normals ? { normals: mesh.normals } : {}),
     ...(mesh.indices ? { indices: mesh.indices } : {}),
   });
