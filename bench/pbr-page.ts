@@ -111,13 +111,19 @@ function prepareEffectgraph(
   };
 }
 
-function prepareThree(request: PbrRequest): Prepared {
+function prepareThree(request: PbrRequest, edits: readonly ShaderEdit[] = [], variant = 'three'): Prepared {
   const renderer = new THREE.WebGLRenderer({ canvas: canvas(request.size, request.size), antialias: false });
   renderer.setPixelRatio(1);
   renderer.setSize(request.size, request.size, false);
   renderer.outputColorSpace = THREE.SRGBColorSpace;
   renderer.setClearColor(new THREE.Color().setRGB(0.05, 0.05, 0.05, THREE.SRGBColorSpace), 1);
-  const { sources } = instrumentShaderSource(renderer.getContext() as WebGL2RenderingContext, [], 'three');
+  const { sources } = instrumentShaderSource(
+    renderer.getContext() as WebGL2RenderingContext,
+    edits,
+    variant,
+    undefined,
+    'BRDF_GGX',
+  );
   const scene = new THREE.Scene();
   // effectgraph's light units are three.js's divided by π.
   const sun = new THREE.DirectionalLight(0xffffff, SUN.intensity * Math.PI);
@@ -212,7 +218,7 @@ window.pbrBench = {
         if (!wanted) continue;
         prepared[v.name] =
           v.renderer === 'three'
-            ? prepareThree(request)
+            ? prepareThree(request, v.edits, v.name)
             : prepareEffectgraph(v.renderer, request, v.edits, v.name, v.storage);
       }
       const samples = timeInterleaved(

@@ -22,7 +22,7 @@ export interface PbrProfileVariant {
   readonly name: string;
   /** What it changes against the shipped PBR program. */
   readonly changes: string;
-  /** Who draws: effectgraph with Blinn-Phong or PBRShading, or three.js. */
+  /** Who draws: effectgraph with Blinn-Phong or PBRShading, or three.js (whose edits apply to MeshStandardMaterial's fragment stage). */
   readonly renderer: 'blinn-phong' | 'pbr' | 'three';
   /** Whether the scene has the environment light (the variant is left out of runs without it otherwise). */
   readonly environment: 'with' | 'without' | 'both';
@@ -40,7 +40,9 @@ const SCHLICK = `  float fv = 1.0 - vh;
   float fv2 = fv * fv;
   float schlick = fv2 * fv2 * fv;`;
 const ONE_LOBE = `  vec3 fresnel = pbrF0 + (1.0 - pbrF0) * schlick;
-  return (pbrDiffuse * (1.0 - schlick) + fresnel * (distribution * visibility)) * (nl * radiance);`;
+  return (pbrDiffuse * (1.0 - schlick) + fresnel * specular) * (nl * radiance);`;
+const SPECULAR_QUOTIENT = `  float lightVisibility = sqrt(nl * nl * (1.0 - a2) + a2);
+  float specular = (0.5 * a2) / (d * d * (nl * pbrViewVisibility + pbrNv * lightVisibility));`;
 /** The light term before the profile: both lobes per light, pow, a branch on the half vector. */
 const LIGHT_TERM_BEFORE = `vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {
   float nl = dot(n, l);
@@ -119,9 +121,9 @@ export const pbrProfileVariants: readonly PbrProfileVariant[] = [
     edits: [
       [
         ONE_LOBE,
-        `  float specular = distribution * visibility / PBR_PI;
-  vec3 metal = (baseColor + (1.0 - baseColor) * schlick) * specular;
-  vec3 dielectric = mix(baseColor / PBR_PI, vec3(specular), 0.04 + 0.96 * schlick);
+        `  float specularPi = specular / PBR_PI;
+  vec3 metal = (baseColor + (1.0 - baseColor) * schlick) * specularPi;
+  vec3 dielectric = mix(baseColor / PBR_PI, vec3(specularPi), 0.04 + 0.96 * schlick);
   return mix(dielectric, metal, pbrMetallic) * (PBR_PI * nl) * radiance;`,
       ],
     ],
@@ -180,7 +182,7 @@ export const pbrProfileVariants: readonly PbrProfileVariant[] = [
   pbrDiffuse = baseColor;
   pbrAlpha = roughness;`,
       ],
-      ['  float a2 = pbrAlpha * pbrAlpha;', '  float a2 = pbrAlpha;'],
+      ['  pbrA2 = pbrAlpha * pbrAlpha;', '  pbrA2 = pbrAlpha;'],
     ],
   },
   {
@@ -190,10 +192,7 @@ export const pbrProfileVariants: readonly PbrProfileVariant[] = [
     renderer: 'pbr',
     environment: 'both',
     edits: [
-      [
-        '  float visibility = 0.5 / (nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2));',
-        '  float visibility = 0.5 / mix(2.0 * nl * nv, nl + nv, pbrAlpha);',
-      ],
+      [SPECULAR_QUOTIENT, '  float specular = a2 / (d * d * 2.0 * mix(2.0 * nl * pbrNv, nl + pbrNv, pbrAlpha));'],
     ],
   },
   {
@@ -305,6 +304,65 @@ export const pbrProfileVariants: readonly PbrProfileVariant[] = [
     storage: { format: 'RGBA16F', targets: 'all' },
   },
   {
+    name: 'flat colour',
+    changes: 'the fragment writes a constant: what rasterising the spheres costs without any shading (the floor)',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [['fragColor = vec4(linearToSrgb(color) * alpha, alpha);', 'fragColor = vec4(0.5, 0.5, 0.5, 1.0);']],
+  },
+  {
+    name: 'three flat colour',
+    changes: "three.js's fragment writes a constant: its floor",
+    renderer: 'three',
+    environment: 'both',
+    edits: [['gl_FragColor = vec4( outgoingLight, diffuseColor.a );', 'gl_FragColor = vec4(0.5, 0.5, 0.5, 1.0);']],
+  },
+  {
+    name: 'no sRGB encode',
+    changes: "the output's sRGB encoding left out (the cost of its pow, not the image)",
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [
+      [
+        'fragColor = vec4(linearToSrgb(color) * alpha, alpha);',
+        'fragColor = vec4(clamp(color, 0.0, 1.0) * alpha, alpha);',
+      ],
+    ],
+  },
+  {
+    name: 'view terms per light',
+    changes: 'n·v and the view half of the visibility computed per light, GGX and visibility two quotients, as before',
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [
+      [
+        SPECULAR_QUOTIENT,
+        `  float nv = max(dot(n, v), 1e-4);
+  float distribution = a2 / (d * d);
+  float visibility = 0.5 / (nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2));
+  float specular = distribution * visibility;`,
+      ],
+      ['  float a2 = pbrA2;\n', '  float a2 = pbrAlpha * pbrAlpha;\n'],
+    ],
+  },
+  {
+    name: 'point light by inversesqrt',
+    changes: "the point light's direction and 1/d² from one inversesqrt instead of length, a division and a quotient",
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [
+      [
+        `  vec3 d = position - p;
+  float dist = length(d);
+  float atten = distanceFalloff(dist, falloff);
+  return blinnPhongTerm(n, v, d / dist, radiance * atten, diffuse);`,
+        `  vec3 d = position - p;
+  float invDist = inversesqrt(dot(d, d));
+  return blinnPhongTerm(n, v, d * invDist, radiance * (invDist * invDist), diffuse);`,
+      ],
+    ],
+  },
+  {
     name: 'no specular lookup',
     changes: 'the prefiltered specular lookup replaced by a constant',
     renderer: 'pbr',
@@ -324,8 +382,8 @@ export function applyEdits(source: string, edits: readonly ShaderEdit[], variant
 }
 
 /**
- * Routes `gl.shaderSource` through `edits` for the PBR fragment shaders (those
- * defining surfaceLightTerm) and records every source the context compiles; with
+ * Routes `gl.shaderSource` through `edits` for the fragment shaders that contain
+ * `marker` (effectgraph's PBR ones define surfaceLightTerm, three.js's standard one BRDF_GGX) and records every source the context compiles; with
  * `storage`, swaps the format of float textures as they are allocated and counts the swaps.
  */
 export function instrumentShaderSource(
@@ -333,6 +391,7 @@ export function instrumentShaderSource(
   edits: readonly ShaderEdit[],
   variant: string,
   storage?: TextureStorageEdit,
+  marker = 'vec3 surfaceLightTerm(',
 ): { readonly sources: string[]; readonly storageSwaps: () => number } {
   const sources: string[] = [];
   let swaps = 0;
@@ -350,7 +409,8 @@ export function instrumentShaderSource(
   }
   const original = gl.shaderSource.bind(gl);
   gl.shaderSource = (shader: WebGLShader, source: string) => {
-    const text = source.includes('vec3 surfaceLightTerm(') ? applyEdits(source, edits, variant) : source;
+    const text =
+      source.includes(marker) && !source.includes('gl_Position') ? applyEdits(source, edits, variant) : source;
     sources.push(text);
     original(shader, text);
   };

@@ -55,6 +55,12 @@ vec3 pbrEmitted;
 // colour times the dielectric's 1 - F(0.04) at normal incidence (0.96).
 vec3 pbrF0;
 vec3 pbrDiffuse;
+// Set by surfaceBaseTerm(), which the standard program calls before any light term: what
+// no light changes (every light sees the same normal under PBR). n.v, alpha squared, and
+// the view's half of the height-correlated visibility, sqrt(n.v^2 (1 - a2) + a2).
+float pbrNv;
+float pbrA2;
+float pbrViewVisibility;
 
 // Each map is placed by the first uv set, or by the second where PBRShading.uvs1Maps says so.
 #ifdef PBR_METALLIC_ROUGHNESS_UV1
@@ -109,21 +115,21 @@ vec3 surfaceLightTerm(vec3 n, vec3 v, vec3 l, vec3 radiance, vec3 baseColor) {
   // No branch for l = -v (no half vector): h is then 0, and so are n.h and v.h.
   vec3 halfway = l + v;
   vec3 h = halfway * inversesqrt(max(dot(halfway, halfway), 1e-12));
-  float nv = max(dot(n, v), 1e-4);
   float nh = max(dot(n, h), 0.0);
   float vh = max(dot(v, h), 0.0);
-  float a2 = pbrAlpha * pbrAlpha;
+  float a2 = pbrA2;
   float d = nh * nh * (a2 - 1.0) + 1.0;
-  // The GGX distribution times pi (the pi of the outgoing radiance, pi * BRDF * cos * I).
-  float distribution = a2 / (d * d);
-  float visibility = 0.5 / (nl * sqrt(nv * nv * (1.0 - a2) + a2) + nv * sqrt(nl * nl * (1.0 - a2) + a2));
+  // The GGX distribution times pi (the pi of the outgoing radiance, pi * BRDF * cos * I)
+  // times the visibility, as one quotient: a2 / (d^2) * 0.5 / (nl Lv + nv Ll).
+  float lightVisibility = sqrt(nl * nl * (1.0 - a2) + a2);
+  float specular = (0.5 * a2) / (d * d * (nl * pbrViewVisibility + pbrNv * lightVisibility));
   float fv = 1.0 - vh;
   float fv2 = fv * fv;
   float schlick = fv2 * fv2 * fv;
   // glTF's mix of the metal and dielectric lobes by metallic is one Fresnel of f0 on
   // the specular lobe and the dielectric's 1 - F(0.04) on the diffuse one.
   vec3 fresnel = pbrF0 + (1.0 - pbrF0) * schlick;
-  return (pbrDiffuse * (1.0 - schlick) + fresnel * (distribution * visibility)) * (nl * radiance);
+  return (pbrDiffuse * (1.0 - schlick) + fresnel * specular) * (nl * radiance);
 }
 
 // The split-sum scale and bias of f0 for a uniform environment (Karis, "Physically
@@ -135,6 +141,9 @@ vec2 environmentBrdf(float nv, float roughness) {
 }
 
 vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
+  pbrNv = max(dot(n, v), 1e-4);
+  pbrA2 = pbrAlpha * pbrAlpha;
+  pbrViewVisibility = sqrt(pbrNv * pbrNv * (1.0 - pbrA2) + pbrA2);
 #ifdef PBR_UNLIT
   return baseColor * uUnlitColor;
 #endif
@@ -142,7 +151,7 @@ vec3 surfaceBaseTerm(vec3 n, vec3 v, vec3 baseColor) {
   // No ambient or environment light reaches the draw: only its own light.
   return pbrEmitted;
 #else
-  float nv = max(dot(n, v), 1e-4);
+  float nv = pbrNv;
   float roughness = sqrt(pbrAlpha);
 #ifdef PBR_ENVIRONMENT
   // The table of this BRDF, sampled at texel centres (cos(n, v) across, roughness up).
