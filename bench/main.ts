@@ -23,7 +23,10 @@
  * hierarchy) and writes bench/results/culling.{json,md}; --csg-exact runs only OpenCSG's exact scenes on
  * headless-gl (bench/csg-exact-bench.ts; --opencsg-scenes FILE, default ../shared/benchmarks/opencsg-scenes/scenes.json,
  * --scene NAME to pick scenes, --backend chromium to time them in Chromium instead) and writes
- * bench/results/csg-exact.{json,md} (Chromium: csg-exact-chromium.{json,md}); with --csg-setting LABEL only those settings;
+ * bench/results/csg-exact.{json,md} (Chromium: csg-exact-chromium.{json,md}); with --backend node --backend chromium
+ * it times grid-25 and each scene's candidate settings on both backends interleaved and prints the Chromium /
+ * headless-gl ratio against grid-25's (bench/csg-backend-ratio.ts, bench/results/csg-backend-ratio.{json,md}); with
+ * --csg-setting LABEL only those settings;
  * with --opencsg-peer PROGRAM it also times OpenCSG natively with that external program after each scene × camera
  * (bench/opencsg-peer.ts; --peer-rounds N alternations, default 2; --opencsg-peer-setting LABEL to pick the peer's
  * settings) and writes bench/results/csg-opencsg-peer.{json,md}; --profile runs only the A/B profile (bench/profile-bench.ts, --variant NAME to pick variants besides the bare loop:
@@ -40,6 +43,7 @@ import type { BenchBackend } from './backend.js';
 import { openChromiumBackend } from './chromium-backend.js';
 import { writeComboBench } from './combo-bench.js';
 import { writeCsgBench } from './csg-bench.js';
+import { writeCsgBackendRatio } from './csg-backend-ratio.js';
 import { openCSGBest, writeCsgExactBench } from './csg-exact-bench.js';
 import { writeMirrorBench } from './mirror-bench.js';
 import { OpenCSGPeer } from './opencsg-peer.js';
@@ -115,9 +119,24 @@ if (flags['csg-exact']) {
         log,
       })
     : undefined;
+  for (const backend of backends) {
+    if (!backendNames.includes(backend)) throw new Error(`unknown --backend "${backend}"; use node or chromium`);
+  }
+  // Both backends: the interleaved Chromium / headless-gl ratio against grid-25's (bench/csg-backend-ratio.ts).
+  if (backends.includes('node') && backends.includes('chromium')) {
+    if (peerProgram) throw new Error('--opencsg-peer times headless-gl only; give one --backend node');
+    const files = await writeCsgBackendRatio(resultsDir, {
+      file,
+      quick: flags.quick,
+      ...(flags.scene ? { scenes: flags.scene } : {}),
+      ...(flags['csg-setting'] ? { settings: flags['csg-setting'] } : {}),
+      log,
+    });
+    log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
+    process.exit(0);
+  }
   try {
     for (const backend of backends) {
-      if (!backendNames.includes(backend)) throw new Error(`unknown --backend "${backend}"; use node or chromium`);
       const load = [loadavg()[0]!];
       const files = await writeCsgExactBench(resultsDir, {
         file,
