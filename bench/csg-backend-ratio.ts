@@ -26,6 +26,7 @@ import type { RatioBlock, RatioImage } from './csg-ratio-page.js';
 import { csgFrame } from './csg-scenes.js';
 import { effectgraphFrame } from './effectgraph-frame.js';
 import { summarize, timeFrames, type TimedFrame } from './frame-timer.js';
+import { type CallFigure, profileCalls } from './gl-call-profile.js';
 import { benchScene } from './scenes.js';
 
 /**
@@ -54,6 +55,8 @@ export interface RatioRun {
   readonly camera: string;
   readonly setting: string;
   readonly node: { median: number; frames: number; draws?: number; mismatch?: number; ran?: string };
+  /** Per frame of a profiled run: every WebGL call counted and timed (wrappers included). */
+  readonly profile: Record<'node' | 'chromium', CallSummary>;
   readonly chromium: {
     median: number;
     frames: number;
@@ -64,11 +67,45 @@ export interface RatioRun {
   };
 }
 
+/** One backend's profiled frame: GL calls, the waits of readbacks and query results, and the whole frame, ms. */
+export interface CallSummary {
+  readonly frame: number;
+  readonly calls: number;
+  readonly readPixels: CallFigure;
+  readonly queryResults: CallFigure;
+  /** Every other call's time. */
+  readonly otherMs: number;
+}
+
+function callSummary(p: { total: number; calls: Record<string, CallFigure> }, frames: number): CallSummary {
+  const per = (f: CallFigure | undefined): CallFigure => ({
+    calls: (f?.calls ?? 0) / frames,
+    ms: (f?.ms ?? 0) / frames,
+  });
+  const all = Object.values(p.calls);
+  const readPixels = per(p.calls.readPixels);
+  const queryResults = per(p.calls.getQueryParameter);
+  return {
+    frame: p.total / frames,
+    calls: all.reduce((a, f) => a + f.calls, 0) / frames,
+    readPixels,
+    queryResults,
+    otherMs: all.reduce((a, f) => a + f.ms, 0) / frames - readPixels.ms - queryResults.ms,
+  };
+}
+
+const profiledFrames = 3;
+
 interface PreparedCase {
   readonly scene: string;
   readonly camera: string;
   readonly setting: string;
-  readonly node: { frame: TimedFrame; figures?: () => { draws: number; ran: string }; image(): Uint8Array };
+  readonly node: {
+    gl: WebGL2RenderingContext;
+    frame: TimedFrame;
+    figures?: () => { draws: number; ran: string };
+    image(): Uint8Array;
+  };
   readonly chromiumId: number;
   readonly ref?: ReturnType<typeof unionReference>;
   readonly release: () => void;
@@ -116,7 +153,7 @@ export async function writeCsgBackendRatio(
       scene: 'grid-25 (standard scene)',
       camera: '-',
       setting: '-',
-      node: { frame: grid.frame, image: grid.image },
+      node: { gl: gridDevice.gl, frame: grid.frame, image: grid.image },
       chromiumId: await page.evaluate(() => window.csgRatio.standard('grid-25')),
       release: () => grid.dispose(),
       nodeSamples: [],
@@ -140,6 +177,7 @@ export async function writeCsgBackendRatio(
             camera: cameraName,
             setting: label,
             node: {
+              gl: device.gl,
               frame,
               figures: () => {
                 const f = figures();
@@ -197,6 +235,14 @@ export async function writeCsgBackendRatio(
       await page.evaluate((id) => window.csgRatio.block(id, 1), c.chromiumId);
       const wire: RatioImage = await page.evaluate((id) => window.csgRatio.image(id), c.chromiumId);
       const nodeFigures = c.node.figures?.();
+      const nodeProfile = await profileCalls(c.node.gl, () => {
+        for (let i = 0; i < profiledFrames; i++) c.node.frame();
+      });
+      const chromiumProfile = await page.evaluate(
+        (id, n) => window.csgRatio.profile(id, n),
+        c.chromiumId,
+        profiledFrames,
+      );
       const n = summarize(c.nodeSamples);
       const ch = summarize(c.chromium.samples);
       const nodeError = c.ref ? compare(nodeImage, c.ref) : undefined;
@@ -205,6 +251,10 @@ export async function writeCsgBackendRatio(
         scene: c.scene,
         camera: c.camera,
         setting: c.setting,
+        profile: {
+          node: callSummary(nodeProfile, profiledFrames),
+          chromium: callSummary(chromiumProfile, profiledFrames),
+        },
         node: {
           median: n.median,
           frames: n.frames,
@@ -280,6 +330,19 @@ function ratioMarkdown(runs: readonly RatioRun[], load: number[], seconds: numbe
     lines.push(
       `| ${r.scene} | ${r.camera} | ${r.setting} | ${r.node.median.toFixed(1)} (${r.node.ran}, ${r.node.draws}) | ${r.chromium.median.toFixed(1)} (${r.chromium.ran}, ${r.chromium.draws?.join('/')}) | ${(r.chromium.median / r.node.median).toFixed(2)} | ${r.chromium.saturated} | ${fmtPct(r.node.mismatch)} / ${fmtPct(r.chromium.mismatch)} |`,
     );
+  }
+  const fmt = (p: CallSummary) =>
+    `${p.frame.toFixed(1)} | ${p.calls.toFixed(0)} | ${p.readPixels.calls.toFixed(1)}: ${p.readPixels.ms.toFixed(1)} | ${p.queryResults.calls.toFixed(0)}: ${p.queryResults.ms.toFixed(1)} | ${p.otherMs.toFixed(1)}`;
+  lines.push(
+    '',
+    `Every WebGL call counted and timed, per frame (${profiledFrames} frames; wrappers included):`,
+    '',
+    '| scene | camera | setting | backend | frame ms | GL calls | readPixels: ms | query results: ms | other calls ms |',
+    '| --- | --- | --- | --- | ---: | ---: | ---: | ---: | ---: |',
+  );
+  for (const r of runs) {
+    for (const b of ['node', 'chromium'] as const)
+      lines.push(`| ${r.scene} | ${r.camera} | ${r.setting} | ${b} | ${fmt(r.profile[b])} |`);
   }
   return lines.join('\n');
 }

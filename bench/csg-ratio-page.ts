@@ -14,6 +14,7 @@ import { toBase64 } from '../test/csg-harness.js';
 import { csgFrame, type CsgFrameFigures } from './csg-scenes.js';
 import { effectgraphFrame } from './effectgraph-frame.js';
 import { timeFrames, type TimedFrame } from './frame-timer.js';
+import { type CallFigure, profileCalls } from './gl-call-profile.js';
 import { benchScene } from './scenes.js';
 
 /** One block's frame times, the draws of each frame and how many were counted by a saturated stencil. */
@@ -39,12 +40,15 @@ declare global {
       standard(name: string): number;
       block(id: number, frames: number): Promise<RatioBlock>;
       image(id: number): RatioImage;
+      /** `frames` frames, each in its own animation frame, with every WebGL call counted and timed. */
+      profile(id: number, frames: number): Promise<{ total: number; calls: Record<string, CallFigure> }>;
       release(id: number): void;
     };
   }
 }
 
 interface Case {
+  gl: WebGL2RenderingContext;
   frame: TimedFrame;
   figures?: () => CsgFrameFigures;
   image(): Uint8Array;
@@ -88,6 +92,7 @@ window.csgRatio = {
     const { frame, figures } = prepare(gpu, options);
     const id = nextId++;
     cases.set(id, {
+      gl: d.gl,
       frame,
       figures,
       image: () => d.readPixels(),
@@ -102,6 +107,7 @@ window.csgRatio = {
     const run = effectgraphFrame(d, benchScene(name));
     const id = nextId++;
     cases.set(id, {
+      gl: d.gl,
       frame: run.frame,
       image: run.image,
       dispose: () => {
@@ -128,6 +134,22 @@ window.csgRatio = {
     const c = get(id);
     const figures = c.figures?.();
     return { image: toBase64(c.image()), ...(figures ? { figures } : {}) };
+  },
+  async profile(id, frames) {
+    const c = get(id);
+    let total = 0;
+    const calls: Record<string, CallFigure> = {};
+    for (let i = 0; i < frames; i++) {
+      await nextFrame();
+      const p = await profileCalls(c.gl, c.frame);
+      total += p.total;
+      for (const [name, f] of Object.entries(p.calls)) {
+        const sum = (calls[name] ??= { calls: 0, ms: 0 });
+        sum.calls += f.calls;
+        sum.ms += f.ms;
+      }
+    }
+    return { total, calls };
   },
   release(id) {
     get(id).dispose();
