@@ -7,7 +7,9 @@
  * this scene showed: 1 356 px of false near-plane cap). The real Cuberack (344
  * primitives, every footprint overlapping every other): `auto` with same-frame
  * occlusion queries runs SCS with them. And a strategy asked for but not run is named
- * in the report.
+ * in the report. And every exact scene × outside camera × setting of
+ * test/opencsg-exact-matrix.ts within 0.1 % of the ray tracer (test/csg-exact-browser.test.ts
+ * checks the same matrix in Chromium).
  */
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
@@ -16,6 +18,7 @@ import { checkCSG, reference } from './csg-check.js';
 import { csgSettings, gpuPrimitives, releasePrimitives } from './csg-fixtures.js';
 import { CSGHarness } from './csg-harness.js';
 import { compare } from './csg-reference.js';
+import { exactCases } from './opencsg-exact-matrix.js';
 import { loadOpenCSGScenes, sceneExtract } from './opencsg-scene-data.js';
 
 const { scenes, cameras } = loadOpenCSGScenes(sceneExtract);
@@ -195,4 +198,23 @@ describe('a depth-complexity strategy asked for but not run is reported', () => 
     assert.equal(report.unusedDepthComplexity, undefined);
     assert.ok(report.queries > 0);
   });
+});
+
+describe("OpenCSG's exact scenes × every setting against the ray-traced reference (≤ 0.1 % outside the band)", () => {
+  for (const c of exactCases()) {
+    test(`${c.scene} ${c.camera}, ${c.size}²: ${c.settings.map((s) => s.label).join(', ')}`, () => {
+      for (const s of c.settings) {
+        const { reports } = checkCSG(`${c.scene} ${c.camera} ${s.label}`, c.products, c.view, s.options, {
+          size: c.size,
+          maxMismatch: 0.001,
+          minCoverage: 0.01,
+        });
+        for (const r of reports)
+          assert.ok(
+            !(r.depthComplexity === 'stencil' && r.measuredDepthComplexity === 255),
+            `counted by a stencil that saturated at 255: ${r.reason}`,
+          );
+      }
+    });
+  }
 });

@@ -17,9 +17,15 @@ import type { Camera, ScenePrimitive } from './csg-fixtures.js';
 import { csgVisibility, NEAR_PLANE_CAP, type CsgExpression } from './reference/csg-visibility.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 
-/** Per pixel (rows bottom to top, as GL): the instance seen (−1 none, {@link NEAR_PLANE_CAP}) and its window depth (1 where none). */
+/**
+ * Per pixel (rows bottom to top, as GL): the instance seen (−1 none, {@link NEAR_PLANE_CAP}) and its window depth
+ * (1 where none). An instance repeated in several products (same mesh, same matrix: the Pipe's subtracted
+ * cylinders and cube) is one surface, so `ids` names its first instance, and {@link twins} maps every instance to it.
+ */
 export interface ReferenceImage {
   readonly ids: Int32Array;
+  /** Instance index → the first instance with the same mesh and matrix. */
+  readonly twins: Int32Array;
   readonly windowDepth: Float64Array;
   readonly width: number;
   readonly height: number;
@@ -67,11 +73,18 @@ export function unionReference(
       };
     }),
   };
+  const flat = products.flat();
+  const twins = Int32Array.from(flat, (p) =>
+    flat.findIndex(
+      (q) => q.mesh.positions === p.mesh.positions && Array.from(q.model).every((v, k) => v === p.model[k]),
+    ),
+  );
   const tracer = new ReferenceRayTracer(root);
   try {
     const image = csgVisibility(tracer, cam.view, width, height, products.length === 1 ? tree.operands[0]! : tree, {
       nearCaps: true,
     });
+    for (let i = 0; i < image.ids.length; i++) if (image.ids[i]! >= 0) image.ids[i] = twins[image.ids[i]!]!;
     let caps = 0,
       covered = 0;
     for (const id of image.ids) {
@@ -80,6 +93,7 @@ export function unionReference(
     }
     return {
       ids: image.ids,
+      twins,
       windowDepth: image.windowDepth,
       width,
       height,
@@ -209,7 +223,7 @@ export function decodedId(pixels: Uint8Array, i: number): number {
 
 /** Compares an ID image with the reference's ids outside the band where any 8-neighbour sees another id. */
 export function compareIds(pixels: Uint8Array, ref: ReferenceImage): IdComparison {
-  const { width, height, ids } = ref;
+  const { width, height, ids, twins } = ref;
   let mismatchPixels = 0;
   for (let y = 0; y < height; y++) {
     for (let x = 0; x < width; x++) {
@@ -225,7 +239,8 @@ export function compareIds(pixels: Uint8Array, ref: ReferenceImage): IdCompariso
           }
         }
       }
-      if (!band && decodedId(pixels, i) !== ids[i]) mismatchPixels++;
+      const id = decodedId(pixels, i);
+      if (!band && (id >= 0 && id < twins.length ? twins[id] : id) !== ids[i]) mismatchPixels++;
     }
   }
   return { mismatch: mismatchPixels / (width * height), mismatchPixels };

@@ -2,7 +2,7 @@
  * OpenCSG's example scenes exactly as its example program renders them (every
  * primitive's matrix and mesh, the cameras), read from the data of
  * ../shared/benchmarks/opencsg-scenes/ (scenes.json and meshes/*.f32) or from the
- * extract of it in test/opencsg-scenes/ (the Widget, the Cuberack and the cameras), as
+ * extract of it in test/opencsg-scenes/ (all seven scenes and the cameras), as
  * the fixtures' scene primitives and cameras. Node only (reads files).
  */
 import { readFileSync } from 'node:fs';
