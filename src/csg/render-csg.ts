@@ -271,15 +271,18 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
     };
 
     // Unset under auto: queries where the cost model says they can pay. Same-frame ones where they answer at once
-    // (the planner drops them where they cannot pay); frame-lagged ones only for an all-convex product whose
-    // footprints allow a longer SCS sequence than queries typically end at, since their first frame counts by stencil.
+    // (the planner drops them where they cannot pay); frame-lagged ones only where the footprints allow a longer
+    // sequence than queries typically end at — SCS's rounds for an all-convex product, layered Goldfeather's layers
+    // for a concave one (its 'none' plan ran Concave's 199 draws a frame in Chromium where the answers need 87) —
+    // since their first frame counts by stencil.
     const unsetUnderAuto = options.depthComplexity === undefined && requested === 'auto';
     const defaultQueries = unsetUnderAuto && capabilities.synchronousOcclusionQueries;
     const defaultLagged =
       unsetUnderAuto &&
       !capabilities.synchronousOcclusionQueries &&
-      primitives.every((p) => p.convexity === 1) &&
-      scsBatches(frame, primitives).footprintDepth > queryTerminatedRounds;
+      (primitives.every((p) => p.convexity === 1)
+        ? scsBatches(frame, primitives).footprintDepth
+        : layerFootprintBound(frame, primitives, productRect)) > queryTerminatedRounds;
     // Same-frame queries only where results are ready in the same task (§7.2.2); elsewhere frame-lagged.
     const lagged =
       (requestedComplexity === 'occlusion-query' && !capabilities.synchronousOcclusionQueries) || defaultLagged;
@@ -324,7 +327,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         : requestedComplexity;
     const plan = planProduct(frame, primitives, requested, options, strategy, productRect);
     const lagNote = lagged
-      ? `; ${defaultLagged ? 'depth complexity unset, frame-lagged occlusion queries used (the footprints allow a long SCS sequence); ' : ''}occlusion-query answers arrive frames late here: ${plan.depthComplexity === 'stencil' ? 'counted by stencil' : 'none'} this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}`
+      ? `; ${defaultLagged ? 'depth complexity unset, frame-lagged occlusion queries used (the footprints allow a long sequence); ' : ''}occlusion-query answers arrive frames late here: ${plan.depthComplexity === 'stencil' ? 'counted by stencil' : 'none'} this time${recorder ? ', queries issued for identical calls to come' : ', queries still in flight'}`
       : defaultQueries
         ? '; depth complexity unset: same-frame occlusion queries weighed (this context answers them at once)'
         : '';
@@ -444,13 +447,7 @@ function planProduct(
       "goldfeatherVariant 'per-primitive' needs convex primitives; concave ones need 'layered' (or 'auto')",
     );
   // Layers of potentially visible faces: at most the footprints' bound weighted by convexity, exactly the stencil count.
-  const layerBound = Math.min(
-    255,
-    footprintDepth(
-      candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])),
-      candidates.map((p) => p.convexity),
-    ),
-  );
+  const layerBound = layerFootprintBound(frame, primitives, productRect);
   const layeredPlan = (why: string) => {
     if (strategy === 'stencil' && layerBound >= stencilSaturation)
       return {
@@ -619,6 +616,23 @@ function planProduct(
   // 'none' plans with the footprints' bound.
   const d = decide(scsBound, false);
   return { ...d, depthComplexity: 'none', estimates: { goldfeather: gf, scs: scs(scsBound) } };
+}
+
+/** Layered Goldfeather's layers of potentially visible faces by the footprints: their most over one pixel, weighted by convexity, at most 255. */
+function layerFootprintBound(
+  frame: CSGFrame,
+  primitives: readonly Primitive[],
+  productRect: readonly [number, number, number, number],
+): number {
+  const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
+  const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
+  return Math.min(
+    255,
+    footprintDepth(
+      candidates.map((p) => intersectRects([rectOf(p), productRect], frame.viewport[2], frame.viewport[3])),
+      candidates.map((p) => p.convexity),
+    ),
+  );
 }
 
 /**
