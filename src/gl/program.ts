@@ -36,6 +36,8 @@ interface UniformInfo extends UniformSlot {
   group?: object;
   /** The array of {@link GpuProgram.setUnchangingAt} that set this uniform last, if that is how it was set. */
   unchanging?: ArrayLike<number>;
+  /** Set by {@link GpuProgram.sendAt}, which sends without keeping `last`: the next value is sent whatever it is. */
+  stale?: boolean;
 }
 
 /** How many records of `setGroup` a program remembers as standing. */
@@ -172,6 +174,23 @@ export class GpuProgram extends GpuResource {
     u.unchanging = value;
   }
 
+  /**
+   * Sends `value` to the uniform of `slot` (one of this program's) without comparing it
+   * first, for a caller that knows the value differs from what the uniform holds (a
+   * recorded draw list, which compared its draws when it was recorded). `value` must
+   * never be written afterwards, as for `setUnchangingAt`.
+   */
+  sendAt(slot: UniformSlot, value: Float32Array): void {
+    const u = slot as UniformInfo;
+    if (u.group) {
+      this.forget(u.group);
+      u.group = undefined;
+    }
+    u.unchanging = value;
+    u.stale = true;
+    send(this.owner.gl, u, value, u.name, this.label);
+  }
+
   /** `setOne` by slot: `slot` must be one of this program's. */
   setAt(slot: UniformSlot | undefined, value: UniformValue): void {
     if (slot) this.update(slot as UniformInfo, slot.name, value);
@@ -192,15 +211,17 @@ export class GpuProgram extends GpuResource {
     }
     if (typeof value === 'number' || typeof value === 'boolean') {
       const x = typeof value === 'number' ? value : value ? 1 : 0;
-      if (u.last?.length === 1 && u.last[0] === x) return;
+      if (!u.stale && u.last?.length === 1 && u.last[0] === x) return;
       if (u.last?.length !== 1) u.last = new Float64Array(1);
       u.last[0] = x;
+      u.stale = false;
       setUniform(this.owner.gl, u, u.last, name, this.label);
       return;
     }
-    if (u.last && sameValues(u.last, value)) return;
+    if (!u.stale && u.last && sameValues(u.last, value)) return;
     if (u.last?.length !== value.length) u.last = new Float64Array(value.length);
     for (let i = 0; i < value.length; i++) u.last[i] = value[i]!;
+    u.stale = false;
     setUniform(this.owner.gl, u, value, name, this.label);
   }
 
@@ -255,6 +276,17 @@ function setUniform(
   if (!(u.scratch instanceof make) || u.scratch.length !== v.length) u.scratch = new make(v.length);
   const f = u.scratch;
   for (let i = 0; i < v.length; i++) f[i] = v[i]!;
+  send(gl, u, f, name, label);
+}
+
+/** The GL call of `u`'s type with `f`, already of the type's array kind. */
+function send(
+  gl: WebGL2RenderingContext,
+  u: UniformInfo,
+  f: Float32Array | Int32Array | Uint32Array,
+  name: string,
+  label: string,
+): void {
   switch (u.type) {
     case gl.FLOAT:
       gl.uniform1fv(u.location, f as Float32Array);

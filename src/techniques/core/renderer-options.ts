@@ -116,6 +116,11 @@ export interface RenderStats {
    * frame's traversal instead of traversing the scene (it stood still; see docs/architecture.md).
    */
   replayedPasses: number;
+  /**
+   * Replayed passes that ran from the draw list recorded in an earlier frame: the same
+   * draws sent again, without resolving each instance's shading (see docs/architecture.md).
+   */
+  drawListPasses: number;
 }
 
 /** The figures of a renderer before its first frame. */
@@ -135,6 +140,7 @@ export function emptyStats(): RenderStats {
     dynamicTextureRenders: 0,
     culledShapes: 0,
     replayedPasses: 0,
+    drawListPasses: 0,
   };
 }
 

@@ -51,6 +51,7 @@ import { SceneEvaluator } from './scene-evaluation.js';
 import { SHADOW_TEXTURE_UNITS } from './shape-drawing.js';
 import { type FrameDeclarations, inspectScene, scopeChecks } from './scene-inspection.js';
 import { type FrameReport, TraversalRecorder } from './technique-processor.js';
+import { DrawLists } from './draw-list.js';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 
 /** `gpuMemoryBudget`'s default: 512 MiB. */
@@ -79,6 +80,7 @@ export class CoreRenderer {
   readonly stats: RenderStats = emptyStats();
   private readonly cullingIndex = new CullingIndex();
   private readonly traversals = new TraversalRecorder();
+  private readonly drawLists = new DrawLists();
   private readonly evaluator: SceneEvaluator;
   /** The last pre-inspection, reused while the scene's deep version stands still (a walkthrough). */
   private lastInspection:
@@ -115,6 +117,7 @@ export class CoreRenderer {
       stateSorting: (options.stateSorting ?? false) || (options.instancing ?? false),
       cullingIndex: this.cullingIndex,
       traversals: this.traversals,
+      drawLists: this.drawLists,
       cullingMode: options.culling === false ? 'off' : options.culling === 'brute-force' ? 'brute-force' : 'hierarchy',
     });
   }
@@ -226,6 +229,7 @@ export class CoreRenderer {
     const frame: FrameReport = report ?? { passes: [], stencil: new Map() };
     collectStats(this.stats, frame, globalPasses.length, this.resources);
     this.stats.sceneEvaluations = sceneEvaluations;
+    this.stats.drawListPasses = this.drawLists.ran;
     // Every frame with global effects goes through the chain; one without keeps no accumulation buffers.
     this.stats.accumulatedSamples = scene.effects.length > 0 ? this.multiScene.accumulatedSamples : 0;
     if (scene.effects.length === 0) this.multiScene.releaseAccumulators();
@@ -281,6 +285,7 @@ export class CoreRenderer {
     this.lastInspection = undefined;
     this.cullingIndex.clear();
     this.traversals.clear();
+    this.drawLists.clear();
   }
 
   // A context's canvas keeps its sample count and alpha; asking GL every frame would stall a browser.

@@ -26,7 +26,9 @@ import { MainTechnique } from './main-technique.js';
 import { type ColorOutput, type PassView, passView, premultipliedColor } from './pass-view.js';
 import type { ShaderFactory, TechniqueFactory } from './renderer-options.js';
 import type { FrameDeclarations } from './scene-inspection.js';
-import { drawRecordedShape, drawShape, mergedShadowsOf } from './shape-drawing.js';
+import { drawRecordedShape, drawShape, mergedShadowsOf, writesOpaque } from './shape-drawing.js';
+import type { DrawLists } from './draw-list.js';
+import type { ActivePass } from './technique.js';
 import { OpaqueSorter } from './state-sorting.js';
 import type { Technique } from './technique.js';
 import { type FrameReport, TechniqueProcessor, type TraversalRecorder } from './technique-processor.js';
@@ -55,6 +57,8 @@ export interface EvaluatorSetup {
   readonly cullingMode: CullingMode;
   /** The renderer's recorded traversal of its scene. */
   readonly traversals: TraversalRecorder;
+  /** The renderer's recorded draw lists of replayed passes. */
+  readonly drawLists: DrawLists;
 }
 
 /** Evaluates scenes for one renderer. */
@@ -135,6 +139,19 @@ export class SceneEvaluator {
             : undefined,
         )
       : undefined;
+    const { drawLists, traversals, resources } = this.setup;
+    drawLists.beginEvaluation();
+    // A pass draws from a list only where each draw is the standard shader's with the instance's own state.
+    const listable = (pass: ActivePass): boolean =>
+      !sorter &&
+      pass.type === 'full-shading' &&
+      pass.declaration.view === undefined &&
+      services.reflections.size === 0 &&
+      services.claimedLights.size === 0 &&
+      services.claimedLightsIn.size === 0 &&
+      services.mergedShadows.size === 0;
+    const recording = { resources, recorder: this.setup.shader };
+    let replayedPass: ActivePass | undefined;
     const { gl } = device;
     gl.bindFramebuffer(gl.FRAMEBUFFER, into ? into.handle : null);
     device.state.push({ ...convention.state, viewport: [0, 0, width, height] });
@@ -145,13 +162,33 @@ export class SceneEvaluator {
         stencilBits,
         drawShape: (shape, engine, pass) => drawShape(services, evaluations, shape, engine, pass, sorter),
         traversals: {
-          recorder: this.setup.traversals,
+          recorder: traversals,
           drawInstance: (instance, pass) => drawRecordedShape(services, instance, pass, sorter),
+          replay: (instances, pass, cull) => {
+            replayedPass = pass;
+            return drawLists.replay(
+              pass.name,
+              instances,
+              view,
+              writesOpaque(pass.declaration),
+              listable(pass) ? recording : null,
+              cull,
+              (instance) => drawRecordedShape(services, instance, pass, sorter),
+            );
+          },
         },
         ...(culling.enabled ? { cullerFor: (declaration, keep) => culling.forPass(declaration, keep) } : {}),
-        endPass: (_pass, aborted) => {
+        endPass: (pass, aborted) => {
           if (aborted) sorter?.discard();
           else sorter?.flush();
+          if (pass !== replayedPass && pass.type === 'full-shading' && pass.declaration.view === undefined)
+            drawLists.noteTraversed(
+              pass.name,
+              view,
+              writesOpaque(pass.declaration),
+              device,
+              traversals.instances(scene),
+            );
           shaders.endPass();
           // Mesh draws leave their VAO bound; the techniques finishing the pass find none.
           gl.bindVertexArray(null);

@@ -58,7 +58,9 @@ function drawItem(
   if (pass.type === 'full-shading') {
     // A pass with a view of its own (a reflection) keeps the camera's claimed lights, with their shadows, but those its own light passes add.
     const ownLights = passView !== undefined || services.passesShadingClaimedLights.has(pass.name);
-    const excludedLights = ownLights ? services.claimedLightsIn.get(pass.name) : services.claimedLights;
+    const claimed = ownLights ? services.claimedLightsIn.get(pass.name) : services.claimedLights;
+    // No light claimed is none to exclude: the draw then takes one of the frozen options.
+    const excludedLights = claimed && claimed.size > 0 ? claimed : undefined;
     const merged = services.mergedShadowsOf(item, !ownLights);
     const shading =
       excludedLights || merged || reflection
@@ -99,7 +101,7 @@ const blendedShading: ShadingOptions = Object.freeze({ opaque: false });
 const opaqueWrites = new WeakMap<PassDeclaration, boolean>();
 
 /** Whether `declaration`'s colour write replaces or adds (the shaders' `opaque`), found once per declaration. */
-function writesOpaque(declaration: PassDeclaration): boolean {
+export function writesOpaque(declaration: PassDeclaration): boolean {
   let opaque = opaqueWrites.get(declaration);
   if (opaque === undefined) {
     const colorWrite = (declaration.writes ?? []).find((w) => w.kind === 'color');

@@ -45,6 +45,12 @@ export interface ProcessorTarget {
     readonly recorder: TraversalRecorder;
     /** Draws a recorded instance in `pass`, as `drawShape` draws a shape with the engine's state. */
     drawInstance(instance: RecordedShape, pass: ActivePass): void;
+    /**
+     * Draws the recorded `instances` in `pass` as `drawInstance` would draw each one
+     * `cull` leaves (a renderer may keep what the draws sent: `DrawLists`), returning how
+     * many it drew; absent: the processor draws them one by one.
+     */
+    replay?(instances: readonly RecordedShape[], pass: ActivePass, cull: PassCuller | null): number;
   };
   /**
    * The culler of a pass, given what its evaluators keep from culling; null or
@@ -282,7 +288,10 @@ export class TechniqueProcessor {
             : undefined;
         const root = target.root;
         const recorded = traversals?.recorder.instances(root);
-        if (recorded) {
+        if (recorded && traversals!.replay) {
+          replayed = true;
+          shapesDrawn += traversals!.replay(recorded, active, cull);
+        } else if (recorded) {
           replayed = true;
           for (let i = 0; i < recorded.length; i++) {
             const instance = recorded[i]!;

@@ -149,6 +149,21 @@ export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers, streams: n
   else gl.drawArrays(gl.TRIANGLES, 0, entry.count);
 }
 
+/**
+ * One mesh draw as a recorded draw list keeps it: the vertex array and call of a mesh's
+ * buffers, drawn again by {@link MeshBufferCache.drawRecorded} without looking the mesh up.
+ */
+export interface RecordedMeshDraw {
+  /** The mesh. */
+  readonly mesh: Mesh;
+  /** Its buffers when the draw was recorded. */
+  readonly buffers: MeshBuffers;
+  /** The cache's entry of those buffers, stamped when the draw is replayed so that they are not evicted. */
+  readonly entry: { lastUsed: number };
+  /** The vertex array of the streams drawn with. */
+  readonly vao: GpuVertexArray;
+}
+
 /** Frees the VAOs and buffers. */
 export function releaseMeshBuffers(entry: MeshBuffers): void {
   for (const vao of entry.vaos.values()) vao.dispose();
@@ -210,6 +225,29 @@ export class MeshBufferCache {
   /** Binds the mesh's VAO of `streams` (the streams the program reads; default all it has) and issues its draw call. */
   draw(mesh: Mesh, streams: number = VertexStreams.all): void {
     drawMeshBuffers(this.device, this.get(mesh), streams);
+  }
+
+  /** `draw`, kept for {@link drawRecorded}: it draws the same again while the buffers stand. */
+  recordDraw(mesh: Mesh, streams: number = VertexStreams.all): RecordedMeshDraw {
+    const buffers = this.get(mesh);
+    drawMeshBuffers(this.device, buffers, streams);
+    return { mesh, buffers, entry: this.entries.get(mesh)!, vao: vertexArray(this.device, buffers, streams) };
+  }
+
+  /**
+   * Binds the VAO of a draw `recordDraw` returned and issues its call, with the face
+   * culling GL holds (the caller sent it); false, drawing nothing, when the mesh was
+   * edited, re-uploaded or evicted since, or the context was lost.
+   */
+  drawRecorded(draw: RecordedMeshDraw): boolean {
+    const { buffers, vao } = draw;
+    if (!vao.alive || buffers.version !== draw.mesh.version) return false;
+    draw.entry.lastUsed = this.clock.frame;
+    const { gl } = this.device;
+    gl.bindVertexArray(vao.handle);
+    if (buffers.indexType !== null) gl.drawElements(gl.TRIANGLES, buffers.count, buffers.indexType, 0);
+    else gl.drawArrays(gl.TRIANGLES, 0, buffers.count);
+    return true;
   }
 
   /**

@@ -14,13 +14,16 @@ import {
 } from '../../shaders/standard-program.js';
 import type { GpuProgram, UniformSlot, UniformValue } from '../../gl/program.js';
 import type { DrawItem } from '../core/draw-item.js';
+import type { DrawRecorder, PlainDraw, RecordingShader } from '../core/draw-list.js';
 import type { ShadowMapLookup } from '../shadows/lookup.js';
 import { inverseSquare, packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
 import { type PassView, viewToWorldRotation } from '../core/pass-view.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import { Shader } from './shader.js';
 import type { ShadingOptions } from './options.js';
-import { INSTANCE_FLOATS, VertexStreams } from '../resources/mesh-buffers.js';
+import { INSTANCE_FLOATS, type RecordedMeshDraw, VertexStreams } from '../resources/mesh-buffers.js';
+import type { GpuTexture } from '../../gl/texture.js';
+import type { RenderStateChange } from '../../gl/render-state.js';
 import type { Light } from '../../scene/light.js';
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
 import type { Texture } from '../../scene/texture.js';
@@ -191,7 +194,9 @@ export interface SurfaceModelDraw {
 }
 
 /** Draws draw items with the standard program for their feature set. */
-export class StandardShader extends Shader {
+export class StandardShader extends Shader implements RecordingShader {
+  /** Where plain draws go while a pass records its draw list. */
+  private recorder: DrawRecorder | undefined;
   private readonly packed = new WeakMap<readonly ViewLight[], LightSplit>();
   /**
    * Programs by {@link featureCode}, for draws without merged shadows or a surface
@@ -217,6 +222,11 @@ export class StandardShader extends Shader {
   /** @inheritdoc */
   get label(): string {
     return 'StandardShader';
+  }
+
+  /** Hands every draw to `recorder` (a pass recording its draw list) until called with undefined. */
+  recordInto(recorder: DrawRecorder | undefined): void {
+    this.recorder = recorder;
   }
 
   /** Draws `item` as seen in `view`. */
@@ -403,7 +413,27 @@ export class StandardShader extends Shader {
     });
     const { device } = this.resources;
     const faces = material.doubleSided || options.csg ? (options.faces ?? 'both') : 'front';
-    device.state.push(cullChanges[faceIndex[faces]]![mirrored ? 1 : 0]!);
+    const cull = cullChanges[faceIndex[faces]]![mirrored ? 1 : 0]!;
+    // A draw list replays what this draw sent only where that is all of it: no per-draw textures but the diffuse map, no extra uniforms.
+    const recorder = this.recorder;
+    const plain =
+      recorder !== undefined &&
+      item.float32 !== undefined &&
+      uniforms === noUniforms &&
+      !normalMap &&
+      !instances &&
+      !surface &&
+      !deform &&
+      !options.csg &&
+      !options.peel &&
+      !options.shadow &&
+      !options.reflection &&
+      !single &&
+      shadowed.length === 0 &&
+      // An image still loading: the list would keep drawing without it.
+      !(item.texture && geometry.uvs && texture === null);
+    if (recorder && !plain) recorder.refuse();
+    device.state.push(cull);
     try {
       // The streams the program reads (USE_NORMALS, USE_UV, USE_NORMAL_MAP), and no others.
       const streams =
@@ -413,12 +443,56 @@ export class StandardShader extends Shader {
         (geometry.colors ? VertexStreams.colors : 0) |
         skin;
       if (instances) meshes.drawInstanced(geometry, instances.matrices, instances.count, streams);
-      else meshes.draw(geometry, streams);
+      else if (recorder && plain) {
+        const mesh = meshes.recordDraw(geometry, streams);
+        recorder.add(this.plainDraw(program, slots, item, view, colors, lights.values, texture, cull, mesh));
+      } else meshes.draw(geometry, streams);
     } finally {
       // The next draw most often pushes the same culling.
       device.state.popKeepingCull();
     }
     this.resources.countDraw(geometry.triangleCount * (instances?.count ?? 1));
+  }
+
+  /** What a plain draw sent, for a draw list (see `draw`). */
+  private plainDraw(
+    program: GpuProgram,
+    slots: StandardSlots,
+    item: DrawItem,
+    view: PassView,
+    colors: LinearColors,
+    lights: Record<string, UniformValue>,
+    texture: GpuTexture | null,
+    cull: RenderStateChange,
+    mesh: RecordedMeshDraw,
+  ): PlainDraw {
+    const arrays: [UniformSlot | undefined, ArrayLike<number>][] = [
+      [slots.modelView, item.float32!.modelView],
+      [slots.normalMatrix, item.float32!.normalMatrix],
+      [slots.projection, view.projection],
+      [slots.fragmentDepth, view.fragmentDepthCoefficients],
+      [slots.diffuse, colors.diffuse],
+      [slots.specular, colors.specular],
+      [slots.emissive, colors.emissive],
+    ];
+    const numbers: [UniformSlot | undefined, number][] = [
+      [slots.shininess, item.material.shininess],
+      [slots.alpha, item.material.alpha],
+    ];
+    const used = <T>(pairs: [UniformSlot | undefined, T][]) =>
+      pairs.filter((p): p is [UniformSlot, T] => p[0] !== undefined);
+    return {
+      program,
+      lights,
+      arraySlots: used(arrays).map(([slot]) => slot),
+      arrays: used(arrays).map(([, value]) => value),
+      numberSlots: used(numbers).map(([slot]) => slot),
+      numbers: used(numbers).map(([, value]) => value),
+      texture: texture ? { uniform: 'uDiffuseMap', source: item.texture!, gpu: texture } : null,
+      cull,
+      mesh,
+      triangles: item.shape.geometry.triangleCount,
+    };
   }
 
   /** The normal index each packed and each merged light sees, in the order of their uniforms. */
