@@ -126,12 +126,16 @@ export type InstanceDrawer = (instance: RecordedShape) => void;
 /** The recorded draw lists of one renderer's passes, by pass name. */
 export class DrawLists {
   private readonly passes = new Map<string, PassEntry>();
+  private listed = 0;
+
   /** Passes that ran from a list since {@link beginEvaluation}. */
-  ran = 0;
+  get ran(): number {
+    return this.listed;
+  }
 
   /** Starts an evaluation of the scene: counts its passes run from lists. */
   beginEvaluation(): void {
-    this.ran = 0;
+    this.listed = 0;
   }
 
   /**
@@ -157,11 +161,11 @@ export class DrawLists {
     if (recordable && stood && entry.instances === instances) {
       let list = entry.list;
       // A texture replaced (an image loaded): recorded again.
-      if (list && !list.stands(recordable.resources)) entry.list = list = undefined;
+      if (list && !list.stands()) entry.list = list = undefined;
       if (list) {
         const drawn = list.run(instances, cull, draw);
         if (drawn >= 0) {
-          this.ran++;
+          this.listed++;
           return drawn;
         }
         // A mesh was re-uploaded or evicted under the list: the rest was drawn without it.
@@ -269,7 +273,7 @@ class DrawListBuilder implements DrawRecorder {
 
   add(draw: PlainDraw): void {
     this.count++;
-    if (this.index >= 0) this.draws.push({ ...draw, index: this.index });
+    this.draws.push({ ...draw, index: this.index });
   }
 
   refuse(): void {
@@ -331,8 +335,8 @@ class DrawList {
   }
 
   /** Whether its programs live and its textures are the ones the cache holds: once per frame, not per draw. */
-  stands(resources: RenderResources): boolean {
-    if (resources !== this.resources) return false;
+  stands(): boolean {
+    const { resources } = this;
     for (const program of this.programs) if (!program.alive) return false;
     for (const [source, gpu] of this.textures) if (resources.textures.get(source) !== gpu) return false;
     return true;
