@@ -48,10 +48,9 @@ import {
   emptyStats,
 } from './renderer-options.js';
 import { SceneEvaluator } from './scene-evaluation.js';
-import { SHADOW_TEXTURE_UNITS } from './shape-drawing.js';
+import { DrawLists, SHADOW_TEXTURE_UNITS } from './shape-drawing.js';
 import { type FrameDeclarations, inspectScene, scopeChecks } from './scene-inspection.js';
 import { type FrameReport, TraversalRecorder } from './technique-processor.js';
-import { DrawLists } from './draw-list.js';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 
 /** `gpuMemoryBudget`'s default: 512 MiB. */

@@ -14,7 +14,7 @@ import {
 } from '../../shaders/standard-program.js';
 import type { GpuProgram, UniformSlot, UniformValue } from '../../gl/program.js';
 import type { DrawItem } from '../core/draw-item.js';
-import type { DrawRecorder, PlainDraw, RecordingShader } from '../core/draw-list.js';
+import type { DrawRecorder, PlainDraw, RecordingShader } from '../core/shape-drawing.js';
 import type { ShadowMapLookup } from '../shadows/lookup.js';
 import { inverseSquare, packLights, type LightUniforms, type ViewLight } from './light-uniforms.js';
 import { type PassView, viewToWorldRotation } from '../core/pass-view.js';
