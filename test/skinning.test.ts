@@ -561,6 +561,31 @@ test('bad skins, skeletons and weights are refused naming the mesh, shape or ske
     /Skeleton "loop".parents: joint 0 is its own ancestor/,
   );
   assert.throws(() => new Shape(box(), { skeleton: two }), /has no skin/);
+  const projective = [1, 0, 0, 0.5, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1];
+  assert.throws(
+    () => new Skeleton({ name: 'tilt', joints: [new Transform()], inverseBindMatrices: projective }),
+    /Skeleton "tilt".inverseBindMatrices\[0\]: is not affine: row 3 is 0.5 0 0 1, expected 0 0 0 1/,
+  );
+});
+
+test('a joint given a projective matrix is refused when drawn, naming the skeleton and the joint', () => {
+  const joint = new Transform();
+  joint.matrix = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0.25, 0, 0, 0, 1];
+  const skeleton = new Skeleton({ name: 'tilt', joints: [joint] });
+  const mesh = new Mesh({
+    positions: [0, 0, 0, 1, 0, 0, 0, 1, 0],
+    skin: { joints: new Array(12).fill(0), weights: [1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0] },
+  });
+  const renderer = new Renderer(device);
+  try {
+    const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 10, position: [0, 0, 3], target: [0, 0, 0] });
+    assert.throws(
+      () => renderer.render(new Scene([new Shape(mesh, { skeleton })]), camera),
+      /Skeleton "tilt": joint 0's skinning matrix is not affine \(row 3 is 0 0 0.25 1, expected 0 0 0 1\)/,
+    );
+  } finally {
+    renderer.dispose();
+  }
 });
 
 test('programs of shapes that do not deform hold no deformation code; those of deforming ones are keyed by it', () => {

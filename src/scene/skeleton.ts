@@ -32,6 +32,19 @@ export interface SkeletonOptions {
 
 let nextSkeletonId = 1;
 
+/** How far row 3 of a joint matrix may be from 0 0 0 1 (float32 inverse bind matrices round) and still count as affine. */
+const AFFINE_TOLERANCE = 1e-5;
+
+/** Whether `(a, b, c, d)`, row 3 of a column-major 4×4 matrix, is 0 0 0 1 within `AFFINE_TOLERANCE`. */
+export function isAffineRow(a: number, b: number, c: number, d: number): boolean {
+  return (
+    Math.abs(a) <= AFFINE_TOLERANCE &&
+    Math.abs(b) <= AFFINE_TOLERANCE &&
+    Math.abs(c) <= AFFINE_TOLERANCE &&
+    Math.abs(d - 1) <= AFFINE_TOLERANCE
+  );
+}
+
 /** The joints of a skinned shape, their hierarchy and inverse bind matrices. Not a node: shapes reference it. */
 export class Skeleton implements ChangeListener {
   /** Identity used in messages of unnamed skeletons. */
@@ -89,6 +102,16 @@ export class Skeleton implements ChangeListener {
         if (!Number.isFinite(ibm[i]))
           throw new InvalidValueError(this.label(), 'inverseBindMatrices', `value ${i} is ${ibm[i]}`);
         this.#inverseBind[i] = ibm[i]!;
+      }
+      // The GPU reads three rows of a joint matrix: row 3 must be 0 0 0 1 (glTF's are affine too).
+      for (let j = 0; j < n; j++) {
+        const row = [3, 7, 11, 15].map((k) => this.#inverseBind[16 * j + k]!);
+        if (!isAffineRow(row[0]!, row[1]!, row[2]!, row[3]!))
+          throw new InvalidValueError(
+            this.label(),
+            `inverseBindMatrices[${j}]`,
+            `is not affine: row 3 is ${row.join(' ')}, expected 0 0 0 1`,
+          );
       }
     }
     for (const joint of this.#joints) joint[dependents].add(this);

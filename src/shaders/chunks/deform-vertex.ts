@@ -7,10 +7,11 @@
  * targets, and attribute locations (16, of which 11 are taken) would allow two or
  * three. Texel `(target · kinds + kind) · vertexCount + gl_VertexID`, rows of the
  * texture's width; weights are a uniform array, four to a vec4.
- * Joint matrices come from a float texture as well (four texels per joint, every
- * skeleton's joints in one texture from `uJointBase` on, 256 joints to a row):
- * WebGL2 contexts may offer as few as 256 vertex uniform vectors, too few for a
- * character's joints beside the programs' own uniforms.
+ * Joint matrices come from a float texture as well (every skeleton's joints in one
+ * texture from `uJointBase` on, 256 joints to a row): WebGL2 contexts may offer as few
+ * as 256 vertex uniform vectors, too few for a character's joints beside the programs'
+ * own uniforms. A joint matrix is affine, so the texture holds its top three rows, three
+ * texels: a vertex of 4 influences fetches 12 texels instead of 16.
  * A program without deformation compiles none of this: it gets `noDeformChunk`,
  * whose macros leave the vertex as stored.
  */
@@ -83,24 +84,25 @@ layout(location = 13) in vec4 aJoints1;
 layout(location = 14) in vec4 aWeights1;
 #endif
 uniform highp sampler2D uJointMatrices;
-// The skeleton's first joint in the texture all skeletons share, 256 joints (1024 texels) to a row.
+// The skeleton's first joint in the texture all skeletons share, 256 joints (768 texels) to a row.
 uniform int uJointBase;
-mat4 jointMatrix(float joint) {
+// A joint's rows 0-2 as the columns of a mat3x4: vec4(p, 1) * m is the affine transform of p.
+mat3x4 jointRows(float joint) {
   int i = uJointBase + int(joint + 0.5);
-  ivec2 at = ivec2((i & 255) << 2, i >> 8);
-  return mat4(texelFetch(uJointMatrices, at, 0), texelFetch(uJointMatrices, at + ivec2(1, 0), 0),
-              texelFetch(uJointMatrices, at + ivec2(2, 0), 0), texelFetch(uJointMatrices, at + ivec2(3, 0), 0));
+  ivec2 at = ivec2((i & 255) * 3, i >> 8);
+  return mat3x4(texelFetch(uJointMatrices, at, 0), texelFetch(uJointMatrices, at + ivec2(1, 0), 0),
+                texelFetch(uJointMatrices, at + ivec2(2, 0), 0));
 }
-mat4 deformSkin;
+mat3x4 deformSkin;
 #endif
 
 void beginDeform() {
 #ifdef SKIN_INFLUENCES
-  deformSkin = aWeights0.x * jointMatrix(aJoints0.x) + aWeights0.y * jointMatrix(aJoints0.y) +
-               aWeights0.z * jointMatrix(aJoints0.z) + aWeights0.w * jointMatrix(aJoints0.w);
+  deformSkin = aWeights0.x * jointRows(aJoints0.x) + aWeights0.y * jointRows(aJoints0.y) +
+               aWeights0.z * jointRows(aJoints0.z) + aWeights0.w * jointRows(aJoints0.w);
 #if SKIN_INFLUENCES == 8
-  deformSkin += aWeights1.x * jointMatrix(aJoints1.x) + aWeights1.y * jointMatrix(aJoints1.y) +
-                aWeights1.z * jointMatrix(aJoints1.z) + aWeights1.w * jointMatrix(aJoints1.w);
+  deformSkin += aWeights1.x * jointRows(aJoints1.x) + aWeights1.y * jointRows(aJoints1.y) +
+                aWeights1.z * jointRows(aJoints1.z) + aWeights1.w * jointRows(aJoints1.w);
 #endif
 #endif
 }
@@ -110,7 +112,7 @@ vec3 deformPosition(vec3 p) {
   p = morphed(p, 0);
 #endif
 #ifdef SKIN_INFLUENCES
-  p = (deformSkin * vec4(p, 1.0)).xyz;
+  p = vec4(p, 1.0) * deformSkin;
 #endif
   return p;
 }
@@ -120,7 +122,7 @@ vec3 deformNormal(vec3 n) {
   n = morphed(n, 1);
 #endif
 #ifdef SKIN_INFLUENCES
-  n = mat3(deformSkin) * n;
+  n = n * mat3(deformSkin);
 #endif
   return n;
 }
@@ -130,7 +132,7 @@ vec3 deformTangent(vec3 t) {
   t = morphed(t, MORPH_TANGENT_KIND);
 #endif
 #ifdef SKIN_INFLUENCES
-  t = mat3(deformSkin) * t;
+  t = t * mat3(deformSkin);
 #endif
   return t;
 }

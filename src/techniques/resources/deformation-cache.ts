@@ -10,7 +10,7 @@ import { GpuTexture } from '../../gl/texture.js';
 import { GeometryError } from '../../scene/errors.js';
 import type { Mesh } from '../../scene/mesh.js';
 import type { Shape } from '../../scene/shape.js';
-import type { Skeleton } from '../../scene/skeleton.js';
+import { isAffineRow, type Skeleton } from '../../scene/skeleton.js';
 import { type DeformFeatures, morphTangentKind } from '../../shaders/chunks/deform-vertex.js';
 import { VertexStreams } from './mesh-buffers.js';
 
@@ -74,8 +74,9 @@ interface JointSlot {
 }
 
 /**
- * The joint-matrix texture of all skeletons: each joint four RGBA32F texels, 256 joints
- * to a row (1024 texels; WebGL2 guarantees 2048), skeletons one after another, so a
+ * The joint-matrix texture of all skeletons: each joint the top three rows of its affine
+ * matrix in three RGBA32F texels, 256 joints to a row (768 texels; WebGL2 guarantees
+ * 2048), skeletons one after another, so a
  * frame uploads the joints of every skeleton that moved with one `texSubImage2D` and
  * binds one texture for every skinned draw (one upload and texture per skeleton cost
  * a texture upload, two binds and a state query per skeleton and frame).
@@ -83,7 +84,7 @@ interface JointSlot {
 class JointTexture {
   private texture: GpuTexture | undefined;
   private readonly slots = new Map<Skeleton, JointSlot>();
-  /** The texels as uploaded (or about to be), 16 float32 per joint. */
+  /** The texels as uploaded (or about to be), 12 float32 per joint. */
   private texels = new Float32Array(0);
   /** Joints placed so far (the next slot's base). */
   private placed = 0;
@@ -132,13 +133,13 @@ class JointTexture {
   private grow(rows: number): void {
     this.texture?.dispose();
     this.texture = new GpuTexture(this.device, {
-      width: 4 * JOINTS_PER_ROW,
+      width: TEXELS_PER_JOINT * JOINTS_PER_ROW,
       height: rows,
       format: 'rgba32f',
       filter: 'nearest',
       label: 'joint matrices',
     });
-    const texels = new Float32Array(16 * JOINTS_PER_ROW * rows);
+    const texels = new Float32Array(4 * TEXELS_PER_JOINT * JOINTS_PER_ROW * rows);
     texels.set(this.texels.subarray(0, Math.min(this.texels.length, texels.length)));
     this.texels = texels;
     for (const slot of this.slots.values()) slot.version = -1;
@@ -150,14 +151,14 @@ class JointTexture {
     let first = Number.POSITIVE_INFINITY,
       last = -1;
     for (const [skeleton, slot] of stale) {
-      this.texels.set(skeleton.jointMatrices(), 16 * slot.base);
+      writeJointRows(skeleton, this.texels, 4 * TEXELS_PER_JOINT * slot.base);
       slot.version = skeleton.version;
       first = Math.min(first, Math.floor(slot.base / JOINTS_PER_ROW));
       last = Math.max(last, Math.floor((slot.base + skeleton.joints.length - 1) / JOINTS_PER_ROW));
     }
     const { gl } = this.device;
     const texture = this.texture!;
-    const width = 4 * JOINTS_PER_ROW;
+    const width = TEXELS_PER_JOINT * JOINTS_PER_ROW;
     keepingBinding(gl, () => {
       gl.bindTexture(gl.TEXTURE_2D, texture.handle);
       gl.texSubImage2D(
@@ -211,8 +212,32 @@ class JointTexture {
   }
 }
 
-/** Joints per row of the shared joint texture (4 texels each); the vertex stage's `JOINTS_PER_ROW`. */
+/** Joints per row of the shared joint texture; the vertex stage's `i & 255` and `i >> 8`. */
 const JOINTS_PER_ROW = 256;
+
+/** Texels per joint: rows 0–2 of its matrix (row 3 of an affine matrix is 0 0 0 1); the vertex stage's `* 3`. */
+const TEXELS_PER_JOINT = 3;
+
+/**
+ * Writes `skeleton`'s joint matrices into `texels` from `at` on, rows 0–2 of each
+ * (column-major in, rows out). A joint matrix whose row 3 is not 0 0 0 1 (a joint
+ * given a projective matrix) would be skinned wrongly: refused by name.
+ */
+function writeJointRows(skeleton: Skeleton, texels: Float32Array, at: number): void {
+  const m = skeleton.jointMatrices();
+  for (let j = 0, o = at; j < m.length; j += 16, o += 12) {
+    if (!isAffineRow(m[j + 3]!, m[j + 7]!, m[j + 11]!, m[j + 15]!))
+      throw new GeometryError(
+        `${skeleton.label()}: joint ${j / 16}'s skinning matrix is not affine (row 3 is ${[m[j + 3], m[j + 7], m[j + 11], m[j + 15]].join(' ')}, expected 0 0 0 1): a joint's transform must be affine`,
+      );
+    for (let r = 0; r < 3; r++) {
+      texels[o + 4 * r] = m[j + r]!;
+      texels[o + 4 * r + 1] = m[j + 4 + r]!;
+      texels[o + 4 * r + 2] = m[j + 8 + r]!;
+      texels[o + 4 * r + 3] = m[j + 12 + r]!;
+    }
+  }
+}
 
 /** Joint-matrix and morph-delta textures of one renderer. */
 export class DeformationCache {
