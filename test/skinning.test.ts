@@ -103,6 +103,31 @@ describe('skinning', () => {
     });
   }
 
+  test('an 8-influence skin whose second four weights are all 0 is drawn with 4 and renders as the 4-influence mesh', () => {
+    const four = skinnedBar(4);
+    const spread = (values: ArrayLike<number>) =>
+      Array.from({ length: 2 * values.length }, (_, i) => (i % 8 < 4 ? values[(i >> 3) * 4 + (i % 8)]! : 0));
+    const eight = new Mesh({
+      positions: four.positions,
+      normals: four.normals,
+      indices: four.indices,
+      skin: { joints: spread(four.skin!.joints), weights: spread(four.skin!.weights) },
+    });
+    assert.equal(eight.skin!.influences, 8);
+    const { skeleton, joints } = barSkeleton();
+    bendBar(joints, 0.22);
+    assert.equal(deformFeaturesOf(new Shape(eight, { skeleton }))!.skinInfluences, 4);
+    assert.equal(deformFeaturesOf(new Shape(skinnedBar(8), { skeleton }))!.skinInfluences, 8);
+    const c = compareIds(idBufferOf(new Shape(eight, { skeleton })), idBufferOf(new Shape(four, { skeleton })));
+    console.log(
+      `8 influences of which 4 weigh: ${c.idMismatch} of ${c.covered} pixels differ from the 4-influence mesh, depth ${c.depthError}`,
+    );
+    assert.ok(c.covered > 3000, `the shape covers only ${c.covered} pixels`);
+    assert.equal(c.idMismatch, 0);
+    assert.equal(c.depthError, 0);
+    expectSameIds('8 influences, 4 weighing', new Shape(eight, { skeleton }), posedMesh(eight, skeleton, undefined));
+  });
+
   test('morph targets at weights 0, 0.5 and 1 render the ids and depths of the CPU-blended mesh', () => {
     const mesh = skinnedBar(4, true);
     for (const w of [0, 0.5, 1]) {

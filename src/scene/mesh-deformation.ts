@@ -43,6 +43,12 @@ export interface MeshSkin {
   readonly weights: Float32Array;
   /** One more than the largest joint index a vertex with a non-zero weight uses. */
   readonly jointCount: number;
+  /**
+   * Influences the vertex stage reads per vertex: 4 when `influences` is 8 but no
+   * vertex gives its second four a weight (a glTF JOINTS_1/WEIGHTS_1 of zeros), else
+   * `influences`. The data keeps all of them.
+   */
+  readonly drawnInfluences: 4 | 8;
 }
 
 /** The largest number of morph targets a mesh may have (weights travel as uniforms). */
@@ -124,6 +130,7 @@ export function skinOf(label: string, data: SkinData | undefined, count: number)
   const joints = Uint16Array.from(data.joints as ArrayLike<number>);
   const weights = Float32Array.from(data.weights as ArrayLike<number>);
   let jointCount = 0;
+  let secondSetWeighted = false;
   for (let v = 0; v < count; v++) {
     let sum = 0;
     for (let k = 0; k < influences; k++) {
@@ -136,6 +143,7 @@ export function skinOf(label: string, data: SkinData | undefined, count: number)
         throw new GeometryError(`${label}: skin weight ${k} of vertex ${v} is ${w}; expected a finite number ≥ 0`);
       sum += w;
       if (w > 0 && j + 1 > jointCount) jointCount = j + 1;
+      if (w > 0 && k >= 4) secondSetWeighted = true;
     }
     if (!(sum > 0)) throw new GeometryError(`${label}: vertex ${v} has skin weights summing to 0; give it a joint`);
     // Weights that sum to 1 within float32 rounding are already scaled (as a saved scene file holds them):
@@ -143,5 +151,5 @@ export function skinOf(label: string, data: SkinData | undefined, count: number)
     if (Math.abs(sum - 1) <= influences * 2 ** -24) continue;
     for (let k = 0; k < influences; k++) weights[v * influences + k]! /= sum;
   }
-  return { influences, joints, weights, jointCount };
+  return { influences, joints, weights, jointCount, drawnInfluences: secondSetWeighted ? 8 : 4 };
 }

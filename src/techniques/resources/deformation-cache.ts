@@ -56,7 +56,7 @@ export function deformFeaturesOf(shape: Shape): DeformFeatures | undefined {
       morphTangents: targets.some((t) => t.tangents !== undefined),
     };
     cached = {
-      skinned: mesh.skin ? { ...morph, skinInfluences: mesh.skin.influences } : undefined,
+      skinned: mesh.skin ? { ...morph, skinInfluences: mesh.skin.drawnInfluences } : undefined,
       unskinned: targets.length > 0 ? { ...morph, skinInfluences: 0 } : undefined,
     };
     featuresOfMesh.set(mesh, cached);

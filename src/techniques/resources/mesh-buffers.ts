@@ -20,8 +20,8 @@ export interface MeshBuffers {
   /** Floats per vertex of `uvs`: 2, or 4 where the mesh's second set rides along (`uvStream`). */
   readonly uvComponents: 2 | 4;
   readonly tangents: GpuBuffer | undefined;
-  /** Joint indices (uint16) and weights of a skinned mesh, 4 or 8 per vertex each. */
-  readonly skin: { joints: GpuBuffer; weights: GpuBuffer; influences: 4 | 8 } | undefined;
+  /** Joint indices (uint16) and weights of a skinned mesh, 4 or 8 per vertex each, of which `drawn` are read. */
+  readonly skin: { joints: GpuBuffer; weights: GpuBuffer; influences: 4 | 8; drawn: 4 | 8 } | undefined;
   readonly colors: GpuBuffer | undefined;
   readonly indices: GpuBuffer | undefined;
   /** Vertex arrays by stream bits (of those the mesh has), made on first use. */
@@ -77,6 +77,7 @@ export function uploadMesh(device: GLDevice, mesh: Mesh, streams: MeshStreams, l
       joints: new GpuBuffer(device, 'vertex', mesh.skin.joints, `${label} joints`),
       weights: new GpuBuffer(device, 'vertex', mesh.skin.weights, `${label} weights`),
       influences: mesh.skin.influences,
+      drawn: mesh.skin.drawnInfluences,
     },
     colors: buffer(streams.colors, 'colors'),
     indices,
@@ -120,9 +121,12 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
   return vao;
 }
 
-/** Joints (uint16, read as floats) and weights at the skin locations; 8 influences take two of each. */
+/**
+ * Joints (uint16, read as floats) and weights at the skin locations; 8 influences take
+ * two of each, 8 of which only 4 weigh (`drawn`) the first set alone.
+ */
 function skinStreams(gl: WebGL2RenderingContext, skin: NonNullable<MeshBuffers['skin']>): void {
-  const sets = skin.influences / 4;
+  const sets = skin.drawn / 4;
   for (let set = 0; set < sets; set++) {
     const [joints, weights] =
       set === 0 ? [SkinLocation.joints0, SkinLocation.weights0] : [SkinLocation.joints1, SkinLocation.weights1];
