@@ -26,14 +26,20 @@ interface Entry<T> {
 
 /**
  * Runs `upload` and rebinds the 2D texture it found on the active unit: a draw may
- * have bound its own textures to units already, and uploads bind theirs.
+ * have bound its own textures to units already, and uploads bind theirs. `replaced`
+ * names what stands in for a texture the upload deleted (a grown joint texture), which
+ * cannot be bound again.
  */
-function keepingBinding<T>(gl: WebGL2RenderingContext, upload: () => T): T {
+function keepingBinding<T>(
+  gl: WebGL2RenderingContext,
+  upload: () => T,
+  replaced?: (bound: WebGLTexture | null) => WebGLTexture | null,
+): T {
   const bound = gl.getParameter(gl.TEXTURE_BINDING_2D) as WebGLTexture | null;
   try {
     return upload();
   } finally {
-    gl.bindTexture(gl.TEXTURE_2D, bound);
+    gl.bindTexture(gl.TEXTURE_2D, replaced ? replaced(bound) : bound);
   }
 }
 
@@ -101,7 +107,7 @@ class JointTexture {
     if (this.texture && !this.texture.alive) this.reset();
     let slot = this.slots.get(skeleton);
     // Making the texture binds it on the active unit, where a draw may have bound its own.
-    if (!slot) slot = keepingBinding(this.device.gl, () => this.place(skeleton));
+    if (!slot) slot = keepingBinding(this.device.gl, () => this.place(skeleton), this.grownFrom());
     slot.lastUsed = this.clock.frame;
     if (slot.version !== skeleton.version) {
       // The frame's first stale skeleton uploads all that moved since their last upload, at once.
@@ -111,6 +117,13 @@ class JointTexture {
       } else this.upload([[skeleton, slot]]);
     }
     return { texture: this.texture!, base: slot.base };
+  }
+
+  /** For `keepingBinding` around placing: the present texture, if placing grows it, is bound as the grown one. */
+  private grownFrom(): (bound: WebGLTexture | null) => WebGLTexture | null {
+    const before = this.texture?.handle;
+    return (bound) =>
+      bound !== null && bound === before && this.texture?.handle !== before ? this.texture!.handle : bound;
   }
 
   private place(skeleton: Skeleton): JointSlot {
@@ -198,9 +211,13 @@ class JointTexture {
     this.reset();
     if (kept.length === 0) this.dispose();
     else
-      keepingBinding(this.device.gl, () => {
-        for (const skeleton of kept) this.place(skeleton);
-      });
+      keepingBinding(
+        this.device.gl,
+        () => {
+          for (const skeleton of kept) this.place(skeleton);
+        },
+        this.grownFrom(),
+      );
   }
 
   dispose(): void {
