@@ -143,7 +143,14 @@ export {
   type SpotLightOptions,
 } from './scene/light.js';
 export { Material, type MaterialOptions } from './scene/material.js';
-export { type Bounds, type GeneratorRecipe, Mesh, type MeshData, type MeshTopology } from './scene/mesh.js';
+export {
+  type Bounds,
+  type GeneratorRecipe,
+  Mesh,
+  type MeshData,
+  type MeshPrimitive,
+  type MeshTopology,
+} from './scene/mesh.js';
 export type { MeshSkin, MorphTarget, MorphTargetData, SkinData } from './scene/mesh-deformation.js';
 export { Skeleton, type SkeletonOptions } from './scene/skeleton.js';
 export {

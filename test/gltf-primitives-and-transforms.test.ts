@@ -122,22 +122,35 @@ describe('glTF triangle strips and fans become the specification’s triangles',
     assert.equal(f.area, 4);
   });
 
-  test('POINTS, LINES and LINE_STRIP are refused naming the primitive and the mode', async () => {
-    for (const [mode, name] of [
-      [0, 'POINTS'],
-      [1, 'LINES'],
-      [3, 'LINE_STRIP'],
+  test('POINTS, LINES, LINE_STRIP and LINE_LOOP become meshes of points and of the same segments', async () => {
+    const square = [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0];
+    for (const [mode, primitive, elements] of [
+      [0, 'points', [0, 1, 2, 3]],
+      [1, 'lines', [0, 1, 2, 3]],
+      [3, 'lines', [0, 1, 1, 2, 2, 3]],
+      [2, 'lines', [0, 1, 1, 2, 2, 3, 3, 0]],
     ] as const) {
-      const { json, resources } = await primitiveFile(mode, [0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0]);
-      await assert.rejects(
-        loadGLTF(json as unknown as Record<string, unknown>, { resources }),
-        (e: unknown) =>
-          e instanceof GLTFImportError &&
-          e.message.startsWith(
-            `meshes[0] "m" primitives[0]: has mode ${mode} (${name}); effectgraph draws triangles only`,
-          ),
-      );
+      const { json, resources } = await primitiveFile(mode, square);
+      const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources });
+      assert.deepEqual(model.warnings, []);
+      const mesh = model.meshes[0]!;
+      assert.equal(mesh.primitive, primitive);
+      assert.equal(mesh.triangleCount, 0);
+      assert.deepEqual(mesh.indices ? [...mesh.indices] : [0, 1, 2, 3], elements, `mode ${mode}`);
+      // Drawn unlit: the shape has its material, no surface shading.
+      assert.ok(model.shapes[0]!.attributes.every((a) => a.attributeType !== 'surface-shader'));
     }
+  });
+
+  test('a mode glTF does not define is refused naming the primitive and the mode', async () => {
+    const { json, resources } = await primitiveFile(4, [0, 0, 0, 1, 0, 0, 1, 1, 0]);
+    (json.meshes![0]!.primitives[0] as { mode: number }).mode = 9;
+    await assert.rejects(
+      loadGLTF(json as unknown as Record<string, unknown>, { resources }),
+      (e: unknown) =>
+        e instanceof GLTFImportError &&
+        /primitives\[0\]\.mode: is 9; expected one of 0, 1, 2, 3, 4, 5, 6/.test(e.message),
+    );
   });
 });
 

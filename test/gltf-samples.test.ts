@@ -11,6 +11,7 @@ import { existsSync, mkdirSync, readFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { after, describe, test } from 'node:test';
 import { getBounds, Logger, NodeIO, WebIO } from '@gltf-transform/core';
+import { mat4, vec4 } from 'gl-matrix';
 import { EXTMeshoptCompression, KHRDracoMeshCompression } from '@gltf-transform/extensions';
 import { createDecoderModule } from 'draco3d';
 import { MeshoptEncoder } from 'meshoptimizer/encoder';
@@ -268,7 +269,7 @@ describe('compressed geometry: Draco and meshopt', () => {
   });
 });
 
-describe('Mesh_PrimitiveMode: triangles drawn, points and lines refused by name', () => {
+describe('Mesh_PrimitiveMode: every mode drawn', () => {
   const modes = ['POINTS', 'LINES', 'LINE_LOOP', 'LINE_STRIP', 'TRIANGLE_STRIP', 'TRIANGLE_FAN', 'TRIANGLES'];
   // The Asset Generator's order: the seven modes without indices (00–06), then with (07–13), then 14, 15.
   const modeOf = (n: number) => (n < 14 ? modes[n % 7]! : 'TRIANGLES');
@@ -302,17 +303,74 @@ describe('Mesh_PrimitiveMode: triangles drawn, points and lines refused by name'
         if (n === 6) docPicture('primitive-mode-triangles', image);
       });
     } else {
-      test(`${name} (${mode}) is refused naming the primitive, its mode and why`, async () => {
-        await assert.rejects(load(path), (error: unknown) => {
-          assert.ok(error instanceof GLTFImportError);
-          assert.match(
-            error.message,
-            new RegExp(
-              `^meshes\\[0\\] primitives\\[0\\]: has mode \\d \\(${mode}\\); effectgraph draws triangles only .*its shapes are surfaces`,
-            ),
-          );
-          return true;
+      test(`${name} (${mode}) draws ${mode === 'POINTS' ? 'points inside' : 'the outline of'} the generator's square, unlit`, async () => {
+        const model = await load(path);
+        checkWarnings(model);
+        const { camera } = await plainSquare();
+        const image = render(model, camera);
+        renderer.render(new Scene(lights()), camera);
+        const background = device.readPixels();
+        // The square's corners (±0.5, ±0.5, 0), or for lines the outline the LINES file (01) stores, one
+        // corner lowered to y = 0.3, in window coordinates, counter-clockwise.
+        const clipFromWorld = mat4.multiply(
+          mat4.create(),
+          camera.projectionMatrix(width / height),
+          camera.viewMatrix(),
+        );
+        const corners = [
+          [-0.5, -0.5],
+          [0.5, -0.5],
+          [0.5, mode === 'POINTS' ? 0.5 : 0.3],
+          [-0.5, 0.5],
+        ].map(([x, y]) => {
+          const c = vec4.transformMat4(vec4.create(), vec4.fromValues(x!, y!, 0, 1), clipFromWorld);
+          return [((c[0]! / c[3]! + 1) / 2) * width, ((c[1]! / c[3]! + 1) / 2) * height] as const;
         });
+        const edges = corners.map((a, i) => [a, corners[(i + 1) % 4]!] as const);
+        const distance = (x: number, y: number, [a, b]: (typeof edges)[number]) => {
+          const dx = b[0] - a[0],
+            dy = b[1] - a[1];
+          const t = Math.max(0, Math.min(1, ((x - a[0]) * dx + (y - a[1]) * dy) / (dx * dx + dy * dy)));
+          return Math.hypot(x - a[0] - t * dx, y - a[1] - t * dy);
+        };
+        // Inside the (convex) quadrilateral: on the left of every counter-clockwise edge, or within 1 px of one.
+        const inside = (x: number, y: number) =>
+          edges.every(([a, b]) => (b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0]) >= 0) ||
+          edges.some((e) => distance(x, y, e) <= 1);
+        const lit = (x: number, y: number) => {
+          const i = 4 * (y * width + x);
+          return Math.abs(image.data[i]! - background[i]!) + Math.abs(image.data[i + 1]! - background[i + 1]!) > 6;
+        };
+        let drawn = 0;
+        let stray = 0;
+        for (let y = 0; y < height; y++)
+          for (let x = 0; x < width; x++) {
+            if (!lit(x, y)) continue;
+            drawn++;
+            const [cx, cy] = [x + 0.5, y + 0.5];
+            if (mode === 'POINTS' ? !inside(cx, cy) : !edges.some((e) => distance(cx, cy, e) <= 1)) stray++;
+          }
+        // Every point of the outline, 1 px from the corners, has a lit pixel among the 3 × 3 around it.
+        let missing = 0;
+        if (mode !== 'POINTS')
+          for (const [a, b] of edges) {
+            const length = Math.hypot(b[0] - a[0], b[1] - a[1]);
+            for (let d = 1; d <= length - 1; d += 0.5) {
+              const qx = Math.floor(a[0] + ((b[0] - a[0]) * d) / length);
+              const qy = Math.floor(a[1] + ((b[1] - a[1]) * d) / length);
+              let found = false;
+              for (let oy = -1; oy <= 1; oy++) for (let ox = -1; ox <= 1; ox++) found ||= lit(qx + ox, qy + oy);
+              if (!found) missing++;
+            }
+          }
+        console.log(
+          `${name} (${mode}): ${drawn} px drawn, ${stray} outside the 1-px band of the square${mode === 'POINTS' ? '' : "'s outline"}, ${missing} outline samples uncovered`,
+        );
+        assert.ok(drawn > (mode === 'POINTS' ? 200 : 300), `${drawn} px drawn`);
+        assert.equal(stray, 0);
+        assert.equal(missing, 0);
+        if (n === 1) docPicture('primitive-mode-lines', image);
+        if (n === 0) docPicture('primitive-mode-points', image);
       });
     }
   }

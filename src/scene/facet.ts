@@ -19,6 +19,8 @@ export class Facet extends Mesh {
   /** Throws `GeometryError` if the vertices are not coplanar or a triangle faces the other way. */
   constructor(data: MeshData) {
     super(data);
+    if (!this.isSurface)
+      throw new GeometryError(`${this.label()}: draws ${this.primitive}; a facet is a planar surface of triangles`);
     this.#plane = this.#computePlane();
   }
 

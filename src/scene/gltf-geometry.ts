@@ -2,13 +2,14 @@
  * glTF mesh primitives as effectgraph meshes: positions, normals, one or two uv sets and
  * tangents read through the accessors (any component type, normalised integers
  * decoded, sparse accessors resolved by the reader), indices of any index type.
- * Triangle strips and fans become lists (gltf-primitive-modes.ts); lines and points are refused by name.
+ * Triangle strips and fans become triangle lists, line strips and loops segment lists
+ * (gltf-primitive-modes.ts); lines and points become meshes that draw them.
  */
 import type { Accessor, Primitive } from '@gltf-transform/core';
 import { GeometryError } from './errors.js';
 import { accessorFloats } from './gltf-accessors.js';
 import { GLTFImportError } from './gltf-errors.js';
-import { assertTriangleMode, triangleListIndices } from './gltf-primitive-modes.js';
+import { listIndices, primitiveOfMode } from './gltf-primitive-modes.js';
 import { applyUvTransform, type UvTransform } from './gltf-texture-transform.js';
 import { vertexColors } from './gltf-vertex-colors.js';
 import { primitiveDeformation, unindexedDeformation } from './gltf-skins.js';
@@ -51,11 +52,12 @@ function indexArray(accessor: Accessor, subject: string): Uint16Array | Uint32Ar
   return Uint16Array.from(array);
 }
 
-/** The mesh of one triangle primitive. Throws `GLTFImportError` naming the primitive. */
+/** The mesh of one primitive. Throws `GLTFImportError` naming the primitive. */
 export function primitiveMesh(source: PrimitiveSource, warn: (message: string) => void): Mesh {
   const { primitive, subject, name, uvSet } = source;
   const mode = primitive.getMode();
-  assertTriangleMode(mode, subject);
+  const drawn = primitiveOfMode(mode, subject);
+  if (drawn !== 'triangles') return lineMesh(source, drawn, warn);
   const position = primitive.getAttribute('POSITION');
   if (!position) throw new GLTFImportError(subject, 'has no POSITION attribute');
   const positions = accessorFloats(position, 3, subject, 'POSITION');
@@ -76,11 +78,7 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
   const color = primitive.getAttribute('COLOR_0');
   let deformation = primitiveDeformation(primitive, subject, { normals: !!normal, tangents: !!tangents }, warn);
   const indexAccessor = primitive.getIndices();
-  let indices = triangleListIndices(
-    mode,
-    indexAccessor ? indexArray(indexAccessor, subject) : undefined,
-    positions.length / 3,
-  );
+  let indices = listIndices(mode, indexAccessor ? indexArray(indexAccessor, subject) : undefined, positions.length / 3);
   let normals = normal ? accessorFloats(normal, 3, subject, 'NORMAL') : undefined;
   let data = {
     positions,
@@ -111,6 +109,43 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
       ...(deformation.morphTargets && source.weights?.length ? { morphWeights: source.weights } : {}),
     });
     return normals ? mesh : mesh.computeNormals();
+  } catch (error) {
+    if (error instanceof GeometryError) throw new GLTFImportError(subject, error.message);
+    throw error;
+  }
+}
+
+/**
+ * The mesh of a LINES, LINE_STRIP, LINE_LOOP or POINTS primitive: positions, the uvs of
+ * its base colour texture, vertex colours and deformation; normals and tangents are not
+ * read (it is drawn unlit, as three.js draws it).
+ */
+function lineMesh(source: PrimitiveSource, drawn: 'lines' | 'points', warn: (message: string) => void): Mesh {
+  const { primitive, subject, name } = source;
+  const position = primitive.getAttribute('POSITION');
+  if (!position) throw new GLTFImportError(subject, 'has no POSITION attribute');
+  const positions = accessorFloats(position, 3, subject, 'POSITION');
+  const ignored = primitive.listSemantics().filter((s) => s.startsWith('COLOR_') && s !== 'COLOR_0');
+  if (ignored.length > 0)
+    warn(`${subject}: attributes ${ignored.join(', ')} are not imported (one vertex colour set, COLOR_0)`);
+  const color = primitive.getAttribute('COLOR_0');
+  const indexAccessor = primitive.getIndices();
+  const deformation = primitiveDeformation(primitive, subject, { normals: false, tangents: false }, warn);
+  try {
+    return new Mesh({
+      name,
+      positions,
+      uvs: readUvs(primitive, source.uvSet, source.uvTransform, subject),
+      colors: color ? vertexColors(color, subject) : undefined,
+      indices: listIndices(
+        primitive.getMode(),
+        indexAccessor ? indexArray(indexAccessor, subject) : undefined,
+        positions.length / 3,
+      ),
+      primitive: drawn,
+      ...deformation,
+      ...(deformation.morphTargets && source.weights?.length ? { morphWeights: source.weights } : {}),
+    });
   } catch (error) {
     if (error instanceof GeometryError) throw new GLTFImportError(subject, error.message);
     throw error;

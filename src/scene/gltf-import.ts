@@ -46,6 +46,7 @@ import type { Material } from './material.js';
 import type { Mesh } from './mesh.js';
 import type { SceneNode } from './node.js';
 import { Shape } from './shape.js';
+import { SurfaceShading } from './surface-shading.js';
 import type { TexturePixels } from './texture.js';
 import { matrix64, Transform } from './transform.js';
 
@@ -279,9 +280,11 @@ export async function importGLTF(
         );
         meshes.set(key, geometry);
       }
+      const attributes = materials.attributesFor(material, geometry.uvs !== undefined, geometry.uvs1 !== undefined);
       const shape = new Shape(geometry, {
         name: p === 0 ? nodeName : `${nodeName} primitives[${p}]`,
-        attributes: materials.attributesFor(material, geometry.uvs !== undefined, geometry.uvs1 !== undefined),
+        // Lines and points are drawn unlit (three.js: LineBasicMaterial, PointsMaterial): material and texture only.
+        attributes: geometry.isSurface ? attributes : attributes.filter((a) => !(a instanceof SurfaceShading)),
       });
       shapes.push(shape);
       return shape;

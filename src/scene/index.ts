@@ -58,7 +58,14 @@ export {
   type OrthographicCameraOptions,
   type PerspectiveCameraOptions,
 } from './camera.js';
-export { Mesh, type Bounds, type GeneratorRecipe, type MeshData, type MeshTopology } from './mesh.js';
+export {
+  Mesh,
+  type Bounds,
+  type GeneratorRecipe,
+  type MeshData,
+  type MeshPrimitive,
+  type MeshTopology,
+} from './mesh.js';
 export type { MeshSkin, MorphTarget, MorphTargetData, SkinData } from './mesh-deformation.js';
 export { Skeleton, type SkeletonOptions } from './skeleton.js';
 export { type PosedVertices, posedMesh, poseVertices } from './deformation.js';

@@ -1,12 +1,14 @@
 /**
  * Indexed triangle meshes: the geometry a Shape draws. A mesh knows its
  * bounds and whether it is closed (2-manifold, consistently oriented), because CSG
- * and shadow volumes need closed geometry and must say so when it is not.
+ * and shadow volumes need closed geometry and must say so when it is not. A mesh may
+ * instead draw line segments or points (glTF's LINES and POINTS): those are drawn
+ * unlit, and every effect that needs a surface leaves them out or refuses them by name.
  */
 import { vec3, type ReadonlyVec3 } from 'gl-matrix';
 import { Dependents, dependents, nextStamp } from './change-tracking.js';
 import { GeometryError } from './errors.js';
-import { knownOptions, stringValue } from './validation.js';
+import { knownOptions, oneOf, positiveNumber, stringValue } from './validation.js';
 import {
   type MeshSkin,
   type MorphTarget,
@@ -16,6 +18,15 @@ import {
   type SkinData,
   skinOf,
 } from './mesh-deformation.js';
+
+/**
+ * What a mesh's indices (or consecutive vertices) draw: triangles (3 per triangle),
+ * line segments (2 per segment, 1 px wide) or points (1 per point, `pointSize` px).
+ */
+export type MeshPrimitive = 'triangles' | 'lines' | 'points';
+
+/** The primitives a mesh can draw. */
+export const MESH_PRIMITIVES: readonly MeshPrimitive[] = ['triangles', 'lines', 'points'];
 
 /** The arrays a mesh is made of; plain number arrays are copied into typed arrays. */
 export interface MeshData {
@@ -34,8 +45,19 @@ export interface MeshData {
   tangents?: Float32Array | readonly number[];
   /** 4 components per vertex: linear RGBA multiplied into the material's diffuse colour and alpha (glTF COLOR_0). */
   colors?: Float32Array | readonly number[];
-  /** 3 per triangle, counter-clockwise seen from the front; omitted = consecutive vertex triples. */
+  /**
+   * 3 per triangle, counter-clockwise seen from the front (2 per segment for `lines`, 1
+   * per point for `points`); omitted = consecutive vertices.
+   */
   indices?: Uint16Array | Uint32Array | readonly number[];
+  /**
+   * What the mesh draws; default `triangles`. Line segments and points are drawn unlit
+   * (material diffuse × texture × vertex colour) and are no surface: they cast and
+   * receive no shadow, are no CSG primitive, mirror, outline or pick target.
+   */
+  primitive?: MeshPrimitive;
+  /** Diameter of each point in pixels, for `primitive: 'points'`; default 1. */
+  pointSize?: number;
   /** A name for messages. */
   name?: string;
   /** Morph targets: per-vertex deltas blended by a shape's `morphWeights`. */
@@ -111,6 +133,8 @@ export class Mesh {
   readonly #morphTargets: readonly MorphTarget[];
   readonly #morphWeights: Float32Array;
   readonly #skin: MeshSkin | undefined;
+  readonly #primitive: MeshPrimitive;
+  readonly #pointSize: number;
   #version = 0;
   #recipe: GeneratorRecipe | undefined;
   #bounds: { version: number; value: Bounds } | undefined;
@@ -134,6 +158,8 @@ export class Mesh {
         'tangents',
         'colors',
         'indices',
+        'primitive',
+        'pointSize',
         'morphTargets',
         'morphWeights',
         'skin',
@@ -144,6 +170,11 @@ export class Mesh {
       },
     );
     this.name = data.name === undefined ? '' : stringValue('mesh', 'name', data.name);
+    this.#primitive =
+      data.primitive === undefined ? 'triangles' : oneOf(this.label(), 'primitive', data.primitive, MESH_PRIMITIVES);
+    if (data.pointSize !== undefined && this.#primitive !== 'points')
+      throw new GeometryError(`${this.label()}: has a pointSize but draws ${this.#primitive}; give primitive "points"`);
+    this.#pointSize = data.pointSize === undefined ? 1 : positiveNumber(this.label(), 'pointSize', data.pointSize);
     if (data.positions === undefined) throw new GeometryError(`${this.label()}: positions are missing`);
     this.#positions = toFloat32(data.positions)!;
     this.#normals = toFloat32(data.normals);
@@ -190,6 +221,21 @@ export class Mesh {
     return 'mesh';
   }
 
+  /** What the mesh draws: triangles, line segments or points. */
+  get primitive(): MeshPrimitive {
+    return this.#primitive;
+  }
+
+  /** Whether the mesh draws triangles: a surface that can be lit, shadowed, reflected in, outlined and cut. */
+  get isSurface(): boolean {
+    return this.#primitive === 'triangles';
+  }
+
+  /** Diameter of the points in pixels (1 for meshes that draw no points). */
+  get pointSize(): number {
+    return this.#pointSize;
+  }
+
   /** Vertex positions, 3 per vertex. After editing in place, call `markChanged()`. */
   get positions(): Float32Array {
     return this.#positions;
@@ -230,9 +276,14 @@ export class Mesh {
     return this.#positions.length / 3;
   }
 
-  /** Number of triangles. */
+  /** Number of triangles (0 for a mesh of lines or points). */
   get triangleCount(): number {
-    return (this.#indices ? this.#indices.length : this.vertexCount) / 3;
+    return this.#primitive === 'triangles' ? this.elementCount / 3 : 0;
+  }
+
+  /** Number of indices drawn, or of vertices without indices: 3 per triangle, 2 per segment, 1 per point. */
+  get elementCount(): number {
+    return this.#indices ? this.#indices.length : this.vertexCount;
   }
 
   /** Increases on every change (`markChanged`, `computeNormals`, `computeTangents`). */
@@ -456,16 +507,17 @@ export class Mesh {
       }
     }
     const indices = this.#indices;
+    const per = this.#primitive === 'triangles' ? 3 : this.#primitive === 'lines' ? 2 : 1;
     if (indices) {
-      if (indices.length === 0 || indices.length % 3 !== 0) {
-        throw new GeometryError(`${label}: ${indices.length} indices is not a positive multiple of 3`);
+      if (indices.length === 0 || indices.length % per !== 0) {
+        throw new GeometryError(`${label}: ${indices.length} indices is not a positive multiple of ${per}`);
       }
       for (let i = 0; i < indices.length; i++) {
         if (indices[i]! >= count)
           throw new GeometryError(`${label}: index ${i} is ${indices[i]}, out of range for ${count} vertices`);
       }
-    } else if (count % 3 !== 0) {
-      throw new GeometryError(`${label}: ${count} vertices without indices is not a multiple of 3; add indices`);
+    } else if (count % per !== 0) {
+      throw new GeometryError(`${label}: ${count} vertices without indices is not a multiple of ${per}; add indices`);
     }
   }
 

@@ -194,7 +194,24 @@ const values: Record<string, JsonObject> = {
   uvs1: numbers('a second set of u, v per vertex, for the maps a PBRShading places by uvs1Maps'),
   tangents: numbers('x, y, z, w per vertex'),
   colors: numbers('linear r, g, b, a per vertex, multiplied into the diffuse colour and alpha'),
-  indices: numbers('three vertex indices per triangle', undefined, { type: 'integer', minimum: 0 }),
+  indices: numbers(
+    'three vertex indices per triangle (two per segment for lines, one per point for points)',
+    undefined,
+    {
+      type: 'integer',
+      minimum: 0,
+    },
+  ),
+  'mesh.primitive': choice('what the mesh draws; default triangles. Lines (1 px) and points are drawn unlit', [
+    'triangles',
+    'lines',
+    'points',
+  ]),
+  pointSize: {
+    type: 'number',
+    exclusiveMinimum: 0,
+    description: 'diameter of each point in pixels, for primitive points; default 1',
+  },
   facet: boolean('the mesh is a planar facet (a mirror surface)'),
   morphTargets: {
     type: 'array',

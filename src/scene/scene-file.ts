@@ -25,7 +25,7 @@ import { effectFileTypes } from './global-effect-file-types.js';
 import { Group } from './group.js';
 import { AmbientLight, DirectionalLight, Light, PlacedLight, PointLight, SpotLight } from './light.js';
 import { Material } from './material.js';
-import { Mesh } from './mesh.js';
+import { Mesh, type MeshPrimitive } from './mesh.js';
 import type { MorphTargetData, SkinData } from './mesh-deformation.js';
 import type { SceneNode } from './node.js';
 import { Scene } from './scene.js';
@@ -181,6 +181,8 @@ const KEYS: Record<string, readonly string[]> = {
     'tangents',
     'colors',
     'indices',
+    'primitive',
+    'pointSize',
     'facet',
     'morphTargets',
     'morphWeights',
@@ -1111,6 +1113,8 @@ function loadGeometry(json: unknown, path: string): Mesh {
         tangents: read('tangents'),
         colors: read('colors'),
         indices: f.indices === undefined ? undefined : numbers(f.indices, `${path}.indices`, true),
+        primitive: as<MeshPrimitive | undefined>(f.primitive),
+        pointSize: as<number | undefined>(f.pointSize),
         morphTargets: f.morphTargets === undefined ? undefined : morphTargets(f.morphTargets, `${path}.morphTargets`),
         morphWeights: read('morphWeights'),
         skin: f.skin === undefined ? undefined : skin(f.skin, `${path}.skin`),
@@ -1504,6 +1508,8 @@ function saveGeometry(mesh: Mesh): JsonObject {
   if (mesh.tangents) json.tangents = Array.from(mesh.tangents);
   if (mesh.colors) json.colors = Array.from(mesh.colors);
   if (mesh.indices) json.indices = Array.from(mesh.indices);
+  if (!mesh.isSurface) json.primitive = mesh.primitive;
+  if (mesh.primitive === 'points' && mesh.pointSize !== 1) json.pointSize = mesh.pointSize;
   if (mesh instanceof Facet) json.facet = true;
   if (mesh.morphTargets.length > 0) {
     json.morphTargets = mesh.morphTargets.map((t) => {

@@ -60,6 +60,10 @@ class CSGDeclarations implements EffectDeclarations {
     const membership = csgMembership(shape, engine);
     if (!membership) return false;
     this.shapes++;
+    if (!shape.geometry.isSurface)
+      throw new PassPlanningError(
+        `${shape.label()} draws ${shape.geometry.primitive} and is a primitive of the CSG solid ${csgSolidLabel(membership)}: a CSG primitive must be a closed surface of triangles; draw the ${shape.geometry.primitive} outside the solid`,
+      );
     refuseWithCSG(shape, engine, membership);
     this.highlights.check(shape, engine, membership);
     // The CSG library rasterises primitives with its own position-only programs.

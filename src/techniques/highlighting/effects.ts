@@ -15,6 +15,7 @@ import type {
   TechniqueSlots,
 } from '../core/effect-module.js';
 import type { FrameServices } from '../core/frame-services.js';
+import { PassPlanningError } from '../core/pass-planner.js';
 import type { OmissionNote } from '../core/explain.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import { EdgeGeometryCache } from './edge-geometry.js';
@@ -48,12 +49,19 @@ class HighlightDeclarations implements EffectDeclarations {
     return this.halos + this.edges > 0;
   }
 
-  shape(_shape: Shape, engine: Engine): boolean {
-    if (engine.mono('silhouette')) this.silhouettes++;
+  shape(shape: Shape, engine: Engine): boolean {
+    const silhouette = engine.mono('silhouette');
+    if (silhouette) this.silhouettes++;
     const halo = engine.mono('halo');
     if (halo) this.halos++;
     const edges = engine.mono('texture-edges');
     if (edges) this.edges++;
+    const highlight = silhouette ?? halo ?? edges;
+    // Outlines, glows and strokes follow a surface's silhouette and edges, which a line or a point has not.
+    if (highlight && !shape.geometry.isSurface)
+      throw new PassPlanningError(
+        `${highlight.attribute.label()} is on ${shape.label()}, which draws ${shape.geometry.primitive}: Silhouette, Halo and TextureEdges outline surfaces of triangles; keep the highlight off the ${shape.geometry.primitive}, or give them a colour of their own`,
+      );
     if (edges && (engine.mono('csg-product') || engine.path.some((n) => n instanceof CSGPrimitive))) this.solidEdges++;
     return false;
   }

@@ -116,6 +116,10 @@ class MirrorDeclarations implements EffectDeclarations {
   shape(shape: Shape, engine: Engine): boolean {
     const mirror = engine.mono('mirror')?.attribute;
     if (!mirror) return false;
+    if (!shape.geometry.isSurface)
+      throw new PassPlanningError(
+        `${mirror.label()} is on ${shape.label()}, which draws ${shape.geometry.primitive}: a mirror reflects on a surface of triangles (a PlanarMirror on a Facet); keep the mirror attribute off the ${shape.geometry.primitive}`,
+      );
     const worldMatrix = Float64Array.from(engine.worldMatrix) as unknown as mat4;
     if (mirror instanceof EnvironmentMirror) this.facts.reflectors.push({ attribute: mirror, shape, worldMatrix });
     else if (mirror instanceof PlanarMirror) {

@@ -134,6 +134,8 @@ export class IdPass {
       gl.clearBufferfv(gl.COLOR, 1, new Float32Array(4));
       gl.clearBufferfi(gl.DEPTH_STENCIL, 0, 1, 0);
       items.forEach((item, id) => {
+        // Ids are of surfaces, as picks are: a line or point keeps its number and draws none.
+        if (!item.shape.geometry.isSurface) return;
         const code = id + 1;
         const deform = deformFeaturesOf(item.shape);
         const program = this.#programOf(deform);

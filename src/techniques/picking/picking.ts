@@ -140,6 +140,8 @@ export class Picker {
   }
 
   #pickInstance(instance: PickInstance, ray: WorldRay, frontOnly: boolean): Omit<PickResult, 'instance'> | null {
+    // A pick finds surfaces: lines and points have no triangle to hit.
+    if (!instance.shape.geometry.isSurface) return null;
     const inverse = instance.inverse!,
       m = instance.world;
     const o = transformPoint(inverse, ray.origin);

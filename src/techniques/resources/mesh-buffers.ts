@@ -27,6 +27,8 @@ export interface MeshBuffers {
   /** Vertex arrays by stream bits (of those the mesh has), made on first use. */
   readonly vaos: Map<number, GpuVertexArray>;
   readonly label: string;
+  /** TRIANGLES, LINES or POINTS: what the mesh's indices draw. */
+  readonly mode: GLenum;
   readonly count: number;
   readonly indexType: GLenum | null;
   readonly epoch: number;
@@ -82,6 +84,7 @@ export function uploadMesh(device: GLDevice, mesh: Mesh, streams: MeshStreams, l
     indices,
     vaos: new Map(),
     label,
+    mode: mesh.primitive === 'lines' ? gl.LINES : mesh.primitive === 'points' ? gl.POINTS : gl.TRIANGLES,
     indexType: mesh.indices ? (mesh.indices instanceof Uint32Array ? gl.UNSIGNED_INT : gl.UNSIGNED_SHORT) : null,
     count: mesh.indices ? mesh.indices.length : mesh.vertexCount,
     epoch: device.epoch,
@@ -145,8 +148,8 @@ export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers, streams: n
   const { gl } = device;
   device.state.flush();
   vertexArray(device, entry, streams).bind();
-  if (entry.indexType !== null) gl.drawElements(gl.TRIANGLES, entry.count, entry.indexType, 0);
-  else gl.drawArrays(gl.TRIANGLES, 0, entry.count);
+  if (entry.indexType !== null) gl.drawElements(entry.mode, entry.count, entry.indexType, 0);
+  else gl.drawArrays(entry.mode, 0, entry.count);
 }
 
 /** Frees the VAOs and buffers. */
@@ -243,8 +246,8 @@ export class MeshBufferCache {
       gl.vertexAttribPointer(location, size, gl.FLOAT, false, stride, offset);
       gl.vertexAttribDivisor(location, 1);
     }
-    if (entry.indexType !== null) gl.drawElementsInstanced(gl.TRIANGLES, entry.count, entry.indexType, 0, count);
-    else gl.drawArraysInstanced(gl.TRIANGLES, 0, entry.count, count);
+    if (entry.indexType !== null) gl.drawElementsInstanced(entry.mode, entry.count, entry.indexType, 0, count);
+    else gl.drawArraysInstanced(entry.mode, 0, entry.count, count);
     for (const [location] of columns) {
       gl.vertexAttribDivisor(location, 0);
       gl.disableVertexAttribArray(location);

@@ -37,7 +37,8 @@ export class ShaderScheduler {
       this.endPass();
       this.pass = pass;
     }
-    const shader = this.responsible(item.shading, pass);
+    // Lines and points are no surface to shade otherwise: the StandardShader draws them unlit.
+    const shader = item.shape.geometry.isSurface ? this.responsible(item.shading, pass) : this.standard;
     for (let i = 0; shader.needsPass(i); i++) {
       shader.preparePass(i);
       try {

@@ -19,6 +19,7 @@ import { inverseSquare, packLights, type LightUniforms, type ViewLight } from '.
 import { type PassView, viewToWorldRotation } from '../core/pass-view.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import { Shader } from './shader.js';
+import { LineShader } from './line-shader.js';
 import type { ShadingOptions } from './options.js';
 import { INSTANCE_FLOATS, VertexStreams } from '../resources/mesh-buffers.js';
 import type { Light } from '../../scene/light.js';
@@ -206,6 +207,8 @@ export class StandardShader extends Shader {
     modelView32: new Float32Array(16),
     normalMatrix32: new Float32Array(9),
   };
+  /** Draws line and point meshes; made when a frame first has one. */
+  private lines: LineShader | undefined;
 
   constructor(
     private readonly resources: RenderResources,
@@ -221,7 +224,13 @@ export class StandardShader extends Shader {
 
   /** Draws `item` as seen in `view`. */
   eval(item: DrawItem, view: PassView, options: ShadingOptions): void {
-    this.draw(item, view, options, noUniforms);
+    if (item.shape.geometry.isSurface) this.draw(item, view, options, noUniforms);
+    else this.lineShader().eval(item, view, options);
+  }
+
+  /** The shader of line and point meshes. */
+  private lineShader(): LineShader {
+    return (this.lines ??= new LineShader(this.resources));
   }
 
   /**
@@ -230,6 +239,10 @@ export class StandardShader extends Shader {
    * matrix; the image is the one `eval` would draw item by item.
    */
   evalInstanced(items: readonly DrawItem[], view: PassView, options: ShadingOptions): void {
+    if (!items[0]!.shape.geometry.isSurface) {
+      for (const item of items) this.lineShader().eval(item, view, options);
+      return;
+    }
     if (items.length === 1) {
       this.draw(items[0]!, view, options, noUniforms);
       return;

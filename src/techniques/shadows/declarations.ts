@@ -76,7 +76,8 @@ export class ShadowDeclarations {
   collect(shape: Shape, engine: Engine): void {
     const casting = engine.poly('shadow-casting');
     const shadowed = engine.poly('shadowed');
-    if (casting.length === 0 && shadowed.length === 0) return;
+    // Lines and points are drawn unlit and are no surface to cast from or receive on.
+    if ((casting.length === 0 && shadowed.length === 0) || !shape.geometry.isSurface) return;
     const worldMatrix = Float64Array.from(engine.worldMatrix) as unknown as mat4;
     const membership = csgMembership(shape, engine);
     const csg = membership && csgSolidLabel(membership);

@@ -1,0 +1,74 @@
+/**
+ * Draws meshes of line segments and points (glTF LINES, LINE_STRIP, LINE_LOOP, POINTS)
+ * unlit: a line or a point has no normal to light, so it shows its base colour —
+ * material diffuse × texture × vertex colour, with the material's alpha — once, in the
+ * full-shading pass of every view (camera, reflections, cube faces). Light passes add
+ * nothing to it. The StandardShader hands it every such shape, whatever surface shading
+ * is in effect, since Bumpmap, PBR and the NPR shaders shade surfaces.
+ */
+import { srgbToLinear } from '../../scene/color.js';
+import { composeUnlitLineProgram, unlitLineFeatureKey } from '../../shaders/unlit-line-program.js';
+import type { DrawItem } from '../core/draw-item.js';
+import type { PassView } from '../core/pass-view.js';
+import { deformFeaturesOf } from '../resources/deformation-cache.js';
+import { VertexStreams } from '../resources/mesh-buffers.js';
+import type { RenderResources } from '../resources/render-resources.js';
+import type { ShadingOptions } from './options.js';
+import { Shader } from './shader.js';
+
+/** Evaluates line and point meshes with the unlit program. */
+export class LineShader extends Shader {
+  private readonly modelView = new Float32Array(16);
+  private readonly diffuse = new Float32Array(3);
+
+  constructor(private readonly resources: RenderResources) {
+    super();
+  }
+
+  /** @inheritdoc */
+  get label(): string {
+    return 'LineShader';
+  }
+
+  /** @inheritdoc */
+  eval(item: DrawItem, view: PassView, options: ShadingOptions): void {
+    // Unlit: all of its colour is drawn in the full-shading pass. Sorted transparency draws
+    // a double-sided shape's back, then its front; a line has one side, drawn with the front.
+    if (options.singleLight || options.faces === 'back') return;
+    const { shape, material } = item;
+    const geometry = shape.geometry;
+    const texture = item.texture && geometry.uvs ? this.resources.textures.get(item.texture) : null;
+    const deform = deformFeaturesOf(shape);
+    const features = {
+      points: geometry.primitive === 'points',
+      diffuseMap: texture !== null,
+      vertexColors: geometry.colors !== undefined,
+      output: view.output,
+      fragmentDepth: view.fragmentDepth,
+      opaque: options.opaque,
+      depthPeel: options.peel !== undefined,
+      ...(deform ? { deform } : {}),
+    };
+    const program = this.resources.programs.get(unlitLineFeatureKey(features), () => composeUnlitLineProgram(features));
+    program.use();
+    this.modelView.set(item.float32?.modelView ?? item.modelView);
+    for (let c = 0; c < 3; c++) this.diffuse[c] = srgbToLinear(material.diffuse[c]!);
+    program.set({
+      uModelView: this.modelView,
+      uProjection: view.projection,
+      uDiffuse: this.diffuse,
+      uAlpha: material.alpha,
+    });
+    if (view.fragmentDepth !== 'none') program.set({ uFragmentDepth: view.fragmentDepthCoefficients });
+    if (features.points) program.set({ uPointSize: geometry.pointSize });
+    if (texture) program.setTexture('uDiffuseMap', texture.handle);
+    if (options.peel) {
+      program.set({ uPeelFarther: options.peel.farther, uPeelEpsilon: options.peel.epsilon });
+      program.setTexture('uPeelDepth', options.peel.depth);
+    }
+    const skin = this.resources.deformations.bind(program, shape, deform);
+    const streams = (texture ? VertexStreams.uvs : 0) | (geometry.colors ? VertexStreams.colors : 0) | skin;
+    this.resources.meshes.draw(geometry, streams);
+    this.resources.countDraw(0);
+  }
+}
