@@ -900,10 +900,16 @@ describe('glTF import: bad input is refused by name', () => {
     );
   });
 
-  test('a line primitive names the mesh and primitive; an index out of range too', async () => {
+  test('an index out of range names the mesh and primitive, in a line primitive and a triangle one', async () => {
+    const lines = singleNodeDoc('wire', (d, node) => {
+      const { mesh, prim } = quad(d, 'fence');
+      prim.setMode(1);
+      prim.getIndices()!.setArray(new Uint16Array([0, 1, 9, 2]));
+      node.setMesh(mesh);
+    });
     await refused(
-      await io.writeBinary(lineDoc()),
-      /^meshes\[0\] "fence" primitives\[0\]: has mode 1 \(LINES\); effectgraph draws triangles only/,
+      await io.writeBinary(lines),
+      /^meshes\[0\] "fence" primitives\[0\]: .*index 2 is 9, out of range for 4 vertices/,
     );
     const doc = singleNodeDoc('n', (d, node) => {
       const { mesh, prim } = quad(d, 'broken');

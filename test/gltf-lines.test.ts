@@ -308,101 +308,164 @@ describe('glTF lines and points drawn against a CPU rasterisation', () => {
     }
   });
 
-  test('a BLEND line of alpha 0.5 is blended once over the background, in linear light', async () => {
-    const model = await linesFile([
-      { mode: 1, positions: [...at(4, 20.5), ...at(60, 20.5)], base: [...yellow, 0.5], blend: true },
-    ]);
-    const renderer = new Renderer(device);
-    try {
-      const background = [0.2, 0.3, 0.4, 1] as const;
-      renderer.render(new Scene([model.root], { background: [...background] }), camera2d);
-      const pixels = device.readPixels();
-      const want = bytes(yellow.map((c, i) => 0.5 * c + 0.5 * srgbToLinear(background[i]!)) as unknown as Rgb);
-      let worst = 0;
-      for (let x = 5; x < 59; x++)
-        for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(pixels[4 * (20 * size + x) + c]! - want[c]!));
-      console.log(`blended line: worst ${worst.toFixed(2)}/255 from the linear-light blend`);
-      assert.ok(worst <= 2, `${worst}/255`);
-    } finally {
-      renderer.dispose();
-    }
-  });
+  for (const technique of ['sorted', 'depth-peeling'] as const)
+    test(`a BLEND line of alpha 0.5 is blended once over the background, in linear light (${technique})`, async () => {
+      const model = await linesFile([
+        { mode: 1, positions: [...at(4, 20.5), ...at(60, 20.5)], base: [...yellow, 0.5], blend: true },
+      ]);
+      const renderer = new Renderer(device);
+      try {
+        const background = [0.2, 0.3, 0.4, 1] as const;
+        renderer.render(
+          new Scene([model.root], { background: [...background], transparency: { technique, layers: 3 } }),
+          camera2d,
+        );
+        const pixels = device.readPixels();
+        const want = bytes(yellow.map((c, i) => 0.5 * c + 0.5 * srgbToLinear(background[i]!)) as unknown as Rgb);
+        let worst = 0;
+        for (let x = 5; x < 59; x++)
+          for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(pixels[4 * (20 * size + x) + c]! - want[c]!));
+        console.log(`blended line (${technique}): worst ${worst.toFixed(2)}/255 from the linear-light blend`);
+        assert.ok(worst <= 2, `${worst}/255`);
+      } finally {
+        renderer.dispose();
+      }
+    });
 
-  test('a line the near plane cuts is drawn up to the near plane, as the CPU clips and projects it', () => {
-    const camera = new PerspectiveCamera({ fovY: 1, near: 1, far: 100, position: [0, 0, 0], target: [0, 0, -1] });
-    // From 5 in front of the camera to 3 behind it: the near plane (z = −1) cuts it halfway.
-    const from = [-1.5, -0.8, -5],
-      to = [1.5, 0.8, 3];
-    const t = (-1 - from[2]!) / (to[2]! - from[2]!);
-    const cut = from.map((v, i) => v + t * (to[i]! - v));
+  for (const depthConvention of ['conventional', 'reversed-fragment-depth', 'logarithmic'] as const)
+    test(`a line the near plane cuts is drawn up to the near plane, as the CPU clips and projects it (${depthConvention} depth)`, () => {
+      const camera = new PerspectiveCamera({ fovY: 1, near: 1, far: 100, position: [0, 0, 0], target: [0, 0, -1] });
+      // From 5 in front of the camera to 3 behind it: the near plane (z = −1) cuts it halfway.
+      const from = [-1.5, -0.8, -5],
+        to = [1.5, 0.8, 3];
+      const t = (-1 - from[2]!) / (to[2]! - from[2]!);
+      const cut = from.map((v, i) => v + t * (to[i]! - v));
+      const renderer = new Renderer(device, { depthConvention });
+      try {
+        const mesh = new Mesh({ positions: [...from, ...to], primitive: 'lines' });
+        renderer.render(new Scene([new Shape(mesh, { material: new Material({ diffuse: [1, 1, 1] }) })]), camera);
+        const pixels = device.readPixels();
+        const a = project(camera, from),
+          b = project(camera, cut);
+        // Just in front of the plane, to keep the far end inside the frame's band.
+        assertBand(
+          `cut by the near plane, ${depthConvention}`,
+          compareBand(pixels, [{ a, b, color: [255, 255, 255] }]),
+        );
+      } finally {
+        renderer.dispose();
+      }
+    });
+});
+
+describe('lines in reflections', () => {
+  for (const technique of ['stencil', 'texture'] as const)
+    test(`a line in a ${technique} mirror draws the mirrored line, as drawn directly`, () => {
+      const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.1, far: 50, position: [0, 0, 4], target: [0, 0, 0] });
+      // The mirror is the plane z = −2, facing +Z; the line stands behind the camera, out of its view.
+      const from = [-3, -2, 5],
+        to = [3.2, 2.3, 4.5];
+      const mirrored = (p: number[]) => [p[0]!, p[1]!, -4 - p[2]!];
+      const wire = (positions: number[]) =>
+        new Shape(new Mesh({ positions, primitive: 'lines' }), {
+          name: 'wire',
+          material: new Material({ diffuse: [0.2, 0.9, 0.4] }),
+        });
+      const wall = () =>
+        new Shape(plane({ width: 8, height: 8 }), {
+          name: 'wall',
+          material: new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] }),
+        });
+      const mirror = new PlanarMirror({ brightness: 1, technique });
+      const renderer = new Renderer(device);
+      try {
+        renderer.render(
+          new Scene([
+            new Mirrored({ mirror }),
+            wire([...from, ...to]),
+            new Group([Transform.translate(0, 0, -2), mirror, wall()]),
+          ]),
+          camera,
+        );
+        const reflected = device.readPixels();
+        // The wall is black: drawn directly, the mirrored line is all the mirror shows.
+        renderer.render(new Scene([wire([...mirrored(from), ...mirrored(to)])]), camera);
+        const direct = device.readPixels();
+        let differ = 0;
+        let lit = 0;
+        for (let p = 0; p < size * size; p++) {
+          if (direct[4 * p + 1]! > 0) lit++;
+          if (Math.max(...[0, 1, 2].map((c) => Math.abs(reflected[4 * p + c]! - direct[4 * p + c]!))) > 2) differ++;
+        }
+        console.log(
+          `${technique} mirror: ${differ} of ${size * size} px differ from the mirrored line drawn directly (${lit} px lit)`,
+        );
+        assert.ok(lit > 20, 'the mirrored line is not in view');
+        assertBand(
+          `line in the ${technique} mirror`,
+          compareBand(reflected, [
+            {
+              a: project(camera, mirrored(from)),
+              b: project(camera, mirrored(to)),
+              color: bytes([0.2, 0.9, 0.4].map(srgbToLinear) as unknown as Rgb),
+            },
+          ]),
+        );
+        assert.ok(differ <= 2, `${differ} px differ`);
+      } finally {
+        renderer.dispose();
+      }
+    });
+});
+
+describe('lines in environment mirrors', () => {
+  test("a line shows in an environment mirror's cube faces", () => {
+    const camera = new PerspectiveCamera({ fovY: 0.8, near: 0.1, far: 50, position: [0, 0, 4], target: [0, 0, 0] });
+    const chrome = new EnvironmentMirror({ brightness: 1, size: 64 });
+    const ball = new Group([
+      chrome,
+      new Shape(box({ size: 1.6 }), {
+        name: 'ball',
+        material: new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] }),
+      }),
+    ]);
+    // A ring of lines around the box, out of the camera's view (behind it), seen only in the box's faces.
+    const ring: number[] = [];
+    for (let k = 0; k < 24; k++) {
+      const a = (k / 24) * 2 * Math.PI,
+        b = ((k + 1) / 24) * 2 * Math.PI;
+      ring.push(0.9 * Math.cos(a), 0.9 * Math.sin(a), 5, 0.9 * Math.cos(b), 0.9 * Math.sin(b), 5);
+    }
+    const wire = new Shape(new Mesh({ positions: ring, primitive: 'lines' }), {
+      material: new Material({ diffuse: [1, 0.2, 0.2] }),
+    });
     const renderer = new Renderer(device);
     try {
-      const mesh = new Mesh({ positions: [...from, ...to], primitive: 'lines' });
-      renderer.render(new Scene([new Shape(mesh, { material: new Material({ diffuse: [1, 1, 1] }) })]), camera);
-      const pixels = device.readPixels();
-      const a = project(camera, from),
-        b = project(camera, cut);
-      // Just in front of the plane, to keep the far end inside the frame's band.
-      assertBand('cut by the near plane', compareBand(pixels, [{ a, b, color: [255, 255, 255] }]));
+      renderer.render(new Scene([new Mirrored({ mirror: chrome }), wire, ball]), camera);
+      const red = device.readPixels();
+      renderer.render(new Scene([ball]), camera);
+      const none = device.readPixels();
+      let shown = 0;
+      for (let p = 0; p < size * size; p++) if (red[4 * p]! > none[4 * p]! + 40) shown++;
+      console.log(`environment mirror: the ring shows at ${shown} px of the box's front face`);
+      assert.ok(shown > 10, `${shown} px`);
     } finally {
       renderer.dispose();
     }
   });
 });
 
-describe('lines in reflections', () => {
-  test('a line in a stencil mirror draws the mirrored line, as drawn directly', () => {
-    const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.1, far: 50, position: [0, 0, 4], target: [0, 0, 0] });
-    // The mirror is the plane z = −2, facing +Z; the line stands behind the camera, out of its view.
-    const from = [-3, -2, 5],
-      to = [3.2, 2.3, 4.5];
-    const mirrored = (p: number[]) => [p[0]!, p[1]!, -4 - p[2]!];
-    const wire = (positions: number[]) =>
-      new Shape(new Mesh({ positions, primitive: 'lines' }), {
-        name: 'wire',
-        material: new Material({ diffuse: [0.2, 0.9, 0.4] }),
-      });
-    const wall = () =>
-      new Shape(plane({ width: 8, height: 8 }), {
-        name: 'wall',
-        material: new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] }),
-      });
-    const mirror = new PlanarMirror({ brightness: 1, technique: 'stencil' });
+describe('left out where a scene has none', () => {
+  test('a scene without lines or points links no program for them; one with a line links one more', () => {
     const renderer = new Renderer(device);
     try {
-      renderer.render(
-        new Scene([
-          new Mirrored({ mirror }),
-          wire([...from, ...to]),
-          new Group([Transform.translate(0, 0, -2), mirror, wall()]),
-        ]),
-        camera,
-      );
-      const reflected = device.readPixels();
-      // The wall is black: drawn directly, the mirrored line is all the mirror shows.
-      renderer.render(new Scene([wire([...mirrored(from), ...mirrored(to)])]), camera);
-      const direct = device.readPixels();
-      let differ = 0;
-      let lit = 0;
-      for (let p = 0; p < size * size; p++) {
-        if (direct[4 * p + 1]! > 0) lit++;
-        if (Math.max(...[0, 1, 2].map((c) => Math.abs(reflected[4 * p + c]! - direct[4 * p + c]!))) > 2) differ++;
-      }
-      console.log(
-        `stencil mirror: ${differ} of ${size * size} px differ from the mirrored line drawn directly (${lit} px lit)`,
-      );
-      assert.ok(lit > 20, 'the mirrored line is not in view');
-      assertBand(
-        'reflected line',
-        compareBand(reflected, [
-          {
-            a: project(camera, mirrored(from)),
-            b: project(camera, mirrored(to)),
-            color: bytes([0.2, 0.9, 0.4].map(srgbToLinear) as unknown as Rgb),
-          },
-        ]),
-      );
-      assert.ok(differ <= 2, `${differ} px differ`);
+      const block = new Shape(box({ size: 1 }), { material: new Material({ diffuse: [0.5, 0.5, 0.5] }) });
+      renderer.render(new Scene([block]), camera2d);
+      assert.equal(renderer.stats.programs, 1);
+      const line = new Shape(new Mesh({ positions: [...at(4, 60.5), ...at(60, 60.5)], primitive: 'lines' }));
+      renderer.render(new Scene([block, line]), camera2d);
+      console.log(`programs: ${renderer.stats.programs} with a line beside the box`);
+      assert.equal(renderer.stats.programs, 2);
     } finally {
       renderer.dispose();
     }
