@@ -11,6 +11,7 @@ import assert from 'node:assert/strict';
 import { after, describe, test } from 'node:test';
 import { Document, WebIO } from '@gltf-transform/core';
 import { mat4, vec4 } from 'gl-matrix';
+import { PNG } from 'pngjs';
 import { loadGLTF } from '../src/gltf-node.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { type Camera, OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
@@ -273,6 +274,61 @@ describe('glTF lines and points drawn against a CPU rasterisation', () => {
           if ((pixels[4 * (y * size + x)] === 255) !== inside) wrong++;
         }
       console.log(`pointSize 5: ${wrong} px differ from two 5 × 5 squares`);
+      assert.equal(wrong, 0);
+    } finally {
+      renderer.dispose();
+    }
+  });
+
+  test('a baseColorTexture on a line is sampled at its uvs and multiplies the base colour', async () => {
+    // A 2 × 1 image, red then blue, sampled NEAREST along the line: its left half red, its right half blue.
+    const image = new PNG({ width: 2, height: 1 });
+    image.data.set([255, 0, 0, 255, 0, 0, 255, 255]);
+    const doc = new Document();
+    const buffer = doc.createBuffer();
+    const texture = doc
+      .createTexture('stripes')
+      .setImage(new Uint8Array(PNG.sync.write(image)))
+      .setMimeType('image/png');
+    const material = doc.createMaterial('inked').setBaseColorFactor([0.5, 1, 1, 1]).setBaseColorTexture(texture);
+    material.getBaseColorTextureInfo()!.setMagFilter(9728).setMinFilter(9728);
+    const prim = doc
+      .createPrimitive()
+      .setMode(1)
+      .setAttribute(
+        'POSITION',
+        doc
+          .createAccessor()
+          .setType('VEC3')
+          .setBuffer(buffer)
+          .setArray(new Float32Array([...at(4, 40.5), ...at(60, 40.5)])),
+      )
+      .setAttribute(
+        'TEXCOORD_0',
+        doc
+          .createAccessor()
+          .setType('VEC2')
+          .setBuffer(buffer)
+          .setArray(new Float32Array([0, 0, 1, 0])),
+      )
+      .setMaterial(material);
+    doc.createScene('s').addChild(doc.createNode('n').setMesh(doc.createMesh('m').addPrimitive(prim)));
+    const { json, resources } = await io.writeJSON(doc);
+    const model = await loadGLTF(json as unknown as Record<string, unknown>, { resources });
+    assert.deepEqual(model.warnings, []);
+    const renderer = new Renderer(device);
+    try {
+      renderer.render(new Scene([model.root]), camera2d);
+      const pixels = device.readPixels();
+      let wrong = 0;
+      for (let x = 5; x < 59; x++) {
+        // Texel edge at u = 0.5, the line's middle (x = 32); the pixel on it is left out.
+        if (x === 31 || x === 32) continue;
+        const want = x < 32 ? bytes([0.5, 0, 0]) : [0, 0, 255];
+        const p = 4 * (40 * size + x);
+        if ([0, 1, 2].some((c) => Math.abs(pixels[p + c]! - want[c]!) > 1)) wrong++;
+      }
+      console.log(`textured line: ${wrong} of 52 px differ from the texel × base colour by more than 1/255`);
       assert.equal(wrong, 0);
     } finally {
       renderer.dispose();
