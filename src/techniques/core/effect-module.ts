@@ -29,7 +29,7 @@ import type { Shader } from '../shading/shader.js';
 import type { ShadingOptions } from '../shading/options.js';
 import type { MirrorInstance } from '../mirrors/stencil-technique.js';
 import type { ActivePass, Technique } from './technique.js';
-import type { PeeledSolids } from '../transparency/depth-peeling-technique.js';
+import type { PeeledLayerOverlay, PeeledSolids } from '../transparency/depth-peeling-technique.js';
 
 export type { EffectModuleName } from '../../scene/effect-module-name.js';
 
@@ -173,6 +173,8 @@ export interface TechniqueSlots {
   readonly reflected: boolean;
   /** Transparent geometry to peel in the depth-peeling layers with the transparent shapes (at most one source). */
   peeled: PeeledSolids | null;
+  /** What draws onto each depth-peeling layer before it is composited (lines of a layer's surfaces). */
+  readonly peeledOverlays: PeeledLayerOverlay[];
 }
 
 /** A module's part in one evaluation of the scene. */

@@ -200,6 +200,7 @@ export class SceneEvaluator {
       overlay: [],
       reflected: mirrors.length > 0 || reflectors.length > 0 || evaluations.some((e) => e.rendersReflectedViews),
       peeled: null,
+      peeledOverlays: [],
     };
     for (const evaluation of evaluations) evaluation.techniques(services, slots);
     const custom = this.setup.techniques.map((make) => make(services)).filter((t): t is Technique => t !== null);

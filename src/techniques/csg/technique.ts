@@ -139,6 +139,11 @@ export class CSGTechnique extends Technique implements PeeledSolids {
     return this.peeled.length;
   }
 
+  /** @inheritdoc */
+  get peeledShapes(): readonly { readonly item: DrawItem; readonly clipFromObject: Float32Array }[] {
+    return this.peeled.flatMap(({ clip }) => [...clip].map(([item, clipFromObject]) => ({ item, clipFromObject })));
+  }
+
   /** How the inner layers were found, for `explain()`: the variant and surfaces per call. */
   get peelSummary(): ReadonlyMap<string, number> {
     return this.peelAlgorithms;

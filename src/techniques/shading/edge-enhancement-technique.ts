@@ -11,6 +11,13 @@
  * texture mirror's pass, a cube face) the technique joins the pass, keeps the opaque
  * shapes it draws, and runs the same three steps in the reflected view when it ends, so
  * the reflection shows the lines its camera would draw.
+ *
+ * A transparent CSG solid is peeled layer by layer, and its lines are those of every
+ * layer (edge enhancement of depth-peeled layers, §7.5): the technique draws onto each
+ * layer before it is composited — the layer's CSG surfaces into a normal-and-depth image
+ * of their own (depth EQUAL on the layer's depth), the same detection and widening, the
+ * lines into the layer — so an edge seen through the front of the solid is drawn behind
+ * it, dimmed by what lies in front.
  */
 import { mat3, mat4, type ReadonlyMat4 } from 'gl-matrix';
 import type { RenderTarget } from '../../gl/framebuffer.js';
@@ -36,6 +43,8 @@ import { Technique, type ActivePass, type TechniqueFrame } from '../core/techniq
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
 import { VertexStreams } from '../resources/mesh-buffers.js';
+import type { PeeledLayerOverlay, PeeledSolids } from '../transparency/depth-peeling-technique.js';
+import type { Attribute } from '../../scene/attribute.js';
 
 const GEOMETRY = 'edge-enhancement:geometry';
 const DETECT = 'edge-enhancement:detect';
@@ -60,7 +69,7 @@ interface ReflectedShape {
 }
 
 /** Draws the lines of the frame's EdgeEnhancement attributes. */
-export class EdgeEnhancementTechnique extends Technique {
+export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOverlay {
   /** The 1-based style of each attribute, as the textures store it. */
   private readonly style = new Map<EdgeEnhancement, number>();
   /** One attribute of each style, in style order. */
@@ -72,6 +81,8 @@ export class EdgeEnhancementTechnique extends Technique {
   private readonly reflected = new Map<string, ReflectedShape[]>();
   /** CSG solids met per pass, drawn as solids when its geometry step ends (their shapes are primitives). */
   private readonly solids = new Map<string, { solids: CasterSolids; style: Map<Shape, number> }>();
+  /** Enhanced shape instances of transparent CSG solids the last frame drew lines on, layer by layer. */
+  private layeredShapes = 0;
 
   /**
    * `attributes` in the order the inspection met them; `shapes` counts their shape
@@ -140,6 +151,11 @@ export class EdgeEnhancementTechnique extends Technique {
       frame.joinPass(name);
       this.reflected.set(name, []);
     }
+  }
+
+  /** Enhanced transparent CSG shape instances whose lines the last frame drew on its peeled layers. */
+  get layeredShapeCount(): number {
+    return this.layeredShapes;
   }
 
   /** @inheritdoc */
@@ -233,6 +249,12 @@ export class EdgeEnhancementTechnique extends Technique {
     return shading instanceof EdgeEnhancement ? (this.style.get(shading) ?? 0) : 0;
   }
 
+  /** The 1-based edge style of a shading stack (outermost first), 0 for none. */
+  private styleOfShading(shading: readonly Attribute[]): number {
+    const innermost = shading[shading.length - 1];
+    return innermost instanceof EdgeEnhancement ? (this.style.get(innermost) ?? 0) : 0;
+  }
+
   /** Draws one shape's view normals, depth and edge style into the bound geometry target. */
   private drawGeometry(
     view: PassView,
@@ -287,6 +309,62 @@ export class EdgeEnhancementTechnique extends Technique {
     } finally {
       this.unbindGeometryTarget();
     }
+  }
+
+  /**
+   * The three steps on peeled layer `layer`: its transparent CSG surfaces (each primitive
+   * with depth EQUAL on the layer's depth, as the layer was shaded) into a geometry image,
+   * marked and widened into lines drawn into the layer, which then composites with them.
+   */
+  drawOnLayer(_k: number, layer: RenderTarget, view: PassView, solids: PeeledSolids | null): void {
+    const shapes = solids?.peeledShapes ?? [];
+    if (!layer.depthFormat || !layer.depthTexture || !shapes.some(({ item }) => this.styleOfShading(item.shading) > 0))
+      return;
+    const { resources, targets } = this.services;
+    const { device } = resources;
+    const { gl } = device;
+    const geometry = targets.acquire(layer.width, layer.height, null, { color: ['rgba16f'] });
+    // The geometry image is drawn against the layer's own depth attachment (a copy by blit from a sampled depth texture comes out empty on ANGLE).
+    const framebuffer = gl.createFramebuffer();
+    try {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, framebuffer);
+      gl.framebufferTexture2D(
+        gl.FRAMEBUFFER,
+        gl.COLOR_ATTACHMENT0,
+        gl.TEXTURE_2D,
+        geometry.colorTextures[0]!.handle,
+        0,
+      );
+      const attachment = layer.depthFormat.endsWith('stencil8') ? gl.DEPTH_STENCIL_ATTACHMENT : gl.DEPTH_ATTACHMENT;
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, attachment, gl.TEXTURE_2D, layer.depthTexture.handle, 0);
+      device.state.push({
+        stencil: { test: false },
+        scissor: { enabled: false },
+        blend: { enabled: false },
+        colorMask: [true, true, true, true],
+        depth: { test: true, write: false, func: 'equal' },
+      });
+      try {
+        gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
+        // With the clip matrix the layer's depth was laid down with, so depth EQUAL finds it.
+        for (const { item, clipFromObject } of shapes)
+          this.drawGeometry(view, item.shape, item.modelView, this.styleOfShading(item.shading), true, clipFromObject);
+      } finally {
+        device.state.pop();
+      }
+      const edges = this.detect(view, geometry);
+      try {
+        gl.bindFramebuffer(gl.FRAMEBUFFER, layer.handle);
+        this.drawLines(view, edges, false);
+      } finally {
+        targets.release(edges);
+      }
+    } finally {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, layer.handle);
+      gl.deleteFramebuffer(framebuffer);
+      targets.release(geometry);
+    }
+    this.layeredShapes = shapes.filter(({ item }) => this.styleOfShading(item.shading) > 0).length;
   }
 
   /**

@@ -49,6 +49,8 @@ class ShadingDeclarations implements EffectDeclarations {
   private edgeEnhancedShapes = 0;
   /** Of those, the transparent ones, which get no lines: the lines belong to the opaque image. */
   private edgeEnhancedGlass = 0;
+  /** The last evaluation's edge technique, which knows the transparent CSG shapes it drew lines on. */
+  private technique: EdgeEnhancementTechnique | null = null;
   private bumpedShapes = 0;
   /** Shape instances under more than one surface shading: the innermost draws them. */
   private overridden = 0;
@@ -116,9 +118,11 @@ class ShadingDeclarations implements EffectDeclarations {
       infiniteFar: false,
       techniques: (services: FrameServices, slots: TechniqueSlots) => {
         // Before alternatives and transparency: the lines belong to the opaque image, which they blend over.
-        slots.overOpaque.push(
-          new EdgeEnhancementTechnique(services, this.facts.edgeEnhancements, this.edgeEnhancedShapes),
-        );
+        const technique = new EdgeEnhancementTechnique(services, this.facts.edgeEnhancements, this.edgeEnhancedShapes);
+        slots.overOpaque.push(technique);
+        // Transparent CSG is peeled: its lines are drawn on each layer, with the layer.
+        if (this.edgeEnhancedGlass > 0 && slots.peeled) slots.peeledOverlays.push(technique);
+        this.technique = technique;
       },
       singleLightShading: () => undefined,
     };
@@ -138,9 +142,16 @@ class ShadingDeclarations implements EffectDeclarations {
       );
     }
     const notes: string[] = [];
-    if (this.edgeEnhancedGlass > 0) {
+    // Transparent CSG solids get lines on each peeled layer; other glass gets none.
+    const layered = Math.min(this.edgeEnhancedGlass, this.technique?.layeredShapeCount ?? 0);
+    if (layered > 0) {
       notes.push(
-        `note: EdgeEnhancement draws no lines on ${plural(this.edgeEnhancedGlass, 'transparent shape instance', 'transparent shape instances')}: its lines belong to the opaque image, which transparency blends over`,
+        `note: EdgeEnhancement draws the lines of every peeled depth layer of transparent CSG solids (${plural(layered, 'shape instance', 'shape instances')}): each layer's surfaces get their own normal-and-depth image, and the lines are composited with the layer`,
+      );
+    }
+    if (this.edgeEnhancedGlass > layered) {
+      notes.push(
+        `note: EdgeEnhancement draws no lines on ${plural(this.edgeEnhancedGlass - layered, 'transparent shape instance', 'transparent shape instances')}: its lines belong to the opaque image, which transparency blends over`,
       );
     }
     const example = this.overriddenExample;

@@ -74,6 +74,14 @@ export interface PeeledSolids {
   peelShade(pass: ActivePass): void;
   /** Whether `shape` at the engine's place is part of these solids, not a shape to peel as itself. */
   claims(shape: Shape, engine: Engine): boolean;
+  /** This frame's peeled shapes, each with the clip-from-object matrix its layers' depth is rasterised with. */
+  readonly peeledShapes: readonly { readonly item: DrawItem; readonly clipFromObject: Float32Array }[];
+}
+
+/** Drawn onto each peeled layer before it is composited: the edge lines of the layer's own surfaces. */
+export interface PeeledLayerOverlay {
+  /** Draws onto `layer`, which is bound and whose depth holds layer `k`'s surfaces, seen in `view`; `solids` are the frame's peeled solids. */
+  drawOnLayer(k: number, layer: RenderTarget, view: PassView, solids: PeeledSolids | null): void;
 }
 
 /** Draws the transparent shapes of a frame by depth peeling. */
@@ -103,6 +111,8 @@ export class DepthPeelingTechnique extends Technique {
     scene: Scene,
     /** Transparent CSG peeled with the shapes, or null. */
     private readonly solids: PeeledSolids | null = null,
+    /** What draws onto each layer before it is composited (lines of its surfaces). */
+    private readonly overlays: readonly PeeledLayerOverlay[] = [],
   ) {
     super();
     const { capabilities } = services.resources.device;
@@ -313,6 +323,7 @@ export class DepthPeelingTechnique extends Technique {
         if (query) gl.endQuery(gl.ANY_SAMPLES_PASSED);
       }
       pass.noteDrawn(this.items.length);
+      for (const overlay of this.overlays) overlay.drawOnLayer(k, layer, this.view, solids);
       this.peeled = k;
       const hasFragments = query ? this.answer(query) : true;
       if (hasFragments) this.nonEmpty = k;

@@ -79,7 +79,14 @@ class TransparencyDeclarations implements EffectDeclarations {
         if (slots.peeled) {
           // Transparent CSG exists per pixel only, so the whole frame's transparency is peeled with it (§7.5).
           slots.transparent.push(
-            new DepthPeelingTechnique(services, transparentShapes, scene.transparency, scene, slots.peeled),
+            new DepthPeelingTechnique(
+              services,
+              transparentShapes,
+              scene.transparency,
+              scene,
+              slots.peeled,
+              slots.peeledOverlays,
+            ),
           );
         } else if (transparentShapes > 0) {
           slots.transparent.push(
