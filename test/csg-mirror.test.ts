@@ -12,7 +12,7 @@ import { join } from 'node:path';
 import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
-import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
+import { CSGPrimitive, CSGSubtraction, CSGUnion } from '../src/scene/csg.js';
 import { box, sphere } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { EnvironmentMirror, Mirrored, PlanarMirror } from '../src/scene/mirror.js';
@@ -79,6 +79,52 @@ describe('transparent CSG in planar mirrors, against the virtual scene', () => {
       assert.ok(off <= pixels * SHARE, `${off} of ${pixels} mirror px differ from the virtual scene`);
     });
   }
+});
+
+/** The edge pixels of the union's two rasterisations: its outline and the curve where its products meet. */
+const UNION_SHARE = 0.015;
+
+/** A glass block and a ball overlapping it, united (two partial products), centred at z: symmetric about its own z = 0. */
+function overlappingUnion(z: number): SceneNode {
+  return new Group([
+    Transform.translate(2.2, 1.2, z),
+    new CSGUnion(
+      new CSGPrimitive([
+        new Shape(box({ width: 1.6, height: 1.1, depth: 0.8 }), {
+          name: 'united block',
+          attributes: [flat([0.15, 0.35, 0.95], 0.45)],
+        }),
+      ]),
+      new CSGPrimitive([
+        Transform.translate(0.7, 0.4, 0),
+        new Shape(sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }), {
+          name: 'united ball',
+          attributes: [flat([0.95, 0.3, 0.1], 0.5)],
+        }),
+      ]),
+      { name: 'block and ball' },
+    ),
+  ]);
+}
+
+describe('a transparent union of overlapping products in a planar mirror, against the virtual scene', () => {
+  test('stencil mirror: the reflection peels the union on its boundary, as the camera peels its reflection', () => {
+    const mirror = new PlanarMirror({ brightness: 1, technique: 'stencil' });
+    const scene = new Scene([new Mirrored({ mirror }), overlappingUnion(1.4), wallMirror(mirror)], options);
+    const region = regionOf(new Scene([wallMirror(new PlanarMirror())]), camera, 'mirror', size);
+    const got = render(scene);
+    const want = render(new Scene([overlappingUnion(1.4), overlappingUnion(-5.4)], options));
+    const withoutGlass = render(new Scene([overlappingUnion(1.4)], options));
+    writePng(join(dir, 'overlapping-union-stencil.png'), { width: size, height: size, data: got });
+    writePng(join(dir, 'overlapping-union-virtual-scene.png'), { width: size, height: size, data: want });
+    const { pixels, off, worst } = differing(got, want, region, CHANNEL);
+    const glass = differing(want, withoutGlass, region, 8).off;
+    console.log(
+      `stencil mirror, transparent union of overlapping products: ${off} of ${pixels} mirror px differ from the virtual scene by more than ${CHANNEL}/255 (worst ${worst}/255, may be ${Math.floor(pixels * UNION_SHARE)}); the reflected solid covers ${glass} px`,
+    );
+    assert.ok(glass > 400, 'the reflected solid covers too little of the mirror to prove anything');
+    assert.ok(off <= pixels * UNION_SHARE, `${off} of ${pixels} mirror px differ from the virtual scene`);
+  });
 });
 
 describe('transparent CSG in an environment mirror', () => {

@@ -3,8 +3,8 @@
  * previous layer, peeled together with transparent shapes. Rendered images against
  * the ray tracer's composite of every boundary crossing of the *tree* along each ray
  * (test/reference/csg-visibility.ts `csgCrossings`), unlit so shading cannot differ;
- * layer by layer; the single-product speed-up against the general path; and the
- * refusals that remain.
+ * layer by layer; the single-product speed-up against the general path; and a union
+ * of overlapping products, whose layers are its boundary's.
  */
 import assert from 'node:assert/strict';
 import { after, describe, test } from 'node:test';
@@ -18,7 +18,6 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import type { TransparencySettings } from '../src/scene/transparency-settings.js';
-import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
 import { Renderer } from '../src/renderer.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
@@ -403,36 +402,59 @@ describe('several transparent solids, and what is refused', () => {
     assert.match(explain, /in 3 partial products/);
   });
 
-  test('a transparent union whose products overlap is refused, naming the solid', () => {
-    const u = new CSGUnion(
-      new CSGPrimitive([
-        new Shape(box({ size: 1 }), { name: 'left block', attributes: [unlit('block glass', [0.5, 0.5, 0.9], 0.5)] }),
-      ]),
-      new CSGPrimitive([
-        Transform.translate(0.5, 0.3, 0),
-        new Shape(sphere({ radius: 0.6 }), {
-          name: 'overlapping ball',
-          attributes: [unlit('ball glass', [0.9, 0.5, 0.5], 0.5)],
-        }),
-      ]),
-      { name: 'blob' },
-    );
-    const renderer = new Renderer(device);
-    try {
-      assert.throws(
-        () => renderer.render(new Scene([wall(), u], { transparency: peeling(4) }), camera),
-        (e: unknown) =>
-          e instanceof PassPlanningError &&
-          /transparent CSG solid CSGUnion "blob" is a union of partial products whose bounding boxes overlap/.test(
-            e.message,
-          ),
+  test('a transparent union whose products overlap: its layers are the boundary of the union, layer by layer', () => {
+    const blob = () =>
+      new CSGUnion(
+        new CSGPrimitive([
+          new Shape(box({ size: 1 }), { name: 'left block', attributes: [unlit('block glass', [0.5, 0.5, 0.9], 0.5)] }),
+        ]),
+        new CSGPrimitive([
+          Transform.translate(0.5, 0.3, 0),
+          new Shape(sphere({ radius: 0.6, widthSegments: 40, heightSegments: 20 }), {
+            name: 'overlapping ball',
+            attributes: [unlit('ball glass', [0.9, 0.5, 0.5], 0.5)],
+          }),
+        ]),
+        { name: 'blob' },
       );
-      // The renderer and context stay usable.
-      renderer.render(new Scene([wall()]), camera);
-      const px = device.readPixels();
-      assert.ok(px[((size * size) / 2) * 4]! > 100, 'the wall renders after the refusal');
-    } finally {
-      renderer.dispose();
+    const u = blob();
+    const adaptive = new Scene([wall(), u], { background: [0, 0, 0, 1], transparency: peeling('adaptive') });
+    const traced = reference(adaptive, [u], camera);
+    const band = silhouetteBand(traced);
+    // Product by product, the block's faces inside the ball and the ball's inside the block would be layers too.
+    const parts = u.children.filter((c): c is CSGPrimitive => c instanceof CSGPrimitive);
+    const perProduct = reference(adaptive, parts, camera).map((p) => composite(p));
+    const complexity = Math.max(...traced.map((p) => p.layers.length));
+    assert.ok(complexity >= 2, `rays cross the union's boundary up to ${complexity} times`);
+    for (let layers = 2; layers <= complexity + 1; layers++) {
+      const { pixels } = render(new Scene([wall(), u], { background: [0, 0, 0, 1], transparency: peeling(layers) }));
+      save(
+        `csg-transparent-overlapping-union-${layers}-layers`,
+        pixels,
+        traced.map((p) => composite(p, layers)),
+      );
+      const { inner, all } = bandedError(
+        pixels,
+        traced.map((p) => composite(p, layers)),
+        band,
+      );
+      console.log(
+        `transparent union of overlapping products, ${layers} layers peeled: against the nearest ${layers} boundary crossings outside the silhouette band mean ${inner.mean.toFixed(3)} max ${inner.max.toFixed(0)} (${(100 * inner.over8).toFixed(2)} % > 8); all px mean ${all.mean.toFixed(3)}`,
+      );
+      // Where the two products' surfaces meet (the curve the union's boundary bends along) a pixel centre falls on either side.
+      assert.ok(inner.mean < 1 && inner.over8 < 0.01, `${layers} layers: the union's boundary crossings`);
     }
+    const { pixels, explain } = render(adaptive);
+    const exact = traced.map((p) => composite(p));
+    save('csg-transparent-overlapping-union', pixels, exact);
+    const { inner, all } = bandedError(pixels, exact, band);
+    const wrong = bandedError(pixels, perProduct, band);
+    console.log(
+      `transparent union of overlapping products, adaptive: outside the ${band.filter(Boolean).length}-px band mean ${inner.mean.toFixed(3)} max ${inner.max.toFixed(0)} (${(100 * inner.over8).toFixed(2)} % > 8), all px ${(100 * all.over8).toFixed(2)} % > 8; against the products' own crossings (the surfaces inside each other as layers) ${(100 * wrong.inner.over8).toFixed(2)} % > 8`,
+    );
+    assert.ok(inner.mean < 1 && inner.over8 < 0.01, "the union's boundary, every layer");
+    assert.ok(all.over8 < 0.03, 'the silhouette band is the only place of larger error');
+    assert.ok(wrong.inner.over8 > 0.02, 'the products peeled apart are far from it, so the comparison can fail');
+    assert.match(explain, /inner layers of a union of 2 overlapping products, on its boundary/);
   });
 });

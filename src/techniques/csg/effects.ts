@@ -11,7 +11,7 @@ import type { Material } from '../../scene/material.js';
 import type { Shape } from '../../scene/shape.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
 import { csgMembership, csgSolidLabel, refuseWithCSG, WholeSolidHighlights } from './membership.js';
-import { clipFromObject, csgPrimitive, CSGSolids, refuseOverlappingTransparentProducts } from './solids.js';
+import { clipFromObject, csgPrimitive, CSGSolids } from './solids.js';
 import { CSGReflectionTechnique, CSGTechnique } from './technique.js';
 import { tieReflectorsToSolids } from './mirror-solids.js';
 import type {
@@ -52,7 +52,7 @@ class CSGDeclarations implements EffectDeclarations {
   private technique: CSGTechnique | null = null;
   private facts: SceneDeclarations | null = null;
 
-  /** The solids as the pre-inspection met them, with each shape's alpha: transparent unions are checked before any frame. */
+  /** The solids as the pre-inspection met them, with each shape's alpha: environment mirrors are tied to solids before any frame. */
   private readonly solids = new CSGSolids<number>();
   private readonly highlights = new WholeSolidHighlights();
 
@@ -86,10 +86,6 @@ class CSGDeclarations implements EffectDeclarations {
     this.facts = facts;
     const { products, solidOf, labels } = this.solids.take();
     if (facts.reflectors.length > 0) tieReflectorsToSolids(products, solidOf, labels, facts.reflectors);
-    if (this.transparentShapes > 0)
-      refuseOverlappingTransparentProducts(products, solidOf, labels, (product) =>
-        product.some((p) => p.entries.some((e) => e.value < 1)),
-      );
   }
 
   /** The CSG library tests less-than on rasterised depth: frames with CSG use the conventional convention. */

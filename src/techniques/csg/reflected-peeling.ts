@@ -19,9 +19,11 @@ import type { ColorOutput, PassView } from '../core/pass-view.js';
 import { reflectionOf } from '../core/shape-drawing.js';
 import type { ActivePass } from '../core/technique.js';
 import { clipFromObject, csgPrimitive, type CSGPrimitiveGroup } from './solids.js';
+import { unionLayerBehind } from './union-layers.js';
 
 /**
- * Peels `products` (transparent partial products Mirrored in the view) in `pass`'s
+ * Peels `groups` (transparent partial products Mirrored in the view, the overlapping
+ * products of a union in one group, see `peelGroups`) in `pass`'s
  * reflected `view` and blends them over what the pass drew; returns the layers peeled.
  * Fixed `layers` are all peeled; `adaptive` stops at the first empty layer where
  * occlusion queries answer at once, and peels `maxLayers` elsewhere.
@@ -30,9 +32,10 @@ export function peelInReflection(
   services: FrameServices,
   pass: ActivePass,
   view: PassView,
-  products: readonly CSGPrimitiveGroup<DrawItem>[][],
+  groups: readonly (readonly CSGPrimitiveGroup<DrawItem>[][])[],
   settings: TransparencySettings,
 ): number {
+  const products = groups.flat();
   const { resources, targets } = services;
   const { device } = resources;
   const { gl } = device;
@@ -72,7 +75,7 @@ export function peelInReflection(
         gl.blitFramebuffer(0, 0, width, height, 0, 0, width, height, gl.DEPTH_BUFFER_BIT, gl.NEAREST);
         gl.bindFramebuffer(gl.FRAMEBUFFER, layer.handle);
         gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
-        empty = !peelLayer(services, shading, products, clip, k, previous, adaptive);
+        empty = !peelLayer(services, shading, groups, clip, k, previous, adaptive);
         peeled = k;
         gl.bindFramebuffer(gl.FRAMEBUFFER, accumulation.handle);
         if (k === 1) gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
@@ -102,7 +105,7 @@ export function peelInReflection(
 function peelLayer(
   services: FrameServices,
   pass: ActivePass,
-  products: readonly CSGPrimitiveGroup<DrawItem>[][],
+  groups: readonly (readonly CSGPrimitiveGroup<DrawItem>[][])[],
   clip: ReadonlyMap<DrawItem, Float32Array>,
   k: number,
   previous: WebGLTexture | undefined,
@@ -111,6 +114,7 @@ function peelLayer(
   const { device } = services.resources;
   const { gl } = device;
   const view = pass.declaration.view!;
+  const products = groups.flat();
   // A lone product alternates between the faces where rays enter and leave it.
   const surfaces =
     products.length === 1 ? (k % 2 === 0 ? ('leaving' as const) : ('entering' as const)) : ('all' as const);
@@ -122,9 +126,17 @@ function peelLayer(
   });
   let samples: WebGLQuery | null = null;
   try {
-    for (const product of products) {
-      const primitives = product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources));
-      renderCSG(device, primitives, previous ? { behind: { depth: previous, surfaces } } : {});
+    const primitivesOf = (product: readonly CSGPrimitiveGroup<DrawItem>[]) =>
+      product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources));
+    for (const group of groups) {
+      // The overlapping products of a union: their inner layers on the union's boundary only.
+      if (previous && group.length > 1) {
+        const size = { width: view.width, height: view.height, depthFormat: view.convention.depthFormat };
+        unionLayerBehind(services, group.map(primitivesOf), previous, size, query);
+        continue;
+      }
+      for (const product of group)
+        renderCSG(device, primitivesOf(product), previous ? { behind: { depth: previous, surfaces } } : {});
     }
     // After the library's own queries: it runs some of its own.
     samples = query ? gl.createQuery() : null;

@@ -232,29 +232,27 @@ function intersect(a: Box, b: Box): Box | null {
 }
 
 /**
- * Refuses a transparent solid that is a union of products whose world boxes overlap:
- * where they meet, its inner surfaces would be peeled as layers of their own;
- * opaque CSG hides them, so only transparency has this limit. `transparent` tells a
- * transparent product; `solidOf` and `labels` come from {@link CSGSolids.take}.
+ * The products of a frame's transparent solids in the groups their layers are peeled in:
+ * the products of one solid whose boxes meet, directly or through others, form a group
+ * (a union whose surfaces may lie inside each other); every other product is a group
+ * alone. `solidOf` gives each product's solid (from {@link CSGSolids.take}).
  */
-export function refuseOverlappingTransparentProducts<T>(
-  products: readonly CSGPrimitiveGroup<T>[][],
+export function peelGroups<P>(
+  products: readonly P[],
   solidOf: readonly number[],
-  labels: readonly string[],
-  transparent: (product: readonly CSGPrimitiveGroup<T>[]) => boolean,
-): void {
-  const peeled = products
-    .map((product, i) => ({ product, solid: solidOf[i]! }))
-    .filter(({ product }) => transparent(product));
-  for (let i = 0; i < peeled.length; i++) {
-    for (let j = i + 1; j < peeled.length; j++) {
-      const a = peeled[i]!,
-        b = peeled[j]!;
-      if (a.solid === b.solid && productsMeet(a.product, b.product)) {
-        throw new PassPlanningError(
-          `the transparent CSG solid ${labels[a.solid]} is a union of partial products whose bounding boxes overlap: peeled product by product, the surfaces inside the union would show as layers of their own; depth-peeled CSG takes solids of one product or of products apart — make it opaque (alpha 1) or keep its united parts apart`,
-        );
-      }
-    }
-  }
+  meet: (a: P, b: P) => boolean,
+): P[][] {
+  const group = products.map((_, i) => i);
+  const root = (i: number): number => (group[i] === i ? i : (group[i] = root(group[i]!)));
+  for (let a = 0; a < products.length; a++)
+    for (let b = a + 1; b < products.length; b++)
+      if (solidOf[a] === solidOf[b] && root(a) !== root(b) && meet(products[a]!, products[b]!))
+        group[root(b)] = root(a);
+  const groups = new Map<number, P[]>();
+  products.forEach((p, i) => {
+    const list = groups.get(root(i)) ?? [];
+    list.push(p);
+    groups.set(root(i), list);
+  });
+  return [...groups.values()];
 }

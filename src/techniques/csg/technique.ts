@@ -17,7 +17,8 @@ import { composeDepthCompositeProgram, depthCompositeProgramKey } from '../../sh
 import type { Material } from '../../scene/material.js';
 import type { Shape } from '../../scene/shape.js';
 import { csgMembership } from './membership.js';
-import { clipFromObject, csgPrimitive, CSGSolids, type CSGPrimitiveGroup } from './solids.js';
+import { clipFromObject, csgPrimitive, CSGSolids, peelGroups, productsMeet, type CSGPrimitiveGroup } from './solids.js';
+import { unionLayerBehind } from './union-layers.js';
 import type { Light } from '../../scene/light.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { Engine } from '../core/engine.js';
@@ -58,7 +59,9 @@ export class CSGTechnique extends Technique implements PeeledSolids {
   private readonly solids = new CSGSolids<DrawItem>();
   private summary: CSGFrameSummary = { solids: 0, products: 0, pruned: 0, algorithms: new Map() };
   /** The transparent products of this frame, with the matrices they are rasterised with. */
-  private peeled: { product: CSGPrimitiveGroup<DrawItem>[]; clip: Map<DrawItem, Float32Array> }[] = [];
+  private peeled: PeeledProduct[] = [];
+  /** The same in the groups they are peeled in: the overlapping products of a union together. */
+  private groups: PeeledProduct[][] = [];
   private readonly peelAlgorithms = new Map<string, number>();
 
   constructor(
@@ -123,12 +126,15 @@ export class CSGTechnique extends Technique implements PeeledSolids {
   override finishPass(pass: ActivePass): void {
     if (pass.name !== PASS) return;
     const algorithms = new Map<CSGReport['algorithm'], number>();
-    const { solids, products, dropped } = this.solids.take();
+    const { solids, products, solidOf, dropped } = this.solids.take();
     const opaque = products.filter((p) => !transparent(p));
-    // (A transparent union of overlapping products was refused by the pre-inspection.)
-    this.peeled = products
-      .filter(transparent)
-      .map((product) => ({ product, clip: clipMatrices(this.services.view, product) }));
+    const peeled = products.flatMap((product, i) => (transparent(product) ? [{ product, solid: solidOf[i]! }] : []));
+    this.peeled = peeled.map(({ product }) => ({ product, clip: clipMatrices(this.services.view, product) }));
+    this.groups = peelGroups(
+      this.peeled,
+      peeled.map((p) => p.solid),
+      (a, b) => productsMeet(a.product, b.product),
+    );
     // As the main pass: lights that light passes add are left out here.
     drawProducts(this.services, pass, this.services.view, opaque, algorithms, this.services.claimedLights);
     this.summary = { solids, products: products.length, pruned: dropped, algorithms };
@@ -153,18 +159,34 @@ export class CSGTechnique extends Technique implements PeeledSolids {
    * Layer 1 is each product's nearest surface, as for opaque CSG; layer k > 1 the
    * nearest behind layer k − 1. A lone product alternates between the faces where rays
    * enter and leave it, so only those are tested; with other peeled geometry
-   * every face is a candidate.
+   * every face is a candidate. The overlapping products of a union find their inner
+   * layers together, on the union's boundary only (./union-layers.ts).
    */
   peelDepth(k: number, previous: WebGLTexture | undefined, alone: boolean): void {
     const { device } = this.services.resources;
+    const frame = this.services.frame;
+    if (previous && frame?.depthFormat) {
+      for (const group of this.groups.filter((g) => g.length > 1)) {
+        const steps = unionLayerBehind(
+          this.services,
+          group.map(({ product, clip }) => primitivesOf(product, clip, this.services)),
+          previous,
+          { width: frame.width, height: frame.height, depthFormat: frame.depthFormat },
+          device.capabilities.synchronousOcclusionQueries,
+        );
+        const key = `inner layers of a union of ${group.length} overlapping products, on its boundary (${steps} step${steps === 1 ? '' : 's'})`;
+        this.peelAlgorithms.set(key, (this.peelAlgorithms.get(key) ?? 0) + 1);
+      }
+    }
     const surfaces =
       alone && this.peeled.length === 1
         ? k % 2 === 0
           ? ('leaving' as const)
           : ('entering' as const)
         : ('all' as const);
-    for (const { product, clip } of this.peeled) {
-      const primitives = product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, this.services.resources));
+    const apart = previous ? this.groups.filter((g) => g.length === 1).flat() : this.peeled;
+    for (const { product, clip } of apart) {
+      const primitives = primitivesOf(product, clip, this.services);
       const report = renderCSG(device, primitives, previous ? { behind: { depth: previous, surfaces } } : {});
       const key = previous
         ? `inner layers by layered Goldfeather over ${surfaces === 'all' ? 'all faces' : 'entering or leaving faces (one product alone)'}`
@@ -200,6 +222,21 @@ export class CSGTechnique extends Technique implements PeeledSolids {
       pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
     }
   }
+}
+
+/** A transparent product of the frame, with the matrices it is rasterised with. */
+interface PeeledProduct {
+  readonly product: CSGPrimitiveGroup<DrawItem>[];
+  readonly clip: Map<DrawItem, Float32Array>;
+}
+
+/** The CSG library's primitives of `product`, rasterised with `clip`. */
+function primitivesOf(
+  product: readonly CSGPrimitiveGroup<DrawItem>[],
+  clip: ReadonlyMap<DrawItem, Float32Array>,
+  services: FrameServices,
+) {
+  return product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources));
 }
 
 /** Each shape's clip-from-object matrix in `view`. */
@@ -268,12 +305,18 @@ export class CSGReflectionTechnique extends Technique {
     const solids = this.solids.get(pass.name);
     const view = pass.declaration.view;
     if (!solids || solids.empty || !view) return;
-    const { products } = solids.take();
+    const { products, solidOf } = solids.take();
     const opaque = products.filter((p) => !transparent(p));
     if (opaque.length > 0) this.drawApart(pass, view, opaque);
     // Transparent solids exist per pixel: peeled in this view, as the camera's layers peel them.
-    const peeled = products.filter(transparent);
-    if (peeled.length > 0) peelInReflection(this.services, pass, view, peeled, this.transparency);
+    const peeled = products.flatMap((product, i) => (transparent(product) ? [{ product, solid: solidOf[i]! }] : []));
+    if (peeled.length === 0) return;
+    const groups = peelGroups(
+      peeled,
+      peeled.map((p) => p.solid),
+      (a, b) => productsMeet(a.product, b.product),
+    ).map((g) => g.map((p) => p.product));
+    peelInReflection(this.services, pass, view, groups, this.transparency);
   }
 
   /** Opaque products into a target of their own, copied in with their depth under the pass's stencil and depth tests. */
