@@ -1,6 +1,6 @@
 /**
  * The inner depth layers of a transparent CSG union whose partial products overlap
- * (§7.5). A layer of the union is a surface of its boundary: where a product's surface
+ * (transparent CSG by depth peeling). A layer of the union is a surface of its boundary: where a product's surface
  * lies inside another product it is no layer. Per pixel, behind the previous layer's
  * depth s, each product Q gives its nearest entering surface E_Q and its nearest leaving
  * one L_Q (`renderCSG` behind s, entering or leaving faces); the point behind s is

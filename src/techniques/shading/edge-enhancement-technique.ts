@@ -13,7 +13,7 @@
  * the reflection shows the lines its camera would draw.
  *
  * A transparent CSG solid is peeled layer by layer, and its lines are those of every
- * layer (edge enhancement of depth-peeled layers, §7.5): the technique draws onto each
+ * layer (edge enhancement of depth-peeled layers): the technique draws onto each
  * layer before it is composited — the layer's CSG surfaces into a normal-and-depth image
  * of their own (depth EQUAL on the layer's depth), the same detection and widening, the
  * lines into the layer — so an edge seen through the front of the solid is drawn behind

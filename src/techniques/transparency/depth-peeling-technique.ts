@@ -75,7 +75,12 @@ export interface PeeledSolids {
   /** Whether `shape` at the engine's place is part of these solids, not a shape to peel as itself. */
   claims(shape: Shape, engine: Engine): boolean;
   /** This frame's peeled shapes, each with the clip-from-object matrix its layers' depth is rasterised with. */
-  readonly peeledShapes: readonly { readonly item: DrawItem; readonly clipFromObject: Float32Array }[];
+  readonly peeledShapes: readonly {
+    /** A shape of the solids, as collected for the camera's view. */
+    readonly item: DrawItem;
+    /** The matrix its depth is rasterised with, which a depth-EQUAL pass must use too. */
+    readonly clipFromObject: Float32Array;
+  }[];
 }
 
 /** Drawn onto each peeled layer before it is composited: the edge lines of the layer's own surfaces. */
