@@ -289,15 +289,15 @@ export class CSGFrame {
 
   /**
    * The primitive IDs ({@link primitiveId}, RGB; 0, nothing, left out) the ID texture holds
-   * inside `rect` (viewport-relative pixels), read back, and the smallest rectangle holding
-   * all texels that name one (undefined when none does): a transfer need not draw a
-   * primitive whose ID is nowhere, nor touch pixels outside that box. `marked`: the same
-   * for texels whose alpha byte is set (no part of the ID; callers mark pixels in it).
-   * `alpha`, when given, counts only the IDs of texels whose alpha byte equals it (SCS's
-   * count of intersected back faces: elsewhere the transfer keeps nothing).
-   * Binds the offscreen target.
+   * inside `rect` (viewport-relative pixels), read back, each with the smallest rectangle
+   * holding its texels, and the smallest rectangle holding all of them (undefined when
+   * none does): a transfer need not draw a primitive whose ID is nowhere, nor touch
+   * pixels outside its ID's box. `marked`: the same for texels whose alpha byte is set
+   * (no part of the ID; callers mark pixels in it). `alpha`, when given, counts only the
+   * IDs of texels whose alpha byte equals it (SCS's count of intersected back faces:
+   * elsewhere the transfer keeps nothing). Binds the offscreen target.
    */
-  idsIn(rect: Rect, alpha?: number): { ids: Set<number>; box?: Rect; marked?: Rect } {
+  idsIn(rect: Rect, alpha?: number): { ids: Map<number, Rect>; box?: Rect; marked?: Rect } {
     const { gl } = this;
     const [x, y, w, h] = rect;
     const ws = this.workspace;
@@ -305,15 +305,26 @@ export class CSGFrame {
     const pixels = ws.readback.subarray(0, w * h * 4);
     this.bindOffscreen();
     gl.readPixels(x, y, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
-    // One 32-bit word per texel, R in the low byte on the little-endian machines WebGL runs on; a run of one ID is added once.
+    // One 32-bit word per texel, R in the low byte on the little-endian machines WebGL runs on. A row's run of one
+    // ID widens that ID's box once: [x0, x1, y0, y1], inclusive.
     const words = new Uint32Array(pixels.buffer, 0, w * h);
-    const ids = new Set<number>();
-    let last = 0;
-    let bx0 = w,
-      bx1 = -1,
-      by0 = -1,
-      by1 = -1,
-      mx0 = w,
+    const boxes = new Map<number, [number, number, number, number]>();
+    let runId = 0;
+    let runStart = 0;
+    let runEnd = -1;
+    let runRow = 0;
+    const endRun = () => {
+      if (runId === 0) return;
+      const b = boxes.get(runId);
+      if (!b) boxes.set(runId, [runStart, runEnd, runRow, runRow]);
+      else {
+        if (runStart < b[0]) b[0] = runStart;
+        if (runEnd > b[1]) b[1] = runEnd;
+        b[3] = runRow;
+      }
+      runId = 0;
+    };
+    let mx0 = w,
       mx1 = -1,
       my0 = -1,
       my1 = -1;
@@ -323,14 +334,13 @@ export class CSGFrame {
         if (word === 0 || (alpha !== undefined && word >>> 24 !== alpha)) continue;
         const id = word & 0xffffff;
         if (id !== 0) {
-          if (id !== last) {
-            ids.add(id);
-            last = id;
+          if (id !== runId || col !== runEnd + 1 || row !== runRow) {
+            endRun();
+            runId = id;
+            runStart = col;
+            runRow = row;
           }
-          if (col < bx0) bx0 = col;
-          if (col > bx1) bx1 = col;
-          if (by0 < 0) by0 = row;
-          by1 = row;
+          runEnd = col;
         }
         if (word >>> 24 !== 0) {
           if (col < mx0) mx0 = col;
@@ -339,6 +349,19 @@ export class CSGFrame {
           my1 = row;
         }
       }
+    }
+    endRun();
+    const ids = new Map<number, Rect>();
+    let bx0 = w,
+      bx1 = -1,
+      by0 = h,
+      by1 = -1;
+    for (const [id, [x0, x1, y0, y1]] of boxes) {
+      ids.set(id, [x + x0, y + y0, x1 - x0 + 1, y1 - y0 + 1]);
+      bx0 = Math.min(bx0, x0);
+      bx1 = Math.max(bx1, x1);
+      by0 = Math.min(by0, y0);
+      by1 = Math.max(by1, y1);
     }
     const found: Rect | undefined = bx1 < 0 ? undefined : [x + bx0, y + by0, bx1 - bx0 + 1, by1 - by0 + 1];
     const markedRect: Rect | undefined = mx1 < 0 ? undefined : [x + mx0, y + my0, mx1 - mx0 + 1, my1 - my0 + 1];
@@ -366,10 +389,13 @@ export class CSGFrame {
    * for the clipped-away rest only (the near-plane caps). `cull` picks the faces
    * drawn: by default the potentially visible ones; inner layers pass others. `within`
    * (viewport-relative) narrows the product's area to where the ID texture was written.
-   * `source` holds the IDs and the layer depth (default the offscreen target).
+   * `source` holds the IDs and the layer depth (default the offscreen target). An item's
+   * `box` (viewport-relative), where known from a readback, narrows its draw to the
+   * texels naming it: the transfer is the costliest pass of a small product (a texture
+   * fetch per fragment over each primitive's whole footprint).
    */
   transfer(
-    items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[] }[],
+    items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[]; box?: Rect }[],
     matchLayerDepth = false,
     cull: (p: Primitive) => RenderStateChange['cull'] = potentiallyVisibleCull,
     within: Rect = this.area,
@@ -420,8 +446,16 @@ export class CSGFrame {
         uDepthTolerance: 2 ** -20,
         uClampedOnly: pass.clampedOnly,
       });
-      for (const { primitive, mask, match } of pass.items) {
-        this.state.push({ cull: cull(primitive) });
+      for (const { primitive, mask, match, box: own } of pass.items) {
+        const [ox, oy, ow, oh] = own
+          ? intersectRects(
+              [[own[0] + vx, own[1] + vy, own[2], own[3]], box],
+              Number.MAX_SAFE_INTEGER,
+              Number.MAX_SAFE_INTEGER,
+            )
+          : box;
+        if (ow === 0 || oh === 0) continue;
+        this.state.push({ cull: cull(primitive), scissor: { enabled: true, box: [ox, oy, ow, oh] } });
         program.set({ uTransform: primitive.transform, uMask: mask, uMatch: match });
         primitive.draw(gl);
         this.draws++;

@@ -39,13 +39,6 @@ export function subtractionSequence<T>(subtracted: readonly T[], depthComplexity
   return sequence;
 }
 
-/**
- * From this many subtracted primitives on, the ID texture is read back before the
- * transfer: the readback costs about as much as a few screen passes, a transfer draw
- * of a primitive that shows nowhere its whole footprint.
- */
-const presentIdsReadFrom = 16;
-
 // Stencil counts to 255; more intersected primitives are counted in batches.
 const countLimit = 255;
 
@@ -238,18 +231,25 @@ export function renderSCS(
   }
   frame.state.pop();
 
-  // Many primitives: read which IDs the texture holds and transfer only those (OpenCSG's Cuberack: 35 of 344).
+  // The ID texture is read back before the transfer: it draws only the primitives named there (OpenCSG's Cuberack: 35
+  // of 344), each inside the box of its texels (Basic, Widget, Pipe: 0.85-0.92x the CPU time of drawing each over its
+  // whole footprint; the readback itself costs about a screen pass).
   const count = countInAlpha ? intersected.length : 0;
-  const present = subtracted.length >= presentIdsReadFrom ? frame.idsIn(productRect, count).ids : undefined;
-  const idNumber = (p: Primitive) => primitives.indexOf(p) + 1;
+  const present = frame.idsIn(productRect, count).ids;
   frame.transfer(
-    [...intersected, ...subtracted]
-      .filter((p) => !present || present.has(idNumber(p)))
-      .map((primitive) => ({
-        primitive,
-        mask: [1, 1, 1, 1],
-        match: [...primitiveId(primitives.indexOf(primitive)).slice(0, 3), count],
-      })),
+    [...intersected, ...subtracted].flatMap((primitive) => {
+      const box = present.get(primitives.indexOf(primitive) + 1);
+      return box
+        ? [
+            {
+              primitive,
+              mask: [1, 1, 1, 1],
+              match: [...primitiveId(primitives.indexOf(primitive)).slice(0, 3), count],
+              box,
+            },
+          ]
+        : [];
+    }),
   );
   return {
     subtractions,
