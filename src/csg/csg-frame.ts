@@ -8,6 +8,7 @@ import type { CSGPrograms } from './csg-programs.js';
 import { DEPTH_CLAMP_EXT } from './gl-state-snapshot.js';
 import type { Primitive } from './primitive.js';
 import { intersectRects, type Rect, type ScreenBounds } from './screen-bounds.js';
+import { noteWritten } from './shading-area.js';
 
 /**
  * How depth outside the near/far planes is handled: not at all, by EXT_depth_clamp,
@@ -455,6 +456,7 @@ export class CSGFrame {
             )
           : box;
         if (ow === 0 || oh === 0) continue;
+        noteWritten(this.owner, this.mainFramebuffer, [ox, oy, ow, oh]);
         this.state.push({ cull: cull(primitive), scissor: { enabled: true, box: [ox, oy, ow, oh] } });
         program.set({ uTransform: primitive.transform, uMask: mask, uMatch: match });
         primitive.draw(gl);

@@ -69,7 +69,8 @@ export function renderLayeredGoldfeather(
   frame.clearIds();
   frame.clearDepthStencil(1, 0);
   frame.state.pop();
-  const transferred = new Set<Primitive>();
+  // Primitives to transfer, each with the box of its texels over the layers read back (undefined: not read back).
+  const transferred = new Map<Primitive, Rect | undefined>();
   let kept: Rect | undefined;
   let region: Rect = productRect;
   for (let layer = 0; layer < layers; layer++) {
@@ -97,7 +98,10 @@ export function renderLayeredGoldfeather(
         frame.state.pop();
       }
     };
-    if (probe) empty = probe(extract) === false;
+    // Where queries answer at once, every layer is read back, and a later layer runs only where the marks showed
+    // one: its same-frame query could only answer yes, and its wait would drain the pipeline a second time per
+    // layer. (Frame-lagged queries record every layer for the frames to come.)
+    if (probe && !(frame.capabilities.synchronousOcclusionQueries && layer > 0)) empty = probe(extract) === false;
     else extract();
     frame.state.pop();
     if (empty) {
@@ -138,8 +142,15 @@ export function renderLayeredGoldfeather(
     frame.state.pop();
     const visible = readBack ? frame.idsIn(region) : undefined;
     if (!visible || visible.box) {
-      for (const p of drawn)
-        if (layer < reachOf.get(p)! && (!visible || visible.ids.has(primitives.indexOf(p) + 1))) transferred.add(p);
+      for (const p of drawn) {
+        if (layer >= reachOf.get(p)!) continue;
+        if (!visible) transferred.set(p, undefined);
+        const own = visible?.ids.get(primitives.indexOf(p) + 1);
+        if (own) {
+          const before = transferred.get(p);
+          transferred.set(p, before ? unionRect(before, own) : own);
+        }
+      }
       const box = visible?.box ?? region;
       frame.keepNearest(box);
       kept = kept ? unionRect(kept, box) : box;
@@ -153,7 +164,10 @@ export function renderLayeredGoldfeather(
     frame.transfer(
       primitives
         .filter((p) => transferred.has(p))
-        .map((primitive) => ({ primitive, mask: [1, 1, 1, 0], match: idOf(primitive) })),
+        .map((primitive) => {
+          const box = transferred.get(primitive);
+          return { primitive, mask: [1, 1, 1, 0], match: idOf(primitive), ...(box ? { box } : {}) };
+        }),
       true,
       cull,
       kept,

@@ -13,6 +13,7 @@ import { occlusionProbe, type FragmentProbe } from './occlusion-probe.js';
 import { footprintDepth, footprintOptimisations, primitiveBatches } from './primitive-batches.js';
 import { validatePrimitives, type Primitive } from './primitive.js';
 import { renderSCS, scsBatches } from './scs.js';
+import { beginProduct } from './shading-area.js';
 import { intersectRects, rectsOverlap, screenBounds, type ScreenBounds } from './screen-bounds.js';
 
 /** Which image-based CSG algorithm renders the partial product: Goldfeather's or the Sequenced Convex Subtraction (SCS). */
@@ -171,6 +172,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   });
   const context = resolveContext(target);
   if (!context) return nothing('the WebGL context is lost');
+  beginProduct(context.owner, context.owner.gl.getParameter(context.owner.gl.DRAW_FRAMEBUFFER_BINDING));
   if (primitives.length === 0) return nothing('no primitives');
   chooseAlgorithm(primitives, requested); // rejects SCS for concave primitives before anything is drawn
 

@@ -2,6 +2,16 @@ import { resolveContext, type CSGTarget } from './csg-context.js';
 import { screenPassVertexArray } from './csg-frame.js';
 import { csgPrograms } from './csg-programs.js';
 import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
+import { shadingScissor } from './shading-area.js';
+import type { RenderStateChange } from '../gl/render-state.js';
+import type { ResolvedContext } from './csg-context.js';
+
+/** The scissor box of a shading pass: where renderCSG wrote depth since the last one (see shading-area.ts), if known. */
+function scissorState({ owner, state }: ResolvedContext): RenderStateChange {
+  const { gl } = owner;
+  const box = shadingScissor(owner, gl.getParameter(gl.DRAW_FRAMEBUFFER_BINDING), state.current.scissor);
+  return box ? { scissor: { enabled: true, box } } : {};
+}
 
 /**
  * The shading pass after {@link renderCSG}: runs `shade` with the depth test
@@ -10,14 +20,20 @@ import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
  * program and the same transform; everything else about the pass (programs,
  * blending, stencil) is the caller's. Face culling is off during the pass: what a
  * subtracted primitive contributes are its back faces (light them two-sided, with
- * the normal flipped). The depth and cull state are restored afterwards.
+ * the normal flipped). The pass keeps to the pixels renderCSG wrote depth into since the
+ * last shading pass (a scissor box within the caller's), where it can tell: no CSG
+ * surface lies outside. The depth, cull and scissor state are restored afterwards.
  */
 export function shadeCSG(target: CSGTarget, shade: (gl: WebGL2RenderingContext) => void): void {
   const context = resolveContext(target);
   if (!context) return;
   const { owner, state } = context;
   // A caller's back-face culling would drop every surface a subtraction carved (Chromium test: 2.4 % / 6.3 % of the pixels).
-  state.push({ depth: { test: true, func: 'equal', write: false }, cull: { enabled: false } });
+  state.push({
+    depth: { test: true, func: 'equal', write: false },
+    cull: { enabled: false },
+    ...scissorState(context),
+  });
   try {
     shade(owner.gl);
   } finally {
@@ -41,6 +57,7 @@ export function shadeNearCaps(target: CSGTarget, color: readonly [number, number
     depth: { test: true, func: 'equal', write: false },
     cull: { enabled: false },
     stencil: { test: false },
+    ...scissorState(context),
   });
   try {
     const { quad } = csgPrograms(owner, false);
