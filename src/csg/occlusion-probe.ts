@@ -32,3 +32,62 @@ export function occlusionProbe(frame: CSGFrame): FragmentProbe {
     return passed;
   };
 }
+
+/**
+ * Same-frame occlusion queries answered in order without a `finish()` each: every
+ * draw runs inside a query and is flushed, so the rasteriser works on it while the
+ * next is issued, and answers are taken as they become available. Only where the
+ * context answers queries in the same task (headless-gl).
+ */
+export interface QueryPipeline {
+  /** Runs `draw` inside a query and flushes it. */
+  run(draw: () => void): void;
+  /**
+   * Whether each of the earliest pending draws produced a fragment, in issue order:
+   * those answered now, waiting only while more than `lag` are pending.
+   */
+  answers(lag: number): boolean[];
+  /** Deletes the queries whose answers are no longer wanted. */
+  dispose(): void;
+}
+
+/** A {@link QueryPipeline} on `frame`; counts its queries in `frame.queries`. */
+export function queryPipeline(frame: CSGFrame): QueryPipeline {
+  const { gl } = frame;
+  const pending: WebGLQuery[] = [];
+  return {
+    run(draw) {
+      const query = gl.createQuery();
+      if (!query) {
+        draw();
+        return;
+      }
+      gl.beginQuery(gl.ANY_SAMPLES_PASSED, query);
+      draw();
+      gl.endQuery(gl.ANY_SAMPLES_PASSED);
+      gl.flush();
+      frame.queries++;
+      pending.push(query);
+    },
+    answers(lag) {
+      const out: boolean[] = [];
+      while (pending.length > 0) {
+        const query = pending[0]!;
+        if (!gl.getQueryParameter(query, gl.QUERY_RESULT_AVAILABLE)) {
+          if (pending.length <= lag) break;
+          gl.finish();
+          // Not answered even after finish: the caller keeps its full schedule.
+          if (!gl.getQueryParameter(query, gl.QUERY_RESULT_AVAILABLE)) break;
+        }
+        out.push(Boolean(gl.getQueryParameter(query, gl.QUERY_RESULT)));
+        gl.deleteQuery(query);
+        pending.shift();
+      }
+      return out;
+    },
+    dispose() {
+      for (const query of pending) gl.deleteQuery(query);
+      pending.length = 0;
+    },
+  };
+}

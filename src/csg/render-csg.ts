@@ -9,7 +9,7 @@ import { countsOwnParity, renderGoldfeather } from './goldfeather.js';
 import { laggedKey, laggedSchedule, recordingProbe, type LaggedPlan } from './lagged-queries.js';
 import { renderLayeredGoldfeather } from './layered-goldfeather.js';
 import type { LayerSurfaces } from './layer-surfaces.js';
-import { occlusionProbe, type FragmentProbe } from './occlusion-probe.js';
+import { occlusionProbe, queryPipeline, type FragmentProbe, type QueryPipeline } from './occlusion-probe.js';
 import { footprintDepth, footprintOptimisations, primitiveBatches } from './primitive-batches.js';
 import { validatePrimitives, type Primitive } from './primitive.js';
 import { renderSCS, scsBatches } from './scs.js';
@@ -214,7 +214,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         queryResults?: CSGReport['queryResults'];
         estimates?: CSGReport['estimates'];
       },
-      probe?: FragmentProbe,
+      probe?: FragmentProbe | QueryPipeline,
       steps?: number,
     ): CSGReport => {
       const base = {
@@ -257,7 +257,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         frame,
         primitives,
         steps ?? plan.planned,
-        probe,
+        typeof probe === 'function' ? probe : undefined,
         undefined,
         plan.endByReadback,
       );
@@ -331,10 +331,13 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         ? '; depth complexity unset: same-frame occlusion queries weighed (this context answers them at once)'
         : '';
     // Same-frame queries only where the plan uses them (auto may find they cannot shorten it).
+    // SCS's same-frame queries are answered in order as they arrive, without a finish() per subtraction.
     const probe =
       strategy === 'occlusion-query'
         ? plan.depthComplexity === 'occlusion-query'
-          ? occlusionProbe(frame)
+          ? plan.algorithm === 'scs'
+            ? queryPipeline(frame)
+            : occlusionProbe(frame)
           : undefined
         : recorder?.probe;
     const report = run({ ...plan, reason: plan.reason + lagNote, ...(queryResults ? { queryResults } : {}) }, probe);

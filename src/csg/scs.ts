@@ -1,6 +1,6 @@
 import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.js';
 import { maxOverRect } from './depth-complexity.js';
-import type { FragmentProbe } from './occlusion-probe.js';
+import type { FragmentProbe, QueryPipeline } from './occlusion-probe.js';
 import { boxesMayMeet, boxInSpace } from './box-overlap.js';
 import { footprintDepth, footprintOptimisations, primitiveBatches, type PrimitiveBatch } from './primitive-batches.js';
 import type { Primitive } from './primitive.js';
@@ -38,6 +38,20 @@ export function subtractionSequence<T>(subtracted: readonly T[], depthComplexity
   if (depthComplexity === undefined || depthComplexity >= n) sequence.push(subtracted[0]!);
   return sequence;
 }
+
+/**
+ * Where readbacks are round trips (browsers), from this many subtracted primitives on
+ * the ID texture is read back before the transfer: about as costly as a few screen
+ * passes, a transfer draw of a primitive that shows nowhere its whole footprint.
+ */
+const presentIdsReadFrom = 16;
+
+/**
+ * Same-frame queries pending before the sequence waits for the oldest: the rasteriser
+ * works on these while the next subtractions are issued, and at most this many run
+ * past the point where the queries would have ended the sequence (changing nothing).
+ */
+const queryLag = 2;
 
 // Stencil counts to 255; more intersected primitives are counted in batches.
 const countLimit = 255;
@@ -129,7 +143,7 @@ export function renderSCS(
   frame: CSGFrame,
   primitives: readonly Primitive[],
   depthComplexity: number | undefined,
-  probe?: FragmentProbe,
+  probe?: FragmentProbe | QueryPipeline,
   prefix?: number,
   endByReadback = false,
 ): SCSStats {
@@ -167,6 +181,8 @@ export function renderSCS(
   const subtractIds = endByReadback
     ? new Map([...idOf].map(([p, id]) => [p, [id[0], id[1], id[2], 1] as [number, number, number, number]]))
     : idOf;
+  const fragmentProbe = typeof probe === 'function' ? probe : undefined;
+  const pipeline = typeof probe === 'object' ? probe : undefined;
   let subtractions = 0;
   let unchanged = 0;
   for (const batch of run) {
@@ -174,10 +190,13 @@ export function renderSCS(
     // (a clear per subtraction cost the Cuberack's 600 small ones 1.11x of this).
     const bit = subtractions % 8;
     if (bit === 0 && subtractions > 0) frame.clearStencil();
-    subtract(frame, batch, bit, subtractIds, probe, (changed) => {
-      unchanged = changed === false ? unchanged + 1 : 0;
-    });
+    const draw = subtract(frame, batch, bit, subtractIds);
+    if (pipeline) pipeline.run(draw);
+    else if (fragmentProbe) unchanged = fragmentProbe(draw) === false ? unchanged + 1 : 0;
+    else draw();
+    frame.state.pop();
     subtractions++;
+    if (pipeline) for (const changed of pipeline.answers(queryLag)) unchanged = changed ? 0 : unchanged + 1;
     if (probe && unchanged >= batches.length) break;
     if (endByReadback && subtractions % batches.length === 0 && subtractions < run.length) {
       const changed = maxOverRect(frame, productRect, 'alpha') > 0;
@@ -188,6 +207,8 @@ export function renderSCS(
       frame.state.pop();
     }
   }
+
+  pipeline?.dispose();
 
   // (c) Clip to the back faces: every intersected primitive must have its back face behind.
   const countInAlpha = intersected.length <= countLimit;
@@ -233,22 +254,18 @@ export function renderSCS(
 
   // The ID texture is read back before the transfer: it draws only the primitives named there (OpenCSG's Cuberack: 35
   // of 344), each inside the box of its texels (Basic, Widget, Pipe: 0.85-0.92x the CPU time of drawing each over its
-  // whole footprint; the readback itself costs about a screen pass).
+  // whole footprint). Where a readback stalls nothing a same-frame query would not (headless-gl) for every product;
+  // elsewhere, a round trip to the GPU process, only for many subtracted primitives.
   const count = countInAlpha ? intersected.length : 0;
-  const present = frame.idsIn(productRect, count).ids;
+  const readBack = frame.capabilities.synchronousOcclusionQueries || subtracted.length >= presentIdsReadFrom;
+  const present = readBack ? frame.idsIn(productRect, count).ids : undefined;
   frame.transfer(
     [...intersected, ...subtracted].flatMap((primitive) => {
+      const id = primitiveId(primitives.indexOf(primitive));
+      const item = { primitive, mask: [1, 1, 1, 1], match: [...id.slice(0, 3), count] };
+      if (!present) return [item];
       const box = present.get(primitives.indexOf(primitive) + 1);
-      return box
-        ? [
-            {
-              primitive,
-              mask: [1, 1, 1, 1],
-              match: [...primitiveId(primitives.indexOf(primitive)).slice(0, 3), count],
-              box,
-            },
-          ]
-        : [];
+      return box ? [{ ...item, box }] : [];
     }),
   );
   return {
@@ -260,14 +277,17 @@ export function renderSCS(
   };
 }
 
+/**
+ * One subtraction of `batch`: marks where a member's front face lies behind the surface,
+ * and returns the draw that pushes the surface back (run by the caller, inside a query
+ * where one ends the sequence). Leaves the batch's scissor box pushed for that draw.
+ */
 function subtract(
   frame: CSGFrame,
   batch: PrimitiveBatch,
   bit: number,
   idOf: ReadonlyMap<Primitive, readonly [number, number, number, number]>,
-  probe: FragmentProbe | undefined,
-  report: (changed: boolean | undefined) => void,
-): void {
+): () => void {
   frame.state.push({ scissor: { box: batch.rect } });
   // A convex member holds the surface point where its back face lies behind it and its front face does not (a
   // front face behind the eye or clamped onto the near plane is never behind it, so a camera inside still works).
@@ -283,7 +303,7 @@ function subtract(
   for (const p of batch.members) frame.drawSurface(p, [0, 0, 0, 0]);
   frame.state.pop();
   // Push the surface back to the member's back face where it lies behind and no mark is set.
-  const draw = () => {
+  return () => {
     for (const p of batch.members) {
       frame.state.push({
         depth: { test: true, func: 'greater', write: true },
@@ -295,7 +315,4 @@ function subtract(
       frame.state.pop();
     }
   };
-  if (probe) report(probe(draw));
-  else draw();
-  frame.state.pop();
 }
