@@ -9,10 +9,11 @@ import { countsOwnParity, renderGoldfeather } from './goldfeather.js';
 import { laggedKey, laggedSchedule, recordingProbe, type LaggedPlan } from './lagged-queries.js';
 import { renderLayeredGoldfeather } from './layered-goldfeather.js';
 import type { LayerSurfaces } from './layer-surfaces.js';
-import { occlusionProbe, type FragmentProbe } from './occlusion-probe.js';
+import { occlusionProbe, queryPipeline, type FragmentProbe, type QueryPipeline } from './occlusion-probe.js';
 import { footprintDepth, footprintOptimisations, primitiveBatches } from './primitive-batches.js';
 import { validatePrimitives, type Primitive } from './primitive.js';
 import { renderSCS, scsBatches } from './scs.js';
+import { beginProduct } from './shading-area.js';
 import { intersectRects, rectsOverlap, screenBounds, type ScreenBounds } from './screen-bounds.js';
 
 /** Which image-based CSG algorithm renders the partial product: Goldfeather's or the Sequenced Convex Subtraction (SCS). */
@@ -171,6 +172,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   });
   const context = resolveContext(target);
   if (!context) return nothing('the WebGL context is lost');
+  beginProduct(context.owner, context.owner.gl.getParameter(context.owner.gl.DRAW_FRAMEBUFFER_BINDING));
   if (primitives.length === 0) return nothing('no primitives');
   chooseAlgorithm(primitives, requested); // rejects SCS for concave primitives before anything is drawn
 
@@ -212,7 +214,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         queryResults?: CSGReport['queryResults'];
         estimates?: CSGReport['estimates'];
       },
-      probe?: FragmentProbe,
+      probe?: FragmentProbe | QueryPipeline,
       steps?: number,
     ): CSGReport => {
       const base = {
@@ -255,7 +257,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         frame,
         primitives,
         steps ?? plan.planned,
-        probe,
+        typeof probe === 'function' ? probe : undefined,
         undefined,
         plan.endByReadback,
       );
@@ -332,10 +334,13 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         ? '; depth complexity unset: same-frame occlusion queries weighed (this context answers them at once)'
         : '';
     // Same-frame queries only where the plan uses them (auto may find they cannot shorten it).
+    // SCS's same-frame queries are answered in order as they arrive, without a finish() per subtraction.
     const probe =
       strategy === 'occlusion-query'
         ? plan.depthComplexity === 'occlusion-query'
-          ? occlusionProbe(frame)
+          ? plan.algorithm === 'scs'
+            ? queryPipeline(frame)
+            : occlusionProbe(frame)
           : undefined
         : recorder?.probe;
     const report = run({ ...plan, reason: plan.reason + lagNote, ...(queryResults ? { queryResults } : {}) }, probe);
