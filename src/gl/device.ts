@@ -113,16 +113,18 @@ export class GLDevice implements ResourceOwner {
 
   /**
    * Makes the canvas's drawing buffer SRGB8_ALPHA8 (`srgb`: the GPU encodes what is
-   * written and blends in linear light) or RGBA8 again. Reallocating loses the buffer's
-   * contents, so it happens only when the format changes; a context without
-   * `drawingBufferStorage` stays RGBA8.
+   * written and blends in linear light) or, if it made it so, RGBA8 again.
+   * Reallocating loses the buffer's contents, so it happens only when the format
+   * changes; a context without `drawingBufferStorage` keeps its own format.
    */
   setCanvasSrgb(srgb: boolean): void {
     const gl = this.gl as WebGL2RenderingContext & DrawingBufferStorage;
     if (typeof gl.drawingBufferStorage !== 'function') return;
-    const format = srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8;
-    if (gl.drawingBufferFormat !== format)
-      gl.drawingBufferStorage(format, gl.drawingBufferWidth, gl.drawingBufferHeight);
+    // Only a buffer this method made sRGB is set back: a canvas without alpha stores RGB8,
+    // and asking it for RGBA8 would be an INVALID_OPERATION.
+    const isSrgb = gl.drawingBufferFormat === gl.SRGB8_ALPHA8;
+    if (srgb !== isSrgb)
+      gl.drawingBufferStorage(srgb ? gl.SRGB8_ALPHA8 : gl.RGBA8, gl.drawingBufferWidth, gl.drawingBufferHeight);
   }
 
   /** Resizes the drawing buffer and the base viewport. */
