@@ -457,4 +457,61 @@ describe('several transparent solids, and what is refused', () => {
     assert.ok(wrong.inner.over8 > 0.02, 'the products peeled apart are far from it, so the comparison can fail');
     assert.match(explain, /inner layers of a union of 2 overlapping products, on its boundary/);
   });
+
+  test('a transparent union of overlapping products cut by subtractions: the search follows a ray in and out of each product', () => {
+    const glass = (name: string, emissive: Rgb) => [unlit(name, emissive, 0.5)];
+    const cut = (name: string, z: number, depth: number) =>
+      new CSGPrimitive([
+        Transform.translate(0, 0, z),
+        new Shape(box({ width: 4, height: 4, depth }), { name, attributes: glass(`${name} glass`, [0.9, 0.9, 0.3]) }),
+      ]);
+    // Along a view ray the block is three intervals and the bar two: more steps than products.
+    const block = new CSGSubtraction(
+      new CSGSubtraction(
+        new CSGPrimitive([
+          new Shape(box({ width: 1.4, height: 1, depth: 1.4 }), {
+            name: 'cut block',
+            attributes: glass('block glass', [0.5, 0.5, 0.9]),
+          }),
+        ]),
+        cut('front cut', 0.3, 0.16),
+      ),
+      cut('back cut', -0.3, 0.16),
+    );
+    const bar = new CSGSubtraction(
+      new CSGPrimitive([
+        Transform.translate(0.45, 0.2, 0),
+        new Shape(box({ width: 1, height: 0.6, depth: 1.8 }), {
+          name: 'cut bar',
+          attributes: glass('bar glass', [0.9, 0.5, 0.5]),
+        }),
+      ]),
+      cut('middle cut', 0, 0.2),
+    );
+    const u = new CSGUnion(block, bar, { name: 'cut blob' });
+    const scene = new Scene([wall(), u], { background: [0, 0, 0, 1], transparency: peeling('adaptive') });
+    const traced = reference(scene, [u], camera);
+    const { pixels, explain } = render(scene);
+    const exact = traced.map((p) => composite(p));
+    save('csg-transparent-concave-union', pixels, exact);
+    // The thin cuts put many edges inside the solid where the crossing count stays: the band
+    // is every pixel next to an edge of the reference image (a step of more than 8/255).
+    const srgb = exact.map((c) => c.map((x) => 255 * linearToSrgb(Math.min(1, Math.max(0, x)))));
+    const band = srgb.map((c, i) => {
+      const x = i % size,
+        y = Math.floor(i / size);
+      for (let dy = -1; dy <= 1; dy++)
+        for (let dx = -1; dx <= 1; dx++) {
+          const q = srgb[(y + dy) * size + x + dx];
+          if (q && x + dx >= 0 && x + dx < size && q.some((v, k) => Math.abs(v - c[k]!) > 8)) return true;
+        }
+      return false;
+    });
+    const { inner, all } = bandedError(pixels, exact, band);
+    const steps = explain.split('\n').find((l) => /union of 2 overlapping products/.test(l));
+    console.log(
+      `transparent union of products cut by subtractions, adaptive: outside the ${band.filter(Boolean).length}-px edge band mean ${inner.mean.toFixed(3)} max ${inner.max.toFixed(0)} (${(100 * inner.over8).toFixed(2)} % > 8), all px ${(100 * all.over8).toFixed(2)} % > 8; ${steps?.trim()}`,
+    );
+    assert.ok(inner.mean < 1 && inner.over8 < 0.008, "the union's boundary, every layer");
+  });
 });

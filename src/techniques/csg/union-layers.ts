@@ -28,10 +28,12 @@ const BEFORE = 4;
 /**
  * Writes the union's layer behind `previous` (a depth texture) into the bound target, of
  * `width` × `height` and depth format `depthFormat`. `products` are the union's products
- * as the CSG library's primitives. `synchronous`: occlusion queries answer at once, so the
- * search stops when no pixel is inside a product any more; else it takes `products.length + 1`
- * steps, enough while every product is convex along a ray (each step leaves at least one
- * product for good). Returns the steps taken.
+ * as the CSG library's primitives. Each step leaves at least one of a product's intervals
+ * along the ray, and a product has at most as many intervals as the convexities of its
+ * primitives add up to (a ray crosses each primitive at most twice its convexity times):
+ * the search takes that sum over all products, plus one, steps at most. `synchronous`:
+ * occlusion queries answer at once, so it stops as soon as no pixel is inside a product
+ * any more. Returns the steps taken.
  */
 export function unionLayerBehind(
   services: FrameServices,
@@ -103,7 +105,7 @@ export function unionLayerBehind(
   });
   let steps = 0;
   try {
-    const limit = products.length + 1;
+    const limit = 1 + products.reduce((sum, product) => sum + product.reduce((n, p) => n + p.convexity, 0), 0);
     clear(layer, 1);
     let current = previous;
     for (let i = 0; i < limit; i++) {
