@@ -26,6 +26,7 @@ import { DirectionalLight } from '../src/scene/light.js';
 import { Material } from '../src/scene/material.js';
 import { Mesh } from '../src/scene/mesh.js';
 import { EnvironmentMirror, Mirrored, PlanarMirror } from '../src/scene/mirror.js';
+import { EdgeEnhancement } from '../src/scene/npr-shading.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
 import { Scene } from '../src/scene/scene.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
@@ -645,4 +646,57 @@ describe('what a line or a point is not', () => {
       renderer.dispose();
     }
   });
+});
+
+test('EdgeEnhancement finds no edges in lines: a line under it, or in front of an enhanced surface, is drawn as it is', () => {
+  const view = new OrthographicCamera({
+    left: -1,
+    right: 1,
+    bottom: -1,
+    top: 1,
+    position: [0, 0, 5],
+    near: 1,
+    far: 10,
+  });
+  const line = () =>
+    new Shape(new Mesh({ positions: [-0.8, 0.03, 1, 0.8, 0.03, 1], primitive: 'lines', name: 'wire' }), {
+      material: new Material({ diffuse: [1, 1, 1] }),
+    });
+  const enhanced = (...children: Shape[]) =>
+    new Group([new EdgeEnhancement({ color: [1, 0, 0], width: 2 }), ...children]);
+  const wall = () =>
+    new Shape(plane({ width: 1.2, height: 1.2 }), {
+      material: new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0], emissive: [0, 0, 1] }),
+    });
+  const frame = (...nodes: (Group | Shape)[]) => {
+    const renderer = new Renderer(device);
+    renderer.render(new Scene(nodes, { background: [0, 0, 0, 1] }), view);
+    const pixels = device.readPixels();
+    renderer.dispose();
+    return pixels;
+  };
+  const differingAt = (a: Uint8Array, b: Uint8Array) => {
+    const at: number[] = [];
+    for (let i = 0; i < a.length; i += 4) if ([0, 1, 2].some((c) => a[i + c] !== b[i + c])) at.push(i / 4);
+    return at;
+  };
+  const differing = (a: Uint8Array, b: Uint8Array) => differingAt(a, b).length;
+  const alone = frame(line());
+  const lit = alone.filter((_, i) => i % 4 === 0 && alone[i]! > 200).length;
+  const under = differing(frame(enhanced(line())), alone);
+  // In front of an enhanced wall: the wall's frame with the line's pixels over it.
+  const wallOnly = frame(enhanced(wall()));
+  const expected = wallOnly.slice();
+  for (let i = 0; i < alone.length; i += 4) if (alone[i]! > 200) expected.set(alone.subarray(i, i + 4), i);
+  const crossing = differingAt(frame(enhanced(wall()), line()), expected);
+  const before = crossing.length;
+  // Where the line crosses the wall's outline (x = ±0.6, pixels 12.8 and 51.2) the 2-px stroke, drawn over the frame, covers it.
+  const onOutline = crossing.filter((p) => [12.8, 51.2].some((edge) => Math.abs((p % size) + 0.5 - edge) <= 1.5));
+  console.log(
+    `# line of ${lit} px: under EdgeEnhancement ${under} px differ from it alone; in front of an enhanced wall ${before} px differ from the wall's frame with the line over it, ${onOutline.length} of them where the line crosses the wall's 2-px outline`,
+  );
+  assert.ok(lit > 40, 'the line is drawn');
+  assert.equal(under, 0);
+  assert.equal(before, onOutline.length, "only the wall's outline strokes cover the line");
+  assert.ok(before <= 4, 'two pixels of stroke at each crossing');
 });

@@ -171,15 +171,16 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
   }
 
   /**
-   * The geometry pass draws every opaque shape; transparent ones hide nothing. In a
-   * reflection pass joined, whose owner has kept only what its mirror shows, the opaque
-   * shapes are kept for its geometry step.
+   * The geometry pass draws every opaque surface; transparent ones hide nothing, and
+   * lines and points have no normal to find edges in (their pixels would turn into
+   * strokes). In a reflection pass joined, whose owner has kept only what its mirror
+   * shows, the opaque surfaces are kept for its geometry step.
    */
   override prepareEval(pass: ActivePass, shape: Shape, engine: Engine): boolean {
     const reflected = this.reflected.get(pass.name);
     if (pass.name !== GEOMETRY && !reflected) return true;
     const material = engine.mono('material')?.attribute as Material | undefined;
-    const opaque = !material || material.alpha >= 1;
+    const opaque = shape.geometry.isSurface && (!material || material.alpha >= 1);
     // A CSG shape is a primitive: its solid is evaluated at the end of the geometry step, and the CSG filter drops the shape.
     if (opaque && this.addSolid(pass.name, shape, engine)) return true;
     if (!reflected) return opaque;
