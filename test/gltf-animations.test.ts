@@ -173,7 +173,7 @@ describe('glTF animations', () => {
       if (imported === 3) assert.deepEqual(pointerWarnings, []);
       else
         assert.deepEqual(pointerWarnings, [
-          'animations[0] "pointer": 1 channel not imported: its pointer "/nodes/0/extras/height" names a property the import does not animate (it animates node translation, rotation, scale and weights; material baseColorFactor, emissiveFactor, metallicFactor, roughnessFactor and emissiveStrength; KHR_lights_punctual color and intensity)',
+          'animations[0] "pointer": 1 channel not imported: its pointer "/nodes/0/extras/height" names a property the import does not animate (it animates node translation, rotation, scale and weights; material baseColorFactor, emissiveFactor, metallicFactor, roughnessFactor and emissiveStrength; KHR_lights_punctual color and intensity; camera yfov, znear, zfar, xmag and ymag)',
         ]);
     }
   });

@@ -252,8 +252,8 @@ export class MeshBufferCache {
     draw.entry.lastUsed = this.clock.frame;
     const { gl } = this.device;
     gl.bindVertexArray(vao.handle);
-    if (buffers.indexType !== null) gl.drawElements(gl.TRIANGLES, buffers.count, buffers.indexType, 0);
-    else gl.drawArrays(gl.TRIANGLES, 0, buffers.count);
+    if (buffers.indexType !== null) gl.drawElements(buffers.mode, buffers.count, buffers.indexType, 0);
+    else gl.drawArrays(buffers.mode, 0, buffers.count);
     return true;
   }
 
