@@ -6,7 +6,7 @@
  * nothing to it. The StandardShader hands it every such shape, whatever surface shading
  * is in effect, since Bumpmap, PBR and the NPR shaders shade surfaces.
  */
-import { srgbToLinear } from '../../scene/color.js';
+import type { Material } from '../../scene/material.js';
 import { composeUnlitLineProgram, unlitLineFeatureKey } from '../../shaders/unlit-line-program.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { PassView } from '../core/pass-view.js';
@@ -21,7 +21,11 @@ export class LineShader extends Shader {
   private readonly modelView = new Float32Array(16);
   private readonly diffuse = new Float32Array(3);
 
-  constructor(private readonly resources: RenderResources) {
+  /** `linearDiffuse`: a material's diffuse colour in linear light, from the standard shader's cache of them. */
+  constructor(
+    private readonly resources: RenderResources,
+    private readonly linearDiffuse: (material: Material) => ArrayLike<number>,
+  ) {
     super();
   }
 
@@ -52,7 +56,7 @@ export class LineShader extends Shader {
     const program = this.resources.programs.get(unlitLineFeatureKey(features), () => composeUnlitLineProgram(features));
     program.use();
     this.modelView.set(item.float32?.modelView ?? item.modelView);
-    for (let c = 0; c < 3; c++) this.diffuse[c] = srgbToLinear(material.diffuse[c]!);
+    this.diffuse.set(this.linearDiffuse(material));
     program.set({
       uModelView: this.modelView,
       uProjection: view.projection,

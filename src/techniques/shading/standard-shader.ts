@@ -245,7 +245,7 @@ export class StandardShader extends Shader implements RecordingShader {
 
   /** The shader of line and point meshes. */
   private lineShader(): LineShader {
-    return (this.lines ??= new LineShader(this.resources));
+    return (this.lines ??= new LineShader(this.resources, (material) => this.linearColorsOf(material).diffuse));
   }
 
   /**
