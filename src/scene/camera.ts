@@ -5,7 +5,7 @@
  * projection's depth mapping is chosen by the renderer's depth
  * convention; by default it is OpenGL's (near → −1, far → +1).
  */
-import { mat4, type ReadonlyVec3 } from 'gl-matrix';
+import { mat4, type ReadonlyVec3, vec3 } from 'gl-matrix';
 import { InvalidValueError } from './errors.js';
 import { viewMatrixAlong } from './view-matrix.js';
 import { booleanValue, finiteNumber, positiveNumber, stringValue, vector3, type Vector3 } from './validation.js';
@@ -47,8 +47,6 @@ export interface CameraOptions {
 /** The view distances (near to far) at which a scene keeps its picture on float32 GPUs. */
 const MIN_VIEW_DISTANCE = 1e-20;
 const MAX_VIEW_DISTANCE = 1e20;
-
-const sameVector = (a: Vector3, b: Vector3): boolean => a[0] === b[0] && a[1] === b[1] && a[2] === b[2];
 
 /** What every camera offers the renderer. */
 export abstract class Camera {
@@ -147,7 +145,8 @@ export abstract class Camera {
     const t = vector3(this, 'target', target);
     const u = vector3(this, 'up', up);
     this.#checkOrientation(p, t, u);
-    if (sameVector(p, this.#position) && sameVector(t, this.#target) && sameVector(u, this.#up)) return;
+    if (vec3.exactEquals(p, this.#position) && vec3.exactEquals(t, this.#target) && vec3.exactEquals(u, this.#up))
+      return;
     this.#position = p;
     this.#target = t;
     this.#up = u;

@@ -195,5 +195,5 @@ function colorValue(
 
 /** A factor in [0, 1]: the file's values between keys, clamped as the import clamps it. */
 function clampedValue(label: string, rest: number, write: (x: number) => void): AnimatedValue {
-  return { label, components: 1, read: () => [rest], write: (v) => write(clamp01(v[0]!)) };
+  return scalar(label, rest, (x) => write(clamp01(x)));
 }
