@@ -1,6 +1,6 @@
 /**
  * effectgraph/picking: which shape instance a world ray or a pixel meets first, where,
- * and on which triangle. An entry of its own because it builds on three.js and
+ * and on which triangle, line segment or point. An entry of its own because it builds on three.js and
  * three-mesh-bvh, optional peer dependencies an application that does not pick need
  * not install: `npm install three three-mesh-bvh` to use it.
  *

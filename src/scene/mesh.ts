@@ -53,7 +53,8 @@ export interface MeshData {
   /**
    * What the mesh draws; default `triangles`. Line segments and points are drawn unlit
    * (material diffuse × texture × vertex colour) and are no surface: they cast and
-   * receive no shadow, are no CSG primitive, mirror, outline or pick target.
+   * receive no shadow, are no CSG primitive, mirror or outline target; a `Picker` hits
+   * them within a tolerance.
    */
   primitive?: MeshPrimitive;
   /** Diameter of each point in pixels, for `primitive: 'points'`; default 1. */

@@ -1,21 +1,23 @@
 /**
  * Picking (a standard service of a scene graph): which shape instance a world
- * ray or a pixel hits first, where, and on which triangle. One three-mesh-bvh BVH
- * per Mesh in its own space, rebuilt when the mesh's version changes; each instance
- * is tested by taking the ray into its object space. Faces are culled as the
- * renderer culls them unless asked otherwise, so a pick finds what is seen.
+ * ray or a pixel hits first, where, and on which triangle, segment or point. One
+ * three-mesh-bvh BVH per triangle Mesh in its own space, rebuilt when the mesh's
+ * version changes; each instance is tested by taking the ray into its object space.
+ * Faces are culled as the renderer culls them unless asked otherwise, so a pick finds
+ * what is seen. Lines and points are hit within a tolerance (line-picking.ts).
  */
 import { mat4 } from 'gl-matrix';
 import { BufferAttribute, BufferGeometry, DoubleSide, FrontSide, Ray, Vector3 } from 'three';
 import { MeshBVH } from 'three-mesh-bvh';
 import type { Camera } from '../../scene/camera.js';
 import { posedMesh } from '../../scene/deformation.js';
-import type { Bounds, Mesh } from '../../scene/mesh.js';
+import type { Bounds, Mesh, MeshPrimitive } from '../../scene/mesh.js';
 import type { SceneNode } from '../../scene/node.js';
 import type { Shape } from '../../scene/shape.js';
 import type { Vector3 as Vec3 } from '../../scene/validation.js';
 import { Engine } from '../core/engine.js';
 import { transformBounds } from '../core/inspection.js';
+import { pickElementsByRay, pickElementsOnScreen, type ScreenFrame } from './line-picking.js';
 
 /** A world-space ray; `direction` need not be unit length. */
 export interface RayPickQuery {
@@ -39,6 +41,12 @@ export interface ScreenPickQuery {
   readonly width: number;
   /** Height of the viewport in pixels. */
   readonly height: number;
+  /**
+   * Drawing-buffer pixels per query pixel, e.g. `devicePixelRatio` when `width` and
+   * `height` are the canvas's CSS size; default 1. Only a point's size (given in
+   * drawing-buffer pixels) depends on it.
+   */
+  readonly pixelRatio?: number;
 }
 
 /** What to pick with. */
@@ -53,6 +61,17 @@ export interface PickOptions {
   backFaces?: 'as-rendered' | 'include';
   /** Instances for which this returns false are not hit. */
   filter?: (shape: Shape, path: readonly SceneNode[]) => boolean;
+  /**
+   * Screen queries: a line segment is hit when the query point lies within this many
+   * pixels of it as drawn, a point when the query point lies within its drawn square
+   * (`pointSize`) grown by this many pixels. Default 2.
+   */
+  pixelThreshold?: number;
+  /**
+   * Ray queries: a line segment or point is hit when the ray passes within this world
+   * distance of it. Default 0: a ray of no width hits no line or point.
+   */
+  worldThreshold?: number;
 }
 
 /** The first hit of a pick. */
@@ -65,11 +84,21 @@ export interface PickResult {
   readonly path: readonly SceneNode[];
   /** World-space hit point. */
   readonly point: Vec3;
-  /** World-space unit geometric normal of the triangle hit, turned to face the ray. */
+  /**
+   * World-space unit geometric normal of the triangle hit, turned to face the ray; for
+   * a line or point, which have no normal, the unit vector back along the ray.
+   */
   readonly normal: Vec3;
-  /** World distance from the ray's origin to `point`. */
+  /**
+   * World distance from the ray's origin to `point`; for a line or point, to where the
+   * ray passes closest to it.
+   */
   readonly distance: number;
-  /** Index of the triangle hit in the shape's mesh. */
+  /** What the mesh hit draws: which kind of element `index` counts. */
+  readonly primitive: MeshPrimitive;
+  /** Index of the triangle, segment or point hit in the shape's mesh. */
+  readonly index: number;
+  /** Index of the triangle hit in the shape's mesh; −1 for a line or point. */
   readonly triangle: number;
   /** The world ray used (unit direction); for screen queries, it starts on the near plane. */
   readonly ray: {
@@ -118,15 +147,26 @@ export class Picker {
 
   /** The first instance below `root` that the query's ray hits, or null. */
   pick(root: SceneNode, query: PickQuery, options: PickOptions = {}): PickResult | null {
-    const ray = 'screen' in query ? screenRay(query) : worldRay(query);
+    const { ray, frame } = 'screen' in query ? screenRay(query, options) : { ray: worldRay(query), frame: null };
     const cullBackFaces = (options.backFaces ?? 'as-rendered') === 'as-rendered';
+    const worldThreshold = options.worldThreshold ?? 0;
+    if (!(worldThreshold >= 0 && Number.isFinite(worldThreshold)))
+      throw new PickQueryError(`pick: worldThreshold must be a finite distance ≥ 0, got ${worldThreshold}`);
     let best: PickResult | null = null;
     this.#instancesOf(root).forEach((instance, index) => {
       if (options.filter && !options.filter(instance.shape, instance.path)) return;
       if (!instance.inverse) return;
-      const entry = rayBoxEntry(ray.origin, ray.direction, instance.bounds);
-      if (entry === null || entry > ray.far || (best && entry > best.distance)) return;
-      const hit = this.#pickInstance(instance, ray, cullBackFaces && !instance.doubleSided);
+      const surface = instance.shape.geometry.isSurface;
+      if (!surface && !frame && worldThreshold === 0) return;
+      // A screen query's tolerance is in pixels, which no world box bounds: lines and points are tested whole.
+      if (surface || !frame) {
+        const box = surface ? instance.bounds : grown(instance.bounds, worldThreshold);
+        const entry = rayBoxEntry(ray.origin, ray.direction, box);
+        if (entry === null || entry > ray.far || (best && entry > best.distance)) return;
+      }
+      const hit = surface
+        ? this.#pickInstance(instance, ray, cullBackFaces && !instance.doubleSided)
+        : this.#pickElements(instance, ray, frame, worldThreshold);
       if (hit && (!best || hit.distance < best.distance)) best = { ...hit, instance: index };
     });
     return best;
@@ -139,9 +179,31 @@ export class Picker {
     this.#instances = new WeakMap();
   }
 
+  #pickElements(
+    instance: PickInstance,
+    ray: WorldRay,
+    frame: ScreenFrame | null,
+    worldThreshold: number,
+  ): Omit<PickResult, 'instance'> | null {
+    const mesh = this.#geometryOf(instance.shape);
+    const hit = frame
+      ? pickElementsOnScreen(mesh, instance.world, frame, ray)
+      : pickElementsByRay(mesh, instance.world, { ...ray, threshold: worldThreshold });
+    if (!hit) return null;
+    return {
+      shape: instance.shape,
+      path: instance.path,
+      point: hit.point,
+      normal: [0 - ray.direction[0], 0 - ray.direction[1], 0 - ray.direction[2]],
+      distance: hit.distance,
+      primitive: mesh.primitive,
+      index: hit.index,
+      triangle: -1,
+      ray: { origin: ray.origin, direction: ray.direction },
+    };
+  }
+
   #pickInstance(instance: PickInstance, ray: WorldRay, frontOnly: boolean): Omit<PickResult, 'instance'> | null {
-    // A pick finds surfaces: lines and points have no triangle to hit.
-    if (!instance.shape.geometry.isSurface) return null;
     const inverse = instance.inverse!,
       m = instance.world;
     const o = transformPoint(inverse, ray.origin);
@@ -179,6 +241,8 @@ export class Picker {
       point,
       normal,
       distance,
+      primitive: 'triangles',
+      index: local.faceIndex,
       triangle: local.faceIndex,
       ray: { origin: ray.origin, direction: ray.direction },
     };
@@ -261,23 +325,29 @@ function worldRay(query: RayPickQuery): WorldRay {
   };
 }
 
-function screenRay(query: ScreenPickQuery): WorldRay {
+function screenRay(query: ScreenPickQuery, options: PickOptions): { ray: WorldRay; frame: ScreenFrame } {
   const {
     screen: [x, y],
     camera,
     width,
     height,
+    pixelRatio = 1,
   } = query;
+  const { pixelThreshold = 2 } = options;
   if (!(width > 0 && height > 0) || !Number.isFinite(x) || !Number.isFinite(y)) {
     throw new PickQueryError(
       `pick: expected finite screen coordinates in a viewport of positive size, got [${x}, ${y}] in ${width}x${height}`,
     );
   }
+  if (!(pixelRatio > 0 && Number.isFinite(pixelRatio)))
+    throw new PickQueryError(`pick: pixelRatio must be a finite number > 0, got ${pixelRatio}`);
+  if (!(pixelThreshold >= 0 && Number.isFinite(pixelThreshold)))
+    throw new PickQueryError(`pick: pixelThreshold must be a finite number of pixels ≥ 0, got ${pixelThreshold}`);
   const viewProjection = mat4.multiply(
     new Float64Array(16),
     camera.projectionMatrix(width / height),
     camera.viewMatrix(),
-  );
+  ) as Float64Array;
   const inverse = mat4.invert(new Float64Array(16), viewProjection) as Float64Array | null;
   if (!inverse) throw new PickQueryError(`pick: the view-projection of ${camera.label()} is singular`);
   // DOM y grows downwards; NDC y grows upwards.
@@ -287,7 +357,18 @@ function screenRay(query: ScreenPickQuery): WorldRay {
     far = transformPoint(inverse, [nx, ny, 1], true);
   const d: Vec3 = [far[0] - near[0], far[1] - near[1], far[2] - near[2]];
   const length = Math.hypot(...d);
-  return { origin: near, direction: [d[0] / length, d[1] / length, d[2] / length], far: length };
+  return {
+    ray: { origin: near, direction: [d[0] / length, d[1] / length, d[2] / length], far: length },
+    frame: { viewProjection, width, height, x, y, pixelRatio, threshold: pixelThreshold },
+  };
+}
+
+/** The box grown by `by` on every side. */
+function grown(box: Bounds, by: number): Bounds {
+  return {
+    min: [box.min[0]! - by, box.min[1]! - by, box.min[2]! - by],
+    max: [box.max[0]! + by, box.max[1]! + by, box.max[2]! + by],
+  };
 }
 
 /** m · (p, 1), divided by w when `project` is set. */
