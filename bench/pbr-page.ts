@@ -54,9 +54,8 @@ export interface PbrProfileRequest extends PbrRequest {
   readonly variants: readonly string[];
 }
 
-/** Frame times and last frame per variant, and the fragment sources of the shipped PBR program and three.js's. */
+/** The last frame per variant, and the fragment sources of the shipped PBR program and three.js's. */
 export interface PbrProfileResult {
-  readonly samples: Record<string, number[]>;
   readonly frames: Record<string, string>;
   readonly sources: { readonly effectgraph: string; readonly three: string };
 }
@@ -66,7 +65,12 @@ declare global {
     pbrBench: {
       info(): string;
       time(request: PbrRequest): PbrResult;
-      profile(request: PbrProfileRequest): PbrProfileResult;
+      /** Prepares the variants of `request` for batches timed from outside (the CPU time of Chromium's processes). */
+      openBatches(request: PbrProfileRequest): readonly string[];
+      /** Draws `frames` frames of one prepared variant; returns their wall time, ms. */
+      batch(variant: string, frames: number): number;
+      /** The last frames and fragment sources of the prepared variants, which it then disposes. */
+      closeBatches(): PbrProfileResult;
     };
   }
 }
@@ -87,9 +91,18 @@ function prepareEffectgraph(
   edits: readonly ShaderEdit[] = [],
   variant: string = shading,
   storage?: TextureStorageEdit,
+  srgbCanvas = false,
 ): Prepared {
   const device = createBrowserDevice(canvas(request.size, request.size), { antialias: false });
-  const { sources, storageSwaps } = instrumentShaderSource(device.gl, edits, variant, storage);
+  const { sources, storageSwaps } = instrumentShaderSource(
+    device.gl,
+    edits,
+    variant,
+    storage,
+    // Blinn-Phong's standard program has no PBR light term.
+    shading === 'pbr' ? undefined : 'vec3 blinnPhongTerm(',
+    srgbCanvas,
+  );
   const renderer = new Renderer(device);
   const { scene, camera } = effectgraphPbrScene(shading, request.environment);
   const pixel = new Uint8Array(4);
@@ -210,37 +223,54 @@ window.pbrBench = {
       for (const p of Object.values(prepared)) p.dispose();
     }
   },
-  profile(request) {
-    const prepared: Record<string, Prepared> = {};
+  openBatches(request) {
+    for (const p of Object.values(batches)) p.dispose();
+    batches = {};
+    prepareVariants(request, batches);
+    return Object.keys(batches);
+  },
+  batch(variant, frames) {
+    const p = batches[variant];
+    if (!p) throw new Error(`PBR profile: no prepared variant "${variant}"`);
+    const start = performance.now();
+    for (let i = 0; i < frames; i++) p.frame();
+    return performance.now() - start;
+  },
+  closeBatches() {
     try {
-      for (const v of pbrProfileVariants.filter((p) => request.variants.includes(p.name))) {
-        const wanted = v.environment === 'both' || (v.environment === 'with') === request.environment;
-        if (!wanted) continue;
-        prepared[v.name] =
-          v.renderer === 'three'
-            ? prepareThree(request, v.edits, v.name)
-            : prepareEffectgraph(v.renderer, request, v.edits, v.name, v.storage);
-      }
-      const samples = timeInterleaved(
-        Object.fromEntries(Object.entries(prepared).map(([name, p]) => [name, p.frame])),
-        { warmup: request.warmup, rounds: request.rounds, framesPerRound: request.framesPerRound, rotate: true },
-      );
-      const frames = Object.fromEntries(Object.entries(prepared).map(([name, p]) => [name, toBase64(p.pixels())]));
-      for (const v of pbrProfileVariants)
-        if (prepared[v.name]) checkStorageSwapped(v, prepared[v.name]!.storageSwaps());
-      // The fragment stages: the PBR program's (it defines surfaceLightTerm) and three.js's standard material's.
-      const fragment = (p: Prepared | undefined, marker: string) =>
-        p?.sources.find((s) => s.includes(marker) && !s.includes('gl_Position')) ?? '';
-      return {
-        samples,
-        frames,
-        sources: {
-          effectgraph: fragment(prepared.pbr, 'vec3 surfaceLightTerm('),
-          three: fragment(prepared.three, 'BRDF_GGX'),
-        },
-      };
+      return framesAndSources(batches);
     } finally {
-      for (const p of Object.values(prepared)) p.dispose();
+      for (const p of Object.values(batches)) p.dispose();
+      batches = {};
     }
   },
 };
+
+/** The variants prepared by openBatches(). */
+let batches: Record<string, Prepared> = {};
+
+function prepareVariants(request: PbrProfileRequest, into: Record<string, Prepared>): void {
+  for (const v of pbrProfileVariants.filter((p) => request.variants.includes(p.name))) {
+    const wanted = v.environment === 'both' || (v.environment === 'with') === request.environment;
+    if (!wanted) continue;
+    into[v.name] =
+      v.renderer === 'three'
+        ? prepareThree(request, v.edits, v.name)
+        : prepareEffectgraph(v.renderer, request, v.edits, v.name, v.storage, v.srgbCanvas);
+  }
+}
+
+function framesAndSources(prepared: Record<string, Prepared>): PbrProfileResult {
+  const frames = Object.fromEntries(Object.entries(prepared).map(([name, p]) => [name, toBase64(p.pixels())]));
+  for (const v of pbrProfileVariants) if (prepared[v.name]) checkStorageSwapped(v, prepared[v.name]!.storageSwaps());
+  // The fragment stages: the PBR program's (it defines surfaceLightTerm) and three.js's standard material's.
+  const fragment = (p: Prepared | undefined, marker: string) =>
+    p?.sources.find((s) => s.includes(marker) && !s.includes('gl_Position')) ?? '';
+  return {
+    frames,
+    sources: {
+      effectgraph: fragment(prepared.pbr, 'vec3 surfaceLightTerm('),
+      three: fragment(prepared.three, 'BRDF_GGX'),
+    },
+  };
+}

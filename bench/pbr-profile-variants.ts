@@ -29,6 +29,8 @@ export interface PbrProfileVariant {
   readonly edits: readonly ShaderEdit[];
   /** A storage format in place of the float RGBA ones for the prefiltered cubes, or for every such texture. */
   readonly storage?: TextureStorageEdit;
+  /** The canvas's drawing buffer made SRGB8_ALPHA8 once and kept so (the GPU encodes what the fragment writes). */
+  readonly srgbCanvas?: true;
 }
 
 const LIGHT_TERM_START = '#ifdef PBR_UNLIT\n  return vec3(0.0);\n#endif\n  float nl';
@@ -68,8 +70,8 @@ const BRDF_TABLE =
   'vec2 ab = texture(uEnvironmentBrdf, (vec2(nv, roughness) * (uEnvironmentBrdfSize - 1.0) + 0.5) / uEnvironmentBrdfSize).rg;';
 const SPECULAR = 'vec3 prefiltered = textureLod(uEnvironmentSpecular, r, roughness * uEnvironmentMaxLevel).rgb;';
 
-/** The variants; the shipped program first. */
-export const pbrProfileVariants: readonly PbrProfileVariant[] = [
+/** The variants that edit one suspect; the shipped program first. */
+const singleVariants: readonly PbrProfileVariant[] = [
   { name: 'pbr', changes: 'nothing: the shipped program', renderer: 'pbr', environment: 'both', edits: [] },
   {
     name: 'pbr again',
@@ -363,11 +365,66 @@ export const pbrProfileVariants: readonly PbrProfileVariant[] = [
     ],
   },
   {
+    name: 'sRGB canvas',
+    changes:
+      "the canvas's drawing buffer SRGB8_ALPHA8, the fragment writing linear light: the GPU's sRGB encoding on write instead of the shader's pow (the clear colour is then too light: compare the spheres)",
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [
+      [
+        'fragColor = vec4(linearToSrgb(color) * alpha, alpha);',
+        'fragColor = vec4(clamp(color, 0.0, 1.0) * alpha, alpha);',
+      ],
+    ],
+    srgbCanvas: true,
+  },
+  {
+    name: 'blinn-phong sRGB canvas',
+    changes: "the Blinn-Phong program into the canvas's drawing buffer made SRGB8_ALPHA8, writing linear light",
+    renderer: 'blinn-phong',
+    environment: 'both',
+    edits: [
+      [
+        'fragColor = vec4(linearToSrgb(color) * alpha, alpha);',
+        'fragColor = vec4(clamp(color, 0.0, 1.0) * alpha, alpha);',
+      ],
+    ],
+    srgbCanvas: true,
+  },
+  {
+    name: 'sRGB by three sqrt',
+    changes:
+      "the output's sRGB encoding by a polynomial in x^(1/2), x^(1/4), x^(1/8) instead of pow (three square roots; within about 1/255)",
+    renderer: 'pbr',
+    environment: 'both',
+    edits: [
+      [
+        '1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055',
+        '0.662002687 * sqrt(c) + 0.684122060 * sqrt(sqrt(c)) - 0.323583601 * sqrt(sqrt(sqrt(c))) - 0.0225411470 * c',
+      ],
+    ],
+  },
+  {
     name: 'no specular lookup',
     changes: 'the prefiltered specular lookup replaced by a constant',
     renderer: 'pbr',
     environment: 'with',
     edits: [[SPECULAR, 'vec3 prefiltered = vec3(0.5);']],
+  },
+];
+
+/** The trims that each measured within the noise, together: the ceiling of such trims. */
+const EVERY_TRIM = ['surface per draw', 'branchless light term', 'point light by inversesqrt', 'sRGB by three sqrt'];
+
+/** The variants; the shipped program first. */
+export const pbrProfileVariants: readonly PbrProfileVariant[] = [
+  ...singleVariants,
+  {
+    name: 'every trim',
+    changes: `${EVERY_TRIM.join(', ')}, together (the ceiling of such trims: the cost, not the image)`,
+    renderer: 'pbr',
+    environment: 'both',
+    edits: EVERY_TRIM.flatMap((name) => singleVariants.find((v) => v.name === name)!.edits),
   },
 ];
 
@@ -392,9 +449,16 @@ export function instrumentShaderSource(
   variant: string,
   storage?: TextureStorageEdit,
   marker = 'vec3 surfaceLightTerm(',
+  srgbCanvas = false,
 ): { readonly sources: string[]; readonly storageSwaps: () => number } {
   const sources: string[] = [];
   let swaps = 0;
+  const buffer = gl as WebGL2RenderingContext & { drawingBufferStorage?(f: GLenum, w: number, h: number): void };
+  if (srgbCanvas && buffer.drawingBufferStorage) {
+    buffer.drawingBufferStorage(gl.SRGB8_ALPHA8, gl.drawingBufferWidth, gl.drawingBufferHeight);
+    // The renderer asks for RGBA8 back on its direct route: kept sRGB for the measurement.
+    buffer.drawingBufferStorage = () => {};
+  }
   if (storage) {
     const allocate = gl.texStorage2D.bind(gl);
     gl.texStorage2D = (target: GLenum, levels: GLsizei, format: GLenum, width: GLsizei, height: GLsizei) => {
