@@ -58,15 +58,49 @@ export function timeFrames(frame: TimedFrame, count: number): number[] {
  */
 export function timeInterleaved<K extends string>(
   frames: Readonly<Record<K, TimedFrame>>,
-  options: { warmup: number; rounds: number; framesPerRound: number; rotate?: boolean },
+  options: InterleaveOptions,
 ): Record<K, number[]> {
+  const times = timeInterleavedOn(frames, options, () => 0);
+  return Object.fromEntries(Object.entries<FrameTimes>(times).map(([k, t]) => [k, t.wall])) as Record<K, number[]>;
+}
+
+/** How `timeInterleaved` runs its rounds. */
+export interface InterleaveOptions {
+  readonly warmup: number;
+  readonly rounds: number;
+  readonly framesPerRound: number;
+  readonly rotate?: boolean;
+}
+
+/** Each timed frame's wall time and its time on a second clock, ms. */
+export interface FrameTimes {
+  readonly wall: number[];
+  readonly clock: number[];
+}
+
+/**
+ * `timeInterleaved` that also reads `clock` (ms) around each frame: on headless-gl the
+ * process's CPU time, which llvmpipe's rasteriser threads add to and which other jobs of
+ * a shared machine do not, where they stretch the wall time.
+ */
+export function timeInterleavedOn<K extends string>(
+  frames: Readonly<Record<K, TimedFrame>>,
+  options: InterleaveOptions,
+  clock: () => number,
+): Record<K, FrameTimes> {
   const keys = Object.keys(frames) as K[];
-  const samples = Object.fromEntries(keys.map((k) => [k, [] as number[]])) as Record<K, number[]>;
+  const times = Object.fromEntries(keys.map((k) => [k, { wall: [], clock: [] }])) as unknown as Record<K, FrameTimes>;
   for (const k of keys) timeFrames(frames[k], options.warmup);
   for (let r = 0; r < options.rounds; r++) {
     const start = options.rotate ? r % keys.length : 0;
     for (const k of [...keys.slice(start), ...keys.slice(0, start)])
-      samples[k].push(...timeFrames(frames[k], options.framesPerRound));
+      for (let i = 0; i < options.framesPerRound; i++) {
+        const wall = performance.now();
+        const on = clock();
+        frames[k]();
+        times[k].clock.push(clock() - on);
+        times[k].wall.push(performance.now() - wall);
+      }
   }
-  return samples;
+  return times;
 }

@@ -357,10 +357,11 @@ async function timeScenes(backend: BenchBackend): Promise<SceneRun[]> {
         width: settings.width,
         height: settings.height,
         ...summarize(t.samples),
+        ...(t.cpuSamples ? { cpuMedian: summarize(t.cpuSamples).median } : {}),
         ...t.figures,
       };
       log(
-        `${backend.info.backend} ${scene} ${t.renderer}: median ${run.median.toFixed(1)} ms, p90 ${run.p90.toFixed(1)} ms, ${run.drawCalls} draws, ${run.triangles} triangles`,
+        `${backend.info.backend} ${scene} ${t.renderer}: median ${run.median.toFixed(1)} ms, p90 ${run.p90.toFixed(1)} ms${run.cpuMedian === undefined ? '' : `, process CPU ${run.cpuMedian.toFixed(1)} ms`}, ${run.drawCalls} draws, ${run.triangles} triangles`,
       );
       runs.push(run);
     }
@@ -495,7 +496,7 @@ const written = [
 for (const [file, text] of written) writeFileSync(join(resultsDir, file), text);
 for (const r of results.ratios)
   log(
-    `${r.backend} ${r.scene}: effectgraph/raw ${ratioText(r.effectgraphRaw)}, three.js/raw ${ratioText(r.threeRaw)}, effectgraph/three.js ${ratioText(r.effectgraphThree)} (medians)`,
+    `${r.backend} ${r.scene}: effectgraph/raw ${ratioText(r.effectgraphRaw)}${r.effectgraphRawCpu === null ? '' : ` (process CPU ${ratioText(r.effectgraphRawCpu)})`}, three.js/raw ${ratioText(r.threeRaw)}, effectgraph/three.js ${ratioText(r.effectgraphThree)} (medians)`,
   );
 log(
   `done in ${results.durationSeconds.toFixed(0)} s; wrote ${written.map(([f]) => relative(process.cwd(), join(resultsDir, f))).join(', ')}`,

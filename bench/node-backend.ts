@@ -8,9 +8,15 @@ import { createRequire } from 'node:module';
 import { createHeadlessDevice } from '../src/node.js';
 import type { BenchBackend } from './backend.js';
 import { effectgraphFrame, timeKnobValue } from './effectgraph-frame.js';
-import { timeInterleaved } from './frame-timer.js';
+import { timeInterleavedOn } from './frame-timer.js';
 import { rawFrame } from './raw-scene.js';
 import { benchScene } from './scenes.js';
+
+/** The process's CPU time (user and system, every thread), ms. */
+function processCpuMs(): number {
+  const { user, system } = process.cpuUsage();
+  return (user + system) / 1000;
+}
 
 /** Opens the headless-gl backend. */
 export function openNodeBackend(): Promise<BenchBackend> {
@@ -36,17 +42,24 @@ export function openNodeBackend(): Promise<BenchBackend> {
       const run = effectgraphFrame(device, spec);
       const raw = rawFrame(rawDevice.gl, spec, request.width, request.height);
       try {
-        const samples = timeInterleaved({ effectgraph: run.frame, raw: raw.frame }, request);
+        // Rotated, so neither renderer always follows the other; the CPU clock is steadier than the wall's under load.
+        const samples = timeInterleavedOn(
+          { effectgraph: run.frame, raw: raw.frame },
+          { ...request, rotate: true },
+          processCpuMs,
+        );
         return [
           {
             renderer: 'effectgraph',
-            samples: samples.effectgraph,
+            samples: samples.effectgraph.wall,
+            cpuSamples: samples.effectgraph.clock,
             figures: run.figures(),
             image: Buffer.from(run.image()).toString('base64'),
           },
           {
             renderer: 'raw',
-            samples: samples.raw,
+            samples: samples.raw.wall,
+            cpuSamples: samples.raw.clock,
             figures: raw.figures(),
             image: Buffer.from(raw.image()).toString('base64'),
           },

@@ -22,6 +22,8 @@ export interface FrameFigures {
 
 /** One scene × backend × renderer. */
 export interface SceneRun extends TimeSummary, FrameFigures {
+  /** headless-gl: the median of the process's CPU time per frame, ms. */
+  readonly cpuMedian?: number;
   readonly scene: string;
   readonly backend: Backend;
   readonly renderer: RendererName;
@@ -62,6 +64,8 @@ export interface SceneRequest {
 export interface RendererTiming {
   readonly renderer: RendererName;
   readonly samples: readonly number[];
+  /** headless-gl: the process's CPU time of each timed frame, ms (its rasteriser's threads included). */
+  readonly cpuSamples?: readonly number[];
   readonly figures: FrameFigures;
   readonly image: string;
 }

@@ -39,6 +39,8 @@ export interface PeerRatio {
   readonly threeMedian: number | null;
   /** effectgraph / raw. */
   readonly effectgraphRaw: number | null;
+  /** effectgraph / raw by the medians of the process's CPU time per frame (headless-gl). */
+  readonly effectgraphRawCpu: number | null;
   /** three.js / raw. */
   readonly threeRaw: number | null;
   /** effectgraph / three.js. */
@@ -61,10 +63,12 @@ export interface BenchResults {
 export function peerRatios(runs: readonly SceneRun[]): PeerRatio[] {
   const ratios: PeerRatio[] = [];
   for (const eg of runs.filter((r) => r.renderer === 'effectgraph')) {
-    const peer = (name: RendererName) =>
-      runs.find((r) => r.backend === eg.backend && r.renderer === name && r.scene === eg.scene)?.median ?? null;
+    const peerRun = (name: RendererName) =>
+      runs.find((r) => r.backend === eg.backend && r.renderer === name && r.scene === eg.scene);
+    const peer = (name: RendererName) => peerRun(name)?.median ?? null;
     const raw = peer('raw'),
       three = peer('three');
+    const rawCpu = peerRun('raw')?.cpuMedian;
     ratios.push({
       scene: eg.scene,
       backend: eg.backend,
@@ -72,6 +76,7 @@ export function peerRatios(runs: readonly SceneRun[]): PeerRatio[] {
       rawMedian: raw,
       threeMedian: three,
       effectgraphRaw: raw === null ? null : eg.median / raw,
+      effectgraphRawCpu: rawCpu === undefined || eg.cpuMedian === undefined ? null : eg.cpuMedian / rawCpu,
       threeRaw: raw === null || three === null ? null : three / raw,
       effectgraphThree: three === null ? null : eg.median / three,
     });
@@ -146,6 +151,7 @@ export function markdownReport(results: BenchResults): string {
           'raw median ms',
           'three.js median ms',
           'effectgraph / raw',
+          'effectgraph / raw, process CPU ³',
           'three.js / raw',
           'effectgraph / three.js',
         ],
@@ -156,10 +162,13 @@ export function markdownReport(results: BenchResults): string {
           r.rawMedian === null ? '—' : ms(r.rawMedian),
           r.threeMedian === null ? '—' : ms(r.threeMedian),
           ratioText(r.effectgraphRaw),
+          ratioText(r.effectgraphRawCpu),
           ratioText(r.threeRaw),
           ratioText(r.effectgraphThree),
         ]),
       ),
+      '',
+      "³ headless-gl: medians of the process's CPU time per frame (llvmpipe rasterises on threads of the process), which other jobs of a shared machine do not stretch as they do the wall time.",
       '',
     );
   }
