@@ -118,7 +118,8 @@ export interface RenderStats {
   replayedPasses: number;
   /**
    * Replayed passes that ran from the draw list recorded in an earlier frame: the same
-   * draws sent again, without resolving each instance's shading (see docs/architecture.md).
+   * draws sent again, without resolving each instance's shading, opaque shapes that
+   * cannot tie in depth nearest first (see docs/architecture.md).
    */
   drawListPasses: number;
 }

@@ -25,6 +25,8 @@ import type { RecordedMeshDraw } from '../resources/mesh-buffers.js';
 import type { RenderResources } from '../resources/render-resources.js';
 import type { PassCuller } from '../culling/pass-culling.js';
 import type { PassView } from './pass-view.js';
+import { frontToBackOrder } from '../culling/draw-order.js';
+import type { RenderState } from '../../gl/render-state.js';
 
 /** Draws `shape` at `engine`'s place in `pass`; `sorter` takes the main pass's opaque shapes when state sorting is on. */
 export function drawShape(
@@ -351,7 +353,8 @@ export class DrawLists {
         } finally {
           recordable.recorder.recordInto(undefined);
         }
-        entry.list = builder.finish(recordable.resources);
+        const reorder = opaque && orderFree(recordable.resources.device.state.current);
+        entry.list = builder.finish(recordable.resources, reorder ? { instances, view } : null);
         return drawn;
       }
     }
@@ -405,6 +408,21 @@ export interface RecordingShader {
 
 const MAX_PASSES = 64;
 
+/**
+ * Whether opaque draws under `state` give the same image in any order but where two
+ * surfaces tie in depth: a depth test that writes, no blending and no stencil.
+ */
+function orderFree(state: RenderState): boolean {
+  const { depth } = state;
+  return (
+    depth.test &&
+    depth.write &&
+    (depth.func === 'less' || depth.func === 'lequal' || depth.func === 'greater' || depth.func === 'gequal') &&
+    !state.blend.enabled &&
+    !state.stencil.test
+  );
+}
+
 /** Draws the visible instances of `instances` by `draw`, telling `builder` which instance each draw is of. */
 function drawEach(
   instances: readonly RecordedShape[],
@@ -450,12 +468,34 @@ class DrawListBuilder implements DrawRecorder {
     this.refused = true;
   }
 
-  /** The list of the draws collected, or null when some instance was not drawn plainly. */
-  finish(resources: RenderResources): DrawList | null {
+  /**
+   * The list of the draws collected, or null when some instance was not drawn plainly;
+   * with `order`, its draws front to back where that cannot change the image (./draw-order.ts).
+   */
+  finish(
+    resources: RenderResources,
+    order: { readonly instances: readonly RecordedShape[]; readonly view: PassView } | null,
+  ): DrawList | null {
     if (this.refused || this.draws.length === 0) return null;
+    let draws = this.draws;
+    if (order) {
+      const { instances, view } = order;
+      const { camera } = view;
+      const permutation = frontToBackOrder(
+        draws.map((d) => ({ bounds: instances[d.index]!.shape.bounds, worldMatrix: instances[d.index]!.worldMatrix })),
+        {
+          view: view.view,
+          projection: view.projection,
+          orthographic: camera.orthographic,
+          near: camera.near,
+          far: view.infiniteFar ? Infinity : camera.far,
+        },
+      );
+      if (permutation) draws = permutation.map((k) => this.draws[k]!);
+    }
     const listed: ListedDraw[] = [];
     let before: PlainDraw | undefined;
-    for (const draw of this.draws) {
+    for (const draw of draws) {
       const follows = before !== undefined && before.program === draw.program && before.lights === draw.lights;
       const changedSlots: UniformSlot[] = [];
       const changedValues: Float32Array[] = [];
@@ -479,7 +519,7 @@ class DrawListBuilder implements DrawRecorder {
       listed.push({ ...draw, follows, changedSlots, changedValues, textureChanges });
       before = draw;
     }
-    return new DrawList(listed, resources);
+    return new DrawList(listed, resources, draws !== this.draws);
   }
 }
 
@@ -493,15 +533,21 @@ function sameValues(a: ArrayLike<number>, b: ArrayLike<number>): boolean {
 class DrawList {
   private readonly programs: readonly GpuProgram[];
   private readonly textures: readonly (readonly [Texture, GpuTexture])[];
+  /** In a reordered list, which traversal positions have a draw in it. */
+  private readonly listedAt: Uint8Array | null;
 
+  /** `reordered`: the draws are not in traversal order (front to back). */
   constructor(
     private readonly draws: readonly ListedDraw[],
     private readonly resources: RenderResources,
+    reordered: boolean,
   ) {
     this.programs = [...new Set(draws.map((d) => d.program))];
     const textures = new Map<Texture, GpuTexture>();
     for (const d of draws) if (d.texture) textures.set(d.texture.source, d.texture.gpu);
     this.textures = [...textures];
+    this.listedAt = reordered ? new Uint8Array(draws.reduce((n, d) => Math.max(n, d.index + 1), 0)) : null;
+    if (this.listedAt) for (const d of draws) this.listedAt[d.index] = 1;
   }
 
   /** Whether its programs live and its textures are the ones the cache holds: once per frame, not per draw. */
@@ -514,61 +560,83 @@ class DrawList {
 
   /**
    * Draws the visible instances; those without a draw in the list (culled when it was
-   * recorded) by `fallback`. Returns the instances drawn, or, when a mesh stopped
-   * standing under it (and the rest was drawn by `fallback`), −1 − that number.
+   * recorded) by `fallback`, in traversal order or, in a reordered list, after the
+   * list's. Returns the instances drawn, or, when a mesh stopped standing under it
+   * (and the rest was drawn by `fallback`), −1 − that number.
    */
   run(instances: readonly RecordedShape[], cull: PassCuller | null, fallback: InstanceDrawer): number {
-    const { draws } = this;
+    const { draws, listedAt } = this;
     const { device, meshes } = this.resources;
     const state = device.state;
-    let next = 0;
     let drawn = 0;
     // The draw before was this list's, so only what the next one changes need be sent.
     let chained = false;
     let pushed: RenderStateChange | undefined;
     let broken = false;
+    const drawFallback = (instance: RecordedShape) => {
+      if (pushed) {
+        state.popKeepingCull();
+        pushed = undefined;
+      }
+      fallback(instance);
+      chained = false;
+    };
+    const drawListed = (listed: ListedDraw, instance: RecordedShape) => {
+      if (listed.cull !== pushed) {
+        if (pushed) state.popKeepingCull();
+        state.push(listed.cull);
+        pushed = listed.cull;
+      }
+      const { program } = listed;
+      if (chained && listed.follows) {
+        const slots = listed.changedSlots;
+        const values = listed.changedValues;
+        for (let s = 0; s < slots.length; s++) program.sendAt(slots[s]!, values[s]!);
+        if (listed.textureChanges) program.setTexture(listed.texture!.uniform, listed.texture!.gpu.handle);
+      } else sendAll(listed);
+      if (!meshes.drawRecorded(listed.mesh)) {
+        broken = true;
+        drawFallback(instance);
+        return;
+      }
+      this.resources.countDraw(listed.triangles);
+      chained = true;
+    };
     try {
-      for (let i = 0; i < instances.length; i++) {
-        const listed = draws[next];
-        const own = listed !== undefined && listed.index === i;
-        if (own) next++;
-        const instance = instances[i]!;
-        if (cull && !cull.instance(i, instance.shape)) {
-          chained = false;
-          continue;
-        }
-        drawn++;
-        if (!own || broken) {
-          if (pushed) {
-            state.popKeepingCull();
-            pushed = undefined;
+      if (listedAt) {
+        for (let d = 0; d < draws.length; d++) {
+          const listed = draws[d]!;
+          const instance = instances[listed.index]!;
+          if (cull && !cull.instance(listed.index, instance.shape)) {
+            chained = false;
+            continue;
           }
-          fallback(instance);
-          chained = false;
-          continue;
+          drawn++;
+          if (broken) drawFallback(instance);
+          else drawListed(listed, instance);
         }
-        if (listed.cull !== pushed) {
-          if (pushed) state.popKeepingCull();
-          state.push(listed.cull);
-          pushed = listed.cull;
+        for (let i = 0; i < instances.length; i++) {
+          if (listedAt[i] === 1) continue;
+          const instance = instances[i]!;
+          if (cull && !cull.instance(i, instance.shape)) continue;
+          drawn++;
+          drawFallback(instance);
         }
-        const { program } = listed;
-        if (chained && listed.follows) {
-          const slots = listed.changedSlots;
-          const values = listed.changedValues;
-          for (let s = 0; s < slots.length; s++) program.sendAt(slots[s]!, values[s]!);
-          if (listed.textureChanges) program.setTexture(listed.texture!.uniform, listed.texture!.gpu.handle);
-        } else sendAll(listed);
-        if (!meshes.drawRecorded(listed.mesh)) {
-          broken = true;
-          state.popKeepingCull();
-          pushed = undefined;
-          fallback(instance);
-          chained = false;
-          continue;
+      } else {
+        let next = 0;
+        for (let i = 0; i < instances.length; i++) {
+          const listed = draws[next];
+          const own = listed !== undefined && listed.index === i;
+          if (own) next++;
+          const instance = instances[i]!;
+          if (cull && !cull.instance(i, instance.shape)) {
+            chained = false;
+            continue;
+          }
+          drawn++;
+          if (!own || broken) drawFallback(instance);
+          else drawListed(listed, instance);
         }
-        this.resources.countDraw(listed.triangles);
-        chained = true;
       }
     } finally {
       if (pushed) state.popKeepingCull();
