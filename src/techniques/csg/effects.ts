@@ -119,8 +119,11 @@ class CSGDeclarations implements EffectDeclarations {
         slots.beforeMain.push(this.technique);
         if (this.transparentShapes > 0) slots.peeled = this.technique;
         // After transparency, which joins the same reflection passes: CSG ends a reflection pass before glass does.
+        // The overlays are filled by modules after this one (edge enhancement), before any pass runs.
         if (slots.reflected)
-          slots.afterTransparency.push(new CSGReflectionTechnique(services, context.scene.transparency));
+          slots.afterTransparency.push(
+            new CSGReflectionTechnique(services, context.scene.transparency, slots.peeledOverlays),
+          );
       },
       singleLightShading(item: DrawItem, shape: Shape, engine: Engine, _pass: ActivePass, view: PassView) {
         // A CSG shape's surface is in the depth buffer already: drawn as the CSG pass drew it, depth EQUAL keeps just that.

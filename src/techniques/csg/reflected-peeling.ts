@@ -7,6 +7,9 @@
  * behind the previous layer and its colour from the primitives shaded with depth EQUAL;
  * the layers are under-blended front to back into an accumulator, which goes over the
  * reflection under the pass's own stencil and scissor (a stencil mirror's region).
+ * Before a layer is composited, the overlays the camera's layers get (EdgeEnhancement's
+ * lines) draw onto it in the reflected view, so the reflection shows each layer's lines
+ * dimmed by the layers in front, as the camera's view of the reflected solid would.
  */
 import { mat4 } from 'gl-matrix';
 import { renderCSG, shadeCSG } from '../../csg/index.js';
@@ -18,6 +21,7 @@ import type { FrameServices } from '../core/frame-services.js';
 import type { ColorOutput, PassView } from '../core/pass-view.js';
 import { reflectionOf } from '../core/shape-drawing.js';
 import type { ActivePass } from '../core/technique.js';
+import type { PeeledLayerOverlay, PeeledShape } from '../transparency/depth-peeling-technique.js';
 import { clipFromObject, csgPrimitive, type CSGPrimitiveGroup } from './solids.js';
 import { unionLayerBehind } from './union-layers.js';
 
@@ -26,7 +30,8 @@ import { unionLayerBehind } from './union-layers.js';
  * products of a union in one group, see `peelGroups`) in `pass`'s
  * reflected `view` and blends them over what the pass drew; returns the layers peeled.
  * Fixed `layers` are all peeled; `adaptive` stops at the first empty layer where
- * occlusion queries answer at once, and peels `maxLayers` elsewhere.
+ * occlusion queries answer at once, and peels `maxLayers` elsewhere. `overlays` draw
+ * onto each non-empty layer before it is composited.
  */
 export function peelInReflection(
   services: FrameServices,
@@ -34,6 +39,7 @@ export function peelInReflection(
   view: PassView,
   groups: readonly (readonly CSGPrimitiveGroup<DrawItem>[][])[],
   settings: TransparencySettings,
+  overlays: readonly PeeledLayerOverlay[] = [],
 ): number {
   const products = groups.flat();
   const { resources, targets } = services;
@@ -52,6 +58,7 @@ export function peelInReflection(
   const clip = new Map<DrawItem, Float32Array>();
   for (const product of products)
     for (const p of product) for (const { value } of p.entries) clip.set(value, clipFromObject(view, value));
+  const shapes: PeeledShape[] = [...clip].map(([item, clipFromObject]) => ({ item, clipFromObject }));
   const layers: RenderTarget[] = [0, 1].map(() =>
     targets.acquire(width, height, convention.depthFormat, { color: [colorFormat], sampledDepth: true }),
   );
@@ -76,6 +83,8 @@ export function peelInReflection(
         gl.bindFramebuffer(gl.FRAMEBUFFER, layer.handle);
         gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
         empty = !peelLayer(services, shading, groups, clip, k, previous, adaptive);
+        // In linear light, as the layer is shaded; the lines stay inside the layer's own depth.
+        if (!empty) for (const overlay of overlays) overlay.drawOnLayer(k, layer, shading.declaration.view!, shapes);
         peeled = k;
         gl.bindFramebuffer(gl.FRAMEBUFFER, accumulation.handle);
         if (k === 1) gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));

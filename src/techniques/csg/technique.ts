@@ -27,7 +27,7 @@ import type { PassView } from '../core/pass-view.js';
 import { reflectionOf } from '../core/shape-drawing.js';
 import { color, depth, stencil, type PassResource } from '../core/pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
-import type { PeeledSolids } from '../transparency/depth-peeling-technique.js';
+import type { PeeledLayerOverlay, PeeledSolids } from '../transparency/depth-peeling-technique.js';
 import type { TransparencySettings } from '../../scene/transparency-settings.js';
 import { peelInReflection } from './reflected-peeling.js';
 
@@ -261,6 +261,8 @@ export class CSGReflectionTechnique extends Technique {
     private readonly services: FrameServices,
     /** The scene's depth-peeling layers, with which transparent solids are peeled in each reflected view too. */
     private readonly transparency: TransparencySettings,
+    /** What draws onto each of those layers, as onto the camera's (EdgeEnhancement's lines). */
+    private readonly overlays: readonly PeeledLayerOverlay[] = [],
   ) {
     super();
   }
@@ -316,7 +318,7 @@ export class CSGReflectionTechnique extends Technique {
       peeled.map((p) => p.solid),
       (a, b) => productsMeet(a.product, b.product),
     ).map((g) => g.map((p) => p.product));
-    peelInReflection(this.services, pass, view, groups, this.transparency);
+    peelInReflection(this.services, pass, view, groups, this.transparency, this.overlays);
   }
 
   /** Opaque products into a target of their own, copied in with their depth under the pass's stencil and depth tests. */

@@ -17,7 +17,9 @@
  * layer before it is composited — the layer's CSG surfaces into a normal-and-depth image
  * of their own (depth EQUAL on the layer's depth), the same detection and widening, the
  * lines into the layer — so an edge seen through the front of the solid is drawn behind
- * it, dimmed by what lies in front.
+ * it, dimmed by what lies in front. Reflected views that peel the solid (stencil and
+ * texture mirrors, cube faces) call the same overlay on each of their layers, with the
+ * reflected view's matrices.
  */
 import { mat3, mat4, type ReadonlyMat4 } from 'gl-matrix';
 import type { RenderTarget } from '../../gl/framebuffer.js';
@@ -43,7 +45,7 @@ import { Technique, type ActivePass, type TechniqueFrame } from '../core/techniq
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
 import { VertexStreams } from '../resources/mesh-buffers.js';
-import type { PeeledLayerOverlay, PeeledSolids } from '../transparency/depth-peeling-technique.js';
+import type { PeeledLayerOverlay, PeeledShape } from '../transparency/depth-peeling-technique.js';
 import type { Attribute } from '../../scene/attribute.js';
 
 const GEOMETRY = 'edge-enhancement:geometry';
@@ -316,9 +318,10 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
    * The three steps on peeled layer `layer`: its transparent CSG surfaces (each primitive
    * with depth EQUAL on the layer's depth, as the layer was shaded) into a geometry image,
    * marked and widened into lines drawn into the layer, which then composites with them.
+   * In a reflected view the layer is an offscreen target of that view: the stencil region
+   * applies when the layers are composited over the reflection.
    */
-  drawOnLayer(_k: number, layer: RenderTarget, view: PassView, solids: PeeledSolids | null): void {
-    const shapes = solids?.peeledShapes ?? [];
+  drawOnLayer(_k: number, layer: RenderTarget, view: PassView, shapes: readonly PeeledShape[]): void {
     if (!layer.depthFormat || !layer.depthTexture || !shapes.some(({ item }) => this.styleOfShading(item.shading) > 0))
       return;
     const { resources, targets } = this.services;

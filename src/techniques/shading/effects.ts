@@ -146,7 +146,7 @@ class ShadingDeclarations implements EffectDeclarations {
     const layered = Math.min(this.edgeEnhancedGlass, this.technique?.layeredShapeCount ?? 0);
     if (layered > 0) {
       notes.push(
-        `note: EdgeEnhancement draws the lines of every peeled depth layer of transparent CSG solids (${plural(layered, 'shape instance', 'shape instances')}): each layer's surfaces get their own normal-and-depth image, and the lines are composited with the layer; in the camera's view only: mirrors reflect these solids without lines`,
+        `note: EdgeEnhancement draws the lines of every peeled depth layer of transparent CSG solids (${plural(layered, 'shape instance', 'shape instances')}): each layer's surfaces get their own normal-and-depth image, and the lines are composited with the layer, in the camera's view and in every reflected view that peels them (stencil and texture mirrors, cube faces)`,
       );
     }
     if (this.edgeEnhancedGlass > layered) {

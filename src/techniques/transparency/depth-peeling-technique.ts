@@ -75,18 +75,25 @@ export interface PeeledSolids {
   /** Whether `shape` at the engine's place is part of these solids, not a shape to peel as itself. */
   claims(shape: Shape, engine: Engine): boolean;
   /** This frame's peeled shapes, each with the clip-from-object matrix its layers' depth is rasterised with. */
-  readonly peeledShapes: readonly {
-    /** A shape of the solids, as collected for the camera's view. */
-    readonly item: DrawItem;
-    /** The matrix its depth is rasterised with, which a depth-EQUAL pass must use too. */
-    readonly clipFromObject: Float32Array;
-  }[];
+  readonly peeledShapes: readonly PeeledShape[];
 }
 
-/** Drawn onto each peeled layer before it is composited: the edge lines of the layer's own surfaces. */
+/** A shape of peeled solids in one view. */
+export interface PeeledShape {
+  /** The shape as collected for the view it is peeled in. */
+  readonly item: DrawItem;
+  /** The matrix its depth is rasterised with, which a depth-EQUAL pass must use too. */
+  readonly clipFromObject: Float32Array;
+}
+
+/**
+ * Drawn onto each peeled layer before it is composited: the edge lines of the layer's
+ * own surfaces. Called by the camera's layers and by those of transparent CSG peeled
+ * in reflected views.
+ */
 export interface PeeledLayerOverlay {
-  /** Draws onto `layer`, which is bound and whose depth holds layer `k`'s surfaces, seen in `view`; `solids` are the frame's peeled solids. */
-  drawOnLayer(k: number, layer: RenderTarget, view: PassView, solids: PeeledSolids | null): void;
+  /** Draws onto `layer`, which is bound and whose depth holds layer `k`'s surfaces of `shapes`, seen in `view`. */
+  drawOnLayer(k: number, layer: RenderTarget, view: PassView, shapes: readonly PeeledShape[]): void;
 }
 
 /** Draws the transparent shapes of a frame by depth peeling. */
@@ -328,7 +335,7 @@ export class DepthPeelingTechnique extends Technique {
         if (query) gl.endQuery(gl.ANY_SAMPLES_PASSED);
       }
       pass.noteDrawn(this.items.length);
-      for (const overlay of this.overlays) overlay.drawOnLayer(k, layer, this.view, solids);
+      for (const overlay of this.overlays) overlay.drawOnLayer(k, layer, this.view, solids?.peeledShapes ?? []);
       this.peeled = k;
       const hasFragments = query ? this.answer(query) : true;
       if (hasFragments) this.nonEmpty = k;
