@@ -2,7 +2,8 @@
  * Transparent CSG in mirrors and a CSG solid as an environment mirror in Chromium
  * (WebGL2 on SwiftShader): each scene of test/csg-mirror.test.ts goes to the page as a
  * scene file, and its frame must match, pixel by pixel, the headless-gl frame that test
- * proves against its references. Chromium answers occlusion queries frames later, so
+ * proves against its references (with EdgeEnhancement, the lines of each layer: see
+ * test/csg-transparent-edges.test.ts). Chromium answers occlusion queries frames later, so
  * its reflected views peel the fixed layers these scenes ask for just the same.
  */
 import assert from 'node:assert/strict';
@@ -10,7 +11,9 @@ import { join } from 'node:path';
 import { after, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import type { PerspectiveCamera } from '../src/scene/camera.js';
+import { Group } from '../src/scene/group.js';
 import { EnvironmentMirror, Mirrored, PlanarMirror } from '../src/scene/mirror.js';
+import { EdgeEnhancement } from '../src/scene/npr-shading.js';
 import { Scene } from '../src/scene/scene.js';
 import { saveScene } from '../src/scene/scene-file.js';
 import { Renderer } from '../src/renderer.js';
@@ -42,9 +45,17 @@ function scenes(): { name: string; scene: Scene; view: PerspectiveCamera }[] {
     return new Scene([new Mirrored({ mirror }), ...pieces(false), wallMirror(mirror)], options);
   };
   const chrome = new EnvironmentMirror({ brightness: 1, size });
+  // Lines on every layer the reflected view peels (test/csg-transparent-edges.test.ts proves them in headless-gl).
+  const lined = (technique: 'stencil' | 'texture') => {
+    const mirror = new PlanarMirror({ brightness: 1, technique });
+    const ink = new EdgeEnhancement({ name: 'ink', color: [0, 1, 0], width: 1 });
+    return new Scene([new Mirrored({ mirror }), new Group([ink, ...pieces(false)]), wallMirror(mirror)], options);
+  };
   return [
     { name: 'transparent CSG in a stencil mirror', scene: wall('stencil'), view: camera },
     { name: 'transparent CSG in a texture mirror', scene: wall('texture'), view: camera },
+    { name: 'transparent CSG under EdgeEnhancement in a stencil mirror', scene: lined('stencil'), view: camera },
+    { name: 'transparent CSG under EdgeEnhancement in a texture mirror', scene: lined('texture'), view: camera },
     {
       name: 'a CSG solid as an environment mirror',
       scene: new Scene([new Mirrored({ mirror: chrome }), ...cutBallSurroundings(), cutBall(chrome)], options),
