@@ -23,6 +23,7 @@
  */
 import { mat3, mat4, type ReadonlyMat4 } from 'gl-matrix';
 import type { RenderTarget } from '../../gl/framebuffer.js';
+import { projectBox } from '../../gl/scissor-box.js';
 import { srgbColorToLinear } from '../../scene/color.js';
 import type { Material } from '../../scene/material.js';
 import { EdgeEnhancement } from '../../scene/npr-shading.js';
@@ -324,6 +325,9 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
   drawOnLayer(_k: number, layer: RenderTarget, view: PassView, shapes: readonly PeeledShape[]): void {
     if (!layer.depthFormat || !layer.depthTexture || !shapes.some(({ item }) => this.styleOfShading(item.shading) > 0))
       return;
+    const marks = screenRect(shapes, view, 1);
+    if (marks[2] === 0 || marks[3] === 0) return;
+    const lines = screenRect(shapes, view, 1 + Math.max(...this.styles.map((a) => a.width)));
     const { resources, targets } = this.services;
     const { device } = resources;
     const { gl } = device;
@@ -356,10 +360,11 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
       } finally {
         device.state.pop();
       }
-      const edges = this.detect(view, geometry);
+      // Only around the solid: a layer has no surfaces elsewhere, and full-screen steps per layer add up.
+      const edges = this.detect(view, geometry, marks);
       try {
         gl.bindFramebuffer(gl.FRAMEBUFFER, layer.handle);
-        this.drawLines(view, edges, false);
+        this.drawLines(view, edges, false, lines);
       } finally {
         targets.release(edges);
       }
@@ -435,8 +440,8 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
     return geometry;
   }
 
-  /** Marks the discontinuities of `geometry` into an edges texture, which it returns. */
-  private detect(view: PassView, geometry: RenderTarget): RenderTarget {
+  /** Marks the discontinuities of `geometry` into an edges texture, which it returns; within `rect` only (the rest cleared) when given. */
+  private detect(view: PassView, geometry: RenderTarget, rect?: ScissorRect): RenderTarget {
     const { resources, targets } = this.services;
     const { gl } = resources.device;
     const p = view.projection;
@@ -444,22 +449,31 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
     const edges = targets.acquire(view.width, view.height, null, { color: ['rgba8'] });
     const restore = gl.getParameter(gl.FRAMEBUFFER_BINDING) as WebGLFramebuffer | null;
     gl.bindFramebuffer(gl.FRAMEBUFFER, edges.handle);
+    if (rect) {
+      resources.device.state.push({ scissor: { enabled: false }, colorMask: [true, true, true, true] });
+      gl.clearBufferfv(gl.COLOR, 0, new Float32Array(4));
+      resources.device.state.pop();
+    }
     const program = resources.programs.get(edgeDetectProgramKey(this.styles.length), () =>
       composeEdgeDetectProgram(this.styles.length),
     );
     try {
-      this.fullScreen(() => {
-        program.use();
-        program.set({
-          uDepthThreshold: this.styles.map((a) => a.depthThreshold),
-          uCosNormalThreshold: this.styles.map((a) => Math.cos((a.normalThreshold * Math.PI) / 180)),
-          uOrthographic: orthographic,
-          uProjectionScale: [p[0]!, p[5]!],
-          uProjectionOffset: orthographic ? [p[12]!, p[13]!] : [p[8]!, p[9]!],
-          uStepX: stepX(view),
-        });
-        program.setTexture('uGeometry', geometry.colorTextures[0]!.handle);
-      }, false);
+      this.fullScreen(
+        () => {
+          program.use();
+          program.set({
+            uDepthThreshold: this.styles.map((a) => a.depthThreshold),
+            uCosNormalThreshold: this.styles.map((a) => Math.cos((a.normalThreshold * Math.PI) / 180)),
+            uOrthographic: orthographic,
+            uProjectionScale: [p[0]!, p[5]!],
+            uProjectionOffset: orthographic ? [p[12]!, p[13]!] : [p[8]!, p[9]!],
+            uStepX: stepX(view),
+          });
+          program.setTexture('uGeometry', geometry.colorTextures[0]!.handle);
+        },
+        false,
+        rect,
+      );
     } finally {
       gl.bindFramebuffer(gl.FRAMEBUFFER, restore);
     }
@@ -468,27 +482,32 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
 
   /**
    * Draws the widened marks of `edges` in their styles' colours over the bound target;
-   * `inPass` keeps the pass's stencil test and scissor (a stencil mirror's region).
+   * `inPass` keeps the pass's stencil test and scissor (a stencil mirror's region);
+   * otherwise `rect`, when given, limits them.
    */
-  private drawLines(view: PassView, edges: RenderTarget, inPass: boolean): void {
+  private drawLines(view: PassView, edges: RenderTarget, inPass: boolean, rect?: ScissorRect): void {
     const { resources } = this.services;
     const maxWidth = Math.max(...this.styles.map((a) => a.width));
     const program = resources.programs.get(edgeLinesProgramKey(this.styles.length, maxWidth), () =>
       composeEdgeLinesProgram(this.styles.length, maxWidth),
     );
-    this.fullScreen(() => {
-      program.use();
-      program.set({
-        uColor: this.styles.flatMap((a) => (view.output === 'linear' ? srgbColorToLinear(a.color) : [...a.color])),
-        uWidth: this.styles.map((a) => a.width),
-        uStepX: stepX(view),
-      });
-      program.setTexture('uEdges', edges.colorTextures[0]!.handle);
-    }, inPass);
+    this.fullScreen(
+      () => {
+        program.use();
+        program.set({
+          uColor: this.styles.flatMap((a) => (view.output === 'linear' ? srgbColorToLinear(a.color) : [...a.color])),
+          uWidth: this.styles.map((a) => a.width),
+          uStepX: stepX(view),
+        });
+        program.setTexture('uEdges', edges.colorTextures[0]!.handle);
+      },
+      inPass,
+      rect,
+    );
   }
 
-  /** One full-screen triangle with the program `bind` sets up, writing colour unblended. */
-  private fullScreen(bind: () => void, inPass: boolean): void {
+  /** One full-screen triangle with the program `bind` sets up, writing colour unblended (within `rect`, when given and not `inPass`). */
+  private fullScreen(bind: () => void, inPass: boolean, rect?: ScissorRect): void {
     const { resources } = this.services;
     const { device } = resources;
     device.state.push({
@@ -496,7 +515,9 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
       blend: { enabled: false },
       cull: { enabled: false },
       colorMask: [true, true, true, true],
-      ...(inPass ? {} : { stencil: { test: false }, scissor: { enabled: false } }),
+      ...(inPass
+        ? {}
+        : { stencil: { test: false }, scissor: rect ? { enabled: true, box: rect } : { enabled: false } }),
     });
     try {
       bind();
@@ -507,6 +528,32 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
     }
     resources.countDraw(1);
   }
+}
+
+/** Pixels `[x, y, width, height]`. */
+type ScissorRect = [number, number, number, number];
+
+/** The pixels of `view` the bounds of `shapes` may cover, `margin` px wider on each side (the whole view if one reaches behind the eye). */
+function screenRect(shapes: readonly PeeledShape[], view: PassView, margin: number): ScissorRect {
+  let x0 = view.width,
+    y0 = view.height,
+    x1 = 0,
+    y1 = 0;
+  for (const { item, clipFromObject } of shapes) {
+    const { min, max } = item.shape.geometry.bounds;
+    const [x, y, w, h] = projectBox(min, max, clipFromObject, view.width, view.height).rect;
+    if (w === 0 || h === 0) continue;
+    x0 = Math.min(x0, x);
+    y0 = Math.min(y0, y);
+    x1 = Math.max(x1, x + w);
+    y1 = Math.max(y1, y + h);
+  }
+  if (x1 <= x0 || y1 <= y0) return [0, 0, 0, 0];
+  x0 = Math.max(0, x0 - margin);
+  y0 = Math.max(0, y0 - margin);
+  x1 = Math.min(view.width, x1 + margin);
+  y1 = Math.min(view.height, y1 + margin);
+  return [x0, y0, x1 - x0, y1 - y0];
 }
 
 /** 1, or -1 where the view has a reflection in it: its image is the reflected camera's, flipped left to right. */
