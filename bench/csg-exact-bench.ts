@@ -3,7 +3,8 @@
  * primitive, matrix and mesh of ../shared/benchmarks/opencsg-scenes/scenes.json (or
  * `--opencsg-scenes FILE`), at its 512² and two cameras, timed on headless-gl with
  * every setting — including `auto` with occlusion queries — as clear + renderCSG +
- * EQUAL shading + a 1-pixel readback, the frame OpenCSG's figures time. Prints and
+ * EQUAL shading (shadeCSGPrimitives: each primitive inside the box its transfers drew, where OpenCSG's frame draws
+ * every primitive over its whole footprint) + a 1-pixel readback, the frame OpenCSG's figures time. Prints and
  * writes ms/frame medians, what ran, draws, and per scene how far each `auto` is from
  * the best setting, beside OpenCSG's best from that directory's README (a run on
  * another occasion: compare ratios, not absolute times), and the error of the last

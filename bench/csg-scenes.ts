@@ -4,7 +4,7 @@
  * time the same code on the same triangles.
  */
 import type { CSGOptions, CSGReport, Primitive } from '../src/csg/index.js';
-import { renderCSG, shadeCSG, shadeNearCaps } from '../src/csg/index.js';
+import { renderCSG, shadeCSGPrimitives, shadeNearCaps } from '../src/csg/index.js';
 import type { GLDevice } from '../src/gl/device.js';
 import { GpuProgram } from '../src/gl/program.js';
 import {
@@ -130,12 +130,11 @@ export function csgFrame(device: GLDevice) {
       gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
       device.state.pop();
       reports = products.map((p) => renderCSG(device, p, options));
-      shadeCSG(device, () => {
-        shading.use();
-        for (const p of products.flat()) {
-          shading.set({ uTransform: p.transform });
-          p.draw(gl);
-        }
+      shading.use();
+      // Each primitive inside the box its transfers drew, or not at all where none did.
+      shadeCSGPrimitives(device, products.flat(), (g, p) => {
+        shading.set({ uTransform: p.transform });
+        p.draw(g);
       });
       // The caps at the near plane, which no EQUAL pass reaches; (0, 0, 0, 1) is the depth encoding of depth 0.
       if (reports.some((r) => r.depthClamp !== 'off')) shadeNearCaps(device, [0, 0, 0, 1]);

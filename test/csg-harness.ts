@@ -10,6 +10,7 @@
 import {
   renderCSG,
   shadeCSG,
+  shadeCSGPrimitives,
   shadeNearCaps,
   type CSGOptions,
   type CSGReport,
@@ -182,7 +183,12 @@ export class CSGHarness {
   }
 
   /** Draws the union of `products` (one renderCSG call each, the depth test composes them) and reads both images. */
-  render(products: readonly (readonly Primitive[])[], options: CSGOptions, prepare?: () => void): CSGImages {
+  render(
+    products: readonly (readonly Primitive[])[],
+    options: CSGOptions,
+    prepare?: () => void,
+    perPrimitive = false,
+  ): CSGImages {
     const { gl } = this;
     gl.bindFramebuffer(gl.FRAMEBUFFER, this.framebuffer);
     this.with({ depthWrite: true }, () => {
@@ -198,12 +204,16 @@ export class CSGHarness {
     // gl.finish() does not block in Chrome: a 1-pixel readback does.
     gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);
     const ms = performance.now() - start;
-    shadeCSG(this.target, () => {
-      gl.useProgram(this.shading);
-      for (const p of products.flat()) {
-        gl.uniformMatrix4fv(this.uTransform, false, Float32Array.from(p.transform));
-        p.draw(gl);
-      }
+    // The same pass either way: all primitives at once, or each inside the box its transfers drew.
+    const shade = (program: WebGLProgram, drawOne: (p: Primitive, i: number) => void) => {
+      const all = products.flat();
+      gl.useProgram(program);
+      if (perPrimitive) shadeCSGPrimitives(this.target, all, (_, p) => drawOne(p, all.indexOf(p)));
+      else shadeCSG(this.target, () => all.forEach(drawOne));
+    };
+    shade(this.shading, (p) => {
+      gl.uniformMatrix4fv(this.uTransform, false, Float32Array.from(p.transform));
+      p.draw(gl);
     });
     // Colour (0, 0, 0, 1) is what the depth encoding writes for depth 0, where the caps lie.
     shadeNearCaps(this.target, [0, 0, 0, 1]);
@@ -213,13 +223,10 @@ export class CSGHarness {
       gl.clearColor(0, 0, 0, 0);
       gl.clear(gl.COLOR_BUFFER_BIT);
     });
-    shadeCSG(this.target, () => {
-      gl.useProgram(this.idProgram);
-      products.flat().forEach((p, i) => {
-        gl.uniformMatrix4fv(this.uIdTransform, false, Float32Array.from(p.transform));
-        gl.uniform4f(this.uId, (((i + 1) >> 16) & 255) / 255, (((i + 1) >> 8) & 255) / 255, ((i + 1) & 255) / 255, 1);
-        p.draw(gl);
-      });
+    shade(this.idProgram, (p, i) => {
+      gl.uniformMatrix4fv(this.uIdTransform, false, Float32Array.from(p.transform));
+      gl.uniform4f(this.uId, (((i + 1) >> 16) & 255) / 255, (((i + 1) >> 8) & 255) / 255, ((i + 1) & 255) / 255, 1);
+      p.draw(gl);
     });
     shadeNearCaps(this.target, CAP_ID_COLOUR);
     const ids = this.read();

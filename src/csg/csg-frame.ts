@@ -456,7 +456,7 @@ export class CSGFrame {
             )
           : box;
         if (ow === 0 || oh === 0) continue;
-        noteWritten(this.owner, this.mainFramebuffer, [ox, oy, ow, oh]);
+        noteWritten(this.owner, this.mainFramebuffer, [ox, oy, ow, oh], primitive);
         this.state.push({ cull: cull(primitive), scissor: { enabled: true, box: [ox, oy, ow, oh] } });
         program.set({ uTransform: primitive.transform, uMask: mask, uMatch: match });
         primitive.draw(gl);

@@ -13,7 +13,7 @@ export {
   type DepthComplexityStrategy,
 } from './render-csg.js';
 export type { LayerSurfaces } from './layer-surfaces.js';
-export { shadeCSG, shadeNearCaps } from './shading-pass.js';
+export { shadeCSG, shadeCSGPrimitives, shadeNearCaps } from './shading-pass.js';
 export { validatePrimitives, type BoundingBox, type CSGOperation, type Primitive } from './primitive.js';
 export type { CSGTarget } from './csg-context.js';
 export type { DepthClampMode } from './csg-frame.js';

@@ -1,4 +1,5 @@
 import type { ResourceOwner } from '../gl/resources.js';
+import type { Primitive } from './primitive.js';
 import { intersectRects, type Rect } from './screen-bounds.js';
 
 /**
@@ -12,6 +13,8 @@ interface WrittenArea {
   framebuffer: WebGLFramebuffer | null;
   /** Framebuffer pixels `[x0, y0, x1, y1]` (exclusive ends); undefined: nothing written yet. */
   box?: [number, number, number, number];
+  /** The same per primitive: where the transfers drew it. */
+  readonly byPrimitive: Map<Primitive, [number, number, number, number]>;
   /** Written into more than one framebuffer: the shading pass is not narrowed. */
   mixed: boolean;
   /** A shading pass has run since: the next renderCSG starts a new area. */
@@ -23,12 +26,17 @@ const areas = new WeakMap<ResourceOwner, WrittenArea>();
 /** Called as renderCSG starts: after a shading pass, the products of a new frame (or pass) begin. */
 export function beginProduct(owner: ResourceOwner, framebuffer: WebGLFramebuffer | null): void {
   const area = areas.get(owner);
-  if (!area || area.shaded) areas.set(owner, { framebuffer, mixed: false, shaded: false });
+  if (!area || area.shaded) areas.set(owner, { framebuffer, mixed: false, shaded: false, byPrimitive: new Map() });
   else if (area.framebuffer !== framebuffer) area.mixed = true;
 }
 
-/** Notes that a visibility transfer drew inside `rect` (framebuffer pixels) of `framebuffer`. */
-export function noteWritten(owner: ResourceOwner, framebuffer: WebGLFramebuffer | null, rect: Rect): void {
+/** Notes that a visibility transfer drew `primitive` inside `rect` (framebuffer pixels) of `framebuffer`. */
+export function noteWritten(
+  owner: ResourceOwner,
+  framebuffer: WebGLFramebuffer | null,
+  rect: Rect,
+  primitive: Primitive,
+): void {
   const area = areas.get(owner);
   if (!area) return;
   if (area.framebuffer !== framebuffer) {
@@ -37,10 +45,45 @@ export function noteWritten(owner: ResourceOwner, framebuffer: WebGLFramebuffer 
   }
   const [x, y, w, h] = rect;
   if (w === 0 || h === 0) return;
-  const b = area.box;
-  area.box = b
+  area.box = widen(area.box, x, y, w, h);
+  area.byPrimitive.set(primitive, widen(area.byPrimitive.get(primitive), x, y, w, h));
+}
+
+function widen(
+  b: [number, number, number, number] | undefined,
+  x: number,
+  y: number,
+  w: number,
+  h: number,
+): [number, number, number, number] {
+  return b
     ? [Math.min(b[0], x), Math.min(b[1], y), Math.max(b[2], x + w), Math.max(b[3], y + h)]
     : [x, y, x + w, y + h];
+}
+
+/**
+ * Per primitive, the box {@link shadingScissor} would give for the pixels its transfers
+ * drew (a primitive no transfer drew is absent: none of its surfaces is in the depth
+ * buffer), or undefined where the area is unknown. Marks the area as shaded.
+ */
+export function primitiveShadingScissors(
+  owner: ResourceOwner,
+  framebuffer: WebGLFramebuffer | null,
+  caller: { readonly enabled: boolean; readonly box: Rect },
+): Map<Primitive, Rect> | undefined {
+  const area = areas.get(owner);
+  if (!area) return undefined;
+  area.shaded = true;
+  if (area.mixed || area.framebuffer !== framebuffer) return undefined;
+  const boxes = new Map<Primitive, Rect>();
+  for (const [p, b] of area.byPrimitive) {
+    const own: Rect = [b[0], b[1], b[2] - b[0], b[3] - b[1]];
+    boxes.set(
+      p,
+      caller.enabled ? intersectRects([own, caller.box], Number.MAX_SAFE_INTEGER, Number.MAX_SAFE_INTEGER) : own,
+    );
+  }
+  return boxes;
 }
 
 /**

@@ -2,7 +2,8 @@ import { resolveContext, type CSGTarget } from './csg-context.js';
 import { screenPassVertexArray } from './csg-frame.js';
 import { csgPrograms } from './csg-programs.js';
 import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
-import { shadingScissor } from './shading-area.js';
+import { primitiveShadingScissors, shadingScissor } from './shading-area.js';
+import type { Primitive } from './primitive.js';
 import type { RenderStateChange } from '../gl/render-state.js';
 import type { ResolvedContext } from './csg-context.js';
 
@@ -36,6 +37,48 @@ export function shadeCSG(target: CSGTarget, shade: (gl: WebGL2RenderingContext) 
   });
   try {
     shade(owner.gl);
+  } finally {
+    state.pop();
+  }
+}
+
+/**
+ * {@link shadeCSG} one primitive at a time: calls `shade(gl, p)` for each of
+ * `primitives` (the objects given to renderCSG) under the same state, with a scissor
+ * box around the pixels renderCSG's visibility transfers drew `p` into since the last
+ * shading pass, and skips a primitive no transfer drew: none of its surfaces is in the
+ * depth buffer. Each draw then rasterises the part of its footprint where it can be
+ * visible instead of the whole area of the products (OpenCSG's exact scenes: from a
+ * quarter to a third of a frame is this pass). Where the area is unknown (see
+ * {@link shadeCSG}) every primitive is drawn as there. A face of another primitive at
+ * exactly the same depth is shaded by the primitive renderCSG transferred there only.
+ */
+export function shadeCSGPrimitives<P extends Primitive>(
+  target: CSGTarget,
+  primitives: readonly P[],
+  shade: (gl: WebGL2RenderingContext, primitive: P) => void,
+): void {
+  const context = resolveContext(target);
+  if (!context) return;
+  const { owner, state } = context;
+  const { gl } = owner;
+  const boxes = primitiveShadingScissors(owner, gl.getParameter(gl.DRAW_FRAMEBUFFER_BINDING), state.current.scissor);
+  state.push({ depth: { test: true, func: 'equal', write: false }, cull: { enabled: false } });
+  try {
+    for (const p of primitives) {
+      if (!boxes) {
+        shade(gl, p);
+        continue;
+      }
+      const box = boxes.get(p);
+      if (!box || box[2] === 0 || box[3] === 0) continue;
+      state.push({ scissor: { enabled: true, box } });
+      try {
+        shade(gl, p);
+      } finally {
+        state.pop();
+      }
+    }
   } finally {
     state.pop();
   }
