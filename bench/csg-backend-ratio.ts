@@ -35,7 +35,7 @@ import { benchScene } from './scenes.js';
  * docs/benchmarks.md.
  */
 export const ratioCandidates: Readonly<Record<string, readonly string[]>> = {
-  Basic: ['SCS', 'auto'],
+  Basic: ['SCS', 'SCS+OQ', 'auto'],
   Widget: ['SCS', 'SCS+OQ', 'auto'],
   Grid2D: ['SCS', 'SCS+OQ', 'auto'],
   Grid3D: ['SCS+OQ', 'auto'],

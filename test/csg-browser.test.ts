@@ -254,6 +254,12 @@ describe('CSG in Chromium against the CPU reference', () => {
             last.every((r) => r.queryResults === 'earlier-frame' && r.depthComplexity === 'occlusion-query'),
             `frame ${stillFrames - 1} reuses earlier answers: ${last.map((r) => r.reason).join(' | ')}`,
           );
+          // SCS's transfer takes its per-primitive boxes from the earlier frame's copy of the ID texture, not a stall.
+          if (last.some((r) => r.algorithm === 'scs'))
+            assert.ok(
+              last.every((r) => r.algorithm !== 'scs' || r.transferBoxes === 'earlier-frame'),
+              `frame ${stillFrames - 1}'s transfer boxes: ${last.map((r) => r.transferBoxes).join(', ')}`,
+            );
         }
       });
     }

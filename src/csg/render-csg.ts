@@ -115,6 +115,15 @@ export interface CSGReport {
   readonly draws: number;
   /** Visibility transfers into the caller's framebuffer. */
   readonly transfers: number;
+  /**
+   * SCS: where the visibility transfer's per-primitive boxes came from. 'read-back': the
+   * ID texture read back in this call (contexts that answer queries at once, or many
+   * subtracted primitives); 'earlier-frame': a copy an earlier call on identical input
+   * made without waiting (where occlusion queries answer frames late and are used, as for
+   * {@link queryResults}), the same boxes without the stall; 'none': each primitive drawn
+   * over its whole footprint (such a copy requested or still in flight).
+   */
+  readonly transferBoxes?: 'read-back' | 'earlier-frame' | 'none';
   /** SCS: subtractions run. Goldfeather: parity passes. */
   readonly passes: number;
 }
@@ -231,12 +240,13 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         ...(plan.k !== undefined ? { measuredDepthComplexity: plan.k } : {}),
       };
       if (plan.algorithm === 'scs') {
-        const stats = renderSCS(frame, primitives, plan.planned, probe, steps, plan.endByReadback);
+        const stats = renderSCS(frame, primitives, plan.planned, probe, steps, plan.endByReadback, key || undefined);
         return {
           ...base,
           batches: stats.batches,
           draws: frame.draws,
           transfers: stats.transfers,
+          ...(stats.transferBoxes ? { transferBoxes: stats.transferBoxes } : {}),
           passes: stats.subtractions,
           queries: frame.queries,
         };
