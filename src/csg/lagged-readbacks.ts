@@ -6,24 +6,33 @@ import type { Rect } from './screen-bounds.js';
  * Frame-lagged readbacks of the ID texture, for contexts where a synchronous
  * readPixels is a round trip that drains the whole pipeline (browsers: the GPU process
  * finishes every command issued before it answers). SCS reads the ID texture back to
- * transfer only the primitives it names, each inside the box of its texels; there, a
- * call keyed like the frame-lagged occlusion queries (identical input: primitives'
- * operations, convexities, bounds and transforms, viewport, depth range, options)
- * copies the texture into a pixel-pack buffer behind a fence instead, and a later
- * identical call reads it without waiting once the fence has signalled. Identical
- * input gives an identical ID texture, so the boxes are exactly those a synchronous
- * readback would have found: the same image, without the stall. A call that misses
- * the cache transfers without boxes (or reads synchronously where it always did).
+ * transfer only the primitives it names, each inside the box of its texels; layered
+ * Goldfeather reads each layer back to keep the next one to the pixels that have one.
+ * There, a call keyed like the frame-lagged occlusion queries (identical input:
+ * primitives' operations, convexities, bounds and transforms, viewport, depth range,
+ * options) copies the texture into pixel-pack buffers behind a fence instead, and a
+ * later identical call reads the copies without waiting once the fence has signalled.
+ * Identical input gives identical ID textures, so the readbacks are exactly those a
+ * synchronous readback would have made: the same image, without the stalls. A call
+ * that misses the cache runs as without readbacks (or reads synchronously where it
+ * always did).
  */
 
-interface Entry {
+/** One readback: {@link CSGFrame.idsIn}'s answer. */
+export type IdReadback = ReturnType<CSGFrame['idsIn']>;
+
+interface Copy {
   readonly rect: Rect;
   readonly alpha: number | undefined;
-  /** The copy in flight; null once read. */
   buffer: WebGLBuffer | null;
+}
+
+interface Entry {
+  /** The copies in flight, in order; null once read. */
+  copies: Copy[] | null;
   sync: WebGLSync | null;
-  /** The primitive IDs and their boxes, once read. */
-  ids?: Map<number, Rect>;
+  /** The readbacks, once read. */
+  readbacks?: IdReadback[];
 }
 
 const cacheSize = 32;
@@ -39,9 +48,9 @@ function entries(owner: ResourceOwner): Map<string, Entry> {
 }
 
 function release(gl: WebGL2RenderingContext, entry: Entry): void {
-  if (entry.buffer) gl.deleteBuffer(entry.buffer);
+  for (const copy of entry.copies ?? []) if (copy.buffer) gl.deleteBuffer(copy.buffer);
   if (entry.sync) gl.deleteSync(entry.sync);
-  entry.buffer = null;
+  entry.copies = null;
   entry.sync = null;
 }
 
@@ -59,54 +68,63 @@ function store(owner: ResourceOwner, key: string, entry: Entry): void {
 }
 
 /**
- * The IDs (with their boxes) an earlier identical call filed under `key`: read from
- * its copy if the fence has signalled (without waiting), 'pending' while it has not,
- * undefined if nothing is filed.
+ * The readbacks an earlier identical call filed under `key`, in the order it made them:
+ * read from its copies if their fence has signalled (without waiting), 'pending' while
+ * it has not, undefined if nothing is filed.
  */
-export function laggedIds(frame: CSGFrame, key: string): Map<number, Rect> | 'pending' | undefined {
+export function laggedReadbacks(frame: CSGFrame, key: string): IdReadback[] | 'pending' | undefined {
   const map = entries(frame.owner);
   const entry = map.get(key);
   if (!entry) return undefined;
   // Most recently used last, so the oldest entry is evicted first.
   map.delete(key);
   map.set(key, entry);
-  if (entry.ids) return entry.ids;
+  if (entry.readbacks) return entry.readbacks;
   const { gl } = frame;
-  if (!entry.buffer || !entry.sync || gl.getSyncParameter(entry.sync, gl.SYNC_STATUS) !== gl.SIGNALED) return 'pending';
-  const pixels = new Uint8Array(entry.rect[2] * entry.rect[3] * 4);
+  if (!entry.copies || !entry.sync || gl.getSyncParameter(entry.sync, gl.SYNC_STATUS) !== gl.SIGNALED) return 'pending';
   const bound = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
-  gl.bindBuffer(gl.PIXEL_PACK_BUFFER, entry.buffer);
-  gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, 0, pixels);
+  const readbacks = entry.copies.map((copy) => {
+    const pixels = new Uint8Array(copy.rect[2] * copy.rect[3] * 4);
+    gl.bindBuffer(gl.PIXEL_PACK_BUFFER, copy.buffer);
+    gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, 0, pixels);
+    return frame.idsOf(pixels, copy.rect, copy.alpha);
+  });
   gl.bindBuffer(gl.PIXEL_PACK_BUFFER, bound);
   release(gl, entry);
-  entry.ids = frame.idsOf(pixels, entry.rect, entry.alpha).ids;
-  return entry.ids;
+  entry.readbacks = readbacks;
+  return readbacks;
 }
 
-/** Files IDs read synchronously under `key`, for identical calls to come. */
-export function fileIds(frame: CSGFrame, key: string, rect: Rect, ids: Map<number, Rect>): void {
-  store(frame.owner, key, { rect, alpha: undefined, buffer: null, sync: null, ids });
+/** Files readbacks made synchronously under `key`, for identical calls to come. */
+export function fileReadbacks(frame: CSGFrame, key: string, readbacks: IdReadback[]): void {
+  store(frame.owner, key, { copies: null, sync: null, readbacks });
 }
 
 /**
- * Copies the ID texture inside `rect` into a pixel-pack buffer behind a fence, filed
- * under `key` ({@link CSGFrame.idsIn}'s `rect` and `alpha`). Binds the offscreen target.
+ * Copies of the ID texture for identical calls to come: `copy` copies it inside `rect`
+ * into a pixel-pack buffer ({@link CSGFrame.idsIn}'s `rect` and `alpha`; binds the
+ * offscreen target), `file` fences the copies made and files them under `key`.
  */
-export function requestIds(frame: CSGFrame, key: string, rect: Rect, alpha?: number): void {
+export function readbackRecorder(frame: CSGFrame): { copy(rect: Rect, alpha?: number): void; file(key: string): void } {
   const { gl } = frame;
-  const [x, y, w, h] = rect;
-  const buffer = gl.createBuffer();
-  if (!buffer) return;
-  const bound = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
-  frame.bindOffscreen();
-  gl.bindBuffer(gl.PIXEL_PACK_BUFFER, buffer);
-  gl.bufferData(gl.PIXEL_PACK_BUFFER, w * h * 4, gl.STREAM_READ);
-  gl.readPixels(x, y, w, h, gl.RGBA, gl.UNSIGNED_BYTE, 0);
-  gl.bindBuffer(gl.PIXEL_PACK_BUFFER, bound);
-  const sync = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
-  if (!sync) {
-    gl.deleteBuffer(buffer);
-    return;
-  }
-  store(frame.owner, key, { rect, alpha, buffer, sync });
+  const copies: Copy[] = [];
+  return {
+    copy(rect, alpha) {
+      const [x, y, w, h] = rect;
+      const buffer = gl.createBuffer();
+      const bound = gl.getParameter(gl.PIXEL_PACK_BUFFER_BINDING) as WebGLBuffer | null;
+      frame.bindOffscreen();
+      gl.bindBuffer(gl.PIXEL_PACK_BUFFER, buffer);
+      gl.bufferData(gl.PIXEL_PACK_BUFFER, w * h * 4, gl.STREAM_READ);
+      gl.readPixels(x, y, w, h, gl.RGBA, gl.UNSIGNED_BYTE, 0);
+      gl.bindBuffer(gl.PIXEL_PACK_BUFFER, bound);
+      copies.push({ rect, alpha, buffer });
+    },
+    file(key) {
+      const sync = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
+      const entry: Entry = { copies, sync };
+      if (!sync || copies.some((c) => !c.buffer)) release(gl, entry);
+      else store(frame.owner, key, entry);
+    },
+  };
 }

@@ -116,12 +116,14 @@ export interface CSGReport {
   /** Visibility transfers into the caller's framebuffer. */
   readonly transfers: number;
   /**
-   * SCS: where the visibility transfer's per-primitive boxes came from. 'read-back': the
-   * ID texture read back in this call (contexts that answer queries at once, or many
-   * subtracted primitives); 'earlier-frame': a copy an earlier call on identical input
-   * made without waiting (where occlusion queries answer frames late and are used, as for
-   * {@link queryResults}), the same boxes without the stall; 'none': each primitive drawn
-   * over its whole footprint (such a copy requested or still in flight).
+   * SCS and layered Goldfeather: where the ID-texture readbacks came from that narrow
+   * the visibility transfer to the primitives named there, each inside its box (and
+   * layered Goldfeather's later layers to the pixels that have one). 'read-back': read
+   * back in this call (contexts that answer queries at once; SCS with many subtracted
+   * primitives); 'earlier-frame': copies an earlier call on identical input made without
+   * waiting (where occlusion queries answer frames late and are used, as for
+   * {@link queryResults}), the same readbacks without the stalls; 'none': no readback
+   * (such copies requested or still in flight).
    */
   readonly transferBoxes?: 'read-back' | 'earlier-frame' | 'none';
   /** SCS: subtractions run. Goldfeather: parity passes. */
@@ -270,6 +272,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         typeof probe === 'function' ? probe : undefined,
         undefined,
         plan.endByReadback,
+        key || undefined,
       );
       return {
         ...base,
@@ -277,6 +280,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         layers: stats.layers,
         draws: frame.draws,
         transfers: stats.transfers,
+        transferBoxes: stats.transferBoxes,
         passes: stats.parityPasses,
         queries: frame.queries,
       };

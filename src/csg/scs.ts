@@ -2,7 +2,7 @@ import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.
 import { maxOverRect } from './depth-complexity.js';
 import type { FragmentProbe, QueryPipeline } from './occlusion-probe.js';
 import { boxesMayMeet, boxInSpace } from './box-overlap.js';
-import { fileIds, laggedIds, requestIds } from './lagged-readbacks.js';
+import { fileReadbacks, laggedReadbacks, readbackRecorder } from './lagged-readbacks.js';
 import { footprintDepth, footprintOptimisations, primitiveBatches, type PrimitiveBatch } from './primitive-batches.js';
 import type { Primitive } from './primitive.js';
 import { intersectRects, rectsOverlap, type Rect } from './screen-bounds.js';
@@ -266,11 +266,16 @@ export function renderSCS(
   const count = countInAlpha ? intersected.length : 0;
   const synchronous = frame.capabilities.synchronousOcclusionQueries;
   const readBack = synchronous || subtracted.length >= presentIdsReadFrom;
-  const lagged = idsKey && !synchronous ? laggedIds(frame, idsKey) : undefined;
-  const present = lagged instanceof Map ? lagged : readBack ? frame.idsIn(productRect, count).ids : undefined;
+  const lagged = idsKey && !synchronous ? laggedReadbacks(frame, idsKey) : undefined;
+  const readback = Array.isArray(lagged) ? lagged[0]! : readBack ? frame.idsIn(productRect, count) : undefined;
+  const present = readback?.ids;
   if (idsKey && !synchronous && lagged === undefined) {
-    if (present) fileIds(frame, idsKey, productRect, present);
-    else requestIds(frame, idsKey, productRect, count);
+    if (readback) fileReadbacks(frame, idsKey, [readback]);
+    else {
+      const recorder = readbackRecorder(frame);
+      recorder.copy(productRect, count);
+      recorder.file(idsKey);
+    }
   }
   frame.transfer(
     [...intersected, ...subtracted].flatMap((primitive) => {
@@ -287,7 +292,7 @@ export function renderSCS(
     batches: batches.length,
     plannedDepthComplexity: planned,
     transfers: 1,
-    transferBoxes: lagged instanceof Map ? 'earlier-frame' : present ? 'read-back' : 'none',
+    transferBoxes: Array.isArray(lagged) ? 'earlier-frame' : present ? 'read-back' : 'none',
   };
 }
 
