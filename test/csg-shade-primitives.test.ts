@@ -10,6 +10,9 @@
 import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 import { shadeCSGPrimitives } from '../src/csg/index.js';
+import type { Primitive } from '../src/csg/primitive.js';
+import { beginProduct, noteWritten, primitiveShadingScissors } from '../src/csg/shading-area.js';
+import type { ResourceOwner } from '../src/gl/resources.js';
 import { reference, rig } from './csg-check.js';
 import { gpuPrimitives, releasePrimitives } from './csg-fixtures.js';
 import { compare, compareIds } from './csg-reference.js';
@@ -80,5 +83,28 @@ describe("shadeCSGPrimitives on OpenCSG's exact scenes", () => {
     } finally {
       for (const p of gpu) releasePrimitives(device.gl, p);
     }
+  });
+});
+
+describe('the per-primitive boxes kept between renderCSG and a shading pass', () => {
+  const caller = { enabled: false, box: [0, 0, 0, 0] as [number, number, number, number] };
+  const primitive = () => ({}) as Primitive;
+
+  test('hold every primitive of a frame, and are forgotten once more than 4,096 are rendered without a shading pass', () => {
+    const owner = {} as ResourceOwner;
+    beginProduct(owner, null);
+    const few = [primitive(), primitive(), primitive()];
+    for (const [k, p] of few.entries()) noteWritten(owner, null, [k, k, 2, 2], p);
+    assert.equal(primitiveShadingScissors(owner, null, caller)?.size, 3);
+    // An application that renders CSG every frame and shades with a pass of its own.
+    beginProduct(owner, null);
+    for (let frame = 0; frame < 2000; frame++) {
+      beginProduct(owner, null);
+      for (let k = 0; k < 3; k++) noteWritten(owner, null, [k, k, 2, 2], primitive());
+    }
+    assert.equal(primitiveShadingScissors(owner, null, caller), undefined, 'boxes dropped: every primitive is shaded');
+    beginProduct(owner, null);
+    noteWritten(owner, null, [1, 1, 2, 2], few[0]!);
+    assert.equal(primitiveShadingScissors(owner, null, caller)?.size, 1, 'a shading pass starts a new area');
   });
 });

@@ -280,6 +280,20 @@ describe('picking lines and points', () => {
     assert.ok(hits > 50 && checked - hits > 50, `${hits} hits of ${checked}`);
   });
 
+  test('a line flattened by a singular transform is still picked where it is drawn', () => {
+    const wire = new Shape(
+      new Mesh({ positions: [-1, -0.5, 0.3, 1, 0.5, -0.4], primitive: 'lines', name: 'flat wire' }),
+      {
+        material: new Material({ diffuse: [1, 1, 1] }),
+      },
+    );
+    const flattened = new Scene([new Group([Transform.scale(1, 1, 0), wire])]);
+    // The segment's midpoint, flattened to z = 0, lies on the camera's axis: the centre of the view.
+    const hit = new Picker().pick(flattened, { screen: [size / 2, size / 2], camera, width: size, height: size });
+    assert.equal(hit?.shape, wire, 'the flattened wire is hit at the centre pixel');
+    assert.ok(Math.abs(hit!.point[2]) < 1e-12, `hit on the flattened plane, z = ${hit!.point[2]}`);
+  });
+
   test('a ray query without worldThreshold hits no line or point', () => {
     const picker = new Picker();
     const hit = picker.pick(scene, { origin: [0.1, 0.1, 5], direction: [0, 0, -1] }, { filter: (s) => s !== wall });

@@ -15,6 +15,8 @@ interface WrittenArea {
   box?: [number, number, number, number];
   /** The same per primitive: where the transfers drew it. */
   readonly byPrimitive: Map<Primitive, [number, number, number, number]>;
+  /** More primitives than MAX_NOTED_PRIMITIVES noted without a shading pass: their boxes are dropped. */
+  primitivesLost: boolean;
   /** Written into more than one framebuffer: the shading pass is not narrowed. */
   mixed: boolean;
   /** A shading pass has run since: the next renderCSG starts a new area. */
@@ -23,10 +25,15 @@ interface WrittenArea {
 
 const areas = new WeakMap<ResourceOwner, WrittenArea>();
 
+// An application that never shades through this module (depth only, or an EQUAL pass of
+// its own) would otherwise keep every primitive it ever rendered reachable from here.
+const MAX_NOTED_PRIMITIVES = 4096;
+
 /** Called as renderCSG starts: after a shading pass, the products of a new frame (or pass) begin. */
 export function beginProduct(owner: ResourceOwner, framebuffer: WebGLFramebuffer | null): void {
   const area = areas.get(owner);
-  if (!area || area.shaded) areas.set(owner, { framebuffer, mixed: false, shaded: false, byPrimitive: new Map() });
+  if (!area || area.shaded)
+    areas.set(owner, { framebuffer, mixed: false, shaded: false, byPrimitive: new Map(), primitivesLost: false });
   else if (area.framebuffer !== framebuffer) area.mixed = true;
 }
 
@@ -46,6 +53,12 @@ export function noteWritten(
   const [x, y, w, h] = rect;
   if (w === 0 || h === 0) return;
   area.box = widen(area.box, x, y, w, h);
+  if (area.primitivesLost) return;
+  if (area.byPrimitive.size >= MAX_NOTED_PRIMITIVES && !area.byPrimitive.has(primitive)) {
+    area.byPrimitive.clear();
+    area.primitivesLost = true;
+    return;
+  }
   area.byPrimitive.set(primitive, widen(area.byPrimitive.get(primitive), x, y, w, h));
 }
 
@@ -64,7 +77,8 @@ function widen(
 /**
  * Per primitive, the box {@link shadingScissor} would give for the pixels its transfers
  * drew (a primitive no transfer drew is absent: none of its surfaces is in the depth
- * buffer), or undefined where the area is unknown. Marks the area as shaded.
+ * buffer), or undefined where the area is unknown or more than MAX_NOTED_PRIMITIVES
+ * primitives were rendered since the last shading pass. Marks the area as shaded.
  */
 export function primitiveShadingScissors(
   owner: ResourceOwner,
@@ -74,7 +88,7 @@ export function primitiveShadingScissors(
   const area = areas.get(owner);
   if (!area) return undefined;
   area.shaded = true;
-  if (area.mixed || area.framebuffer !== framebuffer) return undefined;
+  if (area.mixed || area.primitivesLost || area.framebuffer !== framebuffer) return undefined;
   const boxes = new Map<Primitive, Rect>();
   for (const [p, b] of area.byPrimitive) {
     const own: Rect = [b[0], b[1], b[2] - b[0], b[3] - b[1]];

@@ -50,8 +50,9 @@ export function shadeCSG(target: CSGTarget, shade: (gl: WebGL2RenderingContext) 
  * depth buffer. Each draw then rasterises the part of its footprint where it can be
  * visible instead of the whole area of the products (OpenCSG's exact scenes: from a
  * quarter to a third of a frame is this pass). Where the area is unknown (see
- * {@link shadeCSG}) every primitive is drawn as there. A face of another primitive at
- * exactly the same depth is shaded by the primitive renderCSG transferred there only.
+ * {@link shadeCSG}) every primitive is drawn as there. Where faces of two primitives
+ * lie at exactly the same depth, a primitive whose box leaves that pixel out does not
+ * shade it; where both boxes hold it, the last drawn wins, as with shadeCSG.
  */
 export function shadeCSGPrimitives<P extends Primitive>(
   target: CSGTarget,

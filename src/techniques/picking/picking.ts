@@ -155,8 +155,9 @@ export class Picker {
     let best: PickResult | null = null;
     this.#instancesOf(root).forEach((instance, index) => {
       if (options.filter && !options.filter(instance.shape, instance.path)) return;
-      if (!instance.inverse) return;
       const surface = instance.shape.geometry.isSurface;
+      // Lines and points are tested in world space: a flattening transform leaves them pickable.
+      if (surface && !instance.inverse) return;
       if (!surface && !frame && worldThreshold === 0) return;
       // A screen query's tolerance is in pixels, which no world box bounds: lines and points are tested whole.
       if (surface || !frame) {

@@ -122,6 +122,7 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
   /** @inheritdoc */
   override start(frame: TechniqueFrame): void {
     const { view, resources } = this.services;
+    this.layeredShapes = 0;
     if (!resources.device.capabilities.floatRenderTargets) {
       throw new PassPlanningError(
         `${this.styles[0]!.label()} needs float render targets (EXT_color_buffer_float) for its normal and depth buffer, which this context lacks`,
@@ -156,7 +157,7 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
     }
   }
 
-  /** Enhanced transparent CSG shape instances whose lines the last frame drew on its peeled layers. */
+  /** The most enhanced transparent CSG shape instances any peeled layer of the last frame held (their lines are drawn per layer). */
   get layeredShapeCount(): number {
     return this.layeredShapes;
   }
@@ -323,8 +324,10 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
    * applies when the layers are composited over the reflection.
    */
   drawOnLayer(_k: number, layer: RenderTarget, view: PassView, shapes: readonly PeeledShape[]): void {
-    if (!layer.depthFormat || !layer.depthTexture || !shapes.some(({ item }) => this.styleOfShading(item.shading) > 0))
-      return;
+    const enhanced = shapes.filter(({ item }) => this.styleOfShading(item.shading) > 0).length;
+    // The most of any layer of any view this frame, off-screen solids included.
+    this.layeredShapes = Math.max(this.layeredShapes, enhanced);
+    if (!layer.depthFormat || !layer.depthTexture || enhanced === 0) return;
     const marks = screenRect(shapes, view, 1);
     if (marks[2] === 0 || marks[3] === 0) return;
     const lines = screenRect(shapes, view, 1 + Math.max(...this.styles.map((a) => a.width)));
@@ -373,7 +376,6 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
       gl.deleteFramebuffer(framebuffer);
       targets.release(geometry);
     }
-    this.layeredShapes = shapes.filter(({ item }) => this.styleOfShading(item.shading) > 0).length;
   }
 
   /**
