@@ -1,5 +1,6 @@
 import { GLError, ShaderCompileError } from './errors.js';
 import { GpuResource, type ResourceOwner } from './resources.js';
+import { nativeObject } from './transform-feedback.js';
 
 /** Vertex attribute locations shared by every program, so one VAO serves all passes. */
 export const AttributeLocation = {
@@ -67,6 +68,8 @@ export class GpuProgram extends GpuResource {
      * program behind their back (the CSG library's state snapshot) leave it false.
      */
     private readonly cachedBinding = false,
+    /** Vertex outputs captured by transform feedback, interleaved in this order into one buffer. */
+    feedbackVaryings: readonly string[] = [],
   ) {
     super(owner, 'program', label);
     const { gl } = owner;
@@ -79,6 +82,8 @@ export class GpuProgram extends GpuResource {
       if (!program) throw new GLError(`could not create program "${label}"`);
       for (const shader of shaders) gl.attachShader(program, shader);
       for (const [name, location] of Object.entries(AttributeLocation)) gl.bindAttribLocation(program, location, name);
+      if (feedbackVaryings.length > 0)
+        gl.transformFeedbackVaryings(nativeObject(program), [...feedbackVaryings], gl.INTERLEAVED_ATTRIBS);
       gl.linkProgram(program);
       if (!gl.getProgramParameter(program, gl.LINK_STATUS)) {
         const log = gl.getProgramInfoLog(program) ?? '';

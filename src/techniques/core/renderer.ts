@@ -227,6 +227,7 @@ export class CoreRenderer {
     device.gl.bindFramebuffer(device.gl.FRAMEBUFFER, null);
     // Mesh draws leave their VAO bound; the application gets the context without one.
     device.gl.bindVertexArray(null);
+    const posedNote = this.resources.posedVertices.note();
     this.resources.endFrame();
     // A finished progressive accumulation shows its image without evaluating the scene.
     const frame: FrameReport = report ?? { passes: [], stencil: new Map() };
@@ -244,7 +245,11 @@ export class CoreRenderer {
       depth: convention.describe(),
       output: route.note,
       globalEffects: scene.effects.length > 0,
-      modules: [...declared.modules.map((m) => m.explain(camera)), ...unshadowedNote(this.evaluator.unshadowedInViews)],
+      modules: [
+        ...declared.modules.map((m) => m.explain(camera)),
+        ...unshadowedNote(this.evaluator.unshadowedInViews),
+        ...noteOf(posedNote),
+      ],
       installed: this.modules.map((m) => m.name),
     };
     let text: string | undefined;
@@ -315,6 +320,11 @@ export class CoreRenderer {
     }
     return this.conventional.value;
   }
+}
+
+/** A resource's explain() line, if any, as a module's. */
+function noteOf(line: string | undefined): EffectExplanation[] {
+  return line === undefined ? [] : [{ header: [line], notes: [], omissions: [] }];
 }
 
 /** The explain() line naming lights whose shadow maps did not fit a reflection's or glass's program, if any. */

@@ -23,6 +23,11 @@ export interface MeshBuffers {
   /** Joint indices (uint16) and weights of a skinned mesh, 4 or 8 per vertex each, of which `drawn` are read. */
   readonly skin: { joints: GpuBuffer; weights: GpuBuffer; influences: 4 | 8; drawn: 4 | 8 } | undefined;
   readonly colors: GpuBuffer | undefined;
+  /**
+   * Bytes per vertex where `positions`, `normals` and `tangents` are one buffer, a vec4
+   * each from offset 0 on (a shape's posed copy); undefined where each is a buffer of its own.
+   */
+  readonly posedStride?: number;
   readonly indices: GpuBuffer | undefined;
   /** Vertex arrays by stream bits (of those the mesh has), made on first use. */
   readonly vaos: Map<number, GpuVertexArray>;
@@ -94,7 +99,7 @@ export function uploadMesh(device: GLDevice, mesh: Mesh, streams: MeshStreams, l
 }
 
 /** The VAO of `entry` enabling positions and the streams of `streams` the mesh has. */
-function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): GpuVertexArray {
+export function meshVertexArray(device: GLDevice, entry: MeshBuffers, streams: number): GpuVertexArray {
   const { gl } = device;
   const bits =
     (entry.normals ? streams & VertexStreams.normals : 0) |
@@ -106,16 +111,17 @@ function vertexArray(device: GLDevice, entry: MeshBuffers, streams: number): Gpu
   if (cached) return cached;
   const vao = new GpuVertexArray(device, `${entry.label} (streams ${bits})`);
   vao.bind();
-  const stream = (buffer: GpuBuffer | undefined, location: number, size: number) => {
+  const stream = (buffer: GpuBuffer | undefined, location: number, size: number, stride = 0, offset = 0) => {
     if (!buffer) return;
     gl.bindBuffer(gl.ARRAY_BUFFER, buffer.handle);
     gl.enableVertexAttribArray(location);
-    gl.vertexAttribPointer(location, size, gl.FLOAT, false, 0, 0);
+    gl.vertexAttribPointer(location, size, gl.FLOAT, false, stride, offset);
   };
-  stream(entry.positions, AttributeLocation.position, 3);
-  if (bits & VertexStreams.normals) stream(entry.normals, AttributeLocation.normal, 3);
+  const posed = entry.posedStride ?? 0;
+  stream(entry.positions, AttributeLocation.position, 3, posed);
+  if (bits & VertexStreams.normals) stream(entry.normals, AttributeLocation.normal, 3, posed, posed && 16);
   if (bits & VertexStreams.uvs) stream(entry.uvs, AttributeLocation.uv, entry.uvComponents);
-  if (bits & VertexStreams.tangents) stream(entry.tangents, AttributeLocation.tangent, 4);
+  if (bits & VertexStreams.tangents) stream(entry.tangents, AttributeLocation.tangent, 4, posed, posed && 32);
   if (bits & VertexStreams.colors) stream(entry.colors, AttributeLocation.vertexColor, 4);
   if (bits & VertexStreams.skin) skinStreams(gl, entry.skin!);
   if (entry.indices) gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, entry.indices.handle);
@@ -151,7 +157,7 @@ function skinStreams(gl: WebGL2RenderingContext, skin: NonNullable<MeshBuffers['
 export function drawMeshBuffers(device: GLDevice, entry: MeshBuffers, streams: number = VertexStreams.all): void {
   const { gl } = device;
   device.state.flush();
-  vertexArray(device, entry, streams).bind();
+  meshVertexArray(device, entry, streams).bind();
   if (entry.indexType !== null) gl.drawElements(entry.mode, entry.count, entry.indexType, 0);
   else gl.drawArrays(entry.mode, 0, entry.count);
 }
@@ -238,7 +244,7 @@ export class MeshBufferCache {
   recordDraw(mesh: Mesh, streams: number = VertexStreams.all): RecordedMeshDraw {
     const buffers = this.get(mesh);
     drawMeshBuffers(this.device, buffers, streams);
-    return { mesh, buffers, entry: this.entries.get(mesh)!, vao: vertexArray(this.device, buffers, streams) };
+    return { mesh, buffers, entry: this.entries.get(mesh)!, vao: meshVertexArray(this.device, buffers, streams) };
   }
 
   /**
@@ -266,7 +272,7 @@ export class MeshBufferCache {
   drawInstanced(mesh: Mesh, matrices: Float32Array, count: number, streams: number = VertexStreams.all): void {
     const { gl } = this.device;
     const entry = this.get(mesh);
-    const vao = vertexArray(this.device, entry, streams);
+    const vao = meshVertexArray(this.device, entry, streams);
     if (!this.instances?.alive)
       this.instances = new GpuBuffer(this.device, 'vertex', matrices, `instance matrices${this.suffix}`);
     else this.instances.upload(matrices);

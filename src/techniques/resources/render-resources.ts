@@ -8,6 +8,7 @@ import type { EdgeGeometryCache } from '../highlighting/edge-geometry.js';
 import type { EnvironmentMapCache } from '../mirrors/environment-map-cache.js';
 import type { EnvironmentLightingCache } from '../shading/environment-lighting.js';
 import { DeformationCache } from './deformation-cache.js';
+import { PosedVertexCache } from './posed-vertices.js';
 import { MeshBufferCache, uvStream } from './mesh-buffers.js';
 import { OutlineGeometryCache } from './outline-geometry.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
@@ -76,6 +77,8 @@ export class RenderResources {
   readonly textures: TextureCache;
   /** Joint-matrix and morph-delta textures of deforming shapes. */
   readonly deformations: DeformationCache;
+  /** Posed vertex buffers of deforming shapes drawn more than once a frame. */
+  readonly posedVertices: PosedVertexCache;
   /** Draw calls and triangles of the current frame. */
   readonly counters: FrameCounters = { drawCalls: 0, triangles: 0 };
   /** Frames rendered so far; caches stamp what each frame uses. */
@@ -116,6 +119,7 @@ export class RenderResources {
     this.outlines = new OutlineGeometryCache(device, this.clock);
     this.textures = new TextureCache(device, this.clock);
     this.deformations = new DeformationCache(device, this.clock);
+    this.posedVertices = new PosedVertexCache(device, this.clock, this.deformations);
   }
 
   /** Adds an effect module's cache, freed with the others; an entry unused for `keepFrames` frames is evicted. */
@@ -209,6 +213,7 @@ export class RenderResources {
     this.outlines.evictUnusedSince(frame);
     this.textures.evictUnusedSince(frame);
     this.deformations.evictUnusedSince(frame);
+    this.posedVertices.evictUnusedSince(frame);
     for (const { cache, keepFrames } of this.moduleCaches.values())
       cache.evictUnusedSince(
         ownWindows ? this.clock.frame - keepFrames : Math.max(frame, this.clock.frame - keepFrames),
@@ -230,6 +235,7 @@ export class RenderResources {
     this.outlines.dispose();
     this.textures.dispose();
     this.deformations.dispose();
+    this.posedVertices.dispose();
     for (const { cache } of this.moduleCaches.values()) cache.dispose();
   }
 }

@@ -22,7 +22,7 @@ import type { RenderResources } from '../resources/render-resources.js';
 import { Shader } from './shader.js';
 import { LineShader } from './line-shader.js';
 import type { ShadingOptions } from './options.js';
-import { INSTANCE_FLOATS, type RecordedMeshDraw, VertexStreams } from '../resources/mesh-buffers.js';
+import { drawMeshBuffers, INSTANCE_FLOATS, type RecordedMeshDraw, VertexStreams } from '../resources/mesh-buffers.js';
 import type { GpuTexture } from '../../gl/texture.js';
 import type { RenderStateChange } from '../../gl/render-state.js';
 import type { Light } from '../../scene/light.js';
@@ -298,7 +298,9 @@ export class StandardShader extends Shader implements RecordingShader {
         ? this.resources.tangentMeshes1
         : this.resources.tangentMeshes
       : this.resources.meshes;
-    const deform = deformFeaturesOf(shape);
+    // Posed once this frame for all its draws, a deforming shape is drawn by the plain program.
+    const posed = this.resources.posedVertices.buffersOf(shape, meshes);
+    const deform = posed ? undefined : deformFeaturesOf(shape);
     const normals = geometry.normals !== undefined || meshes !== this.resources.meshes;
     const reflectionKind = options.reflection ? (options.singleLight ? 'surface' : options.reflection.kind) : 'none';
     const doubleSided = material.doubleSided || options.csg !== undefined;
@@ -447,6 +449,7 @@ export class StandardShader extends Shader implements RecordingShader {
       !instances &&
       !surface &&
       !deform &&
+      !posed &&
       !options.csg &&
       !options.peel &&
       !options.shadow &&
@@ -469,7 +472,8 @@ export class StandardShader extends Shader implements RecordingShader {
       else if (recorder && plain) {
         const mesh = meshes.recordDraw(geometry, streams);
         recorder.add(this.plainDraw(program, slots, item, view, colors, lights.values, texture, cull, mesh));
-      } else meshes.draw(geometry, streams);
+      } else if (posed) drawMeshBuffers(device, posed, streams);
+      else meshes.draw(geometry, streams);
     } finally {
       // The next draw most often pushes the same culling.
       device.state.popKeepingCull();

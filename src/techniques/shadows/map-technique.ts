@@ -36,7 +36,7 @@ import { SoftShadowStorage, type ShadowMapStorage } from './map-cache.js';
 import { SHADOW_WIDTH_MAP_LIMIT, SHADOW_WIDTH_MAX_TEXELS } from './width-map.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
-import { VertexStreams } from '../resources/mesh-buffers.js';
+import { drawMeshBuffers, VertexStreams } from '../resources/mesh-buffers.js';
 
 /** The vertex streams the shadow depth programs read beside the positions: none. */
 const depthOnly = 0;
@@ -308,7 +308,8 @@ export class ShadowMapTechnique extends Technique {
     // Part of a CSG solid: drawn as the solid when the pass ends.
     if (this.csg?.add(shape, engine)) return true;
     const soft = this.storage instanceof SoftShadowStorage;
-    const deform = deformFeaturesOf(shape);
+    const posed = resources.posedVertices.buffersOf(shape, resources.meshes);
+    const deform = posed ? undefined : deformFeaturesOf(shape);
     const cutout = alphaCutout(shape, engine);
     // Wholly below its cutoff, the shape is drawn nowhere, so it casts nothing.
     if (cutout?.dropped) return true;
@@ -341,10 +342,12 @@ export class ShadowMapTechnique extends Technique {
     }
     const { device } = resources;
     const cullable =
-      frontFacesOnly(shape) && (frustum.position === undefined || (!deform && !this.nearLight.has(shape)));
+      frontFacesOnly(shape) && (frustum.position === undefined || (!shape.deforms && !this.nearLight.has(shape)));
     device.state.push(cullable ? cullBackFaces[frontFace] : cullNothing);
     try {
-      resources.meshes.draw(shape.geometry, depthOnly | skin | (cut ? VertexStreams.uvs : 0));
+      const streams = depthOnly | skin | (cut ? VertexStreams.uvs : 0);
+      if (posed) drawMeshBuffers(device, posed, streams);
+      else resources.meshes.draw(shape.geometry, streams);
     } finally {
       // The next caster most often pushes the same culling.
       device.state.popKeepingCull();

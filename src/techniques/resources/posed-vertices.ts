@@ -1,0 +1,236 @@
+/**
+ * Skinning once a frame instead of once per pass: a deforming shape drawn by more than
+ * one draw in its last frame (the main pass and a shadow map, mirrors, light passes)
+ * is posed by transform feedback into a vertex buffer of its own — positions, and the
+ * normals and tangents where its buffers hold them, interleaved — and every draw of the frame reads
+ * those with the plain programs. A shape drawn once a frame keeps deforming in its one
+ * program: posing it first would add a draw and buffers for nothing. The choice is
+ * made at a shape's first draw of a frame and holds for all of that frame's draws, so
+ * every pass puts its vertices at the same place. Nothing exists for shapes that do not deform.
+ */
+import { GpuBuffer } from '../../gl/buffer.js';
+import type { GLDevice } from '../../gl/device.js';
+import { GpuProgram } from '../../gl/program.js';
+import { captureVertices } from '../../gl/transform-feedback.js';
+import type { Shape } from '../../scene/shape.js';
+import type { Skeleton } from '../../scene/skeleton.js';
+import type { DeformFeatures } from '../../shaders/chunks/deform-vertex.js';
+import {
+  composePosedVertexProgram,
+  POSED_VARYING,
+  type PosedStreams,
+  posedStride,
+  posedVertexProgramKey,
+} from '../../shaders/posed-vertex-program.js';
+import { type DeformationCache, deformFeaturesOf } from './deformation-cache.js';
+import { type MeshBufferCache, type MeshBuffers, meshVertexArray, VertexStreams } from './mesh-buffers.js';
+
+/** One shape's posed copy of the buffers of one mesh cache. */
+interface PosedEntry {
+  /** The mesh's buffers it was posed from; new ones (an edited or re-uploaded mesh) pose anew. */
+  readonly source: MeshBuffers;
+  /** The source's buffers with positions, normals and tangents replaced by the posed ones, and no skin. */
+  readonly buffers: MeshBuffers;
+  /** The posed vertices, interleaved. */
+  readonly output: GpuBuffer;
+  /** The streams posed beside the positions. */
+  readonly streams: PosedStreams;
+  /** The pose they hold: skeleton and its version, and the morph weights array. */
+  skeleton: Skeleton | undefined;
+  skeletonVersion: number;
+  weights: Float32Array | undefined;
+  lastUsed: number;
+}
+
+/** How one shape was drawn: its draws in the current and the last frame, and this frame's choice. */
+interface Usage {
+  frame: number;
+  draws: number;
+  lastDraws: number;
+  posed: boolean;
+}
+
+/** Posed vertex buffers of the deforming shapes of one renderer. */
+export class PosedVertexCache {
+  private readonly entries = new Map<MeshBufferCache, Map<Shape, PosedEntry>>();
+  private readonly usage = new Map<Shape, Usage>();
+  private readonly programs = new Map<string, GpuProgram>();
+  /** Shapes posed once and shapes deforming per draw in the current frame, for `explain()`. */
+  private frameCounts = { frame: -1, posed: 0, perDraw: 0, posings: 0, vertices: 0 };
+
+  constructor(
+    private readonly device: GLDevice,
+    private readonly clock: { readonly frame: number },
+    private readonly deformations: DeformationCache,
+  ) {}
+
+  /**
+   * The buffers to draw `shape` with from `meshes`: its posed copy (then its programs
+   * take no deformation: `deformFeaturesOf` is not asked), or undefined where it does not
+   * deform or deforms in each program this frame. Counts the draw; poses when the pose changed.
+   */
+  buffersOf(shape: Shape, meshes: MeshBufferCache): MeshBuffers | undefined {
+    if (!shape.deforms) return undefined;
+    const frame = this.clock.frame;
+    let use = this.usage.get(shape);
+    if (!use) {
+      use = { frame: -1, draws: 0, lastDraws: 0, posed: false };
+      this.usage.set(shape, use);
+    }
+    if (use.frame !== frame) {
+      use.lastDraws = use.frame === frame - 1 ? use.draws : 0;
+      use.frame = frame;
+      use.draws = 0;
+      use.posed = use.lastDraws > 1;
+      this.count(use.posed);
+    }
+    use.draws++;
+    if (!use.posed) return undefined;
+    return this.posed(shape, meshes).buffers;
+  }
+
+  private count(posed: boolean): void {
+    if (this.frameCounts.frame !== this.clock.frame)
+      this.frameCounts = { frame: this.clock.frame, posed: 0, perDraw: 0, posings: 0, vertices: 0 };
+    if (posed) this.frameCounts.posed++;
+    else this.frameCounts.perDraw++;
+  }
+
+  private posed(shape: Shape, meshes: MeshBufferCache): PosedEntry {
+    let byShape = this.entries.get(meshes);
+    if (!byShape) {
+      byShape = new Map();
+      this.entries.set(meshes, byShape);
+    }
+    const source = meshes.get(shape.geometry);
+    let entry = byShape.get(shape);
+    if (entry && (entry.source !== source || !entry.output.alive)) {
+      release(entry);
+      entry = undefined;
+    }
+    if (!entry) {
+      entry = this.create(shape, source);
+      byShape.set(shape, entry);
+    }
+    entry.lastUsed = this.clock.frame;
+    const skeleton = shape.skeleton;
+    const weights = shape.currentMorphWeights;
+    if (
+      entry.skeleton !== skeleton ||
+      entry.skeletonVersion !== (skeleton?.version ?? -1) ||
+      entry.weights !== weights
+    ) {
+      this.pose(shape, entry);
+      entry.skeleton = skeleton;
+      entry.skeletonVersion = skeleton?.version ?? -1;
+      entry.weights = weights;
+    }
+    return entry;
+  }
+
+  private create(shape: Shape, source: MeshBuffers): PosedEntry {
+    const streams = { normals: source.normals !== undefined, tangents: source.tangents !== undefined };
+    const stride = posedStride(streams);
+    const output = new GpuBuffer(
+      this.device,
+      'vertex',
+      new Float32Array((stride / 4) * shape.geometry.vertexCount),
+      `${source.label} posed`,
+    );
+    const buffers: MeshBuffers = {
+      ...source,
+      positions: output,
+      normals: streams.normals ? output : undefined,
+      tangents: streams.tangents ? output : undefined,
+      posedStride: stride,
+      skin: undefined,
+      vaos: new Map(),
+      label: `${source.label} posed`,
+    };
+    return {
+      source,
+      buffers,
+      output,
+      streams,
+      skeleton: undefined,
+      skeletonVersion: -2,
+      weights: undefined,
+      lastUsed: 0,
+    };
+  }
+
+  /** Runs the posing program over the shape's vertices into the entry's buffer. */
+  private pose(shape: Shape, entry: PosedEntry): void {
+    const features = deformFeaturesOf(shape)!;
+    const { streams } = entry;
+    const program = this.program(features, streams);
+    program.use();
+    const skin = this.deformations.bind(program, shape, features);
+    const read = (streams.normals ? VertexStreams.normals : 0) | (streams.tangents ? VertexStreams.tangents : 0) | skin;
+    const vertices = shape.geometry.vertexCount;
+    captureVertices(this.device.gl, meshVertexArray(this.device, entry.source, read), vertices, entry.output);
+    this.frameCounts.posings++;
+    this.frameCounts.vertices += vertices;
+  }
+
+  private program(features: DeformFeatures, streams: PosedStreams): GpuProgram {
+    const key = posedVertexProgramKey(features, streams);
+    let program = this.programs.get(key);
+    if (!program?.alive) {
+      const composed = composePosedVertexProgram(features, streams);
+      program = new GpuProgram(this.device, composed.vertex, composed.fragment, key, true, [POSED_VARYING]);
+      this.programs.set(key, program);
+    }
+    return program;
+  }
+
+  /**
+   * The current frame's line for `explain()`: how many deforming shapes were posed once
+   * for all their draws and how many deformed in each draw's program; none without such shapes.
+   */
+  note(): string | undefined {
+    const c = this.frameCounts;
+    if (c.frame !== this.clock.frame || c.posed + c.perDraw === 0) return undefined;
+    const shapes = (k: number) => `${k} deforming shape instance${k === 1 ? '' : 's'}`;
+    const parts: string[] = [];
+    if (c.posed > 0) {
+      const posings =
+        c.posings === 0
+          ? 'no posing draw: the pose did not change'
+          : `${c.posings} posing draw${c.posings === 1 ? '' : 's'}, ${c.vertices} vertices`;
+      parts.push(
+        `${shapes(c.posed)} posed once this frame by transform feedback (${posings}) into posed vertex buffers that every pass draws with its plain program, as they were drawn more than once last frame`,
+      );
+    }
+    if (c.perDraw > 0)
+      parts.push(
+        `${shapes(c.perDraw)} deformed in each draw's program (drawn once last frame, or first drawn this frame)`,
+      );
+    return `note: ${parts.join('; ')}`;
+  }
+
+  /** Frees the posed buffers of shapes no frame drew posed since `frame`, and forgets shapes not drawn since. */
+  evictUnusedSince(frame: number): void {
+    for (const byShape of this.entries.values())
+      for (const [shape, entry] of byShape)
+        if (entry.lastUsed < frame) {
+          release(entry);
+          byShape.delete(shape);
+        }
+    for (const [shape, use] of this.usage) if (use.frame < frame) this.usage.delete(shape);
+  }
+
+  /** Frees every posed buffer and posing program. */
+  dispose(): void {
+    for (const byShape of this.entries.values()) for (const entry of byShape.values()) release(entry);
+    this.entries.clear();
+    this.usage.clear();
+    for (const program of this.programs.values()) program.dispose();
+    this.programs.clear();
+  }
+}
+
+function release(entry: PosedEntry): void {
+  for (const vao of entry.buffers.vaos.values()) vao.dispose();
+  entry.output.dispose();
+}
