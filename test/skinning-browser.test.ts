@@ -150,3 +150,38 @@ test('in Chromium the Khronos samples AnimatedMorphCube and SimpleSkin, played, 
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+/** Pixels of two RGBA8 frames whose colour differs by more than `tolerance` in a channel. */
+function pixelsDiffering(a: string, b: string, tolerance: number): number {
+  const x = Buffer.from(a, 'base64'),
+    y = Buffer.from(b, 'base64');
+  let n = 0;
+  for (let p = 0; p < x.length; p += 4)
+    if (Math.max(Math.abs(x[p]! - y[p]!), Math.abs(x[p + 1]! - y[p + 1]!), Math.abs(x[p + 2]! - y[p + 2]!)) > tolerance)
+      n++;
+  return n;
+}
+
+test('in Chromium a shadowed skinned bar posed once a frame by transform feedback renders the frame skinned per draw and its CPU pose', {
+  timeout: patient(120_000),
+}, async () => {
+  const { page, errors } = await harness();
+  const s = 256;
+  const f = await page.evaluate((n) => window.posedFrames(n, n), s);
+  const vsPerDraw = pixelsDiffering(f.posedOnce, f.perDraw, 1);
+  const vsCpu = pixelsDiffering(f.posedOnce, f.cpu, 8);
+  const control = pixelsDiffering(f.rest, f.cpu, 8);
+  console.log(
+    `Chromium, posed once (${f.notes.posedOnce.slice(0, 80)}…): ${vsPerDraw} px differ by more than 1/255 from the frame skinned per draw, ${vsCpu} by more than 8/255 from the CPU pose; the rest pose differs from the CPU pose in ${control}`,
+  );
+  assert.match(
+    f.notes.posedOnce,
+    /^1 deforming shape instance posed once this frame by transform feedback \(1 posing draw/,
+  );
+  assert.match(f.notes.perDraw, /^1 deforming shape instance deformed in each draw's program/);
+  assert.ok(control > 2000, `the rest pose differs in only ${control} px; the test cannot tell`);
+  assert.ok(vsPerDraw <= 0.001 * s * s, `${vsPerDraw} px differ from the frame skinned per draw`);
+  assert.ok(vsCpu <= 0.01 * control, `${vsCpu} px differ from the CPU pose`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

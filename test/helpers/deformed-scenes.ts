@@ -8,10 +8,13 @@
 import { PerspectiveCamera } from '../../src/scene/camera.js';
 import { posedMesh } from '../../src/scene/deformation.js';
 import type { GLTFImport } from '../../src/scene/gltf-import.js';
+import { plane } from '../../src/scene/generators.js';
 import { Group } from '../../src/scene/group.js';
+import { DirectionalLight } from '../../src/scene/light.js';
 import type { SceneNode } from '../../src/scene/node.js';
 import { AnimationPlayer } from '../../src/scene/animation-player.js';
 import { Scene } from '../../src/scene/scene.js';
+import { ShadowCasting, Shadowed } from '../../src/scene/shadow.js';
 import { Shape } from '../../src/scene/shape.js';
 import { Transform } from '../../src/scene/transform.js';
 import { inspect } from '../../src/techniques/core/inspection.js';
@@ -121,4 +124,35 @@ export function compareCoverage(
     }
   }
   return { covered, differ, worstDepth, depthOff };
+}
+
+/**
+ * The 8-influence bar casting a sun's shadow map onto a floor, to draw over several
+ * frames: `pose(angle)` bends it, `cpu()` is the scene of its current pose posed on the
+ * CPU, `rest()` the bar in its rest pose (the control).
+ */
+export function shadowedBarCase(): {
+  scene: Scene;
+  pose: (angle: number) => void;
+  cpu: () => Scene;
+  rest: () => Scene;
+  camera: PerspectiveCamera;
+} {
+  const mesh = skinnedBar(8);
+  const { skeleton, joints } = barSkeleton();
+  const light = new DirectionalLight({ direction: [0.8, -0.45, -0.4], shadow: { technique: 'shadow-map' } });
+  const floor = () =>
+    new Group([
+      new Shadowed({ light }),
+      Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+      new Shape(plane({ width: 12, height: 12 })),
+    ]);
+  const bar = (shape: Shape) => new Group([new ShadowCasting({ light }), Transform.translate(0, 0.5, 0), shape]);
+  return {
+    scene: new Scene([light, floor(), bar(new Shape(mesh, { skeleton }))]),
+    pose: (angle) => bendBar(joints, angle),
+    cpu: () => new Scene([light, floor(), bar(new Shape(posedMesh(mesh, skeleton, undefined)))]),
+    rest: () => new Scene([light, floor(), bar(new Shape(mesh))]),
+    camera: new PerspectiveCamera({ fovY: 0.9, near: 0.5, far: 40, position: [3, 8, 7], target: [0, 0, 0] }),
+  };
 }
