@@ -101,13 +101,30 @@ describe('a skinned subject under every effect that draws it', () => {
         const gpu = render(mesh, true);
         const cpu = render(reference, false);
         const bind = render(mesh, false);
+        // The same scene's second frame, after a pose change: a subject drawn more than once a frame is posed once for all its draws.
+        const scene = sceneOf([effect]);
+        const subject = subjectOf(scene);
+        subject.geometry = mesh;
+        subject.skeleton = skeleton;
+        const joint = skeleton.joints[1]!;
+        const pose = Float64Array.from(joint.matrix);
+        joint.matrix = Transform.translate(0.2, 0.3, 0).matrix;
+        renderLinear(device, renderer, scene, matrixCamera, size, size);
+        joint.matrix = pose;
+        const second = renderLinear(device, renderer, scene, matrixCamera, size, size).data;
+        const posedOnce = /posed once this frame/.test(renderer.explain());
         const wrong = differing(gpu, cpu);
+        const wrongSecond = differing(second, cpu);
         const control = differing(bind, cpu);
         console.log(
-          `${effect.name}: ${wrong} of ${size * size} pixels differ from the CPU pose by > 0.03; the bind pose differs in ${control}`,
+          `${effect.name}: ${wrong} of ${size * size} pixels differ from the CPU pose by > 0.03, the second frame (${posedOnce ? 'posed once' : 'deformed per draw'}) ${wrongSecond}; the bind pose differs in ${control}`,
         );
         assert.ok(control > 0.01 * size * size, `${effect.name}: the bind pose looks like the posed subject`);
         assert.ok(wrong <= 0.003 * size * size, `${effect.name}: ${wrong} pixels differ`);
+        assert.ok(
+          wrongSecond <= 0.003 * size * size,
+          `${effect.name}: ${wrongSecond} pixels of the second frame differ`,
+        );
       } finally {
         renderer.dispose();
       }
