@@ -15,7 +15,8 @@ import { plane } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { DirectionalLight } from '../src/scene/light.js';
 import type { Mesh } from '../src/scene/mesh.js';
-import type { Scene } from '../src/scene/scene.js';
+import { Scene } from '../src/scene/scene.js';
+import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
@@ -217,6 +218,60 @@ describe('skinning once a frame (posed vertex buffers)', () => {
       assert.ok(d.differ <= 0.002 * size * size, `${d.differ} pixels differ from the CPU pose`);
       assert.equal(s.differ, 0);
       assert.ok(t.differ <= 0.001 * size * size, `${t.differ} pixels differ between the paths`);
+    } finally {
+      renderer.dispose();
+      reference.dispose();
+    }
+  });
+
+  test("several skinned casters with skeletons of their own are posed together at the frame's first posed draw, each in its own pose", () => {
+    const sun = new DirectionalLight({ direction: [0.8, -0.45, -0.4], shadow: { technique: 'shadow-map' } });
+    const rigs = [-2.5, 0, 2.5].map((x, i) => ({
+      x,
+      angle: 0.12 * (i + 1),
+      mesh: skinnedBar(i === 1 ? 8 : 4),
+      ...barSkeleton(),
+    }));
+    const scene = new Scene([
+      sun,
+      new Group([
+        new Shadowed({ light: sun }),
+        Transform.rotate(-Math.PI / 2, [1, 0, 0]),
+        new Shape(plane({ width: 12, height: 12 })),
+      ]),
+      ...rigs.map(
+        (r) =>
+          new Group([
+            new ShadowCasting({ light: sun }),
+            Transform.translate(r.x, 0.5, 0),
+            new Shape(r.mesh, { skeleton: r.skeleton }),
+          ]),
+      ),
+    ]);
+    const renderer = new Renderer(device);
+    const reference = new Renderer(device);
+    try {
+      for (const r of rigs) bendBar(r.joints, -r.angle);
+      renderLinear(device, renderer, scene, camera, size, size);
+      for (const r of rigs) bendBar(r.joints, r.angle);
+      const once = renderLinear(device, renderer, scene, camera, size, size);
+      assert.match(
+        renderer.explain(),
+        /3 deforming shape instances posed once this frame by transform feedback \(3 posing draws/,
+      );
+      const perDraw = renderLinear(device, reference, scene, camera, size, size);
+      for (const r of rigs) bendBar(r.joints, 0);
+      const straight = renderLinear(device, reference, scene, camera, size, size);
+      const d = difference(once, perDraw, 1e-3);
+      const control = difference(straight, perDraw, 0.02);
+      console.log(
+        `3 bars posed together vs skinned per draw: ${d.differ} pixels differ by more than 1e-3 (worst ${d.worst.toExponential(2)}); the straight bars differ in ${control.differ}`,
+      );
+      assert.ok(
+        control.differ > 1000,
+        `the straight bars differ in only ${control.differ} pixels; the test cannot tell`,
+      );
+      assert.ok(d.differ <= 0.001 * size * size, `${d.differ} pixels differ`);
     } finally {
       renderer.dispose();
       reference.dispose();

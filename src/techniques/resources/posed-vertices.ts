@@ -55,6 +55,8 @@ export class PosedVertexCache {
   private readonly entries = new Map<MeshBufferCache, Map<Shape, PosedEntry>>();
   private readonly usage = new Map<Shape, Usage>();
   private readonly programs = new Map<string, GpuProgram>();
+  /** The last frame whose first posed draw posed the shapes that moved (`poseMoved`). */
+  private sweptFrame = -1;
   /** Shapes posed once and shapes deforming per draw in the current frame, for `explain()`. */
   private frameCounts = { frame: -1, posed: 0, perDraw: 0, posings: 0, vertices: 0 };
 
@@ -86,7 +88,31 @@ export class PosedVertexCache {
     }
     use.draws++;
     if (!use.posed) return undefined;
+    if (this.sweptFrame !== frame) {
+      this.sweptFrame = frame;
+      this.poseMoved(frame);
+    }
     return this.posed(shape, meshes).buffers;
+  }
+
+  /**
+   * At the frame's first posed draw, poses every shape posed last frame that is posed
+   * again in this one and moved, one posing program after another: posed one by one at
+   * their draws, each would switch programs twice.
+   */
+  private poseMoved(frame: number): void {
+    const moved: { shape: Shape; entry: PosedEntry; key: string }[] = [];
+    for (const byShape of this.entries.values())
+      for (const [shape, entry] of byShape) {
+        const use = this.usage.get(shape);
+        if (!use || entry.lastUsed !== frame - 1 || !entry.output.alive) continue;
+        const lastDraws = use.frame === frame ? use.lastDraws : use.frame === frame - 1 ? use.draws : 0;
+        const current = entry.source.version === shape.geometry.version && entry.source.positions.alive;
+        if (lastDraws > 1 && current && !posedAsItStands(shape, entry))
+          moved.push({ shape, entry, key: posedVertexProgramKey(deformFeaturesOf(shape)!, entry.streams) });
+      }
+    moved.sort((a, b) => (a.key < b.key ? -1 : a.key > b.key ? 1 : 0));
+    for (const { shape, entry } of moved) this.pose(shape, entry);
   }
 
   private count(posed: boolean): void {
@@ -113,18 +139,7 @@ export class PosedVertexCache {
       byShape.set(shape, entry);
     }
     entry.lastUsed = this.clock.frame;
-    const skeleton = shape.skeleton;
-    const weights = shape.currentMorphWeights;
-    if (
-      entry.skeleton !== skeleton ||
-      entry.skeletonVersion !== (skeleton?.version ?? -1) ||
-      entry.weights !== weights
-    ) {
-      this.pose(shape, entry);
-      entry.skeleton = skeleton;
-      entry.skeletonVersion = skeleton?.version ?? -1;
-      entry.weights = weights;
-    }
+    if (!posedAsItStands(shape, entry)) this.pose(shape, entry);
     return entry;
   }
 
@@ -169,6 +184,9 @@ export class PosedVertexCache {
     const read = (streams.normals ? VertexStreams.normals : 0) | (streams.tangents ? VertexStreams.tangents : 0) | skin;
     const vertices = shape.geometry.vertexCount;
     captureVertices(this.device.gl, meshVertexArray(this.device, entry.source, read), vertices, entry.output);
+    entry.skeleton = shape.skeleton;
+    entry.skeletonVersion = shape.skeleton?.version ?? -1;
+    entry.weights = shape.currentMorphWeights;
     this.frameCounts.posings++;
     this.frameCounts.vertices += vertices;
   }
@@ -228,6 +246,16 @@ export class PosedVertexCache {
     for (const program of this.programs.values()) program.dispose();
     this.programs.clear();
   }
+}
+
+/** Whether `entry` holds `shape`'s current pose: the same skeleton at the same version, the same morph weights. */
+function posedAsItStands(shape: Shape, entry: PosedEntry): boolean {
+  const skeleton = shape.skeleton;
+  return (
+    entry.skeleton === skeleton &&
+    entry.skeletonVersion === (skeleton?.version ?? -1) &&
+    entry.weights === shape.currentMorphWeights
+  );
 }
 
 function release(entry: PosedEntry): void {
