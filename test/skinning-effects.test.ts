@@ -87,6 +87,9 @@ const skipped = new Set(['shadow volume', 'CSG', 'DepthOfField', 'Stereo', 'Supe
 describe('a skinned subject under every effect that draws it', () => {
   const { mesh, skeleton } = skinnedBall();
   const reference = posedMesh(mesh, skeleton, undefined, 'posed ball');
+  // 4753 vertices: meshes of fewer than 4096 deform per draw however often they are drawn.
+  const fine = skinnedBall(0.7, 96);
+  const fineReference = posedMesh(fine.mesh, fine.skeleton, undefined, 'posed fine ball');
   for (const effect of [pbr, ...effects.filter((e) => !skipped.has(e.name))]) {
     test(`${effect.name}: the skinned subject looks like the CPU-posed one`, () => {
       const renderer = new Renderer(device);
@@ -100,13 +103,14 @@ describe('a skinned subject under every effect that draws it', () => {
         };
         const gpu = render(mesh, true);
         const cpu = render(reference, false);
+        const fineCpu = render(fineReference, false);
         const bind = render(mesh, false);
         // The same scene's second frame, after a pose change: a subject drawn more than once a frame is posed once for all its draws.
         const scene = sceneOf([effect]);
         const subject = subjectOf(scene);
-        subject.geometry = mesh;
-        subject.skeleton = skeleton;
-        const joint = skeleton.joints[1]!;
+        subject.geometry = fine.mesh;
+        subject.skeleton = fine.skeleton;
+        const joint = fine.skeleton.joints[1]!;
         const pose = Float64Array.from(joint.matrix);
         joint.matrix = Transform.translate(0.2, 0.3, 0).matrix;
         renderLinear(device, renderer, scene, matrixCamera, size, size);
@@ -114,10 +118,10 @@ describe('a skinned subject under every effect that draws it', () => {
         const second = renderLinear(device, renderer, scene, matrixCamera, size, size).data;
         const posedOnce = /posed once this frame/.test(renderer.explain());
         const wrong = differing(gpu, cpu);
-        const wrongSecond = differing(second, cpu);
+        const wrongSecond = differing(second, fineCpu);
         const control = differing(bind, cpu);
         console.log(
-          `${effect.name}: ${wrong} of ${size * size} pixels differ from the CPU pose by > 0.03, the second frame (${posedOnce ? 'posed once' : 'deformed per draw'}) ${wrongSecond}; the bind pose differs in ${control}`,
+          `${effect.name}: ${wrong} of ${size * size} pixels differ from the CPU pose by > 0.03, the second frame of a ball of 4753 vertices (${posedOnce ? 'posed once' : 'deformed per draw'}) ${wrongSecond}; the bind pose differs in ${control}`,
         );
         assert.ok(control > 0.01 * size * size, `${effect.name}: the bind pose looks like the posed subject`);
         assert.ok(wrong <= 0.003 * size * size, `${effect.name}: ${wrong} pixels differ`);

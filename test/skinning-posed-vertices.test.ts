@@ -90,13 +90,15 @@ function difference(a: LinearImage, b: LinearImage, tolerance: number): { differ
 }
 
 const settings = { technique: 'shadow-map', mapSize: 2048 } as const;
+/** Segments of a bar of 4112 vertices: meshes of fewer than 4096 keep deforming per draw. */
+const FINE = 512;
 const variant = { shadowed: true, casting: true } as const;
 
 describe('skinning once a frame (posed vertex buffers)', () => {
   const cases = [
-    { name: '4 influences', mesh: () => skinnedBar(4), weights: undefined },
-    { name: '8 influences', mesh: () => skinnedBar(8), weights: undefined },
-    { name: 'morph targets then 4 influences', mesh: () => skinnedBar(4, true), weights: [1, 0.5] },
+    { name: '4 influences', mesh: () => skinnedBar(4, false, FINE), weights: undefined },
+    { name: '8 influences', mesh: () => skinnedBar(8, false, FINE), weights: undefined },
+    { name: 'morph targets then 4 influences', mesh: () => skinnedBar(4, true, FINE), weights: [1, 0.5] },
   ];
   for (const c of cases) {
     test(`${c.name}: a skinned caster is posed once for the main pass and its shadow map, and its frame matches the frame skinned per draw, the CPU pose and the ray-traced shadow`, () => {
@@ -172,7 +174,7 @@ describe('skinning once a frame (posed vertex buffers)', () => {
   }
 
   test('an animated shape is posed anew each frame; a still one is drawn from its posed buffer, then per draw again', () => {
-    const mesh = skinnedBar(4);
+    const mesh = skinnedBar(4, false, FINE);
     const { skeleton, joints } = barSkeleton();
     const built = buildShadowScene(spec(mesh), settings, variant);
     findShape(built.scene, 'arm').skeleton = skeleton;
@@ -201,8 +203,8 @@ describe('skinning once a frame (posed vertex buffers)', () => {
       const stillAgain = frame(undefined);
       console.log(notes.map((n, i) => `frame ${i + 1}: ${n.slice(0, 90)}`).join('\n'));
       assert.match(notes[0]!, /^deformed in each draw's program/);
-      assert.match(notes[1]!, /^posed once this frame by transform feedback \(1 posing draw, 272 vertices\)/);
-      assert.match(notes[2]!, /^posed once this frame by transform feedback \(1 posing draw, 272 vertices\)/);
+      assert.match(notes[1]!, /^posed once this frame by transform feedback \(1 posing draw, 4112 vertices\)/);
+      assert.match(notes[2]!, /^posed once this frame by transform feedback \(1 posing draw, 4112 vertices\)/);
       // The still frame reuses its shadow map: one draw, so the next frame deforms per draw again.
       assert.match(
         notes[3]!,
@@ -229,7 +231,7 @@ describe('skinning once a frame (posed vertex buffers)', () => {
     const rigs = [-2.5, 0, 2.5].map((x, i) => ({
       x,
       angle: 0.12 * (i + 1),
-      mesh: skinnedBar(i === 1 ? 8 : 4),
+      mesh: skinnedBar(i === 1 ? 8 : 4, false, FINE),
       ...barSkeleton(),
     }));
     const scene = new Scene([
@@ -278,8 +280,25 @@ describe('skinning once a frame (posed vertex buffers)', () => {
     }
   });
 
+  test('a skinned caster of fewer than 4096 vertices keeps deforming in each program, however often it is drawn', () => {
+    const { skeleton, joints } = barSkeleton();
+    const built = buildShadowScene(spec(skinnedBar(4)), settings, variant);
+    findShape(built.scene, 'arm').skeleton = skeleton;
+    const renderer = new Renderer(device);
+    try {
+      for (const angle of [0.1, 0.2, 0.3]) {
+        bendBar(joints, angle);
+        renderLinear(device, renderer, built.scene, camera, size, size);
+        assert.match(renderer.explain(), /1 deforming shape instance deformed in each draw's program/);
+        assert.match(renderer.explain(), /renders the depth of 1 caster instance/);
+      }
+    } finally {
+      renderer.dispose();
+    }
+  });
+
   test('a skinned shape drawn once a frame keeps deforming in its program: no posed buffers', () => {
-    const mesh = skinnedBar(4);
+    const mesh = skinnedBar(4, false, FINE);
     const { skeleton, joints } = barSkeleton();
     bendBar(joints, 0.2);
     const built = buildShadowScene(spec(mesh), settings, { shadowed: false, casting: false });

@@ -127,7 +127,7 @@ export function compareCoverage(
 }
 
 /**
- * The 8-influence bar casting a sun's shadow map onto a floor, to draw over several
+ * A finely divided 8-influence bar casting a sun's shadow map onto a floor, to draw over several
  * frames: `pose(angle)` bends it, `cpu()` is the scene of its current pose posed on the
  * CPU, `rest()` the bar in its rest pose (the control).
  */
@@ -138,7 +138,8 @@ export function shadowedBarCase(): {
   rest: () => Scene;
   camera: PerspectiveCamera;
 } {
-  const mesh = skinnedBar(8);
+  // 4112 vertices: meshes of fewer than 4096 deform per draw however often they are drawn.
+  const mesh = skinnedBar(8, false, 512);
   const { skeleton, joints } = barSkeleton();
   const light = new DirectionalLight({ direction: [0.8, -0.45, -0.4], shadow: { technique: 'shadow-map' } });
   const floor = () =>

@@ -12,9 +12,12 @@ import { Transform } from '../../src/scene/transform.js';
 /** The bar's length, cross-section half-width and joint count. */
 export const BAR = { length: 4, half: 0.3, segments: 32, joints: 8 } as const;
 
-/** A closed square bar from y = 0 to y = length with flat side normals, skinned with `influences` joints per vertex. */
-export function skinnedBar(influences: 4 | 8, morphTargets = false): Mesh {
-  const { length, half, segments, joints } = BAR;
+/**
+ * A closed square bar from y = 0 to y = length with flat side normals, skinned with
+ * `influences` joints per vertex, in `segments` along its length (8 · segments + 16 vertices).
+ */
+export function skinnedBar(influences: 4 | 8, morphTargets = false, segments: number = BAR.segments): Mesh {
+  const { length, half, joints } = BAR;
   const positions: number[] = [];
   const normals: number[] = [];
   const indices: number[] = [];

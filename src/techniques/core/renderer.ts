@@ -165,6 +165,7 @@ export class CoreRenderer {
     // Code outside the renderer may have bound programs of its own since the last frame.
     device.boundProgram = undefined;
     this.traversals.beginFrame(scene);
+    this.resources.posedVertices.beginFrame();
     let { declared, inspection } = this.inspect(scene);
     // Motion blur poses the scene between sub-frames: each pose is inspected anew.
     let inspected = scene.deepVersion();

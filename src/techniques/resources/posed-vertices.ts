@@ -1,10 +1,11 @@
 /**
- * Skinning once a frame instead of once per pass: a deforming shape drawn by more than
- * one draw in its last frame (the main pass and a shadow map, mirrors, light passes)
+ * Skinning once a frame instead of once per pass: a deforming shape of many vertices
+ * drawn by more than one draw in its last frame (the main pass and a shadow map, mirrors, light passes)
  * is posed by transform feedback into a vertex buffer of its own — positions, and the
  * normals and tangents where its buffers hold them, interleaved — and every draw of the frame reads
  * those with the plain programs. A shape drawn once a frame keeps deforming in its one
- * program: posing it first would add a draw and buffers for nothing. The choice is
+ * program: posing it first would add a draw and buffers for nothing; so does a mesh of
+ * few vertices, whose vertex stage is cheap (`POSE_ONCE_VERTICES`). The choice is
  * made at a shape's first draw of a frame and holds for all of that frame's draws, so
  * every pass puts its vertices at the same place. Nothing exists for shapes that do not deform.
  */
@@ -24,6 +25,14 @@ import {
 } from '../../shaders/posed-vertex-program.js';
 import { type DeformationCache, deformFeaturesOf } from './deformation-cache.js';
 import { type MeshBufferCache, type MeshBuffers, meshVertexArray, VertexStreams } from './mesh-buffers.js';
+
+/**
+ * Fewest vertices of a mesh posed once a frame. Measured (docs/benchmarks.md): bars of
+ * 272 vertices drawn twice a frame were no faster posed once (1.00–1.05× in Chromium,
+ * 0.90–1.15× in headless-gl), balls of 33 151 vertices 0.89–0.91×; below this a skin
+ * costs the vertex stage too little to repay the posing draw.
+ */
+const POSE_ONCE_VERTICES = 4096;
 
 /** One shape's posed copy of the buffers of one mesh cache. */
 interface PosedEntry {
@@ -83,23 +92,29 @@ export class PosedVertexCache {
       use.lastDraws = use.frame === frame - 1 ? use.draws : 0;
       use.frame = frame;
       use.draws = 0;
-      use.posed = use.lastDraws > 1;
+      use.posed = use.lastDraws > 1 && shape.geometry.vertexCount >= POSE_ONCE_VERTICES;
       this.count(use.posed);
     }
     use.draws++;
     if (!use.posed) return undefined;
-    if (this.sweptFrame !== frame) {
-      this.sweptFrame = frame;
-      this.poseMoved(frame);
-    }
+    this.beginFrame();
     return this.posed(shape, meshes).buffers;
   }
 
   /**
-   * At the frame's first posed draw, poses every shape posed last frame that is posed
+   * Poses, before the frame's first pass, every shape posed last frame that is posed
    * again in this one and moved, one posing program after another: posed one by one at
-   * their draws, each would switch programs twice.
+   * their draws, each would switch programs twice, and posing inside a pass makes a
+   * Vulkan-backed WebGL end the pass there (its draws must wait for the posed buffer).
    */
+  beginFrame(): void {
+    const frame = this.clock.frame;
+    if (this.sweptFrame === frame) return;
+    this.sweptFrame = frame;
+    this.poseMoved(frame);
+  }
+
+  /** `beginFrame`'s posing; a frame's first posed draw runs it where no `beginFrame` came. */
   private poseMoved(frame: number): void {
     const moved: { shape: Shape; entry: PosedEntry; key: string }[] = [];
     for (const byShape of this.entries.values())
@@ -115,11 +130,16 @@ export class PosedVertexCache {
     for (const { shape, entry } of moved) this.pose(shape, entry);
   }
 
-  private count(posed: boolean): void {
+  /** The current frame's counts for `note()`. */
+  private counts(): typeof this.frameCounts {
     if (this.frameCounts.frame !== this.clock.frame)
       this.frameCounts = { frame: this.clock.frame, posed: 0, perDraw: 0, posings: 0, vertices: 0 };
-    if (posed) this.frameCounts.posed++;
-    else this.frameCounts.perDraw++;
+    return this.frameCounts;
+  }
+
+  private count(posed: boolean): void {
+    if (posed) this.counts().posed++;
+    else this.counts().perDraw++;
   }
 
   private posed(shape: Shape, meshes: MeshBufferCache): PosedEntry {
@@ -187,8 +207,9 @@ export class PosedVertexCache {
     entry.skeleton = shape.skeleton;
     entry.skeletonVersion = shape.skeleton?.version ?? -1;
     entry.weights = shape.currentMorphWeights;
-    this.frameCounts.posings++;
-    this.frameCounts.vertices += vertices;
+    const counts = this.counts();
+    counts.posings++;
+    counts.vertices += vertices;
   }
 
   private program(features: DeformFeatures, streams: PosedStreams): GpuProgram {
@@ -222,7 +243,7 @@ export class PosedVertexCache {
     }
     if (c.perDraw > 0)
       parts.push(
-        `${shapes(c.perDraw)} deformed in each draw's program (drawn once last frame, or first drawn this frame)`,
+        `${shapes(c.perDraw)} deformed in each draw's program (drawn once last frame, first drawn this frame, or of fewer than ${POSE_ONCE_VERTICES} vertices)`,
       );
     return `note: ${parts.join('; ')}`;
   }
