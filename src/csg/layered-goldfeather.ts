@@ -1,5 +1,4 @@
 import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.js';
-import { laggedReadbacks, readbackRecorder } from './lagged-readbacks.js';
 import type { FragmentProbe } from './occlusion-probe.js';
 import { countParity, countParityOnSurfaces, parityBits } from './parity.js';
 import { layerCull, type LayerSurfaces } from './layer-surfaces.js';
@@ -14,8 +13,6 @@ export interface LayeredGoldfeatherStats {
   readonly parityPasses: number;
   /** Visibility transfers into the caller's framebuffer (one, of the nearest visible fragments of all layers). */
   readonly transfers: number;
-  /** Where the layers' readbacks (the transfer's boxes) came from (CSGReport.transferBoxes). */
-  readonly transferBoxes: 'read-back' | 'earlier-frame' | 'none';
 }
 
 /**
@@ -29,9 +26,7 @@ export interface LayeredGoldfeatherStats {
  * `layers` is the depth complexity (from stencil counting); with a probe the loop
  * instead runs until a layer has no fragments, capped at `layers`; with
  * `readBackAlways` (or where queries answer at once) each layer's ID texture is read
- * back and the loop ends at the first layer no pixel has a next one for. `readbacksKey`, where
- * queries answer frames late, keys this call's input for frame-lagged readbacks (lagged-readbacks.ts):
- * the same schedule from an earlier identical call's copies, without the stalls.
+ * back and the loop ends at the first layer no pixel has a next one for.
  *
  * With `behind`, the nearest surface behind the depth texture `behind.depth` (an inner
  * depth layer): the candidates are the faces `behind.surfaces` picks that lie
@@ -45,17 +40,11 @@ export function renderLayeredGoldfeather(
   probe?: FragmentProbe,
   behind?: { readonly depth: WebGLTexture; readonly surfaces: LayerSurfaces },
   readBackAlways = false,
-  readbacksKey?: string,
 ): LayeredGoldfeatherStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
   const productRect = intersectRects(intersected.map(rectOf), frame.viewport[2], frame.viewport[3]);
-  const stats = {
-    layers: 0,
-    parityPasses: 0,
-    transfers: 0,
-    transferBoxes: 'none' as LayeredGoldfeatherStats['transferBoxes'],
-  };
+  const stats = { layers: 0, parityPasses: 0, transfers: 0 };
   if (intersected.length === 0 || productRect[2] === 0 || productRect[3] === 0) return stats;
   const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
   const reach = layerReach(
@@ -73,14 +62,6 @@ export function renderLayeredGoldfeather(
   // fragments (a pixel with l + 2 fragments has l + 1), or the loop ends without extracting an empty layer.
   // Also where the layers are planned for a bound no count confirmed (`readBackAlways`): the readback then ends them.
   const readBack = frame.capabilities.synchronousOcclusionQueries || readBackAlways;
-  // Under `readbacksKey` (browsers, frame-lagged queries) the layers' readbacks come from an earlier identical call's
-  // copies, read without a stall, and this call runs the schedule they give; until they have arrived, this call runs
-  // without them and copies each layer's IDs (with the marks) for the calls to come.
-  const lagged = readbacksKey && !readBack ? laggedReadbacks(frame, readbacksKey) : undefined;
-  const earlier = Array.isArray(lagged) ? lagged : undefined;
-  const recorder = readbacksKey && !readBack && lagged === undefined ? readbackRecorder(frame) : undefined;
-  const scheduled = readBack || earlier !== undefined;
-  stats.transferBoxes = readBack ? 'read-back' : earlier ? 'earlier-frame' : 'none';
   // Each layer's visible fragments are kept in the nearest-fragments target, and one transfer at the end draws each
   // primitive once instead of once per layer (OpenCSG's Concave: 19 transfer draws into the caller's framebuffer → 7).
   frame.gl.bindFramebuffer(frame.gl.FRAMEBUFFER, frame.nearestTarget.handle);
@@ -127,7 +108,7 @@ export function renderLayeredGoldfeather(
       frame.state.pop();
       break;
     }
-    if (readBack || recorder) {
+    if (readBack) {
       // The extraction left each pixel's fragment count in the stencil: mark where a next layer has fragments.
       frame.state.push({
         depth: { test: false },
@@ -141,7 +122,7 @@ export function renderLayeredGoldfeather(
     stats.layers++;
 
     // A subtracted primitive away from the layer's pixels leaves its parity bit clear there, as required.
-    const counted = scheduled
+    const counted = readBack
       ? primitives.filter((p) => p.operation === 'intersection' || rectsOverlap(rectOf(p), region))
       : primitives;
     for (let batch = 0; batch < counted.length; batch += parityBits) {
@@ -159,8 +140,7 @@ export function renderLayeredGoldfeather(
       frame.state.pop();
     }
     frame.state.pop();
-    const visible = readBack ? frame.idsIn(region) : earlier?.[layer];
-    recorder?.copy(region);
+    const visible = readBack ? frame.idsIn(region) : undefined;
     if (!visible || visible.box) {
       for (const p of drawn) {
         if (layer >= reachOf.get(p)!) continue;
@@ -180,7 +160,6 @@ export function renderLayeredGoldfeather(
       region = visible.marked;
     }
   }
-  if (readbacksKey) recorder?.file(readbacksKey);
   if (kept && transferred.size > 0) {
     frame.transfer(
       primitives

@@ -115,17 +115,6 @@ export interface CSGReport {
   readonly draws: number;
   /** Visibility transfers into the caller's framebuffer. */
   readonly transfers: number;
-  /**
-   * SCS and layered Goldfeather: where the ID-texture readbacks came from that narrow
-   * the visibility transfer to the primitives named there, each inside its box (and
-   * layered Goldfeather's later layers to the pixels that have one). 'read-back': read
-   * back in this call (contexts that answer queries at once; SCS with many subtracted
-   * primitives); 'earlier-frame': copies an earlier call on identical input made without
-   * waiting (where occlusion queries answer frames late and are used, as for
-   * {@link queryResults}), the same readbacks without the stalls; 'none': no readback
-   * (such copies requested or still in flight).
-   */
-  readonly transferBoxes?: 'read-back' | 'earlier-frame' | 'none';
   /** SCS: subtractions run. Goldfeather: parity passes. */
   readonly passes: number;
 }
@@ -242,13 +231,12 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         ...(plan.k !== undefined ? { measuredDepthComplexity: plan.k } : {}),
       };
       if (plan.algorithm === 'scs') {
-        const stats = renderSCS(frame, primitives, plan.planned, probe, steps, plan.endByReadback, key || undefined);
+        const stats = renderSCS(frame, primitives, plan.planned, probe, steps, plan.endByReadback);
         return {
           ...base,
           batches: stats.batches,
           draws: frame.draws,
           transfers: stats.transfers,
-          ...(stats.transferBoxes ? { transferBoxes: stats.transferBoxes } : {}),
           passes: stats.subtractions,
           queries: frame.queries,
         };
@@ -272,7 +260,6 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         typeof probe === 'function' ? probe : undefined,
         undefined,
         plan.endByReadback,
-        key || undefined,
       );
       return {
         ...base,
@@ -280,7 +267,6 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         layers: stats.layers,
         draws: frame.draws,
         transfers: stats.transfers,
-        transferBoxes: stats.transferBoxes,
         passes: stats.parityPasses,
         queries: frame.queries,
       };

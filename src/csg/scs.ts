@@ -2,7 +2,6 @@ import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.
 import { maxOverRect } from './depth-complexity.js';
 import type { FragmentProbe, QueryPipeline } from './occlusion-probe.js';
 import { boxesMayMeet, boxInSpace } from './box-overlap.js';
-import { fileReadbacks, laggedReadbacks, readbackRecorder } from './lagged-readbacks.js';
 import { footprintDepth, footprintOptimisations, primitiveBatches, type PrimitiveBatch } from './primitive-batches.js';
 import type { Primitive } from './primitive.js';
 import { intersectRects, rectsOverlap, type Rect } from './screen-bounds.js';
@@ -19,8 +18,6 @@ export interface SCSStats {
   readonly plannedDepthComplexity: number;
   /** Visibility transfers (always 1: one ID texture holds the whole product). */
   readonly transfers: number;
-  /** Where the transfer's per-primitive boxes came from (CSGReport.transferBoxes). */
-  readonly transferBoxes?: 'read-back' | 'earlier-frame' | 'none';
 }
 
 /**
@@ -140,8 +137,7 @@ function chainBound(frame: CSGFrame, batches: readonly PrimitiveBatch[]): number
  * sequence after the first whole round of batches that wrote no depth, seen by a
  * 1-pixel readback per round (a round that changes nothing is a fixed point of every
  * batch): for a depth complexity too large to count (stencil saturates at 255) where
- * no same-frame query answers. `idsKey`, where queries answer frames late, keys this call's input for
- * frame-lagged readbacks of the ID texture (lagged-readbacks.ts).
+ * no same-frame query answers.
  */
 export function renderSCS(
   frame: CSGFrame,
@@ -150,7 +146,6 @@ export function renderSCS(
   probe?: FragmentProbe | QueryPipeline,
   prefix?: number,
   endByReadback = false,
-  idsKey?: string,
 ): SCSStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const { batches, footprintDepth: bound, productRect } = scsBatches(frame, primitives);
@@ -261,22 +256,9 @@ export function renderSCS(
   // of 344), each inside the box of its texels (Basic, Widget, Pipe: 0.85-0.92x the CPU time of drawing each over its
   // whole footprint). Where a readback stalls nothing a same-frame query would not (headless-gl) for every product;
   // elsewhere, a round trip to the GPU process, only for many subtracted primitives.
-  // Under `idsKey` (browsers, frame-lagged queries) the IDs come from an earlier identical call's copy, read without a
-  // stall; until it has arrived, this call transfers as without it and files a copy (or its synchronous readback).
   const count = countInAlpha ? intersected.length : 0;
-  const synchronous = frame.capabilities.synchronousOcclusionQueries;
-  const readBack = synchronous || subtracted.length >= presentIdsReadFrom;
-  const lagged = idsKey && !synchronous ? laggedReadbacks(frame, idsKey) : undefined;
-  const readback = Array.isArray(lagged) ? lagged[0]! : readBack ? frame.idsIn(productRect, count) : undefined;
-  const present = readback?.ids;
-  if (idsKey && !synchronous && lagged === undefined) {
-    if (readback) fileReadbacks(frame, idsKey, [readback]);
-    else {
-      const recorder = readbackRecorder(frame);
-      recorder.copy(productRect, count);
-      recorder.file(idsKey);
-    }
-  }
+  const readBack = frame.capabilities.synchronousOcclusionQueries || subtracted.length >= presentIdsReadFrom;
+  const present = readBack ? frame.idsIn(productRect, count).ids : undefined;
   frame.transfer(
     [...intersected, ...subtracted].flatMap((primitive) => {
       const id = primitiveId(primitives.indexOf(primitive));
@@ -292,7 +274,6 @@ export function renderSCS(
     batches: batches.length,
     plannedDepthComplexity: planned,
     transfers: 1,
-    transferBoxes: Array.isArray(lagged) ? 'earlier-frame' : present ? 'read-back' : 'none',
   };
 }
 
