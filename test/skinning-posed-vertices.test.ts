@@ -280,6 +280,43 @@ describe('skinning once a frame (posed vertex buffers)', () => {
     }
   });
 
+  test('a posed shape given another, larger mesh poses the new mesh at its draw, without a GL error', () => {
+    const { skeleton, joints } = barSkeleton();
+    const built = buildShadowScene(spec(skinnedBar(4, false, FINE)), settings, variant);
+    const arm = findShape(built.scene, 'arm');
+    arm.skeleton = skeleton;
+    const renderer = new Renderer(device);
+    const { gl } = device;
+    try {
+      for (const angle of [0.1, 0.15]) {
+        bendBar(joints, angle);
+        renderLinear(device, renderer, built.scene, camera, size, size);
+      }
+      assert.equal(gl.getError(), gl.NO_ERROR);
+      // Both meshes are at version 0: only their identity tells them apart.
+      arm.geometry = skinnedBar(4, false, 2 * FINE);
+      bendBar(joints, -0.2);
+      const swapped = renderLinear(device, renderer, built.scene, camera, size, size);
+      const error = gl.getError();
+      const note = renderer.explain().match(/\(\d+ posing draws?, \d+ vertices\)/)?.[0];
+      console.log(`mesh swapped: GL error ${error}, explain ${note}, ${arm.geometry.vertexCount} vertices`);
+      assert.equal(error, gl.NO_ERROR);
+      assert.ok(note?.includes(`${arm.geometry.vertexCount} vertices`), `posed once, the new mesh's vertices: ${note}`);
+      // Against the frame skinned per draw: a renderer's first frame of a shape deforms in each program.
+      const fresh = new Renderer(device);
+      try {
+        const perDraw = renderLinear(device, fresh, built.scene, camera, size, size);
+        const { differ, worst } = difference(swapped, perDraw, 1 / 255);
+        console.log(`mesh swapped against per-draw skinning: ${differ} px differ, worst ${worst}`);
+        assert.equal(differ, 0);
+      } finally {
+        fresh.dispose();
+      }
+    } finally {
+      renderer.dispose();
+    }
+  });
+
   test('a skinned caster of fewer than 4096 vertices keeps deforming in each program, however often it is drawn', () => {
     const { skeleton, joints } = barSkeleton();
     const built = buildShadowScene(spec(skinnedBar(4)), settings, variant);

@@ -13,6 +13,7 @@ import { GpuBuffer } from '../../gl/buffer.js';
 import type { GLDevice } from '../../gl/device.js';
 import { GpuProgram } from '../../gl/program.js';
 import { captureVertices } from '../../gl/transform-feedback.js';
+import type { Mesh } from '../../scene/mesh.js';
 import type { Shape } from '../../scene/shape.js';
 import type { Skeleton } from '../../scene/skeleton.js';
 import type { DeformFeatures } from '../../shaders/chunks/deform-vertex.js';
@@ -36,6 +37,8 @@ const POSE_ONCE_VERTICES = 4096;
 
 /** One shape's posed copy of the buffers of one mesh cache. */
 interface PosedEntry {
+  /** The mesh posed: a shape given another mesh poses anew at its next draw, not before the frame. */
+  readonly mesh: Mesh;
   /** The mesh's buffers it was posed from; new ones (an edited or re-uploaded mesh) pose anew. */
   readonly source: MeshBuffers;
   /** The source's buffers with positions, normals and tangents replaced by the posed ones, and no skin. */
@@ -122,7 +125,11 @@ export class PosedVertexCache {
         const use = this.usage.get(shape);
         if (!use || entry.lastUsed !== frame - 1 || !entry.output.alive) continue;
         const lastDraws = use.frame === frame ? use.lastDraws : use.frame === frame - 1 ? use.draws : 0;
-        const current = entry.source.version === shape.geometry.version && entry.source.positions.alive;
+        // Versions of two meshes say nothing of each other: a shape given another mesh is not current.
+        const current =
+          entry.mesh === shape.geometry &&
+          entry.source.version === shape.geometry.version &&
+          entry.source.positions.alive;
         if (lastDraws > 1 && current && !posedAsItStands(shape, entry))
           moved.push({ shape, entry, key: posedVertexProgramKey(deformFeaturesOf(shape)!, entry.streams) });
       }
@@ -183,6 +190,7 @@ export class PosedVertexCache {
       label: `${source.label} posed`,
     };
     return {
+      mesh: shape.geometry,
       source,
       buffers,
       output,
