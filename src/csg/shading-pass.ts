@@ -49,10 +49,11 @@ export function shadeCSG(target: CSGTarget, shade: (gl: WebGL2RenderingContext) 
  * shading pass, and skips a primitive no transfer drew: none of its surfaces is in the
  * depth buffer. Each draw then rasterises the part of its footprint where it can be
  * visible instead of the whole area of the products (OpenCSG's exact scenes: from a
- * quarter to a third of a frame is this pass). Where the area is unknown (see
- * {@link shadeCSG}) every primitive is drawn as there. Where faces of two primitives
- * lie at exactly the same depth, a primitive whose box leaves that pixel out does not
- * shade it; where both boxes hold it, the last drawn wins, as with shadeCSG.
+ * quarter to a third of a frame is this pass). Where the boxes are unknown every
+ * primitive is drawn as shadeCSG draws it (within the written area where that is
+ * known). Where faces of two primitives lie at exactly the same depth, a primitive
+ * whose box leaves that pixel out does not shade it; where both boxes hold it, the
+ * last drawn wins, as with shadeCSG.
  */
 export function shadeCSGPrimitives<P extends Primitive>(
   target: CSGTarget,
@@ -63,9 +64,9 @@ export function shadeCSGPrimitives<P extends Primitive>(
   if (!context) return;
   const { owner, state } = context;
   const { gl } = owner;
+  // Read before shadeCSG narrows the scissor to the written area.
   const boxes = primitiveShadingScissors(owner, gl.getParameter(gl.DRAW_FRAMEBUFFER_BINDING), state.current.scissor);
-  state.push({ depth: { test: true, func: 'equal', write: false }, cull: { enabled: false } });
-  try {
+  shadeCSG(target, () => {
     for (const p of primitives) {
       if (!boxes) {
         shade(gl, p);
@@ -80,9 +81,7 @@ export function shadeCSGPrimitives<P extends Primitive>(
         state.pop();
       }
     }
-  } finally {
-    state.pop();
-  }
+  });
 }
 
 /**
