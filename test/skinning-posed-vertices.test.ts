@@ -32,6 +32,7 @@ import {
   specRoles,
   type ShadowSceneSpec,
 } from './helpers/shadow-masks.js';
+import { armOverFloor, findShape } from './helpers/arm-over-floor.js';
 import { barSkeleton, bendBar, skinnedBar } from './helpers/skinned-bar.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 
@@ -41,39 +42,9 @@ after(() => device.dispose());
 const size = 256;
 const camera = new PerspectiveCamera({ fovY: 0.9, near: 0.5, far: 40, position: [3, 8, 7], target: [0, 0, 0] });
 
-function findShape(root: Scene, name: string): Shape {
-  const pending: unknown[] = [...root.children];
-  while (pending.length > 0) {
-    const node = pending.pop();
-    if (node instanceof Shape && node.name === name) return node;
-    if (node instanceof Group) pending.push(...node.children);
-  }
-  throw new Error(`no shape "${name}"`);
-}
-
-/** A floor and the arm `mesh` casting a shadow of a sun onto it, the arm placed as the test places it. */
+/** The floor and the arm `mesh` casting the sun's shadow onto it, seen by the test's camera. */
 function spec(mesh: Mesh): ShadowSceneSpec {
-  return {
-    name: 'posed-arm',
-    lights: [
-      {
-        key: 'sun',
-        channel: 0,
-        make: (shadow) =>
-          new DirectionalLight({ name: 'sun', direction: [0.8, -0.45, -0.4], color: [1, 0, 0], shadow }),
-      },
-    ],
-    shapes: [
-      {
-        name: 'floor',
-        mesh: plane({ width: 12, height: 12 }),
-        place: [Transform.rotate(-Math.PI / 2, [1, 0, 0])],
-        receives: ['sun'],
-      },
-      { name: 'arm', mesh, place: [Transform.translate(0, 0.5, 0)], casts: ['sun'] },
-    ],
-    camera,
-  };
+  return armOverFloor('posed-arm', mesh, camera);
 }
 
 /** Pixels where two images differ by more than `tolerance` in a channel, and the largest difference. */

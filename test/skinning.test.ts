@@ -39,6 +39,7 @@ import {
   writeMaskImages,
   type ShadowSceneSpec,
 } from './helpers/shadow-masks.js';
+import { armOverFloor, findShape } from './helpers/arm-over-floor.js';
 import { barSkeleton, bendBar, skinnedBar } from './helpers/skinned-bar.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 
@@ -211,27 +212,11 @@ describe('skinning', () => {
     const { skeleton, joints } = barSkeleton();
     bendBar(joints, 0.2);
     const posed = posedMesh(mesh, skeleton, undefined, 'arm');
-    const spec: ShadowSceneSpec = {
-      name: 'skinned-arm',
-      lights: [
-        {
-          key: 'sun',
-          channel: 0,
-          make: (shadow) =>
-            new DirectionalLight({ name: 'sun', direction: [0.8, -0.45, -0.4], color: [1, 0, 0], shadow }),
-        },
-      ],
-      shapes: [
-        {
-          name: 'floor',
-          mesh: plane({ width: 12, height: 12 }),
-          place: [Transform.rotate(-Math.PI / 2, [1, 0, 0])],
-          receives: ['sun'],
-        },
-        { name: 'arm', mesh: posed, place: [Transform.translate(0, 0.5, 0)], casts: ['sun'] },
-      ],
-      camera: new PerspectiveCamera({ fovY: 0.9, near: 0.5, far: 40, position: [3, 8, 7], target: [0, 0, 0] }),
-    };
+    const spec = armOverFloor(
+      'skinned-arm',
+      posed,
+      new PerspectiveCamera({ fovY: 0.9, near: 0.5, far: 40, position: [3, 8, 7], target: [0, 0, 0] }),
+    );
     const tracer = new ReferenceRayTracer(buildShadowScene(spec, {}, { shadowed: true, casting: true }).scene);
     const renderer = new Renderer(device);
     try {
@@ -646,13 +631,3 @@ test('programs of shapes that do not deform hold no deformation code; those of d
   assert.ok(standardFeatureKey(skinned).endsWith(':skin8'), standardFeatureKey(skinned));
   assert.ok(standardFeatureKey(morphed).endsWith(':morph2'), standardFeatureKey(morphed));
 });
-
-function findShape(root: Scene, name: string): Shape {
-  const pending: unknown[] = [...root.children];
-  while (pending.length > 0) {
-    const node = pending.pop();
-    if (node instanceof Shape && node.name === name) return node;
-    if (node instanceof Group) pending.push(...node.children);
-  }
-  throw new Error(`no shape "${name}"`);
-}
