@@ -6,6 +6,7 @@
  */
 import assert from 'node:assert/strict';
 import { after, describe, test } from 'node:test';
+import { join } from 'node:path';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { Renderer } from '../src/renderer.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
@@ -19,6 +20,7 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { PickQueryError, Picker, type PickResult } from '../src/techniques/picking/picking.js';
+import { outputDir, writePng } from './helpers/image-compare.js';
 
 const size = 96;
 const device = createHeadlessDevice(size, size);
@@ -92,6 +94,7 @@ function drawnImage(): string[] {
   try {
     renderer.render(scene, camera);
     const pixels = device.readPixels();
+    writePng(join(outputDir, 'picking-lines.png'), { width: size, height: size, data: pixels });
     const palette = [
       ...segmentColours.map((c, k) => [`segment ${k}`, bytes(c)] as const),
       ['point', bytes(pointColour)] as const,
