@@ -35,6 +35,7 @@ export {
   AnimationError,
   type ClipChannel,
   type MorphWeightsTarget,
+  propertyValue,
   type TransformChannel,
   type TransformPath,
   type ValueChannel,

@@ -6,7 +6,9 @@
  * the imported objects must hold the glTF spec's interpolated values, converted as the
  * import converts static ones, and the frame must match the same file with those
  * values written as static factors, pixel for pixel. Value channels cross-fade as the other
- * channels do, bad ones are refused naming the channel, and a scene file refuses them.
+ * channels do, bad ones are refused naming the channel; a scene file holds the light's
+ * intensity (made by propertyValue) and plays it as the import, and refuses the colours
+ * the import writes through its conversions, naming them.
  */
 import assert from 'node:assert/strict';
 import { after, test } from 'node:test';
@@ -22,7 +24,7 @@ import { SceneError } from '../src/scene/errors.js';
 import type { PointLight } from '../src/scene/light.js';
 import { Material } from '../src/scene/material.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
-import { saveScene } from '../src/scene/scene-file.js';
+import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Scene } from '../src/scene/scene.js';
 import { Renderer } from '../src/renderer.js';
 
@@ -254,7 +256,7 @@ test('the frame at 0.75 s matches the file with those values as static factors, 
   assert.equal(differing, 0);
 });
 
-test('value channels cross-fade like the others; bad ones are refused naming the channel; scene files refuse them', () => {
+test('value channels cross-fade like the others; bad ones are refused naming the channel; scene files refuse those written by functions of their own', () => {
   let written: number[] = [];
   const value: AnimatedValue = {
     label: 'probe',
@@ -300,7 +302,9 @@ test('value channels cross-fade like the others; bad ones are refused naming the
     () => saveScene(new Scene([]), undefined, [a]),
     (e: unknown) =>
       e instanceof SceneError &&
-      /cannot save: AnimationClip "a" channels\[0\] drives probe, a value channel/.test(e.message),
+      /cannot save: AnimationClip "a" channels\[0\] drives probe, a value written by functions of its own/.test(
+        e.message,
+      ),
   );
 });
 
@@ -355,4 +359,52 @@ test('an animated BLEND alpha over translucent texels stays under 1, as a static
     ),
     warned.join(' | '),
   );
+});
+
+test("a glTF light's animated intensity saves to a scene file and plays as the import; converted colours are refused by name", async () => {
+  const { json, resources } = await file();
+  const model = await loadGLTF(json, { resources });
+  const full = model.animations[0]!;
+  const scene = new Scene([model.root]);
+  assert.throws(
+    () => saveScene(scene, undefined, [full]),
+    (e: unknown) =>
+      e instanceof SceneError &&
+      /cannot save: AnimationClip "pulse" channels\[0\] drives Material "paint"\.diffuse, a value written by functions of its own/.test(
+        e.message,
+      ),
+  );
+  const kept = full.channels.filter(
+    (c) => c.path === 'translation' || (c.path === 'value' && (c.target as AnimatedValue).label.endsWith('.intensity')),
+  );
+  assert.equal(kept.length, 2);
+  const clip = new AnimationClip(
+    kept.map((c) => ({ target: c.target, path: c.path, sampler: c.sampler }) as never),
+    { name: 'lamp' },
+  );
+  const saved = JSON.parse(JSON.stringify(saveScene(scene, undefined, [clip])));
+  const loaded = loadScene(saved);
+  const frames = (root: Scene, played: AnimationClip) => {
+    const player = new AnimationPlayer();
+    player.action(played, { loop: 'once' }).play();
+    return [0, 0.75, 1.5].map((t) => {
+      player.time = t;
+      renderer.render(root, camera);
+      return device.readPixels();
+    });
+  };
+  const expected = frames(scene, clip);
+  const actual = frames(loaded.scene, loaded.clips[0]!);
+  const differing = actual.map((frame, k) => {
+    let n = 0;
+    for (let i = 0; i < frame.length; i++) if (frame[i] !== expected[k]![i]) n++;
+    return n;
+  });
+  let changed = 0;
+  for (let i = 0; i < expected[0]!.length; i++) if (expected[0]![i] !== expected[1]![i]) changed++;
+  console.log(
+    `# saved light clip: ${differing.join(', ')} bytes differ from the import at 0, 0.75, 1.5 s; ${changed} bytes change from 0 to 0.75 s`,
+  );
+  assert.deepEqual(differing, [0, 0, 0]);
+  assert.ok(changed > 500, 'the clip changes the frame');
 });

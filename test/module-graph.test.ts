@@ -98,7 +98,7 @@ describe('module graph', () => {
     }
   });
 
-  test('the main entry exports at most 85 runtime names; the other entries are counted', async () => {
+  test('the main entry exports at most 86 runtime names; the other entries are counted', async () => {
     const counts: Record<string, number> = {};
     for (const entry of ['index', 'extend', 'builder', 'node', 'browser', 'picking']) {
       counts[entry] = Object.keys(await import(join(dist, `${entry}.js`))).length;
@@ -114,8 +114,8 @@ describe('module graph', () => {
     ]);
     // Picking needs three.js (an optional peer dependency), so it is an entry of its own.
     assert.deepEqual(Object.keys(await import(join(dist, 'picking.js'))).sort(), ['PickQueryError', 'Picker']);
-    assert.ok(counts.index! <= 85, `effectgraph exports ${counts.index} runtime names`);
-    assert.equal(counts.index, 85, "a change to the main entry's size is made on purpose: update this count with it");
+    assert.ok(counts.index! <= 86, `effectgraph exports ${counts.index} runtime names`);
+    assert.equal(counts.index, 86, "a change to the main entry's size is made on purpose: update this count with it");
     const main = await import(join(dist, 'index.js'));
     for (const internal of [
       'StateCache',

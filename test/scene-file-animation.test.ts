@@ -253,7 +253,7 @@ test('bad skeletons and clips are refused naming the clip, the channel and the n
     [
       'an unknown path',
       (f) => ((f.animations[0]!.channels as JsonObject[])[1]!.path = 'position'),
-      /^scene\.animations\[0\]\.channels\[1\]\.path: clip "bend": expected one of translation, rotation, scale, weights, got "position"$/,
+      /^scene\.animations\[0\]\.channels\[1\]\.path: clip "bend": expected one of translation, rotation, scale, weights, value, got "position"$/,
     ],
     [
       'a skeleton name no skeleton has',

@@ -68,14 +68,26 @@ export function propertyValue<T extends object>(owner: T, property: keyof T & st
     invalid(name, 'value', 'a property holding a number or an array of numbers', current);
   const components = scalar ? 1 : (current as number[]).length;
   const record = owner as Record<string, unknown>;
-  return {
+  const value: AnimatedValue = {
     label: name,
     components,
     read: () => (scalar ? [record[property] as number] : (record[property] as number[])),
-    write: (value) => {
-      record[property] = scalar ? value[0] : Array.from(value);
+    write: (v) => {
+      record[property] = scalar ? v[0] : Array.from(v);
     },
   };
+  propertyTargets.set(value, { owner, property });
+  return value;
+}
+
+/** The owner and property behind each value `propertyValue` made, so a scene file can name them. */
+const propertyTargets = new WeakMap<AnimatedValue, { readonly owner: object; readonly property: string }>();
+
+/** The object and property a value made by `propertyValue` writes; undefined for any other value. */
+export function propertyTarget(
+  value: AnimatedValue,
+): { readonly owner: object; readonly property: string } | undefined {
+  return propertyTargets.get(value);
 }
 
 function ownerLabel(owner: object): string {

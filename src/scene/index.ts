@@ -11,6 +11,7 @@ export {
   AnimationError,
   type ClipChannel,
   type MorphWeightsTarget,
+  propertyValue,
   type TransformChannel,
   type TransformPath,
   type ValueChannel,

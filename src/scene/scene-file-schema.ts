@@ -245,12 +245,17 @@ const values: Record<string, JsonObject> = {
   'animation.name': string('the clip’s name, shown in errors; default its place, e.g. "animations[0]"'),
   duration: nonNegative('length in seconds; default the time of the last key'),
   channels: { type: 'array', description: 'the animated properties', items: ref('channel') },
-  'channel.target': idOf('transform (translation, rotation, scale) or shape with morph targets (weights) driven'),
-  'channel.path': choice('the property driven', ['translation', 'rotation', 'scale', 'weights']),
+  'channel.target': idOf(
+    'transform (translation, rotation, scale), shape with morph targets (weights) or any node (value) driven',
+  ),
+  'channel.path': choice('the property driven', ['translation', 'rotation', 'scale', 'weights', 'value']),
+  'channel.property': string(
+    'for a value channel: the node’s property it drives, a number or an array of numbers, e.g. "intensity" of a light or "diffuse" of a material',
+  ),
   sampler: ref('sampler'),
   times: numbers('key times in seconds, ≥ 0 and strictly increasing'),
   values: numbers(
-    '3 (translation, scale), 4 (rotation, a unit quaternion [x, y, z, w]) or one per morph target (weights) per key; CUBICSPLINE: in-tangent, value, out-tangent per key',
+    '3 (translation, scale), 4 (rotation, a unit quaternion [x, y, z, w]), one per morph target (weights) or the property’s length (value) per key; CUBICSPLINE: in-tangent, value, out-tangent per key',
   ),
   interpolation: choice('how keys are interpolated, as in glTF; default LINEAR', ['STEP', 'LINEAR', 'CUBICSPLINE']),
   // environment lights

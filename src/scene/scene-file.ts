@@ -11,6 +11,8 @@ import {
   type AnimationChannel,
   AnimationClip,
   AnimationError,
+  propertyTarget,
+  propertyValue,
   type TransformPath,
 } from './animation-clip.js';
 import type { Interpolation } from './animation-sampler.js';
@@ -27,7 +29,7 @@ import { AmbientLight, DirectionalLight, Light, PlacedLight, PointLight, SpotLig
 import { Material } from './material.js';
 import { Mesh, type MeshPrimitive } from './mesh.js';
 import type { MorphTargetData, SkinData } from './mesh-deformation.js';
-import type { SceneNode } from './node.js';
+import { SceneNode } from './node.js';
 import { Scene } from './scene.js';
 import { Shape } from './shape.js';
 import { Skeleton } from './skeleton.js';
@@ -218,7 +220,7 @@ const KEYS: Record<string, readonly string[]> = {
   // Parts of the scene and of nodes that are not nodes themselves.
   skeleton: ['joints', 'parents', 'inverseBindMatrices'],
   animation: ['name', 'duration', 'channels'],
-  channel: ['target', 'path', 'sampler'],
+  channel: ['target', 'path', 'property', 'sampler'],
   sampler: ['times', 'values', 'interpolation'],
   'morph-target': ['positions', 'normals', 'tangents'],
   skin: ['joints', 'weights'],
@@ -240,7 +242,29 @@ export const sceneFileVocabulary = {
   keys: KEYS,
 } as const;
 
-const CHANNEL_PATHS: readonly string[] = ['translation', 'rotation', 'scale', 'weights'];
+const CHANNEL_PATHS: readonly string[] = ['translation', 'rotation', 'scale', 'weights', 'value'];
+
+/**
+ * The value channel of a file driving `property` of `node`: a property with a setter (so
+ * the node validates and tracks each value) holding a number or an array of numbers.
+ */
+function animatedProperty(node: SceneNode, property: unknown, path: string, clip: string): AnimatedValue {
+  if (typeof property !== 'string')
+    throw new SceneFileError(path, `clip "${clip}": expected the name of a property, got ${describe(property)}`);
+  let setter = false;
+  for (let o: object | null = node; o && !setter; o = Object.getPrototypeOf(o))
+    setter = Object.getOwnPropertyDescriptor(o, property)?.set !== undefined;
+  const current: unknown = setter ? (node as unknown as Record<string, unknown>)[property] : undefined;
+  if (
+    !setter ||
+    !(typeof current === 'number' || (Array.isArray(current) && current.every((x) => typeof x === 'number')))
+  )
+    throw new SceneFileError(
+      path,
+      `clip "${clip}": ${node.label()} has no settable property ${JSON.stringify(property)} holding a number or an array of numbers`,
+    );
+  return propertyValue(node, property as keyof SceneNode & string);
+}
 
 /** Takes the value as the constructor's option type; the constructor validates it. */
 const as = <T>(value: unknown): T => value as T;
@@ -499,7 +523,15 @@ class SceneLoader {
           `${at}.target`,
           `clip "${name}": ${id} is ${target.label()}; a weights channel drives a shape whose mesh has morph targets`,
         );
-      if (property !== 'weights' && !(target instanceof Transform))
+      if (property === 'value') {
+        if (cf.property === undefined)
+          throw new SceneFileError(
+            `${at}.property`,
+            `clip "${name}": missing; a value channel names the property of ${id} it drives, e.g. "intensity"`,
+          );
+      } else if (cf.property !== undefined)
+        throw new SceneFileError(`${at}.property`, `clip "${name}": only a value channel names a property`);
+      if (property !== 'weights' && property !== 'value' && !(target instanceof Transform))
         throw new SceneFileError(
           `${at}.target`,
           `clip "${name}": ${id} is ${target.label()}; a ${property} channel drives a transform`,
@@ -518,6 +550,8 @@ class SceneLoader {
         values: keys('values'),
         interpolation: as<Interpolation>(sf.interpolation),
       };
+      if (property === 'value')
+        return { target: animatedProperty(target, cf.property, `${at}.property`, name), path: 'value', sampler };
       return property === 'weights'
         ? { target: target as Shape, path: 'weights', sampler }
         : { target: target as Transform, path: property as TransformPath, sampler };
@@ -1232,11 +1266,12 @@ class SceneWriter {
     }
     for (const clip of clips) {
       for (const [k, channel] of clip.channels.entries()) {
-        if (channel.path === 'value')
+        const driving = channel.path === 'value' ? propertyTarget(channel.target as AnimatedValue) : undefined;
+        if (channel.path === 'value' && !(driving?.owner instanceof SceneNode))
           throw new SceneError(
-            `cannot save: AnimationClip "${clip.name}" channels[${k}] drives ${(channel.target as AnimatedValue).label}, a value channel; scene files hold translation, rotation, scale and weights channels`,
+            `cannot save: AnimationClip "${clip.name}" channels[${k}] drives ${(channel.target as AnimatedValue).label}, ${driving ? 'a property of an object that is not a scene node' : 'a value written by functions of its own'}; a scene file holds value channels made by propertyValue(node, property) of a node in the scene`,
           );
-        const target = channel.target as SceneNode;
+        const target = (driving?.owner ?? channel.target) as SceneNode;
         if (!seen.has(target))
           throw new SceneError(
             `cannot save: AnimationClip "${clip.name}" channels[${k}] drives ${channel.path === 'weights' && !(target instanceof Shape) ? 'an object that is not a shape' : target.label()}, which is not in the scene`,
@@ -1419,15 +1454,19 @@ class SceneWriter {
     return {
       name: clip.name,
       duration: clip.duration,
-      channels: clip.channels.map((channel) => ({
-        target: this.#ids.get(channel.target as SceneNode)!,
-        path: channel.path,
-        sampler: {
-          times: Array.from(channel.sampler.times),
-          values: Array.from(channel.sampler.values),
-          interpolation: channel.sampler.interpolation,
-        },
-      })),
+      channels: clip.channels.map((channel) => {
+        const driving = channel.path === 'value' ? propertyTarget(channel.target as AnimatedValue)! : undefined;
+        return {
+          target: this.#ids.get((driving?.owner ?? channel.target) as SceneNode)!,
+          path: channel.path,
+          ...(driving ? { property: driving.property } : {}),
+          sampler: {
+            times: Array.from(channel.sampler.times),
+            values: Array.from(channel.sampler.values),
+            interpolation: channel.sampler.interpolation,
+          },
+        };
+      }),
     };
   }
 
