@@ -1,6 +1,7 @@
 /**
  * `effectgraph render scene.json -o out.png --size 512x512`: renders a scene file
- * headlessly with headless-gl. Without an X display it re-runs itself under xvfb-run.
+ * headlessly with headless-gl, with the image files it names (relative to the file).
+ * Without an X display it re-runs itself under xvfb-run.
  */
 import { spawnSync } from 'node:child_process';
 import { existsSync, readFileSync, realpathSync, writeFileSync } from 'node:fs';
@@ -9,13 +10,15 @@ import { createHeadlessDevice } from './gl/headless-context.js';
 import { encodePng } from './png.js';
 import { AnimationPlayer } from './scene/animation-player.js';
 import { PerspectiveCamera } from './scene/camera.js';
-import { loadScene } from './scene/scene-file.js';
+import type { LoadedScene } from './scene/scene-file.js';
+import { loadSceneFile } from './scene-file-node.js';
 import { Renderer } from './renderer.js';
 
 const usage = `usage: effectgraph render <scene.json> [-o out.png] [--size WxH] [--time SECONDS]
        effectgraph --help | --version
 
-Renders a scene file to a PNG image with headless-gl.
+Renders a scene file, with the image files it names (relative to it), to a PNG
+image with headless-gl.
 
   -o, --output   PNG file to write (default: out.png); must not be the scene file
   --size         image size in pixels (default: 512x512)
@@ -85,14 +88,14 @@ function parseArgs(argv: string[]): RenderArgs {
 
 class UsageError extends Error {}
 
-function render(args: RenderArgs): void {
-  let json: unknown;
+async function render(args: RenderArgs): Promise<void> {
+  let loaded: LoadedScene;
   try {
-    json = JSON.parse(readFileSync(args.scene, 'utf8'));
+    loaded = await loadSceneFile(args.scene);
   } catch (error) {
     throw new Error(`${args.scene}: ${(error as Error).message}`);
   }
-  const { scene, camera, clips } = loadScene(json);
+  const { scene, camera, clips } = loaded;
   if (clips.length > 0) {
     const player = new AnimationPlayer();
     for (const clip of clips) player.action(clip).play();
@@ -114,8 +117,8 @@ function render(args: RenderArgs): void {
   }
 }
 
-/** Runs the CLI; returns the process exit code. */
-export function main(argv: string[]): number {
+/** Runs the CLI; resolves to the process exit code. */
+export async function main(argv: string[]): Promise<number> {
   // Help and version need no display, so they are answered before any xvfb-run re-run.
   if (argv.includes('-h') || argv.includes('--help')) {
     console.log(usage);
@@ -139,7 +142,7 @@ export function main(argv: string[]): number {
     return 1;
   }
   try {
-    render(parseArgs(argv));
+    await render(parseArgs(argv));
     return 0;
   } catch (error) {
     if (error instanceof UsageError) {

@@ -179,8 +179,11 @@ export {
   type JsonValue,
   type LoadedScene,
   loadScene,
+  type SceneFileImage,
+  type SceneFileImageName,
   type SceneFileOptions,
   saveScene,
+  sceneFileImages,
 } from './scene/scene-file.js';
 export { Scene, type SceneOptions } from './scene/scene.js';
 export type { ShadowSettings, ShadowTechniqueName } from './scene/shadow-settings.js';

@@ -8,13 +8,17 @@
  */
 import assert from 'node:assert/strict';
 import { patient } from './helpers/patience.js';
+import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, test } from 'node:test';
 import { mat4, vec4 } from 'gl-matrix';
 import { PNG } from 'pngjs';
 import type { Page } from 'puppeteer-core';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { loadScene } from '../src/scene/scene-file.js';
+import { decodePngImage } from '../src/png-decode.js';
+import { bottomRowFirst } from '../src/scene/gltf-images.js';
+import { decodeRadianceHDR } from '../src/scene/radiance-hdr.js';
+import { type JsonObject, loadScene } from '../src/scene/scene-file.js';
 import { Renderer } from '../src/renderer.js';
 import { useGallerySession } from './helpers/gallery-session.js';
 import { compareImages, flipRows, outputDir, writePng, type Image } from './helpers/image-compare.js';
@@ -1156,5 +1160,74 @@ describe('the highlighting demo in Chromium', () => {
     assert.equal(error, null);
     assertNoProblems(problems);
     await page.close();
+  });
+});
+
+describe('scene files with image files in Chromium', () => {
+  const size = 64;
+  const fixtures = join(import.meta.dirname, '..', 'demos', 'test-harness', 'scene-images');
+  const read = (name: string) => JSON.parse(readFileSync(join(fixtures, name), 'utf8')) as JsonObject;
+
+  /** The fixture with its named images written inline, as decoded in Node. */
+  function inline(name: string): JsonObject {
+    const json = read(name);
+    for (const node of json.children as JsonObject[]) {
+      if (node.type === 'texture') {
+        const pixels = bottomRowFirst(
+          decodePngImage(new Uint8Array(readFileSync(join(fixtures, node.image as string))), 'image/png', 'png'),
+        );
+        delete node.image;
+        Object.assign(node, { width: pixels.width, height: pixels.height, data: Array.from(pixels.data) });
+      }
+      if (node.type === 'environment-light') {
+        const image = decodeRadianceHDR(new Uint8Array(readFileSync(join(fixtures, node.equirectangular as string))));
+        node.equirectangular = { width: image.width, height: image.height, data: Array.from(image.data) };
+      }
+    }
+    return json;
+  }
+
+  test('loadSceneFromURL fetches and decodes the images a file names: the frames equal the inline files', {
+    timeout: patient(60_000),
+  }, async () => {
+    const { page, problems } = await open('/test-harness/');
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+    for (const name of ['quad.json', 'sky.json']) {
+      const fetched = decode(
+        await page.evaluate((url, w) => window.renderSceneURL(url, w, w), `scene-images/${name}`, size),
+      );
+      const given = decode(await page.evaluate((json, w) => window.renderSceneJSON(json, w, w), inline(name), size));
+      let differing = 0;
+      let lit = 0;
+      for (let i = 0; i < fetched.data.length; i += 4) {
+        if ([0, 1, 2].some((c) => fetched.data[i + c] !== given.data[i + c])) differing++;
+        if (given.data[i]! + given.data[i + 1]! + given.data[i + 2]! > 30) lit++;
+      }
+      console.log(`${name} from its URL: ${differing} of ${size * size} px differ from the inline file; ${lit} px lit`);
+      assert.equal(differing, 0, name);
+      assert.ok(lit > 500, `${name} shows the scene`);
+    }
+    const refusal = (url: string) =>
+      page.evaluate(async (u) => {
+        try {
+          await window.renderSceneURL(u, 8, 8);
+          return 'loaded';
+        } catch (error) {
+          return (error as Error).message;
+        }
+      }, url);
+    assert.match(
+      await refusal('scene-images/none.json'),
+      /^scene: .*scene-images\/none\.json could not be fetched: HTTP 404$/,
+    );
+    assert.match(
+      await refusal('scene-images/broken.json'),
+      /^scene\.children\[0\]\.image: image "nothere\.png" \(.*scene-images\/nothere\.png\) could not be fetched: HTTP 404$/,
+    );
+    await page.close();
+    // The two 404s above were asked for (Chromium logs each as a console error without its URL).
+    const asked = problems.list.filter((p) => /none\.json|nothere\.png|status of 404/.test(p));
+    assert.equal(asked.length, 4, problems.list.join('\n'));
+    assertNoProblems({ list: problems.list.filter((p) => !asked.includes(p)) });
   });
 });

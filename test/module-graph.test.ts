@@ -98,7 +98,7 @@ describe('module graph', () => {
     }
   });
 
-  test('the main entry exports at most 86 runtime names; the other entries are counted', async () => {
+  test('the main entry exports at most 87 runtime names; the other entries are counted', async () => {
     const counts: Record<string, number> = {};
     for (const entry of ['index', 'extend', 'builder', 'node', 'browser', 'picking']) {
       counts[entry] = Object.keys(await import(join(dist, `${entry}.js`))).length;
@@ -106,16 +106,17 @@ describe('module graph', () => {
     console.log(
       `runtime exports: effectgraph ${counts.index}, effectgraph/extend ${counts.extend}, effectgraph/builder ${counts.builder}, effectgraph/node ${counts.node}, effectgraph/browser ${counts.browser}, effectgraph/picking ${counts.picking}`,
     );
-    // The page helpers need the DOM, so they live in effectgraph/browser, not in the entry Node shares.
+    // The page helpers need the DOM or fetch, so they live in effectgraph/browser, not in the entry Node shares.
     assert.deepEqual(Object.keys(await import(join(dist, 'browser.js'))).sort(), [
       'OrbitControls',
       'autoResize',
+      'loadSceneFromURL',
       'startRenderLoop',
     ]);
     // Picking needs three.js (an optional peer dependency), so it is an entry of its own.
     assert.deepEqual(Object.keys(await import(join(dist, 'picking.js'))).sort(), ['PickQueryError', 'Picker']);
-    assert.ok(counts.index! <= 86, `effectgraph exports ${counts.index} runtime names`);
-    assert.equal(counts.index, 86, "a change to the main entry's size is made on purpose: update this count with it");
+    assert.ok(counts.index! <= 87, `effectgraph exports ${counts.index} runtime names`);
+    assert.equal(counts.index, 87, "a change to the main entry's size is made on purpose: update this count with it");
     const main = await import(join(dist, 'index.js'));
     for (const internal of [
       'StateCache',

@@ -302,6 +302,30 @@ describe('EnvironmentLight: image-based lighting of PBR shapes', () => {
         }),
       /cubeSize/,
     );
+    // The smallest cube holds the six roughness levels (32 texels down to 1); 16 could not and is refused.
+    assert.throws(
+      () =>
+        new EnvironmentLight({
+          name: 'e',
+          cubeSize: 16,
+          equirectangular: { width: 4, height: 2, data: new Float32Array(24) },
+        }),
+      (e: unknown) =>
+        e instanceof InvalidValueError &&
+        /EnvironmentLight "e"\.cubeSize: expected integer in \[32,1024\], got 16/.test(e.message),
+    );
+    const smallest = new EnvironmentLight({
+      name: 's',
+      cubeSize: 32,
+      equirectangular: { width: 4, height: 2, data: new Float32Array(24).fill(1) },
+    });
+    renderer.render(
+      new Scene([smallest, new PBRShading({ metallic: 1, roughness: 0.5 }), new Shape(sphere())]),
+      camera,
+    );
+    const lit = device.readPixels();
+    const centre = ((size / 2) * size + size / 2) * 4;
+    assert.ok(lit[centre]! > 100, `a sphere in a white environment of cubeSize 32 is lit: ${lit[centre]}`);
     const a = new EnvironmentLight({ name: 'a', equirectangular: { width: 4, height: 2, data: new Float32Array(24) } });
     const b = new EnvironmentLight({ name: 'b', equirectangular: { width: 4, height: 2, data: new Float32Array(24) } });
     const scene = new Scene([a, b, new PBRShading(), new Shape(sphere(), { name: 'ball' })]);

@@ -19,6 +19,7 @@ import { type JsonObject, loadScene, saveScene } from '../src/scene/scene-file.j
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { sceneFileSchema } from '../src/scene/scene-file-schema.js';
+import { differingPixels } from './helpers/image-compare.js';
 import { validate } from './helpers/json-schema-subset.js';
 
 const size = 64;
@@ -47,12 +48,6 @@ function sky(): { width: number; height: number; data: number[] } {
 function render(scene: Scene): Uint8Array {
   renderer.render(scene, camera);
   return device.readPixels();
-}
-
-function differing(a: Uint8Array, b: Uint8Array): number {
-  let n = 0;
-  for (let i = 0; i < a.length; i += 4) if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2]) n++;
-  return n;
 }
 
 const ball = (): JsonObject => ({ type: 'shape', name: 'ball', geometry: { type: 'sphere', radius: 0.6 } });
@@ -91,12 +86,12 @@ test('an environment-light with an image lights a metal sphere as the same light
   const unlit = render(
     new Scene([new PBRShading({ metallic: 1, roughness: 0.35 }), new Shape(sphere({ radius: 0.6 }))]),
   );
-  const control = differing(expected, unlit);
+  const control = differingPixels(expected, unlit);
   console.log(
-    `environment image: ${differing(fromFile, expected)} of ${size * size} pixels differ from the code-built scene, ${differing(again, expected)} after saving and loading; without the light ${control} differ`,
+    `environment image: ${differingPixels(fromFile, expected)} of ${size * size} pixels differ from the code-built scene, ${differingPixels(again, expected)} after saving and loading; without the light ${control} differ`,
   );
-  assert.equal(differing(fromFile, expected), 0);
-  assert.equal(differing(again, expected), 0);
+  assert.equal(differingPixels(fromFile, expected), 0);
+  assert.equal(differingPixels(again, expected), 0);
   assert.ok(control > 500, 'the light shows');
 });
 
@@ -163,12 +158,12 @@ test('an environment-light with a capture lights a sphere by the room around it 
     ...(code.children.slice(0, 4) as SceneNode[]),
     new Group([new PBRShading({ metallic: 1, roughness: 0.2 }), new Shape(sphere({ radius: 0.6 }))]),
   ]);
-  const control = differing(expected, render(dark));
+  const control = differingPixels(expected, render(dark));
   console.log(
-    `environment capture: ${differing(fromFile, expected)} of ${size * size} pixels differ from the code-built scene, ${differing(again, expected)} after saving and loading; without the light ${control} differ`,
+    `environment capture: ${differingPixels(fromFile, expected)} of ${size * size} pixels differ from the code-built scene, ${differingPixels(again, expected)} after saving and loading; without the light ${control} differ`,
   );
-  assert.equal(differing(fromFile, expected), 0);
-  assert.equal(differing(again, expected), 0);
+  assert.equal(differingPixels(fromFile, expected), 0);
+  assert.equal(differingPixels(again, expected), 0);
   assert.ok(control > 300, 'the captured room shows on the sphere');
 });
 
@@ -197,7 +192,7 @@ test('bad environment lights are refused naming the JSON path', () => {
     ],
     [
       { type: 'environment-light', capture: { position: [0, 0, 0] }, cubeSize: 100 },
-      /scene\.children\[0\]\.cubeSize: expected a power of two from 16 to 1024, got 100$/,
+      /scene\.children\[0\]\.cubeSize: expected a power of two from 32 to 1024, got 100$/,
     ],
   ];
   for (const [node, message] of cases) assert.throws(() => loadScene({ children: [node as JsonObject] }), message);

@@ -22,6 +22,7 @@ import { Scene } from '../src/scene/scene.js';
 import { type JsonObject, loadScene, saveScene } from '../src/scene/scene-file.js';
 import { sceneFileSchema } from '../src/scene/scene-file-schema.js';
 import { Shape } from '../src/scene/shape.js';
+import { differingPixels } from './helpers/image-compare.js';
 import { validate } from './helpers/json-schema-subset.js';
 
 const size = 64;
@@ -92,14 +93,8 @@ function framesOver(scene: Scene, clip: AnimationClip): Uint8Array[] {
   });
 }
 
-function differing(a: Uint8Array, b: Uint8Array): number {
-  let n = 0;
-  for (let i = 0; i < a.length; i += 4) if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2]) n++;
-  return n;
-}
-
 function expectSameFrames(what: string, got: Uint8Array[], expected: Uint8Array[]): void {
-  const counts = TIMES.map((_, i) => differing(got[i]!, expected[i]!));
+  const counts = TIMES.map((_, i) => differingPixels(got[i]!, expected[i]!));
   console.log(`${what}: pixels differing from the code-built clip at t = ${TIMES.join(', ')} s: ${counts.join(', ')}`);
   assert.deepEqual(counts, [0, 0, 0, 0, 0], what);
 }
@@ -109,7 +104,7 @@ test('a value channel in a scene file plays as the same clip built in code with 
   const code = builtInCode();
   const expected = framesOver(code.scene, code.clip);
   // The clip shows: each time's frame differs from the next one's.
-  const changes = expected.slice(1).map((frame, i) => differing(frame, expected[i]!));
+  const changes = expected.slice(1).map((frame, i) => differingPixels(frame, expected[i]!));
   console.log(`the clip changes ${changes.join(', ')} of ${size * size} pixels between the times`);
   for (const n of changes) assert.ok(n > 300, `the animation shows between times (${n} px)`);
   const loaded = loadScene(file());

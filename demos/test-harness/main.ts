@@ -6,6 +6,7 @@
  */
 import { Renderer, createBrowserDevice, loadScene, type Scene } from '../../src/index.js';
 import type { Camera } from '../../src/extend.js';
+import { loadSceneFromURL } from '../../src/browser.js';
 import { depthConventionNames, supportsDepthConvention } from '../../src/techniques/core/depth-convention.js';
 import {
   zFightCamera,
@@ -61,6 +62,8 @@ declare global {
     /** Median ms per frame (render + 1-pixel read) of a scene file under each supported depth convention. */
     frameTimeByConvention(json: unknown, width: number, height: number, frames: number): Record<string, number>;
     renderSceneJSON(json: unknown, width: number, height: number): HarnessImage;
+    /** A scene file fetched with the images it names (`loadSceneFromURL`), from its own camera. */
+    renderSceneURL(url: string, width: number, height: number): Promise<HarnessImage>;
     contextLossRoundTrip(json: unknown, width: number, height: number): Promise<ContextLossReport>;
     /** A scene file drawn into the sRGB-encoded canvas and, on a second canvas, through the frame target. */
     srgbCanvasAgainstFrameTarget(json: unknown, width: number, height: number): SrgbCanvasReport;
@@ -111,6 +114,12 @@ function load(json: unknown): { scene: Scene; camera: Camera } {
 
 window.renderSceneJSON = (json, width, height) => {
   const { scene, camera } = load(json);
+  return renderAndRead(scene, camera, width, height);
+};
+
+window.renderSceneURL = async (url, width, height) => {
+  const { scene, camera } = await loadSceneFromURL(url);
+  if (!camera) throw new Error(`${url} has no "camera"; the test harness renders from the file's camera`);
   return renderAndRead(scene, camera, width, height);
 };
 

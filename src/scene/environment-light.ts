@@ -45,7 +45,10 @@ export interface EnvironmentLightOptions extends LightOptions {
    * this light lights are left out of its capture. Not with `equirectangular`.
    */
   capture?: EnvironmentCapture;
-  /** Texels per side of the prefiltered cube map's largest face, a power of two 16–1024; default 128. */
+  /**
+   * Texels per side of the prefiltered cube map's largest face, a power of two 32–1024
+   * (its mip chain holds six roughness levels, 32 down to 1 texel); default 128.
+   */
   cubeSize?: number;
 }
 
@@ -177,8 +180,9 @@ export class EnvironmentLight extends Light {
 }
 
 function cubeSize(light: EnvironmentLight, value: unknown): number {
-  const size = integerInRange(light, 'cubeSize', value, 16, 1024);
-  if ((size & (size - 1)) !== 0) invalid(light, 'cubeSize', 'a power of two from 16 to 1024', value);
+  // Six roughness levels need a mip chain of six: 32 texels down to 1.
+  const size = integerInRange(light, 'cubeSize', value, 32, 1024);
+  if ((size & (size - 1)) !== 0) invalid(light, 'cubeSize', 'a power of two from 32 to 1024', value);
   return size;
 }
 

@@ -103,7 +103,10 @@ export {
   type JsonObject,
   type JsonValue,
   type LoadedScene,
+  type SceneFileImage,
+  type SceneFileImageName,
   type SceneFileOptions,
+  sceneFileImages,
 } from './scene-file.js';
 export * from './builder.js';
 export { Silhouette, type SilhouetteOptions } from './silhouette.js';

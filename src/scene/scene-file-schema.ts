@@ -75,6 +75,9 @@ const values: Record<string, JsonObject> = {
   emissive: color3('emitted colour'),
   'material.alpha': unit('opacity; below 1 the shape is drawn transparent'),
   doubleSided: boolean('light and draw both faces'),
+  image: string(
+    'the name of an image file (PNG or JPEG) in place of width, height and data, shown upright; loadSceneFile and loadSceneFromURL read it relative to the scene file, loadScene takes it decoded in options.images',
+  ),
   'texture.width': integer('width in pixels', 1),
   'texture.height': integer('height in pixels', 1),
   data: numbers('width × height × 4 RGBA bytes, row by row', undefined, { type: 'integer', minimum: 0, maximum: 255 }),
@@ -261,9 +264,13 @@ const values: Record<string, JsonObject> = {
   // environment lights
   'environment-light.color': color3('tint of the radiance'),
   'environment-light.intensity': nonNegative('factor on the radiance'),
-  equirectangular: ref('equirectangular'),
+  equirectangular: {
+    description:
+      'the radiance: inline, or the name of a Radiance .hdr file, read as a texture’s image is (loadSceneFile, loadSceneFromURL, or loadScene’s options.images)',
+    anyOf: [ref('equirectangular'), { type: 'string' }],
+  },
   capture: ref('capture'),
-  cubeSize: choice('texels per side of the prefiltered cube map’s largest face', [16, 32, 64, 128, 256, 512, 1024]),
+  cubeSize: choice('texels per side of the prefiltered cube map’s largest face', [32, 64, 128, 256, 512, 1024]),
   'equirectangular.width': integer('texels per row (360° of longitude)', 1),
   'equirectangular.height': integer('rows (180° of latitude), the top row looking up (+y)', 1),
   'equirectangular.data': numbers(

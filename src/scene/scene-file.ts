@@ -56,7 +56,17 @@ import { defaultTransparencySettings } from './transparency-settings.js';
 import { EdgeEnhancement, GoochShading, HatchingShading } from './npr-shading.js';
 import { TextureEdges } from './texture-edges.js';
 import { Switch } from './switch.js';
-import { Texture, isTexturePixels } from './texture.js';
+import { bottomRowFirst } from './gltf-images.js';
+import {
+  isTexturePixels,
+  Texture,
+  type TextureColorSpace,
+  type TextureFilter,
+  type TextureImage,
+  type TexturePixels,
+  type TextureSource,
+  type TextureWrapping,
+} from './texture.js';
 import { Transform, matrix64 } from './transform.js';
 import { describe, direction3, finiteNumber, finiteNumbers, vector3 } from './validation.js';
 
@@ -124,7 +134,7 @@ const KEYS: Record<string, readonly string[]> = {
   transform: [...NODE_KEYS, 'translate', 'rotate', 'scale', 'matrix'],
   shape: [...NODE_KEYS, 'geometry', 'material', 'attributes', 'skeleton', 'morphWeights'],
   material: [...NODE_KEYS, 'diffuse', 'specular', 'shininess', 'emissive', 'alpha', 'doubleSided'],
-  texture: [...NODE_KEYS, 'width', 'height', 'data', 'colorSpace', 'wrap', 'filter', 'mipmaps'],
+  texture: [...NODE_KEYS, 'image', 'width', 'height', 'data', 'colorSpace', 'wrap', 'filter', 'mipmaps'],
   'ambient-light': LIGHT_KEYS,
   'environment-light': [...LIGHT_KEYS, 'equirectangular', 'capture', 'cubeSize'],
   'directional-light': [...LIGHT_KEYS, 'direction', 'beacon', 'shadow'],
@@ -380,6 +390,7 @@ function numbers(value: unknown, path: string, integers: boolean): number[] {
 
 /** Reads one file; all state of one load. */
 class SceneLoader {
+  constructor(readonly images: Readonly<Record<string, SceneFileImage>>) {}
   readonly #ids = new Map<string, { json: Fields; path: string; impliedType: string | undefined }>();
   readonly #built = new Map<Fields, SceneNode>();
   readonly #building = new Set<Fields>();
@@ -979,7 +990,45 @@ class SceneLoader {
     return shape;
   }
 
+  /** The image the file names at `path`, as the application gave it. */
+  #image(name: unknown, path: string): SceneFileImage {
+    if (typeof name !== 'string' || name === '')
+      throw new SceneFileError(path, `expected the name of an image file, got ${describe(name)}`);
+    if (!Object.hasOwn(this.images, name))
+      throw new SceneFileError(
+        path,
+        `image ${JSON.stringify(name)} was not given: pass it in loadScene's options.images (sceneFileImages lists what a file names), or load the file with loadSceneFile (Node) or loadSceneFromURL (browser)`,
+      );
+    return this.images[name]!;
+  }
+
   #texture(f: Fields, path: string): Texture {
+    const options = {
+      name: as<string>(f.name),
+      colorSpace: as<TextureColorSpace>(f.colorSpace),
+      wrap: as<TextureWrapping>(f.wrap),
+      filter: as<TextureFilter>(f.filter),
+      mipmaps: as<boolean>(f.mipmaps),
+    };
+    if (f.image !== undefined) {
+      const given = ['width', 'height', 'data'].find((key) => f[key] !== undefined);
+      if (given)
+        throw new SceneFileError(
+          `${path}.${given}`,
+          'a texture gives an image or its width, height and data, not both',
+        );
+      const image = this.#image(f.image, `${path}.image`);
+      if ((image as { data?: unknown }).data instanceof Float32Array)
+        throw new SceneFileError(
+          `${path}.image`,
+          `image ${JSON.stringify(f.image)} holds float radiances (an environment image); a texture needs 8-bit RGBA pixels or a browser image`,
+        );
+      // Decoders give the top row first; a texture stores the row at v = 0 (the bottom) first.
+      const source = isTexturePixels(image as TextureSource) ? bottomRowFirst(image as TexturePixels) : image;
+      const texture = construct(path, () => new Texture(source as TextureSource, options));
+      imageNames.set(texture, f.image as string);
+      return texture;
+    }
     const width = as<number>(f.width),
       height = as<number>(f.height);
     const bytes = f.data === undefined ? undefined : array(f.data, `${path}.data`);
@@ -990,25 +1039,20 @@ class SceneLoader {
     });
     if (!bytes) throw new SceneFileError(`${path}.data`, 'missing; give width × height × 4 RGBA bytes');
     const data = Uint8Array.from(bytes as number[]);
-    return construct(
-      path,
-      () =>
-        new Texture(
-          { width, height, data },
-          {
-            name: as(f.name),
-            colorSpace: as(f.colorSpace),
-            wrap: as(f.wrap),
-            filter: as(f.filter),
-            mipmaps: as(f.mipmaps),
-          },
-        ),
-    );
+    return construct(path, () => new Texture({ width, height, data }, options));
   }
 
   #environmentLight(f: Fields, path: string): EnvironmentLight {
     let equirectangular: EquirectangularImage | undefined;
-    if (f.equirectangular !== undefined) {
+    if (typeof f.equirectangular === 'string') {
+      const image = this.#image(f.equirectangular, `${path}.equirectangular`);
+      if (!((image as { data?: unknown }).data instanceof Float32Array))
+        throw new SceneFileError(
+          `${path}.equirectangular`,
+          `image ${JSON.stringify(f.equirectangular)} is not float radiance; an environment light needs linear radiances (decodeRadianceHDR reads a .hdr file)`,
+        );
+      equirectangular = image as EquirectangularImage;
+    } else if (f.equirectangular !== undefined) {
       const at = `${path}.equirectangular`;
       const image = object(f.equirectangular, at);
       checkKeys(image, at, KEYS.equirectangular!);
@@ -1023,7 +1067,7 @@ class SceneLoader {
       checkKeys(fields, `${path}.capture`, KEYS.capture!);
       capture = { position: as(fields.position) };
     }
-    return construct(
+    const light = construct(
       path,
       () =>
         new EnvironmentLight({
@@ -1035,6 +1079,8 @@ class SceneLoader {
           ...(capture ? { capture } : {}),
         }),
     );
+    if (typeof f.equirectangular === 'string') imageNames.set(light, f.equirectangular);
+    return light;
   }
 
   #placedLight(type: string, f: Fields, path: string): PlacedLight {
@@ -1190,6 +1236,60 @@ export interface SceneFileOptions {
    * 1,048,576. A file over it is refused with a `SceneFileError` naming the mesh.
    */
   maxVertices?: number;
+  /**
+   * The image files the scene file names, by the name it gives them: a texture's
+   * `"image": "bricks.png"` and an environment light's `"equirectangular": "sky.hdr"`.
+   * `sceneFileImages` lists them; `loadSceneFile` (Node) and `loadSceneFromURL`
+   * (browser) read and decode them for you.
+   */
+  images?: Readonly<Record<string, SceneFileImage>>;
+}
+
+/**
+ * A decoded image named by a scene file: for a texture, RGBA8 pixels with the top row
+ * first (as image decoders give them; the texture shows the picture upright) or a
+ * browser image; for an environment light, linear radiances (`decodeRadianceHDR`).
+ */
+export type SceneFileImage = TexturePixels | TextureImage | EquirectangularImage;
+
+/** An image file a scene file names, and what it is for. */
+export interface SceneFileImageName {
+  /** The name as the file gives it, e.g. `"textures/bricks.png"`. */
+  readonly name: string;
+  /** `texture`: 8-bit pixels or a browser image; `environment`: linear radiances. */
+  readonly kind: 'texture' | 'environment';
+  /** JSON path of its first mention, e.g. `scene.children[2].image`. */
+  readonly path: string;
+}
+
+/** The names of the images each loaded texture or environment light was made from, so saving writes the name again. */
+const imageNames = new WeakMap<SceneNode, string>();
+
+/**
+ * The image files `json` (a parsed scene file) names, each once, in the order they
+ * first appear, so an application can read them before `loadScene`. Values that are
+ * not names (malformed files) are left to `loadScene` to report.
+ */
+export function sceneFileImages(json: unknown): SceneFileImageName[] {
+  const found = new Map<string, SceneFileImageName>();
+  const note = (name: unknown, kind: SceneFileImageName['kind'], path: string): void => {
+    if (typeof name === 'string' && name !== '' && !found.has(name)) found.set(name, { name, kind, path });
+  };
+  const pending: [unknown, string][] = [[json, 'scene']];
+  while (pending.length > 0) {
+    const [value, path] = pending.pop()!;
+    if (Array.isArray(value)) {
+      for (let i = value.length - 1; i >= 0; i--) pending.push([value[i], `${path}[${i}]`]);
+      continue;
+    }
+    if (typeof value !== 'object' || value === null) continue;
+    const f = value as Fields;
+    note(f.image, 'texture', `${path}.image`);
+    if (f.type === 'environment-light') note(f.equirectangular, 'environment', `${path}.equirectangular`);
+    const keys = Object.keys(f);
+    for (let i = keys.length - 1; i >= 0; i--) pending.push([f[keys[i]!], `${path}.${keys[i]}`]);
+  }
+  return [...found.values()];
 }
 
 const DEFAULT_MAX_VERTICES = 1 << 20;
@@ -1202,7 +1302,7 @@ export function loadScene(json: unknown, options: SceneFileOptions = {}): Loaded
   const limit = options.maxVertices ?? DEFAULT_MAX_VERTICES;
   if (!Number.isInteger(limit) || limit < 0)
     throw new InvalidValueError('loadScene', 'maxVertices', `expected integer ≥ 0, got ${describe(limit)}`);
-  return withVertexBudget(limit, () => new SceneLoader().load(json));
+  return withVertexBudget(limit, () => new SceneLoader(options.images ?? {}).load(json));
 }
 
 /** Writes one scene; all state of one save. */
@@ -1352,6 +1452,15 @@ class SceneWriter {
     }
     if (node instanceof Texture) {
       const source = node.source;
+      const named = imageNames.get(node);
+      if (named !== undefined)
+        return {
+          image: named,
+          colorSpace: node.colorSpace,
+          wrap: typeof node.wrap === 'string' ? node.wrap : [...node.wrap],
+          filter: node.filter,
+          mipmaps: node.mipmaps,
+        };
       if (!isTexturePixels(source)) {
         throw new SceneError(
           `cannot save ${node.label()}: its source is a browser image; the scene file holds RGBA8 pixels only`,
@@ -1370,7 +1479,9 @@ class SceneWriter {
     if (node instanceof EnvironmentLight) {
       const body: JsonObject = { color: [...node.color], intensity: node.intensity, cubeSize: node.cubeSize };
       const image = node.equirectangular;
-      if (image) body.equirectangular = { width: image.width, height: image.height, data: Array.from(image.data) };
+      const named = imageNames.get(node);
+      if (named !== undefined) body.equirectangular = named;
+      else if (image) body.equirectangular = { width: image.width, height: image.height, data: Array.from(image.data) };
       if (node.capture) body.capture = { position: [...node.capture.position] };
       return body;
     }
