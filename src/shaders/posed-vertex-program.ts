@@ -5,24 +5,38 @@
  * every pass of the frame then draws with its plain program. Normals and tangents are
  * written as deformed, not normalised, so that a plain program reading them computes
  * what the deforming program computes. The outputs are the columns of one varying
- * (position, normal, tangent, a vec4 each), so they land interleaved in one buffer.
+ * (position, normal, tangent, and for an outlined shape the welded normals its outlines
+ * are pushed out along; a vec4 each), so they land interleaved in one buffer.
  */
 import { composeProgram, type ComposedProgram } from './composer.js';
 import { type DeformFeatures, deformChunk, deformDefines, deformKey } from './chunks/deform-vertex.js';
 
-const vertex = /* glsl */ `
+/** The columns a posing program writes, in order: position, normal, tangent, outline normal. */
+function columnsOf(streams: PosedStreams): string[] {
+  const columns = ['p'];
+  // Tangents sit in the third column, so a mesh with tangents keeps the normal's column even without normals.
+  if (streams.normals || streams.tangents) columns.push('n');
+  if (streams.tangents) columns.push('t');
+  if (streams.outlineNormals) columns.push('w');
+  return columns;
+}
+
+function vertexSource(streams: PosedStreams): string {
+  const columns = columnsOf(streams);
+  const type = columns.length === 1 ? 'vec4' : `mat${columns.length}x4`;
+  return /* glsl */ `
 layout(location = 0) in vec3 position;
 #ifdef POSE_NORMALS
 layout(location = 1) in vec3 normal;
 #endif
 #ifdef POSE_TANGENTS
 layout(location = 3) in vec4 tangent;
-out mat3x4 posedVertex;
-#elif defined(POSE_NORMALS)
-out mat2x4 posedVertex;
-#else
-out vec4 posedVertex;
 #endif
+#ifdef POSE_OUTLINE_NORMALS
+// The welded normals outlines are pushed out along (read at the uv location, which posing leaves free).
+layout(location = 2) in vec3 outlineNormal;
+#endif
+out ${type} posedVertex;
 
 void main() {
   beginDeform();
@@ -33,15 +47,16 @@ void main() {
   vec4 n = vec4(0.0);
 #endif
 #ifdef POSE_TANGENTS
-  posedVertex = mat3x4(p, n, vec4(deformTangent(tangent.xyz), tangent.w));
-#elif defined(POSE_NORMALS)
-  posedVertex = mat2x4(p, n);
-#else
-  posedVertex = p;
+  vec4 t = vec4(deformTangent(tangent.xyz), tangent.w);
 #endif
+#ifdef POSE_OUTLINE_NORMALS
+  vec4 w = vec4(deformNormal(outlineNormal), 0.0);
+#endif
+  posedVertex = ${type}(${columns.join(', ')});
   gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
 }
 `;
+}
 
 const fragment = /* glsl */ `
 out vec4 fragColor;
@@ -56,27 +71,39 @@ export interface PosedStreams {
   readonly normals: boolean;
   /** Whether it deforms and writes the tangents (their handedness kept). */
   readonly tangents: boolean;
+  /** Whether it deforms and writes the welded normals of the shape's outlines, last. */
+  readonly outlineNormals?: boolean;
 }
 
 /** The name of the one varying a posing program captures. */
 export const POSED_VARYING = 'posedVertex';
 
-/** Bytes per vertex of a posed buffer: a vec4 for the position, and one each for the normal and the tangent where written. */
+/** Bytes per vertex of a posed buffer: a vec4 for the position, and one each for the normal, tangent and outline normal where written. */
 export function posedStride(streams: PosedStreams): number {
-  return 16 * (streams.tangents ? 3 : streams.normals ? 2 : 1);
+  return 16 * columnsOf(streams).length;
+}
+
+/** Byte offset of the outline normals in a posed vertex that holds them: the last vec4. */
+export function posedOutlineNormalOffset(streams: PosedStreams): number {
+  return posedStride(streams) - 16;
 }
 
 /** The cache key of the posing program of a deformation and the streams it writes. */
 export function posedVertexProgramKey(deform: DeformFeatures, streams: PosedStreams): string {
-  return `posed-vertex${deformKey(deform)}${streams.normals ? ':n' : ''}${streams.tangents ? ':t' : ''}`;
+  return `posed-vertex${deformKey(deform)}${streams.normals ? ':n' : ''}${streams.tangents ? ':t' : ''}${streams.outlineNormals ? ':o' : ''}`;
 }
 
 /** Composes the posing program of a deformation and the streams it writes. */
 export function composePosedVertexProgram(deform: DeformFeatures, streams: PosedStreams): ComposedProgram {
-  const defines = { POSE_NORMALS: streams.normals, POSE_TANGENTS: streams.tangents, ...deformDefines(deform) };
+  const defines = {
+    POSE_NORMALS: streams.normals,
+    POSE_TANGENTS: streams.tangents,
+    POSE_OUTLINE_NORMALS: streams.outlineNormals === true,
+    ...deformDefines(deform),
+  };
   return composeProgram(
     posedVertexProgramKey(deform, streams),
-    { defines, chunks: [deformChunk(deform), { name: 'posed-vertex', source: vertex }] },
+    { defines, chunks: [deformChunk(deform), { name: 'posed-vertex', source: vertexSource(streams) }] },
     { defines, chunks: [{ name: 'posed-vertex-fragment', source: fragment }] },
   );
 }

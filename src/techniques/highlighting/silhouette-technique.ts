@@ -18,7 +18,7 @@ import type { PassView } from '../core/pass-view.js';
 import { isPlacedAt } from '../core/draw-item.js';
 import type { OutlineGeometryCache } from '../resources/outline-geometry.js';
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
-import { VertexStreams } from '../resources/mesh-buffers.js';
+import { drawMeshBuffers, VertexStreams } from '../resources/mesh-buffers.js';
 import { color, stencil } from '../core/pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 import { SolidMasks } from './solid-masks.js';
@@ -54,7 +54,12 @@ export function drawExpandedShape(
   colour: Color3,
 ): void {
   const { resources } = services;
-  const deform = deformFeaturesOf(shape);
+  // Posed once this frame: a mark needs the posed positions alone, an outline the posed outline normals too.
+  const posed =
+    width > 0
+      ? resources.posedVertices.outlineBuffersOf(shape, resources.meshes, outlines)
+      : resources.posedVertices.buffersOf(shape, resources.meshes);
+  const deform = posed ? undefined : deformFeaturesOf(shape);
   const program = resources.programs.get(silhouetteProgramKey(view.output, deform), () =>
     composeSilhouetteProgram(view.output, deform),
   );
@@ -77,7 +82,8 @@ export function drawExpandedShape(
     uWidth: width,
     uColor: srgbColorToLinear(colour),
   });
-  outlines.draw(shape.geometry, VertexStreams.all | skin);
+  if (posed) drawMeshBuffers(resources.device, posed, width > 0 ? VertexStreams.normals : 0);
+  else outlines.draw(shape.geometry, VertexStreams.all | skin);
   resources.countDraw(shape.geometry.triangleCount);
 }
 

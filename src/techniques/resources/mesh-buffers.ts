@@ -10,7 +10,15 @@ import { SkinLocation } from '../../shaders/chunks/deform-vertex.js';
  * those are enabled in the vertex array it draws with (an enabled stream is fetched per
  * vertex whether or not the program reads it).
  */
-export const VertexStreams = { normals: 1, uvs: 2, tangents: 4, colors: 8, all: 15, skin: 16 } as const;
+export const VertexStreams = {
+  normals: 1,
+  uvs: 2,
+  tangents: 4,
+  colors: 8,
+  all: 15,
+  skin: 16,
+  outlineNormals: 32,
+} as const;
 
 /** A mesh on the GPU: its vertex streams and index buffer, and a VAO per set of streams drawn with. */
 export interface MeshBuffers {
@@ -28,6 +36,13 @@ export interface MeshBuffers {
    * each from offset 0 on (a shape's posed copy); undefined where each is a buffer of its own.
    */
   readonly posedStride?: number;
+  /** Byte offset of the normals in a posed copy's vertex (default 16); an outline's view reads its outline normals there. */
+  readonly posedNormalOffset?: number;
+  /**
+   * Welded outline normals read at the uv location (`VertexStreams.outlineNormals`): only
+   * the source a posing program reads when it poses a shape's outline normals too.
+   */
+  readonly outlineNormals?: GpuBuffer;
   readonly indices: GpuBuffer | undefined;
   /** Vertex arrays by stream bits (of those the mesh has), made on first use. */
   readonly vaos: Map<number, GpuVertexArray>;
@@ -106,7 +121,8 @@ export function meshVertexArray(device: GLDevice, entry: MeshBuffers, streams: n
     (entry.uvs ? streams & VertexStreams.uvs : 0) |
     (entry.tangents ? streams & VertexStreams.tangents : 0) |
     (entry.colors ? streams & VertexStreams.colors : 0) |
-    (entry.skin ? streams & VertexStreams.skin : 0);
+    (entry.skin ? streams & VertexStreams.skin : 0) |
+    (entry.outlineNormals ? streams & VertexStreams.outlineNormals : 0);
   const cached = entry.vaos.get(bits);
   if (cached) return cached;
   const vao = new GpuVertexArray(device, `${entry.label} (streams ${bits})`);
@@ -119,10 +135,12 @@ export function meshVertexArray(device: GLDevice, entry: MeshBuffers, streams: n
   };
   const posed = entry.posedStride ?? 0;
   stream(entry.positions, AttributeLocation.position, 3, posed);
-  if (bits & VertexStreams.normals) stream(entry.normals, AttributeLocation.normal, 3, posed, posed && 16);
+  if (bits & VertexStreams.normals)
+    stream(entry.normals, AttributeLocation.normal, 3, posed, posed && (entry.posedNormalOffset ?? 16));
   if (bits & VertexStreams.uvs) stream(entry.uvs, AttributeLocation.uv, entry.uvComponents);
   if (bits & VertexStreams.tangents) stream(entry.tangents, AttributeLocation.tangent, 4, posed, posed && 32);
   if (bits & VertexStreams.colors) stream(entry.colors, AttributeLocation.vertexColor, 4);
+  if (bits & VertexStreams.outlineNormals) stream(entry.outlineNormals, AttributeLocation.uv, 3);
   if (bits & VertexStreams.skin) skinStreams(gl, entry.skin!);
   if (entry.indices) gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, entry.indices.handle);
   gl.bindVertexArray(null);

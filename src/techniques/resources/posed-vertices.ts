@@ -1,9 +1,10 @@
 /**
  * Skinning once a frame instead of once per pass: a deforming shape of many vertices
- * drawn by more than one draw in its last frame (the main pass and a shadow map, mirrors, light passes)
- * is posed by transform feedback into a vertex buffer of its own — positions, and the
- * normals and tangents where its buffers hold them, interleaved — and every draw of the frame reads
- * those with the plain programs. A shape drawn once a frame keeps deforming in its one
+ * drawn by more than one draw in its last frame (the main pass and a shadow map, mirrors, light passes,
+ * outlines and highlight marks, edge-enhancement geometry) is posed by transform feedback into a vertex
+ * buffer of its own — positions, and the normals and tangents where its buffers hold them, and for a
+ * shape outlined the welded normals its outlines are pushed out along, interleaved — and every draw of
+ * the frame reads those with the plain programs. A shape drawn once a frame keeps deforming in its one
  * program: posing it first would add a draw and buffers for nothing; so does a mesh of
  * few vertices, whose vertex stage is cheap (`POSE_ONCE_VERTICES`). The choice is
  * made at a shape's first draw of a frame and holds for all of that frame's draws, so
@@ -21,11 +22,13 @@ import {
   composePosedVertexProgram,
   POSED_VARYING,
   type PosedStreams,
+  posedOutlineNormalOffset,
   posedStride,
   posedVertexProgramKey,
 } from '../../shaders/posed-vertex-program.js';
 import { type DeformationCache, deformFeaturesOf } from './deformation-cache.js';
 import { type MeshBufferCache, type MeshBuffers, meshVertexArray, VertexStreams } from './mesh-buffers.js';
+import type { OutlineGeometryCache } from './outline-geometry.js';
 
 /**
  * Fewest vertices of a mesh posed once a frame. Measured (docs/benchmarks.md): bars of
@@ -41,6 +44,18 @@ interface PosedEntry {
   readonly mesh: Mesh;
   /** The mesh's buffers it was posed from; new ones (an edited or re-uploaded mesh) pose anew. */
   readonly source: MeshBuffers;
+  /**
+   * For a shape outlined: the outline cache's buffers whose welded normals are posed
+   * too, the source with them at the posing program's outline location, and the posed
+   * buffers as outlines draw them (the outline normals in the normals' place).
+   */
+  readonly outline:
+    | {
+        readonly welded: MeshBuffers;
+        readonly source: MeshBuffers;
+        readonly buffers: MeshBuffers;
+      }
+    | undefined;
   /** The source's buffers with positions, normals and tangents replaced by the posed ones, and no skin. */
   readonly buffers: MeshBuffers;
   /** The posed vertices, interleaved. */
@@ -60,6 +75,8 @@ interface Usage {
   draws: number;
   lastDraws: number;
   posed: boolean;
+  /** The last frame an outline drew the shape: its posed buffer carries outline normals while outlines draw it. */
+  outlineFrame: number;
 }
 
 /** Posed vertex buffers of the deforming shapes of one renderer. */
@@ -67,10 +84,12 @@ export class PosedVertexCache {
   private readonly entries = new Map<MeshBufferCache, Map<Shape, PosedEntry>>();
   private readonly usage = new Map<Shape, Usage>();
   private readonly programs = new Map<string, GpuProgram>();
+  /** The outline geometry outlines drew with, whose welded normals outlined shapes pose too, and the mesh cache posed with them. */
+  private outlineCache: { outlines: OutlineGeometryCache; meshes: MeshBufferCache } | undefined;
   /** The last frame whose first posed draw posed the shapes that moved (`poseMoved`). */
   private sweptFrame = -1;
   /** Shapes posed once and shapes deforming per draw in the current frame, for `explain()`. */
-  private frameCounts = { frame: -1, posed: 0, perDraw: 0, posings: 0, vertices: 0 };
+  private frameCounts = { frame: -1, posed: 0, perDraw: 0, posings: 0, vertices: 0, outlined: 0 };
 
   constructor(
     private readonly device: GLDevice,
@@ -84,11 +103,33 @@ export class PosedVertexCache {
    * deform or deforms in each program this frame. Counts the draw; poses when the pose changed.
    */
   buffersOf(shape: Shape, meshes: MeshBufferCache): MeshBuffers | undefined {
+    if (!shape.deforms || !this.use(shape).posed) return undefined;
+    this.beginFrame();
+    return this.posed(shape, meshes, undefined).buffers;
+  }
+
+  /**
+   * `buffersOf` for an outline pushed out along the welded normals of `outlines`: the
+   * posed copy of `meshes`' buffers, which then carries those normals deformed too, read
+   * in the normals' place. An outline draw counts as a draw of the shape.
+   */
+  outlineBuffersOf(shape: Shape, meshes: MeshBufferCache, outlines: OutlineGeometryCache): MeshBuffers | undefined {
     if (!shape.deforms) return undefined;
+    const use = this.use(shape);
+    if (use.outlineFrame !== use.frame && use.posed) this.counts().outlined++;
+    use.outlineFrame = use.frame;
+    this.outlineCache = { outlines, meshes };
+    if (!use.posed) return undefined;
+    this.beginFrame();
+    return this.posed(shape, meshes, outlines).outline!.buffers;
+  }
+
+  /** Counts a draw of `shape`; at its first draw of a frame, decides whether the frame poses it once. */
+  private use(shape: Shape): Usage {
     const frame = this.clock.frame;
     let use = this.usage.get(shape);
     if (!use) {
-      use = { frame: -1, draws: 0, lastDraws: 0, posed: false };
+      use = { frame: -1, draws: 0, lastDraws: 0, posed: false, outlineFrame: -2 };
       this.usage.set(shape, use);
     }
     if (use.frame !== frame) {
@@ -99,9 +140,7 @@ export class PosedVertexCache {
       this.count(use.posed);
     }
     use.draws++;
-    if (!use.posed) return undefined;
-    this.beginFrame();
-    return this.posed(shape, meshes).buffers;
+    return use;
   }
 
   /**
@@ -129,7 +168,8 @@ export class PosedVertexCache {
         const current =
           entry.mesh === shape.geometry &&
           entry.source.version === shape.geometry.version &&
-          entry.source.positions.alive;
+          entry.source.positions.alive &&
+          (entry.outline === undefined || entry.outline.welded.normals!.alive);
         if (lastDraws > 1 && current && !posedAsItStands(shape, entry))
           moved.push({ shape, entry, key: posedVertexProgramKey(deformFeaturesOf(shape)!, entry.streams) });
       }
@@ -140,7 +180,7 @@ export class PosedVertexCache {
   /** The current frame's counts for `note()`. */
   private counts(): typeof this.frameCounts {
     if (this.frameCounts.frame !== this.clock.frame)
-      this.frameCounts = { frame: this.clock.frame, posed: 0, perDraw: 0, posings: 0, vertices: 0 };
+      this.frameCounts = { frame: this.clock.frame, posed: 0, perDraw: 0, posings: 0, vertices: 0, outlined: 0 };
     return this.frameCounts;
   }
 
@@ -149,20 +189,33 @@ export class PosedVertexCache {
     else this.counts().perDraw++;
   }
 
-  private posed(shape: Shape, meshes: MeshBufferCache): PosedEntry {
+  /**
+   * The shape's posed copy of `meshes`' buffers, made anew where the mesh's buffers
+   * changed, where an outline (`outlines`) asks for outline normals the copy lacks, and
+   * where the copy carries outline normals that no outline drew last frame or this one.
+   */
+  private posed(shape: Shape, meshes: MeshBufferCache, outlines: OutlineGeometryCache | undefined): PosedEntry {
     let byShape = this.entries.get(meshes);
     if (!byShape) {
       byShape = new Map();
       this.entries.set(meshes, byShape);
     }
     const source = meshes.get(shape.geometry);
+    const use = this.usage.get(shape)!;
     let entry = byShape.get(shape);
-    if (entry && (entry.source !== source || !entry.output.alive)) {
+    // Outlined last frame: posed with its outline normals from the frame's first draw, so posed once.
+    const outlineCache =
+      outlines ??
+      (use.outlineFrame >= this.clock.frame - 1 && this.outlineCache?.meshes === meshes
+        ? this.outlineCache.outlines
+        : undefined);
+    const welded = outlineCache?.get(shape.geometry);
+    if (entry && (entry.source !== source || !entry.output.alive || entry.outline?.welded !== welded)) {
       release(entry);
       entry = undefined;
     }
     if (!entry) {
-      entry = this.create(shape, source);
+      entry = this.create(shape, source, welded);
       byShape.set(shape, entry);
     }
     entry.lastUsed = this.clock.frame;
@@ -170,8 +223,12 @@ export class PosedVertexCache {
     return entry;
   }
 
-  private create(shape: Shape, source: MeshBuffers): PosedEntry {
-    const streams = { normals: source.normals !== undefined, tangents: source.tangents !== undefined };
+  private create(shape: Shape, source: MeshBuffers, welded: MeshBuffers | undefined): PosedEntry {
+    const streams = {
+      normals: source.normals !== undefined,
+      tangents: source.tangents !== undefined,
+      outlineNormals: welded !== undefined,
+    };
     const stride = posedStride(streams);
     const output = new GpuBuffer(
       this.device,
@@ -192,6 +249,18 @@ export class PosedVertexCache {
     return {
       mesh: shape.geometry,
       source,
+      outline: welded && {
+        welded,
+        source: { ...source, outlineNormals: welded.normals, vaos: new Map() },
+        buffers: {
+          ...buffers,
+          normals: output,
+          tangents: undefined,
+          posedNormalOffset: posedOutlineNormalOffset(streams),
+          vaos: new Map(),
+          label: `${source.label} posed outline`,
+        },
+      },
       buffers,
       output,
       streams,
@@ -209,9 +278,14 @@ export class PosedVertexCache {
     const program = this.program(features, streams);
     program.use();
     const skin = this.deformations.bind(program, shape, features);
-    const read = (streams.normals ? VertexStreams.normals : 0) | (streams.tangents ? VertexStreams.tangents : 0) | skin;
+    const read =
+      (streams.normals ? VertexStreams.normals : 0) |
+      (streams.tangents ? VertexStreams.tangents : 0) |
+      (streams.outlineNormals ? VertexStreams.outlineNormals : 0) |
+      skin;
     const vertices = shape.geometry.vertexCount;
-    captureVertices(this.device.gl, meshVertexArray(this.device, entry.source, read), vertices, entry.output);
+    const source = entry.outline?.source ?? entry.source;
+    captureVertices(this.device.gl, meshVertexArray(this.device, source, read), vertices, entry.output);
     entry.skeleton = shape.skeleton;
     entry.skeletonVersion = shape.skeleton?.version ?? -1;
     entry.weights = shape.currentMorphWeights;
@@ -245,8 +319,9 @@ export class PosedVertexCache {
         c.posings === 0
           ? 'no posing draw: the pose did not change'
           : `${c.posings} posing draw${c.posings === 1 ? '' : 's'}, ${c.vertices} vertices`;
+      const outlined = c.outlined > 0 ? `, outline normals posed too for the ${c.outlined} outlined` : '';
       parts.push(
-        `${shapes(c.posed)} posed once this frame by transform feedback (${posings}) into posed vertex buffers that every pass draws with its plain program, as they were drawn more than once last frame`,
+        `${shapes(c.posed)} posed once this frame by transform feedback (${posings}${outlined}) into posed vertex buffers that every pass draws with its plain program (lit, shadow-map, outline, highlight-mark and edge-enhancement draws), as they were drawn more than once last frame`,
       );
     }
     if (c.perDraw > 0)
@@ -289,5 +364,7 @@ function posedAsItStands(shape: Shape, entry: PosedEntry): boolean {
 
 function release(entry: PosedEntry): void {
   for (const vao of entry.buffers.vaos.values()) vao.dispose();
+  for (const vao of entry.outline?.source.vaos.values() ?? []) vao.dispose();
+  for (const vao of entry.outline?.buffers.vaos.values() ?? []) vao.dispose();
   entry.output.dispose();
 }

@@ -45,7 +45,7 @@ import { PassPlanningError } from '../core/pass-planner.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
 import { deformFeaturesOf } from '../resources/deformation-cache.js';
 import type { CasterSolids } from '../shadows/caster-solids.js';
-import { VertexStreams } from '../resources/mesh-buffers.js';
+import { drawMeshBuffers, VertexStreams } from '../resources/mesh-buffers.js';
 import type { PeeledLayerOverlay, PeeledShape } from '../transparency/depth-peeling-technique.js';
 import type { Attribute } from '../../scene/attribute.js';
 
@@ -270,7 +270,9 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
     clipFromObject?: Float32Array,
   ): void {
     const { resources } = this.services;
-    const deform = deformFeaturesOf(shape);
+    // Posed once this frame for all its draws, a deforming shape is drawn by the plain program.
+    const posed = resources.posedVertices.buffersOf(shape, resources.meshes);
+    const deform = posed ? undefined : deformFeaturesOf(shape);
     const features: EdgeGeometryFeatures = {
       normals: shape.geometry.normals !== undefined,
       doubleSided,
@@ -297,7 +299,8 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
       cull: { enabled: !doubleSided, face: 'back', frontFace: mirrored ? 'cw' : 'ccw' },
     });
     try {
-      resources.meshes.draw(shape.geometry, VertexStreams.all | skin);
+      if (posed) drawMeshBuffers(resources.device, posed);
+      else resources.meshes.draw(shape.geometry, VertexStreams.all | skin);
     } finally {
       resources.device.state.pop();
     }
