@@ -162,26 +162,28 @@ function pixelsDiffering(a: string, b: string, tolerance: number): number {
   return n;
 }
 
-test('in Chromium a shadowed skinned bar posed once a frame by transform feedback renders the frame skinned per draw and its CPU pose', {
-  timeout: patient(120_000),
-}, async () => {
-  const { page, errors } = await harness();
-  const s = 256;
-  const f = await page.evaluate((n) => window.posedFrames(n, n), s);
-  const vsPerDraw = pixelsDiffering(f.posedOnce, f.perDraw, 1);
-  const vsCpu = pixelsDiffering(f.posedOnce, f.cpu, 8);
-  const control = pixelsDiffering(f.rest, f.cpu, 8);
-  console.log(
-    `Chromium, posed once (${f.notes.posedOnce.slice(0, 80)}…): ${vsPerDraw} px differ by more than 1/255 from the frame skinned per draw, ${vsCpu} by more than 8/255 from the CPU pose; the rest pose differs from the CPU pose in ${control}`,
-  );
-  assert.match(
-    f.notes.posedOnce,
-    /^1 deforming shape instance posed once this frame by transform feedback \(1 posing draw/,
-  );
-  assert.match(f.notes.perDraw, /^1 deforming shape instance deformed in each draw's program/);
-  assert.ok(control > 2000, `the rest pose differs in only ${control} px; the test cannot tell`);
-  assert.ok(vsPerDraw <= 0.001 * s * s, `${vsPerDraw} px differ from the frame skinned per draw`);
-  assert.ok(vsCpu <= 0.01 * control, `${vsCpu} px differ from the CPU pose`);
-  assert.deepEqual(errors, []);
-  await page.close();
-});
+for (const outlined of [false, true])
+  test(`in Chromium a shadowed skinned bar${outlined ? ' under a Silhouette' : ''} posed once a frame by transform feedback renders the frame skinned per draw and its CPU pose`, {
+    timeout: patient(120_000),
+  }, async () => {
+    const { page, errors } = await harness();
+    const s = 256;
+    const f = await page.evaluate((n, o) => window.posedFrames(n, n, o), s, outlined);
+    const vsPerDraw = pixelsDiffering(f.posedOnce, f.perDraw, 1);
+    const vsCpu = pixelsDiffering(f.posedOnce, f.cpu, 8);
+    const control = pixelsDiffering(f.rest, f.cpu, 8);
+    console.log(
+      `Chromium${outlined ? ', outlined' : ''}, posed once (${f.notes.posedOnce.slice(0, 80)}…): ${vsPerDraw} px differ by more than 1/255 from the frame skinned per draw, ${vsCpu} by more than 8/255 from the CPU pose; the rest pose differs from the CPU pose in ${control}`,
+    );
+    assert.match(
+      f.notes.posedOnce,
+      /^1 deforming shape instance posed once this frame by transform feedback \(1 posing draw/,
+    );
+    if (outlined) assert.match(f.notes.posedOnce, /outline normals posed too for the 1 outlined/);
+    assert.match(f.notes.perDraw, /^1 deforming shape instance deformed in each draw's program/);
+    assert.ok(control > 2000, `the rest pose differs in only ${control} px; the test cannot tell`);
+    assert.ok(vsPerDraw <= 0.001 * s * s, `${vsPerDraw} px differ from the frame skinned per draw`);
+    assert.ok(vsCpu <= 0.01 * control, `${vsCpu} px differ from the CPU pose`);
+    assert.deepEqual(errors, []);
+    await page.close();
+  });

@@ -47,7 +47,7 @@ export interface HarnessPosedFrames {
 declare global {
   interface Window {
     /** The shadowed bar's frames, `width` × `height`. */
-    posedFrames(width: number, height: number): HarnessPosedFrames;
+    posedFrames(width: number, height: number, outlined?: boolean): HarnessPosedFrames;
     /** One of the skinned bar cases of test/helpers/deformed-scenes.ts. */
     deformedBar(name: string, width: number, height: number): HarnessDeformation;
     /** A Khronos sample from the animation page's models, played to `time`. */
@@ -80,8 +80,8 @@ async function fetchBytes(name: string): Promise<Uint8Array> {
   return new Uint8Array(await response.arrayBuffer());
 }
 
-function posedFrames(device: GLDevice, width: number, height: number): HarnessPosedFrames {
-  const subject = shadowedBarCase();
+function posedFrames(device: GLDevice, width: number, height: number, outlined: boolean): HarnessPosedFrames {
+  const subject = shadowedBarCase(outlined);
   device.resize(width, height);
   const note = (r: Renderer) => /note: (\d+ deforming .*)/.exec(r.explain())?.[1] ?? '';
   const frame = (r: Renderer, scene: DeformedCase['gpu']) => {
@@ -112,7 +112,7 @@ function posedFrames(device: GLDevice, width: number, height: number): HarnessPo
 
 /** Registers the window functions above, drawing on `device`. */
 export function installDeformationChecks(device: GLDevice): void {
-  window.posedFrames = (width, height) => posedFrames(device, width, height);
+  window.posedFrames = (width, height, outlined = false) => posedFrames(device, width, height, outlined);
   window.deformedBar = (name, width, height) => {
     const known = barCaseNames.find((n) => n === name);
     if (!known) throw new Error(`unknown bar case "${name}"; expected one of ${barCaseNames.join(', ')}`);

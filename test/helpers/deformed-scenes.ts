@@ -16,6 +16,7 @@ import { AnimationPlayer } from '../../src/scene/animation-player.js';
 import { Scene } from '../../src/scene/scene.js';
 import { ShadowCasting, Shadowed } from '../../src/scene/shadow.js';
 import { Shape } from '../../src/scene/shape.js';
+import { Silhouette } from '../../src/scene/silhouette.js';
 import { Transform } from '../../src/scene/transform.js';
 import { inspect } from '../../src/techniques/core/inspection.js';
 import type { IdBuffer } from '../../src/techniques/picking/id-pass.js';
@@ -129,9 +130,10 @@ export function compareCoverage(
 /**
  * A finely divided 8-influence bar casting a sun's shadow map onto a floor, to draw over several
  * frames: `pose(angle)` bends it, `cpu()` is the scene of its current pose posed on the
- * CPU, `rest()` the bar in its rest pose (the control).
+ * CPU, `rest()` the bar in its rest pose (the control). With `outlined` the bar is under a
+ * Silhouette in all three.
  */
-export function shadowedBarCase(): {
+export function shadowedBarCase(outlined = false): {
   scene: Scene;
   pose: (angle: number) => void;
   cpu: () => Scene;
@@ -148,7 +150,9 @@ export function shadowedBarCase(): {
       Transform.rotate(-Math.PI / 2, [1, 0, 0]),
       new Shape(plane({ width: 12, height: 12 })),
     ]);
-  const bar = (shape: Shape) => new Group([new ShadowCasting({ light }), Transform.translate(0, 0.5, 0), shape]);
+  const outline = outlined ? [new Silhouette({ color: [0.1, 1, 0.2], width: 3 })] : [];
+  const bar = (shape: Shape) =>
+    new Group([new ShadowCasting({ light }), ...outline, Transform.translate(0, 0.5, 0), shape]);
   return {
     scene: new Scene([light, floor(), bar(new Shape(mesh, { skeleton }))]),
     pose: (angle) => bendBar(joints, angle),
