@@ -143,6 +143,12 @@ describe('outlines, marks and edge geometry of a deforming shape read its posed 
             /1 deforming shape instance posed once this frame by transform feedback \(1 posing draw, 4751 vertices/,
           );
           if (names.includes('Silhouette')) assert.match(explained, /outline normals posed too for the 1 outlined/);
+          // A halo's edge quads need both faces of each edge: they keep the CPU pose, and explain() says so.
+          if (names.includes('Halo'))
+            assert.match(
+              explained,
+              /edge quads \(Halo, TextureEdges\) of 1 deforming shape instance drawn from the pose computed on the CPU/,
+            );
           const perProgram = renderLinear(device, fresh, scene, matrixCamera, size, size).data;
           assert.match(fresh.explain(), /deformed in each draw's program/);
           const cpuScene = sceneOf(chosen);

@@ -386,6 +386,7 @@ export class HaloTechnique extends Technique {
       uWidth: halo.width,
     });
     const edges = this.edges.draw(shape);
+    if (shape.deforms) resources.posedVertices.noteEdgeQuads(shape);
     resources.countDraw(2 * edges);
   }
 }

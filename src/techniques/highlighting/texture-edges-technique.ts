@@ -292,6 +292,7 @@ export class TextureEdgesTechnique extends Technique {
       uPeriod: edges.period,
     });
     const count = this.edges.draw(shape);
+    if (shape.deforms) resources.posedVertices.noteEdgeQuads(shape);
     resources.countDraw(2 * count);
   }
 }

@@ -90,6 +90,8 @@ export class PosedVertexCache {
   private sweptFrame = -1;
   /** Shapes posed once and shapes deforming per draw in the current frame, for `explain()`. */
   private frameCounts = { frame: -1, posed: 0, perDraw: 0, posings: 0, vertices: 0, outlined: 0 };
+  /** Deforming shapes whose edge quads (Halo, TextureEdges) the current frame drew from their CPU pose, for `explain()`. */
+  private edgeQuads = { frame: -1, shapes: new Set<Shape>() };
 
   constructor(
     private readonly device: GLDevice,
@@ -175,6 +177,16 @@ export class PosedVertexCache {
       }
     moved.sort((a, b) => (a.key < b.key ? -1 : a.key > b.key ? 1 : 0));
     for (const { shape, entry } of moved) this.pose(shape, entry);
+  }
+
+  /**
+   * Records that `shape`'s edge quads were drawn this frame from its pose computed on the
+   * CPU: a quad needs both faces of its edge, which no posed vertex stream gives, so
+   * `explain()` says they took that path.
+   */
+  noteEdgeQuads(shape: Shape): void {
+    if (this.edgeQuads.frame !== this.clock.frame) this.edgeQuads = { frame: this.clock.frame, shapes: new Set() };
+    this.edgeQuads.shapes.add(shape);
   }
 
   /** The current frame's counts for `note()`. */
@@ -328,6 +340,11 @@ export class PosedVertexCache {
       parts.push(
         `${shapes(c.perDraw)} deformed in each draw's program (drawn once last frame, first drawn this frame, or of fewer than ${POSE_ONCE_VERTICES} vertices)`,
       );
+    const quads = this.edgeQuads.frame === this.clock.frame ? this.edgeQuads.shapes.size : 0;
+    if (quads > 0)
+      parts.push(
+        `the edge quads (Halo, TextureEdges) of ${shapes(quads)} drawn from the pose computed on the CPU, as each quad needs both faces of its edge, which a posed vertex buffer does not give`,
+      );
     return `note: ${parts.join('; ')}`;
   }
 
@@ -347,6 +364,7 @@ export class PosedVertexCache {
     for (const byShape of this.entries.values()) for (const entry of byShape.values()) release(entry);
     this.entries.clear();
     this.usage.clear();
+    this.edgeQuads = { frame: -1, shapes: new Set() };
     for (const program of this.programs.values()) program.dispose();
     this.programs.clear();
   }
