@@ -28,12 +28,17 @@ export async function loadSceneFile(
   file: string,
   options: Omit<SceneFileOptions, 'images'> = {},
 ): Promise<LoadedScene> {
-  const text = await readFile(file, 'utf8');
+  let text: string;
+  try {
+    text = await readFile(file, 'utf8');
+  } catch (error) {
+    throw new SceneFileError('scene', `cannot be read: ${(error as Error).message}`);
+  }
   let json: unknown;
   try {
     json = JSON.parse(text);
   } catch (error) {
-    throw new SceneFileError('scene', `${file} is not JSON (${(error as Error).message})`);
+    throw new SceneFileError('scene', `not JSON (${(error as Error).message})`);
   }
   const images: Record<string, SceneFileImage> = {};
   for (const image of sceneFileImages(json)) images[image.name] = await readImage(image, dirname(file));

@@ -1231,3 +1231,23 @@ describe('scene files with image files in Chromium', () => {
     assertNoProblems({ list: problems.list.filter((p) => !asked.includes(p)) });
   });
 });
+
+describe('textures from browser images in Chromium', () => {
+  test('a texture from an ImageBitmap stands as the texture from the ImageData it was drawn from', {
+    timeout: patient(60_000),
+  }, async () => {
+    const { page, problems } = await open('/test-harness/');
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+    const size = 32;
+    const shots = await page.evaluate((w) => window.bitmapAgainstImageData(w, w), size);
+    const bitmap = decode(shots.bitmap);
+    const imageData = decode(shots.imageData);
+    let differing = 0;
+    for (let i = 0; i < bitmap.data.length; i += 4)
+      if ([0, 1, 2].some((c) => bitmap.data[i + c] !== imageData.data[i + c])) differing++;
+    console.log(`ImageBitmap against ImageData: ${differing} of ${size * size} px differ`);
+    assert.equal(differing, 0);
+    assertNoProblems(problems);
+    await page.close();
+  });
+});

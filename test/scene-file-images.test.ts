@@ -19,6 +19,7 @@ import { PerspectiveCamera } from '../src/scene/camera.js';
 import { EnvironmentLight } from '../src/scene/environment-light.js';
 import { SceneFileError } from '../src/scene/errors.js';
 import { sphere } from '../src/scene/generators.js';
+import type { Group } from '../src/scene/group.js';
 import { bottomRowFirst } from '../src/scene/gltf-images.js';
 import { PointLight } from '../src/scene/light.js';
 import { Mesh } from '../src/scene/mesh.js';
@@ -271,3 +272,81 @@ test('the CLI renders a scene file with the images beside it as loadSceneFile do
   console.log(`CLI against loadSceneFile: ${wrong} px differ`);
   assert.equal(wrong, 0);
 });
+
+test('a texture or environment light changed after loading saves what it now shows, not the name it came from', () => {
+  const json = { children: [...(file().children as JsonObject[]), ...(skyFile().children as JsonObject[])] };
+  const cases: [string, (scene: Scene) => void, (saved: string) => boolean][] = [
+    [
+      'unchanged',
+      () => {},
+      (t) => t.includes('"image":"maps/checker.png"') && t.includes('"equirectangular":"sky.hdr"'),
+    ],
+    [
+      'a new texture source',
+      (scene) => {
+        textureOf(scene).source = { width: 1, height: 1, data: new Uint8Array([255, 0, 0, 255]) };
+      },
+      (t) => !t.includes('"image"') && t.includes('"data":[255,0,0,255]'),
+    ],
+    [
+      'pixels changed in place',
+      (scene) => {
+        const texture = textureOf(scene);
+        (texture.source as { data: Uint8Array }).data[0] = 7;
+        texture.markChanged();
+      },
+      (t) => !t.includes('"image"') && t.includes('"data":[7,'),
+    ],
+    [
+      'a filter changed',
+      (scene) => {
+        textureOf(scene).filter = 'linear';
+      },
+      (t) => t.includes('"image":"maps/checker.png"') && t.includes('"filter":"linear"'),
+    ],
+    [
+      'a new environment image',
+      (scene) => {
+        lightOf(scene).equirectangular = { width: 2, height: 1, data: new Float32Array([1, 2, 3, 4, 5, 6]) };
+      },
+      (t) => !t.includes('"equirectangular":"sky.hdr"') && t.includes('"data":[1,2,3,4,5,6]'),
+    ],
+    [
+      'a capture in place of the image',
+      (scene) => {
+        lightOf(scene).capture = { position: [0, 1, 0] };
+      },
+      (t) => !t.includes('"equirectangular"') && t.includes('"capture"'),
+    ],
+  ];
+  for (const [what, change, expected] of cases) {
+    const { scene } = loadScene(json, { images: images() });
+    change(scene);
+    const saved = saveScene(scene);
+    const text = JSON.stringify(saved);
+    assert.ok(expected(text), `${what}: ${text.slice(0, 400)}`);
+    // What was saved loads again.
+    assert.ok(loadScene(JSON.parse(text), { images: images() }).scene, what);
+  }
+});
+
+test('loadSceneFile refuses a missing or non-JSON scene file with a SceneFileError', async () => {
+  await assert.rejects(
+    loadSceneFile(join(folder, 'no-such-scene.json')),
+    (e: unknown) => e instanceof SceneFileError && /^scene: cannot be read: ENOENT/.test(e.message),
+  );
+  writeFileSync(join(folder, 'not-json.json'), '{ "children": [');
+  await assert.rejects(
+    loadSceneFile(join(folder, 'not-json.json')),
+    (e: unknown) => e instanceof SceneFileError && /^scene: not JSON \(/.test(e.message),
+  );
+});
+
+function textureOf(scene: Scene): Texture {
+  const group = scene.children[0] as Group;
+  return group.children.find((n): n is Texture => n instanceof Texture)!;
+}
+
+function lightOf(scene: Scene): EnvironmentLight {
+  return scene.children.find((n): n is EnvironmentLight => n instanceof EnvironmentLight)!;
+}

@@ -242,3 +242,97 @@ test('bad value channels in a file are refused naming the clip, the channel and 
     );
   }
 });
+
+test('two clips on one property blend on one binding, from code and after saving and loading', () => {
+  const make = () => {
+    const lamp = new PointLight({ name: 'lamp', intensity: 1 });
+    const scene = new Scene([lamp, new Shape(sphere({ radius: 0.5 }))]);
+    const up = new AnimationClip(
+      [{ target: propertyValue(lamp, 'intensity'), path: 'value', sampler: { times: [0, 1], values: [2, 8] } }],
+      { name: 'up' },
+    );
+    const steady = new AnimationClip(
+      [{ target: propertyValue(lamp, 'intensity'), path: 'value', sampler: { times: [0, 1], values: [10, 10] } }],
+      { name: 'steady' },
+    );
+    return { scene, clips: [up, steady] };
+  };
+  const blended = (scene: Scene, clips: readonly AnimationClip[]) => {
+    const player = new AnimationPlayer();
+    player.action(clips[0]!, { weight: 0.5 }).play();
+    player.action(clips[1]!, { weight: 0.5 }).play();
+    player.time = 0.5;
+    return (scene.children[0] as PointLight).intensity;
+  };
+  const code = make();
+  const fromCode = blended(code.scene, code.clips);
+  const saved = make();
+  const loaded = loadScene(JSON.parse(JSON.stringify(saveScene(saved.scene, undefined, saved.clips))));
+  const fromFile = blended(loaded.scene, loaded.clips);
+  console.log(`two clips at weight 0.5 each, 0.5 s in: ${fromCode} from code, ${fromFile} after save and load`);
+  assert.ok(Math.abs(fromCode - 7.5) < 1e-9, `(5 + 10) / 2 = 7.5, got ${fromCode}`);
+  assert.equal(fromFile, fromCode);
+  // One clip cannot drive the property twice.
+  const lamp = new PointLight({ name: 'lamp' });
+  assert.throws(
+    () =>
+      new AnimationClip(
+        [
+          { target: propertyValue(lamp, 'intensity'), path: 'value', sampler: { times: [0], values: [1] } },
+          { target: propertyValue(lamp, 'intensity'), path: 'value', sampler: { times: [0], values: [2] } },
+        ],
+        { name: 'twice' },
+      ),
+    /AnimationClip "twice" channels\[1\]: drives the value of a target another channel of the clip drives/,
+  );
+});
+
+test('keys a node refuses are refused when the file loads, naming the JSON path, the key and the node', () => {
+  const channel = (property: string, values: number[], interpolation = 'LINEAR'): JsonObject => ({
+    children: [
+      { type: 'point-light', id: 'lamp', name: 'lamp' },
+      { type: 'environment-light', id: 'sky', name: 'sky', capture: { position: [0, 1, 0] } },
+    ],
+    animations: [
+      {
+        name: 'bad',
+        channels: [
+          {
+            target: property === 'cubeSize' ? 'sky' : 'lamp',
+            path: 'value',
+            property,
+            sampler: { times: [0, 1], values, interpolation },
+          },
+        ],
+      },
+    ],
+  });
+  const cases: [string, JsonObject, RegExp][] = [
+    [
+      'a negative intensity',
+      channel('intensity', [-1, 2]),
+      /^scene\.animations\[0\]\.channels\[0\]\.sampler\.values: clip "bad": PointLight "lamp"\.intensity refuses the key at 0 s: .*intensity: expected finite number ≥ 0, got -1/,
+    ],
+    [
+      'an integer property between two keys',
+      channel('cubeSize', [32, 64]),
+      /sampler\.values: clip "bad": EnvironmentLight "sky"\.cubeSize refuses halfway between the keys at 0 s and 1 s: .*got 48/,
+    ],
+  ];
+  for (const [what, json, message] of cases)
+    assert.throws(
+      () => loadScene(json),
+      (e: unknown) => e instanceof SceneFileError && message.test(e.message),
+      `${what}: ${(() => {
+        try {
+          loadScene(json);
+          return 'loaded';
+        } catch (e) {
+          return (e as Error).message;
+        }
+      })()}`,
+    );
+  // STEP keys of an integer property load, and the rest value stays what the file says.
+  const step = loadScene(channel('cubeSize', [32, 64], 'STEP'));
+  assert.equal((step.scene.children[1] as unknown as { cubeSize: number }).cubeSize, 128);
+});

@@ -4,7 +4,17 @@
  * order (rows bottom to top), exactly as `GLDevice.readPixels` returns them in Node,
  * so both backends' images compare without conversion.
  */
-import { Renderer, createBrowserDevice, loadScene, type Scene } from '../../src/index.js';
+import {
+  AmbientLight,
+  createBrowserDevice,
+  loadScene,
+  Mesh,
+  OrthographicCamera,
+  Renderer,
+  Scene,
+  Shape,
+  Texture,
+} from '../../src/index.js';
 import type { Camera } from '../../src/extend.js';
 import { loadSceneFromURL } from '../../src/browser.js';
 import { depthConventionNames, supportsDepthConvention } from '../../src/techniques/core/depth-convention.js';
@@ -62,6 +72,8 @@ declare global {
     /** Median ms per frame (render + 1-pixel read) of a scene file under each supported depth convention. */
     frameTimeByConvention(json: unknown, width: number, height: number, frames: number): Record<string, number>;
     renderSceneJSON(json: unknown, width: number, height: number): HarnessImage;
+    /** A quad textured by an ImageBitmap (of a canvas holding an ImageData) and by that ImageData, both nearest-filtered. */
+    bitmapAgainstImageData(width: number, height: number): Promise<{ bitmap: HarnessImage; imageData: HarnessImage }>;
     /** A scene file fetched with the images it names (`loadSceneFromURL`), from its own camera. */
     renderSceneURL(url: string, width: number, height: number): Promise<HarnessImage>;
     contextLossRoundTrip(json: unknown, width: number, height: number): Promise<ContextLossReport>;
@@ -121,6 +133,40 @@ window.renderSceneURL = async (url, width, height) => {
   const { scene, camera } = await loadSceneFromURL(url);
   if (!camera) throw new Error(`${url} has no "camera"; the test harness renders from the file's camera`);
   return renderAndRead(scene, camera, width, height);
+};
+
+window.bitmapAgainstImageData = async (width, height) => {
+  // 4×4 texels, each its own colour, so any turn or flip of the rows shows.
+  const pixels = new ImageData(4, 4);
+  for (let i = 0; i < 16; i++) pixels.data.set([40 + 13 * i, 250 - 11 * i, (97 * i) % 256, 255], i * 4);
+  const canvas2d = new OffscreenCanvas(4, 4);
+  canvas2d.getContext('2d')!.putImageData(pixels, 0, 0);
+  const bitmap = await createImageBitmap(canvas2d);
+  const quad = (source: TexImageSource) =>
+    new Scene([
+      new AmbientLight({ intensity: 1 }),
+      new Texture(source as ImageData, { filter: 'nearest' }),
+      new Shape(
+        new Mesh({
+          positions: [-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0],
+          normals: [0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1],
+          uvs: [0, 0, 1, 0, 1, 1, 0, 1],
+          indices: [0, 1, 2, 0, 2, 3],
+        }),
+      ),
+    ]);
+  const camera = new OrthographicCamera({
+    left: -1,
+    right: 1,
+    bottom: -1,
+    top: 1,
+    position: [0, 0, 2],
+    target: [0, 0, 0],
+  });
+  return {
+    bitmap: renderAndRead(quad(bitmap), camera, width, height),
+    imageData: renderAndRead(quad(pixels), camera, width, height),
+  };
 };
 
 window.contextLossRoundTrip = async (json, width, height) => {

@@ -57,7 +57,8 @@ async function fetchJSON(file: URL): Promise<unknown> {
 }
 
 async function fetchImage(image: SceneFileImageName, file: URL): Promise<SceneFileImage> {
-  const at = new URL(image.name, file);
+  // Each part of the name percent-encoded, so "#", "?" and "%" name files as they do under Node.
+  const at = new URL(image.name.split('/').map(encodeURIComponent).join('/'), file);
   const fail = (detail: string): never => {
     throw new SceneFileError(image.path, `image ${JSON.stringify(image.name)} (${at}) ${detail}`);
   };

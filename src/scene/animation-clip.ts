@@ -57,11 +57,16 @@ export interface AnimatedValue {
 
 /**
  * An `AnimatedValue` for a numeric or numeric-array property of `owner`, written through
- * its setter (the glTF importer's KHR_animation_pointer channels use it). Throws
- * `InvalidValueError` when the property holds no number or array of numbers.
+ * its setter (the glTF importer's KHR_animation_pointer channels use it). The same owner,
+ * property and label give the same value, so clips driving it blend and cross-fade on
+ * one binding. Throws `InvalidValueError` when the property holds no number or array of
+ * numbers.
  */
 export function propertyValue<T extends object>(owner: T, property: keyof T & string, label?: string): AnimatedValue {
   const name = label ?? `${ownerLabel(owner)}.${property}`;
+  // One value per property (and label), so clips driving it blend on one binding and a clip cannot drive it twice.
+  const made = madeValues.get(owner)?.get(`${property}\n${name}`);
+  if (made) return made;
   const current: unknown = owner[property];
   const scalar = typeof current === 'number';
   if (!scalar && !(Array.isArray(current) && current.every((x) => typeof x === 'number')))
@@ -77,8 +82,14 @@ export function propertyValue<T extends object>(owner: T, property: keyof T & st
     },
   };
   propertyTargets.set(value, { owner, property });
+  const byProperty = madeValues.get(owner) ?? new Map<string, AnimatedValue>();
+  byProperty.set(`${property}\n${name}`, value);
+  madeValues.set(owner, byProperty);
   return value;
 }
+
+/** The values `propertyValue` made, by owner, then property and label. */
+const madeValues = new WeakMap<object, Map<string, AnimatedValue>>();
 
 /** The owner and property behind each value `propertyValue` made, so a scene file can name them. */
 const propertyTargets = new WeakMap<AnimatedValue, { readonly owner: object; readonly property: string }>();

@@ -11,6 +11,7 @@ import {
   type AnimationChannel,
   AnimationClip,
   AnimationError,
+  type ClipChannel,
   propertyTarget,
   propertyValue,
   type TransformPath,
@@ -66,6 +67,7 @@ import {
   type TexturePixels,
   type TextureSource,
   type TextureWrapping,
+  texturePixelChanges,
 } from './texture.js';
 import { Transform, matrix64 } from './transform.js';
 import { describe, direction3, finiteNumber, finiteNumbers, vector3 } from './validation.js';
@@ -253,6 +255,47 @@ export const sceneFileVocabulary = {
 } as const;
 
 const CHANNEL_PATHS: readonly string[] = ['translation', 'rotation', 'scale', 'weights', 'value'];
+
+/**
+ * Writes each key of a file's value channel, and the value halfway to the next key, through
+ * the property's setter, then the rest value again, so a key the node refuses (a negative
+ * intensity, an integer property between two integers) is a `SceneFileError` at load, not
+ * an error in the middle of playback.
+ */
+function checkValueKeys(channel: ClipChannel, path: string, clip: string): void {
+  const target = channel.target as AnimatedValue;
+  const n = target.components;
+  const { times, values, interpolation } = channel.sampler;
+  const at = (k: number): Float64Array => {
+    const start = (interpolation === 'CUBICSPLINE' ? 3 * k + 1 : k) * n;
+    return values.subarray(start, start + n);
+  };
+  const rest = Float64Array.from(target.read());
+  try {
+    for (let k = 0; k < times.length; k++) {
+      const trials: [string, Float64Array][] = [[`the key at ${times[k]} s`, at(k)]];
+      if (k + 1 < times.length && interpolation !== 'STEP') {
+        const next = at(k + 1);
+        trials.push([
+          `halfway between the keys at ${times[k]} s and ${times[k + 1]} s`,
+          at(k).map((x, i) => (x + next[i]!) / 2),
+        ]);
+      }
+      for (const [what, value] of trials) {
+        try {
+          target.write(value);
+        } catch (error) {
+          throw new SceneFileError(
+            path,
+            `clip "${clip}": ${target.label} refuses ${what}: ${(error as Error).message}`,
+          );
+        }
+      }
+    }
+  } finally {
+    target.write(rest);
+  }
+}
 
 /**
  * The value channel of a file driving `property` of `node`: a property with a setter (so
@@ -568,7 +611,13 @@ class SceneLoader {
         : { target: target as Transform, path: property as TransformPath, sampler };
     });
     try {
-      return new AnimationClip(channels, { name, ...(f.duration === undefined ? {} : { duration: as(f.duration) }) });
+      const clip = new AnimationClip(channels, {
+        name,
+        ...(f.duration === undefined ? {} : { duration: as(f.duration) }),
+      });
+      for (const [k, channel] of clip.channels.entries())
+        if (channel.path === 'value') checkValueKeys(channel, `${path}.channels[${k}].sampler.values`, name);
+      return clip;
     } catch (error) {
       if (!(error instanceof AnimationError)) throw error;
       const at = error.channel >= 0 ? `${path}.channels[${error.channel}]` : path;
@@ -1026,7 +1075,11 @@ class SceneLoader {
       // Decoders give the top row first; a texture stores the row at v = 0 (the bottom) first.
       const source = isTexturePixels(image as TextureSource) ? bottomRowFirst(image as TexturePixels) : image;
       const texture = construct(path, () => new Texture(source as TextureSource, options));
-      imageNames.set(texture, f.image as string);
+      imageNames.set(texture, {
+        name: f.image as string,
+        image: texture.source,
+        changes: texturePixelChanges(texture),
+      });
       return texture;
     }
     const width = as<number>(f.width),
@@ -1079,7 +1132,8 @@ class SceneLoader {
           ...(capture ? { capture } : {}),
         }),
     );
-    if (typeof f.equirectangular === 'string') imageNames.set(light, f.equirectangular);
+    if (typeof f.equirectangular === 'string')
+      imageNames.set(light, { name: f.equirectangular, image: light.equirectangular!, changes: 0 });
     return light;
   }
 
@@ -1262,8 +1316,23 @@ export interface SceneFileImageName {
   readonly path: string;
 }
 
-/** The names of the images each loaded texture or environment light was made from, so saving writes the name again. */
-const imageNames = new WeakMap<SceneNode, string>();
+/**
+ * The image each loaded texture or environment light was made from, by name, so saving
+ * writes the name again while the node still shows that very image.
+ */
+const imageNames = new WeakMap<
+  SceneNode,
+  { readonly name: string; readonly image: object; readonly changes: number }
+>();
+
+/** The name `node` was loaded from, if it still shows the image of that name. */
+function imageName(node: Texture | EnvironmentLight): string | undefined {
+  const named = imageNames.get(node);
+  if (!named) return undefined;
+  if (node instanceof Texture)
+    return node.source === named.image && texturePixelChanges(node) === named.changes ? named.name : undefined;
+  return node.equirectangular === named.image ? named.name : undefined;
+}
 
 /**
  * The image files `json` (a parsed scene file) names, each once, in the order they
@@ -1275,11 +1344,15 @@ export function sceneFileImages(json: unknown): SceneFileImageName[] {
   const note = (name: unknown, kind: SceneFileImageName['kind'], path: string): void => {
     if (typeof name === 'string' && name !== '' && !found.has(name)) found.set(name, { name, kind, path });
   };
-  const pending: [unknown, string][] = [[json, 'scene']];
+  // Only objects and arrays are queued, so a mesh's million numbers cost one scan and no paths.
+  const pending: [object, string][] = [[json as object, 'scene']];
+  const queue = (value: unknown, path: () => string): void => {
+    if (typeof value === 'object' && value !== null) pending.push([value, path()]);
+  };
   while (pending.length > 0) {
     const [value, path] = pending.pop()!;
     if (Array.isArray(value)) {
-      for (let i = value.length - 1; i >= 0; i--) pending.push([value[i], `${path}[${i}]`]);
+      for (let i = value.length - 1; i >= 0; i--) queue(value[i], () => `${path}[${i}]`);
       continue;
     }
     if (typeof value !== 'object' || value === null) continue;
@@ -1287,7 +1360,7 @@ export function sceneFileImages(json: unknown): SceneFileImageName[] {
     note(f.image, 'texture', `${path}.image`);
     if (f.type === 'environment-light') note(f.equirectangular, 'environment', `${path}.equirectangular`);
     const keys = Object.keys(f);
-    for (let i = keys.length - 1; i >= 0; i--) pending.push([f[keys[i]!], `${path}.${keys[i]}`]);
+    for (let i = keys.length - 1; i >= 0; i--) queue(f[keys[i]!], () => `${path}.${keys[i]}`);
   }
   return [...found.values()];
 }
@@ -1452,7 +1525,7 @@ class SceneWriter {
     }
     if (node instanceof Texture) {
       const source = node.source;
-      const named = imageNames.get(node);
+      const named = imageName(node);
       if (named !== undefined)
         return {
           image: named,
@@ -1479,7 +1552,7 @@ class SceneWriter {
     if (node instanceof EnvironmentLight) {
       const body: JsonObject = { color: [...node.color], intensity: node.intensity, cubeSize: node.cubeSize };
       const image = node.equirectangular;
-      const named = imageNames.get(node);
+      const named = imageName(node);
       if (named !== undefined) body.equirectangular = named;
       else if (image) body.equirectangular = { width: image.width, height: image.height, data: Array.from(image.data) };
       if (node.capture) body.capture = { position: [...node.capture.position] };

@@ -102,6 +102,7 @@ export class Texture extends Attribute {
 
   set source(value: TextureSource) {
     this.#source = this.#validate(value);
+    pixelChanges.set(this, (pixelChanges.get(this) ?? 0) + 1);
     this.touch();
   }
 
@@ -174,6 +175,7 @@ export class Texture extends Attribute {
   /** Records an in-place change of the pixels (or a new video frame) so it is uploaded again. */
   markChanged(): void {
     this.#validate(this.#source);
+    pixelChanges.set(this, (pixelChanges.get(this) ?? 0) + 1);
     this.touch();
   }
 
@@ -203,4 +205,12 @@ export class Texture extends Attribute {
     }
     return source;
   }
+}
+
+/** How often each texture's pixels were replaced or marked changed (absent: never), apart from its other settings. */
+const pixelChanges = new WeakMap<Texture, number>();
+
+/** Counts the replacements of `texture`'s source and its `markChanged()` calls, so a saved file knows its image still stands. */
+export function texturePixelChanges(texture: Texture): number {
+  return pixelChanges.get(texture) ?? 0;
 }
