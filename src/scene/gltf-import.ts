@@ -24,6 +24,7 @@ import { importAnimations } from './gltf-animations.js';
 import type { GLTFDecoders } from './gltf-compression.js';
 import type { DecodableFormats } from './gltf-image-formats.js';
 import { makeLight, placeCamera, readLightDefinitions, type GLTFCamera } from './gltf-cameras-lights.js';
+import type { Attribute } from './attribute.js';
 import { GLTFImportError } from './gltf-errors.js';
 import {
   COMPRESSION_EXTENSIONS,
@@ -45,6 +46,7 @@ import type { PlacedLight } from './light.js';
 import type { Material } from './material.js';
 import type { Mesh } from './mesh.js';
 import type { SceneNode } from './node.js';
+import { PBRShading } from './pbr-shading.js';
 import { Shape } from './shape.js';
 import { SurfaceShading } from './surface-shading.js';
 import type { TexturePixels } from './texture.js';
@@ -288,8 +290,9 @@ export async function importGLTF(
       const attributes = materials.attributesFor(material, geometry.uvs !== undefined, geometry.uvs1 !== undefined);
       const shape = new Shape(geometry, {
         name: p === 0 ? nodeName : `${nodeName} primitives[${p}]`,
-        // Lines and points are drawn unlit (three.js: LineBasicMaterial, PointsMaterial): material and texture only.
-        attributes: geometry.isSurface ? attributes : attributes.filter((a) => !(a instanceof SurfaceShading)),
+        // Lines and points are drawn unlit (three.js: LineBasicMaterial, PointsMaterial): material and texture
+        // only, and a MASK material's shading for its alpha cutoff (three.js: alphaTest).
+        attributes: geometry.isSurface ? attributes : attributes.filter(unlitAttribute),
       });
       shapes.push(shape);
       return shape;
@@ -401,5 +404,12 @@ function localMatrix(node: GLTFNode, raw: Json, subject: string): mat4 {
         scale: [s[0], s[1], s[2]],
       }).matrix,
     ),
+  );
+}
+
+/** Whether a line or point shape keeps `attribute`: all but surface shadings, bar a PBR one that cuts alpha. */
+function unlitAttribute(attribute: Attribute): boolean {
+  return (
+    !(attribute instanceof SurfaceShading) || (attribute instanceof PBRShading && attribute.alphaCutoff !== undefined)
   );
 }

@@ -20,6 +20,8 @@ export interface UnlitLineFeatures {
   readonly fragmentDepth: 'none' | 'linear-in-w' | 'logarithmic';
   /** Opaque passes write alpha 1. */
   readonly opaque: boolean;
+  /** Fragments whose alpha is below `uAlphaCutoff` are discarded (glTF MASK, three.js's `alphaTest`). */
+  readonly alphaCutoff: boolean;
   /** Depth peeling: discard fragments not behind the previous layer's depth. */
   readonly depthPeel: boolean;
   /** Morph targets and skin of the shape drawn; absent: the mesh as stored. */
@@ -28,7 +30,7 @@ export interface UnlitLineFeatures {
 
 /** The cache key of a feature set. */
 export function unlitLineFeatureKey(f: UnlitLineFeatures): string {
-  return `unlit-line:${f.points ? 'points' : 'lines'}:map${+f.diffuseMap}:vc${+f.vertexColors}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}${f.depthPeel ? ':peel' : ''}${deformKey(f.deform)}`;
+  return `unlit-line:${f.points ? 'points' : 'lines'}:map${+f.diffuseMap}:vc${+f.vertexColors}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}${f.alphaCutoff ? ':cutoff' : ''}${f.depthPeel ? ':peel' : ''}${deformKey(f.deform)}`;
 }
 
 const vertexChunk = /* glsl */ `
@@ -67,6 +69,9 @@ void main() {
 const fragmentChunk = /* glsl */ `
 uniform vec3 uDiffuse;
 uniform float uAlpha;
+#ifdef ALPHA_CUTOFF
+uniform float uAlphaCutoff;
+#endif
 #ifdef USE_DIFFUSE_MAP
 uniform sampler2D uDiffuseMap;
 in vec2 vUv;
@@ -92,6 +97,11 @@ void main() {
   color *= vVertexColor.rgb;
   alpha *= vVertexColor.a;
 #endif
+#ifdef ALPHA_CUTOFF
+  // As the surface programs test it: what passes is opaque.
+  if (alpha < uAlphaCutoff) discard;
+  alpha = 1.0;
+#endif
 #ifdef OPAQUE
   alpha = 1.0;
 #endif
@@ -114,6 +124,7 @@ export function composeUnlitLineProgram(f: UnlitLineFeatures): ComposedProgram {
     FRAGMENT_DEPTH_LINEAR_IN_W: f.fragmentDepth === 'linear-in-w',
     FRAGMENT_DEPTH_LOGARITHMIC: f.fragmentDepth === 'logarithmic',
     OPAQUE: f.opaque,
+    ALPHA_CUTOFF: f.alphaCutoff,
     DEPTH_PEEL: f.depthPeel,
     ...deformDefines(f.deform),
   };

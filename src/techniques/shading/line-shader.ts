@@ -4,9 +4,11 @@
  * material diffuse × texture × vertex colour, with the material's alpha — once, in the
  * full-shading pass of every view (camera, reflections, cube faces). Light passes add
  * nothing to it. The StandardShader hands it every such shape, whatever surface shading
- * is in effect, since Bumpmap, PBR and the NPR shaders shade surfaces.
+ * is in effect, since Bumpmap, PBR and the NPR shaders shade surfaces; of a `PBRShading`
+ * only the alpha cutoff applies (glTF MASK).
  */
 import type { Material } from '../../scene/material.js';
+import { PBRShading } from '../../scene/pbr-shading.js';
 import { composeUnlitLineProgram, unlitLineFeatureKey } from '../../shaders/unlit-line-program.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { PassView } from '../core/pass-view.js';
@@ -43,6 +45,7 @@ export class LineShader extends Shader {
     const geometry = shape.geometry;
     const texture = item.texture && geometry.uvs ? this.resources.textures.get(item.texture) : null;
     const deform = deformFeaturesOf(shape);
+    const cutoff = alphaCutoffOf(item);
     const features = {
       points: geometry.primitive === 'points',
       diffuseMap: texture !== null,
@@ -50,6 +53,7 @@ export class LineShader extends Shader {
       output: view.output,
       fragmentDepth: view.fragmentDepth,
       opaque: options.opaque,
+      alphaCutoff: cutoff !== undefined,
       depthPeel: options.peel !== undefined,
       ...(deform ? { deform } : {}),
     };
@@ -65,6 +69,7 @@ export class LineShader extends Shader {
     });
     if (view.fragmentDepth !== 'none') program.set({ uFragmentDepth: view.fragmentDepthCoefficients });
     if (features.points) program.set({ uPointSize: geometry.pointSize });
+    if (cutoff !== undefined) program.set({ uAlphaCutoff: cutoff });
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
     if (options.peel) {
       program.set({ uPeelFarther: options.peel.farther, uPeelEpsilon: options.peel.epsilon });
@@ -75,4 +80,14 @@ export class LineShader extends Shader {
     this.resources.meshes.draw(geometry, streams);
     this.resources.countDraw(0);
   }
+}
+
+/**
+ * The alpha cutoff of the surface shading in effect (a `PBRShading` with `alphaCutoff`, as
+ * a glTF MASK material imports): a line has no surface to light, but its texels and
+ * vertex colours are cut as the surface's would be.
+ */
+function alphaCutoffOf(item: DrawItem): number | undefined {
+  const shading = item.shading[item.shading.length - 1];
+  return shading instanceof PBRShading ? shading.alphaCutoff : undefined;
 }

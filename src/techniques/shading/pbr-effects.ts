@@ -54,7 +54,8 @@ class PBRDeclarations implements EffectDeclarations {
   shape(shape: Shape, engine: Engine): boolean {
     const shadings = engine.monoStack('surface-shader');
     const shading = shadings[shadings.length - 1]?.attribute;
-    if (!(shading instanceof PBRShading)) return false;
+    // Lines and points are drawn unlit: of a PBRShading only the alpha cutoff applies to them.
+    if (!(shading instanceof PBRShading) || !shape.geometry.isSurface) return false;
     if (!shape.geometry.uvs) {
       const map = (['metallicRoughnessMap', 'occlusionMap', 'emissiveMap', 'normalMap'] as const).find((m) =>
         shading.map(m),
