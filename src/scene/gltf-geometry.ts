@@ -10,7 +10,7 @@ import { GeometryError } from './errors.js';
 import { accessorFloats } from './gltf-accessors.js';
 import { GLTFImportError } from './gltf-errors.js';
 import { listIndices, primitiveOfMode } from './gltf-primitive-modes.js';
-import { applyUvTransform, type UvTransform } from './gltf-texture-transform.js';
+import { applyUvTransform, spriteUvTransform, type UvTransform } from './gltf-texture-transform.js';
 import { vertexColors } from './gltf-vertex-colors.js';
 import { primitiveDeformation, unindexedDeformation } from './gltf-skins.js';
 import { Mesh } from './mesh.js';
@@ -117,8 +117,9 @@ export function primitiveMesh(source: PrimitiveSource, warn: (message: string) =
 
 /**
  * The mesh of a LINES, LINE_STRIP, LINE_LOOP or POINTS primitive: positions, the uvs of
- * its base colour texture, vertex colours and deformation; normals and tangents are not
- * read (it is drawn unlit, as three.js draws it).
+ * its base colour texture (points without uvs: the texture transform of their squares),
+ * vertex colours and deformation; normals and tangents are not read (it is drawn unlit,
+ * as three.js draws it).
  */
 function lineMesh(source: PrimitiveSource, drawn: 'lines' | 'points', warn: (message: string) => void): Mesh {
   const { primitive, subject, name } = source;
@@ -131,11 +132,15 @@ function lineMesh(source: PrimitiveSource, drawn: 'lines' | 'points', warn: (mes
   const color = primitive.getAttribute('COLOR_0');
   const indexAccessor = primitive.getIndices();
   const deformation = primitiveDeformation(primitive, subject, { normals: false, tangents: false }, warn);
+  const uvs = readUvs(primitive, source.uvSet, source.uvTransform, subject);
+  // Points without uvs show their texture across each point, through its transform (as three.js).
+  const sprite = drawn === 'points' && !uvs && source.uvTransform;
   try {
     return new Mesh({
       name,
       positions,
-      uvs: readUvs(primitive, source.uvSet, source.uvTransform, subject),
+      uvs,
+      ...(sprite ? { spriteUvTransform: spriteUvTransform(sprite) } : {}),
       colors: color ? vertexColors(color, subject) : undefined,
       indices: listIndices(
         primitive.getMode(),

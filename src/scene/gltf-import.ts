@@ -287,7 +287,9 @@ export async function importGLTF(
         );
         meshes.set(key, geometry);
       }
-      const attributes = materials.attributesFor(material, geometry.uvs !== undefined, geometry.uvs1 !== undefined);
+      // Points without uvs take the texture across each point.
+      const textured = geometry.uvs !== undefined || geometry.primitive === 'points';
+      const attributes = materials.attributesFor(material, textured, geometry.uvs1 !== undefined);
       const shape = new Shape(geometry, {
         name: p === 0 ? nodeName : `${nodeName} primitives[${p}]`,
         // Lines and points are drawn unlit (three.js: LineBasicMaterial, PointsMaterial): material and texture

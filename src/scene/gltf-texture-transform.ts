@@ -71,3 +71,23 @@ export function applyUvTransform(uvs: Float32Array, t: UvTransform): void {
     uvs[i + 1] = oy - sin * u + cos * v;
   }
 }
+
+/**
+ * `t` as a points mesh's `spriteUvTransform`: the uvs of a point's square (x right, y up),
+ * which shows the image upright untransformed — glTF uv (x, 1 − y) — transformed by `t`
+ * and turned into effectgraph's v-up uvs. Affine, so three corners give it exactly.
+ */
+export function spriteUvTransform(t: UvTransform): number[] {
+  // The corners (0, 0), (1, 0), (0, 1) of the square, in glTF's v-down layout.
+  const corners = new Float32Array([0, 1, 1, 1, 0, 0]);
+  applyUvTransform(corners, t);
+  const [u0, v0, u1, v1, u2, v2] = Array.from(corners, (c, i) => (i % 2 === 0 ? c : 1 - c)) as [
+    number,
+    number,
+    number,
+    number,
+    number,
+    number,
+  ];
+  return [u1 - u0, v1 - v0, u2 - u0, v2 - v0, u0, v0];
+}

@@ -8,7 +8,7 @@
 import { vec3, type ReadonlyVec3 } from 'gl-matrix';
 import { Dependents, dependents, nextStamp } from './change-tracking.js';
 import { GeometryError } from './errors.js';
-import { knownOptions, oneOf, positiveNumber, stringValue } from './validation.js';
+import { finiteNumbers, knownOptions, oneOf, positiveNumber, stringValue } from './validation.js';
 import {
   type MeshSkin,
   type MorphTarget,
@@ -24,6 +24,9 @@ import {
  * line segments (2 per segment, 1 px wide) or points (1 per point, `pointSize` px).
  */
 export type MeshPrimitive = 'triangles' | 'lines' | 'points';
+
+/** The sprite uv transform that leaves a point's square as it is. */
+export const IDENTITY_SPRITE_UVS: readonly number[] = Object.freeze([1, 0, 0, 1, 0, 0]);
 
 /** The primitives a mesh can draw. */
 export const MESH_PRIMITIVES: readonly MeshPrimitive[] = ['triangles', 'lines', 'points'];
@@ -59,6 +62,13 @@ export interface MeshData {
   primitive?: MeshPrimitive;
   /** Diameter of each point in pixels, for `primitive: 'points'`; default 1. */
   pointSize?: number;
+  /**
+   * For `primitive: 'points'` without `uvs`, where a texture spans each point's square:
+   * the affine map from the square's coordinates (x right, y up, 0…1) to uvs, as
+   * `[a, b, c, d, e, f]` with u = a·x + c·y + e, v = b·x + d·y + f (a glTF texture
+   * transform, as the importer gives it); default `[1, 0, 0, 1, 0, 0]`, the whole image upright.
+   */
+  spriteUvTransform?: readonly number[] | Float32Array;
   /** A name for messages. */
   name?: string;
   /** Morph targets: per-vertex deltas blended by a shape's `morphWeights`. */
@@ -136,6 +146,7 @@ export class Mesh {
   readonly #skin: MeshSkin | undefined;
   readonly #primitive: MeshPrimitive;
   readonly #pointSize: number;
+  readonly #spriteUvTransform: readonly number[];
   #version = 0;
   #recipe: GeneratorRecipe | undefined;
   #bounds: { version: number; value: Bounds } | undefined;
@@ -161,6 +172,7 @@ export class Mesh {
         'indices',
         'primitive',
         'pointSize',
+        'spriteUvTransform',
         'morphTargets',
         'morphWeights',
         'skin',
@@ -176,6 +188,14 @@ export class Mesh {
     if (data.pointSize !== undefined && this.#primitive !== 'points')
       throw new GeometryError(`${this.label()}: has a pointSize but draws ${this.#primitive}; give primitive "points"`);
     this.#pointSize = data.pointSize === undefined ? 1 : positiveNumber(this.label(), 'pointSize', data.pointSize);
+    if (data.spriteUvTransform !== undefined && (this.#primitive !== 'points' || data.uvs !== undefined))
+      throw new GeometryError(
+        `${this.label()}: has a spriteUvTransform but ${this.#primitive === 'points' ? 'has uvs, which place its texture per point' : `draws ${this.#primitive}`}; it places a texture across points that have no uvs`,
+      );
+    this.#spriteUvTransform =
+      data.spriteUvTransform === undefined
+        ? IDENTITY_SPRITE_UVS
+        : Object.freeze(finiteNumbers(this.label(), 'spriteUvTransform', data.spriteUvTransform, 6));
     if (data.positions === undefined) throw new GeometryError(`${this.label()}: positions are missing`);
     this.#positions = toFloat32(data.positions)!;
     this.#normals = toFloat32(data.normals);
@@ -235,6 +255,11 @@ export class Mesh {
   /** Diameter of the points in pixels (1 for meshes that draw no points). */
   get pointSize(): number {
     return this.#pointSize;
+  }
+
+  /** The uvs of a point's square, `[a, b, c, d, e, f]` (see `MeshData.spriteUvTransform`). */
+  get spriteUvTransform(): readonly number[] {
+    return this.#spriteUvTransform;
   }
 
   /** Vertex positions, 3 per vertex. After editing in place, call `markChanged()`. */

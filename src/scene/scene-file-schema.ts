@@ -212,6 +212,10 @@ const values: Record<string, JsonObject> = {
     exclusiveMinimum: 0,
     description: 'diameter of each point in pixels, for primitive points; default 1',
   },
+  spriteUvTransform: numbers(
+    'for points without uvs: the uvs of each point’s square (x right, y up, 0…1) as [a, b, c, d, e, f], u = a·x + c·y + e, v = b·x + d·y + f; default [1, 0, 0, 1, 0, 0]',
+    6,
+  ),
   facet: boolean('the mesh is a planar facet (a mirror surface)'),
   morphTargets: {
     type: 'array',

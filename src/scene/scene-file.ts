@@ -25,7 +25,7 @@ import { effectFileTypes } from './global-effect-file-types.js';
 import { Group } from './group.js';
 import { AmbientLight, DirectionalLight, Light, PlacedLight, PointLight, SpotLight } from './light.js';
 import { Material } from './material.js';
-import { Mesh, type MeshPrimitive } from './mesh.js';
+import { IDENTITY_SPRITE_UVS, Mesh, type MeshPrimitive } from './mesh.js';
 import type { MorphTargetData, SkinData } from './mesh-deformation.js';
 import type { SceneNode } from './node.js';
 import { Scene } from './scene.js';
@@ -183,6 +183,7 @@ const KEYS: Record<string, readonly string[]> = {
     'indices',
     'primitive',
     'pointSize',
+    'spriteUvTransform',
     'facet',
     'morphTargets',
     'morphWeights',
@@ -1115,6 +1116,7 @@ function loadGeometry(json: unknown, path: string): Mesh {
         indices: f.indices === undefined ? undefined : numbers(f.indices, `${path}.indices`, true),
         primitive: as<MeshPrimitive | undefined>(f.primitive),
         pointSize: as<number | undefined>(f.pointSize),
+        spriteUvTransform: read('spriteUvTransform'),
         morphTargets: f.morphTargets === undefined ? undefined : morphTargets(f.morphTargets, `${path}.morphTargets`),
         morphWeights: read('morphWeights'),
         skin: f.skin === undefined ? undefined : skin(f.skin, `${path}.skin`),
@@ -1510,6 +1512,7 @@ function saveGeometry(mesh: Mesh): JsonObject {
   if (mesh.indices) json.indices = Array.from(mesh.indices);
   if (!mesh.isSurface) json.primitive = mesh.primitive;
   if (mesh.primitive === 'points' && mesh.pointSize !== 1) json.pointSize = mesh.pointSize;
+  if (mesh.spriteUvTransform !== IDENTITY_SPRITE_UVS) json.spriteUvTransform = [...mesh.spriteUvTransform];
   if (mesh instanceof Facet) json.facet = true;
   if (mesh.morphTargets.length > 0) {
     json.morphTargets = mesh.morphTargets.map((t) => {

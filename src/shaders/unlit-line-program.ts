@@ -13,6 +13,12 @@ export interface UnlitLineFeatures {
   /** Points write gl_PointSize; lines are 1 px wide, the width every WebGL2 implementation draws. */
   readonly points: boolean;
   readonly diffuseMap: boolean;
+  /**
+   * Points whose mesh has no uvs: the texture spans each point's square, read at
+   * (x, 1 − y) of gl_PointCoord, the image upright, as three.js's PointsMaterial reads it,
+   * through `uSpriteUvTransform` (the texture transform of the mesh's points).
+   */
+  readonly spriteUvs: boolean;
   readonly vertexColors: boolean;
   /** `srgb` when writing an 8-bit display target, `linear` for float targets. */
   readonly output: 'srgb' | 'linear';
@@ -30,12 +36,12 @@ export interface UnlitLineFeatures {
 
 /** The cache key of a feature set. */
 export function unlitLineFeatureKey(f: UnlitLineFeatures): string {
-  return `unlit-line:${f.points ? 'points' : 'lines'}:map${+f.diffuseMap}:vc${+f.vertexColors}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}${f.alphaCutoff ? ':cutoff' : ''}${f.depthPeel ? ':peel' : ''}${deformKey(f.deform)}`;
+  return `unlit-line:${f.points ? 'points' : 'lines'}:map${+f.diffuseMap}${f.spriteUvs ? '-sprite' : ''}:vc${+f.vertexColors}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}${f.alphaCutoff ? ':cutoff' : ''}${f.depthPeel ? ':peel' : ''}${deformKey(f.deform)}`;
 }
 
 const vertexChunk = /* glsl */ `
 layout(location = 0) in vec3 position;
-#ifdef USE_DIFFUSE_MAP
+#if defined(USE_DIFFUSE_MAP) && !defined(SPRITE_UVS)
 // With a second uv set the stream has 4 components; the first two are the uvs.
 layout(location = 2) in vec2 uv;
 out vec2 vUv;
@@ -54,7 +60,7 @@ invariant gl_Position;
 void main() {
   beginDeform();
   gl_Position = uProjection * (uModelView * vec4(deformPosition(position), 1.0));
-#ifdef USE_DIFFUSE_MAP
+#if defined(USE_DIFFUSE_MAP) && !defined(SPRITE_UVS)
   vUv = uv;
 #endif
 #ifdef USE_VERTEX_COLOR
@@ -74,7 +80,12 @@ uniform float uAlphaCutoff;
 #endif
 #ifdef USE_DIFFUSE_MAP
 uniform sampler2D uDiffuseMap;
+#ifdef SPRITE_UVS
+// Affine, from the sprite's (x, 1 − y) to uv: columns x, y and offset.
+uniform mat3 uSpriteUvTransform;
+#else
 in vec2 vUv;
+#endif
 #endif
 #ifdef USE_VERTEX_COLOR
 in vec4 vVertexColor;
@@ -89,6 +100,10 @@ void main() {
   vec3 color = uDiffuse;
   float alpha = uAlpha;
 #ifdef USE_DIFFUSE_MAP
+#ifdef SPRITE_UVS
+  // gl_PointCoord runs down the square; uv v runs up the image.
+  vec2 vUv = (uSpriteUvTransform * vec3(gl_PointCoord.x, 1.0 - gl_PointCoord.y, 1.0)).xy;
+#endif
   vec4 texel = texture(uDiffuseMap, vUv);
   color *= texel.rgb;
   alpha *= texel.a;
@@ -119,6 +134,7 @@ export function composeUnlitLineProgram(f: UnlitLineFeatures): ComposedProgram {
   const defines = {
     POINTS: f.points,
     USE_DIFFUSE_MAP: f.diffuseMap,
+    SPRITE_UVS: f.diffuseMap && f.spriteUvs,
     USE_VERTEX_COLOR: f.vertexColors,
     OUTPUT_SRGB: f.output === 'srgb',
     FRAGMENT_DEPTH_LINEAR_IN_W: f.fragmentDepth === 'linear-in-w',

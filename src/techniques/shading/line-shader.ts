@@ -22,6 +22,7 @@ import { Shader } from './shader.js';
 export class LineShader extends Shader {
   private readonly modelView = new Float32Array(16);
   private readonly diffuse = new Float32Array(3);
+  private readonly spriteUvs = new Float32Array([1, 0, 0, 0, 1, 0, 0, 0, 1]);
 
   /** `linearDiffuse`: a material's diffuse colour in linear light, from the standard shader's cache of them. */
   constructor(
@@ -43,12 +44,16 @@ export class LineShader extends Shader {
     if (options.singleLight || options.faces === 'back') return;
     const { shape, material } = item;
     const geometry = shape.geometry;
-    const texture = item.texture && geometry.uvs ? this.resources.textures.get(item.texture) : null;
+    const points = geometry.primitive === 'points';
+    // Points without uvs show the texture across each point (three.js's PointsMaterial).
+    const spriteUvs = points && !geometry.uvs;
+    const texture = item.texture && (geometry.uvs || spriteUvs) ? this.resources.textures.get(item.texture) : null;
     const deform = deformFeaturesOf(shape);
     const cutoff = alphaCutoffOf(item);
     const features = {
-      points: geometry.primitive === 'points',
+      points,
       diffuseMap: texture !== null,
+      spriteUvs,
       vertexColors: geometry.colors !== undefined,
       output: view.output,
       fragmentDepth: view.fragmentDepth,
@@ -71,12 +76,25 @@ export class LineShader extends Shader {
     if (features.points) program.set({ uPointSize: geometry.pointSize });
     if (cutoff !== undefined) program.set({ uAlphaCutoff: cutoff });
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
+    if (texture && spriteUvs) {
+      // [a, b, c, d, e, f] as the columns of a 3 × 3 matrix.
+      const t = geometry.spriteUvTransform;
+      const m = this.spriteUvs;
+      m[0] = t[0]!;
+      m[1] = t[1]!;
+      m[3] = t[2]!;
+      m[4] = t[3]!;
+      m[6] = t[4]!;
+      m[7] = t[5]!;
+      program.set({ uSpriteUvTransform: m });
+    }
     if (options.peel) {
       program.set({ uPeelFarther: options.peel.farther, uPeelEpsilon: options.peel.epsilon });
       program.setTexture('uPeelDepth', options.peel.depth);
     }
     const skin = this.resources.deformations.bind(program, shape, deform);
-    const streams = (texture ? VertexStreams.uvs : 0) | (geometry.colors ? VertexStreams.colors : 0) | skin;
+    const streams =
+      (texture && !spriteUvs ? VertexStreams.uvs : 0) | (geometry.colors ? VertexStreams.colors : 0) | skin;
     this.resources.meshes.draw(geometry, streams);
     this.resources.countDraw(0);
   }
