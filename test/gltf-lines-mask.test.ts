@@ -78,8 +78,6 @@ async function maskedFile(z: number, materials: 'pbr' | 'blinn-phong') {
   const material = doc
     .createMaterial('stencilled')
     .setBaseColorFactor([...factor])
-    // A dielectric: the Blinn-Phong mapping's diffuse is the base colour then.
-    .setMetallicFactor(0)
     .setAlphaMode('MASK')
     .setAlphaCutoff(cutoff)
     .setBaseColorTexture(texture);

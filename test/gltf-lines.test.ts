@@ -55,7 +55,7 @@ interface PrimitiveSpec {
   blend?: boolean;
 }
 
-async function linesFile(specs: PrimitiveSpec[]) {
+async function linesFile(specs: PrimitiveSpec[], materials: 'pbr' | 'blinn-phong' = 'pbr') {
   const doc = new Document();
   const buffer = doc.createBuffer();
   const accessor = (type: 'VEC3' | 'VEC4' | 'SCALAR', array: Float32Array | Uint16Array) =>
@@ -77,7 +77,7 @@ async function linesFile(specs: PrimitiveSpec[]) {
   });
   doc.createScene('s').addChild(doc.createNode('wires').setMesh(mesh));
   const { json, resources } = await io.writeJSON(doc);
-  return loadGLTF(json as unknown as Record<string, unknown>, { resources });
+  return loadGLTF(json as unknown as Record<string, unknown>, { resources, materials });
 }
 
 /** Window coordinates (pixels, y up) of world point `p` seen by `camera` at size². */
@@ -360,6 +360,27 @@ describe('glTF lines and points drawn against a CPU rasterisation', () => {
       );
       assert.equal(drawn, 54);
       assert.ok(worst <= 2, `${worst}/255`);
+    } finally {
+      renderer.dispose();
+    }
+  });
+
+  test("under materials: 'blinn-phong' a metallic line shows its whole base colour, as under 'pbr'", async () => {
+    // glTF's default metallic factor is 1: the Blinn-Phong mapping's diffuse of a surface would be black.
+    const model = await linesFile(
+      [{ mode: 1, positions: [...at(4, 26.5), ...at(60, 26.5)], base: [...red, 1] }],
+      'blinn-phong',
+    );
+    const renderer = new Renderer(device);
+    try {
+      renderer.render(new Scene([model.root]), camera2d);
+      const pixels = device.readPixels();
+      const want = bytes(red);
+      let worst = 0;
+      for (let x = 5; x < 59; x++)
+        for (let c = 0; c < 3; c++) worst = Math.max(worst, Math.abs(pixels[4 * (26 * size + x) + c]! - want[c]!));
+      console.log(`metallic line under Blinn-Phong: worst ${worst.toFixed(2)}/255 from its base colour`);
+      assert.ok(worst <= 1, `${worst}/255`);
     } finally {
       renderer.dispose();
     }

@@ -289,7 +289,7 @@ export async function importGLTF(
       }
       // Points without uvs take the texture across each point.
       const textured = geometry.uvs !== undefined || geometry.primitive === 'points';
-      const attributes = materials.attributesFor(material, textured, geometry.uvs1 !== undefined);
+      const attributes = materials.attributesFor(material, textured, geometry.uvs1 !== undefined, geometry.isSurface);
       const shape = new Shape(geometry, {
         name: p === 0 ? nodeName : `${nodeName} primitives[${p}]`,
         // Lines and points are drawn unlit (three.js: LineBasicMaterial, PointsMaterial): material and texture

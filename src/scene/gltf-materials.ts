@@ -168,13 +168,16 @@ export class GLTFMaterialMapper {
 
   /**
    * The attributes of a primitive with `material` (null = glTF's default material),
-   * given whether its mesh has the uvs the textures need (`hasUvs1`: the second set, `uvs1`).
+   * given whether its mesh has the uvs the textures need (`hasUvs1`: the second set, `uvs1`)
+   * and whether it is a surface (false: lines or points, drawn unlit).
    */
-  attributesFor(material: GLTFMaterial | null, hasUvs: boolean, hasUvs1 = false): Attribute[] {
-    const key = `${material ? this.#subjects.get(material) : 'default'}|${hasUvs}|${hasUvs1}`;
+  attributesFor(material: GLTFMaterial | null, hasUvs: boolean, hasUvs1 = false, surface = true): Attribute[] {
+    // Blinn-Phong splits the base colour by metallic; unlit lines show all of it (three.js's LineBasicMaterial).
+    const unlit = !surface && this.#shading === 'blinn-phong';
+    const key = `${material ? this.#subjects.get(material) : 'default'}|${hasUvs}|${hasUvs1}${unlit ? '|unlit' : ''}`;
     let list = this.#attributes.get(key);
     if (!list) {
-      list = this.#map(material, hasUvs, hasUvs1);
+      list = this.#map(material, hasUvs, hasUvs1, unlit);
       this.#attributes.set(key, list);
       if (material) this.#made.set(material, [...(this.#made.get(material) ?? []), list]);
     }
@@ -191,7 +194,7 @@ export class GLTFMaterialMapper {
     return this.#shading;
   }
 
-  #map(material: GLTFMaterial | null, hasUvs: boolean, hasUvs1: boolean): Attribute[] {
+  #map(material: GLTFMaterial | null, hasUvs: boolean, hasUvs1: boolean, unlit: boolean): Attribute[] {
     if (!material && this.#shading === 'pbr')
       return [
         this.#pbrMaterial('glTF default material', [1, 1, 1], [0, 0, 0], 1, false),
@@ -202,7 +205,7 @@ export class GLTFMaterialMapper {
         this.#material({
           name: 'glTF default material',
           base: [1, 1, 1, 1],
-          metallic: 1,
+          metallic: unlit ? 0 : 1,
           roughness: 1,
           emissive: [0, 0, 0],
           alpha: 1,
@@ -292,7 +295,7 @@ export class GLTFMaterialMapper {
       this.#material({
         name,
         base: [base[0], base[1], base[2], base[3]],
-        metallic: material.getMetallicFactor(),
+        metallic: unlit ? 0 : material.getMetallicFactor(),
         roughness: material.getRoughnessFactor(),
         emissive,
         alpha,
