@@ -50,12 +50,18 @@ layout(location = 0) in vec3 position;
 uniform mat4 uModel;
 uniform mat4 uView;
 uniform mat4 uViewProjection;
+#ifdef POINTS
+uniform float uPointSize;
+#endif
 out float vViewDepth;
 void main() {
   beginDeform();
   vec4 world = uModel * vec4(deformPosition(position), 1.0);
   vViewDepth = -(uView * world).z;
   gl_Position = uViewProjection * world;
+#ifdef POINTS
+  gl_PointSize = uPointSize;
+#endif
 }
 `;
 
@@ -134,13 +140,14 @@ export class IdPass {
       gl.clearBufferfv(gl.COLOR, 1, new Float32Array(4));
       gl.clearBufferfi(gl.DEPTH_STENCIL, 0, 1, 0);
       items.forEach((item, id) => {
-        // Ids are of surfaces, as picks are: a line or point keeps its number and draws none.
-        if (!item.shape.geometry.isSurface) return;
         const code = id + 1;
         const deform = deformFeaturesOf(item.shape);
-        const program = this.#programOf(deform);
+        // Lines and points draw their ids as the main pass draws them: 1 px wide, points pointSize across.
+        const points = item.shape.geometry.primitive === 'points';
+        const program = this.#programOf(deform, points);
         program.use();
         program.set({ uView: view, uViewProjection: viewProjection });
+        if (points) program.set({ uPointSize: item.shape.geometry.pointSize });
         const skin = this.#deformations.bind(program, item.shape, deform);
         program.set({
           uModel: item.worldMatrix,
@@ -172,13 +179,13 @@ export class IdPass {
     this.#meshes.dispose();
   }
 
-  /** The id program of shapes deforming by `deform` (none for most). */
-  #programOf(deform: DeformFeatures | undefined): GpuProgram {
+  /** The id program of shapes deforming by `deform` (none for most), of points or of triangles and lines. */
+  #programOf(deform: DeformFeatures | undefined, points: boolean): GpuProgram {
     const epoch = this.#device.epoch;
-    const key = `id pass${deformKey(deform)}`;
+    const key = `id pass${points ? ' points' : ''}${deformKey(deform)}`;
     let program = this.#programs.get(key);
     if (program?.epoch !== epoch) {
-      const defines = Object.entries(deformDefines(deform))
+      const defines = Object.entries({ ...deformDefines(deform), POINTS: points })
         .filter(([, value]) => value !== false)
         .map(([name, value]) => `#define ${name}${value === true ? '' : ` ${value}`}\n`)
         .join('');
