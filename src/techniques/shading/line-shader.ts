@@ -53,7 +53,7 @@ export class LineShader extends Shader {
     const features = {
       points,
       diffuseMap: texture !== null,
-      spriteUvs,
+      spriteUvs: spriteUvs && texture !== null,
       vertexColors: geometry.colors !== undefined,
       output: view.output,
       fragmentDepth: view.fragmentDepth,
