@@ -173,3 +173,59 @@ describe('outlines, marks and edge geometry of a deforming shape read its posed 
       });
     }
 });
+
+test('a shape outlined in every other frame (two scenes in turn) is posed once a frame, and a still pose poses nothing', () => {
+  const outlined = sceneOf(['Silhouette', 'shadow map'].map((n) => effects.find((e) => e.name === n)!));
+  const plain = sceneOf([effects.find((e) => e.name === 'shadow map')!]);
+  const { mesh, skeleton } = skinnedBall();
+  const subject = subjectOf(outlined);
+  subject.geometry = mesh;
+  subject.skeleton = skeleton;
+  // The same shape stands in both scenes.
+  const stand = (scene: Scene): void => {
+    const pending: Group[] = scene.children.filter((n): n is Group => n instanceof Group);
+    while (pending.length > 0) {
+      const group = pending.pop()!;
+      const index = group.children.findIndex((n) => n instanceof Shape && n.name === 'subject');
+      if (index >= 0) {
+        group.remove(group.children[index]!);
+        group.insert(index, subject);
+        return;
+      }
+      pending.push(...group.children.filter((n): n is Group => n instanceof Group));
+    }
+    throw new Error('no subject');
+  };
+  stand(plain);
+  const renderer = new Renderer(device);
+  const fresh = new Renderer(device);
+  try {
+    const posings: number[] = [];
+    let worst = 0;
+    for (let k = 0; k < 8; k++) {
+      skeleton.joints[1]!.matrix = Transform.compose({ translation: [0.3, 0.1 + 0.02 * k, 0.15] }).matrix;
+      const scene = k % 2 === 0 ? outlined : plain;
+      const frame = renderLinear(device, renderer, scene, matrixCamera, size, size).data;
+      const explained = renderer.explain();
+      const m = /\((\d+) posing draws?/.exec(explained);
+      posings.push(m ? Number(m[1]) : 0);
+      if (k >= 2)
+        worst = Math.max(worst, differing(frame, renderLinear(device, fresh, scene, matrixCamera, size, size).data, 0));
+    }
+    // A still pose: nothing is posed, and explain() does not say outline normals were.
+    renderLinear(device, renderer, outlined, matrixCamera, size, size);
+    renderLinear(device, renderer, outlined, matrixCamera, size, size);
+    const still = renderer.explain();
+    console.log(
+      `posings per frame, outlined and plain in turn: ${posings.join(', ')}; worst ${worst} px from per-program frames; still: ${/posed once[^)]*\)/.exec(still)?.[0]}`,
+    );
+    assert.equal(worst, 0);
+    // Frames 0–1 warm up (deformed per program, then posed); from then on one posing a frame.
+    assert.deepEqual(posings.slice(2), [1, 1, 1, 1, 1, 1]);
+    assert.match(still, /no posing draw/);
+    assert.doesNotMatch(still, /outline normals posed too/);
+  } finally {
+    renderer.dispose();
+    fresh.dispose();
+  }
+});

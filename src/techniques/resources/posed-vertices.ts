@@ -38,6 +38,12 @@ import type { OutlineGeometryCache } from './outline-geometry.js';
  */
 const POSE_ONCE_VERTICES = 4096;
 
+/**
+ * Frames a posed copy keeps its outline normals after the last outline drew it: two, so a
+ * shape outlined in every other frame (two scenes rendered in turn) is posed once a frame.
+ */
+const OUTLINE_KEPT_FRAMES = 2;
+
 /** One shape's posed copy of the buffers of one mesh cache. */
 interface PosedEntry {
   /** The mesh posed: a shape given another mesh poses anew at its next draw, not before the frame. */
@@ -89,7 +95,7 @@ export class PosedVertexCache {
   /** The last frame whose first posed draw posed the shapes that moved (`poseMoved`). */
   private sweptFrame = -1;
   /** Shapes posed once and shapes deforming per draw in the current frame, for `explain()`. */
-  private frameCounts = { frame: -1, posed: 0, perDraw: 0, posings: 0, vertices: 0, outlined: 0 };
+  private frameCounts = { frame: -1, posed: 0, perDraw: 0, posings: 0, vertices: 0, outlined: new Set<Shape>() };
   /** Deforming shapes whose edge quads (Halo, TextureEdges) the current frame drew from their CPU pose, for `explain()`. */
   private edgeQuads = { frame: -1, shapes: new Set<Shape>() };
 
@@ -118,7 +124,6 @@ export class PosedVertexCache {
   outlineBuffersOf(shape: Shape, meshes: MeshBufferCache, outlines: OutlineGeometryCache): MeshBuffers | undefined {
     if (!shape.deforms) return undefined;
     const use = this.use(shape);
-    if (use.outlineFrame !== use.frame && use.posed) this.counts().outlined++;
     use.outlineFrame = use.frame;
     this.outlineCache = { outlines, meshes };
     if (!use.posed) return undefined;
@@ -172,7 +177,9 @@ export class PosedVertexCache {
           entry.source.version === shape.geometry.version &&
           entry.source.positions.alive &&
           (entry.outline === undefined || entry.outline.welded.normals!.alive);
-        if (lastDraws > 1 && current && !posedAsItStands(shape, entry))
+        // A copy whose outline normals its first draw drops is made anew there: posing it here would be wasted.
+        const dropsOutline = entry.outline !== undefined && use.outlineFrame < frame - OUTLINE_KEPT_FRAMES;
+        if (lastDraws > 1 && current && !dropsOutline && !posedAsItStands(shape, entry))
           moved.push({ shape, entry, key: posedVertexProgramKey(deformFeaturesOf(shape)!, entry.streams) });
       }
     moved.sort((a, b) => (a.key < b.key ? -1 : a.key > b.key ? 1 : 0));
@@ -192,7 +199,14 @@ export class PosedVertexCache {
   /** The current frame's counts for `note()`. */
   private counts(): typeof this.frameCounts {
     if (this.frameCounts.frame !== this.clock.frame)
-      this.frameCounts = { frame: this.clock.frame, posed: 0, perDraw: 0, posings: 0, vertices: 0, outlined: 0 };
+      this.frameCounts = {
+        frame: this.clock.frame,
+        posed: 0,
+        perDraw: 0,
+        posings: 0,
+        vertices: 0,
+        outlined: new Set<Shape>(),
+      };
     return this.frameCounts;
   }
 
@@ -204,7 +218,7 @@ export class PosedVertexCache {
   /**
    * The shape's posed copy of `meshes`' buffers, made anew where the mesh's buffers
    * changed, where an outline (`outlines`) asks for outline normals the copy lacks, and
-   * where the copy carries outline normals that no outline drew last frame or this one.
+   * where the copy carries outline normals that no outline drew in the last `OUTLINE_KEPT_FRAMES` frames or this one.
    */
   private posed(shape: Shape, meshes: MeshBufferCache, outlines: OutlineGeometryCache | undefined): PosedEntry {
     let byShape = this.entries.get(meshes);
@@ -218,7 +232,7 @@ export class PosedVertexCache {
     // Outlined last frame: posed with its outline normals from the frame's first draw, so posed once.
     const outlineCache =
       outlines ??
-      (use.outlineFrame >= this.clock.frame - 1 && this.outlineCache?.meshes === meshes
+      (use.outlineFrame >= this.clock.frame - OUTLINE_KEPT_FRAMES && this.outlineCache?.meshes === meshes
         ? this.outlineCache.outlines
         : undefined);
     const welded = outlineCache?.get(shape.geometry);
@@ -304,6 +318,7 @@ export class PosedVertexCache {
     const counts = this.counts();
     counts.posings++;
     counts.vertices += vertices;
+    if (streams.outlineNormals) counts.outlined.add(shape);
   }
 
   private program(features: DeformFeatures, streams: PosedStreams): GpuProgram {
@@ -331,7 +346,7 @@ export class PosedVertexCache {
         c.posings === 0
           ? 'no posing draw: the pose did not change'
           : `${c.posings} posing draw${c.posings === 1 ? '' : 's'}, ${c.vertices} vertices`;
-      const outlined = c.outlined > 0 ? `, outline normals posed too for the ${c.outlined} outlined` : '';
+      const outlined = c.outlined.size > 0 ? `, outline normals posed too for the ${c.outlined.size} outlined` : '';
       parts.push(
         `${shapes(c.posed)} posed once this frame by transform feedback (${posings}${outlined}) into posed vertex buffers that every pass draws with its plain program (lit, shadow-map, outline, highlight-mark and edge-enhancement draws), as they were drawn more than once last frame`,
       );
