@@ -254,6 +254,13 @@ describe('CSG in Chromium against the CPU reference', () => {
             last.every((r) => r.queryResults === 'earlier-frame' && r.depthComplexity === 'occlusion-query'),
             `frame ${stillFrames - 1} reuses earlier answers: ${last.map((r) => r.reason).join(' | ')}`,
           );
+          // SCS's and layered Goldfeather's readbacks come from the earlier frame's copies of the ID texture, not stalls.
+          const readsBack = (r: CSGReport) => r.algorithm === 'scs' || r.variant === 'layered';
+          if (last.some(readsBack))
+            assert.ok(
+              last.every((r) => !readsBack(r) || r.transferBoxes === 'earlier-frame'),
+              `frame ${stillFrames - 1}'s transfer boxes: ${last.map((r) => r.transferBoxes).join(', ')}`,
+            );
         }
       });
     }

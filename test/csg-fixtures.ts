@@ -514,7 +514,19 @@ export function settingApplies(c: CSGCase, s: CSGSetting): boolean {
 
 const uploads = new WeakMap<Primitive, { vao: WebGLVertexArrayObject; buffer: WebGLBuffer }>();
 
+/** Ids of the fixtures' meshes: their geometry keys (a fixture mesh is never edited in place, so its identity names its triangles). */
+const meshIds = new WeakMap<Mesh, number>();
+let meshCount = 0;
+
+/** The {@link Primitive.geometryKey} of `mesh`. */
+export function fixtureGeometryKey(mesh: Mesh): string {
+  let id = meshIds.get(mesh);
+  if (id === undefined) meshIds.set(mesh, (id = ++meshCount));
+  return `fixture mesh ${id}`;
+}
+
 /** Uploads the scene and wraps it as library primitives (positions only, attribute 0). */
+
 export function gpuPrimitives(
   device: { readonly gl: WebGL2RenderingContext },
   scene: readonly ScenePrimitive[],
@@ -536,6 +548,7 @@ export function gpuPrimitives(
       operation: s.operation,
       convexity: s.convexity ?? 1,
       bounds: meshBounds(s.mesh),
+      geometryKey: fixtureGeometryKey(s.mesh),
       transform: new Float32Array(mat4.multiply(new Float64Array(16), cam.viewProjection, s.model)),
       draw: (g: WebGL2RenderingContext) => {
         g.bindVertexArray(vao);

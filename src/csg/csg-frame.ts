@@ -306,9 +306,15 @@ export class CSGFrame {
     const pixels = ws.readback.subarray(0, w * h * 4);
     this.bindOffscreen();
     gl.readPixels(x, y, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+    return this.idsOf(pixels, rect, alpha);
+  }
+
+  /** {@link idsIn} of the ID texture's texels inside `rect`, already read back (RGBA bytes, rows bottom up). */
+  idsOf(pixels: Uint8Array, rect: Rect, alpha?: number): { ids: Map<number, Rect>; box?: Rect; marked?: Rect } {
+    const [x, y, w, h] = rect;
     // One 32-bit word per texel, R in the low byte on the little-endian machines WebGL runs on. A row's run of one
     // ID widens that ID's box once: [x0, x1, y0, y1], inclusive.
-    const words = new Uint32Array(pixels.buffer, 0, w * h);
+    const words = new Uint32Array(pixels.buffer, pixels.byteOffset, w * h);
     const boxes = new Map<number, [number, number, number, number]>();
     let runId = 0;
     let runStart = 0;

@@ -9,7 +9,7 @@ import type { Primitive } from './primitive.js';
  * correctly without them — depth complexity by stencil counting — and wraps each
  * subtraction (SCS) or layer extraction (layered Goldfeather) in a query. When a
  * later call renders *identical input* (same primitives' operations, convexities,
- * bounds and transforms, same viewport, depth range and options), the answers tell
+ * bounds, transforms and geometry keys, same viewport, depth range and options), the answers tell
  * exactly which steps changed the image: SCS runs the subtractions up to the last
  * one that wrote depth, layered Goldfeather the layers that had fragments — the same
  * image, without the counting passes and their synchronous readback. Any change of
@@ -65,6 +65,15 @@ function hashInput(primitives: readonly Primitive[], extra: readonly number[], o
   for (const byte of bytes) {
     a = Math.imul(a ^ byte, 0x01000193);
     b = Math.imul(b ^ byte, 0x01000193) ^ (b >>> 15);
+  }
+  // The geometry keys, each ended by a code beyond UTF-16's, so that neighbouring keys cannot run into each other.
+  for (const p of primitives) {
+    const geometry = p.geometryKey === undefined ? '' : `${typeof p.geometryKey}:${p.geometryKey}`;
+    for (let i = 0; i <= geometry.length; i++) {
+      const unit = i < geometry.length ? geometry.charCodeAt(i) : 0x10000;
+      a = Math.imul(a ^ unit, 0x01000193);
+      b = Math.imul(b ^ unit, 0x01000193) ^ (b >>> 15);
+    }
   }
   return `${options}:${primitives.length}:${(a >>> 0).toString(16)}${(b >>> 0).toString(16)}`;
 }

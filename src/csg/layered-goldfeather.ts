@@ -1,4 +1,5 @@
 import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.js';
+import type { LaggedIdReadbacks } from './lagged-readbacks.js';
 import type { FragmentProbe } from './occlusion-probe.js';
 import { countParity, countParityOnSurfaces, parityBits } from './parity.js';
 import { layerCull, type LayerSurfaces } from './layer-surfaces.js';
@@ -13,6 +14,8 @@ export interface LayeredGoldfeatherStats {
   readonly parityPasses: number;
   /** Visibility transfers into the caller's framebuffer (one, of the nearest visible fragments of all layers). */
   readonly transfers: number;
+  /** Where the layers' readbacks (the transfer's boxes) came from (CSGReport.transferBoxes). */
+  readonly transferBoxes: 'read-back' | 'earlier-frame' | 'none';
 }
 
 /**
@@ -26,7 +29,9 @@ export interface LayeredGoldfeatherStats {
  * `layers` is the depth complexity (from stencil counting); with a probe the loop
  * instead runs until a layer has no fragments, capped at `layers`; with
  * `readBackAlways` (or where queries answer at once) each layer's ID texture is read
- * back and the loop ends at the first layer no pixel has a next one for.
+ * back and the loop ends at the first layer no pixel has a next one for. `lagged`, where a
+ * readback stalls the pipeline, holds this call's frame-lagged readbacks (lagged-readbacks.ts):
+ * the same schedule from an earlier identical call's copies, without the stalls.
  *
  * With `behind`, the nearest surface behind the depth texture `behind.depth` (an inner
  * depth layer): the candidates are the faces `behind.surfaces` picks that lie
@@ -40,11 +45,17 @@ export function renderLayeredGoldfeather(
   probe?: FragmentProbe,
   behind?: { readonly depth: WebGLTexture; readonly surfaces: LayerSurfaces },
   readBackAlways = false,
+  lagged?: LaggedIdReadbacks,
 ): LayeredGoldfeatherStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const rectOf = (p: Primitive) => frame.bounds.get(p)!.rect;
   const productRect = intersectRects(intersected.map(rectOf), frame.viewport[2], frame.viewport[3]);
-  const stats = { layers: 0, parityPasses: 0, transfers: 0 };
+  const stats = {
+    layers: 0,
+    parityPasses: 0,
+    transfers: 0,
+    transferBoxes: 'none' as LayeredGoldfeatherStats['transferBoxes'],
+  };
   if (intersected.length === 0 || productRect[2] === 0 || productRect[3] === 0) return stats;
   const candidates = primitives.filter((p) => rectsOverlap(rectOf(p), productRect));
   const reach = layerReach(
@@ -62,6 +73,13 @@ export function renderLayeredGoldfeather(
   // fragments (a pixel with l + 2 fragments has l + 1), or the loop ends without extracting an empty layer.
   // Also where the layers are planned for a bound no count confirmed (`readBackAlways`): the readback then ends them.
   const readBack = frame.capabilities.synchronousOcclusionQueries || readBackAlways;
+  // With `lagged` (browsers) the layers' readbacks come from an earlier identical call's copies, read without a
+  // stall, and this call runs the schedule they give; until they have arrived, this call runs without them and,
+  // where copies are wanted, copies each layer's IDs (with the marks) for the next call.
+  const earlier = readBack ? undefined : lagged?.earlier;
+  const recorder = readBack ? undefined : lagged?.copy;
+  const scheduled = readBack || earlier !== undefined;
+  stats.transferBoxes = readBack ? 'read-back' : earlier ? 'earlier-frame' : 'none';
   // Each layer's visible fragments are kept in the nearest-fragments target, and one transfer at the end draws each
   // primitive once instead of once per layer (OpenCSG's Concave: 19 transfer draws into the caller's framebuffer → 7).
   frame.gl.bindFramebuffer(frame.gl.FRAMEBUFFER, frame.nearestTarget.handle);
@@ -108,7 +126,7 @@ export function renderLayeredGoldfeather(
       frame.state.pop();
       break;
     }
-    if (readBack) {
+    if (readBack || recorder) {
       // The extraction left each pixel's fragment count in the stencil: mark where a next layer has fragments.
       frame.state.push({
         depth: { test: false },
@@ -122,7 +140,7 @@ export function renderLayeredGoldfeather(
     stats.layers++;
 
     // A subtracted primitive away from the layer's pixels leaves its parity bit clear there, as required.
-    const counted = readBack
+    const counted = scheduled
       ? primitives.filter((p) => p.operation === 'intersection' || rectsOverlap(rectOf(p), region))
       : primitives;
     for (let batch = 0; batch < counted.length; batch += parityBits) {
@@ -140,7 +158,8 @@ export function renderLayeredGoldfeather(
       frame.state.pop();
     }
     frame.state.pop();
-    const visible = readBack ? frame.idsIn(region) : undefined;
+    const visible = readBack ? frame.idsIn(region) : earlier?.[layer];
+    recorder?.(region);
     if (!visible || visible.box) {
       for (const p of drawn) {
         if (layer >= reachOf.get(p)!) continue;
@@ -160,6 +179,7 @@ export function renderLayeredGoldfeather(
       region = visible.marked;
     }
   }
+  if (recorder) lagged?.file();
   if (kept && transferred.size > 0) {
     frame.transfer(
       primitives

@@ -32,6 +32,17 @@ export interface Primitive {
   /** Clip-from-object matrix (projection × view × model), column-major 4×4. */
   readonly transform: ArrayLike<number>;
   /**
+   * Names the triangles `draw` sends: a string or number that changes whenever they
+   * change — the mesh's identity and its edit count, e.g. `` `${mesh.id}:${mesh.version}` ``.
+   * Where queries answer frames late (browsers), a call whose every primitive has one
+   * reuses the ID-texture readbacks of an earlier call on identical input instead of
+   * stalling for them (or going without), and the frame-lagged occlusion queries are
+   * keyed by it too. Without it nothing is reused that depends on the triangles beyond
+   * their bounds, except the frame-lagged queries, which then take unchanged bounds
+   * and transforms for unchanged geometry.
+   */
+  readonly geometryKey?: string | number;
+  /**
    * Draws the solid's triangles with positions in attribute location 0 (vec3 or
    * vec4) and nothing else: no program, state or framebuffer changes. The library
    * binds its own program before calling and restores the caller's VAO afterwards.
@@ -61,5 +72,8 @@ export function validatePrimitives(primitives: readonly Primitive[]): void {
       }
     }
     if (typeof p.draw !== 'function') throw new CSGError(`${name}: draw must be a function`);
+    const key = p.geometryKey;
+    if (key !== undefined && typeof key !== 'string' && !(typeof key === 'number' && Number.isFinite(key)))
+      throw new CSGError(`${name}: geometryKey must be a string or a finite number, got ${String(key)}`);
   });
 }

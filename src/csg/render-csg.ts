@@ -7,6 +7,7 @@ import { measureDepthComplexity } from './depth-complexity.js';
 import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
 import { countsOwnParity, renderGoldfeather } from './goldfeather.js';
 import { laggedKey, laggedSchedule, recordingProbe, type LaggedPlan } from './lagged-queries.js';
+import { laggedIdReadbacks } from './lagged-readbacks.js';
 import { renderLayeredGoldfeather } from './layered-goldfeather.js';
 import type { LayerSurfaces } from './layer-surfaces.js';
 import { occlusionProbe, queryPipeline, type FragmentProbe, type QueryPipeline } from './occlusion-probe.js';
@@ -115,6 +116,17 @@ export interface CSGReport {
   readonly draws: number;
   /** Visibility transfers into the caller's framebuffer. */
   readonly transfers: number;
+  /**
+   * SCS and layered Goldfeather: where the ID-texture readbacks came from that narrow
+   * the visibility transfer to the primitives named there, each inside its box (and
+   * layered Goldfeather's later layers to the pixels that have one). 'read-back': read
+   * back in this call (contexts that answer queries at once; SCS with many subtracted
+   * primitives); 'earlier-frame': copies an earlier call on identical input made without
+   * waiting (browsers, where every primitive has a {@link Primitive.geometryKey}), the
+   * same readbacks without the stalls; 'none': no readback (no geometry keys, a new
+   * input, or copies still in flight).
+   */
+  readonly transferBoxes?: 'read-back' | 'earlier-frame' | 'none';
   /** SCS: subtractions run. Goldfeather: parity passes. */
   readonly passes: number;
 }
@@ -217,6 +229,10 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
       probe?: FragmentProbe | QueryPipeline,
       steps?: number,
     ): CSGReport => {
+      const readbacks =
+        reusable && (plan.algorithm === 'scs' || plan.variant === 'layered')
+          ? laggedIdReadbacks(frame, key)
+          : undefined;
       const base = {
         algorithm: plan.algorithm,
         reason: plan.reason,
@@ -231,12 +247,13 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         ...(plan.k !== undefined ? { measuredDepthComplexity: plan.k } : {}),
       };
       if (plan.algorithm === 'scs') {
-        const stats = renderSCS(frame, primitives, plan.planned, probe, steps, plan.endByReadback);
+        const stats = renderSCS(frame, primitives, plan.planned, probe, steps, plan.endByReadback, readbacks);
         return {
           ...base,
           batches: stats.batches,
           draws: frame.draws,
           transfers: stats.transfers,
+          ...(stats.transferBoxes ? { transferBoxes: stats.transferBoxes } : {}),
           passes: stats.subtractions,
           queries: frame.queries,
         };
@@ -260,6 +277,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         typeof probe === 'function' ? probe : undefined,
         undefined,
         plan.endByReadback,
+        readbacks,
       );
       return {
         ...base,
@@ -267,6 +285,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         layers: stats.layers,
         draws: frame.draws,
         transfers: stats.transfers,
+        transferBoxes: stats.transferBoxes,
         passes: stats.parityPasses,
         queries: frame.queries,
       };
@@ -288,14 +307,18 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
     // Same-frame queries only where results are ready in the same task (§7.2.2); elsewhere frame-lagged.
     const lagged =
       (requestedComplexity === 'occlusion-query' && !capabilities.synchronousOcclusionQueries) || defaultLagged;
-    const key = lagged
-      ? laggedKey(
-          primitives,
-          viewport,
-          state.current.depth.range,
-          `${requested}/${options.goldfeatherVariant ?? 'auto'}/${footprintOptimisations.batches}/${footprintOptimisations.depthBound}`,
-        )
-      : '';
+    // Where a readback stalls the pipeline, ID-texture readbacks are reused from an earlier call on identical input,
+    // for primitives that name their triangles: the ID texture depends on them, not only on their bounds.
+    const reusable = !capabilities.synchronousOcclusionQueries && primitives.every((p) => p.geometryKey !== undefined);
+    const key =
+      lagged || reusable
+        ? laggedKey(
+            primitives,
+            viewport,
+            state.current.depth.range,
+            `${requested}/${options.depthComplexity ?? 'unset'}/${options.goldfeatherVariant ?? 'auto'}/${footprintOptimisations.batches}/${footprintOptimisations.depthBound}`,
+          )
+        : '';
     let recorder: ReturnType<typeof recordingProbe> | undefined;
     let queryResults: CSGReport['queryResults'];
     if (lagged) {

@@ -2,6 +2,7 @@ import { potentiallyVisibleCull, primitiveId, type CSGFrame } from './csg-frame.
 import { maxOverRect } from './depth-complexity.js';
 import type { FragmentProbe, QueryPipeline } from './occlusion-probe.js';
 import { boxesMayMeet, boxInSpace } from './box-overlap.js';
+import type { LaggedIdReadbacks } from './lagged-readbacks.js';
 import { footprintDepth, footprintOptimisations, primitiveBatches, type PrimitiveBatch } from './primitive-batches.js';
 import type { Primitive } from './primitive.js';
 import { intersectRects, rectsOverlap, type Rect } from './screen-bounds.js';
@@ -18,6 +19,8 @@ export interface SCSStats {
   readonly plannedDepthComplexity: number;
   /** Visibility transfers (always 1: one ID texture holds the whole product). */
   readonly transfers: number;
+  /** Where the transfer's per-primitive boxes came from (CSGReport.transferBoxes). */
+  readonly transferBoxes?: 'read-back' | 'earlier-frame' | 'none';
 }
 
 /**
@@ -137,7 +140,8 @@ function chainBound(frame: CSGFrame, batches: readonly PrimitiveBatch[]): number
  * sequence after the first whole round of batches that wrote no depth, seen by a
  * 1-pixel readback per round (a round that changes nothing is a fixed point of every
  * batch): for a depth complexity too large to count (stencil saturates at 255) where
- * no same-frame query answers.
+ * no same-frame query answers. `lagged`, where a readback stalls the pipeline, holds this call's
+ * frame-lagged readbacks of the ID texture (lagged-readbacks.ts).
  */
 export function renderSCS(
   frame: CSGFrame,
@@ -146,6 +150,7 @@ export function renderSCS(
   probe?: FragmentProbe | QueryPipeline,
   prefix?: number,
   endByReadback = false,
+  lagged?: LaggedIdReadbacks,
 ): SCSStats {
   const intersected = primitives.filter((p) => p.operation === 'intersection');
   const { batches, footprintDepth: bound, productRect } = scsBatches(frame, primitives);
@@ -256,9 +261,17 @@ export function renderSCS(
   // of 344), each inside the box of its texels (Basic, Widget, Pipe: 0.85-0.92x the CPU time of drawing each over its
   // whole footprint). Where a readback stalls nothing a same-frame query would not (headless-gl) for every product;
   // elsewhere, a round trip to the GPU process, only for many subtracted primitives.
+  // With `lagged` (browsers) the IDs come from an earlier identical call's copy, read without a stall; until it has
+  // arrived, this call transfers as without it and copies the texture (or files its synchronous readback).
   const count = countInAlpha ? intersected.length : 0;
   const readBack = frame.capabilities.synchronousOcclusionQueries || subtracted.length >= presentIdsReadFrom;
-  const present = readBack ? frame.idsIn(productRect, count).ids : undefined;
+  const readback = lagged?.earlier?.[0] ?? (readBack ? frame.idsIn(productRect, count) : undefined);
+  const present = readback?.ids;
+  if (lagged && !lagged.earlier) {
+    if (readback) lagged.keep([readback]);
+    else lagged.copy?.(productRect, count);
+    lagged.file();
+  }
   frame.transfer(
     [...intersected, ...subtracted].flatMap((primitive) => {
       const id = primitiveId(primitives.indexOf(primitive));
@@ -274,6 +287,7 @@ export function renderSCS(
     batches: batches.length,
     plannedDepthComplexity: planned,
     transfers: 1,
+    transferBoxes: lagged?.earlier ? 'earlier-frame' : present ? 'read-back' : 'none',
   };
 }
 

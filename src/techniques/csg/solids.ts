@@ -143,6 +143,8 @@ export function csgPrimitive<T>(
     operation: group.operation,
     convexity: group.convexity,
     transform,
+    // What the mesh upload cache trusts: a mesh edited in place is drawn anew only after markChanged().
+    geometryKey: group.entries.map((e) => `${e.shape.geometry.id}.${e.shape.geometry.version}`).join(' '),
     bounds: {
       min: [
         Math.min(...boxes.map((b) => b.min[0])),
