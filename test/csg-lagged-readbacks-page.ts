@@ -39,6 +39,8 @@ export interface LaggedFrame {
   livePackBuffers: number;
   /** Pixel-pack buffers created during the frame. */
   createdPackBuffers: number;
+  /** renderCSG alone, until a 1-pixel readback finished it (ms). */
+  ms: number;
 }
 
 declare global {
@@ -115,6 +117,7 @@ window.csgLagged = {
         reports: images.reports,
         livePackBuffers: live.size,
         createdPackBuffers: created() - before,
+        ms: images.ms,
       });
     }
     const error = gl.getError();
