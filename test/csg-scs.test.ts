@@ -2,6 +2,7 @@ import assert from 'node:assert/strict';
 import { describe, test } from 'node:test';
 import { chooseAlgorithm, renderCSG, type CSGAlgorithm } from '../src/csg/render-csg.js';
 import { subtractionSequence } from '../src/csg/scs.js';
+import type { Primitive } from '../src/csg/primitive.js';
 import { checkProduct, rig } from './csg-check.js';
 import { encodedDepth } from './csg-reference.js';
 import {
@@ -65,6 +66,17 @@ describe('renderCSG contract', () => {
     const bad = new Float32Array(prims[0]!.transform);
     bad[5] = NaN;
     assert.throws(() => renderCSG(device, [{ ...prims[0]!, transform: bad }]), /finite/);
+  });
+  test('a geometryKey that is neither a string nor a finite number is rejected, naming the primitive', () => {
+    const prims = gpuPrimitives(device, basicScene(), cam);
+    for (const geometryKey of [Number.NaN, {}, null]) {
+      const bad = { ...prims[1]!, geometryKey } as unknown as Primitive;
+      assert.throws(
+        () => renderCSG(device, [prims[0]!, bad]),
+        /primitive 1: geometryKey must be a string or a finite number/,
+      );
+    }
+    assert.doesNotThrow(() => renderCSG(device, [{ ...prims[0]!, geometryKey: 7 }]));
   });
   for (const algorithm of ['goldfeather', 'scs'] as const) {
     test(`${algorithm}: depth already in the buffer hides the product where it is nearer (less-than)`, () => {
