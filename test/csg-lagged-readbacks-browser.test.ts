@@ -211,3 +211,91 @@ describe('frame-lagged ID readbacks in Chromium', () => {
     });
   }
 });
+
+describe('frame-lagged ID readbacks in Chromium, under what the caller leaves set', () => {
+  const boxes = (frames: LaggedFrame[]) =>
+    frames
+      .map((f) => `${f.reports.map((r) => r.transferBoxes ?? '-').join(',')}${f.thrown ? ' THREW' : ''}`)
+      .join(' | ');
+
+  test('basic, SCS, 96²: under PACK_ALIGNMENT 8 (an odd-width product rectangle) the still frames reusing copies match the frames without readbacks, and the alignment is given back', async () => {
+    const base: LaggedCase = {
+      scene: 'basic',
+      options: settings.SCS,
+      size: 96,
+      angles: Array(5).fill(0),
+      packAlignment: 8,
+    };
+    const keyed = await render(base);
+    const keyless = await render({ ...base, keyless: true });
+    const wrong = keyed.map((f, i) => differing(f.depth, keyless[i]!.depth));
+    console.log(
+      `chromium basic SCS PACK_ALIGNMENT 8: transfer boxes ${boxes(keyed)}; px differing from the frames without readbacks ${wrong.join(' ')}`,
+    );
+    assert.ok(keyed[keyed.length - 1]!.reports.every(reuses), 'the last frame reuses readbacks');
+    assert.deepEqual(wrong, Array(wrong.length).fill(0), 'px differing per frame');
+    assert.ok(
+      keyed.every((f) => f.packAlignment === 8),
+      'PACK_ALIGNMENT 8 after every frame',
+    );
+  });
+
+  test('basic, SCS, 96²: polygon offset switched on under a still view is keyed: every frame matches the frames without readbacks', async () => {
+    const base: LaggedCase = {
+      scene: 'basic',
+      options: settings.SCS,
+      size: 96,
+      angles: Array(7).fill(0.3),
+      polygonOffset: { frame: 4, factor: 8, units: 0 },
+    };
+    const keyed = await render(base);
+    const keyless = await render({ ...base, keyless: true });
+    const wrong = keyed.map((f, i) => differing(f.depth, keyless[i]!.depth));
+    console.log(
+      `chromium basic SCS polygon offset from frame 4: transfer boxes ${boxes(keyed)}; px differing from the frames without readbacks ${wrong.join(' ')}`,
+    );
+    assert.ok(keyed[3]!.reports.every(reuses), 'frame 3 (no offset) reuses readbacks');
+    assert.ok(!keyed[4]!.reports.some(reuses), 'frame 4 (offset on) reuses none');
+    assert.deepEqual(wrong, Array(wrong.length).fill(0), 'px differing per frame');
+  });
+
+  test('concave, GF layered, 64²: a draw callback throwing after the call made copies leaves no pixel-pack buffer behind', async () => {
+    const frames = await render({
+      scene: 'concave',
+      options: settings['GF layered'],
+      size: 64,
+      angles: Array(6).fill(0),
+      throwFrom: 1,
+    });
+    const live = frames.map((f) => f.livePackBuffers);
+    console.log(
+      `chromium concave GF layered, throwing draws: ${boxes(frames)}; made ${frames.map((f) => f.createdPackBuffers).join(' ')}; alive after each frame ${live.join(' ')}`,
+    );
+    assert.ok(
+      frames.some((f) => f.thrown && f.createdPackBuffers > 0),
+      'a frame threw after making copies',
+    );
+    assert.deepEqual(live, Array(live.length).fill(0), 'pixel-pack buffers alive after each frame');
+  });
+
+  for (const setting of ['SCS', 'GF layered'] as const) {
+    test(`pipe, ${setting}, 96²: a product rendered twice a frame before another (keys A, A, B) reuses its copies instead of copying every frame`, async () => {
+      const frames = await render({
+        scene: 'pipe',
+        options: settings[setting],
+        size: 96,
+        angles: Array(6).fill(0),
+        order: [0, 0, 1],
+      });
+      const created = frames.map((f) => f.createdPackBuffers);
+      console.log(
+        `chromium pipe ${setting}, products 0, 0, 1 each frame: transfer boxes ${boxes(frames)}; pixel-pack buffers made ${created.join(' ')}`,
+      );
+      assert.ok(
+        frames.slice(-2).every((f) => f.reports.every(reuses)),
+        'the last two frames reuse readbacks in every call',
+      );
+      assert.equal(created[4]! + created[5]!, 0, 'no copies in the last two frames');
+    });
+  }
+});

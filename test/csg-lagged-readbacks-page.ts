@@ -28,6 +28,14 @@ export interface LaggedCase {
   swap?: { frame: number; product: number; primitive: number };
   /** Primitives without geometry keys: renderCSG reuses no readback. */
   keyless?: boolean;
+  /** PACK_ALIGNMENT set before each frame's renderCSG calls. */
+  packAlignment?: number;
+  /** From frame `frame` on, polygon offset (`factor`, `units`) is on during renderCSG. */
+  polygonOffset?: { frame: number; factor: number; units: number };
+  /** From frame `throwFrom` on, a primitive's draw throws once a pixel-pack buffer was made in the frame. */
+  throwFrom?: number;
+  /** The products rendered each frame, by index, in order (default: each once). */
+  order?: number[];
 }
 
 /** One frame: the depth attachment and the shaded image (RGBA, rows bottom up, base64), the reports, and buffers. */
@@ -41,6 +49,10 @@ export interface LaggedFrame {
   createdPackBuffers: number;
   /** renderCSG alone, until a 1-pixel readback finished it (ms). */
   ms: number;
+  /** What a draw callback threw (the frame has no images then). */
+  thrown?: string;
+  /** PACK_ALIGNMENT after the frame. */
+  packAlignment: number;
 }
 
 declare global {
@@ -109,15 +121,46 @@ window.csgLagged = {
         });
       });
       const before = created();
-      const images = h.render(gpu, c.options);
+      const throwing = c.throwFrom !== undefined && f >= c.throwFrom;
+      const calls = (c.order ?? gpu.map((_, i) => i)).map((i) =>
+        gpu[i]!.map(
+          (q): Primitive => ({
+            ...q,
+            draw: (g) => {
+              if (throwing && created() > before) throw new Error('draw failed after a copy');
+              q.draw(g);
+            },
+          }),
+        ),
+      );
+      const offset = c.polygonOffset && f >= c.polygonOffset.frame ? c.polygonOffset : undefined;
+      let thrown: string | undefined;
+      let images: ReturnType<CSGHarness['render']> | undefined;
+      try {
+        images = h.render(calls, c.options, () => {
+          if (c.packAlignment) gl.pixelStorei(gl.PACK_ALIGNMENT, c.packAlignment);
+          if (offset) {
+            gl.enable(gl.POLYGON_OFFSET_FILL);
+            gl.polygonOffset(offset.factor, offset.units);
+          } else gl.disable(gl.POLYGON_OFFSET_FILL);
+        });
+      } catch (e) {
+        thrown = String(e);
+      }
+      const packAlignment = Number(gl.getParameter(gl.PACK_ALIGNMENT));
+      // The harness reads its images with the default alignment.
+      gl.pixelStorei(gl.PACK_ALIGNMENT, 4);
+      gl.disable(gl.POLYGON_OFFSET_FILL);
       for (const p of uploaded) releasePrimitives(gl, p);
       frames.push({
-        depth: toBase64(images.depth),
-        shaded: toBase64(images.shaded),
-        reports: images.reports,
+        depth: images ? toBase64(images.depth) : '',
+        shaded: images ? toBase64(images.shaded) : '',
+        reports: images?.reports ?? [],
         livePackBuffers: live.size,
         createdPackBuffers: created() - before,
-        ms: images.ms,
+        ms: images?.ms ?? 0,
+        ...(thrown ? { thrown } : {}),
+        packAlignment,
       });
     }
     const error = gl.getError();

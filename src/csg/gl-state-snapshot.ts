@@ -24,6 +24,8 @@ export interface GLBindings {
   readonly clearDepth: number;
   readonly clearStencil: number;
   readonly unpackAlignment: number;
+  /** PACK_ALIGNMENT, PACK_ROW_LENGTH, PACK_SKIP_ROWS, PACK_SKIP_PIXELS. */
+  readonly pack: readonly [number, number, number, number];
   readonly depthClamp: boolean;
 }
 
@@ -53,6 +55,7 @@ export function captureBindings(gl: WebGL2RenderingContext, hasDepthClamp: boole
     clearDepth: Number(gl.getParameter(gl.DEPTH_CLEAR_VALUE)),
     clearStencil: Number(gl.getParameter(gl.STENCIL_CLEAR_VALUE)),
     unpackAlignment: Number(gl.getParameter(gl.UNPACK_ALIGNMENT)),
+    pack: packParameters(gl).map((name) => Number(gl.getParameter(name))) as [number, number, number, number],
     depthClamp: hasDepthClamp ? gl.isEnabled(DEPTH_CLAMP_EXT) : false,
   };
 }
@@ -75,10 +78,30 @@ export function restoreBindings(gl: WebGL2RenderingContext, b: GLBindings, hasDe
   gl.clearDepth(b.clearDepth);
   gl.clearStencil(b.clearStencil);
   gl.pixelStorei(gl.UNPACK_ALIGNMENT, b.unpackAlignment);
+  packParameters(gl).forEach((name, i) => {
+    gl.pixelStorei(name, b.pack[i]!);
+  });
   if (hasDepthClamp) {
     if (b.depthClamp) gl.enable(DEPTH_CLAMP_EXT);
     else gl.disable(DEPTH_CLAMP_EXT);
   }
+}
+
+function packParameters(gl: WebGL2RenderingContext): [number, number, number, number] {
+  return [gl.PACK_ALIGNMENT, gl.PACK_ROW_LENGTH, gl.PACK_SKIP_ROWS, gl.PACK_SKIP_PIXELS];
+}
+
+/**
+ * Sets the pack state the library's readbacks assume — rows of `width` RGBA texels,
+ * 4-byte aligned, nothing skipped — whatever the caller left (restored by
+ * {@link restoreBindings}): under PACK_ALIGNMENT 8 an odd-width ID rectangle would not
+ * fit its buffer, and under a row length or skips the texels would land elsewhere.
+ */
+export function packTightly(gl: WebGL2RenderingContext, b: GLBindings): void {
+  packParameters(gl).forEach((name, i) => {
+    const tight = i === 0 ? 4 : 0;
+    if (b.pack[i] !== tight) gl.pixelStorei(name, tight);
+  });
 }
 
 // headless-gl answers VERTEX_ARRAY_BINDING with the raw id (platform.md) and its

@@ -1,3 +1,4 @@
+import type { RenderState } from '../gl/render-state.js';
 import type { ResourceOwner } from '../gl/resources.js';
 import type { CSGFrame } from './csg-frame.js';
 import type { FragmentProbe } from './occlusion-probe.js';
@@ -9,7 +10,8 @@ import type { Primitive } from './primitive.js';
  * correctly without them — depth complexity by stencil counting — and wraps each
  * subtraction (SCS) or layer extraction (layered Goldfeather) in a query. When a
  * later call renders *identical input* (same primitives' operations, convexities,
- * bounds, transforms and geometry keys, same viewport, depth range and options), the answers tell
+ * bounds, transforms and geometry keys, same viewport, depth range, clip-space depth, polygon offset, front-face
+ * winding and options), the answers tell
  * exactly which steps changed the image: SCS runs the subtractions up to the last
  * one that wrote depth, layered Goldfeather the layers that had fragments — the same
  * image, without the counting passes and their synchronous readback. Any change of
@@ -78,14 +80,26 @@ function hashInput(primitives: readonly Primitive[], extra: readonly number[], o
   return `${options}:${primitives.length}:${(a >>> 0).toString(16)}${(b >>> 0).toString(16)}`;
 }
 
-/** The cache key of one renderCSG call's input. */
-export function laggedKey(
-  primitives: readonly Primitive[],
-  viewport: readonly number[],
-  depthRange: readonly number[],
-  options: string,
-): string {
-  return hashInput(primitives, [...viewport, ...depthRange], options);
+/**
+ * The cache key of one renderCSG call's input: the primitives, and of the inherited
+ * render state what the offscreen passes honour — viewport, depth range, clip-space
+ * depth, polygon offset and front-face winding (each changes the ID texture).
+ */
+export function laggedKey(primitives: readonly Primitive[], state: RenderState, options: string): string {
+  const { depth, polygonOffset, cull } = state;
+  return hashInput(
+    primitives,
+    [
+      ...state.viewport,
+      ...depth.range,
+      depth.clip === 'zero-to-one' ? 1 : 0,
+      polygonOffset.enabled ? 1 : 0,
+      polygonOffset.enabled ? polygonOffset.factor : 0,
+      polygonOffset.enabled ? polygonOffset.units : 0,
+      cull.frontFace === 'cw' ? 1 : 0,
+    ],
+    options,
+  );
 }
 
 /**

@@ -18,8 +18,9 @@ import type { Rect } from './screen-bounds.js';
  *
  * Copies are made only for a key seen before (a moving view, whose keys never repeat,
  * makes none), at most one set per key, and they are counted by the context's resource
- * registry. A key not called again within as many calls as passed between its last two
- * (its call site moved on: the view or the geometry changed) has its copies deleted.
+ * registry. A key not called again within as many calls as the longest gap between its
+ * calls (its call site moved on: the view or the geometry changed) has its copies deleted,
+ * as have the copies of a call that ended early.
  */
 
 /** One readback: {@link CSGFrame.idsIn}'s answer. */
@@ -48,7 +49,7 @@ class PixelPackCopy extends GpuResource {
 interface Site {
   /** The owner's call count at the key's last call. */
   lastCall: number;
-  /** Calls between the key's last two calls; undefined after its first. */
+  /** The longest run of calls between two calls of the key; undefined after its first. */
   period?: number;
   copies?: PixelPackCopy[];
   sync?: WebGLSync;
@@ -75,6 +76,8 @@ export interface LaggedIdReadbacks {
   keep(readbacks: IdReadback[]): void;
   /** Fences the copies made and files them; call once the call's last copy is made. */
   file(): void;
+  /** Deletes the copies made and not filed (a call that ended early, e.g. a draw callback threw). */
+  discard(): void;
 }
 
 /**
@@ -94,13 +97,13 @@ export function laggedIdReadbacks(frame: CSGFrame, key: string): LaggedIdReadbac
   const { sites } = cache;
   const call = ++cache.calls;
   for (const [other, site] of sites) {
-    // In a frame that repeats, a key's call site calls it again `period` calls later: a call there with another key
-    // means the site moved on.
+    // In a frame that repeats, a key is called again at most `period` calls later (the longest gap: a key called
+    // twice a frame alternates a short and a long one): a call there with another key means its call site moved on.
     if (other !== key && site.copies && call - site.lastCall >= (site.period ?? 0)) release(gl, site);
   }
   let site = sites.get(key);
   if (site) {
-    site.period = call - site.lastCall;
+    site.period = Math.max(site.period ?? 0, call - site.lastCall);
     site.lastCall = call;
     // Most recently used last, so the oldest is evicted first.
     sites.delete(key);
@@ -149,10 +152,16 @@ export function laggedIdReadbacks(frame: CSGFrame, key: string): LaggedIdReadbac
     },
     file() {
       if (copies.length === 0) return;
-      const sync = gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
-      current.copies = copies;
+      // A copy that raised an error (out of memory, a lost context) holds no IDs: its zeros would read as 'nothing
+      // there'. One check per set of copies, made once per still view: the round trip a readback per call would be.
+      const failed = gl.getError() !== gl.NO_ERROR || copies.some((c) => !c.handle);
+      const sync = failed ? null : gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
+      current.copies = copies.splice(0);
       if (sync) current.sync = sync;
-      if (!sync || copies.some((c) => !c.handle)) release(gl, current);
+      else release(gl, current);
+    },
+    discard() {
+      for (const copy of copies.splice(0)) copy.dispose();
     },
   };
 }

@@ -4,10 +4,10 @@ import { csgPrograms } from './csg-programs.js';
 import { CSGError } from './errors.js';
 import { goldfeatherDraws, layeredDraws, scsDraws } from './cost-model.js';
 import { measureDepthComplexity } from './depth-complexity.js';
-import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
+import { captureBindings, packTightly, restoreBindings } from './gl-state-snapshot.js';
 import { countsOwnParity, renderGoldfeather } from './goldfeather.js';
 import { laggedKey, laggedSchedule, recordingProbe, type LaggedPlan } from './lagged-queries.js';
-import { laggedIdReadbacks } from './lagged-readbacks.js';
+import { laggedIdReadbacks, type LaggedIdReadbacks } from './lagged-readbacks.js';
 import { renderLayeredGoldfeather } from './layered-goldfeather.js';
 import type { LayerSurfaces } from './layer-surfaces.js';
 import { occlusionProbe, queryPipeline, type FragmentProbe, type QueryPipeline } from './occlusion-probe.js';
@@ -200,6 +200,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   const bindings = captureBindings(gl, capabilities.depthClamp);
   const stackDepth = state.depth;
   try {
+    packTightly(gl, bindings);
     const productRect = intersectRects(
       primitives.filter((p) => p.operation === 'intersection').map((p) => bounds.get(p)!.rect),
       viewport[2],
@@ -233,6 +234,19 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         reusable && (plan.algorithm === 'scs' || plan.variant === 'layered')
           ? laggedIdReadbacks(frame, key)
           : undefined;
+      // Copies a call made before a draw callback threw are never filed: deleted here, not left to the registry.
+      try {
+        return runWith(plan, probe, steps, readbacks);
+      } finally {
+        readbacks?.discard();
+      }
+    };
+    const runWith = (
+      plan: Parameters<typeof run>[0],
+      probe: FragmentProbe | QueryPipeline | undefined,
+      steps: number | undefined,
+      readbacks: LaggedIdReadbacks | undefined,
+    ): CSGReport => {
       const base = {
         algorithm: plan.algorithm,
         reason: plan.reason,
@@ -314,8 +328,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
       lagged || reusable
         ? laggedKey(
             primitives,
-            viewport,
-            state.current.depth.range,
+            state.current,
             `${requested}/${options.depthComplexity ?? 'unset'}/${options.goldfeatherVariant ?? 'auto'}/${footprintOptimisations.batches}/${footprintOptimisations.depthBound}`,
           )
         : '';
