@@ -78,6 +78,10 @@ describe('renderCSG leaves the context as it found it', () => {
       'DEPTH_CLEAR_VALUE',
       'STENCIL_CLEAR_VALUE',
       'UNPACK_ALIGNMENT',
+      'PACK_ALIGNMENT',
+      'PACK_ROW_LENGTH',
+      'PACK_SKIP_ROWS',
+      'PACK_SKIP_PIXELS',
     ] as const;
     const out: Record<string, unknown> = {};
     for (const n of names) {
@@ -132,6 +136,8 @@ describe('renderCSG leaves the context as it found it', () => {
       gl.clearDepth(0.25);
       gl.clearStencil(7);
       gl.pixelStorei(gl.UNPACK_ALIGNMENT, 8);
+      // The library's readbacks (an odd-width ID rectangle) must not run under the caller's pack alignment.
+      gl.pixelStorei(gl.PACK_ALIGNMENT, 8);
       const before = glParameters(gl);
       const colourBefore = device.readPixels();
       const report = renderCSG(gl, primitives, { algorithm, depthComplexity });
@@ -179,6 +185,7 @@ describe('renderCSG leaves the context as it found it', () => {
       gl.depthFunc(gl.LESS);
       gl.blendFunc(gl.ONE, gl.ZERO);
       gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
+      gl.pixelStorei(gl.PACK_ALIGNMENT, 4);
       gl.clearDepth(1);
       gl.clearStencil(0);
       gl.bindVertexArray(null);

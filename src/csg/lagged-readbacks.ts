@@ -10,8 +10,9 @@ import type { Rect } from './screen-bounds.js';
  * Goldfeather reads each layer back to keep the next one to the pixels that have one.
  * There, a call whose input repeats an earlier call's exactly — the key holds the
  * primitives' operations, convexities, bounds, transforms and geometry keys, the
- * viewport, depth range and options, so only calls whose every primitive has a
- * `geometryKey` get one — copies the texture into pixel-pack buffers behind a fence,
+ * options, and the inherited state the offscreen passes honour (viewport, depth range
+ * and clip, polygon offset, front-face winding), so only calls whose every primitive has
+ * a `geometryKey` get one — copies the texture into pixel-pack buffers behind a fence,
  * and the next call on that key reads the copies without waiting once the fence has
  * signalled. Identical input gives identical ID textures, so the readbacks are exactly
  * those a synchronous readback would have made: the same image, without the stalls.
