@@ -154,7 +154,7 @@ export function laggedIdReadbacks(frame: CSGFrame, key: string): LaggedIdReadbac
     file() {
       if (copies.length === 0) return;
       // A copy that raised an error (out of memory, a lost context) holds no IDs: its zeros would read as 'nothing
-      // there'. One check per set of copies, made once per still view: the round trip a readback per call would be.
+      // there'. The check is a round trip, but one per set of copies, so once per still view, not once per call.
       const failed = gl.getError() !== gl.NO_ERROR || copies.some((c) => !c.handle);
       const sync = failed ? null : gl.fenceSync(gl.SYNC_GPU_COMMANDS_COMPLETE, 0);
       current.copies = copies.splice(0);
