@@ -4,9 +4,10 @@ import { csgPrograms } from './csg-programs.js';
 import { CSGError } from './errors.js';
 import { goldfeatherDraws, layeredDraws, scsDraws } from './cost-model.js';
 import { measureDepthComplexity } from './depth-complexity.js';
-import { captureBindings, restoreBindings } from './gl-state-snapshot.js';
+import { captureBindings, packTightly, restoreBindings } from './gl-state-snapshot.js';
 import { countsOwnParity, renderGoldfeather } from './goldfeather.js';
 import { laggedKey, laggedSchedule, recordingProbe, type LaggedPlan } from './lagged-queries.js';
+import { laggedIdReadbacks, type LaggedIdReadbacks } from './lagged-readbacks.js';
 import { renderLayeredGoldfeather } from './layered-goldfeather.js';
 import type { LayerSurfaces } from './layer-surfaces.js';
 import { occlusionProbe, queryPipeline, type FragmentProbe, type QueryPipeline } from './occlusion-probe.js';
@@ -115,6 +116,17 @@ export interface CSGReport {
   readonly draws: number;
   /** Visibility transfers into the caller's framebuffer. */
   readonly transfers: number;
+  /**
+   * SCS and layered Goldfeather: where the ID-texture readbacks came from that narrow
+   * the visibility transfer to the primitives named there, each inside its box (and
+   * layered Goldfeather's later layers to the pixels that have one). 'read-back': read
+   * back in this call (contexts that answer queries at once; SCS with many subtracted
+   * primitives); 'earlier-frame': copies an earlier call on identical input made without
+   * waiting (browsers, where every primitive has a {@link Primitive.geometryKey}), the
+   * same readbacks without the stalls; 'none': no readback (no geometry keys, a new
+   * input, or copies still in flight).
+   */
+  readonly transferBoxes?: 'read-back' | 'earlier-frame' | 'none';
   /** SCS: subtractions run. Goldfeather: parity passes. */
   readonly passes: number;
 }
@@ -188,6 +200,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   const bindings = captureBindings(gl, capabilities.depthClamp);
   const stackDepth = state.depth;
   try {
+    packTightly(gl, bindings);
     const productRect = intersectRects(
       primitives.filter((p) => p.operation === 'intersection').map((p) => bounds.get(p)!.rect),
       viewport[2],
@@ -217,6 +230,23 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
       probe?: FragmentProbe | QueryPipeline,
       steps?: number,
     ): CSGReport => {
+      const readbacks =
+        reusable && (plan.algorithm === 'scs' || plan.variant === 'layered')
+          ? laggedIdReadbacks(frame, key)
+          : undefined;
+      // Copies a call made before a draw callback threw are never filed: deleted here, not left to the registry.
+      try {
+        return runWith(plan, probe, steps, readbacks);
+      } finally {
+        readbacks?.discard();
+      }
+    };
+    const runWith = (
+      plan: Parameters<typeof run>[0],
+      probe: FragmentProbe | QueryPipeline | undefined,
+      steps: number | undefined,
+      readbacks: LaggedIdReadbacks | undefined,
+    ): CSGReport => {
       const base = {
         algorithm: plan.algorithm,
         reason: plan.reason,
@@ -231,12 +261,13 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         ...(plan.k !== undefined ? { measuredDepthComplexity: plan.k } : {}),
       };
       if (plan.algorithm === 'scs') {
-        const stats = renderSCS(frame, primitives, plan.planned, probe, steps, plan.endByReadback);
+        const stats = renderSCS(frame, primitives, plan.planned, probe, steps, plan.endByReadback, readbacks);
         return {
           ...base,
           batches: stats.batches,
           draws: frame.draws,
           transfers: stats.transfers,
+          ...(stats.transferBoxes ? { transferBoxes: stats.transferBoxes } : {}),
           passes: stats.subtractions,
           queries: frame.queries,
         };
@@ -260,6 +291,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         typeof probe === 'function' ? probe : undefined,
         undefined,
         plan.endByReadback,
+        readbacks,
       );
       return {
         ...base,
@@ -267,6 +299,7 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
         layers: stats.layers,
         draws: frame.draws,
         transfers: stats.transfers,
+        transferBoxes: stats.transferBoxes,
         passes: stats.parityPasses,
         queries: frame.queries,
       };
@@ -288,14 +321,17 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
     // Same-frame queries only where results are ready in the same task (§7.2.2); elsewhere frame-lagged.
     const lagged =
       (requestedComplexity === 'occlusion-query' && !capabilities.synchronousOcclusionQueries) || defaultLagged;
-    const key = lagged
-      ? laggedKey(
-          primitives,
-          viewport,
-          state.current.depth.range,
-          `${requested}/${options.goldfeatherVariant ?? 'auto'}/${footprintOptimisations.batches}/${footprintOptimisations.depthBound}`,
-        )
-      : '';
+    // Where a readback stalls the pipeline, ID-texture readbacks are reused from an earlier call on identical input,
+    // for primitives that name their triangles: the ID texture depends on them, not only on their bounds.
+    const reusable = !capabilities.synchronousOcclusionQueries && primitives.every((p) => p.geometryKey !== undefined);
+    const key =
+      lagged || reusable
+        ? laggedKey(
+            primitives,
+            state.current,
+            `${requested}/${options.depthComplexity ?? 'unset'}/${options.goldfeatherVariant ?? 'auto'}/${footprintOptimisations.batches}/${footprintOptimisations.depthBound}`,
+          )
+        : '';
     let recorder: ReturnType<typeof recordingProbe> | undefined;
     let queryResults: CSGReport['queryResults'];
     if (lagged) {
