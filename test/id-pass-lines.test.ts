@@ -116,3 +116,20 @@ test('lines and points draw their ids where the main pass draws them, hidden by 
   assert.equal(missing, 0);
   assert.equal(unlikeImage, 0);
 });
+
+test("an id image of another size scales a point's square as it scales the frame", () => {
+  // A 16-px point of the 64² frame covers 16² of 64²: 6.25 % of any id image of the frame.
+  const point = new Shape(new Mesh({ positions: at(32, 32), primitive: 'points', pointSize: 16 }));
+  const root = new Group([point]);
+  const covered = (n: number): number => {
+    const ids = renderIdBuffer(device, root, camera, { width: n, height: n });
+    let count = 0;
+    for (const id of ids.ids) if (id >= 0) count++;
+    return count / (n * n);
+  };
+  const full = covered(size);
+  const half = covered(size / 2);
+  console.log(`16-px point: ${(full * 100).toFixed(2)} % of a 64² id image, ${(half * 100).toFixed(2)} % of a 32² one`);
+  assert.equal(full, 0.0625);
+  assert.equal(half, 0.0625);
+});

@@ -147,7 +147,8 @@ export class IdPass {
         const program = this.#programOf(deform, points);
         program.use();
         program.set({ uView: view, uViewProjection: viewProjection });
-        if (points) program.set({ uPointSize: item.shape.geometry.pointSize });
+        // pointSize is in the frame's pixels: an id image of another size scales it as it scales the frame.
+        if (points) program.set({ uPointSize: (item.shape.geometry.pointSize * height) / device.height });
         const skin = this.#deformations.bind(program, item.shape, deform);
         program.set({
           uModel: item.worldMatrix,
