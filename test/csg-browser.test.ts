@@ -6,13 +6,12 @@
  * browser's depth image by image against the CPU reference computed here in Node.
  */
 import assert from 'node:assert/strict';
+import { type BundledPage, openBundledPage } from './helpers/bundled-page.js';
 import { patient } from './helpers/patience.js';
 import { spawnSync } from 'node:child_process';
-import { mkdirSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
-import * as esbuild from 'esbuild';
 import type { Page } from 'puppeteer-core';
 import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/static-server.mjs';
@@ -140,38 +139,12 @@ describe('CSG in Chromium', () => {
 });
 
 describe('CSG in Chromium against the CPU reference', () => {
-  const pageDir = join(root, 'test', 'output', 'csg-browser-page');
-  let referencePage: Page;
-  let pageServer: { url: string; close(): Promise<void> };
-  const pageProblems: string[] = [];
+  let bundled: BundledPage;
   before(async () => {
-    mkdirSync(pageDir, { recursive: true });
-    await esbuild.build({
-      entryPoints: [join(root, 'test', 'csg-browser-page.ts')],
-      outfile: join(pageDir, 'main.js'),
-      bundle: true,
-      format: 'esm',
-      platform: 'browser',
-      target: 'es2022',
-      logLevel: 'warning',
-    });
-    writeFileSync(
-      join(pageDir, 'index.html'),
-      '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n',
-    );
-    pageServer = await startServer({ port: 0, root: pageDir });
-    referencePage = await chromium.browser.newPage();
-    referencePage.on('pageerror', (e) => pageProblems.push(String(e)));
-    referencePage.on('console', (m) => {
-      if (m.type() === 'error') pageProblems.push(m.text());
-    });
-    await referencePage.goto(
-      new URL('index.html', pageServer.url.endsWith('/') ? pageServer.url : `${pageServer.url}/`).href,
-    );
-    await referencePage.waitForFunction(() => window.csgReference !== undefined, { timeout: patient(20000) });
+    bundled = await openBundledPage(chromium, 'csg-browser-page.ts', 'csg-browser-page', 'csgReference');
   });
   after(async () => {
-    await pageServer?.close();
+    await bundled?.close();
   });
 
   const references = new Map<string, ReferenceImage>();
@@ -194,7 +167,7 @@ describe('CSG in Chromium against the CPU reference', () => {
   /** Renders a case in the page and checks every frame against the reference; returns the frames' reports. */
   async function run(name: string, c: BrowserCase, maxMismatch = 0.005): Promise<CSGReport[][]> {
     const result = JSON.parse(
-      await referencePage.evaluate(async (bc) => JSON.stringify(await window.csgReference.render(bc)), c),
+      await bundled.page.evaluate(async (bc) => JSON.stringify(await window.csgReference.render(bc)), c),
     ) as BrowserResult;
     assert.equal(result.error, 0, 'no GL error');
     result.frames.forEach((frame, f) => {
@@ -229,7 +202,7 @@ describe('CSG in Chromium against the CPU reference', () => {
         assert.equal(r.depthClamp, nearCut ? 'native' : 'off');
       }
     });
-    assert.deepEqual(pageProblems, []);
+    assert.deepEqual(bundled.problems, []);
     return result.frames.map((frame) => frame.reports);
   }
 

@@ -13,57 +13,27 @@
  * checks the same matrix on headless-gl.
  */
 import assert from 'node:assert/strict';
-import { mkdirSync, writeFileSync } from 'node:fs';
-import { dirname, join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
-import * as esbuild from 'esbuild';
-import type { Page } from 'puppeteer-core';
 import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
-import { startServer } from '../scripts/static-server.mjs';
 import type { BrowserCase, BrowserResult } from './csg-browser-page.js';
 import { reference } from './csg-check.js';
 import { assertCheck, compare, compareIds, describeCheck, unshadedPixels } from './csg-reference.js';
+import { type BundledPage, openBundledPage } from './helpers/bundled-page.js';
 import { patient } from './helpers/patience.js';
 import { exactCases } from './opencsg-exact-matrix.js';
 import { toDataScene } from './opencsg-scene-data.js';
 
-const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const pageDir = join(root, 'test', 'output', 'csg-exact-browser-page');
-let server: { url: string; close(): Promise<void> };
 let chromium: RunningChromium;
-let page: Page;
-const problems: string[] = [];
+let bundled: BundledPage;
 
 before(async () => {
-  mkdirSync(pageDir, { recursive: true });
-  await esbuild.build({
-    entryPoints: [join(root, 'test', 'csg-browser-page.ts')],
-    outfile: join(pageDir, 'main.js'),
-    bundle: true,
-    format: 'esm',
-    platform: 'browser',
-    target: 'es2022',
-    logLevel: 'warning',
-  });
-  writeFileSync(
-    join(pageDir, 'index.html'),
-    '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n',
-  );
-  server = await startServer({ port: 0, root: pageDir });
   chromium = await launchChromium({ protocolTimeout: patient(600_000) });
-  page = await chromium.browser.newPage();
-  page.on('pageerror', (e) => problems.push(String(e)));
-  page.on('console', (m) => {
-    if (m.type() === 'error') problems.push(m.text());
-  });
-  await page.goto(new URL('index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
-  await page.waitForFunction(() => window.csgReference !== undefined, { timeout: patient(20000) });
+  bundled = await openBundledPage(chromium, 'csg-browser-page.ts', 'csg-exact-browser-page', 'csgReference');
 });
 
 after(async () => {
   await chromium?.close();
-  await server?.close();
+  await bundled?.close();
 });
 
 describe("OpenCSG's exact scenes in Chromium × every setting against the ray-traced reference (≤ 0.1 % outside the band)", () => {
@@ -78,7 +48,7 @@ describe("OpenCSG's exact scenes in Chromium × every setting against the ray-tr
       }, async () => {
         const request: BrowserCase = { scene: data, options: s.options, size, frames };
         const result = JSON.parse(
-          await page.evaluate(async (bc) => JSON.stringify(await window.csgReference.render(bc)), request),
+          await bundled.page.evaluate(async (bc) => JSON.stringify(await window.csgReference.render(bc)), request),
         ) as BrowserResult;
         assert.equal(result.error, 0, 'no GL error');
         const ref = reference(c.products, c.view, size);
@@ -110,7 +80,7 @@ describe("OpenCSG's exact scenes in Chromium × every setting against the ray-tr
                 : `max depth error ${m.maxDepthError} is ${m.maxSlopeError.toFixed(3)} px of the local depth slope`,
           });
         });
-        assert.deepEqual(problems, []);
+        assert.deepEqual(bundled.problems, []);
       });
     }
   }

@@ -8,63 +8,32 @@
  * reuse copies are the frames rendered without them, byte for byte.
  */
 import assert from 'node:assert/strict';
-import { mkdirSync, writeFileSync } from 'node:fs';
-import { dirname, join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
-import { fileURLToPath } from 'node:url';
-import * as esbuild from 'esbuild';
-import type { Page } from 'puppeteer-core';
 import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
-import { startServer } from '../scripts/static-server.mjs';
 import { cubeMesh, opencsgCases, turned, type OpenCSGCaseName } from './csg-fixtures.js';
 import type { LaggedCase, LaggedFrame } from './csg-lagged-readbacks-page.js';
 import { compare, unionReference } from './csg-reference.js';
-import { patient } from './helpers/patience.js';
+import { type BundledPage, openBundledPage } from './helpers/bundled-page.js';
 
-const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const pageDir = join(root, 'test', 'output', 'csg-lagged-readbacks-page');
-let server: { url: string; close(): Promise<void> };
 let chromium: RunningChromium;
-let page: Page;
-const problems: string[] = [];
+let bundled: BundledPage;
 
 before(async () => {
-  mkdirSync(pageDir, { recursive: true });
-  await esbuild.build({
-    entryPoints: [join(root, 'test', 'csg-lagged-readbacks-page.ts')],
-    outfile: join(pageDir, 'main.js'),
-    bundle: true,
-    format: 'esm',
-    platform: 'browser',
-    target: 'es2022',
-    logLevel: 'warning',
-  });
-  writeFileSync(
-    join(pageDir, 'index.html'),
-    '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n',
-  );
-  server = await startServer({ port: 0, root: pageDir });
   chromium = await launchChromium();
-  page = await chromium.browser.newPage();
-  page.on('pageerror', (e) => problems.push(String(e)));
-  page.on('console', (m) => {
-    if (m.type() === 'error') problems.push(m.text());
-  });
-  await page.goto(new URL('index.html', server.url.endsWith('/') ? server.url : `${server.url}/`).href);
-  await page.waitForFunction(() => window.csgLagged !== undefined, { timeout: patient(20000) });
+  bundled = await openBundledPage(chromium, 'csg-lagged-readbacks-page.ts', 'csg-lagged-readbacks-page', 'csgLagged');
 });
 
 after(async () => {
   await chromium?.close();
-  await server?.close();
+  await bundled?.close();
 });
 
 async function render(c: LaggedCase): Promise<LaggedFrame[]> {
   const result = JSON.parse(
-    await page.evaluate(async (lc) => JSON.stringify(await window.csgLagged.render(lc)), c),
+    await bundled.page.evaluate(async (lc) => JSON.stringify(await window.csgLagged.render(lc)), c),
   ) as { frames: LaggedFrame[]; error: number };
   assert.equal(result.error, 0, 'no GL error');
-  assert.deepEqual(problems, []);
+  assert.deepEqual(bundled.problems, []);
   return result.frames;
 }
 
