@@ -11,55 +11,16 @@ import assert from 'node:assert/strict';
 import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { posedMesh } from '../src/scene/deformation.js';
-import { sphere } from '../src/scene/generators.js';
-import { Group } from '../src/scene/group.js';
-import { Mesh } from '../src/scene/mesh.js';
+import type { Mesh } from '../src/scene/mesh.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
-import type { Scene } from '../src/scene/scene.js';
-import { Shape } from '../src/scene/shape.js';
-import { Skeleton } from '../src/scene/skeleton.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
-import { effects, matrixCamera, sceneOf, type Effect } from './helpers/combination-scene.js';
+import { effects, matrixCamera, sceneOf, skinnedBall, subjectOf, type Effect } from './helpers/combination-scene.js';
 import { renderLinear } from './helpers/shadow-masks.js';
 
 const device = createHeadlessDevice(64, 64);
 after(() => device.dispose());
 const size = 160;
-
-/** The matrix's ball, skinned to two joints: the upper half follows the second. */
-function skinnedBall(radius = 0.7, widthSegments = 32): { mesh: Mesh; skeleton: Skeleton } {
-  const ball = sphere({ radius, widthSegments, heightSegments: widthSegments / 2 });
-  const joints: number[] = [];
-  const weights: number[] = [];
-  for (let v = 0; v < ball.vertexCount; v++) {
-    const t = Math.min(1, Math.max(0, (ball.positions[3 * v + 1]! + 0.3) / 0.6));
-    const w = t * t * (3 - 2 * t);
-    joints.push(0, 1, 0, 0);
-    weights.push(1 - w, w, 0, 0);
-  }
-  const mesh = new Mesh({
-    name: 'skinned ball',
-    positions: ball.positions,
-    normals: ball.normals!,
-    uvs: ball.uvs!,
-    indices: ball.indices!,
-    skin: { joints, weights },
-  });
-  const pose = Transform.compose({ translation: [0.3, 0.1, 0.15], rotation: [0.3, 0.2, 0, 0.93] });
-  const skeleton = new Skeleton({ name: 'ball', joints: [new Transform(), pose], parents: [-1, 0] });
-  return { mesh, skeleton };
-}
-
-function subjectOf(scene: Scene): Shape {
-  const pending: unknown[] = [...scene.children];
-  while (pending.length > 0) {
-    const node = pending.pop();
-    if (node instanceof Shape && node.name === 'subject') return node;
-    if (node instanceof Group) pending.push(...node.children);
-  }
-  throw new Error('no subject');
-}
 
 /** Pixels whose colour differs by more than 0.03 in a channel (linear). */
 function differing(a: Float32Array, b: Float32Array): number {

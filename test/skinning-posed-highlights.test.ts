@@ -16,10 +16,10 @@ import { Group } from '../src/scene/group.js';
 import { Mesh } from '../src/scene/mesh.js';
 import type { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
-import { Skeleton } from '../src/scene/skeleton.js';
+import type { Skeleton } from '../src/scene/skeleton.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
-import { effects, matrixCamera, sceneOf } from './helpers/combination-scene.js';
+import { effects, matrixCamera, sceneOf, skinnedBall, subjectOf } from './helpers/combination-scene.js';
 import { renderLinear } from './helpers/shadow-masks.js';
 
 const device = createHeadlessDevice(64, 64);
@@ -37,29 +37,8 @@ function upper(y: number): number {
   return t * t * (3 - 2 * t);
 }
 
-function skinnedBall(): { mesh: Mesh; skeleton: Skeleton; weights: undefined } {
-  const b = ball();
-  const joints: number[] = [];
-  const weights: number[] = [];
-  for (let v = 0; v < b.vertexCount; v++) {
-    const w = upper(b.positions[3 * v + 1]!);
-    joints.push(0, 1, 0, 0);
-    weights.push(1 - w, w, 0, 0);
-  }
-  const mesh = new Mesh({
-    name: 'skinned ball',
-    positions: b.positions,
-    normals: b.normals!,
-    uvs: b.uvs!,
-    indices: b.indices!,
-    skin: { joints, weights },
-  });
-  const pose = Transform.compose({ translation: [0.3, 0.1, 0.15], rotation: [0.3, 0.2, 0, 0.93] });
-  return {
-    mesh,
-    skeleton: new Skeleton({ name: 'ball', joints: [new Transform(), pose], parents: [-1, 0] }),
-    weights: undefined,
-  };
+function skinned(): { mesh: Mesh; skeleton: Skeleton; weights: undefined } {
+  return { ...skinnedBall(0.7, 96), weights: undefined };
 }
 
 /** The upper half pushed sideways and swollen by one morph target, with normal deltas. */
@@ -84,16 +63,6 @@ function morphedBall(): { mesh: Mesh; skeleton: undefined; weights: number[] } {
   return { mesh, skeleton: undefined, weights: [0.8] };
 }
 
-function subjectOf(scene: Scene): Shape {
-  const pending: unknown[] = [...scene.children];
-  while (pending.length > 0) {
-    const node = pending.pop();
-    if (node instanceof Shape && node.name === 'subject') return node;
-    if (node instanceof Group) pending.push(...node.children);
-  }
-  throw new Error('no subject');
-}
-
 /** Pixels whose colour differs by more than `tolerance` in a channel (linear). */
 function differing(a: Float32Array, b: Float32Array, tolerance: number): number {
   let n = 0;
@@ -114,9 +83,9 @@ const combinations = [
 ];
 
 describe('outlines, marks and edge geometry of a deforming shape read its posed vertices', () => {
-  for (const deforming of [skinnedBall, morphedBall])
+  for (const deforming of [skinned, morphedBall])
     for (const names of combinations) {
-      const label = `${deforming === skinnedBall ? 'skinned' : 'morphed'} ball, ${names.join(' + ')}`;
+      const label = `${deforming === skinned ? 'skinned' : 'morphed'} ball, ${names.join(' + ')}`;
       test(`${label}: posed once, the frame equals the frame deformed in each program and the CPU pose`, () => {
         const chosen = names.map((n) => effects.find((e) => e.name === n)!);
         const { mesh, skeleton, weights } = deforming();
@@ -177,7 +146,7 @@ describe('outlines, marks and edge geometry of a deforming shape read its posed 
 test('a shape outlined in every other frame (two scenes in turn) is posed once a frame, and a still pose poses nothing', () => {
   const outlined = sceneOf(['Silhouette', 'shadow map'].map((n) => effects.find((e) => e.name === n)!));
   const plain = sceneOf([effects.find((e) => e.name === 'shadow map')!]);
-  const { mesh, skeleton } = skinnedBall();
+  const { mesh, skeleton } = skinned();
   const subject = subjectOf(outlined);
   subject.geometry = mesh;
   subject.skeleton = skeleton;

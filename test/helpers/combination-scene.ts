@@ -12,12 +12,14 @@ import { DepthOfField, MotionBlur, Stereo, Supersampling } from '../../src/scene
 import { Group } from '../../src/scene/group.js';
 import { AmbientLight, DirectionalLight } from '../../src/scene/light.js';
 import { Material } from '../../src/scene/material.js';
+import { Mesh } from '../../src/scene/mesh.js';
 import { EnvironmentMirror, Mirrored, PlanarMirror } from '../../src/scene/mirror.js';
 import type { SceneNode } from '../../src/scene/node.js';
 import { Scene } from '../../src/scene/scene.js';
 import type { ShadowTechniqueName } from '../../src/scene/shadow-settings.js';
 import { ShadowCasting, Shadowed } from '../../src/scene/shadow.js';
 import { Shape } from '../../src/scene/shape.js';
+import { Skeleton } from '../../src/scene/skeleton.js';
 import { Silhouette } from '../../src/scene/silhouette.js';
 import { Bumpmap, ToonShading } from '../../src/scene/surface-shading.js';
 import { PBRShading } from '../../src/scene/pbr-shading.js';
@@ -555,4 +557,39 @@ export function sceneOf(chosen: readonly Effect[], variant: Variant = {}, csgIds
       transparency: { technique: d.transparency },
     },
   );
+}
+
+/** The shape named 'subject' in a scene made by `sceneOf`. */
+export function subjectOf(scene: Scene): Shape {
+  const pending: unknown[] = [...scene.children];
+  while (pending.length > 0) {
+    const node = pending.pop();
+    if (node instanceof Shape && node.name === 'subject') return node;
+    if (node instanceof Group) pending.push(...node.children);
+  }
+  throw new Error('no subject');
+}
+
+/** The matrix's ball, skinned to two joints: the upper half follows the second, posed bent and shifted. */
+export function skinnedBall(radius = 0.7, widthSegments = 32): { mesh: Mesh; skeleton: Skeleton } {
+  const ball = sphere({ radius, widthSegments, heightSegments: widthSegments / 2 });
+  const joints: number[] = [];
+  const weights: number[] = [];
+  for (let v = 0; v < ball.vertexCount; v++) {
+    const t = Math.min(1, Math.max(0, (ball.positions[3 * v + 1]! + 0.3) / 0.6));
+    const w = t * t * (3 - 2 * t);
+    joints.push(0, 1, 0, 0);
+    weights.push(1 - w, w, 0, 0);
+  }
+  const mesh = new Mesh({
+    name: 'skinned ball',
+    positions: ball.positions,
+    normals: ball.normals!,
+    uvs: ball.uvs!,
+    indices: ball.indices!,
+    skin: { joints, weights },
+  });
+  const pose = Transform.compose({ translation: [0.3, 0.1, 0.15], rotation: [0.3, 0.2, 0, 0.93] });
+  const skeleton = new Skeleton({ name: 'ball', joints: [new Transform(), pose], parents: [-1, 0] });
+  return { mesh, skeleton };
 }
