@@ -24,6 +24,7 @@ import { TextureEdges } from '../src/scene/texture-edges.js';
 import { Transform } from '../src/scene/transform.js';
 import { PassPlanningError } from '../src/techniques/core/pass-planner.js';
 import { Renderer } from '../src/renderer.js';
+import { faceAxes, faceTexel } from './helpers/combination-checks.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
 
@@ -518,16 +519,8 @@ describe('CSG solids highlighted', () => {
       ).pixels;
       save('environment-mirror', got);
       // Six 90° views from the ball's centre of the solid highlighted without the ball.
-      const axes = [
-        { forward: [1, 0, 0], up: [0, 1, 0] },
-        { forward: [-1, 0, 0], up: [0, 1, 0] },
-        { forward: [0, 1, 0], up: [0, 0, 1] },
-        { forward: [0, -1, 0], up: [0, 0, 1] },
-        { forward: [0, 0, 1], up: [0, 1, 0] },
-        { forward: [0, 0, -1], up: [0, 1, 0] },
-      ] as const;
       const faces = (nodes: () => SceneNode[]) =>
-        axes.map(
+        faceAxes.map(
           ({ forward, up }) =>
             renderFrom(
               new Scene(nodes(), { background }),
@@ -544,18 +537,8 @@ describe('CSG solids highlighted', () => {
       const dot = (a: readonly number[], b: readonly number[]) => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
       /** The nearest texel along direction `d`. */
       const lookup = (images: readonly Uint8Array[], d: readonly number[]) => {
-        let best = 0;
-        for (let k = 1; k < 6; k++) if (dot(d, axes[k]!.forward) > dot(d, axes[best]!.forward)) best = k;
-        const { forward, up } = axes[best]!;
-        const right = [
-          forward[1] * up[2] - forward[2] * up[1],
-          forward[2] * up[0] - forward[0] * up[2],
-          forward[0] * up[1] - forward[1] * up[0],
-        ];
-        const z = dot(d, forward);
-        const i = Math.min(size - 1, Math.max(0, Math.floor(((dot(d, right) / z + 1) / 2) * size)));
-        const j = Math.min(size - 1, Math.max(0, Math.floor(((dot(d, up) / z + 1) / 2) * size)));
-        return images[best]!.subarray(4 * (j * size + i), 4 * (j * size + i) + 4);
+        const { face, index } = faceTexel(d, size);
+        return images[face]!.subarray(4 * index, 4 * index + 4);
       };
       const outlined = faces(highlightedSolid);
       const plain = faces(() => [slottedBox()]);

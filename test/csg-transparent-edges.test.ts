@@ -25,6 +25,7 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
+import { faceAxes, faceTexel } from './helpers/combination-checks.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { CameraRays } from './reference/camera-rays.js';
 import { csgCrossings } from './reference/csg-visibility.js';
@@ -354,15 +355,7 @@ describe('EdgeEnhancement on a transparent CSG solid in reflected views: the lin
     const plain = render(chromeScene(null), closeUp);
     const drawnAll = changedPx(withLines.pixels, plain.pixels, 4);
     // Six 90° views from the ball's centre, each with the solid's ray-traced layers and their lines.
-    const axes = [
-      { forward: [1, 0, 0], up: [0, 1, 0] },
-      { forward: [-1, 0, 0], up: [0, 1, 0] },
-      { forward: [0, 1, 0], up: [0, 0, 1] },
-      { forward: [0, -1, 0], up: [0, 0, 1] },
-      { forward: [0, 0, 1], up: [0, 1, 0] },
-      { forward: [0, 0, -1], up: [0, 1, 0] },
-    ] as const;
-    const faces = axes.map(({ forward, up }) => {
+    const faces = faceAxes.map(({ forward, up }) => {
       const perLayer = referenceLayers(
         new PerspectiveCamera({
           fovY: Math.PI / 2,
@@ -378,18 +371,8 @@ describe('EdgeEnhancement on a transparent CSG solid in reflected views: the lin
     const dot = (a: readonly number[], b: readonly number[]) => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
     /** The nearest texel along direction `d`: its face and index. */
     const texel = (d: readonly number[]) => {
-      let best = 0;
-      for (let k = 1; k < 6; k++) if (dot(d, axes[k]!.forward) > dot(d, axes[best]!.forward)) best = k;
-      const { forward, up } = axes[best]!;
-      const right = [
-        forward[1] * up[2] - forward[2] * up[1],
-        forward[2] * up[0] - forward[0] * up[2],
-        forward[0] * up[1] - forward[1] * up[0],
-      ];
-      const z = dot(d, forward);
-      const i = Math.min(size - 1, Math.max(0, Math.floor(((dot(d, right) / z + 1) / 2) * size)));
-      const j = Math.min(size - 1, Math.max(0, Math.floor(((dot(d, up) / z + 1) / 2) * size)));
-      return { face: faces[best]!, index: j * size + i };
+      const { face, index } = faceTexel(d, size);
+      return { face: faces[face]!, index };
     };
     const tracer = new ReferenceRayTracer(new Scene([ball()]));
     const seen = tracer.render(closeUp, size, size);

@@ -827,20 +827,38 @@ function mirroredLeftToRight4(mask: Uint8Array, size: number): Uint8Array {
   return out;
 }
 
-/** Linear RGBA along direction `d` from six face images (bilinear within a face), each a 90° view along {@link faceAxes}. */
-export function lookup(faces: readonly Float64Array[], d: Vec3, size: number): number[] {
-  let best = 0;
-  for (let k = 1; k < 6; k++) if (dot(d, faceAxes[k]!.forward) > dot(d, faceAxes[best]!.forward)) best = k;
-  const { forward, up } = faceAxes[best]!;
+/**
+ * Where direction `d` meets the six 90° views along {@link faceAxes}: the face it looks
+ * through, and its position there in texels of a `size`² face (x right, y up, 0…size).
+ */
+export function facePosition(d: readonly number[], size: number): { face: number; x: number; y: number } {
+  const v: Vec3 = [d[0]!, d[1]!, d[2]!];
+  let face = 0;
+  for (let k = 1; k < 6; k++) if (dot(v, faceAxes[k]!.forward) > dot(v, faceAxes[face]!.forward)) face = k;
+  const { forward, up } = faceAxes[face]!;
   const right: Vec3 = [
     forward[1] * up[2] - forward[2] * up[1],
     forward[2] * up[0] - forward[0] * up[2],
     forward[0] * up[1] - forward[1] * up[0],
   ];
-  const z = dot(d, forward);
-  const x = ((dot(d, right) / z + 1) / 2) * size - 0.5,
-    y = ((dot(d, up) / z + 1) / 2) * size - 0.5;
-  const face = faces[best]!;
+  const z = dot(v, forward);
+  return { face, x: ((dot(v, right) / z + 1) / 2) * size, y: ((dot(v, up) / z + 1) / 2) * size };
+}
+
+/** The face and the index (row by row) of the texel of a `size`² face that direction `d` meets. */
+export function faceTexel(d: readonly number[], size: number): { face: number; index: number } {
+  const { face, x, y } = facePosition(d, size);
+  const i = Math.min(size - 1, Math.max(0, Math.floor(x)));
+  const j = Math.min(size - 1, Math.max(0, Math.floor(y)));
+  return { face, index: j * size + i };
+}
+
+/** Linear RGBA along direction `d` from six face images (bilinear within a face), each a 90° view along {@link faceAxes}. */
+export function lookup(faces: readonly Float64Array[], d: Vec3, size: number): number[] {
+  const position = facePosition(d, size);
+  const x = position.x - 0.5,
+    y = position.y - 0.5;
+  const face = faces[position.face]!;
   const i0 = Math.max(0, Math.min(size - 2, Math.floor(x))),
     j0 = Math.max(0, Math.min(size - 2, Math.floor(y)));
   const fx = Math.min(1, Math.max(0, x - i0)),
