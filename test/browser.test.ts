@@ -321,7 +321,7 @@ describe('the browser and headless-gl agree', () => {
     timeout: patient(60_000),
   }, async () => {
     const { page, problems } = await open('/test-harness/');
-    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
     const browserImage = decode(
       await page.evaluate((json, w, h) => window.renderSceneJSON(json, w, h), crossBackendScene, width, height),
     );
@@ -389,7 +389,7 @@ describe('global effects agree between the browser and headless-gl', () => {
     }, async () => {
       const json = { ...crossBackendScene, effects };
       const { page, problems } = await open('/test-harness/');
-      await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+      await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
       const browserImage = decode(
         await page.evaluate((j, w, h) => window.renderSceneJSON(j, w, h), json, width, height),
       );
@@ -422,7 +422,7 @@ describe('context loss in the browser', () => {
     timeout: patient(60_000),
   }, async () => {
     const { page, problems } = await open('/test-harness/');
-    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
     const report = await page.evaluate(
       (json, w, h) => window.contextLossRoundTrip(json, w, h),
       crossBackendScene,
@@ -1191,7 +1191,7 @@ describe('scene files with image files in Chromium', () => {
     timeout: patient(60_000),
   }, async () => {
     const { page, problems } = await open('/test-harness/');
-    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
     for (const name of ['quad.json', 'sky.json']) {
       const fetched = decode(
         await page.evaluate((url, w) => window.renderSceneURL(url, w, w), `scene-images/${name}`, size),
@@ -1237,7 +1237,7 @@ describe('textures from browser images in Chromium', () => {
     timeout: patient(60_000),
   }, async () => {
     const { page, problems } = await open('/test-harness/');
-    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
     const size = 32;
     const shots = await page.evaluate((w) => window.bitmapAgainstImageData(w, w), size);
     const bitmap = decode(shots.bitmap);

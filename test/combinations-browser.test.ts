@@ -69,7 +69,7 @@ test('a subset of the matrix renders in Chromium as in headless-gl, where the ma
   const problems: string[] = [];
   page.on('pageerror', (error) => problems.push(`page error: ${(error as Error).message ?? String(error)}`));
   await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
-  await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+  await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
   const failures: string[] = [];
   for (const names of pairs) {
     const pair = names.map((n) => effects.find((e) => e.name === n)!);

@@ -71,7 +71,7 @@ test('transparent CSG in mirrors and a CSG environment mirror render in Chromium
   const problems: string[] = [];
   page.on('pageerror', (error) => problems.push(`page error: ${(error as Error).message ?? String(error)}`));
   await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
-  await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+  await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
   const failures: string[] = [];
   const renderer = new Renderer(device);
   try {

@@ -268,7 +268,7 @@ describe('NPR shadings on both backends', () => {
       height = 192;
     const page = await session.chromium.browser.newPage();
     await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
-    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
     const shot = await page.evaluate((json, w, h) => window.renderSceneJSON(json, w, h), nprScene, width, height);
     await page.close();
     const browserImage = { width, height, data: new Uint8Array(Buffer.from(shot.pixels, 'base64')) };

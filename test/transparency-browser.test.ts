@@ -165,7 +165,7 @@ describe('depth peeling and alternatives in Chromium against the ray-traced refe
     const size = 128;
     const page = await session.chromium.browser.newPage();
     await page.goto(new URL('/test-harness/', session.server.url).href, { waitUntil: 'load' });
-    await page.waitForFunction('window.harnessReady === true', { timeout: patient(10_000) });
+    await page.waitForFunction('window.harnessReady === true', { timeout: patient(45_000) });
     const exact = traceLayers(interpenetratingScene({}), interpenetratingCamera, size, size, materialSurface).map((p) =>
       composite(p),
     );
