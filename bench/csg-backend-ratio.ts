@@ -23,7 +23,7 @@ import { compare, unionReference } from '../test/csg-reference.js';
 import { loadOpenCSGScenes, toDataScene } from '../test/opencsg-scene-data.js';
 import { openBenchPage } from './bench-page.js';
 import type { RatioBlock, RatioImage } from './csg-ratio-page.js';
-import { csgFrame } from './csg-scenes.js';
+import { csgFrame, csgShadings, shadedLabel, type CsgShading } from './csg-scenes.js';
 import { effectgraphFrame } from './effectgraph-frame.js';
 import { summarize, timeFrames, type TimedFrame } from './frame-timer.js';
 import { type CallFigure, profileCalls } from './gl-call-profile.js';
@@ -99,7 +99,11 @@ const profiledFrames = 3;
 interface PreparedCase {
   readonly scene: string;
   readonly camera: string;
+  /** The table's label: the setting's, marked where it shades in the transfer. */
   readonly setting: string;
+  /** The CSG setting's own label and the shading (absent for grid-25). */
+  readonly base?: string;
+  readonly shading?: CsgShading;
   readonly node: {
     gl: WebGL2RenderingContext;
     frame: TimedFrame;
@@ -124,6 +128,8 @@ export async function writeCsgBackendRatio(
     quick: boolean;
     scenes?: readonly string[];
     settings?: readonly string[];
+    /** Only these shadings (default both: the EQUAL pass, and shading in the transfer). */
+    shadings?: readonly CsgShading[];
     log: (line: string) => void;
   },
 ): Promise<string[]> {
@@ -169,13 +175,18 @@ export async function writeCsgBackendRatio(
         options.log(`csg-ratio ${scene} ${cameraName}: reference traced in ${(ref.ms / 1000).toFixed(1)} s`);
         const gpu = products.map((p) => gpuPrimitives(device, p, cam));
         const data = toDataScene(`${scene} ${cameraName}`, products, cam, false);
-        labels.forEach((label, i) => {
+        const timed = (options.shadings ?? csgShadings).flatMap((shading) =>
+          labels.map((label) => ({ label, shading })),
+        );
+        timed.forEach(({ label, shading }, i) => {
           const s = allSettings.find((x) => x.label === label)!;
-          const { frame, figures } = frameOf(gpu, s.options);
+          const { frame, figures } = frameOf(gpu, s.options, shading);
           cases.push({
             scene,
             camera: cameraName,
-            setting: label,
+            setting: shadedLabel(label, shading),
+            shading,
+            base: label,
             node: {
               gl: device.gl,
               frame,
@@ -188,17 +199,18 @@ export async function writeCsgBackendRatio(
             chromiumId: 0,
             ref,
             // The primitives are shared by the scene's settings: the last one releases them.
-            release: i === labels.length - 1 ? () => releasePrimitives(device.gl, gpu.flat()) : () => {},
+            release: i === timed.length - 1 ? () => releasePrimitives(device.gl, gpu.flat()) : () => {},
             nodeSamples: [],
             chromium: { samples: [], draws: [], saturated: 0 },
           });
         });
         for (const c of cases.filter((x) => x.scene === scene && x.camera === cameraName)) {
-          const s = allSettings.find((x) => x.label === c.setting)!;
+          const s = allSettings.find((x) => x.label === c.base)!;
           (c as { chromiumId: number }).chromiumId = await page.evaluate(
-            (d, o) => window.csgRatio.csg(d, o),
+            (d, o, shading) => window.csgRatio.csg(d, o, shading),
             data,
             s.options,
+            c.shading ?? 'equal',
           );
         }
       }

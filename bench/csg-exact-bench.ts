@@ -24,7 +24,7 @@ import { compare, unionReference } from '../test/csg-reference.js';
 import { loadOpenCSGScenes, toDataScene } from '../test/opencsg-scene-data.js';
 import { openBenchPage } from './bench-page.js';
 import type { CsgDataRequest, CsgDataResult } from './csg-page.js';
-import { csgFrame } from './csg-scenes.js';
+import { csgFrame, csgShadings, shadedLabel, type CsgShading } from './csg-scenes.js';
 import { summarize, timeFrames } from './frame-timer.js';
 import type { OpenCSGPeer } from './opencsg-peer.js';
 
@@ -95,6 +95,8 @@ export async function writeCsgExactBench(
     backend?: 'node' | 'chromium';
     /** Only these settings (labels of the tables). */
     settings?: readonly string[];
+    /** Only these shadings (default both: the EQUAL pass, and shading in the transfer). */
+    shadings?: readonly CsgShading[];
     /** OpenCSG timed natively after each scene × camera, alternating with effectgraph (headless-gl only). */
     peer?: OpenCSGPeer;
     log: (line: string) => void;
@@ -125,7 +127,10 @@ export async function writeCsgExactBench(
         const gpu = browser ? [] : products.map((p) => gpuPrimitives(device, p, cam));
         const data = browser ? toDataScene(`${scene} ${cameraName}`, products, cam, false) : undefined;
         try {
-          for (const s of options.peer ? options.peer.alternate(settings, scene, cameraName, ref, runs) : settings) {
+          const timed = (options.shadings ?? csgShadings).flatMap((shading) =>
+            settings.map((s) => ({ ...s, shading })),
+          );
+          for (const s of options.peer ? options.peer.alternate(timed, scene, cameraName, ref, runs) : timed) {
             if (concave && isConvexOnly(s.options)) continue;
             if (options.settings && !options.settings.includes(s.label)) continue;
             const skip = scene === 'Cuberack' ? cuberackSkips[s.label] : undefined;
@@ -142,6 +147,7 @@ export async function writeCsgExactBench(
               const request: CsgDataRequest = {
                 scene: data,
                 options: s.options,
+                shading: s.shading,
                 warmup: 1,
                 frames: options.quick ? 3 : scene === 'Cuberack' ? 5 : 7,
               };
@@ -153,7 +159,7 @@ export async function writeCsgExactBench(
               image = new Uint8Array(Buffer.from(r.image, 'base64'));
               chromium = { saturatedFrames: r.saturated, frameDraws: r.frameDraws };
             } else {
-              const { frame, figures } = frameOf(gpu, s.options);
+              const { frame, figures } = frameOf(gpu, s.options, s.shading);
               // One untimed frame compiles and measures; a frame over 2 s is timed once more only.
               const first = timeFrames(frame, 1)[0]!;
               const count = first > 2000 ? 1 : options.quick ? 3 : 7;
@@ -166,7 +172,7 @@ export async function writeCsgExactBench(
             const run: CsgExactRun = {
               scene,
               camera: cameraName,
-              setting: s.label,
+              setting: shadedLabel(s.label, s.shading),
               median: sum.median,
               frames: sum.frames,
               ran: `${f.algorithm === 'goldfeather' ? 'GF' : 'SCS'}${f.variant === 'layered' ? ' layered' : ''}+${f.depthComplexity}${f.unusedDepthComplexity ? ` (${f.unusedDepthComplexity} unused)` : ''}`,
@@ -180,7 +186,7 @@ export async function writeCsgExactBench(
             };
             runs.push(run);
             options.log(
-              `csg-exact${browser ? ' chromium' : ''} ${scene} ${cameraName} ${s.label}: ${run.median.toFixed(1)} ms (${run.frames} frames), ${chromium ? `${chromium.saturatedFrames} frame(s) counted by a saturated stencil, draws per frame ${chromium.frameDraws.join('/')}, ` : ''}ran ${run.ran}, ${run.draws} draws, ${run.passes} passes, batches ${run.batches ?? '-'}, mismatch ${(run.mismatch * 100).toFixed(3)} %, depth error ${run.maxDepthError.toExponential(1)}; ${run.reason}`,
+              `csg-exact${browser ? ' chromium' : ''} ${scene} ${cameraName} ${run.setting}: ${run.median.toFixed(1)} ms (${run.frames} frames), ${chromium ? `${chromium.saturatedFrames} frame(s) counted by a saturated stencil, draws per frame ${chromium.frameDraws.join('/')}, ` : ''}ran ${run.ran}, ${run.draws} draws, ${run.passes} passes, batches ${run.batches ?? '-'}, mismatch ${(run.mismatch * 100).toFixed(3)} %, depth error ${run.maxDepthError.toExponential(1)}; ${run.reason}`,
             );
           }
         } finally {
@@ -217,8 +223,10 @@ function exactMarkdown(
   const lines = [
     `# OpenCSG's exact scenes on ${renderer}, 512² (load ${load.map((l) => l.toFixed(1)).join(' → ')}, ${seconds.toFixed(0)} s)`,
     '',
-    '| scene | camera | best setting | best ms | auto | auto+stencil | auto+OQ | OpenCSG best ms (another run) | best / OpenCSG |',
-    '| --- | --- | --- | --- | --- | --- | --- | --- | --- |',
+    'Settings marked "in transfer" shade each product during its visibility transfer (renderCSG\'s `shade`); the others shade with an EQUAL pass after renderCSG, as OpenCSG\'s frame does.',
+    '',
+    '| scene | camera | best setting | best ms | auto | auto+stencil | auto+OQ | auto in transfer | auto+OQ in transfer | OpenCSG best ms (another run) | best / OpenCSG |',
+    '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |',
   ];
   const groups = new Map<string, CsgExactRun[]>();
   for (const r of runs) {
@@ -234,7 +242,7 @@ function exactMarkdown(
     };
     const peer = openCSGBest[scene];
     lines.push(
-      `| ${scene} | ${camera} | ${best.setting} (${best.ran}) | ${best.median.toFixed(1)} | ${auto('auto')} | ${auto('auto+stencil')} | ${auto('auto+OQ')} | ${peer ? `${peer.ms} (${peer.setting})` : '-'} | ${peer ? (best.median / peer.ms).toFixed(2) : '-'} |`,
+      `| ${scene} | ${camera} | ${best.setting} (${best.ran}) | ${best.median.toFixed(1)} | ${auto('auto')} | ${auto('auto+stencil')} | ${auto('auto+OQ')} | ${auto('auto in transfer')} | ${auto('auto+OQ in transfer')} | ${peer ? `${peer.ms} (${peer.setting})` : '-'} | ${peer ? (best.median / peer.ms).toFixed(2) : '-'} |`,
     );
   }
   lines.push(

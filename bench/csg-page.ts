@@ -13,7 +13,7 @@ import { dataScenePrimitives, gpuPrimitives, releasePrimitives, type DataScene }
 import { toBase64 } from '../test/csg-harness.js';
 import { timeFrames } from './frame-timer.js';
 import { footprintOptimisations } from '../src/csg/primitive-batches.js';
-import { csgFrame, csgGainCases, csgScenes, csgSettings, type CsgFrameFigures } from './csg-scenes.js';
+import { csgFrame, csgGainCases, csgScenes, csgSettings, type CsgFrameFigures, type CsgShading } from './csg-scenes.js';
 
 /** One scene (index into csgScenes) × setting (label) to time. */
 export interface CsgPageRequest {
@@ -44,6 +44,7 @@ export interface CsgGainRequest {
 export interface CsgDataRequest {
   scene: DataScene;
   options: CSGOptions;
+  shading: CsgShading;
   warmup: number;
   frames: number;
 }
@@ -124,7 +125,7 @@ window.csgBench = {
     if (!device || !prepare) throw new Error('csgBench.open first');
     const camera = { viewProjection: new Float64Array(request.scene.viewProjection) };
     const gpu = dataScenePrimitives(request.scene).map((p) => gpuPrimitives(device!, p, camera));
-    const { frame, figures } = prepare(gpu, request.options);
+    const { frame, figures } = prepare(gpu, request.options, request.shading);
     // Every setting one frame per animation frame: occlusion-query answers (asked for, or auto's default in
     // browsers) arrive frames late; two extra warm-up frames let them.
     const samples: number[] = [];

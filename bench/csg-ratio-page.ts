@@ -11,7 +11,7 @@ import { createBrowserDevice } from '../src/gl/browser-context.js';
 import type { GLDevice } from '../src/gl/device.js';
 import { dataScenePrimitives, gpuPrimitives, releasePrimitives, type DataScene } from '../test/csg-fixtures.js';
 import { toBase64 } from '../test/csg-harness.js';
-import { csgFrame, type CsgFrameFigures } from './csg-scenes.js';
+import { csgFrame, type CsgFrameFigures, type CsgShading } from './csg-scenes.js';
 import { effectgraphFrame } from './effectgraph-frame.js';
 import { timeFrames, type TimedFrame } from './frame-timer.js';
 import { type CallFigure, profileCalls } from './gl-call-profile.js';
@@ -35,7 +35,7 @@ declare global {
     csgRatio: {
       open(size: number): string;
       /** Prepares a CSG case; returns its id. */
-      csg(scene: DataScene, options: CSGOptions): number;
+      csg(scene: DataScene, options: CSGOptions, shading: CsgShading): number;
       /** Prepares a standard bench scene (bench/scenes.ts) on its own canvas; returns its id. */
       standard(name: string): number;
       block(id: number, frames: number): Promise<RatioBlock>;
@@ -84,12 +84,12 @@ window.csgRatio = {
     const debug = gl.getExtension('WEBGL_debug_renderer_info');
     return String(gl.getParameter(debug ? debug.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
   },
-  csg(scene, options) {
+  csg(scene, options, shading) {
     if (!device || !prepare) throw new Error('csgRatio.open first');
     const d = device;
     const camera = { viewProjection: new Float64Array(scene.viewProjection) };
     const gpu = dataScenePrimitives(scene).map((p) => gpuPrimitives(d, p, camera));
-    const { frame, figures } = prepare(gpu, options);
+    const { frame, figures } = prepare(gpu, options, shading);
     const id = nextId++;
     cases.set(id, {
       gl: d.gl,

@@ -18,7 +18,22 @@ import {
   type OpenCSGCaseName,
   type ScenePrimitive,
 } from '../test/csg-fixtures.js';
-import { depthEncodingShaders } from '../test/csg-harness.js';
+import { depthEncodingShaders, withVisibility } from '../test/csg-harness.js';
+
+/**
+ * How a timed frame shades the products: 'equal', OpenCSG's way — renderCSG writes depth,
+ * then a pass with depth test EQUAL (shadeCSGPrimitives); 'in-transfer' — renderCSG's
+ * `shade` option colours each product during its visibility transfer, with no pass after.
+ */
+export type CsgShading = 'equal' | 'in-transfer';
+
+/** The shadings a bench times, in table order. */
+export const csgShadings: readonly CsgShading[] = ['equal', 'in-transfer'];
+
+/** A setting's label in the tables: the setting's own, marked where it shades in the transfer. */
+export function shadedLabel(label: string, shading: CsgShading): string {
+  return shading === 'equal' ? label : `${label} in transfer`;
+}
 
 /** One setting of renderCSG, as the tables name it (test/csg-fixtures.ts's matrix). */
 export type CsgSetting = CSGSetting;
@@ -120,22 +135,40 @@ export function csgFrame(device: GLDevice) {
     depthEncodingShaders.fragment,
     'bench depth encoding',
   );
+  const inTransfer = new GpuProgram(
+    device,
+    depthEncodingShaders.vertex,
+    withVisibility(depthEncodingShaders.fragment),
+    'bench depth encoding in the transfer',
+  );
   const { gl } = device;
   const pixel = new Uint8Array(4);
-  return (products: readonly (readonly Primitive[])[], options: CSGOptions) => {
+  const shadeOptions: CSGOptions = {
+    shade: (g, p, visibility) => {
+      inTransfer.use();
+      visibility.use(inTransfer);
+      inTransfer.set({ uTransform: p.transform });
+      p.draw(g);
+    },
+  };
+  return (products: readonly (readonly Primitive[])[], options: CSGOptions, how: CsgShading = 'equal') => {
     let reports: CSGReport[] = [];
     const frame = () => {
       gl.clearColor(0, 0, 0, 0);
       device.state.push({ depth: { write: true }, colorMask: [true, true, true, true] });
       gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
       device.state.pop();
-      reports = products.map((p) => renderCSG(device, p, options));
-      shading.use();
-      // Each primitive inside the box its transfers drew, or not at all where none did.
-      shadeCSGPrimitives(device, products.flat(), (g, p) => {
-        shading.set({ uTransform: p.transform });
-        p.draw(g);
-      });
+      if (how === 'in-transfer') {
+        reports = products.map((p) => renderCSG(device, p, { ...options, ...shadeOptions }));
+      } else {
+        reports = products.map((p) => renderCSG(device, p, options));
+        shading.use();
+        // Each primitive inside the box its transfers drew, or not at all where none did.
+        shadeCSGPrimitives(device, products.flat(), (g, p) => {
+          shading.set({ uTransform: p.transform });
+          p.draw(g);
+        });
+      }
       // The caps at the near plane, which no EQUAL pass reaches; (0, 0, 0, 1) is the depth encoding of depth 0.
       if (reports.some((r) => r.depthClamp !== 'off')) shadeNearCaps(device, [0, 0, 0, 1]);
       gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, pixel);

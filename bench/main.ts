@@ -26,7 +26,8 @@
  * bench/results/csg-exact.{json,md} (Chromium: csg-exact-chromium.{json,md}); with --backend node --backend chromium
  * it times grid-25 and each scene's candidate settings on both backends interleaved and prints the Chromium /
  * headless-gl ratio against grid-25's (bench/csg-backend-ratio.ts, bench/results/csg-backend-ratio.{json,md}); with
- * --csg-setting LABEL only those settings;
+ * --csg-setting LABEL only those settings, --csg-shading equal|in-transfer only that shading (default both: the EQUAL
+ * pass after renderCSG, and renderCSG's `shade` colouring each product during its visibility transfer);
  * with --opencsg-peer PROGRAM it also times OpenCSG natively with that external program after each scene × camera
  * (bench/opencsg-peer.ts; --peer-rounds N alternations, default 2; --opencsg-peer-setting LABEL to pick the peer's
  * settings) and writes bench/results/csg-opencsg-peer.{json,md}; --profile runs only the A/B profile (bench/profile-bench.ts, --variant NAME to pick variants besides the bare loop:
@@ -45,6 +46,7 @@ import { writeComboBench } from './combo-bench.js';
 import { writeCsgBench } from './csg-bench.js';
 import { writeCsgBackendRatio } from './csg-backend-ratio.js';
 import { openCSGBest, writeCsgExactBench } from './csg-exact-bench.js';
+import { csgShadings, type CsgShading } from './csg-scenes.js';
 import { writeMirrorBench } from './mirror-bench.js';
 import { OpenCSGPeer } from './opencsg-peer.js';
 import { writeGlobalBench } from './global-bench.js';
@@ -77,6 +79,7 @@ const { values: flags } = parseArgs({
     'csg-exact': { type: 'boolean', default: false },
     'opencsg-scenes': { type: 'string' },
     'csg-setting': { type: 'string', multiple: true },
+    'csg-shading': { type: 'string', multiple: true },
     'opencsg-peer': { type: 'string' },
     'opencsg-peer-setting': { type: 'string', multiple: true },
     'peer-rounds': { type: 'string' },
@@ -122,6 +125,11 @@ if (flags['csg-exact']) {
   for (const backend of backends) {
     if (!backendNames.includes(backend)) throw new Error(`unknown --backend "${backend}"; use node or chromium`);
   }
+  const shadings = flags['csg-shading'] as CsgShading[] | undefined;
+  for (const shading of shadings ?? []) {
+    if (!csgShadings.includes(shading))
+      throw new Error(`unknown --csg-shading "${shading}"; use ${csgShadings.join(' or ')}`);
+  }
   // Both backends: the interleaved Chromium / headless-gl ratio against grid-25's (bench/csg-backend-ratio.ts).
   if (backends.includes('node') && backends.includes('chromium')) {
     if (peerProgram) throw new Error('--opencsg-peer times headless-gl only; give one --backend node');
@@ -130,6 +138,7 @@ if (flags['csg-exact']) {
       quick: flags.quick,
       ...(flags.scene ? { scenes: flags.scene } : {}),
       ...(flags['csg-setting'] ? { settings: flags['csg-setting'] } : {}),
+      ...(shadings ? { shadings } : {}),
       log,
     });
     log(`wrote ${files.map((f) => relative(process.cwd(), f)).join(', ')}`);
@@ -143,6 +152,7 @@ if (flags['csg-exact']) {
         quick: flags.quick,
         ...(flags.scene ? { scenes: flags.scene } : {}),
         ...(flags['csg-setting'] ? { settings: flags['csg-setting'] } : {}),
+        ...(shadings ? { shadings } : {}),
         backend,
         ...(peer ? { peer } : {}),
         log,

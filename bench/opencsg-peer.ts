@@ -201,11 +201,16 @@ export class OpenCSGPeer {
       '',
       "Per scene × camera, effectgraph and OpenCSG alternate (effectgraph, OpenCSG, effectgraph, OpenCSG, …); best = the fastest explicit setting whose image matches the ray-traced CSG depth (≤ 0.1 % mismatch outside the 1-px band), `auto` = each library's automatic choice (effectgraph: the faster of `auto` and `auto+OQ`).",
       '',
-      '| scene | camera | round | effectgraph best ms | effectgraph auto ms | OpenCSG best ms | OpenCSG auto ms | best / OpenCSG best (same run) | OpenCSG mismatch % | OpenCSG figure of another run | best / that figure |',
-      '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |',
+      'effectgraph settings marked "in transfer" shade each product during its visibility transfer, with no EQUAL pass after it; "EQUAL pass" is the best of the others, which shade as OpenCSG\'s frame does.',
+      '',
+      '| scene | camera | round | effectgraph best ms | effectgraph auto ms | OpenCSG best ms | OpenCSG auto ms | best / OpenCSG best (same run) | EQUAL pass best / OpenCSG best | OpenCSG mismatch % | OpenCSG figure of another run | best / that figure |',
+      '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |',
     ];
     for (const p of this.pairs) {
       const ourBest = fastest(p.ours.filter((r) => !r.setting.startsWith('auto')));
+      const ourBestEqual = fastest(
+        p.ours.filter((r) => !r.setting.startsWith('auto') && !r.setting.endsWith(' in transfer')),
+      );
       const ourAuto = fastest(p.ours.filter((r) => r.setting.startsWith('auto')));
       // A setting whose image is wrong (SCS on concave primitives) is no one's best.
       const theirBest = fastest(p.theirs.filter((r) => r.setting !== 'auto' && matches(r)));
@@ -214,7 +219,7 @@ export class OpenCSGPeer {
       const cell = (r: { median: number; setting: string } | undefined) =>
         r ? `${r.median.toFixed(1)} (${r.setting})` : '-';
       lines.push(
-        `| ${p.scene} | ${p.camera} | ${p.round + 1} | ${cell(ourBest)} | ${cell(ourAuto)} | ${cell(theirBest)} | ${cell(theirAuto)} | ${ourBest && theirBest ? (ourBest.median / theirBest.median).toFixed(2) : '-'} | ${theirBest?.mismatch !== undefined ? (theirBest.mismatch * 100).toFixed(3) : '-'} | ${figure ? `${figure.ms} (${figure.setting})` : '-'} | ${ourBest && figure ? (ourBest.median / figure.ms).toFixed(2) : '-'} |`,
+        `| ${p.scene} | ${p.camera} | ${p.round + 1} | ${cell(ourBest)} | ${cell(ourAuto)} | ${cell(theirBest)} | ${cell(theirAuto)} | ${ourBest && theirBest ? (ourBest.median / theirBest.median).toFixed(2) : '-'} | ${ourBestEqual && theirBest ? (ourBestEqual.median / theirBest.median).toFixed(2) : '-'} | ${theirBest?.mismatch !== undefined ? (theirBest.mismatch * 100).toFixed(3) : '-'} | ${figure ? `${figure.ms} (${figure.setting})` : '-'} | ${ourBest && figure ? (ourBest.median / figure.ms).toFixed(2) : '-'} |`,
       );
     }
     lines.push(

@@ -8,6 +8,7 @@
  * an effectgraph device and a bare context alike.
  */
 import {
+  csgVisibilityGLSL,
   renderCSG,
   shadeCSG,
   shadeCSGPrimitives,
@@ -32,6 +33,13 @@ void main() {
   fragColor = vec4(float((d >> 16) & 255u), float((d >> 8) & 255u), float(d & 255u), 255.0) / 255.0;
 }`,
 };
+
+/** A fragment shader of the harness with renderCSG's visibility test, for shading during the transfer. */
+export function withVisibility(fragment: string): string {
+  return fragment
+    .replace('out vec4 fragColor;', `out vec4 fragColor;\n${csgVisibilityGLSL}`)
+    .replace('void main() {', 'void main() {\n  if (csgHidden()) discard;');
+}
 
 /** A primitive-ID pass: writes `uId` (index + 1 as 24 bits in RGB, alpha 1). */
 export const idShaders = {
@@ -244,6 +252,75 @@ export class CSGHarness {
     return { shaded, depth, ids, reports, ms };
   }
 
+  /**
+   * {@link render} with renderCSG's `shade` option: each product is shaded during its
+   * visibility transfer, once with the depth encoding and once with the primitive IDs
+   * (two renders), and no EQUAL pass follows; the near-plane caps as in render.
+   */
+  renderShadingInTransfer(
+    products: readonly (readonly Primitive[])[],
+    options: CSGOptions,
+  ): Pick<CSGImages, 'shaded' | 'ids' | 'reports'> {
+    const { gl } = this;
+    const programs = (this.inTransfer ??= {
+      shading: compileProgram(gl, depthEncodingShaders.vertex, withVisibility(depthEncodingShaders.fragment)),
+      ids: compileProgram(gl, idShaders.vertex, withVisibility(idShaders.fragment)),
+    });
+    const all = products.flat();
+    const pass = (
+      program: WebGLProgram,
+      uniforms: (p: Primitive) => void,
+      caps: readonly [number, number, number, number],
+    ) => {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, this.framebuffer);
+      this.with({ depthWrite: true }, () => {
+        gl.clearColor(0, 0, 0, 0);
+        gl.clearDepth(1);
+        gl.clearStencil(0);
+        gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
+      });
+      let reports: CSGReport[] = [];
+      this.with({}, () => {
+        reports = products.map((primitives) =>
+          renderCSG(this.target, primitives, {
+            ...options,
+            shade: (g, p, visibility) => {
+              g.useProgram(program);
+              visibility.use(program);
+              uniforms(p);
+              p.draw(g);
+            },
+          }),
+        );
+        shadeNearCaps(this.target, caps);
+      });
+      return { image: this.read(), reports };
+    };
+    const uTransform = (program: WebGLProgram, p: Primitive) =>
+      gl.uniformMatrix4fv(gl.getUniformLocation(program, 'uTransform'), false, Float32Array.from(p.transform));
+    const shaded = pass(programs.shading, (p) => uTransform(programs.shading, p), [0, 0, 0, 1]);
+    const ids = pass(
+      programs.ids,
+      (p) => {
+        uTransform(programs.ids, p);
+        const i = all.indexOf(p) + 1;
+        gl.uniform4f(
+          gl.getUniformLocation(programs.ids, 'uId'),
+          ((i >> 16) & 255) / 255,
+          ((i >> 8) & 255) / 255,
+          (i & 255) / 255,
+          1,
+        );
+      },
+      CAP_ID_COLOUR,
+    );
+    gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+    gl.useProgram(null);
+    return { shaded: shaded.image, ids: ids.image, reports: shaded.reports };
+  }
+
+  private inTransfer?: { readonly shading: WebGLProgram; readonly ids: WebGLProgram };
+
   private read(): Uint8Array {
     const { gl, size } = this;
     const out = new Uint8Array(size * size * 4);
@@ -260,6 +337,10 @@ export class CSGHarness {
     gl.deleteProgram(this.shading);
     gl.deleteProgram(this.depthCopy);
     gl.deleteProgram(this.idProgram);
+    if (this.inTransfer) {
+      gl.deleteProgram(this.inTransfer.shading);
+      gl.deleteProgram(this.inTransfer.ids);
+    }
   }
 }
 

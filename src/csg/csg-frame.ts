@@ -1,7 +1,7 @@
 import type { Capabilities } from '../gl/capabilities.js';
 import { RenderTarget } from '../gl/framebuffer.js';
 import type { GpuProgram } from '../gl/program.js';
-import type { RenderStateChange, RenderStateStack } from '../gl/render-state.js';
+import type { RenderState, RenderStateChange, RenderStateStack } from '../gl/render-state.js';
 import type { ResourceOwner } from '../gl/resources.js';
 import { GpuVertexArray } from '../gl/vertex-array.js';
 import type { CSGPrograms } from './csg-programs.js';
@@ -9,6 +9,7 @@ import { DEPTH_CLAMP_EXT } from './gl-state-snapshot.js';
 import type { Primitive } from './primitive.js';
 import { intersectRects, type Rect, type ScreenBounds } from './screen-bounds.js';
 import { noteWritten } from './shading-area.js';
+import { visibilityOf, type CSGShade } from './visibility.js';
 
 /**
  * How depth outside the near/far planes is handled: not at all, by EXT_depth_clamp,
@@ -42,6 +43,17 @@ interface Workspace {
   readback?: Uint8Array;
 }
 
+/** One primitive of a visibility transfer: which ID-texture bits name it, and where they lie (if known). */
+interface TransferItem {
+  readonly primitive: Primitive;
+  readonly mask: readonly number[];
+  readonly match: readonly number[];
+  readonly box?: Rect;
+}
+
+// 2^-20: above 24-bit quantisation, far below the gap between two faces of one primitive.
+const layerDepthTolerance = 2 ** -20;
+
 const zeroStencil = new Int32Array([0]);
 const zeroColor = new Float32Array([0, 0, 0, 0]);
 
@@ -73,6 +85,15 @@ export class CSGFrame {
   draws = 0;
   /** Occlusion queries issued. */
   queries = 0;
+  /**
+   * renderCSG's `shade` option: the transfer's exact pass draws with it, in colour,
+   * under the caller's colour mask and stencil (captured before the call changed them).
+   */
+  shade?: {
+    readonly draw: CSGShade;
+    readonly colorMask: RenderState['colorMask'];
+    readonly stencil: RenderState['stencil'];
+  };
 
   constructor(
     readonly owner: ResourceOwner,
@@ -402,7 +423,7 @@ export class CSGFrame {
    * fetch per fragment over each primitive's whole footprint).
    */
   transfer(
-    items: readonly { primitive: Primitive; mask: readonly number[]; match: readonly number[]; box?: Rect }[],
+    items: readonly TransferItem[],
     matchLayerDepth = false,
     cull: (p: Primitive) => RenderStateChange['cull'] = potentiallyVisibleCull,
     within: Rect = this.area,
@@ -440,30 +461,28 @@ export class CSGFrame {
       passes.push({ program: inside(this.programs), items: cut, clampedOnly: true, nativeClamp: false });
     if (cut.length > 0 && this.clamp === 'native')
       passes.push({ program: outside, items: cut, clampedOnly: true, nativeClamp: true });
-    for (const pass of passes) {
+    for (const [index, pass] of passes.entries()) {
       const { program } = pass;
       this.setNativeClamp(pass.nativeClamp);
+      // The exact pass is the caller's shading where renderCSG was given `shade`; the caps passes stay depth-only.
+      if (index === 0 && this.shade) {
+        this.shadingTransfer(this.shade, pass.items, matchLayerDepth, cull, box, source);
+        continue;
+      }
       program.use();
       program.setTexture('uIds', source.colorTextures[0]!.handle);
       program.setTexture('uLayerDepth', source.depthTexture!.handle);
-      // 2^-20: above 24-bit quantisation, far below the gap between two faces of one primitive.
       program.set({
         uOrigin: [this.viewport[0], this.viewport[1]],
         uDepthRange: this.state.current.depth.range,
-        uDepthTolerance: 2 ** -20,
+        uDepthTolerance: layerDepthTolerance,
         uClampedOnly: pass.clampedOnly,
       });
       for (const { primitive, mask, match, box: own } of pass.items) {
-        const [ox, oy, ow, oh] = own
-          ? intersectRects(
-              [[own[0] + vx, own[1] + vy, own[2], own[3]], box],
-              Number.MAX_SAFE_INTEGER,
-              Number.MAX_SAFE_INTEGER,
-            )
-          : box;
-        if (ow === 0 || oh === 0) continue;
-        noteWritten(this.owner, this.mainFramebuffer, [ox, oy, ow, oh], primitive);
-        this.state.push({ cull: cull(primitive), scissor: { enabled: true, box: [ox, oy, ow, oh] } });
+        const drawn = this.transferBox(box, own);
+        if (!drawn) continue;
+        noteWritten(this.owner, this.mainFramebuffer, drawn, primitive);
+        this.state.push({ cull: cull(primitive), scissor: { enabled: true, box: drawn } });
         program.set({ uTransform: primitive.transform, uMask: mask, uMatch: match });
         primitive.draw(gl);
         this.draws++;
@@ -475,5 +494,51 @@ export class CSGFrame {
       gl.activeTexture(gl.TEXTURE0 + unit);
       gl.bindTexture(gl.TEXTURE_2D, null);
     }
+  }
+
+  /** The transfer's exact pass drawn by the caller's `shade`: the same draws and boxes, in colour. */
+  private shadingTransfer(
+    shade: NonNullable<CSGFrame['shade']>,
+    items: readonly TransferItem[],
+    matchLayerDepth: boolean,
+    cull: (p: Primitive) => RenderStateChange['cull'],
+    box: Rect,
+    source: RenderTarget,
+  ): void {
+    const { gl } = this;
+    const [vx, vy] = this.viewport;
+    this.state.push({ colorMask: shade.colorMask, stencil: shade.stencil });
+    const common = {
+      ids: source.colorTextures[0]!.handle,
+      layerDepth: source.depthTexture!.handle,
+      origin: [vx, vy] as const,
+      testLayer: matchLayerDepth,
+      depthRange: this.state.current.depth.range,
+      depthTolerance: layerDepthTolerance,
+    };
+    // A throwing `shade` leaves these pushes to renderCSG, which unwinds the stack.
+    for (const { primitive, mask, match, box: own } of items) {
+      const drawn = this.transferBox(box, own);
+      if (!drawn) continue;
+      noteWritten(this.owner, this.mainFramebuffer, drawn, primitive);
+      this.state.push({ cull: cull(primitive), scissor: { enabled: true, box: drawn } });
+      shade.draw(gl, primitive, visibilityOf(gl, { ...common, mask, match }));
+      this.draws++;
+      this.state.pop();
+    }
+    this.state.pop();
+  }
+
+  /** The scissor box of one transfer draw: the pass's, narrowed to the item's own (viewport-relative) box; null if empty. */
+  private transferBox(box: Rect, own: Rect | undefined): Rect | null {
+    const [vx, vy] = this.viewport;
+    const drawn = own
+      ? intersectRects(
+          [[own[0] + vx, own[1] + vy, own[2], own[3]], box],
+          Number.MAX_SAFE_INTEGER,
+          Number.MAX_SAFE_INTEGER,
+        )
+      : box;
+    return drawn[2] === 0 || drawn[3] === 0 ? null : drawn;
   }
 }

@@ -5,8 +5,8 @@ export const DEPTH_CLAMP_EXT = 0x864f;
 
 /**
  * The GL bindings outside the render-state model that renderCSG changes: framebuffer,
- * program, vertex array, buffers, texture units 0–1 and the active unit, clear values, pixel store, depth
- * clamp. Captured before and put back after, so the caller's context is unchanged.
+ * program, vertex array, buffers, texture units 0–1 (and those of the visibility test where
+ * a caller shades during the transfer) and the active unit, clear values, pixel store, depth clamp. Captured before and put back after, so the caller's context is unchanged.
  */
 export interface GLBindings {
   readonly drawFramebuffer: WebGLFramebuffer | null;
@@ -16,7 +16,9 @@ export interface GLBindings {
   readonly arrayBuffer: WebGLBuffer | null;
   readonly renderbuffer: WebGLRenderbuffer | null;
   readonly activeTexture: number;
-  /** TEXTURE_2D of units 0 and 1, where the library's samplers bind. */
+  /** The units whose TEXTURE_2D is kept: 0 and 1, where the library's samplers bind, and any asked for. */
+  readonly units: readonly number[];
+  /** TEXTURE_2D of {@link units}. */
   readonly unitTextures: readonly (WebGLTexture | null)[];
   /** TEXTURE_2D of the active unit: texture creation binds there. */
   readonly activeUnitTexture: WebGLTexture | null;
@@ -33,10 +35,15 @@ export interface GLBindings {
 const libraryUnits = [0, 1];
 
 /** Reads the bindings {@link restoreBindings} puts back. */
-export function captureBindings(gl: WebGL2RenderingContext, hasDepthClamp: boolean): GLBindings {
+export function captureBindings(
+  gl: WebGL2RenderingContext,
+  hasDepthClamp: boolean,
+  moreUnits: readonly number[] = [],
+): GLBindings {
   const activeTexture = Number(gl.getParameter(gl.ACTIVE_TEXTURE));
   const activeUnitTexture = gl.getParameter(gl.TEXTURE_BINDING_2D) as WebGLTexture | null;
-  const unitTextures = libraryUnits.map((unit) => {
+  const units = [...libraryUnits, ...moreUnits];
+  const unitTextures = units.map((unit) => {
     gl.activeTexture(gl.TEXTURE0 + unit);
     return gl.getParameter(gl.TEXTURE_BINDING_2D) as WebGLTexture | null;
   });
@@ -49,6 +56,7 @@ export function captureBindings(gl: WebGL2RenderingContext, hasDepthClamp: boole
     arrayBuffer: gl.getParameter(gl.ARRAY_BUFFER_BINDING) as WebGLBuffer | null,
     renderbuffer: gl.getParameter(gl.RENDERBUFFER_BINDING) as WebGLRenderbuffer | null,
     activeTexture,
+    units,
     unitTextures,
     activeUnitTexture,
     clearColor: new Float32Array(gl.getParameter(gl.COLOR_CLEAR_VALUE) as Float32Array),
@@ -68,7 +76,7 @@ export function restoreBindings(gl: WebGL2RenderingContext, b: GLBindings, hasDe
   gl.bindVertexArray(b.vertexArray);
   gl.bindBuffer(gl.ARRAY_BUFFER, b.arrayBuffer);
   gl.bindRenderbuffer(gl.RENDERBUFFER, b.renderbuffer);
-  libraryUnits.forEach((unit, i) => {
+  b.units.forEach((unit, i) => {
     gl.activeTexture(gl.TEXTURE0 + unit);
     gl.bindTexture(gl.TEXTURE_2D, b.unitTextures[i]!);
   });

@@ -16,6 +16,7 @@ import { validatePrimitives, type Primitive } from './primitive.js';
 import { renderSCS, scsBatches } from './scs.js';
 import { beginProduct } from './shading-area.js';
 import { intersectRects, rectsOverlap, screenBounds, type ScreenBounds } from './screen-bounds.js';
+import { csgVisibilityUnits, type CSGShade } from './visibility.js';
 
 /** Which image-based CSG algorithm renders the partial product: Goldfeather's or the Sequenced Convex Subtraction (SCS). */
 export type CSGAlgorithm = 'auto' | 'goldfeather' | 'scs';
@@ -24,7 +25,7 @@ export type CSGAlgorithm = 'auto' | 'goldfeather' | 'scs';
 export type DepthComplexityStrategy = 'none' | 'stencil' | 'occlusion-query';
 
 /** Options of {@link renderCSG}. */
-export interface CSGOptions {
+export interface CSGOptions<P extends Primitive = Primitive> {
   /** Default 'auto': Goldfeather for concave products, else whichever of SCS and Goldfeather needs fewer draws (see {@link CSGReport.estimates}). */
   algorithm?: CSGAlgorithm;
   /**
@@ -52,6 +53,18 @@ export interface CSGOptions {
    * Goldfeather (the algorithm options other than 'auto'/'goldfeather' are refused).
    */
   behind?: CSGLayerBehind;
+  /**
+   * Shades the product in the call instead of in a pass after it: the visibility
+   * transfer, which draws each visible primitive into the framebuffer to write its
+   * depth, draws it with this function's program instead, in colour, so no EQUAL pass
+   * ({@link shadeCSG}) follows — a pass less over every primitive. The program tests
+   * visibility itself ({@link csgVisibilityGLSL}, {@link CSGShade}). The depth
+   * written is the same; the colour is the one an EQUAL pass gives, except where faces
+   * of two primitives lie at exactly the same depth (there the transfer's nearest-first
+   * test keeps the first drawn, the EQUAL pass the last). Near-plane caps are still
+   * coloured by {@link shadeNearCaps}. Not with `behind`.
+   */
+  shade?: CSGShade<P>;
 }
 
 /** The previous depth layer an inner layer lies behind (transparent CSG, depth peeling). */
@@ -142,8 +155,14 @@ export interface CSGReport {
  * Not touched by the call: the caller's colour, stencil, scissor box, depth range
  * and polygon offset (the latter two are honoured, so shading matches exactly).
  */
-export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], options: CSGOptions = {}): CSGReport {
+export function renderCSG<P extends Primitive>(
+  target: CSGTarget,
+  primitives: readonly P[],
+  options: CSGOptions<P> = {},
+): CSGReport {
   validatePrimitives(primitives);
+  if (options.shade !== undefined && typeof options.shade !== 'function')
+    throw new CSGError(`shade must be a function (gl, primitive, visibility) => void, got ${typeof options.shade}`);
   const requestedComplexity = options.depthComplexity ?? 'none';
   if (!['none', 'stencil', 'occlusion-query'].includes(requestedComplexity)) {
     throw new CSGError(
@@ -167,6 +186,10 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
     if (options.goldfeatherVariant === 'per-primitive')
       throw new CSGError(
         "behind: inner depth layers are found by layered Goldfeather; goldfeatherVariant 'per-primitive' cannot peel them",
+      );
+    if (options.shade)
+      throw new CSGError(
+        'behind with shade: inner depth layers are shaded in a pass of their own (shadeCSG), not during the transfer',
       );
     if (behind.surfaces !== undefined && !['all', 'entering', 'leaving'].includes(behind.surfaces)) {
       throw new CSGError(`behind.surfaces must be 'all', 'entering' or 'leaving', got ${String(behind.surfaces)}`);
@@ -197,7 +220,8 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
   const clipped = [...bounds.values()].some((b) => b.crossesNear || b.crossesFar);
   const clamp: DepthClampMode = !clipped ? 'off' : capabilities.depthClamp ? 'native' : 'emulated';
 
-  const bindings = captureBindings(gl, capabilities.depthClamp);
+  const caller = state.current;
+  const bindings = captureBindings(gl, capabilities.depthClamp, options.shade ? csgVisibilityUnits : []);
   const stackDepth = state.depth;
   try {
     packTightly(gl, bindings);
@@ -219,6 +243,14 @@ export function renderCSG(target: CSGTarget, primitives: readonly Primitive[], o
       productRect,
     );
     if (behind) return renderBehind(frame, primitives, behind, productRect);
+    const shade = options.shade;
+    // The frame hands the shading its own primitives back: they are the ones given here.
+    if (shade)
+      frame.shade = {
+        draw: shade as CSGShade,
+        colorMask: caller.colorMask,
+        stencil: caller.stencil,
+      };
     const run = (
       plan: LaggedPlan & {
         k?: number;
@@ -452,7 +484,7 @@ function planProduct(
   frame: CSGFrame,
   primitives: readonly Primitive[],
   requested: CSGAlgorithm,
-  options: CSGOptions,
+  options: Pick<CSGOptions, 'goldfeatherVariant'>,
   strategy: DepthComplexityStrategy,
   productRect: readonly [number, number, number, number],
 ): LaggedPlan & {

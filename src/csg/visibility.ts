@@ -1,0 +1,141 @@
+import { CSGError } from './errors.js';
+import type { Primitive } from './primitive.js';
+
+/**
+ * GLSL ES 3.00 for a fragment shader that shades during {@link renderCSG}'s
+ * visibility transfer (the `shade` option): declares the `csg*` uniforms and
+ * `bool csgHidden()`, true where the fragment is not the product's visible surface.
+ * Paste it above `main` and begin `main` with `if (csgHidden()) discard;`, before any
+ * other branch: it takes a screen-space derivative, which needs uniform control flow.
+ */
+export const csgVisibilityGLSL = `
+uniform highp sampler2D csgIds;
+uniform highp sampler2D csgLayerDepth;
+uniform vec2 csgOrigin;
+uniform vec4 csgMask;
+uniform vec4 csgMatch;
+uniform bool csgTestLayer;
+uniform vec2 csgDepthRange;
+uniform float csgDepthTolerance;
+bool csgHidden() {
+  float depthStep = fwidth(gl_FragCoord.z);
+  ivec2 texel = ivec2(gl_FragCoord.xy - csgOrigin);
+  vec4 id = texelFetch(csgIds, texel, 0) * 255.0;
+  if (any(greaterThan(abs(id - csgMatch) * csgMask, vec4(0.5)))) return true;
+  if (!csgTestLayer) return false;
+  float depth = clamp(gl_FragCoord.z, min(csgDepthRange.x, csgDepthRange.y), max(csgDepthRange.x, csgDepthRange.y));
+  return abs(depth - texelFetch(csgLayerDepth, texel, 0).r) > csgDepthTolerance + depthStep;
+}
+`;
+
+/**
+ * The texture units the visibility test samples from while `shade` runs (the ID
+ * texture and the layer depth): the last two every WebGL2 context has, so a caller's
+ * own textures keep the low units.
+ */
+export const csgVisibilityUnits: readonly [number, number] = [14, 15];
+
+/**
+ * What `shade` gets to make its program test visibility: {@link use} sets the
+ * `csg*` uniforms of {@link csgVisibilityGLSL} in the program bound now and binds
+ * the textures they sample.
+ */
+export interface CSGVisibility {
+  /**
+   * Sets the visibility test of the primitive being shaded in `program`, which must
+   * be the program in use (after `gl.useProgram`) and call `csgHidden()`.
+   * Throws a {@link CSGError} naming the missing uniform when it does not.
+   */
+  use(program: WebGLProgram | { readonly handle: WebGLProgram }): void;
+}
+
+/**
+ * Draws one primitive of the product during renderCSG's visibility transfer, with the
+ * caller's own program: bind it, call `visibility.use(program)`, set the uniforms
+ * (the transform), draw the primitive as its `draw` does. The depth test (less, with
+ * writes), face culling (front faces of intersected, back faces of subtracted
+ * primitives: light those with the normal flipped), the scissor box and blending (off)
+ * are set by renderCSG; colour mask and stencil are the caller's. Change no render
+ * state in it, only programs, uniforms, textures and vertex arrays.
+ */
+export type CSGShade<P extends Primitive = Primitive> = (
+  gl: WebGL2RenderingContext,
+  primitive: P,
+  visibility: CSGVisibility,
+) => void;
+
+/** What one transfer draw's visibility test compares against. */
+export interface VisibilityInputs {
+  readonly ids: WebGLTexture;
+  readonly layerDepth: WebGLTexture;
+  readonly origin: readonly [number, number];
+  readonly mask: readonly number[];
+  readonly match: readonly number[];
+  readonly testLayer: boolean;
+  readonly depthRange: readonly [number, number];
+  readonly depthTolerance: number;
+}
+
+interface Locations {
+  readonly ids: WebGLUniformLocation;
+  readonly layerDepth: WebGLUniformLocation | null;
+  readonly origin: WebGLUniformLocation | null;
+  readonly mask: WebGLUniformLocation | null;
+  readonly match: WebGLUniformLocation | null;
+  readonly testLayer: WebGLUniformLocation | null;
+  readonly depthRange: WebGLUniformLocation | null;
+  readonly depthTolerance: WebGLUniformLocation | null;
+}
+
+// Looked up once per program: a program is linked once.
+const locationCache = new WeakMap<WebGLProgram, Locations>();
+
+function locationsOf(gl: WebGL2RenderingContext, program: WebGLProgram): Locations {
+  let found = locationCache.get(program);
+  if (found) return found;
+  const at = (name: string) => gl.getUniformLocation(program, name);
+  const ids = at('csgIds');
+  const match = at('csgMatch');
+  if (!ids || !match) {
+    throw new CSGError(
+      `renderCSG shade: the program given to visibility.use() has no active uniform ${ids ? 'csgMatch' : 'csgIds'}; ` +
+        'include csgVisibilityGLSL in its fragment shader and begin main() with "if (csgHidden()) discard;"',
+    );
+  }
+  found = {
+    ids,
+    layerDepth: at('csgLayerDepth'),
+    origin: at('csgOrigin'),
+    mask: at('csgMask'),
+    match,
+    testLayer: at('csgTestLayer'),
+    depthRange: at('csgDepthRange'),
+    depthTolerance: at('csgDepthTolerance'),
+  };
+  locationCache.set(program, found);
+  return found;
+}
+
+/** The {@link CSGVisibility} of one transfer draw. */
+export function visibilityOf(gl: WebGL2RenderingContext, inputs: VisibilityInputs): CSGVisibility {
+  return {
+    use(program) {
+      const handle = 'handle' in program ? program.handle : program;
+      const at = locationsOf(gl, handle);
+      const [idsUnit, layerUnit] = csgVisibilityUnits;
+      gl.activeTexture(gl.TEXTURE0 + idsUnit);
+      gl.bindTexture(gl.TEXTURE_2D, inputs.ids);
+      gl.uniform1i(at.ids, idsUnit);
+      gl.activeTexture(gl.TEXTURE0 + layerUnit);
+      gl.bindTexture(gl.TEXTURE_2D, inputs.layerDepth);
+      gl.uniform1i(at.layerDepth, layerUnit);
+      gl.activeTexture(gl.TEXTURE0);
+      gl.uniform2f(at.origin, inputs.origin[0], inputs.origin[1]);
+      gl.uniform4f(at.mask, inputs.mask[0]!, inputs.mask[1]!, inputs.mask[2]!, inputs.mask[3]!);
+      gl.uniform4f(at.match, inputs.match[0]!, inputs.match[1]!, inputs.match[2]!, inputs.match[3]!);
+      gl.uniform1i(at.testLayer, inputs.testLayer ? 1 : 0);
+      gl.uniform2f(at.depthRange, inputs.depthRange[0], inputs.depthRange[1]);
+      gl.uniform1f(at.depthTolerance, inputs.depthTolerance);
+    },
+  };
+}

@@ -1,0 +1,240 @@
+/**
+ * renderCSG's `shade` option on OpenCSG's exact scenes: shading each product during its
+ * visibility transfer, with no EQUAL pass after it, gives the very depth-encoded image of
+ * the EQUAL pass (shadeCSG) and shows the primitive the ray tracer sees at each pixel;
+ * the caller's colour mask and stencil hold in the pass; a program without the
+ * visibility test is refused by name and leaves the context usable; the texture units the
+ * test samples from are given back.
+ */
+import assert from 'node:assert/strict';
+import { describe, test } from 'node:test';
+import { csgVisibilityUnits, renderCSG, CSGError, type Primitive } from '../src/csg/index.js';
+import { reference, rig } from './csg-check.js';
+import { csgSettings, gpuPrimitives, opencsgCases, releasePrimitives } from './csg-fixtures.js';
+import { compare, compareIds } from './csg-reference.js';
+import { compileProgram, depthEncodingShaders, withVisibility } from './csg-harness.js';
+import { exactCases } from './opencsg-exact-matrix.js';
+
+const settings = new Set(['auto', 'SCS', 'SCS+OQ', 'GF', 'GF layered', 'GF layered+OQ']);
+
+function differing(a: Uint8Array, b: Uint8Array): number {
+  let count = 0;
+  for (let i = 0; i < a.length; i += 4)
+    if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2] || a[i + 3] !== b[i + 3]) count++;
+  return count;
+}
+
+describe("shading during the transfer, on OpenCSG's exact scenes", () => {
+  for (const c of exactCases()) {
+    const chosen = c.settings.filter((s) => settings.has(s.label));
+    if (chosen.length === 0) continue;
+    test(`${c.scene} ${c.camera}, ${c.size}²: ${chosen.map((s) => s.label).join(', ')}: the EQUAL pass's image, ≤ 0.1 % against the ray tracer`, () => {
+      const { device, harness } = rig(c.size);
+      const ref = reference(c.products, c.view, c.size);
+      const gpu = c.products.map((p) => gpuPrimitives(device, p, c.view));
+      try {
+        for (const s of chosen) {
+          harness.render(gpu, s.options);
+          const equal = harness.render(gpu, s.options);
+          harness.renderShadingInTransfer(gpu, s.options);
+          const fused = harness.renderShadingInTransfer(gpu, s.options);
+          const shaded = differing(equal.shaded, fused.shaded);
+          const error = compare(fused.shaded, ref);
+          const idError = compareIds(fused.ids, ref);
+          console.log(
+            `${c.scene} ${c.camera} ${s.label}: ${shaded} px of the shaded image differ from the EQUAL pass's; mismatch ${(error.mismatch * 100).toFixed(3)} %, ID mismatch ${(idError.mismatch * 100).toFixed(3)} % (EQUAL pass: ${(compareIds(equal.ids, ref).mismatch * 100).toFixed(3)} %); ran ${fused.reports[0]!.algorithm}`,
+          );
+          assert.equal(shaded, 0, 'shaded image differs from the EQUAL pass');
+          assert.ok(error.mismatch <= 0.001, `mismatch ${error.mismatch}`);
+          assert.ok(idError.mismatch <= 0.001, `ID mismatch ${idError.mismatch}`);
+        }
+      } finally {
+        for (const p of gpu) releasePrimitives(device.gl, p);
+      }
+    });
+  }
+});
+
+describe('shading during the transfer where the near plane cuts the solid', () => {
+  // Widget cut by the near plane: the transfer's exact pass is shaded, its clamped pass writes the caps' depth only.
+  const size = 128;
+  test(`Widget cut by the near plane, ${size}²: every setting gives the EQUAL pass's image and IDs`, () => {
+    const c = opencsgCases['near cut'];
+    const { device, harness } = rig(size);
+    const products = c.products();
+    const view = c.camera();
+    const ref = reference(products, view, size);
+    const gpu = products.map((p) => gpuPrimitives(device, p, view));
+    try {
+      for (const s of csgSettings.filter((x) => settings.has(x.label))) {
+        const equal = harness.render(gpu, s.options);
+        const fused = harness.renderShadingInTransfer(gpu, s.options);
+        const shaded = differing(equal.shaded, fused.shaded);
+        const ids = differing(equal.ids, fused.ids);
+        const error = compare(fused.shaded, ref);
+        console.log(
+          `near cut ${s.label}: ${shaded} px of the shaded and ${ids} px of the ID image differ from the EQUAL pass's; mismatch ${(error.mismatch * 100).toFixed(3)} %, depth clamp ${fused.reports[0]!.depthClamp}`,
+        );
+        assert.notEqual(fused.reports[0]!.depthClamp, 'off');
+        assert.equal(shaded, 0);
+        assert.equal(ids, 0);
+      }
+    } finally {
+      for (const p of gpu) releasePrimitives(device.gl, p);
+    }
+  });
+});
+
+describe('the shading pass inside renderCSG', () => {
+  const basic = () => exactCases().find((x) => x.scene === 'Basic' && x.camera === 'outside_rot0')!;
+
+  test("honours the caller's colour mask and stencil test, and gives back the visibility test's texture units", () => {
+    const c = basic();
+    const { device, harness } = rig(c.size);
+    const { gl } = device;
+    const gpu = c.products.map((p) => gpuPrimitives(device, p, c.view));
+    const program = compileProgram(gl, depthEncodingShaders.vertex, withVisibility(depthEncodingShaders.fragment));
+    const uTransform = gl.getUniformLocation(program, 'uTransform');
+    const marker = gl.createTexture()!;
+    const pixels = new Uint8Array(c.size * c.size * 4);
+    const frame = (change: Parameters<typeof device.state.push>[0]) => {
+      gl.bindFramebuffer(gl.FRAMEBUFFER, harness.framebuffer);
+      device.state.push({ depth: { write: true }, colorMask: [true, true, true, true], stencil: { writeMask: 0xff } });
+      gl.clearColor(0, 0, 0, 0);
+      gl.clearStencil(0);
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
+      device.state.pop();
+      device.state.push(change);
+      for (const product of gpu)
+        renderCSG(device, product, {
+          algorithm: 'scs',
+          shade: (g, p, visibility) => {
+            g.useProgram(program);
+            visibility.use(program);
+            g.uniformMatrix4fv(uTransform, false, Float32Array.from(p.transform));
+            p.draw(g);
+          },
+        });
+      device.state.pop();
+      gl.readPixels(0, 0, c.size, c.size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      return pixels.slice();
+    };
+    try {
+      const full = frame({ colorMask: [true, true, true, true] });
+      let covered = 0;
+      for (let i = 3; i < full.length; i += 4) if (full[i]! > 0) covered++;
+      assert.ok(covered > 1000, `${covered} px shaded`);
+
+      const masked = frame({ colorMask: [false, false, false, false] });
+      assert.equal(masked.filter((v) => v !== 0).length, 0, 'colour written under a closed colour mask');
+
+      // Stencil 1 in the lower half only: a shading pass under a stencil test EQUAL 1 keeps to it.
+      gl.bindFramebuffer(gl.FRAMEBUFFER, harness.framebuffer);
+      const half = c.size / 2;
+      device.state.push({ stencil: { writeMask: 0xff }, scissor: { enabled: true, box: [0, 0, c.size, half] } });
+      gl.clearStencil(1);
+      gl.clear(gl.STENCIL_BUFFER_BIT);
+      device.state.pop();
+      const stencilled: Uint8Array[] = [];
+      const stencilTest = { test: true, func: ['equal', 1, 0xff] } as const;
+      gl.bindFramebuffer(gl.FRAMEBUFFER, harness.framebuffer);
+      device.state.push({ depth: { write: true }, colorMask: [true, true, true, true] });
+      gl.clearColor(0, 0, 0, 0);
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+      device.state.pop();
+      device.state.push({ stencil: stencilTest });
+      for (const product of gpu)
+        renderCSG(device, product, {
+          algorithm: 'scs',
+          shade: (g, p, visibility) => {
+            g.useProgram(program);
+            visibility.use(program);
+            g.uniformMatrix4fv(uTransform, false, Float32Array.from(p.transform));
+            p.draw(g);
+          },
+        });
+      device.state.pop();
+      gl.readPixels(0, 0, c.size, c.size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+      stencilled.push(pixels.slice());
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      let outside = 0;
+      let inside = 0;
+      let wrong = 0;
+      for (let y = 0; y < c.size; y++)
+        for (let x = 0; x < c.size; x++) {
+          const i = (y * c.size + x) * 4;
+          const got = stencilled[0]!.subarray(i, i + 4);
+          if (y >= half) {
+            if (got[3]! > 0) outside++;
+          } else {
+            if (got[3]! > 0) inside++;
+            if (got.some((v, k) => v !== full[i + k])) wrong++;
+          }
+        }
+      console.log(
+        `stencil EQUAL 1 on the lower half: ${inside} px shaded there, ${outside} above it, ${wrong} differing from the unstencilled frame`,
+      );
+      assert.equal(outside, 0, 'shaded outside the stencil test');
+      assert.ok(inside > 500, `${inside} px shaded inside`);
+      assert.equal(wrong, 0);
+
+      for (const unit of csgVisibilityUnits) {
+        gl.activeTexture(gl.TEXTURE0 + unit);
+        gl.bindTexture(gl.TEXTURE_2D, marker);
+      }
+      gl.activeTexture(gl.TEXTURE0);
+      frame({});
+      for (const unit of csgVisibilityUnits) {
+        gl.activeTexture(gl.TEXTURE0 + unit);
+        assert.equal(gl.getParameter(gl.TEXTURE_BINDING_2D), marker, `texture unit ${unit} given back`);
+        gl.bindTexture(gl.TEXTURE_2D, null);
+      }
+      gl.activeTexture(gl.TEXTURE0);
+    } finally {
+      gl.deleteProgram(program);
+      gl.deleteTexture(marker);
+      for (const p of gpu) releasePrimitives(gl, p);
+    }
+  });
+
+  test('a program without the visibility test is refused by name, and the next call renders as before', () => {
+    const c = basic();
+    const { device, harness } = rig(c.size);
+    const { gl } = device;
+    const gpu = c.products.map((p) => gpuPrimitives(device, p, c.view));
+    const plain = compileProgram(gl, depthEncodingShaders.vertex, depthEncodingShaders.fragment);
+    try {
+      const before = harness.render(gpu, { algorithm: 'scs' });
+      gl.bindFramebuffer(gl.FRAMEBUFFER, harness.framebuffer);
+      assert.throws(
+        () =>
+          renderCSG(device, gpu[0]!, {
+            algorithm: 'scs',
+            shade: (g, _p: Primitive, visibility) => {
+              g.useProgram(plain);
+              visibility.use(plain);
+            },
+          }),
+        (e: unknown) => e instanceof CSGError && /csgIds/.test(e.message) && /csgVisibilityGLSL/.test(e.message),
+      );
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      assert.equal(gl.getError(), gl.NO_ERROR);
+      const after = harness.render(gpu, { algorithm: 'scs' });
+      assert.equal(differing(before.shaded, after.shaded), 0, 'the image after the refusal');
+      assert.throws(
+        () => renderCSG(device, gpu[0]!, { shade: 'yes' as never }),
+        (e: unknown) => e instanceof CSGError && /shade must be a function/.test(e.message),
+      );
+      const depth = gl.createTexture()!;
+      assert.throws(
+        () => renderCSG(device, gpu[0]!, { behind: { depth }, shade: () => {} }),
+        (e: unknown) => e instanceof CSGError && /behind with shade/.test(e.message),
+      );
+      gl.deleteTexture(depth);
+    } finally {
+      gl.deleteProgram(plain);
+      for (const p of gpu) releasePrimitives(gl, p);
+    }
+  });
+});
