@@ -28,6 +28,8 @@ export interface BrowserCase {
   turn?: number;
   /** Viewport side; default 160. */
   size?: number;
+  /** Also shade each frame during the transfer (renderCSG's `shade`), for {@link BrowserFrame.inTransfer}. */
+  alsoInTransfer?: boolean;
 }
 
 /** One frame: the three images (RGBA, rows bottom up, base64) and the reports. */
@@ -37,6 +39,8 @@ export interface BrowserFrame {
   ids: string;
   reports: CSGReport[];
   ms: number;
+  /** The same frame shaded during the transfer instead of by the EQUAL pass, where asked for. */
+  inTransfer?: { shaded: string; ids: string; reports: CSGReport[] };
 }
 
 /** What the page returns for a case. */
@@ -84,6 +88,7 @@ window.csgReference = {
         : turned(named!.camera(), f * (c.turn ?? 0));
       const gpu = products.map((p) => gpuPrimitives(h, p, cam));
       const images = h.render(gpu, c.options);
+      const fused = c.alsoInTransfer ? h.renderShadingInTransfer(gpu, c.options) : undefined;
       for (const p of gpu) releasePrimitives(h.gl, p);
       frames.push({
         shaded: toBase64(images.shaded),
@@ -91,6 +96,9 @@ window.csgReference = {
         ids: toBase64(images.ids),
         reports: images.reports,
         ms: images.ms,
+        ...(fused
+          ? { inTransfer: { shaded: toBase64(fused.shaded), ids: toBase64(fused.ids), reports: fused.reports } }
+          : {}),
       });
     }
     return { frames, error: h.gl.getError() };
