@@ -51,13 +51,18 @@ function readmeExample(): string {
   return match[1]!;
 }
 
-/** The example of docs/csg.md (the standalone CSG library), exactly as the page shows it. */
+/**
+ * The example of docs/csg.md (the standalone CSG library), exactly as the page shows it,
+ * with its continuation (shading during the transfer) appended and that block's import
+ * moved to the top, as a reader pasting both into one module would.
+ */
 function csgExample(): string {
-  const match = /<!-- csg-example[^>]*-->\s*```js\n([\s\S]*?)```/.exec(
-    readFileSync(join(root, 'docs', 'csg.md'), 'utf8'),
-  );
-  assert.ok(match, 'docs/csg.md has a marked example');
-  return match[1]!;
+  const page = readFileSync(join(root, 'docs', 'csg.md'), 'utf8');
+  const match = /<!-- csg-example:[^>]*-->\s*```js\n([\s\S]*?)```/.exec(page);
+  const continued = /<!-- csg-example-continued[^>]*-->\s*```js\n([\s\S]*?)```/.exec(page);
+  assert.ok(match && continued, 'docs/csg.md has a marked example and its continuation');
+  const imports = continued[1]!.match(/^import .*$/gm) ?? [];
+  return `${imports.join('\n')}\n${match[1]!}\n${continued[1]!.replace(/^import .*$/gm, '')}`;
 }
 
 interface Installed {
