@@ -88,13 +88,13 @@ describe('shading during the transfer where the near plane cuts the solid', () =
 describe('the shading pass inside renderCSG', () => {
   const basic = () => exactCases().find((x) => x.scene === 'Basic' && x.camera === 'outside_rot0')!;
 
-  test("honours the caller's colour mask and stencil test, and gives back the visibility test's texture units", () => {
+  test("honours the caller's colour mask, refuses a stencil test, gives back the visibility test's texture units, the active unit and the device's program cache", () => {
     const c = basic();
     const { device, harness } = rig(c.size);
     const { gl } = device;
     const gpu = c.products.map((p) => gpuPrimitives(device, p, c.view));
     const program = compileProgram(gl, depthEncodingShaders.vertex, withVisibility(depthEncodingShaders.fragment));
-    const uTransform = gl.getUniformLocation(program, 'uTransform');
+    let uTransform = gl.getUniformLocation(program, 'uTransform');
     const marker = gl.createTexture()!;
     const pixels = new Uint8Array(c.size * c.size * 4);
     const frame = (change: Parameters<typeof device.state.push>[0]) => {
@@ -129,62 +129,55 @@ describe('the shading pass inside renderCSG', () => {
       const masked = frame({ colorMask: [false, false, false, false] });
       assert.equal(masked.filter((v) => v !== 0).length, 0, 'colour written under a closed colour mask');
 
-      // Stencil 1 in the lower half only: a shading pass under a stencil test EQUAL 1 keeps to it.
+      // Under the caller's stencil test the transfer, which writes depth whatever the stencil holds, cannot shade.
       gl.bindFramebuffer(gl.FRAMEBUFFER, harness.framebuffer);
-      const half = c.size / 2;
-      device.state.push({ stencil: { writeMask: 0xff }, scissor: { enabled: true, box: [0, 0, c.size, half] } });
-      gl.clearStencil(1);
-      gl.clear(gl.STENCIL_BUFFER_BIT);
-      device.state.pop();
-      const stencilled: Uint8Array[] = [];
-      const stencilTest = { test: true, func: ['equal', 1, 0xff] } as const;
-      gl.bindFramebuffer(gl.FRAMEBUFFER, harness.framebuffer);
-      device.state.push({ depth: { write: true }, colorMask: [true, true, true, true] });
-      gl.clearColor(0, 0, 0, 0);
-      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
-      device.state.pop();
-      device.state.push({ stencil: stencilTest });
-      for (const product of gpu)
-        renderCSG(device, product, {
-          algorithm: 'scs',
-          shade: (g, p, visibility) => {
-            g.useProgram(program);
-            visibility.use(program);
-            g.uniformMatrix4fv(uTransform, false, Float32Array.from(p.transform));
-            p.draw(g);
-          },
-        });
-      device.state.pop();
-      gl.readPixels(0, 0, c.size, c.size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
-      stencilled.push(pixels.slice());
+      device.state.push({ stencil: { test: true, func: ['equal', 1, 0xff] } });
+      try {
+        assert.throws(
+          () => renderCSG(device, gpu[0]!, { algorithm: 'scs', shade: () => {} }),
+          (e: unknown) => e instanceof CSGError && /stencil test on/.test(e.message) && /shadeCSG/.test(e.message),
+        );
+      } finally {
+        device.state.pop();
+      }
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-      let outside = 0;
-      let inside = 0;
-      let wrong = 0;
-      for (let y = 0; y < c.size; y++)
-        for (let x = 0; x < c.size; x++) {
-          const i = (y * c.size + x) * 4;
-          const got = stencilled[0]!.subarray(i, i + 4);
-          if (y >= half) {
-            if (got[3]! > 0) outside++;
-          } else {
-            if (got[3]! > 0) inside++;
-            if (got.some((v, k) => v !== full[i + k])) wrong++;
-          }
-        }
-      console.log(
-        `stencil EQUAL 1 on the lower half: ${inside} px shaded there, ${outside} above it, ${wrong} differing from the unstencilled frame`,
-      );
-      assert.equal(outside, 0, 'shaded outside the stencil test');
-      assert.ok(inside > 500, `${inside} px shaded inside`);
-      assert.equal(wrong, 0);
+      assert.equal(gl.getError(), gl.NO_ERROR);
+      const after = frame({ colorMask: [true, true, true, true] });
+      assert.equal(differing(full, after), 0, 'the image after the refusal');
 
       for (const unit of csgVisibilityUnits) {
         gl.activeTexture(gl.TEXTURE0 + unit);
         gl.bindTexture(gl.TEXTURE_2D, marker);
       }
       gl.activeTexture(gl.TEXTURE0);
+      device.boundProgram = program;
       frame({});
+      assert.equal(device.boundProgram, undefined, "the device's bound-program cache is cleared");
+
+      // A program linked again between calls has new uniform locations: the next call looks them up.
+      gl.linkProgram(program);
+      uTransform = gl.getUniformLocation(program, 'uTransform');
+      const relinked = frame({ colorMask: [true, true, true, true] });
+      assert.equal(gl.getError(), gl.NO_ERROR, 'no GL error after the relink');
+      assert.equal(differing(full, relinked), 0, 'the image after the relink');
+
+      // visibility.use() leaves the active texture unit where shade put it.
+      const active: number[] = [];
+      gl.bindFramebuffer(gl.FRAMEBUFFER, harness.framebuffer);
+      renderCSG(device, gpu[0]!, {
+        algorithm: 'scs',
+        shade: (g, p, visibility) => {
+          g.useProgram(program);
+          g.activeTexture(g.TEXTURE3);
+          visibility.use(program);
+          active.push(g.getParameter(g.ACTIVE_TEXTURE) as number);
+          g.uniformMatrix4fv(uTransform, false, Float32Array.from(p.transform));
+          p.draw(g);
+        },
+      });
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      assert.ok(active.length > 0);
+      assert.deepEqual(new Set(active), new Set([gl.TEXTURE3]));
       for (const unit of csgVisibilityUnits) {
         gl.activeTexture(gl.TEXTURE0 + unit);
         assert.equal(gl.getParameter(gl.TEXTURE_BINDING_2D), marker, `texture unit ${unit} given back`);

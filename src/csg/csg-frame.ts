@@ -9,7 +9,7 @@ import { DEPTH_CLAMP_EXT } from './gl-state-snapshot.js';
 import type { Primitive } from './primitive.js';
 import { intersectRects, type Rect, type ScreenBounds } from './screen-bounds.js';
 import { noteWritten } from './shading-area.js';
-import { visibilityOf, type CSGShade } from './visibility.js';
+import { visibilityOf, type CSGShade, type VisibilityLocations } from './visibility.js';
 
 /**
  * How depth outside the near/far planes is handled: not at all, by EXT_depth_clamp,
@@ -87,13 +87,11 @@ export class CSGFrame {
   queries = 0;
   /**
    * renderCSG's `shade` option: the transfer's exact pass draws with it, in colour,
-   * under the caller's colour mask and stencil (captured before the call changed them).
+   * under the caller's colour mask (captured before the call changed it).
    */
-  shade?: {
-    readonly draw: CSGShade;
-    readonly colorMask: RenderState['colorMask'];
-    readonly stencil: RenderState['stencil'];
-  };
+  shade?: { readonly draw: CSGShade; readonly colorMask: RenderState['colorMask'] };
+  /** The shading programs' visibility uniforms, looked up once in this call. */
+  private readonly visibilityLocations: VisibilityLocations = new Map();
 
   constructor(
     readonly owner: ResourceOwner,
@@ -507,7 +505,7 @@ export class CSGFrame {
   ): void {
     const { gl } = this;
     const [vx, vy] = this.viewport;
-    this.state.push({ colorMask: shade.colorMask, stencil: shade.stencil });
+    this.state.push({ colorMask: shade.colorMask });
     const common = {
       ids: source.colorTextures[0]!.handle,
       layerDepth: source.depthTexture!.handle,
@@ -520,9 +518,10 @@ export class CSGFrame {
     for (const { primitive, mask, match, box: own } of items) {
       const drawn = this.transferBox(box, own);
       if (!drawn) continue;
-      noteWritten(this.owner, this.mainFramebuffer, drawn, primitive);
+      // Only the area, for shadeNearCaps: no shading pass follows that would close it and drop the primitives.
+      noteWritten(this.owner, this.mainFramebuffer, drawn);
       this.state.push({ cull: cull(primitive), scissor: { enabled: true, box: drawn } });
-      shade.draw(gl, primitive, visibilityOf(gl, { ...common, mask, match }));
+      shade.draw(gl, primitive, visibilityOf(gl, { ...common, mask, match }, this.visibilityLocations));
       this.draws++;
       this.state.pop();
     }

@@ -221,6 +221,10 @@ export function renderCSG<P extends Primitive>(
   const clamp: DepthClampMode = !clipped ? 'off' : capabilities.depthClamp ? 'native' : 'emulated';
 
   const caller = state.current;
+  if (options.shade && caller.stencil.test)
+    throw new CSGError(
+      "shade with the stencil test on: renderCSG's transfer writes the product's depth whatever the stencil holds, so the stencil could not mask its colour; shade with shadeCSG after renderCSG instead",
+    );
   const bindings = captureBindings(gl, capabilities.depthClamp, options.shade ? csgVisibilityUnits : []);
   const stackDepth = state.depth;
   try {
@@ -245,12 +249,7 @@ export function renderCSG<P extends Primitive>(
     if (behind) return renderBehind(frame, primitives, behind, productRect);
     const shade = options.shade;
     // The frame hands the shading its own primitives back: they are the ones given here.
-    if (shade)
-      frame.shade = {
-        draw: shade as CSGShade,
-        colorMask: caller.colorMask,
-        stencil: caller.stencil,
-      };
+    if (shade) frame.shade = { draw: shade as CSGShade, colorMask: caller.colorMask };
     const run = (
       plan: LaggedPlan & {
         k?: number;
@@ -422,6 +421,8 @@ export function renderCSG<P extends Primitive>(
     return report;
   } finally {
     restoreBindings(gl, bindings, capabilities.depthClamp);
+    // `shade` may have bound a program a device's cache still names: the caller's is bound again now.
+    if (options.shade) owner.boundProgram = undefined;
     // Only an exception thrown mid-pass (e.g. by a draw callback) leaves pushes behind.
     while (state.depth > stackDepth) state.pop();
   }

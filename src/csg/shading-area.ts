@@ -37,12 +37,16 @@ export function beginProduct(owner: ResourceOwner, framebuffer: WebGLFramebuffer
   else if (area.framebuffer !== framebuffer) area.mixed = true;
 }
 
-/** Notes that a visibility transfer drew `primitive` inside `rect` (framebuffer pixels) of `framebuffer`. */
+/**
+ * Notes that a visibility transfer drew `primitive` inside `rect` (framebuffer pixels)
+ * of `framebuffer`; without `primitive`, that it wrote depth there, drawn by no later
+ * shading pass primitive by primitive.
+ */
 export function noteWritten(
   owner: ResourceOwner,
   framebuffer: WebGLFramebuffer | null,
   rect: Rect,
-  primitive: Primitive,
+  primitive?: Primitive,
 ): void {
   const area = areas.get(owner);
   if (!area) return;
@@ -53,7 +57,7 @@ export function noteWritten(
   const [x, y, w, h] = rect;
   if (w === 0 || h === 0) return;
   area.box = widen(area.box, x, y, w, h);
-  if (area.primitivesLost) return;
+  if (area.primitivesLost || !primitive) return;
   if (area.byPrimitive.size >= MAX_NOTED_PRIMITIVES && !area.byPrimitive.has(primitive)) {
     area.byPrimitive.clear();
     area.primitivesLost = true;

@@ -7,23 +7,25 @@ import type { Primitive } from './primitive.js';
  * `bool csgHidden()`, true where the fragment is not the product's visible surface.
  * Paste it above `main` and begin `main` with `if (csgHidden()) discard;`, before any
  * other branch: it takes a screen-space derivative, which needs uniform control flow.
+ * Every declaration is highp, whatever the shader's default precision: the test compares
+ * window depths to 2^-20.
  */
 export const csgVisibilityGLSL = `
 uniform highp sampler2D csgIds;
 uniform highp sampler2D csgLayerDepth;
-uniform vec2 csgOrigin;
-uniform vec4 csgMask;
-uniform vec4 csgMatch;
+uniform highp vec2 csgOrigin;
+uniform highp vec4 csgMask;
+uniform highp vec4 csgMatch;
 uniform bool csgTestLayer;
-uniform vec2 csgDepthRange;
-uniform float csgDepthTolerance;
+uniform highp vec2 csgDepthRange;
+uniform highp float csgDepthTolerance;
 bool csgHidden() {
-  float depthStep = fwidth(gl_FragCoord.z);
-  ivec2 texel = ivec2(gl_FragCoord.xy - csgOrigin);
-  vec4 id = texelFetch(csgIds, texel, 0) * 255.0;
+  highp float depthStep = fwidth(gl_FragCoord.z);
+  highp ivec2 texel = ivec2(gl_FragCoord.xy - csgOrigin);
+  highp vec4 id = texelFetch(csgIds, texel, 0) * 255.0;
   if (any(greaterThan(abs(id - csgMatch) * csgMask, vec4(0.5)))) return true;
   if (!csgTestLayer) return false;
-  float depth = clamp(gl_FragCoord.z, min(csgDepthRange.x, csgDepthRange.y), max(csgDepthRange.x, csgDepthRange.y));
+  highp float depth = clamp(gl_FragCoord.z, min(csgDepthRange.x, csgDepthRange.y), max(csgDepthRange.x, csgDepthRange.y));
   return abs(depth - texelFetch(csgLayerDepth, texel, 0).r) > csgDepthTolerance + depthStep;
 }
 `;
@@ -43,8 +45,9 @@ export const csgVisibilityUnits: readonly [number, number] = [14, 15];
 export interface CSGVisibility {
   /**
    * Sets the visibility test of the primitive being shaded in `program`, which must
-   * be the program in use (after `gl.useProgram`) and call `csgHidden()`.
-   * Throws a {@link CSGError} naming the missing uniform when it does not.
+   * be the program in use (after `gl.useProgram`) and call `csgHidden()`; the active
+   * texture unit is left as it was. Throws a {@link CSGError} naming the missing
+   * uniform when it does not.
    */
   use(program: WebGLProgram | { readonly handle: WebGLProgram }): void;
 }
@@ -54,9 +57,9 @@ export interface CSGVisibility {
  * caller's own program: bind it, call `visibility.use(program)`, set the uniforms
  * (the transform), draw the primitive as its `draw` does. The depth test (less, with
  * writes), face culling (front faces of intersected, back faces of subtracted
- * primitives: light those with the normal flipped), the scissor box and blending (off)
- * are set by renderCSG; colour mask and stencil are the caller's. Change no render
- * state in it, only programs, uniforms, textures and vertex arrays.
+ * primitives: light those with the normal flipped), the scissor box, blending and the
+ * stencil test (off) are set by renderCSG; the colour mask is the caller's. Change no
+ * render state in it, only programs, uniforms, textures and vertex arrays.
  */
 export type CSGShade<P extends Primitive = Primitive> = (
   gl: WebGL2RenderingContext,
@@ -87,11 +90,11 @@ interface Locations {
   readonly depthTolerance: WebGLUniformLocation | null;
 }
 
-// Looked up once per program: a program is linked once.
-const locationCache = new WeakMap<WebGLProgram, Locations>();
+/** Uniform locations by program, looked up once per renderCSG call (a program relinked between calls has new ones). */
+export type VisibilityLocations = Map<WebGLProgram, Locations>;
 
-function locationsOf(gl: WebGL2RenderingContext, program: WebGLProgram): Locations {
-  let found = locationCache.get(program);
+function locationsOf(gl: WebGL2RenderingContext, program: WebGLProgram, cache: VisibilityLocations): Locations {
+  let found = cache.get(program);
   if (found) return found;
   const at = (name: string) => gl.getUniformLocation(program, name);
   const ids = at('csgIds');
@@ -112,24 +115,29 @@ function locationsOf(gl: WebGL2RenderingContext, program: WebGLProgram): Locatio
     depthRange: at('csgDepthRange'),
     depthTolerance: at('csgDepthTolerance'),
   };
-  locationCache.set(program, found);
+  cache.set(program, found);
   return found;
 }
 
 /** The {@link CSGVisibility} of one transfer draw. */
-export function visibilityOf(gl: WebGL2RenderingContext, inputs: VisibilityInputs): CSGVisibility {
+export function visibilityOf(
+  gl: WebGL2RenderingContext,
+  inputs: VisibilityInputs,
+  locations: VisibilityLocations,
+): CSGVisibility {
   return {
     use(program) {
       const handle = 'handle' in program ? program.handle : program;
-      const at = locationsOf(gl, handle);
+      const at = locationsOf(gl, handle, locations);
       const [idsUnit, layerUnit] = csgVisibilityUnits;
+      const active = gl.getParameter(gl.ACTIVE_TEXTURE) as number;
       gl.activeTexture(gl.TEXTURE0 + idsUnit);
       gl.bindTexture(gl.TEXTURE_2D, inputs.ids);
       gl.uniform1i(at.ids, idsUnit);
       gl.activeTexture(gl.TEXTURE0 + layerUnit);
       gl.bindTexture(gl.TEXTURE_2D, inputs.layerDepth);
       gl.uniform1i(at.layerDepth, layerUnit);
-      gl.activeTexture(gl.TEXTURE0);
+      gl.activeTexture(active);
       gl.uniform2f(at.origin, inputs.origin[0], inputs.origin[1]);
       gl.uniform4f(at.mask, inputs.mask[0]!, inputs.mask[1]!, inputs.mask[2]!, inputs.mask[3]!);
       gl.uniform4f(at.match, inputs.match[0]!, inputs.match[1]!, inputs.match[2]!, inputs.match[3]!);
