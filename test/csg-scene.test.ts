@@ -222,6 +222,12 @@ describe('rendered CSG trees against the ray-traced tree', () => {
         `tree ${c.seed} (${c.solids.length} primitives, ${products} products): ${formatLabelMismatch('ids', m)}; the solid covers ${c.covered} px; ${explain.split('\n').find((l) => l.startsWith('note: CSG'))}`,
       );
       assert.match(explain, /csg \[full-shading\] by CSGTechnique/);
+      // Every drawn product is shaded during its transfer: this image is that path's.
+      const note = /as (\d+) partial products? .*; (\d+) opaque products? shaded during the visibility transfer/.exec(
+        explain,
+      );
+      assert.ok(note, 'the CSG note says how many products were shaded during the transfer');
+      assert.equal(Number(note[2]), Number(note[1]));
       assert.ok(m.outside.mismatched <= c.covered * 0.005, `${m.outside.mismatched} px differ`);
     });
   }

@@ -1,3 +1,4 @@
+import { csgVisibilityGLSL } from '../csg/visibility.js';
 import { blinnPhongChunk, shadeBlinnPhongChunk } from './chunks/blinn-phong.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
 import { shadowedLightsKey, type ShadowChunks, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
@@ -78,6 +79,12 @@ export interface StandardFeatures {
   readonly shadowedLights: readonly ShadowedLightFeature[];
   /** Depth peeling: discard fragments not behind the previous layer's depth. Absent means false. */
   readonly depthPeel?: boolean;
+  /**
+   * CSG shading during the CSG library's visibility transfer: the fragment is discarded
+   * where the product's ID texture does not name its primitive (csgVisibilityGLSL).
+   * Absent means false.
+   */
+  readonly csgVisibility?: boolean;
   /** One draw for many shapes of one mesh and material: model-view and normal matrices per instance. Absent means false. */
   readonly instanced?: boolean;
   /** The mesh's linear RGBA vertex colours multiply the diffuse colour and alpha. Absent means false. */
@@ -97,7 +104,7 @@ export interface StandardFeatures {
 
 /** The cache key of a feature set. */
 export function standardFeatureKey(f: StandardFeatures): string {
-  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.lightNormalMaps ? `:light-normals${f.lightNormalMaps}` : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.vertexColors ? ':vertex-colors' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}${deformKey(f.deform)}${f.inverseSquareFalloff ? ':inverse-square' : ''}${f.orthographic ? ':orthographic' : ''}`;
+  return `standard:d${f.directionalLights}:p${f.pointLights}:s${f.spotLights}:map${+f.diffuseMap}:ds${+f.doubleSided}:${f.output}:fd-${f.fragmentDepth}:${f.opaque ? 'opaque' : 'blend'}:${f.lighting}:${f.normals ? 'normals' : 'flat'}:shadow-${f.shadowMap}${f.shadowMap === 'none' ? '' : f.shadowTapsPerSide}${f.shadowedLights.length ? `:merged-${shadowedLightsKey(f.shadowedLights)}` : ''}${f.reflection === 'none' ? '' : `:reflection-${f.reflection}`}${f.normalMap ? ':normal-map' : ''}${f.lightNormalMaps ? `:light-normals${f.lightNormalMaps}` : ''}${f.clipFromObject ? ':clip-from-object' : ''}${f.csgVisibility ? ':csg-visibility' : ''}${f.depthPeel ? ':peel' : ''}${f.instanced ? ':instanced' : ''}${f.vertexColors ? ':vertex-colors' : ''}${f.surfaceModel ? `:${f.surfaceModel.key}` : ''}${deformKey(f.deform)}${f.inverseSquareFalloff ? ':inverse-square' : ''}${f.orthographic ? ':orthographic' : ''}`;
 }
 
 /** Composes the standard Blinn-Phong program for a feature set; one with shadow lookups needs their `shadow` chunks. */
@@ -140,6 +147,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
     REFLECTION_SCREEN_SRGB: f.reflection === 'screen-srgb',
     REFLECTION_SURFACE: f.reflection === 'surface',
     DEPTH_PEEL: f.depthPeel ?? false,
+    CSG_VISIBILITY: f.csgVisibility ?? false,
     SURFACE_MODEL: f.surfaceModel !== undefined,
     INVERSE_SQUARE_FALLOFF: f.inverseSquareFalloff ?? false,
     ORTHOGRAPHIC_VIEWER: f.orthographic ?? false,
@@ -158,6 +166,7 @@ export function composeStandardProgram(f: StandardFeatures, shadow?: ShadowChunk
         { name: 'color-space', source: colorSpaceChunk },
         { name: 'fragment-depth', source: fragmentDepthChunk },
         ...(f.depthPeel ? [{ name: 'depth-peel', source: depthPeelChunk }] : []),
+        ...(f.csgVisibility ? [{ name: 'csg-visibility', source: csgVisibilityGLSL }] : []),
         { name: 'blinn-phong', source: blinnPhongChunk },
         { name: 'shade-blinn-phong', source: shadeBlinnPhongChunk(f) },
         ...(f.lighting === 'gooch' || f.lighting === 'hatching'

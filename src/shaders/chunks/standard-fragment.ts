@@ -70,6 +70,10 @@ vec3 bumpedNormal(vec3 n, vec3 texel, float strength) {
 #endif
 
 void main() {
+#ifdef CSG_VISIBILITY
+  // First: the test takes a derivative, which needs uniform control flow.
+  if (csgHidden()) discard;
+#endif
 #ifdef DEPTH_PEEL
   peelDepthTest();
 #endif

@@ -67,6 +67,12 @@ export interface FrameServices {
   readonly resources: RenderResources;
   /** Draws an item in a pass with the local technique responsible for it, in the pass's view. */
   shade(item: DrawItem, pass: ActivePass, options: ShadingOptions): void;
+  /**
+   * Whether {@link shade} draws `item` in `pass` in one draw of the standard program (or
+   * a shader built on it), which can then shade a CSG product during its visibility
+   * transfer.
+   */
+  shadesWithStandardProgram(item: DrawItem, pass: ActivePass): boolean;
   /** The camera's view of the frame target. */
   readonly view: PassView;
   /** What the frame's views see: techniques skip passes whose effect lies outside them. */

@@ -106,6 +106,7 @@ export class SceneEvaluator {
       view,
       culling,
       shade: (item, pass, shading) => shaders.shade(item, pass.declaration.view ?? view, pass, shading),
+      shadesWithStandardProgram: (item, pass) => shaders.shadesInOnePassWithStandardProgram(item, pass),
       items: new DrawItemCollector(view, inspection),
       claimedLights: new Set(),
       claimedLightsIn: new Map(),

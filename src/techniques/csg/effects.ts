@@ -134,10 +134,10 @@ class CSGDeclarations implements EffectDeclarations {
 
   explain(): EffectExplanation {
     if (this.shapes === 0 || !this.technique) return { header: [], notes: [], omissions: [] };
-    const { solids, products, pruned, algorithms } = this.technique.lastSummary;
+    const { solids, products, pruned, algorithms, shadedInTransfer } = this.technique.lastSummary;
     const ran = [...algorithms].map(([name, n]) => `${name} ×${n}`).join(', ') || 'none';
     const notes = [
-      `note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`,
+      `note: CSG: ${solids} solid${solids === 1 ? '' : 's'} as ${products} partial product${products === 1 ? '' : 's'} (${pruned} dropped: their bounding boxes cannot meet); renderCSG ran ${ran}; ${shadedInTransfer} opaque product${shadedInTransfer === 1 ? '' : 's'} shaded during the visibility transfer, the others with depth EQUAL after it; the frame uses the conventional depth convention, as the CSG library tests less-than on rasterised depth`,
     ];
     if (this.transparentShapes > 0) {
       const peeled = this.technique.peeledProducts;

@@ -12,7 +12,7 @@
  * leaves CSG shapes out.
  */
 import { mat4 } from 'gl-matrix';
-import { renderCSG, shadeCSG, type CSGReport } from '../../csg/index.js';
+import { renderCSG, shadeCSG, type CSGReport, type CSGVisibility, type Primitive } from '../../csg/index.js';
 import { composeDepthCompositeProgram, depthCompositeProgramKey } from '../../shaders/depth-composite-program.js';
 import type { Material } from '../../scene/material.js';
 import type { Shape } from '../../scene/shape.js';
@@ -24,6 +24,7 @@ import type { DrawItem } from '../core/draw-item.js';
 import type { Engine } from '../core/engine.js';
 import type { FrameServices } from '../core/frame-services.js';
 import type { PassView } from '../core/pass-view.js';
+import type { ShadingOptions } from '../shading/options.js';
 import { reflectionOf } from '../core/shape-drawing.js';
 import { color, depth, stencil, type PassResource } from '../core/pass-declaration.js';
 import { Technique, type ActivePass, type TechniqueFrame } from '../core/technique.js';
@@ -41,6 +42,8 @@ export interface CSGFrameSummary {
   readonly pruned: number;
   /** How often `renderCSG` ran each algorithm. */
   readonly algorithms: ReadonlyMap<CSGReport['algorithm'], number>;
+  /** Opaque products shaded during renderCSG's visibility transfer instead of by a pass with depth EQUAL after it. */
+  readonly shadedInTransfer: number;
 }
 
 const PASS = 'csg';
@@ -57,7 +60,7 @@ function transparent(product: readonly CSGPrimitiveGroup<DrawItem>[]): boolean {
  */
 export class CSGTechnique extends Technique implements PeeledSolids {
   private readonly solids = new CSGSolids<DrawItem>();
-  private summary: CSGFrameSummary = { solids: 0, products: 0, pruned: 0, algorithms: new Map() };
+  private summary: CSGFrameSummary = { solids: 0, products: 0, pruned: 0, algorithms: new Map(), shadedInTransfer: 0 };
   /** The transparent products of this frame, with the matrices they are rasterised with. */
   private peeled: PeeledProduct[] = [];
   /** The same in the groups they are peeled in: the overlapping products of a union together. */
@@ -90,7 +93,7 @@ export class CSGTechnique extends Technique implements PeeledSolids {
       type: 'full-shading',
       reads: [...this.reads],
       writes: [color('replace'), depth(), stencil(PASS, 8)],
-      reason: `${this.shapes} shape instance${this.shapes === 1 ? ' is' : 's are'} part of CSG solids: normalised into partial products, each rendered into depth by renderCSG and shaded with depth EQUAL`,
+      reason: `${this.shapes} shape instance${this.shapes === 1 ? ' is' : 's are'} part of CSG solids: normalised into partial products, each rendered into depth by renderCSG and shaded during its visibility transfer (or with depth EQUAL after it where a shape's shading takes more than one standard draw)`,
     });
   }
 
@@ -136,8 +139,15 @@ export class CSGTechnique extends Technique implements PeeledSolids {
       (a, b) => productsMeet(a.product, b.product),
     );
     // As the main pass: lights that light passes add are left out here.
-    drawProducts(this.services, pass, this.services.view, opaque, algorithms, this.services.claimedLights);
-    this.summary = { solids, products: products.length, pruned: dropped, algorithms };
+    const shadedInTransfer = drawProducts(
+      this.services,
+      pass,
+      this.services.view,
+      opaque,
+      algorithms,
+      this.services.claimedLights,
+    );
+    this.summary = { solids, products: products.length, pruned: dropped, algorithms, shadedInTransfer };
   }
 
   /** @inheritdoc */
@@ -371,7 +381,12 @@ export class CSGReflectionTechnique extends Technique {
   }
 }
 
-/** Per product: renderCSG lays down its depth, then its primitives are shaded with depth EQUAL in `view`. */
+/**
+ * Per product: renderCSG lays down its depth and its primitives are shaded in `view` —
+ * during the library's visibility transfer where every shape of the product is drawn
+ * by the standard program in one draw (a pass less), else with depth EQUAL after it.
+ * Returns how many products were shaded during the transfer.
+ */
 function drawProducts(
   services: FrameServices,
   pass: ActivePass,
@@ -379,39 +394,66 @@ function drawProducts(
   products: readonly CSGPrimitiveGroup<DrawItem>[][],
   algorithms: Map<CSGReport['algorithm'], number>,
   excludedLights?: ReadonlySet<Light>,
-): void {
+): number {
   const { device } = services.resources;
+  let inTransfer = 0;
   for (const product of products) {
     const clip = clipMatrices(view, product);
+    const shading = (item: DrawItem, visibility?: CSGVisibility): ShadingOptions => {
+      const merged = services.mergedShadowsOf(item, excludedLights !== undefined);
+      // A solid that is an environment mirror looks its cube up along its primitives' normals, where they are visible.
+      const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
+      return {
+        opaque: true,
+        csg: { clipFromObject: clip.get(item)!, ...(visibility ? { visibility } : {}) },
+        ...(excludedLights ? { excludedLights } : {}),
+        ...(merged ? { shadowedLights: merged } : {}),
+        ...(reflection ? { reflection } : {}),
+      };
+    };
+    // During the transfer the library's culling stands, so a shape mirrored by its own transform, whose
+    // shading would flip the winding, is shaded after it.
+    // The library refuses it under a stencil test (a stencil mirror's reflected view), which could not mask the transfer.
+    const shadeInTransfer =
+      !device.state.current.stencil.test &&
+      product.every((p) =>
+        p.entries.every(
+          (e) => services.shadesWithStandardProgram(e.value, pass) && mat4.determinant(e.worldMatrix as mat4) >= 0,
+        ),
+      );
+    const groups = new Map<Primitive, CSGPrimitiveGroup<DrawItem>>();
+    const primitives = product.map((p) => {
+      const primitive = csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources);
+      groups.set(primitive, p);
+      return primitive;
+    });
     // A reflected camera mirrors the winding of front faces, which the library's culling relies on.
     device.state.push({ cull: { frontFace: mat4.determinant(view.view as mat4) < 0 ? 'cw' : 'ccw' } });
     let report: CSGReport;
     try {
       report = renderCSG(
         device,
-        product.map((p) => csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources)),
+        primitives,
+        shadeInTransfer
+          ? {
+              shade: (_, primitive, visibility) => {
+                for (const { value: item } of groups.get(primitive)!.entries)
+                  services.shade(item, pass, shading(item, visibility));
+              },
+            }
+          : {},
       );
     } finally {
       device.state.pop();
     }
     algorithms.set(report.algorithm, (algorithms.get(report.algorithm) ?? 0) + 1);
-    shadeCSG(device, () => {
-      for (const p of product) {
-        for (const { value: item } of p.entries) {
-          const merged = services.mergedShadowsOf(item, excludedLights !== undefined);
-          // A solid that is an environment mirror looks its cube up along its primitives' normals, where they are visible.
-          const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
-          services.shade(item, pass, {
-            opaque: true,
-            csg: { clipFromObject: clip.get(item)! },
-            ...(excludedLights ? { excludedLights } : {}),
-            ...(merged ? { shadowedLights: merged } : {}),
-            ...(reflection ? { reflection } : {}),
-          });
-        }
-      }
-    });
+    if (shadeInTransfer) inTransfer++;
+    else
+      shadeCSG(device, () => {
+        for (const p of product) for (const { value: item } of p.entries) services.shade(item, pass, shading(item));
+      });
     device.boundProgram = undefined;
     pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));
   }
+  return inTransfer;
 }

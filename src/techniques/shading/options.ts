@@ -1,4 +1,5 @@
 /** How one draw of the standard shading shades. */
+import type { CSGVisibility } from '../../csg/visibility.js';
 import type { Light } from '../../scene/light.js';
 import type { ShadowMapLookup } from '../shadows/lookup.js';
 import type { ReflectionLookup } from '../mirrors/reflection-lookup.js';
@@ -39,6 +40,11 @@ export interface ShadingOptions {
   readonly csg?: {
     /** Object → clip, float32, exactly as the CSG library drew the primitive. */
     readonly clipFromObject: Float32Array;
+    /**
+     * Shading during the CSG library's visibility transfer (renderCSG's `shade`): the
+     * program tests visibility itself, and the face culling the library set stands.
+     */
+    readonly visibility?: CSGVisibility;
   };
   /**
    * Depth peeling: only fragments behind this depth texture (the previous

@@ -109,6 +109,11 @@ export class PBRShader extends StandardShader {
   }
 
   /** @inheritdoc */
+  override discardsFragments(): boolean {
+    return this.attribute.alphaCutoff !== undefined;
+  }
+
+  /** @inheritdoc */
   override eval(item: DrawItem, view: PassView, options: ShadingOptions): void {
     const a = this.attribute;
     const hasUvs = item.shape.geometry.uvs !== undefined;

@@ -10,7 +10,7 @@ import type { DrawItem } from '../core/draw-item.js';
 import type { PassView } from '../core/pass-view.js';
 import type { Shader } from './shader.js';
 import type { ShadingOptions } from './options.js';
-import type { StandardShader } from './standard-shader.js';
+import { StandardShader } from './standard-shader.js';
 import type { ActivePass } from '../core/technique.js';
 
 interface Running {
@@ -47,6 +47,21 @@ export class ShaderScheduler {
         shader.finishPass(i);
       }
     }
+  }
+
+  /**
+   * Whether `item` in `pass` is drawn by the StandardShader or a shader built on it, in one
+   * sub-pass and without discarding fragments of its own: then its shading can test CSG
+   * visibility itself and write the CSG depth (ShadingOptions.csg.visibility).
+   */
+  shadesInOnePassWithStandardProgram(item: DrawItem, pass: ActivePass): boolean {
+    if (this.pass !== pass) {
+      this.endPass();
+      this.pass = pass;
+    }
+    if (!item.shape.geometry.isSurface) return false;
+    const shader = this.responsible(item.shading, pass);
+    return shader instanceof StandardShader && !shader.needsPass(1) && !shader.discardsFragments();
   }
 
   /** Stops every shader of the pass, innermost first. */

@@ -69,7 +69,7 @@ function featureCode(
   code = code * 8 + reflectionCode[reflection];
   code = code * 4 + lightingCode[lighting];
   code = code * 4 + fragmentDepthCode[view.fragmentDepth];
-  return code * 4096 + flags;
+  return code * 8192 + flags;
 }
 
 /** Whether a light, if it falls off with distance at all, falls off as plain 1/d². */
@@ -149,6 +149,9 @@ function slotsOf(program: GpuProgram): StandardSlots {
 
 /** No extra uniforms: one record for every draw that has none. */
 const noUniforms: Record<string, UniformValue> = Object.freeze({});
+
+/** No change of the face culling in force. */
+const keepCulling: RenderStateChange = Object.freeze({});
 
 /** The face culling a draw pushes, one frozen change per case (faces, then winding), so the state cache merges each once. */
 const cullChanges = (['front', 'back', 'both'] as const).map((faces) =>
@@ -235,6 +238,14 @@ export class StandardShader extends Shader implements RecordingShader {
   /** Hands every draw to `recorder` (a pass recording its draw list) until called with undefined. */
   recordInto(recorder: DrawRecorder | undefined): void {
     this.recorder = recorder;
+  }
+
+  /**
+   * Whether its program discards fragments of an opaque surface of its own accord (an
+   * alpha cutoff): such a surface cannot write the CSG depth while it shades.
+   */
+  discardsFragments(): boolean {
+    return false;
   }
 
   /** Draws `item` as seen in `view`. */
@@ -325,7 +336,8 @@ export class StandardShader extends Shader implements RecordingShader {
               (instances ? 256 : 0) |
               (geometry.colors ? 512 : 0) |
               (inverseSquareFalloff ? 1024 : 0) |
-              (view.camera.orthographic ? 2048 : 0),
+              (view.camera.orthographic ? 2048 : 0) |
+              (options.csg?.visibility ? 4096 : 0),
           )
         : -1;
     let program = code >= 0 ? this.byCode.get(code) : undefined;
@@ -344,6 +356,7 @@ export class StandardShader extends Shader implements RecordingShader {
         normalMap: bump !== null,
         ...(lightNormal ? { lightNormalMaps: secondBump ? 2 : 1 } : {}),
         clipFromObject: options.csg !== undefined,
+        ...(options.csg?.visibility ? { csgVisibility: true } : {}),
         shadowMap: options.shadow?.kind ?? 'none',
         shadowTapsPerSide: options.shadow?.tapsPerSide ?? 1,
         reflection: reflectionKind,
@@ -403,6 +416,7 @@ export class StandardShader extends Shader implements RecordingShader {
     // also a reflected camera's (a mirror pass's view), and the sense of n x t.
     const mirrored = item.float32 ? item.float32.mirrored : mat4.determinant(item.modelView) < 0;
     if (options.csg) program.set({ uClipFromObject: options.csg.clipFromObject });
+    options.csg?.visibility?.use(program);
     if (texture) program.setTexture('uDiffuseMap', texture.handle);
     if (bump) {
       program.set({ uBumpStrength: normalMap!.strength, uBitangentSign: mirrored ? -1 : 1 });
@@ -438,7 +452,8 @@ export class StandardShader extends Shader implements RecordingShader {
     });
     const { device } = this.resources;
     const faces = material.doubleSided || options.csg ? (options.faces ?? 'both') : 'front';
-    const cull = cullChanges[faceIndex[faces]]![mirrored ? 1 : 0]!;
+    // During the CSG transfer the library's culling picks the faces that can be visible.
+    const cull = options.csg?.visibility ? keepCulling : cullChanges[faceIndex[faces]]![mirrored ? 1 : 0]!;
     // A draw list replays what this draw sent only where that is all of it: no per-draw textures but the diffuse map, no extra uniforms.
     const recorder = this.recorder;
     const plain =
