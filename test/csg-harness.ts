@@ -198,13 +198,7 @@ export class CSGHarness {
     perPrimitive = false,
   ): CSGImages {
     const { gl } = this;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, this.framebuffer);
-    this.with({ depthWrite: true }, () => {
-      gl.clearColor(0, 0, 0, 0);
-      gl.clearDepth(1);
-      gl.clearStencil(0);
-      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
-    });
+    this.bindCleared();
     prepare?.();
     const pixel = new Uint8Array(4);
     const start = performance.now();
@@ -272,13 +266,7 @@ export class CSGHarness {
       uniforms: (p: Primitive) => void,
       caps: readonly [number, number, number, number],
     ) => {
-      gl.bindFramebuffer(gl.FRAMEBUFFER, this.framebuffer);
-      this.with({ depthWrite: true }, () => {
-        gl.clearColor(0, 0, 0, 0);
-        gl.clearDepth(1);
-        gl.clearStencil(0);
-        gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
-      });
+      this.bindCleared();
       let reports: CSGReport[] = [];
       this.with({}, () => {
         reports = products.map((primitives) =>
@@ -320,6 +308,18 @@ export class CSGHarness {
   }
 
   private inTransfer?: { readonly shading: WebGLProgram; readonly ids: WebGLProgram };
+
+  /** Binds the framebuffer and clears colour (transparent black), depth (1) and stencil (0). */
+  private bindCleared(): void {
+    const { gl } = this;
+    gl.bindFramebuffer(gl.FRAMEBUFFER, this.framebuffer);
+    this.with({ depthWrite: true }, () => {
+      gl.clearColor(0, 0, 0, 0);
+      gl.clearDepth(1);
+      gl.clearStencil(0);
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT);
+    });
+  }
 
   private read(): Uint8Array {
     const { gl, size } = this;

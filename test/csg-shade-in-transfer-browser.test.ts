@@ -13,7 +13,7 @@ import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
 import type { BrowserCase, BrowserResult } from './csg-browser-page.js';
 import { reference } from './csg-check.js';
 import { csgSettings, opencsgCases, type OpenCSGCaseName } from './csg-fixtures.js';
-import { compare, compareIds } from './csg-reference.js';
+import { compare, compareIds, differingPixels } from './csg-reference.js';
 import { type BundledPage, openBundledPage } from './helpers/bundled-page.js';
 import { patient } from './helpers/patience.js';
 
@@ -37,13 +37,6 @@ const cases: { scene: OpenCSGCaseName; settings: string[] }[] = [
   { scene: 'concave', settings: ['GF layered+OQ', 'auto'] },
 ];
 
-function differing(a: Uint8Array, b: Uint8Array): number {
-  let count = 0;
-  for (let i = 0; i < a.length; i += 4)
-    if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2] || a[i + 3] !== b[i + 3]) count++;
-  return count;
-}
-
 describe('shading during the transfer in Chromium: the EQUAL pass image, every frame', () => {
   const size = 128;
   for (const c of cases) {
@@ -62,7 +55,7 @@ describe('shading during the transfer in Chromium: the EQUAL pass image, every f
         result.frames.forEach((frame, f) => {
           const decode = (s: string) => new Uint8Array(Buffer.from(s, 'base64'));
           const fused = frame.inTransfer!;
-          const shaded = differing(decode(frame.shaded), decode(fused.shaded));
+          const shaded = differingPixels(decode(frame.shaded), decode(fused.shaded));
           const ids = compareIds(decode(fused.ids), ref);
           const error = compare(decode(fused.shaded), ref);
           const r = fused.reports[0]!;

@@ -11,18 +11,11 @@ import { describe, test } from 'node:test';
 import { csgVisibilityUnits, renderCSG, CSGError, type Primitive } from '../src/csg/index.js';
 import { reference, rig } from './csg-check.js';
 import { csgSettings, gpuPrimitives, opencsgCases, releasePrimitives } from './csg-fixtures.js';
-import { compare, compareIds } from './csg-reference.js';
+import { compare, compareIds, differingPixels } from './csg-reference.js';
 import { compileProgram, depthEncodingShaders, withVisibility } from './csg-harness.js';
 import { exactCases } from './opencsg-exact-matrix.js';
 
 const settings = new Set(['auto', 'SCS', 'SCS+OQ', 'GF', 'GF layered', 'GF layered+OQ']);
-
-function differing(a: Uint8Array, b: Uint8Array): number {
-  let count = 0;
-  for (let i = 0; i < a.length; i += 4)
-    if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2] || a[i + 3] !== b[i + 3]) count++;
-  return count;
-}
 
 describe("shading during the transfer, on OpenCSG's exact scenes", () => {
   for (const c of exactCases()) {
@@ -38,7 +31,7 @@ describe("shading during the transfer, on OpenCSG's exact scenes", () => {
           const equal = harness.render(gpu, s.options);
           harness.renderShadingInTransfer(gpu, s.options);
           const fused = harness.renderShadingInTransfer(gpu, s.options);
-          const shaded = differing(equal.shaded, fused.shaded);
+          const shaded = differingPixels(equal.shaded, fused.shaded);
           const error = compare(fused.shaded, ref);
           const idError = compareIds(fused.ids, ref);
           console.log(
@@ -69,8 +62,8 @@ describe('shading during the transfer where the near plane cuts the solid', () =
       for (const s of csgSettings.filter((x) => settings.has(x.label))) {
         const equal = harness.render(gpu, s.options);
         const fused = harness.renderShadingInTransfer(gpu, s.options);
-        const shaded = differing(equal.shaded, fused.shaded);
-        const ids = differing(equal.ids, fused.ids);
+        const shaded = differingPixels(equal.shaded, fused.shaded);
+        const ids = differingPixels(equal.ids, fused.ids);
         const error = compare(fused.shaded, ref);
         console.log(
           `near cut ${s.label}: ${shaded} px of the shaded and ${ids} px of the ID image differ from the EQUAL pass's; mismatch ${(error.mismatch * 100).toFixed(3)} %, depth clamp ${fused.reports[0]!.depthClamp}`,
@@ -143,7 +136,7 @@ describe('the shading pass inside renderCSG', () => {
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
       assert.equal(gl.getError(), gl.NO_ERROR);
       const after = frame({ colorMask: [true, true, true, true] });
-      assert.equal(differing(full, after), 0, 'the image after the refusal');
+      assert.equal(differingPixels(full, after), 0, 'the image after the refusal');
 
       for (const unit of csgVisibilityUnits) {
         gl.activeTexture(gl.TEXTURE0 + unit);
@@ -159,7 +152,7 @@ describe('the shading pass inside renderCSG', () => {
       uTransform = gl.getUniformLocation(program, 'uTransform');
       const relinked = frame({ colorMask: [true, true, true, true] });
       assert.equal(gl.getError(), gl.NO_ERROR, 'no GL error after the relink');
-      assert.equal(differing(full, relinked), 0, 'the image after the relink');
+      assert.equal(differingPixels(full, relinked), 0, 'the image after the relink');
 
       // visibility.use() leaves the active texture unit where shade put it.
       const active: number[] = [];
@@ -214,7 +207,7 @@ describe('the shading pass inside renderCSG', () => {
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
       assert.equal(gl.getError(), gl.NO_ERROR);
       const after = harness.render(gpu, { algorithm: 'scs' });
-      assert.equal(differing(before.shaded, after.shaded), 0, 'the image after the refusal');
+      assert.equal(differingPixels(before.shaded, after.shaded), 0, 'the image after the refusal');
       assert.throws(
         () => renderCSG(device, gpu[0]!, { shade: 'yes' as never }),
         (e: unknown) => e instanceof CSGError && /shade must be a function/.test(e.message),

@@ -15,17 +15,10 @@ import { beginProduct, noteWritten, primitiveShadingScissors } from '../src/csg/
 import type { ResourceOwner } from '../src/gl/resources.js';
 import { reference, rig } from './csg-check.js';
 import { gpuPrimitives, releasePrimitives } from './csg-fixtures.js';
-import { compare, compareIds } from './csg-reference.js';
+import { compare, compareIds, differingPixels } from './csg-reference.js';
 import { exactCases } from './opencsg-exact-matrix.js';
 
 const settings = new Set(['auto', 'SCS', 'GF', 'GF layered+OQ', 'SCS+OQ']);
-
-function equalBytes(a: Uint8Array, b: Uint8Array): number {
-  let differing = 0;
-  for (let i = 0; i < a.length; i += 4)
-    if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2] || a[i + 3] !== b[i + 3]) differing++;
-  return differing;
-}
 
 describe("shadeCSGPrimitives on OpenCSG's exact scenes", () => {
   for (const c of exactCases()) {
@@ -40,8 +33,8 @@ describe("shadeCSGPrimitives on OpenCSG's exact scenes", () => {
           harness.render(gpu, s.options);
           const all = harness.render(gpu, s.options);
           const each = harness.render(gpu, s.options, undefined, true);
-          const shaded = equalBytes(all.shaded, each.shaded);
-          const ids = equalBytes(all.ids, each.ids);
+          const shaded = differingPixels(all.shaded, each.shaded);
+          const ids = differingPixels(all.ids, each.ids);
           const error = compare(each.shaded, ref);
           const idError = compareIds(each.ids, ref);
           console.log(
