@@ -12,6 +12,7 @@ import { csgVisibilityUnits, renderCSG, CSGError, type Primitive } from '../src/
 import { reference, rig } from './csg-check.js';
 import { csgSettings, gpuPrimitives, opencsgCases, releasePrimitives } from './csg-fixtures.js';
 import { compare, compareIds, differingPixels } from './csg-reference.js';
+import { GpuProgram } from '../src/gl/program.js';
 import { compileProgram, depthEncodingShaders, withVisibility } from './csg-harness.js';
 import { exactCases } from './opencsg-exact-matrix.js';
 
@@ -180,6 +181,58 @@ describe('the shading pass inside renderCSG', () => {
     } finally {
       gl.deleteProgram(program);
       gl.deleteTexture(marker);
+      for (const p of gpu) releasePrimitives(gl, p);
+    }
+  });
+
+  test("a GpuProgram with 14 samplers of its own: the test's textures go to the units it gave them, not over its own", () => {
+    const c = basic();
+    const { device, harness } = rig(c.size);
+    const { gl } = device;
+    const gpu = c.products.map((p) => gpuPrimitives(device, p, c.view));
+    const own = Array.from({ length: 14 }, (_, k) => `uOwn${k}`);
+    // Declared after the test's samplers, so the program numbers its own from unit 2 on, through 14 and 15.
+    // Sampled and scaled by a uniform 0, so every sampler stays active and the image stays the depth encoding.
+    const fragment = withVisibility(depthEncodingShaders.fragment)
+      .replace(
+        'void main() {',
+        `uniform float uZero;\n${own.map((n) => `uniform sampler2D ${n};`).join('\n')}\nvoid main() {`,
+      )
+      .replace(/\}\s*$/, `  fragColor.r += uZero * (${own.map((n) => `texture(${n}, vec2(0.5)).r`).join(' + ')});\n}`);
+    const program = new GpuProgram(device, depthEncodingShaders.vertex, fragment, 'fourteen samplers');
+    const white = gl.createTexture()!;
+    gl.bindTexture(gl.TEXTURE_2D, white);
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA, 1, 1, 0, gl.RGBA, gl.UNSIGNED_BYTE, new Uint8Array([255, 255, 255, 255]));
+    gl.bindTexture(gl.TEXTURE_2D, null);
+    try {
+      const reference = harness.render(gpu, { algorithm: 'scs' });
+      gl.bindFramebuffer(gl.FRAMEBUFFER, harness.framebuffer);
+      device.state.push({ depth: { write: true }, colorMask: [true, true, true, true] });
+      gl.clearColor(0, 0, 0, 0);
+      gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT);
+      device.state.pop();
+      for (const product of gpu)
+        renderCSG(device, product, {
+          algorithm: 'scs',
+          shade: (g, p, visibility) => {
+            program.use();
+            visibility.use(program);
+            // The program's own textures bound after the test's, as a shader binds its maps.
+            for (const n of own) program.setTexture(n, white);
+            program.set({ uTransform: p.transform, uZero: 0 });
+            p.draw(g);
+          },
+        });
+      const pixels = new Uint8Array(c.size * c.size * 4);
+      gl.readPixels(0, 0, c.size, c.size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      const differ = differingPixels(pixels, reference.shaded);
+      console.log(`14 samplers of its own: ${differ} px differ from the EQUAL pass's image`);
+      assert.equal(gl.getError(), gl.NO_ERROR);
+      assert.equal(differ, 0);
+    } finally {
+      program.dispose();
+      gl.deleteTexture(white);
       for (const p of gpu) releasePrimitives(gl, p);
     }
   });

@@ -14,7 +14,13 @@ export {
 } from './render-csg.js';
 export type { LayerSurfaces } from './layer-surfaces.js';
 export { shadeCSG, shadeCSGPrimitives, shadeNearCaps } from './shading-pass.js';
-export { csgVisibilityGLSL, csgVisibilityUnits, type CSGShade, type CSGVisibility } from './visibility.js';
+export {
+  csgVisibilityGLSL,
+  csgVisibilityUnits,
+  type CSGShade,
+  type CSGVisibility,
+  type VisibilityProgram,
+} from './visibility.js';
 export { validatePrimitives, type BoundingBox, type CSGOperation, type Primitive } from './primitive.js';
 export type { CSGTarget } from './csg-context.js';
 export type { DepthClampMode } from './csg-frame.js';

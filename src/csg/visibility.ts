@@ -1,39 +1,14 @@
 import { CSGError } from './errors.js';
 import type { Primitive } from './primitive.js';
 
-/**
- * GLSL ES 3.00 for a fragment shader that shades during {@link renderCSG}'s
- * visibility transfer (the `shade` option): declares the `csg*` uniforms and
- * `bool csgHidden()`, true where the fragment is not the product's visible surface.
- * Paste it above `main` and begin `main` with `if (csgHidden()) discard;`, before any
- * other branch: it takes a screen-space derivative, which needs uniform control flow.
- * Every declaration is highp, whatever the shader's default precision: the test compares
- * window depths to 2^-20.
- */
-export const csgVisibilityGLSL = `
-uniform highp sampler2D csgIds;
-uniform highp sampler2D csgLayerDepth;
-uniform highp vec2 csgOrigin;
-uniform highp vec4 csgMask;
-uniform highp vec4 csgMatch;
-uniform bool csgTestLayer;
-uniform highp vec2 csgDepthRange;
-uniform highp float csgDepthTolerance;
-bool csgHidden() {
-  highp float depthStep = fwidth(gl_FragCoord.z);
-  highp ivec2 texel = ivec2(gl_FragCoord.xy - csgOrigin);
-  highp vec4 id = texelFetch(csgIds, texel, 0) * 255.0;
-  if (any(greaterThan(abs(id - csgMatch) * csgMask, vec4(0.5)))) return true;
-  if (!csgTestLayer) return false;
-  highp float depth = clamp(gl_FragCoord.z, min(csgDepthRange.x, csgDepthRange.y), max(csgDepthRange.x, csgDepthRange.y));
-  return abs(depth - texelFetch(csgLayerDepth, texel, 0).r) > csgDepthTolerance + depthStep;
-}
-`;
+export { csgVisibilityGLSL } from '../shaders/chunks/csg-visibility.js';
 
 /**
  * The texture units the visibility test samples from while `shade` runs (the ID
- * texture and the layer depth): the last two every WebGL2 context has, so a caller's
- * own textures keep the low units.
+ * texture and the layer depth), for a bare WebGLProgram: the last two every WebGL2
+ * context has, so a caller's own textures keep the low units. A program object with
+ * `setTexture` (an effectgraph GpuProgram) binds them to the units it gave its
+ * samplers instead.
  */
 export const csgVisibilityUnits: readonly [number, number] = [14, 15];
 
@@ -49,7 +24,17 @@ export interface CSGVisibility {
    * texture unit is left as it was. Throws a {@link CSGError} naming the missing
    * uniform when it does not.
    */
-  use(program: WebGLProgram | { readonly handle: WebGLProgram }): void;
+  use(program: WebGLProgram | VisibilityProgram): void;
+}
+
+/**
+ * A program object that wraps a WebGLProgram (an effectgraph GpuProgram): with
+ * `setTexture`, the visibility test's textures go to the units it gave the `csgIds` and
+ * `csgLayerDepth` samplers, not to {@link csgVisibilityUnits}.
+ */
+export interface VisibilityProgram {
+  readonly handle: WebGLProgram;
+  setTexture?(name: string, texture: WebGLTexture): void;
 }
 
 /**
@@ -127,16 +112,21 @@ export function visibilityOf(
 ): CSGVisibility {
   return {
     use(program) {
-      const handle = 'handle' in program ? program.handle : program;
-      const at = locationsOf(gl, handle, locations);
-      const [idsUnit, layerUnit] = csgVisibilityUnits;
+      const wrapped = 'handle' in program ? program : undefined;
+      const at = locationsOf(gl, wrapped ? wrapped.handle : (program as WebGLProgram), locations);
       const active = gl.getParameter(gl.ACTIVE_TEXTURE) as number;
-      gl.activeTexture(gl.TEXTURE0 + idsUnit);
-      gl.bindTexture(gl.TEXTURE_2D, inputs.ids);
-      gl.uniform1i(at.ids, idsUnit);
-      gl.activeTexture(gl.TEXTURE0 + layerUnit);
-      gl.bindTexture(gl.TEXTURE_2D, inputs.layerDepth);
-      gl.uniform1i(at.layerDepth, layerUnit);
+      if (wrapped?.setTexture) {
+        wrapped.setTexture('csgIds', inputs.ids);
+        wrapped.setTexture('csgLayerDepth', inputs.layerDepth);
+      } else {
+        const [idsUnit, layerUnit] = csgVisibilityUnits;
+        gl.activeTexture(gl.TEXTURE0 + idsUnit);
+        gl.bindTexture(gl.TEXTURE_2D, inputs.ids);
+        gl.uniform1i(at.ids, idsUnit);
+        gl.activeTexture(gl.TEXTURE0 + layerUnit);
+        gl.bindTexture(gl.TEXTURE_2D, inputs.layerDepth);
+        gl.uniform1i(at.layerDepth, layerUnit);
+      }
       gl.activeTexture(active);
       gl.uniform2f(at.origin, inputs.origin[0], inputs.origin[1]);
       gl.uniform4f(at.mask, inputs.mask[0]!, inputs.mask[1]!, inputs.mask[2]!, inputs.mask[3]!);

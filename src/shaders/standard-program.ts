@@ -1,6 +1,6 @@
-import { csgVisibilityGLSL } from '../csg/visibility.js';
 import { blinnPhongChunk, shadeBlinnPhongChunk } from './chunks/blinn-phong.js';
 import { colorSpaceChunk } from './chunks/color-space.js';
+import { csgVisibilityGLSL } from './chunks/csg-visibility.js';
 import { shadowedLightsKey, type ShadowChunks, type ShadowedLightFeature } from './chunks/shadowed-lights.js';
 import { fragmentDepthChunk } from './chunks/fragment-depth.js';
 import { depthPeelChunk } from './chunks/depth-peel.js';

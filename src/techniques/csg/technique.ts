@@ -11,7 +11,7 @@
  * `drawsSolids` (highlighting's marks) evaluate the solids themselves; every other pass
  * leaves CSG shapes out.
  */
-import { mat4 } from 'gl-matrix';
+import { mat4, type ReadonlyMat4 } from 'gl-matrix';
 import { renderCSG, shadeCSG, type CSGReport, type CSGVisibility, type Primitive } from '../../csg/index.js';
 import { composeDepthCompositeProgram, depthCompositeProgramKey } from '../../shaders/depth-composite-program.js';
 import type { Material } from '../../scene/material.js';
@@ -19,6 +19,7 @@ import type { Shape } from '../../scene/shape.js';
 import { csgMembership } from './membership.js';
 import { clipFromObject, csgPrimitive, CSGSolids, peelGroups, productsMeet, type CSGPrimitiveGroup } from './solids.js';
 import { unionLayerBehind } from './union-layers.js';
+import { EnvironmentLight } from '../../scene/environment-light.js';
 import type { Light } from '../../scene/light.js';
 import type { DrawItem } from '../core/draw-item.js';
 import type { Engine } from '../core/engine.js';
@@ -397,6 +398,14 @@ function drawProducts(
 ): number {
   const { device } = services.resources;
   let inTransfer = 0;
+  // During the transfer the library's culling stands, so a shape mirrored by its own transform, whose shading would
+  // flip the winding, is shaded after it; so is one whose program could run out of texture units with the test's two
+  // samplers (16 in many browsers): merged shadow lookups take up to three each, an environment light several.
+  const inTransferShadable = (item: DrawItem, worldMatrix: ReadonlyMat4) =>
+    services.shadesWithStandardProgram(item, pass) &&
+    mat4.determinant(worldMatrix as mat4) >= 0 &&
+    (services.mergedShadowsOf(item, excludedLights !== undefined)?.size ?? 0) <= 1 &&
+    !item.lights.some((l) => l.light instanceof EnvironmentLight);
   for (const product of products) {
     const clip = clipMatrices(view, product);
     const shading = (item: DrawItem, visibility?: CSGVisibility): ShadingOptions => {
@@ -411,16 +420,10 @@ function drawProducts(
         ...(reflection ? { reflection } : {}),
       };
     };
-    // During the transfer the library's culling stands, so a shape mirrored by its own transform, whose
-    // shading would flip the winding, is shaded after it.
-    // The library refuses it under a stencil test (a stencil mirror's reflected view), which could not mask the transfer.
+    // The library refuses `shade` under a stencil test, which could not mask the transfer.
     const shadeInTransfer =
       !device.state.current.stencil.test &&
-      product.every((p) =>
-        p.entries.every(
-          (e) => services.shadesWithStandardProgram(e.value, pass) && mat4.determinant(e.worldMatrix as mat4) >= 0,
-        ),
-      );
+      product.every((p) => p.entries.every((e) => inTransferShadable(e.value, e.worldMatrix)));
     const groups = new Map<Primitive, CSGPrimitiveGroup<DrawItem>>();
     const primitives = product.map((p) => {
       const primitive = csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources);
