@@ -33,7 +33,9 @@ export interface CSGVisibility {
  * `csgLayerDepth` samplers, not to {@link csgVisibilityUnits}.
  */
 export interface VisibilityProgram {
+  /** The linked program the wrapper binds. */
   readonly handle: WebGLProgram;
+  /** Binds `texture` to the unit the program gave its sampler `name`. */
   setTexture?(name: string, texture: WebGLTexture): void;
 }
 
