@@ -62,7 +62,8 @@ export interface CSGOptions<P extends Primitive = Primitive> {
    * written is the same; the colour is the one an EQUAL pass gives, except where faces
    * of two primitives lie at exactly the same depth (there the transfer's nearest-first
    * test keeps the first drawn, the EQUAL pass the last). Near-plane caps are still
-   * coloured by {@link shadeNearCaps}. Not with `behind`.
+   * coloured by {@link shadeNearCaps}. Refused with `behind` and under the caller's
+   * stencil test (the transfer writes depth whatever the stencil holds).
    */
   shade?: CSGShade<P>;
 }

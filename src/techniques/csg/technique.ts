@@ -94,7 +94,7 @@ export class CSGTechnique extends Technique implements PeeledSolids {
       type: 'full-shading',
       reads: [...this.reads],
       writes: [color('replace'), depth(), stencil(PASS, 8)],
-      reason: `${this.shapes} shape instance${this.shapes === 1 ? ' is' : 's are'} part of CSG solids: normalised into partial products, each rendered into depth by renderCSG and shaded during its visibility transfer (or with depth EQUAL after it where a shape's shading takes more than one standard draw)`,
+      reason: `${this.shapes} shape instance${this.shapes === 1 ? ' is' : 's are'} part of CSG solids: normalised into partial products, each rendered into depth by renderCSG and shaded during its visibility transfer where its shapes' shading allows, else with depth EQUAL after it`,
     });
   }
 
