@@ -13,7 +13,6 @@ import { Document, WebIO } from '@gltf-transform/core';
 import { PNG } from 'pngjs';
 import { loadGLTF } from '../src/gltf-node.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { OrthographicCamera } from '../src/scene/camera.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { plane } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
@@ -23,6 +22,7 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
+import { squarePoint, squareView } from './helpers/square-view.js';
 
 const size = 64;
 const device = createHeadlessDevice(size, size);
@@ -46,18 +46,9 @@ const cutoff = 0.5;
 const segmentAlpha = [0.3, 1] as const;
 
 /** The camera: the square −1…1 spans the 64 px; the view reaches z = −15 for the mirror test. */
-const camera = new OrthographicCamera({
-  left: -1,
-  right: 1,
-  bottom: -1,
-  top: 1,
-  position: [0, 0, 5],
-  target: [0, 0, 0],
-  near: 1,
-  far: 20,
-});
+const camera = squareView(20);
 /** The world point at window position (x, y) at depth z. */
-const at = (x: number, y: number, z = 0): number[] => [(x / size) * 2 - 1, (y / size) * 2 - 1, z];
+const at = (x: number, y: number, z = 0): number[] => squarePoint(size, x, y, z);
 
 /**
  * A file with one MASK material on a LINES primitive (two segments along rows 20 and 30,

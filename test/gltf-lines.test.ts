@@ -36,6 +36,7 @@ import { Silhouette } from '../src/scene/silhouette.js';
 import { TextureEdges } from '../src/scene/texture-edges.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
+import { squarePoint, squareView } from './helpers/square-view.js';
 
 const size = 64;
 const device = createHeadlessDevice(size, size);
@@ -177,18 +178,9 @@ function assertBand(what: string, band: Band): void {
 }
 
 /** World units per pixel of `camera2d`: the square −1…1 spans the 64 px. */
-const camera2d = new OrthographicCamera({
-  left: -1,
-  right: 1,
-  bottom: -1,
-  top: 1,
-  position: [0, 0, 5],
-  target: [0, 0, 0],
-  near: 1,
-  far: 10,
-});
+const camera2d = squareView();
 /** The world point at window position (x, y) of camera2d. */
-const at = (x: number, y: number): number[] => [(x / size) * 2 - 1, (y / size) * 2 - 1, 0];
+const at = (x: number, y: number): number[] => squarePoint(size, x, y);
 const red: Rgb = [0.8, 0.1, 0.1];
 const green: Rgb = [0.1, 0.7, 0.1];
 const blue: Rgb = [0.15, 0.2, 0.9];

@@ -12,13 +12,13 @@ import { KHRTextureTransform } from '@gltf-transform/extensions';
 import { PNG } from 'pngjs';
 import { loadGLTF } from '../src/gltf-node.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { OrthographicCamera } from '../src/scene/camera.js';
 import { GeometryError } from '../src/scene/errors.js';
 import { Mesh } from '../src/scene/mesh.js';
 import { Scene } from '../src/scene/scene.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Shape } from '../src/scene/shape.js';
 import { Renderer } from '../src/renderer.js';
+import { squareView } from './helpers/square-view.js';
 
 const size = 64;
 const device = createHeadlessDevice(size, size);
@@ -32,16 +32,7 @@ const texel = (column: number, row: number): [number, number, number] => [
   (column + row) % 2 === 0 ? 230 : 20,
 ];
 /** The camera: the square −1…1 spans the 64 px; the point stands at the centre, covering pixels 24…39. */
-const camera = new OrthographicCamera({
-  left: -1,
-  right: 1,
-  bottom: -1,
-  top: 1,
-  position: [0, 0, 5],
-  target: [0, 0, 0],
-  near: 1,
-  far: 10,
-});
+const camera = squareView();
 
 interface Transform2D {
   offset: [number, number];

@@ -10,10 +10,10 @@ import { Document, WebIO } from '@gltf-transform/core';
 import { PNG } from 'pngjs';
 import { GLTFImportError, loadGLTF } from '../src/gltf-node.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { OrthographicCamera } from '../src/scene/camera.js';
 import { AmbientLight } from '../src/scene/light.js';
 import { Scene } from '../src/scene/scene.js';
 import { Renderer } from '../src/renderer.js';
+import { squareView } from './helpers/square-view.js';
 
 const size = 32;
 const device = createHeadlessDevice(size, size);
@@ -194,16 +194,7 @@ describe('KHR_texture_transform is applied to the uvs', () => {
     const model = await withTransform({ offset: [0.5, 0], scale: [0.5, 1] });
     const renderer = new Renderer(device);
     try {
-      const camera = new OrthographicCamera({
-        left: -1,
-        right: 1,
-        bottom: -1,
-        top: 1,
-        position: [0, 0, 5],
-        target: [0, 0, 0],
-        near: 1,
-        far: 10,
-      });
+      const camera = squareView();
       renderer.render(new Scene([new AmbientLight({ intensity: 1 }), model.root]), camera);
       const pixels = device.readPixels();
       const at = (x: number, y: number) => [...pixels.subarray(4 * (y * size + x), 4 * (y * size + x) + 3)];

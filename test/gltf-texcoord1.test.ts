@@ -11,7 +11,6 @@ import { PNG } from 'pngjs';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadGLTF } from '../src/gltf-node.js';
 import { Renderer } from '../src/renderer.js';
-import { OrthographicCamera } from '../src/scene/camera.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { AmbientLight } from '../src/scene/light.js';
 import { Group } from '../src/scene/group.js';
@@ -21,20 +20,12 @@ import { PBRShading } from '../src/scene/pbr-shading.js';
 import { Scene } from '../src/scene/scene.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Shape } from '../src/scene/shape.js';
+import { squareView } from './helpers/square-view.js';
 
 const size = 32;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
-const camera = new OrthographicCamera({
-  left: -1,
-  right: 1,
-  bottom: -1,
-  top: 1,
-  position: [0, 0, 5],
-  target: [0, 0, 0],
-  near: 1,
-  far: 10,
-});
+const camera = squareView();
 /** Occlusion of the 2×2 texture's texels, rows top first as the image stores them. */
 const OCCLUSION = [
   [1, 0.5],

@@ -9,7 +9,6 @@ import { Document, WebIO } from '@gltf-transform/core';
 import { PNG } from 'pngjs';
 import { loadGLTF } from '../src/gltf-node.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { OrthographicCamera } from '../src/scene/camera.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { DirectionalLight } from '../src/scene/light.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
@@ -17,21 +16,13 @@ import { Scene } from '../src/scene/scene.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Renderer } from '../src/renderer.js';
+import { squareView } from './helpers/square-view.js';
 
 const size = 32;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
 const io = new WebIO();
-const camera = new OrthographicCamera({
-  left: -1,
-  right: 1,
-  bottom: -1,
-  top: 1,
-  position: [0, 0, 5],
-  target: [0, 0, 0],
-  near: 1,
-  far: 10,
-});
+const camera = squareView();
 
 async function unlitQuad(unlit: boolean) {
   const doc = new Document();

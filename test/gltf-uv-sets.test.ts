@@ -13,24 +13,15 @@ import { PNG } from 'pngjs';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadGLTF } from '../src/gltf-node.js';
 import { Renderer } from '../src/renderer.js';
-import { OrthographicCamera } from '../src/scene/camera.js';
 import { AmbientLight, DirectionalLight } from '../src/scene/light.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
 import { Scene } from '../src/scene/scene.js';
+import { squareView } from './helpers/square-view.js';
 
 const size = 32;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
-const camera = new OrthographicCamera({
-  left: -1,
-  right: 1,
-  bottom: -1,
-  top: 1,
-  position: [0, 0, 5],
-  target: [0, 0, 0],
-  near: 1,
-  far: 10,
-});
+const camera = squareView();
 
 type Slot = 'baseColorTexture' | 'normalTexture' | 'metallicRoughnessTexture' | 'occlusionTexture' | 'emissiveTexture';
 

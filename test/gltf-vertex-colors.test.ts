@@ -9,7 +9,6 @@ import { after, test } from 'node:test';
 import { Document, WebIO } from '@gltf-transform/core';
 import { loadGLTF } from '../src/gltf-node.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { OrthographicCamera } from '../src/scene/camera.js';
 import { linearToSrgb } from '../src/scene/color.js';
 import { AmbientLight } from '../src/scene/light.js';
 import { Group } from '../src/scene/group.js';
@@ -17,21 +16,13 @@ import { Scene } from '../src/scene/scene.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Shape } from '../src/scene/shape.js';
 import { Renderer } from '../src/renderer.js';
+import { squareView } from './helpers/square-view.js';
 
 const size = 32;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
 const io = new WebIO();
-const camera = new OrthographicCamera({
-  left: -1,
-  right: 1,
-  bottom: -1,
-  top: 1,
-  position: [0, 0, 5],
-  target: [0, 0, 0],
-  near: 1,
-  far: 10,
-});
+const camera = squareView();
 
 async function colouredQuad(kind: 'bytes' | 'floats', unlit: boolean, extraSet = false) {
   const doc = new Document();

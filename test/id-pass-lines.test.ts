@@ -7,7 +7,6 @@
 import assert from 'node:assert/strict';
 import { after, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { OrthographicCamera } from '../src/scene/camera.js';
 import { box } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
 import { Material } from '../src/scene/material.js';
@@ -17,23 +16,15 @@ import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
 import { renderIdBuffer } from '../src/techniques/picking/id-pass.js';
 import { Renderer } from '../src/renderer.js';
+import { squarePoint, squareView } from './helpers/square-view.js';
 
 const size = 64;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
 
-const camera = new OrthographicCamera({
-  left: -1,
-  right: 1,
-  bottom: -1,
-  top: 1,
-  position: [0, 0, 5],
-  target: [0, 0, 0],
-  near: 1,
-  far: 10,
-});
+const camera = squareView();
 /** The world point at window position (x, y). */
-const at = (x: number, y: number, z = 0): number[] => [(x / size) * 2 - 1, (y / size) * 2 - 1, z];
+const at = (x: number, y: number, z = 0): number[] => squarePoint(size, x, y, z);
 
 test('lines and points draw their ids where the main pass draws them, hidden by nearer surfaces', () => {
   // Depth-first numbers: 0 the line, 1 the points, 2 the box in front of the line's right part.

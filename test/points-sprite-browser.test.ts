@@ -6,7 +6,6 @@
  */
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { OrthographicCamera } from '../src/scene/camera.js';
 import { Material } from '../src/scene/material.js';
 import { Mesh } from '../src/scene/mesh.js';
 import { Scene } from '../src/scene/scene.js';
@@ -15,6 +14,7 @@ import { Shape } from '../src/scene/shape.js';
 import { Texture } from '../src/scene/texture.js';
 import { useGallerySession } from './helpers/gallery-session.js';
 import { patient } from './helpers/patience.js';
+import { squareView } from './helpers/square-view.js';
 
 const session = useGallerySession();
 const size = 64;
@@ -45,16 +45,7 @@ function sceneFile(spriteUvTransform?: number[]) {
       new Material({ diffuse: [1, 1, 1] }),
     ],
   });
-  const camera = new OrthographicCamera({
-    left: -1,
-    right: 1,
-    bottom: -1,
-    top: 1,
-    position: [0, 0, 5],
-    target: [0, 0, 0],
-    near: 1,
-    far: 10,
-  });
+  const camera = squareView();
   return JSON.parse(JSON.stringify(saveScene(new Scene([shape]), camera)));
 }
 

@@ -11,7 +11,6 @@ import { PNG } from 'pngjs';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { loadGLTF } from '../src/gltf-node.js';
 import { Renderer } from '../src/renderer.js';
-import { OrthographicCamera } from '../src/scene/camera.js';
 import { Group } from '../src/scene/group.js';
 import { Material } from '../src/scene/material.js';
 import { Mesh } from '../src/scene/mesh.js';
@@ -21,20 +20,12 @@ import { Scene } from '../src/scene/scene.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Shape } from '../src/scene/shape.js';
 import { Texture, type TextureWrap } from '../src/scene/texture.js';
+import { squareView } from './helpers/square-view.js';
 
 const size = 48;
 const device = createHeadlessDevice(size, size);
 after(() => device.dispose());
-const camera = new OrthographicCamera({
-  left: -1,
-  right: 1,
-  bottom: -1,
-  top: 1,
-  position: [0, 0, 5],
-  target: [0, 0, 0],
-  near: 1,
-  far: 10,
-});
+const camera = squareView();
 const N = 4;
 /** The 4×4 image, rows top first as an image stores them: every texel its own colour. */
 const texel = (row: number, column: number): [number, number, number] => [
