@@ -16,7 +16,7 @@ import {
   type DataScene,
   type OpenCSGCaseName,
 } from './csg-fixtures.js';
-import { CSGHarness, toBase64 } from './csg-harness.js';
+import { CSGHarness, csgCanvasContext, toBase64 } from './csg-harness.js';
 
 /** A scene of the comparison by name (or as data), a setting, and how many frames with what motion. */
 export interface BrowserCase {
@@ -59,15 +59,7 @@ const harnesses = new Map<number, CSGHarness>();
 function harness(size: number): CSGHarness {
   let h = harnesses.get(size);
   if (!h) {
-    const canvas = document.createElement('canvas');
-    canvas.width = canvas.height = size;
-    const gl = canvas.getContext('webgl2', {
-      antialias: false,
-      depth: true,
-      stencil: true,
-      preserveDrawingBuffer: true,
-    })!;
-    harnesses.set(size, (h = new CSGHarness(gl, size)));
+    harnesses.set(size, (h = new CSGHarness(csgCanvasContext(size), size)));
   }
   return h;
 }

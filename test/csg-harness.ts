@@ -80,6 +80,13 @@ export interface CSGImages {
   readonly ms: number;
 }
 
+/** A size × size canvas's WebGL2 context as the browser CSG pages draw into (no antialiasing, depth and stencil, kept buffer). */
+export function csgCanvasContext(size: number): WebGL2RenderingContext {
+  const canvas = document.createElement('canvas');
+  canvas.width = canvas.height = size;
+  return canvas.getContext('webgl2', { antialias: false, depth: true, stencil: true, preserveDrawingBuffer: true })!;
+}
+
 /** An effectgraph device, told apart from a bare context by its state stack. */
 interface DeviceLike {
   readonly gl: WebGL2RenderingContext;

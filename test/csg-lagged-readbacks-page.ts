@@ -15,7 +15,7 @@ import {
   type OpenCSGCaseName,
   type ScenePrimitive,
 } from './csg-fixtures.js';
-import { CSGHarness, toBase64 } from './csg-harness.js';
+import { CSGHarness, csgCanvasContext, toBase64 } from './csg-harness.js';
 
 /** A run: a scene, a setting, one view angle per frame, and what changes when. */
 export interface LaggedCase {
@@ -63,14 +63,7 @@ declare global {
 
 /** A context whose buffers bound to PIXEL_PACK_BUFFER are counted until deleted. */
 function countingContext(size: number): { gl: WebGL2RenderingContext; live: Set<WebGLBuffer>; created: () => number } {
-  const canvas = document.createElement('canvas');
-  canvas.width = canvas.height = size;
-  const gl = canvas.getContext('webgl2', {
-    antialias: false,
-    depth: true,
-    stencil: true,
-    preserveDrawingBuffer: true,
-  })!;
+  const gl = csgCanvasContext(size);
   const live = new Set<WebGLBuffer>();
   let created = 0;
   const bind = gl.bindBuffer.bind(gl);
