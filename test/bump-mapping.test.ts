@@ -34,16 +34,12 @@ import { outputDir, writePng } from './helpers/image-compare.js';
 import { compareLabels } from './reference/metrics.js';
 import { mirrorImage, NOT_A_MIRROR } from './reference/mirror-image.js';
 import { ReferenceRayTracer } from './reference/ray-tracer.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 type Vec3 = [number, number, number];
 
 const size = 32;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const camera = new OrthographicCamera({
   left: -1,
   right: 1,

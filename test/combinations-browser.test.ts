@@ -16,22 +16,16 @@
 import assert from 'node:assert/strict';
 import { patient } from './helpers/patience.js';
 import { join } from 'node:path';
-import { after, test } from 'node:test';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { test } from 'node:test';
 import { saveScene } from '../src/scene/scene-file.js';
-import { Renderer } from '../src/renderer.js';
 import { effects, matrixCamera, sceneOf } from './helpers/combination-scene.js';
 import { useGallerySession } from './helpers/gallery-session.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const session = useGallerySession();
 const size = 96;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 
 const pairs = [
   ['shadow map', 'stencil mirror'],

@@ -6,7 +6,7 @@
  */
 import assert from 'node:assert/strict';
 import { patient } from './helpers/patience.js';
-import { after, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 import type { GLDevice } from '../src/gl/device.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { OrthographicCamera, PerspectiveCamera, type Camera } from '../src/scene/camera.js';
@@ -35,6 +35,7 @@ import {
   zFightSeparations,
 } from './helpers/depth-precision.js';
 import { measureDifference, type Image } from './helpers/image-compare.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 /** What a case reports: one printable figure, whether it is within the threshold, and optional table lines. */
 interface Measurement {
@@ -57,12 +58,7 @@ interface ExtremeCase {
 }
 
 const size = 128;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 
 function render(
   scene: Scene,

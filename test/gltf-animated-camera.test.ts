@@ -9,23 +9,17 @@
  * warned by name.
  */
 import assert from 'node:assert/strict';
-import { after, test } from 'node:test';
+import { test } from 'node:test';
 import { Document, WebIO } from '@gltf-transform/core';
 import { quat } from 'gl-matrix';
 import { loadGLTF } from '../src/gltf-node.js';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { AnimationPlayer } from '../src/scene/animation-player.js';
 import { OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
 import { Scene } from '../src/scene/scene.js';
-import { Renderer } from '../src/renderer.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 64;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 
 const TIMES = [0, 1, 2];
 const RIG = [

@@ -11,11 +11,10 @@
  * the import writes through its conversions, naming them.
  */
 import assert from 'node:assert/strict';
-import { after, test } from 'node:test';
+import { test } from 'node:test';
 import { Document, WebIO } from '@gltf-transform/core';
 import { PNG } from 'pngjs';
 import { loadGLTF } from '../src/gltf-node.js';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { type AnimatedValue, AnimationClip, AnimationError } from '../src/scene/animation-clip.js';
 import { AnimationPlayer } from '../src/scene/animation-player.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
@@ -26,15 +25,10 @@ import { Material } from '../src/scene/material.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Scene } from '../src/scene/scene.js';
-import { Renderer } from '../src/renderer.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 64;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const camera = new PerspectiveCamera({ position: [0, 0, 3], target: [0, 0, 0], fovY: 0.9, near: 0.1, far: 10 });
 
 const TIMES = [0, 1, 2];

@@ -5,8 +5,7 @@
  * for the stencil and texture planar mirrors and the environment mirror.
  */
 import assert from 'node:assert/strict';
-import { after, describe, test } from 'node:test';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { describe, test } from 'node:test';
 import { OrthographicCamera } from '../src/scene/camera.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { box, plane, sphere } from '../src/scene/generators.js';
@@ -17,16 +16,11 @@ import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/renderer.js';
 import type { Color3 } from '../src/scene/color.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 32;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const camera = new OrthographicCamera({
   left: -1,
   right: 1,

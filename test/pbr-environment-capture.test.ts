@@ -9,9 +9,8 @@
  */
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { after, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 import { DeviceLimitError } from '../src/gl/errors.js';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { srgbToLinear } from '../src/scene/color.js';
 import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
@@ -29,14 +28,10 @@ import { DirectionalLight } from '../src/scene/light.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 96;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const camera = new PerspectiveCamera({ position: [0, 0, 1.8], target: [0, 0, 0], fovY: 0.8, near: 0.05, far: 10 });
 const HALF = 2;
 

@@ -7,7 +7,7 @@
  */
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { after, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { EnvironmentLight } from '../src/scene/environment-light.js';
@@ -18,14 +18,10 @@ import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
 import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 64;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const fovY = 0.8;
 const camera = new PerspectiveCamera({ position: [0, 0, 3], target: [0, 0, 0], fovY, near: 0.1, far: 10 });
 

@@ -11,26 +11,20 @@
  */
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { after, describe, test } from 'node:test';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { describe, test } from 'node:test';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { sphere } from '../src/scene/generators.js';
 import { AmbientLight } from '../src/scene/light.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
 import { Scene } from '../src/scene/scene.js';
 import { Shape } from '../src/scene/shape.js';
-import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { pbrDirect } from './helpers/pbr-reference.js';
 import { regionOf } from './helpers/reflection-reference.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 64;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const camera = new PerspectiveCamera({ position: [0, 0, 3], target: [0, 0, 0], fovY: 0.8, near: 0.1, far: 10 });
 
 /** Directional albedo of single scattering seen along the normal: ∫ BRDF cos dω, by quadrature over the light's polar angle. */

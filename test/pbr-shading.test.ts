@@ -1,8 +1,7 @@
 import assert from 'node:assert/strict';
 import { mkdirSync } from 'node:fs';
 import { join } from 'node:path';
-import { after, describe, test } from 'node:test';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { describe, test } from 'node:test';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { srgbToLinear } from '../src/scene/color.js';
 import { plane, sphere } from '../src/scene/generators.js';
@@ -20,14 +19,10 @@ import { Renderer } from '../src/renderer.js';
 import type { Vec3 } from './reference/camera-rays.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
 import { compareCovered, pointLitReference, type PBRSurface } from './helpers/pbr-reference.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 96;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const out = join(outputDir, 'pbr');
 mkdirSync(out, { recursive: true });
 

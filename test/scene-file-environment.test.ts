@@ -5,9 +5,7 @@
  * bad images and captures are refused naming the JSON path.
  */
 import assert from 'node:assert/strict';
-import { after, test } from 'node:test';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { Renderer } from '../src/renderer.js';
+import { test } from 'node:test';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { EnvironmentLight } from '../src/scene/environment-light.js';
 import { box, sphere } from '../src/scene/generators.js';
@@ -21,14 +19,10 @@ import { Transform } from '../src/scene/transform.js';
 import { sceneFileSchema } from '../src/scene/scene-file-schema.js';
 import { differingPixels } from './helpers/image-compare.js';
 import { validate } from './helpers/json-schema-subset.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 64;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const camera = new PerspectiveCamera({ position: [0, 0, 2.2], target: [0, 0, 0], fovY: 0.8, near: 0.05, far: 20 });
 
 /** A 16×8 sky: blue above, warm below, a bright band along −z; linear RGB. */

@@ -8,9 +8,7 @@
  * the property.
  */
 import assert from 'node:assert/strict';
-import { after, test } from 'node:test';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { Renderer } from '../src/renderer.js';
+import { test } from 'node:test';
 import { AnimationClip, propertyValue } from '../src/scene/animation-clip.js';
 import { AnimationPlayer } from '../src/scene/animation-player.js';
 import { PerspectiveCamera } from '../src/scene/camera.js';
@@ -24,14 +22,10 @@ import { sceneFileSchema } from '../src/scene/scene-file-schema.js';
 import { Shape } from '../src/scene/shape.js';
 import { differingPixels } from './helpers/image-compare.js';
 import { validate } from './helpers/json-schema-subset.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 64;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const camera = new PerspectiveCamera({ position: [0, 0.6, 3], target: [0, 0, 0], fovY: 0.8, near: 0.1, far: 20 });
 const TIMES = [0, 0.3, 1, 1.45, 2];
 

@@ -8,8 +8,7 @@
  */
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
-import { after, test } from 'node:test';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { test } from 'node:test';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { box, plane } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
@@ -20,16 +19,11 @@ import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/renderer.js';
 import { outputDir, writePng } from './helpers/image-compare.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 96;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const camera = new PerspectiveCamera({ position: [0.5, 4, 3], target: [0, 0, 0], fovY: 0.9, near: 0.1, far: 20 });
 
 /** A texture of `alphas.length` × 1 white texels with the given alphas, sampled nearest. */

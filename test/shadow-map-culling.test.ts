@@ -8,8 +8,7 @@
  * see a missing shadow).
  */
 import assert from 'node:assert/strict';
-import { after, test } from 'node:test';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { test } from 'node:test';
 import { PerspectiveCamera } from '../src/scene/camera.js';
 import { box } from '../src/scene/generators.js';
 import { Group } from '../src/scene/group.js';
@@ -18,15 +17,10 @@ import { Scene } from '../src/scene/scene.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Shape } from '../src/scene/shape.js';
 import { Transform } from '../src/scene/transform.js';
-import { Renderer } from '../src/renderer.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 64;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const camera = new PerspectiveCamera({ position: [3, 3, 5], target: [0, -1, 0], fovY: 0.9, near: 0.1, far: 50 });
 
 function frame(light: PlacedLight | undefined): Uint8Array {

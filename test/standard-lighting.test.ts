@@ -1,6 +1,5 @@
 import assert from 'node:assert/strict';
-import { after, describe, test } from 'node:test';
-import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { describe, test } from 'node:test';
 import { OrthographicCamera, PerspectiveCamera } from '../src/scene/camera.js';
 import { linearToSrgb, srgbToLinear } from '../src/scene/color.js';
 import { plane } from '../src/scene/generators.js';
@@ -14,18 +13,13 @@ import type { SceneNode } from '../src/scene/node.js';
 import { InvalidValueError } from '../src/scene/errors.js';
 import { loadScene, saveScene } from '../src/scene/scene-file.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
-import { Renderer } from '../src/renderer.js';
+import { headlessRenderer } from './helpers/headless-renderer.js';
 
 // A 16×16 orthographic view of a 4×4 floor plane in z = 0 facing +Z: pixel (i, j)
 // sees world point (x, y, 0) with x = -1 + (i + 0.5)/8, so every expected value
 // below is computed by hand from the Blinn-Phong formula, independently of GLSL.
 const size = 16;
-const device = createHeadlessDevice(size, size);
-const renderer = new Renderer(device);
-after(() => {
-  renderer.dispose();
-  device.dispose();
-});
+const { device, renderer } = headlessRenderer(size);
 const camera = new OrthographicCamera({
   left: -1,
   right: 1,
