@@ -11,7 +11,7 @@ import { test } from 'node:test';
 import { PNG } from 'pngjs';
 import type { Page } from 'puppeteer-core';
 import { useGallerySession } from './helpers/gallery-session.js';
-import { outputDir } from './helpers/image-compare.js';
+import { outputDir, differingPixels } from './helpers/image-compare.js';
 import { patient } from './helpers/patience.js';
 
 const session = useGallerySession();
@@ -52,12 +52,6 @@ async function frameAfter(page: Page, n: number): Promise<Uint8Array> {
   return new Uint8Array(PNG.sync.read(bytes).data);
 }
 
-function differing(a: Uint8Array, b: Uint8Array): number {
-  let n = 0;
-  for (let i = 0; i < a.length; i += 4) if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2]) n++;
-  return n;
-}
-
 test('the animation page renders its shadow, mirror and outline, and the frame follows the animation time', {
   timeout: patient(240_000),
 }, async () => {
@@ -67,8 +61,8 @@ test('the animation page renders its shadow, mirror and outline, and the frame f
   const plan = (await early.page.evaluate('window.effectgraphAnimationDemo.renderer.explain()')) as string;
   const late = await open(2.9);
   const other = await frameAfter(late.page, 2);
-  const same = differing(first, again);
-  const moved = differing(first, other);
+  const same = differingPixels(first, again);
+  const moved = differingPixels(first, other);
   console.log(
     `animation page: ${same} pixels differ between two frames held at 0.3 s, ${moved} between 0.3 s and 2.9 s (of ${first.length / 4})`,
   );
@@ -94,7 +88,7 @@ test('the Khronos samples AnimatedMorphCube and SimpleSkin load on the animation
     views.push({ ...view, frame: await frameAfter(view.page, 2) });
   }
   const [early, late] = views as [(typeof views)[0], (typeof views)[0]];
-  const moved = differing(early.frame, late.frame);
+  const moved = differingPixels(early.frame, late.frame);
   console.log(`animation page: ${moved} pixels differ between 0.3 s and 24.3 s, where only the samples' clips differ`);
   assert.deepEqual([...early.problems, ...late.problems], []);
   assert.ok(moved > 300, 'the samples move between the two times');

@@ -14,6 +14,7 @@ import { Texture } from '../src/scene/texture.js';
 import { Transform } from '../src/scene/transform.js';
 import { Renderer } from '../src/renderer.js';
 import { loadScene } from '../src/scene/scene-file.js';
+import { differingPixels } from './helpers/image-compare.js';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 
@@ -39,12 +40,6 @@ const camera = new PerspectiveCamera({
   position: [2, 2.5, 5],
   target: [0.5, 0, 0],
 });
-
-function differingPixels(a: Uint8Array, b: Uint8Array): number {
-  let n = 0;
-  for (let i = 0; i < a.length; i += 4) if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2]) n++;
-  return n;
-}
 
 describe('context loss and restore', () => {
   test('after a lost and restored context the renderer recreates its resources and draws the same image', () => {

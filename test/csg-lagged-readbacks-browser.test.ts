@@ -14,6 +14,7 @@ import { cubeMesh, opencsgCases, turned, type OpenCSGCaseName } from './csg-fixt
 import type { LaggedCase, LaggedFrame } from './csg-lagged-readbacks-page.js';
 import { compare, unionReference } from './csg-reference.js';
 import { type BundledPage, openBundledPage } from './helpers/bundled-page.js';
+import { differingPixels } from './helpers/image-compare.js';
 
 let chromium: RunningChromium;
 let bundled: BundledPage;
@@ -41,13 +42,7 @@ const bytes = (base64: string) => new Uint8Array(Buffer.from(base64, 'base64'));
 
 /** Pixels whose RGBA differs between two images. */
 function differing(a: string, b: string): number {
-  const x = bytes(a),
-    y = bytes(b);
-  let n = 0;
-  for (let i = 0; i < x.length; i += 4) {
-    if (x[i] !== y[i] || x[i + 1] !== y[i + 1] || x[i + 2] !== y[i + 2] || x[i + 3] !== y[i + 3]) n++;
-  }
-  return n;
+  return differingPixels(bytes(a), bytes(b), { alpha: true });
 }
 
 const settings = {

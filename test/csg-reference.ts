@@ -309,11 +309,3 @@ export function assertCheck(
     `${ref.caps - r.shaded.capsCovered} cap pixels left unshaded`,
   );
 }
-
-/** How many pixels of two RGBA images of one size differ in any channel. */
-export function differingPixels(a: Uint8Array, b: Uint8Array): number {
-  let count = 0;
-  for (let i = 0; i < a.length; i += 4)
-    if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2] || a[i + 3] !== b[i + 3]) count++;
-  return count;
-}

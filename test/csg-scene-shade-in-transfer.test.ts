@@ -13,8 +13,7 @@ import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { Renderer } from '../src/renderer.js';
 import { loadScene } from '../src/scene/scene-file.js';
-import { differingPixels } from './csg-reference.js';
-import { outputDir, writePng } from './helpers/image-compare.js';
+import { outputDir, writePng, differingPixels } from './helpers/image-compare.js';
 
 const size = 192;
 const device = createHeadlessDevice(size, size);
@@ -113,7 +112,7 @@ describe('CSG in the scene graph shaded during the transfer', () => {
       [sun],
       [{ type: 'pbr-shading', metallic: 0.3, roughness: 0.4, alphaCutoff: 0 }],
     );
-    const differ = differingPixels(fused.pixels, equal.pixels);
+    const differ = differingPixels(fused.pixels, equal.pixels, { alpha: true });
     let solid = 0;
     for (let i = 0; i < fused.pixels.length; i += 4) if (fused.pixels[i]! > 120 && fused.pixels[i + 2]! < 90) solid++;
     console.log(`${differ} px differ; the block's orange covers ${solid} px; ${fused.note}`);
@@ -146,7 +145,7 @@ describe('CSG in the scene graph shaded during the transfer', () => {
     ];
     const textured = render('soft4-textured', lights, [texture]);
     const plain = render('soft4-untextured', lights, []);
-    const differ = differingPixels(textured.pixels, plain.pixels);
+    const differ = differingPixels(textured.pixels, plain.pixels, { alpha: true });
     console.log(`a white texture against none: ${differ} px differ; ${textured.note}`);
     assert.equal(textured.inTransfer, 0, 'four merged shadow lookups: shaded after renderCSG');
     assert.ok(differ <= 8, `${differ} px differ: the textured block is drawn as the untextured one`);

@@ -13,9 +13,10 @@ import { launchChromium, type RunningChromium } from '../scripts/chromium.mjs';
 import type { BrowserCase, BrowserResult } from './csg-browser-page.js';
 import { reference } from './csg-check.js';
 import { csgSettings, opencsgCases, type OpenCSGCaseName } from './csg-fixtures.js';
-import { compare, compareIds, differingPixels } from './csg-reference.js';
+import { compare, compareIds } from './csg-reference.js';
 import { type BundledPage, openBundledPage } from './helpers/bundled-page.js';
 import { patient } from './helpers/patience.js';
+import { differingPixels } from './helpers/image-compare.js';
 
 let chromium: RunningChromium;
 let bundled: BundledPage;
@@ -55,7 +56,7 @@ describe('shading during the transfer in Chromium: the EQUAL pass image, every f
         result.frames.forEach((frame, f) => {
           const decode = (s: string) => new Uint8Array(Buffer.from(s, 'base64'));
           const fused = frame.inTransfer!;
-          const shaded = differingPixels(decode(frame.shaded), decode(fused.shaded));
+          const shaded = differingPixels(decode(frame.shaded), decode(fused.shaded), { alpha: true });
           const ids = compareIds(decode(fused.ids), ref);
           const error = compare(decode(fused.shaded), ref);
           const r = fused.reports[0]!;

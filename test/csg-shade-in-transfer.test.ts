@@ -11,10 +11,11 @@ import { describe, test } from 'node:test';
 import { csgVisibilityUnits, renderCSG, CSGError, type Primitive } from '../src/csg/index.js';
 import { reference, rig } from './csg-check.js';
 import { csgSettings, gpuPrimitives, opencsgCases, releasePrimitives } from './csg-fixtures.js';
-import { compare, compareIds, differingPixels } from './csg-reference.js';
+import { compare, compareIds } from './csg-reference.js';
 import { GpuProgram } from '../src/gl/program.js';
 import { compileProgram, depthEncodingShaders, withVisibility } from './csg-harness.js';
 import { exactCases } from './opencsg-exact-matrix.js';
+import { differingPixels } from './helpers/image-compare.js';
 
 const settings = new Set(['auto', 'SCS', 'SCS+OQ', 'GF', 'GF layered', 'GF layered+OQ']);
 
@@ -32,7 +33,7 @@ describe("shading during the transfer, on OpenCSG's exact scenes", () => {
           const equal = harness.render(gpu, s.options);
           harness.renderShadingInTransfer(gpu, s.options);
           const fused = harness.renderShadingInTransfer(gpu, s.options);
-          const shaded = differingPixels(equal.shaded, fused.shaded);
+          const shaded = differingPixels(equal.shaded, fused.shaded, { alpha: true });
           const error = compare(fused.shaded, ref);
           const idError = compareIds(fused.ids, ref);
           console.log(
@@ -63,8 +64,8 @@ describe('shading during the transfer where the near plane cuts the solid', () =
       for (const s of csgSettings.filter((x) => settings.has(x.label))) {
         const equal = harness.render(gpu, s.options);
         const fused = harness.renderShadingInTransfer(gpu, s.options);
-        const shaded = differingPixels(equal.shaded, fused.shaded);
-        const ids = differingPixels(equal.ids, fused.ids);
+        const shaded = differingPixels(equal.shaded, fused.shaded, { alpha: true });
+        const ids = differingPixels(equal.ids, fused.ids, { alpha: true });
         const error = compare(fused.shaded, ref);
         console.log(
           `near cut ${s.label}: ${shaded} px of the shaded and ${ids} px of the ID image differ from the EQUAL pass's; mismatch ${(error.mismatch * 100).toFixed(3)} %, depth clamp ${fused.reports[0]!.depthClamp}`,
@@ -137,7 +138,7 @@ describe('the shading pass inside renderCSG', () => {
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
       assert.equal(gl.getError(), gl.NO_ERROR);
       const after = frame({ colorMask: [true, true, true, true] });
-      assert.equal(differingPixels(full, after), 0, 'the image after the refusal');
+      assert.equal(differingPixels(full, after, { alpha: true }), 0, 'the image after the refusal');
 
       for (const unit of csgVisibilityUnits) {
         gl.activeTexture(gl.TEXTURE0 + unit);
@@ -153,7 +154,7 @@ describe('the shading pass inside renderCSG', () => {
       uTransform = gl.getUniformLocation(program, 'uTransform');
       const relinked = frame({ colorMask: [true, true, true, true] });
       assert.equal(gl.getError(), gl.NO_ERROR, 'no GL error after the relink');
-      assert.equal(differingPixels(full, relinked), 0, 'the image after the relink');
+      assert.equal(differingPixels(full, relinked, { alpha: true }), 0, 'the image after the relink');
 
       // visibility.use() leaves the active texture unit where shade put it.
       const active: number[] = [];
@@ -226,7 +227,7 @@ describe('the shading pass inside renderCSG', () => {
       const pixels = new Uint8Array(c.size * c.size * 4);
       gl.readPixels(0, 0, c.size, c.size, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-      const differ = differingPixels(pixels, reference.shaded);
+      const differ = differingPixels(pixels, reference.shaded, { alpha: true });
       console.log(`14 samplers of its own: ${differ} px differ from the EQUAL pass's image`);
       assert.equal(gl.getError(), gl.NO_ERROR);
       assert.equal(differ, 0);
@@ -260,7 +261,7 @@ describe('the shading pass inside renderCSG', () => {
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
       assert.equal(gl.getError(), gl.NO_ERROR);
       const after = harness.render(gpu, { algorithm: 'scs' });
-      assert.equal(differingPixels(before.shaded, after.shaded), 0, 'the image after the refusal');
+      assert.equal(differingPixels(before.shaded, after.shaded, { alpha: true }), 0, 'the image after the refusal');
       assert.throws(
         () => renderCSG(device, gpu[0]!, { shade: 'yes' as never }),
         (e: unknown) => e instanceof CSGError && /shade must be a function/.test(e.message),

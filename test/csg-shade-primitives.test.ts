@@ -15,8 +15,9 @@ import { beginProduct, noteWritten, primitiveShadingScissors } from '../src/csg/
 import type { ResourceOwner } from '../src/gl/resources.js';
 import { reference, rig } from './csg-check.js';
 import { gpuPrimitives, releasePrimitives } from './csg-fixtures.js';
-import { compare, compareIds, differingPixels } from './csg-reference.js';
+import { compare, compareIds } from './csg-reference.js';
 import { exactCases } from './opencsg-exact-matrix.js';
+import { differingPixels } from './helpers/image-compare.js';
 
 const settings = new Set(['auto', 'SCS', 'GF', 'GF layered+OQ', 'SCS+OQ']);
 
@@ -33,8 +34,8 @@ describe("shadeCSGPrimitives on OpenCSG's exact scenes", () => {
           harness.render(gpu, s.options);
           const all = harness.render(gpu, s.options);
           const each = harness.render(gpu, s.options, undefined, true);
-          const shaded = differingPixels(all.shaded, each.shaded);
-          const ids = differingPixels(all.ids, each.ids);
+          const shaded = differingPixels(all.shaded, each.shaded, { alpha: true });
+          const ids = differingPixels(all.ids, each.ids, { alpha: true });
           const error = compare(each.shaded, ref);
           const idError = compareIds(each.ids, ref);
           console.log(

@@ -38,7 +38,7 @@ import { passView } from '../src/techniques/core/pass-view.js';
 import { Renderer, type RendererOptions } from '../src/renderer.js';
 import { ViewFrustum } from '../src/techniques/culling/view-frustum.js';
 import { join } from 'node:path';
-import { outputDir, writePng } from './helpers/image-compare.js';
+import { outputDir, writePng, differingPixels } from './helpers/image-compare.js';
 
 const width = 160,
   height = 120;
@@ -55,18 +55,11 @@ function render(
   return { pixels: device.readPixels(), renderer };
 }
 
-function differingPixels(a: Uint8Array, b: Uint8Array): number {
-  let n = 0;
-  for (let i = 0; i < a.length; i += 4)
-    if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2] || a[i + 3] !== b[i + 3]) n++;
-  return n;
-}
-
 /** Renders with culling on and off; asserts identical images; returns the culling renderer. */
 function sameWithAndWithout(name: string, scene: Scene, camera: PerspectiveCamera): Renderer {
   const on = render(scene, camera);
   const off = render(scene, camera, { culling: false });
-  const differ = differingPixels(on.pixels, off.pixels);
+  const differ = differingPixels(on.pixels, off.pixels, { alpha: true });
   writePng(join(outputDir, `culling-${name}.png`), { width, height, data: on.pixels });
   console.log(
     `${name}: ${differ} of ${width * height} pixels differ with culling on vs off; ${on.renderer.stats.culledShapes} shape instances culled over ${on.renderer.stats.passes} passes, draw calls ${on.renderer.stats.drawCalls} vs ${off.renderer.stats.drawCalls}`,
@@ -75,13 +68,13 @@ function sameWithAndWithout(name: string, scene: Scene, camera: PerspectiveCamer
   assert.equal(off.renderer.stats.culledShapes, 0);
   // State sorting of the main pass's opaque shapes (no coplanar faces here): the same image too.
   const sorted = render(scene, camera, { stateSorting: true });
-  const sortedDiffer = differingPixels(sorted.pixels, off.pixels);
+  const sortedDiffer = differingPixels(sorted.pixels, off.pixels, { alpha: true });
   console.log(
     `  with state sorting: ${sortedDiffer} pixels differ; state changes ${sorted.renderer.stats.stateChanges} vs ${on.renderer.stats.stateChanges}`,
   );
   assert.equal(sortedDiffer, 0, `${name}: state sorting changed ${sortedDiffer} pixels`);
   const instanced = render(scene, camera, { instancing: true });
-  const instancedDiffer = differingPixels(instanced.pixels, off.pixels);
+  const instancedDiffer = differingPixels(instanced.pixels, off.pixels, { alpha: true });
   console.log(
     `  with instancing: ${instancedDiffer} pixels differ; draw calls ${instanced.renderer.stats.drawCalls} vs ${sorted.renderer.stats.drawCalls} sorted`,
   );
@@ -889,7 +882,7 @@ describe("instancing (state sorting's runs of one mesh and material in one draw)
       });
       const plain = render(scene, camera, { mergeShadowLookups: merge });
       const instanced = render(scene, camera, { mergeShadowLookups: merge, instancing: true });
-      const differ = differingPixels(plain.pixels, instanced.pixels);
+      const differ = differingPixels(plain.pixels, instanced.pixels, { alpha: true });
       writePng(join(outputDir, `instancing-${merge ? 'merged' : 'light-pass'}.png`), {
         width,
         height,

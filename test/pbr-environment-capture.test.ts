@@ -27,7 +27,7 @@ import { Transform } from '../src/scene/transform.js';
 import { DirectionalLight } from '../src/scene/light.js';
 import { ShadowCasting, Shadowed } from '../src/scene/shadow.js';
 import { Renderer } from '../src/renderer.js';
-import { outputDir, writePng } from './helpers/image-compare.js';
+import { outputDir, writePng, differingPixels } from './helpers/image-compare.js';
 import { headlessRenderer } from './helpers/headless-renderer.js';
 
 const size = 96;
@@ -585,19 +585,14 @@ describe('EnvironmentLight captured from the scene', () => {
       renderer.render(s, camera);
       return device.readPixels();
     };
-    const differing = (a: Uint8Array, b: Uint8Array) => {
-      let n = 0;
-      for (let p = 0; p < size * size; p++) if ([0, 1, 2].some((c) => a[4 * p + c] !== b[4 * p + c])) n++;
-      return n;
-    };
     const offset: V3 = [0.3, 0.15, -0.4];
     // Under the Transform, [0, 0, 0] is the ball's centre; before it, the world's origin.
     const followed = frame(at(offset, capture([0, 0, 0]), false));
     const reference = frame(at(offset, capture(offset), true));
     const fromOrigin = frame(at(offset, capture([0, 0, 0]), true));
     writePng(join(outputDir, 'pbr-capture-follows-transform.png'), { width: size, height: size, data: followed });
-    const off = differing(followed, reference);
-    const unfollowed = differing(fromOrigin, reference);
+    const off = differingPixels(followed, reference);
+    const unfollowed = differingPixels(fromOrigin, reference);
     console.log(
       `# capture under a Transform: ${off} px differ from the capture placed at the same world point (a capture at the origin: ${unfollowed} px)`,
     );
@@ -616,7 +611,7 @@ describe('EnvironmentLight captured from the scene', () => {
     placed.matrix = Transform.translate(...moved).matrix;
     const afterMove = frame(moving);
     assert.equal(renderer.stats.dynamicTextureRenders, 1, 'the moved light is captured again');
-    const movedOff = differing(afterMove, frame(at(moved, capture(moved), true)));
+    const movedOff = differingPixels(afterMove, frame(at(moved, capture(moved), true)));
     console.log(`# after the Transform moved: ${movedOff} px differ from a capture at the new point`);
     assert.equal(movedOff, 0);
   });

@@ -18,6 +18,7 @@ import { mirrorEffects } from '../src/techniques/mirrors/effects.js';
 import { shadingEffects } from '../src/techniques/shading/effects.js';
 import { pbrEffects } from '../src/techniques/shading/pbr-effects.js';
 import { PBRShading } from '../src/scene/pbr-shading.js';
+import { differingPixels } from './helpers/image-compare.js';
 import { transparencyEffects } from '../src/techniques/transparency/effects.js';
 import { Mirrored, PlanarMirror } from '../src/scene/mirror.js';
 import { Silhouette } from '../src/scene/silhouette.js';
@@ -173,12 +174,6 @@ describe('CoreRenderer: the core with the modules it is given', () => {
     renderer.render(scene, camera);
     return Uint8Array.from(device.readPixels());
   };
-  const differing = (a: Uint8Array, b: Uint8Array) => {
-    let n = 0;
-    for (let i = 0; i < a.length; i += 4)
-      if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2] || a[i + 3] !== b[i + 3]) n++;
-    return n;
-  };
   const readmeScene = () =>
     new Scene(
       [
@@ -206,7 +201,7 @@ describe('CoreRenderer: the core with the modules it is given', () => {
     assert.match(fullRenderer.explain(), /left out: shadow techniques \(no ShadowCasting or Shadowed in the scene\)/);
     assert.doesNotMatch(fullRenderer.explain(), /Effects \(this renderer/);
     const lit = core.filter((v, i) => i % 4 === 0 && v > 40).length;
-    const differ = differing(core, full);
+    const differ = differingPixels(core, full, { alpha: true });
     console.log(
       `README scene ${size}²: ${differ} of ${size * size} pixels differ between CoreRenderer and Renderer; ${lit} pixels lit`,
     );
@@ -245,13 +240,13 @@ describe('CoreRenderer: the core with the modules it is given', () => {
     // The renderer and the context stay usable.
     const plain = readmeScene();
     assert.equal(
-      differing(draw(core, plain), draw(new Renderer(device), plain)),
+      differingPixels(draw(core, plain), draw(new Renderer(device), plain), { alpha: true }),
       0,
       'the core renderer still draws after the refusal',
     );
     const withShadows = draw(new CoreRenderer(device, { effects: [shadowEffects] }), scene);
     const full = draw(new Renderer(device), scene);
-    const differ = differing(withShadows, full);
+    const differ = differingPixels(withShadows, full, { alpha: true });
     const unshadowed = draw(core, shadowScene(false));
     let shadowed = 0;
     for (let i = 0; i < unshadowed.length; i += 4) if (unshadowed[i]! - withShadows[i]! > 30) shadowed++;
@@ -293,7 +288,7 @@ describe('CoreRenderer: the core with the modules it is given', () => {
     ]);
     const withCSG = draw(new CoreRenderer(device, { effects: [csgEffects] }), csgScene);
     const full = draw(new Renderer(device), csgScene);
-    const differ = differing(withCSG, full);
+    const differ = differingPixels(withCSG, full, { alpha: true });
     console.log(`CSG scene: CoreRenderer with csgEffects vs Renderer: ${differ} pixels differ`);
     assert.equal(differ, 0);
     assert.throws(() => new CoreRenderer(device, { effects: [csgEffects, csgEffects] }), /csgEffects twice/);
@@ -380,8 +375,10 @@ describe('CoreRenderer: the core with the modules it is given', () => {
       assert.equal(error.module, module);
       const withIt = draw(new CoreRenderer(device, { effects: all.filter((m) => m.name === module) }), scene);
       const full = draw(new Renderer(device), scene);
-      const differ = differing(withIt, full);
-      const changed = differing(full, draw(new CoreRenderer(device, { effects: all }), sceneWith([])));
+      const differ = differingPixels(withIt, full, { alpha: true });
+      const changed = differingPixels(full, draw(new CoreRenderer(device, { effects: all }), sceneWith([])), {
+        alpha: true,
+      });
       console.log(
         `${module} scene: CoreRenderer with ${module} vs Renderer: ${differ} pixels differ; the declared nodes change ${changed} pixels`,
       );

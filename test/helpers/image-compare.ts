@@ -69,14 +69,22 @@ export function flipRows(data: Uint8Array | Uint8ClampedArray, width: number, he
   return out;
 }
 
-/** Writes a GL-order image as an upright PNG, creating the folder. */
-/** Pixels whose RGB differ at all between two RGBA8 images of one size (alpha is not compared). */
-export function differingPixels(a: Uint8Array | Uint8ClampedArray, b: Uint8Array | Uint8ClampedArray): number {
+/**
+ * Pixels whose RGB differ at all between two RGBA8 images of one size; alpha is
+ * compared too with `alpha` (where it carries coverage).
+ */
+export function differingPixels(
+  a: Uint8Array | Uint8ClampedArray,
+  b: Uint8Array | Uint8ClampedArray,
+  { alpha = false }: { readonly alpha?: boolean } = {},
+): number {
   let n = 0;
-  for (let i = 0; i < a.length; i += 4) if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2]) n++;
+  for (let i = 0; i < a.length; i += 4)
+    if (a[i] !== b[i] || a[i + 1] !== b[i + 1] || a[i + 2] !== b[i + 2] || (alpha && a[i + 3] !== b[i + 3])) n++;
   return n;
 }
 
+/** Writes a GL-order image as an upright PNG, creating the folder. */
 export function writePng(path: string, image: Image): void {
   const png = new PNG({ width: image.width, height: image.height });
   png.data = Buffer.from(flipRows(image.data, image.width, image.height));
