@@ -4,13 +4,12 @@
  * project's static server, launches Chromium and waits until the page has set its
  * `window` global — the steps every Chromium-side benchmark repeats.
  */
-import { writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import * as esbuild from 'esbuild';
 import type { Page } from 'puppeteer-core';
 import { launchChromium } from '../scripts/chromium.mjs';
 import { startServer } from '../scripts/static-server.mjs';
+import { bundlePage } from '../test/helpers/bundled-page.js';
 
 const benchDir = dirname(fileURLToPath(import.meta.url));
 
@@ -30,19 +29,7 @@ export interface BenchPage {
  */
 export async function openBenchPage(entry: string, global: string): Promise<BenchPage> {
   const dir = join(benchDir, 'results', entry);
-  await esbuild.build({
-    entryPoints: [join(benchDir, `${entry}.ts`)],
-    outfile: join(dir, 'main.js'),
-    bundle: true,
-    format: 'esm',
-    platform: 'browser',
-    target: 'es2022',
-    logLevel: 'warning',
-  });
-  writeFileSync(
-    join(dir, 'index.html'),
-    '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n',
-  );
+  await bundlePage(join(benchDir, `${entry}.ts`), dir);
   const server = await startServer({ port: 0, root: dir });
   // Frames of several hundred ms on SwiftShader: one evaluate may take minutes on a loaded machine.
   const chromium = await launchChromium({ protocolTimeout: 600_000 }).catch(async (error: unknown) => {

@@ -24,6 +24,24 @@ export interface BundledPage {
   close(): Promise<void>;
 }
 
+/** Bundles the TypeScript module `entryFile` for the browser into `dir`, as main.js beside an index.html that loads it. */
+export async function bundlePage(entryFile: string, dir: string): Promise<void> {
+  mkdirSync(dir, { recursive: true });
+  await esbuild.build({
+    entryPoints: [entryFile],
+    outfile: join(dir, 'main.js'),
+    bundle: true,
+    format: 'esm',
+    platform: 'browser',
+    target: 'es2022',
+    logLevel: 'warning',
+  });
+  writeFileSync(
+    join(dir, 'index.html'),
+    '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n',
+  );
+}
+
 /** Bundles `test/<entry>`, serves it from test/output/<name>/ and opens it, waiting for `window[global]`. */
 export async function openBundledPage(
   chromium: RunningChromium,
@@ -32,20 +50,7 @@ export async function openBundledPage(
   global: string,
 ): Promise<BundledPage> {
   const pageDir = join(root, 'test', 'output', name);
-  mkdirSync(pageDir, { recursive: true });
-  await esbuild.build({
-    entryPoints: [join(root, 'test', entry)],
-    outfile: join(pageDir, 'main.js'),
-    bundle: true,
-    format: 'esm',
-    platform: 'browser',
-    target: 'es2022',
-    logLevel: 'warning',
-  });
-  writeFileSync(
-    join(pageDir, 'index.html'),
-    '<!doctype html><meta charset="utf-8"><link rel="icon" href="data:,"><script type="module" src="main.js"></script>\n',
-  );
+  await bundlePage(join(root, 'test', entry), pageDir);
   const server = await startServer({ port: 0, root: pageDir });
   const page = await chromium.browser.newPage();
   const problems: string[] = [];
