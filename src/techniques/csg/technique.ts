@@ -12,7 +12,7 @@
  * leaves CSG shapes out.
  */
 import { mat4, type ReadonlyMat4 } from 'gl-matrix';
-import { renderCSG, shadeCSG, type CSGReport, type CSGVisibility, type Primitive } from '../../csg/index.js';
+import { renderCSG, shadeCSG, type CSGReport, type Primitive } from '../../csg/index.js';
 import { composeDepthCompositeProgram, depthCompositeProgramKey } from '../../shaders/depth-composite-program.js';
 import type { Material } from '../../scene/material.js';
 import type { Shape } from '../../scene/shape.js';
@@ -401,29 +401,32 @@ function drawProducts(
   // During the transfer the library's culling stands, so a shape mirrored by its own transform, whose shading would
   // flip the winding, is shaded after it; so is one whose program could run out of texture units with the test's two
   // samplers (16 in many browsers): merged shadow lookups take up to three each, an environment light several.
-  const inTransferShadable = (item: DrawItem, worldMatrix: ReadonlyMat4) =>
+  const inTransferShadable = (item: DrawItem, worldMatrix: ReadonlyMat4, shading: ShadingOptions) =>
     services.shadesWithStandardProgram(item, pass) &&
     mat4.determinant(worldMatrix as mat4) >= 0 &&
-    (services.mergedShadowsOf(item, excludedLights !== undefined)?.size ?? 0) <= 1 &&
+    (shading.shadowedLights?.size ?? 0) <= 1 &&
     !item.lights.some((l) => l.light instanceof EnvironmentLight);
   for (const product of products) {
     const clip = clipMatrices(view, product);
-    const shading = (item: DrawItem, visibility?: CSGVisibility): ShadingOptions => {
-      const merged = services.mergedShadowsOf(item, excludedLights !== undefined);
-      // A solid that is an environment mirror looks its cube up along its primitives' normals, where they are visible.
-      const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
-      return {
-        opaque: true,
-        csg: { clipFromObject: clip.get(item)!, ...(visibility ? { visibility } : {}) },
-        ...(excludedLights ? { excludedLights } : {}),
-        ...(merged ? { shadowedLights: merged } : {}),
-        ...(reflection ? { reflection } : {}),
-      };
-    };
+    const shadings = new Map<DrawItem, ShadingOptions>();
+    for (const p of product) {
+      for (const { value: item } of p.entries) {
+        const merged = services.mergedShadowsOf(item, excludedLights !== undefined);
+        // A solid that is an environment mirror looks its cube up along its primitives' normals, where they are visible.
+        const reflection = services.reflections.size > 0 ? reflectionOf(item, services, pass) : undefined;
+        shadings.set(item, {
+          opaque: true,
+          csg: { clipFromObject: clip.get(item)! },
+          ...(excludedLights ? { excludedLights } : {}),
+          ...(merged ? { shadowedLights: merged } : {}),
+          ...(reflection ? { reflection } : {}),
+        });
+      }
+    }
     // The library refuses `shade` under a stencil test, which could not mask the transfer.
     const shadeInTransfer =
       !device.state.current.stencil.test &&
-      product.every((p) => p.entries.every((e) => inTransferShadable(e.value, e.worldMatrix)));
+      product.every((p) => p.entries.every((e) => inTransferShadable(e.value, e.worldMatrix, shadings.get(e.value)!)));
     const groups = new Map<Primitive, CSGPrimitiveGroup<DrawItem>>();
     const primitives = product.map((p) => {
       const primitive = csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources);
@@ -440,8 +443,10 @@ function drawProducts(
         shadeInTransfer
           ? {
               shade: (_, primitive, visibility) => {
-                for (const { value: item } of groups.get(primitive)!.entries)
-                  services.shade(item, pass, shading(item, visibility));
+                for (const { value: item } of groups.get(primitive)!.entries) {
+                  const shading = shadings.get(item)!;
+                  services.shade(item, pass, { ...shading, csg: { ...shading.csg!, visibility } });
+                }
               },
             }
           : {},
@@ -453,7 +458,7 @@ function drawProducts(
     if (shadeInTransfer) inTransfer++;
     else
       shadeCSG(device, () => {
-        for (const p of product) for (const { value: item } of p.entries) services.shade(item, pass, shading(item));
+        for (const [item, shading] of shadings) services.shade(item, pass, shading);
       });
     device.boundProgram = undefined;
     pass.noteDrawn(product.reduce((n, p) => n + p.entries.length, 0));

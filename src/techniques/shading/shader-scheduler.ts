@@ -33,12 +33,7 @@ export class ShaderScheduler {
 
   /** Draws `item` in `pass` with the shader responsible for it. */
   shade(item: DrawItem, view: PassView, pass: ActivePass, options: ShadingOptions): void {
-    if (this.pass !== pass) {
-      this.endPass();
-      this.pass = pass;
-    }
-    // Lines and points are no surface to shade otherwise: the StandardShader draws them unlit.
-    const shader = item.shape.geometry.isSurface ? this.responsible(item.shading, pass) : this.standard;
+    const shader = this.drawing(item, pass);
     for (let i = 0; shader.needsPass(i); i++) {
       shader.preparePass(i);
       try {
@@ -55,13 +50,19 @@ export class ShaderScheduler {
    * visibility itself and write the CSG depth (ShadingOptions.csg.visibility).
    */
   shadesInOnePassWithStandardProgram(item: DrawItem, pass: ActivePass): boolean {
+    if (!item.shape.geometry.isSurface) return false;
+    const shader = this.drawing(item, pass);
+    return shader instanceof StandardShader && !shader.needsPass(1) && !shader.discardsFragments();
+  }
+
+  /** The shader that draws `item` in `pass`, the scheduler entering `pass` first. */
+  private drawing(item: DrawItem, pass: ActivePass): Shader {
     if (this.pass !== pass) {
       this.endPass();
       this.pass = pass;
     }
-    if (!item.shape.geometry.isSurface) return false;
-    const shader = this.responsible(item.shading, pass);
-    return shader instanceof StandardShader && !shader.needsPass(1) && !shader.discardsFragments();
+    // Lines and points are no surface to shade otherwise: the StandardShader draws them unlit.
+    return item.shape.geometry.isSurface ? this.responsible(item.shading, pass) : this.standard;
   }
 
   /** Stops every shader of the pass, innermost first. */
