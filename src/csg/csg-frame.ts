@@ -6,7 +6,7 @@ import type { ResourceOwner } from '../gl/resources.js';
 import { GpuVertexArray } from '../gl/vertex-array.js';
 import type { CSGPrograms } from './csg-programs.js';
 import { DEPTH_CLAMP_EXT } from './gl-state-snapshot.js';
-import type { Primitive } from './primitive.js';
+import { clockwiseOnScreen, type Primitive } from './primitive.js';
 import { intersectRects, type Rect, type ScreenBounds } from './screen-bounds.js';
 import { noteWritten } from './shading-area.js';
 import { visibilityOf, type CSGShade, type VisibilityLocations } from './visibility.js';
@@ -54,6 +54,8 @@ interface TransferItem {
 // 2^-20: above 24-bit quantisation, far below the gap between two faces of one primitive.
 const layerDepthTolerance = 2 ** -20;
 
+const clockwiseFrontFaces: RenderStateChange = Object.freeze({ cull: Object.freeze({ frontFace: 'cw' as const }) });
+
 const zeroStencil = new Int32Array([0]);
 const zeroColor = new Float32Array([0, 0, 0, 0]);
 
@@ -92,6 +94,8 @@ export class CSGFrame {
   shade?: { readonly draw: CSGShade; readonly colorMask: RenderState['colorMask'] };
   /** The shading programs' visibility uniforms, looked up once in this call. */
   private readonly visibilityLocations: VisibilityLocations = new Map();
+  /** Primitives whose transform mirrors: drawn with clockwise front faces. */
+  private readonly clockwise: ReadonlySet<Primitive>;
 
   constructor(
     readonly owner: ResourceOwner,
@@ -115,6 +119,7 @@ export class CSGFrame {
     readonly area: Rect,
   ) {
     this.gl = owner.gl;
+    this.clockwise = new Set([...bounds.keys()].filter(clockwiseOnScreen));
     const [, , w, h] = viewport;
     let ws = workspaces.get(owner);
     if (!ws?.target.alive || ws.target.width < w || ws.target.height < h) {
@@ -244,7 +249,19 @@ export class CSGFrame {
     const { surface } = this.programs;
     surface.use();
     surface.set({ uTransform: p.transform, uColor: color, uDepthRange: this.state.current.depth.range });
+    this.drawPrimitive(p);
+  }
+
+  /**
+   * Draws `p` under the current state, its front faces wound as its transform puts them
+   * on screen: renderCSG draws with counter-clockwise front faces, and a mirroring
+   * transform turns them clockwise.
+   */
+  private drawPrimitive(p: Primitive): void {
+    const clockwise = this.clockwise.has(p);
+    if (clockwise) this.state.push(clockwiseFrontFaces);
     p.draw(this.gl);
+    if (clockwise) this.state.pop();
     this.draws++;
   }
 
@@ -265,8 +282,7 @@ export class CSGFrame {
       uOrigin: [this.viewport[0], this.viewport[1]],
       uBehindTolerance: 2 ** -22,
     });
-    p.draw(this.gl);
-    this.draws++;
+    this.drawPrimitive(p);
   }
 
   /** Draws a screen-filling triangle at NDC depth `depth` (depth test usually off). */
@@ -482,8 +498,7 @@ export class CSGFrame {
         noteWritten(this.owner, this.mainFramebuffer, drawn, primitive);
         this.state.push({ cull: cull(primitive), scissor: { enabled: true, box: drawn } });
         program.set({ uTransform: primitive.transform, uMask: mask, uMatch: match });
-        primitive.draw(gl);
-        this.draws++;
+        this.drawPrimitive(primitive);
         this.state.pop();
       }
     }
@@ -521,7 +536,10 @@ export class CSGFrame {
       // Only the area, for shadeNearCaps: no shading pass follows that would close it and drop the primitives.
       noteWritten(this.owner, this.mainFramebuffer, drawn);
       this.state.push({ cull: cull(primitive), scissor: { enabled: true, box: drawn } });
+      const clockwise = this.clockwise.has(primitive);
+      if (clockwise) this.state.push(clockwiseFrontFaces);
       shade.draw(gl, primitive, visibilityOf(gl, { ...common, mask, match }, this.visibilityLocations));
+      if (clockwise) this.state.pop();
       this.draws++;
       this.state.pop();
     }

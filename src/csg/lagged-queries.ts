@@ -83,10 +83,11 @@ function hashInput(primitives: readonly Primitive[], extra: readonly number[], o
 /**
  * The cache key of one renderCSG call's input: the primitives, and of the inherited
  * render state what the offscreen passes honour — viewport, depth range, clip-space
- * depth, polygon offset and front-face winding (each changes the ID texture).
+ * depth and polygon offset (each changes the ID texture). The front-face winding is
+ * the transforms' (hashed with the primitives), not the caller's.
  */
 export function laggedKey(primitives: readonly Primitive[], state: RenderState, options: string): string {
-  const { depth, polygonOffset, cull } = state;
+  const { depth, polygonOffset } = state;
   return hashInput(
     primitives,
     [
@@ -96,7 +97,6 @@ export function laggedKey(primitives: readonly Primitive[], state: RenderState, 
       polygonOffset.enabled ? 1 : 0,
       polygonOffset.enabled ? polygonOffset.factor : 0,
       polygonOffset.enabled ? polygonOffset.units : 0,
-      cull.frontFace === 'cw' ? 1 : 0,
     ],
     options,
   );

@@ -15,9 +15,10 @@ export interface BoundingBox {
 }
 
 /**
- * One CSG primitive of a partial product: a closed, consistently wound solid (front
- * faces counter-clockwise on screen) that the application draws itself, as in
- * OpenCSG's `Primitive`.
+ * One CSG primitive of a partial product: a closed solid wound counter-clockwise seen
+ * from outside in its own coordinates, that the application draws itself, as in
+ * OpenCSG's `Primitive`. A mirroring transform (negative scale) is allowed: the
+ * library takes the winding on screen from the transform, not from `gl.frontFace`.
  */
 export interface Primitive {
   /** Intersected with, or subtracted from, the partial product. */
@@ -48,6 +49,33 @@ export interface Primitive {
    * binds its own program before calling and restores the caller's VAO afterwards.
    */
   draw(gl: WebGL2RenderingContext): void;
+}
+
+/**
+ * Whether `p`'s front faces are clockwise on screen: its transform mirrors (a negative
+ * scale, a reflected camera) where a projection alone, whose determinant is negative,
+ * keeps counter-clockwise front faces counter-clockwise.
+ */
+export function clockwiseOnScreen(p: Primitive): boolean {
+  return determinant(p.transform) > 0;
+}
+
+/** The determinant of a column-major 4×4 matrix, by its 2×2 minors. */
+function determinant(m: ArrayLike<number>): number {
+  const a = (i: number) => m[i]!;
+  const s0 = a(0) * a(5) - a(4) * a(1);
+  const s1 = a(0) * a(9) - a(8) * a(1);
+  const s2 = a(0) * a(13) - a(12) * a(1);
+  const s3 = a(4) * a(9) - a(8) * a(5);
+  const s4 = a(4) * a(13) - a(12) * a(5);
+  const s5 = a(8) * a(13) - a(12) * a(9);
+  const c5 = a(10) * a(15) - a(14) * a(11);
+  const c4 = a(6) * a(15) - a(14) * a(7);
+  const c3 = a(6) * a(11) - a(10) * a(7);
+  const c2 = a(2) * a(15) - a(14) * a(3);
+  const c1 = a(2) * a(11) - a(10) * a(3);
+  const c0 = a(2) * a(7) - a(6) * a(3);
+  return s0 * c5 - s1 * c4 + s2 * c3 + s3 * c2 - s4 * c1 + s5 * c0;
 }
 
 /** Rejects what would render garbage silently: NaN/∞ matrices and bounds, bad convexity, empty boxes. */

@@ -1,4 +1,5 @@
 import { resolveContext, type CSGTarget } from './csg-context.js';
+import type { RenderStateChange } from '../gl/render-state.js';
 import { CSGFrame, type DepthClampMode } from './csg-frame.js';
 import { csgPrograms } from './csg-programs.js';
 import { CSGError } from './errors.js';
@@ -156,6 +157,10 @@ export interface CSGReport {
  * Not touched by the call: the caller's colour, stencil, scissor box, depth range
  * and polygon offset (the latter two are honoured, so shading matches exactly).
  */
+const counterClockwiseFrontFaces: RenderStateChange = Object.freeze({
+  cull: Object.freeze({ frontFace: 'ccw' as const }),
+});
+
 export function renderCSG<P extends Primitive>(
   target: CSGTarget,
   primitives: readonly P[],
@@ -230,6 +235,8 @@ export function renderCSG<P extends Primitive>(
   const stackDepth = state.depth;
   try {
     packTightly(gl, bindings);
+    // The primitives' winding on screen comes from their transforms, not from the caller's gl.frontFace.
+    state.push(counterClockwiseFrontFaces);
     const productRect = intersectRects(
       primitives.filter((p) => p.operation === 'intersection').map((p) => bounds.get(p)!.rect),
       viewport[2],

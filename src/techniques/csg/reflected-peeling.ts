@@ -11,7 +11,6 @@
  * lines) draw onto it in the reflected view, so the reflection shows each layer's lines
  * dimmed by the layers in front, as the camera's view of the reflected solid would.
  */
-import { mat4 } from 'gl-matrix';
 import { renderCSG, shadeCSG } from '../../csg/index.js';
 import type { RenderTarget } from '../../gl/framebuffer.js';
 import type { TransparencySettings } from '../../scene/transparency-settings.js';
@@ -130,8 +129,6 @@ function peelLayer(
   device.state.push({
     depth: { test: true, write: true, func: view.convention.depthFunc },
     blend: { enabled: false },
-    // A reflected camera mirrors the winding of front faces, which the library's culling relies on.
-    cull: { frontFace: mat4.determinant(view.view as mat4) < 0 ? 'cw' : 'ccw' },
   });
   let samples: WebGLQuery | null = null;
   try {

@@ -11,7 +11,6 @@
  * `drawsSolids` (highlighting's marks) evaluate the solids themselves; every other pass
  * leaves CSG shapes out.
  */
-import { mat4, type ReadonlyMat4 } from 'gl-matrix';
 import { renderCSG, shadeCSG, type CSGReport, type Primitive } from '../../csg/index.js';
 import { composeDepthCompositeProgram, depthCompositeProgramKey } from '../../shaders/depth-composite-program.js';
 import type { Material } from '../../scene/material.js';
@@ -398,12 +397,10 @@ function drawProducts(
 ): number {
   const { device } = services.resources;
   let inTransfer = 0;
-  // During the transfer the library's culling stands, so a shape mirrored by its own transform, whose shading would
-  // flip the winding, is shaded after it; so is one whose program could run out of texture units with the test's two
-  // samplers (16 in many browsers): merged shadow lookups take up to three each, an environment light several.
-  const inTransferShadable = (item: DrawItem, worldMatrix: ReadonlyMat4, shading: ShadingOptions) =>
+  // A shape whose program could run out of texture units with the visibility test's two samplers (16 in many
+  // browsers) is shaded after the transfer: merged shadow lookups take up to three each, an environment light several.
+  const inTransferShadable = (item: DrawItem, shading: ShadingOptions) =>
     services.shadesWithStandardProgram(item, pass) &&
-    mat4.determinant(worldMatrix as mat4) >= 0 &&
     (shading.shadowedLights?.size ?? 0) <= 1 &&
     !item.lights.some((l) => l.light instanceof EnvironmentLight);
   for (const product of products) {
@@ -426,34 +423,27 @@ function drawProducts(
     // The library refuses `shade` under a stencil test, which could not mask the transfer.
     const shadeInTransfer =
       !device.state.current.stencil.test &&
-      product.every((p) => p.entries.every((e) => inTransferShadable(e.value, e.worldMatrix, shadings.get(e.value)!)));
+      product.every((p) => p.entries.every((e) => inTransferShadable(e.value, shadings.get(e.value)!)));
     const groups = new Map<Primitive, CSGPrimitiveGroup<DrawItem>>();
     const primitives = product.map((p) => {
       const primitive = csgPrimitive(p, clip.get(p.entries[0]!.value)!, services.resources);
       groups.set(primitive, p);
       return primitive;
     });
-    // A reflected camera mirrors the winding of front faces, which the library's culling relies on.
-    device.state.push({ cull: { frontFace: mat4.determinant(view.view as mat4) < 0 ? 'cw' : 'ccw' } });
-    let report: CSGReport;
-    try {
-      report = renderCSG(
-        device,
-        primitives,
-        shadeInTransfer
-          ? {
-              shade: (_, primitive, visibility) => {
-                for (const { value: item } of groups.get(primitive)!.entries) {
-                  const shading = shadings.get(item)!;
-                  services.shade(item, pass, { ...shading, csg: { ...shading.csg!, visibility } });
-                }
-              },
-            }
-          : {},
-      );
-    } finally {
-      device.state.pop();
-    }
+    const report = renderCSG(
+      device,
+      primitives,
+      shadeInTransfer
+        ? {
+            shade: (_, primitive, visibility) => {
+              for (const { value: item } of groups.get(primitive)!.entries) {
+                const shading = shadings.get(item)!;
+                services.shade(item, pass, { ...shading, csg: { ...shading.csg!, visibility } });
+              }
+            },
+          }
+        : {},
+    );
     algorithms.set(report.algorithm, (algorithms.get(report.algorithm) ?? 0) + 1);
     if (shadeInTransfer) inTransfer++;
     else

@@ -1,0 +1,244 @@
+/**
+ * CSG primitives whose transform mirrors (a negative scale): renderCSG takes their
+ * winding on screen from the transform, so a solid stored mirrored (its mesh mirrored
+ * and re-wound, its transform mirroring it back) gives the image of the solid drawn
+ * plainly, against the ray tracer, with and without shading in the transfer; the
+ * caller's `gl.frontFace` changes nothing; and in the scene graph a CSG solid under a
+ * `scale [-1, 1, 1]` transform is drawn like its unmirrored twin on both shading paths.
+ */
+import assert from 'node:assert/strict';
+import { join } from 'node:path';
+import { after, describe, test } from 'node:test';
+import { mat4 } from 'gl-matrix';
+import { clockwiseOnScreen, type Primitive } from '../src/csg/primitive.js';
+import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { Renderer } from '../src/renderer.js';
+import { loadScene } from '../src/scene/scene-file.js';
+import { reference, rig } from './csg-check.js';
+import {
+  csgSettings,
+  gpuPrimitives,
+  opencsgCases,
+  releasePrimitives,
+  type Mesh,
+  type OpenCSGCaseName,
+  type ScenePrimitive,
+} from './csg-fixtures.js';
+import { compare, compareIds, encodedDepth } from './csg-reference.js';
+import { differingPixels, outputDir, writePng } from './helpers/image-compare.js';
+
+/** `s` stored mirrored along `axis`: the mesh mirrored and re-wound, the model mirroring it back (the same solid). */
+function storedMirrored(s: ScenePrimitive, axis: 0 | 1 | 2): ScenePrimitive {
+  const scale: [number, number, number] = [1, 1, 1];
+  scale[axis] = -1;
+  const source = s.mesh.positions;
+  const positions = new Float32Array(source.length);
+  for (let t = 0; t < source.length; t += 9) {
+    // Vertices 0, 2, 1: mirrored positions keep counter-clockwise winding seen from outside.
+    for (const [to, from] of [
+      [0, 0],
+      [1, 2],
+      [2, 1],
+    ] as const) {
+      for (let a = 0; a < 3; a++) positions[t + to * 3 + a] = source[t + from * 3 + a]! * (a === axis ? -1 : 1);
+    }
+  }
+  const mesh: Mesh = { positions };
+  return { ...s, name: `${s.name} stored mirrored`, mesh, model: mat4.scale(mat4.create(), s.model, scale) };
+}
+
+/** Pixels covered in one depth-encoded image only, and the largest depth difference where both are covered. */
+function depthDifference(a: Uint8Array, b: Uint8Array): { coverage: number; depth: number } {
+  let coverage = 0;
+  let depth = 0;
+  for (let i = 0; i < a.length; i += 4) {
+    if (a[i + 3]! > 0 !== b[i + 3]! > 0) coverage++;
+    else if (a[i + 3]! > 0) depth = Math.max(depth, Math.abs(encodedDepth(a, i) - encodedDepth(b, i)));
+  }
+  return { coverage, depth };
+}
+
+const settings = new Set(['GF', 'GF layered', 'GF layered+OQ', 'SCS', 'SCS+OQ', 'auto']);
+const size = 128;
+
+describe('renderCSG with mirroring transforms', () => {
+  test("a transform's winding on screen follows the sign of its determinant", () => {
+    let seed = 7;
+    const random = () => {
+      seed = (seed * 16807) % 2147483647;
+      return seed / 2147483647 - 0.5;
+    };
+    for (let i = 0; i < 200; i++) {
+      const m = mat4.fromValues(...(Array.from({ length: 16 }, random) as Parameters<typeof mat4.fromValues>));
+      const primitive = { transform: m } as unknown as Primitive;
+      assert.equal(clockwiseOnScreen(primitive), mat4.determinant(m) > 0, `matrix ${i}`);
+    }
+    // A projection alone keeps counter-clockwise front faces counter-clockwise on screen.
+    const projection = mat4.perspective(mat4.create(), 0.8, 1, 0.1, 100);
+    assert.equal(clockwiseOnScreen({ transform: projection } as unknown as Primitive), false);
+    const mirrored = mat4.scale(mat4.create(), projection, [-1, 1, 1]);
+    assert.equal(clockwiseOnScreen({ transform: mirrored } as unknown as Primitive), true);
+  });
+
+  for (const name of ['widget', 'pipe', 'concave', 'near cut'] as const satisfies readonly OpenCSGCaseName[]) {
+    test(`${name}: every other primitive stored mirrored (x, y, z in turn) gives the plain image, ≤ 0.1 % against the ray tracer, with the EQUAL pass and shading in the transfer`, () => {
+      const c = opencsgCases[name];
+      const { device, harness } = rig(size);
+      const products = c.products();
+      const view = c.camera();
+      const ref = reference(products, view, size);
+      let n = 0;
+      const mirrored = products.map((p) => p.map((s) => (n++ % 2 === 0 ? storedMirrored(s, (n % 3) as 0 | 1 | 2) : s)));
+      const plain = products.map((p) => gpuPrimitives(device, p, view));
+      const flipped = mirrored.map((p) => gpuPrimitives(device, p, view));
+      const clockwise = flipped.flat().filter(clockwiseOnScreen).length;
+      try {
+        assert.ok(clockwise >= products.flat().length / 2 - 1, `${clockwise} primitives clockwise on screen`);
+        for (const s of csgSettings.filter((x) => settings.has(x.label))) {
+          if (c.concave && (s.label.startsWith('SCS') || s.label === 'GF')) continue;
+          const expected = harness.render(plain, s.options);
+          const equal = harness.render(flipped, s.options);
+          const fused = harness.renderShadingInTransfer(flipped, s.options);
+          const error = compare(equal.shaded, ref);
+          const ids = compareIds(equal.ids, ref);
+          const fusedError = compare(fused.shaded, ref);
+          const fromPlain = depthDifference(expected.shaded, equal.shaded);
+          const fusedFromPlain = depthDifference(expected.shaded, fused.shaded);
+          console.log(
+            `${name} ${s.label}, ${clockwise} of ${flipped.flat().length} primitives mirrored: EQUAL pass against the plain image ${fromPlain.coverage} px of coverage and depth ${fromPlain.depth.toExponential(1)} apart, mismatch ${(error.mismatch * 100).toFixed(3)} %, ID mismatch ${(ids.mismatch * 100).toFixed(3)} %; in the transfer ${fusedFromPlain.coverage} px and ${fusedFromPlain.depth.toExponential(1)}, mismatch ${(fusedError.mismatch * 100).toFixed(3)} %`,
+          );
+          assert.ok(error.mismatch <= 0.001, `mismatch ${error.mismatch}`);
+          assert.ok(ids.mismatch <= 0.001, `ID mismatch ${ids.mismatch}`);
+          assert.ok(fusedError.mismatch <= 0.001, `in the transfer: mismatch ${fusedError.mismatch}`);
+          // The same clip coordinates, triangle by triangle; only the vertex order, so the depth within a few 24-bit steps, differs.
+          for (const [label, d] of [
+            ['EQUAL pass', fromPlain],
+            ['in the transfer', fusedFromPlain],
+          ] as const) {
+            assert.ok(d.coverage <= 4, `${label}: ${d.coverage} px covered in one image only`);
+            assert.ok(d.depth <= 2 ** -19, `${label}: depth ${d.depth} apart`);
+          }
+        }
+      } finally {
+        for (const p of [...plain, ...flipped]) releasePrimitives(device.gl, p);
+      }
+    });
+  }
+
+  test("the caller's gl.frontFace does not change the image", () => {
+    const c = opencsgCases.widget;
+    const { device, harness } = rig(size);
+    const view = c.camera();
+    const plain = c.products().map((p) => gpuPrimitives(device, p, view));
+    try {
+      for (const s of csgSettings.filter((x) => settings.has(x.label))) {
+        const expected = harness.render(plain, s.options);
+        device.state.push({ cull: { frontFace: 'cw' } });
+        let underClockwise: ReturnType<typeof harness.render>;
+        try {
+          underClockwise = harness.render(plain, s.options);
+        } finally {
+          device.state.pop();
+        }
+        const differ = differingPixels(expected.shaded, underClockwise.shaded, { alpha: true });
+        console.log(`widget ${s.label} under gl.frontFace(CW): ${differ} px differ`);
+        assert.equal(differ, 0);
+      }
+    } finally {
+      for (const p of plain) releasePrimitives(device.gl, p);
+    }
+  });
+});
+
+describe('a CSG solid under a mirroring transform in the scene graph', () => {
+  const sceneSize = 160;
+  const device = createHeadlessDevice(sceneSize, sceneSize);
+  after(() => device.dispose());
+
+  /** A block with a corner cut away by a smaller box at `cornerX`, under `transform`; `surface` shades it. */
+  function render(name: string, cornerX: number, transform: object[], surface: object[]) {
+    const file = {
+      name,
+      background: [0.1, 0.11, 0.14, 1],
+      camera: { type: 'perspective', fovY: 0.8, near: 0.1, far: 100, position: [1.2, 2.6, 4.2], target: [0, 0.4, 0] },
+      children: [
+        { type: 'ambient-light', intensity: 0.15 },
+        { type: 'directional-light', direction: [-0.4, -1, -0.6], intensity: 1 },
+        {
+          type: 'group',
+          children: [
+            ...surface,
+            { type: 'material', diffuse: [0.9, 0.6, 0.2], specular: [0.3, 0.3, 0.3], shininess: 30 },
+            { type: 'transform', translate: [0, 0.4, 0] },
+            ...transform,
+            {
+              type: 'csg-subtraction',
+              name: 'cut block',
+              left: {
+                type: 'csg-primitive',
+                name: 'block',
+                children: [{ type: 'shape', geometry: { type: 'box', size: 1.4 } }],
+              },
+              right: {
+                type: 'csg-primitive',
+                name: 'corner',
+                children: [
+                  { type: 'transform', translate: [cornerX, 0.45, 0.45] },
+                  { type: 'shape', geometry: { type: 'box', size: 0.9 } },
+                ],
+              },
+            },
+          ],
+        },
+      ],
+    };
+    const { scene, camera } = loadScene(file);
+    const renderer = new Renderer(device);
+    try {
+      renderer.render(scene, camera!);
+      const pixels = device.readPixels();
+      writePng(join(outputDir, 'csg-mirroring-transform', `${name}.png`), {
+        width: sceneSize,
+        height: sceneSize,
+        data: pixels,
+      });
+      const note = renderer
+        .explain()
+        .split('\n')
+        .find((l) => l.startsWith('note: CSG'))!;
+      const inTransfer = Number(/(\d+) opaque products? shaded during the visibility transfer/.exec(note)?.[1] ?? 0);
+      return { pixels, inTransfer };
+    } finally {
+      renderer.dispose();
+    }
+  }
+
+  const paths = [
+    { label: 'shaded in the transfer', surface: [], inTransfer: 1 },
+    // An alpha cutoff makes the PBR program one that may discard: shaded with depth EQUAL after renderCSG.
+    {
+      label: 'shaded after renderCSG',
+      surface: [{ type: 'pbr-shading', roughness: 0.5, alphaCutoff: 0 }],
+      inTransfer: 0,
+    },
+  ];
+  for (const path of paths) {
+    test(`scale [-1, 1, 1] around the solid, ${path.label}: the image of the unmirrored solid cut at -x`, () => {
+      const slug = path.inTransfer ? 'in-transfer' : 'equal-pass';
+      const mirrored = render(`mirrored-${slug}`, 0.45, [{ type: 'transform', scale: [-1, 1, 1] }], path.surface);
+      const plain = render(`plain-${slug}`, -0.45, [], path.surface);
+      const differ = differingPixels(mirrored.pixels, plain.pixels, { alpha: true });
+      const background = [26, 28, 36];
+      let solid = 0;
+      for (let i = 0; i < plain.pixels.length; i += 4)
+        if ([0, 1, 2].some((c) => Math.abs(plain.pixels[i + c]! - background[c]!) > 4)) solid++;
+      console.log(
+        `${path.label}: ${differ} px differ from the unmirrored solid, which covers ${solid} px; ${mirrored.inTransfer} product(s) shaded in the transfer`,
+      );
+      assert.equal(mirrored.inTransfer, path.inTransfer);
+      assert.ok(solid > 4000, `the solid shows (${solid} px)`);
+      // Boxes mirrored are the same boxes; their quads may be split along the other diagonal.
+      assert.ok(differ <= solid * 0.01, `${differ} px differ`);
+    });
+  }
+});
