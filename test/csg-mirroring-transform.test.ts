@@ -62,22 +62,82 @@ const settings = new Set(['GF', 'GF layered', 'GF layered+OQ', 'SCS', 'SCS+OQ', 
 const size = 128;
 
 describe('renderCSG with mirroring transforms', () => {
-  test("a transform's winding on screen follows the sign of its determinant", () => {
+  test("a cube's faces toward the eye are clockwise on screen exactly where clockwiseOnScreen says, mirrored or not, perspective or orthographic", () => {
     let seed = 7;
     const random = () => {
       seed = (seed * 16807) % 2147483647;
       return seed / 2147483647 - 0.5;
     };
-    for (let i = 0; i < 200; i++) {
-      const m = mat4.fromValues(...(Array.from({ length: 16 }, random) as Parameters<typeof mat4.fromValues>));
-      const primitive = { transform: m } as unknown as Primitive;
-      assert.equal(clockwiseOnScreen(primitive), mat4.determinant(m) > 0, `matrix ${i}`);
-    }
-    // A projection alone keeps counter-clockwise front faces counter-clockwise on screen.
-    const projection = mat4.perspective(mat4.create(), 0.8, 1, 0.1, 100);
-    assert.equal(clockwiseOnScreen({ transform: projection } as unknown as Primitive), false);
-    const mirrored = mat4.scale(mat4.create(), projection, [-1, 1, 1]);
-    assert.equal(clockwiseOnScreen({ transform: mirrored } as unknown as Primitive), true);
+    // Each face of the unit cube, counter-clockwise seen from outside, with its outward normal.
+    const faces: { corners: [number, number, number][]; normal: [number, number, number] }[] = [];
+    for (let axis = 0; axis < 3; axis++)
+      for (const sign of [-1, 1]) {
+        const [u, v] = [(axis + 1) % 3, (axis + 2) % 3];
+        const corner = (a: number, b: number): [number, number, number] => {
+          const c: [number, number, number] = [0, 0, 0];
+          c[axis] = sign;
+          c[u] = a;
+          c[v] = b;
+          return c;
+        };
+        const normal: [number, number, number] = [0, 0, 0];
+        normal[axis] = sign;
+        faces.push({
+          corners:
+            sign > 0 ? [corner(-1, -1), corner(1, -1), corner(1, 1)] : [corner(-1, -1), corner(1, 1), corner(1, -1)],
+          normal,
+        });
+      }
+    const eye = [0.3, 0.4, 6] as const;
+    const projections = [
+      { name: 'perspective', matrix: mat4.perspective(mat4.create(), 0.8, 1, 0.1, 100), orthographic: false },
+      { name: 'orthographic', matrix: mat4.ortho(mat4.create(), -3, 3, -3, 3, 0.1, 100), orthographic: true },
+    ];
+    let checked = 0;
+    for (const projection of projections)
+      for (let i = 0; i < 100; i++) {
+        const angle = random() * 6;
+        const model = mat4.fromRotation(mat4.create(), angle, [random(), random(), random() + 0.6]);
+        const scale: [number, number, number] = [1 + random(), 1 + random(), 1 + random()];
+        if (i % 2 === 1) scale[i % 3] *= -1;
+        mat4.scale(model, model, scale);
+        const view = mat4.lookAt(mat4.create(), eye, [0, 0, 0], [0, 1, 0]);
+        const transform = mat4.multiply(mat4.create(), projection.matrix, mat4.multiply(mat4.create(), view, model));
+        const clockwise = clockwiseOnScreen({ transform } as unknown as Primitive);
+        const normalMatrix = mat4.transpose(mat4.create(), mat4.invert(mat4.create(), model)!);
+        for (const face of faces) {
+          const screen = face.corners.map((c) => {
+            const p = [0, 0, 0, 0];
+            for (let r = 0; r < 4; r++)
+              p[r] = transform[r]! * c[0] + transform[4 + r]! * c[1] + transform[8 + r]! * c[2] + transform[12 + r]!;
+            return [p[0]! / p[3]!, p[1]! / p[3]!];
+          });
+          const area =
+            (screen[1]![0]! - screen[0]![0]!) * (screen[2]![1]! - screen[0]![1]!) -
+            (screen[2]![0]! - screen[0]![0]!) * (screen[1]![1]! - screen[0]![1]!);
+          // Faces the eye: the world normal points toward the eye (from the face's centre), or against the view direction.
+          const n = [0, 1, 2].map(
+            (r) =>
+              normalMatrix[r]! * face.normal[0] +
+              normalMatrix[4 + r]! * face.normal[1] +
+              normalMatrix[8 + r]! * face.normal[2],
+          );
+          const centre = [0, 1, 2].map(
+            (r) =>
+              model[r]! * face.normal[0] +
+              model[4 + r]! * face.normal[1] +
+              model[8 + r]! * face.normal[2] +
+              model[12 + r]!,
+          );
+          const toEye = projection.orthographic ? [...eye] : [0, 1, 2].map((r) => eye[r]! - centre[r]!);
+          const facing = n[0]! * toEye[0]! + n[1]! * toEye[1]! + n[2]! * toEye[2]!;
+          if (Math.abs(facing) < 1e-6 || Math.abs(area) < 1e-9) continue;
+          if (facing > 0) assert.equal(area < 0, clockwise, `${projection.name} model ${i}: a face toward the eye`);
+          checked++;
+        }
+      }
+    console.log(`${checked} cube faces checked`);
+    assert.ok(checked > 1000);
   });
 
   for (const name of ['widget', 'pipe', 'concave', 'near cut'] as const satisfies readonly OpenCSGCaseName[]) {
@@ -237,8 +297,8 @@ describe('a CSG solid under a mirroring transform in the scene graph', () => {
       );
       assert.equal(mirrored.inTransfer, path.inTransfer);
       assert.ok(solid > 4000, `the solid shows (${solid} px)`);
-      // Boxes mirrored are the same boxes; their quads may be split along the other diagonal.
-      assert.ok(differ <= solid * 0.01, `${differ} px differ`);
+      // Boxes mirrored are the same boxes; a quad split along the other diagonal could move an edge pixel.
+      assert.ok(differ <= 4, `${differ} px differ`);
     });
   }
 });

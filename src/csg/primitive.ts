@@ -54,7 +54,9 @@ export interface Primitive {
 /**
  * Whether `p`'s front faces are clockwise on screen: its transform mirrors (a negative
  * scale, a reflected camera) where a projection alone, whose determinant is negative,
- * keeps counter-clockwise front faces counter-clockwise.
+ * keeps counter-clockwise front faces counter-clockwise. That holds for projections
+ * whose depth grows away from the eye, which renderCSG's less-than test needs anyway
+ * (a reversed-Z projection would flip it).
  */
 export function clockwiseOnScreen(p: Primitive): boolean {
   return determinant(p.transform) > 0;

@@ -146,6 +146,10 @@ export interface CSGReport {
   readonly passes: number;
 }
 
+const counterClockwiseFrontFaces: RenderStateChange = Object.freeze({
+  cull: Object.freeze({ frontFace: 'ccw' as const }),
+});
+
 /**
  * Writes the depth of one partial product (an intersection of primitives and
  * complements of primitives) into the framebuffer bound now, inside the
@@ -156,11 +160,10 @@ export interface CSGReport {
  *
  * Not touched by the call: the caller's colour, stencil, scissor box, depth range
  * and polygon offset (the latter two are honoured, so shading matches exactly).
+ * The caller's `gl.frontFace` is not used: each primitive's front faces are wound on
+ * screen as its transform puts them (clockwise where it mirrors), also while `shade`
+ * draws it, and the caller's setting is restored afterwards.
  */
-const counterClockwiseFrontFaces: RenderStateChange = Object.freeze({
-  cull: Object.freeze({ frontFace: 'ccw' as const }),
-});
-
 export function renderCSG<P extends Primitive>(
   target: CSGTarget,
   primitives: readonly P[],

@@ -76,8 +76,6 @@ export class SolidMasks {
         depth: { test: true, write: true, func: convention.depthFunc },
         blend: { enabled: false },
         colorMask: [true, true, true, true],
-        // A reflected camera mirrors the winding of front faces, which the CSG library's culling relies on.
-        cull: { frontFace: mat4.determinant(view.view as mat4) < 0 ? 'cw' : 'ccw' },
       });
       try {
         // Typed arrays: headless-gl crashes on plain ones.

@@ -231,20 +231,13 @@ export class EdgeEnhancementTechnique extends Technique implements PeeledLayerOv
       Float64Array.from(view.projection) as unknown as mat4,
       view.view as mat4,
     );
-    const { device } = this.services.resources;
-    // A reflected camera mirrors the winding of front faces, which the CSG library's culling relies on.
-    device.state.push({ cull: { frontFace: mat4.determinant(view.view as mat4) < 0 ? 'cw' : 'ccw' } });
     const clip = (worldMatrix: ReadonlyMat4) =>
       Float32Array.from(mat4.multiply(new Float64Array(16) as unknown as mat4, clipFromWorld, worldMatrix));
-    try {
-      entry.solids.draw(clip, (worldMatrix, shapes) => {
-        const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
-        for (const shape of shapes)
-          this.drawGeometry(view, shape, modelView, entry.style.get(shape) ?? 0, true, clip(worldMatrix));
-      });
-    } finally {
-      device.state.pop();
-    }
+    entry.solids.draw(clip, (worldMatrix, shapes) => {
+      const modelView = mat4.multiply(new Float64Array(16), view.view, worldMatrix);
+      for (const shape of shapes)
+        this.drawGeometry(view, shape, modelView, entry.style.get(shape) ?? 0, true, clip(worldMatrix));
+    });
     entry.style.clear();
   }
 
