@@ -94,6 +94,11 @@ export class CSGFrame {
   shade?: { readonly draw: CSGShade; readonly colorMask: RenderState['colorMask'] };
   /** The shading programs' visibility uniforms, looked up once in this call. */
   private readonly visibilityLocations: VisibilityLocations = new Map();
+  /**
+   * Where the offscreen passes draw instead of {@link target} while set: layered
+   * Goldfeather draws its first layer straight into {@link nearestTarget}.
+   */
+  layerTarget?: RenderTarget;
   /** Primitives whose transform mirrors: drawn with clockwise front faces. */
   private readonly clockwise: ReadonlySet<Primitive>;
 
@@ -229,7 +234,7 @@ export class CSGFrame {
   /** Binds the offscreen target; depth clamping applies to all offscreen work. */
   bindOffscreen(): void {
     const { gl } = this;
-    gl.bindFramebuffer(gl.FRAMEBUFFER, this.target.handle);
+    gl.bindFramebuffer(gl.FRAMEBUFFER, (this.layerTarget ?? this.target).handle);
     this.setNativeClamp(this.clamp === 'native');
   }
 

@@ -82,23 +82,22 @@ export function renderLayeredGoldfeather(
   stats.transferBoxes = readBack ? 'read-back' : earlier ? 'earlier-frame' : 'none';
   // Each layer's visible fragments are kept in the nearest-fragments target, and one transfer at the end draws each
   // primitive once instead of once per layer (OpenCSG's Concave: 19 transfer draws into the caller's framebuffer → 7).
-  frame.gl.bindFramebuffer(frame.gl.FRAMEBUFFER, frame.nearestTarget.handle);
-  frame.state.push(frame.offscreenState(productRect));
-  frame.clearIds();
-  frame.clearDepthStencil(1, 0);
-  frame.state.pop();
+  // The first layer is drawn there itself, its hidden fragments' depth reset to far: no clear of that target and no
+  // copy into it (Concave: two passes over the product's area fewer).
+  frame.layerTarget = frame.nearestTarget;
   // Primitives to transfer, each with the box of its texels over the layers read back (undefined: not read back).
   const transferred = new Map<Primitive, Rect | undefined>();
   let kept: Rect | undefined;
   let region: Rect = productRect;
   for (let layer = 0; layer < layers; layer++) {
     const drawn = candidates.filter((p) => rectsOverlap(rectOf(p), region));
+    if (layer === 1) frame.layerTarget = undefined;
     frame.bindOffscreen();
     frame.state.push(frame.offscreenState(region));
-    // Later layers need no ID clear: where no fragment is extracted the depth stays 1, nothing lies behind it, so
-    // every parity is even and the kill (an intersected primitive is always counted) zeroes the previous layer's ID;
-    // the mark there is already clear (the previous layer marked only pixels with a fragment in this one).
-    if (layer === 0) frame.clearIds();
+    // A layer after the second needs no ID clear: where no fragment is extracted the depth stays 1, nothing lies
+    // behind it, so every parity is even and the kill (an intersected primitive is always counted) zeroes the ID two
+    // layers before; the mark there is already clear (that layer marked only pixels with a fragment in the next).
+    if (layer <= 1) frame.clearIds();
     frame.clearDepthStencil(1, 0);
     // The layer: the fragment that finds the stencil count equal to `layer` wins.
     frame.state.push({
@@ -147,14 +146,15 @@ export function renderLayeredGoldfeather(
       const qs = counted.slice(batch, batch + parityBits);
       frame.clearStencil();
       const { expected, used } = parity(frame, qs, stats);
-      // The kill keeps the alpha byte: the marks of the next layer.
+      // The kill keeps the alpha byte: the marks of the next layer. In the first layer, drawn into the
+      // nearest-fragments target, a hidden fragment's depth goes back to far, so later layers are kept behind it.
       frame.state.push({
-        depth: { test: false },
+        depth: layer === 0 ? { test: true, func: 'always', write: true } : { test: false },
         colorMask: [true, true, true, false],
         cull: { enabled: false },
         stencil: { test: true, func: ['notequal', expected, used], op: ['keep', 'keep', 'keep'] },
       });
-      frame.drawQuad([0, 0, 0, 0]);
+      frame.drawQuad([0, 0, 0, 0], 1);
       frame.state.pop();
     }
     frame.state.pop();
@@ -171,7 +171,7 @@ export function renderLayeredGoldfeather(
         }
       }
       const box = visible?.box ?? region;
-      frame.keepNearest(box);
+      if (layer > 0) frame.keepNearest(box);
       kept = kept ? unionRect(kept, box) : box;
     }
     if (visible) {
@@ -179,6 +179,7 @@ export function renderLayeredGoldfeather(
       region = visible.marked;
     }
   }
+  frame.layerTarget = undefined;
   if (recorder) lagged?.file();
   if (kept && transferred.size > 0) {
     frame.transfer(
