@@ -147,9 +147,10 @@ export function renderLayeredGoldfeather(
       frame.clearStencil();
       const { expected, used } = parity(frame, qs, stats);
       // The kill keeps the alpha byte: the marks of the next layer. In the first layer, drawn into the
-      // nearest-fragments target, a hidden fragment's depth goes back to far, so later layers are kept behind it.
+      // nearest-fragments target, a hidden fragment's depth goes back to the clear value 1 (whatever the caller's depth
+      // range), so later layers are kept behind it.
       frame.state.push({
-        depth: layer === 0 ? { test: true, func: 'always', write: true } : { test: false },
+        depth: layer === 0 ? { test: true, func: 'always', write: true, range: [0, 1] } : { test: false },
         colorMask: [true, true, true, false],
         cull: { enabled: false },
         stencil: { test: true, func: ['notequal', expected, used], op: ['keep', 'keep', 'keep'] },
