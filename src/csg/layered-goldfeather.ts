@@ -94,9 +94,11 @@ export function renderLayeredGoldfeather(
     if (layer === 1) frame.layerTarget = undefined;
     frame.bindOffscreen();
     frame.state.push(frame.offscreenState(region));
-    // A layer after the second needs no ID clear: where no fragment is extracted the depth stays 1, nothing lies
-    // behind it, so every parity is even and the kill (an intersected primitive is always counted) zeroes the ID two
-    // layers before; the mark there is already clear (that layer marked only pixels with a fragment in the next).
+    // The first layer is drawn in the nearest-fragments target, so the second is the first in the offscreen target
+    // and clears its IDs (their alpha bytes are the marks that end the loop). A later layer needs no ID clear: where
+    // no fragment is extracted the depth stays 1, nothing lies behind it, so every parity is even and the kill (an
+    // intersected primitive is always counted) zeroes the previous layer's ID; the mark there is already clear (the
+    // previous layer marked only pixels with a fragment in this one).
     if (layer <= 1) frame.clearIds();
     frame.clearDepthStencil(1, 0);
     // The layer: the fragment that finds the stencil count equal to `layer` wins.
@@ -148,8 +150,9 @@ export function renderLayeredGoldfeather(
       const { expected, used } = parity(frame, qs, stats);
       // The kill keeps the alpha byte: the marks of the next layer. In the first layer, drawn into the
       // nearest-fragments target, a hidden fragment's depth goes back to the clear value 1 (whatever the caller's depth
-      // range), so later layers are kept behind it.
+      // range and polygon offset), so later layers are kept behind it.
       frame.state.push({
+        ...(layer === 0 ? { polygonOffset: { enabled: false } } : {}),
         depth: layer === 0 ? { test: true, func: 'always', write: true, range: [0, 1] } : { test: false },
         colorMask: [true, true, true, false],
         cull: { enabled: false },
