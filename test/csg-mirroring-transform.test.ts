@@ -12,8 +12,6 @@ import { after, describe, test } from 'node:test';
 import { mat4 } from 'gl-matrix';
 import { clockwiseOnScreen, type Primitive } from '../src/csg/primitive.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { Renderer } from '../src/renderer.js';
-import { loadScene } from '../src/scene/scene-file.js';
 import { reference, rig } from './csg-check.js';
 import {
   csgSettings,
@@ -25,7 +23,8 @@ import {
   type ScenePrimitive,
 } from './csg-fixtures.js';
 import { compare, compareIds, encodedDepth } from './csg-reference.js';
-import { differingPixels, outputDir, writePng } from './helpers/image-compare.js';
+import { renderCSGSceneFile } from './helpers/csg-scene-file.js';
+import { differingPixels } from './helpers/image-compare.js';
 
 /** `s` stored mirrored along `axis`: the mesh mirrored and re-wound, the model mirroring it back (the same solid). */
 function storedMirrored(s: ScenePrimitive, axis: 0 | 1 | 2): ScenePrimitive {
@@ -252,25 +251,7 @@ describe('a CSG solid under a mirroring transform in the scene graph', () => {
         },
       ],
     };
-    const { scene, camera } = loadScene(file);
-    const renderer = new Renderer(device);
-    try {
-      renderer.render(scene, camera!);
-      const pixels = device.readPixels();
-      writePng(join(outputDir, 'csg-mirroring-transform', `${name}.png`), {
-        width: sceneSize,
-        height: sceneSize,
-        data: pixels,
-      });
-      const note = renderer
-        .explain()
-        .split('\n')
-        .find((l) => l.startsWith('note: CSG'))!;
-      const inTransfer = Number(/(\d+) opaque products? shaded during the visibility transfer/.exec(note)?.[1] ?? 0);
-      return { pixels, inTransfer };
-    } finally {
-      renderer.dispose();
-    }
+    return renderCSGSceneFile(device, file, join('csg-mirroring-transform', `${name}.png`));
   }
 
   const paths = [

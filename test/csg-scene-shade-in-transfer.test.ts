@@ -11,9 +11,8 @@ import assert from 'node:assert/strict';
 import { join } from 'node:path';
 import { after, describe, test } from 'node:test';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
-import { Renderer } from '../src/renderer.js';
-import { loadScene } from '../src/scene/scene-file.js';
-import { outputDir, writePng, differingPixels } from './helpers/image-compare.js';
+import { renderCSGSceneFile } from './helpers/csg-scene-file.js';
+import { differingPixels } from './helpers/image-compare.js';
 
 const size = 192;
 const device = createHeadlessDevice(size, size);
@@ -81,25 +80,7 @@ function render(name: string, lights: object[], blockAttributes: object[]) {
       },
     ],
   };
-  const { scene, camera: view } = loadScene(file);
-  const renderer = new Renderer(device);
-  try {
-    renderer.render(scene, view!);
-    const pixels = device.readPixels();
-    writePng(join(outputDir, 'csg-scene-shade-in-transfer', `${name}.png`), {
-      width: size,
-      height: size,
-      data: pixels,
-    });
-    const note = renderer
-      .explain()
-      .split('\n')
-      .find((l) => l.startsWith('note: CSG'))!;
-    const inTransfer = Number(/(\d+) opaque products? shaded during the visibility transfer/.exec(note)![1]);
-    return { pixels, note, inTransfer };
-  } finally {
-    renderer.dispose();
-  }
+  return renderCSGSceneFile(device, file, join('csg-scene-shade-in-transfer', `${name}.png`));
 }
 
 describe('CSG in the scene graph shaded during the transfer', () => {
