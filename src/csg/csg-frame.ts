@@ -54,6 +54,11 @@ interface TransferItem {
 // 2^-20: above 24-bit quantisation, far below the gap between two faces of one primitive.
 const layerDepthTolerance = 2 ** -20;
 
+/** The front-face winding renderCSG draws with, whatever the caller's `gl.frontFace`. */
+export const counterClockwiseFrontFaces: RenderStateChange = Object.freeze({
+  cull: Object.freeze({ frontFace: 'ccw' as const }),
+});
+/** A mirrored primitive's, pushed around its draws. */
 const clockwiseFrontFaces: RenderStateChange = Object.freeze({ cull: Object.freeze({ frontFace: 'cw' as const }) });
 
 const zeroStencil = new Int32Array([0]);
@@ -260,12 +265,14 @@ export class CSGFrame {
   /**
    * Draws `p` under the current state, its front faces wound as its transform puts them
    * on screen: renderCSG draws with counter-clockwise front faces, and a mirroring
-   * transform turns them clockwise.
+   * transform turns them clockwise. `draw` (the caller's shading) draws it instead of
+   * its own `draw`.
    */
-  private drawPrimitive(p: Primitive): void {
+  private drawPrimitive(p: Primitive, draw?: () => void): void {
     const clockwise = this.clockwise.has(p);
     if (clockwise) this.state.push(clockwiseFrontFaces);
-    p.draw(this.gl);
+    if (draw) draw();
+    else p.draw(this.gl);
     if (clockwise) this.state.pop();
     this.draws++;
   }
@@ -541,11 +548,9 @@ export class CSGFrame {
       // Only the area, for shadeNearCaps: no shading pass follows that would close it and drop the primitives.
       noteWritten(this.owner, this.mainFramebuffer, drawn);
       this.state.push({ cull: cull(primitive), scissor: { enabled: true, box: drawn } });
-      const clockwise = this.clockwise.has(primitive);
-      if (clockwise) this.state.push(clockwiseFrontFaces);
-      shade.draw(gl, primitive, visibilityOf(gl, { ...common, mask, match }, this.visibilityLocations));
-      if (clockwise) this.state.pop();
-      this.draws++;
+      this.drawPrimitive(primitive, () =>
+        shade.draw(gl, primitive, visibilityOf(gl, { ...common, mask, match }, this.visibilityLocations)),
+      );
       this.state.pop();
     }
     this.state.pop();

@@ -1,6 +1,5 @@
 import { resolveContext, type CSGTarget } from './csg-context.js';
-import type { RenderStateChange } from '../gl/render-state.js';
-import { CSGFrame, type DepthClampMode } from './csg-frame.js';
+import { CSGFrame, counterClockwiseFrontFaces, type DepthClampMode } from './csg-frame.js';
 import { csgPrograms } from './csg-programs.js';
 import { CSGError } from './errors.js';
 import { goldfeatherDraws, layeredDraws, scsDraws } from './cost-model.js';
@@ -145,10 +144,6 @@ export interface CSGReport {
   /** SCS: subtractions run. Goldfeather: parity passes. */
   readonly passes: number;
 }
-
-const counterClockwiseFrontFaces: RenderStateChange = Object.freeze({
-  cull: Object.freeze({ frontFace: 'ccw' as const }),
-});
 
 /**
  * Writes the depth of one partial product (an intersection of primitives and
