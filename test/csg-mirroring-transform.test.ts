@@ -4,7 +4,8 @@
  * and re-wound, its transform mirroring it back) gives the image of the solid drawn
  * plainly, against the ray tracer, with and without shading in the transfer; the
  * caller's `gl.frontFace` changes nothing; and in the scene graph a CSG solid under a
- * `scale [-1, 1, 1]` transform is drawn like its unmirrored twin on both shading paths.
+ * `scale [-1, 1, 1]` transform is drawn like its unmirrored twin on both shading paths,
+ * also transparent, and in stencil, texture and environment mirrors.
  */
 import assert from 'node:assert/strict';
 import { join } from 'node:path';
@@ -12,6 +13,19 @@ import { after, describe, test } from 'node:test';
 import { mat4 } from 'gl-matrix';
 import { clockwiseOnScreen, type Primitive } from '../src/csg/primitive.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
+import { Renderer } from '../src/renderer.js';
+import { PerspectiveCamera } from '../src/scene/camera.js';
+import { CSGPrimitive, CSGSubtraction } from '../src/scene/csg.js';
+import { box, plane, sphere } from '../src/scene/generators.js';
+import { Group } from '../src/scene/group.js';
+import { AmbientLight, DirectionalLight } from '../src/scene/light.js';
+import { Material } from '../src/scene/material.js';
+import { EnvironmentMirror, Mirrored, PlanarMirror } from '../src/scene/mirror.js';
+import type { SceneNode } from '../src/scene/node.js';
+import { PBRShading } from '../src/scene/pbr-shading.js';
+import { Scene } from '../src/scene/scene.js';
+import { Shape } from '../src/scene/shape.js';
+import { Transform } from '../src/scene/transform.js';
 import { reference, rig } from './csg-check.js';
 import {
   csgSettings,
@@ -24,7 +38,7 @@ import {
 } from './csg-fixtures.js';
 import { compare, compareIds, encodedDepth } from './csg-reference.js';
 import { renderCSGSceneFile } from './helpers/csg-scene-file.js';
-import { differingPixels } from './helpers/image-compare.js';
+import { differingPixels, outputDir, writePng } from './helpers/image-compare.js';
 
 /** `s` stored mirrored along `axis`: the mesh mirrored and re-wound, the model mirroring it back (the same solid). */
 function storedMirrored(s: ScenePrimitive, axis: 0 | 1 | 2): ScenePrimitive {
@@ -281,5 +295,128 @@ describe('a CSG solid under a mirroring transform in the scene graph', () => {
       // Boxes mirrored are the same boxes; a quad split along the other diagonal could move an edge pixel.
       assert.ok(differ <= 4, `${differ} px differ`);
     });
+  }
+});
+
+describe('a CSG solid under a mirroring transform, seen in mirrors', () => {
+  const viewSize = 160;
+  const device = createHeadlessDevice(viewSize, viewSize);
+  after(() => device.dispose());
+  const camera = new PerspectiveCamera({
+    fovY: 0.8,
+    near: 0.1,
+    far: 50,
+    position: [-1.6, 1.9, 3.2],
+    target: [0.2, 1.0, -2],
+  });
+
+  /** A notched block under `scale [-1, 1, 1]` (the notch placed so the world solid is the same) or not. */
+  function solid(mirrored: boolean, shading: 'standard' | 'pbr', alpha: number): Group {
+    const material = () => new Material({ diffuse: [0.9, 0.6, 0.2], specular: [0.3, 0.3, 0.3], shininess: 30, alpha });
+    return new Group([
+      ...(shading === 'pbr' ? [new PBRShading({ roughness: 0.5, alphaCutoff: 0 })] : []),
+      Transform.translate(0.9, 1.0, -0.9),
+      ...(mirrored ? [Transform.scale(-1, 1, 1)] : []),
+      new CSGSubtraction(
+        new CSGPrimitive([new Shape(box({ size: 1.0 }), { name: 'block', attributes: [material()] })]),
+        new CSGPrimitive([
+          Transform.translate(mirrored ? 0.35 : -0.35, 0.35, 0),
+          new Shape(box({ width: 0.6, height: 0.6, depth: 2 }), { name: 'notch', attributes: [material()] }),
+        ]),
+        { name: 'notched' },
+      ),
+    ]);
+  }
+
+  type View = 'camera only' | 'stencil mirror' | 'texture mirror' | 'environment mirror';
+  function scene(view: View, content: SceneNode[], alpha: number): Scene {
+    const black = new Material({ diffuse: [0, 0, 0], specular: [0, 0, 0] });
+    const lights = [new AmbientLight({ intensity: 0.15 }), new DirectionalLight({ direction: [-0.4, -1, -0.6] })];
+    const options = {
+      background: [0.55, 0.62, 0.7, 1] as [number, number, number, number],
+      ...(alpha < 1 ? { transparency: { technique: 'depth-peeling' as const, layers: 8 } } : {}),
+    };
+    if (view === 'camera only') return new Scene([...lights, ...content], options);
+    if (view === 'environment mirror') {
+      const mirror = new EnvironmentMirror({ brightness: 1, size: 128 });
+      const ball = new Shape(sphere({ radius: 0.7, widthSegments: 64, heightSegments: 32 }), {
+        name: 'chrome',
+        attributes: [black],
+      });
+      return new Scene(
+        [
+          ...lights,
+          new Mirrored({ mirror }),
+          ...content,
+          new Group([Transform.translate(0.3, 1.1, -2.6), mirror, ball]),
+        ],
+        options,
+      );
+    }
+    const mirror = new PlanarMirror({ brightness: 1, technique: view === 'stencil mirror' ? 'stencil' : 'texture' });
+    const pane = new Shape(plane({ width: 6, height: 3 }), { name: 'mirror', attributes: [black] });
+    return new Scene(
+      [...lights, new Mirrored({ mirror }), ...content, new Group([Transform.translate(0, 1.5, -2), mirror, pane])],
+      options,
+    );
+  }
+
+  function render(s: Scene, png: string): Uint8Array {
+    const renderer = new Renderer(device);
+    try {
+      renderer.render(s, camera);
+      const pixels = device.readPixels();
+      writePng(join(outputDir, 'csg-mirroring-transform', `${png}.png`), {
+        width: viewSize,
+        height: viewSize,
+        data: pixels,
+      });
+      return pixels;
+    } finally {
+      renderer.dispose();
+    }
+  }
+
+  const paths = [
+    { label: 'shaded in the transfer', shading: 'standard', alpha: 1 },
+    { label: 'shaded after renderCSG', shading: 'pbr', alpha: 1 },
+    { label: 'transparent, peeled', shading: 'standard', alpha: 0.5 },
+  ] as const;
+  /** Per pixel, whether `a` and `b` differ by more than 8 levels in a colour channel. */
+  const changed = (a: Uint8Array, b: Uint8Array) =>
+    Array.from({ length: a.length / 4 }, (_, p) => [0, 1, 2].some((c) => Math.abs(a[p * 4 + c]! - b[p * 4 + c]!) > 8));
+  for (const path of paths) {
+    const seenDirectly = () => {
+      const slug = `camera-only-${path.shading}-${path.alpha}`;
+      return changed(
+        render(scene('camera only', [solid(false, path.shading, path.alpha)], path.alpha), `view-${slug}-plain`),
+        render(scene('camera only', [], path.alpha), `view-${slug}-empty`),
+      );
+    };
+    for (const view of ['camera only', 'stencil mirror', 'texture mirror', 'environment mirror'] as const)
+      test(`${view}, ${path.label}: the image of the unmirrored twin${view === 'camera only' ? '' : ', the solid reflected'}`, () => {
+        const slug = `${view.replace(/ /g, '-')}-${path.shading}-${path.alpha}`;
+        const mirrored = render(
+          scene(view, [solid(true, path.shading, path.alpha)], path.alpha),
+          `view-${slug}-mirrored`,
+        );
+        const plain = render(scene(view, [solid(false, path.shading, path.alpha)], path.alpha), `view-${slug}-plain`);
+        const empty = render(scene(view, [], path.alpha), `view-${slug}-empty`);
+        const differ = differingPixels(mirrored, plain, { alpha: true });
+        const direct = seenDirectly();
+        // Pixels the solid changes in this view where the camera does not see it itself: its reflection.
+        const reflected = changed(plain, empty).filter((c, p) => c && !direct[p]).length;
+        const directPixels = direct.filter(Boolean).length;
+        console.log(
+          `${view}, ${path.label}: ${differ} px differ from the twin; the solid covers ${directPixels} px, its reflection ${reflected}`,
+        );
+        assert.ok(directPixels > 1500, `the solid shows (${directPixels} px)`);
+        // The ball, a convex mirror, shows the block small.
+        const least = { 'camera only': 0, 'stencil mirror': 500, 'texture mirror': 500, 'environment mirror': 30 }[
+          view
+        ];
+        assert.ok(reflected >= least, `the reflection shows (${reflected} px, at least ${least})`);
+        assert.ok(differ <= 4, `${differ} px differ`);
+      });
   }
 });
