@@ -55,14 +55,14 @@ function randomTexture(w: number, h: number, seed: number): Uint8Array {
   return pixels;
 }
 
-test('idBoxes gives the boxes of a texel-by-texel reading on 600 random textures (runs across rows, marks, the count filter)', () => {
+test('idBoxes gives the boxes of a texel-by-texel reading on 200 random textures, each unfiltered and filtered by counts 0, 1 and 2 (runs across rows, marks)', () => {
   let compared = 0;
   for (let seed = 1; seed <= 200; seed++) {
     const w = 1 + (seed % 37);
     const h = 1 + ((seed * 7) % 23);
     const rect: Rect = [seed % 5, seed % 3, w, h];
     const pixels = randomTexture(w, h, seed);
-    for (const alpha of [undefined, 1, 2]) {
+    for (const alpha of [undefined, 0, 1, 2]) {
       const got = idBoxes(pixels, rect, alpha);
       const want = referenceBoxes(pixels, rect, alpha);
       const where = `seed ${seed}, ${w}×${h}, alpha ${alpha}`;
@@ -76,7 +76,7 @@ test('idBoxes gives the boxes of a texel-by-texel reading on 600 random textures
       compared++;
     }
   }
-  assert.equal(compared, 600);
+  assert.equal(compared, 800);
 });
 
 test('idBoxes: an empty texture names nothing, and one texel in a corner is its own box', () => {

@@ -354,11 +354,6 @@ export class CSGFrame {
     const pixels = ws.readback.subarray(0, w * h * 4);
     this.bindOffscreen();
     gl.readPixels(x, y, w, h, gl.RGBA, gl.UNSIGNED_BYTE, pixels);
-    return this.idsOf(pixels, rect, alpha);
-  }
-
-  /** {@link idsIn} of the ID texture's texels inside `rect`, already read back (RGBA bytes, rows bottom up). */
-  idsOf(pixels: Uint8Array, rect: Rect, alpha?: number): IdBoxes {
     return idBoxes(pixels, rect, alpha);
   }
 

@@ -6,20 +6,20 @@ export interface IdBoxes {
   readonly ids: Map<number, Rect>;
   /** The smallest rectangle around every ID's texels, if any. */
   readonly box?: Rect;
-  /** The smallest rectangle around the texels whose alpha byte is not 0, if any. */
+  /** The smallest rectangle around the texels whose alpha byte is not 0 (among those `alpha` keeps), if any. */
   readonly marked?: Rect;
 }
 
 /**
- * The boxes of the ID texture's texels inside `rect` (viewport-relative pixels), read
- * back as RGBA bytes, rows bottom up. With `alpha`, only texels whose alpha byte equals
+ * The boxes of the ID texture's texels inside `rect` (viewport-relative, whole pixels),
+ * read back as RGBA bytes, rows bottom up. With `alpha`, only texels whose alpha byte equals
  * it count (SCS: the intersection's count of back faces behind).
  */
 export function idBoxes(pixels: Uint8Array, rect: Rect, alpha?: number): IdBoxes {
   const [x, y, w, h] = rect;
   // One 32-bit word per texel, R in the low byte on the little-endian machines WebGL runs on. Each run of equal
   // words in a row widens its ID's box and the marks' box once: [x0, x1, y0, y1], inclusive. Scanning runs rather
-  // than texels keeps the per-texel work to one compare (Concave's five layers: 2.5 → 0.9 ms per frame).
+  // than texels keeps the per-texel work to one compare (4.3–5.2 → 1.5–1.8 ns per texel).
   const words = new Uint32Array(pixels.buffer, pixels.byteOffset, w * h);
   const boxes = new Map<number, [number, number, number, number]>();
   let lastId = 0;

@@ -1,5 +1,6 @@
 import { GpuResource, type ResourceOwner } from '../gl/resources.js';
 import type { CSGFrame } from './csg-frame.js';
+import { idBoxes, type IdBoxes } from './id-boxes.js';
 import type { Rect } from './screen-bounds.js';
 
 /**
@@ -25,7 +26,7 @@ import type { Rect } from './screen-bounds.js';
  */
 
 /** One readback: {@link CSGFrame.idsIn}'s answer. */
-export type IdReadback = ReturnType<CSGFrame['idsIn']>;
+export type IdReadback = IdBoxes;
 
 /** A pixel-pack buffer holding one copy of the ID texture, counted by the registry. */
 class PixelPackCopy extends GpuResource {
@@ -122,7 +123,7 @@ export function laggedIdReadbacks(frame: CSGFrame, key: string): LaggedIdReadbac
       const pixels = new Uint8Array(copy.rect[2] * copy.rect[3] * 4);
       gl.bindBuffer(gl.PIXEL_PACK_BUFFER, copy.handle);
       gl.getBufferSubData(gl.PIXEL_PACK_BUFFER, 0, pixels);
-      return frame.idsOf(pixels, copy.rect, copy.alpha);
+      return idBoxes(pixels, copy.rect, copy.alpha);
     });
     gl.bindBuffer(gl.PIXEL_PACK_BUFFER, bound);
     release(gl, current);
