@@ -81,6 +81,32 @@ export interface CsgExactRun {
   readonly frameDraws?: readonly number[];
 }
 
+/**
+ * Times effectgraph's and OpenCSG's best settings of `scene` at `camera` against each
+ * other by turns ({@link OpenCSGPeer.headToHead}) and logs the ratios.
+ */
+function headToHead<T>(
+  peer: OpenCSGPeer,
+  scene: string,
+  camera: string,
+  ref: Parameters<OpenCSGPeer['headToHead']>[4],
+  runs: readonly CsgExactRun[],
+  timedOf: ReadonlyMap<string, T>,
+  timeOurs: (setting: T) => number,
+): void {
+  const ours = runs
+    .filter((r) => r.scene === scene && r.camera === camera && !r.setting.startsWith('auto') && r.mismatch <= 0.001)
+    .reduce<CsgExactRun | undefined>((a, b) => (a === undefined || b.median < a.median ? b : a), undefined);
+  const theirs = peer.bestSetting(scene, camera);
+  const setting = ours ? timedOf.get(ours.setting) : undefined;
+  if (!ours || !theirs || setting === undefined) return;
+  const h = peer.headToHead(scene, camera, ours.setting, theirs, ref, () => timeOurs(setting));
+  const ratios = h.pairs.map((p) => (p.ours / p.theirs).toFixed(2));
+  peer.options.log(
+    `csg-exact ${scene} ${camera} head to head, ${ours.setting} / OpenCSG ${theirs}: ${ratios.join(', ')}`,
+  );
+}
+
 function isConvexOnly(options: CSGOptions): boolean {
   return options.algorithm === 'scs' || options.goldfeatherVariant === 'per-primitive';
 }
@@ -130,6 +156,7 @@ export async function writeCsgExactBench(
           const timed = (options.shadings ?? csgShadings).flatMap((shading) =>
             settings.map((s) => ({ ...s, shading })),
           );
+          const timedOf = new Map(timed.map((t) => [shadedLabel(t.label, t.shading), t]));
           for (const s of options.peer ? options.peer.alternate(timed, scene, cameraName, ref, runs) : timed) {
             if (concave && isConvexOnly(s.options)) continue;
             if (options.settings && !options.settings.includes(s.label)) continue;
@@ -189,6 +216,12 @@ export async function writeCsgExactBench(
               `csg-exact${browser ? ' chromium' : ''} ${scene} ${cameraName} ${run.setting}: ${run.median.toFixed(1)} ms (${run.frames} frames), ${chromium ? `${chromium.saturatedFrames} frame(s) counted by a saturated stencil, draws per frame ${chromium.frameDraws.join('/')}, ` : ''}ran ${run.ran}, ${run.draws} draws, ${run.passes} passes, batches ${run.batches ?? '-'}, mismatch ${(run.mismatch * 100).toFixed(3)} %, depth error ${run.maxDepthError.toExponential(1)}; ${run.reason}`,
             );
           }
+          if (options.peer && options.peer.options.headToHead > 0 && !browser)
+            headToHead(options.peer, scene, cameraName, ref, runs, timedOf, (t) => {
+              const { frame } = frameOf(gpu, t.options, t.shading);
+              timeFrames(frame, 1);
+              return summarize(timeFrames(frame, options.quick ? 3 : 7)).median;
+            });
         } finally {
           for (const p of gpu) releasePrimitives(device.gl, p);
         }

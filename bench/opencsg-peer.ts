@@ -38,6 +38,22 @@ export interface OurRun {
   readonly ran: string;
 }
 
+/**
+ * Each library's best setting of one scene × camera timed again by turns, `pairs` times:
+ * the same two settings every time, so the ratio is free of picking the luckier of many
+ * settings' medians.
+ */
+export interface HeadToHead {
+  readonly scene: string;
+  readonly camera: string;
+  /** effectgraph's best setting (the fastest explicit one whose image matched). */
+  readonly ours: string;
+  /** OpenCSG's best setting (the fastest explicit one whose depth matched). */
+  readonly theirs: string;
+  /** Medians (ms) of each turn, effectgraph's and OpenCSG's. */
+  readonly pairs: readonly { readonly ours: number; readonly theirs: number }[];
+}
+
 /** A peer run paired with effectgraph's runs of the same scene × camera just before it. */
 interface Pair {
   readonly round: number;
@@ -62,6 +78,7 @@ export class OpenCSGPeer {
   /** The peer's library name and version, from its first line. */
   library = '';
   readonly pairs: Pair[] = [];
+  readonly headToHeads: HeadToHead[] = [];
   private depthDir = '';
 
   /**
@@ -69,6 +86,7 @@ export class OpenCSGPeer {
    * @param scenesFile - the scenes.json the bench reads, passed on to the peer.
    * @param options.rounds - how often effectgraph and the peer alternate per scene × camera.
    * @param options.settings - the peer's settings to time (default: all that apply; on Cuberack SCS+OQ and auto).
+   * @param options.headToHead - turns of {@link OpenCSGPeer.headToHead} per scene × camera (0: none).
    */
   constructor(
     readonly program: string,
@@ -77,6 +95,7 @@ export class OpenCSGPeer {
       readonly rounds: number;
       readonly frames: number;
       readonly settings?: readonly string[];
+      readonly headToHead: number;
       readonly log: (line: string) => void;
     },
   ) {
@@ -110,6 +129,51 @@ export class OpenCSGPeer {
   /** Times `scene` at `camera` with the peer right after effectgraph's `ours`, and checks its depth against `ref`. */
   time(round: number, scene: string, camera: string, ours: readonly OurRun[], ref: ReferenceImage): void {
     const settings = this.options.settings ?? (scene === 'Cuberack' ? cuberackPeerSettings : []);
+    const theirs = this.run(round, scene, camera, settings, ref);
+    this.pairs.push({ round, scene, camera, ours, theirs });
+  }
+
+  /** OpenCSG's fastest explicit setting on `scene` at `camera` over this run's rounds whose depth matched, if any. */
+  bestSetting(scene: string, camera: string): string | undefined {
+    const runs = this.pairs.filter((p) => p.scene === scene && p.camera === camera).flatMap((p) => p.theirs);
+    return fastest(runs.filter((r) => r.setting !== 'auto' && matches(r)))?.setting;
+  }
+
+  /**
+   * `turns` times, effectgraph's `ours` setting (timed by `timeOurs`, which returns its
+   * median ms) and OpenCSG's `theirs` by turns, each going first every other turn.
+   */
+  headToHead(
+    scene: string,
+    camera: string,
+    ours: string,
+    theirs: string,
+    ref: ReferenceImage,
+    timeOurs: () => number,
+  ): HeadToHead {
+    const pairs: { ours: number; theirs: number }[] = [];
+    for (let turn = 0; turn < this.options.headToHead; turn++) {
+      const peerFirst = turn % 2 === 1;
+      const before = peerFirst ? this.run(turn, scene, camera, [theirs], ref)[0]! : undefined;
+      const mine = timeOurs();
+      const peer = before ?? this.run(turn, scene, camera, [theirs], ref)[0]!;
+      if (!matches(peer))
+        throw new OpenCSGPeerError(`OpenCSG's ${theirs} on ${scene} ${camera} no longer matched the ray tracer`);
+      pairs.push({ ours: mine, theirs: peer.median });
+    }
+    const result = { scene, camera, ours, theirs, pairs };
+    this.headToHeads.push(result);
+    return result;
+  }
+
+  /** One start of the peer program: `settings` (all that apply if empty) on `scene` at `camera`, depth checked against `ref`. */
+  private run(
+    round: number,
+    scene: string,
+    camera: string,
+    settings: readonly string[],
+    ref: ReferenceImage,
+  ): PeerRun[] {
     const args = [
       '--scenes',
       this.scenesFile,
@@ -183,7 +247,7 @@ export class OpenCSGPeer {
       );
     }
     if (theirs.length === 0) throw new OpenCSGPeerError(`the OpenCSG peer timed nothing on ${scene} ${camera}`);
-    this.pairs.push({ round, scene, camera, ours, theirs });
+    return theirs;
   }
 
   /** Removes the peer's depth dumps. */
@@ -222,6 +286,21 @@ export class OpenCSGPeer {
         `| ${p.scene} | ${p.camera} | ${p.round + 1} | ${cell(ourBest)} | ${cell(ourAuto)} | ${cell(theirBest)} | ${cell(theirAuto)} | ${ourBest && theirBest ? (ourBest.median / theirBest.median).toFixed(2) : '-'} | ${ourBestEqual && theirBest ? (ourBestEqual.median / theirBest.median).toFixed(2) : '-'} | ${theirBest?.mismatch !== undefined ? (theirBest.mismatch * 100).toFixed(3) : '-'} | ${figure ? `${figure.ms} (${figure.setting})` : '-'} | ${ourBest && figure ? (ourBest.median / figure.ms).toFixed(2) : '-'} |`,
       );
     }
+    if (this.headToHeads.length > 0) {
+      lines.push(
+        '',
+        "Head to head: each library's best setting of the rounds above, timed again by turns (each going first every other turn), so the ratio is not the luckier pick of many settings' medians.",
+        '',
+        '| scene | camera | effectgraph setting | OpenCSG setting | turns | effectgraph median ms | OpenCSG median ms | ratio per turn, median (min–max) |',
+        '| --- | --- | --- | --- | ---: | ---: | ---: | --- |',
+      );
+      for (const h of this.headToHeads) {
+        const ratios = h.pairs.map((p) => p.ours / p.theirs).sort((a, b) => a - b);
+        lines.push(
+          `| ${h.scene} | ${h.camera} | ${h.ours} | ${h.theirs} | ${h.pairs.length} | ${median(h.pairs.map((p) => p.ours)).toFixed(1)} | ${median(h.pairs.map((p) => p.theirs)).toFixed(1)} | ${median(ratios).toFixed(2)} (${ratios[0]!.toFixed(2)}–${ratios[ratios.length - 1]!.toFixed(2)}) |`,
+        );
+      }
+    }
     lines.push(
       '',
       '| scene | camera | round | OpenCSG setting | median ms | frames | covered px | mismatch % | max depth error |',
@@ -237,13 +316,25 @@ export class OpenCSGPeer {
 
   /** What the JSON result file holds. */
   toJSON(): object {
-    return { program: this.program, library: this.library, renderer: this.renderer, pairs: this.pairs };
+    return {
+      program: this.program,
+      library: this.library,
+      renderer: this.renderer,
+      pairs: this.pairs,
+      headToHeads: this.headToHeads,
+    };
   }
 }
 
 /** Whether a run's image matches the reference within the tests' tolerance (unknown counts as matching). */
 function matches(run: { mismatch?: number }): boolean {
   return run.mismatch === undefined || run.mismatch <= 0.001;
+}
+
+function median(values: readonly number[]): number {
+  const sorted = [...values].sort((a, b) => a - b);
+  const mid = sorted.length >> 1;
+  return sorted.length % 2 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
 }
 
 function fastest<T extends { median: number }>(runs: readonly T[]): T | undefined {
