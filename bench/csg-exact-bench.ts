@@ -20,13 +20,13 @@ import { join } from 'node:path';
 import type { CSGOptions } from '../src/csg/index.js';
 import { createHeadlessDevice } from '../src/gl/headless-context.js';
 import { csgSettings, gpuPrimitives, releasePrimitives, type CSGSetting } from '../test/csg-fixtures.js';
-import { compare, unionReference } from '../test/csg-reference.js';
+import { compare, type ReferenceImage, unionReference } from '../test/csg-reference.js';
 import { loadOpenCSGScenes, toDataScene } from '../test/opencsg-scene-data.js';
 import { openBenchPage } from './bench-page.js';
 import type { CsgDataRequest, CsgDataResult } from './csg-page.js';
 import { csgFrame, csgShadings, shadedLabel, type CsgShading } from './csg-scenes.js';
 import { summarize, timeFrames } from './frame-timer.js';
-import type { OpenCSGPeer } from './opencsg-peer.js';
+import { bestExplicit, type OpenCSGPeer } from './opencsg-peer.js';
 
 /** OpenCSG 1.8.2's best ms/frame per scene on Mesa llvmpipe, 512², from the scenes' README (another run). */
 export const openCSGBest: Readonly<Record<string, { ms: number; setting: string }>> = {
@@ -81,6 +81,12 @@ export interface CsgExactRun {
   readonly frameDraws?: readonly number[];
 }
 
+/** One untimed frame (it compiles and measures), then 7 timed ones (3 with `quick`; 1 where a frame takes over 2 s). */
+function timeNodeFrame(frame: () => void, quick: boolean): number[] {
+  const first = timeFrames(frame, 1)[0]!;
+  return timeFrames(frame, first > 2000 ? 1 : quick ? 3 : 7);
+}
+
 /**
  * Times effectgraph's and OpenCSG's best settings of `scene` at `camera` against each
  * other by turns ({@link OpenCSGPeer.headToHead}) and logs the ratios.
@@ -89,19 +95,23 @@ function headToHead<T>(
   peer: OpenCSGPeer,
   scene: string,
   camera: string,
-  ref: Parameters<OpenCSGPeer['headToHead']>[4],
+  ref: ReferenceImage,
   runs: readonly CsgExactRun[],
   timedOf: ReadonlyMap<string, T>,
   timeOurs: (setting: T) => number,
 ): void {
-  const ours = runs
-    .filter((r) => r.scene === scene && r.camera === camera && !r.setting.startsWith('auto') && r.mismatch <= 0.001)
-    .reduce<CsgExactRun | undefined>((a, b) => (a === undefined || b.median < a.median ? b : a), undefined);
+  const ours = bestExplicit(runs.filter((r) => r.scene === scene && r.camera === camera));
   const theirs = peer.bestSetting(scene, camera);
-  const setting = ours ? timedOf.get(ours.setting) : undefined;
-  if (!ours || !theirs || setting === undefined) return;
+  const setting = ours && timedOf.get(ours.setting);
+  if (!ours || !theirs || !setting) {
+    const why = ours
+      ? 'OpenCSG timed no explicit setting whose coverage matched'
+      : 'effectgraph timed no explicit setting whose image matched';
+    peer.options.log(`csg-exact ${scene} ${camera} head to head left out: ${why}`);
+    return;
+  }
   const h = peer.headToHead(scene, camera, ours.setting, theirs, ref, () => timeOurs(setting));
-  const ratios = h.pairs.map((p) => (p.ours / p.theirs).toFixed(2));
+  const ratios = h.turns.map((t) => (t.ours / t.theirs.median).toFixed(2));
   peer.options.log(
     `csg-exact ${scene} ${camera} head to head, ${ours.setting} / OpenCSG ${theirs}: ${ratios.join(', ')}`,
   );
@@ -187,10 +197,7 @@ export async function writeCsgExactBench(
               chromium = { saturatedFrames: r.saturated, frameDraws: r.frameDraws };
             } else {
               const { frame, figures } = frameOf(gpu, s.options, s.shading);
-              // One untimed frame compiles and measures; a frame over 2 s is timed once more only.
-              const first = timeFrames(frame, 1)[0]!;
-              const count = first > 2000 ? 1 : options.quick ? 3 : 7;
-              samples = timeFrames(frame, count);
+              samples = timeNodeFrame(frame, options.quick);
               f = figures();
               image = device.readPixels();
             }
@@ -218,9 +225,13 @@ export async function writeCsgExactBench(
           }
           if (options.peer && options.peer.options.headToHead > 0 && !browser)
             headToHead(options.peer, scene, cameraName, ref, runs, timedOf, (t) => {
-              const { frame } = frameOf(gpu, t.options, t.shading);
-              timeFrames(frame, 1);
-              return summarize(timeFrames(frame, options.quick ? 3 : 7)).median;
+              const median = summarize(timeNodeFrame(frameOf(gpu, t.options, t.shading).frame, options.quick)).median;
+              const error = compare(device.readPixels(), ref);
+              if (error.mismatch > 0.001)
+                throw new Error(
+                  `${scene} ${cameraName} ${shadedLabel(t.label, t.shading)}: ${(error.mismatch * 100).toFixed(3)} % mismatch in a head-to-head turn`,
+                );
+              return median;
             });
         } finally {
           for (const p of gpu) releasePrimitives(device.gl, p);

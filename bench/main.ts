@@ -30,7 +30,7 @@
  * pass after renderCSG, and renderCSG's `shade` colouring each product during its visibility transfer);
  * with --opencsg-peer PROGRAM it also times OpenCSG natively with that external program after each scene × camera
  * (bench/opencsg-peer.ts; --peer-rounds N alternations, default 2; --opencsg-peer-setting LABEL to pick the peer's
- * settings; then --peer-head-to-head N turns, default 5, of each library's best setting timed against the other's) and writes bench/results/csg-opencsg-peer.{json,md}; --profile runs only the A/B profile (bench/profile-bench.ts, --variant NAME to pick variants besides the bare loop:
+ * settings; then --peer-head-to-head N turns, default 6, of each library's best setting timed against the other's) and writes bench/results/csg-opencsg-peer.{json,md}; --profile runs only the A/B profile (bench/profile-bench.ts, --variant NAME to pick variants besides the bare loop:
  * the raw loop with each suspect of effectgraph's frame switched on alone) and writes bench/results/profile.{json,md}.
  */
 import { mkdirSync, writeFileSync } from 'node:fs';
@@ -115,9 +115,10 @@ if (flags['csg-exact']) {
   const rounds = Number(flags['peer-rounds'] ?? 2);
   if (!Number.isInteger(rounds) || rounds < 1)
     throw new Error(`--peer-rounds "${flags['peer-rounds']}" is not a positive integer`);
-  const headToHead = Number(flags['peer-head-to-head'] ?? 5);
-  if (!Number.isInteger(headToHead) || headToHead < 0)
-    throw new Error(`--peer-head-to-head "${flags['peer-head-to-head']}" is not a whole number`);
+  // Even by default, so each library goes first equally often.
+  const headToHeadFlag = flags['peer-head-to-head'] ?? '6';
+  if (!/^\d+$/.test(headToHeadFlag)) throw new Error(`--peer-head-to-head "${headToHeadFlag}" is not a whole number`);
+  const headToHead = Number(headToHeadFlag);
   const peer = peerProgram
     ? new OpenCSGPeer(peerProgram, file, {
         rounds,

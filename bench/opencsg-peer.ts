@@ -12,6 +12,7 @@ import { accessSync, constants, mkdtempSync, readFileSync, rmSync } from 'node:f
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { compare, type ReferenceImage } from '../test/csg-reference.js';
+import { summarize } from './frame-timer.js';
 
 /** One scene × camera × setting timed by the peer program, with its depth checked against the ray tracer. */
 export interface PeerRun {
@@ -36,22 +37,24 @@ export interface OurRun {
   readonly setting: string;
   readonly median: number;
   readonly ran: string;
+  /** Coverage mismatch of its image against the ray tracer, fraction of all pixels (unknown counts as matching). */
+  readonly mismatch?: number;
 }
 
 /**
- * Each library's best setting of one scene × camera timed again by turns, `pairs` times:
- * the same two settings every time, so the ratio is free of picking the luckier of many
- * settings' medians.
+ * Each library's best setting of one scene × camera timed again by turns: the same two
+ * settings every turn, so the ratio is free of the bias of picking, per library, the
+ * luckiest of many settings' medians (not of the machine's noise, which each turn still has).
  */
 export interface HeadToHead {
   readonly scene: string;
   readonly camera: string;
-  /** effectgraph's best setting (the fastest explicit one whose image matched). */
+  /** effectgraph's best setting (the fastest explicit one whose coverage matched the ray tracer). */
   readonly ours: string;
-  /** OpenCSG's best setting (the fastest explicit one whose depth matched). */
+  /** OpenCSG's best setting (the fastest explicit one whose coverage matched the ray tracer). */
   readonly theirs: string;
-  /** Medians (ms) of each turn, effectgraph's and OpenCSG's. */
-  readonly pairs: readonly { readonly ours: number; readonly theirs: number }[];
+  /** Each turn: which library went first, effectgraph's median ms, and OpenCSG's run (median, samples, check). */
+  readonly turns: readonly { readonly peerFirst: boolean; readonly ours: number; readonly theirs: PeerRun }[];
 }
 
 /** A peer run paired with effectgraph's runs of the same scene × camera just before it. */
@@ -78,6 +81,7 @@ export class OpenCSGPeer {
   /** The peer's library name and version, from its first line. */
   library = '';
   readonly pairs: Pair[] = [];
+  /** What {@link OpenCSGPeer.headToHead} timed, in order. */
   readonly headToHeads: HeadToHead[] = [];
   private depthDir = '';
 
@@ -129,19 +133,21 @@ export class OpenCSGPeer {
   /** Times `scene` at `camera` with the peer right after effectgraph's `ours`, and checks its depth against `ref`. */
   time(round: number, scene: string, camera: string, ours: readonly OurRun[], ref: ReferenceImage): void {
     const settings = this.options.settings ?? (scene === 'Cuberack' ? cuberackPeerSettings : []);
-    const theirs = this.run(round, scene, camera, settings, ref);
+    const theirs = this.run(round, `round ${round + 1}`, scene, camera, settings, ref);
     this.pairs.push({ round, scene, camera, ours, theirs });
   }
 
-  /** OpenCSG's fastest explicit setting on `scene` at `camera` over this run's rounds whose depth matched, if any. */
+  /** OpenCSG's fastest explicit setting on `scene` at `camera` over this run's rounds whose coverage matched, if any. */
   bestSetting(scene: string, camera: string): string | undefined {
     const runs = this.pairs.filter((p) => p.scene === scene && p.camera === camera).flatMap((p) => p.theirs);
-    return fastest(runs.filter((r) => r.setting !== 'auto' && matches(r)))?.setting;
+    return bestExplicit(runs)?.setting;
   }
 
   /**
-   * `turns` times, effectgraph's `ours` setting (timed by `timeOurs`, which returns its
-   * median ms) and OpenCSG's `theirs` by turns, each going first every other turn.
+   * Times effectgraph's `ours` setting (by `timeOurs`, which returns its median ms and
+   * throws where its image is wrong) and OpenCSG's `theirs` by turns, `options.headToHead`
+   * turns, each going first every other turn; appends the result to {@link headToHeads}.
+   * Throws an {@link OpenCSGPeerError} where OpenCSG's coverage stops matching.
    */
   headToHead(
     scene: string,
@@ -151,24 +157,32 @@ export class OpenCSGPeer {
     ref: ReferenceImage,
     timeOurs: () => number,
   ): HeadToHead {
-    const pairs: { ours: number; theirs: number }[] = [];
+    const turns: HeadToHead['turns'][number][] = [];
+    const peerRun = (turn: number) => {
+      const run = this.run(turn, `turn ${turn + 1}`, scene, camera, [theirs], ref).find((r) => r.setting === theirs);
+      if (!run) throw new OpenCSGPeerError(`the OpenCSG peer did not time ${theirs} on ${scene} ${camera}`);
+      if (!matches(run))
+        throw new OpenCSGPeerError(`OpenCSG's ${theirs} on ${scene} ${camera} no longer matched the ray tracer`);
+      return run;
+    };
     for (let turn = 0; turn < this.options.headToHead; turn++) {
       const peerFirst = turn % 2 === 1;
-      const before = peerFirst ? this.run(turn, scene, camera, [theirs], ref)[0]! : undefined;
+      const before = peerFirst ? peerRun(turn) : undefined;
       const mine = timeOurs();
-      const peer = before ?? this.run(turn, scene, camera, [theirs], ref)[0]!;
-      if (!matches(peer))
-        throw new OpenCSGPeerError(`OpenCSG's ${theirs} on ${scene} ${camera} no longer matched the ray tracer`);
-      pairs.push({ ours: mine, theirs: peer.median });
+      turns.push({ peerFirst, ours: mine, theirs: before ?? peerRun(turn) });
     }
-    const result = { scene, camera, ours, theirs, pairs };
+    const result = { scene, camera, ours, theirs, turns };
     this.headToHeads.push(result);
     return result;
   }
 
-  /** One start of the peer program: `settings` (all that apply if empty) on `scene` at `camera`, depth checked against `ref`. */
+  /**
+   * One start of the peer program: `settings` (all that apply if empty) on `scene` at
+   * `camera`, depth checked against `ref`; `what` names the start in the log.
+   */
   private run(
     round: number,
+    what: string,
     scene: string,
     camera: string,
     settings: readonly string[],
@@ -243,7 +257,7 @@ export class OpenCSGPeer {
       };
       theirs.push(run);
       this.options.log(
-        `opencsg-peer ${scene} ${camera} ${setting} (round ${round + 1}): ${median.toFixed(1)} ms (${frames} frames), ${run.covered} px covered${check ? `, mismatch ${(check.mismatch * 100).toFixed(3)} %, depth error ${check.maxDepthError.toExponential(1)}` : ''}`,
+        `opencsg-peer ${scene} ${camera} ${setting} (${what}): ${median.toFixed(1)} ms (${frames} frames), ${run.covered} px covered${check ? `, mismatch ${(check.mismatch * 100).toFixed(3)} %, depth error ${check.maxDepthError.toExponential(1)}` : ''}`,
       );
     }
     if (theirs.length === 0) throw new OpenCSGPeerError(`the OpenCSG peer timed nothing on ${scene} ${camera}`);
@@ -271,13 +285,10 @@ export class OpenCSGPeer {
       '| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |',
     ];
     for (const p of this.pairs) {
-      const ourBest = fastest(p.ours.filter((r) => !r.setting.startsWith('auto')));
-      const ourBestEqual = fastest(
-        p.ours.filter((r) => !r.setting.startsWith('auto') && !r.setting.endsWith(' in transfer')),
-      );
-      const ourAuto = fastest(p.ours.filter((r) => r.setting.startsWith('auto')));
-      // A setting whose image is wrong (SCS on concave primitives) is no one's best.
-      const theirBest = fastest(p.theirs.filter((r) => r.setting !== 'auto' && matches(r)));
+      const ourBest = bestExplicit(p.ours);
+      const ourBestEqual = bestExplicit(p.ours.filter((r) => !r.setting.endsWith(' in transfer')));
+      const ourAuto = fastest(p.ours.filter((r) => r.setting.startsWith('auto') && matches(r)));
+      const theirBest = bestExplicit(p.theirs);
       const theirAuto = p.theirs.find((r) => r.setting === 'auto');
       const figure = figures[p.scene];
       const cell = (r: { median: number; setting: string } | undefined) =>
@@ -289,15 +300,15 @@ export class OpenCSGPeer {
     if (this.headToHeads.length > 0) {
       lines.push(
         '',
-        "Head to head: each library's best setting of the rounds above, timed again by turns (each going first every other turn), so the ratio is not the luckier pick of many settings' medians.",
+        "Head to head: each library's best setting of the rounds above, timed again by turns (each going first every other turn), so the ratio is free of picking each library's luckiest of many settings' medians; each turn still has the machine's noise.",
         '',
         '| scene | camera | effectgraph setting | OpenCSG setting | turns | effectgraph median ms | OpenCSG median ms | ratio per turn, median (min–max) |',
         '| --- | --- | --- | --- | ---: | ---: | ---: | --- |',
       );
       for (const h of this.headToHeads) {
-        const ratios = h.pairs.map((p) => p.ours / p.theirs).sort((a, b) => a - b);
+        const ratios = h.turns.map((t) => t.ours / t.theirs.median).sort((a, b) => a - b);
         lines.push(
-          `| ${h.scene} | ${h.camera} | ${h.ours} | ${h.theirs} | ${h.pairs.length} | ${median(h.pairs.map((p) => p.ours)).toFixed(1)} | ${median(h.pairs.map((p) => p.theirs)).toFixed(1)} | ${median(ratios).toFixed(2)} (${ratios[0]!.toFixed(2)}–${ratios[ratios.length - 1]!.toFixed(2)}) |`,
+          `| ${h.scene} | ${h.camera} | ${h.ours} | ${h.theirs} | ${h.turns.length} | ${summarize(h.turns.map((t) => t.ours)).median.toFixed(1)} | ${summarize(h.turns.map((t) => t.theirs.median)).median.toFixed(1)} | ${summarize(ratios).median.toFixed(2)} (${ratios[0]!.toFixed(2)}–${ratios[ratios.length - 1]!.toFixed(2)}) |`,
         );
       }
     }
@@ -331,10 +342,14 @@ function matches(run: { mismatch?: number }): boolean {
   return run.mismatch === undefined || run.mismatch <= 0.001;
 }
 
-function median(values: readonly number[]): number {
-  const sorted = [...values].sort((a, b) => a - b);
-  const mid = sorted.length >> 1;
-  return sorted.length % 2 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
+/**
+ * A library's best: the fastest explicit (not `auto`) setting whose image matches; a
+ * setting whose image is wrong (SCS on concave primitives) is no one's best.
+ */
+export function bestExplicit<T extends { median: number; setting: string; mismatch?: number }>(
+  runs: readonly T[],
+): T | undefined {
+  return fastest(runs.filter((r) => !r.setting.startsWith('auto') && matches(r)));
 }
 
 function fastest<T extends { median: number }>(runs: readonly T[]): T | undefined {

@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // Starts the benchmark (bench/main.ts, through tsx) under Xvfb when no X display is
 // present, as scripts/run-tests.mjs does for the tests: headless-gl needs one.
-// Flags pass through: --quick, --scene NAME, --backend node|chromium, --csg, --csg-exact (--csg-setting LABEL, --opencsg-peer PROGRAM, --peer-rounds N, --opencsg-peer-setting LABEL), --shadows, --skinning, --pbr, --mirrors, --transparency, --global, --combo, --culling, --profile, --cpu-profile, --skip-knobs.
+// Flags pass through: --quick, --scene NAME, --backend node|chromium, --csg, --csg-exact (--csg-setting LABEL, --opencsg-peer PROGRAM, --peer-rounds N, --peer-head-to-head N, --opencsg-peer-setting LABEL), --shadows, --skinning, --pbr, --mirrors, --transparency, --global, --combo, --culling, --profile, --cpu-profile, --skip-knobs.
 import { spawnSync } from 'node:child_process';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
